@@ -1,0 +1,386 @@
+//! The model IR: what the front end hands to the rest of the compiler.
+//!
+//! Everything here is validated and in SI units (m, rad, kg, s, N, Pa).
+//! Names are resolved to typed indices. Frames are stored in topological
+//! order (a frame's parent always comes before it), so a single forward
+//! pass over [`Model::frames`] visits every frame after its parent.
+//!
+//! Numeric fields are [`Expr`]s rather than plain numbers so that
+//! parameters (folded or runtime), exact multiples of pi (from angles in
+//! degrees or `pi/2` written in the file) and joint coordinates survive
+//! into the symbolic engine without rounding.
+
+/// Index of a parameter in [`Model::params`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct ParamId(pub usize);
+
+/// Index of a joint in [`Model::joints`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct JointId(pub usize);
+
+/// Index of a frame in [`Model::frames`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct FrameId(pub usize);
+
+/// A small scalar expression, already converted to SI.
+///
+/// A length written `50 mm` arrives as `Num(0.05)`; an angle written
+/// `90 deg` arrives as `Num(90) * Pi / Num(180)` so that the symbolic
+/// engine can fold `sin`/`cos` of it exactly.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Expr {
+    /// A finite number, as written in the file (after unit scaling).
+    Num(f64),
+    /// The constant pi, kept exact.
+    Pi,
+    /// A named parameter (folded to its value unless it is runtime).
+    Param(ParamId),
+    /// A joint coordinate (only where the format allows one: DH `theta`/`d`,
+    /// a `Pose` angle or translation, coupling definitions).
+    Joint(JointId),
+    Neg(Box<Expr>),
+    Add(Box<Expr>, Box<Expr>),
+    Sub(Box<Expr>, Box<Expr>),
+    Mul(Box<Expr>, Box<Expr>),
+    Div(Box<Expr>, Box<Expr>),
+}
+
+impl Expr {
+    /// Convenience constructor for a plain number.
+    pub fn num(v: f64) -> Expr {
+        Expr::Num(v)
+    }
+
+    /// Evaluate with parameters at their model values and joints from `q`
+    /// (indexed by [`JointId`]). Used by validation and by numeric
+    /// references; never by the symbolic path.
+    pub fn eval(&self, model: &Model, q: &dyn Fn(JointId) -> f64) -> f64 {
+        match self {
+            Expr::Num(v) => *v,
+            Expr::Pi => core::f64::consts::PI,
+            Expr::Param(p) => model.params[p.0].value,
+            Expr::Joint(j) => q(*j),
+            Expr::Neg(a) => -a.eval(model, q),
+            Expr::Add(a, b) => a.eval(model, q) + b.eval(model, q),
+            Expr::Sub(a, b) => a.eval(model, q) - b.eval(model, q),
+            Expr::Mul(a, b) => a.eval(model, q) * b.eval(model, q),
+            Expr::Div(a, b) => a.eval(model, q) / b.eval(model, q),
+        }
+    }
+
+    /// Evaluate an expression that contains no joint coordinate.
+    pub fn eval_const(&self, model: &Model) -> f64 {
+        self.eval(model, &|_| f64::NAN)
+    }
+
+    /// Whether any joint coordinate occurs in the expression.
+    pub fn mentions_joint(&self) -> bool {
+        match self {
+            Expr::Joint(_) => true,
+            Expr::Num(_) | Expr::Pi | Expr::Param(_) => false,
+            Expr::Neg(a) => a.mentions_joint(),
+            Expr::Add(a, b) | Expr::Sub(a, b) | Expr::Mul(a, b) | Expr::Div(a, b) => {
+                a.mentions_joint() || b.mentions_joint()
+            }
+        }
+    }
+}
+
+/// A validated robot model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Model {
+    /// The name as written in the file.
+    pub name: String,
+    /// A valid Rust module name derived from `name` (snake_case).
+    pub module: String,
+    pub description: String,
+    /// Path of the model file as given to the loader (for messages and headers).
+    pub path: String,
+    /// The unit system the file was written in (informational; all values are SI).
+    pub units: Units,
+    pub params: Vec<Param>,
+    /// All joints, independent and coupled, in file order.
+    pub joints: Vec<Joint>,
+    /// Frames in topological order (parents first).
+    pub frames: Vec<Frame>,
+    /// Gravity vector in the base frame, m/s^2 (e.g. `[0, 0, -9.81]`).
+    pub gravity: [Expr; 3],
+    pub outputs: Outputs,
+    pub precisions: Vec<Precision>,
+}
+
+impl Model {
+    /// The independent (generalized) coordinates in file order: the joints
+    /// without a coupling. Generated functions take `q` in this order.
+    pub fn independent_joints(&self) -> Vec<JointId> {
+        (0..self.joints.len())
+            .map(JointId)
+            .filter(|j| self.joints[j.0].coupling.is_none())
+            .collect()
+    }
+
+    /// Runtime parameters in file order (the fields of the generated `Params`).
+    pub fn runtime_params(&self) -> Vec<ParamId> {
+        (0..self.params.len())
+            .map(ParamId)
+            .filter(|p| self.params[p.0].runtime)
+            .collect()
+    }
+
+    pub fn frame_by_name(&self, name: &str) -> Option<FrameId> {
+        self.frames.iter().position(|f| f.name == name).map(FrameId)
+    }
+
+    pub fn joint_by_name(&self, name: &str) -> Option<JointId> {
+        self.joints.iter().position(|j| j.name == name).map(JointId)
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LengthUnit {
+    M,
+    Mm,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum AngleUnit {
+    Rad,
+    Deg,
+}
+
+/// Default units of the file (a value may override with an explicit unit).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Units {
+    pub length: LengthUnit,
+    pub angle: AngleUnit,
+}
+
+/// What physical quantity a parameter holds (decides its unit and docs).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantity {
+    Length,
+    Angle,
+    Mass,
+    Inertia,
+    Stiffness,
+    Damping,
+    Pressure,
+    Dimensionless,
+    Other,
+}
+
+impl Quantity {
+    /// The SI unit symbol, for generated docs.
+    pub fn si_unit(self) -> &'static str {
+        match self {
+            Quantity::Length => "m",
+            Quantity::Angle => "rad",
+            Quantity::Mass => "kg",
+            Quantity::Inertia => "kg m^2",
+            Quantity::Stiffness => "N m/rad",
+            Quantity::Damping => "N m s/rad",
+            Quantity::Pressure => "Pa",
+            Quantity::Dimensionless => "1",
+            Quantity::Other => "SI",
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Param {
+    pub name: String,
+    /// Value in SI units.
+    pub value: f64,
+    pub quantity: Quantity,
+    /// Runtime parameters are passed to the generated functions (in a
+    /// `Params` struct whose `Default` holds `value`) instead of being folded.
+    pub runtime: bool,
+    pub doc: String,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointKind {
+    /// An angle, rad.
+    Revolute,
+    /// A length, m.
+    Prismatic,
+    /// A curvature, 1/m (soft segments).
+    Curvature,
+    /// Any other generalized coordinate (e.g. Delta_x of a soft segment, m rad).
+    Generic,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    pub name: String,
+    pub kind: JointKind,
+    /// Position limits (min, max) in rad or m; min <= max.
+    pub limits: Option<(f64, f64)>,
+    /// `Some(e)`: this joint is dependent, `q_this = e`, where `e` is affine
+    /// in *independent* joints (the loader resolves chains of couplings and
+    /// rejects loops).
+    pub coupling: Option<Expr>,
+    /// Viscous friction coefficient (N m s/rad or N s/m), independent joints only.
+    pub viscous: Option<Expr>,
+    /// Coulomb friction magnitude (N m or N), independent joints only.
+    pub coulomb: Option<Expr>,
+    /// Reflected rotor inertia added to the mass-matrix diagonal (kg m^2 or kg).
+    pub rotor_inertia: Option<Expr>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DhConvention {
+    /// Standard (distal) DH: `Rz(theta) Tz(d) Tx(a) Rx(alpha)`; the joint
+    /// axis is the parent frame's z axis.
+    Standard,
+    /// Modified (proximal, Craig) DH: `Rx(alpha_{i-1}) Tx(a_{i-1}) Rz(theta_i) Tz(d_i)`;
+    /// the joint axis is this frame's z axis.
+    Modified,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Rotation {
+    Identity,
+    /// Roll-pitch-yaw: `R = Rz(yaw) Ry(pitch) Rx(roll)` (fixed-axis X-Y-Z).
+    Rpy { roll: Expr, pitch: Expr, yaw: Expr },
+    /// Rotation by `angle` about the unit `axis` (normalised by the loader).
+    AxisAngle { axis: [f64; 3], angle: Expr },
+    /// A rotation matrix, row-major, checked orthonormal with det +1.
+    Matrix([[f64; 3]; 3]),
+}
+
+/// The transform from a frame's parent to the frame.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Transform {
+    Dh {
+        convention: DhConvention,
+        a: Expr,
+        alpha: Expr,
+        d: Expr,
+        theta: Expr,
+    },
+    /// A pose relative to the parent: `T = Trans(translation) * Rot(rotation)`.
+    ///
+    /// Fixed (base, tool, mounting) transforms have no joint in them. A
+    /// URDF-style joint is a `Pose` whose `AxisAngle` angle mentions exactly
+    /// one joint affinely (revolute about `axis`), or whose translation
+    /// components mention a joint affinely (prismatic). `Rpy` and `Matrix`
+    /// rotations never mention joints.
+    Pose {
+        translation: [Expr; 3],
+        rotation: Rotation,
+    },
+    /// A piecewise-constant-curvature soft segment (see [`SoftSegment`]).
+    Soft(SoftSegment),
+}
+
+/// Inertial data of the body rigidly attached to a frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Inertia {
+    /// kg, > 0 (or a runtime parameter).
+    pub mass: Expr,
+    /// Centre of mass in the frame's coordinates, m.
+    pub com: [Expr; 3],
+    /// Inertia tensor about the centre of mass, in the frame's axes, kg m^2,
+    /// symmetric, positive semi-definite, triangle inequality holds.
+    pub inertia: [[Expr; 3]; 3],
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Frame {
+    pub name: String,
+    /// `None`: attached to the base (world) frame.
+    pub parent: Option<FrameId>,
+    pub transform: Transform,
+    pub inertia: Option<Inertia>,
+    /// Tool frames are listed first in docs; otherwise they behave like any frame.
+    pub tool: bool,
+}
+
+/// How the configuration of a PCC segment is parametrised.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SoftParametrisation {
+    /// Curvature kappa (1/m), bending-plane angle phi (rad), arc length l (m).
+    /// `length` is `None` when the length is fixed (then [`SoftSegment::length`] is used).
+    KappaPhiL {
+        kappa: JointId,
+        phi: JointId,
+        length: Option<JointId>,
+    },
+    /// Della Santina-Bicchi-Rus 2020: Delta_x = d theta cos phi,
+    /// Delta_y = d theta sin phi, optional elongation delta_l; analytic everywhere.
+    Delta {
+        dx: JointId,
+        dy: JointId,
+        dl: Option<JointId>,
+    },
+}
+
+/// Which end frame a PCC segment produces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum SoftEndFrame {
+    /// The arc transform of Webster & Jones 2010 (seed 001's T_0^4).
+    Arc,
+    /// `T_0^4 Rz(-phi)`: the seed's 5-row DH chain end frame.
+    NoTwist,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MassLumping {
+    ChordMidpoint,
+    ArcCentroid,
+    /// Mass spread along the arc, integrated with this many quadrature points.
+    Distributed(u32),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Cable {
+    /// Angular position beta_i of the cable around the backbone, rad.
+    pub angle: Expr,
+    /// Radial distance from the backbone, m.
+    pub radius: Expr,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct SoftSegment {
+    pub parametrisation: SoftParametrisation,
+    pub end_frame: SoftEndFrame,
+    /// Rest (nominal) length, m.
+    pub length: Expr,
+    pub cables: Vec<Cable>,
+    /// Number of disks for the n-disk discretised cable model (None: continuous).
+    pub disks: Option<u32>,
+    /// Bending stiffness (N m^2 or N m/rad per unit curvature), elongation stiffness (N/m).
+    pub bending_stiffness: Option<Expr>,
+    pub elongation_stiffness: Option<Expr>,
+    pub damping: Option<Expr>,
+    pub mass: Option<Expr>,
+    pub lumping: MassLumping,
+    /// Young's modulus and second moment of area, for pressure-driven bending.
+    pub youngs_modulus: Option<Expr>,
+    pub second_moment: Option<Expr>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Precision {
+    F32,
+    F64,
+}
+
+/// Which functions to generate for a model.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Outputs {
+    /// Homogeneous transform (4x4) of each listed frame in the base frame.
+    pub fk: Vec<FrameId>,
+    /// 6 x n geometric Jacobian (linear rows then angular, base frame) of each listed frame.
+    pub jacobian: Vec<FrameId>,
+    /// tau = J^T F for a wrench at each listed frame.
+    pub static_force: Vec<FrameId>,
+    pub mass_matrix: bool,
+    pub coriolis: bool,
+    pub christoffel: bool,
+    pub gravity: bool,
+    pub inverse_dynamics: bool,
+    pub forward_dynamics: bool,
+    pub energy: bool,
+}

@@ -1,0 +1,1 @@
+//! Independent numeric references for the integration tests.
