@@ -1,1 +1,49 @@
-//! sym
+//! # The symbolic engine
+//!
+//! A hash-consed expression DAG with simplification at construction,
+//! memoised differentiation, substitution, evaluation, CSE into
+//! straight-line programs, operation counts and printing.
+//!
+//! | module | job |
+//! |---|---|
+//! | [`num`] | exact rational / float constants |
+//! | [`arena`] | nodes, typed handles ([`Id`]), the unique table, symbols |
+//! | [`build`] | the simplifying constructors (`sum`, `product`, `sin`, ...) |
+//! | [`diff`] | memoised derivatives |
+//! | [`eval`] | f64 evaluation and substitution |
+//! | [`special`] | numeric values of the removable-singularity functions |
+//! | [`cse`] | temporaries and the straight-line [`Program`] |
+//! | [`count`] | [`OpCount`]s before and after CSE |
+//! | [`print`] | s-expression and infix printers |
+//! | [`parse`] | an s-expression reader for tests |
+//!
+//! ```
+//! use codegen::sym::Ctx;
+//! let mut cx = Ctx::new();
+//! let e = cx.parse("(+ (* a (^ (sin x) 2)) (* a (^ (cos x) 2)))").unwrap();
+//! assert_eq!(cx.sexpr(e), "a");
+//! let x = cx.symbol("x");
+//! let f = cx.parse("(* x (sin x))").unwrap();
+//! let df = cx.diff(f, x);
+//! assert_eq!(cx.infix(df), "sin(x) + x*cos(x)");
+//! ```
+//!
+//! Determinism: nodes are numbered in creation order and hash maps are only
+//! used for lookup, so the same sequence of constructor calls gives the same
+//! handles and the same printed output on every run.
+
+pub mod arena;
+pub mod build;
+pub mod count;
+pub mod cse;
+pub mod diff;
+pub mod eval;
+pub mod num;
+pub mod parse;
+pub mod print;
+pub mod special;
+
+pub use arena::{Ctx, Id, Node, Special, SymId};
+pub use count::OpCount;
+pub use cse::Program;
+pub use num::Num;

@@ -1,0 +1,194 @@
+//! The hash-consed arena: nodes, typed handles, symbols.
+//!
+//! Every node is stored once. [`Ctx::intern`] returns the existing handle
+//! for a structurally equal node, so equality of expressions is equality of
+//! [`Id`]s. Children are always created before their parents, so ascending
+//! `Id` order is a topological order of the DAG. The `HashMap` is only ever
+//! used for lookup, never iterated, so nothing downstream depends on its order.
+
+use super::num::Num;
+use std::collections::HashMap;
+
+/// Handle of an expression node in a [`Ctx`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Id(pub u32);
+
+/// Handle of a named symbol in a [`Ctx`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct SymId(pub u32);
+
+/// Smooth functions with removable singularities, evaluated through guarded
+/// Taylor branches by the generated code.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Special {
+    /// `S_n(x) = j_n(x) / x^n` with `j_n` the spherical Bessel function:
+    /// `S_0(x) = sin x / x`, `S_1(x) = (sin x - x cos x) / x^3`, ...
+    /// Entire and even; `S_n(0) = 1 / (2n+1)!!`; `S_n'(x) = -x S_{n+1}(x)`.
+    /// `(1 - cos x)/x^2 = S_0(x/2)^2 / 2` is expressed through it.
+    SphJ(u8),
+}
+
+/// One node of the DAG. Sums and products are flat, with their numeric
+/// constant (if any, and not the neutral element) first and the other
+/// children sorted by `Id`.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub enum Node {
+    Num(Num),
+    Pi,
+    Sym(SymId),
+    Add(Box<[Id]>),
+    Mul(Box<[Id]>),
+    /// Integer power; the base is never a number.
+    Pow(Id, i32),
+    Sin(Id),
+    Cos(Id),
+    Sqrt(Id),
+    /// `atan2(y, x)`, stored as `[y, x]`.
+    Atan2([Id; 2]),
+    Fn(Special, Id),
+}
+
+impl Node {
+    /// Children, in order.
+    pub fn children(&self) -> &[Id] {
+        match self {
+            Node::Num(_) | Node::Pi | Node::Sym(_) => &[],
+            Node::Add(c) | Node::Mul(c) => c,
+            Node::Pow(b, _) => std::slice::from_ref(b),
+            Node::Sin(a) | Node::Cos(a) | Node::Sqrt(a) | Node::Fn(_, a) => std::slice::from_ref(a),
+            Node::Atan2(yx) => yx,
+        }
+    }
+
+    /// Calls `f` on every child, in order.
+    pub fn for_each_child(&self, f: impl FnMut(Id)) {
+        self.children().iter().copied().for_each(f)
+    }
+
+    pub fn is_leaf(&self) -> bool {
+        matches!(self, Node::Num(_) | Node::Pi | Node::Sym(_))
+    }
+}
+
+/// The expression arena and symbol table. All construction goes through
+/// the simplifying constructors in [`super::build`].
+#[derive(Default)]
+pub struct Ctx {
+    nodes: Vec<Node>,
+    table: HashMap<Node, Id>,
+    sym_names: Vec<String>,
+    sym_table: HashMap<String, SymId>,
+    pub(super) diff_memo: HashMap<(Id, SymId), Id>,
+}
+
+impl Ctx {
+    pub fn new() -> Ctx {
+        Ctx::default()
+    }
+
+    /// The unique handle of `node` (inserted if new). Constructors call
+    /// this after simplifying; calling it directly bypasses simplification.
+    pub(super) fn intern(&mut self, node: Node) -> Id {
+        if let Some(&id) = self.table.get(&node) {
+            return id;
+        }
+        let id = Id(u32::try_from(self.nodes.len()).expect("expression arena overflow"));
+        self.nodes.push(node.clone());
+        self.table.insert(node, id);
+        id
+    }
+
+    /// The handle of `node` if it already exists (never inserts).
+    pub(super) fn lookup_node(&self, node: &Node) -> Option<Id> {
+        self.table.get(node).copied()
+    }
+
+    pub fn node(&self, id: Id) -> &Node {
+        &self.nodes[id.0 as usize]
+    }
+
+    /// Number of distinct nodes ever created.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// The symbol called `name`, created on first use.
+    pub fn symbol(&mut self, name: &str) -> SymId {
+        if let Some(&s) = self.sym_table.get(name) {
+            return s;
+        }
+        let s = SymId(self.sym_names.len() as u32);
+        self.sym_names.push(name.to_string());
+        self.sym_table.insert(name.to_string(), s);
+        s
+    }
+
+    pub fn sym_name(&self, s: SymId) -> &str {
+        &self.sym_names[s.0 as usize]
+    }
+
+    /// The expression node for symbol `name`.
+    pub fn var(&mut self, name: &str) -> Id {
+        let s = self.symbol(name);
+        self.intern(Node::Sym(s))
+    }
+
+    pub fn sym_expr(&mut self, s: SymId) -> Id {
+        self.intern(Node::Sym(s))
+    }
+
+    pub fn as_num(&self, id: Id) -> Option<Num> {
+        match self.node(id) {
+            Node::Num(n) => Some(*n),
+            _ => None,
+        }
+    }
+
+    pub fn is_zero(&self, id: Id) -> bool {
+        self.as_num(id).is_some_and(Num::is_zero)
+    }
+
+    /// All nodes reachable from `roots`, in ascending (topological) order.
+    pub fn reachable(&self, roots: &[Id]) -> Vec<Id> {
+        let mut seen = vec![false; self.nodes.len()];
+        let mut stack: Vec<Id> = roots.to_vec();
+        let mut out = Vec::new();
+        while let Some(id) = stack.pop() {
+            if std::mem::replace(&mut seen[id.0 as usize], true) {
+                continue;
+            }
+            out.push(id);
+            self.node(id).for_each_child(|c| {
+                if !seen[c.0 as usize] {
+                    stack.push(c)
+                }
+            });
+        }
+        out.sort_unstable();
+        out
+    }
+
+    /// Number of distinct nodes reachable from `roots` (the DAG size).
+    pub fn dag_size(&self, roots: &[Id]) -> usize {
+        self.reachable(roots).len()
+    }
+
+    /// Symbols occurring in the expressions, in `SymId` order.
+    pub fn free_symbols(&self, roots: &[Id]) -> Vec<SymId> {
+        let mut s: Vec<SymId> = self
+            .reachable(roots)
+            .into_iter()
+            .filter_map(|id| match self.node(id) {
+                Node::Sym(s) => Some(*s),
+                _ => None,
+            })
+            .collect();
+        s.sort_unstable();
+        s.dedup();
+        s
+    }
+}

@@ -1,0 +1,179 @@
+//! Common-subexpression elimination and linearisation.
+//!
+//! Because the DAG is hash-consed, every repeated subexpression already is
+//! one node; CSE is deciding which nodes get a named temporary. A node gets
+//! one when it is used more than once, when it is costly (`sin`, `cos`,
+//! `sqrt`, `atan2`, special functions), or when it is the base of a power
+//! (so `x^3` can be emitted as `x*x*x`). Reciprocals `x^-k` never get
+//! one: they fold into the division of the product that uses them. Temporaries are in ascending `Id`
+//! order, which is a topological order, so the program is straight-line.
+//! `sin x` and `cos x` of the same `x` are flagged as a pair so emitters
+//! can compute them with one `sincos` call.
+
+use super::arena::{Ctx, Id, Node};
+use super::count::OpCount;
+use std::collections::HashMap;
+
+/// A straight-line program computing `outputs`.
+#[derive(Clone, Debug)]
+pub struct Program {
+    /// Temporaries in evaluation order.
+    pub temps: Vec<Id>,
+    /// The expressions to compute, in the caller's order.
+    pub outputs: Vec<Id>,
+    index: HashMap<Id, usize>,
+    /// For a `Sin(x)` temp whose `Cos(x)` is also a temp: the cos temp index
+    /// (keyed by the sin temp index).
+    pub sincos: HashMap<usize, usize>,
+}
+
+fn is_costly(n: &Node) -> bool {
+    matches!(
+        n,
+        Node::Sin(_) | Node::Cos(_) | Node::Sqrt(_) | Node::Atan2(_) | Node::Fn(..)
+    )
+}
+
+impl Program {
+    pub fn build(ctx: &Ctx, outputs: &[Id]) -> Program {
+        let order = ctx.reachable(outputs);
+        let mut uses: HashMap<Id, u32> = HashMap::with_capacity(order.len());
+        let mut pow_base: HashMap<Id, bool> = HashMap::new();
+        for &id in &order {
+            let node = ctx.node(id);
+            node.for_each_child(|c| *uses.entry(c).or_insert(0) += 1);
+            if let Node::Pow(b, e) = node {
+                if e.abs() >= 2 {
+                    pow_base.insert(*b, true);
+                }
+            }
+        }
+        for &o in outputs {
+            *uses.entry(o).or_insert(0) += 1;
+        }
+        let mut temps = Vec::new();
+        for &id in &order {
+            let node = ctx.node(id);
+            if node.is_leaf() {
+                continue;
+            }
+            // reciprocals fold into a division wherever they are used
+            if matches!(node, Node::Pow(_, e) if *e < 0) {
+                continue;
+            }
+            let u = uses.get(&id).copied().unwrap_or(0);
+            if u >= 2 || is_costly(node) || pow_base.contains_key(&id) {
+                temps.push(id);
+            }
+        }
+        let index: HashMap<Id, usize> = temps.iter().enumerate().map(|(i, &t)| (t, i)).collect();
+        let mut sincos = HashMap::new();
+        for (i, &t) in temps.iter().enumerate() {
+            if let Node::Sin(x) = ctx.node(t) {
+                if let Some(c) = ctx.lookup_cos(*x) {
+                    if let Some(&ci) = index.get(&c) {
+                        sincos.insert(i, ci);
+                    }
+                }
+            }
+        }
+        Program {
+            temps,
+            outputs: outputs.to_vec(),
+            index,
+            sincos,
+        }
+    }
+
+    /// The temporary index of a node, if it has one.
+    pub fn temp_of(&self, id: Id) -> Option<usize> {
+        self.index.get(&id).copied()
+    }
+
+    /// Width of zero-padded temporary numbers (`t007`).
+    pub fn name_width(&self) -> usize {
+        self.temps.len().max(1).to_string().len()
+    }
+
+    /// The name of temporary `i`, zero-padded.
+    pub fn temp_name(&self, i: usize) -> String {
+        format!("t{:0w$}", i, w = self.name_width())
+    }
+
+    /// Name lookup for printers: temporaries print as their names.
+    pub fn namer(&self) -> impl Fn(Id) -> Option<String> + '_ {
+        move |id| self.temp_of(id).map(|i| self.temp_name(i))
+    }
+
+    /// The expression that defines temp `i`, as infix with other temps named.
+    pub fn temp_infix(&self, ctx: &Ctx, i: usize) -> String {
+        let me = self.temps[i];
+        let namer = self.namer();
+        let inner = |id: Id| if id == me { None } else { namer(id) };
+        ctx.infix_with(me, &inner)
+    }
+
+    /// Evaluate the program step by step (temporaries first, then outputs),
+    /// only ever looking at one node's children: a check that linearisation
+    /// computes what the DAG computes.
+    pub fn eval(&self, ctx: &Ctx, env: &dyn Fn(super::arena::SymId) -> f64) -> Vec<f64> {
+        let mut vals: Vec<f64> = Vec::with_capacity(self.temps.len());
+        for &t in &self.temps {
+            let v = self.eval_inline(ctx, t, true, &vals, env);
+            vals.push(v);
+        }
+        self.outputs
+            .iter()
+            .map(|&o| self.eval_inline(ctx, o, false, &vals, env))
+            .collect()
+    }
+
+    fn eval_inline(
+        &self,
+        ctx: &Ctx,
+        id: Id,
+        top: bool,
+        vals: &[f64],
+        env: &dyn Fn(super::arena::SymId) -> f64,
+    ) -> f64 {
+        if !top {
+            if let Some(i) = self.temp_of(id) {
+                return vals[i];
+            }
+        }
+        let ch = |c: Id| self.eval_inline(ctx, c, false, vals, env);
+        match ctx.node(id) {
+            Node::Num(n) => n.to_f64(),
+            Node::Pi => std::f64::consts::PI,
+            Node::Sym(s) => env(*s),
+            Node::Add(c) => c.iter().map(|&x| ch(x)).sum(),
+            Node::Mul(c) => c.iter().map(|&x| ch(x)).product(),
+            Node::Pow(b, e) => ch(*b).powi(*e),
+            Node::Sin(a) => ch(*a).sin(),
+            Node::Cos(a) => ch(*a).cos(),
+            Node::Sqrt(a) => ch(*a).sqrt(),
+            Node::Atan2([y, x]) => ch(*y).atan2(ch(*x)),
+            Node::Fn(super::arena::Special::SphJ(n), a) => super::special::sphj(*n, ch(*a)),
+        }
+    }
+
+    /// Operation counts after CSE (each temporary computed once).
+    pub fn op_count(&self, ctx: &Ctx) -> OpCount {
+        let mut total = OpCount::default();
+        for &t in &self.temps {
+            total += OpCount::inline(ctx, t, &|id| id != t && self.temp_of(id).is_some());
+        }
+        for &o in &self.outputs {
+            if self.temp_of(o).is_none() {
+                total += OpCount::inline(ctx, o, &|id| self.temp_of(id).is_some());
+            }
+        }
+        total
+    }
+}
+
+impl Ctx {
+    pub(super) fn lookup_cos(&self, x: Id) -> Option<Id> {
+        self.lookup_node(&Node::Cos(x))
+    }
+}

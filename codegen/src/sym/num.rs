@@ -1,0 +1,255 @@
+//! Numeric constants of the expression DAG: exact rationals where they can
+//! be kept exact, `f64` otherwise.
+
+use std::cmp::Ordering;
+use std::hash::{Hash, Hasher};
+
+/// A constant: an exact rational `n/d` (d > 0, reduced) or a float.
+///
+/// Floats that are exact integers of magnitude below 2^53 are normalised to
+/// rationals, so `Float(2.0)` never coexists with `Rat(2, 1)`.
+#[derive(Clone, Copy, Debug)]
+pub enum Num {
+    Rat(i64, i64),
+    Float(f64),
+}
+
+fn gcd(mut a: i128, mut b: i128) -> i128 {
+    a = a.abs();
+    b = b.abs();
+    while b != 0 {
+        let t = a % b;
+        a = b;
+        b = t;
+    }
+    a
+}
+
+impl Num {
+    pub const ZERO: Num = Num::Rat(0, 1);
+    pub const ONE: Num = Num::Rat(1, 1);
+    pub const MINUS_ONE: Num = Num::Rat(-1, 1);
+
+    pub fn int(v: i64) -> Num {
+        Num::Rat(v, 1)
+    }
+
+    /// A reduced rational from a 128-bit numerator/denominator; falls back
+    /// to a float when it does not fit in i64.
+    pub fn rat(n: i128, d: i128) -> Num {
+        if d == 0 {
+            return Num::Float(if n == 0 {
+                f64::NAN
+            } else {
+                n.signum() as f64 * f64::INFINITY
+            });
+        }
+        let g = gcd(n, d).max(1);
+        let (mut n, mut d) = (n / g, d / g);
+        if d < 0 {
+            n = -n;
+            d = -d;
+        }
+        match (i64::try_from(n), i64::try_from(d)) {
+            (Ok(n), Ok(d)) => Num::Rat(n, d),
+            _ => Num::Float(n as f64 / d as f64),
+        }
+    }
+
+    /// A float, normalised (exact integers become rationals, -0 becomes 0).
+    pub fn float(v: f64) -> Num {
+        if v == 0.0 {
+            return Num::ZERO;
+        }
+        if v.fract() == 0.0 && v.abs() < 9.007_199_254_740_992e15 {
+            return Num::Rat(v as i64, 1);
+        }
+        Num::Float(v)
+    }
+
+    /// A number read from the input: its shortest decimal representation is
+    /// taken as exact (`0.05` becomes 1/20, `2.46` becomes 123/50).
+    pub fn from_input(v: f64) -> Num {
+        if !v.is_finite() {
+            return Num::Float(v);
+        }
+        let s = format!("{v:e}");
+        // s looks like "-1.23e-4"
+        let (mant, exp) = match s.split_once('e') {
+            Some(p) => p,
+            None => return Num::float(v),
+        };
+        let exp: i32 = match exp.parse() {
+            Ok(e) => e,
+            Err(_) => return Num::float(v),
+        };
+        let neg = mant.starts_with('-');
+        let mant = mant.trim_start_matches('-');
+        let (int_part, frac_part) = mant.split_once('.').unwrap_or((mant, ""));
+        let digits = format!("{int_part}{frac_part}");
+        let Ok(mut n) = digits.parse::<i128>() else {
+            return Num::float(v);
+        };
+        let e10 = exp - frac_part.len() as i32;
+        if !(-18..=18).contains(&e10) {
+            return Num::float(v);
+        }
+        if neg {
+            n = -n;
+        }
+        let p = 10i128.pow(e10.unsigned_abs());
+        if e10 >= 0 {
+            Num::rat(n * p, 1)
+        } else {
+            Num::rat(n, p)
+        }
+    }
+
+    pub fn to_f64(self) -> f64 {
+        match self {
+            Num::Rat(n, d) => n as f64 / d as f64,
+            Num::Float(v) => v,
+        }
+    }
+
+    pub fn is_zero(self) -> bool {
+        matches!(self, Num::Rat(0, _))
+    }
+
+    pub fn is_one(self) -> bool {
+        matches!(self, Num::Rat(1, 1))
+    }
+
+    pub fn is_minus_one(self) -> bool {
+        matches!(self, Num::Rat(-1, 1))
+    }
+
+    pub fn is_negative(self) -> bool {
+        self.to_f64() < 0.0
+    }
+
+    /// The integer value, if this is an exact integer.
+    pub fn as_int(self) -> Option<i64> {
+        match self {
+            Num::Rat(n, 1) => Some(n),
+            _ => None,
+        }
+    }
+
+    pub fn add(self, o: Num) -> Num {
+        match (self, o) {
+            (Num::Rat(a, b), Num::Rat(c, d)) => Num::rat(
+                a as i128 * d as i128 + c as i128 * b as i128,
+                b as i128 * d as i128,
+            ),
+            _ => Num::float(self.to_f64() + o.to_f64()),
+        }
+    }
+
+    pub fn mul(self, o: Num) -> Num {
+        match (self, o) {
+            (Num::Rat(a, b), Num::Rat(c, d)) => {
+                Num::rat(a as i128 * c as i128, b as i128 * d as i128)
+            }
+            _ => Num::float(self.to_f64() * o.to_f64()),
+        }
+    }
+
+    pub fn neg(self) -> Num {
+        self.mul(Num::MINUS_ONE)
+    }
+
+    /// 1/x; a rational zero gives a non-finite float.
+    pub fn recip(self) -> Num {
+        match self {
+            Num::Rat(a, b) => Num::rat(b as i128, a as i128),
+            Num::Float(v) => Num::float(1.0 / v),
+        }
+    }
+
+    /// Integer power, exact for rationals while it fits.
+    pub fn powi(self, e: i32) -> Num {
+        let base = if e < 0 { self.recip() } else { self };
+        let mut acc = Num::ONE;
+        for _ in 0..e.unsigned_abs() {
+            acc = acc.mul(base);
+        }
+        acc
+    }
+
+    /// Exact square root of a rational perfect square, else a float.
+    pub fn sqrt(self) -> Num {
+        if let Num::Rat(n, d) = self {
+            if n >= 0 {
+                let rn = (n as f64).sqrt().round() as i64;
+                let rd = (d as f64).sqrt().round() as i64;
+                if rn.checked_mul(rn) == Some(n) && rd.checked_mul(rd) == Some(d) {
+                    return Num::Rat(rn, rd);
+                }
+            }
+        }
+        Num::float(self.to_f64().sqrt())
+    }
+
+    fn key(self) -> (u8, i64, i64, u64) {
+        match self {
+            Num::Rat(n, d) => (0, n, d, 0),
+            Num::Float(v) => (1, 0, 0, v.to_bits()),
+        }
+    }
+}
+
+impl PartialEq for Num {
+    fn eq(&self, o: &Num) -> bool {
+        self.key() == o.key()
+    }
+}
+impl Eq for Num {}
+impl Hash for Num {
+    fn hash<H: Hasher>(&self, h: &mut H) {
+        self.key().hash(h)
+    }
+}
+impl PartialOrd for Num {
+    fn partial_cmp(&self, o: &Num) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl Ord for Num {
+    fn cmp(&self, o: &Num) -> Ordering {
+        self.key().cmp(&o.key())
+    }
+}
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Num::Rat(n, 1) => write!(f, "{n}"),
+            Num::Rat(n, d) => write!(f, "{n}/{d}"),
+            Num::Float(v) => write!(f, "{v:?}"),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn input_decimals_are_exact() {
+        assert_eq!(Num::from_input(0.05), Num::Rat(1, 20));
+        assert_eq!(Num::from_input(2.46), Num::Rat(123, 50));
+        assert_eq!(Num::from_input(-9.81), Num::Rat(-981, 100));
+        assert_eq!(Num::from_input(3.0), Num::Rat(3, 1));
+        assert_eq!(Num::from_input(1e-20), Num::Float(1e-20));
+    }
+
+    #[test]
+    fn arithmetic_is_exact() {
+        let third = Num::rat(1, 3);
+        assert_eq!(third.add(third).add(third), Num::ONE);
+        assert_eq!(Num::rat(2, 3).powi(-2), Num::rat(9, 4));
+        assert_eq!(Num::rat(9, 4).sqrt(), Num::rat(3, 2));
+        assert_eq!(Num::float(2.0), Num::Rat(2, 1));
+    }
+}
