@@ -1,2 +1,17 @@
-//! codegen
+//! # codegen: the symbolic engine, the derivations and the emitters
+//!
+//! | module | job | may depend on |
+//! |---|---|---|
+//! | [`sym`] | the symbolic engine (hash-consed DAG, simplification, diff, CSE, counts, printing) | nothing of ours |
+//! | [`mechanics`] | kinematics and dynamics derivations from the model IR | `sym`, `model-dsl` |
+//! | [`derive`] | model IR -> the kernels to generate | `mechanics`, `emit::kernel` |
+//! | [`emit`] | Rust and equation-listing emitters | `sym`, `mechanics` |
+//! | [`generate`] | the one entry point used by the CLI, tests and build.rs | all of the above |
+//!
+//! Data flows one way: model-dsl -> sym -> mechanics -> emit.
+
+pub mod derive;
+pub mod emit;
+pub mod generate;
+pub mod mechanics;
 pub mod sym;

@@ -1,1 +1,230 @@
-fn main() {}
+//! `modelc`: the robot-model compiler's command line.
+//!
+//! Exit codes: 0 success; 1 `generate --check` found stale files;
+//! 2 invalid model (diagnostics printed); 3 I/O error; 4 derivation or
+//! emission failure; 64 bad command line.
+
+use clap::{Parser, Subcommand};
+use codegen::generate::{self, GenError};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(name = "modelc", version, about = "Compile robot model files into verified no_std Rust kernels")]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Generate the kernels crate (src/*.rs, equations/*.txt) from model files or folders.
+    Generate {
+        /// Model files or folders of model files (default: models/).
+        inputs: Vec<PathBuf>,
+        /// Root of the generated crate.
+        #[arg(long, default_value = "generated")]
+        out: PathBuf,
+        /// Write nothing; exit 1 if any file would change.
+        #[arg(long)]
+        check: bool,
+    },
+    /// Validate model files and print diagnostics; writes nothing.
+    Check {
+        /// Model files or folders (default: models/).
+        inputs: Vec<PathBuf>,
+    },
+    /// Print the equation listing of a model.
+    Equations { model: PathBuf },
+    /// Print operation counts (before and after CSE) and generation time per output.
+    Stats { model: PathBuf },
+    /// Evaluate one output numerically at a configuration.
+    Eval {
+        model: PathBuf,
+        /// Output (function) name, e.g. fk_f1_tip. Omit to list them.
+        #[arg(long)]
+        output: Option<String>,
+        /// Joint positions, comma separated (rad / m).
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        q: Vec<f64>,
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        qd: Vec<f64>,
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        qdd: Vec<f64>,
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        tau: Vec<f64>,
+        /// Wrench [fx, fy, fz, mx, my, mz] for static_force outputs.
+        #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
+        wrench: Vec<f64>,
+        /// Print JSON instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn fail(errors: &[GenError]) -> ExitCode {
+    let mut code = 2;
+    for e in errors {
+        eprintln!("{}", e.to_string().trim_end());
+        code = code.max(match e {
+            GenError::Model(_) => 2,
+            GenError::Io(_) => 3,
+            GenError::Derive { .. } | GenError::Emit { .. } => 4,
+        });
+    }
+    ExitCode::from(code)
+}
+
+fn inputs_or_default(inputs: Vec<PathBuf>) -> Result<Vec<PathBuf>, GenError> {
+    let inputs = if inputs.is_empty() { vec![PathBuf::from("models")] } else { inputs };
+    generate::expand_inputs(&inputs)
+}
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            let _ = e.print();
+            return if e.use_stderr() { ExitCode::from(64) } else { ExitCode::SUCCESS };
+        }
+    };
+    match cli.cmd {
+        Cmd::Generate { inputs, out, check } => {
+            let files = match inputs_or_default(inputs) {
+                Ok(f) => f,
+                Err(e) => return fail(&[e]),
+            };
+            let gen = match generate::generate_crate(&files) {
+                Ok(g) => g,
+                Err(errs) => return fail(&errs),
+            };
+            if check {
+                let stale: Vec<_> = gen
+                    .iter()
+                    .filter(|f| std::fs::read_to_string(out.join(&f.path)).ok().as_deref() != Some(&f.contents))
+                    .collect();
+                for f in &stale {
+                    eprintln!("stale: {}", out.join(&f.path).display());
+                }
+                return if stale.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(1) };
+            }
+            match generate::write_if_changed(&out, &gen) {
+                Ok(w) => {
+                    println!("generated {} model(s) into {}: {} file(s) changed", files.len(), out.display(), w.len());
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(&[e]),
+            }
+        }
+        Cmd::Check { inputs } => {
+            let files = match inputs_or_default(inputs) {
+                Ok(f) => f,
+                Err(e) => return fail(&[e]),
+            };
+            let errs: Vec<GenError> = files.iter().filter_map(|f| generate::load(f).err()).collect();
+            if errs.is_empty() {
+                println!("{} model(s) ok", files.len());
+                ExitCode::SUCCESS
+            } else {
+                fail(&errs)
+            }
+        }
+        Cmd::Equations { model } => match std::fs::read_to_string(&model) {
+            Ok(src) => match generate::generate_model(&model, &src) {
+                Ok(o) => {
+                    print!("{}", o.listing);
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(&[e]),
+            },
+            Err(e) => fail(&[GenError::Io(format!("{}: {e}", model.display()))]),
+        },
+        Cmd::Stats { model } => match std::fs::read_to_string(&model) {
+            Ok(src) => match generate::generate_model(&model, &src) {
+                Ok(o) => {
+                    println!("{:<40} {:>10} {:>10}  after CSE", "output", "tree ops", "ops");
+                    for s in &o.stats {
+                        println!("{:<40} {:>10} {:>10}  {}", s.name, s.tree_ops.total(), s.ops.total(), s.ops);
+                    }
+                    println!("derivation {:?}, total generation {:?}", o.derive_time, o.total_time);
+                    ExitCode::SUCCESS
+                }
+                Err(e) => fail(&[e]),
+            },
+            Err(e) => fail(&[GenError::Io(format!("{}: {e}", model.display()))]),
+        },
+        Cmd::Eval { model, output, q, qd, qdd, tau, wrench, json } => {
+            let (m, _src) = match generate::load(&model) {
+                Ok(x) => x,
+                Err(e) => return fail(&[e]),
+            };
+            let d = match generate::derive_model(&m, &model.display().to_string()) {
+                Ok(d) => d,
+                Err(e) => return fail(&[e]),
+            };
+            let Some(name) = output else {
+                for k in &d.kernels {
+                    println!("{}  ({})", k.name, k.summary);
+                }
+                return ExitCode::SUCCESS;
+            };
+            let Some(k) = d.kernels.iter().find(|k| k.name == name) else {
+                eprintln!("error: model `{}` has no output `{name}`", m.name);
+                let names: Vec<&str> = d.kernels.iter().map(|k| k.name.as_str()).collect();
+                eprintln!("  = help: available outputs: {}", names.join(", "));
+                return ExitCode::from(64);
+            };
+            let given = [("q", &q), ("qd", &qd), ("qdd", &qdd), ("tau", &tau), ("wrench", &wrench)];
+            let mut env: Vec<(codegen::sym::SymId, f64)> = Vec::new();
+            for a in &k.args {
+                match a {
+                    codegen::emit::kernel::Arg::Array { name, syms, .. } => {
+                        let vals = given.iter().find(|g| g.0 == name).map(|g| g.1.clone()).unwrap_or_default();
+                        if vals.len() != syms.len() {
+                            eprintln!(
+                                "error: `{}` needs --{name} with {} comma-separated values, got {}",
+                                k.name,
+                                syms.len(),
+                                vals.len()
+                            );
+                            return ExitCode::from(64);
+                        }
+                        env.extend(syms.iter().copied().zip(vals));
+                    }
+                    codegen::emit::kernel::Arg::Params { fields } => {
+                        for (f, s) in fields {
+                            let v = m.params.iter().find(|p| codegen::mechanics::lower::ident(&p.name) == *f).map(|p| p.value);
+                            env.push((*s, v.unwrap_or(f64::NAN)));
+                        }
+                    }
+                }
+            }
+            let look = |s: codegen::sym::SymId| env.iter().find(|e| e.0 == s).map(|e| e.1).unwrap_or(f64::NAN);
+            let vals = k.eval(&d.cx, &look);
+            use codegen::emit::kernel::Shape;
+            let value = match k.shape {
+                Shape::Scalar => serde_json::json!(vals[0]),
+                Shape::Vector(_) => serde_json::json!(vals),
+                Shape::Matrix(_, c) => serde_json::json!(vals.chunks(c.max(1)).collect::<Vec<_>>()),
+            };
+            if json {
+                println!("{}", serde_json::json!({ "model": m.name, "output": k.name, "value": value }));
+            } else {
+                match k.shape {
+                    Shape::Matrix(_, c) => {
+                        for row in vals.chunks(c.max(1)) {
+                            let r: Vec<String> = row.iter().map(|v| format!("{v:>22.15e}")).collect();
+                            println!("{}", r.join(" "));
+                        }
+                    }
+                    _ => {
+                        for v in &vals {
+                            println!("{v:.15e}");
+                        }
+                    }
+                }
+            }
+            ExitCode::SUCCESS
+        }
+    }
+}

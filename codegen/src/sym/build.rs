@@ -24,6 +24,10 @@ type Factors = Vec<(Id, i32)>;
 /// distributed; larger shared sums stay shared (no swell).
 pub const DISTRIBUTE_MAX_TERMS: usize = 16;
 
+/// [`Ctx::mul_expand`] distributes only while the result has at most this
+/// many terms; beyond that it multiplies without expanding.
+pub const EXPAND_MAX_TERMS: usize = 36;
+
 impl Ctx {
     pub fn num(&mut self, n: Num) -> Id {
         self.intern(Node::Num(n))
@@ -65,6 +69,29 @@ impl Ctx {
 
     pub fn mul(&mut self, a: Id, b: Id) -> Id {
         self.product(&[a, b])
+    }
+
+    /// `a * b` with sums distributed (`(x + y) z -> x z + y z`) when the
+    /// result stays small, so that trigonometric pairs can meet and cancel.
+    /// Used by the mechanics layer for rotation products; never implicit.
+    pub fn mul_expand(&mut self, a: Id, b: Id) -> Id {
+        let terms = |cx: &Ctx, e: Id| -> Vec<Id> {
+            match cx.node(e) {
+                Node::Add(ch) => ch.to_vec(),
+                _ => vec![e],
+            }
+        };
+        let (ta, tb) = (terms(self, a), terms(self, b));
+        if ta.len() * tb.len() > EXPAND_MAX_TERMS || (ta.len() == 1 && tb.len() == 1) {
+            return self.mul(a, b);
+        }
+        let mut prods = Vec::with_capacity(ta.len() * tb.len());
+        for &x in &ta {
+            for &y in &tb {
+                prods.push(self.mul(x, y));
+            }
+        }
+        self.sum(&prods)
     }
 
     pub fn div(&mut self, a: Id, b: Id) -> Id {

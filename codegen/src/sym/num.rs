@@ -73,7 +73,18 @@ impl Num {
         if !v.is_finite() {
             return Num::Float(v);
         }
-        let s = format!("{v:e}");
+        // the shortest decimal within a few ulps: `9.5 * 0.001` computed in
+        // f64 is 0.009500000000000001, which was meant as 0.0095
+        let mut s = format!("{v:e}");
+        for digits in 1..=16usize {
+            let t = format!("{v:.*e}", digits - 1);
+            if let Ok(back) = t.parse::<f64>() {
+                if (back - v).abs() <= 4.0 * f64::EPSILON * v.abs() {
+                    s = t;
+                    break;
+                }
+            }
+        }
         // s looks like "-1.23e-4"
         let (mant, exp) = match s.split_once('e') {
             Some(p) => p,
@@ -103,6 +114,23 @@ impl Num {
         } else {
             Num::rat(n, p)
         }
+    }
+
+    /// `v = k * pi` with a small rational `k` (denominator <= 3600, as
+    /// angles written in degrees give), if there is one.
+    pub fn pi_multiple(v: f64) -> Option<Num> {
+        let r = v / std::f64::consts::PI;
+        for den in 1..=3600i64 {
+            let num = (r * den as f64).round();
+            if num.abs() > 1e9 {
+                return None;
+            }
+            let k = Num::rat(num as i128, den as i128);
+            if (k.to_f64() * std::f64::consts::PI - v).abs() <= 4.0 * f64::EPSILON * v.abs().max(1e-300) {
+                return Some(k);
+            }
+        }
+        None
     }
 
     pub fn to_f64(self) -> f64 {
@@ -242,6 +270,7 @@ mod tests {
         assert_eq!(Num::from_input(-9.81), Num::Rat(-981, 100));
         assert_eq!(Num::from_input(3.0), Num::Rat(3, 1));
         assert_eq!(Num::from_input(1e-20), Num::Float(1e-20));
+        assert_eq!(Num::from_input(9.5 * 0.001), Num::Rat(19, 2000));
     }
 
     #[test]

@@ -1,0 +1,120 @@
+//! A kernel: one generated function, described independently of the
+//! target language — its arguments, its output shape, the expressions it
+//! computes (row-major), optionally staged (see [`Stage`]).
+
+use crate::sym::{Ctx, Id, OpCount, Program, SymId};
+
+/// An argument of a generated function.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Arg {
+    /// A fixed-size array of scalars bound to symbols, e.g. `q: &[f64; 3]`.
+    Array { name: String, doc: String, syms: Vec<SymId> },
+    /// The runtime-parameter struct `p: &Params` (fields bound to symbols).
+    Params { fields: Vec<(String, SymId)> },
+}
+
+/// The output shape.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Shape {
+    Scalar,
+    Vector(usize),
+    /// rows x cols, row-major `[[T; cols]; rows]`.
+    Matrix(usize, usize),
+}
+
+impl Shape {
+    pub fn len(self) -> usize {
+        match self {
+            Shape::Scalar => 1,
+            Shape::Vector(n) => n,
+            Shape::Matrix(r, c) => r * c,
+        }
+    }
+
+    pub fn is_empty(self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// An intermediate stage: symbols bound to expressions, computed before
+/// the outputs. Later stages and the outputs treat the bound symbols as
+/// opaque, which keeps e.g. a factorisation from re-expanding the mass
+/// matrix entries it is built from.
+#[derive(Clone, Debug)]
+pub struct Stage {
+    pub bindings: Vec<(SymId, Id)>,
+}
+
+#[derive(Clone, Debug)]
+pub struct Kernel {
+    /// Function name (snake_case).
+    pub name: String,
+    /// First doc line.
+    pub summary: String,
+    /// Further doc paragraphs (maths, units, shapes).
+    pub doc: Vec<String>,
+    pub args: Vec<Arg>,
+    pub shape: Shape,
+    /// Output names for the equation listing, e.g. `T[0][3]`.
+    pub label: String,
+    pub stages: Vec<Stage>,
+    /// Row-major output expressions, `shape.len()` of them.
+    pub exprs: Vec<Id>,
+}
+
+/// A kernel lowered to straight-line programs, one per stage plus the outputs.
+pub struct Lowered {
+    /// (bindings, program computing their values) per stage.
+    pub stages: Vec<(Vec<SymId>, Program)>,
+    pub outputs: Program,
+}
+
+impl Kernel {
+    pub fn lower(&self, cx: &Ctx) -> Lowered {
+        let stages = self
+            .stages
+            .iter()
+            .map(|s| {
+                let ids: Vec<Id> = s.bindings.iter().map(|b| b.1).collect();
+                (s.bindings.iter().map(|b| b.0).collect(), Program::build(cx, &ids))
+            })
+            .collect();
+        Lowered { stages, outputs: Program::build(cx, &self.exprs) }
+    }
+
+    /// Operation counts after CSE, all stages included.
+    pub fn op_count(&self, cx: &Ctx) -> OpCount {
+        let l = self.lower(cx);
+        let mut c = OpCount::default();
+        for (_, p) in &l.stages {
+            c += p.op_count(cx);
+        }
+        c += l.outputs.op_count(cx);
+        c
+    }
+
+    /// Operation counts with no sharing at all (every output written out).
+    pub fn tree_count(&self, cx: &Ctx) -> OpCount {
+        let mut c = OpCount::default();
+        for s in &self.stages {
+            let ids: Vec<Id> = s.bindings.iter().map(|b| b.1).collect();
+            c += OpCount::tree(cx, &ids);
+        }
+        c += OpCount::tree(cx, &self.exprs);
+        c
+    }
+
+    /// Evaluate numerically (f64) through the staged programs.
+    pub fn eval(&self, cx: &Ctx, env: &dyn Fn(SymId) -> f64) -> Vec<f64> {
+        let mut bound: Vec<(SymId, f64)> = Vec::new();
+        for s in &self.stages {
+            let ids: Vec<Id> = s.bindings.iter().map(|b| b.1).collect();
+            let look = |sym: SymId| bound.iter().find(|b| b.0 == sym).map(|b| b.1).unwrap_or_else(|| env(sym));
+            let vals = cx.eval_many(&ids, &look);
+            let new: Vec<(SymId, f64)> = s.bindings.iter().map(|b| b.0).zip(vals).collect();
+            bound.extend(new);
+        }
+        let look = |sym: SymId| bound.iter().find(|b| b.0 == sym).map(|b| b.1).unwrap_or_else(|| env(sym));
+        cx.eval_many(&self.exprs, &look)
+    }
+}

@@ -1,0 +1,47 @@
+//! The equation listing: every generated output as readable infix, after
+//! CSE, for reviewing a model change in a diff.
+
+use super::kernel::{Kernel, Shape};
+use crate::sym::Ctx;
+use std::fmt::Write;
+
+fn index_label(label: &str, shape: Shape, i: usize) -> String {
+    match shape {
+        Shape::Scalar => label.to_string(),
+        Shape::Vector(_) => format!("{label}[{i}]"),
+        Shape::Matrix(_, c) => format!("{label}[{}][{}]", i / c, i % c),
+    }
+}
+
+/// The listing of one kernel.
+pub fn kernel(cx: &Ctx, k: &Kernel) -> String {
+    let mut s = String::new();
+    let _ = writeln!(s, "## {}  ({})", k.name, k.op_count(cx));
+    let _ = writeln!(s, "# {}", k.summary);
+    let l = k.lower(cx);
+    for (si, (bindings, prog)) in l.stages.iter().enumerate() {
+        let pre = ['t', 'u', 'v', 'w', 'x', 'y'].get(si).copied().unwrap_or('z');
+        let name = |id| prog.temp_of(id).map(|i| format!("{pre}{:0w$}", i, w = prog.name_width()));
+        for i in 0..prog.temps.len() {
+            let me = prog.temps[i];
+            let inner = |id| if id == me { None } else { name(id) };
+            let _ = writeln!(s, "{} = {}", name(me).unwrap_or_default(), cx.infix_with(me, &inner));
+        }
+        for (b, &o) in bindings.iter().zip(&prog.outputs) {
+            let _ = writeln!(s, "{} = {}", cx.sym_name(*b), cx.infix_with(o, &name));
+        }
+    }
+    let prog = &l.outputs;
+    let pre = ['t', 'u', 'v', 'w', 'x', 'y'].get(l.stages.len()).copied().unwrap_or('z');
+    let pre = if l.stages.is_empty() { 't' } else { pre };
+    let name = |id| prog.temp_of(id).map(|i| format!("{pre}{:0w$}", i, w = prog.name_width()));
+    for i in 0..prog.temps.len() {
+        let me = prog.temps[i];
+        let inner = |id| if id == me { None } else { name(id) };
+        let _ = writeln!(s, "{} = {}", name(me).unwrap_or_default(), cx.infix_with(me, &inner));
+    }
+    for (i, &o) in prog.outputs.iter().enumerate() {
+        let _ = writeln!(s, "{} = {}", index_label(&k.label, k.shape, i), cx.infix_with(o, &name));
+    }
+    s
+}

@@ -1,0 +1,320 @@
+//! The one entry point that turns model files into generated sources, used
+//! by the `modelc` CLI, the tests and build scripts alike. Everything is
+//! produced in memory first; [`write_if_changed`] then touches only files
+//! whose content differs, so unchanged models cause no rebuilds.
+
+use crate::derive::{derive, DeriveError, Derived};
+use crate::emit::kernel::{Arg, Kernel};
+use crate::emit::{listing, rust};
+use crate::sym::OpCount;
+use model_dsl::{Model, Precision};
+use quote::{format_ident, quote};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// The generator version written into every `@generated` header.
+pub const VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// A file to write, relative to the output root.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct GeneratedFile {
+    pub path: PathBuf,
+    pub contents: String,
+}
+
+#[derive(Debug, thiserror::Error)]
+pub enum GenError {
+    /// The model file is invalid (rendered diagnostics inside).
+    #[error("{0}")]
+    Model(#[from] model_dsl::Diagnostics),
+    #[error("{file}: cannot derive: {source}")]
+    Derive { file: String, source: DeriveError },
+    #[error("{file}: internal error, emitted code does not parse: {msg}")]
+    Emit { file: String, msg: String },
+    #[error("{0}")]
+    Io(String),
+}
+
+/// Statistics of one generated kernel.
+#[derive(Clone, Debug)]
+pub struct KernelStats {
+    pub name: String,
+    pub ops: OpCount,
+    pub tree_ops: OpCount,
+}
+
+/// One model's generated module.
+pub struct ModelOutput {
+    pub module: String,
+    pub description: String,
+    /// The Rust module file (no inner attributes; can be `include!`d).
+    pub rust: String,
+    /// The equation listing.
+    pub listing: String,
+    pub stats: Vec<KernelStats>,
+    pub derive_time: Duration,
+    pub total_time: Duration,
+}
+
+/// FNV-1a 64-bit hash of the model source, written into headers.
+pub fn model_hash(src: &str) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in src.bytes() {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    h
+}
+
+/// `models/x.toml` style display path (parent folder and file name), so
+/// headers do not depend on the working directory.
+pub fn display_path(p: &Path) -> String {
+    let file = p.file_name().map(|f| f.to_string_lossy().into_owned()).unwrap_or_default();
+    match p.parent().and_then(|d| d.file_name()) {
+        Some(d) => format!("{}/{file}", d.to_string_lossy()),
+        None => file,
+    }
+}
+
+/// Load a model file, with diagnostics naming `display_path`.
+pub fn load(path: &Path) -> Result<(Model, String), GenError> {
+    let src = std::fs::read_to_string(path).map_err(|e| GenError::Io(format!("{}: {e}", path.display())))?;
+    let model = model_dsl::load_str(&path.display().to_string(), &src)?;
+    Ok((model, src))
+}
+
+/// Derive a loaded model (for `eval`, `stats` and tests).
+pub fn derive_model<'m>(model: &'m Model, file: &str) -> Result<Derived<'m>, GenError> {
+    derive(model).map_err(|source| GenError::Derive { file: file.to_string(), source })
+}
+
+fn params_struct(d: &Derived, float: rust::Float) -> proc_macro2::TokenStream {
+    let ty = float.ty();
+    let model = d.low.model;
+    let mut fields = Vec::new();
+    let mut defaults = Vec::new();
+    for (p, s) in model.params.iter().zip(&d.low.param_syms) {
+        if let Some(s) = s {
+            let f = format_ident!("{}", d.cx.sym_name(*s));
+            let doc = format!(" {} ({}). {}", p.name, p.quantity.si_unit(), p.doc);
+            let doc = doc.trim_end().to_string();
+            fields.push(quote!(#[doc = #doc] pub #f: #ty,));
+            let v = match float {
+                rust::Float::F32 => proc_macro2::Literal::f32_unsuffixed(p.value as f32),
+                rust::Float::F64 => proc_macro2::Literal::f64_unsuffixed(p.value),
+            };
+            let v = if p.value < 0.0 {
+                let a = match float {
+                    rust::Float::F32 => proc_macro2::Literal::f32_unsuffixed(-p.value as f32),
+                    rust::Float::F64 => proc_macro2::Literal::f64_unsuffixed(-p.value),
+                };
+                quote!(-#a)
+            } else {
+                quote!(#v)
+            };
+            defaults.push(quote!(#f: #v,));
+        }
+    }
+    if fields.is_empty() {
+        return quote!();
+    }
+    quote! {
+        /// Runtime parameters, passed to every kernel; `Default` holds the model file's values (SI units).
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Params { #(#fields)* }
+        impl Default for Params {
+            fn default() -> Self { Params { #(#defaults)* } }
+        }
+    }
+}
+
+fn op_doc(k: &Kernel, d: &Derived) -> Vec<String> {
+    let c = k.op_count(&d.cx);
+    vec![format!(
+        "Operation count (after CSE): {} adds, {} muls, {} divs, {} trig, {} sqrt ({} total).",
+        c.add,
+        c.mul,
+        c.div,
+        c.trig,
+        c.sqrt,
+        c.total() + c.special
+    )]
+}
+
+/// Generate one model's module from its source text.
+pub fn generate_model(path: &Path, src: &str) -> Result<ModelOutput, GenError> {
+    let start = Instant::now();
+    let file = path.display().to_string();
+    let model = model_dsl::load_str(&file, src)?;
+    let t0 = Instant::now();
+    let d = derive_model(&model, &file)?;
+    let derive_time = t0.elapsed();
+    let shown = display_path(path);
+    let mut modules = Vec::new();
+    let mut precisions = model.precisions.clone();
+    precisions.sort();
+    precisions.dedup();
+    // f64 first: it is the reference precision
+    precisions.reverse();
+    for p in &precisions {
+        let float = match p {
+            Precision::F32 => rust::Float::F32,
+            Precision::F64 => rust::Float::F64,
+        };
+        let ty = float.ty();
+        let modname = format_ident!("{}", ty.to_string());
+        let params = params_struct(&d, float);
+        let n = d.low.n();
+        let fns: Vec<_> = d.kernels.iter().map(|k| rust::function(&d.cx, k, float, &op_doc(k, &d))).collect();
+        let doc = format!(" `{}` kernels of `{}` in `{ty}`.", model.module, model.name);
+        modules.push(quote! {
+            #[doc = #doc]
+            pub mod #modname {
+                /// Number of generalized coordinates.
+                pub const N: usize = #n;
+                #params
+                #(#fns)*
+            }
+        });
+    }
+    let tokens = quote!(#(#modules)*);
+    let body = rust::format_file(tokens).map_err(|e| GenError::Emit { file: file.clone(), msg: e.to_string() })?;
+    let coords: Vec<String> = d.low.q_names.clone();
+    let header = format!(
+        "// @generated by modelc {VERSION} from {shown} (model hash fnv1a64:{:016x}). Do not edit.\n\
+         // Regenerate with: cargo run -p codegen --bin modelc -- generate models/\n\
+         //\n\
+         // Model: {} — {}\n\
+         // Units: SI (m, rad, kg, s, N). Coordinates q = [{}].\n\n",
+        model_hash(src),
+        model.name,
+        model.description.lines().next().unwrap_or(""),
+        coords.join(", ")
+    );
+    let mut listing_text = format!(
+        "# Equations of {} ({shown}), generated by modelc {VERSION}. Do not edit.\n# Coordinates q = [{}]; velocities <q>_d, accelerations <q>_dd. Units SI.\n\n",
+        model.name,
+        coords.join(", ")
+    );
+    let mut stats = Vec::new();
+    for k in &d.kernels {
+        listing_text.push_str(&listing::kernel(&d.cx, k));
+        listing_text.push('\n');
+        stats.push(KernelStats { name: k.name.clone(), ops: k.op_count(&d.cx), tree_ops: k.tree_count(&d.cx) });
+    }
+    Ok(ModelOutput {
+        module: model.module.clone(),
+        description: model.description.clone(),
+        rust: format!("{header}{body}"),
+        listing: listing_text,
+        stats,
+        derive_time,
+        total_time: start.elapsed(),
+    })
+}
+
+/// The model files of a directory (`*.toml`), sorted by name.
+pub fn model_files_in(dir: &Path) -> Result<Vec<PathBuf>, GenError> {
+    let rd = std::fs::read_dir(dir).map_err(|e| GenError::Io(format!("{}: {e}", dir.display())))?;
+    let mut v: Vec<PathBuf> = rd
+        .filter_map(|e| e.ok().map(|e| e.path()))
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    v.sort();
+    Ok(v)
+}
+
+/// Expand directories into their model files; keep files as given.
+pub fn expand_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, GenError> {
+    let mut out = Vec::new();
+    for i in inputs {
+        if i.is_dir() {
+            out.extend(model_files_in(i)?);
+        } else {
+            out.push(i.clone());
+        }
+    }
+    Ok(out)
+}
+
+/// Generate the whole `generated/` crate contents (paths relative to the
+/// crate root): `src/lib.rs`, one `src/<model>.rs` per model and
+/// `equations/<model>.txt`. All models are checked; all errors are reported.
+pub fn generate_crate(models: &[PathBuf]) -> Result<Vec<GeneratedFile>, Vec<GenError>> {
+    let mut outs = Vec::new();
+    let mut errors = Vec::new();
+    for path in models {
+        let src = match std::fs::read_to_string(path) {
+            Ok(s) => s,
+            Err(e) => {
+                errors.push(GenError::Io(format!("{}: {e}", path.display())));
+                continue;
+            }
+        };
+        match generate_model(path, &src) {
+            Ok(o) => outs.push(o),
+            Err(e) => errors.push(e),
+        }
+    }
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    let mut files = Vec::new();
+    let mut lib = format!(
+        "// @generated by modelc {VERSION} from models/. Do not edit.\n\
+         // Regenerate with: cargo run -p codegen --bin modelc -- generate models/\n\n"
+    );
+    lib.push_str(
+        "//! Kernels generated by `modelc` from the model files in `models/`.\n\
+         //!\n\
+         //! `#![no_std]`, no allocation, no `unsafe`, no panicking operations; maths through `libm`.\n\
+         //! Each model module has an `f64` and/or an `f32` submodule with the same functions\n\
+         //! (two concrete modules rather than a generic `Real` trait: firmware call sites get\n\
+         //! plain `f32` functions with `f32` literals and `libm::sinf`, nothing to monomorphise,\n\
+         //! and the two precisions can be tested against each other).\n\n\
+         #![no_std]\n\n",
+    );
+    for o in &outs {
+        let first = o.description.lines().next().unwrap_or("").replace('"', "'");
+        lib.push_str(&format!("#[doc = \"{first}\"]\npub mod {};\n", o.module));
+        files.push(GeneratedFile { path: PathBuf::from(format!("src/{}.rs", o.module)), contents: o.rust.clone() });
+        files.push(GeneratedFile {
+            path: PathBuf::from(format!("equations/{}.txt", o.module)),
+            contents: o.listing.clone(),
+        });
+    }
+    files.insert(0, GeneratedFile { path: PathBuf::from("src/lib.rs"), contents: lib });
+    Ok(files)
+}
+
+/// Write files under `root`, touching only those whose content changed.
+/// Returns the paths written.
+pub fn write_if_changed(root: &Path, files: &[GeneratedFile]) -> Result<Vec<PathBuf>, GenError> {
+    let mut written = Vec::new();
+    for f in files {
+        let p = root.join(&f.path);
+        if std::fs::read_to_string(&p).ok().as_deref() == Some(f.contents.as_str()) {
+            continue;
+        }
+        if let Some(dir) = p.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| GenError::Io(format!("{}: {e}", dir.display())))?;
+        }
+        // write to a temporary file and rename: never a half-written output
+        let tmp = p.with_extension("tmp~");
+        std::fs::write(&tmp, &f.contents).map_err(|e| GenError::Io(format!("{}: {e}", tmp.display())))?;
+        std::fs::rename(&tmp, &p).map_err(|e| GenError::Io(format!("{}: {e}", p.display())))?;
+        written.push(p);
+    }
+    Ok(written)
+}
+
+/// Arguments of a kernel by name, for numeric evaluation.
+pub fn kernel_args(k: &Kernel) -> Vec<(String, usize)> {
+    k.args
+        .iter()
+        .filter_map(|a| match a {
+            Arg::Array { name, syms, .. } => Some((name.clone(), syms.len())),
+            Arg::Params { .. } => None,
+        })
+        .collect()
+}

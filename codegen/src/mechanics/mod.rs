@@ -1,0 +1,10 @@
+//! # Mechanics derivations
+//!
+//! From the model IR to symbolic expressions: lowering ([`lower`]),
+//! symbolic linear algebra ([`linalg`]), forward kinematics and Jacobians
+//! ([`kinematics`]), rigid-body dynamics ([`dynamics`]).
+
+pub mod dynamics;
+pub mod kinematics;
+pub mod linalg;
+pub mod lower;
