@@ -1,0 +1,95 @@
+//! The `modelc` command line: exit codes, diagnostics, no half-written output.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
+}
+
+fn modelc() -> Command {
+    // built by cargo for this test run
+    let mut c = Command::new(env!("CARGO_BIN_EXE_modelc"));
+    c.current_dir(root());
+    c
+}
+
+fn tmpdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("modelc-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn check_on_a_broken_model_exits_2_with_location_and_writes_nothing() {
+    let dir = tmpdir("broken");
+    let src = std::fs::read_to_string(root().join("models/planar_2link.toml")).unwrap();
+    // break a parameter reference
+    let broken = src.replacen("[model]", "[model]\nbogus_key = 1", 1);
+    let model = dir.join("broken.toml");
+    std::fs::write(&model, broken).unwrap();
+    let out = modelc().arg("check").arg(&model).output().unwrap();
+    assert_eq!(out.status.code(), Some(2), "{}", String::from_utf8_lossy(&out.stderr));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("broken.toml:"), "{err}");
+    assert!(err.contains("bogus_key"), "{err}");
+    // generate refuses too, and leaves the output folder untouched
+    let gen_out = dir.join("out");
+    let out = modelc().args(["generate", "--out"]).arg(&gen_out).arg(&model).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(!gen_out.exists(), "generate wrote output for a broken model");
+}
+
+#[test]
+fn generate_twice_is_byte_identical_and_second_run_writes_nothing() {
+    let dir = tmpdir("twice");
+    let out1 = modelc().args(["generate", "--out"]).arg(&dir).arg("models").output().unwrap();
+    assert!(out1.status.success(), "{}", String::from_utf8_lossy(&out1.stderr));
+    let first: Vec<(PathBuf, Vec<u8>)> = walk(&dir);
+    let out2 = modelc().args(["generate", "--out"]).arg(&dir).arg("models").output().unwrap();
+    assert!(out2.status.success());
+    assert!(String::from_utf8_lossy(&out2.stdout).contains("0 file(s) changed"));
+    assert_eq!(first, walk(&dir));
+    // and identical to the committed crate
+    for (p, bytes) in &first {
+        let rel = p.strip_prefix(&dir).unwrap();
+        assert_eq!(&std::fs::read(root().join("generated").join(rel)).unwrap(), bytes, "{}", rel.display());
+    }
+}
+
+#[test]
+fn eval_prints_json() {
+    let out = modelc()
+        .args(["eval", "models/barrett_bh282.toml", "--output", "fk_f1_tip", "--json", "--q"])
+        .arg("0.17453292519943295,0.3490658503988659,0.5235987755982988,0,0,0,0")
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let x = v["value"][0][3].as_f64().unwrap();
+    assert!((x * 1000.0 - 93.18852554685857).abs() < 1e-9, "{x}");
+}
+
+#[test]
+fn bad_command_line_exits_64() {
+    let out = modelc().args(["eval", "models/barrett_bh282.toml", "--output", "no_such_output"]).output().unwrap();
+    assert_eq!(out.status.code(), Some(64));
+}
+
+fn walk(d: &Path) -> Vec<(PathBuf, Vec<u8>)> {
+    let mut v = Vec::new();
+    let mut stack = vec![d.to_path_buf()];
+    while let Some(p) = stack.pop() {
+        for e in std::fs::read_dir(&p).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_dir() {
+                stack.push(p);
+            } else {
+                v.push((p.clone(), std::fs::read(&p).unwrap()));
+            }
+        }
+    }
+    v.sort();
+    v
+}
