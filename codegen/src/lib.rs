@@ -10,6 +10,10 @@
 //!
 //! Data flows one way: model-dsl -> sym -> mechanics -> emit.
 
+// Matrix code indexes rows and columns symmetrically (`d[i][j]`, `d[j][i]`);
+// iterator rewrites of those loops read worse.
+#![allow(clippy::needless_range_loop)]
+
 pub mod derive;
 pub mod emit;
 pub mod generate;

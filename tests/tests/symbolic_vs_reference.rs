@@ -101,7 +101,7 @@ fn every_output_matches_the_independent_reference() {
                 let frame = |prefix: &str| m.frame_by_name_ident(&k.name[prefix.len()..]);
                 if k.name.starts_with("fk_") {
                     let t = tests::fk(&m, &q, frame("fk_")).unwrap();
-                    assert_all_close(&what, &got, &row_major(&t), 1e-12, 1.0);
+                    assert_all_close(&what, &got, &row_major(&DMatrix::from_fn(4, 4, |r, c| t[(r, c)])), 1e-12, 1.0);
                 } else if k.name.starts_with("jacobian_") {
                     let f = frame("jacobian_");
                     let j = tests::geometric_jacobian(&m, &q, f).unwrap();

@@ -20,6 +20,9 @@ use std::collections::HashMap;
 
 type Factors = Vec<(Id, i32)>;
 
+/// A partner term and the replacement terms (coefficient, term or `None` for 1).
+type PairRewrite = (Id, Vec<(Num, Option<Id>)>);
+
 /// Inside a sum, `c * (a + b + ...)` with at most this many terms is
 /// distributed; larger shared sums stay shared (no swell).
 pub const DISTRIBUTE_MAX_TERMS: usize = 16;
@@ -270,7 +273,7 @@ impl Ctx {
         c1: Num,
         index: &HashMap<Factors, Id>,
         map: &IndexMap<Id, Num>,
-    ) -> Option<(Id, Vec<(Num, Option<Id>)>)> {
+    ) -> Option<PairRewrite> {
         let trig: Vec<(usize, bool, Id, i32)> = f
             .iter()
             .enumerate()

@@ -25,6 +25,10 @@ fn gcd(mut a: i128, mut b: i128) -> i128 {
     a
 }
 
+// `add`/`mul`/`neg` are named like the operator traits on purpose but stay
+// plain methods: they fold exactly or fall back to floats, a policy worth
+// spelling out at every call site.
+#[allow(clippy::should_implement_trait)]
 impl Num {
     pub const ZERO: Num = Num::Rat(0, 1);
     pub const ONE: Num = Num::Rat(1, 1);
