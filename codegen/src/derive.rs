@@ -48,7 +48,13 @@ fn arg_set(cx: &Ctx, low: &Lowering) -> ArgSet {
     let coords: Vec<String> = ind
         .iter()
         .zip(&low.q_names)
-        .map(|(j, name)| format!("`{name}` ({}, {})", model.joints[j.0].name, coord_unit(model.joints[j.0].kind)))
+        .map(|(j, name)| {
+            format!(
+                "`{name}` ({}, {})",
+                model.joints[j.0].name,
+                coord_unit(model.joints[j.0].kind)
+            )
+        })
         .collect();
     let coord_doc = format!("Generalized coordinates (n = {n}), in order: {}.", coords.join(", "));
     let fields: Vec<(String, SymId)> = low
@@ -58,10 +64,26 @@ fn arg_set(cx: &Ctx, low: &Lowering) -> ArgSet {
         .map(|s| (cx.sym_name(s).to_string(), s))
         .collect();
     ArgSet {
-        q: Arg::Array { name: "q".into(), doc: "joint positions".into(), syms: low.q.clone() },
-        qd: Arg::Array { name: "qd".into(), doc: "joint velocities".into(), syms: low.qd.clone() },
-        qdd: Arg::Array { name: "qdd".into(), doc: "joint accelerations".into(), syms: low.qdd.clone() },
-        params: if fields.is_empty() { None } else { Some(Arg::Params { fields }) },
+        q: Arg::Array {
+            name: "q".into(),
+            doc: "joint positions".into(),
+            syms: low.q.clone(),
+        },
+        qd: Arg::Array {
+            name: "qd".into(),
+            doc: "joint velocities".into(),
+            syms: low.qd.clone(),
+        },
+        qdd: Arg::Array {
+            name: "qdd".into(),
+            doc: "joint accelerations".into(),
+            syms: low.qdd.clone(),
+        },
+        params: if fields.is_empty() {
+            None
+        } else {
+            Some(Arg::Params { fields })
+        },
         coord_doc,
     }
 }
@@ -125,7 +147,10 @@ pub fn derive(model: &Model) -> Result<Derived<'_>, DeriveError> {
     for &f in &outs.static_force {
         let fname = &model.frames[f.0].name;
         let j = kin.geometric_jacobian(&mut cx, n, f);
-        let w: Vec<SymId> = ["fx", "fy", "fz", "mx", "my", "mz"].iter().map(|s| cx.symbol(&format!("w_{s}"))).collect();
+        let w: Vec<SymId> = ["fx", "fy", "fz", "mx", "my", "mz"]
+            .iter()
+            .map(|s| cx.symbol(&format!("w_{s}")))
+            .collect();
         let wid: Vec<Id> = w.iter().map(|&s| cx.sym_expr(s)).collect();
         let tau: Vec<Id> = (0..n)
             .map(|c| {
@@ -143,7 +168,14 @@ pub fn derive(model: &Model) -> Result<Derived<'_>, DeriveError> {
                 format!("`q`: {}", set.coord_doc),
             ],
             args: with_params(
-                vec![set.q.clone(), Arg::Array { name: "wrench".into(), doc: "wrench".into(), syms: w }],
+                vec![
+                    set.q.clone(),
+                    Arg::Array {
+                        name: "wrench".into(),
+                        doc: "wrench".into(),
+                        syms: w,
+                    },
+                ],
                 &set,
             ),
             shape: Shape::Vector(n),

@@ -10,7 +10,11 @@ use std::path::PathBuf;
 use std::process::ExitCode;
 
 #[derive(Parser)]
-#[command(name = "modelc", version, about = "Compile robot model files into verified no_std Rust kernels")]
+#[command(
+    name = "modelc",
+    version,
+    about = "Compile robot model files into verified no_std Rust kernels"
+)]
 struct Cli {
     #[command(subcommand)]
     cmd: Cmd,
@@ -76,7 +80,11 @@ fn fail(errors: &[GenError]) -> ExitCode {
 }
 
 fn inputs_or_default(inputs: Vec<PathBuf>) -> Result<Vec<PathBuf>, GenError> {
-    let inputs = if inputs.is_empty() { vec![PathBuf::from("models")] } else { inputs };
+    let inputs = if inputs.is_empty() {
+        vec![PathBuf::from("models")]
+    } else {
+        inputs
+    };
     generate::expand_inputs(&inputs)
 }
 
@@ -85,7 +93,11 @@ fn main() -> ExitCode {
         Ok(c) => c,
         Err(e) => {
             let _ = e.print();
-            return if e.use_stderr() { ExitCode::from(64) } else { ExitCode::SUCCESS };
+            return if e.use_stderr() {
+                ExitCode::from(64)
+            } else {
+                ExitCode::SUCCESS
+            };
         }
     };
     match cli.cmd {
@@ -106,11 +118,20 @@ fn main() -> ExitCode {
                 for f in &stale {
                     eprintln!("stale: {}", out.join(&f.path).display());
                 }
-                return if stale.is_empty() { ExitCode::SUCCESS } else { ExitCode::from(1) };
+                return if stale.is_empty() {
+                    ExitCode::SUCCESS
+                } else {
+                    ExitCode::from(1)
+                };
             }
             match generate::write_if_changed(&out, &gen) {
                 Ok(w) => {
-                    println!("generated {} model(s) into {}: {} file(s) changed", files.len(), out.display(), w.len());
+                    println!(
+                        "generated {} model(s) into {}: {} file(s) changed",
+                        files.len(),
+                        out.display(),
+                        w.len()
+                    );
                     ExitCode::SUCCESS
                 }
                 Err(e) => fail(&[e]),
@@ -144,7 +165,13 @@ fn main() -> ExitCode {
                 Ok(o) => {
                     println!("{:<40} {:>10} {:>10}  after CSE", "output", "tree ops", "ops");
                     for s in &o.stats {
-                        println!("{:<40} {:>10} {:>10}  {}", s.name, s.tree_ops.total(), s.ops.total(), s.ops);
+                        println!(
+                            "{:<40} {:>10} {:>10}  {}",
+                            s.name,
+                            s.tree_ops.total(),
+                            s.ops.total(),
+                            s.ops
+                        );
                     }
                     println!("derivation {:?}, total generation {:?}", o.derive_time, o.total_time);
                     ExitCode::SUCCESS
@@ -153,7 +180,16 @@ fn main() -> ExitCode {
             },
             Err(e) => fail(&[GenError::Io(format!("{}: {e}", model.display()))]),
         },
-        Cmd::Eval { model, output, q, qd, qdd, tau, wrench, json } => {
+        Cmd::Eval {
+            model,
+            output,
+            q,
+            qd,
+            qdd,
+            tau,
+            wrench,
+            json,
+        } => {
             let (m, _src) = match generate::load(&model) {
                 Ok(x) => x,
                 Err(e) => return fail(&[e]),
@@ -174,12 +210,22 @@ fn main() -> ExitCode {
                 eprintln!("  = help: available outputs: {}", names.join(", "));
                 return ExitCode::from(64);
             };
-            let given = [("q", &q), ("qd", &qd), ("qdd", &qdd), ("tau", &tau), ("wrench", &wrench)];
+            let given = [
+                ("q", &q),
+                ("qd", &qd),
+                ("qdd", &qdd),
+                ("tau", &tau),
+                ("wrench", &wrench),
+            ];
             let mut env: Vec<(codegen::sym::SymId, f64)> = Vec::new();
             for a in &k.args {
                 match a {
                     codegen::emit::kernel::Arg::Array { name, syms, .. } => {
-                        let vals = given.iter().find(|g| g.0 == name).map(|g| g.1.clone()).unwrap_or_default();
+                        let vals = given
+                            .iter()
+                            .find(|g| g.0 == name)
+                            .map(|g| g.1.clone())
+                            .unwrap_or_default();
                         if vals.len() != syms.len() {
                             eprintln!(
                                 "error: `{}` needs --{name} with {} comma-separated values, got {}",
@@ -193,7 +239,11 @@ fn main() -> ExitCode {
                     }
                     codegen::emit::kernel::Arg::Params { fields } => {
                         for (f, s) in fields {
-                            let v = m.params.iter().find(|p| codegen::mechanics::lower::ident(&p.name) == *f).map(|p| p.value);
+                            let v = m
+                                .params
+                                .iter()
+                                .find(|p| codegen::mechanics::lower::ident(&p.name) == *f)
+                                .map(|p| p.value);
                             env.push((*s, v.unwrap_or(f64::NAN)));
                         }
                     }
@@ -208,7 +258,10 @@ fn main() -> ExitCode {
                 Shape::Matrix(_, c) => serde_json::json!(vals.chunks(c.max(1)).collect::<Vec<_>>()),
             };
             if json {
-                println!("{}", serde_json::json!({ "model": m.name, "output": k.name, "value": value }));
+                println!(
+                    "{}",
+                    serde_json::json!({ "model": m.name, "output": k.name, "value": value })
+                );
             } else {
                 match k.shape {
                     Shape::Matrix(_, c) => {

@@ -36,7 +36,12 @@ fn check_on_a_broken_model_exits_2_with_location_and_writes_nothing() {
     assert!(err.contains("bogus_key"), "{err}");
     // generate refuses too, and leaves the output folder untouched
     let gen_out = dir.join("out");
-    let out = modelc().args(["generate", "--out"]).arg(&gen_out).arg(&model).output().unwrap();
+    let out = modelc()
+        .args(["generate", "--out"])
+        .arg(&gen_out)
+        .arg(&model)
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(!gen_out.exists(), "generate wrote output for a broken model");
 }
@@ -44,24 +49,46 @@ fn check_on_a_broken_model_exits_2_with_location_and_writes_nothing() {
 #[test]
 fn generate_twice_is_byte_identical_and_second_run_writes_nothing() {
     let dir = tmpdir("twice");
-    let out1 = modelc().args(["generate", "--out"]).arg(&dir).arg("models").output().unwrap();
+    let out1 = modelc()
+        .args(["generate", "--out"])
+        .arg(&dir)
+        .arg("models")
+        .output()
+        .unwrap();
     assert!(out1.status.success(), "{}", String::from_utf8_lossy(&out1.stderr));
     let first: Vec<(PathBuf, Vec<u8>)> = walk(&dir);
-    let out2 = modelc().args(["generate", "--out"]).arg(&dir).arg("models").output().unwrap();
+    let out2 = modelc()
+        .args(["generate", "--out"])
+        .arg(&dir)
+        .arg("models")
+        .output()
+        .unwrap();
     assert!(out2.status.success());
     assert!(String::from_utf8_lossy(&out2.stdout).contains("0 file(s) changed"));
     assert_eq!(first, walk(&dir));
     // and identical to the committed crate
     for (p, bytes) in &first {
         let rel = p.strip_prefix(&dir).unwrap();
-        assert_eq!(&std::fs::read(root().join("generated").join(rel)).unwrap(), bytes, "{}", rel.display());
+        assert_eq!(
+            &std::fs::read(root().join("generated").join(rel)).unwrap(),
+            bytes,
+            "{}",
+            rel.display()
+        );
     }
 }
 
 #[test]
 fn eval_prints_json() {
     let out = modelc()
-        .args(["eval", "models/barrett_bh282.toml", "--output", "fk_f1_tip", "--json", "--q"])
+        .args([
+            "eval",
+            "models/barrett_bh282.toml",
+            "--output",
+            "fk_f1_tip",
+            "--json",
+            "--q",
+        ])
         .arg("0.17453292519943295,0.3490658503988659,0.5235987755982988,0,0,0,0")
         .output()
         .unwrap();
@@ -73,7 +100,10 @@ fn eval_prints_json() {
 
 #[test]
 fn bad_command_line_exits_64() {
-    let out = modelc().args(["eval", "models/barrett_bh282.toml", "--output", "no_such_output"]).output().unwrap();
+    let out = modelc()
+        .args(["eval", "models/barrett_bh282.toml", "--output", "no_such_output"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(64));
 }
 

@@ -10,7 +10,13 @@ fn num(v: f64) -> Expr {
 }
 
 fn param(name: &str, v: f64, q: Quantity) -> Param {
-    Param { name: name.into(), value: v, quantity: q, runtime: false, doc: String::new() }
+    Param {
+        name: name.into(),
+        value: v,
+        quantity: q,
+        runtime: false,
+        doc: String::new(),
+    }
 }
 
 fn joint(name: &str) -> Joint {
@@ -26,7 +32,11 @@ fn joint(name: &str) -> Joint {
 }
 
 fn diag(i: Expr) -> [[Expr; 3]; 3] {
-    [[num(0.0), num(0.0), num(0.0)], [num(0.0), num(0.0), num(0.0)], [num(0.0), num(0.0), i]]
+    [
+        [num(0.0), num(0.0), num(0.0)],
+        [num(0.0), num(0.0), num(0.0)],
+        [num(0.0), num(0.0), i],
+    ]
 }
 
 /// Standard DH: (theta = q_i, d = 0, a = l_i, alpha = 0); COM of link i at
@@ -69,10 +79,16 @@ fn planar_2link() -> Model {
         module: "planar_2link".into(),
         description: "test".into(),
         path: "test".into(),
-        units: Units { length: LengthUnit::M, angle: AngleUnit::Rad },
+        units: Units {
+            length: LengthUnit::M,
+            angle: AngleUnit::Rad,
+        },
         params,
         joints: vec![joint("q1"), joint("q2")],
-        frames: vec![link(0, 0, 2, 4, 6, None, "link1"), link(1, 1, 3, 5, 7, Some(FrameId(0)), "link2")],
+        frames: vec![
+            link(0, 0, 2, 4, 6, None, "link1"),
+            link(1, 1, 3, 5, 7, Some(FrameId(0)), "link2"),
+        ],
         gravity: [num(0.0), num(-9.81), num(0.0)],
         outputs: Outputs {
             fk: vec![FrameId(1)],

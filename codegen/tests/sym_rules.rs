@@ -140,22 +140,10 @@ fn pythagorean_identity_in_sums() {
 #[test]
 fn angle_addition_pairs() {
     check(&[
-        (
-            "(+ (* (sin x) (sin y)) (* (cos x) (cos y)))",
-            "(cos (- x y))",
-        ),
-        (
-            "(- (* (cos x) (cos y)) (* (sin x) (sin y)))",
-            "(cos (+ x y))",
-        ),
-        (
-            "(+ (* (sin x) (cos y)) (* (cos x) (sin y)))",
-            "(sin (+ x y))",
-        ),
-        (
-            "(- (* (sin x) (cos y)) (* (cos x) (sin y)))",
-            "(sin (- x y))",
-        ),
+        ("(+ (* (sin x) (sin y)) (* (cos x) (cos y)))", "(cos (- x y))"),
+        ("(- (* (cos x) (cos y)) (* (sin x) (sin y)))", "(cos (+ x y))"),
+        ("(+ (* (sin x) (cos y)) (* (cos x) (sin y)))", "(sin (+ x y))"),
+        ("(- (* (sin x) (cos y)) (* (cos x) (sin y)))", "(sin (- x y))"),
         // the planar-arm cross term: sin(q1) sin(q1+q2) + cos(q1) cos(q1+q2) = cos(q2)
         (
             "(* 2 l (+ (* (sin a) (sin (+ a b))) (* (cos a) (cos (+ a b)))))",

@@ -39,16 +39,9 @@ fn product_of_thirty_factors_stays_small() {
     assert!(dag <= 12 * n, "gradient DAG has {dag} nodes");
     assert!(cx.len() <= 20 * n, "arena grew to {} nodes", cx.len());
     assert!(after.total() <= (n * n + 10 * n) as u64, "{after}");
-    assert!(
-        after.trig == 2 * n as u64,
-        "sin/cos computed once each: {after}"
-    );
+    assert!(after.trig == 2 * n as u64, "sin/cos computed once each: {after}");
     // no sum of the input was expanded: every derivative is a single product
     for &g in &grads {
-        assert!(
-            matches!(cx.node(g), codegen::sym::Node::Mul(_)),
-            "{}",
-            cx.sexpr(g)
-        );
+        assert!(matches!(cx.node(g), codegen::sym::Node::Mul(_)), "{}", cx.sexpr(g));
     }
 }

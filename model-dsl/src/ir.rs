@@ -242,9 +242,16 @@ pub enum DhConvention {
 pub enum Rotation {
     Identity,
     /// Roll-pitch-yaw: `R = Rz(yaw) Ry(pitch) Rx(roll)` (fixed-axis X-Y-Z).
-    Rpy { roll: Expr, pitch: Expr, yaw: Expr },
+    Rpy {
+        roll: Expr,
+        pitch: Expr,
+        yaw: Expr,
+    },
     /// Rotation by `angle` about the unit `axis` (normalised by the loader).
-    AxisAngle { axis: [f64; 3], angle: Expr },
+    AxisAngle {
+        axis: [f64; 3],
+        angle: Expr,
+    },
     /// A rotation matrix, row-major, checked orthonormal with det +1.
     Matrix([[f64; 3]; 3]),
 }
@@ -266,10 +273,7 @@ pub enum Transform {
     /// one joint affinely (revolute about `axis`), or whose translation
     /// components mention a joint affinely (prismatic). `Rpy` and `Matrix`
     /// rotations never mention joints.
-    Pose {
-        translation: [Expr; 3],
-        rotation: Rotation,
-    },
+    Pose { translation: [Expr; 3], rotation: Rotation },
     /// A piecewise-constant-curvature soft segment (see [`SoftSegment`]).
     Soft(SoftSegment),
 }
@@ -277,12 +281,16 @@ pub enum Transform {
 /// Inertial data of the body rigidly attached to a frame.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Inertia {
-    /// kg, > 0 (or a runtime parameter).
+    /// kg, >= 0 (or a runtime parameter). The loader accepts 0 only with a
+    /// non-zero tensor: a body with rotational inertia only (e.g. PUMA 560
+    /// link 1 in Corke's data set).
     pub mass: Expr,
     /// Centre of mass in the frame's coordinates, m.
     pub com: [Expr; 3],
     /// Inertia tensor about the centre of mass, in the frame's axes, kg m^2,
-    /// symmetric, positive semi-definite, triangle inequality holds.
+    /// symmetric, positive semi-definite, triangle inequality holds (unless
+    /// the file opts out with `check_triangle = false` for published data
+    /// that violate it).
     pub inertia: [[Expr; 3]; 3],
 }
 

@@ -18,7 +18,10 @@ fn assert_table(t: [[f64; 4]; 4], printed: [[f64; 4]; 3]) {
             // the thesis works in mm
             let got = if c == 3 { t[r][c] * 1000.0 } else { t[r][c] };
             let want = printed[r][c];
-            assert!((got - want).abs() <= 1e-9 * want.abs().max(1.0), "T[{r}][{c}] = {got}, thesis prints {want}");
+            assert!(
+                (got - want).abs() <= 1e-9 * want.abs().max(1.0),
+                "T[{r}][{c}] = {got}, thesis prints {want}"
+            );
         }
     }
     assert_eq!(t[3], [0.0, 0.0, 0.0, 1.0]);
@@ -29,16 +32,36 @@ fn finger1_reproduces_the_thesis_table() {
     assert_table(
         h64::fk_f1_tip(&q_f1(PI / 18.0, PI / 9.0, PI / 6.0)),
         [
-            [-0.21248012956429566, 0.17364817766693033, -0.9616124504878741, 93.18852554685857],
-            [0.03746597970661569, 0.984807753012208, 0.1695582200061951, -41.431651346351224],
+            [
+                -0.21248012956429566,
+                0.17364817766693033,
+                -0.9616124504878741,
+                93.18852554685857,
+            ],
+            [
+                0.03746597970661569,
+                0.984807753012208,
+                0.1695582200061951,
+                -41.431651346351224,
+            ],
             [0.9764468725460508, 0.0, -0.21575797805651686, 73.51532730569997],
         ],
     );
     assert_table(
         h64::fk_f1_tip(&q_f1(4.0 * PI / 18.0, 45.0 * PI / 180.0, 50.0 * PI / 180.0)),
         [
-            [-0.6457878252355835, 0.6427876096865393, -0.4120463245934376, 38.35323139553366],
-            [0.5418803259739559, 0.766044443118978, 0.3457479189943073, -57.18218231844918],
+            [
+                -0.6457878252355835,
+                0.6427876096865393,
+                -0.4120463245934376,
+                38.35323139553366,
+            ],
+            [
+                0.5418803259739559,
+                0.766044443118978,
+                0.3457479189943073,
+                -57.18218231844918,
+            ],
             [0.5378882756668476, 0.0, -0.8430161344245704, 70.462145942951],
         ],
     );
@@ -83,14 +106,23 @@ fn all_fingers_match_the_numeric_reference() {
             let j = jac(&q);
             for r in 0..4 {
                 for c in 0..4 {
-                    assert!((t[r][c] - t_ref[(r, c)]).abs() <= 1e-12 * t_ref[(r, c)].abs().max(1.0), "{name} T[{r}][{c}]");
+                    assert!(
+                        (t[r][c] - t_ref[(r, c)]).abs() <= 1e-12 * t_ref[(r, c)].abs().max(1.0),
+                        "{name} T[{r}][{c}]"
+                    );
                 }
             }
             for r in 0..6 {
                 for c in 0..7 {
-                    assert!((j[r][c] - j_ref[(r, c)]).abs() <= 1e-12 * j_ref[(r, c)].abs().max(1.0), "{name} J[{r}][{c}]");
+                    assert!(
+                        (j[r][c] - j_ref[(r, c)]).abs() <= 1e-12 * j_ref[(r, c)].abs().max(1.0),
+                        "{name} J[{r}][{c}]"
+                    );
                     if r < 3 {
-                        assert!((j[r][c] - j_fd[(r, c)]).abs() <= 1e-6 * j_fd[(r, c)].abs().max(1.0), "{name} J[{r}][{c}] vs fd");
+                        assert!(
+                            (j[r][c] - j_fd[(r, c)]).abs() <= 1e-6 * j_fd[(r, c)].abs().max(1.0),
+                            "{name} J[{r}][{c}] vs fd"
+                        );
                     }
                 }
             }
@@ -104,7 +136,8 @@ fn f32_matches_f64() {
     for _ in 0..200 {
         let q: [f64; 7] = std::array::from_fn(|_| rng.next());
         let q32: [f32; 7] = q.map(|x| x as f32);
-        let pairs: [([[f64; 4]; 4], [[f32; 4]; 4]); 3] = [
+        type Pair = ([[f64; 4]; 4], [[f32; 4]; 4]);
+        let pairs: [Pair; 3] = [
             (h64::fk_f1_tip(&q), h32::fk_f1_tip(&q32)),
             (h64::fk_f2_tip(&q), h32::fk_f2_tip(&q32)),
             (h64::fk_f3_tip(&q), h32::fk_f3_tip(&q32)),
@@ -114,14 +147,22 @@ fn f32_matches_f64() {
                 for c in 0..4 {
                     // positions are ~0.1 m, rotations ~1: compare on those scales
                     let scale = if c == 3 { 0.1 } else { 1.0 };
-                    assert!((a[r][c] - b[r][c] as f64).abs() <= 1e-5 * scale, "T[{r}][{c}]: {} vs {}", a[r][c], b[r][c]);
+                    assert!(
+                        (a[r][c] - b[r][c] as f64).abs() <= 1e-5 * scale,
+                        "T[{r}][{c}]: {} vs {}",
+                        a[r][c],
+                        b[r][c]
+                    );
                 }
             }
         }
         let (ja, jb) = (h64::jacobian_f1_tip(&q), h32::jacobian_f1_tip(&q32));
         for r in 0..6 {
             for c in 0..7 {
-                assert!((ja[r][c] - jb[r][c] as f64).abs() <= 1e-5 * ja[r][c].abs().max(0.1), "J[{r}][{c}]");
+                assert!(
+                    (ja[r][c] - jb[r][c] as f64).abs() <= 1e-5 * ja[r][c].abs().max(0.1),
+                    "J[{r}][{c}]"
+                );
             }
         }
     }

@@ -56,18 +56,30 @@ fn eval(d: &codegen::derive::Derived, k: &Kernel, args: &[(&str, &DVector<f64>)]
     for a in &k.args {
         match a {
             Arg::Array { name, syms, .. } => {
-                let v = args.iter().find(|x| x.0 == name).unwrap_or_else(|| panic!("{}: no {name}", k.name)).1;
+                let v = args
+                    .iter()
+                    .find(|x| x.0 == name)
+                    .unwrap_or_else(|| panic!("{}: no {name}", k.name))
+                    .1;
                 env.extend(syms.iter().copied().zip(v.iter().copied()));
             }
             Arg::Params { fields } => {
                 for (f, s) in fields {
-                    let p = d.low.model.params.iter().find(|p| codegen::mechanics::lower::ident(&p.name) == *f).unwrap();
+                    let p = d
+                        .low
+                        .model
+                        .params
+                        .iter()
+                        .find(|p| codegen::mechanics::lower::ident(&p.name) == *f)
+                        .unwrap();
                     env.push((*s, p.value));
                 }
             }
         }
     }
-    k.eval(&d.cx, &|s| env.iter().find(|e| e.0 == s).map(|e| e.1).unwrap_or(f64::NAN))
+    k.eval(&d.cx, &|s| {
+        env.iter().find(|e| e.0 == s).map(|e| e.1).unwrap_or(f64::NAN)
+    })
 }
 
 fn assert_all_close(what: &str, got: &[f64], want: &[f64], rel: f64, scale: f64) {
@@ -78,7 +90,9 @@ fn assert_all_close(what: &str, got: &[f64], want: &[f64], rel: f64, scale: f64)
 }
 
 fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
-    (0..m.nrows()).flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)])).collect()
+    (0..m.nrows())
+        .flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)]))
+        .collect()
 }
 
 #[test]
@@ -101,13 +115,25 @@ fn every_output_matches_the_independent_reference() {
                 let frame = |prefix: &str| m.frame_by_name_ident(&k.name[prefix.len()..]);
                 if k.name.starts_with("fk_") {
                     let t = tests::fk(&m, &q, frame("fk_")).unwrap();
-                    assert_all_close(&what, &got, &row_major(&DMatrix::from_fn(4, 4, |r, c| t[(r, c)])), 1e-12, 1.0);
+                    assert_all_close(
+                        &what,
+                        &got,
+                        &row_major(&DMatrix::from_fn(4, 4, |r, c| t[(r, c)])),
+                        1e-12,
+                        1.0,
+                    );
                 } else if k.name.starts_with("jacobian_") {
                     let f = frame("jacobian_");
                     let j = tests::geometric_jacobian(&m, &q, f).unwrap();
                     assert_all_close(&what, &got, &row_major(&j), 1e-12, 1.0);
                     let fd = tests::fd_position_jacobian(&m, &q, f).unwrap();
-                    assert_all_close(&format!("{what} vs finite differences"), &got[..3 * n], &row_major(&fd), 1e-6, 1.0);
+                    assert_all_close(
+                        &format!("{what} vs finite differences"),
+                        &got[..3 * n],
+                        &row_major(&fd),
+                        1e-6,
+                        1.0,
+                    );
                 } else if k.name.starts_with("static_force_") {
                     let j = tests::geometric_jacobian(&m, &q, frame("static_force_")).unwrap();
                     let want = j.transpose() * &w;
@@ -117,13 +143,28 @@ fn every_output_matches_the_independent_reference() {
                         "mass_matrix" => row_major(&tests::crba(&m, &q, Drive::Included).unwrap()),
                         "gravity" => tests::gravity(&m, &q).unwrap().as_slice().to_vec(),
                         "coriolis_vector" => tests::coriolis_vector(&m, &q, &qd).unwrap().as_slice().to_vec(),
-                        "inverse_dynamics" => {
-                            tests::rnea(&m, &q, &qd, &qdd, true, Drive::Included).unwrap().as_slice().to_vec()
+                        "inverse_dynamics" => tests::rnea(&m, &q, &qd, &qdd, true, Drive::Included)
+                            .unwrap()
+                            .as_slice()
+                            .to_vec(),
+                        "forward_dynamics" => tests::forward_dynamics(&m, &q, &qd, &tau, Drive::Included)
+                            .unwrap()
+                            .as_slice()
+                            .to_vec(),
+                        "kinetic_energy" => {
+                            // the reference counts the links only; the generated T = 1/2 qd^T D qd
+                            // includes the reflected rotor inertia on D's diagonal
+                            let rotor: f64 = m
+                                .independent_joints()
+                                .iter()
+                                .enumerate()
+                                .map(|(k, j)| {
+                                    let r = m.joints[j.0].rotor_inertia.as_ref().map_or(0.0, |e| e.eval_const(&m));
+                                    0.5 * r * qd[k] * qd[k]
+                                })
+                                .sum();
+                            vec![tests::kinetic_energy(&m, &q, &qd).unwrap() + rotor]
                         }
-                        "forward_dynamics" => {
-                            tests::forward_dynamics(&m, &q, &qd, &tau, Drive::Included).unwrap().as_slice().to_vec()
-                        }
-                        "kinetic_energy" => vec![tests::kinetic_energy(&m, &q, &qd).unwrap()],
                         "potential_energy" => vec![tests::potential_energy(&m, &q).unwrap()],
                         "coriolis_matrix" => {
                             // C qd must equal the reference Coriolis vector

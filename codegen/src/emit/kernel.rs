@@ -8,9 +8,23 @@ use crate::sym::{Ctx, Id, OpCount, Program, SymId};
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Arg {
     /// A fixed-size array of scalars bound to symbols, e.g. `q: &[f64; 3]`.
-    Array { name: String, doc: String, syms: Vec<SymId> },
+    Array {
+        name: String,
+        doc: String,
+        syms: Vec<SymId>,
+    },
     /// The runtime-parameter struct `p: &Params` (fields bound to symbols).
     Params { fields: Vec<(String, SymId)> },
+}
+
+/// Prefix of the temporaries of stage `si` of `n_stages` (the outputs are
+/// stage `n_stages`): `t` without stages, `s<k>_t` with them.
+pub fn stage_prefix(si: usize, n_stages: usize) -> String {
+    if n_stages == 0 {
+        "t".into()
+    } else {
+        format!("s{si}_t")
+    }
 }
 
 /// The output shape.
@@ -79,7 +93,10 @@ impl Kernel {
                 (s.bindings.iter().map(|b| b.0).collect(), Program::build(cx, &ids))
             })
             .collect();
-        Lowered { stages, outputs: Program::build(cx, &self.exprs) }
+        Lowered {
+            stages,
+            outputs: Program::build(cx, &self.exprs),
+        }
     }
 
     /// Operation counts after CSE, all stages included.
@@ -109,12 +126,24 @@ impl Kernel {
         let mut bound: Vec<(SymId, f64)> = Vec::new();
         for s in &self.stages {
             let ids: Vec<Id> = s.bindings.iter().map(|b| b.1).collect();
-            let look = |sym: SymId| bound.iter().find(|b| b.0 == sym).map(|b| b.1).unwrap_or_else(|| env(sym));
+            let look = |sym: SymId| {
+                bound
+                    .iter()
+                    .find(|b| b.0 == sym)
+                    .map(|b| b.1)
+                    .unwrap_or_else(|| env(sym))
+            };
             let vals = cx.eval_many(&ids, &look);
             let new: Vec<(SymId, f64)> = s.bindings.iter().map(|b| b.0).zip(vals).collect();
             bound.extend(new);
         }
-        let look = |sym: SymId| bound.iter().find(|b| b.0 == sym).map(|b| b.1).unwrap_or_else(|| env(sym));
+        let look = |sym: SymId| {
+            bound
+                .iter()
+                .find(|b| b.0 == sym)
+                .map(|b| b.1)
+                .unwrap_or_else(|| env(sym))
+        };
         cx.eval_many(&self.exprs, &look)
     }
 }

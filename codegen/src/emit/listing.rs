@@ -20,8 +20,11 @@ pub fn kernel(cx: &Ctx, k: &Kernel) -> String {
     let _ = writeln!(s, "# {}", k.summary);
     let l = k.lower(cx);
     for (si, (bindings, prog)) in l.stages.iter().enumerate() {
-        let pre = ['t', 'u', 'v', 'w', 'x', 'y'].get(si).copied().unwrap_or('z');
-        let name = |id| prog.temp_of(id).map(|i| format!("{pre}{:0w$}", i, w = prog.name_width()));
+        let pre = super::kernel::stage_prefix(si, l.stages.len());
+        let name = |id| {
+            prog.temp_of(id)
+                .map(|i| format!("{pre}{:0w$}", i, w = prog.name_width()))
+        };
         for i in 0..prog.temps.len() {
             let me = prog.temps[i];
             let inner = |id| if id == me { None } else { name(id) };
@@ -32,9 +35,11 @@ pub fn kernel(cx: &Ctx, k: &Kernel) -> String {
         }
     }
     let prog = &l.outputs;
-    let pre = ['t', 'u', 'v', 'w', 'x', 'y'].get(l.stages.len()).copied().unwrap_or('z');
-    let pre = if l.stages.is_empty() { 't' } else { pre };
-    let name = |id| prog.temp_of(id).map(|i| format!("{pre}{:0w$}", i, w = prog.name_width()));
+    let pre = super::kernel::stage_prefix(l.stages.len(), l.stages.len());
+    let name = |id| {
+        prog.temp_of(id)
+            .map(|i| format!("{pre}{:0w$}", i, w = prog.name_width()))
+    };
     for i in 0..prog.temps.len() {
         let me = prog.temps[i];
         let inner = |id| if id == me { None } else { name(id) };

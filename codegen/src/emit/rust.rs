@@ -6,7 +6,7 @@
 //! one `libm::sincos`), outputs returned as array literals. Maths goes
 //! through `libm` (`sin`/`sinf`, ...), so nothing needs `std`.
 
-use super::kernel::{Arg, Kernel, Shape};
+use super::kernel::{stage_prefix, Arg, Kernel, Shape};
 use crate::sym::{Ctx, Id, Node, Num, Program, Special, SymId};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
@@ -210,7 +210,11 @@ impl ExprEmitter<'_> {
                         _ => numer.push(self.wrapped(f, Prec::Prod)),
                     }
                 }
-                let n = if numer.is_empty() { self.float.lit(1.0) } else { join(&numer) };
+                let n = if numer.is_empty() {
+                    self.float.lit(1.0)
+                } else {
+                    join(&numer)
+                };
                 match denom.len() {
                     0 => n,
                     1 if !is_product(&denom[0]) => {
@@ -238,7 +242,9 @@ fn join(parts: &[TokenStream]) -> TokenStream {
 }
 
 fn is_product(t: &TokenStream) -> bool {
-    t.clone().into_iter().any(|tt| matches!(tt, proc_macro2::TokenTree::Punct(ref p) if p.as_char() == '*'))
+    t.clone()
+        .into_iter()
+        .any(|tt| matches!(tt, proc_macro2::TokenTree::Punct(ref p) if p.as_char() == '*'))
 }
 
 /// Identifier for a symbol's local variable.
@@ -307,22 +313,31 @@ pub fn function(cx: &Ctx, k: &Kernel, float: Float, extra_doc: &[String]) -> Tok
         emit_temps(cx, prog, float, &prefix, &mut names, &syms, &mut body);
         for (i, &b) in bindings.iter().enumerate() {
             let id = &syms[&b];
-            let e = ExprEmitter { cx, float, names: &names, syms: &syms }.emit(prog.outputs[i], false).0;
+            let e = ExprEmitter {
+                cx,
+                float,
+                names: &names,
+                syms: &syms,
+            }
+            .emit(prog.outputs[i], false)
+            .0;
             body.push(quote!(let #id = #e;));
         }
     }
     let prefix = stage_prefix(n_stages, n_stages);
     emit_temps(cx, &lowered.outputs, float, &prefix, &mut names, &syms, &mut body);
-    let em = ExprEmitter { cx, float, names: &names, syms: &syms };
+    let em = ExprEmitter {
+        cx,
+        float,
+        names: &names,
+        syms: &syms,
+    };
     let outs: Vec<TokenStream> = lowered.outputs.outputs.iter().map(|&o| em.emit(o, false).0).collect();
     let (ret_ty, ret) = match k.shape {
         Shape::Scalar => (quote!(#ty), outs[0].clone()),
         Shape::Vector(n) => (quote!([#ty; #n]), quote!([#(#outs),*])),
         Shape::Matrix(r, c) => {
-            let rows: Vec<TokenStream> = outs
-                .chunks(c.max(1))
-                .map(|row| quote!([#(#row),*]))
-                .collect();
+            let rows: Vec<TokenStream> = outs.chunks(c.max(1)).map(|row| quote!([#(#row),*])).collect();
             let _ = r;
             (quote!([[#ty; #c]; #r]), quote!([#(#rows),*]))
         }
@@ -349,16 +364,6 @@ pub fn function(cx: &Ctx, k: &Kernel, float: Float, extra_doc: &[String]) -> Tok
             #(#body)*
             #ret
         }
-    }
-}
-
-fn stage_prefix(si: usize, n_stages: usize) -> String {
-    if n_stages == 0 {
-        "t".into()
-    } else {
-        // t, u, v, ... per stage; outputs last
-        let letters = ['t', 'u', 'v', 'w', 'x', 'y'];
-        letters.get(si).copied().unwrap_or('z').to_string()
     }
 }
 

@@ -68,7 +68,10 @@ impl Dynamics {
                     let (v, w) = if mo.revolute {
                         let pc = r_to_b.point(cx, &c);
                         let ax_pc = linalg::cross(cx, &mo.axis, &pc);
-                        (linalg::mat_t_vec(cx, &r_to_b.r, &ax_pc), linalg::mat_t_vec(cx, &r_to_b.r, &mo.axis))
+                        (
+                            linalg::mat_t_vec(cx, &r_to_b.r, &ax_pc),
+                            linalg::mat_t_vec(cx, &r_to_b.r, &mo.axis),
+                        )
                     } else {
                         (linalg::mat_t_vec(cx, &r_to_b.r, &mo.axis), [z; 3])
                     };
@@ -112,7 +115,13 @@ impl Dynamics {
         }
         let potential = cx.sum(&potential_terms);
         let gravity = low.q.iter().map(|&s| cx.diff(potential, s)).collect();
-        Dynamics { n, d, gravity, potential, viscous }
+        Dynamics {
+            n,
+            d,
+            gravity,
+            potential,
+            viscous,
+        }
     }
 
     /// dD/dq_k for every k.
@@ -235,17 +244,20 @@ impl Dynamics {
             .collect()
     }
 
-    /// Forward dynamics as a staged kernel body: stage 1 binds the upper
-    /// triangle of D and `b = tau - C qd - G - viscous qd` to symbols; the
-    /// outputs solve `D qdd = b` by `L D L^T` over those symbols.
-    pub fn forward_dynamics(&self, cx: &mut Ctx, low: &Lowering, cqd: &[Id], tau: &[SymId]) -> (Stage, Vec<Id>) {
+    /// Forward dynamics as a staged kernel body: the first stage binds the
+    /// upper triangle of D and `b = tau - C qd - G - viscous qd` to symbols;
+    /// every quantity of the `L D L^T` solve is then one small stage of its
+    /// own over those symbols (so nothing is re-expanded), with one
+    /// reciprocal per pivot.
+    pub fn forward_dynamics(&self, cx: &mut Ctx, low: &Lowering, cqd: &[Id], tau: &[SymId]) -> (Vec<Stage>, Vec<Id>) {
         let n = self.n;
-        let mut bindings = Vec::new();
+        let mut stages = Vec::new();
+        let mut first = Vec::new();
         let mut dsym = vec![vec![cx.zero(); n]; n];
         for i in 0..n {
             for j in i..n {
                 let s = cx.symbol(&format!("d{i}_{j}"));
-                bindings.push((s, self.d[i][j]));
+                first.push((s, self.d[i][j]));
                 dsym[i][j] = cx.sym_expr(s);
                 dsym[j][i] = dsym[i][j];
             }
@@ -258,19 +270,29 @@ impl Dynamics {
             let fr = cx.mul(self.viscous[i], qd);
             let rest = cx.sum(&[cqd[i], self.gravity[i], fr]);
             let e = cx.sub(t, rest);
-            bindings.push((s, e));
+            first.push((s, e));
             b.push(cx.sym_expr(s));
         }
-        // L D L^T
+        stages.push(Stage { bindings: first });
+        let bind = |cx: &mut Ctx, stages: &mut Vec<Stage>, name: String, e: Id| -> Id {
+            let s = cx.symbol(&name);
+            stages.push(Stage { bindings: vec![(s, e)] });
+            cx.sym_expr(s)
+        };
         let mut l = vec![vec![cx.zero(); n]; n];
         let mut dg = vec![cx.zero(); n];
+        let mut rdg = vec![cx.zero(); n];
         for j in 0..n {
             let mut t = vec![dsym[j][j]];
             for k in 0..j {
                 let p = cx.product(&[l[j][k], l[j][k], dg[k]]);
                 t.push(cx.neg(p));
             }
-            dg[j] = cx.sum(&t);
+            let e = cx.sum(&t);
+            dg[j] = bind(cx, &mut stages, format!("ldl_d{j}"), e);
+            let one = cx.one();
+            let r = cx.div(one, dg[j]);
+            rdg[j] = bind(cx, &mut stages, format!("ldl_r{j}"), r);
             for i in j + 1..n {
                 let mut t = vec![dsym[i][j]];
                 for k in 0..j {
@@ -278,7 +300,12 @@ impl Dynamics {
                     t.push(cx.neg(p));
                 }
                 let s = cx.sum(&t);
-                l[i][j] = cx.div(s, dg[j]);
+                let e = cx.mul(s, rdg[j]);
+                l[i][j] = if cx.is_zero(e) {
+                    e
+                } else {
+                    bind(cx, &mut stages, format!("ldl_l{i}_{j}"), e)
+                };
             }
         }
         // L y = b, z = y / D, L^T x = z
@@ -289,19 +316,24 @@ impl Dynamics {
                 let p = cx.mul(l[i][k], y[k]);
                 t.push(cx.neg(p));
             }
-            y[i] = cx.sum(&t);
+            let e = cx.sum(&t);
+            y[i] = bind(cx, &mut stages, format!("ldl_y{i}"), e);
         }
-        let zz: Vec<Id> = (0..n).map(|i| cx.div(y[i], dg[i])).collect();
         let mut x = vec![cx.zero(); n];
         for i in (0..n).rev() {
-            let mut t = vec![zz[i]];
+            let mut t = vec![cx.mul(y[i], rdg[i])];
             for k in i + 1..n {
                 let p = cx.mul(l[k][i], x[k]);
                 t.push(cx.neg(p));
             }
-            x[i] = cx.sum(&t);
+            let e = cx.sum(&t);
+            x[i] = if i == 0 {
+                e
+            } else {
+                bind(cx, &mut stages, format!("ldl_x{i}"), e)
+            };
         }
-        (Stage { bindings }, x)
+        (stages, x)
     }
 
     /// Append the dynamics kernels the model asks for.
@@ -338,7 +370,11 @@ impl Dynamics {
             });
         }
         let needs_cqd = o.coriolis || o.inverse_dynamics || o.forward_dynamics;
-        let cqd = if needs_cqd { self.coriolis_vector(cx, low) } else { vec![] };
+        let cqd = if needs_cqd {
+            self.coriolis_vector(cx, low)
+        } else {
+            vec![]
+        };
         if o.coriolis {
             out.push(Kernel {
                 name: "coriolis_vector".into(),
@@ -353,8 +389,12 @@ impl Dynamics {
             let c = self.coriolis_matrix(cx, low);
             out.push(Kernel {
                 name: "coriolis_matrix".into(),
-                summary: "Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).".into(),
-                doc: vec![format!("Returns `C` ({n} x {n}), `C[k][j] = sum_i c_ijk qd_i`."), q_doc.clone()],
+                summary: "Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric)."
+                    .into(),
+                doc: vec![
+                    format!("Returns `C` ({n} x {n}), `C[k][j] = sum_i c_ijk qd_i`."),
+                    q_doc.clone(),
+                ],
                 args: set.with_params(vec![set.q.clone(), set.qd.clone()]),
                 shape: Shape::Matrix(n, n),
                 label: "C".into(),
@@ -367,7 +407,10 @@ impl Dynamics {
             out.push(Kernel {
                 name: "christoffel".into(),
                 summary: "Christoffel symbols of the first kind `c_ijk`.".into(),
-                doc: vec![format!("Returns `c` ({n} x {n}{n}) with `c[i][j * {n} + k] = c_ijk`."), q_doc.clone()],
+                doc: vec![
+                    format!("Returns `c` ({n} x {n}{n}) with `c[i][j * {n} + k] = c_ijk`."),
+                    q_doc.clone(),
+                ],
                 args: set.with_params(vec![set.q.clone()]),
                 shape: Shape::Matrix(n, n * n),
                 label: "c".into(),
@@ -390,19 +433,24 @@ impl Dynamics {
         }
         if o.forward_dynamics {
             let tau_syms: Vec<SymId> = low.q_names.iter().map(|q| cx.symbol(&format!("{q}_tau"))).collect();
-            let (stage, x) = self.forward_dynamics(cx, low, &cqd, &tau_syms);
+            let (stages, x) = self.forward_dynamics(cx, low, &cqd, &tau_syms);
             out.push(Kernel {
                 name: "forward_dynamics".into(),
-                summary: "Forward dynamics `qdd = D^-1 (tau - C qd - G - viscous qd)` by an unrolled LDL^T solve.".into(),
+                summary: "Forward dynamics `qdd = D^-1 (tau - C qd - G - viscous qd)` by an unrolled LDL^T solve."
+                    .into(),
                 doc: vec![units.clone(), q_doc.clone()],
                 args: set.with_params(vec![
                     set.q.clone(),
                     set.qd.clone(),
-                    Arg::Array { name: "tau".into(), doc: "joint torques".into(), syms: tau_syms },
+                    Arg::Array {
+                        name: "tau".into(),
+                        doc: "joint torques".into(),
+                        syms: tau_syms,
+                    },
                 ]),
                 shape: Shape::Vector(n),
                 label: "qdd".into(),
-                stages: vec![stage],
+                stages,
                 exprs: x,
             });
         }

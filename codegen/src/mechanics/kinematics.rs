@@ -120,8 +120,19 @@ impl Kinematics {
             };
             let mut motions = Vec::new();
             let local = match &frame.transform {
-                Transform::Dh { convention, a, alpha, d, theta } => {
-                    let (a, al, d, th) = (low.expr(cx, a), low.expr(cx, alpha), low.expr(cx, d), low.expr(cx, theta));
+                Transform::Dh {
+                    convention,
+                    a,
+                    alpha,
+                    d,
+                    theta,
+                } => {
+                    let (a, al, d, th) = (
+                        low.expr(cx, a),
+                        low.expr(cx, alpha),
+                        low.expr(cx, d),
+                        low.expr(cx, theta),
+                    );
                     let (ct, st) = (cx.cos(th), cx.sin(th));
                     let (ca, sa) = (cx.cos(al), cx.sin(al));
                     let z = cx.zero();
@@ -162,7 +173,10 @@ impl Kinematics {
                     }
                     local
                 }
-                Transform::Pose { translation, rotation: rot } => {
+                Transform::Pose {
+                    translation,
+                    rotation: rot,
+                } => {
                     let t = low.vec3(cx, translation);
                     let r = rotation(cx, low, rot);
                     let local = Pose { r, p: t };
@@ -173,15 +187,28 @@ impl Kinematics {
                             let th = low.expr(cx, angle);
                             let rate = cx.diff(th, s);
                             if !cx.is_zero(rate) {
-                                let ax: Vec<Id> = axis.iter().map(|&v| cx.num(crate::sym::Num::from_input(v))).collect();
+                                let ax: Vec<Id> =
+                                    axis.iter().map(|&v| cx.num(crate::sym::Num::from_input(v))).collect();
                                 let axis = [cx.mul(ax[0], rate), cx.mul(ax[1], rate), cx.mul(ax[2], rate)];
                                 let ident = Pose::identity(cx);
-                                motions.push(Motion { coord: k, revolute: true, axis, ref_world: world, ref_to_frame: ident });
+                                motions.push(Motion {
+                                    coord: k,
+                                    revolute: true,
+                                    axis,
+                                    ref_world: world,
+                                    ref_to_frame: ident,
+                                });
                             }
                         }
                         let dt = [cx.diff(t[0], s), cx.diff(t[1], s), cx.diff(t[2], s)];
                         if dt.iter().any(|&x| !cx.is_zero(x)) {
-                            motions.push(Motion { coord: k, revolute: false, axis: dt, ref_world: parent_world, ref_to_frame: local });
+                            motions.push(Motion {
+                                coord: k,
+                                revolute: false,
+                                axis: dt,
+                                ref_world: parent_world,
+                                ref_to_frame: local,
+                            });
                         }
                     }
                     local
@@ -257,6 +284,8 @@ impl Kinematics {
     /// frame origin's position.
     pub fn position_jacobian(&self, cx: &mut Ctx, low: &Lowering, f: FrameId) -> Vec<Vec<Id>> {
         let p = self.world[f.0].p;
-        (0..3).map(|i| low.q.iter().map(|&s| cx.diff(p[i], s)).collect()).collect()
+        (0..3)
+            .map(|i| low.q.iter().map(|&s| cx.diff(p[i], s)).collect())
+            .collect()
     }
 }

@@ -54,7 +54,11 @@ pub fn mat_t_vec(cx: &mut Ctx, m: &Mat3, v: &Vec3) -> Vec3 {
 }
 
 pub fn transpose(m: &Mat3) -> Mat3 {
-    [[m[0][0], m[1][0], m[2][0]], [m[0][1], m[1][1], m[2][1]], [m[0][2], m[1][2], m[2][2]]]
+    [
+        [m[0][0], m[1][0], m[2][0]],
+        [m[0][1], m[1][1], m[2][1]],
+        [m[0][2], m[1][2], m[2][2]],
+    ]
 }
 
 pub fn mat_mul(cx: &mut Ctx, a: &Mat3, b: &Mat3) -> Mat3 {
@@ -99,7 +103,10 @@ pub fn rot_z(cx: &mut Ctx, c: Id, s: Id) -> Mat3 {
 
 impl Pose {
     pub fn identity(cx: &mut Ctx) -> Pose {
-        Pose { r: identity(cx), p: zero3(cx) }
+        Pose {
+            r: identity(cx),
+            p: zero3(cx),
+        }
     }
 
     /// `self * other`.

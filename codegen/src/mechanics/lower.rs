@@ -9,7 +9,13 @@ use model_dsl::{Expr, JointId, Model, Quantity};
 pub fn ident(name: &str) -> String {
     let mut s: String = name
         .chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
         .collect();
     if s.is_empty() || s.starts_with(|c: char| c.is_ascii_digit()) {
         s.insert(0, 'q');
@@ -44,7 +50,15 @@ impl<'m> Lowering<'m> {
             .iter()
             .map(|p| p.runtime.then(|| cx.symbol(&ident(&p.name))))
             .collect();
-        let mut low = Lowering { model, q, qd, qdd, q_names, param_syms, joint_value: Vec::new() };
+        let mut low = Lowering {
+            model,
+            q,
+            qd,
+            qdd,
+            q_names,
+            param_syms,
+            joint_value: Vec::new(),
+        };
         // independent joints first, then couplings (which mention only independent joints)
         let mut values: Vec<Option<Id>> = vec![None; model.joints.len()];
         for (k, j) in ind.iter().enumerate() {

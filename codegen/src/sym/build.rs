@@ -5,6 +5,9 @@
 //! - constant folding (exact for rationals), `x+0`, `x*1`, `x*0`, `x^1`, `x^0`;
 //! - flattening and canonical ordering of sums and products;
 //! - collecting like terms (`2x + 3x -> 5x`) and like factors (`x*x -> x^2`);
+//!   inside a sum, `c * (a + b)` is distributed (a sum with coefficient 1 is
+//!   flattened into its parent, so its multiples must be too, or `S - S`
+//!   would not cancel; the cost is linear);
 //! - `sin(-x) = -sin x`, `cos(-x) = cos x`, exact `sin`/`cos` at multiples
 //!   of pi/2 and shifts `sin(x + pi/2) = cos x`;
 //! - in sums: `a sin^2 x + a cos^2 x -> a` and the angle-addition pairs
@@ -22,10 +25,6 @@ type Factors = Vec<(Id, i32)>;
 
 /// A partner term and the replacement terms (coefficient, term or `None` for 1).
 type PairRewrite = (Id, Vec<(Num, Option<Id>)>);
-
-/// Inside a sum, `c * (a + b + ...)` with at most this many terms is
-/// distributed; larger shared sums stay shared (no swell).
-pub const DISTRIBUTE_MAX_TERMS: usize = 16;
 
 /// [`Ctx::mul_expand`] distributes only while the result has at most this
 /// many terms; beyond that it multiplies without expanding.
@@ -145,16 +144,14 @@ impl Ctx {
                 Node::Add(ch) => stack.extend(ch.iter().rev().copied()),
                 _ => {
                     let (c, m) = self.split_coef(t);
-                    // a numeric multiple of a small sum is distributed, so
-                    // that `x - (x + y)` collects to `-y`
+                    // a numeric multiple of a sum is distributed, so that
+                    // `x - (x + y)` collects to `-y`
                     if let Some(Node::Add(inner)) = m.map(|m| self.node(m).clone()) {
-                        if inner.len() <= DISTRIBUTE_MAX_TERMS {
-                            for &it in inner.iter().rev() {
-                                let scaled = self.scale(c, it);
-                                stack.push(scaled);
-                            }
-                            continue;
+                        for &it in inner.iter().rev() {
+                            let scaled = self.scale(c, it);
+                            stack.push(scaled);
                         }
+                        continue;
                     }
                     if let Some(m) = m {
                         let e = map.entry(m).or_insert(Num::ZERO);

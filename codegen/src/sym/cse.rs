@@ -128,14 +128,7 @@ impl Program {
             .collect()
     }
 
-    fn eval_inline(
-        &self,
-        ctx: &Ctx,
-        id: Id,
-        top: bool,
-        vals: &[f64],
-        env: &dyn Fn(super::arena::SymId) -> f64,
-    ) -> f64 {
+    fn eval_inline(&self, ctx: &Ctx, id: Id, top: bool, vals: &[f64], env: &dyn Fn(super::arena::SymId) -> f64) -> f64 {
         if !top {
             if let Some(i) = self.temp_of(id) {
                 return vals[i];

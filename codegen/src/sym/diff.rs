@@ -31,12 +31,7 @@ impl Ctx {
                         continue;
                     }
                     let mut fs: Vec<Id> = Vec::with_capacity(ch.len());
-                    fs.extend(
-                        ch.iter()
-                            .enumerate()
-                            .filter(|&(j, _)| j != i)
-                            .map(|(_, &c)| c),
-                    );
+                    fs.extend(ch.iter().enumerate().filter(|&(j, _)| j != i).map(|(_, &c)| c));
                     fs.push(di);
                     terms.push(self.product(&fs));
                 }

@@ -49,12 +49,7 @@ impl Ctx {
     }
 
     /// [`Ctx::subst`] over several roots sharing one memo table.
-    pub fn subst_many(
-        &mut self,
-        roots: &[Id],
-        map: &HashMap<SymId, Id>,
-        memo: &mut HashMap<Id, Id>,
-    ) -> Vec<Id> {
+    pub fn subst_many(&mut self, roots: &[Id], map: &HashMap<SymId, Id>, memo: &mut HashMap<Id, Id>) -> Vec<Id> {
         let order = self.reachable(roots);
         for id in order {
             if memo.contains_key(&id) {

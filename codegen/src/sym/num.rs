@@ -170,19 +170,16 @@ impl Num {
 
     pub fn add(self, o: Num) -> Num {
         match (self, o) {
-            (Num::Rat(a, b), Num::Rat(c, d)) => Num::rat(
-                a as i128 * d as i128 + c as i128 * b as i128,
-                b as i128 * d as i128,
-            ),
+            (Num::Rat(a, b), Num::Rat(c, d)) => {
+                Num::rat(a as i128 * d as i128 + c as i128 * b as i128, b as i128 * d as i128)
+            }
             _ => Num::float(self.to_f64() + o.to_f64()),
         }
     }
 
     pub fn mul(self, o: Num) -> Num {
         match (self, o) {
-            (Num::Rat(a, b), Num::Rat(c, d)) => {
-                Num::rat(a as i128 * c as i128, b as i128 * d as i128)
-            }
+            (Num::Rat(a, b), Num::Rat(c, d)) => Num::rat(a as i128 * c as i128, b as i128 * d as i128),
             _ => Num::float(self.to_f64() * o.to_f64()),
         }
     }

@@ -142,9 +142,7 @@ impl Ctx {
                 _ => return Err("`atan2` takes two arguments".into()),
             },
             s if s.len() == 2 && s.starts_with('S') => {
-                let n: u8 = s[1..]
-                    .parse()
-                    .map_err(|_| format!("unknown operator `{s}`"))?;
+                let n: u8 = s[1..].parse().map_err(|_| format!("unknown operator `{s}`"))?;
                 let a = one(args)?;
                 self.sphj(n, a)
             }

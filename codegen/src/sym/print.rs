@@ -84,11 +84,7 @@ impl Ctx {
             Node::Add(ch) => {
                 let mut out = String::new();
                 // constant last reads better: `a*x + b*y + 3`
-                let mut order: Vec<Id> = ch
-                    .iter()
-                    .copied()
-                    .filter(|&c| self.as_num(c).is_none())
-                    .collect();
+                let mut order: Vec<Id> = ch.iter().copied().filter(|&c| self.as_num(c).is_none()).collect();
                 order.extend(ch.iter().copied().filter(|&c| self.as_num(c).is_some()));
                 for (i, &t) in order.iter().enumerate() {
                     let (neg, body) = self.signed_term(t, name);
@@ -120,11 +116,7 @@ impl Ctx {
             Node::Cos(a) => (format!("cos({})", self.infix_with(*a, name)), Prec::Atom),
             Node::Sqrt(a) => (format!("sqrt({})", self.infix_with(*a, name)), Prec::Atom),
             Node::Atan2([y, x]) => (
-                format!(
-                    "atan2({}, {})",
-                    self.infix_with(*y, name),
-                    self.infix_with(*x, name)
-                ),
+                format!("atan2({}, {})", self.infix_with(*y, name), self.infix_with(*x, name)),
                 Prec::Atom,
             ),
             Node::Fn(s, a) => (

@@ -1,0 +1,484 @@
+//! The expression language of numeric fields: a recursive-descent parser.
+//!
+//! ```text
+//! expr    := term   (('+' | '-') term)*
+//! term    := unary  (('*' | '/') unary)*
+//! unary   := ('-' | '+') unary | atom
+//! atom    := number [unit] | identifier | '(' expr ')'
+//! number  := digits ['.' digits] [('e' | 'E') ['+' | '-'] digits]   (also `.5`, `5.`)
+//! ident   := [A-Za-z_][A-Za-z0-9_]*
+//! ```
+//!
+//! A unit (see [`crate::units::UNITS`]) binds to the number literal right
+//! before it. Spans are byte offsets into the expression string.
+
+use crate::units::{match_unit, Unit, UNITS};
+use std::ops::Range;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum BinOp {
+    Add,
+    Sub,
+    Mul,
+    Div,
+}
+
+/// A parsed expression, with spans into the expression string.
+#[derive(Debug, PartialEq)]
+pub enum Node {
+    Num {
+        value: f64,
+        unit: Option<&'static Unit>,
+        span: Range<usize>,
+    },
+    Ident {
+        name: String,
+        span: Range<usize>,
+    },
+    Neg {
+        inner: Box<Node>,
+        span: Range<usize>,
+    },
+    Bin {
+        op: BinOp,
+        lhs: Box<Node>,
+        rhs: Box<Node>,
+        span: Range<usize>,
+    },
+}
+
+impl Node {
+    pub fn span(&self) -> Range<usize> {
+        match self {
+            Node::Num { span, .. } | Node::Ident { span, .. } | Node::Neg { span, .. } | Node::Bin { span, .. } => {
+                span.clone()
+            }
+        }
+    }
+
+    /// A number without unit, possibly negated: the only form that takes
+    /// the field's default unit.
+    pub fn bare_literal(&self) -> Option<f64> {
+        match self {
+            Node::Num { value, unit: None, .. } => Some(*value),
+            Node::Neg { inner, .. } => inner.bare_literal().map(|v| -v),
+            _ => None,
+        }
+    }
+}
+
+/// A syntax error at `span` (offsets in the expression string).
+#[derive(Debug, PartialEq)]
+pub struct ParseError {
+    pub message: String,
+    pub label: String,
+    pub span: Range<usize>,
+    pub help: Option<String>,
+}
+
+fn err(message: impl Into<String>, label: impl Into<String>, span: Range<usize>) -> ParseError {
+    ParseError {
+        message: message.into(),
+        label: label.into(),
+        span,
+        help: None,
+    }
+}
+
+struct Parser<'a> {
+    s: &'a str,
+    pos: usize,
+    depth: usize,
+    ops: usize,
+}
+
+/// Most binary operators accepted in one expression (keeps trees shallow
+/// enough for the recursive passes that follow).
+const MAX_OPS: usize = 256;
+
+/// Deepest nesting of parentheses and unary signs accepted (keeps the
+/// recursive parser far away from the stack limit on hostile input).
+const MAX_DEPTH: usize = 64;
+
+/// Parse an expression string.
+pub fn parse(s: &str) -> Result<Node, ParseError> {
+    let mut p = Parser {
+        s,
+        pos: 0,
+        depth: 0,
+        ops: 0,
+    };
+    p.skip_ws();
+    if p.pos == s.len() {
+        return Err(ParseError {
+            help: Some(
+                "write a number (`0.05`), a number with a unit (`50 mm`) or an expression (`J11 + Phi2`)".into(),
+            ),
+            ..err("empty expression", "expected an expression here", 0..s.len())
+        });
+    }
+    let node = p.expr()?;
+    p.skip_ws();
+    if p.pos < s.len() {
+        let c = p.peek_char().unwrap_or(' ');
+        let span = p.pos..p.pos + c.len_utf8();
+        return Err(if c == ')' {
+            err("unmatched `)`", "no `(` opens this", span)
+        } else {
+            ParseError {
+                help: Some("expressions combine terms with `+`, `-`, `*` and `/`; write `2*A1`, not `2 A1`".into()),
+                ..err(
+                    format!("expected an operator, found `{}`", p.word_at(p.pos)),
+                    "expected `+`, `-`, `*`, `/` or the end here",
+                    span,
+                )
+            }
+        });
+    }
+    Ok(node)
+}
+
+impl Parser<'_> {
+    fn peek(&self) -> Option<u8> {
+        self.s.as_bytes().get(self.pos).copied()
+    }
+
+    fn peek_char(&self) -> Option<char> {
+        self.s[self.pos..].chars().next()
+    }
+
+    fn skip_ws(&mut self) {
+        while matches!(self.peek(), Some(b' ' | b'\t' | b'\n' | b'\r')) {
+            self.pos += 1;
+        }
+    }
+
+    /// The identifier-like word (or single char) at `at`, for messages.
+    fn word_at(&self, at: usize) -> &str {
+        let rest = &self.s[at..];
+        let n = rest
+            .char_indices()
+            .find(|(_, c)| !(c.is_alphanumeric() || *c == '_'))
+            .map(|(i, _)| i)
+            .unwrap_or(rest.len());
+        if n == 0 {
+            let c = rest.chars().next().map(|c| c.len_utf8()).unwrap_or(0);
+            &rest[..c]
+        } else {
+            &rest[..n]
+        }
+    }
+
+    fn count_op(&mut self) -> Result<(), ParseError> {
+        self.ops += 1;
+        if self.ops > MAX_OPS {
+            return Err(err(
+                "expression too long",
+                format!("more than {MAX_OPS} operators"),
+                self.pos - 1..self.pos,
+            ));
+        }
+        Ok(())
+    }
+
+    fn expr(&mut self) -> Result<Node, ParseError> {
+        let start = self.pos;
+        let mut lhs = self.term()?;
+        loop {
+            self.skip_ws();
+            let op = match self.peek() {
+                Some(b'+') => BinOp::Add,
+                Some(b'-') => BinOp::Sub,
+                _ => return Ok(lhs),
+            };
+            self.pos += 1;
+            self.count_op()?;
+            let rhs = self.term()?;
+            let span = start..rhs.span().end;
+            lhs = Node::Bin {
+                op,
+                lhs: Box::new(lhs),
+                rhs: Box::new(rhs),
+                span,
+            };
+        }
+    }
+
+    fn term(&mut self) -> Result<Node, ParseError> {
+        self.skip_ws();
+        let start = self.pos;
+        let mut lhs = self.unary()?;
+        loop {
+            self.skip_ws();
+            let op = match self.peek() {
+                Some(b'*') => BinOp::Mul,
+                Some(b'/') => BinOp::Div,
+                _ => return Ok(lhs),
+            };
+            self.pos += 1;
+            self.count_op()?;
+            let rhs = self.unary()?;
+            let span = start..rhs.span().end;
+            lhs = Node::Bin {
+                op,
+                lhs: Box::new(lhs),
+                rhs: Box::new(rhs),
+                span,
+            };
+        }
+    }
+
+    fn unary(&mut self) -> Result<Node, ParseError> {
+        self.skip_ws();
+        let start = self.pos;
+        self.depth += 1;
+        if self.depth > MAX_DEPTH {
+            return Err(err(
+                "expression nested too deeply",
+                "too many nested parentheses or signs",
+                start..start + 1,
+            ));
+        }
+        let r = self.unary_inner(start);
+        self.depth -= 1;
+        r
+    }
+
+    fn unary_inner(&mut self, start: usize) -> Result<Node, ParseError> {
+        match self.peek() {
+            Some(b'-') => {
+                self.pos += 1;
+                let inner = self.unary()?;
+                let span = start..inner.span().end;
+                Ok(Node::Neg {
+                    inner: Box::new(inner),
+                    span,
+                })
+            }
+            Some(b'+') => {
+                self.pos += 1;
+                self.unary()
+            }
+            _ => self.atom(),
+        }
+    }
+
+    fn atom(&mut self) -> Result<Node, ParseError> {
+        self.skip_ws();
+        let start = self.pos;
+        match self.peek() {
+            None => Err(err(
+                "unexpected end of expression",
+                "expected a number, a name or `(` here",
+                start..start,
+            )),
+            Some(b'(') => {
+                self.pos += 1;
+                let inner = self.expr()?;
+                self.skip_ws();
+                if self.peek() == Some(b')') {
+                    self.pos += 1;
+                    Ok(inner)
+                } else {
+                    Err(ParseError {
+                        help: None,
+                        ..err("unclosed `(`", "this `(` is never closed", start..start + 1)
+                    })
+                }
+            }
+            Some(c) if c.is_ascii_digit() || c == b'.' => self.number(),
+            Some(c) if c.is_ascii_alphabetic() || c == b'_' => {
+                while matches!(self.peek(), Some(c) if c.is_ascii_alphanumeric() || c == b'_') {
+                    self.pos += 1;
+                }
+                Ok(Node::Ident {
+                    name: self.s[start..self.pos].to_string(),
+                    span: start..self.pos,
+                })
+            }
+            Some(_) => {
+                let c = self.peek_char().unwrap_or(' ');
+                Err(err(
+                    format!("unexpected character `{c}`"),
+                    "expected a number, a name or `(` here",
+                    start..start + c.len_utf8(),
+                ))
+            }
+        }
+    }
+
+    fn digits(&mut self) -> usize {
+        let s = self.pos;
+        while matches!(self.peek(), Some(c) if c.is_ascii_digit()) {
+            self.pos += 1;
+        }
+        self.pos - s
+    }
+
+    fn number(&mut self) -> Result<Node, ParseError> {
+        let start = self.pos;
+        let mut n = self.digits();
+        if self.peek() == Some(b'.') {
+            self.pos += 1;
+            n += self.digits();
+        }
+        if n == 0 {
+            return Err(err("malformed number", "expected digits", start..self.pos));
+        }
+        // Exponent only when digits follow, so `2 e` is not half a number.
+        if matches!(self.peek(), Some(b'e' | b'E')) {
+            let b = self.s.as_bytes();
+            let mut k = self.pos + 1;
+            if matches!(b.get(k), Some(b'+' | b'-')) {
+                k += 1;
+            }
+            if matches!(b.get(k), Some(c) if c.is_ascii_digit()) {
+                self.pos = k;
+                self.digits();
+            }
+        }
+        let text = &self.s[start..self.pos];
+        let value: f64 = text
+            .parse()
+            .map_err(|_| err("malformed number", "not a number", start..self.pos))?;
+        if !value.is_finite() {
+            return Err(err(
+                format!("number `{text}` is too large"),
+                "not a finite number",
+                start..self.pos,
+            ));
+        }
+        let num_end = self.pos;
+        // An optional unit right after the literal.
+        let save = self.pos;
+        self.skip_ws();
+        let rest = &self.s[self.pos..];
+        if let Some((unit, len)) = match_unit(rest) {
+            self.pos += len;
+            return Ok(Node::Num {
+                value,
+                unit: Some(unit),
+                span: start..self.pos,
+            });
+        }
+        if matches!(self.peek(), Some(c) if c.is_ascii_alphabetic() || c == b'_') {
+            let word = self.word_at(self.pos).to_string();
+            let span = self.pos..self.pos + word.len();
+            let known = UNITS.iter().map(|u| u.name).collect::<Vec<_>>().join(", ");
+            let help = match crate::names::suggest(&word, UNITS.iter().map(|u| u.name)) {
+                Some(s) => format!("did you mean `{s}`? known units: {known}"),
+                None => format!("known units: {known}; to multiply by a name, write `{text}*{word}`"),
+            };
+            return Err(ParseError {
+                help: Some(help),
+                ..err(format!("unknown unit `{word}`"), "not a unit", span)
+            });
+        }
+        self.pos = save;
+        Ok(Node::Num {
+            value,
+            unit: None,
+            span: start..num_end,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn show(n: &Node) -> String {
+        match n {
+            Node::Num { value, unit: None, .. } => format!("{value}"),
+            Node::Num {
+                value, unit: Some(u), ..
+            } => format!("{value}[{}]", u.name),
+            Node::Ident { name, .. } => name.clone(),
+            Node::Neg { inner, .. } => format!("(-{})", show(inner)),
+            Node::Bin { op, lhs, rhs, .. } => {
+                let o = match op {
+                    BinOp::Add => "+",
+                    BinOp::Sub => "-",
+                    BinOp::Mul => "*",
+                    BinOp::Div => "/",
+                };
+                format!("({} {o} {})", show(lhs), show(rhs))
+            }
+        }
+    }
+
+    fn p(s: &str) -> String {
+        show(&parse(s).unwrap())
+    }
+
+    #[test]
+    fn precedence_and_associativity() {
+        assert_eq!(p("1 + 2 * 3"), "(1 + (2 * 3))");
+        assert_eq!(p("1 - 2 - 3"), "((1 - 2) - 3)");
+        assert_eq!(p("8 / 4 / 2"), "((8 / 4) / 2)");
+        assert_eq!(p("(1 + 2) * 3"), "((1 + 2) * 3)");
+        assert_eq!(p("-J41"), "(-J41)");
+        assert_eq!(p("--x"), "(-(-x))");
+        assert_eq!(p("+x"), "x");
+        assert_eq!(p("2*-x"), "(2 * (-x))");
+    }
+
+    #[test]
+    fn units_and_literals() {
+        assert_eq!(p("50 mm"), "50[mm]");
+        assert_eq!(p("50mm"), "50[mm]");
+        assert_eq!(p("J11/3 + 2 deg"), "((J11 / 3) + 2[deg])");
+        assert_eq!(p("0.3 kg m^2"), "0.3[kg*m^2]");
+        assert_eq!(p("1.5e-3 m"), "0.0015[m]");
+        assert_eq!(p(".5"), "0.5");
+        assert_eq!(p("5."), "5");
+        assert_eq!(p("pi/2"), "(pi / 2)");
+        assert_eq!(p("2*A1"), "(2 * A1)");
+        assert_eq!(p("2 m * m"), "(2[m] * m)");
+    }
+
+    #[test]
+    fn spans() {
+        let n = parse("J11 + Phi2").unwrap();
+        assert_eq!(n.span(), 0..10);
+        if let Node::Bin { rhs, .. } = n {
+            assert_eq!(rhs.span(), 6..10);
+        } else {
+            panic!("not a sum");
+        }
+        assert_eq!(parse("  -90 deg").unwrap().span(), 2..9);
+    }
+
+    #[test]
+    fn bare_literals() {
+        assert_eq!(parse("-90").unwrap().bare_literal(), Some(-90.0));
+        assert_eq!(parse("90 deg").unwrap().bare_literal(), None);
+        assert_eq!(parse("1 + 2").unwrap().bare_literal(), None);
+    }
+
+    #[test]
+    fn errors() {
+        let e = parse("50 mmm").unwrap_err();
+        assert_eq!(e.message, "unknown unit `mmm`");
+        assert_eq!(e.span, 3..6);
+        assert!(e.help.unwrap().contains("did you mean `mm`?"));
+        assert_eq!(parse("").unwrap_err().message, "empty expression");
+        assert_eq!(parse("1 +").unwrap_err().message, "unexpected end of expression");
+        assert_eq!(parse("(1 + 2").unwrap_err().message, "unclosed `(`");
+        assert_eq!(parse("1 + 2)").unwrap_err().message, "unmatched `)`");
+        assert_eq!(parse("x y").unwrap_err().span, 2..3);
+        assert_eq!(parse("1 $ 2").unwrap_err().message, "expected an operator, found `$`");
+        assert_eq!(parse("1e999").unwrap_err().label, "not a finite number");
+        assert_eq!(parse("é").unwrap_err().span, 0..2);
+        assert!(parse("2 A1").unwrap_err().help.unwrap().contains("`2*A1`"));
+        assert!(parse("50 mmm")
+            .unwrap_err()
+            .help
+            .unwrap()
+            .starts_with("did you mean `mm`?"));
+        let deep = format!("{}1{}", "(".repeat(10_000), ")".repeat(10_000));
+        assert_eq!(parse(&deep).unwrap_err().message, "expression nested too deeply");
+        assert!(parse(&"-".repeat(10_000)).is_err());
+        assert_eq!(parse(&"1+".repeat(1000)).unwrap_err().message, "expression too long");
+    }
+}

@@ -1,0 +1,181 @@
+//! The validation pass: raw file -> [`Model`], collecting every error.
+
+use crate::ctx::Ctx;
+use crate::diag::Diag;
+use crate::ir::{AngleUnit, Expr, LengthUnit, Model, Precision, Units};
+use crate::names::{did_you_mean, module_name, ModuleNameError};
+use crate::numeric::Field;
+use crate::raw::{Checked, RawFile, RawModel, Spanned};
+use crate::units::FieldKind;
+
+fn units(cx_diags: &mut Vec<Diag>, m: &RawModel) -> Units {
+    let mut u = Units {
+        length: LengthUnit::M,
+        angle: AngleUnit::Rad,
+    };
+    let Some(raw) = &m.units else { return u };
+    if let Some(l) = &raw.length {
+        match l.get_ref().as_str() {
+            "m" => u.length = LengthUnit::M,
+            "mm" => u.length = LengthUnit::Mm,
+            other => cx_diags.push(
+                Diag::new(format!("unknown default length unit `{other}`"))
+                    .at(l.span(), "expected \"m\" or \"mm\"")
+                    .help_opt(did_you_mean(other, ["m", "mm"])),
+            ),
+        }
+    }
+    if let Some(a) = &raw.angle {
+        match a.get_ref().as_str() {
+            "rad" => u.angle = AngleUnit::Rad,
+            "deg" => u.angle = AngleUnit::Deg,
+            other => cx_diags.push(
+                Diag::new(format!("unknown default angle unit `{other}`"))
+                    .at(a.span(), "expected \"deg\" or \"rad\"")
+                    .help_opt(did_you_mean(other, ["deg", "rad"])),
+            ),
+        }
+    }
+    u
+}
+
+fn precisions(cx: &mut Ctx, m: &RawModel) -> Vec<Precision> {
+    let Some(p) = &m.precisions else {
+        return vec![Precision::F32, Precision::F64];
+    };
+    if p.get_ref().is_empty() {
+        cx.push(
+            Diag::new("`precisions` is empty")
+                .at(p.span(), "no precision")
+                .help("list at least one of \"f32\", \"f64\" (or leave the key out for both)"),
+        );
+    }
+    let mut out = Vec::new();
+    for s in p.get_ref() {
+        let v = match s.get_ref().as_str() {
+            "f32" => Precision::F32,
+            "f64" => Precision::F64,
+            other => {
+                cx.push(
+                    Diag::new(format!("unknown precision `{other}`"))
+                        .at(s.span(), "expected \"f32\" or \"f64\"")
+                        .help_opt(did_you_mean(other, ["f32", "f64"])),
+                );
+                continue;
+            }
+        };
+        if out.contains(&v) {
+            cx.push(Diag::new(format!("precision `{}` is listed twice", s.get_ref())).at(s.span(), "listed again"));
+        } else {
+            out.push(v);
+        }
+    }
+    out
+}
+
+fn module(cx: &mut Ctx, name: &Spanned<String>) -> String {
+    match module_name(name.get_ref()) {
+        Ok(m) => m,
+        Err(e) => {
+            let (why, hint) = match e {
+                ModuleNameError::Empty => (
+                    "gives an empty module name".to_string(),
+                    "use letters, e.g. `name = \"my_robot\"`".to_string(),
+                ),
+                ModuleNameError::Keyword(k) => (
+                    format!("gives the module name `{k}`, a Rust keyword or a reserved crate name"),
+                    format!("e.g. `name = \"{k}_robot\"`"),
+                ),
+                ModuleNameError::StartsWithDigit(k) => (
+                    format!("gives the module name `{k}`, which starts with a digit"),
+                    format!("e.g. `name = \"robot_{k}\"`"),
+                ),
+            };
+            cx.push(
+                Diag::new(format!("model name `{}` {why}", name.get_ref()))
+                    .at(name.span(), "the generated module is named after this")
+                    .help(hint),
+            );
+            String::new()
+        }
+    }
+}
+
+fn gravity(cx: &mut Ctx, m: &RawModel) -> [Expr; 3] {
+    let default = [Expr::Num(0.0), Expr::Num(0.0), Expr::Num(-9.81)];
+    let Some(g) = &m.gravity else { return default };
+    match cx.const_vec3(g, Field::new("gravity", FieldKind::Acceleration)) {
+        Some((e, _)) => e,
+        None => default,
+    }
+}
+
+/// Whether any inertia or soft-segment mass is written in the file.
+fn mass_written(raw: &RawFile) -> bool {
+    let rows = raw.chain.iter().flatten().flat_map(|c| match c.get_ref() {
+        Checked::Ok(c) => c.rows.iter().collect::<Vec<_>>(),
+        Checked::Err(_) => Vec::new(),
+    });
+    let row_mass = rows.into_iter().any(|r| match r.get_ref() {
+        Checked::Ok(r) => r.inertia.is_some() || r.soft.as_ref().is_some_and(|s| s.get_ref().mass.is_some()),
+        Checked::Err(_) => false,
+    });
+    let frame_mass = raw.frame.iter().flatten().any(|f| match f.get_ref() {
+        Checked::Ok(f) => f.inertia.is_some() || f.soft.as_ref().is_some_and(|s| s.get_ref().mass.is_some()),
+        Checked::Err(_) => false,
+    });
+    row_mass || frame_mass || raw.inertia.as_ref().is_some_and(|e| !e.0.is_empty())
+}
+
+/// Validate a schema-clean file into a model, or return all errors.
+pub fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, Vec<Diag>> {
+    let Some(model) = &raw.model else {
+        return Err(vec![Diag::new("missing [model] table")
+            .at(0..src.len().min(1), "the file has no [model]")
+            .help("start the file with\n[model]\nname = \"my_robot\"")]);
+    };
+    let Checked::Ok(m) = model.get_ref() else {
+        // Schema errors are reported (and stop loading) before this pass.
+        return Err(vec![Diag::new("invalid [model] table").at(model.span(), "here")]);
+    };
+    let mut early = Vec::new();
+    let units = units(&mut early, m);
+    let mut cx = Ctx::new(src, units);
+    cx.diags = early;
+    let module = module(&mut cx, &m.name);
+    let precisions = precisions(&mut cx, m);
+    crate::params::lower(&mut cx, raw.params.as_ref());
+    let gravity = gravity(&mut cx, m);
+    let joints = crate::joints::lower(&mut cx, raw.joints.as_ref());
+    let chains = raw.chain.as_deref().unwrap_or(&[]);
+    let frames_raw = raw.frame.as_deref().unwrap_or(&[]);
+    if chains.is_empty() && frames_raw.is_empty() {
+        cx.push(
+            Diag::new("the model has no frames")
+                .at(m.name.span(), "this model")
+                .help("describe the robot with [[chain]] (DH rows) and/or [[frame]] tables"),
+        );
+    }
+    let (frames, ids) = crate::frames::lower(&mut cx, chains, frames_raw, raw.inertia.as_ref(), &joints);
+    let outs = raw.outputs.as_ref().and_then(|o| match o.get_ref() {
+        Checked::Ok(r) => Some(r),
+        Checked::Err(_) => None,
+    });
+    let outputs = crate::outputs::lower(&mut cx, outs, &ids, mass_written(raw));
+    if !cx.diags.is_empty() {
+        return Err(cx.diags);
+    }
+    Ok(Model {
+        name: m.name.get_ref().clone(),
+        module,
+        description: m.description.clone().unwrap_or_default(),
+        path: file_name.to_string(),
+        units,
+        params: cx.params,
+        joints,
+        frames,
+        gravity,
+        outputs,
+        precisions,
+    })
+}

@@ -1,0 +1,112 @@
+//! `[outputs]`: which functions to generate.
+
+use crate::ctx::Ctx;
+use crate::diag::Diag;
+use crate::ir::{FrameId, Outputs};
+use crate::names::did_you_mean;
+use crate::raw::{AllOrList, Name, RawOutputs};
+use std::collections::HashMap;
+
+pub const DYNAMICS: &[&str] = &[
+    "mass_matrix",
+    "coriolis",
+    "christoffel",
+    "gravity",
+    "inverse_dynamics",
+    "forward_dynamics",
+    "energy",
+];
+
+fn frames(cx: &mut Ctx, key: &str, list: &Option<Vec<Name>>, ids: &HashMap<String, Option<FrameId>>) -> Vec<FrameId> {
+    let mut out = Vec::new();
+    let mut seen: HashMap<&str, std::ops::Range<usize>> = HashMap::new();
+    for n in list.iter().flatten() {
+        let name = n.get_ref().as_str();
+        if let Some(prev) = seen.get(name) {
+            cx.push(
+                Diag::new(format!("frame `{name}` is listed twice in `{key}`"))
+                    .at(n.span(), "listed again")
+                    .also(prev.clone(), "first listed here"),
+            );
+            continue;
+        }
+        seen.insert(name, n.span());
+        match ids.get(name) {
+            Some(Some(id)) => out.push(*id),
+            Some(None) => {} // the frame has errors, already reported
+            None => {
+                let hint = did_you_mean(name, ids.keys().map(String::as_str));
+                cx.push(
+                    Diag::new(format!("unknown frame `{name}` in `{key}`"))
+                        .at(n.span(), "no frame has this name")
+                        .help(hint.unwrap_or_else(|| "list names of [[frame]]s or of chain rows' `frame`".into())),
+                );
+            }
+        }
+    }
+    out
+}
+
+pub fn lower(
+    cx: &mut Ctx,
+    raw: Option<&RawOutputs>,
+    ids: &HashMap<String, Option<FrameId>>,
+    mass_written: bool,
+) -> Outputs {
+    let mut o = Outputs::default();
+    let Some(r) = raw else { return o };
+    o.fk = frames(cx, "fk", &r.fk, ids);
+    o.jacobian = frames(cx, "jacobian", &r.jacobian, ids);
+    o.static_force = frames(cx, "static_force", &r.static_force, ids);
+    let Some(dy) = &r.dynamics else { return o };
+    let chosen: Vec<&str> = match dy.get_ref() {
+        AllOrList::All(s) if s == "all" => DYNAMICS.to_vec(),
+        AllOrList::All(s) => {
+            cx.push(
+                Diag::new(format!("`dynamics` must be \"all\" or a list, found `{s}`"))
+                    .at(dy.span(), "expected \"all\" or [..]")
+                    .help_opt(did_you_mean(s, DYNAMICS.iter().copied().chain(["all"])))
+                    .note(format!("dynamics outputs: {}", DYNAMICS.join(", "))),
+            );
+            return o;
+        }
+        AllOrList::List(items) => {
+            let mut v = Vec::new();
+            for it in items {
+                let name = it.get_ref().as_str();
+                if v.contains(&name) {
+                    cx.push(Diag::new(format!("`{name}` is listed twice in `dynamics`")).at(it.span(), "listed again"));
+                } else if DYNAMICS.contains(&name) {
+                    v.push(name);
+                } else {
+                    cx.push(
+                        Diag::new(format!("unknown dynamics output `{name}`"))
+                            .at(it.span(), "not a dynamics output")
+                            .help_opt(did_you_mean(name, DYNAMICS.iter().copied()))
+                            .note(format!("dynamics outputs: {}", DYNAMICS.join(", "))),
+                    );
+                }
+            }
+            v
+        }
+    };
+    for c in &chosen {
+        match *c {
+            "mass_matrix" => o.mass_matrix = true,
+            "coriolis" => o.coriolis = true,
+            "christoffel" => o.christoffel = true,
+            "gravity" => o.gravity = true,
+            "inverse_dynamics" => o.inverse_dynamics = true,
+            "forward_dynamics" => o.forward_dynamics = true,
+            _ => o.energy = true,
+        }
+    }
+    if !chosen.is_empty() && !mass_written {
+        cx.push(
+            Diag::new("dynamics outputs need inertial data, but no frame has any")
+                .at(dy.span(), "requested here")
+                .help("add `inertia = { mass = ..., com = [...], ixx = ..., iyy = ..., izz = ... }` to the moving frames, or remove `dynamics`"),
+        );
+    }
+    o
+}

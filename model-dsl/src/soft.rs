@@ -1,0 +1,282 @@
+//! Soft (piecewise-constant-curvature) segments.
+
+use crate::ctx::{Ctx, Sym};
+use crate::diag::Diag;
+use crate::ir::{Cable, Expr, JointId, JointKind, MassLumping, SoftEndFrame, SoftParametrisation, SoftSegment};
+use crate::joints::kind_name;
+use crate::names::did_you_mean;
+use crate::numeric::Field;
+use crate::raw::{Name, Num, RawSoft, Short, Spanned};
+use crate::units::FieldKind;
+
+/// A joint named by a soft segment: must exist, be independent and of `kind`.
+fn joint(
+    cx: &mut Ctx,
+    name: &Option<Name>,
+    key: &str,
+    kinds: &[JointKind],
+    joints: &[crate::ir::Joint],
+    required: bool,
+    soft_span: &std::ops::Range<usize>,
+) -> Result<Option<JointId>, ()> {
+    let Some(n) = name else {
+        if required {
+            cx.push(
+                Diag::new(format!("soft segment needs `{key}`"))
+                    .at(soft_span.clone(), format!("no `{key}`"))
+                    .help(format!("name the joint that holds it: `{key} = \"...\"`")),
+            );
+            return Err(());
+        }
+        return Ok(None);
+    };
+    match cx.syms.get(n.get_ref()).map(|s| s.0) {
+        Some(Sym::Joint(j)) => {
+            let jt = &joints[j.0];
+            if !kinds.contains(&jt.kind) {
+                let want: Vec<&str> = kinds.iter().map(|k| kind_name(*k)).collect();
+                cx.push(
+                    Diag::new(format!(
+                        "`{key}` needs a {} joint, `{}` is {}",
+                        want.join(" or "),
+                        jt.name,
+                        kind_name(jt.kind)
+                    ))
+                    .at(n.span(), "wrong joint kind"),
+                );
+                return Err(());
+            }
+            if jt.coupling.is_some() {
+                cx.push(
+                    Diag::new(format!("`{key}` must be an independent joint"))
+                        .at(n.span(), format!("`{}` has a coupling", jt.name))
+                        .help("soft-segment coordinates are generalized coordinates themselves"),
+                );
+                return Err(());
+            }
+            Ok(Some(j))
+        }
+        Some(Sym::Poisoned) => Err(()),
+        _ => {
+            let names = cx.joint_names.clone();
+            cx.push(
+                Diag::new(format!("unknown joint `{}`", n.get_ref()))
+                    .at(n.span(), "not a joint")
+                    .help_opt(did_you_mean(n.get_ref(), names.iter().map(String::as_str))),
+            );
+            Err(())
+        }
+    }
+}
+
+fn positive(cx: &mut Ctx, raw: &Num, name: &str, kind: FieldKind, strict: bool) -> Option<Expr> {
+    let (v, x) = cx.constant(raw, Field::new(name, kind))?;
+    if x < 0.0 || (strict && x == 0.0) {
+        let what = if strict { "> 0" } else { ">= 0" };
+        cx.push(
+            Diag::new(format!("`{name}` must be {what}"))
+                .at(v.span, format!("evaluates to {x}"))
+                .help(if strict {
+                    "lengths, radii, masses and material constants of a soft segment are positive"
+                } else {
+                    "stiffness and damping are not negative"
+                }),
+        );
+        return None;
+    }
+    Some(v.expr)
+}
+
+fn opt(cx: &mut Ctx, raw: &Option<Num>, name: &str, kind: FieldKind, strict: bool) -> Result<Option<Expr>, ()> {
+    match raw {
+        None => Ok(None),
+        Some(r) => positive(cx, r, name, kind, strict).map(Some).ok_or(()),
+    }
+}
+
+/// Lower a `soft = { ... }` table.
+pub fn lower(cx: &mut Ctx, raw: &Spanned<RawSoft>, joints: &[crate::ir::Joint]) -> Option<SoftSegment> {
+    let s = raw.get_ref();
+    let span = raw.span();
+    let mut ok = true;
+    let p = s.parametrisation.get_ref().as_str();
+    let parametrisation = match p {
+        "kappa_phi_l" => {
+            let k = joint(cx, &s.kappa, "kappa", &[JointKind::Curvature], joints, true, &span);
+            let f = joint(cx, &s.phi, "phi", &[JointKind::Revolute], joints, true, &span);
+            let l = joint(
+                cx,
+                &s.arc_length,
+                "arc_length",
+                &[JointKind::Prismatic],
+                joints,
+                false,
+                &span,
+            );
+            for (key, v) in [("dx", &s.dx), ("dy", &s.dy), ("dl", &s.dl)] {
+                if let Some(v) = v {
+                    cx.push(
+                        Diag::new(format!("`{key}` belongs to the `delta` parametrisation"))
+                            .at(v.span(), "not used by `kappa_phi_l`")
+                            .help("`kappa_phi_l` takes `kappa`, `phi` and optionally `arc_length`"),
+                    );
+                    ok = false;
+                }
+            }
+            match (k, f, l) {
+                (Ok(Some(kappa)), Ok(Some(phi)), Ok(length)) => {
+                    Some(SoftParametrisation::KappaPhiL { kappa, phi, length })
+                }
+                _ => None,
+            }
+        }
+        "delta" => {
+            let g = [JointKind::Generic];
+            let x = joint(cx, &s.dx, "dx", &g, joints, true, &span);
+            let y = joint(cx, &s.dy, "dy", &g, joints, true, &span);
+            let l = joint(
+                cx,
+                &s.dl,
+                "dl",
+                &[JointKind::Prismatic, JointKind::Generic],
+                joints,
+                false,
+                &span,
+            );
+            for (key, v) in [("kappa", &s.kappa), ("phi", &s.phi), ("arc_length", &s.arc_length)] {
+                if let Some(v) = v {
+                    cx.push(
+                        Diag::new(format!("`{key}` belongs to the `kappa_phi_l` parametrisation"))
+                            .at(v.span(), "not used by `delta`")
+                            .help("`delta` takes `dx`, `dy` and optionally `dl`"),
+                    );
+                    ok = false;
+                }
+            }
+            match (x, y, l) {
+                (Ok(Some(dx)), Ok(Some(dy)), Ok(dl)) => Some(SoftParametrisation::Delta { dx, dy, dl }),
+                _ => None,
+            }
+        }
+        other => {
+            cx.push(
+                Diag::new(format!("unknown parametrisation `{other}`"))
+                    .at(s.parametrisation.span(), "not a parametrisation")
+                    .help_opt(did_you_mean(other, ["kappa_phi_l", "delta"]))
+                    .note("parametrisations: kappa_phi_l, delta"),
+            );
+            None
+        }
+    };
+    let end_frame = match s.end_frame.get_ref().as_str() {
+        "arc" => Some(SoftEndFrame::Arc),
+        "no_twist" => Some(SoftEndFrame::NoTwist),
+        other => {
+            cx.push(
+                Diag::new(format!("unknown end frame `{other}`"))
+                    .at(s.end_frame.span(), "not an end frame")
+                    .help_opt(did_you_mean(other, ["arc", "no_twist"]))
+                    .note("end frames: arc, no_twist"),
+            );
+            None
+        }
+    };
+    let length = positive(cx, &s.length, "length", FieldKind::Length, true);
+    let mut cables = Vec::new();
+    for c in s.cables.iter().flatten() {
+        let c = c.get_ref();
+        let angle = cx.constant(&c.angle, Field::new("angle", FieldKind::Angle));
+        let radius = positive(cx, &c.radius, "radius", FieldKind::Length, true);
+        match (angle, radius) {
+            (Some((a, _)), Some(radius)) => cables.push(Cable { angle: a.expr, radius }),
+            _ => ok = false,
+        }
+    }
+    let disks = match &s.disks {
+        None => None,
+        Some(d) if *d.get_ref() >= 1 && *d.get_ref() <= 10_000 => Some(*d.get_ref() as u32),
+        Some(d) => {
+            cx.push(Diag::new("`disks` must be between 1 and 10000").at(d.span(), format!("disks = {}", d.get_ref())));
+            ok = false;
+            None
+        }
+    };
+    let bending = opt(
+        cx,
+        &s.bending_stiffness,
+        "bending_stiffness",
+        FieldKind::BendStiffness,
+        false,
+    );
+    let elong = opt(
+        cx,
+        &s.elongation_stiffness,
+        "elongation_stiffness",
+        FieldKind::LinStiffness,
+        false,
+    );
+    let damping = opt(cx, &s.damping, "damping", FieldKind::Any, false);
+    let mass = opt(cx, &s.mass, "mass", FieldKind::Mass, true);
+    let youngs = opt(cx, &s.youngs_modulus, "youngs_modulus", FieldKind::Pressure, true);
+    let second = opt(cx, &s.second_moment, "second_moment", FieldKind::SecondMoment, true);
+    let lumping = match &s.lumping {
+        None => Some(MassLumping::ChordMidpoint),
+        Some(l) => match l.get_ref() {
+            Short::Value(crate::raw::RawNum::Str(v)) if v == "chord_midpoint" => Some(MassLumping::ChordMidpoint),
+            Short::Value(crate::raw::RawNum::Str(v)) if v == "arc_centroid" => Some(MassLumping::ArcCentroid),
+            Short::Table(t) if *t.distributed.get_ref() >= 1 && *t.distributed.get_ref() <= 1000 => {
+                Some(MassLumping::Distributed(*t.distributed.get_ref() as u32))
+            }
+            Short::Table(t) => {
+                cx.push(
+                    Diag::new("`distributed` needs between 1 and 1000 quadrature points").at(
+                        t.distributed.span(),
+                        format!("distributed = {}", t.distributed.get_ref()),
+                    ),
+                );
+                None
+            }
+            Short::Value(v) => {
+                let found = match v {
+                    crate::raw::RawNum::Str(s) => format!("`{s}`"),
+                    _ => "a value of another type".into(),
+                };
+                let hint = match v {
+                    crate::raw::RawNum::Str(s) => did_you_mean(s, ["chord_midpoint", "arc_centroid"]),
+                    _ => None,
+                };
+                cx.push(
+                    Diag::new(format!("unknown lumping {found}"))
+                        .at(l.span(), "not a lumping")
+                        .help_opt(hint)
+                        .note("lumping: \"chord_midpoint\", \"arc_centroid\" or { distributed = N }"),
+                );
+                None
+            }
+        },
+    };
+    let (Some(parametrisation), Some(end_frame), Some(length), Some(lumping)) =
+        (parametrisation, end_frame, length, lumping)
+    else {
+        return None;
+    };
+    let (Ok(bending_stiffness), Ok(elongation_stiffness), Ok(damping), Ok(mass), Ok(youngs_modulus), Ok(second_moment)) =
+        (bending, elong, damping, mass, youngs, second)
+    else {
+        return None;
+    };
+    ok.then_some(SoftSegment {
+        parametrisation,
+        end_frame,
+        length,
+        cables,
+        disks,
+        bending_stiffness,
+        elongation_stiffness,
+        damping,
+        mass,
+        lumping,
+        youngs_modulus,
+        second_moment,
+    })
+}
