@@ -126,24 +126,19 @@ impl Kernel {
         let mut bound: Vec<(SymId, f64)> = Vec::new();
         for s in &self.stages {
             let ids: Vec<Id> = s.bindings.iter().map(|b| b.1).collect();
-            let look = |sym: SymId| {
-                bound
-                    .iter()
-                    .find(|b| b.0 == sym)
-                    .map(|b| b.1)
-                    .unwrap_or_else(|| env(sym))
-            };
-            let vals = cx.eval_many(&ids, &look);
-            let new: Vec<(SymId, f64)> = s.bindings.iter().map(|b| b.0).zip(vals).collect();
-            bound.extend(new);
+            let vals = cx.eval_many(&ids, &|sym| lookup(&bound, env, sym));
+            bound.extend(s.bindings.iter().map(|b| b.0).zip(vals));
         }
-        let look = |sym: SymId| {
-            bound
-                .iter()
-                .find(|b| b.0 == sym)
-                .map(|b| b.1)
-                .unwrap_or_else(|| env(sym))
-        };
+        let look = |sym: SymId| lookup(&bound, env, sym);
         cx.eval_many(&self.exprs, &look)
     }
+}
+
+/// A stage-bound value, else the caller's environment.
+fn lookup(bound: &[(SymId, f64)], env: &dyn Fn(SymId) -> f64, sym: SymId) -> f64 {
+    bound
+        .iter()
+        .find(|b| b.0 == sym)
+        .map(|b| b.1)
+        .unwrap_or_else(|| env(sym))
 }

@@ -22,7 +22,7 @@ use super::linalg::{self, Pose, Vec3};
 use super::lower::Lowering;
 use crate::derive::ArgSet;
 use crate::emit::kernel::{Arg, Kernel, Shape, Stage};
-use crate::sym::{Ctx, Id, Num, SymId};
+use crate::sym::{Ctx, Id, SymId};
 
 pub struct Dynamics {
     pub n: usize,
@@ -477,6 +477,5 @@ impl Dynamics {
                 exprs: vec![self.potential],
             });
         }
-        let _ = Num::ONE;
     }
 }

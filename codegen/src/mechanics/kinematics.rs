@@ -154,7 +154,7 @@ impl Kinematics {
                             (local, rw, Pose::identity(cx))
                         }
                     };
-                    for (k, &qk) in qs.iter().enumerate() {
+                    for k in 0..qs.len() {
                         let s = low.q[k];
                         for (val, revolute) in [(th, true), (d, false)] {
                             let rate = cx.diff(val, s);
@@ -169,7 +169,6 @@ impl Kinematics {
                                 });
                             }
                         }
-                        let _ = qk;
                     }
                     local
                 }
