@@ -3,11 +3,15 @@
 //! [`Kernel`] (arguments, shape, expressions, documentation).
 
 use crate::emit::kernel::{Arg, Kernel, Shape};
-use crate::mechanics::dynamics::Dynamics;
+use crate::mechanics::dynamics::{Chosen, Dynamics};
 use crate::mechanics::kinematics::{KinError, Kinematics};
+use crate::mechanics::linalg::Pose;
 use crate::mechanics::lower::{ident, Lowering};
+use crate::mechanics::rnea::Staged;
+use crate::mechanics::soft;
+use crate::mechanics::staged_kin;
 use crate::sym::{Ctx, Id, SymId};
-use model_dsl::{JointKind, Model};
+use model_dsl::{JointKind, Model, Transform};
 
 /// Everything derived for one model.
 pub struct Derived<'m> {
@@ -104,9 +108,14 @@ pub fn derive(model: &Model) -> Result<Derived<'_>, DeriveError> {
     let n = low.n();
     let mut kernels = Vec::new();
     let outs = &model.outputs;
+    // expanded products let trigonometric pairs cancel (axis-aligned twists);
+    // for general twists and soft segments they swell with every link, the
+    // link-by-link staged forms do not: each kernel takes the cheaper
     for &f in &outs.fk {
         let fname = &model.frames[f.0].name;
         let t = kin.transform(&mut cx, f);
+        let staged = staged_kin::transform(&mut cx, &low, &kin, f.0);
+        let (how, stages, exprs) = cheaper(&cx, t.iter().flatten().copied().collect(), staged);
         kernels.push(Kernel {
             name: format!("fk_{}", ident(fname)),
             summary: format!("Forward kinematics of frame `{fname}`: its pose in the base frame."),
@@ -114,18 +123,21 @@ pub fn derive(model: &Model) -> Result<Derived<'_>, DeriveError> {
                 "Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, \
                  position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`."
                     .into(),
+                how,
                 format!("`q`: {}", set.coord_doc),
             ],
             args: with_params(vec![set.q.clone()], &set),
             shape: Shape::Matrix(4, 4),
             label: format!("T_{}", ident(fname)),
-            stages: vec![],
-            exprs: t.iter().flatten().copied().collect(),
+            stages,
+            exprs,
         });
     }
     for &f in &outs.jacobian {
         let fname = &model.frames[f.0].name;
         let j = kin.geometric_jacobian(&mut cx, n, f);
+        let staged = staged_kin::geometric_jacobian(&mut cx, &low, &kin, n, f.0);
+        let (how, stages, exprs) = cheaper(&cx, j.iter().flatten().copied().collect(), staged);
         kernels.push(Kernel {
             name: format!("jacobian_{}", ident(fname)),
             summary: format!("Geometric Jacobian of frame `{fname}`'s origin, in the base frame."),
@@ -135,18 +147,22 @@ pub fn derive(model: &Model) -> Result<Derived<'_>, DeriveError> {
                      frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame \
                      coordinates; column `k` belongs to `q[k]`."
                 ),
+                how,
                 format!("`q`: {}", set.coord_doc),
             ],
             args: with_params(vec![set.q.clone()], &set),
             shape: Shape::Matrix(6, n),
             label: format!("J_{}", ident(fname)),
-            stages: vec![],
-            exprs: j.iter().flatten().copied().collect(),
+            stages,
+            exprs,
         });
     }
     for &f in &outs.static_force {
         let fname = &model.frames[f.0].name;
         let j = kin.geometric_jacobian(&mut cx, n, f);
+        let staged = staged_kin::geometric_jacobian(&mut cx, &low, &kin, n, f.0);
+        let (how, stages, jflat) = cheaper(&cx, j.iter().flatten().copied().collect(), staged);
+        let j: Vec<&[Id]> = jflat.chunks(n.max(1)).collect();
         let w: Vec<SymId> = ["fx", "fy", "fz", "mx", "my", "mz"]
             .iter()
             .map(|s| cx.symbol(&format!("w_{s}")))
@@ -165,6 +181,7 @@ pub fn derive(model: &Model) -> Result<Derived<'_>, DeriveError> {
                 "`wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in \
                  base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates)."
                     .into(),
+                how,
                 format!("`q`: {}", set.coord_doc),
             ],
             args: with_params(
@@ -180,10 +197,11 @@ pub fn derive(model: &Model) -> Result<Derived<'_>, DeriveError> {
             ),
             shape: Shape::Vector(n),
             label: format!("tau_{}", ident(fname)),
-            stages: vec![],
+            stages,
             exprs: tau,
         });
     }
+    soft_kernels(&mut cx, &low, &kin, &set, &mut kernels);
     let wants_dynamics = outs.mass_matrix
         || outs.coriolis
         || outs.christoffel
@@ -192,7 +210,8 @@ pub fn derive(model: &Model) -> Result<Derived<'_>, DeriveError> {
         || outs.forward_dynamics
         || outs.energy;
     if wants_dynamics {
-        let dynamics = Dynamics::derive(&mut cx, &low, &kin);
+        let extra = soft::extra_dynamics(&mut cx, &low, &kin);
+        let dynamics = Dynamics::derive_with(&mut cx, &low, &kin, &extra);
         dynamics.kernels(&mut cx, &low, &set, &mut kernels);
     }
     Ok(Derived { cx, low, kernels })
@@ -201,5 +220,370 @@ pub fn derive(model: &Model) -> Result<Derived<'_>, DeriveError> {
 impl ArgSet {
     pub fn with_params(&self, args: Vec<Arg>) -> Vec<Arg> {
         with_params(args, self)
+    }
+}
+
+/// For every soft frame listed in `fk`: its backbone shape `shape_<frame>(q, s)`
+/// and, when it has cables, `cable_lengths_<frame>(q)`.
+fn soft_kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgSet, kernels: &mut Vec<Kernel>) {
+    let model = low.model;
+    for &f in &model.outputs.fk {
+        let frame = &model.frames[f.0];
+        let Transform::Soft(seg) = &frame.transform else {
+            continue;
+        };
+        let fname = ident(&frame.name);
+        let s_sym = cx.symbol("s_arc");
+        let s = cx.sym_expr(s_sym);
+        let piece = soft::arc_pose(cx, low, seg, Some(s));
+        let parent = match kin.parent[f.0] {
+            Some(p) => kin.world[p],
+            None => Pose::identity(cx),
+        };
+        let p = parent.point(cx, &piece.p);
+        kernels.push(Kernel {
+            name: format!("shape_{fname}"),
+            summary: format!(
+                "Backbone of soft segment `{}`: the point at arc length `s` from its base.",
+                frame.name
+            ),
+            doc: vec![
+                "`arc = [s]`: arc length (m) from the segment's base, `0 <= s <= l` with `l` the current length \
+                 (constant curvature along the segment, so `s = l` is the frame origin of `fk`). Returns the \
+                 position (m) in the base frame. Finite and smooth at zero curvature."
+                    .into(),
+                format!("`q`: {}", set.coord_doc),
+            ],
+            args: set.with_params(vec![
+                set.q.clone(),
+                Arg::Array {
+                    name: "arc".into(),
+                    doc: "arc length".into(),
+                    syms: vec![s_sym],
+                },
+            ]),
+            shape: Shape::Vector(3),
+            label: format!("p_{fname}"),
+            stages: vec![],
+            exprs: p.to_vec(),
+        });
+        if seg.cables.is_empty() {
+            continue;
+        }
+        if let Some(k) = cable_inverse_kernel(cx, low, &frame.name, seg) {
+            kernels.push(k);
+        }
+        // a cable ending at this segment runs through every soft ancestor
+        let path: Vec<(&str, &model_dsl::SoftSegment)> = kin
+            .path(f.0)
+            .into_iter()
+            .filter_map(|k| match &model.frames[k].transform {
+                Transform::Soft(sk) => Some((model.frames[k].name.as_str(), sk)),
+                _ => None,
+            })
+            .collect();
+        let names: Vec<String> = path.iter().map(|(n, _)| format!("`{n}`")).collect();
+        let lens: Vec<Id> = seg
+            .cables
+            .iter()
+            .map(|c| {
+                let parts: Vec<Id> = path.iter().map(|(_, sk)| soft::cable_length(cx, low, sk, c)).collect();
+                cx.sum(&parts)
+            })
+            .collect();
+        let m = lens.len();
+        let n = low.n();
+        let rates: Vec<Id> = lens
+            .iter()
+            .flat_map(|&e| low.q.iter().map(move |&s| (e, s)))
+            .map(|(e, s)| cx.diff(e, s))
+            .collect();
+        kernels.push(cable_step_kernel(cx, low, kin, set, f.0, &frame.name, &rates, m));
+        kernels.push(Kernel {
+            name: format!("cable_jacobian_{fname}"),
+            summary: format!(
+                "Actuator Jacobian of the {m} cables that end at soft segment `{}`: `dl_i/dq_k`.",
+                frame.name
+            ),
+            doc: vec![
+                format!(
+                    "Returns `L` ({m} x {n}, row-major): row `i` is the gradient of cable `i`'s length (as in \
+                     `cable_lengths_{fname}`) with respect to `q`; `l_dot = L q_dot`. Finite and smooth at zero \
+                     curvature (the inverse map's Jacobian is not: `kappa = 0` is a branch point of it)."
+                ),
+                format!("`q`: {}", set.coord_doc),
+            ],
+            args: set.with_params(vec![set.q.clone()]),
+            shape: Shape::Matrix(m, n),
+            label: format!("L_{fname}"),
+            stages: vec![],
+            exprs: rates,
+        });
+        kernels.push(Kernel {
+            name: format!("cable_lengths_{fname}"),
+            summary: format!(
+                "Lengths of the {m} cables that end at soft segment `{}`, summed over the segments they run through.",
+                frame.name
+            ),
+            doc: vec![
+                format!(
+                    "Returns the cable lengths (m), in the order the model file lists them. Each cable at angle \
+                     `beta` and radius `r` runs through {} at the same `beta`, `r` (measured in each segment's base \
+                     frame: cables routed parallel to the backbone, no twist). Per segment, continuous model \
+                     `l_c = l - theta r cos(beta - phi)`; with `n` disks `l_c = 2 n (1/kappa - r cos(beta - phi)) \
+                     sin(theta / 2n)` (chords between disks). Finite at zero curvature.",
+                    names.join(", ")
+                ),
+                format!("`q`: {}", set.coord_doc),
+            ],
+            args: set.with_params(vec![set.q.clone()]),
+            shape: Shape::Vector(m),
+            label: format!("l_{fname}"),
+            stages: vec![],
+            exprs: lens,
+        });
+    }
+}
+
+/// Seed 001's three-cable inverse map for a `kappa_phi_l` segment with three
+/// cables of equal radius `d` at `beta_1`, `beta_1 + 120 deg`, `beta_1 + 240 deg`
+/// (continuous model), from this segment's own cable lengths:
+/// `l = (l1 + l2 + l3)/3`,
+/// `kappa = 2 sqrt(((l1 - l2)^2 + (l1 - l3)^2 + (l2 - l3)^2)/2) / (d (l1 + l2 + l3))`
+/// (the seed's `l1^2 + l2^2 + l3^2 - l1 l2 - l1 l3 - l2 l3`, written as a sum
+/// of squares so rounding cannot make it negative),
+/// `phi = atan2(sqrt(3) (l2 + l3 - 2 l1), 3 (l2 - l3)) + beta_1 - 90 deg`
+/// (the seed's formula assumes cable 1 at 90 deg; atan2 keeps the quadrant).
+/// `None` when the segment does not have that layout.
+fn cable_inverse_kernel(cx: &mut Ctx, low: &Lowering, name: &str, seg: &model_dsl::SoftSegment) -> Option<Kernel> {
+    let model = low.model;
+    if !matches!(seg.parametrisation, model_dsl::SoftParametrisation::KappaPhiL { .. })
+        || seg.cables.len() != 3
+        || seg.disks.is_some()
+    {
+        return None;
+    }
+    let betas: Vec<f64> = seg.cables.iter().map(|c| c.angle.eval_const(model)).collect();
+    let radii: Vec<f64> = seg.cables.iter().map(|c| c.radius.eval_const(model)).collect();
+    let tau = std::f64::consts::TAU;
+    let spaced = (1..3).all(|i| {
+        let d = (betas[i] - betas[0] - i as f64 * tau / 3.0).rem_euclid(tau);
+        d.min(tau - d) < 1e-9
+    });
+    if !spaced || (radii[1] - radii[0]).abs() > 1e-12 * radii[0] || (radii[2] - radii[0]).abs() > 1e-12 * radii[0] {
+        return None;
+    }
+    let syms: Vec<SymId> = (1..=3).map(|i| cx.symbol(&format!("l{i}_cable"))).collect();
+    let l: Vec<Id> = syms.iter().map(|&s| cx.sym_expr(s)).collect();
+    let d = low.expr(cx, &seg.cables[0].radius);
+    let beta1 = low.expr(cx, &seg.cables[0].angle);
+    let sum = cx.sum(&l);
+    let third = cx.rat(1, 3);
+    let mean = cx.mul(third, sum);
+    let sq = |cx: &mut Ctx, a: Id, b: Id| {
+        let diff = cx.sub(a, b);
+        cx.powi(diff, 2)
+    };
+    let s12 = sq(cx, l[0], l[1]);
+    let s13 = sq(cx, l[0], l[2]);
+    let s23 = sq(cx, l[1], l[2]);
+    let ss = cx.sum(&[s12, s13, s23]);
+    let half = cx.rat(1, 2);
+    let inner = cx.mul(half, ss);
+    let root = cx.sqrt(inner);
+    let two = cx.int(2);
+    let num = cx.mul(two, root);
+    let den = cx.mul(d, sum);
+    let kappa = cx.div(num, den);
+    let three = cx.int(3);
+    let r3 = cx.sqrt(three);
+    let two_l1 = cx.mul(two, l[0]);
+    let a = cx.sum(&[l[1], l[2]]);
+    let a = cx.sub(a, two_l1);
+    let y = cx.mul(r3, a);
+    let b = cx.sub(l[1], l[2]);
+    let x = cx.mul(three, b);
+    let at = cx.atan2(y, x);
+    let pi = cx.pi();
+    let quarter = cx.rat(-1, 2);
+    let off = cx.mul(quarter, pi);
+    let phi = cx.sum(&[at, beta1, off]);
+    let fname = ident(name);
+    Some(Kernel {
+        name: format!("cable_inverse_{fname}"),
+        summary: format!(
+            "Configuration `[kappa, phi, l]` of soft segment `{name}` from its three cable lengths (seed 001's inverse map)."
+        ),
+        doc: vec![
+            "`lengths`: this segment's own share of the three cable lengths (m), in file order (for a distal \
+             segment subtract the proximal segments' shares first). Cables of equal radius `d` at `beta_1`, \
+             `beta_1 + 120 deg`, `beta_1 + 240 deg`, continuous model: `l = (l1 + l2 + l3)/3`, \
+             `kappa = 2 sqrt(((l1-l2)^2 + (l1-l3)^2 + (l2-l3)^2)/2) / (d (l1 + l2 + l3))`, \
+             `phi = atan2(sqrt(3) (l2 + l3 - 2 l1), 3 (l2 - l3)) + beta_1 - 90 deg`."
+                .into(),
+            "Returns `kappa >= 0` (1/m), `phi` (rad; a bend with negative kappa comes back as `(-kappa, phi + pi)`) \
+             and the arc length `l` (m). Straight (equal lengths): `kappa = 0`, `phi = beta_1 - 90 deg`."
+                .into(),
+        ],
+        args: vec![Arg::Array {
+            name: "lengths".into(),
+            doc: "cable lengths".into(),
+            syms,
+        }],
+        shape: Shape::Vector(3),
+        label: format!("c_{fname}"),
+        stages: vec![],
+        exprs: vec![kappa, phi, mean],
+    })
+}
+
+/// The expanded form of a kernel's outputs, or the staged one (world poses
+/// bound link by link, [`staged_kin`]) when `allow_staged` and it needs fewer
+/// operations after CSE.
+fn cheaper(cx: &Ctx, exprs: Vec<Id>, staged: Staged) -> (String, Vec<crate::emit::kernel::Stage>, Vec<Id>) {
+    let expanded = Staged {
+        stages: vec![],
+        tau: exprs,
+    };
+    let c = Chosen::cheaper(cx, staged, expanded)
+        .named("link-by-link products of the frame transforms", "the expanded products");
+    let how = c.doc("Computed");
+    (how, c.value.stages, c.value.tau)
+}
+
+/// Seed 001's inverse step `Delta l = J^+ Delta p` for the cables ending at
+/// soft frame `f`, as a damped-least-squares step in the coordinates:
+/// `Delta q = J_v^T (J_v J_v^T + lambda^2 I)^-1 Delta p` (`J_v`: the 3 x n
+/// position Jacobian of the frame origin), `Delta l = L Delta q` (`L`: the
+/// actuator Jacobian `dl/dq`). Staged: `J_v` and `L` entries, then the 3 x 3
+/// matrix `A = J_v J_v^T + lambda^2 I`, then `A^-1 Delta p` by the adjugate.
+#[allow(clippy::too_many_arguments)]
+fn cable_step_kernel(
+    cx: &mut Ctx,
+    low: &Lowering,
+    kin: &Kinematics,
+    set: &ArgSet,
+    f: usize,
+    name: &str,
+    rates: &[Id],
+    m: usize,
+) -> Kernel {
+    let n = low.n();
+    let fname = ident(name);
+    let j = kin.geometric_jacobian(cx, n, model_dsl::FrameId(f));
+    let staged = staged_kin::geometric_jacobian(cx, low, kin, n, f);
+    let (_, mut stages, exprs) = cheaper(cx, j.iter().flatten().copied().collect(), staged);
+    // stage: J_v (3 x n) and L (m x n) entries
+    let mut bind = Vec::new();
+    let mut jv = vec![vec![cx.zero(); n]; 3];
+    for r in 0..3 {
+        for c in 0..n {
+            let sym = cx.symbol(&format!("jv_{r}_{c}"));
+            bind.push((sym, exprs[r * n + c]));
+            jv[r][c] = cx.sym_expr(sym);
+        }
+    }
+    let mut lq = vec![vec![cx.zero(); n]; m];
+    for r in 0..m {
+        for c in 0..n {
+            let sym = cx.symbol(&format!("lq_{r}_{c}"));
+            bind.push((sym, rates[r * n + c]));
+            lq[r][c] = cx.sym_expr(sym);
+        }
+    }
+    stages.push(crate::emit::kernel::Stage { bindings: bind });
+    let dp_syms: Vec<SymId> = ["x", "y", "z"].iter().map(|a| cx.symbol(&format!("dp_{a}"))).collect();
+    let dp: Vec<Id> = dp_syms.iter().map(|&s| cx.sym_expr(s)).collect();
+    let lam_sym = cx.symbol("lambda_dls");
+    let lam = cx.sym_expr(lam_sym);
+    let lam2 = cx.powi(lam, 2);
+    // stage: A = J_v J_v^T + lambda^2 I (symmetric)
+    let mut bind = Vec::new();
+    let mut a = [[cx.zero(); 3]; 3];
+    for r in 0..3 {
+        for c in r..3 {
+            let mut terms: Vec<Id> = (0..n).map(|k| cx.mul(jv[r][k], jv[c][k])).collect();
+            if r == c {
+                terms.push(lam2);
+            }
+            let e = cx.sum(&terms);
+            let sym = cx.symbol(&format!("a_{r}{c}"));
+            bind.push((sym, e));
+            a[r][c] = cx.sym_expr(sym);
+            a[c][r] = a[r][c];
+        }
+    }
+    stages.push(crate::emit::kernel::Stage { bindings: bind });
+    // y = A^-1 dp = adj(A) dp / det A
+    let cof = |cx: &mut Ctx, r: usize, c: usize| {
+        let (r1, r2) = ((r + 1) % 3, (r + 2) % 3);
+        let (c1, c2) = ((c + 1) % 3, (c + 2) % 3);
+        let x = cx.mul(a[r1][c1], a[r2][c2]);
+        let y = cx.mul(a[r1][c2], a[r2][c1]);
+        cx.sub(x, y)
+    };
+    let mut adj = [[cx.zero(); 3]; 3];
+    for r in 0..3 {
+        for c in 0..3 {
+            adj[c][r] = cof(cx, r, c);
+        }
+    }
+    let det_terms: Vec<Id> = (0..3).map(|c| cx.mul(a[0][c], adj[c][0])).collect();
+    let det = cx.sum(&det_terms);
+    let inv_det = cx.powi(det, -1);
+    let y: Vec<Id> = (0..3)
+        .map(|r| {
+            let t: Vec<Id> = (0..3).map(|c| cx.mul(adj[r][c], dp[c])).collect();
+            let s = cx.sum(&t);
+            cx.mul(s, inv_det)
+        })
+        .collect();
+    let dq: Vec<Id> = (0..n)
+        .map(|k| {
+            let t: Vec<Id> = (0..3).map(|r| cx.mul(jv[r][k], y[r])).collect();
+            cx.sum(&t)
+        })
+        .collect();
+    let dl: Vec<Id> = (0..m)
+        .map(|i| {
+            let t: Vec<Id> = (0..n).map(|k| cx.mul(lq[i][k], dq[k])).collect();
+            cx.sum(&t)
+        })
+        .collect();
+    Kernel {
+        name: format!("cable_step_{fname}"),
+        summary: format!(
+            "Damped-least-squares cable step for soft segment `{name}`: the cable length changes that move its \
+             frame origin by `dp`."
+        ),
+        doc: vec![
+            "`dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping \
+             (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the plain \
+             pseudo-inverse and divides by zero where the position Jacobian loses rank)."
+                .into(),
+            format!(
+                "Returns `Delta l` ({m} cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with \
+                 `J` the 3 x {n} position Jacobian of the frame origin, then `Delta l = L Delta q` with \
+                 `L = cable_jacobian_{fname}(q)` (seed 001's `Delta l = J^+ Delta p`, taken in the coordinates)."
+            ),
+            format!("`q`: {}", set.coord_doc),
+        ],
+        args: set.with_params(vec![
+            set.q.clone(),
+            Arg::Array {
+                name: "dp".into(),
+                doc: "displacement".into(),
+                syms: dp_syms,
+            },
+            Arg::Array {
+                name: "lambda".into(),
+                doc: "damping".into(),
+                syms: vec![lam_sym],
+            },
+        ]),
+        shape: Shape::Vector(m),
+        label: format!("dl_{fname}"),
+        stages,
+        exprs: dl,
     }
 }

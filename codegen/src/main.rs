@@ -60,6 +60,10 @@ enum Cmd {
         /// Wrench [fx, fy, fz, mx, my, mz] for static_force outputs.
         #[arg(long, value_delimiter = ',', allow_hyphen_values = true)]
         wrench: Vec<f64>,
+        /// Any other array argument of the output, as `name=v1,v2,...`
+        /// (repeatable), e.g. `--arg arc=0.05` for `shape_*`, `--arg lengths=...`.
+        #[arg(long = "arg", allow_hyphen_values = true)]
+        extra: Vec<String>,
         /// Print JSON instead of text.
         #[arg(long)]
         json: bool,
@@ -174,6 +178,21 @@ fn main() -> ExitCode {
                         );
                     }
                     println!("derivation {:?}, total generation {:?}", o.derive_time, o.total_time);
+                    // which formulation each kernel uses, with the other's count
+                    if let Ok(m) = model_dsl::load_str(&model.display().to_string(), &src) {
+                        if let Ok(d) = generate::derive_model(&m, &model.display().to_string()) {
+                            let mut header = false;
+                            for k in &d.kernels {
+                                for line in k.doc.iter().filter(|l| l.contains(" ops for this part")) {
+                                    if !header {
+                                        println!("formulations (both counted, the cheaper emitted):");
+                                        header = true;
+                                    }
+                                    println!("  {}: {line}", k.name);
+                                }
+                            }
+                        }
+                    }
                     ExitCode::SUCCESS
                 }
                 Err(e) => fail(&[e]),
@@ -188,6 +207,7 @@ fn main() -> ExitCode {
             qdd,
             tau,
             wrench,
+            extra,
             json,
         } => {
             let (m, _src) = match generate::load(&model) {
@@ -210,13 +230,29 @@ fn main() -> ExitCode {
                 eprintln!("  = help: available outputs: {}", names.join(", "));
                 return ExitCode::from(64);
             };
-            let given = [
+            let mut named: Vec<(String, Vec<f64>)> = Vec::new();
+            for e in &extra {
+                let parsed = e.split_once('=').and_then(|(n, v)| {
+                    let vals: Result<Vec<f64>, _> = v.split(',').map(|x| x.trim().parse::<f64>()).collect();
+                    vals.ok().map(|vals| (n.trim().to_string(), vals))
+                });
+                match parsed {
+                    Some(x) => named.push(x),
+                    None => {
+                        eprintln!("error: cannot read `--arg {e}`");
+                        eprintln!("  = help: write `--arg name=v1,v2,...` with numbers, e.g. `--arg arc=0.05`");
+                        return ExitCode::from(64);
+                    }
+                }
+            }
+            let mut given: Vec<(&str, &Vec<f64>)> = vec![
                 ("q", &q),
                 ("qd", &qd),
                 ("qdd", &qdd),
                 ("tau", &tau),
                 ("wrench", &wrench),
             ];
+            given.extend(named.iter().map(|(n, v)| (n.as_str(), v)));
             let mut env: Vec<(codegen::sym::SymId, f64)> = Vec::new();
             for a in &k.args {
                 match a {
@@ -227,8 +263,13 @@ fn main() -> ExitCode {
                             .map(|g| g.1.clone())
                             .unwrap_or_default();
                         if vals.len() != syms.len() {
+                            let flag = if ["q", "qd", "qdd", "tau", "wrench"].contains(&name.as_str()) {
+                                format!("--{name}")
+                            } else {
+                                format!("--arg {name}=...")
+                            };
                             eprintln!(
-                                "error: `{}` needs --{name} with {} comma-separated values, got {}",
+                                "error: `{}` needs {flag} with {} comma-separated values, got {}",
                                 k.name,
                                 syms.len(),
                                 vals.len()

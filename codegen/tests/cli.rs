@@ -65,14 +65,17 @@ fn generate_twice_is_byte_identical_and_second_run_writes_nothing() {
         .unwrap();
     assert!(out2.status.success());
     assert!(String::from_utf8_lossy(&out2.stdout).contains("0 file(s) changed"));
-    assert_eq!(first, walk(&dir));
+    assert!(
+        first == walk(&dir),
+        "the second run produced different bytes (nondeterminism)"
+    );
     // and identical to the committed crate
     for (p, bytes) in &first {
         let rel = p.strip_prefix(&dir).unwrap();
-        assert_eq!(
-            &std::fs::read(root().join("generated").join(rel)).unwrap(),
-            bytes,
-            "{}",
+        let committed = std::fs::read(root().join("generated").join(rel)).unwrap_or_default();
+        assert!(
+            &committed == bytes,
+            "{} differs from the committed file (regenerate with `cargo run -p codegen --bin modelc -- generate models/`)",
             rel.display()
         );
     }
@@ -122,4 +125,37 @@ fn walk(d: &Path) -> Vec<(PathBuf, Vec<u8>)> {
     }
     v.sort();
     v
+}
+
+/// The hand check of a PCC segment (kappa = 10 1/m, phi = 30 deg,
+/// arc length 0.1 m): tip at (0.039811, 0.022985, 0.084147) m, i.e.
+/// `p = [cos phi (1 - cos kl)/k, sin phi (1 - cos kl)/k, sin(kl)/k]`,
+/// evaluated here from that formula, through `--arg` for the arc length.
+#[test]
+fn eval_takes_named_array_arguments() {
+    let out = modelc()
+        .args(["eval", "models/soft_needle_1.toml", "--output", "shape_needle", "--json"])
+        .args(["--q", "10,0.5235987755982988", "--arg", "arc=0.1"])
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let (k, phi, l) = (10.0f64, 30f64.to_radians(), 0.1f64);
+    let want = [
+        phi.cos() * (1.0 - (k * l).cos()) / k,
+        phi.sin() * (1.0 - (k * l).cos()) / k,
+        (k * l).sin() / k,
+    ];
+    for (i, w) in want.iter().enumerate() {
+        let got = v["value"][i].as_f64().unwrap();
+        assert!((got - w).abs() < 1e-12, "p[{i}] = {got}, want {w}");
+    }
+    assert!((want[0] - 0.039811).abs() < 5e-7 && (want[2] - 0.084147).abs() < 5e-7);
+    let bad = modelc()
+        .args(["eval", "models/soft_needle_1.toml", "--output", "shape_needle"])
+        .args(["--q", "10,0.5", "--arg", "arc=x"])
+        .output()
+        .unwrap();
+    assert_eq!(bad.status.code(), Some(64));
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("--arg name=v1,v2"));
 }

@@ -11,6 +11,7 @@ pub mod f64 {
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (41 ops for this part; link-by-link products of the frame transforms would take 52).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 12 adds, 23 muls, 0 divs, 6 trig, 0 sqrt (41 total).
     #[inline]
@@ -46,6 +47,7 @@ pub mod f64 {
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (41 ops for this part; link-by-link products of the frame transforms would take 52).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 12 adds, 23 muls, 0 divs, 6 trig, 0 sqrt (41 total).
     #[inline]
@@ -81,6 +83,7 @@ pub mod f64 {
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 31).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 8 adds, 8 muls, 0 divs, 4 trig, 0 sqrt (20 total).
     #[inline]
@@ -105,6 +108,7 @@ pub mod f64 {
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Computed from the expanded products (55 ops for this part; link-by-link products of the frame transforms would take 71).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 18 adds, 31 muls, 0 divs, 6 trig, 0 sqrt (55 total).
     #[inline]
@@ -156,6 +160,7 @@ pub mod f64 {
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Computed from the expanded products (55 ops for this part; link-by-link products of the frame transforms would take 71).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 18 adds, 31 muls, 0 divs, 6 trig, 0 sqrt (55 total).
     #[inline]
@@ -206,6 +211,7 @@ pub mod f64 {
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 34).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 9 adds, 8 muls, 0 divs, 4 trig, 0 sqrt (21 total).
     #[inline]
@@ -236,6 +242,7 @@ pub mod f64 {
     /// Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// Computed from the expanded products (55 ops for this part; link-by-link products of the frame transforms would take 71).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 28 adds, 41 muls, 0 divs, 6 trig, 0 sqrt (75 total).
     #[inline]
@@ -280,6 +287,7 @@ pub mod f64 {
     /// Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// Computed from the expanded products (55 ops for this part; link-by-link products of the frame transforms would take 71).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 28 adds, 41 muls, 0 divs, 6 trig, 0 sqrt (75 total).
     #[inline]
@@ -326,6 +334,7 @@ pub mod f64 {
     /// Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 34).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 13 adds, 12 muls, 0 divs, 4 trig, 0 sqrt (29 total).
     #[inline]
@@ -361,6 +370,7 @@ pub mod f64 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (7 x 7); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
+    /// Computed from the Lagrangian terms (73 ops for this part; symbolic recursive Newton-Euler passes would take 143).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 29 adds, 33 muls, 0 divs, 11 trig, 0 sqrt (73 total).
     #[inline]
@@ -414,6 +424,7 @@ pub mod f64 {
     /// Gravity vector `G(q) = dV/dq`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 81).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 12 adds, 8 muls, 0 divs, 6 trig, 0 sqrt (26 total).
     #[inline]
@@ -448,6 +459,7 @@ pub mod f64 {
     /// Coriolis and centrifugal torques `C(q, qd) qd`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (113 ops for this part; symbolic recursive Newton-Euler passes would take 301).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 35 adds, 65 muls, 0 divs, 13 trig, 0 sqrt (113 total).
     #[inline]
@@ -473,28 +485,28 @@ pub mod f64 {
         let t14 = j21 + j22 + t06;
         let (t16, t15) = libm::sincos(t14);
         let t17 = libm::sin(j32 + t04);
-        let t18 = -0.0000855 * t09;
-        let t19 = 0.3051111111111111 * core::f64::consts::PI;
-        let t20 = libm::sin(j12 + 2.0 * j11 + t19);
-        let t21 = -0.00005472 * t08 * t09;
-        let t22 = t18 - 0.0001197 * t20 - 0.0004424 * t03 - 0.00052076006 * t02 * t03
-            + t21;
-        let t23 = t18 - 0.0001197 * t02 * t09 + t21;
-        let t24 = -0.0000855 * t16;
-        let t25 = libm::sin(j22 + t19 + 2.0 * j21);
-        let t26 = -0.00005472 * t15 * t16;
-        let t27 = t24 - 0.0001197 * t25 - 0.0004424 * t12 - 0.00052076006 * t11 * t12
-            + t26;
-        let t28 = t24 - 0.0001197 * t11 * t16 + t26;
-        let t29 = j41_d * j41_d;
+        let t18 = j41_d * j41_d;
+        let t19 = -0.0000855 * t09;
+        let t20 = 0.3051111111111111 * core::f64::consts::PI;
+        let t21 = libm::sin(j12 + 2.0 * j11 + t20);
+        let t22 = -0.00005472 * t08 * t09;
+        let t23 = t19 - 0.0001197 * t21 - 0.0004424 * t03 - 0.00052076006 * t02 * t03
+            + t22;
+        let t24 = t19 - 0.0001197 * t02 * t09 + t22;
+        let t25 = -0.0000855 * t16;
+        let t26 = libm::sin(j22 + t20 + 2.0 * j21);
+        let t27 = -0.00005472 * t15 * t16;
+        let t28 = t25 - 0.0001197 * t26 - 0.0004424 * t12 - 0.00052076006 * t11 * t12
+            + t27;
+        let t29 = t25 - 0.0001197 * t11 * t16 + t27;
         [
-            j41_d * (t22 * j11_d + t23 * j12_d + t27 * j21_d + t28 * j22_d),
+            j41_d * (j11_d * t23 + j12_d * t24 + j21_d * t28 + j22_d * t29),
             -0.0001197 * t05 * j11_d * j12_d - 0.00005985 * t05 * j12_d * j12_d
-                - 0.5 * t22 * t29,
-            0.00005985 * t05 * j11_d * j11_d - 0.5 * t23 * t29,
+                - 0.5 * t18 * t23,
+            0.00005985 * t05 * j11_d * j11_d - 0.5 * t18 * t24,
             -0.0001197 * t13 * j21_d * j22_d - 0.00005985 * t13 * j22_d * j22_d
-                - 0.5 * t27 * t29,
-            0.00005985 * t13 * j21_d * j21_d - 0.5 * t28 * t29,
+                - 0.5 * t18 * t28,
+            0.00005985 * t13 * j21_d * j21_d - 0.5 * t18 * t29,
             -0.0001197 * t17 * j31_d * j32_d - 0.00005985 * t17 * j32_d * j32_d,
             0.00005985 * t17 * j31_d * j31_d,
         ]
@@ -502,8 +514,9 @@ pub mod f64 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
+    /// Computed from the Lagrangian terms (116 ops for this part; symbolic recursive Newton-Euler passes would take 397).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
-    /// Operation count (after CSE): 43 adds, 84 muls, 0 divs, 13 trig, 0 sqrt (140 total).
+    /// Operation count (after CSE): 31 adds, 72 muls, 0 divs, 13 trig, 0 sqrt (116 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -543,71 +556,51 @@ pub mod f64 {
         let t27 = t24 - 0.0001197 * t25 - 0.0004424 * t12 - 0.00052076006 * t11 * t12
             + t26;
         let t28 = t24 - 0.0001197 * t11 * t16 + t26;
-        let t29 = -0.00005985 * t05 * j12_d;
-        let t30 = -0.00005985 * t13 * j22_d;
-        let t31 = -0.00005985 * t17 * j32_d;
-        let t32 = 0.00005472 * t08 * t09;
-        let t33 = 0.0000855 * t09;
-        let t34 = 0.00005472 * t15 * t16;
-        let t35 = 0.0000855 * t16;
         [
             [
-                0.5 * t22 * j11_d + 0.5 * t23 * j12_d + 0.5 * t27 * j21_d
-                    + 0.5 * t28 * j22_d,
-                0.5 * t22 * j41_d,
-                0.5 * t23 * j41_d,
-                0.5 * t27 * j41_d,
-                0.5 * t28 * j41_d,
+                0.5 * (j11_d * t22 + j12_d * t23 + j21_d * t27 + j22_d * t28),
+                0.5 * j41_d * t22,
+                0.5 * j41_d * t23,
+                0.5 * j41_d * t27,
+                0.5 * j41_d * t28,
                 0.0,
                 0.0,
             ],
             [
-                0.5 * j41_d
-                    * (t32 + 0.00052076006 * t02 * t03 + 0.0004424 * t03
-                        + 0.0001197 * t20 + t33),
-                t29,
-                t29 - 0.00005985 * t05 * j11_d,
+                -0.5 * j41_d * t22,
+                -0.00005985 * t05 * j12_d,
+                0.5 * (-0.0001197 * t05 * j12_d - 0.0001197 * t05 * j11_d),
                 0.0,
                 0.0,
                 0.0,
                 0.0,
             ],
+            [-0.5 * j41_d * t23, 0.00005985 * t05 * j11_d, 0.0, 0.0, 0.0, 0.0, 0.0],
             [
-                0.5 * j41_d * (t32 + t33 + 0.0001197 * t02 * t09),
-                0.00005985 * t05 * j11_d,
+                -0.5 * j41_d * t27,
                 0.0,
                 0.0,
-                0.0,
+                -0.00005985 * t13 * j22_d,
+                0.5 * (-0.0001197 * t13 * j22_d - 0.0001197 * t13 * j21_d),
                 0.0,
                 0.0,
             ],
+            [-0.5 * j41_d * t28, 0.0, 0.0, 0.00005985 * t13 * j21_d, 0.0, 0.0, 0.0],
             [
-                0.5 * j41_d
-                    * (t34 + 0.00052076006 * t11 * t12 + 0.0004424 * t12
-                        + 0.0001197 * t25 + t35),
                 0.0,
                 0.0,
-                t30,
-                t30 - 0.00005985 * t13 * j21_d,
                 0.0,
                 0.0,
+                0.0,
+                -0.00005985 * t17 * j32_d,
+                0.5 * (-0.0001197 * t17 * j32_d - 0.0001197 * t17 * j31_d),
             ],
-            [
-                0.5 * j41_d * (t34 + t35 + 0.0001197 * t11 * t16),
-                0.0,
-                0.0,
-                0.00005985 * t13 * j21_d,
-                0.0,
-                0.0,
-                0.0,
-            ],
-            [0.0, 0.0, 0.0, 0.0, 0.0, t31, t31 - 0.00005985 * t17 * j31_d],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.00005985 * t17 * j31_d, 0.0],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
-    /// Returns `c` (7 x 77) with `c[i][j * 7 + k] = c_ijk`.
+    /// Returns `c` (7 x 49) with `c[i][j * 7 + k] = c_ijk`.
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 37 adds, 56 muls, 0 divs, 13 trig, 0 sqrt (106 total).
     #[inline]
@@ -1018,9 +1011,10 @@ pub mod f64 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + viscous qd`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (212 ops for this part; symbolic recursive Newton-Euler passes would take 404).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 80 adds, 114 muls, 0 divs, 18 trig, 0 sqrt (212 total).
     #[inline]
@@ -1062,22 +1056,22 @@ pub mod f64 {
         let t29 = 0.00838755 * t10;
         let t30 = 0.00838755 * t19;
         let t31 = 0.00838755 * t25;
-        let t32 = -0.0000855 * t11;
-        let t33 = 0.3051111111111111 * core::f64::consts::PI;
-        let t34 = libm::sin(j12 + 2.0 * j11 + t33);
-        let t35 = -0.00005472 * t10 * t11;
-        let t36 = t32 - 0.0001197 * t34 - 0.0004424 * t03 - 0.00052076006 * t02 * t03
-            + t35;
-        let t37 = t32 - 0.0001197 * t02 * t11 + t35;
-        let t38 = -0.0000855 * t20;
-        let t39 = libm::sin(j22 + t33 + 2.0 * j21);
-        let t40 = -0.00005472 * t19 * t20;
-        let t41 = t38 - 0.0001197 * t39 - 0.0004424 * t14 - 0.00052076006 * t13 * t14
-            + t40;
-        let t42 = t38 - 0.0001197 * t13 * t20 + t40;
-        let t43 = j41_d * j41_d;
+        let t32 = j41_d * j41_d;
+        let t33 = -0.0000855 * t11;
+        let t34 = 0.3051111111111111 * core::f64::consts::PI;
+        let t35 = libm::sin(j12 + 2.0 * j11 + t34);
+        let t36 = -0.00005472 * t10 * t11;
+        let t37 = t33 - 0.0001197 * t35 - 0.0004424 * t03 - 0.00052076006 * t02 * t03
+            + t36;
+        let t38 = t33 - 0.0001197 * t02 * t11 + t36;
+        let t39 = -0.0000855 * t20;
+        let t40 = libm::sin(j22 + t34 + 2.0 * j21);
+        let t41 = -0.00005472 * t19 * t20;
+        let t42 = t39 - 0.0001197 * t40 - 0.0004424 * t14 - 0.00052076006 * t13 * t14
+            + t41;
+        let t43 = t39 - 0.0001197 * t13 * t20 + t41;
         [
-            j41_d * (t36 * j11_d + t37 * j12_d + t41 * j21_d + t42 * j22_d)
+            j41_d * (j11_d * t37 + j12_d * t38 + j21_d * t42 + j22_d * t43)
                 + (0.00000386667 * t03 * t03 + 0.0000855 * t10 + 0.0001197 * t02 * t10
                     + 0.00000228 * t11 * t11 + 0.0004424 * t02 + 0.0002642467 * t02 * t02
                     + 0.00002964 * t10 * t10 + 0.00000386667 * t14 * t14
@@ -1085,14 +1079,14 @@ pub mod f64 {
                     + 0.0004424 * t13 + 0.0002642467 * t13 * t13 + 0.00002964 * t19 * t19
                     + 0.0007426666) * j41_dd,
             t29 + 0.04339944 * t02 - 0.0001197 * t07 * j11_d * j12_d
-                - 0.00005985 * t07 * j12_d * j12_d - 0.5 * t36 * t43
+                - 0.00005985 * t07 * j12_d * j12_d - 0.5 * t32 * t37
                 + (0.0001197 * t06 + 0.0002938867) * j11_dd + t26 * j12_dd,
-            t29 + 0.00005985 * t07 * j11_d * j11_d - 0.5 * t37 * t43 + t26 * j11_dd
+            t29 + 0.00005985 * t07 * j11_d * j11_d - 0.5 * t32 * t38 + t26 * j11_dd
                 + 0.00002964 * j12_dd,
             t30 + 0.04339944 * t13 - 0.0001197 * t17 * j21_d * j22_d
-                - 0.00005985 * t17 * j22_d * j22_d - 0.5 * t41 * t43
+                - 0.00005985 * t17 * j22_d * j22_d - 0.5 * t32 * t42
                 + (0.0001197 * t16 + 0.0002938867) * j21_dd + t27 * j22_dd,
-            t30 + 0.00005985 * t17 * j21_d * j21_d - 0.5 * t42 * t43 + t27 * j21_dd
+            t30 + 0.00005985 * t17 * j21_d * j21_d - 0.5 * t32 * t43 + t27 * j21_dd
                 + 0.00002964 * j22_dd,
             t31 + 0.04339944 * t21 - 0.0001197 * t24 * j31_d * j32_d
                 - 0.00005985 * t24 * j32_d * j32_d
@@ -1100,9 +1094,10 @@ pub mod f64 {
             t31 + 0.00005985 * t24 * j31_d * j31_d + t28 * j31_dd + 0.00002964 * j32_dd,
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - viscous qd)` by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 341). `D` is computed from the Lagrangian terms (73 ops for this part; symbolic recursive Newton-Euler passes would take 143).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 172 adds, 283 muls, 7 divs, 18 trig, 0 sqrt (480 total).
     #[inline]
@@ -1138,20 +1133,20 @@ pub mod f64 {
         let s0_t22 = j32 + s0_t04;
         let (s0_t24, s0_t23) = libm::sincos(s0_t22);
         let s0_t25 = libm::cos(j31 + j32 + s0_t08);
-        let s0_t26 = -0.0000855 * s0_t11;
-        let s0_t27 = 0.3051111111111111 * core::f64::consts::PI;
-        let s0_t28 = libm::sin(j12 + 2.0 * j11 + s0_t27);
-        let s0_t29 = -0.00005472 * s0_t10 * s0_t11;
-        let s0_t30 = s0_t26 - 0.0001197 * s0_t28 - 0.0004424 * s0_t03
-            - 0.00052076006 * s0_t02 * s0_t03 + s0_t29;
-        let s0_t31 = s0_t26 - 0.0001197 * s0_t02 * s0_t11 + s0_t29;
-        let s0_t32 = -0.0000855 * s0_t20;
-        let s0_t33 = libm::sin(j22 + s0_t27 + 2.0 * j21);
-        let s0_t34 = -0.00005472 * s0_t19 * s0_t20;
-        let s0_t35 = s0_t32 - 0.0001197 * s0_t33 - 0.0004424 * s0_t14
-            - 0.00052076006 * s0_t13 * s0_t14 + s0_t34;
-        let s0_t36 = s0_t32 - 0.0001197 * s0_t13 * s0_t20 + s0_t34;
-        let s0_t37 = j41_d * j41_d;
+        let s0_t26 = j41_d * j41_d;
+        let s0_t27 = -0.0000855 * s0_t11;
+        let s0_t28 = 0.3051111111111111 * core::f64::consts::PI;
+        let s0_t29 = libm::sin(j12 + 2.0 * j11 + s0_t28);
+        let s0_t30 = -0.00005472 * s0_t10 * s0_t11;
+        let s0_t31 = s0_t27 - 0.0001197 * s0_t29 - 0.0004424 * s0_t03
+            - 0.00052076006 * s0_t02 * s0_t03 + s0_t30;
+        let s0_t32 = s0_t27 - 0.0001197 * s0_t02 * s0_t11 + s0_t30;
+        let s0_t33 = -0.0000855 * s0_t20;
+        let s0_t34 = libm::sin(j22 + s0_t28 + 2.0 * j21);
+        let s0_t35 = -0.00005472 * s0_t19 * s0_t20;
+        let s0_t36 = s0_t33 - 0.0001197 * s0_t34 - 0.0004424 * s0_t14
+            - 0.00052076006 * s0_t13 * s0_t14 + s0_t35;
+        let s0_t37 = s0_t33 - 0.0001197 * s0_t13 * s0_t20 + s0_t35;
         let s0_t38 = -0.00838755 * s0_t10;
         let s0_t39 = -0.00838755 * s0_t19;
         let s0_t40 = -0.00838755 * s0_t25;
@@ -1192,14 +1187,14 @@ pub mod f64 {
         let d6_6 = 0.00002964;
         let b0 = j41_tau
             - j41_d
-                * (s0_t30 * j11_d + s0_t31 * j12_d + s0_t35 * j21_d + s0_t36 * j22_d);
-        let b1 = j11_tau + 0.5 * s0_t30 * s0_t37 + 0.00005985 * s0_t07 * j12_d * j12_d
+                * (j11_d * s0_t31 + j12_d * s0_t32 + j21_d * s0_t36 + j22_d * s0_t37);
+        let b1 = j11_tau + 0.5 * s0_t26 * s0_t31 + 0.00005985 * s0_t07 * j12_d * j12_d
             + 0.0001197 * s0_t07 * j11_d * j12_d - 0.04339944 * s0_t02 + s0_t38;
-        let b2 = s0_t38 + j12_tau + 0.5 * s0_t31 * s0_t37
+        let b2 = s0_t38 + j12_tau + 0.5 * s0_t26 * s0_t32
             - 0.00005985 * s0_t07 * j11_d * j11_d;
-        let b3 = j21_tau + 0.5 * s0_t35 * s0_t37 + 0.00005985 * s0_t17 * j22_d * j22_d
+        let b3 = j21_tau + 0.5 * s0_t26 * s0_t36 + 0.00005985 * s0_t17 * j22_d * j22_d
             + 0.0001197 * s0_t17 * j21_d * j22_d - 0.04339944 * s0_t13 + s0_t39;
-        let b4 = s0_t39 + j22_tau + 0.5 * s0_t36 * s0_t37
+        let b4 = s0_t39 + j22_tau + 0.5 * s0_t26 * s0_t37
             - 0.00005985 * s0_t17 * j21_d * j21_d;
         let b5 = j31_tau + 0.00005985 * s0_t24 * j32_d * j32_d
             + 0.0001197 * s0_t24 * j31_d * j32_d - 0.04339944 * s0_t21 + s0_t40;
@@ -1294,6 +1289,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
+    /// Computed from `1/2 qd^T D qd` (106 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 187).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 38 adds, 57 muls, 0 divs, 11 trig, 0 sqrt (106 total).
     #[inline]
@@ -1335,8 +1331,9 @@ pub mod f64 {
             + (0.00005985 * t17 + 0.00002964) * j31_d * j32_d
             + 0.00001482 * j32_d * j32_d
     }
-    /// Gravitational potential energy `V = -sum m g . p_c` (J).
+    /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
+    /// Computed from expanded world positions (28 ops for this part; world poses bound link by link would take 53).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 14 adds, 8 muls, 0 divs, 6 trig, 0 sqrt (28 total).
     #[inline]
@@ -1366,6 +1363,7 @@ pub mod f32 {
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (41 ops for this part; link-by-link products of the frame transforms would take 52).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 12 adds, 23 muls, 0 divs, 6 trig, 0 sqrt (41 total).
     #[inline]
@@ -1401,6 +1399,7 @@ pub mod f32 {
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (41 ops for this part; link-by-link products of the frame transforms would take 52).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 12 adds, 23 muls, 0 divs, 6 trig, 0 sqrt (41 total).
     #[inline]
@@ -1436,6 +1435,7 @@ pub mod f32 {
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 31).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 8 adds, 8 muls, 0 divs, 4 trig, 0 sqrt (20 total).
     #[inline]
@@ -1460,6 +1460,7 @@ pub mod f32 {
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Computed from the expanded products (55 ops for this part; link-by-link products of the frame transforms would take 71).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 18 adds, 31 muls, 0 divs, 6 trig, 0 sqrt (55 total).
     #[inline]
@@ -1511,6 +1512,7 @@ pub mod f32 {
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Computed from the expanded products (55 ops for this part; link-by-link products of the frame transforms would take 71).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 18 adds, 31 muls, 0 divs, 6 trig, 0 sqrt (55 total).
     #[inline]
@@ -1561,6 +1563,7 @@ pub mod f32 {
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 34).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 9 adds, 8 muls, 0 divs, 4 trig, 0 sqrt (21 total).
     #[inline]
@@ -1591,6 +1594,7 @@ pub mod f32 {
     /// Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// Computed from the expanded products (55 ops for this part; link-by-link products of the frame transforms would take 71).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 28 adds, 41 muls, 0 divs, 6 trig, 0 sqrt (75 total).
     #[inline]
@@ -1635,6 +1639,7 @@ pub mod f32 {
     /// Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// Computed from the expanded products (55 ops for this part; link-by-link products of the frame transforms would take 71).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 28 adds, 41 muls, 0 divs, 6 trig, 0 sqrt (75 total).
     #[inline]
@@ -1681,6 +1686,7 @@ pub mod f32 {
     /// Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 34).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 13 adds, 12 muls, 0 divs, 4 trig, 0 sqrt (29 total).
     #[inline]
@@ -1716,6 +1722,7 @@ pub mod f32 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (7 x 7); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
+    /// Computed from the Lagrangian terms (73 ops for this part; symbolic recursive Newton-Euler passes would take 143).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 29 adds, 33 muls, 0 divs, 11 trig, 0 sqrt (73 total).
     #[inline]
@@ -1769,6 +1776,7 @@ pub mod f32 {
     /// Gravity vector `G(q) = dV/dq`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 81).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 12 adds, 8 muls, 0 divs, 6 trig, 0 sqrt (26 total).
     #[inline]
@@ -1803,6 +1811,7 @@ pub mod f32 {
     /// Coriolis and centrifugal torques `C(q, qd) qd`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (113 ops for this part; symbolic recursive Newton-Euler passes would take 301).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 35 adds, 65 muls, 0 divs, 13 trig, 0 sqrt (113 total).
     #[inline]
@@ -1828,28 +1837,28 @@ pub mod f32 {
         let t14 = j21 + j22 + t06;
         let (t16, t15) = libm::sincosf(t14);
         let t17 = libm::sinf(j32 + t04);
-        let t18 = -0.0000855 * t09;
-        let t19 = 0.3051111 * core::f32::consts::PI;
-        let t20 = libm::sinf(j12 + 2.0 * j11 + t19);
-        let t21 = -0.00005472 * t08 * t09;
-        let t22 = t18 - 0.0001197 * t20 - 0.0004424 * t03 - 0.0005207601 * t02 * t03
-            + t21;
-        let t23 = t18 - 0.0001197 * t02 * t09 + t21;
-        let t24 = -0.0000855 * t16;
-        let t25 = libm::sinf(j22 + t19 + 2.0 * j21);
-        let t26 = -0.00005472 * t15 * t16;
-        let t27 = t24 - 0.0001197 * t25 - 0.0004424 * t12 - 0.0005207601 * t11 * t12
-            + t26;
-        let t28 = t24 - 0.0001197 * t11 * t16 + t26;
-        let t29 = j41_d * j41_d;
+        let t18 = j41_d * j41_d;
+        let t19 = -0.0000855 * t09;
+        let t20 = 0.3051111 * core::f32::consts::PI;
+        let t21 = libm::sinf(j12 + 2.0 * j11 + t20);
+        let t22 = -0.00005472 * t08 * t09;
+        let t23 = t19 - 0.0001197 * t21 - 0.0004424 * t03 - 0.0005207601 * t02 * t03
+            + t22;
+        let t24 = t19 - 0.0001197 * t02 * t09 + t22;
+        let t25 = -0.0000855 * t16;
+        let t26 = libm::sinf(j22 + t20 + 2.0 * j21);
+        let t27 = -0.00005472 * t15 * t16;
+        let t28 = t25 - 0.0001197 * t26 - 0.0004424 * t12 - 0.0005207601 * t11 * t12
+            + t27;
+        let t29 = t25 - 0.0001197 * t11 * t16 + t27;
         [
-            j41_d * (t22 * j11_d + t23 * j12_d + t27 * j21_d + t28 * j22_d),
+            j41_d * (j11_d * t23 + j12_d * t24 + j21_d * t28 + j22_d * t29),
             -0.0001197 * t05 * j11_d * j12_d - 0.00005985 * t05 * j12_d * j12_d
-                - 0.5 * t22 * t29,
-            0.00005985 * t05 * j11_d * j11_d - 0.5 * t23 * t29,
+                - 0.5 * t18 * t23,
+            0.00005985 * t05 * j11_d * j11_d - 0.5 * t18 * t24,
             -0.0001197 * t13 * j21_d * j22_d - 0.00005985 * t13 * j22_d * j22_d
-                - 0.5 * t27 * t29,
-            0.00005985 * t13 * j21_d * j21_d - 0.5 * t28 * t29,
+                - 0.5 * t18 * t28,
+            0.00005985 * t13 * j21_d * j21_d - 0.5 * t18 * t29,
             -0.0001197 * t17 * j31_d * j32_d - 0.00005985 * t17 * j32_d * j32_d,
             0.00005985 * t17 * j31_d * j31_d,
         ]
@@ -1857,8 +1866,9 @@ pub mod f32 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
+    /// Computed from the Lagrangian terms (116 ops for this part; symbolic recursive Newton-Euler passes would take 397).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
-    /// Operation count (after CSE): 43 adds, 84 muls, 0 divs, 13 trig, 0 sqrt (140 total).
+    /// Operation count (after CSE): 31 adds, 72 muls, 0 divs, 13 trig, 0 sqrt (116 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -1898,71 +1908,51 @@ pub mod f32 {
         let t27 = t24 - 0.0001197 * t25 - 0.0004424 * t12 - 0.0005207601 * t11 * t12
             + t26;
         let t28 = t24 - 0.0001197 * t11 * t16 + t26;
-        let t29 = -0.00005985 * t05 * j12_d;
-        let t30 = -0.00005985 * t13 * j22_d;
-        let t31 = -0.00005985 * t17 * j32_d;
-        let t32 = 0.00005472 * t08 * t09;
-        let t33 = 0.0000855 * t09;
-        let t34 = 0.00005472 * t15 * t16;
-        let t35 = 0.0000855 * t16;
         [
             [
-                0.5 * t22 * j11_d + 0.5 * t23 * j12_d + 0.5 * t27 * j21_d
-                    + 0.5 * t28 * j22_d,
-                0.5 * t22 * j41_d,
-                0.5 * t23 * j41_d,
-                0.5 * t27 * j41_d,
-                0.5 * t28 * j41_d,
+                0.5 * (j11_d * t22 + j12_d * t23 + j21_d * t27 + j22_d * t28),
+                0.5 * j41_d * t22,
+                0.5 * j41_d * t23,
+                0.5 * j41_d * t27,
+                0.5 * j41_d * t28,
                 0.0,
                 0.0,
             ],
             [
-                0.5 * j41_d
-                    * (t32 + 0.0005207601 * t02 * t03 + 0.0004424 * t03 + 0.0001197 * t20
-                        + t33),
-                t29,
-                t29 - 0.00005985 * t05 * j11_d,
+                -0.5 * j41_d * t22,
+                -0.00005985 * t05 * j12_d,
+                0.5 * (-0.0001197 * t05 * j12_d - 0.0001197 * t05 * j11_d),
                 0.0,
                 0.0,
                 0.0,
                 0.0,
             ],
+            [-0.5 * j41_d * t23, 0.00005985 * t05 * j11_d, 0.0, 0.0, 0.0, 0.0, 0.0],
             [
-                0.5 * j41_d * (t32 + t33 + 0.0001197 * t02 * t09),
-                0.00005985 * t05 * j11_d,
+                -0.5 * j41_d * t27,
                 0.0,
                 0.0,
-                0.0,
+                -0.00005985 * t13 * j22_d,
+                0.5 * (-0.0001197 * t13 * j22_d - 0.0001197 * t13 * j21_d),
                 0.0,
                 0.0,
             ],
+            [-0.5 * j41_d * t28, 0.0, 0.0, 0.00005985 * t13 * j21_d, 0.0, 0.0, 0.0],
             [
-                0.5 * j41_d
-                    * (t34 + 0.0005207601 * t11 * t12 + 0.0004424 * t12 + 0.0001197 * t25
-                        + t35),
                 0.0,
                 0.0,
-                t30,
-                t30 - 0.00005985 * t13 * j21_d,
                 0.0,
                 0.0,
+                0.0,
+                -0.00005985 * t17 * j32_d,
+                0.5 * (-0.0001197 * t17 * j32_d - 0.0001197 * t17 * j31_d),
             ],
-            [
-                0.5 * j41_d * (t34 + t35 + 0.0001197 * t11 * t16),
-                0.0,
-                0.0,
-                0.00005985 * t13 * j21_d,
-                0.0,
-                0.0,
-                0.0,
-            ],
-            [0.0, 0.0, 0.0, 0.0, 0.0, t31, t31 - 0.00005985 * t17 * j31_d],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.00005985 * t17 * j31_d, 0.0],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
-    /// Returns `c` (7 x 77) with `c[i][j * 7 + k] = c_ijk`.
+    /// Returns `c` (7 x 49) with `c[i][j * 7 + k] = c_ijk`.
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 37 adds, 56 muls, 0 divs, 13 trig, 0 sqrt (106 total).
     #[inline]
@@ -2371,9 +2361,10 @@ pub mod f32 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + viscous qd`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (212 ops for this part; symbolic recursive Newton-Euler passes would take 404).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 80 adds, 114 muls, 0 divs, 18 trig, 0 sqrt (212 total).
     #[inline]
@@ -2415,22 +2406,22 @@ pub mod f32 {
         let t29 = 0.00838755 * t10;
         let t30 = 0.00838755 * t19;
         let t31 = 0.00838755 * t25;
-        let t32 = -0.0000855 * t11;
-        let t33 = 0.3051111 * core::f32::consts::PI;
-        let t34 = libm::sinf(j12 + 2.0 * j11 + t33);
-        let t35 = -0.00005472 * t10 * t11;
-        let t36 = t32 - 0.0001197 * t34 - 0.0004424 * t03 - 0.0005207601 * t02 * t03
-            + t35;
-        let t37 = t32 - 0.0001197 * t02 * t11 + t35;
-        let t38 = -0.0000855 * t20;
-        let t39 = libm::sinf(j22 + t33 + 2.0 * j21);
-        let t40 = -0.00005472 * t19 * t20;
-        let t41 = t38 - 0.0001197 * t39 - 0.0004424 * t14 - 0.0005207601 * t13 * t14
-            + t40;
-        let t42 = t38 - 0.0001197 * t13 * t20 + t40;
-        let t43 = j41_d * j41_d;
+        let t32 = j41_d * j41_d;
+        let t33 = -0.0000855 * t11;
+        let t34 = 0.3051111 * core::f32::consts::PI;
+        let t35 = libm::sinf(j12 + 2.0 * j11 + t34);
+        let t36 = -0.00005472 * t10 * t11;
+        let t37 = t33 - 0.0001197 * t35 - 0.0004424 * t03 - 0.0005207601 * t02 * t03
+            + t36;
+        let t38 = t33 - 0.0001197 * t02 * t11 + t36;
+        let t39 = -0.0000855 * t20;
+        let t40 = libm::sinf(j22 + t34 + 2.0 * j21);
+        let t41 = -0.00005472 * t19 * t20;
+        let t42 = t39 - 0.0001197 * t40 - 0.0004424 * t14 - 0.0005207601 * t13 * t14
+            + t41;
+        let t43 = t39 - 0.0001197 * t13 * t20 + t41;
         [
-            j41_d * (t36 * j11_d + t37 * j12_d + t41 * j21_d + t42 * j22_d)
+            j41_d * (j11_d * t37 + j12_d * t38 + j21_d * t42 + j22_d * t43)
                 + (0.00000386667 * t03 * t03 + 0.0000855 * t10 + 0.0001197 * t02 * t10
                     + 0.00000228 * t11 * t11 + 0.0004424 * t02 + 0.0002642467 * t02 * t02
                     + 0.00002964 * t10 * t10 + 0.00000386667 * t14 * t14
@@ -2438,14 +2429,14 @@ pub mod f32 {
                     + 0.0004424 * t13 + 0.0002642467 * t13 * t13 + 0.00002964 * t19 * t19
                     + 0.0007426666) * j41_dd,
             t29 + 0.04339944 * t02 - 0.0001197 * t07 * j11_d * j12_d
-                - 0.00005985 * t07 * j12_d * j12_d - 0.5 * t36 * t43
+                - 0.00005985 * t07 * j12_d * j12_d - 0.5 * t32 * t37
                 + (0.0001197 * t06 + 0.0002938867) * j11_dd + t26 * j12_dd,
-            t29 + 0.00005985 * t07 * j11_d * j11_d - 0.5 * t37 * t43 + t26 * j11_dd
+            t29 + 0.00005985 * t07 * j11_d * j11_d - 0.5 * t32 * t38 + t26 * j11_dd
                 + 0.00002964 * j12_dd,
             t30 + 0.04339944 * t13 - 0.0001197 * t17 * j21_d * j22_d
-                - 0.00005985 * t17 * j22_d * j22_d - 0.5 * t41 * t43
+                - 0.00005985 * t17 * j22_d * j22_d - 0.5 * t32 * t42
                 + (0.0001197 * t16 + 0.0002938867) * j21_dd + t27 * j22_dd,
-            t30 + 0.00005985 * t17 * j21_d * j21_d - 0.5 * t42 * t43 + t27 * j21_dd
+            t30 + 0.00005985 * t17 * j21_d * j21_d - 0.5 * t32 * t43 + t27 * j21_dd
                 + 0.00002964 * j22_dd,
             t31 + 0.04339944 * t21 - 0.0001197 * t24 * j31_d * j32_d
                 - 0.00005985 * t24 * j32_d * j32_d
@@ -2453,9 +2444,10 @@ pub mod f32 {
             t31 + 0.00005985 * t24 * j31_d * j31_d + t28 * j31_dd + 0.00002964 * j32_dd,
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - viscous qd)` by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 341). `D` is computed from the Lagrangian terms (73 ops for this part; symbolic recursive Newton-Euler passes would take 143).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 172 adds, 283 muls, 7 divs, 18 trig, 0 sqrt (480 total).
     #[inline]
@@ -2491,20 +2483,20 @@ pub mod f32 {
         let s0_t22 = j32 + s0_t04;
         let (s0_t24, s0_t23) = libm::sincosf(s0_t22);
         let s0_t25 = libm::cosf(j31 + j32 + s0_t08);
-        let s0_t26 = -0.0000855 * s0_t11;
-        let s0_t27 = 0.3051111 * core::f32::consts::PI;
-        let s0_t28 = libm::sinf(j12 + 2.0 * j11 + s0_t27);
-        let s0_t29 = -0.00005472 * s0_t10 * s0_t11;
-        let s0_t30 = s0_t26 - 0.0001197 * s0_t28 - 0.0004424 * s0_t03
-            - 0.0005207601 * s0_t02 * s0_t03 + s0_t29;
-        let s0_t31 = s0_t26 - 0.0001197 * s0_t02 * s0_t11 + s0_t29;
-        let s0_t32 = -0.0000855 * s0_t20;
-        let s0_t33 = libm::sinf(j22 + s0_t27 + 2.0 * j21);
-        let s0_t34 = -0.00005472 * s0_t19 * s0_t20;
-        let s0_t35 = s0_t32 - 0.0001197 * s0_t33 - 0.0004424 * s0_t14
-            - 0.0005207601 * s0_t13 * s0_t14 + s0_t34;
-        let s0_t36 = s0_t32 - 0.0001197 * s0_t13 * s0_t20 + s0_t34;
-        let s0_t37 = j41_d * j41_d;
+        let s0_t26 = j41_d * j41_d;
+        let s0_t27 = -0.0000855 * s0_t11;
+        let s0_t28 = 0.3051111 * core::f32::consts::PI;
+        let s0_t29 = libm::sinf(j12 + 2.0 * j11 + s0_t28);
+        let s0_t30 = -0.00005472 * s0_t10 * s0_t11;
+        let s0_t31 = s0_t27 - 0.0001197 * s0_t29 - 0.0004424 * s0_t03
+            - 0.0005207601 * s0_t02 * s0_t03 + s0_t30;
+        let s0_t32 = s0_t27 - 0.0001197 * s0_t02 * s0_t11 + s0_t30;
+        let s0_t33 = -0.0000855 * s0_t20;
+        let s0_t34 = libm::sinf(j22 + s0_t28 + 2.0 * j21);
+        let s0_t35 = -0.00005472 * s0_t19 * s0_t20;
+        let s0_t36 = s0_t33 - 0.0001197 * s0_t34 - 0.0004424 * s0_t14
+            - 0.0005207601 * s0_t13 * s0_t14 + s0_t35;
+        let s0_t37 = s0_t33 - 0.0001197 * s0_t13 * s0_t20 + s0_t35;
         let s0_t38 = -0.00838755 * s0_t10;
         let s0_t39 = -0.00838755 * s0_t19;
         let s0_t40 = -0.00838755 * s0_t25;
@@ -2545,14 +2537,14 @@ pub mod f32 {
         let d6_6 = 0.00002964;
         let b0 = j41_tau
             - j41_d
-                * (s0_t30 * j11_d + s0_t31 * j12_d + s0_t35 * j21_d + s0_t36 * j22_d);
-        let b1 = j11_tau + 0.5 * s0_t30 * s0_t37 + 0.00005985 * s0_t07 * j12_d * j12_d
+                * (j11_d * s0_t31 + j12_d * s0_t32 + j21_d * s0_t36 + j22_d * s0_t37);
+        let b1 = j11_tau + 0.5 * s0_t26 * s0_t31 + 0.00005985 * s0_t07 * j12_d * j12_d
             + 0.0001197 * s0_t07 * j11_d * j12_d - 0.04339944 * s0_t02 + s0_t38;
-        let b2 = s0_t38 + j12_tau + 0.5 * s0_t31 * s0_t37
+        let b2 = s0_t38 + j12_tau + 0.5 * s0_t26 * s0_t32
             - 0.00005985 * s0_t07 * j11_d * j11_d;
-        let b3 = j21_tau + 0.5 * s0_t35 * s0_t37 + 0.00005985 * s0_t17 * j22_d * j22_d
+        let b3 = j21_tau + 0.5 * s0_t26 * s0_t36 + 0.00005985 * s0_t17 * j22_d * j22_d
             + 0.0001197 * s0_t17 * j21_d * j22_d - 0.04339944 * s0_t13 + s0_t39;
-        let b4 = s0_t39 + j22_tau + 0.5 * s0_t36 * s0_t37
+        let b4 = s0_t39 + j22_tau + 0.5 * s0_t26 * s0_t37
             - 0.00005985 * s0_t17 * j21_d * j21_d;
         let b5 = j31_tau + 0.00005985 * s0_t24 * j32_d * j32_d
             + 0.0001197 * s0_t24 * j31_d * j32_d - 0.04339944 * s0_t21 + s0_t40;
@@ -2647,6 +2639,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
+    /// Computed from `1/2 qd^T D qd` (106 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 187).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 38 adds, 57 muls, 0 divs, 11 trig, 0 sqrt (106 total).
     #[inline]
@@ -2688,8 +2681,9 @@ pub mod f32 {
             + (0.00005985 * t17 + 0.00002964) * j31_d * j32_d
             + 0.00001482 * j32_d * j32_d
     }
-    /// Gravitational potential energy `V = -sum m g . p_c` (J).
+    /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
+    /// Computed from expanded world positions (28 ops for this part; world poses bound link by link would take 53).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 14 adds, 8 muls, 0 divs, 6 trig, 0 sqrt (28 total).
     #[inline]

@@ -11,6 +11,7 @@ pub mod f64 {
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (41 ops for this part; link-by-link products of the frame transforms would take 53).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 11 adds, 24 muls, 0 divs, 6 trig, 0 sqrt (41 total).
     #[inline]
@@ -46,6 +47,7 @@ pub mod f64 {
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (41 ops for this part; link-by-link products of the frame transforms would take 53).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 11 adds, 24 muls, 0 divs, 6 trig, 0 sqrt (41 total).
     #[inline]
@@ -81,6 +83,7 @@ pub mod f64 {
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 32).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 7 adds, 9 muls, 0 divs, 4 trig, 0 sqrt (20 total).
     #[inline]
@@ -105,6 +108,7 @@ pub mod f64 {
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 81).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 14 adds, 34 muls, 0 divs, 6 trig, 0 sqrt (54 total).
     #[inline]
@@ -149,6 +153,7 @@ pub mod f64 {
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 81).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 14 adds, 34 muls, 0 divs, 6 trig, 0 sqrt (54 total).
     #[inline]
@@ -193,6 +198,7 @@ pub mod f64 {
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 39).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 6 adds, 9 muls, 0 divs, 4 trig, 0 sqrt (19 total).
     #[inline]
@@ -229,6 +235,7 @@ pub mod f64 {
     /// Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 81).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 20 adds, 41 muls, 0 divs, 6 trig, 0 sqrt (67 total).
     #[inline]
@@ -266,6 +273,7 @@ pub mod f64 {
     /// Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 81).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 20 adds, 41 muls, 0 divs, 6 trig, 0 sqrt (67 total).
     #[inline]
@@ -303,6 +311,7 @@ pub mod f64 {
     /// Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 39).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 8 adds, 12 muls, 0 divs, 4 trig, 0 sqrt (24 total).
     #[inline]
@@ -333,6 +342,7 @@ pub mod f64 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
+    /// Computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 146).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 24 adds, 35 muls, 0 divs, 11 trig, 0 sqrt (70 total).
     #[inline]
@@ -377,6 +387,7 @@ pub mod f64 {
     /// Gravity vector `G(q) = dV/dq`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 90).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 9 adds, 11 muls, 0 divs, 6 trig, 0 sqrt (26 total).
     #[inline]
@@ -405,6 +416,7 @@ pub mod f64 {
     /// Coriolis and centrifugal torques `C(q, qd) qd`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (76 ops for this part; symbolic recursive Newton-Euler passes would take 320).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 20 adds, 45 muls, 0 divs, 11 trig, 0 sqrt (76 total).
     #[inline]
@@ -430,23 +442,24 @@ pub mod f64 {
         let t14 = t06 + 1.3333333333333333 * j21;
         let (t16, t15) = libm::sincos(t14);
         let t17 = libm::sin(0.3333333333333333 * j31 + t04);
-        let t18 = -0.000114 * t09 - 0.0001197 * t03 * t08 - 0.0001596 * t02 * t09
+        let t18 = j41_d * j41_d;
+        let t19 = -0.000114 * t09 - 0.0001197 * t03 * t08 - 0.0001596 * t02 * t09
             - 0.0004424 * t03 - 0.00052076006 * t02 * t03 - 0.00007296 * t08 * t09;
-        let t19 = -0.000114 * t16 - 0.0001197 * t12 * t15 - 0.0001596 * t11 * t16
+        let t20 = -0.000114 * t16 - 0.0001197 * t12 * t15 - 0.0001596 * t11 * t16
             - 0.0004424 * t12 - 0.00052076006 * t11 * t12 - 0.00007296 * t15 * t16;
-        let t20 = j41_d * j41_d;
         [
-            j41_d * (t18 * j11_d + t19 * j21_d),
-            -0.5 * t18 * t20 - 0.0000266 * t05 * j11_d * j11_d,
-            -0.5 * t19 * t20 - 0.0000266 * t13 * j21_d * j21_d,
+            j41_d * (j11_d * t19 + j21_d * t20),
+            -0.5 * t18 * t19 - 0.0000266 * t05 * j11_d * j11_d,
+            -0.5 * t18 * t20 - 0.0000266 * t13 * j21_d * j21_d,
             -0.0000266 * t17 * j31_d * j31_d,
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
+    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 268).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
-    /// Operation count (after CSE): 28 adds, 66 muls, 0 divs, 11 trig, 0 sqrt (105 total).
+    /// Operation count (after CSE): 18 adds, 45 muls, 0 divs, 11 trig, 0 sqrt (74 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -479,35 +492,19 @@ pub mod f64 {
             - 0.0004424 * t12 - 0.00052076006 * t11 * t12 - 0.00007296 * t15 * t16;
         [
             [
-                0.5 * t18 * j11_d + 0.5 * t19 * j21_d,
-                0.5 * t18 * j41_d,
-                0.5 * t19 * j41_d,
+                0.5 * (j11_d * t18 + j21_d * t19),
+                0.5 * j41_d * t18,
+                0.5 * j41_d * t19,
                 0.0,
             ],
-            [
-                0.5 * j41_d
-                    * (0.00007296 * t08 * t09 + 0.00052076006 * t02 * t03
-                        + 0.0004424 * t03 + 0.0001596 * t02 * t09 + 0.0001197 * t03 * t08
-                        + 0.000114 * t09),
-                -0.0000266 * t05 * j11_d,
-                0.0,
-                0.0,
-            ],
-            [
-                0.5 * j41_d
-                    * (0.00007296 * t15 * t16 + 0.00052076006 * t11 * t12
-                        + 0.0004424 * t12 + 0.0001596 * t11 * t16 + 0.0001197 * t12 * t15
-                        + 0.000114 * t16),
-                0.0,
-                -0.0000266 * t13 * j21_d,
-                0.0,
-            ],
+            [-0.5 * j41_d * t18, -0.0000266 * t05 * j11_d, 0.0, 0.0],
+            [-0.5 * j41_d * t19, 0.0, -0.0000266 * t13 * j21_d, 0.0],
             [0.0, 0.0, 0.0, -0.0000266 * t17 * j31_d],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
-    /// Returns `c` (4 x 44) with `c[i][j * 4 + k] = c_ijk`.
+    /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 27 adds, 55 muls, 0 divs, 11 trig, 0 sqrt (93 total).
     #[inline]
@@ -619,9 +616,10 @@ pub mod f64 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + viscous qd`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 423).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 49 adds, 83 muls, 0 divs, 16 trig, 0 sqrt (148 total).
     #[inline]
@@ -657,32 +655,33 @@ pub mod f64 {
         let t22 = 0.3333333333333333 * j31 + t04;
         let (t24, t23) = libm::sincos(t22);
         let t25 = libm::cos(t08 + 1.3333333333333333 * j31);
-        let t26 = -0.000114 * t11 - 0.0001197 * t03 * t10 - 0.0001596 * t02 * t11
+        let t26 = j41_d * j41_d;
+        let t27 = -0.000114 * t11 - 0.0001197 * t03 * t10 - 0.0001596 * t02 * t11
             - 0.0004424 * t03 - 0.00052076006 * t02 * t03 - 0.00007296 * t10 * t11;
-        let t27 = -0.000114 * t20 - 0.0001197 * t14 * t19 - 0.0001596 * t13 * t20
+        let t28 = -0.000114 * t20 - 0.0001197 * t14 * t19 - 0.0001596 * t13 * t20
             - 0.0004424 * t14 - 0.00052076006 * t13 * t14 - 0.00007296 * t19 * t20;
-        let t28 = j41_d * j41_d;
         [
-            j41_d * (t26 * j11_d + t27 * j21_d)
+            j41_d * (j11_d * t27 + j21_d * t28)
                 + (0.00000386667 * t03 * t03 + 0.0000855 * t10 + 0.0001197 * t02 * t10
                     + 0.00000228 * t11 * t11 + 0.0004424 * t02 + 0.0002642467 * t02 * t02
                     + 0.00002964 * t10 * t10 + 0.00000386667 * t14 * t14
                     + 0.0000855 * t19 + 0.0001197 * t13 * t19 + 0.00000228 * t20 * t20
                     + 0.0004424 * t13 + 0.0002642467 * t13 * t13 + 0.00002964 * t19 * t19
                     + 0.0007426666) * j41_dd,
-            0.0111834 * t10 + 0.04339944 * t02 - 0.5 * t26 * t28
+            0.0111834 * t10 + 0.04339944 * t02 - 0.5 * t26 * t27
                 - 0.0000266 * t07 * j11_d * j11_d
                 + (0.0001596 * t06 + 0.0003169400333333333) * j11_dd,
-            0.0111834 * t19 + 0.04339944 * t13 - 0.5 * t27 * t28
+            0.0111834 * t19 + 0.04339944 * t13 - 0.5 * t26 * t28
                 - 0.0000266 * t17 * j21_d * j21_d
                 + (0.0001596 * t16 + 0.0003169400333333333) * j21_dd,
             0.0111834 * t25 + 0.04339944 * t21 - 0.0000266 * t24 * j31_d * j31_d
                 + (0.0001596 * t23 + 0.0003169400333333333) * j31_dd,
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - viscous qd)` by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// The bias `C qd + G` is computed from the Lagrangian terms (93 ops for this part; symbolic recursive Newton-Euler passes would take 360). `D` is computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 146).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 71 adds, 121 muls, 4 divs, 16 trig, 0 sqrt (212 total).
     #[inline]
@@ -718,13 +717,13 @@ pub mod f64 {
         let s0_t22 = 0.3333333333333333 * j31 + s0_t04;
         let (s0_t24, s0_t23) = libm::sincos(s0_t22);
         let s0_t25 = libm::cos(s0_t08 + 1.3333333333333333 * j31);
-        let s0_t26 = -0.000114 * s0_t11 - 0.0001197 * s0_t03 * s0_t10
+        let s0_t26 = j41_d * j41_d;
+        let s0_t27 = -0.000114 * s0_t11 - 0.0001197 * s0_t03 * s0_t10
             - 0.0001596 * s0_t02 * s0_t11 - 0.0004424 * s0_t03
             - 0.00052076006 * s0_t02 * s0_t03 - 0.00007296 * s0_t10 * s0_t11;
-        let s0_t27 = -0.000114 * s0_t20 - 0.0001197 * s0_t14 * s0_t19
+        let s0_t28 = -0.000114 * s0_t20 - 0.0001197 * s0_t14 * s0_t19
             - 0.0001596 * s0_t13 * s0_t20 - 0.0004424 * s0_t14
             - 0.00052076006 * s0_t13 * s0_t14 - 0.00007296 * s0_t19 * s0_t20;
-        let s0_t28 = j41_d * j41_d;
         let d0_0 = 0.00000386667 * s0_t03 * s0_t03 + 0.0000855 * s0_t10
             + 0.0001197 * s0_t02 * s0_t10 + 0.00000228 * s0_t11 * s0_t11
             + 0.0004424 * s0_t02 + 0.0002642467 * s0_t02 * s0_t02
@@ -742,10 +741,10 @@ pub mod f64 {
         let d2_2 = 0.0001596 * s0_t16 + 0.0003169400333333333;
         let d2_3 = 0.0;
         let d3_3 = 0.0001596 * s0_t23 + 0.0003169400333333333;
-        let b0 = j41_tau - j41_d * (s0_t26 * j11_d + s0_t27 * j21_d);
-        let b1 = 0.0000266 * s0_t07 * j11_d * j11_d + j11_tau + 0.5 * s0_t26 * s0_t28
+        let b0 = j41_tau - j41_d * (j11_d * s0_t27 + j21_d * s0_t28);
+        let b1 = 0.0000266 * s0_t07 * j11_d * j11_d + j11_tau + 0.5 * s0_t26 * s0_t27
             - 0.04339944 * s0_t02 - 0.0111834 * s0_t10;
-        let b2 = 0.0000266 * s0_t17 * j21_d * j21_d + j21_tau + 0.5 * s0_t27 * s0_t28
+        let b2 = 0.0000266 * s0_t17 * j21_d * j21_d + j21_tau + 0.5 * s0_t26 * s0_t28
             - 0.04339944 * s0_t13 - 0.0111834 * s0_t19;
         let b3 = 0.0000266 * s0_t24 * j31_d * j31_d + j31_tau - 0.04339944 * s0_t21
             - 0.0111834 * s0_t25;
@@ -781,6 +780,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
+    /// Computed from `1/2 qd^T D qd` (85 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 187).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 27 adds, 47 muls, 0 divs, 11 trig, 0 sqrt (85 total).
     #[inline]
@@ -817,8 +817,9 @@ pub mod f64 {
             + 0.5 * (0.0001596 * t13 + 0.0003169400333333333) * j21_d * j21_d
             + 0.5 * (0.0001596 * t17 + 0.0003169400333333333) * j31_d * j31_d
     }
-    /// Gravitational potential energy `V = -sum m g . p_c` (J).
+    /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
+    /// Computed from expanded world positions (28 ops for this part; world poses bound link by link would take 56).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 11 adds, 11 muls, 0 divs, 6 trig, 0 sqrt (28 total).
     #[inline]
@@ -848,6 +849,7 @@ pub mod f32 {
     /// Forward kinematics of frame `f1_tip`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (41 ops for this part; link-by-link products of the frame transforms would take 53).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 11 adds, 24 muls, 0 divs, 6 trig, 0 sqrt (41 total).
     #[inline]
@@ -883,6 +885,7 @@ pub mod f32 {
     /// Forward kinematics of frame `f2_tip`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (41 ops for this part; link-by-link products of the frame transforms would take 53).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 11 adds, 24 muls, 0 divs, 6 trig, 0 sqrt (41 total).
     #[inline]
@@ -918,6 +921,7 @@ pub mod f32 {
     /// Forward kinematics of frame `f3_tip`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 32).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 7 adds, 9 muls, 0 divs, 4 trig, 0 sqrt (20 total).
     #[inline]
@@ -942,6 +946,7 @@ pub mod f32 {
     /// Geometric Jacobian of frame `f1_tip`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 81).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 14 adds, 34 muls, 0 divs, 6 trig, 0 sqrt (54 total).
     #[inline]
@@ -979,6 +984,7 @@ pub mod f32 {
     /// Geometric Jacobian of frame `f2_tip`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 81).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 14 adds, 34 muls, 0 divs, 6 trig, 0 sqrt (54 total).
     #[inline]
@@ -1016,6 +1022,7 @@ pub mod f32 {
     /// Geometric Jacobian of frame `f3_tip`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 39).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 6 adds, 9 muls, 0 divs, 4 trig, 0 sqrt (19 total).
     #[inline]
@@ -1042,6 +1049,7 @@ pub mod f32 {
     /// Joint torques that balance a wrench applied at frame `f1_tip`: `tau = J^T F`.
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 81).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 20 adds, 41 muls, 0 divs, 6 trig, 0 sqrt (67 total).
     #[inline]
@@ -1076,6 +1084,7 @@ pub mod f32 {
     /// Joint torques that balance a wrench applied at frame `f2_tip`: `tau = J^T F`.
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 81).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 20 adds, 41 muls, 0 divs, 6 trig, 0 sqrt (67 total).
     #[inline]
@@ -1112,6 +1121,7 @@ pub mod f32 {
     /// Joint torques that balance a wrench applied at frame `f3_tip`: `tau = J^T F`.
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 39).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 8 adds, 12 muls, 0 divs, 4 trig, 0 sqrt (24 total).
     #[inline]
@@ -1142,6 +1152,7 @@ pub mod f32 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
+    /// Computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 146).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 24 adds, 35 muls, 0 divs, 11 trig, 0 sqrt (70 total).
     #[inline]
@@ -1186,6 +1197,7 @@ pub mod f32 {
     /// Gravity vector `G(q) = dV/dq`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 90).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 9 adds, 11 muls, 0 divs, 6 trig, 0 sqrt (26 total).
     #[inline]
@@ -1214,6 +1226,7 @@ pub mod f32 {
     /// Coriolis and centrifugal torques `C(q, qd) qd`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (76 ops for this part; symbolic recursive Newton-Euler passes would take 320).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 20 adds, 45 muls, 0 divs, 11 trig, 0 sqrt (76 total).
     #[inline]
@@ -1239,23 +1252,24 @@ pub mod f32 {
         let t14 = t06 + 1.3333334 * j21;
         let (t16, t15) = libm::sincosf(t14);
         let t17 = libm::sinf(0.33333334 * j31 + t04);
-        let t18 = -0.000114 * t09 - 0.0001197 * t03 * t08 - 0.0001596 * t02 * t09
+        let t18 = j41_d * j41_d;
+        let t19 = -0.000114 * t09 - 0.0001197 * t03 * t08 - 0.0001596 * t02 * t09
             - 0.0004424 * t03 - 0.0005207601 * t02 * t03 - 0.00007296 * t08 * t09;
-        let t19 = -0.000114 * t16 - 0.0001197 * t12 * t15 - 0.0001596 * t11 * t16
+        let t20 = -0.000114 * t16 - 0.0001197 * t12 * t15 - 0.0001596 * t11 * t16
             - 0.0004424 * t12 - 0.0005207601 * t11 * t12 - 0.00007296 * t15 * t16;
-        let t20 = j41_d * j41_d;
         [
-            j41_d * (t18 * j11_d + t19 * j21_d),
-            -0.5 * t18 * t20 - 0.0000266 * t05 * j11_d * j11_d,
-            -0.5 * t19 * t20 - 0.0000266 * t13 * j21_d * j21_d,
+            j41_d * (j11_d * t19 + j21_d * t20),
+            -0.5 * t18 * t19 - 0.0000266 * t05 * j11_d * j11_d,
+            -0.5 * t18 * t20 - 0.0000266 * t13 * j21_d * j21_d,
             -0.0000266 * t17 * j31_d * j31_d,
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
+    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 268).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
-    /// Operation count (after CSE): 28 adds, 66 muls, 0 divs, 11 trig, 0 sqrt (105 total).
+    /// Operation count (after CSE): 18 adds, 45 muls, 0 divs, 11 trig, 0 sqrt (74 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -1288,35 +1302,19 @@ pub mod f32 {
             - 0.0004424 * t12 - 0.0005207601 * t11 * t12 - 0.00007296 * t15 * t16;
         [
             [
-                0.5 * t18 * j11_d + 0.5 * t19 * j21_d,
-                0.5 * t18 * j41_d,
-                0.5 * t19 * j41_d,
+                0.5 * (j11_d * t18 + j21_d * t19),
+                0.5 * j41_d * t18,
+                0.5 * j41_d * t19,
                 0.0,
             ],
-            [
-                0.5 * j41_d
-                    * (0.00007296 * t08 * t09 + 0.0005207601 * t02 * t03
-                        + 0.0004424 * t03 + 0.0001596 * t02 * t09 + 0.0001197 * t03 * t08
-                        + 0.000114 * t09),
-                -0.0000266 * t05 * j11_d,
-                0.0,
-                0.0,
-            ],
-            [
-                0.5 * j41_d
-                    * (0.00007296 * t15 * t16 + 0.0005207601 * t11 * t12
-                        + 0.0004424 * t12 + 0.0001596 * t11 * t16 + 0.0001197 * t12 * t15
-                        + 0.000114 * t16),
-                0.0,
-                -0.0000266 * t13 * j21_d,
-                0.0,
-            ],
+            [-0.5 * j41_d * t18, -0.0000266 * t05 * j11_d, 0.0, 0.0],
+            [-0.5 * j41_d * t19, 0.0, -0.0000266 * t13 * j21_d, 0.0],
             [0.0, 0.0, 0.0, -0.0000266 * t17 * j31_d],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
-    /// Returns `c` (4 x 44) with `c[i][j * 4 + k] = c_ijk`.
+    /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 27 adds, 55 muls, 0 divs, 11 trig, 0 sqrt (93 total).
     #[inline]
@@ -1428,9 +1426,10 @@ pub mod f32 {
             ],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + viscous qd`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 423).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 49 adds, 83 muls, 0 divs, 16 trig, 0 sqrt (148 total).
     #[inline]
@@ -1466,32 +1465,33 @@ pub mod f32 {
         let t22 = 0.33333334 * j31 + t04;
         let (t24, t23) = libm::sincosf(t22);
         let t25 = libm::cosf(t08 + 1.3333334 * j31);
-        let t26 = -0.000114 * t11 - 0.0001197 * t03 * t10 - 0.0001596 * t02 * t11
+        let t26 = j41_d * j41_d;
+        let t27 = -0.000114 * t11 - 0.0001197 * t03 * t10 - 0.0001596 * t02 * t11
             - 0.0004424 * t03 - 0.0005207601 * t02 * t03 - 0.00007296 * t10 * t11;
-        let t27 = -0.000114 * t20 - 0.0001197 * t14 * t19 - 0.0001596 * t13 * t20
+        let t28 = -0.000114 * t20 - 0.0001197 * t14 * t19 - 0.0001596 * t13 * t20
             - 0.0004424 * t14 - 0.0005207601 * t13 * t14 - 0.00007296 * t19 * t20;
-        let t28 = j41_d * j41_d;
         [
-            j41_d * (t26 * j11_d + t27 * j21_d)
+            j41_d * (j11_d * t27 + j21_d * t28)
                 + (0.00000386667 * t03 * t03 + 0.0000855 * t10 + 0.0001197 * t02 * t10
                     + 0.00000228 * t11 * t11 + 0.0004424 * t02 + 0.0002642467 * t02 * t02
                     + 0.00002964 * t10 * t10 + 0.00000386667 * t14 * t14
                     + 0.0000855 * t19 + 0.0001197 * t13 * t19 + 0.00000228 * t20 * t20
                     + 0.0004424 * t13 + 0.0002642467 * t13 * t13 + 0.00002964 * t19 * t19
                     + 0.0007426666) * j41_dd,
-            0.0111834 * t10 + 0.04339944 * t02 - 0.5 * t26 * t28
+            0.0111834 * t10 + 0.04339944 * t02 - 0.5 * t26 * t27
                 - 0.0000266 * t07 * j11_d * j11_d
                 + (0.0001596 * t06 + 0.00031694004) * j11_dd,
-            0.0111834 * t19 + 0.04339944 * t13 - 0.5 * t27 * t28
+            0.0111834 * t19 + 0.04339944 * t13 - 0.5 * t26 * t28
                 - 0.0000266 * t17 * j21_d * j21_d
                 + (0.0001596 * t16 + 0.00031694004) * j21_dd,
             0.0111834 * t25 + 0.04339944 * t21 - 0.0000266 * t24 * j31_d * j31_d
                 + (0.0001596 * t23 + 0.00031694004) * j31_dd,
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - viscous qd)` by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// The bias `C qd + G` is computed from the Lagrangian terms (93 ops for this part; symbolic recursive Newton-Euler passes would take 360). `D` is computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 146).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 71 adds, 121 muls, 4 divs, 16 trig, 0 sqrt (212 total).
     #[inline]
@@ -1527,13 +1527,13 @@ pub mod f32 {
         let s0_t22 = 0.33333334 * j31 + s0_t04;
         let (s0_t24, s0_t23) = libm::sincosf(s0_t22);
         let s0_t25 = libm::cosf(s0_t08 + 1.3333334 * j31);
-        let s0_t26 = -0.000114 * s0_t11 - 0.0001197 * s0_t03 * s0_t10
+        let s0_t26 = j41_d * j41_d;
+        let s0_t27 = -0.000114 * s0_t11 - 0.0001197 * s0_t03 * s0_t10
             - 0.0001596 * s0_t02 * s0_t11 - 0.0004424 * s0_t03
             - 0.0005207601 * s0_t02 * s0_t03 - 0.00007296 * s0_t10 * s0_t11;
-        let s0_t27 = -0.000114 * s0_t20 - 0.0001197 * s0_t14 * s0_t19
+        let s0_t28 = -0.000114 * s0_t20 - 0.0001197 * s0_t14 * s0_t19
             - 0.0001596 * s0_t13 * s0_t20 - 0.0004424 * s0_t14
             - 0.0005207601 * s0_t13 * s0_t14 - 0.00007296 * s0_t19 * s0_t20;
-        let s0_t28 = j41_d * j41_d;
         let d0_0 = 0.00000386667 * s0_t03 * s0_t03 + 0.0000855 * s0_t10
             + 0.0001197 * s0_t02 * s0_t10 + 0.00000228 * s0_t11 * s0_t11
             + 0.0004424 * s0_t02 + 0.0002642467 * s0_t02 * s0_t02
@@ -1551,10 +1551,10 @@ pub mod f32 {
         let d2_2 = 0.0001596 * s0_t16 + 0.00031694004;
         let d2_3 = 0.0;
         let d3_3 = 0.0001596 * s0_t23 + 0.00031694004;
-        let b0 = j41_tau - j41_d * (s0_t26 * j11_d + s0_t27 * j21_d);
-        let b1 = 0.0000266 * s0_t07 * j11_d * j11_d + j11_tau + 0.5 * s0_t26 * s0_t28
+        let b0 = j41_tau - j41_d * (j11_d * s0_t27 + j21_d * s0_t28);
+        let b1 = 0.0000266 * s0_t07 * j11_d * j11_d + j11_tau + 0.5 * s0_t26 * s0_t27
             - 0.04339944 * s0_t02 - 0.0111834 * s0_t10;
-        let b2 = 0.0000266 * s0_t17 * j21_d * j21_d + j21_tau + 0.5 * s0_t27 * s0_t28
+        let b2 = 0.0000266 * s0_t17 * j21_d * j21_d + j21_tau + 0.5 * s0_t26 * s0_t28
             - 0.04339944 * s0_t13 - 0.0111834 * s0_t19;
         let b3 = 0.0000266 * s0_t24 * j31_d * j31_d + j31_tau - 0.04339944 * s0_t21
             - 0.0111834 * s0_t25;
@@ -1590,6 +1590,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
+    /// Computed from `1/2 qd^T D qd` (85 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 187).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 27 adds, 47 muls, 0 divs, 11 trig, 0 sqrt (85 total).
     #[inline]
@@ -1625,8 +1626,9 @@ pub mod f32 {
             + 0.5 * (0.0001596 * t13 + 0.00031694004) * j21_d * j21_d
             + 0.5 * (0.0001596 * t17 + 0.00031694004) * j31_d * j31_d
     }
-    /// Gravitational potential energy `V = -sum m g . p_c` (J).
+    /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
+    /// Computed from expanded world positions (28 ops for this part; world poses bound link by link would take 56).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 11 adds, 11 muls, 0 divs, 6 trig, 0 sqrt (28 total).
     #[inline]

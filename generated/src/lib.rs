@@ -17,6 +17,9 @@ pub mod barrett_bh282;
 #[doc = "Barrett BH8-282 hand, 4 motor-side joints, distal joints coupled 1:3 (modified DH, seed thesis tables 2.1-2.4)"]
 #[rustfmt::skip]
 pub mod barrett_bh282_actuated;
+#[doc = "Synthetic 7-DoF modified-DH chain with full inertias (benchmark model, not a real robot)"]
+#[rustfmt::skip]
+pub mod chain7;
 #[doc = "Planar 2-link arm (seed 001 exercise 1), standard DH"]
 #[rustfmt::skip]
 pub mod planar_2link;
@@ -26,3 +29,18 @@ pub mod planar_3link;
 #[doc = "PUMA 560, standard DH, dynamics of Corke's mdl_puma560 (Armstrong et al. 1986, Corke & Armstrong-Helouvry 1994)"]
 #[rustfmt::skip]
 pub mod puma560;
+#[doc = "Seed 001's 4-DoF rigid-link PCC segment, q = [phi, kappa l/2, chord d3, q4], standard DH"]
+#[rustfmt::skip]
+pub mod seed001_pcc_rigid;
+#[doc = "Three-segment three-cable PCC continuum arm (seed 001 practice case)"]
+#[rustfmt::skip]
+pub mod soft_cable_arm;
+#[doc = "Rigid revolute base + soft PCC segment (delta parametrisation) + rigid tip"]
+#[rustfmt::skip]
+pub mod soft_hybrid_finger;
+#[doc = "One-section PCC needle (seed 001, L = 80 mm), arc end frame"]
+#[rustfmt::skip]
+pub mod soft_needle_1;
+#[doc = "Two-section PCC needle (seed 001, L = [80, 30] mm)"]
+#[rustfmt::skip]
+pub mod soft_needle_2;

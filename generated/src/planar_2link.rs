@@ -11,6 +11,7 @@ pub mod f64 {
     /// Forward kinematics of frame `link1`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (2 ops for this part; link-by-link products of the frame transforms would take 2).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 0 adds, 0 muls, 0 divs, 2 trig, 0 sqrt (2 total).
     #[inline]
@@ -32,6 +33,7 @@ pub mod f64 {
     /// Forward kinematics of frame `link2`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 28).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 3 adds, 2 muls, 0 divs, 4 trig, 0 sqrt (9 total).
     #[inline]
@@ -55,6 +57,7 @@ pub mod f64 {
     /// Geometric Jacobian of frame `link2`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 28).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 3 adds, 2 muls, 0 divs, 4 trig, 0 sqrt (9 total).
     #[inline]
@@ -75,6 +78,7 @@ pub mod f64 {
     /// Joint torques that balance a wrench applied at frame `link2`: `tau = J^T F`.
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 28).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 7 adds, 8 muls, 0 divs, 4 trig, 0 sqrt (19 total).
     #[inline]
@@ -100,6 +104,7 @@ pub mod f64 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
+    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 18).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 2 adds, 2 muls, 0 divs, 1 trig, 0 sqrt (5 total).
     #[inline]
@@ -117,6 +122,7 @@ pub mod f64 {
     /// Gravity vector `G(q) = dV/dq`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (6 ops for this part; symbolic recursive Newton-Euler passes would take 27).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 2 adds, 2 muls, 0 divs, 2 trig, 0 sqrt (6 total).
     #[inline]
@@ -135,6 +141,7 @@ pub mod f64 {
     /// Coriolis and centrifugal torques `C(q, qd) qd`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (11 ops for this part; symbolic recursive Newton-Euler passes would take 37).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 1 adds, 9 muls, 0 divs, 1 trig, 0 sqrt (11 total).
     #[inline]
@@ -152,6 +159,7 @@ pub mod f64 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
+    /// Computed from the Lagrangian terms (8 ops for this part; symbolic recursive Newton-Euler passes would take 37).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 1 adds, 6 muls, 0 divs, 1 trig, 0 sqrt (8 total).
     #[inline]
@@ -172,7 +180,7 @@ pub mod f64 {
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
-    /// Returns `c` (2 x 22) with `c[i][j * 2 + k] = c_ijk`.
+    /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 0 adds, 2 muls, 0 divs, 1 trig, 0 sqrt (3 total).
     #[inline]
@@ -187,9 +195,10 @@ pub mod f64 {
         let t1 = -0.36 * t0;
         [[0.0, 0.36 * t0, t1, 0.0], [t1, 0.0, t1, 0.0]]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + viscous qd`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (32 ops for this part; symbolic recursive Newton-Euler passes would take 67).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 11 adds, 17 muls, 0 divs, 4 trig, 0 sqrt (32 total).
     #[inline]
@@ -217,9 +226,10 @@ pub mod f64 {
             t5 + 0.36 * t2 * q1_d * q1_d + t4 * q1_dd + 0.19209 * q2_dd,
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - viscous qd)` by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// The bias `C qd + G` is computed from the Lagrangian terms (19 ops for this part; symbolic recursive Newton-Euler passes would take 53). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 18).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 12 adds, 20 muls, 2 divs, 4 trig, 0 sqrt (38 total).
     #[inline]
@@ -258,6 +268,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
+    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 33).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 4 adds, 9 muls, 0 divs, 1 trig, 0 sqrt (14 total).
     #[inline]
@@ -273,8 +284,9 @@ pub mod f64 {
         0.5 * (0.72 * t0 + 1.49221) * q1_d * q1_d + (0.36 * t0 + 0.19209) * q1_d * q2_d
             + 0.096045 * q2_d * q2_d
     }
-    /// Gravitational potential energy `V = -sum m g . p_c` (J).
+    /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
+    /// Computed from expanded world positions (6 ops for this part; world poses bound link by link would take 20).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 2 adds, 2 muls, 0 divs, 2 trig, 0 sqrt (6 total).
     #[inline]
@@ -297,6 +309,7 @@ pub mod f32 {
     /// Forward kinematics of frame `link1`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (2 ops for this part; link-by-link products of the frame transforms would take 2).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 0 adds, 0 muls, 0 divs, 2 trig, 0 sqrt (2 total).
     #[inline]
@@ -318,6 +331,7 @@ pub mod f32 {
     /// Forward kinematics of frame `link2`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 28).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 3 adds, 2 muls, 0 divs, 4 trig, 0 sqrt (9 total).
     #[inline]
@@ -341,6 +355,7 @@ pub mod f32 {
     /// Geometric Jacobian of frame `link2`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 28).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 3 adds, 2 muls, 0 divs, 4 trig, 0 sqrt (9 total).
     #[inline]
@@ -361,6 +376,7 @@ pub mod f32 {
     /// Joint torques that balance a wrench applied at frame `link2`: `tau = J^T F`.
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 28).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 7 adds, 8 muls, 0 divs, 4 trig, 0 sqrt (19 total).
     #[inline]
@@ -386,6 +402,7 @@ pub mod f32 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
+    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 18).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 2 adds, 2 muls, 0 divs, 1 trig, 0 sqrt (5 total).
     #[inline]
@@ -403,6 +420,7 @@ pub mod f32 {
     /// Gravity vector `G(q) = dV/dq`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (6 ops for this part; symbolic recursive Newton-Euler passes would take 27).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 2 adds, 2 muls, 0 divs, 2 trig, 0 sqrt (6 total).
     #[inline]
@@ -421,6 +439,7 @@ pub mod f32 {
     /// Coriolis and centrifugal torques `C(q, qd) qd`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (11 ops for this part; symbolic recursive Newton-Euler passes would take 37).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 1 adds, 9 muls, 0 divs, 1 trig, 0 sqrt (11 total).
     #[inline]
@@ -438,6 +457,7 @@ pub mod f32 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
+    /// Computed from the Lagrangian terms (8 ops for this part; symbolic recursive Newton-Euler passes would take 37).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 1 adds, 6 muls, 0 divs, 1 trig, 0 sqrt (8 total).
     #[inline]
@@ -458,7 +478,7 @@ pub mod f32 {
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
-    /// Returns `c` (2 x 22) with `c[i][j * 2 + k] = c_ijk`.
+    /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 0 adds, 2 muls, 0 divs, 1 trig, 0 sqrt (3 total).
     #[inline]
@@ -473,9 +493,10 @@ pub mod f32 {
         let t1 = -0.36 * t0;
         [[0.0, 0.36 * t0, t1, 0.0], [t1, 0.0, t1, 0.0]]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + viscous qd`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (32 ops for this part; symbolic recursive Newton-Euler passes would take 67).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 11 adds, 17 muls, 0 divs, 4 trig, 0 sqrt (32 total).
     #[inline]
@@ -503,9 +524,10 @@ pub mod f32 {
             t5 + 0.36 * t2 * q1_d * q1_d + t4 * q1_dd + 0.19209 * q2_dd,
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - viscous qd)` by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// The bias `C qd + G` is computed from the Lagrangian terms (19 ops for this part; symbolic recursive Newton-Euler passes would take 53). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 18).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 12 adds, 20 muls, 2 divs, 4 trig, 0 sqrt (38 total).
     #[inline]
@@ -544,6 +566,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
+    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 33).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 4 adds, 9 muls, 0 divs, 1 trig, 0 sqrt (14 total).
     #[inline]
@@ -559,8 +582,9 @@ pub mod f32 {
         0.5 * (0.72 * t0 + 1.49221) * q1_d * q1_d + (0.36 * t0 + 0.19209) * q1_d * q2_d
             + 0.096045 * q2_d * q2_d
     }
-    /// Gravitational potential energy `V = -sum m g . p_c` (J).
+    /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
+    /// Computed from expanded world positions (6 ops for this part; world poses bound link by link would take 20).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 2 adds, 2 muls, 0 divs, 2 trig, 0 sqrt (6 total).
     #[inline]

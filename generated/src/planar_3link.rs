@@ -11,6 +11,7 @@ pub mod f64 {
     /// Forward kinematics of frame `link1`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (2 ops for this part; link-by-link products of the frame transforms would take 2).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 0 adds, 0 muls, 0 divs, 2 trig, 0 sqrt (2 total).
     #[inline]
@@ -32,6 +33,7 @@ pub mod f64 {
     /// Forward kinematics of frame `link2`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (8 ops for this part; link-by-link products of the frame transforms would take 19).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 2 adds, 2 muls, 0 divs, 4 trig, 0 sqrt (8 total).
     #[inline]
@@ -55,6 +57,7 @@ pub mod f64 {
     /// Forward kinematics of frame `link3`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (16 ops for this part; link-by-link products of the frame transforms would take 37).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 6 adds, 4 muls, 0 divs, 6 trig, 0 sqrt (16 total).
     #[inline]
@@ -80,6 +83,7 @@ pub mod f64 {
     /// Forward kinematics of frame `ee`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 41).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 8 adds, 6 muls, 0 divs, 6 trig, 0 sqrt (20 total).
     #[inline]
@@ -105,6 +109,7 @@ pub mod f64 {
     /// Geometric Jacobian of frame `ee`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 40).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 9 adds, 6 muls, 0 divs, 6 trig, 0 sqrt (21 total).
     #[inline]
@@ -136,6 +141,7 @@ pub mod f64 {
     /// Joint torques that balance a wrench applied at frame `ee`: `tau = J^T F`.
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 40).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 15 adds, 14 muls, 0 divs, 6 trig, 0 sqrt (35 total).
     #[inline]
@@ -165,6 +171,7 @@ pub mod f64 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
+    /// Computed from the Lagrangian terms (20 ops for this part; symbolic recursive Newton-Euler passes would take 85).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 11 adds, 6 muls, 0 divs, 3 trig, 0 sqrt (20 total).
     #[inline]
@@ -193,6 +200,7 @@ pub mod f64 {
     /// Gravity vector `G(q) = dV/dq`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 49).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 6 adds, 3 muls, 0 divs, 3 trig, 0 sqrt (12 total).
     #[inline]
@@ -213,6 +221,7 @@ pub mod f64 {
     /// Coriolis and centrifugal torques `C(q, qd) qd`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (64 ops for this part; symbolic recursive Newton-Euler passes would take 85).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 20 adds, 41 muls, 0 divs, 3 trig, 0 sqrt (64 total).
     #[inline]
@@ -227,29 +236,30 @@ pub mod f64 {
         let t00 = libm::sin(phi2);
         let t01 = libm::sin(phi3);
         let t02 = libm::sin(phi2 + phi3);
-        let t03 = -0.015 * t02;
-        let t04 = t03 - 0.1875 * t00;
-        let t05 = -0.0075 * t02;
-        let t06 = t05 - 0.09375 * t00;
-        let t07 = -0.0125 * t01;
-        let t08 = t03 + t07;
-        let t09 = t05 + t07;
-        let t10 = t05 - 0.00625 * t01;
-        let t11 = t06 * phi2_d + t09 * phi3_d;
-        let t12 = t10 * phi3_d - 0.0075 * t02 * phi2_d;
-        let t13 = phi1_d * phi1_d;
+        let t03 = phi1_d * phi1_d;
+        let t04 = -0.015 * t02;
+        let t05 = t04 - 0.1875 * t00;
+        let t06 = -0.0075 * t02;
+        let t07 = t06 - 0.09375 * t00;
+        let t08 = -0.0125 * t01;
+        let t09 = t04 + t08;
+        let t10 = t06 + t08;
+        let t11 = t06 - 0.00625 * t01;
+        let t12 = phi2_d * t07 + phi3_d * t10;
+        let t13 = phi3_d * t11 - 0.0075 * t02 * phi2_d;
         [
-            phi1_d * (t04 * phi2_d + t08 * phi3_d) + phi2_d * t11 + phi3_d * t12,
-            phi1_d * t11 - 0.0125 * t01 * phi2_d * phi3_d
+            phi1_d * (phi2_d * t05 + phi3_d * t09) + phi2_d * t12 + phi3_d * t13,
+            phi1_d * t12 - 0.0125 * t01 * phi2_d * phi3_d
                 - 0.00625 * t01 * phi3_d * phi3_d + 0.0075 * t02 * phi1_d * phi3_d
-                - t06 * phi1_d * phi2_d - 0.5 * t04 * t13,
-            phi1_d * t12 + 0.00625 * t01 * phi2_d * phi2_d - t10 * phi1_d * phi3_d
-                - t09 * phi1_d * phi2_d - 0.5 * t08 * t13,
+                - phi1_d * phi2_d * t07 - 0.5 * t03 * t05,
+            phi1_d * t13 + 0.00625 * t01 * phi2_d * phi2_d - phi1_d * phi3_d * t11
+                - phi1_d * phi2_d * t10 - 0.5 * t03 * t09,
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
+    /// Computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 171).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 15 adds, 30 muls, 0 divs, 3 trig, 0 sqrt (48 total).
     #[inline]
@@ -272,14 +282,14 @@ pub mod f64 {
         let t05 = t03 - 0.0125 * t01;
         let t06 = -0.00625 * t01 * phi3_d;
         let t07 = 0.015 * t02;
-        let t08 = 0.5 * t04 * phi2_d;
-        let t09 = 0.5 * t05 * phi3_d;
+        let t08 = 0.5 * phi2_d * t04;
+        let t09 = 0.5 * phi3_d * t05;
         let t10 = 0.00625 * t01 * phi2_d;
         [
             [
                 t08 + t09,
-                t08 + t09 + 0.5 * t04 * phi1_d,
-                t09 + 0.5 * t05 * phi1_d + 0.5 * t05 * phi2_d,
+                t08 + t09 + 0.5 * phi1_d * t04,
+                t09 + 0.5 * phi1_d * t05 + 0.5 * phi2_d * t05,
             ],
             [
                 t06 + 0.5 * phi1_d * (0.1875 * t00 + t07),
@@ -295,7 +305,7 @@ pub mod f64 {
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
-    /// Returns `c` (3 x 33) with `c[i][j * 3 + k] = c_ijk`.
+    /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 5 adds, 12 muls, 0 divs, 3 trig, 0 sqrt (20 total).
     #[inline]
@@ -331,9 +341,10 @@ pub mod f64 {
             [t8, t4, 0.0, t8, t4, 0.0, t8, t4, 0.0],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + viscous qd`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (116 ops for this part; symbolic recursive Newton-Euler passes would take 123).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 48 adds, 59 muls, 0 divs, 9 trig, 0 sqrt (116 total).
     #[inline]
@@ -365,34 +376,35 @@ pub mod f64 {
         let t15 = t13 + 0.001716667;
         let t16 = -0.24525 * t06;
         let t17 = -3.065625 * t03;
-        let t18 = -0.015 * t09;
-        let t19 = t18 - 0.1875 * t02;
-        let t20 = -0.0075 * t09;
-        let t21 = t20 - 0.09375 * t02;
-        let t22 = -0.0125 * t05;
-        let t23 = t18 + t22;
-        let t24 = t20 + t22;
-        let t25 = t20 - 0.00625 * t05;
-        let t26 = t21 * phi2_d + t24 * phi3_d;
-        let t27 = t25 * phi3_d - 0.0075 * t09 * phi2_d;
-        let t28 = phi1_d * phi1_d;
+        let t18 = phi1_d * phi1_d;
+        let t19 = -0.015 * t09;
+        let t20 = t19 - 0.1875 * t02;
+        let t21 = -0.0075 * t09;
+        let t22 = t21 - 0.09375 * t02;
+        let t23 = -0.0125 * t05;
+        let t24 = t19 + t23;
+        let t25 = t21 + t23;
+        let t26 = t21 - 0.00625 * t05;
+        let t27 = phi2_d * t22 + phi3_d * t25;
+        let t28 = phi3_d * t26 - 0.0075 * t09 * phi2_d;
         [
-            t16 - 8.829 * t00 + t17 + phi1_d * (t19 * phi2_d + t23 * phi3_d)
-                + phi2_d * t26 + phi3_d * t27
+            t16 - 8.829 * t00 + t17 + phi1_d * (phi2_d * t20 + phi3_d * t24)
+                + phi2_d * t27 + phi3_d * t28
                 + (t10 + 0.015 * t08 + 0.1875 * t01 + 0.304566667) * phi1_dd
                 + t12 * phi2_dd + t14 * phi3_dd,
-            t16 + t17 + phi1_d * t26 - 0.0125 * t05 * phi2_d * phi3_d
+            t16 + t17 + phi1_d * t27 - 0.0125 * t05 * phi2_d * phi3_d
                 - 0.00625 * t05 * phi3_d * phi3_d + 0.0075 * t09 * phi1_d * phi3_d
-                - t21 * phi1_d * phi2_d - 0.5 * t19 * t28 + t12 * phi1_dd
+                - phi1_d * phi2_d * t22 - 0.5 * t18 * t20 + t12 * phi1_dd
                 + (t10 + 0.064366667) * phi2_dd + t15 * phi3_dd,
-            t16 + phi1_d * t27 + 0.00625 * t05 * phi2_d * phi2_d - t25 * phi1_d * phi3_d
-                - t24 * phi1_d * phi2_d - 0.5 * t23 * t28 + t14 * phi1_dd + t15 * phi2_dd
+            t16 + phi1_d * t28 + 0.00625 * t05 * phi2_d * phi2_d - phi1_d * phi3_d * t26
+                - phi1_d * phi2_d * t25 - 0.5 * t18 * t24 + t14 * phi1_dd + t15 * phi2_dd
                 + 0.001716667 * phi3_dd,
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - viscous qd)` by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// The bias `C qd + G` is computed from the Lagrangian terms (79 ops for this part; symbolic recursive Newton-Euler passes would take 99). `D` is computed from the Lagrangian terms (20 ops for this part; symbolic recursive Newton-Euler passes would take 85).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 52 adds, 70 muls, 3 divs, 9 trig, 0 sqrt (134 total).
     #[inline]
@@ -419,17 +431,17 @@ pub mod f64 {
         let s0_t10 = 0.0125 * s0_t04;
         let s0_t11 = 0.0075 * s0_t08;
         let s0_t12 = 0.00625 * s0_t04;
-        let s0_t13 = -0.015 * s0_t09;
-        let s0_t14 = s0_t13 - 0.1875 * s0_t02;
-        let s0_t15 = -0.0075 * s0_t09;
-        let s0_t16 = s0_t15 - 0.09375 * s0_t02;
-        let s0_t17 = -0.0125 * s0_t05;
-        let s0_t18 = s0_t13 + s0_t17;
-        let s0_t19 = s0_t15 + s0_t17;
-        let s0_t20 = s0_t15 - 0.00625 * s0_t05;
-        let s0_t21 = s0_t16 * phi2_d + s0_t19 * phi3_d;
-        let s0_t22 = s0_t20 * phi3_d - 0.0075 * s0_t09 * phi2_d;
-        let s0_t23 = phi1_d * phi1_d;
+        let s0_t13 = phi1_d * phi1_d;
+        let s0_t14 = -0.015 * s0_t09;
+        let s0_t15 = s0_t14 - 0.1875 * s0_t02;
+        let s0_t16 = -0.0075 * s0_t09;
+        let s0_t17 = s0_t16 - 0.09375 * s0_t02;
+        let s0_t18 = -0.0125 * s0_t05;
+        let s0_t19 = s0_t14 + s0_t18;
+        let s0_t20 = s0_t16 + s0_t18;
+        let s0_t21 = s0_t16 - 0.00625 * s0_t05;
+        let s0_t22 = phi2_d * s0_t17 + phi3_d * s0_t20;
+        let s0_t23 = phi3_d * s0_t21 - 0.0075 * s0_t09 * phi2_d;
         let s0_t24 = 3.065625 * s0_t03;
         let s0_t25 = 0.24525 * s0_t06;
         let d0_0 = s0_t10 + 0.015 * s0_t08 + 0.1875 * s0_t01 + 0.304566667;
@@ -438,16 +450,16 @@ pub mod f64 {
         let d1_1 = s0_t10 + 0.064366667;
         let d1_2 = s0_t12 + 0.001716667;
         let d2_2 = 0.001716667;
-        let b0 = phi1_tau - phi3_d * s0_t22 - phi2_d * s0_t21
-            - phi1_d * (s0_t14 * phi2_d + s0_t18 * phi3_d) + s0_t24 + 8.829 * s0_t00
+        let b0 = phi1_tau - phi3_d * s0_t23 - phi2_d * s0_t22
+            - phi1_d * (phi2_d * s0_t15 + phi3_d * s0_t19) + s0_t24 + 8.829 * s0_t00
             + s0_t25;
-        let b1 = s0_t16 * phi1_d * phi2_d + s0_t24 + s0_t25 + phi2_tau
-            + 0.5 * s0_t14 * s0_t23 - 0.0075 * s0_t09 * phi1_d * phi3_d
+        let b1 = phi1_d * phi2_d * s0_t17 + s0_t24 + s0_t25 + phi2_tau
+            + 0.5 * s0_t13 * s0_t15 - 0.0075 * s0_t09 * phi1_d * phi3_d
             + 0.00625 * s0_t05 * phi3_d * phi3_d + 0.0125 * s0_t05 * phi2_d * phi3_d
-            - phi1_d * s0_t21;
-        let b2 = s0_t19 * phi1_d * phi2_d + s0_t20 * phi1_d * phi3_d + s0_t25 + phi3_tau
-            + 0.5 * s0_t18 * s0_t23 - 0.00625 * s0_t05 * phi2_d * phi2_d
             - phi1_d * s0_t22;
+        let b2 = phi1_d * phi2_d * s0_t20 + phi1_d * phi3_d * s0_t21 + s0_t25 + phi3_tau
+            + 0.5 * s0_t13 * s0_t19 - 0.00625 * s0_t05 * phi2_d * phi2_d
+            - phi1_d * s0_t23;
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
         let ldl_l1_0 = d0_1 * ldl_r0;
@@ -466,6 +478,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
+    /// Computed from `1/2 qd^T D qd` (39 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 67).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 16 adds, 20 muls, 0 divs, 3 trig, 0 sqrt (39 total).
     #[inline]
@@ -489,8 +502,9 @@ pub mod f64 {
             + 0.5 * (t3 + 0.064366667) * phi2_d * phi2_d
             + (t5 + 0.001716667) * phi2_d * phi3_d + 0.0008583335 * phi3_d * phi3_d
     }
-    /// Gravitational potential energy `V = -sum m g . p_c` (J).
+    /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
+    /// Computed from expanded world positions (12 ops for this part; world poses bound link by link would take 29).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 6 adds, 3 muls, 0 divs, 3 trig, 0 sqrt (12 total).
     #[inline]
@@ -514,6 +528,7 @@ pub mod f32 {
     /// Forward kinematics of frame `link1`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (2 ops for this part; link-by-link products of the frame transforms would take 2).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 0 adds, 0 muls, 0 divs, 2 trig, 0 sqrt (2 total).
     #[inline]
@@ -535,6 +550,7 @@ pub mod f32 {
     /// Forward kinematics of frame `link2`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (8 ops for this part; link-by-link products of the frame transforms would take 19).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 2 adds, 2 muls, 0 divs, 4 trig, 0 sqrt (8 total).
     #[inline]
@@ -558,6 +574,7 @@ pub mod f32 {
     /// Forward kinematics of frame `link3`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (16 ops for this part; link-by-link products of the frame transforms would take 37).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 6 adds, 4 muls, 0 divs, 6 trig, 0 sqrt (16 total).
     #[inline]
@@ -583,6 +600,7 @@ pub mod f32 {
     /// Forward kinematics of frame `ee`: its pose in the base frame.
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
+    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 41).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 8 adds, 6 muls, 0 divs, 6 trig, 0 sqrt (20 total).
     #[inline]
@@ -608,6 +626,7 @@ pub mod f32 {
     /// Geometric Jacobian of frame `ee`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
+    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 40).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 9 adds, 6 muls, 0 divs, 6 trig, 0 sqrt (21 total).
     #[inline]
@@ -639,6 +658,7 @@ pub mod f32 {
     /// Joint torques that balance a wrench applied at frame `ee`: `tau = J^T F`.
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
+    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 40).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 15 adds, 14 muls, 0 divs, 6 trig, 0 sqrt (35 total).
     #[inline]
@@ -668,6 +688,7 @@ pub mod f32 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
+    /// Computed from the Lagrangian terms (20 ops for this part; symbolic recursive Newton-Euler passes would take 85).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 11 adds, 6 muls, 0 divs, 3 trig, 0 sqrt (20 total).
     #[inline]
@@ -696,6 +717,7 @@ pub mod f32 {
     /// Gravity vector `G(q) = dV/dq`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 49).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 6 adds, 3 muls, 0 divs, 3 trig, 0 sqrt (12 total).
     #[inline]
@@ -716,6 +738,7 @@ pub mod f32 {
     /// Coriolis and centrifugal torques `C(q, qd) qd`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (64 ops for this part; symbolic recursive Newton-Euler passes would take 85).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 20 adds, 41 muls, 0 divs, 3 trig, 0 sqrt (64 total).
     #[inline]
@@ -730,29 +753,30 @@ pub mod f32 {
         let t00 = libm::sinf(phi2);
         let t01 = libm::sinf(phi3);
         let t02 = libm::sinf(phi2 + phi3);
-        let t03 = -0.015 * t02;
-        let t04 = t03 - 0.1875 * t00;
-        let t05 = -0.0075 * t02;
-        let t06 = t05 - 0.09375 * t00;
-        let t07 = -0.0125 * t01;
-        let t08 = t03 + t07;
-        let t09 = t05 + t07;
-        let t10 = t05 - 0.00625 * t01;
-        let t11 = t06 * phi2_d + t09 * phi3_d;
-        let t12 = t10 * phi3_d - 0.0075 * t02 * phi2_d;
-        let t13 = phi1_d * phi1_d;
+        let t03 = phi1_d * phi1_d;
+        let t04 = -0.015 * t02;
+        let t05 = t04 - 0.1875 * t00;
+        let t06 = -0.0075 * t02;
+        let t07 = t06 - 0.09375 * t00;
+        let t08 = -0.0125 * t01;
+        let t09 = t04 + t08;
+        let t10 = t06 + t08;
+        let t11 = t06 - 0.00625 * t01;
+        let t12 = phi2_d * t07 + phi3_d * t10;
+        let t13 = phi3_d * t11 - 0.0075 * t02 * phi2_d;
         [
-            phi1_d * (t04 * phi2_d + t08 * phi3_d) + phi2_d * t11 + phi3_d * t12,
-            phi1_d * t11 - 0.0125 * t01 * phi2_d * phi3_d
+            phi1_d * (phi2_d * t05 + phi3_d * t09) + phi2_d * t12 + phi3_d * t13,
+            phi1_d * t12 - 0.0125 * t01 * phi2_d * phi3_d
                 - 0.00625 * t01 * phi3_d * phi3_d + 0.0075 * t02 * phi1_d * phi3_d
-                - t06 * phi1_d * phi2_d - 0.5 * t04 * t13,
-            phi1_d * t12 + 0.00625 * t01 * phi2_d * phi2_d - t10 * phi1_d * phi3_d
-                - t09 * phi1_d * phi2_d - 0.5 * t08 * t13,
+                - phi1_d * phi2_d * t07 - 0.5 * t03 * t05,
+            phi1_d * t13 + 0.00625 * t01 * phi2_d * phi2_d - phi1_d * phi3_d * t11
+                - phi1_d * phi2_d * t10 - 0.5 * t03 * t09,
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
+    /// Computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 171).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 15 adds, 30 muls, 0 divs, 3 trig, 0 sqrt (48 total).
     #[inline]
@@ -775,14 +799,14 @@ pub mod f32 {
         let t05 = t03 - 0.0125 * t01;
         let t06 = -0.00625 * t01 * phi3_d;
         let t07 = 0.015 * t02;
-        let t08 = 0.5 * t04 * phi2_d;
-        let t09 = 0.5 * t05 * phi3_d;
+        let t08 = 0.5 * phi2_d * t04;
+        let t09 = 0.5 * phi3_d * t05;
         let t10 = 0.00625 * t01 * phi2_d;
         [
             [
                 t08 + t09,
-                t08 + t09 + 0.5 * t04 * phi1_d,
-                t09 + 0.5 * t05 * phi1_d + 0.5 * t05 * phi2_d,
+                t08 + t09 + 0.5 * phi1_d * t04,
+                t09 + 0.5 * phi1_d * t05 + 0.5 * phi2_d * t05,
             ],
             [
                 t06 + 0.5 * phi1_d * (0.1875 * t00 + t07),
@@ -798,7 +822,7 @@ pub mod f32 {
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
-    /// Returns `c` (3 x 33) with `c[i][j * 3 + k] = c_ijk`.
+    /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 5 adds, 12 muls, 0 divs, 3 trig, 0 sqrt (20 total).
     #[inline]
@@ -834,9 +858,10 @@ pub mod f32 {
             [t8, t4, 0.0, t8, t4, 0.0, t8, t4, 0.0],
         ]
     }
-    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + viscous qd`.
+    /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// Computed from the Lagrangian terms (116 ops for this part; symbolic recursive Newton-Euler passes would take 123).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 48 adds, 59 muls, 0 divs, 9 trig, 0 sqrt (116 total).
     #[inline]
@@ -868,34 +893,35 @@ pub mod f32 {
         let t15 = t13 + 0.001716667;
         let t16 = -0.24525 * t06;
         let t17 = -3.065625 * t03;
-        let t18 = -0.015 * t09;
-        let t19 = t18 - 0.1875 * t02;
-        let t20 = -0.0075 * t09;
-        let t21 = t20 - 0.09375 * t02;
-        let t22 = -0.0125 * t05;
-        let t23 = t18 + t22;
-        let t24 = t20 + t22;
-        let t25 = t20 - 0.00625 * t05;
-        let t26 = t21 * phi2_d + t24 * phi3_d;
-        let t27 = t25 * phi3_d - 0.0075 * t09 * phi2_d;
-        let t28 = phi1_d * phi1_d;
+        let t18 = phi1_d * phi1_d;
+        let t19 = -0.015 * t09;
+        let t20 = t19 - 0.1875 * t02;
+        let t21 = -0.0075 * t09;
+        let t22 = t21 - 0.09375 * t02;
+        let t23 = -0.0125 * t05;
+        let t24 = t19 + t23;
+        let t25 = t21 + t23;
+        let t26 = t21 - 0.00625 * t05;
+        let t27 = phi2_d * t22 + phi3_d * t25;
+        let t28 = phi3_d * t26 - 0.0075 * t09 * phi2_d;
         [
-            t16 - 8.829 * t00 + t17 + phi1_d * (t19 * phi2_d + t23 * phi3_d)
-                + phi2_d * t26 + phi3_d * t27
+            t16 - 8.829 * t00 + t17 + phi1_d * (phi2_d * t20 + phi3_d * t24)
+                + phi2_d * t27 + phi3_d * t28
                 + (t10 + 0.015 * t08 + 0.1875 * t01 + 0.30456668) * phi1_dd
                 + t12 * phi2_dd + t14 * phi3_dd,
-            t16 + t17 + phi1_d * t26 - 0.0125 * t05 * phi2_d * phi3_d
+            t16 + t17 + phi1_d * t27 - 0.0125 * t05 * phi2_d * phi3_d
                 - 0.00625 * t05 * phi3_d * phi3_d + 0.0075 * t09 * phi1_d * phi3_d
-                - t21 * phi1_d * phi2_d - 0.5 * t19 * t28 + t12 * phi1_dd
+                - phi1_d * phi2_d * t22 - 0.5 * t18 * t20 + t12 * phi1_dd
                 + (t10 + 0.06436667) * phi2_dd + t15 * phi3_dd,
-            t16 + phi1_d * t27 + 0.00625 * t05 * phi2_d * phi2_d - t25 * phi1_d * phi3_d
-                - t24 * phi1_d * phi2_d - 0.5 * t23 * t28 + t14 * phi1_dd + t15 * phi2_dd
+            t16 + phi1_d * t28 + 0.00625 * t05 * phi2_d * phi2_d - phi1_d * phi3_d * t26
+                - phi1_d * phi2_d * t25 - 0.5 * t18 * t24 + t14 * phi1_dd + t15 * phi2_dd
                 + 0.001716667 * phi3_dd,
         ]
     }
-    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - viscous qd)` by an unrolled LDL^T solve.
+    /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
+    /// The bias `C qd + G` is computed from the Lagrangian terms (79 ops for this part; symbolic recursive Newton-Euler passes would take 99). `D` is computed from the Lagrangian terms (20 ops for this part; symbolic recursive Newton-Euler passes would take 85).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 52 adds, 70 muls, 3 divs, 9 trig, 0 sqrt (134 total).
     #[inline]
@@ -922,17 +948,17 @@ pub mod f32 {
         let s0_t10 = 0.0125 * s0_t04;
         let s0_t11 = 0.0075 * s0_t08;
         let s0_t12 = 0.00625 * s0_t04;
-        let s0_t13 = -0.015 * s0_t09;
-        let s0_t14 = s0_t13 - 0.1875 * s0_t02;
-        let s0_t15 = -0.0075 * s0_t09;
-        let s0_t16 = s0_t15 - 0.09375 * s0_t02;
-        let s0_t17 = -0.0125 * s0_t05;
-        let s0_t18 = s0_t13 + s0_t17;
-        let s0_t19 = s0_t15 + s0_t17;
-        let s0_t20 = s0_t15 - 0.00625 * s0_t05;
-        let s0_t21 = s0_t16 * phi2_d + s0_t19 * phi3_d;
-        let s0_t22 = s0_t20 * phi3_d - 0.0075 * s0_t09 * phi2_d;
-        let s0_t23 = phi1_d * phi1_d;
+        let s0_t13 = phi1_d * phi1_d;
+        let s0_t14 = -0.015 * s0_t09;
+        let s0_t15 = s0_t14 - 0.1875 * s0_t02;
+        let s0_t16 = -0.0075 * s0_t09;
+        let s0_t17 = s0_t16 - 0.09375 * s0_t02;
+        let s0_t18 = -0.0125 * s0_t05;
+        let s0_t19 = s0_t14 + s0_t18;
+        let s0_t20 = s0_t16 + s0_t18;
+        let s0_t21 = s0_t16 - 0.00625 * s0_t05;
+        let s0_t22 = phi2_d * s0_t17 + phi3_d * s0_t20;
+        let s0_t23 = phi3_d * s0_t21 - 0.0075 * s0_t09 * phi2_d;
         let s0_t24 = 3.065625 * s0_t03;
         let s0_t25 = 0.24525 * s0_t06;
         let d0_0 = s0_t10 + 0.015 * s0_t08 + 0.1875 * s0_t01 + 0.30456668;
@@ -941,16 +967,16 @@ pub mod f32 {
         let d1_1 = s0_t10 + 0.06436667;
         let d1_2 = s0_t12 + 0.001716667;
         let d2_2 = 0.001716667;
-        let b0 = phi1_tau - phi3_d * s0_t22 - phi2_d * s0_t21
-            - phi1_d * (s0_t14 * phi2_d + s0_t18 * phi3_d) + s0_t24 + 8.829 * s0_t00
+        let b0 = phi1_tau - phi3_d * s0_t23 - phi2_d * s0_t22
+            - phi1_d * (phi2_d * s0_t15 + phi3_d * s0_t19) + s0_t24 + 8.829 * s0_t00
             + s0_t25;
-        let b1 = s0_t16 * phi1_d * phi2_d + s0_t24 + s0_t25 + phi2_tau
-            + 0.5 * s0_t14 * s0_t23 - 0.0075 * s0_t09 * phi1_d * phi3_d
+        let b1 = phi1_d * phi2_d * s0_t17 + s0_t24 + s0_t25 + phi2_tau
+            + 0.5 * s0_t13 * s0_t15 - 0.0075 * s0_t09 * phi1_d * phi3_d
             + 0.00625 * s0_t05 * phi3_d * phi3_d + 0.0125 * s0_t05 * phi2_d * phi3_d
-            - phi1_d * s0_t21;
-        let b2 = s0_t19 * phi1_d * phi2_d + s0_t20 * phi1_d * phi3_d + s0_t25 + phi3_tau
-            + 0.5 * s0_t18 * s0_t23 - 0.00625 * s0_t05 * phi2_d * phi2_d
             - phi1_d * s0_t22;
+        let b2 = phi1_d * phi2_d * s0_t20 + phi1_d * phi3_d * s0_t21 + s0_t25 + phi3_tau
+            + 0.5 * s0_t13 * s0_t19 - 0.00625 * s0_t05 * phi2_d * phi2_d
+            - phi1_d * s0_t23;
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
         let ldl_l1_0 = d0_1 * ldl_r0;
@@ -969,6 +995,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
+    /// Computed from `1/2 qd^T D qd` (39 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 67).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 16 adds, 20 muls, 0 divs, 3 trig, 0 sqrt (39 total).
     #[inline]
@@ -992,8 +1019,9 @@ pub mod f32 {
             + 0.5 * (t3 + 0.06436667) * phi2_d * phi2_d
             + (t5 + 0.001716667) * phi2_d * phi3_d + 0.0008583335 * phi3_d * phi3_d
     }
-    /// Gravitational potential energy `V = -sum m g . p_c` (J).
+    /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
+    /// Computed from expanded world positions (12 ops for this part; world poses bound link by link would take 29).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 6 adds, 3 muls, 0 divs, 3 trig, 0 sqrt (12 total).
     #[inline]

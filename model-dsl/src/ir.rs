@@ -321,6 +321,9 @@ pub enum SoftParametrisation {
         dx: JointId,
         dy: JointId,
         dl: Option<JointId>,
+        /// The scale `d` (m) of `Delta = d theta` (the file's `radius`;
+        /// absent: `Num(1.0)`, so that `dx`, `dy` are `theta cos phi`, `theta sin phi`).
+        radius: Expr,
     },
 }
 

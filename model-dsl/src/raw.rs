@@ -297,6 +297,7 @@ pub struct RawSoft {
     pub dx: Option<Name>,
     pub dy: Option<Name>,
     pub dl: Option<Name>,
+    pub radius: Option<Num>,
     pub end_frame: Name,
     pub length: Num,
     pub cables: Option<Vec<Spanned<RawCable>>>,

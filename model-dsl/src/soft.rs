@@ -123,6 +123,14 @@ pub fn lower(cx: &mut Ctx, raw: &Spanned<RawSoft>, joints: &[crate::ir::Joint]) 
                     ok = false;
                 }
             }
+            if let Some(r) = &s.radius {
+                cx.push(
+                    Diag::new("`radius` belongs to the `delta` parametrisation")
+                        .at(r.span(), "not used by `kappa_phi_l`")
+                        .help("`kappa_phi_l` takes `kappa`, `phi` and optionally `arc_length`"),
+                );
+                ok = false;
+            }
             match (k, f, l) {
                 (Ok(Some(kappa)), Ok(Some(phi)), Ok(length)) => {
                     Some(SoftParametrisation::KappaPhiL { kappa, phi, length })
@@ -153,8 +161,25 @@ pub fn lower(cx: &mut Ctx, raw: &Spanned<RawSoft>, joints: &[crate::ir::Joint]) 
                     ok = false;
                 }
             }
-            match (x, y, l) {
-                (Ok(Some(dx)), Ok(Some(dy)), Ok(dl)) => Some(SoftParametrisation::Delta { dx, dy, dl }),
+            let radius = match &s.radius {
+                None => Some(Expr::Num(1.0)),
+                Some(r) => positive(cx, r, "radius", FieldKind::Length, true),
+            };
+            if s.end_frame.get_ref() == "arc" {
+                cx.push(
+                    Diag::new("the `arc` end frame is not defined at zero bending in the `delta` parametrisation")
+                        .at(
+                            s.end_frame.span(),
+                            "`arc` = `no_twist` * Rz(phi), and phi is undefined at Delta = 0",
+                        )
+                        .help("use `end_frame = \"no_twist\"` with `delta`, or the `kappa_phi_l` parametrisation"),
+                );
+                ok = false;
+            }
+            match (x, y, l, radius) {
+                (Ok(Some(dx)), Ok(Some(dy)), Ok(dl), Some(radius)) => {
+                    Some(SoftParametrisation::Delta { dx, dy, dl, radius })
+                }
                 _ => None,
             }
         }

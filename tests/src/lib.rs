@@ -27,6 +27,7 @@ pub mod finite_diff;
 pub mod jacobian;
 pub mod kinematics;
 pub mod motion;
+pub mod soft;
 pub mod spatial;
 pub mod transforms;
 

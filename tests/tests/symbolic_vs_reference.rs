@@ -99,6 +99,13 @@ fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
 fn every_output_matches_the_independent_reference() {
     let mut checked = 0usize;
     for (path, m) in models() {
+        // soft (PCC) segments have their own references in `soft_*.rs`
+        if m.frames
+            .iter()
+            .any(|f| matches!(f.transform, model_dsl::Transform::Soft(_)))
+        {
+            continue;
+        }
         let d = generate::derive_model(&m, &path.display().to_string()).unwrap();
         let n = d.low.n();
         let mut rng = Rng(0x9e37_79b9_7f4a_7c15);

@@ -3,6 +3,7 @@
 //! computes (row-major), optionally staged (see [`Stage`]).
 
 use crate::sym::{Ctx, Id, OpCount, Program, SymId};
+use std::collections::HashSet;
 
 /// An argument of a generated function.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -85,17 +86,33 @@ pub struct Lowered {
 
 impl Kernel {
     pub fn lower(&self, cx: &Ctx) -> Lowered {
-        let stages = self
-            .stages
-            .iter()
-            .map(|s| {
-                let ids: Vec<Id> = s.bindings.iter().map(|b| b.1).collect();
-                (s.bindings.iter().map(|b| b.0).collect(), Program::build(cx, &ids))
-            })
-            .collect();
+        // bindings nothing uses are dropped (walking the stages backwards)
+        let mut live: HashSet<SymId> = cx.free_symbols(&self.exprs).into_iter().collect();
+        let mut kept: Vec<Vec<(SymId, Id)>> = vec![Vec::new(); self.stages.len()];
+        for (si, s) in self.stages.iter().enumerate().rev() {
+            for &(sym, e) in &s.bindings {
+                if live.contains(&sym) {
+                    kept[si].push((sym, e));
+                }
+            }
+            let ids: Vec<Id> = kept[si].iter().map(|b| b.1).collect();
+            live.extend(cx.free_symbols(&ids));
+        }
+        // temporaries of earlier stages stay in scope: later stages reuse them
+        let mut known: HashSet<Id> = HashSet::new();
+        let mut stages = Vec::with_capacity(self.stages.len());
+        for s in &kept {
+            if s.is_empty() {
+                continue;
+            }
+            let ids: Vec<Id> = s.iter().map(|b| b.1).collect();
+            let prog = Program::build_after(cx, &ids, &known);
+            known.extend(prog.temps.iter().copied());
+            stages.push((s.iter().map(|b| b.0).collect(), prog));
+        }
         Lowered {
             stages,
-            outputs: Program::build(cx, &self.exprs),
+            outputs: Program::build_after(cx, &self.exprs, &known),
         }
     }
 

@@ -3,6 +3,7 @@
 
 use super::kernel::{Kernel, Shape};
 use crate::sym::{Ctx, Id, Program};
+use std::collections::HashMap;
 use std::fmt::Write;
 
 fn index_label(label: &str, shape: Shape, i: usize) -> String {
@@ -13,18 +14,16 @@ fn index_label(label: &str, shape: Shape, i: usize) -> String {
     }
 }
 
-/// Write a program's temporaries; returns the namer for its outputs.
-fn temps<'p>(s: &mut String, cx: &Ctx, prog: &'p Program, pre: &str) -> impl Fn(Id) -> Option<String> + 'p {
-    let pre = pre.to_string();
-    let name = move |id| {
-        prog.temp_of(id)
-            .map(|i| format!("{pre}{:0w$}", i, w = prog.name_width()))
-    };
-    for &me in &prog.temps {
-        let inner = |id| if id == me { None } else { name(id) };
-        let _ = writeln!(s, "{} = {}", name(me).unwrap_or_default(), cx.infix_with(me, &inner));
+/// Write a program's temporaries, adding their names to `names` (which
+/// holds the temporaries of earlier stages too).
+fn temps(s: &mut String, cx: &Ctx, prog: &Program, pre: &str, names: &mut HashMap<Id, String>) {
+    for (i, &me) in prog.temps.iter().enumerate() {
+        names.insert(me, format!("{pre}{:0w$}", i, w = prog.name_width()));
     }
-    name
+    for &me in &prog.temps {
+        let inner = |id| if id == me { None } else { names.get(&id).cloned() };
+        let _ = writeln!(s, "{} = {}", names[&me], cx.infix_with(me, &inner));
+    }
 }
 
 /// The listing of one kernel.
@@ -34,16 +33,19 @@ pub fn kernel(cx: &Ctx, k: &Kernel) -> String {
     let _ = writeln!(s, "# {}", k.summary);
     let l = k.lower(cx);
     let n = l.stages.len();
+    let mut names: HashMap<Id, String> = HashMap::new();
     for (si, (bindings, prog)) in l.stages.iter().enumerate() {
         let pre = super::kernel::stage_prefix(si, n);
-        let name = temps(&mut s, cx, prog, &pre);
+        temps(&mut s, cx, prog, &pre, &mut names);
+        let name = |id| names.get(&id).cloned();
         for (b, &o) in bindings.iter().zip(&prog.outputs) {
             let _ = writeln!(s, "{} = {}", cx.sym_name(*b), cx.infix_with(o, &name));
         }
     }
     let prog = &l.outputs;
     let pre = super::kernel::stage_prefix(n, n);
-    let name = temps(&mut s, cx, prog, &pre);
+    temps(&mut s, cx, prog, &pre, &mut names);
+    let name = |id| names.get(&id).cloned();
     for (i, &o) in prog.outputs.iter().enumerate() {
         let _ = writeln!(s, "{} = {}", index_label(&k.label, k.shape, i), cx.infix_with(o, &name));
     }

@@ -12,14 +12,18 @@
 //!   the vector `C qd = Ddot qd - 1/2 [qd^T (dD/dq_k) qd]_k`.
 //! - Gravity `G = dV/dq` with `V = -sum_b m_b g . p_cb` (g the gravity
 //!   acceleration vector of the model, e.g. `[0, 0, -9.81]`).
-//! - Inverse dynamics `tau = D qdd + C qd + G + viscous qd`.
+//! - Inverse dynamics `tau = D qdd + C qd + G + F(qd)` with joint friction
+//!   `F = viscous qd + coulomb sign(qd)` (`sign(0) = 0`), by whichever of a
+//!   symbolic recursive Newton-Euler pass ([`super::rnea`]) and the
+//!   Lagrangian terms costs fewer operations.
 //! - Forward dynamics by an unrolled `L D L^T` factorisation of `D` in a
 //!   second stage over opaque symbols for the entries of `D` (no pivoting,
 //!   no general inverse).
 
 use super::kinematics::Kinematics;
-use super::linalg::{self, Pose, Vec3};
+use super::linalg::{self, Mat3, Pose, Vec3};
 use super::lower::Lowering;
+use super::rnea;
 use crate::derive::ArgSet;
 use crate::emit::kernel::{Arg, Kernel, Shape, Stage};
 use crate::sym::{Ctx, Id, SymId};
@@ -32,26 +36,205 @@ pub struct Dynamics {
     pub potential: Id,
     /// Viscous friction coefficient per coordinate.
     pub viscous: Vec<Id>,
+    /// Coulomb friction magnitude per coordinate.
+    pub coulomb: Vec<Id>,
+    /// Reflected rotor inertia per coordinate (already on the diagonal of `d`).
+    pub rotor: Vec<Id>,
+    /// Recursive Newton-Euler results, when the model is all rigid bodies.
+    pub rnea: Option<RneaTerms>,
+}
+
+/// `V = -sum_b m_b g . p_cb` (plus `extra` terms) over world poses bound
+/// link by link.
+fn staged_potential(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, extra: &[Id]) -> rnea::Staged {
+    let (stages, world) = super::staged_kin::all_world(cx, low, kin);
+    let g = low.vec3(cx, &low.model.gravity);
+    let mut terms: Vec<Id> = extra.to_vec();
+    for (b, frame) in low.model.frames.iter().enumerate() {
+        let Some(inertia) = &frame.inertia else { continue };
+        let m = low.expr(cx, &inertia.mass);
+        let c = low.vec3(cx, &inertia.com);
+        let pc = world[b].point(cx, &c);
+        let gp = linalg::dot(cx, &g, &pc);
+        let t = cx.mul(m, gp);
+        terms.push(cx.neg(t));
+    }
+    let v = cx.sum(&terms);
+    rnea::Staged { stages, tau: vec![v] }
+}
+
+/// Above this many DAG nodes in the entries of the mass matrix, its symbolic
+/// partial derivatives are not formed (they swell); the staged forms are
+/// used instead.
+pub const SYMBOLIC_D_LIMIT: usize = 2_000;
+
+/// Operations after CSE of a staged computation.
+fn staged_ops(cx: &Ctx, s: &rnea::Staged) -> usize {
+    let k = Kernel {
+        name: String::new(),
+        summary: String::new(),
+        doc: vec![],
+        args: vec![],
+        shape: Shape::Vector(s.tau.len()),
+        label: String::new(),
+        stages: s.stages.clone(),
+        exprs: s.tau.clone(),
+    };
+    k.op_count(cx).total() as usize
+}
+
+/// A quantity computed by whichever of two formulations costs fewer
+/// operations after CSE (decided per kernel by counting, never per model by
+/// hand): a staged one (Newton-Euler passes, link-by-link products) and a
+/// symbolic one (Lagrangian terms, expanded products).
+pub struct Chosen {
+    pub value: rnea::Staged,
+    /// Operation counts of the staged form; `None` where it does not apply.
+    pub newton_euler_ops: Option<usize>,
+    /// Operation counts of the symbolic form; `usize::MAX` when not formed.
+    pub lagrangian_ops: usize,
+    /// How the two forms are named in docs.
+    pub names: (&'static str, &'static str),
+}
+
+const DYNAMICS_NAMES: (&str, &str) = ("symbolic recursive Newton-Euler passes", "the Lagrangian terms");
+
+impl Chosen {
+    pub fn only(cx: &Ctx, lag: rnea::Staged) -> Chosen {
+        Chosen {
+            lagrangian_ops: staged_ops(cx, &lag),
+            value: lag,
+            newton_euler_ops: None,
+            names: DYNAMICS_NAMES,
+        }
+    }
+
+    pub fn only_ne(cx: &Ctx, ne: rnea::Staged) -> Chosen {
+        Chosen {
+            newton_euler_ops: Some(staged_ops(cx, &ne)),
+            lagrangian_ops: usize::MAX,
+            value: ne,
+            names: DYNAMICS_NAMES,
+        }
+    }
+
+    pub fn cheaper(cx: &Ctx, ne: rnea::Staged, lag: rnea::Staged) -> Chosen {
+        let (a, b) = (staged_ops(cx, &ne), staged_ops(cx, &lag));
+        Chosen {
+            value: if a < b { ne } else { lag },
+            newton_euler_ops: Some(a),
+            lagrangian_ops: b,
+            names: DYNAMICS_NAMES,
+        }
+    }
+
+    /// Rename the two forms for the docs: (staged, symbolic).
+    pub fn named(mut self, staged: &'static str, symbolic: &'static str) -> Chosen {
+        self.names = (staged, symbolic);
+        self
+    }
+
+    /// A doc paragraph naming the formulation used and both counts.
+    pub fn doc(&self, what: &str) -> String {
+        let (st, sy) = self.names;
+        match self.newton_euler_ops {
+            Some(a) if self.lagrangian_ops == usize::MAX => format!(
+                "{what} by {st} ({a} ops for this part; {sy} were not formed, the symbolic mass matrix being too large to differentiate)."
+            ),
+            Some(a) if a < self.lagrangian_ops => format!(
+                "{what} by {st} ({a} ops for this part; {sy} would take {}).",
+                self.lagrangian_ops
+            ),
+            Some(a) => format!(
+                "{what} from {sy} ({} ops for this part; {st} would take {a}).",
+                self.lagrangian_ops
+            ),
+            None => format!("{what} from {sy}."),
+        }
+    }
+}
+
+/// The rigid-body joint forces by the symbolic Newton-Euler pass.
+pub struct RneaTerms {
+    /// `D qdd + C qd + G` without rotor inertia and friction.
+    pub tau: rnea::Staged,
+    /// `C qd`.
+    pub cqd: rnea::Staged,
+    /// `C qd + G`.
+    pub bias: rnea::Staged,
+    /// `D` (row-major, rotor inertia included).
+    pub d: rnea::Staged,
+    /// `G`.
+    pub gravity: rnea::Staged,
+    /// `p = D qd` without rotor inertia.
+    pub momentum: rnea::Staged,
+    /// `V` with the world poses bound link by link.
+    pub potential: rnea::Staged,
+}
+
+/// A body that is not the rigid inertia of a model frame: lumped masses of
+/// soft segments. Its centre of mass may move in its frame (depend on `q`).
+#[derive(Clone, Debug)]
+pub struct ExtraBody {
+    /// The frame the body is expressed in (index into `Model::frames`).
+    pub frame: usize,
+    pub mass: Id,
+    /// Centre of mass in the frame's coordinates; may depend on `q`.
+    pub com: Vec3,
+    /// Inertia about the centre of mass, in the frame's axes.
+    pub inertia: Mat3,
+}
+
+/// Contributions to the dynamics beyond the model frames' rigid inertia.
+#[derive(Clone, Debug, Default)]
+pub struct ExtraDynamics {
+    pub bodies: Vec<ExtraBody>,
+    /// Additional potential energy terms (elastic energy, J); `G` includes them.
+    pub potential: Vec<Id>,
+    /// Additional viscous damping `(coordinate, coefficient)`, added to the joint's viscous term.
+    pub damping: Vec<(usize, Id)>,
 }
 
 impl Dynamics {
     pub fn derive(cx: &mut Ctx, low: &Lowering, kin: &Kinematics) -> Dynamics {
-        let model = low.model;
-        let n = low.n();
+        Self::derive_with(cx, low, kin, &ExtraDynamics::default())
+    }
+
+    /// The rigid bodies of the model frames, then `extra.bodies`.
+    fn bodies(cx: &mut Ctx, low: &Lowering, extra: &ExtraDynamics) -> Vec<ExtraBody> {
         let z = cx.zero();
-        let mut d = vec![vec![z; n]; n];
-        let mut potential_terms = Vec::new();
-        let g = low.vec3(cx, &model.gravity);
-        for (b, frame) in model.frames.iter().enumerate() {
+        let mut out = Vec::new();
+        for (b, frame) in low.model.frames.iter().enumerate() {
             let Some(inertia) = &frame.inertia else { continue };
-            let m = low.expr(cx, &inertia.mass);
-            let c = low.vec3(cx, &inertia.com);
+            let mass = low.expr(cx, &inertia.mass);
+            let com = low.vec3(cx, &inertia.com);
             let mut ii = [[z; 3]; 3];
             for r in 0..3 {
                 for s in 0..3 {
                     ii[r][s] = low.expr(cx, &inertia.inertia[r][s]);
                 }
             }
+            out.push(ExtraBody {
+                frame: b,
+                mass,
+                com,
+                inertia: ii,
+            });
+        }
+        out.extend(extra.bodies.iter().cloned());
+        out
+    }
+
+    pub fn derive_with(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, extra: &ExtraDynamics) -> Dynamics {
+        let model = low.model;
+        let n = low.n();
+        let z = cx.zero();
+        let mut d = vec![vec![z; n]; n];
+        let mut potential_terms = Vec::new();
+        let g = low.vec3(cx, &model.gravity);
+        for body in Self::bodies(cx, low, extra) {
+            let b = body.frame;
+            let (m, c, ii) = (body.mass, body.com, body.inertia);
             // relative transforms ^kT_b for every frame k on the path
             let path = kin.path(b);
             let mut rel: Vec<(usize, Pose)> = Vec::with_capacity(path.len());
@@ -60,7 +243,12 @@ impl Dynamics {
                 rel.push((k, cur));
                 cur = kin.local[k].compose(cx, &cur);
             }
-            let mut jv: Vec<Vec3> = vec![[z; 3]; n];
+            // a centre of mass that moves in its frame adds its own rate
+            let mut jv: Vec<Vec3> = low
+                .q
+                .iter()
+                .map(|&s| [cx.diff(c[0], s), cx.diff(c[1], s), cx.diff(c[2], s)])
+                .collect();
             let mut jw: Vec<Vec3> = vec![[z; 3]; n];
             for (k, k_to_b) in &rel {
                 for mo in &kin.motions[*k] {
@@ -95,18 +283,32 @@ impl Dynamics {
             let t = cx.mul_expand(m, gp);
             potential_terms.push(cx.neg(t));
         }
+        potential_terms.extend(extra.potential.iter().copied());
         let ind = model.independent_joints();
         let mut viscous = Vec::with_capacity(n);
+        let mut coulomb = Vec::with_capacity(n);
+        let mut rotor = Vec::with_capacity(n);
         for (k, j) in ind.iter().enumerate() {
             let joint = &model.joints[j.0];
-            if let Some(r) = &joint.rotor_inertia {
-                let r = low.expr(cx, r);
-                d[k][k] = cx.add(d[k][k], r);
-            }
+            rotor.push(match &joint.rotor_inertia {
+                Some(r) => {
+                    let r = low.expr(cx, r);
+                    d[k][k] = cx.add(d[k][k], r);
+                    r
+                }
+                None => cx.zero(),
+            });
+            coulomb.push(match &joint.coulomb {
+                Some(c) => low.expr(cx, c),
+                None => cx.zero(),
+            });
             viscous.push(match &joint.viscous {
                 Some(v) => low.expr(cx, v),
                 None => cx.zero(),
             });
+        }
+        for &(k, c) in &extra.damping {
+            viscous[k] = cx.add(viscous[k], c);
         }
         for i in 0..n {
             for j in 0..i {
@@ -115,12 +317,29 @@ impl Dynamics {
         }
         let potential = cx.sum(&potential_terms);
         let gravity = low.q.iter().map(|&s| cx.diff(potential, s)).collect();
+        let rnea = rnea::applicable(extra).then(|| {
+            let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
+            let qdd: Vec<Id> = low.qdd.iter().map(|&s| cx.sym_expr(s)).collect();
+            let zeros = vec![cx.zero(); n];
+            RneaTerms {
+                tau: rnea::inverse_dynamics(cx, low, kin, &qd, &qdd, true, "id_"),
+                cqd: rnea::inverse_dynamics(cx, low, kin, &qd, &zeros, false, "cq_"),
+                bias: rnea::inverse_dynamics(cx, low, kin, &qd, &zeros, true, "bi_"),
+                d: rnea::mass_matrix(cx, low, kin, &rotor),
+                gravity: rnea::gravity(cx, low, kin),
+                momentum: rnea::momentum(cx, low, kin),
+                potential: staged_potential(cx, low, kin, &extra.potential),
+            }
+        });
         Dynamics {
             n,
             d,
             gravity,
             potential,
             viscous,
+            coulomb,
+            rotor,
+            rnea,
         }
     }
 
@@ -160,8 +379,94 @@ impl Dynamics {
         c
     }
 
-    /// Coriolis matrix `C[k][j] = sum_i c_ijk qd_i`.
-    pub fn coriolis_matrix(&self, cx: &mut Ctx, low: &Lowering) -> Vec<Vec<Id>> {
+    /// Coriolis matrix `C[k][j] = sum_i c_ijk qd_i` (row-major, staged), in
+    /// whichever of its equal forms costs fewer operations after CSE: summed
+    /// Christoffel symbols, `1/2 (Ddot + A)` from dD/dq
+    /// ([`Self::coriolis_matrix_split`]), or `1/2 (Ddot + J_p - J_p^T)`
+    /// by forward-mode differentiation of the staged mass matrix and
+    /// momentum `p = D qd` ([`Self::coriolis_matrix_tangent`]).
+    /// Differentiating `D` symbolically is skipped when its expressions are
+    /// large (more than [`SYMBOLIC_D_LIMIT`] DAG nodes), where it only swells.
+    pub fn coriolis_matrix(&self, cx: &mut Ctx, low: &Lowering) -> Chosen {
+        let count = |cx: &Ctx, s: &rnea::Staged| staged_ops(cx, s);
+        let tangent = self.coriolis_matrix_tangent(cx, low);
+        if !self.differentiable_d(cx) {
+            if let Some(t) = tangent {
+                return Chosen::only_ne(cx, t);
+            }
+        }
+        let plain = |m: Vec<Vec<Id>>| rnea::Staged {
+            stages: vec![],
+            tau: m.into_iter().flatten().collect(),
+        };
+        let a = plain(self.coriolis_matrix_christoffel(cx, low));
+        let b = plain(self.coriolis_matrix_split(cx, low));
+        let lag = if count(cx, &b) < count(cx, &a) { b } else { a };
+        match tangent {
+            Some(t) => Chosen::cheaper(cx, t, lag),
+            None => Chosen::only(cx, lag),
+        }
+    }
+
+    /// `C = 1/2 (Ddot + J_p - J_p^T)` with `p = D qd`, `J_p = dp/dq` at
+    /// fixed `qd` (the same matrix as the Christoffel sum: `Ddot_kj =
+    /// sum_i dD_kj/dq_i qd_i`, `(J_p - J_p^T)_kj = sum_i (dD_ki/dq_j -
+    /// dD_ji/dq_k) qd_i`), by forward-mode differentiation of the staged
+    /// Newton-Euler mass matrix and momentum. `None` without the pass.
+    pub fn coriolis_matrix_tangent(&self, cx: &mut Ctx, low: &Lowering) -> Option<rnea::Staged> {
+        let r = self.rnea.as_ref()?;
+        let n = self.n;
+        let dm = self.mass_matrix_chosen(cx).value;
+        let seeds: Vec<(SymId, Id)> = (0..n).map(|i| (low.q[i], cx.sym_expr(low.qd[i]))).collect();
+        let ddot = rnea::jvp(cx, &dm, &seeds, "dt_");
+        let mut stages = dm.stages.clone();
+        stages.extend(ddot.stages);
+        stages.extend(r.momentum.stages.iter().cloned());
+        let one = cx.one();
+        let mut jp = Vec::with_capacity(n);
+        for j in 0..n {
+            let t = rnea::jvp(cx, &r.momentum, &[(low.q[j], one)], &format!("dq{j}_"));
+            stages.extend(t.stages);
+            jp.push(t.tau); // jp[j][k] = dp_k/dq_j
+        }
+        // bind the tangents, so that each C entry is three terms, not the
+        // flattened union of three long sums
+        let mut bindings = Vec::new();
+        let mut bind = |cx: &mut Ctx, name: String, e: Id| -> Id {
+            if matches!(cx.node(e), crate::sym::Node::Num(_) | crate::sym::Node::Sym(_)) {
+                return e;
+            }
+            let s = cx.symbol(&name);
+            bindings.push((s, e));
+            cx.sym_expr(s)
+        };
+        let mut dd = vec![cx.zero(); n * n];
+        for k in 0..n {
+            for j in k..n {
+                dd[k * n + j] = bind(cx, format!("ddot{k}_{j}"), ddot.tau[k * n + j]);
+                dd[j * n + k] = dd[k * n + j];
+            }
+        }
+        for (j, col) in jp.iter_mut().enumerate() {
+            for (k, e) in col.iter_mut().enumerate() {
+                *e = bind(cx, format!("dp{k}_dq{j}"), *e);
+            }
+        }
+        stages.push(Stage { bindings });
+        let half = cx.rat(1, 2);
+        let mut c = vec![cx.zero(); n * n];
+        for k in 0..n {
+            for j in 0..n {
+                let a = cx.sub(jp[j][k], jp[k][j]);
+                let s = cx.add(dd[k * n + j], a);
+                c[k * n + j] = cx.mul(half, s);
+            }
+        }
+        Some(rnea::Staged { stages, tau: c })
+    }
+
+    /// `C[k][j] = sum_i c_ijk qd_i` summed from the Christoffel symbols.
+    pub fn coriolis_matrix_christoffel(&self, cx: &mut Ctx, low: &Lowering) -> Vec<Vec<Id>> {
         let n = self.n;
         let ch = self.christoffel(cx, low);
         let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
@@ -177,8 +482,44 @@ impl Dynamics {
             .collect()
     }
 
+    /// The same matrix as `1/2 (Ddot + A)`.
+    pub fn coriolis_matrix_split(&self, cx: &mut Ctx, low: &Lowering) -> Vec<Vec<Id>> {
+        // sum_i c_ijk qd_i = 1/2 (Ddot_kj + A_kj) with
+        // A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i skew-symmetric, so only
+        // the upper triangles of the symmetric Ddot and the skew A are formed
+        // (and Ddot - 2C = -A is skew by construction).
+        let n = self.n;
+        let dd = self.d_partials(cx, low);
+        let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
+        let half = cx.rat(1, 2);
+        let z = cx.zero();
+        let mut c = vec![vec![z; n]; n];
+        for k in 0..n {
+            for j in k..n {
+                let t: Vec<Id> = (0..n).map(|i| cx.mul(dd[i][k][j], qd[i])).collect();
+                let ddot = cx.sum(&t);
+                if j == k {
+                    c[k][k] = cx.mul(half, ddot);
+                    continue;
+                }
+                let t: Vec<Id> = (0..n)
+                    .map(|i| {
+                        let a = cx.sub(dd[j][k][i], dd[k][j][i]);
+                        cx.mul(a, qd[i])
+                    })
+                    .collect();
+                let a = cx.sum(&t);
+                let p = cx.add(ddot, a);
+                let m = cx.sub(ddot, a);
+                c[k][j] = cx.mul(half, p);
+                c[j][k] = cx.mul(half, m);
+            }
+        }
+        c
+    }
+
     /// `C(q, qd) qd = Ddot qd - 1/2 [qd^T (dD/dq_k) qd]_k`, without forming C.
-    pub fn coriolis_vector(&self, cx: &mut Ctx, low: &Lowering) -> Vec<Id> {
+    pub fn coriolis_vector_lagrangian(&self, cx: &mut Ctx, low: &Lowering) -> Vec<Id> {
         let n = self.n;
         let dd = self.d_partials(cx, low);
         let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
@@ -228,20 +569,127 @@ impl Dynamics {
         cx.sum(&terms)
     }
 
-    /// `D qdd + C qd + G + viscous qd`.
-    pub fn inverse_dynamics(&self, cx: &mut Ctx, low: &Lowering, cqd: &[Id]) -> Vec<Id> {
+    /// Joint friction of coordinate `i`: `viscous qd + coulomb sign(qd)`.
+    pub fn friction(&self, cx: &mut Ctx, low: &Lowering, i: usize) -> Id {
+        let qd = cx.sym_expr(low.qd[i]);
+        let v = cx.mul(self.viscous[i], qd);
+        let sg = cx.sign(qd);
+        let c = cx.mul(self.coulomb[i], sg);
+        cx.add(v, c)
+    }
+
+    /// `D qdd + C qd + G + viscous qd` from the Lagrangian terms (for
+    /// comparison with the Newton-Euler path, and for models it does not cover).
+    pub fn inverse_dynamics_lagrangian(&self, cx: &mut Ctx, low: &Lowering, cqd: &[Id]) -> Vec<Id> {
         let n = self.n;
         let qdd: Vec<Id> = low.qdd.iter().map(|&s| cx.sym_expr(s)).collect();
-        let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
         (0..n)
             .map(|i| {
                 let mut t: Vec<Id> = (0..n).map(|j| cx.mul(self.d[i][j], qdd[j])).collect();
                 t.push(cqd[i]);
                 t.push(self.gravity[i]);
-                t.push(cx.mul(self.viscous[i], qd[i]));
+                t.push(self.friction(cx, low, i));
                 cx.sum(&t)
             })
             .collect()
+    }
+
+    /// `tau = D qdd + C qd + G + viscous qd`: the cheaper of the
+    /// Newton-Euler pass (plus rotor inertia and friction) and the Lagrangian
+    /// form, with the choice and both operation counts.
+    pub fn inverse_dynamics(&self, cx: &mut Ctx, low: &Lowering) -> Chosen {
+        let lagrangian = |cx: &mut Ctx| {
+            let cqd = self.coriolis_vector_lagrangian(cx, low);
+            rnea::Staged {
+                stages: vec![],
+                tau: self.inverse_dynamics_lagrangian(cx, low, &cqd),
+            }
+        };
+        let Some(r) = &self.rnea else {
+            let lag = lagrangian(cx);
+            return Chosen::only(cx, lag);
+        };
+        let tau = (0..self.n)
+            .map(|i| {
+                let qdd = cx.sym_expr(low.qdd[i]);
+                let rot = cx.mul(self.rotor[i], qdd);
+                let fr = self.friction(cx, low, i);
+                cx.sum(&[r.tau.tau[i], rot, fr])
+            })
+            .collect();
+        let ne = rnea::Staged {
+            stages: r.tau.stages.clone(),
+            tau,
+        };
+        if !self.differentiable_d(cx) {
+            return Chosen::only_ne(cx, ne);
+        }
+        let lag = lagrangian(cx);
+        Chosen::cheaper(cx, ne, lag)
+    }
+
+    /// Whether the symbolic mass matrix is small enough to differentiate
+    /// (see [`SYMBOLIC_D_LIMIT`]).
+    fn differentiable_d(&self, cx: &Ctx) -> bool {
+        let flat: Vec<Id> = self.d.iter().flatten().copied().collect();
+        cx.dag_size(&flat) <= SYMBOLIC_D_LIMIT
+    }
+
+    /// `C(q, qd) qd`: the cheaper of the Newton-Euler pass (`qdd = 0`, no
+    /// gravity) and `Ddot qd - 1/2 qd^T dD/dq qd`.
+    pub fn coriolis_vector(&self, cx: &mut Ctx, low: &Lowering) -> Chosen {
+        if let (Some(r), false) = (&self.rnea, self.differentiable_d(cx)) {
+            return Chosen::only_ne(cx, r.cqd.clone());
+        }
+        let lag = rnea::Staged {
+            stages: vec![],
+            tau: self.coriolis_vector_lagrangian(cx, low),
+        };
+        match &self.rnea {
+            Some(r) => Chosen::cheaper(cx, r.cqd.clone(), lag),
+            None => Chosen::only(cx, lag),
+        }
+    }
+
+    /// `D` (row-major), the cheaper of the COM-Jacobian form and
+    /// Newton-Euler columns.
+    pub fn mass_matrix_chosen(&self, cx: &mut Ctx) -> Chosen {
+        let lag = rnea::Staged {
+            stages: vec![],
+            tau: self.d.iter().flatten().copied().collect(),
+        };
+        match &self.rnea {
+            Some(r) => Chosen::cheaper(cx, r.d.clone(), lag),
+            None => Chosen::only(cx, lag),
+        }
+    }
+
+    /// `G`, the cheaper of `dV/dq` and a Newton-Euler pass.
+    pub fn gravity_chosen(&self, cx: &mut Ctx) -> Chosen {
+        let lag = rnea::Staged {
+            stages: vec![],
+            tau: self.gravity.clone(),
+        };
+        match &self.rnea {
+            Some(r) => Chosen::cheaper(cx, r.gravity.clone(), lag),
+            None => Chosen::only(cx, lag),
+        }
+    }
+
+    /// `C qd + G`, the cheaper way.
+    fn bias(&self, cx: &mut Ctx, low: &Lowering) -> Chosen {
+        if let (Some(r), false) = (&self.rnea, self.differentiable_d(cx)) {
+            return Chosen::only_ne(cx, r.bias.clone());
+        }
+        let c = self.coriolis_vector_lagrangian(cx, low);
+        let lag = rnea::Staged {
+            stages: vec![],
+            tau: (0..self.n).map(|i| cx.add(c[i], self.gravity[i])).collect(),
+        };
+        match &self.rnea {
+            Some(r) => Chosen::cheaper(cx, r.bias.clone(), lag),
+            None => Chosen::only(cx, lag),
+        }
     }
 
     /// Forward dynamics as a staged kernel body: the first stage binds the
@@ -249,15 +697,25 @@ impl Dynamics {
     /// every quantity of the `L D L^T` solve is then one small stage of its
     /// own over those symbols (so nothing is re-expanded), with one
     /// reciprocal per pivot.
-    pub fn forward_dynamics(&self, cx: &mut Ctx, low: &Lowering, cqd: &[Id], tau: &[SymId]) -> (Vec<Stage>, Vec<Id>) {
+    pub fn forward_dynamics(&self, cx: &mut Ctx, low: &Lowering, tau: &[SymId]) -> (Vec<Stage>, Vec<Id>, String) {
         let n = self.n;
-        let mut stages = Vec::new();
+        let chosen = self.bias(cx, low);
+        let how = chosen.doc("The bias `C qd + G` is computed");
+        let rnea::Staged { stages, tau: bias } = chosen.value;
+        let mut stages = stages;
+        let dchosen = self.mass_matrix_chosen(cx);
+        let how = format!("{how} {}", dchosen.doc("`D` is computed"));
+        let rnea::Staged {
+            stages: dstages,
+            tau: dflat,
+        } = dchosen.value;
+        stages.extend(dstages);
         let mut first = Vec::new();
         let mut dsym = vec![vec![cx.zero(); n]; n];
         for i in 0..n {
             for j in i..n {
                 let s = cx.symbol(&format!("d{i}_{j}"));
-                first.push((s, self.d[i][j]));
+                first.push((s, dflat[i * n + j]));
                 dsym[i][j] = cx.sym_expr(s);
                 dsym[j][i] = dsym[i][j];
             }
@@ -266,9 +724,8 @@ impl Dynamics {
         for i in 0..n {
             let s = cx.symbol(&format!("b{i}"));
             let t = cx.sym_expr(tau[i]);
-            let qd = cx.sym_expr(low.qd[i]);
-            let fr = cx.mul(self.viscous[i], qd);
-            let rest = cx.sum(&[cqd[i], self.gravity[i], fr]);
+            let fr = self.friction(cx, low, i);
+            let rest = cx.add(bias[i], fr);
             let e = cx.sub(t, rest);
             first.push((s, e));
             b.push(cx.sym_expr(s));
@@ -333,7 +790,7 @@ impl Dynamics {
                 bind(cx, &mut stages, format!("ldl_x{i}"), e)
             };
         }
-        (stages, x)
+        (stages, x, how)
     }
 
     /// Append the dynamics kernels the model asks for.
@@ -343,63 +800,70 @@ impl Dynamics {
         let q_doc = format!("`q`: {}", set.coord_doc);
         let units = "Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.".to_string();
         if o.mass_matrix {
+            let chosen = self.mass_matrix_chosen(cx);
+            let how = chosen.doc("Computed");
+            let rnea::Staged { stages, tau: dm } = chosen.value;
             out.push(Kernel {
                 name: "mass_matrix".into(),
                 summary: "Joint-space mass matrix `D(q)` (symmetric positive definite).".into(),
                 doc: vec![
                     format!("Returns `D` ({n} x {n}); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg."),
+                    how,
                     q_doc.clone(),
                 ],
                 args: set.with_params(vec![set.q.clone()]),
                 shape: Shape::Matrix(n, n),
                 label: "D".into(),
-                stages: vec![],
-                exprs: self.d.iter().flatten().copied().collect(),
+                stages,
+                exprs: dm,
             });
         }
         if o.gravity {
+            let chosen = self.gravity_chosen(cx);
+            let how = chosen.doc("Computed");
+            let rnea::Staged { stages, tau: gv } = chosen.value;
             out.push(Kernel {
                 name: "gravity".into(),
                 summary: "Gravity vector `G(q) = dV/dq`.".into(),
-                doc: vec![units.clone(), q_doc.clone()],
+                doc: vec![units.clone(), how, q_doc.clone()],
                 args: set.with_params(vec![set.q.clone()]),
                 shape: Shape::Vector(n),
                 label: "G".into(),
-                stages: vec![],
-                exprs: self.gravity.clone(),
+                stages,
+                exprs: gv,
             });
         }
-        let needs_cqd = o.coriolis || o.inverse_dynamics || o.forward_dynamics;
-        let cqd = if needs_cqd {
-            self.coriolis_vector(cx, low)
-        } else {
-            vec![]
-        };
         if o.coriolis {
+            let chosen = self.coriolis_vector(cx, low);
+            let how = chosen.doc("Computed");
+            let rnea::Staged { stages, tau: cqd } = chosen.value;
             out.push(Kernel {
                 name: "coriolis_vector".into(),
                 summary: "Coriolis and centrifugal torques `C(q, qd) qd`.".into(),
-                doc: vec![units.clone(), q_doc.clone()],
+                doc: vec![units.clone(), how, q_doc.clone()],
                 args: set.with_params(vec![set.q.clone(), set.qd.clone()]),
                 shape: Shape::Vector(n),
                 label: "Cqd".into(),
-                stages: vec![],
-                exprs: cqd.clone(),
+                stages,
+                exprs: cqd,
             });
-            let c = self.coriolis_matrix(cx, low);
+            let chosen = self.coriolis_matrix(cx, low);
+            let how = chosen.doc("Computed");
+            let rnea::Staged { stages, tau: c } = chosen.value;
             out.push(Kernel {
                 name: "coriolis_matrix".into(),
                 summary: "Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric)."
                     .into(),
                 doc: vec![
                     format!("Returns `C` ({n} x {n}), `C[k][j] = sum_i c_ijk qd_i`."),
+                    how,
                     q_doc.clone(),
                 ],
                 args: set.with_params(vec![set.q.clone(), set.qd.clone()]),
                 shape: Shape::Matrix(n, n),
                 label: "C".into(),
-                stages: vec![],
-                exprs: c.iter().flatten().copied().collect(),
+                stages,
+                exprs: c,
             });
         }
         if o.christoffel {
@@ -408,7 +872,7 @@ impl Dynamics {
                 name: "christoffel".into(),
                 summary: "Christoffel symbols of the first kind `c_ijk`.".into(),
                 doc: vec![
-                    format!("Returns `c` ({n} x {n}{n}) with `c[i][j * {n} + k] = c_ijk`."),
+                    format!("Returns `c` ({n} x {}) with `c[i][j * {n} + k] = c_ijk`.", n * n),
                     q_doc.clone(),
                 ],
                 args: set.with_params(vec![set.q.clone()]),
@@ -419,26 +883,28 @@ impl Dynamics {
             });
         }
         if o.inverse_dynamics {
-            let tau = self.inverse_dynamics(cx, low, &cqd);
+            let chosen = self.inverse_dynamics(cx, low);
+            let how = chosen.doc("Computed");
+            let rnea::Staged { stages, tau } = chosen.value;
             out.push(Kernel {
                 name: "inverse_dynamics".into(),
-                summary: "Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + viscous qd`.".into(),
-                doc: vec![units.clone(), q_doc.clone()],
+                summary: "Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.".into(),
+                doc: vec![units.clone(), how, q_doc.clone()],
                 args: set.with_params(vec![set.q.clone(), set.qd.clone(), set.qdd.clone()]),
                 shape: Shape::Vector(n),
                 label: "tau".into(),
-                stages: vec![],
+                stages,
                 exprs: tau,
             });
         }
         if o.forward_dynamics {
             let tau_syms: Vec<SymId> = low.q_names.iter().map(|q| cx.symbol(&format!("{q}_tau"))).collect();
-            let (stages, x) = self.forward_dynamics(cx, low, &cqd, &tau_syms);
+            let (stages, x, how) = self.forward_dynamics(cx, low, &tau_syms);
             out.push(Kernel {
                 name: "forward_dynamics".into(),
-                summary: "Forward dynamics `qdd = D^-1 (tau - C qd - G - viscous qd)` by an unrolled LDL^T solve."
+                summary: "Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve."
                     .into(),
-                doc: vec![units.clone(), q_doc.clone()],
+                doc: vec![units.clone(), how, q_doc.clone()],
                 args: set.with_params(vec![
                     set.q.clone(),
                     set.qd.clone(),
@@ -455,26 +921,62 @@ impl Dynamics {
             });
         }
         if o.energy {
-            let t = self.kinetic_energy(cx, low);
+            let lag = rnea::Staged {
+                stages: vec![],
+                tau: vec![self.kinetic_energy(cx, low)],
+            };
+            let chosen = match &self.rnea {
+                Some(r) => {
+                    // T = 1/2 qd . (p + rotor qd)
+                    let half = cx.rat(1, 2);
+                    let t: Vec<Id> = (0..n)
+                        .map(|i| {
+                            let qd = cx.sym_expr(low.qd[i]);
+                            let rq = cx.mul(self.rotor[i], qd);
+                            let pi = cx.add(r.momentum.tau[i], rq);
+                            cx.product(&[half, qd, pi])
+                        })
+                        .collect();
+                    let ne = rnea::Staged {
+                        stages: r.momentum.stages.clone(),
+                        tau: vec![cx.sum(&t)],
+                    };
+                    Chosen::cheaper(cx, ne, lag).named("a Newton-Euler momentum pass, `1/2 qd . p`", "`1/2 qd^T D qd`")
+                }
+                None => Chosen::only(cx, lag),
+            };
+            let how = chosen.doc("Computed");
+            let rnea::Staged { stages, tau } = chosen.value;
             out.push(Kernel {
                 name: "kinetic_energy".into(),
                 summary: "Kinetic energy `T = 1/2 qd^T D(q) qd` (J).".into(),
-                doc: vec![q_doc.clone()],
+                doc: vec![how, q_doc.clone()],
                 args: set.with_params(vec![set.q.clone(), set.qd.clone()]),
                 shape: Shape::Scalar,
                 label: "T".into(),
-                stages: vec![],
-                exprs: vec![t],
+                stages,
+                exprs: tau,
             });
+            let lag = rnea::Staged {
+                stages: vec![],
+                tau: vec![self.potential],
+            };
+            let chosen = match &self.rnea {
+                Some(r) => Chosen::cheaper(cx, r.potential.clone(), lag)
+                    .named("world poses bound link by link", "expanded world positions"),
+                None => Chosen::only(cx, lag),
+            };
+            let how = chosen.doc("Computed");
+            let rnea::Staged { stages, tau } = chosen.value;
             out.push(Kernel {
                 name: "potential_energy".into(),
-                summary: "Gravitational potential energy `V = -sum m g . p_c` (J).".into(),
-                doc: vec![q_doc],
+                summary: "Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.".into(),
+                doc: vec![how, q_doc],
                 args: set.with_params(vec![set.q.clone()]),
                 shape: Shape::Scalar,
                 label: "V".into(),
-                stages: vec![],
-                exprs: vec![self.potential],
+                stages,
+                exprs: tau,
             });
         }
     }

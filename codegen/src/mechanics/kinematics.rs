@@ -212,7 +212,34 @@ impl Kinematics {
                     }
                     local
                 }
-                Transform::Soft(_) => return Err(KinError::SoftUnsupported(frame.name.clone())),
+                Transform::Soft(seg) => {
+                    // nonlinear in q: a translation rate in the parent and an
+                    // angular rate about the frame's own origin per coordinate
+                    let local = super::soft::arc_pose(cx, low, seg, None);
+                    let world = parent_world.compose(cx, &local);
+                    for (k, (dp, w)) in super::soft::local_rates(cx, low, seg, &local).into_iter().enumerate() {
+                        if w.iter().any(|&x| !cx.is_zero(x)) {
+                            let ident = Pose::identity(cx);
+                            motions.push(Motion {
+                                coord: k,
+                                revolute: true,
+                                axis: w,
+                                ref_world: world,
+                                ref_to_frame: ident,
+                            });
+                        }
+                        if dp.iter().any(|&x| !cx.is_zero(x)) {
+                            motions.push(Motion {
+                                coord: k,
+                                revolute: false,
+                                axis: dp,
+                                ref_world: parent_world,
+                                ref_to_frame: local,
+                            });
+                        }
+                    }
+                    local
+                }
             };
             let world = parent_world.compose(cx, &local);
             kin.local.push(local);

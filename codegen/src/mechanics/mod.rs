@@ -8,3 +8,6 @@ pub mod dynamics;
 pub mod kinematics;
 pub mod linalg;
 pub mod lower;
+pub mod rnea;
+pub mod soft;
+pub mod staged_kin;

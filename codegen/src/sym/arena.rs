@@ -26,6 +26,9 @@ pub enum Special {
     /// Entire and even; `S_n(0) = 1 / (2n+1)!!`; `S_n'(x) = -x S_{n+1}(x)`.
     /// `(1 - cos x)/x^2 = S_0(x/2)^2 / 2` is expressed through it.
     SphJ(u8),
+    /// `sign(x)`: -1, 0 or 1 (Coulomb friction). Derivative 0 (taken away
+    /// from 0, where it is not defined).
+    Sign,
 }
 
 /// One node of the DAG. Sums and products are flat, with their numeric

@@ -28,7 +28,7 @@ type PairRewrite = (Id, Vec<(Num, Option<Id>)>);
 
 /// [`Ctx::mul_expand`] distributes only while the result has at most this
 /// many terms; beyond that it multiplies without expanding.
-pub const EXPAND_MAX_TERMS: usize = 36;
+pub const EXPAND_MAX_TERMS: usize = 16;
 
 impl Ctx {
     pub fn num(&mut self, n: Num) -> Id {
@@ -640,6 +640,26 @@ impl Ctx {
             return self.sphj(n, nx);
         }
         self.intern(Node::Fn(Special::SphJ(n), x))
+    }
+
+    /// `sign(x)` (-1, 0, 1); odd: `sign(-x) = -sign(x)`.
+    pub fn sign(&mut self, x: Id) -> Id {
+        if let Some(v) = self.as_num(x) {
+            let v = v.to_f64();
+            return self.int(if v > 0.0 {
+                1
+            } else if v < 0.0 {
+                -1
+            } else {
+                0
+            });
+        }
+        if self.looks_negative(x) {
+            let nx = self.negate_terms(x);
+            let s = self.sign(nx);
+            return self.neg(s);
+        }
+        self.intern(Node::Fn(Special::Sign, x))
     }
 
     /// `sin(x)/x`, finite at 0.

@@ -12,7 +12,7 @@
 
 use super::arena::{Ctx, Id, Node};
 use super::count::OpCount;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// A straight-line program computing `outputs`.
 #[derive(Clone, Debug)]
@@ -25,6 +25,9 @@ pub struct Program {
     /// For a `Sin(x)` temp whose `Cos(x)` is also a temp: the cos temp index
     /// (keyed by the sin temp index).
     pub sincos: HashMap<usize, usize>,
+    /// Nodes computed by an earlier program of the same function (an
+    /// earlier stage): leaves here, never recomputed.
+    known: HashSet<Id>,
 }
 
 fn is_costly(n: &Node) -> bool {
@@ -36,7 +39,13 @@ fn is_costly(n: &Node) -> bool {
 
 impl Program {
     pub fn build(ctx: &Ctx, outputs: &[Id]) -> Program {
-        let order = ctx.reachable(outputs);
+        Self::build_after(ctx, outputs, &HashSet::new())
+    }
+
+    /// A program that may use the nodes in `known` (computed before it, e.g.
+    /// temporaries of an earlier stage) as inputs.
+    pub fn build_after(ctx: &Ctx, outputs: &[Id], known: &HashSet<Id>) -> Program {
+        let order = ctx.reachable_until(outputs, known);
         let mut uses: HashMap<Id, u32> = HashMap::with_capacity(order.len());
         let mut pow_base: HashMap<Id, bool> = HashMap::new();
         for &id in &order {
@@ -82,7 +91,13 @@ impl Program {
             outputs: outputs.to_vec(),
             index,
             sincos,
+            known: known.clone(),
         }
+    }
+
+    /// Whether `id` has a name here: a temporary or an inherited node.
+    pub fn is_named(&self, id: Id) -> bool {
+        self.index.contains_key(&id) || self.known.contains(&id)
     }
 
     /// The temporary index of a node, if it has one.
@@ -147,6 +162,7 @@ impl Program {
             Node::Sqrt(a) => ch(*a).sqrt(),
             Node::Atan2([y, x]) => ch(*y).atan2(ch(*x)),
             Node::Fn(super::arena::Special::SphJ(n), a) => super::special::sphj(*n, ch(*a)),
+            Node::Fn(super::arena::Special::Sign, a) => super::special::sign(ch(*a)),
         }
     }
 
@@ -154,11 +170,11 @@ impl Program {
     pub fn op_count(&self, ctx: &Ctx) -> OpCount {
         let mut total = OpCount::default();
         for &t in &self.temps {
-            total += OpCount::inline(ctx, t, &|id| id != t && self.temp_of(id).is_some());
+            total += OpCount::inline(ctx, t, &|id| id != t && self.is_named(id));
         }
         for &o in &self.outputs {
-            if self.temp_of(o).is_none() {
-                total += OpCount::inline(ctx, o, &|id| self.temp_of(id).is_some());
+            if !self.is_named(o) {
+                total += OpCount::inline(ctx, o, &|id| self.is_named(id));
             }
         }
         total
@@ -166,6 +182,29 @@ impl Program {
 }
 
 impl Ctx {
+    /// Like [`Ctx::reachable`], but not descending into (nor listing) `stop`.
+    pub fn reachable_until(&self, roots: &[Id], stop: &HashSet<Id>) -> Vec<Id> {
+        if stop.is_empty() {
+            return self.reachable(roots);
+        }
+        let mut seen: HashSet<Id> = HashSet::new();
+        let mut stack: Vec<Id> = roots.iter().copied().filter(|r| !stop.contains(r)).collect();
+        let mut out = Vec::new();
+        while let Some(id) = stack.pop() {
+            if !seen.insert(id) {
+                continue;
+            }
+            out.push(id);
+            self.node(id).for_each_child(|c| {
+                if !seen.contains(&c) && !stop.contains(&c) {
+                    stack.push(c)
+                }
+            });
+        }
+        out.sort_unstable();
+        out
+    }
+
     pub(super) fn lookup_cos(&self, x: Id) -> Option<Id> {
         self.lookup_node(&Node::Cos(x))
     }

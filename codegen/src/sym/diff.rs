@@ -92,6 +92,7 @@ impl Ctx {
                     self.div(num, den)
                 }
             }
+            Node::Fn(Special::Sign, _) => self.zero(),
             Node::Fn(Special::SphJ(n), x) => {
                 let dx = self.diff(x, s);
                 if self.is_zero(dx) {

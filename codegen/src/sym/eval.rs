@@ -23,6 +23,7 @@ impl Ctx {
                 Node::Sqrt(a) => val[a].sqrt(),
                 Node::Atan2([y, x]) => val[y].atan2(val[x]),
                 Node::Fn(Special::SphJ(n), a) => sphj(*n, val[a]),
+                Node::Fn(Special::Sign, a) => super::special::sign(val[a]),
             };
             val.insert(id, x);
         }
@@ -91,6 +92,10 @@ impl Ctx {
                 Node::Fn(Special::SphJ(n), a) => {
                     let a = memo[a];
                     self.sphj(*n, a)
+                }
+                Node::Fn(Special::Sign, a) => {
+                    let a = memo[a];
+                    self.sign(a)
                 }
             };
             memo.insert(id, r);

@@ -17,6 +17,7 @@ enum Prec {
 fn special_name(s: Special) -> String {
     match s {
         Special::SphJ(n) => format!("S{n}"),
+        Special::Sign => "sign".into(),
     }
 }
 

@@ -60,6 +60,17 @@ pub fn sphj(n: u8, x: f64) -> f64 {
     }
 }
 
+/// `sign(x)`: -1, 0 or 1 (0 at 0 and for NaN).
+pub fn sign(x: f64) -> f64 {
+    if x > 0.0 {
+        1.0
+    } else if x < 0.0 {
+        -1.0
+    } else {
+        0.0
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -1,0 +1,526 @@
+//! Piecewise-constant-curvature (PCC) soft segments: the arc transform,
+//! its joint motions, backbone shape and cable lengths.
+//!
+//! # The arc transform
+//!
+//! A segment of arc length `L`, curvature `kappa` and bending-plane angle
+//! `phi` bends by `theta = kappa L` about the axis `Rz(phi) e_y`. Webster &
+//! Jones 2010 (seed 001's `T_0^4`, reached by its DH rows 1-4) is
+//!
+//! ```text
+//! R_arc = Rz(phi) Ry(theta),   p = [cos phi (1 - cos theta)/kappa, sin phi (1 - cos theta)/kappa, sin theta/kappa]
+//! ```
+//!
+//! and the no-twist end frame (seed 001's fifth DH row) is
+//! `R_nt = Rz(phi) Ry(theta) Rz(-phi)`. With `X = theta cos phi`,
+//! `Y = theta sin phi` (so `X^2 + Y^2 = theta^2`) and the two entire functions
+//!
+//! ```text
+//! h(theta) = (1 - cos theta)/theta^2 = S0(theta/2)^2 / 2,    S0(theta) = sin theta / theta,
+//! ```
+//!
+//! every entry is analytic at `kappa = 0` (no division by `kappa`, no clamping):
+//!
+//! ```text
+//! R_nt = [[1 - X^2 h, -X Y h, X S0], [-X Y h, 1 - Y^2 h, Y S0], [-X S0, -Y S0, 1 - (X^2 + Y^2) h]]
+//! p    = [X L h, Y L h, L S0]            ((1 - cos theta)/kappa = kappa L^2 h, sin theta / kappa = L S0)
+//! ```
+//!
+//! The improved parametrisation of Della Santina, Bicchi & Rus 2020 uses
+//! `Delta_x = d theta cos phi`, `Delta_y = d theta sin phi` (and an
+//! elongation `delta_l`, `L = L0 + delta_l`): then `X = Delta_x / d`,
+//! `Y = Delta_y / d` and the same formulas hold with
+//! `theta = sqrt(Delta_x^2 + Delta_y^2) / d`; since `h` and `S0` are even,
+//! they are analytic in `theta^2` and so in `(Delta_x, Delta_y)` (the square
+//! root cancels from every derivative: `S_n'(x) = -x S_{n+1}(x)` multiplies
+//! `x` with `dx/dq`, whose `1/sqrt` cancels). Only the no-twist frame is
+//! offered there: `R_arc = R_nt Rz(phi)` needs `phi`, undefined at `Delta = 0`.
+//!
+//! # Joint motions
+//!
+//! The local transform `(R(q), p(q))` depends nonlinearly on the segment's
+//! coordinates. For each coordinate `k` it contributes the frame velocity
+//! `v = dp/dq_k` (parent coordinates; a "prismatic" motion whose reference is
+//! the parent) and `omega = vee(R^T dR/dq_k)` (frame coordinates; a
+//! "revolute" motion about the frame's own origin), which is what the
+//! Jacobian and dynamics code consume for any joint.
+
+use super::linalg::{self, Mat3, Pose, Vec3};
+use super::lower::Lowering;
+use crate::sym::{Ctx, Id};
+use model_dsl::{Cable, SoftEndFrame, SoftParametrisation, SoftSegment};
+
+/// The current arc length `L(q)` of a segment.
+pub fn arc_length(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment) -> Id {
+    let l0 = low.expr(cx, &seg.length);
+    match &seg.parametrisation {
+        SoftParametrisation::KappaPhiL { length: Some(j), .. } => low.joint(*j),
+        SoftParametrisation::KappaPhiL { length: None, .. } => l0,
+        SoftParametrisation::Delta { dl: Some(j), .. } => {
+            let dl = low.joint(*j);
+            cx.add(l0, dl)
+        }
+        SoftParametrisation::Delta { dl: None, .. } => l0,
+    }
+}
+
+/// The bending state of a segment (or of its first `s` metres).
+pub struct Bend {
+    /// `theta cos phi`, `theta sin phi` (rad).
+    pub x: Id,
+    pub y: Id,
+    /// The argument handed to `S0` for `theta` (`theta` itself, or `sqrt(X^2+Y^2)`).
+    pub theta: Id,
+    /// The arc length of the piece, m.
+    pub len: Id,
+    /// `cos phi`, `sin phi` and `theta` when the parametrisation has them (kappa-phi-l).
+    pub phi_cs: Option<(Id, Id)>,
+}
+
+/// Bend of the piece `[0, s]` of the segment (`s = None`: the whole segment).
+pub fn bend(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, s: Option<Id>) -> Bend {
+    let big_l = arc_length(cx, low, seg);
+    match &seg.parametrisation {
+        SoftParametrisation::KappaPhiL { kappa, phi, .. } => {
+            let (k, f) = (low.joint(*kappa), low.joint(*phi));
+            let len = s.unwrap_or(big_l);
+            let theta = cx.mul(k, len);
+            let (c, sn) = (cx.cos(f), cx.sin(f));
+            Bend {
+                x: cx.mul(theta, c),
+                y: cx.mul(theta, sn),
+                theta,
+                len,
+                phi_cs: Some((c, sn)),
+            }
+        }
+        SoftParametrisation::Delta { dx, dy, radius, .. } => {
+            let (dx, dy) = (low.joint(*dx), low.joint(*dy));
+            let d = low.expr(cx, radius);
+            // fraction of the arc: s / L
+            let frac = match s {
+                Some(s) => cx.div(s, big_l),
+                None => cx.one(),
+            };
+            let scale = cx.div(frac, d);
+            let x = cx.mul(dx, scale);
+            let y = cx.mul(dy, scale);
+            let dx2 = cx.powi(dx, 2);
+            let dy2 = cx.powi(dy, 2);
+            let u = cx.add(dx2, dy2);
+            let r = cx.sqrt(u);
+            let theta = cx.mul(r, scale);
+            Bend {
+                x,
+                y,
+                theta,
+                len: s.unwrap_or(big_l),
+                phi_cs: None,
+            }
+        }
+    }
+}
+
+/// `h(theta) = (1 - cos theta) / theta^2 = S0(theta/2)^2 / 2` and `S0(theta)`.
+fn h_and_s0(cx: &mut Ctx, theta: Id) -> (Id, Id) {
+    let half = cx.rat(1, 2);
+    let ht = cx.mul(half, theta);
+    let s0h = cx.sphj(0, ht);
+    let sq = cx.powi(s0h, 2);
+    (cx.mul(half, sq), cx.sphj(0, theta))
+}
+
+/// The pose of the end of the piece `[0, s]` in the segment's base frame.
+pub fn arc_pose(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, s: Option<Id>) -> Pose {
+    let b = bend(cx, low, seg, s);
+    let (h, s0) = h_and_s0(cx, b.theta);
+    let one = cx.one();
+    let xh = cx.mul(b.x, h);
+    let yh = cx.mul(b.y, h);
+    let p = [cx.mul(xh, b.len), cx.mul(yh, b.len), cx.mul(s0, b.len)];
+    let xs = cx.mul(b.x, s0);
+    let ys = cx.mul(b.y, s0);
+    let r: Mat3 = match (seg.end_frame, b.phi_cs) {
+        (SoftEndFrame::Arc, Some((c, sn))) => {
+            // Rz(phi) Ry(theta)
+            let (ct, st) = (cx.cos(b.theta), cx.sin(b.theta));
+            let z = cx.zero();
+            let nsn = cx.neg(sn);
+            let nst = cx.neg(st);
+            [
+                [cx.mul(c, ct), nsn, cx.mul(c, st)],
+                [cx.mul(sn, ct), c, cx.mul(sn, st)],
+                [nst, z, ct],
+            ]
+        }
+        _ => {
+            // Rz(phi) Ry(theta) Rz(-phi) in X, Y (the loader rejects `arc` with `delta`)
+            let xxh = cx.mul(b.x, xh);
+            let xyh = cx.mul(b.y, xh);
+            let yyh = cx.mul(b.y, yh);
+            let r00 = cx.sub(one, xxh);
+            let r11 = cx.sub(one, yyh);
+            let t2h = cx.add(xxh, yyh);
+            let r22 = cx.sub(one, t2h);
+            let nxyh = cx.neg(xyh);
+            let nxs = cx.neg(xs);
+            let nys = cx.neg(ys);
+            [[r00, nxyh, xs], [nxyh, r11, ys], [nxs, nys, r22]]
+        }
+    };
+    Pose { r, p }
+}
+
+/// Motions of a soft frame: per coordinate, `(dp/dq_k, vee(R^T dR/dq_k))`
+/// (either may be all zeros). The angular part is the skew matrix
+/// `W = R^T dR/dq_k`; each component is taken from whichever of its two
+/// mirror entries (`W[2][1]` or `-W[1][2]`, ...) has the smaller DAG.
+///
+/// In the kappa-phi-l parametrisation the rotation is a product of
+/// elementary rotations and the body rates are written directly
+/// (`R^T dR = C^T B^T [a]x B C + C^T [b]x C + [c]x` for `R = A B C`):
+/// arc frame `Rz(phi) Ry(theta)`: `omega = phi' (-sin theta, 0, cos theta) + theta' (0, 1, 0)`;
+/// no-twist frame `Rz(phi) Ry(theta) Rz(-phi)`:
+/// `omega = phi' (-sin theta cos phi, -sin theta sin phi, cos theta - 1) + theta' (-sin phi, cos phi, 0)`,
+/// with `sin theta cos phi = X S0`, `sin theta sin phi = Y S0`, `cos theta - 1 = -(X^2 + Y^2) h`.
+pub fn local_rates(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, local: &Pose) -> Vec<(Vec3, Vec3)> {
+    let rt = linalg::transpose(&local.r);
+    let b = bend(cx, low, seg, None);
+    let (h, s0) = h_and_s0(cx, b.theta);
+    let phi_joint = match &seg.parametrisation {
+        SoftParametrisation::KappaPhiL { phi, .. } => Some(low.joint(*phi)),
+        SoftParametrisation::Delta { .. } => None,
+    };
+    low.q
+        .iter()
+        .map(|&s| {
+            let dp = [cx.diff(local.p[0], s), cx.diff(local.p[1], s), cx.diff(local.p[2], s)];
+            if let (Some(phi), Some((c, sn))) = (phi_joint, b.phi_cs) {
+                let dphi = cx.diff(phi, s);
+                let dth = cx.diff(b.theta, s);
+                let z = cx.zero();
+                let (wphi, wth): (Vec3, Vec3) = match seg.end_frame {
+                    SoftEndFrame::Arc => {
+                        let st = cx.sin(b.theta);
+                        let ct = cx.cos(b.theta);
+                        let one = cx.one();
+                        ([cx.neg(st), z, ct], [z, one, z])
+                    }
+                    SoftEndFrame::NoTwist => {
+                        let xs = cx.mul(b.x, s0);
+                        let ys = cx.mul(b.y, s0);
+                        let xh = cx.mul(b.x, h);
+                        let yh = cx.mul(b.y, h);
+                        let xxh = cx.mul(b.x, xh);
+                        let yyh = cx.mul(b.y, yh);
+                        let t2h = cx.add(xxh, yyh);
+                        ([cx.neg(xs), cx.neg(ys), cx.neg(t2h)], [cx.neg(sn), c, z])
+                    }
+                };
+                let a = linalg::scale3(cx, dphi, &wphi);
+                let bb = linalg::scale3(cx, dth, &wth);
+                return (dp, linalg::add3(cx, &a, &bb));
+            }
+            let mut dr = local.r;
+            for row in dr.iter_mut() {
+                for e in row.iter_mut() {
+                    *e = cx.diff(*e, s);
+                }
+            }
+            let w = linalg::mat_mul(cx, &rt, &dr);
+            let pick = |cx: &mut Ctx, a: Id, b: Id| -> Id {
+                let nb = cx.neg(b);
+                if cx.dag_size(&[a]) <= cx.dag_size(&[nb]) {
+                    a
+                } else {
+                    nb
+                }
+            };
+            let omega = [
+                pick(cx, w[2][1], w[1][2]),
+                pick(cx, w[0][2], w[2][0]),
+                pick(cx, w[1][0], w[0][1]),
+            ];
+            (dp, omega)
+        })
+        .collect()
+}
+
+/// The length of cable `c` routed through segment `seg` (this segment's
+/// share only): continuous `l_c = L - theta r cos(beta - phi) = L - r (X cos beta + Y sin beta)`;
+/// with `n` disks each gap is a chord, `l_c = 2 n rho sin(theta / 2n)` with
+/// `rho = 1/kappa - r cos(beta - phi)` the cable's radius of curvature, i.e.
+/// `l_c = S0(theta / 2n) (L - r (X cos beta + Y sin beta))`.
+pub fn cable_length(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, c: &Cable) -> Id {
+    let b = bend(cx, low, seg, None);
+    let beta = low.expr(cx, &c.angle);
+    let r = low.expr(cx, &c.radius);
+    let (cb, sb) = (cx.cos(beta), cx.sin(beta));
+    let xc = cx.mul(b.x, cb);
+    let ys = cx.mul(b.y, sb);
+    let proj = cx.add(xc, ys);
+    let off = cx.mul(r, proj);
+    let cont = cx.sub(b.len, off);
+    match seg.disks {
+        None => cont,
+        Some(n) => {
+            let k = cx.rat(1, 2 * n as i64);
+            let arg = cx.mul(k, b.theta);
+            let f = cx.sphj(0, arg);
+            cx.mul(f, cont)
+        }
+    }
+}
+
+/// The centroid of the backbone arc in the segment's base frame,
+/// `(1/L) int_0^L p(s) ds = [L X G, L Y G, L h]` with `G(theta) = (1 - S0(theta))/theta^2`.
+/// `G` is entire, and `G = h - S1`: from `theta^2 S1 = S0 - cos theta` and
+/// `1 - cos theta = theta^2 h`, `1 - S0 = theta^2 (h - S1)`.
+pub fn arc_centroid(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment) -> Vec3 {
+    let b = bend(cx, low, seg, None);
+    let (h, _) = h_and_s0(cx, b.theta);
+    let s1 = cx.sphj(1, b.theta);
+    let g = cx.sub(h, s1);
+    [
+        cx.product(&[b.len, b.x, g]),
+        cx.product(&[b.len, b.y, g]),
+        cx.mul(b.len, h),
+    ]
+}
+
+/// Gauss-Legendre nodes and weights on `[-1, 1]` (Newton on `P_n`, to rounding).
+pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+    let mut out = Vec::with_capacity(n);
+    for i in 0..n {
+        // Chebyshev-like initial guess, descending nodes
+        let mut x = (std::f64::consts::PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
+        let mut dp = 1.0;
+        for _ in 0..100 {
+            let (mut p0, mut p1) = (1.0, x);
+            for k in 2..=n {
+                let kf = k as f64;
+                let p2 = ((2.0 * kf - 1.0) * x * p1 - (kf - 1.0) * p0) / kf;
+                p0 = p1;
+                p1 = p2;
+            }
+            let pn = if n == 0 { 1.0 } else { p1 };
+            let pnm1 = if n == 1 { 1.0 } else { p0 };
+            dp = n as f64 * (x * pn - pnm1) / (x * x - 1.0);
+            let dx = pn / dp;
+            x -= dx;
+            if dx.abs() < 1e-17 {
+                break;
+            }
+        }
+        out.push((x, 2.0 / ((1.0 - x * x) * dp * dp)));
+    }
+    out.reverse();
+    out
+}
+
+/// The soft segments' contributions to the dynamics (augmented-rigid, lumped
+/// masses; see the module docs of [`super::dynamics`]):
+///
+/// * mass `m` as point masses on the backbone, expressed in the segment's
+///   parent frame (so their positions `p(s)` are the arc points, `q`-dependent)
+///   or, for a segment on the base, in the segment's own frame
+///   (`R^T (p(s) - p(L))`): `chord_midpoint` one mass at `p(L)/2`;
+///   `arc_centroid` one mass at the arc's centroid ([`arc_centroid`]);
+///   `{ distributed = N }` N masses `m w_i / 2` at `s_i = L (1 + x_i)/2`
+///   (Gauss-Legendre nodes `x_i`, weights `w_i`; exact for the arc's mean of
+///   polynomials of degree < 2N, converging spectrally for the smooth arc);
+/// * bending energy `1/2 k_b kappa^2 L` (a rod of bending stiffness `k_b = E I`
+///   at constant curvature; in the delta parametrisation
+///   `kappa^2 L = (Delta_x^2 + Delta_y^2) / (d^2 L)`), elongation energy
+///   `1/2 k_e (L - L0)^2`;
+/// * `damping` as a viscous coefficient on the segment's deformation
+///   coordinates (`kappa` and `arc_length`, or `dx`, `dy`, `dl`; not on `phi`).
+pub fn extra_dynamics(
+    cx: &mut Ctx,
+    low: &Lowering,
+    kin: &super::kinematics::Kinematics,
+) -> super::dynamics::ExtraDynamics {
+    use super::dynamics::{ExtraBody, ExtraDynamics};
+    use model_dsl::{MassLumping, Transform};
+    let model = low.model;
+    let ind = model.independent_joints();
+    let coord = |j: model_dsl::JointId| ind.iter().position(|&i| i == j);
+    let mut extra = ExtraDynamics::default();
+    for (fi, frame) in model.frames.iter().enumerate() {
+        let Transform::Soft(seg) = &frame.transform else {
+            continue;
+        };
+        let big_l = arc_length(cx, low, seg);
+        if let Some(m) = &seg.mass {
+            let m = low.expr(cx, m);
+            let points: Vec<(Id, Vec3)> = match seg.lumping {
+                MassLumping::ChordMidpoint => {
+                    let end = arc_pose(cx, low, seg, None);
+                    let h = cx.rat(1, 2);
+                    vec![(m, linalg::scale3(cx, h, &end.p))]
+                }
+                MassLumping::Distributed(n) => gauss_legendre(n as usize)
+                    .into_iter()
+                    .map(|(x, w)| {
+                        let frac = cx.float((1.0 + x) / 2.0);
+                        let s = cx.mul(frac, big_l);
+                        let p = arc_pose(cx, low, seg, Some(s)).p;
+                        let wm = cx.float(w / 2.0);
+                        (cx.mul(wm, m), p)
+                    })
+                    .collect(),
+                MassLumping::ArcCentroid => vec![(m, arc_centroid(cx, low, seg))],
+            };
+            let z = cx.zero();
+            for (mass, p) in points {
+                let (body_frame, com) = match kin.parent[fi] {
+                    Some(parent) => (parent, p),
+                    None => {
+                        let local = kin.local[fi];
+                        let rel = linalg::sub3(cx, &p, &local.p);
+                        (fi, linalg::mat_t_vec(cx, &local.r, &rel))
+                    }
+                };
+                extra.bodies.push(ExtraBody {
+                    frame: body_frame,
+                    mass,
+                    com,
+                    inertia: [[z; 3]; 3],
+                });
+            }
+        }
+        let half = cx.rat(1, 2);
+        if let Some(kb) = &seg.bending_stiffness {
+            let kb = low.expr(cx, kb);
+            let k2l = match &seg.parametrisation {
+                SoftParametrisation::KappaPhiL { kappa, .. } => {
+                    let k = low.joint(*kappa);
+                    let k2 = cx.powi(k, 2);
+                    cx.mul(k2, big_l)
+                }
+                SoftParametrisation::Delta { dx, dy, radius, .. } => {
+                    let (x, y) = (low.joint(*dx), low.joint(*dy));
+                    let d = low.expr(cx, radius);
+                    let x2 = cx.powi(x, 2);
+                    let y2 = cx.powi(y, 2);
+                    let u = cx.add(x2, y2);
+                    let d2 = cx.powi(d, 2);
+                    let den = cx.mul(d2, big_l);
+                    cx.div(u, den)
+                }
+            };
+            extra.potential.push(cx.product(&[half, kb, k2l]));
+        }
+        if let Some(ke) = &seg.elongation_stiffness {
+            let ke = low.expr(cx, ke);
+            let l0 = low.expr(cx, &seg.length);
+            let dl = cx.sub(big_l, l0);
+            let dl2 = cx.powi(dl, 2);
+            extra.potential.push(cx.product(&[half, ke, dl2]));
+        }
+        if let Some(c) = &seg.damping {
+            let c = low.expr(cx, c);
+            let coords: Vec<Option<model_dsl::JointId>> = match &seg.parametrisation {
+                SoftParametrisation::KappaPhiL { kappa, length, .. } => vec![Some(*kappa), *length],
+                SoftParametrisation::Delta { dx, dy, dl, .. } => vec![Some(*dx), Some(*dy), *dl],
+            };
+            for j in coords.into_iter().flatten() {
+                if let Some(k) = coord(j) {
+                    extra.damping.push((k, c));
+                }
+            }
+        }
+    }
+    extra
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mechanics::kinematics::Kinematics;
+
+    #[test]
+    fn gauss_legendre_is_exact_to_degree_2n_minus_1() {
+        for n in 1..8usize {
+            let gl = gauss_legendre(n);
+            for k in 0..2 * n {
+                let got: f64 = gl.iter().map(|(x, w)| w * x.powi(k as i32)).sum();
+                let want = if k % 2 == 0 { 2.0 / (k as f64 + 1.0) } else { 0.0 };
+                assert!((got - want).abs() < 1e-14, "n={n} k={k}: {got}");
+            }
+        }
+    }
+
+    /// `R^T dR/dq` is skew for every coordinate (numerically, at random
+    /// points and at zero bending), and the recorded angular rate is its vee.
+    #[test]
+    fn body_rates_are_skew_parts() {
+        for (param, end) in [
+            (
+                "parametrisation = \"delta\", dx = \"a\", dy = \"b\", dl = \"c\", radius = \"8 mm\"",
+                "no_twist",
+            ),
+            (
+                "parametrisation = \"kappa_phi_l\", kappa = \"a\", phi = \"b\", arc_length = \"c\"",
+                "no_twist",
+            ),
+            (
+                "parametrisation = \"kappa_phi_l\", kappa = \"a\", phi = \"b\", arc_length = \"c\"",
+                "arc",
+            ),
+        ] {
+            let kind = if param.contains("delta") {
+                "generic"
+            } else {
+                "curvature"
+            };
+            let phi_kind = if param.contains("delta") { "generic" } else { "revolute" };
+            let src = format!(
+                "[model]\nname = \"t\"\n[joints]\na = \"{kind}\"\nb = \"{phi_kind}\"\nc = \"prismatic\"\n[[frame]]\n\
+                 name = \"s\"\nparent = \"base\"\nsoft = {{ {param}, end_frame = \"{end}\", length = 0.1 }}\n"
+            );
+            let model = model_dsl::load_str("t.toml", &src).unwrap();
+            let mut cx = Ctx::new();
+            let low = Lowering::new(&mut cx, &model);
+            let kin = Kinematics::derive(&mut cx, &low).unwrap();
+            let local = kin.local[0];
+            let model_dsl::Transform::Soft(seg) = &model.frames[0].transform else {
+                panic!()
+            };
+            let rates = local_rates(&mut cx, &low, seg, &local);
+            for point in [
+                [0.0, 0.0, 0.1],
+                [0.003, -0.002, 0.12],
+                [7.0, 0.4, 0.09],
+                [1e-9, 1e-9, 0.1],
+            ] {
+                let env = |s: crate::sym::SymId| low.q.iter().position(|&q| q == s).map_or(f64::NAN, |i| point[i]);
+                for (k, (_, w)) in rates.iter().enumerate() {
+                    let mut ids: Vec<Id> = Vec::new();
+                    for r in 0..3 {
+                        for c in 0..3 {
+                            ids.push(local.r[r][c]);
+                        }
+                    }
+                    let dr: Vec<Id> = ids.iter().map(|&e| cx.diff(e, low.q[k])).collect();
+                    let mut all = ids.clone();
+                    all.extend(dr);
+                    all.extend(w.iter().copied());
+                    let v = cx.eval_many(&all, &env);
+                    let (r, d, wv) = (&v[0..9], &v[9..18], &v[18..21]);
+                    // W = R^T dR
+                    let wm = |i: usize, j: usize| (0..3).map(|m| r[m * 3 + i] * d[m * 3 + j]).sum::<f64>();
+                    for i in 0..3 {
+                        for j in 0..3 {
+                            assert!((wm(i, j) + wm(j, i)).abs() < 1e-12, "{param} {end} k={k} {point:?}");
+                        }
+                    }
+                    let vee = [wm(2, 1), wm(0, 2), wm(1, 0)];
+                    for i in 0..3 {
+                        assert!((vee[i] - wv[i]).abs() < 1e-12, "{param} {end} k={k}: {vee:?} {wv:?}");
+                    }
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,164 @@
+//! Forward kinematics and geometric Jacobians as staged computations: the
+//! world pose of every frame on the path is bound to named intermediates
+//! (`<frame>_r00 ... <frame>_pz`), one stage per frame, as a numeric code
+//! would multiply the link transforms one after the other.
+//!
+//! The expanded forms of [`super::kinematics`] let trigonometric pairs meet
+//! and cancel, which makes them much cheaper for chains with axis-aligned
+//! twists (Barrett hand, PUMA); for general twist angles their entries swell
+//! with every link, and these staged forms grow only linearly. Callers pick
+//! the cheaper after CSE (see [`super::dynamics::Chosen`]).
+
+use super::kinematics::Kinematics;
+use super::linalg::{self, Pose};
+use super::rnea::Staged;
+use crate::emit::kernel::Stage;
+use crate::sym::{Ctx, Id, Node};
+
+/// World poses of the frames on the path to `f` (root first), bound.
+struct Chain {
+    stages: Vec<Stage>,
+    /// `(frame, world pose in bound symbols)`, root first.
+    world: Vec<(usize, Pose)>,
+}
+
+fn bind(cx: &mut Ctx, bindings: &mut Vec<(crate::sym::SymId, Id)>, name: String, e: Id) -> Id {
+    if matches!(cx.node(e), Node::Num(_) | Node::Sym(_)) {
+        return e;
+    }
+    let s = cx.symbol(&name);
+    bindings.push((s, e));
+    cx.sym_expr(s)
+}
+
+fn chain(cx: &mut Ctx, low: &super::lower::Lowering, kin: &Kinematics, f: usize) -> Chain {
+    let names: Vec<String> = low
+        .model
+        .frames
+        .iter()
+        .map(|fr| super::lower::ident(&fr.name))
+        .collect();
+    let mut stages = Vec::new();
+    let mut world: Vec<(usize, Pose)> = Vec::new();
+    let mut cur = Pose::identity(cx);
+    for k in kin.path(f) {
+        let w = cur.compose(cx, &kin.local[k]);
+        let mut b = Vec::new();
+        let mut out = w;
+        for i in 0..3 {
+            for j in 0..3 {
+                out.r[i][j] = bind(cx, &mut b, format!("fk_{}_r{i}{j}", names[k]), w.r[i][j]);
+            }
+        }
+        for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+            out.p[i] = bind(cx, &mut b, format!("fk_{}_p{axis}", names[k]), w.p[i]);
+        }
+        if !b.is_empty() {
+            stages.push(Stage { bindings: b });
+        }
+        world.push((k, out));
+        cur = out;
+    }
+    Chain { stages, world }
+}
+
+/// The 4x4 transform of frame `f` (row-major), staged.
+pub fn transform(cx: &mut Ctx, low: &super::lower::Lowering, kin: &Kinematics, f: usize) -> Staged {
+    let c = chain(cx, low, kin, f);
+    let w = c.world.last().map(|x| x.1).unwrap_or_else(|| Pose::identity(cx));
+    let (z, o) = (cx.zero(), cx.one());
+    let mut t = vec![z; 16];
+    for i in 0..3 {
+        for j in 0..3 {
+            t[4 * i + j] = w.r[i][j];
+        }
+        t[4 * i + 3] = w.p[i];
+    }
+    t[15] = o;
+    Staged {
+        stages: c.stages,
+        tau: t,
+    }
+}
+
+/// `p^-1`.
+fn inverse(cx: &mut Ctx, p: &Pose) -> Pose {
+    let rt = linalg::transpose(&p.r);
+    let rp = linalg::mat_vec(cx, &rt, &p.p);
+    Pose {
+        r: rt,
+        p: [cx.neg(rp[0]), cx.neg(rp[1]), cx.neg(rp[2])],
+    }
+}
+
+/// Geometric Jacobian (6 x n, row-major: linear rows, then angular; base
+/// frame) of frame `f`'s origin, staged, by the z-axis construction.
+pub fn geometric_jacobian(cx: &mut Ctx, low: &super::lower::Lowering, kin: &Kinematics, n: usize, f: usize) -> Staged {
+    let c = chain(cx, low, kin, f);
+    let z = cx.zero();
+    let tip = c.world.last().map(|x| x.1.p).unwrap_or([z; 3]);
+    let mut cols = vec![[z; 6]; n];
+    for (k, wk) in &c.world {
+        for m in &kin.motions[*k] {
+            // the reference frame the motion acts in: W_k = ref o ref_to_frame
+            let inv = inverse(cx, &m.ref_to_frame);
+            let rw = wk.compose(cx, &inv);
+            let axis = linalg::mat_vec(cx, &rw.r, &m.axis);
+            let (lin, ang) = if m.revolute {
+                let lever = linalg::sub3(cx, &tip, &rw.p);
+                (linalg::cross(cx, &axis, &lever), axis)
+            } else {
+                (axis, [z; 3])
+            };
+            let col = &mut cols[m.coord];
+            for i in 0..3 {
+                col[i] = cx.add(col[i], lin[i]);
+                col[i + 3] = cx.add(col[i + 3], ang[i]);
+            }
+        }
+    }
+    let mut j = vec![z; 6 * n];
+    for (c_i, col) in cols.iter().enumerate() {
+        for r in 0..6 {
+            j[r * n + c_i] = col[r];
+        }
+    }
+    Staged {
+        stages: c.stages,
+        tau: j,
+    }
+}
+
+/// World poses of every frame (tree order), bound as in [`transform`].
+pub fn all_world(cx: &mut Ctx, low: &super::lower::Lowering, kin: &Kinematics) -> (Vec<Stage>, Vec<Pose>) {
+    let names: Vec<String> = low
+        .model
+        .frames
+        .iter()
+        .map(|fr| super::lower::ident(&fr.name))
+        .collect();
+    let mut stages = Vec::new();
+    let mut world: Vec<Pose> = Vec::with_capacity(kin.local.len());
+    for k in 0..kin.local.len() {
+        let parent = match kin.parent[k] {
+            Some(p) => world[p],
+            None => Pose::identity(cx),
+        };
+        let w = parent.compose(cx, &kin.local[k]);
+        let mut b = Vec::new();
+        let mut out = w;
+        for i in 0..3 {
+            for j in 0..3 {
+                out.r[i][j] = bind(cx, &mut b, format!("fk_{}_r{i}{j}", names[k]), w.r[i][j]);
+            }
+        }
+        for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+            out.p[i] = bind(cx, &mut b, format!("fk_{}_p{axis}", names[k]), w.p[i]);
+        }
+        if !b.is_empty() {
+            stages.push(Stage { bindings: b });
+        }
+        world.push(out);
+    }
+    (stages, world)
+}

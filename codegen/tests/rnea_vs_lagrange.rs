@@ -1,0 +1,114 @@
+//! The two symbolic routes to the joint forces agree: the recursive
+//! Newton-Euler pass (`mechanics::rnea`) and the Lagrangian terms
+//! `D qdd + C qd + G` (mass matrix from COM Jacobians, C qd from dD/dq).
+//! They share only the frame transforms and joint motions; each is
+//! evaluated through its own staged program at random states of every rigid
+//! model in `models/`. (Both are also checked against the independent
+//! nalgebra RNEA in `tests/tests/symbolic_vs_reference.rs`.)
+
+use codegen::emit::kernel::{Kernel, Shape, Stage};
+use codegen::mechanics::dynamics::Dynamics;
+use codegen::mechanics::kinematics::Kinematics;
+use codegen::mechanics::lower::Lowering;
+use codegen::sym::{Ctx, Id, SymId};
+use std::path::Path;
+
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.next()
+    }
+}
+
+fn staged(stages: &[Stage], exprs: &[Id]) -> Kernel {
+    Kernel {
+        name: "k".into(),
+        summary: String::new(),
+        doc: vec![],
+        args: vec![],
+        shape: Shape::Vector(exprs.len()),
+        label: "k".into(),
+        stages: stages.to_vec(),
+        exprs: exprs.to_vec(),
+    }
+}
+
+#[test]
+fn newton_euler_equals_lagrange_on_every_rigid_model() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    let mut compared = 0;
+    for file in files {
+        let model = model_dsl::load_file(&file).unwrap_or_else(|e| panic!("{e}"));
+        let mut cx = Ctx::new();
+        let low = Lowering::new(&mut cx, &model);
+        let Ok(kin) = Kinematics::derive(&mut cx, &low) else {
+            continue;
+        };
+        if !model.frames.iter().any(|f| f.inertia.is_some()) {
+            continue;
+        }
+        let dy = Dynamics::derive(&mut cx, &low, &kin);
+        let Some(ne) = &dy.rnea else {
+            continue;
+        };
+        let n = low.n();
+        let cqd = dy.coriolis_vector_lagrangian(&mut cx, &low);
+        let lag_tau = dy.inverse_dynamics_lagrangian(&mut cx, &low, &cqd);
+        // the Newton-Euler pass has no rotor inertia and friction: add them
+        let mut ne_tau = Vec::new();
+        for i in 0..n {
+            let qdd = cx.sym_expr(low.qdd[i]);
+            let r = cx.mul(dy.rotor[i], qdd);
+            let f = dy.friction(&mut cx, &low, i);
+            ne_tau.push(cx.sum(&[ne.tau.tau[i], r, f]));
+        }
+        let lag_bias: Vec<Id> = (0..n).map(|i| cx.add(cqd[i], dy.gravity[i])).collect();
+        let pairs = [
+            ("tau", staged(&ne.tau.stages, &ne_tau), staged(&[], &lag_tau)),
+            ("C qd", staged(&ne.cqd.stages, &ne.cqd.tau), staged(&[], &cqd)),
+            (
+                "C qd + G",
+                staged(&ne.bias.stages, &ne.bias.tau),
+                staged(&[], &lag_bias),
+            ),
+        ];
+        let mut rng = Rng(0x2545_f491_4f6c_dd1d);
+        for _ in 0..50 {
+            let mut vals: Vec<(SymId, f64)> = Vec::new();
+            for &s in &low.q {
+                vals.push((s, rng.range(-3.0, 3.0)));
+            }
+            for &s in low.qd.iter().chain(&low.qdd) {
+                vals.push((s, rng.range(-2.0, 2.0)));
+            }
+            let env = |s: SymId| vals.iter().find(|v| v.0 == s).map(|v| v.1).unwrap_or(f64::NAN);
+            for (what, a, b) in &pairs {
+                let (x, y) = (a.eval(&cx, &env), b.eval(&cx, &env));
+                let scale = y.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+                for i in 0..n {
+                    assert!(
+                        (x[i] - y[i]).abs() <= 1e-10 * scale,
+                        "{}: {what}[{i}] Newton-Euler {} vs Lagrange {}",
+                        model.name,
+                        x[i],
+                        y[i]
+                    );
+                }
+            }
+        }
+        compared += 1;
+    }
+    assert!(compared >= 5, "only {compared} rigid models compared");
+}
