@@ -134,7 +134,13 @@ fn walk(d: &Path) -> Vec<(PathBuf, Vec<u8>)> {
 #[test]
 fn eval_takes_named_array_arguments() {
     let out = modelc()
-        .args(["eval", "models/soft_needle_1.toml", "--output", "shape_needle", "--json"])
+        .args([
+            "eval",
+            "models/soft_needle_1.toml",
+            "--output",
+            "shape_needle",
+            "--json",
+        ])
         .args(["--q", "10,0.5235987755982988", "--arg", "arc=0.1"])
         .output()
         .unwrap();

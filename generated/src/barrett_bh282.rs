@@ -601,8 +601,9 @@ pub mod f64 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (7 x 49) with `c[i][j * 7 + k] = c_ijk`.
+    /// Computed by symbolic recursive Newton-Euler passes (93 ops for this part; the Lagrangian terms would take 106).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
-    /// Operation count (after CSE): 37 adds, 56 muls, 0 divs, 13 trig, 0 sqrt (106 total).
+    /// Operation count (after CSE): 25 adds, 55 muls, 0 divs, 13 trig, 0 sqrt (93 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -611,77 +612,75 @@ pub mod f64 {
     )]
     pub fn christoffel(q: &[f64; 7usize]) -> [[f64; 49usize]; 7usize] {
         let [_, j11, j12, j21, j22, _, j32] = *q;
-        let t00 = 0.013666666666666667 * core::f64::consts::PI;
-        let t01 = j11 + t00;
-        let (t03, t02) = libm::sincos(t01);
-        let t04 = 0.2777777777777778 * core::f64::consts::PI;
-        let t05 = libm::sin(j12 + t04);
-        let t06 = 0.29144444444444445 * core::f64::consts::PI;
-        let t07 = j11 + j12 + t06;
-        let (t09, t08) = libm::sincos(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = libm::sin(j22 + t04);
-        let t14 = j21 + j22 + t06;
-        let (t16, t15) = libm::sincos(t14);
-        let t17 = libm::sin(j32 + t04);
-        let t18 = -0.0000855 * t09;
-        let t19 = 0.3051111111111111 * core::f64::consts::PI;
-        let t20 = libm::sin(j12 + 2.0 * j11 + t19);
-        let t21 = -0.00005472 * t08 * t09;
-        let t22 = -0.00005985 * t05;
-        let t23 = -0.0000855 * t16;
-        let t24 = libm::sin(j22 + t19 + 2.0 * j21);
-        let t25 = -0.00005472 * t15 * t16;
-        let t26 = -0.00005985 * t13;
-        let t27 = -0.00005985 * t17;
-        let t28 = 0.00005472 * t08 * t09;
-        let t29 = 0.0000855 * t09;
-        let t30 = 0.00005472 * t15 * t16;
-        let t31 = 0.0000855 * t16;
-        let t32 = 0.5
-            * (t18 - 0.0001197 * t20 - 0.0004424 * t03 - 0.00052076006 * t02 * t03
-                + t21);
-        let t33 = 0.5 * (t18 - 0.0001197 * t02 * t09 + t21);
-        let t34 = 0.5
-            * (t23 - 0.0001197 * t24 - 0.0004424 * t12 - 0.00052076006 * t11 * t12
-                + t25);
-        let t35 = 0.5 * (t23 - 0.0001197 * t11 * t16 + t25);
+        let s0_t0 = j11 + 0.013666666666666667 * core::f64::consts::PI;
+        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let s0_t3 = j11 + j12 + 0.29144444444444445 * core::f64::consts::PI;
+        let (s0_t5, s0_t4) = libm::sincos(s0_t3);
+        let s0_t6 = libm::sin(
+            j12 + 2.0 * j11 + 0.3051111111111111 * core::f64::consts::PI,
+        );
+        let dd1_0_0 = -0.0000855 * s0_t5 - 0.0001197 * s0_t6 - 0.0004424 * s0_t2
+            - 0.00052076006 * s0_t1 * s0_t2 - 0.00005472 * s0_t4 * s0_t5;
+        let s1_t0 = libm::sin(j12 + 0.2777777777777778 * core::f64::consts::PI);
+        let dd2_0_0 = -0.0000855 * s0_t5 - 0.0001197 * s0_t1 * s0_t5
+            - 0.00005472 * s0_t4 * s0_t5;
+        let dd2_1_1 = -0.0001197 * s1_t0;
+        let dd2_1_2 = -0.00005985 * s1_t0;
+        let s2_t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
+        let (s2_t2, s2_t1) = libm::sincos(s2_t0);
+        let s2_t3 = j21 + j22 + 0.29144444444444445 * core::f64::consts::PI;
+        let (s2_t5, s2_t4) = libm::sincos(s2_t3);
+        let s2_t6 = libm::sin(
+            j22 + 0.3051111111111111 * core::f64::consts::PI + 2.0 * j21,
+        );
+        let dd3_0_0 = -0.0000855 * s2_t5 - 0.0001197 * s2_t6 - 0.0004424 * s2_t2
+            - 0.00052076006 * s2_t1 * s2_t2 - 0.00005472 * s2_t4 * s2_t5;
+        let s3_t0 = libm::sin(j22 + 0.2777777777777778 * core::f64::consts::PI);
+        let dd4_0_0 = -0.0000855 * s2_t5 - 0.0001197 * s2_t1 * s2_t5
+            - 0.00005472 * s2_t4 * s2_t5;
+        let dd4_3_3 = -0.0001197 * s3_t0;
+        let dd4_3_4 = -0.00005985 * s3_t0;
+        let s4_t0 = libm::sin(j32 + 0.2777777777777778 * core::f64::consts::PI);
+        let dd6_5_5 = -0.0001197 * s4_t0;
+        let dd6_5_6 = -0.00005985 * s4_t0;
+        let s5_t0 = 0.5 * dd1_0_0;
+        let s5_t1 = 0.5 * dd2_0_0;
+        let s5_t2 = 0.5 * dd3_0_0;
+        let s5_t3 = 0.5 * dd4_0_0;
+        let s5_t4 = 0.5 * dd2_1_1;
+        let s5_t5 = 0.5 * dd4_3_3;
+        let s5_t6 = 0.5 * dd6_5_5;
         [
             [
                 0.0,
-                0.5
-                    * (t28 + 0.00052076006 * t02 * t03 + 0.0004424 * t03
-                        + 0.0001197 * t20 + t29),
-                0.5 * (t28 + t29 + 0.0001197 * t02 * t09),
-                0.5
-                    * (t30 + 0.00052076006 * t11 * t12 + 0.0004424 * t12
-                        + 0.0001197 * t24 + t31),
-                0.5 * (t30 + t31 + 0.0001197 * t11 * t16),
+                -0.5 * dd1_0_0,
+                -0.5 * dd2_0_0,
+                -0.5 * dd3_0_0,
+                -0.5 * dd4_0_0,
                 0.0,
                 0.0,
-                t32,
+                s5_t0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t33,
+                s5_t1,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t34,
+                s5_t2,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t35,
+                s5_t3,
                 0.0,
                 0.0,
                 0.0,
@@ -704,7 +703,7 @@ pub mod f64 {
                 0.0,
             ],
             [
-                t32,
+                s5_t0,
                 0.0,
                 0.0,
                 0.0,
@@ -713,13 +712,13 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                0.00005985 * t05,
+                -0.5 * dd2_1_1,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t22,
+                s5_t4,
                 0.0,
                 0.0,
                 0.0,
@@ -755,7 +754,7 @@ pub mod f64 {
                 0.0,
             ],
             [
-                t33,
+                s5_t1,
                 0.0,
                 0.0,
                 0.0,
@@ -763,14 +762,14 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                t22,
+                s5_t4,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t22,
+                dd2_1_2,
                 0.0,
                 0.0,
                 0.0,
@@ -806,7 +805,7 @@ pub mod f64 {
                 0.0,
             ],
             [
-                t34,
+                s5_t2,
                 0.0,
                 0.0,
                 0.0,
@@ -831,13 +830,13 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                0.00005985 * t13,
+                -0.5 * dd4_3_3,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t26,
+                s5_t5,
                 0.0,
                 0.0,
                 0.0,
@@ -857,7 +856,7 @@ pub mod f64 {
                 0.0,
             ],
             [
-                t35,
+                s5_t3,
                 0.0,
                 0.0,
                 0.0,
@@ -881,14 +880,14 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                t26,
+                s5_t5,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t26,
+                dd4_3_4,
                 0.0,
                 0.0,
                 0.0,
@@ -949,13 +948,13 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                0.00005985 * t17,
+                -0.5 * dd6_5_5,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t27,
+                s5_t6,
                 0.0,
             ],
             [
@@ -999,14 +998,14 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                t27,
+                s5_t6,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t27,
+                dd6_5_6,
                 0.0,
             ],
         ]
@@ -1953,8 +1952,9 @@ pub mod f32 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (7 x 49) with `c[i][j * 7 + k] = c_ijk`.
+    /// Computed by symbolic recursive Newton-Euler passes (93 ops for this part; the Lagrangian terms would take 106).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
-    /// Operation count (after CSE): 37 adds, 56 muls, 0 divs, 13 trig, 0 sqrt (106 total).
+    /// Operation count (after CSE): 25 adds, 55 muls, 0 divs, 13 trig, 0 sqrt (93 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -1963,75 +1963,71 @@ pub mod f32 {
     )]
     pub fn christoffel(q: &[f32; 7usize]) -> [[f32; 49usize]; 7usize] {
         let [_, j11, j12, j21, j22, _, j32] = *q;
-        let t00 = 0.013666667 * core::f32::consts::PI;
-        let t01 = j11 + t00;
-        let (t03, t02) = libm::sincosf(t01);
-        let t04 = 0.2777778 * core::f32::consts::PI;
-        let t05 = libm::sinf(j12 + t04);
-        let t06 = 0.29144445 * core::f32::consts::PI;
-        let t07 = j11 + j12 + t06;
-        let (t09, t08) = libm::sincosf(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincosf(t10);
-        let t13 = libm::sinf(j22 + t04);
-        let t14 = j21 + j22 + t06;
-        let (t16, t15) = libm::sincosf(t14);
-        let t17 = libm::sinf(j32 + t04);
-        let t18 = -0.0000855 * t09;
-        let t19 = 0.3051111 * core::f32::consts::PI;
-        let t20 = libm::sinf(j12 + 2.0 * j11 + t19);
-        let t21 = -0.00005472 * t08 * t09;
-        let t22 = -0.00005985 * t05;
-        let t23 = -0.0000855 * t16;
-        let t24 = libm::sinf(j22 + t19 + 2.0 * j21);
-        let t25 = -0.00005472 * t15 * t16;
-        let t26 = -0.00005985 * t13;
-        let t27 = -0.00005985 * t17;
-        let t28 = 0.00005472 * t08 * t09;
-        let t29 = 0.0000855 * t09;
-        let t30 = 0.00005472 * t15 * t16;
-        let t31 = 0.0000855 * t16;
-        let t32 = 0.5
-            * (t18 - 0.0001197 * t20 - 0.0004424 * t03 - 0.0005207601 * t02 * t03 + t21);
-        let t33 = 0.5 * (t18 - 0.0001197 * t02 * t09 + t21);
-        let t34 = 0.5
-            * (t23 - 0.0001197 * t24 - 0.0004424 * t12 - 0.0005207601 * t11 * t12 + t25);
-        let t35 = 0.5 * (t23 - 0.0001197 * t11 * t16 + t25);
+        let s0_t0 = j11 + 0.013666667 * core::f32::consts::PI;
+        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let s0_t3 = j11 + j12 + 0.29144445 * core::f32::consts::PI;
+        let (s0_t5, s0_t4) = libm::sincosf(s0_t3);
+        let s0_t6 = libm::sinf(j12 + 2.0 * j11 + 0.3051111 * core::f32::consts::PI);
+        let dd1_0_0 = -0.0000855 * s0_t5 - 0.0001197 * s0_t6 - 0.0004424 * s0_t2
+            - 0.0005207601 * s0_t1 * s0_t2 - 0.00005472 * s0_t4 * s0_t5;
+        let s1_t0 = libm::sinf(j12 + 0.2777778 * core::f32::consts::PI);
+        let dd2_0_0 = -0.0000855 * s0_t5 - 0.0001197 * s0_t1 * s0_t5
+            - 0.00005472 * s0_t4 * s0_t5;
+        let dd2_1_1 = -0.0001197 * s1_t0;
+        let dd2_1_2 = -0.00005985 * s1_t0;
+        let s2_t0 = j21 + 0.013666667 * core::f32::consts::PI;
+        let (s2_t2, s2_t1) = libm::sincosf(s2_t0);
+        let s2_t3 = j21 + j22 + 0.29144445 * core::f32::consts::PI;
+        let (s2_t5, s2_t4) = libm::sincosf(s2_t3);
+        let s2_t6 = libm::sinf(j22 + 0.3051111 * core::f32::consts::PI + 2.0 * j21);
+        let dd3_0_0 = -0.0000855 * s2_t5 - 0.0001197 * s2_t6 - 0.0004424 * s2_t2
+            - 0.0005207601 * s2_t1 * s2_t2 - 0.00005472 * s2_t4 * s2_t5;
+        let s3_t0 = libm::sinf(j22 + 0.2777778 * core::f32::consts::PI);
+        let dd4_0_0 = -0.0000855 * s2_t5 - 0.0001197 * s2_t1 * s2_t5
+            - 0.00005472 * s2_t4 * s2_t5;
+        let dd4_3_3 = -0.0001197 * s3_t0;
+        let dd4_3_4 = -0.00005985 * s3_t0;
+        let s4_t0 = libm::sinf(j32 + 0.2777778 * core::f32::consts::PI);
+        let dd6_5_5 = -0.0001197 * s4_t0;
+        let dd6_5_6 = -0.00005985 * s4_t0;
+        let s5_t0 = 0.5 * dd1_0_0;
+        let s5_t1 = 0.5 * dd2_0_0;
+        let s5_t2 = 0.5 * dd3_0_0;
+        let s5_t3 = 0.5 * dd4_0_0;
+        let s5_t4 = 0.5 * dd2_1_1;
+        let s5_t5 = 0.5 * dd4_3_3;
+        let s5_t6 = 0.5 * dd6_5_5;
         [
             [
                 0.0,
-                0.5
-                    * (t28 + 0.0005207601 * t02 * t03 + 0.0004424 * t03 + 0.0001197 * t20
-                        + t29),
-                0.5 * (t28 + t29 + 0.0001197 * t02 * t09),
-                0.5
-                    * (t30 + 0.0005207601 * t11 * t12 + 0.0004424 * t12 + 0.0001197 * t24
-                        + t31),
-                0.5 * (t30 + t31 + 0.0001197 * t11 * t16),
+                -0.5 * dd1_0_0,
+                -0.5 * dd2_0_0,
+                -0.5 * dd3_0_0,
+                -0.5 * dd4_0_0,
                 0.0,
                 0.0,
-                t32,
+                s5_t0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t33,
+                s5_t1,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t34,
+                s5_t2,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t35,
+                s5_t3,
                 0.0,
                 0.0,
                 0.0,
@@ -2054,7 +2050,7 @@ pub mod f32 {
                 0.0,
             ],
             [
-                t32,
+                s5_t0,
                 0.0,
                 0.0,
                 0.0,
@@ -2063,13 +2059,13 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                0.00005985 * t05,
+                -0.5 * dd2_1_1,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t22,
+                s5_t4,
                 0.0,
                 0.0,
                 0.0,
@@ -2105,7 +2101,7 @@ pub mod f32 {
                 0.0,
             ],
             [
-                t33,
+                s5_t1,
                 0.0,
                 0.0,
                 0.0,
@@ -2113,14 +2109,14 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                t22,
+                s5_t4,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t22,
+                dd2_1_2,
                 0.0,
                 0.0,
                 0.0,
@@ -2156,7 +2152,7 @@ pub mod f32 {
                 0.0,
             ],
             [
-                t34,
+                s5_t2,
                 0.0,
                 0.0,
                 0.0,
@@ -2181,13 +2177,13 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                0.00005985 * t13,
+                -0.5 * dd4_3_3,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t26,
+                s5_t5,
                 0.0,
                 0.0,
                 0.0,
@@ -2207,7 +2203,7 @@ pub mod f32 {
                 0.0,
             ],
             [
-                t35,
+                s5_t3,
                 0.0,
                 0.0,
                 0.0,
@@ -2231,14 +2227,14 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                t26,
+                s5_t5,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t26,
+                dd4_3_4,
                 0.0,
                 0.0,
                 0.0,
@@ -2299,13 +2295,13 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                0.00005985 * t17,
+                -0.5 * dd6_5_5,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t27,
+                s5_t6,
                 0.0,
             ],
             [
@@ -2349,14 +2345,14 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                t27,
+                s5_t6,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t27,
+                dd6_5_6,
                 0.0,
             ],
         ]

@@ -505,8 +505,9 @@ pub mod f64 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
+    /// Computed by symbolic recursive Newton-Euler passes (70 ops for this part; the Lagrangian terms would take 93).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
-    /// Operation count (after CSE): 27 adds, 55 muls, 0 divs, 11 trig, 0 sqrt (93 total).
+    /// Operation count (after CSE): 17 adds, 42 muls, 0 divs, 11 trig, 0 sqrt (70 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -515,43 +516,47 @@ pub mod f64 {
     )]
     pub fn christoffel(q: &[f64; 4usize]) -> [[f64; 16usize]; 4usize] {
         let [_, j11, j21, j31] = *q;
-        let t00 = 0.013666666666666667 * core::f64::consts::PI;
-        let t01 = j11 + t00;
-        let (t03, t02) = libm::sincos(t01);
-        let t04 = 0.2777777777777778 * core::f64::consts::PI;
-        let t05 = libm::sin(0.3333333333333333 * j11 + t04);
-        let t06 = 0.29144444444444445 * core::f64::consts::PI;
-        let t07 = 1.3333333333333333 * j11 + t06;
-        let (t09, t08) = libm::sincos(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = libm::sin(0.3333333333333333 * j21 + t04);
-        let t14 = t06 + 1.3333333333333333 * j21;
-        let (t16, t15) = libm::sincos(t14);
-        let t17 = libm::sin(0.3333333333333333 * j31 + t04);
-        let t18 = 0.5
-            * (-0.000114 * t09 - 0.0001197 * t03 * t08 - 0.0001596 * t02 * t09
-                - 0.0004424 * t03 - 0.00052076006 * t02 * t03 - 0.00007296 * t08 * t09);
-        let t19 = 0.5
-            * (-0.000114 * t16 - 0.0001197 * t12 * t15 - 0.0001596 * t11 * t16
-                - 0.0004424 * t12 - 0.00052076006 * t11 * t12 - 0.00007296 * t15 * t16);
+        let s0_t0 = j11 + 0.013666666666666667 * core::f64::consts::PI;
+        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let s0_t3 = libm::sin(
+            0.3333333333333333 * j11 + 0.2777777777777778 * core::f64::consts::PI,
+        );
+        let s0_t4 = 1.3333333333333333 * j11
+            + 0.29144444444444445 * core::f64::consts::PI;
+        let (s0_t6, s0_t5) = libm::sincos(s0_t4);
+        let dd1_0_0 = -0.000114 * s0_t6 - 0.0001197 * s0_t2 * s0_t5
+            - 0.0001596 * s0_t1 * s0_t6 - 0.0004424 * s0_t2
+            - 0.00052076006 * s0_t1 * s0_t2 - 0.00007296 * s0_t5 * s0_t6;
+        let dd1_1_1 = -0.0000532 * s0_t3;
+        let s1_t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
+        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
+        let s1_t3 = libm::sin(
+            0.3333333333333333 * j21 + 0.2777777777777778 * core::f64::consts::PI,
+        );
+        let s1_t4 = 0.29144444444444445 * core::f64::consts::PI
+            + 1.3333333333333333 * j21;
+        let (s1_t6, s1_t5) = libm::sincos(s1_t4);
+        let dd2_0_0 = -0.000114 * s1_t6 - 0.0001197 * s1_t2 * s1_t5
+            - 0.0001596 * s1_t1 * s1_t6 - 0.0004424 * s1_t2
+            - 0.00052076006 * s1_t1 * s1_t2 - 0.00007296 * s1_t5 * s1_t6;
+        let dd2_2_2 = -0.0000532 * s1_t3;
+        let s2_t0 = libm::sin(
+            0.3333333333333333 * j31 + 0.2777777777777778 * core::f64::consts::PI,
+        );
+        let dd3_3_3 = -0.0000532 * s2_t0;
+        let s3_t0 = 0.5 * dd1_0_0;
+        let s3_t1 = 0.5 * dd2_0_0;
         [
             [
                 0.0,
-                0.5
-                    * (0.00007296 * t08 * t09 + 0.00052076006 * t02 * t03
-                        + 0.0004424 * t03 + 0.0001596 * t02 * t09 + 0.0001197 * t03 * t08
-                        + 0.000114 * t09),
-                0.5
-                    * (0.00007296 * t15 * t16 + 0.00052076006 * t11 * t12
-                        + 0.0004424 * t12 + 0.0001596 * t11 * t16 + 0.0001197 * t12 * t15
-                        + 0.000114 * t16),
+                -0.5 * dd1_0_0,
+                -0.5 * dd2_0_0,
                 0.0,
-                t18,
+                s3_t0,
                 0.0,
                 0.0,
                 0.0,
-                t19,
+                s3_t1,
                 0.0,
                 0.0,
                 0.0,
@@ -561,12 +566,12 @@ pub mod f64 {
                 0.0,
             ],
             [
-                t18,
+                s3_t0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                -0.0000266 * t05,
+                0.5 * dd1_1_1,
                 0.0,
                 0.0,
                 0.0,
@@ -579,7 +584,7 @@ pub mod f64 {
                 0.0,
             ],
             [
-                t19,
+                s3_t1,
                 0.0,
                 0.0,
                 0.0,
@@ -589,7 +594,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                -0.0000266 * t13,
+                0.5 * dd2_2_2,
                 0.0,
                 0.0,
                 0.0,
@@ -612,7 +617,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                -0.0000266 * t17,
+                0.5 * dd3_3_3,
             ],
         ]
     }
@@ -1315,8 +1320,9 @@ pub mod f32 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
+    /// Computed by symbolic recursive Newton-Euler passes (70 ops for this part; the Lagrangian terms would take 93).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
-    /// Operation count (after CSE): 27 adds, 55 muls, 0 divs, 11 trig, 0 sqrt (93 total).
+    /// Operation count (after CSE): 17 adds, 42 muls, 0 divs, 11 trig, 0 sqrt (70 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -1325,43 +1331,39 @@ pub mod f32 {
     )]
     pub fn christoffel(q: &[f32; 4usize]) -> [[f32; 16usize]; 4usize] {
         let [_, j11, j21, j31] = *q;
-        let t00 = 0.013666667 * core::f32::consts::PI;
-        let t01 = j11 + t00;
-        let (t03, t02) = libm::sincosf(t01);
-        let t04 = 0.2777778 * core::f32::consts::PI;
-        let t05 = libm::sinf(0.33333334 * j11 + t04);
-        let t06 = 0.29144445 * core::f32::consts::PI;
-        let t07 = 1.3333334 * j11 + t06;
-        let (t09, t08) = libm::sincosf(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincosf(t10);
-        let t13 = libm::sinf(0.33333334 * j21 + t04);
-        let t14 = t06 + 1.3333334 * j21;
-        let (t16, t15) = libm::sincosf(t14);
-        let t17 = libm::sinf(0.33333334 * j31 + t04);
-        let t18 = 0.5
-            * (-0.000114 * t09 - 0.0001197 * t03 * t08 - 0.0001596 * t02 * t09
-                - 0.0004424 * t03 - 0.0005207601 * t02 * t03 - 0.00007296 * t08 * t09);
-        let t19 = 0.5
-            * (-0.000114 * t16 - 0.0001197 * t12 * t15 - 0.0001596 * t11 * t16
-                - 0.0004424 * t12 - 0.0005207601 * t11 * t12 - 0.00007296 * t15 * t16);
+        let s0_t0 = j11 + 0.013666667 * core::f32::consts::PI;
+        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let s0_t3 = libm::sinf(0.33333334 * j11 + 0.2777778 * core::f32::consts::PI);
+        let s0_t4 = 1.3333334 * j11 + 0.29144445 * core::f32::consts::PI;
+        let (s0_t6, s0_t5) = libm::sincosf(s0_t4);
+        let dd1_0_0 = -0.000114 * s0_t6 - 0.0001197 * s0_t2 * s0_t5
+            - 0.0001596 * s0_t1 * s0_t6 - 0.0004424 * s0_t2
+            - 0.0005207601 * s0_t1 * s0_t2 - 0.00007296 * s0_t5 * s0_t6;
+        let dd1_1_1 = -0.0000532 * s0_t3;
+        let s1_t0 = j21 + 0.013666667 * core::f32::consts::PI;
+        let (s1_t2, s1_t1) = libm::sincosf(s1_t0);
+        let s1_t3 = libm::sinf(0.33333334 * j21 + 0.2777778 * core::f32::consts::PI);
+        let s1_t4 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j21;
+        let (s1_t6, s1_t5) = libm::sincosf(s1_t4);
+        let dd2_0_0 = -0.000114 * s1_t6 - 0.0001197 * s1_t2 * s1_t5
+            - 0.0001596 * s1_t1 * s1_t6 - 0.0004424 * s1_t2
+            - 0.0005207601 * s1_t1 * s1_t2 - 0.00007296 * s1_t5 * s1_t6;
+        let dd2_2_2 = -0.0000532 * s1_t3;
+        let s2_t0 = libm::sinf(0.33333334 * j31 + 0.2777778 * core::f32::consts::PI);
+        let dd3_3_3 = -0.0000532 * s2_t0;
+        let s3_t0 = 0.5 * dd1_0_0;
+        let s3_t1 = 0.5 * dd2_0_0;
         [
             [
                 0.0,
-                0.5
-                    * (0.00007296 * t08 * t09 + 0.0005207601 * t02 * t03
-                        + 0.0004424 * t03 + 0.0001596 * t02 * t09 + 0.0001197 * t03 * t08
-                        + 0.000114 * t09),
-                0.5
-                    * (0.00007296 * t15 * t16 + 0.0005207601 * t11 * t12
-                        + 0.0004424 * t12 + 0.0001596 * t11 * t16 + 0.0001197 * t12 * t15
-                        + 0.000114 * t16),
+                -0.5 * dd1_0_0,
+                -0.5 * dd2_0_0,
                 0.0,
-                t18,
+                s3_t0,
                 0.0,
                 0.0,
                 0.0,
-                t19,
+                s3_t1,
                 0.0,
                 0.0,
                 0.0,
@@ -1371,12 +1373,12 @@ pub mod f32 {
                 0.0,
             ],
             [
-                t18,
+                s3_t0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                -0.0000266 * t05,
+                0.5 * dd1_1_1,
                 0.0,
                 0.0,
                 0.0,
@@ -1389,7 +1391,7 @@ pub mod f32 {
                 0.0,
             ],
             [
-                t19,
+                s3_t1,
                 0.0,
                 0.0,
                 0.0,
@@ -1399,7 +1401,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                -0.0000266 * t13,
+                0.5 * dd2_2_2,
                 0.0,
                 0.0,
                 0.0,
@@ -1422,7 +1424,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                -0.0000266 * t17,
+                0.5 * dd3_3_3,
             ],
         ]
     }

@@ -181,6 +181,7 @@ pub mod f64 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
+    /// Computed from the Lagrangian terms (3 ops for this part; symbolic recursive Newton-Euler passes would take 5).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 0 adds, 2 muls, 0 divs, 1 trig, 0 sqrt (3 total).
     #[inline]
@@ -479,6 +480,7 @@ pub mod f32 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
+    /// Computed from the Lagrangian terms (3 ops for this part; symbolic recursive Newton-Euler passes would take 5).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 0 adds, 2 muls, 0 divs, 1 trig, 0 sqrt (3 total).
     #[inline]

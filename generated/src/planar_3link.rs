@@ -306,6 +306,7 @@ pub mod f64 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
+    /// Computed from the Lagrangian terms (20 ops for this part; symbolic recursive Newton-Euler passes would take 28).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 5 adds, 12 muls, 0 divs, 3 trig, 0 sqrt (20 total).
     #[inline]
@@ -823,6 +824,7 @@ pub mod f32 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
+    /// Computed from the Lagrangian terms (20 ops for this part; symbolic recursive Newton-Euler passes would take 28).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 5 adds, 12 muls, 0 divs, 3 trig, 0 sqrt (20 total).
     #[inline]

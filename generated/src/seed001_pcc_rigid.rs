@@ -174,8 +174,9 @@ pub mod f64 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
+    /// Computed by symbolic recursive Newton-Euler passes (29 ops for this part; the Lagrangian terms would take 37).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
-    /// Operation count (after CSE): 5 adds, 28 muls, 0 divs, 4 trig, 0 sqrt (37 total).
+    /// Operation count (after CSE): 3 adds, 22 muls, 0 divs, 4 trig, 0 sqrt (29 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -184,66 +185,48 @@ pub mod f64 {
     )]
     pub fn christoffel(q: &[f64; 4usize]) -> [[f64; 16usize]; 4usize] {
         let [_, q2, d3, q4] = *q;
-        let (t01, t00) = libm::sincos(q2);
-        let t02 = q2 + q4;
-        let (t04, t03) = libm::sincos(t02);
-        let t05 = d3 * d3;
-        let t06 = t01 * t01;
-        let t07 = 0.5
-            * (0.3 * t00 * t01 * t05 + 0.00032334 * t00 * t01 - 0.000018334 * t03 * t04);
-        let t08 = 0.15 * d3 * t06;
-        let t09 = -0.000009167 * t03 * t04;
-        let t10 = 0.15 * d3;
+        let (s0_t1, s0_t0) = libm::sincos(q2);
+        let s0_t2 = q2 + q4;
+        let (s0_t4, s0_t3) = libm::sincos(s0_t2);
+        let dd1_0_0 = 0.3 * s0_t0 * s0_t1 * d3 * d3 + 0.00032334 * s0_t0 * s0_t1
+            - 0.000018334 * s0_t3 * s0_t4;
+        let dd2_0_0 = 0.3 * d3 * s0_t1 * s0_t1;
+        let dd2_1_1 = 0.3 * d3;
+        let dd3_0_0 = -0.000018334 * s0_t3 * s0_t4;
+        let s3_t0 = 0.5 * dd1_0_0;
+        let s3_t1 = 0.5 * dd2_0_0;
+        let s3_t2 = 0.5 * dd3_0_0;
+        let s3_t3 = 0.5 * dd2_1_1;
         [
             [
                 0.0,
-                0.5
-                    * (0.000018334 * t03 * t04 - 0.00032334 * t00 * t01
-                        - 0.3 * t00 * t01 * t05),
-                -0.15 * d3 * t06,
-                0.000009167 * t03 * t04,
-                t07,
+                -0.5 * dd1_0_0,
+                -0.5 * dd2_0_0,
+                -0.5 * dd3_0_0,
+                s3_t0,
                 0.0,
                 0.0,
                 0.0,
-                t08,
+                s3_t1,
                 0.0,
                 0.0,
                 0.0,
-                t09,
-                0.0,
-                0.0,
-                0.0,
-            ],
-            [
-                t07,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                -0.15 * d3,
-                0.0,
-                0.0,
-                t10,
-                0.0,
-                0.0,
-                0.0,
+                s3_t2,
                 0.0,
                 0.0,
                 0.0,
             ],
             [
-                t08,
+                s3_t0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t10,
+                0.0,
+                -0.5 * dd2_1_1,
                 0.0,
                 0.0,
-                0.0,
-                0.0,
+                s3_t3,
                 0.0,
                 0.0,
                 0.0,
@@ -252,7 +235,25 @@ pub mod f64 {
                 0.0,
             ],
             [
-                t09,
+                s3_t1,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                s3_t3,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [
+                s3_t2,
                 0.0,
                 0.0,
                 0.0,
@@ -601,8 +602,9 @@ pub mod f32 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
+    /// Computed by symbolic recursive Newton-Euler passes (29 ops for this part; the Lagrangian terms would take 37).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
-    /// Operation count (after CSE): 5 adds, 28 muls, 0 divs, 4 trig, 0 sqrt (37 total).
+    /// Operation count (after CSE): 3 adds, 22 muls, 0 divs, 4 trig, 0 sqrt (29 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -611,66 +613,48 @@ pub mod f32 {
     )]
     pub fn christoffel(q: &[f32; 4usize]) -> [[f32; 16usize]; 4usize] {
         let [_, q2, d3, q4] = *q;
-        let (t01, t00) = libm::sincosf(q2);
-        let t02 = q2 + q4;
-        let (t04, t03) = libm::sincosf(t02);
-        let t05 = d3 * d3;
-        let t06 = t01 * t01;
-        let t07 = 0.5
-            * (0.3 * t00 * t01 * t05 + 0.00032334 * t00 * t01 - 0.000018334 * t03 * t04);
-        let t08 = 0.15 * d3 * t06;
-        let t09 = -0.000009167 * t03 * t04;
-        let t10 = 0.15 * d3;
+        let (s0_t1, s0_t0) = libm::sincosf(q2);
+        let s0_t2 = q2 + q4;
+        let (s0_t4, s0_t3) = libm::sincosf(s0_t2);
+        let dd1_0_0 = 0.3 * s0_t0 * s0_t1 * d3 * d3 + 0.00032334 * s0_t0 * s0_t1
+            - 0.000018334 * s0_t3 * s0_t4;
+        let dd2_0_0 = 0.3 * d3 * s0_t1 * s0_t1;
+        let dd2_1_1 = 0.3 * d3;
+        let dd3_0_0 = -0.000018334 * s0_t3 * s0_t4;
+        let s3_t0 = 0.5 * dd1_0_0;
+        let s3_t1 = 0.5 * dd2_0_0;
+        let s3_t2 = 0.5 * dd3_0_0;
+        let s3_t3 = 0.5 * dd2_1_1;
         [
             [
                 0.0,
-                0.5
-                    * (0.000018334 * t03 * t04 - 0.00032334 * t00 * t01
-                        - 0.3 * t00 * t01 * t05),
-                -0.15 * d3 * t06,
-                0.000009167 * t03 * t04,
-                t07,
+                -0.5 * dd1_0_0,
+                -0.5 * dd2_0_0,
+                -0.5 * dd3_0_0,
+                s3_t0,
                 0.0,
                 0.0,
                 0.0,
-                t08,
+                s3_t1,
                 0.0,
                 0.0,
                 0.0,
-                t09,
-                0.0,
-                0.0,
-                0.0,
-            ],
-            [
-                t07,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                -0.15 * d3,
-                0.0,
-                0.0,
-                t10,
-                0.0,
-                0.0,
-                0.0,
+                s3_t2,
                 0.0,
                 0.0,
                 0.0,
             ],
             [
-                t08,
+                s3_t0,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                t10,
+                0.0,
+                -0.5 * dd2_1_1,
                 0.0,
                 0.0,
-                0.0,
-                0.0,
+                s3_t3,
                 0.0,
                 0.0,
                 0.0,
@@ -679,7 +663,25 @@ pub mod f32 {
                 0.0,
             ],
             [
-                t09,
+                s3_t1,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                s3_t3,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [
+                s3_t2,
                 0.0,
                 0.0,
                 0.0,

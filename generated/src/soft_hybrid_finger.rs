@@ -3931,6 +3931,7 @@ pub mod f64 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
+    /// Computed from the Lagrangian terms.
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     /// Operation count (after CSE): 1838 adds, 5928 muls, 0 divs, 0 trig, 1 sqrt (7815 total).
     #[inline]
@@ -12939,6 +12940,7 @@ pub mod f32 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
+    /// Computed from the Lagrangian terms.
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     /// Operation count (after CSE): 1838 adds, 5928 muls, 0 divs, 0 trig, 1 sqrt (7815 total).
     #[inline]

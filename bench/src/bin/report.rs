@@ -56,8 +56,9 @@ fn read_json(p: &Path) -> Option<Value> {
 }
 
 /// criterion medians (ns) by (group, function), from `**/new/benchmark.json` + `estimates.json`.
-fn criterion_medians(root: &Path) -> BTreeMap<(String, String), f64> {
+fn criterion_medians(root: &Path) -> (BTreeMap<(String, String), f64>, Option<PathBuf>) {
     let mut out = BTreeMap::new();
+    let mut newest: Option<(std::time::SystemTime, PathBuf)> = None;
     let mut stack = vec![root.to_path_buf()];
     while let Some(d) = stack.pop() {
         let Ok(rd) = std::fs::read_dir(&d) else { continue };
@@ -76,13 +77,19 @@ fn criterion_medians(root: &Path) -> BTreeMap<(String, String), f64> {
                     if let Some(m) = est["median"]["point_estimate"].as_f64() {
                         out.insert((g, f), m);
                     }
+                    let est_path = p.join("estimates.json");
+                    if let Ok(t) = std::fs::metadata(&est_path).and_then(|m| m.modified()) {
+                        if newest.as_ref().map_or(true, |(n, _)| t > *n) {
+                            newest = Some((t, est_path));
+                        }
+                    }
                 } else {
                     stack.push(p);
                 }
             }
         }
     }
-    out
+    (out, newest.map(|(_, p)| p))
 }
 
 fn sh(cmd: &str, args: &[&str]) -> String {
@@ -126,13 +133,6 @@ fn run(cmd: &mut Command, what: &str) -> bool {
             false
         }
     }
-}
-
-fn sibling(name: &str) -> PathBuf {
-    std::env::current_exe()
-        .ok()
-        .and_then(|p| p.parent().map(|d| d.join(name)))
-        .unwrap_or_else(|| PathBuf::from(name))
 }
 
 fn fmt_ns(ns: f64) -> String {
@@ -192,8 +192,14 @@ fn main() {
                 .current_dir(&root),
             "cargo bench -p bench --bench kernels",
         );
-        run(&mut Command::new(sibling("genbench")), "genbench");
-        run(&mut Command::new(sibling("compilebench")), "compilebench");
+        for bin in ["genbench", "compilebench"] {
+            run(
+                Command::new(&cargo)
+                    .args(["run", "-q", "-p", "bench", "--release", "--bin", bin])
+                    .current_dir(&root),
+                &format!("cargo run -p bench --release --bin {bin}"),
+            );
+        }
     }
     let mut md = String::new();
     let w = &mut md;
@@ -211,6 +217,22 @@ fn main() {
         w,
         "- Compiler: {rustc}, `--release` (opt-level 3), no `target-cpu` flags"
     );
+    let (crit, newest_estimate) = criterion_medians(&target_dir().join("criterion"));
+    let stamp = |p: &Path| {
+        let s = sh("date", &["-u", "-r", &p.display().to_string(), "+%Y-%m-%d %H:%M UTC"]);
+        if s.is_empty() {
+            "not run".to_string()
+        } else {
+            s
+        }
+    };
+    let _ = writeln!(
+        w,
+        "- Results taken: table 1 {}, table 2 {}, table 3 {} (each with the generator as it was in the workspace then)",
+        newest_estimate.as_deref().map_or("not run".to_string(), stamp),
+        stamp(&results_dir().join("genbench.json")),
+        stamp(&results_dir().join("compilebench.json"))
+    );
     let _ = writeln!(
         w,
         "- Numbers are medians; the machine was shared with other builds when these were taken, so expect noise of \
@@ -218,7 +240,6 @@ fn main() {
     );
 
     // ---------------- table 1 ----------------
-    let crit = criterion_medians(&target_dir().join("criterion"));
     let _ = writeln!(w, "## 1. Generated kernels vs a numeric nalgebra implementation\n");
     let _ = writeln!(
         w,
@@ -506,6 +527,13 @@ fn main() {
          wall time of `cargo build --release` of that crate; *text* the machine code in its `.rlib` (`size -t`).\n"
     );
     let mut slowest_fn: Option<(String, f64)> = None;
+    let slowest_module: Option<(String, f64)> = comp.as_ref().and_then(|c| {
+        c["results"]
+            .as_array()?
+            .iter()
+            .filter_map(|r| Some((r["module"].as_str()?.to_string(), r["build_s"].as_f64()?)))
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+    });
     match &comp {
         None => {
             let _ = writeln!(w, "(no results: run `compilebench` first)\n");
@@ -548,7 +576,7 @@ fn main() {
                 let _ = writeln!(
                     w,
                     "Per function, `{}` (f64 only; one crate per kernel; *own* = build minus the {} build with no kernel \
-                     kept, i.e. without parsing and type-checking the module):\n",
+                     kept, i.e. without parsing and type-checking the module; a negative difference, which is noise, shows as 0):\n",
                     r["module"].as_str().unwrap_or("?"),
                     fmt_secs(r["front_end_s"].as_f64().unwrap_or(0.0))
                 );
@@ -557,7 +585,7 @@ fn main() {
                 for p in per {
                     let k = p["kernel"].as_str().unwrap_or("?");
                     let own = p["own_s"].as_f64().unwrap_or(0.0);
-                    if slowest_fn.as_ref().is_none_or(|(_, s)| own > *s) {
+                    if slowest_fn.as_ref().map_or(true, |(_, s)| own > *s) {
                         slowest_fn = Some((k.to_string(), own));
                     }
                     let _ = writeln!(
@@ -674,9 +702,10 @@ fn main() {
     if let Some((k, s)) = &slowest_fn {
         let _ = writeln!(
             w,
-            "| generated functions compile in seconds | {} | slowest single function (chain7): `{k}`, {} of its own |",
-            if *s < 10.0 { "met" } else { "**missed**" },
-            fmt_secs(*s)
+            "| generated functions compile in seconds | {} | slowest single function of chain7 (the only model timed per function): `{k}`, {} of its own; slowest whole module: {} |",
+            if *s < 10.0 { "met for chain7" } else { "**missed**" },
+            fmt_secs(*s),
+            slowest_module.as_ref().map_or("—".to_string(), |(m, t)| format!("`{m}` {}", fmt_secs(*t)))
         );
     }
     if let Some((d, c, g)) = ops7 {

@@ -379,12 +379,75 @@ impl Dynamics {
         c
     }
 
+    /// Christoffel symbols `c[i][j * n + k]`, the cheaper of differentiating
+    /// the symbolic `D` and forward-mode tangents of the staged `D` along each
+    /// `q_i` (`dD/dq_i` bound once, then three terms per symbol).
+    pub fn christoffel_chosen(&self, cx: &mut Ctx, low: &Lowering) -> Chosen {
+        let n = self.n;
+        let staged = self.rnea.as_ref().map(|_| {
+            let dm = self.mass_matrix_chosen(cx).value;
+            let mut stages = dm.stages.clone();
+            let one = cx.one();
+            // dd[i][k * n + j] = dD_kj/dq_i, bound
+            let mut dd = Vec::with_capacity(n);
+            for i in 0..n {
+                let t = rnea::jvp(cx, &dm, &[(low.q[i], one)], &format!("dd{i}_"));
+                stages.extend(t.stages);
+                let mut bindings = Vec::new();
+                let mut m = t.tau.clone();
+                for k in 0..n {
+                    for j in k..n {
+                        let e = t.tau[k * n + j];
+                        let v = if matches!(cx.node(e), crate::sym::Node::Num(_) | crate::sym::Node::Sym(_)) {
+                            e
+                        } else {
+                            let s = cx.symbol(&format!("dd{i}_{k}_{j}"));
+                            bindings.push((s, e));
+                            cx.sym_expr(s)
+                        };
+                        m[k * n + j] = v;
+                        m[j * n + k] = v;
+                    }
+                }
+                stages.push(Stage { bindings });
+                dd.push(m);
+            }
+            let half = cx.rat(1, 2);
+            let mut c = Vec::with_capacity(n * n * n);
+            for i in 0..n {
+                for j in 0..n {
+                    for k in 0..n {
+                        let a = cx.add(dd[i][k * n + j], dd[j][k * n + i]);
+                        let s = cx.sub(a, dd[k][i * n + j]);
+                        c.push(cx.mul(half, s));
+                    }
+                }
+            }
+            rnea::Staged { stages, tau: c }
+        });
+        match staged {
+            Some(st) if !self.differentiable_d(cx) => Chosen::only_ne(cx, st),
+            st => {
+                let ch = self.christoffel(cx, low);
+                let lag = rnea::Staged {
+                    stages: vec![],
+                    tau: ch.iter().flat_map(|a| a.iter().flatten().copied()).collect(),
+                };
+                match st {
+                    Some(st) => Chosen::cheaper(cx, st, lag),
+                    None => Chosen::only(cx, lag),
+                }
+            }
+        }
+    }
+
     /// Coriolis matrix `C[k][j] = sum_i c_ijk qd_i` (row-major, staged), in
     /// whichever of its equal forms costs fewer operations after CSE: summed
     /// Christoffel symbols, `1/2 (Ddot + A)` from dD/dq
     /// ([`Self::coriolis_matrix_split`]), or `1/2 (Ddot + J_p - J_p^T)`
     /// by forward-mode differentiation of the staged mass matrix and
-    /// momentum `p = D qd` ([`Self::coriolis_matrix_tangent`]).
+    /// momentum `p = D qd` ([`Self::coriolis_matrix_tangent`]). (Summing the
+    /// staged Christoffel symbols was tried as a fourth form; it never won.)
     /// Differentiating `D` symbolically is skipped when its expressions are
     /// large (more than [`SYMBOLIC_D_LIMIT`] DAG nodes), where it only swells.
     pub fn coriolis_matrix(&self, cx: &mut Ctx, low: &Lowering) -> Chosen {
@@ -867,19 +930,22 @@ impl Dynamics {
             });
         }
         if o.christoffel {
-            let ch = self.christoffel(cx, low);
+            let chosen = self.christoffel_chosen(cx, low);
+            let how = chosen.doc("Computed");
+            let rnea::Staged { stages, tau } = chosen.value;
             out.push(Kernel {
                 name: "christoffel".into(),
                 summary: "Christoffel symbols of the first kind `c_ijk`.".into(),
                 doc: vec![
                     format!("Returns `c` ({n} x {}) with `c[i][j * {n} + k] = c_ijk`.", n * n),
+                    how,
                     q_doc.clone(),
                 ],
                 args: set.with_params(vec![set.q.clone()]),
                 shape: Shape::Matrix(n, n * n),
                 label: "c".into(),
-                stages: vec![],
-                exprs: ch.iter().flat_map(|a| a.iter().flatten().copied()).collect(),
+                stages,
+                exprs: tau,
             });
         }
         if o.inverse_dynamics {
