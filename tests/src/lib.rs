@@ -17,8 +17,10 @@
 //!   angular velocity, both in the base frame.
 //! * Dynamics: `tau = D qdd + C qd + G`, `G = dV/dq`,
 //!   `V = -sum m g . p_c` with `g` the model's gravity vector.
-//! * Soft (PCC) segments are not modelled yet: every function touching one
-//!   returns [`RefError::Soft`].
+//! * The rigid-body functions here do not model soft (PCC) segments: every
+//!   one touching a soft frame returns [`RefError::Soft`]. Soft segments have
+//!   their own independent reference in [`soft`] (closed-form arc transform,
+//!   series near zero curvature, cable paths, point-mass dynamics).
 
 pub mod dynamics;
 pub mod error;
