@@ -235,8 +235,8 @@ fn main() {
     );
     let _ = writeln!(
         w,
-        "- Numbers are medians; the machine was shared with other builds when these were taken, so expect noise of \
-         tens of percent on single figures. Ratios come from one run, side by side.\n"
+        "- Numbers are medians of one run on a small shared VM (2 vCPUs, no CPU pinning): expect noise of tens of \
+         percent on single figures between runs. Ratios come from one run, side by side.\n"
     );
 
     // ---------------- table 1 ----------------

@@ -397,14 +397,7 @@ impl Dynamics {
                 let mut m = t.tau.clone();
                 for k in 0..n {
                     for j in k..n {
-                        let e = t.tau[k * n + j];
-                        let v = if matches!(cx.node(e), crate::sym::Node::Num(_) | crate::sym::Node::Sym(_)) {
-                            e
-                        } else {
-                            let s = cx.symbol(&format!("dd{i}_{k}_{j}"));
-                            bindings.push((s, e));
-                            cx.sym_expr(s)
-                        };
+                        let v = rnea::bind_named(cx, &mut bindings, &format!("dd{i}_{k}_{j}"), t.tau[k * n + j]);
                         m[k * n + j] = v;
                         m[j * n + k] = v;
                     }
@@ -495,14 +488,7 @@ impl Dynamics {
         // bind the tangents, so that each C entry is three terms, not the
         // flattened union of three long sums
         let mut bindings = Vec::new();
-        let mut bind = |cx: &mut Ctx, name: String, e: Id| -> Id {
-            if matches!(cx.node(e), crate::sym::Node::Num(_) | crate::sym::Node::Sym(_)) {
-                return e;
-            }
-            let s = cx.symbol(&name);
-            bindings.push((s, e));
-            cx.sym_expr(s)
-        };
+        let mut bind = |cx: &mut Ctx, name: String, e: Id| -> Id { rnea::bind_named(cx, &mut bindings, &name, e) };
         let mut dd = vec![cx.zero(); n * n];
         for k in 0..n {
             for j in k..n {

@@ -40,14 +40,21 @@ struct Binder {
     current: Vec<(crate::sym::SymId, Id)>,
 }
 
+/// Bind `e` to a new symbol `name` (pushed onto `bindings`) and return the
+/// symbol, unless `e` is a number or a symbol already.
+pub fn bind_named(cx: &mut Ctx, bindings: &mut Vec<(crate::sym::SymId, Id)>, name: &str, e: Id) -> Id {
+    if matches!(cx.node(e), Node::Num(_) | Node::Sym(_)) {
+        return e;
+    }
+    let s = cx.symbol(name);
+    bindings.push((s, e));
+    cx.sym_expr(s)
+}
+
 impl Binder {
     fn bind(&mut self, cx: &mut Ctx, name: &str, e: Id) -> Id {
-        if matches!(cx.node(e), Node::Num(_) | Node::Sym(_)) {
-            return e;
-        }
-        let s = cx.symbol(&format!("{}{name}", self.prefix));
-        self.current.push((s, e));
-        cx.sym_expr(s)
+        let name = format!("{}{name}", self.prefix);
+        bind_named(cx, &mut self.current, &name, e)
     }
 
     fn bind_spatial(&mut self, cx: &mut Ctx, name: &str, v: &Spatial, ang: &str, lin: &str) -> Spatial {
@@ -404,14 +411,8 @@ pub fn jvp(cx: &mut Ctx, base: &Staged, seeds: &[(crate::sym::SymId, Id)], prefi
         let mut bindings = Vec::new();
         for &(s, e) in &st.bindings {
             let de = derive(cx, &tangent, e);
-            let de = if matches!(cx.node(de), Node::Num(_) | Node::Sym(_)) {
-                de
-            } else {
-                let name = format!("{prefix}{}", cx.sym_name(s));
-                let ds = cx.symbol(&name);
-                bindings.push((ds, de));
-                cx.sym_expr(ds)
-            };
+            let name = format!("{prefix}{}", cx.sym_name(s));
+            let de = bind_named(cx, &mut bindings, &name, de);
             tangent.insert(s, de);
         }
         if !bindings.is_empty() {

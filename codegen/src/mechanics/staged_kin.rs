@@ -11,9 +11,9 @@
 
 use super::kinematics::Kinematics;
 use super::linalg::{self, Pose};
-use super::rnea::Staged;
+use super::rnea::{bind_named, Staged};
 use crate::emit::kernel::Stage;
-use crate::sym::{Ctx, Id, Node};
+use crate::sym::Ctx;
 
 /// World poses of the frames on the path to `f` (root first), bound.
 struct Chain {
@@ -22,13 +22,23 @@ struct Chain {
     world: Vec<(usize, Pose)>,
 }
 
-fn bind(cx: &mut Ctx, bindings: &mut Vec<(crate::sym::SymId, Id)>, name: String, e: Id) -> Id {
-    if matches!(cx.node(e), Node::Num(_) | Node::Sym(_)) {
-        return e;
+/// Bind a frame's world pose entries (`fk_<frame>_r00 ... fk_<frame>_pz`)
+/// in a stage of their own; returns the pose in the bound symbols.
+fn bind_pose(cx: &mut Ctx, stages: &mut Vec<Stage>, frame: &str, w: &Pose) -> Pose {
+    let mut b = Vec::new();
+    let mut out = *w;
+    for i in 0..3 {
+        for j in 0..3 {
+            out.r[i][j] = bind_named(cx, &mut b, &format!("fk_{frame}_r{i}{j}"), w.r[i][j]);
+        }
     }
-    let s = cx.symbol(&name);
-    bindings.push((s, e));
-    cx.sym_expr(s)
+    for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+        out.p[i] = bind_named(cx, &mut b, &format!("fk_{frame}_p{axis}"), w.p[i]);
+    }
+    if !b.is_empty() {
+        stages.push(Stage { bindings: b });
+    }
+    out
 }
 
 fn chain(cx: &mut Ctx, low: &super::lower::Lowering, kin: &Kinematics, f: usize) -> Chain {
@@ -43,19 +53,7 @@ fn chain(cx: &mut Ctx, low: &super::lower::Lowering, kin: &Kinematics, f: usize)
     let mut cur = Pose::identity(cx);
     for k in kin.path(f) {
         let w = cur.compose(cx, &kin.local[k]);
-        let mut b = Vec::new();
-        let mut out = w;
-        for i in 0..3 {
-            for j in 0..3 {
-                out.r[i][j] = bind(cx, &mut b, format!("fk_{}_r{i}{j}", names[k]), w.r[i][j]);
-            }
-        }
-        for (i, axis) in ["x", "y", "z"].iter().enumerate() {
-            out.p[i] = bind(cx, &mut b, format!("fk_{}_p{axis}", names[k]), w.p[i]);
-        }
-        if !b.is_empty() {
-            stages.push(Stage { bindings: b });
-        }
+        let out = bind_pose(cx, &mut stages, &names[k], &w);
         world.push((k, out));
         cur = out;
     }
@@ -145,19 +143,7 @@ pub fn all_world(cx: &mut Ctx, low: &super::lower::Lowering, kin: &Kinematics) -
             None => Pose::identity(cx),
         };
         let w = parent.compose(cx, &kin.local[k]);
-        let mut b = Vec::new();
-        let mut out = w;
-        for i in 0..3 {
-            for j in 0..3 {
-                out.r[i][j] = bind(cx, &mut b, format!("fk_{}_r{i}{j}", names[k]), w.r[i][j]);
-            }
-        }
-        for (i, axis) in ["x", "y", "z"].iter().enumerate() {
-            out.p[i] = bind(cx, &mut b, format!("fk_{}_p{axis}", names[k]), w.p[i]);
-        }
-        if !b.is_empty() {
-            stages.push(Stage { bindings: b });
-        }
+        let out = bind_pose(cx, &mut stages, &names[k], &w);
         world.push(out);
     }
     (stages, world)
