@@ -27,6 +27,7 @@ use super::rnea;
 use crate::derive::ArgSet;
 use crate::emit::kernel::{Arg, Kernel, Shape, Stage};
 use crate::sym::{Ctx, Id, SymId};
+use std::cell::OnceCell;
 
 pub struct Dynamics {
     pub n: usize,
@@ -42,6 +43,13 @@ pub struct Dynamics {
     pub rotor: Vec<Id>,
     /// Recursive Newton-Euler results, when the model is all rigid bodies.
     pub rnea: Option<RneaTerms>,
+    /// Whether `d` is small enough to differentiate (see [`SYMBOLIC_D_LIMIT`]).
+    differentiable_d: bool,
+    /// Shared by several kernels, so built once: dD/dq_k, the Lagrangian
+    /// `C qd` and the chosen form of `D`.
+    d_partials: OnceCell<Vec<Vec<Vec<Id>>>>,
+    cqd_lagrangian: OnceCell<Vec<Id>>,
+    d_chosen: OnceCell<Chosen>,
 }
 
 /// `V = -sum_b m_b g . p_cb` (plus `extra` terms) over world poses bound
@@ -87,6 +95,7 @@ fn staged_ops(cx: &Ctx, s: &rnea::Staged) -> usize {
 /// operations after CSE (decided per kernel by counting, never per model by
 /// hand): a staged one (Newton-Euler passes, link-by-link products) and a
 /// symbolic one (Lagrangian terms, expanded products).
+#[derive(Clone)]
 pub struct Chosen {
     pub value: rnea::Staged,
     /// Operation counts of the staged form; `None` where it does not apply.
@@ -331,8 +340,10 @@ impl Dynamics {
                 potential: staged_potential(cx, low, kin, &extra.potential),
             }
         });
+        let flat: Vec<Id> = d.iter().flatten().copied().collect();
         Dynamics {
             n,
+            differentiable_d: cx.dag_size(&flat) <= SYMBOLIC_D_LIMIT,
             d,
             gravity,
             potential,
@@ -340,13 +351,19 @@ impl Dynamics {
             coulomb,
             rotor,
             rnea,
+            d_partials: OnceCell::new(),
+            cqd_lagrangian: OnceCell::new(),
+            d_chosen: OnceCell::new(),
         }
     }
 
     /// dD/dq_k for every k.
     fn d_partials(&self, cx: &mut Ctx, low: &Lowering) -> Vec<Vec<Vec<Id>>> {
+        if let Some(p) = self.d_partials.get() {
+            return p.clone();
+        }
         let n = self.n;
-        (0..n)
+        let p: Vec<Vec<Vec<Id>>> = (0..n)
             .map(|k| {
                 let s = low.q[k];
                 let mut m = vec![vec![cx.zero(); n]; n];
@@ -358,7 +375,8 @@ impl Dynamics {
                 }
                 m
             })
-            .collect()
+            .collect();
+        self.d_partials.get_or_init(|| p).clone()
     }
 
     /// Christoffel symbols `c[i][j][k]`.
@@ -419,7 +437,7 @@ impl Dynamics {
             rnea::Staged { stages, tau: c }
         });
         match staged {
-            Some(st) if !self.differentiable_d(cx) => Chosen::only_ne(cx, st),
+            Some(st) if !self.differentiable_d() => Chosen::only_ne(cx, st),
             st => {
                 let ch = self.christoffel(cx, low);
                 let lag = rnea::Staged {
@@ -446,7 +464,7 @@ impl Dynamics {
     pub fn coriolis_matrix(&self, cx: &mut Ctx, low: &Lowering) -> Chosen {
         let count = |cx: &Ctx, s: &rnea::Staged| staged_ops(cx, s);
         let tangent = self.coriolis_matrix_tangent(cx, low);
-        if !self.differentiable_d(cx) {
+        if !self.differentiable_d() {
             if let Some(t) = tangent {
                 return Chosen::only_ne(cx, t);
             }
@@ -569,6 +587,14 @@ impl Dynamics {
 
     /// `C(q, qd) qd = Ddot qd - 1/2 [qd^T (dD/dq_k) qd]_k`, without forming C.
     pub fn coriolis_vector_lagrangian(&self, cx: &mut Ctx, low: &Lowering) -> Vec<Id> {
+        if let Some(c) = self.cqd_lagrangian.get() {
+            return c.clone();
+        }
+        let c = self.coriolis_vector_lagrangian_uncached(cx, low);
+        self.cqd_lagrangian.get_or_init(|| c).clone()
+    }
+
+    fn coriolis_vector_lagrangian_uncached(&self, cx: &mut Ctx, low: &Lowering) -> Vec<Id> {
         let n = self.n;
         let dd = self.d_partials(cx, low);
         let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
@@ -670,7 +696,7 @@ impl Dynamics {
             stages: r.tau.stages.clone(),
             tau,
         };
-        if !self.differentiable_d(cx) {
+        if !self.differentiable_d() {
             return Chosen::only_ne(cx, ne);
         }
         let lag = lagrangian(cx);
@@ -679,15 +705,14 @@ impl Dynamics {
 
     /// Whether the symbolic mass matrix is small enough to differentiate
     /// (see [`SYMBOLIC_D_LIMIT`]).
-    fn differentiable_d(&self, cx: &Ctx) -> bool {
-        let flat: Vec<Id> = self.d.iter().flatten().copied().collect();
-        cx.dag_size(&flat) <= SYMBOLIC_D_LIMIT
+    fn differentiable_d(&self) -> bool {
+        self.differentiable_d
     }
 
     /// `C(q, qd) qd`: the cheaper of the Newton-Euler pass (`qdd = 0`, no
     /// gravity) and `Ddot qd - 1/2 qd^T dD/dq qd`.
     pub fn coriolis_vector(&self, cx: &mut Ctx, low: &Lowering) -> Chosen {
-        if let (Some(r), false) = (&self.rnea, self.differentiable_d(cx)) {
+        if let (Some(r), false) = (&self.rnea, self.differentiable_d()) {
             return Chosen::only_ne(cx, r.cqd.clone());
         }
         let lag = rnea::Staged {
@@ -703,14 +728,18 @@ impl Dynamics {
     /// `D` (row-major), the cheaper of the COM-Jacobian form and
     /// Newton-Euler columns.
     pub fn mass_matrix_chosen(&self, cx: &mut Ctx) -> Chosen {
+        if let Some(c) = self.d_chosen.get() {
+            return c.clone();
+        }
         let lag = rnea::Staged {
             stages: vec![],
             tau: self.d.iter().flatten().copied().collect(),
         };
-        match &self.rnea {
+        let c = match &self.rnea {
             Some(r) => Chosen::cheaper(cx, r.d.clone(), lag),
             None => Chosen::only(cx, lag),
-        }
+        };
+        self.d_chosen.get_or_init(|| c).clone()
     }
 
     /// `G`, the cheaper of `dV/dq` and a Newton-Euler pass.
@@ -727,7 +756,7 @@ impl Dynamics {
 
     /// `C qd + G`, the cheaper way.
     fn bias(&self, cx: &mut Ctx, low: &Lowering) -> Chosen {
-        if let (Some(r), false) = (&self.rnea, self.differentiable_d(cx)) {
+        if let (Some(r), false) = (&self.rnea, self.differentiable_d()) {
             return Chosen::only_ne(cx, r.bias.clone());
         }
         let c = self.coriolis_vector_lagrangian(cx, low);
