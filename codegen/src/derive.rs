@@ -214,6 +214,11 @@ pub fn derive(model: &Model) -> Result<Derived<'_>, DeriveError> {
         let dynamics = Dynamics::derive_with(&mut cx, &low, &kin, &extra);
         dynamics.kernels(&mut cx, &low, &set, &mut kernels);
     }
+    if !kernels.is_empty() {
+        if let Some(k) = pressure_forces_kernel(&mut cx, &low, &set) {
+            kernels.push(k);
+        }
+    }
     Ok(Derived { cx, low, kernels })
 }
 
@@ -267,6 +272,12 @@ fn soft_kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgSet, ke
             stages: vec![],
             exprs: p.to_vec(),
         });
+        if let Some(k) = pressure_config_kernel(cx, low, &frame.name, seg) {
+            kernels.push(k);
+        }
+        if let Some(k) = tube_curvature_kernel(cx, low, set, &frame.name, seg) {
+            kernels.push(k);
+        }
         if seg.cables.is_empty() {
             continue;
         }
@@ -343,6 +354,167 @@ fn soft_kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgSet, ke
             exprs: lens,
         });
     }
+}
+
+/// `pressure_config_<frame>(pressure)`: the segment's equilibrium
+/// configuration under its chamber pressures, without gravity or load
+/// ([`soft::pressure_equilibrium`]).
+fn pressure_config_kernel(cx: &mut Ctx, low: &Lowering, name: &str, seg: &model_dsl::SoftSegment) -> Option<Kernel> {
+    if seg.chambers.is_empty() {
+        return None;
+    }
+    let fname = ident(name);
+    let syms: Vec<SymId> = (1..=seg.chambers.len())
+        .map(|k| cx.symbol(&format!("p_{fname}_{k}")))
+        .collect();
+    let p: Vec<Id> = syms.iter().map(|&s| cx.sym_expr(s)).collect();
+    let out = soft::pressure_equilibrium(cx, low, seg, &p)?;
+    let model = low.model;
+    let (coords, what) = match &seg.parametrisation {
+        model_dsl::SoftParametrisation::KappaPhiL { kappa, phi, length } => (
+            std::iter::once(*kappa)
+                .chain(std::iter::once(*phi))
+                .chain(*length)
+                .collect::<Vec<_>>(),
+            "`kappa = |b| >= 0` (1/m), `phi = atan2(b_y, b_x)` (rad; 0 at zero pressure)",
+        ),
+        model_dsl::SoftParametrisation::Delta { dx, dy, dl, .. } => (
+            std::iter::once(*dx)
+                .chain(std::iter::once(*dy))
+                .chain(*dl)
+                .collect::<Vec<_>>(),
+            "`[dx, dy] = d L b` (analytic, exactly 0 at zero pressure)",
+        ),
+        model_dsl::SoftParametrisation::ConcentricTubes { .. } => return None,
+    };
+    let names: Vec<String> = coords.iter().map(|j| format!("`{}`", model.joints[j.0].name)).collect();
+    let m = seg.chambers.len();
+    let k = out.len();
+    Some(Kernel {
+        name: format!("pressure_config_{fname}"),
+        summary: format!(
+            "Equilibrium configuration of soft segment `{name}` under the pressures of its {m} chamber(s), \
+             without gravity or external load (Euler-Bernoulli `kappa = M / (E I)`, `M = Psi P`)."
+        ),
+        doc: vec![
+            "`pressure`: gauge pressure (Pa) of each chamber, in file order. A chamber at angle `beta`, radius `r` \
+             (its pressure centroid's distance from the backbone) and area `A` does the work `P A l_c` \
+             (`l_c = L - r (X cos beta + Y sin beta)`, its centreline length), so the energy \
+             `1/2 E I |b|^2 L (+ 1/2 k_e (L - L0)^2) - sum P A l_c` is stationary at the curvature vector \
+             `b = -sum P A r (cos beta, sin beta) / (E I)`: the segment bends away from a pressurised chamber with \
+             `kappa = Psi P / (E I)`, `Psi = A r`. With a length coordinate, \
+             `k_e (L - L0) = sum P A + 1/2 E I |b|^2`. Each chamber is closed, so it loads only its own segment; \
+             with gravity or load, solve `gravity(q) = pressure_forces(q, p)` from this starting point."
+                .into(),
+            format!("Returns {} ({what}).", names.join(", ")),
+        ],
+        args: vec![Arg::Array {
+            name: "pressure".into(),
+            doc: "chamber pressures".into(),
+            syms,
+        }],
+        shape: Shape::Vector(k),
+        label: format!("q_{fname}"),
+        stages: vec![],
+        exprs: out,
+    })
+}
+
+/// `tube_curvature_<frame>(q) -> [kappa_x, kappa_y, kappa, phi]` for a concentric-tube segment.
+fn tube_curvature_kernel(
+    cx: &mut Ctx,
+    low: &Lowering,
+    set: &ArgSet,
+    name: &str,
+    seg: &model_dsl::SoftSegment,
+) -> Option<Kernel> {
+    let (bx, by) = soft::tube_curvature(cx, low, seg)?;
+    let bx2 = cx.powi(bx, 2);
+    let by2 = cx.powi(by, 2);
+    let b2 = cx.add(bx2, by2);
+    let kappa = cx.sqrt(b2);
+    let phi = cx.atan2(by, bx);
+    let fname = ident(name);
+    Some(Kernel {
+        name: format!("tube_curvature_{fname}"),
+        summary: format!("Resulting curvature of the concentric tubes of segment `{name}`."),
+        doc: vec![
+            "Tubes `i` of stiffness `k_i = E_i I_i`, precurvature `kappa_i` and angle `th_i` bent to one curvature \
+             (no torsion: a tube's angle is the same all along the segment) settle at the minimiser of \
+             `1/2 sum k_i |kappa - kappa_i u(th_i)|^2`: `kappa_x = sum k_i kappa_i cos th_i / sum k_i`, \
+             `kappa_y = sum k_i kappa_i sin th_i / sum k_i`."
+                .into(),
+            "Returns `[kappa_x, kappa_y, kappa, phi]`: the curvature vector (1/m, segment base frame), its \
+             magnitude `kappa >= 0` and the bending-plane angle `phi = atan2(kappa_y, kappa_x)` (rad; seed 001 \
+             prints `asin(kappa_y / kappa_x)`, which loses the quadrant and is not even bounded). `phi` is \
+             undefined where the tubes cancel (`kappa = 0`, atan2 returns 0 there); `fk`, `jacobian` and \
+             `shape` use the curvature vector and are smooth there."
+                .into(),
+            format!("`q`: {}", set.coord_doc),
+        ],
+        args: set.with_params(vec![set.q.clone()]),
+        shape: Shape::Vector(4),
+        label: format!("kappa_{fname}"),
+        stages: vec![],
+        exprs: vec![bx, by, kappa, phi],
+    })
+}
+
+/// `pressure_forces(q, pressure)`: the generalized forces of every pneumatic
+/// chamber of the model, `tau = sum_k P_k A_k dl_k/dq`. `None` without chambers.
+fn pressure_forces_kernel(cx: &mut Ctx, low: &Lowering, set: &ArgSet) -> Option<Kernel> {
+    let model = low.model;
+    let mut syms = Vec::new();
+    let mut work = Vec::new();
+    let mut names = Vec::new();
+    for frame in &model.frames {
+        let Transform::Soft(seg) = &frame.transform else {
+            continue;
+        };
+        let fname = ident(&frame.name);
+        for (k, c) in seg.chambers.iter().enumerate() {
+            let s = cx.symbol(&format!("p_{fname}_{}", k + 1));
+            syms.push(s);
+            names.push(format!("`{}` chamber {}", frame.name, k + 1));
+            let p = cx.sym_expr(s);
+            let a = low.expr(cx, &c.area);
+            let len = soft::chamber_length(cx, low, seg, c);
+            work.push(cx.product(&[p, a, len]));
+        }
+    }
+    if syms.is_empty() {
+        return None;
+    }
+    let w = cx.sum(&work);
+    let tau: Vec<Id> = low.q.clone().into_iter().map(|q| cx.diff(w, q)).collect();
+    let n = low.n();
+    Some(Kernel {
+        name: "pressure_forces".into(),
+        summary: "Generalized forces of the pneumatic chambers: `tau = d/dq sum_k P_k A_k l_k(q)`.".into(),
+        doc: vec![
+            format!(
+                "`pressure`: gauge pressures (Pa) of {}. Chamber `k` (area `A_k`, radius `r_k`, angle `beta_k`) has \
+                 the volume `A_k l_k` with `l_k = L - r_k (X cos beta_k + Y sin beta_k)` its centreline length, so \
+                 pressure does the virtual work `P_k A_k dl_k` and `tau = sum_k P_k A_k dl_k/dq` ({n} entries, N m or \
+                 N per coordinate). The static equilibrium is `gravity(q) = pressure_forces(q, p)`; the dynamics is \
+                 `D qdd + C qd + G = pressure_forces(q, p) + tau_other`.",
+                names.join(", ")
+            ),
+            format!("`q`: {}", set.coord_doc),
+        ],
+        args: set.with_params(vec![
+            set.q.clone(),
+            Arg::Array {
+                name: "pressure".into(),
+                doc: "chamber pressures".into(),
+                syms,
+            },
+        ]),
+        shape: Shape::Vector(n),
+        label: "tau_p".into(),
+        stages: vec![],
+        exprs: tau,
+    })
 }
 
 /// Seed 001's three-cable inverse map for a `kappa_phi_l` segment with three

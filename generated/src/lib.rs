@@ -20,6 +20,9 @@ pub mod barrett_bh282_actuated;
 #[doc = "Synthetic 7-DoF modified-DH chain with full inertias (benchmark model, not a real robot)"]
 #[rustfmt::skip]
 pub mod chain7;
+#[doc = "Two-tube concentric-tube section (stiffness-weighted curvature, no torsion)"]
+#[rustfmt::skip]
+pub mod concentric_tubes;
 #[doc = "Planar 2-link arm (seed 001 exercise 1), standard DH"]
 #[rustfmt::skip]
 pub mod planar_2link;
@@ -44,3 +47,6 @@ pub mod soft_needle_1;
 #[doc = "Two-section PCC needle (seed 001, L = [80, 30] mm)"]
 #[rustfmt::skip]
 pub mod soft_needle_2;
+#[doc = "Two-section pneumatic soft finger (seed 001 FKM2 geometry), pressure-driven PCC"]
+#[rustfmt::skip]
+pub mod soft_pneumatic_finger;

@@ -325,6 +325,37 @@ pub enum SoftParametrisation {
         /// absent: `Num(1.0)`, so that `dx`, `dy` are `theta cos phi`, `theta sin phi`).
         radius: Expr,
     },
+    /// Concentric precurved tubes overlapping along the whole segment: the
+    /// segment bends with the stiffness-weighted mean of the tubes' rotated
+    /// precurvatures (see [`Tube`]); no torsion.
+    ConcentricTubes {
+        tubes: Vec<Tube>,
+        /// Overlap length joint (prismatic); `None`: [`SoftSegment::length`].
+        length: Option<JointId>,
+    },
+}
+
+/// One precurved tube of a concentric-tube segment.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Tube {
+    /// The revolute joint rotating the tube about the backbone (its base angle
+    /// equals its angle along the segment: torsionally rigid).
+    pub rotation: JointId,
+    /// Precurvature (1/m), in the tube's own bending plane at angle `rotation`.
+    pub precurvature: Expr,
+    /// Bending stiffness `E I` (N m^2).
+    pub stiffness: Expr,
+}
+
+/// A pneumatic chamber running along a soft segment.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Chamber {
+    /// Angular position of the chamber around the backbone, rad.
+    pub angle: Expr,
+    /// Distance from the backbone (the neutral axis) to the chamber's pressure centroid, m.
+    pub radius: Expr,
+    /// Cross-section area the pressure acts on, m^2.
+    pub area: Expr,
 }
 
 /// Which end frame a PCC segment produces.
@@ -367,9 +398,12 @@ pub struct SoftSegment {
     pub damping: Option<Expr>,
     pub mass: Option<Expr>,
     pub lumping: MassLumping,
-    /// Young's modulus and second moment of area, for pressure-driven bending.
+    /// Young's modulus and second moment of area as written (when both are
+    /// given, [`SoftSegment::bending_stiffness`] is their product).
     pub youngs_modulus: Option<Expr>,
     pub second_moment: Option<Expr>,
+    /// Pneumatic chambers (pressure-driven bending).
+    pub chambers: Vec<Chamber>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]

@@ -110,18 +110,29 @@ fn gravity(cx: &mut Ctx, m: &RawModel) -> [Expr; 3] {
     }
 }
 
-/// Whether any inertia or soft-segment mass is written in the file.
+/// Whether any inertia, soft-segment mass or concentric-tube set (whose
+/// elastic energy gives `gravity` a meaning without mass) is written in the file.
 fn mass_written(raw: &RawFile) -> bool {
     let rows = raw.chain.iter().flatten().flat_map(|c| match c.get_ref() {
         Checked::Ok(c) => c.rows.iter().collect::<Vec<_>>(),
         Checked::Err(_) => Vec::new(),
     });
     let row_mass = rows.into_iter().any(|r| match r.get_ref() {
-        Checked::Ok(r) => r.inertia.is_some() || r.soft.as_ref().is_some_and(|s| s.get_ref().mass.is_some()),
+        Checked::Ok(r) => {
+            r.inertia.is_some()
+                || r.soft
+                    .as_ref()
+                    .is_some_and(|s| s.get_ref().mass.is_some() || s.get_ref().tubes.is_some())
+        }
         Checked::Err(_) => false,
     });
     let frame_mass = raw.frame.iter().flatten().any(|f| match f.get_ref() {
-        Checked::Ok(f) => f.inertia.is_some() || f.soft.as_ref().is_some_and(|s| s.get_ref().mass.is_some()),
+        Checked::Ok(f) => {
+            f.inertia.is_some()
+                || f.soft
+                    .as_ref()
+                    .is_some_and(|s| s.get_ref().mass.is_some() || s.get_ref().tubes.is_some())
+        }
         Checked::Err(_) => false,
     });
     row_mass || frame_mass || raw.inertia.as_ref().is_some_and(|e| !e.0.is_empty())

@@ -309,6 +309,26 @@ pub struct RawSoft {
     pub lumping: Option<Spanned<Short<RawLumping>>>,
     pub youngs_modulus: Option<Num>,
     pub second_moment: Option<Num>,
+    pub chambers: Option<Vec<Spanned<RawChamber>>>,
+    pub tubes: Option<Vec<Spanned<RawTube>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawChamber {
+    pub angle: Num,
+    pub radius: Num,
+    pub area: Num,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawTube {
+    pub rotation: Name,
+    pub precurvature: Num,
+    pub bending_stiffness: Option<Num>,
+    pub youngs_modulus: Option<Num>,
+    pub second_moment: Option<Num>,
 }
 
 #[derive(Debug, Deserialize)]

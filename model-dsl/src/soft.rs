@@ -2,7 +2,9 @@
 
 use crate::ctx::{Ctx, Sym};
 use crate::diag::Diag;
-use crate::ir::{Cable, Expr, JointId, JointKind, MassLumping, SoftEndFrame, SoftParametrisation, SoftSegment};
+use crate::ir::{
+    Cable, Chamber, Expr, JointId, JointKind, MassLumping, SoftEndFrame, SoftParametrisation, SoftSegment, Tube,
+};
 use crate::joints::kind_name;
 use crate::names::did_you_mean;
 use crate::numeric::Field;
@@ -183,16 +185,27 @@ pub fn lower(cx: &mut Ctx, raw: &Spanned<RawSoft>, joints: &[crate::ir::Joint]) 
                 _ => None,
             }
         }
+        "concentric_tubes" => concentric(cx, s, joints, &span, &mut ok),
         other => {
             cx.push(
                 Diag::new(format!("unknown parametrisation `{other}`"))
                     .at(s.parametrisation.span(), "not a parametrisation")
-                    .help_opt(did_you_mean(other, ["kappa_phi_l", "delta"]))
-                    .note("parametrisations: kappa_phi_l, delta"),
+                    .help_opt(did_you_mean(other, ["kappa_phi_l", "delta", "concentric_tubes"]))
+                    .note("parametrisations: kappa_phi_l, delta, concentric_tubes"),
             );
             None
         }
     };
+    if p != "concentric_tubes" {
+        if let Some(t) = s.tubes.as_ref().and_then(|t| t.first()) {
+            cx.push(
+                Diag::new("`tubes` belongs to the `concentric_tubes` parametrisation")
+                    .at(t.span(), format!("not used by `{p}`"))
+                    .help("write `parametrisation = \"concentric_tubes\"` for a concentric-tube segment"),
+            );
+            ok = false;
+        }
+    }
     let end_frame = match s.end_frame.get_ref().as_str() {
         "arc" => Some(SoftEndFrame::Arc),
         "no_twist" => Some(SoftEndFrame::NoTwist),
@@ -244,6 +257,59 @@ pub fn lower(cx: &mut Ctx, raw: &Spanned<RawSoft>, joints: &[crate::ir::Joint]) 
     let mass = opt(cx, &s.mass, "mass", FieldKind::Mass, true);
     let youngs = opt(cx, &s.youngs_modulus, "youngs_modulus", FieldKind::Pressure, true);
     let second = opt(cx, &s.second_moment, "second_moment", FieldKind::SecondMoment, true);
+    let bending = match (bending, &youngs, &second) {
+        (Ok(b), Ok(e), Ok(i)) => stiffness_of(
+            cx,
+            b,
+            e.clone(),
+            i.clone(),
+            &s.bending_stiffness,
+            &s.youngs_modulus,
+            &s.second_moment,
+            &span,
+        ),
+        _ => Err(()),
+    };
+    let mut chambers = Vec::new();
+    for c in s.chambers.iter().flatten() {
+        let c = c.get_ref();
+        let angle = cx.constant(&c.angle, Field::new("angle", FieldKind::Angle));
+        let radius = positive(cx, &c.radius, "radius", FieldKind::Length, true);
+        let area = positive(cx, &c.area, "area", FieldKind::Area, true);
+        match (angle, radius, area) {
+            (Some((a, _)), Some(radius), Some(area)) => chambers.push(Chamber {
+                angle: a.expr,
+                radius,
+                area,
+            }),
+            _ => ok = false,
+        }
+    }
+    if let Some(first) = s.chambers.as_ref().and_then(|c| c.first()) {
+        let elongates = s.arc_length.is_some() || s.dl.is_some();
+        if p == "concentric_tubes" {
+            cx.push(
+                Diag::new("a concentric-tube segment has no pneumatic chambers")
+                    .at(first.span(), "chambers here")
+                    .help("chambers belong to `kappa_phi_l` or `delta` segments"),
+            );
+            ok = false;
+        } else if matches!(bending, Ok(None)) {
+            cx.push(
+                Diag::new("pneumatic chambers need the segment's bending stiffness")
+                    .at(first.span(), "pressure bends the segment against E I")
+                    .help("add `bending_stiffness = \"... N*m^2\"`, or `youngs_modulus` and `second_moment`"),
+            );
+            ok = false;
+        } else if elongates && matches!(elong, Ok(None)) {
+            cx.push(
+                Diag::new("pneumatic chambers on an extensible segment need `elongation_stiffness`")
+                    .at(first.span(), "pressure also stretches the segment")
+                    .help("add `elongation_stiffness = \"... N/m\"`, or drop the segment's length coordinate"),
+            );
+            ok = false;
+        }
+    }
     let lumping = match &s.lumping {
         None => Some(MassLumping::ChordMidpoint),
         Some(l) => match l.get_ref() {
@@ -303,5 +369,188 @@ pub fn lower(cx: &mut Ctx, raw: &Spanned<RawSoft>, joints: &[crate::ir::Joint]) 
         lumping,
         youngs_modulus,
         second_moment,
+        chambers,
     })
+}
+
+/// `E I` from `bending_stiffness`, or from `youngs_modulus` times `second_moment`.
+#[allow(clippy::too_many_arguments)]
+fn stiffness_of(
+    cx: &mut Ctx,
+    bending: Option<Expr>,
+    youngs: Option<Expr>,
+    second: Option<Expr>,
+    raw_b: &Option<Num>,
+    raw_e: &Option<Num>,
+    raw_i: &Option<Num>,
+    span: &std::ops::Range<usize>,
+) -> Result<Option<Expr>, ()> {
+    match (bending, youngs, second) {
+        (Some(_), Some(_), _) | (Some(_), _, Some(_)) => {
+            let at = raw_e
+                .as_ref()
+                .or(raw_i.as_ref())
+                .map(|n| n.span())
+                .unwrap_or(span.clone());
+            cx.push(
+                Diag::new("give the bending stiffness once")
+                    .at(at, "`E I` is also given by `bending_stiffness`")
+                    .help("write either `bending_stiffness` or `youngs_modulus` and `second_moment`"),
+            );
+            let _ = raw_b;
+            Err(())
+        }
+        (b, None, None) => Ok(b),
+        (None, Some(e), Some(i)) => Ok(Some(Expr::Mul(Box::new(e), Box::new(i)))),
+        (None, e, _) => {
+            let (have, miss, at) = if e.is_some() {
+                ("youngs_modulus", "second_moment", raw_e.as_ref().map(|n| n.span()))
+            } else {
+                ("second_moment", "youngs_modulus", raw_i.as_ref().map(|n| n.span()))
+            };
+            cx.push(
+                Diag::new(format!("`{have}` needs `{miss}`"))
+                    .at(at.unwrap_or(span.clone()), format!("no `{miss}`"))
+                    .help("the bending stiffness is `E I`: give both, or `bending_stiffness` instead"),
+            );
+            Err(())
+        }
+    }
+}
+
+/// The `concentric_tubes` parametrisation: `tubes = [{ rotation, precurvature, ... }]`,
+/// optional `arc_length`, no-twist end frame.
+fn concentric(
+    cx: &mut Ctx,
+    s: &RawSoft,
+    joints: &[crate::ir::Joint],
+    span: &std::ops::Range<usize>,
+    ok: &mut bool,
+) -> Option<SoftParametrisation> {
+    let l = joint(
+        cx,
+        &s.arc_length,
+        "arc_length",
+        &[JointKind::Prismatic],
+        joints,
+        false,
+        span,
+    );
+    for (key, v) in [
+        ("kappa", &s.kappa),
+        ("phi", &s.phi),
+        ("dx", &s.dx),
+        ("dy", &s.dy),
+        ("dl", &s.dl),
+    ] {
+        if let Some(v) = v {
+            cx.push(
+                Diag::new(format!("`{key}` is not a coordinate of a concentric-tube segment"))
+                    .at(v.span(), "not used by `concentric_tubes`")
+                    .help("its bending follows from the tubes' `rotation` joints"),
+            );
+            *ok = false;
+        }
+    }
+    for (key, v) in [
+        ("radius", &s.radius),
+        ("bending_stiffness", &s.bending_stiffness),
+        ("youngs_modulus", &s.youngs_modulus),
+        ("second_moment", &s.second_moment),
+    ] {
+        if let Some(v) = v {
+            cx.push(
+                Diag::new(format!("`{key}` is not a key of a concentric-tube segment"))
+                    .at(v.span(), "not used by `concentric_tubes`")
+                    .help("give each tube its own `bending_stiffness` (or `youngs_modulus` and `second_moment`)"),
+            );
+            *ok = false;
+        }
+    }
+    if let Some(c) = s.cables.as_ref().and_then(|c| c.first()) {
+        cx.push(
+            Diag::new("a concentric-tube segment has no cables")
+                .at(c.span(), "cables here")
+                .help("cables belong to `kappa_phi_l` or `delta` segments"),
+        );
+        *ok = false;
+    }
+    if s.end_frame.get_ref() == "arc" {
+        cx.push(
+            Diag::new("the `arc` end frame is not defined at zero bending for concentric tubes")
+                .at(
+                    s.end_frame.span(),
+                    "`arc` = `no_twist` * Rz(phi), and phi is undefined when the tubes cancel",
+                )
+                .help("use `end_frame = \"no_twist\"`"),
+        );
+        *ok = false;
+    }
+    let Some(raw_tubes) = s.tubes.as_ref().filter(|t| !t.is_empty()) else {
+        cx.push(
+            Diag::new("a concentric-tube segment needs `tubes`")
+                .at(span.clone(), "no `tubes`")
+                .help(
+                    "`tubes = [{ rotation = \"th1\", precurvature = \"10 1/m\", bending_stiffness = \"...\" }, ...]`",
+                ),
+        );
+        return None;
+    };
+    let mut tubes = Vec::new();
+    for t in raw_tubes {
+        let tspan = t.span();
+        let t = t.get_ref();
+        let rot = joint(
+            cx,
+            &Some(t.rotation.clone()),
+            "rotation",
+            &[JointKind::Revolute],
+            joints,
+            true,
+            &tspan,
+        );
+        let kappa = cx.constant(&t.precurvature, Field::new("precurvature", FieldKind::Curvature));
+        let b = opt(
+            cx,
+            &t.bending_stiffness,
+            "bending_stiffness",
+            FieldKind::BendStiffness,
+            true,
+        );
+        let e = opt(cx, &t.youngs_modulus, "youngs_modulus", FieldKind::Pressure, true);
+        let i = opt(cx, &t.second_moment, "second_moment", FieldKind::SecondMoment, true);
+        let k = match (b, e, i) {
+            (Ok(b), Ok(e), Ok(i)) => stiffness_of(
+                cx,
+                b,
+                e,
+                i,
+                &t.bending_stiffness,
+                &t.youngs_modulus,
+                &t.second_moment,
+                &tspan,
+            ),
+            _ => Err(()),
+        };
+        match (rot, kappa, k) {
+            (Ok(Some(rotation)), Some((kv, _)), Ok(Some(stiffness))) => tubes.push(Tube {
+                rotation,
+                precurvature: kv.expr,
+                stiffness,
+            }),
+            (_, _, Ok(None)) => {
+                cx.push(
+                    Diag::new("a tube needs its bending stiffness")
+                        .at(tspan, "no stiffness")
+                        .help("add `bending_stiffness = \"... N*m^2\"`, or `youngs_modulus` and `second_moment`"),
+                );
+                *ok = false;
+            }
+            _ => *ok = false,
+        }
+    }
+    match l {
+        Ok(length) if tubes.len() == raw_tubes.len() => Some(SoftParametrisation::ConcentricTubes { tubes, length }),
+        _ => None,
+    }
 }

@@ -41,6 +41,7 @@ impl Dim {
     pub const BEND_STIFFNESS: Dim = dim(3, 1, -2, 0);
     pub const PRESSURE: Dim = dim(-1, 1, -2, 0);
     pub const SECOND_MOMENT: Dim = dim(4, 0, 0, 0);
+    pub const AREA: Dim = dim(2, 0, 0, 0);
 
     pub fn mul(self, o: Dim) -> Dim {
         dim(self.l + o.l, self.m + o.m, self.t + o.t, self.a + o.a)
@@ -74,6 +75,7 @@ impl Dim {
             (Dim::BEND_STIFFNESS, "a bending stiffness (N m^2)"),
             (Dim::PRESSURE, "a pressure (Pa)"),
             (Dim::SECOND_MOMENT, "a second moment of area (m^4)"),
+            (Dim::AREA, "an area (m^2)"),
         ];
         if let Some((_, n)) = named.iter().find(|(d, _)| *d == self) {
             return (*n).to_string();
@@ -149,6 +151,8 @@ pub static UNITS: &[Unit] = &[
     u("GPa", Dim::PRESSURE, 1e9),
     u("m^4", Dim::SECOND_MOMENT, 1.0),
     u("mm^4", Dim::SECOND_MOMENT, 1e-12),
+    u("m^2", Dim::AREA, 1.0),
+    u("mm^2", Dim::AREA, 1e-6),
 ];
 
 fn is_word_char(c: u8) -> bool {
@@ -210,6 +214,7 @@ pub enum FieldKind {
     BendStiffness,
     Pressure,
     SecondMoment,
+    Area,
     /// Anything goes (generic joints, soft damping).
     Any,
 }
@@ -232,6 +237,7 @@ impl FieldKind {
             FieldKind::BendStiffness => Dim::BEND_STIFFNESS,
             FieldKind::Pressure => Dim::PRESSURE,
             FieldKind::SecondMoment => Dim::SECOND_MOMENT,
+            FieldKind::Area => Dim::AREA,
             FieldKind::Any => return None,
         })
     }
@@ -259,6 +265,7 @@ impl FieldKind {
             FieldKind::BendStiffness => "N*m^2",
             FieldKind::Pressure => "Pa",
             FieldKind::SecondMoment => "m^4",
+            FieldKind::Area => "m^2",
             FieldKind::Dimensionless | FieldKind::Any => "",
         }
     }

@@ -155,7 +155,8 @@ pub fn dh_route(kappa: f64, phi: f64, l: f64) -> (Matrix4<f64>, Matrix4<f64>) {
 }
 
 /// The configuration `(kappa, phi, l)` and end frame of a soft segment at
-/// the full joint vector (delta: `theta = |Delta| / d`, `phi = atan2(Delta_y, Delta_x)`).
+/// the full joint vector (delta: `theta = |Delta| / d`, `phi = atan2(Delta_y, Delta_x)`;
+/// concentric tubes: `kappa = |b|`, `phi = atan2(b_y, b_x)` with `b` from [`tube_curvature`]).
 pub fn configuration(model: &Model, seg: &SoftSegment, q_full: &DVector<f64>) -> (f64, f64, f64) {
     let l0 = eval_at(model, &seg.length, q_full);
     match &seg.parametrisation {
@@ -170,7 +171,44 @@ pub fn configuration(model: &Model, seg: &SoftSegment, q_full: &DVector<f64>) ->
             let theta = (x * x + y * y).sqrt() / d;
             (theta / l, y.atan2(x), l)
         }
+        SoftParametrisation::ConcentricTubes { tubes, length } => {
+            let l = length.map_or(l0, |j| q_full[j.0]);
+            let (bx, by) = tube_curvature(model, tubes, q_full);
+            ((bx * bx + by * by).sqrt(), by.atan2(bx), l)
+        }
     }
+}
+
+/// Curvature vector `(b_x, b_y)` (1/m) of a concentric-tube segment: the
+/// stiffness-weighted mean of the tubes' precurvatures rotated by their
+/// angles, `b = sum k_i kappa_i (cos th_i, sin th_i) / sum k_i` (the
+/// minimiser of [`tube_energy`] over `b`).
+pub fn tube_curvature(model: &Model, tubes: &[model_dsl::Tube], q_full: &DVector<f64>) -> (f64, f64) {
+    let (mut sx, mut sy, mut sk) = (0.0, 0.0, 0.0);
+    for t in tubes {
+        let k = eval_at(model, &t.stiffness, q_full);
+        let kappa = eval_at(model, &t.precurvature, q_full);
+        let th = q_full[t.rotation.0];
+        sx += k * kappa * th.cos();
+        sy += k * kappa * th.sin();
+        sk += k;
+    }
+    (sx / sk, sy / sk)
+}
+
+/// Elastic energy (J) of a concentric-tube segment of length `l` bent with
+/// curvature vector `b`: `l sum_i 1/2 k_i |b - kappa_i (cos th_i, sin th_i)|^2`.
+pub fn tube_energy(model: &Model, tubes: &[model_dsl::Tube], q_full: &DVector<f64>, b: (f64, f64), l: f64) -> f64 {
+    tubes
+        .iter()
+        .map(|t| {
+            let k = eval_at(model, &t.stiffness, q_full);
+            let kappa = eval_at(model, &t.precurvature, q_full);
+            let th = q_full[t.rotation.0];
+            let (ex, ey) = (b.0 - kappa * th.cos(), b.1 - kappa * th.sin());
+            0.5 * k * (ex * ex + ey * ey) * l
+        })
+        .sum()
 }
 
 /// The arc transform accurate everywhere: [`arc_series`] for `|kappa l| <= 1/2`
@@ -332,6 +370,8 @@ pub fn soft_damping(model: &Model) -> DVector<f64> {
         let coords = match &seg.parametrisation {
             SoftParametrisation::KappaPhiL { kappa, length, .. } => vec![Some(*kappa), *length],
             SoftParametrisation::Delta { dx, dy, dl, .. } => vec![Some(*dx), Some(*dy), *dl],
+            // the tube angles are rigid rotations, not deformation coordinates
+            SoftParametrisation::ConcentricTubes { length, .. } => vec![*length],
         };
         for j in coords.into_iter().flatten() {
             if let Some(k) = ind.iter().position(|&i| i == j) {

@@ -43,6 +43,10 @@ pub struct Dynamics {
     pub rotor: Vec<Id>,
     /// Recursive Newton-Euler results, when the model is all rigid bodies.
     pub rnea: Option<RneaTerms>,
+    /// With point masses moving in their frames (soft segments): `C qd` as
+    /// a Newton-Euler pass over the rigid bodies plus `sum_i m_i J_i^T a_i`
+    /// over the point masses (`a_i` their acceleration at `qdd = 0`).
+    point_mass_cqd: Option<rnea::Staged>,
     /// Whether `d` is small enough to differentiate (see [`SYMBOLIC_D_LIMIT`]).
     differentiable_d: bool,
     /// Shared by several kernels, so built once: dD/dq_k, the Lagrangian
@@ -107,6 +111,8 @@ pub struct Chosen {
 }
 
 const DYNAMICS_NAMES: (&str, &str) = ("symbolic recursive Newton-Euler passes", "the Lagrangian terms");
+const POINT_MASS_NAME: &str =
+    "a Newton-Euler pass over the rigid bodies plus `sum m J^T (Jdot qd)` over the lumped point masses";
 
 impl Chosen {
     pub fn only(cx: &Ctx, lag: rnea::Staged) -> Chosen {
@@ -330,15 +336,75 @@ impl Dynamics {
             let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
             let qdd: Vec<Id> = low.qdd.iter().map(|&s| cx.sym_expr(s)).collect();
             let zeros = vec![cx.zero(); n];
+            // Newton-Euler sees the bodies only: add the gradient of the
+            // elastic potential (soft segments) to every term that holds G
+            let elastic = cx.sum(&extra.potential);
+            let elastic_grad: Vec<Id> = low.q.iter().map(|&s| cx.diff(elastic, s)).collect();
+            let with_elastic = |cx: &mut Ctx, mut st: rnea::Staged| {
+                for (t, &e) in st.tau.iter_mut().zip(&elastic_grad) {
+                    *t = cx.add(*t, e);
+                }
+                st
+            };
+            let tau = rnea::inverse_dynamics(cx, low, kin, &qd, &qdd, true, "id_");
+            let bias = rnea::inverse_dynamics(cx, low, kin, &qd, &zeros, true, "bi_");
+            let grav = rnea::gravity(cx, low, kin);
             RneaTerms {
-                tau: rnea::inverse_dynamics(cx, low, kin, &qd, &qdd, true, "id_"),
+                tau: with_elastic(cx, tau),
                 cqd: rnea::inverse_dynamics(cx, low, kin, &qd, &zeros, false, "cq_"),
-                bias: rnea::inverse_dynamics(cx, low, kin, &qd, &zeros, true, "bi_"),
+                bias: with_elastic(cx, bias),
                 d: rnea::mass_matrix(cx, low, kin, &rotor),
-                gravity: rnea::gravity(cx, low, kin),
+                gravity: with_elastic(cx, grav),
                 momentum: rnea::momentum(cx, low, kin),
                 potential: staged_potential(cx, low, kin, &extra.potential),
             }
+        });
+        let point_masses = !extra.bodies.is_empty()
+            && extra
+                .bodies
+                .iter()
+                .all(|b| b.inertia.iter().flatten().all(|&e| cx.is_zero(e)));
+        let point_mass_cqd = (rnea.is_none() && point_masses).then(|| {
+            let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
+            let zeros = vec![cx.zero(); n];
+            let mut st = rnea::inverse_dynamics(cx, low, kin, &qd, &zeros, false, "cq_");
+            for b in &extra.bodies {
+                // world position p(q), Jacobian columns dp/dq_k, velocity v = J qd,
+                // acceleration at qdd = 0: a = sum_k dv/dq_k qd_k = Jdot qd
+                let p = kin.world[b.frame].point(cx, &b.com);
+                let cols: Vec<Vec3> = low
+                    .q
+                    .iter()
+                    .map(|&s| [cx.diff(p[0], s), cx.diff(p[1], s), cx.diff(p[2], s)])
+                    .collect();
+                let v: Vec<Id> = (0..3)
+                    .map(|r| {
+                        let t: Vec<Id> = (0..n).map(|k| cx.mul(cols[k][r], qd[k])).collect();
+                        cx.sum(&t)
+                    })
+                    .collect();
+                let a: Vec<Id> = (0..3)
+                    .map(|r| {
+                        let t: Vec<Id> = low
+                            .q
+                            .iter()
+                            .zip(&qd)
+                            .map(|(&s, &w)| {
+                                let dv = cx.diff(v[r], s);
+                                cx.mul(dv, w)
+                            })
+                            .collect();
+                        cx.sum(&t)
+                    })
+                    .collect();
+                for (i, col) in cols.iter().enumerate() {
+                    let dot: Vec<Id> = (0..3).map(|r| cx.mul(col[r], a[r])).collect();
+                    let dot = cx.sum(&dot);
+                    let f = cx.mul(b.mass, dot);
+                    st.tau[i] = cx.add(st.tau[i], f);
+                }
+            }
+            st
         });
         let flat: Vec<Id> = d.iter().flatten().copied().collect();
         Dynamics {
@@ -351,6 +417,7 @@ impl Dynamics {
             coulomb,
             rotor,
             rnea,
+            point_mass_cqd,
             d_partials: OnceCell::new(),
             cqd_lagrangian: OnceCell::new(),
             d_chosen: OnceCell::new(),
@@ -682,7 +749,13 @@ impl Dynamics {
         };
         let Some(r) = &self.rnea else {
             let lag = lagrangian(cx);
-            return Chosen::only(cx, lag);
+            let Some(p) = &self.point_mass_cqd else {
+                return Chosen::only(cx, lag);
+            };
+            // D qdd + [rigid Newton-Euler C qd + point-mass J^T Jdot qd] + G + friction
+            let mut p = p.clone();
+            p.tau = self.inverse_dynamics_lagrangian(cx, low, &p.tau);
+            return Chosen::cheaper(cx, p, lag).named(POINT_MASS_NAME, DYNAMICS_NAMES.1);
         };
         let tau = (0..self.n)
             .map(|i| {
@@ -719,9 +792,10 @@ impl Dynamics {
             stages: vec![],
             tau: self.coriolis_vector_lagrangian(cx, low),
         };
-        match &self.rnea {
-            Some(r) => Chosen::cheaper(cx, r.cqd.clone(), lag),
-            None => Chosen::only(cx, lag),
+        match (&self.rnea, &self.point_mass_cqd) {
+            (Some(r), _) => Chosen::cheaper(cx, r.cqd.clone(), lag),
+            (None, Some(p)) => Chosen::cheaper(cx, p.clone(), lag).named(POINT_MASS_NAME, DYNAMICS_NAMES.1),
+            (None, None) => Chosen::only(cx, lag),
         }
     }
 
@@ -764,9 +838,16 @@ impl Dynamics {
             stages: vec![],
             tau: (0..self.n).map(|i| cx.add(c[i], self.gravity[i])).collect(),
         };
-        match &self.rnea {
-            Some(r) => Chosen::cheaper(cx, r.bias.clone(), lag),
-            None => Chosen::only(cx, lag),
+        match (&self.rnea, &self.point_mass_cqd) {
+            (Some(r), _) => Chosen::cheaper(cx, r.bias.clone(), lag),
+            (None, Some(p)) => {
+                let mut p = p.clone();
+                for (t, &g) in p.tau.iter_mut().zip(&self.gravity) {
+                    *t = cx.add(*t, g);
+                }
+                Chosen::cheaper(cx, p, lag).named(POINT_MASS_NAME, DYNAMICS_NAMES.1)
+            }
+            (None, None) => Chosen::only(cx, lag),
         }
     }
 

@@ -61,7 +61,69 @@ pub fn arc_length(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment) -> Id {
             cx.add(l0, dl)
         }
         SoftParametrisation::Delta { dl: None, .. } => l0,
+        SoftParametrisation::ConcentricTubes { length: Some(j), .. } => low.joint(*j),
+        SoftParametrisation::ConcentricTubes { length: None, .. } => l0,
     }
+}
+
+/// The curvature vector `(kappa_x, kappa_y)` (1/m) of a concentric-tube
+/// segment: the stiffness-weighted mean of the tubes' precurvatures, each
+/// rotated by its tube's angle, `kappa_x = sum k_i kappa_i cos th_i / sum k_i`,
+/// `kappa_y = sum k_i kappa_i sin th_i / sum k_i` (`k_i = E_i I_i`). It
+/// minimises the bending energy `1/2 sum k_i |kappa - kappa_i u(th_i)|^2` per
+/// unit length of tubes forced to one curvature; no torsion (a tube's angle
+/// is the same all along the segment). `None` for other parametrisations.
+pub fn tube_curvature(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment) -> Option<(Id, Id)> {
+    let SoftParametrisation::ConcentricTubes { tubes, .. } = &seg.parametrisation else {
+        return None;
+    };
+    Some(weighted_curvature(cx, low, tubes))
+}
+
+fn weighted_curvature(cx: &mut Ctx, low: &Lowering, tubes: &[model_dsl::Tube]) -> (Id, Id) {
+    let ks: Vec<Id> = tubes.iter().map(|t| low.expr(cx, &t.stiffness)).collect();
+    let total = cx.sum(&ks);
+    let (mut xs, mut ys) = (Vec::new(), Vec::new());
+    for (t, &k) in tubes.iter().zip(&ks) {
+        let kappa = low.expr(cx, &t.precurvature);
+        let th = low.joint(t.rotation);
+        let w = cx.div(k, total);
+        let wk = cx.mul(w, kappa);
+        let (c, sn) = (cx.cos(th), cx.sin(th));
+        xs.push(cx.mul(wk, c));
+        ys.push(cx.mul(wk, sn));
+    }
+    (cx.sum(&xs), cx.sum(&ys))
+}
+
+/// The elastic energy of a concentric-tube segment,
+/// `1/2 L sum k_i |kappa - kappa_i u(th_i)|^2` at the equilibrium curvature
+/// `kappa` of [`tube_curvature`]; by the envelope theorem its gradient in
+/// the tube angles is the torque that holds them.
+fn tube_energy(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment) -> Option<Id> {
+    let (bx, by) = tube_curvature(cx, low, seg)?;
+    let SoftParametrisation::ConcentricTubes { tubes, .. } = &seg.parametrisation else {
+        return None;
+    };
+    let big_l = arc_length(cx, low, seg);
+    let mut terms = Vec::new();
+    for t in tubes {
+        let k = low.expr(cx, &t.stiffness);
+        let kappa = low.expr(cx, &t.precurvature);
+        let th = low.joint(t.rotation);
+        let (c, sn) = (cx.cos(th), cx.sin(th));
+        let kc = cx.mul(kappa, c);
+        let ks = cx.mul(kappa, sn);
+        let ex = cx.sub(bx, kc);
+        let ey = cx.sub(by, ks);
+        let ex2 = cx.powi(ex, 2);
+        let ey2 = cx.powi(ey, 2);
+        let e2 = cx.add(ex2, ey2);
+        terms.push(cx.mul(k, e2));
+    }
+    let sum = cx.sum(&terms);
+    let half = cx.rat(1, 2);
+    Some(cx.product(&[half, big_l, sum]))
 }
 
 /// The bending state of a segment (or of its first `s` metres).
@@ -92,6 +154,22 @@ pub fn bend(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, s: Option<Id>) -> B
                 theta,
                 len,
                 phi_cs: Some((c, sn)),
+            }
+        }
+        SoftParametrisation::ConcentricTubes { tubes, .. } => {
+            let (bx, by) = weighted_curvature(cx, low, tubes);
+            let len = s.unwrap_or(big_l);
+            let x = cx.mul(bx, len);
+            let y = cx.mul(by, len);
+            let x2 = cx.powi(x, 2);
+            let y2 = cx.powi(y, 2);
+            let u = cx.add(x2, y2);
+            Bend {
+                x,
+                y,
+                theta: cx.sqrt(u),
+                len,
+                phi_cs: None,
             }
         }
         SoftParametrisation::Delta { dx, dy, radius, .. } => {
@@ -189,7 +267,7 @@ pub fn local_rates(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, local: &Pose
     let (h, s0) = h_and_s0(cx, b.theta);
     let phi_joint = match &seg.parametrisation {
         SoftParametrisation::KappaPhiL { phi, .. } => Some(low.joint(*phi)),
-        SoftParametrisation::Delta { .. } => None,
+        SoftParametrisation::Delta { .. } | SoftParametrisation::ConcentricTubes { .. } => None,
     };
     low.q
         .iter()
@@ -270,6 +348,93 @@ pub fn cable_length(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, c: &Cable) 
             cx.mul(f, cont)
         }
     }
+}
+
+/// The centreline length of pneumatic chamber `c` along its segment,
+/// `l_k = L - r (X cos beta + Y sin beta)` (the curve at distance `r` from
+/// the backbone at angle `beta` in the no-twist frames, like a continuous
+/// cable). The chamber's volume is `A l_k`, so pressure `P` does the work
+/// `P A l_k` and its generalized force is `P A dl_k/dq`.
+pub fn chamber_length(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, c: &model_dsl::Chamber) -> Id {
+    let b = bend(cx, low, seg, None);
+    let beta = low.expr(cx, &c.angle);
+    let r = low.expr(cx, &c.radius);
+    let (cb, sb) = (cx.cos(beta), cx.sin(beta));
+    let xc = cx.mul(b.x, cb);
+    let ys = cx.mul(b.y, sb);
+    let proj = cx.add(xc, ys);
+    let off = cx.mul(r, proj);
+    cx.sub(b.len, off)
+}
+
+/// The equilibrium configuration of a pressurised segment without gravity
+/// or external load, in the segment's own coordinates (`[kappa, phi]` or
+/// `[dx, dy]`, then the length coordinate when it has one), as functions of
+/// the chamber pressures `p` (Pa, one per chamber).
+///
+/// The energy `1/2 EI |b|^2 L + 1/2 k_e (L - L0)^2 - sum_k P_k A_k l_k` is
+/// stationary at the curvature vector `b = -sum_k P_k A_k r_k u(beta_k) / EI`
+/// (Euler-Bernoulli `kappa = M / EI` with `M = Psi P`, `Psi = A r`) and, when
+/// the length is a coordinate, `k_e (L - L0) = sum_k P_k A_k + 1/2 EI |b|^2`.
+/// For `kappa_phi_l`, `kappa = |b| >= 0` and `phi = atan2(b_y, b_x)`
+/// (`phi = 0` at zero pressure); for `delta`, `[dx, dy] = d L b`.
+pub fn pressure_equilibrium(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, p: &[Id]) -> Option<Vec<Id>> {
+    let ei = low.expr(cx, seg.bending_stiffness.as_ref()?);
+    let (mut mx, mut my, mut force) = (Vec::new(), Vec::new(), Vec::new());
+    for (c, &pk) in seg.chambers.iter().zip(p) {
+        let beta = low.expr(cx, &c.angle);
+        let r = low.expr(cx, &c.radius);
+        let a = low.expr(cx, &c.area);
+        let f = cx.mul(pk, a);
+        let m = cx.mul(f, r);
+        let (cb, sb) = (cx.cos(beta), cx.sin(beta));
+        mx.push(cx.mul(m, cb));
+        my.push(cx.mul(m, sb));
+        force.push(f);
+    }
+    let m1 = cx.int(-1);
+    let minus = cx.div(m1, ei);
+    let sx = cx.sum(&mx);
+    let sy = cx.sum(&my);
+    let bx = cx.mul(minus, sx);
+    let by = cx.mul(minus, sy);
+    let l0 = low.expr(cx, &seg.length);
+    let elongates = matches!(
+        seg.parametrisation,
+        SoftParametrisation::KappaPhiL { length: Some(_), .. } | SoftParametrisation::Delta { dl: Some(_), .. }
+    );
+    let (big_l, stretch) = if elongates {
+        let ke = low.expr(cx, seg.elongation_stiffness.as_ref()?);
+        let bx2 = cx.powi(bx, 2);
+        let by2 = cx.powi(by, 2);
+        let b2 = cx.add(bx2, by2);
+        let half = cx.rat(1, 2);
+        let bend_term = cx.product(&[half, ei, b2]);
+        let fsum = cx.sum(&force);
+        let num = cx.add(fsum, bend_term);
+        let dl = cx.div(num, ke);
+        (cx.add(l0, dl), Some(dl))
+    } else {
+        (l0, None)
+    };
+    Some(match &seg.parametrisation {
+        SoftParametrisation::KappaPhiL { .. } => {
+            let bx2 = cx.powi(bx, 2);
+            let by2 = cx.powi(by, 2);
+            let b2 = cx.add(bx2, by2);
+            let mut out = vec![cx.sqrt(b2), cx.atan2(by, bx)];
+            out.extend(stretch.map(|_| big_l));
+            out
+        }
+        SoftParametrisation::Delta { radius, .. } => {
+            let d = low.expr(cx, radius);
+            let dlen = cx.mul(d, big_l);
+            let mut out = vec![cx.mul(dlen, bx), cx.mul(dlen, by)];
+            out.extend(stretch);
+            out
+        }
+        SoftParametrisation::ConcentricTubes { .. } => return None,
+    })
 }
 
 /// The centroid of the backbone arc in the segment's base frame,
@@ -398,6 +563,8 @@ pub fn extra_dynamics(
                     let k2 = cx.powi(k, 2);
                     cx.mul(k2, big_l)
                 }
+                // the loader rejects a segment-level stiffness here: tubes carry their own
+                SoftParametrisation::ConcentricTubes { .. } => cx.zero(),
                 SoftParametrisation::Delta { dx, dy, radius, .. } => {
                     let (x, y) = (low.joint(*dx), low.joint(*dy));
                     let d = low.expr(cx, radius);
@@ -411,6 +578,9 @@ pub fn extra_dynamics(
             };
             extra.potential.push(cx.product(&[half, kb, k2l]));
         }
+        if let Some(v) = tube_energy(cx, low, seg) {
+            extra.potential.push(v);
+        }
         if let Some(ke) = &seg.elongation_stiffness {
             let ke = low.expr(cx, ke);
             let l0 = low.expr(cx, &seg.length);
@@ -423,6 +593,7 @@ pub fn extra_dynamics(
             let coords: Vec<Option<model_dsl::JointId>> = match &seg.parametrisation {
                 SoftParametrisation::KappaPhiL { kappa, length, .. } => vec![Some(*kappa), *length],
                 SoftParametrisation::Delta { dx, dy, dl, .. } => vec![Some(*dx), Some(*dy), *dl],
+                SoftParametrisation::ConcentricTubes { length, .. } => vec![*length],
             };
             for j in coords.into_iter().flatten() {
                 if let Some(k) = coord(j) {

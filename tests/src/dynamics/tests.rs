@@ -326,6 +326,7 @@ fn errors_are_reported() {
             lumping: MassLumping::ChordMidpoint,
             youngs_modulus: None,
             second_moment: None,
+            chambers: Vec::new(),
         }),
         None,
     );

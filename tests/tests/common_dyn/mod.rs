@@ -66,6 +66,7 @@ pub fn all() -> Vec<Dyn> {
         kernels!(puma560),
         kernels!(seed001_pcc_rigid),
         kernels!(soft_hybrid_finger),
+        kernels!(soft_pneumatic_finger),
     ]
 }
 
@@ -165,6 +166,7 @@ pub fn friction(m: &Model) -> (DVector<f64>, DVector<f64>) {
             let coords = match &seg.parametrisation {
                 SoftParametrisation::KappaPhiL { kappa, length, .. } => vec![Some(*kappa), *length],
                 SoftParametrisation::Delta { dx, dy, dl, .. } => vec![Some(*dx), Some(*dy), *dl],
+                SoftParametrisation::ConcentricTubes { length, .. } => vec![*length],
             };
             for j in coords.into_iter().flatten() {
                 if let Some(k) = ind.iter().position(|&i| i == j) {
