@@ -2,9 +2,12 @@
 //! Newton-Euler pass (`mechanics::rnea`) and the Lagrangian terms
 //! `D qdd + C qd + G` (mass matrix from COM Jacobians, C qd from dD/dq).
 //! They share only the frame transforms and joint motions; each is
-//! evaluated through its own staged program at random states of every rigid
-//! model in `models/`. (Both are also checked against the independent
-//! nalgebra RNEA in `tests/tests/symbolic_vs_reference.rs`.)
+//! evaluated through its own staged program at random states of every model
+//! with inertial data in `models/`, soft ones included (their lumped masses
+//! ride on virtual frames in Newton-Euler and enter the Lagrangian terms
+//! through their COM Jacobians). (Both are also checked against independent
+//! nalgebra references in `tests/tests/symbolic_vs_reference.rs` and
+//! `tests/tests/soft_dynamics.rs`.)
 
 use codegen::emit::kernel::{Kernel, Shape, Stage};
 use codegen::mechanics::dynamics::Dynamics;
@@ -40,7 +43,7 @@ fn staged(stages: &[Stage], exprs: &[Id]) -> Kernel {
 }
 
 #[test]
-fn newton_euler_equals_lagrange_on_every_rigid_model() {
+fn newton_euler_equals_lagrange_on_every_model_with_mass() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");
     let mut files: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
@@ -56,10 +59,11 @@ fn newton_euler_equals_lagrange_on_every_rigid_model() {
         let Ok(kin) = Kinematics::derive(&mut cx, &low) else {
             continue;
         };
-        if !model.frames.iter().any(|f| f.inertia.is_some()) {
+        let extra = codegen::mechanics::soft::extra_dynamics(&mut cx, &low, &kin);
+        if !model.frames.iter().any(|f| f.inertia.is_some()) && extra.bodies.is_empty() {
             continue;
         }
-        let dy = Dynamics::derive(&mut cx, &low, &kin);
+        let dy = Dynamics::derive_with(&mut cx, &low, &kin, &extra);
         let Some(ne) = &dy.rnea else {
             continue;
         };
@@ -75,7 +79,9 @@ fn newton_euler_equals_lagrange_on_every_rigid_model() {
             ne_tau.push(cx.sum(&[ne.tau.tau[i], r, f]));
         }
         let lag_bias: Vec<Id> = (0..n).map(|i| cx.add(cqd[i], dy.gravity[i])).collect();
+        let d_lag: Vec<Id> = dy.d.iter().flatten().copied().collect();
         let pairs = [
+            ("D", staged(&ne.d.stages, &ne.d.tau), staged(&[], &d_lag)),
             ("tau", staged(&ne.tau.stages, &ne_tau), staged(&[], &lag_tau)),
             ("C qd", staged(&ne.cqd.stages, &ne.cqd.tau), staged(&[], &cqd)),
             (
@@ -97,7 +103,7 @@ fn newton_euler_equals_lagrange_on_every_rigid_model() {
             for (what, a, b) in &pairs {
                 let (x, y) = (a.eval(&cx, &env), b.eval(&cx, &env));
                 let scale = y.iter().fold(1.0f64, |m, v| m.max(v.abs()));
-                for i in 0..n {
+                for i in 0..x.len() {
                     assert!(
                         (x[i] - y[i]).abs() <= 1e-10 * scale,
                         "{}: {what}[{i}] Newton-Euler {} vs Lagrange {}",
@@ -110,5 +116,5 @@ fn newton_euler_equals_lagrange_on_every_rigid_model() {
         }
         compared += 1;
     }
-    assert!(compared >= 5, "only {compared} rigid models compared");
+    assert!(compared >= 9, "only {compared} models compared");
 }

@@ -638,7 +638,7 @@ pub mod f64 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
-    /// Computed from the Lagrangian terms.
+    /// Computed from the Lagrangian terms (1536 ops for this part; symbolic recursive Newton-Euler passes would take 2419).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     /// Operation count (after CSE): 325 adds, 1194 muls, 0 divs, 0 trig, 1 sqrt (1552 total).
     #[inline]
@@ -1003,7 +1003,7 @@ pub mod f64 {
     /// Gravity vector `G(q) = dV/dq`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
-    /// Computed from the Lagrangian terms.
+    /// Computed from the Lagrangian terms (110 ops for this part; symbolic recursive Newton-Euler passes would take 568).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     /// Operation count (after CSE): 22 adds, 74 muls, 3 divs, 0 trig, 1 sqrt (120 total).
     #[inline]
@@ -1057,9 +1057,9 @@ pub mod f64 {
     /// Coriolis and centrifugal torques `C(q, qd) qd`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
-    /// Computed by a Newton-Euler pass over the rigid bodies plus `sum m J^T (Jdot qd)` over the lumped point masses (6206 ops for this part; the Lagrangian terms would take 6926).
+    /// Computed by symbolic recursive Newton-Euler passes (5675 ops for this part; the Lagrangian terms would take 6926).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
-    /// Operation count (after CSE): 1068 adds, 5111 muls, 0 divs, 2 trig, 1 sqrt (6230 total).
+    /// Operation count (after CSE): 939 adds, 4711 muls, 0 divs, 0 trig, 1 sqrt (5699 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -1067,7 +1067,7 @@ pub mod f64 {
         clippy::unreadable_literal
     )]
     pub fn coriolis_vector(q: &[f64; 4usize], qd: &[f64; 4usize]) -> [f64; 4usize] {
-        let [q1, dx, dy, dl] = *q;
+        let [_, dx, dy, dl] = *q;
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         let cq_knuckle_vz = -0.03 * q1_d;
         let cq_knuckle_dvx = -0.03 * q1_d * q1_d - q1_d * cq_knuckle_vz;
@@ -1128,8 +1128,7 @@ pub mod f64 {
             - 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d
             - 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d
             - 7812.5 * dx * s2_t07 * dy_d;
-        let cq_soft_vx = s2_t00 * s2_t08 * q1_d - 125.0 * dx * s2_t08 * cq_knuckle_vz
-            + 62.5 * s2_t00 * s2_t07 * dx_d
+        let cq_soft_vx = s2_t00 * s2_t08 * q1_d + 62.5 * s2_t00 * s2_t07 * dx_d
             - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d
             - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d
             + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d
@@ -1141,9 +1140,9 @@ pub mod f64 {
             + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d
             + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d
             + 62.5 * dx * s2_t07 * dl_d - 488281.25 * s2_t11 * s2_t12 * dl_d
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d - 125.0 * dx * s2_t14 * dl_d;
+            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d - 125.0 * dx * s2_t14 * dl_d
+            - 125.0 * dx * s2_t08 * cq_knuckle_vz;
         let cq_soft_vy = 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d
-            - 125.0 * dy * s2_t08 * cq_knuckle_vz
             - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d
             - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d
             + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d
@@ -1155,12 +1154,11 @@ pub mod f64 {
             + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d
             + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d
             + 62.5 * dy * s2_t07 * dl_d - 488281.25 * dy * s2_t01 * s2_t12 * dl_d
-            - 488281.25 * s2_t12 * s2_t16 * dl_d - 125.0 * dy * s2_t14 * dl_d;
-        let cq_soft_vz = cq_knuckle_vz - 62.5 * dx * s2_t00 * s2_t07 * q1_d
-            + 125.0 * dx * s2_t00 * s2_t14 * q1_d
-            - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_vz
+            - 488281.25 * s2_t12 * s2_t16 * dl_d - 125.0 * dy * s2_t14 * dl_d
+            - 125.0 * dy * s2_t08 * cq_knuckle_vz;
+        let cq_soft_vz = 125.0 * dx * s2_t00 * s2_t14 * q1_d
+            - 62.5 * dx * s2_t00 * s2_t07 * q1_d
             + 488281.25 * s2_t00 * s2_t11 * s2_t12 * q1_d
-            - 7812.5 * s2_t02 * s2_t07 * cq_knuckle_vz
             + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * q1_d
             - 15625.0 * dx * s2_t00 * s2_t10 * dx_d
             + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d
@@ -1173,7 +1171,9 @@ pub mod f64 {
             + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d
             - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d
             + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d + s2_t08 * dl_d;
+            + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d + s2_t08 * dl_d
+            + cq_knuckle_vz - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_vz
+            - 7812.5 * s2_t02 * s2_t07 * cq_knuckle_vz;
         let s3_t00 = dx * dx * dx * dx * dx;
         let s3_t01 = dy * dy * dy * dy * dy;
         let s3_t02 = sphj2(s2_t04);
@@ -1461,32 +1461,30 @@ pub mod f64 {
             - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_wy
             + 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * cq_soft_wy
             - 1953125.0 * dx * dy * s2_t10 * dx_d * cq_soft_wy;
-        let cq_soft_dvx = cq_knuckle_dvx - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_dvx
-            + dx_d
-                * (1907348632.8125 * s2_t00 * s2_t11 * dx_d * s3_t04
-                    + 1907348632.8125 * s2_t00 * s2_t06 * s2_t11 * dx_d * s3_t03
-                    - 976562.5 * dx * s2_t00 * s2_t12 * dx_d
-                    - 14901161193847.656 * s2_t00 * s3_t00 * s2_t13 * dx_d * s3_t03
-                    - 44703483581542.97 * s2_t00 * s2_t07 * s3_t00 * dx_d * s3_t04
-                    + 7629394531.25 * dx * s2_t00 * s2_t02 * s2_t09 * s2_t13 * dx_d
-                    + s3_t06 + s3_t07 + 3906250.0 * dx * s2_t00 * s2_t08 * s2_t10 * dx_d
-                    - 30517578125.0 * s2_t00 * s2_t11 * dx_d * s3_t05
-                    - 30517578125.0 * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t02
-                    - 1464843.75 * dx * s2_t00 * s2_t06 * s2_t09 * dx_d
-                    + 22888183593.75 * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d
-                    - 488281.25 * dy * s2_t00 * s2_t06 * s2_t09 * dy_d
-                    + 1907348632.8125 * dy * s2_t00 * s2_t01 * dy_d * s3_t04
-                    + 1907348632.8125 * dy * s2_t00 * s2_t01 * s2_t06 * dy_d * s3_t03
-                    - 14901161193847.656 * dy * s2_t00 * s2_t13 * s2_t15 * dy_d * s3_t03
-                    - 44703483581542.97 * dy * s2_t00 * s2_t07 * s2_t15 * dy_d * s3_t04
-                    + s3_t08 + s3_t09
-                    - 30517578125.0 * dy * s2_t00 * s2_t01 * dy_d * s3_t05
-                    - 30517578125.0 * dy * s2_t00 * s2_t01 * s2_t08 * dy_d * s3_t02
-                    + 15258789062.5 * dy * s2_t00 * s2_t01 * s2_t09 * s2_t13 * dy_d
-                    + s3_t10 - 488281.25 * s2_t01 * s2_t06 * s2_t09 * dl_d
-                    - 488281.25 * s2_t01 * s2_t12 * dl_d
-                    + 3814697265.625 * s2_t09 * s2_t13 * s2_t15 * dl_d + s3_t11
-                    + 1953125.0 * s2_t01 * s2_t08 * s2_t10 * dl_d) + dy_d * s3_t12
+        let cq_soft_dvx = dx_d
+            * (1907348632.8125 * s2_t00 * s2_t11 * dx_d * s3_t04
+                + 1907348632.8125 * s2_t00 * s2_t06 * s2_t11 * dx_d * s3_t03
+                - 976562.5 * dx * s2_t00 * s2_t12 * dx_d
+                - 14901161193847.656 * s2_t00 * s3_t00 * s2_t13 * dx_d * s3_t03
+                - 44703483581542.97 * s2_t00 * s2_t07 * s3_t00 * dx_d * s3_t04
+                + 7629394531.25 * dx * s2_t00 * s2_t02 * s2_t09 * s2_t13 * dx_d + s3_t06
+                + s3_t07 + 3906250.0 * dx * s2_t00 * s2_t08 * s2_t10 * dx_d
+                - 30517578125.0 * s2_t00 * s2_t11 * dx_d * s3_t05
+                - 30517578125.0 * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t02
+                - 1464843.75 * dx * s2_t00 * s2_t06 * s2_t09 * dx_d
+                + 22888183593.75 * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d
+                - 488281.25 * dy * s2_t00 * s2_t06 * s2_t09 * dy_d
+                + 1907348632.8125 * dy * s2_t00 * s2_t01 * dy_d * s3_t04
+                + 1907348632.8125 * dy * s2_t00 * s2_t01 * s2_t06 * dy_d * s3_t03
+                - 14901161193847.656 * dy * s2_t00 * s2_t13 * s2_t15 * dy_d * s3_t03
+                - 44703483581542.97 * dy * s2_t00 * s2_t07 * s2_t15 * dy_d * s3_t04
+                + s3_t08 + s3_t09 - 30517578125.0 * dy * s2_t00 * s2_t01 * dy_d * s3_t05
+                - 30517578125.0 * dy * s2_t00 * s2_t01 * s2_t08 * dy_d * s3_t02
+                + 15258789062.5 * dy * s2_t00 * s2_t01 * s2_t09 * s2_t13 * dy_d + s3_t10
+                - 488281.25 * s2_t01 * s2_t06 * s2_t09 * dl_d
+                - 488281.25 * s2_t01 * s2_t12 * dl_d
+                + 3814697265.625 * s2_t09 * s2_t13 * s2_t15 * dl_d + s3_t11
+                + 1953125.0 * s2_t01 * s2_t08 * s2_t10 * dl_d) + dy_d * s3_t12
             + 62.5 * s2_t07 * dx_d * dl_d
             - 488281.25 * s2_t01 * s2_t06 * s2_t09 * dx_d * dl_d
             - 488281.25 * s2_t02 * s2_t12 * dx_d * dl_d
@@ -1499,7 +1497,8 @@ pub mod f64 {
             - 976562.5 * dx * dy * s2_t12 * dy_d * dl_d
             + 7629394531.25 * dy * s2_t09 * s2_t11 * s2_t13 * dy_d * dl_d
             + 7629394531.25 * dx * s2_t09 * s2_t13 * s2_t16 * dy_d * dl_d
-            + 3906250.0 * dx * dy * s2_t08 * s2_t10 * dy_d * dl_d
+            + 3906250.0 * dx * dy * s2_t08 * s2_t10 * dy_d * dl_d + cq_knuckle_dvx
+            - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_dvx
             - 15625.0 * dx * s2_t00 * s2_t10 * dx_d * cq_soft_wy
             + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * cq_soft_wy
             - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d
@@ -1557,7 +1556,7 @@ pub mod f64 {
             - 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d * cq_soft_vz
             + 1953125.0 * s2_t01 * s2_t10 * dx_d * cq_soft_vz
             - 125.0 * s2_t08 * dx_d * cq_soft_vz;
-        let cq_soft_dvy = dx_d * s3_t12 - 7812.5 * dx * dy * s2_t07 * cq_knuckle_dvx
+        let cq_soft_dvy = dx_d * s3_t12
             + dy_d
                 * (s3_t06 + s3_t07 + s3_t08 + s3_t09 + s3_t10 + s3_t11
                     - 488281.25 * dx * s2_t00 * s2_t06 * s2_t09 * dx_d
@@ -1595,6 +1594,7 @@ pub mod f64 {
             + 7629394531.25 * s2_t09 * s2_t13 * s2_t17 * dy_d * dl_d
             - 1464843.75 * s2_t02 * s2_t12 * dy_d * dl_d
             + 3906250.0 * s2_t02 * s2_t08 * s2_t10 * dy_d * dl_d
+            - 7812.5 * dx * dy * s2_t07 * cq_knuckle_dvx
             + 62.5 * s2_t00 * s2_t07 * dx_d * cq_soft_wz
             - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_wz
             - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * cq_soft_wz
@@ -1650,40 +1650,36 @@ pub mod f64 {
             - 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_vx
             - 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_vx
             - 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_vx;
-        let cq_soft_dvz = 125.0 * dx * s2_t08 * cq_knuckle_dvx
-            + dx_d
-                * (244140625.0 * s2_t00 * s2_t01 * dx_d * s3_t02
-                    - 15625.0 * s2_t00 * s2_t10 * dx_d
-                    + 7812.5 * s2_t00 * s2_t07 * s2_t08 * dx_d
-                    + 238418579101.5625 * s2_t00 * s2_t08 * s2_t15 * dx_d * s3_t04
-                    + 238418579101.5625 * s2_t00 * s2_t06 * s2_t08 * s2_t15 * dx_d
-                        * s3_t03
-                    - 61035156.25 * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                    + 238418579101.5625 * s2_t00 * s2_t01 * s2_t02 * s2_t08 * dx_d
-                        * s3_t04
-                    + 238418579101.5625 * s2_t00 * s2_t01 * s2_t02 * s2_t06 * s2_t08
-                        * dx_d * s3_t03
-                    - 1907348632812.5 * s2_t00 * s2_t07 * s2_t15 * dx_d * s3_t02
-                    + 122070312.5 * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d
-                    - 1907348632812.5 * s2_t00 * s2_t01 * s2_t02 * s2_t07 * dx_d * s3_t02
-                    - 244140625.0 * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                    + 244140625.0 * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dx_d
-                    + 244140625.0 * dx * dy * s2_t00 * dy_d * s3_t02
-                    + 238418579101.5625 * dy * s2_t00 * s2_t08 * s2_t11 * dy_d * s3_t04
-                    + 238418579101.5625 * dy * s2_t00 * s2_t06 * s2_t08 * s2_t11 * dy_d
-                        * s3_t03
-                    + 238418579101.5625 * dx * s2_t00 * s2_t08 * s2_t16 * dy_d * s3_t04
-                    + 238418579101.5625 * dx * s2_t00 * s2_t06 * s2_t08 * s2_t16 * dy_d
-                        * s3_t03
-                    - 1907348632812.5 * dy * s2_t00 * s2_t07 * s2_t11 * dy_d * s3_t02
-                    - 1907348632812.5 * dx * s2_t00 * s2_t07 * s2_t16 * dy_d * s3_t02
-                    - 183105468.75 * dx * dy * s2_t00 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                    + 122070312.5 * dx * dy * s2_t00 * s2_t07 * s2_t10 * dy_d
-                    - 15625.0 * dx * s2_t10 * dl_d + 7812.5 * dx * s2_t07 * s2_t08 * dl_d
-                    - 61035156.25 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dl_d
-                    - 61035156.25 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dl_d
-                    + 122070312.5 * s2_t07 * s2_t10 * s2_t11 * dl_d
-                    + 122070312.5 * dx * s2_t02 * s2_t07 * s2_t10 * dl_d)
+        let cq_soft_dvz = dx_d
+            * (244140625.0 * s2_t00 * s2_t01 * dx_d * s3_t02
+                - 15625.0 * s2_t00 * s2_t10 * dx_d
+                + 7812.5 * s2_t00 * s2_t07 * s2_t08 * dx_d
+                + 238418579101.5625 * s2_t00 * s2_t08 * s2_t15 * dx_d * s3_t04
+                + 238418579101.5625 * s2_t00 * s2_t06 * s2_t08 * s2_t15 * dx_d * s3_t03
+                - 61035156.25 * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
+                + 238418579101.5625 * s2_t00 * s2_t01 * s2_t02 * s2_t08 * dx_d * s3_t04
+                + 238418579101.5625 * s2_t00 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * dx_d
+                    * s3_t03 - 1907348632812.5 * s2_t00 * s2_t07 * s2_t15 * dx_d * s3_t02
+                + 122070312.5 * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d
+                - 1907348632812.5 * s2_t00 * s2_t01 * s2_t02 * s2_t07 * dx_d * s3_t02
+                - 244140625.0 * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dx_d
+                + 244140625.0 * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dx_d
+                + 244140625.0 * dx * dy * s2_t00 * dy_d * s3_t02
+                + 238418579101.5625 * dy * s2_t00 * s2_t08 * s2_t11 * dy_d * s3_t04
+                + 238418579101.5625 * dy * s2_t00 * s2_t06 * s2_t08 * s2_t11 * dy_d
+                    * s3_t03
+                + 238418579101.5625 * dx * s2_t00 * s2_t08 * s2_t16 * dy_d * s3_t04
+                + 238418579101.5625 * dx * s2_t00 * s2_t06 * s2_t08 * s2_t16 * dy_d
+                    * s3_t03
+                - 1907348632812.5 * dy * s2_t00 * s2_t07 * s2_t11 * dy_d * s3_t02
+                - 1907348632812.5 * dx * s2_t00 * s2_t07 * s2_t16 * dy_d * s3_t02
+                - 183105468.75 * dx * dy * s2_t00 * s2_t06 * s2_t08 * s2_t09 * dy_d
+                + 122070312.5 * dx * dy * s2_t00 * s2_t07 * s2_t10 * dy_d
+                - 15625.0 * dx * s2_t10 * dl_d + 7812.5 * dx * s2_t07 * s2_t08 * dl_d
+                - 61035156.25 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dl_d
+                - 61035156.25 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dl_d
+                + 122070312.5 * s2_t07 * s2_t10 * s2_t11 * dl_d
+                + 122070312.5 * dx * s2_t02 * s2_t07 * s2_t10 * dl_d)
             + dy_d
                 * (244140625.0 * dx * dy * s2_t00 * dx_d * s3_t02
                     + 238418579101.5625 * dy * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t04
@@ -1718,6 +1714,7 @@ pub mod f64 {
                     + 122070312.5 * dy * s2_t01 * s2_t07 * s2_t10 * dl_d
                     + 122070312.5 * s2_t07 * s2_t10 * s2_t16 * dl_d)
             - 15625.0 * dx * s2_t10 * dx_d * dl_d - 15625.0 * dy * s2_t10 * dy_d * dl_d
+            + 125.0 * dx * s2_t08 * cq_knuckle_dvx
             - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d * cq_soft_wx
             - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * cq_soft_wx
             + 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d * cq_soft_wx
@@ -1779,6 +1776,191 @@ pub mod f64 {
         let cq_tip_vy = cq_soft_vy - 0.015 * cq_soft_wx;
         let cq_tip_dvx = cq_soft_dvx + 0.015 * cq_soft_dwy;
         let cq_tip_dvy = cq_soft_dvy - 0.015 * cq_soft_dwx;
+        let s6_t0 = 14.087708172407288 * s2_t03;
+        let s6_t1 = 7.043854086203644 * s2_t03;
+        let s6_t2 = sphj0(s6_t1);
+        let s6_t3 = s6_t2 * s6_t2;
+        let s6_t4 = sphj0(s6_t0);
+        let s6_t5 = sphj1(s6_t1);
+        let s6_t6 = sphj1(s6_t0);
+        let cq_knuckle_m1_vx = 0.1127016653792583 * s2_t00 * s6_t4 * q1_d
+            + 0.7938540862036443 * s2_t00 * s6_t3 * dx_d
+            - 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * dx_d
+            - 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dy_d
+            + 0.7938540862036443 * dx * s6_t3 * dl_d;
+        let cq_knuckle_m1_vz = 0.1127016653792583 * s6_t4 * dl_d
+            - 0.7938540862036443 * dx * s2_t00 * s6_t3 * q1_d
+            - 22.36716939582 * dx * s2_t00 * s6_t6 * dx_d
+            - 22.36716939582 * dy * s2_t00 * s6_t6 * dy_d + cq_knuckle_vz;
+        let s7_t0 = s6_t5 * s6_t5;
+        let s7_t1 = sphj2(s6_t1);
+        let s7_t2 = sphj2(s6_t0);
+        let s7_t3 = dx_d * dx_d;
+        let s7_t4 = dy_d * dy_d;
+        let cq_knuckle_m1_dvx = 3908.517709228959 * s2_t00 * s2_t11 * s7_t0 * s7_t3
+            + 3908.517709228959 * s2_t00 * s2_t11 * s6_t2 * s7_t1 * s7_t3
+            - 236.32661631833366 * dx * s2_t00 * s6_t2 * s6_t5 * s7_t3
+            - 78.77553877277789 * dx * s2_t00 * s6_t2 * s6_t5 * s7_t4
+            + 3908.517709228959 * dx * s2_t00 * s2_t02 * s7_t0 * s7_t4
+            + 3908.517709228959 * dx * s2_t00 * s2_t02 * s6_t2 * s7_t1 * s7_t4
+            - 157.55107754555578 * dy * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
+            + 7817.035418457918 * dy * s2_t00 * s2_t01 * s7_t0 * dx_d * dy_d
+            + 7817.035418457918 * dy * s2_t00 * s2_t01 * s6_t2 * dx_d * dy_d * s7_t1
+            + 1.5877081724072886 * s6_t3 * dx_d * dl_d
+            - 157.55107754555578 * s2_t01 * s6_t2 * s6_t5 * dx_d * dl_d
+            - 157.55107754555578 * dx * dy * s6_t2 * s6_t5 * dy_d * dl_d
+            - 22.36716939582 * dx * s2_t00 * s6_t6 * q1_d * dx_d
+            - 22.36716939582 * dy * s2_t00 * s6_t6 * q1_d * dy_d
+            + 0.1127016653792583 * s6_t4 * q1_d * dl_d + cq_knuckle_dvx;
+        let cq_knuckle_m1_dvy = 3908.517709228959 * dy * s2_t00 * s2_t01 * s7_t0 * s7_t3
+            - 78.77553877277789 * dy * s2_t00 * s6_t2 * s6_t5 * s7_t3
+            + 3908.517709228959 * dy * s2_t00 * s2_t01 * s6_t2 * s7_t1 * s7_t3
+            + 3908.517709228959 * s2_t00 * s2_t16 * s7_t0 * s7_t4
+            + 3908.517709228959 * s2_t00 * s2_t16 * s6_t2 * s7_t1 * s7_t4
+            - 236.32661631833366 * dy * s2_t00 * s6_t2 * s6_t5 * s7_t4
+            - 157.55107754555578 * dx * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
+            + 7817.035418457918 * dx * s2_t00 * s2_t02 * s7_t0 * dx_d * dy_d
+            + 7817.035418457918 * dx * s2_t00 * s2_t02 * s6_t2 * dx_d * dy_d * s7_t1
+            - 157.55107754555578 * dx * dy * s6_t2 * s6_t5 * dx_d * dl_d
+            + 1.5877081724072886 * s6_t3 * dy_d * dl_d
+            - 157.55107754555578 * s2_t02 * s6_t2 * s6_t5 * dy_d * dl_d;
+        let cq_knuckle_m1_dvz = 4439.067205420201 * s2_t00 * s2_t01 * s7_t2 * s7_t3
+            - 22.36716939582 * s2_t00 * s6_t6 * s7_t3
+            - 22.36716939582 * s2_t00 * s6_t6 * s7_t4
+            + 4439.067205420201 * s2_t00 * s2_t02 * s7_t2 * s7_t4
+            + 8878.134410840403 * dx * dy * s2_t00 * dx_d * dy_d * s7_t2
+            - 44.73433879164 * dx * s6_t6 * dx_d * dl_d
+            - 44.73433879164 * dy * s6_t6 * dy_d * dl_d
+            - 0.7938540862036443 * dx * s6_t3 * q1_d * dl_d
+            + 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * q1_d * dy_d
+            + 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * q1_d * dx_d
+            - 0.7938540862036443 * s2_t00 * s6_t3 * q1_d * dx_d;
+        let s8_t0 = 62.5 * s2_t03;
+        let s8_t1 = 31.25 * s2_t03;
+        let s8_t2 = sphj0(s8_t1);
+        let s8_t3 = s8_t2 * s8_t2;
+        let s8_t4 = sphj0(s8_t0);
+        let s8_t5 = sphj1(s8_t1);
+        let s8_t6 = sphj1(s8_t0);
+        let cq_knuckle_m2_vx = 0.5 * s2_t00 * s8_t4 * q1_d
+            + 15.625 * s2_t00 * s8_t3 * dx_d
+            - 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * dx_d
+            - 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dy_d
+            + 15.625 * dx * s8_t3 * dl_d;
+        let cq_knuckle_m2_vz = 0.5 * s8_t4 * dl_d - 15.625 * dx * s2_t00 * s8_t3 * q1_d
+            - 1953.125 * dx * s2_t00 * s8_t6 * dx_d
+            - 1953.125 * dy * s2_t00 * s8_t6 * dy_d + cq_knuckle_vz;
+        let s9_t0 = s8_t5 * s8_t5;
+        let s9_t1 = sphj2(s8_t1);
+        let s9_t2 = sphj2(s8_t0);
+        let cq_knuckle_m2_dvx = 29802322.387695313 * s2_t00 * s2_t11 * s9_t0 * s7_t3
+            + 29802322.387695313 * s2_t00 * s2_t11 * s8_t2 * s9_t1 * s7_t3
+            - 91552.734375 * dx * s2_t00 * s8_t2 * s8_t5 * s7_t3
+            - 30517.578125 * dx * s2_t00 * s8_t2 * s8_t5 * s7_t4
+            + 29802322.387695313 * dx * s2_t00 * s2_t02 * s9_t0 * s7_t4
+            + 29802322.387695313 * dx * s2_t00 * s2_t02 * s8_t2 * s9_t1 * s7_t4
+            - 61035.15625 * dy * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
+            + 59604644.775390625 * dy * s2_t00 * s2_t01 * s9_t0 * dx_d * dy_d
+            + 59604644.775390625 * dy * s2_t00 * s2_t01 * s8_t2 * dx_d * dy_d * s9_t1
+            + 31.25 * s8_t3 * dx_d * dl_d
+            - 61035.15625 * s2_t01 * s8_t2 * s8_t5 * dx_d * dl_d
+            - 61035.15625 * dx * dy * s8_t2 * s8_t5 * dy_d * dl_d
+            - 1953.125 * dx * s2_t00 * s8_t6 * q1_d * dx_d
+            - 1953.125 * dy * s2_t00 * s8_t6 * q1_d * dy_d + 0.5 * s8_t4 * q1_d * dl_d
+            + cq_knuckle_dvx;
+        let cq_knuckle_m2_dvy = 29802322.387695313 * dy * s2_t00 * s2_t01 * s9_t0 * s7_t3
+            - 30517.578125 * dy * s2_t00 * s8_t2 * s8_t5 * s7_t3
+            + 29802322.387695313 * dy * s2_t00 * s2_t01 * s8_t2 * s9_t1 * s7_t3
+            + 29802322.387695313 * s2_t00 * s2_t16 * s9_t0 * s7_t4
+            + 29802322.387695313 * s2_t00 * s2_t16 * s8_t2 * s9_t1 * s7_t4
+            - 91552.734375 * dy * s2_t00 * s8_t2 * s8_t5 * s7_t4
+            - 61035.15625 * dx * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
+            + 59604644.775390625 * dx * s2_t00 * s2_t02 * s9_t0 * dx_d * dy_d
+            + 59604644.775390625 * dx * s2_t00 * s2_t02 * s8_t2 * dx_d * dy_d * s9_t1
+            - 61035.15625 * dx * dy * s8_t2 * s8_t5 * dx_d * dl_d
+            + 31.25 * s8_t3 * dy_d * dl_d
+            - 61035.15625 * s2_t02 * s8_t2 * s8_t5 * dy_d * dl_d;
+        let cq_knuckle_m2_dvz = 7629394.53125 * s2_t00 * s2_t01 * s9_t2 * s7_t3
+            - 1953.125 * s2_t00 * s8_t6 * s7_t3 - 1953.125 * s2_t00 * s8_t6 * s7_t4
+            + 7629394.53125 * s2_t00 * s2_t02 * s9_t2 * s7_t4
+            + 15258789.0625 * dx * dy * s2_t00 * dx_d * dy_d * s9_t2
+            - 3906.25 * dx * s8_t6 * dx_d * dl_d - 3906.25 * dy * s8_t6 * dy_d * dl_d
+            - 15.625 * dx * s8_t3 * q1_d * dl_d
+            + 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * q1_d * dy_d
+            + 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * q1_d * dx_d
+            - 15.625 * s2_t00 * s8_t3 * q1_d * dx_d;
+        let s10_t0 = 110.91229182759271 * s2_t03;
+        let s10_t1 = 55.456145913796355 * s2_t03;
+        let s10_t2 = sphj0(s10_t1);
+        let s10_t3 = s10_t2 * s10_t2;
+        let s10_t4 = sphj0(s10_t0);
+        let s10_t5 = sphj1(s10_t1);
+        let s10_t6 = sphj1(s10_t0);
+        let cq_knuckle_m3_vx = 0.8872983346207417 * s2_t00 * s10_t4 * q1_d
+            + 49.206145913796355 * s2_t00 * s10_t3 * dx_d
+            - 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * dx_d
+            - 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dy_d
+            + 49.206145913796355 * dx * s10_t3 * dl_d;
+        let cq_knuckle_m3_vz = 0.8872983346207417 * s10_t4 * dl_d
+            - 49.206145913796355 * dx * s2_t00 * s10_t3 * q1_d
+            - 10915.13283060418 * dx * s2_t00 * s10_t6 * dx_d
+            - 10915.13283060418 * dy * s2_t00 * s10_t6 * dy_d + cq_knuckle_vz;
+        let s11_t0 = s10_t5 * s10_t5;
+        let s11_t1 = sphj2(s10_t1);
+        let s11_t2 = sphj2(s10_t0);
+        let cq_knuckle_m3_dvx = 930782224.2947906 * s2_t00 * s2_t11 * s11_t0 * s7_t3
+            + 930782224.2947906 * s2_t00 * s2_t11 * s10_t2 * s11_t1 * s7_t3
+            - 907966.7983836816 * dx * s2_t00 * s10_t2 * s10_t5 * s7_t3
+            - 302655.5994612272 * dx * s2_t00 * s10_t2 * s10_t5 * s7_t4
+            + 930782224.2947906 * dx * s2_t00 * s2_t02 * s11_t0 * s7_t4
+            + 930782224.2947906 * dx * s2_t00 * s2_t02 * s10_t2 * s11_t1 * s7_t4
+            - 605311.1989224544 * dy * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
+            + 1861564448.5895813 * dy * s2_t00 * s2_t01 * s11_t0 * dx_d * dy_d
+            + 1861564448.5895813 * dy * s2_t00 * s2_t01 * s10_t2 * dx_d * dy_d * s11_t1
+            + 98.41229182759271 * s10_t3 * dx_d * dl_d
+            - 605311.1989224544 * s2_t01 * s10_t2 * s10_t5 * dx_d * dl_d
+            - 605311.1989224544 * dx * dy * s10_t2 * s10_t5 * dy_d * dl_d
+            - 10915.13283060418 * dx * s2_t00 * s10_t6 * q1_d * dx_d
+            - 10915.13283060418 * dy * s2_t00 * s10_t6 * q1_d * dy_d
+            + 0.8872983346207417 * s10_t4 * q1_d * dl_d + cq_knuckle_dvx;
+        let cq_knuckle_m3_dvy = 930782224.2947906 * dy * s2_t00 * s2_t01 * s11_t0 * s7_t3
+            - 302655.5994612272 * dy * s2_t00 * s10_t2 * s10_t5 * s7_t3
+            + 930782224.2947906 * dy * s2_t00 * s2_t01 * s10_t2 * s11_t1 * s7_t3
+            + 930782224.2947906 * s2_t00 * s2_t16 * s11_t0 * s7_t4
+            + 930782224.2947906 * s2_t00 * s2_t16 * s10_t2 * s11_t1 * s7_t4
+            - 907966.7983836816 * dy * s2_t00 * s10_t2 * s10_t5 * s7_t4
+            - 605311.1989224544 * dx * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
+            + 1861564448.5895813 * dx * s2_t00 * s2_t02 * s11_t0 * dx_d * dy_d
+            + 1861564448.5895813 * dx * s2_t00 * s2_t02 * s10_t2 * dx_d * dy_d * s11_t1
+            - 605311.1989224544 * dx * dy * s10_t2 * s10_t5 * dx_d * dl_d
+            + 98.41229182759271 * s10_t3 * dy_d * dl_d
+            - 605311.1989224544 * s2_t02 * s10_t2 * s10_t5 * dy_d * dl_d;
+        let cq_knuckle_m3_dvz = 134272904.68279457 * s2_t00 * s2_t01 * s11_t2 * s7_t3
+            - 10915.13283060418 * s2_t00 * s10_t6 * s7_t3
+            - 10915.13283060418 * s2_t00 * s10_t6 * s7_t4
+            + 134272904.68279457 * s2_t00 * s2_t02 * s11_t2 * s7_t4
+            + 268545809.36558914 * dx * dy * s2_t00 * dx_d * dy_d * s11_t2
+            - 21830.26566120836 * dx * s10_t6 * dx_d * dl_d
+            - 21830.26566120836 * dy * s10_t6 * dy_d * dl_d
+            - 49.206145913796355 * dx * s10_t3 * q1_d * dl_d
+            + 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * q1_d * dy_d
+            + 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * q1_d * dx_d
+            - 49.206145913796355 * s2_t00 * s10_t3 * q1_d * dx_d;
+        let cq_knuckle_m3_fx = 0.005555555555555552 * cq_knuckle_m3_dvx
+            + 0.005555555555555552 * q1_d * cq_knuckle_m3_vz;
+        let cq_knuckle_m3_fy = 0.005555555555555552 * cq_knuckle_m3_dvy;
+        let cq_knuckle_m3_fz = 0.005555555555555552 * cq_knuckle_m3_dvz
+            - 0.005555555555555552 * q1_d * cq_knuckle_m3_vx;
+        let cq_knuckle_m2_fx = 0.008888888888888889 * cq_knuckle_m2_dvx
+            + 0.008888888888888889 * q1_d * cq_knuckle_m2_vz;
+        let cq_knuckle_m2_fy = 0.008888888888888889 * cq_knuckle_m2_dvy;
+        let cq_knuckle_m2_fz = 0.008888888888888889 * cq_knuckle_m2_dvz
+            - 0.008888888888888889 * q1_d * cq_knuckle_m2_vx;
+        let cq_knuckle_m1_fx = 0.005555555555555552 * cq_knuckle_m1_dvx
+            + 0.005555555555555552 * q1_d * cq_knuckle_m1_vz;
+        let cq_knuckle_m1_fy = 0.005555555555555552 * cq_knuckle_m1_dvy;
+        let cq_knuckle_m1_fz = 0.005555555555555552 * cq_knuckle_m1_dvz
+            - 0.005555555555555552 * q1_d * cq_knuckle_m1_vx;
         let cq_tip_nx = 0.00000001 * cq_soft_dwx;
         let cq_tip_ny = 0.00000001 * cq_soft_dwy;
         let cq_tip_nz = 0.00000001 * cq_soft_dwz;
@@ -1790,379 +1972,39 @@ pub mod f64 {
             - 0.005 * cq_soft_wy * cq_tip_vx;
         let cq_soft_nx = cq_tip_nx - 0.015 * cq_tip_fy;
         let cq_soft_ny = cq_tip_ny + 0.015 * cq_tip_fx;
-        let cq_knuckle_ny = cq_soft_ny - 7812.5 * dx * dy * s2_t07 * cq_soft_nx
+        let cq_knuckle_ny = 0.8872983346207417 * s2_t00 * s10_t4 * cq_knuckle_m3_fx
+            - 49.206145913796355 * dx * s2_t00 * s10_t3 * cq_knuckle_m3_fz
+            + 0.5 * s2_t00 * s8_t4 * cq_knuckle_m2_fx
+            - 15.625 * dx * s2_t00 * s8_t3 * cq_knuckle_m2_fz
+            + 0.1127016653792583 * s2_t00 * s6_t4 * cq_knuckle_m1_fx
+            - 0.7938540862036443 * dx * s2_t00 * s6_t3 * cq_knuckle_m1_fz + cq_soft_ny
+            - 7812.5 * dx * dy * s2_t07 * cq_soft_nx
             - 7812.5 * s2_t02 * s2_t07 * cq_soft_ny + 125.0 * dy * s2_t08 * cq_tip_nz
             + s2_t00 * s2_t08 * cq_tip_fx + 125.0 * dx * s2_t00 * s2_t14 * cq_tip_fz
             + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * cq_tip_fz
             + 488281.25 * s2_t00 * s2_t11 * s2_t12 * cq_tip_fz
             - 62.5 * dx * s2_t00 * s2_t07 * cq_tip_fz;
-        let cq_knuckle_fz = cq_tip_fz - 125.0 * dx * s2_t08 * cq_tip_fx
+        let cq_knuckle_fz = cq_knuckle_m3_fz + cq_knuckle_m2_fz + cq_knuckle_m1_fz
+            + cq_tip_fz - 125.0 * dx * s2_t08 * cq_tip_fx
             - 125.0 * dy * s2_t08 * cq_tip_fy - 7812.5 * s2_t01 * s2_t07 * cq_tip_fz
             - 7812.5 * s2_t02 * s2_t07 * cq_tip_fz;
-        let (s9_t01, s9_t00) = libm::sincos(q1);
-        let s9_t02 = 0.03 * s9_t00;
-        let s9_t03 = -0.03 * s9_t01;
-        let s9_t04 = -0.03 * s9_t00;
-        let s9_t05 = 14.087708172407288 * s2_t03;
-        let s9_t06 = 7.043854086203644 * s2_t03;
-        let s9_t07 = sphj0(s9_t06);
-        let s9_t08 = s9_t07 * s9_t07;
-        let s9_t09 = sphj0(s9_t05);
-        let s9_t10 = 62.5 * s2_t03;
-        let s9_t11 = 31.25 * s2_t03;
-        let s9_t12 = sphj0(s9_t11);
-        let s9_t13 = s9_t12 * s9_t12;
-        let s9_t14 = sphj0(s9_t10);
-        let s9_t15 = 110.91229182759271 * s2_t03;
-        let s9_t16 = 55.456145913796355 * s2_t03;
-        let s9_t17 = sphj0(s9_t16);
-        let s9_t18 = s9_t17 * s9_t17;
-        let s9_t19 = sphj0(s9_t15);
-        let s9_t20 = sphj1(s9_t06);
-        let s9_t21 = sphj1(s9_t05);
-        let s9_t22 = s9_t20 * s9_t20;
-        let s9_t23 = sphj1(s9_t11);
-        let s9_t24 = sphj1(s9_t10);
-        let s9_t25 = s9_t23 * s9_t23;
-        let s9_t26 = sphj1(s9_t16);
-        let s9_t27 = sphj1(s9_t15);
-        let s9_t28 = s9_t26 * s9_t26;
-        let s9_t29 = s9_t03 - 0.7938540862036443 * dx * s9_t01 * s2_t00 * s9_t08
-            + 0.1127016653792583 * s9_t00 * s2_t00 * s9_t09;
-        let s9_t30 = 0.7938540862036443 * s9_t00 * s2_t00 * s9_t08
-            - 78.77553877277789 * s9_t00 * s2_t00 * s2_t01 * s9_t07 * s9_t20
-            - 22.36716939582 * dx * s9_t01 * s2_t00 * s9_t21;
-        let s9_t31 = -78.77553877277789 * dx * dy * s9_t00 * s2_t00 * s9_t07 * s9_t20
-            - 22.36716939582 * dy * s9_t01 * s2_t00 * s9_t21;
-        let s9_t32 = 0.7938540862036443 * dx * s9_t00 * s9_t08
-            + 0.1127016653792583 * s9_t01 * s9_t09;
-        let s9_t33 = 78.77553877277789 * s9_t01 * s2_t00 * s2_t01 * s9_t07 * s9_t20
-            - 0.7938540862036443 * s9_t01 * s2_t00 * s9_t08
-            - 22.36716939582 * dx * s9_t00 * s2_t00 * s9_t21;
-        let s9_t34 = 78.77553877277789 * dx * dy * s9_t01 * s2_t00 * s9_t07 * s9_t20
-            - 22.36716939582 * dy * s9_t00 * s2_t00 * s9_t21;
-        let s9_t35 = 0.1127016653792583 * s9_t00 * s9_t09
-            - 0.7938540862036443 * dx * s9_t01 * s9_t08;
-        let s9_t36 = sphj2(s9_t06);
-        let s9_t37 = sphj2(s9_t05);
-        let s9_t38 = -22.36716939582 * s9_t01 * s2_t00 * s9_t21;
-        let s9_t39 = 3908.517709228959 * dy * s9_t00 * s2_t00 * s2_t01 * s9_t22
-            - 78.77553877277789 * dy * s9_t00 * s2_t00 * s9_t07 * s9_t20
-            + 3908.517709228959 * dy * s9_t00 * s2_t00 * s2_t01 * s9_t07 * s9_t36
-            + 4439.067205420201 * dx * dy * s9_t01 * s2_t00 * s9_t37;
-        let s9_t40 = 0.7938540862036443 * s9_t00 * s9_t08
-            - 78.77553877277789 * s9_t00 * s2_t01 * s9_t07 * s9_t20
-            - 22.36716939582 * dx * s9_t01 * s9_t21;
-        let s9_t41 = -78.77553877277789 * dx * dy * s9_t00 * s9_t07 * s9_t20
-            - 22.36716939582 * dy * s9_t01 * s9_t21;
-        let s9_t42 = q1_d
-            * (q1_d
-                * (s9_t04 - 0.7938540862036443 * dx * s9_t00 * s2_t00 * s9_t08
-                    - 0.1127016653792583 * s9_t01 * s2_t00 * s9_t09) + dx_d * s9_t33
-                + dy_d * s9_t34 + dl_d * s9_t35)
-            + dx_d
-                * (q1_d * s9_t33
-                    + dx_d
-                        * (3908.517709228959 * s9_t00 * s2_t00 * s2_t11 * s9_t22
-                            + 3908.517709228959 * s9_t00 * s2_t00 * s2_t11 * s9_t07
-                                * s9_t36 + s9_t38
-                            + 4439.067205420201 * s9_t01 * s2_t00 * s2_t01 * s9_t37
-                            - 236.32661631833366 * dx * s9_t00 * s2_t00 * s9_t07
-                                * s9_t20) + dy_d * s9_t39 + dl_d * s9_t40)
-            + dy_d
-                * (q1_d * s9_t34 + dx_d * s9_t39
-                    + dy_d
-                        * (s9_t38
-                            - 78.77553877277789 * dx * s9_t00 * s2_t00 * s9_t07 * s9_t20
-                            + 3908.517709228959 * dx * s9_t00 * s2_t00 * s2_t02 * s9_t22
-                            + 3908.517709228959 * dx * s9_t00 * s2_t00 * s2_t02 * s9_t07
-                                * s9_t36
-                            + 4439.067205420201 * s9_t01 * s2_t00 * s2_t02 * s9_t37)
-                    + dl_d * s9_t41)
-            + dl_d * (q1_d * s9_t35 + dx_d * s9_t40 + dy_d * s9_t41);
-        let s9_t43 = 22.36716939582 * s9_t00 * s2_t00 * s9_t21;
-        let s9_t44 = 3908.517709228959 * dy * s9_t01 * s2_t00 * s2_t01 * s9_t22
-            - 78.77553877277789 * dy * s9_t01 * s2_t00 * s9_t07 * s9_t20
-            + 3908.517709228959 * dy * s9_t01 * s2_t00 * s2_t01 * s9_t07 * s9_t36
-            - 4439.067205420201 * dx * dy * s9_t00 * s2_t00 * s9_t37;
-        let s9_t45 = 0.7938540862036443 * s9_t01 * s9_t08
-            - 78.77553877277789 * s9_t01 * s2_t01 * s9_t07 * s9_t20
-            + 22.36716939582 * dx * s9_t00 * s9_t21;
-        let s9_t46 = 22.36716939582 * dy * s9_t00 * s9_t21
-            - 78.77553877277789 * dx * dy * s9_t01 * s9_t07 * s9_t20;
-        let s9_t47 = q1_d
-            * (q1_d * s9_t29 + dx_d * s9_t30 + dy_d * s9_t31 + dl_d * s9_t32)
-            + dx_d
-                * (q1_d * s9_t30
-                    + dx_d
-                        * (3908.517709228959 * s9_t01 * s2_t00 * s2_t11 * s9_t22
-                            + 3908.517709228959 * s9_t01 * s2_t00 * s2_t11 * s9_t07
-                                * s9_t36 + s9_t43
-                            - 4439.067205420201 * s9_t00 * s2_t00 * s2_t01 * s9_t37
-                            - 236.32661631833366 * dx * s9_t01 * s2_t00 * s9_t07
-                                * s9_t20) + dy_d * s9_t44 + dl_d * s9_t45)
-            + dy_d
-                * (q1_d * s9_t31 + dx_d * s9_t44
-                    + dy_d
-                        * (s9_t43
-                            - 78.77553877277789 * dx * s9_t01 * s2_t00 * s9_t07 * s9_t20
-                            + 3908.517709228959 * dx * s9_t01 * s2_t00 * s2_t02 * s9_t22
-                            + 3908.517709228959 * dx * s9_t01 * s2_t00 * s2_t02 * s9_t07
-                                * s9_t36
-                            - 4439.067205420201 * s9_t00 * s2_t00 * s2_t02 * s9_t37)
-                    + dl_d * s9_t46)
-            + dl_d * (q1_d * s9_t32 + dx_d * s9_t45 + dy_d * s9_t46);
-        let s9_t48 = dx_d
-            * (3908.517709228959 * dy * s2_t00 * s2_t01 * s9_t22 * dx_d
-                - 78.77553877277789 * dy * s2_t00 * s9_t07 * s9_t20 * dx_d
-                + 3908.517709228959 * dy * s2_t00 * s2_t01 * s9_t07 * dx_d * s9_t36
-                + dy_d
-                    * (3908.517709228959 * dx * s2_t00 * s2_t02 * s9_t22
-                        - 78.77553877277789 * dx * s2_t00 * s9_t07 * s9_t20
-                        + 3908.517709228959 * dx * s2_t00 * s2_t02 * s9_t07 * s9_t36)
-                - 78.77553877277789 * dx * dy * s9_t07 * s9_t20 * dl_d)
-            + dy_d
-                * (3908.517709228959 * dx * s2_t00 * s2_t02 * s9_t22 * dx_d
-                    - 78.77553877277789 * dx * s2_t00 * s9_t07 * s9_t20 * dx_d
-                    + 3908.517709228959 * dx * s2_t00 * s2_t02 * s9_t07 * dx_d * s9_t36
-                    + dy_d
-                        * (3908.517709228959 * s2_t00 * s2_t16 * s9_t22
-                            + 3908.517709228959 * s2_t00 * s2_t16 * s9_t07 * s9_t36
-                            - 236.32661631833366 * dy * s2_t00 * s9_t07 * s9_t20)
-                    + 0.7938540862036443 * s9_t08 * dl_d
-                    - 78.77553877277789 * s2_t02 * s9_t07 * s9_t20 * dl_d)
-            + dl_d
-                * (dy_d
-                    * (0.7938540862036443 * s9_t08
-                        - 78.77553877277789 * s2_t02 * s9_t07 * s9_t20)
-                    - 78.77553877277789 * dx * dy * s9_t07 * s9_t20 * dx_d);
-        let s9_t49 = s9_t03 - 15.625 * dx * s9_t01 * s2_t00 * s9_t13
-            + 0.5 * s9_t00 * s2_t00 * s9_t14;
-        let s9_t50 = 15.625 * s9_t00 * s2_t00 * s9_t13
-            - 30517.578125 * s9_t00 * s2_t00 * s2_t01 * s9_t12 * s9_t23
-            - 1953.125 * dx * s9_t01 * s2_t00 * s9_t24;
-        let s9_t51 = -30517.578125 * dx * dy * s9_t00 * s2_t00 * s9_t12 * s9_t23
-            - 1953.125 * dy * s9_t01 * s2_t00 * s9_t24;
-        let s9_t52 = 15.625 * dx * s9_t00 * s9_t13 + 0.5 * s9_t01 * s9_t14;
-        let s9_t53 = 30517.578125 * s9_t01 * s2_t00 * s2_t01 * s9_t12 * s9_t23
-            - 15.625 * s9_t01 * s2_t00 * s9_t13
-            - 1953.125 * dx * s9_t00 * s2_t00 * s9_t24;
-        let s9_t54 = 30517.578125 * dx * dy * s9_t01 * s2_t00 * s9_t12 * s9_t23
-            - 1953.125 * dy * s9_t00 * s2_t00 * s9_t24;
-        let s9_t55 = 0.5 * s9_t00 * s9_t14 - 15.625 * dx * s9_t01 * s9_t13;
-        let s9_t56 = sphj2(s9_t11);
-        let s9_t57 = sphj2(s9_t10);
-        let s9_t58 = -1953.125 * s9_t01 * s2_t00 * s9_t24;
-        let s9_t59 = 29802322.387695313 * dy * s9_t00 * s2_t00 * s2_t01 * s9_t25
-            - 30517.578125 * dy * s9_t00 * s2_t00 * s9_t12 * s9_t23
-            + 29802322.387695313 * dy * s9_t00 * s2_t00 * s2_t01 * s9_t12 * s9_t56
-            + 7629394.53125 * dx * dy * s9_t01 * s2_t00 * s9_t57;
-        let s9_t60 = 15.625 * s9_t00 * s9_t13
-            - 30517.578125 * s9_t00 * s2_t01 * s9_t12 * s9_t23
-            - 1953.125 * dx * s9_t01 * s9_t24;
-        let s9_t61 = -30517.578125 * dx * dy * s9_t00 * s9_t12 * s9_t23
-            - 1953.125 * dy * s9_t01 * s9_t24;
-        let s9_t62 = q1_d
-            * (q1_d
-                * (s9_t04 - 15.625 * dx * s9_t00 * s2_t00 * s9_t13
-                    - 0.5 * s9_t01 * s2_t00 * s9_t14) + dx_d * s9_t53 + dy_d * s9_t54
-                + dl_d * s9_t55)
-            + dx_d
-                * (q1_d * s9_t53
-                    + dx_d
-                        * (29802322.387695313 * s9_t00 * s2_t00 * s2_t11 * s9_t25
-                            + 29802322.387695313 * s9_t00 * s2_t00 * s2_t11 * s9_t12
-                                * s9_t56 + s9_t58
-                            + 7629394.53125 * s9_t01 * s2_t00 * s2_t01 * s9_t57
-                            - 91552.734375 * dx * s9_t00 * s2_t00 * s9_t12 * s9_t23)
-                    + dy_d * s9_t59 + dl_d * s9_t60)
-            + dy_d
-                * (q1_d * s9_t54 + dx_d * s9_t59
-                    + dy_d
-                        * (s9_t58 - 30517.578125 * dx * s9_t00 * s2_t00 * s9_t12 * s9_t23
-                            + 29802322.387695313 * dx * s9_t00 * s2_t00 * s2_t02 * s9_t25
-                            + 29802322.387695313 * dx * s9_t00 * s2_t00 * s2_t02 * s9_t12
-                                * s9_t56
-                            + 7629394.53125 * s9_t01 * s2_t00 * s2_t02 * s9_t57)
-                    + dl_d * s9_t61)
-            + dl_d * (q1_d * s9_t55 + dx_d * s9_t60 + dy_d * s9_t61);
-        let s9_t63 = 1953.125 * s9_t00 * s2_t00 * s9_t24;
-        let s9_t64 = 29802322.387695313 * dy * s9_t01 * s2_t00 * s2_t01 * s9_t25
-            - 30517.578125 * dy * s9_t01 * s2_t00 * s9_t12 * s9_t23
-            + 29802322.387695313 * dy * s9_t01 * s2_t00 * s2_t01 * s9_t12 * s9_t56
-            - 7629394.53125 * dx * dy * s9_t00 * s2_t00 * s9_t57;
-        let s9_t65 = 15.625 * s9_t01 * s9_t13
-            - 30517.578125 * s9_t01 * s2_t01 * s9_t12 * s9_t23
-            + 1953.125 * dx * s9_t00 * s9_t24;
-        let s9_t66 = 1953.125 * dy * s9_t00 * s9_t24
-            - 30517.578125 * dx * dy * s9_t01 * s9_t12 * s9_t23;
-        let s9_t67 = q1_d
-            * (q1_d * s9_t49 + dx_d * s9_t50 + dy_d * s9_t51 + dl_d * s9_t52)
-            + dx_d
-                * (q1_d * s9_t50
-                    + dx_d
-                        * (29802322.387695313 * s9_t01 * s2_t00 * s2_t11 * s9_t25
-                            + 29802322.387695313 * s9_t01 * s2_t00 * s2_t11 * s9_t12
-                                * s9_t56 + s9_t63
-                            - 7629394.53125 * s9_t00 * s2_t00 * s2_t01 * s9_t57
-                            - 91552.734375 * dx * s9_t01 * s2_t00 * s9_t12 * s9_t23)
-                    + dy_d * s9_t64 + dl_d * s9_t65)
-            + dy_d
-                * (q1_d * s9_t51 + dx_d * s9_t64
-                    + dy_d
-                        * (s9_t63 - 30517.578125 * dx * s9_t01 * s2_t00 * s9_t12 * s9_t23
-                            + 29802322.387695313 * dx * s9_t01 * s2_t00 * s2_t02 * s9_t25
-                            + 29802322.387695313 * dx * s9_t01 * s2_t00 * s2_t02 * s9_t12
-                                * s9_t56
-                            - 7629394.53125 * s9_t00 * s2_t00 * s2_t02 * s9_t57)
-                    + dl_d * s9_t66)
-            + dl_d * (q1_d * s9_t52 + dx_d * s9_t65 + dy_d * s9_t66);
-        let s9_t68 = dx_d
-            * (29802322.387695313 * dy * s2_t00 * s2_t01 * s9_t25 * dx_d
-                - 30517.578125 * dy * s2_t00 * s9_t12 * s9_t23 * dx_d
-                + 29802322.387695313 * dy * s2_t00 * s2_t01 * s9_t12 * dx_d * s9_t56
-                + dy_d
-                    * (29802322.387695313 * dx * s2_t00 * s2_t02 * s9_t25
-                        - 30517.578125 * dx * s2_t00 * s9_t12 * s9_t23
-                        + 29802322.387695313 * dx * s2_t00 * s2_t02 * s9_t12 * s9_t56)
-                - 30517.578125 * dx * dy * s9_t12 * s9_t23 * dl_d)
-            + dy_d
-                * (29802322.387695313 * dx * s2_t00 * s2_t02 * s9_t25 * dx_d
-                    - 30517.578125 * dx * s2_t00 * s9_t12 * s9_t23 * dx_d
-                    + 29802322.387695313 * dx * s2_t00 * s2_t02 * s9_t12 * dx_d * s9_t56
-                    + dy_d
-                        * (29802322.387695313 * s2_t00 * s2_t16 * s9_t25
-                            + 29802322.387695313 * s2_t00 * s2_t16 * s9_t12 * s9_t56
-                            - 91552.734375 * dy * s2_t00 * s9_t12 * s9_t23)
-                    + 15.625 * s9_t13 * dl_d
-                    - 30517.578125 * s2_t02 * s9_t12 * s9_t23 * dl_d)
-            + dl_d
-                * (dy_d * (15.625 * s9_t13 - 30517.578125 * s2_t02 * s9_t12 * s9_t23)
-                    - 30517.578125 * dx * dy * s9_t12 * s9_t23 * dx_d);
-        let s9_t69 = s9_t03 - 49.206145913796355 * dx * s9_t01 * s2_t00 * s9_t18
-            + 0.8872983346207417 * s9_t00 * s2_t00 * s9_t19;
-        let s9_t70 = 49.206145913796355 * s9_t00 * s2_t00 * s9_t18
-            - 302655.5994612272 * s9_t00 * s2_t00 * s2_t01 * s9_t17 * s9_t26
-            - 10915.13283060418 * dx * s9_t01 * s2_t00 * s9_t27;
-        let s9_t71 = -302655.5994612272 * dx * dy * s9_t00 * s2_t00 * s9_t17 * s9_t26
-            - 10915.13283060418 * dy * s9_t01 * s2_t00 * s9_t27;
-        let s9_t72 = 49.206145913796355 * dx * s9_t00 * s9_t18
-            + 0.8872983346207417 * s9_t01 * s9_t19;
-        let s9_t73 = 302655.5994612272 * s9_t01 * s2_t00 * s2_t01 * s9_t17 * s9_t26
-            - 49.206145913796355 * s9_t01 * s2_t00 * s9_t18
-            - 10915.13283060418 * dx * s9_t00 * s2_t00 * s9_t27;
-        let s9_t74 = 302655.5994612272 * dx * dy * s9_t01 * s2_t00 * s9_t17 * s9_t26
-            - 10915.13283060418 * dy * s9_t00 * s2_t00 * s9_t27;
-        let s9_t75 = 0.8872983346207417 * s9_t00 * s9_t19
-            - 49.206145913796355 * dx * s9_t01 * s9_t18;
-        let s9_t76 = sphj2(s9_t16);
-        let s9_t77 = sphj2(s9_t15);
-        let s9_t78 = -10915.13283060418 * s9_t01 * s2_t00 * s9_t27;
-        let s9_t79 = 930782224.2947906 * dy * s9_t00 * s2_t00 * s2_t01 * s9_t28
-            - 302655.5994612272 * dy * s9_t00 * s2_t00 * s9_t17 * s9_t26
-            + 930782224.2947906 * dy * s9_t00 * s2_t00 * s2_t01 * s9_t17 * s9_t76
-            + 134272904.68279457 * dx * dy * s9_t01 * s2_t00 * s9_t77;
-        let s9_t80 = 49.206145913796355 * s9_t00 * s9_t18
-            - 302655.5994612272 * s9_t00 * s2_t01 * s9_t17 * s9_t26
-            - 10915.13283060418 * dx * s9_t01 * s9_t27;
-        let s9_t81 = -302655.5994612272 * dx * dy * s9_t00 * s9_t17 * s9_t26
-            - 10915.13283060418 * dy * s9_t01 * s9_t27;
-        let s9_t82 = q1_d
-            * (q1_d
-                * (s9_t04 - 49.206145913796355 * dx * s9_t00 * s2_t00 * s9_t18
-                    - 0.8872983346207417 * s9_t01 * s2_t00 * s9_t19) + dx_d * s9_t73
-                + dy_d * s9_t74 + dl_d * s9_t75)
-            + dx_d
-                * (q1_d * s9_t73
-                    + dx_d
-                        * (930782224.2947906 * s9_t00 * s2_t00 * s2_t11 * s9_t28
-                            + 930782224.2947906 * s9_t00 * s2_t00 * s2_t11 * s9_t17
-                                * s9_t76 + s9_t78
-                            + 134272904.68279457 * s9_t01 * s2_t00 * s2_t01 * s9_t77
-                            - 907966.7983836816 * dx * s9_t00 * s2_t00 * s9_t17 * s9_t26)
-                    + dy_d * s9_t79 + dl_d * s9_t80)
-            + dy_d
-                * (q1_d * s9_t74 + dx_d * s9_t79
-                    + dy_d
-                        * (s9_t78
-                            - 302655.5994612272 * dx * s9_t00 * s2_t00 * s9_t17 * s9_t26
-                            + 930782224.2947906 * dx * s9_t00 * s2_t00 * s2_t02 * s9_t28
-                            + 930782224.2947906 * dx * s9_t00 * s2_t00 * s2_t02 * s9_t17
-                                * s9_t76
-                            + 134272904.68279457 * s9_t01 * s2_t00 * s2_t02 * s9_t77)
-                    + dl_d * s9_t81)
-            + dl_d * (q1_d * s9_t75 + dx_d * s9_t80 + dy_d * s9_t81);
-        let s9_t83 = 10915.13283060418 * s9_t00 * s2_t00 * s9_t27;
-        let s9_t84 = 930782224.2947906 * dy * s9_t01 * s2_t00 * s2_t01 * s9_t28
-            - 302655.5994612272 * dy * s9_t01 * s2_t00 * s9_t17 * s9_t26
-            + 930782224.2947906 * dy * s9_t01 * s2_t00 * s2_t01 * s9_t17 * s9_t76
-            - 134272904.68279457 * dx * dy * s9_t00 * s2_t00 * s9_t77;
-        let s9_t85 = 49.206145913796355 * s9_t01 * s9_t18
-            - 302655.5994612272 * s9_t01 * s2_t01 * s9_t17 * s9_t26
-            + 10915.13283060418 * dx * s9_t00 * s9_t27;
-        let s9_t86 = 10915.13283060418 * dy * s9_t00 * s9_t27
-            - 302655.5994612272 * dx * dy * s9_t01 * s9_t17 * s9_t26;
-        let s9_t87 = q1_d
-            * (q1_d * s9_t69 + dx_d * s9_t70 + dy_d * s9_t71 + dl_d * s9_t72)
-            + dx_d
-                * (q1_d * s9_t70
-                    + dx_d
-                        * (930782224.2947906 * s9_t01 * s2_t00 * s2_t11 * s9_t28
-                            + 930782224.2947906 * s9_t01 * s2_t00 * s2_t11 * s9_t17
-                                * s9_t76 + s9_t83
-                            - 134272904.68279457 * s9_t00 * s2_t00 * s2_t01 * s9_t77
-                            - 907966.7983836816 * dx * s9_t01 * s2_t00 * s9_t17 * s9_t26)
-                    + dy_d * s9_t84 + dl_d * s9_t85)
-            + dy_d
-                * (q1_d * s9_t71 + dx_d * s9_t84
-                    + dy_d
-                        * (s9_t83
-                            - 302655.5994612272 * dx * s9_t01 * s2_t00 * s9_t17 * s9_t26
-                            + 930782224.2947906 * dx * s9_t01 * s2_t00 * s2_t02 * s9_t28
-                            + 930782224.2947906 * dx * s9_t01 * s2_t00 * s2_t02 * s9_t17
-                                * s9_t76
-                            - 134272904.68279457 * s9_t00 * s2_t00 * s2_t02 * s9_t77)
-                    + dl_d * s9_t86)
-            + dl_d * (q1_d * s9_t72 + dx_d * s9_t85 + dy_d * s9_t86);
-        let s9_t88 = dx_d
-            * (930782224.2947906 * dy * s2_t00 * s2_t01 * s9_t28 * dx_d
-                - 302655.5994612272 * dy * s2_t00 * s9_t17 * s9_t26 * dx_d
-                + 930782224.2947906 * dy * s2_t00 * s2_t01 * s9_t17 * dx_d * s9_t76
-                + dy_d
-                    * (930782224.2947906 * dx * s2_t00 * s2_t02 * s9_t28
-                        - 302655.5994612272 * dx * s2_t00 * s9_t17 * s9_t26
-                        + 930782224.2947906 * dx * s2_t00 * s2_t02 * s9_t17 * s9_t76)
-                - 302655.5994612272 * dx * dy * s9_t17 * s9_t26 * dl_d)
-            + dy_d
-                * (930782224.2947906 * dx * s2_t00 * s2_t02 * s9_t28 * dx_d
-                    - 302655.5994612272 * dx * s2_t00 * s9_t17 * s9_t26 * dx_d
-                    + 930782224.2947906 * dx * s2_t00 * s2_t02 * s9_t17 * dx_d * s9_t76
-                    + dy_d
-                        * (930782224.2947906 * s2_t00 * s2_t16 * s9_t28
-                            + 930782224.2947906 * s2_t00 * s2_t16 * s9_t17 * s9_t76
-                            - 907966.7983836816 * dy * s2_t00 * s9_t17 * s9_t26)
-                    + 49.206145913796355 * s9_t18 * dl_d
-                    - 302655.5994612272 * s2_t02 * s9_t17 * s9_t26 * dl_d)
-            + dl_d
-                * (dy_d
-                    * (49.206145913796355 * s9_t18
-                        - 302655.5994612272 * s2_t02 * s9_t17 * s9_t26)
-                    - 302655.5994612272 * dx * dy * s9_t17 * s9_t26 * dx_d);
         [
-            cq_knuckle_ny - 0.03 * cq_knuckle_fz
-                + 0.005555555555555552
-                    * (s9_t02 + 0.7938540862036443 * dx * s9_t00 * s2_t00 * s9_t08
-                        + 0.1127016653792583 * s9_t01 * s2_t00 * s9_t09) * s9_t47
-                + 0.005555555555555552 * s9_t29 * s9_t42
-                + 0.008888888888888889
-                    * (s9_t02 + 15.625 * dx * s9_t00 * s2_t00 * s9_t13
-                        + 0.5 * s9_t01 * s2_t00 * s9_t14) * s9_t67
-                + 0.008888888888888889 * s9_t49 * s9_t62
-                + 0.005555555555555552
-                    * (s9_t02 + 49.206145913796355 * dx * s9_t00 * s2_t00 * s9_t18
-                        + 0.8872983346207417 * s9_t01 * s2_t00 * s9_t19) * s9_t87
-                + 0.005555555555555552 * s9_t69 * s9_t82,
-            1953125.0 * dx * dy * s2_t10 * cq_soft_nx
+            cq_knuckle_ny - 0.03 * cq_knuckle_fz,
+            49.206145913796355 * s2_t00 * s10_t3 * cq_knuckle_m3_fx
+                - 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5
+                    * cq_knuckle_m3_fx
+                - 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5
+                    * cq_knuckle_m3_fy
+                - 10915.13283060418 * dx * s2_t00 * s10_t6 * cq_knuckle_m3_fz
+                + 15.625 * s2_t00 * s8_t3 * cq_knuckle_m2_fx
+                - 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * cq_knuckle_m2_fx
+                - 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * cq_knuckle_m2_fy
+                - 1953.125 * dx * s2_t00 * s8_t6 * cq_knuckle_m2_fz
+                + 0.7938540862036443 * s2_t00 * s6_t3 * cq_knuckle_m1_fx
+                - 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * cq_knuckle_m1_fx
+                - 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * cq_knuckle_m1_fy
+                - 22.36716939582 * dx * s2_t00 * s6_t6 * cq_knuckle_m1_fz
+                + 1953125.0 * dx * dy * s2_t10 * cq_soft_nx
                 - 976562.5 * dx * dy * s2_t07 * s2_t08 * cq_soft_nx
                 + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * cq_soft_nx
                 + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * cq_soft_nx
@@ -2196,28 +2038,24 @@ pub mod f64 {
                 - 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09
                     * cq_tip_fz
                 + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * cq_tip_fz
-                + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * cq_tip_fz
-                - 0.43764188207098803 * dx * dy * s2_t00 * s9_t07 * s9_t20 * s9_t48
-                + 0.005555555555555552
-                    * (0.7938540862036443 * s9_t01 * s2_t00 * s9_t08
-                        - 78.77553877277789 * s9_t01 * s2_t00 * s2_t01 * s9_t07 * s9_t20
-                        + 22.36716939582 * dx * s9_t00 * s2_t00 * s9_t21) * s9_t47
-                + 0.005555555555555552 * s9_t30 * s9_t42
-                - 271.2673611111111 * dx * dy * s2_t00 * s9_t12 * s9_t23 * s9_t68
-                + 0.008888888888888889
-                    * (15.625 * s9_t01 * s2_t00 * s9_t13
-                        - 30517.578125 * s9_t01 * s2_t00 * s2_t01 * s9_t12 * s9_t23
-                        + 1953.125 * dx * s9_t00 * s2_t00 * s9_t24) * s9_t67
-                + 0.008888888888888889 * s9_t50 * s9_t62
-                - 1681.4199970068166 * dx * dy * s2_t00 * s9_t17 * s9_t26 * s9_t88
-                + 0.005555555555555552
-                    * (49.206145913796355 * s9_t01 * s2_t00 * s9_t18
-                        - 302655.5994612272 * s9_t01 * s2_t00 * s2_t01 * s9_t17 * s9_t26
-                        + 10915.13283060418 * dx * s9_t00 * s2_t00 * s9_t27) * s9_t87
-                + 0.005555555555555552 * s9_t70 * s9_t82,
-            7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * cq_soft_nx
+                + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * cq_tip_fz,
+            49.206145913796355 * s2_t00 * s10_t3 * cq_knuckle_m3_fy
+                - 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5
+                    * cq_knuckle_m3_fx
+                - 302655.5994612272 * s2_t00 * s2_t02 * s10_t2 * s10_t5
+                    * cq_knuckle_m3_fy
+                - 10915.13283060418 * dy * s2_t00 * s10_t6 * cq_knuckle_m3_fz
+                - 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * cq_knuckle_m2_fx
+                + 15.625 * s2_t00 * s8_t3 * cq_knuckle_m2_fy
+                - 30517.578125 * s2_t00 * s2_t02 * s8_t2 * s8_t5 * cq_knuckle_m2_fy
+                - 1953.125 * dy * s2_t00 * s8_t6 * cq_knuckle_m2_fz
+                - 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * cq_knuckle_m1_fx
+                + 0.7938540862036443 * s2_t00 * s6_t3 * cq_knuckle_m1_fy
+                - 78.77553877277789 * s2_t00 * s2_t02 * s6_t2 * s6_t5 * cq_knuckle_m1_fy
+                - 22.36716939582 * dy * s2_t00 * s6_t6 * cq_knuckle_m1_fz
                 - 125.0 * s2_t08 * cq_soft_nx
                 - 976562.5 * s2_t02 * s2_t07 * s2_t08 * cq_soft_nx
+                + 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * cq_soft_nx
                 - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * cq_soft_nx
                 + 1953125.0 * s2_t02 * s2_t10 * cq_soft_nx
                 + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * cq_soft_nx
@@ -2250,54 +2088,28 @@ pub mod f64 {
                     * cq_tip_fz + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * cq_tip_fz
                 - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * cq_tip_fz
                 + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * cq_tip_fz
-                + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * cq_tip_fz
-                + 0.005555555555555552
-                    * (0.7938540862036443 * s2_t00 * s9_t08
-                        - 78.77553877277789 * s2_t00 * s2_t02 * s9_t07 * s9_t20) * s9_t48
-                + 0.005555555555555552
-                    * (22.36716939582 * dy * s9_t00 * s2_t00 * s9_t21
-                        - 78.77553877277789 * dx * dy * s9_t01 * s2_t00 * s9_t07
-                            * s9_t20) * s9_t47 + 0.005555555555555552 * s9_t31 * s9_t42
-                + 0.008888888888888889
-                    * (15.625 * s2_t00 * s9_t13
-                        - 30517.578125 * s2_t00 * s2_t02 * s9_t12 * s9_t23) * s9_t68
-                + 0.008888888888888889
-                    * (1953.125 * dy * s9_t00 * s2_t00 * s9_t24
-                        - 30517.578125 * dx * dy * s9_t01 * s2_t00 * s9_t12 * s9_t23)
-                    * s9_t67 + 0.008888888888888889 * s9_t51 * s9_t62
-                + 0.005555555555555552
-                    * (49.206145913796355 * s2_t00 * s9_t18
-                        - 302655.5994612272 * s2_t00 * s2_t02 * s9_t17 * s9_t26) * s9_t88
-                + 0.005555555555555552
-                    * (10915.13283060418 * dy * s9_t00 * s2_t00 * s9_t27
-                        - 302655.5994612272 * dx * dy * s9_t01 * s2_t00 * s9_t17
-                            * s9_t26) * s9_t87 + 0.005555555555555552 * s9_t71 * s9_t82,
-            62.5 * dx * s2_t07 * cq_tip_fx - 488281.25 * s2_t11 * s2_t12 * cq_tip_fx
+                + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * cq_tip_fz,
+            49.206145913796355 * dx * s10_t3 * cq_knuckle_m3_fx
+                + 49.206145913796355 * dy * s10_t3 * cq_knuckle_m3_fy
+                + 0.8872983346207417 * s10_t4 * cq_knuckle_m3_fz
+                + 15.625 * dx * s8_t3 * cq_knuckle_m2_fx
+                + 15.625 * dy * s8_t3 * cq_knuckle_m2_fy + 0.5 * s8_t4 * cq_knuckle_m2_fz
+                + 0.7938540862036443 * dx * s6_t3 * cq_knuckle_m1_fx
+                + 0.7938540862036443 * dy * s6_t3 * cq_knuckle_m1_fy
+                + 0.1127016653792583 * s6_t4 * cq_knuckle_m1_fz
+                + 62.5 * dx * s2_t07 * cq_tip_fx
+                - 488281.25 * s2_t11 * s2_t12 * cq_tip_fx
                 - 488281.25 * dx * s2_t02 * s2_t12 * cq_tip_fx
                 - 125.0 * dx * s2_t14 * cq_tip_fx + 62.5 * dy * s2_t07 * cq_tip_fy
                 - 488281.25 * dy * s2_t01 * s2_t12 * cq_tip_fy
                 - 488281.25 * s2_t12 * s2_t16 * cq_tip_fy
-                - 125.0 * dy * s2_t14 * cq_tip_fy + s2_t08 * cq_tip_fz
-                + 0.004410300478909133 * dy * s9_t08 * s9_t48
-                + 0.005555555555555552
-                    * (0.7938540862036443 * dx * s9_t01 * s9_t08
-                        - 0.1127016653792583 * s9_t00 * s9_t09) * s9_t47
-                + 0.005555555555555552 * s9_t32 * s9_t42
-                + 0.1388888888888889 * dy * s9_t13 * s9_t68
-                + 0.008888888888888889
-                    * (15.625 * dx * s9_t01 * s9_t13 - 0.5 * s9_t00 * s9_t14) * s9_t67
-                + 0.008888888888888889 * s9_t52 * s9_t62
-                + 0.27336747729886846 * dy * s9_t18 * s9_t88
-                + 0.005555555555555552
-                    * (49.206145913796355 * dx * s9_t01 * s9_t18
-                        - 0.8872983346207417 * s9_t00 * s9_t19) * s9_t87
-                + 0.005555555555555552 * s9_t72 * s9_t82,
+                - 125.0 * dy * s2_t14 * cq_tip_fy + s2_t08 * cq_tip_fz,
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed from the Lagrangian terms.
+    /// Computed from the Lagrangian terms (7908 ops for this part; symbolic recursive Newton-Euler passes would take 12820).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     /// Operation count (after CSE): 1878 adds, 6005 muls, 0 divs, 0 trig, 1 sqrt (7932 total).
     #[inline]
@@ -3856,7 +3668,7 @@ pub mod f64 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
-    /// Computed from the Lagrangian terms.
+    /// Computed from the Lagrangian terms (7791 ops for this part; symbolic recursive Newton-Euler passes would take 7904).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     /// Operation count (after CSE): 1838 adds, 5928 muls, 0 divs, 0 trig, 1 sqrt (7815 total).
     #[inline]
@@ -5462,9 +5274,9 @@ pub mod f64 {
     /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
-    /// Computed by a Newton-Euler pass over the rigid bodies plus `sum m J^T (Jdot qd)` over the lumped point masses (7814 ops for this part; the Lagrangian terms would take 7844).
+    /// Computed by symbolic recursive Newton-Euler passes (6429 ops for this part; the Lagrangian terms would take 7844).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
-    /// Operation count (after CSE): 1434 adds, 6350 muls, 3 divs, 2 trig, 1 sqrt (7838 total).
+    /// Operation count (after CSE): 1095 adds, 5306 muls, 3 divs, 0 trig, 1 sqrt (6453 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -5476,11 +5288,12 @@ pub mod f64 {
         qd: &[f64; 4usize],
         qdd: &[f64; 4usize],
     ) -> [f64; 4usize] {
-        let [q1, dx, dy, dl] = *q;
+        let [_, dx, dy, dl] = *q;
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         let [q1_dd, dx_dd, dy_dd, dl_dd] = *qdd;
-        let cq_knuckle_vz = -0.03 * q1_d;
-        let cq_knuckle_dvx = -0.03 * q1_d * q1_d - q1_d * cq_knuckle_vz;
+        let id_knuckle_vz = -0.03 * q1_d;
+        let id_knuckle_dvx = -0.03 * q1_d * q1_d - q1_d * id_knuckle_vz;
+        let id_knuckle_dvz = -0.03 * q1_dd;
         let s2_t00 = dl + 0.06;
         let s2_t01 = dx * dx;
         let s2_t02 = dy * dy;
@@ -5499,7 +5312,7 @@ pub mod f64 {
         let s2_t15 = dx * dx * dx * dx;
         let s2_t16 = dy * dy * dy;
         let s2_t17 = dy * dy * dy * dy;
-        let cq_soft_wx = 1953125.0 * dx * dy * s2_t10 * dx_d
+        let id_soft_wx = 1953125.0 * dx * dy * s2_t10 * dx_d
             - 7812.5 * dx * dy * s2_t07 * q1_d
             - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d
             + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d
@@ -5512,7 +5325,7 @@ pub mod f64 {
             + 1953125.0 * s2_t02 * s2_t10 * dy_d
             + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d
             - 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_d;
-        let cq_soft_wy = q1_d - 7812.5 * s2_t02 * s2_t07 * q1_d + 125.0 * s2_t08 * dx_d
+        let id_soft_wy = q1_d - 7812.5 * s2_t02 * s2_t07 * q1_d + 125.0 * s2_t08 * dx_d
             - 1953125.0 * s2_t01 * s2_t10 * dx_d
             + 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d
             + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d
@@ -5525,7 +5338,7 @@ pub mod f64 {
             - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d
             - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d
             + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d;
-        let cq_soft_wz = 125.0 * dy * s2_t08 * q1_d
+        let id_soft_wz = 125.0 * dy * s2_t08 * q1_d
             + 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d
             + 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d
             + 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d
@@ -5538,7 +5351,7 @@ pub mod f64 {
             - 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d
             - 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d
             - 7812.5 * dx * s2_t07 * dy_d;
-        let cq_soft_vx = s2_t00 * s2_t08 * q1_d - 125.0 * dx * s2_t08 * cq_knuckle_vz
+        let id_soft_vx = s2_t00 * s2_t08 * q1_d - 125.0 * dx * s2_t08 * id_knuckle_vz
             + 62.5 * s2_t00 * s2_t07 * dx_d
             - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d
             - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d
@@ -5552,8 +5365,8 @@ pub mod f64 {
             + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d
             + 62.5 * dx * s2_t07 * dl_d - 488281.25 * s2_t11 * s2_t12 * dl_d
             - 488281.25 * dx * s2_t02 * s2_t12 * dl_d - 125.0 * dx * s2_t14 * dl_d;
-        let cq_soft_vy = 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d
-            - 125.0 * dy * s2_t08 * cq_knuckle_vz
+        let id_soft_vy = 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d
+            - 125.0 * dy * s2_t08 * id_knuckle_vz
             - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d
             - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d
             + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d
@@ -5566,11 +5379,11 @@ pub mod f64 {
             + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d
             + 62.5 * dy * s2_t07 * dl_d - 488281.25 * dy * s2_t01 * s2_t12 * dl_d
             - 488281.25 * s2_t12 * s2_t16 * dl_d - 125.0 * dy * s2_t14 * dl_d;
-        let cq_soft_vz = cq_knuckle_vz - 62.5 * dx * s2_t00 * s2_t07 * q1_d
+        let id_soft_vz = id_knuckle_vz - 62.5 * dx * s2_t00 * s2_t07 * q1_d
             + 125.0 * dx * s2_t00 * s2_t14 * q1_d
-            - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_vz
+            - 7812.5 * s2_t01 * s2_t07 * id_knuckle_vz
             + 488281.25 * s2_t00 * s2_t11 * s2_t12 * q1_d
-            - 7812.5 * s2_t02 * s2_t07 * cq_knuckle_vz
+            - 7812.5 * s2_t02 * s2_t07 * id_knuckle_vz
             + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * q1_d
             - 15625.0 * dx * s2_t00 * s2_t10 * dx_d
             + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d
@@ -5631,33 +5444,48 @@ pub mod f64 {
             + 3814697265.625 * dy * s2_t09 * s2_t11 * s2_t13 * dl_d
             + 3814697265.625 * dx * s2_t09 * s2_t13 * s2_t16 * dl_d
             + 1953125.0 * dx * dy * s2_t08 * s2_t10 * dl_d;
-        let cq_soft_dwx = dx_d
-            * (1953125.0 * dy * s2_t10 * dx_d
-                - 30517578125.0 * dy * s2_t01 * dx_d * s3_t02
-                - 976562.5 * dy * s2_t07 * s2_t08 * dx_d
-                - 29802322387695.313 * dy * s2_t08 * s2_t15 * dx_d * s3_t04
-                - 29802322387695.313 * dy * s2_t06 * s2_t08 * s2_t15 * dx_d * s3_t03
-                + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d
-                - 29802322387695.313 * s2_t01 * s2_t08 * s2_t16 * dx_d * s3_t04
-                - 29802322387695.313 * s2_t01 * s2_t06 * s2_t08 * s2_t16 * dx_d * s3_t03
-                + 238418579101562.5 * dy * s2_t07 * s2_t15 * dx_d * s3_t02
-                - 15258789062.5 * s2_t07 * s2_t10 * s2_t16 * dx_d
-                + 238418579101562.5 * s2_t01 * s2_t07 * s2_t16 * dx_d * s3_t02
-                + 30517578125.0 * dy * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                - 30517578125.0 * dy * s2_t01 * s2_t07 * s2_t10 * dx_d
-                - 15258789062.5 * s2_t07 * s2_t10 * s2_t11 * dy_d
-                + 1953125.0 * dx * s2_t10 * dy_d
-                - 30517578125.0 * dx * s2_t02 * dy_d * s3_t02
-                - 976562.5 * dx * s2_t07 * s2_t08 * dy_d
-                + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d
-                - 29802322387695.313 * s2_t02 * s2_t08 * s2_t11 * dy_d * s3_t04
-                - 29802322387695.313 * s2_t02 * s2_t06 * s2_t08 * s2_t11 * dy_d * s3_t03
-                - 29802322387695.313 * dx * s2_t08 * s2_t17 * dy_d * s3_t04
-                - 29802322387695.313 * dx * s2_t06 * s2_t08 * s2_t17 * dy_d * s3_t03
-                + 238418579101562.5 * s2_t02 * s2_t07 * s2_t11 * dy_d * s3_t02
-                + 238418579101562.5 * dx * s2_t07 * s2_t17 * dy_d * s3_t02
-                + 30517578125.0 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                - 30517578125.0 * dx * s2_t02 * s2_t07 * s2_t10 * dy_d)
+        let id_soft_dwx = 1953125.0 * dx * dy * s2_t10 * dx_dd
+            - 7812.5 * dx * dy * s2_t07 * q1_dd
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_dd
+            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_dd
+            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_dd
+            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dx_dd
+            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dx_dd
+            + dx_d
+                * (1953125.0 * dy * s2_t10 * dx_d
+                    - 30517578125.0 * dy * s2_t01 * dx_d * s3_t02
+                    - 976562.5 * dy * s2_t07 * s2_t08 * dx_d
+                    - 29802322387695.313 * dy * s2_t08 * s2_t15 * dx_d * s3_t04
+                    - 29802322387695.313 * dy * s2_t06 * s2_t08 * s2_t15 * dx_d * s3_t03
+                    + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d
+                    - 29802322387695.313 * s2_t01 * s2_t08 * s2_t16 * dx_d * s3_t04
+                    - 29802322387695.313 * s2_t01 * s2_t06 * s2_t08 * s2_t16 * dx_d
+                        * s3_t03
+                    + 238418579101562.5 * dy * s2_t07 * s2_t15 * dx_d * s3_t02
+                    - 15258789062.5 * s2_t07 * s2_t10 * s2_t16 * dx_d
+                    + 238418579101562.5 * s2_t01 * s2_t07 * s2_t16 * dx_d * s3_t02
+                    + 30517578125.0 * dy * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dx_d
+                    - 30517578125.0 * dy * s2_t01 * s2_t07 * s2_t10 * dx_d
+                    - 15258789062.5 * s2_t07 * s2_t10 * s2_t11 * dy_d
+                    + 1953125.0 * dx * s2_t10 * dy_d
+                    - 30517578125.0 * dx * s2_t02 * dy_d * s3_t02
+                    - 976562.5 * dx * s2_t07 * s2_t08 * dy_d
+                    + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d
+                    - 29802322387695.313 * s2_t02 * s2_t08 * s2_t11 * dy_d * s3_t04
+                    - 29802322387695.313 * s2_t02 * s2_t06 * s2_t08 * s2_t11 * dy_d
+                        * s3_t03
+                    - 29802322387695.313 * dx * s2_t08 * s2_t17 * dy_d * s3_t04
+                    - 29802322387695.313 * dx * s2_t06 * s2_t08 * s2_t17 * dy_d * s3_t03
+                    + 238418579101562.5 * s2_t02 * s2_t07 * s2_t11 * dy_d * s3_t02
+                    + 238418579101562.5 * dx * s2_t07 * s2_t17 * dy_d * s3_t02
+                    + 30517578125.0 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
+                    - 30517578125.0 * dx * s2_t02 * s2_t07 * s2_t10 * dy_d)
+            - 125.0 * s2_t08 * dy_dd - 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_dd
+            + 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_dd
+            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_dd
+            + 1953125.0 * s2_t02 * s2_t10 * dy_dd
+            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_dd
+            - 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_dd
             + dy_d
                 * (1953125.0 * dx * s2_t10 * dx_d
                     - 30517578125.0 * dx * s2_t02 * dx_d * s3_t02
@@ -5684,56 +5512,70 @@ pub mod f64 {
                     + 5859375.0 * dy * s2_t10 * dy_d
                     + 38146972656.25 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d
                     - 45776367187.5 * s2_t07 * s2_t10 * s2_t16 * dy_d)
-            + 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_wy
-            + 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_wy
-            + 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_wy
-            - 61035156.25 * dy * s2_t01 * s2_t12 * dx_d * cq_soft_wy
-            - 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_wy
-            + 7812.5 * dy * s2_t07 * dx_d * cq_soft_wy
-            + 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_wy
-            + 61035156.25 * dx * s2_t02 * s2_t12 * dy_d * cq_soft_wy
-            - 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_wy
-            - 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_wy
-            - 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_wy
-            - 7812.5 * dx * s2_t07 * dy_d * cq_soft_wy
-            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * cq_soft_wz
-            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_wz
-            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * cq_soft_wz
-            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_wz
-            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * cq_soft_wz
-            + 1953125.0 * dx * dy * s2_t10 * dy_d * cq_soft_wz
-            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * cq_soft_wz
+            + 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * id_soft_wy
+            + 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * id_soft_wy
+            + 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * id_soft_wy
+            - 61035156.25 * dy * s2_t01 * s2_t12 * dx_d * id_soft_wy
+            - 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * id_soft_wy
+            + 7812.5 * dy * s2_t07 * dx_d * id_soft_wy
+            + 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * id_soft_wy
+            + 61035156.25 * dx * s2_t02 * s2_t12 * dy_d * id_soft_wy
+            - 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * id_soft_wy
+            - 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * id_soft_wy
+            - 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * id_soft_wy
+            - 7812.5 * dx * s2_t07 * dy_d * id_soft_wy
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * id_soft_wz
+            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * id_soft_wz
+            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * id_soft_wz
+            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * id_soft_wz
+            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * id_soft_wz
+            + 1953125.0 * dx * dy * s2_t10 * dy_d * id_soft_wz
+            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * id_soft_wz
             + 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_wz
-            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * cq_soft_wz
-            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_wz
-            - 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d * cq_soft_wz
-            + 1953125.0 * s2_t01 * s2_t10 * dx_d * cq_soft_wz
-            - 125.0 * s2_t08 * dx_d * cq_soft_wz;
-        let cq_soft_dwy = dx_d
-            * (30517578125.0 * s2_t11 * dx_d * s3_t02
-                - 238418579101562.5 * s2_t07 * s3_t00 * dx_d * s3_t02
-                + 30517578125.0 * dx * s2_t02 * s2_t07 * s2_t10 * dx_d
-                - 238418579101562.5 * s2_t02 * s2_t07 * s2_t11 * dx_d * s3_t02
-                + 29802322387695.313 * s2_t08 * s3_t00 * dx_d * s3_t04
-                + 29802322387695.313 * s2_t06 * s2_t08 * s3_t00 * dx_d * s3_t03
-                - 15258789062.5 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                + 29802322387695.313 * s2_t02 * s2_t08 * s2_t11 * dx_d * s3_t04
-                + 29802322387695.313 * s2_t02 * s2_t06 * s2_t08 * s2_t11 * dx_d * s3_t03
-                + 1953125.0 * dx * s2_t07 * s2_t08 * dx_d
-                - 5859375.0 * dx * s2_t10 * dx_d
-                + 45776367187.5 * s2_t07 * s2_t10 * s2_t11 * dx_d
-                - 38146972656.25 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d
-                + 15258789062.5 * dy * s2_t01 * s2_t07 * s2_t10 * dy_d
-                - 1953125.0 * dy * s2_t10 * dy_d
-                + 30517578125.0 * dy * s2_t01 * dy_d * s3_t02
-                - 238418579101562.5 * dy * s2_t07 * s2_t15 * dy_d * s3_t02
-                - 238418579101562.5 * s2_t01 * s2_t07 * s2_t16 * dy_d * s3_t02
-                + 29802322387695.313 * dy * s2_t08 * s2_t15 * dy_d * s3_t04
-                + 29802322387695.313 * dy * s2_t06 * s2_t08 * s2_t15 * dy_d * s3_t03
-                + 29802322387695.313 * s2_t01 * s2_t08 * s2_t16 * dy_d * s3_t04
-                + 29802322387695.313 * s2_t01 * s2_t06 * s2_t08 * s2_t16 * dy_d * s3_t03
-                - 22888183593.75 * dy * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dy_d)
+                * id_soft_wz
+            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * id_soft_wz
+            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * id_soft_wz
+            - 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d * id_soft_wz
+            + 1953125.0 * s2_t01 * s2_t10 * dx_d * id_soft_wz
+            - 125.0 * s2_t08 * dx_d * id_soft_wz;
+        let id_soft_dwy = q1_dd - 7812.5 * s2_t02 * s2_t07 * q1_dd
+            + 125.0 * s2_t08 * dx_dd - 1953125.0 * s2_t01 * s2_t10 * dx_dd
+            + 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_dd
+            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_dd
+            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_dd
+            - 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_dd
+            + 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_dd
+            + dx_d
+                * (30517578125.0 * s2_t11 * dx_d * s3_t02
+                    - 238418579101562.5 * s2_t07 * s3_t00 * dx_d * s3_t02
+                    + 30517578125.0 * dx * s2_t02 * s2_t07 * s2_t10 * dx_d
+                    - 238418579101562.5 * s2_t02 * s2_t07 * s2_t11 * dx_d * s3_t02
+                    + 29802322387695.313 * s2_t08 * s3_t00 * dx_d * s3_t04
+                    + 29802322387695.313 * s2_t06 * s2_t08 * s3_t00 * dx_d * s3_t03
+                    - 15258789062.5 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
+                    + 29802322387695.313 * s2_t02 * s2_t08 * s2_t11 * dx_d * s3_t04
+                    + 29802322387695.313 * s2_t02 * s2_t06 * s2_t08 * s2_t11 * dx_d
+                        * s3_t03 + 1953125.0 * dx * s2_t07 * s2_t08 * dx_d
+                    - 5859375.0 * dx * s2_t10 * dx_d
+                    + 45776367187.5 * s2_t07 * s2_t10 * s2_t11 * dx_d
+                    - 38146972656.25 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d
+                    + 15258789062.5 * dy * s2_t01 * s2_t07 * s2_t10 * dy_d
+                    - 1953125.0 * dy * s2_t10 * dy_d
+                    + 30517578125.0 * dy * s2_t01 * dy_d * s3_t02
+                    - 238418579101562.5 * dy * s2_t07 * s2_t15 * dy_d * s3_t02
+                    - 238418579101562.5 * s2_t01 * s2_t07 * s2_t16 * dy_d * s3_t02
+                    + 29802322387695.313 * dy * s2_t08 * s2_t15 * dy_d * s3_t04
+                    + 29802322387695.313 * dy * s2_t06 * s2_t08 * s2_t15 * dy_d * s3_t03
+                    + 29802322387695.313 * s2_t01 * s2_t08 * s2_t16 * dy_d * s3_t04
+                    + 29802322387695.313 * s2_t01 * s2_t06 * s2_t08 * s2_t16 * dy_d
+                        * s3_t03
+                    - 22888183593.75 * dy * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dy_d)
+            - 1953125.0 * dx * dy * s2_t10 * dy_dd
+            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dy_dd
+            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dy_dd
+            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_dd
+            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_dd
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_dd
             + dy_d
                 * (30517578125.0 * dy * s2_t01 * dx_d * s3_t02
                     - 1953125.0 * dy * s2_t10 * dx_d
@@ -5762,60 +5604,74 @@ pub mod f64 {
                     + 29802322387695.313 * dx * s2_t06 * s2_t08 * s2_t17 * dy_d * s3_t03
                     + 976562.5 * dx * s2_t07 * s2_t08 * dy_d
                     - 30517578125.0 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d)
-            + 1953125.0 * dx * dy * s2_t10 * dx_d * cq_soft_wz
-            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * cq_soft_wz
-            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_wz
-            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * cq_soft_wz
-            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_wz
-            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * cq_soft_wz
-            - 125.0 * s2_t08 * dy_d * cq_soft_wz
-            - 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * cq_soft_wz
+            + 1953125.0 * dx * dy * s2_t10 * dx_d * id_soft_wz
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * id_soft_wz
+            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * id_soft_wz
+            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * id_soft_wz
+            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * id_soft_wz
+            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * id_soft_wz
+            - 125.0 * s2_t08 * dy_d * id_soft_wz
+            - 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * id_soft_wz
             + 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_wz
-            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * cq_soft_wz
-            + 1953125.0 * s2_t02 * s2_t10 * dy_d * cq_soft_wz
-            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * cq_soft_wz
-            - 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_d * cq_soft_wz
-            + 7812.5 * dx * s2_t07 * dy_d * cq_soft_wx
-            + 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_wx
-            + 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_wx
-            + 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_wx
-            - 61035156.25 * dx * s2_t02 * s2_t12 * dy_d * cq_soft_wx
-            - 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_wx
-            - 7812.5 * dy * s2_t07 * dx_d * cq_soft_wx
-            + 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_wx
-            + 61035156.25 * dy * s2_t01 * s2_t12 * dx_d * cq_soft_wx
-            - 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_wx
-            - 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_wx
-            - 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_wx;
-        let cq_soft_dwz = dx_d
-            * (488281250.0 * dx * dy * s2_t08 * s2_t10 * dx_d
-                - 3814697265625.0 * dy * s2_t11 * dx_d * s3_t05
-                - 3814697265625.0 * dy * s2_t08 * s2_t11 * dx_d * s3_t02
-                + 953674316406.25 * dx * s2_t09 * s2_t13 * s2_t16 * dx_d
-                - 1862645149230957.0 * s2_t11 * s2_t13 * s2_t16 * dx_d * s3_t03
-                - 5587935447692871.0 * s2_t07 * s2_t11 * s2_t16 * dx_d * s3_t04
-                - 1862645149230957.0 * dy * s3_t00 * s2_t13 * dx_d * s3_t03
-                - 5587935447692871.0 * dy * s2_t07 * s3_t00 * dx_d * s3_t04
-                - 122070312.5 * dx * dy * s2_t12 * dx_d
-                + 238418579101.5625 * dy * s2_t11 * dx_d * s3_t04
-                + 238418579101.5625 * dy * s2_t06 * s2_t11 * dx_d * s3_t03
-                + 2861022949218.75 * dy * s2_t09 * s2_t11 * s2_t13 * dx_d
-                - 183105468.75 * dx * dy * s2_t06 * s2_t09 * dx_d
-                + 244140625.0 * s2_t01 * s2_t08 * s2_t10 * dy_d
-                - 3814697265625.0 * s2_t01 * s2_t02 * dy_d * s3_t05
-                - 3814697265625.0 * s2_t01 * s2_t02 * s2_t08 * dy_d * s3_t02
-                - 1862645149230957.0 * s2_t01 * s2_t13 * s2_t17 * dy_d * s3_t03
-                - 5587935447692871.0 * s2_t01 * s2_t07 * s2_t17 * dy_d * s3_t04
-                + 476837158203.125 * s2_t09 * s2_t13 * s2_t15 * dy_d
-                - 1862645149230957.0 * s2_t02 * s2_t13 * s2_t15 * dy_d * s3_t03
-                - 5587935447692871.0 * s2_t02 * s2_t07 * s2_t15 * dy_d * s3_t04
-                - 61035156.25 * s2_t01 * s2_t12 * dy_d
-                - 61035156.25 * s2_t01 * s2_t06 * s2_t09 * dy_d
-                + 238418579101.5625 * s2_t01 * s2_t02 * dy_d * s3_t04
-                + 238418579101.5625 * s2_t01 * s2_t02 * s2_t06 * dy_d * s3_t03
-                + 7812.5 * s2_t07 * dy_d - 61035156.25 * s2_t02 * s2_t06 * s2_t09 * dy_d
-                + 2384185791015.625 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dy_d)
+                * id_soft_wz
+            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * id_soft_wz
+            + 1953125.0 * s2_t02 * s2_t10 * dy_d * id_soft_wz
+            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * id_soft_wz
+            - 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_d * id_soft_wz
+            + 7812.5 * dx * s2_t07 * dy_d * id_soft_wx
+            + 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * id_soft_wx
+            + 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * id_soft_wx
+            + 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * id_soft_wx
+            - 61035156.25 * dx * s2_t02 * s2_t12 * dy_d * id_soft_wx
+            - 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * id_soft_wx
+            - 7812.5 * dy * s2_t07 * dx_d * id_soft_wx
+            + 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * id_soft_wx
+            + 61035156.25 * dy * s2_t01 * s2_t12 * dx_d * id_soft_wx
+            - 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * id_soft_wx
+            - 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * id_soft_wx
+            - 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * id_soft_wx;
+        let id_soft_dwz = 125.0 * dy * s2_t08 * q1_dd
+            + 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_dd
+            + 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_dd
+            + 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_dd
+            - 61035156.25 * dy * s2_t01 * s2_t12 * dx_dd
+            - 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * dx_dd
+            + 7812.5 * dy * s2_t07 * dx_dd
+            + dx_d
+                * (488281250.0 * dx * dy * s2_t08 * s2_t10 * dx_d
+                    - 3814697265625.0 * dy * s2_t11 * dx_d * s3_t05
+                    - 3814697265625.0 * dy * s2_t08 * s2_t11 * dx_d * s3_t02
+                    + 953674316406.25 * dx * s2_t09 * s2_t13 * s2_t16 * dx_d
+                    - 1862645149230957.0 * s2_t11 * s2_t13 * s2_t16 * dx_d * s3_t03
+                    - 5587935447692871.0 * s2_t07 * s2_t11 * s2_t16 * dx_d * s3_t04
+                    - 1862645149230957.0 * dy * s3_t00 * s2_t13 * dx_d * s3_t03
+                    - 5587935447692871.0 * dy * s2_t07 * s3_t00 * dx_d * s3_t04
+                    - 122070312.5 * dx * dy * s2_t12 * dx_d
+                    + 238418579101.5625 * dy * s2_t11 * dx_d * s3_t04
+                    + 238418579101.5625 * dy * s2_t06 * s2_t11 * dx_d * s3_t03
+                    + 2861022949218.75 * dy * s2_t09 * s2_t11 * s2_t13 * dx_d
+                    - 183105468.75 * dx * dy * s2_t06 * s2_t09 * dx_d
+                    + 244140625.0 * s2_t01 * s2_t08 * s2_t10 * dy_d
+                    - 3814697265625.0 * s2_t01 * s2_t02 * dy_d * s3_t05
+                    - 3814697265625.0 * s2_t01 * s2_t02 * s2_t08 * dy_d * s3_t02
+                    - 1862645149230957.0 * s2_t01 * s2_t13 * s2_t17 * dy_d * s3_t03
+                    - 5587935447692871.0 * s2_t01 * s2_t07 * s2_t17 * dy_d * s3_t04
+                    + 476837158203.125 * s2_t09 * s2_t13 * s2_t15 * dy_d
+                    - 1862645149230957.0 * s2_t02 * s2_t13 * s2_t15 * dy_d * s3_t03
+                    - 5587935447692871.0 * s2_t02 * s2_t07 * s2_t15 * dy_d * s3_t04
+                    - 61035156.25 * s2_t01 * s2_t12 * dy_d
+                    - 61035156.25 * s2_t01 * s2_t06 * s2_t09 * dy_d
+                    + 238418579101.5625 * s2_t01 * s2_t02 * dy_d * s3_t04
+                    + 238418579101.5625 * s2_t01 * s2_t02 * s2_t06 * dy_d * s3_t03
+                    + 7812.5 * s2_t07 * dy_d
+                    - 61035156.25 * s2_t02 * s2_t06 * s2_t09 * dy_d
+                    + 2384185791015.625 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dy_d)
+            + 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * dy_dd
+            + 61035156.25 * dx * s2_t02 * s2_t12 * dy_dd
+            - 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_dd
+            - 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_dd
+            - 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_dd
+            - 7812.5 * dx * s2_t07 * dy_dd
             + dy_d
                 * (61035156.25 * s2_t02 * s2_t06 * s2_t09 * dx_d
                     - 238418579101.5625 * s2_t01 * s2_t02 * dx_d * s3_t04
@@ -5845,33 +5701,40 @@ pub mod f64 {
                     + 3814697265625.0 * dx * s2_t08 * s2_t16 * dy_d * s3_t02
                     + 183105468.75 * dx * dy * s2_t06 * s2_t09 * dy_d
                     - 2861022949218.75 * dx * s2_t09 * s2_t13 * s2_t16 * dy_d)
-            + 125.0 * s2_t08 * dx_d * cq_soft_wx
-            - 1953125.0 * s2_t01 * s2_t10 * dx_d * cq_soft_wx
-            + 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d * cq_soft_wx
-            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_wx
-            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * cq_soft_wx
+            + 125.0 * s2_t08 * dx_d * id_soft_wx
+            - 1953125.0 * s2_t01 * s2_t10 * dx_d * id_soft_wx
+            + 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d * id_soft_wx
+            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * id_soft_wx
+            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * id_soft_wx
             - 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_wx + 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * cq_soft_wx
-            - 1953125.0 * dx * dy * s2_t10 * dy_d * cq_soft_wx
-            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * cq_soft_wx
-            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_wx
-            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * cq_soft_wx
-            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_wx
-            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * cq_soft_wx
-            + 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_d * cq_soft_wy
-            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * cq_soft_wy
-            - 1953125.0 * s2_t02 * s2_t10 * dy_d * cq_soft_wy
-            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * cq_soft_wy
+                * id_soft_wx + 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * id_soft_wx
+            - 1953125.0 * dx * dy * s2_t10 * dy_d * id_soft_wx
+            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * id_soft_wx
+            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * id_soft_wx
+            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * id_soft_wx
+            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * id_soft_wx
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * id_soft_wx
+            + 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_d * id_soft_wy
+            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * id_soft_wy
+            - 1953125.0 * s2_t02 * s2_t10 * dy_d * id_soft_wy
+            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * id_soft_wy
             - 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_wy + 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * cq_soft_wy
-            + 125.0 * s2_t08 * dy_d * cq_soft_wy
-            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * cq_soft_wy
-            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_wy
-            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * cq_soft_wy
-            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_wy
-            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * cq_soft_wy
-            - 1953125.0 * dx * dy * s2_t10 * dx_d * cq_soft_wy;
-        let cq_soft_dvx = cq_knuckle_dvx - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_dvx
+                * id_soft_wy + 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * id_soft_wy
+            + 125.0 * s2_t08 * dy_d * id_soft_wy
+            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * id_soft_wy
+            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * id_soft_wy
+            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * id_soft_wy
+            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * id_soft_wy
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * id_soft_wy
+            - 1953125.0 * dx * dy * s2_t10 * dx_d * id_soft_wy;
+        let id_soft_dvx = id_knuckle_dvx + s2_t00 * s2_t08 * q1_dd
+            - 7812.5 * s2_t01 * s2_t07 * id_knuckle_dvx - 76640.625 * dx * dy * s2_t07
+            - 125.0 * dx * s2_t08 * id_knuckle_dvz + 62.5 * s2_t00 * s2_t07 * dx_dd
+            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_dd
+            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_dd
+            + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_dd
+            + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dx_dd
+            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * dx_dd
             + dx_d
                 * (1907348632.8125 * s2_t00 * s2_t11 * dx_d * s3_t04
                     + 1907348632.8125 * s2_t00 * s2_t06 * s2_t11 * dx_d * s3_t03
@@ -5896,7 +5759,14 @@ pub mod f64 {
                     + s3_t10 - 488281.25 * s2_t01 * s2_t06 * s2_t09 * dl_d
                     - 488281.25 * s2_t01 * s2_t12 * dl_d
                     + 3814697265.625 * s2_t09 * s2_t13 * s2_t15 * dl_d + s3_t11
-                    + 1953125.0 * s2_t01 * s2_t08 * s2_t10 * dl_d) + dy_d * s3_t12
+                    + 1953125.0 * s2_t01 * s2_t08 * s2_t10 * dl_d)
+            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dy_dd
+            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_dd
+            + 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dy_dd
+            + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_dd
+            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_dd + dy_d * s3_t12
+            + 62.5 * dx * s2_t07 * dl_dd - 488281.25 * s2_t11 * s2_t12 * dl_dd
+            - 488281.25 * dx * s2_t02 * s2_t12 * dl_dd - 125.0 * dx * s2_t14 * dl_dd
             + 62.5 * s2_t07 * dx_d * dl_d
             - 488281.25 * s2_t01 * s2_t06 * s2_t09 * dx_d * dl_d
             - 488281.25 * s2_t02 * s2_t12 * dx_d * dl_d
@@ -5910,64 +5780,76 @@ pub mod f64 {
             + 7629394531.25 * dy * s2_t09 * s2_t11 * s2_t13 * dy_d * dl_d
             + 7629394531.25 * dx * s2_t09 * s2_t13 * s2_t16 * dy_d * dl_d
             + 3906250.0 * dx * dy * s2_t08 * s2_t10 * dy_d * dl_d
-            - 15625.0 * dx * s2_t00 * s2_t10 * dx_d * cq_soft_wy
-            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * cq_soft_wy
+            - 15625.0 * dx * s2_t00 * s2_t10 * dx_d * id_soft_wy
+            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * id_soft_wy
             - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d
-                * cq_soft_wy
+                * id_soft_wy
             - 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_wy
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_wy
-            + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_wy
-            - 15625.0 * dy * s2_t00 * s2_t10 * dy_d * cq_soft_wy
+                * id_soft_wy
+            + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * dx_d * id_soft_wy
+            + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d * id_soft_wy
+            - 15625.0 * dy * s2_t00 * s2_t10 * dy_d * id_soft_wy
             - 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_wy + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * cq_soft_wy
+                * id_soft_wy + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * id_soft_wy
             - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d
-                * cq_soft_wy
-            + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d * cq_soft_wy
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_wy
-            + s2_t08 * dl_d * cq_soft_wy + 125.0 * dy * s2_t14 * dl_d * cq_soft_wz
-            + 488281.25 * s2_t12 * s2_t16 * dl_d * cq_soft_wz
-            + 488281.25 * dy * s2_t01 * s2_t12 * dl_d * cq_soft_wz
-            - 62.5 * dy * s2_t07 * dl_d * cq_soft_wz
-            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_wz
-            - 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * cq_soft_wz
+                * id_soft_wy
+            + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d * id_soft_wy
+            + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d * id_soft_wy
+            + s2_t08 * dl_d * id_soft_wy + 125.0 * dy * s2_t14 * dl_d * id_soft_wz
+            + 488281.25 * s2_t12 * s2_t16 * dl_d * id_soft_wz
+            + 488281.25 * dy * s2_t01 * s2_t12 * dl_d * id_soft_wz
+            - 62.5 * dy * s2_t07 * dl_d * id_soft_wz
+            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d * id_soft_wz
+            - 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d * id_soft_wz
+            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * id_soft_wz
             - 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dy_d
-                * cq_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_wz
-            - 62.5 * s2_t00 * s2_t07 * dy_d * cq_soft_wz
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dx_d * cq_soft_wz
-            - 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_wz
-            - 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d * cq_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * cq_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d * cq_soft_wz
-            + 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_vy
-            + 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_vy
-            + 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_vy
-            - 61035156.25 * dy * s2_t01 * s2_t12 * dx_d * cq_soft_vy
-            - 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_vy
-            + 7812.5 * dy * s2_t07 * dx_d * cq_soft_vy
-            + 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_vy
-            + 61035156.25 * dx * s2_t02 * s2_t12 * dy_d * cq_soft_vy
-            - 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_vy
-            - 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_vy
-            - 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_vy
-            - 7812.5 * dx * s2_t07 * dy_d * cq_soft_vy
-            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * cq_soft_vz
-            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_vz
-            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * cq_soft_vz
-            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_vz
-            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * cq_soft_vz
-            + 1953125.0 * dx * dy * s2_t10 * dy_d * cq_soft_vz
-            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * cq_soft_vz
+                * id_soft_wz
+            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * dy_d * id_soft_wz
+            - 62.5 * s2_t00 * s2_t07 * dy_d * id_soft_wz
+            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dx_d * id_soft_wz
+            - 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d * id_soft_wz
+            - 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d * id_soft_wz
+            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * id_soft_wz
+            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d * id_soft_wz
+            + 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * id_soft_vy
+            + 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * id_soft_vy
+            + 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * id_soft_vy
+            - 61035156.25 * dy * s2_t01 * s2_t12 * dx_d * id_soft_vy
+            - 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * id_soft_vy
+            + 7812.5 * dy * s2_t07 * dx_d * id_soft_vy
+            + 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * id_soft_vy
+            + 61035156.25 * dx * s2_t02 * s2_t12 * dy_d * id_soft_vy
+            - 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * id_soft_vy
+            - 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * id_soft_vy
+            - 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * id_soft_vy
+            - 7812.5 * dx * s2_t07 * dy_d * id_soft_vy
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * id_soft_vz
+            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * id_soft_vz
+            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * id_soft_vz
+            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * id_soft_vz
+            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * id_soft_vz
+            + 1953125.0 * dx * dy * s2_t10 * dy_d * id_soft_vz
+            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * id_soft_vz
             + 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_vz
-            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * cq_soft_vz
-            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_vz
-            - 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d * cq_soft_vz
-            + 1953125.0 * s2_t01 * s2_t10 * dx_d * cq_soft_vz
-            - 125.0 * s2_t08 * dx_d * cq_soft_vz;
-        let cq_soft_dvy = dx_d * s3_t12 - 7812.5 * dx * dy * s2_t07 * cq_knuckle_dvx
+                * id_soft_vz
+            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * id_soft_vz
+            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * id_soft_vz
+            - 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d * id_soft_vz
+            + 1953125.0 * s2_t01 * s2_t10 * dx_d * id_soft_vz
+            - 125.0 * s2_t08 * dx_d * id_soft_vz;
+        let id_soft_dvy = 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_dd
+            - 7812.5 * dx * dy * s2_t07 * id_knuckle_dvx - 76640.625 * s2_t02 * s2_t07
+            - 125.0 * dy * s2_t08 * id_knuckle_dvz
+            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_dd
+            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_dd
+            + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_dd
+            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dx_dd + dx_d * s3_t12
+            + 62.5 * s2_t00 * s2_t07 * dy_dd
+            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * dy_dd
+            + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dy_dd
+            - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_dd
+            + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_dd
+            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_dd
             + dy_d
                 * (s3_t06 + s3_t07 + s3_t08 + s3_t09 + s3_t10 + s3_t11
                     - 488281.25 * dx * s2_t00 * s2_t06 * s2_t09 * dx_d
@@ -5993,6 +5875,8 @@ pub mod f64 {
                     - 488281.25 * s2_t02 * s2_t12 * dl_d
                     + 3814697265.625 * s2_t09 * s2_t13 * s2_t17 * dl_d
                     + 1953125.0 * s2_t02 * s2_t08 * s2_t10 * dl_d)
+            + 62.5 * dy * s2_t07 * dl_dd - 488281.25 * dy * s2_t01 * s2_t12 * dl_dd
+            - 488281.25 * s2_t12 * s2_t16 * dl_dd - 125.0 * dy * s2_t14 * dl_dd
             - 488281.25 * dx * dy * s2_t06 * s2_t09 * dx_d * dl_d
             - 976562.5 * dx * dy * s2_t12 * dx_d * dl_d
             + 7629394531.25 * dy * s2_t09 * s2_t11 * s2_t13 * dx_d * dl_d
@@ -6005,62 +5889,73 @@ pub mod f64 {
             + 7629394531.25 * s2_t09 * s2_t13 * s2_t17 * dy_d * dl_d
             - 1464843.75 * s2_t02 * s2_t12 * dy_d * dl_d
             + 3906250.0 * s2_t02 * s2_t08 * s2_t10 * dy_d * dl_d
-            + 62.5 * s2_t00 * s2_t07 * dx_d * cq_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * cq_soft_wz
-            + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_wz
+            + 62.5 * s2_t00 * s2_t07 * dx_d * id_soft_wz
+            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d * id_soft_wz
+            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * id_soft_wz
+            + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d * id_soft_wz
             + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dx_d
-                * cq_soft_wz
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dy_d * cq_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * cq_soft_wz
-            + 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_wz
-            + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d * cq_soft_wz
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d * cq_soft_wz
-            + 62.5 * dx * s2_t07 * dl_d * cq_soft_wz
-            - 488281.25 * s2_t11 * s2_t12 * dl_d * cq_soft_wz
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d * cq_soft_wz
-            - 125.0 * dx * s2_t14 * dl_d * cq_soft_wz - s2_t08 * dl_d * cq_soft_wx
-            - 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_wx
-            - 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d * cq_soft_wx
+                * id_soft_wz
+            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * dx_d * id_soft_wz
+            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dy_d * id_soft_wz
+            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * id_soft_wz
+            + 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dy_d * id_soft_wz
+            + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d * id_soft_wz
+            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d * id_soft_wz
+            + 62.5 * dx * s2_t07 * dl_d * id_soft_wz
+            - 488281.25 * s2_t11 * s2_t12 * dl_d * id_soft_wz
+            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d * id_soft_wz
+            - 125.0 * dx * s2_t14 * dl_d * id_soft_wz - s2_t08 * dl_d * id_soft_wx
+            - 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d * id_soft_wx
+            - 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d * id_soft_wx
             + 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d
-                * cq_soft_wx - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * cq_soft_wx
+                * id_soft_wx - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * id_soft_wx
             + 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_wx + 15625.0 * dy * s2_t00 * s2_t10 * dy_d * cq_soft_wx
-            - 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_wx
-            - 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_wx
+                * id_soft_wx + 15625.0 * dy * s2_t00 * s2_t10 * dy_d * id_soft_wx
+            - 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d * id_soft_wx
+            - 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * dx_d * id_soft_wx
             + 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_wx
+                * id_soft_wx
             + 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d
-                * cq_soft_wx - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * cq_soft_wx
-            + 15625.0 * dx * s2_t00 * s2_t10 * dx_d * cq_soft_wx
-            + 1953125.0 * dx * dy * s2_t10 * dx_d * cq_soft_vz
-            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * cq_soft_vz
-            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_vz
-            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * cq_soft_vz
-            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_vz
-            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * cq_soft_vz
-            - 125.0 * s2_t08 * dy_d * cq_soft_vz
-            - 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * cq_soft_vz
+                * id_soft_wx - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * id_soft_wx
+            + 15625.0 * dx * s2_t00 * s2_t10 * dx_d * id_soft_wx
+            + 1953125.0 * dx * dy * s2_t10 * dx_d * id_soft_vz
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * id_soft_vz
+            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * id_soft_vz
+            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * id_soft_vz
+            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * id_soft_vz
+            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * id_soft_vz
+            - 125.0 * s2_t08 * dy_d * id_soft_vz
+            - 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * id_soft_vz
             + 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_vz
-            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * cq_soft_vz
-            + 1953125.0 * s2_t02 * s2_t10 * dy_d * cq_soft_vz
-            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * cq_soft_vz
-            - 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_d * cq_soft_vz
-            + 7812.5 * dx * s2_t07 * dy_d * cq_soft_vx
-            + 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_vx
-            + 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_vx
-            + 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_vx
-            - 61035156.25 * dx * s2_t02 * s2_t12 * dy_d * cq_soft_vx
-            - 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_vx
-            - 7812.5 * dy * s2_t07 * dx_d * cq_soft_vx
-            + 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_vx
-            + 61035156.25 * dy * s2_t01 * s2_t12 * dx_d * cq_soft_vx
-            - 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_vx
-            - 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_vx
-            - 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_vx;
-        let cq_soft_dvz = 125.0 * dx * s2_t08 * cq_knuckle_dvx
+                * id_soft_vz
+            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * id_soft_vz
+            + 1953125.0 * s2_t02 * s2_t10 * dy_d * id_soft_vz
+            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * id_soft_vz
+            - 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_d * id_soft_vz
+            + 7812.5 * dx * s2_t07 * dy_d * id_soft_vx
+            + 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * id_soft_vx
+            + 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * id_soft_vx
+            + 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * id_soft_vx
+            - 61035156.25 * dx * s2_t02 * s2_t12 * dy_d * id_soft_vx
+            - 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * id_soft_vx
+            - 7812.5 * dy * s2_t07 * dx_d * id_soft_vx
+            + 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * id_soft_vx
+            + 61035156.25 * dy * s2_t01 * s2_t12 * dx_d * id_soft_vx
+            - 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * id_soft_vx
+            - 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * id_soft_vx
+            - 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * id_soft_vx + 9.81;
+        let id_soft_dvz = id_knuckle_dvz - 62.5 * dx * s2_t00 * s2_t07 * q1_dd
+            + 125.0 * dx * s2_t08 * id_knuckle_dvx + 125.0 * dx * s2_t00 * s2_t14 * q1_dd
+            + 1226.25 * dy * s2_t08 - 7812.5 * s2_t01 * s2_t07 * id_knuckle_dvz
+            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * q1_dd
+            - 7812.5 * s2_t02 * s2_t07 * id_knuckle_dvz
+            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * q1_dd
+            - 15625.0 * dx * s2_t00 * s2_t10 * dx_dd
+            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_dd
+            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_dd
+            - 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_dd
+            + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * dx_dd
+            + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_dd
             + dx_d
                 * (244140625.0 * s2_t00 * s2_t01 * dx_d * s3_t02
                     - 15625.0 * s2_t00 * s2_t10 * dx_d
@@ -6094,6 +5989,12 @@ pub mod f64 {
                     - 61035156.25 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dl_d
                     + 122070312.5 * s2_t07 * s2_t10 * s2_t11 * dl_d
                     + 122070312.5 * dx * s2_t02 * s2_t07 * s2_t10 * dl_d)
+            - 15625.0 * dy * s2_t00 * s2_t10 * dy_dd
+            - 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dy_dd
+            + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_dd
+            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_dd
+            + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_dd
+            + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_dd
             + dy_d
                 * (244140625.0 * dx * dy * s2_t00 * dx_d * s3_t02
                     + 238418579101.5625 * dy * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t04
@@ -6126,941 +6027,452 @@ pub mod f64 {
                     + 7812.5 * dy * s2_t07 * s2_t08 * dl_d
                     - 61035156.25 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dl_d
                     + 122070312.5 * dy * s2_t01 * s2_t07 * s2_t10 * dl_d
-                    + 122070312.5 * s2_t07 * s2_t10 * s2_t16 * dl_d)
+                    + 122070312.5 * s2_t07 * s2_t10 * s2_t16 * dl_d) + s2_t08 * dl_dd
             - 15625.0 * dx * s2_t10 * dx_d * dl_d - 15625.0 * dy * s2_t10 * dy_d * dl_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d * cq_soft_wx
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * cq_soft_wx
-            + 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d * cq_soft_wx
-            + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_wx
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dx_d * cq_soft_wx
-            + 62.5 * s2_t00 * s2_t07 * dy_d * cq_soft_wx
-            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_wx
+            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d * id_soft_wx
+            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * id_soft_wx
+            + 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d * id_soft_wx
+            + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d * id_soft_wx
+            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dx_d * id_soft_wx
+            + 62.5 * s2_t00 * s2_t07 * dy_d * id_soft_wx
+            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * dy_d * id_soft_wx
             + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dy_d
-                * cq_soft_wx - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * cq_soft_wx
-            + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_wx
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_wx
-            + 62.5 * dy * s2_t07 * dl_d * cq_soft_wx
-            - 488281.25 * dy * s2_t01 * s2_t12 * dl_d * cq_soft_wx
-            - 488281.25 * s2_t12 * s2_t16 * dl_d * cq_soft_wx
-            - 125.0 * dy * s2_t14 * dl_d * cq_soft_wx
-            + 125.0 * dx * s2_t14 * dl_d * cq_soft_wy
-            + 488281.25 * dx * s2_t02 * s2_t12 * dl_d * cq_soft_wy
-            + 488281.25 * s2_t11 * s2_t12 * dl_d * cq_soft_wy
-            - 62.5 * dx * s2_t07 * dl_d * cq_soft_wy
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d * cq_soft_wy
-            - 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d * cq_soft_wy
-            - 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * cq_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dy_d * cq_soft_wy
-            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_wy
+                * id_soft_wx - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * id_soft_wx
+            + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d * id_soft_wx
+            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d * id_soft_wx
+            + 62.5 * dy * s2_t07 * dl_d * id_soft_wx
+            - 488281.25 * dy * s2_t01 * s2_t12 * dl_d * id_soft_wx
+            - 488281.25 * s2_t12 * s2_t16 * dl_d * id_soft_wx
+            - 125.0 * dy * s2_t14 * dl_d * id_soft_wx
+            + 125.0 * dx * s2_t14 * dl_d * id_soft_wy
+            + 488281.25 * dx * s2_t02 * s2_t12 * dl_d * id_soft_wy
+            + 488281.25 * s2_t11 * s2_t12 * dl_d * id_soft_wy
+            - 62.5 * dx * s2_t07 * dl_d * id_soft_wy
+            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d * id_soft_wy
+            - 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d * id_soft_wy
+            - 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dy_d * id_soft_wy
+            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * id_soft_wy
+            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dy_d * id_soft_wy
+            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * dx_d * id_soft_wy
             - 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dx_d
-                * cq_soft_wy
-            - 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * cq_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_wy
-            - 62.5 * s2_t00 * s2_t07 * dx_d * cq_soft_wy
-            + 125.0 * s2_t08 * dx_d * cq_soft_vx
-            - 1953125.0 * s2_t01 * s2_t10 * dx_d * cq_soft_vx
-            + 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d * cq_soft_vx
-            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_vx
-            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * cq_soft_vx
+                * id_soft_wy
+            - 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d * id_soft_wy
+            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * id_soft_wy
+            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d * id_soft_wy
+            - 62.5 * s2_t00 * s2_t07 * dx_d * id_soft_wy
+            + 125.0 * s2_t08 * dx_d * id_soft_vx
+            - 1953125.0 * s2_t01 * s2_t10 * dx_d * id_soft_vx
+            + 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d * id_soft_vx
+            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * id_soft_vx
+            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * id_soft_vx
             - 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_vx + 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * cq_soft_vx
-            - 1953125.0 * dx * dy * s2_t10 * dy_d * cq_soft_vx
-            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * cq_soft_vx
-            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_vx
-            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * cq_soft_vx
-            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_vx
-            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * cq_soft_vx
-            + 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_d * cq_soft_vy
-            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * cq_soft_vy
-            - 1953125.0 * s2_t02 * s2_t10 * dy_d * cq_soft_vy
-            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * cq_soft_vy
+                * id_soft_vx + 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * id_soft_vx
+            - 1953125.0 * dx * dy * s2_t10 * dy_d * id_soft_vx
+            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * id_soft_vx
+            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * id_soft_vx
+            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * id_soft_vx
+            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * id_soft_vx
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * id_soft_vx
+            + 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_d * id_soft_vy
+            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * id_soft_vy
+            - 1953125.0 * s2_t02 * s2_t10 * dy_d * id_soft_vy
+            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * id_soft_vy
             - 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_vy + 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * cq_soft_vy
-            + 125.0 * s2_t08 * dy_d * cq_soft_vy
-            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * cq_soft_vy
-            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_vy
-            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * cq_soft_vy
-            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_vy
-            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * cq_soft_vy
-            - 1953125.0 * dx * dy * s2_t10 * dx_d * cq_soft_vy;
-        let cq_tip_vx = cq_soft_vx + 0.015 * cq_soft_wy;
-        let cq_tip_vy = cq_soft_vy - 0.015 * cq_soft_wx;
-        let cq_tip_dvx = cq_soft_dvx + 0.015 * cq_soft_dwy;
-        let cq_tip_dvy = cq_soft_dvy - 0.015 * cq_soft_dwx;
-        let cq_tip_nx = 0.00000001 * cq_soft_dwx;
-        let cq_tip_ny = 0.00000001 * cq_soft_dwy;
-        let cq_tip_nz = 0.00000001 * cq_soft_dwz;
-        let cq_tip_fx = 0.005 * cq_tip_dvx + 0.005 * cq_soft_wy * cq_soft_vz
-            - 0.005 * cq_soft_wz * cq_tip_vy;
-        let cq_tip_fy = 0.005 * cq_tip_dvy + 0.005 * cq_soft_wz * cq_tip_vx
-            - 0.005 * cq_soft_wx * cq_soft_vz;
-        let cq_tip_fz = 0.005 * cq_soft_dvz + 0.005 * cq_soft_wx * cq_tip_vy
-            - 0.005 * cq_soft_wy * cq_tip_vx;
-        let cq_soft_nx = cq_tip_nx - 0.015 * cq_tip_fy;
-        let cq_soft_ny = cq_tip_ny + 0.015 * cq_tip_fx;
-        let cq_knuckle_ny = cq_soft_ny - 7812.5 * dx * dy * s2_t07 * cq_soft_nx
-            - 7812.5 * s2_t02 * s2_t07 * cq_soft_ny + 125.0 * dy * s2_t08 * cq_tip_nz
-            + s2_t00 * s2_t08 * cq_tip_fx + 125.0 * dx * s2_t00 * s2_t14 * cq_tip_fz
-            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * cq_tip_fz
-            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * cq_tip_fz
-            - 62.5 * dx * s2_t00 * s2_t07 * cq_tip_fz;
-        let cq_knuckle_fz = cq_tip_fz - 125.0 * dx * s2_t08 * cq_tip_fx
-            - 125.0 * dy * s2_t08 * cq_tip_fy - 7812.5 * s2_t01 * s2_t07 * cq_tip_fz
-            - 7812.5 * s2_t02 * s2_t07 * cq_tip_fz;
-        let (s9_t001, s9_t000) = libm::sincos(q1);
-        let s9_t002 = 0.03 * s9_t000;
-        let s9_t003 = 62.5 * s2_t00 * s2_t07;
-        let s9_t004 = 125.0 * s2_t08 - 1953125.0 * s2_t01 * s2_t10
-            + 15258789062.5 * s2_t07 * s2_t10 * s2_t15
-            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10
-            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15
-            - 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
-            + 976562.5 * s2_t01 * s2_t07 * s2_t08;
-        let s9_t005 = 1953125.0 * dx * dy * s2_t10 - 976562.5 * dx * dy * s2_t07 * s2_t08
-            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11
-            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16
-            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11
-            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16;
-        let s9_t006 = -0.03 * s9_t001;
-        let s9_t007 = -0.03 * s9_t000;
-        let s9_t008 = 14.087708172407288 * s2_t03;
-        let s9_t009 = 7.043854086203644 * s2_t03;
-        let s9_t010 = sphj0(s9_t009);
-        let s9_t011 = s9_t010 * s9_t010;
-        let s9_t012 = sphj0(s9_t008);
-        let s9_t013 = 62.5 * s2_t03;
-        let s9_t014 = 31.25 * s2_t03;
-        let s9_t015 = sphj0(s9_t014);
-        let s9_t016 = s9_t015 * s9_t015;
-        let s9_t017 = sphj0(s9_t013);
-        let s9_t018 = 110.91229182759271 * s2_t03;
-        let s9_t019 = 55.456145913796355 * s2_t03;
-        let s9_t020 = sphj0(s9_t019);
-        let s9_t021 = s9_t020 * s9_t020;
-        let s9_t022 = sphj0(s9_t018);
-        let s9_t023 = 1.875 * s2_t08;
-        let s9_t024 = 228881835.9375 * s2_t01 * s2_t02 * s2_t07 * s2_t10;
-        let s9_t025 = -114440917.96875 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09;
-        let s9_t026 = 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10
-            + 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16
-            + 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15
-            - 61035156.25 * dy * s2_t01 * s2_t12
-            - 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 + 7812.5 * dy * s2_t07;
-        let s9_t027 = 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13;
-        let s9_t028 = 7812.5 * dx * s2_t00 * s2_t07 * s2_t08
-            - 15625.0 * dx * s2_t00 * s2_t10
-            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11
-            - 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t11
-            + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10;
-        let s9_t029 = s9_t003 - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 + s9_t023
-            - 29296.875 * s2_t01 * s2_t10 + 228881835.9375 * s2_t07 * s2_t10 * s2_t15
-            + s9_t024 - 114440917.96875 * s2_t06 * s2_t08 * s2_t09 * s2_t15 + s9_t025
-            + 14648.4375 * s2_t01 * s2_t07 * s2_t08
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12
-            + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t15 + s9_t027
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10;
-        let s9_t030 = 228881835.9375 * dx * s2_t07 * s2_t10 * s2_t16
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09
-            + 228881835.9375 * dy * s2_t07 * s2_t10 * s2_t11
-            - 114440917.96875 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16
-            - 114440917.96875 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11
-            + 14648.4375 * dx * dy * s2_t07 * s2_t08 - 29296.875 * dx * dy * s2_t10
-            - 488281.25 * dx * dy * s2_t00 * s2_t12
-            + 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13
-            + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10;
-        let s9_t031 = 7812.5 * dy * s2_t00 * s2_t07 * s2_t08
-            - 15625.0 * dy * s2_t00 * s2_t10
-            - 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09
-            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16
-            + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16;
-        let s9_t032 = s9_t003 - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 + s9_t023
-            + s9_t024 + s9_t025 + s9_t027 + 228881835.9375 * s2_t07 * s2_t10 * s2_t17
-            - 114440917.96875 * s2_t06 * s2_t08 * s2_t09 * s2_t17
-            - 29296.875 * s2_t02 * s2_t10 + 14648.4375 * s2_t02 * s2_t07 * s2_t08
-            - 488281.25 * s2_t00 * s2_t02 * s2_t12
-            + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t17
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10;
-        let s9_t033 = 62.5 * dx * s2_t07 - 488281.25 * s2_t11 * s2_t12
-            - 488281.25 * dx * s2_t02 * s2_t12 - 125.0 * dx * s2_t14;
-        let s9_t034 = 62.5 * dy * s2_t07 - 488281.25 * dy * s2_t01 * s2_t12
-            - 488281.25 * s2_t12 * s2_t16 - 125.0 * dy * s2_t14;
-        let s9_t035 = s2_t00 * s2_t08 - 117.1875 * s2_t02 * s2_t07
-            + 915527.34375 * s2_t12 * s2_t15 + 915527.34375 * s2_t01 * s2_t02 * s2_t12
-            - 234.375 * s2_t01 * s2_t07 + 3.75 * dx * s2_t08 + 234.375 * s2_t01 * s2_t14
-            + 0.015;
-        let s9_t036 = 915527.34375 * dy * s2_t11 * s2_t12 - 117.1875 * dx * dy * s2_t07
-            + 915527.34375 * dx * s2_t12 * s2_t16 + 3.75 * dy * s2_t08
-            + 234.375 * dx * dy * s2_t14;
-        let s9_t037 = 125.0 * dx * s2_t00 * s2_t14 - 62.5 * dx * s2_t00 * s2_t07
-            + 234.375 * s2_t01 * s2_t07 + 488281.25 * s2_t00 * s2_t11 * s2_t12
-            + 234.375 * s2_t02 * s2_t07 + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12
-            - 0.03;
-        let s9_t038 = 0.00000125 * s2_t08;
-        let s9_t039 = -0.01953125 * s2_t01 * s2_t10;
-        let s9_t040 = 152.587890625 * s2_t07 * s2_t10 * s2_t15;
-        let s9_t041 = 152.587890625 * s2_t01 * s2_t02 * s2_t07 * s2_t10;
-        let s9_t042 = -76.2939453125 * s2_t06 * s2_t08 * s2_t09 * s2_t15;
-        let s9_t043 = 0.009765625 * s2_t01 * s2_t07 * s2_t08;
-        let s9_t044 = 76.2939453125 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
-            - 0.00000125 * s2_t08 - 0.009765625 * s2_t02 * s2_t07 * s2_t08
-            - 152.587890625 * s2_t01 * s2_t02 * s2_t07 * s2_t10
-            + 0.01953125 * s2_t02 * s2_t10
-            + 76.2939453125 * s2_t06 * s2_t08 * s2_t09 * s2_t17
-            - 152.587890625 * s2_t07 * s2_t10 * s2_t17;
-        let s9_t045 = -0.01953125 * dx * dy * s2_t10;
-        let s9_t046 = 152.587890625 * dy * s2_t07 * s2_t10 * s2_t11;
-        let s9_t047 = 152.587890625 * dx * s2_t07 * s2_t10 * s2_t16;
-        let s9_t048 = -76.2939453125 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11;
-        let s9_t049 = 0.009765625 * dx * dy * s2_t07 * s2_t08;
-        let s9_t050 = s9_t045 + s9_t046 + s9_t047 + s9_t048
-            - 76.2939453125 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 + s9_t049;
-        let s9_t051 = 0.6103515625 * dx * s2_t02 * s2_t06 * s2_t09
-            + 0.6103515625 * dx * s2_t02 * s2_t12
-            - 4768.37158203125 * s2_t02 * s2_t09 * s2_t11 * s2_t13
-            - 4768.37158203125 * dx * s2_t09 * s2_t13 * s2_t17
-            - 2.44140625 * dx * s2_t02 * s2_t08 * s2_t10 - 0.000078125 * dx * s2_t07;
-        let s9_t052 = 0.005 * s9_t030 * s9_t030;
-        let s9_t053 = s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06;
-        let s9_t054 = s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06
-            * s2_t06;
-        let s9_t055 = s2_t08 * s2_t08 * s2_t08 * s2_t08;
-        let s9_t056 = sphj1(s9_t009);
-        let s9_t057 = sphj1(s9_t008);
-        let s9_t058 = s2_t00 * s2_t00;
-        let s9_t059 = s9_t012 * s9_t012;
-        let s9_t060 = s9_t010 * s9_t010 * s9_t010 * s9_t010;
-        let s9_t061 = s9_t010 * s9_t010 * s9_t010;
-        let s9_t062 = s9_t056 * s9_t056;
-        let s9_t063 = s9_t057 * s9_t057;
-        let s9_t064 = 0.0035011350565679043 * s9_t058 * s9_t060;
-        let s9_t065 = 34.47547504967461 * s2_t01 * s2_t02 * s9_t011 * s9_t058 * s9_t062;
-        let s9_t066 = sphj1(s9_t014);
-        let s9_t067 = sphj1(s9_t013);
-        let s9_t068 = s9_t017 * s9_t017;
-        let s9_t069 = s9_t015 * s9_t015 * s9_t015 * s9_t015;
-        let s9_t070 = s9_t015 * s9_t015 * s9_t015;
-        let s9_t071 = s9_t066 * s9_t066;
-        let s9_t072 = s9_t067 * s9_t067;
-        let s9_t073 = 2.170138888888889 * s9_t058 * s9_t069;
-        let s9_t074 = 8278422.88547092 * s2_t01 * s2_t02 * s9_t016 * s9_t058 * s9_t071;
-        let s9_t075 = sphj1(s9_t019);
-        let s9_t076 = sphj1(s9_t018);
-        let s9_t077 = s9_t022 * s9_t022;
-        let s9_t078 = s9_t020 * s9_t020 * s9_t020 * s9_t020;
-        let s9_t079 = s9_t038 + s9_t039 + s9_t040 + s9_t041 + s9_t042 + s9_t043
-            + 0.005 * s9_t029 * s9_t035 + 0.005 * s9_t030 * s9_t036
-            + 0.005 * s9_t028 * s9_t037
-            + 596046.4477539063 * s2_t02 * s2_t08 * s2_t09 * s2_t13 * s2_t15
-            + 596046.4477539063 * s2_t01 * s2_t08 * s2_t09 * s2_t13 * s2_t17
-            - 76.2939453125 * s2_t01 * s2_t02 * s2_t08 * s2_t12
-            + 305.17578125 * s2_t01 * s2_t02 * s2_t10 * s2_t14
-            - 152.587890625 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
-            + 0.0004970482087959996 * s9_t011 * s9_t012 * s9_t058
-            - 0.04932296894911332 * s2_t01 * s9_t010 * s9_t012 * s9_t056 * s9_t058
-            + 0.0037278615659699973 * dx * s2_t00 * s9_t057
-            + 0.09864593789822663 * s2_t01 * s9_t011 * s9_t057 * s9_t058
-            + 0.06944444444444445 * s9_t016 * s9_t017 * s9_t058
-            - 135.63368055555554 * s2_t01 * s9_t015 * s9_t017 * s9_t058 * s9_t066
-            + 0.5208333333333334 * dx * s2_t00 * s9_t067
-            + 271.2673611111111 * s2_t01 * s9_t016 * s9_t058 * s9_t067
-            + 0.24255850734675943 * s9_t021 * s9_t022 * s9_t058
-            - 1491.9211631421608 * s2_t01 * s9_t020 * s9_t022 * s9_t058 * s9_t075
-            + 1.8191888051006957 * dx * s2_t00 * s9_t076
-            + 2983.8423262843226 * s2_t01 * s9_t021 * s9_t058 * s9_t076;
-        let s9_t080 = s9_t045 + s9_t046 + s9_t047 + s9_t048 + s9_t049
-            + 0.005 * s9_t030 * s9_t035 + 0.005 * s9_t032 * s9_t036
-            + 0.005 * s9_t031 * s9_t037 + 76.2939453125 * dx * s2_t08 * s2_t12 * s2_t16
-            - 596046.4477539063 * s2_t08 * s2_t09 * s2_t11 * s2_t13 * s2_t16
-            - 596046.4477539063 * dx * s2_t08 * s2_t09 * s2_t13 * s3_t01
-            - 305.17578125 * dx * s2_t10 * s2_t14 * s2_t16
-            - 0.04932296894911332 * dx * dy * s9_t010 * s9_t012 * s9_t056 * s9_t058
-            + 0.0037278615659699973 * dy * s2_t00 * s9_t057
-            + 0.09864593789822663 * dx * dy * s9_t011 * s9_t057 * s9_t058
-            - 135.63368055555554 * dx * dy * s9_t015 * s9_t017 * s9_t058 * s9_t066
-            + 0.5208333333333334 * dy * s2_t00 * s9_t067
-            + 271.2673611111111 * dx * dy * s9_t016 * s9_t058 * s9_t067
-            - 1491.9211631421608 * dx * dy * s9_t020 * s9_t022 * s9_t058 * s9_t075
-            + 1.8191888051006957 * dy * s2_t00 * s9_t076
-            + 2983.8423262843226 * dx * dy * s9_t021 * s9_t058 * s9_t076;
-        let s9_t081 = 0.005 * s9_t033 * s9_t035 + 0.005 * s9_t034 * s9_t036
-            - 0.00015 * s2_t08 + 0.625 * dx * s2_t00 * s2_t08 * s2_t08 * s2_t08
-            - 0.3125 * dx * s2_t00 * s2_t07 * s2_t08
-            + 1.171875 * s2_t01 * s2_t07 * s2_t08
-            + 2441.40625 * s2_t00 * s2_t08 * s2_t11 * s2_t12
-            + 1.171875 * s2_t02 * s2_t07 * s2_t08
-            + 2441.40625 * dx * s2_t00 * s2_t02 * s2_t08 * s2_t12
-            - 0.000018783610896543038 * s9_t012 - 0.00013333333333333334 * s9_t017
-            - 0.0001478830557701235 * s9_t022;
-        let s9_t082 = s9_t020 * s9_t020 * s9_t020;
-        let s9_t083 = s9_t075 * s9_t075;
-        let s9_t084 = s9_t076 * s9_t076;
-        let s9_t085 = 13.451359976054535 * s9_t058 * s9_t078;
-        let s9_t086 = 508891177.140193 * s2_t01 * s2_t02 * s9_t021 * s9_t058 * s9_t083;
-        let s9_t087 = 0.005 * s9_t029 * s9_t030 + 0.005 * s9_t030 * s9_t032
-            + 0.005 * s9_t028 * s9_t031 + s9_t005 * s9_t044 + s9_t004 * s9_t050
-            + s9_t026 * s9_t051
-            + 34.47547504967461 * dy * s2_t11 * s9_t011 * s9_t058 * s9_t062
-            + 34.47547504967461 * dx * s2_t16 * s9_t011 * s9_t058 * s9_t062
-            + 2.7793903710072585 * dx * dy * s9_t058 * s9_t063
-            - 0.6948475927518145 * dx * dy * s9_t056 * s9_t058 * s9_t061
-            + 8278422.88547092 * dy * s2_t11 * s9_t016 * s9_t058 * s9_t071
-            + 8278422.88547092 * dx * s2_t16 * s9_t016 * s9_t058 * s9_t071
-            + 33908.42013888889 * dx * dy * s9_t058 * s9_t072
-            - 8477.105034722223 * dx * dy * s9_t058 * s9_t066 * s9_t070
-            + 508891177.140193 * dy * s2_t11 * s9_t021 * s9_t058 * s9_t083
-            + 508891177.140193 * dx * s2_t16 * s9_t021 * s9_t058 * s9_t083
-            + 661889.5817207396 * dx * dy * s9_t058 * s9_t084
-            - 165472.3954301849 * dx * dy * s9_t058 * s9_t075 * s9_t082;
-        let s9_t088 = 0.005 * s9_t029 * s9_t033 + 0.005 * s9_t030 * s9_t034
-            - 78.125 * dx * s2_t00 * s2_t08 * s2_t10
-            + 39.0625 * dx * s2_t00 * s2_t07 * s2_t14
-            - 305175.78125 * s2_t00 * s2_t06 * s2_t09 * s2_t11 * s2_t14
-            - 305175.78125 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t09 * s2_t14
-            + 610351.5625 * s2_t00 * s2_t07 * s2_t08 * s2_t10 * s2_t11
-            + 610351.5625 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t08 * s2_t10
-            + 0.0035011350565679043 * dx * s2_t00 * s9_t060
-            - 0.34742379637590726 * s2_t00 * s2_t11 * s9_t056 * s9_t061
-            - 0.34742379637590726 * dx * s2_t00 * s2_t02 * s9_t056 * s9_t061
-            - 0.014004540226271617 * dx * s2_t00 * s9_t012 * s9_t057
-            + 2.170138888888889 * dx * s2_t00 * s9_t069
-            - 4238.552517361111 * s2_t00 * s2_t11 * s9_t066 * s9_t070
-            - 4238.552517361111 * dx * s2_t00 * s2_t02 * s9_t066 * s9_t070
-            - 8.680555555555555 * dx * s2_t00 * s9_t017 * s9_t067
-            + 13.451359976054535 * dx * s2_t00 * s9_t078
-            - 82736.19771509245 * s2_t00 * s2_t11 * s9_t075 * s9_t082
-            - 82736.19771509245 * dx * s2_t00 * s2_t02 * s9_t075 * s9_t082
-            - 53.80543990421814 * dx * s2_t00 * s9_t022 * s9_t076;
-        let s9_t089 = 0.005 * s9_t030 * s9_t033 + 0.005 * s9_t032 * s9_t034
-            - 78.125 * dy * s2_t00 * s2_t08 * s2_t10
-            - 305175.78125 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t09 * s2_t14
-            + 39.0625 * dy * s2_t00 * s2_t07 * s2_t14
-            - 305175.78125 * s2_t00 * s2_t06 * s2_t09 * s2_t14 * s2_t16
-            + 610351.5625 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t08 * s2_t10
-            + 610351.5625 * s2_t00 * s2_t07 * s2_t08 * s2_t10 * s2_t16
-            - 0.34742379637590726 * dy * s2_t00 * s2_t01 * s9_t056 * s9_t061
-            + 0.0035011350565679043 * dy * s2_t00 * s9_t060
-            - 0.34742379637590726 * s2_t00 * s2_t16 * s9_t056 * s9_t061
-            - 0.014004540226271617 * dy * s2_t00 * s9_t012 * s9_t057
-            - 4238.552517361111 * dy * s2_t00 * s2_t01 * s9_t066 * s9_t070
-            + 2.170138888888889 * dy * s2_t00 * s9_t069
-            - 4238.552517361111 * s2_t00 * s2_t16 * s9_t066 * s9_t070
-            - 8.680555555555555 * dy * s2_t00 * s9_t017 * s9_t067
-            - 82736.19771509245 * dy * s2_t00 * s2_t01 * s9_t075 * s9_t082
-            + 13.451359976054535 * dy * s2_t00 * s9_t078
-            - 82736.19771509245 * s2_t00 * s2_t16 * s9_t075 * s9_t082
-            - 53.80543990421814 * dy * s2_t00 * s9_t022 * s9_t076;
-        let s9_t090 = s9_t006 - 0.7938540862036443 * dx * s9_t001 * s2_t00 * s9_t011
-            + 0.1127016653792583 * s9_t000 * s2_t00 * s9_t012;
-        let s9_t091 = 0.7938540862036443 * s9_t000 * s2_t00 * s9_t011
-            - 78.77553877277789 * s9_t000 * s2_t00 * s2_t01 * s9_t010 * s9_t056
-            - 22.36716939582 * dx * s9_t001 * s2_t00 * s9_t057;
-        let s9_t092 = -78.77553877277789 * dx * dy * s9_t000 * s2_t00 * s9_t010 * s9_t056
-            - 22.36716939582 * dy * s9_t001 * s2_t00 * s9_t057;
-        let s9_t093 = 0.7938540862036443 * dx * s9_t000 * s9_t011
-            + 0.1127016653792583 * s9_t001 * s9_t012;
-        let s9_t094 = 78.77553877277789 * s9_t001 * s2_t00 * s2_t01 * s9_t010 * s9_t056
-            - 0.7938540862036443 * s9_t001 * s2_t00 * s9_t011
-            - 22.36716939582 * dx * s9_t000 * s2_t00 * s9_t057;
-        let s9_t095 = 78.77553877277789 * dx * dy * s9_t001 * s2_t00 * s9_t010 * s9_t056
-            - 22.36716939582 * dy * s9_t000 * s2_t00 * s9_t057;
-        let s9_t096 = 0.1127016653792583 * s9_t000 * s9_t012
-            - 0.7938540862036443 * dx * s9_t001 * s9_t011;
-        let s9_t097 = sphj2(s9_t009);
-        let s9_t098 = sphj2(s9_t008);
-        let s9_t099 = -22.36716939582 * s9_t001 * s2_t00 * s9_t057;
-        let s9_t100 = 3908.517709228959 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t062
-            - 78.77553877277789 * dy * s9_t000 * s2_t00 * s9_t010 * s9_t056
-            + 3908.517709228959 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t010 * s9_t097
-            + 4439.067205420201 * dx * dy * s9_t001 * s2_t00 * s9_t098;
-        let s9_t101 = 0.7938540862036443 * s9_t000 * s9_t011
-            - 78.77553877277789 * s9_t000 * s2_t01 * s9_t010 * s9_t056
-            - 22.36716939582 * dx * s9_t001 * s9_t057;
-        let s9_t102 = -78.77553877277789 * dx * dy * s9_t000 * s9_t010 * s9_t056
-            - 22.36716939582 * dy * s9_t001 * s9_t057;
-        let s9_t103 = q1_d
-            * (q1_d
-                * (s9_t007 - 0.7938540862036443 * dx * s9_t000 * s2_t00 * s9_t011
-                    - 0.1127016653792583 * s9_t001 * s2_t00 * s9_t012) + dx_d * s9_t094
-                + dy_d * s9_t095 + dl_d * s9_t096)
-            + dx_d
-                * (q1_d * s9_t094
-                    + dx_d
-                        * (3908.517709228959 * s9_t000 * s2_t00 * s2_t11 * s9_t062
-                            + 3908.517709228959 * s9_t000 * s2_t00 * s2_t11 * s9_t010
-                                * s9_t097 + s9_t099
-                            + 4439.067205420201 * s9_t001 * s2_t00 * s2_t01 * s9_t098
-                            - 236.32661631833366 * dx * s9_t000 * s2_t00 * s9_t010
-                                * s9_t056) + dy_d * s9_t100 + dl_d * s9_t101)
-            + dy_d
-                * (q1_d * s9_t095 + dx_d * s9_t100
-                    + dy_d
-                        * (s9_t099
-                            - 78.77553877277789 * dx * s9_t000 * s2_t00 * s9_t010
-                                * s9_t056
-                            + 3908.517709228959 * dx * s9_t000 * s2_t00 * s2_t02
-                                * s9_t062
-                            + 3908.517709228959 * dx * s9_t000 * s2_t00 * s2_t02
-                                * s9_t010 * s9_t097
-                            + 4439.067205420201 * s9_t001 * s2_t00 * s2_t02 * s9_t098)
-                    + dl_d * s9_t102)
-            + dl_d * (q1_d * s9_t096 + dx_d * s9_t101 + dy_d * s9_t102);
-        let s9_t104 = 22.36716939582 * s9_t000 * s2_t00 * s9_t057;
-        let s9_t105 = 3908.517709228959 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t062
-            - 78.77553877277789 * dy * s9_t001 * s2_t00 * s9_t010 * s9_t056
-            + 3908.517709228959 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t010 * s9_t097
-            - 4439.067205420201 * dx * dy * s9_t000 * s2_t00 * s9_t098;
-        let s9_t106 = 0.7938540862036443 * s9_t001 * s9_t011
-            - 78.77553877277789 * s9_t001 * s2_t01 * s9_t010 * s9_t056
-            + 22.36716939582 * dx * s9_t000 * s9_t057;
-        let s9_t107 = 22.36716939582 * dy * s9_t000 * s9_t057
-            - 78.77553877277789 * dx * dy * s9_t001 * s9_t010 * s9_t056;
-        let s9_t108 = q1_d
-            * (q1_d * s9_t090 + dx_d * s9_t091 + dy_d * s9_t092 + dl_d * s9_t093)
-            + dx_d
-                * (q1_d * s9_t091
-                    + dx_d
-                        * (3908.517709228959 * s9_t001 * s2_t00 * s2_t11 * s9_t062
-                            + 3908.517709228959 * s9_t001 * s2_t00 * s2_t11 * s9_t010
-                                * s9_t097 + s9_t104
-                            - 4439.067205420201 * s9_t000 * s2_t00 * s2_t01 * s9_t098
-                            - 236.32661631833366 * dx * s9_t001 * s2_t00 * s9_t010
-                                * s9_t056) + dy_d * s9_t105 + dl_d * s9_t106)
-            + dy_d
-                * (q1_d * s9_t092 + dx_d * s9_t105
-                    + dy_d
-                        * (s9_t104
-                            - 78.77553877277789 * dx * s9_t001 * s2_t00 * s9_t010
-                                * s9_t056
-                            + 3908.517709228959 * dx * s9_t001 * s2_t00 * s2_t02
-                                * s9_t062
-                            + 3908.517709228959 * dx * s9_t001 * s2_t00 * s2_t02
-                                * s9_t010 * s9_t097
-                            - 4439.067205420201 * s9_t000 * s2_t00 * s2_t02 * s9_t098)
-                    + dl_d * s9_t107)
-            + dl_d * (q1_d * s9_t093 + dx_d * s9_t106 + dy_d * s9_t107);
-        let s9_t109 = dx_d
-            * (3908.517709228959 * dy * s2_t00 * s2_t01 * s9_t062 * dx_d
-                - 78.77553877277789 * dy * s2_t00 * s9_t010 * s9_t056 * dx_d
-                + 3908.517709228959 * dy * s2_t00 * s2_t01 * s9_t010 * dx_d * s9_t097
-                + dy_d
-                    * (3908.517709228959 * dx * s2_t00 * s2_t02 * s9_t062
-                        - 78.77553877277789 * dx * s2_t00 * s9_t010 * s9_t056
-                        + 3908.517709228959 * dx * s2_t00 * s2_t02 * s9_t010 * s9_t097)
-                - 78.77553877277789 * dx * dy * s9_t010 * s9_t056 * dl_d)
-            + dy_d
-                * (3908.517709228959 * dx * s2_t00 * s2_t02 * s9_t062 * dx_d
-                    - 78.77553877277789 * dx * s2_t00 * s9_t010 * s9_t056 * dx_d
-                    + 3908.517709228959 * dx * s2_t00 * s2_t02 * s9_t010 * dx_d * s9_t097
-                    + dy_d
-                        * (3908.517709228959 * s2_t00 * s2_t16 * s9_t062
-                            + 3908.517709228959 * s2_t00 * s2_t16 * s9_t010 * s9_t097
-                            - 236.32661631833366 * dy * s2_t00 * s9_t010 * s9_t056)
-                    + 0.7938540862036443 * s9_t011 * dl_d
-                    - 78.77553877277789 * s2_t02 * s9_t010 * s9_t056 * dl_d)
-            + dl_d
-                * (dy_d
-                    * (0.7938540862036443 * s9_t011
-                        - 78.77553877277789 * s2_t02 * s9_t010 * s9_t056)
-                    - 78.77553877277789 * dx * dy * s9_t010 * s9_t056 * dx_d);
-        let s9_t110 = s9_t006 - 15.625 * dx * s9_t001 * s2_t00 * s9_t016
-            + 0.5 * s9_t000 * s2_t00 * s9_t017;
-        let s9_t111 = 15.625 * s9_t000 * s2_t00 * s9_t016
-            - 30517.578125 * s9_t000 * s2_t00 * s2_t01 * s9_t015 * s9_t066
-            - 1953.125 * dx * s9_t001 * s2_t00 * s9_t067;
-        let s9_t112 = -30517.578125 * dx * dy * s9_t000 * s2_t00 * s9_t015 * s9_t066
-            - 1953.125 * dy * s9_t001 * s2_t00 * s9_t067;
-        let s9_t113 = 15.625 * dx * s9_t000 * s9_t016 + 0.5 * s9_t001 * s9_t017;
-        let s9_t114 = 30517.578125 * s9_t001 * s2_t00 * s2_t01 * s9_t015 * s9_t066
-            - 15.625 * s9_t001 * s2_t00 * s9_t016
-            - 1953.125 * dx * s9_t000 * s2_t00 * s9_t067;
-        let s9_t115 = 30517.578125 * dx * dy * s9_t001 * s2_t00 * s9_t015 * s9_t066
-            - 1953.125 * dy * s9_t000 * s2_t00 * s9_t067;
-        let s9_t116 = 0.5 * s9_t000 * s9_t017 - 15.625 * dx * s9_t001 * s9_t016;
-        let s9_t117 = sphj2(s9_t014);
-        let s9_t118 = sphj2(s9_t013);
-        let s9_t119 = -1953.125 * s9_t001 * s2_t00 * s9_t067;
-        let s9_t120 = 29802322.387695313 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t071
-            - 30517.578125 * dy * s9_t000 * s2_t00 * s9_t015 * s9_t066
-            + 29802322.387695313 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t015 * s9_t117
-            + 7629394.53125 * dx * dy * s9_t001 * s2_t00 * s9_t118;
-        let s9_t121 = 15.625 * s9_t000 * s9_t016
-            - 30517.578125 * s9_t000 * s2_t01 * s9_t015 * s9_t066
-            - 1953.125 * dx * s9_t001 * s9_t067;
-        let s9_t122 = -30517.578125 * dx * dy * s9_t000 * s9_t015 * s9_t066
-            - 1953.125 * dy * s9_t001 * s9_t067;
-        let s9_t123 = q1_d
-            * (q1_d
-                * (s9_t007 - 15.625 * dx * s9_t000 * s2_t00 * s9_t016
-                    - 0.5 * s9_t001 * s2_t00 * s9_t017) + dx_d * s9_t114 + dy_d * s9_t115
-                + dl_d * s9_t116)
-            + dx_d
-                * (q1_d * s9_t114
-                    + dx_d
-                        * (29802322.387695313 * s9_t000 * s2_t00 * s2_t11 * s9_t071
-                            + 29802322.387695313 * s9_t000 * s2_t00 * s2_t11 * s9_t015
-                                * s9_t117 + s9_t119
-                            + 7629394.53125 * s9_t001 * s2_t00 * s2_t01 * s9_t118
-                            - 91552.734375 * dx * s9_t000 * s2_t00 * s9_t015 * s9_t066)
-                    + dy_d * s9_t120 + dl_d * s9_t121)
-            + dy_d
-                * (q1_d * s9_t115 + dx_d * s9_t120
-                    + dy_d
-                        * (s9_t119
-                            - 30517.578125 * dx * s9_t000 * s2_t00 * s9_t015 * s9_t066
-                            + 29802322.387695313 * dx * s9_t000 * s2_t00 * s2_t02
-                                * s9_t071
-                            + 29802322.387695313 * dx * s9_t000 * s2_t00 * s2_t02
-                                * s9_t015 * s9_t117
-                            + 7629394.53125 * s9_t001 * s2_t00 * s2_t02 * s9_t118)
-                    + dl_d * s9_t122)
-            + dl_d * (q1_d * s9_t116 + dx_d * s9_t121 + dy_d * s9_t122);
-        let s9_t124 = 1953.125 * s9_t000 * s2_t00 * s9_t067;
-        let s9_t125 = 29802322.387695313 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t071
-            - 30517.578125 * dy * s9_t001 * s2_t00 * s9_t015 * s9_t066
-            + 29802322.387695313 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t015 * s9_t117
-            - 7629394.53125 * dx * dy * s9_t000 * s2_t00 * s9_t118;
-        let s9_t126 = 15.625 * s9_t001 * s9_t016
-            - 30517.578125 * s9_t001 * s2_t01 * s9_t015 * s9_t066
-            + 1953.125 * dx * s9_t000 * s9_t067;
-        let s9_t127 = 1953.125 * dy * s9_t000 * s9_t067
-            - 30517.578125 * dx * dy * s9_t001 * s9_t015 * s9_t066;
-        let s9_t128 = q1_d
-            * (q1_d * s9_t110 + dx_d * s9_t111 + dy_d * s9_t112 + dl_d * s9_t113)
-            + dx_d
-                * (q1_d * s9_t111
-                    + dx_d
-                        * (29802322.387695313 * s9_t001 * s2_t00 * s2_t11 * s9_t071
-                            + 29802322.387695313 * s9_t001 * s2_t00 * s2_t11 * s9_t015
-                                * s9_t117 + s9_t124
-                            - 7629394.53125 * s9_t000 * s2_t00 * s2_t01 * s9_t118
-                            - 91552.734375 * dx * s9_t001 * s2_t00 * s9_t015 * s9_t066)
-                    + dy_d * s9_t125 + dl_d * s9_t126)
-            + dy_d
-                * (q1_d * s9_t112 + dx_d * s9_t125
-                    + dy_d
-                        * (s9_t124
-                            - 30517.578125 * dx * s9_t001 * s2_t00 * s9_t015 * s9_t066
-                            + 29802322.387695313 * dx * s9_t001 * s2_t00 * s2_t02
-                                * s9_t071
-                            + 29802322.387695313 * dx * s9_t001 * s2_t00 * s2_t02
-                                * s9_t015 * s9_t117
-                            - 7629394.53125 * s9_t000 * s2_t00 * s2_t02 * s9_t118)
-                    + dl_d * s9_t127)
-            + dl_d * (q1_d * s9_t113 + dx_d * s9_t126 + dy_d * s9_t127);
-        let s9_t129 = dx_d
-            * (29802322.387695313 * dy * s2_t00 * s2_t01 * s9_t071 * dx_d
-                - 30517.578125 * dy * s2_t00 * s9_t015 * s9_t066 * dx_d
-                + 29802322.387695313 * dy * s2_t00 * s2_t01 * s9_t015 * dx_d * s9_t117
-                + dy_d
-                    * (29802322.387695313 * dx * s2_t00 * s2_t02 * s9_t071
-                        - 30517.578125 * dx * s2_t00 * s9_t015 * s9_t066
-                        + 29802322.387695313 * dx * s2_t00 * s2_t02 * s9_t015 * s9_t117)
-                - 30517.578125 * dx * dy * s9_t015 * s9_t066 * dl_d)
-            + dy_d
-                * (29802322.387695313 * dx * s2_t00 * s2_t02 * s9_t071 * dx_d
-                    - 30517.578125 * dx * s2_t00 * s9_t015 * s9_t066 * dx_d
-                    + 29802322.387695313 * dx * s2_t00 * s2_t02 * s9_t015 * dx_d
-                        * s9_t117
-                    + dy_d
-                        * (29802322.387695313 * s2_t00 * s2_t16 * s9_t071
-                            + 29802322.387695313 * s2_t00 * s2_t16 * s9_t015 * s9_t117
-                            - 91552.734375 * dy * s2_t00 * s9_t015 * s9_t066)
-                    + 15.625 * s9_t016 * dl_d
-                    - 30517.578125 * s2_t02 * s9_t015 * s9_t066 * dl_d)
-            + dl_d
-                * (dy_d * (15.625 * s9_t016 - 30517.578125 * s2_t02 * s9_t015 * s9_t066)
-                    - 30517.578125 * dx * dy * s9_t015 * s9_t066 * dx_d);
-        let s9_t130 = s9_t006 - 49.206145913796355 * dx * s9_t001 * s2_t00 * s9_t021
-            + 0.8872983346207417 * s9_t000 * s2_t00 * s9_t022;
-        let s9_t131 = 49.206145913796355 * s9_t000 * s2_t00 * s9_t021
-            - 302655.5994612272 * s9_t000 * s2_t00 * s2_t01 * s9_t020 * s9_t075
-            - 10915.13283060418 * dx * s9_t001 * s2_t00 * s9_t076;
-        let s9_t132 = -302655.5994612272 * dx * dy * s9_t000 * s2_t00 * s9_t020 * s9_t075
-            - 10915.13283060418 * dy * s9_t001 * s2_t00 * s9_t076;
-        let s9_t133 = 49.206145913796355 * dx * s9_t000 * s9_t021
-            + 0.8872983346207417 * s9_t001 * s9_t022;
-        let s9_t134 = 302655.5994612272 * s9_t001 * s2_t00 * s2_t01 * s9_t020 * s9_t075
-            - 49.206145913796355 * s9_t001 * s2_t00 * s9_t021
-            - 10915.13283060418 * dx * s9_t000 * s2_t00 * s9_t076;
-        let s9_t135 = 302655.5994612272 * dx * dy * s9_t001 * s2_t00 * s9_t020 * s9_t075
-            - 10915.13283060418 * dy * s9_t000 * s2_t00 * s9_t076;
-        let s9_t136 = 0.8872983346207417 * s9_t000 * s9_t022
-            - 49.206145913796355 * dx * s9_t001 * s9_t021;
-        let s9_t137 = sphj2(s9_t019);
-        let s9_t138 = sphj2(s9_t018);
-        let s9_t139 = -10915.13283060418 * s9_t001 * s2_t00 * s9_t076;
-        let s9_t140 = 930782224.2947906 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t083
-            - 302655.5994612272 * dy * s9_t000 * s2_t00 * s9_t020 * s9_t075
-            + 930782224.2947906 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t020 * s9_t137
-            + 134272904.68279457 * dx * dy * s9_t001 * s2_t00 * s9_t138;
-        let s9_t141 = 49.206145913796355 * s9_t000 * s9_t021
-            - 302655.5994612272 * s9_t000 * s2_t01 * s9_t020 * s9_t075
-            - 10915.13283060418 * dx * s9_t001 * s9_t076;
-        let s9_t142 = -302655.5994612272 * dx * dy * s9_t000 * s9_t020 * s9_t075
-            - 10915.13283060418 * dy * s9_t001 * s9_t076;
-        let s9_t143 = q1_d
-            * (q1_d
-                * (s9_t007 - 49.206145913796355 * dx * s9_t000 * s2_t00 * s9_t021
-                    - 0.8872983346207417 * s9_t001 * s2_t00 * s9_t022) + dx_d * s9_t134
-                + dy_d * s9_t135 + dl_d * s9_t136)
-            + dx_d
-                * (q1_d * s9_t134
-                    + dx_d
-                        * (930782224.2947906 * s9_t000 * s2_t00 * s2_t11 * s9_t083
-                            + 930782224.2947906 * s9_t000 * s2_t00 * s2_t11 * s9_t020
-                                * s9_t137 + s9_t139
-                            + 134272904.68279457 * s9_t001 * s2_t00 * s2_t01 * s9_t138
-                            - 907966.7983836816 * dx * s9_t000 * s2_t00 * s9_t020
-                                * s9_t075) + dy_d * s9_t140 + dl_d * s9_t141)
-            + dy_d
-                * (q1_d * s9_t135 + dx_d * s9_t140
-                    + dy_d
-                        * (s9_t139
-                            - 302655.5994612272 * dx * s9_t000 * s2_t00 * s9_t020
-                                * s9_t075
-                            + 930782224.2947906 * dx * s9_t000 * s2_t00 * s2_t02
-                                * s9_t083
-                            + 930782224.2947906 * dx * s9_t000 * s2_t00 * s2_t02
-                                * s9_t020 * s9_t137
-                            + 134272904.68279457 * s9_t001 * s2_t00 * s2_t02 * s9_t138)
-                    + dl_d * s9_t142)
-            + dl_d * (q1_d * s9_t136 + dx_d * s9_t141 + dy_d * s9_t142);
-        let s9_t144 = 10915.13283060418 * s9_t000 * s2_t00 * s9_t076;
-        let s9_t145 = 930782224.2947906 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t083
-            - 302655.5994612272 * dy * s9_t001 * s2_t00 * s9_t020 * s9_t075
-            + 930782224.2947906 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t020 * s9_t137
-            - 134272904.68279457 * dx * dy * s9_t000 * s2_t00 * s9_t138;
-        let s9_t146 = 49.206145913796355 * s9_t001 * s9_t021
-            - 302655.5994612272 * s9_t001 * s2_t01 * s9_t020 * s9_t075
-            + 10915.13283060418 * dx * s9_t000 * s9_t076;
-        let s9_t147 = 10915.13283060418 * dy * s9_t000 * s9_t076
-            - 302655.5994612272 * dx * dy * s9_t001 * s9_t020 * s9_t075;
-        let s9_t148 = q1_d
-            * (q1_d * s9_t130 + dx_d * s9_t131 + dy_d * s9_t132 + dl_d * s9_t133)
-            + dx_d
-                * (q1_d * s9_t131
-                    + dx_d
-                        * (930782224.2947906 * s9_t001 * s2_t00 * s2_t11 * s9_t083
-                            + 930782224.2947906 * s9_t001 * s2_t00 * s2_t11 * s9_t020
-                                * s9_t137 + s9_t144
-                            - 134272904.68279457 * s9_t000 * s2_t00 * s2_t01 * s9_t138
-                            - 907966.7983836816 * dx * s9_t001 * s2_t00 * s9_t020
-                                * s9_t075) + dy_d * s9_t145 + dl_d * s9_t146)
-            + dy_d
-                * (q1_d * s9_t132 + dx_d * s9_t145
-                    + dy_d
-                        * (s9_t144
-                            - 302655.5994612272 * dx * s9_t001 * s2_t00 * s9_t020
-                                * s9_t075
-                            + 930782224.2947906 * dx * s9_t001 * s2_t00 * s2_t02
-                                * s9_t083
-                            + 930782224.2947906 * dx * s9_t001 * s2_t00 * s2_t02
-                                * s9_t020 * s9_t137
-                            - 134272904.68279457 * s9_t000 * s2_t00 * s2_t02 * s9_t138)
-                    + dl_d * s9_t147)
-            + dl_d * (q1_d * s9_t133 + dx_d * s9_t146 + dy_d * s9_t147);
-        let s9_t149 = dx_d
-            * (930782224.2947906 * dy * s2_t00 * s2_t01 * s9_t083 * dx_d
-                - 302655.5994612272 * dy * s2_t00 * s9_t020 * s9_t075 * dx_d
-                + 930782224.2947906 * dy * s2_t00 * s2_t01 * s9_t020 * dx_d * s9_t137
-                + dy_d
-                    * (930782224.2947906 * dx * s2_t00 * s2_t02 * s9_t083
-                        - 302655.5994612272 * dx * s2_t00 * s9_t020 * s9_t075
-                        + 930782224.2947906 * dx * s2_t00 * s2_t02 * s9_t020 * s9_t137)
-                - 302655.5994612272 * dx * dy * s9_t020 * s9_t075 * dl_d)
-            + dy_d
-                * (930782224.2947906 * dx * s2_t00 * s2_t02 * s9_t083 * dx_d
-                    - 302655.5994612272 * dx * s2_t00 * s9_t020 * s9_t075 * dx_d
-                    + 930782224.2947906 * dx * s2_t00 * s2_t02 * s9_t020 * dx_d * s9_t137
-                    + dy_d
-                        * (930782224.2947906 * s2_t00 * s2_t16 * s9_t083
-                            + 930782224.2947906 * s2_t00 * s2_t16 * s9_t020 * s9_t137
-                            - 907966.7983836816 * dy * s2_t00 * s9_t020 * s9_t075)
-                    + 49.206145913796355 * s9_t021 * dl_d
-                    - 302655.5994612272 * s2_t02 * s9_t020 * s9_t075 * dl_d)
-            + dl_d
-                * (dy_d
-                    * (49.206145913796355 * s9_t021
-                        - 302655.5994612272 * s2_t02 * s9_t020 * s9_t075)
-                    - 302655.5994612272 * dx * dy * s9_t020 * s9_t075 * dx_d);
+                * id_soft_vy + 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * id_soft_vy
+            + 125.0 * s2_t08 * dy_d * id_soft_vy
+            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * id_soft_vy
+            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * id_soft_vy
+            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * id_soft_vy
+            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * id_soft_vy
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * id_soft_vy
+            - 1953125.0 * dx * dy * s2_t10 * dx_d * id_soft_vy;
+        let id_tip_vx = id_soft_vx + 0.015 * id_soft_wy;
+        let id_tip_vy = id_soft_vy - 0.015 * id_soft_wx;
+        let id_tip_dvx = id_soft_dvx + 0.015 * id_soft_dwy;
+        let id_tip_dvy = id_soft_dvy - 0.015 * id_soft_dwx;
+        let s6_t0 = 14.087708172407288 * s2_t03;
+        let s6_t1 = 7.043854086203644 * s2_t03;
+        let s6_t2 = sphj0(s6_t1);
+        let s6_t3 = s6_t2 * s6_t2;
+        let s6_t4 = sphj0(s6_t0);
+        let s6_t5 = sphj1(s6_t1);
+        let s6_t6 = sphj1(s6_t0);
+        let id_knuckle_m1_vx = 0.1127016653792583 * s2_t00 * s6_t4 * q1_d
+            + 0.7938540862036443 * s2_t00 * s6_t3 * dx_d
+            - 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * dx_d
+            - 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dy_d
+            + 0.7938540862036443 * dx * s6_t3 * dl_d;
+        let id_knuckle_m1_vz = id_knuckle_vz
+            - 0.7938540862036443 * dx * s2_t00 * s6_t3 * q1_d
+            - 22.36716939582 * dx * s2_t00 * s6_t6 * dx_d
+            - 22.36716939582 * dy * s2_t00 * s6_t6 * dy_d
+            + 0.1127016653792583 * s6_t4 * dl_d;
+        let s7_t0 = s6_t5 * s6_t5;
+        let s7_t1 = sphj2(s6_t1);
+        let s7_t2 = sphj2(s6_t0);
+        let s7_t3 = dx_d * dx_d;
+        let s7_t4 = dy_d * dy_d;
+        let id_knuckle_m1_dvx = id_knuckle_dvx
+            + 0.1127016653792583 * s2_t00 * s6_t4 * q1_dd
+            + 0.7938540862036443 * s2_t00 * s6_t3 * dx_dd
+            - 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * dx_dd
+            + 3908.517709228959 * s2_t00 * s2_t11 * s7_t0 * s7_t3
+            + 3908.517709228959 * s2_t00 * s2_t11 * s6_t2 * s7_t1 * s7_t3
+            - 236.32661631833366 * dx * s2_t00 * s6_t2 * s6_t5 * s7_t3
+            - 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dy_dd
+            - 78.77553877277789 * dx * s2_t00 * s6_t2 * s6_t5 * s7_t4
+            + 3908.517709228959 * dx * s2_t00 * s2_t02 * s7_t0 * s7_t4
+            + 3908.517709228959 * dx * s2_t00 * s2_t02 * s6_t2 * s7_t1 * s7_t4
+            - 157.55107754555578 * dy * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
+            + 7817.035418457918 * dy * s2_t00 * s2_t01 * s7_t0 * dx_d * dy_d
+            + 7817.035418457918 * dy * s2_t00 * s2_t01 * s6_t2 * dx_d * dy_d * s7_t1
+            + 0.7938540862036443 * dx * s6_t3 * dl_dd
+            + 1.5877081724072886 * s6_t3 * dx_d * dl_d
+            - 157.55107754555578 * s2_t01 * s6_t2 * s6_t5 * dx_d * dl_d
+            - 157.55107754555578 * dx * dy * s6_t2 * s6_t5 * dy_d * dl_d
+            - 22.36716939582 * dx * s2_t00 * s6_t6 * q1_d * dx_d
+            - 22.36716939582 * dy * s2_t00 * s6_t6 * q1_d * dy_d
+            + 0.1127016653792583 * s6_t4 * q1_d * dl_d;
+        let id_knuckle_m1_dvy = 3908.517709228959 * dy * s2_t00 * s2_t01 * s7_t0 * s7_t3
+            - 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dx_dd
+            - 78.77553877277789 * dy * s2_t00 * s6_t2 * s6_t5 * s7_t3
+            + 3908.517709228959 * dy * s2_t00 * s2_t01 * s6_t2 * s7_t1 * s7_t3
+            + 0.7938540862036443 * s2_t00 * s6_t3 * dy_dd
+            - 78.77553877277789 * s2_t00 * s2_t02 * s6_t2 * s6_t5 * dy_dd
+            + 3908.517709228959 * s2_t00 * s2_t16 * s7_t0 * s7_t4
+            + 3908.517709228959 * s2_t00 * s2_t16 * s6_t2 * s7_t1 * s7_t4
+            - 236.32661631833366 * dy * s2_t00 * s6_t2 * s6_t5 * s7_t4
+            - 157.55107754555578 * dx * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
+            + 7817.035418457918 * dx * s2_t00 * s2_t02 * s7_t0 * dx_d * dy_d
+            + 7817.035418457918 * dx * s2_t00 * s2_t02 * s6_t2 * dx_d * dy_d * s7_t1
+            + 0.7938540862036443 * dy * s6_t3 * dl_dd
+            - 157.55107754555578 * dx * dy * s6_t2 * s6_t5 * dx_d * dl_d
+            + 1.5877081724072886 * s6_t3 * dy_d * dl_d
+            - 157.55107754555578 * s2_t02 * s6_t2 * s6_t5 * dy_d * dl_d + 9.81;
+        let id_knuckle_m1_dvz = id_knuckle_dvz
+            - 0.7938540862036443 * dx * s2_t00 * s6_t3 * q1_dd
+            - 22.36716939582 * dx * s2_t00 * s6_t6 * dx_dd
+            - 22.36716939582 * s2_t00 * s6_t6 * s7_t3
+            + 4439.067205420201 * s2_t00 * s2_t01 * s7_t2 * s7_t3
+            - 22.36716939582 * dy * s2_t00 * s6_t6 * dy_dd
+            - 22.36716939582 * s2_t00 * s6_t6 * s7_t4
+            + 4439.067205420201 * s2_t00 * s2_t02 * s7_t2 * s7_t4
+            + 8878.134410840403 * dx * dy * s2_t00 * dx_d * dy_d * s7_t2
+            + 0.1127016653792583 * s6_t4 * dl_dd
+            - 44.73433879164 * dx * s6_t6 * dx_d * dl_d
+            - 44.73433879164 * dy * s6_t6 * dy_d * dl_d
+            - 0.7938540862036443 * dx * s6_t3 * q1_d * dl_d
+            + 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * q1_d * dy_d
+            + 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * q1_d * dx_d
+            - 0.7938540862036443 * s2_t00 * s6_t3 * q1_d * dx_d;
+        let s8_t0 = 62.5 * s2_t03;
+        let s8_t1 = 31.25 * s2_t03;
+        let s8_t2 = sphj0(s8_t1);
+        let s8_t3 = s8_t2 * s8_t2;
+        let s8_t4 = sphj0(s8_t0);
+        let s8_t5 = sphj1(s8_t1);
+        let s8_t6 = sphj1(s8_t0);
+        let id_knuckle_m2_vx = 0.5 * s2_t00 * s8_t4 * q1_d
+            + 15.625 * s2_t00 * s8_t3 * dx_d
+            - 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * dx_d
+            - 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dy_d
+            + 15.625 * dx * s8_t3 * dl_d;
+        let id_knuckle_m2_vz = id_knuckle_vz - 15.625 * dx * s2_t00 * s8_t3 * q1_d
+            - 1953.125 * dx * s2_t00 * s8_t6 * dx_d
+            - 1953.125 * dy * s2_t00 * s8_t6 * dy_d + 0.5 * s8_t4 * dl_d;
+        let s9_t0 = s8_t5 * s8_t5;
+        let s9_t1 = sphj2(s8_t1);
+        let s9_t2 = sphj2(s8_t0);
+        let id_knuckle_m2_dvx = id_knuckle_dvx + 0.5 * s2_t00 * s8_t4 * q1_dd
+            + 15.625 * s2_t00 * s8_t3 * dx_dd
+            - 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * dx_dd
+            + 29802322.387695313 * s2_t00 * s2_t11 * s9_t0 * s7_t3
+            + 29802322.387695313 * s2_t00 * s2_t11 * s8_t2 * s9_t1 * s7_t3
+            - 91552.734375 * dx * s2_t00 * s8_t2 * s8_t5 * s7_t3
+            - 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dy_dd
+            - 30517.578125 * dx * s2_t00 * s8_t2 * s8_t5 * s7_t4
+            + 29802322.387695313 * dx * s2_t00 * s2_t02 * s9_t0 * s7_t4
+            + 29802322.387695313 * dx * s2_t00 * s2_t02 * s8_t2 * s9_t1 * s7_t4
+            - 61035.15625 * dy * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
+            + 59604644.775390625 * dy * s2_t00 * s2_t01 * s9_t0 * dx_d * dy_d
+            + 59604644.775390625 * dy * s2_t00 * s2_t01 * s8_t2 * dx_d * dy_d * s9_t1
+            + 15.625 * dx * s8_t3 * dl_dd + 31.25 * s8_t3 * dx_d * dl_d
+            - 61035.15625 * s2_t01 * s8_t2 * s8_t5 * dx_d * dl_d
+            - 61035.15625 * dx * dy * s8_t2 * s8_t5 * dy_d * dl_d
+            - 1953.125 * dx * s2_t00 * s8_t6 * q1_d * dx_d
+            - 1953.125 * dy * s2_t00 * s8_t6 * q1_d * dy_d + 0.5 * s8_t4 * q1_d * dl_d;
+        let id_knuckle_m2_dvy = 29802322.387695313 * dy * s2_t00 * s2_t01 * s9_t0 * s7_t3
+            - 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dx_dd
+            - 30517.578125 * dy * s2_t00 * s8_t2 * s8_t5 * s7_t3
+            + 29802322.387695313 * dy * s2_t00 * s2_t01 * s8_t2 * s9_t1 * s7_t3
+            + 15.625 * s2_t00 * s8_t3 * dy_dd
+            - 30517.578125 * s2_t00 * s2_t02 * s8_t2 * s8_t5 * dy_dd
+            + 29802322.387695313 * s2_t00 * s2_t16 * s9_t0 * s7_t4
+            + 29802322.387695313 * s2_t00 * s2_t16 * s8_t2 * s9_t1 * s7_t4
+            - 91552.734375 * dy * s2_t00 * s8_t2 * s8_t5 * s7_t4
+            - 61035.15625 * dx * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
+            + 59604644.775390625 * dx * s2_t00 * s2_t02 * s9_t0 * dx_d * dy_d
+            + 59604644.775390625 * dx * s2_t00 * s2_t02 * s8_t2 * dx_d * dy_d * s9_t1
+            + 15.625 * dy * s8_t3 * dl_dd
+            - 61035.15625 * dx * dy * s8_t2 * s8_t5 * dx_d * dl_d
+            + 31.25 * s8_t3 * dy_d * dl_d
+            - 61035.15625 * s2_t02 * s8_t2 * s8_t5 * dy_d * dl_d + 9.81;
+        let id_knuckle_m2_dvz = id_knuckle_dvz - 15.625 * dx * s2_t00 * s8_t3 * q1_dd
+            - 1953.125 * dx * s2_t00 * s8_t6 * dx_dd - 1953.125 * s2_t00 * s8_t6 * s7_t3
+            + 7629394.53125 * s2_t00 * s2_t01 * s9_t2 * s7_t3
+            - 1953.125 * dy * s2_t00 * s8_t6 * dy_dd - 1953.125 * s2_t00 * s8_t6 * s7_t4
+            + 7629394.53125 * s2_t00 * s2_t02 * s9_t2 * s7_t4
+            + 15258789.0625 * dx * dy * s2_t00 * dx_d * dy_d * s9_t2
+            + 0.5 * s8_t4 * dl_dd - 3906.25 * dx * s8_t6 * dx_d * dl_d
+            - 3906.25 * dy * s8_t6 * dy_d * dl_d - 15.625 * dx * s8_t3 * q1_d * dl_d
+            + 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * q1_d * dy_d
+            + 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * q1_d * dx_d
+            - 15.625 * s2_t00 * s8_t3 * q1_d * dx_d;
+        let s10_t0 = 110.91229182759271 * s2_t03;
+        let s10_t1 = 55.456145913796355 * s2_t03;
+        let s10_t2 = sphj0(s10_t1);
+        let s10_t3 = s10_t2 * s10_t2;
+        let s10_t4 = sphj0(s10_t0);
+        let s10_t5 = sphj1(s10_t1);
+        let s10_t6 = sphj1(s10_t0);
+        let id_knuckle_m3_vx = 0.8872983346207417 * s2_t00 * s10_t4 * q1_d
+            + 49.206145913796355 * s2_t00 * s10_t3 * dx_d
+            - 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * dx_d
+            - 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dy_d
+            + 49.206145913796355 * dx * s10_t3 * dl_d;
+        let id_knuckle_m3_vz = id_knuckle_vz
+            - 49.206145913796355 * dx * s2_t00 * s10_t3 * q1_d
+            - 10915.13283060418 * dx * s2_t00 * s10_t6 * dx_d
+            - 10915.13283060418 * dy * s2_t00 * s10_t6 * dy_d
+            + 0.8872983346207417 * s10_t4 * dl_d;
+        let s11_t0 = s10_t5 * s10_t5;
+        let s11_t1 = sphj2(s10_t1);
+        let s11_t2 = sphj2(s10_t0);
+        let id_knuckle_m3_dvx = id_knuckle_dvx
+            + 0.8872983346207417 * s2_t00 * s10_t4 * q1_dd
+            + 49.206145913796355 * s2_t00 * s10_t3 * dx_dd
+            - 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * dx_dd
+            + 930782224.2947906 * s2_t00 * s2_t11 * s11_t0 * s7_t3
+            + 930782224.2947906 * s2_t00 * s2_t11 * s10_t2 * s11_t1 * s7_t3
+            - 907966.7983836816 * dx * s2_t00 * s10_t2 * s10_t5 * s7_t3
+            - 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dy_dd
+            - 302655.5994612272 * dx * s2_t00 * s10_t2 * s10_t5 * s7_t4
+            + 930782224.2947906 * dx * s2_t00 * s2_t02 * s11_t0 * s7_t4
+            + 930782224.2947906 * dx * s2_t00 * s2_t02 * s10_t2 * s11_t1 * s7_t4
+            - 605311.1989224544 * dy * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
+            + 1861564448.5895813 * dy * s2_t00 * s2_t01 * s11_t0 * dx_d * dy_d
+            + 1861564448.5895813 * dy * s2_t00 * s2_t01 * s10_t2 * dx_d * dy_d * s11_t1
+            + 49.206145913796355 * dx * s10_t3 * dl_dd
+            + 98.41229182759271 * s10_t3 * dx_d * dl_d
+            - 605311.1989224544 * s2_t01 * s10_t2 * s10_t5 * dx_d * dl_d
+            - 605311.1989224544 * dx * dy * s10_t2 * s10_t5 * dy_d * dl_d
+            - 10915.13283060418 * dx * s2_t00 * s10_t6 * q1_d * dx_d
+            - 10915.13283060418 * dy * s2_t00 * s10_t6 * q1_d * dy_d
+            + 0.8872983346207417 * s10_t4 * q1_d * dl_d;
+        let id_knuckle_m3_dvy = 930782224.2947906 * dy * s2_t00 * s2_t01 * s11_t0 * s7_t3
+            - 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dx_dd
+            - 302655.5994612272 * dy * s2_t00 * s10_t2 * s10_t5 * s7_t3
+            + 930782224.2947906 * dy * s2_t00 * s2_t01 * s10_t2 * s11_t1 * s7_t3
+            + 49.206145913796355 * s2_t00 * s10_t3 * dy_dd
+            - 302655.5994612272 * s2_t00 * s2_t02 * s10_t2 * s10_t5 * dy_dd
+            + 930782224.2947906 * s2_t00 * s2_t16 * s11_t0 * s7_t4
+            + 930782224.2947906 * s2_t00 * s2_t16 * s10_t2 * s11_t1 * s7_t4
+            - 907966.7983836816 * dy * s2_t00 * s10_t2 * s10_t5 * s7_t4
+            - 605311.1989224544 * dx * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
+            + 1861564448.5895813 * dx * s2_t00 * s2_t02 * s11_t0 * dx_d * dy_d
+            + 1861564448.5895813 * dx * s2_t00 * s2_t02 * s10_t2 * dx_d * dy_d * s11_t1
+            + 49.206145913796355 * dy * s10_t3 * dl_dd
+            - 605311.1989224544 * dx * dy * s10_t2 * s10_t5 * dx_d * dl_d
+            + 98.41229182759271 * s10_t3 * dy_d * dl_d
+            - 605311.1989224544 * s2_t02 * s10_t2 * s10_t5 * dy_d * dl_d + 9.81;
+        let id_knuckle_m3_dvz = id_knuckle_dvz
+            - 49.206145913796355 * dx * s2_t00 * s10_t3 * q1_dd
+            - 10915.13283060418 * dx * s2_t00 * s10_t6 * dx_dd
+            - 10915.13283060418 * s2_t00 * s10_t6 * s7_t3
+            + 134272904.68279457 * s2_t00 * s2_t01 * s11_t2 * s7_t3
+            - 10915.13283060418 * dy * s2_t00 * s10_t6 * dy_dd
+            - 10915.13283060418 * s2_t00 * s10_t6 * s7_t4
+            + 134272904.68279457 * s2_t00 * s2_t02 * s11_t2 * s7_t4
+            + 268545809.36558914 * dx * dy * s2_t00 * dx_d * dy_d * s11_t2
+            + 0.8872983346207417 * s10_t4 * dl_dd
+            - 21830.26566120836 * dx * s10_t6 * dx_d * dl_d
+            - 21830.26566120836 * dy * s10_t6 * dy_d * dl_d
+            - 49.206145913796355 * dx * s10_t3 * q1_d * dl_d
+            + 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * q1_d * dy_d
+            + 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * q1_d * dx_d
+            - 49.206145913796355 * s2_t00 * s10_t3 * q1_d * dx_d;
+        let id_knuckle_m3_fx = 0.005555555555555552 * id_knuckle_m3_dvx
+            + 0.005555555555555552 * q1_d * id_knuckle_m3_vz;
+        let id_knuckle_m3_fy = 0.005555555555555552 * id_knuckle_m3_dvy;
+        let id_knuckle_m3_fz = 0.005555555555555552 * id_knuckle_m3_dvz
+            - 0.005555555555555552 * q1_d * id_knuckle_m3_vx;
+        let id_knuckle_m2_fx = 0.008888888888888889 * id_knuckle_m2_dvx
+            + 0.008888888888888889 * q1_d * id_knuckle_m2_vz;
+        let id_knuckle_m2_fy = 0.008888888888888889 * id_knuckle_m2_dvy;
+        let id_knuckle_m2_fz = 0.008888888888888889 * id_knuckle_m2_dvz
+            - 0.008888888888888889 * q1_d * id_knuckle_m2_vx;
+        let id_knuckle_m1_fx = 0.005555555555555552 * id_knuckle_m1_dvx
+            + 0.005555555555555552 * q1_d * id_knuckle_m1_vz;
+        let id_knuckle_m1_fy = 0.005555555555555552 * id_knuckle_m1_dvy;
+        let id_knuckle_m1_fz = 0.005555555555555552 * id_knuckle_m1_dvz
+            - 0.005555555555555552 * q1_d * id_knuckle_m1_vx;
+        let id_tip_nx = 0.00000001 * id_soft_dwx;
+        let id_tip_ny = 0.00000001 * id_soft_dwy;
+        let id_tip_nz = 0.00000001 * id_soft_dwz;
+        let id_tip_fx = 0.005 * id_tip_dvx + 0.005 * id_soft_wy * id_soft_vz
+            - 0.005 * id_soft_wz * id_tip_vy;
+        let id_tip_fy = 0.005 * id_tip_dvy + 0.005 * id_soft_wz * id_tip_vx
+            - 0.005 * id_soft_wx * id_soft_vz;
+        let id_tip_fz = 0.005 * id_soft_dvz + 0.005 * id_soft_wx * id_tip_vy
+            - 0.005 * id_soft_wy * id_tip_vx;
+        let id_soft_nx = id_tip_nx - 0.015 * id_tip_fy;
+        let id_soft_ny = id_tip_ny + 0.015 * id_tip_fx;
+        let id_knuckle_ny = 0.8872983346207417 * s2_t00 * s10_t4 * id_knuckle_m3_fx
+            - 49.206145913796355 * dx * s2_t00 * s10_t3 * id_knuckle_m3_fz
+            + 0.5 * s2_t00 * s8_t4 * id_knuckle_m2_fx
+            - 15.625 * dx * s2_t00 * s8_t3 * id_knuckle_m2_fz
+            + 0.1127016653792583 * s2_t00 * s6_t4 * id_knuckle_m1_fx
+            - 0.7938540862036443 * dx * s2_t00 * s6_t3 * id_knuckle_m1_fz + id_soft_ny
+            - 7812.5 * dx * dy * s2_t07 * id_soft_nx
+            - 7812.5 * s2_t02 * s2_t07 * id_soft_ny + 125.0 * dy * s2_t08 * id_tip_nz
+            + s2_t00 * s2_t08 * id_tip_fx + 125.0 * dx * s2_t00 * s2_t14 * id_tip_fz
+            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * id_tip_fz
+            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * id_tip_fz
+            - 62.5 * dx * s2_t00 * s2_t07 * id_tip_fz + 0.00015 * id_knuckle_dvz
+            + 0.000003 * q1_dd;
+        let id_knuckle_fz = id_knuckle_m3_fz + id_knuckle_m2_fz + id_knuckle_m1_fz
+            + id_tip_fz - 125.0 * dx * s2_t08 * id_tip_fx
+            - 125.0 * dy * s2_t08 * id_tip_fy - 7812.5 * s2_t01 * s2_t07 * id_tip_fz
+            - 7812.5 * s2_t02 * s2_t07 * id_tip_fz + 0.01 * id_knuckle_dvz
+            + 0.00015 * q1_dd;
         [
-            cq_knuckle_ny - 0.03 * cq_knuckle_fz
-                + 0.005555555555555552
-                    * (s9_t002 + 0.7938540862036443 * dx * s9_t000 * s2_t00 * s9_t011
-                        + 0.1127016653792583 * s9_t001 * s2_t00 * s9_t012) * s9_t108
-                + 0.005555555555555552 * s9_t090 * s9_t103
-                + 0.008888888888888889
-                    * (s9_t002 + 15.625 * dx * s9_t000 * s2_t00 * s9_t016
-                        + 0.5 * s9_t001 * s2_t00 * s9_t017) * s9_t128
-                + 0.008888888888888889 * s9_t110 * s9_t123
-                + 0.005555555555555552
-                    * (s9_t002 + 49.206145913796355 * dx * s9_t000 * s2_t00 * s9_t021
-                        + 0.8872983346207417 * s9_t001 * s2_t00 * s9_t022) * s9_t148
-                + 0.005555555555555552 * s9_t130 * s9_t143
-                + (0.005 * s9_t035 * s9_t035 + 0.005 * s9_t036 * s9_t036
-                    + 0.005 * s9_t037 * s9_t037 + 0.6103515625 * s2_t01 * s2_t02 * s2_t12
-                    + 0.6103515625 * s2_t12 * s2_t17 - 0.00015625 * s2_t02 * s2_t07
-                    + 0.00015625 * s2_t02 * s2_t14
-                    + 0.00007056480766254612 * s9_t058 * s9_t059
-                    + 0.0035011350565679043 * s2_t01 * s9_t058 * s9_t060
-                    + 0.00026461802873454794 * dx * s2_t00 * s9_t011
-                    + 0.0022222222222222222 * s9_t058 * s9_t068
-                    + 2.170138888888889 * s2_t01 * s9_t058 * s9_t069
-                    + 0.008333333333333333 * dx * s2_t00 * s9_t016
-                    + 0.004373879636781896 * s9_t058 * s9_t077
-                    + 13.451359976054535 * s2_t01 * s9_t058 * s9_t078
-                    + 0.01640204863793211 * dx * s2_t00 * s9_t021
-                    + 0.000021009999999999994) * q1_dd + s9_t079 * dx_dd
-                + s9_t080 * dy_dd + s9_t081 * dl_dd,
-            50.0 * dx / s2_t00
-                - 4.2932668631163935 * dx * dy * s2_t00 * s9_t010 * s9_t056
-                - 2661.1328125 * dx * dy * s2_t00 * s9_t015 * s9_t066
-                - 16494.73017063687 * dx * dy * s2_t00 * s9_t020 * s9_t075
-                - 1437.01171875 * dx * dy * s2_t10
-                - 23950.1953125 * dx * dy * s2_t00 * s2_t06 * s2_t09
-                + 1953125.0 * dx * dy * s2_t10 * cq_soft_nx
-                - 976562.5 * dx * dy * s2_t07 * s2_t08 * cq_soft_nx
-                + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * cq_soft_nx
-                + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * cq_soft_nx
-                - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * cq_soft_nx
-                - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * cq_soft_nx
-                + 125.0 * s2_t08 * cq_soft_ny - 1953125.0 * s2_t01 * s2_t10 * cq_soft_ny
-                + 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * cq_soft_ny
-                + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * cq_soft_ny
-                - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * cq_soft_ny
-                - 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * cq_soft_ny
-                + 976562.5 * s2_t01 * s2_t07 * s2_t08 * cq_soft_ny
-                + 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * cq_tip_nz
-                + 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * cq_tip_nz
-                + 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * cq_tip_nz
-                - 61035156.25 * dy * s2_t01 * s2_t12 * cq_tip_nz
-                - 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * cq_tip_nz
-                + 7812.5 * dy * s2_t07 * cq_tip_nz + 62.5 * s2_t00 * s2_t07 * cq_tip_fx
-                - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * cq_tip_fx
-                - 488281.25 * s2_t00 * s2_t01 * s2_t12 * cq_tip_fx
-                + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * cq_tip_fx
-                + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * cq_tip_fx
-                + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * cq_tip_fx
-                - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * cq_tip_fy
-                - 488281.25 * dx * dy * s2_t00 * s2_t12 * cq_tip_fy
-                + 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * cq_tip_fy
-                + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * cq_tip_fy
-                + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * cq_tip_fy
-                - 15625.0 * dx * s2_t00 * s2_t10 * cq_tip_fz
-                + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * cq_tip_fz
-                - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * cq_tip_fz
+            id_knuckle_ny - 0.03 * id_knuckle_fz,
+            50.0 * dx / s2_t00 + 49.206145913796355 * s2_t00 * s10_t3 * id_knuckle_m3_fx
+                - 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5
+                    * id_knuckle_m3_fx
+                - 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5
+                    * id_knuckle_m3_fy
+                - 10915.13283060418 * dx * s2_t00 * s10_t6 * id_knuckle_m3_fz
+                + 15.625 * s2_t00 * s8_t3 * id_knuckle_m2_fx
+                - 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * id_knuckle_m2_fx
+                - 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * id_knuckle_m2_fy
+                - 1953.125 * dx * s2_t00 * s8_t6 * id_knuckle_m2_fz
+                + 0.7938540862036443 * s2_t00 * s6_t3 * id_knuckle_m1_fx
+                - 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * id_knuckle_m1_fx
+                - 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * id_knuckle_m1_fy
+                - 22.36716939582 * dx * s2_t00 * s6_t6 * id_knuckle_m1_fz
+                + 1953125.0 * dx * dy * s2_t10 * id_soft_nx
+                - 976562.5 * dx * dy * s2_t07 * s2_t08 * id_soft_nx
+                + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * id_soft_nx
+                + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * id_soft_nx
+                - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * id_soft_nx
+                - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * id_soft_nx
+                + 125.0 * s2_t08 * id_soft_ny - 1953125.0 * s2_t01 * s2_t10 * id_soft_ny
+                + 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * id_soft_ny
+                + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * id_soft_ny
+                - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * id_soft_ny
+                - 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * id_soft_ny
+                + 976562.5 * s2_t01 * s2_t07 * s2_t08 * id_soft_ny
+                + 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * id_tip_nz
+                + 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * id_tip_nz
+                + 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * id_tip_nz
+                - 61035156.25 * dy * s2_t01 * s2_t12 * id_tip_nz
+                - 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * id_tip_nz
+                + 7812.5 * dy * s2_t07 * id_tip_nz + 62.5 * s2_t00 * s2_t07 * id_tip_fx
+                - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * id_tip_fx
+                - 488281.25 * s2_t00 * s2_t01 * s2_t12 * id_tip_fx
+                + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * id_tip_fx
+                + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * id_tip_fx
+                + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * id_tip_fx
+                - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * id_tip_fy
+                - 488281.25 * dx * dy * s2_t00 * s2_t12 * id_tip_fy
+                + 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * id_tip_fy
+                + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * id_tip_fy
+                + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * id_tip_fy
+                - 15625.0 * dx * s2_t00 * s2_t10 * id_tip_fz
+                + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * id_tip_fz
+                - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * id_tip_fz
                 - 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09
-                    * cq_tip_fz
-                + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * cq_tip_fz
-                + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * cq_tip_fz
-                - 0.43764188207098803 * dx * dy * s2_t00 * s9_t010 * s9_t056 * s9_t109
-                + 0.005555555555555552
-                    * (0.7938540862036443 * s9_t001 * s2_t00 * s9_t011
-                        - 78.77553877277789 * s9_t001 * s2_t00 * s2_t01 * s9_t010
-                            * s9_t056 + 22.36716939582 * dx * s9_t000 * s2_t00 * s9_t057)
-                    * s9_t108 + 0.005555555555555552 * s9_t091 * s9_t103
-                - 271.2673611111111 * dx * dy * s2_t00 * s9_t015 * s9_t066 * s9_t129
-                + 0.008888888888888889
-                    * (15.625 * s9_t001 * s2_t00 * s9_t016
-                        - 30517.578125 * s9_t001 * s2_t00 * s2_t01 * s9_t015 * s9_t066
-                        + 1953.125 * dx * s9_t000 * s2_t00 * s9_t067) * s9_t128
-                + 0.008888888888888889 * s9_t111 * s9_t123
-                - 1681.4199970068166 * dx * dy * s2_t00 * s9_t020 * s9_t075 * s9_t149
-                + 0.005555555555555552
-                    * (49.206145913796355 * s9_t001 * s2_t00 * s9_t021
-                        - 302655.5994612272 * s9_t001 * s2_t00 * s2_t01 * s9_t020
-                            * s9_t075
-                        + 10915.13283060418 * dx * s9_t000 * s2_t00 * s9_t076) * s9_t148
-                + 0.005555555555555552 * s9_t131 * s9_t143 + s9_t079 * q1_dd
-                + (0.005 * s9_t029 * s9_t029 + s9_t052 + 0.005 * s9_t028 * s9_t028
-                    + s9_t005
-                        * (0.01953125 * dx * dy * s2_t10
-                            - 0.009765625 * dx * dy * s2_t07 * s2_t08
-                            + 76.2939453125 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11
-                            + 76.2939453125 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16
-                            - 152.587890625 * dy * s2_t07 * s2_t10 * s2_t11
-                            - 152.587890625 * dx * s2_t07 * s2_t10 * s2_t16)
-                    + s9_t004
-                        * (s9_t038 + s9_t039 + s9_t040 + s9_t041 + s9_t042
-                            - 76.2939453125 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
-                            + s9_t043)
-                    + s9_t026
-                        * (2.44140625 * dy * s2_t01 * s2_t08 * s2_t10
-                            + 4768.37158203125 * s2_t01 * s2_t09 * s2_t13 * s2_t16
-                            + 4768.37158203125 * dy * s2_t09 * s2_t13 * s2_t15
-                            - 0.6103515625 * dy * s2_t01 * s2_t12
-                            - 0.6103515625 * dy * s2_t01 * s2_t06 * s2_t09
-                            + 0.000078125 * dy * s2_t07) + s9_t064
-                    + 34.47547504967461 * s2_t15 * s9_t011 * s9_t058 * s9_t062
-                    - 0.6948475927518145 * s2_t01 * s9_t056 * s9_t058 * s9_t061 + s9_t065
-                    + 2.7793903710072585 * s2_t01 * s9_t058 * s9_t063 + s9_t073
-                    + 8278422.88547092 * s2_t15 * s9_t016 * s9_t058 * s9_t071
-                    - 8477.105034722223 * s2_t01 * s9_t058 * s9_t066 * s9_t070 + s9_t074
-                    + 33908.42013888889 * s2_t01 * s9_t058 * s9_t072 + s9_t085
-                    + 508891177.140193 * s2_t15 * s9_t021 * s9_t058 * s9_t083
-                    - 165472.3954301849 * s2_t01 * s9_t058 * s9_t075 * s9_t082 + s9_t086
-                    + 661889.5817207396 * s2_t01 * s9_t058 * s9_t084) * dx_dd
-                + s9_t087 * dy_dd + s9_t088 * dl_dd + 0.0001 * dx_d,
-            50.0 * dy / s2_t00 + 0.043265047698098594 * s2_t00 * s9_t011
-                - 4.2932668631163935 * s2_t00 * s2_t02 * s9_t010 * s9_t056
-                + 1.3625 * s2_t00 * s9_t016
-                - 2661.1328125 * s2_t00 * s2_t02 * s9_t015 * s9_t066
-                + 2.6817349523018996 * s2_t00 * s9_t021
-                - 16494.73017063687 * s2_t00 * s2_t02 * s9_t020 * s9_t075
-                + 0.09196875 * s2_t08 - 1437.01171875 * s2_t02 * s2_t10
-                + 3.065625 * s2_t00 * s2_t07
-                - 23950.1953125 * s2_t00 * s2_t02 * s2_t06 * s2_t09
-                - 125.0 * s2_t08 * cq_soft_nx
-                - 976562.5 * s2_t02 * s2_t07 * s2_t08 * cq_soft_nx
-                + 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * cq_soft_nx
-                - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * cq_soft_nx
-                + 1953125.0 * s2_t02 * s2_t10 * cq_soft_nx
-                + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * cq_soft_nx
-                - 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * cq_soft_nx
-                - 1953125.0 * dx * dy * s2_t10 * cq_soft_ny
-                + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * cq_soft_ny
-                + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * cq_soft_ny
-                - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * cq_soft_ny
-                - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * cq_soft_ny
-                + 976562.5 * dx * dy * s2_t07 * s2_t08 * cq_soft_ny
-                + 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * cq_tip_nz
-                + 61035156.25 * dx * s2_t02 * s2_t12 * cq_tip_nz
-                - 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * cq_tip_nz
-                - 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * cq_tip_nz
-                - 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * cq_tip_nz
-                - 7812.5 * dx * s2_t07 * cq_tip_nz
-                - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * cq_tip_fx
-                - 488281.25 * dx * dy * s2_t00 * s2_t12 * cq_tip_fx
-                + 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * cq_tip_fx
-                + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * cq_tip_fx
-                + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * cq_tip_fx
-                + 62.5 * s2_t00 * s2_t07 * cq_tip_fy
-                - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * cq_tip_fy
-                + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * cq_tip_fy
-                - 488281.25 * s2_t00 * s2_t02 * s2_t12 * cq_tip_fy
-                + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * cq_tip_fy
-                + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * cq_tip_fy
-                - 15625.0 * dy * s2_t00 * s2_t10 * cq_tip_fz
+                    * id_tip_fz
+                + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * id_tip_fz
+                + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * id_tip_fz
+                + 0.0001 * dx_d,
+            50.0 * dy / s2_t00
+                - 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5
+                    * id_knuckle_m3_fx
+                + 49.206145913796355 * s2_t00 * s10_t3 * id_knuckle_m3_fy
+                - 302655.5994612272 * s2_t00 * s2_t02 * s10_t2 * s10_t5
+                    * id_knuckle_m3_fy
+                - 10915.13283060418 * dy * s2_t00 * s10_t6 * id_knuckle_m3_fz
+                - 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * id_knuckle_m2_fx
+                + 15.625 * s2_t00 * s8_t3 * id_knuckle_m2_fy
+                - 30517.578125 * s2_t00 * s2_t02 * s8_t2 * s8_t5 * id_knuckle_m2_fy
+                - 1953.125 * dy * s2_t00 * s8_t6 * id_knuckle_m2_fz
+                - 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * id_knuckle_m1_fx
+                + 0.7938540862036443 * s2_t00 * s6_t3 * id_knuckle_m1_fy
+                - 78.77553877277789 * s2_t00 * s2_t02 * s6_t2 * s6_t5 * id_knuckle_m1_fy
+                - 22.36716939582 * dy * s2_t00 * s6_t6 * id_knuckle_m1_fz
+                - 125.0 * s2_t08 * id_soft_nx
+                - 976562.5 * s2_t02 * s2_t07 * s2_t08 * id_soft_nx
+                + 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * id_soft_nx
+                - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * id_soft_nx
+                + 1953125.0 * s2_t02 * s2_t10 * id_soft_nx
+                + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * id_soft_nx
+                - 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * id_soft_nx
+                - 1953125.0 * dx * dy * s2_t10 * id_soft_ny
+                + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * id_soft_ny
+                + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * id_soft_ny
+                - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * id_soft_ny
+                - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * id_soft_ny
+                + 976562.5 * dx * dy * s2_t07 * s2_t08 * id_soft_ny
+                + 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * id_tip_nz
+                + 61035156.25 * dx * s2_t02 * s2_t12 * id_tip_nz
+                - 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * id_tip_nz
+                - 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * id_tip_nz
+                - 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * id_tip_nz
+                - 7812.5 * dx * s2_t07 * id_tip_nz
+                - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * id_tip_fx
+                - 488281.25 * dx * dy * s2_t00 * s2_t12 * id_tip_fx
+                + 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * id_tip_fx
+                + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * id_tip_fx
+                + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * id_tip_fx
+                + 62.5 * s2_t00 * s2_t07 * id_tip_fy
+                - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * id_tip_fy
+                + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * id_tip_fy
+                - 488281.25 * s2_t00 * s2_t02 * s2_t12 * id_tip_fy
+                + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * id_tip_fy
+                + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * id_tip_fy
+                - 15625.0 * dy * s2_t00 * s2_t10 * id_tip_fz
                 - 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09
-                    * cq_tip_fz + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * cq_tip_fz
-                - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * cq_tip_fz
-                + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * cq_tip_fz
-                + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * cq_tip_fz
-                + 0.005555555555555552
-                    * (0.7938540862036443 * s2_t00 * s9_t011
-                        - 78.77553877277789 * s2_t00 * s2_t02 * s9_t010 * s9_t056)
-                    * s9_t109
-                + 0.005555555555555552
-                    * (22.36716939582 * dy * s9_t000 * s2_t00 * s9_t057
-                        - 78.77553877277789 * dx * dy * s9_t001 * s2_t00 * s9_t010
-                            * s9_t056) * s9_t108
-                + 0.005555555555555552 * s9_t092 * s9_t103
-                + 0.008888888888888889
-                    * (15.625 * s2_t00 * s9_t016
-                        - 30517.578125 * s2_t00 * s2_t02 * s9_t015 * s9_t066) * s9_t129
-                + 0.008888888888888889
-                    * (1953.125 * dy * s9_t000 * s2_t00 * s9_t067
-                        - 30517.578125 * dx * dy * s9_t001 * s2_t00 * s9_t015 * s9_t066)
-                    * s9_t128 + 0.008888888888888889 * s9_t112 * s9_t123
-                + 0.005555555555555552
-                    * (49.206145913796355 * s2_t00 * s9_t021
-                        - 302655.5994612272 * s2_t00 * s2_t02 * s9_t020 * s9_t075)
-                    * s9_t149
-                + 0.005555555555555552
-                    * (10915.13283060418 * dy * s9_t000 * s2_t00 * s9_t076
-                        - 302655.5994612272 * dx * dy * s9_t001 * s2_t00 * s9_t020
-                            * s9_t075) * s9_t148
-                + 0.005555555555555552 * s9_t132 * s9_t143 + s9_t080 * q1_dd
-                + s9_t087 * dx_dd
-                + (s9_t052 + 0.005 * s9_t032 * s9_t032 + 0.005 * s9_t031 * s9_t031
-                    + (7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
-                        - 125.0 * s2_t08 - 976562.5 * s2_t02 * s2_t07 * s2_t08
-                        - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10
-                        + 1953125.0 * s2_t02 * s2_t10
-                        + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17
-                        - 15258789062.5 * s2_t07 * s2_t10 * s2_t17) * s9_t044
-                    + (15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11
-                        - 1953125.0 * dx * dy * s2_t10
-                        + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16
-                        - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11
-                        - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16
-                        + 976562.5 * dx * dy * s2_t07 * s2_t08) * s9_t050
-                    + (61035156.25 * dx * s2_t02 * s2_t06 * s2_t09
-                        + 61035156.25 * dx * s2_t02 * s2_t12
-                        - 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13
-                        - 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17
-                        - 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10
-                        - 7812.5 * dx * s2_t07) * s9_t051 + s9_t064 + s9_t065
-                    + 34.47547504967461 * s2_t17 * s9_t011 * s9_t058 * s9_t062
-                    - 0.6948475927518145 * s2_t02 * s9_t056 * s9_t058 * s9_t061
-                    + 2.7793903710072585 * s2_t02 * s9_t058 * s9_t063 + s9_t073 + s9_t074
-                    + 8278422.88547092 * s2_t17 * s9_t016 * s9_t058 * s9_t071
-                    - 8477.105034722223 * s2_t02 * s9_t058 * s9_t066 * s9_t070
-                    + 33908.42013888889 * s2_t02 * s9_t058 * s9_t072 + s9_t085 + s9_t086
-                    + 508891177.140193 * s2_t17 * s9_t021 * s9_t058 * s9_t083
-                    - 165472.3954301849 * s2_t02 * s9_t058 * s9_t075 * s9_t082
-                    + 661889.5817207396 * s2_t02 * s9_t058 * s9_t084) * dy_dd
-                + s9_t089 * dl_dd + 0.0001 * dy_d,
+                    * id_tip_fz + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * id_tip_fz
+                - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * id_tip_fz
+                + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * id_tip_fz
+                + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * id_tip_fz
+                + 0.0001 * dy_d,
             200.0 * dl - 25.0 * (s2_t01 + s2_t02) / (s2_t00 * s2_t00)
-                + 0.043265047698098594 * dy * s9_t011 + 1.3625 * dy * s9_t016
-                + 2.6817349523018996 * dy * s9_t021 + 3.065625 * dy * s2_t07
-                + 62.5 * dx * s2_t07 * cq_tip_fx
-                - 488281.25 * s2_t11 * s2_t12 * cq_tip_fx
-                - 488281.25 * dx * s2_t02 * s2_t12 * cq_tip_fx
-                - 125.0 * dx * s2_t14 * cq_tip_fx + 62.5 * dy * s2_t07 * cq_tip_fy
-                - 488281.25 * dy * s2_t01 * s2_t12 * cq_tip_fy
-                - 488281.25 * s2_t12 * s2_t16 * cq_tip_fy
-                - 125.0 * dy * s2_t14 * cq_tip_fy + s2_t08 * cq_tip_fz
-                + 0.004410300478909133 * dy * s9_t011 * s9_t109
-                + 0.005555555555555552
-                    * (0.7938540862036443 * dx * s9_t001 * s9_t011
-                        - 0.1127016653792583 * s9_t000 * s9_t012) * s9_t108
-                + 0.005555555555555552 * s9_t093 * s9_t103
-                + 0.1388888888888889 * dy * s9_t016 * s9_t129
-                + 0.008888888888888889
-                    * (15.625 * dx * s9_t001 * s9_t016 - 0.5 * s9_t000 * s9_t017)
-                    * s9_t128 + 0.008888888888888889 * s9_t113 * s9_t123
-                + 0.27336747729886846 * dy * s9_t021 * s9_t149
-                + 0.005555555555555552
-                    * (49.206145913796355 * dx * s9_t001 * s9_t021
-                        - 0.8872983346207417 * s9_t000 * s9_t022) * s9_t148
-                + 0.005555555555555552 * s9_t133 * s9_t143 + s9_t081 * q1_dd
-                + s9_t088 * dx_dd + s9_t089 * dy_dd
-                + (1220703.125 * s2_t01 * s2_t02 * s2_t12 * s2_t14
-                    + 3576278686.5234375 * s2_t02 * s2_t15 * s9_t054
-                    - 610351.5625 * s2_t01 * s2_t02 * s9_t053
-                    + 3576278686.5234375 * s2_t01 * s2_t17 * s9_t054
-                    + 610351.5625 * s2_t12 * s2_t14 * s2_t17
-                    - 78.125 * s2_t02 * s2_t07 * s2_t14 - 305175.78125 * s2_t17 * s9_t053
-                    + 78.125 * s2_t02 * s9_t055
-                    + 1192092895.5078125 * s9_t054 * dy * dy * dy * dy * dy * dy
-                    + 19.53125 * s2_t02 * s2_t12 + 610351.5625 * s2_t12 * s2_t14 * s2_t15
-                    - 78.125 * s2_t01 * s2_t07 * s2_t14 - 305175.78125 * s2_t15 * s9_t053
-                    + 78.125 * s2_t01 * s9_t055
-                    + 1192092895.5078125 * dx * dx * dx * dx * dx * dx * s9_t054
-                    + 19.53125 * s2_t01 * s2_t12 + 0.005 * s2_t14
-                    + 0.0035011350565679043 * s2_t01 * s9_t060
-                    + 0.0035011350565679043 * s2_t02 * s9_t060
-                    + 0.00007056480766254612 * s9_t059
-                    + 2.170138888888889 * s2_t01 * s9_t069
-                    + 2.170138888888889 * s2_t02 * s9_t069
-                    + 0.0022222222222222222 * s9_t068
-                    + 13.451359976054535 * s2_t01 * s9_t078
-                    + 13.451359976054535 * s2_t02 * s9_t078
-                    + 0.004373879636781896 * s9_t077) * dl_dd + 0.0001 * dl_d,
+                + 49.206145913796355 * dx * s10_t3 * id_knuckle_m3_fx
+                + 49.206145913796355 * dy * s10_t3 * id_knuckle_m3_fy
+                + 0.8872983346207417 * s10_t4 * id_knuckle_m3_fz
+                + 15.625 * dx * s8_t3 * id_knuckle_m2_fx
+                + 15.625 * dy * s8_t3 * id_knuckle_m2_fy + 0.5 * s8_t4 * id_knuckle_m2_fz
+                + 0.7938540862036443 * dx * s6_t3 * id_knuckle_m1_fx
+                + 0.7938540862036443 * dy * s6_t3 * id_knuckle_m1_fy
+                + 0.1127016653792583 * s6_t4 * id_knuckle_m1_fz
+                + 62.5 * dx * s2_t07 * id_tip_fx
+                - 488281.25 * s2_t11 * s2_t12 * id_tip_fx
+                - 488281.25 * dx * s2_t02 * s2_t12 * id_tip_fx
+                - 125.0 * dx * s2_t14 * id_tip_fx + 62.5 * dy * s2_t07 * id_tip_fy
+                - 488281.25 * dy * s2_t01 * s2_t12 * id_tip_fy
+                - 488281.25 * s2_t12 * s2_t16 * id_tip_fy
+                - 125.0 * dy * s2_t14 * id_tip_fy + s2_t08 * id_tip_fz + 0.0001 * dl_d,
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
-    /// The bias `C qd + G` is computed by a Newton-Euler pass over the rigid bodies plus `sum m J^T (Jdot qd)` over the lumped point masses (6296 ops for this part; the Lagrangian terms would take 7015). `D` is computed from the Lagrangian terms.
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (5702 ops for this part; the Lagrangian terms would take 7015). `D` is computed from the Lagrangian terms (1536 ops for this part; symbolic recursive Newton-Euler passes would take 2419).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
-    /// Operation count (after CSE): 1444 adds, 6376 muls, 7 divs, 2 trig, 1 sqrt (7878 total).
+    /// Operation count (after CSE): 1303 adds, 5925 muls, 7 divs, 0 trig, 1 sqrt (7284 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -7072,11 +6484,11 @@ pub mod f64 {
         qd: &[f64; 4usize],
         tau: &[f64; 4usize],
     ) -> [f64; 4usize] {
-        let [q1, dx, dy, dl] = *q;
+        let [_, dx, dy, dl] = *q;
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         let [q1_tau, dx_tau, dy_tau, dl_tau] = *tau;
-        let cq_knuckle_vz = -0.03 * q1_d;
-        let cq_knuckle_dvx = -0.03 * q1_d * q1_d - q1_d * cq_knuckle_vz;
+        let bi_knuckle_vz = -0.03 * q1_d;
+        let bi_knuckle_dvx = -0.03 * q1_d * q1_d - q1_d * bi_knuckle_vz;
         let s2_t00 = dl + 0.06;
         let s2_t01 = dx * dx;
         let s2_t02 = dy * dy;
@@ -7095,7 +6507,7 @@ pub mod f64 {
         let s2_t15 = dx * dx * dx * dx;
         let s2_t16 = dy * dy * dy;
         let s2_t17 = dy * dy * dy * dy;
-        let cq_soft_wx = 1953125.0 * dx * dy * s2_t10 * dx_d
+        let bi_soft_wx = 1953125.0 * dx * dy * s2_t10 * dx_d
             - 7812.5 * dx * dy * s2_t07 * q1_d
             - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d
             + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d
@@ -7108,7 +6520,7 @@ pub mod f64 {
             + 1953125.0 * s2_t02 * s2_t10 * dy_d
             + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d
             - 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_d;
-        let cq_soft_wy = q1_d - 7812.5 * s2_t02 * s2_t07 * q1_d + 125.0 * s2_t08 * dx_d
+        let bi_soft_wy = q1_d - 7812.5 * s2_t02 * s2_t07 * q1_d + 125.0 * s2_t08 * dx_d
             - 1953125.0 * s2_t01 * s2_t10 * dx_d
             + 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d
             + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d
@@ -7121,7 +6533,7 @@ pub mod f64 {
             - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d
             - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d
             + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d;
-        let cq_soft_wz = 125.0 * dy * s2_t08 * q1_d
+        let bi_soft_wz = 125.0 * dy * s2_t08 * q1_d
             + 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d
             + 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d
             + 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d
@@ -7134,8 +6546,7 @@ pub mod f64 {
             - 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d
             - 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d
             - 7812.5 * dx * s2_t07 * dy_d;
-        let cq_soft_vx = s2_t00 * s2_t08 * q1_d - 125.0 * dx * s2_t08 * cq_knuckle_vz
-            + 62.5 * s2_t00 * s2_t07 * dx_d
+        let bi_soft_vx = s2_t00 * s2_t08 * q1_d + 62.5 * s2_t00 * s2_t07 * dx_d
             - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d
             - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d
             + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d
@@ -7147,9 +6558,9 @@ pub mod f64 {
             + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d
             + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d
             + 62.5 * dx * s2_t07 * dl_d - 488281.25 * s2_t11 * s2_t12 * dl_d
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d - 125.0 * dx * s2_t14 * dl_d;
-        let cq_soft_vy = 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d
-            - 125.0 * dy * s2_t08 * cq_knuckle_vz
+            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d - 125.0 * dx * s2_t14 * dl_d
+            - 125.0 * dx * s2_t08 * bi_knuckle_vz;
+        let bi_soft_vy = 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d
             - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d
             - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d
             + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d
@@ -7161,12 +6572,11 @@ pub mod f64 {
             + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d
             + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d
             + 62.5 * dy * s2_t07 * dl_d - 488281.25 * dy * s2_t01 * s2_t12 * dl_d
-            - 488281.25 * s2_t12 * s2_t16 * dl_d - 125.0 * dy * s2_t14 * dl_d;
-        let cq_soft_vz = cq_knuckle_vz - 62.5 * dx * s2_t00 * s2_t07 * q1_d
-            + 125.0 * dx * s2_t00 * s2_t14 * q1_d
-            - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_vz
+            - 488281.25 * s2_t12 * s2_t16 * dl_d - 125.0 * dy * s2_t14 * dl_d
+            - 125.0 * dy * s2_t08 * bi_knuckle_vz;
+        let bi_soft_vz = 125.0 * dx * s2_t00 * s2_t14 * q1_d
+            - 62.5 * dx * s2_t00 * s2_t07 * q1_d
             + 488281.25 * s2_t00 * s2_t11 * s2_t12 * q1_d
-            - 7812.5 * s2_t02 * s2_t07 * cq_knuckle_vz
             + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * q1_d
             - 15625.0 * dx * s2_t00 * s2_t10 * dx_d
             + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d
@@ -7179,7 +6589,9 @@ pub mod f64 {
             + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d
             - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d
             + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d + s2_t08 * dl_d;
+            + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d + s2_t08 * dl_d
+            + bi_knuckle_vz - 7812.5 * s2_t01 * s2_t07 * bi_knuckle_vz
+            - 7812.5 * s2_t02 * s2_t07 * bi_knuckle_vz;
         let s3_t00 = dx * dx * dx * dx * dx;
         let s3_t01 = dy * dy * dy * dy * dy;
         let s3_t02 = sphj2(s2_t04);
@@ -7227,7 +6639,7 @@ pub mod f64 {
             + 3814697265.625 * dy * s2_t09 * s2_t11 * s2_t13 * dl_d
             + 3814697265.625 * dx * s2_t09 * s2_t13 * s2_t16 * dl_d
             + 1953125.0 * dx * dy * s2_t08 * s2_t10 * dl_d;
-        let cq_soft_dwx = dx_d
+        let bi_soft_dwx = dx_d
             * (1953125.0 * dy * s2_t10 * dx_d
                 - 30517578125.0 * dy * s2_t01 * dx_d * s3_t02
                 - 976562.5 * dy * s2_t07 * s2_t08 * dx_d
@@ -7280,33 +6692,33 @@ pub mod f64 {
                     + 5859375.0 * dy * s2_t10 * dy_d
                     + 38146972656.25 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d
                     - 45776367187.5 * s2_t07 * s2_t10 * s2_t16 * dy_d)
-            + 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_wy
-            + 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_wy
-            + 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_wy
-            - 61035156.25 * dy * s2_t01 * s2_t12 * dx_d * cq_soft_wy
-            - 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_wy
-            + 7812.5 * dy * s2_t07 * dx_d * cq_soft_wy
-            + 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_wy
-            + 61035156.25 * dx * s2_t02 * s2_t12 * dy_d * cq_soft_wy
-            - 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_wy
-            - 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_wy
-            - 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_wy
-            - 7812.5 * dx * s2_t07 * dy_d * cq_soft_wy
-            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * cq_soft_wz
-            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_wz
-            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * cq_soft_wz
-            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_wz
-            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * cq_soft_wz
-            + 1953125.0 * dx * dy * s2_t10 * dy_d * cq_soft_wz
-            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * cq_soft_wz
+            + 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * bi_soft_wy
+            + 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * bi_soft_wy
+            + 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * bi_soft_wy
+            - 61035156.25 * dy * s2_t01 * s2_t12 * dx_d * bi_soft_wy
+            - 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * bi_soft_wy
+            + 7812.5 * dy * s2_t07 * dx_d * bi_soft_wy
+            + 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * bi_soft_wy
+            + 61035156.25 * dx * s2_t02 * s2_t12 * dy_d * bi_soft_wy
+            - 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * bi_soft_wy
+            - 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * bi_soft_wy
+            - 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * bi_soft_wy
+            - 7812.5 * dx * s2_t07 * dy_d * bi_soft_wy
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * bi_soft_wz
+            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * bi_soft_wz
+            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * bi_soft_wz
+            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * bi_soft_wz
+            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * bi_soft_wz
+            + 1953125.0 * dx * dy * s2_t10 * dy_d * bi_soft_wz
+            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * bi_soft_wz
             + 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_wz
-            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * cq_soft_wz
-            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_wz
-            - 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d * cq_soft_wz
-            + 1953125.0 * s2_t01 * s2_t10 * dx_d * cq_soft_wz
-            - 125.0 * s2_t08 * dx_d * cq_soft_wz;
-        let cq_soft_dwy = dx_d
+                * bi_soft_wz
+            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * bi_soft_wz
+            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * bi_soft_wz
+            - 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d * bi_soft_wz
+            + 1953125.0 * s2_t01 * s2_t10 * dx_d * bi_soft_wz
+            - 125.0 * s2_t08 * dx_d * bi_soft_wz;
+        let bi_soft_dwy = dx_d
             * (30517578125.0 * s2_t11 * dx_d * s3_t02
                 - 238418579101562.5 * s2_t07 * s3_t00 * dx_d * s3_t02
                 + 30517578125.0 * dx * s2_t02 * s2_t07 * s2_t10 * dx_d
@@ -7358,33 +6770,33 @@ pub mod f64 {
                     + 29802322387695.313 * dx * s2_t06 * s2_t08 * s2_t17 * dy_d * s3_t03
                     + 976562.5 * dx * s2_t07 * s2_t08 * dy_d
                     - 30517578125.0 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d)
-            + 1953125.0 * dx * dy * s2_t10 * dx_d * cq_soft_wz
-            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * cq_soft_wz
-            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_wz
-            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * cq_soft_wz
-            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_wz
-            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * cq_soft_wz
-            - 125.0 * s2_t08 * dy_d * cq_soft_wz
-            - 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * cq_soft_wz
+            + 1953125.0 * dx * dy * s2_t10 * dx_d * bi_soft_wz
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * bi_soft_wz
+            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * bi_soft_wz
+            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * bi_soft_wz
+            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * bi_soft_wz
+            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * bi_soft_wz
+            - 125.0 * s2_t08 * dy_d * bi_soft_wz
+            - 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * bi_soft_wz
             + 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_wz
-            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * cq_soft_wz
-            + 1953125.0 * s2_t02 * s2_t10 * dy_d * cq_soft_wz
-            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * cq_soft_wz
-            - 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_d * cq_soft_wz
-            + 7812.5 * dx * s2_t07 * dy_d * cq_soft_wx
-            + 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_wx
-            + 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_wx
-            + 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_wx
-            - 61035156.25 * dx * s2_t02 * s2_t12 * dy_d * cq_soft_wx
-            - 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_wx
-            - 7812.5 * dy * s2_t07 * dx_d * cq_soft_wx
-            + 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_wx
-            + 61035156.25 * dy * s2_t01 * s2_t12 * dx_d * cq_soft_wx
-            - 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_wx
-            - 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_wx
-            - 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_wx;
-        let cq_soft_dwz = dx_d
+                * bi_soft_wz
+            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * bi_soft_wz
+            + 1953125.0 * s2_t02 * s2_t10 * dy_d * bi_soft_wz
+            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * bi_soft_wz
+            - 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_d * bi_soft_wz
+            + 7812.5 * dx * s2_t07 * dy_d * bi_soft_wx
+            + 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * bi_soft_wx
+            + 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * bi_soft_wx
+            + 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * bi_soft_wx
+            - 61035156.25 * dx * s2_t02 * s2_t12 * dy_d * bi_soft_wx
+            - 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * bi_soft_wx
+            - 7812.5 * dy * s2_t07 * dx_d * bi_soft_wx
+            + 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * bi_soft_wx
+            + 61035156.25 * dy * s2_t01 * s2_t12 * dx_d * bi_soft_wx
+            - 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * bi_soft_wx
+            - 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * bi_soft_wx
+            - 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * bi_soft_wx;
+        let bi_soft_dwz = dx_d
             * (488281250.0 * dx * dy * s2_t08 * s2_t10 * dx_d
                 - 3814697265625.0 * dy * s2_t11 * dx_d * s3_t05
                 - 3814697265625.0 * dy * s2_t08 * s2_t11 * dx_d * s3_t02
@@ -7441,59 +6853,57 @@ pub mod f64 {
                     + 3814697265625.0 * dx * s2_t08 * s2_t16 * dy_d * s3_t02
                     + 183105468.75 * dx * dy * s2_t06 * s2_t09 * dy_d
                     - 2861022949218.75 * dx * s2_t09 * s2_t13 * s2_t16 * dy_d)
-            + 125.0 * s2_t08 * dx_d * cq_soft_wx
-            - 1953125.0 * s2_t01 * s2_t10 * dx_d * cq_soft_wx
-            + 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d * cq_soft_wx
-            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_wx
-            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * cq_soft_wx
+            + 125.0 * s2_t08 * dx_d * bi_soft_wx
+            - 1953125.0 * s2_t01 * s2_t10 * dx_d * bi_soft_wx
+            + 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d * bi_soft_wx
+            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * bi_soft_wx
+            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * bi_soft_wx
             - 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_wx + 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * cq_soft_wx
-            - 1953125.0 * dx * dy * s2_t10 * dy_d * cq_soft_wx
-            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * cq_soft_wx
-            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_wx
-            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * cq_soft_wx
-            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_wx
-            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * cq_soft_wx
-            + 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_d * cq_soft_wy
-            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * cq_soft_wy
-            - 1953125.0 * s2_t02 * s2_t10 * dy_d * cq_soft_wy
-            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * cq_soft_wy
+                * bi_soft_wx + 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * bi_soft_wx
+            - 1953125.0 * dx * dy * s2_t10 * dy_d * bi_soft_wx
+            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * bi_soft_wx
+            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * bi_soft_wx
+            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * bi_soft_wx
+            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * bi_soft_wx
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * bi_soft_wx
+            + 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_d * bi_soft_wy
+            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * bi_soft_wy
+            - 1953125.0 * s2_t02 * s2_t10 * dy_d * bi_soft_wy
+            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * bi_soft_wy
             - 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_wy + 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * cq_soft_wy
-            + 125.0 * s2_t08 * dy_d * cq_soft_wy
-            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * cq_soft_wy
-            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_wy
-            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * cq_soft_wy
-            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_wy
-            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * cq_soft_wy
-            - 1953125.0 * dx * dy * s2_t10 * dx_d * cq_soft_wy;
-        let cq_soft_dvx = cq_knuckle_dvx - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_dvx
-            + dx_d
-                * (1907348632.8125 * s2_t00 * s2_t11 * dx_d * s3_t04
-                    + 1907348632.8125 * s2_t00 * s2_t06 * s2_t11 * dx_d * s3_t03
-                    - 976562.5 * dx * s2_t00 * s2_t12 * dx_d
-                    - 14901161193847.656 * s2_t00 * s3_t00 * s2_t13 * dx_d * s3_t03
-                    - 44703483581542.97 * s2_t00 * s2_t07 * s3_t00 * dx_d * s3_t04
-                    + 7629394531.25 * dx * s2_t00 * s2_t02 * s2_t09 * s2_t13 * dx_d
-                    + s3_t06 + s3_t07 + 3906250.0 * dx * s2_t00 * s2_t08 * s2_t10 * dx_d
-                    - 30517578125.0 * s2_t00 * s2_t11 * dx_d * s3_t05
-                    - 30517578125.0 * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t02
-                    - 1464843.75 * dx * s2_t00 * s2_t06 * s2_t09 * dx_d
-                    + 22888183593.75 * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d
-                    - 488281.25 * dy * s2_t00 * s2_t06 * s2_t09 * dy_d
-                    + 1907348632.8125 * dy * s2_t00 * s2_t01 * dy_d * s3_t04
-                    + 1907348632.8125 * dy * s2_t00 * s2_t01 * s2_t06 * dy_d * s3_t03
-                    - 14901161193847.656 * dy * s2_t00 * s2_t13 * s2_t15 * dy_d * s3_t03
-                    - 44703483581542.97 * dy * s2_t00 * s2_t07 * s2_t15 * dy_d * s3_t04
-                    + s3_t08 + s3_t09
-                    - 30517578125.0 * dy * s2_t00 * s2_t01 * dy_d * s3_t05
-                    - 30517578125.0 * dy * s2_t00 * s2_t01 * s2_t08 * dy_d * s3_t02
-                    + 15258789062.5 * dy * s2_t00 * s2_t01 * s2_t09 * s2_t13 * dy_d
-                    + s3_t10 - 488281.25 * s2_t01 * s2_t06 * s2_t09 * dl_d
-                    - 488281.25 * s2_t01 * s2_t12 * dl_d
-                    + 3814697265.625 * s2_t09 * s2_t13 * s2_t15 * dl_d + s3_t11
-                    + 1953125.0 * s2_t01 * s2_t08 * s2_t10 * dl_d) + dy_d * s3_t12
-            + 62.5 * s2_t07 * dx_d * dl_d
+                * bi_soft_wy + 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * bi_soft_wy
+            + 125.0 * s2_t08 * dy_d * bi_soft_wy
+            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * bi_soft_wy
+            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * bi_soft_wy
+            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * bi_soft_wy
+            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * bi_soft_wy
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * bi_soft_wy
+            - 1953125.0 * dx * dy * s2_t10 * dx_d * bi_soft_wy;
+        let bi_soft_dvx = dx_d
+            * (1907348632.8125 * s2_t00 * s2_t11 * dx_d * s3_t04
+                + 1907348632.8125 * s2_t00 * s2_t06 * s2_t11 * dx_d * s3_t03
+                - 976562.5 * dx * s2_t00 * s2_t12 * dx_d
+                - 14901161193847.656 * s2_t00 * s3_t00 * s2_t13 * dx_d * s3_t03
+                - 44703483581542.97 * s2_t00 * s2_t07 * s3_t00 * dx_d * s3_t04
+                + 7629394531.25 * dx * s2_t00 * s2_t02 * s2_t09 * s2_t13 * dx_d + s3_t06
+                + s3_t07 + 3906250.0 * dx * s2_t00 * s2_t08 * s2_t10 * dx_d
+                - 30517578125.0 * s2_t00 * s2_t11 * dx_d * s3_t05
+                - 30517578125.0 * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t02
+                - 1464843.75 * dx * s2_t00 * s2_t06 * s2_t09 * dx_d
+                + 22888183593.75 * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d
+                - 488281.25 * dy * s2_t00 * s2_t06 * s2_t09 * dy_d
+                + 1907348632.8125 * dy * s2_t00 * s2_t01 * dy_d * s3_t04
+                + 1907348632.8125 * dy * s2_t00 * s2_t01 * s2_t06 * dy_d * s3_t03
+                - 14901161193847.656 * dy * s2_t00 * s2_t13 * s2_t15 * dy_d * s3_t03
+                - 44703483581542.97 * dy * s2_t00 * s2_t07 * s2_t15 * dy_d * s3_t04
+                + s3_t08 + s3_t09 - 30517578125.0 * dy * s2_t00 * s2_t01 * dy_d * s3_t05
+                - 30517578125.0 * dy * s2_t00 * s2_t01 * s2_t08 * dy_d * s3_t02
+                + 15258789062.5 * dy * s2_t00 * s2_t01 * s2_t09 * s2_t13 * dy_d + s3_t10
+                - 488281.25 * s2_t01 * s2_t06 * s2_t09 * dl_d
+                - 488281.25 * s2_t01 * s2_t12 * dl_d
+                + 3814697265.625 * s2_t09 * s2_t13 * s2_t15 * dl_d + s3_t11
+                + 1953125.0 * s2_t01 * s2_t08 * s2_t10 * dl_d)
+            - 76640.625 * dx * dy * s2_t07 + dy_d * s3_t12 + 62.5 * s2_t07 * dx_d * dl_d
             - 488281.25 * s2_t01 * s2_t06 * s2_t09 * dx_d * dl_d
             - 488281.25 * s2_t02 * s2_t12 * dx_d * dl_d
             - 1464843.75 * s2_t01 * s2_t12 * dx_d * dl_d
@@ -7505,65 +6915,66 @@ pub mod f64 {
             - 976562.5 * dx * dy * s2_t12 * dy_d * dl_d
             + 7629394531.25 * dy * s2_t09 * s2_t11 * s2_t13 * dy_d * dl_d
             + 7629394531.25 * dx * s2_t09 * s2_t13 * s2_t16 * dy_d * dl_d
-            + 3906250.0 * dx * dy * s2_t08 * s2_t10 * dy_d * dl_d
-            - 15625.0 * dx * s2_t00 * s2_t10 * dx_d * cq_soft_wy
-            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * cq_soft_wy
+            + 3906250.0 * dx * dy * s2_t08 * s2_t10 * dy_d * dl_d + bi_knuckle_dvx
+            - 7812.5 * s2_t01 * s2_t07 * bi_knuckle_dvx
+            - 15625.0 * dx * s2_t00 * s2_t10 * dx_d * bi_soft_wy
+            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * bi_soft_wy
             - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d
-                * cq_soft_wy
+                * bi_soft_wy
             - 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_wy
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_wy
-            + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_wy
-            - 15625.0 * dy * s2_t00 * s2_t10 * dy_d * cq_soft_wy
+                * bi_soft_wy
+            + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * dx_d * bi_soft_wy
+            + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d * bi_soft_wy
+            - 15625.0 * dy * s2_t00 * s2_t10 * dy_d * bi_soft_wy
             - 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_wy + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * cq_soft_wy
+                * bi_soft_wy + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * bi_soft_wy
             - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d
-                * cq_soft_wy
-            + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d * cq_soft_wy
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_wy
-            + s2_t08 * dl_d * cq_soft_wy + 125.0 * dy * s2_t14 * dl_d * cq_soft_wz
-            + 488281.25 * s2_t12 * s2_t16 * dl_d * cq_soft_wz
-            + 488281.25 * dy * s2_t01 * s2_t12 * dl_d * cq_soft_wz
-            - 62.5 * dy * s2_t07 * dl_d * cq_soft_wz
-            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_wz
-            - 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * cq_soft_wz
+                * bi_soft_wy
+            + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d * bi_soft_wy
+            + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d * bi_soft_wy
+            + s2_t08 * dl_d * bi_soft_wy + 125.0 * dy * s2_t14 * dl_d * bi_soft_wz
+            + 488281.25 * s2_t12 * s2_t16 * dl_d * bi_soft_wz
+            + 488281.25 * dy * s2_t01 * s2_t12 * dl_d * bi_soft_wz
+            - 62.5 * dy * s2_t07 * dl_d * bi_soft_wz
+            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d * bi_soft_wz
+            - 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d * bi_soft_wz
+            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * bi_soft_wz
             - 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dy_d
-                * cq_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_wz
-            - 62.5 * s2_t00 * s2_t07 * dy_d * cq_soft_wz
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dx_d * cq_soft_wz
-            - 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_wz
-            - 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d * cq_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * cq_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d * cq_soft_wz
-            + 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_vy
-            + 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_vy
-            + 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_vy
-            - 61035156.25 * dy * s2_t01 * s2_t12 * dx_d * cq_soft_vy
-            - 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_vy
-            + 7812.5 * dy * s2_t07 * dx_d * cq_soft_vy
-            + 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_vy
-            + 61035156.25 * dx * s2_t02 * s2_t12 * dy_d * cq_soft_vy
-            - 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_vy
-            - 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_vy
-            - 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_vy
-            - 7812.5 * dx * s2_t07 * dy_d * cq_soft_vy
-            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * cq_soft_vz
-            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_vz
-            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * cq_soft_vz
-            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_vz
-            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * cq_soft_vz
-            + 1953125.0 * dx * dy * s2_t10 * dy_d * cq_soft_vz
-            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * cq_soft_vz
+                * bi_soft_wz
+            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * dy_d * bi_soft_wz
+            - 62.5 * s2_t00 * s2_t07 * dy_d * bi_soft_wz
+            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dx_d * bi_soft_wz
+            - 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d * bi_soft_wz
+            - 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d * bi_soft_wz
+            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * bi_soft_wz
+            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d * bi_soft_wz
+            + 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * bi_soft_vy
+            + 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * bi_soft_vy
+            + 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * bi_soft_vy
+            - 61035156.25 * dy * s2_t01 * s2_t12 * dx_d * bi_soft_vy
+            - 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * bi_soft_vy
+            + 7812.5 * dy * s2_t07 * dx_d * bi_soft_vy
+            + 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * bi_soft_vy
+            + 61035156.25 * dx * s2_t02 * s2_t12 * dy_d * bi_soft_vy
+            - 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * bi_soft_vy
+            - 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * bi_soft_vy
+            - 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * bi_soft_vy
+            - 7812.5 * dx * s2_t07 * dy_d * bi_soft_vy
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * bi_soft_vz
+            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * bi_soft_vz
+            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * bi_soft_vz
+            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * bi_soft_vz
+            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * bi_soft_vz
+            + 1953125.0 * dx * dy * s2_t10 * dy_d * bi_soft_vz
+            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * bi_soft_vz
             + 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_vz
-            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * cq_soft_vz
-            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_vz
-            - 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d * cq_soft_vz
-            + 1953125.0 * s2_t01 * s2_t10 * dx_d * cq_soft_vz
-            - 125.0 * s2_t08 * dx_d * cq_soft_vz;
-        let cq_soft_dvy = dx_d * s3_t12 - 7812.5 * dx * dy * s2_t07 * cq_knuckle_dvx
+                * bi_soft_vz
+            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * bi_soft_vz
+            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * bi_soft_vz
+            - 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d * bi_soft_vz
+            + 1953125.0 * s2_t01 * s2_t10 * dx_d * bi_soft_vz
+            - 125.0 * s2_t08 * dx_d * bi_soft_vz;
+        let bi_soft_dvy = dx_d * s3_t12 - 76640.625 * s2_t02 * s2_t07
             + dy_d
                 * (s3_t06 + s3_t07 + s3_t08 + s3_t09 + s3_t10 + s3_t11
                     - 488281.25 * dx * s2_t00 * s2_t06 * s2_t09 * dx_d
@@ -7601,62 +7012,63 @@ pub mod f64 {
             + 7629394531.25 * s2_t09 * s2_t13 * s2_t17 * dy_d * dl_d
             - 1464843.75 * s2_t02 * s2_t12 * dy_d * dl_d
             + 3906250.0 * s2_t02 * s2_t08 * s2_t10 * dy_d * dl_d
-            + 62.5 * s2_t00 * s2_t07 * dx_d * cq_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * cq_soft_wz
-            + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_wz
+            - 7812.5 * dx * dy * s2_t07 * bi_knuckle_dvx
+            + 62.5 * s2_t00 * s2_t07 * dx_d * bi_soft_wz
+            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d * bi_soft_wz
+            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * bi_soft_wz
+            + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d * bi_soft_wz
             + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dx_d
-                * cq_soft_wz
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dy_d * cq_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * cq_soft_wz
-            + 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_wz
-            + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d * cq_soft_wz
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d * cq_soft_wz
-            + 62.5 * dx * s2_t07 * dl_d * cq_soft_wz
-            - 488281.25 * s2_t11 * s2_t12 * dl_d * cq_soft_wz
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d * cq_soft_wz
-            - 125.0 * dx * s2_t14 * dl_d * cq_soft_wz - s2_t08 * dl_d * cq_soft_wx
-            - 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_wx
-            - 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d * cq_soft_wx
+                * bi_soft_wz
+            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * dx_d * bi_soft_wz
+            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dy_d * bi_soft_wz
+            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * bi_soft_wz
+            + 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dy_d * bi_soft_wz
+            + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d * bi_soft_wz
+            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d * bi_soft_wz
+            + 62.5 * dx * s2_t07 * dl_d * bi_soft_wz
+            - 488281.25 * s2_t11 * s2_t12 * dl_d * bi_soft_wz
+            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d * bi_soft_wz
+            - 125.0 * dx * s2_t14 * dl_d * bi_soft_wz - s2_t08 * dl_d * bi_soft_wx
+            - 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d * bi_soft_wx
+            - 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d * bi_soft_wx
             + 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d
-                * cq_soft_wx - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * cq_soft_wx
+                * bi_soft_wx - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * bi_soft_wx
             + 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_wx + 15625.0 * dy * s2_t00 * s2_t10 * dy_d * cq_soft_wx
-            - 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_wx
-            - 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_wx
+                * bi_soft_wx + 15625.0 * dy * s2_t00 * s2_t10 * dy_d * bi_soft_wx
+            - 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d * bi_soft_wx
+            - 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * dx_d * bi_soft_wx
             + 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_wx
+                * bi_soft_wx
             + 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d
-                * cq_soft_wx - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * cq_soft_wx
-            + 15625.0 * dx * s2_t00 * s2_t10 * dx_d * cq_soft_wx
-            + 1953125.0 * dx * dy * s2_t10 * dx_d * cq_soft_vz
-            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * cq_soft_vz
-            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_vz
-            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * cq_soft_vz
-            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_vz
-            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * cq_soft_vz
-            - 125.0 * s2_t08 * dy_d * cq_soft_vz
-            - 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * cq_soft_vz
+                * bi_soft_wx - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * bi_soft_wx
+            + 15625.0 * dx * s2_t00 * s2_t10 * dx_d * bi_soft_wx
+            + 1953125.0 * dx * dy * s2_t10 * dx_d * bi_soft_vz
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * bi_soft_vz
+            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * bi_soft_vz
+            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * bi_soft_vz
+            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * bi_soft_vz
+            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * bi_soft_vz
+            - 125.0 * s2_t08 * dy_d * bi_soft_vz
+            - 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * bi_soft_vz
             + 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_vz
-            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * cq_soft_vz
-            + 1953125.0 * s2_t02 * s2_t10 * dy_d * cq_soft_vz
-            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * cq_soft_vz
-            - 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_d * cq_soft_vz
-            + 7812.5 * dx * s2_t07 * dy_d * cq_soft_vx
-            + 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_vx
-            + 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_vx
-            + 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_vx
-            - 61035156.25 * dx * s2_t02 * s2_t12 * dy_d * cq_soft_vx
-            - 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_vx
-            - 7812.5 * dy * s2_t07 * dx_d * cq_soft_vx
-            + 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_vx
-            + 61035156.25 * dy * s2_t01 * s2_t12 * dx_d * cq_soft_vx
-            - 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_vx
-            - 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_vx
-            - 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_vx;
-        let cq_soft_dvz = 125.0 * dx * s2_t08 * cq_knuckle_dvx
+                * bi_soft_vz
+            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * bi_soft_vz
+            + 1953125.0 * s2_t02 * s2_t10 * dy_d * bi_soft_vz
+            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * bi_soft_vz
+            - 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_d * bi_soft_vz
+            + 7812.5 * dx * s2_t07 * dy_d * bi_soft_vx
+            + 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * bi_soft_vx
+            + 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * bi_soft_vx
+            + 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * bi_soft_vx
+            - 61035156.25 * dx * s2_t02 * s2_t12 * dy_d * bi_soft_vx
+            - 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * bi_soft_vx
+            - 7812.5 * dy * s2_t07 * dx_d * bi_soft_vx
+            + 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * bi_soft_vx
+            + 61035156.25 * dy * s2_t01 * s2_t12 * dx_d * bi_soft_vx
+            - 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * bi_soft_vx
+            - 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * bi_soft_vx
+            - 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * bi_soft_vx + 9.81;
+        let bi_soft_dvz = 1226.25 * dy * s2_t08
             + dx_d
                 * (244140625.0 * s2_t00 * s2_t01 * dx_d * s3_t02
                     - 15625.0 * s2_t00 * s2_t10 * dx_d
@@ -7724,141 +7136,315 @@ pub mod f64 {
                     + 122070312.5 * dy * s2_t01 * s2_t07 * s2_t10 * dl_d
                     + 122070312.5 * s2_t07 * s2_t10 * s2_t16 * dl_d)
             - 15625.0 * dx * s2_t10 * dx_d * dl_d - 15625.0 * dy * s2_t10 * dy_d * dl_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d * cq_soft_wx
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * cq_soft_wx
-            + 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d * cq_soft_wx
-            + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_wx
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dx_d * cq_soft_wx
-            + 62.5 * s2_t00 * s2_t07 * dy_d * cq_soft_wx
-            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_wx
+            + 125.0 * dx * s2_t08 * bi_knuckle_dvx
+            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d * bi_soft_wx
+            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * bi_soft_wx
+            + 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d * bi_soft_wx
+            + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d * bi_soft_wx
+            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dx_d * bi_soft_wx
+            + 62.5 * s2_t00 * s2_t07 * dy_d * bi_soft_wx
+            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * dy_d * bi_soft_wx
             + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dy_d
-                * cq_soft_wx - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * cq_soft_wx
-            + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_wx
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_wx
-            + 62.5 * dy * s2_t07 * dl_d * cq_soft_wx
-            - 488281.25 * dy * s2_t01 * s2_t12 * dl_d * cq_soft_wx
-            - 488281.25 * s2_t12 * s2_t16 * dl_d * cq_soft_wx
-            - 125.0 * dy * s2_t14 * dl_d * cq_soft_wx
-            + 125.0 * dx * s2_t14 * dl_d * cq_soft_wy
-            + 488281.25 * dx * s2_t02 * s2_t12 * dl_d * cq_soft_wy
-            + 488281.25 * s2_t11 * s2_t12 * dl_d * cq_soft_wy
-            - 62.5 * dx * s2_t07 * dl_d * cq_soft_wy
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d * cq_soft_wy
-            - 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d * cq_soft_wy
-            - 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * cq_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dy_d * cq_soft_wy
-            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_wy
+                * bi_soft_wx - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * bi_soft_wx
+            + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d * bi_soft_wx
+            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d * bi_soft_wx
+            + 62.5 * dy * s2_t07 * dl_d * bi_soft_wx
+            - 488281.25 * dy * s2_t01 * s2_t12 * dl_d * bi_soft_wx
+            - 488281.25 * s2_t12 * s2_t16 * dl_d * bi_soft_wx
+            - 125.0 * dy * s2_t14 * dl_d * bi_soft_wx
+            + 125.0 * dx * s2_t14 * dl_d * bi_soft_wy
+            + 488281.25 * dx * s2_t02 * s2_t12 * dl_d * bi_soft_wy
+            + 488281.25 * s2_t11 * s2_t12 * dl_d * bi_soft_wy
+            - 62.5 * dx * s2_t07 * dl_d * bi_soft_wy
+            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d * bi_soft_wy
+            - 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d * bi_soft_wy
+            - 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dy_d * bi_soft_wy
+            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * bi_soft_wy
+            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dy_d * bi_soft_wy
+            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * dx_d * bi_soft_wy
             - 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dx_d
-                * cq_soft_wy
-            - 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * cq_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_wy
-            - 62.5 * s2_t00 * s2_t07 * dx_d * cq_soft_wy
-            + 125.0 * s2_t08 * dx_d * cq_soft_vx
-            - 1953125.0 * s2_t01 * s2_t10 * dx_d * cq_soft_vx
-            + 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d * cq_soft_vx
-            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_vx
-            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * cq_soft_vx
+                * bi_soft_wy
+            - 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d * bi_soft_wy
+            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * bi_soft_wy
+            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d * bi_soft_wy
+            - 62.5 * s2_t00 * s2_t07 * dx_d * bi_soft_wy
+            + 125.0 * s2_t08 * dx_d * bi_soft_vx
+            - 1953125.0 * s2_t01 * s2_t10 * dx_d * bi_soft_vx
+            + 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * dx_d * bi_soft_vx
+            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * bi_soft_vx
+            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * bi_soft_vx
             - 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_vx + 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * cq_soft_vx
-            - 1953125.0 * dx * dy * s2_t10 * dy_d * cq_soft_vx
-            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * cq_soft_vx
-            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_vx
-            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * cq_soft_vx
-            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_vx
-            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * cq_soft_vx
-            + 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_d * cq_soft_vy
-            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * cq_soft_vy
-            - 1953125.0 * s2_t02 * s2_t10 * dy_d * cq_soft_vy
-            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * cq_soft_vy
+                * bi_soft_vx + 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * bi_soft_vx
+            - 1953125.0 * dx * dy * s2_t10 * dy_d * bi_soft_vx
+            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * bi_soft_vx
+            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * bi_soft_vx
+            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * bi_soft_vx
+            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * bi_soft_vx
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * bi_soft_vx
+            + 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * dy_d * bi_soft_vy
+            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * bi_soft_vy
+            - 1953125.0 * s2_t02 * s2_t10 * dy_d * bi_soft_vy
+            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * bi_soft_vy
             - 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_vy + 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * cq_soft_vy
-            + 125.0 * s2_t08 * dy_d * cq_soft_vy
-            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * cq_soft_vy
-            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_vy
-            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * cq_soft_vy
-            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_vy
-            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * cq_soft_vy
-            - 1953125.0 * dx * dy * s2_t10 * dx_d * cq_soft_vy;
-        let cq_tip_vx = cq_soft_vx + 0.015 * cq_soft_wy;
-        let cq_tip_vy = cq_soft_vy - 0.015 * cq_soft_wx;
-        let cq_tip_dvx = cq_soft_dvx + 0.015 * cq_soft_dwy;
-        let cq_tip_dvy = cq_soft_dvy - 0.015 * cq_soft_dwx;
-        let cq_tip_nx = 0.00000001 * cq_soft_dwx;
-        let cq_tip_ny = 0.00000001 * cq_soft_dwy;
-        let cq_tip_nz = 0.00000001 * cq_soft_dwz;
-        let cq_tip_fx = 0.005 * cq_tip_dvx + 0.005 * cq_soft_wy * cq_soft_vz
-            - 0.005 * cq_soft_wz * cq_tip_vy;
-        let cq_tip_fy = 0.005 * cq_tip_dvy + 0.005 * cq_soft_wz * cq_tip_vx
-            - 0.005 * cq_soft_wx * cq_soft_vz;
-        let cq_tip_fz = 0.005 * cq_soft_dvz + 0.005 * cq_soft_wx * cq_tip_vy
-            - 0.005 * cq_soft_wy * cq_tip_vx;
-        let cq_soft_nx = cq_tip_nx - 0.015 * cq_tip_fy;
-        let cq_soft_ny = cq_tip_ny + 0.015 * cq_tip_fx;
-        let cq_knuckle_ny = cq_soft_ny - 7812.5 * dx * dy * s2_t07 * cq_soft_nx
-            - 7812.5 * s2_t02 * s2_t07 * cq_soft_ny + 125.0 * dy * s2_t08 * cq_tip_nz
-            + s2_t00 * s2_t08 * cq_tip_fx + 125.0 * dx * s2_t00 * s2_t14 * cq_tip_fz
-            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * cq_tip_fz
-            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * cq_tip_fz
-            - 62.5 * dx * s2_t00 * s2_t07 * cq_tip_fz;
-        let cq_knuckle_fz = cq_tip_fz - 125.0 * dx * s2_t08 * cq_tip_fx
-            - 125.0 * dy * s2_t08 * cq_tip_fy - 7812.5 * s2_t01 * s2_t07 * cq_tip_fz
-            - 7812.5 * s2_t02 * s2_t07 * cq_tip_fz;
-        let (s9_t001, s9_t000) = libm::sincos(q1);
-        let s9_t002 = 0.03 * s9_t000;
-        let s9_t003 = 62.5 * s2_t00 * s2_t07;
-        let s9_t004 = 125.0 * s2_t08 - 1953125.0 * s2_t01 * s2_t10
+                * bi_soft_vy + 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * bi_soft_vy
+            + 125.0 * s2_t08 * dy_d * bi_soft_vy
+            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * bi_soft_vy
+            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * bi_soft_vy
+            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * bi_soft_vy
+            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * bi_soft_vy
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * bi_soft_vy
+            - 1953125.0 * dx * dy * s2_t10 * dx_d * bi_soft_vy;
+        let bi_tip_vx = bi_soft_vx + 0.015 * bi_soft_wy;
+        let bi_tip_vy = bi_soft_vy - 0.015 * bi_soft_wx;
+        let bi_tip_dvx = bi_soft_dvx + 0.015 * bi_soft_dwy;
+        let bi_tip_dvy = bi_soft_dvy - 0.015 * bi_soft_dwx;
+        let s6_t0 = 14.087708172407288 * s2_t03;
+        let s6_t1 = 7.043854086203644 * s2_t03;
+        let s6_t2 = sphj0(s6_t1);
+        let s6_t3 = s6_t2 * s6_t2;
+        let s6_t4 = sphj0(s6_t0);
+        let s6_t5 = sphj1(s6_t1);
+        let s6_t6 = sphj1(s6_t0);
+        let bi_knuckle_m1_vx = 0.1127016653792583 * s2_t00 * s6_t4 * q1_d
+            + 0.7938540862036443 * s2_t00 * s6_t3 * dx_d
+            - 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * dx_d
+            - 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dy_d
+            + 0.7938540862036443 * dx * s6_t3 * dl_d;
+        let bi_knuckle_m1_vz = 0.1127016653792583 * s6_t4 * dl_d
+            - 0.7938540862036443 * dx * s2_t00 * s6_t3 * q1_d
+            - 22.36716939582 * dx * s2_t00 * s6_t6 * dx_d
+            - 22.36716939582 * dy * s2_t00 * s6_t6 * dy_d + bi_knuckle_vz;
+        let s7_t0 = s6_t5 * s6_t5;
+        let s7_t1 = sphj2(s6_t1);
+        let s7_t2 = sphj2(s6_t0);
+        let s7_t3 = dx_d * dx_d;
+        let s7_t4 = dy_d * dy_d;
+        let bi_knuckle_m1_dvx = 3908.517709228959 * s2_t00 * s2_t11 * s7_t0 * s7_t3
+            + 3908.517709228959 * s2_t00 * s2_t11 * s6_t2 * s7_t1 * s7_t3
+            - 236.32661631833366 * dx * s2_t00 * s6_t2 * s6_t5 * s7_t3
+            - 78.77553877277789 * dx * s2_t00 * s6_t2 * s6_t5 * s7_t4
+            + 3908.517709228959 * dx * s2_t00 * s2_t02 * s7_t0 * s7_t4
+            + 3908.517709228959 * dx * s2_t00 * s2_t02 * s6_t2 * s7_t1 * s7_t4
+            - 157.55107754555578 * dy * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
+            + 7817.035418457918 * dy * s2_t00 * s2_t01 * s7_t0 * dx_d * dy_d
+            + 7817.035418457918 * dy * s2_t00 * s2_t01 * s6_t2 * dx_d * dy_d * s7_t1
+            + 1.5877081724072886 * s6_t3 * dx_d * dl_d
+            - 157.55107754555578 * s2_t01 * s6_t2 * s6_t5 * dx_d * dl_d
+            - 157.55107754555578 * dx * dy * s6_t2 * s6_t5 * dy_d * dl_d
+            - 22.36716939582 * dx * s2_t00 * s6_t6 * q1_d * dx_d
+            - 22.36716939582 * dy * s2_t00 * s6_t6 * q1_d * dy_d
+            + 0.1127016653792583 * s6_t4 * q1_d * dl_d + bi_knuckle_dvx;
+        let bi_knuckle_m1_dvy = 3908.517709228959 * dy * s2_t00 * s2_t01 * s7_t0 * s7_t3
+            - 78.77553877277789 * dy * s2_t00 * s6_t2 * s6_t5 * s7_t3
+            + 3908.517709228959 * dy * s2_t00 * s2_t01 * s6_t2 * s7_t1 * s7_t3
+            + 3908.517709228959 * s2_t00 * s2_t16 * s7_t0 * s7_t4
+            + 3908.517709228959 * s2_t00 * s2_t16 * s6_t2 * s7_t1 * s7_t4
+            - 236.32661631833366 * dy * s2_t00 * s6_t2 * s6_t5 * s7_t4
+            - 157.55107754555578 * dx * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
+            + 7817.035418457918 * dx * s2_t00 * s2_t02 * s7_t0 * dx_d * dy_d
+            + 7817.035418457918 * dx * s2_t00 * s2_t02 * s6_t2 * dx_d * dy_d * s7_t1
+            - 157.55107754555578 * dx * dy * s6_t2 * s6_t5 * dx_d * dl_d
+            + 1.5877081724072886 * s6_t3 * dy_d * dl_d
+            - 157.55107754555578 * s2_t02 * s6_t2 * s6_t5 * dy_d * dl_d + 9.81;
+        let bi_knuckle_m1_dvz = 4439.067205420201 * s2_t00 * s2_t01 * s7_t2 * s7_t3
+            - 22.36716939582 * s2_t00 * s6_t6 * s7_t3
+            - 22.36716939582 * s2_t00 * s6_t6 * s7_t4
+            + 4439.067205420201 * s2_t00 * s2_t02 * s7_t2 * s7_t4
+            + 8878.134410840403 * dx * dy * s2_t00 * dx_d * dy_d * s7_t2
+            - 44.73433879164 * dx * s6_t6 * dx_d * dl_d
+            - 44.73433879164 * dy * s6_t6 * dy_d * dl_d
+            - 0.7938540862036443 * dx * s6_t3 * q1_d * dl_d
+            + 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * q1_d * dy_d
+            + 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * q1_d * dx_d
+            - 0.7938540862036443 * s2_t00 * s6_t3 * q1_d * dx_d;
+        let s8_t0 = 62.5 * s2_t03;
+        let s8_t1 = 31.25 * s2_t03;
+        let s8_t2 = sphj0(s8_t1);
+        let s8_t3 = s8_t2 * s8_t2;
+        let s8_t4 = sphj0(s8_t0);
+        let s8_t5 = sphj1(s8_t1);
+        let s8_t6 = sphj1(s8_t0);
+        let bi_knuckle_m2_vx = 0.5 * s2_t00 * s8_t4 * q1_d
+            + 15.625 * s2_t00 * s8_t3 * dx_d
+            - 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * dx_d
+            - 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dy_d
+            + 15.625 * dx * s8_t3 * dl_d;
+        let bi_knuckle_m2_vz = 0.5 * s8_t4 * dl_d - 15.625 * dx * s2_t00 * s8_t3 * q1_d
+            - 1953.125 * dx * s2_t00 * s8_t6 * dx_d
+            - 1953.125 * dy * s2_t00 * s8_t6 * dy_d + bi_knuckle_vz;
+        let s9_t0 = s8_t5 * s8_t5;
+        let s9_t1 = sphj2(s8_t1);
+        let s9_t2 = sphj2(s8_t0);
+        let bi_knuckle_m2_dvx = 29802322.387695313 * s2_t00 * s2_t11 * s9_t0 * s7_t3
+            + 29802322.387695313 * s2_t00 * s2_t11 * s8_t2 * s9_t1 * s7_t3
+            - 91552.734375 * dx * s2_t00 * s8_t2 * s8_t5 * s7_t3
+            - 30517.578125 * dx * s2_t00 * s8_t2 * s8_t5 * s7_t4
+            + 29802322.387695313 * dx * s2_t00 * s2_t02 * s9_t0 * s7_t4
+            + 29802322.387695313 * dx * s2_t00 * s2_t02 * s8_t2 * s9_t1 * s7_t4
+            - 61035.15625 * dy * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
+            + 59604644.775390625 * dy * s2_t00 * s2_t01 * s9_t0 * dx_d * dy_d
+            + 59604644.775390625 * dy * s2_t00 * s2_t01 * s8_t2 * dx_d * dy_d * s9_t1
+            + 31.25 * s8_t3 * dx_d * dl_d
+            - 61035.15625 * s2_t01 * s8_t2 * s8_t5 * dx_d * dl_d
+            - 61035.15625 * dx * dy * s8_t2 * s8_t5 * dy_d * dl_d
+            - 1953.125 * dx * s2_t00 * s8_t6 * q1_d * dx_d
+            - 1953.125 * dy * s2_t00 * s8_t6 * q1_d * dy_d + 0.5 * s8_t4 * q1_d * dl_d
+            + bi_knuckle_dvx;
+        let bi_knuckle_m2_dvy = 29802322.387695313 * dy * s2_t00 * s2_t01 * s9_t0 * s7_t3
+            - 30517.578125 * dy * s2_t00 * s8_t2 * s8_t5 * s7_t3
+            + 29802322.387695313 * dy * s2_t00 * s2_t01 * s8_t2 * s9_t1 * s7_t3
+            + 29802322.387695313 * s2_t00 * s2_t16 * s9_t0 * s7_t4
+            + 29802322.387695313 * s2_t00 * s2_t16 * s8_t2 * s9_t1 * s7_t4
+            - 91552.734375 * dy * s2_t00 * s8_t2 * s8_t5 * s7_t4
+            - 61035.15625 * dx * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
+            + 59604644.775390625 * dx * s2_t00 * s2_t02 * s9_t0 * dx_d * dy_d
+            + 59604644.775390625 * dx * s2_t00 * s2_t02 * s8_t2 * dx_d * dy_d * s9_t1
+            - 61035.15625 * dx * dy * s8_t2 * s8_t5 * dx_d * dl_d
+            + 31.25 * s8_t3 * dy_d * dl_d
+            - 61035.15625 * s2_t02 * s8_t2 * s8_t5 * dy_d * dl_d + 9.81;
+        let bi_knuckle_m2_dvz = 7629394.53125 * s2_t00 * s2_t01 * s9_t2 * s7_t3
+            - 1953.125 * s2_t00 * s8_t6 * s7_t3 - 1953.125 * s2_t00 * s8_t6 * s7_t4
+            + 7629394.53125 * s2_t00 * s2_t02 * s9_t2 * s7_t4
+            + 15258789.0625 * dx * dy * s2_t00 * dx_d * dy_d * s9_t2
+            - 3906.25 * dx * s8_t6 * dx_d * dl_d - 3906.25 * dy * s8_t6 * dy_d * dl_d
+            - 15.625 * dx * s8_t3 * q1_d * dl_d
+            + 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * q1_d * dy_d
+            + 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * q1_d * dx_d
+            - 15.625 * s2_t00 * s8_t3 * q1_d * dx_d;
+        let s10_t0 = 110.91229182759271 * s2_t03;
+        let s10_t1 = 55.456145913796355 * s2_t03;
+        let s10_t2 = sphj0(s10_t1);
+        let s10_t3 = s10_t2 * s10_t2;
+        let s10_t4 = sphj0(s10_t0);
+        let s10_t5 = sphj1(s10_t1);
+        let s10_t6 = sphj1(s10_t0);
+        let bi_knuckle_m3_vx = 0.8872983346207417 * s2_t00 * s10_t4 * q1_d
+            + 49.206145913796355 * s2_t00 * s10_t3 * dx_d
+            - 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * dx_d
+            - 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dy_d
+            + 49.206145913796355 * dx * s10_t3 * dl_d;
+        let bi_knuckle_m3_vz = 0.8872983346207417 * s10_t4 * dl_d
+            - 49.206145913796355 * dx * s2_t00 * s10_t3 * q1_d
+            - 10915.13283060418 * dx * s2_t00 * s10_t6 * dx_d
+            - 10915.13283060418 * dy * s2_t00 * s10_t6 * dy_d + bi_knuckle_vz;
+        let s11_t0 = s10_t5 * s10_t5;
+        let s11_t1 = sphj2(s10_t1);
+        let s11_t2 = sphj2(s10_t0);
+        let bi_knuckle_m3_dvx = 930782224.2947906 * s2_t00 * s2_t11 * s11_t0 * s7_t3
+            + 930782224.2947906 * s2_t00 * s2_t11 * s10_t2 * s11_t1 * s7_t3
+            - 907966.7983836816 * dx * s2_t00 * s10_t2 * s10_t5 * s7_t3
+            - 302655.5994612272 * dx * s2_t00 * s10_t2 * s10_t5 * s7_t4
+            + 930782224.2947906 * dx * s2_t00 * s2_t02 * s11_t0 * s7_t4
+            + 930782224.2947906 * dx * s2_t00 * s2_t02 * s10_t2 * s11_t1 * s7_t4
+            - 605311.1989224544 * dy * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
+            + 1861564448.5895813 * dy * s2_t00 * s2_t01 * s11_t0 * dx_d * dy_d
+            + 1861564448.5895813 * dy * s2_t00 * s2_t01 * s10_t2 * dx_d * dy_d * s11_t1
+            + 98.41229182759271 * s10_t3 * dx_d * dl_d
+            - 605311.1989224544 * s2_t01 * s10_t2 * s10_t5 * dx_d * dl_d
+            - 605311.1989224544 * dx * dy * s10_t2 * s10_t5 * dy_d * dl_d
+            - 10915.13283060418 * dx * s2_t00 * s10_t6 * q1_d * dx_d
+            - 10915.13283060418 * dy * s2_t00 * s10_t6 * q1_d * dy_d
+            + 0.8872983346207417 * s10_t4 * q1_d * dl_d + bi_knuckle_dvx;
+        let bi_knuckle_m3_dvy = 930782224.2947906 * dy * s2_t00 * s2_t01 * s11_t0 * s7_t3
+            - 302655.5994612272 * dy * s2_t00 * s10_t2 * s10_t5 * s7_t3
+            + 930782224.2947906 * dy * s2_t00 * s2_t01 * s10_t2 * s11_t1 * s7_t3
+            + 930782224.2947906 * s2_t00 * s2_t16 * s11_t0 * s7_t4
+            + 930782224.2947906 * s2_t00 * s2_t16 * s10_t2 * s11_t1 * s7_t4
+            - 907966.7983836816 * dy * s2_t00 * s10_t2 * s10_t5 * s7_t4
+            - 605311.1989224544 * dx * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
+            + 1861564448.5895813 * dx * s2_t00 * s2_t02 * s11_t0 * dx_d * dy_d
+            + 1861564448.5895813 * dx * s2_t00 * s2_t02 * s10_t2 * dx_d * dy_d * s11_t1
+            - 605311.1989224544 * dx * dy * s10_t2 * s10_t5 * dx_d * dl_d
+            + 98.41229182759271 * s10_t3 * dy_d * dl_d
+            - 605311.1989224544 * s2_t02 * s10_t2 * s10_t5 * dy_d * dl_d + 9.81;
+        let bi_knuckle_m3_dvz = 134272904.68279457 * s2_t00 * s2_t01 * s11_t2 * s7_t3
+            - 10915.13283060418 * s2_t00 * s10_t6 * s7_t3
+            - 10915.13283060418 * s2_t00 * s10_t6 * s7_t4
+            + 134272904.68279457 * s2_t00 * s2_t02 * s11_t2 * s7_t4
+            + 268545809.36558914 * dx * dy * s2_t00 * dx_d * dy_d * s11_t2
+            - 21830.26566120836 * dx * s10_t6 * dx_d * dl_d
+            - 21830.26566120836 * dy * s10_t6 * dy_d * dl_d
+            - 49.206145913796355 * dx * s10_t3 * q1_d * dl_d
+            + 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * q1_d * dy_d
+            + 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * q1_d * dx_d
+            - 49.206145913796355 * s2_t00 * s10_t3 * q1_d * dx_d;
+        let bi_knuckle_m3_fx = 0.005555555555555552 * bi_knuckle_m3_dvx
+            + 0.005555555555555552 * q1_d * bi_knuckle_m3_vz;
+        let bi_knuckle_m3_fy = 0.005555555555555552 * bi_knuckle_m3_dvy;
+        let bi_knuckle_m3_fz = 0.005555555555555552 * bi_knuckle_m3_dvz
+            - 0.005555555555555552 * q1_d * bi_knuckle_m3_vx;
+        let bi_knuckle_m2_fx = 0.008888888888888889 * bi_knuckle_m2_dvx
+            + 0.008888888888888889 * q1_d * bi_knuckle_m2_vz;
+        let bi_knuckle_m2_fy = 0.008888888888888889 * bi_knuckle_m2_dvy;
+        let bi_knuckle_m2_fz = 0.008888888888888889 * bi_knuckle_m2_dvz
+            - 0.008888888888888889 * q1_d * bi_knuckle_m2_vx;
+        let bi_knuckle_m1_fx = 0.005555555555555552 * bi_knuckle_m1_dvx
+            + 0.005555555555555552 * q1_d * bi_knuckle_m1_vz;
+        let bi_knuckle_m1_fy = 0.005555555555555552 * bi_knuckle_m1_dvy;
+        let bi_knuckle_m1_fz = 0.005555555555555552 * bi_knuckle_m1_dvz
+            - 0.005555555555555552 * q1_d * bi_knuckle_m1_vx;
+        let bi_tip_nx = 0.00000001 * bi_soft_dwx;
+        let bi_tip_ny = 0.00000001 * bi_soft_dwy;
+        let bi_tip_nz = 0.00000001 * bi_soft_dwz;
+        let bi_tip_fx = 0.005 * bi_tip_dvx + 0.005 * bi_soft_wy * bi_soft_vz
+            - 0.005 * bi_soft_wz * bi_tip_vy;
+        let bi_tip_fy = 0.005 * bi_tip_dvy + 0.005 * bi_soft_wz * bi_tip_vx
+            - 0.005 * bi_soft_wx * bi_soft_vz;
+        let bi_tip_fz = 0.005 * bi_soft_dvz + 0.005 * bi_soft_wx * bi_tip_vy
+            - 0.005 * bi_soft_wy * bi_tip_vx;
+        let bi_soft_nx = bi_tip_nx - 0.015 * bi_tip_fy;
+        let bi_soft_ny = bi_tip_ny + 0.015 * bi_tip_fx;
+        let bi_knuckle_ny = 0.8872983346207417 * s2_t00 * s10_t4 * bi_knuckle_m3_fx
+            - 49.206145913796355 * dx * s2_t00 * s10_t3 * bi_knuckle_m3_fz
+            + 0.5 * s2_t00 * s8_t4 * bi_knuckle_m2_fx
+            - 15.625 * dx * s2_t00 * s8_t3 * bi_knuckle_m2_fz
+            + 0.1127016653792583 * s2_t00 * s6_t4 * bi_knuckle_m1_fx
+            - 0.7938540862036443 * dx * s2_t00 * s6_t3 * bi_knuckle_m1_fz + bi_soft_ny
+            - 7812.5 * dx * dy * s2_t07 * bi_soft_nx
+            - 7812.5 * s2_t02 * s2_t07 * bi_soft_ny + 125.0 * dy * s2_t08 * bi_tip_nz
+            + s2_t00 * s2_t08 * bi_tip_fx + 125.0 * dx * s2_t00 * s2_t14 * bi_tip_fz
+            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * bi_tip_fz
+            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * bi_tip_fz
+            - 62.5 * dx * s2_t00 * s2_t07 * bi_tip_fz;
+        let bi_knuckle_fz = bi_knuckle_m3_fz + bi_knuckle_m2_fz + bi_knuckle_m1_fz
+            + bi_tip_fz - 125.0 * dx * s2_t08 * bi_tip_fx
+            - 125.0 * dy * s2_t08 * bi_tip_fy - 7812.5 * s2_t01 * s2_t07 * bi_tip_fz
+            - 7812.5 * s2_t02 * s2_t07 * bi_tip_fz;
+        let s18_t00 = 62.5 * s2_t00 * s2_t07;
+        let s18_t01 = 125.0 * s2_t08 - 1953125.0 * s2_t01 * s2_t10
             + 15258789062.5 * s2_t07 * s2_t10 * s2_t15
             + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10
             - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15
             - 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
             + 976562.5 * s2_t01 * s2_t07 * s2_t08;
-        let s9_t005 = 1953125.0 * dx * dy * s2_t10 - 976562.5 * dx * dy * s2_t07 * s2_t08
+        let s18_t02 = 1953125.0 * dx * dy * s2_t10 - 976562.5 * dx * dy * s2_t07 * s2_t08
             + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11
             + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16
             - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11
             - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16;
-        let s9_t006 = -0.03 * s9_t001;
-        let s9_t007 = -0.03 * s9_t000;
-        let s9_t008 = 14.087708172407288 * s2_t03;
-        let s9_t009 = 7.043854086203644 * s2_t03;
-        let s9_t010 = sphj0(s9_t009);
-        let s9_t011 = s9_t010 * s9_t010;
-        let s9_t012 = sphj0(s9_t008);
-        let s9_t013 = 62.5 * s2_t03;
-        let s9_t014 = 31.25 * s2_t03;
-        let s9_t015 = sphj0(s9_t014);
-        let s9_t016 = s9_t015 * s9_t015;
-        let s9_t017 = sphj0(s9_t013);
-        let s9_t018 = 110.91229182759271 * s2_t03;
-        let s9_t019 = 55.456145913796355 * s2_t03;
-        let s9_t020 = sphj0(s9_t019);
-        let s9_t021 = s9_t020 * s9_t020;
-        let s9_t022 = sphj0(s9_t018);
-        let s9_t023 = 1.875 * s2_t08;
-        let s9_t024 = 228881835.9375 * s2_t01 * s2_t02 * s2_t07 * s2_t10;
-        let s9_t025 = -114440917.96875 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09;
-        let s9_t026 = 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10
+        let s18_t03 = 1.875 * s2_t08;
+        let s18_t04 = 228881835.9375 * s2_t01 * s2_t02 * s2_t07 * s2_t10;
+        let s18_t05 = -114440917.96875 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09;
+        let s18_t06 = 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10
             + 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16
             + 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15
             - 61035156.25 * dy * s2_t01 * s2_t12
             - 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 + 7812.5 * dy * s2_t07;
-        let s9_t027 = 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13;
-        let s9_t028 = 7812.5 * dx * s2_t00 * s2_t07 * s2_t08
+        let s18_t07 = 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13;
+        let s18_t08 = 7812.5 * dx * s2_t00 * s2_t07 * s2_t08
             - 15625.0 * dx * s2_t00 * s2_t10
             - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11
             - 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09
             + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t11
             + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10;
-        let s9_t029 = s9_t003 - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 + s9_t023
+        let s18_t09 = s18_t00 - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 + s18_t03
             - 29296.875 * s2_t01 * s2_t10 + 228881835.9375 * s2_t07 * s2_t10 * s2_t15
-            + s9_t024 - 114440917.96875 * s2_t06 * s2_t08 * s2_t09 * s2_t15 + s9_t025
+            + s18_t04 - 114440917.96875 * s2_t06 * s2_t08 * s2_t09 * s2_t15 + s18_t05
             + 14648.4375 * s2_t01 * s2_t07 * s2_t08
             - 488281.25 * s2_t00 * s2_t01 * s2_t12
-            + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t15 + s9_t027
+            + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t15 + s18_t07
             + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10;
-        let s9_t030 = 228881835.9375 * dx * s2_t07 * s2_t10 * s2_t16
+        let s18_t10 = 228881835.9375 * dx * s2_t07 * s2_t10 * s2_t16
             - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09
             + 228881835.9375 * dy * s2_t07 * s2_t10 * s2_t11
             - 114440917.96875 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16
@@ -7868,768 +7454,377 @@ pub mod f64 {
             + 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13
             + 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16
             + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10;
-        let s9_t031 = 7812.5 * dy * s2_t00 * s2_t07 * s2_t08
+        let s18_t11 = 7812.5 * dy * s2_t00 * s2_t07 * s2_t08
             - 15625.0 * dy * s2_t00 * s2_t10
             - 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09
             - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16
             + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10
             + 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16;
-        let s9_t032 = s9_t003 - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 + s9_t023
-            + s9_t024 + s9_t025 + s9_t027 + 228881835.9375 * s2_t07 * s2_t10 * s2_t17
+        let s18_t12 = s18_t00 - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 + s18_t03
+            + s18_t04 + s18_t05 + s18_t07 + 228881835.9375 * s2_t07 * s2_t10 * s2_t17
             - 114440917.96875 * s2_t06 * s2_t08 * s2_t09 * s2_t17
             - 29296.875 * s2_t02 * s2_t10 + 14648.4375 * s2_t02 * s2_t07 * s2_t08
             - 488281.25 * s2_t00 * s2_t02 * s2_t12
             + 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t17
             + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10;
-        let s9_t033 = 62.5 * dx * s2_t07 - 488281.25 * s2_t11 * s2_t12
+        let s18_t13 = 62.5 * dx * s2_t07 - 488281.25 * s2_t11 * s2_t12
             - 488281.25 * dx * s2_t02 * s2_t12 - 125.0 * dx * s2_t14;
-        let s9_t034 = 62.5 * dy * s2_t07 - 488281.25 * dy * s2_t01 * s2_t12
+        let s18_t14 = 62.5 * dy * s2_t07 - 488281.25 * dy * s2_t01 * s2_t12
             - 488281.25 * s2_t12 * s2_t16 - 125.0 * dy * s2_t14;
-        let s9_t035 = s2_t00 * s2_t08 - 117.1875 * s2_t02 * s2_t07
+        let s18_t15 = s2_t00 * s2_t08 - 117.1875 * s2_t02 * s2_t07
             + 915527.34375 * s2_t12 * s2_t15 + 915527.34375 * s2_t01 * s2_t02 * s2_t12
             - 234.375 * s2_t01 * s2_t07 + 3.75 * dx * s2_t08 + 234.375 * s2_t01 * s2_t14
             + 0.015;
-        let s9_t036 = 915527.34375 * dy * s2_t11 * s2_t12 - 117.1875 * dx * dy * s2_t07
+        let s18_t16 = 915527.34375 * dy * s2_t11 * s2_t12 - 117.1875 * dx * dy * s2_t07
             + 915527.34375 * dx * s2_t12 * s2_t16 + 3.75 * dy * s2_t08
             + 234.375 * dx * dy * s2_t14;
-        let s9_t037 = 125.0 * dx * s2_t00 * s2_t14 - 62.5 * dx * s2_t00 * s2_t07
+        let s18_t17 = 125.0 * dx * s2_t00 * s2_t14 - 62.5 * dx * s2_t00 * s2_t07
             + 234.375 * s2_t01 * s2_t07 + 488281.25 * s2_t00 * s2_t11 * s2_t12
             + 234.375 * s2_t02 * s2_t07 + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12
             - 0.03;
-        let s9_t038 = 0.00000125 * s2_t08;
-        let s9_t039 = -0.01953125 * s2_t01 * s2_t10;
-        let s9_t040 = 152.587890625 * s2_t07 * s2_t10 * s2_t15;
-        let s9_t041 = 152.587890625 * s2_t01 * s2_t02 * s2_t07 * s2_t10;
-        let s9_t042 = -76.2939453125 * s2_t06 * s2_t08 * s2_t09 * s2_t15;
-        let s9_t043 = 0.009765625 * s2_t01 * s2_t07 * s2_t08;
-        let s9_t044 = 76.2939453125 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
+        let s18_t18 = 0.00000125 * s2_t08;
+        let s18_t19 = -0.01953125 * s2_t01 * s2_t10;
+        let s18_t20 = 152.587890625 * s2_t07 * s2_t10 * s2_t15;
+        let s18_t21 = 152.587890625 * s2_t01 * s2_t02 * s2_t07 * s2_t10;
+        let s18_t22 = -76.2939453125 * s2_t06 * s2_t08 * s2_t09 * s2_t15;
+        let s18_t23 = 0.009765625 * s2_t01 * s2_t07 * s2_t08;
+        let s18_t24 = 76.2939453125 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
             - 0.00000125 * s2_t08 - 0.009765625 * s2_t02 * s2_t07 * s2_t08
             - 152.587890625 * s2_t01 * s2_t02 * s2_t07 * s2_t10
             + 0.01953125 * s2_t02 * s2_t10
             + 76.2939453125 * s2_t06 * s2_t08 * s2_t09 * s2_t17
             - 152.587890625 * s2_t07 * s2_t10 * s2_t17;
-        let s9_t045 = -0.01953125 * dx * dy * s2_t10;
-        let s9_t046 = 152.587890625 * dy * s2_t07 * s2_t10 * s2_t11;
-        let s9_t047 = 152.587890625 * dx * s2_t07 * s2_t10 * s2_t16;
-        let s9_t048 = -76.2939453125 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11;
-        let s9_t049 = 0.009765625 * dx * dy * s2_t07 * s2_t08;
-        let s9_t050 = s9_t045 + s9_t046 + s9_t047 + s9_t048
-            - 76.2939453125 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 + s9_t049;
-        let s9_t051 = 0.6103515625 * dx * s2_t02 * s2_t06 * s2_t09
+        let s18_t25 = -0.01953125 * dx * dy * s2_t10;
+        let s18_t26 = 152.587890625 * dy * s2_t07 * s2_t10 * s2_t11;
+        let s18_t27 = 152.587890625 * dx * s2_t07 * s2_t10 * s2_t16;
+        let s18_t28 = -76.2939453125 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11;
+        let s18_t29 = 0.009765625 * dx * dy * s2_t07 * s2_t08;
+        let s18_t30 = s18_t25 + s18_t26 + s18_t27 + s18_t28
+            - 76.2939453125 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 + s18_t29;
+        let s18_t31 = 0.6103515625 * dx * s2_t02 * s2_t06 * s2_t09
             + 0.6103515625 * dx * s2_t02 * s2_t12
             - 4768.37158203125 * s2_t02 * s2_t09 * s2_t11 * s2_t13
             - 4768.37158203125 * dx * s2_t09 * s2_t13 * s2_t17
             - 2.44140625 * dx * s2_t02 * s2_t08 * s2_t10 - 0.000078125 * dx * s2_t07;
-        let s9_t052 = 0.005 * s9_t030 * s9_t030;
-        let s9_t053 = s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06;
-        let s9_t054 = s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06
+        let s18_t32 = 0.005 * s18_t10 * s18_t10;
+        let s18_t33 = s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06;
+        let s18_t34 = s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06
             * s2_t06;
-        let s9_t055 = s2_t08 * s2_t08 * s2_t08 * s2_t08;
-        let s9_t056 = sphj1(s9_t009);
-        let s9_t057 = sphj1(s9_t008);
-        let s9_t058 = s2_t00 * s2_t00;
-        let s9_t059 = s9_t012 * s9_t012;
-        let s9_t060 = s9_t010 * s9_t010 * s9_t010 * s9_t010;
-        let s9_t061 = s9_t010 * s9_t010 * s9_t010;
-        let s9_t062 = s9_t056 * s9_t056;
-        let s9_t063 = s9_t057 * s9_t057;
-        let s9_t064 = 0.0035011350565679043 * s9_t058 * s9_t060;
-        let s9_t065 = 34.47547504967461 * s2_t01 * s2_t02 * s9_t011 * s9_t058 * s9_t062;
-        let s9_t066 = sphj1(s9_t014);
-        let s9_t067 = sphj1(s9_t013);
-        let s9_t068 = s9_t017 * s9_t017;
-        let s9_t069 = s9_t015 * s9_t015 * s9_t015 * s9_t015;
-        let s9_t070 = s9_t015 * s9_t015 * s9_t015;
-        let s9_t071 = s9_t066 * s9_t066;
-        let s9_t072 = s9_t067 * s9_t067;
-        let s9_t073 = 2.170138888888889 * s9_t058 * s9_t069;
-        let s9_t074 = 8278422.88547092 * s2_t01 * s2_t02 * s9_t016 * s9_t058 * s9_t071;
-        let s9_t075 = sphj1(s9_t019);
-        let s9_t076 = sphj1(s9_t018);
-        let s9_t077 = s9_t022 * s9_t022;
-        let s9_t078 = s9_t020 * s9_t020 * s9_t020 * s9_t020;
-        let s9_t079 = s9_t020 * s9_t020 * s9_t020;
-        let s9_t080 = s9_t075 * s9_t075;
-        let s9_t081 = s9_t076 * s9_t076;
-        let s9_t082 = 13.451359976054535 * s9_t058 * s9_t078;
-        let s9_t083 = 508891177.140193 * s2_t01 * s2_t02 * s9_t021 * s9_t058 * s9_t080;
-        let s9_t084 = s9_t006 - 0.7938540862036443 * dx * s9_t001 * s2_t00 * s9_t011
-            + 0.1127016653792583 * s9_t000 * s2_t00 * s9_t012;
-        let s9_t085 = 0.7938540862036443 * s9_t000 * s2_t00 * s9_t011
-            - 78.77553877277789 * s9_t000 * s2_t00 * s2_t01 * s9_t010 * s9_t056
-            - 22.36716939582 * dx * s9_t001 * s2_t00 * s9_t057;
-        let s9_t086 = -78.77553877277789 * dx * dy * s9_t000 * s2_t00 * s9_t010 * s9_t056
-            - 22.36716939582 * dy * s9_t001 * s2_t00 * s9_t057;
-        let s9_t087 = 0.7938540862036443 * dx * s9_t000 * s9_t011
-            + 0.1127016653792583 * s9_t001 * s9_t012;
-        let s9_t088 = 78.77553877277789 * s9_t001 * s2_t00 * s2_t01 * s9_t010 * s9_t056
-            - 0.7938540862036443 * s9_t001 * s2_t00 * s9_t011
-            - 22.36716939582 * dx * s9_t000 * s2_t00 * s9_t057;
-        let s9_t089 = 78.77553877277789 * dx * dy * s9_t001 * s2_t00 * s9_t010 * s9_t056
-            - 22.36716939582 * dy * s9_t000 * s2_t00 * s9_t057;
-        let s9_t090 = 0.1127016653792583 * s9_t000 * s9_t012
-            - 0.7938540862036443 * dx * s9_t001 * s9_t011;
-        let s9_t091 = sphj2(s9_t009);
-        let s9_t092 = sphj2(s9_t008);
-        let s9_t093 = -22.36716939582 * s9_t001 * s2_t00 * s9_t057;
-        let s9_t094 = 3908.517709228959 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t062
-            - 78.77553877277789 * dy * s9_t000 * s2_t00 * s9_t010 * s9_t056
-            + 3908.517709228959 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t010 * s9_t091
-            + 4439.067205420201 * dx * dy * s9_t001 * s2_t00 * s9_t092;
-        let s9_t095 = 0.7938540862036443 * s9_t000 * s9_t011
-            - 78.77553877277789 * s9_t000 * s2_t01 * s9_t010 * s9_t056
-            - 22.36716939582 * dx * s9_t001 * s9_t057;
-        let s9_t096 = -78.77553877277789 * dx * dy * s9_t000 * s9_t010 * s9_t056
-            - 22.36716939582 * dy * s9_t001 * s9_t057;
-        let s9_t097 = q1_d
-            * (q1_d
-                * (s9_t007 - 0.7938540862036443 * dx * s9_t000 * s2_t00 * s9_t011
-                    - 0.1127016653792583 * s9_t001 * s2_t00 * s9_t012) + dx_d * s9_t088
-                + dy_d * s9_t089 + dl_d * s9_t090)
-            + dx_d
-                * (q1_d * s9_t088
-                    + dx_d
-                        * (3908.517709228959 * s9_t000 * s2_t00 * s2_t11 * s9_t062
-                            + 3908.517709228959 * s9_t000 * s2_t00 * s2_t11 * s9_t010
-                                * s9_t091 + s9_t093
-                            + 4439.067205420201 * s9_t001 * s2_t00 * s2_t01 * s9_t092
-                            - 236.32661631833366 * dx * s9_t000 * s2_t00 * s9_t010
-                                * s9_t056) + dy_d * s9_t094 + dl_d * s9_t095)
-            + dy_d
-                * (q1_d * s9_t089 + dx_d * s9_t094
-                    + dy_d
-                        * (s9_t093
-                            - 78.77553877277789 * dx * s9_t000 * s2_t00 * s9_t010
-                                * s9_t056
-                            + 3908.517709228959 * dx * s9_t000 * s2_t00 * s2_t02
-                                * s9_t062
-                            + 3908.517709228959 * dx * s9_t000 * s2_t00 * s2_t02
-                                * s9_t010 * s9_t091
-                            + 4439.067205420201 * s9_t001 * s2_t00 * s2_t02 * s9_t092)
-                    + dl_d * s9_t096)
-            + dl_d * (q1_d * s9_t090 + dx_d * s9_t095 + dy_d * s9_t096);
-        let s9_t098 = 22.36716939582 * s9_t000 * s2_t00 * s9_t057;
-        let s9_t099 = 3908.517709228959 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t062
-            - 78.77553877277789 * dy * s9_t001 * s2_t00 * s9_t010 * s9_t056
-            + 3908.517709228959 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t010 * s9_t091
-            - 4439.067205420201 * dx * dy * s9_t000 * s2_t00 * s9_t092;
-        let s9_t100 = 0.7938540862036443 * s9_t001 * s9_t011
-            - 78.77553877277789 * s9_t001 * s2_t01 * s9_t010 * s9_t056
-            + 22.36716939582 * dx * s9_t000 * s9_t057;
-        let s9_t101 = 22.36716939582 * dy * s9_t000 * s9_t057
-            - 78.77553877277789 * dx * dy * s9_t001 * s9_t010 * s9_t056;
-        let s9_t102 = q1_d
-            * (q1_d * s9_t084 + dx_d * s9_t085 + dy_d * s9_t086 + dl_d * s9_t087)
-            + dx_d
-                * (q1_d * s9_t085
-                    + dx_d
-                        * (3908.517709228959 * s9_t001 * s2_t00 * s2_t11 * s9_t062
-                            + 3908.517709228959 * s9_t001 * s2_t00 * s2_t11 * s9_t010
-                                * s9_t091 + s9_t098
-                            - 4439.067205420201 * s9_t000 * s2_t00 * s2_t01 * s9_t092
-                            - 236.32661631833366 * dx * s9_t001 * s2_t00 * s9_t010
-                                * s9_t056) + dy_d * s9_t099 + dl_d * s9_t100)
-            + dy_d
-                * (q1_d * s9_t086 + dx_d * s9_t099
-                    + dy_d
-                        * (s9_t098
-                            - 78.77553877277789 * dx * s9_t001 * s2_t00 * s9_t010
-                                * s9_t056
-                            + 3908.517709228959 * dx * s9_t001 * s2_t00 * s2_t02
-                                * s9_t062
-                            + 3908.517709228959 * dx * s9_t001 * s2_t00 * s2_t02
-                                * s9_t010 * s9_t091
-                            - 4439.067205420201 * s9_t000 * s2_t00 * s2_t02 * s9_t092)
-                    + dl_d * s9_t101)
-            + dl_d * (q1_d * s9_t087 + dx_d * s9_t100 + dy_d * s9_t101);
-        let s9_t103 = dx_d
-            * (3908.517709228959 * dy * s2_t00 * s2_t01 * s9_t062 * dx_d
-                - 78.77553877277789 * dy * s2_t00 * s9_t010 * s9_t056 * dx_d
-                + 3908.517709228959 * dy * s2_t00 * s2_t01 * s9_t010 * dx_d * s9_t091
-                + dy_d
-                    * (3908.517709228959 * dx * s2_t00 * s2_t02 * s9_t062
-                        - 78.77553877277789 * dx * s2_t00 * s9_t010 * s9_t056
-                        + 3908.517709228959 * dx * s2_t00 * s2_t02 * s9_t010 * s9_t091)
-                - 78.77553877277789 * dx * dy * s9_t010 * s9_t056 * dl_d)
-            + dy_d
-                * (3908.517709228959 * dx * s2_t00 * s2_t02 * s9_t062 * dx_d
-                    - 78.77553877277789 * dx * s2_t00 * s9_t010 * s9_t056 * dx_d
-                    + 3908.517709228959 * dx * s2_t00 * s2_t02 * s9_t010 * dx_d * s9_t091
-                    + dy_d
-                        * (3908.517709228959 * s2_t00 * s2_t16 * s9_t062
-                            + 3908.517709228959 * s2_t00 * s2_t16 * s9_t010 * s9_t091
-                            - 236.32661631833366 * dy * s2_t00 * s9_t010 * s9_t056)
-                    + 0.7938540862036443 * s9_t011 * dl_d
-                    - 78.77553877277789 * s2_t02 * s9_t010 * s9_t056 * dl_d)
-            + dl_d
-                * (dy_d
-                    * (0.7938540862036443 * s9_t011
-                        - 78.77553877277789 * s2_t02 * s9_t010 * s9_t056)
-                    - 78.77553877277789 * dx * dy * s9_t010 * s9_t056 * dx_d);
-        let s9_t104 = s9_t006 - 15.625 * dx * s9_t001 * s2_t00 * s9_t016
-            + 0.5 * s9_t000 * s2_t00 * s9_t017;
-        let s9_t105 = 15.625 * s9_t000 * s2_t00 * s9_t016
-            - 30517.578125 * s9_t000 * s2_t00 * s2_t01 * s9_t015 * s9_t066
-            - 1953.125 * dx * s9_t001 * s2_t00 * s9_t067;
-        let s9_t106 = -30517.578125 * dx * dy * s9_t000 * s2_t00 * s9_t015 * s9_t066
-            - 1953.125 * dy * s9_t001 * s2_t00 * s9_t067;
-        let s9_t107 = 15.625 * dx * s9_t000 * s9_t016 + 0.5 * s9_t001 * s9_t017;
-        let s9_t108 = 30517.578125 * s9_t001 * s2_t00 * s2_t01 * s9_t015 * s9_t066
-            - 15.625 * s9_t001 * s2_t00 * s9_t016
-            - 1953.125 * dx * s9_t000 * s2_t00 * s9_t067;
-        let s9_t109 = 30517.578125 * dx * dy * s9_t001 * s2_t00 * s9_t015 * s9_t066
-            - 1953.125 * dy * s9_t000 * s2_t00 * s9_t067;
-        let s9_t110 = 0.5 * s9_t000 * s9_t017 - 15.625 * dx * s9_t001 * s9_t016;
-        let s9_t111 = sphj2(s9_t014);
-        let s9_t112 = sphj2(s9_t013);
-        let s9_t113 = -1953.125 * s9_t001 * s2_t00 * s9_t067;
-        let s9_t114 = 29802322.387695313 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t071
-            - 30517.578125 * dy * s9_t000 * s2_t00 * s9_t015 * s9_t066
-            + 29802322.387695313 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t015 * s9_t111
-            + 7629394.53125 * dx * dy * s9_t001 * s2_t00 * s9_t112;
-        let s9_t115 = 15.625 * s9_t000 * s9_t016
-            - 30517.578125 * s9_t000 * s2_t01 * s9_t015 * s9_t066
-            - 1953.125 * dx * s9_t001 * s9_t067;
-        let s9_t116 = -30517.578125 * dx * dy * s9_t000 * s9_t015 * s9_t066
-            - 1953.125 * dy * s9_t001 * s9_t067;
-        let s9_t117 = q1_d
-            * (q1_d
-                * (s9_t007 - 15.625 * dx * s9_t000 * s2_t00 * s9_t016
-                    - 0.5 * s9_t001 * s2_t00 * s9_t017) + dx_d * s9_t108 + dy_d * s9_t109
-                + dl_d * s9_t110)
-            + dx_d
-                * (q1_d * s9_t108
-                    + dx_d
-                        * (29802322.387695313 * s9_t000 * s2_t00 * s2_t11 * s9_t071
-                            + 29802322.387695313 * s9_t000 * s2_t00 * s2_t11 * s9_t015
-                                * s9_t111 + s9_t113
-                            + 7629394.53125 * s9_t001 * s2_t00 * s2_t01 * s9_t112
-                            - 91552.734375 * dx * s9_t000 * s2_t00 * s9_t015 * s9_t066)
-                    + dy_d * s9_t114 + dl_d * s9_t115)
-            + dy_d
-                * (q1_d * s9_t109 + dx_d * s9_t114
-                    + dy_d
-                        * (s9_t113
-                            - 30517.578125 * dx * s9_t000 * s2_t00 * s9_t015 * s9_t066
-                            + 29802322.387695313 * dx * s9_t000 * s2_t00 * s2_t02
-                                * s9_t071
-                            + 29802322.387695313 * dx * s9_t000 * s2_t00 * s2_t02
-                                * s9_t015 * s9_t111
-                            + 7629394.53125 * s9_t001 * s2_t00 * s2_t02 * s9_t112)
-                    + dl_d * s9_t116)
-            + dl_d * (q1_d * s9_t110 + dx_d * s9_t115 + dy_d * s9_t116);
-        let s9_t118 = 1953.125 * s9_t000 * s2_t00 * s9_t067;
-        let s9_t119 = 29802322.387695313 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t071
-            - 30517.578125 * dy * s9_t001 * s2_t00 * s9_t015 * s9_t066
-            + 29802322.387695313 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t015 * s9_t111
-            - 7629394.53125 * dx * dy * s9_t000 * s2_t00 * s9_t112;
-        let s9_t120 = 15.625 * s9_t001 * s9_t016
-            - 30517.578125 * s9_t001 * s2_t01 * s9_t015 * s9_t066
-            + 1953.125 * dx * s9_t000 * s9_t067;
-        let s9_t121 = 1953.125 * dy * s9_t000 * s9_t067
-            - 30517.578125 * dx * dy * s9_t001 * s9_t015 * s9_t066;
-        let s9_t122 = q1_d
-            * (q1_d * s9_t104 + dx_d * s9_t105 + dy_d * s9_t106 + dl_d * s9_t107)
-            + dx_d
-                * (q1_d * s9_t105
-                    + dx_d
-                        * (29802322.387695313 * s9_t001 * s2_t00 * s2_t11 * s9_t071
-                            + 29802322.387695313 * s9_t001 * s2_t00 * s2_t11 * s9_t015
-                                * s9_t111 + s9_t118
-                            - 7629394.53125 * s9_t000 * s2_t00 * s2_t01 * s9_t112
-                            - 91552.734375 * dx * s9_t001 * s2_t00 * s9_t015 * s9_t066)
-                    + dy_d * s9_t119 + dl_d * s9_t120)
-            + dy_d
-                * (q1_d * s9_t106 + dx_d * s9_t119
-                    + dy_d
-                        * (s9_t118
-                            - 30517.578125 * dx * s9_t001 * s2_t00 * s9_t015 * s9_t066
-                            + 29802322.387695313 * dx * s9_t001 * s2_t00 * s2_t02
-                                * s9_t071
-                            + 29802322.387695313 * dx * s9_t001 * s2_t00 * s2_t02
-                                * s9_t015 * s9_t111
-                            - 7629394.53125 * s9_t000 * s2_t00 * s2_t02 * s9_t112)
-                    + dl_d * s9_t121)
-            + dl_d * (q1_d * s9_t107 + dx_d * s9_t120 + dy_d * s9_t121);
-        let s9_t123 = dx_d
-            * (29802322.387695313 * dy * s2_t00 * s2_t01 * s9_t071 * dx_d
-                - 30517.578125 * dy * s2_t00 * s9_t015 * s9_t066 * dx_d
-                + 29802322.387695313 * dy * s2_t00 * s2_t01 * s9_t015 * dx_d * s9_t111
-                + dy_d
-                    * (29802322.387695313 * dx * s2_t00 * s2_t02 * s9_t071
-                        - 30517.578125 * dx * s2_t00 * s9_t015 * s9_t066
-                        + 29802322.387695313 * dx * s2_t00 * s2_t02 * s9_t015 * s9_t111)
-                - 30517.578125 * dx * dy * s9_t015 * s9_t066 * dl_d)
-            + dy_d
-                * (29802322.387695313 * dx * s2_t00 * s2_t02 * s9_t071 * dx_d
-                    - 30517.578125 * dx * s2_t00 * s9_t015 * s9_t066 * dx_d
-                    + 29802322.387695313 * dx * s2_t00 * s2_t02 * s9_t015 * dx_d
-                        * s9_t111
-                    + dy_d
-                        * (29802322.387695313 * s2_t00 * s2_t16 * s9_t071
-                            + 29802322.387695313 * s2_t00 * s2_t16 * s9_t015 * s9_t111
-                            - 91552.734375 * dy * s2_t00 * s9_t015 * s9_t066)
-                    + 15.625 * s9_t016 * dl_d
-                    - 30517.578125 * s2_t02 * s9_t015 * s9_t066 * dl_d)
-            + dl_d
-                * (dy_d * (15.625 * s9_t016 - 30517.578125 * s2_t02 * s9_t015 * s9_t066)
-                    - 30517.578125 * dx * dy * s9_t015 * s9_t066 * dx_d);
-        let s9_t124 = s9_t006 - 49.206145913796355 * dx * s9_t001 * s2_t00 * s9_t021
-            + 0.8872983346207417 * s9_t000 * s2_t00 * s9_t022;
-        let s9_t125 = 49.206145913796355 * s9_t000 * s2_t00 * s9_t021
-            - 302655.5994612272 * s9_t000 * s2_t00 * s2_t01 * s9_t020 * s9_t075
-            - 10915.13283060418 * dx * s9_t001 * s2_t00 * s9_t076;
-        let s9_t126 = -302655.5994612272 * dx * dy * s9_t000 * s2_t00 * s9_t020 * s9_t075
-            - 10915.13283060418 * dy * s9_t001 * s2_t00 * s9_t076;
-        let s9_t127 = 49.206145913796355 * dx * s9_t000 * s9_t021
-            + 0.8872983346207417 * s9_t001 * s9_t022;
-        let s9_t128 = 302655.5994612272 * s9_t001 * s2_t00 * s2_t01 * s9_t020 * s9_t075
-            - 49.206145913796355 * s9_t001 * s2_t00 * s9_t021
-            - 10915.13283060418 * dx * s9_t000 * s2_t00 * s9_t076;
-        let s9_t129 = 302655.5994612272 * dx * dy * s9_t001 * s2_t00 * s9_t020 * s9_t075
-            - 10915.13283060418 * dy * s9_t000 * s2_t00 * s9_t076;
-        let s9_t130 = 0.8872983346207417 * s9_t000 * s9_t022
-            - 49.206145913796355 * dx * s9_t001 * s9_t021;
-        let s9_t131 = sphj2(s9_t019);
-        let s9_t132 = sphj2(s9_t018);
-        let s9_t133 = -10915.13283060418 * s9_t001 * s2_t00 * s9_t076;
-        let s9_t134 = 930782224.2947906 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t080
-            - 302655.5994612272 * dy * s9_t000 * s2_t00 * s9_t020 * s9_t075
-            + 930782224.2947906 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t020 * s9_t131
-            + 134272904.68279457 * dx * dy * s9_t001 * s2_t00 * s9_t132;
-        let s9_t135 = 49.206145913796355 * s9_t000 * s9_t021
-            - 302655.5994612272 * s9_t000 * s2_t01 * s9_t020 * s9_t075
-            - 10915.13283060418 * dx * s9_t001 * s9_t076;
-        let s9_t136 = -302655.5994612272 * dx * dy * s9_t000 * s9_t020 * s9_t075
-            - 10915.13283060418 * dy * s9_t001 * s9_t076;
-        let s9_t137 = q1_d
-            * (q1_d
-                * (s9_t007 - 49.206145913796355 * dx * s9_t000 * s2_t00 * s9_t021
-                    - 0.8872983346207417 * s9_t001 * s2_t00 * s9_t022) + dx_d * s9_t128
-                + dy_d * s9_t129 + dl_d * s9_t130)
-            + dx_d
-                * (q1_d * s9_t128
-                    + dx_d
-                        * (930782224.2947906 * s9_t000 * s2_t00 * s2_t11 * s9_t080
-                            + 930782224.2947906 * s9_t000 * s2_t00 * s2_t11 * s9_t020
-                                * s9_t131 + s9_t133
-                            + 134272904.68279457 * s9_t001 * s2_t00 * s2_t01 * s9_t132
-                            - 907966.7983836816 * dx * s9_t000 * s2_t00 * s9_t020
-                                * s9_t075) + dy_d * s9_t134 + dl_d * s9_t135)
-            + dy_d
-                * (q1_d * s9_t129 + dx_d * s9_t134
-                    + dy_d
-                        * (s9_t133
-                            - 302655.5994612272 * dx * s9_t000 * s2_t00 * s9_t020
-                                * s9_t075
-                            + 930782224.2947906 * dx * s9_t000 * s2_t00 * s2_t02
-                                * s9_t080
-                            + 930782224.2947906 * dx * s9_t000 * s2_t00 * s2_t02
-                                * s9_t020 * s9_t131
-                            + 134272904.68279457 * s9_t001 * s2_t00 * s2_t02 * s9_t132)
-                    + dl_d * s9_t136)
-            + dl_d * (q1_d * s9_t130 + dx_d * s9_t135 + dy_d * s9_t136);
-        let s9_t138 = 10915.13283060418 * s9_t000 * s2_t00 * s9_t076;
-        let s9_t139 = 930782224.2947906 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t080
-            - 302655.5994612272 * dy * s9_t001 * s2_t00 * s9_t020 * s9_t075
-            + 930782224.2947906 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t020 * s9_t131
-            - 134272904.68279457 * dx * dy * s9_t000 * s2_t00 * s9_t132;
-        let s9_t140 = 49.206145913796355 * s9_t001 * s9_t021
-            - 302655.5994612272 * s9_t001 * s2_t01 * s9_t020 * s9_t075
-            + 10915.13283060418 * dx * s9_t000 * s9_t076;
-        let s9_t141 = 10915.13283060418 * dy * s9_t000 * s9_t076
-            - 302655.5994612272 * dx * dy * s9_t001 * s9_t020 * s9_t075;
-        let s9_t142 = q1_d
-            * (q1_d * s9_t124 + dx_d * s9_t125 + dy_d * s9_t126 + dl_d * s9_t127)
-            + dx_d
-                * (q1_d * s9_t125
-                    + dx_d
-                        * (930782224.2947906 * s9_t001 * s2_t00 * s2_t11 * s9_t080
-                            + 930782224.2947906 * s9_t001 * s2_t00 * s2_t11 * s9_t020
-                                * s9_t131 + s9_t138
-                            - 134272904.68279457 * s9_t000 * s2_t00 * s2_t01 * s9_t132
-                            - 907966.7983836816 * dx * s9_t001 * s2_t00 * s9_t020
-                                * s9_t075) + dy_d * s9_t139 + dl_d * s9_t140)
-            + dy_d
-                * (q1_d * s9_t126 + dx_d * s9_t139
-                    + dy_d
-                        * (s9_t138
-                            - 302655.5994612272 * dx * s9_t001 * s2_t00 * s9_t020
-                                * s9_t075
-                            + 930782224.2947906 * dx * s9_t001 * s2_t00 * s2_t02
-                                * s9_t080
-                            + 930782224.2947906 * dx * s9_t001 * s2_t00 * s2_t02
-                                * s9_t020 * s9_t131
-                            - 134272904.68279457 * s9_t000 * s2_t00 * s2_t02 * s9_t132)
-                    + dl_d * s9_t141)
-            + dl_d * (q1_d * s9_t127 + dx_d * s9_t140 + dy_d * s9_t141);
-        let s9_t143 = dx_d
-            * (930782224.2947906 * dy * s2_t00 * s2_t01 * s9_t080 * dx_d
-                - 302655.5994612272 * dy * s2_t00 * s9_t020 * s9_t075 * dx_d
-                + 930782224.2947906 * dy * s2_t00 * s2_t01 * s9_t020 * dx_d * s9_t131
-                + dy_d
-                    * (930782224.2947906 * dx * s2_t00 * s2_t02 * s9_t080
-                        - 302655.5994612272 * dx * s2_t00 * s9_t020 * s9_t075
-                        + 930782224.2947906 * dx * s2_t00 * s2_t02 * s9_t020 * s9_t131)
-                - 302655.5994612272 * dx * dy * s9_t020 * s9_t075 * dl_d)
-            + dy_d
-                * (930782224.2947906 * dx * s2_t00 * s2_t02 * s9_t080 * dx_d
-                    - 302655.5994612272 * dx * s2_t00 * s9_t020 * s9_t075 * dx_d
-                    + 930782224.2947906 * dx * s2_t00 * s2_t02 * s9_t020 * dx_d * s9_t131
-                    + dy_d
-                        * (930782224.2947906 * s2_t00 * s2_t16 * s9_t080
-                            + 930782224.2947906 * s2_t00 * s2_t16 * s9_t020 * s9_t131
-                            - 907966.7983836816 * dy * s2_t00 * s9_t020 * s9_t075)
-                    + 49.206145913796355 * s9_t021 * dl_d
-                    - 302655.5994612272 * s2_t02 * s9_t020 * s9_t075 * dl_d)
-            + dl_d
-                * (dy_d
-                    * (49.206145913796355 * s9_t021
-                        - 302655.5994612272 * s2_t02 * s9_t020 * s9_t075)
-                    - 302655.5994612272 * dx * dy * s9_t020 * s9_t075 * dx_d);
-        let d0_0 = 0.005 * s9_t035 * s9_t035 + 0.005 * s9_t036 * s9_t036
-            + 0.005 * s9_t037 * s9_t037 + 0.6103515625 * s2_t01 * s2_t02 * s2_t12
+        let s18_t35 = s2_t08 * s2_t08 * s2_t08 * s2_t08;
+        let s18_t36 = s2_t00 * s2_t00;
+        let s18_t37 = s6_t4 * s6_t4;
+        let s18_t38 = s6_t2 * s6_t2 * s6_t2 * s6_t2;
+        let s18_t39 = s6_t2 * s6_t2 * s6_t2;
+        let s18_t40 = s6_t6 * s6_t6;
+        let s18_t41 = 0.0035011350565679043 * s18_t36 * s18_t38;
+        let s18_t42 = 34.47547504967461 * s2_t01 * s2_t02 * s6_t3 * s18_t36 * s7_t0;
+        let s18_t43 = s8_t4 * s8_t4;
+        let s18_t44 = s8_t2 * s8_t2 * s8_t2 * s8_t2;
+        let s18_t45 = s8_t2 * s8_t2 * s8_t2;
+        let s18_t46 = s8_t6 * s8_t6;
+        let s18_t47 = 2.170138888888889 * s18_t36 * s18_t44;
+        let s18_t48 = 8278422.88547092 * s2_t01 * s2_t02 * s8_t3 * s18_t36 * s9_t0;
+        let s18_t49 = s10_t4 * s10_t4;
+        let s18_t50 = s10_t2 * s10_t2 * s10_t2 * s10_t2;
+        let s18_t51 = s10_t2 * s10_t2 * s10_t2;
+        let s18_t52 = s10_t6 * s10_t6;
+        let s18_t53 = 13.451359976054535 * s18_t36 * s18_t50;
+        let s18_t54 = 508891177.140193 * s2_t01 * s2_t02 * s10_t3 * s18_t36 * s11_t0;
+        let d0_0 = 0.005 * s18_t15 * s18_t15 + 0.005 * s18_t16 * s18_t16
+            + 0.005 * s18_t17 * s18_t17 + 0.6103515625 * s2_t01 * s2_t02 * s2_t12
             + 0.6103515625 * s2_t12 * s2_t17 - 0.00015625 * s2_t02 * s2_t07
-            + 0.00015625 * s2_t02 * s2_t14 + 0.00007056480766254612 * s9_t058 * s9_t059
-            + 0.0035011350565679043 * s2_t01 * s9_t058 * s9_t060
-            + 0.00026461802873454794 * dx * s2_t00 * s9_t011
-            + 0.0022222222222222222 * s9_t058 * s9_t068
-            + 2.170138888888889 * s2_t01 * s9_t058 * s9_t069
-            + 0.008333333333333333 * dx * s2_t00 * s9_t016
-            + 0.004373879636781896 * s9_t058 * s9_t077
-            + 13.451359976054535 * s2_t01 * s9_t058 * s9_t078
-            + 0.01640204863793211 * dx * s2_t00 * s9_t021 + 0.000021009999999999994;
-        let d0_1 = s9_t038 + s9_t039 + s9_t040 + s9_t041 + s9_t042 + s9_t043
-            + 0.005 * s9_t029 * s9_t035 + 0.005 * s9_t030 * s9_t036
-            + 0.005 * s9_t028 * s9_t037
+            + 0.00015625 * s2_t02 * s2_t14 + 0.00007056480766254612 * s18_t36 * s18_t37
+            + 0.0035011350565679043 * s2_t01 * s18_t36 * s18_t38
+            + 0.00026461802873454794 * dx * s2_t00 * s6_t3
+            + 0.0022222222222222222 * s18_t36 * s18_t43
+            + 2.170138888888889 * s2_t01 * s18_t36 * s18_t44
+            + 0.008333333333333333 * dx * s2_t00 * s8_t3
+            + 0.004373879636781896 * s18_t36 * s18_t49
+            + 13.451359976054535 * s2_t01 * s18_t36 * s18_t50
+            + 0.01640204863793211 * dx * s2_t00 * s10_t3 + 0.000021009999999999994;
+        let d0_1 = s18_t18 + s18_t19 + s18_t20 + s18_t21 + s18_t22 + s18_t23
+            + 0.005 * s18_t09 * s18_t15 + 0.005 * s18_t10 * s18_t16
+            + 0.005 * s18_t08 * s18_t17
             + 596046.4477539063 * s2_t02 * s2_t08 * s2_t09 * s2_t13 * s2_t15
             + 596046.4477539063 * s2_t01 * s2_t08 * s2_t09 * s2_t13 * s2_t17
             - 76.2939453125 * s2_t01 * s2_t02 * s2_t08 * s2_t12
             + 305.17578125 * s2_t01 * s2_t02 * s2_t10 * s2_t14
             - 152.587890625 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
-            + 0.0004970482087959996 * s9_t011 * s9_t012 * s9_t058
-            - 0.04932296894911332 * s2_t01 * s9_t010 * s9_t012 * s9_t056 * s9_t058
-            + 0.0037278615659699973 * dx * s2_t00 * s9_t057
-            + 0.09864593789822663 * s2_t01 * s9_t011 * s9_t057 * s9_t058
-            + 0.06944444444444445 * s9_t016 * s9_t017 * s9_t058
-            - 135.63368055555554 * s2_t01 * s9_t015 * s9_t017 * s9_t058 * s9_t066
-            + 0.5208333333333334 * dx * s2_t00 * s9_t067
-            + 271.2673611111111 * s2_t01 * s9_t016 * s9_t058 * s9_t067
-            + 0.24255850734675943 * s9_t021 * s9_t022 * s9_t058
-            - 1491.9211631421608 * s2_t01 * s9_t020 * s9_t022 * s9_t058 * s9_t075
-            + 1.8191888051006957 * dx * s2_t00 * s9_t076
-            + 2983.8423262843226 * s2_t01 * s9_t021 * s9_t058 * s9_t076;
-        let d0_2 = s9_t045 + s9_t046 + s9_t047 + s9_t048 + s9_t049
-            + 0.005 * s9_t030 * s9_t035 + 0.005 * s9_t032 * s9_t036
-            + 0.005 * s9_t031 * s9_t037 + 76.2939453125 * dx * s2_t08 * s2_t12 * s2_t16
+            + 0.0004970482087959996 * s6_t3 * s6_t4 * s18_t36
+            - 0.04932296894911332 * s2_t01 * s6_t2 * s6_t4 * s6_t5 * s18_t36
+            + 0.0037278615659699973 * dx * s2_t00 * s6_t6
+            + 0.09864593789822663 * s2_t01 * s6_t3 * s6_t6 * s18_t36
+            + 0.06944444444444445 * s8_t3 * s8_t4 * s18_t36
+            - 135.63368055555554 * s2_t01 * s8_t2 * s8_t4 * s18_t36 * s8_t5
+            + 0.5208333333333334 * dx * s2_t00 * s8_t6
+            + 271.2673611111111 * s2_t01 * s8_t3 * s18_t36 * s8_t6
+            + 0.24255850734675943 * s10_t3 * s10_t4 * s18_t36
+            - 1491.9211631421608 * s2_t01 * s10_t2 * s10_t4 * s18_t36 * s10_t5
+            + 1.8191888051006957 * dx * s2_t00 * s10_t6
+            + 2983.8423262843226 * s2_t01 * s10_t3 * s18_t36 * s10_t6;
+        let d0_2 = s18_t25 + s18_t26 + s18_t27 + s18_t28 + s18_t29
+            + 0.005 * s18_t10 * s18_t15 + 0.005 * s18_t12 * s18_t16
+            + 0.005 * s18_t11 * s18_t17 + 76.2939453125 * dx * s2_t08 * s2_t12 * s2_t16
             - 596046.4477539063 * s2_t08 * s2_t09 * s2_t11 * s2_t13 * s2_t16
             - 596046.4477539063 * dx * s2_t08 * s2_t09 * s2_t13 * s3_t01
             - 305.17578125 * dx * s2_t10 * s2_t14 * s2_t16
-            - 0.04932296894911332 * dx * dy * s9_t010 * s9_t012 * s9_t056 * s9_t058
-            + 0.0037278615659699973 * dy * s2_t00 * s9_t057
-            + 0.09864593789822663 * dx * dy * s9_t011 * s9_t057 * s9_t058
-            - 135.63368055555554 * dx * dy * s9_t015 * s9_t017 * s9_t058 * s9_t066
-            + 0.5208333333333334 * dy * s2_t00 * s9_t067
-            + 271.2673611111111 * dx * dy * s9_t016 * s9_t058 * s9_t067
-            - 1491.9211631421608 * dx * dy * s9_t020 * s9_t022 * s9_t058 * s9_t075
-            + 1.8191888051006957 * dy * s2_t00 * s9_t076
-            + 2983.8423262843226 * dx * dy * s9_t021 * s9_t058 * s9_t076;
-        let d0_3 = 0.005 * s9_t033 * s9_t035 + 0.005 * s9_t034 * s9_t036
+            - 0.04932296894911332 * dx * dy * s6_t2 * s6_t4 * s6_t5 * s18_t36
+            + 0.0037278615659699973 * dy * s2_t00 * s6_t6
+            + 0.09864593789822663 * dx * dy * s6_t3 * s6_t6 * s18_t36
+            - 135.63368055555554 * dx * dy * s8_t2 * s8_t4 * s18_t36 * s8_t5
+            + 0.5208333333333334 * dy * s2_t00 * s8_t6
+            + 271.2673611111111 * dx * dy * s8_t3 * s18_t36 * s8_t6
+            - 1491.9211631421608 * dx * dy * s10_t2 * s10_t4 * s18_t36 * s10_t5
+            + 1.8191888051006957 * dy * s2_t00 * s10_t6
+            + 2983.8423262843226 * dx * dy * s10_t3 * s18_t36 * s10_t6;
+        let d0_3 = 0.005 * s18_t13 * s18_t15 + 0.005 * s18_t14 * s18_t16
             - 0.00015 * s2_t08 + 0.625 * dx * s2_t00 * s2_t08 * s2_t08 * s2_t08
             - 0.3125 * dx * s2_t00 * s2_t07 * s2_t08
             + 1.171875 * s2_t01 * s2_t07 * s2_t08
             + 2441.40625 * s2_t00 * s2_t08 * s2_t11 * s2_t12
             + 1.171875 * s2_t02 * s2_t07 * s2_t08
             + 2441.40625 * dx * s2_t00 * s2_t02 * s2_t08 * s2_t12
-            - 0.000018783610896543038 * s9_t012 - 0.00013333333333333334 * s9_t017
-            - 0.0001478830557701235 * s9_t022;
-        let d1_1 = 0.005 * s9_t029 * s9_t029 + s9_t052 + 0.005 * s9_t028 * s9_t028
-            + s9_t005
+            - 0.000018783610896543038 * s6_t4 - 0.00013333333333333334 * s8_t4
+            - 0.0001478830557701235 * s10_t4;
+        let d1_1 = 0.005 * s18_t09 * s18_t09 + s18_t32 + 0.005 * s18_t08 * s18_t08
+            + s18_t02
                 * (0.01953125 * dx * dy * s2_t10
                     - 0.009765625 * dx * dy * s2_t07 * s2_t08
                     + 76.2939453125 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11
                     + 76.2939453125 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16
                     - 152.587890625 * dy * s2_t07 * s2_t10 * s2_t11
                     - 152.587890625 * dx * s2_t07 * s2_t10 * s2_t16)
-            + s9_t004
-                * (s9_t038 + s9_t039 + s9_t040 + s9_t041 + s9_t042
+            + s18_t01
+                * (s18_t18 + s18_t19 + s18_t20 + s18_t21 + s18_t22
                     - 76.2939453125 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
-                    + s9_t043)
-            + s9_t026
+                    + s18_t23)
+            + s18_t06
                 * (2.44140625 * dy * s2_t01 * s2_t08 * s2_t10
                     + 4768.37158203125 * s2_t01 * s2_t09 * s2_t13 * s2_t16
                     + 4768.37158203125 * dy * s2_t09 * s2_t13 * s2_t15
                     - 0.6103515625 * dy * s2_t01 * s2_t12
                     - 0.6103515625 * dy * s2_t01 * s2_t06 * s2_t09
-                    + 0.000078125 * dy * s2_t07) + s9_t064
-            + 34.47547504967461 * s2_t15 * s9_t011 * s9_t058 * s9_t062
-            - 0.6948475927518145 * s2_t01 * s9_t056 * s9_t058 * s9_t061 + s9_t065
-            + 2.7793903710072585 * s2_t01 * s9_t058 * s9_t063 + s9_t073
-            + 8278422.88547092 * s2_t15 * s9_t016 * s9_t058 * s9_t071
-            - 8477.105034722223 * s2_t01 * s9_t058 * s9_t066 * s9_t070 + s9_t074
-            + 33908.42013888889 * s2_t01 * s9_t058 * s9_t072 + s9_t082
-            + 508891177.140193 * s2_t15 * s9_t021 * s9_t058 * s9_t080
-            - 165472.3954301849 * s2_t01 * s9_t058 * s9_t075 * s9_t079 + s9_t083
-            + 661889.5817207396 * s2_t01 * s9_t058 * s9_t081;
-        let d1_2 = 0.005 * s9_t029 * s9_t030 + 0.005 * s9_t030 * s9_t032
-            + 0.005 * s9_t028 * s9_t031 + s9_t005 * s9_t044 + s9_t004 * s9_t050
-            + s9_t026 * s9_t051
-            + 34.47547504967461 * dy * s2_t11 * s9_t011 * s9_t058 * s9_t062
-            + 34.47547504967461 * dx * s2_t16 * s9_t011 * s9_t058 * s9_t062
-            + 2.7793903710072585 * dx * dy * s9_t058 * s9_t063
-            - 0.6948475927518145 * dx * dy * s9_t056 * s9_t058 * s9_t061
-            + 8278422.88547092 * dy * s2_t11 * s9_t016 * s9_t058 * s9_t071
-            + 8278422.88547092 * dx * s2_t16 * s9_t016 * s9_t058 * s9_t071
-            + 33908.42013888889 * dx * dy * s9_t058 * s9_t072
-            - 8477.105034722223 * dx * dy * s9_t058 * s9_t066 * s9_t070
-            + 508891177.140193 * dy * s2_t11 * s9_t021 * s9_t058 * s9_t080
-            + 508891177.140193 * dx * s2_t16 * s9_t021 * s9_t058 * s9_t080
-            + 661889.5817207396 * dx * dy * s9_t058 * s9_t081
-            - 165472.3954301849 * dx * dy * s9_t058 * s9_t075 * s9_t079;
-        let d1_3 = 0.005 * s9_t029 * s9_t033 + 0.005 * s9_t030 * s9_t034
+                    + 0.000078125 * dy * s2_t07) + s18_t41
+            + 34.47547504967461 * s2_t15 * s6_t3 * s18_t36 * s7_t0
+            - 0.6948475927518145 * s2_t01 * s6_t5 * s18_t36 * s18_t39 + s18_t42
+            + 2.7793903710072585 * s2_t01 * s18_t36 * s18_t40 + s18_t47
+            + 8278422.88547092 * s2_t15 * s8_t3 * s18_t36 * s9_t0
+            - 8477.105034722223 * s2_t01 * s18_t36 * s8_t5 * s18_t45 + s18_t48
+            + 33908.42013888889 * s2_t01 * s18_t36 * s18_t46 + s18_t53
+            + 508891177.140193 * s2_t15 * s10_t3 * s18_t36 * s11_t0
+            - 165472.3954301849 * s2_t01 * s18_t36 * s10_t5 * s18_t51 + s18_t54
+            + 661889.5817207396 * s2_t01 * s18_t36 * s18_t52;
+        let d1_2 = 0.005 * s18_t09 * s18_t10 + 0.005 * s18_t10 * s18_t12
+            + 0.005 * s18_t08 * s18_t11 + s18_t02 * s18_t24 + s18_t01 * s18_t30
+            + s18_t06 * s18_t31
+            + 34.47547504967461 * dy * s2_t11 * s6_t3 * s18_t36 * s7_t0
+            + 34.47547504967461 * dx * s2_t16 * s6_t3 * s18_t36 * s7_t0
+            + 2.7793903710072585 * dx * dy * s18_t36 * s18_t40
+            - 0.6948475927518145 * dx * dy * s6_t5 * s18_t36 * s18_t39
+            + 8278422.88547092 * dy * s2_t11 * s8_t3 * s18_t36 * s9_t0
+            + 8278422.88547092 * dx * s2_t16 * s8_t3 * s18_t36 * s9_t0
+            + 33908.42013888889 * dx * dy * s18_t36 * s18_t46
+            - 8477.105034722223 * dx * dy * s18_t36 * s8_t5 * s18_t45
+            + 508891177.140193 * dy * s2_t11 * s10_t3 * s18_t36 * s11_t0
+            + 508891177.140193 * dx * s2_t16 * s10_t3 * s18_t36 * s11_t0
+            + 661889.5817207396 * dx * dy * s18_t36 * s18_t52
+            - 165472.3954301849 * dx * dy * s18_t36 * s10_t5 * s18_t51;
+        let d1_3 = 0.005 * s18_t09 * s18_t13 + 0.005 * s18_t10 * s18_t14
             - 78.125 * dx * s2_t00 * s2_t08 * s2_t10
             + 39.0625 * dx * s2_t00 * s2_t07 * s2_t14
             - 305175.78125 * s2_t00 * s2_t06 * s2_t09 * s2_t11 * s2_t14
             - 305175.78125 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t09 * s2_t14
             + 610351.5625 * s2_t00 * s2_t07 * s2_t08 * s2_t10 * s2_t11
             + 610351.5625 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t08 * s2_t10
-            + 0.0035011350565679043 * dx * s2_t00 * s9_t060
-            - 0.34742379637590726 * s2_t00 * s2_t11 * s9_t056 * s9_t061
-            - 0.34742379637590726 * dx * s2_t00 * s2_t02 * s9_t056 * s9_t061
-            - 0.014004540226271617 * dx * s2_t00 * s9_t012 * s9_t057
-            + 2.170138888888889 * dx * s2_t00 * s9_t069
-            - 4238.552517361111 * s2_t00 * s2_t11 * s9_t066 * s9_t070
-            - 4238.552517361111 * dx * s2_t00 * s2_t02 * s9_t066 * s9_t070
-            - 8.680555555555555 * dx * s2_t00 * s9_t017 * s9_t067
-            + 13.451359976054535 * dx * s2_t00 * s9_t078
-            - 82736.19771509245 * s2_t00 * s2_t11 * s9_t075 * s9_t079
-            - 82736.19771509245 * dx * s2_t00 * s2_t02 * s9_t075 * s9_t079
-            - 53.80543990421814 * dx * s2_t00 * s9_t022 * s9_t076;
-        let d2_2 = s9_t052 + 0.005 * s9_t032 * s9_t032 + 0.005 * s9_t031 * s9_t031
+            + 0.0035011350565679043 * dx * s2_t00 * s18_t38
+            - 0.34742379637590726 * s2_t00 * s2_t11 * s6_t5 * s18_t39
+            - 0.34742379637590726 * dx * s2_t00 * s2_t02 * s6_t5 * s18_t39
+            - 0.014004540226271617 * dx * s2_t00 * s6_t4 * s6_t6
+            + 2.170138888888889 * dx * s2_t00 * s18_t44
+            - 4238.552517361111 * s2_t00 * s2_t11 * s8_t5 * s18_t45
+            - 4238.552517361111 * dx * s2_t00 * s2_t02 * s8_t5 * s18_t45
+            - 8.680555555555555 * dx * s2_t00 * s8_t4 * s8_t6
+            + 13.451359976054535 * dx * s2_t00 * s18_t50
+            - 82736.19771509245 * s2_t00 * s2_t11 * s10_t5 * s18_t51
+            - 82736.19771509245 * dx * s2_t00 * s2_t02 * s10_t5 * s18_t51
+            - 53.80543990421814 * dx * s2_t00 * s10_t4 * s10_t6;
+        let d2_2 = s18_t32 + 0.005 * s18_t12 * s18_t12 + 0.005 * s18_t11 * s18_t11
             + (7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
                 - 125.0 * s2_t08 - 976562.5 * s2_t02 * s2_t07 * s2_t08
                 - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10
                 + 1953125.0 * s2_t02 * s2_t10
                 + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17
-                - 15258789062.5 * s2_t07 * s2_t10 * s2_t17) * s9_t044
+                - 15258789062.5 * s2_t07 * s2_t10 * s2_t17) * s18_t24
             + (15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11
                 - 1953125.0 * dx * dy * s2_t10
                 + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16
                 - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11
                 - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16
-                + 976562.5 * dx * dy * s2_t07 * s2_t08) * s9_t050
+                + 976562.5 * dx * dy * s2_t07 * s2_t08) * s18_t30
             + (61035156.25 * dx * s2_t02 * s2_t06 * s2_t09
                 + 61035156.25 * dx * s2_t02 * s2_t12
                 - 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13
                 - 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17
                 - 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 - 7812.5 * dx * s2_t07)
-                * s9_t051 + s9_t064 + s9_t065
-            + 34.47547504967461 * s2_t17 * s9_t011 * s9_t058 * s9_t062
-            - 0.6948475927518145 * s2_t02 * s9_t056 * s9_t058 * s9_t061
-            + 2.7793903710072585 * s2_t02 * s9_t058 * s9_t063 + s9_t073 + s9_t074
-            + 8278422.88547092 * s2_t17 * s9_t016 * s9_t058 * s9_t071
-            - 8477.105034722223 * s2_t02 * s9_t058 * s9_t066 * s9_t070
-            + 33908.42013888889 * s2_t02 * s9_t058 * s9_t072 + s9_t082 + s9_t083
-            + 508891177.140193 * s2_t17 * s9_t021 * s9_t058 * s9_t080
-            - 165472.3954301849 * s2_t02 * s9_t058 * s9_t075 * s9_t079
-            + 661889.5817207396 * s2_t02 * s9_t058 * s9_t081;
-        let d2_3 = 0.005 * s9_t030 * s9_t033 + 0.005 * s9_t032 * s9_t034
+                * s18_t31 + s18_t41 + s18_t42
+            + 34.47547504967461 * s2_t17 * s6_t3 * s18_t36 * s7_t0
+            - 0.6948475927518145 * s2_t02 * s6_t5 * s18_t36 * s18_t39
+            + 2.7793903710072585 * s2_t02 * s18_t36 * s18_t40 + s18_t47 + s18_t48
+            + 8278422.88547092 * s2_t17 * s8_t3 * s18_t36 * s9_t0
+            - 8477.105034722223 * s2_t02 * s18_t36 * s8_t5 * s18_t45
+            + 33908.42013888889 * s2_t02 * s18_t36 * s18_t46 + s18_t53 + s18_t54
+            + 508891177.140193 * s2_t17 * s10_t3 * s18_t36 * s11_t0
+            - 165472.3954301849 * s2_t02 * s18_t36 * s10_t5 * s18_t51
+            + 661889.5817207396 * s2_t02 * s18_t36 * s18_t52;
+        let d2_3 = 0.005 * s18_t10 * s18_t13 + 0.005 * s18_t12 * s18_t14
             - 78.125 * dy * s2_t00 * s2_t08 * s2_t10
             - 305175.78125 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t09 * s2_t14
             + 39.0625 * dy * s2_t00 * s2_t07 * s2_t14
             - 305175.78125 * s2_t00 * s2_t06 * s2_t09 * s2_t14 * s2_t16
             + 610351.5625 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t08 * s2_t10
             + 610351.5625 * s2_t00 * s2_t07 * s2_t08 * s2_t10 * s2_t16
-            - 0.34742379637590726 * dy * s2_t00 * s2_t01 * s9_t056 * s9_t061
-            + 0.0035011350565679043 * dy * s2_t00 * s9_t060
-            - 0.34742379637590726 * s2_t00 * s2_t16 * s9_t056 * s9_t061
-            - 0.014004540226271617 * dy * s2_t00 * s9_t012 * s9_t057
-            - 4238.552517361111 * dy * s2_t00 * s2_t01 * s9_t066 * s9_t070
-            + 2.170138888888889 * dy * s2_t00 * s9_t069
-            - 4238.552517361111 * s2_t00 * s2_t16 * s9_t066 * s9_t070
-            - 8.680555555555555 * dy * s2_t00 * s9_t017 * s9_t067
-            - 82736.19771509245 * dy * s2_t00 * s2_t01 * s9_t075 * s9_t079
-            + 13.451359976054535 * dy * s2_t00 * s9_t078
-            - 82736.19771509245 * s2_t00 * s2_t16 * s9_t075 * s9_t079
-            - 53.80543990421814 * dy * s2_t00 * s9_t022 * s9_t076;
+            - 0.34742379637590726 * dy * s2_t00 * s2_t01 * s6_t5 * s18_t39
+            + 0.0035011350565679043 * dy * s2_t00 * s18_t38
+            - 0.34742379637590726 * s2_t00 * s2_t16 * s6_t5 * s18_t39
+            - 0.014004540226271617 * dy * s2_t00 * s6_t4 * s6_t6
+            - 4238.552517361111 * dy * s2_t00 * s2_t01 * s8_t5 * s18_t45
+            + 2.170138888888889 * dy * s2_t00 * s18_t44
+            - 4238.552517361111 * s2_t00 * s2_t16 * s8_t5 * s18_t45
+            - 8.680555555555555 * dy * s2_t00 * s8_t4 * s8_t6
+            - 82736.19771509245 * dy * s2_t00 * s2_t01 * s10_t5 * s18_t51
+            + 13.451359976054535 * dy * s2_t00 * s18_t50
+            - 82736.19771509245 * s2_t00 * s2_t16 * s10_t5 * s18_t51
+            - 53.80543990421814 * dy * s2_t00 * s10_t4 * s10_t6;
         let d3_3 = 1220703.125 * s2_t01 * s2_t02 * s2_t12 * s2_t14
-            + 3576278686.5234375 * s2_t02 * s2_t15 * s9_t054
-            - 610351.5625 * s2_t01 * s2_t02 * s9_t053
-            + 3576278686.5234375 * s2_t01 * s2_t17 * s9_t054
+            + 3576278686.5234375 * s2_t02 * s2_t15 * s18_t34
+            - 610351.5625 * s2_t01 * s2_t02 * s18_t33
+            + 3576278686.5234375 * s2_t01 * s2_t17 * s18_t34
             + 610351.5625 * s2_t12 * s2_t14 * s2_t17 - 78.125 * s2_t02 * s2_t07 * s2_t14
-            - 305175.78125 * s2_t17 * s9_t053 + 78.125 * s2_t02 * s9_t055
-            + 1192092895.5078125 * s9_t054 * dy * dy * dy * dy * dy * dy
+            - 305175.78125 * s2_t17 * s18_t33 + 78.125 * s2_t02 * s18_t35
+            + 1192092895.5078125 * s18_t34 * dy * dy * dy * dy * dy * dy
             + 19.53125 * s2_t02 * s2_t12 + 610351.5625 * s2_t12 * s2_t14 * s2_t15
-            - 78.125 * s2_t01 * s2_t07 * s2_t14 - 305175.78125 * s2_t15 * s9_t053
-            + 78.125 * s2_t01 * s9_t055
-            + 1192092895.5078125 * dx * dx * dx * dx * dx * dx * s9_t054
+            - 78.125 * s2_t01 * s2_t07 * s2_t14 - 305175.78125 * s2_t15 * s18_t33
+            + 78.125 * s2_t01 * s18_t35
+            + 1192092895.5078125 * dx * dx * dx * dx * dx * dx * s18_t34
             + 19.53125 * s2_t01 * s2_t12 + 0.005 * s2_t14
-            + 0.0035011350565679043 * s2_t01 * s9_t060
-            + 0.0035011350565679043 * s2_t02 * s9_t060 + 0.00007056480766254612 * s9_t059
-            + 2.170138888888889 * s2_t01 * s9_t069 + 2.170138888888889 * s2_t02 * s9_t069
-            + 0.0022222222222222222 * s9_t068 + 13.451359976054535 * s2_t01 * s9_t078
-            + 13.451359976054535 * s2_t02 * s9_t078 + 0.004373879636781896 * s9_t077;
-        let b0 = q1_tau - 0.005555555555555552 * s9_t124 * s9_t137
-            - 0.005555555555555552
-                * (s9_t002 + 49.206145913796355 * dx * s9_t000 * s2_t00 * s9_t021
-                    + 0.8872983346207417 * s9_t001 * s2_t00 * s9_t022) * s9_t142
-            - 0.008888888888888889 * s9_t104 * s9_t117
-            - 0.008888888888888889
-                * (s9_t002 + 15.625 * dx * s9_t000 * s2_t00 * s9_t016
-                    + 0.5 * s9_t001 * s2_t00 * s9_t017) * s9_t122
-            - 0.005555555555555552 * s9_t084 * s9_t097
-            - 0.005555555555555552
-                * (s9_t002 + 0.7938540862036443 * dx * s9_t000 * s2_t00 * s9_t011
-                    + 0.1127016653792583 * s9_t001 * s2_t00 * s9_t012) * s9_t102
-            + 0.03 * cq_knuckle_fz - cq_knuckle_ny;
-        let b1 = dx_tau - 0.0001 * dx_d - 0.005555555555555552 * s9_t125 * s9_t137
-            - 0.005555555555555552
-                * (49.206145913796355 * s9_t001 * s2_t00 * s9_t021
-                    - 302655.5994612272 * s9_t001 * s2_t00 * s2_t01 * s9_t020 * s9_t075
-                    + 10915.13283060418 * dx * s9_t000 * s2_t00 * s9_t076) * s9_t142
-            + 1681.4199970068166 * dx * dy * s2_t00 * s9_t020 * s9_t075 * s9_t143
-            - 0.008888888888888889 * s9_t105 * s9_t117
-            - 0.008888888888888889
-                * (15.625 * s9_t001 * s2_t00 * s9_t016
-                    - 30517.578125 * s9_t001 * s2_t00 * s2_t01 * s9_t015 * s9_t066
-                    + 1953.125 * dx * s9_t000 * s2_t00 * s9_t067) * s9_t122
-            + 271.2673611111111 * dx * dy * s2_t00 * s9_t015 * s9_t066 * s9_t123
-            - 0.005555555555555552 * s9_t085 * s9_t097
-            - 0.005555555555555552
-                * (0.7938540862036443 * s9_t001 * s2_t00 * s9_t011
-                    - 78.77553877277789 * s9_t001 * s2_t00 * s2_t01 * s9_t010 * s9_t056
-                    + 22.36716939582 * dx * s9_t000 * s2_t00 * s9_t057) * s9_t102
-            + 0.43764188207098803 * dx * dy * s2_t00 * s9_t010 * s9_t056 * s9_t103
-            - 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * cq_tip_fz
-            - 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * cq_tip_fz
-            + 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * cq_tip_fz
-            + 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * cq_tip_fz
-            - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * cq_tip_fz
-            + 15625.0 * dx * s2_t00 * s2_t10 * cq_tip_fz
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * cq_tip_fy
-            - 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * cq_tip_fy
-            - 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * cq_tip_fy
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * cq_tip_fy
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * cq_tip_fy
-            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * cq_tip_fx
-            - 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * cq_tip_fx
-            - 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * cq_tip_fx
-            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * cq_tip_fx
-            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * cq_tip_fx
-            - 62.5 * s2_t00 * s2_t07 * cq_tip_fx - 7812.5 * dy * s2_t07 * cq_tip_nz
-            + 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * cq_tip_nz
-            + 61035156.25 * dy * s2_t01 * s2_t12 * cq_tip_nz
-            - 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * cq_tip_nz
-            - 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * cq_tip_nz
-            - 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * cq_tip_nz
-            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * cq_soft_ny
-            + 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * cq_soft_ny
-            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * cq_soft_ny
-            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * cq_soft_ny
-            - 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * cq_soft_ny
-            + 1953125.0 * s2_t01 * s2_t10 * cq_soft_ny - 125.0 * s2_t08 * cq_soft_ny
-            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * cq_soft_nx
-            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * cq_soft_nx
-            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * cq_soft_nx
-            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * cq_soft_nx
-            + 976562.5 * dx * dy * s2_t07 * s2_t08 * cq_soft_nx
-            - 1953125.0 * dx * dy * s2_t10 * cq_soft_nx
-            + 23950.1953125 * dx * dy * s2_t00 * s2_t06 * s2_t09
-            + 1437.01171875 * dx * dy * s2_t10
-            + 16494.73017063687 * dx * dy * s2_t00 * s9_t020 * s9_t075
-            + 2661.1328125 * dx * dy * s2_t00 * s9_t015 * s9_t066
-            + 4.2932668631163935 * dx * dy * s2_t00 * s9_t010 * s9_t056
+            + 0.0035011350565679043 * s2_t01 * s18_t38
+            + 0.0035011350565679043 * s2_t02 * s18_t38 + 0.00007056480766254612 * s18_t37
+            + 2.170138888888889 * s2_t01 * s18_t44 + 2.170138888888889 * s2_t02 * s18_t44
+            + 0.0022222222222222222 * s18_t43 + 13.451359976054535 * s2_t01 * s18_t50
+            + 13.451359976054535 * s2_t02 * s18_t50 + 0.004373879636781896 * s18_t49;
+        let b0 = q1_tau + 0.03 * bi_knuckle_fz - bi_knuckle_ny;
+        let b1 = dx_tau - 0.0001 * dx_d
+            - 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * bi_tip_fz
+            - 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * bi_tip_fz
+            + 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * bi_tip_fz
+            + 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * bi_tip_fz
+            - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * bi_tip_fz
+            + 15625.0 * dx * s2_t00 * s2_t10 * bi_tip_fz
+            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * bi_tip_fy
+            - 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * bi_tip_fy
+            - 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * bi_tip_fy
+            + 488281.25 * dx * dy * s2_t00 * s2_t12 * bi_tip_fy
+            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * bi_tip_fy
+            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * bi_tip_fx
+            - 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * bi_tip_fx
+            - 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * bi_tip_fx
+            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * bi_tip_fx
+            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * bi_tip_fx
+            - 62.5 * s2_t00 * s2_t07 * bi_tip_fx - 7812.5 * dy * s2_t07 * bi_tip_nz
+            + 61035156.25 * dy * s2_t01 * s2_t06 * s2_t09 * bi_tip_nz
+            + 61035156.25 * dy * s2_t01 * s2_t12 * bi_tip_nz
+            - 476837158203.125 * dy * s2_t09 * s2_t13 * s2_t15 * bi_tip_nz
+            - 476837158203.125 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * bi_tip_nz
+            - 244140625.0 * dy * s2_t01 * s2_t08 * s2_t10 * bi_tip_nz
+            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * bi_soft_ny
+            + 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * bi_soft_ny
+            + 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * bi_soft_ny
+            - 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * bi_soft_ny
+            - 15258789062.5 * s2_t07 * s2_t10 * s2_t15 * bi_soft_ny
+            + 1953125.0 * s2_t01 * s2_t10 * bi_soft_ny - 125.0 * s2_t08 * bi_soft_ny
+            + 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * bi_soft_nx
+            + 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * bi_soft_nx
+            - 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * bi_soft_nx
+            - 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * bi_soft_nx
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * bi_soft_nx
+            - 1953125.0 * dx * dy * s2_t10 * bi_soft_nx
+            + 22.36716939582 * dx * s2_t00 * s6_t6 * bi_knuckle_m1_fz
+            + 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * bi_knuckle_m1_fy
+            + 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * bi_knuckle_m1_fx
+            - 0.7938540862036443 * s2_t00 * s6_t3 * bi_knuckle_m1_fx
+            + 1953.125 * dx * s2_t00 * s8_t6 * bi_knuckle_m2_fz
+            + 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * bi_knuckle_m2_fy
+            + 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * bi_knuckle_m2_fx
+            - 15.625 * s2_t00 * s8_t3 * bi_knuckle_m2_fx
+            + 10915.13283060418 * dx * s2_t00 * s10_t6 * bi_knuckle_m3_fz
+            + 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * bi_knuckle_m3_fy
+            + 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * bi_knuckle_m3_fx
+            - 49.206145913796355 * s2_t00 * s10_t3 * bi_knuckle_m3_fx
             - 50.0 * dx / s2_t00;
-        let b2 = dy_tau - 0.0001 * dy_d - 0.005555555555555552 * s9_t126 * s9_t137
-            - 0.005555555555555552
-                * (10915.13283060418 * dy * s9_t000 * s2_t00 * s9_t076
-                    - 302655.5994612272 * dx * dy * s9_t001 * s2_t00 * s9_t020 * s9_t075)
-                * s9_t142
-            - 0.005555555555555552
-                * (49.206145913796355 * s2_t00 * s9_t021
-                    - 302655.5994612272 * s2_t00 * s2_t02 * s9_t020 * s9_t075) * s9_t143
-            - 0.008888888888888889 * s9_t106 * s9_t117
-            - 0.008888888888888889
-                * (1953.125 * dy * s9_t000 * s2_t00 * s9_t067
-                    - 30517.578125 * dx * dy * s9_t001 * s2_t00 * s9_t015 * s9_t066)
-                * s9_t122
-            - 0.008888888888888889
-                * (15.625 * s2_t00 * s9_t016
-                    - 30517.578125 * s2_t00 * s2_t02 * s9_t015 * s9_t066) * s9_t123
-            - 0.005555555555555552 * s9_t086 * s9_t097
-            - 0.005555555555555552
-                * (22.36716939582 * dy * s9_t000 * s2_t00 * s9_t057
-                    - 78.77553877277789 * dx * dy * s9_t001 * s2_t00 * s9_t010 * s9_t056)
-                * s9_t102
-            - 0.005555555555555552
-                * (0.7938540862036443 * s2_t00 * s9_t011
-                    - 78.77553877277789 * s2_t00 * s2_t02 * s9_t010 * s9_t056) * s9_t103
-            - 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * cq_tip_fz
-            - 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * cq_tip_fz
-            + 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * cq_tip_fz
-            - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * cq_tip_fz
-            + 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09 * cq_tip_fz
-            + 15625.0 * dy * s2_t00 * s2_t10 * cq_tip_fz
-            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * cq_tip_fy
-            - 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * cq_tip_fy
-            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * cq_tip_fy
-            - 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * cq_tip_fy
-            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * cq_tip_fy
-            - 62.5 * s2_t00 * s2_t07 * cq_tip_fy
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * cq_tip_fx
-            - 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * cq_tip_fx
-            - 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * cq_tip_fx
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * cq_tip_fx
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * cq_tip_fx
-            + 7812.5 * dx * s2_t07 * cq_tip_nz
-            + 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * cq_tip_nz
-            + 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * cq_tip_nz
-            + 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * cq_tip_nz
-            - 61035156.25 * dx * s2_t02 * s2_t12 * cq_tip_nz
-            - 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * cq_tip_nz
-            - 976562.5 * dx * dy * s2_t07 * s2_t08 * cq_soft_ny
-            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * cq_soft_ny
-            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * cq_soft_ny
-            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * cq_soft_ny
-            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * cq_soft_ny
-            + 1953125.0 * dx * dy * s2_t10 * cq_soft_ny
-            + 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * cq_soft_nx
-            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * cq_soft_nx
-            - 1953125.0 * s2_t02 * s2_t10 * cq_soft_nx
-            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * cq_soft_nx
-            - 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * cq_soft_nx
-            + 976562.5 * s2_t02 * s2_t07 * s2_t08 * cq_soft_nx
-            + 125.0 * s2_t08 * cq_soft_nx
-            + 23950.1953125 * s2_t00 * s2_t02 * s2_t06 * s2_t09
-            - 3.065625 * s2_t00 * s2_t07 + 1437.01171875 * s2_t02 * s2_t10
-            - 0.09196875 * s2_t08
-            + 16494.73017063687 * s2_t00 * s2_t02 * s9_t020 * s9_t075
-            - 2.6817349523018996 * s2_t00 * s9_t021
-            + 2661.1328125 * s2_t00 * s2_t02 * s9_t015 * s9_t066
-            - 1.3625 * s2_t00 * s9_t016
-            + 4.2932668631163935 * s2_t00 * s2_t02 * s9_t010 * s9_t056
-            - 0.043265047698098594 * s2_t00 * s9_t011 - 50.0 * dy / s2_t00;
-        let b3 = dl_tau - 0.0001 * dl_d - 0.005555555555555552 * s9_t127 * s9_t137
-            - 0.005555555555555552
-                * (49.206145913796355 * dx * s9_t001 * s9_t021
-                    - 0.8872983346207417 * s9_t000 * s9_t022) * s9_t142
-            - 0.27336747729886846 * dy * s9_t021 * s9_t143
-            - 0.008888888888888889 * s9_t107 * s9_t117
-            - 0.008888888888888889
-                * (15.625 * dx * s9_t001 * s9_t016 - 0.5 * s9_t000 * s9_t017) * s9_t122
-            - 0.1388888888888889 * dy * s9_t016 * s9_t123
-            - 0.005555555555555552 * s9_t087 * s9_t097
-            - 0.005555555555555552
-                * (0.7938540862036443 * dx * s9_t001 * s9_t011
-                    - 0.1127016653792583 * s9_t000 * s9_t012) * s9_t102
-            - 0.004410300478909133 * dy * s9_t011 * s9_t103 - s2_t08 * cq_tip_fz
-            + 125.0 * dy * s2_t14 * cq_tip_fy + 488281.25 * s2_t12 * s2_t16 * cq_tip_fy
-            + 488281.25 * dy * s2_t01 * s2_t12 * cq_tip_fy
-            - 62.5 * dy * s2_t07 * cq_tip_fy + 125.0 * dx * s2_t14 * cq_tip_fx
-            + 488281.25 * dx * s2_t02 * s2_t12 * cq_tip_fx
-            + 488281.25 * s2_t11 * s2_t12 * cq_tip_fx - 62.5 * dx * s2_t07 * cq_tip_fx
-            - 3.065625 * dy * s2_t07 - 2.6817349523018996 * dy * s9_t021
-            - 1.3625 * dy * s9_t016 - 0.043265047698098594 * dy * s9_t011 - 200.0 * dl
+        let b2 = dy_tau - 0.0001 * dy_d
+            - 122070312.5 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * bi_tip_fz
+            - 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * bi_tip_fz
+            + 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * bi_tip_fz
+            - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * bi_tip_fz
+            + 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09 * bi_tip_fz
+            + 15625.0 * dy * s2_t00 * s2_t10 * bi_tip_fz
+            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * bi_tip_fy
+            - 3814697265.625 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * bi_tip_fy
+            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * bi_tip_fy
+            - 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * bi_tip_fy
+            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * bi_tip_fy
+            - 62.5 * s2_t00 * s2_t07 * bi_tip_fy
+            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * bi_tip_fx
+            - 3814697265.625 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * bi_tip_fx
+            - 3814697265.625 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * bi_tip_fx
+            + 488281.25 * dx * dy * s2_t00 * s2_t12 * bi_tip_fx
+            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * bi_tip_fx
+            + 7812.5 * dx * s2_t07 * bi_tip_nz
+            + 244140625.0 * dx * s2_t02 * s2_t08 * s2_t10 * bi_tip_nz
+            + 476837158203.125 * dx * s2_t09 * s2_t13 * s2_t17 * bi_tip_nz
+            + 476837158203.125 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * bi_tip_nz
+            - 61035156.25 * dx * s2_t02 * s2_t12 * bi_tip_nz
+            - 61035156.25 * dx * s2_t02 * s2_t06 * s2_t09 * bi_tip_nz
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * bi_soft_ny
+            + 7629394531.25 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * bi_soft_ny
+            + 7629394531.25 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * bi_soft_ny
+            - 15258789062.5 * dx * s2_t07 * s2_t10 * s2_t16 * bi_soft_ny
+            - 15258789062.5 * dy * s2_t07 * s2_t10 * s2_t11 * bi_soft_ny
+            + 1953125.0 * dx * dy * s2_t10 * bi_soft_ny
+            + 15258789062.5 * s2_t07 * s2_t10 * s2_t17 * bi_soft_nx
+            - 7629394531.25 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * bi_soft_nx
+            - 1953125.0 * s2_t02 * s2_t10 * bi_soft_nx
+            + 15258789062.5 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * bi_soft_nx
+            - 7629394531.25 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * bi_soft_nx
+            + 976562.5 * s2_t02 * s2_t07 * s2_t08 * bi_soft_nx
+            + 125.0 * s2_t08 * bi_soft_nx
+            + 22.36716939582 * dy * s2_t00 * s6_t6 * bi_knuckle_m1_fz
+            + 78.77553877277789 * s2_t00 * s2_t02 * s6_t2 * s6_t5 * bi_knuckle_m1_fy
+            - 0.7938540862036443 * s2_t00 * s6_t3 * bi_knuckle_m1_fy
+            + 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * bi_knuckle_m1_fx
+            + 1953.125 * dy * s2_t00 * s8_t6 * bi_knuckle_m2_fz
+            + 30517.578125 * s2_t00 * s2_t02 * s8_t2 * s8_t5 * bi_knuckle_m2_fy
+            - 15.625 * s2_t00 * s8_t3 * bi_knuckle_m2_fy
+            + 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * bi_knuckle_m2_fx
+            + 10915.13283060418 * dy * s2_t00 * s10_t6 * bi_knuckle_m3_fz
+            + 302655.5994612272 * s2_t00 * s2_t02 * s10_t2 * s10_t5 * bi_knuckle_m3_fy
+            - 49.206145913796355 * s2_t00 * s10_t3 * bi_knuckle_m3_fy
+            + 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * bi_knuckle_m3_fx
+            - 50.0 * dy / s2_t00;
+        let b3 = dl_tau - 0.0001 * dl_d - s2_t08 * bi_tip_fz
+            + 125.0 * dy * s2_t14 * bi_tip_fy + 488281.25 * s2_t12 * s2_t16 * bi_tip_fy
+            + 488281.25 * dy * s2_t01 * s2_t12 * bi_tip_fy
+            - 62.5 * dy * s2_t07 * bi_tip_fy + 125.0 * dx * s2_t14 * bi_tip_fx
+            + 488281.25 * dx * s2_t02 * s2_t12 * bi_tip_fx
+            + 488281.25 * s2_t11 * s2_t12 * bi_tip_fx - 62.5 * dx * s2_t07 * bi_tip_fx
+            - 0.1127016653792583 * s6_t4 * bi_knuckle_m1_fz
+            - 0.7938540862036443 * dy * s6_t3 * bi_knuckle_m1_fy
+            - 0.7938540862036443 * dx * s6_t3 * bi_knuckle_m1_fx
+            - 0.5 * s8_t4 * bi_knuckle_m2_fz - 15.625 * dy * s8_t3 * bi_knuckle_m2_fy
+            - 15.625 * dx * s8_t3 * bi_knuckle_m2_fx
+            - 0.8872983346207417 * s10_t4 * bi_knuckle_m3_fz
+            - 49.206145913796355 * dy * s10_t3 * bi_knuckle_m3_fy
+            - 49.206145913796355 * dx * s10_t3 * bi_knuckle_m3_fx - 200.0 * dl
             + 25.0 * (s2_t01 + s2_t02) / (s2_t00 * s2_t00);
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -8663,9 +7858,9 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from the Lagrangian terms.
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (1498 ops for this part; `1/2 qd^T D qd` would take 1569).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
-    /// Operation count (after CSE): 334 adds, 1218 muls, 0 divs, 0 trig, 1 sqrt (1585 total).
+    /// Operation count (after CSE): 268 adds, 1213 muls, 0 divs, 0 trig, 1 sqrt (1514 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -8675,327 +7870,335 @@ pub mod f64 {
     pub fn kinetic_energy(q: &[f64; 4usize], qd: &[f64; 4usize]) -> f64 {
         let [_, dx, dy, dl] = *q;
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
-        let t00 = dl + 0.06;
-        let t01 = dx * dx;
-        let t02 = dy * dy;
-        let t03 = libm::sqrt(t01 + t02);
-        let t04 = 125.0 * t03;
-        let t05 = 62.5 * t03;
-        let t06 = sphj0(t05);
-        let t07 = t06 * t06;
-        let t08 = sphj0(t04);
-        let t09 = sphj1(t05);
-        let t10 = 62.5 * t00 * t07;
-        let t11 = sphj1(t04);
-        let t12 = dx * dx * dx;
-        let t13 = t06 * t06 * t06 * t06;
-        let t14 = t06 * t06 * t06;
-        let t15 = t08 * t08;
-        let t16 = dx * dx * dx * dx;
-        let t17 = dy * dy * dy;
-        let t18 = 125.0 * t08 - 1953125.0 * t01 * t11 + 15258789062.5 * t07 * t11 * t16
-            + 15258789062.5 * t01 * t02 * t07 * t11
-            - 7629394531.25 * t06 * t08 * t09 * t16
-            - 7629394531.25 * t01 * t02 * t06 * t08 * t09 + 976562.5 * t01 * t07 * t08;
-        let t19 = dy * dy * dy * dy;
-        let t20 = 1953125.0 * dx * dy * t11 - 976562.5 * dx * dy * t07 * t08
-            + 7629394531.25 * dy * t06 * t08 * t09 * t12
-            + 7629394531.25 * dx * t06 * t08 * t09 * t17
-            - 15258789062.5 * dy * t07 * t11 * t12
-            - 15258789062.5 * dx * t07 * t11 * t17;
-        let t21 = 14.087708172407288 * t03;
-        let t22 = 7.043854086203644 * t03;
-        let t23 = sphj0(t22);
-        let t24 = t23 * t23;
-        let t25 = sphj0(t21);
-        let t26 = 62.5 * t03;
-        let t27 = 31.25 * t03;
-        let t28 = sphj0(t27);
-        let t29 = t28 * t28;
-        let t30 = sphj0(t26);
-        let t31 = 110.91229182759271 * t03;
-        let t32 = 55.456145913796355 * t03;
-        let t33 = sphj0(t32);
-        let t34 = t33 * t33;
-        let t35 = sphj0(t31);
-        let t36 = 1.875 * t08;
-        let t37 = 228881835.9375 * t01 * t02 * t07 * t11;
-        let t38 = -114440917.96875 * t01 * t02 * t06 * t08 * t09;
-        let t39 = 244140625.0 * dy * t01 * t08 * t11
-            + 476837158203.125 * t01 * t09 * t14 * t17
-            + 476837158203.125 * dy * t09 * t14 * t16 - 61035156.25 * dy * t01 * t13
-            - 61035156.25 * dy * t01 * t06 * t09 + 7812.5 * dy * t07;
-        let t40 = 3814697265.625 * t00 * t01 * t02 * t09 * t14;
-        let t41 = 7812.5 * dx * t00 * t07 * t08 - 15625.0 * dx * t00 * t11
-            - 61035156.25 * t00 * t06 * t08 * t09 * t12
-            - 61035156.25 * dx * t00 * t02 * t06 * t08 * t09
-            + 122070312.5 * t00 * t07 * t11 * t12
-            + 122070312.5 * dx * t00 * t02 * t07 * t11;
-        let t42 = t10 - 488281.25 * t00 * t01 * t06 * t09 + t36 - 29296.875 * t01 * t11
-            + 228881835.9375 * t07 * t11 * t16 + t37
-            - 114440917.96875 * t06 * t08 * t09 * t16 + t38
-            + 14648.4375 * t01 * t07 * t08 - 488281.25 * t00 * t01 * t13
-            + 3814697265.625 * t00 * t09 * t14 * t16 + t40
-            + 1953125.0 * t00 * t01 * t08 * t11;
-        let t43 = 228881835.9375 * dx * t07 * t11 * t17
-            - 488281.25 * dx * dy * t00 * t06 * t09
-            + 228881835.9375 * dy * t07 * t11 * t12
-            - 114440917.96875 * dx * t06 * t08 * t09 * t17
-            - 114440917.96875 * dy * t06 * t08 * t09 * t12
-            + 14648.4375 * dx * dy * t07 * t08 - 29296.875 * dx * dy * t11
-            - 488281.25 * dx * dy * t00 * t13
-            + 3814697265.625 * dy * t00 * t09 * t12 * t14
-            + 3814697265.625 * dx * t00 * t09 * t14 * t17
-            + 1953125.0 * dx * dy * t00 * t08 * t11;
-        let t44 = 7812.5 * dy * t00 * t07 * t08 - 15625.0 * dy * t00 * t11
-            - 61035156.25 * dy * t00 * t01 * t06 * t08 * t09
-            - 61035156.25 * t00 * t06 * t08 * t09 * t17
-            + 122070312.5 * dy * t00 * t01 * t07 * t11
-            + 122070312.5 * t00 * t07 * t11 * t17;
-        let t45 = t10 - 488281.25 * t00 * t02 * t06 * t09 + t36 + t37 + t38 + t40
-            + 228881835.9375 * t07 * t11 * t19 - 114440917.96875 * t06 * t08 * t09 * t19
-            - 29296.875 * t02 * t11 + 14648.4375 * t02 * t07 * t08
-            - 488281.25 * t00 * t02 * t13 + 3814697265.625 * t00 * t09 * t14 * t19
-            + 1953125.0 * t00 * t02 * t08 * t11;
-        let t46 = 62.5 * dx * t07 - 488281.25 * t12 * t13 - 488281.25 * dx * t02 * t13
-            - 125.0 * dx * t15;
-        let t47 = 62.5 * dy * t07 - 488281.25 * dy * t01 * t13 - 488281.25 * t13 * t17
-            - 125.0 * dy * t15;
-        let t48 = t00 * t08 - 117.1875 * t02 * t07 + 915527.34375 * t13 * t16
-            + 915527.34375 * t01 * t02 * t13 - 234.375 * t01 * t07 + 3.75 * dx * t08
-            + 234.375 * t01 * t15 + 0.015;
-        let t49 = 915527.34375 * dy * t12 * t13 - 117.1875 * dx * dy * t07
-            + 915527.34375 * dx * t13 * t17 + 3.75 * dy * t08 + 234.375 * dx * dy * t15;
-        let t50 = 125.0 * dx * t00 * t15 - 62.5 * dx * t00 * t07 + 234.375 * t01 * t07
-            + 488281.25 * t00 * t12 * t13 + 234.375 * t02 * t07
-            + 488281.25 * dx * t00 * t02 * t13 - 0.03;
-        let t51 = 0.00000125 * t08;
-        let t52 = -0.01953125 * t01 * t11;
-        let t53 = 152.587890625 * t07 * t11 * t16;
-        let t54 = 152.587890625 * t01 * t02 * t07 * t11;
-        let t55 = -76.2939453125 * t06 * t08 * t09 * t16;
-        let t56 = 0.009765625 * t01 * t07 * t08;
-        let t57 = 76.2939453125 * t01 * t02 * t06 * t08 * t09 - 0.00000125 * t08
-            - 0.009765625 * t02 * t07 * t08 - 152.587890625 * t01 * t02 * t07 * t11
-            + 0.01953125 * t02 * t11 + 76.2939453125 * t06 * t08 * t09 * t19
-            - 152.587890625 * t07 * t11 * t19;
-        let t58 = -0.01953125 * dx * dy * t11;
-        let t59 = 152.587890625 * dy * t07 * t11 * t12;
-        let t60 = 152.587890625 * dx * t07 * t11 * t17;
-        let t61 = -76.2939453125 * dy * t06 * t08 * t09 * t12;
-        let t62 = 0.009765625 * dx * dy * t07 * t08;
-        let t63 = t58 + t59 + t60 + t61 - 76.2939453125 * dx * t06 * t08 * t09 * t17
-            + t62;
-        let t64 = 0.6103515625 * dx * t02 * t06 * t09 + 0.6103515625 * dx * t02 * t13
-            - 4768.37158203125 * t02 * t09 * t12 * t14
-            - 4768.37158203125 * dx * t09 * t14 * t19 - 2.44140625 * dx * t02 * t08 * t11
-            - 0.000078125 * dx * t07;
-        let t65 = 0.005 * t43 * t43;
-        let t66 = t06 * t06 * t06 * t06 * t06 * t06;
-        let t67 = t06 * t06 * t06 * t06 * t06 * t06 * t06 * t06;
-        let t68 = t08 * t08 * t08 * t08;
-        let t69 = sphj1(t22);
-        let t70 = sphj1(t21);
-        let t71 = t00 * t00;
-        let t72 = t25 * t25;
-        let t73 = t23 * t23 * t23 * t23;
-        let t74 = t23 * t23 * t23;
-        let t75 = t69 * t69;
-        let t76 = t70 * t70;
-        let t77 = 0.0035011350565679043 * t71 * t73;
-        let t78 = 34.47547504967461 * t01 * t02 * t24 * t71 * t75;
-        let t79 = sphj1(t27);
-        let t80 = sphj1(t26);
-        let t81 = t30 * t30;
-        let t82 = t28 * t28 * t28 * t28;
-        let t83 = t28 * t28 * t28;
-        let t84 = t79 * t79;
-        let t85 = t80 * t80;
-        let t86 = 2.170138888888889 * t71 * t82;
-        let t87 = 8278422.88547092 * t01 * t02 * t29 * t71 * t84;
-        let t88 = sphj1(t32);
-        let t89 = sphj1(t31);
-        let t90 = t35 * t35;
-        let t91 = t33 * t33 * t33 * t33;
-        let t92 = t33 * t33 * t33;
-        let t93 = t88 * t88;
-        let t94 = t89 * t89;
-        let t95 = 13.451359976054535 * t71 * t91;
-        let t96 = 508891177.140193 * t01 * t02 * t34 * t71 * t93;
-        0.5
-            * (0.005 * t48 * t48 + 0.005 * t49 * t49 + 0.005 * t50 * t50
-                + 0.6103515625 * t01 * t02 * t13 + 0.6103515625 * t13 * t19
-                - 0.00015625 * t02 * t07 + 0.00015625 * t02 * t15
-                + 0.00007056480766254612 * t71 * t72
-                + 0.0035011350565679043 * t01 * t71 * t73
-                + 0.00026461802873454794 * dx * t00 * t24
-                + 0.0022222222222222222 * t71 * t81 + 2.170138888888889 * t01 * t71 * t82
-                + 0.008333333333333333 * dx * t00 * t29
-                + 0.004373879636781896 * t71 * t90 + 13.451359976054535 * t01 * t71 * t91
-                + 0.01640204863793211 * dx * t00 * t34 + 0.000021009999999999994) * q1_d
-            * q1_d
-            + (t51 + t52 + t53 + t54 + t55 + t56 + 0.005 * t42 * t48 + 0.005 * t43 * t49
-                + 0.005 * t41 * t50 + 596046.4477539063 * t02 * t08 * t09 * t14 * t16
-                + 596046.4477539063 * t01 * t08 * t09 * t14 * t19
-                - 76.2939453125 * t01 * t02 * t08 * t13
-                + 305.17578125 * t01 * t02 * t11 * t15
-                - 152.587890625 * t01 * t02 * t06 * t08 * t09
-                + 0.0004970482087959996 * t24 * t25 * t71
-                - 0.04932296894911332 * t01 * t23 * t25 * t69 * t71
-                + 0.0037278615659699973 * dx * t00 * t70
-                + 0.09864593789822663 * t01 * t24 * t70 * t71
-                + 0.06944444444444445 * t29 * t30 * t71
-                - 135.63368055555554 * t01 * t28 * t30 * t71 * t79
-                + 0.5208333333333334 * dx * t00 * t80
-                + 271.2673611111111 * t01 * t29 * t71 * t80
-                + 0.24255850734675943 * t34 * t35 * t71
-                - 1491.9211631421608 * t01 * t33 * t35 * t71 * t88
-                + 1.8191888051006957 * dx * t00 * t89
-                + 2983.8423262843226 * t01 * t34 * t71 * t89) * q1_d * dx_d
-            + (t58 + t59 + t60 + t61 + t62 + 0.005 * t43 * t48 + 0.005 * t45 * t49
-                + 0.005 * t44 * t50 + 76.2939453125 * dx * t08 * t13 * t17
-                - 596046.4477539063 * t08 * t09 * t12 * t14 * t17
-                - 596046.4477539063 * dx * t08 * t09 * t14 * dy * dy * dy * dy * dy
-                - 305.17578125 * dx * t11 * t15 * t17
-                - 0.04932296894911332 * dx * dy * t23 * t25 * t69 * t71
-                + 0.0037278615659699973 * dy * t00 * t70
-                + 0.09864593789822663 * dx * dy * t24 * t70 * t71
-                - 135.63368055555554 * dx * dy * t28 * t30 * t71 * t79
-                + 0.5208333333333334 * dy * t00 * t80
-                + 271.2673611111111 * dx * dy * t29 * t71 * t80
-                - 1491.9211631421608 * dx * dy * t33 * t35 * t71 * t88
-                + 1.8191888051006957 * dy * t00 * t89
-                + 2983.8423262843226 * dx * dy * t34 * t71 * t89) * q1_d * dy_d
-            + (0.005 * t46 * t48 + 0.005 * t47 * t49 - 0.00015 * t08
-                + 0.625 * dx * t00 * t08 * t08 * t08 - 0.3125 * dx * t00 * t07 * t08
-                + 1.171875 * t01 * t07 * t08 + 2441.40625 * t00 * t08 * t12 * t13
-                + 1.171875 * t02 * t07 * t08 + 2441.40625 * dx * t00 * t02 * t08 * t13
-                - 0.000018783610896543038 * t25 - 0.00013333333333333334 * t30
-                - 0.0001478830557701235 * t35) * q1_d * dl_d
-            + 0.5
-                * (0.005 * t42 * t42 + t65 + 0.005 * t41 * t41
-                    + t20
-                        * (0.01953125 * dx * dy * t11 - 0.009765625 * dx * dy * t07 * t08
-                            + 76.2939453125 * dy * t06 * t08 * t09 * t12
-                            + 76.2939453125 * dx * t06 * t08 * t09 * t17
-                            - 152.587890625 * dy * t07 * t11 * t12
-                            - 152.587890625 * dx * t07 * t11 * t17)
-                    + t18
-                        * (t51 + t52 + t53 + t54 + t55
-                            - 76.2939453125 * t01 * t02 * t06 * t08 * t09 + t56)
-                    + t39
-                        * (2.44140625 * dy * t01 * t08 * t11
-                            + 4768.37158203125 * t01 * t09 * t14 * t17
-                            + 4768.37158203125 * dy * t09 * t14 * t16
-                            - 0.6103515625 * dy * t01 * t13
-                            - 0.6103515625 * dy * t01 * t06 * t09
-                            + 0.000078125 * dy * t07) + t77
-                    + 34.47547504967461 * t16 * t24 * t71 * t75
-                    - 0.6948475927518145 * t01 * t69 * t71 * t74 + t78
-                    + 2.7793903710072585 * t01 * t71 * t76 + t86
-                    + 8278422.88547092 * t16 * t29 * t71 * t84
-                    - 8477.105034722223 * t01 * t71 * t79 * t83 + t87
-                    + 33908.42013888889 * t01 * t71 * t85 + t95
-                    + 508891177.140193 * t16 * t34 * t71 * t93
-                    - 165472.3954301849 * t01 * t71 * t88 * t92 + t96
-                    + 661889.5817207396 * t01 * t71 * t94) * dx_d * dx_d
-            + (0.005 * t42 * t43 + 0.005 * t43 * t45 + 0.005 * t41 * t44 + t20 * t57
-                + t18 * t63 + t39 * t64 + 34.47547504967461 * dy * t12 * t24 * t71 * t75
-                + 34.47547504967461 * dx * t17 * t24 * t71 * t75
-                + 2.7793903710072585 * dx * dy * t71 * t76
-                - 0.6948475927518145 * dx * dy * t69 * t71 * t74
-                + 8278422.88547092 * dy * t12 * t29 * t71 * t84
-                + 8278422.88547092 * dx * t17 * t29 * t71 * t84
-                + 33908.42013888889 * dx * dy * t71 * t85
-                - 8477.105034722223 * dx * dy * t71 * t79 * t83
-                + 508891177.140193 * dy * t12 * t34 * t71 * t93
-                + 508891177.140193 * dx * t17 * t34 * t71 * t93
-                + 661889.5817207396 * dx * dy * t71 * t94
-                - 165472.3954301849 * dx * dy * t71 * t88 * t92) * dx_d * dy_d
-            + (0.005 * t42 * t46 + 0.005 * t43 * t47 - 78.125 * dx * t00 * t08 * t11
-                + 39.0625 * dx * t00 * t07 * t15
-                - 305175.78125 * t00 * t06 * t09 * t12 * t15
-                - 305175.78125 * dx * t00 * t02 * t06 * t09 * t15
-                + 610351.5625 * t00 * t07 * t08 * t11 * t12
-                + 610351.5625 * dx * t00 * t02 * t07 * t08 * t11
-                + 0.0035011350565679043 * dx * t00 * t73
-                - 0.34742379637590726 * t00 * t12 * t69 * t74
-                - 0.34742379637590726 * dx * t00 * t02 * t69 * t74
-                - 0.014004540226271617 * dx * t00 * t25 * t70
-                + 2.170138888888889 * dx * t00 * t82
-                - 4238.552517361111 * t00 * t12 * t79 * t83
-                - 4238.552517361111 * dx * t00 * t02 * t79 * t83
-                - 8.680555555555555 * dx * t00 * t30 * t80
-                + 13.451359976054535 * dx * t00 * t91
-                - 82736.19771509245 * t00 * t12 * t88 * t92
-                - 82736.19771509245 * dx * t00 * t02 * t88 * t92
-                - 53.80543990421814 * dx * t00 * t35 * t89) * dx_d * dl_d
-            + 0.5
-                * (t65 + 0.005 * t45 * t45 + 0.005 * t44 * t44
-                    + (7629394531.25 * t01 * t02 * t06 * t08 * t09 - 125.0 * t08
-                        - 976562.5 * t02 * t07 * t08
-                        - 15258789062.5 * t01 * t02 * t07 * t11 + 1953125.0 * t02 * t11
-                        + 7629394531.25 * t06 * t08 * t09 * t19
-                        - 15258789062.5 * t07 * t11 * t19) * t57
-                    + (15258789062.5 * dy * t07 * t11 * t12 - 1953125.0 * dx * dy * t11
-                        + 15258789062.5 * dx * t07 * t11 * t17
-                        - 7629394531.25 * dy * t06 * t08 * t09 * t12
-                        - 7629394531.25 * dx * t06 * t08 * t09 * t17
-                        + 976562.5 * dx * dy * t07 * t08) * t63
-                    + (61035156.25 * dx * t02 * t06 * t09 + 61035156.25 * dx * t02 * t13
-                        - 476837158203.125 * t02 * t09 * t12 * t14
-                        - 476837158203.125 * dx * t09 * t14 * t19
-                        - 244140625.0 * dx * t02 * t08 * t11 - 7812.5 * dx * t07) * t64
-                    + t77 + t78 + 34.47547504967461 * t19 * t24 * t71 * t75
-                    - 0.6948475927518145 * t02 * t69 * t71 * t74
-                    + 2.7793903710072585 * t02 * t71 * t76 + t86 + t87
-                    + 8278422.88547092 * t19 * t29 * t71 * t84
-                    - 8477.105034722223 * t02 * t71 * t79 * t83
-                    + 33908.42013888889 * t02 * t71 * t85 + t95 + t96
-                    + 508891177.140193 * t19 * t34 * t71 * t93
-                    - 165472.3954301849 * t02 * t71 * t88 * t92
-                    + 661889.5817207396 * t02 * t71 * t94) * dy_d * dy_d
-            + (0.005 * t43 * t46 + 0.005 * t45 * t47 - 78.125 * dy * t00 * t08 * t11
-                - 305175.78125 * dy * t00 * t01 * t06 * t09 * t15
-                + 39.0625 * dy * t00 * t07 * t15
-                - 305175.78125 * t00 * t06 * t09 * t15 * t17
-                + 610351.5625 * dy * t00 * t01 * t07 * t08 * t11
-                + 610351.5625 * t00 * t07 * t08 * t11 * t17
-                - 0.34742379637590726 * dy * t00 * t01 * t69 * t74
-                + 0.0035011350565679043 * dy * t00 * t73
-                - 0.34742379637590726 * t00 * t17 * t69 * t74
-                - 0.014004540226271617 * dy * t00 * t25 * t70
-                - 4238.552517361111 * dy * t00 * t01 * t79 * t83
-                + 2.170138888888889 * dy * t00 * t82
-                - 4238.552517361111 * t00 * t17 * t79 * t83
-                - 8.680555555555555 * dy * t00 * t30 * t80
-                - 82736.19771509245 * dy * t00 * t01 * t88 * t92
-                + 13.451359976054535 * dy * t00 * t91
-                - 82736.19771509245 * t00 * t17 * t88 * t92
-                - 53.80543990421814 * dy * t00 * t35 * t89) * dy_d * dl_d
-            + 0.5
-                * (1220703.125 * t01 * t02 * t13 * t15
-                    + 3576278686.5234375 * t02 * t16 * t67
-                    - 610351.5625 * t01 * t02 * t66
-                    + 3576278686.5234375 * t01 * t19 * t67
-                    + 610351.5625 * t13 * t15 * t19 - 78.125 * t02 * t07 * t15
-                    - 305175.78125 * t19 * t66 + 78.125 * t02 * t68
-                    + 1192092895.5078125 * t67 * dy * dy * dy * dy * dy * dy
-                    + 19.53125 * t02 * t13 + 610351.5625 * t13 * t15 * t16
-                    - 78.125 * t01 * t07 * t15 - 305175.78125 * t16 * t66
-                    + 78.125 * t01 * t68
-                    + 1192092895.5078125 * dx * dx * dx * dx * dx * dx * t67
-                    + 19.53125 * t01 * t13 + 0.005 * t15
-                    + 0.0035011350565679043 * t01 * t73
-                    + 0.0035011350565679043 * t02 * t73 + 0.00007056480766254612 * t72
-                    + 2.170138888888889 * t01 * t82 + 2.170138888888889 * t02 * t82
-                    + 0.0022222222222222222 * t81 + 13.451359976054535 * t01 * t91
-                    + 13.451359976054535 * t02 * t91 + 0.004373879636781896 * t90) * dl_d
-                * dl_d
+        let p_knuckle_dvz = -0.03 * q1_d;
+        let s1_t00 = dl + 0.06;
+        let s1_t01 = dx * dx;
+        let s1_t02 = dy * dy;
+        let s1_t03 = libm::sqrt(s1_t01 + s1_t02);
+        let s1_t04 = 125.0 * s1_t03;
+        let s1_t05 = 62.5 * s1_t03;
+        let s1_t06 = sphj0(s1_t05);
+        let s1_t07 = s1_t06 * s1_t06;
+        let s1_t08 = sphj0(s1_t04);
+        let s1_t09 = sphj1(s1_t05);
+        let s1_t10 = sphj1(s1_t04);
+        let s1_t11 = dx * dx * dx;
+        let s1_t12 = s1_t06 * s1_t06 * s1_t06 * s1_t06;
+        let s1_t13 = s1_t06 * s1_t06 * s1_t06;
+        let s1_t14 = s1_t08 * s1_t08;
+        let s1_t15 = dx * dx * dx * dx;
+        let s1_t16 = dy * dy * dy;
+        let s1_t17 = dy * dy * dy * dy;
+        let p_soft_dwx = 1953125.0 * dx * dy * s1_t10 * dx_d
+            - 7812.5 * dx * dy * s1_t07 * q1_d
+            - 976562.5 * dx * dy * s1_t07 * s1_t08 * dx_d
+            + 7629394531.25 * dy * s1_t06 * s1_t08 * s1_t09 * s1_t11 * dx_d
+            + 7629394531.25 * dx * s1_t06 * s1_t08 * s1_t09 * s1_t16 * dx_d
+            - 15258789062.5 * dy * s1_t07 * s1_t10 * s1_t11 * dx_d
+            - 15258789062.5 * dx * s1_t07 * s1_t10 * s1_t16 * dx_d
+            - 125.0 * s1_t08 * dy_d - 976562.5 * s1_t02 * s1_t07 * s1_t08 * dy_d
+            + 7629394531.25 * s1_t01 * s1_t02 * s1_t06 * s1_t08 * s1_t09 * dy_d
+            - 15258789062.5 * s1_t01 * s1_t02 * s1_t07 * s1_t10 * dy_d
+            + 1953125.0 * s1_t02 * s1_t10 * dy_d
+            + 7629394531.25 * s1_t06 * s1_t08 * s1_t09 * s1_t17 * dy_d
+            - 15258789062.5 * s1_t07 * s1_t10 * s1_t17 * dy_d;
+        let p_soft_dwy = q1_d - 7812.5 * s1_t02 * s1_t07 * q1_d + 125.0 * s1_t08 * dx_d
+            - 1953125.0 * s1_t01 * s1_t10 * dx_d
+            + 15258789062.5 * s1_t07 * s1_t10 * s1_t15 * dx_d
+            + 15258789062.5 * s1_t01 * s1_t02 * s1_t07 * s1_t10 * dx_d
+            - 7629394531.25 * s1_t06 * s1_t08 * s1_t09 * s1_t15 * dx_d
+            - 7629394531.25 * s1_t01 * s1_t02 * s1_t06 * s1_t08 * s1_t09 * dx_d
+            + 976562.5 * s1_t01 * s1_t07 * s1_t08 * dx_d
+            - 1953125.0 * dx * dy * s1_t10 * dy_d
+            + 15258789062.5 * dy * s1_t07 * s1_t10 * s1_t11 * dy_d
+            + 15258789062.5 * dx * s1_t07 * s1_t10 * s1_t16 * dy_d
+            - 7629394531.25 * dy * s1_t06 * s1_t08 * s1_t09 * s1_t11 * dy_d
+            - 7629394531.25 * dx * s1_t06 * s1_t08 * s1_t09 * s1_t16 * dy_d
+            + 976562.5 * dx * dy * s1_t07 * s1_t08 * dy_d;
+        let p_soft_dwz = 125.0 * dy * s1_t08 * q1_d
+            + 244140625.0 * dy * s1_t01 * s1_t08 * s1_t10 * dx_d
+            + 476837158203.125 * s1_t01 * s1_t09 * s1_t13 * s1_t16 * dx_d
+            + 476837158203.125 * dy * s1_t09 * s1_t13 * s1_t15 * dx_d
+            - 61035156.25 * dy * s1_t01 * s1_t12 * dx_d
+            - 61035156.25 * dy * s1_t01 * s1_t06 * s1_t09 * dx_d
+            + 7812.5 * dy * s1_t07 * dx_d
+            + 61035156.25 * dx * s1_t02 * s1_t06 * s1_t09 * dy_d
+            + 61035156.25 * dx * s1_t02 * s1_t12 * dy_d
+            - 476837158203.125 * s1_t02 * s1_t09 * s1_t11 * s1_t13 * dy_d
+            - 476837158203.125 * dx * s1_t09 * s1_t13 * s1_t17 * dy_d
+            - 244140625.0 * dx * s1_t02 * s1_t08 * s1_t10 * dy_d
+            - 7812.5 * dx * s1_t07 * dy_d;
+        let p_soft_dvx = s1_t00 * s1_t08 * q1_d + 62.5 * s1_t00 * s1_t07 * dx_d
+            - 488281.25 * s1_t00 * s1_t01 * s1_t06 * s1_t09 * dx_d
+            - 488281.25 * s1_t00 * s1_t01 * s1_t12 * dx_d
+            + 3814697265.625 * s1_t00 * s1_t09 * s1_t13 * s1_t15 * dx_d
+            + 3814697265.625 * s1_t00 * s1_t01 * s1_t02 * s1_t09 * s1_t13 * dx_d
+            + 1953125.0 * s1_t00 * s1_t01 * s1_t08 * s1_t10 * dx_d
+            - 488281.25 * dx * dy * s1_t00 * s1_t06 * s1_t09 * dy_d
+            - 488281.25 * dx * dy * s1_t00 * s1_t12 * dy_d
+            + 3814697265.625 * dy * s1_t00 * s1_t09 * s1_t11 * s1_t13 * dy_d
+            + 3814697265.625 * dx * s1_t00 * s1_t09 * s1_t13 * s1_t16 * dy_d
+            + 1953125.0 * dx * dy * s1_t00 * s1_t08 * s1_t10 * dy_d
+            + 62.5 * dx * s1_t07 * dl_d - 488281.25 * s1_t11 * s1_t12 * dl_d
+            - 488281.25 * dx * s1_t02 * s1_t12 * dl_d - 125.0 * dx * s1_t14 * dl_d
+            - 125.0 * dx * s1_t08 * p_knuckle_dvz;
+        let p_soft_dvy = 3814697265.625 * dy * s1_t00 * s1_t09 * s1_t11 * s1_t13 * dx_d
+            - 488281.25 * dx * dy * s1_t00 * s1_t06 * s1_t09 * dx_d
+            - 488281.25 * dx * dy * s1_t00 * s1_t12 * dx_d
+            + 3814697265.625 * dx * s1_t00 * s1_t09 * s1_t13 * s1_t16 * dx_d
+            + 1953125.0 * dx * dy * s1_t00 * s1_t08 * s1_t10 * dx_d
+            + 62.5 * s1_t00 * s1_t07 * dy_d
+            - 488281.25 * s1_t00 * s1_t02 * s1_t06 * s1_t09 * dy_d
+            + 3814697265.625 * s1_t00 * s1_t01 * s1_t02 * s1_t09 * s1_t13 * dy_d
+            - 488281.25 * s1_t00 * s1_t02 * s1_t12 * dy_d
+            + 3814697265.625 * s1_t00 * s1_t09 * s1_t13 * s1_t17 * dy_d
+            + 1953125.0 * s1_t00 * s1_t02 * s1_t08 * s1_t10 * dy_d
+            + 62.5 * dy * s1_t07 * dl_d - 488281.25 * dy * s1_t01 * s1_t12 * dl_d
+            - 488281.25 * s1_t12 * s1_t16 * dl_d - 125.0 * dy * s1_t14 * dl_d
+            - 125.0 * dy * s1_t08 * p_knuckle_dvz;
+        let p_soft_dvz = 125.0 * dx * s1_t00 * s1_t14 * q1_d
+            - 62.5 * dx * s1_t00 * s1_t07 * q1_d
+            + 488281.25 * s1_t00 * s1_t11 * s1_t12 * q1_d
+            + 488281.25 * dx * s1_t00 * s1_t02 * s1_t12 * q1_d
+            - 15625.0 * dx * s1_t00 * s1_t10 * dx_d
+            + 7812.5 * dx * s1_t00 * s1_t07 * s1_t08 * dx_d
+            - 61035156.25 * s1_t00 * s1_t06 * s1_t08 * s1_t09 * s1_t11 * dx_d
+            - 61035156.25 * dx * s1_t00 * s1_t02 * s1_t06 * s1_t08 * s1_t09 * dx_d
+            + 122070312.5 * s1_t00 * s1_t07 * s1_t10 * s1_t11 * dx_d
+            + 122070312.5 * dx * s1_t00 * s1_t02 * s1_t07 * s1_t10 * dx_d
+            - 15625.0 * dy * s1_t00 * s1_t10 * dy_d
+            - 61035156.25 * dy * s1_t00 * s1_t01 * s1_t06 * s1_t08 * s1_t09 * dy_d
+            + 7812.5 * dy * s1_t00 * s1_t07 * s1_t08 * dy_d
+            - 61035156.25 * s1_t00 * s1_t06 * s1_t08 * s1_t09 * s1_t16 * dy_d
+            + 122070312.5 * dy * s1_t00 * s1_t01 * s1_t07 * s1_t10 * dy_d
+            + 122070312.5 * s1_t00 * s1_t07 * s1_t10 * s1_t16 * dy_d + s1_t08 * dl_d
+            + p_knuckle_dvz - 7812.5 * s1_t01 * s1_t07 * p_knuckle_dvz
+            - 7812.5 * s1_t02 * s1_t07 * p_knuckle_dvz;
+        let p_tip_dvx = p_soft_dvx + 0.015 * p_soft_dwy;
+        let p_tip_dvy = p_soft_dvy - 0.015 * p_soft_dwx;
+        let s3_t0 = 14.087708172407288 * s1_t03;
+        let s3_t1 = 7.043854086203644 * s1_t03;
+        let s3_t2 = sphj0(s3_t1);
+        let s3_t3 = s3_t2 * s3_t2;
+        let s3_t4 = sphj0(s3_t0);
+        let s3_t5 = sphj1(s3_t1);
+        let s3_t6 = sphj1(s3_t0);
+        let p_knuckle_m1_dvx = 0.1127016653792583 * s1_t00 * s3_t4 * q1_d
+            + 0.7938540862036443 * s1_t00 * s3_t3 * dx_d
+            - 78.77553877277789 * s1_t00 * s1_t01 * s3_t2 * s3_t5 * dx_d
+            - 78.77553877277789 * dx * dy * s1_t00 * s3_t2 * s3_t5 * dy_d
+            + 0.7938540862036443 * dx * s3_t3 * dl_d;
+        let p_knuckle_m1_dvy = 0.7938540862036443 * s1_t00 * s3_t3 * dy_d
+            - 78.77553877277789 * dx * dy * s1_t00 * s3_t2 * s3_t5 * dx_d
+            - 78.77553877277789 * s1_t00 * s1_t02 * s3_t2 * s3_t5 * dy_d
+            + 0.7938540862036443 * dy * s3_t3 * dl_d;
+        let p_knuckle_m1_dvz = 0.1127016653792583 * s3_t4 * dl_d
+            - 0.7938540862036443 * dx * s1_t00 * s3_t3 * q1_d
+            - 22.36716939582 * dx * s1_t00 * s3_t6 * dx_d
+            - 22.36716939582 * dy * s1_t00 * s3_t6 * dy_d + p_knuckle_dvz;
+        let s4_t0 = 62.5 * s1_t03;
+        let s4_t1 = 31.25 * s1_t03;
+        let s4_t2 = sphj0(s4_t1);
+        let s4_t3 = s4_t2 * s4_t2;
+        let s4_t4 = sphj0(s4_t0);
+        let s4_t5 = sphj1(s4_t1);
+        let s4_t6 = sphj1(s4_t0);
+        let p_knuckle_m2_dvx = 0.5 * s1_t00 * s4_t4 * q1_d
+            + 15.625 * s1_t00 * s4_t3 * dx_d
+            - 30517.578125 * s1_t00 * s1_t01 * s4_t2 * s4_t5 * dx_d
+            - 30517.578125 * dx * dy * s1_t00 * s4_t2 * s4_t5 * dy_d
+            + 15.625 * dx * s4_t3 * dl_d;
+        let p_knuckle_m2_dvy = 15.625 * s1_t00 * s4_t3 * dy_d
+            - 30517.578125 * dx * dy * s1_t00 * s4_t2 * s4_t5 * dx_d
+            - 30517.578125 * s1_t00 * s1_t02 * s4_t2 * s4_t5 * dy_d
+            + 15.625 * dy * s4_t3 * dl_d;
+        let p_knuckle_m2_dvz = 0.5 * s4_t4 * dl_d - 15.625 * dx * s1_t00 * s4_t3 * q1_d
+            - 1953.125 * dx * s1_t00 * s4_t6 * dx_d
+            - 1953.125 * dy * s1_t00 * s4_t6 * dy_d + p_knuckle_dvz;
+        let s5_t0 = 110.91229182759271 * s1_t03;
+        let s5_t1 = 55.456145913796355 * s1_t03;
+        let s5_t2 = sphj0(s5_t1);
+        let s5_t3 = s5_t2 * s5_t2;
+        let s5_t4 = sphj0(s5_t0);
+        let s5_t5 = sphj1(s5_t1);
+        let s5_t6 = sphj1(s5_t0);
+        let p_knuckle_m3_dvx = 0.8872983346207417 * s1_t00 * s5_t4 * q1_d
+            + 49.206145913796355 * s1_t00 * s5_t3 * dx_d
+            - 302655.5994612272 * s1_t00 * s1_t01 * s5_t2 * s5_t5 * dx_d
+            - 302655.5994612272 * dx * dy * s1_t00 * s5_t2 * s5_t5 * dy_d
+            + 49.206145913796355 * dx * s5_t3 * dl_d;
+        let p_knuckle_m3_dvy = 49.206145913796355 * s1_t00 * s5_t3 * dy_d
+            - 302655.5994612272 * dx * dy * s1_t00 * s5_t2 * s5_t5 * dx_d
+            - 302655.5994612272 * s1_t00 * s1_t02 * s5_t2 * s5_t5 * dy_d
+            + 49.206145913796355 * dy * s5_t3 * dl_d;
+        let p_knuckle_m3_dvz = 0.8872983346207417 * s5_t4 * dl_d
+            - 49.206145913796355 * dx * s1_t00 * s5_t3 * q1_d
+            - 10915.13283060418 * dx * s1_t00 * s5_t6 * dx_d
+            - 10915.13283060418 * dy * s1_t00 * s5_t6 * dy_d + p_knuckle_dvz;
+        let p_knuckle_m3_fx = 0.005555555555555552 * p_knuckle_m3_dvx;
+        let p_knuckle_m3_fy = 0.005555555555555552 * p_knuckle_m3_dvy;
+        let p_knuckle_m3_fz = 0.005555555555555552 * p_knuckle_m3_dvz;
+        let p_knuckle_m2_fx = 0.008888888888888889 * p_knuckle_m2_dvx;
+        let p_knuckle_m2_fy = 0.008888888888888889 * p_knuckle_m2_dvy;
+        let p_knuckle_m2_fz = 0.008888888888888889 * p_knuckle_m2_dvz;
+        let p_knuckle_m1_fx = 0.005555555555555552 * p_knuckle_m1_dvx;
+        let p_knuckle_m1_fy = 0.005555555555555552 * p_knuckle_m1_dvy;
+        let p_knuckle_m1_fz = 0.005555555555555552 * p_knuckle_m1_dvz;
+        let p_tip_nx = 0.00000001 * p_soft_dwx;
+        let p_tip_ny = 0.00000001 * p_soft_dwy;
+        let p_tip_nz = 0.00000001 * p_soft_dwz;
+        let p_tip_fx = 0.005 * p_tip_dvx;
+        let p_tip_fy = 0.005 * p_tip_dvy;
+        let p_tip_fz = 0.005 * p_soft_dvz;
+        let p_soft_nx = p_tip_nx - 0.015 * p_tip_fy;
+        let p_soft_ny = p_tip_ny + 0.015 * p_tip_fx;
+        let p_knuckle_ny = 0.000003 * q1_d
+            + 0.8872983346207417 * s1_t00 * s5_t4 * p_knuckle_m3_fx
+            - 49.206145913796355 * dx * s1_t00 * s5_t3 * p_knuckle_m3_fz
+            + 0.5 * s1_t00 * s4_t4 * p_knuckle_m2_fx
+            - 15.625 * dx * s1_t00 * s4_t3 * p_knuckle_m2_fz
+            + 0.1127016653792583 * s1_t00 * s3_t4 * p_knuckle_m1_fx
+            - 0.7938540862036443 * dx * s1_t00 * s3_t3 * p_knuckle_m1_fz + p_soft_ny
+            - 7812.5 * dx * dy * s1_t07 * p_soft_nx
+            - 7812.5 * s1_t02 * s1_t07 * p_soft_ny + 125.0 * dy * s1_t08 * p_tip_nz
+            + s1_t00 * s1_t08 * p_tip_fx + 125.0 * dx * s1_t00 * s1_t14 * p_tip_fz
+            + 488281.25 * dx * s1_t00 * s1_t02 * s1_t12 * p_tip_fz
+            + 488281.25 * s1_t00 * s1_t11 * s1_t12 * p_tip_fz
+            - 62.5 * dx * s1_t00 * s1_t07 * p_tip_fz + 0.00015 * p_knuckle_dvz;
+        let p_knuckle_fz = 0.00015 * q1_d + p_knuckle_m3_fz + p_knuckle_m2_fz
+            + p_knuckle_m1_fz + p_tip_fz - 125.0 * dx * s1_t08 * p_tip_fx
+            - 125.0 * dy * s1_t08 * p_tip_fy - 7812.5 * s1_t01 * s1_t07 * p_tip_fz
+            - 7812.5 * s1_t02 * s1_t07 * p_tip_fz + 0.01 * p_knuckle_dvz;
+        0.5 * q1_d * (p_knuckle_ny - 0.03 * p_knuckle_fz)
+            + 0.5 * dx_d
+                * (49.206145913796355 * s1_t00 * s5_t3 * p_knuckle_m3_fx
+                    - 302655.5994612272 * s1_t00 * s1_t01 * s5_t2 * s5_t5
+                        * p_knuckle_m3_fx
+                    - 302655.5994612272 * dx * dy * s1_t00 * s5_t2 * s5_t5
+                        * p_knuckle_m3_fy
+                    - 10915.13283060418 * dx * s1_t00 * s5_t6 * p_knuckle_m3_fz
+                    + 15.625 * s1_t00 * s4_t3 * p_knuckle_m2_fx
+                    - 30517.578125 * s1_t00 * s1_t01 * s4_t2 * s4_t5 * p_knuckle_m2_fx
+                    - 30517.578125 * dx * dy * s1_t00 * s4_t2 * s4_t5 * p_knuckle_m2_fy
+                    - 1953.125 * dx * s1_t00 * s4_t6 * p_knuckle_m2_fz
+                    + 0.7938540862036443 * s1_t00 * s3_t3 * p_knuckle_m1_fx
+                    - 78.77553877277789 * s1_t00 * s1_t01 * s3_t2 * s3_t5
+                        * p_knuckle_m1_fx
+                    - 78.77553877277789 * dx * dy * s1_t00 * s3_t2 * s3_t5
+                        * p_knuckle_m1_fy
+                    - 22.36716939582 * dx * s1_t00 * s3_t6 * p_knuckle_m1_fz
+                    + 1953125.0 * dx * dy * s1_t10 * p_soft_nx
+                    - 976562.5 * dx * dy * s1_t07 * s1_t08 * p_soft_nx
+                    + 7629394531.25 * dy * s1_t06 * s1_t08 * s1_t09 * s1_t11 * p_soft_nx
+                    + 7629394531.25 * dx * s1_t06 * s1_t08 * s1_t09 * s1_t16 * p_soft_nx
+                    - 15258789062.5 * dy * s1_t07 * s1_t10 * s1_t11 * p_soft_nx
+                    - 15258789062.5 * dx * s1_t07 * s1_t10 * s1_t16 * p_soft_nx
+                    + 125.0 * s1_t08 * p_soft_ny
+                    - 1953125.0 * s1_t01 * s1_t10 * p_soft_ny
+                    + 15258789062.5 * s1_t07 * s1_t10 * s1_t15 * p_soft_ny
+                    + 15258789062.5 * s1_t01 * s1_t02 * s1_t07 * s1_t10 * p_soft_ny
+                    - 7629394531.25 * s1_t06 * s1_t08 * s1_t09 * s1_t15 * p_soft_ny
+                    - 7629394531.25 * s1_t01 * s1_t02 * s1_t06 * s1_t08 * s1_t09
+                        * p_soft_ny + 976562.5 * s1_t01 * s1_t07 * s1_t08 * p_soft_ny
+                    + 244140625.0 * dy * s1_t01 * s1_t08 * s1_t10 * p_tip_nz
+                    + 476837158203.125 * s1_t01 * s1_t09 * s1_t13 * s1_t16 * p_tip_nz
+                    + 476837158203.125 * dy * s1_t09 * s1_t13 * s1_t15 * p_tip_nz
+                    - 61035156.25 * dy * s1_t01 * s1_t12 * p_tip_nz
+                    - 61035156.25 * dy * s1_t01 * s1_t06 * s1_t09 * p_tip_nz
+                    + 7812.5 * dy * s1_t07 * p_tip_nz + 62.5 * s1_t00 * s1_t07 * p_tip_fx
+                    - 488281.25 * s1_t00 * s1_t01 * s1_t06 * s1_t09 * p_tip_fx
+                    - 488281.25 * s1_t00 * s1_t01 * s1_t12 * p_tip_fx
+                    + 3814697265.625 * s1_t00 * s1_t09 * s1_t13 * s1_t15 * p_tip_fx
+                    + 3814697265.625 * s1_t00 * s1_t01 * s1_t02 * s1_t09 * s1_t13
+                        * p_tip_fx
+                    + 1953125.0 * s1_t00 * s1_t01 * s1_t08 * s1_t10 * p_tip_fx
+                    - 488281.25 * dx * dy * s1_t00 * s1_t06 * s1_t09 * p_tip_fy
+                    - 488281.25 * dx * dy * s1_t00 * s1_t12 * p_tip_fy
+                    + 3814697265.625 * dy * s1_t00 * s1_t09 * s1_t11 * s1_t13 * p_tip_fy
+                    + 3814697265.625 * dx * s1_t00 * s1_t09 * s1_t13 * s1_t16 * p_tip_fy
+                    + 1953125.0 * dx * dy * s1_t00 * s1_t08 * s1_t10 * p_tip_fy
+                    - 15625.0 * dx * s1_t00 * s1_t10 * p_tip_fz
+                    + 7812.5 * dx * s1_t00 * s1_t07 * s1_t08 * p_tip_fz
+                    - 61035156.25 * s1_t00 * s1_t06 * s1_t08 * s1_t09 * s1_t11 * p_tip_fz
+                    - 61035156.25 * dx * s1_t00 * s1_t02 * s1_t06 * s1_t08 * s1_t09
+                        * p_tip_fz
+                    + 122070312.5 * s1_t00 * s1_t07 * s1_t10 * s1_t11 * p_tip_fz
+                    + 122070312.5 * dx * s1_t00 * s1_t02 * s1_t07 * s1_t10 * p_tip_fz)
+            + 0.5 * dy_d
+                * (49.206145913796355 * s1_t00 * s5_t3 * p_knuckle_m3_fy
+                    - 302655.5994612272 * dx * dy * s1_t00 * s5_t2 * s5_t5
+                        * p_knuckle_m3_fx
+                    - 302655.5994612272 * s1_t00 * s1_t02 * s5_t2 * s5_t5
+                        * p_knuckle_m3_fy
+                    - 10915.13283060418 * dy * s1_t00 * s5_t6 * p_knuckle_m3_fz
+                    - 30517.578125 * dx * dy * s1_t00 * s4_t2 * s4_t5 * p_knuckle_m2_fx
+                    + 15.625 * s1_t00 * s4_t3 * p_knuckle_m2_fy
+                    - 30517.578125 * s1_t00 * s1_t02 * s4_t2 * s4_t5 * p_knuckle_m2_fy
+                    - 1953.125 * dy * s1_t00 * s4_t6 * p_knuckle_m2_fz
+                    - 78.77553877277789 * dx * dy * s1_t00 * s3_t2 * s3_t5
+                        * p_knuckle_m1_fx
+                    + 0.7938540862036443 * s1_t00 * s3_t3 * p_knuckle_m1_fy
+                    - 78.77553877277789 * s1_t00 * s1_t02 * s3_t2 * s3_t5
+                        * p_knuckle_m1_fy
+                    - 22.36716939582 * dy * s1_t00 * s3_t6 * p_knuckle_m1_fz
+                    - 125.0 * s1_t08 * p_soft_nx
+                    - 976562.5 * s1_t02 * s1_t07 * s1_t08 * p_soft_nx
+                    + 7629394531.25 * s1_t01 * s1_t02 * s1_t06 * s1_t08 * s1_t09
+                        * p_soft_nx
+                    - 15258789062.5 * s1_t01 * s1_t02 * s1_t07 * s1_t10 * p_soft_nx
+                    + 1953125.0 * s1_t02 * s1_t10 * p_soft_nx
+                    + 7629394531.25 * s1_t06 * s1_t08 * s1_t09 * s1_t17 * p_soft_nx
+                    - 15258789062.5 * s1_t07 * s1_t10 * s1_t17 * p_soft_nx
+                    - 1953125.0 * dx * dy * s1_t10 * p_soft_ny
+                    + 15258789062.5 * dy * s1_t07 * s1_t10 * s1_t11 * p_soft_ny
+                    + 15258789062.5 * dx * s1_t07 * s1_t10 * s1_t16 * p_soft_ny
+                    - 7629394531.25 * dy * s1_t06 * s1_t08 * s1_t09 * s1_t11 * p_soft_ny
+                    - 7629394531.25 * dx * s1_t06 * s1_t08 * s1_t09 * s1_t16 * p_soft_ny
+                    + 976562.5 * dx * dy * s1_t07 * s1_t08 * p_soft_ny
+                    + 61035156.25 * dx * s1_t02 * s1_t06 * s1_t09 * p_tip_nz
+                    + 61035156.25 * dx * s1_t02 * s1_t12 * p_tip_nz
+                    - 476837158203.125 * s1_t02 * s1_t09 * s1_t11 * s1_t13 * p_tip_nz
+                    - 476837158203.125 * dx * s1_t09 * s1_t13 * s1_t17 * p_tip_nz
+                    - 244140625.0 * dx * s1_t02 * s1_t08 * s1_t10 * p_tip_nz
+                    - 7812.5 * dx * s1_t07 * p_tip_nz
+                    - 488281.25 * dx * dy * s1_t00 * s1_t06 * s1_t09 * p_tip_fx
+                    - 488281.25 * dx * dy * s1_t00 * s1_t12 * p_tip_fx
+                    + 3814697265.625 * dy * s1_t00 * s1_t09 * s1_t11 * s1_t13 * p_tip_fx
+                    + 3814697265.625 * dx * s1_t00 * s1_t09 * s1_t13 * s1_t16 * p_tip_fx
+                    + 1953125.0 * dx * dy * s1_t00 * s1_t08 * s1_t10 * p_tip_fx
+                    + 62.5 * s1_t00 * s1_t07 * p_tip_fy
+                    - 488281.25 * s1_t00 * s1_t02 * s1_t06 * s1_t09 * p_tip_fy
+                    + 3814697265.625 * s1_t00 * s1_t01 * s1_t02 * s1_t09 * s1_t13
+                        * p_tip_fy - 488281.25 * s1_t00 * s1_t02 * s1_t12 * p_tip_fy
+                    + 3814697265.625 * s1_t00 * s1_t09 * s1_t13 * s1_t17 * p_tip_fy
+                    + 1953125.0 * s1_t00 * s1_t02 * s1_t08 * s1_t10 * p_tip_fy
+                    - 15625.0 * dy * s1_t00 * s1_t10 * p_tip_fz
+                    - 61035156.25 * dy * s1_t00 * s1_t01 * s1_t06 * s1_t08 * s1_t09
+                        * p_tip_fz + 7812.5 * dy * s1_t00 * s1_t07 * s1_t08 * p_tip_fz
+                    - 61035156.25 * s1_t00 * s1_t06 * s1_t08 * s1_t09 * s1_t16 * p_tip_fz
+                    + 122070312.5 * dy * s1_t00 * s1_t01 * s1_t07 * s1_t10 * p_tip_fz
+                    + 122070312.5 * s1_t00 * s1_t07 * s1_t10 * s1_t16 * p_tip_fz)
+            + 0.5 * dl_d
+                * (49.206145913796355 * dx * s5_t3 * p_knuckle_m3_fx
+                    + 49.206145913796355 * dy * s5_t3 * p_knuckle_m3_fy
+                    + 0.8872983346207417 * s5_t4 * p_knuckle_m3_fz
+                    + 15.625 * dx * s4_t3 * p_knuckle_m2_fx
+                    + 15.625 * dy * s4_t3 * p_knuckle_m2_fy
+                    + 0.5 * s4_t4 * p_knuckle_m2_fz
+                    + 0.7938540862036443 * dx * s3_t3 * p_knuckle_m1_fx
+                    + 0.7938540862036443 * dy * s3_t3 * p_knuckle_m1_fy
+                    + 0.1127016653792583 * s3_t4 * p_knuckle_m1_fz
+                    + 62.5 * dx * s1_t07 * p_tip_fx
+                    - 488281.25 * s1_t11 * s1_t12 * p_tip_fx
+                    - 488281.25 * dx * s1_t02 * s1_t12 * p_tip_fx
+                    - 125.0 * dx * s1_t14 * p_tip_fx + 62.5 * dy * s1_t07 * p_tip_fy
+                    - 488281.25 * dy * s1_t01 * s1_t12 * p_tip_fy
+                    - 488281.25 * s1_t12 * s1_t16 * p_tip_fy
+                    - 125.0 * dy * s1_t14 * p_tip_fy + s1_t08 * p_tip_fz)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from the Lagrangian terms.
+    /// Computed from expanded world positions (43 ops for this part; world poses bound link by link would take 49).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     /// Operation count (after CSE): 8 adds, 28 muls, 1 divs, 0 trig, 1 sqrt (48 total).
     #[inline]
@@ -9756,7 +8959,7 @@ pub mod f32 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
-    /// Computed from the Lagrangian terms.
+    /// Computed from the Lagrangian terms (1536 ops for this part; symbolic recursive Newton-Euler passes would take 2419).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     /// Operation count (after CSE): 325 adds, 1194 muls, 0 divs, 0 trig, 1 sqrt (1552 total).
     #[inline]
@@ -10092,7 +9295,7 @@ pub mod f32 {
     /// Gravity vector `G(q) = dV/dq`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
-    /// Computed from the Lagrangian terms.
+    /// Computed from the Lagrangian terms (110 ops for this part; symbolic recursive Newton-Euler passes would take 568).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     /// Operation count (after CSE): 22 adds, 74 muls, 3 divs, 0 trig, 1 sqrt (120 total).
     #[inline]
@@ -10144,9 +9347,9 @@ pub mod f32 {
     /// Coriolis and centrifugal torques `C(q, qd) qd`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
-    /// Computed by a Newton-Euler pass over the rigid bodies plus `sum m J^T (Jdot qd)` over the lumped point masses (6206 ops for this part; the Lagrangian terms would take 6926).
+    /// Computed by symbolic recursive Newton-Euler passes (5675 ops for this part; the Lagrangian terms would take 6926).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
-    /// Operation count (after CSE): 1068 adds, 5111 muls, 0 divs, 2 trig, 1 sqrt (6230 total).
+    /// Operation count (after CSE): 939 adds, 4711 muls, 0 divs, 0 trig, 1 sqrt (5699 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -10154,7 +9357,7 @@ pub mod f32 {
         clippy::unreadable_literal
     )]
     pub fn coriolis_vector(q: &[f32; 4usize], qd: &[f32; 4usize]) -> [f32; 4usize] {
-        let [q1, dx, dy, dl] = *q;
+        let [_, dx, dy, dl] = *q;
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         let cq_knuckle_vz = -0.03 * q1_d;
         let cq_knuckle_dvx = -0.03 * q1_d * q1_d - q1_d * cq_knuckle_vz;
@@ -10215,8 +9418,7 @@ pub mod f32 {
             - 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d
             - 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d
             - 7812.5 * dx * s2_t07 * dy_d;
-        let cq_soft_vx = s2_t00 * s2_t08 * q1_d - 125.0 * dx * s2_t08 * cq_knuckle_vz
-            + 62.5 * s2_t00 * s2_t07 * dx_d
+        let cq_soft_vx = s2_t00 * s2_t08 * q1_d + 62.5 * s2_t00 * s2_t07 * dx_d
             - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d
             - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d
             + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d
@@ -10228,9 +9430,9 @@ pub mod f32 {
             + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d
             + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d
             + 62.5 * dx * s2_t07 * dl_d - 488281.25 * s2_t11 * s2_t12 * dl_d
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d - 125.0 * dx * s2_t14 * dl_d;
+            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d - 125.0 * dx * s2_t14 * dl_d
+            - 125.0 * dx * s2_t08 * cq_knuckle_vz;
         let cq_soft_vy = 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d
-            - 125.0 * dy * s2_t08 * cq_knuckle_vz
             - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d
             - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d
             + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d
@@ -10242,12 +9444,11 @@ pub mod f32 {
             + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d
             + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d
             + 62.5 * dy * s2_t07 * dl_d - 488281.25 * dy * s2_t01 * s2_t12 * dl_d
-            - 488281.25 * s2_t12 * s2_t16 * dl_d - 125.0 * dy * s2_t14 * dl_d;
-        let cq_soft_vz = cq_knuckle_vz - 62.5 * dx * s2_t00 * s2_t07 * q1_d
-            + 125.0 * dx * s2_t00 * s2_t14 * q1_d
-            - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_vz
+            - 488281.25 * s2_t12 * s2_t16 * dl_d - 125.0 * dy * s2_t14 * dl_d
+            - 125.0 * dy * s2_t08 * cq_knuckle_vz;
+        let cq_soft_vz = 125.0 * dx * s2_t00 * s2_t14 * q1_d
+            - 62.5 * dx * s2_t00 * s2_t07 * q1_d
             + 488281.25 * s2_t00 * s2_t11 * s2_t12 * q1_d
-            - 7812.5 * s2_t02 * s2_t07 * cq_knuckle_vz
             + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * q1_d
             - 15625.0 * dx * s2_t00 * s2_t10 * dx_d
             + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d
@@ -10260,7 +9461,9 @@ pub mod f32 {
             + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d
             - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d
             + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d + s2_t08 * dl_d;
+            + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d + s2_t08 * dl_d
+            + cq_knuckle_vz - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_vz
+            - 7812.5 * s2_t02 * s2_t07 * cq_knuckle_vz;
         let s3_t00 = dx * dx * dx * dx * dx;
         let s3_t01 = dy * dy * dy * dy * dy;
         let s3_t02 = sphj2(s2_t04);
@@ -10548,32 +9751,30 @@ pub mod f32 {
             - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_wy
             + 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * cq_soft_wy
             - 1953125.0 * dx * dy * s2_t10 * dx_d * cq_soft_wy;
-        let cq_soft_dvx = cq_knuckle_dvx - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_dvx
-            + dx_d
-                * (1907348600.0 * s2_t00 * s2_t11 * dx_d * s3_t04
-                    + 1907348600.0 * s2_t00 * s2_t06 * s2_t11 * dx_d * s3_t03
-                    - 976562.5 * dx * s2_t00 * s2_t12 * dx_d
-                    - 14901161000000.0 * s2_t00 * s3_t00 * s2_t13 * dx_d * s3_t03
-                    - 44703483000000.0 * s2_t00 * s2_t07 * s3_t00 * dx_d * s3_t04
-                    + 7629394400.0 * dx * s2_t00 * s2_t02 * s2_t09 * s2_t13 * dx_d
-                    + s3_t06 + s3_t07 + 3906250.0 * dx * s2_t00 * s2_t08 * s2_t10 * dx_d
-                    - 30517578000.0 * s2_t00 * s2_t11 * dx_d * s3_t05
-                    - 30517578000.0 * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t02
-                    - 1464843.8 * dx * s2_t00 * s2_t06 * s2_t09 * dx_d
-                    + 22888184000.0 * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d
-                    - 488281.25 * dy * s2_t00 * s2_t06 * s2_t09 * dy_d
-                    + 1907348600.0 * dy * s2_t00 * s2_t01 * dy_d * s3_t04
-                    + 1907348600.0 * dy * s2_t00 * s2_t01 * s2_t06 * dy_d * s3_t03
-                    - 14901161000000.0 * dy * s2_t00 * s2_t13 * s2_t15 * dy_d * s3_t03
-                    - 44703483000000.0 * dy * s2_t00 * s2_t07 * s2_t15 * dy_d * s3_t04
-                    + s3_t08 + s3_t09
-                    - 30517578000.0 * dy * s2_t00 * s2_t01 * dy_d * s3_t05
-                    - 30517578000.0 * dy * s2_t00 * s2_t01 * s2_t08 * dy_d * s3_t02
-                    + 15258789000.0 * dy * s2_t00 * s2_t01 * s2_t09 * s2_t13 * dy_d
-                    + s3_t10 - 488281.25 * s2_t01 * s2_t06 * s2_t09 * dl_d
-                    - 488281.25 * s2_t01 * s2_t12 * dl_d
-                    + 3814697200.0 * s2_t09 * s2_t13 * s2_t15 * dl_d + s3_t11
-                    + 1953125.0 * s2_t01 * s2_t08 * s2_t10 * dl_d) + dy_d * s3_t12
+        let cq_soft_dvx = dx_d
+            * (1907348600.0 * s2_t00 * s2_t11 * dx_d * s3_t04
+                + 1907348600.0 * s2_t00 * s2_t06 * s2_t11 * dx_d * s3_t03
+                - 976562.5 * dx * s2_t00 * s2_t12 * dx_d
+                - 14901161000000.0 * s2_t00 * s3_t00 * s2_t13 * dx_d * s3_t03
+                - 44703483000000.0 * s2_t00 * s2_t07 * s3_t00 * dx_d * s3_t04
+                + 7629394400.0 * dx * s2_t00 * s2_t02 * s2_t09 * s2_t13 * dx_d + s3_t06
+                + s3_t07 + 3906250.0 * dx * s2_t00 * s2_t08 * s2_t10 * dx_d
+                - 30517578000.0 * s2_t00 * s2_t11 * dx_d * s3_t05
+                - 30517578000.0 * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t02
+                - 1464843.8 * dx * s2_t00 * s2_t06 * s2_t09 * dx_d
+                + 22888184000.0 * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d
+                - 488281.25 * dy * s2_t00 * s2_t06 * s2_t09 * dy_d
+                + 1907348600.0 * dy * s2_t00 * s2_t01 * dy_d * s3_t04
+                + 1907348600.0 * dy * s2_t00 * s2_t01 * s2_t06 * dy_d * s3_t03
+                - 14901161000000.0 * dy * s2_t00 * s2_t13 * s2_t15 * dy_d * s3_t03
+                - 44703483000000.0 * dy * s2_t00 * s2_t07 * s2_t15 * dy_d * s3_t04
+                + s3_t08 + s3_t09 - 30517578000.0 * dy * s2_t00 * s2_t01 * dy_d * s3_t05
+                - 30517578000.0 * dy * s2_t00 * s2_t01 * s2_t08 * dy_d * s3_t02
+                + 15258789000.0 * dy * s2_t00 * s2_t01 * s2_t09 * s2_t13 * dy_d + s3_t10
+                - 488281.25 * s2_t01 * s2_t06 * s2_t09 * dl_d
+                - 488281.25 * s2_t01 * s2_t12 * dl_d
+                + 3814697200.0 * s2_t09 * s2_t13 * s2_t15 * dl_d + s3_t11
+                + 1953125.0 * s2_t01 * s2_t08 * s2_t10 * dl_d) + dy_d * s3_t12
             + 62.5 * s2_t07 * dx_d * dl_d
             - 488281.25 * s2_t01 * s2_t06 * s2_t09 * dx_d * dl_d
             - 488281.25 * s2_t02 * s2_t12 * dx_d * dl_d
@@ -10586,7 +9787,8 @@ pub mod f32 {
             - 976562.5 * dx * dy * s2_t12 * dy_d * dl_d
             + 7629394400.0 * dy * s2_t09 * s2_t11 * s2_t13 * dy_d * dl_d
             + 7629394400.0 * dx * s2_t09 * s2_t13 * s2_t16 * dy_d * dl_d
-            + 3906250.0 * dx * dy * s2_t08 * s2_t10 * dy_d * dl_d
+            + 3906250.0 * dx * dy * s2_t08 * s2_t10 * dy_d * dl_d + cq_knuckle_dvx
+            - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_dvx
             - 15625.0 * dx * s2_t00 * s2_t10 * dx_d * cq_soft_wy
             + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * cq_soft_wy
             - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_wy
@@ -10642,7 +9844,7 @@ pub mod f32 {
             - 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d * cq_soft_vz
             + 1953125.0 * s2_t01 * s2_t10 * dx_d * cq_soft_vz
             - 125.0 * s2_t08 * dx_d * cq_soft_vz;
-        let cq_soft_dvy = dx_d * s3_t12 - 7812.5 * dx * dy * s2_t07 * cq_knuckle_dvx
+        let cq_soft_dvy = dx_d * s3_t12
             + dy_d
                 * (s3_t06 + s3_t07 + s3_t08 + s3_t09 + s3_t10 + s3_t11
                     - 488281.25 * dx * s2_t00 * s2_t06 * s2_t09 * dx_d
@@ -10680,6 +9882,7 @@ pub mod f32 {
             + 7629394400.0 * s2_t09 * s2_t13 * s2_t17 * dy_d * dl_d
             - 1464843.8 * s2_t02 * s2_t12 * dy_d * dl_d
             + 3906250.0 * s2_t02 * s2_t08 * s2_t10 * dy_d * dl_d
+            - 7812.5 * dx * dy * s2_t07 * cq_knuckle_dvx
             + 62.5 * s2_t00 * s2_t07 * dx_d * cq_soft_wz
             - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_wz
             - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * cq_soft_wz
@@ -10735,38 +9938,34 @@ pub mod f32 {
             - 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_vx
             - 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_vx
             - 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_vx;
-        let cq_soft_dvz = 125.0 * dx * s2_t08 * cq_knuckle_dvx
-            + dx_d
-                * (244140620.0 * s2_t00 * s2_t01 * dx_d * s3_t02
-                    - 15625.0 * s2_t00 * s2_t10 * dx_d
-                    + 7812.5 * s2_t00 * s2_t07 * s2_t08 * dx_d
-                    + 238418580000.0 * s2_t00 * s2_t08 * s2_t15 * dx_d * s3_t04
-                    + 238418580000.0 * s2_t00 * s2_t06 * s2_t08 * s2_t15 * dx_d * s3_t03
-                    - 61035156.0 * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                    + 238418580000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t08 * dx_d * s3_t04
-                    + 238418580000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * dx_d
-                        * s3_t03
-                    - 1907348600000.0 * s2_t00 * s2_t07 * s2_t15 * dx_d * s3_t02
-                    + 122070310.0 * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d
-                    - 1907348600000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t07 * dx_d * s3_t02
-                    - 244140620.0 * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                    + 244140620.0 * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dx_d
-                    + 244140620.0 * dx * dy * s2_t00 * dy_d * s3_t02
-                    + 238418580000.0 * dy * s2_t00 * s2_t08 * s2_t11 * dy_d * s3_t04
-                    + 238418580000.0 * dy * s2_t00 * s2_t06 * s2_t08 * s2_t11 * dy_d
-                        * s3_t03
-                    + 238418580000.0 * dx * s2_t00 * s2_t08 * s2_t16 * dy_d * s3_t04
-                    + 238418580000.0 * dx * s2_t00 * s2_t06 * s2_t08 * s2_t16 * dy_d
-                        * s3_t03
-                    - 1907348600000.0 * dy * s2_t00 * s2_t07 * s2_t11 * dy_d * s3_t02
-                    - 1907348600000.0 * dx * s2_t00 * s2_t07 * s2_t16 * dy_d * s3_t02
-                    - 183105470.0 * dx * dy * s2_t00 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                    + 122070310.0 * dx * dy * s2_t00 * s2_t07 * s2_t10 * dy_d
-                    - 15625.0 * dx * s2_t10 * dl_d + 7812.5 * dx * s2_t07 * s2_t08 * dl_d
-                    - 61035156.0 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dl_d
-                    - 61035156.0 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dl_d
-                    + 122070310.0 * s2_t07 * s2_t10 * s2_t11 * dl_d
-                    + 122070310.0 * dx * s2_t02 * s2_t07 * s2_t10 * dl_d)
+        let cq_soft_dvz = dx_d
+            * (244140620.0 * s2_t00 * s2_t01 * dx_d * s3_t02
+                - 15625.0 * s2_t00 * s2_t10 * dx_d
+                + 7812.5 * s2_t00 * s2_t07 * s2_t08 * dx_d
+                + 238418580000.0 * s2_t00 * s2_t08 * s2_t15 * dx_d * s3_t04
+                + 238418580000.0 * s2_t00 * s2_t06 * s2_t08 * s2_t15 * dx_d * s3_t03
+                - 61035156.0 * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
+                + 238418580000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t08 * dx_d * s3_t04
+                + 238418580000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * dx_d
+                    * s3_t03 - 1907348600000.0 * s2_t00 * s2_t07 * s2_t15 * dx_d * s3_t02
+                + 122070310.0 * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d
+                - 1907348600000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t07 * dx_d * s3_t02
+                - 244140620.0 * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dx_d
+                + 244140620.0 * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dx_d
+                + 244140620.0 * dx * dy * s2_t00 * dy_d * s3_t02
+                + 238418580000.0 * dy * s2_t00 * s2_t08 * s2_t11 * dy_d * s3_t04
+                + 238418580000.0 * dy * s2_t00 * s2_t06 * s2_t08 * s2_t11 * dy_d * s3_t03
+                + 238418580000.0 * dx * s2_t00 * s2_t08 * s2_t16 * dy_d * s3_t04
+                + 238418580000.0 * dx * s2_t00 * s2_t06 * s2_t08 * s2_t16 * dy_d * s3_t03
+                - 1907348600000.0 * dy * s2_t00 * s2_t07 * s2_t11 * dy_d * s3_t02
+                - 1907348600000.0 * dx * s2_t00 * s2_t07 * s2_t16 * dy_d * s3_t02
+                - 183105470.0 * dx * dy * s2_t00 * s2_t06 * s2_t08 * s2_t09 * dy_d
+                + 122070310.0 * dx * dy * s2_t00 * s2_t07 * s2_t10 * dy_d
+                - 15625.0 * dx * s2_t10 * dl_d + 7812.5 * dx * s2_t07 * s2_t08 * dl_d
+                - 61035156.0 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dl_d
+                - 61035156.0 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dl_d
+                + 122070310.0 * s2_t07 * s2_t10 * s2_t11 * dl_d
+                + 122070310.0 * dx * s2_t02 * s2_t07 * s2_t10 * dl_d)
             + dy_d
                 * (244140620.0 * dx * dy * s2_t00 * dx_d * s3_t02
                     + 238418580000.0 * dy * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t04
@@ -10800,6 +9999,7 @@ pub mod f32 {
                     + 122070310.0 * dy * s2_t01 * s2_t07 * s2_t10 * dl_d
                     + 122070310.0 * s2_t07 * s2_t10 * s2_t16 * dl_d)
             - 15625.0 * dx * s2_t10 * dx_d * dl_d - 15625.0 * dy * s2_t10 * dy_d * dl_d
+            + 125.0 * dx * s2_t08 * cq_knuckle_dvx
             - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d * cq_soft_wx
             - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * cq_soft_wx
             + 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d * cq_soft_wx
@@ -10861,6 +10061,188 @@ pub mod f32 {
         let cq_tip_vy = cq_soft_vy - 0.015 * cq_soft_wx;
         let cq_tip_dvx = cq_soft_dvx + 0.015 * cq_soft_dwy;
         let cq_tip_dvy = cq_soft_dvy - 0.015 * cq_soft_dwx;
+        let s6_t0 = 14.087708 * s2_t03;
+        let s6_t1 = 7.043854 * s2_t03;
+        let s6_t2 = sphj0(s6_t1);
+        let s6_t3 = s6_t2 * s6_t2;
+        let s6_t4 = sphj0(s6_t0);
+        let s6_t5 = sphj1(s6_t1);
+        let s6_t6 = sphj1(s6_t0);
+        let cq_knuckle_m1_vx = 0.11270166 * s2_t00 * s6_t4 * q1_d
+            + 0.79385406 * s2_t00 * s6_t3 * dx_d
+            - 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * dx_d
+            - 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dy_d
+            + 0.79385406 * dx * s6_t3 * dl_d;
+        let cq_knuckle_m1_vz = 0.11270166 * s6_t4 * dl_d
+            - 0.79385406 * dx * s2_t00 * s6_t3 * q1_d
+            - 22.36717 * dx * s2_t00 * s6_t6 * dx_d
+            - 22.36717 * dy * s2_t00 * s6_t6 * dy_d + cq_knuckle_vz;
+        let s7_t0 = s6_t5 * s6_t5;
+        let s7_t1 = sphj2(s6_t1);
+        let s7_t2 = sphj2(s6_t0);
+        let s7_t3 = dx_d * dx_d;
+        let s7_t4 = dy_d * dy_d;
+        let cq_knuckle_m1_dvx = 3908.5178 * s2_t00 * s2_t11 * s7_t0 * s7_t3
+            + 3908.5178 * s2_t00 * s2_t11 * s6_t2 * s7_t1 * s7_t3
+            - 236.32661 * dx * s2_t00 * s6_t2 * s6_t5 * s7_t3
+            - 78.775536 * dx * s2_t00 * s6_t2 * s6_t5 * s7_t4
+            + 3908.5178 * dx * s2_t00 * s2_t02 * s7_t0 * s7_t4
+            + 3908.5178 * dx * s2_t00 * s2_t02 * s6_t2 * s7_t1 * s7_t4
+            - 157.55107 * dy * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
+            + 7817.0356 * dy * s2_t00 * s2_t01 * s7_t0 * dx_d * dy_d
+            + 7817.0356 * dy * s2_t00 * s2_t01 * s6_t2 * dx_d * dy_d * s7_t1
+            + 1.5877081 * s6_t3 * dx_d * dl_d
+            - 157.55107 * s2_t01 * s6_t2 * s6_t5 * dx_d * dl_d
+            - 157.55107 * dx * dy * s6_t2 * s6_t5 * dy_d * dl_d
+            - 22.36717 * dx * s2_t00 * s6_t6 * q1_d * dx_d
+            - 22.36717 * dy * s2_t00 * s6_t6 * q1_d * dy_d
+            + 0.11270166 * s6_t4 * q1_d * dl_d + cq_knuckle_dvx;
+        let cq_knuckle_m1_dvy = 3908.5178 * dy * s2_t00 * s2_t01 * s7_t0 * s7_t3
+            - 78.775536 * dy * s2_t00 * s6_t2 * s6_t5 * s7_t3
+            + 3908.5178 * dy * s2_t00 * s2_t01 * s6_t2 * s7_t1 * s7_t3
+            + 3908.5178 * s2_t00 * s2_t16 * s7_t0 * s7_t4
+            + 3908.5178 * s2_t00 * s2_t16 * s6_t2 * s7_t1 * s7_t4
+            - 236.32661 * dy * s2_t00 * s6_t2 * s6_t5 * s7_t4
+            - 157.55107 * dx * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
+            + 7817.0356 * dx * s2_t00 * s2_t02 * s7_t0 * dx_d * dy_d
+            + 7817.0356 * dx * s2_t00 * s2_t02 * s6_t2 * dx_d * dy_d * s7_t1
+            - 157.55107 * dx * dy * s6_t2 * s6_t5 * dx_d * dl_d
+            + 1.5877081 * s6_t3 * dy_d * dl_d
+            - 157.55107 * s2_t02 * s6_t2 * s6_t5 * dy_d * dl_d;
+        let cq_knuckle_m1_dvz = 4439.0674 * s2_t00 * s2_t01 * s7_t2 * s7_t3
+            - 22.36717 * s2_t00 * s6_t6 * s7_t3 - 22.36717 * s2_t00 * s6_t6 * s7_t4
+            + 4439.0674 * s2_t00 * s2_t02 * s7_t2 * s7_t4
+            + 8878.135 * dx * dy * s2_t00 * dx_d * dy_d * s7_t2
+            - 44.73434 * dx * s6_t6 * dx_d * dl_d - 44.73434 * dy * s6_t6 * dy_d * dl_d
+            - 0.79385406 * dx * s6_t3 * q1_d * dl_d
+            + 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * q1_d * dy_d
+            + 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * q1_d * dx_d
+            - 0.79385406 * s2_t00 * s6_t3 * q1_d * dx_d;
+        let s8_t0 = 62.5 * s2_t03;
+        let s8_t1 = 31.25 * s2_t03;
+        let s8_t2 = sphj0(s8_t1);
+        let s8_t3 = s8_t2 * s8_t2;
+        let s8_t4 = sphj0(s8_t0);
+        let s8_t5 = sphj1(s8_t1);
+        let s8_t6 = sphj1(s8_t0);
+        let cq_knuckle_m2_vx = 0.5 * s2_t00 * s8_t4 * q1_d
+            + 15.625 * s2_t00 * s8_t3 * dx_d
+            - 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * dx_d
+            - 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dy_d
+            + 15.625 * dx * s8_t3 * dl_d;
+        let cq_knuckle_m2_vz = 0.5 * s8_t4 * dl_d - 15.625 * dx * s2_t00 * s8_t3 * q1_d
+            - 1953.125 * dx * s2_t00 * s8_t6 * dx_d
+            - 1953.125 * dy * s2_t00 * s8_t6 * dy_d + cq_knuckle_vz;
+        let s9_t0 = s8_t5 * s8_t5;
+        let s9_t1 = sphj2(s8_t1);
+        let s9_t2 = sphj2(s8_t0);
+        let cq_knuckle_m2_dvx = 29802322.0 * s2_t00 * s2_t11 * s9_t0 * s7_t3
+            + 29802322.0 * s2_t00 * s2_t11 * s8_t2 * s9_t1 * s7_t3
+            - 91552.734 * dx * s2_t00 * s8_t2 * s8_t5 * s7_t3
+            - 30517.578 * dx * s2_t00 * s8_t2 * s8_t5 * s7_t4
+            + 29802322.0 * dx * s2_t00 * s2_t02 * s9_t0 * s7_t4
+            + 29802322.0 * dx * s2_t00 * s2_t02 * s8_t2 * s9_t1 * s7_t4
+            - 61035.156 * dy * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
+            + 59604644.0 * dy * s2_t00 * s2_t01 * s9_t0 * dx_d * dy_d
+            + 59604644.0 * dy * s2_t00 * s2_t01 * s8_t2 * dx_d * dy_d * s9_t1
+            + 31.25 * s8_t3 * dx_d * dl_d
+            - 61035.156 * s2_t01 * s8_t2 * s8_t5 * dx_d * dl_d
+            - 61035.156 * dx * dy * s8_t2 * s8_t5 * dy_d * dl_d
+            - 1953.125 * dx * s2_t00 * s8_t6 * q1_d * dx_d
+            - 1953.125 * dy * s2_t00 * s8_t6 * q1_d * dy_d + 0.5 * s8_t4 * q1_d * dl_d
+            + cq_knuckle_dvx;
+        let cq_knuckle_m2_dvy = 29802322.0 * dy * s2_t00 * s2_t01 * s9_t0 * s7_t3
+            - 30517.578 * dy * s2_t00 * s8_t2 * s8_t5 * s7_t3
+            + 29802322.0 * dy * s2_t00 * s2_t01 * s8_t2 * s9_t1 * s7_t3
+            + 29802322.0 * s2_t00 * s2_t16 * s9_t0 * s7_t4
+            + 29802322.0 * s2_t00 * s2_t16 * s8_t2 * s9_t1 * s7_t4
+            - 91552.734 * dy * s2_t00 * s8_t2 * s8_t5 * s7_t4
+            - 61035.156 * dx * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
+            + 59604644.0 * dx * s2_t00 * s2_t02 * s9_t0 * dx_d * dy_d
+            + 59604644.0 * dx * s2_t00 * s2_t02 * s8_t2 * dx_d * dy_d * s9_t1
+            - 61035.156 * dx * dy * s8_t2 * s8_t5 * dx_d * dl_d
+            + 31.25 * s8_t3 * dy_d * dl_d
+            - 61035.156 * s2_t02 * s8_t2 * s8_t5 * dy_d * dl_d;
+        let cq_knuckle_m2_dvz = 7629394.5 * s2_t00 * s2_t01 * s9_t2 * s7_t3
+            - 1953.125 * s2_t00 * s8_t6 * s7_t3 - 1953.125 * s2_t00 * s8_t6 * s7_t4
+            + 7629394.5 * s2_t00 * s2_t02 * s9_t2 * s7_t4
+            + 15258789.0 * dx * dy * s2_t00 * dx_d * dy_d * s9_t2
+            - 3906.25 * dx * s8_t6 * dx_d * dl_d - 3906.25 * dy * s8_t6 * dy_d * dl_d
+            - 15.625 * dx * s8_t3 * q1_d * dl_d
+            + 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * q1_d * dy_d
+            + 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * q1_d * dx_d
+            - 15.625 * s2_t00 * s8_t3 * q1_d * dx_d;
+        let s10_t0 = 110.91229 * s2_t03;
+        let s10_t1 = 55.456146 * s2_t03;
+        let s10_t2 = sphj0(s10_t1);
+        let s10_t3 = s10_t2 * s10_t2;
+        let s10_t4 = sphj0(s10_t0);
+        let s10_t5 = sphj1(s10_t1);
+        let s10_t6 = sphj1(s10_t0);
+        let cq_knuckle_m3_vx = 0.88729835 * s2_t00 * s10_t4 * q1_d
+            + 49.206146 * s2_t00 * s10_t3 * dx_d
+            - 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * dx_d
+            - 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dy_d
+            + 49.206146 * dx * s10_t3 * dl_d;
+        let cq_knuckle_m3_vz = 0.88729835 * s10_t4 * dl_d
+            - 49.206146 * dx * s2_t00 * s10_t3 * q1_d
+            - 10915.133 * dx * s2_t00 * s10_t6 * dx_d
+            - 10915.133 * dy * s2_t00 * s10_t6 * dy_d + cq_knuckle_vz;
+        let s11_t0 = s10_t5 * s10_t5;
+        let s11_t1 = sphj2(s10_t1);
+        let s11_t2 = sphj2(s10_t0);
+        let cq_knuckle_m3_dvx = 930782200.0 * s2_t00 * s2_t11 * s11_t0 * s7_t3
+            + 930782200.0 * s2_t00 * s2_t11 * s10_t2 * s11_t1 * s7_t3
+            - 907966.8 * dx * s2_t00 * s10_t2 * s10_t5 * s7_t3
+            - 302655.6 * dx * s2_t00 * s10_t2 * s10_t5 * s7_t4
+            + 930782200.0 * dx * s2_t00 * s2_t02 * s11_t0 * s7_t4
+            + 930782200.0 * dx * s2_t00 * s2_t02 * s10_t2 * s11_t1 * s7_t4
+            - 605311.2 * dy * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
+            + 1861564400.0 * dy * s2_t00 * s2_t01 * s11_t0 * dx_d * dy_d
+            + 1861564400.0 * dy * s2_t00 * s2_t01 * s10_t2 * dx_d * dy_d * s11_t1
+            + 98.41229 * s10_t3 * dx_d * dl_d
+            - 605311.2 * s2_t01 * s10_t2 * s10_t5 * dx_d * dl_d
+            - 605311.2 * dx * dy * s10_t2 * s10_t5 * dy_d * dl_d
+            - 10915.133 * dx * s2_t00 * s10_t6 * q1_d * dx_d
+            - 10915.133 * dy * s2_t00 * s10_t6 * q1_d * dy_d
+            + 0.88729835 * s10_t4 * q1_d * dl_d + cq_knuckle_dvx;
+        let cq_knuckle_m3_dvy = 930782200.0 * dy * s2_t00 * s2_t01 * s11_t0 * s7_t3
+            - 302655.6 * dy * s2_t00 * s10_t2 * s10_t5 * s7_t3
+            + 930782200.0 * dy * s2_t00 * s2_t01 * s10_t2 * s11_t1 * s7_t3
+            + 930782200.0 * s2_t00 * s2_t16 * s11_t0 * s7_t4
+            + 930782200.0 * s2_t00 * s2_t16 * s10_t2 * s11_t1 * s7_t4
+            - 907966.8 * dy * s2_t00 * s10_t2 * s10_t5 * s7_t4
+            - 605311.2 * dx * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
+            + 1861564400.0 * dx * s2_t00 * s2_t02 * s11_t0 * dx_d * dy_d
+            + 1861564400.0 * dx * s2_t00 * s2_t02 * s10_t2 * dx_d * dy_d * s11_t1
+            - 605311.2 * dx * dy * s10_t2 * s10_t5 * dx_d * dl_d
+            + 98.41229 * s10_t3 * dy_d * dl_d
+            - 605311.2 * s2_t02 * s10_t2 * s10_t5 * dy_d * dl_d;
+        let cq_knuckle_m3_dvz = 134272910.0 * s2_t00 * s2_t01 * s11_t2 * s7_t3
+            - 10915.133 * s2_t00 * s10_t6 * s7_t3 - 10915.133 * s2_t00 * s10_t6 * s7_t4
+            + 134272910.0 * s2_t00 * s2_t02 * s11_t2 * s7_t4
+            + 268545820.0 * dx * dy * s2_t00 * dx_d * dy_d * s11_t2
+            - 21830.266 * dx * s10_t6 * dx_d * dl_d
+            - 21830.266 * dy * s10_t6 * dy_d * dl_d
+            - 49.206146 * dx * s10_t3 * q1_d * dl_d
+            + 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * q1_d * dy_d
+            + 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * q1_d * dx_d
+            - 49.206146 * s2_t00 * s10_t3 * q1_d * dx_d;
+        let cq_knuckle_m3_fx = 0.0055555557 * cq_knuckle_m3_dvx
+            + 0.0055555557 * q1_d * cq_knuckle_m3_vz;
+        let cq_knuckle_m3_fy = 0.0055555557 * cq_knuckle_m3_dvy;
+        let cq_knuckle_m3_fz = 0.0055555557 * cq_knuckle_m3_dvz
+            - 0.0055555557 * q1_d * cq_knuckle_m3_vx;
+        let cq_knuckle_m2_fx = 0.008888889 * cq_knuckle_m2_dvx
+            + 0.008888889 * q1_d * cq_knuckle_m2_vz;
+        let cq_knuckle_m2_fy = 0.008888889 * cq_knuckle_m2_dvy;
+        let cq_knuckle_m2_fz = 0.008888889 * cq_knuckle_m2_dvz
+            - 0.008888889 * q1_d * cq_knuckle_m2_vx;
+        let cq_knuckle_m1_fx = 0.0055555557 * cq_knuckle_m1_dvx
+            + 0.0055555557 * q1_d * cq_knuckle_m1_vz;
+        let cq_knuckle_m1_fy = 0.0055555557 * cq_knuckle_m1_dvy;
+        let cq_knuckle_m1_fz = 0.0055555557 * cq_knuckle_m1_dvz
+            - 0.0055555557 * q1_d * cq_knuckle_m1_vx;
         let cq_tip_nx = 0.00000001 * cq_soft_dwx;
         let cq_tip_ny = 0.00000001 * cq_soft_dwy;
         let cq_tip_nz = 0.00000001 * cq_soft_dwz;
@@ -10872,355 +10254,37 @@ pub mod f32 {
             - 0.005 * cq_soft_wy * cq_tip_vx;
         let cq_soft_nx = cq_tip_nx - 0.015 * cq_tip_fy;
         let cq_soft_ny = cq_tip_ny + 0.015 * cq_tip_fx;
-        let cq_knuckle_ny = cq_soft_ny - 7812.5 * dx * dy * s2_t07 * cq_soft_nx
+        let cq_knuckle_ny = 0.88729835 * s2_t00 * s10_t4 * cq_knuckle_m3_fx
+            - 49.206146 * dx * s2_t00 * s10_t3 * cq_knuckle_m3_fz
+            + 0.5 * s2_t00 * s8_t4 * cq_knuckle_m2_fx
+            - 15.625 * dx * s2_t00 * s8_t3 * cq_knuckle_m2_fz
+            + 0.11270166 * s2_t00 * s6_t4 * cq_knuckle_m1_fx
+            - 0.79385406 * dx * s2_t00 * s6_t3 * cq_knuckle_m1_fz + cq_soft_ny
+            - 7812.5 * dx * dy * s2_t07 * cq_soft_nx
             - 7812.5 * s2_t02 * s2_t07 * cq_soft_ny + 125.0 * dy * s2_t08 * cq_tip_nz
             + s2_t00 * s2_t08 * cq_tip_fx + 125.0 * dx * s2_t00 * s2_t14 * cq_tip_fz
             + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * cq_tip_fz
             + 488281.25 * s2_t00 * s2_t11 * s2_t12 * cq_tip_fz
             - 62.5 * dx * s2_t00 * s2_t07 * cq_tip_fz;
-        let cq_knuckle_fz = cq_tip_fz - 125.0 * dx * s2_t08 * cq_tip_fx
+        let cq_knuckle_fz = cq_knuckle_m3_fz + cq_knuckle_m2_fz + cq_knuckle_m1_fz
+            + cq_tip_fz - 125.0 * dx * s2_t08 * cq_tip_fx
             - 125.0 * dy * s2_t08 * cq_tip_fy - 7812.5 * s2_t01 * s2_t07 * cq_tip_fz
             - 7812.5 * s2_t02 * s2_t07 * cq_tip_fz;
-        let (s9_t01, s9_t00) = libm::sincosf(q1);
-        let s9_t02 = 0.03 * s9_t00;
-        let s9_t03 = -0.03 * s9_t01;
-        let s9_t04 = -0.03 * s9_t00;
-        let s9_t05 = 14.087708 * s2_t03;
-        let s9_t06 = 7.043854 * s2_t03;
-        let s9_t07 = sphj0(s9_t06);
-        let s9_t08 = s9_t07 * s9_t07;
-        let s9_t09 = sphj0(s9_t05);
-        let s9_t10 = 62.5 * s2_t03;
-        let s9_t11 = 31.25 * s2_t03;
-        let s9_t12 = sphj0(s9_t11);
-        let s9_t13 = s9_t12 * s9_t12;
-        let s9_t14 = sphj0(s9_t10);
-        let s9_t15 = 110.91229 * s2_t03;
-        let s9_t16 = 55.456146 * s2_t03;
-        let s9_t17 = sphj0(s9_t16);
-        let s9_t18 = s9_t17 * s9_t17;
-        let s9_t19 = sphj0(s9_t15);
-        let s9_t20 = sphj1(s9_t06);
-        let s9_t21 = sphj1(s9_t05);
-        let s9_t22 = s9_t20 * s9_t20;
-        let s9_t23 = sphj1(s9_t11);
-        let s9_t24 = sphj1(s9_t10);
-        let s9_t25 = s9_t23 * s9_t23;
-        let s9_t26 = sphj1(s9_t16);
-        let s9_t27 = sphj1(s9_t15);
-        let s9_t28 = s9_t26 * s9_t26;
-        let s9_t29 = s9_t03 - 0.79385406 * dx * s9_t01 * s2_t00 * s9_t08
-            + 0.11270166 * s9_t00 * s2_t00 * s9_t09;
-        let s9_t30 = 0.79385406 * s9_t00 * s2_t00 * s9_t08
-            - 78.775536 * s9_t00 * s2_t00 * s2_t01 * s9_t07 * s9_t20
-            - 22.36717 * dx * s9_t01 * s2_t00 * s9_t21;
-        let s9_t31 = -78.775536 * dx * dy * s9_t00 * s2_t00 * s9_t07 * s9_t20
-            - 22.36717 * dy * s9_t01 * s2_t00 * s9_t21;
-        let s9_t32 = 0.79385406 * dx * s9_t00 * s9_t08 + 0.11270166 * s9_t01 * s9_t09;
-        let s9_t33 = 78.775536 * s9_t01 * s2_t00 * s2_t01 * s9_t07 * s9_t20
-            - 0.79385406 * s9_t01 * s2_t00 * s9_t08
-            - 22.36717 * dx * s9_t00 * s2_t00 * s9_t21;
-        let s9_t34 = 78.775536 * dx * dy * s9_t01 * s2_t00 * s9_t07 * s9_t20
-            - 22.36717 * dy * s9_t00 * s2_t00 * s9_t21;
-        let s9_t35 = 0.11270166 * s9_t00 * s9_t09 - 0.79385406 * dx * s9_t01 * s9_t08;
-        let s9_t36 = sphj2(s9_t06);
-        let s9_t37 = sphj2(s9_t05);
-        let s9_t38 = -22.36717 * s9_t01 * s2_t00 * s9_t21;
-        let s9_t39 = 3908.5178 * dy * s9_t00 * s2_t00 * s2_t01 * s9_t22
-            - 78.775536 * dy * s9_t00 * s2_t00 * s9_t07 * s9_t20
-            + 3908.5178 * dy * s9_t00 * s2_t00 * s2_t01 * s9_t07 * s9_t36
-            + 4439.0674 * dx * dy * s9_t01 * s2_t00 * s9_t37;
-        let s9_t40 = 0.79385406 * s9_t00 * s9_t08
-            - 78.775536 * s9_t00 * s2_t01 * s9_t07 * s9_t20
-            - 22.36717 * dx * s9_t01 * s9_t21;
-        let s9_t41 = -78.775536 * dx * dy * s9_t00 * s9_t07 * s9_t20
-            - 22.36717 * dy * s9_t01 * s9_t21;
-        let s9_t42 = q1_d
-            * (q1_d
-                * (s9_t04 - 0.79385406 * dx * s9_t00 * s2_t00 * s9_t08
-                    - 0.11270166 * s9_t01 * s2_t00 * s9_t09) + dx_d * s9_t33
-                + dy_d * s9_t34 + dl_d * s9_t35)
-            + dx_d
-                * (q1_d * s9_t33
-                    + dx_d
-                        * (3908.5178 * s9_t00 * s2_t00 * s2_t11 * s9_t22
-                            + 3908.5178 * s9_t00 * s2_t00 * s2_t11 * s9_t07 * s9_t36
-                            + s9_t38 + 4439.0674 * s9_t01 * s2_t00 * s2_t01 * s9_t37
-                            - 236.32661 * dx * s9_t00 * s2_t00 * s9_t07 * s9_t20)
-                    + dy_d * s9_t39 + dl_d * s9_t40)
-            + dy_d
-                * (q1_d * s9_t34 + dx_d * s9_t39
-                    + dy_d
-                        * (s9_t38 - 78.775536 * dx * s9_t00 * s2_t00 * s9_t07 * s9_t20
-                            + 3908.5178 * dx * s9_t00 * s2_t00 * s2_t02 * s9_t22
-                            + 3908.5178 * dx * s9_t00 * s2_t00 * s2_t02 * s9_t07 * s9_t36
-                            + 4439.0674 * s9_t01 * s2_t00 * s2_t02 * s9_t37)
-                    + dl_d * s9_t41)
-            + dl_d * (q1_d * s9_t35 + dx_d * s9_t40 + dy_d * s9_t41);
-        let s9_t43 = 22.36717 * s9_t00 * s2_t00 * s9_t21;
-        let s9_t44 = 3908.5178 * dy * s9_t01 * s2_t00 * s2_t01 * s9_t22
-            - 78.775536 * dy * s9_t01 * s2_t00 * s9_t07 * s9_t20
-            + 3908.5178 * dy * s9_t01 * s2_t00 * s2_t01 * s9_t07 * s9_t36
-            - 4439.0674 * dx * dy * s9_t00 * s2_t00 * s9_t37;
-        let s9_t45 = 0.79385406 * s9_t01 * s9_t08
-            - 78.775536 * s9_t01 * s2_t01 * s9_t07 * s9_t20
-            + 22.36717 * dx * s9_t00 * s9_t21;
-        let s9_t46 = 22.36717 * dy * s9_t00 * s9_t21
-            - 78.775536 * dx * dy * s9_t01 * s9_t07 * s9_t20;
-        let s9_t47 = q1_d
-            * (q1_d * s9_t29 + dx_d * s9_t30 + dy_d * s9_t31 + dl_d * s9_t32)
-            + dx_d
-                * (q1_d * s9_t30
-                    + dx_d
-                        * (3908.5178 * s9_t01 * s2_t00 * s2_t11 * s9_t22
-                            + 3908.5178 * s9_t01 * s2_t00 * s2_t11 * s9_t07 * s9_t36
-                            + s9_t43 - 4439.0674 * s9_t00 * s2_t00 * s2_t01 * s9_t37
-                            - 236.32661 * dx * s9_t01 * s2_t00 * s9_t07 * s9_t20)
-                    + dy_d * s9_t44 + dl_d * s9_t45)
-            + dy_d
-                * (q1_d * s9_t31 + dx_d * s9_t44
-                    + dy_d
-                        * (s9_t43 - 78.775536 * dx * s9_t01 * s2_t00 * s9_t07 * s9_t20
-                            + 3908.5178 * dx * s9_t01 * s2_t00 * s2_t02 * s9_t22
-                            + 3908.5178 * dx * s9_t01 * s2_t00 * s2_t02 * s9_t07 * s9_t36
-                            - 4439.0674 * s9_t00 * s2_t00 * s2_t02 * s9_t37)
-                    + dl_d * s9_t46)
-            + dl_d * (q1_d * s9_t32 + dx_d * s9_t45 + dy_d * s9_t46);
-        let s9_t48 = dx_d
-            * (3908.5178 * dy * s2_t00 * s2_t01 * s9_t22 * dx_d
-                - 78.775536 * dy * s2_t00 * s9_t07 * s9_t20 * dx_d
-                + 3908.5178 * dy * s2_t00 * s2_t01 * s9_t07 * dx_d * s9_t36
-                + dy_d
-                    * (3908.5178 * dx * s2_t00 * s2_t02 * s9_t22
-                        - 78.775536 * dx * s2_t00 * s9_t07 * s9_t20
-                        + 3908.5178 * dx * s2_t00 * s2_t02 * s9_t07 * s9_t36)
-                - 78.775536 * dx * dy * s9_t07 * s9_t20 * dl_d)
-            + dy_d
-                * (3908.5178 * dx * s2_t00 * s2_t02 * s9_t22 * dx_d
-                    - 78.775536 * dx * s2_t00 * s9_t07 * s9_t20 * dx_d
-                    + 3908.5178 * dx * s2_t00 * s2_t02 * s9_t07 * dx_d * s9_t36
-                    + dy_d
-                        * (3908.5178 * s2_t00 * s2_t16 * s9_t22
-                            + 3908.5178 * s2_t00 * s2_t16 * s9_t07 * s9_t36
-                            - 236.32661 * dy * s2_t00 * s9_t07 * s9_t20)
-                    + 0.79385406 * s9_t08 * dl_d
-                    - 78.775536 * s2_t02 * s9_t07 * s9_t20 * dl_d)
-            + dl_d
-                * (dy_d * (0.79385406 * s9_t08 - 78.775536 * s2_t02 * s9_t07 * s9_t20)
-                    - 78.775536 * dx * dy * s9_t07 * s9_t20 * dx_d);
-        let s9_t49 = s9_t03 - 15.625 * dx * s9_t01 * s2_t00 * s9_t13
-            + 0.5 * s9_t00 * s2_t00 * s9_t14;
-        let s9_t50 = 15.625 * s9_t00 * s2_t00 * s9_t13
-            - 30517.578 * s9_t00 * s2_t00 * s2_t01 * s9_t12 * s9_t23
-            - 1953.125 * dx * s9_t01 * s2_t00 * s9_t24;
-        let s9_t51 = -30517.578 * dx * dy * s9_t00 * s2_t00 * s9_t12 * s9_t23
-            - 1953.125 * dy * s9_t01 * s2_t00 * s9_t24;
-        let s9_t52 = 15.625 * dx * s9_t00 * s9_t13 + 0.5 * s9_t01 * s9_t14;
-        let s9_t53 = 30517.578 * s9_t01 * s2_t00 * s2_t01 * s9_t12 * s9_t23
-            - 15.625 * s9_t01 * s2_t00 * s9_t13
-            - 1953.125 * dx * s9_t00 * s2_t00 * s9_t24;
-        let s9_t54 = 30517.578 * dx * dy * s9_t01 * s2_t00 * s9_t12 * s9_t23
-            - 1953.125 * dy * s9_t00 * s2_t00 * s9_t24;
-        let s9_t55 = 0.5 * s9_t00 * s9_t14 - 15.625 * dx * s9_t01 * s9_t13;
-        let s9_t56 = sphj2(s9_t11);
-        let s9_t57 = sphj2(s9_t10);
-        let s9_t58 = -1953.125 * s9_t01 * s2_t00 * s9_t24;
-        let s9_t59 = 29802322.0 * dy * s9_t00 * s2_t00 * s2_t01 * s9_t25
-            - 30517.578 * dy * s9_t00 * s2_t00 * s9_t12 * s9_t23
-            + 29802322.0 * dy * s9_t00 * s2_t00 * s2_t01 * s9_t12 * s9_t56
-            + 7629394.5 * dx * dy * s9_t01 * s2_t00 * s9_t57;
-        let s9_t60 = 15.625 * s9_t00 * s9_t13
-            - 30517.578 * s9_t00 * s2_t01 * s9_t12 * s9_t23
-            - 1953.125 * dx * s9_t01 * s9_t24;
-        let s9_t61 = -30517.578 * dx * dy * s9_t00 * s9_t12 * s9_t23
-            - 1953.125 * dy * s9_t01 * s9_t24;
-        let s9_t62 = q1_d
-            * (q1_d
-                * (s9_t04 - 15.625 * dx * s9_t00 * s2_t00 * s9_t13
-                    - 0.5 * s9_t01 * s2_t00 * s9_t14) + dx_d * s9_t53 + dy_d * s9_t54
-                + dl_d * s9_t55)
-            + dx_d
-                * (q1_d * s9_t53
-                    + dx_d
-                        * (29802322.0 * s9_t00 * s2_t00 * s2_t11 * s9_t25
-                            + 29802322.0 * s9_t00 * s2_t00 * s2_t11 * s9_t12 * s9_t56
-                            + s9_t58 + 7629394.5 * s9_t01 * s2_t00 * s2_t01 * s9_t57
-                            - 91552.734 * dx * s9_t00 * s2_t00 * s9_t12 * s9_t23)
-                    + dy_d * s9_t59 + dl_d * s9_t60)
-            + dy_d
-                * (q1_d * s9_t54 + dx_d * s9_t59
-                    + dy_d
-                        * (s9_t58 - 30517.578 * dx * s9_t00 * s2_t00 * s9_t12 * s9_t23
-                            + 29802322.0 * dx * s9_t00 * s2_t00 * s2_t02 * s9_t25
-                            + 29802322.0 * dx * s9_t00 * s2_t00 * s2_t02 * s9_t12
-                                * s9_t56 + 7629394.5 * s9_t01 * s2_t00 * s2_t02 * s9_t57)
-                    + dl_d * s9_t61)
-            + dl_d * (q1_d * s9_t55 + dx_d * s9_t60 + dy_d * s9_t61);
-        let s9_t63 = 1953.125 * s9_t00 * s2_t00 * s9_t24;
-        let s9_t64 = 29802322.0 * dy * s9_t01 * s2_t00 * s2_t01 * s9_t25
-            - 30517.578 * dy * s9_t01 * s2_t00 * s9_t12 * s9_t23
-            + 29802322.0 * dy * s9_t01 * s2_t00 * s2_t01 * s9_t12 * s9_t56
-            - 7629394.5 * dx * dy * s9_t00 * s2_t00 * s9_t57;
-        let s9_t65 = 15.625 * s9_t01 * s9_t13
-            - 30517.578 * s9_t01 * s2_t01 * s9_t12 * s9_t23
-            + 1953.125 * dx * s9_t00 * s9_t24;
-        let s9_t66 = 1953.125 * dy * s9_t00 * s9_t24
-            - 30517.578 * dx * dy * s9_t01 * s9_t12 * s9_t23;
-        let s9_t67 = q1_d
-            * (q1_d * s9_t49 + dx_d * s9_t50 + dy_d * s9_t51 + dl_d * s9_t52)
-            + dx_d
-                * (q1_d * s9_t50
-                    + dx_d
-                        * (29802322.0 * s9_t01 * s2_t00 * s2_t11 * s9_t25
-                            + 29802322.0 * s9_t01 * s2_t00 * s2_t11 * s9_t12 * s9_t56
-                            + s9_t63 - 7629394.5 * s9_t00 * s2_t00 * s2_t01 * s9_t57
-                            - 91552.734 * dx * s9_t01 * s2_t00 * s9_t12 * s9_t23)
-                    + dy_d * s9_t64 + dl_d * s9_t65)
-            + dy_d
-                * (q1_d * s9_t51 + dx_d * s9_t64
-                    + dy_d
-                        * (s9_t63 - 30517.578 * dx * s9_t01 * s2_t00 * s9_t12 * s9_t23
-                            + 29802322.0 * dx * s9_t01 * s2_t00 * s2_t02 * s9_t25
-                            + 29802322.0 * dx * s9_t01 * s2_t00 * s2_t02 * s9_t12
-                                * s9_t56 - 7629394.5 * s9_t00 * s2_t00 * s2_t02 * s9_t57)
-                    + dl_d * s9_t66)
-            + dl_d * (q1_d * s9_t52 + dx_d * s9_t65 + dy_d * s9_t66);
-        let s9_t68 = dx_d
-            * (29802322.0 * dy * s2_t00 * s2_t01 * s9_t25 * dx_d
-                - 30517.578 * dy * s2_t00 * s9_t12 * s9_t23 * dx_d
-                + 29802322.0 * dy * s2_t00 * s2_t01 * s9_t12 * dx_d * s9_t56
-                + dy_d
-                    * (29802322.0 * dx * s2_t00 * s2_t02 * s9_t25
-                        - 30517.578 * dx * s2_t00 * s9_t12 * s9_t23
-                        + 29802322.0 * dx * s2_t00 * s2_t02 * s9_t12 * s9_t56)
-                - 30517.578 * dx * dy * s9_t12 * s9_t23 * dl_d)
-            + dy_d
-                * (29802322.0 * dx * s2_t00 * s2_t02 * s9_t25 * dx_d
-                    - 30517.578 * dx * s2_t00 * s9_t12 * s9_t23 * dx_d
-                    + 29802322.0 * dx * s2_t00 * s2_t02 * s9_t12 * dx_d * s9_t56
-                    + dy_d
-                        * (29802322.0 * s2_t00 * s2_t16 * s9_t25
-                            + 29802322.0 * s2_t00 * s2_t16 * s9_t12 * s9_t56
-                            - 91552.734 * dy * s2_t00 * s9_t12 * s9_t23)
-                    + 15.625 * s9_t13 * dl_d
-                    - 30517.578 * s2_t02 * s9_t12 * s9_t23 * dl_d)
-            + dl_d
-                * (dy_d * (15.625 * s9_t13 - 30517.578 * s2_t02 * s9_t12 * s9_t23)
-                    - 30517.578 * dx * dy * s9_t12 * s9_t23 * dx_d);
-        let s9_t69 = s9_t03 - 49.206146 * dx * s9_t01 * s2_t00 * s9_t18
-            + 0.88729835 * s9_t00 * s2_t00 * s9_t19;
-        let s9_t70 = 49.206146 * s9_t00 * s2_t00 * s9_t18
-            - 302655.6 * s9_t00 * s2_t00 * s2_t01 * s9_t17 * s9_t26
-            - 10915.133 * dx * s9_t01 * s2_t00 * s9_t27;
-        let s9_t71 = -302655.6 * dx * dy * s9_t00 * s2_t00 * s9_t17 * s9_t26
-            - 10915.133 * dy * s9_t01 * s2_t00 * s9_t27;
-        let s9_t72 = 49.206146 * dx * s9_t00 * s9_t18 + 0.88729835 * s9_t01 * s9_t19;
-        let s9_t73 = 302655.6 * s9_t01 * s2_t00 * s2_t01 * s9_t17 * s9_t26
-            - 49.206146 * s9_t01 * s2_t00 * s9_t18
-            - 10915.133 * dx * s9_t00 * s2_t00 * s9_t27;
-        let s9_t74 = 302655.6 * dx * dy * s9_t01 * s2_t00 * s9_t17 * s9_t26
-            - 10915.133 * dy * s9_t00 * s2_t00 * s9_t27;
-        let s9_t75 = 0.88729835 * s9_t00 * s9_t19 - 49.206146 * dx * s9_t01 * s9_t18;
-        let s9_t76 = sphj2(s9_t16);
-        let s9_t77 = sphj2(s9_t15);
-        let s9_t78 = -10915.133 * s9_t01 * s2_t00 * s9_t27;
-        let s9_t79 = 930782200.0 * dy * s9_t00 * s2_t00 * s2_t01 * s9_t28
-            - 302655.6 * dy * s9_t00 * s2_t00 * s9_t17 * s9_t26
-            + 930782200.0 * dy * s9_t00 * s2_t00 * s2_t01 * s9_t17 * s9_t76
-            + 134272910.0 * dx * dy * s9_t01 * s2_t00 * s9_t77;
-        let s9_t80 = 49.206146 * s9_t00 * s9_t18
-            - 302655.6 * s9_t00 * s2_t01 * s9_t17 * s9_t26
-            - 10915.133 * dx * s9_t01 * s9_t27;
-        let s9_t81 = -302655.6 * dx * dy * s9_t00 * s9_t17 * s9_t26
-            - 10915.133 * dy * s9_t01 * s9_t27;
-        let s9_t82 = q1_d
-            * (q1_d
-                * (s9_t04 - 49.206146 * dx * s9_t00 * s2_t00 * s9_t18
-                    - 0.88729835 * s9_t01 * s2_t00 * s9_t19) + dx_d * s9_t73
-                + dy_d * s9_t74 + dl_d * s9_t75)
-            + dx_d
-                * (q1_d * s9_t73
-                    + dx_d
-                        * (930782200.0 * s9_t00 * s2_t00 * s2_t11 * s9_t28
-                            + 930782200.0 * s9_t00 * s2_t00 * s2_t11 * s9_t17 * s9_t76
-                            + s9_t78 + 134272910.0 * s9_t01 * s2_t00 * s2_t01 * s9_t77
-                            - 907966.8 * dx * s9_t00 * s2_t00 * s9_t17 * s9_t26)
-                    + dy_d * s9_t79 + dl_d * s9_t80)
-            + dy_d
-                * (q1_d * s9_t74 + dx_d * s9_t79
-                    + dy_d
-                        * (s9_t78 - 302655.6 * dx * s9_t00 * s2_t00 * s9_t17 * s9_t26
-                            + 930782200.0 * dx * s9_t00 * s2_t00 * s2_t02 * s9_t28
-                            + 930782200.0 * dx * s9_t00 * s2_t00 * s2_t02 * s9_t17
-                                * s9_t76 + 134272910.0 * s9_t01 * s2_t00 * s2_t02 * s9_t77)
-                    + dl_d * s9_t81)
-            + dl_d * (q1_d * s9_t75 + dx_d * s9_t80 + dy_d * s9_t81);
-        let s9_t83 = 10915.133 * s9_t00 * s2_t00 * s9_t27;
-        let s9_t84 = 930782200.0 * dy * s9_t01 * s2_t00 * s2_t01 * s9_t28
-            - 302655.6 * dy * s9_t01 * s2_t00 * s9_t17 * s9_t26
-            + 930782200.0 * dy * s9_t01 * s2_t00 * s2_t01 * s9_t17 * s9_t76
-            - 134272910.0 * dx * dy * s9_t00 * s2_t00 * s9_t77;
-        let s9_t85 = 49.206146 * s9_t01 * s9_t18
-            - 302655.6 * s9_t01 * s2_t01 * s9_t17 * s9_t26
-            + 10915.133 * dx * s9_t00 * s9_t27;
-        let s9_t86 = 10915.133 * dy * s9_t00 * s9_t27
-            - 302655.6 * dx * dy * s9_t01 * s9_t17 * s9_t26;
-        let s9_t87 = q1_d
-            * (q1_d * s9_t69 + dx_d * s9_t70 + dy_d * s9_t71 + dl_d * s9_t72)
-            + dx_d
-                * (q1_d * s9_t70
-                    + dx_d
-                        * (930782200.0 * s9_t01 * s2_t00 * s2_t11 * s9_t28
-                            + 930782200.0 * s9_t01 * s2_t00 * s2_t11 * s9_t17 * s9_t76
-                            + s9_t83 - 134272910.0 * s9_t00 * s2_t00 * s2_t01 * s9_t77
-                            - 907966.8 * dx * s9_t01 * s2_t00 * s9_t17 * s9_t26)
-                    + dy_d * s9_t84 + dl_d * s9_t85)
-            + dy_d
-                * (q1_d * s9_t71 + dx_d * s9_t84
-                    + dy_d
-                        * (s9_t83 - 302655.6 * dx * s9_t01 * s2_t00 * s9_t17 * s9_t26
-                            + 930782200.0 * dx * s9_t01 * s2_t00 * s2_t02 * s9_t28
-                            + 930782200.0 * dx * s9_t01 * s2_t00 * s2_t02 * s9_t17
-                                * s9_t76 - 134272910.0 * s9_t00 * s2_t00 * s2_t02 * s9_t77)
-                    + dl_d * s9_t86)
-            + dl_d * (q1_d * s9_t72 + dx_d * s9_t85 + dy_d * s9_t86);
-        let s9_t88 = dx_d
-            * (930782200.0 * dy * s2_t00 * s2_t01 * s9_t28 * dx_d
-                - 302655.6 * dy * s2_t00 * s9_t17 * s9_t26 * dx_d
-                + 930782200.0 * dy * s2_t00 * s2_t01 * s9_t17 * dx_d * s9_t76
-                + dy_d
-                    * (930782200.0 * dx * s2_t00 * s2_t02 * s9_t28
-                        - 302655.6 * dx * s2_t00 * s9_t17 * s9_t26
-                        + 930782200.0 * dx * s2_t00 * s2_t02 * s9_t17 * s9_t76)
-                - 302655.6 * dx * dy * s9_t17 * s9_t26 * dl_d)
-            + dy_d
-                * (930782200.0 * dx * s2_t00 * s2_t02 * s9_t28 * dx_d
-                    - 302655.6 * dx * s2_t00 * s9_t17 * s9_t26 * dx_d
-                    + 930782200.0 * dx * s2_t00 * s2_t02 * s9_t17 * dx_d * s9_t76
-                    + dy_d
-                        * (930782200.0 * s2_t00 * s2_t16 * s9_t28
-                            + 930782200.0 * s2_t00 * s2_t16 * s9_t17 * s9_t76
-                            - 907966.8 * dy * s2_t00 * s9_t17 * s9_t26)
-                    + 49.206146 * s9_t18 * dl_d
-                    - 302655.6 * s2_t02 * s9_t17 * s9_t26 * dl_d)
-            + dl_d
-                * (dy_d * (49.206146 * s9_t18 - 302655.6 * s2_t02 * s9_t17 * s9_t26)
-                    - 302655.6 * dx * dy * s9_t17 * s9_t26 * dx_d);
         [
-            cq_knuckle_ny - 0.03 * cq_knuckle_fz
-                + 0.0055555557
-                    * (s9_t02 + 0.79385406 * dx * s9_t00 * s2_t00 * s9_t08
-                        + 0.11270166 * s9_t01 * s2_t00 * s9_t09) * s9_t47
-                + 0.0055555557 * s9_t29 * s9_t42
-                + 0.008888889
-                    * (s9_t02 + 15.625 * dx * s9_t00 * s2_t00 * s9_t13
-                        + 0.5 * s9_t01 * s2_t00 * s9_t14) * s9_t67
-                + 0.008888889 * s9_t49 * s9_t62
-                + 0.0055555557
-                    * (s9_t02 + 49.206146 * dx * s9_t00 * s2_t00 * s9_t18
-                        + 0.88729835 * s9_t01 * s2_t00 * s9_t19) * s9_t87
-                + 0.0055555557 * s9_t69 * s9_t82,
-            1953125.0 * dx * dy * s2_t10 * cq_soft_nx
+            cq_knuckle_ny - 0.03 * cq_knuckle_fz,
+            49.206146 * s2_t00 * s10_t3 * cq_knuckle_m3_fx
+                - 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * cq_knuckle_m3_fx
+                - 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * cq_knuckle_m3_fy
+                - 10915.133 * dx * s2_t00 * s10_t6 * cq_knuckle_m3_fz
+                + 15.625 * s2_t00 * s8_t3 * cq_knuckle_m2_fx
+                - 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * cq_knuckle_m2_fx
+                - 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * cq_knuckle_m2_fy
+                - 1953.125 * dx * s2_t00 * s8_t6 * cq_knuckle_m2_fz
+                + 0.79385406 * s2_t00 * s6_t3 * cq_knuckle_m1_fx
+                - 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * cq_knuckle_m1_fx
+                - 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * cq_knuckle_m1_fy
+                - 22.36717 * dx * s2_t00 * s6_t6 * cq_knuckle_m1_fz
+                + 1953125.0 * dx * dy * s2_t10 * cq_soft_nx
                 - 976562.5 * dx * dy * s2_t07 * s2_t08 * cq_soft_nx
                 + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * cq_soft_nx
                 + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * cq_soft_nx
@@ -11254,28 +10318,22 @@ pub mod f32 {
                 - 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09
                     * cq_tip_fz
                 + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * cq_tip_fz
-                + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * cq_tip_fz
-                - 0.4376419 * dx * dy * s2_t00 * s9_t07 * s9_t20 * s9_t48
-                + 0.0055555557
-                    * (0.79385406 * s9_t01 * s2_t00 * s9_t08
-                        - 78.775536 * s9_t01 * s2_t00 * s2_t01 * s9_t07 * s9_t20
-                        + 22.36717 * dx * s9_t00 * s2_t00 * s9_t21) * s9_t47
-                + 0.0055555557 * s9_t30 * s9_t42
-                - 271.26736 * dx * dy * s2_t00 * s9_t12 * s9_t23 * s9_t68
-                + 0.008888889
-                    * (15.625 * s9_t01 * s2_t00 * s9_t13
-                        - 30517.578 * s9_t01 * s2_t00 * s2_t01 * s9_t12 * s9_t23
-                        + 1953.125 * dx * s9_t00 * s2_t00 * s9_t24) * s9_t67
-                + 0.008888889 * s9_t50 * s9_t62
-                - 1681.42 * dx * dy * s2_t00 * s9_t17 * s9_t26 * s9_t88
-                + 0.0055555557
-                    * (49.206146 * s9_t01 * s2_t00 * s9_t18
-                        - 302655.6 * s9_t01 * s2_t00 * s2_t01 * s9_t17 * s9_t26
-                        + 10915.133 * dx * s9_t00 * s2_t00 * s9_t27) * s9_t87
-                + 0.0055555557 * s9_t70 * s9_t82,
-            7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * cq_soft_nx
+                + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * cq_tip_fz,
+            49.206146 * s2_t00 * s10_t3 * cq_knuckle_m3_fy
+                - 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * cq_knuckle_m3_fx
+                - 302655.6 * s2_t00 * s2_t02 * s10_t2 * s10_t5 * cq_knuckle_m3_fy
+                - 10915.133 * dy * s2_t00 * s10_t6 * cq_knuckle_m3_fz
+                - 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * cq_knuckle_m2_fx
+                + 15.625 * s2_t00 * s8_t3 * cq_knuckle_m2_fy
+                - 30517.578 * s2_t00 * s2_t02 * s8_t2 * s8_t5 * cq_knuckle_m2_fy
+                - 1953.125 * dy * s2_t00 * s8_t6 * cq_knuckle_m2_fz
+                - 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * cq_knuckle_m1_fx
+                + 0.79385406 * s2_t00 * s6_t3 * cq_knuckle_m1_fy
+                - 78.775536 * s2_t00 * s2_t02 * s6_t2 * s6_t5 * cq_knuckle_m1_fy
+                - 22.36717 * dy * s2_t00 * s6_t6 * cq_knuckle_m1_fz
                 - 125.0 * s2_t08 * cq_soft_nx
                 - 976562.5 * s2_t02 * s2_t07 * s2_t08 * cq_soft_nx
+                + 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * cq_soft_nx
                 - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * cq_soft_nx
                 + 1953125.0 * s2_t02 * s2_t10 * cq_soft_nx
                 + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * cq_soft_nx
@@ -11308,51 +10366,27 @@ pub mod f32 {
                     * cq_tip_fz + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * cq_tip_fz
                 - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * cq_tip_fz
                 + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * cq_tip_fz
-                + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * cq_tip_fz
-                + 0.0055555557
-                    * (0.79385406 * s2_t00 * s9_t08
-                        - 78.775536 * s2_t00 * s2_t02 * s9_t07 * s9_t20) * s9_t48
-                + 0.0055555557
-                    * (22.36717 * dy * s9_t00 * s2_t00 * s9_t21
-                        - 78.775536 * dx * dy * s9_t01 * s2_t00 * s9_t07 * s9_t20)
-                    * s9_t47 + 0.0055555557 * s9_t31 * s9_t42
-                + 0.008888889
-                    * (15.625 * s2_t00 * s9_t13
-                        - 30517.578 * s2_t00 * s2_t02 * s9_t12 * s9_t23) * s9_t68
-                + 0.008888889
-                    * (1953.125 * dy * s9_t00 * s2_t00 * s9_t24
-                        - 30517.578 * dx * dy * s9_t01 * s2_t00 * s9_t12 * s9_t23)
-                    * s9_t67 + 0.008888889 * s9_t51 * s9_t62
-                + 0.0055555557
-                    * (49.206146 * s2_t00 * s9_t18
-                        - 302655.6 * s2_t00 * s2_t02 * s9_t17 * s9_t26) * s9_t88
-                + 0.0055555557
-                    * (10915.133 * dy * s9_t00 * s2_t00 * s9_t27
-                        - 302655.6 * dx * dy * s9_t01 * s2_t00 * s9_t17 * s9_t26)
-                    * s9_t87 + 0.0055555557 * s9_t71 * s9_t82,
-            62.5 * dx * s2_t07 * cq_tip_fx - 488281.25 * s2_t11 * s2_t12 * cq_tip_fx
+                + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * cq_tip_fz,
+            49.206146 * dx * s10_t3 * cq_knuckle_m3_fx
+                + 49.206146 * dy * s10_t3 * cq_knuckle_m3_fy
+                + 0.88729835 * s10_t4 * cq_knuckle_m3_fz
+                + 15.625 * dx * s8_t3 * cq_knuckle_m2_fx
+                + 15.625 * dy * s8_t3 * cq_knuckle_m2_fy + 0.5 * s8_t4 * cq_knuckle_m2_fz
+                + 0.79385406 * dx * s6_t3 * cq_knuckle_m1_fx
+                + 0.79385406 * dy * s6_t3 * cq_knuckle_m1_fy
+                + 0.11270166 * s6_t4 * cq_knuckle_m1_fz + 62.5 * dx * s2_t07 * cq_tip_fx
+                - 488281.25 * s2_t11 * s2_t12 * cq_tip_fx
                 - 488281.25 * dx * s2_t02 * s2_t12 * cq_tip_fx
                 - 125.0 * dx * s2_t14 * cq_tip_fx + 62.5 * dy * s2_t07 * cq_tip_fy
                 - 488281.25 * dy * s2_t01 * s2_t12 * cq_tip_fy
                 - 488281.25 * s2_t12 * s2_t16 * cq_tip_fy
-                - 125.0 * dy * s2_t14 * cq_tip_fy + s2_t08 * cq_tip_fz
-                + 0.0044103004 * dy * s9_t08 * s9_t48
-                + 0.0055555557
-                    * (0.79385406 * dx * s9_t01 * s9_t08 - 0.11270166 * s9_t00 * s9_t09)
-                    * s9_t47 + 0.0055555557 * s9_t32 * s9_t42
-                + 0.1388889 * dy * s9_t13 * s9_t68
-                + 0.008888889 * (15.625 * dx * s9_t01 * s9_t13 - 0.5 * s9_t00 * s9_t14)
-                    * s9_t67 + 0.008888889 * s9_t52 * s9_t62
-                + 0.27336746 * dy * s9_t18 * s9_t88
-                + 0.0055555557
-                    * (49.206146 * dx * s9_t01 * s9_t18 - 0.88729835 * s9_t00 * s9_t19)
-                    * s9_t87 + 0.0055555557 * s9_t72 * s9_t82,
+                - 125.0 * dy * s2_t14 * cq_tip_fy + s2_t08 * cq_tip_fz,
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed from the Lagrangian terms.
+    /// Computed from the Lagrangian terms (7908 ops for this part; symbolic recursive Newton-Euler passes would take 12820).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     /// Operation count (after CSE): 1878 adds, 6005 muls, 0 divs, 0 trig, 1 sqrt (7932 total).
     #[inline]
@@ -12831,7 +11865,7 @@ pub mod f32 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
-    /// Computed from the Lagrangian terms.
+    /// Computed from the Lagrangian terms (7791 ops for this part; symbolic recursive Newton-Euler passes would take 7904).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     /// Operation count (after CSE): 1838 adds, 5928 muls, 0 divs, 0 trig, 1 sqrt (7815 total).
     #[inline]
@@ -14367,9 +13401,9 @@ pub mod f32 {
     /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
-    /// Computed by a Newton-Euler pass over the rigid bodies plus `sum m J^T (Jdot qd)` over the lumped point masses (7814 ops for this part; the Lagrangian terms would take 7844).
+    /// Computed by symbolic recursive Newton-Euler passes (6429 ops for this part; the Lagrangian terms would take 7844).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
-    /// Operation count (after CSE): 1434 adds, 6350 muls, 3 divs, 2 trig, 1 sqrt (7838 total).
+    /// Operation count (after CSE): 1095 adds, 5306 muls, 3 divs, 0 trig, 1 sqrt (6453 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -14381,11 +13415,12 @@ pub mod f32 {
         qd: &[f32; 4usize],
         qdd: &[f32; 4usize],
     ) -> [f32; 4usize] {
-        let [q1, dx, dy, dl] = *q;
+        let [_, dx, dy, dl] = *q;
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         let [q1_dd, dx_dd, dy_dd, dl_dd] = *qdd;
-        let cq_knuckle_vz = -0.03 * q1_d;
-        let cq_knuckle_dvx = -0.03 * q1_d * q1_d - q1_d * cq_knuckle_vz;
+        let id_knuckle_vz = -0.03 * q1_d;
+        let id_knuckle_dvx = -0.03 * q1_d * q1_d - q1_d * id_knuckle_vz;
+        let id_knuckle_dvz = -0.03 * q1_dd;
         let s2_t00 = dl + 0.06;
         let s2_t01 = dx * dx;
         let s2_t02 = dy * dy;
@@ -14404,7 +13439,7 @@ pub mod f32 {
         let s2_t15 = dx * dx * dx * dx;
         let s2_t16 = dy * dy * dy;
         let s2_t17 = dy * dy * dy * dy;
-        let cq_soft_wx = 1953125.0 * dx * dy * s2_t10 * dx_d
+        let id_soft_wx = 1953125.0 * dx * dy * s2_t10 * dx_d
             - 7812.5 * dx * dy * s2_t07 * q1_d
             - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d
             + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d
@@ -14417,7 +13452,7 @@ pub mod f32 {
             + 1953125.0 * s2_t02 * s2_t10 * dy_d
             + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d
             - 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_d;
-        let cq_soft_wy = q1_d - 7812.5 * s2_t02 * s2_t07 * q1_d + 125.0 * s2_t08 * dx_d
+        let id_soft_wy = q1_d - 7812.5 * s2_t02 * s2_t07 * q1_d + 125.0 * s2_t08 * dx_d
             - 1953125.0 * s2_t01 * s2_t10 * dx_d
             + 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d
             + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d
@@ -14430,7 +13465,7 @@ pub mod f32 {
             - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d
             - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d
             + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d;
-        let cq_soft_wz = 125.0 * dy * s2_t08 * q1_d
+        let id_soft_wz = 125.0 * dy * s2_t08 * q1_d
             + 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d
             + 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d
             + 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d
@@ -14443,7 +13478,7 @@ pub mod f32 {
             - 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d
             - 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d
             - 7812.5 * dx * s2_t07 * dy_d;
-        let cq_soft_vx = s2_t00 * s2_t08 * q1_d - 125.0 * dx * s2_t08 * cq_knuckle_vz
+        let id_soft_vx = s2_t00 * s2_t08 * q1_d - 125.0 * dx * s2_t08 * id_knuckle_vz
             + 62.5 * s2_t00 * s2_t07 * dx_d
             - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d
             - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d
@@ -14457,8 +13492,8 @@ pub mod f32 {
             + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d
             + 62.5 * dx * s2_t07 * dl_d - 488281.25 * s2_t11 * s2_t12 * dl_d
             - 488281.25 * dx * s2_t02 * s2_t12 * dl_d - 125.0 * dx * s2_t14 * dl_d;
-        let cq_soft_vy = 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d
-            - 125.0 * dy * s2_t08 * cq_knuckle_vz
+        let id_soft_vy = 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d
+            - 125.0 * dy * s2_t08 * id_knuckle_vz
             - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d
             - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d
             + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d
@@ -14471,11 +13506,11 @@ pub mod f32 {
             + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d
             + 62.5 * dy * s2_t07 * dl_d - 488281.25 * dy * s2_t01 * s2_t12 * dl_d
             - 488281.25 * s2_t12 * s2_t16 * dl_d - 125.0 * dy * s2_t14 * dl_d;
-        let cq_soft_vz = cq_knuckle_vz - 62.5 * dx * s2_t00 * s2_t07 * q1_d
+        let id_soft_vz = id_knuckle_vz - 62.5 * dx * s2_t00 * s2_t07 * q1_d
             + 125.0 * dx * s2_t00 * s2_t14 * q1_d
-            - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_vz
+            - 7812.5 * s2_t01 * s2_t07 * id_knuckle_vz
             + 488281.25 * s2_t00 * s2_t11 * s2_t12 * q1_d
-            - 7812.5 * s2_t02 * s2_t07 * cq_knuckle_vz
+            - 7812.5 * s2_t02 * s2_t07 * id_knuckle_vz
             + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * q1_d
             - 15625.0 * dx * s2_t00 * s2_t10 * dx_d
             + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d
@@ -14536,33 +13571,48 @@ pub mod f32 {
             + 3814697200.0 * dy * s2_t09 * s2_t11 * s2_t13 * dl_d
             + 3814697200.0 * dx * s2_t09 * s2_t13 * s2_t16 * dl_d
             + 1953125.0 * dx * dy * s2_t08 * s2_t10 * dl_d;
-        let cq_soft_dwx = dx_d
-            * (1953125.0 * dy * s2_t10 * dx_d
-                - 30517578000.0 * dy * s2_t01 * dx_d * s3_t02
-                - 976562.5 * dy * s2_t07 * s2_t08 * dx_d
-                - 29802323000000.0 * dy * s2_t08 * s2_t15 * dx_d * s3_t04
-                - 29802323000000.0 * dy * s2_t06 * s2_t08 * s2_t15 * dx_d * s3_t03
-                + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d
-                - 29802323000000.0 * s2_t01 * s2_t08 * s2_t16 * dx_d * s3_t04
-                - 29802323000000.0 * s2_t01 * s2_t06 * s2_t08 * s2_t16 * dx_d * s3_t03
-                + 238418580000000.0 * dy * s2_t07 * s2_t15 * dx_d * s3_t02
-                - 15258789000.0 * s2_t07 * s2_t10 * s2_t16 * dx_d
-                + 238418580000000.0 * s2_t01 * s2_t07 * s2_t16 * dx_d * s3_t02
-                + 30517578000.0 * dy * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                - 30517578000.0 * dy * s2_t01 * s2_t07 * s2_t10 * dx_d
-                - 15258789000.0 * s2_t07 * s2_t10 * s2_t11 * dy_d
-                + 1953125.0 * dx * s2_t10 * dy_d
-                - 30517578000.0 * dx * s2_t02 * dy_d * s3_t02
-                - 976562.5 * dx * s2_t07 * s2_t08 * dy_d
-                + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d
-                - 29802323000000.0 * s2_t02 * s2_t08 * s2_t11 * dy_d * s3_t04
-                - 29802323000000.0 * s2_t02 * s2_t06 * s2_t08 * s2_t11 * dy_d * s3_t03
-                - 29802323000000.0 * dx * s2_t08 * s2_t17 * dy_d * s3_t04
-                - 29802323000000.0 * dx * s2_t06 * s2_t08 * s2_t17 * dy_d * s3_t03
-                + 238418580000000.0 * s2_t02 * s2_t07 * s2_t11 * dy_d * s3_t02
-                + 238418580000000.0 * dx * s2_t07 * s2_t17 * dy_d * s3_t02
-                + 30517578000.0 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                - 30517578000.0 * dx * s2_t02 * s2_t07 * s2_t10 * dy_d)
+        let id_soft_dwx = 1953125.0 * dx * dy * s2_t10 * dx_dd
+            - 7812.5 * dx * dy * s2_t07 * q1_dd
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_dd
+            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_dd
+            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_dd
+            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dx_dd
+            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dx_dd
+            + dx_d
+                * (1953125.0 * dy * s2_t10 * dx_d
+                    - 30517578000.0 * dy * s2_t01 * dx_d * s3_t02
+                    - 976562.5 * dy * s2_t07 * s2_t08 * dx_d
+                    - 29802323000000.0 * dy * s2_t08 * s2_t15 * dx_d * s3_t04
+                    - 29802323000000.0 * dy * s2_t06 * s2_t08 * s2_t15 * dx_d * s3_t03
+                    + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d
+                    - 29802323000000.0 * s2_t01 * s2_t08 * s2_t16 * dx_d * s3_t04
+                    - 29802323000000.0 * s2_t01 * s2_t06 * s2_t08 * s2_t16 * dx_d
+                        * s3_t03
+                    + 238418580000000.0 * dy * s2_t07 * s2_t15 * dx_d * s3_t02
+                    - 15258789000.0 * s2_t07 * s2_t10 * s2_t16 * dx_d
+                    + 238418580000000.0 * s2_t01 * s2_t07 * s2_t16 * dx_d * s3_t02
+                    + 30517578000.0 * dy * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dx_d
+                    - 30517578000.0 * dy * s2_t01 * s2_t07 * s2_t10 * dx_d
+                    - 15258789000.0 * s2_t07 * s2_t10 * s2_t11 * dy_d
+                    + 1953125.0 * dx * s2_t10 * dy_d
+                    - 30517578000.0 * dx * s2_t02 * dy_d * s3_t02
+                    - 976562.5 * dx * s2_t07 * s2_t08 * dy_d
+                    + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d
+                    - 29802323000000.0 * s2_t02 * s2_t08 * s2_t11 * dy_d * s3_t04
+                    - 29802323000000.0 * s2_t02 * s2_t06 * s2_t08 * s2_t11 * dy_d
+                        * s3_t03
+                    - 29802323000000.0 * dx * s2_t08 * s2_t17 * dy_d * s3_t04
+                    - 29802323000000.0 * dx * s2_t06 * s2_t08 * s2_t17 * dy_d * s3_t03
+                    + 238418580000000.0 * s2_t02 * s2_t07 * s2_t11 * dy_d * s3_t02
+                    + 238418580000000.0 * dx * s2_t07 * s2_t17 * dy_d * s3_t02
+                    + 30517578000.0 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
+                    - 30517578000.0 * dx * s2_t02 * s2_t07 * s2_t10 * dy_d)
+            - 125.0 * s2_t08 * dy_dd - 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_dd
+            + 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_dd
+            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_dd
+            + 1953125.0 * s2_t02 * s2_t10 * dy_dd
+            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_dd
+            - 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_dd
             + dy_d
                 * (1953125.0 * dx * s2_t10 * dx_d
                     - 30517578000.0 * dx * s2_t02 * dx_d * s3_t02
@@ -14589,56 +13639,70 @@ pub mod f32 {
                     + 5859375.0 * dy * s2_t10 * dy_d
                     + 38146974000.0 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d
                     - 45776368000.0 * s2_t07 * s2_t10 * s2_t16 * dy_d)
-            + 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_wy
-            + 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_wy
-            + 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_wy
-            - 61035156.0 * dy * s2_t01 * s2_t12 * dx_d * cq_soft_wy
-            - 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_wy
-            + 7812.5 * dy * s2_t07 * dx_d * cq_soft_wy
-            + 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_wy
-            + 61035156.0 * dx * s2_t02 * s2_t12 * dy_d * cq_soft_wy
-            - 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_wy
-            - 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_wy
-            - 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_wy
-            - 7812.5 * dx * s2_t07 * dy_d * cq_soft_wy
-            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * cq_soft_wz
-            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_wz
-            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * cq_soft_wz
-            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_wz
-            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * cq_soft_wz
-            + 1953125.0 * dx * dy * s2_t10 * dy_d * cq_soft_wz
-            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * cq_soft_wz
+            + 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * id_soft_wy
+            + 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * id_soft_wy
+            + 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * id_soft_wy
+            - 61035156.0 * dy * s2_t01 * s2_t12 * dx_d * id_soft_wy
+            - 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * id_soft_wy
+            + 7812.5 * dy * s2_t07 * dx_d * id_soft_wy
+            + 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * id_soft_wy
+            + 61035156.0 * dx * s2_t02 * s2_t12 * dy_d * id_soft_wy
+            - 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * id_soft_wy
+            - 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * id_soft_wy
+            - 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * id_soft_wy
+            - 7812.5 * dx * s2_t07 * dy_d * id_soft_wy
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * id_soft_wz
+            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * id_soft_wz
+            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * id_soft_wz
+            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * id_soft_wz
+            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * id_soft_wz
+            + 1953125.0 * dx * dy * s2_t10 * dy_d * id_soft_wz
+            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * id_soft_wz
             + 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_wz
-            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * cq_soft_wz
-            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_wz
-            - 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d * cq_soft_wz
-            + 1953125.0 * s2_t01 * s2_t10 * dx_d * cq_soft_wz
-            - 125.0 * s2_t08 * dx_d * cq_soft_wz;
-        let cq_soft_dwy = dx_d
-            * (30517578000.0 * s2_t11 * dx_d * s3_t02
-                - 238418580000000.0 * s2_t07 * s3_t00 * dx_d * s3_t02
-                + 30517578000.0 * dx * s2_t02 * s2_t07 * s2_t10 * dx_d
-                - 238418580000000.0 * s2_t02 * s2_t07 * s2_t11 * dx_d * s3_t02
-                + 29802323000000.0 * s2_t08 * s3_t00 * dx_d * s3_t04
-                + 29802323000000.0 * s2_t06 * s2_t08 * s3_t00 * dx_d * s3_t03
-                - 15258789000.0 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                + 29802323000000.0 * s2_t02 * s2_t08 * s2_t11 * dx_d * s3_t04
-                + 29802323000000.0 * s2_t02 * s2_t06 * s2_t08 * s2_t11 * dx_d * s3_t03
-                + 1953125.0 * dx * s2_t07 * s2_t08 * dx_d
-                - 5859375.0 * dx * s2_t10 * dx_d
-                + 45776368000.0 * s2_t07 * s2_t10 * s2_t11 * dx_d
-                - 38146974000.0 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d
-                + 15258789000.0 * dy * s2_t01 * s2_t07 * s2_t10 * dy_d
-                - 1953125.0 * dy * s2_t10 * dy_d
-                + 30517578000.0 * dy * s2_t01 * dy_d * s3_t02
-                - 238418580000000.0 * dy * s2_t07 * s2_t15 * dy_d * s3_t02
-                - 238418580000000.0 * s2_t01 * s2_t07 * s2_t16 * dy_d * s3_t02
-                + 29802323000000.0 * dy * s2_t08 * s2_t15 * dy_d * s3_t04
-                + 29802323000000.0 * dy * s2_t06 * s2_t08 * s2_t15 * dy_d * s3_t03
-                + 29802323000000.0 * s2_t01 * s2_t08 * s2_t16 * dy_d * s3_t04
-                + 29802323000000.0 * s2_t01 * s2_t06 * s2_t08 * s2_t16 * dy_d * s3_t03
-                - 22888184000.0 * dy * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dy_d)
+                * id_soft_wz
+            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * id_soft_wz
+            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * id_soft_wz
+            - 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d * id_soft_wz
+            + 1953125.0 * s2_t01 * s2_t10 * dx_d * id_soft_wz
+            - 125.0 * s2_t08 * dx_d * id_soft_wz;
+        let id_soft_dwy = q1_dd - 7812.5 * s2_t02 * s2_t07 * q1_dd
+            + 125.0 * s2_t08 * dx_dd - 1953125.0 * s2_t01 * s2_t10 * dx_dd
+            + 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_dd
+            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_dd
+            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_dd
+            - 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_dd
+            + 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_dd
+            + dx_d
+                * (30517578000.0 * s2_t11 * dx_d * s3_t02
+                    - 238418580000000.0 * s2_t07 * s3_t00 * dx_d * s3_t02
+                    + 30517578000.0 * dx * s2_t02 * s2_t07 * s2_t10 * dx_d
+                    - 238418580000000.0 * s2_t02 * s2_t07 * s2_t11 * dx_d * s3_t02
+                    + 29802323000000.0 * s2_t08 * s3_t00 * dx_d * s3_t04
+                    + 29802323000000.0 * s2_t06 * s2_t08 * s3_t00 * dx_d * s3_t03
+                    - 15258789000.0 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
+                    + 29802323000000.0 * s2_t02 * s2_t08 * s2_t11 * dx_d * s3_t04
+                    + 29802323000000.0 * s2_t02 * s2_t06 * s2_t08 * s2_t11 * dx_d
+                        * s3_t03 + 1953125.0 * dx * s2_t07 * s2_t08 * dx_d
+                    - 5859375.0 * dx * s2_t10 * dx_d
+                    + 45776368000.0 * s2_t07 * s2_t10 * s2_t11 * dx_d
+                    - 38146974000.0 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d
+                    + 15258789000.0 * dy * s2_t01 * s2_t07 * s2_t10 * dy_d
+                    - 1953125.0 * dy * s2_t10 * dy_d
+                    + 30517578000.0 * dy * s2_t01 * dy_d * s3_t02
+                    - 238418580000000.0 * dy * s2_t07 * s2_t15 * dy_d * s3_t02
+                    - 238418580000000.0 * s2_t01 * s2_t07 * s2_t16 * dy_d * s3_t02
+                    + 29802323000000.0 * dy * s2_t08 * s2_t15 * dy_d * s3_t04
+                    + 29802323000000.0 * dy * s2_t06 * s2_t08 * s2_t15 * dy_d * s3_t03
+                    + 29802323000000.0 * s2_t01 * s2_t08 * s2_t16 * dy_d * s3_t04
+                    + 29802323000000.0 * s2_t01 * s2_t06 * s2_t08 * s2_t16 * dy_d
+                        * s3_t03
+                    - 22888184000.0 * dy * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dy_d)
+            - 1953125.0 * dx * dy * s2_t10 * dy_dd
+            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dy_dd
+            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dy_dd
+            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_dd
+            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_dd
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_dd
             + dy_d
                 * (30517578000.0 * dy * s2_t01 * dx_d * s3_t02
                     - 1953125.0 * dy * s2_t10 * dx_d
@@ -14667,60 +13731,74 @@ pub mod f32 {
                     + 29802323000000.0 * dx * s2_t06 * s2_t08 * s2_t17 * dy_d * s3_t03
                     + 976562.5 * dx * s2_t07 * s2_t08 * dy_d
                     - 30517578000.0 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d)
-            + 1953125.0 * dx * dy * s2_t10 * dx_d * cq_soft_wz
-            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * cq_soft_wz
-            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_wz
-            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * cq_soft_wz
-            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_wz
-            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * cq_soft_wz
-            - 125.0 * s2_t08 * dy_d * cq_soft_wz
-            - 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * cq_soft_wz
+            + 1953125.0 * dx * dy * s2_t10 * dx_d * id_soft_wz
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * id_soft_wz
+            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * id_soft_wz
+            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * id_soft_wz
+            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * id_soft_wz
+            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * id_soft_wz
+            - 125.0 * s2_t08 * dy_d * id_soft_wz
+            - 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * id_soft_wz
             + 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_wz
-            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * cq_soft_wz
-            + 1953125.0 * s2_t02 * s2_t10 * dy_d * cq_soft_wz
-            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * cq_soft_wz
-            - 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_d * cq_soft_wz
-            + 7812.5 * dx * s2_t07 * dy_d * cq_soft_wx
-            + 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_wx
-            + 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_wx
-            + 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_wx
-            - 61035156.0 * dx * s2_t02 * s2_t12 * dy_d * cq_soft_wx
-            - 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_wx
-            - 7812.5 * dy * s2_t07 * dx_d * cq_soft_wx
-            + 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_wx
-            + 61035156.0 * dy * s2_t01 * s2_t12 * dx_d * cq_soft_wx
-            - 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_wx
-            - 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_wx
-            - 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_wx;
-        let cq_soft_dwz = dx_d
-            * (488281250.0 * dx * dy * s2_t08 * s2_t10 * dx_d
-                - 3814697200000.0 * dy * s2_t11 * dx_d * s3_t05
-                - 3814697200000.0 * dy * s2_t08 * s2_t11 * dx_d * s3_t02
-                + 953674300000.0 * dx * s2_t09 * s2_t13 * s2_t16 * dx_d
-                - 1862645200000000.0 * s2_t11 * s2_t13 * s2_t16 * dx_d * s3_t03
-                - 5587935500000000.0 * s2_t07 * s2_t11 * s2_t16 * dx_d * s3_t04
-                - 1862645200000000.0 * dy * s3_t00 * s2_t13 * dx_d * s3_t03
-                - 5587935500000000.0 * dy * s2_t07 * s3_t00 * dx_d * s3_t04
-                - 122070310.0 * dx * dy * s2_t12 * dx_d
-                + 238418580000.0 * dy * s2_t11 * dx_d * s3_t04
-                + 238418580000.0 * dy * s2_t06 * s2_t11 * dx_d * s3_t03
-                + 2861022800000.0 * dy * s2_t09 * s2_t11 * s2_t13 * dx_d
-                - 183105470.0 * dx * dy * s2_t06 * s2_t09 * dx_d
-                + 244140620.0 * s2_t01 * s2_t08 * s2_t10 * dy_d
-                - 3814697200000.0 * s2_t01 * s2_t02 * dy_d * s3_t05
-                - 3814697200000.0 * s2_t01 * s2_t02 * s2_t08 * dy_d * s3_t02
-                - 1862645200000000.0 * s2_t01 * s2_t13 * s2_t17 * dy_d * s3_t03
-                - 5587935500000000.0 * s2_t01 * s2_t07 * s2_t17 * dy_d * s3_t04
-                + 476837150000.0 * s2_t09 * s2_t13 * s2_t15 * dy_d
-                - 1862645200000000.0 * s2_t02 * s2_t13 * s2_t15 * dy_d * s3_t03
-                - 5587935500000000.0 * s2_t02 * s2_t07 * s2_t15 * dy_d * s3_t04
-                - 61035156.0 * s2_t01 * s2_t12 * dy_d
-                - 61035156.0 * s2_t01 * s2_t06 * s2_t09 * dy_d
-                + 238418580000.0 * s2_t01 * s2_t02 * dy_d * s3_t04
-                + 238418580000.0 * s2_t01 * s2_t02 * s2_t06 * dy_d * s3_t03
-                + 7812.5 * s2_t07 * dy_d - 61035156.0 * s2_t02 * s2_t06 * s2_t09 * dy_d
-                + 2384185800000.0 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dy_d)
+                * id_soft_wz
+            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * id_soft_wz
+            + 1953125.0 * s2_t02 * s2_t10 * dy_d * id_soft_wz
+            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * id_soft_wz
+            - 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_d * id_soft_wz
+            + 7812.5 * dx * s2_t07 * dy_d * id_soft_wx
+            + 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * id_soft_wx
+            + 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * id_soft_wx
+            + 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * id_soft_wx
+            - 61035156.0 * dx * s2_t02 * s2_t12 * dy_d * id_soft_wx
+            - 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * id_soft_wx
+            - 7812.5 * dy * s2_t07 * dx_d * id_soft_wx
+            + 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * id_soft_wx
+            + 61035156.0 * dy * s2_t01 * s2_t12 * dx_d * id_soft_wx
+            - 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * id_soft_wx
+            - 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * id_soft_wx
+            - 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * id_soft_wx;
+        let id_soft_dwz = 125.0 * dy * s2_t08 * q1_dd
+            + 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_dd
+            + 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_dd
+            + 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_dd
+            - 61035156.0 * dy * s2_t01 * s2_t12 * dx_dd
+            - 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * dx_dd
+            + 7812.5 * dy * s2_t07 * dx_dd
+            + dx_d
+                * (488281250.0 * dx * dy * s2_t08 * s2_t10 * dx_d
+                    - 3814697200000.0 * dy * s2_t11 * dx_d * s3_t05
+                    - 3814697200000.0 * dy * s2_t08 * s2_t11 * dx_d * s3_t02
+                    + 953674300000.0 * dx * s2_t09 * s2_t13 * s2_t16 * dx_d
+                    - 1862645200000000.0 * s2_t11 * s2_t13 * s2_t16 * dx_d * s3_t03
+                    - 5587935500000000.0 * s2_t07 * s2_t11 * s2_t16 * dx_d * s3_t04
+                    - 1862645200000000.0 * dy * s3_t00 * s2_t13 * dx_d * s3_t03
+                    - 5587935500000000.0 * dy * s2_t07 * s3_t00 * dx_d * s3_t04
+                    - 122070310.0 * dx * dy * s2_t12 * dx_d
+                    + 238418580000.0 * dy * s2_t11 * dx_d * s3_t04
+                    + 238418580000.0 * dy * s2_t06 * s2_t11 * dx_d * s3_t03
+                    + 2861022800000.0 * dy * s2_t09 * s2_t11 * s2_t13 * dx_d
+                    - 183105470.0 * dx * dy * s2_t06 * s2_t09 * dx_d
+                    + 244140620.0 * s2_t01 * s2_t08 * s2_t10 * dy_d
+                    - 3814697200000.0 * s2_t01 * s2_t02 * dy_d * s3_t05
+                    - 3814697200000.0 * s2_t01 * s2_t02 * s2_t08 * dy_d * s3_t02
+                    - 1862645200000000.0 * s2_t01 * s2_t13 * s2_t17 * dy_d * s3_t03
+                    - 5587935500000000.0 * s2_t01 * s2_t07 * s2_t17 * dy_d * s3_t04
+                    + 476837150000.0 * s2_t09 * s2_t13 * s2_t15 * dy_d
+                    - 1862645200000000.0 * s2_t02 * s2_t13 * s2_t15 * dy_d * s3_t03
+                    - 5587935500000000.0 * s2_t02 * s2_t07 * s2_t15 * dy_d * s3_t04
+                    - 61035156.0 * s2_t01 * s2_t12 * dy_d
+                    - 61035156.0 * s2_t01 * s2_t06 * s2_t09 * dy_d
+                    + 238418580000.0 * s2_t01 * s2_t02 * dy_d * s3_t04
+                    + 238418580000.0 * s2_t01 * s2_t02 * s2_t06 * dy_d * s3_t03
+                    + 7812.5 * s2_t07 * dy_d
+                    - 61035156.0 * s2_t02 * s2_t06 * s2_t09 * dy_d
+                    + 2384185800000.0 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dy_d)
+            + 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * dy_dd
+            + 61035156.0 * dx * s2_t02 * s2_t12 * dy_dd
+            - 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_dd
+            - 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_dd
+            - 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_dd
+            - 7812.5 * dx * s2_t07 * dy_dd
             + dy_d
                 * (61035156.0 * s2_t02 * s2_t06 * s2_t09 * dx_d
                     - 238418580000.0 * s2_t01 * s2_t02 * dx_d * s3_t04
@@ -14750,33 +13828,40 @@ pub mod f32 {
                     + 3814697200000.0 * dx * s2_t08 * s2_t16 * dy_d * s3_t02
                     + 183105470.0 * dx * dy * s2_t06 * s2_t09 * dy_d
                     - 2861022800000.0 * dx * s2_t09 * s2_t13 * s2_t16 * dy_d)
-            + 125.0 * s2_t08 * dx_d * cq_soft_wx
-            - 1953125.0 * s2_t01 * s2_t10 * dx_d * cq_soft_wx
-            + 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d * cq_soft_wx
-            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_wx
-            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * cq_soft_wx
+            + 125.0 * s2_t08 * dx_d * id_soft_wx
+            - 1953125.0 * s2_t01 * s2_t10 * dx_d * id_soft_wx
+            + 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d * id_soft_wx
+            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * id_soft_wx
+            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * id_soft_wx
             - 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_wx + 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * cq_soft_wx
-            - 1953125.0 * dx * dy * s2_t10 * dy_d * cq_soft_wx
-            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * cq_soft_wx
-            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_wx
-            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * cq_soft_wx
-            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_wx
-            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * cq_soft_wx
-            + 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_d * cq_soft_wy
-            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * cq_soft_wy
-            - 1953125.0 * s2_t02 * s2_t10 * dy_d * cq_soft_wy
-            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * cq_soft_wy
+                * id_soft_wx + 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * id_soft_wx
+            - 1953125.0 * dx * dy * s2_t10 * dy_d * id_soft_wx
+            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * id_soft_wx
+            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * id_soft_wx
+            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * id_soft_wx
+            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * id_soft_wx
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * id_soft_wx
+            + 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_d * id_soft_wy
+            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * id_soft_wy
+            - 1953125.0 * s2_t02 * s2_t10 * dy_d * id_soft_wy
+            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * id_soft_wy
             - 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_wy + 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * cq_soft_wy
-            + 125.0 * s2_t08 * dy_d * cq_soft_wy
-            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * cq_soft_wy
-            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_wy
-            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * cq_soft_wy
-            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_wy
-            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * cq_soft_wy
-            - 1953125.0 * dx * dy * s2_t10 * dx_d * cq_soft_wy;
-        let cq_soft_dvx = cq_knuckle_dvx - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_dvx
+                * id_soft_wy + 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * id_soft_wy
+            + 125.0 * s2_t08 * dy_d * id_soft_wy
+            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * id_soft_wy
+            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * id_soft_wy
+            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * id_soft_wy
+            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * id_soft_wy
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * id_soft_wy
+            - 1953125.0 * dx * dy * s2_t10 * dx_d * id_soft_wy;
+        let id_soft_dvx = id_knuckle_dvx + s2_t00 * s2_t08 * q1_dd
+            - 7812.5 * s2_t01 * s2_t07 * id_knuckle_dvx - 76640.625 * dx * dy * s2_t07
+            - 125.0 * dx * s2_t08 * id_knuckle_dvz + 62.5 * s2_t00 * s2_t07 * dx_dd
+            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_dd
+            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_dd
+            + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_dd
+            + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dx_dd
+            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * dx_dd
             + dx_d
                 * (1907348600.0 * s2_t00 * s2_t11 * dx_d * s3_t04
                     + 1907348600.0 * s2_t00 * s2_t06 * s2_t11 * dx_d * s3_t03
@@ -14801,7 +13886,14 @@ pub mod f32 {
                     + s3_t10 - 488281.25 * s2_t01 * s2_t06 * s2_t09 * dl_d
                     - 488281.25 * s2_t01 * s2_t12 * dl_d
                     + 3814697200.0 * s2_t09 * s2_t13 * s2_t15 * dl_d + s3_t11
-                    + 1953125.0 * s2_t01 * s2_t08 * s2_t10 * dl_d) + dy_d * s3_t12
+                    + 1953125.0 * s2_t01 * s2_t08 * s2_t10 * dl_d)
+            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dy_dd
+            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_dd
+            + 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dy_dd
+            + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_dd
+            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_dd + dy_d * s3_t12
+            + 62.5 * dx * s2_t07 * dl_dd - 488281.25 * s2_t11 * s2_t12 * dl_dd
+            - 488281.25 * dx * s2_t02 * s2_t12 * dl_dd - 125.0 * dx * s2_t14 * dl_dd
             + 62.5 * s2_t07 * dx_d * dl_d
             - 488281.25 * s2_t01 * s2_t06 * s2_t09 * dx_d * dl_d
             - 488281.25 * s2_t02 * s2_t12 * dx_d * dl_d
@@ -14815,62 +13907,74 @@ pub mod f32 {
             + 7629394400.0 * dy * s2_t09 * s2_t11 * s2_t13 * dy_d * dl_d
             + 7629394400.0 * dx * s2_t09 * s2_t13 * s2_t16 * dy_d * dl_d
             + 3906250.0 * dx * dy * s2_t08 * s2_t10 * dy_d * dl_d
-            - 15625.0 * dx * s2_t00 * s2_t10 * dx_d * cq_soft_wy
-            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * cq_soft_wy
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_wy
+            - 15625.0 * dx * s2_t00 * s2_t10 * dx_d * id_soft_wy
+            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * id_soft_wy
+            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * id_soft_wy
             - 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_wy
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_wy
-            + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_wy
-            - 15625.0 * dy * s2_t00 * s2_t10 * dy_d * cq_soft_wy
+                * id_soft_wy
+            + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * dx_d * id_soft_wy
+            + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d * id_soft_wy
+            - 15625.0 * dy * s2_t00 * s2_t10 * dy_d * id_soft_wy
             - 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_wy + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * cq_soft_wy
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_wy
-            + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d * cq_soft_wy
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_wy
-            + s2_t08 * dl_d * cq_soft_wy + 125.0 * dy * s2_t14 * dl_d * cq_soft_wz
-            + 488281.25 * s2_t12 * s2_t16 * dl_d * cq_soft_wz
-            + 488281.25 * dy * s2_t01 * s2_t12 * dl_d * cq_soft_wz
-            - 62.5 * dy * s2_t07 * dl_d * cq_soft_wz
-            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_wz
-            - 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * cq_soft_wz
+                * id_soft_wy + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * id_soft_wy
+            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * id_soft_wy
+            + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d * id_soft_wy
+            + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d * id_soft_wy
+            + s2_t08 * dl_d * id_soft_wy + 125.0 * dy * s2_t14 * dl_d * id_soft_wz
+            + 488281.25 * s2_t12 * s2_t16 * dl_d * id_soft_wz
+            + 488281.25 * dy * s2_t01 * s2_t12 * dl_d * id_soft_wz
+            - 62.5 * dy * s2_t07 * dl_d * id_soft_wz
+            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d * id_soft_wz
+            - 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d * id_soft_wz
+            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * id_soft_wz
             - 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dy_d
-                * cq_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_wz
-            - 62.5 * s2_t00 * s2_t07 * dy_d * cq_soft_wz
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dx_d * cq_soft_wz
-            - 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_wz
-            - 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d * cq_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * cq_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d * cq_soft_wz
-            + 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_vy
-            + 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_vy
-            + 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_vy
-            - 61035156.0 * dy * s2_t01 * s2_t12 * dx_d * cq_soft_vy
-            - 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_vy
-            + 7812.5 * dy * s2_t07 * dx_d * cq_soft_vy
-            + 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_vy
-            + 61035156.0 * dx * s2_t02 * s2_t12 * dy_d * cq_soft_vy
-            - 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_vy
-            - 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_vy
-            - 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_vy
-            - 7812.5 * dx * s2_t07 * dy_d * cq_soft_vy
-            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * cq_soft_vz
-            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_vz
-            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * cq_soft_vz
-            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_vz
-            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * cq_soft_vz
-            + 1953125.0 * dx * dy * s2_t10 * dy_d * cq_soft_vz
-            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * cq_soft_vz
+                * id_soft_wz
+            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * dy_d * id_soft_wz
+            - 62.5 * s2_t00 * s2_t07 * dy_d * id_soft_wz
+            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dx_d * id_soft_wz
+            - 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d * id_soft_wz
+            - 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d * id_soft_wz
+            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * id_soft_wz
+            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d * id_soft_wz
+            + 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * id_soft_vy
+            + 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * id_soft_vy
+            + 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * id_soft_vy
+            - 61035156.0 * dy * s2_t01 * s2_t12 * dx_d * id_soft_vy
+            - 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * id_soft_vy
+            + 7812.5 * dy * s2_t07 * dx_d * id_soft_vy
+            + 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * id_soft_vy
+            + 61035156.0 * dx * s2_t02 * s2_t12 * dy_d * id_soft_vy
+            - 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * id_soft_vy
+            - 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * id_soft_vy
+            - 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * id_soft_vy
+            - 7812.5 * dx * s2_t07 * dy_d * id_soft_vy
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * id_soft_vz
+            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * id_soft_vz
+            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * id_soft_vz
+            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * id_soft_vz
+            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * id_soft_vz
+            + 1953125.0 * dx * dy * s2_t10 * dy_d * id_soft_vz
+            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * id_soft_vz
             + 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_vz
-            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * cq_soft_vz
-            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_vz
-            - 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d * cq_soft_vz
-            + 1953125.0 * s2_t01 * s2_t10 * dx_d * cq_soft_vz
-            - 125.0 * s2_t08 * dx_d * cq_soft_vz;
-        let cq_soft_dvy = dx_d * s3_t12 - 7812.5 * dx * dy * s2_t07 * cq_knuckle_dvx
+                * id_soft_vz
+            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * id_soft_vz
+            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * id_soft_vz
+            - 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d * id_soft_vz
+            + 1953125.0 * s2_t01 * s2_t10 * dx_d * id_soft_vz
+            - 125.0 * s2_t08 * dx_d * id_soft_vz;
+        let id_soft_dvy = 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_dd
+            - 7812.5 * dx * dy * s2_t07 * id_knuckle_dvx - 76640.625 * s2_t02 * s2_t07
+            - 125.0 * dy * s2_t08 * id_knuckle_dvz
+            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_dd
+            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_dd
+            + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_dd
+            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dx_dd + dx_d * s3_t12
+            + 62.5 * s2_t00 * s2_t07 * dy_dd
+            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * dy_dd
+            + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dy_dd
+            - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_dd
+            + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_dd
+            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_dd
             + dy_d
                 * (s3_t06 + s3_t07 + s3_t08 + s3_t09 + s3_t10 + s3_t11
                     - 488281.25 * dx * s2_t00 * s2_t06 * s2_t09 * dx_d
@@ -14896,6 +14000,8 @@ pub mod f32 {
                     - 488281.25 * s2_t02 * s2_t12 * dl_d
                     + 3814697200.0 * s2_t09 * s2_t13 * s2_t17 * dl_d
                     + 1953125.0 * s2_t02 * s2_t08 * s2_t10 * dl_d)
+            + 62.5 * dy * s2_t07 * dl_dd - 488281.25 * dy * s2_t01 * s2_t12 * dl_dd
+            - 488281.25 * s2_t12 * s2_t16 * dl_dd - 125.0 * dy * s2_t14 * dl_dd
             - 488281.25 * dx * dy * s2_t06 * s2_t09 * dx_d * dl_d
             - 976562.5 * dx * dy * s2_t12 * dx_d * dl_d
             + 7629394400.0 * dy * s2_t09 * s2_t11 * s2_t13 * dx_d * dl_d
@@ -14908,62 +14014,73 @@ pub mod f32 {
             + 7629394400.0 * s2_t09 * s2_t13 * s2_t17 * dy_d * dl_d
             - 1464843.8 * s2_t02 * s2_t12 * dy_d * dl_d
             + 3906250.0 * s2_t02 * s2_t08 * s2_t10 * dy_d * dl_d
-            + 62.5 * s2_t00 * s2_t07 * dx_d * cq_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * cq_soft_wz
-            + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_wz
+            + 62.5 * s2_t00 * s2_t07 * dx_d * id_soft_wz
+            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d * id_soft_wz
+            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * id_soft_wz
+            + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d * id_soft_wz
             + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dx_d
-                * cq_soft_wz
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dy_d * cq_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * cq_soft_wz
-            + 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_wz
-            + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d * cq_soft_wz
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d * cq_soft_wz
-            + 62.5 * dx * s2_t07 * dl_d * cq_soft_wz
-            - 488281.25 * s2_t11 * s2_t12 * dl_d * cq_soft_wz
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d * cq_soft_wz
-            - 125.0 * dx * s2_t14 * dl_d * cq_soft_wz - s2_t08 * dl_d * cq_soft_wx
-            - 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_wx
-            - 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d * cq_soft_wx
-            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_wx
-            - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * cq_soft_wx
+                * id_soft_wz
+            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * dx_d * id_soft_wz
+            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dy_d * id_soft_wz
+            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * id_soft_wz
+            + 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dy_d * id_soft_wz
+            + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d * id_soft_wz
+            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d * id_soft_wz
+            + 62.5 * dx * s2_t07 * dl_d * id_soft_wz
+            - 488281.25 * s2_t11 * s2_t12 * dl_d * id_soft_wz
+            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d * id_soft_wz
+            - 125.0 * dx * s2_t14 * dl_d * id_soft_wz - s2_t08 * dl_d * id_soft_wx
+            - 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d * id_soft_wx
+            - 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d * id_soft_wx
+            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * id_soft_wx
+            - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * id_soft_wx
             + 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_wx + 15625.0 * dy * s2_t00 * s2_t10 * dy_d * cq_soft_wx
-            - 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_wx
-            - 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_wx
+                * id_soft_wx + 15625.0 * dy * s2_t00 * s2_t10 * dy_d * id_soft_wx
+            - 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d * id_soft_wx
+            - 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * dx_d * id_soft_wx
             + 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_wx
-            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_wx
-            - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * cq_soft_wx
-            + 15625.0 * dx * s2_t00 * s2_t10 * dx_d * cq_soft_wx
-            + 1953125.0 * dx * dy * s2_t10 * dx_d * cq_soft_vz
-            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * cq_soft_vz
-            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_vz
-            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * cq_soft_vz
-            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_vz
-            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * cq_soft_vz
-            - 125.0 * s2_t08 * dy_d * cq_soft_vz
-            - 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * cq_soft_vz
+                * id_soft_wx
+            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * id_soft_wx
+            - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * id_soft_wx
+            + 15625.0 * dx * s2_t00 * s2_t10 * dx_d * id_soft_wx
+            + 1953125.0 * dx * dy * s2_t10 * dx_d * id_soft_vz
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * id_soft_vz
+            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * id_soft_vz
+            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * id_soft_vz
+            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * id_soft_vz
+            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * id_soft_vz
+            - 125.0 * s2_t08 * dy_d * id_soft_vz
+            - 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * id_soft_vz
             + 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_vz
-            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * cq_soft_vz
-            + 1953125.0 * s2_t02 * s2_t10 * dy_d * cq_soft_vz
-            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * cq_soft_vz
-            - 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_d * cq_soft_vz
-            + 7812.5 * dx * s2_t07 * dy_d * cq_soft_vx
-            + 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_vx
-            + 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_vx
-            + 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_vx
-            - 61035156.0 * dx * s2_t02 * s2_t12 * dy_d * cq_soft_vx
-            - 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_vx
-            - 7812.5 * dy * s2_t07 * dx_d * cq_soft_vx
-            + 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_vx
-            + 61035156.0 * dy * s2_t01 * s2_t12 * dx_d * cq_soft_vx
-            - 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_vx
-            - 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_vx
-            - 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_vx;
-        let cq_soft_dvz = 125.0 * dx * s2_t08 * cq_knuckle_dvx
+                * id_soft_vz
+            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * id_soft_vz
+            + 1953125.0 * s2_t02 * s2_t10 * dy_d * id_soft_vz
+            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * id_soft_vz
+            - 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_d * id_soft_vz
+            + 7812.5 * dx * s2_t07 * dy_d * id_soft_vx
+            + 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * id_soft_vx
+            + 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * id_soft_vx
+            + 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * id_soft_vx
+            - 61035156.0 * dx * s2_t02 * s2_t12 * dy_d * id_soft_vx
+            - 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * id_soft_vx
+            - 7812.5 * dy * s2_t07 * dx_d * id_soft_vx
+            + 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * id_soft_vx
+            + 61035156.0 * dy * s2_t01 * s2_t12 * dx_d * id_soft_vx
+            - 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * id_soft_vx
+            - 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * id_soft_vx
+            - 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * id_soft_vx + 9.81;
+        let id_soft_dvz = id_knuckle_dvz - 62.5 * dx * s2_t00 * s2_t07 * q1_dd
+            + 125.0 * dx * s2_t08 * id_knuckle_dvx + 125.0 * dx * s2_t00 * s2_t14 * q1_dd
+            + 1226.25 * dy * s2_t08 - 7812.5 * s2_t01 * s2_t07 * id_knuckle_dvz
+            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * q1_dd
+            - 7812.5 * s2_t02 * s2_t07 * id_knuckle_dvz
+            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * q1_dd
+            - 15625.0 * dx * s2_t00 * s2_t10 * dx_dd
+            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_dd
+            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_dd
+            - 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_dd
+            + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * dx_dd
+            + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_dd
             + dx_d
                 * (244140620.0 * s2_t00 * s2_t01 * dx_d * s3_t02
                     - 15625.0 * s2_t00 * s2_t10 * dx_d
@@ -14995,6 +14112,12 @@ pub mod f32 {
                     - 61035156.0 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dl_d
                     + 122070310.0 * s2_t07 * s2_t10 * s2_t11 * dl_d
                     + 122070310.0 * dx * s2_t02 * s2_t07 * s2_t10 * dl_d)
+            - 15625.0 * dy * s2_t00 * s2_t10 * dy_dd
+            - 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dy_dd
+            + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_dd
+            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_dd
+            + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_dd
+            + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_dd
             + dy_d
                 * (244140620.0 * dx * dy * s2_t00 * dx_d * s3_t02
                     + 238418580000.0 * dy * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t04
@@ -15026,899 +14149,432 @@ pub mod f32 {
                     + 7812.5 * dy * s2_t07 * s2_t08 * dl_d
                     - 61035156.0 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dl_d
                     + 122070310.0 * dy * s2_t01 * s2_t07 * s2_t10 * dl_d
-                    + 122070310.0 * s2_t07 * s2_t10 * s2_t16 * dl_d)
+                    + 122070310.0 * s2_t07 * s2_t10 * s2_t16 * dl_d) + s2_t08 * dl_dd
             - 15625.0 * dx * s2_t10 * dx_d * dl_d - 15625.0 * dy * s2_t10 * dy_d * dl_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d * cq_soft_wx
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * cq_soft_wx
-            + 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d * cq_soft_wx
-            + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_wx
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dx_d * cq_soft_wx
-            + 62.5 * s2_t00 * s2_t07 * dy_d * cq_soft_wx
-            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_wx
+            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d * id_soft_wx
+            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * id_soft_wx
+            + 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d * id_soft_wx
+            + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d * id_soft_wx
+            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dx_d * id_soft_wx
+            + 62.5 * s2_t00 * s2_t07 * dy_d * id_soft_wx
+            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * dy_d * id_soft_wx
             + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dy_d
-                * cq_soft_wx - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * cq_soft_wx
-            + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_wx
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_wx
-            + 62.5 * dy * s2_t07 * dl_d * cq_soft_wx
-            - 488281.25 * dy * s2_t01 * s2_t12 * dl_d * cq_soft_wx
-            - 488281.25 * s2_t12 * s2_t16 * dl_d * cq_soft_wx
-            - 125.0 * dy * s2_t14 * dl_d * cq_soft_wx
-            + 125.0 * dx * s2_t14 * dl_d * cq_soft_wy
-            + 488281.25 * dx * s2_t02 * s2_t12 * dl_d * cq_soft_wy
-            + 488281.25 * s2_t11 * s2_t12 * dl_d * cq_soft_wy
-            - 62.5 * dx * s2_t07 * dl_d * cq_soft_wy
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d * cq_soft_wy
-            - 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d * cq_soft_wy
-            - 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * cq_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dy_d * cq_soft_wy
-            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_wy
+                * id_soft_wx - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * id_soft_wx
+            + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d * id_soft_wx
+            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d * id_soft_wx
+            + 62.5 * dy * s2_t07 * dl_d * id_soft_wx
+            - 488281.25 * dy * s2_t01 * s2_t12 * dl_d * id_soft_wx
+            - 488281.25 * s2_t12 * s2_t16 * dl_d * id_soft_wx
+            - 125.0 * dy * s2_t14 * dl_d * id_soft_wx
+            + 125.0 * dx * s2_t14 * dl_d * id_soft_wy
+            + 488281.25 * dx * s2_t02 * s2_t12 * dl_d * id_soft_wy
+            + 488281.25 * s2_t11 * s2_t12 * dl_d * id_soft_wy
+            - 62.5 * dx * s2_t07 * dl_d * id_soft_wy
+            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d * id_soft_wy
+            - 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d * id_soft_wy
+            - 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dy_d * id_soft_wy
+            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * id_soft_wy
+            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dy_d * id_soft_wy
+            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * dx_d * id_soft_wy
             - 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dx_d
-                * cq_soft_wy
-            - 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * cq_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_wy
-            - 62.5 * s2_t00 * s2_t07 * dx_d * cq_soft_wy
-            + 125.0 * s2_t08 * dx_d * cq_soft_vx
-            - 1953125.0 * s2_t01 * s2_t10 * dx_d * cq_soft_vx
-            + 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d * cq_soft_vx
-            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_vx
-            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * cq_soft_vx
+                * id_soft_wy
+            - 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d * id_soft_wy
+            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * id_soft_wy
+            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d * id_soft_wy
+            - 62.5 * s2_t00 * s2_t07 * dx_d * id_soft_wy
+            + 125.0 * s2_t08 * dx_d * id_soft_vx
+            - 1953125.0 * s2_t01 * s2_t10 * dx_d * id_soft_vx
+            + 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d * id_soft_vx
+            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * id_soft_vx
+            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * id_soft_vx
             - 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_vx + 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * cq_soft_vx
-            - 1953125.0 * dx * dy * s2_t10 * dy_d * cq_soft_vx
-            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * cq_soft_vx
-            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_vx
-            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * cq_soft_vx
-            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_vx
-            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * cq_soft_vx
-            + 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_d * cq_soft_vy
-            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * cq_soft_vy
-            - 1953125.0 * s2_t02 * s2_t10 * dy_d * cq_soft_vy
-            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * cq_soft_vy
+                * id_soft_vx + 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * id_soft_vx
+            - 1953125.0 * dx * dy * s2_t10 * dy_d * id_soft_vx
+            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * id_soft_vx
+            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * id_soft_vx
+            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * id_soft_vx
+            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * id_soft_vx
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * id_soft_vx
+            + 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_d * id_soft_vy
+            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * id_soft_vy
+            - 1953125.0 * s2_t02 * s2_t10 * dy_d * id_soft_vy
+            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * id_soft_vy
             - 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_vy + 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * cq_soft_vy
-            + 125.0 * s2_t08 * dy_d * cq_soft_vy
-            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * cq_soft_vy
-            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_vy
-            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * cq_soft_vy
-            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_vy
-            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * cq_soft_vy
-            - 1953125.0 * dx * dy * s2_t10 * dx_d * cq_soft_vy;
-        let cq_tip_vx = cq_soft_vx + 0.015 * cq_soft_wy;
-        let cq_tip_vy = cq_soft_vy - 0.015 * cq_soft_wx;
-        let cq_tip_dvx = cq_soft_dvx + 0.015 * cq_soft_dwy;
-        let cq_tip_dvy = cq_soft_dvy - 0.015 * cq_soft_dwx;
-        let cq_tip_nx = 0.00000001 * cq_soft_dwx;
-        let cq_tip_ny = 0.00000001 * cq_soft_dwy;
-        let cq_tip_nz = 0.00000001 * cq_soft_dwz;
-        let cq_tip_fx = 0.005 * cq_tip_dvx + 0.005 * cq_soft_wy * cq_soft_vz
-            - 0.005 * cq_soft_wz * cq_tip_vy;
-        let cq_tip_fy = 0.005 * cq_tip_dvy + 0.005 * cq_soft_wz * cq_tip_vx
-            - 0.005 * cq_soft_wx * cq_soft_vz;
-        let cq_tip_fz = 0.005 * cq_soft_dvz + 0.005 * cq_soft_wx * cq_tip_vy
-            - 0.005 * cq_soft_wy * cq_tip_vx;
-        let cq_soft_nx = cq_tip_nx - 0.015 * cq_tip_fy;
-        let cq_soft_ny = cq_tip_ny + 0.015 * cq_tip_fx;
-        let cq_knuckle_ny = cq_soft_ny - 7812.5 * dx * dy * s2_t07 * cq_soft_nx
-            - 7812.5 * s2_t02 * s2_t07 * cq_soft_ny + 125.0 * dy * s2_t08 * cq_tip_nz
-            + s2_t00 * s2_t08 * cq_tip_fx + 125.0 * dx * s2_t00 * s2_t14 * cq_tip_fz
-            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * cq_tip_fz
-            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * cq_tip_fz
-            - 62.5 * dx * s2_t00 * s2_t07 * cq_tip_fz;
-        let cq_knuckle_fz = cq_tip_fz - 125.0 * dx * s2_t08 * cq_tip_fx
-            - 125.0 * dy * s2_t08 * cq_tip_fy - 7812.5 * s2_t01 * s2_t07 * cq_tip_fz
-            - 7812.5 * s2_t02 * s2_t07 * cq_tip_fz;
-        let (s9_t001, s9_t000) = libm::sincosf(q1);
-        let s9_t002 = 0.03 * s9_t000;
-        let s9_t003 = 62.5 * s2_t00 * s2_t07;
-        let s9_t004 = 125.0 * s2_t08 - 1953125.0 * s2_t01 * s2_t10
-            + 15258789000.0 * s2_t07 * s2_t10 * s2_t15
-            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10
-            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15
-            - 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
-            + 976562.5 * s2_t01 * s2_t07 * s2_t08;
-        let s9_t005 = 1953125.0 * dx * dy * s2_t10 - 976562.5 * dx * dy * s2_t07 * s2_t08
-            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11
-            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16
-            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11
-            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16;
-        let s9_t006 = -0.03 * s9_t001;
-        let s9_t007 = -0.03 * s9_t000;
-        let s9_t008 = 14.087708 * s2_t03;
-        let s9_t009 = 7.043854 * s2_t03;
-        let s9_t010 = sphj0(s9_t009);
-        let s9_t011 = s9_t010 * s9_t010;
-        let s9_t012 = sphj0(s9_t008);
-        let s9_t013 = 62.5 * s2_t03;
-        let s9_t014 = 31.25 * s2_t03;
-        let s9_t015 = sphj0(s9_t014);
-        let s9_t016 = s9_t015 * s9_t015;
-        let s9_t017 = sphj0(s9_t013);
-        let s9_t018 = 110.91229 * s2_t03;
-        let s9_t019 = 55.456146 * s2_t03;
-        let s9_t020 = sphj0(s9_t019);
-        let s9_t021 = s9_t020 * s9_t020;
-        let s9_t022 = sphj0(s9_t018);
-        let s9_t023 = 1.875 * s2_t08;
-        let s9_t024 = 228881840.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10;
-        let s9_t025 = -114440920.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09;
-        let s9_t026 = 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10
-            + 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16
-            + 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15
-            - 61035156.0 * dy * s2_t01 * s2_t12
-            - 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 + 7812.5 * dy * s2_t07;
-        let s9_t027 = 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13;
-        let s9_t028 = 7812.5 * dx * s2_t00 * s2_t07 * s2_t08
-            - 15625.0 * dx * s2_t00 * s2_t10
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11
-            - 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t11
-            + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10;
-        let s9_t029 = s9_t003 - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 + s9_t023
-            - 29296.875 * s2_t01 * s2_t10 + 228881840.0 * s2_t07 * s2_t10 * s2_t15
-            + s9_t024 - 114440920.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 + s9_t025
-            + 14648.4375 * s2_t01 * s2_t07 * s2_t08
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12
-            + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t15 + s9_t027
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10;
-        let s9_t030 = 228881840.0 * dx * s2_t07 * s2_t10 * s2_t16
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09
-            + 228881840.0 * dy * s2_t07 * s2_t10 * s2_t11
-            - 114440920.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16
-            - 114440920.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11
-            + 14648.4375 * dx * dy * s2_t07 * s2_t08 - 29296.875 * dx * dy * s2_t10
-            - 488281.25 * dx * dy * s2_t00 * s2_t12
-            + 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13
-            + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10;
-        let s9_t031 = 7812.5 * dy * s2_t00 * s2_t07 * s2_t08
-            - 15625.0 * dy * s2_t00 * s2_t10
-            - 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16
-            + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16;
-        let s9_t032 = s9_t003 - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 + s9_t023
-            + s9_t024 + s9_t025 + s9_t027 + 228881840.0 * s2_t07 * s2_t10 * s2_t17
-            - 114440920.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17
-            - 29296.875 * s2_t02 * s2_t10 + 14648.4375 * s2_t02 * s2_t07 * s2_t08
-            - 488281.25 * s2_t00 * s2_t02 * s2_t12
-            + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t17
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10;
-        let s9_t033 = 62.5 * dx * s2_t07 - 488281.25 * s2_t11 * s2_t12
-            - 488281.25 * dx * s2_t02 * s2_t12 - 125.0 * dx * s2_t14;
-        let s9_t034 = 62.5 * dy * s2_t07 - 488281.25 * dy * s2_t01 * s2_t12
-            - 488281.25 * s2_t12 * s2_t16 - 125.0 * dy * s2_t14;
-        let s9_t035 = s2_t00 * s2_t08 - 117.1875 * s2_t02 * s2_t07
-            + 915527.4 * s2_t12 * s2_t15 + 915527.4 * s2_t01 * s2_t02 * s2_t12
-            - 234.375 * s2_t01 * s2_t07 + 3.75 * dx * s2_t08 + 234.375 * s2_t01 * s2_t14
-            + 0.015;
-        let s9_t036 = 915527.4 * dy * s2_t11 * s2_t12 - 117.1875 * dx * dy * s2_t07
-            + 915527.4 * dx * s2_t12 * s2_t16 + 3.75 * dy * s2_t08
-            + 234.375 * dx * dy * s2_t14;
-        let s9_t037 = 125.0 * dx * s2_t00 * s2_t14 - 62.5 * dx * s2_t00 * s2_t07
-            + 234.375 * s2_t01 * s2_t07 + 488281.25 * s2_t00 * s2_t11 * s2_t12
-            + 234.375 * s2_t02 * s2_t07 + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12
-            - 0.03;
-        let s9_t038 = 0.00000125 * s2_t08;
-        let s9_t039 = -0.01953125 * s2_t01 * s2_t10;
-        let s9_t040 = 152.58789 * s2_t07 * s2_t10 * s2_t15;
-        let s9_t041 = 152.58789 * s2_t01 * s2_t02 * s2_t07 * s2_t10;
-        let s9_t042 = -76.293945 * s2_t06 * s2_t08 * s2_t09 * s2_t15;
-        let s9_t043 = 0.009765625 * s2_t01 * s2_t07 * s2_t08;
-        let s9_t044 = 76.293945 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
-            - 0.00000125 * s2_t08 - 0.009765625 * s2_t02 * s2_t07 * s2_t08
-            - 152.58789 * s2_t01 * s2_t02 * s2_t07 * s2_t10
-            + 0.01953125 * s2_t02 * s2_t10
-            + 76.293945 * s2_t06 * s2_t08 * s2_t09 * s2_t17
-            - 152.58789 * s2_t07 * s2_t10 * s2_t17;
-        let s9_t045 = -0.01953125 * dx * dy * s2_t10;
-        let s9_t046 = 152.58789 * dy * s2_t07 * s2_t10 * s2_t11;
-        let s9_t047 = 152.58789 * dx * s2_t07 * s2_t10 * s2_t16;
-        let s9_t048 = -76.293945 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11;
-        let s9_t049 = 0.009765625 * dx * dy * s2_t07 * s2_t08;
-        let s9_t050 = s9_t045 + s9_t046 + s9_t047 + s9_t048
-            - 76.293945 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 + s9_t049;
-        let s9_t051 = 0.61035156 * dx * s2_t02 * s2_t06 * s2_t09
-            + 0.61035156 * dx * s2_t02 * s2_t12
-            - 4768.3716 * s2_t02 * s2_t09 * s2_t11 * s2_t13
-            - 4768.3716 * dx * s2_t09 * s2_t13 * s2_t17
-            - 2.4414063 * dx * s2_t02 * s2_t08 * s2_t10 - 0.000078125 * dx * s2_t07;
-        let s9_t052 = 0.005 * s9_t030 * s9_t030;
-        let s9_t053 = s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06;
-        let s9_t054 = s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06
-            * s2_t06;
-        let s9_t055 = s2_t08 * s2_t08 * s2_t08 * s2_t08;
-        let s9_t056 = sphj1(s9_t009);
-        let s9_t057 = sphj1(s9_t008);
-        let s9_t058 = s2_t00 * s2_t00;
-        let s9_t059 = s9_t012 * s9_t012;
-        let s9_t060 = s9_t010 * s9_t010 * s9_t010 * s9_t010;
-        let s9_t061 = s9_t010 * s9_t010 * s9_t010;
-        let s9_t062 = s9_t056 * s9_t056;
-        let s9_t063 = s9_t057 * s9_t057;
-        let s9_t064 = 0.0035011352 * s9_t058 * s9_t060;
-        let s9_t065 = 34.475475 * s2_t01 * s2_t02 * s9_t011 * s9_t058 * s9_t062;
-        let s9_t066 = sphj1(s9_t014);
-        let s9_t067 = sphj1(s9_t013);
-        let s9_t068 = s9_t017 * s9_t017;
-        let s9_t069 = s9_t015 * s9_t015 * s9_t015 * s9_t015;
-        let s9_t070 = s9_t015 * s9_t015 * s9_t015;
-        let s9_t071 = s9_t066 * s9_t066;
-        let s9_t072 = s9_t067 * s9_t067;
-        let s9_t073 = 2.1701388 * s9_t058 * s9_t069;
-        let s9_t074 = 8278423.0 * s2_t01 * s2_t02 * s9_t016 * s9_t058 * s9_t071;
-        let s9_t075 = sphj1(s9_t019);
-        let s9_t076 = sphj1(s9_t018);
-        let s9_t077 = s9_t022 * s9_t022;
-        let s9_t078 = s9_t020 * s9_t020 * s9_t020 * s9_t020;
-        let s9_t079 = s9_t038 + s9_t039 + s9_t040 + s9_t041 + s9_t042 + s9_t043
-            + 0.005 * s9_t029 * s9_t035 + 0.005 * s9_t030 * s9_t036
-            + 0.005 * s9_t028 * s9_t037
-            + 596046.44 * s2_t02 * s2_t08 * s2_t09 * s2_t13 * s2_t15
-            + 596046.44 * s2_t01 * s2_t08 * s2_t09 * s2_t13 * s2_t17
-            - 76.293945 * s2_t01 * s2_t02 * s2_t08 * s2_t12
-            + 305.17578 * s2_t01 * s2_t02 * s2_t10 * s2_t14
-            - 152.58789 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
-            + 0.0004970482 * s9_t011 * s9_t012 * s9_t058
-            - 0.04932297 * s2_t01 * s9_t010 * s9_t012 * s9_t056 * s9_t058
-            + 0.0037278617 * dx * s2_t00 * s9_t057
-            + 0.09864594 * s2_t01 * s9_t011 * s9_t057 * s9_t058
-            + 0.06944445 * s9_t016 * s9_t017 * s9_t058
-            - 135.63368 * s2_t01 * s9_t015 * s9_t017 * s9_t058 * s9_t066
-            + 0.5208333 * dx * s2_t00 * s9_t067
-            + 271.26736 * s2_t01 * s9_t016 * s9_t058 * s9_t067
-            + 0.24255851 * s9_t021 * s9_t022 * s9_t058
-            - 1491.9211 * s2_t01 * s9_t020 * s9_t022 * s9_t058 * s9_t075
-            + 1.8191888 * dx * s2_t00 * s9_t076
-            + 2983.8423 * s2_t01 * s9_t021 * s9_t058 * s9_t076;
-        let s9_t080 = s9_t045 + s9_t046 + s9_t047 + s9_t048 + s9_t049
-            + 0.005 * s9_t030 * s9_t035 + 0.005 * s9_t032 * s9_t036
-            + 0.005 * s9_t031 * s9_t037 + 76.293945 * dx * s2_t08 * s2_t12 * s2_t16
-            - 596046.44 * s2_t08 * s2_t09 * s2_t11 * s2_t13 * s2_t16
-            - 596046.44 * dx * s2_t08 * s2_t09 * s2_t13 * s3_t01
-            - 305.17578 * dx * s2_t10 * s2_t14 * s2_t16
-            - 0.04932297 * dx * dy * s9_t010 * s9_t012 * s9_t056 * s9_t058
-            + 0.0037278617 * dy * s2_t00 * s9_t057
-            + 0.09864594 * dx * dy * s9_t011 * s9_t057 * s9_t058
-            - 135.63368 * dx * dy * s9_t015 * s9_t017 * s9_t058 * s9_t066
-            + 0.5208333 * dy * s2_t00 * s9_t067
-            + 271.26736 * dx * dy * s9_t016 * s9_t058 * s9_t067
-            - 1491.9211 * dx * dy * s9_t020 * s9_t022 * s9_t058 * s9_t075
-            + 1.8191888 * dy * s2_t00 * s9_t076
-            + 2983.8423 * dx * dy * s9_t021 * s9_t058 * s9_t076;
-        let s9_t081 = 0.005 * s9_t033 * s9_t035 + 0.005 * s9_t034 * s9_t036
-            - 0.00015 * s2_t08 + 0.625 * dx * s2_t00 * s2_t08 * s2_t08 * s2_t08
-            - 0.3125 * dx * s2_t00 * s2_t07 * s2_t08
-            + 1.171875 * s2_t01 * s2_t07 * s2_t08
-            + 2441.4063 * s2_t00 * s2_t08 * s2_t11 * s2_t12
-            + 1.171875 * s2_t02 * s2_t07 * s2_t08
-            + 2441.4063 * dx * s2_t00 * s2_t02 * s2_t08 * s2_t12
-            - 0.00001878361 * s9_t012 - 0.00013333333 * s9_t017
-            - 0.00014788305 * s9_t022;
-        let s9_t082 = s9_t020 * s9_t020 * s9_t020;
-        let s9_t083 = s9_t075 * s9_t075;
-        let s9_t084 = s9_t076 * s9_t076;
-        let s9_t085 = 13.45136 * s9_t058 * s9_t078;
-        let s9_t086 = 508891170.0 * s2_t01 * s2_t02 * s9_t021 * s9_t058 * s9_t083;
-        let s9_t087 = 0.005 * s9_t029 * s9_t030 + 0.005 * s9_t030 * s9_t032
-            + 0.005 * s9_t028 * s9_t031 + s9_t005 * s9_t044 + s9_t004 * s9_t050
-            + s9_t026 * s9_t051 + 34.475475 * dy * s2_t11 * s9_t011 * s9_t058 * s9_t062
-            + 34.475475 * dx * s2_t16 * s9_t011 * s9_t058 * s9_t062
-            + 2.7793903 * dx * dy * s9_t058 * s9_t063
-            - 0.6948476 * dx * dy * s9_t056 * s9_t058 * s9_t061
-            + 8278423.0 * dy * s2_t11 * s9_t016 * s9_t058 * s9_t071
-            + 8278423.0 * dx * s2_t16 * s9_t016 * s9_t058 * s9_t071
-            + 33908.42 * dx * dy * s9_t058 * s9_t072
-            - 8477.105 * dx * dy * s9_t058 * s9_t066 * s9_t070
-            + 508891170.0 * dy * s2_t11 * s9_t021 * s9_t058 * s9_t083
-            + 508891170.0 * dx * s2_t16 * s9_t021 * s9_t058 * s9_t083
-            + 661889.56 * dx * dy * s9_t058 * s9_t084
-            - 165472.39 * dx * dy * s9_t058 * s9_t075 * s9_t082;
-        let s9_t088 = 0.005 * s9_t029 * s9_t033 + 0.005 * s9_t030 * s9_t034
-            - 78.125 * dx * s2_t00 * s2_t08 * s2_t10
-            + 39.0625 * dx * s2_t00 * s2_t07 * s2_t14
-            - 305175.78 * s2_t00 * s2_t06 * s2_t09 * s2_t11 * s2_t14
-            - 305175.78 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t09 * s2_t14
-            + 610351.56 * s2_t00 * s2_t07 * s2_t08 * s2_t10 * s2_t11
-            + 610351.56 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t08 * s2_t10
-            + 0.0035011352 * dx * s2_t00 * s9_t060
-            - 0.3474238 * s2_t00 * s2_t11 * s9_t056 * s9_t061
-            - 0.3474238 * dx * s2_t00 * s2_t02 * s9_t056 * s9_t061
-            - 0.014004541 * dx * s2_t00 * s9_t012 * s9_t057
-            + 2.1701388 * dx * s2_t00 * s9_t069
-            - 4238.5527 * s2_t00 * s2_t11 * s9_t066 * s9_t070
-            - 4238.5527 * dx * s2_t00 * s2_t02 * s9_t066 * s9_t070
-            - 8.680555 * dx * s2_t00 * s9_t017 * s9_t067
-            + 13.45136 * dx * s2_t00 * s9_t078
-            - 82736.195 * s2_t00 * s2_t11 * s9_t075 * s9_t082
-            - 82736.195 * dx * s2_t00 * s2_t02 * s9_t075 * s9_t082
-            - 53.80544 * dx * s2_t00 * s9_t022 * s9_t076;
-        let s9_t089 = 0.005 * s9_t030 * s9_t033 + 0.005 * s9_t032 * s9_t034
-            - 78.125 * dy * s2_t00 * s2_t08 * s2_t10
-            - 305175.78 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t09 * s2_t14
-            + 39.0625 * dy * s2_t00 * s2_t07 * s2_t14
-            - 305175.78 * s2_t00 * s2_t06 * s2_t09 * s2_t14 * s2_t16
-            + 610351.56 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t08 * s2_t10
-            + 610351.56 * s2_t00 * s2_t07 * s2_t08 * s2_t10 * s2_t16
-            - 0.3474238 * dy * s2_t00 * s2_t01 * s9_t056 * s9_t061
-            + 0.0035011352 * dy * s2_t00 * s9_t060
-            - 0.3474238 * s2_t00 * s2_t16 * s9_t056 * s9_t061
-            - 0.014004541 * dy * s2_t00 * s9_t012 * s9_t057
-            - 4238.5527 * dy * s2_t00 * s2_t01 * s9_t066 * s9_t070
-            + 2.1701388 * dy * s2_t00 * s9_t069
-            - 4238.5527 * s2_t00 * s2_t16 * s9_t066 * s9_t070
-            - 8.680555 * dy * s2_t00 * s9_t017 * s9_t067
-            - 82736.195 * dy * s2_t00 * s2_t01 * s9_t075 * s9_t082
-            + 13.45136 * dy * s2_t00 * s9_t078
-            - 82736.195 * s2_t00 * s2_t16 * s9_t075 * s9_t082
-            - 53.80544 * dy * s2_t00 * s9_t022 * s9_t076;
-        let s9_t090 = s9_t006 - 0.79385406 * dx * s9_t001 * s2_t00 * s9_t011
-            + 0.11270166 * s9_t000 * s2_t00 * s9_t012;
-        let s9_t091 = 0.79385406 * s9_t000 * s2_t00 * s9_t011
-            - 78.775536 * s9_t000 * s2_t00 * s2_t01 * s9_t010 * s9_t056
-            - 22.36717 * dx * s9_t001 * s2_t00 * s9_t057;
-        let s9_t092 = -78.775536 * dx * dy * s9_t000 * s2_t00 * s9_t010 * s9_t056
-            - 22.36717 * dy * s9_t001 * s2_t00 * s9_t057;
-        let s9_t093 = 0.79385406 * dx * s9_t000 * s9_t011
-            + 0.11270166 * s9_t001 * s9_t012;
-        let s9_t094 = 78.775536 * s9_t001 * s2_t00 * s2_t01 * s9_t010 * s9_t056
-            - 0.79385406 * s9_t001 * s2_t00 * s9_t011
-            - 22.36717 * dx * s9_t000 * s2_t00 * s9_t057;
-        let s9_t095 = 78.775536 * dx * dy * s9_t001 * s2_t00 * s9_t010 * s9_t056
-            - 22.36717 * dy * s9_t000 * s2_t00 * s9_t057;
-        let s9_t096 = 0.11270166 * s9_t000 * s9_t012
-            - 0.79385406 * dx * s9_t001 * s9_t011;
-        let s9_t097 = sphj2(s9_t009);
-        let s9_t098 = sphj2(s9_t008);
-        let s9_t099 = -22.36717 * s9_t001 * s2_t00 * s9_t057;
-        let s9_t100 = 3908.5178 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t062
-            - 78.775536 * dy * s9_t000 * s2_t00 * s9_t010 * s9_t056
-            + 3908.5178 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t010 * s9_t097
-            + 4439.0674 * dx * dy * s9_t001 * s2_t00 * s9_t098;
-        let s9_t101 = 0.79385406 * s9_t000 * s9_t011
-            - 78.775536 * s9_t000 * s2_t01 * s9_t010 * s9_t056
-            - 22.36717 * dx * s9_t001 * s9_t057;
-        let s9_t102 = -78.775536 * dx * dy * s9_t000 * s9_t010 * s9_t056
-            - 22.36717 * dy * s9_t001 * s9_t057;
-        let s9_t103 = q1_d
-            * (q1_d
-                * (s9_t007 - 0.79385406 * dx * s9_t000 * s2_t00 * s9_t011
-                    - 0.11270166 * s9_t001 * s2_t00 * s9_t012) + dx_d * s9_t094
-                + dy_d * s9_t095 + dl_d * s9_t096)
-            + dx_d
-                * (q1_d * s9_t094
-                    + dx_d
-                        * (3908.5178 * s9_t000 * s2_t00 * s2_t11 * s9_t062
-                            + 3908.5178 * s9_t000 * s2_t00 * s2_t11 * s9_t010 * s9_t097
-                            + s9_t099 + 4439.0674 * s9_t001 * s2_t00 * s2_t01 * s9_t098
-                            - 236.32661 * dx * s9_t000 * s2_t00 * s9_t010 * s9_t056)
-                    + dy_d * s9_t100 + dl_d * s9_t101)
-            + dy_d
-                * (q1_d * s9_t095 + dx_d * s9_t100
-                    + dy_d
-                        * (s9_t099
-                            - 78.775536 * dx * s9_t000 * s2_t00 * s9_t010 * s9_t056
-                            + 3908.5178 * dx * s9_t000 * s2_t00 * s2_t02 * s9_t062
-                            + 3908.5178 * dx * s9_t000 * s2_t00 * s2_t02 * s9_t010
-                                * s9_t097 + 4439.0674 * s9_t001 * s2_t00 * s2_t02 * s9_t098)
-                    + dl_d * s9_t102)
-            + dl_d * (q1_d * s9_t096 + dx_d * s9_t101 + dy_d * s9_t102);
-        let s9_t104 = 22.36717 * s9_t000 * s2_t00 * s9_t057;
-        let s9_t105 = 3908.5178 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t062
-            - 78.775536 * dy * s9_t001 * s2_t00 * s9_t010 * s9_t056
-            + 3908.5178 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t010 * s9_t097
-            - 4439.0674 * dx * dy * s9_t000 * s2_t00 * s9_t098;
-        let s9_t106 = 0.79385406 * s9_t001 * s9_t011
-            - 78.775536 * s9_t001 * s2_t01 * s9_t010 * s9_t056
-            + 22.36717 * dx * s9_t000 * s9_t057;
-        let s9_t107 = 22.36717 * dy * s9_t000 * s9_t057
-            - 78.775536 * dx * dy * s9_t001 * s9_t010 * s9_t056;
-        let s9_t108 = q1_d
-            * (q1_d * s9_t090 + dx_d * s9_t091 + dy_d * s9_t092 + dl_d * s9_t093)
-            + dx_d
-                * (q1_d * s9_t091
-                    + dx_d
-                        * (3908.5178 * s9_t001 * s2_t00 * s2_t11 * s9_t062
-                            + 3908.5178 * s9_t001 * s2_t00 * s2_t11 * s9_t010 * s9_t097
-                            + s9_t104 - 4439.0674 * s9_t000 * s2_t00 * s2_t01 * s9_t098
-                            - 236.32661 * dx * s9_t001 * s2_t00 * s9_t010 * s9_t056)
-                    + dy_d * s9_t105 + dl_d * s9_t106)
-            + dy_d
-                * (q1_d * s9_t092 + dx_d * s9_t105
-                    + dy_d
-                        * (s9_t104
-                            - 78.775536 * dx * s9_t001 * s2_t00 * s9_t010 * s9_t056
-                            + 3908.5178 * dx * s9_t001 * s2_t00 * s2_t02 * s9_t062
-                            + 3908.5178 * dx * s9_t001 * s2_t00 * s2_t02 * s9_t010
-                                * s9_t097 - 4439.0674 * s9_t000 * s2_t00 * s2_t02 * s9_t098)
-                    + dl_d * s9_t107)
-            + dl_d * (q1_d * s9_t093 + dx_d * s9_t106 + dy_d * s9_t107);
-        let s9_t109 = dx_d
-            * (3908.5178 * dy * s2_t00 * s2_t01 * s9_t062 * dx_d
-                - 78.775536 * dy * s2_t00 * s9_t010 * s9_t056 * dx_d
-                + 3908.5178 * dy * s2_t00 * s2_t01 * s9_t010 * dx_d * s9_t097
-                + dy_d
-                    * (3908.5178 * dx * s2_t00 * s2_t02 * s9_t062
-                        - 78.775536 * dx * s2_t00 * s9_t010 * s9_t056
-                        + 3908.5178 * dx * s2_t00 * s2_t02 * s9_t010 * s9_t097)
-                - 78.775536 * dx * dy * s9_t010 * s9_t056 * dl_d)
-            + dy_d
-                * (3908.5178 * dx * s2_t00 * s2_t02 * s9_t062 * dx_d
-                    - 78.775536 * dx * s2_t00 * s9_t010 * s9_t056 * dx_d
-                    + 3908.5178 * dx * s2_t00 * s2_t02 * s9_t010 * dx_d * s9_t097
-                    + dy_d
-                        * (3908.5178 * s2_t00 * s2_t16 * s9_t062
-                            + 3908.5178 * s2_t00 * s2_t16 * s9_t010 * s9_t097
-                            - 236.32661 * dy * s2_t00 * s9_t010 * s9_t056)
-                    + 0.79385406 * s9_t011 * dl_d
-                    - 78.775536 * s2_t02 * s9_t010 * s9_t056 * dl_d)
-            + dl_d
-                * (dy_d * (0.79385406 * s9_t011 - 78.775536 * s2_t02 * s9_t010 * s9_t056)
-                    - 78.775536 * dx * dy * s9_t010 * s9_t056 * dx_d);
-        let s9_t110 = s9_t006 - 15.625 * dx * s9_t001 * s2_t00 * s9_t016
-            + 0.5 * s9_t000 * s2_t00 * s9_t017;
-        let s9_t111 = 15.625 * s9_t000 * s2_t00 * s9_t016
-            - 30517.578 * s9_t000 * s2_t00 * s2_t01 * s9_t015 * s9_t066
-            - 1953.125 * dx * s9_t001 * s2_t00 * s9_t067;
-        let s9_t112 = -30517.578 * dx * dy * s9_t000 * s2_t00 * s9_t015 * s9_t066
-            - 1953.125 * dy * s9_t001 * s2_t00 * s9_t067;
-        let s9_t113 = 15.625 * dx * s9_t000 * s9_t016 + 0.5 * s9_t001 * s9_t017;
-        let s9_t114 = 30517.578 * s9_t001 * s2_t00 * s2_t01 * s9_t015 * s9_t066
-            - 15.625 * s9_t001 * s2_t00 * s9_t016
-            - 1953.125 * dx * s9_t000 * s2_t00 * s9_t067;
-        let s9_t115 = 30517.578 * dx * dy * s9_t001 * s2_t00 * s9_t015 * s9_t066
-            - 1953.125 * dy * s9_t000 * s2_t00 * s9_t067;
-        let s9_t116 = 0.5 * s9_t000 * s9_t017 - 15.625 * dx * s9_t001 * s9_t016;
-        let s9_t117 = sphj2(s9_t014);
-        let s9_t118 = sphj2(s9_t013);
-        let s9_t119 = -1953.125 * s9_t001 * s2_t00 * s9_t067;
-        let s9_t120 = 29802322.0 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t071
-            - 30517.578 * dy * s9_t000 * s2_t00 * s9_t015 * s9_t066
-            + 29802322.0 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t015 * s9_t117
-            + 7629394.5 * dx * dy * s9_t001 * s2_t00 * s9_t118;
-        let s9_t121 = 15.625 * s9_t000 * s9_t016
-            - 30517.578 * s9_t000 * s2_t01 * s9_t015 * s9_t066
-            - 1953.125 * dx * s9_t001 * s9_t067;
-        let s9_t122 = -30517.578 * dx * dy * s9_t000 * s9_t015 * s9_t066
-            - 1953.125 * dy * s9_t001 * s9_t067;
-        let s9_t123 = q1_d
-            * (q1_d
-                * (s9_t007 - 15.625 * dx * s9_t000 * s2_t00 * s9_t016
-                    - 0.5 * s9_t001 * s2_t00 * s9_t017) + dx_d * s9_t114 + dy_d * s9_t115
-                + dl_d * s9_t116)
-            + dx_d
-                * (q1_d * s9_t114
-                    + dx_d
-                        * (29802322.0 * s9_t000 * s2_t00 * s2_t11 * s9_t071
-                            + 29802322.0 * s9_t000 * s2_t00 * s2_t11 * s9_t015 * s9_t117
-                            + s9_t119 + 7629394.5 * s9_t001 * s2_t00 * s2_t01 * s9_t118
-                            - 91552.734 * dx * s9_t000 * s2_t00 * s9_t015 * s9_t066)
-                    + dy_d * s9_t120 + dl_d * s9_t121)
-            + dy_d
-                * (q1_d * s9_t115 + dx_d * s9_t120
-                    + dy_d
-                        * (s9_t119
-                            - 30517.578 * dx * s9_t000 * s2_t00 * s9_t015 * s9_t066
-                            + 29802322.0 * dx * s9_t000 * s2_t00 * s2_t02 * s9_t071
-                            + 29802322.0 * dx * s9_t000 * s2_t00 * s2_t02 * s9_t015
-                                * s9_t117 + 7629394.5 * s9_t001 * s2_t00 * s2_t02 * s9_t118)
-                    + dl_d * s9_t122)
-            + dl_d * (q1_d * s9_t116 + dx_d * s9_t121 + dy_d * s9_t122);
-        let s9_t124 = 1953.125 * s9_t000 * s2_t00 * s9_t067;
-        let s9_t125 = 29802322.0 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t071
-            - 30517.578 * dy * s9_t001 * s2_t00 * s9_t015 * s9_t066
-            + 29802322.0 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t015 * s9_t117
-            - 7629394.5 * dx * dy * s9_t000 * s2_t00 * s9_t118;
-        let s9_t126 = 15.625 * s9_t001 * s9_t016
-            - 30517.578 * s9_t001 * s2_t01 * s9_t015 * s9_t066
-            + 1953.125 * dx * s9_t000 * s9_t067;
-        let s9_t127 = 1953.125 * dy * s9_t000 * s9_t067
-            - 30517.578 * dx * dy * s9_t001 * s9_t015 * s9_t066;
-        let s9_t128 = q1_d
-            * (q1_d * s9_t110 + dx_d * s9_t111 + dy_d * s9_t112 + dl_d * s9_t113)
-            + dx_d
-                * (q1_d * s9_t111
-                    + dx_d
-                        * (29802322.0 * s9_t001 * s2_t00 * s2_t11 * s9_t071
-                            + 29802322.0 * s9_t001 * s2_t00 * s2_t11 * s9_t015 * s9_t117
-                            + s9_t124 - 7629394.5 * s9_t000 * s2_t00 * s2_t01 * s9_t118
-                            - 91552.734 * dx * s9_t001 * s2_t00 * s9_t015 * s9_t066)
-                    + dy_d * s9_t125 + dl_d * s9_t126)
-            + dy_d
-                * (q1_d * s9_t112 + dx_d * s9_t125
-                    + dy_d
-                        * (s9_t124
-                            - 30517.578 * dx * s9_t001 * s2_t00 * s9_t015 * s9_t066
-                            + 29802322.0 * dx * s9_t001 * s2_t00 * s2_t02 * s9_t071
-                            + 29802322.0 * dx * s9_t001 * s2_t00 * s2_t02 * s9_t015
-                                * s9_t117 - 7629394.5 * s9_t000 * s2_t00 * s2_t02 * s9_t118)
-                    + dl_d * s9_t127)
-            + dl_d * (q1_d * s9_t113 + dx_d * s9_t126 + dy_d * s9_t127);
-        let s9_t129 = dx_d
-            * (29802322.0 * dy * s2_t00 * s2_t01 * s9_t071 * dx_d
-                - 30517.578 * dy * s2_t00 * s9_t015 * s9_t066 * dx_d
-                + 29802322.0 * dy * s2_t00 * s2_t01 * s9_t015 * dx_d * s9_t117
-                + dy_d
-                    * (29802322.0 * dx * s2_t00 * s2_t02 * s9_t071
-                        - 30517.578 * dx * s2_t00 * s9_t015 * s9_t066
-                        + 29802322.0 * dx * s2_t00 * s2_t02 * s9_t015 * s9_t117)
-                - 30517.578 * dx * dy * s9_t015 * s9_t066 * dl_d)
-            + dy_d
-                * (29802322.0 * dx * s2_t00 * s2_t02 * s9_t071 * dx_d
-                    - 30517.578 * dx * s2_t00 * s9_t015 * s9_t066 * dx_d
-                    + 29802322.0 * dx * s2_t00 * s2_t02 * s9_t015 * dx_d * s9_t117
-                    + dy_d
-                        * (29802322.0 * s2_t00 * s2_t16 * s9_t071
-                            + 29802322.0 * s2_t00 * s2_t16 * s9_t015 * s9_t117
-                            - 91552.734 * dy * s2_t00 * s9_t015 * s9_t066)
-                    + 15.625 * s9_t016 * dl_d
-                    - 30517.578 * s2_t02 * s9_t015 * s9_t066 * dl_d)
-            + dl_d
-                * (dy_d * (15.625 * s9_t016 - 30517.578 * s2_t02 * s9_t015 * s9_t066)
-                    - 30517.578 * dx * dy * s9_t015 * s9_t066 * dx_d);
-        let s9_t130 = s9_t006 - 49.206146 * dx * s9_t001 * s2_t00 * s9_t021
-            + 0.88729835 * s9_t000 * s2_t00 * s9_t022;
-        let s9_t131 = 49.206146 * s9_t000 * s2_t00 * s9_t021
-            - 302655.6 * s9_t000 * s2_t00 * s2_t01 * s9_t020 * s9_t075
-            - 10915.133 * dx * s9_t001 * s2_t00 * s9_t076;
-        let s9_t132 = -302655.6 * dx * dy * s9_t000 * s2_t00 * s9_t020 * s9_t075
-            - 10915.133 * dy * s9_t001 * s2_t00 * s9_t076;
-        let s9_t133 = 49.206146 * dx * s9_t000 * s9_t021
-            + 0.88729835 * s9_t001 * s9_t022;
-        let s9_t134 = 302655.6 * s9_t001 * s2_t00 * s2_t01 * s9_t020 * s9_t075
-            - 49.206146 * s9_t001 * s2_t00 * s9_t021
-            - 10915.133 * dx * s9_t000 * s2_t00 * s9_t076;
-        let s9_t135 = 302655.6 * dx * dy * s9_t001 * s2_t00 * s9_t020 * s9_t075
-            - 10915.133 * dy * s9_t000 * s2_t00 * s9_t076;
-        let s9_t136 = 0.88729835 * s9_t000 * s9_t022
-            - 49.206146 * dx * s9_t001 * s9_t021;
-        let s9_t137 = sphj2(s9_t019);
-        let s9_t138 = sphj2(s9_t018);
-        let s9_t139 = -10915.133 * s9_t001 * s2_t00 * s9_t076;
-        let s9_t140 = 930782200.0 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t083
-            - 302655.6 * dy * s9_t000 * s2_t00 * s9_t020 * s9_t075
-            + 930782200.0 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t020 * s9_t137
-            + 134272910.0 * dx * dy * s9_t001 * s2_t00 * s9_t138;
-        let s9_t141 = 49.206146 * s9_t000 * s9_t021
-            - 302655.6 * s9_t000 * s2_t01 * s9_t020 * s9_t075
-            - 10915.133 * dx * s9_t001 * s9_t076;
-        let s9_t142 = -302655.6 * dx * dy * s9_t000 * s9_t020 * s9_t075
-            - 10915.133 * dy * s9_t001 * s9_t076;
-        let s9_t143 = q1_d
-            * (q1_d
-                * (s9_t007 - 49.206146 * dx * s9_t000 * s2_t00 * s9_t021
-                    - 0.88729835 * s9_t001 * s2_t00 * s9_t022) + dx_d * s9_t134
-                + dy_d * s9_t135 + dl_d * s9_t136)
-            + dx_d
-                * (q1_d * s9_t134
-                    + dx_d
-                        * (930782200.0 * s9_t000 * s2_t00 * s2_t11 * s9_t083
-                            + 930782200.0 * s9_t000 * s2_t00 * s2_t11 * s9_t020 * s9_t137
-                            + s9_t139 + 134272910.0 * s9_t001 * s2_t00 * s2_t01 * s9_t138
-                            - 907966.8 * dx * s9_t000 * s2_t00 * s9_t020 * s9_t075)
-                    + dy_d * s9_t140 + dl_d * s9_t141)
-            + dy_d
-                * (q1_d * s9_t135 + dx_d * s9_t140
-                    + dy_d
-                        * (s9_t139 - 302655.6 * dx * s9_t000 * s2_t00 * s9_t020 * s9_t075
-                            + 930782200.0 * dx * s9_t000 * s2_t00 * s2_t02 * s9_t083
-                            + 930782200.0 * dx * s9_t000 * s2_t00 * s2_t02 * s9_t020
-                                * s9_t137
-                            + 134272910.0 * s9_t001 * s2_t00 * s2_t02 * s9_t138)
-                    + dl_d * s9_t142)
-            + dl_d * (q1_d * s9_t136 + dx_d * s9_t141 + dy_d * s9_t142);
-        let s9_t144 = 10915.133 * s9_t000 * s2_t00 * s9_t076;
-        let s9_t145 = 930782200.0 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t083
-            - 302655.6 * dy * s9_t001 * s2_t00 * s9_t020 * s9_t075
-            + 930782200.0 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t020 * s9_t137
-            - 134272910.0 * dx * dy * s9_t000 * s2_t00 * s9_t138;
-        let s9_t146 = 49.206146 * s9_t001 * s9_t021
-            - 302655.6 * s9_t001 * s2_t01 * s9_t020 * s9_t075
-            + 10915.133 * dx * s9_t000 * s9_t076;
-        let s9_t147 = 10915.133 * dy * s9_t000 * s9_t076
-            - 302655.6 * dx * dy * s9_t001 * s9_t020 * s9_t075;
-        let s9_t148 = q1_d
-            * (q1_d * s9_t130 + dx_d * s9_t131 + dy_d * s9_t132 + dl_d * s9_t133)
-            + dx_d
-                * (q1_d * s9_t131
-                    + dx_d
-                        * (930782200.0 * s9_t001 * s2_t00 * s2_t11 * s9_t083
-                            + 930782200.0 * s9_t001 * s2_t00 * s2_t11 * s9_t020 * s9_t137
-                            + s9_t144 - 134272910.0 * s9_t000 * s2_t00 * s2_t01 * s9_t138
-                            - 907966.8 * dx * s9_t001 * s2_t00 * s9_t020 * s9_t075)
-                    + dy_d * s9_t145 + dl_d * s9_t146)
-            + dy_d
-                * (q1_d * s9_t132 + dx_d * s9_t145
-                    + dy_d
-                        * (s9_t144 - 302655.6 * dx * s9_t001 * s2_t00 * s9_t020 * s9_t075
-                            + 930782200.0 * dx * s9_t001 * s2_t00 * s2_t02 * s9_t083
-                            + 930782200.0 * dx * s9_t001 * s2_t00 * s2_t02 * s9_t020
-                                * s9_t137
-                            - 134272910.0 * s9_t000 * s2_t00 * s2_t02 * s9_t138)
-                    + dl_d * s9_t147)
-            + dl_d * (q1_d * s9_t133 + dx_d * s9_t146 + dy_d * s9_t147);
-        let s9_t149 = dx_d
-            * (930782200.0 * dy * s2_t00 * s2_t01 * s9_t083 * dx_d
-                - 302655.6 * dy * s2_t00 * s9_t020 * s9_t075 * dx_d
-                + 930782200.0 * dy * s2_t00 * s2_t01 * s9_t020 * dx_d * s9_t137
-                + dy_d
-                    * (930782200.0 * dx * s2_t00 * s2_t02 * s9_t083
-                        - 302655.6 * dx * s2_t00 * s9_t020 * s9_t075
-                        + 930782200.0 * dx * s2_t00 * s2_t02 * s9_t020 * s9_t137)
-                - 302655.6 * dx * dy * s9_t020 * s9_t075 * dl_d)
-            + dy_d
-                * (930782200.0 * dx * s2_t00 * s2_t02 * s9_t083 * dx_d
-                    - 302655.6 * dx * s2_t00 * s9_t020 * s9_t075 * dx_d
-                    + 930782200.0 * dx * s2_t00 * s2_t02 * s9_t020 * dx_d * s9_t137
-                    + dy_d
-                        * (930782200.0 * s2_t00 * s2_t16 * s9_t083
-                            + 930782200.0 * s2_t00 * s2_t16 * s9_t020 * s9_t137
-                            - 907966.8 * dy * s2_t00 * s9_t020 * s9_t075)
-                    + 49.206146 * s9_t021 * dl_d
-                    - 302655.6 * s2_t02 * s9_t020 * s9_t075 * dl_d)
-            + dl_d
-                * (dy_d * (49.206146 * s9_t021 - 302655.6 * s2_t02 * s9_t020 * s9_t075)
-                    - 302655.6 * dx * dy * s9_t020 * s9_t075 * dx_d);
+                * id_soft_vy + 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * id_soft_vy
+            + 125.0 * s2_t08 * dy_d * id_soft_vy
+            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * id_soft_vy
+            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * id_soft_vy
+            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * id_soft_vy
+            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * id_soft_vy
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * id_soft_vy
+            - 1953125.0 * dx * dy * s2_t10 * dx_d * id_soft_vy;
+        let id_tip_vx = id_soft_vx + 0.015 * id_soft_wy;
+        let id_tip_vy = id_soft_vy - 0.015 * id_soft_wx;
+        let id_tip_dvx = id_soft_dvx + 0.015 * id_soft_dwy;
+        let id_tip_dvy = id_soft_dvy - 0.015 * id_soft_dwx;
+        let s6_t0 = 14.087708 * s2_t03;
+        let s6_t1 = 7.043854 * s2_t03;
+        let s6_t2 = sphj0(s6_t1);
+        let s6_t3 = s6_t2 * s6_t2;
+        let s6_t4 = sphj0(s6_t0);
+        let s6_t5 = sphj1(s6_t1);
+        let s6_t6 = sphj1(s6_t0);
+        let id_knuckle_m1_vx = 0.11270166 * s2_t00 * s6_t4 * q1_d
+            + 0.79385406 * s2_t00 * s6_t3 * dx_d
+            - 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * dx_d
+            - 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dy_d
+            + 0.79385406 * dx * s6_t3 * dl_d;
+        let id_knuckle_m1_vz = id_knuckle_vz - 0.79385406 * dx * s2_t00 * s6_t3 * q1_d
+            - 22.36717 * dx * s2_t00 * s6_t6 * dx_d
+            - 22.36717 * dy * s2_t00 * s6_t6 * dy_d + 0.11270166 * s6_t4 * dl_d;
+        let s7_t0 = s6_t5 * s6_t5;
+        let s7_t1 = sphj2(s6_t1);
+        let s7_t2 = sphj2(s6_t0);
+        let s7_t3 = dx_d * dx_d;
+        let s7_t4 = dy_d * dy_d;
+        let id_knuckle_m1_dvx = id_knuckle_dvx + 0.11270166 * s2_t00 * s6_t4 * q1_dd
+            + 0.79385406 * s2_t00 * s6_t3 * dx_dd
+            - 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * dx_dd
+            + 3908.5178 * s2_t00 * s2_t11 * s7_t0 * s7_t3
+            + 3908.5178 * s2_t00 * s2_t11 * s6_t2 * s7_t1 * s7_t3
+            - 236.32661 * dx * s2_t00 * s6_t2 * s6_t5 * s7_t3
+            - 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dy_dd
+            - 78.775536 * dx * s2_t00 * s6_t2 * s6_t5 * s7_t4
+            + 3908.5178 * dx * s2_t00 * s2_t02 * s7_t0 * s7_t4
+            + 3908.5178 * dx * s2_t00 * s2_t02 * s6_t2 * s7_t1 * s7_t4
+            - 157.55107 * dy * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
+            + 7817.0356 * dy * s2_t00 * s2_t01 * s7_t0 * dx_d * dy_d
+            + 7817.0356 * dy * s2_t00 * s2_t01 * s6_t2 * dx_d * dy_d * s7_t1
+            + 0.79385406 * dx * s6_t3 * dl_dd + 1.5877081 * s6_t3 * dx_d * dl_d
+            - 157.55107 * s2_t01 * s6_t2 * s6_t5 * dx_d * dl_d
+            - 157.55107 * dx * dy * s6_t2 * s6_t5 * dy_d * dl_d
+            - 22.36717 * dx * s2_t00 * s6_t6 * q1_d * dx_d
+            - 22.36717 * dy * s2_t00 * s6_t6 * q1_d * dy_d
+            + 0.11270166 * s6_t4 * q1_d * dl_d;
+        let id_knuckle_m1_dvy = 3908.5178 * dy * s2_t00 * s2_t01 * s7_t0 * s7_t3
+            - 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dx_dd
+            - 78.775536 * dy * s2_t00 * s6_t2 * s6_t5 * s7_t3
+            + 3908.5178 * dy * s2_t00 * s2_t01 * s6_t2 * s7_t1 * s7_t3
+            + 0.79385406 * s2_t00 * s6_t3 * dy_dd
+            - 78.775536 * s2_t00 * s2_t02 * s6_t2 * s6_t5 * dy_dd
+            + 3908.5178 * s2_t00 * s2_t16 * s7_t0 * s7_t4
+            + 3908.5178 * s2_t00 * s2_t16 * s6_t2 * s7_t1 * s7_t4
+            - 236.32661 * dy * s2_t00 * s6_t2 * s6_t5 * s7_t4
+            - 157.55107 * dx * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
+            + 7817.0356 * dx * s2_t00 * s2_t02 * s7_t0 * dx_d * dy_d
+            + 7817.0356 * dx * s2_t00 * s2_t02 * s6_t2 * dx_d * dy_d * s7_t1
+            + 0.79385406 * dy * s6_t3 * dl_dd
+            - 157.55107 * dx * dy * s6_t2 * s6_t5 * dx_d * dl_d
+            + 1.5877081 * s6_t3 * dy_d * dl_d
+            - 157.55107 * s2_t02 * s6_t2 * s6_t5 * dy_d * dl_d + 9.81;
+        let id_knuckle_m1_dvz = id_knuckle_dvz - 0.79385406 * dx * s2_t00 * s6_t3 * q1_dd
+            - 22.36717 * dx * s2_t00 * s6_t6 * dx_dd - 22.36717 * s2_t00 * s6_t6 * s7_t3
+            + 4439.0674 * s2_t00 * s2_t01 * s7_t2 * s7_t3
+            - 22.36717 * dy * s2_t00 * s6_t6 * dy_dd - 22.36717 * s2_t00 * s6_t6 * s7_t4
+            + 4439.0674 * s2_t00 * s2_t02 * s7_t2 * s7_t4
+            + 8878.135 * dx * dy * s2_t00 * dx_d * dy_d * s7_t2
+            + 0.11270166 * s6_t4 * dl_dd - 44.73434 * dx * s6_t6 * dx_d * dl_d
+            - 44.73434 * dy * s6_t6 * dy_d * dl_d - 0.79385406 * dx * s6_t3 * q1_d * dl_d
+            + 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * q1_d * dy_d
+            + 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * q1_d * dx_d
+            - 0.79385406 * s2_t00 * s6_t3 * q1_d * dx_d;
+        let s8_t0 = 62.5 * s2_t03;
+        let s8_t1 = 31.25 * s2_t03;
+        let s8_t2 = sphj0(s8_t1);
+        let s8_t3 = s8_t2 * s8_t2;
+        let s8_t4 = sphj0(s8_t0);
+        let s8_t5 = sphj1(s8_t1);
+        let s8_t6 = sphj1(s8_t0);
+        let id_knuckle_m2_vx = 0.5 * s2_t00 * s8_t4 * q1_d
+            + 15.625 * s2_t00 * s8_t3 * dx_d
+            - 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * dx_d
+            - 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dy_d
+            + 15.625 * dx * s8_t3 * dl_d;
+        let id_knuckle_m2_vz = id_knuckle_vz - 15.625 * dx * s2_t00 * s8_t3 * q1_d
+            - 1953.125 * dx * s2_t00 * s8_t6 * dx_d
+            - 1953.125 * dy * s2_t00 * s8_t6 * dy_d + 0.5 * s8_t4 * dl_d;
+        let s9_t0 = s8_t5 * s8_t5;
+        let s9_t1 = sphj2(s8_t1);
+        let s9_t2 = sphj2(s8_t0);
+        let id_knuckle_m2_dvx = id_knuckle_dvx + 0.5 * s2_t00 * s8_t4 * q1_dd
+            + 15.625 * s2_t00 * s8_t3 * dx_dd
+            - 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * dx_dd
+            + 29802322.0 * s2_t00 * s2_t11 * s9_t0 * s7_t3
+            + 29802322.0 * s2_t00 * s2_t11 * s8_t2 * s9_t1 * s7_t3
+            - 91552.734 * dx * s2_t00 * s8_t2 * s8_t5 * s7_t3
+            - 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dy_dd
+            - 30517.578 * dx * s2_t00 * s8_t2 * s8_t5 * s7_t4
+            + 29802322.0 * dx * s2_t00 * s2_t02 * s9_t0 * s7_t4
+            + 29802322.0 * dx * s2_t00 * s2_t02 * s8_t2 * s9_t1 * s7_t4
+            - 61035.156 * dy * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
+            + 59604644.0 * dy * s2_t00 * s2_t01 * s9_t0 * dx_d * dy_d
+            + 59604644.0 * dy * s2_t00 * s2_t01 * s8_t2 * dx_d * dy_d * s9_t1
+            + 15.625 * dx * s8_t3 * dl_dd + 31.25 * s8_t3 * dx_d * dl_d
+            - 61035.156 * s2_t01 * s8_t2 * s8_t5 * dx_d * dl_d
+            - 61035.156 * dx * dy * s8_t2 * s8_t5 * dy_d * dl_d
+            - 1953.125 * dx * s2_t00 * s8_t6 * q1_d * dx_d
+            - 1953.125 * dy * s2_t00 * s8_t6 * q1_d * dy_d + 0.5 * s8_t4 * q1_d * dl_d;
+        let id_knuckle_m2_dvy = 29802322.0 * dy * s2_t00 * s2_t01 * s9_t0 * s7_t3
+            - 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dx_dd
+            - 30517.578 * dy * s2_t00 * s8_t2 * s8_t5 * s7_t3
+            + 29802322.0 * dy * s2_t00 * s2_t01 * s8_t2 * s9_t1 * s7_t3
+            + 15.625 * s2_t00 * s8_t3 * dy_dd
+            - 30517.578 * s2_t00 * s2_t02 * s8_t2 * s8_t5 * dy_dd
+            + 29802322.0 * s2_t00 * s2_t16 * s9_t0 * s7_t4
+            + 29802322.0 * s2_t00 * s2_t16 * s8_t2 * s9_t1 * s7_t4
+            - 91552.734 * dy * s2_t00 * s8_t2 * s8_t5 * s7_t4
+            - 61035.156 * dx * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
+            + 59604644.0 * dx * s2_t00 * s2_t02 * s9_t0 * dx_d * dy_d
+            + 59604644.0 * dx * s2_t00 * s2_t02 * s8_t2 * dx_d * dy_d * s9_t1
+            + 15.625 * dy * s8_t3 * dl_dd
+            - 61035.156 * dx * dy * s8_t2 * s8_t5 * dx_d * dl_d
+            + 31.25 * s8_t3 * dy_d * dl_d
+            - 61035.156 * s2_t02 * s8_t2 * s8_t5 * dy_d * dl_d + 9.81;
+        let id_knuckle_m2_dvz = id_knuckle_dvz - 15.625 * dx * s2_t00 * s8_t3 * q1_dd
+            - 1953.125 * dx * s2_t00 * s8_t6 * dx_dd - 1953.125 * s2_t00 * s8_t6 * s7_t3
+            + 7629394.5 * s2_t00 * s2_t01 * s9_t2 * s7_t3
+            - 1953.125 * dy * s2_t00 * s8_t6 * dy_dd - 1953.125 * s2_t00 * s8_t6 * s7_t4
+            + 7629394.5 * s2_t00 * s2_t02 * s9_t2 * s7_t4
+            + 15258789.0 * dx * dy * s2_t00 * dx_d * dy_d * s9_t2 + 0.5 * s8_t4 * dl_dd
+            - 3906.25 * dx * s8_t6 * dx_d * dl_d - 3906.25 * dy * s8_t6 * dy_d * dl_d
+            - 15.625 * dx * s8_t3 * q1_d * dl_d
+            + 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * q1_d * dy_d
+            + 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * q1_d * dx_d
+            - 15.625 * s2_t00 * s8_t3 * q1_d * dx_d;
+        let s10_t0 = 110.91229 * s2_t03;
+        let s10_t1 = 55.456146 * s2_t03;
+        let s10_t2 = sphj0(s10_t1);
+        let s10_t3 = s10_t2 * s10_t2;
+        let s10_t4 = sphj0(s10_t0);
+        let s10_t5 = sphj1(s10_t1);
+        let s10_t6 = sphj1(s10_t0);
+        let id_knuckle_m3_vx = 0.88729835 * s2_t00 * s10_t4 * q1_d
+            + 49.206146 * s2_t00 * s10_t3 * dx_d
+            - 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * dx_d
+            - 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dy_d
+            + 49.206146 * dx * s10_t3 * dl_d;
+        let id_knuckle_m3_vz = id_knuckle_vz - 49.206146 * dx * s2_t00 * s10_t3 * q1_d
+            - 10915.133 * dx * s2_t00 * s10_t6 * dx_d
+            - 10915.133 * dy * s2_t00 * s10_t6 * dy_d + 0.88729835 * s10_t4 * dl_d;
+        let s11_t0 = s10_t5 * s10_t5;
+        let s11_t1 = sphj2(s10_t1);
+        let s11_t2 = sphj2(s10_t0);
+        let id_knuckle_m3_dvx = id_knuckle_dvx + 0.88729835 * s2_t00 * s10_t4 * q1_dd
+            + 49.206146 * s2_t00 * s10_t3 * dx_dd
+            - 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * dx_dd
+            + 930782200.0 * s2_t00 * s2_t11 * s11_t0 * s7_t3
+            + 930782200.0 * s2_t00 * s2_t11 * s10_t2 * s11_t1 * s7_t3
+            - 907966.8 * dx * s2_t00 * s10_t2 * s10_t5 * s7_t3
+            - 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dy_dd
+            - 302655.6 * dx * s2_t00 * s10_t2 * s10_t5 * s7_t4
+            + 930782200.0 * dx * s2_t00 * s2_t02 * s11_t0 * s7_t4
+            + 930782200.0 * dx * s2_t00 * s2_t02 * s10_t2 * s11_t1 * s7_t4
+            - 605311.2 * dy * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
+            + 1861564400.0 * dy * s2_t00 * s2_t01 * s11_t0 * dx_d * dy_d
+            + 1861564400.0 * dy * s2_t00 * s2_t01 * s10_t2 * dx_d * dy_d * s11_t1
+            + 49.206146 * dx * s10_t3 * dl_dd + 98.41229 * s10_t3 * dx_d * dl_d
+            - 605311.2 * s2_t01 * s10_t2 * s10_t5 * dx_d * dl_d
+            - 605311.2 * dx * dy * s10_t2 * s10_t5 * dy_d * dl_d
+            - 10915.133 * dx * s2_t00 * s10_t6 * q1_d * dx_d
+            - 10915.133 * dy * s2_t00 * s10_t6 * q1_d * dy_d
+            + 0.88729835 * s10_t4 * q1_d * dl_d;
+        let id_knuckle_m3_dvy = 930782200.0 * dy * s2_t00 * s2_t01 * s11_t0 * s7_t3
+            - 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dx_dd
+            - 302655.6 * dy * s2_t00 * s10_t2 * s10_t5 * s7_t3
+            + 930782200.0 * dy * s2_t00 * s2_t01 * s10_t2 * s11_t1 * s7_t3
+            + 49.206146 * s2_t00 * s10_t3 * dy_dd
+            - 302655.6 * s2_t00 * s2_t02 * s10_t2 * s10_t5 * dy_dd
+            + 930782200.0 * s2_t00 * s2_t16 * s11_t0 * s7_t4
+            + 930782200.0 * s2_t00 * s2_t16 * s10_t2 * s11_t1 * s7_t4
+            - 907966.8 * dy * s2_t00 * s10_t2 * s10_t5 * s7_t4
+            - 605311.2 * dx * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
+            + 1861564400.0 * dx * s2_t00 * s2_t02 * s11_t0 * dx_d * dy_d
+            + 1861564400.0 * dx * s2_t00 * s2_t02 * s10_t2 * dx_d * dy_d * s11_t1
+            + 49.206146 * dy * s10_t3 * dl_dd
+            - 605311.2 * dx * dy * s10_t2 * s10_t5 * dx_d * dl_d
+            + 98.41229 * s10_t3 * dy_d * dl_d
+            - 605311.2 * s2_t02 * s10_t2 * s10_t5 * dy_d * dl_d + 9.81;
+        let id_knuckle_m3_dvz = id_knuckle_dvz - 49.206146 * dx * s2_t00 * s10_t3 * q1_dd
+            - 10915.133 * dx * s2_t00 * s10_t6 * dx_dd
+            - 10915.133 * s2_t00 * s10_t6 * s7_t3
+            + 134272910.0 * s2_t00 * s2_t01 * s11_t2 * s7_t3
+            - 10915.133 * dy * s2_t00 * s10_t6 * dy_dd
+            - 10915.133 * s2_t00 * s10_t6 * s7_t4
+            + 134272910.0 * s2_t00 * s2_t02 * s11_t2 * s7_t4
+            + 268545820.0 * dx * dy * s2_t00 * dx_d * dy_d * s11_t2
+            + 0.88729835 * s10_t4 * dl_dd - 21830.266 * dx * s10_t6 * dx_d * dl_d
+            - 21830.266 * dy * s10_t6 * dy_d * dl_d
+            - 49.206146 * dx * s10_t3 * q1_d * dl_d
+            + 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * q1_d * dy_d
+            + 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * q1_d * dx_d
+            - 49.206146 * s2_t00 * s10_t3 * q1_d * dx_d;
+        let id_knuckle_m3_fx = 0.0055555557 * id_knuckle_m3_dvx
+            + 0.0055555557 * q1_d * id_knuckle_m3_vz;
+        let id_knuckle_m3_fy = 0.0055555557 * id_knuckle_m3_dvy;
+        let id_knuckle_m3_fz = 0.0055555557 * id_knuckle_m3_dvz
+            - 0.0055555557 * q1_d * id_knuckle_m3_vx;
+        let id_knuckle_m2_fx = 0.008888889 * id_knuckle_m2_dvx
+            + 0.008888889 * q1_d * id_knuckle_m2_vz;
+        let id_knuckle_m2_fy = 0.008888889 * id_knuckle_m2_dvy;
+        let id_knuckle_m2_fz = 0.008888889 * id_knuckle_m2_dvz
+            - 0.008888889 * q1_d * id_knuckle_m2_vx;
+        let id_knuckle_m1_fx = 0.0055555557 * id_knuckle_m1_dvx
+            + 0.0055555557 * q1_d * id_knuckle_m1_vz;
+        let id_knuckle_m1_fy = 0.0055555557 * id_knuckle_m1_dvy;
+        let id_knuckle_m1_fz = 0.0055555557 * id_knuckle_m1_dvz
+            - 0.0055555557 * q1_d * id_knuckle_m1_vx;
+        let id_tip_nx = 0.00000001 * id_soft_dwx;
+        let id_tip_ny = 0.00000001 * id_soft_dwy;
+        let id_tip_nz = 0.00000001 * id_soft_dwz;
+        let id_tip_fx = 0.005 * id_tip_dvx + 0.005 * id_soft_wy * id_soft_vz
+            - 0.005 * id_soft_wz * id_tip_vy;
+        let id_tip_fy = 0.005 * id_tip_dvy + 0.005 * id_soft_wz * id_tip_vx
+            - 0.005 * id_soft_wx * id_soft_vz;
+        let id_tip_fz = 0.005 * id_soft_dvz + 0.005 * id_soft_wx * id_tip_vy
+            - 0.005 * id_soft_wy * id_tip_vx;
+        let id_soft_nx = id_tip_nx - 0.015 * id_tip_fy;
+        let id_soft_ny = id_tip_ny + 0.015 * id_tip_fx;
+        let id_knuckle_ny = 0.88729835 * s2_t00 * s10_t4 * id_knuckle_m3_fx
+            - 49.206146 * dx * s2_t00 * s10_t3 * id_knuckle_m3_fz
+            + 0.5 * s2_t00 * s8_t4 * id_knuckle_m2_fx
+            - 15.625 * dx * s2_t00 * s8_t3 * id_knuckle_m2_fz
+            + 0.11270166 * s2_t00 * s6_t4 * id_knuckle_m1_fx
+            - 0.79385406 * dx * s2_t00 * s6_t3 * id_knuckle_m1_fz + id_soft_ny
+            - 7812.5 * dx * dy * s2_t07 * id_soft_nx
+            - 7812.5 * s2_t02 * s2_t07 * id_soft_ny + 125.0 * dy * s2_t08 * id_tip_nz
+            + s2_t00 * s2_t08 * id_tip_fx + 125.0 * dx * s2_t00 * s2_t14 * id_tip_fz
+            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * id_tip_fz
+            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * id_tip_fz
+            - 62.5 * dx * s2_t00 * s2_t07 * id_tip_fz + 0.00015 * id_knuckle_dvz
+            + 0.000003 * q1_dd;
+        let id_knuckle_fz = id_knuckle_m3_fz + id_knuckle_m2_fz + id_knuckle_m1_fz
+            + id_tip_fz - 125.0 * dx * s2_t08 * id_tip_fx
+            - 125.0 * dy * s2_t08 * id_tip_fy - 7812.5 * s2_t01 * s2_t07 * id_tip_fz
+            - 7812.5 * s2_t02 * s2_t07 * id_tip_fz + 0.01 * id_knuckle_dvz
+            + 0.00015 * q1_dd;
         [
-            cq_knuckle_ny - 0.03 * cq_knuckle_fz
-                + 0.0055555557
-                    * (s9_t002 + 0.79385406 * dx * s9_t000 * s2_t00 * s9_t011
-                        + 0.11270166 * s9_t001 * s2_t00 * s9_t012) * s9_t108
-                + 0.0055555557 * s9_t090 * s9_t103
-                + 0.008888889
-                    * (s9_t002 + 15.625 * dx * s9_t000 * s2_t00 * s9_t016
-                        + 0.5 * s9_t001 * s2_t00 * s9_t017) * s9_t128
-                + 0.008888889 * s9_t110 * s9_t123
-                + 0.0055555557
-                    * (s9_t002 + 49.206146 * dx * s9_t000 * s2_t00 * s9_t021
-                        + 0.88729835 * s9_t001 * s2_t00 * s9_t022) * s9_t148
-                + 0.0055555557 * s9_t130 * s9_t143
-                + (0.005 * s9_t035 * s9_t035 + 0.005 * s9_t036 * s9_t036
-                    + 0.005 * s9_t037 * s9_t037 + 0.61035156 * s2_t01 * s2_t02 * s2_t12
-                    + 0.61035156 * s2_t12 * s2_t17 - 0.00015625 * s2_t02 * s2_t07
-                    + 0.00015625 * s2_t02 * s2_t14 + 0.000070564805 * s9_t058 * s9_t059
-                    + 0.0035011352 * s2_t01 * s9_t058 * s9_t060
-                    + 0.00026461802 * dx * s2_t00 * s9_t011
-                    + 0.0022222223 * s9_t058 * s9_t068
-                    + 2.1701388 * s2_t01 * s9_t058 * s9_t069
-                    + 0.008333334 * dx * s2_t00 * s9_t016
-                    + 0.0043738796 * s9_t058 * s9_t077
-                    + 13.45136 * s2_t01 * s9_t058 * s9_t078
-                    + 0.016402049 * dx * s2_t00 * s9_t021 + 0.00002101) * q1_dd
-                + s9_t079 * dx_dd + s9_t080 * dy_dd + s9_t081 * dl_dd,
-            50.0 * dx / s2_t00 - 4.293267 * dx * dy * s2_t00 * s9_t010 * s9_t056
-                - 2661.1328 * dx * dy * s2_t00 * s9_t015 * s9_t066
-                - 16494.73 * dx * dy * s2_t00 * s9_t020 * s9_t075
-                - 1437.0117 * dx * dy * s2_t10
-                - 23950.195 * dx * dy * s2_t00 * s2_t06 * s2_t09
-                + 1953125.0 * dx * dy * s2_t10 * cq_soft_nx
-                - 976562.5 * dx * dy * s2_t07 * s2_t08 * cq_soft_nx
-                + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * cq_soft_nx
-                + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * cq_soft_nx
-                - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * cq_soft_nx
-                - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * cq_soft_nx
-                + 125.0 * s2_t08 * cq_soft_ny - 1953125.0 * s2_t01 * s2_t10 * cq_soft_ny
-                + 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * cq_soft_ny
-                + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * cq_soft_ny
-                - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * cq_soft_ny
-                - 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * cq_soft_ny
-                + 976562.5 * s2_t01 * s2_t07 * s2_t08 * cq_soft_ny
-                + 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * cq_tip_nz
-                + 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * cq_tip_nz
-                + 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * cq_tip_nz
-                - 61035156.0 * dy * s2_t01 * s2_t12 * cq_tip_nz
-                - 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * cq_tip_nz
-                + 7812.5 * dy * s2_t07 * cq_tip_nz + 62.5 * s2_t00 * s2_t07 * cq_tip_fx
-                - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * cq_tip_fx
-                - 488281.25 * s2_t00 * s2_t01 * s2_t12 * cq_tip_fx
-                + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * cq_tip_fx
-                + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * cq_tip_fx
-                + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * cq_tip_fx
-                - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * cq_tip_fy
-                - 488281.25 * dx * dy * s2_t00 * s2_t12 * cq_tip_fy
-                + 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * cq_tip_fy
-                + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * cq_tip_fy
-                + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * cq_tip_fy
-                - 15625.0 * dx * s2_t00 * s2_t10 * cq_tip_fz
-                + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * cq_tip_fz
-                - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * cq_tip_fz
+            id_knuckle_ny - 0.03 * id_knuckle_fz,
+            50.0 * dx / s2_t00 + 49.206146 * s2_t00 * s10_t3 * id_knuckle_m3_fx
+                - 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * id_knuckle_m3_fx
+                - 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * id_knuckle_m3_fy
+                - 10915.133 * dx * s2_t00 * s10_t6 * id_knuckle_m3_fz
+                + 15.625 * s2_t00 * s8_t3 * id_knuckle_m2_fx
+                - 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * id_knuckle_m2_fx
+                - 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * id_knuckle_m2_fy
+                - 1953.125 * dx * s2_t00 * s8_t6 * id_knuckle_m2_fz
+                + 0.79385406 * s2_t00 * s6_t3 * id_knuckle_m1_fx
+                - 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * id_knuckle_m1_fx
+                - 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * id_knuckle_m1_fy
+                - 22.36717 * dx * s2_t00 * s6_t6 * id_knuckle_m1_fz
+                + 1953125.0 * dx * dy * s2_t10 * id_soft_nx
+                - 976562.5 * dx * dy * s2_t07 * s2_t08 * id_soft_nx
+                + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * id_soft_nx
+                + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * id_soft_nx
+                - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * id_soft_nx
+                - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * id_soft_nx
+                + 125.0 * s2_t08 * id_soft_ny - 1953125.0 * s2_t01 * s2_t10 * id_soft_ny
+                + 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * id_soft_ny
+                + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * id_soft_ny
+                - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * id_soft_ny
+                - 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * id_soft_ny
+                + 976562.5 * s2_t01 * s2_t07 * s2_t08 * id_soft_ny
+                + 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * id_tip_nz
+                + 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * id_tip_nz
+                + 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * id_tip_nz
+                - 61035156.0 * dy * s2_t01 * s2_t12 * id_tip_nz
+                - 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * id_tip_nz
+                + 7812.5 * dy * s2_t07 * id_tip_nz + 62.5 * s2_t00 * s2_t07 * id_tip_fx
+                - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * id_tip_fx
+                - 488281.25 * s2_t00 * s2_t01 * s2_t12 * id_tip_fx
+                + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * id_tip_fx
+                + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * id_tip_fx
+                + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * id_tip_fx
+                - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * id_tip_fy
+                - 488281.25 * dx * dy * s2_t00 * s2_t12 * id_tip_fy
+                + 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * id_tip_fy
+                + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * id_tip_fy
+                + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * id_tip_fy
+                - 15625.0 * dx * s2_t00 * s2_t10 * id_tip_fz
+                + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * id_tip_fz
+                - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * id_tip_fz
                 - 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09
-                    * cq_tip_fz
-                + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * cq_tip_fz
-                + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * cq_tip_fz
-                - 0.4376419 * dx * dy * s2_t00 * s9_t010 * s9_t056 * s9_t109
-                + 0.0055555557
-                    * (0.79385406 * s9_t001 * s2_t00 * s9_t011
-                        - 78.775536 * s9_t001 * s2_t00 * s2_t01 * s9_t010 * s9_t056
-                        + 22.36717 * dx * s9_t000 * s2_t00 * s9_t057) * s9_t108
-                + 0.0055555557 * s9_t091 * s9_t103
-                - 271.26736 * dx * dy * s2_t00 * s9_t015 * s9_t066 * s9_t129
-                + 0.008888889
-                    * (15.625 * s9_t001 * s2_t00 * s9_t016
-                        - 30517.578 * s9_t001 * s2_t00 * s2_t01 * s9_t015 * s9_t066
-                        + 1953.125 * dx * s9_t000 * s2_t00 * s9_t067) * s9_t128
-                + 0.008888889 * s9_t111 * s9_t123
-                - 1681.42 * dx * dy * s2_t00 * s9_t020 * s9_t075 * s9_t149
-                + 0.0055555557
-                    * (49.206146 * s9_t001 * s2_t00 * s9_t021
-                        - 302655.6 * s9_t001 * s2_t00 * s2_t01 * s9_t020 * s9_t075
-                        + 10915.133 * dx * s9_t000 * s2_t00 * s9_t076) * s9_t148
-                + 0.0055555557 * s9_t131 * s9_t143 + s9_t079 * q1_dd
-                + (0.005 * s9_t029 * s9_t029 + s9_t052 + 0.005 * s9_t028 * s9_t028
-                    + s9_t005
-                        * (0.01953125 * dx * dy * s2_t10
-                            - 0.009765625 * dx * dy * s2_t07 * s2_t08
-                            + 76.293945 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11
-                            + 76.293945 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16
-                            - 152.58789 * dy * s2_t07 * s2_t10 * s2_t11
-                            - 152.58789 * dx * s2_t07 * s2_t10 * s2_t16)
-                    + s9_t004
-                        * (s9_t038 + s9_t039 + s9_t040 + s9_t041 + s9_t042
-                            - 76.293945 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
-                            + s9_t043)
-                    + s9_t026
-                        * (2.4414063 * dy * s2_t01 * s2_t08 * s2_t10
-                            + 4768.3716 * s2_t01 * s2_t09 * s2_t13 * s2_t16
-                            + 4768.3716 * dy * s2_t09 * s2_t13 * s2_t15
-                            - 0.61035156 * dy * s2_t01 * s2_t12
-                            - 0.61035156 * dy * s2_t01 * s2_t06 * s2_t09
-                            + 0.000078125 * dy * s2_t07) + s9_t064
-                    + 34.475475 * s2_t15 * s9_t011 * s9_t058 * s9_t062
-                    - 0.6948476 * s2_t01 * s9_t056 * s9_t058 * s9_t061 + s9_t065
-                    + 2.7793903 * s2_t01 * s9_t058 * s9_t063 + s9_t073
-                    + 8278423.0 * s2_t15 * s9_t016 * s9_t058 * s9_t071
-                    - 8477.105 * s2_t01 * s9_t058 * s9_t066 * s9_t070 + s9_t074
-                    + 33908.42 * s2_t01 * s9_t058 * s9_t072 + s9_t085
-                    + 508891170.0 * s2_t15 * s9_t021 * s9_t058 * s9_t083
-                    - 165472.39 * s2_t01 * s9_t058 * s9_t075 * s9_t082 + s9_t086
-                    + 661889.56 * s2_t01 * s9_t058 * s9_t084) * dx_dd + s9_t087 * dy_dd
-                + s9_t088 * dl_dd + 0.0001 * dx_d,
-            50.0 * dy / s2_t00 + 0.04326505 * s2_t00 * s9_t011
-                - 4.293267 * s2_t00 * s2_t02 * s9_t010 * s9_t056
-                + 1.3625 * s2_t00 * s9_t016
-                - 2661.1328 * s2_t00 * s2_t02 * s9_t015 * s9_t066
-                + 2.681735 * s2_t00 * s9_t021
-                - 16494.73 * s2_t00 * s2_t02 * s9_t020 * s9_t075 + 0.09196875 * s2_t08
-                - 1437.0117 * s2_t02 * s2_t10 + 3.065625 * s2_t00 * s2_t07
-                - 23950.195 * s2_t00 * s2_t02 * s2_t06 * s2_t09
-                - 125.0 * s2_t08 * cq_soft_nx
-                - 976562.5 * s2_t02 * s2_t07 * s2_t08 * cq_soft_nx
-                + 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * cq_soft_nx
-                - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * cq_soft_nx
-                + 1953125.0 * s2_t02 * s2_t10 * cq_soft_nx
-                + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * cq_soft_nx
-                - 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * cq_soft_nx
-                - 1953125.0 * dx * dy * s2_t10 * cq_soft_ny
-                + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * cq_soft_ny
-                + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * cq_soft_ny
-                - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * cq_soft_ny
-                - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * cq_soft_ny
-                + 976562.5 * dx * dy * s2_t07 * s2_t08 * cq_soft_ny
-                + 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * cq_tip_nz
-                + 61035156.0 * dx * s2_t02 * s2_t12 * cq_tip_nz
-                - 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * cq_tip_nz
-                - 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * cq_tip_nz
-                - 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * cq_tip_nz
-                - 7812.5 * dx * s2_t07 * cq_tip_nz
-                - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * cq_tip_fx
-                - 488281.25 * dx * dy * s2_t00 * s2_t12 * cq_tip_fx
-                + 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * cq_tip_fx
-                + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * cq_tip_fx
-                + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * cq_tip_fx
-                + 62.5 * s2_t00 * s2_t07 * cq_tip_fy
-                - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * cq_tip_fy
-                + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * cq_tip_fy
-                - 488281.25 * s2_t00 * s2_t02 * s2_t12 * cq_tip_fy
-                + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * cq_tip_fy
-                + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * cq_tip_fy
-                - 15625.0 * dy * s2_t00 * s2_t10 * cq_tip_fz
+                    * id_tip_fz
+                + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * id_tip_fz
+                + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * id_tip_fz
+                + 0.0001 * dx_d,
+            50.0 * dy / s2_t00
+                - 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * id_knuckle_m3_fx
+                + 49.206146 * s2_t00 * s10_t3 * id_knuckle_m3_fy
+                - 302655.6 * s2_t00 * s2_t02 * s10_t2 * s10_t5 * id_knuckle_m3_fy
+                - 10915.133 * dy * s2_t00 * s10_t6 * id_knuckle_m3_fz
+                - 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * id_knuckle_m2_fx
+                + 15.625 * s2_t00 * s8_t3 * id_knuckle_m2_fy
+                - 30517.578 * s2_t00 * s2_t02 * s8_t2 * s8_t5 * id_knuckle_m2_fy
+                - 1953.125 * dy * s2_t00 * s8_t6 * id_knuckle_m2_fz
+                - 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * id_knuckle_m1_fx
+                + 0.79385406 * s2_t00 * s6_t3 * id_knuckle_m1_fy
+                - 78.775536 * s2_t00 * s2_t02 * s6_t2 * s6_t5 * id_knuckle_m1_fy
+                - 22.36717 * dy * s2_t00 * s6_t6 * id_knuckle_m1_fz
+                - 125.0 * s2_t08 * id_soft_nx
+                - 976562.5 * s2_t02 * s2_t07 * s2_t08 * id_soft_nx
+                + 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * id_soft_nx
+                - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * id_soft_nx
+                + 1953125.0 * s2_t02 * s2_t10 * id_soft_nx
+                + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * id_soft_nx
+                - 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * id_soft_nx
+                - 1953125.0 * dx * dy * s2_t10 * id_soft_ny
+                + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * id_soft_ny
+                + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * id_soft_ny
+                - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * id_soft_ny
+                - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * id_soft_ny
+                + 976562.5 * dx * dy * s2_t07 * s2_t08 * id_soft_ny
+                + 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * id_tip_nz
+                + 61035156.0 * dx * s2_t02 * s2_t12 * id_tip_nz
+                - 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * id_tip_nz
+                - 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * id_tip_nz
+                - 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * id_tip_nz
+                - 7812.5 * dx * s2_t07 * id_tip_nz
+                - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * id_tip_fx
+                - 488281.25 * dx * dy * s2_t00 * s2_t12 * id_tip_fx
+                + 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * id_tip_fx
+                + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * id_tip_fx
+                + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * id_tip_fx
+                + 62.5 * s2_t00 * s2_t07 * id_tip_fy
+                - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * id_tip_fy
+                + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * id_tip_fy
+                - 488281.25 * s2_t00 * s2_t02 * s2_t12 * id_tip_fy
+                + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * id_tip_fy
+                + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * id_tip_fy
+                - 15625.0 * dy * s2_t00 * s2_t10 * id_tip_fz
                 - 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09
-                    * cq_tip_fz + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * cq_tip_fz
-                - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * cq_tip_fz
-                + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * cq_tip_fz
-                + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * cq_tip_fz
-                + 0.0055555557
-                    * (0.79385406 * s2_t00 * s9_t011
-                        - 78.775536 * s2_t00 * s2_t02 * s9_t010 * s9_t056) * s9_t109
-                + 0.0055555557
-                    * (22.36717 * dy * s9_t000 * s2_t00 * s9_t057
-                        - 78.775536 * dx * dy * s9_t001 * s2_t00 * s9_t010 * s9_t056)
-                    * s9_t108 + 0.0055555557 * s9_t092 * s9_t103
-                + 0.008888889
-                    * (15.625 * s2_t00 * s9_t016
-                        - 30517.578 * s2_t00 * s2_t02 * s9_t015 * s9_t066) * s9_t129
-                + 0.008888889
-                    * (1953.125 * dy * s9_t000 * s2_t00 * s9_t067
-                        - 30517.578 * dx * dy * s9_t001 * s2_t00 * s9_t015 * s9_t066)
-                    * s9_t128 + 0.008888889 * s9_t112 * s9_t123
-                + 0.0055555557
-                    * (49.206146 * s2_t00 * s9_t021
-                        - 302655.6 * s2_t00 * s2_t02 * s9_t020 * s9_t075) * s9_t149
-                + 0.0055555557
-                    * (10915.133 * dy * s9_t000 * s2_t00 * s9_t076
-                        - 302655.6 * dx * dy * s9_t001 * s2_t00 * s9_t020 * s9_t075)
-                    * s9_t148 + 0.0055555557 * s9_t132 * s9_t143 + s9_t080 * q1_dd
-                + s9_t087 * dx_dd
-                + (s9_t052 + 0.005 * s9_t032 * s9_t032 + 0.005 * s9_t031 * s9_t031
-                    + (7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
-                        - 125.0 * s2_t08 - 976562.5 * s2_t02 * s2_t07 * s2_t08
-                        - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10
-                        + 1953125.0 * s2_t02 * s2_t10
-                        + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17
-                        - 15258789000.0 * s2_t07 * s2_t10 * s2_t17) * s9_t044
-                    + (15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11
-                        - 1953125.0 * dx * dy * s2_t10
-                        + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16
-                        - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11
-                        - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16
-                        + 976562.5 * dx * dy * s2_t07 * s2_t08) * s9_t050
-                    + (61035156.0 * dx * s2_t02 * s2_t06 * s2_t09
-                        + 61035156.0 * dx * s2_t02 * s2_t12
-                        - 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13
-                        - 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17
-                        - 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10
-                        - 7812.5 * dx * s2_t07) * s9_t051 + s9_t064 + s9_t065
-                    + 34.475475 * s2_t17 * s9_t011 * s9_t058 * s9_t062
-                    - 0.6948476 * s2_t02 * s9_t056 * s9_t058 * s9_t061
-                    + 2.7793903 * s2_t02 * s9_t058 * s9_t063 + s9_t073 + s9_t074
-                    + 8278423.0 * s2_t17 * s9_t016 * s9_t058 * s9_t071
-                    - 8477.105 * s2_t02 * s9_t058 * s9_t066 * s9_t070
-                    + 33908.42 * s2_t02 * s9_t058 * s9_t072 + s9_t085 + s9_t086
-                    + 508891170.0 * s2_t17 * s9_t021 * s9_t058 * s9_t083
-                    - 165472.39 * s2_t02 * s9_t058 * s9_t075 * s9_t082
-                    + 661889.56 * s2_t02 * s9_t058 * s9_t084) * dy_dd + s9_t089 * dl_dd
+                    * id_tip_fz + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * id_tip_fz
+                - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * id_tip_fz
+                + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * id_tip_fz
+                + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * id_tip_fz
                 + 0.0001 * dy_d,
             200.0 * dl - 25.0 * (s2_t01 + s2_t02) / (s2_t00 * s2_t00)
-                + 0.04326505 * dy * s9_t011 + 1.3625 * dy * s9_t016
-                + 2.681735 * dy * s9_t021 + 3.065625 * dy * s2_t07
-                + 62.5 * dx * s2_t07 * cq_tip_fx
-                - 488281.25 * s2_t11 * s2_t12 * cq_tip_fx
-                - 488281.25 * dx * s2_t02 * s2_t12 * cq_tip_fx
-                - 125.0 * dx * s2_t14 * cq_tip_fx + 62.5 * dy * s2_t07 * cq_tip_fy
-                - 488281.25 * dy * s2_t01 * s2_t12 * cq_tip_fy
-                - 488281.25 * s2_t12 * s2_t16 * cq_tip_fy
-                - 125.0 * dy * s2_t14 * cq_tip_fy + s2_t08 * cq_tip_fz
-                + 0.0044103004 * dy * s9_t011 * s9_t109
-                + 0.0055555557
-                    * (0.79385406 * dx * s9_t001 * s9_t011
-                        - 0.11270166 * s9_t000 * s9_t012) * s9_t108
-                + 0.0055555557 * s9_t093 * s9_t103 + 0.1388889 * dy * s9_t016 * s9_t129
-                + 0.008888889
-                    * (15.625 * dx * s9_t001 * s9_t016 - 0.5 * s9_t000 * s9_t017)
-                    * s9_t128 + 0.008888889 * s9_t113 * s9_t123
-                + 0.27336746 * dy * s9_t021 * s9_t149
-                + 0.0055555557
-                    * (49.206146 * dx * s9_t001 * s9_t021
-                        - 0.88729835 * s9_t000 * s9_t022) * s9_t148
-                + 0.0055555557 * s9_t133 * s9_t143 + s9_t081 * q1_dd + s9_t088 * dx_dd
-                + s9_t089 * dy_dd
-                + (1220703.1 * s2_t01 * s2_t02 * s2_t12 * s2_t14
-                    + 3576278800.0 * s2_t02 * s2_t15 * s9_t054
-                    - 610351.56 * s2_t01 * s2_t02 * s9_t053
-                    + 3576278800.0 * s2_t01 * s2_t17 * s9_t054
-                    + 610351.56 * s2_t12 * s2_t14 * s2_t17
-                    - 78.125 * s2_t02 * s2_t07 * s2_t14 - 305175.78 * s2_t17 * s9_t053
-                    + 78.125 * s2_t02 * s9_t055
-                    + 1192092900.0 * s9_t054 * dy * dy * dy * dy * dy * dy
-                    + 19.53125 * s2_t02 * s2_t12 + 610351.56 * s2_t12 * s2_t14 * s2_t15
-                    - 78.125 * s2_t01 * s2_t07 * s2_t14 - 305175.78 * s2_t15 * s9_t053
-                    + 78.125 * s2_t01 * s9_t055
-                    + 1192092900.0 * dx * dx * dx * dx * dx * dx * s9_t054
-                    + 19.53125 * s2_t01 * s2_t12 + 0.005 * s2_t14
-                    + 0.0035011352 * s2_t01 * s9_t060 + 0.0035011352 * s2_t02 * s9_t060
-                    + 0.000070564805 * s9_t059 + 2.1701388 * s2_t01 * s9_t069
-                    + 2.1701388 * s2_t02 * s9_t069 + 0.0022222223 * s9_t068
-                    + 13.45136 * s2_t01 * s9_t078 + 13.45136 * s2_t02 * s9_t078
-                    + 0.0043738796 * s9_t077) * dl_dd + 0.0001 * dl_d,
+                + 49.206146 * dx * s10_t3 * id_knuckle_m3_fx
+                + 49.206146 * dy * s10_t3 * id_knuckle_m3_fy
+                + 0.88729835 * s10_t4 * id_knuckle_m3_fz
+                + 15.625 * dx * s8_t3 * id_knuckle_m2_fx
+                + 15.625 * dy * s8_t3 * id_knuckle_m2_fy + 0.5 * s8_t4 * id_knuckle_m2_fz
+                + 0.79385406 * dx * s6_t3 * id_knuckle_m1_fx
+                + 0.79385406 * dy * s6_t3 * id_knuckle_m1_fy
+                + 0.11270166 * s6_t4 * id_knuckle_m1_fz + 62.5 * dx * s2_t07 * id_tip_fx
+                - 488281.25 * s2_t11 * s2_t12 * id_tip_fx
+                - 488281.25 * dx * s2_t02 * s2_t12 * id_tip_fx
+                - 125.0 * dx * s2_t14 * id_tip_fx + 62.5 * dy * s2_t07 * id_tip_fy
+                - 488281.25 * dy * s2_t01 * s2_t12 * id_tip_fy
+                - 488281.25 * s2_t12 * s2_t16 * id_tip_fy
+                - 125.0 * dy * s2_t14 * id_tip_fy + s2_t08 * id_tip_fz + 0.0001 * dl_d,
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
-    /// The bias `C qd + G` is computed by a Newton-Euler pass over the rigid bodies plus `sum m J^T (Jdot qd)` over the lumped point masses (6296 ops for this part; the Lagrangian terms would take 7015). `D` is computed from the Lagrangian terms.
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (5702 ops for this part; the Lagrangian terms would take 7015). `D` is computed from the Lagrangian terms (1536 ops for this part; symbolic recursive Newton-Euler passes would take 2419).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
-    /// Operation count (after CSE): 1444 adds, 6376 muls, 7 divs, 2 trig, 1 sqrt (7878 total).
+    /// Operation count (after CSE): 1303 adds, 5925 muls, 7 divs, 0 trig, 1 sqrt (7284 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -15930,11 +14586,11 @@ pub mod f32 {
         qd: &[f32; 4usize],
         tau: &[f32; 4usize],
     ) -> [f32; 4usize] {
-        let [q1, dx, dy, dl] = *q;
+        let [_, dx, dy, dl] = *q;
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         let [q1_tau, dx_tau, dy_tau, dl_tau] = *tau;
-        let cq_knuckle_vz = -0.03 * q1_d;
-        let cq_knuckle_dvx = -0.03 * q1_d * q1_d - q1_d * cq_knuckle_vz;
+        let bi_knuckle_vz = -0.03 * q1_d;
+        let bi_knuckle_dvx = -0.03 * q1_d * q1_d - q1_d * bi_knuckle_vz;
         let s2_t00 = dl + 0.06;
         let s2_t01 = dx * dx;
         let s2_t02 = dy * dy;
@@ -15953,7 +14609,7 @@ pub mod f32 {
         let s2_t15 = dx * dx * dx * dx;
         let s2_t16 = dy * dy * dy;
         let s2_t17 = dy * dy * dy * dy;
-        let cq_soft_wx = 1953125.0 * dx * dy * s2_t10 * dx_d
+        let bi_soft_wx = 1953125.0 * dx * dy * s2_t10 * dx_d
             - 7812.5 * dx * dy * s2_t07 * q1_d
             - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d
             + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d
@@ -15966,7 +14622,7 @@ pub mod f32 {
             + 1953125.0 * s2_t02 * s2_t10 * dy_d
             + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d
             - 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_d;
-        let cq_soft_wy = q1_d - 7812.5 * s2_t02 * s2_t07 * q1_d + 125.0 * s2_t08 * dx_d
+        let bi_soft_wy = q1_d - 7812.5 * s2_t02 * s2_t07 * q1_d + 125.0 * s2_t08 * dx_d
             - 1953125.0 * s2_t01 * s2_t10 * dx_d
             + 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d
             + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d
@@ -15979,7 +14635,7 @@ pub mod f32 {
             - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d
             - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d
             + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d;
-        let cq_soft_wz = 125.0 * dy * s2_t08 * q1_d
+        let bi_soft_wz = 125.0 * dy * s2_t08 * q1_d
             + 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d
             + 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d
             + 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d
@@ -15992,8 +14648,7 @@ pub mod f32 {
             - 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d
             - 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d
             - 7812.5 * dx * s2_t07 * dy_d;
-        let cq_soft_vx = s2_t00 * s2_t08 * q1_d - 125.0 * dx * s2_t08 * cq_knuckle_vz
-            + 62.5 * s2_t00 * s2_t07 * dx_d
+        let bi_soft_vx = s2_t00 * s2_t08 * q1_d + 62.5 * s2_t00 * s2_t07 * dx_d
             - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d
             - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d
             + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d
@@ -16005,9 +14660,9 @@ pub mod f32 {
             + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d
             + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d
             + 62.5 * dx * s2_t07 * dl_d - 488281.25 * s2_t11 * s2_t12 * dl_d
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d - 125.0 * dx * s2_t14 * dl_d;
-        let cq_soft_vy = 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d
-            - 125.0 * dy * s2_t08 * cq_knuckle_vz
+            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d - 125.0 * dx * s2_t14 * dl_d
+            - 125.0 * dx * s2_t08 * bi_knuckle_vz;
+        let bi_soft_vy = 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d
             - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d
             - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d
             + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d
@@ -16019,12 +14674,11 @@ pub mod f32 {
             + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d
             + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d
             + 62.5 * dy * s2_t07 * dl_d - 488281.25 * dy * s2_t01 * s2_t12 * dl_d
-            - 488281.25 * s2_t12 * s2_t16 * dl_d - 125.0 * dy * s2_t14 * dl_d;
-        let cq_soft_vz = cq_knuckle_vz - 62.5 * dx * s2_t00 * s2_t07 * q1_d
-            + 125.0 * dx * s2_t00 * s2_t14 * q1_d
-            - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_vz
+            - 488281.25 * s2_t12 * s2_t16 * dl_d - 125.0 * dy * s2_t14 * dl_d
+            - 125.0 * dy * s2_t08 * bi_knuckle_vz;
+        let bi_soft_vz = 125.0 * dx * s2_t00 * s2_t14 * q1_d
+            - 62.5 * dx * s2_t00 * s2_t07 * q1_d
             + 488281.25 * s2_t00 * s2_t11 * s2_t12 * q1_d
-            - 7812.5 * s2_t02 * s2_t07 * cq_knuckle_vz
             + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * q1_d
             - 15625.0 * dx * s2_t00 * s2_t10 * dx_d
             + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d
@@ -16037,7 +14691,9 @@ pub mod f32 {
             + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d
             - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d
             + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d + s2_t08 * dl_d;
+            + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d + s2_t08 * dl_d
+            + bi_knuckle_vz - 7812.5 * s2_t01 * s2_t07 * bi_knuckle_vz
+            - 7812.5 * s2_t02 * s2_t07 * bi_knuckle_vz;
         let s3_t00 = dx * dx * dx * dx * dx;
         let s3_t01 = dy * dy * dy * dy * dy;
         let s3_t02 = sphj2(s2_t04);
@@ -16085,7 +14741,7 @@ pub mod f32 {
             + 3814697200.0 * dy * s2_t09 * s2_t11 * s2_t13 * dl_d
             + 3814697200.0 * dx * s2_t09 * s2_t13 * s2_t16 * dl_d
             + 1953125.0 * dx * dy * s2_t08 * s2_t10 * dl_d;
-        let cq_soft_dwx = dx_d
+        let bi_soft_dwx = dx_d
             * (1953125.0 * dy * s2_t10 * dx_d
                 - 30517578000.0 * dy * s2_t01 * dx_d * s3_t02
                 - 976562.5 * dy * s2_t07 * s2_t08 * dx_d
@@ -16138,33 +14794,33 @@ pub mod f32 {
                     + 5859375.0 * dy * s2_t10 * dy_d
                     + 38146974000.0 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d
                     - 45776368000.0 * s2_t07 * s2_t10 * s2_t16 * dy_d)
-            + 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_wy
-            + 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_wy
-            + 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_wy
-            - 61035156.0 * dy * s2_t01 * s2_t12 * dx_d * cq_soft_wy
-            - 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_wy
-            + 7812.5 * dy * s2_t07 * dx_d * cq_soft_wy
-            + 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_wy
-            + 61035156.0 * dx * s2_t02 * s2_t12 * dy_d * cq_soft_wy
-            - 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_wy
-            - 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_wy
-            - 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_wy
-            - 7812.5 * dx * s2_t07 * dy_d * cq_soft_wy
-            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * cq_soft_wz
-            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_wz
-            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * cq_soft_wz
-            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_wz
-            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * cq_soft_wz
-            + 1953125.0 * dx * dy * s2_t10 * dy_d * cq_soft_wz
-            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * cq_soft_wz
+            + 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * bi_soft_wy
+            + 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * bi_soft_wy
+            + 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * bi_soft_wy
+            - 61035156.0 * dy * s2_t01 * s2_t12 * dx_d * bi_soft_wy
+            - 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * bi_soft_wy
+            + 7812.5 * dy * s2_t07 * dx_d * bi_soft_wy
+            + 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * bi_soft_wy
+            + 61035156.0 * dx * s2_t02 * s2_t12 * dy_d * bi_soft_wy
+            - 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * bi_soft_wy
+            - 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * bi_soft_wy
+            - 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * bi_soft_wy
+            - 7812.5 * dx * s2_t07 * dy_d * bi_soft_wy
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * bi_soft_wz
+            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * bi_soft_wz
+            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * bi_soft_wz
+            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * bi_soft_wz
+            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * bi_soft_wz
+            + 1953125.0 * dx * dy * s2_t10 * dy_d * bi_soft_wz
+            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * bi_soft_wz
             + 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_wz
-            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * cq_soft_wz
-            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_wz
-            - 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d * cq_soft_wz
-            + 1953125.0 * s2_t01 * s2_t10 * dx_d * cq_soft_wz
-            - 125.0 * s2_t08 * dx_d * cq_soft_wz;
-        let cq_soft_dwy = dx_d
+                * bi_soft_wz
+            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * bi_soft_wz
+            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * bi_soft_wz
+            - 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d * bi_soft_wz
+            + 1953125.0 * s2_t01 * s2_t10 * dx_d * bi_soft_wz
+            - 125.0 * s2_t08 * dx_d * bi_soft_wz;
+        let bi_soft_dwy = dx_d
             * (30517578000.0 * s2_t11 * dx_d * s3_t02
                 - 238418580000000.0 * s2_t07 * s3_t00 * dx_d * s3_t02
                 + 30517578000.0 * dx * s2_t02 * s2_t07 * s2_t10 * dx_d
@@ -16216,33 +14872,33 @@ pub mod f32 {
                     + 29802323000000.0 * dx * s2_t06 * s2_t08 * s2_t17 * dy_d * s3_t03
                     + 976562.5 * dx * s2_t07 * s2_t08 * dy_d
                     - 30517578000.0 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d)
-            + 1953125.0 * dx * dy * s2_t10 * dx_d * cq_soft_wz
-            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * cq_soft_wz
-            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_wz
-            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * cq_soft_wz
-            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_wz
-            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * cq_soft_wz
-            - 125.0 * s2_t08 * dy_d * cq_soft_wz
-            - 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * cq_soft_wz
+            + 1953125.0 * dx * dy * s2_t10 * dx_d * bi_soft_wz
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * bi_soft_wz
+            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * bi_soft_wz
+            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * bi_soft_wz
+            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * bi_soft_wz
+            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * bi_soft_wz
+            - 125.0 * s2_t08 * dy_d * bi_soft_wz
+            - 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * bi_soft_wz
             + 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_wz
-            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * cq_soft_wz
-            + 1953125.0 * s2_t02 * s2_t10 * dy_d * cq_soft_wz
-            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * cq_soft_wz
-            - 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_d * cq_soft_wz
-            + 7812.5 * dx * s2_t07 * dy_d * cq_soft_wx
-            + 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_wx
-            + 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_wx
-            + 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_wx
-            - 61035156.0 * dx * s2_t02 * s2_t12 * dy_d * cq_soft_wx
-            - 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_wx
-            - 7812.5 * dy * s2_t07 * dx_d * cq_soft_wx
-            + 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_wx
-            + 61035156.0 * dy * s2_t01 * s2_t12 * dx_d * cq_soft_wx
-            - 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_wx
-            - 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_wx
-            - 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_wx;
-        let cq_soft_dwz = dx_d
+                * bi_soft_wz
+            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * bi_soft_wz
+            + 1953125.0 * s2_t02 * s2_t10 * dy_d * bi_soft_wz
+            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * bi_soft_wz
+            - 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_d * bi_soft_wz
+            + 7812.5 * dx * s2_t07 * dy_d * bi_soft_wx
+            + 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * bi_soft_wx
+            + 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * bi_soft_wx
+            + 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * bi_soft_wx
+            - 61035156.0 * dx * s2_t02 * s2_t12 * dy_d * bi_soft_wx
+            - 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * bi_soft_wx
+            - 7812.5 * dy * s2_t07 * dx_d * bi_soft_wx
+            + 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * bi_soft_wx
+            + 61035156.0 * dy * s2_t01 * s2_t12 * dx_d * bi_soft_wx
+            - 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * bi_soft_wx
+            - 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * bi_soft_wx
+            - 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * bi_soft_wx;
+        let bi_soft_dwz = dx_d
             * (488281250.0 * dx * dy * s2_t08 * s2_t10 * dx_d
                 - 3814697200000.0 * dy * s2_t11 * dx_d * s3_t05
                 - 3814697200000.0 * dy * s2_t08 * s2_t11 * dx_d * s3_t02
@@ -16299,59 +14955,57 @@ pub mod f32 {
                     + 3814697200000.0 * dx * s2_t08 * s2_t16 * dy_d * s3_t02
                     + 183105470.0 * dx * dy * s2_t06 * s2_t09 * dy_d
                     - 2861022800000.0 * dx * s2_t09 * s2_t13 * s2_t16 * dy_d)
-            + 125.0 * s2_t08 * dx_d * cq_soft_wx
-            - 1953125.0 * s2_t01 * s2_t10 * dx_d * cq_soft_wx
-            + 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d * cq_soft_wx
-            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_wx
-            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * cq_soft_wx
+            + 125.0 * s2_t08 * dx_d * bi_soft_wx
+            - 1953125.0 * s2_t01 * s2_t10 * dx_d * bi_soft_wx
+            + 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d * bi_soft_wx
+            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * bi_soft_wx
+            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * bi_soft_wx
             - 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_wx + 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * cq_soft_wx
-            - 1953125.0 * dx * dy * s2_t10 * dy_d * cq_soft_wx
-            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * cq_soft_wx
-            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_wx
-            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * cq_soft_wx
-            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_wx
-            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * cq_soft_wx
-            + 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_d * cq_soft_wy
-            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * cq_soft_wy
-            - 1953125.0 * s2_t02 * s2_t10 * dy_d * cq_soft_wy
-            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * cq_soft_wy
+                * bi_soft_wx + 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * bi_soft_wx
+            - 1953125.0 * dx * dy * s2_t10 * dy_d * bi_soft_wx
+            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * bi_soft_wx
+            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * bi_soft_wx
+            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * bi_soft_wx
+            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * bi_soft_wx
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * bi_soft_wx
+            + 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_d * bi_soft_wy
+            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * bi_soft_wy
+            - 1953125.0 * s2_t02 * s2_t10 * dy_d * bi_soft_wy
+            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * bi_soft_wy
             - 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_wy + 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * cq_soft_wy
-            + 125.0 * s2_t08 * dy_d * cq_soft_wy
-            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * cq_soft_wy
-            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_wy
-            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * cq_soft_wy
-            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_wy
-            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * cq_soft_wy
-            - 1953125.0 * dx * dy * s2_t10 * dx_d * cq_soft_wy;
-        let cq_soft_dvx = cq_knuckle_dvx - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_dvx
-            + dx_d
-                * (1907348600.0 * s2_t00 * s2_t11 * dx_d * s3_t04
-                    + 1907348600.0 * s2_t00 * s2_t06 * s2_t11 * dx_d * s3_t03
-                    - 976562.5 * dx * s2_t00 * s2_t12 * dx_d
-                    - 14901161000000.0 * s2_t00 * s3_t00 * s2_t13 * dx_d * s3_t03
-                    - 44703483000000.0 * s2_t00 * s2_t07 * s3_t00 * dx_d * s3_t04
-                    + 7629394400.0 * dx * s2_t00 * s2_t02 * s2_t09 * s2_t13 * dx_d
-                    + s3_t06 + s3_t07 + 3906250.0 * dx * s2_t00 * s2_t08 * s2_t10 * dx_d
-                    - 30517578000.0 * s2_t00 * s2_t11 * dx_d * s3_t05
-                    - 30517578000.0 * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t02
-                    - 1464843.8 * dx * s2_t00 * s2_t06 * s2_t09 * dx_d
-                    + 22888184000.0 * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d
-                    - 488281.25 * dy * s2_t00 * s2_t06 * s2_t09 * dy_d
-                    + 1907348600.0 * dy * s2_t00 * s2_t01 * dy_d * s3_t04
-                    + 1907348600.0 * dy * s2_t00 * s2_t01 * s2_t06 * dy_d * s3_t03
-                    - 14901161000000.0 * dy * s2_t00 * s2_t13 * s2_t15 * dy_d * s3_t03
-                    - 44703483000000.0 * dy * s2_t00 * s2_t07 * s2_t15 * dy_d * s3_t04
-                    + s3_t08 + s3_t09
-                    - 30517578000.0 * dy * s2_t00 * s2_t01 * dy_d * s3_t05
-                    - 30517578000.0 * dy * s2_t00 * s2_t01 * s2_t08 * dy_d * s3_t02
-                    + 15258789000.0 * dy * s2_t00 * s2_t01 * s2_t09 * s2_t13 * dy_d
-                    + s3_t10 - 488281.25 * s2_t01 * s2_t06 * s2_t09 * dl_d
-                    - 488281.25 * s2_t01 * s2_t12 * dl_d
-                    + 3814697200.0 * s2_t09 * s2_t13 * s2_t15 * dl_d + s3_t11
-                    + 1953125.0 * s2_t01 * s2_t08 * s2_t10 * dl_d) + dy_d * s3_t12
-            + 62.5 * s2_t07 * dx_d * dl_d
+                * bi_soft_wy + 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * bi_soft_wy
+            + 125.0 * s2_t08 * dy_d * bi_soft_wy
+            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * bi_soft_wy
+            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * bi_soft_wy
+            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * bi_soft_wy
+            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * bi_soft_wy
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * bi_soft_wy
+            - 1953125.0 * dx * dy * s2_t10 * dx_d * bi_soft_wy;
+        let bi_soft_dvx = dx_d
+            * (1907348600.0 * s2_t00 * s2_t11 * dx_d * s3_t04
+                + 1907348600.0 * s2_t00 * s2_t06 * s2_t11 * dx_d * s3_t03
+                - 976562.5 * dx * s2_t00 * s2_t12 * dx_d
+                - 14901161000000.0 * s2_t00 * s3_t00 * s2_t13 * dx_d * s3_t03
+                - 44703483000000.0 * s2_t00 * s2_t07 * s3_t00 * dx_d * s3_t04
+                + 7629394400.0 * dx * s2_t00 * s2_t02 * s2_t09 * s2_t13 * dx_d + s3_t06
+                + s3_t07 + 3906250.0 * dx * s2_t00 * s2_t08 * s2_t10 * dx_d
+                - 30517578000.0 * s2_t00 * s2_t11 * dx_d * s3_t05
+                - 30517578000.0 * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t02
+                - 1464843.8 * dx * s2_t00 * s2_t06 * s2_t09 * dx_d
+                + 22888184000.0 * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d
+                - 488281.25 * dy * s2_t00 * s2_t06 * s2_t09 * dy_d
+                + 1907348600.0 * dy * s2_t00 * s2_t01 * dy_d * s3_t04
+                + 1907348600.0 * dy * s2_t00 * s2_t01 * s2_t06 * dy_d * s3_t03
+                - 14901161000000.0 * dy * s2_t00 * s2_t13 * s2_t15 * dy_d * s3_t03
+                - 44703483000000.0 * dy * s2_t00 * s2_t07 * s2_t15 * dy_d * s3_t04
+                + s3_t08 + s3_t09 - 30517578000.0 * dy * s2_t00 * s2_t01 * dy_d * s3_t05
+                - 30517578000.0 * dy * s2_t00 * s2_t01 * s2_t08 * dy_d * s3_t02
+                + 15258789000.0 * dy * s2_t00 * s2_t01 * s2_t09 * s2_t13 * dy_d + s3_t10
+                - 488281.25 * s2_t01 * s2_t06 * s2_t09 * dl_d
+                - 488281.25 * s2_t01 * s2_t12 * dl_d
+                + 3814697200.0 * s2_t09 * s2_t13 * s2_t15 * dl_d + s3_t11
+                + 1953125.0 * s2_t01 * s2_t08 * s2_t10 * dl_d)
+            - 76640.625 * dx * dy * s2_t07 + dy_d * s3_t12 + 62.5 * s2_t07 * dx_d * dl_d
             - 488281.25 * s2_t01 * s2_t06 * s2_t09 * dx_d * dl_d
             - 488281.25 * s2_t02 * s2_t12 * dx_d * dl_d
             - 1464843.8 * s2_t01 * s2_t12 * dx_d * dl_d
@@ -16363,63 +15017,64 @@ pub mod f32 {
             - 976562.5 * dx * dy * s2_t12 * dy_d * dl_d
             + 7629394400.0 * dy * s2_t09 * s2_t11 * s2_t13 * dy_d * dl_d
             + 7629394400.0 * dx * s2_t09 * s2_t13 * s2_t16 * dy_d * dl_d
-            + 3906250.0 * dx * dy * s2_t08 * s2_t10 * dy_d * dl_d
-            - 15625.0 * dx * s2_t00 * s2_t10 * dx_d * cq_soft_wy
-            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * cq_soft_wy
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_wy
+            + 3906250.0 * dx * dy * s2_t08 * s2_t10 * dy_d * dl_d + bi_knuckle_dvx
+            - 7812.5 * s2_t01 * s2_t07 * bi_knuckle_dvx
+            - 15625.0 * dx * s2_t00 * s2_t10 * dx_d * bi_soft_wy
+            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * bi_soft_wy
+            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * bi_soft_wy
             - 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_wy
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_wy
-            + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_wy
-            - 15625.0 * dy * s2_t00 * s2_t10 * dy_d * cq_soft_wy
+                * bi_soft_wy
+            + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * dx_d * bi_soft_wy
+            + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d * bi_soft_wy
+            - 15625.0 * dy * s2_t00 * s2_t10 * dy_d * bi_soft_wy
             - 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_wy + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * cq_soft_wy
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_wy
-            + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d * cq_soft_wy
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_wy
-            + s2_t08 * dl_d * cq_soft_wy + 125.0 * dy * s2_t14 * dl_d * cq_soft_wz
-            + 488281.25 * s2_t12 * s2_t16 * dl_d * cq_soft_wz
-            + 488281.25 * dy * s2_t01 * s2_t12 * dl_d * cq_soft_wz
-            - 62.5 * dy * s2_t07 * dl_d * cq_soft_wz
-            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_wz
-            - 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * cq_soft_wz
+                * bi_soft_wy + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * bi_soft_wy
+            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * bi_soft_wy
+            + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d * bi_soft_wy
+            + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d * bi_soft_wy
+            + s2_t08 * dl_d * bi_soft_wy + 125.0 * dy * s2_t14 * dl_d * bi_soft_wz
+            + 488281.25 * s2_t12 * s2_t16 * dl_d * bi_soft_wz
+            + 488281.25 * dy * s2_t01 * s2_t12 * dl_d * bi_soft_wz
+            - 62.5 * dy * s2_t07 * dl_d * bi_soft_wz
+            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d * bi_soft_wz
+            - 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d * bi_soft_wz
+            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * bi_soft_wz
             - 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dy_d
-                * cq_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_wz
-            - 62.5 * s2_t00 * s2_t07 * dy_d * cq_soft_wz
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dx_d * cq_soft_wz
-            - 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_wz
-            - 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d * cq_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * cq_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d * cq_soft_wz
-            + 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_vy
-            + 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_vy
-            + 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_vy
-            - 61035156.0 * dy * s2_t01 * s2_t12 * dx_d * cq_soft_vy
-            - 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_vy
-            + 7812.5 * dy * s2_t07 * dx_d * cq_soft_vy
-            + 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_vy
-            + 61035156.0 * dx * s2_t02 * s2_t12 * dy_d * cq_soft_vy
-            - 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_vy
-            - 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_vy
-            - 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_vy
-            - 7812.5 * dx * s2_t07 * dy_d * cq_soft_vy
-            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * cq_soft_vz
-            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_vz
-            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * cq_soft_vz
-            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_vz
-            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * cq_soft_vz
-            + 1953125.0 * dx * dy * s2_t10 * dy_d * cq_soft_vz
-            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * cq_soft_vz
+                * bi_soft_wz
+            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * dy_d * bi_soft_wz
+            - 62.5 * s2_t00 * s2_t07 * dy_d * bi_soft_wz
+            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dx_d * bi_soft_wz
+            - 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d * bi_soft_wz
+            - 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d * bi_soft_wz
+            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * bi_soft_wz
+            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d * bi_soft_wz
+            + 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * bi_soft_vy
+            + 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * bi_soft_vy
+            + 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * bi_soft_vy
+            - 61035156.0 * dy * s2_t01 * s2_t12 * dx_d * bi_soft_vy
+            - 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * bi_soft_vy
+            + 7812.5 * dy * s2_t07 * dx_d * bi_soft_vy
+            + 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * bi_soft_vy
+            + 61035156.0 * dx * s2_t02 * s2_t12 * dy_d * bi_soft_vy
+            - 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * bi_soft_vy
+            - 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * bi_soft_vy
+            - 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * bi_soft_vy
+            - 7812.5 * dx * s2_t07 * dy_d * bi_soft_vy
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * bi_soft_vz
+            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * bi_soft_vz
+            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * bi_soft_vz
+            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * bi_soft_vz
+            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * bi_soft_vz
+            + 1953125.0 * dx * dy * s2_t10 * dy_d * bi_soft_vz
+            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * bi_soft_vz
             + 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_vz
-            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * cq_soft_vz
-            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_vz
-            - 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d * cq_soft_vz
-            + 1953125.0 * s2_t01 * s2_t10 * dx_d * cq_soft_vz
-            - 125.0 * s2_t08 * dx_d * cq_soft_vz;
-        let cq_soft_dvy = dx_d * s3_t12 - 7812.5 * dx * dy * s2_t07 * cq_knuckle_dvx
+                * bi_soft_vz
+            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * bi_soft_vz
+            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * bi_soft_vz
+            - 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d * bi_soft_vz
+            + 1953125.0 * s2_t01 * s2_t10 * dx_d * bi_soft_vz
+            - 125.0 * s2_t08 * dx_d * bi_soft_vz;
+        let bi_soft_dvy = dx_d * s3_t12 - 76640.625 * s2_t02 * s2_t07
             + dy_d
                 * (s3_t06 + s3_t07 + s3_t08 + s3_t09 + s3_t10 + s3_t11
                     - 488281.25 * dx * s2_t00 * s2_t06 * s2_t09 * dx_d
@@ -16457,62 +15112,63 @@ pub mod f32 {
             + 7629394400.0 * s2_t09 * s2_t13 * s2_t17 * dy_d * dl_d
             - 1464843.8 * s2_t02 * s2_t12 * dy_d * dl_d
             + 3906250.0 * s2_t02 * s2_t08 * s2_t10 * dy_d * dl_d
-            + 62.5 * s2_t00 * s2_t07 * dx_d * cq_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * cq_soft_wz
-            + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_wz
+            - 7812.5 * dx * dy * s2_t07 * bi_knuckle_dvx
+            + 62.5 * s2_t00 * s2_t07 * dx_d * bi_soft_wz
+            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d * bi_soft_wz
+            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * bi_soft_wz
+            + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d * bi_soft_wz
             + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dx_d
-                * cq_soft_wz
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dy_d * cq_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * cq_soft_wz
-            + 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_wz
-            + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d * cq_soft_wz
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d * cq_soft_wz
-            + 62.5 * dx * s2_t07 * dl_d * cq_soft_wz
-            - 488281.25 * s2_t11 * s2_t12 * dl_d * cq_soft_wz
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d * cq_soft_wz
-            - 125.0 * dx * s2_t14 * dl_d * cq_soft_wz - s2_t08 * dl_d * cq_soft_wx
-            - 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_wx
-            - 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d * cq_soft_wx
-            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_wx
-            - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * cq_soft_wx
+                * bi_soft_wz
+            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * dx_d * bi_soft_wz
+            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dy_d * bi_soft_wz
+            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * bi_soft_wz
+            + 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dy_d * bi_soft_wz
+            + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d * bi_soft_wz
+            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d * bi_soft_wz
+            + 62.5 * dx * s2_t07 * dl_d * bi_soft_wz
+            - 488281.25 * s2_t11 * s2_t12 * dl_d * bi_soft_wz
+            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d * bi_soft_wz
+            - 125.0 * dx * s2_t14 * dl_d * bi_soft_wz - s2_t08 * dl_d * bi_soft_wx
+            - 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * dy_d * bi_soft_wx
+            - 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * dy_d * bi_soft_wx
+            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * bi_soft_wx
+            - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * bi_soft_wx
             + 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_wx + 15625.0 * dy * s2_t00 * s2_t10 * dy_d * cq_soft_wx
-            - 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_wx
-            - 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_wx
+                * bi_soft_wx + 15625.0 * dy * s2_t00 * s2_t10 * dy_d * bi_soft_wx
+            - 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * dx_d * bi_soft_wx
+            - 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * dx_d * bi_soft_wx
             + 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_wx
-            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_wx
-            - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * cq_soft_wx
-            + 15625.0 * dx * s2_t00 * s2_t10 * dx_d * cq_soft_wx
-            + 1953125.0 * dx * dy * s2_t10 * dx_d * cq_soft_vz
-            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * cq_soft_vz
-            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_vz
-            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * cq_soft_vz
-            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_vz
-            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * cq_soft_vz
-            - 125.0 * s2_t08 * dy_d * cq_soft_vz
-            - 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * cq_soft_vz
+                * bi_soft_wx
+            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * bi_soft_wx
+            - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * bi_soft_wx
+            + 15625.0 * dx * s2_t00 * s2_t10 * dx_d * bi_soft_wx
+            + 1953125.0 * dx * dy * s2_t10 * dx_d * bi_soft_vz
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * bi_soft_vz
+            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * bi_soft_vz
+            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * bi_soft_vz
+            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * bi_soft_vz
+            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * bi_soft_vz
+            - 125.0 * s2_t08 * dy_d * bi_soft_vz
+            - 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * bi_soft_vz
             + 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_vz
-            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * cq_soft_vz
-            + 1953125.0 * s2_t02 * s2_t10 * dy_d * cq_soft_vz
-            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * cq_soft_vz
-            - 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_d * cq_soft_vz
-            + 7812.5 * dx * s2_t07 * dy_d * cq_soft_vx
-            + 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_vx
-            + 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_vx
-            + 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_vx
-            - 61035156.0 * dx * s2_t02 * s2_t12 * dy_d * cq_soft_vx
-            - 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_vx
-            - 7812.5 * dy * s2_t07 * dx_d * cq_soft_vx
-            + 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_vx
-            + 61035156.0 * dy * s2_t01 * s2_t12 * dx_d * cq_soft_vx
-            - 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_vx
-            - 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_vx
-            - 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_vx;
-        let cq_soft_dvz = 125.0 * dx * s2_t08 * cq_knuckle_dvx
+                * bi_soft_vz
+            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * bi_soft_vz
+            + 1953125.0 * s2_t02 * s2_t10 * dy_d * bi_soft_vz
+            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * bi_soft_vz
+            - 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_d * bi_soft_vz
+            + 7812.5 * dx * s2_t07 * dy_d * bi_soft_vx
+            + 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * dy_d * bi_soft_vx
+            + 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * dy_d * bi_soft_vx
+            + 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * dy_d * bi_soft_vx
+            - 61035156.0 * dx * s2_t02 * s2_t12 * dy_d * bi_soft_vx
+            - 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * dy_d * bi_soft_vx
+            - 7812.5 * dy * s2_t07 * dx_d * bi_soft_vx
+            + 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * dx_d * bi_soft_vx
+            + 61035156.0 * dy * s2_t01 * s2_t12 * dx_d * bi_soft_vx
+            - 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * dx_d * bi_soft_vx
+            - 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * dx_d * bi_soft_vx
+            - 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * dx_d * bi_soft_vx + 9.81;
+        let bi_soft_dvz = 1226.25 * dy * s2_t08
             + dx_d
                 * (244140620.0 * s2_t00 * s2_t01 * dx_d * s3_t02
                     - 15625.0 * s2_t00 * s2_t10 * dx_d
@@ -16577,141 +15233,312 @@ pub mod f32 {
                     + 122070310.0 * dy * s2_t01 * s2_t07 * s2_t10 * dl_d
                     + 122070310.0 * s2_t07 * s2_t10 * s2_t16 * dl_d)
             - 15625.0 * dx * s2_t10 * dx_d * dl_d - 15625.0 * dy * s2_t10 * dy_d * dl_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d * cq_soft_wx
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * cq_soft_wx
-            + 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d * cq_soft_wx
-            + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d * cq_soft_wx
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dx_d * cq_soft_wx
-            + 62.5 * s2_t00 * s2_t07 * dy_d * cq_soft_wx
-            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * dy_d * cq_soft_wx
+            + 125.0 * dx * s2_t08 * bi_knuckle_dvx
+            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dx_d * bi_soft_wx
+            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * bi_soft_wx
+            + 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dx_d * bi_soft_wx
+            + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dx_d * bi_soft_wx
+            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dx_d * bi_soft_wx
+            + 62.5 * s2_t00 * s2_t07 * dy_d * bi_soft_wx
+            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * dy_d * bi_soft_wx
             + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dy_d
-                * cq_soft_wx - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * cq_soft_wx
-            + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d * cq_soft_wx
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d * cq_soft_wx
-            + 62.5 * dy * s2_t07 * dl_d * cq_soft_wx
-            - 488281.25 * dy * s2_t01 * s2_t12 * dl_d * cq_soft_wx
-            - 488281.25 * s2_t12 * s2_t16 * dl_d * cq_soft_wx
-            - 125.0 * dy * s2_t14 * dl_d * cq_soft_wx
-            + 125.0 * dx * s2_t14 * dl_d * cq_soft_wy
-            + 488281.25 * dx * s2_t02 * s2_t12 * dl_d * cq_soft_wy
-            + 488281.25 * s2_t11 * s2_t12 * dl_d * cq_soft_wy
-            - 62.5 * dx * s2_t07 * dl_d * cq_soft_wy
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d * cq_soft_wy
-            - 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d * cq_soft_wy
-            - 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dy_d * cq_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * cq_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dy_d * cq_soft_wy
-            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * dx_d * cq_soft_wy
+                * bi_soft_wx - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * bi_soft_wx
+            + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * dy_d * bi_soft_wx
+            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * dy_d * bi_soft_wx
+            + 62.5 * dy * s2_t07 * dl_d * bi_soft_wx
+            - 488281.25 * dy * s2_t01 * s2_t12 * dl_d * bi_soft_wx
+            - 488281.25 * s2_t12 * s2_t16 * dl_d * bi_soft_wx
+            - 125.0 * dy * s2_t14 * dl_d * bi_soft_wx
+            + 125.0 * dx * s2_t14 * dl_d * bi_soft_wy
+            + 488281.25 * dx * s2_t02 * s2_t12 * dl_d * bi_soft_wy
+            + 488281.25 * s2_t11 * s2_t12 * dl_d * bi_soft_wy
+            - 62.5 * dx * s2_t07 * dl_d * bi_soft_wy
+            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * dy_d * bi_soft_wy
+            - 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * dy_d * bi_soft_wy
+            - 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * dy_d * bi_soft_wy
+            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * bi_soft_wy
+            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * dy_d * bi_soft_wy
+            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * dx_d * bi_soft_wy
             - 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * dx_d
-                * cq_soft_wy
-            - 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d * cq_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * cq_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d * cq_soft_wy
-            - 62.5 * s2_t00 * s2_t07 * dx_d * cq_soft_wy
-            + 125.0 * s2_t08 * dx_d * cq_soft_vx
-            - 1953125.0 * s2_t01 * s2_t10 * dx_d * cq_soft_vx
-            + 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d * cq_soft_vx
-            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * cq_soft_vx
-            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * cq_soft_vx
+                * bi_soft_wy
+            - 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * dx_d * bi_soft_wy
+            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * bi_soft_wy
+            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * dx_d * bi_soft_wy
+            - 62.5 * s2_t00 * s2_t07 * dx_d * bi_soft_wy
+            + 125.0 * s2_t08 * dx_d * bi_soft_vx
+            - 1953125.0 * s2_t01 * s2_t10 * dx_d * bi_soft_vx
+            + 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * dx_d * bi_soft_vx
+            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dx_d * bi_soft_vx
+            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * dx_d * bi_soft_vx
             - 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dx_d
-                * cq_soft_vx + 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * cq_soft_vx
-            - 1953125.0 * dx * dy * s2_t10 * dy_d * cq_soft_vx
-            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * cq_soft_vx
-            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * cq_soft_vx
-            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * cq_soft_vx
-            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * cq_soft_vx
-            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * cq_soft_vx
-            + 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_d * cq_soft_vy
-            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * cq_soft_vy
-            - 1953125.0 * s2_t02 * s2_t10 * dy_d * cq_soft_vy
-            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * cq_soft_vy
+                * bi_soft_vx + 976562.5 * s2_t01 * s2_t07 * s2_t08 * dx_d * bi_soft_vx
+            - 1953125.0 * dx * dy * s2_t10 * dy_d * bi_soft_vx
+            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dy_d * bi_soft_vx
+            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dy_d * bi_soft_vx
+            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dy_d * bi_soft_vx
+            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dy_d * bi_soft_vx
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dy_d * bi_soft_vx
+            + 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * dy_d * bi_soft_vy
+            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * dy_d * bi_soft_vy
+            - 1953125.0 * s2_t02 * s2_t10 * dy_d * bi_soft_vy
+            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * dy_d * bi_soft_vy
             - 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * dy_d
-                * cq_soft_vy + 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * cq_soft_vy
-            + 125.0 * s2_t08 * dy_d * cq_soft_vy
-            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * cq_soft_vy
-            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * cq_soft_vy
-            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * cq_soft_vy
-            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * cq_soft_vy
-            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * cq_soft_vy
-            - 1953125.0 * dx * dy * s2_t10 * dx_d * cq_soft_vy;
-        let cq_tip_vx = cq_soft_vx + 0.015 * cq_soft_wy;
-        let cq_tip_vy = cq_soft_vy - 0.015 * cq_soft_wx;
-        let cq_tip_dvx = cq_soft_dvx + 0.015 * cq_soft_dwy;
-        let cq_tip_dvy = cq_soft_dvy - 0.015 * cq_soft_dwx;
-        let cq_tip_nx = 0.00000001 * cq_soft_dwx;
-        let cq_tip_ny = 0.00000001 * cq_soft_dwy;
-        let cq_tip_nz = 0.00000001 * cq_soft_dwz;
-        let cq_tip_fx = 0.005 * cq_tip_dvx + 0.005 * cq_soft_wy * cq_soft_vz
-            - 0.005 * cq_soft_wz * cq_tip_vy;
-        let cq_tip_fy = 0.005 * cq_tip_dvy + 0.005 * cq_soft_wz * cq_tip_vx
-            - 0.005 * cq_soft_wx * cq_soft_vz;
-        let cq_tip_fz = 0.005 * cq_soft_dvz + 0.005 * cq_soft_wx * cq_tip_vy
-            - 0.005 * cq_soft_wy * cq_tip_vx;
-        let cq_soft_nx = cq_tip_nx - 0.015 * cq_tip_fy;
-        let cq_soft_ny = cq_tip_ny + 0.015 * cq_tip_fx;
-        let cq_knuckle_ny = cq_soft_ny - 7812.5 * dx * dy * s2_t07 * cq_soft_nx
-            - 7812.5 * s2_t02 * s2_t07 * cq_soft_ny + 125.0 * dy * s2_t08 * cq_tip_nz
-            + s2_t00 * s2_t08 * cq_tip_fx + 125.0 * dx * s2_t00 * s2_t14 * cq_tip_fz
-            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * cq_tip_fz
-            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * cq_tip_fz
-            - 62.5 * dx * s2_t00 * s2_t07 * cq_tip_fz;
-        let cq_knuckle_fz = cq_tip_fz - 125.0 * dx * s2_t08 * cq_tip_fx
-            - 125.0 * dy * s2_t08 * cq_tip_fy - 7812.5 * s2_t01 * s2_t07 * cq_tip_fz
-            - 7812.5 * s2_t02 * s2_t07 * cq_tip_fz;
-        let (s9_t001, s9_t000) = libm::sincosf(q1);
-        let s9_t002 = 0.03 * s9_t000;
-        let s9_t003 = 62.5 * s2_t00 * s2_t07;
-        let s9_t004 = 125.0 * s2_t08 - 1953125.0 * s2_t01 * s2_t10
+                * bi_soft_vy + 976562.5 * s2_t02 * s2_t07 * s2_t08 * dy_d * bi_soft_vy
+            + 125.0 * s2_t08 * dy_d * bi_soft_vy
+            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * dx_d * bi_soft_vy
+            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * dx_d * bi_soft_vy
+            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * dx_d * bi_soft_vy
+            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * dx_d * bi_soft_vy
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * dx_d * bi_soft_vy
+            - 1953125.0 * dx * dy * s2_t10 * dx_d * bi_soft_vy;
+        let bi_tip_vx = bi_soft_vx + 0.015 * bi_soft_wy;
+        let bi_tip_vy = bi_soft_vy - 0.015 * bi_soft_wx;
+        let bi_tip_dvx = bi_soft_dvx + 0.015 * bi_soft_dwy;
+        let bi_tip_dvy = bi_soft_dvy - 0.015 * bi_soft_dwx;
+        let s6_t0 = 14.087708 * s2_t03;
+        let s6_t1 = 7.043854 * s2_t03;
+        let s6_t2 = sphj0(s6_t1);
+        let s6_t3 = s6_t2 * s6_t2;
+        let s6_t4 = sphj0(s6_t0);
+        let s6_t5 = sphj1(s6_t1);
+        let s6_t6 = sphj1(s6_t0);
+        let bi_knuckle_m1_vx = 0.11270166 * s2_t00 * s6_t4 * q1_d
+            + 0.79385406 * s2_t00 * s6_t3 * dx_d
+            - 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * dx_d
+            - 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dy_d
+            + 0.79385406 * dx * s6_t3 * dl_d;
+        let bi_knuckle_m1_vz = 0.11270166 * s6_t4 * dl_d
+            - 0.79385406 * dx * s2_t00 * s6_t3 * q1_d
+            - 22.36717 * dx * s2_t00 * s6_t6 * dx_d
+            - 22.36717 * dy * s2_t00 * s6_t6 * dy_d + bi_knuckle_vz;
+        let s7_t0 = s6_t5 * s6_t5;
+        let s7_t1 = sphj2(s6_t1);
+        let s7_t2 = sphj2(s6_t0);
+        let s7_t3 = dx_d * dx_d;
+        let s7_t4 = dy_d * dy_d;
+        let bi_knuckle_m1_dvx = 3908.5178 * s2_t00 * s2_t11 * s7_t0 * s7_t3
+            + 3908.5178 * s2_t00 * s2_t11 * s6_t2 * s7_t1 * s7_t3
+            - 236.32661 * dx * s2_t00 * s6_t2 * s6_t5 * s7_t3
+            - 78.775536 * dx * s2_t00 * s6_t2 * s6_t5 * s7_t4
+            + 3908.5178 * dx * s2_t00 * s2_t02 * s7_t0 * s7_t4
+            + 3908.5178 * dx * s2_t00 * s2_t02 * s6_t2 * s7_t1 * s7_t4
+            - 157.55107 * dy * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
+            + 7817.0356 * dy * s2_t00 * s2_t01 * s7_t0 * dx_d * dy_d
+            + 7817.0356 * dy * s2_t00 * s2_t01 * s6_t2 * dx_d * dy_d * s7_t1
+            + 1.5877081 * s6_t3 * dx_d * dl_d
+            - 157.55107 * s2_t01 * s6_t2 * s6_t5 * dx_d * dl_d
+            - 157.55107 * dx * dy * s6_t2 * s6_t5 * dy_d * dl_d
+            - 22.36717 * dx * s2_t00 * s6_t6 * q1_d * dx_d
+            - 22.36717 * dy * s2_t00 * s6_t6 * q1_d * dy_d
+            + 0.11270166 * s6_t4 * q1_d * dl_d + bi_knuckle_dvx;
+        let bi_knuckle_m1_dvy = 3908.5178 * dy * s2_t00 * s2_t01 * s7_t0 * s7_t3
+            - 78.775536 * dy * s2_t00 * s6_t2 * s6_t5 * s7_t3
+            + 3908.5178 * dy * s2_t00 * s2_t01 * s6_t2 * s7_t1 * s7_t3
+            + 3908.5178 * s2_t00 * s2_t16 * s7_t0 * s7_t4
+            + 3908.5178 * s2_t00 * s2_t16 * s6_t2 * s7_t1 * s7_t4
+            - 236.32661 * dy * s2_t00 * s6_t2 * s6_t5 * s7_t4
+            - 157.55107 * dx * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
+            + 7817.0356 * dx * s2_t00 * s2_t02 * s7_t0 * dx_d * dy_d
+            + 7817.0356 * dx * s2_t00 * s2_t02 * s6_t2 * dx_d * dy_d * s7_t1
+            - 157.55107 * dx * dy * s6_t2 * s6_t5 * dx_d * dl_d
+            + 1.5877081 * s6_t3 * dy_d * dl_d
+            - 157.55107 * s2_t02 * s6_t2 * s6_t5 * dy_d * dl_d + 9.81;
+        let bi_knuckle_m1_dvz = 4439.0674 * s2_t00 * s2_t01 * s7_t2 * s7_t3
+            - 22.36717 * s2_t00 * s6_t6 * s7_t3 - 22.36717 * s2_t00 * s6_t6 * s7_t4
+            + 4439.0674 * s2_t00 * s2_t02 * s7_t2 * s7_t4
+            + 8878.135 * dx * dy * s2_t00 * dx_d * dy_d * s7_t2
+            - 44.73434 * dx * s6_t6 * dx_d * dl_d - 44.73434 * dy * s6_t6 * dy_d * dl_d
+            - 0.79385406 * dx * s6_t3 * q1_d * dl_d
+            + 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * q1_d * dy_d
+            + 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * q1_d * dx_d
+            - 0.79385406 * s2_t00 * s6_t3 * q1_d * dx_d;
+        let s8_t0 = 62.5 * s2_t03;
+        let s8_t1 = 31.25 * s2_t03;
+        let s8_t2 = sphj0(s8_t1);
+        let s8_t3 = s8_t2 * s8_t2;
+        let s8_t4 = sphj0(s8_t0);
+        let s8_t5 = sphj1(s8_t1);
+        let s8_t6 = sphj1(s8_t0);
+        let bi_knuckle_m2_vx = 0.5 * s2_t00 * s8_t4 * q1_d
+            + 15.625 * s2_t00 * s8_t3 * dx_d
+            - 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * dx_d
+            - 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dy_d
+            + 15.625 * dx * s8_t3 * dl_d;
+        let bi_knuckle_m2_vz = 0.5 * s8_t4 * dl_d - 15.625 * dx * s2_t00 * s8_t3 * q1_d
+            - 1953.125 * dx * s2_t00 * s8_t6 * dx_d
+            - 1953.125 * dy * s2_t00 * s8_t6 * dy_d + bi_knuckle_vz;
+        let s9_t0 = s8_t5 * s8_t5;
+        let s9_t1 = sphj2(s8_t1);
+        let s9_t2 = sphj2(s8_t0);
+        let bi_knuckle_m2_dvx = 29802322.0 * s2_t00 * s2_t11 * s9_t0 * s7_t3
+            + 29802322.0 * s2_t00 * s2_t11 * s8_t2 * s9_t1 * s7_t3
+            - 91552.734 * dx * s2_t00 * s8_t2 * s8_t5 * s7_t3
+            - 30517.578 * dx * s2_t00 * s8_t2 * s8_t5 * s7_t4
+            + 29802322.0 * dx * s2_t00 * s2_t02 * s9_t0 * s7_t4
+            + 29802322.0 * dx * s2_t00 * s2_t02 * s8_t2 * s9_t1 * s7_t4
+            - 61035.156 * dy * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
+            + 59604644.0 * dy * s2_t00 * s2_t01 * s9_t0 * dx_d * dy_d
+            + 59604644.0 * dy * s2_t00 * s2_t01 * s8_t2 * dx_d * dy_d * s9_t1
+            + 31.25 * s8_t3 * dx_d * dl_d
+            - 61035.156 * s2_t01 * s8_t2 * s8_t5 * dx_d * dl_d
+            - 61035.156 * dx * dy * s8_t2 * s8_t5 * dy_d * dl_d
+            - 1953.125 * dx * s2_t00 * s8_t6 * q1_d * dx_d
+            - 1953.125 * dy * s2_t00 * s8_t6 * q1_d * dy_d + 0.5 * s8_t4 * q1_d * dl_d
+            + bi_knuckle_dvx;
+        let bi_knuckle_m2_dvy = 29802322.0 * dy * s2_t00 * s2_t01 * s9_t0 * s7_t3
+            - 30517.578 * dy * s2_t00 * s8_t2 * s8_t5 * s7_t3
+            + 29802322.0 * dy * s2_t00 * s2_t01 * s8_t2 * s9_t1 * s7_t3
+            + 29802322.0 * s2_t00 * s2_t16 * s9_t0 * s7_t4
+            + 29802322.0 * s2_t00 * s2_t16 * s8_t2 * s9_t1 * s7_t4
+            - 91552.734 * dy * s2_t00 * s8_t2 * s8_t5 * s7_t4
+            - 61035.156 * dx * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
+            + 59604644.0 * dx * s2_t00 * s2_t02 * s9_t0 * dx_d * dy_d
+            + 59604644.0 * dx * s2_t00 * s2_t02 * s8_t2 * dx_d * dy_d * s9_t1
+            - 61035.156 * dx * dy * s8_t2 * s8_t5 * dx_d * dl_d
+            + 31.25 * s8_t3 * dy_d * dl_d
+            - 61035.156 * s2_t02 * s8_t2 * s8_t5 * dy_d * dl_d + 9.81;
+        let bi_knuckle_m2_dvz = 7629394.5 * s2_t00 * s2_t01 * s9_t2 * s7_t3
+            - 1953.125 * s2_t00 * s8_t6 * s7_t3 - 1953.125 * s2_t00 * s8_t6 * s7_t4
+            + 7629394.5 * s2_t00 * s2_t02 * s9_t2 * s7_t4
+            + 15258789.0 * dx * dy * s2_t00 * dx_d * dy_d * s9_t2
+            - 3906.25 * dx * s8_t6 * dx_d * dl_d - 3906.25 * dy * s8_t6 * dy_d * dl_d
+            - 15.625 * dx * s8_t3 * q1_d * dl_d
+            + 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * q1_d * dy_d
+            + 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * q1_d * dx_d
+            - 15.625 * s2_t00 * s8_t3 * q1_d * dx_d;
+        let s10_t0 = 110.91229 * s2_t03;
+        let s10_t1 = 55.456146 * s2_t03;
+        let s10_t2 = sphj0(s10_t1);
+        let s10_t3 = s10_t2 * s10_t2;
+        let s10_t4 = sphj0(s10_t0);
+        let s10_t5 = sphj1(s10_t1);
+        let s10_t6 = sphj1(s10_t0);
+        let bi_knuckle_m3_vx = 0.88729835 * s2_t00 * s10_t4 * q1_d
+            + 49.206146 * s2_t00 * s10_t3 * dx_d
+            - 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * dx_d
+            - 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dy_d
+            + 49.206146 * dx * s10_t3 * dl_d;
+        let bi_knuckle_m3_vz = 0.88729835 * s10_t4 * dl_d
+            - 49.206146 * dx * s2_t00 * s10_t3 * q1_d
+            - 10915.133 * dx * s2_t00 * s10_t6 * dx_d
+            - 10915.133 * dy * s2_t00 * s10_t6 * dy_d + bi_knuckle_vz;
+        let s11_t0 = s10_t5 * s10_t5;
+        let s11_t1 = sphj2(s10_t1);
+        let s11_t2 = sphj2(s10_t0);
+        let bi_knuckle_m3_dvx = 930782200.0 * s2_t00 * s2_t11 * s11_t0 * s7_t3
+            + 930782200.0 * s2_t00 * s2_t11 * s10_t2 * s11_t1 * s7_t3
+            - 907966.8 * dx * s2_t00 * s10_t2 * s10_t5 * s7_t3
+            - 302655.6 * dx * s2_t00 * s10_t2 * s10_t5 * s7_t4
+            + 930782200.0 * dx * s2_t00 * s2_t02 * s11_t0 * s7_t4
+            + 930782200.0 * dx * s2_t00 * s2_t02 * s10_t2 * s11_t1 * s7_t4
+            - 605311.2 * dy * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
+            + 1861564400.0 * dy * s2_t00 * s2_t01 * s11_t0 * dx_d * dy_d
+            + 1861564400.0 * dy * s2_t00 * s2_t01 * s10_t2 * dx_d * dy_d * s11_t1
+            + 98.41229 * s10_t3 * dx_d * dl_d
+            - 605311.2 * s2_t01 * s10_t2 * s10_t5 * dx_d * dl_d
+            - 605311.2 * dx * dy * s10_t2 * s10_t5 * dy_d * dl_d
+            - 10915.133 * dx * s2_t00 * s10_t6 * q1_d * dx_d
+            - 10915.133 * dy * s2_t00 * s10_t6 * q1_d * dy_d
+            + 0.88729835 * s10_t4 * q1_d * dl_d + bi_knuckle_dvx;
+        let bi_knuckle_m3_dvy = 930782200.0 * dy * s2_t00 * s2_t01 * s11_t0 * s7_t3
+            - 302655.6 * dy * s2_t00 * s10_t2 * s10_t5 * s7_t3
+            + 930782200.0 * dy * s2_t00 * s2_t01 * s10_t2 * s11_t1 * s7_t3
+            + 930782200.0 * s2_t00 * s2_t16 * s11_t0 * s7_t4
+            + 930782200.0 * s2_t00 * s2_t16 * s10_t2 * s11_t1 * s7_t4
+            - 907966.8 * dy * s2_t00 * s10_t2 * s10_t5 * s7_t4
+            - 605311.2 * dx * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
+            + 1861564400.0 * dx * s2_t00 * s2_t02 * s11_t0 * dx_d * dy_d
+            + 1861564400.0 * dx * s2_t00 * s2_t02 * s10_t2 * dx_d * dy_d * s11_t1
+            - 605311.2 * dx * dy * s10_t2 * s10_t5 * dx_d * dl_d
+            + 98.41229 * s10_t3 * dy_d * dl_d
+            - 605311.2 * s2_t02 * s10_t2 * s10_t5 * dy_d * dl_d + 9.81;
+        let bi_knuckle_m3_dvz = 134272910.0 * s2_t00 * s2_t01 * s11_t2 * s7_t3
+            - 10915.133 * s2_t00 * s10_t6 * s7_t3 - 10915.133 * s2_t00 * s10_t6 * s7_t4
+            + 134272910.0 * s2_t00 * s2_t02 * s11_t2 * s7_t4
+            + 268545820.0 * dx * dy * s2_t00 * dx_d * dy_d * s11_t2
+            - 21830.266 * dx * s10_t6 * dx_d * dl_d
+            - 21830.266 * dy * s10_t6 * dy_d * dl_d
+            - 49.206146 * dx * s10_t3 * q1_d * dl_d
+            + 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * q1_d * dy_d
+            + 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * q1_d * dx_d
+            - 49.206146 * s2_t00 * s10_t3 * q1_d * dx_d;
+        let bi_knuckle_m3_fx = 0.0055555557 * bi_knuckle_m3_dvx
+            + 0.0055555557 * q1_d * bi_knuckle_m3_vz;
+        let bi_knuckle_m3_fy = 0.0055555557 * bi_knuckle_m3_dvy;
+        let bi_knuckle_m3_fz = 0.0055555557 * bi_knuckle_m3_dvz
+            - 0.0055555557 * q1_d * bi_knuckle_m3_vx;
+        let bi_knuckle_m2_fx = 0.008888889 * bi_knuckle_m2_dvx
+            + 0.008888889 * q1_d * bi_knuckle_m2_vz;
+        let bi_knuckle_m2_fy = 0.008888889 * bi_knuckle_m2_dvy;
+        let bi_knuckle_m2_fz = 0.008888889 * bi_knuckle_m2_dvz
+            - 0.008888889 * q1_d * bi_knuckle_m2_vx;
+        let bi_knuckle_m1_fx = 0.0055555557 * bi_knuckle_m1_dvx
+            + 0.0055555557 * q1_d * bi_knuckle_m1_vz;
+        let bi_knuckle_m1_fy = 0.0055555557 * bi_knuckle_m1_dvy;
+        let bi_knuckle_m1_fz = 0.0055555557 * bi_knuckle_m1_dvz
+            - 0.0055555557 * q1_d * bi_knuckle_m1_vx;
+        let bi_tip_nx = 0.00000001 * bi_soft_dwx;
+        let bi_tip_ny = 0.00000001 * bi_soft_dwy;
+        let bi_tip_nz = 0.00000001 * bi_soft_dwz;
+        let bi_tip_fx = 0.005 * bi_tip_dvx + 0.005 * bi_soft_wy * bi_soft_vz
+            - 0.005 * bi_soft_wz * bi_tip_vy;
+        let bi_tip_fy = 0.005 * bi_tip_dvy + 0.005 * bi_soft_wz * bi_tip_vx
+            - 0.005 * bi_soft_wx * bi_soft_vz;
+        let bi_tip_fz = 0.005 * bi_soft_dvz + 0.005 * bi_soft_wx * bi_tip_vy
+            - 0.005 * bi_soft_wy * bi_tip_vx;
+        let bi_soft_nx = bi_tip_nx - 0.015 * bi_tip_fy;
+        let bi_soft_ny = bi_tip_ny + 0.015 * bi_tip_fx;
+        let bi_knuckle_ny = 0.88729835 * s2_t00 * s10_t4 * bi_knuckle_m3_fx
+            - 49.206146 * dx * s2_t00 * s10_t3 * bi_knuckle_m3_fz
+            + 0.5 * s2_t00 * s8_t4 * bi_knuckle_m2_fx
+            - 15.625 * dx * s2_t00 * s8_t3 * bi_knuckle_m2_fz
+            + 0.11270166 * s2_t00 * s6_t4 * bi_knuckle_m1_fx
+            - 0.79385406 * dx * s2_t00 * s6_t3 * bi_knuckle_m1_fz + bi_soft_ny
+            - 7812.5 * dx * dy * s2_t07 * bi_soft_nx
+            - 7812.5 * s2_t02 * s2_t07 * bi_soft_ny + 125.0 * dy * s2_t08 * bi_tip_nz
+            + s2_t00 * s2_t08 * bi_tip_fx + 125.0 * dx * s2_t00 * s2_t14 * bi_tip_fz
+            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * bi_tip_fz
+            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * bi_tip_fz
+            - 62.5 * dx * s2_t00 * s2_t07 * bi_tip_fz;
+        let bi_knuckle_fz = bi_knuckle_m3_fz + bi_knuckle_m2_fz + bi_knuckle_m1_fz
+            + bi_tip_fz - 125.0 * dx * s2_t08 * bi_tip_fx
+            - 125.0 * dy * s2_t08 * bi_tip_fy - 7812.5 * s2_t01 * s2_t07 * bi_tip_fz
+            - 7812.5 * s2_t02 * s2_t07 * bi_tip_fz;
+        let s18_t00 = 62.5 * s2_t00 * s2_t07;
+        let s18_t01 = 125.0 * s2_t08 - 1953125.0 * s2_t01 * s2_t10
             + 15258789000.0 * s2_t07 * s2_t10 * s2_t15
             + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10
             - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15
             - 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
             + 976562.5 * s2_t01 * s2_t07 * s2_t08;
-        let s9_t005 = 1953125.0 * dx * dy * s2_t10 - 976562.5 * dx * dy * s2_t07 * s2_t08
+        let s18_t02 = 1953125.0 * dx * dy * s2_t10 - 976562.5 * dx * dy * s2_t07 * s2_t08
             + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11
             + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16
             - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11
             - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16;
-        let s9_t006 = -0.03 * s9_t001;
-        let s9_t007 = -0.03 * s9_t000;
-        let s9_t008 = 14.087708 * s2_t03;
-        let s9_t009 = 7.043854 * s2_t03;
-        let s9_t010 = sphj0(s9_t009);
-        let s9_t011 = s9_t010 * s9_t010;
-        let s9_t012 = sphj0(s9_t008);
-        let s9_t013 = 62.5 * s2_t03;
-        let s9_t014 = 31.25 * s2_t03;
-        let s9_t015 = sphj0(s9_t014);
-        let s9_t016 = s9_t015 * s9_t015;
-        let s9_t017 = sphj0(s9_t013);
-        let s9_t018 = 110.91229 * s2_t03;
-        let s9_t019 = 55.456146 * s2_t03;
-        let s9_t020 = sphj0(s9_t019);
-        let s9_t021 = s9_t020 * s9_t020;
-        let s9_t022 = sphj0(s9_t018);
-        let s9_t023 = 1.875 * s2_t08;
-        let s9_t024 = 228881840.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10;
-        let s9_t025 = -114440920.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09;
-        let s9_t026 = 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10
+        let s18_t03 = 1.875 * s2_t08;
+        let s18_t04 = 228881840.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10;
+        let s18_t05 = -114440920.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09;
+        let s18_t06 = 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10
             + 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16
             + 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15
             - 61035156.0 * dy * s2_t01 * s2_t12
             - 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 + 7812.5 * dy * s2_t07;
-        let s9_t027 = 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13;
-        let s9_t028 = 7812.5 * dx * s2_t00 * s2_t07 * s2_t08
+        let s18_t07 = 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13;
+        let s18_t08 = 7812.5 * dx * s2_t00 * s2_t07 * s2_t08
             - 15625.0 * dx * s2_t00 * s2_t10
             - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11
             - 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09
             + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t11
             + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10;
-        let s9_t029 = s9_t003 - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 + s9_t023
+        let s18_t09 = s18_t00 - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 + s18_t03
             - 29296.875 * s2_t01 * s2_t10 + 228881840.0 * s2_t07 * s2_t10 * s2_t15
-            + s9_t024 - 114440920.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 + s9_t025
+            + s18_t04 - 114440920.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 + s18_t05
             + 14648.4375 * s2_t01 * s2_t07 * s2_t08
             - 488281.25 * s2_t00 * s2_t01 * s2_t12
-            + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t15 + s9_t027
+            + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t15 + s18_t07
             + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10;
-        let s9_t030 = 228881840.0 * dx * s2_t07 * s2_t10 * s2_t16
+        let s18_t10 = 228881840.0 * dx * s2_t07 * s2_t10 * s2_t16
             - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09
             + 228881840.0 * dy * s2_t07 * s2_t10 * s2_t11
             - 114440920.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16
@@ -16721,730 +15548,369 @@ pub mod f32 {
             + 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13
             + 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16
             + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10;
-        let s9_t031 = 7812.5 * dy * s2_t00 * s2_t07 * s2_t08
+        let s18_t11 = 7812.5 * dy * s2_t00 * s2_t07 * s2_t08
             - 15625.0 * dy * s2_t00 * s2_t10
             - 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09
             - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16
             + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10
             + 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16;
-        let s9_t032 = s9_t003 - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 + s9_t023
-            + s9_t024 + s9_t025 + s9_t027 + 228881840.0 * s2_t07 * s2_t10 * s2_t17
+        let s18_t12 = s18_t00 - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 + s18_t03
+            + s18_t04 + s18_t05 + s18_t07 + 228881840.0 * s2_t07 * s2_t10 * s2_t17
             - 114440920.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17
             - 29296.875 * s2_t02 * s2_t10 + 14648.4375 * s2_t02 * s2_t07 * s2_t08
             - 488281.25 * s2_t00 * s2_t02 * s2_t12
             + 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t17
             + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10;
-        let s9_t033 = 62.5 * dx * s2_t07 - 488281.25 * s2_t11 * s2_t12
+        let s18_t13 = 62.5 * dx * s2_t07 - 488281.25 * s2_t11 * s2_t12
             - 488281.25 * dx * s2_t02 * s2_t12 - 125.0 * dx * s2_t14;
-        let s9_t034 = 62.5 * dy * s2_t07 - 488281.25 * dy * s2_t01 * s2_t12
+        let s18_t14 = 62.5 * dy * s2_t07 - 488281.25 * dy * s2_t01 * s2_t12
             - 488281.25 * s2_t12 * s2_t16 - 125.0 * dy * s2_t14;
-        let s9_t035 = s2_t00 * s2_t08 - 117.1875 * s2_t02 * s2_t07
+        let s18_t15 = s2_t00 * s2_t08 - 117.1875 * s2_t02 * s2_t07
             + 915527.4 * s2_t12 * s2_t15 + 915527.4 * s2_t01 * s2_t02 * s2_t12
             - 234.375 * s2_t01 * s2_t07 + 3.75 * dx * s2_t08 + 234.375 * s2_t01 * s2_t14
             + 0.015;
-        let s9_t036 = 915527.4 * dy * s2_t11 * s2_t12 - 117.1875 * dx * dy * s2_t07
+        let s18_t16 = 915527.4 * dy * s2_t11 * s2_t12 - 117.1875 * dx * dy * s2_t07
             + 915527.4 * dx * s2_t12 * s2_t16 + 3.75 * dy * s2_t08
             + 234.375 * dx * dy * s2_t14;
-        let s9_t037 = 125.0 * dx * s2_t00 * s2_t14 - 62.5 * dx * s2_t00 * s2_t07
+        let s18_t17 = 125.0 * dx * s2_t00 * s2_t14 - 62.5 * dx * s2_t00 * s2_t07
             + 234.375 * s2_t01 * s2_t07 + 488281.25 * s2_t00 * s2_t11 * s2_t12
             + 234.375 * s2_t02 * s2_t07 + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12
             - 0.03;
-        let s9_t038 = 0.00000125 * s2_t08;
-        let s9_t039 = -0.01953125 * s2_t01 * s2_t10;
-        let s9_t040 = 152.58789 * s2_t07 * s2_t10 * s2_t15;
-        let s9_t041 = 152.58789 * s2_t01 * s2_t02 * s2_t07 * s2_t10;
-        let s9_t042 = -76.293945 * s2_t06 * s2_t08 * s2_t09 * s2_t15;
-        let s9_t043 = 0.009765625 * s2_t01 * s2_t07 * s2_t08;
-        let s9_t044 = 76.293945 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
+        let s18_t18 = 0.00000125 * s2_t08;
+        let s18_t19 = -0.01953125 * s2_t01 * s2_t10;
+        let s18_t20 = 152.58789 * s2_t07 * s2_t10 * s2_t15;
+        let s18_t21 = 152.58789 * s2_t01 * s2_t02 * s2_t07 * s2_t10;
+        let s18_t22 = -76.293945 * s2_t06 * s2_t08 * s2_t09 * s2_t15;
+        let s18_t23 = 0.009765625 * s2_t01 * s2_t07 * s2_t08;
+        let s18_t24 = 76.293945 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
             - 0.00000125 * s2_t08 - 0.009765625 * s2_t02 * s2_t07 * s2_t08
             - 152.58789 * s2_t01 * s2_t02 * s2_t07 * s2_t10
             + 0.01953125 * s2_t02 * s2_t10
             + 76.293945 * s2_t06 * s2_t08 * s2_t09 * s2_t17
             - 152.58789 * s2_t07 * s2_t10 * s2_t17;
-        let s9_t045 = -0.01953125 * dx * dy * s2_t10;
-        let s9_t046 = 152.58789 * dy * s2_t07 * s2_t10 * s2_t11;
-        let s9_t047 = 152.58789 * dx * s2_t07 * s2_t10 * s2_t16;
-        let s9_t048 = -76.293945 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11;
-        let s9_t049 = 0.009765625 * dx * dy * s2_t07 * s2_t08;
-        let s9_t050 = s9_t045 + s9_t046 + s9_t047 + s9_t048
-            - 76.293945 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 + s9_t049;
-        let s9_t051 = 0.61035156 * dx * s2_t02 * s2_t06 * s2_t09
+        let s18_t25 = -0.01953125 * dx * dy * s2_t10;
+        let s18_t26 = 152.58789 * dy * s2_t07 * s2_t10 * s2_t11;
+        let s18_t27 = 152.58789 * dx * s2_t07 * s2_t10 * s2_t16;
+        let s18_t28 = -76.293945 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11;
+        let s18_t29 = 0.009765625 * dx * dy * s2_t07 * s2_t08;
+        let s18_t30 = s18_t25 + s18_t26 + s18_t27 + s18_t28
+            - 76.293945 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 + s18_t29;
+        let s18_t31 = 0.61035156 * dx * s2_t02 * s2_t06 * s2_t09
             + 0.61035156 * dx * s2_t02 * s2_t12
             - 4768.3716 * s2_t02 * s2_t09 * s2_t11 * s2_t13
             - 4768.3716 * dx * s2_t09 * s2_t13 * s2_t17
             - 2.4414063 * dx * s2_t02 * s2_t08 * s2_t10 - 0.000078125 * dx * s2_t07;
-        let s9_t052 = 0.005 * s9_t030 * s9_t030;
-        let s9_t053 = s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06;
-        let s9_t054 = s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06
+        let s18_t32 = 0.005 * s18_t10 * s18_t10;
+        let s18_t33 = s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06;
+        let s18_t34 = s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06
             * s2_t06;
-        let s9_t055 = s2_t08 * s2_t08 * s2_t08 * s2_t08;
-        let s9_t056 = sphj1(s9_t009);
-        let s9_t057 = sphj1(s9_t008);
-        let s9_t058 = s2_t00 * s2_t00;
-        let s9_t059 = s9_t012 * s9_t012;
-        let s9_t060 = s9_t010 * s9_t010 * s9_t010 * s9_t010;
-        let s9_t061 = s9_t010 * s9_t010 * s9_t010;
-        let s9_t062 = s9_t056 * s9_t056;
-        let s9_t063 = s9_t057 * s9_t057;
-        let s9_t064 = 0.0035011352 * s9_t058 * s9_t060;
-        let s9_t065 = 34.475475 * s2_t01 * s2_t02 * s9_t011 * s9_t058 * s9_t062;
-        let s9_t066 = sphj1(s9_t014);
-        let s9_t067 = sphj1(s9_t013);
-        let s9_t068 = s9_t017 * s9_t017;
-        let s9_t069 = s9_t015 * s9_t015 * s9_t015 * s9_t015;
-        let s9_t070 = s9_t015 * s9_t015 * s9_t015;
-        let s9_t071 = s9_t066 * s9_t066;
-        let s9_t072 = s9_t067 * s9_t067;
-        let s9_t073 = 2.1701388 * s9_t058 * s9_t069;
-        let s9_t074 = 8278423.0 * s2_t01 * s2_t02 * s9_t016 * s9_t058 * s9_t071;
-        let s9_t075 = sphj1(s9_t019);
-        let s9_t076 = sphj1(s9_t018);
-        let s9_t077 = s9_t022 * s9_t022;
-        let s9_t078 = s9_t020 * s9_t020 * s9_t020 * s9_t020;
-        let s9_t079 = s9_t020 * s9_t020 * s9_t020;
-        let s9_t080 = s9_t075 * s9_t075;
-        let s9_t081 = s9_t076 * s9_t076;
-        let s9_t082 = 13.45136 * s9_t058 * s9_t078;
-        let s9_t083 = 508891170.0 * s2_t01 * s2_t02 * s9_t021 * s9_t058 * s9_t080;
-        let s9_t084 = s9_t006 - 0.79385406 * dx * s9_t001 * s2_t00 * s9_t011
-            + 0.11270166 * s9_t000 * s2_t00 * s9_t012;
-        let s9_t085 = 0.79385406 * s9_t000 * s2_t00 * s9_t011
-            - 78.775536 * s9_t000 * s2_t00 * s2_t01 * s9_t010 * s9_t056
-            - 22.36717 * dx * s9_t001 * s2_t00 * s9_t057;
-        let s9_t086 = -78.775536 * dx * dy * s9_t000 * s2_t00 * s9_t010 * s9_t056
-            - 22.36717 * dy * s9_t001 * s2_t00 * s9_t057;
-        let s9_t087 = 0.79385406 * dx * s9_t000 * s9_t011
-            + 0.11270166 * s9_t001 * s9_t012;
-        let s9_t088 = 78.775536 * s9_t001 * s2_t00 * s2_t01 * s9_t010 * s9_t056
-            - 0.79385406 * s9_t001 * s2_t00 * s9_t011
-            - 22.36717 * dx * s9_t000 * s2_t00 * s9_t057;
-        let s9_t089 = 78.775536 * dx * dy * s9_t001 * s2_t00 * s9_t010 * s9_t056
-            - 22.36717 * dy * s9_t000 * s2_t00 * s9_t057;
-        let s9_t090 = 0.11270166 * s9_t000 * s9_t012
-            - 0.79385406 * dx * s9_t001 * s9_t011;
-        let s9_t091 = sphj2(s9_t009);
-        let s9_t092 = sphj2(s9_t008);
-        let s9_t093 = -22.36717 * s9_t001 * s2_t00 * s9_t057;
-        let s9_t094 = 3908.5178 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t062
-            - 78.775536 * dy * s9_t000 * s2_t00 * s9_t010 * s9_t056
-            + 3908.5178 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t010 * s9_t091
-            + 4439.0674 * dx * dy * s9_t001 * s2_t00 * s9_t092;
-        let s9_t095 = 0.79385406 * s9_t000 * s9_t011
-            - 78.775536 * s9_t000 * s2_t01 * s9_t010 * s9_t056
-            - 22.36717 * dx * s9_t001 * s9_t057;
-        let s9_t096 = -78.775536 * dx * dy * s9_t000 * s9_t010 * s9_t056
-            - 22.36717 * dy * s9_t001 * s9_t057;
-        let s9_t097 = q1_d
-            * (q1_d
-                * (s9_t007 - 0.79385406 * dx * s9_t000 * s2_t00 * s9_t011
-                    - 0.11270166 * s9_t001 * s2_t00 * s9_t012) + dx_d * s9_t088
-                + dy_d * s9_t089 + dl_d * s9_t090)
-            + dx_d
-                * (q1_d * s9_t088
-                    + dx_d
-                        * (3908.5178 * s9_t000 * s2_t00 * s2_t11 * s9_t062
-                            + 3908.5178 * s9_t000 * s2_t00 * s2_t11 * s9_t010 * s9_t091
-                            + s9_t093 + 4439.0674 * s9_t001 * s2_t00 * s2_t01 * s9_t092
-                            - 236.32661 * dx * s9_t000 * s2_t00 * s9_t010 * s9_t056)
-                    + dy_d * s9_t094 + dl_d * s9_t095)
-            + dy_d
-                * (q1_d * s9_t089 + dx_d * s9_t094
-                    + dy_d
-                        * (s9_t093
-                            - 78.775536 * dx * s9_t000 * s2_t00 * s9_t010 * s9_t056
-                            + 3908.5178 * dx * s9_t000 * s2_t00 * s2_t02 * s9_t062
-                            + 3908.5178 * dx * s9_t000 * s2_t00 * s2_t02 * s9_t010
-                                * s9_t091 + 4439.0674 * s9_t001 * s2_t00 * s2_t02 * s9_t092)
-                    + dl_d * s9_t096)
-            + dl_d * (q1_d * s9_t090 + dx_d * s9_t095 + dy_d * s9_t096);
-        let s9_t098 = 22.36717 * s9_t000 * s2_t00 * s9_t057;
-        let s9_t099 = 3908.5178 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t062
-            - 78.775536 * dy * s9_t001 * s2_t00 * s9_t010 * s9_t056
-            + 3908.5178 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t010 * s9_t091
-            - 4439.0674 * dx * dy * s9_t000 * s2_t00 * s9_t092;
-        let s9_t100 = 0.79385406 * s9_t001 * s9_t011
-            - 78.775536 * s9_t001 * s2_t01 * s9_t010 * s9_t056
-            + 22.36717 * dx * s9_t000 * s9_t057;
-        let s9_t101 = 22.36717 * dy * s9_t000 * s9_t057
-            - 78.775536 * dx * dy * s9_t001 * s9_t010 * s9_t056;
-        let s9_t102 = q1_d
-            * (q1_d * s9_t084 + dx_d * s9_t085 + dy_d * s9_t086 + dl_d * s9_t087)
-            + dx_d
-                * (q1_d * s9_t085
-                    + dx_d
-                        * (3908.5178 * s9_t001 * s2_t00 * s2_t11 * s9_t062
-                            + 3908.5178 * s9_t001 * s2_t00 * s2_t11 * s9_t010 * s9_t091
-                            + s9_t098 - 4439.0674 * s9_t000 * s2_t00 * s2_t01 * s9_t092
-                            - 236.32661 * dx * s9_t001 * s2_t00 * s9_t010 * s9_t056)
-                    + dy_d * s9_t099 + dl_d * s9_t100)
-            + dy_d
-                * (q1_d * s9_t086 + dx_d * s9_t099
-                    + dy_d
-                        * (s9_t098
-                            - 78.775536 * dx * s9_t001 * s2_t00 * s9_t010 * s9_t056
-                            + 3908.5178 * dx * s9_t001 * s2_t00 * s2_t02 * s9_t062
-                            + 3908.5178 * dx * s9_t001 * s2_t00 * s2_t02 * s9_t010
-                                * s9_t091 - 4439.0674 * s9_t000 * s2_t00 * s2_t02 * s9_t092)
-                    + dl_d * s9_t101)
-            + dl_d * (q1_d * s9_t087 + dx_d * s9_t100 + dy_d * s9_t101);
-        let s9_t103 = dx_d
-            * (3908.5178 * dy * s2_t00 * s2_t01 * s9_t062 * dx_d
-                - 78.775536 * dy * s2_t00 * s9_t010 * s9_t056 * dx_d
-                + 3908.5178 * dy * s2_t00 * s2_t01 * s9_t010 * dx_d * s9_t091
-                + dy_d
-                    * (3908.5178 * dx * s2_t00 * s2_t02 * s9_t062
-                        - 78.775536 * dx * s2_t00 * s9_t010 * s9_t056
-                        + 3908.5178 * dx * s2_t00 * s2_t02 * s9_t010 * s9_t091)
-                - 78.775536 * dx * dy * s9_t010 * s9_t056 * dl_d)
-            + dy_d
-                * (3908.5178 * dx * s2_t00 * s2_t02 * s9_t062 * dx_d
-                    - 78.775536 * dx * s2_t00 * s9_t010 * s9_t056 * dx_d
-                    + 3908.5178 * dx * s2_t00 * s2_t02 * s9_t010 * dx_d * s9_t091
-                    + dy_d
-                        * (3908.5178 * s2_t00 * s2_t16 * s9_t062
-                            + 3908.5178 * s2_t00 * s2_t16 * s9_t010 * s9_t091
-                            - 236.32661 * dy * s2_t00 * s9_t010 * s9_t056)
-                    + 0.79385406 * s9_t011 * dl_d
-                    - 78.775536 * s2_t02 * s9_t010 * s9_t056 * dl_d)
-            + dl_d
-                * (dy_d * (0.79385406 * s9_t011 - 78.775536 * s2_t02 * s9_t010 * s9_t056)
-                    - 78.775536 * dx * dy * s9_t010 * s9_t056 * dx_d);
-        let s9_t104 = s9_t006 - 15.625 * dx * s9_t001 * s2_t00 * s9_t016
-            + 0.5 * s9_t000 * s2_t00 * s9_t017;
-        let s9_t105 = 15.625 * s9_t000 * s2_t00 * s9_t016
-            - 30517.578 * s9_t000 * s2_t00 * s2_t01 * s9_t015 * s9_t066
-            - 1953.125 * dx * s9_t001 * s2_t00 * s9_t067;
-        let s9_t106 = -30517.578 * dx * dy * s9_t000 * s2_t00 * s9_t015 * s9_t066
-            - 1953.125 * dy * s9_t001 * s2_t00 * s9_t067;
-        let s9_t107 = 15.625 * dx * s9_t000 * s9_t016 + 0.5 * s9_t001 * s9_t017;
-        let s9_t108 = 30517.578 * s9_t001 * s2_t00 * s2_t01 * s9_t015 * s9_t066
-            - 15.625 * s9_t001 * s2_t00 * s9_t016
-            - 1953.125 * dx * s9_t000 * s2_t00 * s9_t067;
-        let s9_t109 = 30517.578 * dx * dy * s9_t001 * s2_t00 * s9_t015 * s9_t066
-            - 1953.125 * dy * s9_t000 * s2_t00 * s9_t067;
-        let s9_t110 = 0.5 * s9_t000 * s9_t017 - 15.625 * dx * s9_t001 * s9_t016;
-        let s9_t111 = sphj2(s9_t014);
-        let s9_t112 = sphj2(s9_t013);
-        let s9_t113 = -1953.125 * s9_t001 * s2_t00 * s9_t067;
-        let s9_t114 = 29802322.0 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t071
-            - 30517.578 * dy * s9_t000 * s2_t00 * s9_t015 * s9_t066
-            + 29802322.0 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t015 * s9_t111
-            + 7629394.5 * dx * dy * s9_t001 * s2_t00 * s9_t112;
-        let s9_t115 = 15.625 * s9_t000 * s9_t016
-            - 30517.578 * s9_t000 * s2_t01 * s9_t015 * s9_t066
-            - 1953.125 * dx * s9_t001 * s9_t067;
-        let s9_t116 = -30517.578 * dx * dy * s9_t000 * s9_t015 * s9_t066
-            - 1953.125 * dy * s9_t001 * s9_t067;
-        let s9_t117 = q1_d
-            * (q1_d
-                * (s9_t007 - 15.625 * dx * s9_t000 * s2_t00 * s9_t016
-                    - 0.5 * s9_t001 * s2_t00 * s9_t017) + dx_d * s9_t108 + dy_d * s9_t109
-                + dl_d * s9_t110)
-            + dx_d
-                * (q1_d * s9_t108
-                    + dx_d
-                        * (29802322.0 * s9_t000 * s2_t00 * s2_t11 * s9_t071
-                            + 29802322.0 * s9_t000 * s2_t00 * s2_t11 * s9_t015 * s9_t111
-                            + s9_t113 + 7629394.5 * s9_t001 * s2_t00 * s2_t01 * s9_t112
-                            - 91552.734 * dx * s9_t000 * s2_t00 * s9_t015 * s9_t066)
-                    + dy_d * s9_t114 + dl_d * s9_t115)
-            + dy_d
-                * (q1_d * s9_t109 + dx_d * s9_t114
-                    + dy_d
-                        * (s9_t113
-                            - 30517.578 * dx * s9_t000 * s2_t00 * s9_t015 * s9_t066
-                            + 29802322.0 * dx * s9_t000 * s2_t00 * s2_t02 * s9_t071
-                            + 29802322.0 * dx * s9_t000 * s2_t00 * s2_t02 * s9_t015
-                                * s9_t111 + 7629394.5 * s9_t001 * s2_t00 * s2_t02 * s9_t112)
-                    + dl_d * s9_t116)
-            + dl_d * (q1_d * s9_t110 + dx_d * s9_t115 + dy_d * s9_t116);
-        let s9_t118 = 1953.125 * s9_t000 * s2_t00 * s9_t067;
-        let s9_t119 = 29802322.0 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t071
-            - 30517.578 * dy * s9_t001 * s2_t00 * s9_t015 * s9_t066
-            + 29802322.0 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t015 * s9_t111
-            - 7629394.5 * dx * dy * s9_t000 * s2_t00 * s9_t112;
-        let s9_t120 = 15.625 * s9_t001 * s9_t016
-            - 30517.578 * s9_t001 * s2_t01 * s9_t015 * s9_t066
-            + 1953.125 * dx * s9_t000 * s9_t067;
-        let s9_t121 = 1953.125 * dy * s9_t000 * s9_t067
-            - 30517.578 * dx * dy * s9_t001 * s9_t015 * s9_t066;
-        let s9_t122 = q1_d
-            * (q1_d * s9_t104 + dx_d * s9_t105 + dy_d * s9_t106 + dl_d * s9_t107)
-            + dx_d
-                * (q1_d * s9_t105
-                    + dx_d
-                        * (29802322.0 * s9_t001 * s2_t00 * s2_t11 * s9_t071
-                            + 29802322.0 * s9_t001 * s2_t00 * s2_t11 * s9_t015 * s9_t111
-                            + s9_t118 - 7629394.5 * s9_t000 * s2_t00 * s2_t01 * s9_t112
-                            - 91552.734 * dx * s9_t001 * s2_t00 * s9_t015 * s9_t066)
-                    + dy_d * s9_t119 + dl_d * s9_t120)
-            + dy_d
-                * (q1_d * s9_t106 + dx_d * s9_t119
-                    + dy_d
-                        * (s9_t118
-                            - 30517.578 * dx * s9_t001 * s2_t00 * s9_t015 * s9_t066
-                            + 29802322.0 * dx * s9_t001 * s2_t00 * s2_t02 * s9_t071
-                            + 29802322.0 * dx * s9_t001 * s2_t00 * s2_t02 * s9_t015
-                                * s9_t111 - 7629394.5 * s9_t000 * s2_t00 * s2_t02 * s9_t112)
-                    + dl_d * s9_t121)
-            + dl_d * (q1_d * s9_t107 + dx_d * s9_t120 + dy_d * s9_t121);
-        let s9_t123 = dx_d
-            * (29802322.0 * dy * s2_t00 * s2_t01 * s9_t071 * dx_d
-                - 30517.578 * dy * s2_t00 * s9_t015 * s9_t066 * dx_d
-                + 29802322.0 * dy * s2_t00 * s2_t01 * s9_t015 * dx_d * s9_t111
-                + dy_d
-                    * (29802322.0 * dx * s2_t00 * s2_t02 * s9_t071
-                        - 30517.578 * dx * s2_t00 * s9_t015 * s9_t066
-                        + 29802322.0 * dx * s2_t00 * s2_t02 * s9_t015 * s9_t111)
-                - 30517.578 * dx * dy * s9_t015 * s9_t066 * dl_d)
-            + dy_d
-                * (29802322.0 * dx * s2_t00 * s2_t02 * s9_t071 * dx_d
-                    - 30517.578 * dx * s2_t00 * s9_t015 * s9_t066 * dx_d
-                    + 29802322.0 * dx * s2_t00 * s2_t02 * s9_t015 * dx_d * s9_t111
-                    + dy_d
-                        * (29802322.0 * s2_t00 * s2_t16 * s9_t071
-                            + 29802322.0 * s2_t00 * s2_t16 * s9_t015 * s9_t111
-                            - 91552.734 * dy * s2_t00 * s9_t015 * s9_t066)
-                    + 15.625 * s9_t016 * dl_d
-                    - 30517.578 * s2_t02 * s9_t015 * s9_t066 * dl_d)
-            + dl_d
-                * (dy_d * (15.625 * s9_t016 - 30517.578 * s2_t02 * s9_t015 * s9_t066)
-                    - 30517.578 * dx * dy * s9_t015 * s9_t066 * dx_d);
-        let s9_t124 = s9_t006 - 49.206146 * dx * s9_t001 * s2_t00 * s9_t021
-            + 0.88729835 * s9_t000 * s2_t00 * s9_t022;
-        let s9_t125 = 49.206146 * s9_t000 * s2_t00 * s9_t021
-            - 302655.6 * s9_t000 * s2_t00 * s2_t01 * s9_t020 * s9_t075
-            - 10915.133 * dx * s9_t001 * s2_t00 * s9_t076;
-        let s9_t126 = -302655.6 * dx * dy * s9_t000 * s2_t00 * s9_t020 * s9_t075
-            - 10915.133 * dy * s9_t001 * s2_t00 * s9_t076;
-        let s9_t127 = 49.206146 * dx * s9_t000 * s9_t021
-            + 0.88729835 * s9_t001 * s9_t022;
-        let s9_t128 = 302655.6 * s9_t001 * s2_t00 * s2_t01 * s9_t020 * s9_t075
-            - 49.206146 * s9_t001 * s2_t00 * s9_t021
-            - 10915.133 * dx * s9_t000 * s2_t00 * s9_t076;
-        let s9_t129 = 302655.6 * dx * dy * s9_t001 * s2_t00 * s9_t020 * s9_t075
-            - 10915.133 * dy * s9_t000 * s2_t00 * s9_t076;
-        let s9_t130 = 0.88729835 * s9_t000 * s9_t022
-            - 49.206146 * dx * s9_t001 * s9_t021;
-        let s9_t131 = sphj2(s9_t019);
-        let s9_t132 = sphj2(s9_t018);
-        let s9_t133 = -10915.133 * s9_t001 * s2_t00 * s9_t076;
-        let s9_t134 = 930782200.0 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t080
-            - 302655.6 * dy * s9_t000 * s2_t00 * s9_t020 * s9_t075
-            + 930782200.0 * dy * s9_t000 * s2_t00 * s2_t01 * s9_t020 * s9_t131
-            + 134272910.0 * dx * dy * s9_t001 * s2_t00 * s9_t132;
-        let s9_t135 = 49.206146 * s9_t000 * s9_t021
-            - 302655.6 * s9_t000 * s2_t01 * s9_t020 * s9_t075
-            - 10915.133 * dx * s9_t001 * s9_t076;
-        let s9_t136 = -302655.6 * dx * dy * s9_t000 * s9_t020 * s9_t075
-            - 10915.133 * dy * s9_t001 * s9_t076;
-        let s9_t137 = q1_d
-            * (q1_d
-                * (s9_t007 - 49.206146 * dx * s9_t000 * s2_t00 * s9_t021
-                    - 0.88729835 * s9_t001 * s2_t00 * s9_t022) + dx_d * s9_t128
-                + dy_d * s9_t129 + dl_d * s9_t130)
-            + dx_d
-                * (q1_d * s9_t128
-                    + dx_d
-                        * (930782200.0 * s9_t000 * s2_t00 * s2_t11 * s9_t080
-                            + 930782200.0 * s9_t000 * s2_t00 * s2_t11 * s9_t020 * s9_t131
-                            + s9_t133 + 134272910.0 * s9_t001 * s2_t00 * s2_t01 * s9_t132
-                            - 907966.8 * dx * s9_t000 * s2_t00 * s9_t020 * s9_t075)
-                    + dy_d * s9_t134 + dl_d * s9_t135)
-            + dy_d
-                * (q1_d * s9_t129 + dx_d * s9_t134
-                    + dy_d
-                        * (s9_t133 - 302655.6 * dx * s9_t000 * s2_t00 * s9_t020 * s9_t075
-                            + 930782200.0 * dx * s9_t000 * s2_t00 * s2_t02 * s9_t080
-                            + 930782200.0 * dx * s9_t000 * s2_t00 * s2_t02 * s9_t020
-                                * s9_t131
-                            + 134272910.0 * s9_t001 * s2_t00 * s2_t02 * s9_t132)
-                    + dl_d * s9_t136)
-            + dl_d * (q1_d * s9_t130 + dx_d * s9_t135 + dy_d * s9_t136);
-        let s9_t138 = 10915.133 * s9_t000 * s2_t00 * s9_t076;
-        let s9_t139 = 930782200.0 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t080
-            - 302655.6 * dy * s9_t001 * s2_t00 * s9_t020 * s9_t075
-            + 930782200.0 * dy * s9_t001 * s2_t00 * s2_t01 * s9_t020 * s9_t131
-            - 134272910.0 * dx * dy * s9_t000 * s2_t00 * s9_t132;
-        let s9_t140 = 49.206146 * s9_t001 * s9_t021
-            - 302655.6 * s9_t001 * s2_t01 * s9_t020 * s9_t075
-            + 10915.133 * dx * s9_t000 * s9_t076;
-        let s9_t141 = 10915.133 * dy * s9_t000 * s9_t076
-            - 302655.6 * dx * dy * s9_t001 * s9_t020 * s9_t075;
-        let s9_t142 = q1_d
-            * (q1_d * s9_t124 + dx_d * s9_t125 + dy_d * s9_t126 + dl_d * s9_t127)
-            + dx_d
-                * (q1_d * s9_t125
-                    + dx_d
-                        * (930782200.0 * s9_t001 * s2_t00 * s2_t11 * s9_t080
-                            + 930782200.0 * s9_t001 * s2_t00 * s2_t11 * s9_t020 * s9_t131
-                            + s9_t138 - 134272910.0 * s9_t000 * s2_t00 * s2_t01 * s9_t132
-                            - 907966.8 * dx * s9_t001 * s2_t00 * s9_t020 * s9_t075)
-                    + dy_d * s9_t139 + dl_d * s9_t140)
-            + dy_d
-                * (q1_d * s9_t126 + dx_d * s9_t139
-                    + dy_d
-                        * (s9_t138 - 302655.6 * dx * s9_t001 * s2_t00 * s9_t020 * s9_t075
-                            + 930782200.0 * dx * s9_t001 * s2_t00 * s2_t02 * s9_t080
-                            + 930782200.0 * dx * s9_t001 * s2_t00 * s2_t02 * s9_t020
-                                * s9_t131
-                            - 134272910.0 * s9_t000 * s2_t00 * s2_t02 * s9_t132)
-                    + dl_d * s9_t141)
-            + dl_d * (q1_d * s9_t127 + dx_d * s9_t140 + dy_d * s9_t141);
-        let s9_t143 = dx_d
-            * (930782200.0 * dy * s2_t00 * s2_t01 * s9_t080 * dx_d
-                - 302655.6 * dy * s2_t00 * s9_t020 * s9_t075 * dx_d
-                + 930782200.0 * dy * s2_t00 * s2_t01 * s9_t020 * dx_d * s9_t131
-                + dy_d
-                    * (930782200.0 * dx * s2_t00 * s2_t02 * s9_t080
-                        - 302655.6 * dx * s2_t00 * s9_t020 * s9_t075
-                        + 930782200.0 * dx * s2_t00 * s2_t02 * s9_t020 * s9_t131)
-                - 302655.6 * dx * dy * s9_t020 * s9_t075 * dl_d)
-            + dy_d
-                * (930782200.0 * dx * s2_t00 * s2_t02 * s9_t080 * dx_d
-                    - 302655.6 * dx * s2_t00 * s9_t020 * s9_t075 * dx_d
-                    + 930782200.0 * dx * s2_t00 * s2_t02 * s9_t020 * dx_d * s9_t131
-                    + dy_d
-                        * (930782200.0 * s2_t00 * s2_t16 * s9_t080
-                            + 930782200.0 * s2_t00 * s2_t16 * s9_t020 * s9_t131
-                            - 907966.8 * dy * s2_t00 * s9_t020 * s9_t075)
-                    + 49.206146 * s9_t021 * dl_d
-                    - 302655.6 * s2_t02 * s9_t020 * s9_t075 * dl_d)
-            + dl_d
-                * (dy_d * (49.206146 * s9_t021 - 302655.6 * s2_t02 * s9_t020 * s9_t075)
-                    - 302655.6 * dx * dy * s9_t020 * s9_t075 * dx_d);
-        let d0_0 = 0.005 * s9_t035 * s9_t035 + 0.005 * s9_t036 * s9_t036
-            + 0.005 * s9_t037 * s9_t037 + 0.61035156 * s2_t01 * s2_t02 * s2_t12
+        let s18_t35 = s2_t08 * s2_t08 * s2_t08 * s2_t08;
+        let s18_t36 = s2_t00 * s2_t00;
+        let s18_t37 = s6_t4 * s6_t4;
+        let s18_t38 = s6_t2 * s6_t2 * s6_t2 * s6_t2;
+        let s18_t39 = s6_t2 * s6_t2 * s6_t2;
+        let s18_t40 = s6_t6 * s6_t6;
+        let s18_t41 = 0.0035011352 * s18_t36 * s18_t38;
+        let s18_t42 = 34.475475 * s2_t01 * s2_t02 * s6_t3 * s18_t36 * s7_t0;
+        let s18_t43 = s8_t4 * s8_t4;
+        let s18_t44 = s8_t2 * s8_t2 * s8_t2 * s8_t2;
+        let s18_t45 = s8_t2 * s8_t2 * s8_t2;
+        let s18_t46 = s8_t6 * s8_t6;
+        let s18_t47 = 2.1701388 * s18_t36 * s18_t44;
+        let s18_t48 = 8278423.0 * s2_t01 * s2_t02 * s8_t3 * s18_t36 * s9_t0;
+        let s18_t49 = s10_t4 * s10_t4;
+        let s18_t50 = s10_t2 * s10_t2 * s10_t2 * s10_t2;
+        let s18_t51 = s10_t2 * s10_t2 * s10_t2;
+        let s18_t52 = s10_t6 * s10_t6;
+        let s18_t53 = 13.45136 * s18_t36 * s18_t50;
+        let s18_t54 = 508891170.0 * s2_t01 * s2_t02 * s10_t3 * s18_t36 * s11_t0;
+        let d0_0 = 0.005 * s18_t15 * s18_t15 + 0.005 * s18_t16 * s18_t16
+            + 0.005 * s18_t17 * s18_t17 + 0.61035156 * s2_t01 * s2_t02 * s2_t12
             + 0.61035156 * s2_t12 * s2_t17 - 0.00015625 * s2_t02 * s2_t07
-            + 0.00015625 * s2_t02 * s2_t14 + 0.000070564805 * s9_t058 * s9_t059
-            + 0.0035011352 * s2_t01 * s9_t058 * s9_t060
-            + 0.00026461802 * dx * s2_t00 * s9_t011 + 0.0022222223 * s9_t058 * s9_t068
-            + 2.1701388 * s2_t01 * s9_t058 * s9_t069
-            + 0.008333334 * dx * s2_t00 * s9_t016 + 0.0043738796 * s9_t058 * s9_t077
-            + 13.45136 * s2_t01 * s9_t058 * s9_t078 + 0.016402049 * dx * s2_t00 * s9_t021
-            + 0.00002101;
-        let d0_1 = s9_t038 + s9_t039 + s9_t040 + s9_t041 + s9_t042 + s9_t043
-            + 0.005 * s9_t029 * s9_t035 + 0.005 * s9_t030 * s9_t036
-            + 0.005 * s9_t028 * s9_t037
+            + 0.00015625 * s2_t02 * s2_t14 + 0.000070564805 * s18_t36 * s18_t37
+            + 0.0035011352 * s2_t01 * s18_t36 * s18_t38
+            + 0.00026461802 * dx * s2_t00 * s6_t3 + 0.0022222223 * s18_t36 * s18_t43
+            + 2.1701388 * s2_t01 * s18_t36 * s18_t44 + 0.008333334 * dx * s2_t00 * s8_t3
+            + 0.0043738796 * s18_t36 * s18_t49 + 13.45136 * s2_t01 * s18_t36 * s18_t50
+            + 0.016402049 * dx * s2_t00 * s10_t3 + 0.00002101;
+        let d0_1 = s18_t18 + s18_t19 + s18_t20 + s18_t21 + s18_t22 + s18_t23
+            + 0.005 * s18_t09 * s18_t15 + 0.005 * s18_t10 * s18_t16
+            + 0.005 * s18_t08 * s18_t17
             + 596046.44 * s2_t02 * s2_t08 * s2_t09 * s2_t13 * s2_t15
             + 596046.44 * s2_t01 * s2_t08 * s2_t09 * s2_t13 * s2_t17
             - 76.293945 * s2_t01 * s2_t02 * s2_t08 * s2_t12
             + 305.17578 * s2_t01 * s2_t02 * s2_t10 * s2_t14
             - 152.58789 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09
-            + 0.0004970482 * s9_t011 * s9_t012 * s9_t058
-            - 0.04932297 * s2_t01 * s9_t010 * s9_t012 * s9_t056 * s9_t058
-            + 0.0037278617 * dx * s2_t00 * s9_t057
-            + 0.09864594 * s2_t01 * s9_t011 * s9_t057 * s9_t058
-            + 0.06944445 * s9_t016 * s9_t017 * s9_t058
-            - 135.63368 * s2_t01 * s9_t015 * s9_t017 * s9_t058 * s9_t066
-            + 0.5208333 * dx * s2_t00 * s9_t067
-            + 271.26736 * s2_t01 * s9_t016 * s9_t058 * s9_t067
-            + 0.24255851 * s9_t021 * s9_t022 * s9_t058
-            - 1491.9211 * s2_t01 * s9_t020 * s9_t022 * s9_t058 * s9_t075
-            + 1.8191888 * dx * s2_t00 * s9_t076
-            + 2983.8423 * s2_t01 * s9_t021 * s9_t058 * s9_t076;
-        let d0_2 = s9_t045 + s9_t046 + s9_t047 + s9_t048 + s9_t049
-            + 0.005 * s9_t030 * s9_t035 + 0.005 * s9_t032 * s9_t036
-            + 0.005 * s9_t031 * s9_t037 + 76.293945 * dx * s2_t08 * s2_t12 * s2_t16
+            + 0.0004970482 * s6_t3 * s6_t4 * s18_t36
+            - 0.04932297 * s2_t01 * s6_t2 * s6_t4 * s6_t5 * s18_t36
+            + 0.0037278617 * dx * s2_t00 * s6_t6
+            + 0.09864594 * s2_t01 * s6_t3 * s6_t6 * s18_t36
+            + 0.06944445 * s8_t3 * s8_t4 * s18_t36
+            - 135.63368 * s2_t01 * s8_t2 * s8_t4 * s18_t36 * s8_t5
+            + 0.5208333 * dx * s2_t00 * s8_t6
+            + 271.26736 * s2_t01 * s8_t3 * s18_t36 * s8_t6
+            + 0.24255851 * s10_t3 * s10_t4 * s18_t36
+            - 1491.9211 * s2_t01 * s10_t2 * s10_t4 * s18_t36 * s10_t5
+            + 1.8191888 * dx * s2_t00 * s10_t6
+            + 2983.8423 * s2_t01 * s10_t3 * s18_t36 * s10_t6;
+        let d0_2 = s18_t25 + s18_t26 + s18_t27 + s18_t28 + s18_t29
+            + 0.005 * s18_t10 * s18_t15 + 0.005 * s18_t12 * s18_t16
+            + 0.005 * s18_t11 * s18_t17 + 76.293945 * dx * s2_t08 * s2_t12 * s2_t16
             - 596046.44 * s2_t08 * s2_t09 * s2_t11 * s2_t13 * s2_t16
             - 596046.44 * dx * s2_t08 * s2_t09 * s2_t13 * s3_t01
             - 305.17578 * dx * s2_t10 * s2_t14 * s2_t16
-            - 0.04932297 * dx * dy * s9_t010 * s9_t012 * s9_t056 * s9_t058
-            + 0.0037278617 * dy * s2_t00 * s9_t057
-            + 0.09864594 * dx * dy * s9_t011 * s9_t057 * s9_t058
-            - 135.63368 * dx * dy * s9_t015 * s9_t017 * s9_t058 * s9_t066
-            + 0.5208333 * dy * s2_t00 * s9_t067
-            + 271.26736 * dx * dy * s9_t016 * s9_t058 * s9_t067
-            - 1491.9211 * dx * dy * s9_t020 * s9_t022 * s9_t058 * s9_t075
-            + 1.8191888 * dy * s2_t00 * s9_t076
-            + 2983.8423 * dx * dy * s9_t021 * s9_t058 * s9_t076;
-        let d0_3 = 0.005 * s9_t033 * s9_t035 + 0.005 * s9_t034 * s9_t036
+            - 0.04932297 * dx * dy * s6_t2 * s6_t4 * s6_t5 * s18_t36
+            + 0.0037278617 * dy * s2_t00 * s6_t6
+            + 0.09864594 * dx * dy * s6_t3 * s6_t6 * s18_t36
+            - 135.63368 * dx * dy * s8_t2 * s8_t4 * s18_t36 * s8_t5
+            + 0.5208333 * dy * s2_t00 * s8_t6
+            + 271.26736 * dx * dy * s8_t3 * s18_t36 * s8_t6
+            - 1491.9211 * dx * dy * s10_t2 * s10_t4 * s18_t36 * s10_t5
+            + 1.8191888 * dy * s2_t00 * s10_t6
+            + 2983.8423 * dx * dy * s10_t3 * s18_t36 * s10_t6;
+        let d0_3 = 0.005 * s18_t13 * s18_t15 + 0.005 * s18_t14 * s18_t16
             - 0.00015 * s2_t08 + 0.625 * dx * s2_t00 * s2_t08 * s2_t08 * s2_t08
             - 0.3125 * dx * s2_t00 * s2_t07 * s2_t08
             + 1.171875 * s2_t01 * s2_t07 * s2_t08
             + 2441.4063 * s2_t00 * s2_t08 * s2_t11 * s2_t12
             + 1.171875 * s2_t02 * s2_t07 * s2_t08
-            + 2441.4063 * dx * s2_t00 * s2_t02 * s2_t08 * s2_t12
-            - 0.00001878361 * s9_t012 - 0.00013333333 * s9_t017
-            - 0.00014788305 * s9_t022;
-        let d1_1 = 0.005 * s9_t029 * s9_t029 + s9_t052 + 0.005 * s9_t028 * s9_t028
-            + s9_t005
+            + 2441.4063 * dx * s2_t00 * s2_t02 * s2_t08 * s2_t12 - 0.00001878361 * s6_t4
+            - 0.00013333333 * s8_t4 - 0.00014788305 * s10_t4;
+        let d1_1 = 0.005 * s18_t09 * s18_t09 + s18_t32 + 0.005 * s18_t08 * s18_t08
+            + s18_t02
                 * (0.01953125 * dx * dy * s2_t10
                     - 0.009765625 * dx * dy * s2_t07 * s2_t08
                     + 76.293945 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11
                     + 76.293945 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16
                     - 152.58789 * dy * s2_t07 * s2_t10 * s2_t11
                     - 152.58789 * dx * s2_t07 * s2_t10 * s2_t16)
-            + s9_t004
-                * (s9_t038 + s9_t039 + s9_t040 + s9_t041 + s9_t042
-                    - 76.293945 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 + s9_t043)
-            + s9_t026
+            + s18_t01
+                * (s18_t18 + s18_t19 + s18_t20 + s18_t21 + s18_t22
+                    - 76.293945 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 + s18_t23)
+            + s18_t06
                 * (2.4414063 * dy * s2_t01 * s2_t08 * s2_t10
                     + 4768.3716 * s2_t01 * s2_t09 * s2_t13 * s2_t16
                     + 4768.3716 * dy * s2_t09 * s2_t13 * s2_t15
                     - 0.61035156 * dy * s2_t01 * s2_t12
                     - 0.61035156 * dy * s2_t01 * s2_t06 * s2_t09
-                    + 0.000078125 * dy * s2_t07) + s9_t064
-            + 34.475475 * s2_t15 * s9_t011 * s9_t058 * s9_t062
-            - 0.6948476 * s2_t01 * s9_t056 * s9_t058 * s9_t061 + s9_t065
-            + 2.7793903 * s2_t01 * s9_t058 * s9_t063 + s9_t073
-            + 8278423.0 * s2_t15 * s9_t016 * s9_t058 * s9_t071
-            - 8477.105 * s2_t01 * s9_t058 * s9_t066 * s9_t070 + s9_t074
-            + 33908.42 * s2_t01 * s9_t058 * s9_t072 + s9_t082
-            + 508891170.0 * s2_t15 * s9_t021 * s9_t058 * s9_t080
-            - 165472.39 * s2_t01 * s9_t058 * s9_t075 * s9_t079 + s9_t083
-            + 661889.56 * s2_t01 * s9_t058 * s9_t081;
-        let d1_2 = 0.005 * s9_t029 * s9_t030 + 0.005 * s9_t030 * s9_t032
-            + 0.005 * s9_t028 * s9_t031 + s9_t005 * s9_t044 + s9_t004 * s9_t050
-            + s9_t026 * s9_t051 + 34.475475 * dy * s2_t11 * s9_t011 * s9_t058 * s9_t062
-            + 34.475475 * dx * s2_t16 * s9_t011 * s9_t058 * s9_t062
-            + 2.7793903 * dx * dy * s9_t058 * s9_t063
-            - 0.6948476 * dx * dy * s9_t056 * s9_t058 * s9_t061
-            + 8278423.0 * dy * s2_t11 * s9_t016 * s9_t058 * s9_t071
-            + 8278423.0 * dx * s2_t16 * s9_t016 * s9_t058 * s9_t071
-            + 33908.42 * dx * dy * s9_t058 * s9_t072
-            - 8477.105 * dx * dy * s9_t058 * s9_t066 * s9_t070
-            + 508891170.0 * dy * s2_t11 * s9_t021 * s9_t058 * s9_t080
-            + 508891170.0 * dx * s2_t16 * s9_t021 * s9_t058 * s9_t080
-            + 661889.56 * dx * dy * s9_t058 * s9_t081
-            - 165472.39 * dx * dy * s9_t058 * s9_t075 * s9_t079;
-        let d1_3 = 0.005 * s9_t029 * s9_t033 + 0.005 * s9_t030 * s9_t034
+                    + 0.000078125 * dy * s2_t07) + s18_t41
+            + 34.475475 * s2_t15 * s6_t3 * s18_t36 * s7_t0
+            - 0.6948476 * s2_t01 * s6_t5 * s18_t36 * s18_t39 + s18_t42
+            + 2.7793903 * s2_t01 * s18_t36 * s18_t40 + s18_t47
+            + 8278423.0 * s2_t15 * s8_t3 * s18_t36 * s9_t0
+            - 8477.105 * s2_t01 * s18_t36 * s8_t5 * s18_t45 + s18_t48
+            + 33908.42 * s2_t01 * s18_t36 * s18_t46 + s18_t53
+            + 508891170.0 * s2_t15 * s10_t3 * s18_t36 * s11_t0
+            - 165472.39 * s2_t01 * s18_t36 * s10_t5 * s18_t51 + s18_t54
+            + 661889.56 * s2_t01 * s18_t36 * s18_t52;
+        let d1_2 = 0.005 * s18_t09 * s18_t10 + 0.005 * s18_t10 * s18_t12
+            + 0.005 * s18_t08 * s18_t11 + s18_t02 * s18_t24 + s18_t01 * s18_t30
+            + s18_t06 * s18_t31 + 34.475475 * dy * s2_t11 * s6_t3 * s18_t36 * s7_t0
+            + 34.475475 * dx * s2_t16 * s6_t3 * s18_t36 * s7_t0
+            + 2.7793903 * dx * dy * s18_t36 * s18_t40
+            - 0.6948476 * dx * dy * s6_t5 * s18_t36 * s18_t39
+            + 8278423.0 * dy * s2_t11 * s8_t3 * s18_t36 * s9_t0
+            + 8278423.0 * dx * s2_t16 * s8_t3 * s18_t36 * s9_t0
+            + 33908.42 * dx * dy * s18_t36 * s18_t46
+            - 8477.105 * dx * dy * s18_t36 * s8_t5 * s18_t45
+            + 508891170.0 * dy * s2_t11 * s10_t3 * s18_t36 * s11_t0
+            + 508891170.0 * dx * s2_t16 * s10_t3 * s18_t36 * s11_t0
+            + 661889.56 * dx * dy * s18_t36 * s18_t52
+            - 165472.39 * dx * dy * s18_t36 * s10_t5 * s18_t51;
+        let d1_3 = 0.005 * s18_t09 * s18_t13 + 0.005 * s18_t10 * s18_t14
             - 78.125 * dx * s2_t00 * s2_t08 * s2_t10
             + 39.0625 * dx * s2_t00 * s2_t07 * s2_t14
             - 305175.78 * s2_t00 * s2_t06 * s2_t09 * s2_t11 * s2_t14
             - 305175.78 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t09 * s2_t14
             + 610351.56 * s2_t00 * s2_t07 * s2_t08 * s2_t10 * s2_t11
             + 610351.56 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t08 * s2_t10
-            + 0.0035011352 * dx * s2_t00 * s9_t060
-            - 0.3474238 * s2_t00 * s2_t11 * s9_t056 * s9_t061
-            - 0.3474238 * dx * s2_t00 * s2_t02 * s9_t056 * s9_t061
-            - 0.014004541 * dx * s2_t00 * s9_t012 * s9_t057
-            + 2.1701388 * dx * s2_t00 * s9_t069
-            - 4238.5527 * s2_t00 * s2_t11 * s9_t066 * s9_t070
-            - 4238.5527 * dx * s2_t00 * s2_t02 * s9_t066 * s9_t070
-            - 8.680555 * dx * s2_t00 * s9_t017 * s9_t067
-            + 13.45136 * dx * s2_t00 * s9_t078
-            - 82736.195 * s2_t00 * s2_t11 * s9_t075 * s9_t079
-            - 82736.195 * dx * s2_t00 * s2_t02 * s9_t075 * s9_t079
-            - 53.80544 * dx * s2_t00 * s9_t022 * s9_t076;
-        let d2_2 = s9_t052 + 0.005 * s9_t032 * s9_t032 + 0.005 * s9_t031 * s9_t031
+            + 0.0035011352 * dx * s2_t00 * s18_t38
+            - 0.3474238 * s2_t00 * s2_t11 * s6_t5 * s18_t39
+            - 0.3474238 * dx * s2_t00 * s2_t02 * s6_t5 * s18_t39
+            - 0.014004541 * dx * s2_t00 * s6_t4 * s6_t6
+            + 2.1701388 * dx * s2_t00 * s18_t44
+            - 4238.5527 * s2_t00 * s2_t11 * s8_t5 * s18_t45
+            - 4238.5527 * dx * s2_t00 * s2_t02 * s8_t5 * s18_t45
+            - 8.680555 * dx * s2_t00 * s8_t4 * s8_t6 + 13.45136 * dx * s2_t00 * s18_t50
+            - 82736.195 * s2_t00 * s2_t11 * s10_t5 * s18_t51
+            - 82736.195 * dx * s2_t00 * s2_t02 * s10_t5 * s18_t51
+            - 53.80544 * dx * s2_t00 * s10_t4 * s10_t6;
+        let d2_2 = s18_t32 + 0.005 * s18_t12 * s18_t12 + 0.005 * s18_t11 * s18_t11
             + (7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 - 125.0 * s2_t08
                 - 976562.5 * s2_t02 * s2_t07 * s2_t08
                 - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10
                 + 1953125.0 * s2_t02 * s2_t10
                 + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17
-                - 15258789000.0 * s2_t07 * s2_t10 * s2_t17) * s9_t044
+                - 15258789000.0 * s2_t07 * s2_t10 * s2_t17) * s18_t24
             + (15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11
                 - 1953125.0 * dx * dy * s2_t10
                 + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16
                 - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11
                 - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16
-                + 976562.5 * dx * dy * s2_t07 * s2_t08) * s9_t050
+                + 976562.5 * dx * dy * s2_t07 * s2_t08) * s18_t30
             + (61035156.0 * dx * s2_t02 * s2_t06 * s2_t09
                 + 61035156.0 * dx * s2_t02 * s2_t12
                 - 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13
                 - 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17
                 - 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 - 7812.5 * dx * s2_t07)
-                * s9_t051 + s9_t064 + s9_t065
-            + 34.475475 * s2_t17 * s9_t011 * s9_t058 * s9_t062
-            - 0.6948476 * s2_t02 * s9_t056 * s9_t058 * s9_t061
-            + 2.7793903 * s2_t02 * s9_t058 * s9_t063 + s9_t073 + s9_t074
-            + 8278423.0 * s2_t17 * s9_t016 * s9_t058 * s9_t071
-            - 8477.105 * s2_t02 * s9_t058 * s9_t066 * s9_t070
-            + 33908.42 * s2_t02 * s9_t058 * s9_t072 + s9_t082 + s9_t083
-            + 508891170.0 * s2_t17 * s9_t021 * s9_t058 * s9_t080
-            - 165472.39 * s2_t02 * s9_t058 * s9_t075 * s9_t079
-            + 661889.56 * s2_t02 * s9_t058 * s9_t081;
-        let d2_3 = 0.005 * s9_t030 * s9_t033 + 0.005 * s9_t032 * s9_t034
+                * s18_t31 + s18_t41 + s18_t42
+            + 34.475475 * s2_t17 * s6_t3 * s18_t36 * s7_t0
+            - 0.6948476 * s2_t02 * s6_t5 * s18_t36 * s18_t39
+            + 2.7793903 * s2_t02 * s18_t36 * s18_t40 + s18_t47 + s18_t48
+            + 8278423.0 * s2_t17 * s8_t3 * s18_t36 * s9_t0
+            - 8477.105 * s2_t02 * s18_t36 * s8_t5 * s18_t45
+            + 33908.42 * s2_t02 * s18_t36 * s18_t46 + s18_t53 + s18_t54
+            + 508891170.0 * s2_t17 * s10_t3 * s18_t36 * s11_t0
+            - 165472.39 * s2_t02 * s18_t36 * s10_t5 * s18_t51
+            + 661889.56 * s2_t02 * s18_t36 * s18_t52;
+        let d2_3 = 0.005 * s18_t10 * s18_t13 + 0.005 * s18_t12 * s18_t14
             - 78.125 * dy * s2_t00 * s2_t08 * s2_t10
             - 305175.78 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t09 * s2_t14
             + 39.0625 * dy * s2_t00 * s2_t07 * s2_t14
             - 305175.78 * s2_t00 * s2_t06 * s2_t09 * s2_t14 * s2_t16
             + 610351.56 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t08 * s2_t10
             + 610351.56 * s2_t00 * s2_t07 * s2_t08 * s2_t10 * s2_t16
-            - 0.3474238 * dy * s2_t00 * s2_t01 * s9_t056 * s9_t061
-            + 0.0035011352 * dy * s2_t00 * s9_t060
-            - 0.3474238 * s2_t00 * s2_t16 * s9_t056 * s9_t061
-            - 0.014004541 * dy * s2_t00 * s9_t012 * s9_t057
-            - 4238.5527 * dy * s2_t00 * s2_t01 * s9_t066 * s9_t070
-            + 2.1701388 * dy * s2_t00 * s9_t069
-            - 4238.5527 * s2_t00 * s2_t16 * s9_t066 * s9_t070
-            - 8.680555 * dy * s2_t00 * s9_t017 * s9_t067
-            - 82736.195 * dy * s2_t00 * s2_t01 * s9_t075 * s9_t079
-            + 13.45136 * dy * s2_t00 * s9_t078
-            - 82736.195 * s2_t00 * s2_t16 * s9_t075 * s9_t079
-            - 53.80544 * dy * s2_t00 * s9_t022 * s9_t076;
+            - 0.3474238 * dy * s2_t00 * s2_t01 * s6_t5 * s18_t39
+            + 0.0035011352 * dy * s2_t00 * s18_t38
+            - 0.3474238 * s2_t00 * s2_t16 * s6_t5 * s18_t39
+            - 0.014004541 * dy * s2_t00 * s6_t4 * s6_t6
+            - 4238.5527 * dy * s2_t00 * s2_t01 * s8_t5 * s18_t45
+            + 2.1701388 * dy * s2_t00 * s18_t44
+            - 4238.5527 * s2_t00 * s2_t16 * s8_t5 * s18_t45
+            - 8.680555 * dy * s2_t00 * s8_t4 * s8_t6
+            - 82736.195 * dy * s2_t00 * s2_t01 * s10_t5 * s18_t51
+            + 13.45136 * dy * s2_t00 * s18_t50
+            - 82736.195 * s2_t00 * s2_t16 * s10_t5 * s18_t51
+            - 53.80544 * dy * s2_t00 * s10_t4 * s10_t6;
         let d3_3 = 1220703.1 * s2_t01 * s2_t02 * s2_t12 * s2_t14
-            + 3576278800.0 * s2_t02 * s2_t15 * s9_t054
-            - 610351.56 * s2_t01 * s2_t02 * s9_t053
-            + 3576278800.0 * s2_t01 * s2_t17 * s9_t054
+            + 3576278800.0 * s2_t02 * s2_t15 * s18_t34
+            - 610351.56 * s2_t01 * s2_t02 * s18_t33
+            + 3576278800.0 * s2_t01 * s2_t17 * s18_t34
             + 610351.56 * s2_t12 * s2_t14 * s2_t17 - 78.125 * s2_t02 * s2_t07 * s2_t14
-            - 305175.78 * s2_t17 * s9_t053 + 78.125 * s2_t02 * s9_t055
-            + 1192092900.0 * s9_t054 * dy * dy * dy * dy * dy * dy
+            - 305175.78 * s2_t17 * s18_t33 + 78.125 * s2_t02 * s18_t35
+            + 1192092900.0 * s18_t34 * dy * dy * dy * dy * dy * dy
             + 19.53125 * s2_t02 * s2_t12 + 610351.56 * s2_t12 * s2_t14 * s2_t15
-            - 78.125 * s2_t01 * s2_t07 * s2_t14 - 305175.78 * s2_t15 * s9_t053
-            + 78.125 * s2_t01 * s9_t055
-            + 1192092900.0 * dx * dx * dx * dx * dx * dx * s9_t054
+            - 78.125 * s2_t01 * s2_t07 * s2_t14 - 305175.78 * s2_t15 * s18_t33
+            + 78.125 * s2_t01 * s18_t35
+            + 1192092900.0 * dx * dx * dx * dx * dx * dx * s18_t34
             + 19.53125 * s2_t01 * s2_t12 + 0.005 * s2_t14
-            + 0.0035011352 * s2_t01 * s9_t060 + 0.0035011352 * s2_t02 * s9_t060
-            + 0.000070564805 * s9_t059 + 2.1701388 * s2_t01 * s9_t069
-            + 2.1701388 * s2_t02 * s9_t069 + 0.0022222223 * s9_t068
-            + 13.45136 * s2_t01 * s9_t078 + 13.45136 * s2_t02 * s9_t078
-            + 0.0043738796 * s9_t077;
-        let b0 = q1_tau - 0.0055555557 * s9_t124 * s9_t137
-            - 0.0055555557
-                * (s9_t002 + 49.206146 * dx * s9_t000 * s2_t00 * s9_t021
-                    + 0.88729835 * s9_t001 * s2_t00 * s9_t022) * s9_t142
-            - 0.008888889 * s9_t104 * s9_t117
-            - 0.008888889
-                * (s9_t002 + 15.625 * dx * s9_t000 * s2_t00 * s9_t016
-                    + 0.5 * s9_t001 * s2_t00 * s9_t017) * s9_t122
-            - 0.0055555557 * s9_t084 * s9_t097
-            - 0.0055555557
-                * (s9_t002 + 0.79385406 * dx * s9_t000 * s2_t00 * s9_t011
-                    + 0.11270166 * s9_t001 * s2_t00 * s9_t012) * s9_t102
-            + 0.03 * cq_knuckle_fz - cq_knuckle_ny;
-        let b1 = dx_tau - 0.0001 * dx_d - 0.0055555557 * s9_t125 * s9_t137
-            - 0.0055555557
-                * (49.206146 * s9_t001 * s2_t00 * s9_t021
-                    - 302655.6 * s9_t001 * s2_t00 * s2_t01 * s9_t020 * s9_t075
-                    + 10915.133 * dx * s9_t000 * s2_t00 * s9_t076) * s9_t142
-            + 1681.42 * dx * dy * s2_t00 * s9_t020 * s9_t075 * s9_t143
-            - 0.008888889 * s9_t105 * s9_t117
-            - 0.008888889
-                * (15.625 * s9_t001 * s2_t00 * s9_t016
-                    - 30517.578 * s9_t001 * s2_t00 * s2_t01 * s9_t015 * s9_t066
-                    + 1953.125 * dx * s9_t000 * s2_t00 * s9_t067) * s9_t122
-            + 271.26736 * dx * dy * s2_t00 * s9_t015 * s9_t066 * s9_t123
-            - 0.0055555557 * s9_t085 * s9_t097
-            - 0.0055555557
-                * (0.79385406 * s9_t001 * s2_t00 * s9_t011
-                    - 78.775536 * s9_t001 * s2_t00 * s2_t01 * s9_t010 * s9_t056
-                    + 22.36717 * dx * s9_t000 * s2_t00 * s9_t057) * s9_t102
-            + 0.4376419 * dx * dy * s2_t00 * s9_t010 * s9_t056 * s9_t103
-            - 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * cq_tip_fz
-            - 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * cq_tip_fz
-            + 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * cq_tip_fz
-            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * cq_tip_fz
-            - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * cq_tip_fz
-            + 15625.0 * dx * s2_t00 * s2_t10 * cq_tip_fz
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * cq_tip_fy
-            - 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * cq_tip_fy
-            - 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * cq_tip_fy
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * cq_tip_fy
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * cq_tip_fy
-            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * cq_tip_fx
-            - 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * cq_tip_fx
-            - 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * cq_tip_fx
-            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * cq_tip_fx
-            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * cq_tip_fx
-            - 62.5 * s2_t00 * s2_t07 * cq_tip_fx - 7812.5 * dy * s2_t07 * cq_tip_nz
-            + 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * cq_tip_nz
-            + 61035156.0 * dy * s2_t01 * s2_t12 * cq_tip_nz
-            - 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * cq_tip_nz
-            - 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * cq_tip_nz
-            - 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * cq_tip_nz
-            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * cq_soft_ny
-            + 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * cq_soft_ny
-            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * cq_soft_ny
-            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * cq_soft_ny
-            - 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * cq_soft_ny
-            + 1953125.0 * s2_t01 * s2_t10 * cq_soft_ny - 125.0 * s2_t08 * cq_soft_ny
-            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * cq_soft_nx
-            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * cq_soft_nx
-            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * cq_soft_nx
-            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * cq_soft_nx
-            + 976562.5 * dx * dy * s2_t07 * s2_t08 * cq_soft_nx
-            - 1953125.0 * dx * dy * s2_t10 * cq_soft_nx
-            + 23950.195 * dx * dy * s2_t00 * s2_t06 * s2_t09
-            + 1437.0117 * dx * dy * s2_t10
-            + 16494.73 * dx * dy * s2_t00 * s9_t020 * s9_t075
-            + 2661.1328 * dx * dy * s2_t00 * s9_t015 * s9_t066
-            + 4.293267 * dx * dy * s2_t00 * s9_t010 * s9_t056 - 50.0 * dx / s2_t00;
-        let b2 = dy_tau - 0.0001 * dy_d - 0.0055555557 * s9_t126 * s9_t137
-            - 0.0055555557
-                * (10915.133 * dy * s9_t000 * s2_t00 * s9_t076
-                    - 302655.6 * dx * dy * s9_t001 * s2_t00 * s9_t020 * s9_t075)
-                * s9_t142
-            - 0.0055555557
-                * (49.206146 * s2_t00 * s9_t021
-                    - 302655.6 * s2_t00 * s2_t02 * s9_t020 * s9_t075) * s9_t143
-            - 0.008888889 * s9_t106 * s9_t117
-            - 0.008888889
-                * (1953.125 * dy * s9_t000 * s2_t00 * s9_t067
-                    - 30517.578 * dx * dy * s9_t001 * s2_t00 * s9_t015 * s9_t066)
-                * s9_t122
-            - 0.008888889
-                * (15.625 * s2_t00 * s9_t016
-                    - 30517.578 * s2_t00 * s2_t02 * s9_t015 * s9_t066) * s9_t123
-            - 0.0055555557 * s9_t086 * s9_t097
-            - 0.0055555557
-                * (22.36717 * dy * s9_t000 * s2_t00 * s9_t057
-                    - 78.775536 * dx * dy * s9_t001 * s2_t00 * s9_t010 * s9_t056)
-                * s9_t102
-            - 0.0055555557
-                * (0.79385406 * s2_t00 * s9_t011
-                    - 78.775536 * s2_t00 * s2_t02 * s9_t010 * s9_t056) * s9_t103
-            - 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * cq_tip_fz
-            - 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * cq_tip_fz
-            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * cq_tip_fz
-            - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * cq_tip_fz
-            + 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09 * cq_tip_fz
-            + 15625.0 * dy * s2_t00 * s2_t10 * cq_tip_fz
-            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * cq_tip_fy
-            - 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * cq_tip_fy
-            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * cq_tip_fy
-            - 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * cq_tip_fy
-            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * cq_tip_fy
-            - 62.5 * s2_t00 * s2_t07 * cq_tip_fy
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * cq_tip_fx
-            - 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * cq_tip_fx
-            - 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * cq_tip_fx
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * cq_tip_fx
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * cq_tip_fx
-            + 7812.5 * dx * s2_t07 * cq_tip_nz
-            + 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * cq_tip_nz
-            + 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * cq_tip_nz
-            + 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * cq_tip_nz
-            - 61035156.0 * dx * s2_t02 * s2_t12 * cq_tip_nz
-            - 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * cq_tip_nz
-            - 976562.5 * dx * dy * s2_t07 * s2_t08 * cq_soft_ny
-            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * cq_soft_ny
-            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * cq_soft_ny
-            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * cq_soft_ny
-            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * cq_soft_ny
-            + 1953125.0 * dx * dy * s2_t10 * cq_soft_ny
-            + 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * cq_soft_nx
-            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * cq_soft_nx
-            - 1953125.0 * s2_t02 * s2_t10 * cq_soft_nx
-            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * cq_soft_nx
-            - 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * cq_soft_nx
-            + 976562.5 * s2_t02 * s2_t07 * s2_t08 * cq_soft_nx
-            + 125.0 * s2_t08 * cq_soft_nx + 23950.195 * s2_t00 * s2_t02 * s2_t06 * s2_t09
-            - 3.065625 * s2_t00 * s2_t07 + 1437.0117 * s2_t02 * s2_t10
-            - 0.09196875 * s2_t08 + 16494.73 * s2_t00 * s2_t02 * s9_t020 * s9_t075
-            - 2.681735 * s2_t00 * s9_t021
-            + 2661.1328 * s2_t00 * s2_t02 * s9_t015 * s9_t066 - 1.3625 * s2_t00 * s9_t016
-            + 4.293267 * s2_t00 * s2_t02 * s9_t010 * s9_t056
-            - 0.04326505 * s2_t00 * s9_t011 - 50.0 * dy / s2_t00;
-        let b3 = dl_tau - 0.0001 * dl_d - 0.0055555557 * s9_t127 * s9_t137
-            - 0.0055555557
-                * (49.206146 * dx * s9_t001 * s9_t021 - 0.88729835 * s9_t000 * s9_t022)
-                * s9_t142 - 0.27336746 * dy * s9_t021 * s9_t143
-            - 0.008888889 * s9_t107 * s9_t117
-            - 0.008888889 * (15.625 * dx * s9_t001 * s9_t016 - 0.5 * s9_t000 * s9_t017)
-                * s9_t122 - 0.1388889 * dy * s9_t016 * s9_t123
-            - 0.0055555557 * s9_t087 * s9_t097
-            - 0.0055555557
-                * (0.79385406 * dx * s9_t001 * s9_t011 - 0.11270166 * s9_t000 * s9_t012)
-                * s9_t102 - 0.0044103004 * dy * s9_t011 * s9_t103 - s2_t08 * cq_tip_fz
-            + 125.0 * dy * s2_t14 * cq_tip_fy + 488281.25 * s2_t12 * s2_t16 * cq_tip_fy
-            + 488281.25 * dy * s2_t01 * s2_t12 * cq_tip_fy
-            - 62.5 * dy * s2_t07 * cq_tip_fy + 125.0 * dx * s2_t14 * cq_tip_fx
-            + 488281.25 * dx * s2_t02 * s2_t12 * cq_tip_fx
-            + 488281.25 * s2_t11 * s2_t12 * cq_tip_fx - 62.5 * dx * s2_t07 * cq_tip_fx
-            - 3.065625 * dy * s2_t07 - 2.681735 * dy * s9_t021 - 1.3625 * dy * s9_t016
-            - 0.04326505 * dy * s9_t011 - 200.0 * dl
+            + 0.0035011352 * s2_t01 * s18_t38 + 0.0035011352 * s2_t02 * s18_t38
+            + 0.000070564805 * s18_t37 + 2.1701388 * s2_t01 * s18_t44
+            + 2.1701388 * s2_t02 * s18_t44 + 0.0022222223 * s18_t43
+            + 13.45136 * s2_t01 * s18_t50 + 13.45136 * s2_t02 * s18_t50
+            + 0.0043738796 * s18_t49;
+        let b0 = q1_tau + 0.03 * bi_knuckle_fz - bi_knuckle_ny;
+        let b1 = dx_tau - 0.0001 * dx_d
+            - 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t10 * bi_tip_fz
+            - 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t11 * bi_tip_fz
+            + 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * bi_tip_fz
+            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t11 * bi_tip_fz
+            - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * bi_tip_fz
+            + 15625.0 * dx * s2_t00 * s2_t10 * bi_tip_fz
+            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * bi_tip_fy
+            - 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * bi_tip_fy
+            - 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * bi_tip_fy
+            + 488281.25 * dx * dy * s2_t00 * s2_t12 * bi_tip_fy
+            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * bi_tip_fy
+            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t10 * bi_tip_fx
+            - 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * bi_tip_fx
+            - 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t15 * bi_tip_fx
+            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * bi_tip_fx
+            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t09 * bi_tip_fx
+            - 62.5 * s2_t00 * s2_t07 * bi_tip_fx - 7812.5 * dy * s2_t07 * bi_tip_nz
+            + 61035156.0 * dy * s2_t01 * s2_t06 * s2_t09 * bi_tip_nz
+            + 61035156.0 * dy * s2_t01 * s2_t12 * bi_tip_nz
+            - 476837150000.0 * dy * s2_t09 * s2_t13 * s2_t15 * bi_tip_nz
+            - 476837150000.0 * s2_t01 * s2_t09 * s2_t13 * s2_t16 * bi_tip_nz
+            - 244140620.0 * dy * s2_t01 * s2_t08 * s2_t10 * bi_tip_nz
+            - 976562.5 * s2_t01 * s2_t07 * s2_t08 * bi_soft_ny
+            + 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * bi_soft_ny
+            + 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t15 * bi_soft_ny
+            - 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * bi_soft_ny
+            - 15258789000.0 * s2_t07 * s2_t10 * s2_t15 * bi_soft_ny
+            + 1953125.0 * s2_t01 * s2_t10 * bi_soft_ny - 125.0 * s2_t08 * bi_soft_ny
+            + 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * bi_soft_nx
+            + 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * bi_soft_nx
+            - 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * bi_soft_nx
+            - 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * bi_soft_nx
+            + 976562.5 * dx * dy * s2_t07 * s2_t08 * bi_soft_nx
+            - 1953125.0 * dx * dy * s2_t10 * bi_soft_nx
+            + 22.36717 * dx * s2_t00 * s6_t6 * bi_knuckle_m1_fz
+            + 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * bi_knuckle_m1_fy
+            + 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * bi_knuckle_m1_fx
+            - 0.79385406 * s2_t00 * s6_t3 * bi_knuckle_m1_fx
+            + 1953.125 * dx * s2_t00 * s8_t6 * bi_knuckle_m2_fz
+            + 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * bi_knuckle_m2_fy
+            + 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * bi_knuckle_m2_fx
+            - 15.625 * s2_t00 * s8_t3 * bi_knuckle_m2_fx
+            + 10915.133 * dx * s2_t00 * s10_t6 * bi_knuckle_m3_fz
+            + 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * bi_knuckle_m3_fy
+            + 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * bi_knuckle_m3_fx
+            - 49.206146 * s2_t00 * s10_t3 * bi_knuckle_m3_fx - 50.0 * dx / s2_t00;
+        let b2 = dy_tau - 0.0001 * dy_d
+            - 122070310.0 * s2_t00 * s2_t07 * s2_t10 * s2_t16 * bi_tip_fz
+            - 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t10 * bi_tip_fz
+            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t09 * s2_t16 * bi_tip_fz
+            - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * bi_tip_fz
+            + 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t09 * bi_tip_fz
+            + 15625.0 * dy * s2_t00 * s2_t10 * bi_tip_fz
+            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t10 * bi_tip_fy
+            - 3814697200.0 * s2_t00 * s2_t09 * s2_t13 * s2_t17 * bi_tip_fy
+            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * bi_tip_fy
+            - 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t09 * s2_t13 * bi_tip_fy
+            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t09 * bi_tip_fy
+            - 62.5 * s2_t00 * s2_t07 * bi_tip_fy
+            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t10 * bi_tip_fx
+            - 3814697200.0 * dx * s2_t00 * s2_t09 * s2_t13 * s2_t16 * bi_tip_fx
+            - 3814697200.0 * dy * s2_t00 * s2_t09 * s2_t11 * s2_t13 * bi_tip_fx
+            + 488281.25 * dx * dy * s2_t00 * s2_t12 * bi_tip_fx
+            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t09 * bi_tip_fx
+            + 7812.5 * dx * s2_t07 * bi_tip_nz
+            + 244140620.0 * dx * s2_t02 * s2_t08 * s2_t10 * bi_tip_nz
+            + 476837150000.0 * dx * s2_t09 * s2_t13 * s2_t17 * bi_tip_nz
+            + 476837150000.0 * s2_t02 * s2_t09 * s2_t11 * s2_t13 * bi_tip_nz
+            - 61035156.0 * dx * s2_t02 * s2_t12 * bi_tip_nz
+            - 61035156.0 * dx * s2_t02 * s2_t06 * s2_t09 * bi_tip_nz
+            - 976562.5 * dx * dy * s2_t07 * s2_t08 * bi_soft_ny
+            + 7629394400.0 * dx * s2_t06 * s2_t08 * s2_t09 * s2_t16 * bi_soft_ny
+            + 7629394400.0 * dy * s2_t06 * s2_t08 * s2_t09 * s2_t11 * bi_soft_ny
+            - 15258789000.0 * dx * s2_t07 * s2_t10 * s2_t16 * bi_soft_ny
+            - 15258789000.0 * dy * s2_t07 * s2_t10 * s2_t11 * bi_soft_ny
+            + 1953125.0 * dx * dy * s2_t10 * bi_soft_ny
+            + 15258789000.0 * s2_t07 * s2_t10 * s2_t17 * bi_soft_nx
+            - 7629394400.0 * s2_t06 * s2_t08 * s2_t09 * s2_t17 * bi_soft_nx
+            - 1953125.0 * s2_t02 * s2_t10 * bi_soft_nx
+            + 15258789000.0 * s2_t01 * s2_t02 * s2_t07 * s2_t10 * bi_soft_nx
+            - 7629394400.0 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * s2_t09 * bi_soft_nx
+            + 976562.5 * s2_t02 * s2_t07 * s2_t08 * bi_soft_nx
+            + 125.0 * s2_t08 * bi_soft_nx
+            + 22.36717 * dy * s2_t00 * s6_t6 * bi_knuckle_m1_fz
+            + 78.775536 * s2_t00 * s2_t02 * s6_t2 * s6_t5 * bi_knuckle_m1_fy
+            - 0.79385406 * s2_t00 * s6_t3 * bi_knuckle_m1_fy
+            + 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * bi_knuckle_m1_fx
+            + 1953.125 * dy * s2_t00 * s8_t6 * bi_knuckle_m2_fz
+            + 30517.578 * s2_t00 * s2_t02 * s8_t2 * s8_t5 * bi_knuckle_m2_fy
+            - 15.625 * s2_t00 * s8_t3 * bi_knuckle_m2_fy
+            + 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * bi_knuckle_m2_fx
+            + 10915.133 * dy * s2_t00 * s10_t6 * bi_knuckle_m3_fz
+            + 302655.6 * s2_t00 * s2_t02 * s10_t2 * s10_t5 * bi_knuckle_m3_fy
+            - 49.206146 * s2_t00 * s10_t3 * bi_knuckle_m3_fy
+            + 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * bi_knuckle_m3_fx
+            - 50.0 * dy / s2_t00;
+        let b3 = dl_tau - 0.0001 * dl_d - s2_t08 * bi_tip_fz
+            + 125.0 * dy * s2_t14 * bi_tip_fy + 488281.25 * s2_t12 * s2_t16 * bi_tip_fy
+            + 488281.25 * dy * s2_t01 * s2_t12 * bi_tip_fy
+            - 62.5 * dy * s2_t07 * bi_tip_fy + 125.0 * dx * s2_t14 * bi_tip_fx
+            + 488281.25 * dx * s2_t02 * s2_t12 * bi_tip_fx
+            + 488281.25 * s2_t11 * s2_t12 * bi_tip_fx - 62.5 * dx * s2_t07 * bi_tip_fx
+            - 0.11270166 * s6_t4 * bi_knuckle_m1_fz
+            - 0.79385406 * dy * s6_t3 * bi_knuckle_m1_fy
+            - 0.79385406 * dx * s6_t3 * bi_knuckle_m1_fx - 0.5 * s8_t4 * bi_knuckle_m2_fz
+            - 15.625 * dy * s8_t3 * bi_knuckle_m2_fy
+            - 15.625 * dx * s8_t3 * bi_knuckle_m2_fx
+            - 0.88729835 * s10_t4 * bi_knuckle_m3_fz
+            - 49.206146 * dy * s10_t3 * bi_knuckle_m3_fy
+            - 49.206146 * dx * s10_t3 * bi_knuckle_m3_fx - 200.0 * dl
             + 25.0 * (s2_t01 + s2_t02) / (s2_t00 * s2_t00);
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -17478,9 +15944,9 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from the Lagrangian terms.
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (1498 ops for this part; `1/2 qd^T D qd` would take 1569).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
-    /// Operation count (after CSE): 334 adds, 1218 muls, 0 divs, 0 trig, 1 sqrt (1585 total).
+    /// Operation count (after CSE): 268 adds, 1213 muls, 0 divs, 0 trig, 1 sqrt (1514 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -17490,294 +15956,327 @@ pub mod f32 {
     pub fn kinetic_energy(q: &[f32; 4usize], qd: &[f32; 4usize]) -> f32 {
         let [_, dx, dy, dl] = *q;
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
-        let t00 = dl + 0.06;
-        let t01 = dx * dx;
-        let t02 = dy * dy;
-        let t03 = libm::sqrtf(t01 + t02);
-        let t04 = 125.0 * t03;
-        let t05 = 62.5 * t03;
-        let t06 = sphj0(t05);
-        let t07 = t06 * t06;
-        let t08 = sphj0(t04);
-        let t09 = sphj1(t05);
-        let t10 = 62.5 * t00 * t07;
-        let t11 = sphj1(t04);
-        let t12 = dx * dx * dx;
-        let t13 = t06 * t06 * t06 * t06;
-        let t14 = t06 * t06 * t06;
-        let t15 = t08 * t08;
-        let t16 = dx * dx * dx * dx;
-        let t17 = dy * dy * dy;
-        let t18 = 125.0 * t08 - 1953125.0 * t01 * t11 + 15258789000.0 * t07 * t11 * t16
-            + 15258789000.0 * t01 * t02 * t07 * t11
-            - 7629394400.0 * t06 * t08 * t09 * t16
-            - 7629394400.0 * t01 * t02 * t06 * t08 * t09 + 976562.5 * t01 * t07 * t08;
-        let t19 = dy * dy * dy * dy;
-        let t20 = 1953125.0 * dx * dy * t11 - 976562.5 * dx * dy * t07 * t08
-            + 7629394400.0 * dy * t06 * t08 * t09 * t12
-            + 7629394400.0 * dx * t06 * t08 * t09 * t17
-            - 15258789000.0 * dy * t07 * t11 * t12
-            - 15258789000.0 * dx * t07 * t11 * t17;
-        let t21 = 14.087708 * t03;
-        let t22 = 7.043854 * t03;
-        let t23 = sphj0(t22);
-        let t24 = t23 * t23;
-        let t25 = sphj0(t21);
-        let t26 = 62.5 * t03;
-        let t27 = 31.25 * t03;
-        let t28 = sphj0(t27);
-        let t29 = t28 * t28;
-        let t30 = sphj0(t26);
-        let t31 = 110.91229 * t03;
-        let t32 = 55.456146 * t03;
-        let t33 = sphj0(t32);
-        let t34 = t33 * t33;
-        let t35 = sphj0(t31);
-        let t36 = 1.875 * t08;
-        let t37 = 228881840.0 * t01 * t02 * t07 * t11;
-        let t38 = -114440920.0 * t01 * t02 * t06 * t08 * t09;
-        let t39 = 244140620.0 * dy * t01 * t08 * t11
-            + 476837150000.0 * t01 * t09 * t14 * t17
-            + 476837150000.0 * dy * t09 * t14 * t16 - 61035156.0 * dy * t01 * t13
-            - 61035156.0 * dy * t01 * t06 * t09 + 7812.5 * dy * t07;
-        let t40 = 3814697200.0 * t00 * t01 * t02 * t09 * t14;
-        let t41 = 7812.5 * dx * t00 * t07 * t08 - 15625.0 * dx * t00 * t11
-            - 61035156.0 * t00 * t06 * t08 * t09 * t12
-            - 61035156.0 * dx * t00 * t02 * t06 * t08 * t09
-            + 122070310.0 * t00 * t07 * t11 * t12
-            + 122070310.0 * dx * t00 * t02 * t07 * t11;
-        let t42 = t10 - 488281.25 * t00 * t01 * t06 * t09 + t36 - 29296.875 * t01 * t11
-            + 228881840.0 * t07 * t11 * t16 + t37 - 114440920.0 * t06 * t08 * t09 * t16
-            + t38 + 14648.4375 * t01 * t07 * t08 - 488281.25 * t00 * t01 * t13
-            + 3814697200.0 * t00 * t09 * t14 * t16 + t40
-            + 1953125.0 * t00 * t01 * t08 * t11;
-        let t43 = 228881840.0 * dx * t07 * t11 * t17
-            - 488281.25 * dx * dy * t00 * t06 * t09 + 228881840.0 * dy * t07 * t11 * t12
-            - 114440920.0 * dx * t06 * t08 * t09 * t17
-            - 114440920.0 * dy * t06 * t08 * t09 * t12 + 14648.4375 * dx * dy * t07 * t08
-            - 29296.875 * dx * dy * t11 - 488281.25 * dx * dy * t00 * t13
-            + 3814697200.0 * dy * t00 * t09 * t12 * t14
-            + 3814697200.0 * dx * t00 * t09 * t14 * t17
-            + 1953125.0 * dx * dy * t00 * t08 * t11;
-        let t44 = 7812.5 * dy * t00 * t07 * t08 - 15625.0 * dy * t00 * t11
-            - 61035156.0 * dy * t00 * t01 * t06 * t08 * t09
-            - 61035156.0 * t00 * t06 * t08 * t09 * t17
-            + 122070310.0 * dy * t00 * t01 * t07 * t11
-            + 122070310.0 * t00 * t07 * t11 * t17;
-        let t45 = t10 - 488281.25 * t00 * t02 * t06 * t09 + t36 + t37 + t38 + t40
-            + 228881840.0 * t07 * t11 * t19 - 114440920.0 * t06 * t08 * t09 * t19
-            - 29296.875 * t02 * t11 + 14648.4375 * t02 * t07 * t08
-            - 488281.25 * t00 * t02 * t13 + 3814697200.0 * t00 * t09 * t14 * t19
-            + 1953125.0 * t00 * t02 * t08 * t11;
-        let t46 = 62.5 * dx * t07 - 488281.25 * t12 * t13 - 488281.25 * dx * t02 * t13
-            - 125.0 * dx * t15;
-        let t47 = 62.5 * dy * t07 - 488281.25 * dy * t01 * t13 - 488281.25 * t13 * t17
-            - 125.0 * dy * t15;
-        let t48 = t00 * t08 - 117.1875 * t02 * t07 + 915527.4 * t13 * t16
-            + 915527.4 * t01 * t02 * t13 - 234.375 * t01 * t07 + 3.75 * dx * t08
-            + 234.375 * t01 * t15 + 0.015;
-        let t49 = 915527.4 * dy * t12 * t13 - 117.1875 * dx * dy * t07
-            + 915527.4 * dx * t13 * t17 + 3.75 * dy * t08 + 234.375 * dx * dy * t15;
-        let t50 = 125.0 * dx * t00 * t15 - 62.5 * dx * t00 * t07 + 234.375 * t01 * t07
-            + 488281.25 * t00 * t12 * t13 + 234.375 * t02 * t07
-            + 488281.25 * dx * t00 * t02 * t13 - 0.03;
-        let t51 = 0.00000125 * t08;
-        let t52 = -0.01953125 * t01 * t11;
-        let t53 = 152.58789 * t07 * t11 * t16;
-        let t54 = 152.58789 * t01 * t02 * t07 * t11;
-        let t55 = -76.293945 * t06 * t08 * t09 * t16;
-        let t56 = 0.009765625 * t01 * t07 * t08;
-        let t57 = 76.293945 * t01 * t02 * t06 * t08 * t09 - 0.00000125 * t08
-            - 0.009765625 * t02 * t07 * t08 - 152.58789 * t01 * t02 * t07 * t11
-            + 0.01953125 * t02 * t11 + 76.293945 * t06 * t08 * t09 * t19
-            - 152.58789 * t07 * t11 * t19;
-        let t58 = -0.01953125 * dx * dy * t11;
-        let t59 = 152.58789 * dy * t07 * t11 * t12;
-        let t60 = 152.58789 * dx * t07 * t11 * t17;
-        let t61 = -76.293945 * dy * t06 * t08 * t09 * t12;
-        let t62 = 0.009765625 * dx * dy * t07 * t08;
-        let t63 = t58 + t59 + t60 + t61 - 76.293945 * dx * t06 * t08 * t09 * t17 + t62;
-        let t64 = 0.61035156 * dx * t02 * t06 * t09 + 0.61035156 * dx * t02 * t13
-            - 4768.3716 * t02 * t09 * t12 * t14 - 4768.3716 * dx * t09 * t14 * t19
-            - 2.4414063 * dx * t02 * t08 * t11 - 0.000078125 * dx * t07;
-        let t65 = 0.005 * t43 * t43;
-        let t66 = t06 * t06 * t06 * t06 * t06 * t06;
-        let t67 = t06 * t06 * t06 * t06 * t06 * t06 * t06 * t06;
-        let t68 = t08 * t08 * t08 * t08;
-        let t69 = sphj1(t22);
-        let t70 = sphj1(t21);
-        let t71 = t00 * t00;
-        let t72 = t25 * t25;
-        let t73 = t23 * t23 * t23 * t23;
-        let t74 = t23 * t23 * t23;
-        let t75 = t69 * t69;
-        let t76 = t70 * t70;
-        let t77 = 0.0035011352 * t71 * t73;
-        let t78 = 34.475475 * t01 * t02 * t24 * t71 * t75;
-        let t79 = sphj1(t27);
-        let t80 = sphj1(t26);
-        let t81 = t30 * t30;
-        let t82 = t28 * t28 * t28 * t28;
-        let t83 = t28 * t28 * t28;
-        let t84 = t79 * t79;
-        let t85 = t80 * t80;
-        let t86 = 2.1701388 * t71 * t82;
-        let t87 = 8278423.0 * t01 * t02 * t29 * t71 * t84;
-        let t88 = sphj1(t32);
-        let t89 = sphj1(t31);
-        let t90 = t35 * t35;
-        let t91 = t33 * t33 * t33 * t33;
-        let t92 = t33 * t33 * t33;
-        let t93 = t88 * t88;
-        let t94 = t89 * t89;
-        let t95 = 13.45136 * t71 * t91;
-        let t96 = 508891170.0 * t01 * t02 * t34 * t71 * t93;
-        0.5
-            * (0.005 * t48 * t48 + 0.005 * t49 * t49 + 0.005 * t50 * t50
-                + 0.61035156 * t01 * t02 * t13 + 0.61035156 * t13 * t19
-                - 0.00015625 * t02 * t07 + 0.00015625 * t02 * t15
-                + 0.000070564805 * t71 * t72 + 0.0035011352 * t01 * t71 * t73
-                + 0.00026461802 * dx * t00 * t24 + 0.0022222223 * t71 * t81
-                + 2.1701388 * t01 * t71 * t82 + 0.008333334 * dx * t00 * t29
-                + 0.0043738796 * t71 * t90 + 13.45136 * t01 * t71 * t91
-                + 0.016402049 * dx * t00 * t34 + 0.00002101) * q1_d * q1_d
-            + (t51 + t52 + t53 + t54 + t55 + t56 + 0.005 * t42 * t48 + 0.005 * t43 * t49
-                + 0.005 * t41 * t50 + 596046.44 * t02 * t08 * t09 * t14 * t16
-                + 596046.44 * t01 * t08 * t09 * t14 * t19
-                - 76.293945 * t01 * t02 * t08 * t13 + 305.17578 * t01 * t02 * t11 * t15
-                - 152.58789 * t01 * t02 * t06 * t08 * t09
-                + 0.0004970482 * t24 * t25 * t71
-                - 0.04932297 * t01 * t23 * t25 * t69 * t71
-                + 0.0037278617 * dx * t00 * t70 + 0.09864594 * t01 * t24 * t70 * t71
-                + 0.06944445 * t29 * t30 * t71 - 135.63368 * t01 * t28 * t30 * t71 * t79
-                + 0.5208333 * dx * t00 * t80 + 271.26736 * t01 * t29 * t71 * t80
-                + 0.24255851 * t34 * t35 * t71 - 1491.9211 * t01 * t33 * t35 * t71 * t88
-                + 1.8191888 * dx * t00 * t89 + 2983.8423 * t01 * t34 * t71 * t89) * q1_d
-                * dx_d
-            + (t58 + t59 + t60 + t61 + t62 + 0.005 * t43 * t48 + 0.005 * t45 * t49
-                + 0.005 * t44 * t50 + 76.293945 * dx * t08 * t13 * t17
-                - 596046.44 * t08 * t09 * t12 * t14 * t17
-                - 596046.44 * dx * t08 * t09 * t14 * dy * dy * dy * dy * dy
-                - 305.17578 * dx * t11 * t15 * t17
-                - 0.04932297 * dx * dy * t23 * t25 * t69 * t71
-                + 0.0037278617 * dy * t00 * t70 + 0.09864594 * dx * dy * t24 * t70 * t71
-                - 135.63368 * dx * dy * t28 * t30 * t71 * t79
-                + 0.5208333 * dy * t00 * t80 + 271.26736 * dx * dy * t29 * t71 * t80
-                - 1491.9211 * dx * dy * t33 * t35 * t71 * t88
-                + 1.8191888 * dy * t00 * t89 + 2983.8423 * dx * dy * t34 * t71 * t89)
-                * q1_d * dy_d
-            + (0.005 * t46 * t48 + 0.005 * t47 * t49 - 0.00015 * t08
-                + 0.625 * dx * t00 * t08 * t08 * t08 - 0.3125 * dx * t00 * t07 * t08
-                + 1.171875 * t01 * t07 * t08 + 2441.4063 * t00 * t08 * t12 * t13
-                + 1.171875 * t02 * t07 * t08 + 2441.4063 * dx * t00 * t02 * t08 * t13
-                - 0.00001878361 * t25 - 0.00013333333 * t30 - 0.00014788305 * t35) * q1_d
-                * dl_d
-            + 0.5
-                * (0.005 * t42 * t42 + t65 + 0.005 * t41 * t41
-                    + t20
-                        * (0.01953125 * dx * dy * t11 - 0.009765625 * dx * dy * t07 * t08
-                            + 76.293945 * dy * t06 * t08 * t09 * t12
-                            + 76.293945 * dx * t06 * t08 * t09 * t17
-                            - 152.58789 * dy * t07 * t11 * t12
-                            - 152.58789 * dx * t07 * t11 * t17)
-                    + t18
-                        * (t51 + t52 + t53 + t54 + t55
-                            - 76.293945 * t01 * t02 * t06 * t08 * t09 + t56)
-                    + t39
-                        * (2.4414063 * dy * t01 * t08 * t11
-                            + 4768.3716 * t01 * t09 * t14 * t17
-                            + 4768.3716 * dy * t09 * t14 * t16
-                            - 0.61035156 * dy * t01 * t13
-                            - 0.61035156 * dy * t01 * t06 * t09 + 0.000078125 * dy * t07)
-                    + t77 + 34.475475 * t16 * t24 * t71 * t75
-                    - 0.6948476 * t01 * t69 * t71 * t74 + t78
-                    + 2.7793903 * t01 * t71 * t76 + t86
-                    + 8278423.0 * t16 * t29 * t71 * t84
-                    - 8477.105 * t01 * t71 * t79 * t83 + t87 + 33908.42 * t01 * t71 * t85
-                    + t95 + 508891170.0 * t16 * t34 * t71 * t93
-                    - 165472.39 * t01 * t71 * t88 * t92 + t96
-                    + 661889.56 * t01 * t71 * t94) * dx_d * dx_d
-            + (0.005 * t42 * t43 + 0.005 * t43 * t45 + 0.005 * t41 * t44 + t20 * t57
-                + t18 * t63 + t39 * t64 + 34.475475 * dy * t12 * t24 * t71 * t75
-                + 34.475475 * dx * t17 * t24 * t71 * t75
-                + 2.7793903 * dx * dy * t71 * t76 - 0.6948476 * dx * dy * t69 * t71 * t74
-                + 8278423.0 * dy * t12 * t29 * t71 * t84
-                + 8278423.0 * dx * t17 * t29 * t71 * t84 + 33908.42 * dx * dy * t71 * t85
-                - 8477.105 * dx * dy * t71 * t79 * t83
-                + 508891170.0 * dy * t12 * t34 * t71 * t93
-                + 508891170.0 * dx * t17 * t34 * t71 * t93
-                + 661889.56 * dx * dy * t71 * t94
-                - 165472.39 * dx * dy * t71 * t88 * t92) * dx_d * dy_d
-            + (0.005 * t42 * t46 + 0.005 * t43 * t47 - 78.125 * dx * t00 * t08 * t11
-                + 39.0625 * dx * t00 * t07 * t15
-                - 305175.78 * t00 * t06 * t09 * t12 * t15
-                - 305175.78 * dx * t00 * t02 * t06 * t09 * t15
-                + 610351.56 * t00 * t07 * t08 * t11 * t12
-                + 610351.56 * dx * t00 * t02 * t07 * t08 * t11
-                + 0.0035011352 * dx * t00 * t73 - 0.3474238 * t00 * t12 * t69 * t74
-                - 0.3474238 * dx * t00 * t02 * t69 * t74
-                - 0.014004541 * dx * t00 * t25 * t70 + 2.1701388 * dx * t00 * t82
-                - 4238.5527 * t00 * t12 * t79 * t83
-                - 4238.5527 * dx * t00 * t02 * t79 * t83
-                - 8.680555 * dx * t00 * t30 * t80 + 13.45136 * dx * t00 * t91
-                - 82736.195 * t00 * t12 * t88 * t92
-                - 82736.195 * dx * t00 * t02 * t88 * t92
-                - 53.80544 * dx * t00 * t35 * t89) * dx_d * dl_d
-            + 0.5
-                * (t65 + 0.005 * t45 * t45 + 0.005 * t44 * t44
-                    + (7629394400.0 * t01 * t02 * t06 * t08 * t09 - 125.0 * t08
-                        - 976562.5 * t02 * t07 * t08
-                        - 15258789000.0 * t01 * t02 * t07 * t11 + 1953125.0 * t02 * t11
-                        + 7629394400.0 * t06 * t08 * t09 * t19
-                        - 15258789000.0 * t07 * t11 * t19) * t57
-                    + (15258789000.0 * dy * t07 * t11 * t12 - 1953125.0 * dx * dy * t11
-                        + 15258789000.0 * dx * t07 * t11 * t17
-                        - 7629394400.0 * dy * t06 * t08 * t09 * t12
-                        - 7629394400.0 * dx * t06 * t08 * t09 * t17
-                        + 976562.5 * dx * dy * t07 * t08) * t63
-                    + (61035156.0 * dx * t02 * t06 * t09 + 61035156.0 * dx * t02 * t13
-                        - 476837150000.0 * t02 * t09 * t12 * t14
-                        - 476837150000.0 * dx * t09 * t14 * t19
-                        - 244140620.0 * dx * t02 * t08 * t11 - 7812.5 * dx * t07) * t64
-                    + t77 + t78 + 34.475475 * t19 * t24 * t71 * t75
-                    - 0.6948476 * t02 * t69 * t71 * t74 + 2.7793903 * t02 * t71 * t76
-                    + t86 + t87 + 8278423.0 * t19 * t29 * t71 * t84
-                    - 8477.105 * t02 * t71 * t79 * t83 + 33908.42 * t02 * t71 * t85 + t95
-                    + t96 + 508891170.0 * t19 * t34 * t71 * t93
-                    - 165472.39 * t02 * t71 * t88 * t92 + 661889.56 * t02 * t71 * t94)
-                * dy_d * dy_d
-            + (0.005 * t43 * t46 + 0.005 * t45 * t47 - 78.125 * dy * t00 * t08 * t11
-                - 305175.78 * dy * t00 * t01 * t06 * t09 * t15
-                + 39.0625 * dy * t00 * t07 * t15
-                - 305175.78 * t00 * t06 * t09 * t15 * t17
-                + 610351.56 * dy * t00 * t01 * t07 * t08 * t11
-                + 610351.56 * t00 * t07 * t08 * t11 * t17
-                - 0.3474238 * dy * t00 * t01 * t69 * t74 + 0.0035011352 * dy * t00 * t73
-                - 0.3474238 * t00 * t17 * t69 * t74 - 0.014004541 * dy * t00 * t25 * t70
-                - 4238.5527 * dy * t00 * t01 * t79 * t83 + 2.1701388 * dy * t00 * t82
-                - 4238.5527 * t00 * t17 * t79 * t83 - 8.680555 * dy * t00 * t30 * t80
-                - 82736.195 * dy * t00 * t01 * t88 * t92 + 13.45136 * dy * t00 * t91
-                - 82736.195 * t00 * t17 * t88 * t92 - 53.80544 * dy * t00 * t35 * t89)
-                * dy_d * dl_d
-            + 0.5
-                * (1220703.1 * t01 * t02 * t13 * t15 + 3576278800.0 * t02 * t16 * t67
-                    - 610351.56 * t01 * t02 * t66 + 3576278800.0 * t01 * t19 * t67
-                    + 610351.56 * t13 * t15 * t19 - 78.125 * t02 * t07 * t15
-                    - 305175.78 * t19 * t66 + 78.125 * t02 * t68
-                    + 1192092900.0 * t67 * dy * dy * dy * dy * dy * dy
-                    + 19.53125 * t02 * t13 + 610351.56 * t13 * t15 * t16
-                    - 78.125 * t01 * t07 * t15 - 305175.78 * t16 * t66
-                    + 78.125 * t01 * t68
-                    + 1192092900.0 * dx * dx * dx * dx * dx * dx * t67
-                    + 19.53125 * t01 * t13 + 0.005 * t15 + 0.0035011352 * t01 * t73
-                    + 0.0035011352 * t02 * t73 + 0.000070564805 * t72
-                    + 2.1701388 * t01 * t82 + 2.1701388 * t02 * t82 + 0.0022222223 * t81
-                    + 13.45136 * t01 * t91 + 13.45136 * t02 * t91 + 0.0043738796 * t90)
-                * dl_d * dl_d
+        let p_knuckle_dvz = -0.03 * q1_d;
+        let s1_t00 = dl + 0.06;
+        let s1_t01 = dx * dx;
+        let s1_t02 = dy * dy;
+        let s1_t03 = libm::sqrtf(s1_t01 + s1_t02);
+        let s1_t04 = 125.0 * s1_t03;
+        let s1_t05 = 62.5 * s1_t03;
+        let s1_t06 = sphj0(s1_t05);
+        let s1_t07 = s1_t06 * s1_t06;
+        let s1_t08 = sphj0(s1_t04);
+        let s1_t09 = sphj1(s1_t05);
+        let s1_t10 = sphj1(s1_t04);
+        let s1_t11 = dx * dx * dx;
+        let s1_t12 = s1_t06 * s1_t06 * s1_t06 * s1_t06;
+        let s1_t13 = s1_t06 * s1_t06 * s1_t06;
+        let s1_t14 = s1_t08 * s1_t08;
+        let s1_t15 = dx * dx * dx * dx;
+        let s1_t16 = dy * dy * dy;
+        let s1_t17 = dy * dy * dy * dy;
+        let p_soft_dwx = 1953125.0 * dx * dy * s1_t10 * dx_d
+            - 7812.5 * dx * dy * s1_t07 * q1_d
+            - 976562.5 * dx * dy * s1_t07 * s1_t08 * dx_d
+            + 7629394400.0 * dy * s1_t06 * s1_t08 * s1_t09 * s1_t11 * dx_d
+            + 7629394400.0 * dx * s1_t06 * s1_t08 * s1_t09 * s1_t16 * dx_d
+            - 15258789000.0 * dy * s1_t07 * s1_t10 * s1_t11 * dx_d
+            - 15258789000.0 * dx * s1_t07 * s1_t10 * s1_t16 * dx_d
+            - 125.0 * s1_t08 * dy_d - 976562.5 * s1_t02 * s1_t07 * s1_t08 * dy_d
+            + 7629394400.0 * s1_t01 * s1_t02 * s1_t06 * s1_t08 * s1_t09 * dy_d
+            - 15258789000.0 * s1_t01 * s1_t02 * s1_t07 * s1_t10 * dy_d
+            + 1953125.0 * s1_t02 * s1_t10 * dy_d
+            + 7629394400.0 * s1_t06 * s1_t08 * s1_t09 * s1_t17 * dy_d
+            - 15258789000.0 * s1_t07 * s1_t10 * s1_t17 * dy_d;
+        let p_soft_dwy = q1_d - 7812.5 * s1_t02 * s1_t07 * q1_d + 125.0 * s1_t08 * dx_d
+            - 1953125.0 * s1_t01 * s1_t10 * dx_d
+            + 15258789000.0 * s1_t07 * s1_t10 * s1_t15 * dx_d
+            + 15258789000.0 * s1_t01 * s1_t02 * s1_t07 * s1_t10 * dx_d
+            - 7629394400.0 * s1_t06 * s1_t08 * s1_t09 * s1_t15 * dx_d
+            - 7629394400.0 * s1_t01 * s1_t02 * s1_t06 * s1_t08 * s1_t09 * dx_d
+            + 976562.5 * s1_t01 * s1_t07 * s1_t08 * dx_d
+            - 1953125.0 * dx * dy * s1_t10 * dy_d
+            + 15258789000.0 * dy * s1_t07 * s1_t10 * s1_t11 * dy_d
+            + 15258789000.0 * dx * s1_t07 * s1_t10 * s1_t16 * dy_d
+            - 7629394400.0 * dy * s1_t06 * s1_t08 * s1_t09 * s1_t11 * dy_d
+            - 7629394400.0 * dx * s1_t06 * s1_t08 * s1_t09 * s1_t16 * dy_d
+            + 976562.5 * dx * dy * s1_t07 * s1_t08 * dy_d;
+        let p_soft_dwz = 125.0 * dy * s1_t08 * q1_d
+            + 244140620.0 * dy * s1_t01 * s1_t08 * s1_t10 * dx_d
+            + 476837150000.0 * s1_t01 * s1_t09 * s1_t13 * s1_t16 * dx_d
+            + 476837150000.0 * dy * s1_t09 * s1_t13 * s1_t15 * dx_d
+            - 61035156.0 * dy * s1_t01 * s1_t12 * dx_d
+            - 61035156.0 * dy * s1_t01 * s1_t06 * s1_t09 * dx_d
+            + 7812.5 * dy * s1_t07 * dx_d
+            + 61035156.0 * dx * s1_t02 * s1_t06 * s1_t09 * dy_d
+            + 61035156.0 * dx * s1_t02 * s1_t12 * dy_d
+            - 476837150000.0 * s1_t02 * s1_t09 * s1_t11 * s1_t13 * dy_d
+            - 476837150000.0 * dx * s1_t09 * s1_t13 * s1_t17 * dy_d
+            - 244140620.0 * dx * s1_t02 * s1_t08 * s1_t10 * dy_d
+            - 7812.5 * dx * s1_t07 * dy_d;
+        let p_soft_dvx = s1_t00 * s1_t08 * q1_d + 62.5 * s1_t00 * s1_t07 * dx_d
+            - 488281.25 * s1_t00 * s1_t01 * s1_t06 * s1_t09 * dx_d
+            - 488281.25 * s1_t00 * s1_t01 * s1_t12 * dx_d
+            + 3814697200.0 * s1_t00 * s1_t09 * s1_t13 * s1_t15 * dx_d
+            + 3814697200.0 * s1_t00 * s1_t01 * s1_t02 * s1_t09 * s1_t13 * dx_d
+            + 1953125.0 * s1_t00 * s1_t01 * s1_t08 * s1_t10 * dx_d
+            - 488281.25 * dx * dy * s1_t00 * s1_t06 * s1_t09 * dy_d
+            - 488281.25 * dx * dy * s1_t00 * s1_t12 * dy_d
+            + 3814697200.0 * dy * s1_t00 * s1_t09 * s1_t11 * s1_t13 * dy_d
+            + 3814697200.0 * dx * s1_t00 * s1_t09 * s1_t13 * s1_t16 * dy_d
+            + 1953125.0 * dx * dy * s1_t00 * s1_t08 * s1_t10 * dy_d
+            + 62.5 * dx * s1_t07 * dl_d - 488281.25 * s1_t11 * s1_t12 * dl_d
+            - 488281.25 * dx * s1_t02 * s1_t12 * dl_d - 125.0 * dx * s1_t14 * dl_d
+            - 125.0 * dx * s1_t08 * p_knuckle_dvz;
+        let p_soft_dvy = 3814697200.0 * dy * s1_t00 * s1_t09 * s1_t11 * s1_t13 * dx_d
+            - 488281.25 * dx * dy * s1_t00 * s1_t06 * s1_t09 * dx_d
+            - 488281.25 * dx * dy * s1_t00 * s1_t12 * dx_d
+            + 3814697200.0 * dx * s1_t00 * s1_t09 * s1_t13 * s1_t16 * dx_d
+            + 1953125.0 * dx * dy * s1_t00 * s1_t08 * s1_t10 * dx_d
+            + 62.5 * s1_t00 * s1_t07 * dy_d
+            - 488281.25 * s1_t00 * s1_t02 * s1_t06 * s1_t09 * dy_d
+            + 3814697200.0 * s1_t00 * s1_t01 * s1_t02 * s1_t09 * s1_t13 * dy_d
+            - 488281.25 * s1_t00 * s1_t02 * s1_t12 * dy_d
+            + 3814697200.0 * s1_t00 * s1_t09 * s1_t13 * s1_t17 * dy_d
+            + 1953125.0 * s1_t00 * s1_t02 * s1_t08 * s1_t10 * dy_d
+            + 62.5 * dy * s1_t07 * dl_d - 488281.25 * dy * s1_t01 * s1_t12 * dl_d
+            - 488281.25 * s1_t12 * s1_t16 * dl_d - 125.0 * dy * s1_t14 * dl_d
+            - 125.0 * dy * s1_t08 * p_knuckle_dvz;
+        let p_soft_dvz = 125.0 * dx * s1_t00 * s1_t14 * q1_d
+            - 62.5 * dx * s1_t00 * s1_t07 * q1_d
+            + 488281.25 * s1_t00 * s1_t11 * s1_t12 * q1_d
+            + 488281.25 * dx * s1_t00 * s1_t02 * s1_t12 * q1_d
+            - 15625.0 * dx * s1_t00 * s1_t10 * dx_d
+            + 7812.5 * dx * s1_t00 * s1_t07 * s1_t08 * dx_d
+            - 61035156.0 * s1_t00 * s1_t06 * s1_t08 * s1_t09 * s1_t11 * dx_d
+            - 61035156.0 * dx * s1_t00 * s1_t02 * s1_t06 * s1_t08 * s1_t09 * dx_d
+            + 122070310.0 * s1_t00 * s1_t07 * s1_t10 * s1_t11 * dx_d
+            + 122070310.0 * dx * s1_t00 * s1_t02 * s1_t07 * s1_t10 * dx_d
+            - 15625.0 * dy * s1_t00 * s1_t10 * dy_d
+            - 61035156.0 * dy * s1_t00 * s1_t01 * s1_t06 * s1_t08 * s1_t09 * dy_d
+            + 7812.5 * dy * s1_t00 * s1_t07 * s1_t08 * dy_d
+            - 61035156.0 * s1_t00 * s1_t06 * s1_t08 * s1_t09 * s1_t16 * dy_d
+            + 122070310.0 * dy * s1_t00 * s1_t01 * s1_t07 * s1_t10 * dy_d
+            + 122070310.0 * s1_t00 * s1_t07 * s1_t10 * s1_t16 * dy_d + s1_t08 * dl_d
+            + p_knuckle_dvz - 7812.5 * s1_t01 * s1_t07 * p_knuckle_dvz
+            - 7812.5 * s1_t02 * s1_t07 * p_knuckle_dvz;
+        let p_tip_dvx = p_soft_dvx + 0.015 * p_soft_dwy;
+        let p_tip_dvy = p_soft_dvy - 0.015 * p_soft_dwx;
+        let s3_t0 = 14.087708 * s1_t03;
+        let s3_t1 = 7.043854 * s1_t03;
+        let s3_t2 = sphj0(s3_t1);
+        let s3_t3 = s3_t2 * s3_t2;
+        let s3_t4 = sphj0(s3_t0);
+        let s3_t5 = sphj1(s3_t1);
+        let s3_t6 = sphj1(s3_t0);
+        let p_knuckle_m1_dvx = 0.11270166 * s1_t00 * s3_t4 * q1_d
+            + 0.79385406 * s1_t00 * s3_t3 * dx_d
+            - 78.775536 * s1_t00 * s1_t01 * s3_t2 * s3_t5 * dx_d
+            - 78.775536 * dx * dy * s1_t00 * s3_t2 * s3_t5 * dy_d
+            + 0.79385406 * dx * s3_t3 * dl_d;
+        let p_knuckle_m1_dvy = 0.79385406 * s1_t00 * s3_t3 * dy_d
+            - 78.775536 * dx * dy * s1_t00 * s3_t2 * s3_t5 * dx_d
+            - 78.775536 * s1_t00 * s1_t02 * s3_t2 * s3_t5 * dy_d
+            + 0.79385406 * dy * s3_t3 * dl_d;
+        let p_knuckle_m1_dvz = 0.11270166 * s3_t4 * dl_d
+            - 0.79385406 * dx * s1_t00 * s3_t3 * q1_d
+            - 22.36717 * dx * s1_t00 * s3_t6 * dx_d
+            - 22.36717 * dy * s1_t00 * s3_t6 * dy_d + p_knuckle_dvz;
+        let s4_t0 = 62.5 * s1_t03;
+        let s4_t1 = 31.25 * s1_t03;
+        let s4_t2 = sphj0(s4_t1);
+        let s4_t3 = s4_t2 * s4_t2;
+        let s4_t4 = sphj0(s4_t0);
+        let s4_t5 = sphj1(s4_t1);
+        let s4_t6 = sphj1(s4_t0);
+        let p_knuckle_m2_dvx = 0.5 * s1_t00 * s4_t4 * q1_d
+            + 15.625 * s1_t00 * s4_t3 * dx_d
+            - 30517.578 * s1_t00 * s1_t01 * s4_t2 * s4_t5 * dx_d
+            - 30517.578 * dx * dy * s1_t00 * s4_t2 * s4_t5 * dy_d
+            + 15.625 * dx * s4_t3 * dl_d;
+        let p_knuckle_m2_dvy = 15.625 * s1_t00 * s4_t3 * dy_d
+            - 30517.578 * dx * dy * s1_t00 * s4_t2 * s4_t5 * dx_d
+            - 30517.578 * s1_t00 * s1_t02 * s4_t2 * s4_t5 * dy_d
+            + 15.625 * dy * s4_t3 * dl_d;
+        let p_knuckle_m2_dvz = 0.5 * s4_t4 * dl_d - 15.625 * dx * s1_t00 * s4_t3 * q1_d
+            - 1953.125 * dx * s1_t00 * s4_t6 * dx_d
+            - 1953.125 * dy * s1_t00 * s4_t6 * dy_d + p_knuckle_dvz;
+        let s5_t0 = 110.91229 * s1_t03;
+        let s5_t1 = 55.456146 * s1_t03;
+        let s5_t2 = sphj0(s5_t1);
+        let s5_t3 = s5_t2 * s5_t2;
+        let s5_t4 = sphj0(s5_t0);
+        let s5_t5 = sphj1(s5_t1);
+        let s5_t6 = sphj1(s5_t0);
+        let p_knuckle_m3_dvx = 0.88729835 * s1_t00 * s5_t4 * q1_d
+            + 49.206146 * s1_t00 * s5_t3 * dx_d
+            - 302655.6 * s1_t00 * s1_t01 * s5_t2 * s5_t5 * dx_d
+            - 302655.6 * dx * dy * s1_t00 * s5_t2 * s5_t5 * dy_d
+            + 49.206146 * dx * s5_t3 * dl_d;
+        let p_knuckle_m3_dvy = 49.206146 * s1_t00 * s5_t3 * dy_d
+            - 302655.6 * dx * dy * s1_t00 * s5_t2 * s5_t5 * dx_d
+            - 302655.6 * s1_t00 * s1_t02 * s5_t2 * s5_t5 * dy_d
+            + 49.206146 * dy * s5_t3 * dl_d;
+        let p_knuckle_m3_dvz = 0.88729835 * s5_t4 * dl_d
+            - 49.206146 * dx * s1_t00 * s5_t3 * q1_d
+            - 10915.133 * dx * s1_t00 * s5_t6 * dx_d
+            - 10915.133 * dy * s1_t00 * s5_t6 * dy_d + p_knuckle_dvz;
+        let p_knuckle_m3_fx = 0.0055555557 * p_knuckle_m3_dvx;
+        let p_knuckle_m3_fy = 0.0055555557 * p_knuckle_m3_dvy;
+        let p_knuckle_m3_fz = 0.0055555557 * p_knuckle_m3_dvz;
+        let p_knuckle_m2_fx = 0.008888889 * p_knuckle_m2_dvx;
+        let p_knuckle_m2_fy = 0.008888889 * p_knuckle_m2_dvy;
+        let p_knuckle_m2_fz = 0.008888889 * p_knuckle_m2_dvz;
+        let p_knuckle_m1_fx = 0.0055555557 * p_knuckle_m1_dvx;
+        let p_knuckle_m1_fy = 0.0055555557 * p_knuckle_m1_dvy;
+        let p_knuckle_m1_fz = 0.0055555557 * p_knuckle_m1_dvz;
+        let p_tip_nx = 0.00000001 * p_soft_dwx;
+        let p_tip_ny = 0.00000001 * p_soft_dwy;
+        let p_tip_nz = 0.00000001 * p_soft_dwz;
+        let p_tip_fx = 0.005 * p_tip_dvx;
+        let p_tip_fy = 0.005 * p_tip_dvy;
+        let p_tip_fz = 0.005 * p_soft_dvz;
+        let p_soft_nx = p_tip_nx - 0.015 * p_tip_fy;
+        let p_soft_ny = p_tip_ny + 0.015 * p_tip_fx;
+        let p_knuckle_ny = 0.000003 * q1_d
+            + 0.88729835 * s1_t00 * s5_t4 * p_knuckle_m3_fx
+            - 49.206146 * dx * s1_t00 * s5_t3 * p_knuckle_m3_fz
+            + 0.5 * s1_t00 * s4_t4 * p_knuckle_m2_fx
+            - 15.625 * dx * s1_t00 * s4_t3 * p_knuckle_m2_fz
+            + 0.11270166 * s1_t00 * s3_t4 * p_knuckle_m1_fx
+            - 0.79385406 * dx * s1_t00 * s3_t3 * p_knuckle_m1_fz + p_soft_ny
+            - 7812.5 * dx * dy * s1_t07 * p_soft_nx
+            - 7812.5 * s1_t02 * s1_t07 * p_soft_ny + 125.0 * dy * s1_t08 * p_tip_nz
+            + s1_t00 * s1_t08 * p_tip_fx + 125.0 * dx * s1_t00 * s1_t14 * p_tip_fz
+            + 488281.25 * dx * s1_t00 * s1_t02 * s1_t12 * p_tip_fz
+            + 488281.25 * s1_t00 * s1_t11 * s1_t12 * p_tip_fz
+            - 62.5 * dx * s1_t00 * s1_t07 * p_tip_fz + 0.00015 * p_knuckle_dvz;
+        let p_knuckle_fz = 0.00015 * q1_d + p_knuckle_m3_fz + p_knuckle_m2_fz
+            + p_knuckle_m1_fz + p_tip_fz - 125.0 * dx * s1_t08 * p_tip_fx
+            - 125.0 * dy * s1_t08 * p_tip_fy - 7812.5 * s1_t01 * s1_t07 * p_tip_fz
+            - 7812.5 * s1_t02 * s1_t07 * p_tip_fz + 0.01 * p_knuckle_dvz;
+        0.5 * q1_d * (p_knuckle_ny - 0.03 * p_knuckle_fz)
+            + 0.5 * dx_d
+                * (49.206146 * s1_t00 * s5_t3 * p_knuckle_m3_fx
+                    - 302655.6 * s1_t00 * s1_t01 * s5_t2 * s5_t5 * p_knuckle_m3_fx
+                    - 302655.6 * dx * dy * s1_t00 * s5_t2 * s5_t5 * p_knuckle_m3_fy
+                    - 10915.133 * dx * s1_t00 * s5_t6 * p_knuckle_m3_fz
+                    + 15.625 * s1_t00 * s4_t3 * p_knuckle_m2_fx
+                    - 30517.578 * s1_t00 * s1_t01 * s4_t2 * s4_t5 * p_knuckle_m2_fx
+                    - 30517.578 * dx * dy * s1_t00 * s4_t2 * s4_t5 * p_knuckle_m2_fy
+                    - 1953.125 * dx * s1_t00 * s4_t6 * p_knuckle_m2_fz
+                    + 0.79385406 * s1_t00 * s3_t3 * p_knuckle_m1_fx
+                    - 78.775536 * s1_t00 * s1_t01 * s3_t2 * s3_t5 * p_knuckle_m1_fx
+                    - 78.775536 * dx * dy * s1_t00 * s3_t2 * s3_t5 * p_knuckle_m1_fy
+                    - 22.36717 * dx * s1_t00 * s3_t6 * p_knuckle_m1_fz
+                    + 1953125.0 * dx * dy * s1_t10 * p_soft_nx
+                    - 976562.5 * dx * dy * s1_t07 * s1_t08 * p_soft_nx
+                    + 7629394400.0 * dy * s1_t06 * s1_t08 * s1_t09 * s1_t11 * p_soft_nx
+                    + 7629394400.0 * dx * s1_t06 * s1_t08 * s1_t09 * s1_t16 * p_soft_nx
+                    - 15258789000.0 * dy * s1_t07 * s1_t10 * s1_t11 * p_soft_nx
+                    - 15258789000.0 * dx * s1_t07 * s1_t10 * s1_t16 * p_soft_nx
+                    + 125.0 * s1_t08 * p_soft_ny
+                    - 1953125.0 * s1_t01 * s1_t10 * p_soft_ny
+                    + 15258789000.0 * s1_t07 * s1_t10 * s1_t15 * p_soft_ny
+                    + 15258789000.0 * s1_t01 * s1_t02 * s1_t07 * s1_t10 * p_soft_ny
+                    - 7629394400.0 * s1_t06 * s1_t08 * s1_t09 * s1_t15 * p_soft_ny
+                    - 7629394400.0 * s1_t01 * s1_t02 * s1_t06 * s1_t08 * s1_t09
+                        * p_soft_ny + 976562.5 * s1_t01 * s1_t07 * s1_t08 * p_soft_ny
+                    + 244140620.0 * dy * s1_t01 * s1_t08 * s1_t10 * p_tip_nz
+                    + 476837150000.0 * s1_t01 * s1_t09 * s1_t13 * s1_t16 * p_tip_nz
+                    + 476837150000.0 * dy * s1_t09 * s1_t13 * s1_t15 * p_tip_nz
+                    - 61035156.0 * dy * s1_t01 * s1_t12 * p_tip_nz
+                    - 61035156.0 * dy * s1_t01 * s1_t06 * s1_t09 * p_tip_nz
+                    + 7812.5 * dy * s1_t07 * p_tip_nz + 62.5 * s1_t00 * s1_t07 * p_tip_fx
+                    - 488281.25 * s1_t00 * s1_t01 * s1_t06 * s1_t09 * p_tip_fx
+                    - 488281.25 * s1_t00 * s1_t01 * s1_t12 * p_tip_fx
+                    + 3814697200.0 * s1_t00 * s1_t09 * s1_t13 * s1_t15 * p_tip_fx
+                    + 3814697200.0 * s1_t00 * s1_t01 * s1_t02 * s1_t09 * s1_t13
+                        * p_tip_fx
+                    + 1953125.0 * s1_t00 * s1_t01 * s1_t08 * s1_t10 * p_tip_fx
+                    - 488281.25 * dx * dy * s1_t00 * s1_t06 * s1_t09 * p_tip_fy
+                    - 488281.25 * dx * dy * s1_t00 * s1_t12 * p_tip_fy
+                    + 3814697200.0 * dy * s1_t00 * s1_t09 * s1_t11 * s1_t13 * p_tip_fy
+                    + 3814697200.0 * dx * s1_t00 * s1_t09 * s1_t13 * s1_t16 * p_tip_fy
+                    + 1953125.0 * dx * dy * s1_t00 * s1_t08 * s1_t10 * p_tip_fy
+                    - 15625.0 * dx * s1_t00 * s1_t10 * p_tip_fz
+                    + 7812.5 * dx * s1_t00 * s1_t07 * s1_t08 * p_tip_fz
+                    - 61035156.0 * s1_t00 * s1_t06 * s1_t08 * s1_t09 * s1_t11 * p_tip_fz
+                    - 61035156.0 * dx * s1_t00 * s1_t02 * s1_t06 * s1_t08 * s1_t09
+                        * p_tip_fz
+                    + 122070310.0 * s1_t00 * s1_t07 * s1_t10 * s1_t11 * p_tip_fz
+                    + 122070310.0 * dx * s1_t00 * s1_t02 * s1_t07 * s1_t10 * p_tip_fz)
+            + 0.5 * dy_d
+                * (49.206146 * s1_t00 * s5_t3 * p_knuckle_m3_fy
+                    - 302655.6 * dx * dy * s1_t00 * s5_t2 * s5_t5 * p_knuckle_m3_fx
+                    - 302655.6 * s1_t00 * s1_t02 * s5_t2 * s5_t5 * p_knuckle_m3_fy
+                    - 10915.133 * dy * s1_t00 * s5_t6 * p_knuckle_m3_fz
+                    - 30517.578 * dx * dy * s1_t00 * s4_t2 * s4_t5 * p_knuckle_m2_fx
+                    + 15.625 * s1_t00 * s4_t3 * p_knuckle_m2_fy
+                    - 30517.578 * s1_t00 * s1_t02 * s4_t2 * s4_t5 * p_knuckle_m2_fy
+                    - 1953.125 * dy * s1_t00 * s4_t6 * p_knuckle_m2_fz
+                    - 78.775536 * dx * dy * s1_t00 * s3_t2 * s3_t5 * p_knuckle_m1_fx
+                    + 0.79385406 * s1_t00 * s3_t3 * p_knuckle_m1_fy
+                    - 78.775536 * s1_t00 * s1_t02 * s3_t2 * s3_t5 * p_knuckle_m1_fy
+                    - 22.36717 * dy * s1_t00 * s3_t6 * p_knuckle_m1_fz
+                    - 125.0 * s1_t08 * p_soft_nx
+                    - 976562.5 * s1_t02 * s1_t07 * s1_t08 * p_soft_nx
+                    + 7629394400.0 * s1_t01 * s1_t02 * s1_t06 * s1_t08 * s1_t09
+                        * p_soft_nx
+                    - 15258789000.0 * s1_t01 * s1_t02 * s1_t07 * s1_t10 * p_soft_nx
+                    + 1953125.0 * s1_t02 * s1_t10 * p_soft_nx
+                    + 7629394400.0 * s1_t06 * s1_t08 * s1_t09 * s1_t17 * p_soft_nx
+                    - 15258789000.0 * s1_t07 * s1_t10 * s1_t17 * p_soft_nx
+                    - 1953125.0 * dx * dy * s1_t10 * p_soft_ny
+                    + 15258789000.0 * dy * s1_t07 * s1_t10 * s1_t11 * p_soft_ny
+                    + 15258789000.0 * dx * s1_t07 * s1_t10 * s1_t16 * p_soft_ny
+                    - 7629394400.0 * dy * s1_t06 * s1_t08 * s1_t09 * s1_t11 * p_soft_ny
+                    - 7629394400.0 * dx * s1_t06 * s1_t08 * s1_t09 * s1_t16 * p_soft_ny
+                    + 976562.5 * dx * dy * s1_t07 * s1_t08 * p_soft_ny
+                    + 61035156.0 * dx * s1_t02 * s1_t06 * s1_t09 * p_tip_nz
+                    + 61035156.0 * dx * s1_t02 * s1_t12 * p_tip_nz
+                    - 476837150000.0 * s1_t02 * s1_t09 * s1_t11 * s1_t13 * p_tip_nz
+                    - 476837150000.0 * dx * s1_t09 * s1_t13 * s1_t17 * p_tip_nz
+                    - 244140620.0 * dx * s1_t02 * s1_t08 * s1_t10 * p_tip_nz
+                    - 7812.5 * dx * s1_t07 * p_tip_nz
+                    - 488281.25 * dx * dy * s1_t00 * s1_t06 * s1_t09 * p_tip_fx
+                    - 488281.25 * dx * dy * s1_t00 * s1_t12 * p_tip_fx
+                    + 3814697200.0 * dy * s1_t00 * s1_t09 * s1_t11 * s1_t13 * p_tip_fx
+                    + 3814697200.0 * dx * s1_t00 * s1_t09 * s1_t13 * s1_t16 * p_tip_fx
+                    + 1953125.0 * dx * dy * s1_t00 * s1_t08 * s1_t10 * p_tip_fx
+                    + 62.5 * s1_t00 * s1_t07 * p_tip_fy
+                    - 488281.25 * s1_t00 * s1_t02 * s1_t06 * s1_t09 * p_tip_fy
+                    + 3814697200.0 * s1_t00 * s1_t01 * s1_t02 * s1_t09 * s1_t13
+                        * p_tip_fy - 488281.25 * s1_t00 * s1_t02 * s1_t12 * p_tip_fy
+                    + 3814697200.0 * s1_t00 * s1_t09 * s1_t13 * s1_t17 * p_tip_fy
+                    + 1953125.0 * s1_t00 * s1_t02 * s1_t08 * s1_t10 * p_tip_fy
+                    - 15625.0 * dy * s1_t00 * s1_t10 * p_tip_fz
+                    - 61035156.0 * dy * s1_t00 * s1_t01 * s1_t06 * s1_t08 * s1_t09
+                        * p_tip_fz + 7812.5 * dy * s1_t00 * s1_t07 * s1_t08 * p_tip_fz
+                    - 61035156.0 * s1_t00 * s1_t06 * s1_t08 * s1_t09 * s1_t16 * p_tip_fz
+                    + 122070310.0 * dy * s1_t00 * s1_t01 * s1_t07 * s1_t10 * p_tip_fz
+                    + 122070310.0 * s1_t00 * s1_t07 * s1_t10 * s1_t16 * p_tip_fz)
+            + 0.5 * dl_d
+                * (49.206146 * dx * s5_t3 * p_knuckle_m3_fx
+                    + 49.206146 * dy * s5_t3 * p_knuckle_m3_fy
+                    + 0.88729835 * s5_t4 * p_knuckle_m3_fz
+                    + 15.625 * dx * s4_t3 * p_knuckle_m2_fx
+                    + 15.625 * dy * s4_t3 * p_knuckle_m2_fy
+                    + 0.5 * s4_t4 * p_knuckle_m2_fz
+                    + 0.79385406 * dx * s3_t3 * p_knuckle_m1_fx
+                    + 0.79385406 * dy * s3_t3 * p_knuckle_m1_fy
+                    + 0.11270166 * s3_t4 * p_knuckle_m1_fz
+                    + 62.5 * dx * s1_t07 * p_tip_fx
+                    - 488281.25 * s1_t11 * s1_t12 * p_tip_fx
+                    - 488281.25 * dx * s1_t02 * s1_t12 * p_tip_fx
+                    - 125.0 * dx * s1_t14 * p_tip_fx + 62.5 * dy * s1_t07 * p_tip_fy
+                    - 488281.25 * dy * s1_t01 * s1_t12 * p_tip_fy
+                    - 488281.25 * s1_t12 * s1_t16 * p_tip_fy
+                    - 125.0 * dy * s1_t14 * p_tip_fy + s1_t08 * p_tip_fz)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from the Lagrangian terms.
+    /// Computed from expanded world positions (43 ops for this part; world poses bound link by link would take 49).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     /// Operation count (after CSE): 8 adds, 28 muls, 1 divs, 0 trig, 1 sqrt (48 total).
     #[inline]

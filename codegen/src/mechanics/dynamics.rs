@@ -43,10 +43,6 @@ pub struct Dynamics {
     pub rotor: Vec<Id>,
     /// Recursive Newton-Euler results, when the model is all rigid bodies.
     pub rnea: Option<RneaTerms>,
-    /// With point masses moving in their frames (soft segments): `C qd` as
-    /// a Newton-Euler pass over the rigid bodies plus `sum_i m_i J_i^T a_i`
-    /// over the point masses (`a_i` their acceleration at `qdd = 0`).
-    point_mass_cqd: Option<rnea::Staged>,
     /// Whether `d` is small enough to differentiate (see [`SYMBOLIC_D_LIMIT`]).
     differentiable_d: bool,
     /// Shared by several kernels, so built once: dD/dq_k, the Lagrangian
@@ -58,10 +54,19 @@ pub struct Dynamics {
 
 /// `V = -sum_b m_b g . p_cb` (plus `extra` terms) over world poses bound
 /// link by link.
-fn staged_potential(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, extra: &[Id]) -> rnea::Staged {
+fn staged_potential(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, extra: &ExtraDynamics) -> rnea::Staged {
     let (stages, world) = super::staged_kin::all_world(cx, low, kin);
     let g = low.vec3(cx, &low.model.gravity);
-    let mut terms: Vec<Id> = extra.to_vec();
+    let mut terms: Vec<Id> = extra.potential.clone();
+    for b in &extra.bodies {
+        let pc = match b.frame {
+            Some(f) => world[f].point(cx, &b.com),
+            None => b.com,
+        };
+        let gp = linalg::dot(cx, &g, &pc);
+        let t = cx.mul(b.mass, gp);
+        terms.push(cx.neg(t));
+    }
     for (b, frame) in low.model.frames.iter().enumerate() {
         let Some(inertia) = &frame.inertia else { continue };
         let m = low.expr(cx, &inertia.mass);
@@ -111,8 +116,6 @@ pub struct Chosen {
 }
 
 const DYNAMICS_NAMES: (&str, &str) = ("symbolic recursive Newton-Euler passes", "the Lagrangian terms");
-const POINT_MASS_NAME: &str =
-    "a Newton-Euler pass over the rigid bodies plus `sum m J^T (Jdot qd)` over the lumped point masses";
 
 impl Chosen {
     pub fn only(cx: &Ctx, lag: rnea::Staged) -> Chosen {
@@ -191,8 +194,9 @@ pub struct RneaTerms {
 /// soft segments. Its centre of mass may move in its frame (depend on `q`).
 #[derive(Clone, Debug)]
 pub struct ExtraBody {
-    /// The frame the body is expressed in (index into `Model::frames`).
-    pub frame: usize,
+    /// The frame the body is expressed in (index into `Model::frames`;
+    /// `None`: the base frame).
+    pub frame: Option<usize>,
     pub mass: Id,
     /// Centre of mass in the frame's coordinates; may depend on `q`.
     pub com: Vec3,
@@ -230,7 +234,7 @@ impl Dynamics {
                 }
             }
             out.push(ExtraBody {
-                frame: b,
+                frame: Some(b),
                 mass,
                 com,
                 inertia: ii,
@@ -248,10 +252,9 @@ impl Dynamics {
         let mut potential_terms = Vec::new();
         let g = low.vec3(cx, &model.gravity);
         for body in Self::bodies(cx, low, extra) {
-            let b = body.frame;
             let (m, c, ii) = (body.mass, body.com, body.inertia);
             // relative transforms ^kT_b for every frame k on the path
-            let path = kin.path(b);
+            let path = body.frame.map(|b| kin.path(b)).unwrap_or_default();
             let mut rel: Vec<(usize, Pose)> = Vec::with_capacity(path.len());
             let mut cur = Pose::identity(cx);
             for &k in path.iter().rev() {
@@ -293,7 +296,10 @@ impl Dynamics {
                 }
             }
             // potential energy: -m g . p_c (world)
-            let pc_world = kin.world[b].point(cx, &c);
+            let pc_world = match body.frame {
+                Some(b) => kin.world[b].point(cx, &c),
+                None => c,
+            };
             let gp = linalg::dot(cx, &g, &pc_world);
             let t = cx.mul_expand(m, gp);
             potential_terms.push(cx.neg(t));
@@ -332,7 +338,8 @@ impl Dynamics {
         }
         let potential = cx.sum(&potential_terms);
         let gravity = low.q.iter().map(|&s| cx.diff(potential, s)).collect();
-        let rnea = rnea::applicable(extra).then(|| {
+        let tree = rnea::Tree::new(cx, low, kin, extra);
+        let rnea = Some(()).map(|()| {
             let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
             let qdd: Vec<Id> = low.qdd.iter().map(|&s| cx.sym_expr(s)).collect();
             let zeros = vec![cx.zero(); n];
@@ -346,65 +353,18 @@ impl Dynamics {
                 }
                 st
             };
-            let tau = rnea::inverse_dynamics(cx, low, kin, &qd, &qdd, true, "id_");
-            let bias = rnea::inverse_dynamics(cx, low, kin, &qd, &zeros, true, "bi_");
-            let grav = rnea::gravity(cx, low, kin);
+            let tau = rnea::inverse_dynamics(cx, low, &tree, &qd, &qdd, true, "id_");
+            let bias = rnea::inverse_dynamics(cx, low, &tree, &qd, &zeros, true, "bi_");
+            let grav = rnea::gravity(cx, low, &tree);
             RneaTerms {
                 tau: with_elastic(cx, tau),
-                cqd: rnea::inverse_dynamics(cx, low, kin, &qd, &zeros, false, "cq_"),
+                cqd: rnea::inverse_dynamics(cx, low, &tree, &qd, &zeros, false, "cq_"),
                 bias: with_elastic(cx, bias),
-                d: rnea::mass_matrix(cx, low, kin, &rotor),
+                d: rnea::mass_matrix(cx, low, &tree, &rotor),
                 gravity: with_elastic(cx, grav),
-                momentum: rnea::momentum(cx, low, kin),
-                potential: staged_potential(cx, low, kin, &extra.potential),
+                momentum: rnea::momentum(cx, low, &tree),
+                potential: staged_potential(cx, low, kin, extra),
             }
-        });
-        let point_masses = !extra.bodies.is_empty()
-            && extra
-                .bodies
-                .iter()
-                .all(|b| b.inertia.iter().flatten().all(|&e| cx.is_zero(e)));
-        let point_mass_cqd = (rnea.is_none() && point_masses).then(|| {
-            let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
-            let zeros = vec![cx.zero(); n];
-            let mut st = rnea::inverse_dynamics(cx, low, kin, &qd, &zeros, false, "cq_");
-            for b in &extra.bodies {
-                // world position p(q), Jacobian columns dp/dq_k, velocity v = J qd,
-                // acceleration at qdd = 0: a = sum_k dv/dq_k qd_k = Jdot qd
-                let p = kin.world[b.frame].point(cx, &b.com);
-                let cols: Vec<Vec3> = low
-                    .q
-                    .iter()
-                    .map(|&s| [cx.diff(p[0], s), cx.diff(p[1], s), cx.diff(p[2], s)])
-                    .collect();
-                let v: Vec<Id> = (0..3)
-                    .map(|r| {
-                        let t: Vec<Id> = (0..n).map(|k| cx.mul(cols[k][r], qd[k])).collect();
-                        cx.sum(&t)
-                    })
-                    .collect();
-                let a: Vec<Id> = (0..3)
-                    .map(|r| {
-                        let t: Vec<Id> = low
-                            .q
-                            .iter()
-                            .zip(&qd)
-                            .map(|(&s, &w)| {
-                                let dv = cx.diff(v[r], s);
-                                cx.mul(dv, w)
-                            })
-                            .collect();
-                        cx.sum(&t)
-                    })
-                    .collect();
-                for (i, col) in cols.iter().enumerate() {
-                    let dot: Vec<Id> = (0..3).map(|r| cx.mul(col[r], a[r])).collect();
-                    let dot = cx.sum(&dot);
-                    let f = cx.mul(b.mass, dot);
-                    st.tau[i] = cx.add(st.tau[i], f);
-                }
-            }
-            st
         });
         let flat: Vec<Id> = d.iter().flatten().copied().collect();
         Dynamics {
@@ -417,7 +377,6 @@ impl Dynamics {
             coulomb,
             rotor,
             rnea,
-            point_mass_cqd,
             d_partials: OnceCell::new(),
             cqd_lagrangian: OnceCell::new(),
             d_chosen: OnceCell::new(),
@@ -749,13 +708,7 @@ impl Dynamics {
         };
         let Some(r) = &self.rnea else {
             let lag = lagrangian(cx);
-            let Some(p) = &self.point_mass_cqd else {
-                return Chosen::only(cx, lag);
-            };
-            // D qdd + [rigid Newton-Euler C qd + point-mass J^T Jdot qd] + G + friction
-            let mut p = p.clone();
-            p.tau = self.inverse_dynamics_lagrangian(cx, low, &p.tau);
-            return Chosen::cheaper(cx, p, lag).named(POINT_MASS_NAME, DYNAMICS_NAMES.1);
+            return Chosen::only(cx, lag);
         };
         let tau = (0..self.n)
             .map(|i| {
@@ -792,10 +745,9 @@ impl Dynamics {
             stages: vec![],
             tau: self.coriolis_vector_lagrangian(cx, low),
         };
-        match (&self.rnea, &self.point_mass_cqd) {
-            (Some(r), _) => Chosen::cheaper(cx, r.cqd.clone(), lag),
-            (None, Some(p)) => Chosen::cheaper(cx, p.clone(), lag).named(POINT_MASS_NAME, DYNAMICS_NAMES.1),
-            (None, None) => Chosen::only(cx, lag),
+        match &self.rnea {
+            Some(r) => Chosen::cheaper(cx, r.cqd.clone(), lag),
+            None => Chosen::only(cx, lag),
         }
     }
 
@@ -838,16 +790,9 @@ impl Dynamics {
             stages: vec![],
             tau: (0..self.n).map(|i| cx.add(c[i], self.gravity[i])).collect(),
         };
-        match (&self.rnea, &self.point_mass_cqd) {
-            (Some(r), _) => Chosen::cheaper(cx, r.bias.clone(), lag),
-            (None, Some(p)) => {
-                let mut p = p.clone();
-                for (t, &g) in p.tau.iter_mut().zip(&self.gravity) {
-                    *t = cx.add(*t, g);
-                }
-                Chosen::cheaper(cx, p, lag).named(POINT_MASS_NAME, DYNAMICS_NAMES.1)
-            }
-            (None, None) => Chosen::only(cx, lag),
+        match &self.rnea {
+            Some(r) => Chosen::cheaper(cx, r.bias.clone(), lag),
+            None => Chosen::only(cx, lag),
         }
     }
 

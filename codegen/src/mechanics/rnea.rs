@@ -20,11 +20,12 @@
 //! the motions already (a coupled joint's column is scaled by its rate), so
 //! the result is `E^T tau` in the independent coordinates. Rotor inertia and
 //! friction are added by the caller. Bodies whose centre of mass moves in
-//! their frame (soft segments) are outside this pass; see [`applicable`].
+//! their frame (soft segments' lumped masses) ride on virtual frames; see
+//! [`Tree`].
 
 use super::dynamics::ExtraDynamics;
-use super::kinematics::Kinematics;
-use super::linalg::{self, Pose, Vec3};
+use super::kinematics::{Kinematics, Motion};
+use super::linalg::{self, Mat3, Pose, Vec3};
 use super::lower::Lowering;
 use crate::emit::kernel::Stage;
 use crate::sym::{Ctx, Id, Node};
@@ -147,9 +148,103 @@ impl Spatial {
     }
 }
 
-/// Whether the pass covers the model: every body is a rigid frame inertia.
-pub fn applicable(extra: &ExtraDynamics) -> bool {
-    extra.bodies.is_empty()
+/// A body of the pass: mass, centre of mass and inertia about it, in its frame.
+#[derive(Clone, Copy, Debug)]
+pub struct Body {
+    pub mass: Id,
+    pub com: Vec3,
+    pub inertia: Mat3,
+}
+
+/// The kinematic tree the pass runs over: the model's frames, then one
+/// virtual frame per extra body (a soft segment's lumped mass, whose centre
+/// `c(q)` moves in its frame `f`). A virtual frame is a child of `f` with
+/// the local pose `(I, c(q))` and one prismatic-like column `dc/dq_k` per
+/// coordinate it depends on (its `Sdot` from `d^2 c/dq dq`, as for any
+/// `q`-dependent column), carrying the body at its origin; so Newton-Euler
+/// accounts for the mass's own motion in `f`, Coriolis terms included.
+/// Parents come before children.
+pub struct Tree {
+    pub local: Vec<Pose>,
+    pub parent: Vec<Option<usize>>,
+    pub motions: Vec<Vec<Motion>>,
+    pub names: Vec<String>,
+    pub body: Vec<Option<Body>>,
+}
+
+impl Tree {
+    pub fn new(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, extra: &ExtraDynamics) -> Tree {
+        let model = low.model;
+        let mut t = Tree {
+            local: kin.local.clone(),
+            parent: kin.parent.clone(),
+            motions: kin.motions.clone(),
+            names: model.frames.iter().map(|f| super::lower::ident(&f.name)).collect(),
+            body: model
+                .frames
+                .iter()
+                .map(|f| {
+                    f.inertia.as_ref().map(|inertia| {
+                        let z = cx.zero();
+                        let mut ic = [[z; 3]; 3];
+                        for (r, row) in ic.iter_mut().enumerate() {
+                            for (c, e) in row.iter_mut().enumerate() {
+                                *e = low.expr(cx, &inertia.inertia[r][c]);
+                            }
+                        }
+                        Body {
+                            mass: low.expr(cx, &inertia.mass),
+                            com: low.vec3(cx, &inertia.com),
+                            inertia: ic,
+                        }
+                    })
+                })
+                .collect(),
+        };
+        let mut count = vec![0usize; model.frames.len() + 1];
+        for b in &extra.bodies {
+            let local = Pose {
+                r: linalg::identity(cx),
+                p: b.com,
+            };
+            let ref_world = match b.frame {
+                Some(f) => kin.world[f],
+                None => Pose::identity(cx),
+            };
+            let motions = low
+                .q
+                .iter()
+                .enumerate()
+                .filter_map(|(k, &s)| {
+                    let axis = b.com.map(|x| cx.diff(x, s));
+                    (!axis.iter().all(|&x| cx.is_zero(x))).then(|| Motion {
+                        coord: k,
+                        revolute: false,
+                        axis,
+                        ref_world,
+                        ref_to_frame: local,
+                    })
+                })
+                .collect();
+            let slot = b.frame.unwrap_or(model.frames.len());
+            count[slot] += 1;
+            let owner = b.frame.map_or("base", |f| t.names[f].as_str());
+            t.names.push(format!("{owner}_m{}", count[slot]));
+            t.local.push(local);
+            t.parent.push(b.frame);
+            t.motions.push(motions);
+            t.body.push(Some(Body {
+                mass: b.mass,
+                com: [cx.zero(); 3],
+                inertia: b.inertia,
+            }));
+        }
+        t
+    }
+
+    fn len(&self) -> usize {
+        self.local.len()
+    }
 }
 
 /// One joint motion column of a frame, in the frame's coordinates.
@@ -160,10 +255,10 @@ struct Column {
     sdot: Spatial,
 }
 
-fn columns(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, f: usize, qd: &[Id]) -> Vec<Column> {
+fn columns(cx: &mut Ctx, low: &Lowering, tree: &Tree, f: usize, qd: &[Id]) -> Vec<Column> {
     let z = cx.zero();
     let mut out = Vec::new();
-    for mo in &kin.motions[f] {
+    for mo in &tree.motions[f] {
         let r = &mo.ref_to_frame;
         let s = if mo.revolute {
             let lin = linalg::cross(cx, &mo.axis, &r.p);
@@ -204,7 +299,7 @@ fn columns(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, f: usize, qd: &[Id]) 
 pub fn inverse_dynamics(
     cx: &mut Ctx,
     low: &Lowering,
-    kin: &Kinematics,
+    tree: &Tree,
     qd: &[Id],
     qdd: &[Id],
     with_gravity: bool,
@@ -215,9 +310,9 @@ pub fn inverse_dynamics(
         stages: Vec::new(),
         current: Vec::new(),
     };
-    let names: Vec<String> = low.model.frames.iter().map(|f| super::lower::ident(&f.name)).collect();
+    let names = &tree.names;
     let model = low.model;
-    let nf = model.frames.len();
+    let nf = tree.len();
     let n = low.n();
     let zero_s = Spatial::zero(cx);
     let g = low.vec3(cx, &model.gravity);
@@ -232,11 +327,11 @@ pub fn inverse_dynamics(
     // which frames carry mass themselves or below them
     let mut loaded = vec![false; nf];
     for f in (0..nf).rev() {
-        if model.frames[f].inertia.is_some() {
+        if tree.body[f].is_some() {
             loaded[f] = true;
         }
         if loaded[f] {
-            if let Some(p) = kin.parent[f] {
+            if let Some(p) = tree.parent[f] {
                 loaded[p] = true;
             }
         }
@@ -244,19 +339,19 @@ pub fn inverse_dynamics(
     let cols: Vec<Vec<Column>> = (0..nf)
         .map(|f| {
             if loaded[f] {
-                columns(cx, low, kin, f, qd)
+                columns(cx, low, tree, f, qd)
             } else {
                 Vec::new()
             }
         })
         .collect();
-    let locals: &[Pose] = &kin.local;
+    let locals: &[Pose] = &tree.local;
     let mut vel = vec![zero_s; nf];
     let mut acc = vec![zero_s; nf];
     for f in 0..nf {
         let c = &cols[f];
         if loaded[f] {
-            let (vp, ap) = match kin.parent[f] {
+            let (vp, ap) = match tree.parent[f] {
                 Some(p) => (vel[p], acc[p]),
                 None => (zero_s, base_acc),
             };
@@ -299,16 +394,8 @@ pub fn inverse_dynamics(
         if !loaded[f] {
             continue;
         }
-        if let Some(inertia) = &model.frames[f].inertia {
-            let m = low.expr(cx, &inertia.mass);
-            let c = low.vec3(cx, &inertia.com);
-            let z = cx.zero();
-            let mut ic = [[z; 3]; 3];
-            for r in 0..3 {
-                for s in 0..3 {
-                    ic[r][s] = low.expr(cx, &inertia.inertia[r][s]);
-                }
-            }
+        if let Some(body) = &tree.body[f] {
+            let (m, c, ic) = (body.mass, body.com, body.inertia);
             let apply = |cx: &mut Ctx, mo: &Spatial| -> Spatial {
                 let wc = linalg::cross(cx, &mo.ang, &c);
                 let vc = linalg::add3(cx, &mo.lin, &wc);
@@ -332,7 +419,7 @@ pub fn inverse_dynamics(
             let t = col.s.dot(cx, &ff);
             tau[col.coord] = cx.add(tau[col.coord], t);
         }
-        if let Some(p) = kin.parent[f] {
+        if let Some(p) = tree.parent[f] {
             let x = &locals[f];
             let rf = linalg::mat_vec(cx, &x.r, &ff.lin);
             let rn = linalg::mat_vec(cx, &x.r, &ff.ang);
@@ -352,7 +439,7 @@ pub fn inverse_dynamics(
 /// `qdd = e_j` (column `j`; accelerations vanish, and fold away, inboard of
 /// joint `j`). Only the upper triangle is read off each pass; `rotor` is
 /// added on the diagonal. Row-major `n x n`, mirrored.
-pub fn mass_matrix(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, rotor: &[Id]) -> Staged {
+pub fn mass_matrix(cx: &mut Ctx, low: &Lowering, tree: &Tree, rotor: &[Id]) -> Staged {
     let n = low.n();
     let zeros = vec![cx.zero(); n];
     let mut stages = Vec::new();
@@ -360,7 +447,7 @@ pub fn mass_matrix(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, rotor: &[Id])
     for j in 0..n {
         let mut e = zeros.clone();
         e[j] = cx.one();
-        let col = inverse_dynamics(cx, low, kin, &zeros, &e, false, &format!("m{j}_"));
+        let col = inverse_dynamics(cx, low, tree, &zeros, &e, false, &format!("m{j}_"));
         stages.extend(col.stages);
         for i in 0..=j {
             let v = if i == j {
@@ -376,9 +463,9 @@ pub fn mass_matrix(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, rotor: &[Id])
 }
 
 /// The gravity vector `G(q)` by one Newton-Euler pass with `qd = qdd = 0`.
-pub fn gravity(cx: &mut Ctx, low: &Lowering, kin: &Kinematics) -> Staged {
+pub fn gravity(cx: &mut Ctx, low: &Lowering, tree: &Tree) -> Staged {
     let zeros = vec![cx.zero(); low.n()];
-    inverse_dynamics(cx, low, kin, &zeros, &zeros, true, "g_")
+    inverse_dynamics(cx, low, tree, &zeros, &zeros, true, "g_")
 }
 
 /// Forward-mode derivative of a staged computation along a direction in
@@ -425,8 +512,8 @@ pub fn jvp(cx: &mut Ctx, base: &Staged, seeds: &[(crate::sym::SymId, Id)], prefi
 
 /// Generalized momentum `p = D qd` (rigid bodies, no rotor) by one pass
 /// with zero velocity and `qdd := qd`.
-pub fn momentum(cx: &mut Ctx, low: &Lowering, kin: &Kinematics) -> Staged {
+pub fn momentum(cx: &mut Ctx, low: &Lowering, tree: &Tree) -> Staged {
     let zeros = vec![cx.zero(); low.n()];
     let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
-    inverse_dynamics(cx, low, kin, &zeros, &qd, false, "p_")
+    inverse_dynamics(cx, low, tree, &zeros, &qd, false, "p_")
 }

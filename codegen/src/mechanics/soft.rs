@@ -487,9 +487,8 @@ pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
 /// masses; see the module docs of [`super::dynamics`]):
 ///
 /// * mass `m` as point masses on the backbone, expressed in the segment's
-///   parent frame (so their positions `p(s)` are the arc points, `q`-dependent)
-///   or, for a segment on the base, in the segment's own frame
-///   (`R^T (p(s) - p(L))`): `chord_midpoint` one mass at `p(L)/2`;
+///   parent frame or the model's base (so their positions `p(s)` are the
+///   arc points, `q`-dependent): `chord_midpoint` one mass at `p(L)/2`;
 ///   `arc_centroid` one mass at the arc's centroid ([`arc_centroid`]);
 ///   `{ distributed = N }` N masses `m w_i / 2` at `s_i = L (1 + x_i)/2`
 ///   (Gauss-Legendre nodes `x_i`, weights `w_i`; exact for the arc's mean of
@@ -538,18 +537,12 @@ pub fn extra_dynamics(
             };
             let z = cx.zero();
             for (mass, p) in points {
-                let (body_frame, com) = match kin.parent[fi] {
-                    Some(parent) => (parent, p),
-                    None => {
-                        let local = kin.local[fi];
-                        let rel = linalg::sub3(cx, &p, &local.p);
-                        (fi, linalg::mat_t_vec(cx, &local.r, &rel))
-                    }
-                };
+                // arc points are in the segment's base frame: its parent
+                // frame, or the model's base
                 extra.bodies.push(ExtraBody {
-                    frame: body_frame,
+                    frame: kin.parent[fi],
                     mass,
-                    com,
+                    com: p,
                     inertia: [[z; 3]; 3],
                 });
             }
