@@ -282,6 +282,7 @@ fn soft_kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgSet, ke
             continue;
         }
         if let Some(k) = cable_inverse_kernel(cx, low, &frame.name, seg) {
+            kernels.extend(cable_inverse_jacobians(cx, low, &frame.name, seg, &k));
             kernels.push(k);
         }
         // a cable ending at this segment runs through every soft ancestor
@@ -607,6 +608,126 @@ fn cable_inverse_kernel(cx: &mut Ctx, low: &Lowering, name: &str, seg: &model_ds
         stages: vec![],
         exprs: vec![kappa, phi, mean],
     })
+}
+
+/// Seed 001's actuator-space Jacobians of a three-cable segment, from its
+/// inverse map `q_c = (kappa, phi, l) = f_spec^-1(l_1, l_2, l_3)`:
+/// `cable_inverse_jacobian_<frame>` is `J_spec = dq_c/dl` (3 x 3), and
+/// `cable_task_jacobian_<frame>` is `J = J_ind J_spec` (6 x 3), the twist of
+/// the segment's end frame in its base frame per unit cable-length rate
+/// (`J_ind`: the arc's geometric Jacobian with respect to `(kappa, phi, l)`,
+/// linear rows then angular, base axes). Both are singular where the cable
+/// lengths are equal (`kappa = 0` is a branch point of the inverse map).
+fn cable_inverse_jacobians(
+    cx: &mut Ctx,
+    low: &Lowering,
+    name: &str,
+    seg: &model_dsl::SoftSegment,
+    inverse: &Kernel,
+) -> Vec<Kernel> {
+    let model_dsl::SoftParametrisation::KappaPhiL { kappa, phi, .. } = &seg.parametrisation else {
+        return vec![];
+    };
+    let Some(Arg::Array { syms, .. }) = inverse.args.first() else {
+        return vec![];
+    };
+    let syms = syms.clone();
+    let fname = ident(name);
+    // J_spec
+    let jspec: Vec<Id> = inverse
+        .exprs
+        .iter()
+        .flat_map(|&e| syms.iter().map(move |&s| (e, s)))
+        .map(|(e, s)| cx.diff(e, s))
+        .collect();
+    let args = || {
+        vec![Arg::Array {
+            name: "lengths".into(),
+            doc: "cable lengths".into(),
+            syms: syms.clone(),
+        }]
+    };
+    let mut out = vec![Kernel {
+        name: format!("cable_inverse_jacobian_{fname}"),
+        summary: format!(
+            "Seed 001's `J_spec` of soft segment `{name}`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of \
+             `cable_inverse_{fname}`."
+        ),
+        doc: vec![
+            "`lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 \
+             matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with \
+             `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map \
+             has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do."
+                .into(),
+        ],
+        args: args(),
+        shape: Shape::Matrix(3, 3),
+        label: format!("Js_{fname}"),
+        stages: vec![],
+        exprs: jspec.clone(),
+    }];
+    // J_ind in the bound configuration (kappa_c, phi_c, l_c) of the inverse map
+    let qc: Vec<SymId> = ["kappa", "phi", "len"]
+        .iter()
+        .map(|v| cx.symbol(&format!("{v}_{fname}")))
+        .collect();
+    let mut stage = vec![];
+    for (&s, &e) in qc.iter().zip(&inverse.exprs) {
+        stage.push((s, e));
+    }
+    let qce: Vec<Id> = qc.iter().map(|&s| cx.sym_expr(s)).collect();
+    let pose = soft::arc_pose(cx, low, seg, Some(qce[2]));
+    let mut map = std::collections::HashMap::new();
+    let model = low.model;
+    let ind = model.independent_joints();
+    for (j, target) in [(*kappa, qce[0]), (*phi, qce[1])] {
+        if let Some(k) = ind.iter().position(|&i| i == j) {
+            map.insert(low.q[k], target);
+        }
+    }
+    let r: Vec<Id> = pose.r.iter().flatten().copied().collect();
+    let mut entries = pose.p.to_vec();
+    entries.extend(r);
+    let mut memo = std::collections::HashMap::new();
+    let e = cx.subst_many(&entries, &map, &mut memo);
+    let (p, rr) = (&e[0..3], &e[3..12]);
+    let rm: [[Id; 3]; 3] = [[rr[0], rr[1], rr[2]], [rr[3], rr[4], rr[5]], [rr[6], rr[7], rr[8]]];
+    // columns of J_ind: dp/dx and R vee(R^T dR/dx) = vee(dR/dx R^T)
+    let mut jind = [[cx.zero(); 6]; 3];
+    for (c, &x) in qc.iter().enumerate() {
+        let dp: Vec<Id> = p.iter().map(|&v| cx.diff(v, x)).collect();
+        let dr: [[Id; 3]; 3] = rm.map(|row| row.map(|v| cx.diff(v, x)));
+        let w = crate::mechanics::linalg::mat_mul(cx, &dr, &crate::mechanics::linalg::transpose(&rm));
+        jind[c] = [dp[0], dp[1], dp[2], w[2][1], w[0][2], w[1][0]];
+    }
+    let mut exprs = Vec::with_capacity(18);
+    for row in 0..6 {
+        for col in 0..3 {
+            let t: Vec<Id> = (0..3).map(|k| cx.mul(jind[k][row], jspec[k * 3 + col])).collect();
+            exprs.push(cx.sum(&t));
+        }
+    }
+    out.push(Kernel {
+        name: format!("cable_task_jacobian_{fname}"),
+        summary: format!(
+            "Seed 001's `J = J_ind J_spec` of soft segment `{name}`: its end frame's twist per unit cable-length rate."
+        ),
+        doc: vec![
+            "`lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 \
+             matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base \
+             axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to \
+             `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are \
+             equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight \
+             configurations."
+                .into(),
+        ],
+        args: args(),
+        shape: Shape::Matrix(6, 3),
+        label: format!("Jt_{fname}"),
+        stages: vec![crate::emit::kernel::Stage { bindings: stage }],
+        exprs,
+    });
+    out
 }
 
 /// The expanded form of a kernel's outputs, or the staged one (world poses

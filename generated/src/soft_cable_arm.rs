@@ -794,6 +794,264 @@ pub mod f64 {
         let t5 = s_arc * s_arc;
         [0.5 * kappa1 * t0 * t3 * t5, 0.5 * kappa1 * t1 * t3 * t5, s_arc * t4]
     }
+    /// Seed 001's `J_spec` of soft segment `seg1`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg1`.
+    ///
+    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
+    /// Operation count (after CSE): 24 adds, 31 muls, 7 divs, 0 trig, 1 sqrt (63 total).
+    #[inline]
+    #[allow(
+        clippy::approx_constant,
+        clippy::excessive_precision,
+        clippy::unreadable_literal
+    )]
+    pub fn cable_inverse_jacobian_seg1(
+        lengths: &[f64; 3usize],
+    ) -> [[f64; 3usize]; 3usize] {
+        let [l1_cable, l2_cable, l3_cable] = *lengths;
+        let t00 = l1_cable + l2_cable + l3_cable;
+        let t01 = -l2_cable;
+        let t02 = l1_cable + t01;
+        let t03 = -l3_cable;
+        let t04 = l1_cable + t03;
+        let t05 = l2_cable + t03;
+        let t06 = t05 * t05;
+        let t07 = libm::sqrt(0.5 * (t02 * t02 + t04 * t04 + t06));
+        let t08 = l2_cable + l3_cable - 2.0 * l1_cable;
+        let t09 = -19.801980198019802 * t07 / (t00 * t00);
+        let t10 = -l1_cable;
+        [
+            [
+                9.900990099009901 * (t01 + t03 + 2.0 * l1_cable) / (t00 * t07) + t09,
+                t09 + 9.900990099009901 * (t03 + 2.0 * l2_cable + t10) / (t00 * t07),
+                t09 + 9.900990099009901 * (t01 + t10 + 2.0 * l3_cable) / (t00 * t07),
+            ],
+            [
+                (10.392304845413264 * l3_cable - 10.392304845413264 * l2_cable)
+                    / (9.0 * t06 + 2.9999999999999996 * t08 * t08),
+                (10.392304845413264 * l1_cable - 10.392304845413264 * l3_cable)
+                    / (9.0 * t06 + 2.9999999999999996 * t08 * t08),
+                (10.392304845413264 * l2_cable - 10.392304845413264 * l1_cable)
+                    / (9.0 * t06 + 2.9999999999999996 * t08 * t08),
+            ],
+            [0.3333333333333333, 0.3333333333333333, 0.3333333333333333],
+        ]
+    }
+    /// Seed 001's `J = J_ind J_spec` of soft segment `seg1`: its end frame's twist per unit cable-length rate.
+    ///
+    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
+    /// Operation count (after CSE): 173 adds, 525 muls, 20 divs, 3 trig, 1 sqrt (730 total).
+    #[inline]
+    #[allow(
+        clippy::approx_constant,
+        clippy::excessive_precision,
+        clippy::unreadable_literal
+    )]
+    pub fn cable_task_jacobian_seg1(lengths: &[f64; 3usize]) -> [[f64; 3usize]; 6usize] {
+        let [l1_cable, l2_cable, l3_cable] = *lengths;
+        let s0_t0 = l1_cable + l2_cable + l3_cable;
+        let s0_t1 = l1_cable - l2_cable;
+        let s0_t2 = -l3_cable;
+        let s0_t3 = l1_cable + s0_t2;
+        let s0_t4 = l2_cable + s0_t2;
+        let s0_t5 = libm::sqrt(0.5 * (s0_t1 * s0_t1 + s0_t3 * s0_t3 + s0_t4 * s0_t4));
+        let s0_t6 = libm::atan2(
+            1.7320508075688772 * (l2_cable + l3_cable - 2.0 * l1_cable),
+            3.0 * s0_t4,
+        );
+        let kappa_seg1 = 19.801980198019802 * s0_t5 / s0_t0;
+        let phi_seg1 = s0_t6;
+        let len_seg1 = 0.3333333333333333 * s0_t0;
+        let s1_t00 = -l2_cable;
+        let s1_t01 = l2_cable + l3_cable - 2.0 * l1_cable;
+        let s1_t02 = -19.801980198019802 * s0_t5 / (s0_t0 * s0_t0);
+        let s1_t03 = 9.900990099009901 * (s1_t00 + s0_t2 + 2.0 * l1_cable)
+            / (s0_t0 * s0_t5) + s1_t02;
+        let s1_t04 = -l1_cable;
+        let s1_t05 = s1_t02
+            + 9.900990099009901 * (s0_t2 + 2.0 * l2_cable + s1_t04) / (s0_t0 * s0_t5);
+        let s1_t06 = s1_t02
+            + 9.900990099009901 * (s1_t00 + s1_t04 + 2.0 * l3_cable) / (s0_t0 * s0_t5);
+        let s1_t07 = 10.392304845413264 * l3_cable - 10.392304845413264 * l2_cable;
+        let s1_t08 = 10.392304845413264 * l1_cable - 10.392304845413264 * l3_cable;
+        let s1_t09 = 10.392304845413264 * l2_cable - 10.392304845413264 * l1_cable;
+        let s1_t10 = len_seg1 * len_seg1;
+        let (s1_t12, s1_t11) = libm::sincos(phi_seg1);
+        let s1_t13 = kappa_seg1 * kappa_seg1;
+        let s1_t14 = s1_t11 * s1_t11;
+        let s1_t15 = s1_t12 * s1_t12;
+        let s1_t16 = kappa_seg1 * len_seg1;
+        let s1_t17 = 0.5 * kappa_seg1 * len_seg1;
+        let s1_t18 = sphj0(s1_t17);
+        let s1_t19 = s1_t18 * s1_t18;
+        let s1_t20 = sphj0(s1_t16);
+        let s1_t21 = sphj1(s1_t17);
+        let s1_t22 = len_seg1 * len_seg1 * len_seg1 * len_seg1;
+        let s1_t23 = 0.5 * s1_t10 * s1_t11 * s1_t19
+            - 0.25 * s1_t11 * s1_t13 * s1_t18 * s1_t21 * s1_t22;
+        let s1_t24 = 0.5 * s1_t10 * s1_t12 * s1_t19
+            - 0.25 * s1_t12 * s1_t13 * s1_t18 * s1_t21 * s1_t22;
+        let s1_t25 = sphj1(s1_t16);
+        let s1_t26 = len_seg1 * len_seg1 * len_seg1;
+        let s1_t27 = kappa_seg1 * kappa_seg1 * kappa_seg1;
+        let s1_t28 = s1_t18 * s1_t18 * s1_t18 * s1_t18;
+        let s1_t29 = s1_t18 * s1_t18 * s1_t18;
+        let s1_t30 = len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1;
+        let s1_t31 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
+        let s1_t32 = s1_t20 * s1_t20;
+        let s1_t33 = s1_t11 * s1_t11 * s1_t11;
+        let s1_t34 = s1_t12 * s1_t12 * s1_t12;
+        let s1_t35 = 0.25 * s1_t11 * s1_t12 * s1_t18 * s1_t21 * s1_t22 * s1_t27
+            - kappa_seg1 * s1_t10 * s1_t11 * s1_t12 * s1_t19
+            + 0.5 * s1_t12 * s1_t22 * s1_t27 * s1_t28 * s1_t33
+            - 0.125 * s1_t12 * s1_t21 * s1_t29 * s1_t30 * s1_t31 * s1_t33
+            + 0.5 * s1_t11 * s1_t22 * s1_t27 * s1_t28 * s1_t34
+            - 0.125 * s1_t11 * s1_t21 * s1_t29 * s1_t30 * s1_t31 * s1_t34
+            + kappa_seg1 * s1_t10 * s1_t11 * s1_t12 * s1_t32
+            - s1_t11 * s1_t12 * s1_t20 * s1_t22 * s1_t25 * s1_t27;
+        let s1_t36 = len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1;
+        let s1_t37 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
+        let s1_t38 = len_seg1 * s1_t11 * s1_t20 - s1_t11 * s1_t13 * s1_t25 * s1_t26
+            + s1_t13 * s1_t19 * s1_t20 * s1_t26 * s1_t33
+            - 0.25 * s1_t18 * s1_t20 * s1_t21 * s1_t33 * s1_t36 * s1_t37
+            + s1_t11 * s1_t13 * s1_t15 * s1_t19 * s1_t20 * s1_t26
+            - 0.25 * s1_t11 * s1_t15 * s1_t18 * s1_t20 * s1_t21 * s1_t36 * s1_t37
+            - 0.5 * s1_t11 * s1_t13 * s1_t19 * s1_t20 * s1_t26
+            + 0.5 * s1_t11 * s1_t19 * s1_t25 * s1_t36 * s1_t37;
+        let s1_t39 = s1_t12 * s1_t13 * s1_t25 * s1_t26 - len_seg1 * s1_t12 * s1_t20
+            - 0.5 * s1_t12 * s1_t14 * s1_t19 * s1_t25 * s1_t36 * s1_t37
+            + 0.5 * s1_t12 * s1_t13 * s1_t14 * s1_t19 * s1_t20 * s1_t26
+            - 0.5 * s1_t19 * s1_t25 * s1_t34 * s1_t36 * s1_t37
+            + 0.5 * s1_t13 * s1_t19 * s1_t20 * s1_t26 * s1_t34
+            - s1_t12 * s1_t13 * s1_t19 * s1_t20 * s1_t26
+            + 0.25 * s1_t12 * s1_t18 * s1_t20 * s1_t21 * s1_t36 * s1_t37;
+        let s1_t40 = 0.5 * s1_t12 * s1_t19 * s1_t20 * s1_t26 * s1_t27
+            - kappa_seg1 * len_seg1 * s1_t12 * s1_t20
+            - 0.5 * s1_t19 * s1_t20 * s1_t26 * s1_t27 * s1_t34
+            - 0.5 * s1_t12 * s1_t14 * s1_t19 * s1_t20 * s1_t26 * s1_t27;
+        let s1_t41 = 0.5 * s1_t10 * s1_t13 * s1_t15 * s1_t19
+            - 0.5 * s1_t10 * s1_t13 * s1_t14 * s1_t19
+            + 0.25 * s1_t14 * s1_t15 * s1_t22 * s1_t28 * s1_t37
+            + 0.25 * s1_t22 * s1_t11 * s1_t11 * s1_t11 * s1_t11 * s1_t28 * s1_t37
+            + s1_t10 * s1_t13 * s1_t14 * s1_t32;
+        let s1_t42 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1
+            * kappa_seg1;
+        let s1_t43 = -0.08333333333333333 * s1_t11 * s1_t18 * s1_t21 * s1_t26 * s1_t27;
+        let s1_t44 = 0.3333333333333333 * kappa_seg1 * len_seg1 * s1_t11 * s1_t19;
+        let s1_t45 = -0.08333333333333333 * s1_t12 * s1_t18 * s1_t21 * s1_t26 * s1_t27;
+        let s1_t46 = 0.3333333333333333 * kappa_seg1 * len_seg1 * s1_t12 * s1_t19;
+        let s1_t47 = -0.3333333333333333 * s1_t10 * s1_t13 * s1_t25;
+        let s1_t48 = 0.3333333333333333 * s1_t20;
+        let s1_t49 = 0.08333333333333333 * s1_t12 * s1_t18 * s1_t20 * s1_t21 * s1_t22
+            * s1_t31;
+        let s1_t50 = -0.3333333333333333 * s1_t10 * s1_t12 * s1_t19 * s1_t20 * s1_t27;
+        let s1_t51 = 0.16666666666666666 * s1_t10 * s1_t19 * s1_t20 * s1_t27 * s1_t34;
+        let s1_t52 = -0.16666666666666666 * s1_t19 * s1_t22 * s1_t25 * s1_t31 * s1_t34;
+        let s1_t53 = 0.16666666666666666 * s1_t10 * s1_t12 * s1_t14 * s1_t19 * s1_t20
+            * s1_t27;
+        let s1_t54 = -0.16666666666666666 * s1_t12 * s1_t14 * s1_t19 * s1_t22 * s1_t25
+            * s1_t31;
+        let s1_t55 = -0.3333333333333333 * kappa_seg1 * s1_t12 * s1_t20;
+        let s1_t56 = 0.3333333333333333 * s1_t10 * s1_t12 * s1_t25 * s1_t27;
+        let s1_t57 = 0.16666666666666666 * s1_t11 * s1_t19 * s1_t22 * s1_t25 * s1_t31;
+        let s1_t58 = -0.16666666666666666 * s1_t10 * s1_t11 * s1_t19 * s1_t20 * s1_t27;
+        let s1_t59 = -0.08333333333333333 * s1_t11 * s1_t15 * s1_t18 * s1_t20 * s1_t21
+            * s1_t22 * s1_t31;
+        let s1_t60 = 0.3333333333333333 * s1_t10 * s1_t11 * s1_t15 * s1_t19 * s1_t20
+            * s1_t27;
+        let s1_t61 = -0.08333333333333333 * s1_t18 * s1_t20 * s1_t21 * s1_t22 * s1_t31
+            * s1_t33;
+        let s1_t62 = 0.3333333333333333 * s1_t10 * s1_t19 * s1_t20 * s1_t27 * s1_t33;
+        let s1_t63 = -0.3333333333333333 * s1_t10 * s1_t11 * s1_t25 * s1_t27;
+        let s1_t64 = 0.3333333333333333 * kappa_seg1 * s1_t11 * s1_t20;
+        let s1_t65 = -0.3333333333333333 * s1_t11 * s1_t12 * s1_t20 * s1_t25 * s1_t26
+            * s1_t37;
+        let s1_t66 = 0.3333333333333333 * len_seg1 * s1_t11 * s1_t12 * s1_t13 * s1_t32;
+        let s1_t67 = -0.041666666666666664 * s1_t11 * s1_t21 * s1_t29 * s1_t34 * s1_t36
+            * s1_t42;
+        let s1_t68 = 0.16666666666666666 * s1_t11 * s1_t26 * s1_t28 * s1_t34 * s1_t37;
+        let s1_t69 = -0.041666666666666664 * s1_t12 * s1_t21 * s1_t29 * s1_t33 * s1_t36
+            * s1_t42;
+        let s1_t70 = 0.16666666666666666 * s1_t12 * s1_t26 * s1_t28 * s1_t33 * s1_t37;
+        let s1_t71 = 0.08333333333333333 * s1_t11 * s1_t12 * s1_t18 * s1_t21 * s1_t26
+            * s1_t37;
+        let s1_t72 = -0.3333333333333333 * len_seg1 * s1_t11 * s1_t12 * s1_t13 * s1_t19;
+        [
+            [
+                s1_t03 * s1_t23
+                    - 0.5 * s1_t07 * kappa_seg1 * s1_t10 * s1_t12 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
+                    + s1_t43 + s1_t44,
+                s1_t43 + s1_t44 + s1_t05 * s1_t23
+                    - 0.5 * s1_t08 * kappa_seg1 * s1_t10 * s1_t12 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t43 + s1_t44 + s1_t06 * s1_t23
+                    - 0.5 * s1_t09 * kappa_seg1 * s1_t10 * s1_t12 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+            ],
+            [
+                s1_t03 * s1_t24
+                    + 0.5 * s1_t07 * kappa_seg1 * s1_t10 * s1_t11 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
+                    + s1_t45 + s1_t46,
+                s1_t45 + s1_t46 + s1_t05 * s1_t24
+                    + 0.5 * s1_t08 * kappa_seg1 * s1_t10 * s1_t11 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t45 + s1_t46 + s1_t06 * s1_t24
+                    + 0.5 * s1_t09 * kappa_seg1 * s1_t10 * s1_t11 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+            ],
+            [
+                s1_t47 - s1_t03 * kappa_seg1 * s1_t25 * s1_t26 + s1_t48,
+                s1_t47 + s1_t48 - s1_t05 * kappa_seg1 * s1_t25 * s1_t26,
+                s1_t47 + s1_t48 - s1_t06 * kappa_seg1 * s1_t25 * s1_t26,
+            ],
+            [
+                s1_t03 * s1_t39
+                    - s1_t07 * kappa_seg1 * len_seg1 * s1_t11 * s1_t20
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
+                    + s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54 + s1_t55
+                    + s1_t56,
+                s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54 + s1_t55 + s1_t56
+                    + s1_t05 * s1_t39
+                    - s1_t08 * kappa_seg1 * len_seg1 * s1_t11 * s1_t20
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54 + s1_t55 + s1_t56
+                    + s1_t06 * s1_t39
+                    - s1_t09 * kappa_seg1 * len_seg1 * s1_t11 * s1_t20
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+            ],
+            [
+                s1_t03 * s1_t38
+                    + s1_t07 * s1_t40
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
+                    + s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62 + s1_t63
+                    + s1_t64,
+                s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62 + s1_t63 + s1_t64
+                    + s1_t05 * s1_t38
+                    + s1_t08 * s1_t40
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62 + s1_t63 + s1_t64
+                    + s1_t06 * s1_t38
+                    + s1_t09 * s1_t40
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+            ],
+            [
+                s1_t03 * s1_t35
+                    + s1_t07 * s1_t41
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
+                    + s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70 + s1_t71
+                    + s1_t72,
+                s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70 + s1_t71 + s1_t72
+                    + s1_t05 * s1_t35
+                    + s1_t08 * s1_t41
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70 + s1_t71 + s1_t72
+                    + s1_t06 * s1_t35
+                    + s1_t09 * s1_t41
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+            ],
+        ]
+    }
     /// Configuration `[kappa, phi, l]` of soft segment `seg1` from its three cable lengths (seed 001's inverse map).
     ///
     /// `lengths`: this segment's own share of the three cable lengths (m), in file order (for a distal segment subtract the proximal segments' shares first). Cables of equal radius `d` at `beta_1`, `beta_1 + 120 deg`, `beta_1 + 240 deg`, continuous model: `l = (l1 + l2 + l3)/3`, `kappa = 2 sqrt(((l1-l2)^2 + (l1-l3)^2 + (l2-l3)^2)/2) / (d (l1 + l2 + l3))`, `phi = atan2(sqrt(3) (l2 + l3 - 2 l1), 3 (l2 - l3)) + beta_1 - 90 deg`.
@@ -1027,6 +1285,264 @@ pub mod f64 {
                 + 0.016 * kappa1 * t01 * t04 * s_arc * t12,
             0.016 * t04 + s_arc * t12 - 0.000128 * t03 * t05 * s_arc * t12
                 - 0.008 * kappa1 * kappa2 * t04 * t08 * t09 * t11,
+        ]
+    }
+    /// Seed 001's `J_spec` of soft segment `seg2`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg2`.
+    ///
+    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
+    /// Operation count (after CSE): 24 adds, 31 muls, 7 divs, 0 trig, 1 sqrt (63 total).
+    #[inline]
+    #[allow(
+        clippy::approx_constant,
+        clippy::excessive_precision,
+        clippy::unreadable_literal
+    )]
+    pub fn cable_inverse_jacobian_seg2(
+        lengths: &[f64; 3usize],
+    ) -> [[f64; 3usize]; 3usize] {
+        let [l1_cable, l2_cable, l3_cable] = *lengths;
+        let t00 = l1_cable + l2_cable + l3_cable;
+        let t01 = -l2_cable;
+        let t02 = l1_cable + t01;
+        let t03 = -l3_cable;
+        let t04 = l1_cable + t03;
+        let t05 = l2_cable + t03;
+        let t06 = t05 * t05;
+        let t07 = libm::sqrt(0.5 * (t02 * t02 + t04 * t04 + t06));
+        let t08 = l2_cable + l3_cable - 2.0 * l1_cable;
+        let t09 = -l1_cable;
+        let t10 = -23.25581395348837 * t07 / (t00 * t00);
+        [
+            [
+                11.627906976744185 * (t01 + t03 + 2.0 * l1_cable) / (t00 * t07) + t10,
+                t10 + 11.627906976744185 * (t03 + 2.0 * l2_cable + t09) / (t00 * t07),
+                t10 + 11.627906976744185 * (t01 + t09 + 2.0 * l3_cable) / (t00 * t07),
+            ],
+            [
+                (10.392304845413264 * l3_cable - 10.392304845413264 * l2_cable)
+                    / (9.0 * t06 + 2.9999999999999996 * t08 * t08),
+                (10.392304845413264 * l1_cable - 10.392304845413264 * l3_cable)
+                    / (9.0 * t06 + 2.9999999999999996 * t08 * t08),
+                (10.392304845413264 * l2_cable - 10.392304845413264 * l1_cable)
+                    / (9.0 * t06 + 2.9999999999999996 * t08 * t08),
+            ],
+            [0.3333333333333333, 0.3333333333333333, 0.3333333333333333],
+        ]
+    }
+    /// Seed 001's `J = J_ind J_spec` of soft segment `seg2`: its end frame's twist per unit cable-length rate.
+    ///
+    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
+    /// Operation count (after CSE): 173 adds, 525 muls, 20 divs, 3 trig, 1 sqrt (730 total).
+    #[inline]
+    #[allow(
+        clippy::approx_constant,
+        clippy::excessive_precision,
+        clippy::unreadable_literal
+    )]
+    pub fn cable_task_jacobian_seg2(lengths: &[f64; 3usize]) -> [[f64; 3usize]; 6usize] {
+        let [l1_cable, l2_cable, l3_cable] = *lengths;
+        let s0_t0 = l1_cable + l2_cable + l3_cable;
+        let s0_t1 = l1_cable - l2_cable;
+        let s0_t2 = -l3_cable;
+        let s0_t3 = l1_cable + s0_t2;
+        let s0_t4 = l2_cable + s0_t2;
+        let s0_t5 = libm::sqrt(0.5 * (s0_t1 * s0_t1 + s0_t3 * s0_t3 + s0_t4 * s0_t4));
+        let s0_t6 = libm::atan2(
+            1.7320508075688772 * (l2_cable + l3_cable - 2.0 * l1_cable),
+            3.0 * s0_t4,
+        );
+        let kappa_seg2 = 23.25581395348837 * s0_t5 / s0_t0;
+        let phi_seg2 = s0_t6;
+        let len_seg2 = 0.3333333333333333 * s0_t0;
+        let s1_t00 = -l2_cable;
+        let s1_t01 = l2_cable + l3_cable - 2.0 * l1_cable;
+        let s1_t02 = -l1_cable;
+        let s1_t03 = 10.392304845413264 * l3_cable - 10.392304845413264 * l2_cable;
+        let s1_t04 = 10.392304845413264 * l1_cable - 10.392304845413264 * l3_cable;
+        let s1_t05 = 10.392304845413264 * l2_cable - 10.392304845413264 * l1_cable;
+        let s1_t06 = -23.25581395348837 * s0_t5 / (s0_t0 * s0_t0);
+        let s1_t07 = 11.627906976744185 * (s1_t00 + s0_t2 + 2.0 * l1_cable)
+            / (s0_t0 * s0_t5) + s1_t06;
+        let s1_t08 = s1_t06
+            + 11.627906976744185 * (s0_t2 + 2.0 * l2_cable + s1_t02) / (s0_t0 * s0_t5);
+        let s1_t09 = s1_t06
+            + 11.627906976744185 * (s1_t00 + s1_t02 + 2.0 * l3_cable) / (s0_t0 * s0_t5);
+        let s1_t10 = len_seg2 * len_seg2;
+        let (s1_t12, s1_t11) = libm::sincos(phi_seg2);
+        let s1_t13 = kappa_seg2 * kappa_seg2;
+        let s1_t14 = s1_t11 * s1_t11;
+        let s1_t15 = s1_t12 * s1_t12;
+        let s1_t16 = kappa_seg2 * len_seg2;
+        let s1_t17 = 0.5 * kappa_seg2 * len_seg2;
+        let s1_t18 = sphj0(s1_t17);
+        let s1_t19 = s1_t18 * s1_t18;
+        let s1_t20 = sphj0(s1_t16);
+        let s1_t21 = sphj1(s1_t17);
+        let s1_t22 = len_seg2 * len_seg2 * len_seg2 * len_seg2;
+        let s1_t23 = 0.5 * s1_t10 * s1_t11 * s1_t19
+            - 0.25 * s1_t11 * s1_t13 * s1_t18 * s1_t21 * s1_t22;
+        let s1_t24 = 0.5 * s1_t10 * s1_t12 * s1_t19
+            - 0.25 * s1_t12 * s1_t13 * s1_t18 * s1_t21 * s1_t22;
+        let s1_t25 = sphj1(s1_t16);
+        let s1_t26 = len_seg2 * len_seg2 * len_seg2;
+        let s1_t27 = kappa_seg2 * kappa_seg2 * kappa_seg2;
+        let s1_t28 = s1_t18 * s1_t18 * s1_t18 * s1_t18;
+        let s1_t29 = s1_t18 * s1_t18 * s1_t18;
+        let s1_t30 = len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2;
+        let s1_t31 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
+        let s1_t32 = s1_t20 * s1_t20;
+        let s1_t33 = s1_t11 * s1_t11 * s1_t11;
+        let s1_t34 = s1_t12 * s1_t12 * s1_t12;
+        let s1_t35 = 0.25 * s1_t11 * s1_t12 * s1_t18 * s1_t21 * s1_t22 * s1_t27
+            - kappa_seg2 * s1_t10 * s1_t11 * s1_t12 * s1_t19
+            + 0.5 * s1_t12 * s1_t22 * s1_t27 * s1_t28 * s1_t33
+            - 0.125 * s1_t12 * s1_t21 * s1_t29 * s1_t30 * s1_t31 * s1_t33
+            + 0.5 * s1_t11 * s1_t22 * s1_t27 * s1_t28 * s1_t34
+            - 0.125 * s1_t11 * s1_t21 * s1_t29 * s1_t30 * s1_t31 * s1_t34
+            + kappa_seg2 * s1_t10 * s1_t11 * s1_t12 * s1_t32
+            - s1_t11 * s1_t12 * s1_t20 * s1_t22 * s1_t25 * s1_t27;
+        let s1_t36 = len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2;
+        let s1_t37 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
+        let s1_t38 = len_seg2 * s1_t11 * s1_t20 - s1_t11 * s1_t13 * s1_t25 * s1_t26
+            + s1_t13 * s1_t19 * s1_t20 * s1_t26 * s1_t33
+            - 0.25 * s1_t18 * s1_t20 * s1_t21 * s1_t33 * s1_t36 * s1_t37
+            + s1_t11 * s1_t13 * s1_t15 * s1_t19 * s1_t20 * s1_t26
+            - 0.25 * s1_t11 * s1_t15 * s1_t18 * s1_t20 * s1_t21 * s1_t36 * s1_t37
+            - 0.5 * s1_t11 * s1_t13 * s1_t19 * s1_t20 * s1_t26
+            + 0.5 * s1_t11 * s1_t19 * s1_t25 * s1_t36 * s1_t37;
+        let s1_t39 = s1_t12 * s1_t13 * s1_t25 * s1_t26 - len_seg2 * s1_t12 * s1_t20
+            - 0.5 * s1_t12 * s1_t14 * s1_t19 * s1_t25 * s1_t36 * s1_t37
+            + 0.5 * s1_t12 * s1_t13 * s1_t14 * s1_t19 * s1_t20 * s1_t26
+            - 0.5 * s1_t19 * s1_t25 * s1_t34 * s1_t36 * s1_t37
+            + 0.5 * s1_t13 * s1_t19 * s1_t20 * s1_t26 * s1_t34
+            - s1_t12 * s1_t13 * s1_t19 * s1_t20 * s1_t26
+            + 0.25 * s1_t12 * s1_t18 * s1_t20 * s1_t21 * s1_t36 * s1_t37;
+        let s1_t40 = 0.5 * s1_t12 * s1_t19 * s1_t20 * s1_t26 * s1_t27
+            - kappa_seg2 * len_seg2 * s1_t12 * s1_t20
+            - 0.5 * s1_t19 * s1_t20 * s1_t26 * s1_t27 * s1_t34
+            - 0.5 * s1_t12 * s1_t14 * s1_t19 * s1_t20 * s1_t26 * s1_t27;
+        let s1_t41 = 0.5 * s1_t10 * s1_t13 * s1_t15 * s1_t19
+            - 0.5 * s1_t10 * s1_t13 * s1_t14 * s1_t19
+            + 0.25 * s1_t14 * s1_t15 * s1_t22 * s1_t28 * s1_t37
+            + 0.25 * s1_t22 * s1_t11 * s1_t11 * s1_t11 * s1_t11 * s1_t28 * s1_t37
+            + s1_t10 * s1_t13 * s1_t14 * s1_t32;
+        let s1_t42 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2
+            * kappa_seg2;
+        let s1_t43 = -0.08333333333333333 * s1_t11 * s1_t18 * s1_t21 * s1_t26 * s1_t27;
+        let s1_t44 = 0.3333333333333333 * kappa_seg2 * len_seg2 * s1_t11 * s1_t19;
+        let s1_t45 = -0.08333333333333333 * s1_t12 * s1_t18 * s1_t21 * s1_t26 * s1_t27;
+        let s1_t46 = 0.3333333333333333 * kappa_seg2 * len_seg2 * s1_t12 * s1_t19;
+        let s1_t47 = -0.3333333333333333 * s1_t10 * s1_t13 * s1_t25;
+        let s1_t48 = 0.3333333333333333 * s1_t20;
+        let s1_t49 = 0.08333333333333333 * s1_t12 * s1_t18 * s1_t20 * s1_t21 * s1_t22
+            * s1_t31;
+        let s1_t50 = -0.3333333333333333 * s1_t10 * s1_t12 * s1_t19 * s1_t20 * s1_t27;
+        let s1_t51 = 0.16666666666666666 * s1_t10 * s1_t19 * s1_t20 * s1_t27 * s1_t34;
+        let s1_t52 = -0.16666666666666666 * s1_t19 * s1_t22 * s1_t25 * s1_t31 * s1_t34;
+        let s1_t53 = 0.16666666666666666 * s1_t10 * s1_t12 * s1_t14 * s1_t19 * s1_t20
+            * s1_t27;
+        let s1_t54 = -0.16666666666666666 * s1_t12 * s1_t14 * s1_t19 * s1_t22 * s1_t25
+            * s1_t31;
+        let s1_t55 = -0.3333333333333333 * kappa_seg2 * s1_t12 * s1_t20;
+        let s1_t56 = 0.3333333333333333 * s1_t10 * s1_t12 * s1_t25 * s1_t27;
+        let s1_t57 = 0.16666666666666666 * s1_t11 * s1_t19 * s1_t22 * s1_t25 * s1_t31;
+        let s1_t58 = -0.16666666666666666 * s1_t10 * s1_t11 * s1_t19 * s1_t20 * s1_t27;
+        let s1_t59 = -0.08333333333333333 * s1_t11 * s1_t15 * s1_t18 * s1_t20 * s1_t21
+            * s1_t22 * s1_t31;
+        let s1_t60 = 0.3333333333333333 * s1_t10 * s1_t11 * s1_t15 * s1_t19 * s1_t20
+            * s1_t27;
+        let s1_t61 = -0.08333333333333333 * s1_t18 * s1_t20 * s1_t21 * s1_t22 * s1_t31
+            * s1_t33;
+        let s1_t62 = 0.3333333333333333 * s1_t10 * s1_t19 * s1_t20 * s1_t27 * s1_t33;
+        let s1_t63 = -0.3333333333333333 * s1_t10 * s1_t11 * s1_t25 * s1_t27;
+        let s1_t64 = 0.3333333333333333 * kappa_seg2 * s1_t11 * s1_t20;
+        let s1_t65 = -0.3333333333333333 * s1_t11 * s1_t12 * s1_t20 * s1_t25 * s1_t26
+            * s1_t37;
+        let s1_t66 = 0.3333333333333333 * len_seg2 * s1_t11 * s1_t12 * s1_t13 * s1_t32;
+        let s1_t67 = -0.041666666666666664 * s1_t11 * s1_t21 * s1_t29 * s1_t34 * s1_t36
+            * s1_t42;
+        let s1_t68 = 0.16666666666666666 * s1_t11 * s1_t26 * s1_t28 * s1_t34 * s1_t37;
+        let s1_t69 = -0.041666666666666664 * s1_t12 * s1_t21 * s1_t29 * s1_t33 * s1_t36
+            * s1_t42;
+        let s1_t70 = 0.16666666666666666 * s1_t12 * s1_t26 * s1_t28 * s1_t33 * s1_t37;
+        let s1_t71 = 0.08333333333333333 * s1_t11 * s1_t12 * s1_t18 * s1_t21 * s1_t26
+            * s1_t37;
+        let s1_t72 = -0.3333333333333333 * len_seg2 * s1_t11 * s1_t12 * s1_t13 * s1_t19;
+        [
+            [
+                s1_t07 * s1_t23
+                    - 0.5 * s1_t03 * kappa_seg2 * s1_t10 * s1_t12 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
+                    + s1_t43 + s1_t44,
+                s1_t43 + s1_t44 + s1_t08 * s1_t23
+                    - 0.5 * s1_t04 * kappa_seg2 * s1_t10 * s1_t12 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t43 + s1_t44 + s1_t09 * s1_t23
+                    - 0.5 * s1_t05 * kappa_seg2 * s1_t10 * s1_t12 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+            ],
+            [
+                s1_t07 * s1_t24
+                    + 0.5 * s1_t03 * kappa_seg2 * s1_t10 * s1_t11 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
+                    + s1_t45 + s1_t46,
+                s1_t45 + s1_t46 + s1_t08 * s1_t24
+                    + 0.5 * s1_t04 * kappa_seg2 * s1_t10 * s1_t11 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t45 + s1_t46 + s1_t09 * s1_t24
+                    + 0.5 * s1_t05 * kappa_seg2 * s1_t10 * s1_t11 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+            ],
+            [
+                s1_t47 - s1_t07 * kappa_seg2 * s1_t25 * s1_t26 + s1_t48,
+                s1_t47 + s1_t48 - s1_t08 * kappa_seg2 * s1_t25 * s1_t26,
+                s1_t47 + s1_t48 - s1_t09 * kappa_seg2 * s1_t25 * s1_t26,
+            ],
+            [
+                s1_t07 * s1_t39
+                    - s1_t03 * kappa_seg2 * len_seg2 * s1_t11 * s1_t20
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
+                    + s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54 + s1_t55
+                    + s1_t56,
+                s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54 + s1_t55 + s1_t56
+                    + s1_t08 * s1_t39
+                    - s1_t04 * kappa_seg2 * len_seg2 * s1_t11 * s1_t20
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54 + s1_t55 + s1_t56
+                    + s1_t09 * s1_t39
+                    - s1_t05 * kappa_seg2 * len_seg2 * s1_t11 * s1_t20
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+            ],
+            [
+                s1_t07 * s1_t38
+                    + s1_t03 * s1_t40
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
+                    + s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62 + s1_t63
+                    + s1_t64,
+                s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62 + s1_t63 + s1_t64
+                    + s1_t08 * s1_t38
+                    + s1_t04 * s1_t40
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62 + s1_t63 + s1_t64
+                    + s1_t09 * s1_t38
+                    + s1_t05 * s1_t40
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+            ],
+            [
+                s1_t07 * s1_t35
+                    + s1_t03 * s1_t41
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
+                    + s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70 + s1_t71
+                    + s1_t72,
+                s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70 + s1_t71 + s1_t72
+                    + s1_t08 * s1_t35
+                    + s1_t04 * s1_t41
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70 + s1_t71 + s1_t72
+                    + s1_t09 * s1_t35
+                    + s1_t05 * s1_t41
+                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+            ],
         ]
     }
     /// Configuration `[kappa, phi, l]` of soft segment `seg2` from its three cable lengths (seed 001's inverse map).
@@ -2946,6 +3462,248 @@ pub mod f32 {
         let t5 = s_arc * s_arc;
         [0.5 * kappa1 * t0 * t3 * t5, 0.5 * kappa1 * t1 * t3 * t5, s_arc * t4]
     }
+    /// Seed 001's `J_spec` of soft segment `seg1`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg1`.
+    ///
+    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
+    /// Operation count (after CSE): 24 adds, 31 muls, 7 divs, 0 trig, 1 sqrt (63 total).
+    #[inline]
+    #[allow(
+        clippy::approx_constant,
+        clippy::excessive_precision,
+        clippy::unreadable_literal
+    )]
+    pub fn cable_inverse_jacobian_seg1(
+        lengths: &[f32; 3usize],
+    ) -> [[f32; 3usize]; 3usize] {
+        let [l1_cable, l2_cable, l3_cable] = *lengths;
+        let t00 = l1_cable + l2_cable + l3_cable;
+        let t01 = -l2_cable;
+        let t02 = l1_cable + t01;
+        let t03 = -l3_cable;
+        let t04 = l1_cable + t03;
+        let t05 = l2_cable + t03;
+        let t06 = t05 * t05;
+        let t07 = libm::sqrtf(0.5 * (t02 * t02 + t04 * t04 + t06));
+        let t08 = l2_cable + l3_cable - 2.0 * l1_cable;
+        let t09 = -19.801981 * t07 / (t00 * t00);
+        let t10 = -l1_cable;
+        [
+            [
+                9.9009905 * (t01 + t03 + 2.0 * l1_cable) / (t00 * t07) + t09,
+                t09 + 9.9009905 * (t03 + 2.0 * l2_cable + t10) / (t00 * t07),
+                t09 + 9.9009905 * (t01 + t10 + 2.0 * l3_cable) / (t00 * t07),
+            ],
+            [
+                (10.392304 * l3_cable - 10.392304 * l2_cable)
+                    / (9.0 * t06 + 3.0 * t08 * t08),
+                (10.392304 * l1_cable - 10.392304 * l3_cable)
+                    / (9.0 * t06 + 3.0 * t08 * t08),
+                (10.392304 * l2_cable - 10.392304 * l1_cable)
+                    / (9.0 * t06 + 3.0 * t08 * t08),
+            ],
+            [0.33333334, 0.33333334, 0.33333334],
+        ]
+    }
+    /// Seed 001's `J = J_ind J_spec` of soft segment `seg1`: its end frame's twist per unit cable-length rate.
+    ///
+    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
+    /// Operation count (after CSE): 173 adds, 525 muls, 20 divs, 3 trig, 1 sqrt (730 total).
+    #[inline]
+    #[allow(
+        clippy::approx_constant,
+        clippy::excessive_precision,
+        clippy::unreadable_literal
+    )]
+    pub fn cable_task_jacobian_seg1(lengths: &[f32; 3usize]) -> [[f32; 3usize]; 6usize] {
+        let [l1_cable, l2_cable, l3_cable] = *lengths;
+        let s0_t0 = l1_cable + l2_cable + l3_cable;
+        let s0_t1 = l1_cable - l2_cable;
+        let s0_t2 = -l3_cable;
+        let s0_t3 = l1_cable + s0_t2;
+        let s0_t4 = l2_cable + s0_t2;
+        let s0_t5 = libm::sqrtf(0.5 * (s0_t1 * s0_t1 + s0_t3 * s0_t3 + s0_t4 * s0_t4));
+        let s0_t6 = libm::atan2f(
+            1.7320508 * (l2_cable + l3_cable - 2.0 * l1_cable),
+            3.0 * s0_t4,
+        );
+        let kappa_seg1 = 19.801981 * s0_t5 / s0_t0;
+        let phi_seg1 = s0_t6;
+        let len_seg1 = 0.33333334 * s0_t0;
+        let s1_t00 = -l2_cable;
+        let s1_t01 = l2_cable + l3_cable - 2.0 * l1_cable;
+        let s1_t02 = -19.801981 * s0_t5 / (s0_t0 * s0_t0);
+        let s1_t03 = 9.9009905 * (s1_t00 + s0_t2 + 2.0 * l1_cable) / (s0_t0 * s0_t5)
+            + s1_t02;
+        let s1_t04 = -l1_cable;
+        let s1_t05 = s1_t02
+            + 9.9009905 * (s0_t2 + 2.0 * l2_cable + s1_t04) / (s0_t0 * s0_t5);
+        let s1_t06 = s1_t02
+            + 9.9009905 * (s1_t00 + s1_t04 + 2.0 * l3_cable) / (s0_t0 * s0_t5);
+        let s1_t07 = 10.392304 * l3_cable - 10.392304 * l2_cable;
+        let s1_t08 = 10.392304 * l1_cable - 10.392304 * l3_cable;
+        let s1_t09 = 10.392304 * l2_cable - 10.392304 * l1_cable;
+        let s1_t10 = len_seg1 * len_seg1;
+        let (s1_t12, s1_t11) = libm::sincosf(phi_seg1);
+        let s1_t13 = kappa_seg1 * kappa_seg1;
+        let s1_t14 = s1_t11 * s1_t11;
+        let s1_t15 = s1_t12 * s1_t12;
+        let s1_t16 = kappa_seg1 * len_seg1;
+        let s1_t17 = 0.5 * kappa_seg1 * len_seg1;
+        let s1_t18 = sphj0(s1_t17);
+        let s1_t19 = s1_t18 * s1_t18;
+        let s1_t20 = sphj0(s1_t16);
+        let s1_t21 = sphj1(s1_t17);
+        let s1_t22 = len_seg1 * len_seg1 * len_seg1 * len_seg1;
+        let s1_t23 = 0.5 * s1_t10 * s1_t11 * s1_t19
+            - 0.25 * s1_t11 * s1_t13 * s1_t18 * s1_t21 * s1_t22;
+        let s1_t24 = 0.5 * s1_t10 * s1_t12 * s1_t19
+            - 0.25 * s1_t12 * s1_t13 * s1_t18 * s1_t21 * s1_t22;
+        let s1_t25 = sphj1(s1_t16);
+        let s1_t26 = len_seg1 * len_seg1 * len_seg1;
+        let s1_t27 = kappa_seg1 * kappa_seg1 * kappa_seg1;
+        let s1_t28 = s1_t18 * s1_t18 * s1_t18 * s1_t18;
+        let s1_t29 = s1_t18 * s1_t18 * s1_t18;
+        let s1_t30 = len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1;
+        let s1_t31 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
+        let s1_t32 = s1_t20 * s1_t20;
+        let s1_t33 = s1_t11 * s1_t11 * s1_t11;
+        let s1_t34 = s1_t12 * s1_t12 * s1_t12;
+        let s1_t35 = 0.25 * s1_t11 * s1_t12 * s1_t18 * s1_t21 * s1_t22 * s1_t27
+            - kappa_seg1 * s1_t10 * s1_t11 * s1_t12 * s1_t19
+            + 0.5 * s1_t12 * s1_t22 * s1_t27 * s1_t28 * s1_t33
+            - 0.125 * s1_t12 * s1_t21 * s1_t29 * s1_t30 * s1_t31 * s1_t33
+            + 0.5 * s1_t11 * s1_t22 * s1_t27 * s1_t28 * s1_t34
+            - 0.125 * s1_t11 * s1_t21 * s1_t29 * s1_t30 * s1_t31 * s1_t34
+            + kappa_seg1 * s1_t10 * s1_t11 * s1_t12 * s1_t32
+            - s1_t11 * s1_t12 * s1_t20 * s1_t22 * s1_t25 * s1_t27;
+        let s1_t36 = len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1;
+        let s1_t37 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
+        let s1_t38 = len_seg1 * s1_t11 * s1_t20 - s1_t11 * s1_t13 * s1_t25 * s1_t26
+            + s1_t13 * s1_t19 * s1_t20 * s1_t26 * s1_t33
+            - 0.25 * s1_t18 * s1_t20 * s1_t21 * s1_t33 * s1_t36 * s1_t37
+            + s1_t11 * s1_t13 * s1_t15 * s1_t19 * s1_t20 * s1_t26
+            - 0.25 * s1_t11 * s1_t15 * s1_t18 * s1_t20 * s1_t21 * s1_t36 * s1_t37
+            - 0.5 * s1_t11 * s1_t13 * s1_t19 * s1_t20 * s1_t26
+            + 0.5 * s1_t11 * s1_t19 * s1_t25 * s1_t36 * s1_t37;
+        let s1_t39 = s1_t12 * s1_t13 * s1_t25 * s1_t26 - len_seg1 * s1_t12 * s1_t20
+            - 0.5 * s1_t12 * s1_t14 * s1_t19 * s1_t25 * s1_t36 * s1_t37
+            + 0.5 * s1_t12 * s1_t13 * s1_t14 * s1_t19 * s1_t20 * s1_t26
+            - 0.5 * s1_t19 * s1_t25 * s1_t34 * s1_t36 * s1_t37
+            + 0.5 * s1_t13 * s1_t19 * s1_t20 * s1_t26 * s1_t34
+            - s1_t12 * s1_t13 * s1_t19 * s1_t20 * s1_t26
+            + 0.25 * s1_t12 * s1_t18 * s1_t20 * s1_t21 * s1_t36 * s1_t37;
+        let s1_t40 = 0.5 * s1_t12 * s1_t19 * s1_t20 * s1_t26 * s1_t27
+            - kappa_seg1 * len_seg1 * s1_t12 * s1_t20
+            - 0.5 * s1_t19 * s1_t20 * s1_t26 * s1_t27 * s1_t34
+            - 0.5 * s1_t12 * s1_t14 * s1_t19 * s1_t20 * s1_t26 * s1_t27;
+        let s1_t41 = 0.5 * s1_t10 * s1_t13 * s1_t15 * s1_t19
+            - 0.5 * s1_t10 * s1_t13 * s1_t14 * s1_t19
+            + 0.25 * s1_t14 * s1_t15 * s1_t22 * s1_t28 * s1_t37
+            + 0.25 * s1_t22 * s1_t11 * s1_t11 * s1_t11 * s1_t11 * s1_t28 * s1_t37
+            + s1_t10 * s1_t13 * s1_t14 * s1_t32;
+        let s1_t42 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1
+            * kappa_seg1;
+        let s1_t43 = -0.083333336 * s1_t11 * s1_t18 * s1_t21 * s1_t26 * s1_t27;
+        let s1_t44 = 0.33333334 * kappa_seg1 * len_seg1 * s1_t11 * s1_t19;
+        let s1_t45 = -0.083333336 * s1_t12 * s1_t18 * s1_t21 * s1_t26 * s1_t27;
+        let s1_t46 = 0.33333334 * kappa_seg1 * len_seg1 * s1_t12 * s1_t19;
+        let s1_t47 = -0.33333334 * s1_t10 * s1_t13 * s1_t25;
+        let s1_t48 = 0.33333334 * s1_t20;
+        let s1_t49 = 0.083333336 * s1_t12 * s1_t18 * s1_t20 * s1_t21 * s1_t22 * s1_t31;
+        let s1_t50 = -0.33333334 * s1_t10 * s1_t12 * s1_t19 * s1_t20 * s1_t27;
+        let s1_t51 = 0.16666667 * s1_t10 * s1_t19 * s1_t20 * s1_t27 * s1_t34;
+        let s1_t52 = -0.16666667 * s1_t19 * s1_t22 * s1_t25 * s1_t31 * s1_t34;
+        let s1_t53 = 0.16666667 * s1_t10 * s1_t12 * s1_t14 * s1_t19 * s1_t20 * s1_t27;
+        let s1_t54 = -0.16666667 * s1_t12 * s1_t14 * s1_t19 * s1_t22 * s1_t25 * s1_t31;
+        let s1_t55 = -0.33333334 * kappa_seg1 * s1_t12 * s1_t20;
+        let s1_t56 = 0.33333334 * s1_t10 * s1_t12 * s1_t25 * s1_t27;
+        let s1_t57 = 0.16666667 * s1_t11 * s1_t19 * s1_t22 * s1_t25 * s1_t31;
+        let s1_t58 = -0.16666667 * s1_t10 * s1_t11 * s1_t19 * s1_t20 * s1_t27;
+        let s1_t59 = -0.083333336 * s1_t11 * s1_t15 * s1_t18 * s1_t20 * s1_t21 * s1_t22
+            * s1_t31;
+        let s1_t60 = 0.33333334 * s1_t10 * s1_t11 * s1_t15 * s1_t19 * s1_t20 * s1_t27;
+        let s1_t61 = -0.083333336 * s1_t18 * s1_t20 * s1_t21 * s1_t22 * s1_t31 * s1_t33;
+        let s1_t62 = 0.33333334 * s1_t10 * s1_t19 * s1_t20 * s1_t27 * s1_t33;
+        let s1_t63 = -0.33333334 * s1_t10 * s1_t11 * s1_t25 * s1_t27;
+        let s1_t64 = 0.33333334 * kappa_seg1 * s1_t11 * s1_t20;
+        let s1_t65 = -0.33333334 * s1_t11 * s1_t12 * s1_t20 * s1_t25 * s1_t26 * s1_t37;
+        let s1_t66 = 0.33333334 * len_seg1 * s1_t11 * s1_t12 * s1_t13 * s1_t32;
+        let s1_t67 = -0.041666668 * s1_t11 * s1_t21 * s1_t29 * s1_t34 * s1_t36 * s1_t42;
+        let s1_t68 = 0.16666667 * s1_t11 * s1_t26 * s1_t28 * s1_t34 * s1_t37;
+        let s1_t69 = -0.041666668 * s1_t12 * s1_t21 * s1_t29 * s1_t33 * s1_t36 * s1_t42;
+        let s1_t70 = 0.16666667 * s1_t12 * s1_t26 * s1_t28 * s1_t33 * s1_t37;
+        let s1_t71 = 0.083333336 * s1_t11 * s1_t12 * s1_t18 * s1_t21 * s1_t26 * s1_t37;
+        let s1_t72 = -0.33333334 * len_seg1 * s1_t11 * s1_t12 * s1_t13 * s1_t19;
+        [
+            [
+                s1_t03 * s1_t23
+                    - 0.5 * s1_t07 * kappa_seg1 * s1_t10 * s1_t12 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01) + s1_t43
+                    + s1_t44,
+                s1_t43 + s1_t44 + s1_t05 * s1_t23
+                    - 0.5 * s1_t08 * kappa_seg1 * s1_t10 * s1_t12 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t43 + s1_t44 + s1_t06 * s1_t23
+                    - 0.5 * s1_t09 * kappa_seg1 * s1_t10 * s1_t12 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+            ],
+            [
+                s1_t03 * s1_t24
+                    + 0.5 * s1_t07 * kappa_seg1 * s1_t10 * s1_t11 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01) + s1_t45
+                    + s1_t46,
+                s1_t45 + s1_t46 + s1_t05 * s1_t24
+                    + 0.5 * s1_t08 * kappa_seg1 * s1_t10 * s1_t11 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t45 + s1_t46 + s1_t06 * s1_t24
+                    + 0.5 * s1_t09 * kappa_seg1 * s1_t10 * s1_t11 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+            ],
+            [
+                s1_t47 - s1_t03 * kappa_seg1 * s1_t25 * s1_t26 + s1_t48,
+                s1_t47 + s1_t48 - s1_t05 * kappa_seg1 * s1_t25 * s1_t26,
+                s1_t47 + s1_t48 - s1_t06 * kappa_seg1 * s1_t25 * s1_t26,
+            ],
+            [
+                s1_t03 * s1_t39
+                    - s1_t07 * kappa_seg1 * len_seg1 * s1_t11 * s1_t20
+                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01) + s1_t49 + s1_t50
+                    + s1_t51 + s1_t52 + s1_t53 + s1_t54 + s1_t55 + s1_t56,
+                s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54 + s1_t55 + s1_t56
+                    + s1_t05 * s1_t39
+                    - s1_t08 * kappa_seg1 * len_seg1 * s1_t11 * s1_t20
+                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54 + s1_t55 + s1_t56
+                    + s1_t06 * s1_t39
+                    - s1_t09 * kappa_seg1 * len_seg1 * s1_t11 * s1_t20
+                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+            ],
+            [
+                s1_t03 * s1_t38
+                    + s1_t07 * s1_t40 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01)
+                    + s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62 + s1_t63
+                    + s1_t64,
+                s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62 + s1_t63 + s1_t64
+                    + s1_t05 * s1_t38
+                    + s1_t08 * s1_t40 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62 + s1_t63 + s1_t64
+                    + s1_t06 * s1_t38
+                    + s1_t09 * s1_t40 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+            ],
+            [
+                s1_t03 * s1_t35
+                    + s1_t07 * s1_t41 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01)
+                    + s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70 + s1_t71
+                    + s1_t72,
+                s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70 + s1_t71 + s1_t72
+                    + s1_t05 * s1_t35
+                    + s1_t08 * s1_t41 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70 + s1_t71 + s1_t72
+                    + s1_t06 * s1_t35
+                    + s1_t09 * s1_t41 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+            ],
+        ]
+    }
     /// Configuration `[kappa, phi, l]` of soft segment `seg1` from its three cable lengths (seed 001's inverse map).
     ///
     /// `lengths`: this segment's own share of the three cable lengths (m), in file order (for a distal segment subtract the proximal segments' shares first). Cables of equal radius `d` at `beta_1`, `beta_1 + 120 deg`, `beta_1 + 240 deg`, continuous model: `l = (l1 + l2 + l3)/3`, `kappa = 2 sqrt(((l1-l2)^2 + (l1-l3)^2 + (l2-l3)^2)/2) / (d (l1 + l2 + l3))`, `phi = atan2(sqrt(3) (l2 + l3 - 2 l1), 3 (l2 - l3)) + beta_1 - 90 deg`.
@@ -3173,6 +3931,248 @@ pub mod f32 {
                 + 0.016 * kappa1 * t01 * t04 * s_arc * t12,
             0.016 * t04 + s_arc * t12 - 0.000128 * t03 * t05 * s_arc * t12
                 - 0.008 * kappa1 * kappa2 * t04 * t08 * t09 * t11,
+        ]
+    }
+    /// Seed 001's `J_spec` of soft segment `seg2`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg2`.
+    ///
+    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
+    /// Operation count (after CSE): 24 adds, 31 muls, 7 divs, 0 trig, 1 sqrt (63 total).
+    #[inline]
+    #[allow(
+        clippy::approx_constant,
+        clippy::excessive_precision,
+        clippy::unreadable_literal
+    )]
+    pub fn cable_inverse_jacobian_seg2(
+        lengths: &[f32; 3usize],
+    ) -> [[f32; 3usize]; 3usize] {
+        let [l1_cable, l2_cable, l3_cable] = *lengths;
+        let t00 = l1_cable + l2_cable + l3_cable;
+        let t01 = -l2_cable;
+        let t02 = l1_cable + t01;
+        let t03 = -l3_cable;
+        let t04 = l1_cable + t03;
+        let t05 = l2_cable + t03;
+        let t06 = t05 * t05;
+        let t07 = libm::sqrtf(0.5 * (t02 * t02 + t04 * t04 + t06));
+        let t08 = l2_cable + l3_cable - 2.0 * l1_cable;
+        let t09 = -l1_cable;
+        let t10 = -23.255814 * t07 / (t00 * t00);
+        [
+            [
+                11.627907 * (t01 + t03 + 2.0 * l1_cable) / (t00 * t07) + t10,
+                t10 + 11.627907 * (t03 + 2.0 * l2_cable + t09) / (t00 * t07),
+                t10 + 11.627907 * (t01 + t09 + 2.0 * l3_cable) / (t00 * t07),
+            ],
+            [
+                (10.392304 * l3_cable - 10.392304 * l2_cable)
+                    / (9.0 * t06 + 3.0 * t08 * t08),
+                (10.392304 * l1_cable - 10.392304 * l3_cable)
+                    / (9.0 * t06 + 3.0 * t08 * t08),
+                (10.392304 * l2_cable - 10.392304 * l1_cable)
+                    / (9.0 * t06 + 3.0 * t08 * t08),
+            ],
+            [0.33333334, 0.33333334, 0.33333334],
+        ]
+    }
+    /// Seed 001's `J = J_ind J_spec` of soft segment `seg2`: its end frame's twist per unit cable-length rate.
+    ///
+    /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
+    /// Operation count (after CSE): 173 adds, 525 muls, 20 divs, 3 trig, 1 sqrt (730 total).
+    #[inline]
+    #[allow(
+        clippy::approx_constant,
+        clippy::excessive_precision,
+        clippy::unreadable_literal
+    )]
+    pub fn cable_task_jacobian_seg2(lengths: &[f32; 3usize]) -> [[f32; 3usize]; 6usize] {
+        let [l1_cable, l2_cable, l3_cable] = *lengths;
+        let s0_t0 = l1_cable + l2_cable + l3_cable;
+        let s0_t1 = l1_cable - l2_cable;
+        let s0_t2 = -l3_cable;
+        let s0_t3 = l1_cable + s0_t2;
+        let s0_t4 = l2_cable + s0_t2;
+        let s0_t5 = libm::sqrtf(0.5 * (s0_t1 * s0_t1 + s0_t3 * s0_t3 + s0_t4 * s0_t4));
+        let s0_t6 = libm::atan2f(
+            1.7320508 * (l2_cable + l3_cable - 2.0 * l1_cable),
+            3.0 * s0_t4,
+        );
+        let kappa_seg2 = 23.255814 * s0_t5 / s0_t0;
+        let phi_seg2 = s0_t6;
+        let len_seg2 = 0.33333334 * s0_t0;
+        let s1_t00 = -l2_cable;
+        let s1_t01 = l2_cable + l3_cable - 2.0 * l1_cable;
+        let s1_t02 = -l1_cable;
+        let s1_t03 = 10.392304 * l3_cable - 10.392304 * l2_cable;
+        let s1_t04 = 10.392304 * l1_cable - 10.392304 * l3_cable;
+        let s1_t05 = 10.392304 * l2_cable - 10.392304 * l1_cable;
+        let s1_t06 = -23.255814 * s0_t5 / (s0_t0 * s0_t0);
+        let s1_t07 = 11.627907 * (s1_t00 + s0_t2 + 2.0 * l1_cable) / (s0_t0 * s0_t5)
+            + s1_t06;
+        let s1_t08 = s1_t06
+            + 11.627907 * (s0_t2 + 2.0 * l2_cable + s1_t02) / (s0_t0 * s0_t5);
+        let s1_t09 = s1_t06
+            + 11.627907 * (s1_t00 + s1_t02 + 2.0 * l3_cable) / (s0_t0 * s0_t5);
+        let s1_t10 = len_seg2 * len_seg2;
+        let (s1_t12, s1_t11) = libm::sincosf(phi_seg2);
+        let s1_t13 = kappa_seg2 * kappa_seg2;
+        let s1_t14 = s1_t11 * s1_t11;
+        let s1_t15 = s1_t12 * s1_t12;
+        let s1_t16 = kappa_seg2 * len_seg2;
+        let s1_t17 = 0.5 * kappa_seg2 * len_seg2;
+        let s1_t18 = sphj0(s1_t17);
+        let s1_t19 = s1_t18 * s1_t18;
+        let s1_t20 = sphj0(s1_t16);
+        let s1_t21 = sphj1(s1_t17);
+        let s1_t22 = len_seg2 * len_seg2 * len_seg2 * len_seg2;
+        let s1_t23 = 0.5 * s1_t10 * s1_t11 * s1_t19
+            - 0.25 * s1_t11 * s1_t13 * s1_t18 * s1_t21 * s1_t22;
+        let s1_t24 = 0.5 * s1_t10 * s1_t12 * s1_t19
+            - 0.25 * s1_t12 * s1_t13 * s1_t18 * s1_t21 * s1_t22;
+        let s1_t25 = sphj1(s1_t16);
+        let s1_t26 = len_seg2 * len_seg2 * len_seg2;
+        let s1_t27 = kappa_seg2 * kappa_seg2 * kappa_seg2;
+        let s1_t28 = s1_t18 * s1_t18 * s1_t18 * s1_t18;
+        let s1_t29 = s1_t18 * s1_t18 * s1_t18;
+        let s1_t30 = len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2;
+        let s1_t31 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
+        let s1_t32 = s1_t20 * s1_t20;
+        let s1_t33 = s1_t11 * s1_t11 * s1_t11;
+        let s1_t34 = s1_t12 * s1_t12 * s1_t12;
+        let s1_t35 = 0.25 * s1_t11 * s1_t12 * s1_t18 * s1_t21 * s1_t22 * s1_t27
+            - kappa_seg2 * s1_t10 * s1_t11 * s1_t12 * s1_t19
+            + 0.5 * s1_t12 * s1_t22 * s1_t27 * s1_t28 * s1_t33
+            - 0.125 * s1_t12 * s1_t21 * s1_t29 * s1_t30 * s1_t31 * s1_t33
+            + 0.5 * s1_t11 * s1_t22 * s1_t27 * s1_t28 * s1_t34
+            - 0.125 * s1_t11 * s1_t21 * s1_t29 * s1_t30 * s1_t31 * s1_t34
+            + kappa_seg2 * s1_t10 * s1_t11 * s1_t12 * s1_t32
+            - s1_t11 * s1_t12 * s1_t20 * s1_t22 * s1_t25 * s1_t27;
+        let s1_t36 = len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2;
+        let s1_t37 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
+        let s1_t38 = len_seg2 * s1_t11 * s1_t20 - s1_t11 * s1_t13 * s1_t25 * s1_t26
+            + s1_t13 * s1_t19 * s1_t20 * s1_t26 * s1_t33
+            - 0.25 * s1_t18 * s1_t20 * s1_t21 * s1_t33 * s1_t36 * s1_t37
+            + s1_t11 * s1_t13 * s1_t15 * s1_t19 * s1_t20 * s1_t26
+            - 0.25 * s1_t11 * s1_t15 * s1_t18 * s1_t20 * s1_t21 * s1_t36 * s1_t37
+            - 0.5 * s1_t11 * s1_t13 * s1_t19 * s1_t20 * s1_t26
+            + 0.5 * s1_t11 * s1_t19 * s1_t25 * s1_t36 * s1_t37;
+        let s1_t39 = s1_t12 * s1_t13 * s1_t25 * s1_t26 - len_seg2 * s1_t12 * s1_t20
+            - 0.5 * s1_t12 * s1_t14 * s1_t19 * s1_t25 * s1_t36 * s1_t37
+            + 0.5 * s1_t12 * s1_t13 * s1_t14 * s1_t19 * s1_t20 * s1_t26
+            - 0.5 * s1_t19 * s1_t25 * s1_t34 * s1_t36 * s1_t37
+            + 0.5 * s1_t13 * s1_t19 * s1_t20 * s1_t26 * s1_t34
+            - s1_t12 * s1_t13 * s1_t19 * s1_t20 * s1_t26
+            + 0.25 * s1_t12 * s1_t18 * s1_t20 * s1_t21 * s1_t36 * s1_t37;
+        let s1_t40 = 0.5 * s1_t12 * s1_t19 * s1_t20 * s1_t26 * s1_t27
+            - kappa_seg2 * len_seg2 * s1_t12 * s1_t20
+            - 0.5 * s1_t19 * s1_t20 * s1_t26 * s1_t27 * s1_t34
+            - 0.5 * s1_t12 * s1_t14 * s1_t19 * s1_t20 * s1_t26 * s1_t27;
+        let s1_t41 = 0.5 * s1_t10 * s1_t13 * s1_t15 * s1_t19
+            - 0.5 * s1_t10 * s1_t13 * s1_t14 * s1_t19
+            + 0.25 * s1_t14 * s1_t15 * s1_t22 * s1_t28 * s1_t37
+            + 0.25 * s1_t22 * s1_t11 * s1_t11 * s1_t11 * s1_t11 * s1_t28 * s1_t37
+            + s1_t10 * s1_t13 * s1_t14 * s1_t32;
+        let s1_t42 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2
+            * kappa_seg2;
+        let s1_t43 = -0.083333336 * s1_t11 * s1_t18 * s1_t21 * s1_t26 * s1_t27;
+        let s1_t44 = 0.33333334 * kappa_seg2 * len_seg2 * s1_t11 * s1_t19;
+        let s1_t45 = -0.083333336 * s1_t12 * s1_t18 * s1_t21 * s1_t26 * s1_t27;
+        let s1_t46 = 0.33333334 * kappa_seg2 * len_seg2 * s1_t12 * s1_t19;
+        let s1_t47 = -0.33333334 * s1_t10 * s1_t13 * s1_t25;
+        let s1_t48 = 0.33333334 * s1_t20;
+        let s1_t49 = 0.083333336 * s1_t12 * s1_t18 * s1_t20 * s1_t21 * s1_t22 * s1_t31;
+        let s1_t50 = -0.33333334 * s1_t10 * s1_t12 * s1_t19 * s1_t20 * s1_t27;
+        let s1_t51 = 0.16666667 * s1_t10 * s1_t19 * s1_t20 * s1_t27 * s1_t34;
+        let s1_t52 = -0.16666667 * s1_t19 * s1_t22 * s1_t25 * s1_t31 * s1_t34;
+        let s1_t53 = 0.16666667 * s1_t10 * s1_t12 * s1_t14 * s1_t19 * s1_t20 * s1_t27;
+        let s1_t54 = -0.16666667 * s1_t12 * s1_t14 * s1_t19 * s1_t22 * s1_t25 * s1_t31;
+        let s1_t55 = -0.33333334 * kappa_seg2 * s1_t12 * s1_t20;
+        let s1_t56 = 0.33333334 * s1_t10 * s1_t12 * s1_t25 * s1_t27;
+        let s1_t57 = 0.16666667 * s1_t11 * s1_t19 * s1_t22 * s1_t25 * s1_t31;
+        let s1_t58 = -0.16666667 * s1_t10 * s1_t11 * s1_t19 * s1_t20 * s1_t27;
+        let s1_t59 = -0.083333336 * s1_t11 * s1_t15 * s1_t18 * s1_t20 * s1_t21 * s1_t22
+            * s1_t31;
+        let s1_t60 = 0.33333334 * s1_t10 * s1_t11 * s1_t15 * s1_t19 * s1_t20 * s1_t27;
+        let s1_t61 = -0.083333336 * s1_t18 * s1_t20 * s1_t21 * s1_t22 * s1_t31 * s1_t33;
+        let s1_t62 = 0.33333334 * s1_t10 * s1_t19 * s1_t20 * s1_t27 * s1_t33;
+        let s1_t63 = -0.33333334 * s1_t10 * s1_t11 * s1_t25 * s1_t27;
+        let s1_t64 = 0.33333334 * kappa_seg2 * s1_t11 * s1_t20;
+        let s1_t65 = -0.33333334 * s1_t11 * s1_t12 * s1_t20 * s1_t25 * s1_t26 * s1_t37;
+        let s1_t66 = 0.33333334 * len_seg2 * s1_t11 * s1_t12 * s1_t13 * s1_t32;
+        let s1_t67 = -0.041666668 * s1_t11 * s1_t21 * s1_t29 * s1_t34 * s1_t36 * s1_t42;
+        let s1_t68 = 0.16666667 * s1_t11 * s1_t26 * s1_t28 * s1_t34 * s1_t37;
+        let s1_t69 = -0.041666668 * s1_t12 * s1_t21 * s1_t29 * s1_t33 * s1_t36 * s1_t42;
+        let s1_t70 = 0.16666667 * s1_t12 * s1_t26 * s1_t28 * s1_t33 * s1_t37;
+        let s1_t71 = 0.083333336 * s1_t11 * s1_t12 * s1_t18 * s1_t21 * s1_t26 * s1_t37;
+        let s1_t72 = -0.33333334 * len_seg2 * s1_t11 * s1_t12 * s1_t13 * s1_t19;
+        [
+            [
+                s1_t07 * s1_t23
+                    - 0.5 * s1_t03 * kappa_seg2 * s1_t10 * s1_t12 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01) + s1_t43
+                    + s1_t44,
+                s1_t43 + s1_t44 + s1_t08 * s1_t23
+                    - 0.5 * s1_t04 * kappa_seg2 * s1_t10 * s1_t12 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t43 + s1_t44 + s1_t09 * s1_t23
+                    - 0.5 * s1_t05 * kappa_seg2 * s1_t10 * s1_t12 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+            ],
+            [
+                s1_t07 * s1_t24
+                    + 0.5 * s1_t03 * kappa_seg2 * s1_t10 * s1_t11 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01) + s1_t45
+                    + s1_t46,
+                s1_t45 + s1_t46 + s1_t08 * s1_t24
+                    + 0.5 * s1_t04 * kappa_seg2 * s1_t10 * s1_t11 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t45 + s1_t46 + s1_t09 * s1_t24
+                    + 0.5 * s1_t05 * kappa_seg2 * s1_t10 * s1_t11 * s1_t19
+                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+            ],
+            [
+                s1_t47 - s1_t07 * kappa_seg2 * s1_t25 * s1_t26 + s1_t48,
+                s1_t47 + s1_t48 - s1_t08 * kappa_seg2 * s1_t25 * s1_t26,
+                s1_t47 + s1_t48 - s1_t09 * kappa_seg2 * s1_t25 * s1_t26,
+            ],
+            [
+                s1_t07 * s1_t39
+                    - s1_t03 * kappa_seg2 * len_seg2 * s1_t11 * s1_t20
+                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01) + s1_t49 + s1_t50
+                    + s1_t51 + s1_t52 + s1_t53 + s1_t54 + s1_t55 + s1_t56,
+                s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54 + s1_t55 + s1_t56
+                    + s1_t08 * s1_t39
+                    - s1_t04 * kappa_seg2 * len_seg2 * s1_t11 * s1_t20
+                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54 + s1_t55 + s1_t56
+                    + s1_t09 * s1_t39
+                    - s1_t05 * kappa_seg2 * len_seg2 * s1_t11 * s1_t20
+                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+            ],
+            [
+                s1_t07 * s1_t38
+                    + s1_t03 * s1_t40 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01)
+                    + s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62 + s1_t63
+                    + s1_t64,
+                s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62 + s1_t63 + s1_t64
+                    + s1_t08 * s1_t38
+                    + s1_t04 * s1_t40 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62 + s1_t63 + s1_t64
+                    + s1_t09 * s1_t38
+                    + s1_t05 * s1_t40 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+            ],
+            [
+                s1_t07 * s1_t35
+                    + s1_t03 * s1_t41 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01)
+                    + s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70 + s1_t71
+                    + s1_t72,
+                s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70 + s1_t71 + s1_t72
+                    + s1_t08 * s1_t35
+                    + s1_t04 * s1_t41 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70 + s1_t71 + s1_t72
+                    + s1_t09 * s1_t35
+                    + s1_t05 * s1_t41 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+            ],
         ]
     }
     /// Configuration `[kappa, phi, l]` of soft segment `seg2` from its three cable lengths (seed 001's inverse map).

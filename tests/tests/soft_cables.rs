@@ -353,3 +353,83 @@ fn damped_least_squares_cable_step() {
         );
     }
 }
+
+/// Seed 001's actuator-space Jacobians of the arm's first segment (three
+/// cables at 90, 210, 330 deg, radius 0.101 m, continuous):
+/// `J_spec = d(kappa, phi, l)/d(l1, l2, l3)` (`cable_inverse_jacobian_seg1`)
+/// and `J = J_ind J_spec` (`cable_task_jacobian_seg1`), against the measured
+/// cable paths and the reference arc. With `M = dl/d(kappa, phi, l)` by
+/// central differences (step 1e-6 in each) of the measured path lengths,
+/// `J_spec M = I` and `J M = J_ind` (the reference arc's Jacobian in
+/// `(kappa, phi, l)`, central differences). Error budget: a measured length
+/// is a sum of 4000 chords of ~4e-6 m, whose rounding random-walks to
+/// ~sqrt(4000) * 3.5e-18 ~ 2e-16 m; over the step 1e-6 that is ~2e-10 in
+/// `M` (truncation h^2 l'''/6 is far below). `J_spec` entries reach
+/// `1/(kappa l d)` ~ 1.2e3 at the smallest sampled kappa (0.5 1/m), three
+/// terms per entry: `J_spec M` within ~7e-7 of `I`, bound 1e-6. `J M - J_ind
+/// = J_ind (J_spec M - I)` with `J_ind` entries up to ~9 (`dw/dl = kappa`),
+/// plus the ~1e-10 differencing error of `J_ind`: bound 1e-5. (Measured:
+/// printed with `--nocapture`, ~6e-8 and ~8e-10.) kappa >= 0.5 1/m: at equal
+/// lengths (kappa = 0) the inverse map has a branch point and both matrices
+/// are undefined (documented).
+#[test]
+fn spec_and_task_jacobians_of_the_three_cable_inverse() {
+    let mut rng = Rng(0x5bec);
+    let (d, l0) = (0.101, 0.016);
+    let betas = [90f64.to_radians(), 210f64.to_radians(), 330f64.to_radians()];
+    let measured = |k: f64, phi: f64, l: f64| -> [f64; 3] {
+        betas.map(|beta| {
+            let coarse = cable_length_by_path(k, phi, l, beta, d, None, SAMPLES);
+            let fine = cable_length_by_path(k, phi, l, beta, d, None, 2 * SAMPLES);
+            (4.0 * fine - coarse) / 3.0
+        })
+    };
+    let (mut worst_spec, mut worst_task) = (0.0f64, 0.0f64);
+    for _ in 0..40 {
+        let k = rng.range(0.5, 8.9);
+        let phi = rng.range(-PI, PI);
+        let x = [k, phi, l0];
+        let lengths = measured(k, phi, l0);
+        let h = 1e-6;
+        // M[i][c] = d l_i / d x_c
+        let mut mm = nalgebra::Matrix3::<f64>::zeros();
+        let mut jind = nalgebra::Matrix6x3::<f64>::zeros();
+        for c in 0..3 {
+            let (mut xp, mut xm) = (x, x);
+            xp[c] += h;
+            xm[c] -= h;
+            let (lp, lm) = (measured(xp[0], xp[1], xp[2]), measured(xm[0], xm[1], xm[2]));
+            for i in 0..3 {
+                mm[(i, c)] = (lp[i] - lm[i]) / (2.0 * h);
+            }
+            let end = model_dsl::SoftEndFrame::NoTwist;
+            let (tp, tm) = (
+                arc_reference(xp[0], xp[1], xp[2], end),
+                arc_reference(xm[0], xm[1], xm[2], end),
+            );
+            let t0 = arc_reference(x[0], x[1], x[2], end);
+            let dt = (tp - tm) / (2.0 * h);
+            let r0 = t0.fixed_view::<3, 3>(0, 0);
+            let w = dt.fixed_view::<3, 3>(0, 0) * r0.transpose();
+            for r in 0..3 {
+                jind[(r, c)] = dt[(r, 3)];
+            }
+            jind[(3, c)] = w[(2, 1)];
+            jind[(4, c)] = w[(0, 2)];
+            jind[(5, c)] = w[(1, 0)];
+        }
+        let js = arm::f64::cable_inverse_jacobian_seg1(&lengths);
+        let js = nalgebra::Matrix3::from_fn(|r, c| js[r][c]);
+        let e = (js * mm - nalgebra::Matrix3::identity()).abs().max();
+        assert!(e < 1e-6, "J_spec M - I = {e} at kappa {k}, phi {phi}");
+        worst_spec = worst_spec.max(e);
+        let jt = arm::f64::cable_task_jacobian_seg1(&lengths);
+        let jt = nalgebra::Matrix6x3::from_fn(|r, c| jt[r][c]);
+        let e = (jt * mm - jind).abs().max();
+        assert!(e < 1e-5, "J M - J_ind = {e} at kappa {k}, phi {phi}\n{jt}\n{jind}");
+        worst_task = worst_task.max(e);
+        let jt32 = arm::f32::cable_task_jacobian_seg1(&lengths.map(|v| v as f32));
+        assert!(jt32.iter().flatten().all(|v| v.is_finite()));
+    }
+    println!("J_spec M - I: {worst_spec:.2e} (bound 1e-6); J M - J_ind: {worst_task:.2e} (bound 1e-5)");
+}

@@ -41,7 +41,7 @@ pub struct Dynamics {
     pub coulomb: Vec<Id>,
     /// Reflected rotor inertia per coordinate (already on the diagonal of `d`).
     pub rotor: Vec<Id>,
-    /// Recursive Newton-Euler results, when the model is all rigid bodies.
+    /// Recursive Newton-Euler results (soft lumped masses on virtual frames, see [`rnea::Tree`]).
     pub rnea: Option<RneaTerms>,
     /// Whether `d` is small enough to differentiate (see [`SYMBOLIC_D_LIMIT`]).
     differentiable_d: bool,
@@ -339,7 +339,7 @@ impl Dynamics {
         let potential = cx.sum(&potential_terms);
         let gravity = low.q.iter().map(|&s| cx.diff(potential, s)).collect();
         let tree = rnea::Tree::new(cx, low, kin, extra);
-        let rnea = Some(()).map(|()| {
+        let rnea = {
             let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
             let qdd: Vec<Id> = low.qdd.iter().map(|&s| cx.sym_expr(s)).collect();
             let zeros = vec![cx.zero(); n];
@@ -356,7 +356,7 @@ impl Dynamics {
             let tau = rnea::inverse_dynamics(cx, low, &tree, &qd, &qdd, true, "id_");
             let bias = rnea::inverse_dynamics(cx, low, &tree, &qd, &zeros, true, "bi_");
             let grav = rnea::gravity(cx, low, &tree);
-            RneaTerms {
+            Some(RneaTerms {
                 tau: with_elastic(cx, tau),
                 cqd: rnea::inverse_dynamics(cx, low, &tree, &qd, &zeros, false, "cq_"),
                 bias: with_elastic(cx, bias),
@@ -364,8 +364,8 @@ impl Dynamics {
                 gravity: with_elastic(cx, grav),
                 momentum: rnea::momentum(cx, low, &tree),
                 potential: staged_potential(cx, low, kin, extra),
-            }
-        });
+            })
+        };
         let flat: Vec<Id> = d.iter().flatten().copied().collect();
         Dynamics {
             n,

@@ -217,7 +217,7 @@ impl Tree {
                 .enumerate()
                 .filter_map(|(k, &s)| {
                     let axis = b.com.map(|x| cx.diff(x, s));
-                    (!axis.iter().all(|&x| cx.is_zero(x))).then(|| Motion {
+                    (!axis.iter().all(|&x| cx.is_zero(x))).then_some(Motion {
                         coord: k,
                         revolute: false,
                         axis,
