@@ -299,6 +299,26 @@ pub fn local_rates(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, local: &Pose
                 let bb = linalg::scale3(cx, dth, &wth);
                 return (dp, linalg::add3(cx, &a, &bb));
             }
+            if seg.end_frame == SoftEndFrame::NoTwist {
+                // R_nt = exp([rho]x) with the rotation vector rho = theta (-sin phi, cos phi, 0)
+                // = (-Y, X, 0); its body rate is the right Jacobian of SO(3) applied to
+                // rho': omega = rho' - h rho x rho' + G rho x (rho x rho'), with
+                // h = (1 - cos theta)/theta^2 and G = (theta - sin theta)/theta^3 = h - S1,
+                // both entire in theta^2 (so finite and exact at zero bending).
+                let z = cx.zero();
+                let rho = [cx.neg(b.y), b.x, z];
+                let dx = cx.diff(b.x, s);
+                let dy = cx.diff(b.y, s);
+                let rk = [cx.neg(dy), dx, z];
+                let s1 = cx.sphj(1, b.theta);
+                let g = cx.sub(h, s1);
+                let c1 = linalg::cross(cx, &rho, &rk);
+                let c2 = linalg::cross(cx, &rho, &c1);
+                let a = linalg::scale3(cx, h, &c1);
+                let bb = linalg::scale3(cx, g, &c2);
+                let t = linalg::sub3(cx, &rk, &a);
+                return (dp, linalg::add3(cx, &t, &bb));
+            }
             let mut dr = local.r;
             for row in dr.iter_mut() {
                 for e in row.iter_mut() {
