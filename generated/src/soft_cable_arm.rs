@@ -266,9 +266,9 @@ pub mod f64 {
     /// Geometric Jacobian of frame `seg3`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
-    /// Computed by link-by-link products of the frame transforms (2208 ops for this part; the expanded products would take 3710).
+    /// Computed by link-by-link products of the frame transforms (1405 ops for this part; the expanded products would take 3710).
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
-    /// Operation count (after CSE): 384 adds, 1806 muls, 0 divs, 6 trig, 0 sqrt (2220 total).
+    /// Operation count (after CSE): 253 adds, 1134 muls, 0 divs, 6 trig, 0 sqrt (1417 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -384,63 +384,25 @@ pub mod f64 {
             + 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r11 + 0.06 * s2_t4 * fk_seg2_r12;
         let fk_seg3_pz = fk_seg2_pz + 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r20
             + 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r21 + 0.06 * s2_t4 * fk_seg2_r22;
-        let s3_t00 = s0_t0 * s0_t0;
-        let s3_t01 = s0_t1 * s0_t1;
-        let s3_t02 = sphj1(0.008 * kappa1);
-        let s3_t03 = sphj1(0.016 * kappa1);
-        let s3_t04 = sphj1(0.003 * kappa2);
-        let s3_t05 = sphj1(0.006 * kappa2);
-        let s3_t06 = sphj1(0.03 * kappa3);
-        let s3_t07 = sphj1(0.06 * kappa3);
-        let s3_t08 = kappa1 * kappa1 * kappa1;
-        let s3_t09 = s0_t0 * s0_t0 * s0_t0;
-        let s3_t10 = s0_t1 * s0_t1 * s0_t1;
-        let s3_t11 = s0_t2 * s0_t2 * s0_t2 * s0_t2;
-        let s3_t12 = kappa1 * kappa1 * kappa1 * kappa1;
-        let s3_t13 = kappa2 * kappa2 * kappa2;
-        let s3_t14 = s1_t0 * s1_t0 * s1_t0;
-        let s3_t15 = s1_t1 * s1_t1 * s1_t1;
-        let s3_t16 = s1_t2 * s1_t2 * s1_t2 * s1_t2;
-        let s3_t17 = kappa2 * kappa2 * kappa2 * kappa2;
-        let s3_t18 = s2_t2 * s2_t2 * s2_t2 * s2_t2;
-        let s3_t19 = kappa3 * kappa3 * kappa3 * kappa3;
-        let s3_t20 = kappa3 * kappa3 * kappa3;
-        let s3_t21 = s0_t2 * s0_t2 * s0_t2;
-        let s3_t22 = s1_t2 * s1_t2 * s1_t2;
-        let s3_t23 = s2_t0 * s2_t0 * s2_t0;
-        let s3_t24 = s2_t1 * s2_t1 * s2_t1;
-        let s3_t25 = s2_t2 * s2_t2 * s2_t2;
+        let s3_t0 = sphj1(0.008 * kappa1);
+        let s3_t1 = sphj1(0.016 * kappa1);
+        let s3_t2 = sphj1(0.003 * kappa2);
+        let s3_t3 = sphj1(0.006 * kappa2);
+        let s3_t4 = sphj1(0.03 * kappa3);
+        let s3_t5 = sphj1(0.06 * kappa3);
         [
             [
-                0.016 * s0_t1 * fk_seg1_r10 * fk_seg1_pz
+                0.000128 * s0_t0 * s0_t3 - 0.000000016384 * s0_t0 * s0_t2 * s0_t5 * s3_t0
                     - 0.016 * s0_t1 * fk_seg1_r10 * fk_seg3_pz
+                    + 0.016 * s0_t1 * fk_seg1_r10 * fk_seg1_pz
                     + 0.016 * s0_t0 * fk_seg1_r11 * fk_seg3_pz
                     - 0.016 * s0_t0 * fk_seg1_r11 * fk_seg1_pz
                     + 0.016 * s0_t0 * fk_seg1_r21 * fk_seg1_py
                     - 0.016 * s0_t0 * fk_seg1_r21 * fk_seg3_py
                     - 0.016 * s0_t1 * fk_seg1_r20 * fk_seg1_py
-                    + 0.016 * s0_t1 * fk_seg1_r20 * fk_seg3_py
-                    + 0.000128 * s0_t0 * s0_t3 * fk_seg1_r00
-                    - 0.000000016384 * s0_t0 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r00
-                    - 0.000000016384 * s0_t5 * fk_seg1_r00 * s3_t09 * s3_t11
-                    + 0.000000000002097152 * s3_t02 * fk_seg1_r00 * s3_t09 * s3_t12
-                        * s3_t21
-                    - 0.000000016384 * s0_t1 * s0_t5 * s3_t00 * fk_seg1_r01 * s3_t11
-                    + 0.000000000002097152 * s0_t1 * s3_t00 * s3_t02 * fk_seg1_r01
-                        * s3_t12 * s3_t21 + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r01
-                    - 0.000000016384 * s0_t1 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r01
-                    - 0.000000016384 * s0_t0 * s0_t5 * s3_t01 * fk_seg1_r00 * s3_t11
-                    + 0.000000000002097152 * s0_t0 * s3_t01 * s3_t02 * fk_seg1_r00
-                        * s3_t12 * s3_t21
-                    - 0.000000016384 * s0_t5 * fk_seg1_r01 * s3_t10 * s3_t11
-                    + 0.000000000002097152 * s3_t02 * fk_seg1_r01 * s3_t10 * s3_t12
-                        * s3_t21 - 0.000004096 * kappa1 * s3_t03 * fk_seg1_r02
-                    + 0.000000065536 * s0_t0 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r00
-                    + 0.000000065536 * s0_t1 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r01
-                    + 0.000000000524288 * s0_t3 * s3_t03 * fk_seg1_r02 * s3_t08
-                    + 0.000002048 * kappa1 * s0_t3 * s0_t4 * fk_seg1_r02
-                    - 0.000000000262144 * s0_t2 * s0_t4 * s3_t02 * fk_seg1_r02 * s3_t08,
+                    + 0.016 * s0_t1 * fk_seg1_r20 * fk_seg3_py,
                 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg1_pz
+                    - 0.000128 * kappa1 * s0_t1 * s0_t3
                     - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg3_pz
                     - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg3_pz
                     + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg1_pz
@@ -451,9 +413,7 @@ pub mod f64 {
                     - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg1_py
                     + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg3_py
                     - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg1_py
-                    + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg3_py
-                    - 0.000128 * kappa1 * s0_t1 * s0_t3 * fk_seg1_r00
-                    + 0.000128 * kappa1 * s0_t0 * s0_t3 * fk_seg1_r01,
+                    + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg3_py,
                 0.006 * s1_t1 * fk_seg2_r10 * fk_seg2_pz
                     - 0.006 * s1_t1 * fk_seg2_r10 * fk_seg3_pz
                     + 0.006 * s1_t0 * fk_seg2_r11 * fk_seg3_pz
@@ -462,26 +422,11 @@ pub mod f64 {
                     - 0.006 * s1_t0 * fk_seg2_r21 * fk_seg3_py
                     - 0.006 * s1_t1 * fk_seg2_r20 * fk_seg2_py
                     + 0.006 * s1_t1 * fk_seg2_r20 * fk_seg3_py
-                    + 0.000018 * s1_t0 * s1_t3 * fk_seg2_r00
-                    - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r00
-                    - 0.000000000324 * s1_t5 * fk_seg2_r00 * s3_t14 * s3_t16
-                    + 0.000000000000005832 * s3_t04 * fk_seg2_r00 * s3_t14 * s3_t17
-                        * s3_t22
-                    - 0.000000000324 * s1_t1 * s1_t5 * s1_t6 * fk_seg2_r01 * s3_t16
-                    + 0.000000000000005832 * s1_t1 * s1_t6 * s3_t04 * fk_seg2_r01
-                        * s3_t17 * s3_t22 + 0.000018 * s1_t1 * s1_t3 * fk_seg2_r01
-                    - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r01
-                    - 0.000000000324 * s1_t0 * s1_t5 * s1_t7 * fk_seg2_r00 * s3_t16
-                    + 0.000000000000005832 * s1_t0 * s1_t7 * s3_t04 * fk_seg2_r00
-                        * s3_t17 * s3_t22
-                    - 0.000000000324 * s1_t5 * fk_seg2_r01 * s3_t15 * s3_t16
-                    + 0.000000000000005832 * s3_t04 * fk_seg2_r01 * s3_t15 * s3_t17
-                        * s3_t22 - 0.000000216 * kappa2 * s3_t05 * fk_seg2_r02
-                    + 0.000000001296 * s1_t0 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r00
-                    + 0.000000001296 * s1_t1 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r01
-                    + 0.000000000003888 * s1_t3 * s3_t05 * fk_seg2_r02 * s3_t13
-                    + 0.000000108 * kappa2 * s1_t3 * s1_t4 * fk_seg2_r02
-                    - 0.000000000001944 * s1_t2 * s1_t4 * s3_t04 * fk_seg2_r02 * s3_t13,
+                    + 0.000018 * s1_t0 * s1_t3 * fk_seg1_r00
+                    - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t2 * fk_seg1_r00
+                    + 0.000018 * s1_t1 * s1_t3 * fk_seg1_r01
+                    - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t2 * fk_seg1_r01
+                    - 0.000000216 * kappa2 * s3_t3 * fk_seg1_r02,
                 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r10 * fk_seg2_pz
                     - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r10 * fk_seg3_pz
                     - 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r11 * fk_seg3_pz
@@ -494,60 +439,29 @@ pub mod f64 {
                     + 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r21 * fk_seg3_py
                     - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r20 * fk_seg2_py
                     + 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r20 * fk_seg3_py
-                    - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg2_r00
-                    + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg2_r01,
-                0.0018 * s2_t0 * s2_t3 * fk_seg3_r00
-                    - 0.00000324 * s2_t0 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r00
-                    - 0.00000324 * s2_t5 * fk_seg3_r00 * s3_t18 * s3_t23
-                    + 0.000000005832 * s3_t06 * fk_seg3_r00 * s3_t19 * s3_t23 * s3_t25
-                    - 0.00000324 * s2_t1 * s2_t5 * s2_t6 * fk_seg3_r01 * s3_t18
-                    + 0.000000005832 * s2_t1 * s2_t6 * s3_t06 * fk_seg3_r01 * s3_t19
-                        * s3_t25 + 0.0018 * s2_t1 * s2_t3 * fk_seg3_r01
-                    - 0.00000324 * s2_t1 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r01
-                    - 0.00000324 * s2_t0 * s2_t5 * s2_t7 * fk_seg3_r00 * s3_t18
-                    + 0.000000005832 * s2_t0 * s2_t7 * s3_t06 * fk_seg3_r00 * s3_t19
-                        * s3_t25 - 0.00000324 * s2_t5 * fk_seg3_r01 * s3_t18 * s3_t24
-                    + 0.000000005832 * s3_t06 * fk_seg3_r01 * s3_t19 * s3_t24 * s3_t25
-                    - 0.000216 * kappa3 * s3_t07 * fk_seg3_r02
-                    + 0.00001296 * s2_t0 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r00
-                    + 0.00001296 * s2_t1 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r01
-                    + 0.0000003888 * s2_t3 * s3_t07 * fk_seg3_r02 * s3_t20
-                    + 0.000108 * kappa3 * s2_t3 * s2_t4 * fk_seg3_r02
-                    - 0.0000001944 * s2_t2 * s2_t4 * s3_t06 * fk_seg3_r02 * s3_t20,
-                0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg3_r01
-                    - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg3_r00,
+                    - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r00
+                    + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r01,
+                0.0018 * s2_t0 * s2_t3 * fk_seg2_r00
+                    - 0.00000324 * s2_t0 * s2_t2 * s2_t5 * s3_t4 * fk_seg2_r00
+                    + 0.0018 * s2_t1 * s2_t3 * fk_seg2_r01
+                    - 0.00000324 * s2_t1 * s2_t2 * s2_t5 * s3_t4 * fk_seg2_r01
+                    - 0.000216 * kappa3 * s3_t5 * fk_seg2_r02,
+                0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r01
+                    - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r00,
             ],
             [
-                0.016 * s0_t1 * fk_seg1_r20 * fk_seg1_px
+                0.000128 * s0_t1 * s0_t3 - 0.000000016384 * s0_t1 * s0_t2 * s0_t5 * s3_t0
                     - 0.016 * s0_t1 * fk_seg1_r20 * fk_seg3_px
+                    + 0.016 * s0_t1 * fk_seg1_r20 * fk_seg1_px
                     + 0.016 * s0_t0 * fk_seg1_r21 * fk_seg3_px
                     - 0.016 * s0_t0 * fk_seg1_r21 * fk_seg1_px
                     + 0.016 * s0_t0 * fk_seg1_r01 * fk_seg1_pz
                     - 0.016 * s0_t0 * fk_seg1_r01 * fk_seg3_pz
                     - 0.016 * s0_t1 * fk_seg1_r00 * fk_seg1_pz
-                    + 0.016 * s0_t1 * fk_seg1_r00 * fk_seg3_pz
-                    + 0.000128 * s0_t0 * s0_t3 * fk_seg1_r10
-                    - 0.000000016384 * s0_t0 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r10
-                    - 0.000000016384 * s0_t5 * fk_seg1_r10 * s3_t09 * s3_t11
-                    + 0.000000000002097152 * s3_t02 * fk_seg1_r10 * s3_t09 * s3_t12
-                        * s3_t21
-                    - 0.000000016384 * s0_t1 * s0_t5 * s3_t00 * fk_seg1_r11 * s3_t11
-                    + 0.000000000002097152 * s0_t1 * s3_t00 * s3_t02 * fk_seg1_r11
-                        * s3_t12 * s3_t21 + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r11
-                    - 0.000000016384 * s0_t1 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r11
-                    - 0.000000016384 * s0_t0 * s0_t5 * s3_t01 * fk_seg1_r10 * s3_t11
-                    + 0.000000000002097152 * s0_t0 * s3_t01 * s3_t02 * fk_seg1_r10
-                        * s3_t12 * s3_t21
-                    - 0.000000016384 * s0_t5 * fk_seg1_r11 * s3_t10 * s3_t11
-                    + 0.000000000002097152 * s3_t02 * fk_seg1_r11 * s3_t10 * s3_t12
-                        * s3_t21 - 0.000004096 * kappa1 * s3_t03 * fk_seg1_r12
-                    + 0.000000065536 * s0_t0 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r10
-                    + 0.000000065536 * s0_t1 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r11
-                    + 0.000000000524288 * s0_t3 * s3_t03 * fk_seg1_r12 * s3_t08
-                    + 0.000002048 * kappa1 * s0_t3 * s0_t4 * fk_seg1_r12
-                    - 0.000000000262144 * s0_t2 * s0_t4 * s3_t02 * fk_seg1_r12 * s3_t08,
-                0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg1_px
+                    + 0.016 * s0_t1 * fk_seg1_r00 * fk_seg3_pz,
+                0.000128 * kappa1 * s0_t0 * s0_t3
                     - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg3_px
+                    + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg1_px
                     - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg3_px
                     + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg1_px
                     - 0.000128 * s0_t3 * s0_t5 * fk_seg1_r22 * fk_seg3_px
@@ -557,9 +471,7 @@ pub mod f64 {
                     - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg1_pz
                     + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg3_pz
                     - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg1_pz
-                    + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg3_pz
-                    - 0.000128 * kappa1 * s0_t1 * s0_t3 * fk_seg1_r10
-                    + 0.000128 * kappa1 * s0_t0 * s0_t3 * fk_seg1_r11,
+                    + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg3_pz,
                 0.006 * s1_t1 * fk_seg2_r20 * fk_seg2_px
                     - 0.006 * s1_t1 * fk_seg2_r20 * fk_seg3_px
                     + 0.006 * s1_t0 * fk_seg2_r21 * fk_seg3_px
@@ -568,26 +480,11 @@ pub mod f64 {
                     - 0.006 * s1_t0 * fk_seg2_r01 * fk_seg3_pz
                     - 0.006 * s1_t1 * fk_seg2_r00 * fk_seg2_pz
                     + 0.006 * s1_t1 * fk_seg2_r00 * fk_seg3_pz
-                    + 0.000018 * s1_t0 * s1_t3 * fk_seg2_r10
-                    - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r10
-                    - 0.000000000324 * s1_t5 * fk_seg2_r10 * s3_t14 * s3_t16
-                    + 0.000000000000005832 * s3_t04 * fk_seg2_r10 * s3_t14 * s3_t17
-                        * s3_t22
-                    - 0.000000000324 * s1_t1 * s1_t5 * s1_t6 * fk_seg2_r11 * s3_t16
-                    + 0.000000000000005832 * s1_t1 * s1_t6 * s3_t04 * fk_seg2_r11
-                        * s3_t17 * s3_t22 + 0.000018 * s1_t1 * s1_t3 * fk_seg2_r11
-                    - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r11
-                    - 0.000000000324 * s1_t0 * s1_t5 * s1_t7 * fk_seg2_r10 * s3_t16
-                    + 0.000000000000005832 * s1_t0 * s1_t7 * s3_t04 * fk_seg2_r10
-                        * s3_t17 * s3_t22
-                    - 0.000000000324 * s1_t5 * fk_seg2_r11 * s3_t15 * s3_t16
-                    + 0.000000000000005832 * s3_t04 * fk_seg2_r11 * s3_t15 * s3_t17
-                        * s3_t22 - 0.000000216 * kappa2 * s3_t05 * fk_seg2_r12
-                    + 0.000000001296 * s1_t0 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r10
-                    + 0.000000001296 * s1_t1 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r11
-                    + 0.000000000003888 * s1_t3 * s3_t05 * fk_seg2_r12 * s3_t13
-                    + 0.000000108 * kappa2 * s1_t3 * s1_t4 * fk_seg2_r12
-                    - 0.000000000001944 * s1_t2 * s1_t4 * s3_t04 * fk_seg2_r12 * s3_t13,
+                    + 0.000018 * s1_t0 * s1_t3 * fk_seg1_r10
+                    - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t2 * fk_seg1_r10
+                    + 0.000018 * s1_t1 * s1_t3 * fk_seg1_r11
+                    - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t2 * fk_seg1_r11
+                    - 0.000000216 * kappa2 * s3_t3 * fk_seg1_r12,
                 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r20 * fk_seg2_px
                     - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r20 * fk_seg3_px
                     - 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r21 * fk_seg3_px
@@ -600,58 +497,25 @@ pub mod f64 {
                     + 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r01 * fk_seg3_pz
                     - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r00 * fk_seg2_pz
                     + 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r00 * fk_seg3_pz
-                    - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg2_r10
-                    + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg2_r11,
-                0.0018 * s2_t0 * s2_t3 * fk_seg3_r10
-                    - 0.00000324 * s2_t0 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r10
-                    - 0.00000324 * s2_t5 * fk_seg3_r10 * s3_t18 * s3_t23
-                    + 0.000000005832 * s3_t06 * fk_seg3_r10 * s3_t19 * s3_t23 * s3_t25
-                    - 0.00000324 * s2_t1 * s2_t5 * s2_t6 * fk_seg3_r11 * s3_t18
-                    + 0.000000005832 * s2_t1 * s2_t6 * s3_t06 * fk_seg3_r11 * s3_t19
-                        * s3_t25 + 0.0018 * s2_t1 * s2_t3 * fk_seg3_r11
-                    - 0.00000324 * s2_t1 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r11
-                    - 0.00000324 * s2_t0 * s2_t5 * s2_t7 * fk_seg3_r10 * s3_t18
-                    + 0.000000005832 * s2_t0 * s2_t7 * s3_t06 * fk_seg3_r10 * s3_t19
-                        * s3_t25 - 0.00000324 * s2_t5 * fk_seg3_r11 * s3_t18 * s3_t24
-                    + 0.000000005832 * s3_t06 * fk_seg3_r11 * s3_t19 * s3_t24 * s3_t25
-                    - 0.000216 * kappa3 * s3_t07 * fk_seg3_r12
-                    + 0.00001296 * s2_t0 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r10
-                    + 0.00001296 * s2_t1 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r11
-                    + 0.0000003888 * s2_t3 * s3_t07 * fk_seg3_r12 * s3_t20
-                    + 0.000108 * kappa3 * s2_t3 * s2_t4 * fk_seg3_r12
-                    - 0.0000001944 * s2_t2 * s2_t4 * s3_t06 * fk_seg3_r12 * s3_t20,
-                0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg3_r11
-                    - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg3_r10,
+                    - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r10
+                    + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r11,
+                0.0018 * s2_t0 * s2_t3 * fk_seg2_r10
+                    - 0.00000324 * s2_t0 * s2_t2 * s2_t5 * s3_t4 * fk_seg2_r10
+                    + 0.0018 * s2_t1 * s2_t3 * fk_seg2_r11
+                    - 0.00000324 * s2_t1 * s2_t2 * s2_t5 * s3_t4 * fk_seg2_r11
+                    - 0.000216 * kappa3 * s3_t5 * fk_seg2_r12,
+                0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r11
+                    - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r10,
             ],
             [
-                0.016 * s0_t1 * fk_seg1_r00 * fk_seg1_py
+                0.016 * s0_t1 * fk_seg1_r00 * fk_seg1_py - 0.000004096 * kappa1 * s3_t1
                     - 0.016 * s0_t1 * fk_seg1_r00 * fk_seg3_py
                     + 0.016 * s0_t0 * fk_seg1_r01 * fk_seg3_py
                     - 0.016 * s0_t0 * fk_seg1_r01 * fk_seg1_py
                     + 0.016 * s0_t0 * fk_seg1_r11 * fk_seg1_px
                     - 0.016 * s0_t0 * fk_seg1_r11 * fk_seg3_px
                     - 0.016 * s0_t1 * fk_seg1_r10 * fk_seg1_px
-                    + 0.016 * s0_t1 * fk_seg1_r10 * fk_seg3_px
-                    + 0.000128 * s0_t0 * s0_t3 * fk_seg1_r20
-                    - 0.000000016384 * s0_t0 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r20
-                    - 0.000000016384 * s0_t5 * fk_seg1_r20 * s3_t09 * s3_t11
-                    + 0.000000000002097152 * s3_t02 * fk_seg1_r20 * s3_t09 * s3_t12
-                        * s3_t21
-                    - 0.000000016384 * s0_t1 * s0_t5 * s3_t00 * fk_seg1_r21 * s3_t11
-                    + 0.000000000002097152 * s0_t1 * s3_t00 * s3_t02 * fk_seg1_r21
-                        * s3_t12 * s3_t21 + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r21
-                    - 0.000000016384 * s0_t1 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r21
-                    - 0.000000016384 * s0_t0 * s0_t5 * s3_t01 * fk_seg1_r20 * s3_t11
-                    + 0.000000000002097152 * s0_t0 * s3_t01 * s3_t02 * fk_seg1_r20
-                        * s3_t12 * s3_t21
-                    - 0.000000016384 * s0_t5 * fk_seg1_r21 * s3_t10 * s3_t11
-                    + 0.000000000002097152 * s3_t02 * fk_seg1_r21 * s3_t10 * s3_t12
-                        * s3_t21 - 0.000004096 * kappa1 * s3_t03 * fk_seg1_r22
-                    + 0.000000065536 * s0_t0 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r20
-                    + 0.000000065536 * s0_t1 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r21
-                    + 0.000000000524288 * s0_t3 * s3_t03 * fk_seg1_r22 * s3_t08
-                    + 0.000002048 * kappa1 * s0_t3 * s0_t4 * fk_seg1_r22
-                    - 0.000000000262144 * s0_t2 * s0_t4 * s3_t02 * fk_seg1_r22 * s3_t08,
+                    + 0.016 * s0_t1 * fk_seg1_r10 * fk_seg3_px,
                 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg1_py
                     - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg3_py
                     - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg3_py
@@ -663,9 +527,7 @@ pub mod f64 {
                     - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg1_px
                     + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg3_px
                     - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg1_px
-                    + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg3_px
-                    - 0.000128 * kappa1 * s0_t1 * s0_t3 * fk_seg1_r20
-                    + 0.000128 * kappa1 * s0_t0 * s0_t3 * fk_seg1_r21,
+                    + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg3_px,
                 0.006 * s1_t1 * fk_seg2_r00 * fk_seg2_py
                     - 0.006 * s1_t1 * fk_seg2_r00 * fk_seg3_py
                     + 0.006 * s1_t0 * fk_seg2_r01 * fk_seg3_py
@@ -674,26 +536,11 @@ pub mod f64 {
                     - 0.006 * s1_t0 * fk_seg2_r11 * fk_seg3_px
                     - 0.006 * s1_t1 * fk_seg2_r10 * fk_seg2_px
                     + 0.006 * s1_t1 * fk_seg2_r10 * fk_seg3_px
-                    + 0.000018 * s1_t0 * s1_t3 * fk_seg2_r20
-                    - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r20
-                    - 0.000000000324 * s1_t5 * fk_seg2_r20 * s3_t14 * s3_t16
-                    + 0.000000000000005832 * s3_t04 * fk_seg2_r20 * s3_t14 * s3_t17
-                        * s3_t22
-                    - 0.000000000324 * s1_t1 * s1_t5 * s1_t6 * fk_seg2_r21 * s3_t16
-                    + 0.000000000000005832 * s1_t1 * s1_t6 * s3_t04 * fk_seg2_r21
-                        * s3_t17 * s3_t22 + 0.000018 * s1_t1 * s1_t3 * fk_seg2_r21
-                    - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r21
-                    - 0.000000000324 * s1_t0 * s1_t5 * s1_t7 * fk_seg2_r20 * s3_t16
-                    + 0.000000000000005832 * s1_t0 * s1_t7 * s3_t04 * fk_seg2_r20
-                        * s3_t17 * s3_t22
-                    - 0.000000000324 * s1_t5 * fk_seg2_r21 * s3_t15 * s3_t16
-                    + 0.000000000000005832 * s3_t04 * fk_seg2_r21 * s3_t15 * s3_t17
-                        * s3_t22 - 0.000000216 * kappa2 * s3_t05 * fk_seg2_r22
-                    + 0.000000001296 * s1_t0 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r20
-                    + 0.000000001296 * s1_t1 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r21
-                    + 0.000000000003888 * s1_t3 * s3_t05 * fk_seg2_r22 * s3_t13
-                    + 0.000000108 * kappa2 * s1_t3 * s1_t4 * fk_seg2_r22
-                    - 0.000000000001944 * s1_t2 * s1_t4 * s3_t04 * fk_seg2_r22 * s3_t13,
+                    + 0.000018 * s1_t0 * s1_t3 * fk_seg1_r20
+                    - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t2 * fk_seg1_r20
+                    + 0.000018 * s1_t1 * s1_t3 * fk_seg1_r21
+                    - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t2 * fk_seg1_r21
+                    - 0.000000216 * kappa2 * s3_t3 * fk_seg1_r22,
                 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r00 * fk_seg2_py
                     - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r00 * fk_seg3_py
                     - 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r01 * fk_seg3_py
@@ -706,28 +553,15 @@ pub mod f64 {
                     + 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r11 * fk_seg3_px
                     - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r10 * fk_seg2_px
                     + 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r10 * fk_seg3_px
-                    - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg2_r20
-                    + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg2_r21,
-                0.0018 * s2_t0 * s2_t3 * fk_seg3_r20
-                    - 0.00000324 * s2_t0 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r20
-                    - 0.00000324 * s2_t5 * fk_seg3_r20 * s3_t18 * s3_t23
-                    + 0.000000005832 * s3_t06 * fk_seg3_r20 * s3_t19 * s3_t23 * s3_t25
-                    - 0.00000324 * s2_t1 * s2_t5 * s2_t6 * fk_seg3_r21 * s3_t18
-                    + 0.000000005832 * s2_t1 * s2_t6 * s3_t06 * fk_seg3_r21 * s3_t19
-                        * s3_t25 + 0.0018 * s2_t1 * s2_t3 * fk_seg3_r21
-                    - 0.00000324 * s2_t1 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r21
-                    - 0.00000324 * s2_t0 * s2_t5 * s2_t7 * fk_seg3_r20 * s3_t18
-                    + 0.000000005832 * s2_t0 * s2_t7 * s3_t06 * fk_seg3_r20 * s3_t19
-                        * s3_t25 - 0.00000324 * s2_t5 * fk_seg3_r21 * s3_t18 * s3_t24
-                    + 0.000000005832 * s3_t06 * fk_seg3_r21 * s3_t19 * s3_t24 * s3_t25
-                    - 0.000216 * kappa3 * s3_t07 * fk_seg3_r22
-                    + 0.00001296 * s2_t0 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r20
-                    + 0.00001296 * s2_t1 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r21
-                    + 0.0000003888 * s2_t3 * s3_t07 * fk_seg3_r22 * s3_t20
-                    + 0.000108 * kappa3 * s2_t3 * s2_t4 * fk_seg3_r22
-                    - 0.0000001944 * s2_t2 * s2_t4 * s3_t06 * fk_seg3_r22 * s3_t20,
-                0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg3_r21
-                    - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg3_r20,
+                    - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r20
+                    + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r21,
+                0.0018 * s2_t0 * s2_t3 * fk_seg2_r20
+                    - 0.00000324 * s2_t0 * s2_t2 * s2_t5 * s3_t4 * fk_seg2_r20
+                    + 0.0018 * s2_t1 * s2_t3 * fk_seg2_r21
+                    - 0.00000324 * s2_t1 * s2_t2 * s2_t5 * s3_t4 * fk_seg2_r21
+                    - 0.000216 * kappa3 * s3_t5 * fk_seg2_r22,
+                0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r21
+                    - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r20,
             ],
             [
                 0.016 * s0_t0 * fk_seg1_r01 - 0.016 * s0_t1 * fk_seg1_r00,
@@ -1575,7 +1409,7 @@ pub mod f64 {
     /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
     /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_seg2(q)` (seed 001's `Delta l = J^+ Delta p`, taken in the coordinates).
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
-    /// Operation count (after CSE): 195 adds, 699 muls, 18 divs, 6 trig, 0 sqrt (934 total).
+    /// Operation count (after CSE): 204 adds, 594 muls, 18 divs, 4 trig, 0 sqrt (836 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -1590,222 +1424,202 @@ pub mod f64 {
         let [kappa1, phi1, kappa2, phi2, _, _] = *q;
         let [dp_x, dp_y, dp_z] = *dp;
         let [lambda_dls] = *lambda;
-        let s0_t00 = 0.016 * kappa1;
-        let (s0_t02, s0_t01) = libm::sincos(phi1);
-        let s0_t03 = 0.008 * kappa1;
-        let s0_t04 = sphj0(s0_t03);
-        let s0_t05 = s0_t04 * s0_t04;
-        let s0_t06 = sphj0(s0_t00);
-        let s0_t07 = kappa1 * kappa1;
-        let s0_t08 = s0_t01 * s0_t01;
-        let s0_t09 = s0_t02 * s0_t02;
-        let s0_t10 = sphj1(s0_t03);
-        let s0_t11 = sphj1(s0_t00);
-        let s0_t12 = 0.006 * kappa2;
-        let (s0_t14, s0_t13) = libm::sincos(phi2);
-        let s0_t15 = 0.003 * kappa2;
-        let s0_t16 = sphj0(s0_t15);
-        let s0_t17 = s0_t16 * s0_t16;
-        let s0_t18 = sphj0(s0_t12);
-        let s0_t19 = kappa2 * kappa2;
-        let s0_t20 = phi1 - phi2;
-        let (s0_t30, s0_t21) = libm::sincos(s0_t20);
-        let s0_t22 = sphj1(s0_t15);
-        let s0_t23 = sphj1(s0_t12);
-        let s0_t24 = kappa1 * kappa1 * kappa1;
-        let s0_t25 = s0_t01 * s0_t01 * s0_t01;
-        let s0_t26 = s0_t02 * s0_t02 * s0_t02;
-        let s0_t27 = s0_t06 * s0_t06;
-        let s0_t28 = s0_t04 * s0_t04 * s0_t04 * s0_t04;
-        let s0_t29 = kappa1 * kappa1 * kappa1 * kappa1;
-        let s0_t31 = kappa1 * kappa1 * kappa1 * kappa1 * kappa1;
-        let s0_t32 = s0_t04 * s0_t04 * s0_t04 * s0_t04 * s0_t04 * s0_t04;
-        let s0_t33 = kappa1 * kappa1 * kappa1 * kappa1 * kappa1 * kappa1;
-        let s0_t34 = s0_t06 * s0_t06 * s0_t06;
-        let jv_0_0 = 0.000128 * s0_t01 * s0_t05
-            - 0.000000016384 * s0_t01 * s0_t04 * s0_t07 * s0_t10
-            + 0.000096 * s0_t01 * s0_t18
-            - 0.000000012288 * s0_t01 * s0_t05 * s0_t07 * s0_t18
-            - 0.000000004608 * kappa1 * kappa2 * s0_t01 * s0_t06 * s0_t17 * s0_t21;
-        let jv_0_1 = 0.000000012288 * s0_t02 * s0_t05 * s0_t06 * s0_t18 * s0_t24
-            - 0.000128 * kappa1 * s0_t02 * s0_t05
-            - 0.000096 * kappa1 * s0_t02 * s0_t06 * s0_t18
-            + 0.000000004608 * kappa2 * s0_t02 * s0_t07 * s0_t17 * s0_t21 * s0_t27
-            + 0.000000012288 * s0_t02 * s0_t05 * s0_t06 * s0_t08 * s0_t18 * s0_t24
-            - 0.000000000001572864 * s0_t02 * s0_t06 * s0_t08 * s0_t18 * s0_t28 * s0_t31
-            - 0.000000000000589824 * kappa2 * s0_t02 * s0_t05 * s0_t08 * s0_t17 * s0_t21
-                * s0_t27 * s0_t29
-            + 0.000000012288 * s0_t05 * s0_t06 * s0_t18 * s0_t24 * s0_t26
-            - 0.000000000001572864 * s0_t06 * s0_t18 * s0_t26 * s0_t28 * s0_t31
-            - 0.000000000000589824 * kappa2 * s0_t05 * s0_t17 * s0_t21 * s0_t26 * s0_t27
-                * s0_t29
-            + 0.000000000000589824 * kappa2 * s0_t02 * s0_t05 * s0_t17 * s0_t21 * s0_t27
-                * s0_t29 - 0.000000024576 * s0_t02 * s0_t18 * s0_t24 * s0_t34
-            + 0.000000000000589824 * kappa2 * s0_t05 * s0_t09 * s0_t14 * s0_t17 * s0_t27
-                * s0_t29
-            + 0.000000000000589824 * kappa2 * s0_t01 * s0_t02 * s0_t05 * s0_t13 * s0_t17
-                * s0_t27 * s0_t29
-            - 0.000000004608 * kappa2 * s0_t07 * s0_t14 * s0_t17 * s0_t27
-            + 0.000000000000000037748736 * kappa2 * s0_t09 * s0_t14 * s0_t17 * s0_t32
-                * s0_t33
-            + 0.000000000000000037748736 * kappa2 * s0_t01 * s0_t02 * s0_t13 * s0_t17
-                * s0_t32 * s0_t33
-            - 0.000000000000294912 * kappa2 * s0_t14 * s0_t17 * s0_t28 * s0_t29
-            - 0.000000000000294912 * kappa2 * s0_t09 * s0_t14 * s0_t17 * s0_t28 * s0_t29
-            - 0.000000000000294912 * kappa2 * s0_t01 * s0_t02 * s0_t13 * s0_t17 * s0_t28
-                * s0_t29 + 0.000000002304 * kappa2 * s0_t05 * s0_t07 * s0_t14 * s0_t17;
-        let jv_0_2 = 0.000018 * s0_t13 * s0_t17
-            - 0.000000000324 * s0_t13 * s0_t16 * s0_t19 * s0_t22
-            - 0.000000002304 * s0_t05 * s0_t07 * s0_t08 * s0_t13 * s0_t17
-            + 0.000000000000041472 * s0_t05 * s0_t07 * s0_t08 * s0_t13 * s0_t16 * s0_t19
-                * s0_t22
-            - 0.000000002304 * s0_t01 * s0_t02 * s0_t05 * s0_t07 * s0_t14 * s0_t17
-            + 0.000000000000041472 * s0_t01 * s0_t02 * s0_t05 * s0_t07 * s0_t14 * s0_t16
-                * s0_t19 * s0_t22
-            - 0.000000003456 * kappa1 * kappa2 * s0_t01 * s0_t06 * s0_t23;
-        let jv_0_3 = 0.000000002304 * kappa2 * s0_t05 * s0_t07 * s0_t08 * s0_t14 * s0_t17
-            - 0.000000002304 * kappa2 * s0_t01 * s0_t02 * s0_t05 * s0_t07 * s0_t13
-                * s0_t17 - 0.000018 * kappa2 * s0_t14 * s0_t17;
+        let (s0_t1, s0_t0) = libm::sincos(phi1);
+        let s0_t2 = sphj0(0.008 * kappa1);
+        let s0_t3 = s0_t2 * s0_t2;
+        let s0_t4 = sphj0(0.016 * kappa1);
+        let s0_t5 = kappa1 * kappa1;
+        let s0_t6 = -0.000128 * s0_t0 * s0_t1 * s0_t3 * s0_t5;
+        let fk_seg1_r00 = 1.0 - 0.000128 * s0_t3 * s0_t5 * s0_t0 * s0_t0;
+        let fk_seg1_r01 = s0_t6;
+        let fk_seg1_r02 = 0.016 * kappa1 * s0_t0 * s0_t4;
+        let fk_seg1_r10 = s0_t6;
+        let fk_seg1_r11 = 1.0 - 0.000128 * s0_t3 * s0_t5 * s0_t1 * s0_t1;
+        let fk_seg1_r12 = 0.016 * kappa1 * s0_t1 * s0_t4;
+        let fk_seg1_r20 = -0.016 * kappa1 * s0_t0 * s0_t4;
+        let fk_seg1_r21 = -0.016 * kappa1 * s0_t1 * s0_t4;
+        let fk_seg1_r22 = 1.0 - 0.000128 * s0_t3 * s0_t5;
+        let fk_seg1_px = 0.000128 * kappa1 * s0_t0 * s0_t3;
+        let fk_seg1_py = 0.000128 * kappa1 * s0_t1 * s0_t3;
+        let fk_seg1_pz = 0.016 * s0_t4;
+        let (s1_t1, s1_t0) = libm::sincos(phi2);
+        let s1_t2 = sphj0(0.003 * kappa2);
+        let s1_t3 = s1_t2 * s1_t2;
+        let s1_t4 = sphj0(0.006 * kappa2);
+        let fk_seg2_px = fk_seg1_px + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r00
+            + 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r01
+            + 0.006 * s1_t4 * fk_seg1_r02;
+        let fk_seg2_py = fk_seg1_py + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r10
+            + 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r11
+            + 0.006 * s1_t4 * fk_seg1_r12;
+        let fk_seg2_pz = fk_seg1_pz + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r20
+            + 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r21
+            + 0.006 * s1_t4 * fk_seg1_r22;
+        let s2_t0 = sphj1(0.008 * kappa1);
+        let s2_t1 = sphj1(0.016 * kappa1);
+        let s2_t2 = kappa2 * kappa2;
+        let s2_t3 = sphj1(0.003 * kappa2);
+        let s2_t4 = sphj1(0.006 * kappa2);
+        let jv_0_0 = 0.000128 * s0_t0 * s0_t3
+            - 0.000000016384 * s0_t0 * s0_t2 * s0_t5 * s2_t0
+            + 0.016 * s0_t1 * fk_seg1_r10 * fk_seg1_pz
+            - 0.016 * s0_t0 * fk_seg1_r11 * fk_seg1_pz
+            + 0.016 * s0_t0 * fk_seg1_r21 * fk_seg1_py
+            - 0.016 * s0_t1 * fk_seg1_r20 * fk_seg1_py
+            - 0.016 * s0_t1 * fk_seg1_r10 * fk_seg2_pz
+            + 0.016 * s0_t0 * fk_seg1_r11 * fk_seg2_pz
+            - 0.016 * s0_t0 * fk_seg1_r21 * fk_seg2_py
+            + 0.016 * s0_t1 * fk_seg1_r20 * fk_seg2_py;
+        let jv_0_1 = 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg1_pz
+            - 0.000128 * kappa1 * s0_t1 * s0_t3
+            + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg1_pz
+            + 0.000128 * s0_t3 * s0_t5 * fk_seg1_r12 * fk_seg1_pz
+            - 0.000128 * s0_t3 * s0_t5 * fk_seg1_r22 * fk_seg1_py
+            - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg1_py
+            - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg1_py
+            - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg2_pz
+            - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg2_pz
+            - 0.000128 * s0_t3 * s0_t5 * fk_seg1_r12 * fk_seg2_pz
+            + 0.000128 * s0_t3 * s0_t5 * fk_seg1_r22 * fk_seg2_py
+            + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg2_py
+            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg2_py;
+        let jv_0_2 = 0.000018 * s1_t0 * s1_t3 * fk_seg1_r00
+            - 0.000000000324 * s1_t0 * s1_t2 * s2_t2 * s2_t3 * fk_seg1_r00
+            + 0.000018 * s1_t1 * s1_t3 * fk_seg1_r01
+            - 0.000000000324 * s1_t1 * s1_t2 * s2_t2 * s2_t3 * fk_seg1_r01
+            - 0.000000216 * kappa2 * s2_t4 * fk_seg1_r02;
+        let jv_0_3 = 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r01
+            - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r00;
         let jv_0_4 = 0.0;
         let jv_0_5 = 0.0;
-        let jv_1_0 = 0.000128 * s0_t02 * s0_t05
-            - 0.000000016384 * s0_t02 * s0_t04 * s0_t07 * s0_t10
-            - 0.000000004608 * kappa1 * kappa2 * s0_t02 * s0_t06 * s0_t17 * s0_t21
-            - 0.000000012288 * s0_t02 * s0_t05 * s0_t07 * s0_t18
-            + 0.000096 * s0_t02 * s0_t18;
-        let jv_1_1 = 0.000128 * kappa1 * s0_t01 * s0_t05
-            + 0.000096 * kappa1 * s0_t01 * s0_t06 * s0_t18
-            - 0.000000002304 * kappa2 * s0_t05 * s0_t07 * s0_t13 * s0_t17
-            + 0.000000000000294912 * kappa2 * s0_t08 * s0_t13 * s0_t17 * s0_t28 * s0_t29
-            + 0.000000000000294912 * kappa2 * s0_t01 * s0_t02 * s0_t14 * s0_t17 * s0_t28
-                * s0_t29 - 0.000000012288 * s0_t01 * s0_t05 * s0_t06 * s0_t18 * s0_t24
-            + 0.000000000000294912 * kappa2 * s0_t13 * s0_t17 * s0_t28 * s0_t29
-            - 0.000000000000000037748736 * kappa2 * s0_t08 * s0_t13 * s0_t17 * s0_t32
-                * s0_t33
-            - 0.000000000000000037748736 * kappa2 * s0_t01 * s0_t02 * s0_t14 * s0_t17
-                * s0_t32 * s0_t33
-            + 0.000000004608 * kappa2 * s0_t07 * s0_t13 * s0_t17 * s0_t27
-            - 0.000000000000589824 * kappa2 * s0_t05 * s0_t08 * s0_t13 * s0_t17 * s0_t27
-                * s0_t29
-            - 0.000000000000589824 * kappa2 * s0_t01 * s0_t02 * s0_t05 * s0_t14 * s0_t17
-                * s0_t27 * s0_t29 + 0.000000024576 * s0_t01 * s0_t18 * s0_t24 * s0_t34
-            - 0.000000000000589824 * kappa2 * s0_t01 * s0_t05 * s0_t17 * s0_t21 * s0_t27
-                * s0_t29
-            + 0.000000000000589824 * kappa2 * s0_t01 * s0_t05 * s0_t09 * s0_t17 * s0_t21
-                * s0_t27 * s0_t29
-            + 0.000000000001572864 * s0_t01 * s0_t06 * s0_t09 * s0_t18 * s0_t28 * s0_t31
-            - 0.000000012288 * s0_t01 * s0_t05 * s0_t06 * s0_t09 * s0_t18 * s0_t24
-            + 0.000000000000589824 * kappa2 * s0_t05 * s0_t17 * s0_t21 * s0_t25 * s0_t27
-                * s0_t29
-            + 0.000000000001572864 * s0_t06 * s0_t18 * s0_t25 * s0_t28 * s0_t31
-            - 0.000000012288 * s0_t05 * s0_t06 * s0_t18 * s0_t24 * s0_t25
-            - 0.000000004608 * kappa2 * s0_t01 * s0_t07 * s0_t17 * s0_t21 * s0_t27;
-        let jv_1_2 = 0.000018 * s0_t14 * s0_t17
-            - 0.000000000324 * s0_t14 * s0_t16 * s0_t19 * s0_t22
-            - 0.000000002304 * s0_t01 * s0_t02 * s0_t05 * s0_t07 * s0_t13 * s0_t17
-            + 0.000000000000041472 * s0_t01 * s0_t02 * s0_t05 * s0_t07 * s0_t13 * s0_t16
-                * s0_t19 * s0_t22
-            - 0.000000002304 * s0_t05 * s0_t07 * s0_t09 * s0_t14 * s0_t17
-            + 0.000000000000041472 * s0_t05 * s0_t07 * s0_t09 * s0_t14 * s0_t16 * s0_t19
-                * s0_t22 - 0.000000003456 * kappa1 * kappa2 * s0_t02 * s0_t06 * s0_t23;
-        let jv_1_3 = 0.000018 * kappa2 * s0_t13 * s0_t17
-            + 0.000000002304 * kappa2 * s0_t01 * s0_t02 * s0_t05 * s0_t07 * s0_t14
-                * s0_t17
-            - 0.000000002304 * kappa2 * s0_t05 * s0_t07 * s0_t09 * s0_t13 * s0_t17;
+        let jv_1_0 = 0.000128 * s0_t1 * s0_t3
+            - 0.000000016384 * s0_t1 * s0_t2 * s0_t5 * s2_t0
+            + 0.016 * s0_t1 * fk_seg1_r20 * fk_seg1_px
+            - 0.016 * s0_t0 * fk_seg1_r21 * fk_seg1_px
+            + 0.016 * s0_t0 * fk_seg1_r01 * fk_seg1_pz
+            - 0.016 * s0_t1 * fk_seg1_r00 * fk_seg1_pz
+            - 0.016 * s0_t1 * fk_seg1_r20 * fk_seg2_px
+            + 0.016 * s0_t0 * fk_seg1_r21 * fk_seg2_px
+            - 0.016 * s0_t0 * fk_seg1_r01 * fk_seg2_pz
+            + 0.016 * s0_t1 * fk_seg1_r00 * fk_seg2_pz;
+        let jv_1_1 = 0.000128 * kappa1 * s0_t0 * s0_t3
+            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg1_px
+            + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg1_px
+            + 0.000128 * s0_t3 * s0_t5 * fk_seg1_r22 * fk_seg1_px
+            - 0.000128 * s0_t3 * s0_t5 * fk_seg1_r02 * fk_seg1_pz
+            - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg1_pz
+            - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg1_pz
+            - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg2_px
+            - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg2_px
+            - 0.000128 * s0_t3 * s0_t5 * fk_seg1_r22 * fk_seg2_px
+            + 0.000128 * s0_t3 * s0_t5 * fk_seg1_r02 * fk_seg2_pz
+            + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg2_pz
+            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg2_pz;
+        let jv_1_2 = 0.000018 * s1_t0 * s1_t3 * fk_seg1_r10
+            - 0.000000000324 * s1_t0 * s1_t2 * s2_t2 * s2_t3 * fk_seg1_r10
+            + 0.000018 * s1_t1 * s1_t3 * fk_seg1_r11
+            - 0.000000000324 * s1_t1 * s1_t2 * s2_t2 * s2_t3 * fk_seg1_r11
+            - 0.000000216 * kappa2 * s2_t4 * fk_seg1_r12;
+        let jv_1_3 = 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r11
+            - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r10;
         let jv_1_4 = 0.0;
         let jv_1_5 = 0.0;
-        let jv_2_0 = 0.000000000036864 * kappa2 * s0_t01 * s0_t05 * s0_t07 * s0_t09
-            * s0_t13 * s0_t17 - 0.000004096 * kappa1 * s0_t11
-            + 0.000000000036864 * kappa2 * s0_t05 * s0_t07 * s0_t14 * s0_t17 * s0_t26
-            + 0.000000000036864 * kappa2 * s0_t02 * s0_t05 * s0_t07 * s0_t08 * s0_t14
-                * s0_t17
-            + 0.000000000036864 * kappa2 * s0_t05 * s0_t07 * s0_t13 * s0_t17 * s0_t25
-            - 0.000000288 * kappa2 * s0_t17 * s0_t21
-            - 0.000001536 * kappa1 * s0_t06 * s0_t18;
-        let jv_2_1 = 0.000000000036864 * kappa2 * s0_t01 * s0_t05 * s0_t06 * s0_t09
-            * s0_t14 * s0_t17 * s0_t24
-            + 0.000000000036864 * kappa2 * s0_t05 * s0_t06 * s0_t14 * s0_t17 * s0_t24
-                * s0_t25
-            - 0.000000000036864 * kappa2 * s0_t05 * s0_t06 * s0_t13 * s0_t17 * s0_t24
-                * s0_t26
-            - 0.000000000036864 * kappa2 * s0_t02 * s0_t05 * s0_t06 * s0_t08 * s0_t13
-                * s0_t17 * s0_t24
-            + 0.000000288 * kappa1 * kappa2 * s0_t06 * s0_t17 * s0_t30
-            + 0.000000000036864 * kappa2 * s0_t05 * s0_t06 * s0_t17 * s0_t24 * s0_t30;
-        let jv_2_2 = 0.000000000027648 * kappa2 * s0_t05 * s0_t07 * s0_t23
-            - 0.000000216 * kappa2 * s0_t23
-            - 0.000000288 * kappa1 * s0_t06 * s0_t17 * s0_t21
-            + 0.000000000005184 * kappa1 * s0_t06 * s0_t16 * s0_t19 * s0_t21 * s0_t22;
-        let jv_2_3 = -0.000000288 * kappa1 * kappa2 * s0_t06 * s0_t17 * s0_t30;
+        let jv_2_0 = 0.016 * s0_t1 * fk_seg1_r00 * fk_seg1_py
+            - 0.000004096 * kappa1 * s2_t1 - 0.016 * s0_t0 * fk_seg1_r01 * fk_seg1_py
+            + 0.016 * s0_t0 * fk_seg1_r11 * fk_seg1_px
+            - 0.016 * s0_t1 * fk_seg1_r10 * fk_seg1_px
+            - 0.016 * s0_t1 * fk_seg1_r00 * fk_seg2_py
+            + 0.016 * s0_t0 * fk_seg1_r01 * fk_seg2_py
+            - 0.016 * s0_t0 * fk_seg1_r11 * fk_seg2_px
+            + 0.016 * s0_t1 * fk_seg1_r10 * fk_seg2_px;
+        let jv_2_1 = 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg1_py
+            + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg1_py
+            + 0.000128 * s0_t3 * s0_t5 * fk_seg1_r02 * fk_seg1_py
+            - 0.000128 * s0_t3 * s0_t5 * fk_seg1_r12 * fk_seg1_px
+            - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg1_px
+            - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg1_px
+            - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg2_py
+            - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg2_py
+            - 0.000128 * s0_t3 * s0_t5 * fk_seg1_r02 * fk_seg2_py
+            + 0.000128 * s0_t3 * s0_t5 * fk_seg1_r12 * fk_seg2_px
+            + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg2_px
+            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg2_px;
+        let jv_2_2 = 0.000018 * s1_t0 * s1_t3 * fk_seg1_r20
+            - 0.000000000324 * s1_t0 * s1_t2 * s2_t2 * s2_t3 * fk_seg1_r20
+            + 0.000018 * s1_t1 * s1_t3 * fk_seg1_r21
+            - 0.000000000324 * s1_t1 * s1_t2 * s2_t2 * s2_t3 * fk_seg1_r21
+            - 0.000000216 * kappa2 * s2_t4 * fk_seg1_r22;
+        let jv_2_3 = 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r21
+            - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r20;
         let jv_2_4 = 0.0;
         let jv_2_5 = 0.0;
-        let lq_0_0 = -0.001376 * s0_t02;
-        let lq_0_1 = -0.001376 * kappa1 * s0_t01;
-        let lq_0_2 = -0.000516 * s0_t14;
-        let lq_0_3 = -0.000516 * kappa2 * s0_t13;
+        let lq_0_0 = -0.001376 * s0_t1;
+        let lq_0_1 = -0.001376 * kappa1 * s0_t0;
+        let lq_0_2 = -0.000516 * s1_t1;
+        let lq_0_3 = -0.000516 * kappa2 * s1_t0;
         let lq_0_4 = 0.0;
         let lq_0_5 = 0.0;
-        let lq_1_0 = 0.0006880000000000001 * s0_t02 + 0.0011916509556073873 * s0_t01;
-        let lq_1_1 = 0.0006880000000000001 * kappa1 * s0_t01
-            - 0.0011916509556073873 * kappa1 * s0_t02;
-        let lq_1_2 = 0.00025800000000000004 * s0_t14 + 0.0004468691083527703 * s0_t13;
-        let lq_1_3 = 0.00025800000000000004 * kappa2 * s0_t13
-            - 0.0004468691083527703 * kappa2 * s0_t14;
+        let lq_1_0 = 0.0006880000000000001 * s0_t1 + 0.0011916509556073873 * s0_t0;
+        let lq_1_1 = 0.0006880000000000001 * kappa1 * s0_t0
+            - 0.0011916509556073873 * kappa1 * s0_t1;
+        let lq_1_2 = 0.00025800000000000004 * s1_t1 + 0.0004468691083527703 * s1_t0;
+        let lq_1_3 = 0.00025800000000000004 * kappa2 * s1_t0
+            - 0.0004468691083527703 * kappa2 * s1_t1;
         let lq_1_4 = 0.0;
         let lq_1_5 = 0.0;
-        let lq_2_0 = 0.0006880000000000006 * s0_t02 - 0.001191650955607387 * s0_t01;
-        let lq_2_1 = 0.0006880000000000006 * kappa1 * s0_t01
-            + 0.001191650955607387 * kappa1 * s0_t02;
-        let lq_2_2 = 0.0002580000000000002 * s0_t14 - 0.00044686910835277014 * s0_t13;
-        let lq_2_3 = 0.0002580000000000002 * kappa2 * s0_t13
-            + 0.00044686910835277014 * kappa2 * s0_t14;
+        let lq_2_0 = 0.0006880000000000006 * s0_t1 - 0.001191650955607387 * s0_t0;
+        let lq_2_1 = 0.0006880000000000006 * kappa1 * s0_t0
+            + 0.001191650955607387 * kappa1 * s0_t1;
+        let lq_2_2 = 0.0002580000000000002 * s1_t1 - 0.00044686910835277014 * s1_t0;
+        let lq_2_3 = 0.0002580000000000002 * kappa2 * s1_t0
+            + 0.00044686910835277014 * kappa2 * s1_t1;
         let lq_2_4 = 0.0;
         let lq_2_5 = 0.0;
-        let s1_t0 = lambda_dls * lambda_dls;
-        let a_00 = s1_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
+        let s3_t0 = lambda_dls * lambda_dls;
+        let a_00 = s3_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
             + jv_0_3 * jv_0_3 + jv_0_4 * jv_0_4 + jv_0_5 * jv_0_5;
         let a_01 = jv_0_0 * jv_1_0 + jv_0_1 * jv_1_1 + jv_0_2 * jv_1_2 + jv_0_3 * jv_1_3
             + jv_0_4 * jv_1_4 + jv_0_5 * jv_1_5;
         let a_02 = jv_0_0 * jv_2_0 + jv_0_1 * jv_2_1 + jv_0_2 * jv_2_2 + jv_0_3 * jv_2_3
             + jv_0_4 * jv_2_4 + jv_0_5 * jv_2_5;
-        let a_11 = s1_t0 + jv_1_0 * jv_1_0 + jv_1_1 * jv_1_1 + jv_1_2 * jv_1_2
+        let a_11 = s3_t0 + jv_1_0 * jv_1_0 + jv_1_1 * jv_1_1 + jv_1_2 * jv_1_2
             + jv_1_3 * jv_1_3 + jv_1_4 * jv_1_4 + jv_1_5 * jv_1_5;
         let a_12 = jv_1_0 * jv_2_0 + jv_1_1 * jv_2_1 + jv_1_2 * jv_2_2 + jv_1_3 * jv_2_3
             + jv_1_4 * jv_2_4 + jv_1_5 * jv_2_5;
-        let a_22 = s1_t0 + jv_2_0 * jv_2_0 + jv_2_1 * jv_2_1 + jv_2_2 * jv_2_2
+        let a_22 = s3_t0 + jv_2_0 * jv_2_0 + jv_2_1 * jv_2_1 + jv_2_2 * jv_2_2
             + jv_2_3 * jv_2_3 + jv_2_4 * jv_2_4 + jv_2_5 * jv_2_5;
-        let s2_t00 = a_11 * a_22 - a_12 * a_12;
-        let s2_t01 = a_02 * a_12 - a_01 * a_22;
-        let s2_t02 = a_01 * a_12 - a_02 * a_11;
-        let s2_t03 = a_01 * a_02 - a_00 * a_12;
-        let s2_t04 = dp_x * s2_t00 + dp_y * s2_t01 + dp_z * s2_t02;
-        let s2_t05 = dp_x * s2_t01 + dp_y * (a_00 * a_22 - a_02 * a_02) + dp_z * s2_t03;
-        let s2_t06 = dp_x * s2_t02 + dp_y * s2_t03 + dp_z * (a_00 * a_11 - a_01 * a_01);
-        let s2_t07 = jv_0_0 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_0 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_0 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t08 = jv_0_1 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_1 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_1 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t09 = jv_0_2 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_2 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_2 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t10 = jv_0_3 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_3 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_3 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t11 = jv_0_4 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_4 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_4 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t12 = jv_0_5 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_5 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_5 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
+        let s4_t00 = a_11 * a_22 - a_12 * a_12;
+        let s4_t01 = a_02 * a_12 - a_01 * a_22;
+        let s4_t02 = a_01 * a_12 - a_02 * a_11;
+        let s4_t03 = a_01 * a_02 - a_00 * a_12;
+        let s4_t04 = dp_x * s4_t00 + dp_y * s4_t01 + dp_z * s4_t02;
+        let s4_t05 = dp_x * s4_t01 + dp_y * (a_00 * a_22 - a_02 * a_02) + dp_z * s4_t03;
+        let s4_t06 = dp_x * s4_t02 + dp_y * s4_t03 + dp_z * (a_00 * a_11 - a_01 * a_01);
+        let s4_t07 = jv_0_0 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_0 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_0 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
+        let s4_t08 = jv_0_1 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_1 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_1 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
+        let s4_t09 = jv_0_2 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_2 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_2 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
+        let s4_t10 = jv_0_3 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_3 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_3 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
+        let s4_t11 = jv_0_4 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_4 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_4 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
+        let s4_t12 = jv_0_5 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_5 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_5 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
         [
-            lq_0_0 * s2_t07 + lq_0_1 * s2_t08 + lq_0_2 * s2_t09 + lq_0_3 * s2_t10
-                + lq_0_4 * s2_t11 + lq_0_5 * s2_t12,
-            lq_1_0 * s2_t07 + lq_1_1 * s2_t08 + lq_1_2 * s2_t09 + lq_1_3 * s2_t10
-                + lq_1_4 * s2_t11 + lq_1_5 * s2_t12,
-            lq_2_0 * s2_t07 + lq_2_1 * s2_t08 + lq_2_2 * s2_t09 + lq_2_3 * s2_t10
-                + lq_2_4 * s2_t11 + lq_2_5 * s2_t12,
+            lq_0_0 * s4_t07 + lq_0_1 * s4_t08 + lq_0_2 * s4_t09 + lq_0_3 * s4_t10
+                + lq_0_4 * s4_t11 + lq_0_5 * s4_t12,
+            lq_1_0 * s4_t07 + lq_1_1 * s4_t08 + lq_1_2 * s4_t09 + lq_1_3 * s4_t10
+                + lq_1_4 * s4_t11 + lq_1_5 * s4_t12,
+            lq_2_0 * s4_t07 + lq_2_1 * s4_t08 + lq_2_2 * s4_t09 + lq_2_3 * s4_t10
+                + lq_2_4 * s4_t11 + lq_2_5 * s4_t12,
         ]
     }
     /// Actuator Jacobian of the 3 cables that end at soft segment `seg2`: `dl_i/dq_k`.
@@ -1980,7 +1794,7 @@ pub mod f64 {
     /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
     /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_seg3(q)` (seed 001's `Delta l = J^+ Delta p`, taken in the coordinates).
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
-    /// Operation count (after CSE): 485 adds, 1890 muls, 18 divs, 6 trig, 0 sqrt (2427 total).
+    /// Operation count (after CSE): 327 adds, 1105 muls, 18 divs, 6 trig, 0 sqrt (1484 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -2063,101 +1877,34 @@ pub mod f64 {
         let s2_t2 = sphj0(0.03 * kappa3);
         let s2_t3 = s2_t2 * s2_t2;
         let s2_t4 = sphj0(0.06 * kappa3);
-        let s2_t5 = kappa3 * kappa3;
-        let s2_t6 = s2_t0 * s2_t0;
-        let s2_t7 = s2_t1 * s2_t1;
-        let fk_seg3_r00 = fk_seg2_r00 - 0.0018 * s2_t3 * s2_t5 * s2_t6 * fk_seg2_r00
-            - 0.0018 * s2_t0 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r01
-            - 0.06 * kappa3 * s2_t0 * s2_t4 * fk_seg2_r02;
-        let fk_seg3_r01 = fk_seg2_r01
-            - 0.0018 * s2_t0 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r00
-            - 0.0018 * s2_t3 * s2_t5 * s2_t7 * fk_seg2_r01
-            - 0.06 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r02;
-        let fk_seg3_r02 = fk_seg2_r02 + 0.06 * kappa3 * s2_t0 * s2_t4 * fk_seg2_r00
-            + 0.06 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r01
-            - 0.0018 * s2_t3 * s2_t5 * fk_seg2_r02;
-        let fk_seg3_r10 = fk_seg2_r10 - 0.0018 * s2_t3 * s2_t5 * s2_t6 * fk_seg2_r10
-            - 0.0018 * s2_t0 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r11
-            - 0.06 * kappa3 * s2_t0 * s2_t4 * fk_seg2_r12;
-        let fk_seg3_r11 = fk_seg2_r11
-            - 0.0018 * s2_t0 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r10
-            - 0.0018 * s2_t3 * s2_t5 * s2_t7 * fk_seg2_r11
-            - 0.06 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r12;
-        let fk_seg3_r12 = fk_seg2_r12 + 0.06 * kappa3 * s2_t0 * s2_t4 * fk_seg2_r10
-            + 0.06 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r11
-            - 0.0018 * s2_t3 * s2_t5 * fk_seg2_r12;
-        let fk_seg3_r20 = fk_seg2_r20 - 0.0018 * s2_t3 * s2_t5 * s2_t6 * fk_seg2_r20
-            - 0.0018 * s2_t0 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r21
-            - 0.06 * kappa3 * s2_t0 * s2_t4 * fk_seg2_r22;
-        let fk_seg3_r21 = fk_seg2_r21
-            - 0.0018 * s2_t0 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r20
-            - 0.0018 * s2_t3 * s2_t5 * s2_t7 * fk_seg2_r21
-            - 0.06 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r22;
-        let fk_seg3_r22 = fk_seg2_r22 + 0.06 * kappa3 * s2_t0 * s2_t4 * fk_seg2_r20
-            + 0.06 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r21
-            - 0.0018 * s2_t3 * s2_t5 * fk_seg2_r22;
         let fk_seg3_px = fk_seg2_px + 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r00
             + 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r01 + 0.06 * s2_t4 * fk_seg2_r02;
         let fk_seg3_py = fk_seg2_py + 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r10
             + 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r11 + 0.06 * s2_t4 * fk_seg2_r12;
         let fk_seg3_pz = fk_seg2_pz + 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r20
             + 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r21 + 0.06 * s2_t4 * fk_seg2_r22;
-        let s3_t00 = s0_t0 * s0_t0;
-        let s3_t01 = s0_t1 * s0_t1;
-        let s3_t02 = sphj1(0.008 * kappa1);
-        let s3_t03 = sphj1(0.016 * kappa1);
-        let s3_t04 = sphj1(0.003 * kappa2);
-        let s3_t05 = sphj1(0.006 * kappa2);
-        let s3_t06 = sphj1(0.03 * kappa3);
-        let s3_t07 = sphj1(0.06 * kappa3);
-        let s3_t08 = kappa1 * kappa1 * kappa1;
-        let s3_t09 = s0_t0 * s0_t0 * s0_t0;
-        let s3_t10 = s0_t1 * s0_t1 * s0_t1;
-        let s3_t11 = s0_t2 * s0_t2 * s0_t2 * s0_t2;
-        let s3_t12 = kappa1 * kappa1 * kappa1 * kappa1;
-        let s3_t13 = kappa2 * kappa2 * kappa2;
-        let s3_t14 = s1_t0 * s1_t0 * s1_t0;
-        let s3_t15 = s1_t1 * s1_t1 * s1_t1;
-        let s3_t16 = s1_t2 * s1_t2 * s1_t2 * s1_t2;
-        let s3_t17 = kappa2 * kappa2 * kappa2 * kappa2;
-        let s3_t18 = s2_t2 * s2_t2 * s2_t2 * s2_t2;
-        let s3_t19 = kappa3 * kappa3 * kappa3 * kappa3;
-        let s3_t20 = kappa3 * kappa3 * kappa3;
-        let s3_t21 = s0_t2 * s0_t2 * s0_t2;
-        let s3_t22 = s1_t2 * s1_t2 * s1_t2;
-        let s3_t23 = s2_t0 * s2_t0 * s2_t0;
-        let s3_t24 = s2_t1 * s2_t1 * s2_t1;
-        let s3_t25 = s2_t2 * s2_t2 * s2_t2;
-        let s3_t26 = 0.003 * kappa3;
-        let s3_t27 = sphj0(s3_t26);
-        let s3_t28 = sphj1(s3_t26);
-        let jv_0_0 = 0.016 * s0_t1 * fk_seg1_r10 * fk_seg1_pz
+        let s3_t00 = sphj1(0.008 * kappa1);
+        let s3_t01 = sphj1(0.016 * kappa1);
+        let s3_t02 = sphj1(0.003 * kappa2);
+        let s3_t03 = sphj1(0.006 * kappa2);
+        let s3_t04 = kappa3 * kappa3;
+        let s3_t05 = sphj1(0.03 * kappa3);
+        let s3_t06 = sphj1(0.06 * kappa3);
+        let s3_t07 = 0.003 * kappa3;
+        let s3_t08 = sphj0(s3_t07);
+        let s3_t09 = sphj1(s3_t07);
+        let jv_0_0 = 0.000128 * s0_t0 * s0_t3
+            - 0.000000016384 * s0_t0 * s0_t2 * s0_t5 * s3_t00
             - 0.016 * s0_t1 * fk_seg1_r10 * fk_seg3_pz
+            + 0.016 * s0_t1 * fk_seg1_r10 * fk_seg1_pz
             + 0.016 * s0_t0 * fk_seg1_r11 * fk_seg3_pz
             - 0.016 * s0_t0 * fk_seg1_r11 * fk_seg1_pz
             + 0.016 * s0_t0 * fk_seg1_r21 * fk_seg1_py
             - 0.016 * s0_t0 * fk_seg1_r21 * fk_seg3_py
             - 0.016 * s0_t1 * fk_seg1_r20 * fk_seg1_py
-            + 0.016 * s0_t1 * fk_seg1_r20 * fk_seg3_py
-            + 0.000128 * s0_t0 * s0_t3 * fk_seg1_r00
-            - 0.000000016384 * s0_t0 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r00
-            - 0.000000016384 * s0_t5 * fk_seg1_r00 * s3_t09 * s3_t11
-            + 0.000000000002097152 * s3_t02 * fk_seg1_r00 * s3_t09 * s3_t12 * s3_t21
-            - 0.000000016384 * s0_t1 * s0_t5 * s3_t00 * fk_seg1_r01 * s3_t11
-            + 0.000000000002097152 * s0_t1 * s3_t00 * s3_t02 * fk_seg1_r01 * s3_t12
-                * s3_t21 + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r01
-            - 0.000000016384 * s0_t1 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r01
-            - 0.000000016384 * s0_t0 * s0_t5 * s3_t01 * fk_seg1_r00 * s3_t11
-            + 0.000000000002097152 * s0_t0 * s3_t01 * s3_t02 * fk_seg1_r00 * s3_t12
-                * s3_t21 - 0.000000016384 * s0_t5 * fk_seg1_r01 * s3_t10 * s3_t11
-            + 0.000000000002097152 * s3_t02 * fk_seg1_r01 * s3_t10 * s3_t12 * s3_t21
-            - 0.000004096 * kappa1 * s3_t03 * fk_seg1_r02
-            + 0.000000065536 * s0_t0 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r00
-            + 0.000000065536 * s0_t1 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r01
-            + 0.000000000524288 * s0_t3 * s3_t03 * fk_seg1_r02 * s3_t08
-            + 0.000002048 * kappa1 * s0_t3 * s0_t4 * fk_seg1_r02
-            - 0.000000000262144 * s0_t2 * s0_t4 * s3_t02 * fk_seg1_r02 * s3_t08;
+            + 0.016 * s0_t1 * fk_seg1_r20 * fk_seg3_py;
         let jv_0_1 = 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg1_pz
+            - 0.000128 * kappa1 * s0_t1 * s0_t3
             - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg3_pz
             - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg3_pz
             + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg1_pz
@@ -2168,9 +1915,7 @@ pub mod f64 {
             - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg1_py
             + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg3_py
             - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg1_py
-            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg3_py
-            - 0.000128 * kappa1 * s0_t1 * s0_t3 * fk_seg1_r00
-            + 0.000128 * kappa1 * s0_t0 * s0_t3 * fk_seg1_r01;
+            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg3_py;
         let jv_0_2 = 0.006 * s1_t1 * fk_seg2_r10 * fk_seg2_pz
             - 0.006 * s1_t1 * fk_seg2_r10 * fk_seg3_pz
             + 0.006 * s1_t0 * fk_seg2_r11 * fk_seg3_pz
@@ -2179,24 +1924,11 @@ pub mod f64 {
             - 0.006 * s1_t0 * fk_seg2_r21 * fk_seg3_py
             - 0.006 * s1_t1 * fk_seg2_r20 * fk_seg2_py
             + 0.006 * s1_t1 * fk_seg2_r20 * fk_seg3_py
-            + 0.000018 * s1_t0 * s1_t3 * fk_seg2_r00
-            - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r00
-            - 0.000000000324 * s1_t5 * fk_seg2_r00 * s3_t14 * s3_t16
-            + 0.000000000000005832 * s3_t04 * fk_seg2_r00 * s3_t14 * s3_t17 * s3_t22
-            - 0.000000000324 * s1_t1 * s1_t5 * s1_t6 * fk_seg2_r01 * s3_t16
-            + 0.000000000000005832 * s1_t1 * s1_t6 * s3_t04 * fk_seg2_r01 * s3_t17
-                * s3_t22 + 0.000018 * s1_t1 * s1_t3 * fk_seg2_r01
-            - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r01
-            - 0.000000000324 * s1_t0 * s1_t5 * s1_t7 * fk_seg2_r00 * s3_t16
-            + 0.000000000000005832 * s1_t0 * s1_t7 * s3_t04 * fk_seg2_r00 * s3_t17
-                * s3_t22 - 0.000000000324 * s1_t5 * fk_seg2_r01 * s3_t15 * s3_t16
-            + 0.000000000000005832 * s3_t04 * fk_seg2_r01 * s3_t15 * s3_t17 * s3_t22
-            - 0.000000216 * kappa2 * s3_t05 * fk_seg2_r02
-            + 0.000000001296 * s1_t0 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r00
-            + 0.000000001296 * s1_t1 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r01
-            + 0.000000000003888 * s1_t3 * s3_t05 * fk_seg2_r02 * s3_t13
-            + 0.000000108 * kappa2 * s1_t3 * s1_t4 * fk_seg2_r02
-            - 0.000000000001944 * s1_t2 * s1_t4 * s3_t04 * fk_seg2_r02 * s3_t13;
+            + 0.000018 * s1_t0 * s1_t3 * fk_seg1_r00
+            - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t02 * fk_seg1_r00
+            + 0.000018 * s1_t1 * s1_t3 * fk_seg1_r01
+            - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t02 * fk_seg1_r01
+            - 0.000000216 * kappa2 * s3_t03 * fk_seg1_r02;
         let jv_0_3 = 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r10 * fk_seg2_pz
             - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r10 * fk_seg3_pz
             - 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r11 * fk_seg3_pz
@@ -2209,56 +1941,28 @@ pub mod f64 {
             + 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r21 * fk_seg3_py
             - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r20 * fk_seg2_py
             + 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r20 * fk_seg3_py
-            - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg2_r00
-            + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg2_r01;
-        let jv_0_4 = 0.0018 * s2_t0 * s2_t3 * fk_seg3_r00
-            - 0.00000324 * s2_t0 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r00
-            - 0.00000324 * s2_t5 * fk_seg3_r00 * s3_t18 * s3_t23
-            + 0.000000005832 * s3_t06 * fk_seg3_r00 * s3_t19 * s3_t23 * s3_t25
-            - 0.00000324 * s2_t1 * s2_t5 * s2_t6 * fk_seg3_r01 * s3_t18
-            + 0.000000005832 * s2_t1 * s2_t6 * s3_t06 * fk_seg3_r01 * s3_t19 * s3_t25
-            + 0.0018 * s2_t1 * s2_t3 * fk_seg3_r01
-            - 0.00000324 * s2_t1 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r01
-            - 0.00000324 * s2_t0 * s2_t5 * s2_t7 * fk_seg3_r00 * s3_t18
-            + 0.000000005832 * s2_t0 * s2_t7 * s3_t06 * fk_seg3_r00 * s3_t19 * s3_t25
-            - 0.00000324 * s2_t5 * fk_seg3_r01 * s3_t18 * s3_t24
-            + 0.000000005832 * s3_t06 * fk_seg3_r01 * s3_t19 * s3_t24 * s3_t25
-            - 0.000216 * kappa3 * s3_t07 * fk_seg3_r02
-            + 0.00001296 * s2_t0 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r00
-            + 0.00001296 * s2_t1 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r01
-            + 0.0000003888 * s2_t3 * s3_t07 * fk_seg3_r02 * s3_t20
-            + 0.000108 * kappa3 * s2_t3 * s2_t4 * fk_seg3_r02
-            - 0.0000001944 * s2_t2 * s2_t4 * s3_t06 * fk_seg3_r02 * s3_t20;
-        let jv_0_5 = 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg3_r01
-            - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg3_r00;
-        let jv_1_0 = 0.016 * s0_t1 * fk_seg1_r20 * fk_seg1_px
+            - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r00
+            + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r01;
+        let jv_0_4 = 0.0018 * s2_t0 * s2_t3 * fk_seg2_r00
+            - 0.00000324 * s2_t0 * s2_t2 * s3_t04 * s3_t05 * fk_seg2_r00
+            + 0.0018 * s2_t1 * s2_t3 * fk_seg2_r01
+            - 0.00000324 * s2_t1 * s2_t2 * s3_t04 * s3_t05 * fk_seg2_r01
+            - 0.000216 * kappa3 * s3_t06 * fk_seg2_r02;
+        let jv_0_5 = 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r01
+            - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r00;
+        let jv_1_0 = 0.000128 * s0_t1 * s0_t3
+            - 0.000000016384 * s0_t1 * s0_t2 * s0_t5 * s3_t00
             - 0.016 * s0_t1 * fk_seg1_r20 * fk_seg3_px
+            + 0.016 * s0_t1 * fk_seg1_r20 * fk_seg1_px
             + 0.016 * s0_t0 * fk_seg1_r21 * fk_seg3_px
             - 0.016 * s0_t0 * fk_seg1_r21 * fk_seg1_px
             + 0.016 * s0_t0 * fk_seg1_r01 * fk_seg1_pz
             - 0.016 * s0_t0 * fk_seg1_r01 * fk_seg3_pz
             - 0.016 * s0_t1 * fk_seg1_r00 * fk_seg1_pz
-            + 0.016 * s0_t1 * fk_seg1_r00 * fk_seg3_pz
-            + 0.000128 * s0_t0 * s0_t3 * fk_seg1_r10
-            - 0.000000016384 * s0_t0 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r10
-            - 0.000000016384 * s0_t5 * fk_seg1_r10 * s3_t09 * s3_t11
-            + 0.000000000002097152 * s3_t02 * fk_seg1_r10 * s3_t09 * s3_t12 * s3_t21
-            - 0.000000016384 * s0_t1 * s0_t5 * s3_t00 * fk_seg1_r11 * s3_t11
-            + 0.000000000002097152 * s0_t1 * s3_t00 * s3_t02 * fk_seg1_r11 * s3_t12
-                * s3_t21 + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r11
-            - 0.000000016384 * s0_t1 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r11
-            - 0.000000016384 * s0_t0 * s0_t5 * s3_t01 * fk_seg1_r10 * s3_t11
-            + 0.000000000002097152 * s0_t0 * s3_t01 * s3_t02 * fk_seg1_r10 * s3_t12
-                * s3_t21 - 0.000000016384 * s0_t5 * fk_seg1_r11 * s3_t10 * s3_t11
-            + 0.000000000002097152 * s3_t02 * fk_seg1_r11 * s3_t10 * s3_t12 * s3_t21
-            - 0.000004096 * kappa1 * s3_t03 * fk_seg1_r12
-            + 0.000000065536 * s0_t0 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r10
-            + 0.000000065536 * s0_t1 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r11
-            + 0.000000000524288 * s0_t3 * s3_t03 * fk_seg1_r12 * s3_t08
-            + 0.000002048 * kappa1 * s0_t3 * s0_t4 * fk_seg1_r12
-            - 0.000000000262144 * s0_t2 * s0_t4 * s3_t02 * fk_seg1_r12 * s3_t08;
-        let jv_1_1 = 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg1_px
+            + 0.016 * s0_t1 * fk_seg1_r00 * fk_seg3_pz;
+        let jv_1_1 = 0.000128 * kappa1 * s0_t0 * s0_t3
             - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg3_px
+            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg1_px
             - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg3_px
             + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg1_px
             - 0.000128 * s0_t3 * s0_t5 * fk_seg1_r22 * fk_seg3_px
@@ -2268,9 +1972,7 @@ pub mod f64 {
             - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg1_pz
             + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg3_pz
             - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg1_pz
-            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg3_pz
-            - 0.000128 * kappa1 * s0_t1 * s0_t3 * fk_seg1_r10
-            + 0.000128 * kappa1 * s0_t0 * s0_t3 * fk_seg1_r11;
+            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg3_pz;
         let jv_1_2 = 0.006 * s1_t1 * fk_seg2_r20 * fk_seg2_px
             - 0.006 * s1_t1 * fk_seg2_r20 * fk_seg3_px
             + 0.006 * s1_t0 * fk_seg2_r21 * fk_seg3_px
@@ -2279,24 +1981,11 @@ pub mod f64 {
             - 0.006 * s1_t0 * fk_seg2_r01 * fk_seg3_pz
             - 0.006 * s1_t1 * fk_seg2_r00 * fk_seg2_pz
             + 0.006 * s1_t1 * fk_seg2_r00 * fk_seg3_pz
-            + 0.000018 * s1_t0 * s1_t3 * fk_seg2_r10
-            - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r10
-            - 0.000000000324 * s1_t5 * fk_seg2_r10 * s3_t14 * s3_t16
-            + 0.000000000000005832 * s3_t04 * fk_seg2_r10 * s3_t14 * s3_t17 * s3_t22
-            - 0.000000000324 * s1_t1 * s1_t5 * s1_t6 * fk_seg2_r11 * s3_t16
-            + 0.000000000000005832 * s1_t1 * s1_t6 * s3_t04 * fk_seg2_r11 * s3_t17
-                * s3_t22 + 0.000018 * s1_t1 * s1_t3 * fk_seg2_r11
-            - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r11
-            - 0.000000000324 * s1_t0 * s1_t5 * s1_t7 * fk_seg2_r10 * s3_t16
-            + 0.000000000000005832 * s1_t0 * s1_t7 * s3_t04 * fk_seg2_r10 * s3_t17
-                * s3_t22 - 0.000000000324 * s1_t5 * fk_seg2_r11 * s3_t15 * s3_t16
-            + 0.000000000000005832 * s3_t04 * fk_seg2_r11 * s3_t15 * s3_t17 * s3_t22
-            - 0.000000216 * kappa2 * s3_t05 * fk_seg2_r12
-            + 0.000000001296 * s1_t0 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r10
-            + 0.000000001296 * s1_t1 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r11
-            + 0.000000000003888 * s1_t3 * s3_t05 * fk_seg2_r12 * s3_t13
-            + 0.000000108 * kappa2 * s1_t3 * s1_t4 * fk_seg2_r12
-            - 0.000000000001944 * s1_t2 * s1_t4 * s3_t04 * fk_seg2_r12 * s3_t13;
+            + 0.000018 * s1_t0 * s1_t3 * fk_seg1_r10
+            - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t02 * fk_seg1_r10
+            + 0.000018 * s1_t1 * s1_t3 * fk_seg1_r11
+            - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t02 * fk_seg1_r11
+            - 0.000000216 * kappa2 * s3_t03 * fk_seg1_r12;
         let jv_1_3 = 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r20 * fk_seg2_px
             - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r20 * fk_seg3_px
             - 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r21 * fk_seg3_px
@@ -2309,54 +1998,23 @@ pub mod f64 {
             + 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r01 * fk_seg3_pz
             - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r00 * fk_seg2_pz
             + 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r00 * fk_seg3_pz
-            - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg2_r10
-            + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg2_r11;
-        let jv_1_4 = 0.0018 * s2_t0 * s2_t3 * fk_seg3_r10
-            - 0.00000324 * s2_t0 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r10
-            - 0.00000324 * s2_t5 * fk_seg3_r10 * s3_t18 * s3_t23
-            + 0.000000005832 * s3_t06 * fk_seg3_r10 * s3_t19 * s3_t23 * s3_t25
-            - 0.00000324 * s2_t1 * s2_t5 * s2_t6 * fk_seg3_r11 * s3_t18
-            + 0.000000005832 * s2_t1 * s2_t6 * s3_t06 * fk_seg3_r11 * s3_t19 * s3_t25
-            + 0.0018 * s2_t1 * s2_t3 * fk_seg3_r11
-            - 0.00000324 * s2_t1 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r11
-            - 0.00000324 * s2_t0 * s2_t5 * s2_t7 * fk_seg3_r10 * s3_t18
-            + 0.000000005832 * s2_t0 * s2_t7 * s3_t06 * fk_seg3_r10 * s3_t19 * s3_t25
-            - 0.00000324 * s2_t5 * fk_seg3_r11 * s3_t18 * s3_t24
-            + 0.000000005832 * s3_t06 * fk_seg3_r11 * s3_t19 * s3_t24 * s3_t25
-            - 0.000216 * kappa3 * s3_t07 * fk_seg3_r12
-            + 0.00001296 * s2_t0 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r10
-            + 0.00001296 * s2_t1 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r11
-            + 0.0000003888 * s2_t3 * s3_t07 * fk_seg3_r12 * s3_t20
-            + 0.000108 * kappa3 * s2_t3 * s2_t4 * fk_seg3_r12
-            - 0.0000001944 * s2_t2 * s2_t4 * s3_t06 * fk_seg3_r12 * s3_t20;
-        let jv_1_5 = 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg3_r11
-            - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg3_r10;
+            - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r10
+            + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r11;
+        let jv_1_4 = 0.0018 * s2_t0 * s2_t3 * fk_seg2_r10
+            - 0.00000324 * s2_t0 * s2_t2 * s3_t04 * s3_t05 * fk_seg2_r10
+            + 0.0018 * s2_t1 * s2_t3 * fk_seg2_r11
+            - 0.00000324 * s2_t1 * s2_t2 * s3_t04 * s3_t05 * fk_seg2_r11
+            - 0.000216 * kappa3 * s3_t06 * fk_seg2_r12;
+        let jv_1_5 = 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r11
+            - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r10;
         let jv_2_0 = 0.016 * s0_t1 * fk_seg1_r00 * fk_seg1_py
-            - 0.016 * s0_t1 * fk_seg1_r00 * fk_seg3_py
+            - 0.000004096 * kappa1 * s3_t01 - 0.016 * s0_t1 * fk_seg1_r00 * fk_seg3_py
             + 0.016 * s0_t0 * fk_seg1_r01 * fk_seg3_py
             - 0.016 * s0_t0 * fk_seg1_r01 * fk_seg1_py
             + 0.016 * s0_t0 * fk_seg1_r11 * fk_seg1_px
             - 0.016 * s0_t0 * fk_seg1_r11 * fk_seg3_px
             - 0.016 * s0_t1 * fk_seg1_r10 * fk_seg1_px
-            + 0.016 * s0_t1 * fk_seg1_r10 * fk_seg3_px
-            + 0.000128 * s0_t0 * s0_t3 * fk_seg1_r20
-            - 0.000000016384 * s0_t0 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r20
-            - 0.000000016384 * s0_t5 * fk_seg1_r20 * s3_t09 * s3_t11
-            + 0.000000000002097152 * s3_t02 * fk_seg1_r20 * s3_t09 * s3_t12 * s3_t21
-            - 0.000000016384 * s0_t1 * s0_t5 * s3_t00 * fk_seg1_r21 * s3_t11
-            + 0.000000000002097152 * s0_t1 * s3_t00 * s3_t02 * fk_seg1_r21 * s3_t12
-                * s3_t21 + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r21
-            - 0.000000016384 * s0_t1 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r21
-            - 0.000000016384 * s0_t0 * s0_t5 * s3_t01 * fk_seg1_r20 * s3_t11
-            + 0.000000000002097152 * s0_t0 * s3_t01 * s3_t02 * fk_seg1_r20 * s3_t12
-                * s3_t21 - 0.000000016384 * s0_t5 * fk_seg1_r21 * s3_t10 * s3_t11
-            + 0.000000000002097152 * s3_t02 * fk_seg1_r21 * s3_t10 * s3_t12 * s3_t21
-            - 0.000004096 * kappa1 * s3_t03 * fk_seg1_r22
-            + 0.000000065536 * s0_t0 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r20
-            + 0.000000065536 * s0_t1 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r21
-            + 0.000000000524288 * s0_t3 * s3_t03 * fk_seg1_r22 * s3_t08
-            + 0.000002048 * kappa1 * s0_t3 * s0_t4 * fk_seg1_r22
-            - 0.000000000262144 * s0_t2 * s0_t4 * s3_t02 * fk_seg1_r22 * s3_t08;
+            + 0.016 * s0_t1 * fk_seg1_r10 * fk_seg3_px;
         let jv_2_1 = 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg1_py
             - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg3_py
             - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg3_py
@@ -2368,9 +2026,7 @@ pub mod f64 {
             - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg1_px
             + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg3_px
             - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg1_px
-            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg3_px
-            - 0.000128 * kappa1 * s0_t1 * s0_t3 * fk_seg1_r20
-            + 0.000128 * kappa1 * s0_t0 * s0_t3 * fk_seg1_r21;
+            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg3_px;
         let jv_2_2 = 0.006 * s1_t1 * fk_seg2_r00 * fk_seg2_py
             - 0.006 * s1_t1 * fk_seg2_r00 * fk_seg3_py
             + 0.006 * s1_t0 * fk_seg2_r01 * fk_seg3_py
@@ -2379,24 +2035,11 @@ pub mod f64 {
             - 0.006 * s1_t0 * fk_seg2_r11 * fk_seg3_px
             - 0.006 * s1_t1 * fk_seg2_r10 * fk_seg2_px
             + 0.006 * s1_t1 * fk_seg2_r10 * fk_seg3_px
-            + 0.000018 * s1_t0 * s1_t3 * fk_seg2_r20
-            - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r20
-            - 0.000000000324 * s1_t5 * fk_seg2_r20 * s3_t14 * s3_t16
-            + 0.000000000000005832 * s3_t04 * fk_seg2_r20 * s3_t14 * s3_t17 * s3_t22
-            - 0.000000000324 * s1_t1 * s1_t5 * s1_t6 * fk_seg2_r21 * s3_t16
-            + 0.000000000000005832 * s1_t1 * s1_t6 * s3_t04 * fk_seg2_r21 * s3_t17
-                * s3_t22 + 0.000018 * s1_t1 * s1_t3 * fk_seg2_r21
-            - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r21
-            - 0.000000000324 * s1_t0 * s1_t5 * s1_t7 * fk_seg2_r20 * s3_t16
-            + 0.000000000000005832 * s1_t0 * s1_t7 * s3_t04 * fk_seg2_r20 * s3_t17
-                * s3_t22 - 0.000000000324 * s1_t5 * fk_seg2_r21 * s3_t15 * s3_t16
-            + 0.000000000000005832 * s3_t04 * fk_seg2_r21 * s3_t15 * s3_t17 * s3_t22
-            - 0.000000216 * kappa2 * s3_t05 * fk_seg2_r22
-            + 0.000000001296 * s1_t0 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r20
-            + 0.000000001296 * s1_t1 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r21
-            + 0.000000000003888 * s1_t3 * s3_t05 * fk_seg2_r22 * s3_t13
-            + 0.000000108 * kappa2 * s1_t3 * s1_t4 * fk_seg2_r22
-            - 0.000000000001944 * s1_t2 * s1_t4 * s3_t04 * fk_seg2_r22 * s3_t13;
+            + 0.000018 * s1_t0 * s1_t3 * fk_seg1_r20
+            - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t02 * fk_seg1_r20
+            + 0.000018 * s1_t1 * s1_t3 * fk_seg1_r21
+            - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t02 * fk_seg1_r21
+            - 0.000000216 * kappa2 * s3_t03 * fk_seg1_r22;
         let jv_2_3 = 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r00 * fk_seg2_py
             - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r00 * fk_seg3_py
             - 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r01 * fk_seg3_py
@@ -2409,46 +2052,33 @@ pub mod f64 {
             + 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r11 * fk_seg3_px
             - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r10 * fk_seg2_px
             + 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r10 * fk_seg3_px
-            - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg2_r20
-            + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg2_r21;
-        let jv_2_4 = 0.0018 * s2_t0 * s2_t3 * fk_seg3_r20
-            - 0.00000324 * s2_t0 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r20
-            - 0.00000324 * s2_t5 * fk_seg3_r20 * s3_t18 * s3_t23
-            + 0.000000005832 * s3_t06 * fk_seg3_r20 * s3_t19 * s3_t23 * s3_t25
-            - 0.00000324 * s2_t1 * s2_t5 * s2_t6 * fk_seg3_r21 * s3_t18
-            + 0.000000005832 * s2_t1 * s2_t6 * s3_t06 * fk_seg3_r21 * s3_t19 * s3_t25
-            + 0.0018 * s2_t1 * s2_t3 * fk_seg3_r21
-            - 0.00000324 * s2_t1 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r21
-            - 0.00000324 * s2_t0 * s2_t5 * s2_t7 * fk_seg3_r20 * s3_t18
-            + 0.000000005832 * s2_t0 * s2_t7 * s3_t06 * fk_seg3_r20 * s3_t19 * s3_t25
-            - 0.00000324 * s2_t5 * fk_seg3_r21 * s3_t18 * s3_t24
-            + 0.000000005832 * s3_t06 * fk_seg3_r21 * s3_t19 * s3_t24 * s3_t25
-            - 0.000216 * kappa3 * s3_t07 * fk_seg3_r22
-            + 0.00001296 * s2_t0 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r20
-            + 0.00001296 * s2_t1 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r21
-            + 0.0000003888 * s2_t3 * s3_t07 * fk_seg3_r22 * s3_t20
-            + 0.000108 * kappa3 * s2_t3 * s2_t4 * fk_seg3_r22
-            - 0.0000001944 * s2_t2 * s2_t4 * s3_t06 * fk_seg3_r22 * s3_t20;
-        let jv_2_5 = 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg3_r21
-            - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg3_r20;
+            - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r20
+            + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r21;
+        let jv_2_4 = 0.0018 * s2_t0 * s2_t3 * fk_seg2_r20
+            - 0.00000324 * s2_t0 * s2_t2 * s3_t04 * s3_t05 * fk_seg2_r20
+            + 0.0018 * s2_t1 * s2_t3 * fk_seg2_r21
+            - 0.00000324 * s2_t1 * s2_t2 * s3_t04 * s3_t05 * fk_seg2_r21
+            - 0.000216 * kappa3 * s3_t06 * fk_seg2_r22;
+        let jv_2_5 = 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r21
+            - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r20;
         let lq_0_0 = -0.001136 * s0_t1;
         let lq_0_1 = -0.001136 * kappa1 * s0_t0;
         let lq_0_2 = -0.000426 * s1_t1;
         let lq_0_3 = -0.000426 * kappa2 * s1_t0;
-        let lq_0_4 = -0.00426 * s2_t1 * s3_t27
-            - 0.000009 * kappa3 * (0.06 - 0.00426 * kappa3 * s2_t1) * s3_t28;
-        let lq_0_5 = -0.00426 * kappa3 * s2_t0 * s3_t27;
+        let lq_0_4 = -0.00426 * s2_t1 * s3_t08
+            - 0.000009 * kappa3 * (0.06 - 0.00426 * kappa3 * s2_t1) * s3_t09;
+        let lq_0_5 = -0.00426 * kappa3 * s2_t0 * s3_t08;
         let lq_1_0 = 0.000568 * s0_t1 + 0.0009838048586991222 * s0_t0;
         let lq_1_1 = 0.000568 * kappa1 * s0_t0 - 0.0009838048586991222 * kappa1 * s0_t1;
         let lq_1_2 = 0.00021300000000000005 * s1_t1 + 0.00036892682201217084 * s1_t0;
         let lq_1_3 = 0.00021300000000000005 * kappa2 * s1_t0
             - 0.00036892682201217084 * kappa2 * s1_t1;
-        let lq_1_4 = s3_t27
+        let lq_1_4 = s3_t08
             * (0.0021300000000000004 * s2_t1 + 0.0036892682201217076 * s2_t0)
             - 0.000009 * kappa3
                 * (0.0021300000000000004 * kappa3 * s2_t1
-                    + 0.0036892682201217076 * kappa3 * s2_t0 + 0.06) * s3_t28;
-        let lq_1_5 = s3_t27
+                    + 0.0036892682201217076 * kappa3 * s2_t0 + 0.06) * s3_t09;
+        let lq_1_5 = s3_t08
             * (0.0021300000000000004 * kappa3 * s2_t0
                 - 0.0036892682201217076 * kappa3 * s2_t1);
         let lq_2_0 = 0.0005680000000000005 * s0_t1 - 0.0009838048586991218 * s0_t0;
@@ -2457,12 +2087,12 @@ pub mod f64 {
         let lq_2_2 = 0.00021300000000000016 * s1_t1 - 0.0003689268220121707 * s1_t0;
         let lq_2_3 = 0.00021300000000000016 * kappa2 * s1_t0
             + 0.0003689268220121707 * kappa2 * s1_t1;
-        let lq_2_4 = s3_t27
+        let lq_2_4 = s3_t08
             * (0.0021300000000000017 * s2_t1 - 0.0036892682201217068 * s2_t0)
             - 0.000009 * kappa3
                 * (0.0021300000000000017 * kappa3 * s2_t1
-                    - 0.0036892682201217068 * kappa3 * s2_t0 + 0.06) * s3_t28;
-        let lq_2_5 = s3_t27
+                    - 0.0036892682201217068 * kappa3 * s2_t0 + 0.06) * s3_t09;
+        let lq_2_5 = s3_t08
             * (0.0021300000000000017 * kappa3 * s2_t0
                 + 0.0036892682201217068 * kappa3 * s2_t1);
         let s4_t0 = lambda_dls * lambda_dls;
@@ -2934,9 +2564,9 @@ pub mod f32 {
     /// Geometric Jacobian of frame `seg3`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
-    /// Computed by link-by-link products of the frame transforms (2208 ops for this part; the expanded products would take 3710).
+    /// Computed by link-by-link products of the frame transforms (1405 ops for this part; the expanded products would take 3710).
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
-    /// Operation count (after CSE): 384 adds, 1806 muls, 0 divs, 6 trig, 0 sqrt (2220 total).
+    /// Operation count (after CSE): 253 adds, 1134 muls, 0 divs, 6 trig, 0 sqrt (1417 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -3052,63 +2682,25 @@ pub mod f32 {
             + 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r11 + 0.06 * s2_t4 * fk_seg2_r12;
         let fk_seg3_pz = fk_seg2_pz + 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r20
             + 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r21 + 0.06 * s2_t4 * fk_seg2_r22;
-        let s3_t00 = s0_t0 * s0_t0;
-        let s3_t01 = s0_t1 * s0_t1;
-        let s3_t02 = sphj1(0.008 * kappa1);
-        let s3_t03 = sphj1(0.016 * kappa1);
-        let s3_t04 = sphj1(0.003 * kappa2);
-        let s3_t05 = sphj1(0.006 * kappa2);
-        let s3_t06 = sphj1(0.03 * kappa3);
-        let s3_t07 = sphj1(0.06 * kappa3);
-        let s3_t08 = kappa1 * kappa1 * kappa1;
-        let s3_t09 = s0_t0 * s0_t0 * s0_t0;
-        let s3_t10 = s0_t1 * s0_t1 * s0_t1;
-        let s3_t11 = s0_t2 * s0_t2 * s0_t2 * s0_t2;
-        let s3_t12 = kappa1 * kappa1 * kappa1 * kappa1;
-        let s3_t13 = kappa2 * kappa2 * kappa2;
-        let s3_t14 = s1_t0 * s1_t0 * s1_t0;
-        let s3_t15 = s1_t1 * s1_t1 * s1_t1;
-        let s3_t16 = s1_t2 * s1_t2 * s1_t2 * s1_t2;
-        let s3_t17 = kappa2 * kappa2 * kappa2 * kappa2;
-        let s3_t18 = s2_t2 * s2_t2 * s2_t2 * s2_t2;
-        let s3_t19 = kappa3 * kappa3 * kappa3 * kappa3;
-        let s3_t20 = kappa3 * kappa3 * kappa3;
-        let s3_t21 = s0_t2 * s0_t2 * s0_t2;
-        let s3_t22 = s1_t2 * s1_t2 * s1_t2;
-        let s3_t23 = s2_t0 * s2_t0 * s2_t0;
-        let s3_t24 = s2_t1 * s2_t1 * s2_t1;
-        let s3_t25 = s2_t2 * s2_t2 * s2_t2;
+        let s3_t0 = sphj1(0.008 * kappa1);
+        let s3_t1 = sphj1(0.016 * kappa1);
+        let s3_t2 = sphj1(0.003 * kappa2);
+        let s3_t3 = sphj1(0.006 * kappa2);
+        let s3_t4 = sphj1(0.03 * kappa3);
+        let s3_t5 = sphj1(0.06 * kappa3);
         [
             [
-                0.016 * s0_t1 * fk_seg1_r10 * fk_seg1_pz
+                0.000128 * s0_t0 * s0_t3 - 0.000000016384 * s0_t0 * s0_t2 * s0_t5 * s3_t0
                     - 0.016 * s0_t1 * fk_seg1_r10 * fk_seg3_pz
+                    + 0.016 * s0_t1 * fk_seg1_r10 * fk_seg1_pz
                     + 0.016 * s0_t0 * fk_seg1_r11 * fk_seg3_pz
                     - 0.016 * s0_t0 * fk_seg1_r11 * fk_seg1_pz
                     + 0.016 * s0_t0 * fk_seg1_r21 * fk_seg1_py
                     - 0.016 * s0_t0 * fk_seg1_r21 * fk_seg3_py
                     - 0.016 * s0_t1 * fk_seg1_r20 * fk_seg1_py
-                    + 0.016 * s0_t1 * fk_seg1_r20 * fk_seg3_py
-                    + 0.000128 * s0_t0 * s0_t3 * fk_seg1_r00
-                    - 0.000000016384 * s0_t0 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r00
-                    - 0.000000016384 * s0_t5 * fk_seg1_r00 * s3_t09 * s3_t11
-                    + 0.000000000002097152 * s3_t02 * fk_seg1_r00 * s3_t09 * s3_t12
-                        * s3_t21
-                    - 0.000000016384 * s0_t1 * s0_t5 * s3_t00 * fk_seg1_r01 * s3_t11
-                    + 0.000000000002097152 * s0_t1 * s3_t00 * s3_t02 * fk_seg1_r01
-                        * s3_t12 * s3_t21 + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r01
-                    - 0.000000016384 * s0_t1 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r01
-                    - 0.000000016384 * s0_t0 * s0_t5 * s3_t01 * fk_seg1_r00 * s3_t11
-                    + 0.000000000002097152 * s0_t0 * s3_t01 * s3_t02 * fk_seg1_r00
-                        * s3_t12 * s3_t21
-                    - 0.000000016384 * s0_t5 * fk_seg1_r01 * s3_t10 * s3_t11
-                    + 0.000000000002097152 * s3_t02 * fk_seg1_r01 * s3_t10 * s3_t12
-                        * s3_t21 - 0.000004096 * kappa1 * s3_t03 * fk_seg1_r02
-                    + 0.000000065536 * s0_t0 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r00
-                    + 0.000000065536 * s0_t1 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r01
-                    + 0.000000000524288 * s0_t3 * s3_t03 * fk_seg1_r02 * s3_t08
-                    + 0.000002048 * kappa1 * s0_t3 * s0_t4 * fk_seg1_r02
-                    - 0.000000000262144 * s0_t2 * s0_t4 * s3_t02 * fk_seg1_r02 * s3_t08,
+                    + 0.016 * s0_t1 * fk_seg1_r20 * fk_seg3_py,
                 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg1_pz
+                    - 0.000128 * kappa1 * s0_t1 * s0_t3
                     - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg3_pz
                     - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg3_pz
                     + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg1_pz
@@ -3119,9 +2711,7 @@ pub mod f32 {
                     - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg1_py
                     + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg3_py
                     - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg1_py
-                    + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg3_py
-                    - 0.000128 * kappa1 * s0_t1 * s0_t3 * fk_seg1_r00
-                    + 0.000128 * kappa1 * s0_t0 * s0_t3 * fk_seg1_r01,
+                    + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg3_py,
                 0.006 * s1_t1 * fk_seg2_r10 * fk_seg2_pz
                     - 0.006 * s1_t1 * fk_seg2_r10 * fk_seg3_pz
                     + 0.006 * s1_t0 * fk_seg2_r11 * fk_seg3_pz
@@ -3130,26 +2720,11 @@ pub mod f32 {
                     - 0.006 * s1_t0 * fk_seg2_r21 * fk_seg3_py
                     - 0.006 * s1_t1 * fk_seg2_r20 * fk_seg2_py
                     + 0.006 * s1_t1 * fk_seg2_r20 * fk_seg3_py
-                    + 0.000018 * s1_t0 * s1_t3 * fk_seg2_r00
-                    - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r00
-                    - 0.000000000324 * s1_t5 * fk_seg2_r00 * s3_t14 * s3_t16
-                    + 0.000000000000005832 * s3_t04 * fk_seg2_r00 * s3_t14 * s3_t17
-                        * s3_t22
-                    - 0.000000000324 * s1_t1 * s1_t5 * s1_t6 * fk_seg2_r01 * s3_t16
-                    + 0.000000000000005832 * s1_t1 * s1_t6 * s3_t04 * fk_seg2_r01
-                        * s3_t17 * s3_t22 + 0.000018 * s1_t1 * s1_t3 * fk_seg2_r01
-                    - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r01
-                    - 0.000000000324 * s1_t0 * s1_t5 * s1_t7 * fk_seg2_r00 * s3_t16
-                    + 0.000000000000005832 * s1_t0 * s1_t7 * s3_t04 * fk_seg2_r00
-                        * s3_t17 * s3_t22
-                    - 0.000000000324 * s1_t5 * fk_seg2_r01 * s3_t15 * s3_t16
-                    + 0.000000000000005832 * s3_t04 * fk_seg2_r01 * s3_t15 * s3_t17
-                        * s3_t22 - 0.000000216 * kappa2 * s3_t05 * fk_seg2_r02
-                    + 0.000000001296 * s1_t0 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r00
-                    + 0.000000001296 * s1_t1 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r01
-                    + 0.000000000003888 * s1_t3 * s3_t05 * fk_seg2_r02 * s3_t13
-                    + 0.000000108 * kappa2 * s1_t3 * s1_t4 * fk_seg2_r02
-                    - 0.000000000001944 * s1_t2 * s1_t4 * s3_t04 * fk_seg2_r02 * s3_t13,
+                    + 0.000018 * s1_t0 * s1_t3 * fk_seg1_r00
+                    - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t2 * fk_seg1_r00
+                    + 0.000018 * s1_t1 * s1_t3 * fk_seg1_r01
+                    - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t2 * fk_seg1_r01
+                    - 0.000000216 * kappa2 * s3_t3 * fk_seg1_r02,
                 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r10 * fk_seg2_pz
                     - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r10 * fk_seg3_pz
                     - 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r11 * fk_seg3_pz
@@ -3162,60 +2737,29 @@ pub mod f32 {
                     + 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r21 * fk_seg3_py
                     - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r20 * fk_seg2_py
                     + 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r20 * fk_seg3_py
-                    - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg2_r00
-                    + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg2_r01,
-                0.0018 * s2_t0 * s2_t3 * fk_seg3_r00
-                    - 0.00000324 * s2_t0 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r00
-                    - 0.00000324 * s2_t5 * fk_seg3_r00 * s3_t18 * s3_t23
-                    + 0.000000005832 * s3_t06 * fk_seg3_r00 * s3_t19 * s3_t23 * s3_t25
-                    - 0.00000324 * s2_t1 * s2_t5 * s2_t6 * fk_seg3_r01 * s3_t18
-                    + 0.000000005832 * s2_t1 * s2_t6 * s3_t06 * fk_seg3_r01 * s3_t19
-                        * s3_t25 + 0.0018 * s2_t1 * s2_t3 * fk_seg3_r01
-                    - 0.00000324 * s2_t1 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r01
-                    - 0.00000324 * s2_t0 * s2_t5 * s2_t7 * fk_seg3_r00 * s3_t18
-                    + 0.000000005832 * s2_t0 * s2_t7 * s3_t06 * fk_seg3_r00 * s3_t19
-                        * s3_t25 - 0.00000324 * s2_t5 * fk_seg3_r01 * s3_t18 * s3_t24
-                    + 0.000000005832 * s3_t06 * fk_seg3_r01 * s3_t19 * s3_t24 * s3_t25
-                    - 0.000216 * kappa3 * s3_t07 * fk_seg3_r02
-                    + 0.00001296 * s2_t0 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r00
-                    + 0.00001296 * s2_t1 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r01
-                    + 0.0000003888 * s2_t3 * s3_t07 * fk_seg3_r02 * s3_t20
-                    + 0.000108 * kappa3 * s2_t3 * s2_t4 * fk_seg3_r02
-                    - 0.0000001944 * s2_t2 * s2_t4 * s3_t06 * fk_seg3_r02 * s3_t20,
-                0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg3_r01
-                    - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg3_r00,
+                    - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r00
+                    + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r01,
+                0.0018 * s2_t0 * s2_t3 * fk_seg2_r00
+                    - 0.00000324 * s2_t0 * s2_t2 * s2_t5 * s3_t4 * fk_seg2_r00
+                    + 0.0018 * s2_t1 * s2_t3 * fk_seg2_r01
+                    - 0.00000324 * s2_t1 * s2_t2 * s2_t5 * s3_t4 * fk_seg2_r01
+                    - 0.000216 * kappa3 * s3_t5 * fk_seg2_r02,
+                0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r01
+                    - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r00,
             ],
             [
-                0.016 * s0_t1 * fk_seg1_r20 * fk_seg1_px
+                0.000128 * s0_t1 * s0_t3 - 0.000000016384 * s0_t1 * s0_t2 * s0_t5 * s3_t0
                     - 0.016 * s0_t1 * fk_seg1_r20 * fk_seg3_px
+                    + 0.016 * s0_t1 * fk_seg1_r20 * fk_seg1_px
                     + 0.016 * s0_t0 * fk_seg1_r21 * fk_seg3_px
                     - 0.016 * s0_t0 * fk_seg1_r21 * fk_seg1_px
                     + 0.016 * s0_t0 * fk_seg1_r01 * fk_seg1_pz
                     - 0.016 * s0_t0 * fk_seg1_r01 * fk_seg3_pz
                     - 0.016 * s0_t1 * fk_seg1_r00 * fk_seg1_pz
-                    + 0.016 * s0_t1 * fk_seg1_r00 * fk_seg3_pz
-                    + 0.000128 * s0_t0 * s0_t3 * fk_seg1_r10
-                    - 0.000000016384 * s0_t0 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r10
-                    - 0.000000016384 * s0_t5 * fk_seg1_r10 * s3_t09 * s3_t11
-                    + 0.000000000002097152 * s3_t02 * fk_seg1_r10 * s3_t09 * s3_t12
-                        * s3_t21
-                    - 0.000000016384 * s0_t1 * s0_t5 * s3_t00 * fk_seg1_r11 * s3_t11
-                    + 0.000000000002097152 * s0_t1 * s3_t00 * s3_t02 * fk_seg1_r11
-                        * s3_t12 * s3_t21 + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r11
-                    - 0.000000016384 * s0_t1 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r11
-                    - 0.000000016384 * s0_t0 * s0_t5 * s3_t01 * fk_seg1_r10 * s3_t11
-                    + 0.000000000002097152 * s0_t0 * s3_t01 * s3_t02 * fk_seg1_r10
-                        * s3_t12 * s3_t21
-                    - 0.000000016384 * s0_t5 * fk_seg1_r11 * s3_t10 * s3_t11
-                    + 0.000000000002097152 * s3_t02 * fk_seg1_r11 * s3_t10 * s3_t12
-                        * s3_t21 - 0.000004096 * kappa1 * s3_t03 * fk_seg1_r12
-                    + 0.000000065536 * s0_t0 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r10
-                    + 0.000000065536 * s0_t1 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r11
-                    + 0.000000000524288 * s0_t3 * s3_t03 * fk_seg1_r12 * s3_t08
-                    + 0.000002048 * kappa1 * s0_t3 * s0_t4 * fk_seg1_r12
-                    - 0.000000000262144 * s0_t2 * s0_t4 * s3_t02 * fk_seg1_r12 * s3_t08,
-                0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg1_px
+                    + 0.016 * s0_t1 * fk_seg1_r00 * fk_seg3_pz,
+                0.000128 * kappa1 * s0_t0 * s0_t3
                     - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg3_px
+                    + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg1_px
                     - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg3_px
                     + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg1_px
                     - 0.000128 * s0_t3 * s0_t5 * fk_seg1_r22 * fk_seg3_px
@@ -3225,9 +2769,7 @@ pub mod f32 {
                     - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg1_pz
                     + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg3_pz
                     - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg1_pz
-                    + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg3_pz
-                    - 0.000128 * kappa1 * s0_t1 * s0_t3 * fk_seg1_r10
-                    + 0.000128 * kappa1 * s0_t0 * s0_t3 * fk_seg1_r11,
+                    + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg3_pz,
                 0.006 * s1_t1 * fk_seg2_r20 * fk_seg2_px
                     - 0.006 * s1_t1 * fk_seg2_r20 * fk_seg3_px
                     + 0.006 * s1_t0 * fk_seg2_r21 * fk_seg3_px
@@ -3236,26 +2778,11 @@ pub mod f32 {
                     - 0.006 * s1_t0 * fk_seg2_r01 * fk_seg3_pz
                     - 0.006 * s1_t1 * fk_seg2_r00 * fk_seg2_pz
                     + 0.006 * s1_t1 * fk_seg2_r00 * fk_seg3_pz
-                    + 0.000018 * s1_t0 * s1_t3 * fk_seg2_r10
-                    - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r10
-                    - 0.000000000324 * s1_t5 * fk_seg2_r10 * s3_t14 * s3_t16
-                    + 0.000000000000005832 * s3_t04 * fk_seg2_r10 * s3_t14 * s3_t17
-                        * s3_t22
-                    - 0.000000000324 * s1_t1 * s1_t5 * s1_t6 * fk_seg2_r11 * s3_t16
-                    + 0.000000000000005832 * s1_t1 * s1_t6 * s3_t04 * fk_seg2_r11
-                        * s3_t17 * s3_t22 + 0.000018 * s1_t1 * s1_t3 * fk_seg2_r11
-                    - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r11
-                    - 0.000000000324 * s1_t0 * s1_t5 * s1_t7 * fk_seg2_r10 * s3_t16
-                    + 0.000000000000005832 * s1_t0 * s1_t7 * s3_t04 * fk_seg2_r10
-                        * s3_t17 * s3_t22
-                    - 0.000000000324 * s1_t5 * fk_seg2_r11 * s3_t15 * s3_t16
-                    + 0.000000000000005832 * s3_t04 * fk_seg2_r11 * s3_t15 * s3_t17
-                        * s3_t22 - 0.000000216 * kappa2 * s3_t05 * fk_seg2_r12
-                    + 0.000000001296 * s1_t0 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r10
-                    + 0.000000001296 * s1_t1 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r11
-                    + 0.000000000003888 * s1_t3 * s3_t05 * fk_seg2_r12 * s3_t13
-                    + 0.000000108 * kappa2 * s1_t3 * s1_t4 * fk_seg2_r12
-                    - 0.000000000001944 * s1_t2 * s1_t4 * s3_t04 * fk_seg2_r12 * s3_t13,
+                    + 0.000018 * s1_t0 * s1_t3 * fk_seg1_r10
+                    - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t2 * fk_seg1_r10
+                    + 0.000018 * s1_t1 * s1_t3 * fk_seg1_r11
+                    - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t2 * fk_seg1_r11
+                    - 0.000000216 * kappa2 * s3_t3 * fk_seg1_r12,
                 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r20 * fk_seg2_px
                     - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r20 * fk_seg3_px
                     - 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r21 * fk_seg3_px
@@ -3268,58 +2795,25 @@ pub mod f32 {
                     + 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r01 * fk_seg3_pz
                     - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r00 * fk_seg2_pz
                     + 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r00 * fk_seg3_pz
-                    - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg2_r10
-                    + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg2_r11,
-                0.0018 * s2_t0 * s2_t3 * fk_seg3_r10
-                    - 0.00000324 * s2_t0 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r10
-                    - 0.00000324 * s2_t5 * fk_seg3_r10 * s3_t18 * s3_t23
-                    + 0.000000005832 * s3_t06 * fk_seg3_r10 * s3_t19 * s3_t23 * s3_t25
-                    - 0.00000324 * s2_t1 * s2_t5 * s2_t6 * fk_seg3_r11 * s3_t18
-                    + 0.000000005832 * s2_t1 * s2_t6 * s3_t06 * fk_seg3_r11 * s3_t19
-                        * s3_t25 + 0.0018 * s2_t1 * s2_t3 * fk_seg3_r11
-                    - 0.00000324 * s2_t1 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r11
-                    - 0.00000324 * s2_t0 * s2_t5 * s2_t7 * fk_seg3_r10 * s3_t18
-                    + 0.000000005832 * s2_t0 * s2_t7 * s3_t06 * fk_seg3_r10 * s3_t19
-                        * s3_t25 - 0.00000324 * s2_t5 * fk_seg3_r11 * s3_t18 * s3_t24
-                    + 0.000000005832 * s3_t06 * fk_seg3_r11 * s3_t19 * s3_t24 * s3_t25
-                    - 0.000216 * kappa3 * s3_t07 * fk_seg3_r12
-                    + 0.00001296 * s2_t0 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r10
-                    + 0.00001296 * s2_t1 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r11
-                    + 0.0000003888 * s2_t3 * s3_t07 * fk_seg3_r12 * s3_t20
-                    + 0.000108 * kappa3 * s2_t3 * s2_t4 * fk_seg3_r12
-                    - 0.0000001944 * s2_t2 * s2_t4 * s3_t06 * fk_seg3_r12 * s3_t20,
-                0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg3_r11
-                    - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg3_r10,
+                    - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r10
+                    + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r11,
+                0.0018 * s2_t0 * s2_t3 * fk_seg2_r10
+                    - 0.00000324 * s2_t0 * s2_t2 * s2_t5 * s3_t4 * fk_seg2_r10
+                    + 0.0018 * s2_t1 * s2_t3 * fk_seg2_r11
+                    - 0.00000324 * s2_t1 * s2_t2 * s2_t5 * s3_t4 * fk_seg2_r11
+                    - 0.000216 * kappa3 * s3_t5 * fk_seg2_r12,
+                0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r11
+                    - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r10,
             ],
             [
-                0.016 * s0_t1 * fk_seg1_r00 * fk_seg1_py
+                0.016 * s0_t1 * fk_seg1_r00 * fk_seg1_py - 0.000004096 * kappa1 * s3_t1
                     - 0.016 * s0_t1 * fk_seg1_r00 * fk_seg3_py
                     + 0.016 * s0_t0 * fk_seg1_r01 * fk_seg3_py
                     - 0.016 * s0_t0 * fk_seg1_r01 * fk_seg1_py
                     + 0.016 * s0_t0 * fk_seg1_r11 * fk_seg1_px
                     - 0.016 * s0_t0 * fk_seg1_r11 * fk_seg3_px
                     - 0.016 * s0_t1 * fk_seg1_r10 * fk_seg1_px
-                    + 0.016 * s0_t1 * fk_seg1_r10 * fk_seg3_px
-                    + 0.000128 * s0_t0 * s0_t3 * fk_seg1_r20
-                    - 0.000000016384 * s0_t0 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r20
-                    - 0.000000016384 * s0_t5 * fk_seg1_r20 * s3_t09 * s3_t11
-                    + 0.000000000002097152 * s3_t02 * fk_seg1_r20 * s3_t09 * s3_t12
-                        * s3_t21
-                    - 0.000000016384 * s0_t1 * s0_t5 * s3_t00 * fk_seg1_r21 * s3_t11
-                    + 0.000000000002097152 * s0_t1 * s3_t00 * s3_t02 * fk_seg1_r21
-                        * s3_t12 * s3_t21 + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r21
-                    - 0.000000016384 * s0_t1 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r21
-                    - 0.000000016384 * s0_t0 * s0_t5 * s3_t01 * fk_seg1_r20 * s3_t11
-                    + 0.000000000002097152 * s0_t0 * s3_t01 * s3_t02 * fk_seg1_r20
-                        * s3_t12 * s3_t21
-                    - 0.000000016384 * s0_t5 * fk_seg1_r21 * s3_t10 * s3_t11
-                    + 0.000000000002097152 * s3_t02 * fk_seg1_r21 * s3_t10 * s3_t12
-                        * s3_t21 - 0.000004096 * kappa1 * s3_t03 * fk_seg1_r22
-                    + 0.000000065536 * s0_t0 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r20
-                    + 0.000000065536 * s0_t1 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r21
-                    + 0.000000000524288 * s0_t3 * s3_t03 * fk_seg1_r22 * s3_t08
-                    + 0.000002048 * kappa1 * s0_t3 * s0_t4 * fk_seg1_r22
-                    - 0.000000000262144 * s0_t2 * s0_t4 * s3_t02 * fk_seg1_r22 * s3_t08,
+                    + 0.016 * s0_t1 * fk_seg1_r10 * fk_seg3_px,
                 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg1_py
                     - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg3_py
                     - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg3_py
@@ -3331,9 +2825,7 @@ pub mod f32 {
                     - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg1_px
                     + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg3_px
                     - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg1_px
-                    + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg3_px
-                    - 0.000128 * kappa1 * s0_t1 * s0_t3 * fk_seg1_r20
-                    + 0.000128 * kappa1 * s0_t0 * s0_t3 * fk_seg1_r21,
+                    + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg3_px,
                 0.006 * s1_t1 * fk_seg2_r00 * fk_seg2_py
                     - 0.006 * s1_t1 * fk_seg2_r00 * fk_seg3_py
                     + 0.006 * s1_t0 * fk_seg2_r01 * fk_seg3_py
@@ -3342,26 +2834,11 @@ pub mod f32 {
                     - 0.006 * s1_t0 * fk_seg2_r11 * fk_seg3_px
                     - 0.006 * s1_t1 * fk_seg2_r10 * fk_seg2_px
                     + 0.006 * s1_t1 * fk_seg2_r10 * fk_seg3_px
-                    + 0.000018 * s1_t0 * s1_t3 * fk_seg2_r20
-                    - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r20
-                    - 0.000000000324 * s1_t5 * fk_seg2_r20 * s3_t14 * s3_t16
-                    + 0.000000000000005832 * s3_t04 * fk_seg2_r20 * s3_t14 * s3_t17
-                        * s3_t22
-                    - 0.000000000324 * s1_t1 * s1_t5 * s1_t6 * fk_seg2_r21 * s3_t16
-                    + 0.000000000000005832 * s1_t1 * s1_t6 * s3_t04 * fk_seg2_r21
-                        * s3_t17 * s3_t22 + 0.000018 * s1_t1 * s1_t3 * fk_seg2_r21
-                    - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r21
-                    - 0.000000000324 * s1_t0 * s1_t5 * s1_t7 * fk_seg2_r20 * s3_t16
-                    + 0.000000000000005832 * s1_t0 * s1_t7 * s3_t04 * fk_seg2_r20
-                        * s3_t17 * s3_t22
-                    - 0.000000000324 * s1_t5 * fk_seg2_r21 * s3_t15 * s3_t16
-                    + 0.000000000000005832 * s3_t04 * fk_seg2_r21 * s3_t15 * s3_t17
-                        * s3_t22 - 0.000000216 * kappa2 * s3_t05 * fk_seg2_r22
-                    + 0.000000001296 * s1_t0 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r20
-                    + 0.000000001296 * s1_t1 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r21
-                    + 0.000000000003888 * s1_t3 * s3_t05 * fk_seg2_r22 * s3_t13
-                    + 0.000000108 * kappa2 * s1_t3 * s1_t4 * fk_seg2_r22
-                    - 0.000000000001944 * s1_t2 * s1_t4 * s3_t04 * fk_seg2_r22 * s3_t13,
+                    + 0.000018 * s1_t0 * s1_t3 * fk_seg1_r20
+                    - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t2 * fk_seg1_r20
+                    + 0.000018 * s1_t1 * s1_t3 * fk_seg1_r21
+                    - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t2 * fk_seg1_r21
+                    - 0.000000216 * kappa2 * s3_t3 * fk_seg1_r22,
                 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r00 * fk_seg2_py
                     - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r00 * fk_seg3_py
                     - 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r01 * fk_seg3_py
@@ -3374,28 +2851,15 @@ pub mod f32 {
                     + 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r11 * fk_seg3_px
                     - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r10 * fk_seg2_px
                     + 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r10 * fk_seg3_px
-                    - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg2_r20
-                    + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg2_r21,
-                0.0018 * s2_t0 * s2_t3 * fk_seg3_r20
-                    - 0.00000324 * s2_t0 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r20
-                    - 0.00000324 * s2_t5 * fk_seg3_r20 * s3_t18 * s3_t23
-                    + 0.000000005832 * s3_t06 * fk_seg3_r20 * s3_t19 * s3_t23 * s3_t25
-                    - 0.00000324 * s2_t1 * s2_t5 * s2_t6 * fk_seg3_r21 * s3_t18
-                    + 0.000000005832 * s2_t1 * s2_t6 * s3_t06 * fk_seg3_r21 * s3_t19
-                        * s3_t25 + 0.0018 * s2_t1 * s2_t3 * fk_seg3_r21
-                    - 0.00000324 * s2_t1 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r21
-                    - 0.00000324 * s2_t0 * s2_t5 * s2_t7 * fk_seg3_r20 * s3_t18
-                    + 0.000000005832 * s2_t0 * s2_t7 * s3_t06 * fk_seg3_r20 * s3_t19
-                        * s3_t25 - 0.00000324 * s2_t5 * fk_seg3_r21 * s3_t18 * s3_t24
-                    + 0.000000005832 * s3_t06 * fk_seg3_r21 * s3_t19 * s3_t24 * s3_t25
-                    - 0.000216 * kappa3 * s3_t07 * fk_seg3_r22
-                    + 0.00001296 * s2_t0 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r20
-                    + 0.00001296 * s2_t1 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r21
-                    + 0.0000003888 * s2_t3 * s3_t07 * fk_seg3_r22 * s3_t20
-                    + 0.000108 * kappa3 * s2_t3 * s2_t4 * fk_seg3_r22
-                    - 0.0000001944 * s2_t2 * s2_t4 * s3_t06 * fk_seg3_r22 * s3_t20,
-                0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg3_r21
-                    - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg3_r20,
+                    - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r20
+                    + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r21,
+                0.0018 * s2_t0 * s2_t3 * fk_seg2_r20
+                    - 0.00000324 * s2_t0 * s2_t2 * s2_t5 * s3_t4 * fk_seg2_r20
+                    + 0.0018 * s2_t1 * s2_t3 * fk_seg2_r21
+                    - 0.00000324 * s2_t1 * s2_t2 * s2_t5 * s3_t4 * fk_seg2_r21
+                    - 0.000216 * kappa3 * s3_t5 * fk_seg2_r22,
+                0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r21
+                    - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r20,
             ],
             [
                 0.016 * s0_t0 * fk_seg1_r01 - 0.016 * s0_t1 * fk_seg1_r00,
@@ -4205,7 +3669,7 @@ pub mod f32 {
     /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
     /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_seg2(q)` (seed 001's `Delta l = J^+ Delta p`, taken in the coordinates).
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
-    /// Operation count (after CSE): 195 adds, 699 muls, 18 divs, 6 trig, 0 sqrt (934 total).
+    /// Operation count (after CSE): 204 adds, 594 muls, 18 divs, 4 trig, 0 sqrt (836 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -4220,218 +3684,198 @@ pub mod f32 {
         let [kappa1, phi1, kappa2, phi2, _, _] = *q;
         let [dp_x, dp_y, dp_z] = *dp;
         let [lambda_dls] = *lambda;
-        let s0_t00 = 0.016 * kappa1;
-        let (s0_t02, s0_t01) = libm::sincosf(phi1);
-        let s0_t03 = 0.008 * kappa1;
-        let s0_t04 = sphj0(s0_t03);
-        let s0_t05 = s0_t04 * s0_t04;
-        let s0_t06 = sphj0(s0_t00);
-        let s0_t07 = kappa1 * kappa1;
-        let s0_t08 = s0_t01 * s0_t01;
-        let s0_t09 = s0_t02 * s0_t02;
-        let s0_t10 = sphj1(s0_t03);
-        let s0_t11 = sphj1(s0_t00);
-        let s0_t12 = 0.006 * kappa2;
-        let (s0_t14, s0_t13) = libm::sincosf(phi2);
-        let s0_t15 = 0.003 * kappa2;
-        let s0_t16 = sphj0(s0_t15);
-        let s0_t17 = s0_t16 * s0_t16;
-        let s0_t18 = sphj0(s0_t12);
-        let s0_t19 = kappa2 * kappa2;
-        let s0_t20 = phi1 - phi2;
-        let (s0_t30, s0_t21) = libm::sincosf(s0_t20);
-        let s0_t22 = sphj1(s0_t15);
-        let s0_t23 = sphj1(s0_t12);
-        let s0_t24 = kappa1 * kappa1 * kappa1;
-        let s0_t25 = s0_t01 * s0_t01 * s0_t01;
-        let s0_t26 = s0_t02 * s0_t02 * s0_t02;
-        let s0_t27 = s0_t06 * s0_t06;
-        let s0_t28 = s0_t04 * s0_t04 * s0_t04 * s0_t04;
-        let s0_t29 = kappa1 * kappa1 * kappa1 * kappa1;
-        let s0_t31 = kappa1 * kappa1 * kappa1 * kappa1 * kappa1;
-        let s0_t32 = s0_t04 * s0_t04 * s0_t04 * s0_t04 * s0_t04 * s0_t04;
-        let s0_t33 = kappa1 * kappa1 * kappa1 * kappa1 * kappa1 * kappa1;
-        let s0_t34 = s0_t06 * s0_t06 * s0_t06;
-        let jv_0_0 = 0.000128 * s0_t01 * s0_t05
-            - 0.000000016384 * s0_t01 * s0_t04 * s0_t07 * s0_t10
-            + 0.000096 * s0_t01 * s0_t18
-            - 0.000000012288 * s0_t01 * s0_t05 * s0_t07 * s0_t18
-            - 0.000000004608 * kappa1 * kappa2 * s0_t01 * s0_t06 * s0_t17 * s0_t21;
-        let jv_0_1 = 0.000000012288 * s0_t02 * s0_t05 * s0_t06 * s0_t18 * s0_t24
-            - 0.000128 * kappa1 * s0_t02 * s0_t05
-            - 0.000096 * kappa1 * s0_t02 * s0_t06 * s0_t18
-            + 0.000000004608 * kappa2 * s0_t02 * s0_t07 * s0_t17 * s0_t21 * s0_t27
-            + 0.000000012288 * s0_t02 * s0_t05 * s0_t06 * s0_t08 * s0_t18 * s0_t24
-            - 0.000000000001572864 * s0_t02 * s0_t06 * s0_t08 * s0_t18 * s0_t28 * s0_t31
-            - 0.000000000000589824 * kappa2 * s0_t02 * s0_t05 * s0_t08 * s0_t17 * s0_t21
-                * s0_t27 * s0_t29
-            + 0.000000012288 * s0_t05 * s0_t06 * s0_t18 * s0_t24 * s0_t26
-            - 0.000000000001572864 * s0_t06 * s0_t18 * s0_t26 * s0_t28 * s0_t31
-            - 0.000000000000589824 * kappa2 * s0_t05 * s0_t17 * s0_t21 * s0_t26 * s0_t27
-                * s0_t29
-            + 0.000000000000589824 * kappa2 * s0_t02 * s0_t05 * s0_t17 * s0_t21 * s0_t27
-                * s0_t29 - 0.000000024576 * s0_t02 * s0_t18 * s0_t24 * s0_t34
-            + 0.000000000000589824 * kappa2 * s0_t05 * s0_t09 * s0_t14 * s0_t17 * s0_t27
-                * s0_t29
-            + 0.000000000000589824 * kappa2 * s0_t01 * s0_t02 * s0_t05 * s0_t13 * s0_t17
-                * s0_t27 * s0_t29
-            - 0.000000004608 * kappa2 * s0_t07 * s0_t14 * s0_t17 * s0_t27
-            + 0.000000000000000037748735 * kappa2 * s0_t09 * s0_t14 * s0_t17 * s0_t32
-                * s0_t33
-            + 0.000000000000000037748735 * kappa2 * s0_t01 * s0_t02 * s0_t13 * s0_t17
-                * s0_t32 * s0_t33
-            - 0.000000000000294912 * kappa2 * s0_t14 * s0_t17 * s0_t28 * s0_t29
-            - 0.000000000000294912 * kappa2 * s0_t09 * s0_t14 * s0_t17 * s0_t28 * s0_t29
-            - 0.000000000000294912 * kappa2 * s0_t01 * s0_t02 * s0_t13 * s0_t17 * s0_t28
-                * s0_t29 + 0.000000002304 * kappa2 * s0_t05 * s0_t07 * s0_t14 * s0_t17;
-        let jv_0_2 = 0.000018 * s0_t13 * s0_t17
-            - 0.000000000324 * s0_t13 * s0_t16 * s0_t19 * s0_t22
-            - 0.000000002304 * s0_t05 * s0_t07 * s0_t08 * s0_t13 * s0_t17
-            + 0.000000000000041472 * s0_t05 * s0_t07 * s0_t08 * s0_t13 * s0_t16 * s0_t19
-                * s0_t22
-            - 0.000000002304 * s0_t01 * s0_t02 * s0_t05 * s0_t07 * s0_t14 * s0_t17
-            + 0.000000000000041472 * s0_t01 * s0_t02 * s0_t05 * s0_t07 * s0_t14 * s0_t16
-                * s0_t19 * s0_t22
-            - 0.000000003456 * kappa1 * kappa2 * s0_t01 * s0_t06 * s0_t23;
-        let jv_0_3 = 0.000000002304 * kappa2 * s0_t05 * s0_t07 * s0_t08 * s0_t14 * s0_t17
-            - 0.000000002304 * kappa2 * s0_t01 * s0_t02 * s0_t05 * s0_t07 * s0_t13
-                * s0_t17 - 0.000018 * kappa2 * s0_t14 * s0_t17;
+        let (s0_t1, s0_t0) = libm::sincosf(phi1);
+        let s0_t2 = sphj0(0.008 * kappa1);
+        let s0_t3 = s0_t2 * s0_t2;
+        let s0_t4 = sphj0(0.016 * kappa1);
+        let s0_t5 = kappa1 * kappa1;
+        let s0_t6 = -0.000128 * s0_t0 * s0_t1 * s0_t3 * s0_t5;
+        let fk_seg1_r00 = 1.0 - 0.000128 * s0_t3 * s0_t5 * s0_t0 * s0_t0;
+        let fk_seg1_r01 = s0_t6;
+        let fk_seg1_r02 = 0.016 * kappa1 * s0_t0 * s0_t4;
+        let fk_seg1_r10 = s0_t6;
+        let fk_seg1_r11 = 1.0 - 0.000128 * s0_t3 * s0_t5 * s0_t1 * s0_t1;
+        let fk_seg1_r12 = 0.016 * kappa1 * s0_t1 * s0_t4;
+        let fk_seg1_r20 = -0.016 * kappa1 * s0_t0 * s0_t4;
+        let fk_seg1_r21 = -0.016 * kappa1 * s0_t1 * s0_t4;
+        let fk_seg1_r22 = 1.0 - 0.000128 * s0_t3 * s0_t5;
+        let fk_seg1_px = 0.000128 * kappa1 * s0_t0 * s0_t3;
+        let fk_seg1_py = 0.000128 * kappa1 * s0_t1 * s0_t3;
+        let fk_seg1_pz = 0.016 * s0_t4;
+        let (s1_t1, s1_t0) = libm::sincosf(phi2);
+        let s1_t2 = sphj0(0.003 * kappa2);
+        let s1_t3 = s1_t2 * s1_t2;
+        let s1_t4 = sphj0(0.006 * kappa2);
+        let fk_seg2_px = fk_seg1_px + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r00
+            + 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r01
+            + 0.006 * s1_t4 * fk_seg1_r02;
+        let fk_seg2_py = fk_seg1_py + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r10
+            + 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r11
+            + 0.006 * s1_t4 * fk_seg1_r12;
+        let fk_seg2_pz = fk_seg1_pz + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r20
+            + 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r21
+            + 0.006 * s1_t4 * fk_seg1_r22;
+        let s2_t0 = sphj1(0.008 * kappa1);
+        let s2_t1 = sphj1(0.016 * kappa1);
+        let s2_t2 = kappa2 * kappa2;
+        let s2_t3 = sphj1(0.003 * kappa2);
+        let s2_t4 = sphj1(0.006 * kappa2);
+        let jv_0_0 = 0.000128 * s0_t0 * s0_t3
+            - 0.000000016384 * s0_t0 * s0_t2 * s0_t5 * s2_t0
+            + 0.016 * s0_t1 * fk_seg1_r10 * fk_seg1_pz
+            - 0.016 * s0_t0 * fk_seg1_r11 * fk_seg1_pz
+            + 0.016 * s0_t0 * fk_seg1_r21 * fk_seg1_py
+            - 0.016 * s0_t1 * fk_seg1_r20 * fk_seg1_py
+            - 0.016 * s0_t1 * fk_seg1_r10 * fk_seg2_pz
+            + 0.016 * s0_t0 * fk_seg1_r11 * fk_seg2_pz
+            - 0.016 * s0_t0 * fk_seg1_r21 * fk_seg2_py
+            + 0.016 * s0_t1 * fk_seg1_r20 * fk_seg2_py;
+        let jv_0_1 = 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg1_pz
+            - 0.000128 * kappa1 * s0_t1 * s0_t3
+            + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg1_pz
+            + 0.000128 * s0_t3 * s0_t5 * fk_seg1_r12 * fk_seg1_pz
+            - 0.000128 * s0_t3 * s0_t5 * fk_seg1_r22 * fk_seg1_py
+            - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg1_py
+            - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg1_py
+            - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg2_pz
+            - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg2_pz
+            - 0.000128 * s0_t3 * s0_t5 * fk_seg1_r12 * fk_seg2_pz
+            + 0.000128 * s0_t3 * s0_t5 * fk_seg1_r22 * fk_seg2_py
+            + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg2_py
+            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg2_py;
+        let jv_0_2 = 0.000018 * s1_t0 * s1_t3 * fk_seg1_r00
+            - 0.000000000324 * s1_t0 * s1_t2 * s2_t2 * s2_t3 * fk_seg1_r00
+            + 0.000018 * s1_t1 * s1_t3 * fk_seg1_r01
+            - 0.000000000324 * s1_t1 * s1_t2 * s2_t2 * s2_t3 * fk_seg1_r01
+            - 0.000000216 * kappa2 * s2_t4 * fk_seg1_r02;
+        let jv_0_3 = 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r01
+            - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r00;
         let jv_0_4 = 0.0;
         let jv_0_5 = 0.0;
-        let jv_1_0 = 0.000128 * s0_t02 * s0_t05
-            - 0.000000016384 * s0_t02 * s0_t04 * s0_t07 * s0_t10
-            - 0.000000004608 * kappa1 * kappa2 * s0_t02 * s0_t06 * s0_t17 * s0_t21
-            - 0.000000012288 * s0_t02 * s0_t05 * s0_t07 * s0_t18
-            + 0.000096 * s0_t02 * s0_t18;
-        let jv_1_1 = 0.000128 * kappa1 * s0_t01 * s0_t05
-            + 0.000096 * kappa1 * s0_t01 * s0_t06 * s0_t18
-            - 0.000000002304 * kappa2 * s0_t05 * s0_t07 * s0_t13 * s0_t17
-            + 0.000000000000294912 * kappa2 * s0_t08 * s0_t13 * s0_t17 * s0_t28 * s0_t29
-            + 0.000000000000294912 * kappa2 * s0_t01 * s0_t02 * s0_t14 * s0_t17 * s0_t28
-                * s0_t29 - 0.000000012288 * s0_t01 * s0_t05 * s0_t06 * s0_t18 * s0_t24
-            + 0.000000000000294912 * kappa2 * s0_t13 * s0_t17 * s0_t28 * s0_t29
-            - 0.000000000000000037748735 * kappa2 * s0_t08 * s0_t13 * s0_t17 * s0_t32
-                * s0_t33
-            - 0.000000000000000037748735 * kappa2 * s0_t01 * s0_t02 * s0_t14 * s0_t17
-                * s0_t32 * s0_t33
-            + 0.000000004608 * kappa2 * s0_t07 * s0_t13 * s0_t17 * s0_t27
-            - 0.000000000000589824 * kappa2 * s0_t05 * s0_t08 * s0_t13 * s0_t17 * s0_t27
-                * s0_t29
-            - 0.000000000000589824 * kappa2 * s0_t01 * s0_t02 * s0_t05 * s0_t14 * s0_t17
-                * s0_t27 * s0_t29 + 0.000000024576 * s0_t01 * s0_t18 * s0_t24 * s0_t34
-            - 0.000000000000589824 * kappa2 * s0_t01 * s0_t05 * s0_t17 * s0_t21 * s0_t27
-                * s0_t29
-            + 0.000000000000589824 * kappa2 * s0_t01 * s0_t05 * s0_t09 * s0_t17 * s0_t21
-                * s0_t27 * s0_t29
-            + 0.000000000001572864 * s0_t01 * s0_t06 * s0_t09 * s0_t18 * s0_t28 * s0_t31
-            - 0.000000012288 * s0_t01 * s0_t05 * s0_t06 * s0_t09 * s0_t18 * s0_t24
-            + 0.000000000000589824 * kappa2 * s0_t05 * s0_t17 * s0_t21 * s0_t25 * s0_t27
-                * s0_t29
-            + 0.000000000001572864 * s0_t06 * s0_t18 * s0_t25 * s0_t28 * s0_t31
-            - 0.000000012288 * s0_t05 * s0_t06 * s0_t18 * s0_t24 * s0_t25
-            - 0.000000004608 * kappa2 * s0_t01 * s0_t07 * s0_t17 * s0_t21 * s0_t27;
-        let jv_1_2 = 0.000018 * s0_t14 * s0_t17
-            - 0.000000000324 * s0_t14 * s0_t16 * s0_t19 * s0_t22
-            - 0.000000002304 * s0_t01 * s0_t02 * s0_t05 * s0_t07 * s0_t13 * s0_t17
-            + 0.000000000000041472 * s0_t01 * s0_t02 * s0_t05 * s0_t07 * s0_t13 * s0_t16
-                * s0_t19 * s0_t22
-            - 0.000000002304 * s0_t05 * s0_t07 * s0_t09 * s0_t14 * s0_t17
-            + 0.000000000000041472 * s0_t05 * s0_t07 * s0_t09 * s0_t14 * s0_t16 * s0_t19
-                * s0_t22 - 0.000000003456 * kappa1 * kappa2 * s0_t02 * s0_t06 * s0_t23;
-        let jv_1_3 = 0.000018 * kappa2 * s0_t13 * s0_t17
-            + 0.000000002304 * kappa2 * s0_t01 * s0_t02 * s0_t05 * s0_t07 * s0_t14
-                * s0_t17
-            - 0.000000002304 * kappa2 * s0_t05 * s0_t07 * s0_t09 * s0_t13 * s0_t17;
+        let jv_1_0 = 0.000128 * s0_t1 * s0_t3
+            - 0.000000016384 * s0_t1 * s0_t2 * s0_t5 * s2_t0
+            + 0.016 * s0_t1 * fk_seg1_r20 * fk_seg1_px
+            - 0.016 * s0_t0 * fk_seg1_r21 * fk_seg1_px
+            + 0.016 * s0_t0 * fk_seg1_r01 * fk_seg1_pz
+            - 0.016 * s0_t1 * fk_seg1_r00 * fk_seg1_pz
+            - 0.016 * s0_t1 * fk_seg1_r20 * fk_seg2_px
+            + 0.016 * s0_t0 * fk_seg1_r21 * fk_seg2_px
+            - 0.016 * s0_t0 * fk_seg1_r01 * fk_seg2_pz
+            + 0.016 * s0_t1 * fk_seg1_r00 * fk_seg2_pz;
+        let jv_1_1 = 0.000128 * kappa1 * s0_t0 * s0_t3
+            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg1_px
+            + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg1_px
+            + 0.000128 * s0_t3 * s0_t5 * fk_seg1_r22 * fk_seg1_px
+            - 0.000128 * s0_t3 * s0_t5 * fk_seg1_r02 * fk_seg1_pz
+            - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg1_pz
+            - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg1_pz
+            - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg2_px
+            - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg2_px
+            - 0.000128 * s0_t3 * s0_t5 * fk_seg1_r22 * fk_seg2_px
+            + 0.000128 * s0_t3 * s0_t5 * fk_seg1_r02 * fk_seg2_pz
+            + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg2_pz
+            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg2_pz;
+        let jv_1_2 = 0.000018 * s1_t0 * s1_t3 * fk_seg1_r10
+            - 0.000000000324 * s1_t0 * s1_t2 * s2_t2 * s2_t3 * fk_seg1_r10
+            + 0.000018 * s1_t1 * s1_t3 * fk_seg1_r11
+            - 0.000000000324 * s1_t1 * s1_t2 * s2_t2 * s2_t3 * fk_seg1_r11
+            - 0.000000216 * kappa2 * s2_t4 * fk_seg1_r12;
+        let jv_1_3 = 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r11
+            - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r10;
         let jv_1_4 = 0.0;
         let jv_1_5 = 0.0;
-        let jv_2_0 = 0.000000000036864 * kappa2 * s0_t01 * s0_t05 * s0_t07 * s0_t09
-            * s0_t13 * s0_t17 - 0.000004096 * kappa1 * s0_t11
-            + 0.000000000036864 * kappa2 * s0_t05 * s0_t07 * s0_t14 * s0_t17 * s0_t26
-            + 0.000000000036864 * kappa2 * s0_t02 * s0_t05 * s0_t07 * s0_t08 * s0_t14
-                * s0_t17
-            + 0.000000000036864 * kappa2 * s0_t05 * s0_t07 * s0_t13 * s0_t17 * s0_t25
-            - 0.000000288 * kappa2 * s0_t17 * s0_t21
-            - 0.000001536 * kappa1 * s0_t06 * s0_t18;
-        let jv_2_1 = 0.000000000036864 * kappa2 * s0_t01 * s0_t05 * s0_t06 * s0_t09
-            * s0_t14 * s0_t17 * s0_t24
-            + 0.000000000036864 * kappa2 * s0_t05 * s0_t06 * s0_t14 * s0_t17 * s0_t24
-                * s0_t25
-            - 0.000000000036864 * kappa2 * s0_t05 * s0_t06 * s0_t13 * s0_t17 * s0_t24
-                * s0_t26
-            - 0.000000000036864 * kappa2 * s0_t02 * s0_t05 * s0_t06 * s0_t08 * s0_t13
-                * s0_t17 * s0_t24
-            + 0.000000288 * kappa1 * kappa2 * s0_t06 * s0_t17 * s0_t30
-            + 0.000000000036864 * kappa2 * s0_t05 * s0_t06 * s0_t17 * s0_t24 * s0_t30;
-        let jv_2_2 = 0.000000000027648 * kappa2 * s0_t05 * s0_t07 * s0_t23
-            - 0.000000216 * kappa2 * s0_t23
-            - 0.000000288 * kappa1 * s0_t06 * s0_t17 * s0_t21
-            + 0.000000000005184 * kappa1 * s0_t06 * s0_t16 * s0_t19 * s0_t21 * s0_t22;
-        let jv_2_3 = -0.000000288 * kappa1 * kappa2 * s0_t06 * s0_t17 * s0_t30;
+        let jv_2_0 = 0.016 * s0_t1 * fk_seg1_r00 * fk_seg1_py
+            - 0.000004096 * kappa1 * s2_t1 - 0.016 * s0_t0 * fk_seg1_r01 * fk_seg1_py
+            + 0.016 * s0_t0 * fk_seg1_r11 * fk_seg1_px
+            - 0.016 * s0_t1 * fk_seg1_r10 * fk_seg1_px
+            - 0.016 * s0_t1 * fk_seg1_r00 * fk_seg2_py
+            + 0.016 * s0_t0 * fk_seg1_r01 * fk_seg2_py
+            - 0.016 * s0_t0 * fk_seg1_r11 * fk_seg2_px
+            + 0.016 * s0_t1 * fk_seg1_r10 * fk_seg2_px;
+        let jv_2_1 = 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg1_py
+            + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg1_py
+            + 0.000128 * s0_t3 * s0_t5 * fk_seg1_r02 * fk_seg1_py
+            - 0.000128 * s0_t3 * s0_t5 * fk_seg1_r12 * fk_seg1_px
+            - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg1_px
+            - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg1_px
+            - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg2_py
+            - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg2_py
+            - 0.000128 * s0_t3 * s0_t5 * fk_seg1_r02 * fk_seg2_py
+            + 0.000128 * s0_t3 * s0_t5 * fk_seg1_r12 * fk_seg2_px
+            + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg2_px
+            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg2_px;
+        let jv_2_2 = 0.000018 * s1_t0 * s1_t3 * fk_seg1_r20
+            - 0.000000000324 * s1_t0 * s1_t2 * s2_t2 * s2_t3 * fk_seg1_r20
+            + 0.000018 * s1_t1 * s1_t3 * fk_seg1_r21
+            - 0.000000000324 * s1_t1 * s1_t2 * s2_t2 * s2_t3 * fk_seg1_r21
+            - 0.000000216 * kappa2 * s2_t4 * fk_seg1_r22;
+        let jv_2_3 = 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r21
+            - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r20;
         let jv_2_4 = 0.0;
         let jv_2_5 = 0.0;
-        let lq_0_0 = -0.001376 * s0_t02;
-        let lq_0_1 = -0.001376 * kappa1 * s0_t01;
-        let lq_0_2 = -0.000516 * s0_t14;
-        let lq_0_3 = -0.000516 * kappa2 * s0_t13;
+        let lq_0_0 = -0.001376 * s0_t1;
+        let lq_0_1 = -0.001376 * kappa1 * s0_t0;
+        let lq_0_2 = -0.000516 * s1_t1;
+        let lq_0_3 = -0.000516 * kappa2 * s1_t0;
         let lq_0_4 = 0.0;
         let lq_0_5 = 0.0;
-        let lq_1_0 = 0.000688 * s0_t02 + 0.001191651 * s0_t01;
-        let lq_1_1 = 0.000688 * kappa1 * s0_t01 - 0.001191651 * kappa1 * s0_t02;
-        let lq_1_2 = 0.000258 * s0_t14 + 0.00044686912 * s0_t13;
-        let lq_1_3 = 0.000258 * kappa2 * s0_t13 - 0.00044686912 * kappa2 * s0_t14;
+        let lq_1_0 = 0.000688 * s0_t1 + 0.001191651 * s0_t0;
+        let lq_1_1 = 0.000688 * kappa1 * s0_t0 - 0.001191651 * kappa1 * s0_t1;
+        let lq_1_2 = 0.000258 * s1_t1 + 0.00044686912 * s1_t0;
+        let lq_1_3 = 0.000258 * kappa2 * s1_t0 - 0.00044686912 * kappa2 * s1_t1;
         let lq_1_4 = 0.0;
         let lq_1_5 = 0.0;
-        let lq_2_0 = 0.000688 * s0_t02 - 0.001191651 * s0_t01;
-        let lq_2_1 = 0.000688 * kappa1 * s0_t01 + 0.001191651 * kappa1 * s0_t02;
-        let lq_2_2 = 0.000258 * s0_t14 - 0.00044686912 * s0_t13;
-        let lq_2_3 = 0.000258 * kappa2 * s0_t13 + 0.00044686912 * kappa2 * s0_t14;
+        let lq_2_0 = 0.000688 * s0_t1 - 0.001191651 * s0_t0;
+        let lq_2_1 = 0.000688 * kappa1 * s0_t0 + 0.001191651 * kappa1 * s0_t1;
+        let lq_2_2 = 0.000258 * s1_t1 - 0.00044686912 * s1_t0;
+        let lq_2_3 = 0.000258 * kappa2 * s1_t0 + 0.00044686912 * kappa2 * s1_t1;
         let lq_2_4 = 0.0;
         let lq_2_5 = 0.0;
-        let s1_t0 = lambda_dls * lambda_dls;
-        let a_00 = s1_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
+        let s3_t0 = lambda_dls * lambda_dls;
+        let a_00 = s3_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
             + jv_0_3 * jv_0_3 + jv_0_4 * jv_0_4 + jv_0_5 * jv_0_5;
         let a_01 = jv_0_0 * jv_1_0 + jv_0_1 * jv_1_1 + jv_0_2 * jv_1_2 + jv_0_3 * jv_1_3
             + jv_0_4 * jv_1_4 + jv_0_5 * jv_1_5;
         let a_02 = jv_0_0 * jv_2_0 + jv_0_1 * jv_2_1 + jv_0_2 * jv_2_2 + jv_0_3 * jv_2_3
             + jv_0_4 * jv_2_4 + jv_0_5 * jv_2_5;
-        let a_11 = s1_t0 + jv_1_0 * jv_1_0 + jv_1_1 * jv_1_1 + jv_1_2 * jv_1_2
+        let a_11 = s3_t0 + jv_1_0 * jv_1_0 + jv_1_1 * jv_1_1 + jv_1_2 * jv_1_2
             + jv_1_3 * jv_1_3 + jv_1_4 * jv_1_4 + jv_1_5 * jv_1_5;
         let a_12 = jv_1_0 * jv_2_0 + jv_1_1 * jv_2_1 + jv_1_2 * jv_2_2 + jv_1_3 * jv_2_3
             + jv_1_4 * jv_2_4 + jv_1_5 * jv_2_5;
-        let a_22 = s1_t0 + jv_2_0 * jv_2_0 + jv_2_1 * jv_2_1 + jv_2_2 * jv_2_2
+        let a_22 = s3_t0 + jv_2_0 * jv_2_0 + jv_2_1 * jv_2_1 + jv_2_2 * jv_2_2
             + jv_2_3 * jv_2_3 + jv_2_4 * jv_2_4 + jv_2_5 * jv_2_5;
-        let s2_t00 = a_11 * a_22 - a_12 * a_12;
-        let s2_t01 = a_02 * a_12 - a_01 * a_22;
-        let s2_t02 = a_01 * a_12 - a_02 * a_11;
-        let s2_t03 = a_01 * a_02 - a_00 * a_12;
-        let s2_t04 = dp_x * s2_t00 + dp_y * s2_t01 + dp_z * s2_t02;
-        let s2_t05 = dp_x * s2_t01 + dp_y * (a_00 * a_22 - a_02 * a_02) + dp_z * s2_t03;
-        let s2_t06 = dp_x * s2_t02 + dp_y * s2_t03 + dp_z * (a_00 * a_11 - a_01 * a_01);
-        let s2_t07 = jv_0_0 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_0 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_0 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t08 = jv_0_1 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_1 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_1 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t09 = jv_0_2 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_2 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_2 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t10 = jv_0_3 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_3 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_3 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t11 = jv_0_4 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_4 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_4 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t12 = jv_0_5 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_5 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_5 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
+        let s4_t00 = a_11 * a_22 - a_12 * a_12;
+        let s4_t01 = a_02 * a_12 - a_01 * a_22;
+        let s4_t02 = a_01 * a_12 - a_02 * a_11;
+        let s4_t03 = a_01 * a_02 - a_00 * a_12;
+        let s4_t04 = dp_x * s4_t00 + dp_y * s4_t01 + dp_z * s4_t02;
+        let s4_t05 = dp_x * s4_t01 + dp_y * (a_00 * a_22 - a_02 * a_02) + dp_z * s4_t03;
+        let s4_t06 = dp_x * s4_t02 + dp_y * s4_t03 + dp_z * (a_00 * a_11 - a_01 * a_01);
+        let s4_t07 = jv_0_0 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_0 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_0 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
+        let s4_t08 = jv_0_1 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_1 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_1 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
+        let s4_t09 = jv_0_2 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_2 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_2 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
+        let s4_t10 = jv_0_3 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_3 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_3 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
+        let s4_t11 = jv_0_4 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_4 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_4 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
+        let s4_t12 = jv_0_5 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_5 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_5 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
         [
-            lq_0_0 * s2_t07 + lq_0_1 * s2_t08 + lq_0_2 * s2_t09 + lq_0_3 * s2_t10
-                + lq_0_4 * s2_t11 + lq_0_5 * s2_t12,
-            lq_1_0 * s2_t07 + lq_1_1 * s2_t08 + lq_1_2 * s2_t09 + lq_1_3 * s2_t10
-                + lq_1_4 * s2_t11 + lq_1_5 * s2_t12,
-            lq_2_0 * s2_t07 + lq_2_1 * s2_t08 + lq_2_2 * s2_t09 + lq_2_3 * s2_t10
-                + lq_2_4 * s2_t11 + lq_2_5 * s2_t12,
+            lq_0_0 * s4_t07 + lq_0_1 * s4_t08 + lq_0_2 * s4_t09 + lq_0_3 * s4_t10
+                + lq_0_4 * s4_t11 + lq_0_5 * s4_t12,
+            lq_1_0 * s4_t07 + lq_1_1 * s4_t08 + lq_1_2 * s4_t09 + lq_1_3 * s4_t10
+                + lq_1_4 * s4_t11 + lq_1_5 * s4_t12,
+            lq_2_0 * s4_t07 + lq_2_1 * s4_t08 + lq_2_2 * s4_t09 + lq_2_3 * s4_t10
+                + lq_2_4 * s4_t11 + lq_2_5 * s4_t12,
         ]
     }
     /// Actuator Jacobian of the 3 cables that end at soft segment `seg2`: `dl_i/dq_k`.
@@ -4601,7 +4045,7 @@ pub mod f32 {
     /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
     /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 6 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_seg3(q)` (seed 001's `Delta l = J^+ Delta p`, taken in the coordinates).
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
-    /// Operation count (after CSE): 485 adds, 1890 muls, 18 divs, 6 trig, 0 sqrt (2427 total).
+    /// Operation count (after CSE): 327 adds, 1105 muls, 18 divs, 6 trig, 0 sqrt (1484 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -4684,101 +4128,34 @@ pub mod f32 {
         let s2_t2 = sphj0(0.03 * kappa3);
         let s2_t3 = s2_t2 * s2_t2;
         let s2_t4 = sphj0(0.06 * kappa3);
-        let s2_t5 = kappa3 * kappa3;
-        let s2_t6 = s2_t0 * s2_t0;
-        let s2_t7 = s2_t1 * s2_t1;
-        let fk_seg3_r00 = fk_seg2_r00 - 0.0018 * s2_t3 * s2_t5 * s2_t6 * fk_seg2_r00
-            - 0.0018 * s2_t0 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r01
-            - 0.06 * kappa3 * s2_t0 * s2_t4 * fk_seg2_r02;
-        let fk_seg3_r01 = fk_seg2_r01
-            - 0.0018 * s2_t0 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r00
-            - 0.0018 * s2_t3 * s2_t5 * s2_t7 * fk_seg2_r01
-            - 0.06 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r02;
-        let fk_seg3_r02 = fk_seg2_r02 + 0.06 * kappa3 * s2_t0 * s2_t4 * fk_seg2_r00
-            + 0.06 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r01
-            - 0.0018 * s2_t3 * s2_t5 * fk_seg2_r02;
-        let fk_seg3_r10 = fk_seg2_r10 - 0.0018 * s2_t3 * s2_t5 * s2_t6 * fk_seg2_r10
-            - 0.0018 * s2_t0 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r11
-            - 0.06 * kappa3 * s2_t0 * s2_t4 * fk_seg2_r12;
-        let fk_seg3_r11 = fk_seg2_r11
-            - 0.0018 * s2_t0 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r10
-            - 0.0018 * s2_t3 * s2_t5 * s2_t7 * fk_seg2_r11
-            - 0.06 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r12;
-        let fk_seg3_r12 = fk_seg2_r12 + 0.06 * kappa3 * s2_t0 * s2_t4 * fk_seg2_r10
-            + 0.06 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r11
-            - 0.0018 * s2_t3 * s2_t5 * fk_seg2_r12;
-        let fk_seg3_r20 = fk_seg2_r20 - 0.0018 * s2_t3 * s2_t5 * s2_t6 * fk_seg2_r20
-            - 0.0018 * s2_t0 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r21
-            - 0.06 * kappa3 * s2_t0 * s2_t4 * fk_seg2_r22;
-        let fk_seg3_r21 = fk_seg2_r21
-            - 0.0018 * s2_t0 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r20
-            - 0.0018 * s2_t3 * s2_t5 * s2_t7 * fk_seg2_r21
-            - 0.06 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r22;
-        let fk_seg3_r22 = fk_seg2_r22 + 0.06 * kappa3 * s2_t0 * s2_t4 * fk_seg2_r20
-            + 0.06 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r21
-            - 0.0018 * s2_t3 * s2_t5 * fk_seg2_r22;
         let fk_seg3_px = fk_seg2_px + 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r00
             + 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r01 + 0.06 * s2_t4 * fk_seg2_r02;
         let fk_seg3_py = fk_seg2_py + 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r10
             + 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r11 + 0.06 * s2_t4 * fk_seg2_r12;
         let fk_seg3_pz = fk_seg2_pz + 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r20
             + 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r21 + 0.06 * s2_t4 * fk_seg2_r22;
-        let s3_t00 = s0_t0 * s0_t0;
-        let s3_t01 = s0_t1 * s0_t1;
-        let s3_t02 = sphj1(0.008 * kappa1);
-        let s3_t03 = sphj1(0.016 * kappa1);
-        let s3_t04 = sphj1(0.003 * kappa2);
-        let s3_t05 = sphj1(0.006 * kappa2);
-        let s3_t06 = sphj1(0.03 * kappa3);
-        let s3_t07 = sphj1(0.06 * kappa3);
-        let s3_t08 = kappa1 * kappa1 * kappa1;
-        let s3_t09 = s0_t0 * s0_t0 * s0_t0;
-        let s3_t10 = s0_t1 * s0_t1 * s0_t1;
-        let s3_t11 = s0_t2 * s0_t2 * s0_t2 * s0_t2;
-        let s3_t12 = kappa1 * kappa1 * kappa1 * kappa1;
-        let s3_t13 = kappa2 * kappa2 * kappa2;
-        let s3_t14 = s1_t0 * s1_t0 * s1_t0;
-        let s3_t15 = s1_t1 * s1_t1 * s1_t1;
-        let s3_t16 = s1_t2 * s1_t2 * s1_t2 * s1_t2;
-        let s3_t17 = kappa2 * kappa2 * kappa2 * kappa2;
-        let s3_t18 = s2_t2 * s2_t2 * s2_t2 * s2_t2;
-        let s3_t19 = kappa3 * kappa3 * kappa3 * kappa3;
-        let s3_t20 = kappa3 * kappa3 * kappa3;
-        let s3_t21 = s0_t2 * s0_t2 * s0_t2;
-        let s3_t22 = s1_t2 * s1_t2 * s1_t2;
-        let s3_t23 = s2_t0 * s2_t0 * s2_t0;
-        let s3_t24 = s2_t1 * s2_t1 * s2_t1;
-        let s3_t25 = s2_t2 * s2_t2 * s2_t2;
-        let s3_t26 = 0.003 * kappa3;
-        let s3_t27 = sphj0(s3_t26);
-        let s3_t28 = sphj1(s3_t26);
-        let jv_0_0 = 0.016 * s0_t1 * fk_seg1_r10 * fk_seg1_pz
+        let s3_t00 = sphj1(0.008 * kappa1);
+        let s3_t01 = sphj1(0.016 * kappa1);
+        let s3_t02 = sphj1(0.003 * kappa2);
+        let s3_t03 = sphj1(0.006 * kappa2);
+        let s3_t04 = kappa3 * kappa3;
+        let s3_t05 = sphj1(0.03 * kappa3);
+        let s3_t06 = sphj1(0.06 * kappa3);
+        let s3_t07 = 0.003 * kappa3;
+        let s3_t08 = sphj0(s3_t07);
+        let s3_t09 = sphj1(s3_t07);
+        let jv_0_0 = 0.000128 * s0_t0 * s0_t3
+            - 0.000000016384 * s0_t0 * s0_t2 * s0_t5 * s3_t00
             - 0.016 * s0_t1 * fk_seg1_r10 * fk_seg3_pz
+            + 0.016 * s0_t1 * fk_seg1_r10 * fk_seg1_pz
             + 0.016 * s0_t0 * fk_seg1_r11 * fk_seg3_pz
             - 0.016 * s0_t0 * fk_seg1_r11 * fk_seg1_pz
             + 0.016 * s0_t0 * fk_seg1_r21 * fk_seg1_py
             - 0.016 * s0_t0 * fk_seg1_r21 * fk_seg3_py
             - 0.016 * s0_t1 * fk_seg1_r20 * fk_seg1_py
-            + 0.016 * s0_t1 * fk_seg1_r20 * fk_seg3_py
-            + 0.000128 * s0_t0 * s0_t3 * fk_seg1_r00
-            - 0.000000016384 * s0_t0 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r00
-            - 0.000000016384 * s0_t5 * fk_seg1_r00 * s3_t09 * s3_t11
-            + 0.000000000002097152 * s3_t02 * fk_seg1_r00 * s3_t09 * s3_t12 * s3_t21
-            - 0.000000016384 * s0_t1 * s0_t5 * s3_t00 * fk_seg1_r01 * s3_t11
-            + 0.000000000002097152 * s0_t1 * s3_t00 * s3_t02 * fk_seg1_r01 * s3_t12
-                * s3_t21 + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r01
-            - 0.000000016384 * s0_t1 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r01
-            - 0.000000016384 * s0_t0 * s0_t5 * s3_t01 * fk_seg1_r00 * s3_t11
-            + 0.000000000002097152 * s0_t0 * s3_t01 * s3_t02 * fk_seg1_r00 * s3_t12
-                * s3_t21 - 0.000000016384 * s0_t5 * fk_seg1_r01 * s3_t10 * s3_t11
-            + 0.000000000002097152 * s3_t02 * fk_seg1_r01 * s3_t10 * s3_t12 * s3_t21
-            - 0.000004096 * kappa1 * s3_t03 * fk_seg1_r02
-            + 0.000000065536 * s0_t0 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r00
-            + 0.000000065536 * s0_t1 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r01
-            + 0.000000000524288 * s0_t3 * s3_t03 * fk_seg1_r02 * s3_t08
-            + 0.000002048 * kappa1 * s0_t3 * s0_t4 * fk_seg1_r02
-            - 0.000000000262144 * s0_t2 * s0_t4 * s3_t02 * fk_seg1_r02 * s3_t08;
+            + 0.016 * s0_t1 * fk_seg1_r20 * fk_seg3_py;
         let jv_0_1 = 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg1_pz
+            - 0.000128 * kappa1 * s0_t1 * s0_t3
             - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg3_pz
             - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg3_pz
             + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg1_pz
@@ -4789,9 +4166,7 @@ pub mod f32 {
             - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg1_py
             + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg3_py
             - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg1_py
-            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg3_py
-            - 0.000128 * kappa1 * s0_t1 * s0_t3 * fk_seg1_r00
-            + 0.000128 * kappa1 * s0_t0 * s0_t3 * fk_seg1_r01;
+            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg3_py;
         let jv_0_2 = 0.006 * s1_t1 * fk_seg2_r10 * fk_seg2_pz
             - 0.006 * s1_t1 * fk_seg2_r10 * fk_seg3_pz
             + 0.006 * s1_t0 * fk_seg2_r11 * fk_seg3_pz
@@ -4800,24 +4175,11 @@ pub mod f32 {
             - 0.006 * s1_t0 * fk_seg2_r21 * fk_seg3_py
             - 0.006 * s1_t1 * fk_seg2_r20 * fk_seg2_py
             + 0.006 * s1_t1 * fk_seg2_r20 * fk_seg3_py
-            + 0.000018 * s1_t0 * s1_t3 * fk_seg2_r00
-            - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r00
-            - 0.000000000324 * s1_t5 * fk_seg2_r00 * s3_t14 * s3_t16
-            + 0.000000000000005832 * s3_t04 * fk_seg2_r00 * s3_t14 * s3_t17 * s3_t22
-            - 0.000000000324 * s1_t1 * s1_t5 * s1_t6 * fk_seg2_r01 * s3_t16
-            + 0.000000000000005832 * s1_t1 * s1_t6 * s3_t04 * fk_seg2_r01 * s3_t17
-                * s3_t22 + 0.000018 * s1_t1 * s1_t3 * fk_seg2_r01
-            - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r01
-            - 0.000000000324 * s1_t0 * s1_t5 * s1_t7 * fk_seg2_r00 * s3_t16
-            + 0.000000000000005832 * s1_t0 * s1_t7 * s3_t04 * fk_seg2_r00 * s3_t17
-                * s3_t22 - 0.000000000324 * s1_t5 * fk_seg2_r01 * s3_t15 * s3_t16
-            + 0.000000000000005832 * s3_t04 * fk_seg2_r01 * s3_t15 * s3_t17 * s3_t22
-            - 0.000000216 * kappa2 * s3_t05 * fk_seg2_r02
-            + 0.000000001296 * s1_t0 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r00
-            + 0.000000001296 * s1_t1 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r01
-            + 0.000000000003888 * s1_t3 * s3_t05 * fk_seg2_r02 * s3_t13
-            + 0.000000108 * kappa2 * s1_t3 * s1_t4 * fk_seg2_r02
-            - 0.000000000001944 * s1_t2 * s1_t4 * s3_t04 * fk_seg2_r02 * s3_t13;
+            + 0.000018 * s1_t0 * s1_t3 * fk_seg1_r00
+            - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t02 * fk_seg1_r00
+            + 0.000018 * s1_t1 * s1_t3 * fk_seg1_r01
+            - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t02 * fk_seg1_r01
+            - 0.000000216 * kappa2 * s3_t03 * fk_seg1_r02;
         let jv_0_3 = 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r10 * fk_seg2_pz
             - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r10 * fk_seg3_pz
             - 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r11 * fk_seg3_pz
@@ -4830,56 +4192,28 @@ pub mod f32 {
             + 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r21 * fk_seg3_py
             - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r20 * fk_seg2_py
             + 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r20 * fk_seg3_py
-            - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg2_r00
-            + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg2_r01;
-        let jv_0_4 = 0.0018 * s2_t0 * s2_t3 * fk_seg3_r00
-            - 0.00000324 * s2_t0 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r00
-            - 0.00000324 * s2_t5 * fk_seg3_r00 * s3_t18 * s3_t23
-            + 0.000000005832 * s3_t06 * fk_seg3_r00 * s3_t19 * s3_t23 * s3_t25
-            - 0.00000324 * s2_t1 * s2_t5 * s2_t6 * fk_seg3_r01 * s3_t18
-            + 0.000000005832 * s2_t1 * s2_t6 * s3_t06 * fk_seg3_r01 * s3_t19 * s3_t25
-            + 0.0018 * s2_t1 * s2_t3 * fk_seg3_r01
-            - 0.00000324 * s2_t1 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r01
-            - 0.00000324 * s2_t0 * s2_t5 * s2_t7 * fk_seg3_r00 * s3_t18
-            + 0.000000005832 * s2_t0 * s2_t7 * s3_t06 * fk_seg3_r00 * s3_t19 * s3_t25
-            - 0.00000324 * s2_t5 * fk_seg3_r01 * s3_t18 * s3_t24
-            + 0.000000005832 * s3_t06 * fk_seg3_r01 * s3_t19 * s3_t24 * s3_t25
-            - 0.000216 * kappa3 * s3_t07 * fk_seg3_r02
-            + 0.00001296 * s2_t0 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r00
-            + 0.00001296 * s2_t1 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r01
-            + 0.0000003888 * s2_t3 * s3_t07 * fk_seg3_r02 * s3_t20
-            + 0.000108 * kappa3 * s2_t3 * s2_t4 * fk_seg3_r02
-            - 0.0000001944 * s2_t2 * s2_t4 * s3_t06 * fk_seg3_r02 * s3_t20;
-        let jv_0_5 = 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg3_r01
-            - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg3_r00;
-        let jv_1_0 = 0.016 * s0_t1 * fk_seg1_r20 * fk_seg1_px
+            - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r00
+            + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r01;
+        let jv_0_4 = 0.0018 * s2_t0 * s2_t3 * fk_seg2_r00
+            - 0.00000324 * s2_t0 * s2_t2 * s3_t04 * s3_t05 * fk_seg2_r00
+            + 0.0018 * s2_t1 * s2_t3 * fk_seg2_r01
+            - 0.00000324 * s2_t1 * s2_t2 * s3_t04 * s3_t05 * fk_seg2_r01
+            - 0.000216 * kappa3 * s3_t06 * fk_seg2_r02;
+        let jv_0_5 = 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r01
+            - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r00;
+        let jv_1_0 = 0.000128 * s0_t1 * s0_t3
+            - 0.000000016384 * s0_t1 * s0_t2 * s0_t5 * s3_t00
             - 0.016 * s0_t1 * fk_seg1_r20 * fk_seg3_px
+            + 0.016 * s0_t1 * fk_seg1_r20 * fk_seg1_px
             + 0.016 * s0_t0 * fk_seg1_r21 * fk_seg3_px
             - 0.016 * s0_t0 * fk_seg1_r21 * fk_seg1_px
             + 0.016 * s0_t0 * fk_seg1_r01 * fk_seg1_pz
             - 0.016 * s0_t0 * fk_seg1_r01 * fk_seg3_pz
             - 0.016 * s0_t1 * fk_seg1_r00 * fk_seg1_pz
-            + 0.016 * s0_t1 * fk_seg1_r00 * fk_seg3_pz
-            + 0.000128 * s0_t0 * s0_t3 * fk_seg1_r10
-            - 0.000000016384 * s0_t0 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r10
-            - 0.000000016384 * s0_t5 * fk_seg1_r10 * s3_t09 * s3_t11
-            + 0.000000000002097152 * s3_t02 * fk_seg1_r10 * s3_t09 * s3_t12 * s3_t21
-            - 0.000000016384 * s0_t1 * s0_t5 * s3_t00 * fk_seg1_r11 * s3_t11
-            + 0.000000000002097152 * s0_t1 * s3_t00 * s3_t02 * fk_seg1_r11 * s3_t12
-                * s3_t21 + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r11
-            - 0.000000016384 * s0_t1 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r11
-            - 0.000000016384 * s0_t0 * s0_t5 * s3_t01 * fk_seg1_r10 * s3_t11
-            + 0.000000000002097152 * s0_t0 * s3_t01 * s3_t02 * fk_seg1_r10 * s3_t12
-                * s3_t21 - 0.000000016384 * s0_t5 * fk_seg1_r11 * s3_t10 * s3_t11
-            + 0.000000000002097152 * s3_t02 * fk_seg1_r11 * s3_t10 * s3_t12 * s3_t21
-            - 0.000004096 * kappa1 * s3_t03 * fk_seg1_r12
-            + 0.000000065536 * s0_t0 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r10
-            + 0.000000065536 * s0_t1 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r11
-            + 0.000000000524288 * s0_t3 * s3_t03 * fk_seg1_r12 * s3_t08
-            + 0.000002048 * kappa1 * s0_t3 * s0_t4 * fk_seg1_r12
-            - 0.000000000262144 * s0_t2 * s0_t4 * s3_t02 * fk_seg1_r12 * s3_t08;
-        let jv_1_1 = 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg1_px
+            + 0.016 * s0_t1 * fk_seg1_r00 * fk_seg3_pz;
+        let jv_1_1 = 0.000128 * kappa1 * s0_t0 * s0_t3
             - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg3_px
+            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r20 * fk_seg1_px
             - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg3_px
             + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r21 * fk_seg1_px
             - 0.000128 * s0_t3 * s0_t5 * fk_seg1_r22 * fk_seg3_px
@@ -4889,9 +4223,7 @@ pub mod f32 {
             - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg1_pz
             + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg3_pz
             - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg1_pz
-            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg3_pz
-            - 0.000128 * kappa1 * s0_t1 * s0_t3 * fk_seg1_r10
-            + 0.000128 * kappa1 * s0_t0 * s0_t3 * fk_seg1_r11;
+            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg3_pz;
         let jv_1_2 = 0.006 * s1_t1 * fk_seg2_r20 * fk_seg2_px
             - 0.006 * s1_t1 * fk_seg2_r20 * fk_seg3_px
             + 0.006 * s1_t0 * fk_seg2_r21 * fk_seg3_px
@@ -4900,24 +4232,11 @@ pub mod f32 {
             - 0.006 * s1_t0 * fk_seg2_r01 * fk_seg3_pz
             - 0.006 * s1_t1 * fk_seg2_r00 * fk_seg2_pz
             + 0.006 * s1_t1 * fk_seg2_r00 * fk_seg3_pz
-            + 0.000018 * s1_t0 * s1_t3 * fk_seg2_r10
-            - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r10
-            - 0.000000000324 * s1_t5 * fk_seg2_r10 * s3_t14 * s3_t16
-            + 0.000000000000005832 * s3_t04 * fk_seg2_r10 * s3_t14 * s3_t17 * s3_t22
-            - 0.000000000324 * s1_t1 * s1_t5 * s1_t6 * fk_seg2_r11 * s3_t16
-            + 0.000000000000005832 * s1_t1 * s1_t6 * s3_t04 * fk_seg2_r11 * s3_t17
-                * s3_t22 + 0.000018 * s1_t1 * s1_t3 * fk_seg2_r11
-            - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r11
-            - 0.000000000324 * s1_t0 * s1_t5 * s1_t7 * fk_seg2_r10 * s3_t16
-            + 0.000000000000005832 * s1_t0 * s1_t7 * s3_t04 * fk_seg2_r10 * s3_t17
-                * s3_t22 - 0.000000000324 * s1_t5 * fk_seg2_r11 * s3_t15 * s3_t16
-            + 0.000000000000005832 * s3_t04 * fk_seg2_r11 * s3_t15 * s3_t17 * s3_t22
-            - 0.000000216 * kappa2 * s3_t05 * fk_seg2_r12
-            + 0.000000001296 * s1_t0 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r10
-            + 0.000000001296 * s1_t1 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r11
-            + 0.000000000003888 * s1_t3 * s3_t05 * fk_seg2_r12 * s3_t13
-            + 0.000000108 * kappa2 * s1_t3 * s1_t4 * fk_seg2_r12
-            - 0.000000000001944 * s1_t2 * s1_t4 * s3_t04 * fk_seg2_r12 * s3_t13;
+            + 0.000018 * s1_t0 * s1_t3 * fk_seg1_r10
+            - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t02 * fk_seg1_r10
+            + 0.000018 * s1_t1 * s1_t3 * fk_seg1_r11
+            - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t02 * fk_seg1_r11
+            - 0.000000216 * kappa2 * s3_t03 * fk_seg1_r12;
         let jv_1_3 = 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r20 * fk_seg2_px
             - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r20 * fk_seg3_px
             - 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r21 * fk_seg3_px
@@ -4930,54 +4249,23 @@ pub mod f32 {
             + 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r01 * fk_seg3_pz
             - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r00 * fk_seg2_pz
             + 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r00 * fk_seg3_pz
-            - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg2_r10
-            + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg2_r11;
-        let jv_1_4 = 0.0018 * s2_t0 * s2_t3 * fk_seg3_r10
-            - 0.00000324 * s2_t0 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r10
-            - 0.00000324 * s2_t5 * fk_seg3_r10 * s3_t18 * s3_t23
-            + 0.000000005832 * s3_t06 * fk_seg3_r10 * s3_t19 * s3_t23 * s3_t25
-            - 0.00000324 * s2_t1 * s2_t5 * s2_t6 * fk_seg3_r11 * s3_t18
-            + 0.000000005832 * s2_t1 * s2_t6 * s3_t06 * fk_seg3_r11 * s3_t19 * s3_t25
-            + 0.0018 * s2_t1 * s2_t3 * fk_seg3_r11
-            - 0.00000324 * s2_t1 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r11
-            - 0.00000324 * s2_t0 * s2_t5 * s2_t7 * fk_seg3_r10 * s3_t18
-            + 0.000000005832 * s2_t0 * s2_t7 * s3_t06 * fk_seg3_r10 * s3_t19 * s3_t25
-            - 0.00000324 * s2_t5 * fk_seg3_r11 * s3_t18 * s3_t24
-            + 0.000000005832 * s3_t06 * fk_seg3_r11 * s3_t19 * s3_t24 * s3_t25
-            - 0.000216 * kappa3 * s3_t07 * fk_seg3_r12
-            + 0.00001296 * s2_t0 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r10
-            + 0.00001296 * s2_t1 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r11
-            + 0.0000003888 * s2_t3 * s3_t07 * fk_seg3_r12 * s3_t20
-            + 0.000108 * kappa3 * s2_t3 * s2_t4 * fk_seg3_r12
-            - 0.0000001944 * s2_t2 * s2_t4 * s3_t06 * fk_seg3_r12 * s3_t20;
-        let jv_1_5 = 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg3_r11
-            - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg3_r10;
+            - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r10
+            + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r11;
+        let jv_1_4 = 0.0018 * s2_t0 * s2_t3 * fk_seg2_r10
+            - 0.00000324 * s2_t0 * s2_t2 * s3_t04 * s3_t05 * fk_seg2_r10
+            + 0.0018 * s2_t1 * s2_t3 * fk_seg2_r11
+            - 0.00000324 * s2_t1 * s2_t2 * s3_t04 * s3_t05 * fk_seg2_r11
+            - 0.000216 * kappa3 * s3_t06 * fk_seg2_r12;
+        let jv_1_5 = 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r11
+            - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r10;
         let jv_2_0 = 0.016 * s0_t1 * fk_seg1_r00 * fk_seg1_py
-            - 0.016 * s0_t1 * fk_seg1_r00 * fk_seg3_py
+            - 0.000004096 * kappa1 * s3_t01 - 0.016 * s0_t1 * fk_seg1_r00 * fk_seg3_py
             + 0.016 * s0_t0 * fk_seg1_r01 * fk_seg3_py
             - 0.016 * s0_t0 * fk_seg1_r01 * fk_seg1_py
             + 0.016 * s0_t0 * fk_seg1_r11 * fk_seg1_px
             - 0.016 * s0_t0 * fk_seg1_r11 * fk_seg3_px
             - 0.016 * s0_t1 * fk_seg1_r10 * fk_seg1_px
-            + 0.016 * s0_t1 * fk_seg1_r10 * fk_seg3_px
-            + 0.000128 * s0_t0 * s0_t3 * fk_seg1_r20
-            - 0.000000016384 * s0_t0 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r20
-            - 0.000000016384 * s0_t5 * fk_seg1_r20 * s3_t09 * s3_t11
-            + 0.000000000002097152 * s3_t02 * fk_seg1_r20 * s3_t09 * s3_t12 * s3_t21
-            - 0.000000016384 * s0_t1 * s0_t5 * s3_t00 * fk_seg1_r21 * s3_t11
-            + 0.000000000002097152 * s0_t1 * s3_t00 * s3_t02 * fk_seg1_r21 * s3_t12
-                * s3_t21 + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r21
-            - 0.000000016384 * s0_t1 * s0_t2 * s0_t5 * s3_t02 * fk_seg1_r21
-            - 0.000000016384 * s0_t0 * s0_t5 * s3_t01 * fk_seg1_r20 * s3_t11
-            + 0.000000000002097152 * s0_t0 * s3_t01 * s3_t02 * fk_seg1_r20 * s3_t12
-                * s3_t21 - 0.000000016384 * s0_t5 * fk_seg1_r21 * s3_t10 * s3_t11
-            + 0.000000000002097152 * s3_t02 * fk_seg1_r21 * s3_t10 * s3_t12 * s3_t21
-            - 0.000004096 * kappa1 * s3_t03 * fk_seg1_r22
-            + 0.000000065536 * s0_t0 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r20
-            + 0.000000065536 * s0_t1 * s0_t4 * s0_t5 * s3_t03 * fk_seg1_r21
-            + 0.000000000524288 * s0_t3 * s3_t03 * fk_seg1_r22 * s3_t08
-            + 0.000002048 * kappa1 * s0_t3 * s0_t4 * fk_seg1_r22
-            - 0.000000000262144 * s0_t2 * s0_t4 * s3_t02 * fk_seg1_r22 * s3_t08;
+            + 0.016 * s0_t1 * fk_seg1_r10 * fk_seg3_px;
         let jv_2_1 = 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg1_py
             - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r00 * fk_seg3_py
             - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r01 * fk_seg3_py
@@ -4989,9 +4277,7 @@ pub mod f32 {
             - 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg1_px
             + 0.016 * kappa1 * s0_t1 * s0_t4 * fk_seg1_r11 * fk_seg3_px
             - 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg1_px
-            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg3_px
-            - 0.000128 * kappa1 * s0_t1 * s0_t3 * fk_seg1_r20
-            + 0.000128 * kappa1 * s0_t0 * s0_t3 * fk_seg1_r21;
+            + 0.016 * kappa1 * s0_t0 * s0_t4 * fk_seg1_r10 * fk_seg3_px;
         let jv_2_2 = 0.006 * s1_t1 * fk_seg2_r00 * fk_seg2_py
             - 0.006 * s1_t1 * fk_seg2_r00 * fk_seg3_py
             + 0.006 * s1_t0 * fk_seg2_r01 * fk_seg3_py
@@ -5000,24 +4286,11 @@ pub mod f32 {
             - 0.006 * s1_t0 * fk_seg2_r11 * fk_seg3_px
             - 0.006 * s1_t1 * fk_seg2_r10 * fk_seg2_px
             + 0.006 * s1_t1 * fk_seg2_r10 * fk_seg3_px
-            + 0.000018 * s1_t0 * s1_t3 * fk_seg2_r20
-            - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r20
-            - 0.000000000324 * s1_t5 * fk_seg2_r20 * s3_t14 * s3_t16
-            + 0.000000000000005832 * s3_t04 * fk_seg2_r20 * s3_t14 * s3_t17 * s3_t22
-            - 0.000000000324 * s1_t1 * s1_t5 * s1_t6 * fk_seg2_r21 * s3_t16
-            + 0.000000000000005832 * s1_t1 * s1_t6 * s3_t04 * fk_seg2_r21 * s3_t17
-                * s3_t22 + 0.000018 * s1_t1 * s1_t3 * fk_seg2_r21
-            - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t04 * fk_seg2_r21
-            - 0.000000000324 * s1_t0 * s1_t5 * s1_t7 * fk_seg2_r20 * s3_t16
-            + 0.000000000000005832 * s1_t0 * s1_t7 * s3_t04 * fk_seg2_r20 * s3_t17
-                * s3_t22 - 0.000000000324 * s1_t5 * fk_seg2_r21 * s3_t15 * s3_t16
-            + 0.000000000000005832 * s3_t04 * fk_seg2_r21 * s3_t15 * s3_t17 * s3_t22
-            - 0.000000216 * kappa2 * s3_t05 * fk_seg2_r22
-            + 0.000000001296 * s1_t0 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r20
-            + 0.000000001296 * s1_t1 * s1_t4 * s1_t5 * s3_t05 * fk_seg2_r21
-            + 0.000000000003888 * s1_t3 * s3_t05 * fk_seg2_r22 * s3_t13
-            + 0.000000108 * kappa2 * s1_t3 * s1_t4 * fk_seg2_r22
-            - 0.000000000001944 * s1_t2 * s1_t4 * s3_t04 * fk_seg2_r22 * s3_t13;
+            + 0.000018 * s1_t0 * s1_t3 * fk_seg1_r20
+            - 0.000000000324 * s1_t0 * s1_t2 * s1_t5 * s3_t02 * fk_seg1_r20
+            + 0.000018 * s1_t1 * s1_t3 * fk_seg1_r21
+            - 0.000000000324 * s1_t1 * s1_t2 * s1_t5 * s3_t02 * fk_seg1_r21
+            - 0.000000216 * kappa2 * s3_t03 * fk_seg1_r22;
         let jv_2_3 = 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r00 * fk_seg2_py
             - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r00 * fk_seg3_py
             - 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r01 * fk_seg3_py
@@ -5030,53 +4303,40 @@ pub mod f32 {
             + 0.006 * kappa2 * s1_t1 * s1_t4 * fk_seg2_r11 * fk_seg3_px
             - 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r10 * fk_seg2_px
             + 0.006 * kappa2 * s1_t0 * s1_t4 * fk_seg2_r10 * fk_seg3_px
-            - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg2_r20
-            + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg2_r21;
-        let jv_2_4 = 0.0018 * s2_t0 * s2_t3 * fk_seg3_r20
-            - 0.00000324 * s2_t0 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r20
-            - 0.00000324 * s2_t5 * fk_seg3_r20 * s3_t18 * s3_t23
-            + 0.000000005832 * s3_t06 * fk_seg3_r20 * s3_t19 * s3_t23 * s3_t25
-            - 0.00000324 * s2_t1 * s2_t5 * s2_t6 * fk_seg3_r21 * s3_t18
-            + 0.000000005832 * s2_t1 * s2_t6 * s3_t06 * fk_seg3_r21 * s3_t19 * s3_t25
-            + 0.0018 * s2_t1 * s2_t3 * fk_seg3_r21
-            - 0.00000324 * s2_t1 * s2_t2 * s2_t5 * s3_t06 * fk_seg3_r21
-            - 0.00000324 * s2_t0 * s2_t5 * s2_t7 * fk_seg3_r20 * s3_t18
-            + 0.000000005832 * s2_t0 * s2_t7 * s3_t06 * fk_seg3_r20 * s3_t19 * s3_t25
-            - 0.00000324 * s2_t5 * fk_seg3_r21 * s3_t18 * s3_t24
-            + 0.000000005832 * s3_t06 * fk_seg3_r21 * s3_t19 * s3_t24 * s3_t25
-            - 0.000216 * kappa3 * s3_t07 * fk_seg3_r22
-            + 0.00001296 * s2_t0 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r20
-            + 0.00001296 * s2_t1 * s2_t4 * s2_t5 * s3_t07 * fk_seg3_r21
-            + 0.0000003888 * s2_t3 * s3_t07 * fk_seg3_r22 * s3_t20
-            + 0.000108 * kappa3 * s2_t3 * s2_t4 * fk_seg3_r22
-            - 0.0000001944 * s2_t2 * s2_t4 * s3_t06 * fk_seg3_r22 * s3_t20;
-        let jv_2_5 = 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg3_r21
-            - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg3_r20;
+            - 0.000018 * kappa2 * s1_t1 * s1_t3 * fk_seg1_r20
+            + 0.000018 * kappa2 * s1_t0 * s1_t3 * fk_seg1_r21;
+        let jv_2_4 = 0.0018 * s2_t0 * s2_t3 * fk_seg2_r20
+            - 0.00000324 * s2_t0 * s2_t2 * s3_t04 * s3_t05 * fk_seg2_r20
+            + 0.0018 * s2_t1 * s2_t3 * fk_seg2_r21
+            - 0.00000324 * s2_t1 * s2_t2 * s3_t04 * s3_t05 * fk_seg2_r21
+            - 0.000216 * kappa3 * s3_t06 * fk_seg2_r22;
+        let jv_2_5 = 0.0018 * kappa3 * s2_t0 * s2_t3 * fk_seg2_r21
+            - 0.0018 * kappa3 * s2_t1 * s2_t3 * fk_seg2_r20;
         let lq_0_0 = -0.001136 * s0_t1;
         let lq_0_1 = -0.001136 * kappa1 * s0_t0;
         let lq_0_2 = -0.000426 * s1_t1;
         let lq_0_3 = -0.000426 * kappa2 * s1_t0;
-        let lq_0_4 = -0.00426 * s2_t1 * s3_t27
-            - 0.000009 * kappa3 * (0.06 - 0.00426 * kappa3 * s2_t1) * s3_t28;
-        let lq_0_5 = -0.00426 * kappa3 * s2_t0 * s3_t27;
+        let lq_0_4 = -0.00426 * s2_t1 * s3_t08
+            - 0.000009 * kappa3 * (0.06 - 0.00426 * kappa3 * s2_t1) * s3_t09;
+        let lq_0_5 = -0.00426 * kappa3 * s2_t0 * s3_t08;
         let lq_1_0 = 0.000568 * s0_t1 + 0.0009838048 * s0_t0;
         let lq_1_1 = 0.000568 * kappa1 * s0_t0 - 0.0009838048 * kappa1 * s0_t1;
         let lq_1_2 = 0.000213 * s1_t1 + 0.00036892682 * s1_t0;
         let lq_1_3 = 0.000213 * kappa2 * s1_t0 - 0.00036892682 * kappa2 * s1_t1;
-        let lq_1_4 = s3_t27 * (0.00213 * s2_t1 + 0.0036892681 * s2_t0)
+        let lq_1_4 = s3_t08 * (0.00213 * s2_t1 + 0.0036892681 * s2_t0)
             - 0.000009 * kappa3
                 * (0.00213 * kappa3 * s2_t1 + 0.0036892681 * kappa3 * s2_t0 + 0.06)
-                * s3_t28;
-        let lq_1_5 = s3_t27 * (0.00213 * kappa3 * s2_t0 - 0.0036892681 * kappa3 * s2_t1);
+                * s3_t09;
+        let lq_1_5 = s3_t08 * (0.00213 * kappa3 * s2_t0 - 0.0036892681 * kappa3 * s2_t1);
         let lq_2_0 = 0.000568 * s0_t1 - 0.0009838048 * s0_t0;
         let lq_2_1 = 0.000568 * kappa1 * s0_t0 + 0.0009838048 * kappa1 * s0_t1;
         let lq_2_2 = 0.000213 * s1_t1 - 0.00036892682 * s1_t0;
         let lq_2_3 = 0.000213 * kappa2 * s1_t0 + 0.00036892682 * kappa2 * s1_t1;
-        let lq_2_4 = s3_t27 * (0.00213 * s2_t1 - 0.0036892681 * s2_t0)
+        let lq_2_4 = s3_t08 * (0.00213 * s2_t1 - 0.0036892681 * s2_t0)
             - 0.000009 * kappa3
                 * (0.00213 * kappa3 * s2_t1 - 0.0036892681 * kappa3 * s2_t0 + 0.06)
-                * s3_t28;
-        let lq_2_5 = s3_t27 * (0.00213 * kappa3 * s2_t0 + 0.0036892681 * kappa3 * s2_t1);
+                * s3_t09;
+        let lq_2_5 = s3_t08 * (0.00213 * kappa3 * s2_t0 + 0.0036892681 * kappa3 * s2_t1);
         let s4_t0 = lambda_dls * lambda_dls;
         let a_00 = s4_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
             + jv_0_3 * jv_0_3 + jv_0_4 * jv_0_4 + jv_0_5 * jv_0_5;

@@ -118,9 +118,9 @@ pub mod f64 {
     /// Geometric Jacobian of frame `soft`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
-    /// Computed from the expanded products (473 ops for this part; link-by-link products of the frame transforms would take 999).
+    /// Computed by link-by-link products of the frame transforms (316 ops for this part; the expanded products would take 473).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
-    /// Operation count (after CSE): 86 adds, 380 muls, 0 divs, 2 trig, 1 sqrt (477 total).
+    /// Operation count (after CSE): 62 adds, 247 muls, 0 divs, 2 trig, 1 sqrt (320 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -129,108 +129,108 @@ pub mod f64 {
     )]
     pub fn jacobian_soft(q: &[f64; 4usize]) -> [[f64; 4usize]; 6usize] {
         let [q1, dx, dy, dl] = *q;
-        let (t01, t00) = libm::sincos(q1);
-        let t02 = dl + 0.06;
-        let t03 = dx * dx;
-        let t04 = dy * dy;
-        let t05 = libm::sqrt(t03 + t04);
-        let t06 = 125.0 * t05;
-        let t07 = 62.5 * t05;
-        let t08 = sphj0(t07);
-        let t09 = t08 * t08;
-        let t10 = sphj0(t06);
-        let t11 = sphj1(t06);
-        let t12 = sphj1(t07);
-        let t13 = dx * dx * dx;
-        let t14 = t08 * t08 * t08 * t08;
-        let t15 = dy * dy * dy;
-        let t16 = dy * dy * dy * dy;
-        let t17 = dx * dx * dx * dx;
+        let (s0_t1, s0_t0) = libm::sincos(q1);
+        let fk_knuckle_r00 = s0_t0;
+        let fk_knuckle_r02 = s0_t1;
+        let fk_knuckle_r10 = s0_t1;
+        let fk_knuckle_r12 = -s0_t0;
+        let fk_knuckle_px = 0.03 * s0_t0;
+        let fk_knuckle_py = 0.03 * s0_t1;
+        let s1_t0 = dl + 0.06;
+        let s1_t1 = dx * dx;
+        let s1_t2 = dy * dy;
+        let s1_t3 = libm::sqrt(s1_t1 + s1_t2);
+        let s1_t4 = sphj0(62.5 * s1_t3);
+        let s1_t5 = s1_t4 * s1_t4;
+        let s1_t6 = sphj0(125.0 * s1_t3);
+        let fk_soft_r00 = fk_knuckle_r00 - 7812.5 * s1_t1 * s1_t5 * fk_knuckle_r00
+            - 125.0 * dx * s1_t6 * fk_knuckle_r02;
+        let fk_soft_r01 = -7812.5 * dx * dy * s1_t5 * fk_knuckle_r00
+            - 125.0 * dy * s1_t6 * fk_knuckle_r02;
+        let fk_soft_r02 = fk_knuckle_r02 + 125.0 * dx * s1_t6 * fk_knuckle_r00
+            - 7812.5 * s1_t1 * s1_t5 * fk_knuckle_r02
+            - 7812.5 * s1_t2 * s1_t5 * fk_knuckle_r02;
+        let fk_soft_r10 = fk_knuckle_r10 - 7812.5 * s1_t1 * s1_t5 * fk_knuckle_r10
+            - 125.0 * dx * s1_t6 * fk_knuckle_r12;
+        let fk_soft_r11 = -7812.5 * dx * dy * s1_t5 * fk_knuckle_r10
+            - 125.0 * dy * s1_t6 * fk_knuckle_r12;
+        let fk_soft_r12 = fk_knuckle_r12 + 125.0 * dx * s1_t6 * fk_knuckle_r10
+            - 7812.5 * s1_t1 * s1_t5 * fk_knuckle_r12
+            - 7812.5 * s1_t2 * s1_t5 * fk_knuckle_r12;
+        let fk_soft_r20 = -7812.5 * dx * dy * s1_t5;
+        let fk_soft_r21 = 1.0 - 7812.5 * s1_t2 * s1_t5;
+        let fk_soft_r22 = 125.0 * dy * s1_t6;
+        let fk_soft_px = fk_knuckle_px + 62.5 * dx * s1_t0 * s1_t5 * fk_knuckle_r00
+            + s1_t0 * s1_t6 * fk_knuckle_r02;
+        let fk_soft_py = fk_knuckle_py + 62.5 * dx * s1_t0 * s1_t5 * fk_knuckle_r10
+            + s1_t0 * s1_t6 * fk_knuckle_r12;
+        let s2_t0 = sphj1(125.0 * s1_t3);
+        let s2_t1 = sphj1(62.5 * s1_t3);
         [
             [
-                t00 * t02 * t10 - 62.5 * dx * t01 * t02 * t09 - 0.03 * t01,
-                62.5 * t00 * t02 * t09 - 488281.25 * t00 * t02 * t03 * t08 * t12
-                    - 15625.0 * dx * t01 * t02 * t11,
-                -488281.25 * dx * dy * t00 * t02 * t08 * t12
-                    - 15625.0 * dy * t01 * t02 * t11,
-                62.5 * dx * t00 * t09 + t01 * t10,
+                fk_knuckle_py - 0.03 * fk_knuckle_r10 - fk_soft_py,
+                62.5 * s1_t0 * s1_t5 * fk_knuckle_r00
+                    - 488281.25 * s1_t0 * s1_t1 * s1_t4 * s2_t1 * fk_knuckle_r00
+                    - 15625.0 * dx * s1_t0 * s2_t0 * fk_knuckle_r02,
+                -488281.25 * dx * dy * s1_t0 * s1_t4 * s2_t1 * fk_knuckle_r00
+                    - 15625.0 * dy * s1_t0 * s2_t0 * fk_knuckle_r02,
+                62.5 * dx * s1_t5 * fk_knuckle_r00 + s1_t6 * fk_knuckle_r02,
             ],
             [
-                0.03 * t00 + 62.5 * dx * t00 * t02 * t09 + t01 * t02 * t10,
-                62.5 * t01 * t02 * t09 - 488281.25 * t01 * t02 * t03 * t08 * t12
-                    + 15625.0 * dx * t00 * t02 * t11,
-                15625.0 * dy * t00 * t02 * t11
-                    - 488281.25 * dx * dy * t01 * t02 * t08 * t12,
-                62.5 * dx * t01 * t09 - t00 * t10,
-            ],
-            [
-                0.0,
-                -488281.25 * dx * dy * t02 * t08 * t12,
-                62.5 * t02 * t09 - 488281.25 * t02 * t04 * t08 * t12,
-                62.5 * dy * t09,
+                fk_soft_px + 0.03 * fk_knuckle_r00 - fk_knuckle_px,
+                62.5 * s1_t0 * s1_t5 * fk_knuckle_r10
+                    - 488281.25 * s1_t0 * s1_t1 * s1_t4 * s2_t1 * fk_knuckle_r10
+                    - 15625.0 * dx * s1_t0 * s2_t0 * fk_knuckle_r12,
+                -488281.25 * dx * dy * s1_t0 * s1_t4 * s2_t1 * fk_knuckle_r10
+                    - 15625.0 * dy * s1_t0 * s2_t0 * fk_knuckle_r12,
+                62.5 * dx * s1_t5 * fk_knuckle_r10 + s1_t6 * fk_knuckle_r12,
             ],
             [
                 0.0,
-                1953125.0 * dx * dy * t00 * t11 + 7629394531.25 * dy * t00 * t13 * t14
-                    - 15258789062.5 * dy * t00 * t09 * t11 * t13
-                    + 122070312.5 * dy * t01 * t03 * t09 * t10
-                    - 244140625.0 * dy * t01 * t03 * t10 * t11
-                    + 7629394531.25 * dx * t00 * t14 * t15
-                    - 15258789062.5 * dx * t00 * t09 * t11 * t15
-                    - 15625.0 * dy * t01 * t10 + 122070312.5 * t01 * t09 * t10 * t15
-                    - 244140625.0 * t01 * t10 * t11 * t15 + 7812.5 * dy * t01 * t09
-                    + 976562.5 * dx * dy * t00 * t09 * t10
-                    - 61035156.25 * dy * t01 * t03 * t14 - 61035156.25 * t01 * t14 * t15
-                    - 1953125.0 * dx * dy * t00 * t09,
-                15258789062.5 * t00 * t09 * t11 * t17 - 125.0 * t00
-                    - 1953125.0 * t00 * t03 * t11 - 7629394531.25 * t00 * t14 * t17
-                    + 15625.0 * dx * t01 * t10 - 122070312.5 * t01 * t09 * t10 * t13
-                    + 244140625.0 * t01 * t10 * t11 * t13 + 1953125.0 * t00 * t03 * t09
-                    - 7629394531.25 * t00 * t03 * t04 * t14
-                    + 15258789062.5 * t00 * t03 * t04 * t09 * t11
-                    - 122070312.5 * dx * t01 * t04 * t09 * t10
-                    + 244140625.0 * dx * t01 * t04 * t10 * t11 - 7812.5 * dx * t01 * t09
-                    - 976562.5 * t00 * t03 * t09 * t10 + 61035156.25 * t01 * t13 * t14
-                    + 61035156.25 * dx * t01 * t04 * t14,
+                -488281.25 * dx * dy * s1_t0 * s1_t4 * s2_t1,
+                62.5 * s1_t0 * s1_t5 - 488281.25 * s1_t0 * s1_t2 * s1_t4 * s2_t1,
+                62.5 * dy * s1_t5,
+            ],
+            [
+                0.0,
+                1953125.0 * dx * dy * s2_t0 * fk_soft_r00
+                    - 976562.5 * dx * dy * s1_t5 * fk_soft_r00 + 125.0 * fk_soft_r01
+                    - 976562.5 * s1_t2 * s1_t5 * fk_soft_r01
+                    + 1953125.0 * s1_t2 * s2_t0 * fk_soft_r01
+                    + 7812.5 * dy * s1_t5 * fk_soft_r02,
+                976562.5 * s1_t1 * s1_t5 * fk_soft_r00 - 125.0 * fk_soft_r00
+                    - 1953125.0 * s1_t1 * s2_t0 * fk_soft_r00
+                    + 976562.5 * dx * dy * s1_t5 * fk_soft_r01
+                    - 1953125.0 * dx * dy * s2_t0 * fk_soft_r01
+                    - 7812.5 * dx * s1_t5 * fk_soft_r02,
                 0.0,
             ],
             [
                 0.0,
-                1953125.0 * dx * dy * t01 * t11
-                    - 122070312.5 * dy * t00 * t03 * t09 * t10
-                    + 244140625.0 * dy * t00 * t03 * t10 * t11
-                    + 7629394531.25 * dy * t01 * t13 * t14
-                    - 15258789062.5 * dy * t01 * t09 * t11 * t13
-                    + 7629394531.25 * dx * t01 * t14 * t15
-                    - 15258789062.5 * dx * t01 * t09 * t11 * t15
-                    + 15625.0 * dy * t00 * t10 - 122070312.5 * t00 * t09 * t10 * t15
-                    + 244140625.0 * t00 * t10 * t11 * t15 - 7812.5 * dy * t00 * t09
-                    + 976562.5 * dx * dy * t01 * t09 * t10
-                    + 61035156.25 * dy * t00 * t03 * t14 + 61035156.25 * t00 * t14 * t15
-                    - 1953125.0 * dx * dy * t01 * t09,
-                122070312.5 * t00 * t09 * t10 * t13 - 125.0 * t01
-                    - 1953125.0 * t01 * t03 * t11 - 15625.0 * dx * t00 * t10
-                    - 244140625.0 * t00 * t10 * t11 * t13
-                    - 7629394531.25 * t01 * t14 * t17
-                    + 15258789062.5 * t01 * t09 * t11 * t17 + 1953125.0 * t01 * t03 * t09
-                    - 7629394531.25 * t01 * t03 * t04 * t14
-                    + 15258789062.5 * t01 * t03 * t04 * t09 * t11
-                    + 122070312.5 * dx * t00 * t04 * t09 * t10
-                    - 244140625.0 * dx * t00 * t04 * t10 * t11 + 7812.5 * dx * t00 * t09
-                    - 976562.5 * t01 * t03 * t09 * t10 - 61035156.25 * t00 * t13 * t14
-                    - 61035156.25 * dx * t00 * t04 * t14,
+                1953125.0 * dx * dy * s2_t0 * fk_soft_r10
+                    - 976562.5 * dx * dy * s1_t5 * fk_soft_r10 + 125.0 * fk_soft_r11
+                    - 976562.5 * s1_t2 * s1_t5 * fk_soft_r11
+                    + 1953125.0 * s1_t2 * s2_t0 * fk_soft_r11
+                    + 7812.5 * dy * s1_t5 * fk_soft_r12,
+                976562.5 * s1_t1 * s1_t5 * fk_soft_r10 - 125.0 * fk_soft_r10
+                    - 1953125.0 * s1_t1 * s2_t0 * fk_soft_r10
+                    + 976562.5 * dx * dy * s1_t5 * fk_soft_r11
+                    - 1953125.0 * dx * dy * s2_t0 * fk_soft_r11
+                    - 7812.5 * dx * s1_t5 * fk_soft_r12,
                 0.0,
             ],
             [
                 1.0,
-                1953125.0 * t04 * t11 + 7629394531.25 * t03 * t04 * t14
-                    - 15258789062.5 * t03 * t04 * t09 * t11 + 7629394531.25 * t14 * t16
-                    - 15258789062.5 * t09 * t11 * t16 - 1953125.0 * t04 * t09
-                    + 976562.5 * t04 * t09 * t10 + 125.0,
-                15258789062.5 * dy * t09 * t11 * t13 - 1953125.0 * dx * dy * t11
-                    - 7629394531.25 * dy * t13 * t14 - 7629394531.25 * dx * t14 * t15
-                    + 15258789062.5 * dx * t09 * t11 * t15
-                    - 976562.5 * dx * dy * t09 * t10 + 1953125.0 * dx * dy * t09,
+                1953125.0 * dx * dy * s2_t0 * fk_soft_r20
+                    - 976562.5 * dx * dy * s1_t5 * fk_soft_r20 + 125.0 * fk_soft_r21
+                    - 976562.5 * s1_t2 * s1_t5 * fk_soft_r21
+                    + 1953125.0 * s1_t2 * s2_t0 * fk_soft_r21
+                    + 7812.5 * dy * s1_t5 * fk_soft_r22,
+                976562.5 * s1_t1 * s1_t5 * fk_soft_r20 - 125.0 * fk_soft_r20
+                    - 1953125.0 * s1_t1 * s2_t0 * fk_soft_r20
+                    + 976562.5 * dx * dy * s1_t5 * fk_soft_r21
+                    - 1953125.0 * dx * dy * s2_t0 * fk_soft_r21
+                    - 7812.5 * dx * s1_t5 * fk_soft_r22,
                 0.0,
             ],
         ]
@@ -238,7 +238,7 @@ pub mod f64 {
     /// Geometric Jacobian of frame `tip`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
-    /// Computed from the expanded products (896 ops for this part; link-by-link products of the frame transforms would take 1728).
+    /// Computed from the expanded products (896 ops for this part; link-by-link products of the frame transforms would take 1045).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     /// Operation count (after CSE): 170 adds, 719 muls, 0 divs, 2 trig, 1 sqrt (900 total).
     #[inline]
@@ -447,7 +447,7 @@ pub mod f64 {
     /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
     /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 4 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_soft(q)` (seed 001's `Delta l = J^+ Delta p`, taken in the coordinates).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
-    /// Operation count (after CSE): 89 adds, 190 muls, 12 divs, 2 trig, 1 sqrt (302 total).
+    /// Operation count (after CSE): 93 adds, 196 muls, 12 divs, 2 trig, 1 sqrt (312 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -462,39 +462,43 @@ pub mod f64 {
         let [q1, dx, dy, dl] = *q;
         let [dp_x, dp_y, dp_z] = *dp;
         let [lambda_dls] = *lambda;
-        let (s0_t01, s0_t00) = libm::sincos(q1);
-        let s0_t02 = dl + 0.06;
-        let s0_t03 = dx * dx;
-        let s0_t04 = dy * dy;
-        let s0_t05 = libm::sqrt(s0_t03 + s0_t04);
-        let s0_t06 = 125.0 * s0_t05;
-        let s0_t07 = 62.5 * s0_t05;
-        let s0_t08 = sphj0(s0_t07);
-        let s0_t09 = s0_t08 * s0_t08;
-        let s0_t10 = sphj0(s0_t06);
-        let s0_t11 = sphj1(s0_t06);
-        let s0_t12 = sphj1(s0_t07);
-        let jv_0_0 = s0_t00 * s0_t02 * s0_t10 - 62.5 * dx * s0_t01 * s0_t02 * s0_t09
-            - 0.03 * s0_t01;
-        let jv_0_1 = 62.5 * s0_t00 * s0_t02 * s0_t09
-            - 488281.25 * s0_t00 * s0_t02 * s0_t03 * s0_t08 * s0_t12
-            - 15625.0 * dx * s0_t01 * s0_t02 * s0_t11;
-        let jv_0_2 = -488281.25 * dx * dy * s0_t00 * s0_t02 * s0_t08 * s0_t12
-            - 15625.0 * dy * s0_t01 * s0_t02 * s0_t11;
-        let jv_0_3 = 62.5 * dx * s0_t00 * s0_t09 + s0_t01 * s0_t10;
-        let jv_1_0 = 0.03 * s0_t00 + 62.5 * dx * s0_t00 * s0_t02 * s0_t09
-            + s0_t01 * s0_t02 * s0_t10;
-        let jv_1_1 = 62.5 * s0_t01 * s0_t02 * s0_t09
-            - 488281.25 * s0_t01 * s0_t02 * s0_t03 * s0_t08 * s0_t12
-            + 15625.0 * dx * s0_t00 * s0_t02 * s0_t11;
-        let jv_1_2 = 15625.0 * dy * s0_t00 * s0_t02 * s0_t11
-            - 488281.25 * dx * dy * s0_t01 * s0_t02 * s0_t08 * s0_t12;
-        let jv_1_3 = 62.5 * dx * s0_t01 * s0_t09 - s0_t00 * s0_t10;
+        let (s0_t1, s0_t0) = libm::sincos(q1);
+        let fk_knuckle_r00 = s0_t0;
+        let fk_knuckle_r02 = s0_t1;
+        let fk_knuckle_r10 = s0_t1;
+        let fk_knuckle_r12 = -s0_t0;
+        let fk_knuckle_px = 0.03 * s0_t0;
+        let fk_knuckle_py = 0.03 * s0_t1;
+        let s1_t0 = dl + 0.06;
+        let s1_t1 = libm::sqrt(dx * dx + dy * dy);
+        let s1_t2 = sphj0(62.5 * s1_t1);
+        let s1_t3 = s1_t2 * s1_t2;
+        let s1_t4 = sphj0(125.0 * s1_t1);
+        let fk_soft_px = fk_knuckle_px + 62.5 * dx * s1_t0 * s1_t3 * fk_knuckle_r00
+            + s1_t0 * s1_t4 * fk_knuckle_r02;
+        let fk_soft_py = fk_knuckle_py + 62.5 * dx * s1_t0 * s1_t3 * fk_knuckle_r10
+            + s1_t0 * s1_t4 * fk_knuckle_r12;
+        let s2_t0 = dx * dx;
+        let s2_t1 = sphj1(125.0 * s1_t1);
+        let s2_t2 = sphj1(62.5 * s1_t1);
+        let jv_0_0 = fk_knuckle_py - 0.03 * fk_knuckle_r10 - fk_soft_py;
+        let jv_0_1 = 62.5 * s1_t0 * s1_t3 * fk_knuckle_r00
+            - 488281.25 * s1_t0 * s2_t0 * s1_t2 * s2_t2 * fk_knuckle_r00
+            - 15625.0 * dx * s1_t0 * s2_t1 * fk_knuckle_r02;
+        let jv_0_2 = -488281.25 * dx * dy * s1_t0 * s1_t2 * s2_t2 * fk_knuckle_r00
+            - 15625.0 * dy * s1_t0 * s2_t1 * fk_knuckle_r02;
+        let jv_0_3 = 62.5 * dx * s1_t3 * fk_knuckle_r00 + s1_t4 * fk_knuckle_r02;
+        let jv_1_0 = fk_soft_px + 0.03 * fk_knuckle_r00 - fk_knuckle_px;
+        let jv_1_1 = 62.5 * s1_t0 * s1_t3 * fk_knuckle_r10
+            - 488281.25 * s1_t0 * s2_t0 * s1_t2 * s2_t2 * fk_knuckle_r10
+            - 15625.0 * dx * s1_t0 * s2_t1 * fk_knuckle_r12;
+        let jv_1_2 = -488281.25 * dx * dy * s1_t0 * s1_t2 * s2_t2 * fk_knuckle_r10
+            - 15625.0 * dy * s1_t0 * s2_t1 * fk_knuckle_r12;
+        let jv_1_3 = 62.5 * dx * s1_t3 * fk_knuckle_r10 + s1_t4 * fk_knuckle_r12;
         let jv_2_0 = 0.0;
-        let jv_2_1 = -488281.25 * dx * dy * s0_t02 * s0_t08 * s0_t12;
-        let jv_2_2 = 62.5 * s0_t02 * s0_t09
-            - 488281.25 * s0_t02 * s0_t04 * s0_t08 * s0_t12;
-        let jv_2_3 = 62.5 * dy * s0_t09;
+        let jv_2_1 = -488281.25 * dx * dy * s1_t0 * s1_t2 * s2_t2;
+        let jv_2_2 = 62.5 * s1_t0 * s1_t3 - 488281.25 * s1_t0 * dy * dy * s1_t2 * s2_t2;
+        let jv_2_3 = 62.5 * dy * s1_t3;
         let lq_0_0 = 0.0;
         let lq_0_1 = -1.0;
         let lq_0_2 = 0.0;
@@ -507,39 +511,39 @@ pub mod f64 {
         let lq_2_1 = 0.5000000000000004;
         let lq_2_2 = 0.8660254037844384;
         let lq_2_3 = 1.0;
-        let s1_t0 = lambda_dls * lambda_dls;
-        let a_00 = s1_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
+        let s3_t0 = lambda_dls * lambda_dls;
+        let a_00 = s3_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
             + jv_0_3 * jv_0_3;
         let a_01 = jv_0_0 * jv_1_0 + jv_0_1 * jv_1_1 + jv_0_2 * jv_1_2 + jv_0_3 * jv_1_3;
         let a_02 = jv_0_0 * jv_2_0 + jv_0_1 * jv_2_1 + jv_0_2 * jv_2_2 + jv_0_3 * jv_2_3;
-        let a_11 = s1_t0 + jv_1_0 * jv_1_0 + jv_1_1 * jv_1_1 + jv_1_2 * jv_1_2
+        let a_11 = s3_t0 + jv_1_0 * jv_1_0 + jv_1_1 * jv_1_1 + jv_1_2 * jv_1_2
             + jv_1_3 * jv_1_3;
         let a_12 = jv_1_0 * jv_2_0 + jv_1_1 * jv_2_1 + jv_1_2 * jv_2_2 + jv_1_3 * jv_2_3;
-        let a_22 = s1_t0 + jv_2_0 * jv_2_0 + jv_2_1 * jv_2_1 + jv_2_2 * jv_2_2
+        let a_22 = s3_t0 + jv_2_0 * jv_2_0 + jv_2_1 * jv_2_1 + jv_2_2 * jv_2_2
             + jv_2_3 * jv_2_3;
-        let s2_t00 = a_11 * a_22 - a_12 * a_12;
-        let s2_t01 = a_02 * a_12 - a_01 * a_22;
-        let s2_t02 = a_01 * a_12 - a_02 * a_11;
-        let s2_t03 = a_01 * a_02 - a_00 * a_12;
-        let s2_t04 = dp_x * s2_t00 + dp_y * s2_t01 + dp_z * s2_t02;
-        let s2_t05 = dp_x * s2_t01 + dp_y * (a_00 * a_22 - a_02 * a_02) + dp_z * s2_t03;
-        let s2_t06 = dp_x * s2_t02 + dp_y * s2_t03 + dp_z * (a_00 * a_11 - a_01 * a_01);
-        let s2_t07 = jv_0_0 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_0 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_0 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t08 = jv_0_1 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_1 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_1 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t09 = jv_0_2 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_2 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_2 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t10 = jv_0_3 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_3 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_3 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
+        let s4_t00 = a_11 * a_22 - a_12 * a_12;
+        let s4_t01 = a_02 * a_12 - a_01 * a_22;
+        let s4_t02 = a_01 * a_12 - a_02 * a_11;
+        let s4_t03 = a_01 * a_02 - a_00 * a_12;
+        let s4_t04 = dp_x * s4_t00 + dp_y * s4_t01 + dp_z * s4_t02;
+        let s4_t05 = dp_x * s4_t01 + dp_y * (a_00 * a_22 - a_02 * a_02) + dp_z * s4_t03;
+        let s4_t06 = dp_x * s4_t02 + dp_y * s4_t03 + dp_z * (a_00 * a_11 - a_01 * a_01);
+        let s4_t07 = jv_0_0 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_0 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_0 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
+        let s4_t08 = jv_0_1 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_1 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_1 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
+        let s4_t09 = jv_0_2 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_2 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_2 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
+        let s4_t10 = jv_0_3 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_3 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_3 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
         [
-            lq_0_0 * s2_t07 + lq_0_1 * s2_t08 + lq_0_2 * s2_t09 + lq_0_3 * s2_t10,
-            lq_1_0 * s2_t07 + lq_1_1 * s2_t08 + lq_1_2 * s2_t09 + lq_1_3 * s2_t10,
-            lq_2_0 * s2_t07 + lq_2_1 * s2_t08 + lq_2_2 * s2_t09 + lq_2_3 * s2_t10,
+            lq_0_0 * s4_t07 + lq_0_1 * s4_t08 + lq_0_2 * s4_t09 + lq_0_3 * s4_t10,
+            lq_1_0 * s4_t07 + lq_1_1 * s4_t08 + lq_1_2 * s4_t09 + lq_1_3 * s4_t10,
+            lq_2_0 * s4_t07 + lq_2_1 * s4_t08 + lq_2_2 * s4_t09 + lq_2_3 * s4_t10,
         ]
     }
     /// Actuator Jacobian of the 3 cables that end at soft segment `soft`: `dl_i/dq_k`.
@@ -611,23 +615,23 @@ pub mod f64 {
         let t15 = dy * dy * dy * dy;
         let t16 = dx * dx * dx * dx;
         let t17 = t08 * t08;
-        let t18 = t06 * t06 * t06;
-        let t19 = 14.087708172407288 * t03;
-        let t20 = 7.043854086203644 * t03;
-        let t21 = sphj0(t20);
-        let t22 = t21 * t21;
-        let t23 = sphj0(t19);
-        let t24 = 62.5 * t03;
-        let t25 = 31.25 * t03;
-        let t26 = sphj0(t25);
-        let t27 = t26 * t26;
-        let t28 = sphj0(t24);
-        let t29 = 110.91229182759271 * t03;
-        let t30 = 55.456145913796355 * t03;
-        let t31 = sphj0(t30);
-        let t32 = t31 * t31;
-        let t33 = sphj0(t29);
-        let t34 = 3814697265.625 * t00 * t01 * t02 * t10 * t18;
+        let t18 = 14.087708172407288 * t03;
+        let t19 = 7.043854086203644 * t03;
+        let t20 = sphj0(t19);
+        let t21 = t20 * t20;
+        let t22 = sphj0(t18);
+        let t23 = 62.5 * t03;
+        let t24 = 31.25 * t03;
+        let t25 = sphj0(t24);
+        let t26 = t25 * t25;
+        let t27 = sphj0(t23);
+        let t28 = 110.91229182759271 * t03;
+        let t29 = 55.456145913796355 * t03;
+        let t30 = sphj0(t29);
+        let t31 = t30 * t30;
+        let t32 = sphj0(t28);
+        let t33 = t06 * t06 * t06;
+        let t34 = 3814697265.625 * t00 * t01 * t02 * t10 * t33;
         let t35 = 7812.5 * dx * t00 * t07 * t08 - 15625.0 * dx * t00 * t09
             - 61035156.25 * t00 * t06 * t08 * t10 * t12
             - 61035156.25 * dx * t00 * t02 * t06 * t08 * t10
@@ -635,12 +639,12 @@ pub mod f64 {
             + 122070312.5 * dx * t00 * t02 * t07 * t09;
         let t36 = t11 - 488281.25 * t00 * t01 * t06 * t10 - 14648.4375 * t02 * t07
             + 29296.875 * t02 * t09 - 488281.25 * t00 * t01 * t13
-            + 3814697265.625 * t00 * t10 * t16 * t18 + t34
+            + 3814697265.625 * t00 * t10 * t16 * t33 + t34
             + 1953125.0 * t00 * t01 * t08 * t09 + 1.875;
         let t37 = 14648.4375 * dx * dy * t07 - 488281.25 * dx * dy * t00 * t06 * t10
             - 29296.875 * dx * dy * t09 - 488281.25 * dx * dy * t00 * t13
-            + 3814697265.625 * dy * t00 * t10 * t12 * t18
-            + 3814697265.625 * dx * t00 * t10 * t14 * t18
+            + 3814697265.625 * dy * t00 * t10 * t12 * t33
+            + 3814697265.625 * dx * t00 * t10 * t14 * t33
             + 1953125.0 * dx * dy * t00 * t08 * t09;
         let t38 = 7812.5 * dy * t00 * t07 * t08 - 15625.0 * dy * t00 * t09
             - 61035156.25 * dy * t00 * t01 * t06 * t08 * t10
@@ -649,7 +653,7 @@ pub mod f64 {
             + 122070312.5 * t00 * t07 * t09 * t14;
         let t39 = t11 - 488281.25 * t00 * t02 * t06 * t10 + t34 + 29296.875 * t01 * t09
             - 14648.4375 * t01 * t07 - 488281.25 * t00 * t02 * t13
-            + 3814697265.625 * t00 * t10 * t15 * t18 + 1953125.0 * t00 * t02 * t08 * t09
+            + 3814697265.625 * t00 * t10 * t15 * t33 + 1953125.0 * t00 * t02 * t08 * t09
             + 1.875;
         let t40 = 62.5 * dx * t07 - 488281.25 * t12 * t13 - 488281.25 * dx * t02 * t13
             - 125.0 * dx * t17;
@@ -671,85 +675,85 @@ pub mod f64 {
         let t50 = t06 * t06 * t06 * t06 * t06 * t06;
         let t51 = t06 * t06 * t06 * t06 * t06 * t06 * t06 * t06;
         let t52 = t08 * t08 * t08 * t08;
-        let t53 = sphj1(t20);
-        let t54 = sphj1(t19);
+        let t53 = sphj1(t19);
+        let t54 = sphj1(t18);
         let t55 = t00 * t00;
-        let t56 = t23 * t23;
-        let t57 = t21 * t21 * t21 * t21;
-        let t58 = t21 * t21 * t21;
+        let t56 = t22 * t22;
+        let t57 = t20 * t20 * t20 * t20;
+        let t58 = t20 * t20 * t20;
         let t59 = t53 * t53;
         let t60 = t54 * t54;
         let t61 = 0.0035011350565679043 * t55 * t57;
-        let t62 = 34.47547504967461 * t01 * t02 * t22 * t55 * t59;
-        let t63 = sphj1(t25);
-        let t64 = sphj1(t24);
-        let t65 = t28 * t28;
-        let t66 = t26 * t26 * t26 * t26;
-        let t67 = t26 * t26 * t26;
+        let t62 = 34.47547504967461 * t01 * t02 * t21 * t55 * t59;
+        let t63 = sphj1(t24);
+        let t64 = sphj1(t23);
+        let t65 = t27 * t27;
+        let t66 = t25 * t25 * t25 * t25;
+        let t67 = t25 * t25 * t25;
         let t68 = t63 * t63;
         let t69 = t64 * t64;
         let t70 = 2.170138888888889 * t55 * t66;
-        let t71 = 8278422.88547092 * t01 * t02 * t27 * t55 * t68;
-        let t72 = sphj1(t30);
-        let t73 = sphj1(t29);
-        let t74 = t33 * t33;
-        let t75 = t31 * t31 * t31 * t31;
+        let t71 = 8278422.88547092 * t01 * t02 * t26 * t55 * t68;
+        let t72 = sphj1(t29);
+        let t73 = sphj1(t28);
+        let t74 = t32 * t32;
+        let t75 = t30 * t30 * t30 * t30;
         let t76 = 0.01953125 * t02 * t09 + 0.005 * t36 * t42 + 0.005 * t37 * t43
             + 0.005 * t35 * t44 + 76.2939453125 * t01 * t02 * t13
             - 152.587890625 * t01 * t02 * t07 * t09 + 76.2939453125 * t13 * t15
             - 152.587890625 * t07 * t09 * t15 - 0.01953125 * t02 * t07
-            + 0.009765625 * t02 * t07 * t08 + 0.0004970482087959996 * t22 * t23 * t55
-            - 0.04932296894911332 * t01 * t21 * t23 * t53 * t55
+            + 0.009765625 * t02 * t07 * t08 + 0.0004970482087959996 * t21 * t22 * t55
+            - 0.04932296894911332 * t01 * t20 * t22 * t53 * t55
             + 0.0037278615659699973 * dx * t00 * t54
-            + 0.09864593789822663 * t01 * t22 * t54 * t55
-            + 0.06944444444444445 * t27 * t28 * t55
-            - 135.63368055555554 * t01 * t26 * t28 * t55 * t63
+            + 0.09864593789822663 * t01 * t21 * t54 * t55
+            + 0.06944444444444445 * t26 * t27 * t55
+            - 135.63368055555554 * t01 * t25 * t27 * t55 * t63
             + 0.5208333333333334 * dx * t00 * t64
-            + 271.2673611111111 * t01 * t27 * t55 * t64
-            + 0.24255850734675943 * t32 * t33 * t55
-            - 1491.9211631421608 * t01 * t31 * t33 * t55 * t72
+            + 271.2673611111111 * t01 * t26 * t55 * t64
+            + 0.24255850734675943 * t31 * t32 * t55
+            - 1491.9211631421608 * t01 * t30 * t32 * t55 * t72
             + 1.8191888051006957 * dx * t00 * t73
-            + 2983.8423262843226 * t01 * t32 * t55 * t73 + 0.00000125;
+            + 2983.8423262843226 * t01 * t31 * t55 * t73 + 0.00000125;
         let t77 = 0.005 * t37 * t42 - 0.01953125 * dx * dy * t09 + 0.005 * t39 * t43
             + 0.005 * t38 * t44 - 76.2939453125 * dy * t12 * t13
             + 152.587890625 * dy * t07 * t09 * t12 - 76.2939453125 * dx * t13 * t14
             + 152.587890625 * dx * t07 * t09 * t14 - 0.009765625 * dx * dy * t07 * t08
             + 0.01953125 * dx * dy * t07
-            - 0.04932296894911332 * dx * dy * t21 * t23 * t53 * t55
+            - 0.04932296894911332 * dx * dy * t20 * t22 * t53 * t55
             + 0.0037278615659699973 * dy * t00 * t54
-            + 0.09864593789822663 * dx * dy * t22 * t54 * t55
-            - 135.63368055555554 * dx * dy * t26 * t28 * t55 * t63
+            + 0.09864593789822663 * dx * dy * t21 * t54 * t55
+            - 135.63368055555554 * dx * dy * t25 * t27 * t55 * t63
             + 0.5208333333333334 * dy * t00 * t64
-            + 271.2673611111111 * dx * dy * t27 * t55 * t64
-            - 1491.9211631421608 * dx * dy * t31 * t33 * t55 * t72
+            + 271.2673611111111 * dx * dy * t26 * t55 * t64
+            - 1491.9211631421608 * dx * dy * t30 * t32 * t55 * t72
             + 1.8191888051006957 * dy * t00 * t73
-            + 2983.8423262843226 * dx * dy * t32 * t55 * t73;
+            + 2983.8423262843226 * dx * dy * t31 * t55 * t73;
         let t78 = 0.005 * t40 * t42 + 0.005 * t41 * t43 - 0.00015 * t08
             + 0.625 * dx * t00 * t08 * t08 * t08 - 0.3125 * dx * t00 * t07 * t08
             + 1.171875 * t01 * t07 * t08 + 2441.40625 * t00 * t08 * t12 * t13
             + 1.171875 * t02 * t07 * t08 + 2441.40625 * dx * t00 * t02 * t08 * t13
-            - 0.000018783610896543038 * t23 - 0.00013333333333333334 * t28
-            - 0.0001478830557701235 * t33;
-        let t79 = t31 * t31 * t31;
+            - 0.000018783610896543038 * t22 - 0.00013333333333333334 * t27
+            - 0.0001478830557701235 * t32;
+        let t79 = t30 * t30 * t30;
         let t80 = t72 * t72;
         let t81 = t73 * t73;
         let t82 = 13.451359976054535 * t55 * t75;
-        let t83 = 508891177.140193 * t01 * t02 * t32 * t55 * t80;
+        let t83 = 508891177.140193 * t01 * t02 * t31 * t55 * t80;
         let t84 = 0.005 * t36 * t37 + 0.005 * t37 * t39 + 0.005 * t35 * t38
             - 9536.7431640625 * dy * t12 * t13 - 38146.97265625 * dy * t12 * t47
             + 38146.97265625 * dy * t07 * t09 * t12 - 9536.7431640625 * dx * t13 * t14
             - 38146.97265625 * dx * t14 * t47 + 38146.97265625 * dx * t07 * t09 * t14
             - 0.6103515625 * dx * dy * t13 + 2.44140625 * dx * dy * t07
-            - 4.8828125 * dx * dy * t09 + 34.47547504967461 * dy * t12 * t22 * t55 * t59
-            + 34.47547504967461 * dx * t14 * t22 * t55 * t59
+            - 4.8828125 * dx * dy * t09 + 34.47547504967461 * dy * t12 * t21 * t55 * t59
+            + 34.47547504967461 * dx * t14 * t21 * t55 * t59
             + 2.7793903710072585 * dx * dy * t55 * t60
             - 0.6948475927518145 * dx * dy * t53 * t55 * t58
-            + 8278422.88547092 * dy * t12 * t27 * t55 * t68
-            + 8278422.88547092 * dx * t14 * t27 * t55 * t68
+            + 8278422.88547092 * dy * t12 * t26 * t55 * t68
+            + 8278422.88547092 * dx * t14 * t26 * t55 * t68
             + 33908.42013888889 * dx * dy * t55 * t69
             - 8477.105034722223 * dx * dy * t55 * t63 * t67
-            + 508891177.140193 * dy * t12 * t32 * t55 * t80
-            + 508891177.140193 * dx * t14 * t32 * t55 * t80
+            + 508891177.140193 * dy * t12 * t31 * t55 * t80
+            + 508891177.140193 * dx * t14 * t31 * t55 * t80
             + 661889.5817207396 * dx * dy * t55 * t81
             - 165472.3954301849 * dx * dy * t55 * t72 * t79;
         let t85 = 0.005 * t36 * t40 + 0.005 * t37 * t41 - 78.125 * dx * t00 * t08 * t09
@@ -760,15 +764,15 @@ pub mod f64 {
             + 0.0035011350565679043 * dx * t00 * t57
             - 0.34742379637590726 * t00 * t12 * t53 * t58
             - 0.34742379637590726 * dx * t00 * t02 * t53 * t58
-            - 0.014004540226271617 * dx * t00 * t23 * t54
+            - 0.014004540226271617 * dx * t00 * t22 * t54
             + 2.170138888888889 * dx * t00 * t66
             - 4238.552517361111 * t00 * t12 * t63 * t67
             - 4238.552517361111 * dx * t00 * t02 * t63 * t67
-            - 8.680555555555555 * dx * t00 * t28 * t64
+            - 8.680555555555555 * dx * t00 * t27 * t64
             + 13.451359976054535 * dx * t00 * t75
             - 82736.19771509245 * t00 * t12 * t72 * t79
             - 82736.19771509245 * dx * t00 * t02 * t72 * t79
-            - 53.80543990421814 * dx * t00 * t33 * t73;
+            - 53.80543990421814 * dx * t00 * t32 * t73;
         let t86 = 0.005 * t37 * t40 + 0.005 * t39 * t41 - 78.125 * dy * t00 * t08 * t09
             - 305175.78125 * dy * t00 * t01 * t06 * t10 * t17
             + 39.0625 * dy * t00 * t07 * t17 - 305175.78125 * t00 * t06 * t10 * t14 * t17
@@ -777,15 +781,15 @@ pub mod f64 {
             - 0.34742379637590726 * dy * t00 * t01 * t53 * t58
             + 0.0035011350565679043 * dy * t00 * t57
             - 0.34742379637590726 * t00 * t14 * t53 * t58
-            - 0.014004540226271617 * dy * t00 * t23 * t54
+            - 0.014004540226271617 * dy * t00 * t22 * t54
             - 4238.552517361111 * dy * t00 * t01 * t63 * t67
             + 2.170138888888889 * dy * t00 * t66
             - 4238.552517361111 * t00 * t14 * t63 * t67
-            - 8.680555555555555 * dy * t00 * t28 * t64
+            - 8.680555555555555 * dy * t00 * t27 * t64
             - 82736.19771509245 * dy * t00 * t01 * t72 * t79
             + 13.451359976054535 * dy * t00 * t75
             - 82736.19771509245 * t00 * t14 * t72 * t79
-            - 53.80543990421814 * dy * t00 * t33 * t73;
+            - 53.80543990421814 * dy * t00 * t32 * t73;
         [
             [
                 0.005 * t42 * t42 + 0.005 * t43 * t43 + 0.005 * t44 * t44
@@ -793,13 +797,13 @@ pub mod f64 {
                     - 0.00015625 * t02 * t07 + 0.00015625 * t02 * t17
                     + 0.00007056480766254612 * t55 * t56
                     + 0.0035011350565679043 * t01 * t55 * t57
-                    + 0.00026461802873454794 * dx * t00 * t22
+                    + 0.00026461802873454794 * dx * t00 * t21
                     + 0.0022222222222222222 * t55 * t65
                     + 2.170138888888889 * t01 * t55 * t66
-                    + 0.008333333333333333 * dx * t00 * t27
+                    + 0.008333333333333333 * dx * t00 * t26
                     + 0.004373879636781896 * t55 * t74
                     + 13.451359976054535 * t01 * t55 * t75
-                    + 0.01640204863793211 * dx * t00 * t32 + 0.000021009999999999994,
+                    + 0.01640204863793211 * dx * t00 * t31 + 0.000021009999999999994,
                 t76,
                 t77,
                 t78,
@@ -810,13 +814,13 @@ pub mod f64 {
                     + 9536.7431640625 * t13 * t15 + 38146.97265625 * t15 * t47
                     - 2.44140625 * t02 * t07 + 4.8828125 * t02 * t09
                     - 38146.97265625 * t07 * t09 * t15 + 0.6103515625 * t02 * t13 + t61
-                    + 34.47547504967461 * t16 * t22 * t55 * t59
+                    + 34.47547504967461 * t16 * t21 * t55 * t59
                     - 0.6948475927518145 * t01 * t53 * t55 * t58 + t62
                     + 2.7793903710072585 * t01 * t55 * t60 + t70
-                    + 8278422.88547092 * t16 * t27 * t55 * t68
+                    + 8278422.88547092 * t16 * t26 * t55 * t68
                     - 8477.105034722223 * t01 * t55 * t63 * t67 + t71
                     + 33908.42013888889 * t01 * t55 * t69 + t82
-                    + 508891177.140193 * t16 * t32 * t55 * t80
+                    + 508891177.140193 * t16 * t31 * t55 * t80
                     - 165472.3954301849 * t01 * t55 * t72 * t79 + t83
                     + 661889.5817207396 * t01 * t55 * t81 + 0.00015625,
                 t84,
@@ -829,13 +833,13 @@ pub mod f64 {
                     + 9536.7431640625 * t13 * t16 + 38146.97265625 * t16 * t47
                     - 2.44140625 * t01 * t07 + 4.8828125 * t01 * t09
                     - 38146.97265625 * t07 * t09 * t16 + 0.6103515625 * t01 * t13 + t61
-                    + t62 + 34.47547504967461 * t15 * t22 * t55 * t59
+                    + t62 + 34.47547504967461 * t15 * t21 * t55 * t59
                     - 0.6948475927518145 * t02 * t53 * t55 * t58
                     + 2.7793903710072585 * t02 * t55 * t60 + t70 + t71
-                    + 8278422.88547092 * t15 * t27 * t55 * t68
+                    + 8278422.88547092 * t15 * t26 * t55 * t68
                     - 8477.105034722223 * t02 * t55 * t63 * t67
                     + 33908.42013888889 * t02 * t55 * t69 + t82 + t83
-                    + 508891177.140193 * t15 * t32 * t55 * t80
+                    + 508891177.140193 * t15 * t31 * t55 * t80
                     - 165472.3954301849 * t02 * t55 * t72 * t79
                     + 661889.5817207396 * t02 * t55 * t81 + 0.00015625,
                 t86,
@@ -1700,23 +1704,23 @@ pub mod f64 {
         let t017 = dy * dy * dy * dy;
         let t018 = dx * dx * dx * dx;
         let t019 = t008 * t008;
-        let t020 = t006 * t006 * t006;
-        let t021 = 14.087708172407288 * t003;
-        let t022 = 7.043854086203644 * t003;
-        let t023 = sphj0(t022);
-        let t024 = t023 * t023;
-        let t025 = sphj0(t021);
-        let t026 = 62.5 * t003;
-        let t027 = 31.25 * t003;
-        let t028 = sphj0(t027);
-        let t029 = t028 * t028;
-        let t030 = sphj0(t026);
-        let t031 = 110.91229182759271 * t003;
-        let t032 = 55.456145913796355 * t003;
-        let t033 = sphj0(t032);
-        let t034 = t033 * t033;
-        let t035 = sphj0(t031);
-        let t036 = 3814697265.625 * t000 * t001 * t002 * t010 * t020;
+        let t020 = 14.087708172407288 * t003;
+        let t021 = 7.043854086203644 * t003;
+        let t022 = sphj0(t021);
+        let t023 = t022 * t022;
+        let t024 = sphj0(t020);
+        let t025 = 62.5 * t003;
+        let t026 = 31.25 * t003;
+        let t027 = sphj0(t026);
+        let t028 = t027 * t027;
+        let t029 = sphj0(t025);
+        let t030 = 110.91229182759271 * t003;
+        let t031 = 55.456145913796355 * t003;
+        let t032 = sphj0(t031);
+        let t033 = t032 * t032;
+        let t034 = sphj0(t030);
+        let t035 = t006 * t006 * t006;
+        let t036 = 3814697265.625 * t000 * t001 * t002 * t010 * t035;
         let t037 = t012 + 7812.5 * dx * t000 * t007 * t008
             - 61035156.25 * t000 * t006 * t008 * t010 * t014
             - 61035156.25 * dx * t000 * t002 * t006 * t008 * t010
@@ -1724,12 +1728,12 @@ pub mod f64 {
             + 122070312.5 * dx * t000 * t002 * t007 * t009;
         let t038 = t011 - 488281.25 * t000 * t001 * t006 * t010
             - 14648.4375 * t002 * t007 + 29296.875 * t002 * t009
-            - 488281.25 * t000 * t001 * t015 + 3814697265.625 * t000 * t010 * t018 * t020
+            - 488281.25 * t000 * t001 * t015 + 3814697265.625 * t000 * t010 * t018 * t035
             + t036 + 1953125.0 * t000 * t001 * t008 * t009 + 1.875;
         let t039 = 14648.4375 * dx * dy * t007 - 488281.25 * dx * dy * t000 * t006 * t010
             - 29296.875 * dx * dy * t009 - 488281.25 * dx * dy * t000 * t015
-            + 3814697265.625 * dy * t000 * t010 * t014 * t020
-            + 3814697265.625 * dx * t000 * t010 * t016 * t020
+            + 3814697265.625 * dy * t000 * t010 * t014 * t035
+            + 3814697265.625 * dx * t000 * t010 * t016 * t035
             + 1953125.0 * dx * dy * t000 * t008 * t009;
         let t040 = t013 - 61035156.25 * dy * t000 * t001 * t006 * t008 * t010
             + 7812.5 * dy * t000 * t007 * t008
@@ -1738,7 +1742,7 @@ pub mod f64 {
             + 122070312.5 * t000 * t007 * t009 * t016;
         let t041 = t011 - 488281.25 * t000 * t002 * t006 * t010 + t036
             + 29296.875 * t001 * t009 - 14648.4375 * t001 * t007
-            - 488281.25 * t000 * t002 * t015 + 3814697265.625 * t000 * t010 * t017 * t020
+            - 488281.25 * t000 * t002 * t015 + 3814697265.625 * t000 * t010 * t017 * t035
             + 1953125.0 * t000 * t002 * t008 * t009 + 1.875;
         let t042 = 62.5 * dx * t007 - 488281.25 * t014 * t015
             - 488281.25 * dx * t002 * t015 - 125.0 * dx * t019;
@@ -1760,26 +1764,26 @@ pub mod f64 {
         let t051 = t006 * t006 * t006 * t006 * t006 * t006 * t006 * t006;
         let t052 = t008 * t008 * t008 * t008;
         let t053 = dy * dy * dy * dy * dy * dy;
-        let t054 = sphj1(t022);
-        let t055 = sphj1(t021);
+        let t054 = sphj1(t021);
+        let t055 = sphj1(t020);
         let t056 = t000 * t000;
-        let t057 = t025 * t025;
-        let t058 = t023 * t023 * t023 * t023;
-        let t059 = t023 * t023 * t023;
+        let t057 = t024 * t024;
+        let t058 = t022 * t022 * t022 * t022;
+        let t059 = t022 * t022 * t022;
         let t060 = t054 * t054;
         let t061 = t055 * t055;
-        let t062 = sphj1(t027);
-        let t063 = sphj1(t026);
-        let t064 = t030 * t030;
-        let t065 = t028 * t028 * t028 * t028;
-        let t066 = t028 * t028 * t028;
+        let t062 = sphj1(t026);
+        let t063 = sphj1(t025);
+        let t064 = t029 * t029;
+        let t065 = t027 * t027 * t027 * t027;
+        let t066 = t027 * t027 * t027;
         let t067 = t062 * t062;
         let t068 = t063 * t063;
-        let t069 = sphj1(t032);
-        let t070 = sphj1(t031);
-        let t071 = t035 * t035;
-        let t072 = t033 * t033 * t033 * t033;
-        let t073 = t033 * t033 * t033;
+        let t069 = sphj1(t031);
+        let t070 = sphj1(t030);
+        let t071 = t034 * t034;
+        let t072 = t032 * t032 * t032 * t032;
+        let t073 = t032 * t032 * t032;
         let t074 = t069 * t069;
         let t075 = t070 * t070;
         let t076 = sphj2(t004);
@@ -1787,14 +1791,14 @@ pub mod f64 {
         let t078 = sphj2(t005);
         let t079 = t010 * t010;
         let t080 = dx * dx * dx * dx * dx;
-        let t081 = -14901161193847.656 * t000 * t002 * t014 * t020 * t078;
+        let t081 = -14901161193847.656 * t000 * t002 * t014 * t035 * t078;
         let t082 = -44703483581542.97 * t000 * t002 * t007 * t014 * t079;
         let t083 = -488281.25 * dy * t000 * t006 * t010;
         let t084 = 1907348632.8125 * dy * t000 * t001 * t079;
         let t085 = 1907348632.8125 * dy * t000 * t001 * t006 * t078;
-        let t086 = -14901161193847.656 * dy * t000 * t018 * t020 * t078;
+        let t086 = -14901161193847.656 * dy * t000 * t018 * t035 * t078;
         let t087 = -44703483581542.97 * dy * t000 * t007 * t018 * t079;
-        let t088 = -14901161193847.656 * t000 * t001 * t016 * t020 * t078;
+        let t088 = -14901161193847.656 * t000 * t001 * t016 * t035 * t078;
         let t089 = -44703483581542.97 * t000 * t001 * t007 * t016 * t079;
         let t090 = -30517578125.0 * dy * t000 * t001 * t048;
         let t091 = -30517578125.0 * dy * t000 * t001 * t008 * t076;
@@ -1813,7 +1817,7 @@ pub mod f64 {
             + 244140625.0 * t000 * t001 * t007 * t009;
         let t098 = 1907348632.8125 * dx * t000 * t002 * t079;
         let t099 = 1907348632.8125 * dx * t000 * t002 * t006 * t078;
-        let t100 = -14901161193847.656 * dx * t000 * t017 * t020 * t078;
+        let t100 = -14901161193847.656 * dx * t000 * t017 * t035 * t078;
         let t101 = -44703483581542.97 * dx * t000 * t007 * t017 * t079;
         let t102 = -30517578125.0 * dx * t000 * t002 * t048;
         let t103 = -30517578125.0 * dx * t000 * t002 * t008 * t076;
@@ -1829,13 +1833,13 @@ pub mod f64 {
         let t105 = 62.5 * t007;
         let t106 = -488281.25 * t001 * t006 * t010;
         let t107 = -488281.25 * t001 * t015;
-        let t108 = 3814697265.625 * t001 * t002 * t010 * t020;
-        let t109 = t105 + t106 + t107 + 3814697265.625 * t010 * t018 * t020 + t108
+        let t108 = 3814697265.625 * t001 * t002 * t010 * t035;
+        let t109 = t105 + t106 + t107 + 3814697265.625 * t010 * t018 * t035 + t108
             + 1953125.0 * t001 * t008 * t009;
         let t110 = -488281.25 * dx * dy * t006 * t010;
         let t111 = t110 - 488281.25 * dx * dy * t015
-            + 3814697265.625 * dy * t010 * t014 * t020
-            + 3814697265.625 * dx * t010 * t016 * t020
+            + 3814697265.625 * dy * t010 * t014 * t035
+            + 3814697265.625 * dx * t010 * t016 * t035
             + 1953125.0 * dx * dy * t008 * t009;
         let t112 = 7812.5 * dx * t007 * t008 - 15625.0 * dx * t009
             - 61035156.25 * t006 * t008 * t010 * t014
@@ -1852,39 +1856,39 @@ pub mod f64 {
             + 244140625.0 * t000 * t002 * t007 * t009;
         let t115 = -488281.25 * t002 * t006 * t010;
         let t116 = -488281.25 * t002 * t015;
-        let t117 = t105 + t108 + t115 + t116 + 3814697265.625 * t010 * t017 * t020
+        let t117 = t105 + t108 + t115 + t116 + 3814697265.625 * t010 * t017 * t035
             + 1953125.0 * t002 * t008 * t009;
         let t118 = 7812.5 * dy * t007 * t008 - 15625.0 * dy * t009
             - 61035156.25 * dy * t001 * t006 * t008 * t010
             - 61035156.25 * t006 * t008 * t010 * t016
             + 122070312.5 * dy * t001 * t007 * t009 + 122070312.5 * t007 * t009 * t016;
-        let t119 = 7629394531.25 * t001 * t002 * t010 * t020;
+        let t119 = 7629394531.25 * t001 * t002 * t010 * t035;
         let t120 = -125.0 * t019;
         let t121 = t105 + t106 + t116 - 1464843.75 * t001 * t015
-            + 7629394531.25 * t010 * t018 * t020 + t119 + t120
+            + 7629394531.25 * t010 * t018 * t035 + t119 + t120
             + 3906250.0 * t001 * t008 * t009;
         let t122 = t110 - 976562.5 * dx * dy * t015
-            + 7629394531.25 * dy * t010 * t014 * t020
-            + 7629394531.25 * dx * t010 * t016 * t020
+            + 7629394531.25 * dy * t010 * t014 * t035
+            + 7629394531.25 * dx * t010 * t016 * t035
             + 3906250.0 * dx * dy * t008 * t009;
-        let t123 = t105 + t107 + t115 + t119 + t120 + 7629394531.25 * t010 * t017 * t020
+        let t123 = t105 + t107 + t115 + t119 + t120 + 7629394531.25 * t010 * t017 * t035
             - 1464843.75 * t002 * t015 + 3906250.0 * t002 * t008 * t009;
-        let t124 = sphj2(t022);
-        let t125 = sphj2(t021);
-        let t126 = sphj2(t027);
-        let t127 = sphj2(t026);
-        let t128 = sphj2(t032);
-        let t129 = sphj2(t031);
+        let t124 = sphj2(t021);
+        let t125 = sphj2(t020);
+        let t126 = sphj2(t026);
+        let t127 = sphj2(t025);
+        let t128 = sphj2(t031);
+        let t129 = sphj2(t030);
         let t130 = 915527.34375 * dx * t002 * t006 * t010;
-        let t131 = -14305114746.09375 * t002 * t010 * t014 * t020;
+        let t131 = -14305114746.09375 * t002 * t010 * t014 * t035;
         let t132 = 3.75 * t008;
-        let t133 = t012 + t130 - 14305114746.09375 * t010 * t020 * t080
+        let t133 = t012 + t130 - 14305114746.09375 * t010 * t035 * t080
             + 3662109.375 * t014 * t015 + 1831054.6875 * dx * t002 * t015 + t131
             - 468.75 * dx * t007 + 1831054.6875 * t006 * t010 * t014 + t132
             - 58593.75 * t001 * t009 + 468.75 * dx * t019
             - 7324218.75 * t008 * t009 * t014;
-        let t134 = -14305114746.09375 * dy * t010 * t018 * t020;
-        let t135 = -14305114746.09375 * t001 * t010 * t016 * t020;
+        let t134 = -14305114746.09375 * dy * t010 * t018 * t035;
+        let t135 = -14305114746.09375 * t001 * t010 * t016 * t035;
         let t136 = -58593.75 * dx * dy * t009;
         let t137 = -7324218.75 * dy * t001 * t008 * t009;
         let t138 = 915527.34375 * dy * t001 * t006 * t010 - 117.1875 * dy * t007
@@ -1893,58 +1897,58 @@ pub mod f64 {
         let t139 = 125.0 * t000 * t019 - 3906250.0 * t000 * t001 * t008 * t009
             - 62.5 * t000 * t007 + 488281.25 * t000 * t001 * t006 * t010
             + 468.75 * dx * t007 - 1831054.6875 * t006 * t010 * t014
-            + 1464843.75 * t000 * t001 * t015 - 7629394531.25 * t000 * t010 * t018 * t020
+            + 1464843.75 * t000 * t001 * t015 - 7629394531.25 * t000 * t010 * t018 * t035
             - 1831054.6875 * dx * t002 * t006 * t010 + 488281.25 * t000 * t002 * t015
-            - 7629394531.25 * t000 * t001 * t002 * t010 * t020;
+            - 7629394531.25 * t000 * t001 * t002 * t010 * t035;
         let t140 = 0.01 * t044 * t133 + 0.01 * t045 * t138 + 0.01 * t046 * t139
             + 1.220703125 * dx * t002 * t015
-            - 9536.7431640625 * t002 * t010 * t014 * t020
-            - 9536.7431640625 * dx * t010 * t017 * t020
+            - 9536.7431640625 * t002 * t010 * t014 * t035
+            - 9536.7431640625 * dx * t010 * t017 * t035
             + 1.220703125 * dx * t002 * t006 * t010 - 4.8828125 * dx * t002 * t008 * t009
-            - 0.028009080452543234 * dx * t025 * t055 * t056
+            - 0.028009080452543234 * dx * t024 * t055 * t056
             + 0.0070022701131358086 * dx * t056 * t058
             - 0.6948475927518145 * t014 * t054 * t056 * t059
-            + 0.00026461802873454794 * t000 * t024
-            - 0.02625851292425928 * t000 * t001 * t023 * t054
-            - 17.36111111111111 * dx * t030 * t056 * t063
+            + 0.00026461802873454794 * t000 * t023
+            - 0.02625851292425928 * t000 * t001 * t022 * t054
+            - 17.36111111111111 * dx * t029 * t056 * t063
             + 4.340277777777778 * dx * t056 * t065
             - 8477.105034722223 * t014 * t056 * t062 * t066
-            + 0.008333333333333333 * t000 * t029
-            - 16.276041666666668 * t000 * t001 * t028 * t062
-            - 107.6108798084363 * dx * t035 * t056 * t070
+            + 0.008333333333333333 * t000 * t028
+            - 16.276041666666668 * t000 * t001 * t027 * t062
+            - 107.6108798084363 * dx * t034 * t056 * t070
             + 26.90271995210907 * dx * t056 * t072
             - 165472.39543018493 * t014 * t056 * t069 * t073
-            + 0.01640204863793211 * t000 * t034
-            - 100.88519982040901 * t000 * t001 * t033 * t069;
+            + 0.01640204863793211 * t000 * t033
+            - 100.88519982040901 * t000 * t001 * t032 * t069;
         let t141 = 1907348632.8125 * t000 * t014 * t079
             + 1907348632.8125 * t000 * t006 * t014 * t078 - 976562.5 * dx * t000 * t015
-            - 14901161193847.656 * t000 * t020 * t078 * t080
+            - 14901161193847.656 * t000 * t035 * t078 * t080
             - 44703483581542.97 * t000 * t007 * t079 * t080
-            + 7629394531.25 * dx * t000 * t002 * t010 * t020 + t081 + t082
+            + 7629394531.25 * dx * t000 * t002 * t010 * t035 + t081 + t082
             + 3906250.0 * dx * t000 * t008 * t009 - 30517578125.0 * t000 * t014 * t048
             - 30517578125.0 * t000 * t008 * t014 * t076
             - 1464843.75 * dx * t000 * t006 * t010
-            + 22888183593.75 * t000 * t010 * t014 * t020
+            + 22888183593.75 * t000 * t010 * t014 * t035
             + 114440917.96875 * dx * t002 * t006 * t010
             - 457763671.875 * dx * t002 * t076;
         let t142 = t083 + t084 + t085 - 488281.25 * dy * t000 * t015 + t086 + t087
-            + 3814697265.625 * t000 * t010 * t016 * t020 + t088 + t089
+            + 3814697265.625 * t000 * t010 * t016 * t035 + t088 + t089
             + 1953125.0 * dy * t000 * t008 * t009 + t090 + t091
-            + 19073486328.125 * dy * t000 * t001 * t010 * t020 - 29296.875 * dy * t009
+            + 19073486328.125 * dy * t000 * t001 * t010 * t035 - 29296.875 * dy * t009
             + 457763671.875 * dy * t001 * t076 + 14648.4375 * dy * t007
             - 114440917.96875 * dy * t001 * t006 * t010;
-        let t143 = 5967.684652568645 * dx * t034 * t056 * t070;
+        let t143 = 5967.684652568645 * dx * t033 * t056 * t070;
         let t144 = 305.17578125 * dy * t001 * t076;
         let t145 = 0.005 * t044 * t142;
         let t146 = 0.005 * t039 * t133;
         let t147 = t077 + t081 + t082 + t098 + t099 + t100 + t101 + t102 + t103
-            + 15258789062.5 * dx * t000 * t002 * t010 * t020 + 58593.75 * dx * t009
+            + 15258789062.5 * dx * t000 * t002 * t010 * t035 + 58593.75 * dx * t009
             - 457763671.875 * t014 * t076 - 29296.875 * dx * t007
             + 114440917.96875 * t006 * t010 * t014;
         let t148 = 0.005 * t045 * t147;
         let t149 = 0.005 * t041 * t138;
         let t150 = 0.005 * t040 * t139;
-        let t151 = 1192092.8955078125 * dy * t010 * t018 * t020;
+        let t151 = 1192092.8955078125 * dy * t010 * t018 * t035;
         let t152 = -1192092.8955078125 * dy * t006 * t009 * t010 * t018;
         let t153 = -2384185.791015625 * dy * t007 * t018 * t076;
         let t154 = 76.2939453125 * dy * t001 * t006 * t008 * t010;
@@ -1964,15 +1968,15 @@ pub mod f64 {
         let t168 = -18310.546875 * t007 * t009 * t014;
         let t169 = -38146972.65625 * t000 * t009 * t015 * t018;
         let t170 = 7324.21875 * t000 * t001 * t008 * t015;
-        let t171 = -38146972.65625 * t000 * t008 * t010 * t018 * t020;
+        let t171 = -38146972.65625 * t000 * t008 * t010 * t018 * t035;
         let t172 = -9155.2734375 * dx * t002 * t006 * t008 * t010;
         let t173 = -18310.546875 * dx * t002 * t007 * t009;
         let t174 = 2441.40625 * t000 * t002 * t008 * t015;
         let t175 = -38146972.65625 * t000 * t001 * t002 * t009 * t015;
-        let t176 = -38146972.65625 * t000 * t001 * t002 * t008 * t010 * t020;
+        let t176 = -38146972.65625 * t000 * t001 * t002 * t008 * t010 * t035;
         let t177 = 0.01 * t039 * t142;
         let t178 = 19073.486328125 * dx * t002 * t015;
-        let t179 = -149011611.93847656 * t002 * t010 * t014 * t020;
+        let t179 = -149011611.93847656 * t002 * t010 * t014 * t035;
         let t180 = 76293.9453125 * dx * t002 * t048;
         let t181 = -1192092895.5078125 * t002 * t009 * t014 * t076;
         let t182 = -76293.9453125 * dx * t002 * t007 * t009;
@@ -1980,49 +1984,49 @@ pub mod f64 {
         let t184 = 596046447.7539063 * t002 * t007 * t014 * t076;
         let t185 = -0.6948475927518145 * dx * t054 * t056 * t059;
         let t186 = t054 * t054 * t054;
-        let t187 = -3421.062092749497 * t002 * t014 * t023 * t056 * t186;
-        let t188 = -3421.062092749497 * t002 * t014 * t024 * t054 * t056 * t124;
+        let t187 = -3421.062092749497 * t002 * t014 * t022 * t056 * t186;
+        let t188 = -3421.062092749497 * t002 * t014 * t023 * t054 * t056 * t124;
         let t189 = 5.558780742014517 * dx * t056 * t061;
         let t190 = -8477.105034722223 * dx * t056 * t062 * t066;
         let t191 = t062 * t062 * t062;
-        let t192 = -16168794698.18539 * t002 * t014 * t028 * t056 * t191;
-        let t193 = -16168794698.18539 * t002 * t014 * t029 * t056 * t062 * t126;
+        let t192 = -16168794698.18539 * t002 * t014 * t027 * t056 * t191;
+        let t193 = -16168794698.18539 * t002 * t014 * t028 * t056 * t062 * t126;
         let t194 = 67816.84027777778 * dx * t056 * t068;
         let t195 = t069 * t069 * t069;
-        let t196 = -3130071689575.49 * t002 * t014 * t033 * t056 * t195;
-        let t197 = -3130071689575.49 * t002 * t014 * t034 * t056 * t069 * t128;
+        let t196 = -3130071689575.49 * t002 * t014 * t032 * t056 * t195;
+        let t197 = -3130071689575.49 * t002 * t014 * t033 * t056 * t069 * t128;
         let t198 = 1323779.1634414792 * dx * t056 * t075;
-        let t199 = -3421.062092749497 * dy * t018 * t023 * t056 * t186;
-        let t200 = -3421.062092749497 * dy * t018 * t024 * t054 * t056 * t124;
-        let t201 = -3421.062092749497 * t001 * t016 * t023 * t056 * t186;
-        let t202 = -3421.062092749497 * t001 * t016 * t024 * t054 * t056 * t124;
+        let t199 = -3421.062092749497 * dy * t018 * t022 * t056 * t186;
+        let t200 = -3421.062092749497 * dy * t018 * t023 * t054 * t056 * t124;
+        let t201 = -3421.062092749497 * t001 * t016 * t022 * t056 * t186;
+        let t202 = -3421.062092749497 * t001 * t016 * t023 * t054 * t056 * t124;
         let t203 = -1103.2152015895877 * dy * t001 * t055 * t056 * t125;
         let t204 = -0.6948475927518145 * dy * t054 * t056 * t059;
         let t205 = 34.47547504967461 * dy * t001 * t056 * t059 * t124;
-        let t206 = -16168794698.18539 * dy * t018 * t028 * t056 * t191;
-        let t207 = -16168794698.18539 * dy * t018 * t029 * t056 * t062 * t126;
-        let t208 = -16168794698.18539 * t001 * t016 * t028 * t056 * t191;
-        let t209 = -16168794698.18539 * t001 * t016 * t029 * t056 * t062 * t126;
+        let t206 = -16168794698.18539 * dy * t018 * t027 * t056 * t191;
+        let t207 = -16168794698.18539 * dy * t018 * t028 * t056 * t062 * t126;
+        let t208 = -16168794698.18539 * t001 * t016 * t027 * t056 * t191;
+        let t209 = -16168794698.18539 * t001 * t016 * t028 * t056 * t062 * t126;
         let t210 = -264909532.33506945 * dy * t001 * t056 * t063 * t127;
         let t211 = -8477.105034722223 * dy * t056 * t062 * t066;
         let t212 = 8278422.88547092 * dy * t001 * t056 * t066 * t126;
-        let t213 = -3130071689575.49 * dy * t018 * t033 * t056 * t195;
-        let t214 = -3130071689575.49 * dy * t018 * t034 * t056 * t069 * t128;
-        let t215 = -3130071689575.49 * t001 * t016 * t033 * t056 * t195;
-        let t216 = -3130071689575.49 * t001 * t016 * t034 * t056 * t069 * t128;
+        let t213 = -3130071689575.49 * dy * t018 * t032 * t056 * t195;
+        let t214 = -3130071689575.49 * dy * t018 * t033 * t056 * t069 * t128;
+        let t215 = -3130071689575.49 * t001 * t016 * t032 * t056 * t195;
+        let t216 = -3130071689575.49 * t001 * t016 * t033 * t056 * t069 * t128;
         let t217 = -16284517668.486174 * dy * t001 * t056 * t070 * t129;
         let t218 = 508891177.1401929 * dy * t001 * t056 * t073 * t128;
         let t219 = 9536743164.0625 * t000 * t001 * t002 * t006 * t008 * t009 * t010;
-        let t220 = -3421.062092749497 * dx * t017 * t023 * t056 * t186;
-        let t221 = -3421.062092749497 * dx * t017 * t024 * t054 * t056 * t124;
+        let t220 = -3421.062092749497 * dx * t017 * t022 * t056 * t186;
+        let t221 = -3421.062092749497 * dx * t017 * t023 * t054 * t056 * t124;
         let t222 = 34.47547504967461 * dx * t002 * t056 * t059 * t124;
         let t223 = -1103.2152015895877 * dx * t002 * t055 * t056 * t125;
-        let t224 = -16168794698.18539 * dx * t017 * t028 * t056 * t191;
-        let t225 = -16168794698.18539 * dx * t017 * t029 * t056 * t062 * t126;
+        let t224 = -16168794698.18539 * dx * t017 * t027 * t056 * t191;
+        let t225 = -16168794698.18539 * dx * t017 * t028 * t056 * t062 * t126;
         let t226 = 8278422.88547092 * dx * t002 * t056 * t066 * t126;
         let t227 = -264909532.33506945 * dx * t002 * t056 * t063 * t127;
-        let t228 = -3130071689575.49 * dx * t017 * t033 * t056 * t195;
-        let t229 = -3130071689575.49 * dx * t017 * t034 * t056 * t069 * t128;
+        let t228 = -3130071689575.49 * dx * t017 * t032 * t056 * t195;
+        let t229 = -3130071689575.49 * dx * t017 * t033 * t056 * t069 * t128;
         let t230 = 508891177.1401929 * dx * t002 * t056 * t073 * t128;
         let t231 = -16284517668.486174 * dx * t002 * t056 * t070 * t129;
         let t232 = 0.005 * t042 * t142;
@@ -2039,60 +2043,60 @@ pub mod f64 {
             + 915527.34375 * t006 * t010 * t016 + 1831054.6875 * dy * t001 * t015
             + 1831054.6875 * dy * t001 * t006 * t010;
         let t243 = t130 + t131 + t132 - 117.1875 * dx * t007 + 915527.34375 * t014 * t015
-            - 14305114746.09375 * dx * t010 * t017 * t020
+            - 14305114746.09375 * dx * t010 * t017 * t035
             + 2746582.03125 * dx * t002 * t015 - 58593.75 * t002 * t009
             + 234.375 * dx * t019 - 7324218.75 * dx * t002 * t008 * t009;
         let t244 = 488281.25 * dx * dy * t000 * t006 * t010
             - 3906250.0 * dx * dy * t000 * t008 * t009
             - 1831054.6875 * dy * t001 * t006 * t010
-            - 7629394531.25 * dy * t000 * t010 * t014 * t020 + 468.75 * dy * t007
+            - 7629394531.25 * dy * t000 * t010 * t014 * t035 + 468.75 * dy * t007
             - 1831054.6875 * t006 * t010 * t016 + 976562.5 * dx * dy * t000 * t015
-            - 7629394531.25 * dx * t000 * t010 * t016 * t020;
+            - 7629394531.25 * dx * t000 * t010 * t016 * t035;
         let t245 = 0.01 * t044 * t242 + 0.01 * t045 * t243 + 0.01 * t046 * t244
             + 1.220703125 * dy * t001 * t015
-            - 9536.7431640625 * t001 * t010 * t016 * t020
-            - 9536.7431640625 * t010 * t020 * t113 + 2.44140625 * t015 * t016
+            - 9536.7431640625 * t001 * t010 * t016 * t035
+            - 9536.7431640625 * t010 * t035 * t113 + 2.44140625 * t015 * t016
             - 0.0003125 * dy * t007 + 1.220703125 * t006 * t010 * t016
             + 0.0003125 * dy * t019 - 4.8828125 * t008 * t009 * t016
-            - 0.028009080452543234 * dy * t025 * t055 * t056
+            - 0.028009080452543234 * dy * t024 * t055 * t056
             - 0.6948475927518145 * dy * t001 * t054 * t056 * t059
-            - 0.02625851292425928 * dx * dy * t000 * t023 * t054
-            - 17.36111111111111 * dy * t030 * t056 * t063
+            - 0.02625851292425928 * dx * dy * t000 * t022 * t054
+            - 17.36111111111111 * dy * t029 * t056 * t063
             - 8477.105034722223 * dy * t001 * t056 * t062 * t066
-            - 16.276041666666668 * dx * dy * t000 * t028 * t062
-            - 107.6108798084363 * dy * t035 * t056 * t070
+            - 16.276041666666668 * dx * dy * t000 * t027 * t062
+            - 107.6108798084363 * dy * t034 * t056 * t070
             - 165472.39543018493 * dy * t001 * t056 * t069 * t073
-            - 100.88519982040901 * dx * dy * t000 * t033 * t069;
+            - 100.88519982040901 * dx * dy * t000 * t032 * t069;
         let t246 = -305.17578125 * t016 * t076;
         let t247 = t083 + t084 + t085 + t086 + t087 + t088 + t089 + t090 + t091
-            + 15258789062.5 * dy * t000 * t001 * t010 * t020 - 29296.875 * dy * t007
+            + 15258789062.5 * dy * t000 * t001 * t010 * t035 - 29296.875 * dy * t007
             + 114440917.96875 * t006 * t010 * t016 + 58593.75 * dy * t009
             - 457763671.875 * t016 * t076;
         let t248 = 0.005 * t044 * t247;
         let t249 = 0.005 * t038 * t242;
         let t250 = t077 + t081 + t082 + t098 + t099 - 488281.25 * dx * t000 * t015
-            + 3814697265.625 * t000 * t010 * t014 * t020 + t100 + t101
+            + 3814697265.625 * t000 * t010 * t014 * t035 + t100 + t101
             + 1953125.0 * dx * t000 * t008 * t009 + t102 + t103
-            + 19073486328.125 * dx * t000 * t002 * t010 * t020 - 29296.875 * dx * t009
+            + 19073486328.125 * dx * t000 * t002 * t010 * t035 - 29296.875 * dx * t009
             + 457763671.875 * dx * t002 * t076 + 14648.4375 * dx * t007
             - 114440917.96875 * dx * t002 * t006 * t010;
         let t251 = 0.005 * t045 * t250;
         let t252 = 0.005 * t039 * t243;
         let t253 = 0.005 * t037 * t244;
-        let t254 = -1192092.8955078125 * t010 * t020 * t113;
+        let t254 = -1192092.8955078125 * t010 * t035 * t113;
         let t255 = 1192092.8955078125 * t006 * t009 * t010 * t113;
         let t256 = 2384185.791015625 * t007 * t076 * t113;
         let t257 = 152.587890625 * t006 * t010 * t016;
         let t258 = -76.2939453125 * t006 * t008 * t010 * t016;
-        let t259 = 7629394531.25 * dy * t000 * t001 * t010 * t020 + t088 + t089
+        let t259 = 7629394531.25 * dy * t000 * t001 * t010 * t035 + t088 + t089
             + 1907348632.8125 * t000 * t016 * t079
             + 1907348632.8125 * t000 * t006 * t016 * t078 - 976562.5 * dy * t000 * t015
-            - 14901161193847.656 * t000 * t020 * t078 * t113
+            - 14901161193847.656 * t000 * t035 * t078 * t113
             - 44703483581542.97 * t000 * t007 * t079 * t113
             + 3906250.0 * dy * t000 * t008 * t009 - 30517578125.0 * t000 * t016 * t048
             - 30517578125.0 * t000 * t008 * t016 * t076
             - 1464843.75 * dy * t000 * t006 * t010
-            + 22888183593.75 * t000 * t010 * t016 * t020
+            + 22888183593.75 * t000 * t010 * t016 * t035
             - 457763671.875 * dy * t001 * t076
             + 114440917.96875 * dy * t001 * t006 * t010;
         let t260 = 0.005 * t044 * t122;
@@ -2106,16 +2110,16 @@ pub mod f64 {
         let t268 = -9155.2734375 * dy * t001 * t006 * t008 * t010;
         let t269 = -18310.546875 * dy * t001 * t007 * t009;
         let t270 = -38146972.65625 * dy * t000 * t009 * t014 * t015;
-        let t271 = -38146972.65625 * dy * t000 * t008 * t010 * t014 * t020;
+        let t271 = -38146972.65625 * dy * t000 * t008 * t010 * t014 * t035;
         let t272 = 2.34375 * dy * t007 * t008;
         let t273 = -9155.2734375 * t006 * t008 * t010 * t016;
         let t274 = -18310.546875 * t007 * t009 * t016;
         let t275 = 4882.8125 * dx * dy * t000 * t008 * t015;
         let t276 = -38146972.65625 * dx * t000 * t009 * t015 * t016;
-        let t277 = -38146972.65625 * dx * t000 * t008 * t010 * t016 * t020;
+        let t277 = -38146972.65625 * dx * t000 * t008 * t010 * t016 * t035;
         let t278 = 0.01 * t039 * t250;
         let t279 = 19073.486328125 * dy * t001 * t015;
-        let t280 = -149011611.93847656 * t001 * t010 * t016 * t020;
+        let t280 = -149011611.93847656 * t001 * t010 * t016 * t035;
         let t281 = 76293.9453125 * dy * t001 * t048;
         let t282 = -1192092895.5078125 * t001 * t009 * t016 * t076;
         let t283 = -76293.9453125 * dy * t001 * t007 * t009;
@@ -2134,81 +2138,81 @@ pub mod f64 {
         let t295 = 0.01 * t008 * t044 + 0.01 * t046 * t294
             + 0.00014112961532509224 * t000 * t057
             + 0.0070022701131358086 * t000 * t001 * t058
-            + 0.00026461802873454794 * dx * t024 + 0.0044444444444444444 * t000 * t064
-            + 4.340277777777778 * t000 * t001 * t065 + 0.008333333333333333 * dx * t029
+            + 0.00026461802873454794 * dx * t023 + 0.0044444444444444444 * t000 * t064
+            + 4.340277777777778 * t000 * t001 * t065 + 0.008333333333333333 * dx * t028
             + 0.008747759273563792 * t000 * t071 + 26.90271995210907 * t000 * t001 * t072
-            + 0.01640204863793211 * dx * t034;
+            + 0.01640204863793211 * dx * t033;
         let t296 = 0.005 * t044 * t109;
         let t297 = 0.005 * t008 * t038;
         let t298 = 0.005 * t045 * t111;
         let t299 = 0.005 * t046 * t112;
         let t300 = 0.005 * t037 * t294;
-        let t301 = 0.0009940964175919993 * t000 * t024 * t025;
-        let t302 = -0.09864593789822663 * t000 * t001 * t023 * t025 * t054;
-        let t303 = 0.19729187579645327 * t000 * t001 * t024 * t055;
-        let t304 = 0.1388888888888889 * t000 * t029 * t030;
-        let t305 = -271.2673611111111 * t000 * t001 * t028 * t030 * t062;
-        let t306 = 542.5347222222222 * t000 * t001 * t029 * t063;
-        let t307 = 0.48511701469351887 * t000 * t034 * t035;
-        let t308 = -2983.8423262843216 * t000 * t001 * t033 * t035 * t069;
-        let t309 = 5967.684652568645 * t000 * t001 * t034 * t070;
+        let t301 = 0.0009940964175919993 * t000 * t023 * t024;
+        let t302 = -0.09864593789822663 * t000 * t001 * t022 * t024 * t054;
+        let t303 = 0.19729187579645327 * t000 * t001 * t023 * t055;
+        let t304 = 0.1388888888888889 * t000 * t028 * t029;
+        let t305 = -271.2673611111111 * t000 * t001 * t027 * t029 * t062;
+        let t306 = 542.5347222222222 * t000 * t001 * t028 * t063;
+        let t307 = 0.48511701469351887 * t000 * t033 * t034;
+        let t308 = -2983.8423262843216 * t000 * t001 * t032 * t034 * t069;
+        let t309 = 5967.684652568645 * t000 * t001 * t033 * t070;
         let t310 = 0.005 * t044 * t111;
         let t311 = 0.005 * t008 * t039;
         let t312 = 0.005 * t045 * t117;
         let t313 = 0.005 * t046 * t118;
         let t314 = 0.005 * t040 * t294;
-        let t315 = -0.09864593789822663 * dx * dy * t000 * t023 * t025 * t054;
-        let t316 = 0.19729187579645327 * dx * dy * t000 * t024 * t055;
-        let t317 = -271.2673611111111 * dx * dy * t000 * t028 * t030 * t062;
-        let t318 = 542.5347222222222 * dx * dy * t000 * t029 * t063;
-        let t319 = -2983.8423262843216 * dx * dy * t000 * t033 * t035 * t069;
-        let t320 = 5967.684652568645 * dx * dy * t000 * t034 * t070;
+        let t315 = -0.09864593789822663 * dx * dy * t000 * t022 * t024 * t054;
+        let t316 = 0.19729187579645327 * dx * dy * t000 * t023 * t055;
+        let t317 = -271.2673611111111 * dx * dy * t000 * t027 * t029 * t062;
+        let t318 = 542.5347222222222 * dx * dy * t000 * t028 * t063;
+        let t319 = -2983.8423262843216 * dx * dy * t000 * t032 * t034 * t069;
+        let t320 = 5967.684652568645 * dx * dy * t000 * t033 * t070;
         let t321 = 0.01 * t039 * t111;
-        let t322 = 16556845.77094184 * t000 * t001 * t002 * t029 * t067;
-        let t323 = 1017782354.280386 * t000 * t001 * t002 * t034 * t074;
+        let t322 = 16556845.77094184 * t000 * t001 * t002 * t028 * t067;
+        let t323 = 1017782354.280386 * t000 * t001 * t002 * t033 * t074;
         let t324 = 0.005 * t039 * t109;
         let t325 = 0.005 * t038 * t111;
         let t326 = 0.005 * t041 * t111;
         let t327 = 0.005 * t039 * t117;
         let t328 = 0.005 * t040 * t112;
         let t329 = 0.005 * t037 * t118;
-        let t330 = 16556845.77094184 * dy * t000 * t014 * t029 * t067;
-        let t331 = 16556845.77094184 * dx * t000 * t016 * t029 * t067;
+        let t330 = 16556845.77094184 * dy * t000 * t014 * t028 * t067;
+        let t331 = 16556845.77094184 * dx * t000 * t016 * t028 * t067;
         let t332 = 67816.84027777778 * dx * dy * t000 * t068;
-        let t333 = 1017782354.280386 * dy * t000 * t014 * t034 * t074;
-        let t334 = 1017782354.280386 * dx * t000 * t016 * t034 * t074;
+        let t333 = 1017782354.280386 * dy * t000 * t014 * t033 * t074;
+        let t334 = 1017782354.280386 * dx * t000 * t016 * t033 * t074;
         let t335 = 1323779.1634414792 * dx * dy * t000 * t075;
         let t336 = t144 + t145 + t146 + t148 + t149 + t150 + t151 + t152 + t153 + t154
             + t155 + 76.2939453125 * t006 * t008 * t010 * t016
             - 152.587890625 * t006 * t010 * t016 - 2384185.791015625 * t007 * t076 * t113
             - 1192092.8955078125 * t006 * t009 * t010 * t113
-            + 1192092.8955078125 * t010 * t020 * t113 - 0.005 * t037 * t244
+            + 1192092.8955078125 * t010 * t035 * t113 - 0.005 * t037 * t244
             - 0.005 * t039 * t243 - 0.005 * t045 * t250 - 0.005 * t038 * t242
             - 0.005 * t044 * t247 + 305.17578125 * t016 * t076 - 0.05859375 * dy * t009
             - 381.4697265625 * dy * t001 * t015 - 381.4697265625 * t015 * t016
-            + 2384185.791015625 * t001 * t010 * t016 * t020
+            + 2384185.791015625 * t001 * t010 * t016 * t035
             + 915.52734375 * t007 * t009 * t016
             - 2384185.791015625 * t001 * t006 * t009 * t010 * t016
             - 4768371.58203125 * t001 * t007 * t016 * t076
             - 0.029296875 * dy * t007 * t008 + 0.05859375 * dy * t007
-            - 0.000000000000000006938893903907228 * dy * t023 * t025 * t054 * t056
-            + 0.19729187579645324 * dy * t024 * t055 * t056
-            + 0.00000000000002842170943040401 * dy * t028 * t030 * t056 * t062
-            + 542.5347222222222 * dy * t029 * t056 * t063
-            + 0.0000000000004547473508864641 * dy * t033 * t035 * t056 * t069
-            + 5967.684652568645 * dy * t034 * t056 * t070
+            - 0.000000000000000006938893903907228 * dy * t022 * t024 * t054 * t056
+            + 0.19729187579645324 * dy * t023 * t055 * t056
+            + 0.00000000000002842170943040401 * dy * t027 * t029 * t056 * t062
+            + 542.5347222222222 * dy * t028 * t056 * t063
+            + 0.0000000000004547473508864641 * dy * t032 * t034 * t056 * t069
+            + 5967.684652568645 * dy * t033 * t056 * t070
             + 915.52734375 * dy * t001 * t007 * t009;
         let t337 = t156 + t157 + t158 + t159 + t160 + t161 + t162 + t163 + t164 + t165
             + t166 + t167 + t168 + t169 + t170 + t171 + t172 + t173 + t174 + t175 + t176
-            - 5967.684652568645 * t000 * t001 * t034 * t070
-            + 2983.8423262843216 * t000 * t001 * t033 * t035 * t069
-            - 0.48511701469351887 * t000 * t034 * t035
-            - 542.5347222222222 * t000 * t001 * t029 * t063
-            + 271.2673611111111 * t000 * t001 * t028 * t030 * t062
-            - 0.1388888888888889 * t000 * t029 * t030
-            - 0.19729187579645327 * t000 * t001 * t024 * t055
-            + 0.09864593789822663 * t000 * t001 * t023 * t025 * t054
-            - 0.0009940964175919993 * t000 * t024 * t025 - 0.005 * t037 * t294
+            - 5967.684652568645 * t000 * t001 * t033 * t070
+            + 2983.8423262843216 * t000 * t001 * t032 * t034 * t069
+            - 0.48511701469351887 * t000 * t033 * t034
+            - 542.5347222222222 * t000 * t001 * t028 * t063
+            + 271.2673611111111 * t000 * t001 * t027 * t029 * t062
+            - 0.1388888888888889 * t000 * t028 * t029
+            - 0.19729187579645327 * t000 * t001 * t023 * t055
+            + 0.09864593789822663 * t000 * t001 * t022 * t024 * t054
+            - 0.0009940964175919993 * t000 * t023 * t024 - 0.005 * t037 * t294
             - 0.005 * t046 * t112 - 0.005 * t045 * t111 - 0.005 * t008 * t038
             - 0.005 * t044 * t109 - 0.0000000000000004440892098500626 * dx * t070;
         let t338 = t246 + t248 + t249 + t251 + t252 + t253 + t254 + t255 + t256 + t257
@@ -2216,41 +2220,41 @@ pub mod f64 {
             - 76.2939453125 * dy * t001 * t006 * t008 * t010
             + 2384185.791015625 * dy * t007 * t018 * t076
             + 1192092.8955078125 * dy * t006 * t009 * t010 * t018
-            - 1192092.8955078125 * dy * t010 * t018 * t020 - 0.005 * t040 * t139
+            - 1192092.8955078125 * dy * t010 * t018 * t035 - 0.005 * t040 * t139
             - 0.005 * t041 * t138 - 0.005 * t045 * t147 - 0.005 * t039 * t133
             - 0.005 * t044 * t142 - 305.17578125 * dy * t001 * t076
             + 0.05859375 * dy * t009 + 381.4697265625 * dy * t001 * t015
-            - 2384185.791015625 * t001 * t010 * t016 * t020
+            - 2384185.791015625 * t001 * t010 * t016 * t035
             - 915.52734375 * dy * t001 * t007 * t009
             + 2384185.791015625 * t001 * t006 * t009 * t010 * t016
             + 4768371.58203125 * t001 * t007 * t016 * t076 + 381.4697265625 * t015 * t016
             - 0.05859375 * dy * t007 + 0.029296875 * dy * t007 * t008
-            + 0.000000000000000006938893903907228 * dy * t023 * t025 * t054 * t056
-            - 0.19729187579645324 * dy * t024 * t055 * t056
-            - 0.00000000000002842170943040401 * dy * t028 * t030 * t056 * t062
-            - 542.5347222222222 * dy * t029 * t056 * t063
-            - 0.0000000000004547473508864641 * dy * t033 * t035 * t056 * t069
-            - 5967.684652568645 * dy * t034 * t056 * t070
+            + 0.000000000000000006938893903907228 * dy * t022 * t024 * t054 * t056
+            - 0.19729187579645324 * dy * t023 * t055 * t056
+            - 0.00000000000002842170943040401 * dy * t027 * t029 * t056 * t062
+            - 542.5347222222222 * dy * t028 * t056 * t063
+            - 0.0000000000004547473508864641 * dy * t032 * t034 * t056 * t069
+            - 5967.684652568645 * dy * t033 * t056 * t070
             - 915.52734375 * t007 * t009 * t016;
         let t339 = t260 + t261 + t262 + t263 + t264 + t265 + t266 + t267 + t268 + t269
             + t270 + t271 + t272 + t273 + t274 + t275 + t276 + t277
-            - 5967.684652568645 * dx * dy * t000 * t034 * t070
-            + 2983.8423262843216 * dx * dy * t000 * t033 * t035 * t069
-            - 542.5347222222222 * dx * dy * t000 * t029 * t063
-            + 271.2673611111111 * dx * dy * t000 * t028 * t030 * t062
-            - 0.19729187579645327 * dx * dy * t000 * t024 * t055
-            + 0.09864593789822663 * dx * dy * t000 * t023 * t025 * t054
+            - 5967.684652568645 * dx * dy * t000 * t033 * t070
+            + 2983.8423262843216 * dx * dy * t000 * t032 * t034 * t069
+            - 542.5347222222222 * dx * dy * t000 * t028 * t063
+            + 271.2673611111111 * dx * dy * t000 * t027 * t029 * t062
+            - 0.19729187579645327 * dx * dy * t000 * t023 * t055
+            + 0.09864593789822663 * dx * dy * t000 * t022 * t024 * t054
             - 0.005 * t040 * t294 - 0.005 * t046 * t118 - 0.005 * t045 * t117
             - 0.005 * t008 * t039 - 0.005 * t044 * t111
             - 0.0000000000000004440892098500626 * dy * t070;
         let t340 = t296 + t297 + t298 + t299 + t300 + t301 + t302 + t303 + t304 + t305
             + t306 + t307 + t308 + t309
-            + 38146972.65625 * t000 * t001 * t002 * t008 * t010 * t020
+            + 38146972.65625 * t000 * t001 * t002 * t008 * t010 * t035
             + 38146972.65625 * t000 * t001 * t002 * t009 * t015
             - 2441.40625 * t000 * t002 * t008 * t015
             + 18310.546875 * dx * t002 * t007 * t009
             + 9155.2734375 * dx * t002 * t006 * t008 * t010
-            + 38146972.65625 * t000 * t008 * t010 * t018 * t020
+            + 38146972.65625 * t000 * t008 * t010 * t018 * t035
             - 7324.21875 * t000 * t001 * t008 * t015
             + 38146972.65625 * t000 * t009 * t015 * t018
             + 18310.546875 * t007 * t009 * t014
@@ -2262,12 +2266,12 @@ pub mod f64 {
             - 0.005 * t042 * t133 - 0.005 * t044 * t121
             + 0.0000000000000004440892098500626 * dx * t070;
         let t341 = t310 + t311 + t312 + t313 + t314 + t315 + t316 + t317 + t318 + t319
-            + t320 + 38146972.65625 * dx * t000 * t008 * t010 * t016 * t020
+            + t320 + 38146972.65625 * dx * t000 * t008 * t010 * t016 * t035
             + 38146972.65625 * dx * t000 * t009 * t015 * t016
             - 4882.8125 * dx * dy * t000 * t008 * t015
             + 18310.546875 * t007 * t009 * t016
             + 9155.2734375 * t006 * t008 * t010 * t016 - 2.34375 * dy * t007 * t008
-            + 38146972.65625 * dy * t000 * t008 * t010 * t014 * t020
+            + 38146972.65625 * dy * t000 * t008 * t010 * t014 * t035
             + 38146972.65625 * dy * t000 * t009 * t014 * t015
             + 18310.546875 * dy * t001 * t007 * t009
             + 9155.2734375 * dy * t001 * t006 * t008 * t010
@@ -2288,16 +2292,16 @@ pub mod f64 {
         let t351 = -19073486328.125 * t000 * t001 * t002 * t007 * t048;
         let t352 = -19073486328.125 * t000 * t001 * t002 * t007 * t008 * t076;
         let t353 = 34.47547504967461 * t000 * t001 * t002 * t059 * t124;
-        let t354 = -0.028009080452543234 * t000 * t025 * t055;
+        let t354 = -0.028009080452543234 * t000 * t024 * t055;
         let t355 = 8278422.88547092 * t000 * t001 * t002 * t066 * t126;
-        let t356 = -17.36111111111111 * t000 * t030 * t063;
+        let t356 = -17.36111111111111 * t000 * t029 * t063;
         let t357 = 508891177.1401929 * t000 * t001 * t002 * t073 * t128;
-        let t358 = -107.61087980843628 * t000 * t035 * t070;
+        let t358 = -107.61087980843628 * t000 * t034 * t070;
         let t359 = 1220703.125 * t000 * t001 * t007 * t008 * t009;
         let t360 = -0.01 * t039 * t111;
-        let t361 = 34.4754750496746 * t000 * t001 * t002 * t024 * t060;
-        let t362 = 8278422.885470921 * t000 * t001 * t002 * t029 * t067;
-        let t363 = 508891177.140193 * t000 * t001 * t002 * t034 * t074;
+        let t361 = 34.4754750496746 * t000 * t001 * t002 * t023 * t060;
+        let t362 = 8278422.885470921 * t000 * t001 * t002 * t028 * t067;
+        let t363 = 508891177.140193 * t000 * t001 * t002 * t033 * t074;
         let t364 = t144 + t145 + t146 + t148 + t149 + t150 + t151 + t152 + t153 + t154
             + t155 + t246 + t248 + t249 + t251 + t252 + t253 + t254 + t255 + t256
             - 610.3515625 * t007 * t009 * t016 + t257 + t258
@@ -2305,52 +2309,52 @@ pub mod f64 {
             + 0.009765625 * dy * t007 * t008 + 0.01953125 * dy * t009
             + 0.01 * t046 * t104 - 76.2939453125 * dy * t001 * t015
             + 228.8818359375 * t015 * t016
-            - 0.09864593789822662 * dy * t023 * t025 * t054 * t056
-            + 4.8944050554936345 * dy * t001 * t025 * t056 * t060
-            + 4.8944050554936345 * dy * t001 * t023 * t025 * t056 * t124
+            - 0.09864593789822662 * dy * t022 * t024 * t054 * t056
+            + 4.8944050554936345 * dy * t001 * t024 * t056 * t060
+            + 4.8944050554936345 * dy * t001 * t022 * t024 * t056 * t124
             - 1.4796890684733994 * dx * dy * t000 * t125
-            + 0.000000000000000013877787807814457 * dy * t024 * t055 * t056
-            - 39.155240443949076 * dy * t001 * t024 * t056 * t125
-            - 271.2673611111111 * dy * t028 * t030 * t056 * t062
-            + 264909.53233506944 * dy * t001 * t030 * t056 * t067
-            + 264909.53233506944 * dy * t001 * t028 * t030 * t056 * t126
+            + 0.000000000000000013877787807814457 * dy * t023 * t055 * t056
+            - 39.155240443949076 * dy * t001 * t023 * t056 * t125
+            - 271.2673611111111 * dy * t027 * t029 * t056 * t062
+            + 264909.53233506944 * dy * t001 * t029 * t056 * t067
+            + 264909.53233506944 * dy * t001 * t027 * t029 * t056 * t126
             - 4069.010416666667 * dx * dy * t000 * t127
-            - 0.00000000000005684341886080802 * dy * t029 * t056 * t063
-            - 2119276.2586805555 * dy * t001 * t029 * t056 * t127
-            - 2983.842326284322 * dy * t033 * t035 * t056 * t069
-            + 9176461.305681743 * dy * t001 * t035 * t056 * t074
-            + 9176461.305681743 * dy * t001 * t033 * t035 * t056 * t128
+            - 0.00000000000005684341886080802 * dy * t028 * t056 * t063
+            - 2119276.2586805555 * dy * t001 * t028 * t056 * t127
+            - 2983.842326284322 * dy * t032 * t034 * t056 * t069
+            + 9176461.305681743 * dy * t001 * t034 * t056 * t074
+            + 9176461.305681743 * dy * t001 * t032 * t034 * t056 * t128
             - 44757.63489426483 * dx * dy * t000 * t129
-            - 73411690.44545396 * dy * t001 * t034 * t056 * t129
-            - 0.000000007450580596923828 * dy * t001 * t033 * t056 * t069 * t070;
+            - 73411690.44545396 * dy * t001 * t033 * t056 * t129
+            - 0.000000007450580596923828 * dy * t001 * t032 * t056 * t069 * t070;
         let t365 = t199 + t200 + t201 + t202 + t203 + t204 + t205 + t206 + t207 + t208
             + t209 + t210 + t211 + t212 + t213 + t214 + t215 + t216 + t217
             - 165472.3954301849 * dy * t056 * t069 * t073 + t218 + 0.01 * t038 * t247
             + t278 + 0.01 * t037 * t104 + t279 + t280 + t281 + t282 + t283 + t284 + t285
-            - 149011611.93847656 * t010 * t020 * t113 + 38146.97265625 * t015 * t016
+            - 149011611.93847656 * t010 * t035 * t113 + 38146.97265625 * t015 * t016
             + 152587.890625 * t016 * t048 - 1192092895.5078125 * t009 * t076 * t113
             - 4.8828125 * dy * t007 + 19073.486328125 * t006 * t010 * t016
             + 9.765625 * dy * t009 - 76293.9453125 * t016 * t076
             + 298023223.8769531 * t006 * t009 * t010 * t113
             + 596046447.7539063 * t007 * t076 * t113 - 152587.890625 * t007 * t009 * t016
-            + 1.220703125 * dy * t015 - 9536.7431640625 * t010 * t016 * t020
-            + 172.37737524837303 * dy * t001 * t024 * t056 * t060
-            + 2544455885.700965 * dy * t001 * t034 * t056 * t074
-            + 41392114.42735461 * dy * t001 * t029 * t056 * t067;
+            + 1.220703125 * dy * t015 - 9536.7431640625 * t010 * t016 * t035
+            + 172.37737524837303 * dy * t001 * t023 * t056 * t060
+            + 2544455885.700965 * dy * t001 * t033 * t056 * t074
+            + 41392114.42735461 * dy * t001 * t028 * t056 * t067;
         let t366 = t177 + t178 + t179 + t180 + t181 + t182 + t183 + t184 + t185 + t187
             + t188 + t190 + t192 + t193 + t196 + t197 + 0.01 * t041 * t147
-            + 0.01 * t040 * t104 - 149011611.93847656 * t010 * t020 * t080
+            + 0.01 * t040 * t104 - 149011611.93847656 * t010 * t035 * t080
             + 38146.97265625 * t014 * t015 + 152587.890625 * t014 * t048
             - 1192092895.5078125 * t009 * t076 * t080 - 4.8828125 * dx * t007
             + 19073.486328125 * t006 * t010 * t014 + 9.765625 * dx * t009
             - 76293.9453125 * t014 * t076 + 298023223.8769531 * t006 * t009 * t010 * t080
             + 596046447.7539063 * t007 * t076 * t080 - 152587.890625 * t007 * t009 * t014
-            + 1.220703125 * dx * t015 - 9536.7431640625 * t010 * t014 * t020 + t220
+            + 1.220703125 * dx * t015 - 9536.7431640625 * t010 * t014 * t035 + t220
             + t221 + t222 + t223 + t224 + t225 + t226 + t227 + t228 + t229 + t230 + t231
-            + 172.37737524837303 * dx * t002 * t024 * t056 * t060
-            + 2544455885.700965 * dx * t002 * t034 * t056 * t074
+            + 172.37737524837303 * dx * t002 * t023 * t056 * t060
+            + 2544455885.700965 * dx * t002 * t033 * t056 * t074
             - 165472.3954301849 * dx * t056 * t069 * t073
-            + 41392114.42735461 * dx * t002 * t029 * t056 * t067;
+            + 41392114.42735461 * dx * t002 * t028 * t056 * t067;
         let t367 = t232 + t233 + t234 + t235
             + 9536743164.0625 * dy * t000 * t006 * t008 * t009 * t010 * t014
             + 9536743164.0625 * dx * t000 * t006 * t008 * t009 * t010 * t016 + t236
@@ -2367,23 +2371,23 @@ pub mod f64 {
             - 19073486328.125 * dx * t000 * t007 * t008 * t016 * t076
             + 34.47547504967461 * dy * t000 * t014 * t059 * t124
             + 34.47547504967461 * dx * t000 * t016 * t059 * t124
-            + 5.558780742014516 * dx * dy * t000 * t025 * t125
+            + 5.558780742014516 * dx * dy * t000 * t024 * t125
             + 8278422.88547092 * dy * t000 * t014 * t066 * t126
             + 8278422.88547092 * dx * t000 * t016 * t066 * t126
-            + 67816.84027777778 * dx * dy * t000 * t030 * t127
+            + 67816.84027777778 * dx * dy * t000 * t029 * t127
             + 508891177.1401929 * dy * t000 * t014 * t073 * t128
             + 508891177.1401929 * dx * t000 * t016 * t073 * t128
-            + 1323779.1634414794 * dx * dy * t000 * t035 * t129
+            + 1323779.1634414794 * dx * dy * t000 * t034 * t129
             - 1831054.6875 * dx * dy * t000 * t006 * t010 * t019 - 0.005 * t037 * t118
             - 0.005 * t040 * t112 - 0.005 * t039 * t117 - 0.005 * t041 * t111
             - 0.005 * t038 * t111 - 0.005 * t039 * t109
-            + 34.4754750496746 * dy * t000 * t014 * t024 * t060
-            + 34.4754750496746 * dx * t000 * t016 * t024 * t060
+            + 34.4754750496746 * dy * t000 * t014 * t023 * t060
+            + 34.4754750496746 * dx * t000 * t016 * t023 * t060
             - 0.0000000000000008881784197001252 * dx * dy * t000 * t061
-            + 8278422.885470921 * dy * t000 * t014 * t029 * t067
-            + 8278422.885470921 * dx * t000 * t016 * t029 * t067
-            + 508891177.140193 * dy * t000 * t014 * t034 * t074
-            + 508891177.140193 * dx * t000 * t016 * t034 * t074
+            + 8278422.885470921 * dy * t000 * t014 * t028 * t067
+            + 8278422.885470921 * dx * t000 * t016 * t028 * t067
+            + 508891177.140193 * dy * t000 * t014 * t033 * t074
+            + 508891177.140193 * dx * t000 * t016 * t033 * t074
             + 0.00000000023283064365386963 * dx * dy * t000 * t075;
         let t368 = t156 + t157 + t158 + t159 + t160 + t161 + t162 + t163 + t164 + t165
             + t166 + t167 + t168 + t169 + t170 + t171 + t172 + t173 + t174 + t175 + t176
@@ -2391,28 +2395,28 @@ pub mod f64 {
             + t307 + t308 + t309 + 0.0074557231319399946 * dx * t055
             + 1.0416666666666667 * dx * t063 + 3.638377610201391 * dx * t070;
         let t369 = 0.007002270113135809 * t000 * t058;
-        let t370 = 68.9509500993492 * t000 * t001 * t002 * t024 * t060;
+        let t370 = 68.9509500993492 * t000 * t001 * t002 * t023 * t060;
         let t371 = 4.340277777777777 * t000 * t065;
         let t372 = 26.902719952109074 * t000 * t072;
         let t373 = 0.01 * t038 * t109 + t321 + 0.01 * t037 * t112
-            + 16556845.77094184 * t000 * t018 * t029 * t067
+            + 16556845.77094184 * t000 * t018 * t028 * t067
             - 16954.210069444445 * t000 * t001 * t062 * t066 + t322
             + 67816.84027777778 * t000 * t001 * t068
-            + 1017782354.280386 * t000 * t018 * t034 * t074
+            + 1017782354.280386 * t000 * t018 * t033 * t074
             - 330944.7908603698 * t000 * t001 * t069 * t073 + t323
             + 1323779.1634414792 * t000 * t001 * t075 + t369
-            + 68.9509500993492 * t000 * t018 * t024 * t060 + t370
+            + 68.9509500993492 * t000 * t018 * t023 * t060 + t370
             + 5.558780742014518 * t000 * t001 * t061 + t371 + t372
             - 1.3896951855036292 * t000 * t001 * t054 * t059;
-        let t374 = 68.9509500993492 * dy * t000 * t014 * t024 * t060;
-        let t375 = 68.9509500993492 * dx * t000 * t016 * t024 * t060;
+        let t374 = 68.9509500993492 * dy * t000 * t014 * t023 * t060;
+        let t375 = 68.9509500993492 * dx * t000 * t016 * t023 * t060;
         let t376 = 5.558780742014518 * dx * dy * t000 * t061;
         let t377 = t232 + t233 + t234 + t235 + t236 + t237 + t238 + t324 + t325 + t326
             + t327 + t328 + t329 + t330 + t331 + t332 + t333 + t334 + t335
             - 0.005 * t039 * t123 - 0.005 * t043 * t250 - 0.005 * t038 * t122
             - 0.005 * t042 * t247 + t374 + t375 + t376;
         let t378 = 2441406.25 * dx * t002 * t015 * t019
-            - 19073486328.125 * t002 * t010 * t014 * t019 * t020
+            - 19073486328.125 * t002 * t010 * t014 * t019 * t035
             - 38146972656.25 * t002 * t008 * t009 * t014 * t015
             + 14305114746.09375 * t002 * t014 * t051
             - 111758708953857.42 * t002 * t010 * t080 * t239
@@ -2420,15 +2424,15 @@ pub mod f64 {
             + 14305114746.09375 * t002 * t010 * t014 * t240
             + 7152557373.046875 * dx * t017 * t051
             - 111758708953857.42 * t010 * t014 * t017 * t239
-            - 9536743164.0625 * dx * t010 * t017 * t019 * t020
+            - 9536743164.0625 * dx * t010 * t017 * t019 * t035
             - 19073486328.125 * dx * t008 * t009 * t015 * t017
             + 610351.5625 * dx * t002 * t006 * t010 * t019
             + 2441406.25 * dx * t002 * t007 * t008 * t009
             + 7152557373.046875 * dx * t010 * t017 * t240
             - 4882812.5 * dx * t002 * t009 * t047
             - 37252902984619.14 * dx * t010 * t053 * t239
-            - 305175.78125 * dx * t002 * t010 * t020
-            - 9536743164.0625 * t010 * t019 * t020 * t080
+            - 305175.78125 * dx * t002 * t010 * t035
+            - 9536743164.0625 * t010 * t019 * t035 * t080
             + 2441406.25 * t014 * t015 * t019
             - 19073486328.125 * t008 * t009 * t015 * t080 - 156.25 * dx * t007 * t019
             + 610351.5625 * t006 * t010 * t014 * t019
@@ -2436,16 +2440,16 @@ pub mod f64 {
             + 7152557373.046875 * t010 * t080 * t240 + 156.25 * dx * t052
             - 4882812.5 * t009 * t014 * t047 + 7152557373.046875 * t051 * t080
             - 37252902984619.14 * t010 * t239 * t241 + 39.0625 * dx * t015
-            - 305175.78125 * t010 * t014 * t020 - 156.25 * dx * t008 * t009
+            - 305175.78125 * t010 * t014 * t035 - 156.25 * dx * t008 * t009
             - 0.6948475927518145 * t014 * t054 * t059
             - 0.6948475927518145 * dx * t002 * t054 * t059
             - 8477.105034722223 * t014 * t062 * t066
             - 8477.105034722223 * dx * t002 * t062 * t066
             - 165472.39543018493 * t014 * t069 * t073
             - 165472.39543018493 * dx * t002 * t069 * t073
-            - 107.6108798084363 * dx * t035 * t070 + 0.007002270113135809 * dx * t058
-            - 0.028009080452543238 * dx * t025 * t055 + 4.340277777777777 * dx * t065
-            - 17.361111111111107 * dx * t030 * t063 + 26.902719952109074 * dx * t072;
+            - 107.6108798084363 * dx * t034 * t070 + 0.007002270113135809 * dx * t058
+            - 0.028009080452543238 * dx * t024 * t055 + 4.340277777777777 * dx * t065
+            - 17.361111111111107 * dx * t029 * t063 + 26.902719952109074 * dx * t072;
         let t379 = t260 + t261 + t262 + t263 + t264 + t265 + t266 + t267 + t268 + t269
             + t270 + t271 + t272 + t273 + t274 + t275 + t276 + t277 + t310 + t311 + t312
             + t313 + t314 + t315 + t316 + t317 + t318 + t319 + t320
@@ -2456,17 +2460,17 @@ pub mod f64 {
             + t376 - 0.005 * t041 * t122 - 0.005 * t043 * t147 - 0.005 * t039 * t121
             - 0.005 * t042 * t142;
         let t381 = t321 + t322 + t323 + 0.01 * t041 * t117 + 0.01 * t040 * t118
-            + 16556845.77094184 * t000 * t017 * t029 * t067
+            + 16556845.77094184 * t000 * t017 * t028 * t067
             - 16954.210069444445 * t000 * t002 * t062 * t066
             + 67816.84027777778 * t000 * t002 * t068
-            + 1017782354.280386 * t000 * t017 * t034 * t074
+            + 1017782354.280386 * t000 * t017 * t033 * t074
             - 330944.7908603698 * t000 * t002 * t069 * t073
             + 1323779.1634414792 * t000 * t002 * t075 + t369 + t370 + t371 + t372
-            + 68.9509500993492 * t000 * t017 * t024 * t060
+            + 68.9509500993492 * t000 * t017 * t023 * t060
             + 5.558780742014518 * t000 * t002 * t061
             - 1.3896951855036292 * t000 * t002 * t054 * t059;
         let t382 = 2441406.25 * dy * t001 * t015 * t019
-            - 19073486328.125 * t001 * t010 * t016 * t019 * t020
+            - 19073486328.125 * t001 * t010 * t016 * t019 * t035
             - 38146972656.25 * t001 * t008 * t009 * t015 * t016
             + 7152557373.046875 * dy * t018 * t051
             - 111758708953857.42 * t010 * t016 * t018 * t239
@@ -2474,7 +2478,7 @@ pub mod f64 {
             + 14305114746.09375 * t001 * t010 * t016 * t240
             + 14305114746.09375 * t001 * t016 * t051
             - 111758708953857.42 * t001 * t010 * t113 * t239
-            - 9536743164.0625 * t010 * t019 * t020 * t113
+            - 9536743164.0625 * t010 * t019 * t035 * t113
             + 2441406.25 * t015 * t016 * t019
             - 19073486328.125 * t008 * t009 * t015 * t113 - 156.25 * dy * t007 * t019
             + 610351.5625 * t006 * t010 * t016 * t019
@@ -2482,24 +2486,24 @@ pub mod f64 {
             + 7152557373.046875 * t010 * t113 * t240 + 156.25 * dy * t052
             - 4882812.5 * t009 * t016 * t047 - 37252902984619.14 * t010 * t239 * t293
             + 7152557373.046875 * t051 * t113 + 39.0625 * dy * t015
-            - 305175.78125 * t010 * t016 * t020
-            - 9536743164.0625 * dy * t010 * t018 * t019 * t020
+            - 305175.78125 * t010 * t016 * t035
+            - 9536743164.0625 * dy * t010 * t018 * t019 * t035
             - 19073486328.125 * dy * t008 * t009 * t015 * t018
             + 610351.5625 * dy * t001 * t006 * t010 * t019
             + 2441406.25 * dy * t001 * t007 * t008 * t009
             + 7152557373.046875 * dy * t010 * t018 * t240
             - 4882812.5 * dy * t001 * t009 * t047
             - 37252902984619.14 * dy * t010 * t050 * t239
-            - 305175.78125 * dy * t001 * t010 * t020 - 156.25 * dy * t008 * t009
+            - 305175.78125 * dy * t001 * t010 * t035 - 156.25 * dy * t008 * t009
             - 0.6948475927518145 * dy * t001 * t054 * t059
             - 0.6948475927518145 * t016 * t054 * t059
             - 8477.105034722223 * dy * t001 * t062 * t066
             - 8477.105034722223 * t016 * t062 * t066
             - 165472.39543018493 * dy * t001 * t069 * t073
             - 165472.39543018493 * t016 * t069 * t073
-            - 107.6108798084363 * dy * t035 * t070 + 0.007002270113135809 * dy * t058
-            - 0.028009080452543238 * dy * t025 * t055 + 4.340277777777777 * dy * t065
-            - 17.361111111111107 * dy * t030 * t063 + 26.902719952109074 * dy * t072;
+            - 107.6108798084363 * dy * t034 * t070 + 0.007002270113135809 * dy * t058
+            - 0.028009080452543238 * dy * t024 * t055 + 4.340277777777777 * dy * t065
+            - 17.361111111111107 * dy * t029 * t063 + 26.902719952109074 * dy * t072;
         [
             [
                 0.5 * dx_d * t140 + 0.5 * dy_d * t245 + 0.5 * dl_d * t295,
@@ -2509,51 +2513,51 @@ pub mod f64 {
                             + 0.01 * t038 * t133 + 0.01 * t045 * t142
                             + 0.01 * t039 * t138 + 0.01 * t046 * t097
                             + 0.01 * t037 * t139 + 305.17578125 * dx * t002 * t015
-                            - 2384185.791015625 * t002 * t010 * t014 * t020
+                            - 2384185.791015625 * t002 * t010 * t014 * t035
                             + 2384185.791015625 * t002 * t006 * t009 * t010 * t014
                             + 4768371.58203125 * t002 * t007 * t014 * t076
-                            - 2384185.791015625 * dx * t010 * t017 * t020
+                            - 2384185.791015625 * dx * t010 * t017 * t035
                             + 2384185.791015625 * dx * t006 * t009 * t010 * t017
                             + 4768371.58203125 * dx * t007 * t017 * t076
                             + 305.17578125 * dx * t002 * t006 * t010
                             - 152.587890625 * dx * t002 * t006 * t008 * t010
-                            + 4.8944050554936345 * t014 * t025 * t056 * t060
-                            + 4.8944050554936345 * t014 * t023 * t025 * t056 * t124
+                            + 4.8944050554936345 * t014 * t024 * t056 * t060
+                            + 4.8944050554936345 * t014 * t022 * t024 * t056 * t124
                             + t342 - 1.4796890684733994 * t000 * t001 * t125
-                            - 39.155240443949076 * t014 * t024 * t056 * t125
-                            + 264909.53233506944 * t014 * t030 * t056 * t067
-                            + 264909.53233506944 * t014 * t028 * t030 * t056 * t126
+                            - 39.155240443949076 * t014 * t023 * t056 * t125
+                            + 264909.53233506944 * t014 * t029 * t056 * t067
+                            + 264909.53233506944 * t014 * t027 * t029 * t056 * t126
                             + t343 - 4069.010416666667 * t000 * t001 * t127
-                            - 2119276.2586805555 * t014 * t029 * t056 * t127
-                            + 9176461.305681743 * t014 * t035 * t056 * t074
-                            + 9176461.305681743 * t014 * t033 * t035 * t056 * t128 + t344
+                            - 2119276.2586805555 * t014 * t028 * t056 * t127
+                            + 9176461.305681743 * t014 * t034 * t056 * t074
+                            + 9176461.305681743 * t014 * t032 * t034 * t056 * t128 + t344
                             - 44757.63489426483 * t000 * t001 * t129
-                            - 73411690.44545396 * t014 * t034 * t056 * t129
+                            - 73411690.44545396 * t014 * t033 * t056 * t129
                             - 915.52734375 * dx * t002 * t007 * t009
-                            - 0.29593781369467986 * dx * t023 * t025 * t054 * t056
-                            + 0.1972918757964533 * dx * t024 * t055 * t056
-                            - 813.8020833333333 * dx * t028 * t030 * t056 * t062
-                            + 542.5347222222221 * dx * t029 * t056 * t063
-                            - 8951.526978852966 * dx * t033 * t035 * t056 * t069
-                            - 0.000000007450580596923828 * t014 * t033 * t056 * t069
+                            - 0.29593781369467986 * dx * t022 * t024 * t054 * t056
+                            + 0.1972918757964533 * dx * t023 * t055 * t056
+                            - 813.8020833333333 * dx * t027 * t029 * t056 * t062
+                            + 542.5347222222221 * dx * t028 * t056 * t063
+                            - 8951.526978852966 * dx * t032 * t034 * t056 * t069
+                            - 0.000000007450580596923828 * t014 * t032 * t056 * t069
                                 * t070) + 0.5 * dy_d * t364 + 0.5 * dl_d * t368,
                 0.5 * q1_d * t245 + 0.5 * dx_d * t364
                     + 0.5 * dy_d
-                        * (0.19729187579645327 * dx * t024 * t055 * t056
-                            - 0.09864593789822663 * dx * t023 * t025 * t054 * t056
-                            - 271.2673611111111 * dx * t028 * t030 * t056 * t062
-                            + 542.5347222222222 * dx * t029 * t056 * t063
-                            - 2983.8423262843216 * dx * t033 * t035 * t056 * t069 + t143
+                        * (0.19729187579645327 * dx * t023 * t055 * t056
+                            - 0.09864593789822663 * dx * t022 * t024 * t054 * t056
+                            - 271.2673611111111 * dx * t027 * t029 * t056 * t062
+                            + 542.5347222222222 * dx * t028 * t056 * t063
+                            - 2983.8423262843216 * dx * t032 * t034 * t056 * t069 + t143
                             + t342 + t343 + t344 - 0.0390625 * dx * t009
                             + 610.3515625 * dx * t002 * t076 + 0.01 * t044 * t250
                             + 0.01 * t039 * t242 + 0.01 * t045 * t259
                             + 0.01 * t041 * t243 + 0.01 * t046 * t114
                             + 0.01 * t040 * t244 - 152.587890625 * t014 * t015
-                            + 2384185.791015625 * t002 * t010 * t014 * t020
+                            + 2384185.791015625 * t002 * t010 * t014 * t035
                             + 305.17578125 * t007 * t009 * t014
                             - 2384185.791015625 * t002 * t006 * t009 * t010 * t014
                             - 4768371.58203125 * t002 * t007 * t014 * t076
-                            + 2384185.791015625 * dx * t010 * t017 * t020
+                            + 2384185.791015625 * dx * t010 * t017 * t035
                             - 457.763671875 * dx * t002 * t015
                             - 2384185.791015625 * dx * t006 * t009 * t010 * t017
                             - 4768371.58203125 * dx * t007 * t017 * t076
@@ -2561,20 +2565,20 @@ pub mod f64 {
                             + 152.587890625 * dx * t002 * t006 * t008 * t010
                             + 0.0390625 * dx * t007
                             - 305.17578125 * dx * t002 * t006 * t010
-                            + 4.8944050554936345 * dx * t002 * t025 * t056 * t060
-                            + 4.8944050554936345 * dx * t002 * t023 * t025 * t056 * t124
+                            + 4.8944050554936345 * dx * t002 * t024 * t056 * t060
+                            + 4.8944050554936345 * dx * t002 * t022 * t024 * t056 * t124
                             - 1.4796890684733994 * t000 * t002 * t125
-                            - 39.155240443949076 * dx * t002 * t024 * t056 * t125
-                            + 264909.53233506944 * dx * t002 * t030 * t056 * t067
-                            + 264909.53233506944 * dx * t002 * t028 * t030 * t056 * t126
+                            - 39.155240443949076 * dx * t002 * t023 * t056 * t125
+                            + 264909.53233506944 * dx * t002 * t029 * t056 * t067
+                            + 264909.53233506944 * dx * t002 * t027 * t029 * t056 * t126
                             - 4069.010416666667 * t000 * t002 * t127
-                            - 2119276.2586805555 * dx * t002 * t029 * t056 * t127
-                            + 9176461.305681743 * dx * t002 * t035 * t056 * t074
-                            + 9176461.305681743 * dx * t002 * t033 * t035 * t056 * t128
+                            - 2119276.2586805555 * dx * t002 * t028 * t056 * t127
+                            + 9176461.305681743 * dx * t002 * t034 * t056 * t074
+                            + 9176461.305681743 * dx * t002 * t032 * t034 * t056 * t128
                             - 44757.63489426483 * t000 * t002 * t129
-                            - 73411690.44545396 * dx * t002 * t034 * t056 * t129
+                            - 73411690.44545396 * dx * t002 * t033 * t056 * t129
                             + 1220.703125 * dx * t002 * t007 * t009
-                            - 0.000000007450580596923828 * dx * t002 * t033 * t056 * t069
+                            - 0.000000007450580596923828 * dx * t002 * t032 * t056 * t069
                                 * t070) + 0.5 * dl_d * t379,
                 0.5 * q1_d * t295 + 0.5 * dx_d * t368 + 0.5 * dy_d * t379
                     + 0.5 * dl_d
@@ -2584,59 +2588,59 @@ pub mod f64 {
             ],
             [
                 0.5 * q1_d
-                    * (100.88519982040901 * t000 * t001 * t033 * t069
-                        - 0.01640204863793211 * t000 * t034
+                    * (100.88519982040901 * t000 * t001 * t032 * t069
+                        - 0.01640204863793211 * t000 * t033
                         + 165472.39543018493 * t014 * t056 * t069 * t073
                         - 26.90271995210907 * dx * t056 * t072
-                        + 107.6108798084363 * dx * t035 * t056 * t070
-                        + 16.276041666666668 * t000 * t001 * t028 * t062
-                        - 0.008333333333333333 * t000 * t029
+                        + 107.6108798084363 * dx * t034 * t056 * t070
+                        + 16.276041666666668 * t000 * t001 * t027 * t062
+                        - 0.008333333333333333 * t000 * t028
                         + 8477.105034722223 * t014 * t056 * t062 * t066
                         - 4.340277777777778 * dx * t056 * t065
-                        + 17.36111111111111 * dx * t030 * t056 * t063
-                        + 0.02625851292425928 * t000 * t001 * t023 * t054
-                        - 0.00026461802873454794 * t000 * t024
+                        + 17.36111111111111 * dx * t029 * t056 * t063
+                        + 0.02625851292425928 * t000 * t001 * t022 * t054
+                        - 0.00026461802873454794 * t000 * t023
                         + 0.6948475927518145 * t014 * t054 * t056 * t059
                         - 0.0070022701131358086 * dx * t056 * t058
-                        + 0.028009080452543234 * dx * t025 * t055 * t056
+                        + 0.028009080452543234 * dx * t024 * t055 * t056
                         + 4.8828125 * dx * t002 * t008 * t009
                         - 1.220703125 * dx * t002 * t006 * t010
-                        + 9536.7431640625 * dx * t010 * t017 * t020
-                        + 9536.7431640625 * t002 * t010 * t014 * t020
+                        + 9536.7431640625 * dx * t010 * t017 * t035
+                        + 9536.7431640625 * t002 * t010 * t014 * t035
                         - 1.220703125 * dx * t002 * t015 - 0.01 * t046 * t139
                         - 0.01 * t045 * t138 - 0.01 * t044 * t133) + 0.5 * dy_d * t338
                     + 0.5 * dl_d * t340,
                 0.5 * dx_d
                     * (0.01 * t038 * t141 + t177 + 0.01 * t037 * t097 + t178 + t179
                         + t180 + t181 + t182 + t183 + t184
-                        - 149011611.93847656 * dx * t010 * t017 * t020
+                        - 149011611.93847656 * dx * t010 * t017 * t035
                         - 1192092895.5078125 * dx * t009 * t017 * t076
                         + 19073.486328125 * dx * t002 * t006 * t010
                         - 76293.9453125 * dx * t002 * t076
                         + 298023223.8769531 * dx * t006 * t009 * t010 * t017
                         + 596046447.7539063 * dx * t007 * t017 * t076
-                        - 9536.7431640625 * dx * t002 * t010 * t020
-                        - 3421.062092749497 * t023 * t056 * t080 * t186
-                        - 3421.062092749497 * t024 * t054 * t056 * t080 * t124
+                        - 9536.7431640625 * dx * t002 * t010 * t035
+                        - 3421.062092749497 * t022 * t056 * t080 * t186
+                        - 3421.062092749497 * t023 * t054 * t056 * t080 * t124
                         + 34.47547504967461 * t014 * t056 * t059 * t124
-                        + 68.95095009934921 * dx * t002 * t024 * t056 * t060 + t187
+                        + 68.95095009934921 * dx * t002 * t023 * t056 * t060 + t187
                         + t188 + t189 - 1103.2152015895877 * t014 * t055 * t056 * t125
-                        - 16168794698.18539 * t028 * t056 * t080 * t191
-                        - 16168794698.18539 * t029 * t056 * t062 * t080 * t126
+                        - 16168794698.18539 * t027 * t056 * t080 * t191
+                        - 16168794698.18539 * t028 * t056 * t062 * t080 * t126
                         + 8278422.88547092 * t014 * t056 * t066 * t126
-                        + 16556845.77094184 * dx * t002 * t029 * t056 * t067 + t192
+                        + 16556845.77094184 * dx * t002 * t028 * t056 * t067 + t192
                         + t193 + t194 - 264909532.33506945 * t014 * t056 * t063 * t127
-                        - 3130071689575.49 * t033 * t056 * t080 * t195
-                        - 3130071689575.49 * t034 * t056 * t069 * t080 * t128
+                        - 3130071689575.49 * t032 * t056 * t080 * t195
+                        - 3130071689575.49 * t033 * t056 * t069 * t080 * t128
                         + 508891177.1401929 * t014 * t056 * t073 * t128
-                        + 1017782354.280386 * dx * t002 * t034 * t056 * t074 + t196
+                        + 1017782354.280386 * dx * t002 * t033 * t056 * t074 + t196
                         + t197 + t198 - 16284517668.486174 * t014 * t056 * t070 * t129
                         - 2.0845427782554435 * dx * t054 * t056 * t059
-                        + 241.32832534772223 * t014 * t024 * t056 * t060
+                        + 241.32832534772223 * t014 * t023 * t056 * t060
                         - 25431.315104166668 * dx * t056 * t062 * t066
-                        + 57948960.19829644 * t014 * t029 * t056 * t067
+                        + 57948960.19829644 * t014 * t028 * t056 * t067
                         - 496417.1862905547 * dx * t056 * t069 * t073
-                        + 3562238239.981351 * t014 * t034 * t056 * t074)
+                        + 3562238239.981351 * t014 * t033 * t056 * t074)
                     + 0.5 * dy_d * t365 + 0.5 * dl_d * t373,
                 0.5 * q1_d * t338 + 0.5 * dx_d * t365
                     + 0.5 * dy_d
@@ -2646,27 +2650,27 @@ pub mod f64 {
                             - 0.01 * t039 * t142 + 0.01 * t039 * t247
                             + 0.01 * t038 * t250 + 0.01 * t041 * t250
                             + 0.01 * t039 * t259 + 0.01 * t037 * t114
-                            + 298023223.8769531 * dx * t010 * t017 * t020
+                            + 298023223.8769531 * dx * t010 * t017 * t035
                             + 2384185791.015625 * dx * t009 * t017 * t076
                             - 596046447.7539063 * dx * t006 * t009 * t010 * t017
                             - 1192092895.5078125 * dx * t007 * t017 * t076
-                            + 19073.486328125 * dx * t002 * t010 * t020
+                            + 19073.486328125 * dx * t002 * t010 * t035
                             - 38146.97265625 * dx * t002 * t006 * t010
                             + 152587.890625 * dx * t002 * t076
-                            + 68.95095009934921 * t014 * t024 * t056 * t060
-                            + 16556845.77094184 * t014 * t029 * t056 * t067
-                            + 1017782354.280386 * t014 * t034 * t056 * t074
-                            + 9536.7431640625 * t010 * t014 * t020
+                            + 68.95095009934921 * t014 * t023 * t056 * t060
+                            + 16556845.77094184 * t014 * t028 * t056 * t067
+                            + 1017782354.280386 * t014 * t033 * t056 * t074
+                            + 9536.7431640625 * t010 * t014 * t035
                             - 596046447.7539063 * t007 * t076 * t080
                             - 298023223.8769531 * t006 * t009 * t010 * t080
                             + 76293.9453125 * t014 * t076
                             - 19073.486328125 * t006 * t010 * t014
                             + 1192092895.5078125 * t009 * t076 * t080
-                            + 149011611.93847656 * t010 * t020 * t080
+                            + 149011611.93847656 * t010 * t035 * t080
                             - 0.01 * t041 * t147
                             - 165472.39543018487 * dx * t056 * t069 * t073
                             - 57220.458984375 * t014 * t015
-                            + 447034835.8154297 * t002 * t010 * t014 * t020
+                            + 447034835.8154297 * t002 * t010 * t014 * t035
                             - 228881.8359375 * t014 * t048
                             + 3576278686.5234375 * t002 * t009 * t014 * t076
                             + 228881.8359375 * t007 * t009 * t014
@@ -2677,14 +2681,14 @@ pub mod f64 {
                             + 305175.78125 * dx * t002 * t007 * t009
                             - 2.44140625 * dx * t015 + 9.765625 * dx * t007
                             - 19.53125 * dx * t009
-                            + 241.32832534772228 * dx * t002 * t024 * t056 * t060
-                            + 57948960.19829644 * dx * t002 * t029 * t056 * t067
-                            + 3562238239.981351 * dx * t002 * t034 * t056 * t074)
+                            + 241.32832534772228 * dx * t002 * t023 * t056 * t060
+                            + 57948960.19829644 * dx * t002 * t028 * t056 * t067
+                            + 3562238239.981351 * dx * t002 * t033 * t056 * t074)
                     + 0.5 * dl_d * t380,
                 0.5 * q1_d * t340 + 0.5 * dx_d * t373 + 0.5 * dy_d * t380
                     + 0.5 * dl_d
                         * (0.01 * t042 * t109 + 0.01 * t043 * t111
-                            + 305175.78125 * t010 * t014 * t020 - 39.0625 * dx * t015
+                            + 305175.78125 * t010 * t014 * t035 - 39.0625 * dx * t015
                             + 37252902984619.14 * t010 * t239 * t241
                             - 7152557373.046875 * t051 * t080
                             + 4882812.5 * t009 * t014 * t047 - 156.25 * dx * t052
@@ -2692,13 +2696,13 @@ pub mod f64 {
                             + 1220703.125 * t014 * t049
                             + 19073486328.125 * t008 * t009 * t015 * t080
                             - 2441406.25 * t014 * t015 * t019
-                            + 9536743164.0625 * t010 * t019 * t020 * t080
-                            + 305175.78125 * dx * t002 * t010 * t020
+                            + 9536743164.0625 * t010 * t019 * t035 * t080
+                            + 305175.78125 * dx * t002 * t010 * t035
                             + 37252902984619.14 * dx * t010 * t053 * t239
                             + 4882812.5 * dx * t002 * t009 * t047
                             - 7152557373.046875 * dx * t010 * t017 * t240
                             + 19073486328.125 * dx * t008 * t009 * t015 * t017
-                            + 9536743164.0625 * dx * t010 * t017 * t019 * t020
+                            + 9536743164.0625 * dx * t010 * t017 * t019 * t035
                             + 111758708953857.42 * t010 * t014 * t017 * t239
                             - 7152557373.046875 * dx * t017 * t051
                             - 14305114746.09375 * t002 * t010 * t014 * t240
@@ -2706,7 +2710,7 @@ pub mod f64 {
                             + 111758708953857.42 * t002 * t010 * t080 * t239
                             - 14305114746.09375 * t002 * t014 * t051
                             + 38146972656.25 * t002 * t008 * t009 * t014 * t015
-                            + 19073486328.125 * t002 * t010 * t014 * t019 * t020
+                            + 19073486328.125 * t002 * t010 * t014 * t019 * t035
                             - 2441406.25 * dx * t002 * t015 * t019
                             + 234.375 * dx * t007 * t019
                             - 1220703.125 * t006 * t010 * t014 * t019
@@ -2715,23 +2719,23 @@ pub mod f64 {
                             - 1220703.125 * dx * t002 * t007 * t008 * t009
                             + 0.000000000029103830456733704 * t014 * t069 * t073
                             + 0.000000000029103830456733704 * dx * t002 * t069 * t073
-                            + 0.000000000000014210854715202004 * dx * t035 * t070),
+                            + 0.000000000000014210854715202004 * dx * t034 * t070),
             ],
             [
                 0.5 * q1_d
-                    * (100.88519982040901 * dx * dy * t000 * t033 * t069
+                    * (100.88519982040901 * dx * dy * t000 * t032 * t069
                         + 165472.39543018493 * dy * t001 * t056 * t069 * t073
-                        + 107.6108798084363 * dy * t035 * t056 * t070
-                        + 16.276041666666668 * dx * dy * t000 * t028 * t062
+                        + 107.6108798084363 * dy * t034 * t056 * t070
+                        + 16.276041666666668 * dx * dy * t000 * t027 * t062
                         + 8477.105034722223 * dy * t001 * t056 * t062 * t066
-                        + 17.36111111111111 * dy * t030 * t056 * t063
-                        + 0.02625851292425928 * dx * dy * t000 * t023 * t054
+                        + 17.36111111111111 * dy * t029 * t056 * t063
+                        + 0.02625851292425928 * dx * dy * t000 * t022 * t054
                         + 0.6948475927518145 * dy * t001 * t054 * t056 * t059
-                        + 0.028009080452543234 * dy * t025 * t055 * t056
+                        + 0.028009080452543234 * dy * t024 * t055 * t056
                         + 4.8828125 * t008 * t009 * t016 - 0.0003125 * dy * t019
                         - 1.220703125 * t006 * t010 * t016 + 0.0003125 * dy * t007
-                        - 2.44140625 * t015 * t016 + 9536.7431640625 * t010 * t020 * t113
-                        + 9536.7431640625 * t001 * t010 * t016 * t020
+                        - 2.44140625 * t015 * t016 + 9536.7431640625 * t010 * t035 * t113
+                        + 9536.7431640625 * t001 * t010 * t016 * t035
                         - 1.220703125 * dy * t001 * t015 - 0.01 * t046 * t244
                         - 0.01 * t045 * t243 - 0.01 * t044 * t242) + 0.5 * dx_d * t336
                     + 0.5 * dl_d * t341,
@@ -2743,30 +2747,30 @@ pub mod f64 {
                             + 0.01 * t039 * t141 + 0.01 * t038 * t142
                             + 0.01 * t041 * t142 + 0.01 * t039 * t147
                             + 0.01 * t040 * t097
-                            + 298023223.8769531 * dy * t010 * t018 * t020
+                            + 298023223.8769531 * dy * t010 * t018 * t035
                             + 2384185791.015625 * dy * t009 * t018 * t076
                             - 596046447.7539063 * dy * t006 * t009 * t010 * t018
                             - 1192092895.5078125 * dy * t007 * t018 * t076
-                            + 19073.486328125 * dy * t001 * t010 * t020
+                            + 19073.486328125 * dy * t001 * t010 * t035
                             - 38146.97265625 * dy * t001 * t006 * t010
                             + 152587.890625 * dy * t001 * t076
-                            + 68.95095009934921 * t016 * t024 * t056 * t060
-                            + 16556845.77094184 * t016 * t029 * t056 * t067
-                            + 1017782354.280386 * t016 * t034 * t056 * t074
-                            + 9536.7431640625 * t010 * t016 * t020
+                            + 68.95095009934921 * t016 * t023 * t056 * t060
+                            + 16556845.77094184 * t016 * t028 * t056 * t067
+                            + 1017782354.280386 * t016 * t033 * t056 * t074
+                            + 9536.7431640625 * t010 * t016 * t035
                             - 596046447.7539063 * t007 * t076 * t113
                             - 298023223.8769531 * t006 * t009 * t010 * t113
                             + 76293.9453125 * t016 * t076
                             - 19073.486328125 * t006 * t010 * t016
                             + 1192092895.5078125 * t009 * t076 * t113
-                            + 149011611.93847656 * t010 * t020 * t113
+                            + 149011611.93847656 * t010 * t035 * t113
                             - 0.01 * t039 * t250 - 0.01 * t038 * t247
                             - 165472.39543018487 * dy * t056 * t069 * t073
                             - 76293.9453125 * dy * t001 * t015
                             - 305175.78125 * dy * t001 * t048
                             + 305175.78125 * dy * t001 * t007 * t009
                             - 57220.458984375 * t015 * t016
-                            + 447034835.8154297 * t001 * t010 * t016 * t020
+                            + 447034835.8154297 * t001 * t010 * t016 * t035
                             - 228881.8359375 * t016 * t048
                             + 3576278686.5234375 * t001 * t009 * t016 * t076
                             + 228881.8359375 * t007 * t009 * t016
@@ -2774,54 +2778,54 @@ pub mod f64 {
                             - 1788139343.2617188 * t001 * t007 * t016 * t076
                             - 2.44140625 * dy * t015 + 9.765625 * dy * t007
                             - 19.53125 * dy * t009
-                            + 241.32832534772228 * dy * t001 * t024 * t056 * t060
-                            + 57948960.19829644 * dy * t001 * t029 * t056 * t067
-                            + 3562238239.981351 * dy * t001 * t034 * t056 * t074)
+                            + 241.32832534772228 * dy * t001 * t023 * t056 * t060
+                            + 57948960.19829644 * dy * t001 * t028 * t056 * t067
+                            + 3562238239.981351 * dy * t001 * t033 * t056 * t074)
                     + 0.5 * dy_d * t366 + 0.5 * dl_d * t377,
                 0.5 * dx_d * t366
                     + 0.5 * dy_d
                         * (t201 + t202 + t208 + t209 + t215 + t216 + t278 + t279 + t280
                             + t281 + t282 + t283 + t284 + t285
-                            + 68.95095009934921 * dy * t001 * t024 * t056 * t060
-                            + 16556845.77094184 * dy * t001 * t029 * t056 * t067
-                            + 1017782354.280386 * dy * t001 * t034 * t056 * t074
+                            + 68.95095009934921 * dy * t001 * t023 * t056 * t060
+                            + 16556845.77094184 * dy * t001 * t028 * t056 * t067
+                            + 1017782354.280386 * dy * t001 * t033 * t056 * t074
                             + 0.01 * t041 * t259 + 0.01 * t040 * t114
-                            - 149011611.93847656 * dy * t010 * t018 * t020
+                            - 149011611.93847656 * dy * t010 * t018 * t035
                             - 1192092895.5078125 * dy * t009 * t018 * t076
                             + 19073.486328125 * dy * t001 * t006 * t010
                             - 76293.9453125 * dy * t001 * t076
                             + 298023223.8769531 * dy * t006 * t009 * t010 * t018
                             + 596046447.7539063 * dy * t007 * t018 * t076
-                            - 9536.7431640625 * dy * t001 * t010 * t020
-                            - 3421.062092749497 * t023 * t056 * t113 * t186
-                            - 3421.062092749497 * t024 * t054 * t056 * t113 * t124
+                            - 9536.7431640625 * dy * t001 * t010 * t035
+                            - 3421.062092749497 * t022 * t056 * t113 * t186
+                            - 3421.062092749497 * t023 * t054 * t056 * t113 * t124
                             + 34.47547504967461 * t016 * t056 * t059 * t124 + t290
                             - 1103.2152015895877 * t016 * t055 * t056 * t125
-                            - 16168794698.18539 * t028 * t056 * t113 * t191
-                            - 16168794698.18539 * t029 * t056 * t062 * t113 * t126
+                            - 16168794698.18539 * t027 * t056 * t113 * t191
+                            - 16168794698.18539 * t028 * t056 * t062 * t113 * t126
                             + 8278422.88547092 * t016 * t056 * t066 * t126 + t291
                             - 264909532.33506945 * t016 * t056 * t063 * t127
-                            - 3130071689575.49 * t033 * t056 * t113 * t195
-                            - 3130071689575.49 * t034 * t056 * t069 * t113 * t128
+                            - 3130071689575.49 * t032 * t056 * t113 * t195
+                            - 3130071689575.49 * t033 * t056 * t069 * t113 * t128
                             + 508891177.1401929 * t016 * t056 * t073 * t128 + t292
                             - 16284517668.486174 * t016 * t056 * t070 * t129
                             - 2.0845427782554435 * dy * t054 * t056 * t059
-                            + 241.32832534772223 * t016 * t024 * t056 * t060
+                            + 241.32832534772223 * t016 * t023 * t056 * t060
                             - 25431.315104166668 * dy * t056 * t062 * t066
-                            + 57948960.19829644 * t016 * t029 * t056 * t067
+                            + 57948960.19829644 * t016 * t028 * t056 * t067
                             - 496417.1862905547 * dy * t056 * t069 * t073
-                            + 3562238239.981351 * t016 * t034 * t056 * t074)
+                            + 3562238239.981351 * t016 * t033 * t056 * t074)
                     + 0.5 * dl_d * t381,
                 0.5 * q1_d * t341 + 0.5 * dx_d * t377 + 0.5 * dy_d * t381
                     + 0.5 * dl_d
                         * (0.01 * t042 * t111 + 0.01 * t043 * t117
-                            + 305175.78125 * dy * t001 * t010 * t020
+                            + 305175.78125 * dy * t001 * t010 * t035
                             + 37252902984619.14 * dy * t010 * t050 * t239
                             + 4882812.5 * dy * t001 * t009 * t047
                             - 7152557373.046875 * dy * t010 * t018 * t240
                             + 19073486328.125 * dy * t008 * t009 * t015 * t018
-                            + 9536743164.0625 * dy * t010 * t018 * t019 * t020
-                            + 305175.78125 * t010 * t016 * t020 - 39.0625 * dy * t015
+                            + 9536743164.0625 * dy * t010 * t018 * t019 * t035
+                            + 305175.78125 * t010 * t016 * t035 - 39.0625 * dy * t015
                             - 7152557373.046875 * t051 * t113
                             + 37252902984619.14 * t010 * t239 * t293
                             + 4882812.5 * t009 * t016 * t047 - 156.25 * dy * t052
@@ -2829,7 +2833,7 @@ pub mod f64 {
                             + 1220703.125 * t016 * t049
                             + 19073486328.125 * t008 * t009 * t015 * t113
                             - 2441406.25 * t015 * t016 * t019
-                            + 9536743164.0625 * t010 * t019 * t020 * t113
+                            + 9536743164.0625 * t010 * t019 * t035 * t113
                             + 111758708953857.42 * t001 * t010 * t113 * t239
                             - 14305114746.09375 * t001 * t016 * t051
                             - 14305114746.09375 * t001 * t010 * t016 * t240
@@ -2837,7 +2841,7 @@ pub mod f64 {
                             + 111758708953857.42 * t010 * t016 * t018 * t239
                             - 7152557373.046875 * dy * t018 * t051
                             + 38146972656.25 * t001 * t008 * t009 * t015 * t016
-                            + 19073486328.125 * t001 * t010 * t016 * t019 * t020
+                            + 19073486328.125 * t001 * t010 * t016 * t019 * t035
                             - 2441406.25 * dy * t001 * t015 * t019
                             - 1220703.125 * dy * t001 * t006 * t010 * t019
                             + 234.375 * dy * t007 * t019
@@ -2846,17 +2850,17 @@ pub mod f64 {
                             - 1220703.125 * t007 * t008 * t009 * t016
                             + 0.000000000029103830456733704 * dy * t001 * t069 * t073
                             + 0.000000000029103830456733704 * t016 * t069 * t073
-                            + 0.000000000000014210854715202004 * dy * t035 * t070),
+                            + 0.000000000000014210854715202004 * dy * t034 * t070),
             ],
             [
                 0.5 * q1_d
-                    * (-0.01640204863793211 * dx * t034
+                    * (-0.01640204863793211 * dx * t033
                         - 26.90271995210907 * t000 * t001 * t072
                         - 0.008747759273563792 * t000 * t071
-                        - 0.008333333333333333 * dx * t029
+                        - 0.008333333333333333 * dx * t028
                         - 4.340277777777778 * t000 * t001 * t065
                         - 0.0044444444444444444 * t000 * t064
-                        - 0.00026461802873454794 * dx * t024
+                        - 0.00026461802873454794 * dx * t023
                         - 0.0070022701131358086 * t000 * t001 * t058
                         - 0.00014112961532509224 * t000 * t057 - 0.01 * t046 * t294
                         - 0.01 * t008 * t044) + 0.5 * dx_d * t337 + 0.5 * dy_d * t339,
@@ -2875,18 +2879,18 @@ pub mod f64 {
                             + t349 - 19073486328.125 * t000 * t007 * t018 * t048
                             - 19073486328.125 * t000 * t007 * t008 * t018 * t076 + t350
                             + t351 + t352 + 34.47547504967461 * t000 * t018 * t059 * t124
-                            + t353 + t354 + 5.558780742014516 * t000 * t001 * t025 * t125
+                            + t353 + t354 + 5.558780742014516 * t000 * t001 * t024 * t125
                             + 8278422.88547092 * t000 * t018 * t066 * t126 + t355 + t356
-                            + 67816.84027777778 * t000 * t001 * t030 * t127
+                            + 67816.84027777778 * t000 * t001 * t029 * t127
                             + 508891177.1401929 * t000 * t018 * t073 * t128
                             - 165472.3954301849 * t000 * t002 * t069 * t073 + t357 + t358
-                            + 1323779.1634414794 * t000 * t001 * t035 * t129
+                            + 1323779.1634414794 * t000 * t001 * t034 * t129
                             - 2441406.25 * t000 * t001 * t006 * t010 * t019 + t359
                             - 0.01 * t037 * t112 + t360 - 0.01 * t038 * t109
-                            + 34.4754750496746 * t000 * t018 * t024 * t060 + t361
+                            + 34.4754750496746 * t000 * t018 * t023 * t060 + t361
                             - 0.0000000000000008881784197001252 * t000 * t001 * t061
-                            + 8278422.885470921 * t000 * t018 * t029 * t067 + t362
-                            + 508891177.140193 * t000 * t018 * t034 * t074 + t363
+                            + 8278422.885470921 * t000 * t018 * t028 * t067 + t362
+                            + 508891177.140193 * t000 * t018 * t033 * t074 + t363
                             + 0.00000000023283064365386963 * t000 * t001 * t075
                             - 2.0845427782554435 * t000 * t001 * t054 * t059
                             - 25431.315104166664 * t000 * t001 * t062 * t066
@@ -2909,18 +2913,18 @@ pub mod f64 {
                             - 19073486328.125 * t000 * t007 * t017 * t048
                             - 19073486328.125 * t000 * t007 * t008 * t017 * t076
                             + 34.47547504967461 * t000 * t017 * t059 * t124
-                            + 5.558780742014516 * t000 * t002 * t025 * t125
+                            + 5.558780742014516 * t000 * t002 * t024 * t125
                             + 8278422.88547092 * t000 * t017 * t066 * t126
-                            + 67816.84027777778 * t000 * t002 * t030 * t127
+                            + 67816.84027777778 * t000 * t002 * t029 * t127
                             - 165472.3954301849 * t000 * t001 * t069 * t073
                             + 508891177.1401929 * t000 * t017 * t073 * t128
-                            + 1323779.1634414794 * t000 * t002 * t035 * t129
+                            + 1323779.1634414794 * t000 * t002 * t034 * t129
                             - 2441406.25 * t000 * t002 * t006 * t010 * t019
                             - 0.01 * t040 * t118 - 0.01 * t041 * t117
-                            + 34.4754750496746 * t000 * t017 * t024 * t060
+                            + 34.4754750496746 * t000 * t017 * t023 * t060
                             - 0.0000000000000008881784197001252 * t000 * t002 * t061
-                            + 8278422.885470921 * t000 * t017 * t029 * t067
-                            + 508891177.140193 * t000 * t017 * t034 * t074
+                            + 8278422.885470921 * t000 * t017 * t028 * t067
+                            + 508891177.140193 * t000 * t017 * t033 * t074
                             + 0.00000000023283064365386963 * t000 * t002 * t075
                             - 2.0845427782554435 * t000 * t002 * t054 * t059
                             - 25431.315104166664 * t000 * t002 * t062 * t066
@@ -2963,23 +2967,23 @@ pub mod f64 {
         let s0_t016 = dy * dy * dy * dy;
         let s0_t017 = dx * dx * dx * dx;
         let s0_t018 = s0_t008 * s0_t008;
-        let s0_t019 = s0_t006 * s0_t006 * s0_t006;
-        let s0_t020 = 14.087708172407288 * s0_t003;
-        let s0_t021 = 7.043854086203644 * s0_t003;
-        let s0_t022 = sphj0(s0_t021);
-        let s0_t023 = s0_t022 * s0_t022;
-        let s0_t024 = sphj0(s0_t020);
-        let s0_t025 = 62.5 * s0_t003;
-        let s0_t026 = 31.25 * s0_t003;
-        let s0_t027 = sphj0(s0_t026);
-        let s0_t028 = s0_t027 * s0_t027;
-        let s0_t029 = sphj0(s0_t025);
-        let s0_t030 = 110.91229182759271 * s0_t003;
-        let s0_t031 = 55.456145913796355 * s0_t003;
-        let s0_t032 = sphj0(s0_t031);
-        let s0_t033 = s0_t032 * s0_t032;
-        let s0_t034 = sphj0(s0_t030);
-        let s0_t035 = 3814697265.625 * s0_t000 * s0_t001 * s0_t002 * s0_t010 * s0_t019;
+        let s0_t019 = 14.087708172407288 * s0_t003;
+        let s0_t020 = 7.043854086203644 * s0_t003;
+        let s0_t021 = sphj0(s0_t020);
+        let s0_t022 = s0_t021 * s0_t021;
+        let s0_t023 = sphj0(s0_t019);
+        let s0_t024 = 62.5 * s0_t003;
+        let s0_t025 = 31.25 * s0_t003;
+        let s0_t026 = sphj0(s0_t025);
+        let s0_t027 = s0_t026 * s0_t026;
+        let s0_t028 = sphj0(s0_t024);
+        let s0_t029 = 110.91229182759271 * s0_t003;
+        let s0_t030 = 55.456145913796355 * s0_t003;
+        let s0_t031 = sphj0(s0_t030);
+        let s0_t032 = s0_t031 * s0_t031;
+        let s0_t033 = sphj0(s0_t029);
+        let s0_t034 = s0_t006 * s0_t006 * s0_t006;
+        let s0_t035 = 3814697265.625 * s0_t000 * s0_t001 * s0_t002 * s0_t010 * s0_t034;
         let s0_t036 = s0_t012 + 7812.5 * dx * s0_t000 * s0_t007 * s0_t008
             - 61035156.25 * s0_t000 * s0_t006 * s0_t008 * s0_t010 * s0_t013
             - 61035156.25 * dx * s0_t000 * s0_t002 * s0_t006 * s0_t008 * s0_t010
@@ -2988,13 +2992,13 @@ pub mod f64 {
         let s0_t037 = s0_t011 - 488281.25 * s0_t000 * s0_t001 * s0_t006 * s0_t010
             - 14648.4375 * s0_t002 * s0_t007 + 29296.875 * s0_t002 * s0_t009
             - 488281.25 * s0_t000 * s0_t001 * s0_t014
-            + 3814697265.625 * s0_t000 * s0_t010 * s0_t017 * s0_t019 + s0_t035
+            + 3814697265.625 * s0_t000 * s0_t010 * s0_t017 * s0_t034 + s0_t035
             + 1953125.0 * s0_t000 * s0_t001 * s0_t008 * s0_t009 + 1.875;
         let s0_t038 = 14648.4375 * dx * dy * s0_t007
             - 488281.25 * dx * dy * s0_t000 * s0_t006 * s0_t010
             - 29296.875 * dx * dy * s0_t009 - 488281.25 * dx * dy * s0_t000 * s0_t014
-            + 3814697265.625 * dy * s0_t000 * s0_t010 * s0_t013 * s0_t019
-            + 3814697265.625 * dx * s0_t000 * s0_t010 * s0_t015 * s0_t019
+            + 3814697265.625 * dy * s0_t000 * s0_t010 * s0_t013 * s0_t034
+            + 3814697265.625 * dx * s0_t000 * s0_t010 * s0_t015 * s0_t034
             + 1953125.0 * dx * dy * s0_t000 * s0_t008 * s0_t009;
         let s0_t039 = 7812.5 * dy * s0_t000 * s0_t007 * s0_t008
             - 15625.0 * dy * s0_t000 * s0_t009
@@ -3005,7 +3009,7 @@ pub mod f64 {
         let s0_t040 = s0_t011 - 488281.25 * s0_t000 * s0_t002 * s0_t006 * s0_t010
             + s0_t035 + 29296.875 * s0_t001 * s0_t009 - 14648.4375 * s0_t001 * s0_t007
             - 488281.25 * s0_t000 * s0_t002 * s0_t014
-            + 3814697265.625 * s0_t000 * s0_t010 * s0_t016 * s0_t019
+            + 3814697265.625 * s0_t000 * s0_t010 * s0_t016 * s0_t034
             + 1953125.0 * s0_t000 * s0_t002 * s0_t008 * s0_t009 + 1.875;
         let s0_t041 = 62.5 * dx * s0_t007 - 488281.25 * s0_t013 * s0_t014
             - 488281.25 * dx * s0_t002 * s0_t014 - 125.0 * dx * s0_t018;
@@ -3027,30 +3031,30 @@ pub mod f64 {
         let s0_t048 = s0_t006 * s0_t006 * s0_t006 * s0_t006 * s0_t006 * s0_t006;
         let s0_t049 = s0_t006 * s0_t006 * s0_t006 * s0_t006 * s0_t006 * s0_t006 * s0_t006
             * s0_t006;
-        let s0_t050 = sphj1(s0_t021);
-        let s0_t051 = sphj1(s0_t020);
+        let s0_t050 = sphj1(s0_t020);
+        let s0_t051 = sphj1(s0_t019);
         let s0_t052 = s0_t000 * s0_t000;
-        let s0_t053 = s0_t022 * s0_t022 * s0_t022 * s0_t022;
-        let s0_t054 = s0_t022 * s0_t022 * s0_t022;
+        let s0_t053 = s0_t021 * s0_t021 * s0_t021 * s0_t021;
+        let s0_t054 = s0_t021 * s0_t021 * s0_t021;
         let s0_t055 = s0_t050 * s0_t050;
         let s0_t056 = s0_t051 * s0_t051;
-        let s0_t057 = sphj1(s0_t026);
-        let s0_t058 = sphj1(s0_t025);
-        let s0_t059 = s0_t027 * s0_t027 * s0_t027 * s0_t027;
-        let s0_t060 = s0_t027 * s0_t027 * s0_t027;
+        let s0_t057 = sphj1(s0_t025);
+        let s0_t058 = sphj1(s0_t024);
+        let s0_t059 = s0_t026 * s0_t026 * s0_t026 * s0_t026;
+        let s0_t060 = s0_t026 * s0_t026 * s0_t026;
         let s0_t061 = s0_t057 * s0_t057;
         let s0_t062 = s0_t058 * s0_t058;
-        let s0_t063 = sphj1(s0_t031);
-        let s0_t064 = sphj1(s0_t030);
-        let s0_t065 = s0_t032 * s0_t032 * s0_t032 * s0_t032;
-        let s0_t066 = s0_t032 * s0_t032 * s0_t032;
+        let s0_t063 = sphj1(s0_t030);
+        let s0_t064 = sphj1(s0_t029);
+        let s0_t065 = s0_t031 * s0_t031 * s0_t031 * s0_t031;
+        let s0_t066 = s0_t031 * s0_t031 * s0_t031;
         let s0_t067 = s0_t063 * s0_t063;
         let s0_t068 = s0_t064 * s0_t064;
         let s0_t069 = sphj2(s0_t004);
         let s0_t070 = sphj2(s0_t005);
         let s0_t071 = s0_t010 * s0_t010;
         let s0_t072 = dx * dx * dx * dx * dx;
-        let s0_t073 = -14901161193847.656 * s0_t000 * s0_t002 * s0_t013 * s0_t019
+        let s0_t073 = -14901161193847.656 * s0_t000 * s0_t002 * s0_t013 * s0_t034
             * s0_t070;
         let s0_t074 = -44703483581542.97 * s0_t000 * s0_t002 * s0_t007 * s0_t013
             * s0_t071;
@@ -3077,31 +3081,31 @@ pub mod f64 {
             + 122070312.5 * dx * dy * s0_t000 * s0_t007 * s0_t009;
         let s0_t077 = 62.5 * s0_t007 - 488281.25 * s0_t001 * s0_t006 * s0_t010
             - 488281.25 * s0_t002 * s0_t014 - 1464843.75 * s0_t001 * s0_t014
-            + 7629394531.25 * s0_t010 * s0_t017 * s0_t019
-            + 7629394531.25 * s0_t001 * s0_t002 * s0_t010 * s0_t019 - 125.0 * s0_t018
+            + 7629394531.25 * s0_t010 * s0_t017 * s0_t034
+            + 7629394531.25 * s0_t001 * s0_t002 * s0_t010 * s0_t034 - 125.0 * s0_t018
             + 3906250.0 * s0_t001 * s0_t008 * s0_t009;
-        let s0_t078 = 7629394531.25 * dy * s0_t010 * s0_t013 * s0_t019
+        let s0_t078 = 7629394531.25 * dy * s0_t010 * s0_t013 * s0_t034
             - 488281.25 * dx * dy * s0_t006 * s0_t010 - 976562.5 * dx * dy * s0_t014
-            + 7629394531.25 * dx * s0_t010 * s0_t015 * s0_t019
+            + 7629394531.25 * dx * s0_t010 * s0_t015 * s0_t034
             + 3906250.0 * dx * dy * s0_t008 * s0_t009;
-        let s0_t079 = sphj2(s0_t021);
-        let s0_t080 = sphj2(s0_t020);
-        let s0_t081 = sphj2(s0_t026);
-        let s0_t082 = sphj2(s0_t025);
-        let s0_t083 = sphj2(s0_t031);
-        let s0_t084 = sphj2(s0_t030);
+        let s0_t079 = sphj2(s0_t020);
+        let s0_t080 = sphj2(s0_t019);
+        let s0_t081 = sphj2(s0_t025);
+        let s0_t082 = sphj2(s0_t024);
+        let s0_t083 = sphj2(s0_t030);
+        let s0_t084 = sphj2(s0_t029);
         let s0_t085 = s0_t012 + 915527.34375 * dx * s0_t002 * s0_t006 * s0_t010
-            - 14305114746.09375 * s0_t010 * s0_t019 * s0_t072
+            - 14305114746.09375 * s0_t010 * s0_t034 * s0_t072
             + 3662109.375 * s0_t013 * s0_t014 + 1831054.6875 * dx * s0_t002 * s0_t014
-            - 14305114746.09375 * s0_t002 * s0_t010 * s0_t013 * s0_t019
+            - 14305114746.09375 * s0_t002 * s0_t010 * s0_t013 * s0_t034
             - 468.75 * dx * s0_t007 + 1831054.6875 * s0_t006 * s0_t010 * s0_t013
             + 3.75 * s0_t008 - 58593.75 * s0_t001 * s0_t009 + 468.75 * dx * s0_t018
             - 7324218.75 * s0_t008 * s0_t009 * s0_t013;
         let s0_t086 = 915527.34375 * dy * s0_t001 * s0_t006 * s0_t010
             - 117.1875 * dy * s0_t007 + 2746582.03125 * dy * s0_t001 * s0_t014
-            - 14305114746.09375 * dy * s0_t010 * s0_t017 * s0_t019
+            - 14305114746.09375 * dy * s0_t010 * s0_t017 * s0_t034
             + 915527.34375 * s0_t014 * s0_t015
-            - 14305114746.09375 * s0_t001 * s0_t010 * s0_t015 * s0_t019
+            - 14305114746.09375 * s0_t001 * s0_t010 * s0_t015 * s0_t034
             - 58593.75 * dx * dy * s0_t009 + 234.375 * dy * s0_t018
             - 7324218.75 * dy * s0_t001 * s0_t008 * s0_t009;
         let s0_t087 = 125.0 * s0_t000 * s0_t018
@@ -3110,52 +3114,52 @@ pub mod f64 {
             + 488281.25 * s0_t000 * s0_t001 * s0_t006 * s0_t010 + 468.75 * dx * s0_t007
             - 1831054.6875 * s0_t006 * s0_t010 * s0_t013
             + 1464843.75 * s0_t000 * s0_t001 * s0_t014
-            - 7629394531.25 * s0_t000 * s0_t010 * s0_t017 * s0_t019
+            - 7629394531.25 * s0_t000 * s0_t010 * s0_t017 * s0_t034
             - 1831054.6875 * dx * s0_t002 * s0_t006 * s0_t010
             + 488281.25 * s0_t000 * s0_t002 * s0_t014
-            - 7629394531.25 * s0_t000 * s0_t001 * s0_t002 * s0_t010 * s0_t019;
+            - 7629394531.25 * s0_t000 * s0_t001 * s0_t002 * s0_t010 * s0_t034;
         let s0_t088 = 1907348632.8125 * s0_t000 * s0_t013 * s0_t071
             + 1907348632.8125 * s0_t000 * s0_t006 * s0_t013 * s0_t070
             - 976562.5 * dx * s0_t000 * s0_t014
-            - 14901161193847.656 * s0_t000 * s0_t019 * s0_t070 * s0_t072
+            - 14901161193847.656 * s0_t000 * s0_t034 * s0_t070 * s0_t072
             - 44703483581542.97 * s0_t000 * s0_t007 * s0_t071 * s0_t072
-            + 7629394531.25 * dx * s0_t000 * s0_t002 * s0_t010 * s0_t019 + s0_t073
+            + 7629394531.25 * dx * s0_t000 * s0_t002 * s0_t010 * s0_t034 + s0_t073
             + s0_t074 + 3906250.0 * dx * s0_t000 * s0_t008 * s0_t009
             - 30517578125.0 * s0_t000 * s0_t013 * s0_t047
             - 30517578125.0 * s0_t000 * s0_t008 * s0_t013 * s0_t069
             - 1464843.75 * dx * s0_t000 * s0_t006 * s0_t010
-            + 22888183593.75 * s0_t000 * s0_t010 * s0_t013 * s0_t019
+            + 22888183593.75 * s0_t000 * s0_t010 * s0_t013 * s0_t034
             + 114440917.96875 * dx * s0_t002 * s0_t006 * s0_t010
             - 457763671.875 * dx * s0_t002 * s0_t069;
         let s0_t089 = 1907348632.8125 * dy * s0_t000 * s0_t001 * s0_t071
             - 488281.25 * dy * s0_t000 * s0_t006 * s0_t010
             + 1907348632.8125 * dy * s0_t000 * s0_t001 * s0_t006 * s0_t070
             - 488281.25 * dy * s0_t000 * s0_t014
-            - 14901161193847.656 * dy * s0_t000 * s0_t017 * s0_t019 * s0_t070
+            - 14901161193847.656 * dy * s0_t000 * s0_t017 * s0_t034 * s0_t070
             - 44703483581542.97 * dy * s0_t000 * s0_t007 * s0_t017 * s0_t071
-            + 3814697265.625 * s0_t000 * s0_t010 * s0_t015 * s0_t019
-            - 14901161193847.656 * s0_t000 * s0_t001 * s0_t015 * s0_t019 * s0_t070
+            + 3814697265.625 * s0_t000 * s0_t010 * s0_t015 * s0_t034
+            - 14901161193847.656 * s0_t000 * s0_t001 * s0_t015 * s0_t034 * s0_t070
             - 44703483581542.97 * s0_t000 * s0_t001 * s0_t007 * s0_t015 * s0_t071
             + 1953125.0 * dy * s0_t000 * s0_t008 * s0_t009
             - 30517578125.0 * dy * s0_t000 * s0_t001 * s0_t047
             - 30517578125.0 * dy * s0_t000 * s0_t001 * s0_t008 * s0_t069
-            + 19073486328.125 * dy * s0_t000 * s0_t001 * s0_t010 * s0_t019
+            + 19073486328.125 * dy * s0_t000 * s0_t001 * s0_t010 * s0_t034
             - 29296.875 * dy * s0_t009 + 457763671.875 * dy * s0_t001 * s0_t069
             + 14648.4375 * dy * s0_t007
             - 114440917.96875 * dy * s0_t001 * s0_t006 * s0_t010;
         let s0_t090 = s0_t073 - 488281.25 * dx * s0_t000 * s0_t006 * s0_t010 + s0_t074
             + 1907348632.8125 * dx * s0_t000 * s0_t002 * s0_t071
             + 1907348632.8125 * dx * s0_t000 * s0_t002 * s0_t006 * s0_t070
-            - 14901161193847.656 * dx * s0_t000 * s0_t016 * s0_t019 * s0_t070
+            - 14901161193847.656 * dx * s0_t000 * s0_t016 * s0_t034 * s0_t070
             - 44703483581542.97 * dx * s0_t000 * s0_t007 * s0_t016 * s0_t071
             - 30517578125.0 * dx * s0_t000 * s0_t002 * s0_t047
             - 30517578125.0 * dx * s0_t000 * s0_t002 * s0_t008 * s0_t069
-            + 15258789062.5 * dx * s0_t000 * s0_t002 * s0_t010 * s0_t019
+            + 15258789062.5 * dx * s0_t000 * s0_t002 * s0_t010 * s0_t034
             + 58593.75 * dx * s0_t009 - 457763671.875 * s0_t013 * s0_t069
             - 29296.875 * dx * s0_t007 + 114440917.96875 * s0_t006 * s0_t010 * s0_t013;
         let s0_t091 = 0.01 * s0_t038 * s0_t089;
         let s0_t092 = 19073.486328125 * dx * s0_t002 * s0_t014;
-        let s0_t093 = -149011611.93847656 * s0_t002 * s0_t010 * s0_t013 * s0_t019;
+        let s0_t093 = -149011611.93847656 * s0_t002 * s0_t010 * s0_t013 * s0_t034;
         let s0_t094 = 76293.9453125 * dx * s0_t002 * s0_t047;
         let s0_t095 = -1192092895.5078125 * s0_t002 * s0_t009 * s0_t013 * s0_t069;
         let s0_t096 = -76293.9453125 * dx * s0_t002 * s0_t007 * s0_t009;
@@ -3163,90 +3167,90 @@ pub mod f64 {
             * s0_t013;
         let s0_t098 = 596046447.7539063 * s0_t002 * s0_t007 * s0_t013 * s0_t069;
         let s0_t099 = s0_t050 * s0_t050 * s0_t050;
-        let s0_t100 = -3421.062092749497 * s0_t002 * s0_t013 * s0_t022 * s0_t052
+        let s0_t100 = -3421.062092749497 * s0_t002 * s0_t013 * s0_t021 * s0_t052
             * s0_t099;
-        let s0_t101 = -3421.062092749497 * s0_t002 * s0_t013 * s0_t023 * s0_t050
+        let s0_t101 = -3421.062092749497 * s0_t002 * s0_t013 * s0_t022 * s0_t050
             * s0_t052 * s0_t079;
         let s0_t102 = s0_t057 * s0_t057 * s0_t057;
-        let s0_t103 = -16168794698.18539 * s0_t002 * s0_t013 * s0_t027 * s0_t052
+        let s0_t103 = -16168794698.18539 * s0_t002 * s0_t013 * s0_t026 * s0_t052
             * s0_t102;
-        let s0_t104 = -16168794698.18539 * s0_t002 * s0_t013 * s0_t028 * s0_t052
+        let s0_t104 = -16168794698.18539 * s0_t002 * s0_t013 * s0_t027 * s0_t052
             * s0_t057 * s0_t081;
         let s0_t105 = s0_t063 * s0_t063 * s0_t063;
-        let s0_t106 = -3130071689575.49 * s0_t002 * s0_t013 * s0_t032 * s0_t052
+        let s0_t106 = -3130071689575.49 * s0_t002 * s0_t013 * s0_t031 * s0_t052
             * s0_t105;
-        let s0_t107 = -3130071689575.49 * s0_t002 * s0_t013 * s0_t033 * s0_t052 * s0_t063
+        let s0_t107 = -3130071689575.49 * s0_t002 * s0_t013 * s0_t032 * s0_t052 * s0_t063
             * s0_t083;
         let s0_t108 = s0_t006 * s0_t006 * s0_t006 * s0_t006 * s0_t006 * s0_t006
             * s0_t006;
         let s0_t109 = s0_t006 * s0_t006 * s0_t006 * s0_t006 * s0_t006;
         let dd1_0_0 = 0.01 * s0_t043 * s0_t085 + 0.01 * s0_t044 * s0_t086
             + 0.01 * s0_t045 * s0_t087 + 1.220703125 * dx * s0_t002 * s0_t014
-            - 9536.7431640625 * s0_t002 * s0_t010 * s0_t013 * s0_t019
-            - 9536.7431640625 * dx * s0_t010 * s0_t016 * s0_t019
+            - 9536.7431640625 * s0_t002 * s0_t010 * s0_t013 * s0_t034
+            - 9536.7431640625 * dx * s0_t010 * s0_t016 * s0_t034
             + 1.220703125 * dx * s0_t002 * s0_t006 * s0_t010
             - 4.8828125 * dx * s0_t002 * s0_t008 * s0_t009
-            - 0.028009080452543234 * dx * s0_t024 * s0_t051 * s0_t052
+            - 0.028009080452543234 * dx * s0_t023 * s0_t051 * s0_t052
             + 0.0070022701131358086 * dx * s0_t052 * s0_t053
             - 0.6948475927518145 * s0_t013 * s0_t050 * s0_t052 * s0_t054
-            + 0.00026461802873454794 * s0_t000 * s0_t023
-            - 0.02625851292425928 * s0_t000 * s0_t001 * s0_t022 * s0_t050
-            - 17.36111111111111 * dx * s0_t029 * s0_t052 * s0_t058
+            + 0.00026461802873454794 * s0_t000 * s0_t022
+            - 0.02625851292425928 * s0_t000 * s0_t001 * s0_t021 * s0_t050
+            - 17.36111111111111 * dx * s0_t028 * s0_t052 * s0_t058
             + 4.340277777777778 * dx * s0_t052 * s0_t059
             - 8477.105034722223 * s0_t013 * s0_t052 * s0_t057 * s0_t060
-            + 0.008333333333333333 * s0_t000 * s0_t028
-            - 16.276041666666668 * s0_t000 * s0_t001 * s0_t027 * s0_t057
-            - 107.6108798084363 * dx * s0_t034 * s0_t052 * s0_t064
+            + 0.008333333333333333 * s0_t000 * s0_t027
+            - 16.276041666666668 * s0_t000 * s0_t001 * s0_t026 * s0_t057
+            - 107.6108798084363 * dx * s0_t033 * s0_t052 * s0_t064
             + 26.90271995210907 * dx * s0_t052 * s0_t065
             - 165472.39543018493 * s0_t013 * s0_t052 * s0_t063 * s0_t066
-            + 0.01640204863793211 * s0_t000 * s0_t033
-            - 100.88519982040901 * s0_t000 * s0_t001 * s0_t032 * s0_t063;
+            + 0.01640204863793211 * s0_t000 * s0_t032
+            - 100.88519982040901 * s0_t000 * s0_t001 * s0_t031 * s0_t063;
         let dd1_0_1 = 0.005 * s0_t043 * s0_t088 - 305.17578125 * dx * s0_t002 * s0_t069
             + 0.005 * s0_t037 * s0_t085 + 0.005 * s0_t044 * s0_t089
             + 0.005 * s0_t038 * s0_t086 + 0.005 * s0_t045 * s0_t075
             + 0.005 * s0_t036 * s0_t087 + 152.587890625 * dx * s0_t002 * s0_t014
-            - 1192092.8955078125 * s0_t002 * s0_t010 * s0_t013 * s0_t019
+            - 1192092.8955078125 * s0_t002 * s0_t010 * s0_t013 * s0_t034
             + 1192092.8955078125 * s0_t002 * s0_t006 * s0_t009 * s0_t010 * s0_t013
             + 2384185.791015625 * s0_t002 * s0_t007 * s0_t013 * s0_t069
-            - 1192092.8955078125 * dx * s0_t010 * s0_t016 * s0_t019
+            - 1192092.8955078125 * dx * s0_t010 * s0_t016 * s0_t034
             + 1192092.8955078125 * dx * s0_t006 * s0_t009 * s0_t010 * s0_t016
             + 2384185.791015625 * dx * s0_t007 * s0_t016 * s0_t069
             + 152.587890625 * dx * s0_t002 * s0_t006 * s0_t010
             - 76.2939453125 * dx * s0_t002 * s0_t006 * s0_t008 * s0_t010
-            + 2.4472025277468172 * s0_t013 * s0_t024 * s0_t052 * s0_t055
-            + 2.4472025277468172 * s0_t013 * s0_t022 * s0_t024 * s0_t052 * s0_t079
+            + 2.4472025277468172 * s0_t013 * s0_t023 * s0_t052 * s0_t055
+            + 2.4472025277468172 * s0_t013 * s0_t021 * s0_t023 * s0_t052 * s0_t079
             + 0.0037278615659699973 * s0_t000 * s0_t051
             - 0.7398445342366997 * s0_t000 * s0_t001 * s0_t080
-            - 19.577620221974538 * s0_t013 * s0_t023 * s0_t052 * s0_t080
-            + 132454.76616753472 * s0_t013 * s0_t029 * s0_t052 * s0_t061
-            + 132454.76616753472 * s0_t013 * s0_t027 * s0_t029 * s0_t052 * s0_t081
+            - 19.577620221974538 * s0_t013 * s0_t022 * s0_t052 * s0_t080
+            + 132454.76616753472 * s0_t013 * s0_t028 * s0_t052 * s0_t061
+            + 132454.76616753472 * s0_t013 * s0_t026 * s0_t028 * s0_t052 * s0_t081
             + 0.5208333333333334 * s0_t000 * s0_t058
             - 2034.5052083333335 * s0_t000 * s0_t001 * s0_t082
-            - 1059638.1293402778 * s0_t013 * s0_t028 * s0_t052 * s0_t082
-            + 4588230.652840871 * s0_t013 * s0_t034 * s0_t052 * s0_t067
-            + 4588230.652840871 * s0_t013 * s0_t032 * s0_t034 * s0_t052 * s0_t083
+            - 1059638.1293402778 * s0_t013 * s0_t027 * s0_t052 * s0_t082
+            + 4588230.652840871 * s0_t013 * s0_t033 * s0_t052 * s0_t067
+            + 4588230.652840871 * s0_t013 * s0_t031 * s0_t033 * s0_t052 * s0_t083
             + 1.8191888051006957 * s0_t000 * s0_t064
             - 22378.817447132416 * s0_t000 * s0_t001 * s0_t084
-            - 36705845.22272698 * s0_t013 * s0_t033 * s0_t052 * s0_t084
+            - 36705845.22272698 * s0_t013 * s0_t032 * s0_t052 * s0_t084
             - 457.763671875 * dx * s0_t002 * s0_t007 * s0_t009
-            - 0.14796890684733993 * dx * s0_t022 * s0_t024 * s0_t050 * s0_t052
-            + 0.09864593789822665 * dx * s0_t023 * s0_t051 * s0_t052
-            - 406.90104166666663 * dx * s0_t027 * s0_t029 * s0_t052 * s0_t057
-            + 271.26736111111103 * dx * s0_t028 * s0_t052 * s0_t058
-            - 4475.763489426483 * dx * s0_t032 * s0_t034 * s0_t052 * s0_t063
-            + 2983.8423262843226 * dx * s0_t033 * s0_t052 * s0_t064
-            - 0.000000003725290298461914 * s0_t013 * s0_t032 * s0_t052 * s0_t063
+            - 0.14796890684733993 * dx * s0_t021 * s0_t023 * s0_t050 * s0_t052
+            + 0.09864593789822665 * dx * s0_t022 * s0_t051 * s0_t052
+            - 406.90104166666663 * dx * s0_t026 * s0_t028 * s0_t052 * s0_t057
+            + 271.26736111111103 * dx * s0_t027 * s0_t052 * s0_t058
+            - 4475.763489426483 * dx * s0_t031 * s0_t033 * s0_t052 * s0_t063
+            + 2983.8423262843226 * dx * s0_t032 * s0_t052 * s0_t064
+            - 0.000000003725290298461914 * s0_t013 * s0_t031 * s0_t052 * s0_t063
                 * s0_t064;
         let dd1_0_2 = 305.17578125 * dy * s0_t001 * s0_t069 - 0.01953125 * dy * s0_t009
             + 0.005 * s0_t043 * s0_t089 + 0.005 * s0_t038 * s0_t085
             + 0.005 * s0_t044 * s0_t090 + 0.005 * s0_t040 * s0_t086
             + 0.005 * s0_t045 * s0_t076 + 0.005 * s0_t039 * s0_t087
             - 228.8818359375 * dy * s0_t001 * s0_t014
-            + 1192092.8955078125 * dy * s0_t010 * s0_t017 * s0_t019
+            + 1192092.8955078125 * dy * s0_t010 * s0_t017 * s0_t034
             - 1192092.8955078125 * dy * s0_t006 * s0_t009 * s0_t010 * s0_t017
             - 2384185.791015625 * dy * s0_t007 * s0_t017 * s0_t069
             - 76.2939453125 * s0_t014 * s0_t015
-            + 1192092.8955078125 * s0_t001 * s0_t010 * s0_t015 * s0_t019
+            + 1192092.8955078125 * s0_t001 * s0_t010 * s0_t015 * s0_t034
             + 152.587890625 * s0_t007 * s0_t009 * s0_t015
             - 1192092.8955078125 * s0_t001 * s0_t006 * s0_t009 * s0_t010 * s0_t015
             - 2384185.791015625 * s0_t001 * s0_t007 * s0_t015 * s0_t069
@@ -3254,26 +3258,26 @@ pub mod f64 {
             + 76.2939453125 * dy * s0_t001 * s0_t006 * s0_t008 * s0_t010
             + 0.01953125 * dy * s0_t007
             - 152.587890625 * dy * s0_t001 * s0_t006 * s0_t010
-            - 0.04932296894911332 * dy * s0_t022 * s0_t024 * s0_t050 * s0_t052
-            + 2.4472025277468172 * dy * s0_t001 * s0_t024 * s0_t052 * s0_t055
-            + 2.4472025277468172 * dy * s0_t001 * s0_t022 * s0_t024 * s0_t052 * s0_t079
+            - 0.04932296894911332 * dy * s0_t021 * s0_t023 * s0_t050 * s0_t052
+            + 2.4472025277468172 * dy * s0_t001 * s0_t023 * s0_t052 * s0_t055
+            + 2.4472025277468172 * dy * s0_t001 * s0_t021 * s0_t023 * s0_t052 * s0_t079
             - 0.7398445342366997 * dx * dy * s0_t000 * s0_t080
-            + 0.09864593789822663 * dy * s0_t023 * s0_t051 * s0_t052
-            - 19.577620221974538 * dy * s0_t001 * s0_t023 * s0_t052 * s0_t080
-            - 135.63368055555554 * dy * s0_t027 * s0_t029 * s0_t052 * s0_t057
-            + 132454.76616753472 * dy * s0_t001 * s0_t029 * s0_t052 * s0_t061
-            + 132454.76616753472 * dy * s0_t001 * s0_t027 * s0_t029 * s0_t052 * s0_t081
+            + 0.09864593789822663 * dy * s0_t022 * s0_t051 * s0_t052
+            - 19.577620221974538 * dy * s0_t001 * s0_t022 * s0_t052 * s0_t080
+            - 135.63368055555554 * dy * s0_t026 * s0_t028 * s0_t052 * s0_t057
+            + 132454.76616753472 * dy * s0_t001 * s0_t028 * s0_t052 * s0_t061
+            + 132454.76616753472 * dy * s0_t001 * s0_t026 * s0_t028 * s0_t052 * s0_t081
             - 2034.5052083333335 * dx * dy * s0_t000 * s0_t082
-            + 271.2673611111111 * dy * s0_t028 * s0_t052 * s0_t058
-            - 1059638.1293402778 * dy * s0_t001 * s0_t028 * s0_t052 * s0_t082
-            - 1491.9211631421608 * dy * s0_t032 * s0_t034 * s0_t052 * s0_t063
-            + 4588230.652840871 * dy * s0_t001 * s0_t034 * s0_t052 * s0_t067
-            + 4588230.652840871 * dy * s0_t001 * s0_t032 * s0_t034 * s0_t052 * s0_t083
+            + 271.2673611111111 * dy * s0_t027 * s0_t052 * s0_t058
+            - 1059638.1293402778 * dy * s0_t001 * s0_t027 * s0_t052 * s0_t082
+            - 1491.9211631421608 * dy * s0_t031 * s0_t033 * s0_t052 * s0_t063
+            + 4588230.652840871 * dy * s0_t001 * s0_t033 * s0_t052 * s0_t067
+            + 4588230.652840871 * dy * s0_t001 * s0_t031 * s0_t033 * s0_t052 * s0_t083
             - 22378.817447132416 * dx * dy * s0_t000 * s0_t084
-            + 2983.8423262843226 * dy * s0_t033 * s0_t052 * s0_t064
-            - 36705845.22272698 * dy * s0_t001 * s0_t033 * s0_t052 * s0_t084
+            + 2983.8423262843226 * dy * s0_t032 * s0_t052 * s0_t064
+            - 36705845.22272698 * dy * s0_t001 * s0_t032 * s0_t052 * s0_t084
             + 610.3515625 * dy * s0_t001 * s0_t007 * s0_t009
-            - 0.000000003725290298461914 * dy * s0_t001 * s0_t032 * s0_t052 * s0_t063
+            - 0.000000003725290298461914 * dy * s0_t001 * s0_t031 * s0_t052 * s0_t063
                 * s0_t064;
         let dd1_0_3 = 0.005 * s0_t043 * s0_t077 + 0.005 * s0_t041 * s0_t085
             + 0.005 * s0_t044 * s0_t078 + 0.005 * s0_t042 * s0_t086
@@ -3287,99 +3291,99 @@ pub mod f64 {
             - 18310.546875 * s0_t007 * s0_t009 * s0_t013
             - 38146972.65625 * s0_t000 * s0_t009 * s0_t014 * s0_t017
             + 7324.21875 * s0_t000 * s0_t001 * s0_t008 * s0_t014
-            - 38146972.65625 * s0_t000 * s0_t008 * s0_t010 * s0_t017 * s0_t019
+            - 38146972.65625 * s0_t000 * s0_t008 * s0_t010 * s0_t017 * s0_t034
             - 9155.2734375 * dx * s0_t002 * s0_t006 * s0_t008 * s0_t010
             - 18310.546875 * dx * s0_t002 * s0_t007 * s0_t009
             + 2441.40625 * s0_t000 * s0_t002 * s0_t008 * s0_t014
             - 38146972.65625 * s0_t000 * s0_t001 * s0_t002 * s0_t009 * s0_t014
-            - 38146972.65625 * s0_t000 * s0_t001 * s0_t002 * s0_t008 * s0_t010 * s0_t019
+            - 38146972.65625 * s0_t000 * s0_t001 * s0_t002 * s0_t008 * s0_t010 * s0_t034
             + 0.0037278615659699973 * dx * s0_t051 + 0.5208333333333334 * dx * s0_t058
             + 1.8191888051006952 * dx * s0_t064;
         let dd1_1_1 = 0.01 * s0_t037 * s0_t088 + s0_t091 + 0.01 * s0_t036 * s0_t075
             + s0_t092 + s0_t093 + s0_t094 + s0_t095 + s0_t096 + s0_t097 + s0_t098
-            - 149011611.93847656 * dx * s0_t010 * s0_t016 * s0_t019
+            - 149011611.93847656 * dx * s0_t010 * s0_t016 * s0_t034
             - 1192092895.5078125 * dx * s0_t009 * s0_t016 * s0_t069
             + 19073.486328125 * dx * s0_t002 * s0_t006 * s0_t010
             - 76293.9453125 * dx * s0_t002 * s0_t069
             + 298023223.8769531 * dx * s0_t006 * s0_t009 * s0_t010 * s0_t016
             + 596046447.7539063 * dx * s0_t007 * s0_t016 * s0_t069
-            - 9536.7431640625 * dx * s0_t002 * s0_t010 * s0_t019
-            - 3421.062092749497 * s0_t022 * s0_t052 * s0_t072 * s0_t099
-            - 3421.062092749497 * s0_t023 * s0_t050 * s0_t052 * s0_t072 * s0_t079
+            - 9536.7431640625 * dx * s0_t002 * s0_t010 * s0_t034
+            - 3421.062092749497 * s0_t021 * s0_t052 * s0_t072 * s0_t099
+            - 3421.062092749497 * s0_t022 * s0_t050 * s0_t052 * s0_t072 * s0_t079
             + 34.47547504967461 * s0_t013 * s0_t052 * s0_t054 * s0_t079
-            + 68.95095009934921 * dx * s0_t002 * s0_t023 * s0_t052 * s0_t055 + s0_t100
+            + 68.95095009934921 * dx * s0_t002 * s0_t022 * s0_t052 * s0_t055 + s0_t100
             + s0_t101 + 5.558780742014517 * dx * s0_t052 * s0_t056
             - 1103.2152015895877 * s0_t013 * s0_t051 * s0_t052 * s0_t080
-            - 16168794698.18539 * s0_t027 * s0_t052 * s0_t072 * s0_t102
-            - 16168794698.18539 * s0_t028 * s0_t052 * s0_t057 * s0_t072 * s0_t081
+            - 16168794698.18539 * s0_t026 * s0_t052 * s0_t072 * s0_t102
+            - 16168794698.18539 * s0_t027 * s0_t052 * s0_t057 * s0_t072 * s0_t081
             + 8278422.88547092 * s0_t013 * s0_t052 * s0_t060 * s0_t081
-            + 16556845.77094184 * dx * s0_t002 * s0_t028 * s0_t052 * s0_t061 + s0_t103
+            + 16556845.77094184 * dx * s0_t002 * s0_t027 * s0_t052 * s0_t061 + s0_t103
             + s0_t104 + 67816.84027777778 * dx * s0_t052 * s0_t062
             - 264909532.33506945 * s0_t013 * s0_t052 * s0_t058 * s0_t082
-            - 3130071689575.49 * s0_t032 * s0_t052 * s0_t072 * s0_t105
-            - 3130071689575.49 * s0_t033 * s0_t052 * s0_t063 * s0_t072 * s0_t083
+            - 3130071689575.49 * s0_t031 * s0_t052 * s0_t072 * s0_t105
+            - 3130071689575.49 * s0_t032 * s0_t052 * s0_t063 * s0_t072 * s0_t083
             + 508891177.1401929 * s0_t013 * s0_t052 * s0_t066 * s0_t083
-            + 1017782354.280386 * dx * s0_t002 * s0_t033 * s0_t052 * s0_t067 + s0_t106
+            + 1017782354.280386 * dx * s0_t002 * s0_t032 * s0_t052 * s0_t067 + s0_t106
             + s0_t107 + 1323779.1634414792 * dx * s0_t052 * s0_t068
             - 16284517668.486174 * s0_t013 * s0_t052 * s0_t064 * s0_t084
             - 2.0845427782554435 * dx * s0_t050 * s0_t052 * s0_t054
-            + 241.32832534772223 * s0_t013 * s0_t023 * s0_t052 * s0_t055
+            + 241.32832534772223 * s0_t013 * s0_t022 * s0_t052 * s0_t055
             - 25431.315104166668 * dx * s0_t052 * s0_t057 * s0_t060
-            + 57948960.19829644 * s0_t013 * s0_t028 * s0_t052 * s0_t061
+            + 57948960.19829644 * s0_t013 * s0_t027 * s0_t052 * s0_t061
             - 496417.1862905547 * dx * s0_t052 * s0_t063 * s0_t066
-            + 3562238239.981351 * s0_t013 * s0_t033 * s0_t052 * s0_t067;
+            + 3562238239.981351 * s0_t013 * s0_t032 * s0_t052 * s0_t067;
         let dd1_1_2 = 0.005 * s0_t038 * s0_t088 + 0.005 * s0_t037 * s0_t089
             + 0.005 * s0_t040 * s0_t089 + 0.005 * s0_t038 * s0_t090
             + 0.005 * s0_t039 * s0_t075 + 0.005 * s0_t036 * s0_t076
             - 28610.2294921875 * dy * s0_t001 * s0_t014
-            + 149011611.93847656 * dy * s0_t010 * s0_t017 * s0_t019
+            + 149011611.93847656 * dy * s0_t010 * s0_t017 * s0_t034
             - 114440.91796875 * dy * s0_t001 * s0_t047
             + 1192092895.5078125 * dy * s0_t009 * s0_t017 * s0_t069
             - 298023223.8769531 * dy * s0_t006 * s0_t009 * s0_t010 * s0_t017
             - 596046447.7539063 * dy * s0_t007 * s0_t017 * s0_t069
             + 114440.91796875 * dy * s0_t001 * s0_t007 * s0_t009
             - 9536.7431640625 * s0_t014 * s0_t015
-            + 149011611.93847656 * s0_t001 * s0_t010 * s0_t015 * s0_t019
+            + 149011611.93847656 * s0_t001 * s0_t010 * s0_t015 * s0_t034
             - 38146.97265625 * s0_t015 * s0_t047
             + 1192092895.5078125 * s0_t001 * s0_t009 * s0_t015 * s0_t069
             + 38146.97265625 * s0_t007 * s0_t009 * s0_t015
             - 298023223.8769531 * s0_t001 * s0_t006 * s0_t009 * s0_t010 * s0_t015
             - 596046447.7539063 * s0_t001 * s0_t007 * s0_t015 * s0_t069
             - 0.6103515625 * dy * s0_t014
-            + 9536.7431640625 * dy * s0_t001 * s0_t010 * s0_t019
+            + 9536.7431640625 * dy * s0_t001 * s0_t010 * s0_t034
             + 2.44140625 * dy * s0_t007
             - 19073.486328125 * dy * s0_t001 * s0_t006 * s0_t010
             - 4.8828125 * dy * s0_t009 + 76293.9453125 * dy * s0_t001 * s0_t069
-            - 3421.062092749497 * dy * s0_t017 * s0_t022 * s0_t052 * s0_t099
-            - 3421.062092749497 * dy * s0_t017 * s0_t023 * s0_t050 * s0_t052 * s0_t079
-            + 34.47547504967461 * s0_t015 * s0_t023 * s0_t052 * s0_t055
-            - 3421.062092749497 * s0_t001 * s0_t015 * s0_t022 * s0_t052 * s0_t099
-            - 3421.062092749497 * s0_t001 * s0_t015 * s0_t023 * s0_t050 * s0_t052
+            - 3421.062092749497 * dy * s0_t017 * s0_t021 * s0_t052 * s0_t099
+            - 3421.062092749497 * dy * s0_t017 * s0_t022 * s0_t050 * s0_t052 * s0_t079
+            + 34.47547504967461 * s0_t015 * s0_t022 * s0_t052 * s0_t055
+            - 3421.062092749497 * s0_t001 * s0_t015 * s0_t021 * s0_t052 * s0_t099
+            - 3421.062092749497 * s0_t001 * s0_t015 * s0_t022 * s0_t050 * s0_t052
                 * s0_t079 + 2.7793903710072585 * dy * s0_t052 * s0_t056
             - 1103.2152015895877 * dy * s0_t001 * s0_t051 * s0_t052 * s0_t080
             - 0.6948475927518145 * dy * s0_t050 * s0_t052 * s0_t054
             + 34.47547504967461 * dy * s0_t001 * s0_t052 * s0_t054 * s0_t079
-            - 16168794698.18539 * dy * s0_t017 * s0_t027 * s0_t052 * s0_t102
-            - 16168794698.18539 * dy * s0_t017 * s0_t028 * s0_t052 * s0_t057 * s0_t081
-            + 8278422.88547092 * s0_t015 * s0_t028 * s0_t052 * s0_t061
-            - 16168794698.18539 * s0_t001 * s0_t015 * s0_t027 * s0_t052 * s0_t102
-            - 16168794698.18539 * s0_t001 * s0_t015 * s0_t028 * s0_t052 * s0_t057
+            - 16168794698.18539 * dy * s0_t017 * s0_t026 * s0_t052 * s0_t102
+            - 16168794698.18539 * dy * s0_t017 * s0_t027 * s0_t052 * s0_t057 * s0_t081
+            + 8278422.88547092 * s0_t015 * s0_t027 * s0_t052 * s0_t061
+            - 16168794698.18539 * s0_t001 * s0_t015 * s0_t026 * s0_t052 * s0_t102
+            - 16168794698.18539 * s0_t001 * s0_t015 * s0_t027 * s0_t052 * s0_t057
                 * s0_t081 + 33908.42013888889 * dy * s0_t052 * s0_t062
             - 264909532.33506945 * dy * s0_t001 * s0_t052 * s0_t058 * s0_t082
             - 8477.105034722223 * dy * s0_t052 * s0_t057 * s0_t060
             + 8278422.88547092 * dy * s0_t001 * s0_t052 * s0_t060 * s0_t081
-            - 3130071689575.49 * dy * s0_t017 * s0_t032 * s0_t052 * s0_t105
-            - 3130071689575.49 * dy * s0_t017 * s0_t033 * s0_t052 * s0_t063 * s0_t083
-            + 508891177.140193 * s0_t015 * s0_t033 * s0_t052 * s0_t067
-            - 3130071689575.49 * s0_t001 * s0_t015 * s0_t032 * s0_t052 * s0_t105
-            - 3130071689575.49 * s0_t001 * s0_t015 * s0_t033 * s0_t052 * s0_t063
+            - 3130071689575.49 * dy * s0_t017 * s0_t031 * s0_t052 * s0_t105
+            - 3130071689575.49 * dy * s0_t017 * s0_t032 * s0_t052 * s0_t063 * s0_t083
+            + 508891177.140193 * s0_t015 * s0_t032 * s0_t052 * s0_t067
+            - 3130071689575.49 * s0_t001 * s0_t015 * s0_t031 * s0_t052 * s0_t105
+            - 3130071689575.49 * s0_t001 * s0_t015 * s0_t032 * s0_t052 * s0_t063
                 * s0_t083 + 661889.5817207396 * dy * s0_t052 * s0_t068
             - 16284517668.486174 * dy * s0_t001 * s0_t052 * s0_t064 * s0_t084
             - 165472.3954301849 * dy * s0_t052 * s0_t063 * s0_t066
             + 508891177.1401929 * dy * s0_t001 * s0_t052 * s0_t066 * s0_t083
-            + 206.85285029804766 * dy * s0_t001 * s0_t023 * s0_t052 * s0_t055
-            + 49670537.31282552 * dy * s0_t001 * s0_t028 * s0_t052 * s0_t061
-            + 3053347062.841158 * dy * s0_t001 * s0_t033 * s0_t052 * s0_t067;
+            + 206.85285029804766 * dy * s0_t001 * s0_t022 * s0_t052 * s0_t055
+            + 49670537.31282552 * dy * s0_t001 * s0_t027 * s0_t052 * s0_t061
+            + 3053347062.841158 * dy * s0_t001 * s0_t032 * s0_t052 * s0_t067;
         let dd1_1_3 = 0.005 * s0_t041 * s0_t088 + 0.005 * s0_t037 * s0_t077
             + 0.005 * s0_t042 * s0_t089 + 0.005 * s0_t038 * s0_t078
             - 78.125 * s0_t000 * s0_t008 * s0_t009
@@ -3398,31 +3402,31 @@ pub mod f64 {
             - 9536743164.0625 * s0_t000 * s0_t001 * s0_t002 * s0_t007 * s0_t008 * s0_t069
             + 0.0035011350565679043 * s0_t000 * s0_t053
             + 17.237737524837303 * s0_t000 * s0_t017 * s0_t054 * s0_t079
-            + 51.71321257451191 * s0_t000 * s0_t017 * s0_t023 * s0_t055
+            + 51.71321257451191 * s0_t000 * s0_t017 * s0_t022 * s0_t055
             - 0.34742379637590726 * s0_t000 * s0_t002 * s0_t050 * s0_t054
             + 17.237737524837303 * s0_t000 * s0_t001 * s0_t002 * s0_t054 * s0_t079
-            + 51.71321257451191 * s0_t000 * s0_t001 * s0_t002 * s0_t023 * s0_t055
-            - 0.014004540226271617 * s0_t000 * s0_t024 * s0_t051
+            + 51.71321257451191 * s0_t000 * s0_t001 * s0_t002 * s0_t022 * s0_t055
+            - 0.014004540226271617 * s0_t000 * s0_t023 * s0_t051
             + 2.779390371007258 * s0_t000 * s0_t001 * s0_t056
-            + 2.779390371007258 * s0_t000 * s0_t001 * s0_t024 * s0_t080
+            + 2.779390371007258 * s0_t000 * s0_t001 * s0_t023 * s0_t080
             + 2.170138888888889 * s0_t000 * s0_t059
             + 4139211.44273546 * s0_t000 * s0_t017 * s0_t060 * s0_t081
-            + 12417634.32820638 * s0_t000 * s0_t017 * s0_t028 * s0_t061
+            + 12417634.32820638 * s0_t000 * s0_t017 * s0_t027 * s0_t061
             - 4238.552517361111 * s0_t000 * s0_t002 * s0_t057 * s0_t060
             + 4139211.44273546 * s0_t000 * s0_t001 * s0_t002 * s0_t060 * s0_t081
-            + 12417634.32820638 * s0_t000 * s0_t001 * s0_t002 * s0_t028 * s0_t061
-            - 8.680555555555555 * s0_t000 * s0_t029 * s0_t058
+            + 12417634.32820638 * s0_t000 * s0_t001 * s0_t002 * s0_t027 * s0_t061
+            - 8.680555555555555 * s0_t000 * s0_t028 * s0_t058
             + 33908.42013888889 * s0_t000 * s0_t001 * s0_t062
-            + 33908.42013888889 * s0_t000 * s0_t001 * s0_t029 * s0_t082
+            + 33908.42013888889 * s0_t000 * s0_t001 * s0_t028 * s0_t082
             + 13.451359976054535 * s0_t000 * s0_t065
             + 254445588.57009646 * s0_t000 * s0_t017 * s0_t066 * s0_t083
-            + 763336765.7102895 * s0_t000 * s0_t017 * s0_t033 * s0_t067
+            + 763336765.7102895 * s0_t000 * s0_t017 * s0_t032 * s0_t067
             - 82736.19771509245 * s0_t000 * s0_t002 * s0_t063 * s0_t066
             + 254445588.57009646 * s0_t000 * s0_t001 * s0_t002 * s0_t066 * s0_t083
-            + 763336765.7102895 * s0_t000 * s0_t001 * s0_t002 * s0_t033 * s0_t067
-            - 53.80543990421814 * s0_t000 * s0_t034 * s0_t064
+            + 763336765.7102895 * s0_t000 * s0_t001 * s0_t002 * s0_t032 * s0_t067
+            - 53.80543990421814 * s0_t000 * s0_t033 * s0_t064
             + 661889.5817207397 * s0_t000 * s0_t001 * s0_t068
-            + 661889.5817207397 * s0_t000 * s0_t001 * s0_t034 * s0_t084
+            + 661889.5817207397 * s0_t000 * s0_t001 * s0_t033 * s0_t084
             - 1220703.125 * s0_t000 * s0_t001 * s0_t006 * s0_t010 * s0_t018
             + 610351.5625 * s0_t000 * s0_t001 * s0_t007 * s0_t008 * s0_t009
             + 4768371582.03125 * s0_t000 * s0_t006 * s0_t008 * s0_t009 * s0_t010
@@ -3437,7 +3441,7 @@ pub mod f64 {
             + s0_t101 - 8477.105034722223 * dx * s0_t052 * s0_t057 * s0_t060 + s0_t103
             + s0_t104 - 165472.39543018493 * dx * s0_t052 * s0_t063 * s0_t066 + s0_t106
             + s0_t107 + 0.01 * s0_t040 * s0_t090 + 0.01 * s0_t039 * s0_t076
-            - 149011611.93847656 * s0_t010 * s0_t019 * s0_t072
+            - 149011611.93847656 * s0_t010 * s0_t034 * s0_t072
             + 38146.97265625 * s0_t013 * s0_t014 + 152587.890625 * s0_t013 * s0_t047
             - 1192092895.5078125 * s0_t009 * s0_t069 * s0_t072 - 4.8828125 * dx * s0_t007
             + 19073.486328125 * s0_t006 * s0_t010 * s0_t013 + 9.765625 * dx * s0_t009
@@ -3445,22 +3449,22 @@ pub mod f64 {
             + 298023223.8769531 * s0_t006 * s0_t009 * s0_t010 * s0_t072
             + 596046447.7539063 * s0_t007 * s0_t069 * s0_t072
             - 152587.890625 * s0_t007 * s0_t009 * s0_t013 + 1.220703125 * dx * s0_t014
-            - 9536.7431640625 * s0_t010 * s0_t013 * s0_t019
-            - 3421.062092749497 * dx * s0_t016 * s0_t022 * s0_t052 * s0_t099
-            - 3421.062092749497 * dx * s0_t016 * s0_t023 * s0_t050 * s0_t052 * s0_t079
+            - 9536.7431640625 * s0_t010 * s0_t013 * s0_t034
+            - 3421.062092749497 * dx * s0_t016 * s0_t021 * s0_t052 * s0_t099
+            - 3421.062092749497 * dx * s0_t016 * s0_t022 * s0_t050 * s0_t052 * s0_t079
             + 34.47547504967461 * dx * s0_t002 * s0_t052 * s0_t054 * s0_t079
             - 1103.2152015895877 * dx * s0_t002 * s0_t051 * s0_t052 * s0_t080
-            - 16168794698.18539 * dx * s0_t016 * s0_t027 * s0_t052 * s0_t102
-            - 16168794698.18539 * dx * s0_t016 * s0_t028 * s0_t052 * s0_t057 * s0_t081
+            - 16168794698.18539 * dx * s0_t016 * s0_t026 * s0_t052 * s0_t102
+            - 16168794698.18539 * dx * s0_t016 * s0_t027 * s0_t052 * s0_t057 * s0_t081
             + 8278422.88547092 * dx * s0_t002 * s0_t052 * s0_t060 * s0_t081
             - 264909532.33506945 * dx * s0_t002 * s0_t052 * s0_t058 * s0_t082
-            - 3130071689575.49 * dx * s0_t016 * s0_t032 * s0_t052 * s0_t105
-            - 3130071689575.49 * dx * s0_t016 * s0_t033 * s0_t052 * s0_t063 * s0_t083
+            - 3130071689575.49 * dx * s0_t016 * s0_t031 * s0_t052 * s0_t105
+            - 3130071689575.49 * dx * s0_t016 * s0_t032 * s0_t052 * s0_t063 * s0_t083
             + 508891177.1401929 * dx * s0_t002 * s0_t052 * s0_t066 * s0_t083
             - 16284517668.486174 * dx * s0_t002 * s0_t052 * s0_t064 * s0_t084
-            + 172.37737524837303 * dx * s0_t002 * s0_t023 * s0_t052 * s0_t055
-            + 41392114.427354604 * dx * s0_t002 * s0_t028 * s0_t052 * s0_t061
-            + 2544455885.700965 * dx * s0_t002 * s0_t033 * s0_t052 * s0_t067;
+            + 172.37737524837303 * dx * s0_t002 * s0_t022 * s0_t052 * s0_t055
+            + 41392114.427354604 * dx * s0_t002 * s0_t027 * s0_t052 * s0_t061
+            + 2544455885.700965 * dx * s0_t002 * s0_t032 * s0_t052 * s0_t067;
         let dd1_2_3 = 0.005 * s0_t041 * s0_t089 + 0.005 * s0_t038 * s0_t077
             + 0.005 * s0_t042 * s0_t090 + 0.005 * s0_t040 * s0_t078
             + 1220703.125 * dx * dy * s0_t000 * s0_t047
@@ -3474,23 +3478,23 @@ pub mod f64 {
             - 9536743164.0625 * dx * s0_t000 * s0_t007 * s0_t015 * s0_t047
             - 9536743164.0625 * dx * s0_t000 * s0_t007 * s0_t008 * s0_t015 * s0_t069
             + 17.237737524837303 * dy * s0_t000 * s0_t013 * s0_t054 * s0_t079
-            + 51.71321257451191 * dy * s0_t000 * s0_t013 * s0_t023 * s0_t055
+            + 51.71321257451191 * dy * s0_t000 * s0_t013 * s0_t022 * s0_t055
             + 17.237737524837303 * dx * s0_t000 * s0_t015 * s0_t054 * s0_t079
-            + 51.71321257451191 * dx * s0_t000 * s0_t015 * s0_t023 * s0_t055
+            + 51.71321257451191 * dx * s0_t000 * s0_t015 * s0_t022 * s0_t055
             + 2.779390371007258 * dx * dy * s0_t000 * s0_t056
-            + 2.779390371007258 * dx * dy * s0_t000 * s0_t024 * s0_t080
+            + 2.779390371007258 * dx * dy * s0_t000 * s0_t023 * s0_t080
             + 4139211.44273546 * dy * s0_t000 * s0_t013 * s0_t060 * s0_t081
-            + 12417634.32820638 * dy * s0_t000 * s0_t013 * s0_t028 * s0_t061
+            + 12417634.32820638 * dy * s0_t000 * s0_t013 * s0_t027 * s0_t061
             + 4139211.44273546 * dx * s0_t000 * s0_t015 * s0_t060 * s0_t081
-            + 12417634.32820638 * dx * s0_t000 * s0_t015 * s0_t028 * s0_t061
+            + 12417634.32820638 * dx * s0_t000 * s0_t015 * s0_t027 * s0_t061
             + 33908.42013888889 * dx * dy * s0_t000 * s0_t062
-            + 33908.42013888889 * dx * dy * s0_t000 * s0_t029 * s0_t082
+            + 33908.42013888889 * dx * dy * s0_t000 * s0_t028 * s0_t082
             + 254445588.57009646 * dy * s0_t000 * s0_t013 * s0_t066 * s0_t083
-            + 763336765.7102895 * dy * s0_t000 * s0_t013 * s0_t033 * s0_t067
+            + 763336765.7102895 * dy * s0_t000 * s0_t013 * s0_t032 * s0_t067
             + 254445588.57009646 * dx * s0_t000 * s0_t015 * s0_t066 * s0_t083
-            + 763336765.7102895 * dx * s0_t000 * s0_t015 * s0_t033 * s0_t067
+            + 763336765.7102895 * dx * s0_t000 * s0_t015 * s0_t032 * s0_t067
             + 661889.5817207397 * dx * dy * s0_t000 * s0_t068
-            + 661889.5817207397 * dx * dy * s0_t000 * s0_t034 * s0_t084
+            + 661889.5817207397 * dx * dy * s0_t000 * s0_t033 * s0_t084
             - 915527.34375 * dx * dy * s0_t000 * s0_t006 * s0_t010 * s0_t018
             + 4768371582.03125 * dy * s0_t000 * s0_t006 * s0_t008 * s0_t009 * s0_t010
                 * s0_t013
@@ -3499,7 +3503,7 @@ pub mod f64 {
             - 16954.210069444445 * dx * dy * s0_t000 * s0_t057 * s0_t060
             - 330944.7908603698 * dx * dy * s0_t000 * s0_t063 * s0_t066;
         let dd1_3_3 = 2441406.25 * dx * s0_t002 * s0_t014 * s0_t018
-            - 19073486328.125 * s0_t002 * s0_t010 * s0_t013 * s0_t018 * s0_t019
+            - 19073486328.125 * s0_t002 * s0_t010 * s0_t013 * s0_t018 * s0_t034
             - 38146972656.25 * s0_t002 * s0_t008 * s0_t009 * s0_t013 * s0_t014
             + 14305114746.09375 * s0_t002 * s0_t013 * s0_t049
             - 111758708953857.42 * s0_t002 * s0_t010 * s0_t072 * s0_t108
@@ -3507,15 +3511,15 @@ pub mod f64 {
             + 14305114746.09375 * s0_t002 * s0_t010 * s0_t013 * s0_t109
             + 7152557373.046875 * dx * s0_t016 * s0_t049
             - 111758708953857.42 * s0_t010 * s0_t013 * s0_t016 * s0_t108
-            - 9536743164.0625 * dx * s0_t010 * s0_t016 * s0_t018 * s0_t019
+            - 9536743164.0625 * dx * s0_t010 * s0_t016 * s0_t018 * s0_t034
             - 19073486328.125 * dx * s0_t008 * s0_t009 * s0_t014 * s0_t016
             + 610351.5625 * dx * s0_t002 * s0_t006 * s0_t010 * s0_t018
             + 2441406.25 * dx * s0_t002 * s0_t007 * s0_t008 * s0_t009
             + 7152557373.046875 * dx * s0_t010 * s0_t016 * s0_t109
             - 4882812.5 * dx * s0_t002 * s0_t009 * s0_t046
             - 37252902984619.14 * dx * s0_t010 * dy * dy * dy * dy * dy * dy * s0_t108
-            - 305175.78125 * dx * s0_t002 * s0_t010 * s0_t019
-            - 9536743164.0625 * s0_t010 * s0_t018 * s0_t019 * s0_t072
+            - 305175.78125 * dx * s0_t002 * s0_t010 * s0_t034
+            - 9536743164.0625 * s0_t010 * s0_t018 * s0_t034 * s0_t072
             + 2441406.25 * s0_t013 * s0_t014 * s0_t018
             - 19073486328.125 * s0_t008 * s0_t009 * s0_t014 * s0_t072
             - 156.25 * dx * s0_t007 * s0_t018
@@ -3527,20 +3531,20 @@ pub mod f64 {
             - 4882812.5 * s0_t009 * s0_t013 * s0_t046
             + 7152557373.046875 * s0_t049 * s0_t072
             - 37252902984619.14 * s0_t010 * s0_t108 * dx * dx * dx * dx * dx * dx * dx
-            + 39.0625 * dx * s0_t014 - 305175.78125 * s0_t010 * s0_t013 * s0_t019
+            + 39.0625 * dx * s0_t014 - 305175.78125 * s0_t010 * s0_t013 * s0_t034
             - 156.25 * dx * s0_t008 * s0_t009 + 0.0070022701131358086 * dx * s0_t053
             - 0.6948475927518145 * s0_t013 * s0_t050 * s0_t054
             - 0.6948475927518145 * dx * s0_t002 * s0_t050 * s0_t054
-            - 0.028009080452543234 * dx * s0_t024 * s0_t051
+            - 0.028009080452543234 * dx * s0_t023 * s0_t051
             + 4.340277777777778 * dx * s0_t059
             - 8477.105034722223 * s0_t013 * s0_t057 * s0_t060
             - 8477.105034722223 * dx * s0_t002 * s0_t057 * s0_t060
-            - 17.36111111111111 * dx * s0_t029 * s0_t058
+            - 17.36111111111111 * dx * s0_t028 * s0_t058
             + 26.90271995210907 * dx * s0_t065
             - 165472.39543018493 * s0_t013 * s0_t063 * s0_t066
             - 165472.39543018493 * dx * s0_t002 * s0_t063 * s0_t066
-            - 107.6108798084363 * dx * s0_t034 * s0_t064;
-        let s1_t00 = -14901161193847.656 * s0_t000 * s0_t001 * s0_t015 * s0_t019
+            - 107.6108798084363 * dx * s0_t033 * s0_t064;
+        let s1_t00 = -14901161193847.656 * s0_t000 * s0_t001 * s0_t015 * s0_t034
             * s0_t070;
         let s1_t01 = -44703483581542.97 * s0_t000 * s0_t001 * s0_t007 * s0_t015
             * s0_t071;
@@ -3560,81 +3564,81 @@ pub mod f64 {
             + 244140625.0 * s0_t000 * s0_t002 * s0_t007 * s0_t009;
         let s1_t04 = 62.5 * s0_t007 - 488281.25 * s0_t001 * s0_t014
             - 488281.25 * s0_t002 * s0_t006 * s0_t010
-            + 7629394531.25 * s0_t001 * s0_t002 * s0_t010 * s0_t019 - 125.0 * s0_t018
-            + 7629394531.25 * s0_t010 * s0_t016 * s0_t019
+            + 7629394531.25 * s0_t001 * s0_t002 * s0_t010 * s0_t034 - 125.0 * s0_t018
+            + 7629394531.25 * s0_t010 * s0_t016 * s0_t034
             - 1464843.75 * s0_t002 * s0_t014 + 3906250.0 * s0_t002 * s0_t008 * s0_t009;
-        let s1_t05 = -3421.062092749497 * s0_t001 * s0_t015 * s0_t022 * s0_t052
+        let s1_t05 = -3421.062092749497 * s0_t001 * s0_t015 * s0_t021 * s0_t052
             * s0_t099;
-        let s1_t06 = -3421.062092749497 * s0_t001 * s0_t015 * s0_t023 * s0_t050 * s0_t052
+        let s1_t06 = -3421.062092749497 * s0_t001 * s0_t015 * s0_t022 * s0_t050 * s0_t052
             * s0_t079;
-        let s1_t07 = -16168794698.18539 * s0_t001 * s0_t015 * s0_t027 * s0_t052
+        let s1_t07 = -16168794698.18539 * s0_t001 * s0_t015 * s0_t026 * s0_t052
             * s0_t102;
-        let s1_t08 = -16168794698.18539 * s0_t001 * s0_t015 * s0_t028 * s0_t052 * s0_t057
+        let s1_t08 = -16168794698.18539 * s0_t001 * s0_t015 * s0_t027 * s0_t052 * s0_t057
             * s0_t081;
-        let s1_t09 = -3130071689575.49 * s0_t001 * s0_t015 * s0_t032 * s0_t052 * s0_t105;
-        let s1_t10 = -3130071689575.49 * s0_t001 * s0_t015 * s0_t033 * s0_t052 * s0_t063
+        let s1_t09 = -3130071689575.49 * s0_t001 * s0_t015 * s0_t031 * s0_t052 * s0_t105;
+        let s1_t10 = -3130071689575.49 * s0_t001 * s0_t015 * s0_t032 * s0_t052 * s0_t063
             * s0_t083;
         let s1_t11 = 915527.34375 * s0_t006 * s0_t010 * s0_t015
             - 15625.0 * dy * s0_t000 * s0_t009
-            - 14305114746.09375 * dy * s0_t010 * s0_t017 * s0_t019
-            - 14305114746.09375 * s0_t001 * s0_t010 * s0_t015 * s0_t019
+            - 14305114746.09375 * dy * s0_t010 * s0_t017 * s0_t034
+            - 14305114746.09375 * s0_t001 * s0_t010 * s0_t015 * s0_t034
             - 58593.75 * dx * dy * s0_t009
             - 7324218.75 * dy * s0_t001 * s0_t008 * s0_t009 - 234.375 * dy * s0_t007
             + 1831054.6875 * dy * s0_t001 * s0_t014
             + 1831054.6875 * dy * s0_t001 * s0_t006 * s0_t010;
         let s1_t12 = 915527.34375 * dx * s0_t002 * s0_t006 * s0_t010
-            - 14305114746.09375 * s0_t002 * s0_t010 * s0_t013 * s0_t019 + 3.75 * s0_t008
+            - 14305114746.09375 * s0_t002 * s0_t010 * s0_t013 * s0_t034 + 3.75 * s0_t008
             - 117.1875 * dx * s0_t007 + 915527.34375 * s0_t013 * s0_t014
-            - 14305114746.09375 * dx * s0_t010 * s0_t016 * s0_t019
+            - 14305114746.09375 * dx * s0_t010 * s0_t016 * s0_t034
             + 2746582.03125 * dx * s0_t002 * s0_t014 - 58593.75 * s0_t002 * s0_t009
             + 234.375 * dx * s0_t018 - 7324218.75 * dx * s0_t002 * s0_t008 * s0_t009;
         let s1_t13 = 488281.25 * dx * dy * s0_t000 * s0_t006 * s0_t010
             - 3906250.0 * dx * dy * s0_t000 * s0_t008 * s0_t009
             - 1831054.6875 * dy * s0_t001 * s0_t006 * s0_t010
-            - 7629394531.25 * dy * s0_t000 * s0_t010 * s0_t013 * s0_t019
+            - 7629394531.25 * dy * s0_t000 * s0_t010 * s0_t013 * s0_t034
             + 468.75 * dy * s0_t007 - 1831054.6875 * s0_t006 * s0_t010 * s0_t015
             + 976562.5 * dx * dy * s0_t000 * s0_t014
-            - 7629394531.25 * dx * s0_t000 * s0_t010 * s0_t015 * s0_t019;
+            - 7629394531.25 * dx * s0_t000 * s0_t010 * s0_t015 * s0_t034;
         let s1_t14 = 1907348632.8125 * dy * s0_t000 * s0_t001 * s0_t071
             - 488281.25 * dy * s0_t000 * s0_t006 * s0_t010
             + 1907348632.8125 * dy * s0_t000 * s0_t001 * s0_t006 * s0_t070
-            - 14901161193847.656 * dy * s0_t000 * s0_t017 * s0_t019 * s0_t070
+            - 14901161193847.656 * dy * s0_t000 * s0_t017 * s0_t034 * s0_t070
             - 44703483581542.97 * dy * s0_t000 * s0_t007 * s0_t017 * s0_t071 + s1_t00
             + s1_t01 - 30517578125.0 * dy * s0_t000 * s0_t001 * s0_t047
             - 30517578125.0 * dy * s0_t000 * s0_t001 * s0_t008 * s0_t069
-            + 15258789062.5 * dy * s0_t000 * s0_t001 * s0_t010 * s0_t019
+            + 15258789062.5 * dy * s0_t000 * s0_t001 * s0_t010 * s0_t034
             - 29296.875 * dy * s0_t007 + 114440917.96875 * s0_t006 * s0_t010 * s0_t015
             + 58593.75 * dy * s0_t009 - 457763671.875 * s0_t015 * s0_t069;
         let s1_t15 = s0_t073 - 488281.25 * dx * s0_t000 * s0_t006 * s0_t010 + s0_t074
             + 1907348632.8125 * dx * s0_t000 * s0_t002 * s0_t071
             + 1907348632.8125 * dx * s0_t000 * s0_t002 * s0_t006 * s0_t070
             - 488281.25 * dx * s0_t000 * s0_t014
-            + 3814697265.625 * s0_t000 * s0_t010 * s0_t013 * s0_t019
-            - 14901161193847.656 * dx * s0_t000 * s0_t016 * s0_t019 * s0_t070
+            + 3814697265.625 * s0_t000 * s0_t010 * s0_t013 * s0_t034
+            - 14901161193847.656 * dx * s0_t000 * s0_t016 * s0_t034 * s0_t070
             - 44703483581542.97 * dx * s0_t000 * s0_t007 * s0_t016 * s0_t071
             + 1953125.0 * dx * s0_t000 * s0_t008 * s0_t009
             - 30517578125.0 * dx * s0_t000 * s0_t002 * s0_t047
             - 30517578125.0 * dx * s0_t000 * s0_t002 * s0_t008 * s0_t069
-            + 19073486328.125 * dx * s0_t000 * s0_t002 * s0_t010 * s0_t019
+            + 19073486328.125 * dx * s0_t000 * s0_t002 * s0_t010 * s0_t034
             - 29296.875 * dx * s0_t009 + 457763671.875 * dx * s0_t002 * s0_t069
             + 14648.4375 * dx * s0_t007
             - 114440917.96875 * dx * s0_t002 * s0_t006 * s0_t010;
-        let s1_t16 = 7629394531.25 * dy * s0_t000 * s0_t001 * s0_t010 * s0_t019 + s1_t00
+        let s1_t16 = 7629394531.25 * dy * s0_t000 * s0_t001 * s0_t010 * s0_t034 + s1_t00
             + s1_t01 + 1907348632.8125 * s0_t000 * s0_t015 * s0_t071
             + 1907348632.8125 * s0_t000 * s0_t006 * s0_t015 * s0_t070
             - 976562.5 * dy * s0_t000 * s0_t014
-            - 14901161193847.656 * s0_t000 * s0_t019 * s0_t070 * s1_t02
+            - 14901161193847.656 * s0_t000 * s0_t034 * s0_t070 * s1_t02
             - 44703483581542.97 * s0_t000 * s0_t007 * s0_t071 * s1_t02
             + 3906250.0 * dy * s0_t000 * s0_t008 * s0_t009
             - 30517578125.0 * s0_t000 * s0_t015 * s0_t047
             - 30517578125.0 * s0_t000 * s0_t008 * s0_t015 * s0_t069
             - 1464843.75 * dy * s0_t000 * s0_t006 * s0_t010
-            + 22888183593.75 * s0_t000 * s0_t010 * s0_t015 * s0_t019
+            + 22888183593.75 * s0_t000 * s0_t010 * s0_t015 * s0_t034
             - 457763671.875 * dy * s0_t001 * s0_t069
             + 114440917.96875 * dy * s0_t001 * s0_t006 * s0_t010;
         let s1_t17 = 0.01 * s0_t038 * s1_t15;
         let s1_t18 = 19073.486328125 * dy * s0_t001 * s0_t014;
-        let s1_t19 = -149011611.93847656 * s0_t001 * s0_t010 * s0_t015 * s0_t019;
+        let s1_t19 = -149011611.93847656 * s0_t001 * s0_t010 * s0_t015 * s0_t034;
         let s1_t20 = 76293.9453125 * dy * s0_t001 * s0_t047;
         let s1_t21 = -1192092895.5078125 * s0_t001 * s0_t009 * s0_t015 * s0_t069;
         let s1_t22 = -76293.9453125 * dy * s0_t001 * s0_t007 * s0_t009;
@@ -3642,70 +3646,70 @@ pub mod f64 {
         let s1_t24 = 596046447.7539063 * s0_t001 * s0_t007 * s0_t015 * s0_t069;
         let dd2_0_0 = 0.01 * s0_t043 * s1_t11 + 0.01 * s0_t044 * s1_t12
             + 0.01 * s0_t045 * s1_t13 + 1.220703125 * dy * s0_t001 * s0_t014
-            - 9536.7431640625 * s0_t001 * s0_t010 * s0_t015 * s0_t019
-            - 9536.7431640625 * s0_t010 * s0_t019 * s1_t02
+            - 9536.7431640625 * s0_t001 * s0_t010 * s0_t015 * s0_t034
+            - 9536.7431640625 * s0_t010 * s0_t034 * s1_t02
             + 2.44140625 * s0_t014 * s0_t015 - 0.0003125 * dy * s0_t007
             + 1.220703125 * s0_t006 * s0_t010 * s0_t015 + 0.0003125 * dy * s0_t018
             - 4.8828125 * s0_t008 * s0_t009 * s0_t015
-            - 0.028009080452543234 * dy * s0_t024 * s0_t051 * s0_t052
+            - 0.028009080452543234 * dy * s0_t023 * s0_t051 * s0_t052
             - 0.6948475927518145 * dy * s0_t001 * s0_t050 * s0_t052 * s0_t054
-            - 0.02625851292425928 * dx * dy * s0_t000 * s0_t022 * s0_t050
-            - 17.36111111111111 * dy * s0_t029 * s0_t052 * s0_t058
+            - 0.02625851292425928 * dx * dy * s0_t000 * s0_t021 * s0_t050
+            - 17.36111111111111 * dy * s0_t028 * s0_t052 * s0_t058
             - 8477.105034722223 * dy * s0_t001 * s0_t052 * s0_t057 * s0_t060
-            - 16.276041666666668 * dx * dy * s0_t000 * s0_t027 * s0_t057
-            - 107.6108798084363 * dy * s0_t034 * s0_t052 * s0_t064
+            - 16.276041666666668 * dx * dy * s0_t000 * s0_t026 * s0_t057
+            - 107.6108798084363 * dy * s0_t033 * s0_t052 * s0_t064
             - 165472.39543018493 * dy * s0_t001 * s0_t052 * s0_t063 * s0_t066
-            - 100.88519982040901 * dx * dy * s0_t000 * s0_t032 * s0_t063;
+            - 100.88519982040901 * dx * dy * s0_t000 * s0_t031 * s0_t063;
         let dd2_0_1 = 0.005 * s0_t045 * s0_t076
-            + 2.4472025277468172 * dy * s0_t001 * s0_t024 * s0_t052 * s0_t055
-            + 2.4472025277468172 * dy * s0_t001 * s0_t022 * s0_t024 * s0_t052 * s0_t079
+            + 2.4472025277468172 * dy * s0_t001 * s0_t023 * s0_t052 * s0_t055
+            + 2.4472025277468172 * dy * s0_t001 * s0_t021 * s0_t023 * s0_t052 * s0_t079
             - 0.7398445342366997 * dx * dy * s0_t000 * s0_t080
-            - 19.577620221974538 * dy * s0_t001 * s0_t023 * s0_t052 * s0_t080
-            + 132454.76616753472 * dy * s0_t001 * s0_t029 * s0_t052 * s0_t061
-            + 132454.76616753472 * dy * s0_t001 * s0_t027 * s0_t029 * s0_t052 * s0_t081
+            - 19.577620221974538 * dy * s0_t001 * s0_t022 * s0_t052 * s0_t080
+            + 132454.76616753472 * dy * s0_t001 * s0_t028 * s0_t052 * s0_t061
+            + 132454.76616753472 * dy * s0_t001 * s0_t026 * s0_t028 * s0_t052 * s0_t081
             - 2034.5052083333335 * dx * dy * s0_t000 * s0_t082
-            - 1059638.1293402778 * dy * s0_t001 * s0_t028 * s0_t052 * s0_t082
-            + 4588230.652840871 * dy * s0_t001 * s0_t034 * s0_t052 * s0_t067
-            + 4588230.652840871 * dy * s0_t001 * s0_t032 * s0_t034 * s0_t052 * s0_t083
+            - 1059638.1293402778 * dy * s0_t001 * s0_t027 * s0_t052 * s0_t082
+            + 4588230.652840871 * dy * s0_t001 * s0_t033 * s0_t052 * s0_t067
+            + 4588230.652840871 * dy * s0_t001 * s0_t031 * s0_t033 * s0_t052 * s0_t083
             - 22378.817447132416 * dx * dy * s0_t000 * s0_t084
-            - 36705845.22272698 * dy * s0_t001 * s0_t033 * s0_t052 * s0_t084
-            - 0.000000003725290298461914 * dy * s0_t001 * s0_t032 * s0_t052 * s0_t063
+            - 36705845.22272698 * dy * s0_t001 * s0_t032 * s0_t052 * s0_t084
+            - 0.000000003725290298461914 * dy * s0_t001 * s0_t031 * s0_t052 * s0_t063
                 * s0_t064 + 0.0390625 * dy * s0_t009 - 305.17578125 * s0_t015 * s0_t069
             + 0.005 * s0_t043 * s1_t14 + 0.005 * s0_t037 * s1_t11
             + 0.005 * s0_t044 * s1_t15 + 0.005 * s0_t038 * s1_t12
             + 0.005 * s0_t036 * s1_t13 + 152.587890625 * dy * s0_t001 * s0_t014
-            - 1192092.8955078125 * s0_t001 * s0_t010 * s0_t015 * s0_t019
+            - 1192092.8955078125 * s0_t001 * s0_t010 * s0_t015 * s0_t034
             - 305.17578125 * dy * s0_t001 * s0_t007 * s0_t009
             + 1192092.8955078125 * s0_t001 * s0_t006 * s0_t009 * s0_t010 * s0_t015
             + 2384185.791015625 * s0_t001 * s0_t007 * s0_t015 * s0_t069
-            - 1192092.8955078125 * s0_t010 * s0_t019 * s1_t02
+            - 1192092.8955078125 * s0_t010 * s0_t034 * s1_t02
             + 305.17578125 * s0_t014 * s0_t015
             + 1192092.8955078125 * s0_t006 * s0_t009 * s0_t010 * s1_t02
             + 2384185.791015625 * s0_t007 * s0_t069 * s1_t02 - 0.0390625 * dy * s0_t007
             + 152.587890625 * s0_t006 * s0_t010 * s0_t015
             + 0.01953125 * dy * s0_t007 * s0_t008
             - 76.2939453125 * s0_t006 * s0_t008 * s0_t010 * s0_t015
-            - 0.04932296894911331 * dy * s0_t022 * s0_t024 * s0_t050 * s0_t052
-            - 0.09864593789822662 * dy * s0_t023 * s0_t051 * s0_t052
-            - 135.63368055555557 * dy * s0_t027 * s0_t029 * s0_t052 * s0_t057
-            - 271.26736111111114 * dy * s0_t028 * s0_t052 * s0_t058
-            - 1491.9211631421613 * dy * s0_t032 * s0_t034 * s0_t052 * s0_t063
-            - 2983.8423262843226 * dy * s0_t033 * s0_t052 * s0_t064
+            - 0.04932296894911331 * dy * s0_t021 * s0_t023 * s0_t050 * s0_t052
+            - 0.09864593789822662 * dy * s0_t022 * s0_t051 * s0_t052
+            - 135.63368055555557 * dy * s0_t026 * s0_t028 * s0_t052 * s0_t057
+            - 271.26736111111114 * dy * s0_t027 * s0_t052 * s0_t058
+            - 1491.9211631421613 * dy * s0_t031 * s0_t033 * s0_t052 * s0_t063
+            - 2983.8423262843226 * dy * s0_t032 * s0_t052 * s0_t064
             - 762.939453125 * s0_t007 * s0_t009 * s0_t015;
         let dd2_0_2 = 0.0037278615659699973 * s0_t000 * s0_t051
             + 0.5208333333333334 * s0_t000 * s0_t058
             + 1.8191888051006957 * s0_t000 * s0_t064
-            + 2983.8423262843226 * dx * s0_t033 * s0_t052 * s0_t064
+            + 2983.8423262843226 * dx * s0_t032 * s0_t052 * s0_t064
             - 0.01953125 * dx * s0_t009 + 305.17578125 * dx * s0_t002 * s0_t069
             + 0.005 * s0_t043 * s1_t15 + 0.005 * s0_t038 * s1_t11
             + 0.005 * s0_t044 * s1_t16 + 0.005 * s0_t040 * s1_t12
             + 0.005 * s0_t045 * s1_t03 + 0.005 * s0_t039 * s1_t13
             - 76.2939453125 * s0_t013 * s0_t014
-            + 1192092.8955078125 * s0_t002 * s0_t010 * s0_t013 * s0_t019
+            + 1192092.8955078125 * s0_t002 * s0_t010 * s0_t013 * s0_t034
             + 152.587890625 * s0_t007 * s0_t009 * s0_t013
             - 1192092.8955078125 * s0_t002 * s0_t006 * s0_t009 * s0_t010 * s0_t013
             - 2384185.791015625 * s0_t002 * s0_t007 * s0_t013 * s0_t069
-            + 1192092.8955078125 * dx * s0_t010 * s0_t016 * s0_t019
+            + 1192092.8955078125 * dx * s0_t010 * s0_t016 * s0_t034
             - 228.8818359375 * dx * s0_t002 * s0_t014
             - 1192092.8955078125 * dx * s0_t006 * s0_t009 * s0_t010 * s0_t016
             - 2384185.791015625 * dx * s0_t007 * s0_t016 * s0_t069
@@ -3713,25 +3717,25 @@ pub mod f64 {
             + 76.2939453125 * dx * s0_t002 * s0_t006 * s0_t008 * s0_t010
             + 0.01953125 * dx * s0_t007
             - 152.587890625 * dx * s0_t002 * s0_t006 * s0_t010
-            - 0.04932296894911332 * dx * s0_t022 * s0_t024 * s0_t050 * s0_t052
-            + 2.4472025277468172 * dx * s0_t002 * s0_t024 * s0_t052 * s0_t055
-            + 2.4472025277468172 * dx * s0_t002 * s0_t022 * s0_t024 * s0_t052 * s0_t079
+            - 0.04932296894911332 * dx * s0_t021 * s0_t023 * s0_t050 * s0_t052
+            + 2.4472025277468172 * dx * s0_t002 * s0_t023 * s0_t052 * s0_t055
+            + 2.4472025277468172 * dx * s0_t002 * s0_t021 * s0_t023 * s0_t052 * s0_t079
             - 0.7398445342366997 * s0_t000 * s0_t002 * s0_t080
-            + 0.09864593789822663 * dx * s0_t023 * s0_t051 * s0_t052
-            - 19.577620221974538 * dx * s0_t002 * s0_t023 * s0_t052 * s0_t080
-            - 135.63368055555554 * dx * s0_t027 * s0_t029 * s0_t052 * s0_t057
-            + 132454.76616753472 * dx * s0_t002 * s0_t029 * s0_t052 * s0_t061
-            + 132454.76616753472 * dx * s0_t002 * s0_t027 * s0_t029 * s0_t052 * s0_t081
+            + 0.09864593789822663 * dx * s0_t022 * s0_t051 * s0_t052
+            - 19.577620221974538 * dx * s0_t002 * s0_t022 * s0_t052 * s0_t080
+            - 135.63368055555554 * dx * s0_t026 * s0_t028 * s0_t052 * s0_t057
+            + 132454.76616753472 * dx * s0_t002 * s0_t028 * s0_t052 * s0_t061
+            + 132454.76616753472 * dx * s0_t002 * s0_t026 * s0_t028 * s0_t052 * s0_t081
             - 2034.5052083333335 * s0_t000 * s0_t002 * s0_t082
-            + 271.2673611111111 * dx * s0_t028 * s0_t052 * s0_t058
-            - 1059638.1293402778 * dx * s0_t002 * s0_t028 * s0_t052 * s0_t082
-            - 1491.9211631421608 * dx * s0_t032 * s0_t034 * s0_t052 * s0_t063
-            + 4588230.652840871 * dx * s0_t002 * s0_t034 * s0_t052 * s0_t067
-            + 4588230.652840871 * dx * s0_t002 * s0_t032 * s0_t034 * s0_t052 * s0_t083
+            + 271.2673611111111 * dx * s0_t027 * s0_t052 * s0_t058
+            - 1059638.1293402778 * dx * s0_t002 * s0_t027 * s0_t052 * s0_t082
+            - 1491.9211631421608 * dx * s0_t031 * s0_t033 * s0_t052 * s0_t063
+            + 4588230.652840871 * dx * s0_t002 * s0_t033 * s0_t052 * s0_t067
+            + 4588230.652840871 * dx * s0_t002 * s0_t031 * s0_t033 * s0_t052 * s0_t083
             - 22378.817447132416 * s0_t000 * s0_t002 * s0_t084
-            - 36705845.22272698 * dx * s0_t002 * s0_t033 * s0_t052 * s0_t084
+            - 36705845.22272698 * dx * s0_t002 * s0_t032 * s0_t052 * s0_t084
             + 610.3515625 * dx * s0_t002 * s0_t007 * s0_t009
-            - 0.000000003725290298461914 * dx * s0_t002 * s0_t032 * s0_t052 * s0_t063
+            - 0.000000003725290298461914 * dx * s0_t002 * s0_t031 * s0_t052 * s0_t063
                 * s0_t064;
         let dd2_0_3 = 0.005 * s0_t043 * s0_t078 + 0.005 * s0_t041 * s1_t11
             + 0.005 * s0_t044 * s1_t04 + 0.005 * s0_t042 * s1_t12
@@ -3741,35 +3745,35 @@ pub mod f64 {
             - 9155.2734375 * dy * s0_t001 * s0_t006 * s0_t008 * s0_t010
             - 18310.546875 * dy * s0_t001 * s0_t007 * s0_t009
             - 38146972.65625 * dy * s0_t000 * s0_t009 * s0_t013 * s0_t014
-            - 38146972.65625 * dy * s0_t000 * s0_t008 * s0_t010 * s0_t013 * s0_t019
+            - 38146972.65625 * dy * s0_t000 * s0_t008 * s0_t010 * s0_t013 * s0_t034
             + 2.34375 * dy * s0_t007 * s0_t008
             - 9155.2734375 * s0_t006 * s0_t008 * s0_t010 * s0_t015
             - 18310.546875 * s0_t007 * s0_t009 * s0_t015
             + 4882.8125 * dx * dy * s0_t000 * s0_t008 * s0_t014
             - 38146972.65625 * dx * s0_t000 * s0_t009 * s0_t014 * s0_t015
-            - 38146972.65625 * dx * s0_t000 * s0_t008 * s0_t010 * s0_t015 * s0_t019
+            - 38146972.65625 * dx * s0_t000 * s0_t008 * s0_t010 * s0_t015 * s0_t034
             + 0.0037278615659699973 * dy * s0_t051 + 0.5208333333333334 * dy * s0_t058
             + 1.8191888051006952 * dy * s0_t064;
         let dd2_1_1 = s1_t05
-            - 3421.062092749497 * dy * s0_t017 * s0_t022 * s0_t052 * s0_t099
-            - 3421.062092749497 * dy * s0_t017 * s0_t023 * s0_t050 * s0_t052 * s0_t079
+            - 3421.062092749497 * dy * s0_t017 * s0_t021 * s0_t052 * s0_t099
+            - 3421.062092749497 * dy * s0_t017 * s0_t022 * s0_t050 * s0_t052 * s0_t079
             + s1_t06 - 1103.2152015895877 * dy * s0_t001 * s0_t051 * s0_t052 * s0_t080
             - 0.6948475927518145 * dy * s0_t050 * s0_t052 * s0_t054
             + 34.47547504967461 * dy * s0_t001 * s0_t052 * s0_t054 * s0_t079
-            - 16168794698.18539 * dy * s0_t017 * s0_t027 * s0_t052 * s0_t102
-            - 16168794698.18539 * dy * s0_t017 * s0_t028 * s0_t052 * s0_t057 * s0_t081
+            - 16168794698.18539 * dy * s0_t017 * s0_t026 * s0_t052 * s0_t102
+            - 16168794698.18539 * dy * s0_t017 * s0_t027 * s0_t052 * s0_t057 * s0_t081
             + s1_t07 + s1_t08
             - 264909532.33506945 * dy * s0_t001 * s0_t052 * s0_t058 * s0_t082
             - 8477.105034722223 * dy * s0_t052 * s0_t057 * s0_t060
             + 8278422.88547092 * dy * s0_t001 * s0_t052 * s0_t060 * s0_t081
-            - 3130071689575.49 * dy * s0_t017 * s0_t032 * s0_t052 * s0_t105
-            - 3130071689575.49 * dy * s0_t017 * s0_t033 * s0_t052 * s0_t063 * s0_t083
+            - 3130071689575.49 * dy * s0_t017 * s0_t031 * s0_t052 * s0_t105
+            - 3130071689575.49 * dy * s0_t017 * s0_t032 * s0_t052 * s0_t063 * s0_t083
             + s1_t09 + s1_t10
             - 16284517668.486174 * dy * s0_t001 * s0_t052 * s0_t064 * s0_t084
             + 508891177.1401929 * dy * s0_t001 * s0_t052 * s0_t066 * s0_t083
             + 0.01 * s0_t037 * s1_t14 + s1_t17 + 0.01 * s0_t036 * s0_t076 + s1_t18
             + s1_t19 + s1_t20 + s1_t21 + s1_t22 + s1_t23 + s1_t24
-            - 149011611.93847656 * s0_t010 * s0_t019 * s1_t02
+            - 149011611.93847656 * s0_t010 * s0_t034 * s1_t02
             + 38146.97265625 * s0_t014 * s0_t015 + 152587.890625 * s0_t015 * s0_t047
             - 1192092895.5078125 * s0_t009 * s0_t069 * s1_t02 - 4.8828125 * dy * s0_t007
             + 19073.486328125 * s0_t006 * s0_t010 * s0_t015 + 9.765625 * dy * s0_t009
@@ -3777,37 +3781,37 @@ pub mod f64 {
             + 298023223.8769531 * s0_t006 * s0_t009 * s0_t010 * s1_t02
             + 596046447.7539063 * s0_t007 * s0_t069 * s1_t02
             - 152587.890625 * s0_t007 * s0_t009 * s0_t015 + 1.220703125 * dy * s0_t014
-            - 9536.7431640625 * s0_t010 * s0_t015 * s0_t019
+            - 9536.7431640625 * s0_t010 * s0_t015 * s0_t034
             - 165472.39543018493 * dy * s0_t052 * s0_t063 * s0_t066
-            + 172.37737524837303 * dy * s0_t001 * s0_t023 * s0_t052 * s0_t055
-            + 41392114.427354604 * dy * s0_t001 * s0_t028 * s0_t052 * s0_t061
-            + 2544455885.700965 * dy * s0_t001 * s0_t033 * s0_t052 * s0_t067;
+            + 172.37737524837303 * dy * s0_t001 * s0_t022 * s0_t052 * s0_t055
+            + 41392114.427354604 * dy * s0_t001 * s0_t027 * s0_t052 * s0_t061
+            + 2544455885.700965 * dy * s0_t001 * s0_t032 * s0_t052 * s0_t067;
         let dd2_1_2 = s0_t100 - 0.6948475927518145 * dx * s0_t050 * s0_t052 * s0_t054
             + s0_t101 - 8477.105034722223 * dx * s0_t052 * s0_t057 * s0_t060 + s0_t103
             + s0_t104 + s0_t106 + s0_t107
-            - 3421.062092749497 * dx * s0_t016 * s0_t022 * s0_t052 * s0_t099
-            - 3421.062092749497 * dx * s0_t016 * s0_t023 * s0_t050 * s0_t052 * s0_t079
+            - 3421.062092749497 * dx * s0_t016 * s0_t021 * s0_t052 * s0_t099
+            - 3421.062092749497 * dx * s0_t016 * s0_t022 * s0_t050 * s0_t052 * s0_t079
             + 34.47547504967461 * dx * s0_t002 * s0_t052 * s0_t054 * s0_t079
             - 1103.2152015895877 * dx * s0_t002 * s0_t051 * s0_t052 * s0_t080
-            - 16168794698.18539 * dx * s0_t016 * s0_t027 * s0_t052 * s0_t102
-            - 16168794698.18539 * dx * s0_t016 * s0_t028 * s0_t052 * s0_t057 * s0_t081
+            - 16168794698.18539 * dx * s0_t016 * s0_t026 * s0_t052 * s0_t102
+            - 16168794698.18539 * dx * s0_t016 * s0_t027 * s0_t052 * s0_t057 * s0_t081
             + 8278422.88547092 * dx * s0_t002 * s0_t052 * s0_t060 * s0_t081
             - 264909532.33506945 * dx * s0_t002 * s0_t052 * s0_t058 * s0_t082
-            - 3130071689575.49 * dx * s0_t016 * s0_t032 * s0_t052 * s0_t105
-            - 3130071689575.49 * dx * s0_t016 * s0_t033 * s0_t052 * s0_t063 * s0_t083
+            - 3130071689575.49 * dx * s0_t016 * s0_t031 * s0_t052 * s0_t105
+            - 3130071689575.49 * dx * s0_t016 * s0_t032 * s0_t052 * s0_t063 * s0_t083
             + 508891177.1401929 * dx * s0_t002 * s0_t052 * s0_t066 * s0_t083
             - 16284517668.486174 * dx * s0_t002 * s0_t052 * s0_t064 * s0_t084
             + 0.005 * s0_t038 * s1_t14 + 0.005 * s0_t037 * s1_t15
             + 0.005 * s0_t040 * s1_t15 + 0.005 * s0_t038 * s1_t16
             + 0.005 * s0_t039 * s0_t076 + 0.005 * s0_t036 * s1_t03
             - 9536.7431640625 * s0_t013 * s0_t014
-            + 149011611.93847656 * s0_t002 * s0_t010 * s0_t013 * s0_t019
+            + 149011611.93847656 * s0_t002 * s0_t010 * s0_t013 * s0_t034
             - 38146.97265625 * s0_t013 * s0_t047
             + 1192092895.5078125 * s0_t002 * s0_t009 * s0_t013 * s0_t069
             + 38146.97265625 * s0_t007 * s0_t009 * s0_t013
             - 298023223.8769531 * s0_t002 * s0_t006 * s0_t009 * s0_t010 * s0_t013
             - 596046447.7539063 * s0_t002 * s0_t007 * s0_t013 * s0_t069
-            + 149011611.93847656 * dx * s0_t010 * s0_t016 * s0_t019
+            + 149011611.93847656 * dx * s0_t010 * s0_t016 * s0_t034
             - 28610.2294921875 * dx * s0_t002 * s0_t014
             - 114440.91796875 * dx * s0_t002 * s0_t047
             + 1192092895.5078125 * dx * s0_t009 * s0_t016 * s0_t069
@@ -3815,20 +3819,20 @@ pub mod f64 {
             - 596046447.7539063 * dx * s0_t007 * s0_t016 * s0_t069
             + 114440.91796875 * dx * s0_t002 * s0_t007 * s0_t009
             - 0.6103515625 * dx * s0_t014
-            + 9536.7431640625 * dx * s0_t002 * s0_t010 * s0_t019
+            + 9536.7431640625 * dx * s0_t002 * s0_t010 * s0_t034
             + 2.44140625 * dx * s0_t007
             - 19073.486328125 * dx * s0_t002 * s0_t006 * s0_t010
             - 4.8828125 * dx * s0_t009 + 76293.9453125 * dx * s0_t002 * s0_t069
-            + 34.47547504967461 * s0_t013 * s0_t023 * s0_t052 * s0_t055
+            + 34.47547504967461 * s0_t013 * s0_t022 * s0_t052 * s0_t055
             + 2.7793903710072585 * dx * s0_t052 * s0_t056
-            + 8278422.88547092 * s0_t013 * s0_t028 * s0_t052 * s0_t061
+            + 8278422.88547092 * s0_t013 * s0_t027 * s0_t052 * s0_t061
             + 33908.42013888889 * dx * s0_t052 * s0_t062
-            + 508891177.140193 * s0_t013 * s0_t033 * s0_t052 * s0_t067
+            + 508891177.140193 * s0_t013 * s0_t032 * s0_t052 * s0_t067
             + 661889.5817207396 * dx * s0_t052 * s0_t068
             - 165472.3954301849 * dx * s0_t052 * s0_t063 * s0_t066
-            + 206.85285029804766 * dx * s0_t002 * s0_t023 * s0_t052 * s0_t055
-            + 49670537.31282552 * dx * s0_t002 * s0_t028 * s0_t052 * s0_t061
-            + 3053347062.841158 * dx * s0_t002 * s0_t033 * s0_t052 * s0_t067;
+            + 206.85285029804766 * dx * s0_t002 * s0_t022 * s0_t052 * s0_t055
+            + 49670537.31282552 * dx * s0_t002 * s0_t027 * s0_t052 * s0_t061
+            + 3053347062.841158 * dx * s0_t002 * s0_t032 * s0_t052 * s0_t067;
         let dd2_1_3 = 1220703.125 * dx * dy * s0_t000 * s0_t047
             + 1220703.125 * dx * dy * s0_t000 * s0_t008 * s0_t069
             + 1192092895.5078125 * dy * s0_t000 * s0_t013 * s0_t018 * s0_t071
@@ -3840,23 +3844,23 @@ pub mod f64 {
             - 9536743164.0625 * dx * s0_t000 * s0_t007 * s0_t015 * s0_t047
             - 9536743164.0625 * dx * s0_t000 * s0_t007 * s0_t008 * s0_t015 * s0_t069
             + 17.237737524837303 * dy * s0_t000 * s0_t013 * s0_t054 * s0_t079
-            + 51.71321257451191 * dy * s0_t000 * s0_t013 * s0_t023 * s0_t055
+            + 51.71321257451191 * dy * s0_t000 * s0_t013 * s0_t022 * s0_t055
             + 17.237737524837303 * dx * s0_t000 * s0_t015 * s0_t054 * s0_t079
-            + 51.71321257451191 * dx * s0_t000 * s0_t015 * s0_t023 * s0_t055
+            + 51.71321257451191 * dx * s0_t000 * s0_t015 * s0_t022 * s0_t055
             + 2.779390371007258 * dx * dy * s0_t000 * s0_t056
-            + 2.779390371007258 * dx * dy * s0_t000 * s0_t024 * s0_t080
+            + 2.779390371007258 * dx * dy * s0_t000 * s0_t023 * s0_t080
             + 4139211.44273546 * dy * s0_t000 * s0_t013 * s0_t060 * s0_t081
-            + 12417634.32820638 * dy * s0_t000 * s0_t013 * s0_t028 * s0_t061
+            + 12417634.32820638 * dy * s0_t000 * s0_t013 * s0_t027 * s0_t061
             + 4139211.44273546 * dx * s0_t000 * s0_t015 * s0_t060 * s0_t081
-            + 12417634.32820638 * dx * s0_t000 * s0_t015 * s0_t028 * s0_t061
+            + 12417634.32820638 * dx * s0_t000 * s0_t015 * s0_t027 * s0_t061
             + 33908.42013888889 * dx * dy * s0_t000 * s0_t062
-            + 33908.42013888889 * dx * dy * s0_t000 * s0_t029 * s0_t082
+            + 33908.42013888889 * dx * dy * s0_t000 * s0_t028 * s0_t082
             + 254445588.57009646 * dy * s0_t000 * s0_t013 * s0_t066 * s0_t083
-            + 763336765.7102895 * dy * s0_t000 * s0_t013 * s0_t033 * s0_t067
+            + 763336765.7102895 * dy * s0_t000 * s0_t013 * s0_t032 * s0_t067
             + 254445588.57009646 * dx * s0_t000 * s0_t015 * s0_t066 * s0_t083
-            + 763336765.7102895 * dx * s0_t000 * s0_t015 * s0_t033 * s0_t067
+            + 763336765.7102895 * dx * s0_t000 * s0_t015 * s0_t032 * s0_t067
             + 661889.5817207397 * dx * dy * s0_t000 * s0_t068
-            + 661889.5817207397 * dx * dy * s0_t000 * s0_t034 * s0_t084
+            + 661889.5817207397 * dx * dy * s0_t000 * s0_t033 * s0_t084
             - 915527.34375 * dx * dy * s0_t000 * s0_t006 * s0_t010 * s0_t018
             + 4768371582.03125 * dy * s0_t000 * s0_t006 * s0_t008 * s0_t009 * s0_t010
                 * s0_t013
@@ -3868,38 +3872,38 @@ pub mod f64 {
             + 0.005 * s0_t042 * s1_t15 + 0.005 * s0_t038 * s1_t04;
         let dd2_2_2 = s1_t05 + s1_t06 + s1_t07 + s1_t08 + s1_t09 + s1_t10 + s1_t17
             + s1_t18 + s1_t19 + s1_t20 + s1_t21 + s1_t22 + s1_t23 + s1_t24
-            + 68.95095009934921 * dy * s0_t001 * s0_t023 * s0_t052 * s0_t055
-            + 16556845.77094184 * dy * s0_t001 * s0_t028 * s0_t052 * s0_t061
-            + 1017782354.280386 * dy * s0_t001 * s0_t033 * s0_t052 * s0_t067
+            + 68.95095009934921 * dy * s0_t001 * s0_t022 * s0_t052 * s0_t055
+            + 16556845.77094184 * dy * s0_t001 * s0_t027 * s0_t052 * s0_t061
+            + 1017782354.280386 * dy * s0_t001 * s0_t032 * s0_t052 * s0_t067
             + 0.01 * s0_t040 * s1_t16 + 0.01 * s0_t039 * s1_t03
-            - 149011611.93847656 * dy * s0_t010 * s0_t017 * s0_t019
+            - 149011611.93847656 * dy * s0_t010 * s0_t017 * s0_t034
             - 1192092895.5078125 * dy * s0_t009 * s0_t017 * s0_t069
             + 19073.486328125 * dy * s0_t001 * s0_t006 * s0_t010
             - 76293.9453125 * dy * s0_t001 * s0_t069
             + 298023223.8769531 * dy * s0_t006 * s0_t009 * s0_t010 * s0_t017
             + 596046447.7539063 * dy * s0_t007 * s0_t017 * s0_t069
-            - 9536.7431640625 * dy * s0_t001 * s0_t010 * s0_t019
-            - 3421.062092749497 * s0_t022 * s0_t052 * s1_t02 * s0_t099
-            - 3421.062092749497 * s0_t023 * s0_t050 * s0_t052 * s1_t02 * s0_t079
+            - 9536.7431640625 * dy * s0_t001 * s0_t010 * s0_t034
+            - 3421.062092749497 * s0_t021 * s0_t052 * s1_t02 * s0_t099
+            - 3421.062092749497 * s0_t022 * s0_t050 * s0_t052 * s1_t02 * s0_t079
             + 34.47547504967461 * s0_t015 * s0_t052 * s0_t054 * s0_t079
             + 5.558780742014517 * dy * s0_t052 * s0_t056
             - 1103.2152015895877 * s0_t015 * s0_t051 * s0_t052 * s0_t080
-            - 16168794698.18539 * s0_t027 * s0_t052 * s1_t02 * s0_t102
-            - 16168794698.18539 * s0_t028 * s0_t052 * s0_t057 * s1_t02 * s0_t081
+            - 16168794698.18539 * s0_t026 * s0_t052 * s1_t02 * s0_t102
+            - 16168794698.18539 * s0_t027 * s0_t052 * s0_t057 * s1_t02 * s0_t081
             + 8278422.88547092 * s0_t015 * s0_t052 * s0_t060 * s0_t081
             + 67816.84027777778 * dy * s0_t052 * s0_t062
             - 264909532.33506945 * s0_t015 * s0_t052 * s0_t058 * s0_t082
-            - 3130071689575.49 * s0_t032 * s0_t052 * s1_t02 * s0_t105
-            - 3130071689575.49 * s0_t033 * s0_t052 * s0_t063 * s1_t02 * s0_t083
+            - 3130071689575.49 * s0_t031 * s0_t052 * s1_t02 * s0_t105
+            - 3130071689575.49 * s0_t032 * s0_t052 * s0_t063 * s1_t02 * s0_t083
             + 508891177.1401929 * s0_t015 * s0_t052 * s0_t066 * s0_t083
             + 1323779.1634414792 * dy * s0_t052 * s0_t068
             - 16284517668.486174 * s0_t015 * s0_t052 * s0_t064 * s0_t084
             - 2.0845427782554435 * dy * s0_t050 * s0_t052 * s0_t054
-            + 241.32832534772223 * s0_t015 * s0_t023 * s0_t052 * s0_t055
+            + 241.32832534772223 * s0_t015 * s0_t022 * s0_t052 * s0_t055
             - 25431.315104166668 * dy * s0_t052 * s0_t057 * s0_t060
-            + 57948960.19829644 * s0_t015 * s0_t028 * s0_t052 * s0_t061
+            + 57948960.19829644 * s0_t015 * s0_t027 * s0_t052 * s0_t061
             - 496417.1862905547 * dy * s0_t052 * s0_t063 * s0_t066
-            + 3562238239.981351 * s0_t015 * s0_t033 * s0_t052 * s0_t067;
+            + 3562238239.981351 * s0_t015 * s0_t032 * s0_t052 * s0_t067;
         let dd2_2_3 = 0.005 * s0_t038 * s0_t078 - 78.125 * s0_t000 * s0_t008 * s0_t009
             + 39.0625 * s0_t000 * s0_t007 * s0_t018
             - 305175.78125 * s0_t000 * s0_t001 * s0_t006 * s0_t010 * s0_t018
@@ -3910,16 +3914,16 @@ pub mod f64 {
             - 9536743164.0625 * s0_t000 * s0_t001 * s0_t002 * s0_t007 * s0_t008 * s0_t069
             + 0.0035011350565679043 * s0_t000 * s0_t053
             + 17.237737524837303 * s0_t000 * s0_t001 * s0_t002 * s0_t054 * s0_t079
-            + 51.71321257451191 * s0_t000 * s0_t001 * s0_t002 * s0_t023 * s0_t055
-            - 0.014004540226271617 * s0_t000 * s0_t024 * s0_t051
+            + 51.71321257451191 * s0_t000 * s0_t001 * s0_t002 * s0_t022 * s0_t055
+            - 0.014004540226271617 * s0_t000 * s0_t023 * s0_t051
             + 2.170138888888889 * s0_t000 * s0_t059
             + 4139211.44273546 * s0_t000 * s0_t001 * s0_t002 * s0_t060 * s0_t081
-            + 12417634.32820638 * s0_t000 * s0_t001 * s0_t002 * s0_t028 * s0_t061
-            - 8.680555555555555 * s0_t000 * s0_t029 * s0_t058
+            + 12417634.32820638 * s0_t000 * s0_t001 * s0_t002 * s0_t027 * s0_t061
+            - 8.680555555555555 * s0_t000 * s0_t028 * s0_t058
             + 13.451359976054535 * s0_t000 * s0_t065
             + 254445588.57009646 * s0_t000 * s0_t001 * s0_t002 * s0_t066 * s0_t083
-            + 763336765.7102895 * s0_t000 * s0_t001 * s0_t002 * s0_t033 * s0_t067
-            - 53.80543990421814 * s0_t000 * s0_t034 * s0_t064
+            + 763336765.7102895 * s0_t000 * s0_t001 * s0_t002 * s0_t032 * s0_t067
+            - 53.80543990421814 * s0_t000 * s0_t033 * s0_t064
             + 610351.5625 * s0_t000 * s0_t001 * s0_t007 * s0_t008 * s0_t009
             + 4768371582.03125 * s0_t000 * s0_t001 * s0_t002 * s0_t006 * s0_t008
                 * s0_t009 * s0_t010 + 0.005 * s0_t041 * s1_t15 + 0.005 * s0_t042 * s1_t16
@@ -3931,26 +3935,26 @@ pub mod f64 {
             - 9536743164.0625 * s0_t000 * s0_t007 * s0_t008 * s0_t016 * s0_t069
             - 0.34742379637590726 * s0_t000 * s0_t001 * s0_t050 * s0_t054
             + 17.237737524837303 * s0_t000 * s0_t016 * s0_t054 * s0_t079
-            + 51.71321257451191 * s0_t000 * s0_t016 * s0_t023 * s0_t055
+            + 51.71321257451191 * s0_t000 * s0_t016 * s0_t022 * s0_t055
             + 2.779390371007258 * s0_t000 * s0_t002 * s0_t056
-            + 2.779390371007258 * s0_t000 * s0_t002 * s0_t024 * s0_t080
+            + 2.779390371007258 * s0_t000 * s0_t002 * s0_t023 * s0_t080
             - 4238.552517361111 * s0_t000 * s0_t001 * s0_t057 * s0_t060
             + 4139211.44273546 * s0_t000 * s0_t016 * s0_t060 * s0_t081
-            + 12417634.32820638 * s0_t000 * s0_t016 * s0_t028 * s0_t061
+            + 12417634.32820638 * s0_t000 * s0_t016 * s0_t027 * s0_t061
             + 33908.42013888889 * s0_t000 * s0_t002 * s0_t062
-            + 33908.42013888889 * s0_t000 * s0_t002 * s0_t029 * s0_t082
+            + 33908.42013888889 * s0_t000 * s0_t002 * s0_t028 * s0_t082
             - 82736.19771509245 * s0_t000 * s0_t001 * s0_t063 * s0_t066
             + 254445588.57009646 * s0_t000 * s0_t016 * s0_t066 * s0_t083
-            + 763336765.7102895 * s0_t000 * s0_t016 * s0_t033 * s0_t067
+            + 763336765.7102895 * s0_t000 * s0_t016 * s0_t032 * s0_t067
             + 661889.5817207397 * s0_t000 * s0_t002 * s0_t068
-            + 661889.5817207397 * s0_t000 * s0_t002 * s0_t034 * s0_t084
+            + 661889.5817207397 * s0_t000 * s0_t002 * s0_t033 * s0_t084
             - 1220703.125 * s0_t000 * s0_t002 * s0_t006 * s0_t010 * s0_t018
             + 4768371582.03125 * s0_t000 * s0_t006 * s0_t008 * s0_t009 * s0_t010
                 * s0_t016 - 1.7371189818795363 * s0_t000 * s0_t002 * s0_t050 * s0_t054
             - 21192.762586805555 * s0_t000 * s0_t002 * s0_t057 * s0_t060
             - 413680.98857546225 * s0_t000 * s0_t002 * s0_t063 * s0_t066;
         let dd2_3_3 = 2441406.25 * dy * s0_t001 * s0_t014 * s0_t018
-            - 19073486328.125 * s0_t001 * s0_t010 * s0_t015 * s0_t018 * s0_t019
+            - 19073486328.125 * s0_t001 * s0_t010 * s0_t015 * s0_t018 * s0_t034
             - 38146972656.25 * s0_t001 * s0_t008 * s0_t009 * s0_t014 * s0_t015
             + 7152557373.046875 * dy * s0_t017 * s0_t049
             - 111758708953857.42 * s0_t010 * s0_t015 * s0_t017 * s0_t108
@@ -3958,7 +3962,7 @@ pub mod f64 {
             + 14305114746.09375 * s0_t001 * s0_t010 * s0_t015 * s0_t109
             + 14305114746.09375 * s0_t001 * s0_t015 * s0_t049
             - 111758708953857.42 * s0_t001 * s0_t010 * s1_t02 * s0_t108
-            - 9536743164.0625 * s0_t010 * s0_t018 * s0_t019 * s1_t02
+            - 9536743164.0625 * s0_t010 * s0_t018 * s0_t034 * s1_t02
             + 2441406.25 * s0_t014 * s0_t015 * s0_t018
             - 19073486328.125 * s0_t008 * s0_t009 * s0_t014 * s1_t02
             - 156.25 * dy * s0_t007 * s0_t018
@@ -3970,37 +3974,37 @@ pub mod f64 {
             - 4882812.5 * s0_t009 * s0_t015 * s0_t046
             - 37252902984619.14 * s0_t010 * s0_t108 * dy * dy * dy * dy * dy * dy * dy
             + 7152557373.046875 * s0_t049 * s1_t02 + 39.0625 * dy * s0_t014
-            - 305175.78125 * s0_t010 * s0_t015 * s0_t019
-            - 9536743164.0625 * dy * s0_t010 * s0_t017 * s0_t018 * s0_t019
+            - 305175.78125 * s0_t010 * s0_t015 * s0_t034
+            - 9536743164.0625 * dy * s0_t010 * s0_t017 * s0_t018 * s0_t034
             - 19073486328.125 * dy * s0_t008 * s0_t009 * s0_t014 * s0_t017
             + 610351.5625 * dy * s0_t001 * s0_t006 * s0_t010 * s0_t018
             + 2441406.25 * dy * s0_t001 * s0_t007 * s0_t008 * s0_t009
             + 7152557373.046875 * dy * s0_t010 * s0_t017 * s0_t109
             - 4882812.5 * dy * s0_t001 * s0_t009 * s0_t046
             - 37252902984619.14 * dy * s0_t010 * dx * dx * dx * dx * dx * dx * s0_t108
-            - 305175.78125 * dy * s0_t001 * s0_t010 * s0_t019
+            - 305175.78125 * dy * s0_t001 * s0_t010 * s0_t034
             - 156.25 * dy * s0_t008 * s0_t009
             - 0.6948475927518145 * dy * s0_t001 * s0_t050 * s0_t054
             + 0.0070022701131358086 * dy * s0_t053
             - 0.6948475927518145 * s0_t015 * s0_t050 * s0_t054
-            - 0.028009080452543234 * dy * s0_t024 * s0_t051
+            - 0.028009080452543234 * dy * s0_t023 * s0_t051
             - 8477.105034722223 * dy * s0_t001 * s0_t057 * s0_t060
             + 4.340277777777778 * dy * s0_t059
             - 8477.105034722223 * s0_t015 * s0_t057 * s0_t060
-            - 17.36111111111111 * dy * s0_t029 * s0_t058
+            - 17.36111111111111 * dy * s0_t028 * s0_t058
             - 165472.39543018493 * dy * s0_t001 * s0_t063 * s0_t066
             + 26.90271995210907 * dy * s0_t065
             - 165472.39543018493 * s0_t015 * s0_t063 * s0_t066
-            - 107.6108798084363 * dy * s0_t034 * s0_t064;
+            - 107.6108798084363 * dy * s0_t033 * s0_t064;
         let s2_t00 = 62.5 * s0_t007;
-        let s2_t01 = 3814697265.625 * s0_t001 * s0_t002 * s0_t010 * s0_t019;
+        let s2_t01 = 3814697265.625 * s0_t001 * s0_t002 * s0_t010 * s0_t034;
         let s2_t02 = s2_t00 - 488281.25 * s0_t001 * s0_t006 * s0_t010
             - 488281.25 * s0_t001 * s0_t014
-            + 3814697265.625 * s0_t010 * s0_t017 * s0_t019 + s2_t01
+            + 3814697265.625 * s0_t010 * s0_t017 * s0_t034 + s2_t01
             + 1953125.0 * s0_t001 * s0_t008 * s0_t009;
-        let s2_t03 = 3814697265.625 * dy * s0_t010 * s0_t013 * s0_t019
+        let s2_t03 = 3814697265.625 * dy * s0_t010 * s0_t013 * s0_t034
             - 488281.25 * dx * dy * s0_t006 * s0_t010 - 488281.25 * dx * dy * s0_t014
-            + 3814697265.625 * dx * s0_t010 * s0_t015 * s0_t019
+            + 3814697265.625 * dx * s0_t010 * s0_t015 * s0_t034
             + 1953125.0 * dx * dy * s0_t008 * s0_t009;
         let s2_t04 = 7812.5 * dx * s0_t007 * s0_t008 - 15625.0 * dx * s0_t009
             - 61035156.25 * s0_t006 * s0_t008 * s0_t010 * s0_t013
@@ -4009,7 +4013,7 @@ pub mod f64 {
             + 122070312.5 * dx * s0_t002 * s0_t007 * s0_t009;
         let s2_t05 = s2_t00 + s2_t01 - 488281.25 * s0_t002 * s0_t006 * s0_t010
             - 488281.25 * s0_t002 * s0_t014
-            + 3814697265.625 * s0_t010 * s0_t016 * s0_t019
+            + 3814697265.625 * s0_t010 * s0_t016 * s0_t034
             + 1953125.0 * s0_t002 * s0_t008 * s0_t009;
         let s2_t06 = 7812.5 * dy * s0_t007 * s0_t008 - 15625.0 * dy * s0_t009
             - 61035156.25 * dy * s0_t001 * s0_t006 * s0_t008 * s0_t010
@@ -4020,57 +4024,57 @@ pub mod f64 {
             + 488281.25 * s0_t013 * s0_t014 + 488281.25 * dx * s0_t002 * s0_t014;
         let s2_t08 = 0.01 * s0_t038 * s2_t03;
         let s2_t09 = 0.0070022701131358086 * s0_t000 * s0_t053;
-        let s2_t10 = 68.95095009934921 * s0_t000 * s0_t001 * s0_t002 * s0_t023 * s0_t055;
+        let s2_t10 = 68.95095009934921 * s0_t000 * s0_t001 * s0_t002 * s0_t022 * s0_t055;
         let s2_t11 = 4.340277777777778 * s0_t000 * s0_t059;
-        let s2_t12 = 16556845.77094184 * s0_t000 * s0_t001 * s0_t002 * s0_t028 * s0_t061;
+        let s2_t12 = 16556845.77094184 * s0_t000 * s0_t001 * s0_t002 * s0_t027 * s0_t061;
         let s2_t13 = 26.90271995210907 * s0_t000 * s0_t065;
-        let s2_t14 = 1017782354.280386 * s0_t000 * s0_t001 * s0_t002 * s0_t033 * s0_t067;
+        let s2_t14 = 1017782354.280386 * s0_t000 * s0_t001 * s0_t002 * s0_t032 * s0_t067;
         let dd3_0_0 = 0.01 * s0_t008 * s0_t043 + 0.01 * s0_t045 * s2_t07
-            + 0.00014112961532509224 * s0_t000 * s0_t024 * s0_t024
+            + 0.00014112961532509224 * s0_t000 * s0_t023 * s0_t023
             + 0.0070022701131358086 * s0_t000 * s0_t001 * s0_t053
-            + 0.00026461802873454794 * dx * s0_t023
-            + 0.0044444444444444444 * s0_t000 * s0_t029 * s0_t029
+            + 0.00026461802873454794 * dx * s0_t022
+            + 0.0044444444444444444 * s0_t000 * s0_t028 * s0_t028
             + 4.340277777777778 * s0_t000 * s0_t001 * s0_t059
-            + 0.008333333333333333 * dx * s0_t028
-            + 0.008747759273563792 * s0_t000 * s0_t034 * s0_t034
+            + 0.008333333333333333 * dx * s0_t027
+            + 0.008747759273563792 * s0_t000 * s0_t033 * s0_t033
             + 26.90271995210907 * s0_t000 * s0_t001 * s0_t065
-            + 0.01640204863793211 * dx * s0_t033;
+            + 0.01640204863793211 * dx * s0_t032;
         let dd3_0_1 = 0.0037278615659699973 * dx * s0_t051
             + 0.5208333333333334 * dx * s0_t058 + 0.005 * s0_t043 * s2_t02
             + 0.005 * s0_t008 * s0_t037 + 0.005 * s0_t044 * s2_t03
             + 0.005 * s0_t045 * s2_t04 + 0.005 * s0_t036 * s2_t07
-            + 0.0009940964175919993 * s0_t000 * s0_t023 * s0_t024
-            - 0.09864593789822663 * s0_t000 * s0_t001 * s0_t022 * s0_t024 * s0_t050
-            + 0.19729187579645327 * s0_t000 * s0_t001 * s0_t023 * s0_t051
-            + 0.1388888888888889 * s0_t000 * s0_t028 * s0_t029
-            - 271.2673611111111 * s0_t000 * s0_t001 * s0_t027 * s0_t029 * s0_t057
-            + 542.5347222222222 * s0_t000 * s0_t001 * s0_t028 * s0_t058
-            + 0.48511701469351887 * s0_t000 * s0_t033 * s0_t034
-            - 2983.8423262843216 * s0_t000 * s0_t001 * s0_t032 * s0_t034 * s0_t063
+            + 0.0009940964175919993 * s0_t000 * s0_t022 * s0_t023
+            - 0.09864593789822663 * s0_t000 * s0_t001 * s0_t021 * s0_t023 * s0_t050
+            + 0.19729187579645327 * s0_t000 * s0_t001 * s0_t022 * s0_t051
+            + 0.1388888888888889 * s0_t000 * s0_t027 * s0_t028
+            - 271.2673611111111 * s0_t000 * s0_t001 * s0_t026 * s0_t028 * s0_t057
+            + 542.5347222222222 * s0_t000 * s0_t001 * s0_t027 * s0_t058
+            + 0.48511701469351887 * s0_t000 * s0_t032 * s0_t033
+            - 2983.8423262843216 * s0_t000 * s0_t001 * s0_t031 * s0_t033 * s0_t063
             + 1.8191888051006957 * dx * s0_t064
-            + 5967.684652568645 * s0_t000 * s0_t001 * s0_t033 * s0_t064;
+            + 5967.684652568645 * s0_t000 * s0_t001 * s0_t032 * s0_t064;
         let dd3_0_2 = 0.0037278615659699973 * dy * s0_t051
             + 0.5208333333333334 * dy * s0_t058 + 0.005 * s0_t043 * s2_t03
             + 0.005 * s0_t008 * s0_t038 + 0.005 * s0_t044 * s2_t05
             + 0.005 * s0_t045 * s2_t06 + 0.005 * s0_t039 * s2_t07
-            - 0.09864593789822663 * dx * dy * s0_t000 * s0_t022 * s0_t024 * s0_t050
-            + 0.19729187579645327 * dx * dy * s0_t000 * s0_t023 * s0_t051
-            - 271.2673611111111 * dx * dy * s0_t000 * s0_t027 * s0_t029 * s0_t057
-            + 542.5347222222222 * dx * dy * s0_t000 * s0_t028 * s0_t058
-            - 2983.8423262843216 * dx * dy * s0_t000 * s0_t032 * s0_t034 * s0_t063
+            - 0.09864593789822663 * dx * dy * s0_t000 * s0_t021 * s0_t023 * s0_t050
+            + 0.19729187579645327 * dx * dy * s0_t000 * s0_t022 * s0_t051
+            - 271.2673611111111 * dx * dy * s0_t000 * s0_t026 * s0_t028 * s0_t057
+            + 542.5347222222222 * dx * dy * s0_t000 * s0_t027 * s0_t058
+            - 2983.8423262843216 * dx * dy * s0_t000 * s0_t031 * s0_t033 * s0_t063
             + 1.8191888051006957 * dy * s0_t064
-            + 5967.684652568645 * dx * dy * s0_t000 * s0_t033 * s0_t064;
+            + 5967.684652568645 * dx * dy * s0_t000 * s0_t032 * s0_t064;
         let dd3_0_3 = 0.005 * s0_t008 * s0_t041 + 0.625 * dx * s0_t046
             - 0.3125 * dx * s0_t007 * s0_t008 + 2441.40625 * s0_t008 * s0_t013 * s0_t014
             + 2441.40625 * dx * s0_t002 * s0_t008 * s0_t014;
         let dd3_1_1 = 0.01 * s0_t037 * s2_t02 + s2_t08 + 0.01 * s0_t036 * s2_t04 + s2_t09
-            + 68.95095009934921 * s0_t000 * s0_t017 * s0_t023 * s0_t055
+            + 68.95095009934921 * s0_t000 * s0_t017 * s0_t022 * s0_t055
             - 1.389695185503629 * s0_t000 * s0_t001 * s0_t050 * s0_t054 + s2_t10
             + 5.558780742014517 * s0_t000 * s0_t001 * s0_t056 + s2_t11
-            + 16556845.77094184 * s0_t000 * s0_t017 * s0_t028 * s0_t061
+            + 16556845.77094184 * s0_t000 * s0_t017 * s0_t027 * s0_t061
             - 16954.210069444445 * s0_t000 * s0_t001 * s0_t057 * s0_t060 + s2_t12
             + 67816.84027777778 * s0_t000 * s0_t001 * s0_t062 + s2_t13
-            + 1017782354.280386 * s0_t000 * s0_t017 * s0_t033 * s0_t067
+            + 1017782354.280386 * s0_t000 * s0_t017 * s0_t032 * s0_t067
             - 330944.7908603698 * s0_t000 * s0_t001 * s0_t063 * s0_t066 + s2_t14
             + 1323779.1634414792 * s0_t000 * s0_t001 * s0_t068;
         let dd3_1_2 = 0.005 * s0_t038 * s2_t02
@@ -4080,14 +4084,14 @@ pub mod f64 {
             + 0.005 * s0_t037 * s2_t03 + 0.005 * s0_t040 * s2_t03
             + 0.005 * s0_t038 * s2_t05 + 0.005 * s0_t039 * s2_t04
             + 0.005 * s0_t036 * s2_t06
-            + 68.95095009934921 * dy * s0_t000 * s0_t013 * s0_t023 * s0_t055
-            + 68.95095009934921 * dx * s0_t000 * s0_t015 * s0_t023 * s0_t055
+            + 68.95095009934921 * dy * s0_t000 * s0_t013 * s0_t022 * s0_t055
+            + 68.95095009934921 * dx * s0_t000 * s0_t015 * s0_t022 * s0_t055
             + 5.558780742014517 * dx * dy * s0_t000 * s0_t056
-            + 16556845.77094184 * dy * s0_t000 * s0_t013 * s0_t028 * s0_t061
-            + 16556845.77094184 * dx * s0_t000 * s0_t015 * s0_t028 * s0_t061
+            + 16556845.77094184 * dy * s0_t000 * s0_t013 * s0_t027 * s0_t061
+            + 16556845.77094184 * dx * s0_t000 * s0_t015 * s0_t027 * s0_t061
             + 67816.84027777778 * dx * dy * s0_t000 * s0_t062
-            + 1017782354.280386 * dy * s0_t000 * s0_t013 * s0_t033 * s0_t067
-            + 1017782354.280386 * dx * s0_t000 * s0_t015 * s0_t033 * s0_t067
+            + 1017782354.280386 * dy * s0_t000 * s0_t013 * s0_t032 * s0_t067
+            + 1017782354.280386 * dx * s0_t000 * s0_t015 * s0_t032 * s0_t067
             + 1323779.1634414792 * dx * dy * s0_t000 * s0_t068;
         let dd3_1_3 = 0.005 * s0_t041 * s2_t02 + 0.005 * s0_t042 * s2_t03
             - 78.125 * dx * s0_t008 * s0_t009 + 39.0625 * dx * s0_t007 * s0_t018
@@ -4098,24 +4102,24 @@ pub mod f64 {
             + 0.0035011350565679043 * dx * s0_t053
             - 0.34742379637590726 * s0_t013 * s0_t050 * s0_t054
             - 0.34742379637590726 * dx * s0_t002 * s0_t050 * s0_t054
-            - 0.014004540226271617 * dx * s0_t024 * s0_t051
+            - 0.014004540226271617 * dx * s0_t023 * s0_t051
             + 2.170138888888889 * dx * s0_t059
             - 4238.552517361111 * s0_t013 * s0_t057 * s0_t060
             - 4238.552517361111 * dx * s0_t002 * s0_t057 * s0_t060
-            - 8.680555555555555 * dx * s0_t029 * s0_t058
+            - 8.680555555555555 * dx * s0_t028 * s0_t058
             + 13.451359976054535 * dx * s0_t065
             - 82736.19771509245 * s0_t013 * s0_t063 * s0_t066
             - 82736.19771509245 * dx * s0_t002 * s0_t063 * s0_t066
-            - 53.80543990421814 * dx * s0_t034 * s0_t064;
+            - 53.80543990421814 * dx * s0_t033 * s0_t064;
         let dd3_2_2 = s2_t08 + s2_t09 + s2_t10 + s2_t11 + s2_t12 + s2_t13 + s2_t14
             + 0.01 * s0_t040 * s2_t05 + 0.01 * s0_t039 * s2_t06
-            + 68.95095009934921 * s0_t000 * s0_t016 * s0_t023 * s0_t055
+            + 68.95095009934921 * s0_t000 * s0_t016 * s0_t022 * s0_t055
             - 1.389695185503629 * s0_t000 * s0_t002 * s0_t050 * s0_t054
             + 5.558780742014517 * s0_t000 * s0_t002 * s0_t056
-            + 16556845.77094184 * s0_t000 * s0_t016 * s0_t028 * s0_t061
+            + 16556845.77094184 * s0_t000 * s0_t016 * s0_t027 * s0_t061
             - 16954.210069444445 * s0_t000 * s0_t002 * s0_t057 * s0_t060
             + 67816.84027777778 * s0_t000 * s0_t002 * s0_t062
-            + 1017782354.280386 * s0_t000 * s0_t016 * s0_t033 * s0_t067
+            + 1017782354.280386 * s0_t000 * s0_t016 * s0_t032 * s0_t067
             - 330944.7908603698 * s0_t000 * s0_t002 * s0_t063 * s0_t066
             + 1323779.1634414792 * s0_t000 * s0_t002 * s0_t068;
         let dd3_2_3 = 0.005 * s0_t041 * s2_t03 + 0.005 * s0_t042 * s2_t05
@@ -4128,15 +4132,15 @@ pub mod f64 {
             - 0.34742379637590726 * dy * s0_t001 * s0_t050 * s0_t054
             + 0.0035011350565679043 * dy * s0_t053
             - 0.34742379637590726 * s0_t015 * s0_t050 * s0_t054
-            - 0.014004540226271617 * dy * s0_t024 * s0_t051
+            - 0.014004540226271617 * dy * s0_t023 * s0_t051
             - 4238.552517361111 * dy * s0_t001 * s0_t057 * s0_t060
             + 2.170138888888889 * dy * s0_t059
             - 4238.552517361111 * s0_t015 * s0_t057 * s0_t060
-            - 8.680555555555555 * dy * s0_t029 * s0_t058
+            - 8.680555555555555 * dy * s0_t028 * s0_t058
             - 82736.19771509245 * dy * s0_t001 * s0_t063 * s0_t066
             + 13.451359976054535 * dy * s0_t065
             - 82736.19771509245 * s0_t015 * s0_t063 * s0_t066
-            - 53.80543990421814 * dy * s0_t034 * s0_t064;
+            - 53.80543990421814 * dy * s0_t033 * s0_t064;
         let s3_t00 = 0.5 * dd1_0_0;
         let s3_t01 = 0.5 * (dd1_0_2 - dd2_0_1);
         let s3_t02 = 0.5 * (dd1_0_3 - dd3_0_1);
@@ -6625,9 +6629,9 @@ pub mod f32 {
     /// Geometric Jacobian of frame `soft`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
-    /// Computed from the expanded products (473 ops for this part; link-by-link products of the frame transforms would take 999).
+    /// Computed by link-by-link products of the frame transforms (316 ops for this part; the expanded products would take 473).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
-    /// Operation count (after CSE): 86 adds, 380 muls, 0 divs, 2 trig, 1 sqrt (477 total).
+    /// Operation count (after CSE): 62 adds, 247 muls, 0 divs, 2 trig, 1 sqrt (320 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -6636,108 +6640,108 @@ pub mod f32 {
     )]
     pub fn jacobian_soft(q: &[f32; 4usize]) -> [[f32; 4usize]; 6usize] {
         let [q1, dx, dy, dl] = *q;
-        let (t01, t00) = libm::sincosf(q1);
-        let t02 = dl + 0.06;
-        let t03 = dx * dx;
-        let t04 = dy * dy;
-        let t05 = libm::sqrtf(t03 + t04);
-        let t06 = 125.0 * t05;
-        let t07 = 62.5 * t05;
-        let t08 = sphj0(t07);
-        let t09 = t08 * t08;
-        let t10 = sphj0(t06);
-        let t11 = sphj1(t06);
-        let t12 = sphj1(t07);
-        let t13 = dx * dx * dx;
-        let t14 = t08 * t08 * t08 * t08;
-        let t15 = dy * dy * dy;
-        let t16 = dy * dy * dy * dy;
-        let t17 = dx * dx * dx * dx;
+        let (s0_t1, s0_t0) = libm::sincosf(q1);
+        let fk_knuckle_r00 = s0_t0;
+        let fk_knuckle_r02 = s0_t1;
+        let fk_knuckle_r10 = s0_t1;
+        let fk_knuckle_r12 = -s0_t0;
+        let fk_knuckle_px = 0.03 * s0_t0;
+        let fk_knuckle_py = 0.03 * s0_t1;
+        let s1_t0 = dl + 0.06;
+        let s1_t1 = dx * dx;
+        let s1_t2 = dy * dy;
+        let s1_t3 = libm::sqrtf(s1_t1 + s1_t2);
+        let s1_t4 = sphj0(62.5 * s1_t3);
+        let s1_t5 = s1_t4 * s1_t4;
+        let s1_t6 = sphj0(125.0 * s1_t3);
+        let fk_soft_r00 = fk_knuckle_r00 - 7812.5 * s1_t1 * s1_t5 * fk_knuckle_r00
+            - 125.0 * dx * s1_t6 * fk_knuckle_r02;
+        let fk_soft_r01 = -7812.5 * dx * dy * s1_t5 * fk_knuckle_r00
+            - 125.0 * dy * s1_t6 * fk_knuckle_r02;
+        let fk_soft_r02 = fk_knuckle_r02 + 125.0 * dx * s1_t6 * fk_knuckle_r00
+            - 7812.5 * s1_t1 * s1_t5 * fk_knuckle_r02
+            - 7812.5 * s1_t2 * s1_t5 * fk_knuckle_r02;
+        let fk_soft_r10 = fk_knuckle_r10 - 7812.5 * s1_t1 * s1_t5 * fk_knuckle_r10
+            - 125.0 * dx * s1_t6 * fk_knuckle_r12;
+        let fk_soft_r11 = -7812.5 * dx * dy * s1_t5 * fk_knuckle_r10
+            - 125.0 * dy * s1_t6 * fk_knuckle_r12;
+        let fk_soft_r12 = fk_knuckle_r12 + 125.0 * dx * s1_t6 * fk_knuckle_r10
+            - 7812.5 * s1_t1 * s1_t5 * fk_knuckle_r12
+            - 7812.5 * s1_t2 * s1_t5 * fk_knuckle_r12;
+        let fk_soft_r20 = -7812.5 * dx * dy * s1_t5;
+        let fk_soft_r21 = 1.0 - 7812.5 * s1_t2 * s1_t5;
+        let fk_soft_r22 = 125.0 * dy * s1_t6;
+        let fk_soft_px = fk_knuckle_px + 62.5 * dx * s1_t0 * s1_t5 * fk_knuckle_r00
+            + s1_t0 * s1_t6 * fk_knuckle_r02;
+        let fk_soft_py = fk_knuckle_py + 62.5 * dx * s1_t0 * s1_t5 * fk_knuckle_r10
+            + s1_t0 * s1_t6 * fk_knuckle_r12;
+        let s2_t0 = sphj1(125.0 * s1_t3);
+        let s2_t1 = sphj1(62.5 * s1_t3);
         [
             [
-                t00 * t02 * t10 - 62.5 * dx * t01 * t02 * t09 - 0.03 * t01,
-                62.5 * t00 * t02 * t09 - 488281.25 * t00 * t02 * t03 * t08 * t12
-                    - 15625.0 * dx * t01 * t02 * t11,
-                -488281.25 * dx * dy * t00 * t02 * t08 * t12
-                    - 15625.0 * dy * t01 * t02 * t11,
-                62.5 * dx * t00 * t09 + t01 * t10,
+                fk_knuckle_py - 0.03 * fk_knuckle_r10 - fk_soft_py,
+                62.5 * s1_t0 * s1_t5 * fk_knuckle_r00
+                    - 488281.25 * s1_t0 * s1_t1 * s1_t4 * s2_t1 * fk_knuckle_r00
+                    - 15625.0 * dx * s1_t0 * s2_t0 * fk_knuckle_r02,
+                -488281.25 * dx * dy * s1_t0 * s1_t4 * s2_t1 * fk_knuckle_r00
+                    - 15625.0 * dy * s1_t0 * s2_t0 * fk_knuckle_r02,
+                62.5 * dx * s1_t5 * fk_knuckle_r00 + s1_t6 * fk_knuckle_r02,
             ],
             [
-                0.03 * t00 + 62.5 * dx * t00 * t02 * t09 + t01 * t02 * t10,
-                62.5 * t01 * t02 * t09 - 488281.25 * t01 * t02 * t03 * t08 * t12
-                    + 15625.0 * dx * t00 * t02 * t11,
-                15625.0 * dy * t00 * t02 * t11
-                    - 488281.25 * dx * dy * t01 * t02 * t08 * t12,
-                62.5 * dx * t01 * t09 - t00 * t10,
-            ],
-            [
-                0.0,
-                -488281.25 * dx * dy * t02 * t08 * t12,
-                62.5 * t02 * t09 - 488281.25 * t02 * t04 * t08 * t12,
-                62.5 * dy * t09,
+                fk_soft_px + 0.03 * fk_knuckle_r00 - fk_knuckle_px,
+                62.5 * s1_t0 * s1_t5 * fk_knuckle_r10
+                    - 488281.25 * s1_t0 * s1_t1 * s1_t4 * s2_t1 * fk_knuckle_r10
+                    - 15625.0 * dx * s1_t0 * s2_t0 * fk_knuckle_r12,
+                -488281.25 * dx * dy * s1_t0 * s1_t4 * s2_t1 * fk_knuckle_r10
+                    - 15625.0 * dy * s1_t0 * s2_t0 * fk_knuckle_r12,
+                62.5 * dx * s1_t5 * fk_knuckle_r10 + s1_t6 * fk_knuckle_r12,
             ],
             [
                 0.0,
-                1953125.0 * dx * dy * t00 * t11 + 7629394400.0 * dy * t00 * t13 * t14
-                    - 15258789000.0 * dy * t00 * t09 * t11 * t13
-                    + 122070310.0 * dy * t01 * t03 * t09 * t10
-                    - 244140620.0 * dy * t01 * t03 * t10 * t11
-                    + 7629394400.0 * dx * t00 * t14 * t15
-                    - 15258789000.0 * dx * t00 * t09 * t11 * t15
-                    - 15625.0 * dy * t01 * t10 + 122070310.0 * t01 * t09 * t10 * t15
-                    - 244140620.0 * t01 * t10 * t11 * t15 + 7812.5 * dy * t01 * t09
-                    + 976562.5 * dx * dy * t00 * t09 * t10
-                    - 61035156.0 * dy * t01 * t03 * t14 - 61035156.0 * t01 * t14 * t15
-                    - 1953125.0 * dx * dy * t00 * t09,
-                15258789000.0 * t00 * t09 * t11 * t17 - 125.0 * t00
-                    - 1953125.0 * t00 * t03 * t11 - 7629394400.0 * t00 * t14 * t17
-                    + 15625.0 * dx * t01 * t10 - 122070310.0 * t01 * t09 * t10 * t13
-                    + 244140620.0 * t01 * t10 * t11 * t13 + 1953125.0 * t00 * t03 * t09
-                    - 7629394400.0 * t00 * t03 * t04 * t14
-                    + 15258789000.0 * t00 * t03 * t04 * t09 * t11
-                    - 122070310.0 * dx * t01 * t04 * t09 * t10
-                    + 244140620.0 * dx * t01 * t04 * t10 * t11 - 7812.5 * dx * t01 * t09
-                    - 976562.5 * t00 * t03 * t09 * t10 + 61035156.0 * t01 * t13 * t14
-                    + 61035156.0 * dx * t01 * t04 * t14,
+                -488281.25 * dx * dy * s1_t0 * s1_t4 * s2_t1,
+                62.5 * s1_t0 * s1_t5 - 488281.25 * s1_t0 * s1_t2 * s1_t4 * s2_t1,
+                62.5 * dy * s1_t5,
+            ],
+            [
+                0.0,
+                1953125.0 * dx * dy * s2_t0 * fk_soft_r00
+                    - 976562.5 * dx * dy * s1_t5 * fk_soft_r00 + 125.0 * fk_soft_r01
+                    - 976562.5 * s1_t2 * s1_t5 * fk_soft_r01
+                    + 1953125.0 * s1_t2 * s2_t0 * fk_soft_r01
+                    + 7812.5 * dy * s1_t5 * fk_soft_r02,
+                976562.5 * s1_t1 * s1_t5 * fk_soft_r00 - 125.0 * fk_soft_r00
+                    - 1953125.0 * s1_t1 * s2_t0 * fk_soft_r00
+                    + 976562.5 * dx * dy * s1_t5 * fk_soft_r01
+                    - 1953125.0 * dx * dy * s2_t0 * fk_soft_r01
+                    - 7812.5 * dx * s1_t5 * fk_soft_r02,
                 0.0,
             ],
             [
                 0.0,
-                1953125.0 * dx * dy * t01 * t11
-                    - 122070310.0 * dy * t00 * t03 * t09 * t10
-                    + 244140620.0 * dy * t00 * t03 * t10 * t11
-                    + 7629394400.0 * dy * t01 * t13 * t14
-                    - 15258789000.0 * dy * t01 * t09 * t11 * t13
-                    + 7629394400.0 * dx * t01 * t14 * t15
-                    - 15258789000.0 * dx * t01 * t09 * t11 * t15
-                    + 15625.0 * dy * t00 * t10 - 122070310.0 * t00 * t09 * t10 * t15
-                    + 244140620.0 * t00 * t10 * t11 * t15 - 7812.5 * dy * t00 * t09
-                    + 976562.5 * dx * dy * t01 * t09 * t10
-                    + 61035156.0 * dy * t00 * t03 * t14 + 61035156.0 * t00 * t14 * t15
-                    - 1953125.0 * dx * dy * t01 * t09,
-                122070310.0 * t00 * t09 * t10 * t13 - 125.0 * t01
-                    - 1953125.0 * t01 * t03 * t11 - 15625.0 * dx * t00 * t10
-                    - 244140620.0 * t00 * t10 * t11 * t13
-                    - 7629394400.0 * t01 * t14 * t17
-                    + 15258789000.0 * t01 * t09 * t11 * t17 + 1953125.0 * t01 * t03 * t09
-                    - 7629394400.0 * t01 * t03 * t04 * t14
-                    + 15258789000.0 * t01 * t03 * t04 * t09 * t11
-                    + 122070310.0 * dx * t00 * t04 * t09 * t10
-                    - 244140620.0 * dx * t00 * t04 * t10 * t11 + 7812.5 * dx * t00 * t09
-                    - 976562.5 * t01 * t03 * t09 * t10 - 61035156.0 * t00 * t13 * t14
-                    - 61035156.0 * dx * t00 * t04 * t14,
+                1953125.0 * dx * dy * s2_t0 * fk_soft_r10
+                    - 976562.5 * dx * dy * s1_t5 * fk_soft_r10 + 125.0 * fk_soft_r11
+                    - 976562.5 * s1_t2 * s1_t5 * fk_soft_r11
+                    + 1953125.0 * s1_t2 * s2_t0 * fk_soft_r11
+                    + 7812.5 * dy * s1_t5 * fk_soft_r12,
+                976562.5 * s1_t1 * s1_t5 * fk_soft_r10 - 125.0 * fk_soft_r10
+                    - 1953125.0 * s1_t1 * s2_t0 * fk_soft_r10
+                    + 976562.5 * dx * dy * s1_t5 * fk_soft_r11
+                    - 1953125.0 * dx * dy * s2_t0 * fk_soft_r11
+                    - 7812.5 * dx * s1_t5 * fk_soft_r12,
                 0.0,
             ],
             [
                 1.0,
-                1953125.0 * t04 * t11 + 7629394400.0 * t03 * t04 * t14
-                    - 15258789000.0 * t03 * t04 * t09 * t11 + 7629394400.0 * t14 * t16
-                    - 15258789000.0 * t09 * t11 * t16 - 1953125.0 * t04 * t09
-                    + 976562.5 * t04 * t09 * t10 + 125.0,
-                15258789000.0 * dy * t09 * t11 * t13 - 1953125.0 * dx * dy * t11
-                    - 7629394400.0 * dy * t13 * t14 - 7629394400.0 * dx * t14 * t15
-                    + 15258789000.0 * dx * t09 * t11 * t15
-                    - 976562.5 * dx * dy * t09 * t10 + 1953125.0 * dx * dy * t09,
+                1953125.0 * dx * dy * s2_t0 * fk_soft_r20
+                    - 976562.5 * dx * dy * s1_t5 * fk_soft_r20 + 125.0 * fk_soft_r21
+                    - 976562.5 * s1_t2 * s1_t5 * fk_soft_r21
+                    + 1953125.0 * s1_t2 * s2_t0 * fk_soft_r21
+                    + 7812.5 * dy * s1_t5 * fk_soft_r22,
+                976562.5 * s1_t1 * s1_t5 * fk_soft_r20 - 125.0 * fk_soft_r20
+                    - 1953125.0 * s1_t1 * s2_t0 * fk_soft_r20
+                    + 976562.5 * dx * dy * s1_t5 * fk_soft_r21
+                    - 1953125.0 * dx * dy * s2_t0 * fk_soft_r21
+                    - 7812.5 * dx * s1_t5 * fk_soft_r22,
                 0.0,
             ],
         ]
@@ -6745,7 +6749,7 @@ pub mod f32 {
     /// Geometric Jacobian of frame `tip`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
-    /// Computed from the expanded products (896 ops for this part; link-by-link products of the frame transforms would take 1728).
+    /// Computed from the expanded products (896 ops for this part; link-by-link products of the frame transforms would take 1045).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     /// Operation count (after CSE): 170 adds, 719 muls, 0 divs, 2 trig, 1 sqrt (900 total).
     #[inline]
@@ -6951,7 +6955,7 @@ pub mod f32 {
     /// `dp`: desired displacement of the frame origin (m, base frame); `lambda = [lambda]`: damping (m; `lambda > 0` keeps the step bounded near singular configurations, `lambda = 0` is the plain pseudo-inverse and divides by zero where the position Jacobian loses rank).
     /// Returns `Delta l` (3 cable length changes, m): `Delta q = J^T (J J^T + lambda^2 I)^-1 dp` with `J` the 3 x 4 position Jacobian of the frame origin, then `Delta l = L Delta q` with `L = cable_jacobian_soft(q)` (seed 001's `Delta l = J^+ Delta p`, taken in the coordinates).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
-    /// Operation count (after CSE): 89 adds, 190 muls, 12 divs, 2 trig, 1 sqrt (302 total).
+    /// Operation count (after CSE): 93 adds, 196 muls, 12 divs, 2 trig, 1 sqrt (312 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -6966,39 +6970,43 @@ pub mod f32 {
         let [q1, dx, dy, dl] = *q;
         let [dp_x, dp_y, dp_z] = *dp;
         let [lambda_dls] = *lambda;
-        let (s0_t01, s0_t00) = libm::sincosf(q1);
-        let s0_t02 = dl + 0.06;
-        let s0_t03 = dx * dx;
-        let s0_t04 = dy * dy;
-        let s0_t05 = libm::sqrtf(s0_t03 + s0_t04);
-        let s0_t06 = 125.0 * s0_t05;
-        let s0_t07 = 62.5 * s0_t05;
-        let s0_t08 = sphj0(s0_t07);
-        let s0_t09 = s0_t08 * s0_t08;
-        let s0_t10 = sphj0(s0_t06);
-        let s0_t11 = sphj1(s0_t06);
-        let s0_t12 = sphj1(s0_t07);
-        let jv_0_0 = s0_t00 * s0_t02 * s0_t10 - 62.5 * dx * s0_t01 * s0_t02 * s0_t09
-            - 0.03 * s0_t01;
-        let jv_0_1 = 62.5 * s0_t00 * s0_t02 * s0_t09
-            - 488281.25 * s0_t00 * s0_t02 * s0_t03 * s0_t08 * s0_t12
-            - 15625.0 * dx * s0_t01 * s0_t02 * s0_t11;
-        let jv_0_2 = -488281.25 * dx * dy * s0_t00 * s0_t02 * s0_t08 * s0_t12
-            - 15625.0 * dy * s0_t01 * s0_t02 * s0_t11;
-        let jv_0_3 = 62.5 * dx * s0_t00 * s0_t09 + s0_t01 * s0_t10;
-        let jv_1_0 = 0.03 * s0_t00 + 62.5 * dx * s0_t00 * s0_t02 * s0_t09
-            + s0_t01 * s0_t02 * s0_t10;
-        let jv_1_1 = 62.5 * s0_t01 * s0_t02 * s0_t09
-            - 488281.25 * s0_t01 * s0_t02 * s0_t03 * s0_t08 * s0_t12
-            + 15625.0 * dx * s0_t00 * s0_t02 * s0_t11;
-        let jv_1_2 = 15625.0 * dy * s0_t00 * s0_t02 * s0_t11
-            - 488281.25 * dx * dy * s0_t01 * s0_t02 * s0_t08 * s0_t12;
-        let jv_1_3 = 62.5 * dx * s0_t01 * s0_t09 - s0_t00 * s0_t10;
+        let (s0_t1, s0_t0) = libm::sincosf(q1);
+        let fk_knuckle_r00 = s0_t0;
+        let fk_knuckle_r02 = s0_t1;
+        let fk_knuckle_r10 = s0_t1;
+        let fk_knuckle_r12 = -s0_t0;
+        let fk_knuckle_px = 0.03 * s0_t0;
+        let fk_knuckle_py = 0.03 * s0_t1;
+        let s1_t0 = dl + 0.06;
+        let s1_t1 = libm::sqrtf(dx * dx + dy * dy);
+        let s1_t2 = sphj0(62.5 * s1_t1);
+        let s1_t3 = s1_t2 * s1_t2;
+        let s1_t4 = sphj0(125.0 * s1_t1);
+        let fk_soft_px = fk_knuckle_px + 62.5 * dx * s1_t0 * s1_t3 * fk_knuckle_r00
+            + s1_t0 * s1_t4 * fk_knuckle_r02;
+        let fk_soft_py = fk_knuckle_py + 62.5 * dx * s1_t0 * s1_t3 * fk_knuckle_r10
+            + s1_t0 * s1_t4 * fk_knuckle_r12;
+        let s2_t0 = dx * dx;
+        let s2_t1 = sphj1(125.0 * s1_t1);
+        let s2_t2 = sphj1(62.5 * s1_t1);
+        let jv_0_0 = fk_knuckle_py - 0.03 * fk_knuckle_r10 - fk_soft_py;
+        let jv_0_1 = 62.5 * s1_t0 * s1_t3 * fk_knuckle_r00
+            - 488281.25 * s1_t0 * s2_t0 * s1_t2 * s2_t2 * fk_knuckle_r00
+            - 15625.0 * dx * s1_t0 * s2_t1 * fk_knuckle_r02;
+        let jv_0_2 = -488281.25 * dx * dy * s1_t0 * s1_t2 * s2_t2 * fk_knuckle_r00
+            - 15625.0 * dy * s1_t0 * s2_t1 * fk_knuckle_r02;
+        let jv_0_3 = 62.5 * dx * s1_t3 * fk_knuckle_r00 + s1_t4 * fk_knuckle_r02;
+        let jv_1_0 = fk_soft_px + 0.03 * fk_knuckle_r00 - fk_knuckle_px;
+        let jv_1_1 = 62.5 * s1_t0 * s1_t3 * fk_knuckle_r10
+            - 488281.25 * s1_t0 * s2_t0 * s1_t2 * s2_t2 * fk_knuckle_r10
+            - 15625.0 * dx * s1_t0 * s2_t1 * fk_knuckle_r12;
+        let jv_1_2 = -488281.25 * dx * dy * s1_t0 * s1_t2 * s2_t2 * fk_knuckle_r10
+            - 15625.0 * dy * s1_t0 * s2_t1 * fk_knuckle_r12;
+        let jv_1_3 = 62.5 * dx * s1_t3 * fk_knuckle_r10 + s1_t4 * fk_knuckle_r12;
         let jv_2_0 = 0.0;
-        let jv_2_1 = -488281.25 * dx * dy * s0_t02 * s0_t08 * s0_t12;
-        let jv_2_2 = 62.5 * s0_t02 * s0_t09
-            - 488281.25 * s0_t02 * s0_t04 * s0_t08 * s0_t12;
-        let jv_2_3 = 62.5 * dy * s0_t09;
+        let jv_2_1 = -488281.25 * dx * dy * s1_t0 * s1_t2 * s2_t2;
+        let jv_2_2 = 62.5 * s1_t0 * s1_t3 - 488281.25 * s1_t0 * dy * dy * s1_t2 * s2_t2;
+        let jv_2_3 = 62.5 * dy * s1_t3;
         let lq_0_0 = 0.0;
         let lq_0_1 = -1.0;
         let lq_0_2 = 0.0;
@@ -7011,39 +7019,39 @@ pub mod f32 {
         let lq_2_1 = 0.5;
         let lq_2_2 = 0.8660254;
         let lq_2_3 = 1.0;
-        let s1_t0 = lambda_dls * lambda_dls;
-        let a_00 = s1_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
+        let s3_t0 = lambda_dls * lambda_dls;
+        let a_00 = s3_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
             + jv_0_3 * jv_0_3;
         let a_01 = jv_0_0 * jv_1_0 + jv_0_1 * jv_1_1 + jv_0_2 * jv_1_2 + jv_0_3 * jv_1_3;
         let a_02 = jv_0_0 * jv_2_0 + jv_0_1 * jv_2_1 + jv_0_2 * jv_2_2 + jv_0_3 * jv_2_3;
-        let a_11 = s1_t0 + jv_1_0 * jv_1_0 + jv_1_1 * jv_1_1 + jv_1_2 * jv_1_2
+        let a_11 = s3_t0 + jv_1_0 * jv_1_0 + jv_1_1 * jv_1_1 + jv_1_2 * jv_1_2
             + jv_1_3 * jv_1_3;
         let a_12 = jv_1_0 * jv_2_0 + jv_1_1 * jv_2_1 + jv_1_2 * jv_2_2 + jv_1_3 * jv_2_3;
-        let a_22 = s1_t0 + jv_2_0 * jv_2_0 + jv_2_1 * jv_2_1 + jv_2_2 * jv_2_2
+        let a_22 = s3_t0 + jv_2_0 * jv_2_0 + jv_2_1 * jv_2_1 + jv_2_2 * jv_2_2
             + jv_2_3 * jv_2_3;
-        let s2_t00 = a_11 * a_22 - a_12 * a_12;
-        let s2_t01 = a_02 * a_12 - a_01 * a_22;
-        let s2_t02 = a_01 * a_12 - a_02 * a_11;
-        let s2_t03 = a_01 * a_02 - a_00 * a_12;
-        let s2_t04 = dp_x * s2_t00 + dp_y * s2_t01 + dp_z * s2_t02;
-        let s2_t05 = dp_x * s2_t01 + dp_y * (a_00 * a_22 - a_02 * a_02) + dp_z * s2_t03;
-        let s2_t06 = dp_x * s2_t02 + dp_y * s2_t03 + dp_z * (a_00 * a_11 - a_01 * a_01);
-        let s2_t07 = jv_0_0 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_0 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_0 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t08 = jv_0_1 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_1 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_1 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t09 = jv_0_2 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_2 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_2 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
-        let s2_t10 = jv_0_3 * s2_t04 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_1_3 * s2_t05 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02)
-            + jv_2_3 * s2_t06 / (a_00 * s2_t00 + a_01 * s2_t01 + a_02 * s2_t02);
+        let s4_t00 = a_11 * a_22 - a_12 * a_12;
+        let s4_t01 = a_02 * a_12 - a_01 * a_22;
+        let s4_t02 = a_01 * a_12 - a_02 * a_11;
+        let s4_t03 = a_01 * a_02 - a_00 * a_12;
+        let s4_t04 = dp_x * s4_t00 + dp_y * s4_t01 + dp_z * s4_t02;
+        let s4_t05 = dp_x * s4_t01 + dp_y * (a_00 * a_22 - a_02 * a_02) + dp_z * s4_t03;
+        let s4_t06 = dp_x * s4_t02 + dp_y * s4_t03 + dp_z * (a_00 * a_11 - a_01 * a_01);
+        let s4_t07 = jv_0_0 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_0 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_0 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
+        let s4_t08 = jv_0_1 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_1 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_1 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
+        let s4_t09 = jv_0_2 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_2 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_2 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
+        let s4_t10 = jv_0_3 * s4_t04 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_1_3 * s4_t05 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02)
+            + jv_2_3 * s4_t06 / (a_00 * s4_t00 + a_01 * s4_t01 + a_02 * s4_t02);
         [
-            lq_0_0 * s2_t07 + lq_0_1 * s2_t08 + lq_0_2 * s2_t09 + lq_0_3 * s2_t10,
-            lq_1_0 * s2_t07 + lq_1_1 * s2_t08 + lq_1_2 * s2_t09 + lq_1_3 * s2_t10,
-            lq_2_0 * s2_t07 + lq_2_1 * s2_t08 + lq_2_2 * s2_t09 + lq_2_3 * s2_t10,
+            lq_0_0 * s4_t07 + lq_0_1 * s4_t08 + lq_0_2 * s4_t09 + lq_0_3 * s4_t10,
+            lq_1_0 * s4_t07 + lq_1_1 * s4_t08 + lq_1_2 * s4_t09 + lq_1_3 * s4_t10,
+            lq_2_0 * s4_t07 + lq_2_1 * s4_t08 + lq_2_2 * s4_t09 + lq_2_3 * s4_t10,
         ]
     }
     /// Actuator Jacobian of the 3 cables that end at soft segment `soft`: `dl_i/dq_k`.
@@ -7111,23 +7119,23 @@ pub mod f32 {
         let t15 = dy * dy * dy * dy;
         let t16 = dx * dx * dx * dx;
         let t17 = t08 * t08;
-        let t18 = t06 * t06 * t06;
-        let t19 = 14.087708 * t03;
-        let t20 = 7.043854 * t03;
-        let t21 = sphj0(t20);
-        let t22 = t21 * t21;
-        let t23 = sphj0(t19);
-        let t24 = 62.5 * t03;
-        let t25 = 31.25 * t03;
-        let t26 = sphj0(t25);
-        let t27 = t26 * t26;
-        let t28 = sphj0(t24);
-        let t29 = 110.91229 * t03;
-        let t30 = 55.456146 * t03;
-        let t31 = sphj0(t30);
-        let t32 = t31 * t31;
-        let t33 = sphj0(t29);
-        let t34 = 3814697200.0 * t00 * t01 * t02 * t10 * t18;
+        let t18 = 14.087708 * t03;
+        let t19 = 7.043854 * t03;
+        let t20 = sphj0(t19);
+        let t21 = t20 * t20;
+        let t22 = sphj0(t18);
+        let t23 = 62.5 * t03;
+        let t24 = 31.25 * t03;
+        let t25 = sphj0(t24);
+        let t26 = t25 * t25;
+        let t27 = sphj0(t23);
+        let t28 = 110.91229 * t03;
+        let t29 = 55.456146 * t03;
+        let t30 = sphj0(t29);
+        let t31 = t30 * t30;
+        let t32 = sphj0(t28);
+        let t33 = t06 * t06 * t06;
+        let t34 = 3814697200.0 * t00 * t01 * t02 * t10 * t33;
         let t35 = 7812.5 * dx * t00 * t07 * t08 - 15625.0 * dx * t00 * t09
             - 61035156.0 * t00 * t06 * t08 * t10 * t12
             - 61035156.0 * dx * t00 * t02 * t06 * t08 * t10
@@ -7135,12 +7143,12 @@ pub mod f32 {
             + 122070310.0 * dx * t00 * t02 * t07 * t09;
         let t36 = t11 - 488281.25 * t00 * t01 * t06 * t10 - 14648.4375 * t02 * t07
             + 29296.875 * t02 * t09 - 488281.25 * t00 * t01 * t13
-            + 3814697200.0 * t00 * t10 * t16 * t18 + t34
+            + 3814697200.0 * t00 * t10 * t16 * t33 + t34
             + 1953125.0 * t00 * t01 * t08 * t09 + 1.875;
         let t37 = 14648.4375 * dx * dy * t07 - 488281.25 * dx * dy * t00 * t06 * t10
             - 29296.875 * dx * dy * t09 - 488281.25 * dx * dy * t00 * t13
-            + 3814697200.0 * dy * t00 * t10 * t12 * t18
-            + 3814697200.0 * dx * t00 * t10 * t14 * t18
+            + 3814697200.0 * dy * t00 * t10 * t12 * t33
+            + 3814697200.0 * dx * t00 * t10 * t14 * t33
             + 1953125.0 * dx * dy * t00 * t08 * t09;
         let t38 = 7812.5 * dy * t00 * t07 * t08 - 15625.0 * dy * t00 * t09
             - 61035156.0 * dy * t00 * t01 * t06 * t08 * t10
@@ -7149,7 +7157,7 @@ pub mod f32 {
             + 122070310.0 * t00 * t07 * t09 * t14;
         let t39 = t11 - 488281.25 * t00 * t02 * t06 * t10 + t34 + 29296.875 * t01 * t09
             - 14648.4375 * t01 * t07 - 488281.25 * t00 * t02 * t13
-            + 3814697200.0 * t00 * t10 * t15 * t18 + 1953125.0 * t00 * t02 * t08 * t09
+            + 3814697200.0 * t00 * t10 * t15 * t33 + 1953125.0 * t00 * t02 * t08 * t09
             + 1.875;
         let t40 = 62.5 * dx * t07 - 488281.25 * t12 * t13 - 488281.25 * dx * t02 * t13
             - 125.0 * dx * t17;
@@ -7171,73 +7179,73 @@ pub mod f32 {
         let t50 = t06 * t06 * t06 * t06 * t06 * t06;
         let t51 = t06 * t06 * t06 * t06 * t06 * t06 * t06 * t06;
         let t52 = t08 * t08 * t08 * t08;
-        let t53 = sphj1(t20);
-        let t54 = sphj1(t19);
+        let t53 = sphj1(t19);
+        let t54 = sphj1(t18);
         let t55 = t00 * t00;
-        let t56 = t23 * t23;
-        let t57 = t21 * t21 * t21 * t21;
-        let t58 = t21 * t21 * t21;
+        let t56 = t22 * t22;
+        let t57 = t20 * t20 * t20 * t20;
+        let t58 = t20 * t20 * t20;
         let t59 = t53 * t53;
         let t60 = t54 * t54;
         let t61 = 0.0035011352 * t55 * t57;
-        let t62 = 34.475475 * t01 * t02 * t22 * t55 * t59;
-        let t63 = sphj1(t25);
-        let t64 = sphj1(t24);
-        let t65 = t28 * t28;
-        let t66 = t26 * t26 * t26 * t26;
-        let t67 = t26 * t26 * t26;
+        let t62 = 34.475475 * t01 * t02 * t21 * t55 * t59;
+        let t63 = sphj1(t24);
+        let t64 = sphj1(t23);
+        let t65 = t27 * t27;
+        let t66 = t25 * t25 * t25 * t25;
+        let t67 = t25 * t25 * t25;
         let t68 = t63 * t63;
         let t69 = t64 * t64;
         let t70 = 2.1701388 * t55 * t66;
-        let t71 = 8278423.0 * t01 * t02 * t27 * t55 * t68;
-        let t72 = sphj1(t30);
-        let t73 = sphj1(t29);
-        let t74 = t33 * t33;
-        let t75 = t31 * t31 * t31 * t31;
+        let t71 = 8278423.0 * t01 * t02 * t26 * t55 * t68;
+        let t72 = sphj1(t29);
+        let t73 = sphj1(t28);
+        let t74 = t32 * t32;
+        let t75 = t30 * t30 * t30 * t30;
         let t76 = 0.01953125 * t02 * t09 + 0.005 * t36 * t42 + 0.005 * t37 * t43
             + 0.005 * t35 * t44 + 76.293945 * t01 * t02 * t13
             - 152.58789 * t01 * t02 * t07 * t09 + 76.293945 * t13 * t15
             - 152.58789 * t07 * t09 * t15 - 0.01953125 * t02 * t07
-            + 0.009765625 * t02 * t07 * t08 + 0.0004970482 * t22 * t23 * t55
-            - 0.04932297 * t01 * t21 * t23 * t53 * t55 + 0.0037278617 * dx * t00 * t54
-            + 0.09864594 * t01 * t22 * t54 * t55 + 0.06944445 * t27 * t28 * t55
-            - 135.63368 * t01 * t26 * t28 * t55 * t63 + 0.5208333 * dx * t00 * t64
-            + 271.26736 * t01 * t27 * t55 * t64 + 0.24255851 * t32 * t33 * t55
-            - 1491.9211 * t01 * t31 * t33 * t55 * t72 + 1.8191888 * dx * t00 * t73
-            + 2983.8423 * t01 * t32 * t55 * t73 + 0.00000125;
+            + 0.009765625 * t02 * t07 * t08 + 0.0004970482 * t21 * t22 * t55
+            - 0.04932297 * t01 * t20 * t22 * t53 * t55 + 0.0037278617 * dx * t00 * t54
+            + 0.09864594 * t01 * t21 * t54 * t55 + 0.06944445 * t26 * t27 * t55
+            - 135.63368 * t01 * t25 * t27 * t55 * t63 + 0.5208333 * dx * t00 * t64
+            + 271.26736 * t01 * t26 * t55 * t64 + 0.24255851 * t31 * t32 * t55
+            - 1491.9211 * t01 * t30 * t32 * t55 * t72 + 1.8191888 * dx * t00 * t73
+            + 2983.8423 * t01 * t31 * t55 * t73 + 0.00000125;
         let t77 = 0.005 * t37 * t42 - 0.01953125 * dx * dy * t09 + 0.005 * t39 * t43
             + 0.005 * t38 * t44 - 76.293945 * dy * t12 * t13
             + 152.58789 * dy * t07 * t09 * t12 - 76.293945 * dx * t13 * t14
             + 152.58789 * dx * t07 * t09 * t14 - 0.009765625 * dx * dy * t07 * t08
-            + 0.01953125 * dx * dy * t07 - 0.04932297 * dx * dy * t21 * t23 * t53 * t55
-            + 0.0037278617 * dy * t00 * t54 + 0.09864594 * dx * dy * t22 * t54 * t55
-            - 135.63368 * dx * dy * t26 * t28 * t55 * t63 + 0.5208333 * dy * t00 * t64
-            + 271.26736 * dx * dy * t27 * t55 * t64
-            - 1491.9211 * dx * dy * t31 * t33 * t55 * t72 + 1.8191888 * dy * t00 * t73
-            + 2983.8423 * dx * dy * t32 * t55 * t73;
+            + 0.01953125 * dx * dy * t07 - 0.04932297 * dx * dy * t20 * t22 * t53 * t55
+            + 0.0037278617 * dy * t00 * t54 + 0.09864594 * dx * dy * t21 * t54 * t55
+            - 135.63368 * dx * dy * t25 * t27 * t55 * t63 + 0.5208333 * dy * t00 * t64
+            + 271.26736 * dx * dy * t26 * t55 * t64
+            - 1491.9211 * dx * dy * t30 * t32 * t55 * t72 + 1.8191888 * dy * t00 * t73
+            + 2983.8423 * dx * dy * t31 * t55 * t73;
         let t78 = 0.005 * t40 * t42 + 0.005 * t41 * t43 - 0.00015 * t08
             + 0.625 * dx * t00 * t08 * t08 * t08 - 0.3125 * dx * t00 * t07 * t08
             + 1.171875 * t01 * t07 * t08 + 2441.4063 * t00 * t08 * t12 * t13
             + 1.171875 * t02 * t07 * t08 + 2441.4063 * dx * t00 * t02 * t08 * t13
-            - 0.00001878361 * t23 - 0.00013333333 * t28 - 0.00014788305 * t33;
-        let t79 = t31 * t31 * t31;
+            - 0.00001878361 * t22 - 0.00013333333 * t27 - 0.00014788305 * t32;
+        let t79 = t30 * t30 * t30;
         let t80 = t72 * t72;
         let t81 = t73 * t73;
         let t82 = 13.45136 * t55 * t75;
-        let t83 = 508891170.0 * t01 * t02 * t32 * t55 * t80;
+        let t83 = 508891170.0 * t01 * t02 * t31 * t55 * t80;
         let t84 = 0.005 * t36 * t37 + 0.005 * t37 * t39 + 0.005 * t35 * t38
             - 9536.743 * dy * t12 * t13 - 38146.973 * dy * t12 * t47
             + 38146.973 * dy * t07 * t09 * t12 - 9536.743 * dx * t13 * t14
             - 38146.973 * dx * t14 * t47 + 38146.973 * dx * t07 * t09 * t14
             - 0.61035156 * dx * dy * t13 + 2.4414063 * dx * dy * t07
-            - 4.8828125 * dx * dy * t09 + 34.475475 * dy * t12 * t22 * t55 * t59
-            + 34.475475 * dx * t14 * t22 * t55 * t59 + 2.7793903 * dx * dy * t55 * t60
+            - 4.8828125 * dx * dy * t09 + 34.475475 * dy * t12 * t21 * t55 * t59
+            + 34.475475 * dx * t14 * t21 * t55 * t59 + 2.7793903 * dx * dy * t55 * t60
             - 0.6948476 * dx * dy * t53 * t55 * t58
-            + 8278423.0 * dy * t12 * t27 * t55 * t68
-            + 8278423.0 * dx * t14 * t27 * t55 * t68 + 33908.42 * dx * dy * t55 * t69
+            + 8278423.0 * dy * t12 * t26 * t55 * t68
+            + 8278423.0 * dx * t14 * t26 * t55 * t68 + 33908.42 * dx * dy * t55 * t69
             - 8477.105 * dx * dy * t55 * t63 * t67
-            + 508891170.0 * dy * t12 * t32 * t55 * t80
-            + 508891170.0 * dx * t14 * t32 * t55 * t80 + 661889.56 * dx * dy * t55 * t81
+            + 508891170.0 * dy * t12 * t31 * t55 * t80
+            + 508891170.0 * dx * t14 * t31 * t55 * t80 + 661889.56 * dx * dy * t55 * t81
             - 165472.39 * dx * dy * t55 * t72 * t79;
         let t85 = 0.005 * t36 * t40 + 0.005 * t37 * t41 - 78.125 * dx * t00 * t08 * t09
             + 39.0625 * dx * t00 * t07 * t17 - 305175.78 * t00 * t06 * t10 * t12 * t17
@@ -7245,32 +7253,32 @@ pub mod f32 {
             + 610351.56 * t00 * t07 * t08 * t09 * t12
             + 610351.56 * dx * t00 * t02 * t07 * t08 * t09
             + 0.0035011352 * dx * t00 * t57 - 0.3474238 * t00 * t12 * t53 * t58
-            - 0.3474238 * dx * t00 * t02 * t53 * t58 - 0.014004541 * dx * t00 * t23 * t54
+            - 0.3474238 * dx * t00 * t02 * t53 * t58 - 0.014004541 * dx * t00 * t22 * t54
             + 2.1701388 * dx * t00 * t66 - 4238.5527 * t00 * t12 * t63 * t67
-            - 4238.5527 * dx * t00 * t02 * t63 * t67 - 8.680555 * dx * t00 * t28 * t64
+            - 4238.5527 * dx * t00 * t02 * t63 * t67 - 8.680555 * dx * t00 * t27 * t64
             + 13.45136 * dx * t00 * t75 - 82736.195 * t00 * t12 * t72 * t79
-            - 82736.195 * dx * t00 * t02 * t72 * t79 - 53.80544 * dx * t00 * t33 * t73;
+            - 82736.195 * dx * t00 * t02 * t72 * t79 - 53.80544 * dx * t00 * t32 * t73;
         let t86 = 0.005 * t37 * t40 + 0.005 * t39 * t41 - 78.125 * dy * t00 * t08 * t09
             - 305175.78 * dy * t00 * t01 * t06 * t10 * t17
             + 39.0625 * dy * t00 * t07 * t17 - 305175.78 * t00 * t06 * t10 * t14 * t17
             + 610351.56 * dy * t00 * t01 * t07 * t08 * t09
             + 610351.56 * t00 * t07 * t08 * t09 * t14
             - 0.3474238 * dy * t00 * t01 * t53 * t58 + 0.0035011352 * dy * t00 * t57
-            - 0.3474238 * t00 * t14 * t53 * t58 - 0.014004541 * dy * t00 * t23 * t54
+            - 0.3474238 * t00 * t14 * t53 * t58 - 0.014004541 * dy * t00 * t22 * t54
             - 4238.5527 * dy * t00 * t01 * t63 * t67 + 2.1701388 * dy * t00 * t66
-            - 4238.5527 * t00 * t14 * t63 * t67 - 8.680555 * dy * t00 * t28 * t64
+            - 4238.5527 * t00 * t14 * t63 * t67 - 8.680555 * dy * t00 * t27 * t64
             - 82736.195 * dy * t00 * t01 * t72 * t79 + 13.45136 * dy * t00 * t75
-            - 82736.195 * t00 * t14 * t72 * t79 - 53.80544 * dy * t00 * t33 * t73;
+            - 82736.195 * t00 * t14 * t72 * t79 - 53.80544 * dy * t00 * t32 * t73;
         [
             [
                 0.005 * t42 * t42 + 0.005 * t43 * t43 + 0.005 * t44 * t44
                     + 0.61035156 * t01 * t02 * t13 + 0.61035156 * t13 * t15
                     - 0.00015625 * t02 * t07 + 0.00015625 * t02 * t17
                     + 0.000070564805 * t55 * t56 + 0.0035011352 * t01 * t55 * t57
-                    + 0.00026461802 * dx * t00 * t22 + 0.0022222223 * t55 * t65
-                    + 2.1701388 * t01 * t55 * t66 + 0.008333334 * dx * t00 * t27
+                    + 0.00026461802 * dx * t00 * t21 + 0.0022222223 * t55 * t65
+                    + 2.1701388 * t01 * t55 * t66 + 0.008333334 * dx * t00 * t26
                     + 0.0043738796 * t55 * t74 + 13.45136 * t01 * t55 * t75
-                    + 0.016402049 * dx * t00 * t32 + 0.00002101,
+                    + 0.016402049 * dx * t00 * t31 + 0.00002101,
                 t76,
                 t77,
                 t78,
@@ -7281,12 +7289,12 @@ pub mod f32 {
                     + 9536.743 * t13 * t15 + 38146.973 * t15 * t47
                     - 2.4414063 * t02 * t07 + 4.8828125 * t02 * t09
                     - 38146.973 * t07 * t09 * t15 + 0.61035156 * t02 * t13 + t61
-                    + 34.475475 * t16 * t22 * t55 * t59
+                    + 34.475475 * t16 * t21 * t55 * t59
                     - 0.6948476 * t01 * t53 * t55 * t58 + t62
                     + 2.7793903 * t01 * t55 * t60 + t70
-                    + 8278423.0 * t16 * t27 * t55 * t68
+                    + 8278423.0 * t16 * t26 * t55 * t68
                     - 8477.105 * t01 * t55 * t63 * t67 + t71 + 33908.42 * t01 * t55 * t69
-                    + t82 + 508891170.0 * t16 * t32 * t55 * t80
+                    + t82 + 508891170.0 * t16 * t31 * t55 * t80
                     - 165472.39 * t01 * t55 * t72 * t79 + t83
                     + 661889.56 * t01 * t55 * t81 + 0.00015625,
                 t84,
@@ -7299,11 +7307,11 @@ pub mod f32 {
                     + 9536.743 * t13 * t16 + 38146.973 * t16 * t47
                     - 2.4414063 * t01 * t07 + 4.8828125 * t01 * t09
                     - 38146.973 * t07 * t09 * t16 + 0.61035156 * t01 * t13 + t61 + t62
-                    + 34.475475 * t15 * t22 * t55 * t59
+                    + 34.475475 * t15 * t21 * t55 * t59
                     - 0.6948476 * t02 * t53 * t55 * t58 + 2.7793903 * t02 * t55 * t60
-                    + t70 + t71 + 8278423.0 * t15 * t27 * t55 * t68
+                    + t70 + t71 + 8278423.0 * t15 * t26 * t55 * t68
                     - 8477.105 * t02 * t55 * t63 * t67 + 33908.42 * t02 * t55 * t69 + t82
-                    + t83 + 508891170.0 * t15 * t32 * t55 * t80
+                    + t83 + 508891170.0 * t15 * t31 * t55 * t80
                     - 165472.39 * t02 * t55 * t72 * t79 + 661889.56 * t02 * t55 * t81
                     + 0.00015625,
                 t86,
@@ -8149,23 +8157,23 @@ pub mod f32 {
         let t017 = dy * dy * dy * dy;
         let t018 = dx * dx * dx * dx;
         let t019 = t008 * t008;
-        let t020 = t006 * t006 * t006;
-        let t021 = 14.087708 * t003;
-        let t022 = 7.043854 * t003;
-        let t023 = sphj0(t022);
-        let t024 = t023 * t023;
-        let t025 = sphj0(t021);
-        let t026 = 62.5 * t003;
-        let t027 = 31.25 * t003;
-        let t028 = sphj0(t027);
-        let t029 = t028 * t028;
-        let t030 = sphj0(t026);
-        let t031 = 110.91229 * t003;
-        let t032 = 55.456146 * t003;
-        let t033 = sphj0(t032);
-        let t034 = t033 * t033;
-        let t035 = sphj0(t031);
-        let t036 = 3814697200.0 * t000 * t001 * t002 * t010 * t020;
+        let t020 = 14.087708 * t003;
+        let t021 = 7.043854 * t003;
+        let t022 = sphj0(t021);
+        let t023 = t022 * t022;
+        let t024 = sphj0(t020);
+        let t025 = 62.5 * t003;
+        let t026 = 31.25 * t003;
+        let t027 = sphj0(t026);
+        let t028 = t027 * t027;
+        let t029 = sphj0(t025);
+        let t030 = 110.91229 * t003;
+        let t031 = 55.456146 * t003;
+        let t032 = sphj0(t031);
+        let t033 = t032 * t032;
+        let t034 = sphj0(t030);
+        let t035 = t006 * t006 * t006;
+        let t036 = 3814697200.0 * t000 * t001 * t002 * t010 * t035;
         let t037 = t012 + 7812.5 * dx * t000 * t007 * t008
             - 61035156.0 * t000 * t006 * t008 * t010 * t014
             - 61035156.0 * dx * t000 * t002 * t006 * t008 * t010
@@ -8173,12 +8181,12 @@ pub mod f32 {
             + 122070310.0 * dx * t000 * t002 * t007 * t009;
         let t038 = t011 - 488281.25 * t000 * t001 * t006 * t010
             - 14648.4375 * t002 * t007 + 29296.875 * t002 * t009
-            - 488281.25 * t000 * t001 * t015 + 3814697200.0 * t000 * t010 * t018 * t020
+            - 488281.25 * t000 * t001 * t015 + 3814697200.0 * t000 * t010 * t018 * t035
             + t036 + 1953125.0 * t000 * t001 * t008 * t009 + 1.875;
         let t039 = 14648.4375 * dx * dy * t007 - 488281.25 * dx * dy * t000 * t006 * t010
             - 29296.875 * dx * dy * t009 - 488281.25 * dx * dy * t000 * t015
-            + 3814697200.0 * dy * t000 * t010 * t014 * t020
-            + 3814697200.0 * dx * t000 * t010 * t016 * t020
+            + 3814697200.0 * dy * t000 * t010 * t014 * t035
+            + 3814697200.0 * dx * t000 * t010 * t016 * t035
             + 1953125.0 * dx * dy * t000 * t008 * t009;
         let t040 = t013 - 61035156.0 * dy * t000 * t001 * t006 * t008 * t010
             + 7812.5 * dy * t000 * t007 * t008
@@ -8187,7 +8195,7 @@ pub mod f32 {
             + 122070310.0 * t000 * t007 * t009 * t016;
         let t041 = t011 - 488281.25 * t000 * t002 * t006 * t010 + t036
             + 29296.875 * t001 * t009 - 14648.4375 * t001 * t007
-            - 488281.25 * t000 * t002 * t015 + 3814697200.0 * t000 * t010 * t017 * t020
+            - 488281.25 * t000 * t002 * t015 + 3814697200.0 * t000 * t010 * t017 * t035
             + 1953125.0 * t000 * t002 * t008 * t009 + 1.875;
         let t042 = 62.5 * dx * t007 - 488281.25 * t014 * t015
             - 488281.25 * dx * t002 * t015 - 125.0 * dx * t019;
@@ -8208,26 +8216,26 @@ pub mod f32 {
         let t051 = t006 * t006 * t006 * t006 * t006 * t006 * t006 * t006;
         let t052 = t008 * t008 * t008 * t008;
         let t053 = dy * dy * dy * dy * dy * dy;
-        let t054 = sphj1(t022);
-        let t055 = sphj1(t021);
+        let t054 = sphj1(t021);
+        let t055 = sphj1(t020);
         let t056 = t000 * t000;
-        let t057 = t025 * t025;
-        let t058 = t023 * t023 * t023 * t023;
-        let t059 = t023 * t023 * t023;
+        let t057 = t024 * t024;
+        let t058 = t022 * t022 * t022 * t022;
+        let t059 = t022 * t022 * t022;
         let t060 = t054 * t054;
         let t061 = t055 * t055;
-        let t062 = sphj1(t027);
-        let t063 = sphj1(t026);
-        let t064 = t030 * t030;
-        let t065 = t028 * t028 * t028 * t028;
-        let t066 = t028 * t028 * t028;
+        let t062 = sphj1(t026);
+        let t063 = sphj1(t025);
+        let t064 = t029 * t029;
+        let t065 = t027 * t027 * t027 * t027;
+        let t066 = t027 * t027 * t027;
         let t067 = t062 * t062;
         let t068 = t063 * t063;
-        let t069 = sphj1(t032);
-        let t070 = sphj1(t031);
-        let t071 = t035 * t035;
-        let t072 = t033 * t033 * t033 * t033;
-        let t073 = t033 * t033 * t033;
+        let t069 = sphj1(t031);
+        let t070 = sphj1(t030);
+        let t071 = t034 * t034;
+        let t072 = t032 * t032 * t032 * t032;
+        let t073 = t032 * t032 * t032;
         let t074 = t069 * t069;
         let t075 = t070 * t070;
         let t076 = sphj2(t004);
@@ -8235,14 +8243,14 @@ pub mod f32 {
         let t078 = sphj2(t005);
         let t079 = t010 * t010;
         let t080 = dx * dx * dx * dx * dx;
-        let t081 = -14901161000000.0 * t000 * t002 * t014 * t020 * t078;
+        let t081 = -14901161000000.0 * t000 * t002 * t014 * t035 * t078;
         let t082 = -44703483000000.0 * t000 * t002 * t007 * t014 * t079;
         let t083 = -488281.25 * dy * t000 * t006 * t010;
         let t084 = 1907348600.0 * dy * t000 * t001 * t079;
         let t085 = 1907348600.0 * dy * t000 * t001 * t006 * t078;
-        let t086 = -14901161000000.0 * dy * t000 * t018 * t020 * t078;
+        let t086 = -14901161000000.0 * dy * t000 * t018 * t035 * t078;
         let t087 = -44703483000000.0 * dy * t000 * t007 * t018 * t079;
-        let t088 = -14901161000000.0 * t000 * t001 * t016 * t020 * t078;
+        let t088 = -14901161000000.0 * t000 * t001 * t016 * t035 * t078;
         let t089 = -44703483000000.0 * t000 * t001 * t007 * t016 * t079;
         let t090 = -30517578000.0 * dy * t000 * t001 * t048;
         let t091 = -30517578000.0 * dy * t000 * t001 * t008 * t076;
@@ -8261,7 +8269,7 @@ pub mod f32 {
             + 244140620.0 * t000 * t001 * t007 * t009;
         let t098 = 1907348600.0 * dx * t000 * t002 * t079;
         let t099 = 1907348600.0 * dx * t000 * t002 * t006 * t078;
-        let t100 = -14901161000000.0 * dx * t000 * t017 * t020 * t078;
+        let t100 = -14901161000000.0 * dx * t000 * t017 * t035 * t078;
         let t101 = -44703483000000.0 * dx * t000 * t007 * t017 * t079;
         let t102 = -30517578000.0 * dx * t000 * t002 * t048;
         let t103 = -30517578000.0 * dx * t000 * t002 * t008 * t076;
@@ -8277,13 +8285,13 @@ pub mod f32 {
         let t105 = 62.5 * t007;
         let t106 = -488281.25 * t001 * t006 * t010;
         let t107 = -488281.25 * t001 * t015;
-        let t108 = 3814697200.0 * t001 * t002 * t010 * t020;
-        let t109 = t105 + t106 + t107 + 3814697200.0 * t010 * t018 * t020 + t108
+        let t108 = 3814697200.0 * t001 * t002 * t010 * t035;
+        let t109 = t105 + t106 + t107 + 3814697200.0 * t010 * t018 * t035 + t108
             + 1953125.0 * t001 * t008 * t009;
         let t110 = -488281.25 * dx * dy * t006 * t010;
         let t111 = t110 - 488281.25 * dx * dy * t015
-            + 3814697200.0 * dy * t010 * t014 * t020
-            + 3814697200.0 * dx * t010 * t016 * t020 + 1953125.0 * dx * dy * t008 * t009;
+            + 3814697200.0 * dy * t010 * t014 * t035
+            + 3814697200.0 * dx * t010 * t016 * t035 + 1953125.0 * dx * dy * t008 * t009;
         let t112 = 7812.5 * dx * t007 * t008 - 15625.0 * dx * t009
             - 61035156.0 * t006 * t008 * t010 * t014
             - 61035156.0 * dx * t002 * t006 * t008 * t010
@@ -8299,38 +8307,38 @@ pub mod f32 {
             + 244140620.0 * t000 * t002 * t007 * t009;
         let t115 = -488281.25 * t002 * t006 * t010;
         let t116 = -488281.25 * t002 * t015;
-        let t117 = t105 + t108 + t115 + t116 + 3814697200.0 * t010 * t017 * t020
+        let t117 = t105 + t108 + t115 + t116 + 3814697200.0 * t010 * t017 * t035
             + 1953125.0 * t002 * t008 * t009;
         let t118 = 7812.5 * dy * t007 * t008 - 15625.0 * dy * t009
             - 61035156.0 * dy * t001 * t006 * t008 * t010
             - 61035156.0 * t006 * t008 * t010 * t016
             + 122070310.0 * dy * t001 * t007 * t009 + 122070310.0 * t007 * t009 * t016;
-        let t119 = 7629394400.0 * t001 * t002 * t010 * t020;
+        let t119 = 7629394400.0 * t001 * t002 * t010 * t035;
         let t120 = -125.0 * t019;
         let t121 = t105 + t106 + t116 - 1464843.8 * t001 * t015
-            + 7629394400.0 * t010 * t018 * t020 + t119 + t120
+            + 7629394400.0 * t010 * t018 * t035 + t119 + t120
             + 3906250.0 * t001 * t008 * t009;
         let t122 = t110 - 976562.5 * dx * dy * t015
-            + 7629394400.0 * dy * t010 * t014 * t020
-            + 7629394400.0 * dx * t010 * t016 * t020 + 3906250.0 * dx * dy * t008 * t009;
-        let t123 = t105 + t107 + t115 + t119 + t120 + 7629394400.0 * t010 * t017 * t020
+            + 7629394400.0 * dy * t010 * t014 * t035
+            + 7629394400.0 * dx * t010 * t016 * t035 + 3906250.0 * dx * dy * t008 * t009;
+        let t123 = t105 + t107 + t115 + t119 + t120 + 7629394400.0 * t010 * t017 * t035
             - 1464843.8 * t002 * t015 + 3906250.0 * t002 * t008 * t009;
-        let t124 = sphj2(t022);
-        let t125 = sphj2(t021);
-        let t126 = sphj2(t027);
-        let t127 = sphj2(t026);
-        let t128 = sphj2(t032);
-        let t129 = sphj2(t031);
+        let t124 = sphj2(t021);
+        let t125 = sphj2(t020);
+        let t126 = sphj2(t026);
+        let t127 = sphj2(t025);
+        let t128 = sphj2(t031);
+        let t129 = sphj2(t030);
         let t130 = 915527.4 * dx * t002 * t006 * t010;
-        let t131 = -14305115000.0 * t002 * t010 * t014 * t020;
+        let t131 = -14305115000.0 * t002 * t010 * t014 * t035;
         let t132 = 3.75 * t008;
-        let t133 = t012 + t130 - 14305115000.0 * t010 * t020 * t080
+        let t133 = t012 + t130 - 14305115000.0 * t010 * t035 * t080
             + 3662109.5 * t014 * t015 + 1831054.8 * dx * t002 * t015 + t131
             - 468.75 * dx * t007 + 1831054.8 * t006 * t010 * t014 + t132
             - 58593.75 * t001 * t009 + 468.75 * dx * t019
             - 7324219.0 * t008 * t009 * t014;
-        let t134 = -14305115000.0 * dy * t010 * t018 * t020;
-        let t135 = -14305115000.0 * t001 * t010 * t016 * t020;
+        let t134 = -14305115000.0 * dy * t010 * t018 * t035;
+        let t135 = -14305115000.0 * t001 * t010 * t016 * t035;
         let t136 = -58593.75 * dx * dy * t009;
         let t137 = -7324219.0 * dy * t001 * t008 * t009;
         let t138 = 915527.4 * dy * t001 * t006 * t010 - 117.1875 * dy * t007
@@ -8339,48 +8347,48 @@ pub mod f32 {
         let t139 = 125.0 * t000 * t019 - 3906250.0 * t000 * t001 * t008 * t009
             - 62.5 * t000 * t007 + 488281.25 * t000 * t001 * t006 * t010
             + 468.75 * dx * t007 - 1831054.8 * t006 * t010 * t014
-            + 1464843.8 * t000 * t001 * t015 - 7629394400.0 * t000 * t010 * t018 * t020
+            + 1464843.8 * t000 * t001 * t015 - 7629394400.0 * t000 * t010 * t018 * t035
             - 1831054.8 * dx * t002 * t006 * t010 + 488281.25 * t000 * t002 * t015
-            - 7629394400.0 * t000 * t001 * t002 * t010 * t020;
+            - 7629394400.0 * t000 * t001 * t002 * t010 * t035;
         let t140 = 0.01 * t044 * t133 + 0.01 * t045 * t138 + 0.01 * t046 * t139
-            + 1.2207031 * dx * t002 * t015 - 9536.743 * t002 * t010 * t014 * t020
-            - 9536.743 * dx * t010 * t017 * t020 + 1.2207031 * dx * t002 * t006 * t010
-            - 4.8828125 * dx * t002 * t008 * t009 - 0.028009081 * dx * t025 * t055 * t056
+            + 1.2207031 * dx * t002 * t015 - 9536.743 * t002 * t010 * t014 * t035
+            - 9536.743 * dx * t010 * t017 * t035 + 1.2207031 * dx * t002 * t006 * t010
+            - 4.8828125 * dx * t002 * t008 * t009 - 0.028009081 * dx * t024 * t055 * t056
             + 0.0070022703 * dx * t056 * t058 - 0.6948476 * t014 * t054 * t056 * t059
-            + 0.00026461802 * t000 * t024 - 0.026258513 * t000 * t001 * t023 * t054
-            - 17.36111 * dx * t030 * t056 * t063 + 4.3402777 * dx * t056 * t065
-            - 8477.105 * t014 * t056 * t062 * t066 + 0.008333334 * t000 * t029
-            - 16.276041 * t000 * t001 * t028 * t062 - 107.61088 * dx * t035 * t056 * t070
+            + 0.00026461802 * t000 * t023 - 0.026258513 * t000 * t001 * t022 * t054
+            - 17.36111 * dx * t029 * t056 * t063 + 4.3402777 * dx * t056 * t065
+            - 8477.105 * t014 * t056 * t062 * t066 + 0.008333334 * t000 * t028
+            - 16.276041 * t000 * t001 * t027 * t062 - 107.61088 * dx * t034 * t056 * t070
             + 26.90272 * dx * t056 * t072 - 165472.39 * t014 * t056 * t069 * t073
-            + 0.016402049 * t000 * t034 - 100.8852 * t000 * t001 * t033 * t069;
+            + 0.016402049 * t000 * t033 - 100.8852 * t000 * t001 * t032 * t069;
         let t141 = 1907348600.0 * t000 * t014 * t079
             + 1907348600.0 * t000 * t006 * t014 * t078 - 976562.5 * dx * t000 * t015
-            - 14901161000000.0 * t000 * t020 * t078 * t080
+            - 14901161000000.0 * t000 * t035 * t078 * t080
             - 44703483000000.0 * t000 * t007 * t079 * t080
-            + 7629394400.0 * dx * t000 * t002 * t010 * t020 + t081 + t082
+            + 7629394400.0 * dx * t000 * t002 * t010 * t035 + t081 + t082
             + 3906250.0 * dx * t000 * t008 * t009 - 30517578000.0 * t000 * t014 * t048
             - 30517578000.0 * t000 * t008 * t014 * t076
             - 1464843.8 * dx * t000 * t006 * t010
-            + 22888184000.0 * t000 * t010 * t014 * t020
+            + 22888184000.0 * t000 * t010 * t014 * t035
             + 114440920.0 * dx * t002 * t006 * t010 - 457763680.0 * dx * t002 * t076;
         let t142 = t083 + t084 + t085 - 488281.25 * dy * t000 * t015 + t086 + t087
-            + 3814697200.0 * t000 * t010 * t016 * t020 + t088 + t089
+            + 3814697200.0 * t000 * t010 * t016 * t035 + t088 + t089
             + 1953125.0 * dy * t000 * t008 * t009 + t090 + t091
-            + 19073487000.0 * dy * t000 * t001 * t010 * t020 - 29296.875 * dy * t009
+            + 19073487000.0 * dy * t000 * t001 * t010 * t035 - 29296.875 * dy * t009
             + 457763680.0 * dy * t001 * t076 + 14648.4375 * dy * t007
             - 114440920.0 * dy * t001 * t006 * t010;
-        let t143 = 5967.6846 * dx * t034 * t056 * t070;
+        let t143 = 5967.6846 * dx * t033 * t056 * t070;
         let t144 = 305.17578 * dy * t001 * t076;
         let t145 = 0.005 * t044 * t142;
         let t146 = 0.005 * t039 * t133;
         let t147 = t077 + t081 + t082 + t098 + t099 + t100 + t101 + t102 + t103
-            + 15258789000.0 * dx * t000 * t002 * t010 * t020 + 58593.75 * dx * t009
+            + 15258789000.0 * dx * t000 * t002 * t010 * t035 + 58593.75 * dx * t009
             - 457763680.0 * t014 * t076 - 29296.875 * dx * t007
             + 114440920.0 * t006 * t010 * t014;
         let t148 = 0.005 * t045 * t147;
         let t149 = 0.005 * t041 * t138;
         let t150 = 0.005 * t040 * t139;
-        let t151 = 1192092.9 * dy * t010 * t018 * t020;
+        let t151 = 1192092.9 * dy * t010 * t018 * t035;
         let t152 = -1192092.9 * dy * t006 * t009 * t010 * t018;
         let t153 = -2384185.8 * dy * t007 * t018 * t076;
         let t154 = 76.293945 * dy * t001 * t006 * t008 * t010;
@@ -8400,15 +8408,15 @@ pub mod f32 {
         let t168 = -18310.547 * t007 * t009 * t014;
         let t169 = -38146972.0 * t000 * t009 * t015 * t018;
         let t170 = 7324.2188 * t000 * t001 * t008 * t015;
-        let t171 = -38146972.0 * t000 * t008 * t010 * t018 * t020;
+        let t171 = -38146972.0 * t000 * t008 * t010 * t018 * t035;
         let t172 = -9155.273 * dx * t002 * t006 * t008 * t010;
         let t173 = -18310.547 * dx * t002 * t007 * t009;
         let t174 = 2441.4063 * t000 * t002 * t008 * t015;
         let t175 = -38146972.0 * t000 * t001 * t002 * t009 * t015;
-        let t176 = -38146972.0 * t000 * t001 * t002 * t008 * t010 * t020;
+        let t176 = -38146972.0 * t000 * t001 * t002 * t008 * t010 * t035;
         let t177 = 0.01 * t039 * t142;
         let t178 = 19073.486 * dx * t002 * t015;
-        let t179 = -149011620.0 * t002 * t010 * t014 * t020;
+        let t179 = -149011620.0 * t002 * t010 * t014 * t035;
         let t180 = 76293.945 * dx * t002 * t048;
         let t181 = -1192092900.0 * t002 * t009 * t014 * t076;
         let t182 = -76293.945 * dx * t002 * t007 * t009;
@@ -8416,49 +8424,49 @@ pub mod f32 {
         let t184 = 596046460.0 * t002 * t007 * t014 * t076;
         let t185 = -0.6948476 * dx * t054 * t056 * t059;
         let t186 = t054 * t054 * t054;
-        let t187 = -3421.062 * t002 * t014 * t023 * t056 * t186;
-        let t188 = -3421.062 * t002 * t014 * t024 * t054 * t056 * t124;
+        let t187 = -3421.062 * t002 * t014 * t022 * t056 * t186;
+        let t188 = -3421.062 * t002 * t014 * t023 * t054 * t056 * t124;
         let t189 = 5.5587807 * dx * t056 * t061;
         let t190 = -8477.105 * dx * t056 * t062 * t066;
         let t191 = t062 * t062 * t062;
-        let t192 = -16168795000.0 * t002 * t014 * t028 * t056 * t191;
-        let t193 = -16168795000.0 * t002 * t014 * t029 * t056 * t062 * t126;
+        let t192 = -16168795000.0 * t002 * t014 * t027 * t056 * t191;
+        let t193 = -16168795000.0 * t002 * t014 * t028 * t056 * t062 * t126;
         let t194 = 67816.84 * dx * t056 * t068;
         let t195 = t069 * t069 * t069;
-        let t196 = -3130071700000.0 * t002 * t014 * t033 * t056 * t195;
-        let t197 = -3130071700000.0 * t002 * t014 * t034 * t056 * t069 * t128;
+        let t196 = -3130071700000.0 * t002 * t014 * t032 * t056 * t195;
+        let t197 = -3130071700000.0 * t002 * t014 * t033 * t056 * t069 * t128;
         let t198 = 1323779.1 * dx * t056 * t075;
-        let t199 = -3421.062 * dy * t018 * t023 * t056 * t186;
-        let t200 = -3421.062 * dy * t018 * t024 * t054 * t056 * t124;
-        let t201 = -3421.062 * t001 * t016 * t023 * t056 * t186;
-        let t202 = -3421.062 * t001 * t016 * t024 * t054 * t056 * t124;
+        let t199 = -3421.062 * dy * t018 * t022 * t056 * t186;
+        let t200 = -3421.062 * dy * t018 * t023 * t054 * t056 * t124;
+        let t201 = -3421.062 * t001 * t016 * t022 * t056 * t186;
+        let t202 = -3421.062 * t001 * t016 * t023 * t054 * t056 * t124;
         let t203 = -1103.2152 * dy * t001 * t055 * t056 * t125;
         let t204 = -0.6948476 * dy * t054 * t056 * t059;
         let t205 = 34.475475 * dy * t001 * t056 * t059 * t124;
-        let t206 = -16168795000.0 * dy * t018 * t028 * t056 * t191;
-        let t207 = -16168795000.0 * dy * t018 * t029 * t056 * t062 * t126;
-        let t208 = -16168795000.0 * t001 * t016 * t028 * t056 * t191;
-        let t209 = -16168795000.0 * t001 * t016 * t029 * t056 * t062 * t126;
+        let t206 = -16168795000.0 * dy * t018 * t027 * t056 * t191;
+        let t207 = -16168795000.0 * dy * t018 * t028 * t056 * t062 * t126;
+        let t208 = -16168795000.0 * t001 * t016 * t027 * t056 * t191;
+        let t209 = -16168795000.0 * t001 * t016 * t028 * t056 * t062 * t126;
         let t210 = -264909540.0 * dy * t001 * t056 * t063 * t127;
         let t211 = -8477.105 * dy * t056 * t062 * t066;
         let t212 = 8278423.0 * dy * t001 * t056 * t066 * t126;
-        let t213 = -3130071700000.0 * dy * t018 * t033 * t056 * t195;
-        let t214 = -3130071700000.0 * dy * t018 * t034 * t056 * t069 * t128;
-        let t215 = -3130071700000.0 * t001 * t016 * t033 * t056 * t195;
-        let t216 = -3130071700000.0 * t001 * t016 * t034 * t056 * t069 * t128;
+        let t213 = -3130071700000.0 * dy * t018 * t032 * t056 * t195;
+        let t214 = -3130071700000.0 * dy * t018 * t033 * t056 * t069 * t128;
+        let t215 = -3130071700000.0 * t001 * t016 * t032 * t056 * t195;
+        let t216 = -3130071700000.0 * t001 * t016 * t033 * t056 * t069 * t128;
         let t217 = -16284517000.0 * dy * t001 * t056 * t070 * t129;
         let t218 = 508891170.0 * dy * t001 * t056 * t073 * t128;
         let t219 = 9536743000.0 * t000 * t001 * t002 * t006 * t008 * t009 * t010;
-        let t220 = -3421.062 * dx * t017 * t023 * t056 * t186;
-        let t221 = -3421.062 * dx * t017 * t024 * t054 * t056 * t124;
+        let t220 = -3421.062 * dx * t017 * t022 * t056 * t186;
+        let t221 = -3421.062 * dx * t017 * t023 * t054 * t056 * t124;
         let t222 = 34.475475 * dx * t002 * t056 * t059 * t124;
         let t223 = -1103.2152 * dx * t002 * t055 * t056 * t125;
-        let t224 = -16168795000.0 * dx * t017 * t028 * t056 * t191;
-        let t225 = -16168795000.0 * dx * t017 * t029 * t056 * t062 * t126;
+        let t224 = -16168795000.0 * dx * t017 * t027 * t056 * t191;
+        let t225 = -16168795000.0 * dx * t017 * t028 * t056 * t062 * t126;
         let t226 = 8278423.0 * dx * t002 * t056 * t066 * t126;
         let t227 = -264909540.0 * dx * t002 * t056 * t063 * t127;
-        let t228 = -3130071700000.0 * dx * t017 * t033 * t056 * t195;
-        let t229 = -3130071700000.0 * dx * t017 * t034 * t056 * t069 * t128;
+        let t228 = -3130071700000.0 * dx * t017 * t032 * t056 * t195;
+        let t229 = -3130071700000.0 * dx * t017 * t033 * t056 * t069 * t128;
         let t230 = 508891170.0 * dx * t002 * t056 * t073 * t128;
         let t231 = -16284517000.0 * dx * t002 * t056 * t070 * t129;
         let t232 = 0.005 * t042 * t142;
@@ -8475,59 +8483,59 @@ pub mod f32 {
             + 915527.4 * t006 * t010 * t016 + 1831054.8 * dy * t001 * t015
             + 1831054.8 * dy * t001 * t006 * t010;
         let t243 = t130 + t131 + t132 - 117.1875 * dx * t007 + 915527.4 * t014 * t015
-            - 14305115000.0 * dx * t010 * t017 * t020 + 2746582.0 * dx * t002 * t015
+            - 14305115000.0 * dx * t010 * t017 * t035 + 2746582.0 * dx * t002 * t015
             - 58593.75 * t002 * t009 + 234.375 * dx * t019
             - 7324219.0 * dx * t002 * t008 * t009;
         let t244 = 488281.25 * dx * dy * t000 * t006 * t010
             - 3906250.0 * dx * dy * t000 * t008 * t009
             - 1831054.8 * dy * t001 * t006 * t010
-            - 7629394400.0 * dy * t000 * t010 * t014 * t020 + 468.75 * dy * t007
+            - 7629394400.0 * dy * t000 * t010 * t014 * t035 + 468.75 * dy * t007
             - 1831054.8 * t006 * t010 * t016 + 976562.5 * dx * dy * t000 * t015
-            - 7629394400.0 * dx * t000 * t010 * t016 * t020;
+            - 7629394400.0 * dx * t000 * t010 * t016 * t035;
         let t245 = 0.01 * t044 * t242 + 0.01 * t045 * t243 + 0.01 * t046 * t244
-            + 1.2207031 * dy * t001 * t015 - 9536.743 * t001 * t010 * t016 * t020
-            - 9536.743 * t010 * t020 * t113 + 2.4414063 * t015 * t016
+            + 1.2207031 * dy * t001 * t015 - 9536.743 * t001 * t010 * t016 * t035
+            - 9536.743 * t010 * t035 * t113 + 2.4414063 * t015 * t016
             - 0.0003125 * dy * t007 + 1.2207031 * t006 * t010 * t016
             + 0.0003125 * dy * t019 - 4.8828125 * t008 * t009 * t016
-            - 0.028009081 * dy * t025 * t055 * t056
+            - 0.028009081 * dy * t024 * t055 * t056
             - 0.6948476 * dy * t001 * t054 * t056 * t059
-            - 0.026258513 * dx * dy * t000 * t023 * t054
-            - 17.36111 * dy * t030 * t056 * t063
+            - 0.026258513 * dx * dy * t000 * t022 * t054
+            - 17.36111 * dy * t029 * t056 * t063
             - 8477.105 * dy * t001 * t056 * t062 * t066
-            - 16.276041 * dx * dy * t000 * t028 * t062
-            - 107.61088 * dy * t035 * t056 * t070
+            - 16.276041 * dx * dy * t000 * t027 * t062
+            - 107.61088 * dy * t034 * t056 * t070
             - 165472.39 * dy * t001 * t056 * t069 * t073
-            - 100.8852 * dx * dy * t000 * t033 * t069;
+            - 100.8852 * dx * dy * t000 * t032 * t069;
         let t246 = -305.17578 * t016 * t076;
         let t247 = t083 + t084 + t085 + t086 + t087 + t088 + t089 + t090 + t091
-            + 15258789000.0 * dy * t000 * t001 * t010 * t020 - 29296.875 * dy * t007
+            + 15258789000.0 * dy * t000 * t001 * t010 * t035 - 29296.875 * dy * t007
             + 114440920.0 * t006 * t010 * t016 + 58593.75 * dy * t009
             - 457763680.0 * t016 * t076;
         let t248 = 0.005 * t044 * t247;
         let t249 = 0.005 * t038 * t242;
         let t250 = t077 + t081 + t082 + t098 + t099 - 488281.25 * dx * t000 * t015
-            + 3814697200.0 * t000 * t010 * t014 * t020 + t100 + t101
+            + 3814697200.0 * t000 * t010 * t014 * t035 + t100 + t101
             + 1953125.0 * dx * t000 * t008 * t009 + t102 + t103
-            + 19073487000.0 * dx * t000 * t002 * t010 * t020 - 29296.875 * dx * t009
+            + 19073487000.0 * dx * t000 * t002 * t010 * t035 - 29296.875 * dx * t009
             + 457763680.0 * dx * t002 * t076 + 14648.4375 * dx * t007
             - 114440920.0 * dx * t002 * t006 * t010;
         let t251 = 0.005 * t045 * t250;
         let t252 = 0.005 * t039 * t243;
         let t253 = 0.005 * t037 * t244;
-        let t254 = -1192092.9 * t010 * t020 * t113;
+        let t254 = -1192092.9 * t010 * t035 * t113;
         let t255 = 1192092.9 * t006 * t009 * t010 * t113;
         let t256 = 2384185.8 * t007 * t076 * t113;
         let t257 = 152.58789 * t006 * t010 * t016;
         let t258 = -76.293945 * t006 * t008 * t010 * t016;
-        let t259 = 7629394400.0 * dy * t000 * t001 * t010 * t020 + t088 + t089
+        let t259 = 7629394400.0 * dy * t000 * t001 * t010 * t035 + t088 + t089
             + 1907348600.0 * t000 * t016 * t079
             + 1907348600.0 * t000 * t006 * t016 * t078 - 976562.5 * dy * t000 * t015
-            - 14901161000000.0 * t000 * t020 * t078 * t113
+            - 14901161000000.0 * t000 * t035 * t078 * t113
             - 44703483000000.0 * t000 * t007 * t079 * t113
             + 3906250.0 * dy * t000 * t008 * t009 - 30517578000.0 * t000 * t016 * t048
             - 30517578000.0 * t000 * t008 * t016 * t076
             - 1464843.8 * dy * t000 * t006 * t010
-            + 22888184000.0 * t000 * t010 * t016 * t020 - 457763680.0 * dy * t001 * t076
+            + 22888184000.0 * t000 * t010 * t016 * t035 - 457763680.0 * dy * t001 * t076
             + 114440920.0 * dy * t001 * t006 * t010;
         let t260 = 0.005 * t044 * t122;
         let t261 = 0.005 * t042 * t242;
@@ -8540,16 +8548,16 @@ pub mod f32 {
         let t268 = -9155.273 * dy * t001 * t006 * t008 * t010;
         let t269 = -18310.547 * dy * t001 * t007 * t009;
         let t270 = -38146972.0 * dy * t000 * t009 * t014 * t015;
-        let t271 = -38146972.0 * dy * t000 * t008 * t010 * t014 * t020;
+        let t271 = -38146972.0 * dy * t000 * t008 * t010 * t014 * t035;
         let t272 = 2.34375 * dy * t007 * t008;
         let t273 = -9155.273 * t006 * t008 * t010 * t016;
         let t274 = -18310.547 * t007 * t009 * t016;
         let t275 = 4882.8125 * dx * dy * t000 * t008 * t015;
         let t276 = -38146972.0 * dx * t000 * t009 * t015 * t016;
-        let t277 = -38146972.0 * dx * t000 * t008 * t010 * t016 * t020;
+        let t277 = -38146972.0 * dx * t000 * t008 * t010 * t016 * t035;
         let t278 = 0.01 * t039 * t250;
         let t279 = 19073.486 * dy * t001 * t015;
-        let t280 = -149011620.0 * t001 * t010 * t016 * t020;
+        let t280 = -149011620.0 * t001 * t010 * t016 * t035;
         let t281 = 76293.945 * dy * t001 * t048;
         let t282 = -1192092900.0 * t001 * t009 * t016 * t076;
         let t283 = -76293.945 * dy * t001 * t007 * t009;
@@ -8566,77 +8574,77 @@ pub mod f32 {
         let t294 = 125.0 * dx * t019 - 62.5 * dx * t007 + 488281.25 * t014 * t015
             + 488281.25 * dx * t002 * t015;
         let t295 = 0.01 * t008 * t044 + 0.01 * t046 * t294 + 0.00014112961 * t000 * t057
-            + 0.0070022703 * t000 * t001 * t058 + 0.00026461802 * dx * t024
+            + 0.0070022703 * t000 * t001 * t058 + 0.00026461802 * dx * t023
             + 0.0044444446 * t000 * t064 + 4.3402777 * t000 * t001 * t065
-            + 0.008333334 * dx * t029 + 0.008747759 * t000 * t071
-            + 26.90272 * t000 * t001 * t072 + 0.016402049 * dx * t034;
+            + 0.008333334 * dx * t028 + 0.008747759 * t000 * t071
+            + 26.90272 * t000 * t001 * t072 + 0.016402049 * dx * t033;
         let t296 = 0.005 * t044 * t109;
         let t297 = 0.005 * t008 * t038;
         let t298 = 0.005 * t045 * t111;
         let t299 = 0.005 * t046 * t112;
         let t300 = 0.005 * t037 * t294;
-        let t301 = 0.0009940964 * t000 * t024 * t025;
-        let t302 = -0.09864594 * t000 * t001 * t023 * t025 * t054;
-        let t303 = 0.19729188 * t000 * t001 * t024 * t055;
-        let t304 = 0.1388889 * t000 * t029 * t030;
-        let t305 = -271.26736 * t000 * t001 * t028 * t030 * t062;
-        let t306 = 542.5347 * t000 * t001 * t029 * t063;
-        let t307 = 0.48511702 * t000 * t034 * t035;
-        let t308 = -2983.8423 * t000 * t001 * t033 * t035 * t069;
-        let t309 = 5967.6846 * t000 * t001 * t034 * t070;
+        let t301 = 0.0009940964 * t000 * t023 * t024;
+        let t302 = -0.09864594 * t000 * t001 * t022 * t024 * t054;
+        let t303 = 0.19729188 * t000 * t001 * t023 * t055;
+        let t304 = 0.1388889 * t000 * t028 * t029;
+        let t305 = -271.26736 * t000 * t001 * t027 * t029 * t062;
+        let t306 = 542.5347 * t000 * t001 * t028 * t063;
+        let t307 = 0.48511702 * t000 * t033 * t034;
+        let t308 = -2983.8423 * t000 * t001 * t032 * t034 * t069;
+        let t309 = 5967.6846 * t000 * t001 * t033 * t070;
         let t310 = 0.005 * t044 * t111;
         let t311 = 0.005 * t008 * t039;
         let t312 = 0.005 * t045 * t117;
         let t313 = 0.005 * t046 * t118;
         let t314 = 0.005 * t040 * t294;
-        let t315 = -0.09864594 * dx * dy * t000 * t023 * t025 * t054;
-        let t316 = 0.19729188 * dx * dy * t000 * t024 * t055;
-        let t317 = -271.26736 * dx * dy * t000 * t028 * t030 * t062;
-        let t318 = 542.5347 * dx * dy * t000 * t029 * t063;
-        let t319 = -2983.8423 * dx * dy * t000 * t033 * t035 * t069;
-        let t320 = 5967.6846 * dx * dy * t000 * t034 * t070;
+        let t315 = -0.09864594 * dx * dy * t000 * t022 * t024 * t054;
+        let t316 = 0.19729188 * dx * dy * t000 * t023 * t055;
+        let t317 = -271.26736 * dx * dy * t000 * t027 * t029 * t062;
+        let t318 = 542.5347 * dx * dy * t000 * t028 * t063;
+        let t319 = -2983.8423 * dx * dy * t000 * t032 * t034 * t069;
+        let t320 = 5967.6846 * dx * dy * t000 * t033 * t070;
         let t321 = 0.01 * t039 * t111;
-        let t322 = 16556846.0 * t000 * t001 * t002 * t029 * t067;
-        let t323 = 1017782340.0 * t000 * t001 * t002 * t034 * t074;
+        let t322 = 16556846.0 * t000 * t001 * t002 * t028 * t067;
+        let t323 = 1017782340.0 * t000 * t001 * t002 * t033 * t074;
         let t324 = 0.005 * t039 * t109;
         let t325 = 0.005 * t038 * t111;
         let t326 = 0.005 * t041 * t111;
         let t327 = 0.005 * t039 * t117;
         let t328 = 0.005 * t040 * t112;
         let t329 = 0.005 * t037 * t118;
-        let t330 = 16556846.0 * dy * t000 * t014 * t029 * t067;
-        let t331 = 16556846.0 * dx * t000 * t016 * t029 * t067;
+        let t330 = 16556846.0 * dy * t000 * t014 * t028 * t067;
+        let t331 = 16556846.0 * dx * t000 * t016 * t028 * t067;
         let t332 = 67816.84 * dx * dy * t000 * t068;
-        let t333 = 1017782340.0 * dy * t000 * t014 * t034 * t074;
-        let t334 = 1017782340.0 * dx * t000 * t016 * t034 * t074;
+        let t333 = 1017782340.0 * dy * t000 * t014 * t033 * t074;
+        let t334 = 1017782340.0 * dx * t000 * t016 * t033 * t074;
         let t335 = 1323779.1 * dx * dy * t000 * t075;
         let t336 = t144 + t145 + t146 + t148 + t149 + t150 + t151 + t152 + t153 + t154
             + t155 + 76.293945 * t006 * t008 * t010 * t016
             - 152.58789 * t006 * t010 * t016 - 2384185.8 * t007 * t076 * t113
-            - 1192092.9 * t006 * t009 * t010 * t113 + 1192092.9 * t010 * t020 * t113
+            - 1192092.9 * t006 * t009 * t010 * t113 + 1192092.9 * t010 * t035 * t113
             - 0.005 * t037 * t244 - 0.005 * t039 * t243 - 0.005 * t045 * t250
             - 0.005 * t038 * t242 - 0.005 * t044 * t247 + 305.17578 * t016 * t076
             - 0.05859375 * dy * t009 - 381.46973 * dy * t001 * t015
-            - 381.46973 * t015 * t016 + 2384185.8 * t001 * t010 * t016 * t020
+            - 381.46973 * t015 * t016 + 2384185.8 * t001 * t010 * t016 * t035
             + 915.52734 * t007 * t009 * t016
             - 2384185.8 * t001 * t006 * t009 * t010 * t016
             - 4768371.5 * t001 * t007 * t016 * t076 - 0.029296875 * dy * t007 * t008
             + 0.05859375 * dy * t007
-            - 0.000000000000000006938894 * dy * t023 * t025 * t054 * t056
-            + 0.19729188 * dy * t024 * t055 * t056
-            + 0.00000000000002842171 * dy * t028 * t030 * t056 * t062
-            + 542.5347 * dy * t029 * t056 * t063
-            + 0.00000000000045474735 * dy * t033 * t035 * t056 * t069
-            + 5967.6846 * dy * t034 * t056 * t070 + 915.52734 * dy * t001 * t007 * t009;
+            - 0.000000000000000006938894 * dy * t022 * t024 * t054 * t056
+            + 0.19729188 * dy * t023 * t055 * t056
+            + 0.00000000000002842171 * dy * t027 * t029 * t056 * t062
+            + 542.5347 * dy * t028 * t056 * t063
+            + 0.00000000000045474735 * dy * t032 * t034 * t056 * t069
+            + 5967.6846 * dy * t033 * t056 * t070 + 915.52734 * dy * t001 * t007 * t009;
         let t337 = t156 + t157 + t158 + t159 + t160 + t161 + t162 + t163 + t164 + t165
             + t166 + t167 + t168 + t169 + t170 + t171 + t172 + t173 + t174 + t175 + t176
-            - 5967.6846 * t000 * t001 * t034 * t070
-            + 2983.8423 * t000 * t001 * t033 * t035 * t069
-            - 0.48511702 * t000 * t034 * t035 - 542.5347 * t000 * t001 * t029 * t063
-            + 271.26736 * t000 * t001 * t028 * t030 * t062
-            - 0.1388889 * t000 * t029 * t030 - 0.19729188 * t000 * t001 * t024 * t055
-            + 0.09864594 * t000 * t001 * t023 * t025 * t054
-            - 0.0009940964 * t000 * t024 * t025 - 0.005 * t037 * t294
+            - 5967.6846 * t000 * t001 * t033 * t070
+            + 2983.8423 * t000 * t001 * t032 * t034 * t069
+            - 0.48511702 * t000 * t033 * t034 - 542.5347 * t000 * t001 * t028 * t063
+            + 271.26736 * t000 * t001 * t027 * t029 * t062
+            - 0.1388889 * t000 * t028 * t029 - 0.19729188 * t000 * t001 * t023 * t055
+            + 0.09864594 * t000 * t001 * t022 * t024 * t054
+            - 0.0009940964 * t000 * t023 * t024 - 0.005 * t037 * t294
             - 0.005 * t046 * t112 - 0.005 * t045 * t111 - 0.005 * t008 * t038
             - 0.005 * t044 * t109 - 0.0000000000000004440892 * dx * t070;
         let t338 = t246 + t248 + t249 + t251 + t252 + t253 + t254 + t255 + t256 + t257
@@ -8644,37 +8652,37 @@ pub mod f32 {
             - 76.293945 * dy * t001 * t006 * t008 * t010
             + 2384185.8 * dy * t007 * t018 * t076
             + 1192092.9 * dy * t006 * t009 * t010 * t018
-            - 1192092.9 * dy * t010 * t018 * t020 - 0.005 * t040 * t139
+            - 1192092.9 * dy * t010 * t018 * t035 - 0.005 * t040 * t139
             - 0.005 * t041 * t138 - 0.005 * t045 * t147 - 0.005 * t039 * t133
             - 0.005 * t044 * t142 - 305.17578 * dy * t001 * t076 + 0.05859375 * dy * t009
-            + 381.46973 * dy * t001 * t015 - 2384185.8 * t001 * t010 * t016 * t020
+            + 381.46973 * dy * t001 * t015 - 2384185.8 * t001 * t010 * t016 * t035
             - 915.52734 * dy * t001 * t007 * t009
             + 2384185.8 * t001 * t006 * t009 * t010 * t016
             + 4768371.5 * t001 * t007 * t016 * t076 + 381.46973 * t015 * t016
             - 0.05859375 * dy * t007 + 0.029296875 * dy * t007 * t008
-            + 0.000000000000000006938894 * dy * t023 * t025 * t054 * t056
-            - 0.19729188 * dy * t024 * t055 * t056
-            - 0.00000000000002842171 * dy * t028 * t030 * t056 * t062
-            - 542.5347 * dy * t029 * t056 * t063
-            - 0.00000000000045474735 * dy * t033 * t035 * t056 * t069
-            - 5967.6846 * dy * t034 * t056 * t070 - 915.52734 * t007 * t009 * t016;
+            + 0.000000000000000006938894 * dy * t022 * t024 * t054 * t056
+            - 0.19729188 * dy * t023 * t055 * t056
+            - 0.00000000000002842171 * dy * t027 * t029 * t056 * t062
+            - 542.5347 * dy * t028 * t056 * t063
+            - 0.00000000000045474735 * dy * t032 * t034 * t056 * t069
+            - 5967.6846 * dy * t033 * t056 * t070 - 915.52734 * t007 * t009 * t016;
         let t339 = t260 + t261 + t262 + t263 + t264 + t265 + t266 + t267 + t268 + t269
             + t270 + t271 + t272 + t273 + t274 + t275 + t276 + t277
-            - 5967.6846 * dx * dy * t000 * t034 * t070
-            + 2983.8423 * dx * dy * t000 * t033 * t035 * t069
-            - 542.5347 * dx * dy * t000 * t029 * t063
-            + 271.26736 * dx * dy * t000 * t028 * t030 * t062
-            - 0.19729188 * dx * dy * t000 * t024 * t055
-            + 0.09864594 * dx * dy * t000 * t023 * t025 * t054 - 0.005 * t040 * t294
+            - 5967.6846 * dx * dy * t000 * t033 * t070
+            + 2983.8423 * dx * dy * t000 * t032 * t034 * t069
+            - 542.5347 * dx * dy * t000 * t028 * t063
+            + 271.26736 * dx * dy * t000 * t027 * t029 * t062
+            - 0.19729188 * dx * dy * t000 * t023 * t055
+            + 0.09864594 * dx * dy * t000 * t022 * t024 * t054 - 0.005 * t040 * t294
             - 0.005 * t046 * t118 - 0.005 * t045 * t117 - 0.005 * t008 * t039
             - 0.005 * t044 * t111 - 0.0000000000000004440892 * dy * t070;
         let t340 = t296 + t297 + t298 + t299 + t300 + t301 + t302 + t303 + t304 + t305
             + t306 + t307 + t308 + t309
-            + 38146972.0 * t000 * t001 * t002 * t008 * t010 * t020
+            + 38146972.0 * t000 * t001 * t002 * t008 * t010 * t035
             + 38146972.0 * t000 * t001 * t002 * t009 * t015
             - 2441.4063 * t000 * t002 * t008 * t015 + 18310.547 * dx * t002 * t007 * t009
             + 9155.273 * dx * t002 * t006 * t008 * t010
-            + 38146972.0 * t000 * t008 * t010 * t018 * t020
+            + 38146972.0 * t000 * t008 * t010 * t018 * t035
             - 7324.2188 * t000 * t001 * t008 * t015
             + 38146972.0 * t000 * t009 * t015 * t018 + 18310.547 * t007 * t009 * t014
             + 9155.273 * t006 * t008 * t010 * t014 - 2.34375 * dx * t007 * t008
@@ -8685,11 +8693,11 @@ pub mod f32 {
             - 0.005 * t042 * t133 - 0.005 * t044 * t121
             + 0.0000000000000004440892 * dx * t070;
         let t341 = t310 + t311 + t312 + t313 + t314 + t315 + t316 + t317 + t318 + t319
-            + t320 + 38146972.0 * dx * t000 * t008 * t010 * t016 * t020
+            + t320 + 38146972.0 * dx * t000 * t008 * t010 * t016 * t035
             + 38146972.0 * dx * t000 * t009 * t015 * t016
             - 4882.8125 * dx * dy * t000 * t008 * t015 + 18310.547 * t007 * t009 * t016
             + 9155.273 * t006 * t008 * t010 * t016 - 2.34375 * dy * t007 * t008
-            + 38146972.0 * dy * t000 * t008 * t010 * t014 * t020
+            + 38146972.0 * dy * t000 * t008 * t010 * t014 * t035
             + 38146972.0 * dy * t000 * t009 * t014 * t015
             + 18310.547 * dy * t001 * t007 * t009
             + 9155.273 * dy * t001 * t006 * t008 * t010
@@ -8710,67 +8718,67 @@ pub mod f32 {
         let t351 = -19073487000.0 * t000 * t001 * t002 * t007 * t048;
         let t352 = -19073487000.0 * t000 * t001 * t002 * t007 * t008 * t076;
         let t353 = 34.475475 * t000 * t001 * t002 * t059 * t124;
-        let t354 = -0.028009081 * t000 * t025 * t055;
+        let t354 = -0.028009081 * t000 * t024 * t055;
         let t355 = 8278423.0 * t000 * t001 * t002 * t066 * t126;
-        let t356 = -17.36111 * t000 * t030 * t063;
+        let t356 = -17.36111 * t000 * t029 * t063;
         let t357 = 508891170.0 * t000 * t001 * t002 * t073 * t128;
-        let t358 = -107.61088 * t000 * t035 * t070;
+        let t358 = -107.61088 * t000 * t034 * t070;
         let t359 = 1220703.1 * t000 * t001 * t007 * t008 * t009;
         let t360 = -0.01 * t039 * t111;
-        let t361 = 34.475475 * t000 * t001 * t002 * t024 * t060;
-        let t362 = 8278423.0 * t000 * t001 * t002 * t029 * t067;
-        let t363 = 508891170.0 * t000 * t001 * t002 * t034 * t074;
+        let t361 = 34.475475 * t000 * t001 * t002 * t023 * t060;
+        let t362 = 8278423.0 * t000 * t001 * t002 * t028 * t067;
+        let t363 = 508891170.0 * t000 * t001 * t002 * t033 * t074;
         let t364 = t144 + t145 + t146 + t148 + t149 + t150 + t151 + t152 + t153 + t154
             + t155 + t246 + t248 + t249 + t251 + t252 + t253 + t254 + t255 + t256
             - 610.35156 * t007 * t009 * t016 + t257 + t258
             + 305.17578 * dy * t001 * t007 * t009 - 0.01953125 * dy * t007
             + 0.009765625 * dy * t007 * t008 + 0.01953125 * dy * t009
             + 0.01 * t046 * t104 - 76.293945 * dy * t001 * t015 + 228.88184 * t015 * t016
-            - 0.09864594 * dy * t023 * t025 * t054 * t056
-            + 4.894405 * dy * t001 * t025 * t056 * t060
-            + 4.894405 * dy * t001 * t023 * t025 * t056 * t124
+            - 0.09864594 * dy * t022 * t024 * t054 * t056
+            + 4.894405 * dy * t001 * t024 * t056 * t060
+            + 4.894405 * dy * t001 * t022 * t024 * t056 * t124
             - 1.4796891 * dx * dy * t000 * t125
-            + 0.000000000000000013877788 * dy * t024 * t055 * t056
-            - 39.15524 * dy * t001 * t024 * t056 * t125
-            - 271.26736 * dy * t028 * t030 * t056 * t062
-            + 264909.53 * dy * t001 * t030 * t056 * t067
-            + 264909.53 * dy * t001 * t028 * t030 * t056 * t126
+            + 0.000000000000000013877788 * dy * t023 * t055 * t056
+            - 39.15524 * dy * t001 * t023 * t056 * t125
+            - 271.26736 * dy * t027 * t029 * t056 * t062
+            + 264909.53 * dy * t001 * t029 * t056 * t067
+            + 264909.53 * dy * t001 * t027 * t029 * t056 * t126
             - 4069.0105 * dx * dy * t000 * t127
-            - 0.00000000000005684342 * dy * t029 * t056 * t063
-            - 2119276.3 * dy * t001 * t029 * t056 * t127
-            - 2983.8423 * dy * t033 * t035 * t056 * t069
-            + 9176461.0 * dy * t001 * t035 * t056 * t074
-            + 9176461.0 * dy * t001 * t033 * t035 * t056 * t128
+            - 0.00000000000005684342 * dy * t028 * t056 * t063
+            - 2119276.3 * dy * t001 * t028 * t056 * t127
+            - 2983.8423 * dy * t032 * t034 * t056 * t069
+            + 9176461.0 * dy * t001 * t034 * t056 * t074
+            + 9176461.0 * dy * t001 * t032 * t034 * t056 * t128
             - 44757.637 * dx * dy * t000 * t129
-            - 73411690.0 * dy * t001 * t034 * t056 * t129
-            - 0.000000007450581 * dy * t001 * t033 * t056 * t069 * t070;
+            - 73411690.0 * dy * t001 * t033 * t056 * t129
+            - 0.000000007450581 * dy * t001 * t032 * t056 * t069 * t070;
         let t365 = t199 + t200 + t201 + t202 + t203 + t204 + t205 + t206 + t207 + t208
             + t209 + t210 + t211 + t212 + t213 + t214 + t215 + t216 + t217
             - 165472.39 * dy * t056 * t069 * t073 + t218 + 0.01 * t038 * t247 + t278
             + 0.01 * t037 * t104 + t279 + t280 + t281 + t282 + t283 + t284 + t285
-            - 149011620.0 * t010 * t020 * t113 + 38146.973 * t015 * t016
+            - 149011620.0 * t010 * t035 * t113 + 38146.973 * t015 * t016
             + 152587.89 * t016 * t048 - 1192092900.0 * t009 * t076 * t113
             - 4.8828125 * dy * t007 + 19073.486 * t006 * t010 * t016
             + 9.765625 * dy * t009 - 76293.945 * t016 * t076
             + 298023230.0 * t006 * t009 * t010 * t113 + 596046460.0 * t007 * t076 * t113
             - 152587.89 * t007 * t009 * t016 + 1.2207031 * dy * t015
-            - 9536.743 * t010 * t016 * t020 + 172.37738 * dy * t001 * t024 * t056 * t060
-            + 2544456000.0 * dy * t001 * t034 * t056 * t074
-            + 41392116.0 * dy * t001 * t029 * t056 * t067;
+            - 9536.743 * t010 * t016 * t035 + 172.37738 * dy * t001 * t023 * t056 * t060
+            + 2544456000.0 * dy * t001 * t033 * t056 * t074
+            + 41392116.0 * dy * t001 * t028 * t056 * t067;
         let t366 = t177 + t178 + t179 + t180 + t181 + t182 + t183 + t184 + t185 + t187
             + t188 + t190 + t192 + t193 + t196 + t197 + 0.01 * t041 * t147
-            + 0.01 * t040 * t104 - 149011620.0 * t010 * t020 * t080
+            + 0.01 * t040 * t104 - 149011620.0 * t010 * t035 * t080
             + 38146.973 * t014 * t015 + 152587.89 * t014 * t048
             - 1192092900.0 * t009 * t076 * t080 - 4.8828125 * dx * t007
             + 19073.486 * t006 * t010 * t014 + 9.765625 * dx * t009
             - 76293.945 * t014 * t076 + 298023230.0 * t006 * t009 * t010 * t080
             + 596046460.0 * t007 * t076 * t080 - 152587.89 * t007 * t009 * t014
-            + 1.2207031 * dx * t015 - 9536.743 * t010 * t014 * t020 + t220 + t221 + t222
+            + 1.2207031 * dx * t015 - 9536.743 * t010 * t014 * t035 + t220 + t221 + t222
             + t223 + t224 + t225 + t226 + t227 + t228 + t229 + t230 + t231
-            + 172.37738 * dx * t002 * t024 * t056 * t060
-            + 2544456000.0 * dx * t002 * t034 * t056 * t074
+            + 172.37738 * dx * t002 * t023 * t056 * t060
+            + 2544456000.0 * dx * t002 * t033 * t056 * t074
             - 165472.39 * dx * t056 * t069 * t073
-            + 41392116.0 * dx * t002 * t029 * t056 * t067;
+            + 41392116.0 * dx * t002 * t028 * t056 * t067;
         let t367 = t232 + t233 + t234 + t235
             + 9536743000.0 * dy * t000 * t006 * t008 * t009 * t010 * t014
             + 9536743000.0 * dx * t000 * t006 * t008 * t009 * t010 * t016 + t236 + t237
@@ -8786,23 +8794,23 @@ pub mod f32 {
             - 19073487000.0 * dx * t000 * t007 * t008 * t016 * t076
             + 34.475475 * dy * t000 * t014 * t059 * t124
             + 34.475475 * dx * t000 * t016 * t059 * t124
-            + 5.5587807 * dx * dy * t000 * t025 * t125
+            + 5.5587807 * dx * dy * t000 * t024 * t125
             + 8278423.0 * dy * t000 * t014 * t066 * t126
             + 8278423.0 * dx * t000 * t016 * t066 * t126
-            + 67816.84 * dx * dy * t000 * t030 * t127
+            + 67816.84 * dx * dy * t000 * t029 * t127
             + 508891170.0 * dy * t000 * t014 * t073 * t128
             + 508891170.0 * dx * t000 * t016 * t073 * t128
-            + 1323779.1 * dx * dy * t000 * t035 * t129
+            + 1323779.1 * dx * dy * t000 * t034 * t129
             - 1831054.8 * dx * dy * t000 * t006 * t010 * t019 - 0.005 * t037 * t118
             - 0.005 * t040 * t112 - 0.005 * t039 * t117 - 0.005 * t041 * t111
             - 0.005 * t038 * t111 - 0.005 * t039 * t109
-            + 34.475475 * dy * t000 * t014 * t024 * t060
-            + 34.475475 * dx * t000 * t016 * t024 * t060
+            + 34.475475 * dy * t000 * t014 * t023 * t060
+            + 34.475475 * dx * t000 * t016 * t023 * t060
             - 0.0000000000000008881784 * dx * dy * t000 * t061
-            + 8278423.0 * dy * t000 * t014 * t029 * t067
-            + 8278423.0 * dx * t000 * t016 * t029 * t067
-            + 508891170.0 * dy * t000 * t014 * t034 * t074
-            + 508891170.0 * dx * t000 * t016 * t034 * t074
+            + 8278423.0 * dy * t000 * t014 * t028 * t067
+            + 8278423.0 * dx * t000 * t016 * t028 * t067
+            + 508891170.0 * dy * t000 * t014 * t033 * t074
+            + 508891170.0 * dx * t000 * t016 * t033 * t074
             + 0.00000000023283064 * dx * dy * t000 * t075;
         let t368 = t156 + t157 + t158 + t159 + t160 + t161 + t162 + t163 + t164 + t165
             + t166 + t167 + t168 + t169 + t170 + t171 + t172 + t173 + t174 + t175 + t176
@@ -8810,55 +8818,55 @@ pub mod f32 {
             + t307 + t308 + t309 + 0.0074557234 * dx * t055 + 1.0416666 * dx * t063
             + 3.6383777 * dx * t070;
         let t369 = 0.0070022703 * t000 * t058;
-        let t370 = 68.95095 * t000 * t001 * t002 * t024 * t060;
+        let t370 = 68.95095 * t000 * t001 * t002 * t023 * t060;
         let t371 = 4.3402777 * t000 * t065;
         let t372 = 26.90272 * t000 * t072;
         let t373 = 0.01 * t038 * t109 + t321 + 0.01 * t037 * t112
-            + 16556846.0 * t000 * t018 * t029 * t067
+            + 16556846.0 * t000 * t018 * t028 * t067
             - 16954.21 * t000 * t001 * t062 * t066 + t322 + 67816.84 * t000 * t001 * t068
-            + 1017782340.0 * t000 * t018 * t034 * t074
+            + 1017782340.0 * t000 * t018 * t033 * t074
             - 330944.78 * t000 * t001 * t069 * t073 + t323
             + 1323779.1 * t000 * t001 * t075 + t369
-            + 68.95095 * t000 * t018 * t024 * t060 + t370
+            + 68.95095 * t000 * t018 * t023 * t060 + t370
             + 5.5587807 * t000 * t001 * t061 + t371 + t372
             - 1.3896952 * t000 * t001 * t054 * t059;
-        let t374 = 68.95095 * dy * t000 * t014 * t024 * t060;
-        let t375 = 68.95095 * dx * t000 * t016 * t024 * t060;
+        let t374 = 68.95095 * dy * t000 * t014 * t023 * t060;
+        let t375 = 68.95095 * dx * t000 * t016 * t023 * t060;
         let t376 = 5.5587807 * dx * dy * t000 * t061;
         let t377 = t232 + t233 + t234 + t235 + t236 + t237 + t238 + t324 + t325 + t326
             + t327 + t328 + t329 + t330 + t331 + t332 + t333 + t334 + t335
             - 0.005 * t039 * t123 - 0.005 * t043 * t250 - 0.005 * t038 * t122
             - 0.005 * t042 * t247 + t374 + t375 + t376;
         let t378 = 2441406.3 * dx * t002 * t015 * t019
-            - 19073487000.0 * t002 * t010 * t014 * t019 * t020
+            - 19073487000.0 * t002 * t010 * t014 * t019 * t035
             - 38146974000.0 * t002 * t008 * t009 * t014 * t015
             + 14305115000.0 * t002 * t014 * t051
             - 111758710000000.0 * t002 * t010 * t080 * t239
             - 1220703.1 * dx * t002 * t049 + 14305115000.0 * t002 * t010 * t014 * t240
             + 7152557600.0 * dx * t017 * t051
             - 111758710000000.0 * t010 * t014 * t017 * t239
-            - 9536743000.0 * dx * t010 * t017 * t019 * t020
+            - 9536743000.0 * dx * t010 * t017 * t019 * t035
             - 19073487000.0 * dx * t008 * t009 * t015 * t017
             + 610351.56 * dx * t002 * t006 * t010 * t019
             + 2441406.3 * dx * t002 * t007 * t008 * t009
             + 7152557600.0 * dx * t010 * t017 * t240
             - 4882812.5 * dx * t002 * t009 * t047
             - 37252902000000.0 * dx * t010 * t053 * t239
-            - 305175.78 * dx * t002 * t010 * t020
-            - 9536743000.0 * t010 * t019 * t020 * t080 + 2441406.3 * t014 * t015 * t019
+            - 305175.78 * dx * t002 * t010 * t035
+            - 9536743000.0 * t010 * t019 * t035 * t080 + 2441406.3 * t014 * t015 * t019
             - 19073487000.0 * t008 * t009 * t015 * t080 - 156.25 * dx * t007 * t019
             + 610351.56 * t006 * t010 * t014 * t019
             + 2441406.3 * t007 * t008 * t009 * t014 - 1220703.1 * t014 * t049
             + 7152557600.0 * t010 * t080 * t240 + 156.25 * dx * t052
             - 4882812.5 * t009 * t014 * t047 + 7152557600.0 * t051 * t080
             - 37252902000000.0 * t010 * t239 * t241 + 39.0625 * dx * t015
-            - 305175.78 * t010 * t014 * t020 - 156.25 * dx * t008 * t009
+            - 305175.78 * t010 * t014 * t035 - 156.25 * dx * t008 * t009
             - 0.6948476 * t014 * t054 * t059 - 0.6948476 * dx * t002 * t054 * t059
             - 8477.105 * t014 * t062 * t066 - 8477.105 * dx * t002 * t062 * t066
             - 165472.39 * t014 * t069 * t073 - 165472.39 * dx * t002 * t069 * t073
-            - 107.61088 * dx * t035 * t070 + 0.0070022703 * dx * t058
-            - 0.028009081 * dx * t025 * t055 + 4.3402777 * dx * t065
-            - 17.36111 * dx * t030 * t063 + 26.90272 * dx * t072;
+            - 107.61088 * dx * t034 * t070 + 0.0070022703 * dx * t058
+            - 0.028009081 * dx * t024 * t055 + 4.3402777 * dx * t065
+            - 17.36111 * dx * t029 * t063 + 26.90272 * dx * t072;
         let t379 = t260 + t261 + t262 + t263 + t264 + t265 + t266 + t267 + t268 + t269
             + t270 + t271 + t272 + t273 + t274 + t275 + t276 + t277 + t310 + t311 + t312
             + t313 + t314 + t315 + t316 + t317 + t318 + t319 + t320
@@ -8868,42 +8876,42 @@ pub mod f32 {
             + t376 - 0.005 * t041 * t122 - 0.005 * t043 * t147 - 0.005 * t039 * t121
             - 0.005 * t042 * t142;
         let t381 = t321 + t322 + t323 + 0.01 * t041 * t117 + 0.01 * t040 * t118
-            + 16556846.0 * t000 * t017 * t029 * t067
+            + 16556846.0 * t000 * t017 * t028 * t067
             - 16954.21 * t000 * t002 * t062 * t066 + 67816.84 * t000 * t002 * t068
-            + 1017782340.0 * t000 * t017 * t034 * t074
+            + 1017782340.0 * t000 * t017 * t033 * t074
             - 330944.78 * t000 * t002 * t069 * t073 + 1323779.1 * t000 * t002 * t075
-            + t369 + t370 + t371 + t372 + 68.95095 * t000 * t017 * t024 * t060
+            + t369 + t370 + t371 + t372 + 68.95095 * t000 * t017 * t023 * t060
             + 5.5587807 * t000 * t002 * t061 - 1.3896952 * t000 * t002 * t054 * t059;
         let t382 = 2441406.3 * dy * t001 * t015 * t019
-            - 19073487000.0 * t001 * t010 * t016 * t019 * t020
+            - 19073487000.0 * t001 * t010 * t016 * t019 * t035
             - 38146974000.0 * t001 * t008 * t009 * t015 * t016
             + 7152557600.0 * dy * t018 * t051
             - 111758710000000.0 * t010 * t016 * t018 * t239
             - 1220703.1 * dy * t001 * t049 + 14305115000.0 * t001 * t010 * t016 * t240
             + 14305115000.0 * t001 * t016 * t051
             - 111758710000000.0 * t001 * t010 * t113 * t239
-            - 9536743000.0 * t010 * t019 * t020 * t113 + 2441406.3 * t015 * t016 * t019
+            - 9536743000.0 * t010 * t019 * t035 * t113 + 2441406.3 * t015 * t016 * t019
             - 19073487000.0 * t008 * t009 * t015 * t113 - 156.25 * dy * t007 * t019
             + 610351.56 * t006 * t010 * t016 * t019
             + 2441406.3 * t007 * t008 * t009 * t016 - 1220703.1 * t016 * t049
             + 7152557600.0 * t010 * t113 * t240 + 156.25 * dy * t052
             - 4882812.5 * t009 * t016 * t047 - 37252902000000.0 * t010 * t239 * t293
             + 7152557600.0 * t051 * t113 + 39.0625 * dy * t015
-            - 305175.78 * t010 * t016 * t020
-            - 9536743000.0 * dy * t010 * t018 * t019 * t020
+            - 305175.78 * t010 * t016 * t035
+            - 9536743000.0 * dy * t010 * t018 * t019 * t035
             - 19073487000.0 * dy * t008 * t009 * t015 * t018
             + 610351.56 * dy * t001 * t006 * t010 * t019
             + 2441406.3 * dy * t001 * t007 * t008 * t009
             + 7152557600.0 * dy * t010 * t018 * t240
             - 4882812.5 * dy * t001 * t009 * t047
             - 37252902000000.0 * dy * t010 * t050 * t239
-            - 305175.78 * dy * t001 * t010 * t020 - 156.25 * dy * t008 * t009
+            - 305175.78 * dy * t001 * t010 * t035 - 156.25 * dy * t008 * t009
             - 0.6948476 * dy * t001 * t054 * t059 - 0.6948476 * t016 * t054 * t059
             - 8477.105 * dy * t001 * t062 * t066 - 8477.105 * t016 * t062 * t066
             - 165472.39 * dy * t001 * t069 * t073 - 165472.39 * t016 * t069 * t073
-            - 107.61088 * dy * t035 * t070 + 0.0070022703 * dy * t058
-            - 0.028009081 * dy * t025 * t055 + 4.3402777 * dy * t065
-            - 17.36111 * dy * t030 * t063 + 26.90272 * dy * t072;
+            - 107.61088 * dy * t034 * t070 + 0.0070022703 * dy * t058
+            - 0.028009081 * dy * t024 * t055 + 4.3402777 * dy * t065
+            - 17.36111 * dy * t029 * t063 + 26.90272 * dy * t072;
         [
             [
                 0.5 * dx_d * t140 + 0.5 * dy_d * t245 + 0.5 * dl_d * t295,
@@ -8913,71 +8921,71 @@ pub mod f32 {
                             + 0.01 * t038 * t133 + 0.01 * t045 * t142
                             + 0.01 * t039 * t138 + 0.01 * t046 * t097
                             + 0.01 * t037 * t139 + 305.17578 * dx * t002 * t015
-                            - 2384185.8 * t002 * t010 * t014 * t020
+                            - 2384185.8 * t002 * t010 * t014 * t035
                             + 2384185.8 * t002 * t006 * t009 * t010 * t014
                             + 4768371.5 * t002 * t007 * t014 * t076
-                            - 2384185.8 * dx * t010 * t017 * t020
+                            - 2384185.8 * dx * t010 * t017 * t035
                             + 2384185.8 * dx * t006 * t009 * t010 * t017
                             + 4768371.5 * dx * t007 * t017 * t076
                             + 305.17578 * dx * t002 * t006 * t010
                             - 152.58789 * dx * t002 * t006 * t008 * t010
-                            + 4.894405 * t014 * t025 * t056 * t060
-                            + 4.894405 * t014 * t023 * t025 * t056 * t124 + t342
+                            + 4.894405 * t014 * t024 * t056 * t060
+                            + 4.894405 * t014 * t022 * t024 * t056 * t124 + t342
                             - 1.4796891 * t000 * t001 * t125
-                            - 39.15524 * t014 * t024 * t056 * t125
-                            + 264909.53 * t014 * t030 * t056 * t067
-                            + 264909.53 * t014 * t028 * t030 * t056 * t126 + t343
+                            - 39.15524 * t014 * t023 * t056 * t125
+                            + 264909.53 * t014 * t029 * t056 * t067
+                            + 264909.53 * t014 * t027 * t029 * t056 * t126 + t343
                             - 4069.0105 * t000 * t001 * t127
-                            - 2119276.3 * t014 * t029 * t056 * t127
-                            + 9176461.0 * t014 * t035 * t056 * t074
-                            + 9176461.0 * t014 * t033 * t035 * t056 * t128 + t344
+                            - 2119276.3 * t014 * t028 * t056 * t127
+                            + 9176461.0 * t014 * t034 * t056 * t074
+                            + 9176461.0 * t014 * t032 * t034 * t056 * t128 + t344
                             - 44757.637 * t000 * t001 * t129
-                            - 73411690.0 * t014 * t034 * t056 * t129
+                            - 73411690.0 * t014 * t033 * t056 * t129
                             - 915.52734 * dx * t002 * t007 * t009
-                            - 0.2959378 * dx * t023 * t025 * t054 * t056
-                            + 0.19729188 * dx * t024 * t055 * t056
-                            - 813.80206 * dx * t028 * t030 * t056 * t062
-                            + 542.5347 * dx * t029 * t056 * t063
-                            - 8951.527 * dx * t033 * t035 * t056 * t069
-                            - 0.000000007450581 * t014 * t033 * t056 * t069 * t070)
+                            - 0.2959378 * dx * t022 * t024 * t054 * t056
+                            + 0.19729188 * dx * t023 * t055 * t056
+                            - 813.80206 * dx * t027 * t029 * t056 * t062
+                            + 542.5347 * dx * t028 * t056 * t063
+                            - 8951.527 * dx * t032 * t034 * t056 * t069
+                            - 0.000000007450581 * t014 * t032 * t056 * t069 * t070)
                     + 0.5 * dy_d * t364 + 0.5 * dl_d * t368,
                 0.5 * q1_d * t245 + 0.5 * dx_d * t364
                     + 0.5 * dy_d
-                        * (0.19729188 * dx * t024 * t055 * t056
-                            - 0.09864594 * dx * t023 * t025 * t054 * t056
-                            - 271.26736 * dx * t028 * t030 * t056 * t062
-                            + 542.5347 * dx * t029 * t056 * t063
-                            - 2983.8423 * dx * t033 * t035 * t056 * t069 + t143 + t342
+                        * (0.19729188 * dx * t023 * t055 * t056
+                            - 0.09864594 * dx * t022 * t024 * t054 * t056
+                            - 271.26736 * dx * t027 * t029 * t056 * t062
+                            + 542.5347 * dx * t028 * t056 * t063
+                            - 2983.8423 * dx * t032 * t034 * t056 * t069 + t143 + t342
                             + t343 + t344 - 0.0390625 * dx * t009
                             + 610.35156 * dx * t002 * t076 + 0.01 * t044 * t250
                             + 0.01 * t039 * t242 + 0.01 * t045 * t259
                             + 0.01 * t041 * t243 + 0.01 * t046 * t114
                             + 0.01 * t040 * t244 - 152.58789 * t014 * t015
-                            + 2384185.8 * t002 * t010 * t014 * t020
+                            + 2384185.8 * t002 * t010 * t014 * t035
                             + 305.17578 * t007 * t009 * t014
                             - 2384185.8 * t002 * t006 * t009 * t010 * t014
                             - 4768371.5 * t002 * t007 * t014 * t076
-                            + 2384185.8 * dx * t010 * t017 * t020
+                            + 2384185.8 * dx * t010 * t017 * t035
                             - 457.76367 * dx * t002 * t015
                             - 2384185.8 * dx * t006 * t009 * t010 * t017
                             - 4768371.5 * dx * t007 * t017 * t076
                             - 0.01953125 * dx * t007 * t008
                             + 152.58789 * dx * t002 * t006 * t008 * t010
                             + 0.0390625 * dx * t007 - 305.17578 * dx * t002 * t006 * t010
-                            + 4.894405 * dx * t002 * t025 * t056 * t060
-                            + 4.894405 * dx * t002 * t023 * t025 * t056 * t124
+                            + 4.894405 * dx * t002 * t024 * t056 * t060
+                            + 4.894405 * dx * t002 * t022 * t024 * t056 * t124
                             - 1.4796891 * t000 * t002 * t125
-                            - 39.15524 * dx * t002 * t024 * t056 * t125
-                            + 264909.53 * dx * t002 * t030 * t056 * t067
-                            + 264909.53 * dx * t002 * t028 * t030 * t056 * t126
+                            - 39.15524 * dx * t002 * t023 * t056 * t125
+                            + 264909.53 * dx * t002 * t029 * t056 * t067
+                            + 264909.53 * dx * t002 * t027 * t029 * t056 * t126
                             - 4069.0105 * t000 * t002 * t127
-                            - 2119276.3 * dx * t002 * t029 * t056 * t127
-                            + 9176461.0 * dx * t002 * t035 * t056 * t074
-                            + 9176461.0 * dx * t002 * t033 * t035 * t056 * t128
+                            - 2119276.3 * dx * t002 * t028 * t056 * t127
+                            + 9176461.0 * dx * t002 * t034 * t056 * t074
+                            + 9176461.0 * dx * t002 * t032 * t034 * t056 * t128
                             - 44757.637 * t000 * t002 * t129
-                            - 73411690.0 * dx * t002 * t034 * t056 * t129
+                            - 73411690.0 * dx * t002 * t033 * t056 * t129
                             + 1220.7031 * dx * t002 * t007 * t009
-                            - 0.000000007450581 * dx * t002 * t033 * t056 * t069 * t070)
+                            - 0.000000007450581 * dx * t002 * t032 * t056 * t069 * t070)
                     + 0.5 * dl_d * t379,
                 0.5 * q1_d * t295 + 0.5 * dx_d * t368 + 0.5 * dy_d * t379
                     + 0.5 * dl_d
@@ -8987,58 +8995,58 @@ pub mod f32 {
             ],
             [
                 0.5 * q1_d
-                    * (100.8852 * t000 * t001 * t033 * t069 - 0.016402049 * t000 * t034
+                    * (100.8852 * t000 * t001 * t032 * t069 - 0.016402049 * t000 * t033
                         + 165472.39 * t014 * t056 * t069 * t073
                         - 26.90272 * dx * t056 * t072
-                        + 107.61088 * dx * t035 * t056 * t070
-                        + 16.276041 * t000 * t001 * t028 * t062
-                        - 0.008333334 * t000 * t029
+                        + 107.61088 * dx * t034 * t056 * t070
+                        + 16.276041 * t000 * t001 * t027 * t062
+                        - 0.008333334 * t000 * t028
                         + 8477.105 * t014 * t056 * t062 * t066
                         - 4.3402777 * dx * t056 * t065
-                        + 17.36111 * dx * t030 * t056 * t063
-                        + 0.026258513 * t000 * t001 * t023 * t054
-                        - 0.00026461802 * t000 * t024
+                        + 17.36111 * dx * t029 * t056 * t063
+                        + 0.026258513 * t000 * t001 * t022 * t054
+                        - 0.00026461802 * t000 * t023
                         + 0.6948476 * t014 * t054 * t056 * t059
                         - 0.0070022703 * dx * t056 * t058
-                        + 0.028009081 * dx * t025 * t055 * t056
+                        + 0.028009081 * dx * t024 * t055 * t056
                         + 4.8828125 * dx * t002 * t008 * t009
                         - 1.2207031 * dx * t002 * t006 * t010
-                        + 9536.743 * dx * t010 * t017 * t020
-                        + 9536.743 * t002 * t010 * t014 * t020
+                        + 9536.743 * dx * t010 * t017 * t035
+                        + 9536.743 * t002 * t010 * t014 * t035
                         - 1.2207031 * dx * t002 * t015 - 0.01 * t046 * t139
                         - 0.01 * t045 * t138 - 0.01 * t044 * t133) + 0.5 * dy_d * t338
                     + 0.5 * dl_d * t340,
                 0.5 * dx_d
                     * (0.01 * t038 * t141 + t177 + 0.01 * t037 * t097 + t178 + t179
                         + t180 + t181 + t182 + t183 + t184
-                        - 149011620.0 * dx * t010 * t017 * t020
+                        - 149011620.0 * dx * t010 * t017 * t035
                         - 1192092900.0 * dx * t009 * t017 * t076
                         + 19073.486 * dx * t002 * t006 * t010
                         - 76293.945 * dx * t002 * t076
                         + 298023230.0 * dx * t006 * t009 * t010 * t017
                         + 596046460.0 * dx * t007 * t017 * t076
-                        - 9536.743 * dx * t002 * t010 * t020
-                        - 3421.062 * t023 * t056 * t080 * t186
-                        - 3421.062 * t024 * t054 * t056 * t080 * t124
+                        - 9536.743 * dx * t002 * t010 * t035
+                        - 3421.062 * t022 * t056 * t080 * t186
+                        - 3421.062 * t023 * t054 * t056 * t080 * t124
                         + 34.475475 * t014 * t056 * t059 * t124
-                        + 68.95095 * dx * t002 * t024 * t056 * t060 + t187 + t188 + t189
+                        + 68.95095 * dx * t002 * t023 * t056 * t060 + t187 + t188 + t189
                         - 1103.2152 * t014 * t055 * t056 * t125
-                        - 16168795000.0 * t028 * t056 * t080 * t191
-                        - 16168795000.0 * t029 * t056 * t062 * t080 * t126
+                        - 16168795000.0 * t027 * t056 * t080 * t191
+                        - 16168795000.0 * t028 * t056 * t062 * t080 * t126
                         + 8278423.0 * t014 * t056 * t066 * t126
-                        + 16556846.0 * dx * t002 * t029 * t056 * t067 + t192 + t193
+                        + 16556846.0 * dx * t002 * t028 * t056 * t067 + t192 + t193
                         + t194 - 264909540.0 * t014 * t056 * t063 * t127
-                        - 3130071700000.0 * t033 * t056 * t080 * t195
-                        - 3130071700000.0 * t034 * t056 * t069 * t080 * t128
+                        - 3130071700000.0 * t032 * t056 * t080 * t195
+                        - 3130071700000.0 * t033 * t056 * t069 * t080 * t128
                         + 508891170.0 * t014 * t056 * t073 * t128
-                        + 1017782340.0 * dx * t002 * t034 * t056 * t074 + t196 + t197
+                        + 1017782340.0 * dx * t002 * t033 * t056 * t074 + t196 + t197
                         + t198 - 16284517000.0 * t014 * t056 * t070 * t129
                         - 2.0845428 * dx * t054 * t056 * t059
-                        + 241.32832 * t014 * t024 * t056 * t060
+                        + 241.32832 * t014 * t023 * t056 * t060
                         - 25431.314 * dx * t056 * t062 * t066
-                        + 57948960.0 * t014 * t029 * t056 * t067
+                        + 57948960.0 * t014 * t028 * t056 * t067
                         - 496417.2 * dx * t056 * t069 * t073
-                        + 3562238200.0 * t014 * t034 * t056 * t074) + 0.5 * dy_d * t365
+                        + 3562238200.0 * t014 * t033 * t056 * t074) + 0.5 * dy_d * t365
                     + 0.5 * dl_d * t373,
                 0.5 * q1_d * t338 + 0.5 * dx_d * t365
                     + 0.5 * dy_d
@@ -9048,25 +9056,25 @@ pub mod f32 {
                             - 0.01 * t039 * t142 + 0.01 * t039 * t247
                             + 0.01 * t038 * t250 + 0.01 * t041 * t250
                             + 0.01 * t039 * t259 + 0.01 * t037 * t114
-                            + 298023230.0 * dx * t010 * t017 * t020
+                            + 298023230.0 * dx * t010 * t017 * t035
                             + 2384185900.0 * dx * t009 * t017 * t076
                             - 596046460.0 * dx * t006 * t009 * t010 * t017
                             - 1192092900.0 * dx * t007 * t017 * t076
-                            + 19073.486 * dx * t002 * t010 * t020
+                            + 19073.486 * dx * t002 * t010 * t035
                             - 38146.973 * dx * t002 * t006 * t010
                             + 152587.89 * dx * t002 * t076
-                            + 68.95095 * t014 * t024 * t056 * t060
-                            + 16556846.0 * t014 * t029 * t056 * t067
-                            + 1017782340.0 * t014 * t034 * t056 * t074
-                            + 9536.743 * t010 * t014 * t020
+                            + 68.95095 * t014 * t023 * t056 * t060
+                            + 16556846.0 * t014 * t028 * t056 * t067
+                            + 1017782340.0 * t014 * t033 * t056 * t074
+                            + 9536.743 * t010 * t014 * t035
                             - 596046460.0 * t007 * t076 * t080
                             - 298023230.0 * t006 * t009 * t010 * t080
                             + 76293.945 * t014 * t076 - 19073.486 * t006 * t010 * t014
                             + 1192092900.0 * t009 * t076 * t080
-                            + 149011620.0 * t010 * t020 * t080 - 0.01 * t041 * t147
+                            + 149011620.0 * t010 * t035 * t080 - 0.01 * t041 * t147
                             - 165472.39 * dx * t056 * t069 * t073
                             - 57220.46 * t014 * t015
-                            + 447034850.0 * t002 * t010 * t014 * t020
+                            + 447034850.0 * t002 * t010 * t014 * t035
                             - 228881.84 * t014 * t048
                             + 3576278800.0 * t002 * t009 * t014 * t076
                             + 228881.84 * t007 * t009 * t014
@@ -9075,27 +9083,27 @@ pub mod f32 {
                             - 76293.945 * dx * t002 * t015 - 305175.78 * dx * t002 * t048
                             + 305175.78 * dx * t002 * t007 * t009 - 2.4414063 * dx * t015
                             + 9.765625 * dx * t007 - 19.53125 * dx * t009
-                            + 241.32832 * dx * t002 * t024 * t056 * t060
-                            + 57948960.0 * dx * t002 * t029 * t056 * t067
-                            + 3562238200.0 * dx * t002 * t034 * t056 * t074)
+                            + 241.32832 * dx * t002 * t023 * t056 * t060
+                            + 57948960.0 * dx * t002 * t028 * t056 * t067
+                            + 3562238200.0 * dx * t002 * t033 * t056 * t074)
                     + 0.5 * dl_d * t380,
                 0.5 * q1_d * t340 + 0.5 * dx_d * t373 + 0.5 * dy_d * t380
                     + 0.5 * dl_d
                         * (0.01 * t042 * t109 + 0.01 * t043 * t111
-                            + 305175.78 * t010 * t014 * t020 - 39.0625 * dx * t015
+                            + 305175.78 * t010 * t014 * t035 - 39.0625 * dx * t015
                             + 37252902000000.0 * t010 * t239 * t241
                             - 7152557600.0 * t051 * t080 + 4882812.5 * t009 * t014 * t047
                             - 156.25 * dx * t052 - 7152557600.0 * t010 * t080 * t240
                             + 1220703.1 * t014 * t049
                             + 19073487000.0 * t008 * t009 * t015 * t080
                             - 2441406.3 * t014 * t015 * t019
-                            + 9536743000.0 * t010 * t019 * t020 * t080
-                            + 305175.78 * dx * t002 * t010 * t020
+                            + 9536743000.0 * t010 * t019 * t035 * t080
+                            + 305175.78 * dx * t002 * t010 * t035
                             + 37252902000000.0 * dx * t010 * t053 * t239
                             + 4882812.5 * dx * t002 * t009 * t047
                             - 7152557600.0 * dx * t010 * t017 * t240
                             + 19073487000.0 * dx * t008 * t009 * t015 * t017
-                            + 9536743000.0 * dx * t010 * t017 * t019 * t020
+                            + 9536743000.0 * dx * t010 * t017 * t019 * t035
                             + 111758710000000.0 * t010 * t014 * t017 * t239
                             - 7152557600.0 * dx * t017 * t051
                             - 14305115000.0 * t002 * t010 * t014 * t240
@@ -9103,7 +9111,7 @@ pub mod f32 {
                             + 111758710000000.0 * t002 * t010 * t080 * t239
                             - 14305115000.0 * t002 * t014 * t051
                             + 38146974000.0 * t002 * t008 * t009 * t014 * t015
-                            + 19073487000.0 * t002 * t010 * t014 * t019 * t020
+                            + 19073487000.0 * t002 * t010 * t014 * t019 * t035
                             - 2441406.3 * dx * t002 * t015 * t019
                             + 234.375 * dx * t007 * t019
                             - 1220703.1 * t006 * t010 * t014 * t019
@@ -9112,23 +9120,23 @@ pub mod f32 {
                             - 1220703.1 * dx * t002 * t007 * t008 * t009
                             + 0.00000000002910383 * t014 * t069 * t073
                             + 0.00000000002910383 * dx * t002 * t069 * t073
-                            + 0.000000000000014210855 * dx * t035 * t070),
+                            + 0.000000000000014210855 * dx * t034 * t070),
             ],
             [
                 0.5 * q1_d
-                    * (100.8852 * dx * dy * t000 * t033 * t069
+                    * (100.8852 * dx * dy * t000 * t032 * t069
                         + 165472.39 * dy * t001 * t056 * t069 * t073
-                        + 107.61088 * dy * t035 * t056 * t070
-                        + 16.276041 * dx * dy * t000 * t028 * t062
+                        + 107.61088 * dy * t034 * t056 * t070
+                        + 16.276041 * dx * dy * t000 * t027 * t062
                         + 8477.105 * dy * t001 * t056 * t062 * t066
-                        + 17.36111 * dy * t030 * t056 * t063
-                        + 0.026258513 * dx * dy * t000 * t023 * t054
+                        + 17.36111 * dy * t029 * t056 * t063
+                        + 0.026258513 * dx * dy * t000 * t022 * t054
                         + 0.6948476 * dy * t001 * t054 * t056 * t059
-                        + 0.028009081 * dy * t025 * t055 * t056
+                        + 0.028009081 * dy * t024 * t055 * t056
                         + 4.8828125 * t008 * t009 * t016 - 0.0003125 * dy * t019
                         - 1.2207031 * t006 * t010 * t016 + 0.0003125 * dy * t007
-                        - 2.4414063 * t015 * t016 + 9536.743 * t010 * t020 * t113
-                        + 9536.743 * t001 * t010 * t016 * t020
+                        - 2.4414063 * t015 * t016 + 9536.743 * t010 * t035 * t113
+                        + 9536.743 * t001 * t010 * t016 * t035
                         - 1.2207031 * dy * t001 * t015 - 0.01 * t046 * t244
                         - 0.01 * t045 * t243 - 0.01 * t044 * t242) + 0.5 * dx_d * t336
                     + 0.5 * dl_d * t341,
@@ -9139,27 +9147,27 @@ pub mod f32 {
                             + t216 + t217 + t218 + t290 + t291 + t292
                             + 0.01 * t039 * t141 + 0.01 * t038 * t142
                             + 0.01 * t041 * t142 + 0.01 * t039 * t147
-                            + 0.01 * t040 * t097 + 298023230.0 * dy * t010 * t018 * t020
+                            + 0.01 * t040 * t097 + 298023230.0 * dy * t010 * t018 * t035
                             + 2384185900.0 * dy * t009 * t018 * t076
                             - 596046460.0 * dy * t006 * t009 * t010 * t018
                             - 1192092900.0 * dy * t007 * t018 * t076
-                            + 19073.486 * dy * t001 * t010 * t020
+                            + 19073.486 * dy * t001 * t010 * t035
                             - 38146.973 * dy * t001 * t006 * t010
                             + 152587.89 * dy * t001 * t076
-                            + 68.95095 * t016 * t024 * t056 * t060
-                            + 16556846.0 * t016 * t029 * t056 * t067
-                            + 1017782340.0 * t016 * t034 * t056 * t074
-                            + 9536.743 * t010 * t016 * t020
+                            + 68.95095 * t016 * t023 * t056 * t060
+                            + 16556846.0 * t016 * t028 * t056 * t067
+                            + 1017782340.0 * t016 * t033 * t056 * t074
+                            + 9536.743 * t010 * t016 * t035
                             - 596046460.0 * t007 * t076 * t113
                             - 298023230.0 * t006 * t009 * t010 * t113
                             + 76293.945 * t016 * t076 - 19073.486 * t006 * t010 * t016
                             + 1192092900.0 * t009 * t076 * t113
-                            + 149011620.0 * t010 * t020 * t113 - 0.01 * t039 * t250
+                            + 149011620.0 * t010 * t035 * t113 - 0.01 * t039 * t250
                             - 0.01 * t038 * t247 - 165472.39 * dy * t056 * t069 * t073
                             - 76293.945 * dy * t001 * t015 - 305175.78 * dy * t001 * t048
                             + 305175.78 * dy * t001 * t007 * t009
                             - 57220.46 * t015 * t016
-                            + 447034850.0 * t001 * t010 * t016 * t020
+                            + 447034850.0 * t001 * t010 * t016 * t035
                             - 228881.84 * t016 * t048
                             + 3576278800.0 * t001 * t009 * t016 * t076
                             + 228881.84 * t007 * t009 * t016
@@ -9167,61 +9175,61 @@ pub mod f32 {
                             - 1788139400.0 * t001 * t007 * t016 * t076
                             - 2.4414063 * dy * t015 + 9.765625 * dy * t007
                             - 19.53125 * dy * t009
-                            + 241.32832 * dy * t001 * t024 * t056 * t060
-                            + 57948960.0 * dy * t001 * t029 * t056 * t067
-                            + 3562238200.0 * dy * t001 * t034 * t056 * t074)
+                            + 241.32832 * dy * t001 * t023 * t056 * t060
+                            + 57948960.0 * dy * t001 * t028 * t056 * t067
+                            + 3562238200.0 * dy * t001 * t033 * t056 * t074)
                     + 0.5 * dy_d * t366 + 0.5 * dl_d * t377,
                 0.5 * dx_d * t366
                     + 0.5 * dy_d
                         * (t201 + t202 + t208 + t209 + t215 + t216 + t278 + t279 + t280
                             + t281 + t282 + t283 + t284 + t285
-                            + 68.95095 * dy * t001 * t024 * t056 * t060
-                            + 16556846.0 * dy * t001 * t029 * t056 * t067
-                            + 1017782340.0 * dy * t001 * t034 * t056 * t074
+                            + 68.95095 * dy * t001 * t023 * t056 * t060
+                            + 16556846.0 * dy * t001 * t028 * t056 * t067
+                            + 1017782340.0 * dy * t001 * t033 * t056 * t074
                             + 0.01 * t041 * t259 + 0.01 * t040 * t114
-                            - 149011620.0 * dy * t010 * t018 * t020
+                            - 149011620.0 * dy * t010 * t018 * t035
                             - 1192092900.0 * dy * t009 * t018 * t076
                             + 19073.486 * dy * t001 * t006 * t010
                             - 76293.945 * dy * t001 * t076
                             + 298023230.0 * dy * t006 * t009 * t010 * t018
                             + 596046460.0 * dy * t007 * t018 * t076
-                            - 9536.743 * dy * t001 * t010 * t020
-                            - 3421.062 * t023 * t056 * t113 * t186
-                            - 3421.062 * t024 * t054 * t056 * t113 * t124
+                            - 9536.743 * dy * t001 * t010 * t035
+                            - 3421.062 * t022 * t056 * t113 * t186
+                            - 3421.062 * t023 * t054 * t056 * t113 * t124
                             + 34.475475 * t016 * t056 * t059 * t124 + t290
                             - 1103.2152 * t016 * t055 * t056 * t125
-                            - 16168795000.0 * t028 * t056 * t113 * t191
-                            - 16168795000.0 * t029 * t056 * t062 * t113 * t126
+                            - 16168795000.0 * t027 * t056 * t113 * t191
+                            - 16168795000.0 * t028 * t056 * t062 * t113 * t126
                             + 8278423.0 * t016 * t056 * t066 * t126 + t291
                             - 264909540.0 * t016 * t056 * t063 * t127
-                            - 3130071700000.0 * t033 * t056 * t113 * t195
-                            - 3130071700000.0 * t034 * t056 * t069 * t113 * t128
+                            - 3130071700000.0 * t032 * t056 * t113 * t195
+                            - 3130071700000.0 * t033 * t056 * t069 * t113 * t128
                             + 508891170.0 * t016 * t056 * t073 * t128 + t292
                             - 16284517000.0 * t016 * t056 * t070 * t129
                             - 2.0845428 * dy * t054 * t056 * t059
-                            + 241.32832 * t016 * t024 * t056 * t060
+                            + 241.32832 * t016 * t023 * t056 * t060
                             - 25431.314 * dy * t056 * t062 * t066
-                            + 57948960.0 * t016 * t029 * t056 * t067
+                            + 57948960.0 * t016 * t028 * t056 * t067
                             - 496417.2 * dy * t056 * t069 * t073
-                            + 3562238200.0 * t016 * t034 * t056 * t074)
+                            + 3562238200.0 * t016 * t033 * t056 * t074)
                     + 0.5 * dl_d * t381,
                 0.5 * q1_d * t341 + 0.5 * dx_d * t377 + 0.5 * dy_d * t381
                     + 0.5 * dl_d
                         * (0.01 * t042 * t111 + 0.01 * t043 * t117
-                            + 305175.78 * dy * t001 * t010 * t020
+                            + 305175.78 * dy * t001 * t010 * t035
                             + 37252902000000.0 * dy * t010 * t050 * t239
                             + 4882812.5 * dy * t001 * t009 * t047
                             - 7152557600.0 * dy * t010 * t018 * t240
                             + 19073487000.0 * dy * t008 * t009 * t015 * t018
-                            + 9536743000.0 * dy * t010 * t018 * t019 * t020
-                            + 305175.78 * t010 * t016 * t020 - 39.0625 * dy * t015
+                            + 9536743000.0 * dy * t010 * t018 * t019 * t035
+                            + 305175.78 * t010 * t016 * t035 - 39.0625 * dy * t015
                             - 7152557600.0 * t051 * t113
                             + 37252902000000.0 * t010 * t239 * t293
                             + 4882812.5 * t009 * t016 * t047 - 156.25 * dy * t052
                             - 7152557600.0 * t010 * t113 * t240 + 1220703.1 * t016 * t049
                             + 19073487000.0 * t008 * t009 * t015 * t113
                             - 2441406.3 * t015 * t016 * t019
-                            + 9536743000.0 * t010 * t019 * t020 * t113
+                            + 9536743000.0 * t010 * t019 * t035 * t113
                             + 111758710000000.0 * t001 * t010 * t113 * t239
                             - 14305115000.0 * t001 * t016 * t051
                             - 14305115000.0 * t001 * t010 * t016 * t240
@@ -9229,7 +9237,7 @@ pub mod f32 {
                             + 111758710000000.0 * t010 * t016 * t018 * t239
                             - 7152557600.0 * dy * t018 * t051
                             + 38146974000.0 * t001 * t008 * t009 * t015 * t016
-                            + 19073487000.0 * t001 * t010 * t016 * t019 * t020
+                            + 19073487000.0 * t001 * t010 * t016 * t019 * t035
                             - 2441406.3 * dy * t001 * t015 * t019
                             - 1220703.1 * dy * t001 * t006 * t010 * t019
                             + 234.375 * dy * t007 * t019
@@ -9238,14 +9246,14 @@ pub mod f32 {
                             - 1220703.1 * t007 * t008 * t009 * t016
                             + 0.00000000002910383 * dy * t001 * t069 * t073
                             + 0.00000000002910383 * t016 * t069 * t073
-                            + 0.000000000000014210855 * dy * t035 * t070),
+                            + 0.000000000000014210855 * dy * t034 * t070),
             ],
             [
                 0.5 * q1_d
-                    * (-0.016402049 * dx * t034 - 26.90272 * t000 * t001 * t072
-                        - 0.008747759 * t000 * t071 - 0.008333334 * dx * t029
+                    * (-0.016402049 * dx * t033 - 26.90272 * t000 * t001 * t072
+                        - 0.008747759 * t000 * t071 - 0.008333334 * dx * t028
                         - 4.3402777 * t000 * t001 * t065 - 0.0044444446 * t000 * t064
-                        - 0.00026461802 * dx * t024 - 0.0070022703 * t000 * t001 * t058
+                        - 0.00026461802 * dx * t023 - 0.0070022703 * t000 * t001 * t058
                         - 0.00014112961 * t000 * t057 - 0.01 * t046 * t294
                         - 0.01 * t008 * t044) + 0.5 * dx_d * t337 + 0.5 * dy_d * t339,
                 0.5 * q1_d * t337
@@ -9262,18 +9270,18 @@ pub mod f32 {
                             - 19073487000.0 * t000 * t007 * t018 * t048
                             - 19073487000.0 * t000 * t007 * t008 * t018 * t076 + t350
                             + t351 + t352 + 34.475475 * t000 * t018 * t059 * t124 + t353
-                            + t354 + 5.5587807 * t000 * t001 * t025 * t125
+                            + t354 + 5.5587807 * t000 * t001 * t024 * t125
                             + 8278423.0 * t000 * t018 * t066 * t126 + t355 + t356
-                            + 67816.84 * t000 * t001 * t030 * t127
+                            + 67816.84 * t000 * t001 * t029 * t127
                             + 508891170.0 * t000 * t018 * t073 * t128
                             - 165472.39 * t000 * t002 * t069 * t073 + t357 + t358
-                            + 1323779.1 * t000 * t001 * t035 * t129
+                            + 1323779.1 * t000 * t001 * t034 * t129
                             - 2441406.3 * t000 * t001 * t006 * t010 * t019 + t359
                             - 0.01 * t037 * t112 + t360 - 0.01 * t038 * t109
-                            + 34.475475 * t000 * t018 * t024 * t060 + t361
+                            + 34.475475 * t000 * t018 * t023 * t060 + t361
                             - 0.0000000000000008881784 * t000 * t001 * t061
-                            + 8278423.0 * t000 * t018 * t029 * t067 + t362
-                            + 508891170.0 * t000 * t018 * t034 * t074 + t363
+                            + 8278423.0 * t000 * t018 * t028 * t067 + t362
+                            + 508891170.0 * t000 * t018 * t033 * t074 + t363
                             + 0.00000000023283064 * t000 * t001 * t075
                             - 2.0845428 * t000 * t001 * t054 * t059
                             - 25431.314 * t000 * t001 * t062 * t066
@@ -9296,18 +9304,18 @@ pub mod f32 {
                             - 19073487000.0 * t000 * t007 * t017 * t048
                             - 19073487000.0 * t000 * t007 * t008 * t017 * t076
                             + 34.475475 * t000 * t017 * t059 * t124
-                            + 5.5587807 * t000 * t002 * t025 * t125
+                            + 5.5587807 * t000 * t002 * t024 * t125
                             + 8278423.0 * t000 * t017 * t066 * t126
-                            + 67816.84 * t000 * t002 * t030 * t127
+                            + 67816.84 * t000 * t002 * t029 * t127
                             - 165472.39 * t000 * t001 * t069 * t073
                             + 508891170.0 * t000 * t017 * t073 * t128
-                            + 1323779.1 * t000 * t002 * t035 * t129
+                            + 1323779.1 * t000 * t002 * t034 * t129
                             - 2441406.3 * t000 * t002 * t006 * t010 * t019
                             - 0.01 * t040 * t118 - 0.01 * t041 * t117
-                            + 34.475475 * t000 * t017 * t024 * t060
+                            + 34.475475 * t000 * t017 * t023 * t060
                             - 0.0000000000000008881784 * t000 * t002 * t061
-                            + 8278423.0 * t000 * t017 * t029 * t067
-                            + 508891170.0 * t000 * t017 * t034 * t074
+                            + 8278423.0 * t000 * t017 * t028 * t067
+                            + 508891170.0 * t000 * t017 * t033 * t074
                             + 0.00000000023283064 * t000 * t002 * t075
                             - 2.0845428 * t000 * t002 * t054 * t059
                             - 25431.314 * t000 * t002 * t062 * t066
@@ -9349,23 +9357,23 @@ pub mod f32 {
         let s0_t016 = dy * dy * dy * dy;
         let s0_t017 = dx * dx * dx * dx;
         let s0_t018 = s0_t008 * s0_t008;
-        let s0_t019 = s0_t006 * s0_t006 * s0_t006;
-        let s0_t020 = 14.087708 * s0_t003;
-        let s0_t021 = 7.043854 * s0_t003;
-        let s0_t022 = sphj0(s0_t021);
-        let s0_t023 = s0_t022 * s0_t022;
-        let s0_t024 = sphj0(s0_t020);
-        let s0_t025 = 62.5 * s0_t003;
-        let s0_t026 = 31.25 * s0_t003;
-        let s0_t027 = sphj0(s0_t026);
-        let s0_t028 = s0_t027 * s0_t027;
-        let s0_t029 = sphj0(s0_t025);
-        let s0_t030 = 110.91229 * s0_t003;
-        let s0_t031 = 55.456146 * s0_t003;
-        let s0_t032 = sphj0(s0_t031);
-        let s0_t033 = s0_t032 * s0_t032;
-        let s0_t034 = sphj0(s0_t030);
-        let s0_t035 = 3814697200.0 * s0_t000 * s0_t001 * s0_t002 * s0_t010 * s0_t019;
+        let s0_t019 = 14.087708 * s0_t003;
+        let s0_t020 = 7.043854 * s0_t003;
+        let s0_t021 = sphj0(s0_t020);
+        let s0_t022 = s0_t021 * s0_t021;
+        let s0_t023 = sphj0(s0_t019);
+        let s0_t024 = 62.5 * s0_t003;
+        let s0_t025 = 31.25 * s0_t003;
+        let s0_t026 = sphj0(s0_t025);
+        let s0_t027 = s0_t026 * s0_t026;
+        let s0_t028 = sphj0(s0_t024);
+        let s0_t029 = 110.91229 * s0_t003;
+        let s0_t030 = 55.456146 * s0_t003;
+        let s0_t031 = sphj0(s0_t030);
+        let s0_t032 = s0_t031 * s0_t031;
+        let s0_t033 = sphj0(s0_t029);
+        let s0_t034 = s0_t006 * s0_t006 * s0_t006;
+        let s0_t035 = 3814697200.0 * s0_t000 * s0_t001 * s0_t002 * s0_t010 * s0_t034;
         let s0_t036 = s0_t012 + 7812.5 * dx * s0_t000 * s0_t007 * s0_t008
             - 61035156.0 * s0_t000 * s0_t006 * s0_t008 * s0_t010 * s0_t013
             - 61035156.0 * dx * s0_t000 * s0_t002 * s0_t006 * s0_t008 * s0_t010
@@ -9374,13 +9382,13 @@ pub mod f32 {
         let s0_t037 = s0_t011 - 488281.25 * s0_t000 * s0_t001 * s0_t006 * s0_t010
             - 14648.4375 * s0_t002 * s0_t007 + 29296.875 * s0_t002 * s0_t009
             - 488281.25 * s0_t000 * s0_t001 * s0_t014
-            + 3814697200.0 * s0_t000 * s0_t010 * s0_t017 * s0_t019 + s0_t035
+            + 3814697200.0 * s0_t000 * s0_t010 * s0_t017 * s0_t034 + s0_t035
             + 1953125.0 * s0_t000 * s0_t001 * s0_t008 * s0_t009 + 1.875;
         let s0_t038 = 14648.4375 * dx * dy * s0_t007
             - 488281.25 * dx * dy * s0_t000 * s0_t006 * s0_t010
             - 29296.875 * dx * dy * s0_t009 - 488281.25 * dx * dy * s0_t000 * s0_t014
-            + 3814697200.0 * dy * s0_t000 * s0_t010 * s0_t013 * s0_t019
-            + 3814697200.0 * dx * s0_t000 * s0_t010 * s0_t015 * s0_t019
+            + 3814697200.0 * dy * s0_t000 * s0_t010 * s0_t013 * s0_t034
+            + 3814697200.0 * dx * s0_t000 * s0_t010 * s0_t015 * s0_t034
             + 1953125.0 * dx * dy * s0_t000 * s0_t008 * s0_t009;
         let s0_t039 = 7812.5 * dy * s0_t000 * s0_t007 * s0_t008
             - 15625.0 * dy * s0_t000 * s0_t009
@@ -9391,7 +9399,7 @@ pub mod f32 {
         let s0_t040 = s0_t011 - 488281.25 * s0_t000 * s0_t002 * s0_t006 * s0_t010
             + s0_t035 + 29296.875 * s0_t001 * s0_t009 - 14648.4375 * s0_t001 * s0_t007
             - 488281.25 * s0_t000 * s0_t002 * s0_t014
-            + 3814697200.0 * s0_t000 * s0_t010 * s0_t016 * s0_t019
+            + 3814697200.0 * s0_t000 * s0_t010 * s0_t016 * s0_t034
             + 1953125.0 * s0_t000 * s0_t002 * s0_t008 * s0_t009 + 1.875;
         let s0_t041 = 62.5 * dx * s0_t007 - 488281.25 * s0_t013 * s0_t014
             - 488281.25 * dx * s0_t002 * s0_t014 - 125.0 * dx * s0_t018;
@@ -9413,30 +9421,30 @@ pub mod f32 {
         let s0_t048 = s0_t006 * s0_t006 * s0_t006 * s0_t006 * s0_t006 * s0_t006;
         let s0_t049 = s0_t006 * s0_t006 * s0_t006 * s0_t006 * s0_t006 * s0_t006 * s0_t006
             * s0_t006;
-        let s0_t050 = sphj1(s0_t021);
-        let s0_t051 = sphj1(s0_t020);
+        let s0_t050 = sphj1(s0_t020);
+        let s0_t051 = sphj1(s0_t019);
         let s0_t052 = s0_t000 * s0_t000;
-        let s0_t053 = s0_t022 * s0_t022 * s0_t022 * s0_t022;
-        let s0_t054 = s0_t022 * s0_t022 * s0_t022;
+        let s0_t053 = s0_t021 * s0_t021 * s0_t021 * s0_t021;
+        let s0_t054 = s0_t021 * s0_t021 * s0_t021;
         let s0_t055 = s0_t050 * s0_t050;
         let s0_t056 = s0_t051 * s0_t051;
-        let s0_t057 = sphj1(s0_t026);
-        let s0_t058 = sphj1(s0_t025);
-        let s0_t059 = s0_t027 * s0_t027 * s0_t027 * s0_t027;
-        let s0_t060 = s0_t027 * s0_t027 * s0_t027;
+        let s0_t057 = sphj1(s0_t025);
+        let s0_t058 = sphj1(s0_t024);
+        let s0_t059 = s0_t026 * s0_t026 * s0_t026 * s0_t026;
+        let s0_t060 = s0_t026 * s0_t026 * s0_t026;
         let s0_t061 = s0_t057 * s0_t057;
         let s0_t062 = s0_t058 * s0_t058;
-        let s0_t063 = sphj1(s0_t031);
-        let s0_t064 = sphj1(s0_t030);
-        let s0_t065 = s0_t032 * s0_t032 * s0_t032 * s0_t032;
-        let s0_t066 = s0_t032 * s0_t032 * s0_t032;
+        let s0_t063 = sphj1(s0_t030);
+        let s0_t064 = sphj1(s0_t029);
+        let s0_t065 = s0_t031 * s0_t031 * s0_t031 * s0_t031;
+        let s0_t066 = s0_t031 * s0_t031 * s0_t031;
         let s0_t067 = s0_t063 * s0_t063;
         let s0_t068 = s0_t064 * s0_t064;
         let s0_t069 = sphj2(s0_t004);
         let s0_t070 = sphj2(s0_t005);
         let s0_t071 = s0_t010 * s0_t010;
         let s0_t072 = dx * dx * dx * dx * dx;
-        let s0_t073 = -14901161000000.0 * s0_t000 * s0_t002 * s0_t013 * s0_t019
+        let s0_t073 = -14901161000000.0 * s0_t000 * s0_t002 * s0_t013 * s0_t034
             * s0_t070;
         let s0_t074 = -44703483000000.0 * s0_t000 * s0_t002 * s0_t007 * s0_t013
             * s0_t071;
@@ -9463,31 +9471,31 @@ pub mod f32 {
             + 122070310.0 * dx * dy * s0_t000 * s0_t007 * s0_t009;
         let s0_t077 = 62.5 * s0_t007 - 488281.25 * s0_t001 * s0_t006 * s0_t010
             - 488281.25 * s0_t002 * s0_t014 - 1464843.8 * s0_t001 * s0_t014
-            + 7629394400.0 * s0_t010 * s0_t017 * s0_t019
-            + 7629394400.0 * s0_t001 * s0_t002 * s0_t010 * s0_t019 - 125.0 * s0_t018
+            + 7629394400.0 * s0_t010 * s0_t017 * s0_t034
+            + 7629394400.0 * s0_t001 * s0_t002 * s0_t010 * s0_t034 - 125.0 * s0_t018
             + 3906250.0 * s0_t001 * s0_t008 * s0_t009;
-        let s0_t078 = 7629394400.0 * dy * s0_t010 * s0_t013 * s0_t019
+        let s0_t078 = 7629394400.0 * dy * s0_t010 * s0_t013 * s0_t034
             - 488281.25 * dx * dy * s0_t006 * s0_t010 - 976562.5 * dx * dy * s0_t014
-            + 7629394400.0 * dx * s0_t010 * s0_t015 * s0_t019
+            + 7629394400.0 * dx * s0_t010 * s0_t015 * s0_t034
             + 3906250.0 * dx * dy * s0_t008 * s0_t009;
-        let s0_t079 = sphj2(s0_t021);
-        let s0_t080 = sphj2(s0_t020);
-        let s0_t081 = sphj2(s0_t026);
-        let s0_t082 = sphj2(s0_t025);
-        let s0_t083 = sphj2(s0_t031);
-        let s0_t084 = sphj2(s0_t030);
+        let s0_t079 = sphj2(s0_t020);
+        let s0_t080 = sphj2(s0_t019);
+        let s0_t081 = sphj2(s0_t025);
+        let s0_t082 = sphj2(s0_t024);
+        let s0_t083 = sphj2(s0_t030);
+        let s0_t084 = sphj2(s0_t029);
         let s0_t085 = s0_t012 + 915527.4 * dx * s0_t002 * s0_t006 * s0_t010
-            - 14305115000.0 * s0_t010 * s0_t019 * s0_t072 + 3662109.5 * s0_t013 * s0_t014
+            - 14305115000.0 * s0_t010 * s0_t034 * s0_t072 + 3662109.5 * s0_t013 * s0_t014
             + 1831054.8 * dx * s0_t002 * s0_t014
-            - 14305115000.0 * s0_t002 * s0_t010 * s0_t013 * s0_t019
+            - 14305115000.0 * s0_t002 * s0_t010 * s0_t013 * s0_t034
             - 468.75 * dx * s0_t007 + 1831054.8 * s0_t006 * s0_t010 * s0_t013
             + 3.75 * s0_t008 - 58593.75 * s0_t001 * s0_t009 + 468.75 * dx * s0_t018
             - 7324219.0 * s0_t008 * s0_t009 * s0_t013;
         let s0_t086 = 915527.4 * dy * s0_t001 * s0_t006 * s0_t010
             - 117.1875 * dy * s0_t007 + 2746582.0 * dy * s0_t001 * s0_t014
-            - 14305115000.0 * dy * s0_t010 * s0_t017 * s0_t019
+            - 14305115000.0 * dy * s0_t010 * s0_t017 * s0_t034
             + 915527.4 * s0_t014 * s0_t015
-            - 14305115000.0 * s0_t001 * s0_t010 * s0_t015 * s0_t019
+            - 14305115000.0 * s0_t001 * s0_t010 * s0_t015 * s0_t034
             - 58593.75 * dx * dy * s0_t009 + 234.375 * dy * s0_t018
             - 7324219.0 * dy * s0_t001 * s0_t008 * s0_t009;
         let s0_t087 = 125.0 * s0_t000 * s0_t018
@@ -9496,160 +9504,160 @@ pub mod f32 {
             + 488281.25 * s0_t000 * s0_t001 * s0_t006 * s0_t010 + 468.75 * dx * s0_t007
             - 1831054.8 * s0_t006 * s0_t010 * s0_t013
             + 1464843.8 * s0_t000 * s0_t001 * s0_t014
-            - 7629394400.0 * s0_t000 * s0_t010 * s0_t017 * s0_t019
+            - 7629394400.0 * s0_t000 * s0_t010 * s0_t017 * s0_t034
             - 1831054.8 * dx * s0_t002 * s0_t006 * s0_t010
             + 488281.25 * s0_t000 * s0_t002 * s0_t014
-            - 7629394400.0 * s0_t000 * s0_t001 * s0_t002 * s0_t010 * s0_t019;
+            - 7629394400.0 * s0_t000 * s0_t001 * s0_t002 * s0_t010 * s0_t034;
         let s0_t088 = 1907348600.0 * s0_t000 * s0_t013 * s0_t071
             + 1907348600.0 * s0_t000 * s0_t006 * s0_t013 * s0_t070
             - 976562.5 * dx * s0_t000 * s0_t014
-            - 14901161000000.0 * s0_t000 * s0_t019 * s0_t070 * s0_t072
+            - 14901161000000.0 * s0_t000 * s0_t034 * s0_t070 * s0_t072
             - 44703483000000.0 * s0_t000 * s0_t007 * s0_t071 * s0_t072
-            + 7629394400.0 * dx * s0_t000 * s0_t002 * s0_t010 * s0_t019 + s0_t073
+            + 7629394400.0 * dx * s0_t000 * s0_t002 * s0_t010 * s0_t034 + s0_t073
             + s0_t074 + 3906250.0 * dx * s0_t000 * s0_t008 * s0_t009
             - 30517578000.0 * s0_t000 * s0_t013 * s0_t047
             - 30517578000.0 * s0_t000 * s0_t008 * s0_t013 * s0_t069
             - 1464843.8 * dx * s0_t000 * s0_t006 * s0_t010
-            + 22888184000.0 * s0_t000 * s0_t010 * s0_t013 * s0_t019
+            + 22888184000.0 * s0_t000 * s0_t010 * s0_t013 * s0_t034
             + 114440920.0 * dx * s0_t002 * s0_t006 * s0_t010
             - 457763680.0 * dx * s0_t002 * s0_t069;
         let s0_t089 = 1907348600.0 * dy * s0_t000 * s0_t001 * s0_t071
             - 488281.25 * dy * s0_t000 * s0_t006 * s0_t010
             + 1907348600.0 * dy * s0_t000 * s0_t001 * s0_t006 * s0_t070
             - 488281.25 * dy * s0_t000 * s0_t014
-            - 14901161000000.0 * dy * s0_t000 * s0_t017 * s0_t019 * s0_t070
+            - 14901161000000.0 * dy * s0_t000 * s0_t017 * s0_t034 * s0_t070
             - 44703483000000.0 * dy * s0_t000 * s0_t007 * s0_t017 * s0_t071
-            + 3814697200.0 * s0_t000 * s0_t010 * s0_t015 * s0_t019
-            - 14901161000000.0 * s0_t000 * s0_t001 * s0_t015 * s0_t019 * s0_t070
+            + 3814697200.0 * s0_t000 * s0_t010 * s0_t015 * s0_t034
+            - 14901161000000.0 * s0_t000 * s0_t001 * s0_t015 * s0_t034 * s0_t070
             - 44703483000000.0 * s0_t000 * s0_t001 * s0_t007 * s0_t015 * s0_t071
             + 1953125.0 * dy * s0_t000 * s0_t008 * s0_t009
             - 30517578000.0 * dy * s0_t000 * s0_t001 * s0_t047
             - 30517578000.0 * dy * s0_t000 * s0_t001 * s0_t008 * s0_t069
-            + 19073487000.0 * dy * s0_t000 * s0_t001 * s0_t010 * s0_t019
+            + 19073487000.0 * dy * s0_t000 * s0_t001 * s0_t010 * s0_t034
             - 29296.875 * dy * s0_t009 + 457763680.0 * dy * s0_t001 * s0_t069
             + 14648.4375 * dy * s0_t007 - 114440920.0 * dy * s0_t001 * s0_t006 * s0_t010;
         let s0_t090 = s0_t073 - 488281.25 * dx * s0_t000 * s0_t006 * s0_t010 + s0_t074
             + 1907348600.0 * dx * s0_t000 * s0_t002 * s0_t071
             + 1907348600.0 * dx * s0_t000 * s0_t002 * s0_t006 * s0_t070
-            - 14901161000000.0 * dx * s0_t000 * s0_t016 * s0_t019 * s0_t070
+            - 14901161000000.0 * dx * s0_t000 * s0_t016 * s0_t034 * s0_t070
             - 44703483000000.0 * dx * s0_t000 * s0_t007 * s0_t016 * s0_t071
             - 30517578000.0 * dx * s0_t000 * s0_t002 * s0_t047
             - 30517578000.0 * dx * s0_t000 * s0_t002 * s0_t008 * s0_t069
-            + 15258789000.0 * dx * s0_t000 * s0_t002 * s0_t010 * s0_t019
+            + 15258789000.0 * dx * s0_t000 * s0_t002 * s0_t010 * s0_t034
             + 58593.75 * dx * s0_t009 - 457763680.0 * s0_t013 * s0_t069
             - 29296.875 * dx * s0_t007 + 114440920.0 * s0_t006 * s0_t010 * s0_t013;
         let s0_t091 = 0.01 * s0_t038 * s0_t089;
         let s0_t092 = 19073.486 * dx * s0_t002 * s0_t014;
-        let s0_t093 = -149011620.0 * s0_t002 * s0_t010 * s0_t013 * s0_t019;
+        let s0_t093 = -149011620.0 * s0_t002 * s0_t010 * s0_t013 * s0_t034;
         let s0_t094 = 76293.945 * dx * s0_t002 * s0_t047;
         let s0_t095 = -1192092900.0 * s0_t002 * s0_t009 * s0_t013 * s0_t069;
         let s0_t096 = -76293.945 * dx * s0_t002 * s0_t007 * s0_t009;
         let s0_t097 = 298023230.0 * s0_t002 * s0_t006 * s0_t009 * s0_t010 * s0_t013;
         let s0_t098 = 596046460.0 * s0_t002 * s0_t007 * s0_t013 * s0_t069;
         let s0_t099 = s0_t050 * s0_t050 * s0_t050;
-        let s0_t100 = -3421.062 * s0_t002 * s0_t013 * s0_t022 * s0_t052 * s0_t099;
-        let s0_t101 = -3421.062 * s0_t002 * s0_t013 * s0_t023 * s0_t050 * s0_t052
+        let s0_t100 = -3421.062 * s0_t002 * s0_t013 * s0_t021 * s0_t052 * s0_t099;
+        let s0_t101 = -3421.062 * s0_t002 * s0_t013 * s0_t022 * s0_t050 * s0_t052
             * s0_t079;
         let s0_t102 = s0_t057 * s0_t057 * s0_t057;
-        let s0_t103 = -16168795000.0 * s0_t002 * s0_t013 * s0_t027 * s0_t052 * s0_t102;
-        let s0_t104 = -16168795000.0 * s0_t002 * s0_t013 * s0_t028 * s0_t052 * s0_t057
+        let s0_t103 = -16168795000.0 * s0_t002 * s0_t013 * s0_t026 * s0_t052 * s0_t102;
+        let s0_t104 = -16168795000.0 * s0_t002 * s0_t013 * s0_t027 * s0_t052 * s0_t057
             * s0_t081;
         let s0_t105 = s0_t063 * s0_t063 * s0_t063;
-        let s0_t106 = -3130071700000.0 * s0_t002 * s0_t013 * s0_t032 * s0_t052 * s0_t105;
-        let s0_t107 = -3130071700000.0 * s0_t002 * s0_t013 * s0_t033 * s0_t052 * s0_t063
+        let s0_t106 = -3130071700000.0 * s0_t002 * s0_t013 * s0_t031 * s0_t052 * s0_t105;
+        let s0_t107 = -3130071700000.0 * s0_t002 * s0_t013 * s0_t032 * s0_t052 * s0_t063
             * s0_t083;
         let s0_t108 = s0_t006 * s0_t006 * s0_t006 * s0_t006 * s0_t006 * s0_t006
             * s0_t006;
         let s0_t109 = s0_t006 * s0_t006 * s0_t006 * s0_t006 * s0_t006;
         let dd1_0_0 = 0.01 * s0_t043 * s0_t085 + 0.01 * s0_t044 * s0_t086
             + 0.01 * s0_t045 * s0_t087 + 1.2207031 * dx * s0_t002 * s0_t014
-            - 9536.743 * s0_t002 * s0_t010 * s0_t013 * s0_t019
-            - 9536.743 * dx * s0_t010 * s0_t016 * s0_t019
+            - 9536.743 * s0_t002 * s0_t010 * s0_t013 * s0_t034
+            - 9536.743 * dx * s0_t010 * s0_t016 * s0_t034
             + 1.2207031 * dx * s0_t002 * s0_t006 * s0_t010
             - 4.8828125 * dx * s0_t002 * s0_t008 * s0_t009
-            - 0.028009081 * dx * s0_t024 * s0_t051 * s0_t052
+            - 0.028009081 * dx * s0_t023 * s0_t051 * s0_t052
             + 0.0070022703 * dx * s0_t052 * s0_t053
             - 0.6948476 * s0_t013 * s0_t050 * s0_t052 * s0_t054
-            + 0.00026461802 * s0_t000 * s0_t023
-            - 0.026258513 * s0_t000 * s0_t001 * s0_t022 * s0_t050
-            - 17.36111 * dx * s0_t029 * s0_t052 * s0_t058
+            + 0.00026461802 * s0_t000 * s0_t022
+            - 0.026258513 * s0_t000 * s0_t001 * s0_t021 * s0_t050
+            - 17.36111 * dx * s0_t028 * s0_t052 * s0_t058
             + 4.3402777 * dx * s0_t052 * s0_t059
             - 8477.105 * s0_t013 * s0_t052 * s0_t057 * s0_t060
-            + 0.008333334 * s0_t000 * s0_t028
-            - 16.276041 * s0_t000 * s0_t001 * s0_t027 * s0_t057
-            - 107.61088 * dx * s0_t034 * s0_t052 * s0_t064
+            + 0.008333334 * s0_t000 * s0_t027
+            - 16.276041 * s0_t000 * s0_t001 * s0_t026 * s0_t057
+            - 107.61088 * dx * s0_t033 * s0_t052 * s0_t064
             + 26.90272 * dx * s0_t052 * s0_t065
             - 165472.39 * s0_t013 * s0_t052 * s0_t063 * s0_t066
-            + 0.016402049 * s0_t000 * s0_t033
-            - 100.8852 * s0_t000 * s0_t001 * s0_t032 * s0_t063;
+            + 0.016402049 * s0_t000 * s0_t032
+            - 100.8852 * s0_t000 * s0_t001 * s0_t031 * s0_t063;
         let dd1_0_1 = 0.005 * s0_t043 * s0_t088 - 305.17578 * dx * s0_t002 * s0_t069
             + 0.005 * s0_t037 * s0_t085 + 0.005 * s0_t044 * s0_t089
             + 0.005 * s0_t038 * s0_t086 + 0.005 * s0_t045 * s0_t075
             + 0.005 * s0_t036 * s0_t087 + 152.58789 * dx * s0_t002 * s0_t014
-            - 1192092.9 * s0_t002 * s0_t010 * s0_t013 * s0_t019
+            - 1192092.9 * s0_t002 * s0_t010 * s0_t013 * s0_t034
             + 1192092.9 * s0_t002 * s0_t006 * s0_t009 * s0_t010 * s0_t013
             + 2384185.8 * s0_t002 * s0_t007 * s0_t013 * s0_t069
-            - 1192092.9 * dx * s0_t010 * s0_t016 * s0_t019
+            - 1192092.9 * dx * s0_t010 * s0_t016 * s0_t034
             + 1192092.9 * dx * s0_t006 * s0_t009 * s0_t010 * s0_t016
             + 2384185.8 * dx * s0_t007 * s0_t016 * s0_t069
             + 152.58789 * dx * s0_t002 * s0_t006 * s0_t010
             - 76.293945 * dx * s0_t002 * s0_t006 * s0_t008 * s0_t010
-            + 2.4472024 * s0_t013 * s0_t024 * s0_t052 * s0_t055
-            + 2.4472024 * s0_t013 * s0_t022 * s0_t024 * s0_t052 * s0_t079
+            + 2.4472024 * s0_t013 * s0_t023 * s0_t052 * s0_t055
+            + 2.4472024 * s0_t013 * s0_t021 * s0_t023 * s0_t052 * s0_t079
             + 0.0037278617 * s0_t000 * s0_t051 - 0.73984456 * s0_t000 * s0_t001 * s0_t080
-            - 19.57762 * s0_t013 * s0_t023 * s0_t052 * s0_t080
-            + 132454.77 * s0_t013 * s0_t029 * s0_t052 * s0_t061
-            + 132454.77 * s0_t013 * s0_t027 * s0_t029 * s0_t052 * s0_t081
+            - 19.57762 * s0_t013 * s0_t022 * s0_t052 * s0_t080
+            + 132454.77 * s0_t013 * s0_t028 * s0_t052 * s0_t061
+            + 132454.77 * s0_t013 * s0_t026 * s0_t028 * s0_t052 * s0_t081
             + 0.5208333 * s0_t000 * s0_t058 - 2034.5052 * s0_t000 * s0_t001 * s0_t082
-            - 1059638.1 * s0_t013 * s0_t028 * s0_t052 * s0_t082
-            + 4588230.5 * s0_t013 * s0_t034 * s0_t052 * s0_t067
-            + 4588230.5 * s0_t013 * s0_t032 * s0_t034 * s0_t052 * s0_t083
+            - 1059638.1 * s0_t013 * s0_t027 * s0_t052 * s0_t082
+            + 4588230.5 * s0_t013 * s0_t033 * s0_t052 * s0_t067
+            + 4588230.5 * s0_t013 * s0_t031 * s0_t033 * s0_t052 * s0_t083
             + 1.8191888 * s0_t000 * s0_t064 - 22378.818 * s0_t000 * s0_t001 * s0_t084
-            - 36705844.0 * s0_t013 * s0_t033 * s0_t052 * s0_t084
+            - 36705844.0 * s0_t013 * s0_t032 * s0_t052 * s0_t084
             - 457.76367 * dx * s0_t002 * s0_t007 * s0_t009
-            - 0.1479689 * dx * s0_t022 * s0_t024 * s0_t050 * s0_t052
-            + 0.09864594 * dx * s0_t023 * s0_t051 * s0_t052
-            - 406.90103 * dx * s0_t027 * s0_t029 * s0_t052 * s0_t057
-            + 271.26736 * dx * s0_t028 * s0_t052 * s0_t058
-            - 4475.7637 * dx * s0_t032 * s0_t034 * s0_t052 * s0_t063
-            + 2983.8423 * dx * s0_t033 * s0_t052 * s0_t064
-            - 0.0000000037252903 * s0_t013 * s0_t032 * s0_t052 * s0_t063 * s0_t064;
+            - 0.1479689 * dx * s0_t021 * s0_t023 * s0_t050 * s0_t052
+            + 0.09864594 * dx * s0_t022 * s0_t051 * s0_t052
+            - 406.90103 * dx * s0_t026 * s0_t028 * s0_t052 * s0_t057
+            + 271.26736 * dx * s0_t027 * s0_t052 * s0_t058
+            - 4475.7637 * dx * s0_t031 * s0_t033 * s0_t052 * s0_t063
+            + 2983.8423 * dx * s0_t032 * s0_t052 * s0_t064
+            - 0.0000000037252903 * s0_t013 * s0_t031 * s0_t052 * s0_t063 * s0_t064;
         let dd1_0_2 = 305.17578 * dy * s0_t001 * s0_t069 - 0.01953125 * dy * s0_t009
             + 0.005 * s0_t043 * s0_t089 + 0.005 * s0_t038 * s0_t085
             + 0.005 * s0_t044 * s0_t090 + 0.005 * s0_t040 * s0_t086
             + 0.005 * s0_t045 * s0_t076 + 0.005 * s0_t039 * s0_t087
             - 228.88184 * dy * s0_t001 * s0_t014
-            + 1192092.9 * dy * s0_t010 * s0_t017 * s0_t019
+            + 1192092.9 * dy * s0_t010 * s0_t017 * s0_t034
             - 1192092.9 * dy * s0_t006 * s0_t009 * s0_t010 * s0_t017
             - 2384185.8 * dy * s0_t007 * s0_t017 * s0_t069
             - 76.293945 * s0_t014 * s0_t015
-            + 1192092.9 * s0_t001 * s0_t010 * s0_t015 * s0_t019
+            + 1192092.9 * s0_t001 * s0_t010 * s0_t015 * s0_t034
             + 152.58789 * s0_t007 * s0_t009 * s0_t015
             - 1192092.9 * s0_t001 * s0_t006 * s0_t009 * s0_t010 * s0_t015
             - 2384185.8 * s0_t001 * s0_t007 * s0_t015 * s0_t069
             - 0.009765625 * dy * s0_t007 * s0_t008
             + 76.293945 * dy * s0_t001 * s0_t006 * s0_t008 * s0_t010
             + 0.01953125 * dy * s0_t007 - 152.58789 * dy * s0_t001 * s0_t006 * s0_t010
-            - 0.04932297 * dy * s0_t022 * s0_t024 * s0_t050 * s0_t052
-            + 2.4472024 * dy * s0_t001 * s0_t024 * s0_t052 * s0_t055
-            + 2.4472024 * dy * s0_t001 * s0_t022 * s0_t024 * s0_t052 * s0_t079
+            - 0.04932297 * dy * s0_t021 * s0_t023 * s0_t050 * s0_t052
+            + 2.4472024 * dy * s0_t001 * s0_t023 * s0_t052 * s0_t055
+            + 2.4472024 * dy * s0_t001 * s0_t021 * s0_t023 * s0_t052 * s0_t079
             - 0.73984456 * dx * dy * s0_t000 * s0_t080
-            + 0.09864594 * dy * s0_t023 * s0_t051 * s0_t052
-            - 19.57762 * dy * s0_t001 * s0_t023 * s0_t052 * s0_t080
-            - 135.63368 * dy * s0_t027 * s0_t029 * s0_t052 * s0_t057
-            + 132454.77 * dy * s0_t001 * s0_t029 * s0_t052 * s0_t061
-            + 132454.77 * dy * s0_t001 * s0_t027 * s0_t029 * s0_t052 * s0_t081
+            + 0.09864594 * dy * s0_t022 * s0_t051 * s0_t052
+            - 19.57762 * dy * s0_t001 * s0_t022 * s0_t052 * s0_t080
+            - 135.63368 * dy * s0_t026 * s0_t028 * s0_t052 * s0_t057
+            + 132454.77 * dy * s0_t001 * s0_t028 * s0_t052 * s0_t061
+            + 132454.77 * dy * s0_t001 * s0_t026 * s0_t028 * s0_t052 * s0_t081
             - 2034.5052 * dx * dy * s0_t000 * s0_t082
-            + 271.26736 * dy * s0_t028 * s0_t052 * s0_t058
-            - 1059638.1 * dy * s0_t001 * s0_t028 * s0_t052 * s0_t082
-            - 1491.9211 * dy * s0_t032 * s0_t034 * s0_t052 * s0_t063
-            + 4588230.5 * dy * s0_t001 * s0_t034 * s0_t052 * s0_t067
-            + 4588230.5 * dy * s0_t001 * s0_t032 * s0_t034 * s0_t052 * s0_t083
+            + 271.26736 * dy * s0_t027 * s0_t052 * s0_t058
+            - 1059638.1 * dy * s0_t001 * s0_t027 * s0_t052 * s0_t082
+            - 1491.9211 * dy * s0_t031 * s0_t033 * s0_t052 * s0_t063
+            + 4588230.5 * dy * s0_t001 * s0_t033 * s0_t052 * s0_t067
+            + 4588230.5 * dy * s0_t001 * s0_t031 * s0_t033 * s0_t052 * s0_t083
             - 22378.818 * dx * dy * s0_t000 * s0_t084
-            + 2983.8423 * dy * s0_t033 * s0_t052 * s0_t064
-            - 36705844.0 * dy * s0_t001 * s0_t033 * s0_t052 * s0_t084
+            + 2983.8423 * dy * s0_t032 * s0_t052 * s0_t064
+            - 36705844.0 * dy * s0_t001 * s0_t032 * s0_t052 * s0_t084
             + 610.35156 * dy * s0_t001 * s0_t007 * s0_t009
-            - 0.0000000037252903 * dy * s0_t001 * s0_t032 * s0_t052 * s0_t063 * s0_t064;
+            - 0.0000000037252903 * dy * s0_t001 * s0_t031 * s0_t052 * s0_t063 * s0_t064;
         let dd1_0_3 = 0.005 * s0_t043 * s0_t077 + 0.005 * s0_t041 * s0_t085
             + 0.005 * s0_t044 * s0_t078 + 0.005 * s0_t042 * s0_t086
             + 2.34375 * dx * s0_t009 + 0.625 * s0_t000 * s0_t046
@@ -9662,96 +9670,96 @@ pub mod f32 {
             - 18310.547 * s0_t007 * s0_t009 * s0_t013
             - 38146972.0 * s0_t000 * s0_t009 * s0_t014 * s0_t017
             + 7324.2188 * s0_t000 * s0_t001 * s0_t008 * s0_t014
-            - 38146972.0 * s0_t000 * s0_t008 * s0_t010 * s0_t017 * s0_t019
+            - 38146972.0 * s0_t000 * s0_t008 * s0_t010 * s0_t017 * s0_t034
             - 9155.273 * dx * s0_t002 * s0_t006 * s0_t008 * s0_t010
             - 18310.547 * dx * s0_t002 * s0_t007 * s0_t009
             + 2441.4063 * s0_t000 * s0_t002 * s0_t008 * s0_t014
             - 38146972.0 * s0_t000 * s0_t001 * s0_t002 * s0_t009 * s0_t014
-            - 38146972.0 * s0_t000 * s0_t001 * s0_t002 * s0_t008 * s0_t010 * s0_t019
+            - 38146972.0 * s0_t000 * s0_t001 * s0_t002 * s0_t008 * s0_t010 * s0_t034
             + 0.0037278617 * dx * s0_t051 + 0.5208333 * dx * s0_t058
             + 1.8191888 * dx * s0_t064;
         let dd1_1_1 = 0.01 * s0_t037 * s0_t088 + s0_t091 + 0.01 * s0_t036 * s0_t075
             + s0_t092 + s0_t093 + s0_t094 + s0_t095 + s0_t096 + s0_t097 + s0_t098
-            - 149011620.0 * dx * s0_t010 * s0_t016 * s0_t019
+            - 149011620.0 * dx * s0_t010 * s0_t016 * s0_t034
             - 1192092900.0 * dx * s0_t009 * s0_t016 * s0_t069
             + 19073.486 * dx * s0_t002 * s0_t006 * s0_t010
             - 76293.945 * dx * s0_t002 * s0_t069
             + 298023230.0 * dx * s0_t006 * s0_t009 * s0_t010 * s0_t016
             + 596046460.0 * dx * s0_t007 * s0_t016 * s0_t069
-            - 9536.743 * dx * s0_t002 * s0_t010 * s0_t019
-            - 3421.062 * s0_t022 * s0_t052 * s0_t072 * s0_t099
-            - 3421.062 * s0_t023 * s0_t050 * s0_t052 * s0_t072 * s0_t079
+            - 9536.743 * dx * s0_t002 * s0_t010 * s0_t034
+            - 3421.062 * s0_t021 * s0_t052 * s0_t072 * s0_t099
+            - 3421.062 * s0_t022 * s0_t050 * s0_t052 * s0_t072 * s0_t079
             + 34.475475 * s0_t013 * s0_t052 * s0_t054 * s0_t079
-            + 68.95095 * dx * s0_t002 * s0_t023 * s0_t052 * s0_t055 + s0_t100 + s0_t101
+            + 68.95095 * dx * s0_t002 * s0_t022 * s0_t052 * s0_t055 + s0_t100 + s0_t101
             + 5.5587807 * dx * s0_t052 * s0_t056
             - 1103.2152 * s0_t013 * s0_t051 * s0_t052 * s0_t080
-            - 16168795000.0 * s0_t027 * s0_t052 * s0_t072 * s0_t102
-            - 16168795000.0 * s0_t028 * s0_t052 * s0_t057 * s0_t072 * s0_t081
+            - 16168795000.0 * s0_t026 * s0_t052 * s0_t072 * s0_t102
+            - 16168795000.0 * s0_t027 * s0_t052 * s0_t057 * s0_t072 * s0_t081
             + 8278423.0 * s0_t013 * s0_t052 * s0_t060 * s0_t081
-            + 16556846.0 * dx * s0_t002 * s0_t028 * s0_t052 * s0_t061 + s0_t103 + s0_t104
+            + 16556846.0 * dx * s0_t002 * s0_t027 * s0_t052 * s0_t061 + s0_t103 + s0_t104
             + 67816.84 * dx * s0_t052 * s0_t062
             - 264909540.0 * s0_t013 * s0_t052 * s0_t058 * s0_t082
-            - 3130071700000.0 * s0_t032 * s0_t052 * s0_t072 * s0_t105
-            - 3130071700000.0 * s0_t033 * s0_t052 * s0_t063 * s0_t072 * s0_t083
+            - 3130071700000.0 * s0_t031 * s0_t052 * s0_t072 * s0_t105
+            - 3130071700000.0 * s0_t032 * s0_t052 * s0_t063 * s0_t072 * s0_t083
             + 508891170.0 * s0_t013 * s0_t052 * s0_t066 * s0_t083
-            + 1017782340.0 * dx * s0_t002 * s0_t033 * s0_t052 * s0_t067 + s0_t106
+            + 1017782340.0 * dx * s0_t002 * s0_t032 * s0_t052 * s0_t067 + s0_t106
             + s0_t107 + 1323779.1 * dx * s0_t052 * s0_t068
             - 16284517000.0 * s0_t013 * s0_t052 * s0_t064 * s0_t084
             - 2.0845428 * dx * s0_t050 * s0_t052 * s0_t054
-            + 241.32832 * s0_t013 * s0_t023 * s0_t052 * s0_t055
+            + 241.32832 * s0_t013 * s0_t022 * s0_t052 * s0_t055
             - 25431.314 * dx * s0_t052 * s0_t057 * s0_t060
-            + 57948960.0 * s0_t013 * s0_t028 * s0_t052 * s0_t061
+            + 57948960.0 * s0_t013 * s0_t027 * s0_t052 * s0_t061
             - 496417.2 * dx * s0_t052 * s0_t063 * s0_t066
-            + 3562238200.0 * s0_t013 * s0_t033 * s0_t052 * s0_t067;
+            + 3562238200.0 * s0_t013 * s0_t032 * s0_t052 * s0_t067;
         let dd1_1_2 = 0.005 * s0_t038 * s0_t088 + 0.005 * s0_t037 * s0_t089
             + 0.005 * s0_t040 * s0_t089 + 0.005 * s0_t038 * s0_t090
             + 0.005 * s0_t039 * s0_t075 + 0.005 * s0_t036 * s0_t076
             - 28610.23 * dy * s0_t001 * s0_t014
-            + 149011620.0 * dy * s0_t010 * s0_t017 * s0_t019
+            + 149011620.0 * dy * s0_t010 * s0_t017 * s0_t034
             - 114440.92 * dy * s0_t001 * s0_t047
             + 1192092900.0 * dy * s0_t009 * s0_t017 * s0_t069
             - 298023230.0 * dy * s0_t006 * s0_t009 * s0_t010 * s0_t017
             - 596046460.0 * dy * s0_t007 * s0_t017 * s0_t069
             + 114440.92 * dy * s0_t001 * s0_t007 * s0_t009 - 9536.743 * s0_t014 * s0_t015
-            + 149011620.0 * s0_t001 * s0_t010 * s0_t015 * s0_t019
+            + 149011620.0 * s0_t001 * s0_t010 * s0_t015 * s0_t034
             - 38146.973 * s0_t015 * s0_t047
             + 1192092900.0 * s0_t001 * s0_t009 * s0_t015 * s0_t069
             + 38146.973 * s0_t007 * s0_t009 * s0_t015
             - 298023230.0 * s0_t001 * s0_t006 * s0_t009 * s0_t010 * s0_t015
             - 596046460.0 * s0_t001 * s0_t007 * s0_t015 * s0_t069
-            - 0.61035156 * dy * s0_t014 + 9536.743 * dy * s0_t001 * s0_t010 * s0_t019
+            - 0.61035156 * dy * s0_t014 + 9536.743 * dy * s0_t001 * s0_t010 * s0_t034
             + 2.4414063 * dy * s0_t007 - 19073.486 * dy * s0_t001 * s0_t006 * s0_t010
             - 4.8828125 * dy * s0_t009 + 76293.945 * dy * s0_t001 * s0_t069
-            - 3421.062 * dy * s0_t017 * s0_t022 * s0_t052 * s0_t099
-            - 3421.062 * dy * s0_t017 * s0_t023 * s0_t050 * s0_t052 * s0_t079
-            + 34.475475 * s0_t015 * s0_t023 * s0_t052 * s0_t055
-            - 3421.062 * s0_t001 * s0_t015 * s0_t022 * s0_t052 * s0_t099
-            - 3421.062 * s0_t001 * s0_t015 * s0_t023 * s0_t050 * s0_t052 * s0_t079
+            - 3421.062 * dy * s0_t017 * s0_t021 * s0_t052 * s0_t099
+            - 3421.062 * dy * s0_t017 * s0_t022 * s0_t050 * s0_t052 * s0_t079
+            + 34.475475 * s0_t015 * s0_t022 * s0_t052 * s0_t055
+            - 3421.062 * s0_t001 * s0_t015 * s0_t021 * s0_t052 * s0_t099
+            - 3421.062 * s0_t001 * s0_t015 * s0_t022 * s0_t050 * s0_t052 * s0_t079
             + 2.7793903 * dy * s0_t052 * s0_t056
             - 1103.2152 * dy * s0_t001 * s0_t051 * s0_t052 * s0_t080
             - 0.6948476 * dy * s0_t050 * s0_t052 * s0_t054
             + 34.475475 * dy * s0_t001 * s0_t052 * s0_t054 * s0_t079
-            - 16168795000.0 * dy * s0_t017 * s0_t027 * s0_t052 * s0_t102
-            - 16168795000.0 * dy * s0_t017 * s0_t028 * s0_t052 * s0_t057 * s0_t081
-            + 8278423.0 * s0_t015 * s0_t028 * s0_t052 * s0_t061
-            - 16168795000.0 * s0_t001 * s0_t015 * s0_t027 * s0_t052 * s0_t102
-            - 16168795000.0 * s0_t001 * s0_t015 * s0_t028 * s0_t052 * s0_t057 * s0_t081
+            - 16168795000.0 * dy * s0_t017 * s0_t026 * s0_t052 * s0_t102
+            - 16168795000.0 * dy * s0_t017 * s0_t027 * s0_t052 * s0_t057 * s0_t081
+            + 8278423.0 * s0_t015 * s0_t027 * s0_t052 * s0_t061
+            - 16168795000.0 * s0_t001 * s0_t015 * s0_t026 * s0_t052 * s0_t102
+            - 16168795000.0 * s0_t001 * s0_t015 * s0_t027 * s0_t052 * s0_t057 * s0_t081
             + 33908.42 * dy * s0_t052 * s0_t062
             - 264909540.0 * dy * s0_t001 * s0_t052 * s0_t058 * s0_t082
             - 8477.105 * dy * s0_t052 * s0_t057 * s0_t060
             + 8278423.0 * dy * s0_t001 * s0_t052 * s0_t060 * s0_t081
-            - 3130071700000.0 * dy * s0_t017 * s0_t032 * s0_t052 * s0_t105
-            - 3130071700000.0 * dy * s0_t017 * s0_t033 * s0_t052 * s0_t063 * s0_t083
-            + 508891170.0 * s0_t015 * s0_t033 * s0_t052 * s0_t067
-            - 3130071700000.0 * s0_t001 * s0_t015 * s0_t032 * s0_t052 * s0_t105
-            - 3130071700000.0 * s0_t001 * s0_t015 * s0_t033 * s0_t052 * s0_t063 * s0_t083
+            - 3130071700000.0 * dy * s0_t017 * s0_t031 * s0_t052 * s0_t105
+            - 3130071700000.0 * dy * s0_t017 * s0_t032 * s0_t052 * s0_t063 * s0_t083
+            + 508891170.0 * s0_t015 * s0_t032 * s0_t052 * s0_t067
+            - 3130071700000.0 * s0_t001 * s0_t015 * s0_t031 * s0_t052 * s0_t105
+            - 3130071700000.0 * s0_t001 * s0_t015 * s0_t032 * s0_t052 * s0_t063 * s0_t083
             + 661889.56 * dy * s0_t052 * s0_t068
             - 16284517000.0 * dy * s0_t001 * s0_t052 * s0_t064 * s0_t084
             - 165472.39 * dy * s0_t052 * s0_t063 * s0_t066
             + 508891170.0 * dy * s0_t001 * s0_t052 * s0_t066 * s0_t083
-            + 206.85284 * dy * s0_t001 * s0_t023 * s0_t052 * s0_t055
-            + 49670536.0 * dy * s0_t001 * s0_t028 * s0_t052 * s0_t061
-            + 3053347000.0 * dy * s0_t001 * s0_t033 * s0_t052 * s0_t067;
+            + 206.85284 * dy * s0_t001 * s0_t022 * s0_t052 * s0_t055
+            + 49670536.0 * dy * s0_t001 * s0_t027 * s0_t052 * s0_t061
+            + 3053347000.0 * dy * s0_t001 * s0_t032 * s0_t052 * s0_t067;
         let dd1_1_3 = 0.005 * s0_t041 * s0_t088 + 0.005 * s0_t037 * s0_t077
             + 0.005 * s0_t042 * s0_t089 + 0.005 * s0_t038 * s0_t078
             - 78.125 * s0_t000 * s0_t008 * s0_t009
@@ -9770,31 +9778,31 @@ pub mod f32 {
             - 9536743000.0 * s0_t000 * s0_t001 * s0_t002 * s0_t007 * s0_t008 * s0_t069
             + 0.0035011352 * s0_t000 * s0_t053
             + 17.237738 * s0_t000 * s0_t017 * s0_t054 * s0_t079
-            + 51.71321 * s0_t000 * s0_t017 * s0_t023 * s0_t055
+            + 51.71321 * s0_t000 * s0_t017 * s0_t022 * s0_t055
             - 0.3474238 * s0_t000 * s0_t002 * s0_t050 * s0_t054
             + 17.237738 * s0_t000 * s0_t001 * s0_t002 * s0_t054 * s0_t079
-            + 51.71321 * s0_t000 * s0_t001 * s0_t002 * s0_t023 * s0_t055
-            - 0.014004541 * s0_t000 * s0_t024 * s0_t051
+            + 51.71321 * s0_t000 * s0_t001 * s0_t002 * s0_t022 * s0_t055
+            - 0.014004541 * s0_t000 * s0_t023 * s0_t051
             + 2.7793903 * s0_t000 * s0_t001 * s0_t056
-            + 2.7793903 * s0_t000 * s0_t001 * s0_t024 * s0_t080
+            + 2.7793903 * s0_t000 * s0_t001 * s0_t023 * s0_t080
             + 2.1701388 * s0_t000 * s0_t059
             + 4139211.5 * s0_t000 * s0_t017 * s0_t060 * s0_t081
-            + 12417634.0 * s0_t000 * s0_t017 * s0_t028 * s0_t061
+            + 12417634.0 * s0_t000 * s0_t017 * s0_t027 * s0_t061
             - 4238.5527 * s0_t000 * s0_t002 * s0_t057 * s0_t060
             + 4139211.5 * s0_t000 * s0_t001 * s0_t002 * s0_t060 * s0_t081
-            + 12417634.0 * s0_t000 * s0_t001 * s0_t002 * s0_t028 * s0_t061
-            - 8.680555 * s0_t000 * s0_t029 * s0_t058
+            + 12417634.0 * s0_t000 * s0_t001 * s0_t002 * s0_t027 * s0_t061
+            - 8.680555 * s0_t000 * s0_t028 * s0_t058
             + 33908.42 * s0_t000 * s0_t001 * s0_t062
-            + 33908.42 * s0_t000 * s0_t001 * s0_t029 * s0_t082
+            + 33908.42 * s0_t000 * s0_t001 * s0_t028 * s0_t082
             + 13.45136 * s0_t000 * s0_t065
             + 254445580.0 * s0_t000 * s0_t017 * s0_t066 * s0_t083
-            + 763336770.0 * s0_t000 * s0_t017 * s0_t033 * s0_t067
+            + 763336770.0 * s0_t000 * s0_t017 * s0_t032 * s0_t067
             - 82736.195 * s0_t000 * s0_t002 * s0_t063 * s0_t066
             + 254445580.0 * s0_t000 * s0_t001 * s0_t002 * s0_t066 * s0_t083
-            + 763336770.0 * s0_t000 * s0_t001 * s0_t002 * s0_t033 * s0_t067
-            - 53.80544 * s0_t000 * s0_t034 * s0_t064
+            + 763336770.0 * s0_t000 * s0_t001 * s0_t002 * s0_t032 * s0_t067
+            - 53.80544 * s0_t000 * s0_t033 * s0_t064
             + 661889.56 * s0_t000 * s0_t001 * s0_t068
-            + 661889.56 * s0_t000 * s0_t001 * s0_t034 * s0_t084
+            + 661889.56 * s0_t000 * s0_t001 * s0_t033 * s0_t084
             - 1220703.1 * s0_t000 * s0_t001 * s0_t006 * s0_t010 * s0_t018
             + 610351.56 * s0_t000 * s0_t001 * s0_t007 * s0_t008 * s0_t009
             + 4768371700.0 * s0_t000 * s0_t006 * s0_t008 * s0_t009 * s0_t010 * s0_t017
@@ -9807,29 +9815,29 @@ pub mod f32 {
             - 8477.105 * dx * s0_t052 * s0_t057 * s0_t060 + s0_t103 + s0_t104
             - 165472.39 * dx * s0_t052 * s0_t063 * s0_t066 + s0_t106 + s0_t107
             + 0.01 * s0_t040 * s0_t090 + 0.01 * s0_t039 * s0_t076
-            - 149011620.0 * s0_t010 * s0_t019 * s0_t072 + 38146.973 * s0_t013 * s0_t014
+            - 149011620.0 * s0_t010 * s0_t034 * s0_t072 + 38146.973 * s0_t013 * s0_t014
             + 152587.89 * s0_t013 * s0_t047 - 1192092900.0 * s0_t009 * s0_t069 * s0_t072
             - 4.8828125 * dx * s0_t007 + 19073.486 * s0_t006 * s0_t010 * s0_t013
             + 9.765625 * dx * s0_t009 - 76293.945 * s0_t013 * s0_t069
             + 298023230.0 * s0_t006 * s0_t009 * s0_t010 * s0_t072
             + 596046460.0 * s0_t007 * s0_t069 * s0_t072
             - 152587.89 * s0_t007 * s0_t009 * s0_t013 + 1.2207031 * dx * s0_t014
-            - 9536.743 * s0_t010 * s0_t013 * s0_t019
-            - 3421.062 * dx * s0_t016 * s0_t022 * s0_t052 * s0_t099
-            - 3421.062 * dx * s0_t016 * s0_t023 * s0_t050 * s0_t052 * s0_t079
+            - 9536.743 * s0_t010 * s0_t013 * s0_t034
+            - 3421.062 * dx * s0_t016 * s0_t021 * s0_t052 * s0_t099
+            - 3421.062 * dx * s0_t016 * s0_t022 * s0_t050 * s0_t052 * s0_t079
             + 34.475475 * dx * s0_t002 * s0_t052 * s0_t054 * s0_t079
             - 1103.2152 * dx * s0_t002 * s0_t051 * s0_t052 * s0_t080
-            - 16168795000.0 * dx * s0_t016 * s0_t027 * s0_t052 * s0_t102
-            - 16168795000.0 * dx * s0_t016 * s0_t028 * s0_t052 * s0_t057 * s0_t081
+            - 16168795000.0 * dx * s0_t016 * s0_t026 * s0_t052 * s0_t102
+            - 16168795000.0 * dx * s0_t016 * s0_t027 * s0_t052 * s0_t057 * s0_t081
             + 8278423.0 * dx * s0_t002 * s0_t052 * s0_t060 * s0_t081
             - 264909540.0 * dx * s0_t002 * s0_t052 * s0_t058 * s0_t082
-            - 3130071700000.0 * dx * s0_t016 * s0_t032 * s0_t052 * s0_t105
-            - 3130071700000.0 * dx * s0_t016 * s0_t033 * s0_t052 * s0_t063 * s0_t083
+            - 3130071700000.0 * dx * s0_t016 * s0_t031 * s0_t052 * s0_t105
+            - 3130071700000.0 * dx * s0_t016 * s0_t032 * s0_t052 * s0_t063 * s0_t083
             + 508891170.0 * dx * s0_t002 * s0_t052 * s0_t066 * s0_t083
             - 16284517000.0 * dx * s0_t002 * s0_t052 * s0_t064 * s0_t084
-            + 172.37738 * dx * s0_t002 * s0_t023 * s0_t052 * s0_t055
-            + 41392116.0 * dx * s0_t002 * s0_t028 * s0_t052 * s0_t061
-            + 2544456000.0 * dx * s0_t002 * s0_t033 * s0_t052 * s0_t067;
+            + 172.37738 * dx * s0_t002 * s0_t022 * s0_t052 * s0_t055
+            + 41392116.0 * dx * s0_t002 * s0_t027 * s0_t052 * s0_t061
+            + 2544456000.0 * dx * s0_t002 * s0_t032 * s0_t052 * s0_t067;
         let dd1_2_3 = 0.005 * s0_t041 * s0_t089 + 0.005 * s0_t038 * s0_t077
             + 0.005 * s0_t042 * s0_t090 + 0.005 * s0_t040 * s0_t078
             + 1220703.1 * dx * dy * s0_t000 * s0_t047
@@ -9843,23 +9851,23 @@ pub mod f32 {
             - 9536743000.0 * dx * s0_t000 * s0_t007 * s0_t015 * s0_t047
             - 9536743000.0 * dx * s0_t000 * s0_t007 * s0_t008 * s0_t015 * s0_t069
             + 17.237738 * dy * s0_t000 * s0_t013 * s0_t054 * s0_t079
-            + 51.71321 * dy * s0_t000 * s0_t013 * s0_t023 * s0_t055
+            + 51.71321 * dy * s0_t000 * s0_t013 * s0_t022 * s0_t055
             + 17.237738 * dx * s0_t000 * s0_t015 * s0_t054 * s0_t079
-            + 51.71321 * dx * s0_t000 * s0_t015 * s0_t023 * s0_t055
+            + 51.71321 * dx * s0_t000 * s0_t015 * s0_t022 * s0_t055
             + 2.7793903 * dx * dy * s0_t000 * s0_t056
-            + 2.7793903 * dx * dy * s0_t000 * s0_t024 * s0_t080
+            + 2.7793903 * dx * dy * s0_t000 * s0_t023 * s0_t080
             + 4139211.5 * dy * s0_t000 * s0_t013 * s0_t060 * s0_t081
-            + 12417634.0 * dy * s0_t000 * s0_t013 * s0_t028 * s0_t061
+            + 12417634.0 * dy * s0_t000 * s0_t013 * s0_t027 * s0_t061
             + 4139211.5 * dx * s0_t000 * s0_t015 * s0_t060 * s0_t081
-            + 12417634.0 * dx * s0_t000 * s0_t015 * s0_t028 * s0_t061
+            + 12417634.0 * dx * s0_t000 * s0_t015 * s0_t027 * s0_t061
             + 33908.42 * dx * dy * s0_t000 * s0_t062
-            + 33908.42 * dx * dy * s0_t000 * s0_t029 * s0_t082
+            + 33908.42 * dx * dy * s0_t000 * s0_t028 * s0_t082
             + 254445580.0 * dy * s0_t000 * s0_t013 * s0_t066 * s0_t083
-            + 763336770.0 * dy * s0_t000 * s0_t013 * s0_t033 * s0_t067
+            + 763336770.0 * dy * s0_t000 * s0_t013 * s0_t032 * s0_t067
             + 254445580.0 * dx * s0_t000 * s0_t015 * s0_t066 * s0_t083
-            + 763336770.0 * dx * s0_t000 * s0_t015 * s0_t033 * s0_t067
+            + 763336770.0 * dx * s0_t000 * s0_t015 * s0_t032 * s0_t067
             + 661889.56 * dx * dy * s0_t000 * s0_t068
-            + 661889.56 * dx * dy * s0_t000 * s0_t034 * s0_t084
+            + 661889.56 * dx * dy * s0_t000 * s0_t033 * s0_t084
             - 915527.4 * dx * dy * s0_t000 * s0_t006 * s0_t010 * s0_t018
             + 4768371700.0 * dy * s0_t000 * s0_t006 * s0_t008 * s0_t009 * s0_t010
                 * s0_t013
@@ -9868,7 +9876,7 @@ pub mod f32 {
             - 16954.21 * dx * dy * s0_t000 * s0_t057 * s0_t060
             - 330944.78 * dx * dy * s0_t000 * s0_t063 * s0_t066;
         let dd1_3_3 = 2441406.3 * dx * s0_t002 * s0_t014 * s0_t018
-            - 19073487000.0 * s0_t002 * s0_t010 * s0_t013 * s0_t018 * s0_t019
+            - 19073487000.0 * s0_t002 * s0_t010 * s0_t013 * s0_t018 * s0_t034
             - 38146974000.0 * s0_t002 * s0_t008 * s0_t009 * s0_t013 * s0_t014
             + 14305115000.0 * s0_t002 * s0_t013 * s0_t049
             - 111758710000000.0 * s0_t002 * s0_t010 * s0_t072 * s0_t108
@@ -9876,15 +9884,15 @@ pub mod f32 {
             + 14305115000.0 * s0_t002 * s0_t010 * s0_t013 * s0_t109
             + 7152557600.0 * dx * s0_t016 * s0_t049
             - 111758710000000.0 * s0_t010 * s0_t013 * s0_t016 * s0_t108
-            - 9536743000.0 * dx * s0_t010 * s0_t016 * s0_t018 * s0_t019
+            - 9536743000.0 * dx * s0_t010 * s0_t016 * s0_t018 * s0_t034
             - 19073487000.0 * dx * s0_t008 * s0_t009 * s0_t014 * s0_t016
             + 610351.56 * dx * s0_t002 * s0_t006 * s0_t010 * s0_t018
             + 2441406.3 * dx * s0_t002 * s0_t007 * s0_t008 * s0_t009
             + 7152557600.0 * dx * s0_t010 * s0_t016 * s0_t109
             - 4882812.5 * dx * s0_t002 * s0_t009 * s0_t046
             - 37252902000000.0 * dx * s0_t010 * dy * dy * dy * dy * dy * dy * s0_t108
-            - 305175.78 * dx * s0_t002 * s0_t010 * s0_t019
-            - 9536743000.0 * s0_t010 * s0_t018 * s0_t019 * s0_t072
+            - 305175.78 * dx * s0_t002 * s0_t010 * s0_t034
+            - 9536743000.0 * s0_t010 * s0_t018 * s0_t034 * s0_t072
             + 2441406.3 * s0_t013 * s0_t014 * s0_t018
             - 19073487000.0 * s0_t008 * s0_t009 * s0_t014 * s0_t072
             - 156.25 * dx * s0_t007 * s0_t018
@@ -9894,18 +9902,18 @@ pub mod f32 {
             + 156.25 * dx * s0_t008 * s0_t008 * s0_t008 * s0_t008
             - 4882812.5 * s0_t009 * s0_t013 * s0_t046 + 7152557600.0 * s0_t049 * s0_t072
             - 37252902000000.0 * s0_t010 * s0_t108 * dx * dx * dx * dx * dx * dx * dx
-            + 39.0625 * dx * s0_t014 - 305175.78 * s0_t010 * s0_t013 * s0_t019
+            + 39.0625 * dx * s0_t014 - 305175.78 * s0_t010 * s0_t013 * s0_t034
             - 156.25 * dx * s0_t008 * s0_t009 + 0.0070022703 * dx * s0_t053
             - 0.6948476 * s0_t013 * s0_t050 * s0_t054
             - 0.6948476 * dx * s0_t002 * s0_t050 * s0_t054
-            - 0.028009081 * dx * s0_t024 * s0_t051 + 4.3402777 * dx * s0_t059
+            - 0.028009081 * dx * s0_t023 * s0_t051 + 4.3402777 * dx * s0_t059
             - 8477.105 * s0_t013 * s0_t057 * s0_t060
             - 8477.105 * dx * s0_t002 * s0_t057 * s0_t060
-            - 17.36111 * dx * s0_t029 * s0_t058 + 26.90272 * dx * s0_t065
+            - 17.36111 * dx * s0_t028 * s0_t058 + 26.90272 * dx * s0_t065
             - 165472.39 * s0_t013 * s0_t063 * s0_t066
             - 165472.39 * dx * s0_t002 * s0_t063 * s0_t066
-            - 107.61088 * dx * s0_t034 * s0_t064;
-        let s1_t00 = -14901161000000.0 * s0_t000 * s0_t001 * s0_t015 * s0_t019 * s0_t070;
+            - 107.61088 * dx * s0_t033 * s0_t064;
+        let s1_t00 = -14901161000000.0 * s0_t000 * s0_t001 * s0_t015 * s0_t034 * s0_t070;
         let s1_t01 = -44703483000000.0 * s0_t000 * s0_t001 * s0_t007 * s0_t015 * s0_t071;
         let s1_t02 = dy * dy * dy * dy * dy;
         let s1_t03 = 7812.5 * s0_t000 * s0_t007 * s0_t008 - 15625.0 * s0_t000 * s0_t009
@@ -9922,77 +9930,77 @@ pub mod f32 {
             + 244140620.0 * s0_t000 * s0_t002 * s0_t007 * s0_t009;
         let s1_t04 = 62.5 * s0_t007 - 488281.25 * s0_t001 * s0_t014
             - 488281.25 * s0_t002 * s0_t006 * s0_t010
-            + 7629394400.0 * s0_t001 * s0_t002 * s0_t010 * s0_t019 - 125.0 * s0_t018
-            + 7629394400.0 * s0_t010 * s0_t016 * s0_t019 - 1464843.8 * s0_t002 * s0_t014
+            + 7629394400.0 * s0_t001 * s0_t002 * s0_t010 * s0_t034 - 125.0 * s0_t018
+            + 7629394400.0 * s0_t010 * s0_t016 * s0_t034 - 1464843.8 * s0_t002 * s0_t014
             + 3906250.0 * s0_t002 * s0_t008 * s0_t009;
-        let s1_t05 = -3421.062 * s0_t001 * s0_t015 * s0_t022 * s0_t052 * s0_t099;
-        let s1_t06 = -3421.062 * s0_t001 * s0_t015 * s0_t023 * s0_t050 * s0_t052
+        let s1_t05 = -3421.062 * s0_t001 * s0_t015 * s0_t021 * s0_t052 * s0_t099;
+        let s1_t06 = -3421.062 * s0_t001 * s0_t015 * s0_t022 * s0_t050 * s0_t052
             * s0_t079;
-        let s1_t07 = -16168795000.0 * s0_t001 * s0_t015 * s0_t027 * s0_t052 * s0_t102;
-        let s1_t08 = -16168795000.0 * s0_t001 * s0_t015 * s0_t028 * s0_t052 * s0_t057
+        let s1_t07 = -16168795000.0 * s0_t001 * s0_t015 * s0_t026 * s0_t052 * s0_t102;
+        let s1_t08 = -16168795000.0 * s0_t001 * s0_t015 * s0_t027 * s0_t052 * s0_t057
             * s0_t081;
-        let s1_t09 = -3130071700000.0 * s0_t001 * s0_t015 * s0_t032 * s0_t052 * s0_t105;
-        let s1_t10 = -3130071700000.0 * s0_t001 * s0_t015 * s0_t033 * s0_t052 * s0_t063
+        let s1_t09 = -3130071700000.0 * s0_t001 * s0_t015 * s0_t031 * s0_t052 * s0_t105;
+        let s1_t10 = -3130071700000.0 * s0_t001 * s0_t015 * s0_t032 * s0_t052 * s0_t063
             * s0_t083;
         let s1_t11 = 915527.4 * s0_t006 * s0_t010 * s0_t015
             - 15625.0 * dy * s0_t000 * s0_t009
-            - 14305115000.0 * dy * s0_t010 * s0_t017 * s0_t019
-            - 14305115000.0 * s0_t001 * s0_t010 * s0_t015 * s0_t019
+            - 14305115000.0 * dy * s0_t010 * s0_t017 * s0_t034
+            - 14305115000.0 * s0_t001 * s0_t010 * s0_t015 * s0_t034
             - 58593.75 * dx * dy * s0_t009 - 7324219.0 * dy * s0_t001 * s0_t008 * s0_t009
             - 234.375 * dy * s0_t007 + 1831054.8 * dy * s0_t001 * s0_t014
             + 1831054.8 * dy * s0_t001 * s0_t006 * s0_t010;
         let s1_t12 = 915527.4 * dx * s0_t002 * s0_t006 * s0_t010
-            - 14305115000.0 * s0_t002 * s0_t010 * s0_t013 * s0_t019 + 3.75 * s0_t008
+            - 14305115000.0 * s0_t002 * s0_t010 * s0_t013 * s0_t034 + 3.75 * s0_t008
             - 117.1875 * dx * s0_t007 + 915527.4 * s0_t013 * s0_t014
-            - 14305115000.0 * dx * s0_t010 * s0_t016 * s0_t019
+            - 14305115000.0 * dx * s0_t010 * s0_t016 * s0_t034
             + 2746582.0 * dx * s0_t002 * s0_t014 - 58593.75 * s0_t002 * s0_t009
             + 234.375 * dx * s0_t018 - 7324219.0 * dx * s0_t002 * s0_t008 * s0_t009;
         let s1_t13 = 488281.25 * dx * dy * s0_t000 * s0_t006 * s0_t010
             - 3906250.0 * dx * dy * s0_t000 * s0_t008 * s0_t009
             - 1831054.8 * dy * s0_t001 * s0_t006 * s0_t010
-            - 7629394400.0 * dy * s0_t000 * s0_t010 * s0_t013 * s0_t019
+            - 7629394400.0 * dy * s0_t000 * s0_t010 * s0_t013 * s0_t034
             + 468.75 * dy * s0_t007 - 1831054.8 * s0_t006 * s0_t010 * s0_t015
             + 976562.5 * dx * dy * s0_t000 * s0_t014
-            - 7629394400.0 * dx * s0_t000 * s0_t010 * s0_t015 * s0_t019;
+            - 7629394400.0 * dx * s0_t000 * s0_t010 * s0_t015 * s0_t034;
         let s1_t14 = 1907348600.0 * dy * s0_t000 * s0_t001 * s0_t071
             - 488281.25 * dy * s0_t000 * s0_t006 * s0_t010
             + 1907348600.0 * dy * s0_t000 * s0_t001 * s0_t006 * s0_t070
-            - 14901161000000.0 * dy * s0_t000 * s0_t017 * s0_t019 * s0_t070
+            - 14901161000000.0 * dy * s0_t000 * s0_t017 * s0_t034 * s0_t070
             - 44703483000000.0 * dy * s0_t000 * s0_t007 * s0_t017 * s0_t071 + s1_t00
             + s1_t01 - 30517578000.0 * dy * s0_t000 * s0_t001 * s0_t047
             - 30517578000.0 * dy * s0_t000 * s0_t001 * s0_t008 * s0_t069
-            + 15258789000.0 * dy * s0_t000 * s0_t001 * s0_t010 * s0_t019
+            + 15258789000.0 * dy * s0_t000 * s0_t001 * s0_t010 * s0_t034
             - 29296.875 * dy * s0_t007 + 114440920.0 * s0_t006 * s0_t010 * s0_t015
             + 58593.75 * dy * s0_t009 - 457763680.0 * s0_t015 * s0_t069;
         let s1_t15 = s0_t073 - 488281.25 * dx * s0_t000 * s0_t006 * s0_t010 + s0_t074
             + 1907348600.0 * dx * s0_t000 * s0_t002 * s0_t071
             + 1907348600.0 * dx * s0_t000 * s0_t002 * s0_t006 * s0_t070
             - 488281.25 * dx * s0_t000 * s0_t014
-            + 3814697200.0 * s0_t000 * s0_t010 * s0_t013 * s0_t019
-            - 14901161000000.0 * dx * s0_t000 * s0_t016 * s0_t019 * s0_t070
+            + 3814697200.0 * s0_t000 * s0_t010 * s0_t013 * s0_t034
+            - 14901161000000.0 * dx * s0_t000 * s0_t016 * s0_t034 * s0_t070
             - 44703483000000.0 * dx * s0_t000 * s0_t007 * s0_t016 * s0_t071
             + 1953125.0 * dx * s0_t000 * s0_t008 * s0_t009
             - 30517578000.0 * dx * s0_t000 * s0_t002 * s0_t047
             - 30517578000.0 * dx * s0_t000 * s0_t002 * s0_t008 * s0_t069
-            + 19073487000.0 * dx * s0_t000 * s0_t002 * s0_t010 * s0_t019
+            + 19073487000.0 * dx * s0_t000 * s0_t002 * s0_t010 * s0_t034
             - 29296.875 * dx * s0_t009 + 457763680.0 * dx * s0_t002 * s0_t069
             + 14648.4375 * dx * s0_t007 - 114440920.0 * dx * s0_t002 * s0_t006 * s0_t010;
-        let s1_t16 = 7629394400.0 * dy * s0_t000 * s0_t001 * s0_t010 * s0_t019 + s1_t00
+        let s1_t16 = 7629394400.0 * dy * s0_t000 * s0_t001 * s0_t010 * s0_t034 + s1_t00
             + s1_t01 + 1907348600.0 * s0_t000 * s0_t015 * s0_t071
             + 1907348600.0 * s0_t000 * s0_t006 * s0_t015 * s0_t070
             - 976562.5 * dy * s0_t000 * s0_t014
-            - 14901161000000.0 * s0_t000 * s0_t019 * s0_t070 * s1_t02
+            - 14901161000000.0 * s0_t000 * s0_t034 * s0_t070 * s1_t02
             - 44703483000000.0 * s0_t000 * s0_t007 * s0_t071 * s1_t02
             + 3906250.0 * dy * s0_t000 * s0_t008 * s0_t009
             - 30517578000.0 * s0_t000 * s0_t015 * s0_t047
             - 30517578000.0 * s0_t000 * s0_t008 * s0_t015 * s0_t069
             - 1464843.8 * dy * s0_t000 * s0_t006 * s0_t010
-            + 22888184000.0 * s0_t000 * s0_t010 * s0_t015 * s0_t019
+            + 22888184000.0 * s0_t000 * s0_t010 * s0_t015 * s0_t034
             - 457763680.0 * dy * s0_t001 * s0_t069
             + 114440920.0 * dy * s0_t001 * s0_t006 * s0_t010;
         let s1_t17 = 0.01 * s0_t038 * s1_t15;
         let s1_t18 = 19073.486 * dy * s0_t001 * s0_t014;
-        let s1_t19 = -149011620.0 * s0_t001 * s0_t010 * s0_t015 * s0_t019;
+        let s1_t19 = -149011620.0 * s0_t001 * s0_t010 * s0_t015 * s0_t034;
         let s1_t20 = 76293.945 * dy * s0_t001 * s0_t047;
         let s1_t21 = -1192092900.0 * s0_t001 * s0_t009 * s0_t015 * s0_t069;
         let s1_t22 = -76293.945 * dy * s0_t001 * s0_t007 * s0_t009;
@@ -10000,91 +10008,91 @@ pub mod f32 {
         let s1_t24 = 596046460.0 * s0_t001 * s0_t007 * s0_t015 * s0_t069;
         let dd2_0_0 = 0.01 * s0_t043 * s1_t11 + 0.01 * s0_t044 * s1_t12
             + 0.01 * s0_t045 * s1_t13 + 1.2207031 * dy * s0_t001 * s0_t014
-            - 9536.743 * s0_t001 * s0_t010 * s0_t015 * s0_t019
-            - 9536.743 * s0_t010 * s0_t019 * s1_t02 + 2.4414063 * s0_t014 * s0_t015
+            - 9536.743 * s0_t001 * s0_t010 * s0_t015 * s0_t034
+            - 9536.743 * s0_t010 * s0_t034 * s1_t02 + 2.4414063 * s0_t014 * s0_t015
             - 0.0003125 * dy * s0_t007 + 1.2207031 * s0_t006 * s0_t010 * s0_t015
             + 0.0003125 * dy * s0_t018 - 4.8828125 * s0_t008 * s0_t009 * s0_t015
-            - 0.028009081 * dy * s0_t024 * s0_t051 * s0_t052
+            - 0.028009081 * dy * s0_t023 * s0_t051 * s0_t052
             - 0.6948476 * dy * s0_t001 * s0_t050 * s0_t052 * s0_t054
-            - 0.026258513 * dx * dy * s0_t000 * s0_t022 * s0_t050
-            - 17.36111 * dy * s0_t029 * s0_t052 * s0_t058
+            - 0.026258513 * dx * dy * s0_t000 * s0_t021 * s0_t050
+            - 17.36111 * dy * s0_t028 * s0_t052 * s0_t058
             - 8477.105 * dy * s0_t001 * s0_t052 * s0_t057 * s0_t060
-            - 16.276041 * dx * dy * s0_t000 * s0_t027 * s0_t057
-            - 107.61088 * dy * s0_t034 * s0_t052 * s0_t064
+            - 16.276041 * dx * dy * s0_t000 * s0_t026 * s0_t057
+            - 107.61088 * dy * s0_t033 * s0_t052 * s0_t064
             - 165472.39 * dy * s0_t001 * s0_t052 * s0_t063 * s0_t066
-            - 100.8852 * dx * dy * s0_t000 * s0_t032 * s0_t063;
+            - 100.8852 * dx * dy * s0_t000 * s0_t031 * s0_t063;
         let dd2_0_1 = 0.005 * s0_t045 * s0_t076
-            + 2.4472024 * dy * s0_t001 * s0_t024 * s0_t052 * s0_t055
-            + 2.4472024 * dy * s0_t001 * s0_t022 * s0_t024 * s0_t052 * s0_t079
+            + 2.4472024 * dy * s0_t001 * s0_t023 * s0_t052 * s0_t055
+            + 2.4472024 * dy * s0_t001 * s0_t021 * s0_t023 * s0_t052 * s0_t079
             - 0.73984456 * dx * dy * s0_t000 * s0_t080
-            - 19.57762 * dy * s0_t001 * s0_t023 * s0_t052 * s0_t080
-            + 132454.77 * dy * s0_t001 * s0_t029 * s0_t052 * s0_t061
-            + 132454.77 * dy * s0_t001 * s0_t027 * s0_t029 * s0_t052 * s0_t081
+            - 19.57762 * dy * s0_t001 * s0_t022 * s0_t052 * s0_t080
+            + 132454.77 * dy * s0_t001 * s0_t028 * s0_t052 * s0_t061
+            + 132454.77 * dy * s0_t001 * s0_t026 * s0_t028 * s0_t052 * s0_t081
             - 2034.5052 * dx * dy * s0_t000 * s0_t082
-            - 1059638.1 * dy * s0_t001 * s0_t028 * s0_t052 * s0_t082
-            + 4588230.5 * dy * s0_t001 * s0_t034 * s0_t052 * s0_t067
-            + 4588230.5 * dy * s0_t001 * s0_t032 * s0_t034 * s0_t052 * s0_t083
+            - 1059638.1 * dy * s0_t001 * s0_t027 * s0_t052 * s0_t082
+            + 4588230.5 * dy * s0_t001 * s0_t033 * s0_t052 * s0_t067
+            + 4588230.5 * dy * s0_t001 * s0_t031 * s0_t033 * s0_t052 * s0_t083
             - 22378.818 * dx * dy * s0_t000 * s0_t084
-            - 36705844.0 * dy * s0_t001 * s0_t033 * s0_t052 * s0_t084
-            - 0.0000000037252903 * dy * s0_t001 * s0_t032 * s0_t052 * s0_t063 * s0_t064
+            - 36705844.0 * dy * s0_t001 * s0_t032 * s0_t052 * s0_t084
+            - 0.0000000037252903 * dy * s0_t001 * s0_t031 * s0_t052 * s0_t063 * s0_t064
             + 0.0390625 * dy * s0_t009 - 305.17578 * s0_t015 * s0_t069
             + 0.005 * s0_t043 * s1_t14 + 0.005 * s0_t037 * s1_t11
             + 0.005 * s0_t044 * s1_t15 + 0.005 * s0_t038 * s1_t12
             + 0.005 * s0_t036 * s1_t13 + 152.58789 * dy * s0_t001 * s0_t014
-            - 1192092.9 * s0_t001 * s0_t010 * s0_t015 * s0_t019
+            - 1192092.9 * s0_t001 * s0_t010 * s0_t015 * s0_t034
             - 305.17578 * dy * s0_t001 * s0_t007 * s0_t009
             + 1192092.9 * s0_t001 * s0_t006 * s0_t009 * s0_t010 * s0_t015
             + 2384185.8 * s0_t001 * s0_t007 * s0_t015 * s0_t069
-            - 1192092.9 * s0_t010 * s0_t019 * s1_t02 + 305.17578 * s0_t014 * s0_t015
+            - 1192092.9 * s0_t010 * s0_t034 * s1_t02 + 305.17578 * s0_t014 * s0_t015
             + 1192092.9 * s0_t006 * s0_t009 * s0_t010 * s1_t02
             + 2384185.8 * s0_t007 * s0_t069 * s1_t02 - 0.0390625 * dy * s0_t007
             + 152.58789 * s0_t006 * s0_t010 * s0_t015
             + 0.01953125 * dy * s0_t007 * s0_t008
             - 76.293945 * s0_t006 * s0_t008 * s0_t010 * s0_t015
-            - 0.04932297 * dy * s0_t022 * s0_t024 * s0_t050 * s0_t052
-            - 0.09864594 * dy * s0_t023 * s0_t051 * s0_t052
-            - 135.63368 * dy * s0_t027 * s0_t029 * s0_t052 * s0_t057
-            - 271.26736 * dy * s0_t028 * s0_t052 * s0_t058
-            - 1491.9211 * dy * s0_t032 * s0_t034 * s0_t052 * s0_t063
-            - 2983.8423 * dy * s0_t033 * s0_t052 * s0_t064
+            - 0.04932297 * dy * s0_t021 * s0_t023 * s0_t050 * s0_t052
+            - 0.09864594 * dy * s0_t022 * s0_t051 * s0_t052
+            - 135.63368 * dy * s0_t026 * s0_t028 * s0_t052 * s0_t057
+            - 271.26736 * dy * s0_t027 * s0_t052 * s0_t058
+            - 1491.9211 * dy * s0_t031 * s0_t033 * s0_t052 * s0_t063
+            - 2983.8423 * dy * s0_t032 * s0_t052 * s0_t064
             - 762.93945 * s0_t007 * s0_t009 * s0_t015;
         let dd2_0_2 = 0.0037278617 * s0_t000 * s0_t051 + 0.5208333 * s0_t000 * s0_t058
             + 1.8191888 * s0_t000 * s0_t064
-            + 2983.8423 * dx * s0_t033 * s0_t052 * s0_t064 - 0.01953125 * dx * s0_t009
+            + 2983.8423 * dx * s0_t032 * s0_t052 * s0_t064 - 0.01953125 * dx * s0_t009
             + 305.17578 * dx * s0_t002 * s0_t069 + 0.005 * s0_t043 * s1_t15
             + 0.005 * s0_t038 * s1_t11 + 0.005 * s0_t044 * s1_t16
             + 0.005 * s0_t040 * s1_t12 + 0.005 * s0_t045 * s1_t03
             + 0.005 * s0_t039 * s1_t13 - 76.293945 * s0_t013 * s0_t014
-            + 1192092.9 * s0_t002 * s0_t010 * s0_t013 * s0_t019
+            + 1192092.9 * s0_t002 * s0_t010 * s0_t013 * s0_t034
             + 152.58789 * s0_t007 * s0_t009 * s0_t013
             - 1192092.9 * s0_t002 * s0_t006 * s0_t009 * s0_t010 * s0_t013
             - 2384185.8 * s0_t002 * s0_t007 * s0_t013 * s0_t069
-            + 1192092.9 * dx * s0_t010 * s0_t016 * s0_t019
+            + 1192092.9 * dx * s0_t010 * s0_t016 * s0_t034
             - 228.88184 * dx * s0_t002 * s0_t014
             - 1192092.9 * dx * s0_t006 * s0_t009 * s0_t010 * s0_t016
             - 2384185.8 * dx * s0_t007 * s0_t016 * s0_t069
             - 0.009765625 * dx * s0_t007 * s0_t008
             + 76.293945 * dx * s0_t002 * s0_t006 * s0_t008 * s0_t010
             + 0.01953125 * dx * s0_t007 - 152.58789 * dx * s0_t002 * s0_t006 * s0_t010
-            - 0.04932297 * dx * s0_t022 * s0_t024 * s0_t050 * s0_t052
-            + 2.4472024 * dx * s0_t002 * s0_t024 * s0_t052 * s0_t055
-            + 2.4472024 * dx * s0_t002 * s0_t022 * s0_t024 * s0_t052 * s0_t079
+            - 0.04932297 * dx * s0_t021 * s0_t023 * s0_t050 * s0_t052
+            + 2.4472024 * dx * s0_t002 * s0_t023 * s0_t052 * s0_t055
+            + 2.4472024 * dx * s0_t002 * s0_t021 * s0_t023 * s0_t052 * s0_t079
             - 0.73984456 * s0_t000 * s0_t002 * s0_t080
-            + 0.09864594 * dx * s0_t023 * s0_t051 * s0_t052
-            - 19.57762 * dx * s0_t002 * s0_t023 * s0_t052 * s0_t080
-            - 135.63368 * dx * s0_t027 * s0_t029 * s0_t052 * s0_t057
-            + 132454.77 * dx * s0_t002 * s0_t029 * s0_t052 * s0_t061
-            + 132454.77 * dx * s0_t002 * s0_t027 * s0_t029 * s0_t052 * s0_t081
+            + 0.09864594 * dx * s0_t022 * s0_t051 * s0_t052
+            - 19.57762 * dx * s0_t002 * s0_t022 * s0_t052 * s0_t080
+            - 135.63368 * dx * s0_t026 * s0_t028 * s0_t052 * s0_t057
+            + 132454.77 * dx * s0_t002 * s0_t028 * s0_t052 * s0_t061
+            + 132454.77 * dx * s0_t002 * s0_t026 * s0_t028 * s0_t052 * s0_t081
             - 2034.5052 * s0_t000 * s0_t002 * s0_t082
-            + 271.26736 * dx * s0_t028 * s0_t052 * s0_t058
-            - 1059638.1 * dx * s0_t002 * s0_t028 * s0_t052 * s0_t082
-            - 1491.9211 * dx * s0_t032 * s0_t034 * s0_t052 * s0_t063
-            + 4588230.5 * dx * s0_t002 * s0_t034 * s0_t052 * s0_t067
-            + 4588230.5 * dx * s0_t002 * s0_t032 * s0_t034 * s0_t052 * s0_t083
+            + 271.26736 * dx * s0_t027 * s0_t052 * s0_t058
+            - 1059638.1 * dx * s0_t002 * s0_t027 * s0_t052 * s0_t082
+            - 1491.9211 * dx * s0_t031 * s0_t033 * s0_t052 * s0_t063
+            + 4588230.5 * dx * s0_t002 * s0_t033 * s0_t052 * s0_t067
+            + 4588230.5 * dx * s0_t002 * s0_t031 * s0_t033 * s0_t052 * s0_t083
             - 22378.818 * s0_t000 * s0_t002 * s0_t084
-            - 36705844.0 * dx * s0_t002 * s0_t033 * s0_t052 * s0_t084
+            - 36705844.0 * dx * s0_t002 * s0_t032 * s0_t052 * s0_t084
             + 610.35156 * dx * s0_t002 * s0_t007 * s0_t009
-            - 0.0000000037252903 * dx * s0_t002 * s0_t032 * s0_t052 * s0_t063 * s0_t064;
+            - 0.0000000037252903 * dx * s0_t002 * s0_t031 * s0_t052 * s0_t063 * s0_t064;
         let dd2_0_3 = 0.005 * s0_t043 * s0_t078 + 0.005 * s0_t041 * s1_t11
             + 0.005 * s0_t044 * s1_t04 + 0.005 * s0_t042 * s1_t12
             + 2.34375 * dy * s0_t009 - 29296.875 * dx * dy * s0_t000 * s0_t009 * s0_t018
@@ -10093,87 +10101,87 @@ pub mod f32 {
             - 9155.273 * dy * s0_t001 * s0_t006 * s0_t008 * s0_t010
             - 18310.547 * dy * s0_t001 * s0_t007 * s0_t009
             - 38146972.0 * dy * s0_t000 * s0_t009 * s0_t013 * s0_t014
-            - 38146972.0 * dy * s0_t000 * s0_t008 * s0_t010 * s0_t013 * s0_t019
+            - 38146972.0 * dy * s0_t000 * s0_t008 * s0_t010 * s0_t013 * s0_t034
             + 2.34375 * dy * s0_t007 * s0_t008
             - 9155.273 * s0_t006 * s0_t008 * s0_t010 * s0_t015
             - 18310.547 * s0_t007 * s0_t009 * s0_t015
             + 4882.8125 * dx * dy * s0_t000 * s0_t008 * s0_t014
             - 38146972.0 * dx * s0_t000 * s0_t009 * s0_t014 * s0_t015
-            - 38146972.0 * dx * s0_t000 * s0_t008 * s0_t010 * s0_t015 * s0_t019
+            - 38146972.0 * dx * s0_t000 * s0_t008 * s0_t010 * s0_t015 * s0_t034
             + 0.0037278617 * dy * s0_t051 + 0.5208333 * dy * s0_t058
             + 1.8191888 * dy * s0_t064;
-        let dd2_1_1 = s1_t05 - 3421.062 * dy * s0_t017 * s0_t022 * s0_t052 * s0_t099
-            - 3421.062 * dy * s0_t017 * s0_t023 * s0_t050 * s0_t052 * s0_t079 + s1_t06
+        let dd2_1_1 = s1_t05 - 3421.062 * dy * s0_t017 * s0_t021 * s0_t052 * s0_t099
+            - 3421.062 * dy * s0_t017 * s0_t022 * s0_t050 * s0_t052 * s0_t079 + s1_t06
             - 1103.2152 * dy * s0_t001 * s0_t051 * s0_t052 * s0_t080
             - 0.6948476 * dy * s0_t050 * s0_t052 * s0_t054
             + 34.475475 * dy * s0_t001 * s0_t052 * s0_t054 * s0_t079
-            - 16168795000.0 * dy * s0_t017 * s0_t027 * s0_t052 * s0_t102
-            - 16168795000.0 * dy * s0_t017 * s0_t028 * s0_t052 * s0_t057 * s0_t081
+            - 16168795000.0 * dy * s0_t017 * s0_t026 * s0_t052 * s0_t102
+            - 16168795000.0 * dy * s0_t017 * s0_t027 * s0_t052 * s0_t057 * s0_t081
             + s1_t07 + s1_t08 - 264909540.0 * dy * s0_t001 * s0_t052 * s0_t058 * s0_t082
             - 8477.105 * dy * s0_t052 * s0_t057 * s0_t060
             + 8278423.0 * dy * s0_t001 * s0_t052 * s0_t060 * s0_t081
-            - 3130071700000.0 * dy * s0_t017 * s0_t032 * s0_t052 * s0_t105
-            - 3130071700000.0 * dy * s0_t017 * s0_t033 * s0_t052 * s0_t063 * s0_t083
+            - 3130071700000.0 * dy * s0_t017 * s0_t031 * s0_t052 * s0_t105
+            - 3130071700000.0 * dy * s0_t017 * s0_t032 * s0_t052 * s0_t063 * s0_t083
             + s1_t09 + s1_t10
             - 16284517000.0 * dy * s0_t001 * s0_t052 * s0_t064 * s0_t084
             + 508891170.0 * dy * s0_t001 * s0_t052 * s0_t066 * s0_t083
             + 0.01 * s0_t037 * s1_t14 + s1_t17 + 0.01 * s0_t036 * s0_t076 + s1_t18
             + s1_t19 + s1_t20 + s1_t21 + s1_t22 + s1_t23 + s1_t24
-            - 149011620.0 * s0_t010 * s0_t019 * s1_t02 + 38146.973 * s0_t014 * s0_t015
+            - 149011620.0 * s0_t010 * s0_t034 * s1_t02 + 38146.973 * s0_t014 * s0_t015
             + 152587.89 * s0_t015 * s0_t047 - 1192092900.0 * s0_t009 * s0_t069 * s1_t02
             - 4.8828125 * dy * s0_t007 + 19073.486 * s0_t006 * s0_t010 * s0_t015
             + 9.765625 * dy * s0_t009 - 76293.945 * s0_t015 * s0_t069
             + 298023230.0 * s0_t006 * s0_t009 * s0_t010 * s1_t02
             + 596046460.0 * s0_t007 * s0_t069 * s1_t02
             - 152587.89 * s0_t007 * s0_t009 * s0_t015 + 1.2207031 * dy * s0_t014
-            - 9536.743 * s0_t010 * s0_t015 * s0_t019
+            - 9536.743 * s0_t010 * s0_t015 * s0_t034
             - 165472.39 * dy * s0_t052 * s0_t063 * s0_t066
-            + 172.37738 * dy * s0_t001 * s0_t023 * s0_t052 * s0_t055
-            + 41392116.0 * dy * s0_t001 * s0_t028 * s0_t052 * s0_t061
-            + 2544456000.0 * dy * s0_t001 * s0_t033 * s0_t052 * s0_t067;
+            + 172.37738 * dy * s0_t001 * s0_t022 * s0_t052 * s0_t055
+            + 41392116.0 * dy * s0_t001 * s0_t027 * s0_t052 * s0_t061
+            + 2544456000.0 * dy * s0_t001 * s0_t032 * s0_t052 * s0_t067;
         let dd2_1_2 = s0_t100 - 0.6948476 * dx * s0_t050 * s0_t052 * s0_t054 + s0_t101
             - 8477.105 * dx * s0_t052 * s0_t057 * s0_t060 + s0_t103 + s0_t104 + s0_t106
-            + s0_t107 - 3421.062 * dx * s0_t016 * s0_t022 * s0_t052 * s0_t099
-            - 3421.062 * dx * s0_t016 * s0_t023 * s0_t050 * s0_t052 * s0_t079
+            + s0_t107 - 3421.062 * dx * s0_t016 * s0_t021 * s0_t052 * s0_t099
+            - 3421.062 * dx * s0_t016 * s0_t022 * s0_t050 * s0_t052 * s0_t079
             + 34.475475 * dx * s0_t002 * s0_t052 * s0_t054 * s0_t079
             - 1103.2152 * dx * s0_t002 * s0_t051 * s0_t052 * s0_t080
-            - 16168795000.0 * dx * s0_t016 * s0_t027 * s0_t052 * s0_t102
-            - 16168795000.0 * dx * s0_t016 * s0_t028 * s0_t052 * s0_t057 * s0_t081
+            - 16168795000.0 * dx * s0_t016 * s0_t026 * s0_t052 * s0_t102
+            - 16168795000.0 * dx * s0_t016 * s0_t027 * s0_t052 * s0_t057 * s0_t081
             + 8278423.0 * dx * s0_t002 * s0_t052 * s0_t060 * s0_t081
             - 264909540.0 * dx * s0_t002 * s0_t052 * s0_t058 * s0_t082
-            - 3130071700000.0 * dx * s0_t016 * s0_t032 * s0_t052 * s0_t105
-            - 3130071700000.0 * dx * s0_t016 * s0_t033 * s0_t052 * s0_t063 * s0_t083
+            - 3130071700000.0 * dx * s0_t016 * s0_t031 * s0_t052 * s0_t105
+            - 3130071700000.0 * dx * s0_t016 * s0_t032 * s0_t052 * s0_t063 * s0_t083
             + 508891170.0 * dx * s0_t002 * s0_t052 * s0_t066 * s0_t083
             - 16284517000.0 * dx * s0_t002 * s0_t052 * s0_t064 * s0_t084
             + 0.005 * s0_t038 * s1_t14 + 0.005 * s0_t037 * s1_t15
             + 0.005 * s0_t040 * s1_t15 + 0.005 * s0_t038 * s1_t16
             + 0.005 * s0_t039 * s0_t076 + 0.005 * s0_t036 * s1_t03
             - 9536.743 * s0_t013 * s0_t014
-            + 149011620.0 * s0_t002 * s0_t010 * s0_t013 * s0_t019
+            + 149011620.0 * s0_t002 * s0_t010 * s0_t013 * s0_t034
             - 38146.973 * s0_t013 * s0_t047
             + 1192092900.0 * s0_t002 * s0_t009 * s0_t013 * s0_t069
             + 38146.973 * s0_t007 * s0_t009 * s0_t013
             - 298023230.0 * s0_t002 * s0_t006 * s0_t009 * s0_t010 * s0_t013
             - 596046460.0 * s0_t002 * s0_t007 * s0_t013 * s0_t069
-            + 149011620.0 * dx * s0_t010 * s0_t016 * s0_t019
+            + 149011620.0 * dx * s0_t010 * s0_t016 * s0_t034
             - 28610.23 * dx * s0_t002 * s0_t014 - 114440.92 * dx * s0_t002 * s0_t047
             + 1192092900.0 * dx * s0_t009 * s0_t016 * s0_t069
             - 298023230.0 * dx * s0_t006 * s0_t009 * s0_t010 * s0_t016
             - 596046460.0 * dx * s0_t007 * s0_t016 * s0_t069
             + 114440.92 * dx * s0_t002 * s0_t007 * s0_t009 - 0.61035156 * dx * s0_t014
-            + 9536.743 * dx * s0_t002 * s0_t010 * s0_t019 + 2.4414063 * dx * s0_t007
+            + 9536.743 * dx * s0_t002 * s0_t010 * s0_t034 + 2.4414063 * dx * s0_t007
             - 19073.486 * dx * s0_t002 * s0_t006 * s0_t010 - 4.8828125 * dx * s0_t009
             + 76293.945 * dx * s0_t002 * s0_t069
-            + 34.475475 * s0_t013 * s0_t023 * s0_t052 * s0_t055
+            + 34.475475 * s0_t013 * s0_t022 * s0_t052 * s0_t055
             + 2.7793903 * dx * s0_t052 * s0_t056
-            + 8278423.0 * s0_t013 * s0_t028 * s0_t052 * s0_t061
+            + 8278423.0 * s0_t013 * s0_t027 * s0_t052 * s0_t061
             + 33908.42 * dx * s0_t052 * s0_t062
-            + 508891170.0 * s0_t013 * s0_t033 * s0_t052 * s0_t067
+            + 508891170.0 * s0_t013 * s0_t032 * s0_t052 * s0_t067
             + 661889.56 * dx * s0_t052 * s0_t068
             - 165472.39 * dx * s0_t052 * s0_t063 * s0_t066
-            + 206.85284 * dx * s0_t002 * s0_t023 * s0_t052 * s0_t055
-            + 49670536.0 * dx * s0_t002 * s0_t028 * s0_t052 * s0_t061
-            + 3053347000.0 * dx * s0_t002 * s0_t033 * s0_t052 * s0_t067;
+            + 206.85284 * dx * s0_t002 * s0_t022 * s0_t052 * s0_t055
+            + 49670536.0 * dx * s0_t002 * s0_t027 * s0_t052 * s0_t061
+            + 3053347000.0 * dx * s0_t002 * s0_t032 * s0_t052 * s0_t067;
         let dd2_1_3 = 1220703.1 * dx * dy * s0_t000 * s0_t047
             + 1220703.1 * dx * dy * s0_t000 * s0_t008 * s0_t069
             + 1192092900.0 * dy * s0_t000 * s0_t013 * s0_t018 * s0_t071
@@ -10185,23 +10193,23 @@ pub mod f32 {
             - 9536743000.0 * dx * s0_t000 * s0_t007 * s0_t015 * s0_t047
             - 9536743000.0 * dx * s0_t000 * s0_t007 * s0_t008 * s0_t015 * s0_t069
             + 17.237738 * dy * s0_t000 * s0_t013 * s0_t054 * s0_t079
-            + 51.71321 * dy * s0_t000 * s0_t013 * s0_t023 * s0_t055
+            + 51.71321 * dy * s0_t000 * s0_t013 * s0_t022 * s0_t055
             + 17.237738 * dx * s0_t000 * s0_t015 * s0_t054 * s0_t079
-            + 51.71321 * dx * s0_t000 * s0_t015 * s0_t023 * s0_t055
+            + 51.71321 * dx * s0_t000 * s0_t015 * s0_t022 * s0_t055
             + 2.7793903 * dx * dy * s0_t000 * s0_t056
-            + 2.7793903 * dx * dy * s0_t000 * s0_t024 * s0_t080
+            + 2.7793903 * dx * dy * s0_t000 * s0_t023 * s0_t080
             + 4139211.5 * dy * s0_t000 * s0_t013 * s0_t060 * s0_t081
-            + 12417634.0 * dy * s0_t000 * s0_t013 * s0_t028 * s0_t061
+            + 12417634.0 * dy * s0_t000 * s0_t013 * s0_t027 * s0_t061
             + 4139211.5 * dx * s0_t000 * s0_t015 * s0_t060 * s0_t081
-            + 12417634.0 * dx * s0_t000 * s0_t015 * s0_t028 * s0_t061
+            + 12417634.0 * dx * s0_t000 * s0_t015 * s0_t027 * s0_t061
             + 33908.42 * dx * dy * s0_t000 * s0_t062
-            + 33908.42 * dx * dy * s0_t000 * s0_t029 * s0_t082
+            + 33908.42 * dx * dy * s0_t000 * s0_t028 * s0_t082
             + 254445580.0 * dy * s0_t000 * s0_t013 * s0_t066 * s0_t083
-            + 763336770.0 * dy * s0_t000 * s0_t013 * s0_t033 * s0_t067
+            + 763336770.0 * dy * s0_t000 * s0_t013 * s0_t032 * s0_t067
             + 254445580.0 * dx * s0_t000 * s0_t015 * s0_t066 * s0_t083
-            + 763336770.0 * dx * s0_t000 * s0_t015 * s0_t033 * s0_t067
+            + 763336770.0 * dx * s0_t000 * s0_t015 * s0_t032 * s0_t067
             + 661889.56 * dx * dy * s0_t000 * s0_t068
-            + 661889.56 * dx * dy * s0_t000 * s0_t034 * s0_t084
+            + 661889.56 * dx * dy * s0_t000 * s0_t033 * s0_t084
             - 915527.4 * dx * dy * s0_t000 * s0_t006 * s0_t010 * s0_t018
             + 4768371700.0 * dy * s0_t000 * s0_t006 * s0_t008 * s0_t009 * s0_t010
                 * s0_t013
@@ -10213,38 +10221,38 @@ pub mod f32 {
             + 0.005 * s0_t042 * s1_t15 + 0.005 * s0_t038 * s1_t04;
         let dd2_2_2 = s1_t05 + s1_t06 + s1_t07 + s1_t08 + s1_t09 + s1_t10 + s1_t17
             + s1_t18 + s1_t19 + s1_t20 + s1_t21 + s1_t22 + s1_t23 + s1_t24
-            + 68.95095 * dy * s0_t001 * s0_t023 * s0_t052 * s0_t055
-            + 16556846.0 * dy * s0_t001 * s0_t028 * s0_t052 * s0_t061
-            + 1017782340.0 * dy * s0_t001 * s0_t033 * s0_t052 * s0_t067
+            + 68.95095 * dy * s0_t001 * s0_t022 * s0_t052 * s0_t055
+            + 16556846.0 * dy * s0_t001 * s0_t027 * s0_t052 * s0_t061
+            + 1017782340.0 * dy * s0_t001 * s0_t032 * s0_t052 * s0_t067
             + 0.01 * s0_t040 * s1_t16 + 0.01 * s0_t039 * s1_t03
-            - 149011620.0 * dy * s0_t010 * s0_t017 * s0_t019
+            - 149011620.0 * dy * s0_t010 * s0_t017 * s0_t034
             - 1192092900.0 * dy * s0_t009 * s0_t017 * s0_t069
             + 19073.486 * dy * s0_t001 * s0_t006 * s0_t010
             - 76293.945 * dy * s0_t001 * s0_t069
             + 298023230.0 * dy * s0_t006 * s0_t009 * s0_t010 * s0_t017
             + 596046460.0 * dy * s0_t007 * s0_t017 * s0_t069
-            - 9536.743 * dy * s0_t001 * s0_t010 * s0_t019
-            - 3421.062 * s0_t022 * s0_t052 * s1_t02 * s0_t099
-            - 3421.062 * s0_t023 * s0_t050 * s0_t052 * s1_t02 * s0_t079
+            - 9536.743 * dy * s0_t001 * s0_t010 * s0_t034
+            - 3421.062 * s0_t021 * s0_t052 * s1_t02 * s0_t099
+            - 3421.062 * s0_t022 * s0_t050 * s0_t052 * s1_t02 * s0_t079
             + 34.475475 * s0_t015 * s0_t052 * s0_t054 * s0_t079
             + 5.5587807 * dy * s0_t052 * s0_t056
             - 1103.2152 * s0_t015 * s0_t051 * s0_t052 * s0_t080
-            - 16168795000.0 * s0_t027 * s0_t052 * s1_t02 * s0_t102
-            - 16168795000.0 * s0_t028 * s0_t052 * s0_t057 * s1_t02 * s0_t081
+            - 16168795000.0 * s0_t026 * s0_t052 * s1_t02 * s0_t102
+            - 16168795000.0 * s0_t027 * s0_t052 * s0_t057 * s1_t02 * s0_t081
             + 8278423.0 * s0_t015 * s0_t052 * s0_t060 * s0_t081
             + 67816.84 * dy * s0_t052 * s0_t062
             - 264909540.0 * s0_t015 * s0_t052 * s0_t058 * s0_t082
-            - 3130071700000.0 * s0_t032 * s0_t052 * s1_t02 * s0_t105
-            - 3130071700000.0 * s0_t033 * s0_t052 * s0_t063 * s1_t02 * s0_t083
+            - 3130071700000.0 * s0_t031 * s0_t052 * s1_t02 * s0_t105
+            - 3130071700000.0 * s0_t032 * s0_t052 * s0_t063 * s1_t02 * s0_t083
             + 508891170.0 * s0_t015 * s0_t052 * s0_t066 * s0_t083
             + 1323779.1 * dy * s0_t052 * s0_t068
             - 16284517000.0 * s0_t015 * s0_t052 * s0_t064 * s0_t084
             - 2.0845428 * dy * s0_t050 * s0_t052 * s0_t054
-            + 241.32832 * s0_t015 * s0_t023 * s0_t052 * s0_t055
+            + 241.32832 * s0_t015 * s0_t022 * s0_t052 * s0_t055
             - 25431.314 * dy * s0_t052 * s0_t057 * s0_t060
-            + 57948960.0 * s0_t015 * s0_t028 * s0_t052 * s0_t061
+            + 57948960.0 * s0_t015 * s0_t027 * s0_t052 * s0_t061
             - 496417.2 * dy * s0_t052 * s0_t063 * s0_t066
-            + 3562238200.0 * s0_t015 * s0_t033 * s0_t052 * s0_t067;
+            + 3562238200.0 * s0_t015 * s0_t032 * s0_t052 * s0_t067;
         let dd2_2_3 = 0.005 * s0_t038 * s0_t078 - 78.125 * s0_t000 * s0_t008 * s0_t009
             + 39.0625 * s0_t000 * s0_t007 * s0_t018
             - 305175.78 * s0_t000 * s0_t001 * s0_t006 * s0_t010 * s0_t018
@@ -10255,14 +10263,14 @@ pub mod f32 {
             - 9536743000.0 * s0_t000 * s0_t001 * s0_t002 * s0_t007 * s0_t008 * s0_t069
             + 0.0035011352 * s0_t000 * s0_t053
             + 17.237738 * s0_t000 * s0_t001 * s0_t002 * s0_t054 * s0_t079
-            + 51.71321 * s0_t000 * s0_t001 * s0_t002 * s0_t023 * s0_t055
-            - 0.014004541 * s0_t000 * s0_t024 * s0_t051 + 2.1701388 * s0_t000 * s0_t059
+            + 51.71321 * s0_t000 * s0_t001 * s0_t002 * s0_t022 * s0_t055
+            - 0.014004541 * s0_t000 * s0_t023 * s0_t051 + 2.1701388 * s0_t000 * s0_t059
             + 4139211.5 * s0_t000 * s0_t001 * s0_t002 * s0_t060 * s0_t081
-            + 12417634.0 * s0_t000 * s0_t001 * s0_t002 * s0_t028 * s0_t061
-            - 8.680555 * s0_t000 * s0_t029 * s0_t058 + 13.45136 * s0_t000 * s0_t065
+            + 12417634.0 * s0_t000 * s0_t001 * s0_t002 * s0_t027 * s0_t061
+            - 8.680555 * s0_t000 * s0_t028 * s0_t058 + 13.45136 * s0_t000 * s0_t065
             + 254445580.0 * s0_t000 * s0_t001 * s0_t002 * s0_t066 * s0_t083
-            + 763336770.0 * s0_t000 * s0_t001 * s0_t002 * s0_t033 * s0_t067
-            - 53.80544 * s0_t000 * s0_t034 * s0_t064
+            + 763336770.0 * s0_t000 * s0_t001 * s0_t002 * s0_t032 * s0_t067
+            - 53.80544 * s0_t000 * s0_t033 * s0_t064
             + 610351.56 * s0_t000 * s0_t001 * s0_t007 * s0_t008 * s0_t009
             + 4768371700.0 * s0_t000 * s0_t001 * s0_t002 * s0_t006 * s0_t008 * s0_t009
                 * s0_t010 + 0.005 * s0_t041 * s1_t15 + 0.005 * s0_t042 * s1_t16
@@ -10274,26 +10282,26 @@ pub mod f32 {
             - 9536743000.0 * s0_t000 * s0_t007 * s0_t008 * s0_t016 * s0_t069
             - 0.3474238 * s0_t000 * s0_t001 * s0_t050 * s0_t054
             + 17.237738 * s0_t000 * s0_t016 * s0_t054 * s0_t079
-            + 51.71321 * s0_t000 * s0_t016 * s0_t023 * s0_t055
+            + 51.71321 * s0_t000 * s0_t016 * s0_t022 * s0_t055
             + 2.7793903 * s0_t000 * s0_t002 * s0_t056
-            + 2.7793903 * s0_t000 * s0_t002 * s0_t024 * s0_t080
+            + 2.7793903 * s0_t000 * s0_t002 * s0_t023 * s0_t080
             - 4238.5527 * s0_t000 * s0_t001 * s0_t057 * s0_t060
             + 4139211.5 * s0_t000 * s0_t016 * s0_t060 * s0_t081
-            + 12417634.0 * s0_t000 * s0_t016 * s0_t028 * s0_t061
+            + 12417634.0 * s0_t000 * s0_t016 * s0_t027 * s0_t061
             + 33908.42 * s0_t000 * s0_t002 * s0_t062
-            + 33908.42 * s0_t000 * s0_t002 * s0_t029 * s0_t082
+            + 33908.42 * s0_t000 * s0_t002 * s0_t028 * s0_t082
             - 82736.195 * s0_t000 * s0_t001 * s0_t063 * s0_t066
             + 254445580.0 * s0_t000 * s0_t016 * s0_t066 * s0_t083
-            + 763336770.0 * s0_t000 * s0_t016 * s0_t033 * s0_t067
+            + 763336770.0 * s0_t000 * s0_t016 * s0_t032 * s0_t067
             + 661889.56 * s0_t000 * s0_t002 * s0_t068
-            + 661889.56 * s0_t000 * s0_t002 * s0_t034 * s0_t084
+            + 661889.56 * s0_t000 * s0_t002 * s0_t033 * s0_t084
             - 1220703.1 * s0_t000 * s0_t002 * s0_t006 * s0_t010 * s0_t018
             + 4768371700.0 * s0_t000 * s0_t006 * s0_t008 * s0_t009 * s0_t010 * s0_t016
             - 1.737119 * s0_t000 * s0_t002 * s0_t050 * s0_t054
             - 21192.762 * s0_t000 * s0_t002 * s0_t057 * s0_t060
             - 413681.0 * s0_t000 * s0_t002 * s0_t063 * s0_t066;
         let dd2_3_3 = 2441406.3 * dy * s0_t001 * s0_t014 * s0_t018
-            - 19073487000.0 * s0_t001 * s0_t010 * s0_t015 * s0_t018 * s0_t019
+            - 19073487000.0 * s0_t001 * s0_t010 * s0_t015 * s0_t018 * s0_t034
             - 38146974000.0 * s0_t001 * s0_t008 * s0_t009 * s0_t014 * s0_t015
             + 7152557600.0 * dy * s0_t017 * s0_t049
             - 111758710000000.0 * s0_t010 * s0_t015 * s0_t017 * s0_t108
@@ -10301,7 +10309,7 @@ pub mod f32 {
             + 14305115000.0 * s0_t001 * s0_t010 * s0_t015 * s0_t109
             + 14305115000.0 * s0_t001 * s0_t015 * s0_t049
             - 111758710000000.0 * s0_t001 * s0_t010 * s1_t02 * s0_t108
-            - 9536743000.0 * s0_t010 * s0_t018 * s0_t019 * s1_t02
+            - 9536743000.0 * s0_t010 * s0_t018 * s0_t034 * s1_t02
             + 2441406.3 * s0_t014 * s0_t015 * s0_t018
             - 19073487000.0 * s0_t008 * s0_t009 * s0_t014 * s1_t02
             - 156.25 * dy * s0_t007 * s0_t018
@@ -10312,32 +10320,32 @@ pub mod f32 {
             - 4882812.5 * s0_t009 * s0_t015 * s0_t046
             - 37252902000000.0 * s0_t010 * s0_t108 * dy * dy * dy * dy * dy * dy * dy
             + 7152557600.0 * s0_t049 * s1_t02 + 39.0625 * dy * s0_t014
-            - 305175.78 * s0_t010 * s0_t015 * s0_t019
-            - 9536743000.0 * dy * s0_t010 * s0_t017 * s0_t018 * s0_t019
+            - 305175.78 * s0_t010 * s0_t015 * s0_t034
+            - 9536743000.0 * dy * s0_t010 * s0_t017 * s0_t018 * s0_t034
             - 19073487000.0 * dy * s0_t008 * s0_t009 * s0_t014 * s0_t017
             + 610351.56 * dy * s0_t001 * s0_t006 * s0_t010 * s0_t018
             + 2441406.3 * dy * s0_t001 * s0_t007 * s0_t008 * s0_t009
             + 7152557600.0 * dy * s0_t010 * s0_t017 * s0_t109
             - 4882812.5 * dy * s0_t001 * s0_t009 * s0_t046
             - 37252902000000.0 * dy * s0_t010 * dx * dx * dx * dx * dx * dx * s0_t108
-            - 305175.78 * dy * s0_t001 * s0_t010 * s0_t019
+            - 305175.78 * dy * s0_t001 * s0_t010 * s0_t034
             - 156.25 * dy * s0_t008 * s0_t009
             - 0.6948476 * dy * s0_t001 * s0_t050 * s0_t054 + 0.0070022703 * dy * s0_t053
             - 0.6948476 * s0_t015 * s0_t050 * s0_t054
-            - 0.028009081 * dy * s0_t024 * s0_t051
+            - 0.028009081 * dy * s0_t023 * s0_t051
             - 8477.105 * dy * s0_t001 * s0_t057 * s0_t060 + 4.3402777 * dy * s0_t059
-            - 8477.105 * s0_t015 * s0_t057 * s0_t060 - 17.36111 * dy * s0_t029 * s0_t058
+            - 8477.105 * s0_t015 * s0_t057 * s0_t060 - 17.36111 * dy * s0_t028 * s0_t058
             - 165472.39 * dy * s0_t001 * s0_t063 * s0_t066 + 26.90272 * dy * s0_t065
             - 165472.39 * s0_t015 * s0_t063 * s0_t066
-            - 107.61088 * dy * s0_t034 * s0_t064;
+            - 107.61088 * dy * s0_t033 * s0_t064;
         let s2_t00 = 62.5 * s0_t007;
-        let s2_t01 = 3814697200.0 * s0_t001 * s0_t002 * s0_t010 * s0_t019;
+        let s2_t01 = 3814697200.0 * s0_t001 * s0_t002 * s0_t010 * s0_t034;
         let s2_t02 = s2_t00 - 488281.25 * s0_t001 * s0_t006 * s0_t010
-            - 488281.25 * s0_t001 * s0_t014 + 3814697200.0 * s0_t010 * s0_t017 * s0_t019
+            - 488281.25 * s0_t001 * s0_t014 + 3814697200.0 * s0_t010 * s0_t017 * s0_t034
             + s2_t01 + 1953125.0 * s0_t001 * s0_t008 * s0_t009;
-        let s2_t03 = 3814697200.0 * dy * s0_t010 * s0_t013 * s0_t019
+        let s2_t03 = 3814697200.0 * dy * s0_t010 * s0_t013 * s0_t034
             - 488281.25 * dx * dy * s0_t006 * s0_t010 - 488281.25 * dx * dy * s0_t014
-            + 3814697200.0 * dx * s0_t010 * s0_t015 * s0_t019
+            + 3814697200.0 * dx * s0_t010 * s0_t015 * s0_t034
             + 1953125.0 * dx * dy * s0_t008 * s0_t009;
         let s2_t04 = 7812.5 * dx * s0_t007 * s0_t008 - 15625.0 * dx * s0_t009
             - 61035156.0 * s0_t006 * s0_t008 * s0_t010 * s0_t013
@@ -10345,7 +10353,7 @@ pub mod f32 {
             + 122070310.0 * s0_t007 * s0_t009 * s0_t013
             + 122070310.0 * dx * s0_t002 * s0_t007 * s0_t009;
         let s2_t05 = s2_t00 + s2_t01 - 488281.25 * s0_t002 * s0_t006 * s0_t010
-            - 488281.25 * s0_t002 * s0_t014 + 3814697200.0 * s0_t010 * s0_t016 * s0_t019
+            - 488281.25 * s0_t002 * s0_t014 + 3814697200.0 * s0_t010 * s0_t016 * s0_t034
             + 1953125.0 * s0_t002 * s0_t008 * s0_t009;
         let s2_t06 = 7812.5 * dy * s0_t007 * s0_t008 - 15625.0 * dy * s0_t009
             - 61035156.0 * dy * s0_t001 * s0_t006 * s0_t008 * s0_t010
@@ -10356,53 +10364,53 @@ pub mod f32 {
             + 488281.25 * s0_t013 * s0_t014 + 488281.25 * dx * s0_t002 * s0_t014;
         let s2_t08 = 0.01 * s0_t038 * s2_t03;
         let s2_t09 = 0.0070022703 * s0_t000 * s0_t053;
-        let s2_t10 = 68.95095 * s0_t000 * s0_t001 * s0_t002 * s0_t023 * s0_t055;
+        let s2_t10 = 68.95095 * s0_t000 * s0_t001 * s0_t002 * s0_t022 * s0_t055;
         let s2_t11 = 4.3402777 * s0_t000 * s0_t059;
-        let s2_t12 = 16556846.0 * s0_t000 * s0_t001 * s0_t002 * s0_t028 * s0_t061;
+        let s2_t12 = 16556846.0 * s0_t000 * s0_t001 * s0_t002 * s0_t027 * s0_t061;
         let s2_t13 = 26.90272 * s0_t000 * s0_t065;
-        let s2_t14 = 1017782340.0 * s0_t000 * s0_t001 * s0_t002 * s0_t033 * s0_t067;
+        let s2_t14 = 1017782340.0 * s0_t000 * s0_t001 * s0_t002 * s0_t032 * s0_t067;
         let dd3_0_0 = 0.01 * s0_t008 * s0_t043 + 0.01 * s0_t045 * s2_t07
-            + 0.00014112961 * s0_t000 * s0_t024 * s0_t024
-            + 0.0070022703 * s0_t000 * s0_t001 * s0_t053 + 0.00026461802 * dx * s0_t023
-            + 0.0044444446 * s0_t000 * s0_t029 * s0_t029
-            + 4.3402777 * s0_t000 * s0_t001 * s0_t059 + 0.008333334 * dx * s0_t028
-            + 0.008747759 * s0_t000 * s0_t034 * s0_t034
-            + 26.90272 * s0_t000 * s0_t001 * s0_t065 + 0.016402049 * dx * s0_t033;
+            + 0.00014112961 * s0_t000 * s0_t023 * s0_t023
+            + 0.0070022703 * s0_t000 * s0_t001 * s0_t053 + 0.00026461802 * dx * s0_t022
+            + 0.0044444446 * s0_t000 * s0_t028 * s0_t028
+            + 4.3402777 * s0_t000 * s0_t001 * s0_t059 + 0.008333334 * dx * s0_t027
+            + 0.008747759 * s0_t000 * s0_t033 * s0_t033
+            + 26.90272 * s0_t000 * s0_t001 * s0_t065 + 0.016402049 * dx * s0_t032;
         let dd3_0_1 = 0.0037278617 * dx * s0_t051 + 0.5208333 * dx * s0_t058
             + 0.005 * s0_t043 * s2_t02 + 0.005 * s0_t008 * s0_t037
             + 0.005 * s0_t044 * s2_t03 + 0.005 * s0_t045 * s2_t04
-            + 0.005 * s0_t036 * s2_t07 + 0.0009940964 * s0_t000 * s0_t023 * s0_t024
-            - 0.09864594 * s0_t000 * s0_t001 * s0_t022 * s0_t024 * s0_t050
-            + 0.19729188 * s0_t000 * s0_t001 * s0_t023 * s0_t051
-            + 0.1388889 * s0_t000 * s0_t028 * s0_t029
-            - 271.26736 * s0_t000 * s0_t001 * s0_t027 * s0_t029 * s0_t057
-            + 542.5347 * s0_t000 * s0_t001 * s0_t028 * s0_t058
-            + 0.48511702 * s0_t000 * s0_t033 * s0_t034
-            - 2983.8423 * s0_t000 * s0_t001 * s0_t032 * s0_t034 * s0_t063
+            + 0.005 * s0_t036 * s2_t07 + 0.0009940964 * s0_t000 * s0_t022 * s0_t023
+            - 0.09864594 * s0_t000 * s0_t001 * s0_t021 * s0_t023 * s0_t050
+            + 0.19729188 * s0_t000 * s0_t001 * s0_t022 * s0_t051
+            + 0.1388889 * s0_t000 * s0_t027 * s0_t028
+            - 271.26736 * s0_t000 * s0_t001 * s0_t026 * s0_t028 * s0_t057
+            + 542.5347 * s0_t000 * s0_t001 * s0_t027 * s0_t058
+            + 0.48511702 * s0_t000 * s0_t032 * s0_t033
+            - 2983.8423 * s0_t000 * s0_t001 * s0_t031 * s0_t033 * s0_t063
             + 1.8191888 * dx * s0_t064
-            + 5967.6846 * s0_t000 * s0_t001 * s0_t033 * s0_t064;
+            + 5967.6846 * s0_t000 * s0_t001 * s0_t032 * s0_t064;
         let dd3_0_2 = 0.0037278617 * dy * s0_t051 + 0.5208333 * dy * s0_t058
             + 0.005 * s0_t043 * s2_t03 + 0.005 * s0_t008 * s0_t038
             + 0.005 * s0_t044 * s2_t05 + 0.005 * s0_t045 * s2_t06
             + 0.005 * s0_t039 * s2_t07
-            - 0.09864594 * dx * dy * s0_t000 * s0_t022 * s0_t024 * s0_t050
-            + 0.19729188 * dx * dy * s0_t000 * s0_t023 * s0_t051
-            - 271.26736 * dx * dy * s0_t000 * s0_t027 * s0_t029 * s0_t057
-            + 542.5347 * dx * dy * s0_t000 * s0_t028 * s0_t058
-            - 2983.8423 * dx * dy * s0_t000 * s0_t032 * s0_t034 * s0_t063
+            - 0.09864594 * dx * dy * s0_t000 * s0_t021 * s0_t023 * s0_t050
+            + 0.19729188 * dx * dy * s0_t000 * s0_t022 * s0_t051
+            - 271.26736 * dx * dy * s0_t000 * s0_t026 * s0_t028 * s0_t057
+            + 542.5347 * dx * dy * s0_t000 * s0_t027 * s0_t058
+            - 2983.8423 * dx * dy * s0_t000 * s0_t031 * s0_t033 * s0_t063
             + 1.8191888 * dy * s0_t064
-            + 5967.6846 * dx * dy * s0_t000 * s0_t033 * s0_t064;
+            + 5967.6846 * dx * dy * s0_t000 * s0_t032 * s0_t064;
         let dd3_0_3 = 0.005 * s0_t008 * s0_t041 + 0.625 * dx * s0_t046
             - 0.3125 * dx * s0_t007 * s0_t008 + 2441.4063 * s0_t008 * s0_t013 * s0_t014
             + 2441.4063 * dx * s0_t002 * s0_t008 * s0_t014;
         let dd3_1_1 = 0.01 * s0_t037 * s2_t02 + s2_t08 + 0.01 * s0_t036 * s2_t04 + s2_t09
-            + 68.95095 * s0_t000 * s0_t017 * s0_t023 * s0_t055
+            + 68.95095 * s0_t000 * s0_t017 * s0_t022 * s0_t055
             - 1.3896952 * s0_t000 * s0_t001 * s0_t050 * s0_t054 + s2_t10
             + 5.5587807 * s0_t000 * s0_t001 * s0_t056 + s2_t11
-            + 16556846.0 * s0_t000 * s0_t017 * s0_t028 * s0_t061
+            + 16556846.0 * s0_t000 * s0_t017 * s0_t027 * s0_t061
             - 16954.21 * s0_t000 * s0_t001 * s0_t057 * s0_t060 + s2_t12
             + 67816.84 * s0_t000 * s0_t001 * s0_t062 + s2_t13
-            + 1017782340.0 * s0_t000 * s0_t017 * s0_t033 * s0_t067
+            + 1017782340.0 * s0_t000 * s0_t017 * s0_t032 * s0_t067
             - 330944.78 * s0_t000 * s0_t001 * s0_t063 * s0_t066 + s2_t14
             + 1323779.1 * s0_t000 * s0_t001 * s0_t068;
         let dd3_1_2 = 0.005 * s0_t038 * s2_t02
@@ -10412,14 +10420,14 @@ pub mod f32 {
             + 0.005 * s0_t037 * s2_t03 + 0.005 * s0_t040 * s2_t03
             + 0.005 * s0_t038 * s2_t05 + 0.005 * s0_t039 * s2_t04
             + 0.005 * s0_t036 * s2_t06
-            + 68.95095 * dy * s0_t000 * s0_t013 * s0_t023 * s0_t055
-            + 68.95095 * dx * s0_t000 * s0_t015 * s0_t023 * s0_t055
+            + 68.95095 * dy * s0_t000 * s0_t013 * s0_t022 * s0_t055
+            + 68.95095 * dx * s0_t000 * s0_t015 * s0_t022 * s0_t055
             + 5.5587807 * dx * dy * s0_t000 * s0_t056
-            + 16556846.0 * dy * s0_t000 * s0_t013 * s0_t028 * s0_t061
-            + 16556846.0 * dx * s0_t000 * s0_t015 * s0_t028 * s0_t061
+            + 16556846.0 * dy * s0_t000 * s0_t013 * s0_t027 * s0_t061
+            + 16556846.0 * dx * s0_t000 * s0_t015 * s0_t027 * s0_t061
             + 67816.84 * dx * dy * s0_t000 * s0_t062
-            + 1017782340.0 * dy * s0_t000 * s0_t013 * s0_t033 * s0_t067
-            + 1017782340.0 * dx * s0_t000 * s0_t015 * s0_t033 * s0_t067
+            + 1017782340.0 * dy * s0_t000 * s0_t013 * s0_t032 * s0_t067
+            + 1017782340.0 * dx * s0_t000 * s0_t015 * s0_t032 * s0_t067
             + 1323779.1 * dx * dy * s0_t000 * s0_t068;
         let dd3_1_3 = 0.005 * s0_t041 * s2_t02 + 0.005 * s0_t042 * s2_t03
             - 78.125 * dx * s0_t008 * s0_t009 + 39.0625 * dx * s0_t007 * s0_t018
@@ -10429,22 +10437,22 @@ pub mod f32 {
             + 610351.56 * dx * s0_t002 * s0_t007 * s0_t008 * s0_t009
             + 0.0035011352 * dx * s0_t053 - 0.3474238 * s0_t013 * s0_t050 * s0_t054
             - 0.3474238 * dx * s0_t002 * s0_t050 * s0_t054
-            - 0.014004541 * dx * s0_t024 * s0_t051 + 2.1701388 * dx * s0_t059
+            - 0.014004541 * dx * s0_t023 * s0_t051 + 2.1701388 * dx * s0_t059
             - 4238.5527 * s0_t013 * s0_t057 * s0_t060
             - 4238.5527 * dx * s0_t002 * s0_t057 * s0_t060
-            - 8.680555 * dx * s0_t029 * s0_t058 + 13.45136 * dx * s0_t065
+            - 8.680555 * dx * s0_t028 * s0_t058 + 13.45136 * dx * s0_t065
             - 82736.195 * s0_t013 * s0_t063 * s0_t066
             - 82736.195 * dx * s0_t002 * s0_t063 * s0_t066
-            - 53.80544 * dx * s0_t034 * s0_t064;
+            - 53.80544 * dx * s0_t033 * s0_t064;
         let dd3_2_2 = s2_t08 + s2_t09 + s2_t10 + s2_t11 + s2_t12 + s2_t13 + s2_t14
             + 0.01 * s0_t040 * s2_t05 + 0.01 * s0_t039 * s2_t06
-            + 68.95095 * s0_t000 * s0_t016 * s0_t023 * s0_t055
+            + 68.95095 * s0_t000 * s0_t016 * s0_t022 * s0_t055
             - 1.3896952 * s0_t000 * s0_t002 * s0_t050 * s0_t054
             + 5.5587807 * s0_t000 * s0_t002 * s0_t056
-            + 16556846.0 * s0_t000 * s0_t016 * s0_t028 * s0_t061
+            + 16556846.0 * s0_t000 * s0_t016 * s0_t027 * s0_t061
             - 16954.21 * s0_t000 * s0_t002 * s0_t057 * s0_t060
             + 67816.84 * s0_t000 * s0_t002 * s0_t062
-            + 1017782340.0 * s0_t000 * s0_t016 * s0_t033 * s0_t067
+            + 1017782340.0 * s0_t000 * s0_t016 * s0_t032 * s0_t067
             - 330944.78 * s0_t000 * s0_t002 * s0_t063 * s0_t066
             + 1323779.1 * s0_t000 * s0_t002 * s0_t068;
         let dd3_2_3 = 0.005 * s0_t041 * s2_t03 + 0.005 * s0_t042 * s2_t05
@@ -10456,12 +10464,12 @@ pub mod f32 {
             + 610351.56 * s0_t007 * s0_t008 * s0_t009 * s0_t015
             - 0.3474238 * dy * s0_t001 * s0_t050 * s0_t054 + 0.0035011352 * dy * s0_t053
             - 0.3474238 * s0_t015 * s0_t050 * s0_t054
-            - 0.014004541 * dy * s0_t024 * s0_t051
+            - 0.014004541 * dy * s0_t023 * s0_t051
             - 4238.5527 * dy * s0_t001 * s0_t057 * s0_t060 + 2.1701388 * dy * s0_t059
-            - 4238.5527 * s0_t015 * s0_t057 * s0_t060 - 8.680555 * dy * s0_t029 * s0_t058
+            - 4238.5527 * s0_t015 * s0_t057 * s0_t060 - 8.680555 * dy * s0_t028 * s0_t058
             - 82736.195 * dy * s0_t001 * s0_t063 * s0_t066 + 13.45136 * dy * s0_t065
             - 82736.195 * s0_t015 * s0_t063 * s0_t066
-            - 53.80544 * dy * s0_t034 * s0_t064;
+            - 53.80544 * dy * s0_t033 * s0_t064;
         let s3_t00 = 0.5 * dd1_0_0;
         let s3_t01 = 0.5 * (dd1_0_2 - dd2_0_1);
         let s3_t02 = 0.5 * (dd1_0_3 - dd3_0_1);

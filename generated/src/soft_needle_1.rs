@@ -38,7 +38,7 @@ pub mod f64 {
     /// Geometric Jacobian of frame `needle`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
-    /// Computed from the expanded products (33 ops for this part; link-by-link products of the frame transforms would take 119).
+    /// Computed from the expanded products (33 ops for this part; link-by-link products of the frame transforms would take 48).
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     /// Operation count (after CSE): 2 adds, 26 muls, 0 divs, 2 trig, 0 sqrt (36 total).
     #[inline]
@@ -192,7 +192,7 @@ pub mod f32 {
     /// Geometric Jacobian of frame `needle`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
-    /// Computed from the expanded products (33 ops for this part; link-by-link products of the frame transforms would take 119).
+    /// Computed from the expanded products (33 ops for this part; link-by-link products of the frame transforms would take 48).
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     /// Operation count (after CSE): 2 adds, 26 muls, 0 divs, 2 trig, 0 sqrt (36 total).
     #[inline]

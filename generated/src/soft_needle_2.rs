@@ -106,7 +106,7 @@ pub mod f64 {
     /// Geometric Jacobian of frame `section1`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
-    /// Computed from the expanded products (33 ops for this part; link-by-link products of the frame transforms would take 119).
+    /// Computed from the expanded products (33 ops for this part; link-by-link products of the frame transforms would take 48).
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     /// Operation count (after CSE): 2 adds, 26 muls, 0 divs, 2 trig, 0 sqrt (36 total).
     #[inline]
@@ -146,7 +146,7 @@ pub mod f64 {
     /// Geometric Jacobian of frame `section2`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
-    /// Computed from the expanded products (208 ops for this part; link-by-link products of the frame transforms would take 421).
+    /// Computed from the expanded products (208 ops for this part; link-by-link products of the frame transforms would take 335).
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     /// Operation count (after CSE): 28 adds, 167 muls, 0 divs, 6 trig, 0 sqrt (215 total).
     #[inline]
@@ -440,7 +440,7 @@ pub mod f32 {
     /// Geometric Jacobian of frame `section1`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
-    /// Computed from the expanded products (33 ops for this part; link-by-link products of the frame transforms would take 119).
+    /// Computed from the expanded products (33 ops for this part; link-by-link products of the frame transforms would take 48).
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     /// Operation count (after CSE): 2 adds, 26 muls, 0 divs, 2 trig, 0 sqrt (36 total).
     #[inline]
@@ -480,7 +480,7 @@ pub mod f32 {
     /// Geometric Jacobian of frame `section2`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
-    /// Computed from the expanded products (208 ops for this part; link-by-link products of the frame transforms would take 421).
+    /// Computed from the expanded products (208 ops for this part; link-by-link products of the frame transforms would take 335).
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     /// Operation count (after CSE): 28 adds, 167 muls, 0 divs, 6 trig, 0 sqrt (215 total).
     #[inline]

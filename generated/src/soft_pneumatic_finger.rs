@@ -116,9 +116,9 @@ pub mod f64 {
     /// Geometric Jacobian of frame `sec2`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
-    /// Computed from the expanded products (1328 ops for this part; link-by-link products of the frame transforms would take 2175).
+    /// Computed by link-by-link products of the frame transforms (1196 ops for this part; the expanded products would take 1328).
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
-    /// Operation count (after CSE): 254 adds, 1064 muls, 0 divs, 0 trig, 2 sqrt (1336 total).
+    /// Operation count (after CSE): 269 adds, 917 muls, 0 divs, 0 trig, 2 sqrt (1204 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -127,219 +127,272 @@ pub mod f64 {
     )]
     pub fn jacobian_sec2(q: &[f64; 4usize]) -> [[f64; 4usize]; 6usize] {
         let [dx1, dy1, dx2, dy2] = *q;
-        let t00 = dx1 * dx1;
-        let t01 = dy1 * dy1;
-        let t02 = libm::sqrt(t00 + t01);
-        let t03 = 0.5 * t02;
-        let t04 = sphj0(t03);
-        let t05 = t04 * t04;
-        let t06 = sphj0(t02);
-        let t07 = -dy1 * t06;
-        let t08 = sphj1(t03);
-        let t09 = 0.0315 * t05;
-        let t10 = -0.01575 * dx1 * dy1 * t04 * t08;
-        let t11 = sphj1(t02);
-        let t12 = dx2 * dx2;
-        let t13 = dy2 * dy2;
-        let t14 = libm::sqrt(t12 + t13);
-        let t15 = 0.5 * t14;
-        let t16 = sphj0(t15);
-        let t17 = t16 * t16;
-        let t18 = sphj0(t14);
-        let t19 = -0.5 * t13 * t17;
-        let t20 = 0.25 * dx1 * dy1 * dx2 * dy2 * t05 * t17;
-        let t21 = 0.5 * dx1 * dx2 * dy2 * t06 * t17;
-        let t22 = 0.028 * dx2 * t17 - 0.014 * dx2 * t00 * t05 * t17
-            - 0.014 * dx1 * dy1 * dy2 * t05 * t17 + 0.056 * dx1 * t06 * t18;
-        let t23 = 0.028 * dy2 * t17 - 0.014 * dx1 * dy1 * dx2 * t05 * t17
-            - 0.014 * dy2 * t01 * t05 * t17 + 0.056 * dy1 * t06 * t18;
-        let t24 = 0.056 * t18 - 0.028 * dx1 * dx2 * t06 * t17
-            - 0.028 * dy1 * dy2 * t06 * t17 - 0.028 * t00 * t05 * t18
-            - 0.028 * t01 * t05 * t18;
-        let t25 = sphj1(t14);
-        let t26 = sphj1(t15);
-        let t27 = 0.028 * t17;
-        let t28 = -0.014 * dx2 * dy2 * t16 * t26;
-        let t29 = t19 + t13 * t25 + 1.0;
-        let t30 = 0.5 * t12 * t17 - t12 * t25 - 1.0;
-        let t31 = dx1 * dx1 * dx1;
-        let t32 = t04 * t04 * t04 * t04;
-        let t33 = dy1 * dy1 * dy1;
-        let t34 = dx1 * dy1 * t11 + 0.25 * dy1 * t31 * t32 - 0.5 * dy1 * t05 * t11 * t31
-            + 0.25 * dx1 * t32 * t33 - 0.5 * dx1 * t05 * t11 * t33
-            + 0.5 * dx1 * dy1 * t05 * t06 - dx1 * dy1 * t05;
-        let t35 = dy1 * dy1 * dy1 * dy1;
-        let t36 = t01 * t11 + 0.25 * t00 * t01 * t32 - 0.5 * t00 * t01 * t05 * t11
-            + 0.25 * t32 * t35 - 0.5 * t05 * t11 * t35 - t01 * t05
-            + 0.5 * t01 * t05 * t06 + 1.0;
-        let t37 = 0.5 * dy1 * t05 + t07 + 0.5 * dy1 * t00 * t05 * t06
-            - dy1 * t00 * t06 * t11 + 0.5 * t05 * t06 * t33 - t06 * t11 * t33
-            - 0.25 * dy1 * t00 * t32 - 0.25 * t32 * t33;
-        let t38 = dx1 * dx1 * dx1 * dx1;
-        let t39 = t00 * t05 - t00 * t11 - 0.25 * t32 * t38 + 0.5 * t05 * t11 * t38
-            - 0.25 * t00 * t01 * t32 + 0.5 * t00 * t01 * t05 * t11
-            - 0.5 * t00 * t05 * t06 - 1.0;
-        let t40 = dx1 * dy1 * t05 - dx1 * dy1 * t11 - 0.25 * dy1 * t31 * t32
-            + 0.5 * dy1 * t05 * t11 * t31 - 0.25 * dx1 * t32 * t33
-            + 0.5 * dx1 * t05 * t11 * t33 - 0.5 * dx1 * dy1 * t05 * t06;
-        let t41 = dx1 * t06 - 0.5 * dx1 * t05 - 0.5 * t05 * t06 * t31 + t06 * t11 * t31
-            - 0.5 * dx1 * t01 * t05 * t06 + dx1 * t01 * t06 * t11 + 0.25 * t31 * t32
-            + 0.25 * dx1 * t01 * t32;
-        let t42 = dx2 * dx2 * dx2;
-        let t43 = t16 * t16 * t16 * t16;
-        let t44 = dy2 * dy2 * dy2;
-        let t45 = dy2 * dy2 * dy2 * dy2;
-        let t46 = 0.007 * dx1 * dy1 * dx2 * dy2 * t05 * t16 * t26;
-        let t47 = -0.014 * dx1 * dy1 * t05 * t17;
-        let t48 = dx2 * dx2 * dx2 * dx2;
+        let s0_t0 = dx1 * dx1;
+        let s0_t1 = dy1 * dy1;
+        let s0_t2 = libm::sqrt(s0_t0 + s0_t1);
+        let s0_t3 = sphj0(0.5 * s0_t2);
+        let s0_t4 = s0_t3 * s0_t3;
+        let s0_t5 = sphj0(s0_t2);
+        let s0_t6 = -0.5 * s0_t0 * s0_t4;
+        let s0_t7 = -0.5 * s0_t1 * s0_t4;
+        let s0_t8 = -0.5 * dx1 * dy1 * s0_t4;
+        let fk_sec1_r00 = s0_t6 + 1.0;
+        let fk_sec1_r01 = s0_t8;
+        let fk_sec1_r02 = dx1 * s0_t5;
+        let fk_sec1_r10 = s0_t8;
+        let fk_sec1_r11 = s0_t7 + 1.0;
+        let fk_sec1_r12 = dy1 * s0_t5;
+        let fk_sec1_r20 = -dx1 * s0_t5;
+        let fk_sec1_r21 = -dy1 * s0_t5;
+        let fk_sec1_r22 = s0_t6 + s0_t7 + 1.0;
+        let fk_sec1_px = 0.0315 * dx1 * s0_t4;
+        let fk_sec1_py = 0.0315 * dy1 * s0_t4;
+        let fk_sec1_pz = 0.063 * s0_t5;
+        let s1_t0 = dx2 * dx2;
+        let s1_t1 = dy2 * dy2;
+        let s1_t2 = libm::sqrt(s1_t0 + s1_t1);
+        let s1_t3 = sphj0(0.5 * s1_t2);
+        let s1_t4 = s1_t3 * s1_t3;
+        let s1_t5 = sphj0(s1_t2);
+        let fk_sec2_r00 = fk_sec1_r00 - 0.5 * s1_t0 * s1_t4 * fk_sec1_r00
+            - 0.5 * dx2 * dy2 * s1_t4 * fk_sec1_r01 - dx2 * s1_t5 * fk_sec1_r02;
+        let fk_sec2_r01 = fk_sec1_r01 - 0.5 * dx2 * dy2 * s1_t4 * fk_sec1_r00
+            - 0.5 * s1_t1 * s1_t4 * fk_sec1_r01 - dy2 * s1_t5 * fk_sec1_r02;
+        let fk_sec2_r02 = fk_sec1_r02 + dx2 * s1_t5 * fk_sec1_r00
+            + dy2 * s1_t5 * fk_sec1_r01 - 0.5 * s1_t0 * s1_t4 * fk_sec1_r02
+            - 0.5 * s1_t1 * s1_t4 * fk_sec1_r02;
+        let fk_sec2_r10 = fk_sec1_r10 - 0.5 * s1_t0 * s1_t4 * fk_sec1_r10
+            - 0.5 * dx2 * dy2 * s1_t4 * fk_sec1_r11 - dx2 * s1_t5 * fk_sec1_r12;
+        let fk_sec2_r11 = fk_sec1_r11 - 0.5 * dx2 * dy2 * s1_t4 * fk_sec1_r10
+            - 0.5 * s1_t1 * s1_t4 * fk_sec1_r11 - dy2 * s1_t5 * fk_sec1_r12;
+        let fk_sec2_r12 = fk_sec1_r12 + dx2 * s1_t5 * fk_sec1_r10
+            + dy2 * s1_t5 * fk_sec1_r11 - 0.5 * s1_t0 * s1_t4 * fk_sec1_r12
+            - 0.5 * s1_t1 * s1_t4 * fk_sec1_r12;
+        let fk_sec2_r20 = fk_sec1_r20 - 0.5 * s1_t0 * s1_t4 * fk_sec1_r20
+            - 0.5 * dx2 * dy2 * s1_t4 * fk_sec1_r21 - dx2 * s1_t5 * fk_sec1_r22;
+        let fk_sec2_r21 = fk_sec1_r21 - 0.5 * dx2 * dy2 * s1_t4 * fk_sec1_r20
+            - 0.5 * s1_t1 * s1_t4 * fk_sec1_r21 - dy2 * s1_t5 * fk_sec1_r22;
+        let fk_sec2_r22 = fk_sec1_r22 + dx2 * s1_t5 * fk_sec1_r20
+            + dy2 * s1_t5 * fk_sec1_r21 - 0.5 * s1_t0 * s1_t4 * fk_sec1_r22
+            - 0.5 * s1_t1 * s1_t4 * fk_sec1_r22;
+        let fk_sec2_px = fk_sec1_px + 0.028 * dx2 * s1_t4 * fk_sec1_r00
+            + 0.028 * dy2 * s1_t4 * fk_sec1_r01 + 0.056 * s1_t5 * fk_sec1_r02;
+        let fk_sec2_py = fk_sec1_py + 0.028 * dx2 * s1_t4 * fk_sec1_r10
+            + 0.028 * dy2 * s1_t4 * fk_sec1_r11 + 0.056 * s1_t5 * fk_sec1_r12;
+        let fk_sec2_pz = fk_sec1_pz + 0.028 * dx2 * s1_t4 * fk_sec1_r20
+            + 0.028 * dy2 * s1_t4 * fk_sec1_r21 + 0.056 * s1_t5 * fk_sec1_r22;
+        let s2_t0 = sphj1(0.5 * s0_t2);
+        let s2_t1 = 0.0315 * s0_t4;
+        let s2_t2 = -0.01575 * dx1 * dy1 * s0_t3 * s2_t0;
+        let s2_t3 = sphj1(s0_t2);
+        let s2_t4 = sphj1(s1_t2);
+        let s2_t5 = sphj1(0.5 * s1_t2);
         [
             [
-                t09 - 0.01575 * t00 * t04 * t08 + t24 * t36 - t23 * t37,
-                t10 + t24 * t40 - t23 * t41,
-                t27 - 0.014 * t12 * t16 * t26 - 0.014 * t00 * t05 * t17
-                    + 0.007 * t00 * t05 * t12 * t16 * t26 + t46
-                    - 0.056 * dx1 * dx2 * t06 * t25,
-                t28 + t47 + 0.007 * dx2 * dy2 * t00 * t05 * t16 * t26
-                    + 0.007 * dx1 * dy1 * t05 * t13 * t16 * t26
-                    - 0.056 * dx1 * dy2 * t06 * t25,
+                s2_t1 - 0.01575 * s0_t0 * s0_t3 * s2_t0 + fk_sec1_r11 * fk_sec2_pz
+                    - fk_sec1_r11 * fk_sec1_pz
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r10 * fk_sec2_pz
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r10 * fk_sec1_pz
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r10 * fk_sec2_pz
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r10 * fk_sec1_pz
+                    - 0.5 * s0_t1 * s0_t4 * fk_sec1_r11 * fk_sec2_pz
+                    + 0.5 * s0_t1 * s0_t4 * fk_sec1_r11 * fk_sec1_pz
+                    + s0_t1 * s2_t3 * fk_sec1_r11 * fk_sec2_pz
+                    - s0_t1 * s2_t3 * fk_sec1_r11 * fk_sec1_pz
+                    + 0.5 * dy1 * s0_t4 * fk_sec1_r12 * fk_sec2_pz
+                    - 0.5 * dy1 * s0_t4 * fk_sec1_r12 * fk_sec1_pz
+                    + fk_sec1_r21 * fk_sec1_py
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r20 * fk_sec1_py
+                    + s0_t1 * s2_t3 * fk_sec1_r21 * fk_sec1_py
+                    + 0.5 * dy1 * s0_t4 * fk_sec1_r22 * fk_sec1_py
+                    - 0.5 * dy1 * s0_t4 * fk_sec1_r22 * fk_sec2_py
+                    - s0_t1 * s2_t3 * fk_sec1_r21 * fk_sec2_py
+                    - 0.5 * s0_t1 * s0_t4 * fk_sec1_r21 * fk_sec1_py
+                    + 0.5 * s0_t1 * s0_t4 * fk_sec1_r21 * fk_sec2_py
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r20 * fk_sec2_py
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r20 * fk_sec1_py
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r20 * fk_sec2_py
+                    - fk_sec1_r21 * fk_sec2_py,
+                s2_t2 - fk_sec1_r10 * fk_sec2_pz + fk_sec1_r10 * fk_sec1_pz
+                    + 0.5 * s0_t0 * s0_t4 * fk_sec1_r10 * fk_sec2_pz
+                    - 0.5 * s0_t0 * s0_t4 * fk_sec1_r10 * fk_sec1_pz
+                    - s0_t0 * s2_t3 * fk_sec1_r10 * fk_sec2_pz
+                    + s0_t0 * s2_t3 * fk_sec1_r10 * fk_sec1_pz
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r11 * fk_sec2_pz
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r11 * fk_sec1_pz
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r11 * fk_sec2_pz
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r11 * fk_sec1_pz
+                    - 0.5 * dx1 * s0_t4 * fk_sec1_r12 * fk_sec2_pz
+                    + 0.5 * dx1 * s0_t4 * fk_sec1_r12 * fk_sec1_pz
+                    + fk_sec1_r20 * fk_sec2_py + s0_t0 * s2_t3 * fk_sec1_r20 * fk_sec2_py
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r21 * fk_sec2_py
+                    - 0.5 * dx1 * s0_t4 * fk_sec1_r22 * fk_sec1_py
+                    + 0.5 * dx1 * s0_t4 * fk_sec1_r22 * fk_sec2_py
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r21 * fk_sec1_py
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r21 * fk_sec1_py
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r21 * fk_sec2_py
+                    - s0_t0 * s2_t3 * fk_sec1_r20 * fk_sec1_py
+                    + 0.5 * s0_t0 * s0_t4 * fk_sec1_r20 * fk_sec1_py
+                    - 0.5 * s0_t0 * s0_t4 * fk_sec1_r20 * fk_sec2_py
+                    - fk_sec1_r20 * fk_sec1_py,
+                0.028 * s1_t4 * fk_sec1_r00 - 0.014 * s1_t0 * s1_t3 * s2_t5 * fk_sec1_r00
+                    - 0.014 * dx2 * dy2 * s1_t3 * s2_t5 * fk_sec1_r01
+                    - 0.056 * dx2 * s2_t4 * fk_sec1_r02,
+                0.028 * s1_t4 * fk_sec1_r01
+                    - 0.014 * dx2 * dy2 * s1_t3 * s2_t5 * fk_sec1_r00
+                    - 0.014 * s1_t1 * s1_t3 * s2_t5 * fk_sec1_r01
+                    - 0.056 * dy2 * s2_t4 * fk_sec1_r02,
             ],
             [
-                t10 + t22 * t37 - t24 * t34,
-                t09 - 0.01575 * t01 * t04 * t08 + t22 * t41 - t24 * t39,
-                t28 + t47 + 0.007 * dx1 * dy1 * t05 * t12 * t16 * t26
-                    + 0.007 * dx2 * dy2 * t01 * t05 * t16 * t26
-                    - 0.056 * dy1 * dx2 * t06 * t25,
-                t27 - 0.014 * t13 * t16 * t26 + t46 - 0.014 * t01 * t05 * t17
-                    + 0.007 * t01 * t05 * t13 * t16 * t26 - 0.056 * dy1 * dy2 * t06 * t25,
+                s2_t2 + fk_sec1_r21 * fk_sec2_px - fk_sec1_r21 * fk_sec1_px
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r20 * fk_sec2_px
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r20 * fk_sec1_px
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r20 * fk_sec2_px
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r20 * fk_sec1_px
+                    - 0.5 * s0_t1 * s0_t4 * fk_sec1_r21 * fk_sec2_px
+                    + 0.5 * s0_t1 * s0_t4 * fk_sec1_r21 * fk_sec1_px
+                    + s0_t1 * s2_t3 * fk_sec1_r21 * fk_sec2_px
+                    - s0_t1 * s2_t3 * fk_sec1_r21 * fk_sec1_px
+                    + 0.5 * dy1 * s0_t4 * fk_sec1_r22 * fk_sec2_px
+                    - 0.5 * dy1 * s0_t4 * fk_sec1_r22 * fk_sec1_px
+                    + fk_sec1_r01 * fk_sec1_pz
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r00 * fk_sec1_pz
+                    + s0_t1 * s2_t3 * fk_sec1_r01 * fk_sec1_pz
+                    + 0.5 * dy1 * s0_t4 * fk_sec1_r02 * fk_sec1_pz
+                    - 0.5 * dy1 * s0_t4 * fk_sec1_r02 * fk_sec2_pz
+                    - s0_t1 * s2_t3 * fk_sec1_r01 * fk_sec2_pz
+                    - 0.5 * s0_t1 * s0_t4 * fk_sec1_r01 * fk_sec1_pz
+                    + 0.5 * s0_t1 * s0_t4 * fk_sec1_r01 * fk_sec2_pz
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r00 * fk_sec2_pz
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r00 * fk_sec1_pz
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r00 * fk_sec2_pz
+                    - fk_sec1_r01 * fk_sec2_pz,
+                s2_t1 - 0.01575 * s0_t1 * s0_t3 * s2_t0 - fk_sec1_r20 * fk_sec2_px
+                    + fk_sec1_r20 * fk_sec1_px
+                    + 0.5 * s0_t0 * s0_t4 * fk_sec1_r20 * fk_sec2_px
+                    - 0.5 * s0_t0 * s0_t4 * fk_sec1_r20 * fk_sec1_px
+                    - s0_t0 * s2_t3 * fk_sec1_r20 * fk_sec2_px
+                    + s0_t0 * s2_t3 * fk_sec1_r20 * fk_sec1_px
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r21 * fk_sec2_px
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r21 * fk_sec1_px
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r21 * fk_sec2_px
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r21 * fk_sec1_px
+                    - 0.5 * dx1 * s0_t4 * fk_sec1_r22 * fk_sec2_px
+                    + 0.5 * dx1 * s0_t4 * fk_sec1_r22 * fk_sec1_px
+                    + fk_sec1_r00 * fk_sec2_pz + s0_t0 * s2_t3 * fk_sec1_r00 * fk_sec2_pz
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r01 * fk_sec2_pz
+                    - 0.5 * dx1 * s0_t4 * fk_sec1_r02 * fk_sec1_pz
+                    + 0.5 * dx1 * s0_t4 * fk_sec1_r02 * fk_sec2_pz
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r01 * fk_sec1_pz
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r01 * fk_sec1_pz
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r01 * fk_sec2_pz
+                    - s0_t0 * s2_t3 * fk_sec1_r00 * fk_sec1_pz
+                    + 0.5 * s0_t0 * s0_t4 * fk_sec1_r00 * fk_sec1_pz
+                    - 0.5 * s0_t0 * s0_t4 * fk_sec1_r00 * fk_sec2_pz
+                    - fk_sec1_r00 * fk_sec1_pz,
+                0.028 * s1_t4 * fk_sec1_r10 - 0.014 * s1_t0 * s1_t3 * s2_t5 * fk_sec1_r10
+                    - 0.014 * dx2 * dy2 * s1_t3 * s2_t5 * fk_sec1_r11
+                    - 0.056 * dx2 * s2_t4 * fk_sec1_r12,
+                0.028 * s1_t4 * fk_sec1_r11
+                    - 0.014 * dx2 * dy2 * s1_t3 * s2_t5 * fk_sec1_r10
+                    - 0.014 * s1_t1 * s1_t3 * s2_t5 * fk_sec1_r11
+                    - 0.056 * dy2 * s2_t4 * fk_sec1_r12,
             ],
             [
-                t23 * t34 - 0.063 * dx1 * t11 - t22 * t36,
-                t23 * t39 - 0.063 * dy1 * t11 - t22 * t40,
-                0.014 * dx1 * t06 * t12 * t16 * t26 - 0.056 * dx2 * t25
-                    - 0.028 * dx1 * t06 * t17 + 0.014 * dy1 * dx2 * dy2 * t06 * t16 * t26
-                    + 0.028 * dx2 * t00 * t05 * t25 + 0.028 * dx2 * t01 * t05 * t25,
-                0.014 * dx1 * dx2 * dy2 * t06 * t16 * t26 - 0.056 * dy2 * t25
-                    - 0.028 * dy1 * t06 * t17 + 0.014 * dy1 * t06 * t13 * t16 * t26
-                    + 0.028 * dy2 * t00 * t05 * t25 + 0.028 * dy2 * t01 * t05 * t25,
+                fk_sec1_r01 * fk_sec2_py - 0.063 * dx1 * s2_t3 - fk_sec1_r01 * fk_sec1_py
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r00 * fk_sec2_py
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r00 * fk_sec1_py
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r00 * fk_sec2_py
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r00 * fk_sec1_py
+                    - 0.5 * s0_t1 * s0_t4 * fk_sec1_r01 * fk_sec2_py
+                    + 0.5 * s0_t1 * s0_t4 * fk_sec1_r01 * fk_sec1_py
+                    + s0_t1 * s2_t3 * fk_sec1_r01 * fk_sec2_py
+                    - s0_t1 * s2_t3 * fk_sec1_r01 * fk_sec1_py
+                    + 0.5 * dy1 * s0_t4 * fk_sec1_r02 * fk_sec2_py
+                    - 0.5 * dy1 * s0_t4 * fk_sec1_r02 * fk_sec1_py
+                    + fk_sec1_r11 * fk_sec1_px
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r10 * fk_sec1_px
+                    + s0_t1 * s2_t3 * fk_sec1_r11 * fk_sec1_px
+                    + 0.5 * dy1 * s0_t4 * fk_sec1_r12 * fk_sec1_px
+                    - 0.5 * dy1 * s0_t4 * fk_sec1_r12 * fk_sec2_px
+                    - s0_t1 * s2_t3 * fk_sec1_r11 * fk_sec2_px
+                    - 0.5 * s0_t1 * s0_t4 * fk_sec1_r11 * fk_sec1_px
+                    + 0.5 * s0_t1 * s0_t4 * fk_sec1_r11 * fk_sec2_px
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r10 * fk_sec2_px
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r10 * fk_sec1_px
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r10 * fk_sec2_px
+                    - fk_sec1_r11 * fk_sec2_px,
+                fk_sec1_r00 * fk_sec1_py - 0.063 * dy1 * s2_t3 - fk_sec1_r00 * fk_sec2_py
+                    + 0.5 * s0_t0 * s0_t4 * fk_sec1_r00 * fk_sec2_py
+                    - 0.5 * s0_t0 * s0_t4 * fk_sec1_r00 * fk_sec1_py
+                    - s0_t0 * s2_t3 * fk_sec1_r00 * fk_sec2_py
+                    + s0_t0 * s2_t3 * fk_sec1_r00 * fk_sec1_py
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r01 * fk_sec2_py
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r01 * fk_sec1_py
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r01 * fk_sec2_py
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r01 * fk_sec1_py
+                    - 0.5 * dx1 * s0_t4 * fk_sec1_r02 * fk_sec2_py
+                    + 0.5 * dx1 * s0_t4 * fk_sec1_r02 * fk_sec1_py
+                    + fk_sec1_r10 * fk_sec2_px + s0_t0 * s2_t3 * fk_sec1_r10 * fk_sec2_px
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r11 * fk_sec2_px
+                    - 0.5 * dx1 * s0_t4 * fk_sec1_r12 * fk_sec1_px
+                    + 0.5 * dx1 * s0_t4 * fk_sec1_r12 * fk_sec2_px
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r11 * fk_sec1_px
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r11 * fk_sec1_px
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r11 * fk_sec2_px
+                    - s0_t0 * s2_t3 * fk_sec1_r10 * fk_sec1_px
+                    + 0.5 * s0_t0 * s0_t4 * fk_sec1_r10 * fk_sec1_px
+                    - 0.5 * s0_t0 * s0_t4 * fk_sec1_r10 * fk_sec2_px
+                    - fk_sec1_r10 * fk_sec1_px,
+                0.028 * s1_t4 * fk_sec1_r20 - 0.014 * s1_t0 * s1_t3 * s2_t5 * fk_sec1_r20
+                    - 0.014 * dx2 * dy2 * s1_t3 * s2_t5 * fk_sec1_r21
+                    - 0.056 * dx2 * s2_t4 * fk_sec1_r22,
+                0.028 * s1_t4 * fk_sec1_r21
+                    - 0.014 * dx2 * dy2 * s1_t3 * s2_t5 * fk_sec1_r20
+                    - 0.014 * s1_t1 * s1_t3 * s2_t5 * fk_sec1_r21
+                    - 0.056 * dy2 * s2_t4 * fk_sec1_r22,
             ],
             [
-                t34,
-                t39,
-                dx2 * dy2 * t25 - 0.5 * dx1 * dy1 * t05 - dx1 * dy2 * t06 * t18
-                    - 0.5 * dx2 * dy2 * t00 * t05 * t25 + 0.25 * dy2 * t42 * t43
-                    - 0.5 * dy2 * t17 * t25 * t42 - 0.125 * dy2 * t00 * t05 * t42 * t43
-                    + 0.25 * dy2 * t00 * t05 * t17 * t25 * t42
-                    - 0.125 * dx1 * dy1 * t05 * t12 * t13 * t43
-                    + 0.25 * dx1 * dy1 * t05 * t12 * t13 * t17 * t25
-                    + 0.5 * dx1 * dy2 * t06 * t12 * t17 * t18
-                    - dx1 * dy2 * t06 * t12 * t18 * t25
-                    - 0.5 * dx1 * dy1 * t05 * t13 * t25 + 0.25 * dx2 * t43 * t44
-                    - 0.5 * dx2 * t17 * t25 * t44 - 0.125 * dx2 * t00 * t05 * t43 * t44
-                    + 0.25 * dx2 * t00 * t05 * t17 * t25 * t44
-                    - 0.125 * dx1 * dy1 * t05 * t43 * t45
-                    + 0.25 * dx1 * dy1 * t05 * t17 * t25 * t45
-                    + 0.5 * dx1 * t06 * t17 * t18 * t44 - dx1 * t06 * t18 * t25 * t44
-                    + 0.5 * dx1 * dy1 * t05 * t13 * t17 + 0.5 * dx1 * dy2 * t06 * t17
-                    + 0.5 * dx2 * dy2 * t17 * t18
-                    - 0.25 * dx2 * dy2 * t00 * t05 * t17 * t18
-                    - 0.25 * dx1 * dy1 * t05 * t13 * t17 * t18
-                    - 0.25 * dx1 * dy2 * t06 * t12 * t43 - 0.25 * dx1 * t06 * t43 * t44
-                    - dx2 * dy2 * t17 + 0.5 * dx2 * dy2 * t00 * t05 * t17,
-                (0.25 * t00 * t05 * t12 * t17 - 0.5 * t00 * t05 - 0.5 * t12 * t17 + t20
-                    - dx1 * dx2 * t06 * t18 + 1.0) * t30
-                    - 0.25 * dx1 * dy1 * dx2 * dy2 * t05 * t17
-                    + 0.5 * dx1 * dy1 * dx2 * dy2 * t05 * t25 - 0.25 * t12 * t13 * t43
-                    + 0.5 * t12 * t13 * t17 * t25 + 0.125 * t00 * t05 * t12 * t13 * t43
-                    - 0.25 * t00 * t05 * t12 * t13 * t17 * t25
-                    + 0.125 * dx1 * dy1 * dx2 * t05 * t43 * t44
-                    - 0.25 * dx1 * dy1 * dx2 * t05 * t17 * t25 * t44
-                    - 0.5 * dx1 * dx2 * t06 * t13 * t17 * t18
-                    + dx1 * dx2 * t06 * t13 * t18 * t25 - 0.5 * dx1 * dx2 * t06 * t17
-                    - 0.5 * t12 * t17 * t18 + 0.25 * t00 * t05 * t12 * t17 * t18
-                    + 0.25 * dx1 * dy1 * dx2 * dy2 * t05 * t17 * t18
-                    + 0.25 * dx1 * t06 * t42 * t43 + 0.25 * dx1 * dx2 * t06 * t13 * t43,
+                fk_sec1_r01 - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r00
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r00 - 0.5 * s0_t1 * s0_t4 * fk_sec1_r01
+                    + s0_t1 * s2_t3 * fk_sec1_r01 + 0.5 * dy1 * s0_t4 * fk_sec1_r02,
+                0.5 * s0_t0 * s0_t4 * fk_sec1_r00 - fk_sec1_r00
+                    - s0_t0 * s2_t3 * fk_sec1_r00 + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r01
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r01 - 0.5 * dx1 * s0_t4 * fk_sec1_r02,
+                fk_sec2_r01 - 0.5 * dx2 * dy2 * s1_t4 * fk_sec2_r00
+                    + dx2 * dy2 * s2_t4 * fk_sec2_r00 - 0.5 * s1_t1 * s1_t4 * fk_sec2_r01
+                    + s1_t1 * s2_t4 * fk_sec2_r01 + 0.5 * dy2 * s1_t4 * fk_sec2_r02,
+                0.5 * s1_t0 * s1_t4 * fk_sec2_r00 - fk_sec2_r00
+                    - s1_t0 * s2_t4 * fk_sec2_r00 + 0.5 * dx2 * dy2 * s1_t4 * fk_sec2_r01
+                    - dx2 * dy2 * s2_t4 * fk_sec2_r01 - 0.5 * dx2 * s1_t4 * fk_sec2_r02,
             ],
             [
-                t36,
-                t40,
-                t20 - 0.5 * dx1 * dy1 * dx2 * dy2 * t05 * t25 + 0.25 * t12 * t13 * t43
-                    - 0.5 * t12 * t13 * t17 * t25
-                    - 0.125 * dx1 * dy1 * dy2 * t05 * t42 * t43
-                    + 0.25 * dx1 * dy1 * dy2 * t05 * t17 * t25 * t42
-                    - 0.125 * t01 * t05 * t12 * t13 * t43
-                    + 0.25 * t01 * t05 * t12 * t13 * t17 * t25
-                    + 0.5 * dy1 * dy2 * t06 * t12 * t17 * t18
-                    - dy1 * dy2 * t06 * t12 * t18 * t25
-                    + (t19 - 0.5 * t01 * t05 + t20 + 0.25 * t01 * t05 * t13 * t17
-                        - dy1 * dy2 * t06 * t18 + 1.0) * t29
-                    + 0.5 * dy1 * dy2 * t06 * t17 + 0.5 * t13 * t17 * t18
-                    - 0.25 * dx1 * dy1 * dx2 * dy2 * t05 * t17 * t18
-                    - 0.25 * t01 * t05 * t13 * t17 * t18
-                    - 0.25 * dy1 * dy2 * t06 * t12 * t43 - 0.25 * dy1 * t06 * t43 * t44,
-                0.5 * dx1 * dy1 * t05 + dx2 * dy2 * t17 + dy1 * dx2 * t06 * t18
-                    - dx2 * dy2 * t25 + 0.5 * dx1 * dy1 * t05 * t12 * t25
-                    - 0.25 * dy2 * t42 * t43 + 0.5 * dy2 * t17 * t25 * t42
-                    + 0.125 * dx1 * dy1 * t05 * t43 * t48
-                    - 0.25 * dx1 * dy1 * t05 * t17 * t25 * t48
-                    + 0.125 * dy2 * t01 * t05 * t42 * t43
-                    - 0.25 * dy2 * t01 * t05 * t17 * t25 * t42
-                    - 0.5 * dy1 * t06 * t17 * t18 * t42 + dy1 * t06 * t18 * t25 * t42
-                    - 0.5 * dx1 * dy1 * t05 * t12 * t17
-                    + 0.5 * dx2 * dy2 * t01 * t05 * t25 - 0.25 * dx2 * t43 * t44
-                    + 0.5 * dx2 * t17 * t25 * t44
-                    + 0.125 * dx1 * dy1 * t05 * t12 * t13 * t43
-                    - 0.25 * dx1 * dy1 * t05 * t12 * t13 * t17 * t25
-                    + 0.125 * dx2 * t01 * t05 * t43 * t44
-                    - 0.25 * dx2 * t01 * t05 * t17 * t25 * t44
-                    - 0.5 * dy1 * dx2 * t06 * t13 * t17 * t18
-                    + dy1 * dx2 * t06 * t13 * t18 * t25 - 0.5 * dy1 * dx2 * t06 * t17
-                    - 0.5 * dx2 * dy2 * t17 * t18
-                    + 0.25 * dx1 * dy1 * t05 * t12 * t17 * t18
-                    + 0.25 * dx2 * dy2 * t01 * t05 * t17 * t18
-                    + 0.25 * dy1 * t06 * t42 * t43 + 0.25 * dy1 * dx2 * t06 * t13 * t43
-                    - 0.5 * dx2 * dy2 * t01 * t05 * t17,
+                fk_sec1_r11 - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r10
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r10 - 0.5 * s0_t1 * s0_t4 * fk_sec1_r11
+                    + s0_t1 * s2_t3 * fk_sec1_r11 + 0.5 * dy1 * s0_t4 * fk_sec1_r12,
+                0.5 * s0_t0 * s0_t4 * fk_sec1_r10 - fk_sec1_r10
+                    - s0_t0 * s2_t3 * fk_sec1_r10 + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r11
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r11 - 0.5 * dx1 * s0_t4 * fk_sec1_r12,
+                fk_sec2_r11 - 0.5 * dx2 * dy2 * s1_t4 * fk_sec2_r10
+                    + dx2 * dy2 * s2_t4 * fk_sec2_r10 - 0.5 * s1_t1 * s1_t4 * fk_sec2_r11
+                    + s1_t1 * s2_t4 * fk_sec2_r11 + 0.5 * dy2 * s1_t4 * fk_sec2_r12,
+                0.5 * s1_t0 * s1_t4 * fk_sec2_r10 - fk_sec2_r10
+                    - s1_t0 * s2_t4 * fk_sec2_r10 + 0.5 * dx2 * dy2 * s1_t4 * fk_sec2_r11
+                    - dx2 * dy2 * s2_t4 * fk_sec2_r11 - 0.5 * dx2 * s1_t4 * fk_sec2_r12,
             ],
             [
-                t37,
-                t41,
-                0.5 * dy2 * t17 + t21 - dx1 * dx2 * dy2 * t06 * t25
-                    + 0.5 * dy2 * t12 * t17 * t18 - dy2 * t12 * t18 * t25
-                    - 0.25 * dx1 * dy2 * t06 * t42 * t43
-                    + 0.5 * dx1 * dy2 * t06 * t17 * t25 * t42
-                    - 0.25 * dy1 * t06 * t12 * t13 * t43
-                    + 0.5 * dy1 * t06 * t12 * t13 * t17 * t25
-                    - 0.25 * dy2 * t00 * t05 * t12 * t17 * t18
-                    + 0.5 * dy2 * t00 * t05 * t12 * t18 * t25
-                    - 0.25 * dy2 * t01 * t05 * t12 * t17 * t18
-                    + 0.5 * dy2 * t01 * t05 * t12 * t18 * t25
-                    + (t07 - dy2 * t18 + t21 + 0.5 * dy1 * t06 * t13 * t17
-                        + 0.5 * dy2 * t00 * t05 * t18 + 0.5 * dy2 * t01 * t05 * t18)
-                        * t29 - 0.25 * dy2 * t00 * t05 * t17
-                    - 0.25 * dy2 * t01 * t05 * t17 - 0.25 * dy2 * t12 * t43
-                    - 0.25 * t43 * t44 + 0.125 * dy2 * t00 * t05 * t12 * t43
-                    - 0.5 * dx1 * dx2 * dy2 * t06 * t17 * t18
-                    + 0.125 * t01 * t05 * t43 * t44 - 0.5 * dy1 * t06 * t13 * t17 * t18
-                    + 0.125 * t00 * t05 * t43 * t44
-                    + 0.125 * dy2 * t01 * t05 * t12 * t43,
-                (0.5 * dx1 * t06 * t12 * t17 - dx1 * t06 - dx2 * t18
-                    + 0.5 * dy1 * dx2 * dy2 * t06 * t17 + 0.5 * dx2 * t00 * t05 * t18
-                    + 0.5 * dx2 * t01 * t05 * t18) * t30 - 0.5 * dx2 * t17
-                    - 0.5 * dy1 * dx2 * dy2 * t06 * t17 + dy1 * dx2 * dy2 * t06 * t25
-                    - 0.5 * dx2 * t13 * t17 * t18 + dx2 * t13 * t18 * t25
-                    + 0.25 * dx1 * t06 * t12 * t13 * t43
-                    - 0.5 * dx1 * t06 * t12 * t13 * t17 * t25
-                    + 0.25 * dy1 * dx2 * t06 * t43 * t44
-                    - 0.5 * dy1 * dx2 * t06 * t17 * t25 * t44
-                    + 0.25 * dx2 * t00 * t05 * t13 * t17 * t18
-                    - 0.5 * dx2 * t00 * t05 * t13 * t18 * t25
-                    + 0.25 * dx2 * t01 * t05 * t13 * t17 * t18
-                    - 0.5 * dx2 * t01 * t05 * t13 * t18 * t25
-                    + 0.25 * dx2 * t00 * t05 * t17 + 0.25 * dx2 * t01 * t05 * t17
-                    + 0.25 * t42 * t43 + 0.25 * dx2 * t13 * t43
-                    - 0.125 * t00 * t05 * t42 * t43 + 0.5 * dx1 * t06 * t12 * t17 * t18
-                    - 0.125 * dx2 * t01 * t05 * t13 * t43
-                    + 0.5 * dy1 * dx2 * dy2 * t06 * t17 * t18
-                    - 0.125 * dx2 * t00 * t05 * t13 * t43 - 0.125 * t01 * t05 * t42 * t43,
+                fk_sec1_r21 - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r20
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r20 - 0.5 * s0_t1 * s0_t4 * fk_sec1_r21
+                    + s0_t1 * s2_t3 * fk_sec1_r21 + 0.5 * dy1 * s0_t4 * fk_sec1_r22,
+                0.5 * s0_t0 * s0_t4 * fk_sec1_r20 - fk_sec1_r20
+                    - s0_t0 * s2_t3 * fk_sec1_r20 + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r21
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r21 - 0.5 * dx1 * s0_t4 * fk_sec1_r22,
+                fk_sec2_r21 - 0.5 * dx2 * dy2 * s1_t4 * fk_sec2_r20
+                    + dx2 * dy2 * s2_t4 * fk_sec2_r20 - 0.5 * s1_t1 * s1_t4 * fk_sec2_r21
+                    + s1_t1 * s2_t4 * fk_sec2_r21 + 0.5 * dy2 * s1_t4 * fk_sec2_r22,
+                0.5 * s1_t0 * s1_t4 * fk_sec2_r20 - fk_sec2_r20
+                    - s1_t0 * s2_t4 * fk_sec2_r20 + 0.5 * dx2 * dy2 * s1_t4 * fk_sec2_r21
+                    - dx2 * dy2 * s2_t4 * fk_sec2_r21 - 0.5 * dx2 * s1_t4 * fk_sec2_r22,
             ],
         ]
     }
@@ -8540,9 +8593,9 @@ pub mod f32 {
     /// Geometric Jacobian of frame `sec2`'s origin, in the base frame.
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
-    /// Computed from the expanded products (1328 ops for this part; link-by-link products of the frame transforms would take 2175).
+    /// Computed by link-by-link products of the frame transforms (1196 ops for this part; the expanded products would take 1328).
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
-    /// Operation count (after CSE): 254 adds, 1064 muls, 0 divs, 0 trig, 2 sqrt (1336 total).
+    /// Operation count (after CSE): 269 adds, 917 muls, 0 divs, 0 trig, 2 sqrt (1204 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -8551,219 +8604,272 @@ pub mod f32 {
     )]
     pub fn jacobian_sec2(q: &[f32; 4usize]) -> [[f32; 4usize]; 6usize] {
         let [dx1, dy1, dx2, dy2] = *q;
-        let t00 = dx1 * dx1;
-        let t01 = dy1 * dy1;
-        let t02 = libm::sqrtf(t00 + t01);
-        let t03 = 0.5 * t02;
-        let t04 = sphj0(t03);
-        let t05 = t04 * t04;
-        let t06 = sphj0(t02);
-        let t07 = -dy1 * t06;
-        let t08 = sphj1(t03);
-        let t09 = 0.0315 * t05;
-        let t10 = -0.01575 * dx1 * dy1 * t04 * t08;
-        let t11 = sphj1(t02);
-        let t12 = dx2 * dx2;
-        let t13 = dy2 * dy2;
-        let t14 = libm::sqrtf(t12 + t13);
-        let t15 = 0.5 * t14;
-        let t16 = sphj0(t15);
-        let t17 = t16 * t16;
-        let t18 = sphj0(t14);
-        let t19 = -0.5 * t13 * t17;
-        let t20 = 0.25 * dx1 * dy1 * dx2 * dy2 * t05 * t17;
-        let t21 = 0.5 * dx1 * dx2 * dy2 * t06 * t17;
-        let t22 = 0.028 * dx2 * t17 - 0.014 * dx2 * t00 * t05 * t17
-            - 0.014 * dx1 * dy1 * dy2 * t05 * t17 + 0.056 * dx1 * t06 * t18;
-        let t23 = 0.028 * dy2 * t17 - 0.014 * dx1 * dy1 * dx2 * t05 * t17
-            - 0.014 * dy2 * t01 * t05 * t17 + 0.056 * dy1 * t06 * t18;
-        let t24 = 0.056 * t18 - 0.028 * dx1 * dx2 * t06 * t17
-            - 0.028 * dy1 * dy2 * t06 * t17 - 0.028 * t00 * t05 * t18
-            - 0.028 * t01 * t05 * t18;
-        let t25 = sphj1(t14);
-        let t26 = sphj1(t15);
-        let t27 = 0.028 * t17;
-        let t28 = -0.014 * dx2 * dy2 * t16 * t26;
-        let t29 = t19 + t13 * t25 + 1.0;
-        let t30 = 0.5 * t12 * t17 - t12 * t25 - 1.0;
-        let t31 = dx1 * dx1 * dx1;
-        let t32 = t04 * t04 * t04 * t04;
-        let t33 = dy1 * dy1 * dy1;
-        let t34 = dx1 * dy1 * t11 + 0.25 * dy1 * t31 * t32 - 0.5 * dy1 * t05 * t11 * t31
-            + 0.25 * dx1 * t32 * t33 - 0.5 * dx1 * t05 * t11 * t33
-            + 0.5 * dx1 * dy1 * t05 * t06 - dx1 * dy1 * t05;
-        let t35 = dy1 * dy1 * dy1 * dy1;
-        let t36 = t01 * t11 + 0.25 * t00 * t01 * t32 - 0.5 * t00 * t01 * t05 * t11
-            + 0.25 * t32 * t35 - 0.5 * t05 * t11 * t35 - t01 * t05
-            + 0.5 * t01 * t05 * t06 + 1.0;
-        let t37 = 0.5 * dy1 * t05 + t07 + 0.5 * dy1 * t00 * t05 * t06
-            - dy1 * t00 * t06 * t11 + 0.5 * t05 * t06 * t33 - t06 * t11 * t33
-            - 0.25 * dy1 * t00 * t32 - 0.25 * t32 * t33;
-        let t38 = dx1 * dx1 * dx1 * dx1;
-        let t39 = t00 * t05 - t00 * t11 - 0.25 * t32 * t38 + 0.5 * t05 * t11 * t38
-            - 0.25 * t00 * t01 * t32 + 0.5 * t00 * t01 * t05 * t11
-            - 0.5 * t00 * t05 * t06 - 1.0;
-        let t40 = dx1 * dy1 * t05 - dx1 * dy1 * t11 - 0.25 * dy1 * t31 * t32
-            + 0.5 * dy1 * t05 * t11 * t31 - 0.25 * dx1 * t32 * t33
-            + 0.5 * dx1 * t05 * t11 * t33 - 0.5 * dx1 * dy1 * t05 * t06;
-        let t41 = dx1 * t06 - 0.5 * dx1 * t05 - 0.5 * t05 * t06 * t31 + t06 * t11 * t31
-            - 0.5 * dx1 * t01 * t05 * t06 + dx1 * t01 * t06 * t11 + 0.25 * t31 * t32
-            + 0.25 * dx1 * t01 * t32;
-        let t42 = dx2 * dx2 * dx2;
-        let t43 = t16 * t16 * t16 * t16;
-        let t44 = dy2 * dy2 * dy2;
-        let t45 = dy2 * dy2 * dy2 * dy2;
-        let t46 = 0.007 * dx1 * dy1 * dx2 * dy2 * t05 * t16 * t26;
-        let t47 = -0.014 * dx1 * dy1 * t05 * t17;
-        let t48 = dx2 * dx2 * dx2 * dx2;
+        let s0_t0 = dx1 * dx1;
+        let s0_t1 = dy1 * dy1;
+        let s0_t2 = libm::sqrtf(s0_t0 + s0_t1);
+        let s0_t3 = sphj0(0.5 * s0_t2);
+        let s0_t4 = s0_t3 * s0_t3;
+        let s0_t5 = sphj0(s0_t2);
+        let s0_t6 = -0.5 * s0_t0 * s0_t4;
+        let s0_t7 = -0.5 * s0_t1 * s0_t4;
+        let s0_t8 = -0.5 * dx1 * dy1 * s0_t4;
+        let fk_sec1_r00 = s0_t6 + 1.0;
+        let fk_sec1_r01 = s0_t8;
+        let fk_sec1_r02 = dx1 * s0_t5;
+        let fk_sec1_r10 = s0_t8;
+        let fk_sec1_r11 = s0_t7 + 1.0;
+        let fk_sec1_r12 = dy1 * s0_t5;
+        let fk_sec1_r20 = -dx1 * s0_t5;
+        let fk_sec1_r21 = -dy1 * s0_t5;
+        let fk_sec1_r22 = s0_t6 + s0_t7 + 1.0;
+        let fk_sec1_px = 0.0315 * dx1 * s0_t4;
+        let fk_sec1_py = 0.0315 * dy1 * s0_t4;
+        let fk_sec1_pz = 0.063 * s0_t5;
+        let s1_t0 = dx2 * dx2;
+        let s1_t1 = dy2 * dy2;
+        let s1_t2 = libm::sqrtf(s1_t0 + s1_t1);
+        let s1_t3 = sphj0(0.5 * s1_t2);
+        let s1_t4 = s1_t3 * s1_t3;
+        let s1_t5 = sphj0(s1_t2);
+        let fk_sec2_r00 = fk_sec1_r00 - 0.5 * s1_t0 * s1_t4 * fk_sec1_r00
+            - 0.5 * dx2 * dy2 * s1_t4 * fk_sec1_r01 - dx2 * s1_t5 * fk_sec1_r02;
+        let fk_sec2_r01 = fk_sec1_r01 - 0.5 * dx2 * dy2 * s1_t4 * fk_sec1_r00
+            - 0.5 * s1_t1 * s1_t4 * fk_sec1_r01 - dy2 * s1_t5 * fk_sec1_r02;
+        let fk_sec2_r02 = fk_sec1_r02 + dx2 * s1_t5 * fk_sec1_r00
+            + dy2 * s1_t5 * fk_sec1_r01 - 0.5 * s1_t0 * s1_t4 * fk_sec1_r02
+            - 0.5 * s1_t1 * s1_t4 * fk_sec1_r02;
+        let fk_sec2_r10 = fk_sec1_r10 - 0.5 * s1_t0 * s1_t4 * fk_sec1_r10
+            - 0.5 * dx2 * dy2 * s1_t4 * fk_sec1_r11 - dx2 * s1_t5 * fk_sec1_r12;
+        let fk_sec2_r11 = fk_sec1_r11 - 0.5 * dx2 * dy2 * s1_t4 * fk_sec1_r10
+            - 0.5 * s1_t1 * s1_t4 * fk_sec1_r11 - dy2 * s1_t5 * fk_sec1_r12;
+        let fk_sec2_r12 = fk_sec1_r12 + dx2 * s1_t5 * fk_sec1_r10
+            + dy2 * s1_t5 * fk_sec1_r11 - 0.5 * s1_t0 * s1_t4 * fk_sec1_r12
+            - 0.5 * s1_t1 * s1_t4 * fk_sec1_r12;
+        let fk_sec2_r20 = fk_sec1_r20 - 0.5 * s1_t0 * s1_t4 * fk_sec1_r20
+            - 0.5 * dx2 * dy2 * s1_t4 * fk_sec1_r21 - dx2 * s1_t5 * fk_sec1_r22;
+        let fk_sec2_r21 = fk_sec1_r21 - 0.5 * dx2 * dy2 * s1_t4 * fk_sec1_r20
+            - 0.5 * s1_t1 * s1_t4 * fk_sec1_r21 - dy2 * s1_t5 * fk_sec1_r22;
+        let fk_sec2_r22 = fk_sec1_r22 + dx2 * s1_t5 * fk_sec1_r20
+            + dy2 * s1_t5 * fk_sec1_r21 - 0.5 * s1_t0 * s1_t4 * fk_sec1_r22
+            - 0.5 * s1_t1 * s1_t4 * fk_sec1_r22;
+        let fk_sec2_px = fk_sec1_px + 0.028 * dx2 * s1_t4 * fk_sec1_r00
+            + 0.028 * dy2 * s1_t4 * fk_sec1_r01 + 0.056 * s1_t5 * fk_sec1_r02;
+        let fk_sec2_py = fk_sec1_py + 0.028 * dx2 * s1_t4 * fk_sec1_r10
+            + 0.028 * dy2 * s1_t4 * fk_sec1_r11 + 0.056 * s1_t5 * fk_sec1_r12;
+        let fk_sec2_pz = fk_sec1_pz + 0.028 * dx2 * s1_t4 * fk_sec1_r20
+            + 0.028 * dy2 * s1_t4 * fk_sec1_r21 + 0.056 * s1_t5 * fk_sec1_r22;
+        let s2_t0 = sphj1(0.5 * s0_t2);
+        let s2_t1 = 0.0315 * s0_t4;
+        let s2_t2 = -0.01575 * dx1 * dy1 * s0_t3 * s2_t0;
+        let s2_t3 = sphj1(s0_t2);
+        let s2_t4 = sphj1(s1_t2);
+        let s2_t5 = sphj1(0.5 * s1_t2);
         [
             [
-                t09 - 0.01575 * t00 * t04 * t08 + t24 * t36 - t23 * t37,
-                t10 + t24 * t40 - t23 * t41,
-                t27 - 0.014 * t12 * t16 * t26 - 0.014 * t00 * t05 * t17
-                    + 0.007 * t00 * t05 * t12 * t16 * t26 + t46
-                    - 0.056 * dx1 * dx2 * t06 * t25,
-                t28 + t47 + 0.007 * dx2 * dy2 * t00 * t05 * t16 * t26
-                    + 0.007 * dx1 * dy1 * t05 * t13 * t16 * t26
-                    - 0.056 * dx1 * dy2 * t06 * t25,
+                s2_t1 - 0.01575 * s0_t0 * s0_t3 * s2_t0 + fk_sec1_r11 * fk_sec2_pz
+                    - fk_sec1_r11 * fk_sec1_pz
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r10 * fk_sec2_pz
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r10 * fk_sec1_pz
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r10 * fk_sec2_pz
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r10 * fk_sec1_pz
+                    - 0.5 * s0_t1 * s0_t4 * fk_sec1_r11 * fk_sec2_pz
+                    + 0.5 * s0_t1 * s0_t4 * fk_sec1_r11 * fk_sec1_pz
+                    + s0_t1 * s2_t3 * fk_sec1_r11 * fk_sec2_pz
+                    - s0_t1 * s2_t3 * fk_sec1_r11 * fk_sec1_pz
+                    + 0.5 * dy1 * s0_t4 * fk_sec1_r12 * fk_sec2_pz
+                    - 0.5 * dy1 * s0_t4 * fk_sec1_r12 * fk_sec1_pz
+                    + fk_sec1_r21 * fk_sec1_py
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r20 * fk_sec1_py
+                    + s0_t1 * s2_t3 * fk_sec1_r21 * fk_sec1_py
+                    + 0.5 * dy1 * s0_t4 * fk_sec1_r22 * fk_sec1_py
+                    - 0.5 * dy1 * s0_t4 * fk_sec1_r22 * fk_sec2_py
+                    - s0_t1 * s2_t3 * fk_sec1_r21 * fk_sec2_py
+                    - 0.5 * s0_t1 * s0_t4 * fk_sec1_r21 * fk_sec1_py
+                    + 0.5 * s0_t1 * s0_t4 * fk_sec1_r21 * fk_sec2_py
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r20 * fk_sec2_py
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r20 * fk_sec1_py
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r20 * fk_sec2_py
+                    - fk_sec1_r21 * fk_sec2_py,
+                s2_t2 - fk_sec1_r10 * fk_sec2_pz + fk_sec1_r10 * fk_sec1_pz
+                    + 0.5 * s0_t0 * s0_t4 * fk_sec1_r10 * fk_sec2_pz
+                    - 0.5 * s0_t0 * s0_t4 * fk_sec1_r10 * fk_sec1_pz
+                    - s0_t0 * s2_t3 * fk_sec1_r10 * fk_sec2_pz
+                    + s0_t0 * s2_t3 * fk_sec1_r10 * fk_sec1_pz
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r11 * fk_sec2_pz
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r11 * fk_sec1_pz
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r11 * fk_sec2_pz
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r11 * fk_sec1_pz
+                    - 0.5 * dx1 * s0_t4 * fk_sec1_r12 * fk_sec2_pz
+                    + 0.5 * dx1 * s0_t4 * fk_sec1_r12 * fk_sec1_pz
+                    + fk_sec1_r20 * fk_sec2_py + s0_t0 * s2_t3 * fk_sec1_r20 * fk_sec2_py
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r21 * fk_sec2_py
+                    - 0.5 * dx1 * s0_t4 * fk_sec1_r22 * fk_sec1_py
+                    + 0.5 * dx1 * s0_t4 * fk_sec1_r22 * fk_sec2_py
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r21 * fk_sec1_py
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r21 * fk_sec1_py
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r21 * fk_sec2_py
+                    - s0_t0 * s2_t3 * fk_sec1_r20 * fk_sec1_py
+                    + 0.5 * s0_t0 * s0_t4 * fk_sec1_r20 * fk_sec1_py
+                    - 0.5 * s0_t0 * s0_t4 * fk_sec1_r20 * fk_sec2_py
+                    - fk_sec1_r20 * fk_sec1_py,
+                0.028 * s1_t4 * fk_sec1_r00 - 0.014 * s1_t0 * s1_t3 * s2_t5 * fk_sec1_r00
+                    - 0.014 * dx2 * dy2 * s1_t3 * s2_t5 * fk_sec1_r01
+                    - 0.056 * dx2 * s2_t4 * fk_sec1_r02,
+                0.028 * s1_t4 * fk_sec1_r01
+                    - 0.014 * dx2 * dy2 * s1_t3 * s2_t5 * fk_sec1_r00
+                    - 0.014 * s1_t1 * s1_t3 * s2_t5 * fk_sec1_r01
+                    - 0.056 * dy2 * s2_t4 * fk_sec1_r02,
             ],
             [
-                t10 + t22 * t37 - t24 * t34,
-                t09 - 0.01575 * t01 * t04 * t08 + t22 * t41 - t24 * t39,
-                t28 + t47 + 0.007 * dx1 * dy1 * t05 * t12 * t16 * t26
-                    + 0.007 * dx2 * dy2 * t01 * t05 * t16 * t26
-                    - 0.056 * dy1 * dx2 * t06 * t25,
-                t27 - 0.014 * t13 * t16 * t26 + t46 - 0.014 * t01 * t05 * t17
-                    + 0.007 * t01 * t05 * t13 * t16 * t26 - 0.056 * dy1 * dy2 * t06 * t25,
+                s2_t2 + fk_sec1_r21 * fk_sec2_px - fk_sec1_r21 * fk_sec1_px
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r20 * fk_sec2_px
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r20 * fk_sec1_px
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r20 * fk_sec2_px
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r20 * fk_sec1_px
+                    - 0.5 * s0_t1 * s0_t4 * fk_sec1_r21 * fk_sec2_px
+                    + 0.5 * s0_t1 * s0_t4 * fk_sec1_r21 * fk_sec1_px
+                    + s0_t1 * s2_t3 * fk_sec1_r21 * fk_sec2_px
+                    - s0_t1 * s2_t3 * fk_sec1_r21 * fk_sec1_px
+                    + 0.5 * dy1 * s0_t4 * fk_sec1_r22 * fk_sec2_px
+                    - 0.5 * dy1 * s0_t4 * fk_sec1_r22 * fk_sec1_px
+                    + fk_sec1_r01 * fk_sec1_pz
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r00 * fk_sec1_pz
+                    + s0_t1 * s2_t3 * fk_sec1_r01 * fk_sec1_pz
+                    + 0.5 * dy1 * s0_t4 * fk_sec1_r02 * fk_sec1_pz
+                    - 0.5 * dy1 * s0_t4 * fk_sec1_r02 * fk_sec2_pz
+                    - s0_t1 * s2_t3 * fk_sec1_r01 * fk_sec2_pz
+                    - 0.5 * s0_t1 * s0_t4 * fk_sec1_r01 * fk_sec1_pz
+                    + 0.5 * s0_t1 * s0_t4 * fk_sec1_r01 * fk_sec2_pz
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r00 * fk_sec2_pz
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r00 * fk_sec1_pz
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r00 * fk_sec2_pz
+                    - fk_sec1_r01 * fk_sec2_pz,
+                s2_t1 - 0.01575 * s0_t1 * s0_t3 * s2_t0 - fk_sec1_r20 * fk_sec2_px
+                    + fk_sec1_r20 * fk_sec1_px
+                    + 0.5 * s0_t0 * s0_t4 * fk_sec1_r20 * fk_sec2_px
+                    - 0.5 * s0_t0 * s0_t4 * fk_sec1_r20 * fk_sec1_px
+                    - s0_t0 * s2_t3 * fk_sec1_r20 * fk_sec2_px
+                    + s0_t0 * s2_t3 * fk_sec1_r20 * fk_sec1_px
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r21 * fk_sec2_px
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r21 * fk_sec1_px
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r21 * fk_sec2_px
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r21 * fk_sec1_px
+                    - 0.5 * dx1 * s0_t4 * fk_sec1_r22 * fk_sec2_px
+                    + 0.5 * dx1 * s0_t4 * fk_sec1_r22 * fk_sec1_px
+                    + fk_sec1_r00 * fk_sec2_pz + s0_t0 * s2_t3 * fk_sec1_r00 * fk_sec2_pz
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r01 * fk_sec2_pz
+                    - 0.5 * dx1 * s0_t4 * fk_sec1_r02 * fk_sec1_pz
+                    + 0.5 * dx1 * s0_t4 * fk_sec1_r02 * fk_sec2_pz
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r01 * fk_sec1_pz
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r01 * fk_sec1_pz
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r01 * fk_sec2_pz
+                    - s0_t0 * s2_t3 * fk_sec1_r00 * fk_sec1_pz
+                    + 0.5 * s0_t0 * s0_t4 * fk_sec1_r00 * fk_sec1_pz
+                    - 0.5 * s0_t0 * s0_t4 * fk_sec1_r00 * fk_sec2_pz
+                    - fk_sec1_r00 * fk_sec1_pz,
+                0.028 * s1_t4 * fk_sec1_r10 - 0.014 * s1_t0 * s1_t3 * s2_t5 * fk_sec1_r10
+                    - 0.014 * dx2 * dy2 * s1_t3 * s2_t5 * fk_sec1_r11
+                    - 0.056 * dx2 * s2_t4 * fk_sec1_r12,
+                0.028 * s1_t4 * fk_sec1_r11
+                    - 0.014 * dx2 * dy2 * s1_t3 * s2_t5 * fk_sec1_r10
+                    - 0.014 * s1_t1 * s1_t3 * s2_t5 * fk_sec1_r11
+                    - 0.056 * dy2 * s2_t4 * fk_sec1_r12,
             ],
             [
-                t23 * t34 - 0.063 * dx1 * t11 - t22 * t36,
-                t23 * t39 - 0.063 * dy1 * t11 - t22 * t40,
-                0.014 * dx1 * t06 * t12 * t16 * t26 - 0.056 * dx2 * t25
-                    - 0.028 * dx1 * t06 * t17 + 0.014 * dy1 * dx2 * dy2 * t06 * t16 * t26
-                    + 0.028 * dx2 * t00 * t05 * t25 + 0.028 * dx2 * t01 * t05 * t25,
-                0.014 * dx1 * dx2 * dy2 * t06 * t16 * t26 - 0.056 * dy2 * t25
-                    - 0.028 * dy1 * t06 * t17 + 0.014 * dy1 * t06 * t13 * t16 * t26
-                    + 0.028 * dy2 * t00 * t05 * t25 + 0.028 * dy2 * t01 * t05 * t25,
+                fk_sec1_r01 * fk_sec2_py - 0.063 * dx1 * s2_t3 - fk_sec1_r01 * fk_sec1_py
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r00 * fk_sec2_py
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r00 * fk_sec1_py
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r00 * fk_sec2_py
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r00 * fk_sec1_py
+                    - 0.5 * s0_t1 * s0_t4 * fk_sec1_r01 * fk_sec2_py
+                    + 0.5 * s0_t1 * s0_t4 * fk_sec1_r01 * fk_sec1_py
+                    + s0_t1 * s2_t3 * fk_sec1_r01 * fk_sec2_py
+                    - s0_t1 * s2_t3 * fk_sec1_r01 * fk_sec1_py
+                    + 0.5 * dy1 * s0_t4 * fk_sec1_r02 * fk_sec2_py
+                    - 0.5 * dy1 * s0_t4 * fk_sec1_r02 * fk_sec1_py
+                    + fk_sec1_r11 * fk_sec1_px
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r10 * fk_sec1_px
+                    + s0_t1 * s2_t3 * fk_sec1_r11 * fk_sec1_px
+                    + 0.5 * dy1 * s0_t4 * fk_sec1_r12 * fk_sec1_px
+                    - 0.5 * dy1 * s0_t4 * fk_sec1_r12 * fk_sec2_px
+                    - s0_t1 * s2_t3 * fk_sec1_r11 * fk_sec2_px
+                    - 0.5 * s0_t1 * s0_t4 * fk_sec1_r11 * fk_sec1_px
+                    + 0.5 * s0_t1 * s0_t4 * fk_sec1_r11 * fk_sec2_px
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r10 * fk_sec2_px
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r10 * fk_sec1_px
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r10 * fk_sec2_px
+                    - fk_sec1_r11 * fk_sec2_px,
+                fk_sec1_r00 * fk_sec1_py - 0.063 * dy1 * s2_t3 - fk_sec1_r00 * fk_sec2_py
+                    + 0.5 * s0_t0 * s0_t4 * fk_sec1_r00 * fk_sec2_py
+                    - 0.5 * s0_t0 * s0_t4 * fk_sec1_r00 * fk_sec1_py
+                    - s0_t0 * s2_t3 * fk_sec1_r00 * fk_sec2_py
+                    + s0_t0 * s2_t3 * fk_sec1_r00 * fk_sec1_py
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r01 * fk_sec2_py
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r01 * fk_sec1_py
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r01 * fk_sec2_py
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r01 * fk_sec1_py
+                    - 0.5 * dx1 * s0_t4 * fk_sec1_r02 * fk_sec2_py
+                    + 0.5 * dx1 * s0_t4 * fk_sec1_r02 * fk_sec1_py
+                    + fk_sec1_r10 * fk_sec2_px + s0_t0 * s2_t3 * fk_sec1_r10 * fk_sec2_px
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r11 * fk_sec2_px
+                    - 0.5 * dx1 * s0_t4 * fk_sec1_r12 * fk_sec1_px
+                    + 0.5 * dx1 * s0_t4 * fk_sec1_r12 * fk_sec2_px
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r11 * fk_sec1_px
+                    + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r11 * fk_sec1_px
+                    - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r11 * fk_sec2_px
+                    - s0_t0 * s2_t3 * fk_sec1_r10 * fk_sec1_px
+                    + 0.5 * s0_t0 * s0_t4 * fk_sec1_r10 * fk_sec1_px
+                    - 0.5 * s0_t0 * s0_t4 * fk_sec1_r10 * fk_sec2_px
+                    - fk_sec1_r10 * fk_sec1_px,
+                0.028 * s1_t4 * fk_sec1_r20 - 0.014 * s1_t0 * s1_t3 * s2_t5 * fk_sec1_r20
+                    - 0.014 * dx2 * dy2 * s1_t3 * s2_t5 * fk_sec1_r21
+                    - 0.056 * dx2 * s2_t4 * fk_sec1_r22,
+                0.028 * s1_t4 * fk_sec1_r21
+                    - 0.014 * dx2 * dy2 * s1_t3 * s2_t5 * fk_sec1_r20
+                    - 0.014 * s1_t1 * s1_t3 * s2_t5 * fk_sec1_r21
+                    - 0.056 * dy2 * s2_t4 * fk_sec1_r22,
             ],
             [
-                t34,
-                t39,
-                dx2 * dy2 * t25 - 0.5 * dx1 * dy1 * t05 - dx1 * dy2 * t06 * t18
-                    - 0.5 * dx2 * dy2 * t00 * t05 * t25 + 0.25 * dy2 * t42 * t43
-                    - 0.5 * dy2 * t17 * t25 * t42 - 0.125 * dy2 * t00 * t05 * t42 * t43
-                    + 0.25 * dy2 * t00 * t05 * t17 * t25 * t42
-                    - 0.125 * dx1 * dy1 * t05 * t12 * t13 * t43
-                    + 0.25 * dx1 * dy1 * t05 * t12 * t13 * t17 * t25
-                    + 0.5 * dx1 * dy2 * t06 * t12 * t17 * t18
-                    - dx1 * dy2 * t06 * t12 * t18 * t25
-                    - 0.5 * dx1 * dy1 * t05 * t13 * t25 + 0.25 * dx2 * t43 * t44
-                    - 0.5 * dx2 * t17 * t25 * t44 - 0.125 * dx2 * t00 * t05 * t43 * t44
-                    + 0.25 * dx2 * t00 * t05 * t17 * t25 * t44
-                    - 0.125 * dx1 * dy1 * t05 * t43 * t45
-                    + 0.25 * dx1 * dy1 * t05 * t17 * t25 * t45
-                    + 0.5 * dx1 * t06 * t17 * t18 * t44 - dx1 * t06 * t18 * t25 * t44
-                    + 0.5 * dx1 * dy1 * t05 * t13 * t17 + 0.5 * dx1 * dy2 * t06 * t17
-                    + 0.5 * dx2 * dy2 * t17 * t18
-                    - 0.25 * dx2 * dy2 * t00 * t05 * t17 * t18
-                    - 0.25 * dx1 * dy1 * t05 * t13 * t17 * t18
-                    - 0.25 * dx1 * dy2 * t06 * t12 * t43 - 0.25 * dx1 * t06 * t43 * t44
-                    - dx2 * dy2 * t17 + 0.5 * dx2 * dy2 * t00 * t05 * t17,
-                (0.25 * t00 * t05 * t12 * t17 - 0.5 * t00 * t05 - 0.5 * t12 * t17 + t20
-                    - dx1 * dx2 * t06 * t18 + 1.0) * t30
-                    - 0.25 * dx1 * dy1 * dx2 * dy2 * t05 * t17
-                    + 0.5 * dx1 * dy1 * dx2 * dy2 * t05 * t25 - 0.25 * t12 * t13 * t43
-                    + 0.5 * t12 * t13 * t17 * t25 + 0.125 * t00 * t05 * t12 * t13 * t43
-                    - 0.25 * t00 * t05 * t12 * t13 * t17 * t25
-                    + 0.125 * dx1 * dy1 * dx2 * t05 * t43 * t44
-                    - 0.25 * dx1 * dy1 * dx2 * t05 * t17 * t25 * t44
-                    - 0.5 * dx1 * dx2 * t06 * t13 * t17 * t18
-                    + dx1 * dx2 * t06 * t13 * t18 * t25 - 0.5 * dx1 * dx2 * t06 * t17
-                    - 0.5 * t12 * t17 * t18 + 0.25 * t00 * t05 * t12 * t17 * t18
-                    + 0.25 * dx1 * dy1 * dx2 * dy2 * t05 * t17 * t18
-                    + 0.25 * dx1 * t06 * t42 * t43 + 0.25 * dx1 * dx2 * t06 * t13 * t43,
+                fk_sec1_r01 - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r00
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r00 - 0.5 * s0_t1 * s0_t4 * fk_sec1_r01
+                    + s0_t1 * s2_t3 * fk_sec1_r01 + 0.5 * dy1 * s0_t4 * fk_sec1_r02,
+                0.5 * s0_t0 * s0_t4 * fk_sec1_r00 - fk_sec1_r00
+                    - s0_t0 * s2_t3 * fk_sec1_r00 + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r01
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r01 - 0.5 * dx1 * s0_t4 * fk_sec1_r02,
+                fk_sec2_r01 - 0.5 * dx2 * dy2 * s1_t4 * fk_sec2_r00
+                    + dx2 * dy2 * s2_t4 * fk_sec2_r00 - 0.5 * s1_t1 * s1_t4 * fk_sec2_r01
+                    + s1_t1 * s2_t4 * fk_sec2_r01 + 0.5 * dy2 * s1_t4 * fk_sec2_r02,
+                0.5 * s1_t0 * s1_t4 * fk_sec2_r00 - fk_sec2_r00
+                    - s1_t0 * s2_t4 * fk_sec2_r00 + 0.5 * dx2 * dy2 * s1_t4 * fk_sec2_r01
+                    - dx2 * dy2 * s2_t4 * fk_sec2_r01 - 0.5 * dx2 * s1_t4 * fk_sec2_r02,
             ],
             [
-                t36,
-                t40,
-                t20 - 0.5 * dx1 * dy1 * dx2 * dy2 * t05 * t25 + 0.25 * t12 * t13 * t43
-                    - 0.5 * t12 * t13 * t17 * t25
-                    - 0.125 * dx1 * dy1 * dy2 * t05 * t42 * t43
-                    + 0.25 * dx1 * dy1 * dy2 * t05 * t17 * t25 * t42
-                    - 0.125 * t01 * t05 * t12 * t13 * t43
-                    + 0.25 * t01 * t05 * t12 * t13 * t17 * t25
-                    + 0.5 * dy1 * dy2 * t06 * t12 * t17 * t18
-                    - dy1 * dy2 * t06 * t12 * t18 * t25
-                    + (t19 - 0.5 * t01 * t05 + t20 + 0.25 * t01 * t05 * t13 * t17
-                        - dy1 * dy2 * t06 * t18 + 1.0) * t29
-                    + 0.5 * dy1 * dy2 * t06 * t17 + 0.5 * t13 * t17 * t18
-                    - 0.25 * dx1 * dy1 * dx2 * dy2 * t05 * t17 * t18
-                    - 0.25 * t01 * t05 * t13 * t17 * t18
-                    - 0.25 * dy1 * dy2 * t06 * t12 * t43 - 0.25 * dy1 * t06 * t43 * t44,
-                0.5 * dx1 * dy1 * t05 + dx2 * dy2 * t17 + dy1 * dx2 * t06 * t18
-                    - dx2 * dy2 * t25 + 0.5 * dx1 * dy1 * t05 * t12 * t25
-                    - 0.25 * dy2 * t42 * t43 + 0.5 * dy2 * t17 * t25 * t42
-                    + 0.125 * dx1 * dy1 * t05 * t43 * t48
-                    - 0.25 * dx1 * dy1 * t05 * t17 * t25 * t48
-                    + 0.125 * dy2 * t01 * t05 * t42 * t43
-                    - 0.25 * dy2 * t01 * t05 * t17 * t25 * t42
-                    - 0.5 * dy1 * t06 * t17 * t18 * t42 + dy1 * t06 * t18 * t25 * t42
-                    - 0.5 * dx1 * dy1 * t05 * t12 * t17
-                    + 0.5 * dx2 * dy2 * t01 * t05 * t25 - 0.25 * dx2 * t43 * t44
-                    + 0.5 * dx2 * t17 * t25 * t44
-                    + 0.125 * dx1 * dy1 * t05 * t12 * t13 * t43
-                    - 0.25 * dx1 * dy1 * t05 * t12 * t13 * t17 * t25
-                    + 0.125 * dx2 * t01 * t05 * t43 * t44
-                    - 0.25 * dx2 * t01 * t05 * t17 * t25 * t44
-                    - 0.5 * dy1 * dx2 * t06 * t13 * t17 * t18
-                    + dy1 * dx2 * t06 * t13 * t18 * t25 - 0.5 * dy1 * dx2 * t06 * t17
-                    - 0.5 * dx2 * dy2 * t17 * t18
-                    + 0.25 * dx1 * dy1 * t05 * t12 * t17 * t18
-                    + 0.25 * dx2 * dy2 * t01 * t05 * t17 * t18
-                    + 0.25 * dy1 * t06 * t42 * t43 + 0.25 * dy1 * dx2 * t06 * t13 * t43
-                    - 0.5 * dx2 * dy2 * t01 * t05 * t17,
+                fk_sec1_r11 - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r10
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r10 - 0.5 * s0_t1 * s0_t4 * fk_sec1_r11
+                    + s0_t1 * s2_t3 * fk_sec1_r11 + 0.5 * dy1 * s0_t4 * fk_sec1_r12,
+                0.5 * s0_t0 * s0_t4 * fk_sec1_r10 - fk_sec1_r10
+                    - s0_t0 * s2_t3 * fk_sec1_r10 + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r11
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r11 - 0.5 * dx1 * s0_t4 * fk_sec1_r12,
+                fk_sec2_r11 - 0.5 * dx2 * dy2 * s1_t4 * fk_sec2_r10
+                    + dx2 * dy2 * s2_t4 * fk_sec2_r10 - 0.5 * s1_t1 * s1_t4 * fk_sec2_r11
+                    + s1_t1 * s2_t4 * fk_sec2_r11 + 0.5 * dy2 * s1_t4 * fk_sec2_r12,
+                0.5 * s1_t0 * s1_t4 * fk_sec2_r10 - fk_sec2_r10
+                    - s1_t0 * s2_t4 * fk_sec2_r10 + 0.5 * dx2 * dy2 * s1_t4 * fk_sec2_r11
+                    - dx2 * dy2 * s2_t4 * fk_sec2_r11 - 0.5 * dx2 * s1_t4 * fk_sec2_r12,
             ],
             [
-                t37,
-                t41,
-                0.5 * dy2 * t17 + t21 - dx1 * dx2 * dy2 * t06 * t25
-                    + 0.5 * dy2 * t12 * t17 * t18 - dy2 * t12 * t18 * t25
-                    - 0.25 * dx1 * dy2 * t06 * t42 * t43
-                    + 0.5 * dx1 * dy2 * t06 * t17 * t25 * t42
-                    - 0.25 * dy1 * t06 * t12 * t13 * t43
-                    + 0.5 * dy1 * t06 * t12 * t13 * t17 * t25
-                    - 0.25 * dy2 * t00 * t05 * t12 * t17 * t18
-                    + 0.5 * dy2 * t00 * t05 * t12 * t18 * t25
-                    - 0.25 * dy2 * t01 * t05 * t12 * t17 * t18
-                    + 0.5 * dy2 * t01 * t05 * t12 * t18 * t25
-                    + (t07 - dy2 * t18 + t21 + 0.5 * dy1 * t06 * t13 * t17
-                        + 0.5 * dy2 * t00 * t05 * t18 + 0.5 * dy2 * t01 * t05 * t18)
-                        * t29 - 0.25 * dy2 * t00 * t05 * t17
-                    - 0.25 * dy2 * t01 * t05 * t17 - 0.25 * dy2 * t12 * t43
-                    - 0.25 * t43 * t44 + 0.125 * dy2 * t00 * t05 * t12 * t43
-                    - 0.5 * dx1 * dx2 * dy2 * t06 * t17 * t18
-                    + 0.125 * t01 * t05 * t43 * t44 - 0.5 * dy1 * t06 * t13 * t17 * t18
-                    + 0.125 * t00 * t05 * t43 * t44
-                    + 0.125 * dy2 * t01 * t05 * t12 * t43,
-                (0.5 * dx1 * t06 * t12 * t17 - dx1 * t06 - dx2 * t18
-                    + 0.5 * dy1 * dx2 * dy2 * t06 * t17 + 0.5 * dx2 * t00 * t05 * t18
-                    + 0.5 * dx2 * t01 * t05 * t18) * t30 - 0.5 * dx2 * t17
-                    - 0.5 * dy1 * dx2 * dy2 * t06 * t17 + dy1 * dx2 * dy2 * t06 * t25
-                    - 0.5 * dx2 * t13 * t17 * t18 + dx2 * t13 * t18 * t25
-                    + 0.25 * dx1 * t06 * t12 * t13 * t43
-                    - 0.5 * dx1 * t06 * t12 * t13 * t17 * t25
-                    + 0.25 * dy1 * dx2 * t06 * t43 * t44
-                    - 0.5 * dy1 * dx2 * t06 * t17 * t25 * t44
-                    + 0.25 * dx2 * t00 * t05 * t13 * t17 * t18
-                    - 0.5 * dx2 * t00 * t05 * t13 * t18 * t25
-                    + 0.25 * dx2 * t01 * t05 * t13 * t17 * t18
-                    - 0.5 * dx2 * t01 * t05 * t13 * t18 * t25
-                    + 0.25 * dx2 * t00 * t05 * t17 + 0.25 * dx2 * t01 * t05 * t17
-                    + 0.25 * t42 * t43 + 0.25 * dx2 * t13 * t43
-                    - 0.125 * t00 * t05 * t42 * t43 + 0.5 * dx1 * t06 * t12 * t17 * t18
-                    - 0.125 * dx2 * t01 * t05 * t13 * t43
-                    + 0.5 * dy1 * dx2 * dy2 * t06 * t17 * t18
-                    - 0.125 * dx2 * t00 * t05 * t13 * t43 - 0.125 * t01 * t05 * t42 * t43,
+                fk_sec1_r21 - 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r20
+                    + dx1 * dy1 * s2_t3 * fk_sec1_r20 - 0.5 * s0_t1 * s0_t4 * fk_sec1_r21
+                    + s0_t1 * s2_t3 * fk_sec1_r21 + 0.5 * dy1 * s0_t4 * fk_sec1_r22,
+                0.5 * s0_t0 * s0_t4 * fk_sec1_r20 - fk_sec1_r20
+                    - s0_t0 * s2_t3 * fk_sec1_r20 + 0.5 * dx1 * dy1 * s0_t4 * fk_sec1_r21
+                    - dx1 * dy1 * s2_t3 * fk_sec1_r21 - 0.5 * dx1 * s0_t4 * fk_sec1_r22,
+                fk_sec2_r21 - 0.5 * dx2 * dy2 * s1_t4 * fk_sec2_r20
+                    + dx2 * dy2 * s2_t4 * fk_sec2_r20 - 0.5 * s1_t1 * s1_t4 * fk_sec2_r21
+                    + s1_t1 * s2_t4 * fk_sec2_r21 + 0.5 * dy2 * s1_t4 * fk_sec2_r22,
+                0.5 * s1_t0 * s1_t4 * fk_sec2_r20 - fk_sec2_r20
+                    - s1_t0 * s2_t4 * fk_sec2_r20 + 0.5 * dx2 * dy2 * s1_t4 * fk_sec2_r21
+                    - dx2 * dy2 * s2_t4 * fk_sec2_r21 - 0.5 * dx2 * s1_t4 * fk_sec2_r22,
             ],
         ]
     }

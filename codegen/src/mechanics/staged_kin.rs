@@ -96,11 +96,25 @@ pub fn geometric_jacobian(cx: &mut Ctx, low: &super::lower::Lowering, kin: &Kine
     let z = cx.zero();
     let tip = c.world.last().map(|x| x.1.p).unwrap_or([z; 3]);
     let mut cols = vec![[z; 6]; n];
-    for (k, wk) in &c.world {
+    let identity = Pose::identity(cx);
+    for (i, (k, wk)) in c.world.iter().enumerate() {
+        // reference frames already bound: the frame itself and its parent
+        let parent_world = if i > 0 { c.world[i - 1].1 } else { identity };
+        let mut refs: Vec<(Pose, Pose)> = Vec::new();
         for m in &kin.motions[*k] {
             // the reference frame the motion acts in: W_k = ref o ref_to_frame
-            let inv = inverse(cx, &m.ref_to_frame);
-            let rw = wk.compose(cx, &inv);
+            let rw = if m.ref_to_frame == identity {
+                *wk
+            } else if m.ref_to_frame == kin.local[*k] {
+                parent_world
+            } else if let Some(&(_, r)) = refs.iter().find(|(key, _)| *key == m.ref_to_frame) {
+                r
+            } else {
+                let inv = inverse(cx, &m.ref_to_frame);
+                let r = wk.compose(cx, &inv);
+                refs.push((m.ref_to_frame, r));
+                r
+            };
             let axis = linalg::mat_vec(cx, &rw.r, &m.axis);
             let (lin, ang) = if m.revolute {
                 let lever = linalg::sub3(cx, &tip, &rw.p);
