@@ -370,7 +370,7 @@ pub mod f64 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (7 x 7); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
-    /// Computed from the Lagrangian terms (73 ops for this part; symbolic recursive Newton-Euler passes would take 143).
+    /// Computed from the Lagrangian terms (73 ops for this part; the symbolic composite-rigid-body algorithm would take 100).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 29 adds, 33 muls, 0 divs, 11 trig, 0 sqrt (73 total).
     #[inline]
@@ -1096,7 +1096,7 @@ pub mod f64 {
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
-    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 341). `D` is computed from the Lagrangian terms (73 ops for this part; symbolic recursive Newton-Euler passes would take 143).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 341). `D` is computed from the Lagrangian terms (73 ops for this part; the symbolic composite-rigid-body algorithm would take 100).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 172 adds, 283 muls, 7 divs, 18 trig, 0 sqrt (480 total).
     #[inline]
@@ -1721,7 +1721,7 @@ pub mod f32 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (7 x 7); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
-    /// Computed from the Lagrangian terms (73 ops for this part; symbolic recursive Newton-Euler passes would take 143).
+    /// Computed from the Lagrangian terms (73 ops for this part; the symbolic composite-rigid-body algorithm would take 100).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 29 adds, 33 muls, 0 divs, 11 trig, 0 sqrt (73 total).
     #[inline]
@@ -2443,7 +2443,7 @@ pub mod f32 {
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
-    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 341). `D` is computed from the Lagrangian terms (73 ops for this part; symbolic recursive Newton-Euler passes would take 143).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 341). `D` is computed from the Lagrangian terms (73 ops for this part; the symbolic composite-rigid-body algorithm would take 100).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 172 adds, 283 muls, 7 divs, 18 trig, 0 sqrt (480 total).
     #[inline]

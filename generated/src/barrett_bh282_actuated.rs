@@ -342,7 +342,7 @@ pub mod f64 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
-    /// Computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 146).
+    /// Computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 112).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 24 adds, 35 muls, 0 divs, 11 trig, 0 sqrt (70 total).
     #[inline]
@@ -686,7 +686,7 @@ pub mod f64 {
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
-    /// The bias `C qd + G` is computed from the Lagrangian terms (93 ops for this part; symbolic recursive Newton-Euler passes would take 360). `D` is computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 146).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (93 ops for this part; symbolic recursive Newton-Euler passes would take 360). `D` is computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 112).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 71 adds, 121 muls, 4 divs, 16 trig, 0 sqrt (212 total).
     #[inline]
@@ -1157,7 +1157,7 @@ pub mod f32 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
-    /// Computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 146).
+    /// Computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 112).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 24 adds, 35 muls, 0 divs, 11 trig, 0 sqrt (70 total).
     #[inline]
@@ -1493,7 +1493,7 @@ pub mod f32 {
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
-    /// The bias `C qd + G` is computed from the Lagrangian terms (93 ops for this part; symbolic recursive Newton-Euler passes would take 360). `D` is computed from the Lagrangian terms (70 ops for this part; symbolic recursive Newton-Euler passes would take 146).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (93 ops for this part; symbolic recursive Newton-Euler passes would take 360). `D` is computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 112).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 71 adds, 121 muls, 4 divs, 16 trig, 0 sqrt (212 total).
     #[inline]

@@ -104,7 +104,7 @@ pub mod f64 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
-    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 18).
+    /// Computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 2 adds, 2 muls, 0 divs, 1 trig, 0 sqrt (5 total).
     #[inline]
@@ -230,7 +230,7 @@ pub mod f64 {
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
-    /// The bias `C qd + G` is computed from the Lagrangian terms (19 ops for this part; symbolic recursive Newton-Euler passes would take 53). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 18).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (19 ops for this part; symbolic recursive Newton-Euler passes would take 53). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 12 adds, 20 muls, 2 divs, 4 trig, 0 sqrt (38 total).
     #[inline]
@@ -403,7 +403,7 @@ pub mod f32 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
-    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 18).
+    /// Computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 2 adds, 2 muls, 0 divs, 1 trig, 0 sqrt (5 total).
     #[inline]
@@ -529,7 +529,7 @@ pub mod f32 {
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
-    /// The bias `C qd + G` is computed from the Lagrangian terms (19 ops for this part; symbolic recursive Newton-Euler passes would take 53). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 18).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (19 ops for this part; symbolic recursive Newton-Euler passes would take 53). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 12 adds, 20 muls, 2 divs, 4 trig, 0 sqrt (38 total).
     #[inline]

@@ -171,7 +171,7 @@ pub mod f64 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
-    /// Computed from the Lagrangian terms (20 ops for this part; symbolic recursive Newton-Euler passes would take 85).
+    /// Computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 32).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 11 adds, 6 muls, 0 divs, 3 trig, 0 sqrt (20 total).
     #[inline]
@@ -320,25 +320,25 @@ pub mod f64 {
         let t0 = libm::sin(phi2);
         let t1 = libm::sin(phi3);
         let t2 = libm::sin(phi2 + phi3);
-        let t3 = -0.015 * t2;
+        let t3 = 0.00625 * t1;
         let t4 = -0.00625 * t1;
-        let t5 = 0.015 * t2;
-        let t6 = 0.5 * (t3 - 0.1875 * t0);
-        let t7 = 0.00625 * t1;
-        let t8 = 0.5 * (t3 - 0.0125 * t1);
+        let t5 = -0.015 * t2;
+        let t6 = 0.015 * t2;
+        let t7 = 0.5 * (t5 - 0.1875 * t0);
+        let t8 = 0.5 * (t5 - 0.0125 * t1);
         [
             [
                 0.0,
-                0.5 * (0.1875 * t0 + t5),
-                0.5 * (t5 + 0.0125 * t1),
-                t6,
-                0.0,
+                0.5 * (0.1875 * t0 + t6),
+                0.5 * (t6 + 0.0125 * t1),
                 t7,
+                0.0,
+                t3,
                 t8,
                 t4,
                 0.0,
             ],
-            [t6, 0.0, t7, t6, 0.0, t7, t8, t4, 0.0],
+            [t7, 0.0, t3, t7, 0.0, t3, t8, t4, 0.0],
             [t8, t4, 0.0, t8, t4, 0.0, t8, t4, 0.0],
         ]
     }
@@ -405,7 +405,7 @@ pub mod f64 {
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
-    /// The bias `C qd + G` is computed from the Lagrangian terms (79 ops for this part; symbolic recursive Newton-Euler passes would take 99). `D` is computed from the Lagrangian terms (20 ops for this part; symbolic recursive Newton-Euler passes would take 85).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (79 ops for this part; symbolic recursive Newton-Euler passes would take 99). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 32).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 52 adds, 70 muls, 3 divs, 9 trig, 0 sqrt (134 total).
     #[inline]
@@ -689,7 +689,7 @@ pub mod f32 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
-    /// Computed from the Lagrangian terms (20 ops for this part; symbolic recursive Newton-Euler passes would take 85).
+    /// Computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 32).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 11 adds, 6 muls, 0 divs, 3 trig, 0 sqrt (20 total).
     #[inline]
@@ -838,25 +838,25 @@ pub mod f32 {
         let t0 = libm::sinf(phi2);
         let t1 = libm::sinf(phi3);
         let t2 = libm::sinf(phi2 + phi3);
-        let t3 = -0.015 * t2;
+        let t3 = 0.00625 * t1;
         let t4 = -0.00625 * t1;
-        let t5 = 0.015 * t2;
-        let t6 = 0.5 * (t3 - 0.1875 * t0);
-        let t7 = 0.00625 * t1;
-        let t8 = 0.5 * (t3 - 0.0125 * t1);
+        let t5 = -0.015 * t2;
+        let t6 = 0.015 * t2;
+        let t7 = 0.5 * (t5 - 0.1875 * t0);
+        let t8 = 0.5 * (t5 - 0.0125 * t1);
         [
             [
                 0.0,
-                0.5 * (0.1875 * t0 + t5),
-                0.5 * (t5 + 0.0125 * t1),
-                t6,
-                0.0,
+                0.5 * (0.1875 * t0 + t6),
+                0.5 * (t6 + 0.0125 * t1),
                 t7,
+                0.0,
+                t3,
                 t8,
                 t4,
                 0.0,
             ],
-            [t6, 0.0, t7, t6, 0.0, t7, t8, t4, 0.0],
+            [t7, 0.0, t3, t7, 0.0, t3, t8, t4, 0.0],
             [t8, t4, 0.0, t8, t4, 0.0, t8, t4, 0.0],
         ]
     }
@@ -923,7 +923,7 @@ pub mod f32 {
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
-    /// The bias `C qd + G` is computed from the Lagrangian terms (79 ops for this part; symbolic recursive Newton-Euler passes would take 99). `D` is computed from the Lagrangian terms (20 ops for this part; symbolic recursive Newton-Euler passes would take 85).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (79 ops for this part; symbolic recursive Newton-Euler passes would take 99). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 32).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 52 adds, 70 muls, 3 divs, 9 trig, 0 sqrt (134 total).
     #[inline]

@@ -62,7 +62,7 @@ pub mod f64 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
-    /// Computed from the Lagrangian terms (22 ops for this part; symbolic recursive Newton-Euler passes would take 74).
+    /// Computed from the Lagrangian terms (22 ops for this part; the symbolic composite-rigid-body algorithm would take 37).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     /// Operation count (after CSE): 6 adds, 12 muls, 0 divs, 4 trig, 0 sqrt (22 total).
     #[inline]
@@ -314,7 +314,7 @@ pub mod f64 {
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
-    /// The bias `C qd + G` is computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 165). `D` is computed from the Lagrangian terms (22 ops for this part; symbolic recursive Newton-Euler passes would take 74).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 165). `D` is computed from the Lagrangian terms (22 ops for this part; the symbolic composite-rigid-body algorithm would take 37).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     /// Operation count (after CSE): 40 adds, 87 muls, 4 divs, 4 trig, 0 sqrt (135 total).
     #[inline]
@@ -490,7 +490,7 @@ pub mod f32 {
     /// Joint-space mass matrix `D(q)` (symmetric positive definite).
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg.
-    /// Computed from the Lagrangian terms (22 ops for this part; symbolic recursive Newton-Euler passes would take 74).
+    /// Computed from the Lagrangian terms (22 ops for this part; the symbolic composite-rigid-body algorithm would take 37).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     /// Operation count (after CSE): 6 adds, 12 muls, 0 divs, 4 trig, 0 sqrt (22 total).
     #[inline]
@@ -742,7 +742,7 @@ pub mod f32 {
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
-    /// The bias `C qd + G` is computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 165). `D` is computed from the Lagrangian terms (22 ops for this part; symbolic recursive Newton-Euler passes would take 74).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 165). `D` is computed from the Lagrangian terms (22 ops for this part; the symbolic composite-rigid-body algorithm would take 37).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     /// Operation count (after CSE): 40 adds, 87 muls, 4 divs, 4 trig, 0 sqrt (135 total).
     #[inline]

@@ -116,6 +116,7 @@ pub struct Chosen {
 }
 
 const DYNAMICS_NAMES: (&str, &str) = ("symbolic recursive Newton-Euler passes", "the Lagrangian terms");
+const CRBA_NAME: &str = "the symbolic composite-rigid-body algorithm";
 
 impl Chosen {
     pub fn only(cx: &Ctx, lag: rnea::Staged) -> Chosen {
@@ -182,6 +183,8 @@ pub struct RneaTerms {
     pub bias: rnea::Staged,
     /// `D` (row-major, rotor inertia included).
     pub d: rnea::Staged,
+    /// Whether `d` is the composite-rigid-body form (else Newton-Euler columns).
+    pub d_crba: bool,
     /// `G`.
     pub gravity: rnea::Staged,
     /// `p = D qd` without rotor inertia.
@@ -356,11 +359,17 @@ impl Dynamics {
             let tau = rnea::inverse_dynamics(cx, low, &tree, &qd, &qdd, true, "id_");
             let bias = rnea::inverse_dynamics(cx, low, &tree, &qd, &zeros, true, "bi_");
             let grav = rnea::gravity(cx, low, &tree);
+            // D: the cheaper of two staged forms, Newton-Euler columns and CRBA
+            let cols = rnea::mass_matrix(cx, low, &tree, &rotor);
+            let crba = rnea::crba(cx, low, &tree, &rotor);
+            let d_crba = staged_ops(cx, &crba) < staged_ops(cx, &cols);
+            let d_staged = if d_crba { crba } else { cols };
             Some(RneaTerms {
                 tau: with_elastic(cx, tau),
                 cqd: rnea::inverse_dynamics(cx, low, &tree, &qd, &zeros, false, "cq_"),
                 bias: with_elastic(cx, bias),
-                d: rnea::mass_matrix(cx, low, &tree, &rotor),
+                d: d_staged,
+                d_crba,
                 gravity: with_elastic(cx, grav),
                 momentum: rnea::momentum(cx, low, &tree),
                 potential: staged_potential(cx, low, kin, extra),
@@ -762,6 +771,7 @@ impl Dynamics {
             tau: self.d.iter().flatten().copied().collect(),
         };
         let c = match &self.rnea {
+            Some(r) if r.d_crba => Chosen::cheaper(cx, r.d.clone(), lag).named(CRBA_NAME, DYNAMICS_NAMES.1),
             Some(r) => Chosen::cheaper(cx, r.d.clone(), lag),
             None => Chosen::only(cx, lag),
         };
