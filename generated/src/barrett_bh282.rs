@@ -514,7 +514,7 @@ pub mod f64 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed from the Lagrangian terms (116 ops for this part; symbolic recursive Newton-Euler passes would take 397).
+    /// Computed from the Lagrangian terms (116 ops for this part; symbolic recursive Newton-Euler passes would take 130).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 31 adds, 72 muls, 0 divs, 13 trig, 0 sqrt (116 total).
     #[inline]
@@ -1865,7 +1865,7 @@ pub mod f32 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed from the Lagrangian terms (116 ops for this part; symbolic recursive Newton-Euler passes would take 397).
+    /// Computed from the Lagrangian terms (116 ops for this part; symbolic recursive Newton-Euler passes would take 130).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 31 adds, 72 muls, 0 divs, 13 trig, 0 sqrt (116 total).
     #[inline]

@@ -654,9 +654,9 @@ pub mod f64 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (6 x 6), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed by symbolic recursive Newton-Euler passes (2175 ops for this part; the Lagrangian terms would take 2817).
+    /// Computed by symbolic recursive Newton-Euler passes (1337 ops for this part; the Lagrangian terms would take 2817).
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
-    /// Operation count (after CSE): 799 adds, 1366 muls, 0 divs, 10 trig, 0 sqrt (2175 total).
+    /// Operation count (after CSE): 480 adds, 849 muls, 0 divs, 8 trig, 0 sqrt (1337 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -667,7 +667,7 @@ pub mod f64 {
         q: &[f64; 6usize],
         qd: &[f64; 6usize],
     ) -> [[f64; 6usize]; 6usize] {
-        let [_, q2, q3, q4, q5, q6] = *q;
+        let [_, q2, q3, q4, q5, _] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         let (s0_t1, s0_t0) = libm::sincos(q5);
         let s0_t2 = s0_t0 * s0_t0;
@@ -762,670 +762,462 @@ pub mod f64 {
             - s2_t01 * cr_link6_0_link4_ny;
         let cr_link6_0_link2_ny = s2_t01 * cr_link6_0_link3_nx
             + s2_t00 * cr_link6_0_link4_ny;
-        let dt_cr_link4_hx = -0.00288 * s0_t0 * q5_d;
-        let dt_cr_link4_hy = -0.00288 * s0_t1 * q5_d;
-        let dt_cr_link4_ixx = -0.00040432 * s0_t0 * s0_t1 * q5_d;
-        let dt_cr_link4_ixy = q5_d * (0.00020216 * s0_t2 - 0.00020216 * s0_t3);
-        let dt_cr_link4_iyy = 0.00040432 * s0_t0 * s0_t1 * q5_d;
-        let s16_t0 = s1_t0 * s1_t0;
-        let s16_t1 = s1_t1 * s1_t1;
-        let s16_t2 = 0.8636 * dt_cr_link4_hy;
-        let dt_cr_link3_hx = s1_t0 * dt_cr_link4_hx - s1_t1 * q4_d * cr_link4_hx;
-        let dt_cr_link3_hy = s1_t0 * q4_d * cr_link4_hx + s1_t1 * dt_cr_link4_hx;
-        let dt_cr_link3_ixx = q4_d
-            * (0.00547636 * s1_t0 * s1_t1 - 2.0 * s1_t0 * s1_t1 * cr_link4_ixx) + s16_t2
-            + s16_t0 * dt_cr_link4_ixx;
-        let dt_cr_link3_ixy = q4_d
-            * (s16_t0 * cr_link4_ixx + 0.00273818 * s16_t1 - s16_t1 * cr_link4_ixx
-                - 0.00273818 * s16_t0) + s1_t0 * s1_t1 * dt_cr_link4_ixx;
-        let dt_cr_link3_ixz = q4_d
-            * (0.4318 * s1_t1 * cr_link4_hx - s1_t1 * cr_link4_ixy)
-            - 0.4318 * s1_t0 * dt_cr_link4_hx + s1_t0 * dt_cr_link4_ixy;
-        let dt_cr_link3_iyy = s16_t2
-            + q4_d * (2.0 * s1_t0 * s1_t1 * cr_link4_ixx - 0.00547636 * s1_t0 * s1_t1)
-            + s16_t1 * dt_cr_link4_ixx;
-        let dt_cr_link3_iyz = q4_d
-            * (s1_t0 * cr_link4_ixy - 0.4318 * s1_t0 * cr_link4_hx)
-            - 0.4318 * s1_t1 * dt_cr_link4_hx + s1_t1 * dt_cr_link4_ixy;
-        let s17_t0 = -s2_t01 * cr_link3_hx;
-        let s17_t1 = -s2_t00 * cr_link3_hz;
-        let s17_t2 = s17_t0 + s17_t1;
-        let s17_t3 = -0.3001 * dt_cr_link3_hy;
-        let dt_cr_link2_hx = q3_d * (s17_t0 + s17_t1 - 0.122815 * s2_t01)
-            + s2_t00 * dt_cr_link3_hx - s2_t01 * dt_cr_link4_hy;
-        let dt_cr_link2_hy = q3_d * (s2_t04 + s2_t05 + 0.122815 * s2_t00)
-            + s2_t01 * dt_cr_link3_hx + s2_t00 * dt_cr_link4_hy;
-        let dt_cr_link2_hz = -dt_cr_link3_hy;
-        let dt_cr_link2_ixx = q3_d
-            * (2.0 * s2_t00 * s2_t01 * cr_link3_izz
-                - 2.0 * s2_t00 * s2_t01 * cr_link3_ixx + 2.0 * s2_t03 * cr_link3_ixz
-                - 2.0 * s2_t02 * cr_link3_ixz + 0.0406 * s2_t01 * s2_t06
-                - 0.0406 * s2_t00 * s17_t2 + 0.004986289 * s2_t00 * s2_t01)
-            + dt_cr_link3_hx * (0.0406 - 0.0406 * s2_t02) + s17_t3
-            + 0.0406 * s2_t00 * s2_t01 * dt_cr_link4_hy + s2_t02 * dt_cr_link3_ixx
-            - 2.0 * s2_t00 * s2_t01 * dt_cr_link3_ixz + s2_t03 * dt_cr_link4_iyy;
-        let dt_cr_link2_ixy = q3_d
-            * (s2_t02 * cr_link3_ixx + s2_t03 * cr_link3_izz - 0.0406 * s2_t00 * s2_t06
-                - 0.0024931445 * s2_t02 + 0.0203 * s2_t01 * s2_t09
-                + 0.0024931445 * s2_t03 - s2_t03 * cr_link3_ixx - s2_t02 * cr_link3_izz
-                - 0.0203 * s2_t01 * s17_t2 - 4.0 * s2_t00 * s2_t01 * cr_link3_ixz)
-            - 0.0406 * s2_t00 * s2_t01 * dt_cr_link3_hx
-            + dt_cr_link4_hy * (0.0203 * s2_t03 - 0.0203 * s2_t02)
-            + s2_t00 * s2_t01 * dt_cr_link3_ixx + dt_cr_link3_ixz * (s2_t02 - s2_t03)
-            - s2_t00 * s2_t01 * dt_cr_link4_iyy;
-        let dt_cr_link2_ixz = q3_d
-            * (s2_t01 * cr_link3_ixy + s2_t00 * cr_link3_iyz
-                - 0.0203 * s2_t01 * cr_link3_hy + 0.01842839075 * s2_t01
-                + 0.15005 * s2_t00 * cr_link3_hz + 0.15005 * s2_t01 * cr_link3_hx)
-            - 0.15005 * s2_t00 * dt_cr_link3_hx + 0.0203 * s2_t00 * dt_cr_link3_hy
-            + 0.15005 * s2_t01 * dt_cr_link4_hy - s2_t00 * dt_cr_link3_ixy
-            + s2_t01 * dt_cr_link3_iyz;
-        let dt_cr_link2_iyy = s17_t3
-            + q3_d
-                * (2.0 * s2_t00 * s2_t01 * cr_link3_ixx
-                    - 2.0 * s2_t00 * s2_t01 * cr_link3_izz - 2.0 * s2_t03 * cr_link3_ixz
-                    + 2.0 * s2_t02 * cr_link3_ixz - 0.0406 * s2_t00 * s2_t09
-                    - 0.0406 * s2_t01 * s2_t06 - 0.004986289 * s2_t00 * s2_t01)
-            + dt_cr_link3_hx * (0.0406 - 0.0406 * s2_t03)
-            - 0.0406 * s2_t00 * s2_t01 * dt_cr_link4_hy + s2_t03 * dt_cr_link3_ixx
-            + 2.0 * s2_t00 * s2_t01 * dt_cr_link3_ixz + s2_t02 * dt_cr_link4_iyy;
-        let dt_cr_link2_iyz = q3_d
-            * (s2_t01 * cr_link3_iyz - s2_t00 * cr_link3_ixy
-                - 0.15005 * s2_t00 * cr_link3_hx + 0.15005 * s2_t01 * cr_link3_hz
-                - 0.01842839075 * s2_t00 + 0.0203 * s2_t00 * cr_link3_hy)
-            - 0.15005 * s2_t01 * dt_cr_link3_hx + 0.0203 * s2_t01 * dt_cr_link3_hy
-            - 0.15005 * s2_t00 * dt_cr_link4_hy - s2_t01 * dt_cr_link3_ixy
-            - s2_t00 * dt_cr_link3_iyz;
-        let dt_cr_link2_izz = dt_cr_link3_iyy + 0.0406 * dt_cr_link3_hx;
-        let (s18_t1, s18_t0) = libm::sincos(q2);
-        let s18_t2 = s18_t0 * s18_t0;
-        let s18_t3 = s18_t1 * s18_t1;
-        let dt_cr_link1_iyy = q2_d
-            * (2.0 * s18_t0 * s18_t1 * cr_link2_ixx
-                - 2.0 * s18_t0 * s18_t1 * cr_link2_iyy - 2.0 * s18_t3 * cr_link2_ixy
-                + 2.0 * s18_t2 * cr_link2_ixy
-                - 0.8636 * s18_t0 * (s18_t1 * cr_link2_hx + s18_t0 * cr_link2_hy)
-                - 0.8636 * s18_t1 * (s18_t0 * cr_link2_hx - s18_t1 * cr_link2_hy)
-                - 8.744563156 * s18_t0 * s18_t1)
-            + dt_cr_link2_hx * (0.8636 - 0.8636 * s18_t3)
-            - 0.8636 * s18_t0 * s18_t1 * dt_cr_link2_hy + s18_t3 * dt_cr_link2_ixx
-            + 2.0 * s18_t0 * s18_t1 * dt_cr_link2_ixy + s18_t2 * dt_cr_link2_iyy;
-        let dt_cr_link2_0_nx = dt_cr_link2_ixz - 0.4318 * dt_cr_link2_hz;
-        let dt_cr_link2_0_nz = dt_cr_link2_izz + 0.4318 * dt_cr_link2_hx;
-        let dt_cr_link2_0_link1_ny = s18_t0 * dt_cr_link2_iyz
-            + q2_d * (s18_t0 * cr_link2_0_nx - s18_t1 * cr_link2_iyz)
-            + s18_t1 * dt_cr_link2_0_nx;
-        let dt_cr_link3_0_nx = 0.0203 * dt_cr_link3_hy - dt_cr_link3_ixy;
-        let dt_cr_link3_0_ny = -0.0203 * dt_cr_link3_hx - dt_cr_link3_iyy;
-        let dt_cr_link3_0_nz = -dt_cr_link3_iyz;
-        let dt_cr_link3_0_fx = -dt_cr_link4_hy;
-        let dt_cr_link3_0_link2_nx = q3_d
-            * (0.15005 * s2_t01 * cr_link3_0_fz - s2_t01 * cr_link3_0_nx
-                - s2_t00 * cr_link3_0_nz - 0.15005 * s2_t00 * cr_link3_0_fx)
-            - 0.15005 * s2_t00 * dt_cr_link3_hx + s2_t00 * dt_cr_link3_0_nx
-            - s2_t01 * dt_cr_link3_0_nz - 0.15005 * s2_t01 * dt_cr_link3_0_fx;
-        let dt_cr_link3_0_link2_ny = q3_d
-            * (s2_t00 * cr_link3_0_nx - s2_t01 * cr_link3_0_nz
-                - 0.15005 * s2_t00 * cr_link3_0_fz - 0.15005 * s2_t01 * cr_link3_0_fx)
-            - 0.15005 * s2_t01 * dt_cr_link3_hx + s2_t01 * dt_cr_link3_0_nx
-            + s2_t00 * dt_cr_link3_0_nz + 0.15005 * s2_t00 * dt_cr_link3_0_fx;
-        let dt_cr_link3_0_link2_nz = 0.0203 * dt_cr_link3_hx - dt_cr_link3_0_ny;
-        let dt_cr_link3_0_link2_fy = s2_t00 * dt_cr_link3_hx + s2_t01 * dt_cr_link3_0_fx
-            + q3_d * (s2_t00 * cr_link3_0_fx - s2_t01 * cr_link3_0_fz);
-        let dt_cr_link3_0_link1_ny = q2_d
-            * (s18_t0 * cr_link3_0_link2_nx - s18_t1 * cr_link3_0_link2_ny)
-            + s18_t1 * dt_cr_link3_0_link2_nx + s18_t0 * dt_cr_link3_0_link2_ny;
-        let dt_cr_link4_0_fz = -dt_cr_link4_hx;
-        let dt_cr_link4_0_link3_nx = s1_t0 * dt_cr_link4_ixy
-            + q4_d * (-s1_t1 * cr_link4_ixy - 0.4318 * s1_t1 * cr_link4_0_fz)
-            + 0.4318 * s1_t0 * dt_cr_link4_0_fz;
-        let dt_cr_link4_0_link3_ny = s1_t1 * dt_cr_link4_ixy
-            + q4_d * (s1_t0 * cr_link4_ixy + 0.4318 * s1_t0 * cr_link4_0_fz)
-            + 0.4318 * s1_t1 * dt_cr_link4_0_fz;
-        let dt_cr_link4_0_link3_fx = s1_t1 * dt_cr_link4_0_fz
-            + s1_t0 * q4_d * cr_link4_0_fz;
-        let dt_cr_link4_0_link3_fy = s1_t1 * q4_d * cr_link4_0_fz
-            - s1_t0 * dt_cr_link4_0_fz;
-        let dt_cr_link4_0_link2_nx = q3_d
-            * (-0.0203 * s2_t00 * cr_link4_0_link3_fy - s2_t01 * cr_link4_0_link3_nx
-                - s2_t00 * cr_link4_iyy - 0.15005 * s2_t00 * cr_link4_0_link3_fx)
-            - s2_t01 * dt_cr_link4_iyy + s2_t00 * dt_cr_link4_0_link3_nx
-            - 0.15005 * s2_t01 * dt_cr_link4_0_link3_fx
-            - 0.0203 * s2_t01 * dt_cr_link4_0_link3_fy;
-        let dt_cr_link4_0_link2_ny = q3_d
-            * (s2_t00 * cr_link4_0_link3_nx - s2_t01 * cr_link4_iyy
-                - 0.0203 * s2_t01 * cr_link4_0_link3_fy
-                - 0.15005 * s2_t01 * cr_link4_0_link3_fx) + s2_t00 * dt_cr_link4_iyy
-            + s2_t01 * dt_cr_link4_0_link3_nx + 0.15005 * s2_t00 * dt_cr_link4_0_link3_fx
-            + 0.0203 * s2_t00 * dt_cr_link4_0_link3_fy;
-        let dt_cr_link4_0_link2_nz = -dt_cr_link4_0_link3_ny;
-        let dt_cr_link4_0_link2_fy = s2_t01 * dt_cr_link4_0_link3_fx
-            + s2_t00 * q3_d * cr_link4_0_link3_fx;
-        let dt_cr_link4_0_link2_fz = -dt_cr_link4_0_link3_fy;
-        let dt_cr_link4_0_link1_ny = q2_d
-            * (s18_t0 * cr_link4_0_link2_nx - s18_t1 * cr_link4_0_link2_ny
-                + 0.4318 * s18_t1 * cr_link4_0_link2_fz)
-            + s18_t1 * dt_cr_link4_0_link2_nx + s18_t0 * dt_cr_link4_0_link2_ny
-            - 0.4318 * s18_t0 * dt_cr_link4_0_link2_fz;
-        let dt_cr_link5_0_link4_fx = 0.00288 * s0_t1 * q5_d;
-        let dt_cr_link5_0_link4_fy = -0.00288 * s0_t0 * q5_d;
-        let dt_cr_link5_0_link3_nx = q4_d
-            * (0.00064216 * s1_t0 - 0.4318 * s1_t0 * cr_link5_0_link4_fx)
-            - 0.4318 * s1_t1 * dt_cr_link5_0_link4_fx;
-        let dt_cr_link5_0_link3_ny = q4_d
-            * (0.00064216 * s1_t1 - 0.4318 * s1_t1 * cr_link5_0_link4_fx)
-            + 0.4318 * s1_t0 * dt_cr_link5_0_link4_fx;
-        let dt_cr_link5_0_link3_fx = s1_t0 * dt_cr_link5_0_link4_fx
-            - s1_t1 * q4_d * cr_link5_0_link4_fx;
-        let dt_cr_link5_0_link3_fy = s1_t1 * dt_cr_link5_0_link4_fx
-            + s1_t0 * q4_d * cr_link5_0_link4_fx;
-        let dt_cr_link5_0_link2_nx = q3_d
-            * (0.15005 * s2_t01 * cr_link5_0_link4_fy
-                - 0.0203 * s2_t00 * cr_link5_0_link3_fy - s2_t01 * cr_link5_0_link3_nx
-                - 0.15005 * s2_t00 * cr_link5_0_link3_fx)
-            - 0.15005 * s2_t00 * dt_cr_link5_0_link4_fy + s2_t00 * dt_cr_link5_0_link3_nx
-            - 0.15005 * s2_t01 * dt_cr_link5_0_link3_fx
-            - 0.0203 * s2_t01 * dt_cr_link5_0_link3_fy;
-        let dt_cr_link5_0_link2_ny = q3_d
-            * (s2_t00 * cr_link5_0_link3_nx - 0.0203 * s2_t01 * cr_link5_0_link3_fy
-                - 0.15005 * s2_t00 * cr_link5_0_link4_fy
-                - 0.15005 * s2_t01 * cr_link5_0_link3_fx)
-            - 0.15005 * s2_t01 * dt_cr_link5_0_link4_fy + s2_t01 * dt_cr_link5_0_link3_nx
-            + 0.15005 * s2_t00 * dt_cr_link5_0_link3_fx
-            + 0.0203 * s2_t00 * dt_cr_link5_0_link3_fy;
-        let dt_cr_link5_0_link2_nz = 0.0203 * dt_cr_link5_0_link4_fy
-            - dt_cr_link5_0_link3_ny;
-        let dt_cr_link5_0_link2_fy = s2_t00 * dt_cr_link5_0_link4_fy
-            + s2_t01 * dt_cr_link5_0_link3_fx
-            + q3_d * (s2_t00 * cr_link5_0_link3_fx - s2_t01 * cr_link5_0_link4_fy);
-        let dt_cr_link5_0_link2_fz = -dt_cr_link5_0_link3_fy;
-        let dt_cr_link5_0_link1_ny = q2_d
-            * (s18_t0 * cr_link5_0_link2_nx - s18_t1 * cr_link5_0_link2_ny
-                + 0.4318 * s18_t1 * cr_link5_0_link2_fz)
-            + s18_t1 * dt_cr_link5_0_link2_nx + s18_t0 * dt_cr_link5_0_link2_ny
-            - 0.4318 * s18_t0 * dt_cr_link5_0_link2_fz;
-        let dt_cr_link6_0_link4_nx = -0.00004 * s0_t0 * q5_d;
-        let dt_cr_link6_0_link4_ny = -0.00004 * s0_t1 * q5_d;
-        let dt_cr_link6_0_link3_nx = s1_t0 * dt_cr_link6_0_link4_nx
-            - s1_t1 * q4_d * cr_link6_0_link4_nx;
-        let dt_cr_link6_0_link3_ny = s1_t0 * q4_d * cr_link6_0_link4_nx
-            + s1_t1 * dt_cr_link6_0_link4_nx;
-        let dt_cr_link6_0_link2_nx = q3_d
-            * (-s2_t01 * cr_link6_0_link3_nx - s2_t00 * cr_link6_0_link4_ny)
-            - s2_t01 * dt_cr_link6_0_link4_ny + s2_t00 * dt_cr_link6_0_link3_nx;
-        let dt_cr_link6_0_link2_ny = q3_d
-            * (s2_t00 * cr_link6_0_link3_nx - s2_t01 * cr_link6_0_link4_ny)
-            + s2_t00 * dt_cr_link6_0_link4_ny + s2_t01 * dt_cr_link6_0_link3_nx;
-        let dt_cr_link6_0_link2_nz = -dt_cr_link6_0_link3_ny;
-        let dt_cr_link6_0_link1_ny = q2_d
-            * (s18_t0 * cr_link6_0_link2_nx - s18_t1 * cr_link6_0_link2_ny)
-            + s18_t1 * dt_cr_link6_0_link2_nx + s18_t0 * dt_cr_link6_0_link2_ny;
-        let p_link2_dwx = s18_t1 * q1_d;
-        let p_link2_dwy = s18_t0 * q1_d;
-        let p_link2_dvy = 0.4318 * q2_d;
-        let p_link2_dvz = -0.4318 * s18_t0 * q1_d;
-        let p_link3_dwx = s2_t00 * p_link2_dwx + s2_t01 * p_link2_dwy;
-        let p_link3_dwy = -q2_d - q3_d;
-        let p_link3_dwz = s2_t00 * p_link2_dwy - s2_t01 * p_link2_dwx;
-        let p_link3_dvx = 0.15005 * s2_t00 * p_link2_dwy + s2_t01 * p_link2_dvy
-            - 0.15005 * s2_t01 * p_link2_dwx;
-        let p_link3_dvy = 0.0203 * s2_t00 * p_link2_dwy - p_link2_dvz
-            - 0.0203 * s2_t01 * p_link2_dwx;
-        let p_link3_dvz = 0.0203 * q2_d + 0.0203 * q3_d - 0.15005 * s2_t01 * p_link2_dwy
-            + s2_t00 * p_link2_dvy - 0.15005 * s2_t00 * p_link2_dwx;
-        let p_link4_dwx = s1_t0 * p_link3_dwx + s1_t1 * p_link3_dwy;
-        let p_link4_dwy = q4_d + p_link3_dwz;
-        let p_link4_dwz = s1_t1 * p_link3_dwx - s1_t0 * p_link3_dwy;
-        let p_link4_dvx = s1_t0 * p_link3_dvx + 0.4318 * s1_t0 * p_link3_dwy
-            + s1_t1 * p_link3_dvy - 0.4318 * s1_t1 * p_link3_dwx;
-        let p_link4_dvz = s1_t1 * p_link3_dvx + 0.4318 * s1_t1 * p_link3_dwy
-            - s1_t0 * p_link3_dvy + 0.4318 * s1_t0 * p_link3_dwx;
-        let p_link5_dwx = s0_t0 * p_link4_dwx + s0_t1 * p_link4_dwy;
-        let p_link5_dwy = -q5_d - p_link4_dwz;
-        let p_link5_dwz = s0_t0 * p_link4_dwy - s0_t1 * p_link4_dwx;
-        let p_link5_dvx = s0_t0 * p_link4_dvx + s0_t1 * p_link3_dvz;
-        let p_link5_dvy = -p_link4_dvz;
-        let p_link5_dvz = s0_t0 * p_link3_dvz - s0_t1 * p_link4_dvx;
-        let (s40_t1, s40_t0) = libm::sincos(q6);
-        let p_link6_dwx = s40_t0 * p_link5_dwx + s40_t1 * p_link5_dwy;
-        let p_link6_dwy = s40_t0 * p_link5_dwy - s40_t1 * p_link5_dwx;
-        let p_link6_dwz = q6_d + p_link5_dwz;
-        let p_link6_dvx = s40_t0 * p_link5_dvx + s40_t1 * p_link5_dvy;
-        let p_link6_dvy = s40_t0 * p_link5_dvy - s40_t1 * p_link5_dvx;
-        let p_link6_nx = 0.00024216 * p_link6_dwx - 0.00288 * p_link6_dvy;
-        let p_link6_ny = 0.00288 * p_link6_dvx + 0.00024216 * p_link6_dwy;
-        let p_link6_nz = 0.00004 * p_link6_dwz;
-        let p_link6_fx = 0.09 * p_link6_dvx + 0.00288 * p_link6_dwy;
-        let p_link6_fy = 0.09 * p_link6_dvy - 0.00288 * p_link6_dwx;
-        let p_link6_fz = 0.09 * p_link5_dvz;
-        let p_link5_nx = s40_t0 * p_link6_nx - s40_t1 * p_link6_ny
-            + 0.0003 * p_link5_dwx;
-        let p_link5_ny = s40_t1 * p_link6_nx + s40_t0 * p_link6_ny
-            + 0.0004 * p_link5_dwy;
-        let p_link5_nz = p_link6_nz + 0.0003 * p_link5_dwz;
-        let p_link5_fx = s40_t0 * p_link6_fx - s40_t1 * p_link6_fy + 0.34 * p_link5_dvx;
-        let p_link5_fy = s40_t1 * p_link6_fx + s40_t0 * p_link6_fy + 0.34 * p_link5_dvy;
-        let p_link5_fz = p_link6_fz + 0.34 * p_link5_dvz;
-        let p_link4_nx = s0_t0 * p_link5_nx - s0_t1 * p_link5_nz + 0.01558 * p_link4_dvz
-            + 0.00209602 * p_link4_dwx;
-        let p_link4_ny = s0_t1 * p_link5_nx + s0_t0 * p_link5_nz + 0.0013 * p_link4_dwy;
-        let p_link4_nz = 0.00209602 * p_link4_dwz - p_link5_ny - 0.01558 * p_link4_dvx;
-        let p_link4_fx = s0_t0 * p_link5_fx - s0_t1 * p_link5_fz + 0.82 * p_link4_dvx
-            - 0.01558 * p_link4_dwz;
-        let p_link4_fy = s0_t1 * p_link5_fx + s0_t0 * p_link5_fz + 0.82 * p_link3_dvz;
-        let p_link4_fz = 0.82 * p_link4_dvz - p_link5_fy + 0.01558 * p_link4_dwx;
-        let p_link3_nx = s1_t0 * p_link4_nx + s1_t1 * p_link4_nz
-            + 0.4318 * s1_t0 * p_link4_fz - 0.4318 * s1_t1 * p_link4_fx
-            - 0.06768 * p_link3_dvz - 0.001373904 * p_link3_dwy + 0.0068208 * p_link3_dwz
-            - 0.336 * p_link3_dvy + 0.090474288 * p_link3_dwx;
-        let p_link3_nz = p_link4_ny - 0.09744 * p_link3_dvy + 0.0068208 * p_link3_dwx
-            + 0.0047376 * p_link3_dwy + 0.06768 * p_link3_dvx + 0.01543232 * p_link3_dwz;
-        let p_link3_fx = s1_t0 * p_link4_fx + s1_t1 * p_link4_fz + 4.8 * p_link3_dvx
-            + 0.336 * p_link3_dwy + 0.06768 * p_link3_dwz;
-        let p_link3_fy = s1_t1 * p_link4_fx - s1_t0 * p_link4_fz + 4.8 * p_link3_dvy
-            - 0.09744 * p_link3_dwz - 0.336 * p_link3_dwx;
-        let p_link3_fz = p_link4_fy + 4.8 * p_link3_dvz - 0.06768 * p_link3_dwx
-            + 0.09744 * p_link3_dwy;
-        let p_link2_nx = 1.4401023 * q2_d + s2_t00 * p_link3_nx - s2_t01 * p_link3_nz
-            - 0.0203 * s2_t01 * p_link3_fy - 0.15005 * s2_t00 * p_link3_fz
-            - 0.15005 * s2_t01 * p_link3_fx + 0.1044 * p_link2_dvz
-            + 0.03798072 * p_link2_dwy - 3.9585 * p_link2_dvy + 1.03118515 * p_link2_dwx;
-        let p_link2_ny = s2_t01 * p_link3_nx - 0.023751 * q2_d + s2_t00 * p_link3_nz
-            + 0.15005 * s2_t00 * p_link3_fx - 0.15005 * s2_t01 * p_link3_fz
-            + 0.0203 * s2_t00 * p_link3_fy + 0.03798072 * p_link2_dwx
-            + 6.33012 * p_link2_dvz + 3.727456406 * p_link2_dwy;
-        let p_link2_fz = 17.4 * p_link2_dvz - p_link3_fy + 0.1044 * p_link2_dwx
-            + 6.33012 * p_link2_dwy;
-        let dq1_p_link2_dwx = s18_t0 * q1_d;
-        let dq1_p_link2_dwy = -s18_t1 * q1_d;
-        let dq1_p_link2_dvz = 0.4318 * s18_t1 * q1_d;
-        let dq1_p_link3_dwx = s2_t00 * dq1_p_link2_dwx + s2_t01 * dq1_p_link2_dwy;
-        let dq1_p_link3_dwz = s2_t00 * dq1_p_link2_dwy - s2_t01 * dq1_p_link2_dwx;
-        let dq1_p_link3_dvx = 0.15005 * s2_t00 * dq1_p_link2_dwy
-            - 0.15005 * s2_t01 * dq1_p_link2_dwx;
-        let dq1_p_link3_dvy = 0.0203 * s2_t00 * dq1_p_link2_dwy
-            - 0.0203 * s2_t01 * dq1_p_link2_dwx - dq1_p_link2_dvz;
-        let dq1_p_link3_dvz = -0.15005 * s2_t00 * dq1_p_link2_dwx
-            - 0.15005 * s2_t01 * dq1_p_link2_dwy;
-        let dq1_p_link4_dwx = s1_t0 * dq1_p_link3_dwx;
-        let dq1_p_link4_dwz = s1_t1 * dq1_p_link3_dwx;
-        let dq1_p_link4_dvx = s1_t0 * dq1_p_link3_dvx - 0.4318 * s1_t1 * dq1_p_link3_dwx
-            + s1_t1 * dq1_p_link3_dvy;
-        let dq1_p_link4_dvz = 0.4318 * s1_t0 * dq1_p_link3_dwx + s1_t1 * dq1_p_link3_dvx
-            - s1_t0 * dq1_p_link3_dvy;
-        let dq1_p_link5_dwx = s0_t0 * dq1_p_link4_dwx + s0_t1 * dq1_p_link3_dwz;
-        let dq1_p_link5_dwy = -dq1_p_link4_dwz;
-        let dq1_p_link5_dwz = s0_t0 * dq1_p_link3_dwz - s0_t1 * dq1_p_link4_dwx;
-        let dq1_p_link5_dvx = s0_t1 * dq1_p_link3_dvz + s0_t0 * dq1_p_link4_dvx;
-        let dq1_p_link5_dvy = -dq1_p_link4_dvz;
-        let dq1_p_link5_dvz = s0_t0 * dq1_p_link3_dvz - s0_t1 * dq1_p_link4_dvx;
-        let dq1_p_link6_dwx = s40_t0 * dq1_p_link5_dwx + s40_t1 * dq1_p_link5_dwy;
-        let dq1_p_link6_dwy = s40_t0 * dq1_p_link5_dwy - s40_t1 * dq1_p_link5_dwx;
-        let dq1_p_link6_dvx = s40_t0 * dq1_p_link5_dvx + s40_t1 * dq1_p_link5_dvy;
-        let dq1_p_link6_dvy = s40_t0 * dq1_p_link5_dvy - s40_t1 * dq1_p_link5_dvx;
-        let dq1_p_link6_nx = 0.00024216 * dq1_p_link6_dwx - 0.00288 * dq1_p_link6_dvy;
-        let dq1_p_link6_ny = 0.00024216 * dq1_p_link6_dwy + 0.00288 * dq1_p_link6_dvx;
-        let dq1_p_link6_nz = 0.00004 * dq1_p_link5_dwz;
-        let dq1_p_link6_fx = 0.00288 * dq1_p_link6_dwy + 0.09 * dq1_p_link6_dvx;
-        let dq1_p_link6_fy = 0.09 * dq1_p_link6_dvy - 0.00288 * dq1_p_link6_dwx;
-        let dq1_p_link6_fz = 0.09 * dq1_p_link5_dvz;
-        let dq1_p_link5_nx = 0.0003 * dq1_p_link5_dwx + s40_t0 * dq1_p_link6_nx
-            - s40_t1 * dq1_p_link6_ny;
-        let dq1_p_link5_ny = 0.0004 * dq1_p_link5_dwy + s40_t1 * dq1_p_link6_nx
-            + s40_t0 * dq1_p_link6_ny;
-        let dq1_p_link5_nz = dq1_p_link6_nz + 0.0003 * dq1_p_link5_dwz;
-        let dq1_p_link5_fx = 0.34 * dq1_p_link5_dvx + s40_t0 * dq1_p_link6_fx
-            - s40_t1 * dq1_p_link6_fy;
-        let dq1_p_link5_fy = 0.34 * dq1_p_link5_dvy + s40_t1 * dq1_p_link6_fx
-            + s40_t0 * dq1_p_link6_fy;
-        let dq1_p_link5_fz = dq1_p_link6_fz + 0.34 * dq1_p_link5_dvz;
-        let dq1_p_link4_nx = 0.00209602 * dq1_p_link4_dwx + 0.01558 * dq1_p_link4_dvz
-            + s0_t0 * dq1_p_link5_nx - s0_t1 * dq1_p_link5_nz;
-        let dq1_p_link4_ny = 0.0013 * dq1_p_link3_dwz + s0_t1 * dq1_p_link5_nx
-            + s0_t0 * dq1_p_link5_nz;
-        let dq1_p_link4_nz = 0.00209602 * dq1_p_link4_dwz - 0.01558 * dq1_p_link4_dvx
-            - dq1_p_link5_ny;
-        let dq1_p_link4_fx = 0.82 * dq1_p_link4_dvx - 0.01558 * dq1_p_link4_dwz
-            + s0_t0 * dq1_p_link5_fx - s0_t1 * dq1_p_link5_fz;
-        let dq1_p_link4_fy = 0.82 * dq1_p_link3_dvz + s0_t1 * dq1_p_link5_fx
-            + s0_t0 * dq1_p_link5_fz;
-        let dq1_p_link4_fz = 0.01558 * dq1_p_link4_dwx + 0.82 * dq1_p_link4_dvz
-            - dq1_p_link5_fy;
-        let dq1_p_link3_nx = 0.090474288 * dq1_p_link3_dwx + 0.0068208 * dq1_p_link3_dwz
-            - 0.336 * dq1_p_link3_dvy - 0.06768 * dq1_p_link3_dvz
-            + s1_t0 * dq1_p_link4_nx + s1_t1 * dq1_p_link4_nz
-            - 0.4318 * s1_t1 * dq1_p_link4_fx + 0.4318 * s1_t0 * dq1_p_link4_fz;
-        let dq1_p_link3_ny = 0.0047376 * dq1_p_link3_dwz - 0.001373904 * dq1_p_link3_dwx
-            + 0.336 * dq1_p_link3_dvx + 0.09744 * dq1_p_link3_dvz
-            + s1_t1 * dq1_p_link4_nx - s1_t0 * dq1_p_link4_nz
-            + 0.4318 * s1_t0 * dq1_p_link4_fx + 0.4318 * s1_t1 * dq1_p_link4_fz;
-        let dq1_p_link3_nz = dq1_p_link4_ny + 0.0068208 * dq1_p_link3_dwx
-            + 0.01543232 * dq1_p_link3_dwz + 0.06768 * dq1_p_link3_dvx
-            - 0.09744 * dq1_p_link3_dvy;
-        let dq1_p_link3_fx = s1_t0 * dq1_p_link4_fx + s1_t1 * dq1_p_link4_fz
-            + 0.06768 * dq1_p_link3_dwz + 4.8 * dq1_p_link3_dvx;
-        let dq1_p_link3_fy = s1_t1 * dq1_p_link4_fx - 0.336 * dq1_p_link3_dwx
-            - 0.09744 * dq1_p_link3_dwz + 4.8 * dq1_p_link3_dvy - s1_t0 * dq1_p_link4_fz;
-        let dq1_p_link3_fz = dq1_p_link4_fy - 0.06768 * dq1_p_link3_dwx
-            + 4.8 * dq1_p_link3_dvz;
-        let dq1_p_link2_nx = 1.03118515 * dq1_p_link2_dwx + 0.03798072 * dq1_p_link2_dwy
-            + 0.1044 * dq1_p_link2_dvz + s2_t00 * dq1_p_link3_nx
-            - s2_t01 * dq1_p_link3_nz - 0.15005 * s2_t01 * dq1_p_link3_fx
-            - 0.0203 * s2_t01 * dq1_p_link3_fy - 0.15005 * s2_t00 * dq1_p_link3_fz;
-        let dq1_p_link2_ny = 0.03798072 * dq1_p_link2_dwx + 3.727456406 * dq1_p_link2_dwy
-            + 6.33012 * dq1_p_link2_dvz + s2_t01 * dq1_p_link3_nx
-            + s2_t00 * dq1_p_link3_nz + 0.15005 * s2_t00 * dq1_p_link3_fx
-            + 0.0203 * s2_t00 * dq1_p_link3_fy - 0.15005 * s2_t01 * dq1_p_link3_fz;
-        let dq1_p_link2_fz = 0.1044 * dq1_p_link2_dwx + 6.33012 * dq1_p_link2_dwy
-            + 17.4 * dq1_p_link2_dvz - dq1_p_link3_fy;
-        let dq1_p_link1_ny = s18_t0 * p_link2_nx - s18_t1 * p_link2_ny
-            + 0.4318 * s18_t1 * p_link2_fz + s18_t1 * dq1_p_link2_nx
-            + s18_t0 * dq1_p_link2_ny - 0.4318 * s18_t0 * dq1_p_link2_fz;
-        let dq2_p_link3_dwx = s2_t00 * p_link2_dwy - s2_t01 * p_link2_dwx;
-        let dq2_p_link3_dwz = -s2_t01 * p_link2_dwy - s2_t00 * p_link2_dwx;
-        let dq2_p_link3_dvx = s2_t00 * p_link2_dvy - 0.15005 * s2_t01 * p_link2_dwy
-            - 0.15005 * s2_t00 * p_link2_dwx;
-        let dq2_p_link3_dvy = -0.0203 * s2_t01 * p_link2_dwy
-            - 0.0203 * s2_t00 * p_link2_dwx;
-        let dq2_p_link3_dvz = 0.15005 * s2_t01 * p_link2_dwx
-            - 0.15005 * s2_t00 * p_link2_dwy - s2_t01 * p_link2_dvy;
-        let dq2_p_link4_dwx = s1_t0 * dq2_p_link3_dwx;
-        let dq2_p_link4_dwz = s1_t1 * dq2_p_link3_dwx;
-        let dq2_p_link4_dvx = s1_t0 * dq2_p_link3_dvx - 0.4318 * s1_t1 * dq2_p_link3_dwx
-            + s1_t1 * dq2_p_link3_dvy;
-        let dq2_p_link4_dvz = 0.4318 * s1_t0 * dq2_p_link3_dwx + s1_t1 * dq2_p_link3_dvx
-            - s1_t0 * dq2_p_link3_dvy;
-        let dq2_p_link5_dwx = s0_t0 * dq2_p_link4_dwx + s0_t1 * dq2_p_link3_dwz;
-        let dq2_p_link5_dwy = -dq2_p_link4_dwz;
-        let dq2_p_link5_dwz = s0_t0 * dq2_p_link3_dwz - s0_t1 * dq2_p_link4_dwx;
-        let dq2_p_link5_dvx = s0_t1 * dq2_p_link3_dvz + s0_t0 * dq2_p_link4_dvx;
-        let dq2_p_link5_dvy = -dq2_p_link4_dvz;
-        let dq2_p_link5_dvz = s0_t0 * dq2_p_link3_dvz - s0_t1 * dq2_p_link4_dvx;
-        let dq2_p_link6_dwx = s40_t0 * dq2_p_link5_dwx + s40_t1 * dq2_p_link5_dwy;
-        let dq2_p_link6_dwy = s40_t0 * dq2_p_link5_dwy - s40_t1 * dq2_p_link5_dwx;
-        let dq2_p_link6_dvx = s40_t0 * dq2_p_link5_dvx + s40_t1 * dq2_p_link5_dvy;
-        let dq2_p_link6_dvy = s40_t0 * dq2_p_link5_dvy - s40_t1 * dq2_p_link5_dvx;
-        let dq2_p_link6_nx = 0.00024216 * dq2_p_link6_dwx - 0.00288 * dq2_p_link6_dvy;
-        let dq2_p_link6_ny = 0.00024216 * dq2_p_link6_dwy + 0.00288 * dq2_p_link6_dvx;
-        let dq2_p_link6_nz = 0.00004 * dq2_p_link5_dwz;
-        let dq2_p_link6_fx = 0.00288 * dq2_p_link6_dwy + 0.09 * dq2_p_link6_dvx;
-        let dq2_p_link6_fy = 0.09 * dq2_p_link6_dvy - 0.00288 * dq2_p_link6_dwx;
-        let dq2_p_link6_fz = 0.09 * dq2_p_link5_dvz;
-        let dq2_p_link5_nx = 0.0003 * dq2_p_link5_dwx + s40_t0 * dq2_p_link6_nx
-            - s40_t1 * dq2_p_link6_ny;
-        let dq2_p_link5_ny = 0.0004 * dq2_p_link5_dwy + s40_t1 * dq2_p_link6_nx
-            + s40_t0 * dq2_p_link6_ny;
-        let dq2_p_link5_nz = dq2_p_link6_nz + 0.0003 * dq2_p_link5_dwz;
-        let dq2_p_link5_fx = 0.34 * dq2_p_link5_dvx + s40_t0 * dq2_p_link6_fx
-            - s40_t1 * dq2_p_link6_fy;
-        let dq2_p_link5_fy = 0.34 * dq2_p_link5_dvy + s40_t1 * dq2_p_link6_fx
-            + s40_t0 * dq2_p_link6_fy;
-        let dq2_p_link5_fz = dq2_p_link6_fz + 0.34 * dq2_p_link5_dvz;
-        let dq2_p_link4_nx = 0.00209602 * dq2_p_link4_dwx + 0.01558 * dq2_p_link4_dvz
-            + s0_t0 * dq2_p_link5_nx - s0_t1 * dq2_p_link5_nz;
-        let dq2_p_link4_ny = 0.0013 * dq2_p_link3_dwz + s0_t1 * dq2_p_link5_nx
-            + s0_t0 * dq2_p_link5_nz;
-        let dq2_p_link4_nz = 0.00209602 * dq2_p_link4_dwz - 0.01558 * dq2_p_link4_dvx
-            - dq2_p_link5_ny;
-        let dq2_p_link4_fx = 0.82 * dq2_p_link4_dvx - 0.01558 * dq2_p_link4_dwz
-            + s0_t0 * dq2_p_link5_fx - s0_t1 * dq2_p_link5_fz;
-        let dq2_p_link4_fy = 0.82 * dq2_p_link3_dvz + s0_t1 * dq2_p_link5_fx
-            + s0_t0 * dq2_p_link5_fz;
-        let dq2_p_link4_fz = 0.01558 * dq2_p_link4_dwx + 0.82 * dq2_p_link4_dvz
-            - dq2_p_link5_fy;
-        let dq2_p_link3_nx = 0.090474288 * dq2_p_link3_dwx + 0.0068208 * dq2_p_link3_dwz
-            - 0.336 * dq2_p_link3_dvy - 0.06768 * dq2_p_link3_dvz
-            + s1_t0 * dq2_p_link4_nx + s1_t1 * dq2_p_link4_nz
-            - 0.4318 * s1_t1 * dq2_p_link4_fx + 0.4318 * s1_t0 * dq2_p_link4_fz;
-        let dq2_p_link3_ny = 0.0047376 * dq2_p_link3_dwz - 0.001373904 * dq2_p_link3_dwx
-            + 0.336 * dq2_p_link3_dvx + 0.09744 * dq2_p_link3_dvz
-            + s1_t1 * dq2_p_link4_nx - s1_t0 * dq2_p_link4_nz
-            + 0.4318 * s1_t0 * dq2_p_link4_fx + 0.4318 * s1_t1 * dq2_p_link4_fz;
-        let dq2_p_link3_nz = dq2_p_link4_ny + 0.0068208 * dq2_p_link3_dwx
-            + 0.01543232 * dq2_p_link3_dwz + 0.06768 * dq2_p_link3_dvx
-            - 0.09744 * dq2_p_link3_dvy;
-        let dq2_p_link3_fx = s1_t0 * dq2_p_link4_fx + s1_t1 * dq2_p_link4_fz
-            + 0.06768 * dq2_p_link3_dwz + 4.8 * dq2_p_link3_dvx;
-        let dq2_p_link3_fy = s1_t1 * dq2_p_link4_fx - 0.336 * dq2_p_link3_dwx
-            - 0.09744 * dq2_p_link3_dwz + 4.8 * dq2_p_link3_dvy - s1_t0 * dq2_p_link4_fz;
-        let dq2_p_link3_fz = dq2_p_link4_fy - 0.06768 * dq2_p_link3_dwx
-            + 4.8 * dq2_p_link3_dvz;
-        let dq2_p_link2_nx = 0.15005 * s2_t01 * p_link3_fz - 0.0203 * s2_t00 * p_link3_fy
-            - s2_t01 * p_link3_nx - s2_t00 * p_link3_nz - 0.15005 * s2_t00 * p_link3_fx
-            + s2_t00 * dq2_p_link3_nx - s2_t01 * dq2_p_link3_nz
-            - 0.15005 * s2_t01 * dq2_p_link3_fx - 0.0203 * s2_t01 * dq2_p_link3_fy
-            - 0.15005 * s2_t00 * dq2_p_link3_fz;
-        let dq2_p_link2_ny = s2_t00 * p_link3_nx - s2_t01 * p_link3_nz
-            - 0.0203 * s2_t01 * p_link3_fy - 0.15005 * s2_t00 * p_link3_fz
-            - 0.15005 * s2_t01 * p_link3_fx + s2_t01 * dq2_p_link3_nx
-            + s2_t00 * dq2_p_link3_nz + 0.15005 * s2_t00 * dq2_p_link3_fx
-            + 0.0203 * s2_t00 * dq2_p_link3_fy - 0.15005 * s2_t01 * dq2_p_link3_fz;
-        let dq2_p_link2_nz = 0.0203 * dq2_p_link3_fz - dq2_p_link3_ny;
-        let dq2_p_link2_fy = s2_t00 * p_link3_fx - s2_t01 * p_link3_fz
-            + s2_t01 * dq2_p_link3_fx + s2_t00 * dq2_p_link3_fz;
-        let dq2_p_link2_fz = -dq2_p_link3_fy;
-        let dq2_p_link1_ny = s18_t1 * dq2_p_link2_nx + s18_t0 * dq2_p_link2_ny
-            - 0.4318 * s18_t0 * dq2_p_link2_fz;
-        let dq3_p_link4_dwx = s1_t0 * p_link3_dwy - s1_t1 * p_link3_dwx;
-        let dq3_p_link4_dwz = s1_t0 * p_link3_dwx + s1_t1 * p_link3_dwy;
-        let dq3_p_link4_dvx = s1_t0 * p_link3_dvy - s1_t1 * p_link3_dvx
-            - 0.4318 * s1_t1 * p_link3_dwy - 0.4318 * s1_t0 * p_link3_dwx;
-        let dq3_p_link4_dvz = s1_t0 * p_link3_dvx + 0.4318 * s1_t0 * p_link3_dwy
-            + s1_t1 * p_link3_dvy - 0.4318 * s1_t1 * p_link3_dwx;
-        let dq3_p_link5_dwx = s0_t0 * dq3_p_link4_dwx;
-        let dq3_p_link5_dwy = -dq3_p_link4_dwz;
-        let dq3_p_link5_dwz = -s0_t1 * dq3_p_link4_dwx;
-        let dq3_p_link5_dvx = s0_t0 * dq3_p_link4_dvx;
-        let dq3_p_link5_dvy = -dq3_p_link4_dvz;
-        let dq3_p_link5_dvz = -s0_t1 * dq3_p_link4_dvx;
-        let dq3_p_link6_dwx = s40_t0 * dq3_p_link5_dwx + s40_t1 * dq3_p_link5_dwy;
-        let dq3_p_link6_dwy = s40_t0 * dq3_p_link5_dwy - s40_t1 * dq3_p_link5_dwx;
-        let dq3_p_link6_dvx = s40_t0 * dq3_p_link5_dvx + s40_t1 * dq3_p_link5_dvy;
-        let dq3_p_link6_dvy = s40_t0 * dq3_p_link5_dvy - s40_t1 * dq3_p_link5_dvx;
-        let dq3_p_link6_nx = 0.00024216 * dq3_p_link6_dwx - 0.00288 * dq3_p_link6_dvy;
-        let dq3_p_link6_ny = 0.00024216 * dq3_p_link6_dwy + 0.00288 * dq3_p_link6_dvx;
-        let dq3_p_link6_nz = 0.00004 * dq3_p_link5_dwz;
-        let dq3_p_link6_fx = 0.00288 * dq3_p_link6_dwy + 0.09 * dq3_p_link6_dvx;
-        let dq3_p_link6_fy = 0.09 * dq3_p_link6_dvy - 0.00288 * dq3_p_link6_dwx;
-        let dq3_p_link6_fz = 0.09 * dq3_p_link5_dvz;
-        let dq3_p_link5_nx = 0.0003 * dq3_p_link5_dwx + s40_t0 * dq3_p_link6_nx
-            - s40_t1 * dq3_p_link6_ny;
-        let dq3_p_link5_ny = 0.0004 * dq3_p_link5_dwy + s40_t1 * dq3_p_link6_nx
-            + s40_t0 * dq3_p_link6_ny;
-        let dq3_p_link5_nz = dq3_p_link6_nz + 0.0003 * dq3_p_link5_dwz;
-        let dq3_p_link5_fx = 0.34 * dq3_p_link5_dvx + s40_t0 * dq3_p_link6_fx
-            - s40_t1 * dq3_p_link6_fy;
-        let dq3_p_link5_fy = 0.34 * dq3_p_link5_dvy + s40_t1 * dq3_p_link6_fx
-            + s40_t0 * dq3_p_link6_fy;
-        let dq3_p_link5_fz = dq3_p_link6_fz + 0.34 * dq3_p_link5_dvz;
-        let dq3_p_link4_nx = 0.00209602 * dq3_p_link4_dwx + 0.01558 * dq3_p_link4_dvz
-            + s0_t0 * dq3_p_link5_nx - s0_t1 * dq3_p_link5_nz;
-        let dq3_p_link4_ny = s0_t1 * dq3_p_link5_nx + s0_t0 * dq3_p_link5_nz;
-        let dq3_p_link4_nz = 0.00209602 * dq3_p_link4_dwz - 0.01558 * dq3_p_link4_dvx
-            - dq3_p_link5_ny;
-        let dq3_p_link4_fx = 0.82 * dq3_p_link4_dvx - 0.01558 * dq3_p_link4_dwz
-            + s0_t0 * dq3_p_link5_fx - s0_t1 * dq3_p_link5_fz;
-        let dq3_p_link4_fy = s0_t1 * dq3_p_link5_fx + s0_t0 * dq3_p_link5_fz;
-        let dq3_p_link4_fz = 0.01558 * dq3_p_link4_dwx + 0.82 * dq3_p_link4_dvz
-            - dq3_p_link5_fy;
-        let dq3_p_link3_nx = s1_t0 * p_link4_nz - s1_t1 * p_link4_nx
-            - 0.4318 * s1_t1 * p_link4_fz - 0.4318 * s1_t0 * p_link4_fx
-            + s1_t0 * dq3_p_link4_nx + s1_t1 * dq3_p_link4_nz
-            - 0.4318 * s1_t1 * dq3_p_link4_fx + 0.4318 * s1_t0 * dq3_p_link4_fz;
-        let dq3_p_link3_ny = s1_t0 * p_link4_nx + s1_t1 * p_link4_nz
-            + 0.4318 * s1_t0 * p_link4_fz - 0.4318 * s1_t1 * p_link4_fx
-            + s1_t1 * dq3_p_link4_nx - s1_t0 * dq3_p_link4_nz
-            + 0.4318 * s1_t0 * dq3_p_link4_fx + 0.4318 * s1_t1 * dq3_p_link4_fz;
-        let dq3_p_link3_fx = s1_t0 * p_link4_fz + s1_t0 * dq3_p_link4_fx
-            + s1_t1 * dq3_p_link4_fz - s1_t1 * p_link4_fx;
-        let dq3_p_link3_fy = s1_t0 * p_link4_fx + s1_t1 * p_link4_fz
-            + s1_t1 * dq3_p_link4_fx - s1_t0 * dq3_p_link4_fz;
-        let dq3_p_link2_nx = s2_t00 * dq3_p_link3_nx - s2_t01 * dq3_p_link4_ny
-            - 0.15005 * s2_t01 * dq3_p_link3_fx - 0.0203 * s2_t01 * dq3_p_link3_fy
-            - 0.15005 * s2_t00 * dq3_p_link4_fy;
-        let dq3_p_link2_ny = s2_t01 * dq3_p_link3_nx + s2_t00 * dq3_p_link4_ny
-            + 0.15005 * s2_t00 * dq3_p_link3_fx + 0.0203 * s2_t00 * dq3_p_link3_fy
-            - 0.15005 * s2_t01 * dq3_p_link4_fy;
-        let dq3_p_link2_nz = 0.0203 * dq3_p_link4_fy - dq3_p_link3_ny;
-        let dq3_p_link2_fy = s2_t01 * dq3_p_link3_fx + s2_t00 * dq3_p_link4_fy;
-        let dq3_p_link2_fz = -dq3_p_link3_fy;
-        let dq3_p_link1_ny = s18_t1 * dq3_p_link2_nx + s18_t0 * dq3_p_link2_ny
-            - 0.4318 * s18_t0 * dq3_p_link2_fz;
-        let dq4_p_link5_dwx = s0_t0 * p_link4_dwy - s0_t1 * p_link4_dwx;
-        let dq4_p_link5_dwz = -s0_t0 * p_link4_dwx - s0_t1 * p_link4_dwy;
-        let dq4_p_link5_dvx = s0_t0 * p_link3_dvz - s0_t1 * p_link4_dvx;
-        let dq4_p_link5_dvz = -s0_t0 * p_link4_dvx - s0_t1 * p_link3_dvz;
-        let dq4_p_link6_dwx = s40_t0 * dq4_p_link5_dwx;
-        let dq4_p_link6_dwy = -s40_t1 * dq4_p_link5_dwx;
-        let dq4_p_link6_dvx = s40_t0 * dq4_p_link5_dvx;
-        let dq4_p_link6_dvy = -s40_t1 * dq4_p_link5_dvx;
-        let dq4_p_link6_nx = 0.00024216 * dq4_p_link6_dwx - 0.00288 * dq4_p_link6_dvy;
-        let dq4_p_link6_ny = 0.00024216 * dq4_p_link6_dwy + 0.00288 * dq4_p_link6_dvx;
-        let dq4_p_link6_nz = 0.00004 * dq4_p_link5_dwz;
-        let dq4_p_link6_fx = 0.00288 * dq4_p_link6_dwy + 0.09 * dq4_p_link6_dvx;
-        let dq4_p_link6_fy = 0.09 * dq4_p_link6_dvy - 0.00288 * dq4_p_link6_dwx;
-        let dq4_p_link6_fz = 0.09 * dq4_p_link5_dvz;
-        let dq4_p_link5_nx = 0.0003 * dq4_p_link5_dwx + s40_t0 * dq4_p_link6_nx
-            - s40_t1 * dq4_p_link6_ny;
-        let dq4_p_link5_ny = s40_t1 * dq4_p_link6_nx + s40_t0 * dq4_p_link6_ny;
-        let dq4_p_link5_nz = dq4_p_link6_nz + 0.0003 * dq4_p_link5_dwz;
-        let dq4_p_link5_fx = 0.34 * dq4_p_link5_dvx + s40_t0 * dq4_p_link6_fx
-            - s40_t1 * dq4_p_link6_fy;
-        let dq4_p_link5_fy = s40_t1 * dq4_p_link6_fx + s40_t0 * dq4_p_link6_fy;
-        let dq4_p_link5_fz = dq4_p_link6_fz + 0.34 * dq4_p_link5_dvz;
-        let dq4_p_link4_nx = s0_t0 * dq4_p_link5_nx - s0_t1 * p_link5_nx
-            - s0_t0 * p_link5_nz - s0_t1 * dq4_p_link5_nz;
-        let dq4_p_link4_ny = s0_t0 * p_link5_nx - s0_t1 * p_link5_nz
-            + s0_t1 * dq4_p_link5_nx + s0_t0 * dq4_p_link5_nz;
-        let dq4_p_link4_nz = -dq4_p_link5_ny;
-        let dq4_p_link4_fx = s0_t0 * dq4_p_link5_fx - s0_t1 * p_link5_fx
-            - s0_t0 * p_link5_fz - s0_t1 * dq4_p_link5_fz;
-        let dq4_p_link4_fy = s0_t0 * p_link5_fx - s0_t1 * p_link5_fz
-            + s0_t1 * dq4_p_link5_fx + s0_t0 * dq4_p_link5_fz;
-        let dq4_p_link4_fz = -dq4_p_link5_fy;
-        let dq4_p_link3_nx = s1_t0 * dq4_p_link4_nx + s1_t1 * dq4_p_link4_nz
-            - 0.4318 * s1_t1 * dq4_p_link4_fx + 0.4318 * s1_t0 * dq4_p_link4_fz;
-        let dq4_p_link3_ny = s1_t1 * dq4_p_link4_nx - s1_t0 * dq4_p_link4_nz
-            + 0.4318 * s1_t0 * dq4_p_link4_fx + 0.4318 * s1_t1 * dq4_p_link4_fz;
-        let dq4_p_link3_fx = s1_t0 * dq4_p_link4_fx + s1_t1 * dq4_p_link4_fz;
-        let dq4_p_link3_fy = s1_t1 * dq4_p_link4_fx - s1_t0 * dq4_p_link4_fz;
-        let dq4_p_link2_nx = s2_t00 * dq4_p_link3_nx - s2_t01 * dq4_p_link4_ny
-            - 0.15005 * s2_t01 * dq4_p_link3_fx - 0.0203 * s2_t01 * dq4_p_link3_fy
-            - 0.15005 * s2_t00 * dq4_p_link4_fy;
-        let dq4_p_link2_ny = s2_t01 * dq4_p_link3_nx + s2_t00 * dq4_p_link4_ny
-            + 0.15005 * s2_t00 * dq4_p_link3_fx + 0.0203 * s2_t00 * dq4_p_link3_fy
-            - 0.15005 * s2_t01 * dq4_p_link4_fy;
-        let dq4_p_link2_nz = 0.0203 * dq4_p_link4_fy - dq4_p_link3_ny;
-        let dq4_p_link2_fy = s2_t01 * dq4_p_link3_fx + s2_t00 * dq4_p_link4_fy;
-        let dq4_p_link2_fz = -dq4_p_link3_fy;
-        let dq4_p_link1_ny = s18_t1 * dq4_p_link2_nx + s18_t0 * dq4_p_link2_ny
-            - 0.4318 * s18_t0 * dq4_p_link2_fz;
-        let dq5_p_link6_dwx = s40_t0 * p_link5_dwy - s40_t1 * p_link5_dwx;
-        let dq5_p_link6_dwy = -s40_t0 * p_link5_dwx - s40_t1 * p_link5_dwy;
-        let dq5_p_link6_dvx = s40_t0 * p_link5_dvy - s40_t1 * p_link5_dvx;
-        let dq5_p_link6_dvy = -s40_t0 * p_link5_dvx - s40_t1 * p_link5_dvy;
-        let dq5_p_link6_nx = 0.00024216 * dq5_p_link6_dwx - 0.00288 * dq5_p_link6_dvy;
-        let dq5_p_link6_ny = 0.00024216 * dq5_p_link6_dwy + 0.00288 * dq5_p_link6_dvx;
-        let dq5_p_link6_fx = 0.00288 * dq5_p_link6_dwy + 0.09 * dq5_p_link6_dvx;
-        let dq5_p_link6_fy = 0.09 * dq5_p_link6_dvy - 0.00288 * dq5_p_link6_dwx;
-        let dq5_p_link5_nx = s40_t0 * dq5_p_link6_nx - s40_t1 * p_link6_nx
-            - s40_t0 * p_link6_ny - s40_t1 * dq5_p_link6_ny;
-        let dq5_p_link5_ny = s40_t0 * p_link6_nx - s40_t1 * p_link6_ny
-            + s40_t1 * dq5_p_link6_nx + s40_t0 * dq5_p_link6_ny;
-        let dq5_p_link5_fx = s40_t0 * dq5_p_link6_fx - s40_t1 * p_link6_fx
-            - s40_t0 * p_link6_fy - s40_t1 * dq5_p_link6_fy;
-        let dq5_p_link5_fy = s40_t0 * p_link6_fx - s40_t1 * p_link6_fy
-            + s40_t1 * dq5_p_link6_fx + s40_t0 * dq5_p_link6_fy;
-        let dq5_p_link4_nx = s0_t0 * dq5_p_link5_nx;
-        let dq5_p_link4_ny = s0_t1 * dq5_p_link5_nx;
-        let dq5_p_link4_nz = -dq5_p_link5_ny;
-        let dq5_p_link4_fx = s0_t0 * dq5_p_link5_fx;
-        let dq5_p_link4_fy = s0_t1 * dq5_p_link5_fx;
-        let dq5_p_link4_fz = -dq5_p_link5_fy;
-        let dq5_p_link3_nx = s1_t0 * dq5_p_link4_nx + s1_t1 * dq5_p_link4_nz
-            - 0.4318 * s1_t1 * dq5_p_link4_fx + 0.4318 * s1_t0 * dq5_p_link4_fz;
-        let dq5_p_link3_ny = s1_t1 * dq5_p_link4_nx - s1_t0 * dq5_p_link4_nz
-            + 0.4318 * s1_t0 * dq5_p_link4_fx + 0.4318 * s1_t1 * dq5_p_link4_fz;
-        let dq5_p_link3_fx = s1_t0 * dq5_p_link4_fx + s1_t1 * dq5_p_link4_fz;
-        let dq5_p_link3_fy = s1_t1 * dq5_p_link4_fx - s1_t0 * dq5_p_link4_fz;
-        let dq5_p_link2_nx = s2_t00 * dq5_p_link3_nx - s2_t01 * dq5_p_link4_ny
-            - 0.15005 * s2_t01 * dq5_p_link3_fx - 0.0203 * s2_t01 * dq5_p_link3_fy
-            - 0.15005 * s2_t00 * dq5_p_link4_fy;
-        let dq5_p_link2_ny = s2_t01 * dq5_p_link3_nx + s2_t00 * dq5_p_link4_ny
-            + 0.15005 * s2_t00 * dq5_p_link3_fx + 0.0203 * s2_t00 * dq5_p_link3_fy
-            - 0.15005 * s2_t01 * dq5_p_link4_fy;
-        let dq5_p_link2_nz = 0.0203 * dq5_p_link4_fy - dq5_p_link3_ny;
-        let dq5_p_link2_fy = s2_t01 * dq5_p_link3_fx + s2_t00 * dq5_p_link4_fy;
-        let dq5_p_link2_fz = -dq5_p_link3_fy;
-        let dq5_p_link1_ny = s18_t1 * dq5_p_link2_nx + s18_t0 * dq5_p_link2_ny
-            - 0.4318 * s18_t0 * dq5_p_link2_fz;
-        let ddot1_1 = 0.4318 * dt_cr_link2_hx + dt_cr_link2_0_nz;
-        let ddot1_2 = dt_cr_link3_0_link2_nz + 0.4318 * dt_cr_link3_0_link2_fy;
-        let ddot1_3 = dt_cr_link4_0_link2_nz + 0.4318 * dt_cr_link4_0_link2_fy;
-        let ddot1_4 = dt_cr_link5_0_link2_nz + 0.4318 * dt_cr_link5_0_link2_fy;
-        let ddot2_2 = 0.0203 * dt_cr_link3_hx - dt_cr_link3_0_ny;
-        let ddot2_3 = -dt_cr_link4_0_link3_ny;
-        let ddot2_4 = 0.0203 * dt_cr_link5_0_link4_fy - dt_cr_link5_0_link3_ny;
-        let ddot2_5 = -dt_cr_link6_0_link3_ny;
-        let dp2_dq1 = 0.0203 * dq1_p_link3_fz - dq1_p_link3_ny;
-        let dp4_dq1 = -dq1_p_link5_ny;
-        let dp1_dq2 = dq2_p_link2_nz + 0.4318 * dq2_p_link2_fy;
-        let dp4_dq2 = -dq2_p_link5_ny;
-        let dp1_dq3 = dq3_p_link2_nz + 0.4318 * dq3_p_link2_fy;
-        let dp2_dq3 = 0.0203 * dq3_p_link4_fy - dq3_p_link3_ny;
-        let dp4_dq3 = -dq3_p_link5_ny;
-        let dp1_dq4 = dq4_p_link2_nz + 0.4318 * dq4_p_link2_fy;
-        let dp2_dq4 = 0.0203 * dq4_p_link4_fy - dq4_p_link3_ny;
-        let dp1_dq5 = dq5_p_link2_nz + 0.4318 * dq5_p_link2_fy;
-        let dp2_dq5 = 0.0203 * dq5_p_link4_fy - dq5_p_link3_ny;
-        let dp4_dq5 = -dq5_p_link5_ny;
+        let (s15_t1, s15_t0) = libm::sincos(q2);
+        let dd1_cr_link1_iyy = 2.0 * s15_t0 * s15_t1 * cr_link2_ixx
+            - 2.0 * s15_t0 * s15_t1 * cr_link2_iyy - 2.0 * s15_t1 * s15_t1 * cr_link2_ixy
+            + 2.0 * s15_t0 * s15_t0 * cr_link2_ixy
+            - 0.8636 * s15_t0 * (s15_t1 * cr_link2_hx + s15_t0 * cr_link2_hy)
+            - 0.8636 * s15_t1 * (s15_t0 * cr_link2_hx - s15_t1 * cr_link2_hy)
+            - 8.744563156 * s15_t0 * s15_t1;
+        let dd1_cr_link2_0_link1_ny = s15_t0 * cr_link2_0_nx - s15_t1 * cr_link2_iyz;
+        let dd1_cr_link3_0_link1_ny = s15_t0 * cr_link3_0_link2_nx
+            - s15_t1 * cr_link3_0_link2_ny;
+        let dd1_cr_link4_0_link1_ny = s15_t0 * cr_link4_0_link2_nx
+            - s15_t1 * cr_link4_0_link2_ny + 0.4318 * s15_t1 * cr_link4_0_link2_fz;
+        let dd1_cr_link5_0_link1_ny = s15_t0 * cr_link5_0_link2_nx
+            - s15_t1 * cr_link5_0_link2_ny + 0.4318 * s15_t1 * cr_link5_0_link2_fz;
+        let dd1_cr_link6_0_link1_ny = s15_t0 * cr_link6_0_link2_nx
+            - s15_t1 * cr_link6_0_link2_ny;
+        let s21_t0 = -s2_t01 * cr_link3_hx;
+        let s21_t1 = -s2_t00 * cr_link3_hz;
+        let s21_t2 = s21_t0 + s21_t1;
+        let dd2_cr_link2_hx = s21_t0 + s21_t1 - 0.122815 * s2_t01;
+        let dd2_cr_link2_hy = s2_t04 + s2_t05 + 0.122815 * s2_t00;
+        let dd2_cr_link2_ixx = 2.0 * s2_t00 * s2_t01 * cr_link3_izz
+            - 2.0 * s2_t00 * s2_t01 * cr_link3_ixx + 2.0 * s2_t03 * cr_link3_ixz
+            - 2.0 * s2_t02 * cr_link3_ixz + 0.0406 * s2_t01 * s2_t06
+            - 0.0406 * s2_t00 * s21_t2 + 0.004986289 * s2_t00 * s2_t01;
+        let dd2_cr_link2_ixy = s2_t02 * cr_link3_ixx + s2_t03 * cr_link3_izz
+            - 0.0406 * s2_t00 * s2_t06 - 0.0024931445 * s2_t02 + 0.0203 * s2_t01 * s2_t09
+            + 0.0024931445 * s2_t03 - s2_t03 * cr_link3_ixx - s2_t02 * cr_link3_izz
+            - 0.0203 * s2_t01 * s21_t2 - 4.0 * s2_t00 * s2_t01 * cr_link3_ixz;
+        let dd2_cr_link2_ixz = s2_t01 * cr_link3_ixy + s2_t00 * cr_link3_iyz
+            - 0.0203 * s2_t01 * cr_link3_hy + 0.01842839075 * s2_t01
+            + 0.15005 * s2_t00 * cr_link3_hz + 0.15005 * s2_t01 * cr_link3_hx;
+        let dd2_cr_link2_iyy = 2.0 * s2_t00 * s2_t01 * cr_link3_ixx
+            - 2.0 * s2_t00 * s2_t01 * cr_link3_izz - 2.0 * s2_t03 * cr_link3_ixz
+            + 2.0 * s2_t02 * cr_link3_ixz - 0.0406 * s2_t00 * s2_t09
+            - 0.0406 * s2_t01 * s2_t06 - 0.004986289 * s2_t00 * s2_t01;
+        let dd2_cr_link2_iyz = s2_t01 * cr_link3_iyz - s2_t00 * cr_link3_ixy
+            - 0.15005 * s2_t00 * cr_link3_hx + 0.15005 * s2_t01 * cr_link3_hz
+            - 0.01842839075 * s2_t00 + 0.0203 * s2_t00 * cr_link3_hy;
+        let s22_t0 = s15_t1 * s15_t1;
+        let dd2_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd2_cr_link2_hx
+            - 0.8636 * s15_t0 * s15_t1 * dd2_cr_link2_hy + s22_t0 * dd2_cr_link2_ixx
+            + 2.0 * s15_t0 * s15_t1 * dd2_cr_link2_ixy
+            + s15_t0 * s15_t0 * dd2_cr_link2_iyy;
+        let dd2_cr_link2_0_nz = 0.4318 * dd2_cr_link2_hx;
+        let dd2_cr_link2_0_link1_ny = s15_t1 * dd2_cr_link2_ixz
+            + s15_t0 * dd2_cr_link2_iyz;
+        let dd2_cr_link3_0_link2_nx = 0.15005 * s2_t01 * cr_link3_0_fz
+            - s2_t01 * cr_link3_0_nx - s2_t00 * cr_link3_0_nz
+            - 0.15005 * s2_t00 * cr_link3_0_fx;
+        let dd2_cr_link3_0_link2_ny = s2_t00 * cr_link3_0_nx - s2_t01 * cr_link3_0_nz
+            - 0.15005 * s2_t00 * cr_link3_0_fz - 0.15005 * s2_t01 * cr_link3_0_fx;
+        let dd2_cr_link3_0_link2_fy = s2_t00 * cr_link3_0_fx - s2_t01 * cr_link3_0_fz;
+        let dd2_cr_link3_0_link1_ny = s15_t1 * dd2_cr_link3_0_link2_nx
+            + s15_t0 * dd2_cr_link3_0_link2_ny;
+        let dd2_cr_link4_0_link2_nx = -0.0203 * s2_t00 * cr_link4_0_link3_fy
+            - s2_t01 * cr_link4_0_link3_nx - s2_t00 * cr_link4_iyy
+            - 0.15005 * s2_t00 * cr_link4_0_link3_fx;
+        let dd2_cr_link4_0_link2_ny = s2_t00 * cr_link4_0_link3_nx
+            - s2_t01 * cr_link4_iyy - 0.0203 * s2_t01 * cr_link4_0_link3_fy
+            - 0.15005 * s2_t01 * cr_link4_0_link3_fx;
+        let dd2_cr_link4_0_link2_fy = s2_t00 * cr_link4_0_link3_fx;
+        let dd2_cr_link4_0_link1_ny = s15_t1 * dd2_cr_link4_0_link2_nx
+            + s15_t0 * dd2_cr_link4_0_link2_ny;
+        let dd2_cr_link5_0_link2_nx = 0.15005 * s2_t01 * cr_link5_0_link4_fy
+            - 0.0203 * s2_t00 * cr_link5_0_link3_fy - s2_t01 * cr_link5_0_link3_nx
+            - 0.15005 * s2_t00 * cr_link5_0_link3_fx;
+        let dd2_cr_link5_0_link2_ny = s2_t00 * cr_link5_0_link3_nx
+            - 0.0203 * s2_t01 * cr_link5_0_link3_fy
+            - 0.15005 * s2_t00 * cr_link5_0_link4_fy
+            - 0.15005 * s2_t01 * cr_link5_0_link3_fx;
+        let dd2_cr_link5_0_link2_fy = s2_t00 * cr_link5_0_link3_fx
+            - s2_t01 * cr_link5_0_link4_fy;
+        let dd2_cr_link5_0_link1_ny = s15_t1 * dd2_cr_link5_0_link2_nx
+            + s15_t0 * dd2_cr_link5_0_link2_ny;
+        let dd2_cr_link6_0_link2_nx = -s2_t01 * cr_link6_0_link3_nx
+            - s2_t00 * cr_link6_0_link4_ny;
+        let dd2_cr_link6_0_link2_ny = s2_t00 * cr_link6_0_link3_nx
+            - s2_t01 * cr_link6_0_link4_ny;
+        let dd2_cr_link6_0_link1_ny = s15_t1 * dd2_cr_link6_0_link2_nx
+            + s15_t0 * dd2_cr_link6_0_link2_ny;
+        let dd2_1_1 = 0.4318 * dd2_cr_link2_hx + dd2_cr_link2_0_nz;
+        let dd2_1_2 = 0.4318 * dd2_cr_link3_0_link2_fy;
+        let dd2_1_3 = 0.4318 * dd2_cr_link4_0_link2_fy;
+        let dd2_1_4 = 0.4318 * dd2_cr_link5_0_link2_fy;
+        let s34_t0 = s1_t0 * s1_t0;
+        let s34_t1 = s1_t1 * s1_t1;
+        let dd3_cr_link3_hx = -s1_t1 * cr_link4_hx;
+        let dd3_cr_link3_hy = s1_t0 * cr_link4_hx;
+        let dd3_cr_link3_ixx = 0.00547636 * s1_t0 * s1_t1
+            - 2.0 * s1_t0 * s1_t1 * cr_link4_ixx;
+        let dd3_cr_link3_ixy = s34_t0 * cr_link4_ixx + 0.00273818 * s34_t1
+            - s34_t1 * cr_link4_ixx - 0.00273818 * s34_t0;
+        let dd3_cr_link3_ixz = 0.4318 * s1_t1 * cr_link4_hx - s1_t1 * cr_link4_ixy;
+        let dd3_cr_link3_iyy = 2.0 * s1_t0 * s1_t1 * cr_link4_ixx
+            - 0.00547636 * s1_t0 * s1_t1;
+        let dd3_cr_link3_iyz = s1_t0 * cr_link4_ixy - 0.4318 * s1_t0 * cr_link4_hx;
+        let s35_t0 = -0.3001 * dd3_cr_link3_hy;
+        let dd3_cr_link2_hx = s2_t00 * dd3_cr_link3_hx;
+        let dd3_cr_link2_hy = s2_t01 * dd3_cr_link3_hx;
+        let dd3_cr_link2_hz = -dd3_cr_link3_hy;
+        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t02) * dd3_cr_link3_hx + s35_t0
+            + s2_t02 * dd3_cr_link3_ixx - 2.0 * s2_t00 * s2_t01 * dd3_cr_link3_ixz;
+        let dd3_cr_link2_ixy = s2_t00 * s2_t01 * dd3_cr_link3_ixx
+            - 0.0406 * s2_t00 * s2_t01 * dd3_cr_link3_hx
+            + (s2_t02 - s2_t03) * dd3_cr_link3_ixz;
+        let dd3_cr_link2_ixz = 0.0203 * s2_t00 * dd3_cr_link3_hy
+            - 0.15005 * s2_t00 * dd3_cr_link3_hx - s2_t00 * dd3_cr_link3_ixy
+            + s2_t01 * dd3_cr_link3_iyz;
+        let dd3_cr_link2_iyy = s35_t0 + (0.0406 - 0.0406 * s2_t03) * dd3_cr_link3_hx
+            + s2_t03 * dd3_cr_link3_ixx + 2.0 * s2_t00 * s2_t01 * dd3_cr_link3_ixz;
+        let dd3_cr_link2_iyz = 0.0203 * s2_t01 * dd3_cr_link3_hy
+            - 0.15005 * s2_t01 * dd3_cr_link3_hx - s2_t01 * dd3_cr_link3_ixy
+            - s2_t00 * dd3_cr_link3_iyz;
+        let dd3_cr_link2_izz = dd3_cr_link3_iyy + 0.0406 * dd3_cr_link3_hx;
+        let dd3_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd3_cr_link2_hx
+            - 0.8636 * s15_t0 * s15_t1 * dd3_cr_link2_hy + s22_t0 * dd3_cr_link2_ixx
+            + 2.0 * s15_t0 * s15_t1 * dd3_cr_link2_ixy
+            + s15_t0 * s15_t0 * dd3_cr_link2_iyy;
+        let dd3_cr_link2_0_nx = dd3_cr_link2_ixz - 0.4318 * dd3_cr_link2_hz;
+        let dd3_cr_link2_0_nz = dd3_cr_link2_izz + 0.4318 * dd3_cr_link2_hx;
+        let dd3_cr_link2_0_link1_ny = s15_t0 * dd3_cr_link2_iyz
+            + s15_t1 * dd3_cr_link2_0_nx;
+        let dd3_cr_link3_0_nx = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy;
+        let dd3_cr_link3_0_ny = -0.0203 * dd3_cr_link3_hx - dd3_cr_link3_iyy;
+        let dd3_cr_link3_0_nz = -dd3_cr_link3_iyz;
+        let dd3_cr_link3_0_link2_nx = s2_t00 * dd3_cr_link3_0_nx
+            - 0.15005 * s2_t00 * dd3_cr_link3_hx - s2_t01 * dd3_cr_link3_0_nz;
+        let dd3_cr_link3_0_link2_ny = s2_t01 * dd3_cr_link3_0_nx
+            - 0.15005 * s2_t01 * dd3_cr_link3_hx + s2_t00 * dd3_cr_link3_0_nz;
+        let dd3_cr_link3_0_link2_nz = 0.0203 * dd3_cr_link3_hx - dd3_cr_link3_0_ny;
+        let dd3_cr_link3_0_link2_fy = s2_t00 * dd3_cr_link3_hx;
+        let dd3_cr_link3_0_link1_ny = s15_t1 * dd3_cr_link3_0_link2_nx
+            + s15_t0 * dd3_cr_link3_0_link2_ny;
+        let dd3_cr_link4_0_link3_nx = -s1_t1 * cr_link4_ixy
+            - 0.4318 * s1_t1 * cr_link4_0_fz;
+        let dd3_cr_link4_0_link3_ny = s1_t0 * cr_link4_ixy
+            + 0.4318 * s1_t0 * cr_link4_0_fz;
+        let dd3_cr_link4_0_link3_fx = s1_t0 * cr_link4_0_fz;
+        let dd3_cr_link4_0_link3_fy = s1_t1 * cr_link4_0_fz;
+        let dd3_cr_link4_0_link2_nx = s2_t00 * dd3_cr_link4_0_link3_nx
+            - 0.15005 * s2_t01 * dd3_cr_link4_0_link3_fx
+            - 0.0203 * s2_t01 * dd3_cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link2_ny = s2_t01 * dd3_cr_link4_0_link3_nx
+            + 0.15005 * s2_t00 * dd3_cr_link4_0_link3_fx
+            + 0.0203 * s2_t00 * dd3_cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link2_nz = -dd3_cr_link4_0_link3_ny;
+        let dd3_cr_link4_0_link2_fy = s2_t01 * dd3_cr_link4_0_link3_fx;
+        let dd3_cr_link4_0_link2_fz = -dd3_cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link1_ny = s15_t1 * dd3_cr_link4_0_link2_nx
+            + s15_t0 * dd3_cr_link4_0_link2_ny
+            - 0.4318 * s15_t0 * dd3_cr_link4_0_link2_fz;
+        let dd3_cr_link5_0_link3_nx = 0.00064216 * s1_t0
+            - 0.4318 * s1_t0 * cr_link5_0_link4_fx;
+        let dd3_cr_link5_0_link3_ny = 0.00064216 * s1_t1
+            - 0.4318 * s1_t1 * cr_link5_0_link4_fx;
+        let dd3_cr_link5_0_link3_fx = -s1_t1 * cr_link5_0_link4_fx;
+        let dd3_cr_link5_0_link3_fy = s1_t0 * cr_link5_0_link4_fx;
+        let dd3_cr_link5_0_link2_nx = s2_t00 * dd3_cr_link5_0_link3_nx
+            - 0.15005 * s2_t01 * dd3_cr_link5_0_link3_fx
+            - 0.0203 * s2_t01 * dd3_cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link2_ny = s2_t01 * dd3_cr_link5_0_link3_nx
+            + 0.15005 * s2_t00 * dd3_cr_link5_0_link3_fx
+            + 0.0203 * s2_t00 * dd3_cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link2_nz = -dd3_cr_link5_0_link3_ny;
+        let dd3_cr_link5_0_link2_fy = s2_t01 * dd3_cr_link5_0_link3_fx;
+        let dd3_cr_link5_0_link2_fz = -dd3_cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link1_ny = s15_t1 * dd3_cr_link5_0_link2_nx
+            + s15_t0 * dd3_cr_link5_0_link2_ny
+            - 0.4318 * s15_t0 * dd3_cr_link5_0_link2_fz;
+        let dd3_cr_link6_0_link3_nx = -s1_t1 * cr_link6_0_link4_nx;
+        let dd3_cr_link6_0_link3_ny = s1_t0 * cr_link6_0_link4_nx;
+        let dd3_cr_link6_0_link2_nx = s2_t00 * dd3_cr_link6_0_link3_nx;
+        let dd3_cr_link6_0_link2_ny = s2_t01 * dd3_cr_link6_0_link3_nx;
+        let dd3_cr_link6_0_link2_nz = -dd3_cr_link6_0_link3_ny;
+        let dd3_cr_link6_0_link1_ny = s15_t1 * dd3_cr_link6_0_link2_nx
+            + s15_t0 * dd3_cr_link6_0_link2_ny;
+        let dd3_1_1 = 0.4318 * dd3_cr_link2_hx + dd3_cr_link2_0_nz;
+        let dd3_1_2 = dd3_cr_link3_0_link2_nz + 0.4318 * dd3_cr_link3_0_link2_fy;
+        let dd3_1_3 = dd3_cr_link4_0_link2_nz + 0.4318 * dd3_cr_link4_0_link2_fy;
+        let dd3_1_4 = dd3_cr_link5_0_link2_nz + 0.4318 * dd3_cr_link5_0_link2_fy;
+        let dd3_2_2 = 0.0203 * dd3_cr_link3_hx - dd3_cr_link3_0_ny;
+        let dd3_2_3 = -dd3_cr_link4_0_link3_ny;
+        let dd3_2_4 = -dd3_cr_link5_0_link3_ny;
+        let dd3_2_5 = -dd3_cr_link6_0_link3_ny;
+        let dd4_cr_link4_hx = -0.00288 * s0_t0;
+        let dd4_cr_link4_hy = -0.00288 * s0_t1;
+        let dd4_cr_link4_ixx = -0.00040432 * s0_t0 * s0_t1;
+        let dd4_cr_link4_ixy = 0.00020216 * s0_t2 - 0.00020216 * s0_t3;
+        let dd4_cr_link4_iyy = 0.00040432 * s0_t0 * s0_t1;
+        let s53_t0 = 0.8636 * dd4_cr_link4_hy;
+        let dd4_cr_link3_hx = s1_t0 * dd4_cr_link4_hx;
+        let dd4_cr_link3_hy = s1_t1 * dd4_cr_link4_hx;
+        let dd4_cr_link3_ixx = s53_t0 + s34_t0 * dd4_cr_link4_ixx;
+        let dd4_cr_link3_ixy = s1_t0 * s1_t1 * dd4_cr_link4_ixx;
+        let dd4_cr_link3_ixz = s1_t0 * dd4_cr_link4_ixy
+            - 0.4318 * s1_t0 * dd4_cr_link4_hx;
+        let dd4_cr_link3_iyy = s53_t0 + s34_t1 * dd4_cr_link4_ixx;
+        let dd4_cr_link3_iyz = s1_t1 * dd4_cr_link4_ixy
+            - 0.4318 * s1_t1 * dd4_cr_link4_hx;
+        let s54_t0 = -0.3001 * dd4_cr_link3_hy;
+        let dd4_cr_link2_hx = s2_t00 * dd4_cr_link3_hx - s2_t01 * dd4_cr_link4_hy;
+        let dd4_cr_link2_hy = s2_t01 * dd4_cr_link3_hx + s2_t00 * dd4_cr_link4_hy;
+        let dd4_cr_link2_hz = -dd4_cr_link3_hy;
+        let dd4_cr_link2_ixx = (0.0406 - 0.0406 * s2_t02) * dd4_cr_link3_hx + s54_t0
+            + 0.0406 * s2_t00 * s2_t01 * dd4_cr_link4_hy + s2_t02 * dd4_cr_link3_ixx
+            - 2.0 * s2_t00 * s2_t01 * dd4_cr_link3_ixz + s2_t03 * dd4_cr_link4_iyy;
+        let dd4_cr_link2_ixy = (0.0203 * s2_t03 - 0.0203 * s2_t02) * dd4_cr_link4_hy
+            - 0.0406 * s2_t00 * s2_t01 * dd4_cr_link3_hx
+            + s2_t00 * s2_t01 * dd4_cr_link3_ixx + (s2_t02 - s2_t03) * dd4_cr_link3_ixz
+            - s2_t00 * s2_t01 * dd4_cr_link4_iyy;
+        let dd4_cr_link2_ixz = 0.0203 * s2_t00 * dd4_cr_link3_hy
+            - 0.15005 * s2_t00 * dd4_cr_link3_hx + 0.15005 * s2_t01 * dd4_cr_link4_hy
+            - s2_t00 * dd4_cr_link3_ixy + s2_t01 * dd4_cr_link3_iyz;
+        let dd4_cr_link2_iyy = s54_t0 + (0.0406 - 0.0406 * s2_t03) * dd4_cr_link3_hx
+            - 0.0406 * s2_t00 * s2_t01 * dd4_cr_link4_hy + s2_t03 * dd4_cr_link3_ixx
+            + 2.0 * s2_t00 * s2_t01 * dd4_cr_link3_ixz + s2_t02 * dd4_cr_link4_iyy;
+        let dd4_cr_link2_iyz = 0.0203 * s2_t01 * dd4_cr_link3_hy
+            - 0.15005 * s2_t01 * dd4_cr_link3_hx - 0.15005 * s2_t00 * dd4_cr_link4_hy
+            - s2_t01 * dd4_cr_link3_ixy - s2_t00 * dd4_cr_link3_iyz;
+        let dd4_cr_link2_izz = dd4_cr_link3_iyy + 0.0406 * dd4_cr_link3_hx;
+        let dd4_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd4_cr_link2_hx
+            - 0.8636 * s15_t0 * s15_t1 * dd4_cr_link2_hy + s22_t0 * dd4_cr_link2_ixx
+            + 2.0 * s15_t0 * s15_t1 * dd4_cr_link2_ixy
+            + s15_t0 * s15_t0 * dd4_cr_link2_iyy;
+        let dd4_cr_link2_0_nx = dd4_cr_link2_ixz - 0.4318 * dd4_cr_link2_hz;
+        let dd4_cr_link2_0_nz = dd4_cr_link2_izz + 0.4318 * dd4_cr_link2_hx;
+        let dd4_cr_link2_0_link1_ny = s15_t0 * dd4_cr_link2_iyz
+            + s15_t1 * dd4_cr_link2_0_nx;
+        let dd4_cr_link3_0_nx = 0.0203 * dd4_cr_link3_hy - dd4_cr_link3_ixy;
+        let dd4_cr_link3_0_ny = -0.0203 * dd4_cr_link3_hx - dd4_cr_link3_iyy;
+        let dd4_cr_link3_0_nz = -dd4_cr_link3_iyz;
+        let dd4_cr_link3_0_fx = -dd4_cr_link4_hy;
+        let dd4_cr_link3_0_link2_nx = s2_t00 * dd4_cr_link3_0_nx
+            - 0.15005 * s2_t00 * dd4_cr_link3_hx - s2_t01 * dd4_cr_link3_0_nz
+            - 0.15005 * s2_t01 * dd4_cr_link3_0_fx;
+        let dd4_cr_link3_0_link2_ny = s2_t01 * dd4_cr_link3_0_nx
+            - 0.15005 * s2_t01 * dd4_cr_link3_hx + s2_t00 * dd4_cr_link3_0_nz
+            + 0.15005 * s2_t00 * dd4_cr_link3_0_fx;
+        let dd4_cr_link3_0_link2_nz = 0.0203 * dd4_cr_link3_hx - dd4_cr_link3_0_ny;
+        let dd4_cr_link3_0_link2_fy = s2_t00 * dd4_cr_link3_hx
+            + s2_t01 * dd4_cr_link3_0_fx;
+        let dd4_cr_link3_0_link1_ny = s15_t1 * dd4_cr_link3_0_link2_nx
+            + s15_t0 * dd4_cr_link3_0_link2_ny;
+        let dd4_cr_link4_0_fz = -dd4_cr_link4_hx;
+        let dd4_cr_link4_0_link3_nx = s1_t0 * dd4_cr_link4_ixy
+            + 0.4318 * s1_t0 * dd4_cr_link4_0_fz;
+        let dd4_cr_link4_0_link3_ny = s1_t1 * dd4_cr_link4_ixy
+            + 0.4318 * s1_t1 * dd4_cr_link4_0_fz;
+        let dd4_cr_link4_0_link3_fx = s1_t1 * dd4_cr_link4_0_fz;
+        let dd4_cr_link4_0_link3_fy = -s1_t0 * dd4_cr_link4_0_fz;
+        let dd4_cr_link4_0_link2_nx = s2_t00 * dd4_cr_link4_0_link3_nx
+            - s2_t01 * dd4_cr_link4_iyy - 0.15005 * s2_t01 * dd4_cr_link4_0_link3_fx
+            - 0.0203 * s2_t01 * dd4_cr_link4_0_link3_fy;
+        let dd4_cr_link4_0_link2_ny = s2_t00 * dd4_cr_link4_iyy
+            + s2_t01 * dd4_cr_link4_0_link3_nx
+            + 0.15005 * s2_t00 * dd4_cr_link4_0_link3_fx
+            + 0.0203 * s2_t00 * dd4_cr_link4_0_link3_fy;
+        let dd4_cr_link4_0_link2_nz = -dd4_cr_link4_0_link3_ny;
+        let dd4_cr_link4_0_link2_fy = s2_t01 * dd4_cr_link4_0_link3_fx;
+        let dd4_cr_link4_0_link2_fz = -dd4_cr_link4_0_link3_fy;
+        let dd4_cr_link4_0_link1_ny = s15_t1 * dd4_cr_link4_0_link2_nx
+            + s15_t0 * dd4_cr_link4_0_link2_ny
+            - 0.4318 * s15_t0 * dd4_cr_link4_0_link2_fz;
+        let dd4_cr_link5_0_link4_fx = 0.00288 * s0_t1;
+        let dd4_cr_link5_0_link4_fy = -0.00288 * s0_t0;
+        let dd4_cr_link5_0_link3_nx = -0.4318 * s1_t1 * dd4_cr_link5_0_link4_fx;
+        let dd4_cr_link5_0_link3_ny = 0.4318 * s1_t0 * dd4_cr_link5_0_link4_fx;
+        let dd4_cr_link5_0_link3_fx = s1_t0 * dd4_cr_link5_0_link4_fx;
+        let dd4_cr_link5_0_link3_fy = s1_t1 * dd4_cr_link5_0_link4_fx;
+        let dd4_cr_link5_0_link2_nx = s2_t00 * dd4_cr_link5_0_link3_nx
+            - 0.15005 * s2_t00 * dd4_cr_link5_0_link4_fy
+            - 0.15005 * s2_t01 * dd4_cr_link5_0_link3_fx
+            - 0.0203 * s2_t01 * dd4_cr_link5_0_link3_fy;
+        let dd4_cr_link5_0_link2_ny = s2_t01 * dd4_cr_link5_0_link3_nx
+            - 0.15005 * s2_t01 * dd4_cr_link5_0_link4_fy
+            + 0.15005 * s2_t00 * dd4_cr_link5_0_link3_fx
+            + 0.0203 * s2_t00 * dd4_cr_link5_0_link3_fy;
+        let dd4_cr_link5_0_link2_nz = 0.0203 * dd4_cr_link5_0_link4_fy
+            - dd4_cr_link5_0_link3_ny;
+        let dd4_cr_link5_0_link2_fy = s2_t00 * dd4_cr_link5_0_link4_fy
+            + s2_t01 * dd4_cr_link5_0_link3_fx;
+        let dd4_cr_link5_0_link2_fz = -dd4_cr_link5_0_link3_fy;
+        let dd4_cr_link5_0_link1_ny = s15_t1 * dd4_cr_link5_0_link2_nx
+            + s15_t0 * dd4_cr_link5_0_link2_ny
+            - 0.4318 * s15_t0 * dd4_cr_link5_0_link2_fz;
+        let dd4_cr_link6_0_link4_nx = -0.00004 * s0_t0;
+        let dd4_cr_link6_0_link4_ny = -0.00004 * s0_t1;
+        let dd4_cr_link6_0_link3_nx = s1_t0 * dd4_cr_link6_0_link4_nx;
+        let dd4_cr_link6_0_link3_ny = s1_t1 * dd4_cr_link6_0_link4_nx;
+        let dd4_cr_link6_0_link2_nx = s2_t00 * dd4_cr_link6_0_link3_nx
+            - s2_t01 * dd4_cr_link6_0_link4_ny;
+        let dd4_cr_link6_0_link2_ny = s2_t00 * dd4_cr_link6_0_link4_ny
+            + s2_t01 * dd4_cr_link6_0_link3_nx;
+        let dd4_cr_link6_0_link2_nz = -dd4_cr_link6_0_link3_ny;
+        let dd4_cr_link6_0_link1_ny = s15_t1 * dd4_cr_link6_0_link2_nx
+            + s15_t0 * dd4_cr_link6_0_link2_ny;
+        let dd4_1_1 = 0.4318 * dd4_cr_link2_hx + dd4_cr_link2_0_nz;
+        let dd4_1_2 = dd4_cr_link3_0_link2_nz + 0.4318 * dd4_cr_link3_0_link2_fy;
+        let dd4_1_3 = dd4_cr_link4_0_link2_nz + 0.4318 * dd4_cr_link4_0_link2_fy;
+        let dd4_1_4 = dd4_cr_link5_0_link2_nz + 0.4318 * dd4_cr_link5_0_link2_fy;
+        let dd4_2_2 = 0.0203 * dd4_cr_link3_hx - dd4_cr_link3_0_ny;
+        let dd4_2_3 = -dd4_cr_link4_0_link3_ny;
+        let dd4_2_4 = 0.0203 * dd4_cr_link5_0_link4_fy - dd4_cr_link5_0_link3_ny;
+        let dd4_2_5 = -dd4_cr_link6_0_link3_ny;
+        let s74_t00 = q3_d * dd2_cr_link2_0_link1_ny;
+        let s74_t01 = q4_d * dd3_cr_link2_0_link1_ny;
+        let s74_t02 = q5_d * dd4_cr_link2_0_link1_ny;
+        let s74_t03 = q2_d * dd1_cr_link3_0_link1_ny;
+        let s74_t04 = q4_d * dd3_cr_link3_0_link1_ny;
+        let s74_t05 = q5_d * dd4_cr_link3_0_link1_ny;
+        let s74_t06 = q2_d * dd1_cr_link4_0_link1_ny;
+        let s74_t07 = q3_d * dd2_cr_link4_0_link1_ny;
+        let s74_t08 = q5_d * dd4_cr_link4_0_link1_ny;
+        let s74_t09 = q2_d * dd1_cr_link5_0_link1_ny;
+        let s74_t10 = q3_d * dd2_cr_link5_0_link1_ny;
+        let s74_t11 = q4_d * dd3_cr_link5_0_link1_ny;
+        let s74_t12 = 0.5
+            * (q2_d * dd1_cr_link6_0_link1_ny + q3_d * dd2_cr_link6_0_link1_ny
+                + q4_d * dd3_cr_link6_0_link1_ny + q5_d * dd4_cr_link6_0_link1_ny);
+        let s74_t13 = q4_d * dd3_1_2;
+        let s74_t14 = q5_d * dd4_1_2;
+        let s74_t15 = dd2_cr_link2_0_link1_ny - dd1_cr_link3_0_link1_ny;
+        let s74_t16 = q3_d * dd2_1_3;
+        let s74_t17 = q5_d * dd4_1_3;
+        let s74_t18 = dd3_cr_link2_0_link1_ny - dd1_cr_link4_0_link1_ny;
+        let s74_t19 = q3_d * dd2_1_4;
+        let s74_t20 = q4_d * dd3_1_4;
+        let s74_t21 = dd4_cr_link2_0_link1_ny - dd1_cr_link5_0_link1_ny;
+        let s74_t22 = q4_d * dd3_cr_link6_0_link2_nz;
+        let s74_t23 = q5_d * dd4_cr_link6_0_link2_nz;
+        let s74_t24 = q5_d * dd4_2_3;
+        let s74_t25 = dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny;
+        let s74_t26 = dd3_1_2 - dd2_1_3;
+        let s74_t27 = q4_d * dd3_2_4;
+        let s74_t28 = dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny;
+        let s74_t29 = dd4_1_2 - dd2_1_4;
+        let s74_t30 = q4_d * dd3_2_5;
+        let s74_t31 = q5_d * dd4_2_5;
+        let s74_t32 = dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny;
+        let s74_t33 = dd4_1_3 - dd3_1_4;
+        let s74_t34 = dd4_2_3 - dd3_2_4;
+        let s74_t35 = q5_d * dd4_cr_link6_0_link4_ny;
         [
             [
-                0.5 * dt_cr_link1_iyy,
-                0.5 * (dt_cr_link2_0_link1_ny + dq1_p_link1_ny),
-                0.5 * (dt_cr_link3_0_link1_ny + dq2_p_link1_ny),
-                0.5 * (dt_cr_link4_0_link1_ny + dq3_p_link1_ny),
-                0.5 * (dt_cr_link5_0_link1_ny + dq4_p_link1_ny),
-                0.5 * (dt_cr_link6_0_link1_ny + dq5_p_link1_ny),
+                0.5
+                    * (q2_d * dd1_cr_link1_iyy + q3_d * dd2_cr_link1_iyy
+                        + q4_d * dd3_cr_link1_iyy + q5_d * dd4_cr_link1_iyy),
+                0.5
+                    * (s74_t00 + s74_t01 + s74_t02 + q1_d * dd1_cr_link1_iyy
+                        + q3_d * dd1_cr_link3_0_link1_ny + q4_d * dd1_cr_link4_0_link1_ny
+                        + q5_d * dd1_cr_link5_0_link1_ny + q6_d * dd1_cr_link6_0_link1_ny
+                        + 2.0 * q2_d * dd1_cr_link2_0_link1_ny),
+                0.5
+                    * (s74_t03 + s74_t04 + s74_t05 + q1_d * dd2_cr_link1_iyy
+                        + q2_d * dd2_cr_link2_0_link1_ny + q4_d * dd2_cr_link4_0_link1_ny
+                        + q5_d * dd2_cr_link5_0_link1_ny + q6_d * dd2_cr_link6_0_link1_ny
+                        + 2.0 * q3_d * dd2_cr_link3_0_link1_ny),
+                0.5
+                    * (s74_t06 + s74_t07 + s74_t08 + q1_d * dd3_cr_link1_iyy
+                        + q2_d * dd3_cr_link2_0_link1_ny + q3_d * dd3_cr_link3_0_link1_ny
+                        + q5_d * dd3_cr_link5_0_link1_ny + q6_d * dd3_cr_link6_0_link1_ny
+                        + 2.0 * q4_d * dd3_cr_link4_0_link1_ny),
+                0.5
+                    * (s74_t09 + s74_t10 + s74_t11 + q1_d * dd4_cr_link1_iyy
+                        + q2_d * dd4_cr_link2_0_link1_ny + q3_d * dd4_cr_link3_0_link1_ny
+                        + q4_d * dd4_cr_link4_0_link1_ny + q6_d * dd4_cr_link6_0_link1_ny
+                        + 2.0 * q5_d * dd4_cr_link5_0_link1_ny),
+                s74_t12,
             ],
             [
-                0.5 * (dt_cr_link2_0_link1_ny - dq1_p_link1_ny),
-                0.5 * ddot1_1,
-                0.5 * (ddot1_2 + dp1_dq2 - dp2_dq1),
-                0.5 * (ddot1_3 + dp1_dq3 - dq1_p_link4_ny),
-                0.5 * (ddot1_4 + dp1_dq4 - dp4_dq1),
-                0.5 * (dt_cr_link6_0_link2_nz + dp1_dq5 - dq1_p_link6_nz),
+                0.5
+                    * (s74_t00 + s74_t01 + s74_t02 - q6_d * dd1_cr_link6_0_link1_ny
+                        - q5_d * dd1_cr_link5_0_link1_ny - q4_d * dd1_cr_link4_0_link1_ny
+                        - q3_d * dd1_cr_link3_0_link1_ny - q1_d * dd1_cr_link1_iyy),
+                0.5 * (q3_d * dd2_1_1 + q4_d * dd3_1_1 + q5_d * dd4_1_1),
+                0.5
+                    * (s74_t13 + s74_t14 + q1_d * s74_t15 + q2_d * dd2_1_1
+                        + q4_d * dd2_1_3 + q5_d * dd2_1_4 + 2.0 * q3_d * dd2_1_2),
+                0.5
+                    * (s74_t16 + s74_t17 + q1_d * s74_t18 + q2_d * dd3_1_1
+                        + q3_d * dd3_1_2 + q5_d * dd3_1_4
+                        + q6_d * dd3_cr_link6_0_link2_nz + 2.0 * q4_d * dd3_1_3),
+                0.5
+                    * (s74_t19 + s74_t20 + q1_d * s74_t21 + q2_d * dd4_1_1
+                        + q3_d * dd4_1_2 + q4_d * dd4_1_3
+                        + q6_d * dd4_cr_link6_0_link2_nz + 2.0 * q5_d * dd4_1_4),
+                0.5 * (s74_t22 + s74_t23 - q1_d * dd1_cr_link6_0_link1_ny),
             ],
             [
-                0.5 * (dt_cr_link3_0_link1_ny - dq2_p_link1_ny),
-                0.5 * (ddot1_2 + dp2_dq1 - dp1_dq2),
-                0.5 * ddot2_2,
-                0.5 * (ddot2_3 + dp2_dq3 - dq2_p_link4_ny),
-                0.5 * (ddot2_4 + dp2_dq4 - dp4_dq2),
-                0.5 * (ddot2_5 + dp2_dq5 - dq2_p_link6_nz),
+                0.5
+                    * (s74_t03 + s74_t04 + s74_t05 - q6_d * dd2_cr_link6_0_link1_ny
+                        - q5_d * dd2_cr_link5_0_link1_ny - q4_d * dd2_cr_link4_0_link1_ny
+                        - q2_d * dd2_cr_link2_0_link1_ny - q1_d * dd2_cr_link1_iyy),
+                0.5
+                    * (s74_t13 + s74_t14 - q5_d * dd2_1_4 - q4_d * dd2_1_3
+                        - q2_d * dd2_1_1 - q1_d * s74_t15),
+                0.5 * (q4_d * dd3_2_2 + q5_d * dd4_2_2),
+                0.5
+                    * (s74_t24 + q1_d * s74_t25 + q2_d * s74_t26 + q3_d * dd3_2_2
+                        + q5_d * dd3_2_4 + q6_d * dd3_2_5 + 2.0 * q4_d * dd3_2_3),
+                0.5
+                    * (s74_t27 + q1_d * s74_t28 + q2_d * s74_t29 + q3_d * dd4_2_2
+                        + q4_d * dd4_2_3 + q6_d * dd4_2_5 + 2.0 * q5_d * dd4_2_4),
+                0.5 * (s74_t30 + s74_t31 - q1_d * dd2_cr_link6_0_link1_ny),
             ],
             [
-                0.5 * (dt_cr_link4_0_link1_ny - dq3_p_link1_ny),
-                0.5 * (dq1_p_link4_ny + ddot1_3 - dp1_dq3),
-                0.5 * (dq2_p_link4_ny + ddot2_3 - dp2_dq3),
-                0.5 * dt_cr_link4_iyy,
-                0.5 * (dq4_p_link4_ny - dp4_dq3),
-                0.5 * (dt_cr_link6_0_link4_ny + dq5_p_link4_ny - dq3_p_link6_nz),
+                0.5
+                    * (s74_t06 + s74_t07 + s74_t08 - q6_d * dd3_cr_link6_0_link1_ny
+                        - q5_d * dd3_cr_link5_0_link1_ny - q3_d * dd3_cr_link3_0_link1_ny
+                        - q2_d * dd3_cr_link2_0_link1_ny - q1_d * dd3_cr_link1_iyy),
+                0.5
+                    * (s74_t16 + s74_t17 - q6_d * dd3_cr_link6_0_link2_nz
+                        - q5_d * dd3_1_4 - q3_d * dd3_1_2 - q2_d * dd3_1_1
+                        - q1_d * s74_t18),
+                0.5
+                    * (s74_t24 - q6_d * dd3_2_5 - q5_d * dd3_2_4 - q3_d * dd3_2_2
+                        - q2_d * s74_t26 - q1_d * s74_t25),
+                0.5 * q5_d * dd4_cr_link4_iyy,
+                0.5
+                    * (q1_d * s74_t32 + q2_d * s74_t33 + q3_d * s74_t34
+                        + q4_d * dd4_cr_link4_iyy + q6_d * dd4_cr_link6_0_link4_ny),
+                0.5
+                    * (s74_t35 - q1_d * dd3_cr_link6_0_link1_ny
+                        - q2_d * dd3_cr_link6_0_link2_nz - q3_d * dd3_2_5),
             ],
             [
-                0.5 * (dt_cr_link5_0_link1_ny - dq4_p_link1_ny),
-                0.5 * (ddot1_4 + dp4_dq1 - dp1_dq4),
-                0.5 * (ddot2_4 + dp4_dq2 - dp2_dq4),
-                0.5 * (dp4_dq3 - dq4_p_link4_ny),
+                0.5
+                    * (s74_t09 + s74_t10 + s74_t11 - q6_d * dd4_cr_link6_0_link1_ny
+                        - q4_d * dd4_cr_link4_0_link1_ny - q3_d * dd4_cr_link3_0_link1_ny
+                        - q2_d * dd4_cr_link2_0_link1_ny - q1_d * dd4_cr_link1_iyy),
+                0.5
+                    * (s74_t19 + s74_t20 - q6_d * dd4_cr_link6_0_link2_nz
+                        - q4_d * dd4_1_3 - q3_d * dd4_1_2 - q2_d * dd4_1_1
+                        - q1_d * s74_t21),
+                0.5
+                    * (s74_t27 - q6_d * dd4_2_5 - q4_d * dd4_2_3 - q3_d * dd4_2_2
+                        - q2_d * s74_t29 - q1_d * s74_t28),
+                0.5
+                    * (-q6_d * dd4_cr_link6_0_link4_ny - q4_d * dd4_cr_link4_iyy
+                        - q3_d * s74_t34 - q2_d * s74_t33 - q1_d * s74_t32),
                 0.0,
-                0.5 * (dp4_dq5 - dq4_p_link6_nz),
+                0.5
+                    * (-q1_d * dd4_cr_link6_0_link1_ny - q2_d * dd4_cr_link6_0_link2_nz
+                        - q3_d * dd4_2_5 - q4_d * dd4_cr_link6_0_link4_ny),
             ],
             [
-                0.5 * (dt_cr_link6_0_link1_ny - dq5_p_link1_ny),
-                0.5 * (dt_cr_link6_0_link2_nz + dq1_p_link6_nz - dp1_dq5),
-                0.5 * (dq2_p_link6_nz + ddot2_5 - dp2_dq5),
-                0.5 * (dt_cr_link6_0_link4_ny + dq3_p_link6_nz - dq5_p_link4_ny),
-                0.5 * (dq4_p_link6_nz - dp4_dq5),
+                s74_t12,
+                0.5 * (s74_t22 + s74_t23 + q1_d * dd1_cr_link6_0_link1_ny),
+                0.5 * (s74_t30 + s74_t31 + q1_d * dd2_cr_link6_0_link1_ny),
+                0.5
+                    * (s74_t35 + q1_d * dd3_cr_link6_0_link1_ny
+                        + q2_d * dd3_cr_link6_0_link2_nz + q3_d * dd3_2_5),
+                0.5
+                    * (q1_d * dd4_cr_link6_0_link1_ny + q2_d * dd4_cr_link6_0_link2_nz
+                        + q3_d * dd4_2_5 + q4_d * dd4_cr_link6_0_link4_ny),
                 0.0,
             ],
         ]
@@ -3596,9 +3388,9 @@ pub mod f32 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (6 x 6), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed by symbolic recursive Newton-Euler passes (2175 ops for this part; the Lagrangian terms would take 2817).
+    /// Computed by symbolic recursive Newton-Euler passes (1337 ops for this part; the Lagrangian terms would take 2817).
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
-    /// Operation count (after CSE): 799 adds, 1366 muls, 0 divs, 10 trig, 0 sqrt (2175 total).
+    /// Operation count (after CSE): 480 adds, 849 muls, 0 divs, 8 trig, 0 sqrt (1337 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -3609,7 +3401,7 @@ pub mod f32 {
         q: &[f32; 6usize],
         qd: &[f32; 6usize],
     ) -> [[f32; 6usize]; 6usize] {
-        let [_, q2, q3, q4, q5, q6] = *q;
+        let [_, q2, q3, q4, q5, _] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         let (s0_t1, s0_t0) = libm::sincosf(q5);
         let s0_t2 = s0_t0 * s0_t0;
@@ -3704,670 +3496,462 @@ pub mod f32 {
             - s2_t01 * cr_link6_0_link4_ny;
         let cr_link6_0_link2_ny = s2_t01 * cr_link6_0_link3_nx
             + s2_t00 * cr_link6_0_link4_ny;
-        let dt_cr_link4_hx = -0.00288 * s0_t0 * q5_d;
-        let dt_cr_link4_hy = -0.00288 * s0_t1 * q5_d;
-        let dt_cr_link4_ixx = -0.00040432 * s0_t0 * s0_t1 * q5_d;
-        let dt_cr_link4_ixy = q5_d * (0.00020216 * s0_t2 - 0.00020216 * s0_t3);
-        let dt_cr_link4_iyy = 0.00040432 * s0_t0 * s0_t1 * q5_d;
-        let s16_t0 = s1_t0 * s1_t0;
-        let s16_t1 = s1_t1 * s1_t1;
-        let s16_t2 = 0.8636 * dt_cr_link4_hy;
-        let dt_cr_link3_hx = s1_t0 * dt_cr_link4_hx - s1_t1 * q4_d * cr_link4_hx;
-        let dt_cr_link3_hy = s1_t0 * q4_d * cr_link4_hx + s1_t1 * dt_cr_link4_hx;
-        let dt_cr_link3_ixx = q4_d
-            * (0.00547636 * s1_t0 * s1_t1 - 2.0 * s1_t0 * s1_t1 * cr_link4_ixx) + s16_t2
-            + s16_t0 * dt_cr_link4_ixx;
-        let dt_cr_link3_ixy = q4_d
-            * (s16_t0 * cr_link4_ixx + 0.00273818 * s16_t1 - s16_t1 * cr_link4_ixx
-                - 0.00273818 * s16_t0) + s1_t0 * s1_t1 * dt_cr_link4_ixx;
-        let dt_cr_link3_ixz = q4_d
-            * (0.4318 * s1_t1 * cr_link4_hx - s1_t1 * cr_link4_ixy)
-            - 0.4318 * s1_t0 * dt_cr_link4_hx + s1_t0 * dt_cr_link4_ixy;
-        let dt_cr_link3_iyy = s16_t2
-            + q4_d * (2.0 * s1_t0 * s1_t1 * cr_link4_ixx - 0.00547636 * s1_t0 * s1_t1)
-            + s16_t1 * dt_cr_link4_ixx;
-        let dt_cr_link3_iyz = q4_d
-            * (s1_t0 * cr_link4_ixy - 0.4318 * s1_t0 * cr_link4_hx)
-            - 0.4318 * s1_t1 * dt_cr_link4_hx + s1_t1 * dt_cr_link4_ixy;
-        let s17_t0 = -s2_t01 * cr_link3_hx;
-        let s17_t1 = -s2_t00 * cr_link3_hz;
-        let s17_t2 = s17_t0 + s17_t1;
-        let s17_t3 = -0.3001 * dt_cr_link3_hy;
-        let dt_cr_link2_hx = q3_d * (s17_t0 + s17_t1 - 0.122815 * s2_t01)
-            + s2_t00 * dt_cr_link3_hx - s2_t01 * dt_cr_link4_hy;
-        let dt_cr_link2_hy = q3_d * (s2_t04 + s2_t05 + 0.122815 * s2_t00)
-            + s2_t01 * dt_cr_link3_hx + s2_t00 * dt_cr_link4_hy;
-        let dt_cr_link2_hz = -dt_cr_link3_hy;
-        let dt_cr_link2_ixx = q3_d
-            * (2.0 * s2_t00 * s2_t01 * cr_link3_izz
-                - 2.0 * s2_t00 * s2_t01 * cr_link3_ixx + 2.0 * s2_t03 * cr_link3_ixz
-                - 2.0 * s2_t02 * cr_link3_ixz + 0.0406 * s2_t01 * s2_t06
-                - 0.0406 * s2_t00 * s17_t2 + 0.004986289 * s2_t00 * s2_t01)
-            + dt_cr_link3_hx * (0.0406 - 0.0406 * s2_t02) + s17_t3
-            + 0.0406 * s2_t00 * s2_t01 * dt_cr_link4_hy + s2_t02 * dt_cr_link3_ixx
-            - 2.0 * s2_t00 * s2_t01 * dt_cr_link3_ixz + s2_t03 * dt_cr_link4_iyy;
-        let dt_cr_link2_ixy = q3_d
-            * (s2_t02 * cr_link3_ixx + s2_t03 * cr_link3_izz - 0.0406 * s2_t00 * s2_t06
-                - 0.0024931445 * s2_t02 + 0.0203 * s2_t01 * s2_t09
-                + 0.0024931445 * s2_t03 - s2_t03 * cr_link3_ixx - s2_t02 * cr_link3_izz
-                - 0.0203 * s2_t01 * s17_t2 - 4.0 * s2_t00 * s2_t01 * cr_link3_ixz)
-            - 0.0406 * s2_t00 * s2_t01 * dt_cr_link3_hx
-            + dt_cr_link4_hy * (0.0203 * s2_t03 - 0.0203 * s2_t02)
-            + s2_t00 * s2_t01 * dt_cr_link3_ixx + dt_cr_link3_ixz * (s2_t02 - s2_t03)
-            - s2_t00 * s2_t01 * dt_cr_link4_iyy;
-        let dt_cr_link2_ixz = q3_d
-            * (s2_t01 * cr_link3_ixy + s2_t00 * cr_link3_iyz
-                - 0.0203 * s2_t01 * cr_link3_hy + 0.01842839 * s2_t01
-                + 0.15005 * s2_t00 * cr_link3_hz + 0.15005 * s2_t01 * cr_link3_hx)
-            - 0.15005 * s2_t00 * dt_cr_link3_hx + 0.0203 * s2_t00 * dt_cr_link3_hy
-            + 0.15005 * s2_t01 * dt_cr_link4_hy - s2_t00 * dt_cr_link3_ixy
-            + s2_t01 * dt_cr_link3_iyz;
-        let dt_cr_link2_iyy = s17_t3
-            + q3_d
-                * (2.0 * s2_t00 * s2_t01 * cr_link3_ixx
-                    - 2.0 * s2_t00 * s2_t01 * cr_link3_izz - 2.0 * s2_t03 * cr_link3_ixz
-                    + 2.0 * s2_t02 * cr_link3_ixz - 0.0406 * s2_t00 * s2_t09
-                    - 0.0406 * s2_t01 * s2_t06 - 0.004986289 * s2_t00 * s2_t01)
-            + dt_cr_link3_hx * (0.0406 - 0.0406 * s2_t03)
-            - 0.0406 * s2_t00 * s2_t01 * dt_cr_link4_hy + s2_t03 * dt_cr_link3_ixx
-            + 2.0 * s2_t00 * s2_t01 * dt_cr_link3_ixz + s2_t02 * dt_cr_link4_iyy;
-        let dt_cr_link2_iyz = q3_d
-            * (s2_t01 * cr_link3_iyz - s2_t00 * cr_link3_ixy
-                - 0.15005 * s2_t00 * cr_link3_hx + 0.15005 * s2_t01 * cr_link3_hz
-                - 0.01842839 * s2_t00 + 0.0203 * s2_t00 * cr_link3_hy)
-            - 0.15005 * s2_t01 * dt_cr_link3_hx + 0.0203 * s2_t01 * dt_cr_link3_hy
-            - 0.15005 * s2_t00 * dt_cr_link4_hy - s2_t01 * dt_cr_link3_ixy
-            - s2_t00 * dt_cr_link3_iyz;
-        let dt_cr_link2_izz = dt_cr_link3_iyy + 0.0406 * dt_cr_link3_hx;
-        let (s18_t1, s18_t0) = libm::sincosf(q2);
-        let s18_t2 = s18_t0 * s18_t0;
-        let s18_t3 = s18_t1 * s18_t1;
-        let dt_cr_link1_iyy = q2_d
-            * (2.0 * s18_t0 * s18_t1 * cr_link2_ixx
-                - 2.0 * s18_t0 * s18_t1 * cr_link2_iyy - 2.0 * s18_t3 * cr_link2_ixy
-                + 2.0 * s18_t2 * cr_link2_ixy
-                - 0.8636 * s18_t0 * (s18_t1 * cr_link2_hx + s18_t0 * cr_link2_hy)
-                - 0.8636 * s18_t1 * (s18_t0 * cr_link2_hx - s18_t1 * cr_link2_hy)
-                - 8.744563 * s18_t0 * s18_t1)
-            + dt_cr_link2_hx * (0.8636 - 0.8636 * s18_t3)
-            - 0.8636 * s18_t0 * s18_t1 * dt_cr_link2_hy + s18_t3 * dt_cr_link2_ixx
-            + 2.0 * s18_t0 * s18_t1 * dt_cr_link2_ixy + s18_t2 * dt_cr_link2_iyy;
-        let dt_cr_link2_0_nx = dt_cr_link2_ixz - 0.4318 * dt_cr_link2_hz;
-        let dt_cr_link2_0_nz = dt_cr_link2_izz + 0.4318 * dt_cr_link2_hx;
-        let dt_cr_link2_0_link1_ny = s18_t0 * dt_cr_link2_iyz
-            + q2_d * (s18_t0 * cr_link2_0_nx - s18_t1 * cr_link2_iyz)
-            + s18_t1 * dt_cr_link2_0_nx;
-        let dt_cr_link3_0_nx = 0.0203 * dt_cr_link3_hy - dt_cr_link3_ixy;
-        let dt_cr_link3_0_ny = -0.0203 * dt_cr_link3_hx - dt_cr_link3_iyy;
-        let dt_cr_link3_0_nz = -dt_cr_link3_iyz;
-        let dt_cr_link3_0_fx = -dt_cr_link4_hy;
-        let dt_cr_link3_0_link2_nx = q3_d
-            * (0.15005 * s2_t01 * cr_link3_0_fz - s2_t01 * cr_link3_0_nx
-                - s2_t00 * cr_link3_0_nz - 0.15005 * s2_t00 * cr_link3_0_fx)
-            - 0.15005 * s2_t00 * dt_cr_link3_hx + s2_t00 * dt_cr_link3_0_nx
-            - s2_t01 * dt_cr_link3_0_nz - 0.15005 * s2_t01 * dt_cr_link3_0_fx;
-        let dt_cr_link3_0_link2_ny = q3_d
-            * (s2_t00 * cr_link3_0_nx - s2_t01 * cr_link3_0_nz
-                - 0.15005 * s2_t00 * cr_link3_0_fz - 0.15005 * s2_t01 * cr_link3_0_fx)
-            - 0.15005 * s2_t01 * dt_cr_link3_hx + s2_t01 * dt_cr_link3_0_nx
-            + s2_t00 * dt_cr_link3_0_nz + 0.15005 * s2_t00 * dt_cr_link3_0_fx;
-        let dt_cr_link3_0_link2_nz = 0.0203 * dt_cr_link3_hx - dt_cr_link3_0_ny;
-        let dt_cr_link3_0_link2_fy = s2_t00 * dt_cr_link3_hx + s2_t01 * dt_cr_link3_0_fx
-            + q3_d * (s2_t00 * cr_link3_0_fx - s2_t01 * cr_link3_0_fz);
-        let dt_cr_link3_0_link1_ny = q2_d
-            * (s18_t0 * cr_link3_0_link2_nx - s18_t1 * cr_link3_0_link2_ny)
-            + s18_t1 * dt_cr_link3_0_link2_nx + s18_t0 * dt_cr_link3_0_link2_ny;
-        let dt_cr_link4_0_fz = -dt_cr_link4_hx;
-        let dt_cr_link4_0_link3_nx = s1_t0 * dt_cr_link4_ixy
-            + q4_d * (-s1_t1 * cr_link4_ixy - 0.4318 * s1_t1 * cr_link4_0_fz)
-            + 0.4318 * s1_t0 * dt_cr_link4_0_fz;
-        let dt_cr_link4_0_link3_ny = s1_t1 * dt_cr_link4_ixy
-            + q4_d * (s1_t0 * cr_link4_ixy + 0.4318 * s1_t0 * cr_link4_0_fz)
-            + 0.4318 * s1_t1 * dt_cr_link4_0_fz;
-        let dt_cr_link4_0_link3_fx = s1_t1 * dt_cr_link4_0_fz
-            + s1_t0 * q4_d * cr_link4_0_fz;
-        let dt_cr_link4_0_link3_fy = s1_t1 * q4_d * cr_link4_0_fz
-            - s1_t0 * dt_cr_link4_0_fz;
-        let dt_cr_link4_0_link2_nx = q3_d
-            * (-0.0203 * s2_t00 * cr_link4_0_link3_fy - s2_t01 * cr_link4_0_link3_nx
-                - s2_t00 * cr_link4_iyy - 0.15005 * s2_t00 * cr_link4_0_link3_fx)
-            - s2_t01 * dt_cr_link4_iyy + s2_t00 * dt_cr_link4_0_link3_nx
-            - 0.15005 * s2_t01 * dt_cr_link4_0_link3_fx
-            - 0.0203 * s2_t01 * dt_cr_link4_0_link3_fy;
-        let dt_cr_link4_0_link2_ny = q3_d
-            * (s2_t00 * cr_link4_0_link3_nx - s2_t01 * cr_link4_iyy
-                - 0.0203 * s2_t01 * cr_link4_0_link3_fy
-                - 0.15005 * s2_t01 * cr_link4_0_link3_fx) + s2_t00 * dt_cr_link4_iyy
-            + s2_t01 * dt_cr_link4_0_link3_nx + 0.15005 * s2_t00 * dt_cr_link4_0_link3_fx
-            + 0.0203 * s2_t00 * dt_cr_link4_0_link3_fy;
-        let dt_cr_link4_0_link2_nz = -dt_cr_link4_0_link3_ny;
-        let dt_cr_link4_0_link2_fy = s2_t01 * dt_cr_link4_0_link3_fx
-            + s2_t00 * q3_d * cr_link4_0_link3_fx;
-        let dt_cr_link4_0_link2_fz = -dt_cr_link4_0_link3_fy;
-        let dt_cr_link4_0_link1_ny = q2_d
-            * (s18_t0 * cr_link4_0_link2_nx - s18_t1 * cr_link4_0_link2_ny
-                + 0.4318 * s18_t1 * cr_link4_0_link2_fz)
-            + s18_t1 * dt_cr_link4_0_link2_nx + s18_t0 * dt_cr_link4_0_link2_ny
-            - 0.4318 * s18_t0 * dt_cr_link4_0_link2_fz;
-        let dt_cr_link5_0_link4_fx = 0.00288 * s0_t1 * q5_d;
-        let dt_cr_link5_0_link4_fy = -0.00288 * s0_t0 * q5_d;
-        let dt_cr_link5_0_link3_nx = q4_d
-            * (0.00064216 * s1_t0 - 0.4318 * s1_t0 * cr_link5_0_link4_fx)
-            - 0.4318 * s1_t1 * dt_cr_link5_0_link4_fx;
-        let dt_cr_link5_0_link3_ny = q4_d
-            * (0.00064216 * s1_t1 - 0.4318 * s1_t1 * cr_link5_0_link4_fx)
-            + 0.4318 * s1_t0 * dt_cr_link5_0_link4_fx;
-        let dt_cr_link5_0_link3_fx = s1_t0 * dt_cr_link5_0_link4_fx
-            - s1_t1 * q4_d * cr_link5_0_link4_fx;
-        let dt_cr_link5_0_link3_fy = s1_t1 * dt_cr_link5_0_link4_fx
-            + s1_t0 * q4_d * cr_link5_0_link4_fx;
-        let dt_cr_link5_0_link2_nx = q3_d
-            * (0.15005 * s2_t01 * cr_link5_0_link4_fy
-                - 0.0203 * s2_t00 * cr_link5_0_link3_fy - s2_t01 * cr_link5_0_link3_nx
-                - 0.15005 * s2_t00 * cr_link5_0_link3_fx)
-            - 0.15005 * s2_t00 * dt_cr_link5_0_link4_fy + s2_t00 * dt_cr_link5_0_link3_nx
-            - 0.15005 * s2_t01 * dt_cr_link5_0_link3_fx
-            - 0.0203 * s2_t01 * dt_cr_link5_0_link3_fy;
-        let dt_cr_link5_0_link2_ny = q3_d
-            * (s2_t00 * cr_link5_0_link3_nx - 0.0203 * s2_t01 * cr_link5_0_link3_fy
-                - 0.15005 * s2_t00 * cr_link5_0_link4_fy
-                - 0.15005 * s2_t01 * cr_link5_0_link3_fx)
-            - 0.15005 * s2_t01 * dt_cr_link5_0_link4_fy + s2_t01 * dt_cr_link5_0_link3_nx
-            + 0.15005 * s2_t00 * dt_cr_link5_0_link3_fx
-            + 0.0203 * s2_t00 * dt_cr_link5_0_link3_fy;
-        let dt_cr_link5_0_link2_nz = 0.0203 * dt_cr_link5_0_link4_fy
-            - dt_cr_link5_0_link3_ny;
-        let dt_cr_link5_0_link2_fy = s2_t00 * dt_cr_link5_0_link4_fy
-            + s2_t01 * dt_cr_link5_0_link3_fx
-            + q3_d * (s2_t00 * cr_link5_0_link3_fx - s2_t01 * cr_link5_0_link4_fy);
-        let dt_cr_link5_0_link2_fz = -dt_cr_link5_0_link3_fy;
-        let dt_cr_link5_0_link1_ny = q2_d
-            * (s18_t0 * cr_link5_0_link2_nx - s18_t1 * cr_link5_0_link2_ny
-                + 0.4318 * s18_t1 * cr_link5_0_link2_fz)
-            + s18_t1 * dt_cr_link5_0_link2_nx + s18_t0 * dt_cr_link5_0_link2_ny
-            - 0.4318 * s18_t0 * dt_cr_link5_0_link2_fz;
-        let dt_cr_link6_0_link4_nx = -0.00004 * s0_t0 * q5_d;
-        let dt_cr_link6_0_link4_ny = -0.00004 * s0_t1 * q5_d;
-        let dt_cr_link6_0_link3_nx = s1_t0 * dt_cr_link6_0_link4_nx
-            - s1_t1 * q4_d * cr_link6_0_link4_nx;
-        let dt_cr_link6_0_link3_ny = s1_t0 * q4_d * cr_link6_0_link4_nx
-            + s1_t1 * dt_cr_link6_0_link4_nx;
-        let dt_cr_link6_0_link2_nx = q3_d
-            * (-s2_t01 * cr_link6_0_link3_nx - s2_t00 * cr_link6_0_link4_ny)
-            - s2_t01 * dt_cr_link6_0_link4_ny + s2_t00 * dt_cr_link6_0_link3_nx;
-        let dt_cr_link6_0_link2_ny = q3_d
-            * (s2_t00 * cr_link6_0_link3_nx - s2_t01 * cr_link6_0_link4_ny)
-            + s2_t00 * dt_cr_link6_0_link4_ny + s2_t01 * dt_cr_link6_0_link3_nx;
-        let dt_cr_link6_0_link2_nz = -dt_cr_link6_0_link3_ny;
-        let dt_cr_link6_0_link1_ny = q2_d
-            * (s18_t0 * cr_link6_0_link2_nx - s18_t1 * cr_link6_0_link2_ny)
-            + s18_t1 * dt_cr_link6_0_link2_nx + s18_t0 * dt_cr_link6_0_link2_ny;
-        let p_link2_dwx = s18_t1 * q1_d;
-        let p_link2_dwy = s18_t0 * q1_d;
-        let p_link2_dvy = 0.4318 * q2_d;
-        let p_link2_dvz = -0.4318 * s18_t0 * q1_d;
-        let p_link3_dwx = s2_t00 * p_link2_dwx + s2_t01 * p_link2_dwy;
-        let p_link3_dwy = -q2_d - q3_d;
-        let p_link3_dwz = s2_t00 * p_link2_dwy - s2_t01 * p_link2_dwx;
-        let p_link3_dvx = 0.15005 * s2_t00 * p_link2_dwy + s2_t01 * p_link2_dvy
-            - 0.15005 * s2_t01 * p_link2_dwx;
-        let p_link3_dvy = 0.0203 * s2_t00 * p_link2_dwy - p_link2_dvz
-            - 0.0203 * s2_t01 * p_link2_dwx;
-        let p_link3_dvz = 0.0203 * q2_d + 0.0203 * q3_d - 0.15005 * s2_t01 * p_link2_dwy
-            + s2_t00 * p_link2_dvy - 0.15005 * s2_t00 * p_link2_dwx;
-        let p_link4_dwx = s1_t0 * p_link3_dwx + s1_t1 * p_link3_dwy;
-        let p_link4_dwy = q4_d + p_link3_dwz;
-        let p_link4_dwz = s1_t1 * p_link3_dwx - s1_t0 * p_link3_dwy;
-        let p_link4_dvx = s1_t0 * p_link3_dvx + 0.4318 * s1_t0 * p_link3_dwy
-            + s1_t1 * p_link3_dvy - 0.4318 * s1_t1 * p_link3_dwx;
-        let p_link4_dvz = s1_t1 * p_link3_dvx + 0.4318 * s1_t1 * p_link3_dwy
-            - s1_t0 * p_link3_dvy + 0.4318 * s1_t0 * p_link3_dwx;
-        let p_link5_dwx = s0_t0 * p_link4_dwx + s0_t1 * p_link4_dwy;
-        let p_link5_dwy = -q5_d - p_link4_dwz;
-        let p_link5_dwz = s0_t0 * p_link4_dwy - s0_t1 * p_link4_dwx;
-        let p_link5_dvx = s0_t0 * p_link4_dvx + s0_t1 * p_link3_dvz;
-        let p_link5_dvy = -p_link4_dvz;
-        let p_link5_dvz = s0_t0 * p_link3_dvz - s0_t1 * p_link4_dvx;
-        let (s40_t1, s40_t0) = libm::sincosf(q6);
-        let p_link6_dwx = s40_t0 * p_link5_dwx + s40_t1 * p_link5_dwy;
-        let p_link6_dwy = s40_t0 * p_link5_dwy - s40_t1 * p_link5_dwx;
-        let p_link6_dwz = q6_d + p_link5_dwz;
-        let p_link6_dvx = s40_t0 * p_link5_dvx + s40_t1 * p_link5_dvy;
-        let p_link6_dvy = s40_t0 * p_link5_dvy - s40_t1 * p_link5_dvx;
-        let p_link6_nx = 0.00024216 * p_link6_dwx - 0.00288 * p_link6_dvy;
-        let p_link6_ny = 0.00288 * p_link6_dvx + 0.00024216 * p_link6_dwy;
-        let p_link6_nz = 0.00004 * p_link6_dwz;
-        let p_link6_fx = 0.09 * p_link6_dvx + 0.00288 * p_link6_dwy;
-        let p_link6_fy = 0.09 * p_link6_dvy - 0.00288 * p_link6_dwx;
-        let p_link6_fz = 0.09 * p_link5_dvz;
-        let p_link5_nx = s40_t0 * p_link6_nx - s40_t1 * p_link6_ny
-            + 0.0003 * p_link5_dwx;
-        let p_link5_ny = s40_t1 * p_link6_nx + s40_t0 * p_link6_ny
-            + 0.0004 * p_link5_dwy;
-        let p_link5_nz = p_link6_nz + 0.0003 * p_link5_dwz;
-        let p_link5_fx = s40_t0 * p_link6_fx - s40_t1 * p_link6_fy + 0.34 * p_link5_dvx;
-        let p_link5_fy = s40_t1 * p_link6_fx + s40_t0 * p_link6_fy + 0.34 * p_link5_dvy;
-        let p_link5_fz = p_link6_fz + 0.34 * p_link5_dvz;
-        let p_link4_nx = s0_t0 * p_link5_nx - s0_t1 * p_link5_nz + 0.01558 * p_link4_dvz
-            + 0.00209602 * p_link4_dwx;
-        let p_link4_ny = s0_t1 * p_link5_nx + s0_t0 * p_link5_nz + 0.0013 * p_link4_dwy;
-        let p_link4_nz = 0.00209602 * p_link4_dwz - p_link5_ny - 0.01558 * p_link4_dvx;
-        let p_link4_fx = s0_t0 * p_link5_fx - s0_t1 * p_link5_fz + 0.82 * p_link4_dvx
-            - 0.01558 * p_link4_dwz;
-        let p_link4_fy = s0_t1 * p_link5_fx + s0_t0 * p_link5_fz + 0.82 * p_link3_dvz;
-        let p_link4_fz = 0.82 * p_link4_dvz - p_link5_fy + 0.01558 * p_link4_dwx;
-        let p_link3_nx = s1_t0 * p_link4_nx + s1_t1 * p_link4_nz
-            + 0.4318 * s1_t0 * p_link4_fz - 0.4318 * s1_t1 * p_link4_fx
-            - 0.06768 * p_link3_dvz - 0.001373904 * p_link3_dwy + 0.0068208 * p_link3_dwz
-            - 0.336 * p_link3_dvy + 0.090474285 * p_link3_dwx;
-        let p_link3_nz = p_link4_ny - 0.09744 * p_link3_dvy + 0.0068208 * p_link3_dwx
-            + 0.0047376 * p_link3_dwy + 0.06768 * p_link3_dvx + 0.01543232 * p_link3_dwz;
-        let p_link3_fx = s1_t0 * p_link4_fx + s1_t1 * p_link4_fz + 4.8 * p_link3_dvx
-            + 0.336 * p_link3_dwy + 0.06768 * p_link3_dwz;
-        let p_link3_fy = s1_t1 * p_link4_fx - s1_t0 * p_link4_fz + 4.8 * p_link3_dvy
-            - 0.09744 * p_link3_dwz - 0.336 * p_link3_dwx;
-        let p_link3_fz = p_link4_fy + 4.8 * p_link3_dvz - 0.06768 * p_link3_dwx
-            + 0.09744 * p_link3_dwy;
-        let p_link2_nx = 1.4401023 * q2_d + s2_t00 * p_link3_nx - s2_t01 * p_link3_nz
-            - 0.0203 * s2_t01 * p_link3_fy - 0.15005 * s2_t00 * p_link3_fz
-            - 0.15005 * s2_t01 * p_link3_fx + 0.1044 * p_link2_dvz
-            + 0.03798072 * p_link2_dwy - 3.9585 * p_link2_dvy + 1.0311852 * p_link2_dwx;
-        let p_link2_ny = s2_t01 * p_link3_nx - 0.023751 * q2_d + s2_t00 * p_link3_nz
-            + 0.15005 * s2_t00 * p_link3_fx - 0.15005 * s2_t01 * p_link3_fz
-            + 0.0203 * s2_t00 * p_link3_fy + 0.03798072 * p_link2_dwx
-            + 6.33012 * p_link2_dvz + 3.7274563 * p_link2_dwy;
-        let p_link2_fz = 17.4 * p_link2_dvz - p_link3_fy + 0.1044 * p_link2_dwx
-            + 6.33012 * p_link2_dwy;
-        let dq1_p_link2_dwx = s18_t0 * q1_d;
-        let dq1_p_link2_dwy = -s18_t1 * q1_d;
-        let dq1_p_link2_dvz = 0.4318 * s18_t1 * q1_d;
-        let dq1_p_link3_dwx = s2_t00 * dq1_p_link2_dwx + s2_t01 * dq1_p_link2_dwy;
-        let dq1_p_link3_dwz = s2_t00 * dq1_p_link2_dwy - s2_t01 * dq1_p_link2_dwx;
-        let dq1_p_link3_dvx = 0.15005 * s2_t00 * dq1_p_link2_dwy
-            - 0.15005 * s2_t01 * dq1_p_link2_dwx;
-        let dq1_p_link3_dvy = 0.0203 * s2_t00 * dq1_p_link2_dwy
-            - 0.0203 * s2_t01 * dq1_p_link2_dwx - dq1_p_link2_dvz;
-        let dq1_p_link3_dvz = -0.15005 * s2_t00 * dq1_p_link2_dwx
-            - 0.15005 * s2_t01 * dq1_p_link2_dwy;
-        let dq1_p_link4_dwx = s1_t0 * dq1_p_link3_dwx;
-        let dq1_p_link4_dwz = s1_t1 * dq1_p_link3_dwx;
-        let dq1_p_link4_dvx = s1_t0 * dq1_p_link3_dvx - 0.4318 * s1_t1 * dq1_p_link3_dwx
-            + s1_t1 * dq1_p_link3_dvy;
-        let dq1_p_link4_dvz = 0.4318 * s1_t0 * dq1_p_link3_dwx + s1_t1 * dq1_p_link3_dvx
-            - s1_t0 * dq1_p_link3_dvy;
-        let dq1_p_link5_dwx = s0_t0 * dq1_p_link4_dwx + s0_t1 * dq1_p_link3_dwz;
-        let dq1_p_link5_dwy = -dq1_p_link4_dwz;
-        let dq1_p_link5_dwz = s0_t0 * dq1_p_link3_dwz - s0_t1 * dq1_p_link4_dwx;
-        let dq1_p_link5_dvx = s0_t1 * dq1_p_link3_dvz + s0_t0 * dq1_p_link4_dvx;
-        let dq1_p_link5_dvy = -dq1_p_link4_dvz;
-        let dq1_p_link5_dvz = s0_t0 * dq1_p_link3_dvz - s0_t1 * dq1_p_link4_dvx;
-        let dq1_p_link6_dwx = s40_t0 * dq1_p_link5_dwx + s40_t1 * dq1_p_link5_dwy;
-        let dq1_p_link6_dwy = s40_t0 * dq1_p_link5_dwy - s40_t1 * dq1_p_link5_dwx;
-        let dq1_p_link6_dvx = s40_t0 * dq1_p_link5_dvx + s40_t1 * dq1_p_link5_dvy;
-        let dq1_p_link6_dvy = s40_t0 * dq1_p_link5_dvy - s40_t1 * dq1_p_link5_dvx;
-        let dq1_p_link6_nx = 0.00024216 * dq1_p_link6_dwx - 0.00288 * dq1_p_link6_dvy;
-        let dq1_p_link6_ny = 0.00024216 * dq1_p_link6_dwy + 0.00288 * dq1_p_link6_dvx;
-        let dq1_p_link6_nz = 0.00004 * dq1_p_link5_dwz;
-        let dq1_p_link6_fx = 0.00288 * dq1_p_link6_dwy + 0.09 * dq1_p_link6_dvx;
-        let dq1_p_link6_fy = 0.09 * dq1_p_link6_dvy - 0.00288 * dq1_p_link6_dwx;
-        let dq1_p_link6_fz = 0.09 * dq1_p_link5_dvz;
-        let dq1_p_link5_nx = 0.0003 * dq1_p_link5_dwx + s40_t0 * dq1_p_link6_nx
-            - s40_t1 * dq1_p_link6_ny;
-        let dq1_p_link5_ny = 0.0004 * dq1_p_link5_dwy + s40_t1 * dq1_p_link6_nx
-            + s40_t0 * dq1_p_link6_ny;
-        let dq1_p_link5_nz = dq1_p_link6_nz + 0.0003 * dq1_p_link5_dwz;
-        let dq1_p_link5_fx = 0.34 * dq1_p_link5_dvx + s40_t0 * dq1_p_link6_fx
-            - s40_t1 * dq1_p_link6_fy;
-        let dq1_p_link5_fy = 0.34 * dq1_p_link5_dvy + s40_t1 * dq1_p_link6_fx
-            + s40_t0 * dq1_p_link6_fy;
-        let dq1_p_link5_fz = dq1_p_link6_fz + 0.34 * dq1_p_link5_dvz;
-        let dq1_p_link4_nx = 0.00209602 * dq1_p_link4_dwx + 0.01558 * dq1_p_link4_dvz
-            + s0_t0 * dq1_p_link5_nx - s0_t1 * dq1_p_link5_nz;
-        let dq1_p_link4_ny = 0.0013 * dq1_p_link3_dwz + s0_t1 * dq1_p_link5_nx
-            + s0_t0 * dq1_p_link5_nz;
-        let dq1_p_link4_nz = 0.00209602 * dq1_p_link4_dwz - 0.01558 * dq1_p_link4_dvx
-            - dq1_p_link5_ny;
-        let dq1_p_link4_fx = 0.82 * dq1_p_link4_dvx - 0.01558 * dq1_p_link4_dwz
-            + s0_t0 * dq1_p_link5_fx - s0_t1 * dq1_p_link5_fz;
-        let dq1_p_link4_fy = 0.82 * dq1_p_link3_dvz + s0_t1 * dq1_p_link5_fx
-            + s0_t0 * dq1_p_link5_fz;
-        let dq1_p_link4_fz = 0.01558 * dq1_p_link4_dwx + 0.82 * dq1_p_link4_dvz
-            - dq1_p_link5_fy;
-        let dq1_p_link3_nx = 0.090474285 * dq1_p_link3_dwx + 0.0068208 * dq1_p_link3_dwz
-            - 0.336 * dq1_p_link3_dvy - 0.06768 * dq1_p_link3_dvz
-            + s1_t0 * dq1_p_link4_nx + s1_t1 * dq1_p_link4_nz
-            - 0.4318 * s1_t1 * dq1_p_link4_fx + 0.4318 * s1_t0 * dq1_p_link4_fz;
-        let dq1_p_link3_ny = 0.0047376 * dq1_p_link3_dwz - 0.001373904 * dq1_p_link3_dwx
-            + 0.336 * dq1_p_link3_dvx + 0.09744 * dq1_p_link3_dvz
-            + s1_t1 * dq1_p_link4_nx - s1_t0 * dq1_p_link4_nz
-            + 0.4318 * s1_t0 * dq1_p_link4_fx + 0.4318 * s1_t1 * dq1_p_link4_fz;
-        let dq1_p_link3_nz = dq1_p_link4_ny + 0.0068208 * dq1_p_link3_dwx
-            + 0.01543232 * dq1_p_link3_dwz + 0.06768 * dq1_p_link3_dvx
-            - 0.09744 * dq1_p_link3_dvy;
-        let dq1_p_link3_fx = s1_t0 * dq1_p_link4_fx + s1_t1 * dq1_p_link4_fz
-            + 0.06768 * dq1_p_link3_dwz + 4.8 * dq1_p_link3_dvx;
-        let dq1_p_link3_fy = s1_t1 * dq1_p_link4_fx - 0.336 * dq1_p_link3_dwx
-            - 0.09744 * dq1_p_link3_dwz + 4.8 * dq1_p_link3_dvy - s1_t0 * dq1_p_link4_fz;
-        let dq1_p_link3_fz = dq1_p_link4_fy - 0.06768 * dq1_p_link3_dwx
-            + 4.8 * dq1_p_link3_dvz;
-        let dq1_p_link2_nx = 1.0311852 * dq1_p_link2_dwx + 0.03798072 * dq1_p_link2_dwy
-            + 0.1044 * dq1_p_link2_dvz + s2_t00 * dq1_p_link3_nx
-            - s2_t01 * dq1_p_link3_nz - 0.15005 * s2_t01 * dq1_p_link3_fx
-            - 0.0203 * s2_t01 * dq1_p_link3_fy - 0.15005 * s2_t00 * dq1_p_link3_fz;
-        let dq1_p_link2_ny = 0.03798072 * dq1_p_link2_dwx + 3.7274563 * dq1_p_link2_dwy
-            + 6.33012 * dq1_p_link2_dvz + s2_t01 * dq1_p_link3_nx
-            + s2_t00 * dq1_p_link3_nz + 0.15005 * s2_t00 * dq1_p_link3_fx
-            + 0.0203 * s2_t00 * dq1_p_link3_fy - 0.15005 * s2_t01 * dq1_p_link3_fz;
-        let dq1_p_link2_fz = 0.1044 * dq1_p_link2_dwx + 6.33012 * dq1_p_link2_dwy
-            + 17.4 * dq1_p_link2_dvz - dq1_p_link3_fy;
-        let dq1_p_link1_ny = s18_t0 * p_link2_nx - s18_t1 * p_link2_ny
-            + 0.4318 * s18_t1 * p_link2_fz + s18_t1 * dq1_p_link2_nx
-            + s18_t0 * dq1_p_link2_ny - 0.4318 * s18_t0 * dq1_p_link2_fz;
-        let dq2_p_link3_dwx = s2_t00 * p_link2_dwy - s2_t01 * p_link2_dwx;
-        let dq2_p_link3_dwz = -s2_t01 * p_link2_dwy - s2_t00 * p_link2_dwx;
-        let dq2_p_link3_dvx = s2_t00 * p_link2_dvy - 0.15005 * s2_t01 * p_link2_dwy
-            - 0.15005 * s2_t00 * p_link2_dwx;
-        let dq2_p_link3_dvy = -0.0203 * s2_t01 * p_link2_dwy
-            - 0.0203 * s2_t00 * p_link2_dwx;
-        let dq2_p_link3_dvz = 0.15005 * s2_t01 * p_link2_dwx
-            - 0.15005 * s2_t00 * p_link2_dwy - s2_t01 * p_link2_dvy;
-        let dq2_p_link4_dwx = s1_t0 * dq2_p_link3_dwx;
-        let dq2_p_link4_dwz = s1_t1 * dq2_p_link3_dwx;
-        let dq2_p_link4_dvx = s1_t0 * dq2_p_link3_dvx - 0.4318 * s1_t1 * dq2_p_link3_dwx
-            + s1_t1 * dq2_p_link3_dvy;
-        let dq2_p_link4_dvz = 0.4318 * s1_t0 * dq2_p_link3_dwx + s1_t1 * dq2_p_link3_dvx
-            - s1_t0 * dq2_p_link3_dvy;
-        let dq2_p_link5_dwx = s0_t0 * dq2_p_link4_dwx + s0_t1 * dq2_p_link3_dwz;
-        let dq2_p_link5_dwy = -dq2_p_link4_dwz;
-        let dq2_p_link5_dwz = s0_t0 * dq2_p_link3_dwz - s0_t1 * dq2_p_link4_dwx;
-        let dq2_p_link5_dvx = s0_t1 * dq2_p_link3_dvz + s0_t0 * dq2_p_link4_dvx;
-        let dq2_p_link5_dvy = -dq2_p_link4_dvz;
-        let dq2_p_link5_dvz = s0_t0 * dq2_p_link3_dvz - s0_t1 * dq2_p_link4_dvx;
-        let dq2_p_link6_dwx = s40_t0 * dq2_p_link5_dwx + s40_t1 * dq2_p_link5_dwy;
-        let dq2_p_link6_dwy = s40_t0 * dq2_p_link5_dwy - s40_t1 * dq2_p_link5_dwx;
-        let dq2_p_link6_dvx = s40_t0 * dq2_p_link5_dvx + s40_t1 * dq2_p_link5_dvy;
-        let dq2_p_link6_dvy = s40_t0 * dq2_p_link5_dvy - s40_t1 * dq2_p_link5_dvx;
-        let dq2_p_link6_nx = 0.00024216 * dq2_p_link6_dwx - 0.00288 * dq2_p_link6_dvy;
-        let dq2_p_link6_ny = 0.00024216 * dq2_p_link6_dwy + 0.00288 * dq2_p_link6_dvx;
-        let dq2_p_link6_nz = 0.00004 * dq2_p_link5_dwz;
-        let dq2_p_link6_fx = 0.00288 * dq2_p_link6_dwy + 0.09 * dq2_p_link6_dvx;
-        let dq2_p_link6_fy = 0.09 * dq2_p_link6_dvy - 0.00288 * dq2_p_link6_dwx;
-        let dq2_p_link6_fz = 0.09 * dq2_p_link5_dvz;
-        let dq2_p_link5_nx = 0.0003 * dq2_p_link5_dwx + s40_t0 * dq2_p_link6_nx
-            - s40_t1 * dq2_p_link6_ny;
-        let dq2_p_link5_ny = 0.0004 * dq2_p_link5_dwy + s40_t1 * dq2_p_link6_nx
-            + s40_t0 * dq2_p_link6_ny;
-        let dq2_p_link5_nz = dq2_p_link6_nz + 0.0003 * dq2_p_link5_dwz;
-        let dq2_p_link5_fx = 0.34 * dq2_p_link5_dvx + s40_t0 * dq2_p_link6_fx
-            - s40_t1 * dq2_p_link6_fy;
-        let dq2_p_link5_fy = 0.34 * dq2_p_link5_dvy + s40_t1 * dq2_p_link6_fx
-            + s40_t0 * dq2_p_link6_fy;
-        let dq2_p_link5_fz = dq2_p_link6_fz + 0.34 * dq2_p_link5_dvz;
-        let dq2_p_link4_nx = 0.00209602 * dq2_p_link4_dwx + 0.01558 * dq2_p_link4_dvz
-            + s0_t0 * dq2_p_link5_nx - s0_t1 * dq2_p_link5_nz;
-        let dq2_p_link4_ny = 0.0013 * dq2_p_link3_dwz + s0_t1 * dq2_p_link5_nx
-            + s0_t0 * dq2_p_link5_nz;
-        let dq2_p_link4_nz = 0.00209602 * dq2_p_link4_dwz - 0.01558 * dq2_p_link4_dvx
-            - dq2_p_link5_ny;
-        let dq2_p_link4_fx = 0.82 * dq2_p_link4_dvx - 0.01558 * dq2_p_link4_dwz
-            + s0_t0 * dq2_p_link5_fx - s0_t1 * dq2_p_link5_fz;
-        let dq2_p_link4_fy = 0.82 * dq2_p_link3_dvz + s0_t1 * dq2_p_link5_fx
-            + s0_t0 * dq2_p_link5_fz;
-        let dq2_p_link4_fz = 0.01558 * dq2_p_link4_dwx + 0.82 * dq2_p_link4_dvz
-            - dq2_p_link5_fy;
-        let dq2_p_link3_nx = 0.090474285 * dq2_p_link3_dwx + 0.0068208 * dq2_p_link3_dwz
-            - 0.336 * dq2_p_link3_dvy - 0.06768 * dq2_p_link3_dvz
-            + s1_t0 * dq2_p_link4_nx + s1_t1 * dq2_p_link4_nz
-            - 0.4318 * s1_t1 * dq2_p_link4_fx + 0.4318 * s1_t0 * dq2_p_link4_fz;
-        let dq2_p_link3_ny = 0.0047376 * dq2_p_link3_dwz - 0.001373904 * dq2_p_link3_dwx
-            + 0.336 * dq2_p_link3_dvx + 0.09744 * dq2_p_link3_dvz
-            + s1_t1 * dq2_p_link4_nx - s1_t0 * dq2_p_link4_nz
-            + 0.4318 * s1_t0 * dq2_p_link4_fx + 0.4318 * s1_t1 * dq2_p_link4_fz;
-        let dq2_p_link3_nz = dq2_p_link4_ny + 0.0068208 * dq2_p_link3_dwx
-            + 0.01543232 * dq2_p_link3_dwz + 0.06768 * dq2_p_link3_dvx
-            - 0.09744 * dq2_p_link3_dvy;
-        let dq2_p_link3_fx = s1_t0 * dq2_p_link4_fx + s1_t1 * dq2_p_link4_fz
-            + 0.06768 * dq2_p_link3_dwz + 4.8 * dq2_p_link3_dvx;
-        let dq2_p_link3_fy = s1_t1 * dq2_p_link4_fx - 0.336 * dq2_p_link3_dwx
-            - 0.09744 * dq2_p_link3_dwz + 4.8 * dq2_p_link3_dvy - s1_t0 * dq2_p_link4_fz;
-        let dq2_p_link3_fz = dq2_p_link4_fy - 0.06768 * dq2_p_link3_dwx
-            + 4.8 * dq2_p_link3_dvz;
-        let dq2_p_link2_nx = 0.15005 * s2_t01 * p_link3_fz - 0.0203 * s2_t00 * p_link3_fy
-            - s2_t01 * p_link3_nx - s2_t00 * p_link3_nz - 0.15005 * s2_t00 * p_link3_fx
-            + s2_t00 * dq2_p_link3_nx - s2_t01 * dq2_p_link3_nz
-            - 0.15005 * s2_t01 * dq2_p_link3_fx - 0.0203 * s2_t01 * dq2_p_link3_fy
-            - 0.15005 * s2_t00 * dq2_p_link3_fz;
-        let dq2_p_link2_ny = s2_t00 * p_link3_nx - s2_t01 * p_link3_nz
-            - 0.0203 * s2_t01 * p_link3_fy - 0.15005 * s2_t00 * p_link3_fz
-            - 0.15005 * s2_t01 * p_link3_fx + s2_t01 * dq2_p_link3_nx
-            + s2_t00 * dq2_p_link3_nz + 0.15005 * s2_t00 * dq2_p_link3_fx
-            + 0.0203 * s2_t00 * dq2_p_link3_fy - 0.15005 * s2_t01 * dq2_p_link3_fz;
-        let dq2_p_link2_nz = 0.0203 * dq2_p_link3_fz - dq2_p_link3_ny;
-        let dq2_p_link2_fy = s2_t00 * p_link3_fx - s2_t01 * p_link3_fz
-            + s2_t01 * dq2_p_link3_fx + s2_t00 * dq2_p_link3_fz;
-        let dq2_p_link2_fz = -dq2_p_link3_fy;
-        let dq2_p_link1_ny = s18_t1 * dq2_p_link2_nx + s18_t0 * dq2_p_link2_ny
-            - 0.4318 * s18_t0 * dq2_p_link2_fz;
-        let dq3_p_link4_dwx = s1_t0 * p_link3_dwy - s1_t1 * p_link3_dwx;
-        let dq3_p_link4_dwz = s1_t0 * p_link3_dwx + s1_t1 * p_link3_dwy;
-        let dq3_p_link4_dvx = s1_t0 * p_link3_dvy - s1_t1 * p_link3_dvx
-            - 0.4318 * s1_t1 * p_link3_dwy - 0.4318 * s1_t0 * p_link3_dwx;
-        let dq3_p_link4_dvz = s1_t0 * p_link3_dvx + 0.4318 * s1_t0 * p_link3_dwy
-            + s1_t1 * p_link3_dvy - 0.4318 * s1_t1 * p_link3_dwx;
-        let dq3_p_link5_dwx = s0_t0 * dq3_p_link4_dwx;
-        let dq3_p_link5_dwy = -dq3_p_link4_dwz;
-        let dq3_p_link5_dwz = -s0_t1 * dq3_p_link4_dwx;
-        let dq3_p_link5_dvx = s0_t0 * dq3_p_link4_dvx;
-        let dq3_p_link5_dvy = -dq3_p_link4_dvz;
-        let dq3_p_link5_dvz = -s0_t1 * dq3_p_link4_dvx;
-        let dq3_p_link6_dwx = s40_t0 * dq3_p_link5_dwx + s40_t1 * dq3_p_link5_dwy;
-        let dq3_p_link6_dwy = s40_t0 * dq3_p_link5_dwy - s40_t1 * dq3_p_link5_dwx;
-        let dq3_p_link6_dvx = s40_t0 * dq3_p_link5_dvx + s40_t1 * dq3_p_link5_dvy;
-        let dq3_p_link6_dvy = s40_t0 * dq3_p_link5_dvy - s40_t1 * dq3_p_link5_dvx;
-        let dq3_p_link6_nx = 0.00024216 * dq3_p_link6_dwx - 0.00288 * dq3_p_link6_dvy;
-        let dq3_p_link6_ny = 0.00024216 * dq3_p_link6_dwy + 0.00288 * dq3_p_link6_dvx;
-        let dq3_p_link6_nz = 0.00004 * dq3_p_link5_dwz;
-        let dq3_p_link6_fx = 0.00288 * dq3_p_link6_dwy + 0.09 * dq3_p_link6_dvx;
-        let dq3_p_link6_fy = 0.09 * dq3_p_link6_dvy - 0.00288 * dq3_p_link6_dwx;
-        let dq3_p_link6_fz = 0.09 * dq3_p_link5_dvz;
-        let dq3_p_link5_nx = 0.0003 * dq3_p_link5_dwx + s40_t0 * dq3_p_link6_nx
-            - s40_t1 * dq3_p_link6_ny;
-        let dq3_p_link5_ny = 0.0004 * dq3_p_link5_dwy + s40_t1 * dq3_p_link6_nx
-            + s40_t0 * dq3_p_link6_ny;
-        let dq3_p_link5_nz = dq3_p_link6_nz + 0.0003 * dq3_p_link5_dwz;
-        let dq3_p_link5_fx = 0.34 * dq3_p_link5_dvx + s40_t0 * dq3_p_link6_fx
-            - s40_t1 * dq3_p_link6_fy;
-        let dq3_p_link5_fy = 0.34 * dq3_p_link5_dvy + s40_t1 * dq3_p_link6_fx
-            + s40_t0 * dq3_p_link6_fy;
-        let dq3_p_link5_fz = dq3_p_link6_fz + 0.34 * dq3_p_link5_dvz;
-        let dq3_p_link4_nx = 0.00209602 * dq3_p_link4_dwx + 0.01558 * dq3_p_link4_dvz
-            + s0_t0 * dq3_p_link5_nx - s0_t1 * dq3_p_link5_nz;
-        let dq3_p_link4_ny = s0_t1 * dq3_p_link5_nx + s0_t0 * dq3_p_link5_nz;
-        let dq3_p_link4_nz = 0.00209602 * dq3_p_link4_dwz - 0.01558 * dq3_p_link4_dvx
-            - dq3_p_link5_ny;
-        let dq3_p_link4_fx = 0.82 * dq3_p_link4_dvx - 0.01558 * dq3_p_link4_dwz
-            + s0_t0 * dq3_p_link5_fx - s0_t1 * dq3_p_link5_fz;
-        let dq3_p_link4_fy = s0_t1 * dq3_p_link5_fx + s0_t0 * dq3_p_link5_fz;
-        let dq3_p_link4_fz = 0.01558 * dq3_p_link4_dwx + 0.82 * dq3_p_link4_dvz
-            - dq3_p_link5_fy;
-        let dq3_p_link3_nx = s1_t0 * p_link4_nz - s1_t1 * p_link4_nx
-            - 0.4318 * s1_t1 * p_link4_fz - 0.4318 * s1_t0 * p_link4_fx
-            + s1_t0 * dq3_p_link4_nx + s1_t1 * dq3_p_link4_nz
-            - 0.4318 * s1_t1 * dq3_p_link4_fx + 0.4318 * s1_t0 * dq3_p_link4_fz;
-        let dq3_p_link3_ny = s1_t0 * p_link4_nx + s1_t1 * p_link4_nz
-            + 0.4318 * s1_t0 * p_link4_fz - 0.4318 * s1_t1 * p_link4_fx
-            + s1_t1 * dq3_p_link4_nx - s1_t0 * dq3_p_link4_nz
-            + 0.4318 * s1_t0 * dq3_p_link4_fx + 0.4318 * s1_t1 * dq3_p_link4_fz;
-        let dq3_p_link3_fx = s1_t0 * p_link4_fz + s1_t0 * dq3_p_link4_fx
-            + s1_t1 * dq3_p_link4_fz - s1_t1 * p_link4_fx;
-        let dq3_p_link3_fy = s1_t0 * p_link4_fx + s1_t1 * p_link4_fz
-            + s1_t1 * dq3_p_link4_fx - s1_t0 * dq3_p_link4_fz;
-        let dq3_p_link2_nx = s2_t00 * dq3_p_link3_nx - s2_t01 * dq3_p_link4_ny
-            - 0.15005 * s2_t01 * dq3_p_link3_fx - 0.0203 * s2_t01 * dq3_p_link3_fy
-            - 0.15005 * s2_t00 * dq3_p_link4_fy;
-        let dq3_p_link2_ny = s2_t01 * dq3_p_link3_nx + s2_t00 * dq3_p_link4_ny
-            + 0.15005 * s2_t00 * dq3_p_link3_fx + 0.0203 * s2_t00 * dq3_p_link3_fy
-            - 0.15005 * s2_t01 * dq3_p_link4_fy;
-        let dq3_p_link2_nz = 0.0203 * dq3_p_link4_fy - dq3_p_link3_ny;
-        let dq3_p_link2_fy = s2_t01 * dq3_p_link3_fx + s2_t00 * dq3_p_link4_fy;
-        let dq3_p_link2_fz = -dq3_p_link3_fy;
-        let dq3_p_link1_ny = s18_t1 * dq3_p_link2_nx + s18_t0 * dq3_p_link2_ny
-            - 0.4318 * s18_t0 * dq3_p_link2_fz;
-        let dq4_p_link5_dwx = s0_t0 * p_link4_dwy - s0_t1 * p_link4_dwx;
-        let dq4_p_link5_dwz = -s0_t0 * p_link4_dwx - s0_t1 * p_link4_dwy;
-        let dq4_p_link5_dvx = s0_t0 * p_link3_dvz - s0_t1 * p_link4_dvx;
-        let dq4_p_link5_dvz = -s0_t0 * p_link4_dvx - s0_t1 * p_link3_dvz;
-        let dq4_p_link6_dwx = s40_t0 * dq4_p_link5_dwx;
-        let dq4_p_link6_dwy = -s40_t1 * dq4_p_link5_dwx;
-        let dq4_p_link6_dvx = s40_t0 * dq4_p_link5_dvx;
-        let dq4_p_link6_dvy = -s40_t1 * dq4_p_link5_dvx;
-        let dq4_p_link6_nx = 0.00024216 * dq4_p_link6_dwx - 0.00288 * dq4_p_link6_dvy;
-        let dq4_p_link6_ny = 0.00024216 * dq4_p_link6_dwy + 0.00288 * dq4_p_link6_dvx;
-        let dq4_p_link6_nz = 0.00004 * dq4_p_link5_dwz;
-        let dq4_p_link6_fx = 0.00288 * dq4_p_link6_dwy + 0.09 * dq4_p_link6_dvx;
-        let dq4_p_link6_fy = 0.09 * dq4_p_link6_dvy - 0.00288 * dq4_p_link6_dwx;
-        let dq4_p_link6_fz = 0.09 * dq4_p_link5_dvz;
-        let dq4_p_link5_nx = 0.0003 * dq4_p_link5_dwx + s40_t0 * dq4_p_link6_nx
-            - s40_t1 * dq4_p_link6_ny;
-        let dq4_p_link5_ny = s40_t1 * dq4_p_link6_nx + s40_t0 * dq4_p_link6_ny;
-        let dq4_p_link5_nz = dq4_p_link6_nz + 0.0003 * dq4_p_link5_dwz;
-        let dq4_p_link5_fx = 0.34 * dq4_p_link5_dvx + s40_t0 * dq4_p_link6_fx
-            - s40_t1 * dq4_p_link6_fy;
-        let dq4_p_link5_fy = s40_t1 * dq4_p_link6_fx + s40_t0 * dq4_p_link6_fy;
-        let dq4_p_link5_fz = dq4_p_link6_fz + 0.34 * dq4_p_link5_dvz;
-        let dq4_p_link4_nx = s0_t0 * dq4_p_link5_nx - s0_t1 * p_link5_nx
-            - s0_t0 * p_link5_nz - s0_t1 * dq4_p_link5_nz;
-        let dq4_p_link4_ny = s0_t0 * p_link5_nx - s0_t1 * p_link5_nz
-            + s0_t1 * dq4_p_link5_nx + s0_t0 * dq4_p_link5_nz;
-        let dq4_p_link4_nz = -dq4_p_link5_ny;
-        let dq4_p_link4_fx = s0_t0 * dq4_p_link5_fx - s0_t1 * p_link5_fx
-            - s0_t0 * p_link5_fz - s0_t1 * dq4_p_link5_fz;
-        let dq4_p_link4_fy = s0_t0 * p_link5_fx - s0_t1 * p_link5_fz
-            + s0_t1 * dq4_p_link5_fx + s0_t0 * dq4_p_link5_fz;
-        let dq4_p_link4_fz = -dq4_p_link5_fy;
-        let dq4_p_link3_nx = s1_t0 * dq4_p_link4_nx + s1_t1 * dq4_p_link4_nz
-            - 0.4318 * s1_t1 * dq4_p_link4_fx + 0.4318 * s1_t0 * dq4_p_link4_fz;
-        let dq4_p_link3_ny = s1_t1 * dq4_p_link4_nx - s1_t0 * dq4_p_link4_nz
-            + 0.4318 * s1_t0 * dq4_p_link4_fx + 0.4318 * s1_t1 * dq4_p_link4_fz;
-        let dq4_p_link3_fx = s1_t0 * dq4_p_link4_fx + s1_t1 * dq4_p_link4_fz;
-        let dq4_p_link3_fy = s1_t1 * dq4_p_link4_fx - s1_t0 * dq4_p_link4_fz;
-        let dq4_p_link2_nx = s2_t00 * dq4_p_link3_nx - s2_t01 * dq4_p_link4_ny
-            - 0.15005 * s2_t01 * dq4_p_link3_fx - 0.0203 * s2_t01 * dq4_p_link3_fy
-            - 0.15005 * s2_t00 * dq4_p_link4_fy;
-        let dq4_p_link2_ny = s2_t01 * dq4_p_link3_nx + s2_t00 * dq4_p_link4_ny
-            + 0.15005 * s2_t00 * dq4_p_link3_fx + 0.0203 * s2_t00 * dq4_p_link3_fy
-            - 0.15005 * s2_t01 * dq4_p_link4_fy;
-        let dq4_p_link2_nz = 0.0203 * dq4_p_link4_fy - dq4_p_link3_ny;
-        let dq4_p_link2_fy = s2_t01 * dq4_p_link3_fx + s2_t00 * dq4_p_link4_fy;
-        let dq4_p_link2_fz = -dq4_p_link3_fy;
-        let dq4_p_link1_ny = s18_t1 * dq4_p_link2_nx + s18_t0 * dq4_p_link2_ny
-            - 0.4318 * s18_t0 * dq4_p_link2_fz;
-        let dq5_p_link6_dwx = s40_t0 * p_link5_dwy - s40_t1 * p_link5_dwx;
-        let dq5_p_link6_dwy = -s40_t0 * p_link5_dwx - s40_t1 * p_link5_dwy;
-        let dq5_p_link6_dvx = s40_t0 * p_link5_dvy - s40_t1 * p_link5_dvx;
-        let dq5_p_link6_dvy = -s40_t0 * p_link5_dvx - s40_t1 * p_link5_dvy;
-        let dq5_p_link6_nx = 0.00024216 * dq5_p_link6_dwx - 0.00288 * dq5_p_link6_dvy;
-        let dq5_p_link6_ny = 0.00024216 * dq5_p_link6_dwy + 0.00288 * dq5_p_link6_dvx;
-        let dq5_p_link6_fx = 0.00288 * dq5_p_link6_dwy + 0.09 * dq5_p_link6_dvx;
-        let dq5_p_link6_fy = 0.09 * dq5_p_link6_dvy - 0.00288 * dq5_p_link6_dwx;
-        let dq5_p_link5_nx = s40_t0 * dq5_p_link6_nx - s40_t1 * p_link6_nx
-            - s40_t0 * p_link6_ny - s40_t1 * dq5_p_link6_ny;
-        let dq5_p_link5_ny = s40_t0 * p_link6_nx - s40_t1 * p_link6_ny
-            + s40_t1 * dq5_p_link6_nx + s40_t0 * dq5_p_link6_ny;
-        let dq5_p_link5_fx = s40_t0 * dq5_p_link6_fx - s40_t1 * p_link6_fx
-            - s40_t0 * p_link6_fy - s40_t1 * dq5_p_link6_fy;
-        let dq5_p_link5_fy = s40_t0 * p_link6_fx - s40_t1 * p_link6_fy
-            + s40_t1 * dq5_p_link6_fx + s40_t0 * dq5_p_link6_fy;
-        let dq5_p_link4_nx = s0_t0 * dq5_p_link5_nx;
-        let dq5_p_link4_ny = s0_t1 * dq5_p_link5_nx;
-        let dq5_p_link4_nz = -dq5_p_link5_ny;
-        let dq5_p_link4_fx = s0_t0 * dq5_p_link5_fx;
-        let dq5_p_link4_fy = s0_t1 * dq5_p_link5_fx;
-        let dq5_p_link4_fz = -dq5_p_link5_fy;
-        let dq5_p_link3_nx = s1_t0 * dq5_p_link4_nx + s1_t1 * dq5_p_link4_nz
-            - 0.4318 * s1_t1 * dq5_p_link4_fx + 0.4318 * s1_t0 * dq5_p_link4_fz;
-        let dq5_p_link3_ny = s1_t1 * dq5_p_link4_nx - s1_t0 * dq5_p_link4_nz
-            + 0.4318 * s1_t0 * dq5_p_link4_fx + 0.4318 * s1_t1 * dq5_p_link4_fz;
-        let dq5_p_link3_fx = s1_t0 * dq5_p_link4_fx + s1_t1 * dq5_p_link4_fz;
-        let dq5_p_link3_fy = s1_t1 * dq5_p_link4_fx - s1_t0 * dq5_p_link4_fz;
-        let dq5_p_link2_nx = s2_t00 * dq5_p_link3_nx - s2_t01 * dq5_p_link4_ny
-            - 0.15005 * s2_t01 * dq5_p_link3_fx - 0.0203 * s2_t01 * dq5_p_link3_fy
-            - 0.15005 * s2_t00 * dq5_p_link4_fy;
-        let dq5_p_link2_ny = s2_t01 * dq5_p_link3_nx + s2_t00 * dq5_p_link4_ny
-            + 0.15005 * s2_t00 * dq5_p_link3_fx + 0.0203 * s2_t00 * dq5_p_link3_fy
-            - 0.15005 * s2_t01 * dq5_p_link4_fy;
-        let dq5_p_link2_nz = 0.0203 * dq5_p_link4_fy - dq5_p_link3_ny;
-        let dq5_p_link2_fy = s2_t01 * dq5_p_link3_fx + s2_t00 * dq5_p_link4_fy;
-        let dq5_p_link2_fz = -dq5_p_link3_fy;
-        let dq5_p_link1_ny = s18_t1 * dq5_p_link2_nx + s18_t0 * dq5_p_link2_ny
-            - 0.4318 * s18_t0 * dq5_p_link2_fz;
-        let ddot1_1 = 0.4318 * dt_cr_link2_hx + dt_cr_link2_0_nz;
-        let ddot1_2 = dt_cr_link3_0_link2_nz + 0.4318 * dt_cr_link3_0_link2_fy;
-        let ddot1_3 = dt_cr_link4_0_link2_nz + 0.4318 * dt_cr_link4_0_link2_fy;
-        let ddot1_4 = dt_cr_link5_0_link2_nz + 0.4318 * dt_cr_link5_0_link2_fy;
-        let ddot2_2 = 0.0203 * dt_cr_link3_hx - dt_cr_link3_0_ny;
-        let ddot2_3 = -dt_cr_link4_0_link3_ny;
-        let ddot2_4 = 0.0203 * dt_cr_link5_0_link4_fy - dt_cr_link5_0_link3_ny;
-        let ddot2_5 = -dt_cr_link6_0_link3_ny;
-        let dp2_dq1 = 0.0203 * dq1_p_link3_fz - dq1_p_link3_ny;
-        let dp4_dq1 = -dq1_p_link5_ny;
-        let dp1_dq2 = dq2_p_link2_nz + 0.4318 * dq2_p_link2_fy;
-        let dp4_dq2 = -dq2_p_link5_ny;
-        let dp1_dq3 = dq3_p_link2_nz + 0.4318 * dq3_p_link2_fy;
-        let dp2_dq3 = 0.0203 * dq3_p_link4_fy - dq3_p_link3_ny;
-        let dp4_dq3 = -dq3_p_link5_ny;
-        let dp1_dq4 = dq4_p_link2_nz + 0.4318 * dq4_p_link2_fy;
-        let dp2_dq4 = 0.0203 * dq4_p_link4_fy - dq4_p_link3_ny;
-        let dp1_dq5 = dq5_p_link2_nz + 0.4318 * dq5_p_link2_fy;
-        let dp2_dq5 = 0.0203 * dq5_p_link4_fy - dq5_p_link3_ny;
-        let dp4_dq5 = -dq5_p_link5_ny;
+        let (s15_t1, s15_t0) = libm::sincosf(q2);
+        let dd1_cr_link1_iyy = 2.0 * s15_t0 * s15_t1 * cr_link2_ixx
+            - 2.0 * s15_t0 * s15_t1 * cr_link2_iyy - 2.0 * s15_t1 * s15_t1 * cr_link2_ixy
+            + 2.0 * s15_t0 * s15_t0 * cr_link2_ixy
+            - 0.8636 * s15_t0 * (s15_t1 * cr_link2_hx + s15_t0 * cr_link2_hy)
+            - 0.8636 * s15_t1 * (s15_t0 * cr_link2_hx - s15_t1 * cr_link2_hy)
+            - 8.744563 * s15_t0 * s15_t1;
+        let dd1_cr_link2_0_link1_ny = s15_t0 * cr_link2_0_nx - s15_t1 * cr_link2_iyz;
+        let dd1_cr_link3_0_link1_ny = s15_t0 * cr_link3_0_link2_nx
+            - s15_t1 * cr_link3_0_link2_ny;
+        let dd1_cr_link4_0_link1_ny = s15_t0 * cr_link4_0_link2_nx
+            - s15_t1 * cr_link4_0_link2_ny + 0.4318 * s15_t1 * cr_link4_0_link2_fz;
+        let dd1_cr_link5_0_link1_ny = s15_t0 * cr_link5_0_link2_nx
+            - s15_t1 * cr_link5_0_link2_ny + 0.4318 * s15_t1 * cr_link5_0_link2_fz;
+        let dd1_cr_link6_0_link1_ny = s15_t0 * cr_link6_0_link2_nx
+            - s15_t1 * cr_link6_0_link2_ny;
+        let s21_t0 = -s2_t01 * cr_link3_hx;
+        let s21_t1 = -s2_t00 * cr_link3_hz;
+        let s21_t2 = s21_t0 + s21_t1;
+        let dd2_cr_link2_hx = s21_t0 + s21_t1 - 0.122815 * s2_t01;
+        let dd2_cr_link2_hy = s2_t04 + s2_t05 + 0.122815 * s2_t00;
+        let dd2_cr_link2_ixx = 2.0 * s2_t00 * s2_t01 * cr_link3_izz
+            - 2.0 * s2_t00 * s2_t01 * cr_link3_ixx + 2.0 * s2_t03 * cr_link3_ixz
+            - 2.0 * s2_t02 * cr_link3_ixz + 0.0406 * s2_t01 * s2_t06
+            - 0.0406 * s2_t00 * s21_t2 + 0.004986289 * s2_t00 * s2_t01;
+        let dd2_cr_link2_ixy = s2_t02 * cr_link3_ixx + s2_t03 * cr_link3_izz
+            - 0.0406 * s2_t00 * s2_t06 - 0.0024931445 * s2_t02 + 0.0203 * s2_t01 * s2_t09
+            + 0.0024931445 * s2_t03 - s2_t03 * cr_link3_ixx - s2_t02 * cr_link3_izz
+            - 0.0203 * s2_t01 * s21_t2 - 4.0 * s2_t00 * s2_t01 * cr_link3_ixz;
+        let dd2_cr_link2_ixz = s2_t01 * cr_link3_ixy + s2_t00 * cr_link3_iyz
+            - 0.0203 * s2_t01 * cr_link3_hy + 0.01842839 * s2_t01
+            + 0.15005 * s2_t00 * cr_link3_hz + 0.15005 * s2_t01 * cr_link3_hx;
+        let dd2_cr_link2_iyy = 2.0 * s2_t00 * s2_t01 * cr_link3_ixx
+            - 2.0 * s2_t00 * s2_t01 * cr_link3_izz - 2.0 * s2_t03 * cr_link3_ixz
+            + 2.0 * s2_t02 * cr_link3_ixz - 0.0406 * s2_t00 * s2_t09
+            - 0.0406 * s2_t01 * s2_t06 - 0.004986289 * s2_t00 * s2_t01;
+        let dd2_cr_link2_iyz = s2_t01 * cr_link3_iyz - s2_t00 * cr_link3_ixy
+            - 0.15005 * s2_t00 * cr_link3_hx + 0.15005 * s2_t01 * cr_link3_hz
+            - 0.01842839 * s2_t00 + 0.0203 * s2_t00 * cr_link3_hy;
+        let s22_t0 = s15_t1 * s15_t1;
+        let dd2_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd2_cr_link2_hx
+            - 0.8636 * s15_t0 * s15_t1 * dd2_cr_link2_hy + s22_t0 * dd2_cr_link2_ixx
+            + 2.0 * s15_t0 * s15_t1 * dd2_cr_link2_ixy
+            + s15_t0 * s15_t0 * dd2_cr_link2_iyy;
+        let dd2_cr_link2_0_nz = 0.4318 * dd2_cr_link2_hx;
+        let dd2_cr_link2_0_link1_ny = s15_t1 * dd2_cr_link2_ixz
+            + s15_t0 * dd2_cr_link2_iyz;
+        let dd2_cr_link3_0_link2_nx = 0.15005 * s2_t01 * cr_link3_0_fz
+            - s2_t01 * cr_link3_0_nx - s2_t00 * cr_link3_0_nz
+            - 0.15005 * s2_t00 * cr_link3_0_fx;
+        let dd2_cr_link3_0_link2_ny = s2_t00 * cr_link3_0_nx - s2_t01 * cr_link3_0_nz
+            - 0.15005 * s2_t00 * cr_link3_0_fz - 0.15005 * s2_t01 * cr_link3_0_fx;
+        let dd2_cr_link3_0_link2_fy = s2_t00 * cr_link3_0_fx - s2_t01 * cr_link3_0_fz;
+        let dd2_cr_link3_0_link1_ny = s15_t1 * dd2_cr_link3_0_link2_nx
+            + s15_t0 * dd2_cr_link3_0_link2_ny;
+        let dd2_cr_link4_0_link2_nx = -0.0203 * s2_t00 * cr_link4_0_link3_fy
+            - s2_t01 * cr_link4_0_link3_nx - s2_t00 * cr_link4_iyy
+            - 0.15005 * s2_t00 * cr_link4_0_link3_fx;
+        let dd2_cr_link4_0_link2_ny = s2_t00 * cr_link4_0_link3_nx
+            - s2_t01 * cr_link4_iyy - 0.0203 * s2_t01 * cr_link4_0_link3_fy
+            - 0.15005 * s2_t01 * cr_link4_0_link3_fx;
+        let dd2_cr_link4_0_link2_fy = s2_t00 * cr_link4_0_link3_fx;
+        let dd2_cr_link4_0_link1_ny = s15_t1 * dd2_cr_link4_0_link2_nx
+            + s15_t0 * dd2_cr_link4_0_link2_ny;
+        let dd2_cr_link5_0_link2_nx = 0.15005 * s2_t01 * cr_link5_0_link4_fy
+            - 0.0203 * s2_t00 * cr_link5_0_link3_fy - s2_t01 * cr_link5_0_link3_nx
+            - 0.15005 * s2_t00 * cr_link5_0_link3_fx;
+        let dd2_cr_link5_0_link2_ny = s2_t00 * cr_link5_0_link3_nx
+            - 0.0203 * s2_t01 * cr_link5_0_link3_fy
+            - 0.15005 * s2_t00 * cr_link5_0_link4_fy
+            - 0.15005 * s2_t01 * cr_link5_0_link3_fx;
+        let dd2_cr_link5_0_link2_fy = s2_t00 * cr_link5_0_link3_fx
+            - s2_t01 * cr_link5_0_link4_fy;
+        let dd2_cr_link5_0_link1_ny = s15_t1 * dd2_cr_link5_0_link2_nx
+            + s15_t0 * dd2_cr_link5_0_link2_ny;
+        let dd2_cr_link6_0_link2_nx = -s2_t01 * cr_link6_0_link3_nx
+            - s2_t00 * cr_link6_0_link4_ny;
+        let dd2_cr_link6_0_link2_ny = s2_t00 * cr_link6_0_link3_nx
+            - s2_t01 * cr_link6_0_link4_ny;
+        let dd2_cr_link6_0_link1_ny = s15_t1 * dd2_cr_link6_0_link2_nx
+            + s15_t0 * dd2_cr_link6_0_link2_ny;
+        let dd2_1_1 = 0.4318 * dd2_cr_link2_hx + dd2_cr_link2_0_nz;
+        let dd2_1_2 = 0.4318 * dd2_cr_link3_0_link2_fy;
+        let dd2_1_3 = 0.4318 * dd2_cr_link4_0_link2_fy;
+        let dd2_1_4 = 0.4318 * dd2_cr_link5_0_link2_fy;
+        let s34_t0 = s1_t0 * s1_t0;
+        let s34_t1 = s1_t1 * s1_t1;
+        let dd3_cr_link3_hx = -s1_t1 * cr_link4_hx;
+        let dd3_cr_link3_hy = s1_t0 * cr_link4_hx;
+        let dd3_cr_link3_ixx = 0.00547636 * s1_t0 * s1_t1
+            - 2.0 * s1_t0 * s1_t1 * cr_link4_ixx;
+        let dd3_cr_link3_ixy = s34_t0 * cr_link4_ixx + 0.00273818 * s34_t1
+            - s34_t1 * cr_link4_ixx - 0.00273818 * s34_t0;
+        let dd3_cr_link3_ixz = 0.4318 * s1_t1 * cr_link4_hx - s1_t1 * cr_link4_ixy;
+        let dd3_cr_link3_iyy = 2.0 * s1_t0 * s1_t1 * cr_link4_ixx
+            - 0.00547636 * s1_t0 * s1_t1;
+        let dd3_cr_link3_iyz = s1_t0 * cr_link4_ixy - 0.4318 * s1_t0 * cr_link4_hx;
+        let s35_t0 = -0.3001 * dd3_cr_link3_hy;
+        let dd3_cr_link2_hx = s2_t00 * dd3_cr_link3_hx;
+        let dd3_cr_link2_hy = s2_t01 * dd3_cr_link3_hx;
+        let dd3_cr_link2_hz = -dd3_cr_link3_hy;
+        let dd3_cr_link2_ixx = (0.0406 - 0.0406 * s2_t02) * dd3_cr_link3_hx + s35_t0
+            + s2_t02 * dd3_cr_link3_ixx - 2.0 * s2_t00 * s2_t01 * dd3_cr_link3_ixz;
+        let dd3_cr_link2_ixy = s2_t00 * s2_t01 * dd3_cr_link3_ixx
+            - 0.0406 * s2_t00 * s2_t01 * dd3_cr_link3_hx
+            + (s2_t02 - s2_t03) * dd3_cr_link3_ixz;
+        let dd3_cr_link2_ixz = 0.0203 * s2_t00 * dd3_cr_link3_hy
+            - 0.15005 * s2_t00 * dd3_cr_link3_hx - s2_t00 * dd3_cr_link3_ixy
+            + s2_t01 * dd3_cr_link3_iyz;
+        let dd3_cr_link2_iyy = s35_t0 + (0.0406 - 0.0406 * s2_t03) * dd3_cr_link3_hx
+            + s2_t03 * dd3_cr_link3_ixx + 2.0 * s2_t00 * s2_t01 * dd3_cr_link3_ixz;
+        let dd3_cr_link2_iyz = 0.0203 * s2_t01 * dd3_cr_link3_hy
+            - 0.15005 * s2_t01 * dd3_cr_link3_hx - s2_t01 * dd3_cr_link3_ixy
+            - s2_t00 * dd3_cr_link3_iyz;
+        let dd3_cr_link2_izz = dd3_cr_link3_iyy + 0.0406 * dd3_cr_link3_hx;
+        let dd3_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd3_cr_link2_hx
+            - 0.8636 * s15_t0 * s15_t1 * dd3_cr_link2_hy + s22_t0 * dd3_cr_link2_ixx
+            + 2.0 * s15_t0 * s15_t1 * dd3_cr_link2_ixy
+            + s15_t0 * s15_t0 * dd3_cr_link2_iyy;
+        let dd3_cr_link2_0_nx = dd3_cr_link2_ixz - 0.4318 * dd3_cr_link2_hz;
+        let dd3_cr_link2_0_nz = dd3_cr_link2_izz + 0.4318 * dd3_cr_link2_hx;
+        let dd3_cr_link2_0_link1_ny = s15_t0 * dd3_cr_link2_iyz
+            + s15_t1 * dd3_cr_link2_0_nx;
+        let dd3_cr_link3_0_nx = 0.0203 * dd3_cr_link3_hy - dd3_cr_link3_ixy;
+        let dd3_cr_link3_0_ny = -0.0203 * dd3_cr_link3_hx - dd3_cr_link3_iyy;
+        let dd3_cr_link3_0_nz = -dd3_cr_link3_iyz;
+        let dd3_cr_link3_0_link2_nx = s2_t00 * dd3_cr_link3_0_nx
+            - 0.15005 * s2_t00 * dd3_cr_link3_hx - s2_t01 * dd3_cr_link3_0_nz;
+        let dd3_cr_link3_0_link2_ny = s2_t01 * dd3_cr_link3_0_nx
+            - 0.15005 * s2_t01 * dd3_cr_link3_hx + s2_t00 * dd3_cr_link3_0_nz;
+        let dd3_cr_link3_0_link2_nz = 0.0203 * dd3_cr_link3_hx - dd3_cr_link3_0_ny;
+        let dd3_cr_link3_0_link2_fy = s2_t00 * dd3_cr_link3_hx;
+        let dd3_cr_link3_0_link1_ny = s15_t1 * dd3_cr_link3_0_link2_nx
+            + s15_t0 * dd3_cr_link3_0_link2_ny;
+        let dd3_cr_link4_0_link3_nx = -s1_t1 * cr_link4_ixy
+            - 0.4318 * s1_t1 * cr_link4_0_fz;
+        let dd3_cr_link4_0_link3_ny = s1_t0 * cr_link4_ixy
+            + 0.4318 * s1_t0 * cr_link4_0_fz;
+        let dd3_cr_link4_0_link3_fx = s1_t0 * cr_link4_0_fz;
+        let dd3_cr_link4_0_link3_fy = s1_t1 * cr_link4_0_fz;
+        let dd3_cr_link4_0_link2_nx = s2_t00 * dd3_cr_link4_0_link3_nx
+            - 0.15005 * s2_t01 * dd3_cr_link4_0_link3_fx
+            - 0.0203 * s2_t01 * dd3_cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link2_ny = s2_t01 * dd3_cr_link4_0_link3_nx
+            + 0.15005 * s2_t00 * dd3_cr_link4_0_link3_fx
+            + 0.0203 * s2_t00 * dd3_cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link2_nz = -dd3_cr_link4_0_link3_ny;
+        let dd3_cr_link4_0_link2_fy = s2_t01 * dd3_cr_link4_0_link3_fx;
+        let dd3_cr_link4_0_link2_fz = -dd3_cr_link4_0_link3_fy;
+        let dd3_cr_link4_0_link1_ny = s15_t1 * dd3_cr_link4_0_link2_nx
+            + s15_t0 * dd3_cr_link4_0_link2_ny
+            - 0.4318 * s15_t0 * dd3_cr_link4_0_link2_fz;
+        let dd3_cr_link5_0_link3_nx = 0.00064216 * s1_t0
+            - 0.4318 * s1_t0 * cr_link5_0_link4_fx;
+        let dd3_cr_link5_0_link3_ny = 0.00064216 * s1_t1
+            - 0.4318 * s1_t1 * cr_link5_0_link4_fx;
+        let dd3_cr_link5_0_link3_fx = -s1_t1 * cr_link5_0_link4_fx;
+        let dd3_cr_link5_0_link3_fy = s1_t0 * cr_link5_0_link4_fx;
+        let dd3_cr_link5_0_link2_nx = s2_t00 * dd3_cr_link5_0_link3_nx
+            - 0.15005 * s2_t01 * dd3_cr_link5_0_link3_fx
+            - 0.0203 * s2_t01 * dd3_cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link2_ny = s2_t01 * dd3_cr_link5_0_link3_nx
+            + 0.15005 * s2_t00 * dd3_cr_link5_0_link3_fx
+            + 0.0203 * s2_t00 * dd3_cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link2_nz = -dd3_cr_link5_0_link3_ny;
+        let dd3_cr_link5_0_link2_fy = s2_t01 * dd3_cr_link5_0_link3_fx;
+        let dd3_cr_link5_0_link2_fz = -dd3_cr_link5_0_link3_fy;
+        let dd3_cr_link5_0_link1_ny = s15_t1 * dd3_cr_link5_0_link2_nx
+            + s15_t0 * dd3_cr_link5_0_link2_ny
+            - 0.4318 * s15_t0 * dd3_cr_link5_0_link2_fz;
+        let dd3_cr_link6_0_link3_nx = -s1_t1 * cr_link6_0_link4_nx;
+        let dd3_cr_link6_0_link3_ny = s1_t0 * cr_link6_0_link4_nx;
+        let dd3_cr_link6_0_link2_nx = s2_t00 * dd3_cr_link6_0_link3_nx;
+        let dd3_cr_link6_0_link2_ny = s2_t01 * dd3_cr_link6_0_link3_nx;
+        let dd3_cr_link6_0_link2_nz = -dd3_cr_link6_0_link3_ny;
+        let dd3_cr_link6_0_link1_ny = s15_t1 * dd3_cr_link6_0_link2_nx
+            + s15_t0 * dd3_cr_link6_0_link2_ny;
+        let dd3_1_1 = 0.4318 * dd3_cr_link2_hx + dd3_cr_link2_0_nz;
+        let dd3_1_2 = dd3_cr_link3_0_link2_nz + 0.4318 * dd3_cr_link3_0_link2_fy;
+        let dd3_1_3 = dd3_cr_link4_0_link2_nz + 0.4318 * dd3_cr_link4_0_link2_fy;
+        let dd3_1_4 = dd3_cr_link5_0_link2_nz + 0.4318 * dd3_cr_link5_0_link2_fy;
+        let dd3_2_2 = 0.0203 * dd3_cr_link3_hx - dd3_cr_link3_0_ny;
+        let dd3_2_3 = -dd3_cr_link4_0_link3_ny;
+        let dd3_2_4 = -dd3_cr_link5_0_link3_ny;
+        let dd3_2_5 = -dd3_cr_link6_0_link3_ny;
+        let dd4_cr_link4_hx = -0.00288 * s0_t0;
+        let dd4_cr_link4_hy = -0.00288 * s0_t1;
+        let dd4_cr_link4_ixx = -0.00040432 * s0_t0 * s0_t1;
+        let dd4_cr_link4_ixy = 0.00020216 * s0_t2 - 0.00020216 * s0_t3;
+        let dd4_cr_link4_iyy = 0.00040432 * s0_t0 * s0_t1;
+        let s53_t0 = 0.8636 * dd4_cr_link4_hy;
+        let dd4_cr_link3_hx = s1_t0 * dd4_cr_link4_hx;
+        let dd4_cr_link3_hy = s1_t1 * dd4_cr_link4_hx;
+        let dd4_cr_link3_ixx = s53_t0 + s34_t0 * dd4_cr_link4_ixx;
+        let dd4_cr_link3_ixy = s1_t0 * s1_t1 * dd4_cr_link4_ixx;
+        let dd4_cr_link3_ixz = s1_t0 * dd4_cr_link4_ixy
+            - 0.4318 * s1_t0 * dd4_cr_link4_hx;
+        let dd4_cr_link3_iyy = s53_t0 + s34_t1 * dd4_cr_link4_ixx;
+        let dd4_cr_link3_iyz = s1_t1 * dd4_cr_link4_ixy
+            - 0.4318 * s1_t1 * dd4_cr_link4_hx;
+        let s54_t0 = -0.3001 * dd4_cr_link3_hy;
+        let dd4_cr_link2_hx = s2_t00 * dd4_cr_link3_hx - s2_t01 * dd4_cr_link4_hy;
+        let dd4_cr_link2_hy = s2_t01 * dd4_cr_link3_hx + s2_t00 * dd4_cr_link4_hy;
+        let dd4_cr_link2_hz = -dd4_cr_link3_hy;
+        let dd4_cr_link2_ixx = (0.0406 - 0.0406 * s2_t02) * dd4_cr_link3_hx + s54_t0
+            + 0.0406 * s2_t00 * s2_t01 * dd4_cr_link4_hy + s2_t02 * dd4_cr_link3_ixx
+            - 2.0 * s2_t00 * s2_t01 * dd4_cr_link3_ixz + s2_t03 * dd4_cr_link4_iyy;
+        let dd4_cr_link2_ixy = (0.0203 * s2_t03 - 0.0203 * s2_t02) * dd4_cr_link4_hy
+            - 0.0406 * s2_t00 * s2_t01 * dd4_cr_link3_hx
+            + s2_t00 * s2_t01 * dd4_cr_link3_ixx + (s2_t02 - s2_t03) * dd4_cr_link3_ixz
+            - s2_t00 * s2_t01 * dd4_cr_link4_iyy;
+        let dd4_cr_link2_ixz = 0.0203 * s2_t00 * dd4_cr_link3_hy
+            - 0.15005 * s2_t00 * dd4_cr_link3_hx + 0.15005 * s2_t01 * dd4_cr_link4_hy
+            - s2_t00 * dd4_cr_link3_ixy + s2_t01 * dd4_cr_link3_iyz;
+        let dd4_cr_link2_iyy = s54_t0 + (0.0406 - 0.0406 * s2_t03) * dd4_cr_link3_hx
+            - 0.0406 * s2_t00 * s2_t01 * dd4_cr_link4_hy + s2_t03 * dd4_cr_link3_ixx
+            + 2.0 * s2_t00 * s2_t01 * dd4_cr_link3_ixz + s2_t02 * dd4_cr_link4_iyy;
+        let dd4_cr_link2_iyz = 0.0203 * s2_t01 * dd4_cr_link3_hy
+            - 0.15005 * s2_t01 * dd4_cr_link3_hx - 0.15005 * s2_t00 * dd4_cr_link4_hy
+            - s2_t01 * dd4_cr_link3_ixy - s2_t00 * dd4_cr_link3_iyz;
+        let dd4_cr_link2_izz = dd4_cr_link3_iyy + 0.0406 * dd4_cr_link3_hx;
+        let dd4_cr_link1_iyy = (0.8636 - 0.8636 * s22_t0) * dd4_cr_link2_hx
+            - 0.8636 * s15_t0 * s15_t1 * dd4_cr_link2_hy + s22_t0 * dd4_cr_link2_ixx
+            + 2.0 * s15_t0 * s15_t1 * dd4_cr_link2_ixy
+            + s15_t0 * s15_t0 * dd4_cr_link2_iyy;
+        let dd4_cr_link2_0_nx = dd4_cr_link2_ixz - 0.4318 * dd4_cr_link2_hz;
+        let dd4_cr_link2_0_nz = dd4_cr_link2_izz + 0.4318 * dd4_cr_link2_hx;
+        let dd4_cr_link2_0_link1_ny = s15_t0 * dd4_cr_link2_iyz
+            + s15_t1 * dd4_cr_link2_0_nx;
+        let dd4_cr_link3_0_nx = 0.0203 * dd4_cr_link3_hy - dd4_cr_link3_ixy;
+        let dd4_cr_link3_0_ny = -0.0203 * dd4_cr_link3_hx - dd4_cr_link3_iyy;
+        let dd4_cr_link3_0_nz = -dd4_cr_link3_iyz;
+        let dd4_cr_link3_0_fx = -dd4_cr_link4_hy;
+        let dd4_cr_link3_0_link2_nx = s2_t00 * dd4_cr_link3_0_nx
+            - 0.15005 * s2_t00 * dd4_cr_link3_hx - s2_t01 * dd4_cr_link3_0_nz
+            - 0.15005 * s2_t01 * dd4_cr_link3_0_fx;
+        let dd4_cr_link3_0_link2_ny = s2_t01 * dd4_cr_link3_0_nx
+            - 0.15005 * s2_t01 * dd4_cr_link3_hx + s2_t00 * dd4_cr_link3_0_nz
+            + 0.15005 * s2_t00 * dd4_cr_link3_0_fx;
+        let dd4_cr_link3_0_link2_nz = 0.0203 * dd4_cr_link3_hx - dd4_cr_link3_0_ny;
+        let dd4_cr_link3_0_link2_fy = s2_t00 * dd4_cr_link3_hx
+            + s2_t01 * dd4_cr_link3_0_fx;
+        let dd4_cr_link3_0_link1_ny = s15_t1 * dd4_cr_link3_0_link2_nx
+            + s15_t0 * dd4_cr_link3_0_link2_ny;
+        let dd4_cr_link4_0_fz = -dd4_cr_link4_hx;
+        let dd4_cr_link4_0_link3_nx = s1_t0 * dd4_cr_link4_ixy
+            + 0.4318 * s1_t0 * dd4_cr_link4_0_fz;
+        let dd4_cr_link4_0_link3_ny = s1_t1 * dd4_cr_link4_ixy
+            + 0.4318 * s1_t1 * dd4_cr_link4_0_fz;
+        let dd4_cr_link4_0_link3_fx = s1_t1 * dd4_cr_link4_0_fz;
+        let dd4_cr_link4_0_link3_fy = -s1_t0 * dd4_cr_link4_0_fz;
+        let dd4_cr_link4_0_link2_nx = s2_t00 * dd4_cr_link4_0_link3_nx
+            - s2_t01 * dd4_cr_link4_iyy - 0.15005 * s2_t01 * dd4_cr_link4_0_link3_fx
+            - 0.0203 * s2_t01 * dd4_cr_link4_0_link3_fy;
+        let dd4_cr_link4_0_link2_ny = s2_t00 * dd4_cr_link4_iyy
+            + s2_t01 * dd4_cr_link4_0_link3_nx
+            + 0.15005 * s2_t00 * dd4_cr_link4_0_link3_fx
+            + 0.0203 * s2_t00 * dd4_cr_link4_0_link3_fy;
+        let dd4_cr_link4_0_link2_nz = -dd4_cr_link4_0_link3_ny;
+        let dd4_cr_link4_0_link2_fy = s2_t01 * dd4_cr_link4_0_link3_fx;
+        let dd4_cr_link4_0_link2_fz = -dd4_cr_link4_0_link3_fy;
+        let dd4_cr_link4_0_link1_ny = s15_t1 * dd4_cr_link4_0_link2_nx
+            + s15_t0 * dd4_cr_link4_0_link2_ny
+            - 0.4318 * s15_t0 * dd4_cr_link4_0_link2_fz;
+        let dd4_cr_link5_0_link4_fx = 0.00288 * s0_t1;
+        let dd4_cr_link5_0_link4_fy = -0.00288 * s0_t0;
+        let dd4_cr_link5_0_link3_nx = -0.4318 * s1_t1 * dd4_cr_link5_0_link4_fx;
+        let dd4_cr_link5_0_link3_ny = 0.4318 * s1_t0 * dd4_cr_link5_0_link4_fx;
+        let dd4_cr_link5_0_link3_fx = s1_t0 * dd4_cr_link5_0_link4_fx;
+        let dd4_cr_link5_0_link3_fy = s1_t1 * dd4_cr_link5_0_link4_fx;
+        let dd4_cr_link5_0_link2_nx = s2_t00 * dd4_cr_link5_0_link3_nx
+            - 0.15005 * s2_t00 * dd4_cr_link5_0_link4_fy
+            - 0.15005 * s2_t01 * dd4_cr_link5_0_link3_fx
+            - 0.0203 * s2_t01 * dd4_cr_link5_0_link3_fy;
+        let dd4_cr_link5_0_link2_ny = s2_t01 * dd4_cr_link5_0_link3_nx
+            - 0.15005 * s2_t01 * dd4_cr_link5_0_link4_fy
+            + 0.15005 * s2_t00 * dd4_cr_link5_0_link3_fx
+            + 0.0203 * s2_t00 * dd4_cr_link5_0_link3_fy;
+        let dd4_cr_link5_0_link2_nz = 0.0203 * dd4_cr_link5_0_link4_fy
+            - dd4_cr_link5_0_link3_ny;
+        let dd4_cr_link5_0_link2_fy = s2_t00 * dd4_cr_link5_0_link4_fy
+            + s2_t01 * dd4_cr_link5_0_link3_fx;
+        let dd4_cr_link5_0_link2_fz = -dd4_cr_link5_0_link3_fy;
+        let dd4_cr_link5_0_link1_ny = s15_t1 * dd4_cr_link5_0_link2_nx
+            + s15_t0 * dd4_cr_link5_0_link2_ny
+            - 0.4318 * s15_t0 * dd4_cr_link5_0_link2_fz;
+        let dd4_cr_link6_0_link4_nx = -0.00004 * s0_t0;
+        let dd4_cr_link6_0_link4_ny = -0.00004 * s0_t1;
+        let dd4_cr_link6_0_link3_nx = s1_t0 * dd4_cr_link6_0_link4_nx;
+        let dd4_cr_link6_0_link3_ny = s1_t1 * dd4_cr_link6_0_link4_nx;
+        let dd4_cr_link6_0_link2_nx = s2_t00 * dd4_cr_link6_0_link3_nx
+            - s2_t01 * dd4_cr_link6_0_link4_ny;
+        let dd4_cr_link6_0_link2_ny = s2_t00 * dd4_cr_link6_0_link4_ny
+            + s2_t01 * dd4_cr_link6_0_link3_nx;
+        let dd4_cr_link6_0_link2_nz = -dd4_cr_link6_0_link3_ny;
+        let dd4_cr_link6_0_link1_ny = s15_t1 * dd4_cr_link6_0_link2_nx
+            + s15_t0 * dd4_cr_link6_0_link2_ny;
+        let dd4_1_1 = 0.4318 * dd4_cr_link2_hx + dd4_cr_link2_0_nz;
+        let dd4_1_2 = dd4_cr_link3_0_link2_nz + 0.4318 * dd4_cr_link3_0_link2_fy;
+        let dd4_1_3 = dd4_cr_link4_0_link2_nz + 0.4318 * dd4_cr_link4_0_link2_fy;
+        let dd4_1_4 = dd4_cr_link5_0_link2_nz + 0.4318 * dd4_cr_link5_0_link2_fy;
+        let dd4_2_2 = 0.0203 * dd4_cr_link3_hx - dd4_cr_link3_0_ny;
+        let dd4_2_3 = -dd4_cr_link4_0_link3_ny;
+        let dd4_2_4 = 0.0203 * dd4_cr_link5_0_link4_fy - dd4_cr_link5_0_link3_ny;
+        let dd4_2_5 = -dd4_cr_link6_0_link3_ny;
+        let s74_t00 = q3_d * dd2_cr_link2_0_link1_ny;
+        let s74_t01 = q4_d * dd3_cr_link2_0_link1_ny;
+        let s74_t02 = q5_d * dd4_cr_link2_0_link1_ny;
+        let s74_t03 = q2_d * dd1_cr_link3_0_link1_ny;
+        let s74_t04 = q4_d * dd3_cr_link3_0_link1_ny;
+        let s74_t05 = q5_d * dd4_cr_link3_0_link1_ny;
+        let s74_t06 = q2_d * dd1_cr_link4_0_link1_ny;
+        let s74_t07 = q3_d * dd2_cr_link4_0_link1_ny;
+        let s74_t08 = q5_d * dd4_cr_link4_0_link1_ny;
+        let s74_t09 = q2_d * dd1_cr_link5_0_link1_ny;
+        let s74_t10 = q3_d * dd2_cr_link5_0_link1_ny;
+        let s74_t11 = q4_d * dd3_cr_link5_0_link1_ny;
+        let s74_t12 = 0.5
+            * (q2_d * dd1_cr_link6_0_link1_ny + q3_d * dd2_cr_link6_0_link1_ny
+                + q4_d * dd3_cr_link6_0_link1_ny + q5_d * dd4_cr_link6_0_link1_ny);
+        let s74_t13 = q4_d * dd3_1_2;
+        let s74_t14 = q5_d * dd4_1_2;
+        let s74_t15 = dd2_cr_link2_0_link1_ny - dd1_cr_link3_0_link1_ny;
+        let s74_t16 = q3_d * dd2_1_3;
+        let s74_t17 = q5_d * dd4_1_3;
+        let s74_t18 = dd3_cr_link2_0_link1_ny - dd1_cr_link4_0_link1_ny;
+        let s74_t19 = q3_d * dd2_1_4;
+        let s74_t20 = q4_d * dd3_1_4;
+        let s74_t21 = dd4_cr_link2_0_link1_ny - dd1_cr_link5_0_link1_ny;
+        let s74_t22 = q4_d * dd3_cr_link6_0_link2_nz;
+        let s74_t23 = q5_d * dd4_cr_link6_0_link2_nz;
+        let s74_t24 = q5_d * dd4_2_3;
+        let s74_t25 = dd3_cr_link3_0_link1_ny - dd2_cr_link4_0_link1_ny;
+        let s74_t26 = dd3_1_2 - dd2_1_3;
+        let s74_t27 = q4_d * dd3_2_4;
+        let s74_t28 = dd4_cr_link3_0_link1_ny - dd2_cr_link5_0_link1_ny;
+        let s74_t29 = dd4_1_2 - dd2_1_4;
+        let s74_t30 = q4_d * dd3_2_5;
+        let s74_t31 = q5_d * dd4_2_5;
+        let s74_t32 = dd4_cr_link4_0_link1_ny - dd3_cr_link5_0_link1_ny;
+        let s74_t33 = dd4_1_3 - dd3_1_4;
+        let s74_t34 = dd4_2_3 - dd3_2_4;
+        let s74_t35 = q5_d * dd4_cr_link6_0_link4_ny;
         [
             [
-                0.5 * dt_cr_link1_iyy,
-                0.5 * (dt_cr_link2_0_link1_ny + dq1_p_link1_ny),
-                0.5 * (dt_cr_link3_0_link1_ny + dq2_p_link1_ny),
-                0.5 * (dt_cr_link4_0_link1_ny + dq3_p_link1_ny),
-                0.5 * (dt_cr_link5_0_link1_ny + dq4_p_link1_ny),
-                0.5 * (dt_cr_link6_0_link1_ny + dq5_p_link1_ny),
+                0.5
+                    * (q2_d * dd1_cr_link1_iyy + q3_d * dd2_cr_link1_iyy
+                        + q4_d * dd3_cr_link1_iyy + q5_d * dd4_cr_link1_iyy),
+                0.5
+                    * (s74_t00 + s74_t01 + s74_t02 + q1_d * dd1_cr_link1_iyy
+                        + q3_d * dd1_cr_link3_0_link1_ny + q4_d * dd1_cr_link4_0_link1_ny
+                        + q5_d * dd1_cr_link5_0_link1_ny + q6_d * dd1_cr_link6_0_link1_ny
+                        + 2.0 * q2_d * dd1_cr_link2_0_link1_ny),
+                0.5
+                    * (s74_t03 + s74_t04 + s74_t05 + q1_d * dd2_cr_link1_iyy
+                        + q2_d * dd2_cr_link2_0_link1_ny + q4_d * dd2_cr_link4_0_link1_ny
+                        + q5_d * dd2_cr_link5_0_link1_ny + q6_d * dd2_cr_link6_0_link1_ny
+                        + 2.0 * q3_d * dd2_cr_link3_0_link1_ny),
+                0.5
+                    * (s74_t06 + s74_t07 + s74_t08 + q1_d * dd3_cr_link1_iyy
+                        + q2_d * dd3_cr_link2_0_link1_ny + q3_d * dd3_cr_link3_0_link1_ny
+                        + q5_d * dd3_cr_link5_0_link1_ny + q6_d * dd3_cr_link6_0_link1_ny
+                        + 2.0 * q4_d * dd3_cr_link4_0_link1_ny),
+                0.5
+                    * (s74_t09 + s74_t10 + s74_t11 + q1_d * dd4_cr_link1_iyy
+                        + q2_d * dd4_cr_link2_0_link1_ny + q3_d * dd4_cr_link3_0_link1_ny
+                        + q4_d * dd4_cr_link4_0_link1_ny + q6_d * dd4_cr_link6_0_link1_ny
+                        + 2.0 * q5_d * dd4_cr_link5_0_link1_ny),
+                s74_t12,
             ],
             [
-                0.5 * (dt_cr_link2_0_link1_ny - dq1_p_link1_ny),
-                0.5 * ddot1_1,
-                0.5 * (ddot1_2 + dp1_dq2 - dp2_dq1),
-                0.5 * (ddot1_3 + dp1_dq3 - dq1_p_link4_ny),
-                0.5 * (ddot1_4 + dp1_dq4 - dp4_dq1),
-                0.5 * (dt_cr_link6_0_link2_nz + dp1_dq5 - dq1_p_link6_nz),
+                0.5
+                    * (s74_t00 + s74_t01 + s74_t02 - q6_d * dd1_cr_link6_0_link1_ny
+                        - q5_d * dd1_cr_link5_0_link1_ny - q4_d * dd1_cr_link4_0_link1_ny
+                        - q3_d * dd1_cr_link3_0_link1_ny - q1_d * dd1_cr_link1_iyy),
+                0.5 * (q3_d * dd2_1_1 + q4_d * dd3_1_1 + q5_d * dd4_1_1),
+                0.5
+                    * (s74_t13 + s74_t14 + q1_d * s74_t15 + q2_d * dd2_1_1
+                        + q4_d * dd2_1_3 + q5_d * dd2_1_4 + 2.0 * q3_d * dd2_1_2),
+                0.5
+                    * (s74_t16 + s74_t17 + q1_d * s74_t18 + q2_d * dd3_1_1
+                        + q3_d * dd3_1_2 + q5_d * dd3_1_4
+                        + q6_d * dd3_cr_link6_0_link2_nz + 2.0 * q4_d * dd3_1_3),
+                0.5
+                    * (s74_t19 + s74_t20 + q1_d * s74_t21 + q2_d * dd4_1_1
+                        + q3_d * dd4_1_2 + q4_d * dd4_1_3
+                        + q6_d * dd4_cr_link6_0_link2_nz + 2.0 * q5_d * dd4_1_4),
+                0.5 * (s74_t22 + s74_t23 - q1_d * dd1_cr_link6_0_link1_ny),
             ],
             [
-                0.5 * (dt_cr_link3_0_link1_ny - dq2_p_link1_ny),
-                0.5 * (ddot1_2 + dp2_dq1 - dp1_dq2),
-                0.5 * ddot2_2,
-                0.5 * (ddot2_3 + dp2_dq3 - dq2_p_link4_ny),
-                0.5 * (ddot2_4 + dp2_dq4 - dp4_dq2),
-                0.5 * (ddot2_5 + dp2_dq5 - dq2_p_link6_nz),
+                0.5
+                    * (s74_t03 + s74_t04 + s74_t05 - q6_d * dd2_cr_link6_0_link1_ny
+                        - q5_d * dd2_cr_link5_0_link1_ny - q4_d * dd2_cr_link4_0_link1_ny
+                        - q2_d * dd2_cr_link2_0_link1_ny - q1_d * dd2_cr_link1_iyy),
+                0.5
+                    * (s74_t13 + s74_t14 - q5_d * dd2_1_4 - q4_d * dd2_1_3
+                        - q2_d * dd2_1_1 - q1_d * s74_t15),
+                0.5 * (q4_d * dd3_2_2 + q5_d * dd4_2_2),
+                0.5
+                    * (s74_t24 + q1_d * s74_t25 + q2_d * s74_t26 + q3_d * dd3_2_2
+                        + q5_d * dd3_2_4 + q6_d * dd3_2_5 + 2.0 * q4_d * dd3_2_3),
+                0.5
+                    * (s74_t27 + q1_d * s74_t28 + q2_d * s74_t29 + q3_d * dd4_2_2
+                        + q4_d * dd4_2_3 + q6_d * dd4_2_5 + 2.0 * q5_d * dd4_2_4),
+                0.5 * (s74_t30 + s74_t31 - q1_d * dd2_cr_link6_0_link1_ny),
             ],
             [
-                0.5 * (dt_cr_link4_0_link1_ny - dq3_p_link1_ny),
-                0.5 * (dq1_p_link4_ny + ddot1_3 - dp1_dq3),
-                0.5 * (dq2_p_link4_ny + ddot2_3 - dp2_dq3),
-                0.5 * dt_cr_link4_iyy,
-                0.5 * (dq4_p_link4_ny - dp4_dq3),
-                0.5 * (dt_cr_link6_0_link4_ny + dq5_p_link4_ny - dq3_p_link6_nz),
+                0.5
+                    * (s74_t06 + s74_t07 + s74_t08 - q6_d * dd3_cr_link6_0_link1_ny
+                        - q5_d * dd3_cr_link5_0_link1_ny - q3_d * dd3_cr_link3_0_link1_ny
+                        - q2_d * dd3_cr_link2_0_link1_ny - q1_d * dd3_cr_link1_iyy),
+                0.5
+                    * (s74_t16 + s74_t17 - q6_d * dd3_cr_link6_0_link2_nz
+                        - q5_d * dd3_1_4 - q3_d * dd3_1_2 - q2_d * dd3_1_1
+                        - q1_d * s74_t18),
+                0.5
+                    * (s74_t24 - q6_d * dd3_2_5 - q5_d * dd3_2_4 - q3_d * dd3_2_2
+                        - q2_d * s74_t26 - q1_d * s74_t25),
+                0.5 * q5_d * dd4_cr_link4_iyy,
+                0.5
+                    * (q1_d * s74_t32 + q2_d * s74_t33 + q3_d * s74_t34
+                        + q4_d * dd4_cr_link4_iyy + q6_d * dd4_cr_link6_0_link4_ny),
+                0.5
+                    * (s74_t35 - q1_d * dd3_cr_link6_0_link1_ny
+                        - q2_d * dd3_cr_link6_0_link2_nz - q3_d * dd3_2_5),
             ],
             [
-                0.5 * (dt_cr_link5_0_link1_ny - dq4_p_link1_ny),
-                0.5 * (ddot1_4 + dp4_dq1 - dp1_dq4),
-                0.5 * (ddot2_4 + dp4_dq2 - dp2_dq4),
-                0.5 * (dp4_dq3 - dq4_p_link4_ny),
+                0.5
+                    * (s74_t09 + s74_t10 + s74_t11 - q6_d * dd4_cr_link6_0_link1_ny
+                        - q4_d * dd4_cr_link4_0_link1_ny - q3_d * dd4_cr_link3_0_link1_ny
+                        - q2_d * dd4_cr_link2_0_link1_ny - q1_d * dd4_cr_link1_iyy),
+                0.5
+                    * (s74_t19 + s74_t20 - q6_d * dd4_cr_link6_0_link2_nz
+                        - q4_d * dd4_1_3 - q3_d * dd4_1_2 - q2_d * dd4_1_1
+                        - q1_d * s74_t21),
+                0.5
+                    * (s74_t27 - q6_d * dd4_2_5 - q4_d * dd4_2_3 - q3_d * dd4_2_2
+                        - q2_d * s74_t29 - q1_d * s74_t28),
+                0.5
+                    * (-q6_d * dd4_cr_link6_0_link4_ny - q4_d * dd4_cr_link4_iyy
+                        - q3_d * s74_t34 - q2_d * s74_t33 - q1_d * s74_t32),
                 0.0,
-                0.5 * (dp4_dq5 - dq4_p_link6_nz),
+                0.5
+                    * (-q1_d * dd4_cr_link6_0_link1_ny - q2_d * dd4_cr_link6_0_link2_nz
+                        - q3_d * dd4_2_5 - q4_d * dd4_cr_link6_0_link4_ny),
             ],
             [
-                0.5 * (dt_cr_link6_0_link1_ny - dq5_p_link1_ny),
-                0.5 * (dt_cr_link6_0_link2_nz + dq1_p_link6_nz - dp1_dq5),
-                0.5 * (dq2_p_link6_nz + ddot2_5 - dp2_dq5),
-                0.5 * (dt_cr_link6_0_link4_ny + dq3_p_link6_nz - dq5_p_link4_ny),
-                0.5 * (dq4_p_link6_nz - dp4_dq5),
+                s74_t12,
+                0.5 * (s74_t22 + s74_t23 + q1_d * dd1_cr_link6_0_link1_ny),
+                0.5 * (s74_t30 + s74_t31 + q1_d * dd2_cr_link6_0_link1_ny),
+                0.5
+                    * (s74_t35 + q1_d * dd3_cr_link6_0_link1_ny
+                        + q2_d * dd3_cr_link6_0_link2_nz + q3_d * dd3_2_5),
+                0.5
+                    * (q1_d * dd4_cr_link6_0_link1_ny + q2_d * dd4_cr_link6_0_link2_nz
+                        + q3_d * dd4_2_5 + q4_d * dd4_cr_link6_0_link4_ny),
                 0.0,
             ],
         ]

@@ -139,9 +139,9 @@ pub mod f64 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 231).
+    /// Computed by symbolic recursive Newton-Euler passes (45 ops for this part; the Lagrangian terms would take 48).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
-    /// Operation count (after CSE): 5 adds, 39 muls, 0 divs, 4 trig, 0 sqrt (48 total).
+    /// Operation count (after CSE): 5 adds, 36 muls, 0 divs, 4 trig, 0 sqrt (45 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -154,21 +154,24 @@ pub mod f64 {
     ) -> [[f64; 4usize]; 4usize] {
         let [_, q2, d3, q4] = *q;
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
-        let (t1, t0) = libm::sincos(q2);
-        let t2 = q2 + q4;
-        let (t4, t3) = libm::sincos(t2);
-        let t5 = t1 * t1;
-        let t6 = 0.3 * t0 * t1 * d3 * d3 + 0.00032334 * t0 * t1 - 0.000018334 * t3 * t4;
+        let (s0_t1, s0_t0) = libm::sincos(q2);
+        let s0_t2 = q2 + q4;
+        let (s0_t4, s0_t3) = libm::sincos(s0_t2);
+        let dd1_0_0 = 0.3 * s0_t0 * s0_t1 * d3 * d3 + 0.00032334 * s0_t0 * s0_t1
+            - 0.000018334 * s0_t3 * s0_t4;
+        let dd2_0_0 = 0.3 * d3 * s0_t1 * s0_t1;
+        let dd2_1_1 = 0.3 * d3;
+        let dd3_0_0 = -0.000018334 * s0_t3 * s0_t4;
         [
             [
-                0.5 * (q2_d * t6 + 0.3 * d3 * t5 * d3_d - 0.000018334 * t3 * t4 * q4_d),
-                0.5 * q1_d * t6,
-                0.15 * d3 * t5 * q1_d,
-                -0.000009167 * t3 * t4 * q1_d,
+                0.5 * (q2_d * dd1_0_0 + d3_d * dd2_0_0 + q4_d * dd3_0_0),
+                0.5 * q1_d * dd1_0_0,
+                0.5 * q1_d * dd2_0_0,
+                0.5 * q1_d * dd3_0_0,
             ],
-            [-0.5 * q1_d * t6, 0.15 * d3 * d3_d, 0.15 * d3 * q2_d, 0.0],
-            [-0.15 * d3 * t5 * q1_d, -0.15 * d3 * q2_d, 0.0, 0.0],
-            [0.000009167 * t3 * t4 * q1_d, 0.0, 0.0, 0.0],
+            [-0.5 * q1_d * dd1_0_0, 0.5 * d3_d * dd2_1_1, 0.5 * q2_d * dd2_1_1, 0.0],
+            [-0.5 * q1_d * dd2_0_0, -0.5 * q2_d * dd2_1_1, 0.0, 0.0],
+            [-0.5 * q1_d * dd3_0_0, 0.0, 0.0, 0.0],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
@@ -567,9 +570,9 @@ pub mod f32 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 231).
+    /// Computed by symbolic recursive Newton-Euler passes (45 ops for this part; the Lagrangian terms would take 48).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
-    /// Operation count (after CSE): 5 adds, 39 muls, 0 divs, 4 trig, 0 sqrt (48 total).
+    /// Operation count (after CSE): 5 adds, 36 muls, 0 divs, 4 trig, 0 sqrt (45 total).
     #[inline]
     #[allow(
         clippy::approx_constant,
@@ -582,21 +585,24 @@ pub mod f32 {
     ) -> [[f32; 4usize]; 4usize] {
         let [_, q2, d3, q4] = *q;
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
-        let (t1, t0) = libm::sincosf(q2);
-        let t2 = q2 + q4;
-        let (t4, t3) = libm::sincosf(t2);
-        let t5 = t1 * t1;
-        let t6 = 0.3 * t0 * t1 * d3 * d3 + 0.00032334 * t0 * t1 - 0.000018334 * t3 * t4;
+        let (s0_t1, s0_t0) = libm::sincosf(q2);
+        let s0_t2 = q2 + q4;
+        let (s0_t4, s0_t3) = libm::sincosf(s0_t2);
+        let dd1_0_0 = 0.3 * s0_t0 * s0_t1 * d3 * d3 + 0.00032334 * s0_t0 * s0_t1
+            - 0.000018334 * s0_t3 * s0_t4;
+        let dd2_0_0 = 0.3 * d3 * s0_t1 * s0_t1;
+        let dd2_1_1 = 0.3 * d3;
+        let dd3_0_0 = -0.000018334 * s0_t3 * s0_t4;
         [
             [
-                0.5 * (q2_d * t6 + 0.3 * d3 * t5 * d3_d - 0.000018334 * t3 * t4 * q4_d),
-                0.5 * q1_d * t6,
-                0.15 * d3 * t5 * q1_d,
-                -0.000009167 * t3 * t4 * q1_d,
+                0.5 * (q2_d * dd1_0_0 + d3_d * dd2_0_0 + q4_d * dd3_0_0),
+                0.5 * q1_d * dd1_0_0,
+                0.5 * q1_d * dd2_0_0,
+                0.5 * q1_d * dd3_0_0,
             ],
-            [-0.5 * q1_d * t6, 0.15 * d3 * d3_d, 0.15 * d3 * q2_d, 0.0],
-            [-0.15 * d3 * t5 * q1_d, -0.15 * d3 * q2_d, 0.0, 0.0],
-            [0.000009167 * t3 * t4 * q1_d, 0.0, 0.0, 0.0],
+            [-0.5 * q1_d * dd1_0_0, 0.5 * d3_d * dd2_1_1, 0.5 * q2_d * dd2_1_1, 0.0],
+            [-0.5 * q1_d * dd2_0_0, -0.5 * q2_d * dd2_1_1, 0.0, 0.0],
+            [-0.5 * q1_d * dd3_0_0, 0.0, 0.0, 0.0],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.

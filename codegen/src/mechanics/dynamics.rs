@@ -50,6 +50,7 @@ pub struct Dynamics {
     d_partials: OnceCell<Vec<Vec<Vec<Id>>>>,
     cqd_lagrangian: OnceCell<Vec<Id>>,
     d_chosen: OnceCell<Chosen>,
+    staged_dd: OnceCell<(Vec<Stage>, Vec<Vec<Id>>)>,
 }
 
 /// `V = -sum_b m_b g . p_cb` (plus `extra` terms) over world poses bound
@@ -389,6 +390,7 @@ impl Dynamics {
             d_partials: OnceCell::new(),
             cqd_lagrangian: OnceCell::new(),
             d_chosen: OnceCell::new(),
+            staged_dd: OnceCell::new(),
         }
     }
 
@@ -437,27 +439,7 @@ impl Dynamics {
     /// `q_i` (`dD/dq_i` bound once, then three terms per symbol).
     pub fn christoffel_chosen(&self, cx: &mut Ctx, low: &Lowering) -> Chosen {
         let n = self.n;
-        let staged = self.rnea.as_ref().map(|_| {
-            let dm = self.mass_matrix_chosen(cx).value;
-            let mut stages = dm.stages.clone();
-            let one = cx.one();
-            // dd[i][k * n + j] = dD_kj/dq_i, bound
-            let mut dd = Vec::with_capacity(n);
-            for i in 0..n {
-                let t = rnea::jvp(cx, &dm, &[(low.q[i], one)], &format!("dd{i}_"));
-                stages.extend(t.stages);
-                let mut bindings = Vec::new();
-                let mut m = t.tau.clone();
-                for k in 0..n {
-                    for j in k..n {
-                        let v = rnea::bind_named(cx, &mut bindings, &format!("dd{i}_{k}_{j}"), t.tau[k * n + j]);
-                        m[k * n + j] = v;
-                        m[j * n + k] = v;
-                    }
-                }
-                stages.push(Stage { bindings });
-                dd.push(m);
-            }
+        let staged = self.staged_partials(cx, low).map(|(stages, dd)| {
             let half = cx.rat(1, 2);
             let mut c = Vec::with_capacity(n * n * n);
             for i in 0..n {
@@ -487,18 +469,86 @@ impl Dynamics {
         }
     }
 
+    /// `dD/dq_i` by forward-mode tangents of the chosen staged `D`, each
+    /// bound: `(stages, dd)` with `dd[i][k * n + j] = dD_kj/dq_i`. Built once.
+    fn staged_partials(&self, cx: &mut Ctx, low: &Lowering) -> Option<(Vec<Stage>, Vec<Vec<Id>>)> {
+        self.rnea.as_ref()?;
+        if let Some(p) = self.staged_dd.get() {
+            return Some(p.clone());
+        }
+        let n = self.n;
+        let dm = self.mass_matrix_chosen(cx).value;
+        let mut stages = dm.stages.clone();
+        let one = cx.one();
+        let mut dd = Vec::with_capacity(n);
+        for i in 0..n {
+            let t = rnea::jvp(cx, &dm, &[(low.q[i], one)], &format!("dd{i}_"));
+            stages.extend(t.stages);
+            let mut bindings = Vec::new();
+            let mut m = t.tau.clone();
+            for k in 0..n {
+                for j in k..n {
+                    let v = rnea::bind_named(cx, &mut bindings, &format!("dd{i}_{k}_{j}"), t.tau[k * n + j]);
+                    m[k * n + j] = v;
+                    m[j * n + k] = v;
+                }
+            }
+            stages.push(Stage { bindings });
+            dd.push(m);
+        }
+        Some(self.staged_dd.get_or_init(|| (stages, dd)).clone())
+    }
+
+    /// `C = 1/2 (Ddot + A)` over the staged, bound `dD/dq_i`: upper
+    /// triangles of the symmetric `Ddot_kj = sum_i dD_kj/dq_i qd_i` and the
+    /// skew `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`.
+    fn coriolis_matrix_staged_split(&self, cx: &mut Ctx, low: &Lowering) -> Option<rnea::Staged> {
+        let (stages, dd) = self.staged_partials(cx, low)?;
+        let n = self.n;
+        let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
+        let half = cx.rat(1, 2);
+        let mut c = vec![cx.zero(); n * n];
+        for k in 0..n {
+            for j in k..n {
+                let t: Vec<Id> = (0..n).map(|i| cx.mul(dd[i][k * n + j], qd[i])).collect();
+                let ddot = cx.sum(&t);
+                if j == k {
+                    c[k * n + k] = cx.mul(half, ddot);
+                    continue;
+                }
+                let t: Vec<Id> = (0..n)
+                    .map(|i| {
+                        let a = cx.sub(dd[j][k * n + i], dd[k][j * n + i]);
+                        cx.mul(a, qd[i])
+                    })
+                    .collect();
+                let a = cx.sum(&t);
+                let p = cx.add(ddot, a);
+                let m = cx.sub(ddot, a);
+                c[k * n + j] = cx.mul(half, p);
+                c[j * n + k] = cx.mul(half, m);
+            }
+        }
+        Some(rnea::Staged { stages, tau: c })
+    }
+
     /// Coriolis matrix `C[k][j] = sum_i c_ijk qd_i` (row-major, staged), in
     /// whichever of its equal forms costs fewer operations after CSE: summed
     /// Christoffel symbols, `1/2 (Ddot + A)` from dD/dq
     /// ([`Self::coriolis_matrix_split`]), or `1/2 (Ddot + J_p - J_p^T)`
     /// by forward-mode differentiation of the staged mass matrix and
-    /// momentum `p = D qd` ([`Self::coriolis_matrix_tangent`]). (Summing the
-    /// staged Christoffel symbols was tried as a fourth form; it never won.)
+    /// momentum `p = D qd` ([`Self::coriolis_matrix_tangent`]), or the split
+    /// form over the staged, bound `dD/dq` ([`Self::coriolis_matrix_staged_split`]).
     /// Differentiating `D` symbolically is skipped when its expressions are
     /// large (more than [`SYMBOLIC_D_LIMIT`] DAG nodes), where it only swells.
     pub fn coriolis_matrix(&self, cx: &mut Ctx, low: &Lowering) -> Chosen {
         let count = |cx: &Ctx, s: &rnea::Staged| staged_ops(cx, s);
         let tangent = self.coriolis_matrix_tangent(cx, low);
+        // the two staged forms: tangents of D and p, or the split over bound dD/dq
+        let tangent = match (tangent, self.coriolis_matrix_staged_split(cx, low)) {
+            (Some(t), Some(s)) => Some(if count(cx, &s) < count(cx, &t) { s } else { t }),
+            (t, s) => t.or(s),
+        };
         if !self.differentiable_d() {
             if let Some(t) = tangent {
                 return Chosen::only_ne(cx, t);
