@@ -41,9 +41,14 @@
 //! `|u_k| <= 1`: every factor of a chain (a section's rotation `exp([r]x)` with
 //! `r = (-Delta_y, Delta_x, 0)/d` linear in `u`: `|R^(k)| <= (sqrt 2)^k`; its
 //! arc `int_0^s R(sigma) e_z dsigma`: `<= (sqrt 2)^k s`; the base rotation:
-//! `<= 1`; the length `l = L0 (1 + u_l)`: rate `<= 1.2`) multiplies, so the
-//! k-th derivative of a position is at most `(sum of rates)^k R_TOT <= 5^k R_TOT`
-//! (`R_TOT = 0.125 m`, the longest chain) and of a rotation entry `5^k`.
+//! `<= 1`; the length `l = L0 (1 + u_l)`, `l >= 50 mm`: rate `L0 / l <= 1.2`),
+//! and by Leibniz a product of factors with rates `c_i` has k-th derivatives
+//! within `(sum c_i)^k` times its size. The terms of a position are products of
+//! at most: the base rotation, one arc and its length (hybrid, `1 + sqrt 2 + 1.2
+//! = 3.6`), or a section's rotation and the next arc (pneumatic, `2 sqrt 2`); of
+//! a rotation, the base rotation and a section's (`2.4`). So the k-th derivative
+//! of a position is at most `5^k R_TOT` (`R_TOT = 0.125 m`, the longest chain)
+//! and of a rotation entry `5^k`.
 //! `V`: `|V^(5)| <= m_tot |g| 5^5 R_TOT + 15 J (hybrid elastic part along
 //! u_l; the pneumatic elastic energy is quadratic) <= 250 J`.
 //! The bounds on `J`, `a`, `w`, `wdot` are then carried through the products
@@ -95,16 +100,18 @@ fn e_first_pos() -> f64 {
 fn e_second_pos() -> f64 {
     3f64.sqrt() * (64.0 / 12.0 * EPS_P / (H_A * H_A) + H_A.powi(4) * pos_bound(6) / 90.0)
 }
-/// Bound on the error of `vee(R' R^T)` (2-norm): each entry of `R'` within
-/// `e`, each entry of `R' R^T` within `sqrt(3) e` (rows of `R` are unit), the
-/// three components of vee within that, plus `R`'s own rounding times `|R'| <= 3`.
+/// Bound on the error of `w = vee(R' R^T)` (2-norm): each entry of `R'` within
+/// `e`, each entry of `R' R^T` within `sqrt(3) e` (rows of `R` are unit), so the
+/// vector within `3 e`; plus `R`'s own rounding, `EPS_R` per entry, times the
+/// entries of `R'` (at most `rot_bound(1)`): `3 EPS_R rot_bound(1)`.
 fn e_first_rot() -> f64 {
     let e = 1.5 * EPS_R / H_J + H_J.powi(4) * rot_bound(5) / 30.0;
-    3.0 * e + 3.0 * EPS_R
+    3.0 * e + 3.0 * EPS_R * rot_bound(1)
 }
-fn e_second_rot(w_norm: f64) -> f64 {
+/// The same for `wdot = vee(R'' R^T)` with the five-point second difference.
+fn e_second_rot() -> f64 {
     let e = 64.0 / 12.0 * EPS_R / (H_A * H_A) + H_A.powi(4) * rot_bound(6) / 90.0;
-    3.0 * e + 3.0 * EPS_R * (w_norm * w_norm + 1.0)
+    3.0 * e + 3.0 * EPS_R * rot_bound(2)
 }
 fn e_gradient() -> f64 {
     1.5 * EPS_V / H_G + H_G.powi(4) * M5V / 30.0
@@ -153,14 +160,18 @@ fn rotation(t: &Matrix4<f64>) -> Matrix3<f64> {
     t.fixed_view::<3, 3>(0, 0).into_owned()
 }
 
+type StateFn<T> = fn(&[T; 4], &[T; 4]) -> [T; 4];
+type StateMatFn<T> = fn(&[T; 4], &[T; 4]) -> [[T; 4]; 4];
+type DynFn<T> = fn(&[T; 4], &[T; 4], &[T; 4]) -> [T; 4];
+
 /// The generated kernels of one model and precision.
 struct Kernels<T: 'static> {
     mass_matrix: fn(&[T; 4]) -> [[T; 4]; 4],
     gravity: fn(&[T; 4]) -> [T; 4],
-    coriolis_vector: fn(&[T; 4], &[T; 4]) -> [T; 4],
-    coriolis_matrix: fn(&[T; 4], &[T; 4]) -> [[T; 4]; 4],
-    inverse_dynamics: fn(&[T; 4], &[T; 4], &[T; 4]) -> [T; 4],
-    forward_dynamics: fn(&[T; 4], &[T; 4], &[T; 4]) -> [T; 4],
+    coriolis_vector: StateFn<T>,
+    coriolis_matrix: StateMatFn<T>,
+    inverse_dynamics: DynFn<T>,
+    forward_dynamics: DynFn<T>,
     kinetic_energy: fn(&[T; 4], &[T; 4]) -> T,
     potential_energy: fn(&[T; 4]) -> T,
 }
@@ -261,7 +272,7 @@ fn velocity(case: &Case, rng: &mut Rng) -> (DVector<f64>, DVector<f64>) {
 // ---------------------------------------------------------------------------
 // the reference
 
-/// One body: mass, centre of mass and inertia about it in the body frame (zero for point masses).
+/// One body: mass and inertia about its centre of mass in the body frame (zero for point masses).
 #[derive(Clone, Copy)]
 struct Body {
     mass: f64,
@@ -395,7 +406,7 @@ fn reference(case: &Case, q: &DVector<f64>, u: &DVector<f64>) -> RefDyn {
         let w = Vector3::new(w[0], w[1], w[2]);
         let wd = vee(&(rdd * r.transpose()));
         let e_w = u.abs().sum() * ew; // error of w = J_w u
-        let e_wd = e_second_rot(w.norm());
+        let e_wd = e_second_rot();
         let force = body.mass * a;
         let e_force = body.mass * ea;
         let torque = iw * wd + w.cross(&(iw * w));
@@ -464,7 +475,7 @@ fn ratio(got: &[f64], want: &[f64], bound: &[f64], mag: &[f64]) -> (f64, f64) {
 /// expansion `p_xy = s^2/(2L) Delta (1 - x^2/12)`, `p_z = s (1 - x^2/6)`,
 /// `x = theta s / L` (omitted terms `x^4/360 <= 3e-19` of the value at
 /// `theta <= 1e-4`): within `EPS_P` on each coordinate, and relatively within
-/// 1e-15 on `p_x` (the bending part, of order `theta` only). The printed
+/// `1e-15` on `p_x` (the bending part, of order `theta` only). The printed
 /// `(1 - cos kappa s)/kappa` form is shown for contrast (it returns 0 at 1e-8).
 #[test]
 fn reference_is_accurate_near_straight() {
@@ -473,6 +484,7 @@ fn reference_is_accurate_near_straight() {
     let l1 = 0.063;
     let nodes = gauss_legendre(2);
     for &t in &THETAS[1..4] {
+        let (mut worst, mut worst_printed) = (0.0f64, 0.0f64);
         for _ in 0..5 {
             let phi = rng.angle();
             let q = pneu_q(t, phi, 0.0, 0.0);
@@ -487,21 +499,19 @@ fn reference_is_accurate_near_straight() {
                 if q[0].abs() > 0.1 * t {
                     let r = (got.x - want.x).abs() / want.x.abs();
                     assert!(r <= 1e-15, "theta {t}: relative {r:e}");
-                }
-                let tb = arc_textbook(t / l1, phi, s, model_dsl::SoftEndFrame::NoTwist);
-                if i == 0 && q[0].abs() > 0.1 * t {
-                    eprintln!(
-                        "theta {t:e}: reference p_x relative error {:.1e}, printed form {:.1e}",
-                        (got.x - want.x).abs() / want.x.abs(),
-                        (tb[(0, 3)] - want.x).abs() / want.x.abs()
-                    );
+                    worst = worst.max(r);
+                    let tb = arc_textbook(t / l1, phi, s, model_dsl::SoftEndFrame::NoTwist);
+                    worst_printed = worst_printed.max((tb[(0, 3)] - want.x).abs() / want.x.abs());
                 }
             }
         }
+        eprintln!(
+            "theta {t:e}: reference p_x relative error {worst:.1e} (bound 1e-15); printed form {worst_printed:.1e}"
+        );
     }
 }
 
-/// 1. Every dynamics output is finite in f64 and f32 at every state (the
+/// Brief item 1: every dynamics output is finite in f64 and f32 at every state (the
 /// issue's bending angles, the generic ones, and 1e-30, whose squares underflow in f32).
 #[test]
 fn all_outputs_finite() {
@@ -512,10 +522,9 @@ fn all_outputs_finite() {
         for (label, fam) in &fams {
             for &t in THETAS.iter().chain(&[1e-30]) {
                 let q = fam(t);
-                let (u, qd) = velocity(&case, &mut rng);
+                let (_, qd) = velocity(&case, &mut rng);
                 let qdd = DVector::from_fn(4, |_, _| rng.range(-1.0, 1.0)).component_mul(&case.scale);
                 let tau = DVector::from_fn(4, |_, _| rng.range(-0.01, 0.01));
-                let _ = u;
                 let k = &case.k64;
                 let (q, qd, qdd, tau) = (arr(&q), arr(&qd), arr(&qdd), arr(&tau));
                 let mut v: Vec<f64> = Vec::new();
@@ -527,7 +536,11 @@ fn all_outputs_finite() {
                 v.extend((k.forward_dynamics)(&q, &qd, &tau));
                 v.push((k.kinetic_energy)(&q, &qd));
                 v.push((k.potential_energy)(&q));
-                assert!(v.iter().all(|x| x.is_finite()), "{} {label} theta {t}: f64 {v:?}", case.name);
+                assert!(
+                    v.iter().all(|x| x.is_finite()),
+                    "{} {label} theta {t}: f64 {v:?}",
+                    case.name
+                );
                 let k = &case.k32;
                 let f = |a: [f64; 4]| -> [f32; 4] { a.map(|x| x as f32) };
                 let (q, qd, qdd, tau) = (f(q), f(qd), f(qdd), f(tau));
@@ -540,7 +553,11 @@ fn all_outputs_finite() {
                 v.extend((k.forward_dynamics)(&q, &qd, &tau));
                 v.push((k.kinetic_energy)(&q, &qd));
                 v.push((k.potential_energy)(&q));
-                assert!(v.iter().all(|x| x.is_finite()), "{} {label} theta {t}: f32 {v:?}", case.name);
+                assert!(
+                    v.iter().all(|x| x.is_finite()),
+                    "{} {label} theta {t}: f32 {v:?}",
+                    case.name
+                );
                 count += 1;
             }
         }
@@ -548,10 +565,12 @@ fn all_outputs_finite() {
     }
 }
 
-/// 2. D, G and C qd against the reference (module docs) at every state, each
-/// entry within its propagated finite-difference bound plus `GEN` of its
-/// magnitude. Also `D` symmetric positive definite, and `T = 1/2 qd^T D qd`,
-/// `V` against the reference potential (within `EPS_V` plus `GEN |V|`... see below).
+/// Brief item 2: D, G and C qd against the reference (module docs) at every state (all
+/// bending angles, every family), each entry within its propagated
+/// finite-difference bound plus `GEN` of its magnitude (the bounds are 1e-10 to
+/// 1e-7 of the magnitudes; printed). Also: `D` exactly symmetric and positive
+/// definite (Cholesky); `T = 1/2 u^T D_u u` within `1/2 |u|^T (D bound) |u|` of
+/// the reference's; `V` within `EPS_V + GEN |V|` of the reference potential.
 #[test]
 fn dynamics_match_reference() {
     let mut rng = Rng(0x57a1_0003);
@@ -566,9 +585,27 @@ fn dynamics_match_reference() {
                 let r = reference(&case, &q, &u);
                 let (d, g, c) = generated(&case, &q, &u);
                 let checks = [
-                    (d.as_slice(), r.d.as_slice(), r.d_bound.as_slice(), r.d_mag.as_slice(), "D"),
-                    (g.as_slice(), r.g.as_slice(), r.g_bound.as_slice(), r.g_mag.as_slice(), "G"),
-                    (c.as_slice(), r.c.as_slice(), r.c_bound.as_slice(), r.c_mag.as_slice(), "C qd"),
+                    (
+                        d.as_slice(),
+                        r.d.as_slice(),
+                        r.d_bound.as_slice(),
+                        r.d_mag.as_slice(),
+                        "D",
+                    ),
+                    (
+                        g.as_slice(),
+                        r.g.as_slice(),
+                        r.g_bound.as_slice(),
+                        r.g_mag.as_slice(),
+                        "G",
+                    ),
+                    (
+                        c.as_slice(),
+                        r.c.as_slice(),
+                        r.c_bound.as_slice(),
+                        r.c_mag.as_slice(),
+                        "C qd",
+                    ),
                 ];
                 for (i, (got, want, bound, mag, what)) in checks.iter().enumerate() {
                     let (rb, rel) = ratio(got, want, bound, mag);
@@ -579,7 +616,10 @@ fn dynamics_match_reference() {
                     );
                     worst[i] = (worst[i].0.max(rb), worst[i].1.max(rel));
                     let scale = mag.iter().fold(0.0f64, |a, x| a.max(x.abs())).max(1e-300);
-                    let bmax = bound.iter().zip(mag.iter()).fold(0.0f64, |a, (b, m)| a.max(b + GEN * m));
+                    let bmax = bound
+                        .iter()
+                        .zip(mag.iter())
+                        .fold(0.0f64, |a, (b, m)| a.max(b + GEN * m));
                     worst_bound[i] = worst_bound[i].max(bmax / scale);
                 }
                 let dq = dmat((case.k64.mass_matrix)(&arr(&q)));
@@ -589,11 +629,19 @@ fn dynamics_match_reference() {
                 let tk = (case.k64.kinetic_energy)(&arr(&q), &arr(&qd));
                 let tr = 0.5 * (u.transpose() * &r.d * &u)[0];
                 let tb = 0.5 * (u.abs().transpose() * (&r.d_bound + GEN * &r.d_mag) * u.abs())[0];
-                assert!((tk - tr).abs() <= tb, "{} {label} theta {t}: T {tk} vs {tr} (bound {tb:e})", case.name);
+                assert!(
+                    (tk - tr).abs() <= tb,
+                    "{} {label} theta {t}: T {tk} vs {tr} (bound {tb:e})",
+                    case.name
+                );
                 // V: the reference potential's rounding EPS_V plus GEN of the terms
                 let vk = (case.k64.potential_energy)(&arr(&q));
                 let vr = potential(&case.m, &q);
-                assert!((vk - vr).abs() <= EPS_V + GEN * vr.abs(), "{} V {vk} vs {vr}", case.name);
+                assert!(
+                    (vk - vr).abs() <= EPS_V + GEN * vr.abs(),
+                    "{} V {vk} vs {vr}",
+                    case.name
+                );
             }
             eprintln!(
                 "{} theta {t:e}: max error/bound D {:.2e} G {:.2e} Cqd {:.2e}; error/magnitude D {:.1e} G {:.1e} Cqd {:.1e} \
@@ -656,7 +704,10 @@ fn pneumatic_straight_by_hand() -> (DMatrix<f64>, DVector<f64>) {
     }
     let closed: [f64; 4] = [g * (m1 * l1 / 6.0 + m2 * (l1 + l2) / 2.0), 0.0, g * m2 * l2 / 6.0, 0.0];
     for i in 0..4 {
-        assert!((gv[i] - closed[i]).abs() <= 1e-15 * closed[0], "quadrature vs closed form {i}");
+        assert!(
+            (gv[i] - closed[i]).abs() <= 1e-15 * closed[0],
+            "quadrature vs closed form {i}"
+        );
     }
     (d, gv)
 }
@@ -730,7 +781,7 @@ fn hybrid_straight_by_hand(dl: f64) -> (DMatrix<f64>, DVector<f64>) {
     (dm, gv)
 }
 
-/// 3a. The values at `Delta = 0` equal the straight-rod limits by hand
+/// Brief item 3 (limits): the values at `Delta = 0` equal the straight-rod limits by hand
 /// (`pneumatic_straight_by_hand`, `hybrid_straight_by_hand`), in scaled
 /// coordinates: the hand formulas are sums of a few exact products (relative
 /// error ~1e-15), the generated values carry `GEN` of their magnitude, so
@@ -775,22 +826,33 @@ fn straight_limits_by_hand() {
             }
             // the reference reproduces the hand values within its own bounds
             for i in 0..16 {
-                assert!((r.d[i] - dh[i]).abs() <= r.d_bound[i], "reference D vs hand: {}\n{dh}", r.d);
+                assert!(
+                    (r.d[i] - dh[i]).abs() <= r.d_bound[i],
+                    "reference D vs hand: {}\n{dh}",
+                    r.d
+                );
             }
             for i in 0..4 {
-                assert!((r.g[i] - gh[i]).abs() <= r.g_bound[i], "reference G vs hand: {} {gh}", r.g);
+                assert!(
+                    (r.g[i] - gh[i]).abs() <= r.g_bound[i],
+                    "reference G vs hand: {} {gh}",
+                    r.g
+                );
             }
         }
     }
 }
 
-/// Crude bounds on the k-th derivative (k <= 3) of D_u, G_u, C_u along the
-/// bending of the states (scaled units), from the position bounds `5^k R_TOT`:
-/// `D = sum m J^T J`: `m_tot 2^k 5^(k+2) R_TOT^2` (+ the same with rotation
-/// bounds times the rigid inertias, below 1e-6 kg m^2); `G`: `m_tot |g| 5^(k+1) R_TOT`
-/// plus the elastic part (pneumatic: linear; hybrid: `EI theta^2/(2 L0 (1 + u_l))`,
-/// its derivatives of order <= 4 below 5 J); `C qd` with `|u|_2 <= 2`:
-/// `4 m_tot 2^k 5^(k+3) R_TOT^2`.
+/// Crude bounds on the k-th derivative (1 <= k <= 3) of D_u, G_u, C_u along the
+/// bending of the states (scaled units), from the bounds `5^n R_TOT` on any
+/// n-th (mixed) derivative of a position along directions with components
+/// `<= 1` (module docs), by Leibniz: `D = sum m J^T J`:
+/// `m_tot 2^k 5^(k+2) R_TOT^2` (+ the same with the rotation bounds times the
+/// rigid inertias, below 1e-6 kg m^2); `G`: `m_tot |g| 5^(k+1) R_TOT` plus the
+/// elastic part (along the bending the elastic energy is quadratic: its gradient's
+/// slope `EI / l <= 0.8 N m`, higher derivatives 0; 5 N m covers it); `C qd = sum J^T m a`:
+/// `m_tot 2^k 5^(k+3) R_TOT^2`, taken 4 times larger (+ the rigid inertias' share).
+/// `m_tot <= 0.055 kg` for both models.
 fn derivative_bounds(k: i32) -> [f64; 3] {
     let (m_tot, g) = (0.055, 9.81);
     let two = 2f64.powi(k);
@@ -801,22 +863,27 @@ fn derivative_bounds(k: i32) -> [f64; 3] {
     ]
 }
 
-/// 3b. Continuity (and smoothness) across the straight configuration: along
+/// Brief item 3 (continuity): continuity (and smoothness) across the straight configuration: along
 /// each family `theta -> q(theta)` with `u` fixed, for `delta` = 1e-12 and 1e-8,
 /// `X(delta) - X(0) = delta X'(0) + delta^2 X''/2` with `X'(0)` estimated by
 /// `(X(h) - X(-h))/(2h)`, `h = 1e-4` (truncation `h^2 X'''/6`), so
-/// `|X(delta) - X(0) - delta (X(h) - X(-h))/(2h)| <= delta^2 M2/2 + delta h^2 M3/6
-/// + (2 + delta/h) GEN mag` with `M2`, `M3` from [`derivative_bounds`]. This
+/// `|X(delta) - X(0) - delta (X(h) - X(-h))/(2h)|` is at most
+/// `delta^2 M2/2 + delta h^2 M3/6 + (2 + delta/h) GEN mag` with `M2`, `M3` from [`derivative_bounds`]. This
 /// catches a jump, a kink (`|Delta|` terms: the symmetric difference cancels
-/// them) or an inaccurate branch near 0 far below the O(1e-8) changes allowed
-/// (the plain differences `|X(1e-8) - X(0)| / mag` are printed).
+/// them) or an inaccurate branch near 0 far below the O(1e-8) changes allowed.
+/// The slope itself is within its bound `M1` (so `|X(1e-8) - X(0)|` is at most
+/// `1e-8 M1` plus the above: the O(1e-8) of the issue; the plain differences `|X(1e-8) - X(0)| / mag`
+/// are printed). With [`straight_limits_by_hand`] (X(0) within 2e-13 of the hand
+/// limit) and [`dynamics_match_reference`] at `theta = 1e-4` (which pins the
+/// slope to ~1e-6 of the magnitude, i.e. `delta` times that), this fixes the
+/// values at 1e-12 and 1e-8 to about 1e-13 of their magnitudes.
 #[test]
 fn continuous_across_straight() {
     let mut rng = Rng(0x57a1_0005);
     let h = 1e-4;
     for case in [pneumatic(), hybrid()] {
         let fams = families(&case, &mut rng);
-        let (m2, m3) = (derivative_bounds(2), derivative_bounds(3));
+        let (m1, m2, m3) = (derivative_bounds(1), derivative_bounds(2), derivative_bounds(3));
         let mut worst = [0.0f64; 3];
         let mut plain = [0.0f64; 3];
         for (label, fam) in &fams {
@@ -831,9 +898,16 @@ fn continuous_across_straight() {
             for delta in [1e-12, 1e-8] {
                 let xd = x(delta);
                 for w in 0..3 {
-                    let bound = delta * delta * m2[w] / 2.0 + delta * h * h * m3[w] / 6.0 + (2.0 + delta / h) * GEN * mags[w];
+                    let bound =
+                        delta * delta * m2[w] / 2.0 + delta * h * h * m3[w] / 6.0 + (2.0 + delta / h) * GEN * mags[w];
                     for i in 0..x0[w].len() {
                         let slope = (xp[w][i] - xm[w][i]) / (2.0 * h);
+                        assert!(
+                            slope.abs() <= m1[w],
+                            "{} {label} [{w}][{i}]: slope {slope} above its bound {}",
+                            case.name,
+                            m1[w]
+                        );
                         let e = (xd[w][i] - x0[w][i] - delta * slope).abs();
                         assert!(
                             e <= bound,
@@ -857,22 +931,32 @@ fn continuous_across_straight() {
     }
 }
 
-/// 4. Forward dynamics inverts inverse dynamics at every state: `qdd` random
-/// (scaled, |u_dd| <= 1), `tau = ID(q, qd, qdd)`, `FD(q, qd, tau)` within
-/// 1e-10 of max |u_dd| (scaled). Bound: the solve's forward error is about
-/// `cond(D_u)` times its backward error (~1e-14, GEN-level rounding of a 4x4
-/// elimination and of `tau`'s terms); measured `cond(D_u)` is printed and
-/// required below 1e3, which makes 1e-10 a bound with a 100x margin.
+/// Brief item 4: forward dynamics inverts inverse dynamics at every state: `qdd` random
+/// (scaled, `|u_dd| <= 1`), `tau = ID(q, qd, qdd)`, `back = FD(q, qd, tau)`.
+/// Error analysis: ID rounds `tau` within `GEN mag` (`mag`: the sum of the
+/// absolute values of `D qdd`, `C qd`, `G`, `c qd`), FD evaluates `tau - C qd -
+/// G - c qd` within as much and solves; so the torque-space residual
+/// `D_u (u_back - u_dd)` is within `2 GEN mag_u` (conditioning-free, asserted),
+/// and the forward error `|u_back - u_dd|` within
+/// `1e-10 |u_dd| + |D_u^-1|_2 2 GEN |mag_u|_2` (asserted). The first term is
+/// the issue's 1e-10; the second is unavoidable where the elastic torque dwarfs
+/// the inertial one (pneumatic, a section bent 0.7 rad: `EI theta / L ~ 0.55 N m`
+/// against `|D qdd| ~ 4e-5 N m`, `|D_u^-1| ~ 2e6`: one ulp of `tau`, 1.1e-16 * 0.55,
+/// alone moves `qdd` by ~1.2e-10). The printed f64 LU solve of the same
+/// equations (generated D, C qd, G) shows that level is intrinsic, not the kernel's.
 /// And `ID = D qdd + C qd + G + c qd` (viscous damping `c` of the segments on
 /// their deformation coordinates, from the IR by `soft_damping`) within
-/// `10 GEN` of the sum of the terms' absolute values (four kernels, each within GEN).
+/// `10 GEN mag` (four kernels, each within GEN).
 #[test]
 fn forward_inverts_inverse() {
     let mut rng = Rng(0x57a1_0006);
     for case in [pneumatic(), hybrid()] {
         let damping = soft_damping(&case.m);
         let fams = families(&case, &mut rng);
-        let (mut worst_fd, mut worst_id, mut worst_cond) = (0.0f64, 0.0f64, 0.0f64);
+        let (mut worst_fd, mut worst_lu, mut worst_res, mut worst_id, mut worst_ulp) =
+            (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        let (mut worst_inner, mut n_inner) = (0.0f64, 0);
+        let sm = DMatrix::from_diagonal(&case.scale);
         for (label, fam) in &fams {
             for &t in &THETAS {
                 let q = fam(t);
@@ -883,68 +967,141 @@ fn forward_inverts_inverse() {
                 let tau = (k.inverse_dynamics)(&arr(&q), &arr(&qd), &arr(&qdd));
                 let back = dvec((k.forward_dynamics)(&arr(&q), &arr(&qd), &tau));
                 let ub = back.component_div(&case.scale);
-                let e = (&ub - &udd).abs().max() / udd.abs().max();
-                worst_fd = worst_fd.max(e);
-                assert!(e <= 1e-10, "{} {label} theta {t}: FD(ID(qdd)) {back} vs {qdd} ({e:e})", case.name);
-                let sm = DMatrix::from_diagonal(&case.scale);
-                let du = &sm * dmat((k.mass_matrix)(&arr(&q))) * &sm;
-                let sv = du.singular_values();
-                let cond = sv.max() / sv.min();
-                worst_cond = worst_cond.max(cond);
-                assert!(cond < 1e3, "{} cond(D_u) = {cond}", case.name);
-                // inverse dynamics = D qdd + C qd + G + c qd
+                // the terms of the equations of motion
                 let d = dmat((k.mass_matrix)(&arr(&q)));
                 let c = dvec((k.coriolis_vector)(&arr(&q), &arr(&qd)));
                 let g = dvec((k.gravity)(&arr(&q)));
                 let damp = damping.component_mul(&qd);
-                let want = &d * &qdd + &c + &g + &damp;
                 let mag = d.abs() * qdd.abs() + c.abs() + g.abs() + damp.abs();
+                let mag_u = mag.component_mul(&case.scale);
+                let du = &sm * &d * &sm;
+                let dinv = du.clone().try_inverse().expect("D invertible");
+                let dinv_norm = dinv.norm(); // Frobenius >= spectral
+                                             // torque-space residual
+                let res = &du * (&ub - &udd);
+                for i in 0..4 {
+                    assert!(
+                        res[i].abs() <= 2.0 * GEN * mag_u.max(),
+                        "{} {label} theta {t}: residual {res} (mag {mag_u})",
+                        case.name
+                    );
+                }
+                worst_res = worst_res.max(res.abs().max() / mag_u.max());
+                // forward error
+                let e = (&ub - &udd).abs().max() / udd.abs().max();
+                let cond_term = dinv_norm * 2.0 * GEN * mag_u.norm() / udd.abs().max();
+                assert!(
+                    e <= 1e-10 + cond_term,
+                    "{} {label} theta {t}: FD(ID(qdd)) {back} vs {qdd} ({e:e}, conditioning term {cond_term:e})",
+                    case.name
+                );
+                worst_fd = worst_fd.max(e);
+                worst_ulp = worst_ulp.max(dinv_norm * f64::EPSILON / 2.0 * mag_u.norm() / udd.abs().max());
+                if e > 1e-10 {
+                    n_inner += 1;
+                }
+                worst_inner = worst_inner.max(e);
+                // the same equations solved by LU in f64
+                let rhs = dvec(tau) - &c - &g - &damp;
+                let lu = d.clone().lu().solve(&rhs).expect("LU");
+                worst_lu = worst_lu.max((lu - &qdd).component_div(&case.scale).abs().max() / udd.abs().max());
+                // inverse dynamics = D qdd + C qd + G + c qd
+                let want = &d * &qdd + &c + &g + &damp;
                 for i in 0..4 {
                     let e = (tau[i] - want[i]).abs();
                     worst_id = worst_id.max(e / mag[i].max(1e-300));
-                    assert!(e <= 10.0 * GEN * mag[i], "{} {label} theta {t}: ID {tau:?} vs {want}", case.name);
+                    assert!(
+                        e <= 10.0 * GEN * mag[i],
+                        "{} {label} theta {t}: ID {tau:?} vs {want}",
+                        case.name
+                    );
                 }
             }
         }
         eprintln!(
-            "{}: FD(ID) error {worst_fd:.1e} (bound 1e-10), max cond(D_u) {worst_cond:.1}, ID vs D qdd + C qd + G + c qd {worst_id:.1e} (bound {:.0e})",
+            "{}: FD(ID) forward error {worst_fd:.1e} ({n_inner} states above 1e-10, max {worst_inner:.1e}); LU of the same \
+             equations {worst_lu:.1e}; one-ulp-of-tau estimate |D_u^-1| eps/2 |mag_u| up to {worst_ulp:.1e}; torque residual \
+             {worst_res:.1e} of mag (bound {:.0e}); ID vs D qdd + C qd + G + c qd {worst_id:.1e} (bound {:.0e})",
             case.name,
+            2.0 * GEN,
             10.0 * GEN
         );
     }
 }
 
-/// f32 kernels against f64 (measured).
+/// f32 kernels against f64 at the same (f32-representable) states, so that
+/// only the kernels' arithmetic differs: D, G, C qd, ID within
+/// `GEN32 = 2^29 GEN = 5.4e-5` of their magnitudes (the f64 rounding analysis
+/// scaled by the ratio of the unit roundoffs), and FD through its torque-space
+/// residual `ID64(FD32(tau)) - tau` within `2 GEN32 mag`.
 #[test]
 fn f32_agrees_with_f64() {
+    let gen32 = GEN * 2f64.powi(29);
     let mut rng = Rng(0x57a1_0007);
     for case in [pneumatic(), hybrid()] {
         let fams = families(&case, &mut rng);
+        let s = &case.scale;
+        let k = &case.k32;
+        let f32q = |v: &DVector<f64>| v.map(|x| x as f32 as f64);
         for &t in &THETAS {
-            let mut worst = [0.0f64; 4];
-            for (_, fam) in &fams {
-                let q = fam(t);
-                let (u, qd) = velocity(&case, &mut rng);
+            let mut worst = [0.0f64; 5];
+            for (label, fam) in &fams {
+                let q = f32q(&fam(t));
+                let (u, _) = velocity(&case, &mut rng);
+                let qd = f32q(&u.component_mul(s));
+                let u = qd.component_div(s);
                 let r = reference(&case, &q, &u);
                 let (d, g, c) = generated(&case, &q, &u);
-                let s = &case.scale;
                 let sm = DMatrix::from_diagonal(s);
                 let (qf, qdf) = (arr32(&q), arr32(&qd));
-                let k = &case.k32;
                 let d32 = &sm * DMatrix::from_fn(4, 4, |i, j| (k.mass_matrix)(&qf)[i][j] as f64) * &sm;
                 let g32 = DVector::from_fn(4, |i, _| (k.gravity)(&qf)[i] as f64).component_mul(s);
                 let c32 = DVector::from_fn(4, |i, _| (k.coriolis_vector)(&qf, &qdf)[i] as f64).component_mul(s);
-                worst[0] = worst[0].max((&d32 - &d).abs().max() / r.d_mag.max());
-                worst[1] = worst[1].max((&g32 - &g).abs().max() / r.g_mag.max());
-                worst[2] = worst[2].max((&c32 - &c).abs().max() / r.c_mag.max());
-                let tau = DVector::from_fn(4, |_, _| rng.range(-1.0, 1.0)).component_mul(&(0.01 * s.map(|x| 1.0 / x)));
-                let a64 = dvec((case.k64.forward_dynamics)(&arr(&q), &arr(&qd), &arr(&tau))).component_div(s);
-                let a32 = DVector::from_fn(4, |i, _| (k.forward_dynamics)(&qf, &qdf, &arr32(&tau))[i] as f64).component_div(s);
-                worst[3] = worst[3].max((&a32 - &a64).abs().max() / a64.abs().max());
+                let errs = [
+                    (&d32 - &d).abs().max() / r.d_mag.max(),
+                    (&g32 - &g).abs().max() / r.g_mag.max(),
+                    (&c32 - &c).abs().max() / r.c_mag.max(),
+                ];
+                // inverse and forward dynamics
+                let qdd = f32q(&DVector::from_fn(4, |_, _| rng.range(-1.0, 1.0)).component_mul(s));
+                let tau64 = dvec((case.k64.inverse_dynamics)(&arr(&q), &arr(&qd), &arr(&qdd)));
+                let tau32 = DVector::from_fn(4, |i, _| (k.inverse_dynamics)(&qf, &qdf, &arr32(&qdd))[i] as f64);
+                let d64 = dmat((case.k64.mass_matrix)(&arr(&q)));
+                let mag = (d64.abs() * qdd.abs()
+                    + dvec((case.k64.coriolis_vector)(&arr(&q), &arr(&qd))).abs()
+                    + dvec((case.k64.gravity)(&arr(&q))).abs())
+                .component_mul(s);
+                let e_id = (&tau32 - &tau64).component_mul(s).abs().max() / mag.max();
+                let tau = f32q(&tau64);
+                let a32 = DVector::from_fn(4, |i, _| (k.forward_dynamics)(&qf, &qdf, &arr32(&tau))[i] as f64);
+                let back = dvec((case.k64.inverse_dynamics)(&arr(&q), &arr(&qd), &arr(&a32)));
+                let e_fd = (&back - &tau).component_mul(s).abs().max() / mag.max();
+                for (i, e) in errs.iter().chain(&[e_id]).enumerate() {
+                    assert!(
+                        *e <= gen32,
+                        "{} {label} theta {t}: f32 quantity {i} off by {e:e} of its magnitude",
+                        case.name
+                    );
+                }
+                assert!(
+                    e_fd <= 2.0 * gen32,
+                    "{} {label} theta {t}: f32 FD residual {e_fd:e}",
+                    case.name
+                );
+                for (w, e) in worst.iter_mut().zip(errs.iter().chain(&[e_id, e_fd])) {
+                    *w = w.max(*e);
+                }
             }
             eprintln!(
-                "{} theta {t:e}: f32 vs f64 D {:.1e} G {:.1e} Cqd {:.1e} FD {:.1e}",
-                case.name, worst[0], worst[1], worst[2], worst[3]
+                "{} theta {t:e}: f32 vs f64 (of magnitude) D {:.1e} G {:.1e} Cqd {:.1e} ID {:.1e}, FD residual {:.1e} \
+                 (bounds {gen32:.1e}, {:.1e})",
+                case.name,
+                worst[0],
+                worst[1],
+                worst[2],
+                worst[3],
+                worst[4],
+                2.0 * gen32
             );
         }
     }
