@@ -29,6 +29,7 @@ pub mod finite_diff;
 pub mod jacobian;
 pub mod kinematics;
 pub mod motion;
+pub mod sampling;
 pub mod soft;
 pub mod soft_actuation;
 pub mod spatial;

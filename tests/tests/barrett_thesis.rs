@@ -6,6 +6,7 @@
 use generated::barrett_bh282::{f32 as h32, f64 as h64};
 use nalgebra::DVector;
 use std::f64::consts::PI;
+use tests::sampling::Rng;
 
 /// q = [J41, J11, J12, J21, J22, J31, J32]
 fn q_f1(j41: f64, j11: f64, j12: f64) -> [f64; 7] {
@@ -72,16 +73,6 @@ fn model() -> model_dsl::Model {
     model_dsl::load_file(&p).unwrap()
 }
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64 * 2.0 * PI - PI
-    }
-}
-
 type Fk = fn(&[f64; 7]) -> [[f64; 4]; 4];
 type Jac = fn(&[f64; 7]) -> [[f64; 7]; 6];
 
@@ -95,7 +86,7 @@ fn all_fingers_match_the_numeric_reference() {
     ];
     let mut rng = Rng(12345);
     for _ in 0..200 {
-        let q: [f64; 7] = std::array::from_fn(|_| rng.next());
+        let q: [f64; 7] = std::array::from_fn(|_| rng.angle());
         let qv = DVector::from_row_slice(&q);
         for (name, fk, jac) in fingers {
             let f = m.frame_by_name(name).unwrap();
@@ -134,7 +125,7 @@ fn all_fingers_match_the_numeric_reference() {
 fn f32_matches_f64() {
     let mut rng = Rng(777);
     for _ in 0..200 {
-        let q: [f64; 7] = std::array::from_fn(|_| rng.next());
+        let q: [f64; 7] = std::array::from_fn(|_| rng.angle());
         let q32: [f32; 7] = q.map(|x| x as f32);
         type Pair = ([[f64; 4]; 4], [[f32; 4]; 4]);
         let pairs: [Pair; 3] = [

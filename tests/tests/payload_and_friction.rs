@@ -8,6 +8,7 @@ use codegen::emit::kernel::{Arg, Kernel};
 use codegen::generate;
 use model_dsl::Model;
 use nalgebra::DVector;
+use tests::sampling::Rng;
 use tests::Drive;
 
 const MODEL: &str = r#"
@@ -49,19 +50,6 @@ tool = { mass = "payload", com = [0, 0, 0], ixx = 0, iyy = 0, izz = 0 }
 fk = ["tool"]
 dynamics = "all"
 "#;
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
 
 fn eval(cx: &codegen::sym::Ctx, k: &Kernel, payload: f64, args: &[(&str, &DVector<f64>)]) -> Vec<f64> {
     let mut env = Vec::new();

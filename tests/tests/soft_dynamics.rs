@@ -7,20 +7,8 @@
 use generated::soft_hybrid_finger::f64 as fg;
 use model_dsl::{Model, Transform};
 use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use tests::sampling::Rng;
 use tests::soft::*;
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
 
 fn model() -> Model {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/soft_hybrid_finger.toml");

@@ -63,6 +63,7 @@ use model_dsl::{MassLumping, Model, Transform};
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix4, Vector3};
 use tests::eval::{gravity_vector, local_inertia};
 use tests::finite_diff::vee;
+use tests::sampling::Rng;
 use tests::soft::{arc_reference, arc_textbook, configuration, fk_soft_all, soft_damping};
 use tests::soft_actuation::{elastic_energy, gauss_legendre};
 
@@ -119,22 +120,6 @@ fn e_gradient() -> f64 {
 
 // ---------------------------------------------------------------------------
 // helpers
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-    fn angle(&mut self) -> f64 {
-        self.range(-std::f64::consts::PI, std::f64::consts::PI)
-    }
-}
 
 fn load(name: &str) -> Model {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("../models/{name}.toml"));

@@ -14,20 +14,8 @@ use generated::concentric_tubes as ct;
 use model_dsl::{Model, SoftParametrisation, Transform, Tube};
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix4};
 use std::f64::consts::PI;
+use tests::sampling::Rng;
 use tests::soft::*;
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
 
 fn model() -> Model {
     let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/concentric_tubes.toml");

@@ -6,22 +6,10 @@ use codegen::emit::kernel::{Arg, Kernel};
 use codegen::generate;
 use model_dsl::Model;
 use nalgebra::{DMatrix, DVector};
+use tests::sampling::Rng;
 use tests::Drive;
 
 const SAMPLES: usize = 200;
-
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
 
 fn models() -> Vec<(std::path::PathBuf, Model)> {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");

@@ -7,6 +7,7 @@
 use model_dsl::Model;
 use nalgebra::{DMatrix, DVector};
 use std::path::{Path, PathBuf};
+pub use tests::sampling::Rng;
 
 /// `(q, qd, qdd or tau) -> tau or qdd`.
 pub type Dynamics3 = fn(&[f64], &[f64], &[f64]) -> DVector<f64>;
@@ -99,26 +100,6 @@ pub fn dynamics_modules_in_models_dir() -> Vec<String> {
         .collect();
     v.sort();
     v
-}
-
-/// xorshift64 with a fixed seed: deterministic samples, no dependency.
-pub struct Rng(pub u64);
-
-impl Rng {
-    pub fn next(&mut self) -> f64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-
-    pub fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-
-    pub fn vector(&mut self, n: usize, lo: f64, hi: f64) -> DVector<f64> {
-        DVector::from_fn(n, |_, _| self.range(lo, hi))
-    }
 }
 
 /// A configuration inside the joint limits (or in [-3, 3] without limits),
