@@ -26,6 +26,14 @@ pub enum DeriveError {
     Kinematics(#[from] KinError),
     #[error("{0}")]
     Unsupported(String),
+    /// A name of the model file stands for something the generator also
+    /// names (a temporary, an intermediate or another coordinate).
+    #[error("{message}")]
+    NameClash {
+        /// The joint or parameter name as written in the file.
+        name: String,
+        message: String,
+    },
 }
 
 fn coord_unit(k: JointKind) -> &'static str {
@@ -219,7 +227,98 @@ pub fn derive(model: &Model) -> Result<Derived<'_>, DeriveError> {
             kernels.push(k);
         }
     }
+    check_names(&cx, &low, &kernels)?;
     Ok(Derived { cx, low, kernels })
+}
+
+/// Every name in generated code stands for one thing. Symbols are interned
+/// by name, so a joint called `b0` would *be* the bias entry the forward
+/// dynamics binds under that name, and two joints `J1`, `j1` would be one
+/// coordinate `j1`; both would compute silently wrong numbers. So: each
+/// file name (coordinates with their `_d`, `_dd` forms, runtime
+/// parameters) must have a symbol of its own, and within each kernel no
+/// argument symbol may repeat or be bound by a stage. (Temporaries never
+/// clash: their base name avoids the kernel's symbols, see
+/// [`crate::emit::kernel::temp_base`].)
+fn check_names(cx: &Ctx, low: &Lowering, kernels: &[Kernel]) -> Result<(), DeriveError> {
+    let model = low.model;
+    let ind = model.independent_joints();
+    let mut owner: std::collections::BTreeMap<SymId, (String, String)> = std::collections::BTreeMap::new();
+    let mut claim = |s: SymId, name: &str, what: String| -> Result<(), DeriveError> {
+        if let Some((other, what_other)) = owner.get(&s) {
+            let why = if ident(name) == ident(other) {
+                "names are lower-cased and non-identifier characters become `_`"
+            } else {
+                "velocities are named `<joint>_d`, accelerations `<joint>_dd`"
+            };
+            return Err(DeriveError::NameClash {
+                name: name.to_string(),
+                message: format!(
+                    "{what} and {what_other} are both `{}` in generated code ({why}); rename one of `{name}` \
+                     and `{other}`",
+                    cx.sym_name(s)
+                ),
+            });
+        }
+        owner.insert(s, (name.to_string(), what));
+        Ok(())
+    };
+    for (k, j) in ind.iter().enumerate() {
+        let name = &model.joints[j.0].name;
+        claim(low.q[k], name, format!("joint `{name}`"))?;
+        claim(low.qd[k], name, format!("the velocity of joint `{name}`"))?;
+        claim(low.qdd[k], name, format!("the acceleration of joint `{name}`"))?;
+    }
+    for (p, s) in model.params.iter().zip(&low.param_syms) {
+        if let Some(s) = s {
+            claim(*s, &p.name, format!("runtime parameter `{}`", p.name))?;
+        }
+    }
+    for k in kernels {
+        let mut args = std::collections::BTreeSet::new();
+        for a in &k.args {
+            let syms: Vec<SymId> = match a {
+                Arg::Array { syms, .. } => syms.clone(),
+                Arg::Params { fields } => fields.iter().map(|f| f.1).collect(),
+            };
+            for s in syms {
+                if !args.insert(s) {
+                    let (name, what) = owner
+                        .get(&s)
+                        .cloned()
+                        .unwrap_or_else(|| (cx.sym_name(s).to_string(), format!("`{}`", cx.sym_name(s))));
+                    return Err(DeriveError::NameClash {
+                        name,
+                        message: format!(
+                            "{what} has the name `{}` that `{}` also gives one of its other arguments; rename it",
+                            cx.sym_name(s),
+                            k.name
+                        ),
+                    });
+                }
+            }
+        }
+        let mut bound = std::collections::BTreeSet::new();
+        for st in &k.stages {
+            for &(s, _) in &st.bindings {
+                if args.contains(&s) || !bound.insert(s) {
+                    let (name, what) = owner
+                        .get(&s)
+                        .cloned()
+                        .unwrap_or_else(|| (cx.sym_name(s).to_string(), format!("`{}`", cx.sym_name(s))));
+                    return Err(DeriveError::NameClash {
+                        name,
+                        message: format!(
+                            "{what} has the name `{}` of an intermediate that `{}` computes; rename it",
+                            cx.sym_name(s),
+                            k.name
+                        ),
+                    });
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 impl ArgSet {

@@ -94,6 +94,25 @@ pub fn derive_model<'m>(model: &'m Model, file: &str) -> Result<Derived<'m>, Gen
     })
 }
 
+/// `file:line:col` of the name a [`DeriveError::NameClash`] is about (its
+/// definition as a key, `name = ...`), else `file`.
+fn locate(file: &str, src: &str, e: &DeriveError) -> String {
+    let DeriveError::NameClash { name, .. } = e else {
+        return file.to_string();
+    };
+    for (i, line) in src.lines().enumerate() {
+        let t = line.trim_start();
+        let key = t.strip_prefix('"').unwrap_or(t);
+        if let Some(rest) = key.strip_prefix(name.as_str()) {
+            let rest = rest.strip_prefix('"').unwrap_or(rest);
+            if rest.trim_start().starts_with('=') {
+                return format!("{file}:{}:{}", i + 1, line.len() - t.len() + 1);
+            }
+        }
+    }
+    file.to_string()
+}
+
 fn params_struct(d: &Derived, float: rust::Float) -> proc_macro2::TokenStream {
     let ty = float.ty();
     let model = d.low.model;
@@ -189,7 +208,10 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
     let start = Instant::now();
     let file = path.display().to_string();
     let t0 = Instant::now();
-    let d = derive_model(model, &file)?;
+    let d = derive(model).map_err(|source| GenError::Derive {
+        file: locate(&file, src, &source),
+        source,
+    })?;
     let derive_time = t0.elapsed();
     let shown = display_path(path);
     let mut modules = Vec::new();

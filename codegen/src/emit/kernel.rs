@@ -19,13 +19,46 @@ pub enum Arg {
 }
 
 /// Prefix of the temporaries of stage `si` of `n_stages` (the outputs are
-/// stage `n_stages`): `t` without stages, `s<k>_t` with them.
-pub fn stage_prefix(si: usize, n_stages: usize) -> String {
+/// stage `n_stages`): `<base>` without stages, `s<k>_<base>` with them
+/// (`base` from [`temp_base`], normally `t`).
+pub fn stage_prefix(base: &str, si: usize, n_stages: usize) -> String {
     if n_stages == 0 {
-        "t".into()
+        base.into()
     } else {
-        format!("s{si}_t")
+        format!("s{si}_{base}")
     }
+}
+
+/// Whether `name` has the form of a temporary with base `base`
+/// (`<base><digits>` or `s<digits>_<base><digits>`).
+pub fn is_temporary_name(name: &str, base: &str) -> bool {
+    let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
+    let staged = name
+        .strip_prefix('s')
+        .and_then(|r| r.split_once('_'))
+        .is_some_and(|(a, rest)| digits(a) && rest.strip_prefix(base).is_some_and(digits));
+    staged || name.strip_prefix(base).is_some_and(digits)
+}
+
+/// The base of the temporaries' names in kernel `k`: `t` (`t07`,
+/// `s1_t13`), unless a symbol of `k` (an argument such as a joint called
+/// `t1`, or a bound intermediate) already has that form; then the first of
+/// `tmp`, `tv`, `tq`, `tz` that none has.
+pub fn temp_base(cx: &Ctx, k: &Kernel) -> &'static str {
+    let mut names: Vec<&str> = Vec::new();
+    for a in &k.args {
+        match a {
+            Arg::Array { syms, .. } => names.extend(syms.iter().map(|&s| cx.sym_name(s))),
+            Arg::Params { fields } => names.extend(fields.iter().map(|f| cx.sym_name(f.1))),
+        }
+    }
+    for st in &k.stages {
+        names.extend(st.bindings.iter().map(|b| cx.sym_name(b.0)));
+    }
+    ["t", "tmp", "tv", "tq", "tz"]
+        .into_iter()
+        .find(|base| !names.iter().any(|n| is_temporary_name(n, base)))
+        .unwrap_or("tmp_")
 }
 
 /// The output shape.

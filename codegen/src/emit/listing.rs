@@ -33,9 +33,10 @@ pub fn kernel(cx: &Ctx, k: &Kernel) -> String {
     let _ = writeln!(s, "# {}", k.summary);
     let l = k.lower(cx);
     let n = l.stages.len();
+    let base = super::kernel::temp_base(cx, k);
     let mut names: HashMap<Id, String> = HashMap::new();
     for (si, (bindings, prog)) in l.stages.iter().enumerate() {
-        let pre = super::kernel::stage_prefix(si, n);
+        let pre = super::kernel::stage_prefix(base, si, n);
         temps(&mut s, cx, prog, &pre, &mut names);
         let name = |id| names.get(&id).cloned();
         for (b, &o) in bindings.iter().zip(&prog.outputs) {
@@ -43,7 +44,7 @@ pub fn kernel(cx: &Ctx, k: &Kernel) -> String {
         }
     }
     let prog = &l.outputs;
-    let pre = super::kernel::stage_prefix(n, n);
+    let pre = super::kernel::stage_prefix(base, n, n);
     temps(&mut s, cx, prog, &pre, &mut names);
     let name = |id| names.get(&id).cloned();
     for (i, &o) in prog.outputs.iter().enumerate() {

@@ -6,7 +6,7 @@
 //! one `libm::sincos`), outputs returned as array literals. Maths goes
 //! through `libm` (`sin`/`sinf`, ...), so nothing needs `std`.
 
-use super::kernel::{stage_prefix, Arg, Kernel, Shape};
+use super::kernel::{stage_prefix, temp_base, Arg, Kernel, Shape};
 use crate::sym::{Ctx, Id, Node, Num, Program, Special, SymId};
 use proc_macro2::{Ident, Literal, Span, TokenStream};
 use quote::{format_ident, quote};
@@ -327,8 +327,9 @@ pub fn function(cx: &Ctx, k: &Kernel, float: Float, extra_doc: &[String]) -> Tok
     let mut body = Vec::new();
     let mut names: HashMap<Id, Ident> = HashMap::new();
     let n_stages = lowered.stages.len();
+    let base = temp_base(cx, k);
     for (si, (bindings, prog)) in lowered.stages.iter().enumerate() {
-        let prefix = stage_prefix(si, n_stages);
+        let prefix = stage_prefix(base, si, n_stages);
         emit_temps(cx, prog, float, &prefix, &mut names, &syms, &mut body);
         for (i, &b) in bindings.iter().enumerate() {
             let id = &syms[&b];
@@ -343,7 +344,7 @@ pub fn function(cx: &Ctx, k: &Kernel, float: Float, extra_doc: &[String]) -> Tok
             body.push(quote!(let #id = #e;));
         }
     }
-    let prefix = stage_prefix(n_stages, n_stages);
+    let prefix = stage_prefix(base, n_stages, n_stages);
     emit_temps(cx, &lowered.outputs, float, &prefix, &mut names, &syms, &mut body);
     let em = ExprEmitter {
         cx,

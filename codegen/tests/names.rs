@@ -1,0 +1,144 @@
+//! Names in generated code stand for one thing each. Symbols are interned
+//! by name, and emitted temporaries are `t<digits>`: a joint called `t1`
+//! used to be shadowed by temporary `t1` in the emitted Jacobian (wrong
+//! numbers, no error), and a joint called like one of the generator's
+//! intermediates or like another coordinate would silently be that symbol.
+
+use codegen::generate::{generate_model, GenError};
+use std::path::Path;
+
+fn two_link(j1: &str, j2: &str) -> String {
+    format!(
+        "[model]\nname = \"two\"\nunits = {{ length = \"m\", angle = \"rad\" }}\ngravity = [-9.81, 0, 0]\n\n\
+         [joints]\n{j1} = \"revolute\"\n{j2} = \"revolute\"\n\n[[chain]]\nname = \"arm\"\nparent = \"base\"\n\
+         convention = \"standard\"\nrows = [\n  {{ frame = \"l1\", theta = \"{j1}\", d = 0, a = 1, alpha = 0, \
+         inertia = {{ mass = 1, com = [-0.5, 0, 0], ixx = 0.01, iyy = 0.1, izz = 0.1 }} }},\n  \
+         {{ frame = \"l2\", theta = \"{j2}\", d = 0, a = 1, alpha = 0, tool = true, inertia = {{ mass = 1, \
+         com = [-0.5, 0, 0], ixx = 0.01, iyy = 0.1, izz = 0.1 }} }},\n]\n\n[outputs]\nfk = [\"l2\"]\n\
+         jacobian = [\"l2\"]\ndynamics = \"all\"\n"
+    )
+}
+
+/// Replace whole identifiers per `map`.
+fn rename(text: &str, map: &[(&str, &str)]) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut word = String::new();
+    let flush = |word: &mut String, out: &mut String| {
+        let w = map
+            .iter()
+            .find(|(a, _)| *a == word.as_str())
+            .map_or(word.as_str(), |(_, b)| b);
+        out.push_str(w);
+        word.clear();
+    };
+    for c in text.chars() {
+        if c.is_ascii_alphanumeric() || c == '_' {
+            word.push(c);
+        } else {
+            flush(&mut word, &mut out);
+            out.push(c);
+        }
+    }
+    flush(&mut word, &mut out);
+    out
+}
+
+/// The code without comment and doc lines (they name the file and joints).
+fn code(text: &str) -> String {
+    text.lines()
+        .filter(|l| {
+            let t = l.trim_start();
+            !t.starts_with("//") && !t.starts_with("#[doc")
+        })
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
+#[test]
+fn temporaries_avoid_joint_names() {
+    let t = generate_model(Path::new("t.toml"), &two_link("t1", "t2")).unwrap();
+    let q = generate_model(Path::new("q.toml"), &two_link("q1", "q2")).unwrap();
+    // nothing but the argument destructuring binds a joint's name
+    for j in ["t1", "t2"] {
+        for pat in [format!("let {j} ="), format!("let ({j},"), format!(", {j}) =")] {
+            assert!(!t.rust.contains(&pat), "`{pat}` in the emitted code");
+        }
+    }
+    // and the two modules are the same code up to the names of joints and temporaries
+    let mut map: Vec<(String, String)> = vec![("t1".into(), "q1".into()), ("t2".into(), "q2".into())];
+    map.extend(["t1_d", "t1_dd", "t1_tau", "t2_d", "t2_dd", "t2_tau"].iter().map(|n| {
+        let to = n.replacen('t', "q", 1);
+        (n.to_string(), to)
+    }));
+    let width = |text: &str, stem: &str| -> Vec<String> {
+        let mut v: Vec<String> = text
+            .split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+            .filter(|w| w.starts_with(stem) && w[stem.len()..].chars().all(|c| c.is_ascii_digit()))
+            .filter(|w| w.len() > stem.len())
+            .map(str::to_string)
+            .collect();
+        v.sort();
+        v.dedup();
+        v
+    };
+    for tmp in width(&t.rust, "tmp") {
+        map.push((tmp.clone(), tmp.replacen("tmp", "t", 1)));
+    }
+    let pairs: Vec<(&str, &str)> = map.iter().map(|(a, b)| (a.as_str(), b.as_str())).collect();
+    let renamed = rename(&code(&t.rust), &pairs);
+    // staged temporaries `s<k>_tmp<i>` -> `s<k>_t<i>`
+    let renamed = renamed.replace("_tmp", "_t");
+    // (line breaks and their trailing commas may differ: `tmp5` is longer than `t5`)
+    let squeeze = |s: &str| {
+        s.split_whitespace()
+            .collect::<String>()
+            .replace(",]", "]")
+            .replace(",)", ")")
+            .replace(",}", "}")
+    };
+    let (a, b) = (squeeze(&renamed), squeeze(&code(&q.rust)));
+    if a != b {
+        let at = a
+            .bytes()
+            .zip(b.bytes())
+            .position(|(x, y)| x != y)
+            .unwrap_or(a.len().min(b.len()));
+        let lo = at.saturating_sub(80);
+        panic!(
+            "differ at {at}:\n{}\n{}",
+            &a[lo..(at + 80).min(a.len())],
+            &b[lo..(at + 80).min(b.len())]
+        );
+    }
+    assert!(t.listing.contains("tmp"), "the listing names temporaries tmp<i> too");
+}
+
+fn clash(src: &str) -> String {
+    match generate_model(Path::new("m.toml"), src) {
+        Err(e @ GenError::Derive { .. }) => e.to_string(),
+        Err(e) => panic!("expected a derive error, got {e}"),
+        Ok(_) => panic!("generated despite the clash"),
+    }
+}
+
+#[test]
+fn a_joint_named_like_an_intermediate_is_an_error_with_its_location() {
+    // `b<i>` is forward dynamics' bias vector
+    let e = clash(&two_link("b0", "q2"));
+    assert!(e.starts_with("m.toml:7:1: "), "{e}");
+    assert!(
+        e.contains("joint `b0`") && e.contains("forward_dynamics") && e.contains("rename"),
+        "{e}"
+    );
+}
+
+#[test]
+fn names_that_fold_together_are_an_error() {
+    let e = clash(&two_link("J1", "j1"));
+    assert!(
+        e.contains("`J1`") && e.contains("`j1`") && e.contains("lower-cased"),
+        "{e}"
+    );
+    let e = clash(&two_link("q1", "q1_d"));
+    assert!(e.contains("the velocity of joint `q1`") && e.contains("`q1_d`"), "{e}");
+}
