@@ -298,6 +298,25 @@ fn check_names(cx: &Ctx, low: &Lowering, kernels: &[Kernel]) -> Result<(), Deriv
                 }
             }
         }
+        // every free symbol is an argument or bound by an earlier stage
+        let mut known = args.clone();
+        let free_ok = |cx: &Ctx, known: &std::collections::BTreeSet<SymId>, e: &[Id]| -> Result<(), DeriveError> {
+            match cx.free_symbols(e).into_iter().find(|s| !known.contains(s)) {
+                Some(s) => Err(DeriveError::Unsupported(format!(
+                    "internal error: `{}` depends on `{}`, which is neither an argument nor computed; please report \
+                     this model",
+                    k.name,
+                    cx.sym_name(s)
+                ))),
+                None => Ok(()),
+            }
+        };
+        for st in &k.stages {
+            let es: Vec<Id> = st.bindings.iter().map(|b| b.1).collect();
+            free_ok(cx, &known, &es)?;
+            known.extend(st.bindings.iter().map(|b| b.0));
+        }
+        free_ok(cx, &known, &k.exprs)?;
         let mut bound = std::collections::BTreeSet::new();
         for st in &k.stages {
             for &(s, _) in &st.bindings {
@@ -371,7 +390,7 @@ fn soft_kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgSet, ke
             stages: vec![],
             exprs: p.to_vec(),
         });
-        if let Some(k) = pressure_config_kernel(cx, low, &frame.name, seg) {
+        if let Some(k) = pressure_config_kernel(cx, low, set, &frame.name, seg) {
             kernels.push(k);
         }
         if let Some(k) = tube_curvature_kernel(cx, low, set, &frame.name, seg) {
@@ -380,8 +399,8 @@ fn soft_kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgSet, ke
         if seg.cables.is_empty() {
             continue;
         }
-        if let Some(k) = cable_inverse_kernel(cx, low, &frame.name, seg) {
-            kernels.extend(cable_inverse_jacobians(cx, low, &frame.name, seg, &k));
+        if let Some(k) = cable_inverse_kernel(cx, low, set, &frame.name, seg) {
+            kernels.extend(cable_inverse_jacobians(cx, low, set, &frame.name, seg, &k));
             kernels.push(k);
         }
         // a cable ending at this segment runs through every soft ancestor
@@ -459,7 +478,13 @@ fn soft_kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgSet, ke
 /// `pressure_config_<frame>(pressure)`: the segment's equilibrium
 /// configuration under its chamber pressures, without gravity or load
 /// ([`soft::pressure_equilibrium`]).
-fn pressure_config_kernel(cx: &mut Ctx, low: &Lowering, name: &str, seg: &model_dsl::SoftSegment) -> Option<Kernel> {
+fn pressure_config_kernel(
+    cx: &mut Ctx,
+    low: &Lowering,
+    set: &ArgSet,
+    name: &str,
+    seg: &model_dsl::SoftSegment,
+) -> Option<Kernel> {
     if seg.chambers.is_empty() {
         return None;
     }
@@ -476,7 +501,8 @@ fn pressure_config_kernel(cx: &mut Ctx, low: &Lowering, name: &str, seg: &model_
                 .chain(std::iter::once(*phi))
                 .chain(*length)
                 .collect::<Vec<_>>(),
-            "`kappa = |b| >= 0` (1/m), `phi = atan2(b_y, b_x)` (rad; 0 at zero pressure)",
+            "`kappa = |b| >= 0` (1/m), `phi = atan2(b_y, b_x)` (rad; meaningless at zero pressure, where \
+             `kappa = 0` and atan2 of signed zeros gives 0 or +-pi)",
         ),
         model_dsl::SoftParametrisation::Delta { dx, dy, dl, .. } => (
             std::iter::once(*dx)
@@ -508,11 +534,11 @@ fn pressure_config_kernel(cx: &mut Ctx, low: &Lowering, name: &str, seg: &model_
                 .into(),
             format!("Returns {} ({what}).", names.join(", ")),
         ],
-        args: vec![Arg::Array {
+        args: set.with_params(vec![Arg::Array {
             name: "pressure".into(),
             doc: "chamber pressures".into(),
             syms,
-        }],
+        }]),
         shape: Shape::Vector(k),
         label: format!("q_{fname}"),
         stages: vec![],
@@ -627,7 +653,13 @@ fn pressure_forces_kernel(cx: &mut Ctx, low: &Lowering, set: &ArgSet) -> Option<
 /// `phi = atan2(sqrt(3) (l2 + l3 - 2 l1), 3 (l2 - l3)) + beta_1 - 90 deg`
 /// (the seed's formula assumes cable 1 at 90 deg; atan2 keeps the quadrant).
 /// `None` when the segment does not have that layout.
-fn cable_inverse_kernel(cx: &mut Ctx, low: &Lowering, name: &str, seg: &model_dsl::SoftSegment) -> Option<Kernel> {
+fn cable_inverse_kernel(
+    cx: &mut Ctx,
+    low: &Lowering,
+    set: &ArgSet,
+    name: &str,
+    seg: &model_dsl::SoftSegment,
+) -> Option<Kernel> {
     let model = low.model;
     if !matches!(seg.parametrisation, model_dsl::SoftParametrisation::KappaPhiL { .. })
         || seg.cables.len() != 3
@@ -697,11 +729,11 @@ fn cable_inverse_kernel(cx: &mut Ctx, low: &Lowering, name: &str, seg: &model_ds
              and the arc length `l` (m). Straight (equal lengths): `kappa = 0`, `phi = beta_1 - 90 deg`."
                 .into(),
         ],
-        args: vec![Arg::Array {
+        args: set.with_params(vec![Arg::Array {
             name: "lengths".into(),
             doc: "cable lengths".into(),
             syms,
-        }],
+        }]),
         shape: Shape::Vector(3),
         label: format!("c_{fname}"),
         stages: vec![],
@@ -720,6 +752,7 @@ fn cable_inverse_kernel(cx: &mut Ctx, low: &Lowering, name: &str, seg: &model_ds
 fn cable_inverse_jacobians(
     cx: &mut Ctx,
     low: &Lowering,
+    set: &ArgSet,
     name: &str,
     seg: &model_dsl::SoftSegment,
     inverse: &Kernel,
@@ -740,11 +773,11 @@ fn cable_inverse_jacobians(
         .map(|(e, s)| cx.diff(e, s))
         .collect();
     let args = || {
-        vec![Arg::Array {
+        set.with_params(vec![Arg::Array {
             name: "lengths".into(),
             doc: "cable lengths".into(),
             syms: syms.clone(),
-        }]
+        }])
     };
     let mut out = vec![Kernel {
         name: format!("cable_inverse_jacobian_{fname}"),

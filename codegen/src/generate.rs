@@ -360,7 +360,13 @@ pub fn generate_crate(models: &[PathBuf]) -> Result<Vec<GeneratedFile>, Vec<GenE
          #![no_std]\n\n",
     );
     for o in &outs {
-        let first = o.description.lines().next().unwrap_or("").replace('"', "'");
+        let first = o.description.lines().next().unwrap_or("").trim();
+        // a model without description still gets a (non-empty, clippy-clean) doc line
+        let first = if first.is_empty() {
+            format!("Kernels of the model `{}`.", o.module)
+        } else {
+            first.replace('\\', "/").replace('"', "'")
+        };
         lib.push_str(&format!(
             "#[doc = \"{first}\"]\n#[rustfmt::skip]\npub mod {};\n",
             o.module

@@ -514,7 +514,7 @@ pub mod f64 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed from the Lagrangian terms (116 ops for this part; symbolic recursive Newton-Euler passes would take 130).
+    /// Computed from the Lagrangian terms (116 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 130).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 31 adds, 72 muls, 0 divs, 13 trig, 0 sqrt (116 total).
     #[inline]
@@ -601,7 +601,7 @@ pub mod f64 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (7 x 49) with `c[i][j * 7 + k] = c_ijk`.
-    /// Computed by symbolic recursive Newton-Euler passes (93 ops for this part; the Lagrangian terms would take 106).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (93 ops for this part; the Lagrangian terms would take 106).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 25 adds, 55 muls, 0 divs, 13 trig, 0 sqrt (93 total).
     #[inline]
@@ -1865,7 +1865,7 @@ pub mod f32 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed from the Lagrangian terms (116 ops for this part; symbolic recursive Newton-Euler passes would take 130).
+    /// Computed from the Lagrangian terms (116 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 130).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 31 adds, 72 muls, 0 divs, 13 trig, 0 sqrt (116 total).
     #[inline]
@@ -1952,7 +1952,7 @@ pub mod f32 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (7 x 49) with `c[i][j * 7 + k] = c_ijk`.
-    /// Computed by symbolic recursive Newton-Euler passes (93 ops for this part; the Lagrangian terms would take 106).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (93 ops for this part; the Lagrangian terms would take 106).
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     /// Operation count (after CSE): 25 adds, 55 muls, 0 divs, 13 trig, 0 sqrt (93 total).
     #[inline]

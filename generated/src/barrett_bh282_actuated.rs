@@ -457,7 +457,7 @@ pub mod f64 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 81).
+    /// Computed from the Lagrangian terms (74 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 81).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 18 adds, 45 muls, 0 divs, 11 trig, 0 sqrt (74 total).
     #[inline]
@@ -505,7 +505,7 @@ pub mod f64 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
-    /// Computed by symbolic recursive Newton-Euler passes (70 ops for this part; the Lagrangian terms would take 93).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (70 ops for this part; the Lagrangian terms would take 93).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 17 adds, 42 muls, 0 divs, 11 trig, 0 sqrt (70 total).
     #[inline]
@@ -1272,7 +1272,7 @@ pub mod f32 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 81).
+    /// Computed from the Lagrangian terms (74 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 81).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 18 adds, 45 muls, 0 divs, 11 trig, 0 sqrt (74 total).
     #[inline]
@@ -1320,7 +1320,7 @@ pub mod f32 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
-    /// Computed by symbolic recursive Newton-Euler passes (70 ops for this part; the Lagrangian terms would take 93).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (70 ops for this part; the Lagrangian terms would take 93).
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     /// Operation count (after CSE): 17 adds, 42 muls, 0 divs, 11 trig, 0 sqrt (70 total).
     #[inline]

@@ -159,7 +159,7 @@ pub mod f64 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed from the Lagrangian terms (8 ops for this part; symbolic recursive Newton-Euler passes would take 12).
+    /// Computed from the Lagrangian terms (8 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 12).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 1 adds, 6 muls, 0 divs, 1 trig, 0 sqrt (8 total).
     #[inline]
@@ -181,7 +181,7 @@ pub mod f64 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
-    /// Computed from the Lagrangian terms (3 ops for this part; symbolic recursive Newton-Euler passes would take 5).
+    /// Computed from the Lagrangian terms (3 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 5).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 0 adds, 2 muls, 0 divs, 1 trig, 0 sqrt (3 total).
     #[inline]
@@ -458,7 +458,7 @@ pub mod f32 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed from the Lagrangian terms (8 ops for this part; symbolic recursive Newton-Euler passes would take 12).
+    /// Computed from the Lagrangian terms (8 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 12).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 1 adds, 6 muls, 0 divs, 1 trig, 0 sqrt (8 total).
     #[inline]
@@ -480,7 +480,7 @@ pub mod f32 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (2 x 4) with `c[i][j * 2 + k] = c_ijk`.
-    /// Computed from the Lagrangian terms (3 ops for this part; symbolic recursive Newton-Euler passes would take 5).
+    /// Computed from the Lagrangian terms (3 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 5).
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     /// Operation count (after CSE): 0 adds, 2 muls, 0 divs, 1 trig, 0 sqrt (3 total).
     #[inline]

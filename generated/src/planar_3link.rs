@@ -259,7 +259,7 @@ pub mod f64 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 62).
+    /// Computed from the Lagrangian terms (48 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 62).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 15 adds, 30 muls, 0 divs, 3 trig, 0 sqrt (48 total).
     #[inline]
@@ -306,7 +306,7 @@ pub mod f64 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
-    /// Computed from the Lagrangian terms (20 ops for this part; symbolic recursive Newton-Euler passes would take 28).
+    /// Computed from the Lagrangian terms (20 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 28).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 5 adds, 12 muls, 0 divs, 3 trig, 0 sqrt (20 total).
     #[inline]
@@ -777,7 +777,7 @@ pub mod f32 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 62).
+    /// Computed from the Lagrangian terms (48 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 62).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 15 adds, 30 muls, 0 divs, 3 trig, 0 sqrt (48 total).
     #[inline]
@@ -824,7 +824,7 @@ pub mod f32 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
-    /// Computed from the Lagrangian terms (20 ops for this part; symbolic recursive Newton-Euler passes would take 28).
+    /// Computed from the Lagrangian terms (20 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 28).
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     /// Operation count (after CSE): 5 adds, 12 muls, 0 divs, 3 trig, 0 sqrt (20 total).
     #[inline]

@@ -654,7 +654,7 @@ pub mod f64 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (6 x 6), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed by symbolic recursive Newton-Euler passes (1337 ops for this part; the Lagrangian terms would take 2817).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (1337 ops for this part; the Lagrangian terms would take 2817).
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     /// Operation count (after CSE): 480 adds, 849 muls, 0 divs, 8 trig, 0 sqrt (1337 total).
     #[inline]
@@ -1225,7 +1225,7 @@ pub mod f64 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (6 x 36) with `c[i][j * 6 + k] = c_ijk`.
-    /// Computed by symbolic recursive Newton-Euler passes (1063 ops for this part; the Lagrangian terms would take 3417).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (1063 ops for this part; the Lagrangian terms would take 3417).
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     /// Operation count (after CSE): 344 adds, 711 muls, 0 divs, 8 trig, 0 sqrt (1063 total).
     #[inline]
@@ -3388,7 +3388,7 @@ pub mod f32 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (6 x 6), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed by symbolic recursive Newton-Euler passes (1337 ops for this part; the Lagrangian terms would take 2817).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (1337 ops for this part; the Lagrangian terms would take 2817).
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     /// Operation count (after CSE): 480 adds, 849 muls, 0 divs, 8 trig, 0 sqrt (1337 total).
     #[inline]
@@ -3959,7 +3959,7 @@ pub mod f32 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (6 x 36) with `c[i][j * 6 + k] = c_ijk`.
-    /// Computed by symbolic recursive Newton-Euler passes (1063 ops for this part; the Lagrangian terms would take 3417).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (1063 ops for this part; the Lagrangian terms would take 3417).
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     /// Operation count (after CSE): 344 adds, 711 muls, 0 divs, 8 trig, 0 sqrt (1063 total).
     #[inline]

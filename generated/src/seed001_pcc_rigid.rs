@@ -139,7 +139,7 @@ pub mod f64 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed by symbolic recursive Newton-Euler passes (45 ops for this part; the Lagrangian terms would take 48).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (45 ops for this part; the Lagrangian terms would take 48).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     /// Operation count (after CSE): 5 adds, 36 muls, 0 divs, 4 trig, 0 sqrt (45 total).
     #[inline]
@@ -177,7 +177,7 @@ pub mod f64 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
-    /// Computed by symbolic recursive Newton-Euler passes (29 ops for this part; the Lagrangian terms would take 37).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (29 ops for this part; the Lagrangian terms would take 37).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     /// Operation count (after CSE): 3 adds, 22 muls, 0 divs, 4 trig, 0 sqrt (29 total).
     #[inline]
@@ -570,7 +570,7 @@ pub mod f32 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed by symbolic recursive Newton-Euler passes (45 ops for this part; the Lagrangian terms would take 48).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (45 ops for this part; the Lagrangian terms would take 48).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     /// Operation count (after CSE): 5 adds, 36 muls, 0 divs, 4 trig, 0 sqrt (45 total).
     #[inline]
@@ -608,7 +608,7 @@ pub mod f32 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
-    /// Computed by symbolic recursive Newton-Euler passes (29 ops for this part; the Lagrangian terms would take 37).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (29 ops for this part; the Lagrangian terms would take 37).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     /// Operation count (after CSE): 3 adds, 22 muls, 0 divs, 4 trig, 0 sqrt (29 total).
     #[inline]

@@ -1669,7 +1669,7 @@ pub mod f64 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed by symbolic recursive Newton-Euler passes (6059 ops for this part; the Lagrangian terms would take 6310).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (6059 ops for this part; the Lagrangian terms would take 6310).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     /// Operation count (after CSE): 1288 adds, 4746 muls, 0 divs, 0 trig, 1 sqrt (6083 total).
     #[inline]
@@ -2959,7 +2959,7 @@ pub mod f64 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
-    /// Computed by symbolic recursive Newton-Euler passes (5946 ops for this part; the Lagrangian terms would take 6193).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (5946 ops for this part; the Lagrangian terms would take 6193).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     /// Operation count (after CSE): 1227 adds, 4694 muls, 0 divs, 0 trig, 1 sqrt (5970 total).
     #[inline]
@@ -8144,7 +8144,7 @@ pub mod f32 {
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
-    /// Computed by symbolic recursive Newton-Euler passes (6059 ops for this part; the Lagrangian terms would take 6310).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (6059 ops for this part; the Lagrangian terms would take 6310).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     /// Operation count (after CSE): 1288 adds, 4746 muls, 0 divs, 0 trig, 1 sqrt (6083 total).
     #[inline]
@@ -9373,7 +9373,7 @@ pub mod f32 {
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
-    /// Computed by symbolic recursive Newton-Euler passes (5946 ops for this part; the Lagrangian terms would take 6193).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (5946 ops for this part; the Lagrangian terms would take 6193).
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     /// Operation count (after CSE): 1227 adds, 4694 muls, 0 divs, 0 trig, 1 sqrt (5970 total).
     #[inline]

@@ -110,32 +110,46 @@ fn gravity(cx: &mut Ctx, m: &RawModel) -> [Expr; 3] {
     }
 }
 
-/// Whether any inertia, soft-segment mass or concentric-tube set (whose
-/// elastic energy gives `gravity` a meaning without mass) is written in the file.
+/// Whether any inertia or soft-segment mass is written in the file.
 fn mass_written(raw: &RawFile) -> bool {
     let rows = raw.chain.iter().flatten().flat_map(|c| match c.get_ref() {
         Checked::Ok(c) => c.rows.iter().collect::<Vec<_>>(),
         Checked::Err(_) => Vec::new(),
     });
     let row_mass = rows.into_iter().any(|r| match r.get_ref() {
-        Checked::Ok(r) => {
-            r.inertia.is_some()
-                || r.soft
-                    .as_ref()
-                    .is_some_and(|s| s.get_ref().mass.is_some() || s.get_ref().tubes.is_some())
-        }
+        Checked::Ok(r) => r.inertia.is_some() || r.soft.as_ref().is_some_and(|s| s.get_ref().mass.is_some()),
         Checked::Err(_) => false,
     });
     let frame_mass = raw.frame.iter().flatten().any(|f| match f.get_ref() {
-        Checked::Ok(f) => {
-            f.inertia.is_some()
-                || f.soft
-                    .as_ref()
-                    .is_some_and(|s| s.get_ref().mass.is_some() || s.get_ref().tubes.is_some())
-        }
+        Checked::Ok(f) => f.inertia.is_some() || f.soft.as_ref().is_some_and(|s| s.get_ref().mass.is_some()),
         Checked::Err(_) => false,
     });
     row_mass || frame_mass || raw.inertia.as_ref().is_some_and(|e| !e.0.is_empty())
+}
+
+/// Whether any soft segment has an elastic energy (bending or elongation
+/// stiffness, Young's modulus, or concentric tubes), which gives `gravity`
+/// and `energy` a meaning without mass.
+fn elastic_written(raw: &RawFile) -> bool {
+    let elastic = |s: &crate::raw::RawSoft| {
+        s.bending_stiffness.is_some()
+            || s.elongation_stiffness.is_some()
+            || s.youngs_modulus.is_some()
+            || s.tubes.is_some()
+    };
+    let rows = raw.chain.iter().flatten().flat_map(|c| match c.get_ref() {
+        Checked::Ok(c) => c.rows.iter().collect::<Vec<_>>(),
+        Checked::Err(_) => Vec::new(),
+    });
+    let row = rows.into_iter().any(|r| match r.get_ref() {
+        Checked::Ok(r) => r.soft.as_ref().is_some_and(|s| elastic(s.get_ref())),
+        Checked::Err(_) => false,
+    });
+    let frame = raw.frame.iter().flatten().any(|f| match f.get_ref() {
+        Checked::Ok(f) => f.soft.as_ref().is_some_and(|s| elastic(s.get_ref())),
+        Checked::Err(_) => false,
+    });
+    row || frame
 }
 
 /// Validate a schema-clean file into a model, or return all errors.
@@ -172,7 +186,7 @@ pub fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, Vec<Dia
         Checked::Ok(r) => Some(r),
         Checked::Err(_) => None,
     });
-    let outputs = crate::outputs::lower(&mut cx, outs, &ids, mass_written(raw));
+    let outputs = crate::outputs::lower(&mut cx, outs, &ids, mass_written(raw), elastic_written(raw));
     if !cx.diags.is_empty() {
         return Err(cx.diags);
     }

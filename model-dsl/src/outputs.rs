@@ -52,6 +52,7 @@ pub fn lower(
     raw: Option<&RawOutputs>,
     ids: &HashMap<String, Option<FrameId>>,
     mass_written: bool,
+    elastic_written: bool,
 ) -> Outputs {
     let mut o = Outputs::default();
     let Some(r) = raw else { return o };
@@ -101,7 +102,26 @@ pub fn lower(
             _ => o.energy = true,
         }
     }
-    if !chosen.is_empty() && !mass_written {
+    let needs_mass: Vec<&str> = chosen
+        .iter()
+        .copied()
+        .filter(|c| !matches!(*c, "gravity" | "energy"))
+        .collect();
+    if !mass_written && elastic_written && !needs_mass.is_empty() {
+        cx.push(
+            Diag::new(format!(
+                "{} need inertial data; without mass only `gravity` and `energy` (the elastic forces and energy) \
+                 have a meaning",
+                needs_mass
+                    .iter()
+                    .map(|c| format!("`{c}`"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ))
+            .at(dy.span(), "requested here")
+            .help("add `mass` to the soft segments (or `inertia` to frames), or ask for `dynamics = [\"gravity\"]`"),
+        );
+    } else if !chosen.is_empty() && !mass_written && !elastic_written {
         cx.push(
             Diag::new("dynamics outputs need inertial data, but no frame has any")
                 .at(dy.span(), "requested here")

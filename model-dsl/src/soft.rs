@@ -239,35 +239,29 @@ pub fn lower(cx: &mut Ctx, raw: &Spanned<RawSoft>, joints: &[crate::ir::Joint]) 
             None
         }
     };
+    // pressure bends a segment against E I (and stretches it against k_e):
+    // with chambers both must be > 0, or the equilibrium is at infinity
+    let pressurised = s.chambers.as_ref().is_some_and(|c| !c.is_empty());
     let bending = opt(
         cx,
         &s.bending_stiffness,
         "bending_stiffness",
         FieldKind::BendStiffness,
-        false,
+        pressurised,
     );
     let elong = opt(
         cx,
         &s.elongation_stiffness,
         "elongation_stiffness",
         FieldKind::LinStiffness,
-        false,
+        pressurised,
     );
     let damping = opt(cx, &s.damping, "damping", FieldKind::Any, false);
     let mass = opt(cx, &s.mass, "mass", FieldKind::Mass, true);
     let youngs = opt(cx, &s.youngs_modulus, "youngs_modulus", FieldKind::Pressure, true);
     let second = opt(cx, &s.second_moment, "second_moment", FieldKind::SecondMoment, true);
     let bending = match (bending, &youngs, &second) {
-        (Ok(b), Ok(e), Ok(i)) => stiffness_of(
-            cx,
-            b,
-            e.clone(),
-            i.clone(),
-            &s.bending_stiffness,
-            &s.youngs_modulus,
-            &s.second_moment,
-            &span,
-        ),
+        (Ok(b), Ok(e), Ok(i)) => stiffness_of(cx, b, e.clone(), i.clone(), &s.youngs_modulus, &s.second_moment, &span),
         _ => Err(()),
     };
     let mut chambers = Vec::new();
@@ -380,7 +374,6 @@ fn stiffness_of(
     bending: Option<Expr>,
     youngs: Option<Expr>,
     second: Option<Expr>,
-    raw_b: &Option<Num>,
     raw_e: &Option<Num>,
     raw_i: &Option<Num>,
     span: &std::ops::Range<usize>,
@@ -397,7 +390,6 @@ fn stiffness_of(
                     .at(at, "`E I` is also given by `bending_stiffness`")
                     .help("write either `bending_stiffness` or `youngs_modulus` and `second_moment`"),
             );
-            let _ = raw_b;
             Err(())
         }
         (b, None, None) => Ok(b),
@@ -467,6 +459,14 @@ fn concentric(
             *ok = false;
         }
     }
+    if let Some(d) = &s.disks {
+        cx.push(
+            Diag::new("`disks` belongs to cable-driven segments")
+                .at(d.span(), "not used by `concentric_tubes`")
+                .help("remove `disks`: a concentric-tube segment has no cables"),
+        );
+        *ok = false;
+    }
     if let Some(c) = s.cables.as_ref().and_then(|c| c.first()) {
         cx.push(
             Diag::new("a concentric-tube segment has no cables")
@@ -520,16 +520,7 @@ fn concentric(
         let e = opt(cx, &t.youngs_modulus, "youngs_modulus", FieldKind::Pressure, true);
         let i = opt(cx, &t.second_moment, "second_moment", FieldKind::SecondMoment, true);
         let k = match (b, e, i) {
-            (Ok(b), Ok(e), Ok(i)) => stiffness_of(
-                cx,
-                b,
-                e,
-                i,
-                &t.bending_stiffness,
-                &t.youngs_modulus,
-                &t.second_moment,
-                &tspan,
-            ),
+            (Ok(b), Ok(e), Ok(i)) => stiffness_of(cx, b, e, i, &t.youngs_modulus, &t.second_moment, &tspan),
             _ => Err(()),
         };
         match (rot, kappa, k) {
@@ -547,6 +538,19 @@ fn concentric(
                 *ok = false;
             }
             _ => *ok = false,
+        }
+    }
+    for (i, t) in tubes.iter().enumerate() {
+        if tubes.len() == raw_tubes.len() && tubes[..i].iter().any(|o| o.rotation == t.rotation) {
+            cx.push(
+                Diag::new(format!("two tubes turn with joint `{}`", joints[t.rotation.0].name))
+                    .at(
+                        raw_tubes[i].get_ref().rotation.span(),
+                        "already the rotation of an earlier tube",
+                    )
+                    .help("give each tube its own revolute joint"),
+            );
+            *ok = false;
         }
     }
     match l {

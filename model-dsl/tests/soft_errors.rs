@@ -176,3 +176,13 @@ fn unknown_parametrisation_lists_concentric_tubes() {
         "parametrisation = \"concentric_tube\", end_frame = \"no_twist\", length = 60"
     )));
 }
+
+#[test]
+fn chambers_need_positive_stiffness_and_tubes_their_own_joint() {
+    insta::assert_snapshot!(errors(&actuated(&format!(
+        "{DELTA}, bending_stiffness = \"0 N*m^2\", {CHAMBER}"
+    ))));
+    insta::assert_snapshot!(errors(&actuated(&format!(
+        "parametrisation = \"concentric_tubes\", end_frame = \"no_twist\", length = 60, disks = 4, tubes = [{TUBE1}, {TUBE1}]"
+    ))));
+}

@@ -17,11 +17,12 @@ use nalgebra::DVector;
 use std::time::Instant;
 use tests::dynamics::sign;
 
-/// RK4 step. 5e-5 s since the pneumatic finger joined: its light distal
-/// section (9 g against E I = 7.6e-3 N m^2) bends at a few hundred rad/s,
-/// and at 1e-4 s RK4's own energy error there was 2.9e-6 of max T (halving
-/// the step cut it below 1e-6, the O(DT^4) of a pure integration error).
-const DT: f64 = 5e-5;
+/// RK4 step. 2.5e-5 s since the pneumatic finger joined: its light distal
+/// section (16 g against E I = 1.7e-2 N m^2) bends at several hundred
+/// rad/s. RK4's own energy error is O(DT^4): for that model it was 2.9e-6 of
+/// max T at 1e-4 s and 1.1e-6 at 5e-5 s (after a stiffer, corrected section
+/// geometry); at 2.5e-5 s it is a sixteenth of that.
+const DT: f64 = 2.5e-5;
 const DURATION: f64 = 2.0;
 /// Initial states per model.
 const STARTS: usize = 2;
@@ -123,8 +124,8 @@ fn energy_is_conserved_without_friction() {
     // and V. (E_0 itself is no scale: V is zero at the base origin, so E_0 can
     // be anything, even 0.) RK4's energy error per unit time is O(DT^4 w^5 T)
     // for a motion of frequency w: ~2e-11 T per second for w ~ 20 rad/s (the
-    // rigid models), ~1e-7 T per second for the pneumatic finger's few
-    // hundred rad/s: below 1e-6.
+    // rigid models), ~1e-7 T per second for the pneumatic finger's several
+    // hundred rad/s at DT = 2.5e-5 s: below 1e-6.
     let mut rng = Rng(0x2545_f491_4f6c_dd1d);
     for k in all() {
         let m = model(k.module);

@@ -220,22 +220,25 @@ fn seed_mistakes_would_be_visible() {
 
 /// The model file's chamber, stiffness and mass data against the seed's
 /// geometry (m): `Psi = a^2 (a/2 + (t + e) r_s)/r_s` with `a = sqrt(b h)`,
-/// `r_s = sqrt(b/h)` must equal `A r` (1e-12 relative: exact decimal data);
-/// `I = (B H^3 - b h^3)/12 + S d^2` (`S = B H - b h`) is printed to
-/// 0.1 mm^4 (2.5e-6 relative covers half that unit); `E = 0.36 MPa`;
-/// masses `rho S L` printed to 0.01 g (5.4e-4 relative covers half of it).
+/// `r_s = sqrt(b/h)` must equal `A r` (1e-12 relative: exact decimal data),
+/// with `A = b h` and `r = h/2 + t + e`, the chamber's height above the
+/// neutral (inextensible bottom) layer; `I` is the second moment about that
+/// same layer, `B H^3/3 - b ((t+e+h)^3 - (t+e)^3)/3`, derived here (not the
+/// seed's `I + S d^2` about `d = (h + t)/2`), printed to 0.01 mm^4 (rounding
+/// at most 3.4e-3 mm^4 here, below 1e-7 relative); `E = 0.36 MPa`; masses
+/// `rho S L` (`S = B H - b h`) printed to 0.01 g (5.4e-4 relative covers
+/// half of it).
 #[test]
 fn model_values_match_seed_geometry() {
     let m = model();
     let secs = sections(&m);
     let (t, rho, e_mod) = (3e-3, 1140.0, 0.36e6);
-    // (L, e, h, B, H, d)
-    let geo: [(f64, f64, f64, f64, f64, f64); 2] = [
-        (63e-3, 3e-3, 17e-3, 40e-3, 30e-3, 0.5 * (17e-3 + 3e-3f64)),
-        (56e-3, 2.5e-3, 17e-3, 20e-3, 20e-3, 17e-3 / 2.0 + 2.5e-3 / 2.0),
-    ];
+    // (L, e, h, B, H); the seed prints H2 = 20 mm, which cannot hold its
+    // own chamber (t + e + h + e = 25 mm): the model uses 25 mm
+    let geo: [(f64, f64, f64, f64, f64); 2] =
+        [(63e-3, 3e-3, 17e-3, 40e-3, 30e-3), (56e-3, 2.5e-3, 17e-3, 20e-3, 25e-3)];
     let segs = soft_segments(&m);
-    for (i, &(l, e, h, bb, hh, d)) in geo.iter().enumerate() {
+    for (i, &(l, e, h, bb, hh)) in geo.iter().enumerate() {
         let b = bb - 2.0 * e;
         let a = (b * h).sqrt();
         let rs = (b / h).sqrt();
@@ -247,13 +250,21 @@ fn model_values_match_seed_geometry() {
             i + 1,
             c.area * c.r
         );
-        let s = bb * hh - b * h;
-        let inertia = (bb * hh.powi(3) - b * h.powi(3)) / 12.0 + s * d * d;
+        // the chamber's end wall b x h, its centroid h/2 + t + e above the
+        // neutral axis (the inextensible bottom layer)
+        assert!((c.area - b * h).abs() <= 1e-15 && (c.r - (h / 2.0 + t + e)).abs() <= 1e-15);
+        // second moment about that same axis: the outer rectangle minus the
+        // chamber from t + e to t + e + h (int y^2 dA)
+        let (y0, y1) = (t + e, t + e + h);
+        let inertia = bb * hh.powi(3) / 3.0 - b * (y1.powi(3) - y0.powi(3)) / 3.0;
         assert!(
-            (secs[i].ei - e_mod * inertia).abs() <= 2.5e-6 * e_mod * inertia,
-            "section {} EI",
-            i + 1
+            (secs[i].ei - e_mod * inertia).abs() <= 1e-7 * e_mod * inertia,
+            "section {} EI {} vs {}",
+            i + 1,
+            secs[i].ei,
+            e_mod * inertia
         );
+        let s = bb * hh - b * h;
         assert!((secs[i].l - l).abs() <= 1e-15);
         let mass = segs[i].1.mass.as_ref().unwrap().eval_const(&m);
         assert!(
@@ -578,4 +589,84 @@ fn f32_agrees_with_f64() {
         check("fk_sec2", a.as_flattened(), b.as_flattened());
     }
     eprintln!("f32 vs f64: max rel {worst:.2e} (bound 2e-6)");
+}
+
+/// The elongation branch and the `kappa_phi_l` branch of `pressure_config`
+/// (the finger has neither): a `kappa_phi_l` segment with `arc_length` and a
+/// `delta` segment with `dl` on top of it, each with two chambers at
+/// different angles, elongation and bending stiffness, no gravity. At the
+/// generated equilibrium, the independent total energy `elastic - W` (chamber
+/// lengths measured as polylines of the offset curves) is stationary in all
+/// six coordinates. Central differences with step 1e-7 of an energy of
+/// ~0.1 J measured smooth to ~1e-17 J carry ~1e-10 J/unit of noise, against
+/// forces of ~1e-2 to 1: bound 1e-7 of the largest pressure force
+/// `|dW/dq|`. Kernels are evaluated from their derivation (`derive_model`):
+/// this model is not in `models/`.
+#[test]
+fn pressure_config_with_elongation_is_the_energy_stationary_point() {
+    let src = "[model]\nname = \"pe\"\nunits = { length = \"mm\", angle = \"deg\" }\ngravity = [0, 0, 0]\n\n\
+               [joints]\nk1 = \"curvature\"\nf1 = \"revolute\"\nl1 = \"prismatic\"\ndx = \"generic\"\n\
+               dy = \"generic\"\ndl = \"prismatic\"\n\n\
+               [[frame]]\nname = \"a\"\nparent = \"base\"\nsoft = { parametrisation = \"kappa_phi_l\", kappa = \"k1\", \
+               phi = \"f1\", arc_length = \"l1\", end_frame = \"no_twist\", length = 60, bending_stiffness = \
+               \"0.01 N*m^2\", elongation_stiffness = \"300 N/m\", chambers = [{ angle = 0, radius = 10, area = \
+               \"100 mm^2\" }, { angle = 120, radius = 12, area = \"80 mm^2\" }] }\n\n\
+               [[frame]]\nname = \"b\"\nparent = \"a\"\nsoft = { parametrisation = \"delta\", dx = \"dx\", dy = \
+               \"dy\", dl = \"dl\", radius = 8, end_frame = \"no_twist\", length = 50, bending_stiffness = \
+               \"0.005 N*m^2\", elongation_stiffness = \"200 N/m\", chambers = [{ angle = 200, radius = 9, area = \
+               \"60 mm^2\" }, { angle = 300, radius = 7, area = \"50 mm^2\" }] }\n\n\
+               [outputs]\nfk = [\"a\", \"b\"]\ndynamics = [\"gravity\"]\n";
+    let m = model_dsl::load_str("pe.toml", src).unwrap_or_else(|e| panic!("{e}"));
+    let d = codegen::generate::derive_model(&m, "pe.toml").unwrap();
+    let kernel = |name: &str| {
+        d.kernels
+            .iter()
+            .find(|k| k.name == name)
+            .unwrap_or_else(|| panic!("no {name}"))
+    };
+    let (ka, kb) = (kernel("pressure_config_a"), kernel("pressure_config_b"));
+    let arg_syms = |k: &codegen::emit::kernel::Kernel| match &k.args[0] {
+        codegen::emit::kernel::Arg::Array { syms, .. } => syms.clone(),
+        _ => panic!("pressure argument first"),
+    };
+    let (sa, sb) = (arg_syms(ka), arg_syms(kb));
+    let mut rng = Rng(0x7e55);
+    let mut worst = 0.0f64;
+    for i in 0..12 {
+        let p: [f64; 4] = if i == 0 {
+            [0.0; 4]
+        } else {
+            core::array::from_fn(|_| rng.range(0.0, 30e3))
+        };
+        let env_a = |s| sa.iter().position(|&x| x == s).map_or(f64::NAN, |k| p[k]);
+        let env_b = |s| sb.iter().position(|&x| x == s).map_or(f64::NAN, |k| p[2 + k]);
+        let qa = ka.eval(&d.cx, &env_a);
+        let qb = kb.eval(&d.cx, &env_b);
+        assert!(qa.iter().chain(&qb).all(|v| v.is_finite()), "{qa:?} {qb:?}");
+        assert!(qa[0] >= 0.0, "kappa = |b| >= 0");
+        let q = DVector::from_vec(vec![qa[0], qa[1], qa[2], qb[0], qb[1], qb[2]]);
+        // at zero pressure the segments rest straight at their rest lengths
+        if i == 0 {
+            assert_eq!([qa[0], qa[2], qb[0], qb[1], qb[2]], [0.0, 0.06, 0.0, 0.0, 0.0]);
+            continue;
+        }
+        let energy = |q: &DVector<f64>| elastic_energy(&m, q) - pressure_work(&m, q, &p);
+        let h = 1e-7;
+        let mut grad = [0.0; 6];
+        let mut force = 0.0f64;
+        for c in 0..6 {
+            let (mut qp, mut qm) = (q.clone(), q.clone());
+            qp[c] += h;
+            qm[c] -= h;
+            grad[c] = (energy(&qp) - energy(&qm)) / (2.0 * h);
+            let dw = (pressure_work(&m, &qp, &p) - pressure_work(&m, &qm, &p)) / (2.0 * h);
+            force = force.max(dw.abs());
+        }
+        let g = grad.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        assert!(g <= 1e-7 * force, "P = {p:?}: grad {grad:?}, force scale {force}");
+        worst = worst.max(g / force);
+        // and the segments stretched: k_e (l - L0) = sum P A + 1/2 EI kappa^2 > 0
+        assert!(qa[2] > 0.06 && qb[2] > 0.0, "{qa:?} {qb:?}");
+    }
+    println!("pressure_config (kappa_phi_l + arc_length, delta + dl): |grad E| / |dW/dq| <= {worst:.2e} (bound 1e-7)");
 }

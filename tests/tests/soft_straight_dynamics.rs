@@ -662,7 +662,8 @@ fn dynamics_match_reference() {
 /// centripetal `[w]x^2 (s e_z) = -|w|^2 s e_z` and the Coriolis `2 w x p2'` of two
 /// vectors in the x-y plane), while every `J` column is in the x-y plane.
 fn pneumatic_straight_by_hand() -> (DMatrix<f64>, DVector<f64>) {
-    let (m1, m2, l1, l2, g) = (0.04467, 0.00926, 0.063, 0.056, 9.81);
+    // masses and lengths as in models/soft_pneumatic_finger.toml
+    let (m1, m2, l1, l2, g) = (0.04467, 0.01564, 0.063, 0.056, 9.81);
     let a = 1.0 / 3f64.sqrt();
     let mut d = DMatrix::zeros(4, 4);
     let mut gv = DVector::<f64>::zeros(4);

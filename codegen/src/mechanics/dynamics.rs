@@ -118,6 +118,7 @@ pub struct Chosen {
 
 const DYNAMICS_NAMES: (&str, &str) = ("symbolic recursive Newton-Euler passes", "the Lagrangian terms");
 const CRBA_NAME: &str = "the symbolic composite-rigid-body algorithm";
+const TANGENT_NAME: &str = "forward-mode tangents of the staged mass matrix (and momentum)";
 
 impl Chosen {
     pub fn only(cx: &Ctx, lag: rnea::Staged) -> Chosen {
@@ -453,8 +454,9 @@ impl Dynamics {
             }
             rnea::Staged { stages, tau: c }
         });
+        let named = |c: Chosen| c.named(TANGENT_NAME, DYNAMICS_NAMES.1);
         match staged {
-            Some(st) if !self.differentiable_d() => Chosen::only_ne(cx, st),
+            Some(st) if !self.differentiable_d() => named(Chosen::only_ne(cx, st)),
             st => {
                 let ch = self.christoffel(cx, low);
                 let lag = rnea::Staged {
@@ -462,7 +464,7 @@ impl Dynamics {
                     tau: ch.iter().flat_map(|a| a.iter().flatten().copied()).collect(),
                 };
                 match st {
-                    Some(st) => Chosen::cheaper(cx, st, lag),
+                    Some(st) => named(Chosen::cheaper(cx, st, lag)),
                     None => Chosen::only(cx, lag),
                 }
             }
@@ -551,7 +553,7 @@ impl Dynamics {
         };
         if !self.differentiable_d() {
             if let Some(t) = tangent {
-                return Chosen::only_ne(cx, t);
+                return Chosen::only_ne(cx, t).named(TANGENT_NAME, DYNAMICS_NAMES.1);
             }
         }
         let plain = |m: Vec<Vec<Id>>| rnea::Staged {
@@ -562,7 +564,7 @@ impl Dynamics {
         let b = plain(self.coriolis_matrix_split(cx, low));
         let lag = if count(cx, &b) < count(cx, &a) { b } else { a };
         match tangent {
-            Some(t) => Chosen::cheaper(cx, t, lag),
+            Some(t) => Chosen::cheaper(cx, t, lag).named(TANGENT_NAME, DYNAMICS_NAMES.1),
             None => Chosen::only(cx, lag),
         }
     }

@@ -229,7 +229,13 @@ impl Tree {
             let slot = b.frame.unwrap_or(model.frames.len());
             count[slot] += 1;
             let owner = b.frame.map_or("base", |f| t.names[f].as_str());
-            t.names.push(format!("{owner}_m{}", count[slot]));
+            // a name no frame (or earlier virtual frame) has: `<owner>_m<k>`,
+            // else with more `m`s (a user frame may be called `p_m1`)
+            let mut name = format!("{owner}_m{}", count[slot]);
+            while t.names.contains(&name) {
+                name = format!("{owner}_m{name}");
+            }
+            t.names.push(name);
             t.local.push(local);
             t.parent.push(b.frame);
             t.motions.push(motions);

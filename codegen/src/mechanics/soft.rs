@@ -397,7 +397,8 @@ pub fn chamber_length(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, c: &model
 /// (Euler-Bernoulli `kappa = M / EI` with `M = Psi P`, `Psi = A r`) and, when
 /// the length is a coordinate, `k_e (L - L0) = sum_k P_k A_k + 1/2 EI |b|^2`.
 /// For `kappa_phi_l`, `kappa = |b| >= 0` and `phi = atan2(b_y, b_x)`
-/// (`phi = 0` at zero pressure); for `delta`, `[dx, dy] = d L b`.
+/// (meaningless at zero pressure, where `kappa = 0`: atan2 of signed zeros
+/// gives 0 or +-pi); for `delta`, `[dx, dy] = d L b`.
 pub fn pressure_equilibrium(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, p: &[Id]) -> Option<Vec<Id>> {
     let ei = low.expr(cx, seg.bending_stiffness.as_ref()?);
     let (mut mx, mut my, mut force) = (Vec::new(), Vec::new(), Vec::new());
