@@ -274,6 +274,17 @@ fn check_names(cx: &Ctx, low: &Lowering, kernels: &[Kernel]) -> Result<(), Deriv
             claim(*s, &p.name, format!("runtime parameter `{}`", p.name))?;
         }
     }
+    // a file name (or, failing that, the symbol itself) clashing in kernel `k`
+    let clash = |s: SymId, role: String| {
+        let (name, what) = owner
+            .get(&s)
+            .cloned()
+            .unwrap_or_else(|| (cx.sym_name(s).to_string(), format!("`{}`", cx.sym_name(s))));
+        DeriveError::NameClash {
+            name,
+            message: format!("{what} has the name `{}` {role}; rename it", cx.sym_name(s)),
+        }
+    };
     for k in kernels {
         let mut args = std::collections::BTreeSet::new();
         for a in &k.args {
@@ -283,22 +294,14 @@ fn check_names(cx: &Ctx, low: &Lowering, kernels: &[Kernel]) -> Result<(), Deriv
             };
             for s in syms {
                 if !args.insert(s) {
-                    let (name, what) = owner
-                        .get(&s)
-                        .cloned()
-                        .unwrap_or_else(|| (cx.sym_name(s).to_string(), format!("`{}`", cx.sym_name(s))));
-                    return Err(DeriveError::NameClash {
-                        name,
-                        message: format!(
-                            "{what} has the name `{}` that `{}` also gives one of its other arguments; rename it",
-                            cx.sym_name(s),
-                            k.name
-                        ),
-                    });
+                    return Err(clash(
+                        s,
+                        format!("that `{}` also gives one of its other arguments", k.name),
+                    ));
                 }
             }
         }
-        // every free symbol is an argument or bound by an earlier stage
+        // every binding is new, and every free symbol is an argument or bound by an earlier stage
         let mut known = args.clone();
         let free_ok = |cx: &Ctx, known: &std::collections::BTreeSet<SymId>, e: &[Id]| -> Result<(), DeriveError> {
             match cx.free_symbols(e).into_iter().find(|s| !known.contains(s)) {
@@ -314,28 +317,13 @@ fn check_names(cx: &Ctx, low: &Lowering, kernels: &[Kernel]) -> Result<(), Deriv
         for st in &k.stages {
             let es: Vec<Id> = st.bindings.iter().map(|b| b.1).collect();
             free_ok(cx, &known, &es)?;
-            known.extend(st.bindings.iter().map(|b| b.0));
-        }
-        free_ok(cx, &known, &k.exprs)?;
-        let mut bound = std::collections::BTreeSet::new();
-        for st in &k.stages {
             for &(s, _) in &st.bindings {
-                if args.contains(&s) || !bound.insert(s) {
-                    let (name, what) = owner
-                        .get(&s)
-                        .cloned()
-                        .unwrap_or_else(|| (cx.sym_name(s).to_string(), format!("`{}`", cx.sym_name(s))));
-                    return Err(DeriveError::NameClash {
-                        name,
-                        message: format!(
-                            "{what} has the name `{}` of an intermediate that `{}` computes; rename it",
-                            cx.sym_name(s),
-                            k.name
-                        ),
-                    });
+                if !known.insert(s) {
+                    return Err(clash(s, format!("of an intermediate that `{}` computes", k.name)));
                 }
             }
         }
+        free_ok(cx, &known, &k.exprs)?;
     }
     Ok(())
 }

@@ -64,9 +64,7 @@ fn newton_euler_equals_lagrange_on_every_model_with_mass() {
             continue;
         }
         let dy = Dynamics::derive_with(&mut cx, &low, &kin, &extra);
-        let Some(ne) = &dy.rnea else {
-            continue;
-        };
+        let ne = &dy.rnea;
         let n = low.n();
         let cqd = dy.coriolis_vector_lagrangian(&mut cx, &low);
         let lag_tau = dy.inverse_dynamics_lagrangian(&mut cx, &low, &cqd);

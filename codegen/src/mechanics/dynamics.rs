@@ -42,7 +42,7 @@ pub struct Dynamics {
     /// Reflected rotor inertia per coordinate (already on the diagonal of `d`).
     pub rotor: Vec<Id>,
     /// Recursive Newton-Euler results (soft lumped masses on virtual frames, see [`rnea::Tree`]).
-    pub rnea: Option<RneaTerms>,
+    pub rnea: RneaTerms,
     /// Whether `d` is small enough to differentiate (see [`SYMBOLIC_D_LIMIT`]).
     differentiable_d: bool,
     /// Shared by several kernels, so built once: dD/dq_k, the Lagrangian
@@ -108,8 +108,8 @@ fn staged_ops(cx: &Ctx, s: &rnea::Staged) -> usize {
 #[derive(Clone)]
 pub struct Chosen {
     pub value: rnea::Staged,
-    /// Operation counts of the staged form; `None` where it does not apply.
-    pub newton_euler_ops: Option<usize>,
+    /// Operation count of the staged form.
+    pub newton_euler_ops: usize,
     /// Operation counts of the symbolic form; `usize::MAX` when not formed.
     pub lagrangian_ops: usize,
     /// How the two forms are named in docs.
@@ -121,18 +121,9 @@ const CRBA_NAME: &str = "the symbolic composite-rigid-body algorithm";
 const TANGENT_NAME: &str = "forward-mode tangents of the staged mass matrix (and momentum)";
 
 impl Chosen {
-    pub fn only(cx: &Ctx, lag: rnea::Staged) -> Chosen {
-        Chosen {
-            lagrangian_ops: staged_ops(cx, &lag),
-            value: lag,
-            newton_euler_ops: None,
-            names: DYNAMICS_NAMES,
-        }
-    }
-
     pub fn only_ne(cx: &Ctx, ne: rnea::Staged) -> Chosen {
         Chosen {
-            newton_euler_ops: Some(staged_ops(cx, &ne)),
+            newton_euler_ops: staged_ops(cx, &ne),
             lagrangian_ops: usize::MAX,
             value: ne,
             names: DYNAMICS_NAMES,
@@ -143,7 +134,7 @@ impl Chosen {
         let (a, b) = (staged_ops(cx, &ne), staged_ops(cx, &lag));
         Chosen {
             value: if a < b { ne } else { lag },
-            newton_euler_ops: Some(a),
+            newton_euler_ops: a,
             lagrangian_ops: b,
             names: DYNAMICS_NAMES,
         }
@@ -158,19 +149,21 @@ impl Chosen {
     /// A doc paragraph naming the formulation used and both counts.
     pub fn doc(&self, what: &str) -> String {
         let (st, sy) = self.names;
-        match self.newton_euler_ops {
-            Some(a) if self.lagrangian_ops == usize::MAX => format!(
+        let a = self.newton_euler_ops;
+        if self.lagrangian_ops == usize::MAX {
+            format!(
                 "{what} by {st} ({a} ops for this part; {sy} were not formed, the symbolic mass matrix being too large to differentiate)."
-            ),
-            Some(a) if a < self.lagrangian_ops => format!(
+            )
+        } else if a < self.lagrangian_ops {
+            format!(
                 "{what} by {st} ({a} ops for this part; {sy} would take {}).",
                 self.lagrangian_ops
-            ),
-            Some(a) => format!(
+            )
+        } else {
+            format!(
                 "{what} from {sy} ({} ops for this part; {st} would take {a}).",
                 self.lagrangian_ops
-            ),
-            None => format!("{what} from {sy}."),
+            )
         }
     }
 }
@@ -366,7 +359,7 @@ impl Dynamics {
             let crba = rnea::crba(cx, low, &tree, &rotor);
             let d_crba = staged_ops(cx, &crba) < staged_ops(cx, &cols);
             let d_staged = if d_crba { crba } else { cols };
-            Some(RneaTerms {
+            RneaTerms {
                 tau: with_elastic(cx, tau),
                 cqd: rnea::inverse_dynamics(cx, low, &tree, &qd, &zeros, false, "cq_"),
                 bias: with_elastic(cx, bias),
@@ -375,7 +368,7 @@ impl Dynamics {
                 gravity: with_elastic(cx, grav),
                 momentum: rnea::momentum(cx, low, &tree),
                 potential: staged_potential(cx, low, kin, extra),
-            })
+            }
         };
         let flat: Vec<Id> = d.iter().flatten().copied().collect();
         Dynamics {
@@ -440,7 +433,8 @@ impl Dynamics {
     /// `q_i` (`dD/dq_i` bound once, then three terms per symbol).
     pub fn christoffel_chosen(&self, cx: &mut Ctx, low: &Lowering) -> Chosen {
         let n = self.n;
-        let staged = self.staged_partials(cx, low).map(|(stages, dd)| {
+        let staged = {
+            let (stages, dd) = self.staged_partials(cx, low);
             let half = cx.rat(1, 2);
             let mut c = Vec::with_capacity(n * n * n);
             for i in 0..n {
@@ -453,30 +447,25 @@ impl Dynamics {
                 }
             }
             rnea::Staged { stages, tau: c }
-        });
-        let named = |c: Chosen| c.named(TANGENT_NAME, DYNAMICS_NAMES.1);
-        match staged {
-            Some(st) if !self.differentiable_d() => named(Chosen::only_ne(cx, st)),
-            st => {
-                let ch = self.christoffel(cx, low);
-                let lag = rnea::Staged {
-                    stages: vec![],
-                    tau: ch.iter().flat_map(|a| a.iter().flatten().copied()).collect(),
-                };
-                match st {
-                    Some(st) => named(Chosen::cheaper(cx, st, lag)),
-                    None => Chosen::only(cx, lag),
-                }
-            }
-        }
+        };
+        let chosen = if self.differentiable_d() {
+            let ch = self.christoffel(cx, low);
+            let lag = rnea::Staged {
+                stages: vec![],
+                tau: ch.iter().flat_map(|a| a.iter().flatten().copied()).collect(),
+            };
+            Chosen::cheaper(cx, staged, lag)
+        } else {
+            Chosen::only_ne(cx, staged)
+        };
+        chosen.named(TANGENT_NAME, DYNAMICS_NAMES.1)
     }
 
     /// `dD/dq_i` by forward-mode tangents of the chosen staged `D`, each
     /// bound: `(stages, dd)` with `dd[i][k * n + j] = dD_kj/dq_i`. Built once.
-    fn staged_partials(&self, cx: &mut Ctx, low: &Lowering) -> Option<(Vec<Stage>, Vec<Vec<Id>>)> {
-        self.rnea.as_ref()?;
+    fn staged_partials(&self, cx: &mut Ctx, low: &Lowering) -> (Vec<Stage>, Vec<Vec<Id>>) {
         if let Some(p) = self.staged_dd.get() {
-            return Some(p.clone());
+            return p.clone();
         }
         let n = self.n;
         let dm = self.mass_matrix_chosen(cx).value;
@@ -498,14 +487,14 @@ impl Dynamics {
             stages.push(Stage { bindings });
             dd.push(m);
         }
-        Some(self.staged_dd.get_or_init(|| (stages, dd)).clone())
+        self.staged_dd.get_or_init(|| (stages, dd)).clone()
     }
 
     /// `C = 1/2 (Ddot + A)` over the staged, bound `dD/dq_i`: upper
     /// triangles of the symmetric `Ddot_kj = sum_i dD_kj/dq_i qd_i` and the
     /// skew `A_kj = sum_i (dD_ki/dq_j - dD_ji/dq_k) qd_i`.
-    fn coriolis_matrix_staged_split(&self, cx: &mut Ctx, low: &Lowering) -> Option<rnea::Staged> {
-        let (stages, dd) = self.staged_partials(cx, low)?;
+    fn coriolis_matrix_staged_split(&self, cx: &mut Ctx, low: &Lowering) -> rnea::Staged {
+        let (stages, dd) = self.staged_partials(cx, low);
         let n = self.n;
         let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
         let half = cx.rat(1, 2);
@@ -531,7 +520,7 @@ impl Dynamics {
                 c[j * n + k] = cx.mul(half, m);
             }
         }
-        Some(rnea::Staged { stages, tau: c })
+        rnea::Staged { stages, tau: c }
     }
 
     /// Coriolis matrix `C[k][j] = sum_i c_ijk qd_i` (row-major, staged), in
@@ -545,16 +534,12 @@ impl Dynamics {
     /// large (more than [`SYMBOLIC_D_LIMIT`] DAG nodes), where it only swells.
     pub fn coriolis_matrix(&self, cx: &mut Ctx, low: &Lowering) -> Chosen {
         let count = |cx: &Ctx, s: &rnea::Staged| staged_ops(cx, s);
-        let tangent = self.coriolis_matrix_tangent(cx, low);
         // the two staged forms: tangents of D and p, or the split over bound dD/dq
-        let tangent = match (tangent, self.coriolis_matrix_staged_split(cx, low)) {
-            (Some(t), Some(s)) => Some(if count(cx, &s) < count(cx, &t) { s } else { t }),
-            (t, s) => t.or(s),
-        };
+        let t = self.coriolis_matrix_tangent(cx, low);
+        let s = self.coriolis_matrix_staged_split(cx, low);
+        let staged = if count(cx, &s) < count(cx, &t) { s } else { t };
         if !self.differentiable_d() {
-            if let Some(t) = tangent {
-                return Chosen::only_ne(cx, t).named(TANGENT_NAME, DYNAMICS_NAMES.1);
-            }
+            return Chosen::only_ne(cx, staged).named(TANGENT_NAME, DYNAMICS_NAMES.1);
         }
         let plain = |m: Vec<Vec<Id>>| rnea::Staged {
             stages: vec![],
@@ -563,19 +548,16 @@ impl Dynamics {
         let a = plain(self.coriolis_matrix_christoffel(cx, low));
         let b = plain(self.coriolis_matrix_split(cx, low));
         let lag = if count(cx, &b) < count(cx, &a) { b } else { a };
-        match tangent {
-            Some(t) => Chosen::cheaper(cx, t, lag).named(TANGENT_NAME, DYNAMICS_NAMES.1),
-            None => Chosen::only(cx, lag),
-        }
+        Chosen::cheaper(cx, staged, lag).named(TANGENT_NAME, DYNAMICS_NAMES.1)
     }
 
     /// `C = 1/2 (Ddot + J_p - J_p^T)` with `p = D qd`, `J_p = dp/dq` at
     /// fixed `qd` (the same matrix as the Christoffel sum: `Ddot_kj =
     /// sum_i dD_kj/dq_i qd_i`, `(J_p - J_p^T)_kj = sum_i (dD_ki/dq_j -
     /// dD_ji/dq_k) qd_i`), by forward-mode differentiation of the staged
-    /// Newton-Euler mass matrix and momentum. `None` without the pass.
-    pub fn coriolis_matrix_tangent(&self, cx: &mut Ctx, low: &Lowering) -> Option<rnea::Staged> {
-        let r = self.rnea.as_ref()?;
+    /// mass matrix and Newton-Euler momentum.
+    pub fn coriolis_matrix_tangent(&self, cx: &mut Ctx, low: &Lowering) -> rnea::Staged {
+        let r = &self.rnea;
         let n = self.n;
         let dm = self.mass_matrix_chosen(cx).value;
         let seeds: Vec<(SymId, Id)> = (0..n).map(|i| (low.q[i], cx.sym_expr(low.qd[i]))).collect();
@@ -616,7 +598,7 @@ impl Dynamics {
                 c[k * n + j] = cx.mul(half, s);
             }
         }
-        Some(rnea::Staged { stages, tau: c })
+        rnea::Staged { stages, tau: c }
     }
 
     /// `C[k][j] = sum_i c_ijk qd_i` summed from the Christoffel symbols.
@@ -767,10 +749,7 @@ impl Dynamics {
                 tau: self.inverse_dynamics_lagrangian(cx, low, &cqd),
             }
         };
-        let Some(r) = &self.rnea else {
-            let lag = lagrangian(cx);
-            return Chosen::only(cx, lag);
-        };
+        let r = &self.rnea;
         let tau = (0..self.n)
             .map(|i| {
                 let qdd = cx.sym_expr(low.qdd[i]);
@@ -799,17 +778,14 @@ impl Dynamics {
     /// `C(q, qd) qd`: the cheaper of the Newton-Euler pass (`qdd = 0`, no
     /// gravity) and `Ddot qd - 1/2 qd^T dD/dq qd`.
     pub fn coriolis_vector(&self, cx: &mut Ctx, low: &Lowering) -> Chosen {
-        if let (Some(r), false) = (&self.rnea, self.differentiable_d()) {
-            return Chosen::only_ne(cx, r.cqd.clone());
+        if !self.differentiable_d() {
+            return Chosen::only_ne(cx, self.rnea.cqd.clone());
         }
         let lag = rnea::Staged {
             stages: vec![],
             tau: self.coriolis_vector_lagrangian(cx, low),
         };
-        match &self.rnea {
-            Some(r) => Chosen::cheaper(cx, r.cqd.clone(), lag),
-            None => Chosen::only(cx, lag),
-        }
+        Chosen::cheaper(cx, self.rnea.cqd.clone(), lag)
     }
 
     /// `D` (row-major), the cheaper of the COM-Jacobian form and
@@ -822,10 +798,11 @@ impl Dynamics {
             stages: vec![],
             tau: self.d.iter().flatten().copied().collect(),
         };
-        let c = match &self.rnea {
-            Some(r) if r.d_crba => Chosen::cheaper(cx, r.d.clone(), lag).named(CRBA_NAME, DYNAMICS_NAMES.1),
-            Some(r) => Chosen::cheaper(cx, r.d.clone(), lag),
-            None => Chosen::only(cx, lag),
+        let c = Chosen::cheaper(cx, self.rnea.d.clone(), lag);
+        let c = if self.rnea.d_crba {
+            c.named(CRBA_NAME, DYNAMICS_NAMES.1)
+        } else {
+            c
         };
         self.d_chosen.get_or_init(|| c).clone()
     }
@@ -836,26 +813,20 @@ impl Dynamics {
             stages: vec![],
             tau: self.gravity.clone(),
         };
-        match &self.rnea {
-            Some(r) => Chosen::cheaper(cx, r.gravity.clone(), lag),
-            None => Chosen::only(cx, lag),
-        }
+        Chosen::cheaper(cx, self.rnea.gravity.clone(), lag)
     }
 
     /// `C qd + G`, the cheaper way.
     fn bias(&self, cx: &mut Ctx, low: &Lowering) -> Chosen {
-        if let (Some(r), false) = (&self.rnea, self.differentiable_d()) {
-            return Chosen::only_ne(cx, r.bias.clone());
+        if !self.differentiable_d() {
+            return Chosen::only_ne(cx, self.rnea.bias.clone());
         }
         let c = self.coriolis_vector_lagrangian(cx, low);
         let lag = rnea::Staged {
             stages: vec![],
             tau: (0..self.n).map(|i| cx.add(c[i], self.gravity[i])).collect(),
         };
-        match &self.rnea {
-            Some(r) => Chosen::cheaper(cx, r.bias.clone(), lag),
-            None => Chosen::only(cx, lag),
-        }
+        Chosen::cheaper(cx, self.rnea.bias.clone(), lag)
     }
 
     /// Forward dynamics as a staged kernel body: the first stage binds the
@@ -1094,26 +1065,22 @@ impl Dynamics {
                 stages: vec![],
                 tau: vec![self.kinetic_energy(cx, low)],
             };
-            let chosen = match &self.rnea {
-                Some(r) => {
-                    // T = 1/2 qd . (p + rotor qd)
-                    let half = cx.rat(1, 2);
-                    let t: Vec<Id> = (0..n)
-                        .map(|i| {
-                            let qd = cx.sym_expr(low.qd[i]);
-                            let rq = cx.mul(self.rotor[i], qd);
-                            let pi = cx.add(r.momentum.tau[i], rq);
-                            cx.product(&[half, qd, pi])
-                        })
-                        .collect();
-                    let ne = rnea::Staged {
-                        stages: r.momentum.stages.clone(),
-                        tau: vec![cx.sum(&t)],
-                    };
-                    Chosen::cheaper(cx, ne, lag).named("a Newton-Euler momentum pass, `1/2 qd . p`", "`1/2 qd^T D qd`")
-                }
-                None => Chosen::only(cx, lag),
+            // T = 1/2 qd . (p + rotor qd)
+            let half = cx.rat(1, 2);
+            let t: Vec<Id> = (0..n)
+                .map(|i| {
+                    let qd = cx.sym_expr(low.qd[i]);
+                    let rq = cx.mul(self.rotor[i], qd);
+                    let pi = cx.add(self.rnea.momentum.tau[i], rq);
+                    cx.product(&[half, qd, pi])
+                })
+                .collect();
+            let ne = rnea::Staged {
+                stages: self.rnea.momentum.stages.clone(),
+                tau: vec![cx.sum(&t)],
             };
+            let chosen =
+                Chosen::cheaper(cx, ne, lag).named("a Newton-Euler momentum pass, `1/2 qd . p`", "`1/2 qd^T D qd`");
             let how = chosen.doc("Computed");
             let rnea::Staged { stages, tau } = chosen.value;
             out.push(Kernel {
@@ -1130,11 +1097,8 @@ impl Dynamics {
                 stages: vec![],
                 tau: vec![self.potential],
             };
-            let chosen = match &self.rnea {
-                Some(r) => Chosen::cheaper(cx, r.potential.clone(), lag)
-                    .named("world poses bound link by link", "expanded world positions"),
-                None => Chosen::only(cx, lag),
-            };
+            let chosen = Chosen::cheaper(cx, self.rnea.potential.clone(), lag)
+                .named("world poses bound link by link", "expanded world positions");
             let how = chosen.doc("Computed");
             let rnea::Staged { stages, tau } = chosen.value;
             out.push(Kernel {

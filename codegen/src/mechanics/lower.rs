@@ -124,6 +124,11 @@ impl<'m> Lowering<'m> {
         self.joint_value[j.0]
     }
 
+    /// The Rust identifiers of the model's frames (for naming bound intermediates).
+    pub fn frame_names(&self) -> Vec<String> {
+        self.model.frames.iter().map(|f| ident(&f.name)).collect()
+    }
+
     /// Lower three expressions.
     pub fn vec3(&self, cx: &mut Ctx, v: &[Expr; 3]) -> [Id; 3] {
         [self.expr(cx, &v[0]), self.expr(cx, &v[1]), self.expr(cx, &v[2])]

@@ -179,7 +179,7 @@ impl Tree {
             local: kin.local.clone(),
             parent: kin.parent.clone(),
             motions: kin.motions.clone(),
-            names: model.frames.iter().map(|f| super::lower::ident(&f.name)).collect(),
+            names: low.frame_names(),
             body: model
                 .frames
                 .iter()
@@ -507,20 +507,7 @@ pub fn crba(cx: &mut Ctx, low: &Lowering, tree: &Tree, rotor: &[Id]) -> Staged {
                     io[r][c] = cx.add(io[r][c], t);
                 }
             }
-            comp[f] = Some(match comp[f] {
-                Some((m0, h0, i0)) => {
-                    let m = cx.add(m0, b.mass);
-                    let hh = linalg::add3(cx, &h0, &h);
-                    let mut ii = i0;
-                    for r in 0..3 {
-                        for c in 0..3 {
-                            ii[r][c] = cx.add(i0[r][c], io[r][c]);
-                        }
-                    }
-                    (m, hh, ii)
-                }
-                None => (b.mass, h, io),
-            });
+            comp[f] = Some(add_inertia(cx, comp[f], (b.mass, h, io)));
         }
         let Some((m, h, io)) = comp[f] else { continue };
         // bind this frame's composite inertia (upper triangle of I_o)
@@ -567,20 +554,7 @@ pub fn crba(cx: &mut Ctx, low: &Lowering, tree: &Tree, rotor: &[Id]) -> Staged {
                     i_up[r][c] = cx.add(i_up[r][c], t);
                 }
             }
-            comp[p] = Some(match comp[p] {
-                Some((m0, h0, i0)) => {
-                    let mm = cx.add(m0, m);
-                    let hh = linalg::add3(cx, &h0, &h_up);
-                    let mut ii = i0;
-                    for r in 0..3 {
-                        for c in 0..3 {
-                            ii[r][c] = cx.add(i0[r][c], i_up[r][c]);
-                        }
-                    }
-                    (mm, hh, ii)
-                }
-                None => (m, h_up, i_up),
-            });
+            comp[p] = Some(add_inertia(cx, comp[p], (m, h_up, i_up)));
         }
     }
     let cols: Vec<Vec<Column>> = (0..nf)
@@ -655,6 +629,18 @@ pub fn crba(cx: &mut Ctx, low: &Lowering, tree: &Tree, rotor: &[Id]) -> Staged {
         stages: bx.stages,
         tau: out,
     }
+}
+
+/// `(m, h, I_o)` of two bodies in one frame: the sum of each part.
+fn add_inertia(cx: &mut Ctx, acc: Option<(Id, Vec3, Mat3)>, b: (Id, Vec3, Mat3)) -> (Id, Vec3, Mat3) {
+    let Some((m0, h0, i0)) = acc else { return b };
+    let mut ii = i0;
+    for (r, row) in ii.iter_mut().enumerate() {
+        for (c, e) in row.iter_mut().enumerate() {
+            *e = cx.add(i0[r][c], b.2[r][c]);
+        }
+    }
+    (cx.add(m0, b.0), linalg::add3(cx, &h0, &b.1), ii)
 }
 
 /// The gravity vector `G(q)` by one Newton-Euler pass with `qd = qdd = 0`.

@@ -250,11 +250,12 @@ pub fn arc_pose(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, s: Option<Id>) 
 }
 
 /// Motions of a soft frame: per coordinate, `(dp/dq_k, vee(R^T dR/dq_k))`
-/// (either may be all zeros). The angular part is the skew matrix
-/// `W = R^T dR/dq_k`; each component is taken from whichever of its two
-/// mirror entries (`W[2][1]` or `-W[1][2]`, ...) has the smaller DAG.
+/// (either may be all zeros), the body rates written in closed form.
 ///
-/// In the kappa-phi-l parametrisation the rotation is a product of
+/// In the delta and concentric-tube parametrisations (no-twist frame only,
+/// which the loader enforces) `R = exp([rho]x)` with `rho = (-Y, X, 0)`, and
+/// the body rate is the right Jacobian of SO(3) applied to `rho'`. In the
+/// kappa-phi-l parametrisation the rotation is a product of
 /// elementary rotations and the body rates are written directly
 /// (`R^T dR = C^T B^T [a]x B C + C^T [b]x C + [c]x` for `R = A B C`):
 /// arc frame `Rz(phi) Ry(theta)`: `omega = phi' (-sin theta, 0, cos theta) + theta' (0, 1, 0)`;
@@ -262,7 +263,6 @@ pub fn arc_pose(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, s: Option<Id>) 
 /// `omega = phi' (-sin theta cos phi, -sin theta sin phi, cos theta - 1) + theta' (-sin phi, cos phi, 0)`,
 /// with `sin theta cos phi = X S0`, `sin theta sin phi = Y S0`, `cos theta - 1 = -(X^2 + Y^2) h`.
 pub fn local_rates(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, local: &Pose) -> Vec<(Vec3, Vec3)> {
-    let rt = linalg::transpose(&local.r);
     let b = bend(cx, low, seg, None);
     let (h, s0) = h_and_s0(cx, b.theta);
     let phi_joint = match &seg.parametrisation {
@@ -299,47 +299,24 @@ pub fn local_rates(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, local: &Pose
                 let bb = linalg::scale3(cx, dth, &wth);
                 return (dp, linalg::add3(cx, &a, &bb));
             }
-            if seg.end_frame == SoftEndFrame::NoTwist {
-                // R_nt = exp([rho]x) with the rotation vector rho = theta (-sin phi, cos phi, 0)
-                // = (-Y, X, 0); its body rate is the right Jacobian of SO(3) applied to
-                // rho': omega = rho' - h rho x rho' + G rho x (rho x rho'), with
-                // h = (1 - cos theta)/theta^2 and G = (theta - sin theta)/theta^3 = h - S1,
-                // both entire in theta^2 (so finite and exact at zero bending).
-                let z = cx.zero();
-                let rho = [cx.neg(b.y), b.x, z];
-                let dx = cx.diff(b.x, s);
-                let dy = cx.diff(b.y, s);
-                let rk = [cx.neg(dy), dx, z];
-                let s1 = cx.sphj(1, b.theta);
-                let g = cx.sub(h, s1);
-                let c1 = linalg::cross(cx, &rho, &rk);
-                let c2 = linalg::cross(cx, &rho, &c1);
-                let a = linalg::scale3(cx, h, &c1);
-                let bb = linalg::scale3(cx, g, &c2);
-                let t = linalg::sub3(cx, &rk, &a);
-                return (dp, linalg::add3(cx, &t, &bb));
-            }
-            let mut dr = local.r;
-            for row in dr.iter_mut() {
-                for e in row.iter_mut() {
-                    *e = cx.diff(*e, s);
-                }
-            }
-            let w = linalg::mat_mul(cx, &rt, &dr);
-            let pick = |cx: &mut Ctx, a: Id, b: Id| -> Id {
-                let nb = cx.neg(b);
-                if cx.dag_size(&[a]) <= cx.dag_size(&[nb]) {
-                    a
-                } else {
-                    nb
-                }
-            };
-            let omega = [
-                pick(cx, w[2][1], w[1][2]),
-                pick(cx, w[0][2], w[2][0]),
-                pick(cx, w[1][0], w[0][1]),
-            ];
-            (dp, omega)
+            // R_nt = exp([rho]x) with the rotation vector rho = theta (-sin phi, cos phi, 0)
+            // = (-Y, X, 0); its body rate is the right Jacobian of SO(3) applied to
+            // rho': omega = rho' - h rho x rho' + G rho x (rho x rho'), with
+            // h = (1 - cos theta)/theta^2 and G = (theta - sin theta)/theta^3 = h - S1,
+            // both entire in theta^2 (so finite and exact at zero bending).
+            let z = cx.zero();
+            let rho = [cx.neg(b.y), b.x, z];
+            let dx = cx.diff(b.x, s);
+            let dy = cx.diff(b.y, s);
+            let rk = [cx.neg(dy), dx, z];
+            let s1 = cx.sphj(1, b.theta);
+            let g = cx.sub(h, s1);
+            let c1 = linalg::cross(cx, &rho, &rk);
+            let c2 = linalg::cross(cx, &rho, &c1);
+            let a = linalg::scale3(cx, h, &c1);
+            let bb = linalg::scale3(cx, g, &c2);
+            let t = linalg::sub3(cx, &rk, &a);
+            (dp, linalg::add3(cx, &t, &bb))
         })
         .collect()
 }
@@ -350,15 +327,7 @@ pub fn local_rates(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, local: &Pose
 /// `rho = 1/kappa - r cos(beta - phi)` the cable's radius of curvature, i.e.
 /// `l_c = S0(theta / 2n) (L - r (X cos beta + Y sin beta))`.
 pub fn cable_length(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, c: &Cable) -> Id {
-    let b = bend(cx, low, seg, None);
-    let beta = low.expr(cx, &c.angle);
-    let r = low.expr(cx, &c.radius);
-    let (cb, sb) = (cx.cos(beta), cx.sin(beta));
-    let xc = cx.mul(b.x, cb);
-    let ys = cx.mul(b.y, sb);
-    let proj = cx.add(xc, ys);
-    let off = cx.mul(r, proj);
-    let cont = cx.sub(b.len, off);
+    let (cont, b) = offset_length(cx, low, seg, &c.angle, &c.radius);
     match seg.disks {
         None => cont,
         Some(n) => {
@@ -376,15 +345,27 @@ pub fn cable_length(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, c: &Cable) 
 /// cable). The chamber's volume is `A l_k`, so pressure `P` does the work
 /// `P A l_k` and its generalized force is `P A dl_k/dq`.
 pub fn chamber_length(cx: &mut Ctx, low: &Lowering, seg: &SoftSegment, c: &model_dsl::Chamber) -> Id {
+    offset_length(cx, low, seg, &c.angle, &c.radius).0
+}
+
+/// The length `L - r (X cos beta + Y sin beta)` of the curve at distance `r`
+/// from the backbone at angle `beta` (in the no-twist frames), and the bend.
+fn offset_length(
+    cx: &mut Ctx,
+    low: &Lowering,
+    seg: &SoftSegment,
+    angle: &model_dsl::Expr,
+    radius: &model_dsl::Expr,
+) -> (Id, Bend) {
     let b = bend(cx, low, seg, None);
-    let beta = low.expr(cx, &c.angle);
-    let r = low.expr(cx, &c.radius);
+    let beta = low.expr(cx, angle);
+    let r = low.expr(cx, radius);
     let (cb, sb) = (cx.cos(beta), cx.sin(beta));
     let xc = cx.mul(b.x, cb);
     let ys = cx.mul(b.y, sb);
     let proj = cx.add(xc, ys);
     let off = cx.mul(r, proj);
-    cx.sub(b.len, off)
+    (cx.sub(b.len, off), b)
 }
 
 /// The equilibrium configuration of a pressurised segment without gravity

@@ -42,12 +42,7 @@ fn bind_pose(cx: &mut Ctx, stages: &mut Vec<Stage>, frame: &str, w: &Pose) -> Po
 }
 
 fn chain(cx: &mut Ctx, low: &super::lower::Lowering, kin: &Kinematics, f: usize) -> Chain {
-    let names: Vec<String> = low
-        .model
-        .frames
-        .iter()
-        .map(|fr| super::lower::ident(&fr.name))
-        .collect();
+    let names = low.frame_names();
     let mut stages = Vec::new();
     let mut world: Vec<(usize, Pose)> = Vec::new();
     let mut cur = Pose::identity(cx);
@@ -143,12 +138,7 @@ pub fn geometric_jacobian(cx: &mut Ctx, low: &super::lower::Lowering, kin: &Kine
 
 /// World poses of every frame (tree order), bound as in [`transform`].
 pub fn all_world(cx: &mut Ctx, low: &super::lower::Lowering, kin: &Kinematics) -> (Vec<Stage>, Vec<Pose>) {
-    let names: Vec<String> = low
-        .model
-        .frames
-        .iter()
-        .map(|fr| super::lower::ident(&fr.name))
-        .collect();
+    let names = low.frame_names();
     let mut stages = Vec::new();
     let mut world: Vec<Pose> = Vec::with_capacity(kin.local.len());
     for k in 0..kin.local.len() {
