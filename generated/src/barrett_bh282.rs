@@ -515,7 +515,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (113 ops for this part; symbolic recursive Newton-Euler passes would take 301).
+    /// Computed from the Lagrangian terms (113 ops for this part; symbolic recursive Newton-Euler passes would take 299).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -1087,7 +1087,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (212 ops for this part; symbolic recursive Newton-Euler passes would take 404).
+    /// Computed from the Lagrangian terms (212 ops for this part; symbolic recursive Newton-Euler passes would take 380).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -1175,7 +1175,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 341). `D` is computed from the Lagrangian terms (73 ops for this part; the symbolic composite-rigid-body algorithm would take 100).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 321). `D` is computed from the Lagrangian terms (73 ops for this part; the symbolic composite-rigid-body algorithm would take 100).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -1369,7 +1369,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (106 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 187).
+    /// Computed from `1/2 qd^T D qd` (106 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 196).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -1941,7 +1941,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (113 ops for this part; symbolic recursive Newton-Euler passes would take 301).
+    /// Computed from the Lagrangian terms (113 ops for this part; symbolic recursive Newton-Euler passes would take 299).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -2509,7 +2509,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (212 ops for this part; symbolic recursive Newton-Euler passes would take 404).
+    /// Computed from the Lagrangian terms (212 ops for this part; symbolic recursive Newton-Euler passes would take 380).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -2597,7 +2597,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 341). `D` is computed from the Lagrangian terms (73 ops for this part; the symbolic composite-rigid-body algorithm would take 100).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 321). `D` is computed from the Lagrangian terms (73 ops for this part; the symbolic composite-rigid-body algorithm would take 100).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -2791,7 +2791,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (106 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 187).
+    /// Computed from `1/2 qd^T D qd` (106 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 196).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///

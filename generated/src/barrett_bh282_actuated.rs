@@ -462,7 +462,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (76 ops for this part; symbolic recursive Newton-Euler passes would take 320).
+    /// Computed from the Lagrangian terms (76 ops for this part; symbolic recursive Newton-Euler passes would take 312).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -686,7 +686,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 423).
+    /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 393).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -753,7 +753,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (93 ops for this part; symbolic recursive Newton-Euler passes would take 360). `D` is computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 112).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (93 ops for this part; symbolic recursive Newton-Euler passes would take 334). `D` is computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 112).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -854,7 +854,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (85 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 187).
+    /// Computed from `1/2 qd^T D qd` (85 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 196).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -1344,7 +1344,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (76 ops for this part; symbolic recursive Newton-Euler passes would take 320).
+    /// Computed from the Lagrangian terms (76 ops for this part; symbolic recursive Newton-Euler passes would take 312).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -1560,7 +1560,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 423).
+    /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 393).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -1627,7 +1627,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (93 ops for this part; symbolic recursive Newton-Euler passes would take 360). `D` is computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 112).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (93 ops for this part; symbolic recursive Newton-Euler passes would take 334). `D` is computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 112).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -1728,7 +1728,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (85 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 187).
+    /// Computed from `1/2 qd^T D qd` (85 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 196).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///

@@ -135,7 +135,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 156).
+    /// Computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 148).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -310,7 +310,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 184).
+    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 171).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -353,7 +353,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 165). `D` is computed from the Lagrangian terms (22 ops for this part; the symbolic composite-rigid-body algorithm would take 37).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 152). `D` is computed from the Lagrangian terms (22 ops for this part; the symbolic composite-rigid-body algorithm would take 37).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -600,7 +600,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 156).
+    /// Computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 148).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -775,7 +775,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 184).
+    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 171).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -818,7 +818,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 165). `D` is computed from the Lagrangian terms (22 ops for this part; the symbolic composite-rigid-body algorithm would take 37).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 152). `D` is computed from the Lagrangian terms (22 ops for this part; the symbolic composite-rigid-body algorithm would take 37).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///

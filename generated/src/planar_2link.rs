@@ -174,7 +174,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (11 ops for this part; symbolic recursive Newton-Euler passes would take 37).
+    /// Computed from the Lagrangian terms (11 ops for this part; symbolic recursive Newton-Euler passes would take 23).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -240,7 +240,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (32 ops for this part; symbolic recursive Newton-Euler passes would take 67).
+    /// Computed from the Lagrangian terms (32 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -273,7 +273,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (19 ops for this part; symbolic recursive Newton-Euler passes would take 53). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (19 ops for this part; symbolic recursive Newton-Euler passes would take 36). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -514,7 +514,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (11 ops for this part; symbolic recursive Newton-Euler passes would take 37).
+    /// Computed from the Lagrangian terms (11 ops for this part; symbolic recursive Newton-Euler passes would take 23).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -580,7 +580,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (32 ops for this part; symbolic recursive Newton-Euler passes would take 67).
+    /// Computed from the Lagrangian terms (32 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -613,7 +613,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (19 ops for this part; symbolic recursive Newton-Euler passes would take 53). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (19 ops for this part; symbolic recursive Newton-Euler passes would take 36). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///

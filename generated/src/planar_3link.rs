@@ -13,6 +13,10 @@
 /// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `w_fx`, `w_fy`, `w_fz`, `w_mx`, `w_my`, `w_mz`: the entries of `wrench`.
+/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_w<x|y|z>` and `<frame>_v<x|y|z>` its angular velocity and the velocity of its origin, `_dw*` and `_dv*` their accelerations (gravity enters as an acceleration of the base in passes with `G`), `_n*` and `_f*` the moment (about the origin) and the force its parent exerts on it through its joint.
+/// - `id_`: Newton-Euler pass for `D qdd + C qd + G`.
+/// - `bi_`: Newton-Euler pass for the bias `C qd + G` (`qdd = 0`).
+/// - `cq_`: Newton-Euler pass for `C qd` (`qdd = 0`, no gravity).
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
 /// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`).
 #[allow(
@@ -231,7 +235,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 49).
+    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 45).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -254,11 +258,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (64 ops for this part; symbolic recursive Newton-Euler passes would take 85).
+    /// Computed by symbolic recursive Newton-Euler passes (47 ops for this part; the Lagrangian terms would take 64).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 64 (20 add, 41 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 47 (15 add, 28 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -269,31 +273,31 @@ pub mod f64 {
         // inputs
         let [_, phi2, phi3] = *q;
         let [phi1_d, phi2_d, phi3_d] = *qd;
-        // intermediates
-        let s_phi2 = libm::sin(phi2);
-        let s_phi3 = libm::sin(phi3);
-        let s_phi2_phi3 = libm::sin(phi2 + phi3);
-        let t00 = phi1_d * phi1_d;
-        let t01 = -0.015 * s_phi2_phi3;
-        let t02 = t01 - 0.1875 * s_phi2;
-        let t03 = -0.0075 * s_phi2_phi3;
-        let t04 = t03 - 0.09375 * s_phi2;
-        let t05 = -0.0125 * s_phi3;
-        let t06 = t01 + t05;
-        let t07 = t03 + t05;
-        let t08 = t03 - 0.00625 * s_phi3;
-        let t09 = phi2_d * t04 + phi3_d * t07;
-        let t10 = phi3_d * t08 - 0.0075 * s_phi2_phi3 * phi2_d;
+        // cq_: Newton-Euler pass, C qd
+        let cq_link2_wy = phi1_d + phi2_d;
+        let cq_link2_uz = -0.3 * phi1_d * phi1_d;
+        let (s_phi2, c_phi2) = libm::sincos(phi2);
+        let cq_link2_ax = -s_phi2 * cq_link2_uz;
+        let cq_link2_az = c_phi2 * cq_link2_uz;
+        let cq_link3_wy = phi3_d + cq_link2_wy;
+        let cq_link3_uz = cq_link2_az - 0.25 * cq_link2_wy * cq_link2_wy;
+        let (s_phi3, c_phi3) = libm::sincos(phi3);
+        let cq_link3_ax = c_phi3 * cq_link2_ax - s_phi3 * cq_link3_uz;
+        let cq_link3_az = s_phi3 * cq_link2_ax + c_phi3 * cq_link3_uz;
+        let cq_link3_fbx = 0.5 * cq_link3_ax;
+        let cq_link3_fbz = 0.5 * cq_link3_az - 0.025 * cq_link3_wy * cq_link3_wy;
+        let cq_link3_ny = 0.05 * cq_link3_fbx;
+        let cq_link3_rfx = c_phi3 * cq_link3_fbx + s_phi3 * cq_link3_fbz;
+        let cq_link3_rfz = c_phi3 * cq_link3_fbz - s_phi3 * cq_link3_fbx;
+        let cq_link2_fbx = 1.5 * cq_link2_ax;
+        let cq_link2_fbz = 1.5 * cq_link2_az - 0.1875 * cq_link2_wy * cq_link2_wy;
+        let cq_link2_fx = cq_link3_rfx + cq_link2_fbx;
+        let cq_link2_fz = cq_link3_rfz + cq_link2_fbz;
+        let cq_link2_ny = cq_link3_ny + 0.25 * cq_link3_rfx + 0.125 * cq_link2_fbx;
+        let cq_link2_rfx = c_phi2 * cq_link2_fx + s_phi2 * cq_link2_fz;
+        let cq_link1_ny = cq_link2_ny + 0.3 * cq_link2_rfx;
         // outputs
-        [
-            phi1_d * (phi2_d * t02 + phi3_d * t06) + phi2_d * t09 + phi3_d * t10,
-            phi1_d * t09 - 0.0125 * s_phi3 * phi2_d * phi3_d
-                - 0.00625 * s_phi3 * phi3_d * phi3_d
-                + 0.0075 * s_phi2_phi3 * phi1_d * phi3_d - phi1_d * phi2_d * t04
-                - 0.5 * t00 * t02,
-            phi1_d * t10 + 0.00625 * s_phi3 * phi2_d * phi2_d - phi1_d * phi3_d * t08
-                - phi1_d * phi2_d * t07 - 0.5 * t00 * t06,
-        ]
+        [cq_link1_ny, cq_link2_ny, cq_link3_ny]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
@@ -390,11 +394,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (116 ops for this part; symbolic recursive Newton-Euler passes would take 123).
+    /// Computed by symbolic recursive Newton-Euler passes (77 ops for this part; the Lagrangian terms would take 116).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 116 (48 add, 59 mul, 0 div, 9 trig, 0 sqrt).
+    /// Operation count after CSE: 77 (29 add, 42 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -407,48 +411,41 @@ pub mod f64 {
         let [phi1, phi2, phi3] = *q;
         let [phi1_d, phi2_d, phi3_d] = *qd;
         let [phi1_dd, phi2_dd, phi3_dd] = *qdd;
-        // intermediates
-        let s_phi1 = libm::sin(phi1);
+        // id_: Newton-Euler pass, D qdd + C qd + G
+        let (s_phi1, c_phi1) = libm::sincos(phi1);
+        let id_link1_ax = -9.81 * s_phi1;
+        let id_link1_az = 9.81 * c_phi1;
+        let id_link2_wy = phi1_d + phi2_d;
+        let id_link2_dwy = phi1_dd + phi2_dd;
+        let id_link2_ux = id_link1_ax + 0.3 * phi1_dd;
+        let id_link2_uz = id_link1_az - 0.3 * phi1_d * phi1_d;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
-        let s_phi1_phi2 = libm::sin(phi1 + phi2);
+        let id_link2_ax = c_phi2 * id_link2_ux - s_phi2 * id_link2_uz;
+        let id_link2_az = s_phi2 * id_link2_ux + c_phi2 * id_link2_uz;
+        let id_link3_wy = phi3_d + id_link2_wy;
+        let id_link3_dwy = phi3_dd + id_link2_dwy;
+        let id_link3_ux = id_link2_ax + 0.25 * id_link2_dwy;
+        let id_link3_uz = id_link2_az - 0.25 * id_link2_wy * id_link2_wy;
         let (s_phi3, c_phi3) = libm::sincos(phi3);
-        let t00 = libm::sin(phi1 + phi2 + phi3);
-        let t01 = phi2 + phi3;
-        let (s_phi2_phi3, c_phi2_phi3) = libm::sincos(t01);
-        let t02 = 0.0125 * c_phi3;
-        let t03 = 0.0075 * c_phi2_phi3;
-        let t04 = t02 + t03 + 0.09375 * c_phi2 + 0.064366667;
-        let t05 = 0.00625 * c_phi3;
-        let t06 = t03 + t05 + 0.001716667;
-        let t07 = t05 + 0.001716667;
-        let t08 = -0.24525 * t00;
-        let t09 = -3.065625 * s_phi1_phi2;
-        let t10 = phi1_d * phi1_d;
-        let t11 = -0.015 * s_phi2_phi3;
-        let t12 = t11 - 0.1875 * s_phi2;
-        let t13 = -0.0075 * s_phi2_phi3;
-        let t14 = t13 - 0.09375 * s_phi2;
-        let t15 = -0.0125 * s_phi3;
-        let t16 = t11 + t15;
-        let t17 = t13 + t15;
-        let t18 = t13 - 0.00625 * s_phi3;
-        let t19 = phi2_d * t14 + phi3_d * t17;
-        let t20 = phi3_d * t18 - 0.0075 * s_phi2_phi3 * phi2_d;
+        let id_link3_ax = c_phi3 * id_link3_ux - s_phi3 * id_link3_uz;
+        let id_link3_az = s_phi3 * id_link3_ux + c_phi3 * id_link3_uz;
+        let id_link3_fbx = 0.5 * id_link3_ax + 0.025 * id_link3_dwy;
+        let id_link3_fbz = 0.5 * id_link3_az - 0.025 * id_link3_wy * id_link3_wy;
+        let id_link3_ny = 0.000466667 * id_link3_dwy + 0.05 * id_link3_fbx;
+        let id_link3_rfx = c_phi3 * id_link3_fbx + s_phi3 * id_link3_fbz;
+        let id_link3_rfz = c_phi3 * id_link3_fbz - s_phi3 * id_link3_fbx;
+        let id_link2_fbx = 1.5 * id_link2_ax + 0.1875 * id_link2_dwy;
+        let id_link2_fbz = 1.5 * id_link2_az - 0.1875 * id_link2_wy * id_link2_wy;
+        let id_link2_fx = id_link3_rfx + id_link2_fbx;
+        let id_link2_fz = id_link3_rfz + id_link2_fbz;
+        let id_link2_ny = id_link3_ny + 0.25 * id_link3_rfx + 0.0079625 * id_link2_dwy
+            + 0.125 * id_link2_fbx;
+        let id_link2_rfx = c_phi2 * id_link2_fx + s_phi2 * id_link2_fz;
+        let id_link1_fbx = 0.3 * phi1_dd + 2.0 * id_link1_ax;
+        let id_link1_ny = id_link2_ny + 0.3 * id_link2_rfx + 0.0152 * phi1_dd
+            + 0.15 * id_link1_fbx;
         // outputs
-        [
-            t08 - 8.829 * s_phi1 + t09 + phi1_d * (phi2_d * t12 + phi3_d * t16)
-                + phi2_d * t19 + phi3_d * t20
-                + (t02 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.304566667) * phi1_dd
-                + t04 * phi2_dd + t06 * phi3_dd,
-            t08 + t09 + phi1_d * t19 - 0.0125 * s_phi3 * phi2_d * phi3_d
-                - 0.00625 * s_phi3 * phi3_d * phi3_d
-                + 0.0075 * s_phi2_phi3 * phi1_d * phi3_d - phi1_d * phi2_d * t14
-                - 0.5 * t10 * t12 + t04 * phi1_dd + (t02 + 0.064366667) * phi2_dd
-                + t07 * phi3_dd,
-            t08 + phi1_d * t20 + 0.00625 * s_phi3 * phi2_d * phi2_d
-                - phi1_d * phi3_d * t18 - phi1_d * phi2_d * t17 - 0.5 * t10 * t16
-                + t06 * phi1_dd + t07 * phi2_dd + 0.001716667 * phi3_dd,
-        ]
+        [id_link1_ny, id_link2_ny, id_link3_ny]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
@@ -456,11 +453,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (79 ops for this part; symbolic recursive Newton-Euler passes would take 99). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 32).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 79). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 32).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 134 (52 add, 70 mul, 3 div, 9 trig, 0 sqrt).
+    /// Operation count after CSE: 113 (43 add, 60 mul, 3 div, 7 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -473,46 +470,47 @@ pub mod f64 {
         let [phi1, phi2, phi3] = *q;
         let [phi1_d, phi2_d, phi3_d] = *qd;
         let [phi1_tau, phi2_tau, phi3_tau] = *tau;
-        // D and tau - C qd - G - F for the solve
-        let s_phi1 = libm::sin(phi1);
+        // bi_: Newton-Euler pass, C qd + G
+        let (s_phi1, c_phi1) = libm::sincos(phi1);
+        let bi_link1_ax = -9.81 * s_phi1;
+        let bi_link1_az = 9.81 * c_phi1;
+        let bi_link2_wy = phi1_d + phi2_d;
+        let bi_link2_uz = bi_link1_az - 0.3 * phi1_d * phi1_d;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
-        let s_phi1_phi2 = libm::sin(phi1 + phi2);
+        let bi_link2_ax = c_phi2 * bi_link1_ax - s_phi2 * bi_link2_uz;
+        let bi_link2_az = s_phi2 * bi_link1_ax + c_phi2 * bi_link2_uz;
+        let bi_link3_wy = phi3_d + bi_link2_wy;
+        let bi_link3_uz = bi_link2_az - 0.25 * bi_link2_wy * bi_link2_wy;
         let (s_phi3, c_phi3) = libm::sincos(phi3);
-        let s0_t00 = libm::sin(phi1 + phi2 + phi3);
-        let s0_t01 = phi2 + phi3;
-        let (s_phi2_phi3, c_phi2_phi3) = libm::sincos(s0_t01);
-        let s0_t02 = 0.0125 * c_phi3;
-        let s0_t03 = 0.0075 * c_phi2_phi3;
-        let s0_t04 = 0.00625 * c_phi3;
-        let s0_t05 = phi1_d * phi1_d;
-        let s0_t06 = -0.015 * s_phi2_phi3;
-        let s0_t07 = s0_t06 - 0.1875 * s_phi2;
-        let s0_t08 = -0.0075 * s_phi2_phi3;
-        let s0_t09 = s0_t08 - 0.09375 * s_phi2;
-        let s0_t10 = -0.0125 * s_phi3;
-        let s0_t11 = s0_t06 + s0_t10;
-        let s0_t12 = s0_t08 + s0_t10;
-        let s0_t13 = s0_t08 - 0.00625 * s_phi3;
-        let s0_t14 = phi2_d * s0_t09 + phi3_d * s0_t12;
-        let s0_t15 = phi3_d * s0_t13 - 0.0075 * s_phi2_phi3 * phi2_d;
-        let s0_t16 = 3.065625 * s_phi1_phi2;
-        let s0_t17 = 0.24525 * s0_t00;
-        let d0_0 = s0_t02 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.304566667;
-        let d0_1 = s0_t02 + s0_t03 + 0.09375 * c_phi2 + 0.064366667;
-        let d0_2 = s0_t03 + s0_t04 + 0.001716667;
-        let d1_1 = s0_t02 + 0.064366667;
-        let d1_2 = s0_t04 + 0.001716667;
+        let bi_link3_ax = c_phi3 * bi_link2_ax - s_phi3 * bi_link3_uz;
+        let bi_link3_az = s_phi3 * bi_link2_ax + c_phi3 * bi_link3_uz;
+        let bi_link3_fbx = 0.5 * bi_link3_ax;
+        let bi_link3_fbz = 0.5 * bi_link3_az - 0.025 * bi_link3_wy * bi_link3_wy;
+        let bi_link3_ny = 0.05 * bi_link3_fbx;
+        let bi_link3_rfx = c_phi3 * bi_link3_fbx + s_phi3 * bi_link3_fbz;
+        let bi_link3_rfz = c_phi3 * bi_link3_fbz - s_phi3 * bi_link3_fbx;
+        let bi_link2_fbx = 1.5 * bi_link2_ax;
+        let bi_link2_fbz = 1.5 * bi_link2_az - 0.1875 * bi_link2_wy * bi_link2_wy;
+        let bi_link2_fx = bi_link3_rfx + bi_link2_fbx;
+        let bi_link2_fz = bi_link3_rfz + bi_link2_fbz;
+        let bi_link2_ny = bi_link3_ny + 0.25 * bi_link3_rfx + 0.125 * bi_link2_fbx;
+        let bi_link2_rfx = c_phi2 * bi_link2_fx + s_phi2 * bi_link2_fz;
+        let bi_link1_fbx = 2.0 * bi_link1_ax;
+        let bi_link1_ny = bi_link2_ny + 0.3 * bi_link2_rfx + 0.15 * bi_link1_fbx;
+        // D and tau - C qd - G - F for the solve
+        let c_phi2_phi3 = libm::cos(phi2 + phi3);
+        let s15_t0 = 0.0125 * c_phi3;
+        let s15_t1 = 0.0075 * c_phi2_phi3;
+        let s15_t2 = 0.00625 * c_phi3;
+        let d0_0 = s15_t0 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.304566667;
+        let d0_1 = s15_t0 + s15_t1 + 0.09375 * c_phi2 + 0.064366667;
+        let d0_2 = s15_t1 + s15_t2 + 0.001716667;
+        let d1_1 = s15_t0 + 0.064366667;
+        let d1_2 = s15_t2 + 0.001716667;
         let d2_2 = 0.001716667;
-        let b0 = phi1_tau - phi3_d * s0_t15 - phi2_d * s0_t14
-            - phi1_d * (phi2_d * s0_t07 + phi3_d * s0_t11) + s0_t16 + 8.829 * s_phi1
-            + s0_t17;
-        let b1 = phi1_d * phi2_d * s0_t09 + s0_t16 + s0_t17 + phi2_tau
-            + 0.5 * s0_t05 * s0_t07 - 0.0075 * s_phi2_phi3 * phi1_d * phi3_d
-            + 0.00625 * s_phi3 * phi3_d * phi3_d + 0.0125 * s_phi3 * phi2_d * phi3_d
-            - phi1_d * s0_t14;
-        let b2 = phi1_d * phi2_d * s0_t12 + phi1_d * phi3_d * s0_t13 + s0_t17 + phi3_tau
-            + 0.5 * s0_t05 * s0_t11 - 0.00625 * s_phi3 * phi2_d * phi2_d
-            - phi1_d * s0_t15;
+        let b0 = phi1_tau - bi_link1_ny;
+        let b1 = phi2_tau - bi_link2_ny;
+        let b2 = phi3_tau - bi_link3_ny;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -533,7 +531,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (39 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 67).
+    /// Computed from `1/2 qd^T D qd` (39 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 60).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -798,7 +796,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 49).
+    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 45).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -821,11 +819,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (64 ops for this part; symbolic recursive Newton-Euler passes would take 85).
+    /// Computed by symbolic recursive Newton-Euler passes (47 ops for this part; the Lagrangian terms would take 64).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 64 (20 add, 41 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 47 (15 add, 28 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -836,31 +834,31 @@ pub mod f32 {
         // inputs
         let [_, phi2, phi3] = *q;
         let [phi1_d, phi2_d, phi3_d] = *qd;
-        // intermediates
-        let s_phi2 = libm::sinf(phi2);
-        let s_phi3 = libm::sinf(phi3);
-        let s_phi2_phi3 = libm::sinf(phi2 + phi3);
-        let t00 = phi1_d * phi1_d;
-        let t01 = -0.015 * s_phi2_phi3;
-        let t02 = t01 - 0.1875 * s_phi2;
-        let t03 = -0.0075 * s_phi2_phi3;
-        let t04 = t03 - 0.09375 * s_phi2;
-        let t05 = -0.0125 * s_phi3;
-        let t06 = t01 + t05;
-        let t07 = t03 + t05;
-        let t08 = t03 - 0.00625 * s_phi3;
-        let t09 = phi2_d * t04 + phi3_d * t07;
-        let t10 = phi3_d * t08 - 0.0075 * s_phi2_phi3 * phi2_d;
+        // cq_: Newton-Euler pass, C qd
+        let cq_link2_wy = phi1_d + phi2_d;
+        let cq_link2_uz = -0.3 * phi1_d * phi1_d;
+        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let cq_link2_ax = -s_phi2 * cq_link2_uz;
+        let cq_link2_az = c_phi2 * cq_link2_uz;
+        let cq_link3_wy = phi3_d + cq_link2_wy;
+        let cq_link3_uz = cq_link2_az - 0.25 * cq_link2_wy * cq_link2_wy;
+        let (s_phi3, c_phi3) = libm::sincosf(phi3);
+        let cq_link3_ax = c_phi3 * cq_link2_ax - s_phi3 * cq_link3_uz;
+        let cq_link3_az = s_phi3 * cq_link2_ax + c_phi3 * cq_link3_uz;
+        let cq_link3_fbx = 0.5 * cq_link3_ax;
+        let cq_link3_fbz = 0.5 * cq_link3_az - 0.025 * cq_link3_wy * cq_link3_wy;
+        let cq_link3_ny = 0.05 * cq_link3_fbx;
+        let cq_link3_rfx = c_phi3 * cq_link3_fbx + s_phi3 * cq_link3_fbz;
+        let cq_link3_rfz = c_phi3 * cq_link3_fbz - s_phi3 * cq_link3_fbx;
+        let cq_link2_fbx = 1.5 * cq_link2_ax;
+        let cq_link2_fbz = 1.5 * cq_link2_az - 0.1875 * cq_link2_wy * cq_link2_wy;
+        let cq_link2_fx = cq_link3_rfx + cq_link2_fbx;
+        let cq_link2_fz = cq_link3_rfz + cq_link2_fbz;
+        let cq_link2_ny = cq_link3_ny + 0.25 * cq_link3_rfx + 0.125 * cq_link2_fbx;
+        let cq_link2_rfx = c_phi2 * cq_link2_fx + s_phi2 * cq_link2_fz;
+        let cq_link1_ny = cq_link2_ny + 0.3 * cq_link2_rfx;
         // outputs
-        [
-            phi1_d * (phi2_d * t02 + phi3_d * t06) + phi2_d * t09 + phi3_d * t10,
-            phi1_d * t09 - 0.0125 * s_phi3 * phi2_d * phi3_d
-                - 0.00625 * s_phi3 * phi3_d * phi3_d
-                + 0.0075 * s_phi2_phi3 * phi1_d * phi3_d - phi1_d * phi2_d * t04
-                - 0.5 * t00 * t02,
-            phi1_d * t10 + 0.00625 * s_phi3 * phi2_d * phi2_d - phi1_d * phi3_d * t08
-                - phi1_d * phi2_d * t07 - 0.5 * t00 * t06,
-        ]
+        [cq_link1_ny, cq_link2_ny, cq_link3_ny]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
@@ -957,11 +955,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (116 ops for this part; symbolic recursive Newton-Euler passes would take 123).
+    /// Computed by symbolic recursive Newton-Euler passes (77 ops for this part; the Lagrangian terms would take 116).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 116 (48 add, 59 mul, 0 div, 9 trig, 0 sqrt).
+    /// Operation count after CSE: 77 (29 add, 42 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -974,48 +972,41 @@ pub mod f32 {
         let [phi1, phi2, phi3] = *q;
         let [phi1_d, phi2_d, phi3_d] = *qd;
         let [phi1_dd, phi2_dd, phi3_dd] = *qdd;
-        // intermediates
-        let s_phi1 = libm::sinf(phi1);
+        // id_: Newton-Euler pass, D qdd + C qd + G
+        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let id_link1_ax = -9.81 * s_phi1;
+        let id_link1_az = 9.81 * c_phi1;
+        let id_link2_wy = phi1_d + phi2_d;
+        let id_link2_dwy = phi1_dd + phi2_dd;
+        let id_link2_ux = id_link1_ax + 0.3 * phi1_dd;
+        let id_link2_uz = id_link1_az - 0.3 * phi1_d * phi1_d;
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let s_phi1_phi2 = libm::sinf(phi1 + phi2);
+        let id_link2_ax = c_phi2 * id_link2_ux - s_phi2 * id_link2_uz;
+        let id_link2_az = s_phi2 * id_link2_ux + c_phi2 * id_link2_uz;
+        let id_link3_wy = phi3_d + id_link2_wy;
+        let id_link3_dwy = phi3_dd + id_link2_dwy;
+        let id_link3_ux = id_link2_ax + 0.25 * id_link2_dwy;
+        let id_link3_uz = id_link2_az - 0.25 * id_link2_wy * id_link2_wy;
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
-        let t00 = libm::sinf(phi1 + phi2 + phi3);
-        let t01 = phi2 + phi3;
-        let (s_phi2_phi3, c_phi2_phi3) = libm::sincosf(t01);
-        let t02 = 0.0125 * c_phi3;
-        let t03 = 0.0075 * c_phi2_phi3;
-        let t04 = t02 + t03 + 0.09375 * c_phi2 + 0.06436667;
-        let t05 = 0.00625 * c_phi3;
-        let t06 = t03 + t05 + 0.001716667;
-        let t07 = t05 + 0.001716667;
-        let t08 = -0.24525 * t00;
-        let t09 = -3.065625 * s_phi1_phi2;
-        let t10 = phi1_d * phi1_d;
-        let t11 = -0.015 * s_phi2_phi3;
-        let t12 = t11 - 0.1875 * s_phi2;
-        let t13 = -0.0075 * s_phi2_phi3;
-        let t14 = t13 - 0.09375 * s_phi2;
-        let t15 = -0.0125 * s_phi3;
-        let t16 = t11 + t15;
-        let t17 = t13 + t15;
-        let t18 = t13 - 0.00625 * s_phi3;
-        let t19 = phi2_d * t14 + phi3_d * t17;
-        let t20 = phi3_d * t18 - 0.0075 * s_phi2_phi3 * phi2_d;
+        let id_link3_ax = c_phi3 * id_link3_ux - s_phi3 * id_link3_uz;
+        let id_link3_az = s_phi3 * id_link3_ux + c_phi3 * id_link3_uz;
+        let id_link3_fbx = 0.5 * id_link3_ax + 0.025 * id_link3_dwy;
+        let id_link3_fbz = 0.5 * id_link3_az - 0.025 * id_link3_wy * id_link3_wy;
+        let id_link3_ny = 0.000466667 * id_link3_dwy + 0.05 * id_link3_fbx;
+        let id_link3_rfx = c_phi3 * id_link3_fbx + s_phi3 * id_link3_fbz;
+        let id_link3_rfz = c_phi3 * id_link3_fbz - s_phi3 * id_link3_fbx;
+        let id_link2_fbx = 1.5 * id_link2_ax + 0.1875 * id_link2_dwy;
+        let id_link2_fbz = 1.5 * id_link2_az - 0.1875 * id_link2_wy * id_link2_wy;
+        let id_link2_fx = id_link3_rfx + id_link2_fbx;
+        let id_link2_fz = id_link3_rfz + id_link2_fbz;
+        let id_link2_ny = id_link3_ny + 0.25 * id_link3_rfx + 0.0079625 * id_link2_dwy
+            + 0.125 * id_link2_fbx;
+        let id_link2_rfx = c_phi2 * id_link2_fx + s_phi2 * id_link2_fz;
+        let id_link1_fbx = 0.3 * phi1_dd + 2.0 * id_link1_ax;
+        let id_link1_ny = id_link2_ny + 0.3 * id_link2_rfx + 0.0152 * phi1_dd
+            + 0.15 * id_link1_fbx;
         // outputs
-        [
-            t08 - 8.829 * s_phi1 + t09 + phi1_d * (phi2_d * t12 + phi3_d * t16)
-                + phi2_d * t19 + phi3_d * t20
-                + (t02 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.30456668) * phi1_dd
-                + t04 * phi2_dd + t06 * phi3_dd,
-            t08 + t09 + phi1_d * t19 - 0.0125 * s_phi3 * phi2_d * phi3_d
-                - 0.00625 * s_phi3 * phi3_d * phi3_d
-                + 0.0075 * s_phi2_phi3 * phi1_d * phi3_d - phi1_d * phi2_d * t14
-                - 0.5 * t10 * t12 + t04 * phi1_dd + (t02 + 0.06436667) * phi2_dd
-                + t07 * phi3_dd,
-            t08 + phi1_d * t20 + 0.00625 * s_phi3 * phi2_d * phi2_d
-                - phi1_d * phi3_d * t18 - phi1_d * phi2_d * t17 - 0.5 * t10 * t16
-                + t06 * phi1_dd + t07 * phi2_dd + 0.001716667 * phi3_dd,
-        ]
+        [id_link1_ny, id_link2_ny, id_link3_ny]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
@@ -1023,11 +1014,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (79 ops for this part; symbolic recursive Newton-Euler passes would take 99). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 32).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 79). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 32).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 134 (52 add, 70 mul, 3 div, 9 trig, 0 sqrt).
+    /// Operation count after CSE: 113 (43 add, 60 mul, 3 div, 7 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1040,46 +1031,47 @@ pub mod f32 {
         let [phi1, phi2, phi3] = *q;
         let [phi1_d, phi2_d, phi3_d] = *qd;
         let [phi1_tau, phi2_tau, phi3_tau] = *tau;
-        // D and tau - C qd - G - F for the solve
-        let s_phi1 = libm::sinf(phi1);
+        // bi_: Newton-Euler pass, C qd + G
+        let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let bi_link1_ax = -9.81 * s_phi1;
+        let bi_link1_az = 9.81 * c_phi1;
+        let bi_link2_wy = phi1_d + phi2_d;
+        let bi_link2_uz = bi_link1_az - 0.3 * phi1_d * phi1_d;
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let s_phi1_phi2 = libm::sinf(phi1 + phi2);
+        let bi_link2_ax = c_phi2 * bi_link1_ax - s_phi2 * bi_link2_uz;
+        let bi_link2_az = s_phi2 * bi_link1_ax + c_phi2 * bi_link2_uz;
+        let bi_link3_wy = phi3_d + bi_link2_wy;
+        let bi_link3_uz = bi_link2_az - 0.25 * bi_link2_wy * bi_link2_wy;
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
-        let s0_t00 = libm::sinf(phi1 + phi2 + phi3);
-        let s0_t01 = phi2 + phi3;
-        let (s_phi2_phi3, c_phi2_phi3) = libm::sincosf(s0_t01);
-        let s0_t02 = 0.0125 * c_phi3;
-        let s0_t03 = 0.0075 * c_phi2_phi3;
-        let s0_t04 = 0.00625 * c_phi3;
-        let s0_t05 = phi1_d * phi1_d;
-        let s0_t06 = -0.015 * s_phi2_phi3;
-        let s0_t07 = s0_t06 - 0.1875 * s_phi2;
-        let s0_t08 = -0.0075 * s_phi2_phi3;
-        let s0_t09 = s0_t08 - 0.09375 * s_phi2;
-        let s0_t10 = -0.0125 * s_phi3;
-        let s0_t11 = s0_t06 + s0_t10;
-        let s0_t12 = s0_t08 + s0_t10;
-        let s0_t13 = s0_t08 - 0.00625 * s_phi3;
-        let s0_t14 = phi2_d * s0_t09 + phi3_d * s0_t12;
-        let s0_t15 = phi3_d * s0_t13 - 0.0075 * s_phi2_phi3 * phi2_d;
-        let s0_t16 = 3.065625 * s_phi1_phi2;
-        let s0_t17 = 0.24525 * s0_t00;
-        let d0_0 = s0_t02 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.30456668;
-        let d0_1 = s0_t02 + s0_t03 + 0.09375 * c_phi2 + 0.06436667;
-        let d0_2 = s0_t03 + s0_t04 + 0.001716667;
-        let d1_1 = s0_t02 + 0.06436667;
-        let d1_2 = s0_t04 + 0.001716667;
+        let bi_link3_ax = c_phi3 * bi_link2_ax - s_phi3 * bi_link3_uz;
+        let bi_link3_az = s_phi3 * bi_link2_ax + c_phi3 * bi_link3_uz;
+        let bi_link3_fbx = 0.5 * bi_link3_ax;
+        let bi_link3_fbz = 0.5 * bi_link3_az - 0.025 * bi_link3_wy * bi_link3_wy;
+        let bi_link3_ny = 0.05 * bi_link3_fbx;
+        let bi_link3_rfx = c_phi3 * bi_link3_fbx + s_phi3 * bi_link3_fbz;
+        let bi_link3_rfz = c_phi3 * bi_link3_fbz - s_phi3 * bi_link3_fbx;
+        let bi_link2_fbx = 1.5 * bi_link2_ax;
+        let bi_link2_fbz = 1.5 * bi_link2_az - 0.1875 * bi_link2_wy * bi_link2_wy;
+        let bi_link2_fx = bi_link3_rfx + bi_link2_fbx;
+        let bi_link2_fz = bi_link3_rfz + bi_link2_fbz;
+        let bi_link2_ny = bi_link3_ny + 0.25 * bi_link3_rfx + 0.125 * bi_link2_fbx;
+        let bi_link2_rfx = c_phi2 * bi_link2_fx + s_phi2 * bi_link2_fz;
+        let bi_link1_fbx = 2.0 * bi_link1_ax;
+        let bi_link1_ny = bi_link2_ny + 0.3 * bi_link2_rfx + 0.15 * bi_link1_fbx;
+        // D and tau - C qd - G - F for the solve
+        let c_phi2_phi3 = libm::cosf(phi2 + phi3);
+        let s15_t0 = 0.0125 * c_phi3;
+        let s15_t1 = 0.0075 * c_phi2_phi3;
+        let s15_t2 = 0.00625 * c_phi3;
+        let d0_0 = s15_t0 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.30456668;
+        let d0_1 = s15_t0 + s15_t1 + 0.09375 * c_phi2 + 0.06436667;
+        let d0_2 = s15_t1 + s15_t2 + 0.001716667;
+        let d1_1 = s15_t0 + 0.06436667;
+        let d1_2 = s15_t2 + 0.001716667;
         let d2_2 = 0.001716667;
-        let b0 = phi1_tau - phi3_d * s0_t15 - phi2_d * s0_t14
-            - phi1_d * (phi2_d * s0_t07 + phi3_d * s0_t11) + s0_t16 + 8.829 * s_phi1
-            + s0_t17;
-        let b1 = phi1_d * phi2_d * s0_t09 + s0_t16 + s0_t17 + phi2_tau
-            + 0.5 * s0_t05 * s0_t07 - 0.0075 * s_phi2_phi3 * phi1_d * phi3_d
-            + 0.00625 * s_phi3 * phi3_d * phi3_d + 0.0125 * s_phi3 * phi2_d * phi3_d
-            - phi1_d * s0_t14;
-        let b2 = phi1_d * phi2_d * s0_t12 + phi1_d * phi3_d * s0_t13 + s0_t17 + phi3_tau
-            + 0.5 * s0_t05 * s0_t11 - 0.00625 * s_phi3 * phi2_d * phi2_d
-            - phi1_d * s0_t15;
+        let b0 = phi1_tau - bi_link1_ny;
+        let b1 = phi2_tau - bi_link2_ny;
+        let b2 = phi3_tau - bi_link3_ny;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -1100,7 +1092,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (39 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 67).
+    /// Computed from `1/2 qd^T D qd` (39 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 60).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///

@@ -444,7 +444,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (35 ops for this part; symbolic recursive Newton-Euler passes would take 158).
+    /// Computed from the Lagrangian terms (35 ops for this part; symbolic recursive Newton-Euler passes would take 138).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
@@ -478,11 +478,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (744 ops for this part; the Lagrangian terms would take 2414).
+    /// Computed by symbolic recursive Newton-Euler passes (491 ops for this part; the Lagrangian terms would take 2414).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 744 (270 add, 464 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 491 (188 add, 293 mul, 0 div, 10 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -497,203 +497,178 @@ pub mod f64 {
         let (s_q2, c_q2) = libm::sincos(q2);
         let cq_link2_wx = s_q2 * q1_d;
         let cq_link2_wy = c_q2 * q1_d;
-        let cq_link2_vy = 0.4318 * q2_d;
-        let cq_link2_vz = -0.4318 * c_q2 * q1_d;
         let cq_link2_dwx = q2_d * cq_link2_wy;
         let cq_link2_dwy = -q2_d * cq_link2_wx;
-        let cq_link2_dvx = q2_d * cq_link2_vy - 0.4318 * q2_d * q2_d;
-        let cq_link2_dvz = 0.4318 * q2_d * cq_link2_wx;
+        let cq_link2_ax = -0.4318 * q2_d * q2_d - 0.4318 * cq_link2_wy * cq_link2_wy;
+        let cq_link2_ay = 0.4318 * cq_link2_wx * cq_link2_wy;
+        let cq_link2_az = 0.4318 * q2_d * cq_link2_wx - 0.4318 * cq_link2_dwy;
         let (s_q3, c_q3) = libm::sincos(q3);
         let cq_link3_wx = c_q3 * cq_link2_wx + s_q3 * cq_link2_wy;
-        let cq_link3_wy = -q2_d - q3_d;
+        let cq_link3_wy = -q3_d - q2_d;
         let cq_link3_wz = c_q3 * cq_link2_wy - s_q3 * cq_link2_wx;
-        let cq_link3_vx = 0.15005 * c_q3 * cq_link2_wy + s_q3 * cq_link2_vy
-            - 0.15005 * s_q3 * cq_link2_wx;
-        let cq_link3_vy = 0.0203 * c_q3 * cq_link2_wy - cq_link2_vz
-            - 0.0203 * s_q3 * cq_link2_wx;
-        let cq_link3_vz = 0.0203 * q2_d + 0.0203 * q3_d - 0.15005 * s_q3 * cq_link2_wy
-            + c_q3 * cq_link2_vy - 0.15005 * c_q3 * cq_link2_wx;
         let cq_link3_dwx = c_q3 * cq_link2_dwx + s_q3 * cq_link2_dwy
             + q3_d * cq_link3_wz;
         let cq_link3_dwz = c_q3 * cq_link2_dwy - s_q3 * cq_link2_dwx
             - q3_d * cq_link3_wx;
-        let cq_link3_dvx = c_q3 * cq_link2_dvx + 0.15005 * c_q3 * cq_link2_dwy
-            - 0.15005 * s_q3 * cq_link2_dwx + 0.0203 * q3_d * cq_link3_wy
-            + q3_d * cq_link3_vz;
-        let cq_link3_dvy = 0.0203 * c_q3 * cq_link2_dwy - cq_link2_dvz
-            - 0.0203 * s_q3 * cq_link2_dwx - 0.0203 * q3_d * cq_link3_wx;
-        let cq_link3_dvz = -s_q3 * cq_link2_dvx - 0.15005 * s_q3 * cq_link2_dwy
-            - 0.15005 * c_q3 * cq_link2_dwx - q3_d * cq_link3_vx;
+        let s5_t0 = cq_link3_wz * cq_link3_wz;
+        let cq_link3_ax = c_q3 * cq_link2_ax + s_q3 * cq_link2_ay
+            + 0.15005 * cq_link3_dwz - 0.15005 * cq_link3_wx * cq_link3_wy
+            - 0.0203 * cq_link3_wy * cq_link3_wy - 0.0203 * s5_t0;
+        let cq_link3_ay = 0.0203 * cq_link3_dwz - cq_link2_az + 0.15005 * s5_t0
+            + 0.0203 * cq_link3_wx * cq_link3_wy + 0.15005 * cq_link3_wx * cq_link3_wx;
+        let cq_link3_az = c_q3 * cq_link2_ay - s_q3 * cq_link2_ax
+            - 0.15005 * cq_link3_dwx + 0.0203 * cq_link3_wx * cq_link3_wz
+            - 0.15005 * cq_link3_wy * cq_link3_wz;
         let (s_q4, c_q4) = libm::sincos(q4);
         let cq_link4_wx = c_q4 * cq_link3_wx + s_q4 * cq_link3_wy;
         let cq_link4_wy = q4_d + cq_link3_wz;
         let cq_link4_wz = s_q4 * cq_link3_wx - c_q4 * cq_link3_wy;
-        let cq_link4_vx = c_q4 * cq_link3_vx + 0.4318 * c_q4 * cq_link3_wy
-            + s_q4 * cq_link3_vy - 0.4318 * s_q4 * cq_link3_wx;
-        let cq_link4_vz = s_q4 * cq_link3_vx + 0.4318 * s_q4 * cq_link3_wy
-            - c_q4 * cq_link3_vy + 0.4318 * c_q4 * cq_link3_wx;
         let cq_link4_dwx = c_q4 * cq_link3_dwx - q4_d * cq_link4_wz;
         let cq_link4_dwz = s_q4 * cq_link3_dwx + q4_d * cq_link4_wx;
-        let cq_link4_dvx = c_q4 * cq_link3_dvx + s_q4 * cq_link3_dvy
-            - 0.4318 * s_q4 * cq_link3_dwx - q4_d * cq_link4_vz;
-        let cq_link4_dvz = s_q4 * cq_link3_dvx - c_q4 * cq_link3_dvy
-            + 0.4318 * c_q4 * cq_link3_dwx + q4_d * cq_link4_vx;
+        let cq_link4_ux = cq_link3_ax + 0.4318 * cq_link3_wx * cq_link3_wz;
+        let cq_link4_uy = cq_link3_ay - 0.4318 * cq_link3_dwx
+            + 0.4318 * cq_link3_wy * cq_link3_wz;
+        let cq_link4_uz = cq_link3_az - 0.4318 * cq_link3_wx * cq_link3_wx
+            - 0.4318 * cq_link3_wy * cq_link3_wy;
+        let cq_link4_ax = c_q4 * cq_link4_ux + s_q4 * cq_link4_uy;
+        let cq_link4_az = s_q4 * cq_link4_ux - c_q4 * cq_link4_uy;
         let (s_q5, c_q5) = libm::sincos(q5);
         let cq_link5_wx = c_q5 * cq_link4_wx + s_q5 * cq_link4_wy;
         let cq_link5_wy = -q5_d - cq_link4_wz;
         let cq_link5_wz = c_q5 * cq_link4_wy - s_q5 * cq_link4_wx;
-        let cq_link5_vx = c_q5 * cq_link4_vx + s_q5 * cq_link3_vz;
-        let cq_link5_vy = -cq_link4_vz;
-        let cq_link5_vz = c_q5 * cq_link3_vz - s_q5 * cq_link4_vx;
         let cq_link5_dwx = c_q5 * cq_link4_dwx + s_q5 * cq_link3_dwz
             + q5_d * cq_link5_wz;
         let cq_link5_dwy = -cq_link4_dwz;
         let cq_link5_dwz = c_q5 * cq_link3_dwz - s_q5 * cq_link4_dwx
             - q5_d * cq_link5_wx;
-        let cq_link5_dvx = c_q5 * cq_link4_dvx + s_q5 * cq_link3_dvz
-            + q5_d * cq_link5_vz;
-        let cq_link5_dvy = -cq_link4_dvz;
-        let cq_link5_dvz = c_q5 * cq_link3_dvz - s_q5 * cq_link4_dvx
-            - q5_d * cq_link5_vx;
+        let cq_link5_ax = c_q5 * cq_link4_ax + s_q5 * cq_link4_uz;
+        let cq_link5_ay = -cq_link4_az;
+        let cq_link5_az = c_q5 * cq_link4_uz - s_q5 * cq_link4_ax;
         let (s_q6, c_q6) = libm::sincos(q6);
         let cq_link6_wx = c_q6 * cq_link5_wx + s_q6 * cq_link5_wy;
         let cq_link6_wy = c_q6 * cq_link5_wy - s_q6 * cq_link5_wx;
         let cq_link6_wz = q6_d + cq_link5_wz;
-        let cq_link6_vx = c_q6 * cq_link5_vx + s_q6 * cq_link5_vy;
-        let cq_link6_vy = c_q6 * cq_link5_vy - s_q6 * cq_link5_vx;
         let cq_link6_dwx = c_q6 * cq_link5_dwx + s_q6 * cq_link5_dwy
             + q6_d * cq_link6_wy;
         let cq_link6_dwy = c_q6 * cq_link5_dwy - s_q6 * cq_link5_dwx
             - q6_d * cq_link6_wx;
-        let cq_link6_dvx = c_q6 * cq_link5_dvx + s_q6 * cq_link5_dvy
-            + q6_d * cq_link6_vy;
-        let cq_link6_dvy = c_q6 * cq_link5_dvy - s_q6 * cq_link5_dvx
-            - q6_d * cq_link6_vx;
-        let cq_link6_nx = 0.00024216 * cq_link6_dwx - 0.00288 * cq_link6_dvy
-            - 0.00288 * cq_link6_wz * cq_link6_vx
-            - 0.00020216 * cq_link6_wy * cq_link6_wz
-            + 0.00288 * cq_link5_vz * cq_link6_wx;
-        let cq_link6_ny = 0.00288 * cq_link6_dvx + 0.00024216 * cq_link6_dwy
-            - 0.00288 * cq_link6_wz * cq_link6_vy
-            + 0.00020216 * cq_link6_wx * cq_link6_wz
-            + 0.00288 * cq_link5_vz * cq_link6_wy;
-        let cq_link6_nz = 4e-5 * cq_link5_dwz;
-        let cq_link6_fx = 0.09 * cq_link6_dvx + 0.00288 * cq_link6_dwy
-            + 0.09 * cq_link5_vz * cq_link6_wy + 0.00288 * cq_link6_wx * cq_link6_wz
-            - 0.09 * cq_link6_wz * cq_link6_vy;
-        let cq_link6_fy = 0.09 * cq_link6_dvy - 0.00288 * cq_link6_dwx
-            + 0.09 * cq_link6_wz * cq_link6_vx + 0.00288 * cq_link6_wy * cq_link6_wz
-            - 0.09 * cq_link5_vz * cq_link6_wx;
-        let cq_link6_fz = 0.09 * cq_link5_dvz + 0.09 * cq_link6_wx * cq_link6_vy
-            - 0.00288 * cq_link6_wx * cq_link6_wx - 0.00288 * cq_link6_wy * cq_link6_wy
-            - 0.09 * cq_link6_wy * cq_link6_vx;
+        let cq_link6_ax = c_q6 * cq_link5_ax + s_q6 * cq_link5_ay;
+        let cq_link6_ay = c_q6 * cq_link5_ay - s_q6 * cq_link5_ax;
+        let cq_link6_fbx = 0.09 * cq_link6_ax + 0.00288 * cq_link6_dwy
+            + 0.00288 * cq_link6_wx * cq_link6_wz;
+        let cq_link6_fby = 0.09 * cq_link6_ay - 0.00288 * cq_link6_dwx
+            + 0.00288 * cq_link6_wy * cq_link6_wz;
+        let cq_link6_fbz = 0.09 * cq_link5_az - 0.00288 * cq_link6_wx * cq_link6_wx
+            - 0.00288 * cq_link6_wy * cq_link6_wy;
+        let cq_link6_iwx = 0.00015 * cq_link6_wx;
+        let cq_link6_iwy = 0.00015 * cq_link6_wy;
+        let cq_link6_iwz = 4e-5 * cq_link6_wz;
+        let cq_link6_nx = 0.00015 * cq_link6_dwx + cq_link6_wy * cq_link6_iwz
+            - cq_link6_wz * cq_link6_iwy - 0.032 * cq_link6_fby;
+        let cq_link6_ny = 0.00015 * cq_link6_dwy + cq_link6_wz * cq_link6_iwx
+            - cq_link6_wx * cq_link6_iwz + 0.032 * cq_link6_fbx;
+        let cq_link6_nz = 4e-5 * cq_link5_dwz + cq_link6_wx * cq_link6_iwy
+            - cq_link6_wy * cq_link6_iwx;
+        let cq_link6_rfx = c_q6 * cq_link6_fbx - s_q6 * cq_link6_fby;
+        let cq_link6_rfy = s_q6 * cq_link6_fbx + c_q6 * cq_link6_fby;
+        let cq_link5_fbx = 0.34 * cq_link5_ax;
+        let cq_link5_fby = 0.34 * cq_link5_ay;
+        let cq_link5_fbz = 0.34 * cq_link5_az;
+        let cq_link5_iwx = 0.0003 * cq_link5_wx;
+        let cq_link5_iwy = 0.0004 * cq_link5_wy;
+        let cq_link5_iwz = 0.0003 * cq_link5_wz;
+        let cq_link5_fx = cq_link6_rfx + cq_link5_fbx;
+        let cq_link5_fy = cq_link6_rfy + cq_link5_fby;
+        let cq_link5_fz = cq_link6_fbz + cq_link5_fbz;
         let cq_link5_nx = c_q6 * cq_link6_nx - s_q6 * cq_link6_ny + 0.0003 * cq_link5_dwx
-            - 0.0001 * cq_link5_wy * cq_link5_wz;
-        let cq_link5_ny = s_q6 * cq_link6_nx + c_q6 * cq_link6_ny
-            + 0.0004 * cq_link5_dwy;
+            + cq_link5_wy * cq_link5_iwz - cq_link5_wz * cq_link5_iwy;
+        let cq_link5_ny = s_q6 * cq_link6_nx + c_q6 * cq_link6_ny + 0.0004 * cq_link5_dwy
+            + cq_link5_wz * cq_link5_iwx - cq_link5_wx * cq_link5_iwz;
         let cq_link5_nz = cq_link6_nz + 0.0003 * cq_link5_dwz
-            + 0.0001 * cq_link5_wx * cq_link5_wy;
-        let cq_link5_fx = c_q6 * cq_link6_fx - s_q6 * cq_link6_fy + 0.34 * cq_link5_dvx
-            + 0.34 * cq_link5_wy * cq_link5_vz - 0.34 * cq_link5_wz * cq_link5_vy;
-        let cq_link5_fy = s_q6 * cq_link6_fx + c_q6 * cq_link6_fy + 0.34 * cq_link5_dvy
-            + 0.34 * cq_link5_wz * cq_link5_vx - 0.34 * cq_link5_wx * cq_link5_vz;
-        let cq_link5_fz = cq_link6_fz + 0.34 * cq_link5_dvz
-            + 0.34 * cq_link5_wx * cq_link5_vy - 0.34 * cq_link5_wy * cq_link5_vx;
-        let cq_link4_nx = c_q5 * cq_link5_nx - s_q5 * cq_link5_nz
-            + 0.01558 * cq_link4_dvz + 0.00209602 * cq_link4_dwx
-            - 0.01558 * cq_link4_wy * cq_link4_vx
-            + 0.00079602 * cq_link4_wy * cq_link4_wz
-            + 0.01558 * cq_link3_vz * cq_link4_wx;
-        let cq_link4_ny = s_q5 * cq_link5_nx + c_q5 * cq_link5_nz
-            + 0.0013 * cq_link3_dwz;
-        let cq_link4_nz = 0.00209602 * cq_link4_dwz - cq_link5_ny
-            - 0.01558 * cq_link4_dvx - 0.01558 * cq_link4_wy * cq_link4_vz
-            - 0.00079602 * cq_link4_wx * cq_link4_wy
-            + 0.01558 * cq_link3_vz * cq_link4_wz;
-        let cq_link4_fx = c_q5 * cq_link5_fx - s_q5 * cq_link5_fz + 0.82 * cq_link4_dvx
-            - 0.01558 * cq_link4_dwz + 0.82 * cq_link4_wy * cq_link4_vz
-            + 0.01558 * cq_link4_wx * cq_link4_wy - 0.82 * cq_link3_vz * cq_link4_wz;
-        let cq_link4_fy = s_q5 * cq_link5_fx + c_q5 * cq_link5_fz + 0.82 * cq_link3_dvz
-            + 0.82 * cq_link4_wz * cq_link4_vx - 0.01558 * cq_link4_wz * cq_link4_wz
-            - 0.01558 * cq_link4_wx * cq_link4_wx - 0.82 * cq_link4_wx * cq_link4_vz;
-        let cq_link4_fz = 0.82 * cq_link4_dvz - cq_link5_fy + 0.01558 * cq_link4_dwx
-            + 0.82 * cq_link3_vz * cq_link4_wx + 0.01558 * cq_link4_wy * cq_link4_wz
-            - 0.82 * cq_link4_wy * cq_link4_vx;
-        let s13_t0 = cq_link3_wy * cq_link3_wy;
-        let s13_t1 = cq_link3_wz * cq_link3_wz;
-        let s13_t2 = cq_link3_wx * cq_link3_wx;
-        let cq_link3_nx = c_q4 * cq_link4_nx + s_q4 * cq_link4_nz
-            + 0.4318 * c_q4 * cq_link4_fz - 0.4318 * s_q4 * cq_link4_fx
-            - 0.06768 * cq_link3_dvz + 0.0068208 * cq_link3_dwz - 0.336 * cq_link3_dvy
-            + 0.090474288 * cq_link3_dwx + 0.0068208 * cq_link3_wx * cq_link3_wy
-            + 0.0047376 * s13_t0 + 0.06768 * cq_link3_wy * cq_link3_vx
-            + 0.001373904 * cq_link3_wx * cq_link3_wz - 0.0047376 * s13_t1
-            - 0.336 * cq_link3_wz * cq_link3_vx - 0.096065712 * cq_link3_wy * cq_link3_wz
-            - 0.06768 * cq_link3_wx * cq_link3_vy + 0.336 * cq_link3_wx * cq_link3_vz;
-        let cq_link3_ny = s_q4 * cq_link4_nx - c_q4 * cq_link4_nz
-            + 0.4318 * c_q4 * cq_link4_fx + 0.4318 * s_q4 * cq_link4_fz
-            + 0.336 * cq_link3_dvx + 0.0047376 * cq_link3_dwz
-            - 0.001373904 * cq_link3_dwx + 0.09744 * cq_link3_dvz
-            - 0.001373904 * cq_link3_wy * cq_link3_wz + 0.0068208 * s13_t1
-            - 0.336 * cq_link3_wz * cq_link3_vy - 0.0047376 * cq_link3_wx * cq_link3_wy
-            - 0.0068208 * s13_t2 + 0.09744 * cq_link3_wx * cq_link3_vy
-            + 0.075041968 * cq_link3_wx * cq_link3_wz + 0.336 * cq_link3_wy * cq_link3_vz
-            - 0.09744 * cq_link3_wy * cq_link3_vx;
-        let cq_link3_nz = cq_link4_ny - 0.09744 * cq_link3_dvy + 0.0068208 * cq_link3_dwx
-            + 0.06768 * cq_link3_dvx + 0.01543232 * cq_link3_dwz
-            + 0.0047376 * cq_link3_wx * cq_link3_wz - 0.001373904 * s13_t2
-            + 0.09744 * cq_link3_wx * cq_link3_vz - 0.0068208 * cq_link3_wy * cq_link3_wz
-            + 0.001373904 * s13_t0 + 0.06768 * cq_link3_wy * cq_link3_vz
-            + 0.021023744 * cq_link3_wx * cq_link3_wy
-            - 0.09744 * cq_link3_wz * cq_link3_vx - 0.06768 * cq_link3_wz * cq_link3_vy;
-        let cq_link3_fx = c_q4 * cq_link4_fx + s_q4 * cq_link4_fz + 4.8 * cq_link3_dvx
-            + 0.06768 * cq_link3_dwz + 4.8 * cq_link3_wy * cq_link3_vz
-            - 0.06768 * cq_link3_wx * cq_link3_wy + 0.09744 * s13_t0
-            + 0.336 * cq_link3_wx * cq_link3_wz + 0.09744 * s13_t1
-            - 4.8 * cq_link3_wz * cq_link3_vy;
-        let cq_link3_fy = s_q4 * cq_link4_fx - c_q4 * cq_link4_fz + 4.8 * cq_link3_dvy
+            + cq_link5_wx * cq_link5_iwy - cq_link5_wy * cq_link5_iwx;
+        let cq_link5_rfx = c_q5 * cq_link5_fx - s_q5 * cq_link5_fz;
+        let cq_link5_rfy = s_q5 * cq_link5_fx + c_q5 * cq_link5_fz;
+        let cq_link5_rfz = -cq_link5_fy;
+        let cq_link4_fbx = 0.82 * cq_link4_ax - 0.01558 * cq_link4_dwz
+            + 0.01558 * cq_link4_wx * cq_link4_wy;
+        let cq_link4_fby = 0.82 * cq_link4_uz - 0.01558 * cq_link4_wz * cq_link4_wz
+            - 0.01558 * cq_link4_wx * cq_link4_wx;
+        let cq_link4_fbz = 0.82 * cq_link4_az + 0.01558 * cq_link4_dwx
+            + 0.01558 * cq_link4_wy * cq_link4_wz;
+        let cq_link4_iwx = 0.0018 * cq_link4_wx;
+        let cq_link4_iwy = 0.0013 * cq_link4_wy;
+        let cq_link4_iwz = 0.0018 * cq_link4_wz;
+        let cq_link4_fx = cq_link5_rfx + cq_link4_fbx;
+        let cq_link4_fy = cq_link5_rfy + cq_link4_fby;
+        let cq_link4_fz = cq_link5_rfz + cq_link4_fbz;
+        let cq_link4_nx = c_q5 * cq_link5_nx - s_q5 * cq_link5_nz + 0.0018 * cq_link4_dwx
+            + cq_link4_wy * cq_link4_iwz - cq_link4_wz * cq_link4_iwy
+            + 0.019 * cq_link4_fbz;
+        let cq_link4_ny = s_q5 * cq_link5_nx + c_q5 * cq_link5_nz + 0.0013 * cq_link3_dwz
+            + cq_link4_wz * cq_link4_iwx - cq_link4_wx * cq_link4_iwz;
+        let cq_link4_nz = 0.0018 * cq_link4_dwz - cq_link5_ny
+            + cq_link4_wx * cq_link4_iwy - cq_link4_wy * cq_link4_iwx
+            - 0.019 * cq_link4_fbx;
+        let cq_link4_rfx = c_q4 * cq_link4_fx + s_q4 * cq_link4_fz;
+        let cq_link4_rfy = s_q4 * cq_link4_fx - c_q4 * cq_link4_fz;
+        let s25_t0 = cq_link3_wy * cq_link3_wy;
+        let s25_t1 = cq_link3_wx * cq_link3_wx;
+        let cq_link3_fbx = 0.09744 * s5_t0 + 4.8 * cq_link3_ax + 0.06768 * cq_link3_dwz
+            + 0.09744 * s25_t0 - 0.06768 * cq_link3_wx * cq_link3_wy
+            + 0.336 * cq_link3_wx * cq_link3_wz;
+        let cq_link3_fby = 4.8 * cq_link3_ay - 0.09744 * cq_link3_wx * cq_link3_wy
             - 0.09744 * cq_link3_dwz - 0.336 * cq_link3_dwx
-            + 4.8 * cq_link3_wz * cq_link3_vx + 0.336 * cq_link3_wy * cq_link3_wz
-            + 0.06768 * s13_t1 - 0.09744 * cq_link3_wx * cq_link3_wy + 0.06768 * s13_t2
-            - 4.8 * cq_link3_wx * cq_link3_vz;
-        let cq_link3_fz = cq_link4_fy + 4.8 * cq_link3_dvz - 0.06768 * cq_link3_dwx
-            + 4.8 * cq_link3_wx * cq_link3_vy - 0.09744 * cq_link3_wx * cq_link3_wz
-            - 0.336 * s13_t2 - 0.06768 * cq_link3_wy * cq_link3_wz - 0.336 * s13_t0
-            - 4.8 * cq_link3_wy * cq_link3_vx;
-        let s14_t0 = q2_d * q2_d;
-        let s14_t1 = cq_link2_wy * cq_link2_wy;
-        let s14_t2 = cq_link2_wx * cq_link2_wx;
-        let cq_link2_nx = 0.023751 * s14_t0 + c_q3 * cq_link3_nx - s_q3 * cq_link3_nz
-            - 0.0203 * s_q3 * cq_link3_fy - 0.15005 * c_q3 * cq_link3_fz
-            - 0.15005 * s_q3 * cq_link3_fx + 0.1044 * cq_link2_dvz
-            + 0.03798072 * cq_link2_dwy + 1.03118515 * cq_link2_dwx
-            + 1.4401023 * cq_link2_wx * cq_link2_wy - 0.023751 * s14_t1
-            - 0.03798072 * q2_d * cq_link2_wx - 0.88493235 * q2_d * cq_link2_wy
-            + 0.1044 * cq_link2_wx * cq_link2_vy + 3.9585 * cq_link2_wx * cq_link2_vz;
-        let cq_link2_ny = 1.4401023 * s14_t0 + s_q3 * cq_link3_nx + c_q3 * cq_link3_nz
-            + 0.15005 * c_q3 * cq_link3_fx - 0.15005 * s_q3 * cq_link3_fz
-            + 0.0203 * c_q3 * cq_link3_fy + 3.9585 * cq_link2_dvx
-            + 0.03798072 * cq_link2_dwx + 6.33012 * cq_link2_dvz
-            + 3.727456406 * cq_link2_dwy + 0.03798072 * q2_d * cq_link2_wy
-            - 3.9585 * q2_d * cq_link2_vy + 0.023751 * cq_link2_wx * cq_link2_wy
-            - 1.4401023 * s14_t2 + 6.33012 * cq_link2_wx * cq_link2_vy
-            - 1.811338906 * q2_d * cq_link2_wx + 3.9585 * cq_link2_wy * cq_link2_vz;
-        let cq_link2_nz = 0.0203 * cq_link3_fz - cq_link3_ny + 1.4401023 * cq_link2_dwx
-            - 0.023751 * cq_link2_dwy - 0.1044 * cq_link2_dvx
-            - 0.023751 * q2_d * cq_link2_wx + 0.03798072 * s14_t2
-            + 6.33012 * cq_link2_wx * cq_link2_vz - 0.03798072 * s14_t1
-            - 0.1044 * cq_link2_wy * cq_link2_vz - 1.4401023 * q2_d * cq_link2_wy
-            + 2.696271256 * cq_link2_wx * cq_link2_wy + 0.1044 * q2_d * cq_link2_vy;
-        let cq_link2_fy = s_q3 * cq_link3_fx - 0.1044 * s14_t0 + c_q3 * cq_link3_fz
-            - 3.9585 * cq_link2_dwx + 3.9585 * q2_d * cq_link2_wy
-            - 6.33012 * cq_link2_wx * cq_link2_wy - 0.1044 * s14_t2
-            - 17.4 * cq_link2_wx * cq_link2_vz;
-        let cq_link2_fz = 17.4 * cq_link2_dvz - cq_link3_fy + 0.1044 * cq_link2_dwx
-            + 6.33012 * cq_link2_dwy - 6.33012 * q2_d * cq_link2_wx
-            + 17.4 * cq_link2_wx * cq_link2_vy - 3.9585 * s14_t2 - 3.9585 * s14_t1
-            + 0.1044 * q2_d * cq_link2_wy;
-        let cq_link1_ny = s_q2 * cq_link2_nx + c_q2 * cq_link2_ny
-            - 0.4318 * c_q2 * cq_link2_fz;
+            + 0.336 * cq_link3_wy * cq_link3_wz + 0.06768 * s5_t0 + 0.06768 * s25_t1;
+        let cq_link3_fbz = 4.8 * cq_link3_az - 0.06768 * cq_link3_dwx
+            - 0.09744 * cq_link3_wx * cq_link3_wz - 0.336 * s25_t1
+            - 0.06768 * cq_link3_wy * cq_link3_wz - 0.336 * s25_t0;
+        let cq_link3_iwx = 0.066 * cq_link3_wx;
+        let cq_link3_iwy = 0.086 * cq_link3_wy;
+        let cq_link3_iwz = 0.0125 * cq_link3_wz;
+        let cq_link3_fx = cq_link4_rfx + cq_link3_fbx;
+        let cq_link3_fy = cq_link4_rfy + cq_link3_fby;
+        let cq_link3_fz = cq_link4_fy + cq_link3_fbz;
+        let cq_link3_nx = c_q4 * cq_link4_nx + s_q4 * cq_link4_nz - 0.4318 * cq_link4_rfy
+            + 0.066 * cq_link3_dwx + cq_link3_wy * cq_link3_iwz
+            - cq_link3_wz * cq_link3_iwy - 0.0141 * cq_link3_fbz - 0.07 * cq_link3_fby;
+        let cq_link3_ny = s_q4 * cq_link4_nx - c_q4 * cq_link4_nz + 0.4318 * cq_link4_rfx
+            + cq_link3_wz * cq_link3_iwx - cq_link3_wx * cq_link3_iwz
+            + 0.07 * cq_link3_fbx + 0.0203 * cq_link3_fbz;
+        let cq_link3_nz = cq_link4_ny + 0.0125 * cq_link3_dwz
+            + cq_link3_wx * cq_link3_iwy - cq_link3_wy * cq_link3_iwx
+            - 0.0203 * cq_link3_fby + 0.0141 * cq_link3_fbx;
+        let cq_link3_rfy = s_q3 * cq_link3_fx + c_q3 * cq_link3_fz;
+        let cq_link3_rfz = -cq_link3_fy;
+        let cq_link3_mx = cq_link3_nx - 0.15005 * cq_link3_fz;
+        let cq_link3_my = cq_link3_ny - 0.0203 * cq_link3_fz;
+        let cq_link3_mz = cq_link3_nz + 0.0203 * cq_link3_fy + 0.15005 * cq_link3_fx;
+        let s29_t0 = q2_d * q2_d;
+        let s29_t1 = cq_link2_wy * cq_link2_wy;
+        let s29_t2 = cq_link2_wx * cq_link2_wx;
+        let cq_link2_fbx = 6.33012 * s29_t0 + 17.4 * cq_link2_ax + 3.9585 * cq_link2_dwy
+            + 0.1044 * cq_link2_wx * cq_link2_wy + 6.33012 * s29_t1
+            + 3.9585 * q2_d * cq_link2_wx;
+        let cq_link2_fby = 17.4 * cq_link2_ay - 0.1044 * s29_t0 - 3.9585 * cq_link2_dwx
+            + 3.9585 * q2_d * cq_link2_wy - 6.33012 * cq_link2_wx * cq_link2_wy
+            - 0.1044 * s29_t2;
+        let cq_link2_fbz = 17.4 * cq_link2_az + 0.1044 * cq_link2_dwx
+            + 6.33012 * cq_link2_dwy - 6.33012 * q2_d * cq_link2_wx - 3.9585 * s29_t2
+            - 3.9585 * s29_t1 + 0.1044 * q2_d * cq_link2_wy;
+        let cq_link2_iwx = 0.13 * cq_link2_wx;
+        let cq_link2_iwy = 0.524 * cq_link2_wy;
+        let cq_link2_iwz = 0.539 * q2_d;
+        let cq_link2_fy = cq_link3_rfy + cq_link2_fby;
+        let cq_link2_fz = cq_link3_rfz + cq_link2_fbz;
+        let cq_link2_nx = c_q3 * cq_link3_mx - s_q3 * cq_link3_mz + 0.13 * cq_link2_dwx
+            + cq_link2_wy * cq_link2_iwz - q2_d * cq_link2_iwy + 0.006 * cq_link2_fbz
+            - 0.2275 * cq_link2_fby;
+        let cq_link2_ny = s_q3 * cq_link3_mx + c_q3 * cq_link3_mz + 0.524 * cq_link2_dwy
+            + q2_d * cq_link2_iwx - cq_link2_wx * cq_link2_iwz + 0.2275 * cq_link2_fbx
+            + 0.3638 * cq_link2_fbz;
+        let cq_link2_nz = cq_link2_wx * cq_link2_iwy - cq_link3_my
+            - cq_link2_wy * cq_link2_iwx - 0.3638 * cq_link2_fby - 0.006 * cq_link2_fbx;
+        let cq_link2_my = cq_link2_ny - 0.4318 * cq_link2_fz;
+        let cq_link1_ny = s_q2 * cq_link2_nx + c_q2 * cq_link2_my;
         // outputs
         [
             cq_link1_ny,
@@ -1950,11 +1925,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (828 ops for this part; the Lagrangian terms would take 2940).
+    /// Computed by symbolic recursive Newton-Euler passes (551 ops for this part; the Lagrangian terms would take 2940).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 828 (312 add, 506 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 551 (220 add, 321 mul, 0 div, 10 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1971,216 +1946,186 @@ pub mod f64 {
         let (s_q2, c_q2) = libm::sincos(q2);
         let id_link2_wx = s_q2 * q1_d;
         let id_link2_wy = c_q2 * q1_d;
-        let id_link2_vy = 0.4318 * q2_d;
-        let id_link2_vz = -0.4318 * c_q2 * q1_d;
         let id_link2_dwx = s_q2 * q1_dd + q2_d * id_link2_wy;
         let id_link2_dwy = c_q2 * q1_dd - q2_d * id_link2_wx;
-        let id_link2_dvx = 9.81 * s_q2 - 0.4318 * q2_d * q2_d + q2_d * id_link2_vy;
-        let id_link2_dvy = 9.81 * c_q2 + 0.4318 * q2_dd;
-        let id_link2_dvz = 0.4318 * q2_d * id_link2_wx - 0.4318 * c_q2 * q1_dd;
+        let id_link2_ax = 9.81 * s_q2 - 0.4318 * id_link2_wy * id_link2_wy
+            - 0.4318 * q2_d * q2_d;
+        let id_link2_ay = 9.81 * c_q2 + 0.4318 * q2_dd
+            + 0.4318 * id_link2_wx * id_link2_wy;
+        let id_link2_az = 0.4318 * q2_d * id_link2_wx - 0.4318 * id_link2_dwy;
         let (s_q3, c_q3) = libm::sincos(q3);
         let id_link3_wx = c_q3 * id_link2_wx + s_q3 * id_link2_wy;
-        let id_link3_wy = -q2_d - q3_d;
+        let id_link3_wy = -q3_d - q2_d;
         let id_link3_wz = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
-        let id_link3_vx = 0.15005 * c_q3 * id_link2_wy + s_q3 * id_link2_vy
-            - 0.15005 * s_q3 * id_link2_wx;
-        let id_link3_vy = 0.0203 * c_q3 * id_link2_wy - id_link2_vz
-            - 0.0203 * s_q3 * id_link2_wx;
-        let id_link3_vz = c_q3 * id_link2_vy - 0.15005 * s_q3 * id_link2_wy
-            - 0.15005 * c_q3 * id_link2_wx + 0.0203 * q2_d + 0.0203 * q3_d;
         let id_link3_dwx = c_q3 * id_link2_dwx + s_q3 * id_link2_dwy
             + q3_d * id_link3_wz;
-        let id_link3_dwy = -q2_dd - q3_dd;
+        let id_link3_dwy = -q3_dd - q2_dd;
         let id_link3_dwz = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
             - q3_d * id_link3_wx;
-        let id_link3_dvx = c_q3 * id_link2_dvx + 0.15005 * c_q3 * id_link2_dwy
-            + s_q3 * id_link2_dvy - 0.15005 * s_q3 * id_link2_dwx
-            + 0.0203 * q3_d * id_link3_wy + q3_d * id_link3_vz;
-        let id_link3_dvy = 0.0203 * c_q3 * id_link2_dwy - id_link2_dvz
-            - 0.0203 * s_q3 * id_link2_dwx - 0.0203 * q3_d * id_link3_wx;
-        let id_link3_dvz = c_q3 * id_link2_dvy - s_q3 * id_link2_dvx
-            - 0.15005 * s_q3 * id_link2_dwy - 0.15005 * c_q3 * id_link2_dwx
-            + 0.0203 * q2_dd + 0.0203 * q3_dd - q3_d * id_link3_vx;
+        let s5_t0 = id_link3_wz * id_link3_wz;
+        let id_link3_ax = c_q3 * id_link2_ax + s_q3 * id_link2_ay
+            + 0.15005 * id_link3_dwz - 0.15005 * id_link3_wx * id_link3_wy
+            - 0.0203 * id_link3_wy * id_link3_wy - 0.0203 * s5_t0;
+        let id_link3_ay = 0.0203 * id_link3_dwz - id_link2_az + 0.15005 * s5_t0
+            + 0.0203 * id_link3_wx * id_link3_wy + 0.15005 * id_link3_wx * id_link3_wx;
+        let id_link3_az = c_q3 * id_link2_ay - s_q3 * id_link2_ax
+            - 0.15005 * id_link3_dwx - 0.0203 * id_link3_dwy
+            + 0.0203 * id_link3_wx * id_link3_wz - 0.15005 * id_link3_wy * id_link3_wz;
         let (s_q4, c_q4) = libm::sincos(q4);
         let id_link4_wx = c_q4 * id_link3_wx + s_q4 * id_link3_wy;
         let id_link4_wy = q4_d + id_link3_wz;
         let id_link4_wz = s_q4 * id_link3_wx - c_q4 * id_link3_wy;
-        let id_link4_vx = c_q4 * id_link3_vx + 0.4318 * c_q4 * id_link3_wy
-            + s_q4 * id_link3_vy - 0.4318 * s_q4 * id_link3_wx;
-        let id_link4_vz = s_q4 * id_link3_vx + 0.4318 * s_q4 * id_link3_wy
-            - c_q4 * id_link3_vy + 0.4318 * c_q4 * id_link3_wx;
         let id_link4_dwx = c_q4 * id_link3_dwx + s_q4 * id_link3_dwy
             - q4_d * id_link4_wz;
         let id_link4_dwy = q4_dd + id_link3_dwz;
         let id_link4_dwz = s_q4 * id_link3_dwx - c_q4 * id_link3_dwy
             + q4_d * id_link4_wx;
-        let id_link4_dvx = c_q4 * id_link3_dvx + 0.4318 * c_q4 * id_link3_dwy
-            + s_q4 * id_link3_dvy - 0.4318 * s_q4 * id_link3_dwx - q4_d * id_link4_vz;
-        let id_link4_dvz = s_q4 * id_link3_dvx + 0.4318 * s_q4 * id_link3_dwy
-            - c_q4 * id_link3_dvy + 0.4318 * c_q4 * id_link3_dwx + q4_d * id_link4_vx;
+        let id_link4_ux = id_link3_ax + 0.4318 * id_link3_dwy
+            + 0.4318 * id_link3_wx * id_link3_wz;
+        let id_link4_uy = id_link3_ay - 0.4318 * id_link3_dwx
+            + 0.4318 * id_link3_wy * id_link3_wz;
+        let id_link4_uz = id_link3_az - 0.4318 * id_link3_wx * id_link3_wx
+            - 0.4318 * id_link3_wy * id_link3_wy;
+        let id_link4_ax = c_q4 * id_link4_ux + s_q4 * id_link4_uy;
+        let id_link4_az = s_q4 * id_link4_ux - c_q4 * id_link4_uy;
         let (s_q5, c_q5) = libm::sincos(q5);
         let id_link5_wx = c_q5 * id_link4_wx + s_q5 * id_link4_wy;
-        let id_link5_wy = -id_link4_wz - q5_d;
+        let id_link5_wy = -q5_d - id_link4_wz;
         let id_link5_wz = c_q5 * id_link4_wy - s_q5 * id_link4_wx;
-        let id_link5_vx = c_q5 * id_link4_vx + s_q5 * id_link3_vz;
-        let id_link5_vy = -id_link4_vz;
-        let id_link5_vz = c_q5 * id_link3_vz - s_q5 * id_link4_vx;
         let id_link5_dwx = c_q5 * id_link4_dwx + s_q5 * id_link4_dwy
             + q5_d * id_link5_wz;
-        let id_link5_dwy = -id_link4_dwz - q5_dd;
+        let id_link5_dwy = -q5_dd - id_link4_dwz;
         let id_link5_dwz = c_q5 * id_link4_dwy - s_q5 * id_link4_dwx
             - q5_d * id_link5_wx;
-        let id_link5_dvx = c_q5 * id_link4_dvx + s_q5 * id_link3_dvz
-            + q5_d * id_link5_vz;
-        let id_link5_dvy = -id_link4_dvz;
-        let id_link5_dvz = c_q5 * id_link3_dvz - s_q5 * id_link4_dvx
-            - q5_d * id_link5_vx;
+        let id_link5_ax = c_q5 * id_link4_ax + s_q5 * id_link4_uz;
+        let id_link5_ay = -id_link4_az;
+        let id_link5_az = c_q5 * id_link4_uz - s_q5 * id_link4_ax;
         let (s_q6, c_q6) = libm::sincos(q6);
         let id_link6_wx = c_q6 * id_link5_wx + s_q6 * id_link5_wy;
         let id_link6_wy = c_q6 * id_link5_wy - s_q6 * id_link5_wx;
         let id_link6_wz = q6_d + id_link5_wz;
-        let id_link6_vx = c_q6 * id_link5_vx + s_q6 * id_link5_vy;
-        let id_link6_vy = c_q6 * id_link5_vy - s_q6 * id_link5_vx;
         let id_link6_dwx = c_q6 * id_link5_dwx + s_q6 * id_link5_dwy
             + q6_d * id_link6_wy;
         let id_link6_dwy = c_q6 * id_link5_dwy - s_q6 * id_link5_dwx
             - q6_d * id_link6_wx;
         let id_link6_dwz = q6_dd + id_link5_dwz;
-        let id_link6_dvx = c_q6 * id_link5_dvx + s_q6 * id_link5_dvy
-            + q6_d * id_link6_vy;
-        let id_link6_dvy = c_q6 * id_link5_dvy - s_q6 * id_link5_dvx
-            - q6_d * id_link6_vx;
-        let id_link6_nx = 0.00024216 * id_link6_dwx - 0.00288 * id_link6_dvy
-            - 0.00288 * id_link6_wz * id_link6_vx
-            - 0.00020216 * id_link6_wy * id_link6_wz
-            + 0.00288 * id_link5_vz * id_link6_wx;
-        let id_link6_ny = 0.00288 * id_link6_dvx + 0.00024216 * id_link6_dwy
-            - 0.00288 * id_link6_wz * id_link6_vy
-            + 0.00020216 * id_link6_wx * id_link6_wz
-            + 0.00288 * id_link5_vz * id_link6_wy;
-        let id_link6_nz = 4e-5 * id_link6_dwz;
-        let id_link6_fx = 0.09 * id_link6_dvx + 0.00288 * id_link6_dwy
-            + 0.09 * id_link5_vz * id_link6_wy + 0.00288 * id_link6_wx * id_link6_wz
-            - 0.09 * id_link6_wz * id_link6_vy;
-        let id_link6_fy = 0.09 * id_link6_dvy - 0.00288 * id_link6_dwx
-            + 0.09 * id_link6_wz * id_link6_vx + 0.00288 * id_link6_wy * id_link6_wz
-            - 0.09 * id_link5_vz * id_link6_wx;
-        let id_link6_fz = 0.09 * id_link5_dvz + 0.09 * id_link6_wx * id_link6_vy
-            - 0.00288 * id_link6_wx * id_link6_wx - 0.00288 * id_link6_wy * id_link6_wy
-            - 0.09 * id_link6_wy * id_link6_vx;
+        let id_link6_ax = c_q6 * id_link5_ax + s_q6 * id_link5_ay;
+        let id_link6_ay = c_q6 * id_link5_ay - s_q6 * id_link5_ax;
+        let id_link6_fbx = 0.09 * id_link6_ax + 0.00288 * id_link6_dwy
+            + 0.00288 * id_link6_wx * id_link6_wz;
+        let id_link6_fby = 0.09 * id_link6_ay - 0.00288 * id_link6_dwx
+            + 0.00288 * id_link6_wy * id_link6_wz;
+        let id_link6_fbz = 0.09 * id_link5_az - 0.00288 * id_link6_wx * id_link6_wx
+            - 0.00288 * id_link6_wy * id_link6_wy;
+        let id_link6_iwx = 0.00015 * id_link6_wx;
+        let id_link6_iwy = 0.00015 * id_link6_wy;
+        let id_link6_iwz = 4e-5 * id_link6_wz;
+        let id_link6_nx = 0.00015 * id_link6_dwx + id_link6_wy * id_link6_iwz
+            - id_link6_wz * id_link6_iwy - 0.032 * id_link6_fby;
+        let id_link6_ny = 0.00015 * id_link6_dwy + id_link6_wz * id_link6_iwx
+            - id_link6_wx * id_link6_iwz + 0.032 * id_link6_fbx;
+        let id_link6_nz = 4e-5 * id_link6_dwz + id_link6_wx * id_link6_iwy
+            - id_link6_wy * id_link6_iwx;
+        let id_link6_rfx = c_q6 * id_link6_fbx - s_q6 * id_link6_fby;
+        let id_link6_rfy = s_q6 * id_link6_fbx + c_q6 * id_link6_fby;
+        let id_link5_fbx = 0.34 * id_link5_ax;
+        let id_link5_fby = 0.34 * id_link5_ay;
+        let id_link5_fbz = 0.34 * id_link5_az;
+        let id_link5_iwx = 0.0003 * id_link5_wx;
+        let id_link5_iwy = 0.0004 * id_link5_wy;
+        let id_link5_iwz = 0.0003 * id_link5_wz;
+        let id_link5_fx = id_link6_rfx + id_link5_fbx;
+        let id_link5_fy = id_link6_rfy + id_link5_fby;
+        let id_link5_fz = id_link6_fbz + id_link5_fbz;
         let id_link5_nx = c_q6 * id_link6_nx - s_q6 * id_link6_ny + 0.0003 * id_link5_dwx
-            - 0.0001 * id_link5_wy * id_link5_wz;
-        let id_link5_ny = s_q6 * id_link6_nx + c_q6 * id_link6_ny
-            + 0.0004 * id_link5_dwy;
+            + id_link5_wy * id_link5_iwz - id_link5_wz * id_link5_iwy;
+        let id_link5_ny = s_q6 * id_link6_nx + c_q6 * id_link6_ny + 0.0004 * id_link5_dwy
+            + id_link5_wz * id_link5_iwx - id_link5_wx * id_link5_iwz;
         let id_link5_nz = id_link6_nz + 0.0003 * id_link5_dwz
-            + 0.0001 * id_link5_wx * id_link5_wy;
-        let id_link5_fx = c_q6 * id_link6_fx - s_q6 * id_link6_fy + 0.34 * id_link5_dvx
-            + 0.34 * id_link5_wy * id_link5_vz - 0.34 * id_link5_wz * id_link5_vy;
-        let id_link5_fy = s_q6 * id_link6_fx + c_q6 * id_link6_fy + 0.34 * id_link5_dvy
-            + 0.34 * id_link5_wz * id_link5_vx - 0.34 * id_link5_wx * id_link5_vz;
-        let id_link5_fz = id_link6_fz + 0.34 * id_link5_dvz
-            + 0.34 * id_link5_wx * id_link5_vy - 0.34 * id_link5_wy * id_link5_vx;
-        let id_link4_nx = c_q5 * id_link5_nx - s_q5 * id_link5_nz
-            + 0.01558 * id_link4_dvz + 0.00209602 * id_link4_dwx
-            - 0.01558 * id_link4_wy * id_link4_vx
-            + 0.00079602 * id_link4_wy * id_link4_wz
-            + 0.01558 * id_link3_vz * id_link4_wx;
-        let id_link4_ny = s_q5 * id_link5_nx + c_q5 * id_link5_nz
-            + 0.0013 * id_link4_dwy;
-        let id_link4_nz = 0.00209602 * id_link4_dwz - id_link5_ny
-            - 0.01558 * id_link4_dvx - 0.01558 * id_link4_wy * id_link4_vz
-            - 0.00079602 * id_link4_wx * id_link4_wy
-            + 0.01558 * id_link3_vz * id_link4_wz;
-        let id_link4_fx = c_q5 * id_link5_fx - s_q5 * id_link5_fz + 0.82 * id_link4_dvx
-            - 0.01558 * id_link4_dwz + 0.82 * id_link4_wy * id_link4_vz
-            + 0.01558 * id_link4_wx * id_link4_wy - 0.82 * id_link3_vz * id_link4_wz;
-        let id_link4_fy = s_q5 * id_link5_fx + c_q5 * id_link5_fz + 0.82 * id_link3_dvz
-            + 0.82 * id_link4_wz * id_link4_vx - 0.01558 * id_link4_wz * id_link4_wz
-            - 0.01558 * id_link4_wx * id_link4_wx - 0.82 * id_link4_wx * id_link4_vz;
-        let id_link4_fz = 0.82 * id_link4_dvz - id_link5_fy + 0.01558 * id_link4_dwx
-            + 0.82 * id_link3_vz * id_link4_wx + 0.01558 * id_link4_wy * id_link4_wz
-            - 0.82 * id_link4_wy * id_link4_vx;
-        let s13_t0 = id_link3_wy * id_link3_wy;
-        let s13_t1 = id_link3_wz * id_link3_wz;
-        let s13_t2 = id_link3_wx * id_link3_wx;
-        let id_link3_nx = c_q4 * id_link4_nx + s_q4 * id_link4_nz
-            + 0.4318 * c_q4 * id_link4_fz - 0.4318 * s_q4 * id_link4_fx
-            - 0.06768 * id_link3_dvz - 0.001373904 * id_link3_dwy
-            + 0.0068208 * id_link3_dwz - 0.336 * id_link3_dvy
-            + 0.090474288 * id_link3_dwx + 0.0068208 * id_link3_wx * id_link3_wy
-            + 0.0047376 * s13_t0 + 0.06768 * id_link3_wy * id_link3_vx
-            + 0.001373904 * id_link3_wx * id_link3_wz - 0.0047376 * s13_t1
-            - 0.336 * id_link3_wz * id_link3_vx - 0.096065712 * id_link3_wy * id_link3_wz
-            - 0.06768 * id_link3_wx * id_link3_vy + 0.336 * id_link3_wx * id_link3_vz;
-        let id_link3_ny = s_q4 * id_link4_nx - c_q4 * id_link4_nz
-            + 0.4318 * c_q4 * id_link4_fx + 0.4318 * s_q4 * id_link4_fz
-            + 0.336 * id_link3_dvx + 0.0047376 * id_link3_dwz
-            - 0.001373904 * id_link3_dwx + 0.09744 * id_link3_dvz
-            + 0.111498032 * id_link3_dwy - 0.001373904 * id_link3_wy * id_link3_wz
-            + 0.0068208 * s13_t1 - 0.336 * id_link3_wz * id_link3_vy
-            - 0.0047376 * id_link3_wx * id_link3_wy - 0.0068208 * s13_t2
-            + 0.09744 * id_link3_wx * id_link3_vy
-            + 0.075041968 * id_link3_wx * id_link3_wz + 0.336 * id_link3_wy * id_link3_vz
-            - 0.09744 * id_link3_wy * id_link3_vx;
-        let id_link3_nz = id_link4_ny - 0.09744 * id_link3_dvy + 0.0068208 * id_link3_dwx
-            + 0.0047376 * id_link3_dwy + 0.06768 * id_link3_dvx
-            + 0.01543232 * id_link3_dwz + 0.0047376 * id_link3_wx * id_link3_wz
-            - 0.001373904 * s13_t2 + 0.09744 * id_link3_wx * id_link3_vz
-            - 0.0068208 * id_link3_wy * id_link3_wz + 0.001373904 * s13_t0
-            + 0.06768 * id_link3_wy * id_link3_vz
-            + 0.021023744 * id_link3_wx * id_link3_wy
-            - 0.09744 * id_link3_wz * id_link3_vx - 0.06768 * id_link3_wz * id_link3_vy;
-        let id_link3_fx = c_q4 * id_link4_fx + s_q4 * id_link4_fz + 4.8 * id_link3_dvx
-            + 0.336 * id_link3_dwy + 0.06768 * id_link3_dwz
-            + 4.8 * id_link3_wy * id_link3_vz - 0.06768 * id_link3_wx * id_link3_wy
-            + 0.09744 * s13_t0 + 0.336 * id_link3_wx * id_link3_wz + 0.09744 * s13_t1
-            - 4.8 * id_link3_wz * id_link3_vy;
-        let id_link3_fy = s_q4 * id_link4_fx - c_q4 * id_link4_fz + 4.8 * id_link3_dvy
+            + id_link5_wx * id_link5_iwy - id_link5_wy * id_link5_iwx;
+        let id_link5_rfx = c_q5 * id_link5_fx - s_q5 * id_link5_fz;
+        let id_link5_rfy = s_q5 * id_link5_fx + c_q5 * id_link5_fz;
+        let id_link5_rfz = -id_link5_fy;
+        let id_link4_fbx = 0.82 * id_link4_ax - 0.01558 * id_link4_dwz
+            + 0.01558 * id_link4_wx * id_link4_wy;
+        let id_link4_fby = 0.82 * id_link4_uz - 0.01558 * id_link4_wz * id_link4_wz
+            - 0.01558 * id_link4_wx * id_link4_wx;
+        let id_link4_fbz = 0.82 * id_link4_az + 0.01558 * id_link4_dwx
+            + 0.01558 * id_link4_wy * id_link4_wz;
+        let id_link4_iwx = 0.0018 * id_link4_wx;
+        let id_link4_iwy = 0.0013 * id_link4_wy;
+        let id_link4_iwz = 0.0018 * id_link4_wz;
+        let id_link4_fx = id_link5_rfx + id_link4_fbx;
+        let id_link4_fy = id_link5_rfy + id_link4_fby;
+        let id_link4_fz = id_link5_rfz + id_link4_fbz;
+        let id_link4_nx = c_q5 * id_link5_nx - s_q5 * id_link5_nz + 0.0018 * id_link4_dwx
+            + id_link4_wy * id_link4_iwz - id_link4_wz * id_link4_iwy
+            + 0.019 * id_link4_fbz;
+        let id_link4_ny = s_q5 * id_link5_nx + c_q5 * id_link5_nz + 0.0013 * id_link4_dwy
+            + id_link4_wz * id_link4_iwx - id_link4_wx * id_link4_iwz;
+        let id_link4_nz = 0.0018 * id_link4_dwz - id_link5_ny
+            + id_link4_wx * id_link4_iwy - id_link4_wy * id_link4_iwx
+            - 0.019 * id_link4_fbx;
+        let id_link4_rfx = c_q4 * id_link4_fx + s_q4 * id_link4_fz;
+        let id_link4_rfy = s_q4 * id_link4_fx - c_q4 * id_link4_fz;
+        let s25_t0 = id_link3_wy * id_link3_wy;
+        let s25_t1 = id_link3_wx * id_link3_wx;
+        let id_link3_fbx = 0.09744 * s5_t0 + 4.8 * id_link3_ax + 0.336 * id_link3_dwy
+            + 0.06768 * id_link3_dwz + 0.09744 * s25_t0
+            - 0.06768 * id_link3_wx * id_link3_wy + 0.336 * id_link3_wx * id_link3_wz;
+        let id_link3_fby = 4.8 * id_link3_ay - 0.09744 * id_link3_wx * id_link3_wy
             - 0.09744 * id_link3_dwz - 0.336 * id_link3_dwx
-            + 4.8 * id_link3_wz * id_link3_vx + 0.336 * id_link3_wy * id_link3_wz
-            + 0.06768 * s13_t1 - 0.09744 * id_link3_wx * id_link3_wy + 0.06768 * s13_t2
-            - 4.8 * id_link3_wx * id_link3_vz;
-        let id_link3_fz = id_link4_fy + 4.8 * id_link3_dvz - 0.06768 * id_link3_dwx
-            + 0.09744 * id_link3_dwy + 4.8 * id_link3_wx * id_link3_vy
-            - 0.09744 * id_link3_wx * id_link3_wz - 0.336 * s13_t2
-            - 0.06768 * id_link3_wy * id_link3_wz - 0.336 * s13_t0
-            - 4.8 * id_link3_wy * id_link3_vx;
-        let s14_t0 = q2_d * q2_d;
-        let s14_t1 = id_link2_wy * id_link2_wy;
-        let s14_t2 = id_link2_wx * id_link2_wx;
-        let id_link2_nx = c_q3 * id_link3_nx - s_q3 * id_link3_nz
-            - 0.0203 * s_q3 * id_link3_fy - 0.15005 * c_q3 * id_link3_fz
-            - 0.15005 * s_q3 * id_link3_fx + 0.1044 * id_link2_dvz
-            + 0.03798072 * id_link2_dwy + 1.4401023 * q2_dd - 3.9585 * id_link2_dvy
-            + 1.03118515 * id_link2_dwx + 1.4401023 * id_link2_wx * id_link2_wy
-            - 0.023751 * s14_t1 - 0.03798072 * q2_d * id_link2_wx + 0.023751 * s14_t0
-            - 0.88493235 * q2_d * id_link2_wy + 0.1044 * id_link2_wx * id_link2_vy
-            + 3.9585 * id_link2_wx * id_link2_vz;
-        let id_link2_ny = s_q3 * id_link3_nx + c_q3 * id_link3_nz
-            + 0.15005 * c_q3 * id_link3_fx - 0.15005 * s_q3 * id_link3_fz
-            + 0.0203 * c_q3 * id_link3_fy + 3.9585 * id_link2_dvx - 0.023751 * q2_dd
-            + 0.03798072 * id_link2_dwx + 6.33012 * id_link2_dvz
-            + 3.727456406 * id_link2_dwy + 0.03798072 * q2_d * id_link2_wy
-            + 1.4401023 * s14_t0 - 3.9585 * q2_d * id_link2_vy
-            + 0.023751 * id_link2_wx * id_link2_wy - 1.4401023 * s14_t2
-            + 6.33012 * id_link2_wx * id_link2_vy - 1.811338906 * q2_d * id_link2_wx
-            + 3.9585 * id_link2_wy * id_link2_vz;
-        let id_link2_nz = 0.0203 * id_link3_fz - id_link3_ny - 6.33012 * id_link2_dvy
-            + 1.4401023 * id_link2_dwx - 0.023751 * id_link2_dwy - 0.1044 * id_link2_dvx
-            + 2.842524056 * q2_dd - 0.023751 * q2_d * id_link2_wx + 0.03798072 * s14_t2
-            + 6.33012 * id_link2_wx * id_link2_vz - 1.4401023 * q2_d * id_link2_wy
-            - 0.03798072 * s14_t1 - 0.1044 * id_link2_wy * id_link2_vz
-            + 2.696271256 * id_link2_wx * id_link2_wy + 0.1044 * q2_d * id_link2_vy;
-        let id_link2_fy = s_q3 * id_link3_fx + c_q3 * id_link3_fz + 17.4 * id_link2_dvy
-            - 6.33012 * q2_dd - 3.9585 * id_link2_dwx + 3.9585 * q2_d * id_link2_wy
-            - 0.1044 * s14_t0 - 6.33012 * id_link2_wx * id_link2_wy - 0.1044 * s14_t2
-            - 17.4 * id_link2_wx * id_link2_vz;
-        let id_link2_fz = 17.4 * id_link2_dvz - id_link3_fy + 0.1044 * id_link2_dwx
-            + 6.33012 * id_link2_dwy + 17.4 * id_link2_wx * id_link2_vy
-            - 6.33012 * q2_d * id_link2_wx - 3.9585 * s14_t2
-            + 0.1044 * q2_d * id_link2_wy - 3.9585 * s14_t1;
-        let id_link1_ny = s_q2 * id_link2_nx + c_q2 * id_link2_ny
-            - 0.4318 * c_q2 * id_link2_fz + 0.35 * q1_dd;
+            + 0.336 * id_link3_wy * id_link3_wz + 0.06768 * s5_t0 + 0.06768 * s25_t1;
+        let id_link3_fbz = 0.09744 * id_link3_dwy + 4.8 * id_link3_az
+            - 0.06768 * id_link3_dwx - 0.09744 * id_link3_wx * id_link3_wz
+            - 0.336 * s25_t1 - 0.06768 * id_link3_wy * id_link3_wz - 0.336 * s25_t0;
+        let id_link3_iwx = 0.066 * id_link3_wx;
+        let id_link3_iwy = 0.086 * id_link3_wy;
+        let id_link3_iwz = 0.0125 * id_link3_wz;
+        let id_link3_fx = id_link4_rfx + id_link3_fbx;
+        let id_link3_fy = id_link4_rfy + id_link3_fby;
+        let id_link3_fz = id_link4_fy + id_link3_fbz;
+        let id_link3_nx = c_q4 * id_link4_nx + s_q4 * id_link4_nz - 0.4318 * id_link4_rfy
+            + 0.066 * id_link3_dwx + id_link3_wy * id_link3_iwz
+            - id_link3_wz * id_link3_iwy - 0.0141 * id_link3_fbz - 0.07 * id_link3_fby;
+        let id_link3_ny = s_q4 * id_link4_nx - c_q4 * id_link4_nz + 0.4318 * id_link4_rfx
+            + 0.086 * id_link3_dwy + id_link3_wz * id_link3_iwx
+            - id_link3_wx * id_link3_iwz + 0.07 * id_link3_fbx + 0.0203 * id_link3_fbz;
+        let id_link3_nz = id_link4_ny + 0.0125 * id_link3_dwz
+            + id_link3_wx * id_link3_iwy - id_link3_wy * id_link3_iwx
+            - 0.0203 * id_link3_fby + 0.0141 * id_link3_fbx;
+        let id_link3_rfy = s_q3 * id_link3_fx + c_q3 * id_link3_fz;
+        let id_link3_rfz = -id_link3_fy;
+        let id_link3_mx = id_link3_nx - 0.15005 * id_link3_fz;
+        let id_link3_my = id_link3_ny - 0.0203 * id_link3_fz;
+        let id_link3_mz = id_link3_nz + 0.0203 * id_link3_fy + 0.15005 * id_link3_fx;
+        let s29_t0 = id_link2_wy * id_link2_wy;
+        let s29_t1 = q2_d * q2_d;
+        let s29_t2 = id_link2_wx * id_link2_wx;
+        let id_link2_fbx = 17.4 * id_link2_ax + 3.9585 * id_link2_dwy - 0.1044 * q2_dd
+            + 0.1044 * id_link2_wx * id_link2_wy + 6.33012 * s29_t0
+            + 3.9585 * q2_d * id_link2_wx + 6.33012 * s29_t1;
+        let id_link2_fby = 17.4 * id_link2_ay - 6.33012 * q2_dd - 3.9585 * id_link2_dwx
+            + 3.9585 * q2_d * id_link2_wy - 0.1044 * s29_t1
+            - 6.33012 * id_link2_wx * id_link2_wy - 0.1044 * s29_t2;
+        let id_link2_fbz = 17.4 * id_link2_az + 0.1044 * id_link2_dwx
+            + 6.33012 * id_link2_dwy - 6.33012 * q2_d * id_link2_wx - 3.9585 * s29_t2
+            + 0.1044 * q2_d * id_link2_wy - 3.9585 * s29_t0;
+        let id_link2_iwx = 0.13 * id_link2_wx;
+        let id_link2_iwy = 0.524 * id_link2_wy;
+        let id_link2_iwz = 0.539 * q2_d;
+        let id_link2_fy = id_link3_rfy + id_link2_fby;
+        let id_link2_fz = id_link3_rfz + id_link2_fbz;
+        let id_link2_nx = c_q3 * id_link3_mx - s_q3 * id_link3_mz + 0.13 * id_link2_dwx
+            + id_link2_wy * id_link2_iwz - q2_d * id_link2_iwy + 0.006 * id_link2_fbz
+            - 0.2275 * id_link2_fby;
+        let id_link2_ny = s_q3 * id_link3_mx + c_q3 * id_link3_mz + 0.524 * id_link2_dwy
+            + q2_d * id_link2_iwx - id_link2_wx * id_link2_iwz + 0.2275 * id_link2_fbx
+            + 0.3638 * id_link2_fbz;
+        let id_link2_nz = 0.539 * q2_dd - id_link3_my + id_link2_wx * id_link2_iwy
+            - id_link2_wy * id_link2_iwx - 0.3638 * id_link2_fby - 0.006 * id_link2_fbx;
+        let id_link2_my = id_link2_ny - 0.4318 * id_link2_fz;
+        let id_link1_ny = s_q2 * id_link2_nx + c_q2 * id_link2_my + 0.35 * q1_dd;
         // outputs
         [
             id_link1_ny + 0.784029968642 * q1_dd + 5.8018217679508 * q1_d,
@@ -2199,11 +2144,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (757 ops for this part; the Lagrangian terms would take 2444). `D` is computed by the symbolic composite-rigid-body algorithm (324 ops for this part; the Lagrangian terms would take 667).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (495 ops for this part; the Lagrangian terms would take 2444). `D` is computed by the symbolic composite-rigid-body algorithm (324 ops for this part; the Lagrangian terms would take 667).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1283 (476 add, 791 mul, 6 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 1021 (390 add, 615 mul, 6 div, 10 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2220,264 +2165,237 @@ pub mod f64 {
         let (s_q2, c_q2) = libm::sincos(q2);
         let bi_link2_wx = s_q2 * q1_d;
         let bi_link2_wy = c_q2 * q1_d;
-        let bi_link2_vy = 0.4318 * q2_d;
-        let bi_link2_vz = -0.4318 * c_q2 * q1_d;
         let bi_link2_dwx = q2_d * bi_link2_wy;
         let bi_link2_dwy = -q2_d * bi_link2_wx;
-        let bi_link2_dvx = 9.81 * s_q2 - 0.4318 * q2_d * q2_d + q2_d * bi_link2_vy;
-        let bi_link2_dvy = 9.81 * c_q2;
-        let bi_link2_dvz = 0.4318 * q2_d * bi_link2_wx;
+        let bi_link2_ax = 9.81 * s_q2 - 0.4318 * q2_d * q2_d
+            - 0.4318 * bi_link2_wy * bi_link2_wy;
+        let bi_link2_ay = 9.81 * c_q2 + 0.4318 * bi_link2_wx * bi_link2_wy;
+        let bi_link2_az = 0.4318 * q2_d * bi_link2_wx - 0.4318 * bi_link2_dwy;
         let (s_q3, c_q3) = libm::sincos(q3);
         let bi_link3_wx = c_q3 * bi_link2_wx + s_q3 * bi_link2_wy;
-        let bi_link3_wy = -q2_d - q3_d;
+        let bi_link3_wy = -q3_d - q2_d;
         let bi_link3_wz = c_q3 * bi_link2_wy - s_q3 * bi_link2_wx;
-        let bi_link3_vx = 0.15005 * c_q3 * bi_link2_wy + s_q3 * bi_link2_vy
-            - 0.15005 * s_q3 * bi_link2_wx;
-        let bi_link3_vy = 0.0203 * c_q3 * bi_link2_wy - bi_link2_vz
-            - 0.0203 * s_q3 * bi_link2_wx;
-        let bi_link3_vz = 0.0203 * q2_d + 0.0203 * q3_d - 0.15005 * s_q3 * bi_link2_wy
-            + c_q3 * bi_link2_vy - 0.15005 * c_q3 * bi_link2_wx;
         let bi_link3_dwx = c_q3 * bi_link2_dwx + s_q3 * bi_link2_dwy
             + q3_d * bi_link3_wz;
         let bi_link3_dwz = c_q3 * bi_link2_dwy - s_q3 * bi_link2_dwx
             - q3_d * bi_link3_wx;
-        let bi_link3_dvx = c_q3 * bi_link2_dvx + 0.15005 * c_q3 * bi_link2_dwy
-            + s_q3 * bi_link2_dvy - 0.15005 * s_q3 * bi_link2_dwx
-            + 0.0203 * q3_d * bi_link3_wy + q3_d * bi_link3_vz;
-        let bi_link3_dvy = 0.0203 * c_q3 * bi_link2_dwy - bi_link2_dvz
-            - 0.0203 * s_q3 * bi_link2_dwx - 0.0203 * q3_d * bi_link3_wx;
-        let bi_link3_dvz = c_q3 * bi_link2_dvy - s_q3 * bi_link2_dvx
-            - 0.15005 * s_q3 * bi_link2_dwy - 0.15005 * c_q3 * bi_link2_dwx
-            - q3_d * bi_link3_vx;
+        let s5_t0 = bi_link3_wz * bi_link3_wz;
+        let bi_link3_ax = c_q3 * bi_link2_ax + s_q3 * bi_link2_ay
+            + 0.15005 * bi_link3_dwz - 0.15005 * bi_link3_wx * bi_link3_wy
+            - 0.0203 * bi_link3_wy * bi_link3_wy - 0.0203 * s5_t0;
+        let bi_link3_ay = 0.0203 * bi_link3_dwz - bi_link2_az + 0.15005 * s5_t0
+            + 0.0203 * bi_link3_wx * bi_link3_wy + 0.15005 * bi_link3_wx * bi_link3_wx;
+        let bi_link3_az = c_q3 * bi_link2_ay - s_q3 * bi_link2_ax
+            - 0.15005 * bi_link3_dwx + 0.0203 * bi_link3_wx * bi_link3_wz
+            - 0.15005 * bi_link3_wy * bi_link3_wz;
         let (s_q4, c_q4) = libm::sincos(q4);
         let bi_link4_wx = c_q4 * bi_link3_wx + s_q4 * bi_link3_wy;
         let bi_link4_wy = q4_d + bi_link3_wz;
         let bi_link4_wz = s_q4 * bi_link3_wx - c_q4 * bi_link3_wy;
-        let bi_link4_vx = c_q4 * bi_link3_vx + 0.4318 * c_q4 * bi_link3_wy
-            + s_q4 * bi_link3_vy - 0.4318 * s_q4 * bi_link3_wx;
-        let bi_link4_vz = s_q4 * bi_link3_vx + 0.4318 * s_q4 * bi_link3_wy
-            - c_q4 * bi_link3_vy + 0.4318 * c_q4 * bi_link3_wx;
         let bi_link4_dwx = c_q4 * bi_link3_dwx - q4_d * bi_link4_wz;
         let bi_link4_dwz = s_q4 * bi_link3_dwx + q4_d * bi_link4_wx;
-        let bi_link4_dvx = c_q4 * bi_link3_dvx + s_q4 * bi_link3_dvy
-            - 0.4318 * s_q4 * bi_link3_dwx - q4_d * bi_link4_vz;
-        let bi_link4_dvz = s_q4 * bi_link3_dvx - c_q4 * bi_link3_dvy
-            + 0.4318 * c_q4 * bi_link3_dwx + q4_d * bi_link4_vx;
+        let bi_link4_ux = bi_link3_ax + 0.4318 * bi_link3_wx * bi_link3_wz;
+        let bi_link4_uy = bi_link3_ay - 0.4318 * bi_link3_dwx
+            + 0.4318 * bi_link3_wy * bi_link3_wz;
+        let bi_link4_uz = bi_link3_az - 0.4318 * bi_link3_wx * bi_link3_wx
+            - 0.4318 * bi_link3_wy * bi_link3_wy;
+        let bi_link4_ax = c_q4 * bi_link4_ux + s_q4 * bi_link4_uy;
+        let bi_link4_az = s_q4 * bi_link4_ux - c_q4 * bi_link4_uy;
         let (s_q5, c_q5) = libm::sincos(q5);
         let bi_link5_wx = c_q5 * bi_link4_wx + s_q5 * bi_link4_wy;
         let bi_link5_wy = -q5_d - bi_link4_wz;
         let bi_link5_wz = c_q5 * bi_link4_wy - s_q5 * bi_link4_wx;
-        let bi_link5_vx = c_q5 * bi_link4_vx + s_q5 * bi_link3_vz;
-        let bi_link5_vy = -bi_link4_vz;
-        let bi_link5_vz = c_q5 * bi_link3_vz - s_q5 * bi_link4_vx;
         let bi_link5_dwx = c_q5 * bi_link4_dwx + s_q5 * bi_link3_dwz
             + q5_d * bi_link5_wz;
         let bi_link5_dwy = -bi_link4_dwz;
         let bi_link5_dwz = c_q5 * bi_link3_dwz - s_q5 * bi_link4_dwx
             - q5_d * bi_link5_wx;
-        let bi_link5_dvx = c_q5 * bi_link4_dvx + s_q5 * bi_link3_dvz
-            + q5_d * bi_link5_vz;
-        let bi_link5_dvy = -bi_link4_dvz;
-        let bi_link5_dvz = c_q5 * bi_link3_dvz - s_q5 * bi_link4_dvx
-            - q5_d * bi_link5_vx;
+        let bi_link5_ax = c_q5 * bi_link4_ax + s_q5 * bi_link4_uz;
+        let bi_link5_ay = -bi_link4_az;
+        let bi_link5_az = c_q5 * bi_link4_uz - s_q5 * bi_link4_ax;
         let (s_q6, c_q6) = libm::sincos(q6);
         let bi_link6_wx = c_q6 * bi_link5_wx + s_q6 * bi_link5_wy;
         let bi_link6_wy = c_q6 * bi_link5_wy - s_q6 * bi_link5_wx;
         let bi_link6_wz = q6_d + bi_link5_wz;
-        let bi_link6_vx = c_q6 * bi_link5_vx + s_q6 * bi_link5_vy;
-        let bi_link6_vy = c_q6 * bi_link5_vy - s_q6 * bi_link5_vx;
         let bi_link6_dwx = c_q6 * bi_link5_dwx + s_q6 * bi_link5_dwy
             + q6_d * bi_link6_wy;
         let bi_link6_dwy = c_q6 * bi_link5_dwy - s_q6 * bi_link5_dwx
             - q6_d * bi_link6_wx;
-        let bi_link6_dvx = c_q6 * bi_link5_dvx + s_q6 * bi_link5_dvy
-            + q6_d * bi_link6_vy;
-        let bi_link6_dvy = c_q6 * bi_link5_dvy - s_q6 * bi_link5_dvx
-            - q6_d * bi_link6_vx;
-        let bi_link6_nx = 0.00024216 * bi_link6_dwx - 0.00288 * bi_link6_dvy
-            - 0.00288 * bi_link6_wz * bi_link6_vx
-            - 0.00020216 * bi_link6_wy * bi_link6_wz
-            + 0.00288 * bi_link5_vz * bi_link6_wx;
-        let bi_link6_ny = 0.00288 * bi_link6_dvx + 0.00024216 * bi_link6_dwy
-            - 0.00288 * bi_link6_wz * bi_link6_vy
-            + 0.00020216 * bi_link6_wx * bi_link6_wz
-            + 0.00288 * bi_link5_vz * bi_link6_wy;
-        let bi_link6_nz = 4e-5 * bi_link5_dwz;
-        let bi_link6_fx = 0.09 * bi_link6_dvx + 0.00288 * bi_link6_dwy
-            + 0.09 * bi_link5_vz * bi_link6_wy + 0.00288 * bi_link6_wx * bi_link6_wz
-            - 0.09 * bi_link6_wz * bi_link6_vy;
-        let bi_link6_fy = 0.09 * bi_link6_dvy - 0.00288 * bi_link6_dwx
-            + 0.09 * bi_link6_wz * bi_link6_vx + 0.00288 * bi_link6_wy * bi_link6_wz
-            - 0.09 * bi_link5_vz * bi_link6_wx;
-        let bi_link6_fz = 0.09 * bi_link5_dvz + 0.09 * bi_link6_wx * bi_link6_vy
-            - 0.00288 * bi_link6_wx * bi_link6_wx - 0.00288 * bi_link6_wy * bi_link6_wy
-            - 0.09 * bi_link6_wy * bi_link6_vx;
+        let bi_link6_ax = c_q6 * bi_link5_ax + s_q6 * bi_link5_ay;
+        let bi_link6_ay = c_q6 * bi_link5_ay - s_q6 * bi_link5_ax;
+        let bi_link6_fbx = 0.09 * bi_link6_ax + 0.00288 * bi_link6_dwy
+            + 0.00288 * bi_link6_wx * bi_link6_wz;
+        let bi_link6_fby = 0.09 * bi_link6_ay - 0.00288 * bi_link6_dwx
+            + 0.00288 * bi_link6_wy * bi_link6_wz;
+        let bi_link6_fbz = 0.09 * bi_link5_az - 0.00288 * bi_link6_wx * bi_link6_wx
+            - 0.00288 * bi_link6_wy * bi_link6_wy;
+        let bi_link6_iwx = 0.00015 * bi_link6_wx;
+        let bi_link6_iwy = 0.00015 * bi_link6_wy;
+        let bi_link6_iwz = 4e-5 * bi_link6_wz;
+        let bi_link6_nx = 0.00015 * bi_link6_dwx + bi_link6_wy * bi_link6_iwz
+            - bi_link6_wz * bi_link6_iwy - 0.032 * bi_link6_fby;
+        let bi_link6_ny = 0.00015 * bi_link6_dwy + bi_link6_wz * bi_link6_iwx
+            - bi_link6_wx * bi_link6_iwz + 0.032 * bi_link6_fbx;
+        let bi_link6_nz = 4e-5 * bi_link5_dwz + bi_link6_wx * bi_link6_iwy
+            - bi_link6_wy * bi_link6_iwx;
+        let bi_link6_rfx = c_q6 * bi_link6_fbx - s_q6 * bi_link6_fby;
+        let bi_link6_rfy = s_q6 * bi_link6_fbx + c_q6 * bi_link6_fby;
+        let bi_link5_fbx = 0.34 * bi_link5_ax;
+        let bi_link5_fby = 0.34 * bi_link5_ay;
+        let bi_link5_fbz = 0.34 * bi_link5_az;
+        let bi_link5_iwx = 0.0003 * bi_link5_wx;
+        let bi_link5_iwy = 0.0004 * bi_link5_wy;
+        let bi_link5_iwz = 0.0003 * bi_link5_wz;
+        let bi_link5_fx = bi_link6_rfx + bi_link5_fbx;
+        let bi_link5_fy = bi_link6_rfy + bi_link5_fby;
+        let bi_link5_fz = bi_link6_fbz + bi_link5_fbz;
         let bi_link5_nx = c_q6 * bi_link6_nx - s_q6 * bi_link6_ny + 0.0003 * bi_link5_dwx
-            - 0.0001 * bi_link5_wy * bi_link5_wz;
-        let bi_link5_ny = s_q6 * bi_link6_nx + c_q6 * bi_link6_ny
-            + 0.0004 * bi_link5_dwy;
+            + bi_link5_wy * bi_link5_iwz - bi_link5_wz * bi_link5_iwy;
+        let bi_link5_ny = s_q6 * bi_link6_nx + c_q6 * bi_link6_ny + 0.0004 * bi_link5_dwy
+            + bi_link5_wz * bi_link5_iwx - bi_link5_wx * bi_link5_iwz;
         let bi_link5_nz = bi_link6_nz + 0.0003 * bi_link5_dwz
-            + 0.0001 * bi_link5_wx * bi_link5_wy;
-        let bi_link5_fx = c_q6 * bi_link6_fx - s_q6 * bi_link6_fy + 0.34 * bi_link5_dvx
-            + 0.34 * bi_link5_wy * bi_link5_vz - 0.34 * bi_link5_wz * bi_link5_vy;
-        let bi_link5_fy = s_q6 * bi_link6_fx + c_q6 * bi_link6_fy + 0.34 * bi_link5_dvy
-            + 0.34 * bi_link5_wz * bi_link5_vx - 0.34 * bi_link5_wx * bi_link5_vz;
-        let bi_link5_fz = bi_link6_fz + 0.34 * bi_link5_dvz
-            + 0.34 * bi_link5_wx * bi_link5_vy - 0.34 * bi_link5_wy * bi_link5_vx;
-        let bi_link4_nx = c_q5 * bi_link5_nx - s_q5 * bi_link5_nz
-            + 0.01558 * bi_link4_dvz + 0.00209602 * bi_link4_dwx
-            - 0.01558 * bi_link4_wy * bi_link4_vx
-            + 0.00079602 * bi_link4_wy * bi_link4_wz
-            + 0.01558 * bi_link3_vz * bi_link4_wx;
-        let bi_link4_ny = s_q5 * bi_link5_nx + c_q5 * bi_link5_nz
-            + 0.0013 * bi_link3_dwz;
-        let bi_link4_nz = 0.00209602 * bi_link4_dwz - bi_link5_ny
-            - 0.01558 * bi_link4_dvx - 0.01558 * bi_link4_wy * bi_link4_vz
-            - 0.00079602 * bi_link4_wx * bi_link4_wy
-            + 0.01558 * bi_link3_vz * bi_link4_wz;
-        let bi_link4_fx = c_q5 * bi_link5_fx - s_q5 * bi_link5_fz + 0.82 * bi_link4_dvx
-            - 0.01558 * bi_link4_dwz + 0.82 * bi_link4_wy * bi_link4_vz
-            + 0.01558 * bi_link4_wx * bi_link4_wy - 0.82 * bi_link3_vz * bi_link4_wz;
-        let bi_link4_fy = s_q5 * bi_link5_fx + c_q5 * bi_link5_fz + 0.82 * bi_link3_dvz
-            + 0.82 * bi_link4_wz * bi_link4_vx - 0.01558 * bi_link4_wz * bi_link4_wz
-            - 0.01558 * bi_link4_wx * bi_link4_wx - 0.82 * bi_link4_wx * bi_link4_vz;
-        let bi_link4_fz = 0.82 * bi_link4_dvz - bi_link5_fy + 0.01558 * bi_link4_dwx
-            + 0.82 * bi_link3_vz * bi_link4_wx + 0.01558 * bi_link4_wy * bi_link4_wz
-            - 0.82 * bi_link4_wy * bi_link4_vx;
-        let s13_t0 = bi_link3_wy * bi_link3_wy;
-        let s13_t1 = bi_link3_wz * bi_link3_wz;
-        let s13_t2 = bi_link3_wx * bi_link3_wx;
-        let bi_link3_nx = c_q4 * bi_link4_nx + s_q4 * bi_link4_nz
-            + 0.4318 * c_q4 * bi_link4_fz - 0.4318 * s_q4 * bi_link4_fx
-            - 0.06768 * bi_link3_dvz + 0.0068208 * bi_link3_dwz - 0.336 * bi_link3_dvy
-            + 0.090474288 * bi_link3_dwx + 0.0068208 * bi_link3_wx * bi_link3_wy
-            + 0.0047376 * s13_t0 + 0.06768 * bi_link3_wy * bi_link3_vx
-            + 0.001373904 * bi_link3_wx * bi_link3_wz - 0.0047376 * s13_t1
-            - 0.336 * bi_link3_wz * bi_link3_vx - 0.096065712 * bi_link3_wy * bi_link3_wz
-            - 0.06768 * bi_link3_wx * bi_link3_vy + 0.336 * bi_link3_wx * bi_link3_vz;
-        let bi_link3_ny = s_q4 * bi_link4_nx - c_q4 * bi_link4_nz
-            + 0.4318 * c_q4 * bi_link4_fx + 0.4318 * s_q4 * bi_link4_fz
-            + 0.336 * bi_link3_dvx + 0.0047376 * bi_link3_dwz
-            - 0.001373904 * bi_link3_dwx + 0.09744 * bi_link3_dvz
-            - 0.001373904 * bi_link3_wy * bi_link3_wz + 0.0068208 * s13_t1
-            - 0.336 * bi_link3_wz * bi_link3_vy - 0.0047376 * bi_link3_wx * bi_link3_wy
-            - 0.0068208 * s13_t2 + 0.09744 * bi_link3_wx * bi_link3_vy
-            + 0.075041968 * bi_link3_wx * bi_link3_wz + 0.336 * bi_link3_wy * bi_link3_vz
-            - 0.09744 * bi_link3_wy * bi_link3_vx;
-        let bi_link3_nz = bi_link4_ny - 0.09744 * bi_link3_dvy + 0.0068208 * bi_link3_dwx
-            + 0.06768 * bi_link3_dvx + 0.01543232 * bi_link3_dwz
-            + 0.0047376 * bi_link3_wx * bi_link3_wz - 0.001373904 * s13_t2
-            + 0.09744 * bi_link3_wx * bi_link3_vz - 0.0068208 * bi_link3_wy * bi_link3_wz
-            + 0.001373904 * s13_t0 + 0.06768 * bi_link3_wy * bi_link3_vz
-            + 0.021023744 * bi_link3_wx * bi_link3_wy
-            - 0.09744 * bi_link3_wz * bi_link3_vx - 0.06768 * bi_link3_wz * bi_link3_vy;
-        let bi_link3_fx = c_q4 * bi_link4_fx + s_q4 * bi_link4_fz + 4.8 * bi_link3_dvx
-            + 0.06768 * bi_link3_dwz + 4.8 * bi_link3_wy * bi_link3_vz
-            - 0.06768 * bi_link3_wx * bi_link3_wy + 0.09744 * s13_t0
-            + 0.336 * bi_link3_wx * bi_link3_wz + 0.09744 * s13_t1
-            - 4.8 * bi_link3_wz * bi_link3_vy;
-        let bi_link3_fy = s_q4 * bi_link4_fx - c_q4 * bi_link4_fz + 4.8 * bi_link3_dvy
+            + bi_link5_wx * bi_link5_iwy - bi_link5_wy * bi_link5_iwx;
+        let bi_link5_rfx = c_q5 * bi_link5_fx - s_q5 * bi_link5_fz;
+        let bi_link5_rfy = s_q5 * bi_link5_fx + c_q5 * bi_link5_fz;
+        let bi_link5_rfz = -bi_link5_fy;
+        let bi_link4_fbx = 0.82 * bi_link4_ax - 0.01558 * bi_link4_dwz
+            + 0.01558 * bi_link4_wx * bi_link4_wy;
+        let bi_link4_fby = 0.82 * bi_link4_uz - 0.01558 * bi_link4_wz * bi_link4_wz
+            - 0.01558 * bi_link4_wx * bi_link4_wx;
+        let bi_link4_fbz = 0.82 * bi_link4_az + 0.01558 * bi_link4_dwx
+            + 0.01558 * bi_link4_wy * bi_link4_wz;
+        let bi_link4_iwx = 0.0018 * bi_link4_wx;
+        let bi_link4_iwy = 0.0013 * bi_link4_wy;
+        let bi_link4_iwz = 0.0018 * bi_link4_wz;
+        let bi_link4_fx = bi_link5_rfx + bi_link4_fbx;
+        let bi_link4_fy = bi_link5_rfy + bi_link4_fby;
+        let bi_link4_fz = bi_link5_rfz + bi_link4_fbz;
+        let bi_link4_nx = c_q5 * bi_link5_nx - s_q5 * bi_link5_nz + 0.0018 * bi_link4_dwx
+            + bi_link4_wy * bi_link4_iwz - bi_link4_wz * bi_link4_iwy
+            + 0.019 * bi_link4_fbz;
+        let bi_link4_ny = s_q5 * bi_link5_nx + c_q5 * bi_link5_nz + 0.0013 * bi_link3_dwz
+            + bi_link4_wz * bi_link4_iwx - bi_link4_wx * bi_link4_iwz;
+        let bi_link4_nz = 0.0018 * bi_link4_dwz - bi_link5_ny
+            + bi_link4_wx * bi_link4_iwy - bi_link4_wy * bi_link4_iwx
+            - 0.019 * bi_link4_fbx;
+        let bi_link4_rfx = c_q4 * bi_link4_fx + s_q4 * bi_link4_fz;
+        let bi_link4_rfy = s_q4 * bi_link4_fx - c_q4 * bi_link4_fz;
+        let s25_t0 = bi_link3_wy * bi_link3_wy;
+        let s25_t1 = bi_link3_wx * bi_link3_wx;
+        let bi_link3_fbx = 0.09744 * s5_t0 + 4.8 * bi_link3_ax + 0.06768 * bi_link3_dwz
+            + 0.09744 * s25_t0 - 0.06768 * bi_link3_wx * bi_link3_wy
+            + 0.336 * bi_link3_wx * bi_link3_wz;
+        let bi_link3_fby = 4.8 * bi_link3_ay - 0.09744 * bi_link3_wx * bi_link3_wy
             - 0.09744 * bi_link3_dwz - 0.336 * bi_link3_dwx
-            + 4.8 * bi_link3_wz * bi_link3_vx + 0.336 * bi_link3_wy * bi_link3_wz
-            + 0.06768 * s13_t1 - 0.09744 * bi_link3_wx * bi_link3_wy + 0.06768 * s13_t2
-            - 4.8 * bi_link3_wx * bi_link3_vz;
-        let bi_link3_fz = bi_link4_fy + 4.8 * bi_link3_dvz - 0.06768 * bi_link3_dwx
-            + 4.8 * bi_link3_wx * bi_link3_vy - 0.09744 * bi_link3_wx * bi_link3_wz
-            - 0.336 * s13_t2 - 0.06768 * bi_link3_wy * bi_link3_wz - 0.336 * s13_t0
-            - 4.8 * bi_link3_wy * bi_link3_vx;
-        let s14_t0 = q2_d * q2_d;
-        let s14_t1 = bi_link2_wy * bi_link2_wy;
-        let s14_t2 = bi_link2_wx * bi_link2_wx;
-        let bi_link2_nx = 0.023751 * s14_t0 + c_q3 * bi_link3_nx - s_q3 * bi_link3_nz
-            - 0.0203 * s_q3 * bi_link3_fy - 0.15005 * c_q3 * bi_link3_fz
-            - 0.15005 * s_q3 * bi_link3_fx + 0.1044 * bi_link2_dvz
-            + 0.03798072 * bi_link2_dwy - 3.9585 * bi_link2_dvy
-            + 1.03118515 * bi_link2_dwx + 1.4401023 * bi_link2_wx * bi_link2_wy
-            - 0.023751 * s14_t1 - 0.03798072 * q2_d * bi_link2_wx
-            - 0.88493235 * q2_d * bi_link2_wy + 0.1044 * bi_link2_wx * bi_link2_vy
-            + 3.9585 * bi_link2_wx * bi_link2_vz;
-        let bi_link2_ny = 1.4401023 * s14_t0 + s_q3 * bi_link3_nx + c_q3 * bi_link3_nz
-            + 0.15005 * c_q3 * bi_link3_fx - 0.15005 * s_q3 * bi_link3_fz
-            + 0.0203 * c_q3 * bi_link3_fy + 3.9585 * bi_link2_dvx
-            + 0.03798072 * bi_link2_dwx + 6.33012 * bi_link2_dvz
-            + 3.727456406 * bi_link2_dwy + 0.03798072 * q2_d * bi_link2_wy
-            - 3.9585 * q2_d * bi_link2_vy + 0.023751 * bi_link2_wx * bi_link2_wy
-            - 1.4401023 * s14_t2 + 6.33012 * bi_link2_wx * bi_link2_vy
-            - 1.811338906 * q2_d * bi_link2_wx + 3.9585 * bi_link2_wy * bi_link2_vz;
-        let bi_link2_nz = 0.0203 * bi_link3_fz - bi_link3_ny - 6.33012 * bi_link2_dvy
-            + 1.4401023 * bi_link2_dwx - 0.023751 * bi_link2_dwy - 0.1044 * bi_link2_dvx
-            - 0.023751 * q2_d * bi_link2_wx + 0.03798072 * s14_t2
-            + 6.33012 * bi_link2_wx * bi_link2_vz - 0.03798072 * s14_t1
-            - 0.1044 * bi_link2_wy * bi_link2_vz - 1.4401023 * q2_d * bi_link2_wy
-            + 2.696271256 * bi_link2_wx * bi_link2_wy + 0.1044 * q2_d * bi_link2_vy;
-        let bi_link2_fy = s_q3 * bi_link3_fx - 0.1044 * s14_t0 + c_q3 * bi_link3_fz
-            + 17.4 * bi_link2_dvy - 3.9585 * bi_link2_dwx + 3.9585 * q2_d * bi_link2_wy
-            - 6.33012 * bi_link2_wx * bi_link2_wy - 0.1044 * s14_t2
-            - 17.4 * bi_link2_wx * bi_link2_vz;
-        let bi_link2_fz = 17.4 * bi_link2_dvz - bi_link3_fy + 0.1044 * bi_link2_dwx
-            + 6.33012 * bi_link2_dwy - 6.33012 * q2_d * bi_link2_wx
-            + 17.4 * bi_link2_wx * bi_link2_vy - 3.9585 * s14_t2 - 3.9585 * s14_t1
-            + 0.1044 * q2_d * bi_link2_wy;
-        let bi_link1_ny = s_q2 * bi_link2_nx + c_q2 * bi_link2_ny
-            - 0.4318 * c_q2 * bi_link2_fz;
+            + 0.336 * bi_link3_wy * bi_link3_wz + 0.06768 * s5_t0 + 0.06768 * s25_t1;
+        let bi_link3_fbz = 4.8 * bi_link3_az - 0.06768 * bi_link3_dwx
+            - 0.09744 * bi_link3_wx * bi_link3_wz - 0.336 * s25_t1
+            - 0.06768 * bi_link3_wy * bi_link3_wz - 0.336 * s25_t0;
+        let bi_link3_iwx = 0.066 * bi_link3_wx;
+        let bi_link3_iwy = 0.086 * bi_link3_wy;
+        let bi_link3_iwz = 0.0125 * bi_link3_wz;
+        let bi_link3_fx = bi_link4_rfx + bi_link3_fbx;
+        let bi_link3_fy = bi_link4_rfy + bi_link3_fby;
+        let bi_link3_fz = bi_link4_fy + bi_link3_fbz;
+        let bi_link3_nx = c_q4 * bi_link4_nx + s_q4 * bi_link4_nz - 0.4318 * bi_link4_rfy
+            + 0.066 * bi_link3_dwx + bi_link3_wy * bi_link3_iwz
+            - bi_link3_wz * bi_link3_iwy - 0.0141 * bi_link3_fbz - 0.07 * bi_link3_fby;
+        let bi_link3_ny = s_q4 * bi_link4_nx - c_q4 * bi_link4_nz + 0.4318 * bi_link4_rfx
+            + bi_link3_wz * bi_link3_iwx - bi_link3_wx * bi_link3_iwz
+            + 0.07 * bi_link3_fbx + 0.0203 * bi_link3_fbz;
+        let bi_link3_nz = bi_link4_ny + 0.0125 * bi_link3_dwz
+            + bi_link3_wx * bi_link3_iwy - bi_link3_wy * bi_link3_iwx
+            - 0.0203 * bi_link3_fby + 0.0141 * bi_link3_fbx;
+        let bi_link3_rfy = s_q3 * bi_link3_fx + c_q3 * bi_link3_fz;
+        let bi_link3_rfz = -bi_link3_fy;
+        let bi_link3_mx = bi_link3_nx - 0.15005 * bi_link3_fz;
+        let bi_link3_my = bi_link3_ny - 0.0203 * bi_link3_fz;
+        let bi_link3_mz = bi_link3_nz + 0.0203 * bi_link3_fy + 0.15005 * bi_link3_fx;
+        let s29_t0 = q2_d * q2_d;
+        let s29_t1 = bi_link2_wy * bi_link2_wy;
+        let s29_t2 = bi_link2_wx * bi_link2_wx;
+        let bi_link2_fbx = 6.33012 * s29_t0 + 17.4 * bi_link2_ax + 3.9585 * bi_link2_dwy
+            + 0.1044 * bi_link2_wx * bi_link2_wy + 6.33012 * s29_t1
+            + 3.9585 * q2_d * bi_link2_wx;
+        let bi_link2_fby = 17.4 * bi_link2_ay - 0.1044 * s29_t0 - 3.9585 * bi_link2_dwx
+            + 3.9585 * q2_d * bi_link2_wy - 6.33012 * bi_link2_wx * bi_link2_wy
+            - 0.1044 * s29_t2;
+        let bi_link2_fbz = 17.4 * bi_link2_az + 0.1044 * bi_link2_dwx
+            + 6.33012 * bi_link2_dwy - 6.33012 * q2_d * bi_link2_wx - 3.9585 * s29_t2
+            - 3.9585 * s29_t1 + 0.1044 * q2_d * bi_link2_wy;
+        let bi_link2_iwx = 0.13 * bi_link2_wx;
+        let bi_link2_iwy = 0.524 * bi_link2_wy;
+        let bi_link2_iwz = 0.539 * q2_d;
+        let bi_link2_fy = bi_link3_rfy + bi_link2_fby;
+        let bi_link2_fz = bi_link3_rfz + bi_link2_fbz;
+        let bi_link2_nx = c_q3 * bi_link3_mx - s_q3 * bi_link3_mz + 0.13 * bi_link2_dwx
+            + bi_link2_wy * bi_link2_iwz - q2_d * bi_link2_iwy + 0.006 * bi_link2_fbz
+            - 0.2275 * bi_link2_fby;
+        let bi_link2_ny = s_q3 * bi_link3_mx + c_q3 * bi_link3_mz + 0.524 * bi_link2_dwy
+            + q2_d * bi_link2_iwx - bi_link2_wx * bi_link2_iwz + 0.2275 * bi_link2_fbx
+            + 0.3638 * bi_link2_fbz;
+        let bi_link2_nz = bi_link2_wx * bi_link2_iwy - bi_link3_my
+            - bi_link2_wy * bi_link2_iwx - 0.3638 * bi_link2_fby - 0.006 * bi_link2_fbx;
+        let bi_link2_my = bi_link2_ny - 0.4318 * bi_link2_fz;
+        let bi_link1_ny = s_q2 * bi_link2_nx + c_q2 * bi_link2_my;
         // cr_: composite-rigid-body algorithm, D
-        let s16_t0 = c_q5 * c_q5;
-        let s16_t1 = s_q5 * s_q5;
+        let s33_t0 = c_q5 * c_q5;
+        let s33_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
         let cr_link4_hy = 0.00288 * c_q5 + 0.01558;
-        let cr_link4_ixx = 0.00054216 * s16_t0 + 0.00034 * s16_t1 + 0.00209602;
+        let cr_link4_ixx = 0.00054216 * s33_t0 + 0.00034 * s33_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
-        let cr_link4_iyy = 0.00054216 * s16_t1 + 0.00034 * s16_t0 + 0.0013;
-        let s17_t0 = c_q4 * c_q4;
-        let s17_t1 = s_q4 * s_q4;
-        let s17_t2 = 0.8636 * cr_link4_hy;
+        let cr_link4_iyy = 0.00054216 * s33_t1 + 0.00034 * s33_t0 + 0.0013;
+        let s34_t0 = c_q4 * c_q4;
+        let s34_t1 = s_q4 * s_q4;
+        let s34_t2 = 0.8636 * cr_link4_hy;
         let cr_link3_hx = c_q4 * cr_link4_hx - 0.09744;
         let cr_link3_hy = s_q4 * cr_link4_hx - 0.06768;
         let cr_link3_hz = cr_link4_hy + 0.87575;
-        let cr_link3_ixx = s17_t0 * cr_link4_ixx + 0.00273818 * s17_t1 + s17_t2
+        let cr_link3_ixx = s34_t0 * cr_link4_ixx + 0.00273818 * s34_t1 + s34_t2
             + 0.323538338;
         let cr_link3_ixy = c_q4 * s_q4 * cr_link4_ixx - 0.00273818 * c_q4 * s_q4
             - 0.001373904;
         let cr_link3_ixz = c_q4 * cr_link4_ixy - 0.4318 * c_q4 * cr_link4_hx + 0.0068208;
-        let cr_link3_iyy = s17_t1 * cr_link4_ixx + 0.00273818 * s17_t0 + s17_t2
+        let cr_link3_iyy = s34_t1 * cr_link4_ixx + 0.00273818 * s34_t0 + s34_t2
             + 0.344562082;
         let cr_link3_iyz = s_q4 * cr_link4_ixy - 0.4318 * s_q4 * cr_link4_hx + 0.0047376;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let s18_t00 = c_q3 * c_q3;
-        let s18_t01 = s_q3 * s_q3;
-        let s18_t02 = c_q3 * cr_link3_hx;
-        let s18_t03 = -s_q3 * cr_link3_hz;
-        let s18_t04 = s18_t02 + s18_t03;
-        let s18_t05 = s_q3 * cr_link3_hx;
-        let s18_t06 = c_q3 * cr_link3_hz;
-        let s18_t07 = s18_t05 + s18_t06;
-        let s18_t08 = 0.0406 * cr_link3_hx;
-        let s18_t09 = -0.3001 * cr_link3_hy;
-        let cr_link2_hx = s18_t02 + s18_t03 + 0.122815 * c_q3 - 6.33012;
-        let cr_link2_hy = s18_t05 + s18_t06 + 0.122815 * s_q3 + 0.1044;
+        let s35_t00 = c_q3 * c_q3;
+        let s35_t01 = s_q3 * s_q3;
+        let s35_t02 = c_q3 * cr_link3_hx;
+        let s35_t03 = -s_q3 * cr_link3_hz;
+        let s35_t04 = s35_t02 + s35_t03;
+        let s35_t05 = s_q3 * cr_link3_hx;
+        let s35_t06 = c_q3 * cr_link3_hz;
+        let s35_t07 = s35_t05 + s35_t06;
+        let s35_t08 = 0.0406 * cr_link3_hx;
+        let s35_t09 = -0.3001 * cr_link3_hy;
+        let cr_link2_hx = s35_t02 + s35_t03 + 0.122815 * c_q3 - 6.33012;
+        let cr_link2_hy = s35_t05 + s35_t06 + 0.122815 * s_q3 + 0.1044;
         let cr_link2_hz = 4.8663025 - cr_link3_hy;
-        let cr_link2_ixx = s18_t00 * cr_link3_ixx + s18_t01 * cr_link3_izz
-            - 2.0 * c_q3 * s_q3 * cr_link3_ixz + s18_t08 + s18_t09
-            - 0.0406 * c_q3 * s18_t04 - 0.0024931445 * s18_t00 + 1.169894059625;
-        let cr_link2_ixy = c_q3 * s_q3 * cr_link3_ixx - s18_t01 * cr_link3_ixz
-            + s18_t00 * cr_link3_ixz - c_q3 * s_q3 * cr_link3_izz
-            - 0.0024931445 * c_q3 * s_q3 - 0.0203 * c_q3 * s18_t07
-            - 0.0203 * s_q3 * s18_t04 + 0.03798072;
+        let cr_link2_ixx = s35_t00 * cr_link3_ixx + s35_t01 * cr_link3_izz
+            - 2.0 * c_q3 * s_q3 * cr_link3_ixz + s35_t08 + s35_t09
+            - 0.0406 * c_q3 * s35_t04 - 0.0024931445 * s35_t00 + 1.169894059625;
+        let cr_link2_ixy = c_q3 * s_q3 * cr_link3_ixx - s35_t01 * cr_link3_ixz
+            + s35_t00 * cr_link3_ixz - c_q3 * s_q3 * cr_link3_izz
+            - 0.0024931445 * c_q3 * s_q3 - 0.0203 * c_q3 * s35_t07
+            - 0.0203 * s_q3 * s35_t04 + 0.03798072;
         let cr_link2_ixz = s_q3 * cr_link3_iyz - c_q3 * cr_link3_ixy
             - 0.15005 * c_q3 * cr_link3_hx + 0.15005 * s_q3 * cr_link3_hz
             - 0.01842839075 * c_q3 + 0.0203 * c_q3 * cr_link3_hy + 1.4401023;
-        let cr_link2_iyy = s18_t01 * cr_link3_ixx + s18_t00 * cr_link3_izz
-            + 2.0 * c_q3 * s_q3 * cr_link3_ixz + s18_t08 + s18_t09
-            - 0.0406 * s_q3 * s18_t07 - 0.0024931445 * s18_t01 + 3.866165315625;
+        let cr_link2_iyy = s35_t01 * cr_link3_ixx + s35_t00 * cr_link3_izz
+            + 2.0 * c_q3 * s_q3 * cr_link3_ixz + s35_t08 + s35_t09
+            - 0.0406 * s_q3 * s35_t07 - 0.0024931445 * s35_t01 + 3.866165315625;
         let cr_link2_iyz = 0.0203 * s_q3 * cr_link3_hy - s_q3 * cr_link3_ixy
             - c_q3 * cr_link3_iyz - 0.15005 * s_q3 * cr_link3_hx
             - 0.15005 * c_q3 * cr_link3_hz - 0.01842839075 * s_q3 - 0.023751;
-        let cr_link2_izz = cr_link3_iyy + s18_t08 + 2.8450172005;
-        let s19_t0 = s_q2 * s_q2;
-        let cr_link1_iyy = s19_t0 * cr_link2_ixx + c_q2 * c_q2 * cr_link2_iyy
+        let cr_link2_izz = cr_link3_iyy + s35_t08 + 2.8450172005;
+        let s36_t0 = s_q2 * s_q2;
+        let cr_link1_iyy = s36_t0 * cr_link2_ixx + c_q2 * c_q2 * cr_link2_iyy
             + 2.0 * c_q2 * s_q2 * cr_link2_ixy + 0.8636 * cr_link2_hx
             - 0.8636 * s_q2 * (s_q2 * cr_link2_hx + c_q2 * cr_link2_hy)
-            - 4.372281578 * s19_t0 + 4.722281578;
+            - 4.372281578 * s36_t0 + 4.722281578;
         let cr_link2_0_nx = cr_link2_ixz - 0.4318 * cr_link2_hz;
         let cr_link2_0_nz = cr_link2_izz + 0.4318 * cr_link2_hx;
         let cr_link2_0_fy = cr_link2_hx + 10.12571;
@@ -2564,7 +2482,7 @@ pub mod f64 {
         let d5_5 = 0.194104505668;
         let b0 = q1_tau - 5.8018217679508 * q1_d - bi_link1_ny;
         let b1 = q2_tau - 9.496868641825 * q2_d - 0.4318 * bi_link2_fy - bi_link2_nz;
-        let b2 = bi_link3_ny + q3_tau - 3.9804259903722 * q3_d - 0.0203 * bi_link3_fz;
+        let b2 = bi_link3_ny - 0.0203 * bi_link3_fz + q3_tau - 3.9804259903722 * q3_d;
         let b3 = q4_tau - 0.411645229697152 * q4_d - bi_link4_ny;
         let b4 = bi_link5_ny + q5_tau - 0.4272830209354 * q5_d;
         let b5 = q6_tau - 0.2158232532732 * q6_d - bi_link6_nz;
@@ -2637,11 +2555,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (347 ops for this part; `1/2 qd^T D qd` would take 729).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (286 ops for this part; `1/2 qd^T D qd` would take 729).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 347 (135 add, 202 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 286 (115 add, 161 mul, 0 div, 10 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2656,91 +2574,101 @@ pub mod f64 {
         let (s_q2, c_q2) = libm::sincos(q2);
         let p_link2_dwx = s_q2 * q1_d;
         let p_link2_dwy = c_q2 * q1_d;
-        let p_link2_dvy = 0.4318 * q2_d;
-        let p_link2_dvz = -0.4318 * c_q2 * q1_d;
+        let p_link2_ay = 0.4318 * q2_d;
+        let p_link2_az = -0.4318 * p_link2_dwy;
         let (s_q3, c_q3) = libm::sincos(q3);
         let p_link3_dwx = c_q3 * p_link2_dwx + s_q3 * p_link2_dwy;
-        let p_link3_dwy = -q2_d - q3_d;
+        let p_link3_dwy = -q3_d - q2_d;
         let p_link3_dwz = c_q3 * p_link2_dwy - s_q3 * p_link2_dwx;
-        let p_link3_dvx = 0.15005 * c_q3 * p_link2_dwy + s_q3 * p_link2_dvy
-            - 0.15005 * s_q3 * p_link2_dwx;
-        let p_link3_dvy = 0.0203 * c_q3 * p_link2_dwy - p_link2_dvz
-            - 0.0203 * s_q3 * p_link2_dwx;
-        let p_link3_dvz = 0.0203 * q2_d + 0.0203 * q3_d - 0.15005 * s_q3 * p_link2_dwy
-            + c_q3 * p_link2_dvy - 0.15005 * c_q3 * p_link2_dwx;
+        let p_link3_ax = s_q3 * p_link2_ay + 0.15005 * p_link3_dwz;
+        let p_link3_ay = 0.0203 * p_link3_dwz - p_link2_az;
+        let p_link3_az = c_q3 * p_link2_ay - 0.15005 * p_link3_dwx
+            - 0.0203 * p_link3_dwy;
         let (s_q4, c_q4) = libm::sincos(q4);
         let p_link4_dwx = c_q4 * p_link3_dwx + s_q4 * p_link3_dwy;
         let p_link4_dwy = q4_d + p_link3_dwz;
         let p_link4_dwz = s_q4 * p_link3_dwx - c_q4 * p_link3_dwy;
-        let p_link4_dvx = c_q4 * p_link3_dvx + 0.4318 * c_q4 * p_link3_dwy
-            + s_q4 * p_link3_dvy - 0.4318 * s_q4 * p_link3_dwx;
-        let p_link4_dvz = s_q4 * p_link3_dvx + 0.4318 * s_q4 * p_link3_dwy
-            - c_q4 * p_link3_dvy + 0.4318 * c_q4 * p_link3_dwx;
+        let p_link4_ux = p_link3_ax + 0.4318 * p_link3_dwy;
+        let p_link4_uy = p_link3_ay - 0.4318 * p_link3_dwx;
+        let p_link4_ax = c_q4 * p_link4_ux + s_q4 * p_link4_uy;
+        let p_link4_az = s_q4 * p_link4_ux - c_q4 * p_link4_uy;
         let (s_q5, c_q5) = libm::sincos(q5);
         let p_link5_dwx = c_q5 * p_link4_dwx + s_q5 * p_link4_dwy;
         let p_link5_dwy = -q5_d - p_link4_dwz;
         let p_link5_dwz = c_q5 * p_link4_dwy - s_q5 * p_link4_dwx;
-        let p_link5_dvx = c_q5 * p_link4_dvx + s_q5 * p_link3_dvz;
-        let p_link5_dvy = -p_link4_dvz;
-        let p_link5_dvz = c_q5 * p_link3_dvz - s_q5 * p_link4_dvx;
+        let p_link5_ax = c_q5 * p_link4_ax + s_q5 * p_link3_az;
+        let p_link5_ay = -p_link4_az;
+        let p_link5_az = c_q5 * p_link3_az - s_q5 * p_link4_ax;
         let (s_q6, c_q6) = libm::sincos(q6);
         let p_link6_dwx = c_q6 * p_link5_dwx + s_q6 * p_link5_dwy;
         let p_link6_dwy = c_q6 * p_link5_dwy - s_q6 * p_link5_dwx;
         let p_link6_dwz = q6_d + p_link5_dwz;
-        let p_link6_dvx = c_q6 * p_link5_dvx + s_q6 * p_link5_dvy;
-        let p_link6_dvy = c_q6 * p_link5_dvy - s_q6 * p_link5_dvx;
-        let p_link6_nx = 0.00024216 * p_link6_dwx - 0.00288 * p_link6_dvy;
-        let p_link6_ny = 0.00288 * p_link6_dvx + 0.00024216 * p_link6_dwy;
+        let p_link6_ax = c_q6 * p_link5_ax + s_q6 * p_link5_ay;
+        let p_link6_ay = c_q6 * p_link5_ay - s_q6 * p_link5_ax;
+        let p_link6_fbx = 0.09 * p_link6_ax + 0.00288 * p_link6_dwy;
+        let p_link6_fby = 0.09 * p_link6_ay - 0.00288 * p_link6_dwx;
+        let p_link6_fbz = 0.09 * p_link5_az;
+        let p_link6_nx = 0.00015 * p_link6_dwx - 0.032 * p_link6_fby;
+        let p_link6_ny = 0.00015 * p_link6_dwy + 0.032 * p_link6_fbx;
         let p_link6_nz = 4e-5 * p_link6_dwz;
-        let p_link6_fx = 0.09 * p_link6_dvx + 0.00288 * p_link6_dwy;
-        let p_link6_fy = 0.09 * p_link6_dvy - 0.00288 * p_link6_dwx;
-        let p_link6_fz = 0.09 * p_link5_dvz;
+        let p_link6_rfx = c_q6 * p_link6_fbx - s_q6 * p_link6_fby;
+        let p_link6_rfy = s_q6 * p_link6_fbx + c_q6 * p_link6_fby;
+        let p_link5_fbx = 0.34 * p_link5_ax;
+        let p_link5_fby = 0.34 * p_link5_ay;
+        let p_link5_fbz = 0.34 * p_link5_az;
+        let p_link5_fx = p_link6_rfx + p_link5_fbx;
+        let p_link5_fy = p_link6_rfy + p_link5_fby;
+        let p_link5_fz = p_link6_fbz + p_link5_fbz;
         let p_link5_nx = c_q6 * p_link6_nx - s_q6 * p_link6_ny + 0.0003 * p_link5_dwx;
         let p_link5_ny = s_q6 * p_link6_nx + c_q6 * p_link6_ny + 0.0004 * p_link5_dwy;
         let p_link5_nz = p_link6_nz + 0.0003 * p_link5_dwz;
-        let p_link5_fx = c_q6 * p_link6_fx - s_q6 * p_link6_fy + 0.34 * p_link5_dvx;
-        let p_link5_fy = s_q6 * p_link6_fx + c_q6 * p_link6_fy + 0.34 * p_link5_dvy;
-        let p_link5_fz = p_link6_fz + 0.34 * p_link5_dvz;
-        let p_link4_nx = c_q5 * p_link5_nx - s_q5 * p_link5_nz + 0.01558 * p_link4_dvz
-            + 0.00209602 * p_link4_dwx;
+        let p_link5_rfx = c_q5 * p_link5_fx - s_q5 * p_link5_fz;
+        let p_link5_rfy = s_q5 * p_link5_fx + c_q5 * p_link5_fz;
+        let p_link5_rfz = -p_link5_fy;
+        let p_link4_fbx = 0.82 * p_link4_ax - 0.01558 * p_link4_dwz;
+        let p_link4_fby = 0.82 * p_link3_az;
+        let p_link4_fbz = 0.82 * p_link4_az + 0.01558 * p_link4_dwx;
+        let p_link4_fx = p_link5_rfx + p_link4_fbx;
+        let p_link4_fy = p_link5_rfy + p_link4_fby;
+        let p_link4_fz = p_link5_rfz + p_link4_fbz;
+        let p_link4_nx = c_q5 * p_link5_nx - s_q5 * p_link5_nz + 0.0018 * p_link4_dwx
+            + 0.019 * p_link4_fbz;
         let p_link4_ny = s_q5 * p_link5_nx + c_q5 * p_link5_nz + 0.0013 * p_link4_dwy;
-        let p_link4_nz = 0.00209602 * p_link4_dwz - p_link5_ny - 0.01558 * p_link4_dvx;
-        let p_link4_fx = c_q5 * p_link5_fx - s_q5 * p_link5_fz + 0.82 * p_link4_dvx
-            - 0.01558 * p_link4_dwz;
-        let p_link4_fy = s_q5 * p_link5_fx + c_q5 * p_link5_fz + 0.82 * p_link3_dvz;
-        let p_link4_fz = 0.82 * p_link4_dvz - p_link5_fy + 0.01558 * p_link4_dwx;
-        let p_link3_nx = c_q4 * p_link4_nx + s_q4 * p_link4_nz
-            + 0.4318 * c_q4 * p_link4_fz - 0.4318 * s_q4 * p_link4_fx
-            - 0.06768 * p_link3_dvz - 0.001373904 * p_link3_dwy + 0.0068208 * p_link3_dwz
-            - 0.336 * p_link3_dvy + 0.090474288 * p_link3_dwx;
-        let p_link3_ny = s_q4 * p_link4_nx - c_q4 * p_link4_nz
-            + 0.4318 * c_q4 * p_link4_fx + 0.4318 * s_q4 * p_link4_fz
-            + 0.336 * p_link3_dvx + 0.0047376 * p_link3_dwz - 0.001373904 * p_link3_dwx
-            + 0.09744 * p_link3_dvz + 0.111498032 * p_link3_dwy;
-        let p_link3_nz = p_link4_ny - 0.09744 * p_link3_dvy + 0.0068208 * p_link3_dwx
-            + 0.0047376 * p_link3_dwy + 0.06768 * p_link3_dvx + 0.01543232 * p_link3_dwz;
-        let p_link3_fx = c_q4 * p_link4_fx + s_q4 * p_link4_fz + 4.8 * p_link3_dvx
-            + 0.336 * p_link3_dwy + 0.06768 * p_link3_dwz;
-        let p_link3_fy = s_q4 * p_link4_fx - c_q4 * p_link4_fz + 4.8 * p_link3_dvy
-            - 0.09744 * p_link3_dwz - 0.336 * p_link3_dwx;
-        let p_link3_fz = p_link4_fy + 4.8 * p_link3_dvz - 0.06768 * p_link3_dwx
-            + 0.09744 * p_link3_dwy;
-        let p_link2_nx = 1.4401023 * q2_d + c_q3 * p_link3_nx - s_q3 * p_link3_nz
-            - 0.0203 * s_q3 * p_link3_fy - 0.15005 * c_q3 * p_link3_fz
-            - 0.15005 * s_q3 * p_link3_fx + 0.1044 * p_link2_dvz
-            + 0.03798072 * p_link2_dwy - 3.9585 * p_link2_dvy + 1.03118515 * p_link2_dwx;
-        let p_link2_ny = s_q3 * p_link3_nx - 0.023751 * q2_d + c_q3 * p_link3_nz
-            + 0.15005 * c_q3 * p_link3_fx - 0.15005 * s_q3 * p_link3_fz
-            + 0.0203 * c_q3 * p_link3_fy + 0.03798072 * p_link2_dwx
-            + 6.33012 * p_link2_dvz + 3.727456406 * p_link2_dwy;
-        let p_link2_nz = 2.842524056 * q2_d - p_link3_ny + 0.0203 * p_link3_fz
-            - 6.33012 * p_link2_dvy + 1.4401023 * p_link2_dwx - 0.023751 * p_link2_dwy;
-        let p_link2_fy = s_q3 * p_link3_fx - 6.33012 * q2_d + c_q3 * p_link3_fz
-            + 17.4 * p_link2_dvy - 3.9585 * p_link2_dwx;
-        let p_link2_fz = 17.4 * p_link2_dvz - p_link3_fy + 0.1044 * p_link2_dwx
+        let p_link4_nz = 0.0018 * p_link4_dwz - p_link5_ny - 0.019 * p_link4_fbx;
+        let p_link4_rfx = c_q4 * p_link4_fx + s_q4 * p_link4_fz;
+        let p_link4_rfy = s_q4 * p_link4_fx - c_q4 * p_link4_fz;
+        let p_link3_fbx = 4.8 * p_link3_ax + 0.336 * p_link3_dwy + 0.06768 * p_link3_dwz;
+        let p_link3_fby = 4.8 * p_link3_ay - 0.09744 * p_link3_dwz - 0.336 * p_link3_dwx;
+        let p_link3_fbz = 0.09744 * p_link3_dwy + 4.8 * p_link3_az
+            - 0.06768 * p_link3_dwx;
+        let p_link3_fx = p_link4_rfx + p_link3_fbx;
+        let p_link3_fy = p_link4_rfy + p_link3_fby;
+        let p_link3_fz = p_link4_fy + p_link3_fbz;
+        let p_link3_nx = c_q4 * p_link4_nx + s_q4 * p_link4_nz - 0.4318 * p_link4_rfy
+            + 0.066 * p_link3_dwx - 0.0141 * p_link3_fbz - 0.07 * p_link3_fby;
+        let p_link3_ny = s_q4 * p_link4_nx - c_q4 * p_link4_nz + 0.4318 * p_link4_rfx
+            + 0.086 * p_link3_dwy + 0.07 * p_link3_fbx + 0.0203 * p_link3_fbz;
+        let p_link3_nz = p_link4_ny + 0.0125 * p_link3_dwz - 0.0203 * p_link3_fby
+            + 0.0141 * p_link3_fbx;
+        let p_link3_rfy = s_q3 * p_link3_fx + c_q3 * p_link3_fz;
+        let p_link3_rfz = -p_link3_fy;
+        let p_link3_mx = p_link3_nx - 0.15005 * p_link3_fz;
+        let p_link3_my = p_link3_ny - 0.0203 * p_link3_fz;
+        let p_link3_mz = p_link3_nz + 0.0203 * p_link3_fy + 0.15005 * p_link3_fx;
+        let p_link2_fbx = 3.9585 * p_link2_dwy - 0.1044 * q2_d;
+        let p_link2_fby = 17.4 * p_link2_ay - 6.33012 * q2_d - 3.9585 * p_link2_dwx;
+        let p_link2_fbz = 17.4 * p_link2_az + 0.1044 * p_link2_dwx
             + 6.33012 * p_link2_dwy;
-        let p_link1_ny = 0.35 * q1_d + s_q2 * p_link2_nx + c_q2 * p_link2_ny
-            - 0.4318 * c_q2 * p_link2_fz;
+        let p_link2_fy = p_link3_rfy + p_link2_fby;
+        let p_link2_fz = p_link3_rfz + p_link2_fbz;
+        let p_link2_nx = c_q3 * p_link3_mx - s_q3 * p_link3_mz + 0.13 * p_link2_dwx
+            + 0.006 * p_link2_fbz - 0.2275 * p_link2_fby;
+        let p_link2_ny = s_q3 * p_link3_mx + c_q3 * p_link3_mz + 0.524 * p_link2_dwy
+            + 0.2275 * p_link2_fbx + 0.3638 * p_link2_fbz;
+        let p_link2_nz = 0.539 * q2_d - p_link3_my - 0.3638 * p_link2_fby
+            - 0.006 * p_link2_fbx;
+        let p_link2_my = p_link2_ny - 0.4318 * p_link2_fz;
+        let p_link1_ny = 0.35 * q1_d + s_q2 * p_link2_nx + c_q2 * p_link2_my;
         // outputs
         0.5 * q1_d * (p_link1_ny + 0.784029968642 * q1_d)
             + 0.5 * q2_d * (p_link2_nz + 0.4318 * p_link2_fy + 2.324814845 * q2_d)
@@ -3196,7 +3124,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (35 ops for this part; symbolic recursive Newton-Euler passes would take 158).
+    /// Computed from the Lagrangian terms (35 ops for this part; symbolic recursive Newton-Euler passes would take 138).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
@@ -3230,11 +3158,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (744 ops for this part; the Lagrangian terms would take 2414).
+    /// Computed by symbolic recursive Newton-Euler passes (491 ops for this part; the Lagrangian terms would take 2414).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 744 (270 add, 464 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 491 (188 add, 293 mul, 0 div, 10 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3249,203 +3177,178 @@ pub mod f32 {
         let (s_q2, c_q2) = libm::sincosf(q2);
         let cq_link2_wx = s_q2 * q1_d;
         let cq_link2_wy = c_q2 * q1_d;
-        let cq_link2_vy = 0.4318 * q2_d;
-        let cq_link2_vz = -0.4318 * c_q2 * q1_d;
         let cq_link2_dwx = q2_d * cq_link2_wy;
         let cq_link2_dwy = -q2_d * cq_link2_wx;
-        let cq_link2_dvx = q2_d * cq_link2_vy - 0.4318 * q2_d * q2_d;
-        let cq_link2_dvz = 0.4318 * q2_d * cq_link2_wx;
+        let cq_link2_ax = -0.4318 * q2_d * q2_d - 0.4318 * cq_link2_wy * cq_link2_wy;
+        let cq_link2_ay = 0.4318 * cq_link2_wx * cq_link2_wy;
+        let cq_link2_az = 0.4318 * q2_d * cq_link2_wx - 0.4318 * cq_link2_dwy;
         let (s_q3, c_q3) = libm::sincosf(q3);
         let cq_link3_wx = c_q3 * cq_link2_wx + s_q3 * cq_link2_wy;
-        let cq_link3_wy = -q2_d - q3_d;
+        let cq_link3_wy = -q3_d - q2_d;
         let cq_link3_wz = c_q3 * cq_link2_wy - s_q3 * cq_link2_wx;
-        let cq_link3_vx = 0.15005 * c_q3 * cq_link2_wy + s_q3 * cq_link2_vy
-            - 0.15005 * s_q3 * cq_link2_wx;
-        let cq_link3_vy = 0.0203 * c_q3 * cq_link2_wy - cq_link2_vz
-            - 0.0203 * s_q3 * cq_link2_wx;
-        let cq_link3_vz = 0.0203 * q2_d + 0.0203 * q3_d - 0.15005 * s_q3 * cq_link2_wy
-            + c_q3 * cq_link2_vy - 0.15005 * c_q3 * cq_link2_wx;
         let cq_link3_dwx = c_q3 * cq_link2_dwx + s_q3 * cq_link2_dwy
             + q3_d * cq_link3_wz;
         let cq_link3_dwz = c_q3 * cq_link2_dwy - s_q3 * cq_link2_dwx
             - q3_d * cq_link3_wx;
-        let cq_link3_dvx = c_q3 * cq_link2_dvx + 0.15005 * c_q3 * cq_link2_dwy
-            - 0.15005 * s_q3 * cq_link2_dwx + 0.0203 * q3_d * cq_link3_wy
-            + q3_d * cq_link3_vz;
-        let cq_link3_dvy = 0.0203 * c_q3 * cq_link2_dwy - cq_link2_dvz
-            - 0.0203 * s_q3 * cq_link2_dwx - 0.0203 * q3_d * cq_link3_wx;
-        let cq_link3_dvz = -s_q3 * cq_link2_dvx - 0.15005 * s_q3 * cq_link2_dwy
-            - 0.15005 * c_q3 * cq_link2_dwx - q3_d * cq_link3_vx;
+        let s5_t0 = cq_link3_wz * cq_link3_wz;
+        let cq_link3_ax = c_q3 * cq_link2_ax + s_q3 * cq_link2_ay
+            + 0.15005 * cq_link3_dwz - 0.15005 * cq_link3_wx * cq_link3_wy
+            - 0.0203 * cq_link3_wy * cq_link3_wy - 0.0203 * s5_t0;
+        let cq_link3_ay = 0.0203 * cq_link3_dwz - cq_link2_az + 0.15005 * s5_t0
+            + 0.0203 * cq_link3_wx * cq_link3_wy + 0.15005 * cq_link3_wx * cq_link3_wx;
+        let cq_link3_az = c_q3 * cq_link2_ay - s_q3 * cq_link2_ax
+            - 0.15005 * cq_link3_dwx + 0.0203 * cq_link3_wx * cq_link3_wz
+            - 0.15005 * cq_link3_wy * cq_link3_wz;
         let (s_q4, c_q4) = libm::sincosf(q4);
         let cq_link4_wx = c_q4 * cq_link3_wx + s_q4 * cq_link3_wy;
         let cq_link4_wy = q4_d + cq_link3_wz;
         let cq_link4_wz = s_q4 * cq_link3_wx - c_q4 * cq_link3_wy;
-        let cq_link4_vx = c_q4 * cq_link3_vx + 0.4318 * c_q4 * cq_link3_wy
-            + s_q4 * cq_link3_vy - 0.4318 * s_q4 * cq_link3_wx;
-        let cq_link4_vz = s_q4 * cq_link3_vx + 0.4318 * s_q4 * cq_link3_wy
-            - c_q4 * cq_link3_vy + 0.4318 * c_q4 * cq_link3_wx;
         let cq_link4_dwx = c_q4 * cq_link3_dwx - q4_d * cq_link4_wz;
         let cq_link4_dwz = s_q4 * cq_link3_dwx + q4_d * cq_link4_wx;
-        let cq_link4_dvx = c_q4 * cq_link3_dvx + s_q4 * cq_link3_dvy
-            - 0.4318 * s_q4 * cq_link3_dwx - q4_d * cq_link4_vz;
-        let cq_link4_dvz = s_q4 * cq_link3_dvx - c_q4 * cq_link3_dvy
-            + 0.4318 * c_q4 * cq_link3_dwx + q4_d * cq_link4_vx;
+        let cq_link4_ux = cq_link3_ax + 0.4318 * cq_link3_wx * cq_link3_wz;
+        let cq_link4_uy = cq_link3_ay - 0.4318 * cq_link3_dwx
+            + 0.4318 * cq_link3_wy * cq_link3_wz;
+        let cq_link4_uz = cq_link3_az - 0.4318 * cq_link3_wx * cq_link3_wx
+            - 0.4318 * cq_link3_wy * cq_link3_wy;
+        let cq_link4_ax = c_q4 * cq_link4_ux + s_q4 * cq_link4_uy;
+        let cq_link4_az = s_q4 * cq_link4_ux - c_q4 * cq_link4_uy;
         let (s_q5, c_q5) = libm::sincosf(q5);
         let cq_link5_wx = c_q5 * cq_link4_wx + s_q5 * cq_link4_wy;
         let cq_link5_wy = -q5_d - cq_link4_wz;
         let cq_link5_wz = c_q5 * cq_link4_wy - s_q5 * cq_link4_wx;
-        let cq_link5_vx = c_q5 * cq_link4_vx + s_q5 * cq_link3_vz;
-        let cq_link5_vy = -cq_link4_vz;
-        let cq_link5_vz = c_q5 * cq_link3_vz - s_q5 * cq_link4_vx;
         let cq_link5_dwx = c_q5 * cq_link4_dwx + s_q5 * cq_link3_dwz
             + q5_d * cq_link5_wz;
         let cq_link5_dwy = -cq_link4_dwz;
         let cq_link5_dwz = c_q5 * cq_link3_dwz - s_q5 * cq_link4_dwx
             - q5_d * cq_link5_wx;
-        let cq_link5_dvx = c_q5 * cq_link4_dvx + s_q5 * cq_link3_dvz
-            + q5_d * cq_link5_vz;
-        let cq_link5_dvy = -cq_link4_dvz;
-        let cq_link5_dvz = c_q5 * cq_link3_dvz - s_q5 * cq_link4_dvx
-            - q5_d * cq_link5_vx;
+        let cq_link5_ax = c_q5 * cq_link4_ax + s_q5 * cq_link4_uz;
+        let cq_link5_ay = -cq_link4_az;
+        let cq_link5_az = c_q5 * cq_link4_uz - s_q5 * cq_link4_ax;
         let (s_q6, c_q6) = libm::sincosf(q6);
         let cq_link6_wx = c_q6 * cq_link5_wx + s_q6 * cq_link5_wy;
         let cq_link6_wy = c_q6 * cq_link5_wy - s_q6 * cq_link5_wx;
         let cq_link6_wz = q6_d + cq_link5_wz;
-        let cq_link6_vx = c_q6 * cq_link5_vx + s_q6 * cq_link5_vy;
-        let cq_link6_vy = c_q6 * cq_link5_vy - s_q6 * cq_link5_vx;
         let cq_link6_dwx = c_q6 * cq_link5_dwx + s_q6 * cq_link5_dwy
             + q6_d * cq_link6_wy;
         let cq_link6_dwy = c_q6 * cq_link5_dwy - s_q6 * cq_link5_dwx
             - q6_d * cq_link6_wx;
-        let cq_link6_dvx = c_q6 * cq_link5_dvx + s_q6 * cq_link5_dvy
-            + q6_d * cq_link6_vy;
-        let cq_link6_dvy = c_q6 * cq_link5_dvy - s_q6 * cq_link5_dvx
-            - q6_d * cq_link6_vx;
-        let cq_link6_nx = 0.00024216 * cq_link6_dwx - 0.00288 * cq_link6_dvy
-            - 0.00288 * cq_link6_wz * cq_link6_vx
-            - 0.00020216 * cq_link6_wy * cq_link6_wz
-            + 0.00288 * cq_link5_vz * cq_link6_wx;
-        let cq_link6_ny = 0.00288 * cq_link6_dvx + 0.00024216 * cq_link6_dwy
-            - 0.00288 * cq_link6_wz * cq_link6_vy
-            + 0.00020216 * cq_link6_wx * cq_link6_wz
-            + 0.00288 * cq_link5_vz * cq_link6_wy;
-        let cq_link6_nz = 4e-5 * cq_link5_dwz;
-        let cq_link6_fx = 0.09 * cq_link6_dvx + 0.00288 * cq_link6_dwy
-            + 0.09 * cq_link5_vz * cq_link6_wy + 0.00288 * cq_link6_wx * cq_link6_wz
-            - 0.09 * cq_link6_wz * cq_link6_vy;
-        let cq_link6_fy = 0.09 * cq_link6_dvy - 0.00288 * cq_link6_dwx
-            + 0.09 * cq_link6_wz * cq_link6_vx + 0.00288 * cq_link6_wy * cq_link6_wz
-            - 0.09 * cq_link5_vz * cq_link6_wx;
-        let cq_link6_fz = 0.09 * cq_link5_dvz + 0.09 * cq_link6_wx * cq_link6_vy
-            - 0.00288 * cq_link6_wx * cq_link6_wx - 0.00288 * cq_link6_wy * cq_link6_wy
-            - 0.09 * cq_link6_wy * cq_link6_vx;
+        let cq_link6_ax = c_q6 * cq_link5_ax + s_q6 * cq_link5_ay;
+        let cq_link6_ay = c_q6 * cq_link5_ay - s_q6 * cq_link5_ax;
+        let cq_link6_fbx = 0.09 * cq_link6_ax + 0.00288 * cq_link6_dwy
+            + 0.00288 * cq_link6_wx * cq_link6_wz;
+        let cq_link6_fby = 0.09 * cq_link6_ay - 0.00288 * cq_link6_dwx
+            + 0.00288 * cq_link6_wy * cq_link6_wz;
+        let cq_link6_fbz = 0.09 * cq_link5_az - 0.00288 * cq_link6_wx * cq_link6_wx
+            - 0.00288 * cq_link6_wy * cq_link6_wy;
+        let cq_link6_iwx = 0.00015 * cq_link6_wx;
+        let cq_link6_iwy = 0.00015 * cq_link6_wy;
+        let cq_link6_iwz = 4e-5 * cq_link6_wz;
+        let cq_link6_nx = 0.00015 * cq_link6_dwx + cq_link6_wy * cq_link6_iwz
+            - cq_link6_wz * cq_link6_iwy - 0.032 * cq_link6_fby;
+        let cq_link6_ny = 0.00015 * cq_link6_dwy + cq_link6_wz * cq_link6_iwx
+            - cq_link6_wx * cq_link6_iwz + 0.032 * cq_link6_fbx;
+        let cq_link6_nz = 4e-5 * cq_link5_dwz + cq_link6_wx * cq_link6_iwy
+            - cq_link6_wy * cq_link6_iwx;
+        let cq_link6_rfx = c_q6 * cq_link6_fbx - s_q6 * cq_link6_fby;
+        let cq_link6_rfy = s_q6 * cq_link6_fbx + c_q6 * cq_link6_fby;
+        let cq_link5_fbx = 0.34 * cq_link5_ax;
+        let cq_link5_fby = 0.34 * cq_link5_ay;
+        let cq_link5_fbz = 0.34 * cq_link5_az;
+        let cq_link5_iwx = 0.0003 * cq_link5_wx;
+        let cq_link5_iwy = 0.0004 * cq_link5_wy;
+        let cq_link5_iwz = 0.0003 * cq_link5_wz;
+        let cq_link5_fx = cq_link6_rfx + cq_link5_fbx;
+        let cq_link5_fy = cq_link6_rfy + cq_link5_fby;
+        let cq_link5_fz = cq_link6_fbz + cq_link5_fbz;
         let cq_link5_nx = c_q6 * cq_link6_nx - s_q6 * cq_link6_ny + 0.0003 * cq_link5_dwx
-            - 1e-4 * cq_link5_wy * cq_link5_wz;
-        let cq_link5_ny = s_q6 * cq_link6_nx + c_q6 * cq_link6_ny
-            + 0.0004 * cq_link5_dwy;
+            + cq_link5_wy * cq_link5_iwz - cq_link5_wz * cq_link5_iwy;
+        let cq_link5_ny = s_q6 * cq_link6_nx + c_q6 * cq_link6_ny + 0.0004 * cq_link5_dwy
+            + cq_link5_wz * cq_link5_iwx - cq_link5_wx * cq_link5_iwz;
         let cq_link5_nz = cq_link6_nz + 0.0003 * cq_link5_dwz
-            + 1e-4 * cq_link5_wx * cq_link5_wy;
-        let cq_link5_fx = c_q6 * cq_link6_fx - s_q6 * cq_link6_fy + 0.34 * cq_link5_dvx
-            + 0.34 * cq_link5_wy * cq_link5_vz - 0.34 * cq_link5_wz * cq_link5_vy;
-        let cq_link5_fy = s_q6 * cq_link6_fx + c_q6 * cq_link6_fy + 0.34 * cq_link5_dvy
-            + 0.34 * cq_link5_wz * cq_link5_vx - 0.34 * cq_link5_wx * cq_link5_vz;
-        let cq_link5_fz = cq_link6_fz + 0.34 * cq_link5_dvz
-            + 0.34 * cq_link5_wx * cq_link5_vy - 0.34 * cq_link5_wy * cq_link5_vx;
-        let cq_link4_nx = c_q5 * cq_link5_nx - s_q5 * cq_link5_nz
-            + 0.01558 * cq_link4_dvz + 0.00209602 * cq_link4_dwx
-            - 0.01558 * cq_link4_wy * cq_link4_vx
-            + 0.00079602 * cq_link4_wy * cq_link4_wz
-            + 0.01558 * cq_link3_vz * cq_link4_wx;
-        let cq_link4_ny = s_q5 * cq_link5_nx + c_q5 * cq_link5_nz
-            + 0.0013 * cq_link3_dwz;
-        let cq_link4_nz = 0.00209602 * cq_link4_dwz - cq_link5_ny
-            - 0.01558 * cq_link4_dvx - 0.01558 * cq_link4_wy * cq_link4_vz
-            - 0.00079602 * cq_link4_wx * cq_link4_wy
-            + 0.01558 * cq_link3_vz * cq_link4_wz;
-        let cq_link4_fx = c_q5 * cq_link5_fx - s_q5 * cq_link5_fz + 0.82 * cq_link4_dvx
-            - 0.01558 * cq_link4_dwz + 0.82 * cq_link4_wy * cq_link4_vz
-            + 0.01558 * cq_link4_wx * cq_link4_wy - 0.82 * cq_link3_vz * cq_link4_wz;
-        let cq_link4_fy = s_q5 * cq_link5_fx + c_q5 * cq_link5_fz + 0.82 * cq_link3_dvz
-            + 0.82 * cq_link4_wz * cq_link4_vx - 0.01558 * cq_link4_wz * cq_link4_wz
-            - 0.01558 * cq_link4_wx * cq_link4_wx - 0.82 * cq_link4_wx * cq_link4_vz;
-        let cq_link4_fz = 0.82 * cq_link4_dvz - cq_link5_fy + 0.01558 * cq_link4_dwx
-            + 0.82 * cq_link3_vz * cq_link4_wx + 0.01558 * cq_link4_wy * cq_link4_wz
-            - 0.82 * cq_link4_wy * cq_link4_vx;
-        let s13_t0 = cq_link3_wy * cq_link3_wy;
-        let s13_t1 = cq_link3_wz * cq_link3_wz;
-        let s13_t2 = cq_link3_wx * cq_link3_wx;
-        let cq_link3_nx = c_q4 * cq_link4_nx + s_q4 * cq_link4_nz
-            + 0.4318 * c_q4 * cq_link4_fz - 0.4318 * s_q4 * cq_link4_fx
-            - 0.06768 * cq_link3_dvz + 0.0068208 * cq_link3_dwz - 0.336 * cq_link3_dvy
-            + 0.090474285 * cq_link3_dwx + 0.0068208 * cq_link3_wx * cq_link3_wy
-            + 0.0047376 * s13_t0 + 0.06768 * cq_link3_wy * cq_link3_vx
-            + 0.001373904 * cq_link3_wx * cq_link3_wz - 0.0047376 * s13_t1
-            - 0.336 * cq_link3_wz * cq_link3_vx - 0.096065715 * cq_link3_wy * cq_link3_wz
-            - 0.06768 * cq_link3_wx * cq_link3_vy + 0.336 * cq_link3_wx * cq_link3_vz;
-        let cq_link3_ny = s_q4 * cq_link4_nx - c_q4 * cq_link4_nz
-            + 0.4318 * c_q4 * cq_link4_fx + 0.4318 * s_q4 * cq_link4_fz
-            + 0.336 * cq_link3_dvx + 0.0047376 * cq_link3_dwz
-            - 0.001373904 * cq_link3_dwx + 0.09744 * cq_link3_dvz
-            - 0.001373904 * cq_link3_wy * cq_link3_wz + 0.0068208 * s13_t1
-            - 0.336 * cq_link3_wz * cq_link3_vy - 0.0047376 * cq_link3_wx * cq_link3_wy
-            - 0.0068208 * s13_t2 + 0.09744 * cq_link3_wx * cq_link3_vy
-            + 0.075041965 * cq_link3_wx * cq_link3_wz + 0.336 * cq_link3_wy * cq_link3_vz
-            - 0.09744 * cq_link3_wy * cq_link3_vx;
-        let cq_link3_nz = cq_link4_ny - 0.09744 * cq_link3_dvy + 0.0068208 * cq_link3_dwx
-            + 0.06768 * cq_link3_dvx + 0.01543232 * cq_link3_dwz
-            + 0.0047376 * cq_link3_wx * cq_link3_wz - 0.001373904 * s13_t2
-            + 0.09744 * cq_link3_wx * cq_link3_vz - 0.0068208 * cq_link3_wy * cq_link3_wz
-            + 0.001373904 * s13_t0 + 0.06768 * cq_link3_wy * cq_link3_vz
-            + 0.021023745 * cq_link3_wx * cq_link3_wy
-            - 0.09744 * cq_link3_wz * cq_link3_vx - 0.06768 * cq_link3_wz * cq_link3_vy;
-        let cq_link3_fx = c_q4 * cq_link4_fx + s_q4 * cq_link4_fz + 4.8 * cq_link3_dvx
-            + 0.06768 * cq_link3_dwz + 4.8 * cq_link3_wy * cq_link3_vz
-            - 0.06768 * cq_link3_wx * cq_link3_wy + 0.09744 * s13_t0
-            + 0.336 * cq_link3_wx * cq_link3_wz + 0.09744 * s13_t1
-            - 4.8 * cq_link3_wz * cq_link3_vy;
-        let cq_link3_fy = s_q4 * cq_link4_fx - c_q4 * cq_link4_fz + 4.8 * cq_link3_dvy
+            + cq_link5_wx * cq_link5_iwy - cq_link5_wy * cq_link5_iwx;
+        let cq_link5_rfx = c_q5 * cq_link5_fx - s_q5 * cq_link5_fz;
+        let cq_link5_rfy = s_q5 * cq_link5_fx + c_q5 * cq_link5_fz;
+        let cq_link5_rfz = -cq_link5_fy;
+        let cq_link4_fbx = 0.82 * cq_link4_ax - 0.01558 * cq_link4_dwz
+            + 0.01558 * cq_link4_wx * cq_link4_wy;
+        let cq_link4_fby = 0.82 * cq_link4_uz - 0.01558 * cq_link4_wz * cq_link4_wz
+            - 0.01558 * cq_link4_wx * cq_link4_wx;
+        let cq_link4_fbz = 0.82 * cq_link4_az + 0.01558 * cq_link4_dwx
+            + 0.01558 * cq_link4_wy * cq_link4_wz;
+        let cq_link4_iwx = 0.0018 * cq_link4_wx;
+        let cq_link4_iwy = 0.0013 * cq_link4_wy;
+        let cq_link4_iwz = 0.0018 * cq_link4_wz;
+        let cq_link4_fx = cq_link5_rfx + cq_link4_fbx;
+        let cq_link4_fy = cq_link5_rfy + cq_link4_fby;
+        let cq_link4_fz = cq_link5_rfz + cq_link4_fbz;
+        let cq_link4_nx = c_q5 * cq_link5_nx - s_q5 * cq_link5_nz + 0.0018 * cq_link4_dwx
+            + cq_link4_wy * cq_link4_iwz - cq_link4_wz * cq_link4_iwy
+            + 0.019 * cq_link4_fbz;
+        let cq_link4_ny = s_q5 * cq_link5_nx + c_q5 * cq_link5_nz + 0.0013 * cq_link3_dwz
+            + cq_link4_wz * cq_link4_iwx - cq_link4_wx * cq_link4_iwz;
+        let cq_link4_nz = 0.0018 * cq_link4_dwz - cq_link5_ny
+            + cq_link4_wx * cq_link4_iwy - cq_link4_wy * cq_link4_iwx
+            - 0.019 * cq_link4_fbx;
+        let cq_link4_rfx = c_q4 * cq_link4_fx + s_q4 * cq_link4_fz;
+        let cq_link4_rfy = s_q4 * cq_link4_fx - c_q4 * cq_link4_fz;
+        let s25_t0 = cq_link3_wy * cq_link3_wy;
+        let s25_t1 = cq_link3_wx * cq_link3_wx;
+        let cq_link3_fbx = 0.09744 * s5_t0 + 4.8 * cq_link3_ax + 0.06768 * cq_link3_dwz
+            + 0.09744 * s25_t0 - 0.06768 * cq_link3_wx * cq_link3_wy
+            + 0.336 * cq_link3_wx * cq_link3_wz;
+        let cq_link3_fby = 4.8 * cq_link3_ay - 0.09744 * cq_link3_wx * cq_link3_wy
             - 0.09744 * cq_link3_dwz - 0.336 * cq_link3_dwx
-            + 4.8 * cq_link3_wz * cq_link3_vx + 0.336 * cq_link3_wy * cq_link3_wz
-            + 0.06768 * s13_t1 - 0.09744 * cq_link3_wx * cq_link3_wy + 0.06768 * s13_t2
-            - 4.8 * cq_link3_wx * cq_link3_vz;
-        let cq_link3_fz = cq_link4_fy + 4.8 * cq_link3_dvz - 0.06768 * cq_link3_dwx
-            + 4.8 * cq_link3_wx * cq_link3_vy - 0.09744 * cq_link3_wx * cq_link3_wz
-            - 0.336 * s13_t2 - 0.06768 * cq_link3_wy * cq_link3_wz - 0.336 * s13_t0
-            - 4.8 * cq_link3_wy * cq_link3_vx;
-        let s14_t0 = q2_d * q2_d;
-        let s14_t1 = cq_link2_wy * cq_link2_wy;
-        let s14_t2 = cq_link2_wx * cq_link2_wx;
-        let cq_link2_nx = 0.023751 * s14_t0 + c_q3 * cq_link3_nx - s_q3 * cq_link3_nz
-            - 0.0203 * s_q3 * cq_link3_fy - 0.15005 * c_q3 * cq_link3_fz
-            - 0.15005 * s_q3 * cq_link3_fx + 0.1044 * cq_link2_dvz
-            + 0.03798072 * cq_link2_dwy + 1.0311852 * cq_link2_dwx
-            + 1.4401023 * cq_link2_wx * cq_link2_wy - 0.023751 * s14_t1
-            - 0.03798072 * q2_d * cq_link2_wx - 0.88493234 * q2_d * cq_link2_wy
-            + 0.1044 * cq_link2_wx * cq_link2_vy + 3.9585 * cq_link2_wx * cq_link2_vz;
-        let cq_link2_ny = 1.4401023 * s14_t0 + s_q3 * cq_link3_nx + c_q3 * cq_link3_nz
-            + 0.15005 * c_q3 * cq_link3_fx - 0.15005 * s_q3 * cq_link3_fz
-            + 0.0203 * c_q3 * cq_link3_fy + 3.9585 * cq_link2_dvx
-            + 0.03798072 * cq_link2_dwx + 6.33012 * cq_link2_dvz
-            + 3.7274563 * cq_link2_dwy + 0.03798072 * q2_d * cq_link2_wy
-            - 3.9585 * q2_d * cq_link2_vy + 0.023751 * cq_link2_wx * cq_link2_wy
-            - 1.4401023 * s14_t2 + 6.33012 * cq_link2_wx * cq_link2_vy
-            - 1.8113389 * q2_d * cq_link2_wx + 3.9585 * cq_link2_wy * cq_link2_vz;
-        let cq_link2_nz = 0.0203 * cq_link3_fz - cq_link3_ny + 1.4401023 * cq_link2_dwx
-            - 0.023751 * cq_link2_dwy - 0.1044 * cq_link2_dvx
-            - 0.023751 * q2_d * cq_link2_wx + 0.03798072 * s14_t2
-            + 6.33012 * cq_link2_wx * cq_link2_vz - 0.03798072 * s14_t1
-            - 0.1044 * cq_link2_wy * cq_link2_vz - 1.4401023 * q2_d * cq_link2_wy
-            + 2.6962712 * cq_link2_wx * cq_link2_wy + 0.1044 * q2_d * cq_link2_vy;
-        let cq_link2_fy = s_q3 * cq_link3_fx - 0.1044 * s14_t0 + c_q3 * cq_link3_fz
-            - 3.9585 * cq_link2_dwx + 3.9585 * q2_d * cq_link2_wy
-            - 6.33012 * cq_link2_wx * cq_link2_wy - 0.1044 * s14_t2
-            - 17.4 * cq_link2_wx * cq_link2_vz;
-        let cq_link2_fz = 17.4 * cq_link2_dvz - cq_link3_fy + 0.1044 * cq_link2_dwx
-            + 6.33012 * cq_link2_dwy - 6.33012 * q2_d * cq_link2_wx
-            + 17.4 * cq_link2_wx * cq_link2_vy - 3.9585 * s14_t2 - 3.9585 * s14_t1
-            + 0.1044 * q2_d * cq_link2_wy;
-        let cq_link1_ny = s_q2 * cq_link2_nx + c_q2 * cq_link2_ny
-            - 0.4318 * c_q2 * cq_link2_fz;
+            + 0.336 * cq_link3_wy * cq_link3_wz + 0.06768 * s5_t0 + 0.06768 * s25_t1;
+        let cq_link3_fbz = 4.8 * cq_link3_az - 0.06768 * cq_link3_dwx
+            - 0.09744 * cq_link3_wx * cq_link3_wz - 0.336 * s25_t1
+            - 0.06768 * cq_link3_wy * cq_link3_wz - 0.336 * s25_t0;
+        let cq_link3_iwx = 0.066 * cq_link3_wx;
+        let cq_link3_iwy = 0.086 * cq_link3_wy;
+        let cq_link3_iwz = 0.0125 * cq_link3_wz;
+        let cq_link3_fx = cq_link4_rfx + cq_link3_fbx;
+        let cq_link3_fy = cq_link4_rfy + cq_link3_fby;
+        let cq_link3_fz = cq_link4_fy + cq_link3_fbz;
+        let cq_link3_nx = c_q4 * cq_link4_nx + s_q4 * cq_link4_nz - 0.4318 * cq_link4_rfy
+            + 0.066 * cq_link3_dwx + cq_link3_wy * cq_link3_iwz
+            - cq_link3_wz * cq_link3_iwy - 0.0141 * cq_link3_fbz - 0.07 * cq_link3_fby;
+        let cq_link3_ny = s_q4 * cq_link4_nx - c_q4 * cq_link4_nz + 0.4318 * cq_link4_rfx
+            + cq_link3_wz * cq_link3_iwx - cq_link3_wx * cq_link3_iwz
+            + 0.07 * cq_link3_fbx + 0.0203 * cq_link3_fbz;
+        let cq_link3_nz = cq_link4_ny + 0.0125 * cq_link3_dwz
+            + cq_link3_wx * cq_link3_iwy - cq_link3_wy * cq_link3_iwx
+            - 0.0203 * cq_link3_fby + 0.0141 * cq_link3_fbx;
+        let cq_link3_rfy = s_q3 * cq_link3_fx + c_q3 * cq_link3_fz;
+        let cq_link3_rfz = -cq_link3_fy;
+        let cq_link3_mx = cq_link3_nx - 0.15005 * cq_link3_fz;
+        let cq_link3_my = cq_link3_ny - 0.0203 * cq_link3_fz;
+        let cq_link3_mz = cq_link3_nz + 0.0203 * cq_link3_fy + 0.15005 * cq_link3_fx;
+        let s29_t0 = q2_d * q2_d;
+        let s29_t1 = cq_link2_wy * cq_link2_wy;
+        let s29_t2 = cq_link2_wx * cq_link2_wx;
+        let cq_link2_fbx = 6.33012 * s29_t0 + 17.4 * cq_link2_ax + 3.9585 * cq_link2_dwy
+            + 0.1044 * cq_link2_wx * cq_link2_wy + 6.33012 * s29_t1
+            + 3.9585 * q2_d * cq_link2_wx;
+        let cq_link2_fby = 17.4 * cq_link2_ay - 0.1044 * s29_t0 - 3.9585 * cq_link2_dwx
+            + 3.9585 * q2_d * cq_link2_wy - 6.33012 * cq_link2_wx * cq_link2_wy
+            - 0.1044 * s29_t2;
+        let cq_link2_fbz = 17.4 * cq_link2_az + 0.1044 * cq_link2_dwx
+            + 6.33012 * cq_link2_dwy - 6.33012 * q2_d * cq_link2_wx - 3.9585 * s29_t2
+            - 3.9585 * s29_t1 + 0.1044 * q2_d * cq_link2_wy;
+        let cq_link2_iwx = 0.13 * cq_link2_wx;
+        let cq_link2_iwy = 0.524 * cq_link2_wy;
+        let cq_link2_iwz = 0.539 * q2_d;
+        let cq_link2_fy = cq_link3_rfy + cq_link2_fby;
+        let cq_link2_fz = cq_link3_rfz + cq_link2_fbz;
+        let cq_link2_nx = c_q3 * cq_link3_mx - s_q3 * cq_link3_mz + 0.13 * cq_link2_dwx
+            + cq_link2_wy * cq_link2_iwz - q2_d * cq_link2_iwy + 0.006 * cq_link2_fbz
+            - 0.2275 * cq_link2_fby;
+        let cq_link2_ny = s_q3 * cq_link3_mx + c_q3 * cq_link3_mz + 0.524 * cq_link2_dwy
+            + q2_d * cq_link2_iwx - cq_link2_wx * cq_link2_iwz + 0.2275 * cq_link2_fbx
+            + 0.3638 * cq_link2_fbz;
+        let cq_link2_nz = cq_link2_wx * cq_link2_iwy - cq_link3_my
+            - cq_link2_wy * cq_link2_iwx - 0.3638 * cq_link2_fby - 0.006 * cq_link2_fbx;
+        let cq_link2_my = cq_link2_ny - 0.4318 * cq_link2_fz;
+        let cq_link1_ny = s_q2 * cq_link2_nx + c_q2 * cq_link2_my;
         // outputs
         [
             cq_link1_ny,
@@ -4702,11 +4605,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (828 ops for this part; the Lagrangian terms would take 2940).
+    /// Computed by symbolic recursive Newton-Euler passes (551 ops for this part; the Lagrangian terms would take 2940).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 828 (312 add, 506 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 551 (220 add, 321 mul, 0 div, 10 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4723,216 +4626,186 @@ pub mod f32 {
         let (s_q2, c_q2) = libm::sincosf(q2);
         let id_link2_wx = s_q2 * q1_d;
         let id_link2_wy = c_q2 * q1_d;
-        let id_link2_vy = 0.4318 * q2_d;
-        let id_link2_vz = -0.4318 * c_q2 * q1_d;
         let id_link2_dwx = s_q2 * q1_dd + q2_d * id_link2_wy;
         let id_link2_dwy = c_q2 * q1_dd - q2_d * id_link2_wx;
-        let id_link2_dvx = 9.81 * s_q2 - 0.4318 * q2_d * q2_d + q2_d * id_link2_vy;
-        let id_link2_dvy = 9.81 * c_q2 + 0.4318 * q2_dd;
-        let id_link2_dvz = 0.4318 * q2_d * id_link2_wx - 0.4318 * c_q2 * q1_dd;
+        let id_link2_ax = 9.81 * s_q2 - 0.4318 * id_link2_wy * id_link2_wy
+            - 0.4318 * q2_d * q2_d;
+        let id_link2_ay = 9.81 * c_q2 + 0.4318 * q2_dd
+            + 0.4318 * id_link2_wx * id_link2_wy;
+        let id_link2_az = 0.4318 * q2_d * id_link2_wx - 0.4318 * id_link2_dwy;
         let (s_q3, c_q3) = libm::sincosf(q3);
         let id_link3_wx = c_q3 * id_link2_wx + s_q3 * id_link2_wy;
-        let id_link3_wy = -q2_d - q3_d;
+        let id_link3_wy = -q3_d - q2_d;
         let id_link3_wz = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
-        let id_link3_vx = 0.15005 * c_q3 * id_link2_wy + s_q3 * id_link2_vy
-            - 0.15005 * s_q3 * id_link2_wx;
-        let id_link3_vy = 0.0203 * c_q3 * id_link2_wy - id_link2_vz
-            - 0.0203 * s_q3 * id_link2_wx;
-        let id_link3_vz = c_q3 * id_link2_vy - 0.15005 * s_q3 * id_link2_wy
-            - 0.15005 * c_q3 * id_link2_wx + 0.0203 * q2_d + 0.0203 * q3_d;
         let id_link3_dwx = c_q3 * id_link2_dwx + s_q3 * id_link2_dwy
             + q3_d * id_link3_wz;
-        let id_link3_dwy = -q2_dd - q3_dd;
+        let id_link3_dwy = -q3_dd - q2_dd;
         let id_link3_dwz = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
             - q3_d * id_link3_wx;
-        let id_link3_dvx = c_q3 * id_link2_dvx + 0.15005 * c_q3 * id_link2_dwy
-            + s_q3 * id_link2_dvy - 0.15005 * s_q3 * id_link2_dwx
-            + 0.0203 * q3_d * id_link3_wy + q3_d * id_link3_vz;
-        let id_link3_dvy = 0.0203 * c_q3 * id_link2_dwy - id_link2_dvz
-            - 0.0203 * s_q3 * id_link2_dwx - 0.0203 * q3_d * id_link3_wx;
-        let id_link3_dvz = c_q3 * id_link2_dvy - s_q3 * id_link2_dvx
-            - 0.15005 * s_q3 * id_link2_dwy - 0.15005 * c_q3 * id_link2_dwx
-            + 0.0203 * q2_dd + 0.0203 * q3_dd - q3_d * id_link3_vx;
+        let s5_t0 = id_link3_wz * id_link3_wz;
+        let id_link3_ax = c_q3 * id_link2_ax + s_q3 * id_link2_ay
+            + 0.15005 * id_link3_dwz - 0.15005 * id_link3_wx * id_link3_wy
+            - 0.0203 * id_link3_wy * id_link3_wy - 0.0203 * s5_t0;
+        let id_link3_ay = 0.0203 * id_link3_dwz - id_link2_az + 0.15005 * s5_t0
+            + 0.0203 * id_link3_wx * id_link3_wy + 0.15005 * id_link3_wx * id_link3_wx;
+        let id_link3_az = c_q3 * id_link2_ay - s_q3 * id_link2_ax
+            - 0.15005 * id_link3_dwx - 0.0203 * id_link3_dwy
+            + 0.0203 * id_link3_wx * id_link3_wz - 0.15005 * id_link3_wy * id_link3_wz;
         let (s_q4, c_q4) = libm::sincosf(q4);
         let id_link4_wx = c_q4 * id_link3_wx + s_q4 * id_link3_wy;
         let id_link4_wy = q4_d + id_link3_wz;
         let id_link4_wz = s_q4 * id_link3_wx - c_q4 * id_link3_wy;
-        let id_link4_vx = c_q4 * id_link3_vx + 0.4318 * c_q4 * id_link3_wy
-            + s_q4 * id_link3_vy - 0.4318 * s_q4 * id_link3_wx;
-        let id_link4_vz = s_q4 * id_link3_vx + 0.4318 * s_q4 * id_link3_wy
-            - c_q4 * id_link3_vy + 0.4318 * c_q4 * id_link3_wx;
         let id_link4_dwx = c_q4 * id_link3_dwx + s_q4 * id_link3_dwy
             - q4_d * id_link4_wz;
         let id_link4_dwy = q4_dd + id_link3_dwz;
         let id_link4_dwz = s_q4 * id_link3_dwx - c_q4 * id_link3_dwy
             + q4_d * id_link4_wx;
-        let id_link4_dvx = c_q4 * id_link3_dvx + 0.4318 * c_q4 * id_link3_dwy
-            + s_q4 * id_link3_dvy - 0.4318 * s_q4 * id_link3_dwx - q4_d * id_link4_vz;
-        let id_link4_dvz = s_q4 * id_link3_dvx + 0.4318 * s_q4 * id_link3_dwy
-            - c_q4 * id_link3_dvy + 0.4318 * c_q4 * id_link3_dwx + q4_d * id_link4_vx;
+        let id_link4_ux = id_link3_ax + 0.4318 * id_link3_dwy
+            + 0.4318 * id_link3_wx * id_link3_wz;
+        let id_link4_uy = id_link3_ay - 0.4318 * id_link3_dwx
+            + 0.4318 * id_link3_wy * id_link3_wz;
+        let id_link4_uz = id_link3_az - 0.4318 * id_link3_wx * id_link3_wx
+            - 0.4318 * id_link3_wy * id_link3_wy;
+        let id_link4_ax = c_q4 * id_link4_ux + s_q4 * id_link4_uy;
+        let id_link4_az = s_q4 * id_link4_ux - c_q4 * id_link4_uy;
         let (s_q5, c_q5) = libm::sincosf(q5);
         let id_link5_wx = c_q5 * id_link4_wx + s_q5 * id_link4_wy;
-        let id_link5_wy = -id_link4_wz - q5_d;
+        let id_link5_wy = -q5_d - id_link4_wz;
         let id_link5_wz = c_q5 * id_link4_wy - s_q5 * id_link4_wx;
-        let id_link5_vx = c_q5 * id_link4_vx + s_q5 * id_link3_vz;
-        let id_link5_vy = -id_link4_vz;
-        let id_link5_vz = c_q5 * id_link3_vz - s_q5 * id_link4_vx;
         let id_link5_dwx = c_q5 * id_link4_dwx + s_q5 * id_link4_dwy
             + q5_d * id_link5_wz;
-        let id_link5_dwy = -id_link4_dwz - q5_dd;
+        let id_link5_dwy = -q5_dd - id_link4_dwz;
         let id_link5_dwz = c_q5 * id_link4_dwy - s_q5 * id_link4_dwx
             - q5_d * id_link5_wx;
-        let id_link5_dvx = c_q5 * id_link4_dvx + s_q5 * id_link3_dvz
-            + q5_d * id_link5_vz;
-        let id_link5_dvy = -id_link4_dvz;
-        let id_link5_dvz = c_q5 * id_link3_dvz - s_q5 * id_link4_dvx
-            - q5_d * id_link5_vx;
+        let id_link5_ax = c_q5 * id_link4_ax + s_q5 * id_link4_uz;
+        let id_link5_ay = -id_link4_az;
+        let id_link5_az = c_q5 * id_link4_uz - s_q5 * id_link4_ax;
         let (s_q6, c_q6) = libm::sincosf(q6);
         let id_link6_wx = c_q6 * id_link5_wx + s_q6 * id_link5_wy;
         let id_link6_wy = c_q6 * id_link5_wy - s_q6 * id_link5_wx;
         let id_link6_wz = q6_d + id_link5_wz;
-        let id_link6_vx = c_q6 * id_link5_vx + s_q6 * id_link5_vy;
-        let id_link6_vy = c_q6 * id_link5_vy - s_q6 * id_link5_vx;
         let id_link6_dwx = c_q6 * id_link5_dwx + s_q6 * id_link5_dwy
             + q6_d * id_link6_wy;
         let id_link6_dwy = c_q6 * id_link5_dwy - s_q6 * id_link5_dwx
             - q6_d * id_link6_wx;
         let id_link6_dwz = q6_dd + id_link5_dwz;
-        let id_link6_dvx = c_q6 * id_link5_dvx + s_q6 * id_link5_dvy
-            + q6_d * id_link6_vy;
-        let id_link6_dvy = c_q6 * id_link5_dvy - s_q6 * id_link5_dvx
-            - q6_d * id_link6_vx;
-        let id_link6_nx = 0.00024216 * id_link6_dwx - 0.00288 * id_link6_dvy
-            - 0.00288 * id_link6_wz * id_link6_vx
-            - 0.00020216 * id_link6_wy * id_link6_wz
-            + 0.00288 * id_link5_vz * id_link6_wx;
-        let id_link6_ny = 0.00288 * id_link6_dvx + 0.00024216 * id_link6_dwy
-            - 0.00288 * id_link6_wz * id_link6_vy
-            + 0.00020216 * id_link6_wx * id_link6_wz
-            + 0.00288 * id_link5_vz * id_link6_wy;
-        let id_link6_nz = 4e-5 * id_link6_dwz;
-        let id_link6_fx = 0.09 * id_link6_dvx + 0.00288 * id_link6_dwy
-            + 0.09 * id_link5_vz * id_link6_wy + 0.00288 * id_link6_wx * id_link6_wz
-            - 0.09 * id_link6_wz * id_link6_vy;
-        let id_link6_fy = 0.09 * id_link6_dvy - 0.00288 * id_link6_dwx
-            + 0.09 * id_link6_wz * id_link6_vx + 0.00288 * id_link6_wy * id_link6_wz
-            - 0.09 * id_link5_vz * id_link6_wx;
-        let id_link6_fz = 0.09 * id_link5_dvz + 0.09 * id_link6_wx * id_link6_vy
-            - 0.00288 * id_link6_wx * id_link6_wx - 0.00288 * id_link6_wy * id_link6_wy
-            - 0.09 * id_link6_wy * id_link6_vx;
+        let id_link6_ax = c_q6 * id_link5_ax + s_q6 * id_link5_ay;
+        let id_link6_ay = c_q6 * id_link5_ay - s_q6 * id_link5_ax;
+        let id_link6_fbx = 0.09 * id_link6_ax + 0.00288 * id_link6_dwy
+            + 0.00288 * id_link6_wx * id_link6_wz;
+        let id_link6_fby = 0.09 * id_link6_ay - 0.00288 * id_link6_dwx
+            + 0.00288 * id_link6_wy * id_link6_wz;
+        let id_link6_fbz = 0.09 * id_link5_az - 0.00288 * id_link6_wx * id_link6_wx
+            - 0.00288 * id_link6_wy * id_link6_wy;
+        let id_link6_iwx = 0.00015 * id_link6_wx;
+        let id_link6_iwy = 0.00015 * id_link6_wy;
+        let id_link6_iwz = 4e-5 * id_link6_wz;
+        let id_link6_nx = 0.00015 * id_link6_dwx + id_link6_wy * id_link6_iwz
+            - id_link6_wz * id_link6_iwy - 0.032 * id_link6_fby;
+        let id_link6_ny = 0.00015 * id_link6_dwy + id_link6_wz * id_link6_iwx
+            - id_link6_wx * id_link6_iwz + 0.032 * id_link6_fbx;
+        let id_link6_nz = 4e-5 * id_link6_dwz + id_link6_wx * id_link6_iwy
+            - id_link6_wy * id_link6_iwx;
+        let id_link6_rfx = c_q6 * id_link6_fbx - s_q6 * id_link6_fby;
+        let id_link6_rfy = s_q6 * id_link6_fbx + c_q6 * id_link6_fby;
+        let id_link5_fbx = 0.34 * id_link5_ax;
+        let id_link5_fby = 0.34 * id_link5_ay;
+        let id_link5_fbz = 0.34 * id_link5_az;
+        let id_link5_iwx = 0.0003 * id_link5_wx;
+        let id_link5_iwy = 0.0004 * id_link5_wy;
+        let id_link5_iwz = 0.0003 * id_link5_wz;
+        let id_link5_fx = id_link6_rfx + id_link5_fbx;
+        let id_link5_fy = id_link6_rfy + id_link5_fby;
+        let id_link5_fz = id_link6_fbz + id_link5_fbz;
         let id_link5_nx = c_q6 * id_link6_nx - s_q6 * id_link6_ny + 0.0003 * id_link5_dwx
-            - 1e-4 * id_link5_wy * id_link5_wz;
-        let id_link5_ny = s_q6 * id_link6_nx + c_q6 * id_link6_ny
-            + 0.0004 * id_link5_dwy;
+            + id_link5_wy * id_link5_iwz - id_link5_wz * id_link5_iwy;
+        let id_link5_ny = s_q6 * id_link6_nx + c_q6 * id_link6_ny + 0.0004 * id_link5_dwy
+            + id_link5_wz * id_link5_iwx - id_link5_wx * id_link5_iwz;
         let id_link5_nz = id_link6_nz + 0.0003 * id_link5_dwz
-            + 1e-4 * id_link5_wx * id_link5_wy;
-        let id_link5_fx = c_q6 * id_link6_fx - s_q6 * id_link6_fy + 0.34 * id_link5_dvx
-            + 0.34 * id_link5_wy * id_link5_vz - 0.34 * id_link5_wz * id_link5_vy;
-        let id_link5_fy = s_q6 * id_link6_fx + c_q6 * id_link6_fy + 0.34 * id_link5_dvy
-            + 0.34 * id_link5_wz * id_link5_vx - 0.34 * id_link5_wx * id_link5_vz;
-        let id_link5_fz = id_link6_fz + 0.34 * id_link5_dvz
-            + 0.34 * id_link5_wx * id_link5_vy - 0.34 * id_link5_wy * id_link5_vx;
-        let id_link4_nx = c_q5 * id_link5_nx - s_q5 * id_link5_nz
-            + 0.01558 * id_link4_dvz + 0.00209602 * id_link4_dwx
-            - 0.01558 * id_link4_wy * id_link4_vx
-            + 0.00079602 * id_link4_wy * id_link4_wz
-            + 0.01558 * id_link3_vz * id_link4_wx;
-        let id_link4_ny = s_q5 * id_link5_nx + c_q5 * id_link5_nz
-            + 0.0013 * id_link4_dwy;
-        let id_link4_nz = 0.00209602 * id_link4_dwz - id_link5_ny
-            - 0.01558 * id_link4_dvx - 0.01558 * id_link4_wy * id_link4_vz
-            - 0.00079602 * id_link4_wx * id_link4_wy
-            + 0.01558 * id_link3_vz * id_link4_wz;
-        let id_link4_fx = c_q5 * id_link5_fx - s_q5 * id_link5_fz + 0.82 * id_link4_dvx
-            - 0.01558 * id_link4_dwz + 0.82 * id_link4_wy * id_link4_vz
-            + 0.01558 * id_link4_wx * id_link4_wy - 0.82 * id_link3_vz * id_link4_wz;
-        let id_link4_fy = s_q5 * id_link5_fx + c_q5 * id_link5_fz + 0.82 * id_link3_dvz
-            + 0.82 * id_link4_wz * id_link4_vx - 0.01558 * id_link4_wz * id_link4_wz
-            - 0.01558 * id_link4_wx * id_link4_wx - 0.82 * id_link4_wx * id_link4_vz;
-        let id_link4_fz = 0.82 * id_link4_dvz - id_link5_fy + 0.01558 * id_link4_dwx
-            + 0.82 * id_link3_vz * id_link4_wx + 0.01558 * id_link4_wy * id_link4_wz
-            - 0.82 * id_link4_wy * id_link4_vx;
-        let s13_t0 = id_link3_wy * id_link3_wy;
-        let s13_t1 = id_link3_wz * id_link3_wz;
-        let s13_t2 = id_link3_wx * id_link3_wx;
-        let id_link3_nx = c_q4 * id_link4_nx + s_q4 * id_link4_nz
-            + 0.4318 * c_q4 * id_link4_fz - 0.4318 * s_q4 * id_link4_fx
-            - 0.06768 * id_link3_dvz - 0.001373904 * id_link3_dwy
-            + 0.0068208 * id_link3_dwz - 0.336 * id_link3_dvy
-            + 0.090474285 * id_link3_dwx + 0.0068208 * id_link3_wx * id_link3_wy
-            + 0.0047376 * s13_t0 + 0.06768 * id_link3_wy * id_link3_vx
-            + 0.001373904 * id_link3_wx * id_link3_wz - 0.0047376 * s13_t1
-            - 0.336 * id_link3_wz * id_link3_vx - 0.096065715 * id_link3_wy * id_link3_wz
-            - 0.06768 * id_link3_wx * id_link3_vy + 0.336 * id_link3_wx * id_link3_vz;
-        let id_link3_ny = s_q4 * id_link4_nx - c_q4 * id_link4_nz
-            + 0.4318 * c_q4 * id_link4_fx + 0.4318 * s_q4 * id_link4_fz
-            + 0.336 * id_link3_dvx + 0.0047376 * id_link3_dwz
-            - 0.001373904 * id_link3_dwx + 0.09744 * id_link3_dvz
-            + 0.111498035 * id_link3_dwy - 0.001373904 * id_link3_wy * id_link3_wz
-            + 0.0068208 * s13_t1 - 0.336 * id_link3_wz * id_link3_vy
-            - 0.0047376 * id_link3_wx * id_link3_wy - 0.0068208 * s13_t2
-            + 0.09744 * id_link3_wx * id_link3_vy
-            + 0.075041965 * id_link3_wx * id_link3_wz + 0.336 * id_link3_wy * id_link3_vz
-            - 0.09744 * id_link3_wy * id_link3_vx;
-        let id_link3_nz = id_link4_ny - 0.09744 * id_link3_dvy + 0.0068208 * id_link3_dwx
-            + 0.0047376 * id_link3_dwy + 0.06768 * id_link3_dvx
-            + 0.01543232 * id_link3_dwz + 0.0047376 * id_link3_wx * id_link3_wz
-            - 0.001373904 * s13_t2 + 0.09744 * id_link3_wx * id_link3_vz
-            - 0.0068208 * id_link3_wy * id_link3_wz + 0.001373904 * s13_t0
-            + 0.06768 * id_link3_wy * id_link3_vz
-            + 0.021023745 * id_link3_wx * id_link3_wy
-            - 0.09744 * id_link3_wz * id_link3_vx - 0.06768 * id_link3_wz * id_link3_vy;
-        let id_link3_fx = c_q4 * id_link4_fx + s_q4 * id_link4_fz + 4.8 * id_link3_dvx
-            + 0.336 * id_link3_dwy + 0.06768 * id_link3_dwz
-            + 4.8 * id_link3_wy * id_link3_vz - 0.06768 * id_link3_wx * id_link3_wy
-            + 0.09744 * s13_t0 + 0.336 * id_link3_wx * id_link3_wz + 0.09744 * s13_t1
-            - 4.8 * id_link3_wz * id_link3_vy;
-        let id_link3_fy = s_q4 * id_link4_fx - c_q4 * id_link4_fz + 4.8 * id_link3_dvy
+            + id_link5_wx * id_link5_iwy - id_link5_wy * id_link5_iwx;
+        let id_link5_rfx = c_q5 * id_link5_fx - s_q5 * id_link5_fz;
+        let id_link5_rfy = s_q5 * id_link5_fx + c_q5 * id_link5_fz;
+        let id_link5_rfz = -id_link5_fy;
+        let id_link4_fbx = 0.82 * id_link4_ax - 0.01558 * id_link4_dwz
+            + 0.01558 * id_link4_wx * id_link4_wy;
+        let id_link4_fby = 0.82 * id_link4_uz - 0.01558 * id_link4_wz * id_link4_wz
+            - 0.01558 * id_link4_wx * id_link4_wx;
+        let id_link4_fbz = 0.82 * id_link4_az + 0.01558 * id_link4_dwx
+            + 0.01558 * id_link4_wy * id_link4_wz;
+        let id_link4_iwx = 0.0018 * id_link4_wx;
+        let id_link4_iwy = 0.0013 * id_link4_wy;
+        let id_link4_iwz = 0.0018 * id_link4_wz;
+        let id_link4_fx = id_link5_rfx + id_link4_fbx;
+        let id_link4_fy = id_link5_rfy + id_link4_fby;
+        let id_link4_fz = id_link5_rfz + id_link4_fbz;
+        let id_link4_nx = c_q5 * id_link5_nx - s_q5 * id_link5_nz + 0.0018 * id_link4_dwx
+            + id_link4_wy * id_link4_iwz - id_link4_wz * id_link4_iwy
+            + 0.019 * id_link4_fbz;
+        let id_link4_ny = s_q5 * id_link5_nx + c_q5 * id_link5_nz + 0.0013 * id_link4_dwy
+            + id_link4_wz * id_link4_iwx - id_link4_wx * id_link4_iwz;
+        let id_link4_nz = 0.0018 * id_link4_dwz - id_link5_ny
+            + id_link4_wx * id_link4_iwy - id_link4_wy * id_link4_iwx
+            - 0.019 * id_link4_fbx;
+        let id_link4_rfx = c_q4 * id_link4_fx + s_q4 * id_link4_fz;
+        let id_link4_rfy = s_q4 * id_link4_fx - c_q4 * id_link4_fz;
+        let s25_t0 = id_link3_wy * id_link3_wy;
+        let s25_t1 = id_link3_wx * id_link3_wx;
+        let id_link3_fbx = 0.09744 * s5_t0 + 4.8 * id_link3_ax + 0.336 * id_link3_dwy
+            + 0.06768 * id_link3_dwz + 0.09744 * s25_t0
+            - 0.06768 * id_link3_wx * id_link3_wy + 0.336 * id_link3_wx * id_link3_wz;
+        let id_link3_fby = 4.8 * id_link3_ay - 0.09744 * id_link3_wx * id_link3_wy
             - 0.09744 * id_link3_dwz - 0.336 * id_link3_dwx
-            + 4.8 * id_link3_wz * id_link3_vx + 0.336 * id_link3_wy * id_link3_wz
-            + 0.06768 * s13_t1 - 0.09744 * id_link3_wx * id_link3_wy + 0.06768 * s13_t2
-            - 4.8 * id_link3_wx * id_link3_vz;
-        let id_link3_fz = id_link4_fy + 4.8 * id_link3_dvz - 0.06768 * id_link3_dwx
-            + 0.09744 * id_link3_dwy + 4.8 * id_link3_wx * id_link3_vy
-            - 0.09744 * id_link3_wx * id_link3_wz - 0.336 * s13_t2
-            - 0.06768 * id_link3_wy * id_link3_wz - 0.336 * s13_t0
-            - 4.8 * id_link3_wy * id_link3_vx;
-        let s14_t0 = q2_d * q2_d;
-        let s14_t1 = id_link2_wy * id_link2_wy;
-        let s14_t2 = id_link2_wx * id_link2_wx;
-        let id_link2_nx = c_q3 * id_link3_nx - s_q3 * id_link3_nz
-            - 0.0203 * s_q3 * id_link3_fy - 0.15005 * c_q3 * id_link3_fz
-            - 0.15005 * s_q3 * id_link3_fx + 0.1044 * id_link2_dvz
-            + 0.03798072 * id_link2_dwy + 1.4401023 * q2_dd - 3.9585 * id_link2_dvy
-            + 1.0311852 * id_link2_dwx + 1.4401023 * id_link2_wx * id_link2_wy
-            - 0.023751 * s14_t1 - 0.03798072 * q2_d * id_link2_wx + 0.023751 * s14_t0
-            - 0.88493234 * q2_d * id_link2_wy + 0.1044 * id_link2_wx * id_link2_vy
-            + 3.9585 * id_link2_wx * id_link2_vz;
-        let id_link2_ny = s_q3 * id_link3_nx + c_q3 * id_link3_nz
-            + 0.15005 * c_q3 * id_link3_fx - 0.15005 * s_q3 * id_link3_fz
-            + 0.0203 * c_q3 * id_link3_fy + 3.9585 * id_link2_dvx - 0.023751 * q2_dd
-            + 0.03798072 * id_link2_dwx + 6.33012 * id_link2_dvz
-            + 3.7274563 * id_link2_dwy + 0.03798072 * q2_d * id_link2_wy
-            + 1.4401023 * s14_t0 - 3.9585 * q2_d * id_link2_vy
-            + 0.023751 * id_link2_wx * id_link2_wy - 1.4401023 * s14_t2
-            + 6.33012 * id_link2_wx * id_link2_vy - 1.8113389 * q2_d * id_link2_wx
-            + 3.9585 * id_link2_wy * id_link2_vz;
-        let id_link2_nz = 0.0203 * id_link3_fz - id_link3_ny - 6.33012 * id_link2_dvy
-            + 1.4401023 * id_link2_dwx - 0.023751 * id_link2_dwy - 0.1044 * id_link2_dvx
-            + 2.842524 * q2_dd - 0.023751 * q2_d * id_link2_wx + 0.03798072 * s14_t2
-            + 6.33012 * id_link2_wx * id_link2_vz - 1.4401023 * q2_d * id_link2_wy
-            - 0.03798072 * s14_t1 - 0.1044 * id_link2_wy * id_link2_vz
-            + 2.6962712 * id_link2_wx * id_link2_wy + 0.1044 * q2_d * id_link2_vy;
-        let id_link2_fy = s_q3 * id_link3_fx + c_q3 * id_link3_fz + 17.4 * id_link2_dvy
-            - 6.33012 * q2_dd - 3.9585 * id_link2_dwx + 3.9585 * q2_d * id_link2_wy
-            - 0.1044 * s14_t0 - 6.33012 * id_link2_wx * id_link2_wy - 0.1044 * s14_t2
-            - 17.4 * id_link2_wx * id_link2_vz;
-        let id_link2_fz = 17.4 * id_link2_dvz - id_link3_fy + 0.1044 * id_link2_dwx
-            + 6.33012 * id_link2_dwy + 17.4 * id_link2_wx * id_link2_vy
-            - 6.33012 * q2_d * id_link2_wx - 3.9585 * s14_t2
-            + 0.1044 * q2_d * id_link2_wy - 3.9585 * s14_t1;
-        let id_link1_ny = s_q2 * id_link2_nx + c_q2 * id_link2_ny
-            - 0.4318 * c_q2 * id_link2_fz + 0.35 * q1_dd;
+            + 0.336 * id_link3_wy * id_link3_wz + 0.06768 * s5_t0 + 0.06768 * s25_t1;
+        let id_link3_fbz = 0.09744 * id_link3_dwy + 4.8 * id_link3_az
+            - 0.06768 * id_link3_dwx - 0.09744 * id_link3_wx * id_link3_wz
+            - 0.336 * s25_t1 - 0.06768 * id_link3_wy * id_link3_wz - 0.336 * s25_t0;
+        let id_link3_iwx = 0.066 * id_link3_wx;
+        let id_link3_iwy = 0.086 * id_link3_wy;
+        let id_link3_iwz = 0.0125 * id_link3_wz;
+        let id_link3_fx = id_link4_rfx + id_link3_fbx;
+        let id_link3_fy = id_link4_rfy + id_link3_fby;
+        let id_link3_fz = id_link4_fy + id_link3_fbz;
+        let id_link3_nx = c_q4 * id_link4_nx + s_q4 * id_link4_nz - 0.4318 * id_link4_rfy
+            + 0.066 * id_link3_dwx + id_link3_wy * id_link3_iwz
+            - id_link3_wz * id_link3_iwy - 0.0141 * id_link3_fbz - 0.07 * id_link3_fby;
+        let id_link3_ny = s_q4 * id_link4_nx - c_q4 * id_link4_nz + 0.4318 * id_link4_rfx
+            + 0.086 * id_link3_dwy + id_link3_wz * id_link3_iwx
+            - id_link3_wx * id_link3_iwz + 0.07 * id_link3_fbx + 0.0203 * id_link3_fbz;
+        let id_link3_nz = id_link4_ny + 0.0125 * id_link3_dwz
+            + id_link3_wx * id_link3_iwy - id_link3_wy * id_link3_iwx
+            - 0.0203 * id_link3_fby + 0.0141 * id_link3_fbx;
+        let id_link3_rfy = s_q3 * id_link3_fx + c_q3 * id_link3_fz;
+        let id_link3_rfz = -id_link3_fy;
+        let id_link3_mx = id_link3_nx - 0.15005 * id_link3_fz;
+        let id_link3_my = id_link3_ny - 0.0203 * id_link3_fz;
+        let id_link3_mz = id_link3_nz + 0.0203 * id_link3_fy + 0.15005 * id_link3_fx;
+        let s29_t0 = id_link2_wy * id_link2_wy;
+        let s29_t1 = q2_d * q2_d;
+        let s29_t2 = id_link2_wx * id_link2_wx;
+        let id_link2_fbx = 17.4 * id_link2_ax + 3.9585 * id_link2_dwy - 0.1044 * q2_dd
+            + 0.1044 * id_link2_wx * id_link2_wy + 6.33012 * s29_t0
+            + 3.9585 * q2_d * id_link2_wx + 6.33012 * s29_t1;
+        let id_link2_fby = 17.4 * id_link2_ay - 6.33012 * q2_dd - 3.9585 * id_link2_dwx
+            + 3.9585 * q2_d * id_link2_wy - 0.1044 * s29_t1
+            - 6.33012 * id_link2_wx * id_link2_wy - 0.1044 * s29_t2;
+        let id_link2_fbz = 17.4 * id_link2_az + 0.1044 * id_link2_dwx
+            + 6.33012 * id_link2_dwy - 6.33012 * q2_d * id_link2_wx - 3.9585 * s29_t2
+            + 0.1044 * q2_d * id_link2_wy - 3.9585 * s29_t0;
+        let id_link2_iwx = 0.13 * id_link2_wx;
+        let id_link2_iwy = 0.524 * id_link2_wy;
+        let id_link2_iwz = 0.539 * q2_d;
+        let id_link2_fy = id_link3_rfy + id_link2_fby;
+        let id_link2_fz = id_link3_rfz + id_link2_fbz;
+        let id_link2_nx = c_q3 * id_link3_mx - s_q3 * id_link3_mz + 0.13 * id_link2_dwx
+            + id_link2_wy * id_link2_iwz - q2_d * id_link2_iwy + 0.006 * id_link2_fbz
+            - 0.2275 * id_link2_fby;
+        let id_link2_ny = s_q3 * id_link3_mx + c_q3 * id_link3_mz + 0.524 * id_link2_dwy
+            + q2_d * id_link2_iwx - id_link2_wx * id_link2_iwz + 0.2275 * id_link2_fbx
+            + 0.3638 * id_link2_fbz;
+        let id_link2_nz = 0.539 * q2_dd - id_link3_my + id_link2_wx * id_link2_iwy
+            - id_link2_wy * id_link2_iwx - 0.3638 * id_link2_fby - 0.006 * id_link2_fbx;
+        let id_link2_my = id_link2_ny - 0.4318 * id_link2_fz;
+        let id_link1_ny = s_q2 * id_link2_nx + c_q2 * id_link2_my + 0.35 * q1_dd;
         // outputs
         [
             id_link1_ny + 0.78402996 * q1_dd + 5.8018217 * q1_d,
@@ -4949,11 +4822,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (757 ops for this part; the Lagrangian terms would take 2444). `D` is computed by the symbolic composite-rigid-body algorithm (324 ops for this part; the Lagrangian terms would take 667).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (495 ops for this part; the Lagrangian terms would take 2444). `D` is computed by the symbolic composite-rigid-body algorithm (324 ops for this part; the Lagrangian terms would take 667).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1283 (476 add, 791 mul, 6 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 1021 (390 add, 615 mul, 6 div, 10 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4970,264 +4843,237 @@ pub mod f32 {
         let (s_q2, c_q2) = libm::sincosf(q2);
         let bi_link2_wx = s_q2 * q1_d;
         let bi_link2_wy = c_q2 * q1_d;
-        let bi_link2_vy = 0.4318 * q2_d;
-        let bi_link2_vz = -0.4318 * c_q2 * q1_d;
         let bi_link2_dwx = q2_d * bi_link2_wy;
         let bi_link2_dwy = -q2_d * bi_link2_wx;
-        let bi_link2_dvx = 9.81 * s_q2 - 0.4318 * q2_d * q2_d + q2_d * bi_link2_vy;
-        let bi_link2_dvy = 9.81 * c_q2;
-        let bi_link2_dvz = 0.4318 * q2_d * bi_link2_wx;
+        let bi_link2_ax = 9.81 * s_q2 - 0.4318 * q2_d * q2_d
+            - 0.4318 * bi_link2_wy * bi_link2_wy;
+        let bi_link2_ay = 9.81 * c_q2 + 0.4318 * bi_link2_wx * bi_link2_wy;
+        let bi_link2_az = 0.4318 * q2_d * bi_link2_wx - 0.4318 * bi_link2_dwy;
         let (s_q3, c_q3) = libm::sincosf(q3);
         let bi_link3_wx = c_q3 * bi_link2_wx + s_q3 * bi_link2_wy;
-        let bi_link3_wy = -q2_d - q3_d;
+        let bi_link3_wy = -q3_d - q2_d;
         let bi_link3_wz = c_q3 * bi_link2_wy - s_q3 * bi_link2_wx;
-        let bi_link3_vx = 0.15005 * c_q3 * bi_link2_wy + s_q3 * bi_link2_vy
-            - 0.15005 * s_q3 * bi_link2_wx;
-        let bi_link3_vy = 0.0203 * c_q3 * bi_link2_wy - bi_link2_vz
-            - 0.0203 * s_q3 * bi_link2_wx;
-        let bi_link3_vz = 0.0203 * q2_d + 0.0203 * q3_d - 0.15005 * s_q3 * bi_link2_wy
-            + c_q3 * bi_link2_vy - 0.15005 * c_q3 * bi_link2_wx;
         let bi_link3_dwx = c_q3 * bi_link2_dwx + s_q3 * bi_link2_dwy
             + q3_d * bi_link3_wz;
         let bi_link3_dwz = c_q3 * bi_link2_dwy - s_q3 * bi_link2_dwx
             - q3_d * bi_link3_wx;
-        let bi_link3_dvx = c_q3 * bi_link2_dvx + 0.15005 * c_q3 * bi_link2_dwy
-            + s_q3 * bi_link2_dvy - 0.15005 * s_q3 * bi_link2_dwx
-            + 0.0203 * q3_d * bi_link3_wy + q3_d * bi_link3_vz;
-        let bi_link3_dvy = 0.0203 * c_q3 * bi_link2_dwy - bi_link2_dvz
-            - 0.0203 * s_q3 * bi_link2_dwx - 0.0203 * q3_d * bi_link3_wx;
-        let bi_link3_dvz = c_q3 * bi_link2_dvy - s_q3 * bi_link2_dvx
-            - 0.15005 * s_q3 * bi_link2_dwy - 0.15005 * c_q3 * bi_link2_dwx
-            - q3_d * bi_link3_vx;
+        let s5_t0 = bi_link3_wz * bi_link3_wz;
+        let bi_link3_ax = c_q3 * bi_link2_ax + s_q3 * bi_link2_ay
+            + 0.15005 * bi_link3_dwz - 0.15005 * bi_link3_wx * bi_link3_wy
+            - 0.0203 * bi_link3_wy * bi_link3_wy - 0.0203 * s5_t0;
+        let bi_link3_ay = 0.0203 * bi_link3_dwz - bi_link2_az + 0.15005 * s5_t0
+            + 0.0203 * bi_link3_wx * bi_link3_wy + 0.15005 * bi_link3_wx * bi_link3_wx;
+        let bi_link3_az = c_q3 * bi_link2_ay - s_q3 * bi_link2_ax
+            - 0.15005 * bi_link3_dwx + 0.0203 * bi_link3_wx * bi_link3_wz
+            - 0.15005 * bi_link3_wy * bi_link3_wz;
         let (s_q4, c_q4) = libm::sincosf(q4);
         let bi_link4_wx = c_q4 * bi_link3_wx + s_q4 * bi_link3_wy;
         let bi_link4_wy = q4_d + bi_link3_wz;
         let bi_link4_wz = s_q4 * bi_link3_wx - c_q4 * bi_link3_wy;
-        let bi_link4_vx = c_q4 * bi_link3_vx + 0.4318 * c_q4 * bi_link3_wy
-            + s_q4 * bi_link3_vy - 0.4318 * s_q4 * bi_link3_wx;
-        let bi_link4_vz = s_q4 * bi_link3_vx + 0.4318 * s_q4 * bi_link3_wy
-            - c_q4 * bi_link3_vy + 0.4318 * c_q4 * bi_link3_wx;
         let bi_link4_dwx = c_q4 * bi_link3_dwx - q4_d * bi_link4_wz;
         let bi_link4_dwz = s_q4 * bi_link3_dwx + q4_d * bi_link4_wx;
-        let bi_link4_dvx = c_q4 * bi_link3_dvx + s_q4 * bi_link3_dvy
-            - 0.4318 * s_q4 * bi_link3_dwx - q4_d * bi_link4_vz;
-        let bi_link4_dvz = s_q4 * bi_link3_dvx - c_q4 * bi_link3_dvy
-            + 0.4318 * c_q4 * bi_link3_dwx + q4_d * bi_link4_vx;
+        let bi_link4_ux = bi_link3_ax + 0.4318 * bi_link3_wx * bi_link3_wz;
+        let bi_link4_uy = bi_link3_ay - 0.4318 * bi_link3_dwx
+            + 0.4318 * bi_link3_wy * bi_link3_wz;
+        let bi_link4_uz = bi_link3_az - 0.4318 * bi_link3_wx * bi_link3_wx
+            - 0.4318 * bi_link3_wy * bi_link3_wy;
+        let bi_link4_ax = c_q4 * bi_link4_ux + s_q4 * bi_link4_uy;
+        let bi_link4_az = s_q4 * bi_link4_ux - c_q4 * bi_link4_uy;
         let (s_q5, c_q5) = libm::sincosf(q5);
         let bi_link5_wx = c_q5 * bi_link4_wx + s_q5 * bi_link4_wy;
         let bi_link5_wy = -q5_d - bi_link4_wz;
         let bi_link5_wz = c_q5 * bi_link4_wy - s_q5 * bi_link4_wx;
-        let bi_link5_vx = c_q5 * bi_link4_vx + s_q5 * bi_link3_vz;
-        let bi_link5_vy = -bi_link4_vz;
-        let bi_link5_vz = c_q5 * bi_link3_vz - s_q5 * bi_link4_vx;
         let bi_link5_dwx = c_q5 * bi_link4_dwx + s_q5 * bi_link3_dwz
             + q5_d * bi_link5_wz;
         let bi_link5_dwy = -bi_link4_dwz;
         let bi_link5_dwz = c_q5 * bi_link3_dwz - s_q5 * bi_link4_dwx
             - q5_d * bi_link5_wx;
-        let bi_link5_dvx = c_q5 * bi_link4_dvx + s_q5 * bi_link3_dvz
-            + q5_d * bi_link5_vz;
-        let bi_link5_dvy = -bi_link4_dvz;
-        let bi_link5_dvz = c_q5 * bi_link3_dvz - s_q5 * bi_link4_dvx
-            - q5_d * bi_link5_vx;
+        let bi_link5_ax = c_q5 * bi_link4_ax + s_q5 * bi_link4_uz;
+        let bi_link5_ay = -bi_link4_az;
+        let bi_link5_az = c_q5 * bi_link4_uz - s_q5 * bi_link4_ax;
         let (s_q6, c_q6) = libm::sincosf(q6);
         let bi_link6_wx = c_q6 * bi_link5_wx + s_q6 * bi_link5_wy;
         let bi_link6_wy = c_q6 * bi_link5_wy - s_q6 * bi_link5_wx;
         let bi_link6_wz = q6_d + bi_link5_wz;
-        let bi_link6_vx = c_q6 * bi_link5_vx + s_q6 * bi_link5_vy;
-        let bi_link6_vy = c_q6 * bi_link5_vy - s_q6 * bi_link5_vx;
         let bi_link6_dwx = c_q6 * bi_link5_dwx + s_q6 * bi_link5_dwy
             + q6_d * bi_link6_wy;
         let bi_link6_dwy = c_q6 * bi_link5_dwy - s_q6 * bi_link5_dwx
             - q6_d * bi_link6_wx;
-        let bi_link6_dvx = c_q6 * bi_link5_dvx + s_q6 * bi_link5_dvy
-            + q6_d * bi_link6_vy;
-        let bi_link6_dvy = c_q6 * bi_link5_dvy - s_q6 * bi_link5_dvx
-            - q6_d * bi_link6_vx;
-        let bi_link6_nx = 0.00024216 * bi_link6_dwx - 0.00288 * bi_link6_dvy
-            - 0.00288 * bi_link6_wz * bi_link6_vx
-            - 0.00020216 * bi_link6_wy * bi_link6_wz
-            + 0.00288 * bi_link5_vz * bi_link6_wx;
-        let bi_link6_ny = 0.00288 * bi_link6_dvx + 0.00024216 * bi_link6_dwy
-            - 0.00288 * bi_link6_wz * bi_link6_vy
-            + 0.00020216 * bi_link6_wx * bi_link6_wz
-            + 0.00288 * bi_link5_vz * bi_link6_wy;
-        let bi_link6_nz = 4e-5 * bi_link5_dwz;
-        let bi_link6_fx = 0.09 * bi_link6_dvx + 0.00288 * bi_link6_dwy
-            + 0.09 * bi_link5_vz * bi_link6_wy + 0.00288 * bi_link6_wx * bi_link6_wz
-            - 0.09 * bi_link6_wz * bi_link6_vy;
-        let bi_link6_fy = 0.09 * bi_link6_dvy - 0.00288 * bi_link6_dwx
-            + 0.09 * bi_link6_wz * bi_link6_vx + 0.00288 * bi_link6_wy * bi_link6_wz
-            - 0.09 * bi_link5_vz * bi_link6_wx;
-        let bi_link6_fz = 0.09 * bi_link5_dvz + 0.09 * bi_link6_wx * bi_link6_vy
-            - 0.00288 * bi_link6_wx * bi_link6_wx - 0.00288 * bi_link6_wy * bi_link6_wy
-            - 0.09 * bi_link6_wy * bi_link6_vx;
+        let bi_link6_ax = c_q6 * bi_link5_ax + s_q6 * bi_link5_ay;
+        let bi_link6_ay = c_q6 * bi_link5_ay - s_q6 * bi_link5_ax;
+        let bi_link6_fbx = 0.09 * bi_link6_ax + 0.00288 * bi_link6_dwy
+            + 0.00288 * bi_link6_wx * bi_link6_wz;
+        let bi_link6_fby = 0.09 * bi_link6_ay - 0.00288 * bi_link6_dwx
+            + 0.00288 * bi_link6_wy * bi_link6_wz;
+        let bi_link6_fbz = 0.09 * bi_link5_az - 0.00288 * bi_link6_wx * bi_link6_wx
+            - 0.00288 * bi_link6_wy * bi_link6_wy;
+        let bi_link6_iwx = 0.00015 * bi_link6_wx;
+        let bi_link6_iwy = 0.00015 * bi_link6_wy;
+        let bi_link6_iwz = 4e-5 * bi_link6_wz;
+        let bi_link6_nx = 0.00015 * bi_link6_dwx + bi_link6_wy * bi_link6_iwz
+            - bi_link6_wz * bi_link6_iwy - 0.032 * bi_link6_fby;
+        let bi_link6_ny = 0.00015 * bi_link6_dwy + bi_link6_wz * bi_link6_iwx
+            - bi_link6_wx * bi_link6_iwz + 0.032 * bi_link6_fbx;
+        let bi_link6_nz = 4e-5 * bi_link5_dwz + bi_link6_wx * bi_link6_iwy
+            - bi_link6_wy * bi_link6_iwx;
+        let bi_link6_rfx = c_q6 * bi_link6_fbx - s_q6 * bi_link6_fby;
+        let bi_link6_rfy = s_q6 * bi_link6_fbx + c_q6 * bi_link6_fby;
+        let bi_link5_fbx = 0.34 * bi_link5_ax;
+        let bi_link5_fby = 0.34 * bi_link5_ay;
+        let bi_link5_fbz = 0.34 * bi_link5_az;
+        let bi_link5_iwx = 0.0003 * bi_link5_wx;
+        let bi_link5_iwy = 0.0004 * bi_link5_wy;
+        let bi_link5_iwz = 0.0003 * bi_link5_wz;
+        let bi_link5_fx = bi_link6_rfx + bi_link5_fbx;
+        let bi_link5_fy = bi_link6_rfy + bi_link5_fby;
+        let bi_link5_fz = bi_link6_fbz + bi_link5_fbz;
         let bi_link5_nx = c_q6 * bi_link6_nx - s_q6 * bi_link6_ny + 0.0003 * bi_link5_dwx
-            - 1e-4 * bi_link5_wy * bi_link5_wz;
-        let bi_link5_ny = s_q6 * bi_link6_nx + c_q6 * bi_link6_ny
-            + 0.0004 * bi_link5_dwy;
+            + bi_link5_wy * bi_link5_iwz - bi_link5_wz * bi_link5_iwy;
+        let bi_link5_ny = s_q6 * bi_link6_nx + c_q6 * bi_link6_ny + 0.0004 * bi_link5_dwy
+            + bi_link5_wz * bi_link5_iwx - bi_link5_wx * bi_link5_iwz;
         let bi_link5_nz = bi_link6_nz + 0.0003 * bi_link5_dwz
-            + 1e-4 * bi_link5_wx * bi_link5_wy;
-        let bi_link5_fx = c_q6 * bi_link6_fx - s_q6 * bi_link6_fy + 0.34 * bi_link5_dvx
-            + 0.34 * bi_link5_wy * bi_link5_vz - 0.34 * bi_link5_wz * bi_link5_vy;
-        let bi_link5_fy = s_q6 * bi_link6_fx + c_q6 * bi_link6_fy + 0.34 * bi_link5_dvy
-            + 0.34 * bi_link5_wz * bi_link5_vx - 0.34 * bi_link5_wx * bi_link5_vz;
-        let bi_link5_fz = bi_link6_fz + 0.34 * bi_link5_dvz
-            + 0.34 * bi_link5_wx * bi_link5_vy - 0.34 * bi_link5_wy * bi_link5_vx;
-        let bi_link4_nx = c_q5 * bi_link5_nx - s_q5 * bi_link5_nz
-            + 0.01558 * bi_link4_dvz + 0.00209602 * bi_link4_dwx
-            - 0.01558 * bi_link4_wy * bi_link4_vx
-            + 0.00079602 * bi_link4_wy * bi_link4_wz
-            + 0.01558 * bi_link3_vz * bi_link4_wx;
-        let bi_link4_ny = s_q5 * bi_link5_nx + c_q5 * bi_link5_nz
-            + 0.0013 * bi_link3_dwz;
-        let bi_link4_nz = 0.00209602 * bi_link4_dwz - bi_link5_ny
-            - 0.01558 * bi_link4_dvx - 0.01558 * bi_link4_wy * bi_link4_vz
-            - 0.00079602 * bi_link4_wx * bi_link4_wy
-            + 0.01558 * bi_link3_vz * bi_link4_wz;
-        let bi_link4_fx = c_q5 * bi_link5_fx - s_q5 * bi_link5_fz + 0.82 * bi_link4_dvx
-            - 0.01558 * bi_link4_dwz + 0.82 * bi_link4_wy * bi_link4_vz
-            + 0.01558 * bi_link4_wx * bi_link4_wy - 0.82 * bi_link3_vz * bi_link4_wz;
-        let bi_link4_fy = s_q5 * bi_link5_fx + c_q5 * bi_link5_fz + 0.82 * bi_link3_dvz
-            + 0.82 * bi_link4_wz * bi_link4_vx - 0.01558 * bi_link4_wz * bi_link4_wz
-            - 0.01558 * bi_link4_wx * bi_link4_wx - 0.82 * bi_link4_wx * bi_link4_vz;
-        let bi_link4_fz = 0.82 * bi_link4_dvz - bi_link5_fy + 0.01558 * bi_link4_dwx
-            + 0.82 * bi_link3_vz * bi_link4_wx + 0.01558 * bi_link4_wy * bi_link4_wz
-            - 0.82 * bi_link4_wy * bi_link4_vx;
-        let s13_t0 = bi_link3_wy * bi_link3_wy;
-        let s13_t1 = bi_link3_wz * bi_link3_wz;
-        let s13_t2 = bi_link3_wx * bi_link3_wx;
-        let bi_link3_nx = c_q4 * bi_link4_nx + s_q4 * bi_link4_nz
-            + 0.4318 * c_q4 * bi_link4_fz - 0.4318 * s_q4 * bi_link4_fx
-            - 0.06768 * bi_link3_dvz + 0.0068208 * bi_link3_dwz - 0.336 * bi_link3_dvy
-            + 0.090474285 * bi_link3_dwx + 0.0068208 * bi_link3_wx * bi_link3_wy
-            + 0.0047376 * s13_t0 + 0.06768 * bi_link3_wy * bi_link3_vx
-            + 0.001373904 * bi_link3_wx * bi_link3_wz - 0.0047376 * s13_t1
-            - 0.336 * bi_link3_wz * bi_link3_vx - 0.096065715 * bi_link3_wy * bi_link3_wz
-            - 0.06768 * bi_link3_wx * bi_link3_vy + 0.336 * bi_link3_wx * bi_link3_vz;
-        let bi_link3_ny = s_q4 * bi_link4_nx - c_q4 * bi_link4_nz
-            + 0.4318 * c_q4 * bi_link4_fx + 0.4318 * s_q4 * bi_link4_fz
-            + 0.336 * bi_link3_dvx + 0.0047376 * bi_link3_dwz
-            - 0.001373904 * bi_link3_dwx + 0.09744 * bi_link3_dvz
-            - 0.001373904 * bi_link3_wy * bi_link3_wz + 0.0068208 * s13_t1
-            - 0.336 * bi_link3_wz * bi_link3_vy - 0.0047376 * bi_link3_wx * bi_link3_wy
-            - 0.0068208 * s13_t2 + 0.09744 * bi_link3_wx * bi_link3_vy
-            + 0.075041965 * bi_link3_wx * bi_link3_wz + 0.336 * bi_link3_wy * bi_link3_vz
-            - 0.09744 * bi_link3_wy * bi_link3_vx;
-        let bi_link3_nz = bi_link4_ny - 0.09744 * bi_link3_dvy + 0.0068208 * bi_link3_dwx
-            + 0.06768 * bi_link3_dvx + 0.01543232 * bi_link3_dwz
-            + 0.0047376 * bi_link3_wx * bi_link3_wz - 0.001373904 * s13_t2
-            + 0.09744 * bi_link3_wx * bi_link3_vz - 0.0068208 * bi_link3_wy * bi_link3_wz
-            + 0.001373904 * s13_t0 + 0.06768 * bi_link3_wy * bi_link3_vz
-            + 0.021023745 * bi_link3_wx * bi_link3_wy
-            - 0.09744 * bi_link3_wz * bi_link3_vx - 0.06768 * bi_link3_wz * bi_link3_vy;
-        let bi_link3_fx = c_q4 * bi_link4_fx + s_q4 * bi_link4_fz + 4.8 * bi_link3_dvx
-            + 0.06768 * bi_link3_dwz + 4.8 * bi_link3_wy * bi_link3_vz
-            - 0.06768 * bi_link3_wx * bi_link3_wy + 0.09744 * s13_t0
-            + 0.336 * bi_link3_wx * bi_link3_wz + 0.09744 * s13_t1
-            - 4.8 * bi_link3_wz * bi_link3_vy;
-        let bi_link3_fy = s_q4 * bi_link4_fx - c_q4 * bi_link4_fz + 4.8 * bi_link3_dvy
+            + bi_link5_wx * bi_link5_iwy - bi_link5_wy * bi_link5_iwx;
+        let bi_link5_rfx = c_q5 * bi_link5_fx - s_q5 * bi_link5_fz;
+        let bi_link5_rfy = s_q5 * bi_link5_fx + c_q5 * bi_link5_fz;
+        let bi_link5_rfz = -bi_link5_fy;
+        let bi_link4_fbx = 0.82 * bi_link4_ax - 0.01558 * bi_link4_dwz
+            + 0.01558 * bi_link4_wx * bi_link4_wy;
+        let bi_link4_fby = 0.82 * bi_link4_uz - 0.01558 * bi_link4_wz * bi_link4_wz
+            - 0.01558 * bi_link4_wx * bi_link4_wx;
+        let bi_link4_fbz = 0.82 * bi_link4_az + 0.01558 * bi_link4_dwx
+            + 0.01558 * bi_link4_wy * bi_link4_wz;
+        let bi_link4_iwx = 0.0018 * bi_link4_wx;
+        let bi_link4_iwy = 0.0013 * bi_link4_wy;
+        let bi_link4_iwz = 0.0018 * bi_link4_wz;
+        let bi_link4_fx = bi_link5_rfx + bi_link4_fbx;
+        let bi_link4_fy = bi_link5_rfy + bi_link4_fby;
+        let bi_link4_fz = bi_link5_rfz + bi_link4_fbz;
+        let bi_link4_nx = c_q5 * bi_link5_nx - s_q5 * bi_link5_nz + 0.0018 * bi_link4_dwx
+            + bi_link4_wy * bi_link4_iwz - bi_link4_wz * bi_link4_iwy
+            + 0.019 * bi_link4_fbz;
+        let bi_link4_ny = s_q5 * bi_link5_nx + c_q5 * bi_link5_nz + 0.0013 * bi_link3_dwz
+            + bi_link4_wz * bi_link4_iwx - bi_link4_wx * bi_link4_iwz;
+        let bi_link4_nz = 0.0018 * bi_link4_dwz - bi_link5_ny
+            + bi_link4_wx * bi_link4_iwy - bi_link4_wy * bi_link4_iwx
+            - 0.019 * bi_link4_fbx;
+        let bi_link4_rfx = c_q4 * bi_link4_fx + s_q4 * bi_link4_fz;
+        let bi_link4_rfy = s_q4 * bi_link4_fx - c_q4 * bi_link4_fz;
+        let s25_t0 = bi_link3_wy * bi_link3_wy;
+        let s25_t1 = bi_link3_wx * bi_link3_wx;
+        let bi_link3_fbx = 0.09744 * s5_t0 + 4.8 * bi_link3_ax + 0.06768 * bi_link3_dwz
+            + 0.09744 * s25_t0 - 0.06768 * bi_link3_wx * bi_link3_wy
+            + 0.336 * bi_link3_wx * bi_link3_wz;
+        let bi_link3_fby = 4.8 * bi_link3_ay - 0.09744 * bi_link3_wx * bi_link3_wy
             - 0.09744 * bi_link3_dwz - 0.336 * bi_link3_dwx
-            + 4.8 * bi_link3_wz * bi_link3_vx + 0.336 * bi_link3_wy * bi_link3_wz
-            + 0.06768 * s13_t1 - 0.09744 * bi_link3_wx * bi_link3_wy + 0.06768 * s13_t2
-            - 4.8 * bi_link3_wx * bi_link3_vz;
-        let bi_link3_fz = bi_link4_fy + 4.8 * bi_link3_dvz - 0.06768 * bi_link3_dwx
-            + 4.8 * bi_link3_wx * bi_link3_vy - 0.09744 * bi_link3_wx * bi_link3_wz
-            - 0.336 * s13_t2 - 0.06768 * bi_link3_wy * bi_link3_wz - 0.336 * s13_t0
-            - 4.8 * bi_link3_wy * bi_link3_vx;
-        let s14_t0 = q2_d * q2_d;
-        let s14_t1 = bi_link2_wy * bi_link2_wy;
-        let s14_t2 = bi_link2_wx * bi_link2_wx;
-        let bi_link2_nx = 0.023751 * s14_t0 + c_q3 * bi_link3_nx - s_q3 * bi_link3_nz
-            - 0.0203 * s_q3 * bi_link3_fy - 0.15005 * c_q3 * bi_link3_fz
-            - 0.15005 * s_q3 * bi_link3_fx + 0.1044 * bi_link2_dvz
-            + 0.03798072 * bi_link2_dwy - 3.9585 * bi_link2_dvy
-            + 1.0311852 * bi_link2_dwx + 1.4401023 * bi_link2_wx * bi_link2_wy
-            - 0.023751 * s14_t1 - 0.03798072 * q2_d * bi_link2_wx
-            - 0.88493234 * q2_d * bi_link2_wy + 0.1044 * bi_link2_wx * bi_link2_vy
-            + 3.9585 * bi_link2_wx * bi_link2_vz;
-        let bi_link2_ny = 1.4401023 * s14_t0 + s_q3 * bi_link3_nx + c_q3 * bi_link3_nz
-            + 0.15005 * c_q3 * bi_link3_fx - 0.15005 * s_q3 * bi_link3_fz
-            + 0.0203 * c_q3 * bi_link3_fy + 3.9585 * bi_link2_dvx
-            + 0.03798072 * bi_link2_dwx + 6.33012 * bi_link2_dvz
-            + 3.7274563 * bi_link2_dwy + 0.03798072 * q2_d * bi_link2_wy
-            - 3.9585 * q2_d * bi_link2_vy + 0.023751 * bi_link2_wx * bi_link2_wy
-            - 1.4401023 * s14_t2 + 6.33012 * bi_link2_wx * bi_link2_vy
-            - 1.8113389 * q2_d * bi_link2_wx + 3.9585 * bi_link2_wy * bi_link2_vz;
-        let bi_link2_nz = 0.0203 * bi_link3_fz - bi_link3_ny - 6.33012 * bi_link2_dvy
-            + 1.4401023 * bi_link2_dwx - 0.023751 * bi_link2_dwy - 0.1044 * bi_link2_dvx
-            - 0.023751 * q2_d * bi_link2_wx + 0.03798072 * s14_t2
-            + 6.33012 * bi_link2_wx * bi_link2_vz - 0.03798072 * s14_t1
-            - 0.1044 * bi_link2_wy * bi_link2_vz - 1.4401023 * q2_d * bi_link2_wy
-            + 2.6962712 * bi_link2_wx * bi_link2_wy + 0.1044 * q2_d * bi_link2_vy;
-        let bi_link2_fy = s_q3 * bi_link3_fx - 0.1044 * s14_t0 + c_q3 * bi_link3_fz
-            + 17.4 * bi_link2_dvy - 3.9585 * bi_link2_dwx + 3.9585 * q2_d * bi_link2_wy
-            - 6.33012 * bi_link2_wx * bi_link2_wy - 0.1044 * s14_t2
-            - 17.4 * bi_link2_wx * bi_link2_vz;
-        let bi_link2_fz = 17.4 * bi_link2_dvz - bi_link3_fy + 0.1044 * bi_link2_dwx
-            + 6.33012 * bi_link2_dwy - 6.33012 * q2_d * bi_link2_wx
-            + 17.4 * bi_link2_wx * bi_link2_vy - 3.9585 * s14_t2 - 3.9585 * s14_t1
-            + 0.1044 * q2_d * bi_link2_wy;
-        let bi_link1_ny = s_q2 * bi_link2_nx + c_q2 * bi_link2_ny
-            - 0.4318 * c_q2 * bi_link2_fz;
+            + 0.336 * bi_link3_wy * bi_link3_wz + 0.06768 * s5_t0 + 0.06768 * s25_t1;
+        let bi_link3_fbz = 4.8 * bi_link3_az - 0.06768 * bi_link3_dwx
+            - 0.09744 * bi_link3_wx * bi_link3_wz - 0.336 * s25_t1
+            - 0.06768 * bi_link3_wy * bi_link3_wz - 0.336 * s25_t0;
+        let bi_link3_iwx = 0.066 * bi_link3_wx;
+        let bi_link3_iwy = 0.086 * bi_link3_wy;
+        let bi_link3_iwz = 0.0125 * bi_link3_wz;
+        let bi_link3_fx = bi_link4_rfx + bi_link3_fbx;
+        let bi_link3_fy = bi_link4_rfy + bi_link3_fby;
+        let bi_link3_fz = bi_link4_fy + bi_link3_fbz;
+        let bi_link3_nx = c_q4 * bi_link4_nx + s_q4 * bi_link4_nz - 0.4318 * bi_link4_rfy
+            + 0.066 * bi_link3_dwx + bi_link3_wy * bi_link3_iwz
+            - bi_link3_wz * bi_link3_iwy - 0.0141 * bi_link3_fbz - 0.07 * bi_link3_fby;
+        let bi_link3_ny = s_q4 * bi_link4_nx - c_q4 * bi_link4_nz + 0.4318 * bi_link4_rfx
+            + bi_link3_wz * bi_link3_iwx - bi_link3_wx * bi_link3_iwz
+            + 0.07 * bi_link3_fbx + 0.0203 * bi_link3_fbz;
+        let bi_link3_nz = bi_link4_ny + 0.0125 * bi_link3_dwz
+            + bi_link3_wx * bi_link3_iwy - bi_link3_wy * bi_link3_iwx
+            - 0.0203 * bi_link3_fby + 0.0141 * bi_link3_fbx;
+        let bi_link3_rfy = s_q3 * bi_link3_fx + c_q3 * bi_link3_fz;
+        let bi_link3_rfz = -bi_link3_fy;
+        let bi_link3_mx = bi_link3_nx - 0.15005 * bi_link3_fz;
+        let bi_link3_my = bi_link3_ny - 0.0203 * bi_link3_fz;
+        let bi_link3_mz = bi_link3_nz + 0.0203 * bi_link3_fy + 0.15005 * bi_link3_fx;
+        let s29_t0 = q2_d * q2_d;
+        let s29_t1 = bi_link2_wy * bi_link2_wy;
+        let s29_t2 = bi_link2_wx * bi_link2_wx;
+        let bi_link2_fbx = 6.33012 * s29_t0 + 17.4 * bi_link2_ax + 3.9585 * bi_link2_dwy
+            + 0.1044 * bi_link2_wx * bi_link2_wy + 6.33012 * s29_t1
+            + 3.9585 * q2_d * bi_link2_wx;
+        let bi_link2_fby = 17.4 * bi_link2_ay - 0.1044 * s29_t0 - 3.9585 * bi_link2_dwx
+            + 3.9585 * q2_d * bi_link2_wy - 6.33012 * bi_link2_wx * bi_link2_wy
+            - 0.1044 * s29_t2;
+        let bi_link2_fbz = 17.4 * bi_link2_az + 0.1044 * bi_link2_dwx
+            + 6.33012 * bi_link2_dwy - 6.33012 * q2_d * bi_link2_wx - 3.9585 * s29_t2
+            - 3.9585 * s29_t1 + 0.1044 * q2_d * bi_link2_wy;
+        let bi_link2_iwx = 0.13 * bi_link2_wx;
+        let bi_link2_iwy = 0.524 * bi_link2_wy;
+        let bi_link2_iwz = 0.539 * q2_d;
+        let bi_link2_fy = bi_link3_rfy + bi_link2_fby;
+        let bi_link2_fz = bi_link3_rfz + bi_link2_fbz;
+        let bi_link2_nx = c_q3 * bi_link3_mx - s_q3 * bi_link3_mz + 0.13 * bi_link2_dwx
+            + bi_link2_wy * bi_link2_iwz - q2_d * bi_link2_iwy + 0.006 * bi_link2_fbz
+            - 0.2275 * bi_link2_fby;
+        let bi_link2_ny = s_q3 * bi_link3_mx + c_q3 * bi_link3_mz + 0.524 * bi_link2_dwy
+            + q2_d * bi_link2_iwx - bi_link2_wx * bi_link2_iwz + 0.2275 * bi_link2_fbx
+            + 0.3638 * bi_link2_fbz;
+        let bi_link2_nz = bi_link2_wx * bi_link2_iwy - bi_link3_my
+            - bi_link2_wy * bi_link2_iwx - 0.3638 * bi_link2_fby - 0.006 * bi_link2_fbx;
+        let bi_link2_my = bi_link2_ny - 0.4318 * bi_link2_fz;
+        let bi_link1_ny = s_q2 * bi_link2_nx + c_q2 * bi_link2_my;
         // cr_: composite-rigid-body algorithm, D
-        let s16_t0 = c_q5 * c_q5;
-        let s16_t1 = s_q5 * s_q5;
+        let s33_t0 = c_q5 * c_q5;
+        let s33_t1 = s_q5 * s_q5;
         let cr_link4_hx = -0.00288 * s_q5;
         let cr_link4_hy = 0.00288 * c_q5 + 0.01558;
-        let cr_link4_ixx = 0.00054216 * s16_t0 + 0.00034 * s16_t1 + 0.00209602;
+        let cr_link4_ixx = 0.00054216 * s33_t0 + 0.00034 * s33_t1 + 0.00209602;
         let cr_link4_ixy = 0.00020216 * c_q5 * s_q5;
-        let cr_link4_iyy = 0.00054216 * s16_t1 + 0.00034 * s16_t0 + 0.0013;
-        let s17_t0 = c_q4 * c_q4;
-        let s17_t1 = s_q4 * s_q4;
-        let s17_t2 = 0.8636 * cr_link4_hy;
+        let cr_link4_iyy = 0.00054216 * s33_t1 + 0.00034 * s33_t0 + 0.0013;
+        let s34_t0 = c_q4 * c_q4;
+        let s34_t1 = s_q4 * s_q4;
+        let s34_t2 = 0.8636 * cr_link4_hy;
         let cr_link3_hx = c_q4 * cr_link4_hx - 0.09744;
         let cr_link3_hy = s_q4 * cr_link4_hx - 0.06768;
         let cr_link3_hz = cr_link4_hy + 0.87575;
-        let cr_link3_ixx = s17_t0 * cr_link4_ixx + 0.00273818 * s17_t1 + s17_t2
+        let cr_link3_ixx = s34_t0 * cr_link4_ixx + 0.00273818 * s34_t1 + s34_t2
             + 0.32353833;
         let cr_link3_ixy = c_q4 * s_q4 * cr_link4_ixx - 0.00273818 * c_q4 * s_q4
             - 0.001373904;
         let cr_link3_ixz = c_q4 * cr_link4_ixy - 0.4318 * c_q4 * cr_link4_hx + 0.0068208;
-        let cr_link3_iyy = s17_t1 * cr_link4_ixx + 0.00273818 * s17_t0 + s17_t2
+        let cr_link3_iyy = s34_t1 * cr_link4_ixx + 0.00273818 * s34_t0 + s34_t2
             + 0.34456208;
         let cr_link3_iyz = s_q4 * cr_link4_ixy - 0.4318 * s_q4 * cr_link4_hx + 0.0047376;
         let cr_link3_izz = cr_link4_iyy + 0.01543232;
-        let s18_t00 = c_q3 * c_q3;
-        let s18_t01 = s_q3 * s_q3;
-        let s18_t02 = c_q3 * cr_link3_hx;
-        let s18_t03 = -s_q3 * cr_link3_hz;
-        let s18_t04 = s18_t02 + s18_t03;
-        let s18_t05 = s_q3 * cr_link3_hx;
-        let s18_t06 = c_q3 * cr_link3_hz;
-        let s18_t07 = s18_t05 + s18_t06;
-        let s18_t08 = 0.0406 * cr_link3_hx;
-        let s18_t09 = -0.3001 * cr_link3_hy;
-        let cr_link2_hx = s18_t02 + s18_t03 + 0.122815 * c_q3 - 6.33012;
-        let cr_link2_hy = s18_t05 + s18_t06 + 0.122815 * s_q3 + 0.1044;
+        let s35_t00 = c_q3 * c_q3;
+        let s35_t01 = s_q3 * s_q3;
+        let s35_t02 = c_q3 * cr_link3_hx;
+        let s35_t03 = -s_q3 * cr_link3_hz;
+        let s35_t04 = s35_t02 + s35_t03;
+        let s35_t05 = s_q3 * cr_link3_hx;
+        let s35_t06 = c_q3 * cr_link3_hz;
+        let s35_t07 = s35_t05 + s35_t06;
+        let s35_t08 = 0.0406 * cr_link3_hx;
+        let s35_t09 = -0.3001 * cr_link3_hy;
+        let cr_link2_hx = s35_t02 + s35_t03 + 0.122815 * c_q3 - 6.33012;
+        let cr_link2_hy = s35_t05 + s35_t06 + 0.122815 * s_q3 + 0.1044;
         let cr_link2_hz = 4.8663025 - cr_link3_hy;
-        let cr_link2_ixx = s18_t00 * cr_link3_ixx + s18_t01 * cr_link3_izz
-            - 2.0 * c_q3 * s_q3 * cr_link3_ixz + s18_t08 + s18_t09
-            - 0.0406 * c_q3 * s18_t04 - 0.0024931445 * s18_t00 + 1.1698941;
-        let cr_link2_ixy = c_q3 * s_q3 * cr_link3_ixx - s18_t01 * cr_link3_ixz
-            + s18_t00 * cr_link3_ixz - c_q3 * s_q3 * cr_link3_izz
-            - 0.0024931445 * c_q3 * s_q3 - 0.0203 * c_q3 * s18_t07
-            - 0.0203 * s_q3 * s18_t04 + 0.03798072;
+        let cr_link2_ixx = s35_t00 * cr_link3_ixx + s35_t01 * cr_link3_izz
+            - 2.0 * c_q3 * s_q3 * cr_link3_ixz + s35_t08 + s35_t09
+            - 0.0406 * c_q3 * s35_t04 - 0.0024931445 * s35_t00 + 1.1698941;
+        let cr_link2_ixy = c_q3 * s_q3 * cr_link3_ixx - s35_t01 * cr_link3_ixz
+            + s35_t00 * cr_link3_ixz - c_q3 * s_q3 * cr_link3_izz
+            - 0.0024931445 * c_q3 * s_q3 - 0.0203 * c_q3 * s35_t07
+            - 0.0203 * s_q3 * s35_t04 + 0.03798072;
         let cr_link2_ixz = s_q3 * cr_link3_iyz - c_q3 * cr_link3_ixy
             - 0.15005 * c_q3 * cr_link3_hx + 0.15005 * s_q3 * cr_link3_hz
             - 0.01842839 * c_q3 + 0.0203 * c_q3 * cr_link3_hy + 1.4401023;
-        let cr_link2_iyy = s18_t01 * cr_link3_ixx + s18_t00 * cr_link3_izz
-            + 2.0 * c_q3 * s_q3 * cr_link3_ixz + s18_t08 + s18_t09
-            - 0.0406 * s_q3 * s18_t07 - 0.0024931445 * s18_t01 + 3.8661654;
+        let cr_link2_iyy = s35_t01 * cr_link3_ixx + s35_t00 * cr_link3_izz
+            + 2.0 * c_q3 * s_q3 * cr_link3_ixz + s35_t08 + s35_t09
+            - 0.0406 * s_q3 * s35_t07 - 0.0024931445 * s35_t01 + 3.8661654;
         let cr_link2_iyz = 0.0203 * s_q3 * cr_link3_hy - s_q3 * cr_link3_ixy
             - c_q3 * cr_link3_iyz - 0.15005 * s_q3 * cr_link3_hx
             - 0.15005 * c_q3 * cr_link3_hz - 0.01842839 * s_q3 - 0.023751;
-        let cr_link2_izz = cr_link3_iyy + s18_t08 + 2.8450172;
-        let s19_t0 = s_q2 * s_q2;
-        let cr_link1_iyy = s19_t0 * cr_link2_ixx + c_q2 * c_q2 * cr_link2_iyy
+        let cr_link2_izz = cr_link3_iyy + s35_t08 + 2.8450172;
+        let s36_t0 = s_q2 * s_q2;
+        let cr_link1_iyy = s36_t0 * cr_link2_ixx + c_q2 * c_q2 * cr_link2_iyy
             + 2.0 * c_q2 * s_q2 * cr_link2_ixy + 0.8636 * cr_link2_hx
             - 0.8636 * s_q2 * (s_q2 * cr_link2_hx + c_q2 * cr_link2_hy)
-            - 4.3722816 * s19_t0 + 4.7222815;
+            - 4.3722816 * s36_t0 + 4.7222815;
         let cr_link2_0_nx = cr_link2_ixz - 0.4318 * cr_link2_hz;
         let cr_link2_0_nz = cr_link2_izz + 0.4318 * cr_link2_hx;
         let cr_link2_0_fy = cr_link2_hx + 10.12571;
@@ -5314,7 +5160,7 @@ pub mod f32 {
         let d5_5 = 0.19410451;
         let b0 = q1_tau - 5.8018217 * q1_d - bi_link1_ny;
         let b1 = q2_tau - 9.496869 * q2_d - 0.4318 * bi_link2_fy - bi_link2_nz;
-        let b2 = bi_link3_ny + q3_tau - 3.980426 * q3_d - 0.0203 * bi_link3_fz;
+        let b2 = bi_link3_ny - 0.0203 * bi_link3_fz + q3_tau - 3.980426 * q3_d;
         let b3 = q4_tau - 0.41164523 * q4_d - bi_link4_ny;
         let b4 = bi_link5_ny + q5_tau - 0.42728302 * q5_d;
         let b5 = q6_tau - 0.21582325 * q6_d - bi_link6_nz;
@@ -5387,11 +5233,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (347 ops for this part; `1/2 qd^T D qd` would take 729).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (286 ops for this part; `1/2 qd^T D qd` would take 729).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 347 (135 add, 202 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 286 (115 add, 161 mul, 0 div, 10 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -5406,91 +5252,101 @@ pub mod f32 {
         let (s_q2, c_q2) = libm::sincosf(q2);
         let p_link2_dwx = s_q2 * q1_d;
         let p_link2_dwy = c_q2 * q1_d;
-        let p_link2_dvy = 0.4318 * q2_d;
-        let p_link2_dvz = -0.4318 * c_q2 * q1_d;
+        let p_link2_ay = 0.4318 * q2_d;
+        let p_link2_az = -0.4318 * p_link2_dwy;
         let (s_q3, c_q3) = libm::sincosf(q3);
         let p_link3_dwx = c_q3 * p_link2_dwx + s_q3 * p_link2_dwy;
-        let p_link3_dwy = -q2_d - q3_d;
+        let p_link3_dwy = -q3_d - q2_d;
         let p_link3_dwz = c_q3 * p_link2_dwy - s_q3 * p_link2_dwx;
-        let p_link3_dvx = 0.15005 * c_q3 * p_link2_dwy + s_q3 * p_link2_dvy
-            - 0.15005 * s_q3 * p_link2_dwx;
-        let p_link3_dvy = 0.0203 * c_q3 * p_link2_dwy - p_link2_dvz
-            - 0.0203 * s_q3 * p_link2_dwx;
-        let p_link3_dvz = 0.0203 * q2_d + 0.0203 * q3_d - 0.15005 * s_q3 * p_link2_dwy
-            + c_q3 * p_link2_dvy - 0.15005 * c_q3 * p_link2_dwx;
+        let p_link3_ax = s_q3 * p_link2_ay + 0.15005 * p_link3_dwz;
+        let p_link3_ay = 0.0203 * p_link3_dwz - p_link2_az;
+        let p_link3_az = c_q3 * p_link2_ay - 0.15005 * p_link3_dwx
+            - 0.0203 * p_link3_dwy;
         let (s_q4, c_q4) = libm::sincosf(q4);
         let p_link4_dwx = c_q4 * p_link3_dwx + s_q4 * p_link3_dwy;
         let p_link4_dwy = q4_d + p_link3_dwz;
         let p_link4_dwz = s_q4 * p_link3_dwx - c_q4 * p_link3_dwy;
-        let p_link4_dvx = c_q4 * p_link3_dvx + 0.4318 * c_q4 * p_link3_dwy
-            + s_q4 * p_link3_dvy - 0.4318 * s_q4 * p_link3_dwx;
-        let p_link4_dvz = s_q4 * p_link3_dvx + 0.4318 * s_q4 * p_link3_dwy
-            - c_q4 * p_link3_dvy + 0.4318 * c_q4 * p_link3_dwx;
+        let p_link4_ux = p_link3_ax + 0.4318 * p_link3_dwy;
+        let p_link4_uy = p_link3_ay - 0.4318 * p_link3_dwx;
+        let p_link4_ax = c_q4 * p_link4_ux + s_q4 * p_link4_uy;
+        let p_link4_az = s_q4 * p_link4_ux - c_q4 * p_link4_uy;
         let (s_q5, c_q5) = libm::sincosf(q5);
         let p_link5_dwx = c_q5 * p_link4_dwx + s_q5 * p_link4_dwy;
         let p_link5_dwy = -q5_d - p_link4_dwz;
         let p_link5_dwz = c_q5 * p_link4_dwy - s_q5 * p_link4_dwx;
-        let p_link5_dvx = c_q5 * p_link4_dvx + s_q5 * p_link3_dvz;
-        let p_link5_dvy = -p_link4_dvz;
-        let p_link5_dvz = c_q5 * p_link3_dvz - s_q5 * p_link4_dvx;
+        let p_link5_ax = c_q5 * p_link4_ax + s_q5 * p_link3_az;
+        let p_link5_ay = -p_link4_az;
+        let p_link5_az = c_q5 * p_link3_az - s_q5 * p_link4_ax;
         let (s_q6, c_q6) = libm::sincosf(q6);
         let p_link6_dwx = c_q6 * p_link5_dwx + s_q6 * p_link5_dwy;
         let p_link6_dwy = c_q6 * p_link5_dwy - s_q6 * p_link5_dwx;
         let p_link6_dwz = q6_d + p_link5_dwz;
-        let p_link6_dvx = c_q6 * p_link5_dvx + s_q6 * p_link5_dvy;
-        let p_link6_dvy = c_q6 * p_link5_dvy - s_q6 * p_link5_dvx;
-        let p_link6_nx = 0.00024216 * p_link6_dwx - 0.00288 * p_link6_dvy;
-        let p_link6_ny = 0.00288 * p_link6_dvx + 0.00024216 * p_link6_dwy;
+        let p_link6_ax = c_q6 * p_link5_ax + s_q6 * p_link5_ay;
+        let p_link6_ay = c_q6 * p_link5_ay - s_q6 * p_link5_ax;
+        let p_link6_fbx = 0.09 * p_link6_ax + 0.00288 * p_link6_dwy;
+        let p_link6_fby = 0.09 * p_link6_ay - 0.00288 * p_link6_dwx;
+        let p_link6_fbz = 0.09 * p_link5_az;
+        let p_link6_nx = 0.00015 * p_link6_dwx - 0.032 * p_link6_fby;
+        let p_link6_ny = 0.00015 * p_link6_dwy + 0.032 * p_link6_fbx;
         let p_link6_nz = 4e-5 * p_link6_dwz;
-        let p_link6_fx = 0.09 * p_link6_dvx + 0.00288 * p_link6_dwy;
-        let p_link6_fy = 0.09 * p_link6_dvy - 0.00288 * p_link6_dwx;
-        let p_link6_fz = 0.09 * p_link5_dvz;
+        let p_link6_rfx = c_q6 * p_link6_fbx - s_q6 * p_link6_fby;
+        let p_link6_rfy = s_q6 * p_link6_fbx + c_q6 * p_link6_fby;
+        let p_link5_fbx = 0.34 * p_link5_ax;
+        let p_link5_fby = 0.34 * p_link5_ay;
+        let p_link5_fbz = 0.34 * p_link5_az;
+        let p_link5_fx = p_link6_rfx + p_link5_fbx;
+        let p_link5_fy = p_link6_rfy + p_link5_fby;
+        let p_link5_fz = p_link6_fbz + p_link5_fbz;
         let p_link5_nx = c_q6 * p_link6_nx - s_q6 * p_link6_ny + 0.0003 * p_link5_dwx;
         let p_link5_ny = s_q6 * p_link6_nx + c_q6 * p_link6_ny + 0.0004 * p_link5_dwy;
         let p_link5_nz = p_link6_nz + 0.0003 * p_link5_dwz;
-        let p_link5_fx = c_q6 * p_link6_fx - s_q6 * p_link6_fy + 0.34 * p_link5_dvx;
-        let p_link5_fy = s_q6 * p_link6_fx + c_q6 * p_link6_fy + 0.34 * p_link5_dvy;
-        let p_link5_fz = p_link6_fz + 0.34 * p_link5_dvz;
-        let p_link4_nx = c_q5 * p_link5_nx - s_q5 * p_link5_nz + 0.01558 * p_link4_dvz
-            + 0.00209602 * p_link4_dwx;
+        let p_link5_rfx = c_q5 * p_link5_fx - s_q5 * p_link5_fz;
+        let p_link5_rfy = s_q5 * p_link5_fx + c_q5 * p_link5_fz;
+        let p_link5_rfz = -p_link5_fy;
+        let p_link4_fbx = 0.82 * p_link4_ax - 0.01558 * p_link4_dwz;
+        let p_link4_fby = 0.82 * p_link3_az;
+        let p_link4_fbz = 0.82 * p_link4_az + 0.01558 * p_link4_dwx;
+        let p_link4_fx = p_link5_rfx + p_link4_fbx;
+        let p_link4_fy = p_link5_rfy + p_link4_fby;
+        let p_link4_fz = p_link5_rfz + p_link4_fbz;
+        let p_link4_nx = c_q5 * p_link5_nx - s_q5 * p_link5_nz + 0.0018 * p_link4_dwx
+            + 0.019 * p_link4_fbz;
         let p_link4_ny = s_q5 * p_link5_nx + c_q5 * p_link5_nz + 0.0013 * p_link4_dwy;
-        let p_link4_nz = 0.00209602 * p_link4_dwz - p_link5_ny - 0.01558 * p_link4_dvx;
-        let p_link4_fx = c_q5 * p_link5_fx - s_q5 * p_link5_fz + 0.82 * p_link4_dvx
-            - 0.01558 * p_link4_dwz;
-        let p_link4_fy = s_q5 * p_link5_fx + c_q5 * p_link5_fz + 0.82 * p_link3_dvz;
-        let p_link4_fz = 0.82 * p_link4_dvz - p_link5_fy + 0.01558 * p_link4_dwx;
-        let p_link3_nx = c_q4 * p_link4_nx + s_q4 * p_link4_nz
-            + 0.4318 * c_q4 * p_link4_fz - 0.4318 * s_q4 * p_link4_fx
-            - 0.06768 * p_link3_dvz - 0.001373904 * p_link3_dwy + 0.0068208 * p_link3_dwz
-            - 0.336 * p_link3_dvy + 0.090474285 * p_link3_dwx;
-        let p_link3_ny = s_q4 * p_link4_nx - c_q4 * p_link4_nz
-            + 0.4318 * c_q4 * p_link4_fx + 0.4318 * s_q4 * p_link4_fz
-            + 0.336 * p_link3_dvx + 0.0047376 * p_link3_dwz - 0.001373904 * p_link3_dwx
-            + 0.09744 * p_link3_dvz + 0.111498035 * p_link3_dwy;
-        let p_link3_nz = p_link4_ny - 0.09744 * p_link3_dvy + 0.0068208 * p_link3_dwx
-            + 0.0047376 * p_link3_dwy + 0.06768 * p_link3_dvx + 0.01543232 * p_link3_dwz;
-        let p_link3_fx = c_q4 * p_link4_fx + s_q4 * p_link4_fz + 4.8 * p_link3_dvx
-            + 0.336 * p_link3_dwy + 0.06768 * p_link3_dwz;
-        let p_link3_fy = s_q4 * p_link4_fx - c_q4 * p_link4_fz + 4.8 * p_link3_dvy
-            - 0.09744 * p_link3_dwz - 0.336 * p_link3_dwx;
-        let p_link3_fz = p_link4_fy + 4.8 * p_link3_dvz - 0.06768 * p_link3_dwx
-            + 0.09744 * p_link3_dwy;
-        let p_link2_nx = 1.4401023 * q2_d + c_q3 * p_link3_nx - s_q3 * p_link3_nz
-            - 0.0203 * s_q3 * p_link3_fy - 0.15005 * c_q3 * p_link3_fz
-            - 0.15005 * s_q3 * p_link3_fx + 0.1044 * p_link2_dvz
-            + 0.03798072 * p_link2_dwy - 3.9585 * p_link2_dvy + 1.0311852 * p_link2_dwx;
-        let p_link2_ny = s_q3 * p_link3_nx - 0.023751 * q2_d + c_q3 * p_link3_nz
-            + 0.15005 * c_q3 * p_link3_fx - 0.15005 * s_q3 * p_link3_fz
-            + 0.0203 * c_q3 * p_link3_fy + 0.03798072 * p_link2_dwx
-            + 6.33012 * p_link2_dvz + 3.7274563 * p_link2_dwy;
-        let p_link2_nz = 2.842524 * q2_d - p_link3_ny + 0.0203 * p_link3_fz
-            - 6.33012 * p_link2_dvy + 1.4401023 * p_link2_dwx - 0.023751 * p_link2_dwy;
-        let p_link2_fy = s_q3 * p_link3_fx - 6.33012 * q2_d + c_q3 * p_link3_fz
-            + 17.4 * p_link2_dvy - 3.9585 * p_link2_dwx;
-        let p_link2_fz = 17.4 * p_link2_dvz - p_link3_fy + 0.1044 * p_link2_dwx
+        let p_link4_nz = 0.0018 * p_link4_dwz - p_link5_ny - 0.019 * p_link4_fbx;
+        let p_link4_rfx = c_q4 * p_link4_fx + s_q4 * p_link4_fz;
+        let p_link4_rfy = s_q4 * p_link4_fx - c_q4 * p_link4_fz;
+        let p_link3_fbx = 4.8 * p_link3_ax + 0.336 * p_link3_dwy + 0.06768 * p_link3_dwz;
+        let p_link3_fby = 4.8 * p_link3_ay - 0.09744 * p_link3_dwz - 0.336 * p_link3_dwx;
+        let p_link3_fbz = 0.09744 * p_link3_dwy + 4.8 * p_link3_az
+            - 0.06768 * p_link3_dwx;
+        let p_link3_fx = p_link4_rfx + p_link3_fbx;
+        let p_link3_fy = p_link4_rfy + p_link3_fby;
+        let p_link3_fz = p_link4_fy + p_link3_fbz;
+        let p_link3_nx = c_q4 * p_link4_nx + s_q4 * p_link4_nz - 0.4318 * p_link4_rfy
+            + 0.066 * p_link3_dwx - 0.0141 * p_link3_fbz - 0.07 * p_link3_fby;
+        let p_link3_ny = s_q4 * p_link4_nx - c_q4 * p_link4_nz + 0.4318 * p_link4_rfx
+            + 0.086 * p_link3_dwy + 0.07 * p_link3_fbx + 0.0203 * p_link3_fbz;
+        let p_link3_nz = p_link4_ny + 0.0125 * p_link3_dwz - 0.0203 * p_link3_fby
+            + 0.0141 * p_link3_fbx;
+        let p_link3_rfy = s_q3 * p_link3_fx + c_q3 * p_link3_fz;
+        let p_link3_rfz = -p_link3_fy;
+        let p_link3_mx = p_link3_nx - 0.15005 * p_link3_fz;
+        let p_link3_my = p_link3_ny - 0.0203 * p_link3_fz;
+        let p_link3_mz = p_link3_nz + 0.0203 * p_link3_fy + 0.15005 * p_link3_fx;
+        let p_link2_fbx = 3.9585 * p_link2_dwy - 0.1044 * q2_d;
+        let p_link2_fby = 17.4 * p_link2_ay - 6.33012 * q2_d - 3.9585 * p_link2_dwx;
+        let p_link2_fbz = 17.4 * p_link2_az + 0.1044 * p_link2_dwx
             + 6.33012 * p_link2_dwy;
-        let p_link1_ny = 0.35 * q1_d + s_q2 * p_link2_nx + c_q2 * p_link2_ny
-            - 0.4318 * c_q2 * p_link2_fz;
+        let p_link2_fy = p_link3_rfy + p_link2_fby;
+        let p_link2_fz = p_link3_rfz + p_link2_fbz;
+        let p_link2_nx = c_q3 * p_link3_mx - s_q3 * p_link3_mz + 0.13 * p_link2_dwx
+            + 0.006 * p_link2_fbz - 0.2275 * p_link2_fby;
+        let p_link2_ny = s_q3 * p_link3_mx + c_q3 * p_link3_mz + 0.524 * p_link2_dwy
+            + 0.2275 * p_link2_fbx + 0.3638 * p_link2_fbz;
+        let p_link2_nz = 0.539 * q2_d - p_link3_my - 0.3638 * p_link2_fby
+            - 0.006 * p_link2_fbx;
+        let p_link2_my = p_link2_ny - 0.4318 * p_link2_fz;
+        let p_link1_ny = 0.35 * q1_d + s_q2 * p_link2_nx + c_q2 * p_link2_my;
         // outputs
         0.5 * q1_d * (p_link1_ny + 0.78402996 * q1_d)
             + 0.5 * q2_d * (p_link2_nz + 0.4318 * p_link2_fy + 2.3248148 * q2_d)

@@ -641,7 +641,7 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (1213 ops for this part; symbolic recursive Newton-Euler passes would take 1937).
+    /// Computed from the Lagrangian terms (1213 ops for this part; symbolic recursive Newton-Euler passes would take 1716).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -931,7 +931,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (110 ops for this part; symbolic recursive Newton-Euler passes would take 462).
+    /// Computed from the Lagrangian terms (110 ops for this part; symbolic recursive Newton-Euler passes would take 443).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -990,11 +990,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (3863 ops for this part; the Lagrangian terms would take 5365).
+    /// Computed by symbolic recursive Newton-Euler passes (1919 ops for this part; the Lagrangian terms would take 5365).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 3863 (657 add, 3181 mul, 0 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 1919 (342 add, 1552 mul, 0 div, 0 trig, 1 sqrt, 24 special).
     ///
     /// # Arguments
     ///
@@ -1006,734 +1006,418 @@ pub mod f64 {
         let [_, dx, dy, dl] = *q;
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         // cq_: Newton-Euler pass, C qd
-        let cq_knuckle_vz = -0.03 * q1_d;
-        let cq_knuckle_dvx = -0.03 * q1_d * q1_d - q1_d * cq_knuckle_vz;
-        let s2_t00 = dl + 0.06;
-        let s2_t01 = dx * dx;
-        let s2_t02 = dy * dy;
-        let s2_t03 = libm::sqrt(s2_t01 + s2_t02);
-        let s2_t04 = 125.0 * s2_t03;
-        let s2_t05 = 62.5 * s2_t03;
-        let s2_t06 = sphj0(s2_t05);
-        let s2_t07 = s2_t06 * s2_t06;
-        let s2_t08 = sphj0(s2_t04);
-        let s2_t09 = sphj1(s2_t04);
-        let s2_t10 = sphj1(s2_t05);
-        let s2_t11 = dx * dx * dx;
-        let s2_t12 = s2_t06 * s2_t06 * s2_t06 * s2_t06;
-        let s2_t13 = dy * dy * dy;
-        let s2_t14 = s2_t08 * s2_t08;
-        let s2_t15 = s2_t06 * s2_t06 * s2_t06;
-        let cq_soft_wx = 1953125.0 * dx * dy * s2_t09 * dx_d
-            - 7812.5 * dx * dy * s2_t07 * q1_d - 976562.5 * dx * dy * s2_t07 * dx_d
-            - 125.0 * dy_d + 976562.5 * s2_t01 * s2_t07 * dy_d
-            - 1953125.0 * s2_t01 * s2_t09 * dy_d;
-        let cq_soft_wy = q1_d - 7812.5 * s2_t02 * s2_t07 * q1_d + 125.0 * dx_d
-            - 976562.5 * s2_t02 * s2_t07 * dx_d + 1953125.0 * s2_t02 * s2_t09 * dx_d
-            + 976562.5 * dx * dy * s2_t07 * dy_d - 1953125.0 * dx * dy * s2_t09 * dy_d;
-        let cq_soft_wz = 125.0 * dy * s2_t08 * q1_d + 7812.5 * dy * s2_t07 * dx_d
-            - 7812.5 * dx * s2_t07 * dy_d;
-        let cq_soft_vx = s2_t00 * s2_t08 * q1_d + 62.5 * s2_t00 * s2_t07 * dx_d
-            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_d
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d
-            + 3814697265.625 * s2_t00 * s2_t10 * dx * dx * dx * dx * s2_t15 * dx_d
-            + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d
-            + 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d
-            + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_d
-            + 62.5 * dx * s2_t07 * dl_d - 488281.25 * s2_t11 * s2_t12 * dl_d
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d - 125.0 * dx * s2_t14 * dl_d
-            - 125.0 * dx * s2_t08 * cq_knuckle_vz;
-        let cq_soft_vy = 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d
-            + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_d
-            + 62.5 * s2_t00 * s2_t07 * dy_d
-            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_d
-            + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d
-            - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d
-            + 3814697265.625 * s2_t00 * s2_t10 * dy * dy * dy * dy * s2_t15 * dy_d
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_d
-            + 62.5 * dy * s2_t07 * dl_d - 488281.25 * dy * s2_t01 * s2_t12 * dl_d
-            - 488281.25 * s2_t12 * s2_t13 * dl_d - 125.0 * dy * s2_t14 * dl_d
-            - 125.0 * dy * s2_t08 * cq_knuckle_vz;
-        let cq_soft_vz = 125.0 * dx * s2_t00 * s2_t14 * q1_d
-            - 62.5 * dx * s2_t00 * s2_t07 * q1_d
-            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * q1_d
-            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * q1_d
-            - 15625.0 * dx * s2_t00 * s2_t09 * dx_d
-            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d
-            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_d
-            - 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_d
-            + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d
-            - 15625.0 * dy * s2_t00 * s2_t09 * dy_d
-            - 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-            + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d
-            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_d
-            + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_d + s2_t08 * dl_d
-            + cq_knuckle_vz - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_vz
-            - 7812.5 * s2_t02 * s2_t07 * cq_knuckle_vz;
-        let s3_t00 = dy * dy * dy * dy;
-        let s3_t01 = dx * dx * dx * dx;
-        let s3_t02 = s2_t09 * s2_t09;
-        let s3_t03 = sphj2(s2_t04);
-        let s3_t04 = sphj2(s2_t05);
-        let s3_t05 = s2_t10 * s2_t10;
-        let s3_t06 = dx * dx * dx * dx * dx;
-        let s3_t07 = -14901161193847.656 * s2_t00 * s2_t02 * s2_t11 * s2_t15 * dx_d
-            * s3_t04;
-        let s3_t08 = -44703483581542.97 * s2_t00 * s2_t02 * s2_t07 * s2_t11 * dx_d
-            * s3_t05;
-        let s3_t09 = -14901161193847.656 * s2_t00 * s2_t01 * s2_t13 * s2_t15 * dy_d
-            * s3_t04;
-        let s3_t10 = -44703483581542.97 * s2_t00 * s2_t01 * s2_t07 * s2_t13 * dy_d
-            * s3_t05;
-        let s3_t11 = 62.5 * s2_t07 * dl_d;
-        let s3_t12 = 3814697265.625 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dl_d;
-        let s3_t13 = 1907348632.8125 * dy * s2_t00 * s2_t01 * dx_d * s3_t05
-            - 488281.25 * dy * s2_t00 * s2_t06 * s2_t10 * dx_d
-            + 1907348632.8125 * dy * s2_t00 * s2_t01 * s2_t06 * dx_d * s3_t04
-            - 488281.25 * dy * s2_t00 * s2_t12 * dx_d
-            - 14901161193847.656 * dy * s2_t00 * s3_t01 * s2_t15 * dx_d * s3_t04
-            - 44703483581542.97 * dy * s2_t00 * s2_t07 * s3_t01 * dx_d * s3_t05
-            + 3814697265.625 * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d
-            - 14901161193847.656 * s2_t00 * s2_t01 * s2_t13 * s2_t15 * dx_d * s3_t04
-            - 44703483581542.97 * s2_t00 * s2_t01 * s2_t07 * s2_t13 * dx_d * s3_t05
-            + 1953125.0 * dy * s2_t00 * s2_t08 * s2_t09 * dx_d
-            - 30517578125.0 * dy * s2_t00 * s2_t01 * s3_t02 * dx_d
-            - 30517578125.0 * dy * s2_t00 * s2_t01 * s2_t08 * dx_d * s3_t03
-            + 19073486328.125 * dy * s2_t00 * s2_t01 * s2_t10 * s2_t15 * dx_d
-            - 488281.25 * dx * s2_t00 * s2_t06 * s2_t10 * dy_d
-            - 14901161193847.656 * s2_t00 * s2_t02 * s2_t11 * s2_t15 * dy_d * s3_t04
-            - 44703483581542.97 * s2_t00 * s2_t02 * s2_t07 * s2_t11 * dy_d * s3_t05
-            + 1907348632.8125 * dx * s2_t00 * s2_t02 * dy_d * s3_t05
-            + 1907348632.8125 * dx * s2_t00 * s2_t02 * s2_t06 * dy_d * s3_t04
-            - 488281.25 * dx * s2_t00 * s2_t12 * dy_d
-            + 3814697265.625 * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d
-            - 14901161193847.656 * dx * s2_t00 * s3_t00 * s2_t15 * dy_d * s3_t04
-            - 44703483581542.97 * dx * s2_t00 * s2_t07 * s3_t00 * dy_d * s3_t05
-            + 1953125.0 * dx * s2_t00 * s2_t08 * s2_t09 * dy_d
-            - 30517578125.0 * dx * s2_t00 * s2_t02 * s3_t02 * dy_d
-            - 30517578125.0 * dx * s2_t00 * s2_t02 * s2_t08 * dy_d * s3_t03
-            + 19073486328.125 * dx * s2_t00 * s2_t02 * s2_t10 * s2_t15 * dy_d
-            - 488281.25 * dx * dy * s2_t06 * s2_t10 * dl_d
-            - 488281.25 * dx * dy * s2_t12 * dl_d
-            + 3814697265.625 * dy * s2_t10 * s2_t11 * s2_t15 * dl_d
-            + 3814697265.625 * dx * s2_t10 * s2_t13 * s2_t15 * dl_d
-            + 1953125.0 * dx * dy * s2_t08 * s2_t09 * dl_d;
-        let s3_t14 = dy * dy * dy * dy * dy;
-        let s3_t15 = dx_d * dx_d;
-        let s3_t16 = dy_d * dy_d;
-        let cq_soft_dwx = 7629394531.25 * dy * s2_t01 * s2_t06 * s2_t10 * s3_t15
-            - 976562.5 * dy * s2_t07 * s3_t15 + 1953125.0 * dy * s2_t09 * s3_t15
-            - 30517578125.0 * dy * s2_t01 * s3_t03 * s3_t15
-            + 7629394531.25 * dx * s2_t02 * s2_t06 * s2_t10 * dx_d * dy_d
-            - 30517578125.0 * dx * s2_t02 * dx_d * dy_d * s3_t03
-            - 7629394531.25 * s2_t06 * s2_t10 * s2_t11 * dx_d * dy_d
-            + 30517578125.0 * s2_t11 * dx_d * dy_d * s3_t03
-            - 7629394531.25 * dy * s2_t01 * s2_t06 * s2_t10 * s3_t16
-            + 30517578125.0 * dy * s2_t01 * s3_t03 * s3_t16
-            + 976562.5 * dx * s2_t07 * dx_d * dy_d
-            - 1953125.0 * dx * s2_t09 * dx_d * dy_d
-            + 7812.5 * dy * s2_t07 * dx_d * cq_soft_wy
-            - 7812.5 * dx * s2_t07 * dy_d * cq_soft_wy
-            + 1953125.0 * dx * dy * s2_t09 * dy_d * cq_soft_wz
-            - 976562.5 * dx * dy * s2_t07 * dy_d * cq_soft_wz
-            - 1953125.0 * s2_t02 * s2_t09 * dx_d * cq_soft_wz
-            + 976562.5 * s2_t02 * s2_t07 * dx_d * cq_soft_wz - 125.0 * dx_d * cq_soft_wz;
-        let cq_soft_dwy = 7629394531.25 * dx * s2_t02 * s2_t06 * s2_t10 * s3_t15
-            - 30517578125.0 * dx * s2_t02 * s3_t03 * s3_t15
-            + 7629394531.25 * s2_t06 * s2_t10 * s2_t13 * dx_d * dy_d
-            - 30517578125.0 * s2_t13 * dx_d * dy_d * s3_t03
-            - 7629394531.25 * dy * s2_t01 * s2_t06 * s2_t10 * dx_d * dy_d
-            + 30517578125.0 * dy * s2_t01 * dx_d * dy_d * s3_t03
-            + 976562.5 * dx * s2_t07 * s3_t16
-            - 7629394531.25 * dx * s2_t02 * s2_t06 * s2_t10 * s3_t16
-            - 1953125.0 * dx * s2_t09 * s3_t16
-            + 30517578125.0 * dx * s2_t02 * s3_t03 * s3_t16
-            - 976562.5 * dy * s2_t07 * dx_d * dy_d
-            + 1953125.0 * dy * s2_t09 * dx_d * dy_d
-            - 976562.5 * dx * dy * s2_t07 * dx_d * cq_soft_wz
-            + 1953125.0 * dx * dy * s2_t09 * dx_d * cq_soft_wz
-            - 125.0 * dy_d * cq_soft_wz + 976562.5 * s2_t01 * s2_t07 * dy_d * cq_soft_wz
-            - 1953125.0 * s2_t01 * s2_t09 * dy_d * cq_soft_wz
-            + 7812.5 * dx * s2_t07 * dy_d * cq_soft_wx
-            - 7812.5 * dy * s2_t07 * dx_d * cq_soft_wx;
-        let cq_soft_dwz = 61035156.25 * s2_t01 * s2_t06 * s2_t10 * dx_d * dy_d
-            - 61035156.25 * dx * dy * s2_t06 * s2_t10 * s3_t15
-            - 61035156.25 * s2_t02 * s2_t06 * s2_t10 * dx_d * dy_d
-            + 61035156.25 * dx * dy * s2_t06 * s2_t10 * s3_t16
-            + 125.0 * dx_d * cq_soft_wx - 976562.5 * s2_t02 * s2_t07 * dx_d * cq_soft_wx
-            + 1953125.0 * s2_t02 * s2_t09 * dx_d * cq_soft_wx
-            + 976562.5 * dx * dy * s2_t07 * dy_d * cq_soft_wx
-            - 1953125.0 * dx * dy * s2_t09 * dy_d * cq_soft_wx
-            + 1953125.0 * s2_t01 * s2_t09 * dy_d * cq_soft_wy
-            - 976562.5 * s2_t01 * s2_t07 * dy_d * cq_soft_wy + 125.0 * dy_d * cq_soft_wy
-            - 1953125.0 * dx * dy * s2_t09 * dx_d * cq_soft_wy
-            + 976562.5 * dx * dy * s2_t07 * dx_d * cq_soft_wy;
-        let cq_soft_dvx = dx_d
-            * (1907348632.8125 * s2_t00 * s2_t11 * dx_d * s3_t05
-                + 1907348632.8125 * s2_t00 * s2_t06 * s2_t11 * dx_d * s3_t04
-                - 976562.5 * dx * s2_t00 * s2_t12 * dx_d
-                - 14901161193847.656 * s2_t00 * s2_t15 * dx_d * s3_t04 * s3_t06
-                - 44703483581542.97 * s2_t00 * s2_t07 * dx_d * s3_t05 * s3_t06
-                + 7629394531.25 * dx * s2_t00 * s2_t02 * s2_t10 * s2_t15 * dx_d + s3_t07
-                + s3_t08 + 3906250.0 * dx * s2_t00 * s2_t08 * s2_t09 * dx_d
-                - 30517578125.0 * s2_t00 * s2_t11 * s3_t02 * dx_d
-                - 30517578125.0 * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t03
-                - 1464843.75 * dx * s2_t00 * s2_t06 * s2_t10 * dx_d
-                + 22888183593.75 * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d
-                - 488281.25 * dy * s2_t00 * s2_t06 * s2_t10 * dy_d
-                + 1907348632.8125 * dy * s2_t00 * s2_t01 * dy_d * s3_t05
-                + 1907348632.8125 * dy * s2_t00 * s2_t01 * s2_t06 * dy_d * s3_t04
-                - 14901161193847.656 * dy * s2_t00 * s3_t01 * s2_t15 * dy_d * s3_t04
-                - 44703483581542.97 * dy * s2_t00 * s2_t07 * s3_t01 * dy_d * s3_t05
-                + s3_t09 + s3_t10 - 30517578125.0 * dy * s2_t00 * s2_t01 * s3_t02 * dy_d
-                - 30517578125.0 * dy * s2_t00 * s2_t01 * s2_t08 * dy_d * s3_t03
-                + 15258789062.5 * dy * s2_t00 * s2_t01 * s2_t10 * s2_t15 * dy_d + s3_t11
-                - 488281.25 * s2_t01 * s2_t06 * s2_t10 * dl_d
-                - 488281.25 * s2_t01 * s2_t12 * dl_d
-                + 3814697265.625 * s2_t10 * s3_t01 * s2_t15 * dl_d + s3_t12
-                + 1953125.0 * s2_t01 * s2_t08 * s2_t09 * dl_d) + dy_d * s3_t13
-            + 62.5 * s2_t07 * dx_d * dl_d
-            - 488281.25 * s2_t01 * s2_t06 * s2_t10 * dx_d * dl_d
-            - 488281.25 * s2_t02 * s2_t12 * dx_d * dl_d
-            - 1464843.75 * s2_t01 * s2_t12 * dx_d * dl_d
-            + 7629394531.25 * s2_t10 * s3_t01 * s2_t15 * dx_d * dl_d
-            + 7629394531.25 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d * dl_d
-            - 125.0 * s2_t14 * dx_d * dl_d
-            + 3906250.0 * s2_t01 * s2_t08 * s2_t09 * dx_d * dl_d
-            - 488281.25 * dx * dy * s2_t06 * s2_t10 * dy_d * dl_d
-            - 976562.5 * dx * dy * s2_t12 * dy_d * dl_d
-            + 7629394531.25 * dy * s2_t10 * s2_t11 * s2_t15 * dy_d * dl_d
-            + 7629394531.25 * dx * s2_t10 * s2_t13 * s2_t15 * dy_d * dl_d
-            + 3906250.0 * dx * dy * s2_t08 * s2_t09 * dy_d * dl_d + cq_knuckle_dvx
-            - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_dvx
-            - 15625.0 * dx * s2_t00 * s2_t09 * dx_d * cq_soft_wy
-            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * cq_soft_wy
-            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_d
-                * cq_soft_wy
-            - 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                * cq_soft_wy
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_d * cq_soft_wy
-            + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d * cq_soft_wy
-            - 15625.0 * dy * s2_t00 * s2_t09 * dy_d * cq_soft_wy
-            - 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                * cq_soft_wy + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * cq_soft_wy
-            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_d
-                * cq_soft_wy
-            + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d * cq_soft_wy
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_d * cq_soft_wy
-            + s2_t08 * dl_d * cq_soft_wy + 125.0 * dy * s2_t14 * dl_d * cq_soft_wz
-            + 488281.25 * s2_t12 * s2_t13 * dl_d * cq_soft_wz
-            + 488281.25 * dy * s2_t01 * s2_t12 * dl_d * cq_soft_wz
-            - 62.5 * dy * s2_t07 * dl_d * cq_soft_wz
-            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_d * cq_soft_wz
-            - 3814697265.625 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * dy_d * cq_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * cq_soft_wz
-            - 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d
-                * cq_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_d * cq_soft_wz
-            - 62.5 * s2_t00 * s2_t07 * dy_d * cq_soft_wz
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_d * cq_soft_wz
-            - 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d * cq_soft_wz
-            - 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d * cq_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * cq_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_d * cq_soft_wz
-            + 7812.5 * dy * s2_t07 * dx_d * cq_soft_vy
-            - 7812.5 * dx * s2_t07 * dy_d * cq_soft_vy
-            + 1953125.0 * dx * dy * s2_t09 * dy_d * cq_soft_vz
-            - 976562.5 * dx * dy * s2_t07 * dy_d * cq_soft_vz
-            - 1953125.0 * s2_t02 * s2_t09 * dx_d * cq_soft_vz
-            + 976562.5 * s2_t02 * s2_t07 * dx_d * cq_soft_vz - 125.0 * dx_d * cq_soft_vz;
-        let cq_soft_dvy = dx_d * s3_t13
-            + dy_d
-                * (s3_t07 + s3_t08 + s3_t09 + s3_t10 + s3_t11 + s3_t12
-                    - 488281.25 * dx * s2_t00 * s2_t06 * s2_t10 * dx_d
-                    + 1907348632.8125 * dx * s2_t00 * s2_t02 * dx_d * s3_t05
-                    + 1907348632.8125 * dx * s2_t00 * s2_t02 * s2_t06 * dx_d * s3_t04
-                    - 14901161193847.656 * dx * s2_t00 * s3_t00 * s2_t15 * dx_d * s3_t04
-                    - 44703483581542.97 * dx * s2_t00 * s2_t07 * s3_t00 * dx_d * s3_t05
-                    - 30517578125.0 * dx * s2_t00 * s2_t02 * s3_t02 * dx_d
-                    - 30517578125.0 * dx * s2_t00 * s2_t02 * s2_t08 * dx_d * s3_t03
-                    + 15258789062.5 * dx * s2_t00 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                    + 7629394531.25 * dy * s2_t00 * s2_t01 * s2_t10 * s2_t15 * dy_d
-                    + 1907348632.8125 * s2_t00 * s2_t13 * dy_d * s3_t05
-                    + 1907348632.8125 * s2_t00 * s2_t06 * s2_t13 * dy_d * s3_t04
-                    - 976562.5 * dy * s2_t00 * s2_t12 * dy_d
-                    - 14901161193847.656 * s2_t00 * s2_t15 * dy_d * s3_t04 * s3_t14
-                    - 44703483581542.97 * s2_t00 * s2_t07 * dy_d * s3_t05 * s3_t14
-                    + 3906250.0 * dy * s2_t00 * s2_t08 * s2_t09 * dy_d
-                    - 30517578125.0 * s2_t00 * s2_t13 * s3_t02 * dy_d
-                    - 30517578125.0 * s2_t00 * s2_t08 * s2_t13 * dy_d * s3_t03
-                    - 1464843.75 * dy * s2_t00 * s2_t06 * s2_t10 * dy_d
-                    + 22888183593.75 * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d
-                    - 488281.25 * s2_t02 * s2_t06 * s2_t10 * dl_d
-                    - 488281.25 * s2_t02 * s2_t12 * dl_d
-                    + 3814697265.625 * s2_t10 * s3_t00 * s2_t15 * dl_d
-                    + 1953125.0 * s2_t02 * s2_t08 * s2_t09 * dl_d)
-            - 488281.25 * dx * dy * s2_t06 * s2_t10 * dx_d * dl_d
-            - 976562.5 * dx * dy * s2_t12 * dx_d * dl_d
-            + 7629394531.25 * dy * s2_t10 * s2_t11 * s2_t15 * dx_d * dl_d
-            + 7629394531.25 * dx * s2_t10 * s2_t13 * s2_t15 * dx_d * dl_d
-            + 3906250.0 * dx * dy * s2_t08 * s2_t09 * dx_d * dl_d
-            + 62.5 * s2_t07 * dy_d * dl_d - 488281.25 * s2_t01 * s2_t12 * dy_d * dl_d
-            - 488281.25 * s2_t02 * s2_t06 * s2_t10 * dy_d * dl_d
-            + 7629394531.25 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d * dl_d
-            - 125.0 * s2_t14 * dy_d * dl_d
-            + 7629394531.25 * s2_t10 * s3_t00 * s2_t15 * dy_d * dl_d
-            - 1464843.75 * s2_t02 * s2_t12 * dy_d * dl_d
-            + 3906250.0 * s2_t02 * s2_t08 * s2_t09 * dy_d * dl_d
-            - 7812.5 * dx * dy * s2_t07 * cq_knuckle_dvx
-            + 62.5 * s2_t00 * s2_t07 * dx_d * cq_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_d * cq_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * cq_soft_wz
-            + 3814697265.625 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * dx_d * cq_soft_wz
-            + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                * cq_soft_wz
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_d * cq_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_d * cq_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * cq_soft_wz
-            + 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d * cq_soft_wz
-            + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d * cq_soft_wz
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_d * cq_soft_wz
-            + 62.5 * dx * s2_t07 * dl_d * cq_soft_wz
-            - 488281.25 * s2_t11 * s2_t12 * dl_d * cq_soft_wz
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d * cq_soft_wz
-            - 125.0 * dx * s2_t14 * dl_d * cq_soft_wz - s2_t08 * dl_d * cq_soft_wx
-            - 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_d * cq_soft_wx
-            - 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d * cq_soft_wx
-            + 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_d
-                * cq_soft_wx - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * cq_soft_wx
-            + 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                * cq_soft_wx + 15625.0 * dy * s2_t00 * s2_t09 * dy_d * cq_soft_wx
-            - 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d * cq_soft_wx
-            - 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_d * cq_soft_wx
-            + 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                * cq_soft_wx
-            + 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_d
-                * cq_soft_wx - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * cq_soft_wx
-            + 15625.0 * dx * s2_t00 * s2_t09 * dx_d * cq_soft_wx
-            - 976562.5 * dx * dy * s2_t07 * dx_d * cq_soft_vz
-            + 1953125.0 * dx * dy * s2_t09 * dx_d * cq_soft_vz
-            - 125.0 * dy_d * cq_soft_vz + 976562.5 * s2_t01 * s2_t07 * dy_d * cq_soft_vz
-            - 1953125.0 * s2_t01 * s2_t09 * dy_d * cq_soft_vz
-            + 7812.5 * dx * s2_t07 * dy_d * cq_soft_vx
-            - 7812.5 * dy * s2_t07 * dx_d * cq_soft_vx;
-        let cq_soft_dvz = dx_d
-            * (244140625.0 * s2_t00 * s2_t01 * dx_d * s3_t03
-                - 15625.0 * s2_t00 * s2_t09 * dx_d
-                + 7812.5 * s2_t00 * s2_t07 * s2_t08 * dx_d
-                + 238418579101.5625 * s2_t00 * s2_t08 * s3_t01 * dx_d * s3_t05
-                + 238418579101.5625 * s2_t00 * s2_t06 * s2_t08 * s3_t01 * dx_d * s3_t04
-                - 61035156.25 * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                + 238418579101.5625 * s2_t00 * s2_t01 * s2_t02 * s2_t08 * dx_d * s3_t05
-                + 238418579101.5625 * s2_t00 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * dx_d
-                    * s3_t04 - 1907348632812.5 * s2_t00 * s2_t07 * s3_t01 * dx_d * s3_t03
-                + 122070312.5 * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d
-                - 1907348632812.5 * s2_t00 * s2_t01 * s2_t02 * s2_t07 * dx_d * s3_t03
-                - 244140625.0 * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                + 244140625.0 * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dx_d
-                + 244140625.0 * dx * dy * s2_t00 * dy_d * s3_t03
-                + 238418579101.5625 * dy * s2_t00 * s2_t08 * s2_t11 * dy_d * s3_t05
-                + 238418579101.5625 * dy * s2_t00 * s2_t06 * s2_t08 * s2_t11 * dy_d
-                    * s3_t04
-                + 238418579101.5625 * dx * s2_t00 * s2_t08 * s2_t13 * dy_d * s3_t05
-                + 238418579101.5625 * dx * s2_t00 * s2_t06 * s2_t08 * s2_t13 * dy_d
-                    * s3_t04
-                - 1907348632812.5 * dy * s2_t00 * s2_t07 * s2_t11 * dy_d * s3_t03
-                - 1907348632812.5 * dx * s2_t00 * s2_t07 * s2_t13 * dy_d * s3_t03
-                - 183105468.75 * dx * dy * s2_t00 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                + 122070312.5 * dx * dy * s2_t00 * s2_t07 * s2_t09 * dy_d
-                - 15625.0 * dx * s2_t09 * dl_d + 7812.5 * dx * s2_t07 * s2_t08 * dl_d
-                - 61035156.25 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dl_d
-                - 61035156.25 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dl_d
-                + 122070312.5 * s2_t07 * s2_t09 * s2_t11 * dl_d
-                + 122070312.5 * dx * s2_t02 * s2_t07 * s2_t09 * dl_d)
-            + dy_d
-                * (244140625.0 * dx * dy * s2_t00 * dx_d * s3_t03
-                    + 238418579101.5625 * dy * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t05
-                    + 238418579101.5625 * dy * s2_t00 * s2_t06 * s2_t08 * s2_t11 * dx_d
-                        * s3_t04
-                    + 238418579101.5625 * dx * s2_t00 * s2_t08 * s2_t13 * dx_d * s3_t05
-                    + 238418579101.5625 * dx * s2_t00 * s2_t06 * s2_t08 * s2_t13 * dx_d
-                        * s3_t04
-                    - 1907348632812.5 * dy * s2_t00 * s2_t07 * s2_t11 * dx_d * s3_t03
-                    - 1907348632812.5 * dx * s2_t00 * s2_t07 * s2_t13 * dx_d * s3_t03
-                    - 183105468.75 * dx * dy * s2_t00 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                    + 122070312.5 * dx * dy * s2_t00 * s2_t07 * s2_t09 * dx_d
-                    - 15625.0 * s2_t00 * s2_t09 * dy_d
-                    + 7812.5 * s2_t00 * s2_t07 * s2_t08 * dy_d
-                    - 61035156.25 * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                    + 238418579101.5625 * s2_t00 * s2_t01 * s2_t02 * s2_t08 * dy_d
-                        * s3_t05
-                    + 238418579101.5625 * s2_t00 * s2_t01 * s2_t02 * s2_t06 * s2_t08
-                        * dy_d * s3_t04
-                    - 1907348632812.5 * s2_t00 * s2_t01 * s2_t02 * s2_t07 * dy_d * s3_t03
-                    + 244140625.0 * s2_t00 * s2_t02 * dy_d * s3_t03
-                    + 238418579101.5625 * s2_t00 * s2_t08 * s3_t00 * dy_d * s3_t05
-                    + 238418579101.5625 * s2_t00 * s2_t06 * s2_t08 * s3_t00 * dy_d
-                        * s3_t04 + 122070312.5 * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d
-                    - 1907348632812.5 * s2_t00 * s2_t07 * s3_t00 * dy_d * s3_t03
-                    - 244140625.0 * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                    + 244140625.0 * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dy_d
-                    - 15625.0 * dy * s2_t09 * dl_d
-                    - 61035156.25 * dy * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dl_d
-                    + 7812.5 * dy * s2_t07 * s2_t08 * dl_d
-                    - 61035156.25 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dl_d
-                    + 122070312.5 * dy * s2_t01 * s2_t07 * s2_t09 * dl_d
-                    + 122070312.5 * s2_t07 * s2_t09 * s2_t13 * dl_d)
-            - 15625.0 * dx * s2_t09 * dx_d * dl_d - 15625.0 * dy * s2_t09 * dy_d * dl_d
-            + 125.0 * dx * s2_t08 * cq_knuckle_dvx
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_d * cq_soft_wx
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * cq_soft_wx
-            + 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d * cq_soft_wx
-            + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d * cq_soft_wx
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_d * cq_soft_wx
-            + 62.5 * s2_t00 * s2_t07 * dy_d * cq_soft_wx
-            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_d * cq_soft_wx
-            + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d
-                * cq_soft_wx - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * cq_soft_wx
-            + 3814697265.625 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * dy_d * cq_soft_wx
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_d * cq_soft_wx
-            + 62.5 * dy * s2_t07 * dl_d * cq_soft_wx
-            - 488281.25 * dy * s2_t01 * s2_t12 * dl_d * cq_soft_wx
-            - 488281.25 * s2_t12 * s2_t13 * dl_d * cq_soft_wx
-            - 125.0 * dy * s2_t14 * dl_d * cq_soft_wx
-            + 125.0 * dx * s2_t14 * dl_d * cq_soft_wy
-            + 488281.25 * dx * s2_t02 * s2_t12 * dl_d * cq_soft_wy
-            + 488281.25 * s2_t11 * s2_t12 * dl_d * cq_soft_wy
-            - 62.5 * dx * s2_t07 * dl_d * cq_soft_wy
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_d * cq_soft_wy
-            - 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d * cq_soft_wy
-            - 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d * cq_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * cq_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_d * cq_soft_wy
-            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_d * cq_soft_wy
-            - 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                * cq_soft_wy
-            - 3814697265.625 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * dx_d * cq_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * cq_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_d * cq_soft_wy
-            - 62.5 * s2_t00 * s2_t07 * dx_d * cq_soft_wy + 125.0 * dx_d * cq_soft_vx
-            - 976562.5 * s2_t02 * s2_t07 * dx_d * cq_soft_vx
-            + 1953125.0 * s2_t02 * s2_t09 * dx_d * cq_soft_vx
-            + 976562.5 * dx * dy * s2_t07 * dy_d * cq_soft_vx
-            - 1953125.0 * dx * dy * s2_t09 * dy_d * cq_soft_vx
-            + 1953125.0 * s2_t01 * s2_t09 * dy_d * cq_soft_vy
-            - 976562.5 * s2_t01 * s2_t07 * dy_d * cq_soft_vy + 125.0 * dy_d * cq_soft_vy
-            - 1953125.0 * dx * dy * s2_t09 * dx_d * cq_soft_vy
-            + 976562.5 * dx * dy * s2_t07 * dx_d * cq_soft_vy;
-        let cq_tip_vx = cq_soft_vx + 0.015 * cq_soft_wy;
-        let cq_tip_vy = cq_soft_vy - 0.015 * cq_soft_wx;
-        let cq_tip_dvx = cq_soft_dvx + 0.015 * cq_soft_dwy;
-        let cq_tip_dvy = cq_soft_dvy - 0.015 * cq_soft_dwx;
-        let s6_t0 = 14.087708172407288 * s2_t03;
-        let s6_t1 = 7.043854086203644 * s2_t03;
-        let s6_t2 = sphj0(s6_t1);
-        let s6_t3 = s6_t2 * s6_t2;
-        let s6_t4 = sphj0(s6_t0);
-        let s6_t5 = sphj1(s6_t1);
-        let s6_t6 = sphj1(s6_t0);
-        let cq_knuckle_m1_vx = 0.1127016653792583 * s2_t00 * s6_t4 * q1_d
-            + 0.7938540862036443 * s2_t00 * s6_t3 * dx_d
-            - 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * dx_d
-            - 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dy_d
-            + 0.7938540862036443 * dx * s6_t3 * dl_d;
-        let cq_knuckle_m1_vz = 0.1127016653792583 * s6_t4 * dl_d
-            - 0.7938540862036443 * dx * s2_t00 * s6_t3 * q1_d
-            - 22.36716939582 * dx * s2_t00 * s6_t6 * dx_d
-            - 22.36716939582 * dy * s2_t00 * s6_t6 * dy_d + cq_knuckle_vz;
-        let s7_t0 = s6_t5 * s6_t5;
-        let s7_t1 = sphj2(s6_t1);
-        let s7_t2 = sphj2(s6_t0);
-        let cq_knuckle_m1_dvx = 3908.517709228959 * s2_t00 * s2_t11 * s7_t0 * s3_t15
-            + 3908.517709228959 * s2_t00 * s2_t11 * s6_t2 * s7_t1 * s3_t15
-            - 236.32661631833366 * dx * s2_t00 * s6_t2 * s6_t5 * s3_t15
-            - 78.77553877277789 * dx * s2_t00 * s6_t2 * s6_t5 * s3_t16
-            + 3908.517709228959 * dx * s2_t00 * s2_t02 * s7_t0 * s3_t16
-            + 3908.517709228959 * dx * s2_t00 * s2_t02 * s6_t2 * s7_t1 * s3_t16
-            - 157.55107754555578 * dy * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
-            + 7817.035418457918 * dy * s2_t00 * s2_t01 * s7_t0 * dx_d * dy_d
-            + 7817.035418457918 * dy * s2_t00 * s2_t01 * s6_t2 * dx_d * dy_d * s7_t1
-            + 1.5877081724072886 * s6_t3 * dx_d * dl_d
-            - 157.55107754555578 * s2_t01 * s6_t2 * s6_t5 * dx_d * dl_d
-            - 157.55107754555578 * dx * dy * s6_t2 * s6_t5 * dy_d * dl_d
-            - 22.36716939582 * dx * s2_t00 * s6_t6 * q1_d * dx_d
-            - 22.36716939582 * dy * s2_t00 * s6_t6 * q1_d * dy_d
-            + 0.1127016653792583 * s6_t4 * q1_d * dl_d + cq_knuckle_dvx;
-        let cq_knuckle_m1_dvy = 3908.517709228959 * dy * s2_t00 * s2_t01 * s7_t0 * s3_t15
-            - 78.77553877277789 * dy * s2_t00 * s6_t2 * s6_t5 * s3_t15
-            + 3908.517709228959 * dy * s2_t00 * s2_t01 * s6_t2 * s7_t1 * s3_t15
-            + 3908.517709228959 * s2_t00 * s2_t13 * s7_t0 * s3_t16
-            + 3908.517709228959 * s2_t00 * s2_t13 * s6_t2 * s7_t1 * s3_t16
-            - 236.32661631833366 * dy * s2_t00 * s6_t2 * s6_t5 * s3_t16
-            - 157.55107754555578 * dx * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
-            + 7817.035418457918 * dx * s2_t00 * s2_t02 * s7_t0 * dx_d * dy_d
-            + 7817.035418457918 * dx * s2_t00 * s2_t02 * s6_t2 * dx_d * dy_d * s7_t1
-            - 157.55107754555578 * dx * dy * s6_t2 * s6_t5 * dx_d * dl_d
-            + 1.5877081724072886 * s6_t3 * dy_d * dl_d
-            - 157.55107754555578 * s2_t02 * s6_t2 * s6_t5 * dy_d * dl_d;
-        let cq_knuckle_m1_dvz = 4439.067205420201 * s2_t00 * s2_t01 * s7_t2 * s3_t15
-            - 22.36716939582 * s2_t00 * s6_t6 * s3_t15
-            - 22.36716939582 * s2_t00 * s6_t6 * s3_t16
-            + 4439.067205420201 * s2_t00 * s2_t02 * s7_t2 * s3_t16
-            + 8878.134410840403 * dx * dy * s2_t00 * dx_d * dy_d * s7_t2
-            - 44.73433879164 * dx * s6_t6 * dx_d * dl_d
-            - 44.73433879164 * dy * s6_t6 * dy_d * dl_d
-            - 0.7938540862036443 * dx * s6_t3 * q1_d * dl_d
-            + 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * q1_d * dy_d
-            + 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * q1_d * dx_d
-            - 0.7938540862036443 * s2_t00 * s6_t3 * q1_d * dx_d;
-        let s8_t0 = 62.5 * s2_t03;
-        let s8_t1 = 31.25 * s2_t03;
-        let s8_t2 = sphj0(s8_t1);
-        let s8_t3 = s8_t2 * s8_t2;
-        let s8_t4 = sphj0(s8_t0);
-        let s8_t5 = sphj1(s8_t1);
-        let s8_t6 = sphj1(s8_t0);
-        let cq_knuckle_m2_vx = 0.5 * s2_t00 * s8_t4 * q1_d
-            + 15.625 * s2_t00 * s8_t3 * dx_d
-            - 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * dx_d
-            - 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dy_d
-            + 15.625 * dx * s8_t3 * dl_d;
-        let cq_knuckle_m2_vz = 0.5 * s8_t4 * dl_d - 15.625 * dx * s2_t00 * s8_t3 * q1_d
-            - 1953.125 * dx * s2_t00 * s8_t6 * dx_d
-            - 1953.125 * dy * s2_t00 * s8_t6 * dy_d + cq_knuckle_vz;
-        let s9_t0 = s8_t5 * s8_t5;
-        let s9_t1 = sphj2(s8_t1);
-        let s9_t2 = sphj2(s8_t0);
-        let cq_knuckle_m2_dvx = 29802322.387695313 * s2_t00 * s2_t11 * s9_t0 * s3_t15
-            + 29802322.387695313 * s2_t00 * s2_t11 * s8_t2 * s9_t1 * s3_t15
-            - 91552.734375 * dx * s2_t00 * s8_t2 * s8_t5 * s3_t15
-            - 30517.578125 * dx * s2_t00 * s8_t2 * s8_t5 * s3_t16
-            + 29802322.387695313 * dx * s2_t00 * s2_t02 * s9_t0 * s3_t16
-            + 29802322.387695313 * dx * s2_t00 * s2_t02 * s8_t2 * s9_t1 * s3_t16
-            - 61035.15625 * dy * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
-            + 59604644.775390625 * dy * s2_t00 * s2_t01 * s9_t0 * dx_d * dy_d
-            + 59604644.775390625 * dy * s2_t00 * s2_t01 * s8_t2 * dx_d * dy_d * s9_t1
-            + 31.25 * s8_t3 * dx_d * dl_d
-            - 61035.15625 * s2_t01 * s8_t2 * s8_t5 * dx_d * dl_d
-            - 61035.15625 * dx * dy * s8_t2 * s8_t5 * dy_d * dl_d
-            - 1953.125 * dx * s2_t00 * s8_t6 * q1_d * dx_d
-            - 1953.125 * dy * s2_t00 * s8_t6 * q1_d * dy_d + 0.5 * s8_t4 * q1_d * dl_d
-            + cq_knuckle_dvx;
-        let cq_knuckle_m2_dvy = 29802322.387695313 * dy * s2_t00 * s2_t01 * s9_t0
-            * s3_t15 - 30517.578125 * dy * s2_t00 * s8_t2 * s8_t5 * s3_t15
-            + 29802322.387695313 * dy * s2_t00 * s2_t01 * s8_t2 * s9_t1 * s3_t15
-            + 29802322.387695313 * s2_t00 * s2_t13 * s9_t0 * s3_t16
-            + 29802322.387695313 * s2_t00 * s2_t13 * s8_t2 * s9_t1 * s3_t16
-            - 91552.734375 * dy * s2_t00 * s8_t2 * s8_t5 * s3_t16
-            - 61035.15625 * dx * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
-            + 59604644.775390625 * dx * s2_t00 * s2_t02 * s9_t0 * dx_d * dy_d
-            + 59604644.775390625 * dx * s2_t00 * s2_t02 * s8_t2 * dx_d * dy_d * s9_t1
-            - 61035.15625 * dx * dy * s8_t2 * s8_t5 * dx_d * dl_d
-            + 31.25 * s8_t3 * dy_d * dl_d
-            - 61035.15625 * s2_t02 * s8_t2 * s8_t5 * dy_d * dl_d;
-        let cq_knuckle_m2_dvz = 7629394.53125 * s2_t00 * s2_t01 * s9_t2 * s3_t15
-            - 1953.125 * s2_t00 * s8_t6 * s3_t15 - 1953.125 * s2_t00 * s8_t6 * s3_t16
-            + 7629394.53125 * s2_t00 * s2_t02 * s9_t2 * s3_t16
-            + 15258789.0625 * dx * dy * s2_t00 * dx_d * dy_d * s9_t2
-            - 3906.25 * dx * s8_t6 * dx_d * dl_d - 3906.25 * dy * s8_t6 * dy_d * dl_d
-            - 15.625 * dx * s8_t3 * q1_d * dl_d
-            + 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * q1_d * dy_d
-            + 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * q1_d * dx_d
-            - 15.625 * s2_t00 * s8_t3 * q1_d * dx_d;
-        let s10_t0 = 110.91229182759271 * s2_t03;
-        let s10_t1 = 55.456145913796355 * s2_t03;
-        let s10_t2 = sphj0(s10_t1);
-        let s10_t3 = s10_t2 * s10_t2;
-        let s10_t4 = sphj0(s10_t0);
-        let s10_t5 = sphj1(s10_t1);
-        let s10_t6 = sphj1(s10_t0);
-        let cq_knuckle_m3_vx = 0.8872983346207417 * s2_t00 * s10_t4 * q1_d
-            + 49.206145913796355 * s2_t00 * s10_t3 * dx_d
-            - 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * dx_d
-            - 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dy_d
-            + 49.206145913796355 * dx * s10_t3 * dl_d;
-        let cq_knuckle_m3_vz = 0.8872983346207417 * s10_t4 * dl_d
-            - 49.206145913796355 * dx * s2_t00 * s10_t3 * q1_d
-            - 10915.13283060418 * dx * s2_t00 * s10_t6 * dx_d
-            - 10915.13283060418 * dy * s2_t00 * s10_t6 * dy_d + cq_knuckle_vz;
-        let s11_t0 = s10_t5 * s10_t5;
-        let s11_t1 = sphj2(s10_t1);
-        let s11_t2 = sphj2(s10_t0);
-        let cq_knuckle_m3_dvx = 930782224.2947906 * s2_t00 * s2_t11 * s11_t0 * s3_t15
-            + 930782224.2947906 * s2_t00 * s2_t11 * s10_t2 * s11_t1 * s3_t15
-            - 907966.7983836816 * dx * s2_t00 * s10_t2 * s10_t5 * s3_t15
-            - 302655.5994612272 * dx * s2_t00 * s10_t2 * s10_t5 * s3_t16
-            + 930782224.2947906 * dx * s2_t00 * s2_t02 * s11_t0 * s3_t16
-            + 930782224.2947906 * dx * s2_t00 * s2_t02 * s10_t2 * s11_t1 * s3_t16
-            - 605311.1989224544 * dy * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
-            + 1861564448.5895813 * dy * s2_t00 * s2_t01 * s11_t0 * dx_d * dy_d
-            + 1861564448.5895813 * dy * s2_t00 * s2_t01 * s10_t2 * dx_d * dy_d * s11_t1
-            + 98.41229182759271 * s10_t3 * dx_d * dl_d
-            - 605311.1989224544 * s2_t01 * s10_t2 * s10_t5 * dx_d * dl_d
-            - 605311.1989224544 * dx * dy * s10_t2 * s10_t5 * dy_d * dl_d
-            - 10915.13283060418 * dx * s2_t00 * s10_t6 * q1_d * dx_d
-            - 10915.13283060418 * dy * s2_t00 * s10_t6 * q1_d * dy_d
-            + 0.8872983346207417 * s10_t4 * q1_d * dl_d + cq_knuckle_dvx;
-        let cq_knuckle_m3_dvy = 930782224.2947906 * dy * s2_t00 * s2_t01 * s11_t0
-            * s3_t15 - 302655.5994612272 * dy * s2_t00 * s10_t2 * s10_t5 * s3_t15
-            + 930782224.2947906 * dy * s2_t00 * s2_t01 * s10_t2 * s11_t1 * s3_t15
-            + 930782224.2947906 * s2_t00 * s2_t13 * s11_t0 * s3_t16
-            + 930782224.2947906 * s2_t00 * s2_t13 * s10_t2 * s11_t1 * s3_t16
-            - 907966.7983836816 * dy * s2_t00 * s10_t2 * s10_t5 * s3_t16
-            - 605311.1989224544 * dx * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
-            + 1861564448.5895813 * dx * s2_t00 * s2_t02 * s11_t0 * dx_d * dy_d
-            + 1861564448.5895813 * dx * s2_t00 * s2_t02 * s10_t2 * dx_d * dy_d * s11_t1
-            - 605311.1989224544 * dx * dy * s10_t2 * s10_t5 * dx_d * dl_d
-            + 98.41229182759271 * s10_t3 * dy_d * dl_d
-            - 605311.1989224544 * s2_t02 * s10_t2 * s10_t5 * dy_d * dl_d;
-        let cq_knuckle_m3_dvz = 134272904.68279457 * s2_t00 * s2_t01 * s11_t2 * s3_t15
-            - 10915.13283060418 * s2_t00 * s10_t6 * s3_t15
-            - 10915.13283060418 * s2_t00 * s10_t6 * s3_t16
-            + 134272904.68279457 * s2_t00 * s2_t02 * s11_t2 * s3_t16
-            + 268545809.36558914 * dx * dy * s2_t00 * dx_d * dy_d * s11_t2
-            - 21830.26566120836 * dx * s10_t6 * dx_d * dl_d
-            - 21830.26566120836 * dy * s10_t6 * dy_d * dl_d
-            - 49.206145913796355 * dx * s10_t3 * q1_d * dl_d
-            + 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * q1_d * dy_d
-            + 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * q1_d * dx_d
-            - 49.206145913796355 * s2_t00 * s10_t3 * q1_d * dx_d;
-        let cq_knuckle_m3_fx = 0.005555555555555552 * cq_knuckle_m3_dvx
-            + 0.005555555555555552 * q1_d * cq_knuckle_m3_vz;
-        let cq_knuckle_m3_fy = 0.005555555555555552 * cq_knuckle_m3_dvy;
-        let cq_knuckle_m3_fz = 0.005555555555555552 * cq_knuckle_m3_dvz
-            - 0.005555555555555552 * q1_d * cq_knuckle_m3_vx;
-        let cq_knuckle_m2_fx = 0.008888888888888889 * cq_knuckle_m2_dvx
-            + 0.008888888888888889 * q1_d * cq_knuckle_m2_vz;
-        let cq_knuckle_m2_fy = 0.008888888888888889 * cq_knuckle_m2_dvy;
-        let cq_knuckle_m2_fz = 0.008888888888888889 * cq_knuckle_m2_dvz
-            - 0.008888888888888889 * q1_d * cq_knuckle_m2_vx;
-        let cq_knuckle_m1_fx = 0.005555555555555552 * cq_knuckle_m1_dvx
-            + 0.005555555555555552 * q1_d * cq_knuckle_m1_vz;
-        let cq_knuckle_m1_fy = 0.005555555555555552 * cq_knuckle_m1_dvy;
-        let cq_knuckle_m1_fz = 0.005555555555555552 * cq_knuckle_m1_dvz
-            - 0.005555555555555552 * q1_d * cq_knuckle_m1_vx;
-        let cq_tip_nx = 1e-8 * cq_soft_dwx;
-        let cq_tip_ny = 1e-8 * cq_soft_dwy;
-        let cq_tip_nz = 1e-8 * cq_soft_dwz;
-        let cq_tip_fx = 0.005 * cq_tip_dvx + 0.005 * cq_soft_wy * cq_soft_vz
-            - 0.005 * cq_soft_wz * cq_tip_vy;
-        let cq_tip_fy = 0.005 * cq_tip_dvy + 0.005 * cq_soft_wz * cq_tip_vx
-            - 0.005 * cq_soft_wx * cq_soft_vz;
-        let cq_tip_fz = 0.005 * cq_soft_dvz + 0.005 * cq_soft_wx * cq_tip_vy
-            - 0.005 * cq_soft_wy * cq_tip_vx;
-        let cq_soft_nx = cq_tip_nx - 0.015 * cq_tip_fy;
-        let cq_soft_ny = cq_tip_ny + 0.015 * cq_tip_fx;
-        let cq_knuckle_ny = 0.8872983346207417 * s2_t00 * s10_t4 * cq_knuckle_m3_fx
-            - 49.206145913796355 * dx * s2_t00 * s10_t3 * cq_knuckle_m3_fz
-            + 0.5 * s2_t00 * s8_t4 * cq_knuckle_m2_fx
-            - 15.625 * dx * s2_t00 * s8_t3 * cq_knuckle_m2_fz
-            + 0.1127016653792583 * s2_t00 * s6_t4 * cq_knuckle_m1_fx
-            - 0.7938540862036443 * dx * s2_t00 * s6_t3 * cq_knuckle_m1_fz + cq_soft_ny
-            - 7812.5 * dx * dy * s2_t07 * cq_soft_nx
-            - 7812.5 * s2_t02 * s2_t07 * cq_soft_ny + 125.0 * dy * s2_t08 * cq_tip_nz
-            + s2_t00 * s2_t08 * cq_tip_fx + 125.0 * dx * s2_t00 * s2_t14 * cq_tip_fz
-            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * cq_tip_fz
-            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * cq_tip_fz
-            - 62.5 * dx * s2_t00 * s2_t07 * cq_tip_fz;
-        let cq_knuckle_fz = cq_knuckle_m3_fz + cq_knuckle_m2_fz + cq_knuckle_m1_fz
-            + cq_tip_fz - 125.0 * dx * s2_t08 * cq_tip_fx
-            - 125.0 * dy * s2_t08 * cq_tip_fy - 7812.5 * s2_t01 * s2_t07 * cq_tip_fz
-            - 7812.5 * s2_t02 * s2_t07 * cq_tip_fz;
+        let cq_knuckle_ax = -0.03 * q1_d * q1_d;
+        let s1_t0 = dx * dx;
+        let s1_t1 = dy * dy;
+        let s1_t2 = libm::sqrt(s1_t0 + s1_t1);
+        let s1_t3 = sphj0(62.5 * s1_t2);
+        let s1_t4 = s1_t3 * s1_t3;
+        let s1_t5 = sphj0(125.0 * s1_t2);
+        let s1_t6 = -7812.5 * s1_t0 * s1_t4;
+        let s1_t7 = -7812.5 * s1_t1 * s1_t4;
+        let s1_t8 = -7812.5 * dx * dy * s1_t4;
+        let cq_soft_r00 = s1_t6 + 1.0;
+        let cq_soft_r01 = s1_t8;
+        let cq_soft_r02 = 125.0 * dx * s1_t5;
+        let cq_soft_r10 = s1_t8;
+        let cq_soft_r11 = s1_t7 + 1.0;
+        let cq_soft_r12 = 125.0 * dy * s1_t5;
+        let cq_soft_r20 = -125.0 * dx * s1_t5;
+        let cq_soft_r21 = -125.0 * dy * s1_t5;
+        let cq_soft_r22 = s1_t6 + s1_t7 + 1.0;
+        let s2_t0 = sphj1(125.0 * s1_t2);
+        let cq_soft_wx = 1953125.0 * dx * dy * s2_t0 * dx_d
+            - 976562.5 * dx * dy * s1_t4 * dx_d - 125.0 * dy_d
+            + 976562.5 * s1_t0 * s1_t4 * dy_d - 1953125.0 * s1_t0 * s2_t0 * dy_d
+            + q1_d * cq_soft_r10;
+        let cq_soft_wy = 125.0 * dx_d - 976562.5 * s1_t1 * s1_t4 * dx_d
+            + 1953125.0 * s1_t1 * s2_t0 * dx_d + 976562.5 * dx * dy * s1_t4 * dy_d
+            - 1953125.0 * dx * dy * s2_t0 * dy_d + q1_d * cq_soft_r11;
+        let cq_soft_wz = 7812.5 * dy * s1_t4 * dx_d - 7812.5 * dx * s1_t4 * dy_d
+            + q1_d * cq_soft_r12;
+        let s3_t0 = sphj1(62.5 * s1_t2);
+        let s3_t1 = dx * dx * dx;
+        let s3_t2 = dy * dy * dy;
+        let s3_t3 = sphj2(125.0 * s1_t2);
+        let s3_t4 = dx_d * dx_d;
+        let s3_t5 = dy_d * dy_d;
+        let cq_soft_dwx = 7629394531.25 * dy * s1_t0 * s1_t3 * s3_t0 * s3_t4
+            - 976562.5 * dy * s1_t4 * s3_t4 + 1953125.0 * dy * s2_t0 * s3_t4
+            - 30517578125.0 * dy * s1_t0 * s3_t3 * s3_t4
+            + 7629394531.25 * dx * s1_t1 * s1_t3 * s3_t0 * dx_d * dy_d
+            - 30517578125.0 * dx * s1_t1 * dx_d * dy_d * s3_t3
+            - 7629394531.25 * s1_t3 * s3_t0 * s3_t1 * dx_d * dy_d
+            + 30517578125.0 * s3_t1 * dx_d * dy_d * s3_t3
+            - 7629394531.25 * dy * s1_t0 * s1_t3 * s3_t0 * s3_t5
+            + 30517578125.0 * dy * s1_t0 * s3_t3 * s3_t5
+            + 976562.5 * dx * s1_t4 * dx_d * dy_d - 1953125.0 * dx * s2_t0 * dx_d * dy_d
+            + 7812.5 * dy * s1_t4 * dx_d * cq_soft_wy
+            - 7812.5 * dx * s1_t4 * dy_d * cq_soft_wy
+            + 1953125.0 * dx * dy * s2_t0 * dy_d * cq_soft_wz
+            - 976562.5 * dx * dy * s1_t4 * dy_d * cq_soft_wz
+            - 1953125.0 * s1_t1 * s2_t0 * dx_d * cq_soft_wz
+            + 976562.5 * s1_t1 * s1_t4 * dx_d * cq_soft_wz - 125.0 * dx_d * cq_soft_wz;
+        let cq_soft_dwy = 7629394531.25 * dx * s1_t1 * s1_t3 * s3_t0 * s3_t4
+            - 30517578125.0 * dx * s1_t1 * s3_t3 * s3_t4
+            + 7629394531.25 * s1_t3 * s3_t0 * s3_t2 * dx_d * dy_d
+            - 30517578125.0 * s3_t2 * dx_d * dy_d * s3_t3
+            - 7629394531.25 * dy * s1_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 30517578125.0 * dy * s1_t0 * dx_d * dy_d * s3_t3
+            + 976562.5 * dx * s1_t4 * s3_t5
+            - 7629394531.25 * dx * s1_t1 * s1_t3 * s3_t0 * s3_t5
+            - 1953125.0 * dx * s2_t0 * s3_t5 + 30517578125.0 * dx * s1_t1 * s3_t3 * s3_t5
+            - 976562.5 * dy * s1_t4 * dx_d * dy_d + 1953125.0 * dy * s2_t0 * dx_d * dy_d
+            - 976562.5 * dx * dy * s1_t4 * dx_d * cq_soft_wz
+            + 1953125.0 * dx * dy * s2_t0 * dx_d * cq_soft_wz - 125.0 * dy_d * cq_soft_wz
+            + 976562.5 * s1_t0 * s1_t4 * dy_d * cq_soft_wz
+            - 1953125.0 * s1_t0 * s2_t0 * dy_d * cq_soft_wz
+            + 7812.5 * dx * s1_t4 * dy_d * cq_soft_wx
+            - 7812.5 * dy * s1_t4 * dx_d * cq_soft_wx;
+        let cq_soft_dwz = 61035156.25 * s1_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            - 61035156.25 * dx * dy * s1_t3 * s3_t0 * s3_t4
+            - 61035156.25 * s1_t1 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 61035156.25 * dx * dy * s1_t3 * s3_t0 * s3_t5 + 125.0 * dx_d * cq_soft_wx
+            - 976562.5 * s1_t1 * s1_t4 * dx_d * cq_soft_wx
+            + 1953125.0 * s1_t1 * s2_t0 * dx_d * cq_soft_wx
+            + 976562.5 * dx * dy * s1_t4 * dy_d * cq_soft_wx
+            - 1953125.0 * dx * dy * s2_t0 * dy_d * cq_soft_wx
+            + 1953125.0 * s1_t0 * s2_t0 * dy_d * cq_soft_wy
+            - 976562.5 * s1_t0 * s1_t4 * dy_d * cq_soft_wy + 125.0 * dy_d * cq_soft_wy
+            - 1953125.0 * dx * dy * s2_t0 * dx_d * cq_soft_wy
+            + 976562.5 * dx * dy * s1_t4 * dx_d * cq_soft_wy;
+        let s4_t0 = dl + 0.06;
+        let s4_t1 = sphj2(62.5 * s1_t2);
+        let s4_t2 = s3_t0 * s3_t0;
+        let s4_t3 = q1_d * q1_d;
+        let cq_soft_ux = 1907348632.8125 * s4_t0 * s3_t1 * s4_t2 * s3_t4
+            + 1907348632.8125 * s4_t0 * s1_t3 * s3_t1 * s4_t1 * s3_t4
+            - 1464843.75 * dx * s4_t0 * s1_t3 * s3_t0 * s3_t4
+            - 976562.5 * dy * s4_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 3814697265.625 * dy * s4_t0 * s1_t0 * dx_d * dy_d * s4_t2
+            + 3814697265.625 * dy * s4_t0 * s1_t0 * s1_t3 * dx_d * dy_d * s4_t1
+            - 488281.25 * dx * s4_t0 * s1_t3 * s3_t0 * s3_t5
+            + 1907348632.8125 * dx * s4_t0 * s1_t1 * s4_t2 * s3_t5
+            + 1907348632.8125 * dx * s4_t0 * s1_t1 * s1_t3 * s4_t1 * s3_t5
+            + 125.0 * s1_t4 * dx_d * dl_d
+            - 976562.5 * s1_t0 * s1_t3 * s3_t0 * dx_d * dl_d
+            - 976562.5 * dx * dy * s1_t3 * s3_t0 * dy_d * dl_d
+            - 62.5 * dx * s4_t0 * s1_t4 * s4_t3
+            - 31250.0 * dx * s4_t0 * s2_t0 * q1_d * dx_d
+            - 31250.0 * dy * s4_t0 * s2_t0 * q1_d * dy_d + 2.0 * s1_t5 * q1_d * dl_d
+            + cq_knuckle_ax;
+        let cq_soft_uy = 1907348632.8125 * dy * s4_t0 * s1_t0 * s4_t2 * s3_t4
+            - 488281.25 * dy * s4_t0 * s1_t3 * s3_t0 * s3_t4
+            + 1907348632.8125 * dy * s4_t0 * s1_t0 * s1_t3 * s4_t1 * s3_t4
+            - 976562.5 * dx * s4_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 3814697265.625 * dx * s4_t0 * s1_t1 * dx_d * dy_d * s4_t2
+            + 3814697265.625 * dx * s4_t0 * s1_t1 * s1_t3 * dx_d * dy_d * s4_t1
+            + 1907348632.8125 * s4_t0 * s3_t2 * s4_t2 * s3_t5
+            + 1907348632.8125 * s4_t0 * s1_t3 * s3_t2 * s4_t1 * s3_t5
+            - 1464843.75 * dy * s4_t0 * s1_t3 * s3_t0 * s3_t5
+            - 976562.5 * dx * dy * s1_t3 * s3_t0 * dx_d * dl_d
+            + 125.0 * s1_t4 * dy_d * dl_d
+            - 976562.5 * s1_t1 * s1_t3 * s3_t0 * dy_d * dl_d;
+        let cq_soft_uz = 244140625.0 * s4_t0 * s1_t0 * s3_t3 * s3_t4
+            - 15625.0 * s4_t0 * s2_t0 * s3_t4
+            + 488281250.0 * dx * dy * s4_t0 * dx_d * dy_d * s3_t3
+            - 15625.0 * s4_t0 * s2_t0 * s3_t5
+            + 244140625.0 * s4_t0 * s1_t1 * s3_t3 * s3_t5
+            - 31250.0 * dx * s2_t0 * dx_d * dl_d - 31250.0 * dy * s2_t0 * dy_d * dl_d
+            - s4_t0 * s1_t5 * s4_t3 - 125.0 * dx * s1_t4 * q1_d * dl_d
+            + 976562.5 * dx * dy * s4_t0 * s1_t3 * s3_t0 * q1_d * dy_d
+            + 976562.5 * s4_t0 * s1_t0 * s1_t3 * s3_t0 * q1_d * dx_d
+            - 125.0 * s4_t0 * s1_t4 * q1_d * dx_d;
+        let cq_soft_ax = cq_soft_r00 * cq_soft_ux + cq_soft_r10 * cq_soft_uy
+            + cq_soft_r20 * cq_soft_uz;
+        let cq_soft_ay = cq_soft_r01 * cq_soft_ux + cq_soft_r11 * cq_soft_uy
+            + cq_soft_r21 * cq_soft_uz;
+        let cq_soft_az = cq_soft_r02 * cq_soft_ux + cq_soft_r12 * cq_soft_uy
+            + cq_soft_r22 * cq_soft_uz;
+        let cq_tip_ux = cq_soft_ax + 0.015 * cq_soft_dwy
+            + 0.015 * cq_soft_wx * cq_soft_wz;
+        let cq_tip_uy = cq_soft_ay - 0.015 * cq_soft_dwx
+            + 0.015 * cq_soft_wy * cq_soft_wz;
+        let cq_tip_uz = cq_soft_az - 0.015 * cq_soft_wx * cq_soft_wx
+            - 0.015 * cq_soft_wy * cq_soft_wy;
+        let s7_t00 = 14.087708172407288 * s1_t2;
+        let s7_t01 = 7.043854086203644 * s1_t2;
+        let s7_t02 = sphj0(s7_t01);
+        let s7_t03 = s7_t02 * s7_t02;
+        let s7_t04 = sphj0(s7_t00);
+        let s7_t05 = sphj1(s7_t01);
+        let s7_t06 = sphj1(s7_t00);
+        let s7_t07 = s7_t05 * s7_t05;
+        let s7_t08 = sphj2(s7_t01);
+        let s7_t09 = sphj2(s7_t00);
+        let cq_knuckle_m1_ux = 3908.517709228959 * s4_t0 * s3_t1 * s7_t07 * s3_t4
+            + 3908.517709228959 * s4_t0 * s3_t1 * s7_t02 * s7_t08 * s3_t4
+            - 236.32661631833366 * dx * s4_t0 * s7_t02 * s7_t05 * s3_t4
+            - 157.55107754555578 * dy * s4_t0 * s7_t02 * s7_t05 * dx_d * dy_d
+            + 7817.035418457918 * dy * s4_t0 * s1_t0 * s7_t07 * dx_d * dy_d
+            + 7817.035418457918 * dy * s4_t0 * s1_t0 * s7_t02 * dx_d * dy_d * s7_t08
+            - 78.77553877277789 * dx * s4_t0 * s7_t02 * s7_t05 * s3_t5
+            + 3908.517709228959 * dx * s4_t0 * s1_t1 * s7_t07 * s3_t5
+            + 3908.517709228959 * dx * s4_t0 * s1_t1 * s7_t02 * s7_t08 * s3_t5
+            + 1.5877081724072886 * s7_t03 * dx_d * dl_d
+            - 157.55107754555578 * s1_t0 * s7_t02 * s7_t05 * dx_d * dl_d
+            - 157.55107754555578 * dx * dy * s7_t02 * s7_t05 * dy_d * dl_d
+            - 0.7938540862036443 * dx * s4_t0 * s7_t03 * s4_t3
+            - 44.73433879164 * dx * s4_t0 * s7_t06 * q1_d * dx_d
+            - 44.73433879164 * dy * s4_t0 * s7_t06 * q1_d * dy_d
+            + 0.2254033307585166 * s7_t04 * q1_d * dl_d + cq_knuckle_ax;
+        let cq_knuckle_m1_uy = 3908.517709228959 * dy * s4_t0 * s1_t0 * s7_t07 * s3_t4
+            - 78.77553877277789 * dy * s4_t0 * s7_t02 * s7_t05 * s3_t4
+            + 3908.517709228959 * dy * s4_t0 * s1_t0 * s7_t02 * s7_t08 * s3_t4
+            - 157.55107754555578 * dx * s4_t0 * s7_t02 * s7_t05 * dx_d * dy_d
+            + 7817.035418457918 * dx * s4_t0 * s1_t1 * s7_t07 * dx_d * dy_d
+            + 7817.035418457918 * dx * s4_t0 * s1_t1 * s7_t02 * dx_d * dy_d * s7_t08
+            + 3908.517709228959 * s4_t0 * s3_t2 * s7_t07 * s3_t5
+            + 3908.517709228959 * s4_t0 * s3_t2 * s7_t02 * s7_t08 * s3_t5
+            - 236.32661631833366 * dy * s4_t0 * s7_t02 * s7_t05 * s3_t5
+            - 157.55107754555578 * dx * dy * s7_t02 * s7_t05 * dx_d * dl_d
+            + 1.5877081724072886 * s7_t03 * dy_d * dl_d
+            - 157.55107754555578 * s1_t1 * s7_t02 * s7_t05 * dy_d * dl_d;
+        let cq_knuckle_m1_uz = 4439.067205420201 * s4_t0 * s1_t0 * s7_t09 * s3_t4
+            - 22.36716939582 * s4_t0 * s7_t06 * s3_t4
+            + 8878.134410840403 * dx * dy * s4_t0 * dx_d * dy_d * s7_t09
+            - 22.36716939582 * s4_t0 * s7_t06 * s3_t5
+            + 4439.067205420201 * s4_t0 * s1_t1 * s7_t09 * s3_t5
+            - 44.73433879164 * dx * s7_t06 * dx_d * dl_d
+            - 44.73433879164 * dy * s7_t06 * dy_d * dl_d
+            - 0.1127016653792583 * s4_t0 * s7_t04 * s4_t3
+            - 1.5877081724072886 * dx * s7_t03 * q1_d * dl_d
+            + 157.55107754555578 * dx * dy * s4_t0 * s7_t02 * s7_t05 * q1_d * dy_d
+            + 157.55107754555578 * s4_t0 * s1_t0 * s7_t02 * s7_t05 * q1_d * dx_d
+            - 1.5877081724072886 * s4_t0 * s7_t03 * q1_d * dx_d;
+        let s8_t00 = 62.5 * s1_t2;
+        let s8_t01 = 31.25 * s1_t2;
+        let s8_t02 = sphj0(s8_t01);
+        let s8_t03 = s8_t02 * s8_t02;
+        let s8_t04 = sphj0(s8_t00);
+        let s8_t05 = sphj1(s8_t01);
+        let s8_t06 = sphj1(s8_t00);
+        let s8_t07 = s8_t05 * s8_t05;
+        let s8_t08 = sphj2(s8_t01);
+        let s8_t09 = sphj2(s8_t00);
+        let cq_knuckle_m2_ux = 29802322.387695313 * s4_t0 * s3_t1 * s8_t07 * s3_t4
+            + 29802322.387695313 * s4_t0 * s3_t1 * s8_t02 * s8_t08 * s3_t4
+            - 91552.734375 * dx * s4_t0 * s8_t02 * s8_t05 * s3_t4
+            - 61035.15625 * dy * s4_t0 * s8_t02 * s8_t05 * dx_d * dy_d
+            + 59604644.775390625 * dy * s4_t0 * s1_t0 * s8_t07 * dx_d * dy_d
+            + 59604644.775390625 * dy * s4_t0 * s1_t0 * s8_t02 * dx_d * dy_d * s8_t08
+            - 30517.578125 * dx * s4_t0 * s8_t02 * s8_t05 * s3_t5
+            + 29802322.387695313 * dx * s4_t0 * s1_t1 * s8_t07 * s3_t5
+            + 29802322.387695313 * dx * s4_t0 * s1_t1 * s8_t02 * s8_t08 * s3_t5
+            + 31.25 * s8_t03 * dx_d * dl_d
+            - 61035.15625 * s1_t0 * s8_t02 * s8_t05 * dx_d * dl_d
+            - 61035.15625 * dx * dy * s8_t02 * s8_t05 * dy_d * dl_d
+            - 15.625 * dx * s4_t0 * s8_t03 * s4_t3 + s8_t04 * q1_d * dl_d
+            - 3906.25 * dx * s4_t0 * s8_t06 * q1_d * dx_d
+            - 3906.25 * dy * s4_t0 * s8_t06 * q1_d * dy_d + cq_knuckle_ax;
+        let cq_knuckle_m2_uy = 29802322.387695313 * dy * s4_t0 * s1_t0 * s8_t07 * s3_t4
+            - 30517.578125 * dy * s4_t0 * s8_t02 * s8_t05 * s3_t4
+            + 29802322.387695313 * dy * s4_t0 * s1_t0 * s8_t02 * s8_t08 * s3_t4
+            - 61035.15625 * dx * s4_t0 * s8_t02 * s8_t05 * dx_d * dy_d
+            + 59604644.775390625 * dx * s4_t0 * s1_t1 * s8_t07 * dx_d * dy_d
+            + 59604644.775390625 * dx * s4_t0 * s1_t1 * s8_t02 * dx_d * dy_d * s8_t08
+            + 29802322.387695313 * s4_t0 * s3_t2 * s8_t07 * s3_t5
+            + 29802322.387695313 * s4_t0 * s3_t2 * s8_t02 * s8_t08 * s3_t5
+            - 91552.734375 * dy * s4_t0 * s8_t02 * s8_t05 * s3_t5
+            - 61035.15625 * dx * dy * s8_t02 * s8_t05 * dx_d * dl_d
+            + 31.25 * s8_t03 * dy_d * dl_d
+            - 61035.15625 * s1_t1 * s8_t02 * s8_t05 * dy_d * dl_d;
+        let cq_knuckle_m2_uz = 7629394.53125 * s4_t0 * s1_t0 * s8_t09 * s3_t4
+            - 1953.125 * s4_t0 * s8_t06 * s3_t4
+            + 15258789.0625 * dx * dy * s4_t0 * dx_d * dy_d * s8_t09
+            - 1953.125 * s4_t0 * s8_t06 * s3_t5
+            + 7629394.53125 * s4_t0 * s1_t1 * s8_t09 * s3_t5
+            - 3906.25 * dx * s8_t06 * dx_d * dl_d - 3906.25 * dy * s8_t06 * dy_d * dl_d
+            - 0.5 * s4_t0 * s8_t04 * s4_t3 - 31.25 * dx * s8_t03 * q1_d * dl_d
+            + 61035.15625 * dx * dy * s4_t0 * s8_t02 * s8_t05 * q1_d * dy_d
+            + 61035.15625 * s4_t0 * s1_t0 * s8_t02 * s8_t05 * q1_d * dx_d
+            - 31.25 * s4_t0 * s8_t03 * q1_d * dx_d;
+        let s9_t00 = 110.91229182759271 * s1_t2;
+        let s9_t01 = 55.456145913796355 * s1_t2;
+        let s9_t02 = sphj0(s9_t01);
+        let s9_t03 = s9_t02 * s9_t02;
+        let s9_t04 = sphj0(s9_t00);
+        let s9_t05 = sphj1(s9_t01);
+        let s9_t06 = sphj1(s9_t00);
+        let s9_t07 = s9_t05 * s9_t05;
+        let s9_t08 = sphj2(s9_t01);
+        let s9_t09 = sphj2(s9_t00);
+        let cq_knuckle_m3_ux = 930782224.2947906 * s4_t0 * s3_t1 * s9_t07 * s3_t4
+            + 930782224.2947906 * s4_t0 * s3_t1 * s9_t02 * s9_t08 * s3_t4
+            - 907966.7983836816 * dx * s4_t0 * s9_t02 * s9_t05 * s3_t4
+            - 605311.1989224544 * dy * s4_t0 * s9_t02 * s9_t05 * dx_d * dy_d
+            + 1861564448.5895813 * dy * s4_t0 * s1_t0 * s9_t07 * dx_d * dy_d
+            + 1861564448.5895813 * dy * s4_t0 * s1_t0 * s9_t02 * dx_d * dy_d * s9_t08
+            - 302655.5994612272 * dx * s4_t0 * s9_t02 * s9_t05 * s3_t5
+            + 930782224.2947906 * dx * s4_t0 * s1_t1 * s9_t07 * s3_t5
+            + 930782224.2947906 * dx * s4_t0 * s1_t1 * s9_t02 * s9_t08 * s3_t5
+            + 98.41229182759271 * s9_t03 * dx_d * dl_d
+            - 605311.1989224544 * s1_t0 * s9_t02 * s9_t05 * dx_d * dl_d
+            - 605311.1989224544 * dx * dy * s9_t02 * s9_t05 * dy_d * dl_d
+            - 49.206145913796355 * dx * s4_t0 * s9_t03 * s4_t3
+            - 21830.26566120836 * dx * s4_t0 * s9_t06 * q1_d * dx_d
+            - 21830.26566120836 * dy * s4_t0 * s9_t06 * q1_d * dy_d
+            + 1.7745966692414834 * s9_t04 * q1_d * dl_d + cq_knuckle_ax;
+        let cq_knuckle_m3_uy = 930782224.2947906 * dy * s4_t0 * s1_t0 * s9_t07 * s3_t4
+            - 302655.5994612272 * dy * s4_t0 * s9_t02 * s9_t05 * s3_t4
+            + 930782224.2947906 * dy * s4_t0 * s1_t0 * s9_t02 * s9_t08 * s3_t4
+            - 605311.1989224544 * dx * s4_t0 * s9_t02 * s9_t05 * dx_d * dy_d
+            + 1861564448.5895813 * dx * s4_t0 * s1_t1 * s9_t07 * dx_d * dy_d
+            + 1861564448.5895813 * dx * s4_t0 * s1_t1 * s9_t02 * dx_d * dy_d * s9_t08
+            + 930782224.2947906 * s4_t0 * s3_t2 * s9_t07 * s3_t5
+            + 930782224.2947906 * s4_t0 * s3_t2 * s9_t02 * s9_t08 * s3_t5
+            - 907966.7983836816 * dy * s4_t0 * s9_t02 * s9_t05 * s3_t5
+            - 605311.1989224544 * dx * dy * s9_t02 * s9_t05 * dx_d * dl_d
+            + 98.41229182759271 * s9_t03 * dy_d * dl_d
+            - 605311.1989224544 * s1_t1 * s9_t02 * s9_t05 * dy_d * dl_d;
+        let cq_knuckle_m3_uz = 134272904.68279457 * s4_t0 * s1_t0 * s9_t09 * s3_t4
+            - 10915.13283060418 * s4_t0 * s9_t06 * s3_t4
+            + 268545809.36558914 * dx * dy * s4_t0 * dx_d * dy_d * s9_t09
+            - 10915.13283060418 * s4_t0 * s9_t06 * s3_t5
+            + 134272904.68279457 * s4_t0 * s1_t1 * s9_t09 * s3_t5
+            - 21830.26566120836 * dx * s9_t06 * dx_d * dl_d
+            - 21830.26566120836 * dy * s9_t06 * dy_d * dl_d
+            - 0.8872983346207417 * s4_t0 * s9_t04 * s4_t3
+            - 98.41229182759271 * dx * s9_t03 * q1_d * dl_d
+            + 605311.1989224544 * dx * dy * s4_t0 * s9_t02 * s9_t05 * q1_d * dy_d
+            + 605311.1989224544 * s4_t0 * s1_t0 * s9_t02 * s9_t05 * q1_d * dx_d
+            - 98.41229182759271 * s4_t0 * s9_t03 * q1_d * dx_d;
+        let cq_knuckle_m3_fbx = 0.005555555555555552 * cq_knuckle_m3_ux;
+        let cq_knuckle_m3_fby = 0.005555555555555552 * cq_knuckle_m3_uy;
+        let cq_knuckle_m3_fbz = 0.005555555555555552 * cq_knuckle_m3_uz;
+        let cq_knuckle_m2_fbx = 0.008888888888888889 * cq_knuckle_m2_ux;
+        let cq_knuckle_m2_fby = 0.008888888888888889 * cq_knuckle_m2_uy;
+        let cq_knuckle_m2_fbz = 0.008888888888888889 * cq_knuckle_m2_uz;
+        let cq_knuckle_m1_fbx = 0.005555555555555552 * cq_knuckle_m1_ux;
+        let cq_knuckle_m1_fby = 0.005555555555555552 * cq_knuckle_m1_uy;
+        let cq_knuckle_m1_fbz = 0.005555555555555552 * cq_knuckle_m1_uz;
+        let cq_tip_fbx = 0.005 * cq_tip_ux;
+        let cq_tip_fby = 0.005 * cq_tip_uy;
+        let cq_tip_fbz = 0.005 * cq_tip_uz;
+        let cq_tip_iwx = 1e-8 * cq_soft_wx;
+        let cq_tip_iwy = 1e-8 * cq_soft_wy;
+        let cq_tip_iwz = 1e-8 * cq_soft_wz;
+        let cq_tip_nx = 1e-8 * cq_soft_dwx + cq_soft_wy * cq_tip_iwz
+            - cq_soft_wz * cq_tip_iwy;
+        let cq_tip_ny = 1e-8 * cq_soft_dwy + cq_soft_wz * cq_tip_iwx
+            - cq_soft_wx * cq_tip_iwz;
+        let cq_tip_nz = 1e-8 * cq_soft_dwz + cq_soft_wx * cq_tip_iwy
+            - cq_soft_wy * cq_tip_iwx;
+        let cq_soft_nx = cq_tip_nx - 0.015 * cq_tip_fby;
+        let cq_soft_ny = cq_tip_ny + 0.015 * cq_tip_fbx;
+        let cq_soft_rfx = cq_soft_r00 * cq_tip_fbx + cq_soft_r01 * cq_tip_fby
+            + cq_soft_r02 * cq_tip_fbz;
+        let cq_soft_rfz = cq_soft_r20 * cq_tip_fbx + cq_soft_r21 * cq_tip_fby
+            + cq_soft_r22 * cq_tip_fbz;
+        let cq_knuckle_fz = cq_knuckle_m3_fbz + cq_knuckle_m2_fbz + cq_knuckle_m1_fbz
+            + cq_soft_rfz;
+        let cq_knuckle_ny = 0.8872983346207417 * s4_t0 * s9_t04 * cq_knuckle_m3_fbx
+            - 49.206145913796355 * dx * s4_t0 * s9_t03 * cq_knuckle_m3_fbz
+            + 0.5 * s4_t0 * s8_t04 * cq_knuckle_m2_fbx
+            - 15.625 * dx * s4_t0 * s8_t03 * cq_knuckle_m2_fbz
+            + 0.1127016653792583 * s4_t0 * s7_t04 * cq_knuckle_m1_fbx
+            - 0.7938540862036443 * dx * s4_t0 * s7_t03 * cq_knuckle_m1_fbz
+            + cq_soft_r10 * cq_soft_nx + cq_soft_r11 * cq_soft_ny
+            + cq_soft_r12 * cq_tip_nz + s4_t0 * s1_t5 * cq_soft_rfx
+            - 62.5 * dx * s4_t0 * s1_t4 * cq_soft_rfz;
         // outputs
+        let s18_t0 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
+        let s18_t1 = s1_t5 * s1_t5;
+        let s18_t2 = s1_t3 * s1_t3 * s1_t3;
         [
             cq_knuckle_ny - 0.03 * cq_knuckle_fz,
-            49.206145913796355 * s2_t00 * s10_t3 * cq_knuckle_m3_fx
-                - 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5
-                    * cq_knuckle_m3_fx
-                - 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5
-                    * cq_knuckle_m3_fy
-                - 10915.13283060418 * dx * s2_t00 * s10_t6 * cq_knuckle_m3_fz
-                + 15.625 * s2_t00 * s8_t3 * cq_knuckle_m2_fx
-                - 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * cq_knuckle_m2_fx
-                - 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * cq_knuckle_m2_fy
-                - 1953.125 * dx * s2_t00 * s8_t6 * cq_knuckle_m2_fz
-                + 0.7938540862036443 * s2_t00 * s6_t3 * cq_knuckle_m1_fx
-                - 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * cq_knuckle_m1_fx
-                - 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * cq_knuckle_m1_fy
-                - 22.36716939582 * dx * s2_t00 * s6_t6 * cq_knuckle_m1_fz
-                - 976562.5 * dx * dy * s2_t07 * cq_soft_nx
-                + 1953125.0 * dx * dy * s2_t09 * cq_soft_nx + 125.0 * cq_soft_ny
-                - 976562.5 * s2_t02 * s2_t07 * cq_soft_ny
-                + 1953125.0 * s2_t02 * s2_t09 * cq_soft_ny
-                + 7812.5 * dy * s2_t07 * cq_tip_nz + 62.5 * s2_t00 * s2_t07 * cq_tip_fx
-                - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * cq_tip_fx
-                - 488281.25 * s2_t00 * s2_t01 * s2_t12 * cq_tip_fx
-                + 3814697265.625 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * cq_tip_fx
-                + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * cq_tip_fx
-                + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * cq_tip_fx
-                - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * cq_tip_fy
-                - 488281.25 * dx * dy * s2_t00 * s2_t12 * cq_tip_fy
-                + 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * cq_tip_fy
-                + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * cq_tip_fy
-                + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * cq_tip_fy
-                - 15625.0 * dx * s2_t00 * s2_t09 * cq_tip_fz
-                + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * cq_tip_fz
-                - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * cq_tip_fz
-                - 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10
-                    * cq_tip_fz
-                + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * cq_tip_fz
-                + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * cq_tip_fz,
-            49.206145913796355 * s2_t00 * s10_t3 * cq_knuckle_m3_fy
-                - 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5
-                    * cq_knuckle_m3_fx
-                - 302655.5994612272 * s2_t00 * s2_t02 * s10_t2 * s10_t5
-                    * cq_knuckle_m3_fy
-                - 10915.13283060418 * dy * s2_t00 * s10_t6 * cq_knuckle_m3_fz
-                - 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * cq_knuckle_m2_fx
-                + 15.625 * s2_t00 * s8_t3 * cq_knuckle_m2_fy
-                - 30517.578125 * s2_t00 * s2_t02 * s8_t2 * s8_t5 * cq_knuckle_m2_fy
-                - 1953.125 * dy * s2_t00 * s8_t6 * cq_knuckle_m2_fz
-                - 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * cq_knuckle_m1_fx
-                + 0.7938540862036443 * s2_t00 * s6_t3 * cq_knuckle_m1_fy
-                - 78.77553877277789 * s2_t00 * s2_t02 * s6_t2 * s6_t5 * cq_knuckle_m1_fy
-                - 22.36716939582 * dy * s2_t00 * s6_t6 * cq_knuckle_m1_fz
-                - 125.0 * cq_soft_nx + 976562.5 * s2_t01 * s2_t07 * cq_soft_nx
-                - 1953125.0 * s2_t01 * s2_t09 * cq_soft_nx
-                + 976562.5 * dx * dy * s2_t07 * cq_soft_ny
-                - 1953125.0 * dx * dy * s2_t09 * cq_soft_ny
-                - 7812.5 * dx * s2_t07 * cq_tip_nz
-                - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * cq_tip_fx
-                - 488281.25 * dx * dy * s2_t00 * s2_t12 * cq_tip_fx
-                + 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * cq_tip_fx
-                + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * cq_tip_fx
-                + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * cq_tip_fx
-                + 62.5 * s2_t00 * s2_t07 * cq_tip_fy
-                - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * cq_tip_fy
-                + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * cq_tip_fy
-                - 488281.25 * s2_t00 * s2_t02 * s2_t12 * cq_tip_fy
-                + 3814697265.625 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * cq_tip_fy
-                + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * cq_tip_fy
-                - 15625.0 * dy * s2_t00 * s2_t09 * cq_tip_fz
-                - 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10
-                    * cq_tip_fz + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * cq_tip_fz
-                - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * cq_tip_fz
-                + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * cq_tip_fz
-                + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * cq_tip_fz,
-            49.206145913796355 * dx * s10_t3 * cq_knuckle_m3_fx
-                + 49.206145913796355 * dy * s10_t3 * cq_knuckle_m3_fy
-                + 0.8872983346207417 * s10_t4 * cq_knuckle_m3_fz
-                + 15.625 * dx * s8_t3 * cq_knuckle_m2_fx
-                + 15.625 * dy * s8_t3 * cq_knuckle_m2_fy + 0.5 * s8_t4 * cq_knuckle_m2_fz
-                + 0.7938540862036443 * dx * s6_t3 * cq_knuckle_m1_fx
-                + 0.7938540862036443 * dy * s6_t3 * cq_knuckle_m1_fy
-                + 0.1127016653792583 * s6_t4 * cq_knuckle_m1_fz
-                + 62.5 * dx * s2_t07 * cq_tip_fx
-                - 488281.25 * s2_t11 * s2_t12 * cq_tip_fx
-                - 488281.25 * dx * s2_t02 * s2_t12 * cq_tip_fx
-                - 125.0 * dx * s2_t14 * cq_tip_fx + 62.5 * dy * s2_t07 * cq_tip_fy
-                - 488281.25 * dy * s2_t01 * s2_t12 * cq_tip_fy
-                - 488281.25 * s2_t12 * s2_t13 * cq_tip_fy
-                - 125.0 * dy * s2_t14 * cq_tip_fy + s2_t08 * cq_tip_fz,
+            49.206145913796355 * s4_t0 * s9_t03 * cq_knuckle_m3_fbx
+                - 302655.5994612272 * s4_t0 * s1_t0 * s9_t02 * s9_t05 * cq_knuckle_m3_fbx
+                - 302655.5994612272 * dx * dy * s4_t0 * s9_t02 * s9_t05
+                    * cq_knuckle_m3_fby
+                - 10915.13283060418 * dx * s4_t0 * s9_t06 * cq_knuckle_m3_fbz
+                + 15.625 * s4_t0 * s8_t03 * cq_knuckle_m2_fbx
+                - 30517.578125 * s4_t0 * s1_t0 * s8_t02 * s8_t05 * cq_knuckle_m2_fbx
+                - 30517.578125 * dx * dy * s4_t0 * s8_t02 * s8_t05 * cq_knuckle_m2_fby
+                - 1953.125 * dx * s4_t0 * s8_t06 * cq_knuckle_m2_fbz
+                + 0.7938540862036443 * s4_t0 * s7_t03 * cq_knuckle_m1_fbx
+                - 78.77553877277789 * s4_t0 * s1_t0 * s7_t02 * s7_t05 * cq_knuckle_m1_fbx
+                - 78.77553877277789 * dx * dy * s4_t0 * s7_t02 * s7_t05
+                    * cq_knuckle_m1_fby
+                - 22.36716939582 * dx * s4_t0 * s7_t06 * cq_knuckle_m1_fbz
+                - 976562.5 * dx * dy * s1_t4 * cq_soft_nx
+                + 1953125.0 * dx * dy * s2_t0 * cq_soft_nx + 125.0 * cq_soft_ny
+                - 976562.5 * s1_t1 * s1_t4 * cq_soft_ny
+                + 1953125.0 * s1_t1 * s2_t0 * cq_soft_ny
+                + 7812.5 * dy * s1_t4 * cq_tip_nz + 62.5 * s4_t0 * s1_t4 * cq_tip_fbx
+                - 488281.25 * s4_t0 * s1_t0 * s1_t3 * s3_t0 * cq_tip_fbx
+                - 488281.25 * s4_t0 * s1_t0 * s18_t0 * cq_tip_fbx
+                + 3814697265.625 * s4_t0 * s3_t0 * dx * dx * dx * dx * s18_t2
+                    * cq_tip_fbx
+                + 3814697265.625 * s4_t0 * s1_t0 * s1_t1 * s3_t0 * s18_t2 * cq_tip_fbx
+                + 1953125.0 * s4_t0 * s1_t0 * s1_t5 * s2_t0 * cq_tip_fbx
+                - 488281.25 * dx * dy * s4_t0 * s1_t3 * s3_t0 * cq_tip_fby
+                - 488281.25 * dx * dy * s4_t0 * s18_t0 * cq_tip_fby
+                + 3814697265.625 * dy * s4_t0 * s3_t0 * s3_t1 * s18_t2 * cq_tip_fby
+                + 3814697265.625 * dx * s4_t0 * s3_t0 * s3_t2 * s18_t2 * cq_tip_fby
+                + 1953125.0 * dx * dy * s4_t0 * s1_t5 * s2_t0 * cq_tip_fby
+                - 15625.0 * dx * s4_t0 * s2_t0 * cq_tip_fbz
+                + 7812.5 * dx * s4_t0 * s1_t4 * s1_t5 * cq_tip_fbz
+                - 61035156.25 * s4_t0 * s1_t3 * s1_t5 * s3_t0 * s3_t1 * cq_tip_fbz
+                - 61035156.25 * dx * s4_t0 * s1_t1 * s1_t3 * s1_t5 * s3_t0 * cq_tip_fbz
+                + 122070312.5 * s4_t0 * s1_t4 * s2_t0 * s3_t1 * cq_tip_fbz
+                + 122070312.5 * dx * s4_t0 * s1_t1 * s1_t4 * s2_t0 * cq_tip_fbz,
+            49.206145913796355 * s4_t0 * s9_t03 * cq_knuckle_m3_fby
+                - 302655.5994612272 * dx * dy * s4_t0 * s9_t02 * s9_t05
+                    * cq_knuckle_m3_fbx
+                - 302655.5994612272 * s4_t0 * s1_t1 * s9_t02 * s9_t05 * cq_knuckle_m3_fby
+                - 10915.13283060418 * dy * s4_t0 * s9_t06 * cq_knuckle_m3_fbz
+                - 30517.578125 * dx * dy * s4_t0 * s8_t02 * s8_t05 * cq_knuckle_m2_fbx
+                + 15.625 * s4_t0 * s8_t03 * cq_knuckle_m2_fby
+                - 30517.578125 * s4_t0 * s1_t1 * s8_t02 * s8_t05 * cq_knuckle_m2_fby
+                - 1953.125 * dy * s4_t0 * s8_t06 * cq_knuckle_m2_fbz
+                - 78.77553877277789 * dx * dy * s4_t0 * s7_t02 * s7_t05
+                    * cq_knuckle_m1_fbx
+                + 0.7938540862036443 * s4_t0 * s7_t03 * cq_knuckle_m1_fby
+                - 78.77553877277789 * s4_t0 * s1_t1 * s7_t02 * s7_t05 * cq_knuckle_m1_fby
+                - 22.36716939582 * dy * s4_t0 * s7_t06 * cq_knuckle_m1_fbz
+                - 125.0 * cq_soft_nx + 976562.5 * s1_t0 * s1_t4 * cq_soft_nx
+                - 1953125.0 * s1_t0 * s2_t0 * cq_soft_nx
+                + 976562.5 * dx * dy * s1_t4 * cq_soft_ny
+                - 1953125.0 * dx * dy * s2_t0 * cq_soft_ny
+                - 7812.5 * dx * s1_t4 * cq_tip_nz
+                - 488281.25 * dx * dy * s4_t0 * s1_t3 * s3_t0 * cq_tip_fbx
+                - 488281.25 * dx * dy * s4_t0 * s18_t0 * cq_tip_fbx
+                + 3814697265.625 * dy * s4_t0 * s3_t0 * s3_t1 * s18_t2 * cq_tip_fbx
+                + 3814697265.625 * dx * s4_t0 * s3_t0 * s3_t2 * s18_t2 * cq_tip_fbx
+                + 1953125.0 * dx * dy * s4_t0 * s1_t5 * s2_t0 * cq_tip_fbx
+                + 62.5 * s4_t0 * s1_t4 * cq_tip_fby
+                - 488281.25 * s4_t0 * s1_t1 * s1_t3 * s3_t0 * cq_tip_fby
+                + 3814697265.625 * s4_t0 * s1_t0 * s1_t1 * s3_t0 * s18_t2 * cq_tip_fby
+                - 488281.25 * s4_t0 * s1_t1 * s18_t0 * cq_tip_fby
+                + 3814697265.625 * s4_t0 * s3_t0 * dy * dy * dy * dy * s18_t2
+                    * cq_tip_fby + 1953125.0 * s4_t0 * s1_t1 * s1_t5 * s2_t0 * cq_tip_fby
+                - 15625.0 * dy * s4_t0 * s2_t0 * cq_tip_fbz
+                - 61035156.25 * dy * s4_t0 * s1_t0 * s1_t3 * s1_t5 * s3_t0 * cq_tip_fbz
+                + 7812.5 * dy * s4_t0 * s1_t4 * s1_t5 * cq_tip_fbz
+                - 61035156.25 * s4_t0 * s1_t3 * s1_t5 * s3_t0 * s3_t2 * cq_tip_fbz
+                + 122070312.5 * dy * s4_t0 * s1_t0 * s1_t4 * s2_t0 * cq_tip_fbz
+                + 122070312.5 * s4_t0 * s1_t4 * s2_t0 * s3_t2 * cq_tip_fbz,
+            49.206145913796355 * dx * s9_t03 * cq_knuckle_m3_fbx
+                + 49.206145913796355 * dy * s9_t03 * cq_knuckle_m3_fby
+                + 0.8872983346207417 * s9_t04 * cq_knuckle_m3_fbz
+                + 15.625 * dx * s8_t03 * cq_knuckle_m2_fbx
+                + 15.625 * dy * s8_t03 * cq_knuckle_m2_fby
+                + 0.5 * s8_t04 * cq_knuckle_m2_fbz
+                + 0.7938540862036443 * dx * s7_t03 * cq_knuckle_m1_fbx
+                + 0.7938540862036443 * dy * s7_t03 * cq_knuckle_m1_fby
+                + 0.1127016653792583 * s7_t04 * cq_knuckle_m1_fbz
+                + 62.5 * dx * s1_t4 * cq_tip_fbx
+                - 488281.25 * s3_t1 * s18_t0 * cq_tip_fbx
+                - 488281.25 * dx * s1_t1 * s18_t0 * cq_tip_fbx
+                - 125.0 * dx * s18_t1 * cq_tip_fbx + 62.5 * dy * s1_t4 * cq_tip_fby
+                - 488281.25 * dy * s1_t0 * s18_t0 * cq_tip_fby
+                - 488281.25 * s18_t0 * s3_t2 * cq_tip_fby
+                - 125.0 * dy * s18_t1 * cq_tip_fby + s1_t5 * cq_tip_fbz,
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
@@ -4343,11 +4027,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (4453 ops for this part; the Lagrangian terms would take 6356).
+    /// Computed by symbolic recursive Newton-Euler passes (2263 ops for this part; the Lagrangian terms would take 6356).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 4453 (787 add, 3638 mul, 3 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 2263 (429 add, 1806 mul, 3 div, 0 trig, 1 sqrt, 24 special).
     ///
     /// # Arguments
     ///
@@ -4361,839 +4045,480 @@ pub mod f64 {
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         let [q1_dd, dx_dd, dy_dd, dl_dd] = *qdd;
         // id_: Newton-Euler pass, D qdd + C qd + G
-        let id_knuckle_vz = -0.03 * q1_d;
-        let id_knuckle_dvx = -0.03 * q1_d * q1_d - q1_d * id_knuckle_vz;
-        let id_knuckle_dvz = -0.03 * q1_dd;
-        let s2_t00 = dl + 0.06;
-        let s2_t01 = dx * dx;
-        let s2_t02 = dy * dy;
-        let s2_t03 = libm::sqrt(s2_t01 + s2_t02);
-        let s2_t04 = 125.0 * s2_t03;
-        let s2_t05 = 62.5 * s2_t03;
-        let s2_t06 = sphj0(s2_t05);
-        let s2_t07 = s2_t06 * s2_t06;
-        let s2_t08 = sphj0(s2_t04);
-        let s2_t09 = sphj1(s2_t04);
-        let s2_t10 = sphj1(s2_t05);
-        let s2_t11 = dx * dx * dx;
-        let s2_t12 = s2_t06 * s2_t06 * s2_t06 * s2_t06;
-        let s2_t13 = dy * dy * dy;
-        let s2_t14 = s2_t08 * s2_t08;
-        let s2_t15 = s2_t06 * s2_t06 * s2_t06;
-        let id_soft_wx = 1953125.0 * dx * dy * s2_t09 * dx_d
-            - 7812.5 * dx * dy * s2_t07 * q1_d - 976562.5 * dx * dy * s2_t07 * dx_d
-            - 125.0 * dy_d + 976562.5 * s2_t01 * s2_t07 * dy_d
-            - 1953125.0 * s2_t01 * s2_t09 * dy_d;
-        let id_soft_wy = q1_d - 7812.5 * s2_t02 * s2_t07 * q1_d + 125.0 * dx_d
-            - 976562.5 * s2_t02 * s2_t07 * dx_d + 1953125.0 * s2_t02 * s2_t09 * dx_d
-            + 976562.5 * dx * dy * s2_t07 * dy_d - 1953125.0 * dx * dy * s2_t09 * dy_d;
-        let id_soft_wz = 125.0 * dy * s2_t08 * q1_d + 7812.5 * dy * s2_t07 * dx_d
-            - 7812.5 * dx * s2_t07 * dy_d;
-        let id_soft_vx = s2_t00 * s2_t08 * q1_d - 125.0 * dx * s2_t08 * id_knuckle_vz
-            + 62.5 * s2_t00 * s2_t07 * dx_d
-            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_d
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d
-            + 3814697265.625 * s2_t00 * s2_t10 * dx * dx * dx * dx * s2_t15 * dx_d
-            + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d
-            + 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d
-            + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_d
-            + 62.5 * dx * s2_t07 * dl_d - 488281.25 * s2_t11 * s2_t12 * dl_d
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d - 125.0 * dx * s2_t14 * dl_d;
-        let id_soft_vy = 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d
-            - 125.0 * dy * s2_t08 * id_knuckle_vz
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d
-            + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_d
-            + 62.5 * s2_t00 * s2_t07 * dy_d
-            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_d
-            + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d
-            - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d
-            + 3814697265.625 * s2_t00 * s2_t10 * dy * dy * dy * dy * s2_t15 * dy_d
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_d
-            + 62.5 * dy * s2_t07 * dl_d - 488281.25 * dy * s2_t01 * s2_t12 * dl_d
-            - 488281.25 * s2_t12 * s2_t13 * dl_d - 125.0 * dy * s2_t14 * dl_d;
-        let id_soft_vz = id_knuckle_vz - 62.5 * dx * s2_t00 * s2_t07 * q1_d
-            + 125.0 * dx * s2_t00 * s2_t14 * q1_d
-            - 7812.5 * s2_t01 * s2_t07 * id_knuckle_vz
-            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * q1_d
-            - 7812.5 * s2_t02 * s2_t07 * id_knuckle_vz
-            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * q1_d
-            - 15625.0 * dx * s2_t00 * s2_t09 * dx_d
-            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d
-            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_d
-            - 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_d
-            + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d
-            - 15625.0 * dy * s2_t00 * s2_t09 * dy_d
-            - 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-            + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d
-            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_d
-            + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_d + s2_t08 * dl_d;
-        let s3_t00 = dy * dy * dy * dy;
-        let s3_t01 = dx * dx * dx * dx;
-        let s3_t02 = s2_t09 * s2_t09;
-        let s3_t03 = sphj2(s2_t04);
-        let s3_t04 = sphj2(s2_t05);
-        let s3_t05 = s2_t10 * s2_t10;
-        let s3_t06 = dx * dx * dx * dx * dx;
-        let s3_t07 = -14901161193847.656 * s2_t00 * s2_t02 * s2_t11 * s2_t15 * dx_d
-            * s3_t04;
-        let s3_t08 = -44703483581542.97 * s2_t00 * s2_t02 * s2_t07 * s2_t11 * dx_d
-            * s3_t05;
-        let s3_t09 = -14901161193847.656 * s2_t00 * s2_t01 * s2_t13 * s2_t15 * dy_d
-            * s3_t04;
-        let s3_t10 = -44703483581542.97 * s2_t00 * s2_t01 * s2_t07 * s2_t13 * dy_d
-            * s3_t05;
-        let s3_t11 = 62.5 * s2_t07 * dl_d;
-        let s3_t12 = 3814697265.625 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dl_d;
-        let s3_t13 = 1907348632.8125 * dy * s2_t00 * s2_t01 * dx_d * s3_t05
-            - 488281.25 * dy * s2_t00 * s2_t06 * s2_t10 * dx_d
-            + 1907348632.8125 * dy * s2_t00 * s2_t01 * s2_t06 * dx_d * s3_t04
-            - 488281.25 * dy * s2_t00 * s2_t12 * dx_d
-            - 14901161193847.656 * dy * s2_t00 * s3_t01 * s2_t15 * dx_d * s3_t04
-            - 44703483581542.97 * dy * s2_t00 * s2_t07 * s3_t01 * dx_d * s3_t05
-            + 3814697265.625 * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d
-            - 14901161193847.656 * s2_t00 * s2_t01 * s2_t13 * s2_t15 * dx_d * s3_t04
-            - 44703483581542.97 * s2_t00 * s2_t01 * s2_t07 * s2_t13 * dx_d * s3_t05
-            + 1953125.0 * dy * s2_t00 * s2_t08 * s2_t09 * dx_d
-            - 30517578125.0 * dy * s2_t00 * s2_t01 * s3_t02 * dx_d
-            - 30517578125.0 * dy * s2_t00 * s2_t01 * s2_t08 * dx_d * s3_t03
-            + 19073486328.125 * dy * s2_t00 * s2_t01 * s2_t10 * s2_t15 * dx_d
-            - 488281.25 * dx * s2_t00 * s2_t06 * s2_t10 * dy_d
-            - 14901161193847.656 * s2_t00 * s2_t02 * s2_t11 * s2_t15 * dy_d * s3_t04
-            - 44703483581542.97 * s2_t00 * s2_t02 * s2_t07 * s2_t11 * dy_d * s3_t05
-            + 1907348632.8125 * dx * s2_t00 * s2_t02 * dy_d * s3_t05
-            + 1907348632.8125 * dx * s2_t00 * s2_t02 * s2_t06 * dy_d * s3_t04
-            - 488281.25 * dx * s2_t00 * s2_t12 * dy_d
-            + 3814697265.625 * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d
-            - 14901161193847.656 * dx * s2_t00 * s3_t00 * s2_t15 * dy_d * s3_t04
-            - 44703483581542.97 * dx * s2_t00 * s2_t07 * s3_t00 * dy_d * s3_t05
-            + 1953125.0 * dx * s2_t00 * s2_t08 * s2_t09 * dy_d
-            - 30517578125.0 * dx * s2_t00 * s2_t02 * s3_t02 * dy_d
-            - 30517578125.0 * dx * s2_t00 * s2_t02 * s2_t08 * dy_d * s3_t03
-            + 19073486328.125 * dx * s2_t00 * s2_t02 * s2_t10 * s2_t15 * dy_d
-            - 488281.25 * dx * dy * s2_t06 * s2_t10 * dl_d
-            - 488281.25 * dx * dy * s2_t12 * dl_d
-            + 3814697265.625 * dy * s2_t10 * s2_t11 * s2_t15 * dl_d
-            + 3814697265.625 * dx * s2_t10 * s2_t13 * s2_t15 * dl_d
-            + 1953125.0 * dx * dy * s2_t08 * s2_t09 * dl_d;
-        let s3_t14 = dy * dy * dy * dy * dy;
-        let s3_t15 = dx_d * dx_d;
-        let s3_t16 = dy_d * dy_d;
-        let id_soft_dwx = 1953125.0 * dx * dy * s2_t09 * dx_dd
-            - 7812.5 * dx * dy * s2_t07 * q1_dd - 976562.5 * dx * dy * s2_t07 * dx_dd
-            - 976562.5 * dy * s2_t07 * s3_t15
-            + 7629394531.25 * dy * s2_t01 * s2_t06 * s2_t10 * s3_t15
-            + 1953125.0 * dy * s2_t09 * s3_t15
-            - 30517578125.0 * dy * s2_t01 * s3_t03 * s3_t15
-            + 7629394531.25 * dx * s2_t02 * s2_t06 * s2_t10 * dx_d * dy_d
-            - 30517578125.0 * dx * s2_t02 * dx_d * dy_d * s3_t03 - 125.0 * dy_dd
-            + 976562.5 * s2_t01 * s2_t07 * dy_dd - 1953125.0 * s2_t01 * s2_t09 * dy_dd
-            - 7629394531.25 * s2_t06 * s2_t10 * s2_t11 * dx_d * dy_d
-            + 30517578125.0 * s2_t11 * dx_d * dy_d * s3_t03
-            - 7629394531.25 * dy * s2_t01 * s2_t06 * s2_t10 * s3_t16
-            + 30517578125.0 * dy * s2_t01 * s3_t03 * s3_t16
-            + 976562.5 * dx * s2_t07 * dx_d * dy_d
-            - 1953125.0 * dx * s2_t09 * dx_d * dy_d
-            + 7812.5 * dy * s2_t07 * dx_d * id_soft_wy
-            - 7812.5 * dx * s2_t07 * dy_d * id_soft_wy
-            + 1953125.0 * dx * dy * s2_t09 * dy_d * id_soft_wz
-            - 976562.5 * dx * dy * s2_t07 * dy_d * id_soft_wz
-            - 1953125.0 * s2_t02 * s2_t09 * dx_d * id_soft_wz
-            + 976562.5 * s2_t02 * s2_t07 * dx_d * id_soft_wz - 125.0 * dx_d * id_soft_wz;
-        let id_soft_dwy = q1_dd - 7812.5 * s2_t02 * s2_t07 * q1_dd + 125.0 * dx_dd
-            - 976562.5 * s2_t02 * s2_t07 * dx_dd + 1953125.0 * s2_t02 * s2_t09 * dx_dd
-            + 7629394531.25 * dx * s2_t02 * s2_t06 * s2_t10 * s3_t15
-            - 30517578125.0 * dx * s2_t02 * s3_t03 * s3_t15
-            + 7629394531.25 * s2_t06 * s2_t10 * s2_t13 * dx_d * dy_d
-            - 30517578125.0 * s2_t13 * dx_d * dy_d * s3_t03
-            + 976562.5 * dx * dy * s2_t07 * dy_dd - 1953125.0 * dx * dy * s2_t09 * dy_dd
-            - 7629394531.25 * dy * s2_t01 * s2_t06 * s2_t10 * dx_d * dy_d
-            + 30517578125.0 * dy * s2_t01 * dx_d * dy_d * s3_t03
-            + 976562.5 * dx * s2_t07 * s3_t16
-            - 7629394531.25 * dx * s2_t02 * s2_t06 * s2_t10 * s3_t16
-            - 1953125.0 * dx * s2_t09 * s3_t16
-            + 30517578125.0 * dx * s2_t02 * s3_t03 * s3_t16
-            - 976562.5 * dy * s2_t07 * dx_d * dy_d
-            + 1953125.0 * dy * s2_t09 * dx_d * dy_d
-            - 976562.5 * dx * dy * s2_t07 * dx_d * id_soft_wz
-            + 1953125.0 * dx * dy * s2_t09 * dx_d * id_soft_wz
-            - 125.0 * dy_d * id_soft_wz + 976562.5 * s2_t01 * s2_t07 * dy_d * id_soft_wz
-            - 1953125.0 * s2_t01 * s2_t09 * dy_d * id_soft_wz
-            + 7812.5 * dx * s2_t07 * dy_d * id_soft_wx
-            - 7812.5 * dy * s2_t07 * dx_d * id_soft_wx;
-        let id_soft_dwz = 125.0 * dy * s2_t08 * q1_dd + 7812.5 * dy * s2_t07 * dx_dd
-            - 61035156.25 * dx * dy * s2_t06 * s2_t10 * s3_t15
-            - 61035156.25 * s2_t02 * s2_t06 * s2_t10 * dx_d * dy_d
-            - 7812.5 * dx * s2_t07 * dy_dd
-            + 61035156.25 * s2_t01 * s2_t06 * s2_t10 * dx_d * dy_d
-            + 61035156.25 * dx * dy * s2_t06 * s2_t10 * s3_t16
-            + 125.0 * dx_d * id_soft_wx - 976562.5 * s2_t02 * s2_t07 * dx_d * id_soft_wx
-            + 1953125.0 * s2_t02 * s2_t09 * dx_d * id_soft_wx
-            + 976562.5 * dx * dy * s2_t07 * dy_d * id_soft_wx
-            - 1953125.0 * dx * dy * s2_t09 * dy_d * id_soft_wx
-            + 1953125.0 * s2_t01 * s2_t09 * dy_d * id_soft_wy
-            - 976562.5 * s2_t01 * s2_t07 * dy_d * id_soft_wy + 125.0 * dy_d * id_soft_wy
-            - 1953125.0 * dx * dy * s2_t09 * dx_d * id_soft_wy
-            + 976562.5 * dx * dy * s2_t07 * dx_d * id_soft_wy;
-        let id_soft_dvx = id_knuckle_dvx + s2_t00 * s2_t08 * q1_dd
-            - 7812.5 * s2_t01 * s2_t07 * id_knuckle_dvx - 76640.625 * dx * dy * s2_t07
-            - 125.0 * dx * s2_t08 * id_knuckle_dvz + 62.5 * s2_t00 * s2_t07 * dx_dd
-            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_dd
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_dd
-            + 3814697265.625 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * dx_dd
-            + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_dd
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_dd
-            + dx_d
-                * (1907348632.8125 * s2_t00 * s2_t11 * dx_d * s3_t05
-                    + 1907348632.8125 * s2_t00 * s2_t06 * s2_t11 * dx_d * s3_t04
-                    - 976562.5 * dx * s2_t00 * s2_t12 * dx_d
-                    - 14901161193847.656 * s2_t00 * s2_t15 * dx_d * s3_t04 * s3_t06
-                    - 44703483581542.97 * s2_t00 * s2_t07 * dx_d * s3_t05 * s3_t06
-                    + 7629394531.25 * dx * s2_t00 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                    + s3_t07 + s3_t08 + 3906250.0 * dx * s2_t00 * s2_t08 * s2_t09 * dx_d
-                    - 30517578125.0 * s2_t00 * s2_t11 * s3_t02 * dx_d
-                    - 30517578125.0 * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t03
-                    - 1464843.75 * dx * s2_t00 * s2_t06 * s2_t10 * dx_d
-                    + 22888183593.75 * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d
-                    - 488281.25 * dy * s2_t00 * s2_t06 * s2_t10 * dy_d
-                    + 1907348632.8125 * dy * s2_t00 * s2_t01 * dy_d * s3_t05
-                    + 1907348632.8125 * dy * s2_t00 * s2_t01 * s2_t06 * dy_d * s3_t04
-                    - 14901161193847.656 * dy * s2_t00 * s3_t01 * s2_t15 * dy_d * s3_t04
-                    - 44703483581542.97 * dy * s2_t00 * s2_t07 * s3_t01 * dy_d * s3_t05
-                    + s3_t09 + s3_t10
-                    - 30517578125.0 * dy * s2_t00 * s2_t01 * s3_t02 * dy_d
-                    - 30517578125.0 * dy * s2_t00 * s2_t01 * s2_t08 * dy_d * s3_t03
-                    + 15258789062.5 * dy * s2_t00 * s2_t01 * s2_t10 * s2_t15 * dy_d
-                    + s3_t11 - 488281.25 * s2_t01 * s2_t06 * s2_t10 * dl_d
-                    - 488281.25 * s2_t01 * s2_t12 * dl_d
-                    + 3814697265.625 * s2_t10 * s3_t01 * s2_t15 * dl_d + s3_t12
-                    + 1953125.0 * s2_t01 * s2_t08 * s2_t09 * dl_d)
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_dd
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_dd
-            + 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_dd
-            + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_dd
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_dd + dy_d * s3_t13
-            + 62.5 * dx * s2_t07 * dl_dd - 488281.25 * s2_t11 * s2_t12 * dl_dd
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_dd - 125.0 * dx * s2_t14 * dl_dd
-            + 62.5 * s2_t07 * dx_d * dl_d
-            - 488281.25 * s2_t01 * s2_t06 * s2_t10 * dx_d * dl_d
-            - 488281.25 * s2_t02 * s2_t12 * dx_d * dl_d
-            - 1464843.75 * s2_t01 * s2_t12 * dx_d * dl_d
-            + 7629394531.25 * s2_t10 * s3_t01 * s2_t15 * dx_d * dl_d
-            + 7629394531.25 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d * dl_d
-            - 125.0 * s2_t14 * dx_d * dl_d
-            + 3906250.0 * s2_t01 * s2_t08 * s2_t09 * dx_d * dl_d
-            - 488281.25 * dx * dy * s2_t06 * s2_t10 * dy_d * dl_d
-            - 976562.5 * dx * dy * s2_t12 * dy_d * dl_d
-            + 7629394531.25 * dy * s2_t10 * s2_t11 * s2_t15 * dy_d * dl_d
-            + 7629394531.25 * dx * s2_t10 * s2_t13 * s2_t15 * dy_d * dl_d
-            + 3906250.0 * dx * dy * s2_t08 * s2_t09 * dy_d * dl_d
-            - 15625.0 * dx * s2_t00 * s2_t09 * dx_d * id_soft_wy
-            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * id_soft_wy
-            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_d
-                * id_soft_wy
-            - 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                * id_soft_wy
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_d * id_soft_wy
-            + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d * id_soft_wy
-            - 15625.0 * dy * s2_t00 * s2_t09 * dy_d * id_soft_wy
-            - 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                * id_soft_wy + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * id_soft_wy
-            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_d
-                * id_soft_wy
-            + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d * id_soft_wy
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_d * id_soft_wy
-            + s2_t08 * dl_d * id_soft_wy + 125.0 * dy * s2_t14 * dl_d * id_soft_wz
-            + 488281.25 * s2_t12 * s2_t13 * dl_d * id_soft_wz
-            + 488281.25 * dy * s2_t01 * s2_t12 * dl_d * id_soft_wz
-            - 62.5 * dy * s2_t07 * dl_d * id_soft_wz
-            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_d * id_soft_wz
-            - 3814697265.625 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * dy_d * id_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * id_soft_wz
-            - 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d
-                * id_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_d * id_soft_wz
-            - 62.5 * s2_t00 * s2_t07 * dy_d * id_soft_wz
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_d * id_soft_wz
-            - 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d * id_soft_wz
-            - 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d * id_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * id_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_d * id_soft_wz
-            + 7812.5 * dy * s2_t07 * dx_d * id_soft_vy
-            - 7812.5 * dx * s2_t07 * dy_d * id_soft_vy
-            + 1953125.0 * dx * dy * s2_t09 * dy_d * id_soft_vz
-            - 976562.5 * dx * dy * s2_t07 * dy_d * id_soft_vz
-            - 1953125.0 * s2_t02 * s2_t09 * dx_d * id_soft_vz
-            + 976562.5 * s2_t02 * s2_t07 * dx_d * id_soft_vz - 125.0 * dx_d * id_soft_vz;
-        let id_soft_dvy = 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_dd
-            - 7812.5 * dx * dy * s2_t07 * id_knuckle_dvx - 76640.625 * s2_t02 * s2_t07
-            - 125.0 * dy * s2_t08 * id_knuckle_dvz
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_dd
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_dd
-            + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_dd
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_dd + dx_d * s3_t13
-            + 62.5 * s2_t00 * s2_t07 * dy_dd
-            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_dd
-            + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_dd
-            - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_dd
-            + 3814697265.625 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * dy_dd
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_dd
-            + dy_d
-                * (s3_t07 + s3_t08 + s3_t09 + s3_t10 + s3_t11 + s3_t12
-                    - 488281.25 * dx * s2_t00 * s2_t06 * s2_t10 * dx_d
-                    + 1907348632.8125 * dx * s2_t00 * s2_t02 * dx_d * s3_t05
-                    + 1907348632.8125 * dx * s2_t00 * s2_t02 * s2_t06 * dx_d * s3_t04
-                    - 14901161193847.656 * dx * s2_t00 * s3_t00 * s2_t15 * dx_d * s3_t04
-                    - 44703483581542.97 * dx * s2_t00 * s2_t07 * s3_t00 * dx_d * s3_t05
-                    - 30517578125.0 * dx * s2_t00 * s2_t02 * s3_t02 * dx_d
-                    - 30517578125.0 * dx * s2_t00 * s2_t02 * s2_t08 * dx_d * s3_t03
-                    + 15258789062.5 * dx * s2_t00 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                    + 7629394531.25 * dy * s2_t00 * s2_t01 * s2_t10 * s2_t15 * dy_d
-                    + 1907348632.8125 * s2_t00 * s2_t13 * dy_d * s3_t05
-                    + 1907348632.8125 * s2_t00 * s2_t06 * s2_t13 * dy_d * s3_t04
-                    - 976562.5 * dy * s2_t00 * s2_t12 * dy_d
-                    - 14901161193847.656 * s2_t00 * s2_t15 * dy_d * s3_t04 * s3_t14
-                    - 44703483581542.97 * s2_t00 * s2_t07 * dy_d * s3_t05 * s3_t14
-                    + 3906250.0 * dy * s2_t00 * s2_t08 * s2_t09 * dy_d
-                    - 30517578125.0 * s2_t00 * s2_t13 * s3_t02 * dy_d
-                    - 30517578125.0 * s2_t00 * s2_t08 * s2_t13 * dy_d * s3_t03
-                    - 1464843.75 * dy * s2_t00 * s2_t06 * s2_t10 * dy_d
-                    + 22888183593.75 * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d
-                    - 488281.25 * s2_t02 * s2_t06 * s2_t10 * dl_d
-                    - 488281.25 * s2_t02 * s2_t12 * dl_d
-                    + 3814697265.625 * s2_t10 * s3_t00 * s2_t15 * dl_d
-                    + 1953125.0 * s2_t02 * s2_t08 * s2_t09 * dl_d)
-            + 62.5 * dy * s2_t07 * dl_dd - 488281.25 * dy * s2_t01 * s2_t12 * dl_dd
-            - 488281.25 * s2_t12 * s2_t13 * dl_dd - 125.0 * dy * s2_t14 * dl_dd
-            - 488281.25 * dx * dy * s2_t06 * s2_t10 * dx_d * dl_d
-            - 976562.5 * dx * dy * s2_t12 * dx_d * dl_d
-            + 7629394531.25 * dy * s2_t10 * s2_t11 * s2_t15 * dx_d * dl_d
-            + 7629394531.25 * dx * s2_t10 * s2_t13 * s2_t15 * dx_d * dl_d
-            + 3906250.0 * dx * dy * s2_t08 * s2_t09 * dx_d * dl_d
-            + 62.5 * s2_t07 * dy_d * dl_d - 488281.25 * s2_t01 * s2_t12 * dy_d * dl_d
-            - 488281.25 * s2_t02 * s2_t06 * s2_t10 * dy_d * dl_d
-            + 7629394531.25 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d * dl_d
-            - 125.0 * s2_t14 * dy_d * dl_d
-            + 7629394531.25 * s2_t10 * s3_t00 * s2_t15 * dy_d * dl_d
-            - 1464843.75 * s2_t02 * s2_t12 * dy_d * dl_d
-            + 3906250.0 * s2_t02 * s2_t08 * s2_t09 * dy_d * dl_d
-            + 62.5 * s2_t00 * s2_t07 * dx_d * id_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_d * id_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * id_soft_wz
-            + 3814697265.625 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * dx_d * id_soft_wz
-            + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                * id_soft_wz
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_d * id_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_d * id_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * id_soft_wz
-            + 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d * id_soft_wz
-            + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d * id_soft_wz
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_d * id_soft_wz
-            + 62.5 * dx * s2_t07 * dl_d * id_soft_wz
-            - 488281.25 * s2_t11 * s2_t12 * dl_d * id_soft_wz
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d * id_soft_wz
-            - 125.0 * dx * s2_t14 * dl_d * id_soft_wz - s2_t08 * dl_d * id_soft_wx
-            - 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_d * id_soft_wx
-            - 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d * id_soft_wx
-            + 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_d
-                * id_soft_wx - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * id_soft_wx
-            + 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                * id_soft_wx + 15625.0 * dy * s2_t00 * s2_t09 * dy_d * id_soft_wx
-            - 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d * id_soft_wx
-            - 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_d * id_soft_wx
-            + 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                * id_soft_wx
-            + 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_d
-                * id_soft_wx - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * id_soft_wx
-            + 15625.0 * dx * s2_t00 * s2_t09 * dx_d * id_soft_wx
-            - 976562.5 * dx * dy * s2_t07 * dx_d * id_soft_vz
-            + 1953125.0 * dx * dy * s2_t09 * dx_d * id_soft_vz
-            - 125.0 * dy_d * id_soft_vz + 976562.5 * s2_t01 * s2_t07 * dy_d * id_soft_vz
-            - 1953125.0 * s2_t01 * s2_t09 * dy_d * id_soft_vz
-            + 7812.5 * dx * s2_t07 * dy_d * id_soft_vx
-            - 7812.5 * dy * s2_t07 * dx_d * id_soft_vx + 9.81;
-        let id_soft_dvz = id_knuckle_dvz - 62.5 * dx * s2_t00 * s2_t07 * q1_dd
-            + 125.0 * dx * s2_t08 * id_knuckle_dvx + 125.0 * dx * s2_t00 * s2_t14 * q1_dd
-            + 1226.25 * dy * s2_t08 - 7812.5 * s2_t01 * s2_t07 * id_knuckle_dvz
-            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * q1_dd
-            - 7812.5 * s2_t02 * s2_t07 * id_knuckle_dvz
-            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * q1_dd
-            - 15625.0 * dx * s2_t00 * s2_t09 * dx_dd
-            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_dd
-            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_dd
-            - 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_dd
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_dd
-            + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_dd
-            + dx_d
-                * (244140625.0 * s2_t00 * s2_t01 * dx_d * s3_t03
-                    - 15625.0 * s2_t00 * s2_t09 * dx_d
-                    + 7812.5 * s2_t00 * s2_t07 * s2_t08 * dx_d
-                    + 238418579101.5625 * s2_t00 * s2_t08 * s3_t01 * dx_d * s3_t05
-                    + 238418579101.5625 * s2_t00 * s2_t06 * s2_t08 * s3_t01 * dx_d
-                        * s3_t04
-                    - 61035156.25 * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                    + 238418579101.5625 * s2_t00 * s2_t01 * s2_t02 * s2_t08 * dx_d
-                        * s3_t05
-                    + 238418579101.5625 * s2_t00 * s2_t01 * s2_t02 * s2_t06 * s2_t08
-                        * dx_d * s3_t04
-                    - 1907348632812.5 * s2_t00 * s2_t07 * s3_t01 * dx_d * s3_t03
-                    + 122070312.5 * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d
-                    - 1907348632812.5 * s2_t00 * s2_t01 * s2_t02 * s2_t07 * dx_d * s3_t03
-                    - 244140625.0 * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                    + 244140625.0 * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dx_d
-                    + 244140625.0 * dx * dy * s2_t00 * dy_d * s3_t03
-                    + 238418579101.5625 * dy * s2_t00 * s2_t08 * s2_t11 * dy_d * s3_t05
-                    + 238418579101.5625 * dy * s2_t00 * s2_t06 * s2_t08 * s2_t11 * dy_d
-                        * s3_t04
-                    + 238418579101.5625 * dx * s2_t00 * s2_t08 * s2_t13 * dy_d * s3_t05
-                    + 238418579101.5625 * dx * s2_t00 * s2_t06 * s2_t08 * s2_t13 * dy_d
-                        * s3_t04
-                    - 1907348632812.5 * dy * s2_t00 * s2_t07 * s2_t11 * dy_d * s3_t03
-                    - 1907348632812.5 * dx * s2_t00 * s2_t07 * s2_t13 * dy_d * s3_t03
-                    - 183105468.75 * dx * dy * s2_t00 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                    + 122070312.5 * dx * dy * s2_t00 * s2_t07 * s2_t09 * dy_d
-                    - 15625.0 * dx * s2_t09 * dl_d + 7812.5 * dx * s2_t07 * s2_t08 * dl_d
-                    - 61035156.25 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dl_d
-                    - 61035156.25 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dl_d
-                    + 122070312.5 * s2_t07 * s2_t09 * s2_t11 * dl_d
-                    + 122070312.5 * dx * s2_t02 * s2_t07 * s2_t09 * dl_d)
-            - 15625.0 * dy * s2_t00 * s2_t09 * dy_dd
-            - 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_dd
-            + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_dd
-            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_dd
-            + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_dd
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_dd
-            + dy_d
-                * (244140625.0 * dx * dy * s2_t00 * dx_d * s3_t03
-                    + 238418579101.5625 * dy * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t05
-                    + 238418579101.5625 * dy * s2_t00 * s2_t06 * s2_t08 * s2_t11 * dx_d
-                        * s3_t04
-                    + 238418579101.5625 * dx * s2_t00 * s2_t08 * s2_t13 * dx_d * s3_t05
-                    + 238418579101.5625 * dx * s2_t00 * s2_t06 * s2_t08 * s2_t13 * dx_d
-                        * s3_t04
-                    - 1907348632812.5 * dy * s2_t00 * s2_t07 * s2_t11 * dx_d * s3_t03
-                    - 1907348632812.5 * dx * s2_t00 * s2_t07 * s2_t13 * dx_d * s3_t03
-                    - 183105468.75 * dx * dy * s2_t00 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                    + 122070312.5 * dx * dy * s2_t00 * s2_t07 * s2_t09 * dx_d
-                    - 15625.0 * s2_t00 * s2_t09 * dy_d
-                    + 7812.5 * s2_t00 * s2_t07 * s2_t08 * dy_d
-                    - 61035156.25 * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                    + 238418579101.5625 * s2_t00 * s2_t01 * s2_t02 * s2_t08 * dy_d
-                        * s3_t05
-                    + 238418579101.5625 * s2_t00 * s2_t01 * s2_t02 * s2_t06 * s2_t08
-                        * dy_d * s3_t04
-                    - 1907348632812.5 * s2_t00 * s2_t01 * s2_t02 * s2_t07 * dy_d * s3_t03
-                    + 244140625.0 * s2_t00 * s2_t02 * dy_d * s3_t03
-                    + 238418579101.5625 * s2_t00 * s2_t08 * s3_t00 * dy_d * s3_t05
-                    + 238418579101.5625 * s2_t00 * s2_t06 * s2_t08 * s3_t00 * dy_d
-                        * s3_t04 + 122070312.5 * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d
-                    - 1907348632812.5 * s2_t00 * s2_t07 * s3_t00 * dy_d * s3_t03
-                    - 244140625.0 * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                    + 244140625.0 * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dy_d
-                    - 15625.0 * dy * s2_t09 * dl_d
-                    - 61035156.25 * dy * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dl_d
-                    + 7812.5 * dy * s2_t07 * s2_t08 * dl_d
-                    - 61035156.25 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dl_d
-                    + 122070312.5 * dy * s2_t01 * s2_t07 * s2_t09 * dl_d
-                    + 122070312.5 * s2_t07 * s2_t09 * s2_t13 * dl_d) + s2_t08 * dl_dd
-            - 15625.0 * dx * s2_t09 * dx_d * dl_d - 15625.0 * dy * s2_t09 * dy_d * dl_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_d * id_soft_wx
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * id_soft_wx
-            + 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d * id_soft_wx
-            + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d * id_soft_wx
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_d * id_soft_wx
-            + 62.5 * s2_t00 * s2_t07 * dy_d * id_soft_wx
-            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_d * id_soft_wx
-            + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d
-                * id_soft_wx - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * id_soft_wx
-            + 3814697265.625 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * dy_d * id_soft_wx
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_d * id_soft_wx
-            + 62.5 * dy * s2_t07 * dl_d * id_soft_wx
-            - 488281.25 * dy * s2_t01 * s2_t12 * dl_d * id_soft_wx
-            - 488281.25 * s2_t12 * s2_t13 * dl_d * id_soft_wx
-            - 125.0 * dy * s2_t14 * dl_d * id_soft_wx
-            + 125.0 * dx * s2_t14 * dl_d * id_soft_wy
-            + 488281.25 * dx * s2_t02 * s2_t12 * dl_d * id_soft_wy
-            + 488281.25 * s2_t11 * s2_t12 * dl_d * id_soft_wy
-            - 62.5 * dx * s2_t07 * dl_d * id_soft_wy
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_d * id_soft_wy
-            - 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d * id_soft_wy
-            - 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d * id_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * id_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_d * id_soft_wy
-            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_d * id_soft_wy
-            - 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                * id_soft_wy
-            - 3814697265.625 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * dx_d * id_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * id_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_d * id_soft_wy
-            - 62.5 * s2_t00 * s2_t07 * dx_d * id_soft_wy + 125.0 * dx_d * id_soft_vx
-            - 976562.5 * s2_t02 * s2_t07 * dx_d * id_soft_vx
-            + 1953125.0 * s2_t02 * s2_t09 * dx_d * id_soft_vx
-            + 976562.5 * dx * dy * s2_t07 * dy_d * id_soft_vx
-            - 1953125.0 * dx * dy * s2_t09 * dy_d * id_soft_vx
-            + 1953125.0 * s2_t01 * s2_t09 * dy_d * id_soft_vy
-            - 976562.5 * s2_t01 * s2_t07 * dy_d * id_soft_vy + 125.0 * dy_d * id_soft_vy
-            - 1953125.0 * dx * dy * s2_t09 * dx_d * id_soft_vy
-            + 976562.5 * dx * dy * s2_t07 * dx_d * id_soft_vy;
-        let id_tip_vx = id_soft_vx + 0.015 * id_soft_wy;
-        let id_tip_vy = id_soft_vy - 0.015 * id_soft_wx;
-        let id_tip_dvx = id_soft_dvx + 0.015 * id_soft_dwy;
-        let id_tip_dvy = id_soft_dvy - 0.015 * id_soft_dwx;
-        let s6_t0 = 14.087708172407288 * s2_t03;
-        let s6_t1 = 7.043854086203644 * s2_t03;
-        let s6_t2 = sphj0(s6_t1);
-        let s6_t3 = s6_t2 * s6_t2;
-        let s6_t4 = sphj0(s6_t0);
-        let s6_t5 = sphj1(s6_t1);
-        let s6_t6 = sphj1(s6_t0);
-        let id_knuckle_m1_vx = 0.1127016653792583 * s2_t00 * s6_t4 * q1_d
-            + 0.7938540862036443 * s2_t00 * s6_t3 * dx_d
-            - 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * dx_d
-            - 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dy_d
-            + 0.7938540862036443 * dx * s6_t3 * dl_d;
-        let id_knuckle_m1_vz = id_knuckle_vz
-            - 0.7938540862036443 * dx * s2_t00 * s6_t3 * q1_d
-            - 22.36716939582 * dx * s2_t00 * s6_t6 * dx_d
-            - 22.36716939582 * dy * s2_t00 * s6_t6 * dy_d
-            + 0.1127016653792583 * s6_t4 * dl_d;
-        let s7_t0 = s6_t5 * s6_t5;
-        let s7_t1 = sphj2(s6_t1);
-        let s7_t2 = sphj2(s6_t0);
-        let id_knuckle_m1_dvx = id_knuckle_dvx
-            + 0.1127016653792583 * s2_t00 * s6_t4 * q1_dd
-            + 0.7938540862036443 * s2_t00 * s6_t3 * dx_dd
-            - 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * dx_dd
-            + 3908.517709228959 * s2_t00 * s2_t11 * s7_t0 * s3_t15
-            + 3908.517709228959 * s2_t00 * s2_t11 * s6_t2 * s7_t1 * s3_t15
-            - 236.32661631833366 * dx * s2_t00 * s6_t2 * s6_t5 * s3_t15
-            - 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dy_dd
-            - 78.77553877277789 * dx * s2_t00 * s6_t2 * s6_t5 * s3_t16
-            + 3908.517709228959 * dx * s2_t00 * s2_t02 * s7_t0 * s3_t16
-            + 3908.517709228959 * dx * s2_t00 * s2_t02 * s6_t2 * s7_t1 * s3_t16
-            - 157.55107754555578 * dy * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
-            + 7817.035418457918 * dy * s2_t00 * s2_t01 * s7_t0 * dx_d * dy_d
-            + 7817.035418457918 * dy * s2_t00 * s2_t01 * s6_t2 * dx_d * dy_d * s7_t1
-            + 0.7938540862036443 * dx * s6_t3 * dl_dd
-            + 1.5877081724072886 * s6_t3 * dx_d * dl_d
-            - 157.55107754555578 * s2_t01 * s6_t2 * s6_t5 * dx_d * dl_d
-            - 157.55107754555578 * dx * dy * s6_t2 * s6_t5 * dy_d * dl_d
-            - 22.36716939582 * dx * s2_t00 * s6_t6 * q1_d * dx_d
-            - 22.36716939582 * dy * s2_t00 * s6_t6 * q1_d * dy_d
-            + 0.1127016653792583 * s6_t4 * q1_d * dl_d;
-        let id_knuckle_m1_dvy = 3908.517709228959 * dy * s2_t00 * s2_t01 * s7_t0 * s3_t15
-            - 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dx_dd
-            - 78.77553877277789 * dy * s2_t00 * s6_t2 * s6_t5 * s3_t15
-            + 3908.517709228959 * dy * s2_t00 * s2_t01 * s6_t2 * s7_t1 * s3_t15
-            + 0.7938540862036443 * s2_t00 * s6_t3 * dy_dd
-            - 78.77553877277789 * s2_t00 * s2_t02 * s6_t2 * s6_t5 * dy_dd
-            + 3908.517709228959 * s2_t00 * s2_t13 * s7_t0 * s3_t16
-            + 3908.517709228959 * s2_t00 * s2_t13 * s6_t2 * s7_t1 * s3_t16
-            - 236.32661631833366 * dy * s2_t00 * s6_t2 * s6_t5 * s3_t16
-            - 157.55107754555578 * dx * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
-            + 7817.035418457918 * dx * s2_t00 * s2_t02 * s7_t0 * dx_d * dy_d
-            + 7817.035418457918 * dx * s2_t00 * s2_t02 * s6_t2 * dx_d * dy_d * s7_t1
-            + 0.7938540862036443 * dy * s6_t3 * dl_dd
-            - 157.55107754555578 * dx * dy * s6_t2 * s6_t5 * dx_d * dl_d
-            + 1.5877081724072886 * s6_t3 * dy_d * dl_d
-            - 157.55107754555578 * s2_t02 * s6_t2 * s6_t5 * dy_d * dl_d + 9.81;
-        let id_knuckle_m1_dvz = id_knuckle_dvz
-            - 0.7938540862036443 * dx * s2_t00 * s6_t3 * q1_dd
-            - 22.36716939582 * dx * s2_t00 * s6_t6 * dx_dd
-            - 22.36716939582 * s2_t00 * s6_t6 * s3_t15
-            + 4439.067205420201 * s2_t00 * s2_t01 * s7_t2 * s3_t15
-            - 22.36716939582 * dy * s2_t00 * s6_t6 * dy_dd
-            - 22.36716939582 * s2_t00 * s6_t6 * s3_t16
-            + 4439.067205420201 * s2_t00 * s2_t02 * s7_t2 * s3_t16
-            + 8878.134410840403 * dx * dy * s2_t00 * dx_d * dy_d * s7_t2
-            + 0.1127016653792583 * s6_t4 * dl_dd
-            - 44.73433879164 * dx * s6_t6 * dx_d * dl_d
-            - 44.73433879164 * dy * s6_t6 * dy_d * dl_d
-            - 0.7938540862036443 * dx * s6_t3 * q1_d * dl_d
-            + 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * q1_d * dy_d
-            + 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * q1_d * dx_d
-            - 0.7938540862036443 * s2_t00 * s6_t3 * q1_d * dx_d;
-        let s8_t0 = 62.5 * s2_t03;
-        let s8_t1 = 31.25 * s2_t03;
-        let s8_t2 = sphj0(s8_t1);
-        let s8_t3 = s8_t2 * s8_t2;
-        let s8_t4 = sphj0(s8_t0);
-        let s8_t5 = sphj1(s8_t1);
-        let s8_t6 = sphj1(s8_t0);
-        let id_knuckle_m2_vx = 0.5 * s2_t00 * s8_t4 * q1_d
-            + 15.625 * s2_t00 * s8_t3 * dx_d
-            - 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * dx_d
-            - 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dy_d
-            + 15.625 * dx * s8_t3 * dl_d;
-        let id_knuckle_m2_vz = id_knuckle_vz - 15.625 * dx * s2_t00 * s8_t3 * q1_d
-            - 1953.125 * dx * s2_t00 * s8_t6 * dx_d
-            - 1953.125 * dy * s2_t00 * s8_t6 * dy_d + 0.5 * s8_t4 * dl_d;
-        let s9_t0 = s8_t5 * s8_t5;
-        let s9_t1 = sphj2(s8_t1);
-        let s9_t2 = sphj2(s8_t0);
-        let id_knuckle_m2_dvx = id_knuckle_dvx + 0.5 * s2_t00 * s8_t4 * q1_dd
-            + 15.625 * s2_t00 * s8_t3 * dx_dd
-            - 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * dx_dd
-            + 29802322.387695313 * s2_t00 * s2_t11 * s9_t0 * s3_t15
-            + 29802322.387695313 * s2_t00 * s2_t11 * s8_t2 * s9_t1 * s3_t15
-            - 91552.734375 * dx * s2_t00 * s8_t2 * s8_t5 * s3_t15
-            - 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dy_dd
-            - 30517.578125 * dx * s2_t00 * s8_t2 * s8_t5 * s3_t16
-            + 29802322.387695313 * dx * s2_t00 * s2_t02 * s9_t0 * s3_t16
-            + 29802322.387695313 * dx * s2_t00 * s2_t02 * s8_t2 * s9_t1 * s3_t16
-            - 61035.15625 * dy * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
-            + 59604644.775390625 * dy * s2_t00 * s2_t01 * s9_t0 * dx_d * dy_d
-            + 59604644.775390625 * dy * s2_t00 * s2_t01 * s8_t2 * dx_d * dy_d * s9_t1
-            + 15.625 * dx * s8_t3 * dl_dd + 31.25 * s8_t3 * dx_d * dl_d
-            - 61035.15625 * s2_t01 * s8_t2 * s8_t5 * dx_d * dl_d
-            - 61035.15625 * dx * dy * s8_t2 * s8_t5 * dy_d * dl_d
-            - 1953.125 * dx * s2_t00 * s8_t6 * q1_d * dx_d
-            - 1953.125 * dy * s2_t00 * s8_t6 * q1_d * dy_d + 0.5 * s8_t4 * q1_d * dl_d;
-        let id_knuckle_m2_dvy = 29802322.387695313 * dy * s2_t00 * s2_t01 * s9_t0
-            * s3_t15 - 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dx_dd
-            - 30517.578125 * dy * s2_t00 * s8_t2 * s8_t5 * s3_t15
-            + 29802322.387695313 * dy * s2_t00 * s2_t01 * s8_t2 * s9_t1 * s3_t15
-            + 15.625 * s2_t00 * s8_t3 * dy_dd
-            - 30517.578125 * s2_t00 * s2_t02 * s8_t2 * s8_t5 * dy_dd
-            + 29802322.387695313 * s2_t00 * s2_t13 * s9_t0 * s3_t16
-            + 29802322.387695313 * s2_t00 * s2_t13 * s8_t2 * s9_t1 * s3_t16
-            - 91552.734375 * dy * s2_t00 * s8_t2 * s8_t5 * s3_t16
-            - 61035.15625 * dx * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
-            + 59604644.775390625 * dx * s2_t00 * s2_t02 * s9_t0 * dx_d * dy_d
-            + 59604644.775390625 * dx * s2_t00 * s2_t02 * s8_t2 * dx_d * dy_d * s9_t1
-            + 15.625 * dy * s8_t3 * dl_dd
-            - 61035.15625 * dx * dy * s8_t2 * s8_t5 * dx_d * dl_d
-            + 31.25 * s8_t3 * dy_d * dl_d
-            - 61035.15625 * s2_t02 * s8_t2 * s8_t5 * dy_d * dl_d + 9.81;
-        let id_knuckle_m2_dvz = id_knuckle_dvz - 15.625 * dx * s2_t00 * s8_t3 * q1_dd
-            - 1953.125 * dx * s2_t00 * s8_t6 * dx_dd - 1953.125 * s2_t00 * s8_t6 * s3_t15
-            + 7629394.53125 * s2_t00 * s2_t01 * s9_t2 * s3_t15
-            - 1953.125 * dy * s2_t00 * s8_t6 * dy_dd - 1953.125 * s2_t00 * s8_t6 * s3_t16
-            + 7629394.53125 * s2_t00 * s2_t02 * s9_t2 * s3_t16
-            + 15258789.0625 * dx * dy * s2_t00 * dx_d * dy_d * s9_t2
-            + 0.5 * s8_t4 * dl_dd - 3906.25 * dx * s8_t6 * dx_d * dl_d
-            - 3906.25 * dy * s8_t6 * dy_d * dl_d - 15.625 * dx * s8_t3 * q1_d * dl_d
-            + 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * q1_d * dy_d
-            + 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * q1_d * dx_d
-            - 15.625 * s2_t00 * s8_t3 * q1_d * dx_d;
-        let s10_t0 = 110.91229182759271 * s2_t03;
-        let s10_t1 = 55.456145913796355 * s2_t03;
-        let s10_t2 = sphj0(s10_t1);
-        let s10_t3 = s10_t2 * s10_t2;
-        let s10_t4 = sphj0(s10_t0);
-        let s10_t5 = sphj1(s10_t1);
-        let s10_t6 = sphj1(s10_t0);
-        let id_knuckle_m3_vx = 0.8872983346207417 * s2_t00 * s10_t4 * q1_d
-            + 49.206145913796355 * s2_t00 * s10_t3 * dx_d
-            - 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * dx_d
-            - 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dy_d
-            + 49.206145913796355 * dx * s10_t3 * dl_d;
-        let id_knuckle_m3_vz = id_knuckle_vz
-            - 49.206145913796355 * dx * s2_t00 * s10_t3 * q1_d
-            - 10915.13283060418 * dx * s2_t00 * s10_t6 * dx_d
-            - 10915.13283060418 * dy * s2_t00 * s10_t6 * dy_d
-            + 0.8872983346207417 * s10_t4 * dl_d;
-        let s11_t0 = s10_t5 * s10_t5;
-        let s11_t1 = sphj2(s10_t1);
-        let s11_t2 = sphj2(s10_t0);
-        let id_knuckle_m3_dvx = id_knuckle_dvx
-            + 0.8872983346207417 * s2_t00 * s10_t4 * q1_dd
-            + 49.206145913796355 * s2_t00 * s10_t3 * dx_dd
-            - 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * dx_dd
-            + 930782224.2947906 * s2_t00 * s2_t11 * s11_t0 * s3_t15
-            + 930782224.2947906 * s2_t00 * s2_t11 * s10_t2 * s11_t1 * s3_t15
-            - 907966.7983836816 * dx * s2_t00 * s10_t2 * s10_t5 * s3_t15
-            - 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dy_dd
-            - 302655.5994612272 * dx * s2_t00 * s10_t2 * s10_t5 * s3_t16
-            + 930782224.2947906 * dx * s2_t00 * s2_t02 * s11_t0 * s3_t16
-            + 930782224.2947906 * dx * s2_t00 * s2_t02 * s10_t2 * s11_t1 * s3_t16
-            - 605311.1989224544 * dy * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
-            + 1861564448.5895813 * dy * s2_t00 * s2_t01 * s11_t0 * dx_d * dy_d
-            + 1861564448.5895813 * dy * s2_t00 * s2_t01 * s10_t2 * dx_d * dy_d * s11_t1
-            + 49.206145913796355 * dx * s10_t3 * dl_dd
-            + 98.41229182759271 * s10_t3 * dx_d * dl_d
-            - 605311.1989224544 * s2_t01 * s10_t2 * s10_t5 * dx_d * dl_d
-            - 605311.1989224544 * dx * dy * s10_t2 * s10_t5 * dy_d * dl_d
-            - 10915.13283060418 * dx * s2_t00 * s10_t6 * q1_d * dx_d
-            - 10915.13283060418 * dy * s2_t00 * s10_t6 * q1_d * dy_d
-            + 0.8872983346207417 * s10_t4 * q1_d * dl_d;
-        let id_knuckle_m3_dvy = 930782224.2947906 * dy * s2_t00 * s2_t01 * s11_t0
-            * s3_t15 - 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dx_dd
-            - 302655.5994612272 * dy * s2_t00 * s10_t2 * s10_t5 * s3_t15
-            + 930782224.2947906 * dy * s2_t00 * s2_t01 * s10_t2 * s11_t1 * s3_t15
-            + 49.206145913796355 * s2_t00 * s10_t3 * dy_dd
-            - 302655.5994612272 * s2_t00 * s2_t02 * s10_t2 * s10_t5 * dy_dd
-            + 930782224.2947906 * s2_t00 * s2_t13 * s11_t0 * s3_t16
-            + 930782224.2947906 * s2_t00 * s2_t13 * s10_t2 * s11_t1 * s3_t16
-            - 907966.7983836816 * dy * s2_t00 * s10_t2 * s10_t5 * s3_t16
-            - 605311.1989224544 * dx * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
-            + 1861564448.5895813 * dx * s2_t00 * s2_t02 * s11_t0 * dx_d * dy_d
-            + 1861564448.5895813 * dx * s2_t00 * s2_t02 * s10_t2 * dx_d * dy_d * s11_t1
-            + 49.206145913796355 * dy * s10_t3 * dl_dd
-            - 605311.1989224544 * dx * dy * s10_t2 * s10_t5 * dx_d * dl_d
-            + 98.41229182759271 * s10_t3 * dy_d * dl_d
-            - 605311.1989224544 * s2_t02 * s10_t2 * s10_t5 * dy_d * dl_d + 9.81;
-        let id_knuckle_m3_dvz = id_knuckle_dvz
-            - 49.206145913796355 * dx * s2_t00 * s10_t3 * q1_dd
-            - 10915.13283060418 * dx * s2_t00 * s10_t6 * dx_dd
-            - 10915.13283060418 * s2_t00 * s10_t6 * s3_t15
-            + 134272904.68279457 * s2_t00 * s2_t01 * s11_t2 * s3_t15
-            - 10915.13283060418 * dy * s2_t00 * s10_t6 * dy_dd
-            - 10915.13283060418 * s2_t00 * s10_t6 * s3_t16
-            + 134272904.68279457 * s2_t00 * s2_t02 * s11_t2 * s3_t16
-            + 268545809.36558914 * dx * dy * s2_t00 * dx_d * dy_d * s11_t2
-            + 0.8872983346207417 * s10_t4 * dl_dd
-            - 21830.26566120836 * dx * s10_t6 * dx_d * dl_d
-            - 21830.26566120836 * dy * s10_t6 * dy_d * dl_d
-            - 49.206145913796355 * dx * s10_t3 * q1_d * dl_d
-            + 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * q1_d * dy_d
-            + 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * q1_d * dx_d
-            - 49.206145913796355 * s2_t00 * s10_t3 * q1_d * dx_d;
-        let id_knuckle_m3_fx = 0.005555555555555552 * id_knuckle_m3_dvx
-            + 0.005555555555555552 * q1_d * id_knuckle_m3_vz;
-        let id_knuckle_m3_fy = 0.005555555555555552 * id_knuckle_m3_dvy;
-        let id_knuckle_m3_fz = 0.005555555555555552 * id_knuckle_m3_dvz
-            - 0.005555555555555552 * q1_d * id_knuckle_m3_vx;
-        let id_knuckle_m2_fx = 0.008888888888888889 * id_knuckle_m2_dvx
-            + 0.008888888888888889 * q1_d * id_knuckle_m2_vz;
-        let id_knuckle_m2_fy = 0.008888888888888889 * id_knuckle_m2_dvy;
-        let id_knuckle_m2_fz = 0.008888888888888889 * id_knuckle_m2_dvz
-            - 0.008888888888888889 * q1_d * id_knuckle_m2_vx;
-        let id_knuckle_m1_fx = 0.005555555555555552 * id_knuckle_m1_dvx
-            + 0.005555555555555552 * q1_d * id_knuckle_m1_vz;
-        let id_knuckle_m1_fy = 0.005555555555555552 * id_knuckle_m1_dvy;
-        let id_knuckle_m1_fz = 0.005555555555555552 * id_knuckle_m1_dvz
-            - 0.005555555555555552 * q1_d * id_knuckle_m1_vx;
-        let id_tip_nx = 1e-8 * id_soft_dwx;
-        let id_tip_ny = 1e-8 * id_soft_dwy;
-        let id_tip_nz = 1e-8 * id_soft_dwz;
-        let id_tip_fx = 0.005 * id_tip_dvx + 0.005 * id_soft_wy * id_soft_vz
-            - 0.005 * id_soft_wz * id_tip_vy;
-        let id_tip_fy = 0.005 * id_tip_dvy + 0.005 * id_soft_wz * id_tip_vx
-            - 0.005 * id_soft_wx * id_soft_vz;
-        let id_tip_fz = 0.005 * id_soft_dvz + 0.005 * id_soft_wx * id_tip_vy
-            - 0.005 * id_soft_wy * id_tip_vx;
-        let id_soft_nx = id_tip_nx - 0.015 * id_tip_fy;
-        let id_soft_ny = id_tip_ny + 0.015 * id_tip_fx;
-        let id_knuckle_ny = 0.8872983346207417 * s2_t00 * s10_t4 * id_knuckle_m3_fx
-            - 49.206145913796355 * dx * s2_t00 * s10_t3 * id_knuckle_m3_fz
-            + 0.5 * s2_t00 * s8_t4 * id_knuckle_m2_fx
-            - 15.625 * dx * s2_t00 * s8_t3 * id_knuckle_m2_fz
-            + 0.1127016653792583 * s2_t00 * s6_t4 * id_knuckle_m1_fx
-            - 0.7938540862036443 * dx * s2_t00 * s6_t3 * id_knuckle_m1_fz + id_soft_ny
-            - 7812.5 * dx * dy * s2_t07 * id_soft_nx
-            - 7812.5 * s2_t02 * s2_t07 * id_soft_ny + 125.0 * dy * s2_t08 * id_tip_nz
-            + s2_t00 * s2_t08 * id_tip_fx + 125.0 * dx * s2_t00 * s2_t14 * id_tip_fz
-            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * id_tip_fz
-            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * id_tip_fz
-            - 62.5 * dx * s2_t00 * s2_t07 * id_tip_fz + 0.00015 * id_knuckle_dvz
-            + 3e-6 * q1_dd;
-        let id_knuckle_fz = id_knuckle_m3_fz + id_knuckle_m2_fz + id_knuckle_m1_fz
-            + id_tip_fz - 125.0 * dx * s2_t08 * id_tip_fx
-            - 125.0 * dy * s2_t08 * id_tip_fy - 7812.5 * s2_t01 * s2_t07 * id_tip_fz
-            - 7812.5 * s2_t02 * s2_t07 * id_tip_fz + 0.01 * id_knuckle_dvz
-            + 0.00015 * q1_dd;
+        let id_knuckle_ax = -0.03 * q1_d * q1_d;
+        let id_knuckle_az = -0.03 * q1_dd;
+        let s1_t0 = dx * dx;
+        let s1_t1 = dy * dy;
+        let s1_t2 = libm::sqrt(s1_t0 + s1_t1);
+        let s1_t3 = sphj0(62.5 * s1_t2);
+        let s1_t4 = s1_t3 * s1_t3;
+        let s1_t5 = sphj0(125.0 * s1_t2);
+        let s1_t6 = -7812.5 * s1_t0 * s1_t4;
+        let s1_t7 = -7812.5 * s1_t1 * s1_t4;
+        let s1_t8 = -7812.5 * dx * dy * s1_t4;
+        let id_soft_r00 = s1_t6 + 1.0;
+        let id_soft_r01 = s1_t8;
+        let id_soft_r02 = 125.0 * dx * s1_t5;
+        let id_soft_r10 = s1_t8;
+        let id_soft_r11 = s1_t7 + 1.0;
+        let id_soft_r12 = 125.0 * dy * s1_t5;
+        let id_soft_r20 = -125.0 * dx * s1_t5;
+        let id_soft_r21 = -125.0 * dy * s1_t5;
+        let id_soft_r22 = s1_t6 + s1_t7 + 1.0;
+        let s2_t0 = sphj1(125.0 * s1_t2);
+        let id_soft_wx = 1953125.0 * dx * dy * s2_t0 * dx_d
+            - 976562.5 * dx * dy * s1_t4 * dx_d - 125.0 * dy_d
+            + 976562.5 * s1_t0 * s1_t4 * dy_d - 1953125.0 * s1_t0 * s2_t0 * dy_d
+            + q1_d * id_soft_r10;
+        let id_soft_wy = 125.0 * dx_d - 976562.5 * s1_t1 * s1_t4 * dx_d
+            + 1953125.0 * s1_t1 * s2_t0 * dx_d + 976562.5 * dx * dy * s1_t4 * dy_d
+            - 1953125.0 * dx * dy * s2_t0 * dy_d + q1_d * id_soft_r11;
+        let id_soft_wz = 7812.5 * dy * s1_t4 * dx_d - 7812.5 * dx * s1_t4 * dy_d
+            + q1_d * id_soft_r12;
+        let s3_t0 = sphj1(62.5 * s1_t2);
+        let s3_t1 = dx * dx * dx;
+        let s3_t2 = dy * dy * dy;
+        let s3_t3 = sphj2(125.0 * s1_t2);
+        let s3_t4 = dx_d * dx_d;
+        let s3_t5 = dy_d * dy_d;
+        let id_soft_dwx = 1953125.0 * dx * dy * s2_t0 * dx_dd
+            - 976562.5 * dx * dy * s1_t4 * dx_dd - 976562.5 * dy * s1_t4 * s3_t4
+            + 7629394531.25 * dy * s1_t0 * s1_t3 * s3_t0 * s3_t4
+            + 1953125.0 * dy * s2_t0 * s3_t4 - 30517578125.0 * dy * s1_t0 * s3_t3 * s3_t4
+            + 7629394531.25 * dx * s1_t1 * s1_t3 * s3_t0 * dx_d * dy_d
+            - 30517578125.0 * dx * s1_t1 * dx_d * dy_d * s3_t3 - 125.0 * dy_dd
+            + 976562.5 * s1_t0 * s1_t4 * dy_dd - 1953125.0 * s1_t0 * s2_t0 * dy_dd
+            - 7629394531.25 * s1_t3 * s3_t0 * s3_t1 * dx_d * dy_d
+            + 30517578125.0 * s3_t1 * dx_d * dy_d * s3_t3
+            - 7629394531.25 * dy * s1_t0 * s1_t3 * s3_t0 * s3_t5
+            + 30517578125.0 * dy * s1_t0 * s3_t3 * s3_t5
+            + 976562.5 * dx * s1_t4 * dx_d * dy_d - 1953125.0 * dx * s2_t0 * dx_d * dy_d
+            + q1_dd * id_soft_r10 + 7812.5 * dy * s1_t4 * dx_d * id_soft_wy
+            - 7812.5 * dx * s1_t4 * dy_d * id_soft_wy
+            + 1953125.0 * dx * dy * s2_t0 * dy_d * id_soft_wz
+            - 976562.5 * dx * dy * s1_t4 * dy_d * id_soft_wz
+            - 1953125.0 * s1_t1 * s2_t0 * dx_d * id_soft_wz
+            + 976562.5 * s1_t1 * s1_t4 * dx_d * id_soft_wz - 125.0 * dx_d * id_soft_wz;
+        let id_soft_dwy = 125.0 * dx_dd - 976562.5 * s1_t1 * s1_t4 * dx_dd
+            + 1953125.0 * s1_t1 * s2_t0 * dx_dd
+            + 7629394531.25 * dx * s1_t1 * s1_t3 * s3_t0 * s3_t4
+            - 30517578125.0 * dx * s1_t1 * s3_t3 * s3_t4
+            + 7629394531.25 * s1_t3 * s3_t0 * s3_t2 * dx_d * dy_d
+            - 30517578125.0 * s3_t2 * dx_d * dy_d * s3_t3
+            + 976562.5 * dx * dy * s1_t4 * dy_dd - 1953125.0 * dx * dy * s2_t0 * dy_dd
+            - 7629394531.25 * dy * s1_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 30517578125.0 * dy * s1_t0 * dx_d * dy_d * s3_t3
+            + 976562.5 * dx * s1_t4 * s3_t5
+            - 7629394531.25 * dx * s1_t1 * s1_t3 * s3_t0 * s3_t5
+            - 1953125.0 * dx * s2_t0 * s3_t5 + 30517578125.0 * dx * s1_t1 * s3_t3 * s3_t5
+            - 976562.5 * dy * s1_t4 * dx_d * dy_d + 1953125.0 * dy * s2_t0 * dx_d * dy_d
+            + q1_dd * id_soft_r11 - 976562.5 * dx * dy * s1_t4 * dx_d * id_soft_wz
+            + 1953125.0 * dx * dy * s2_t0 * dx_d * id_soft_wz - 125.0 * dy_d * id_soft_wz
+            + 976562.5 * s1_t0 * s1_t4 * dy_d * id_soft_wz
+            - 1953125.0 * s1_t0 * s2_t0 * dy_d * id_soft_wz
+            + 7812.5 * dx * s1_t4 * dy_d * id_soft_wx
+            - 7812.5 * dy * s1_t4 * dx_d * id_soft_wx;
+        let id_soft_dwz = 7812.5 * dy * s1_t4 * dx_dd
+            - 61035156.25 * dx * dy * s1_t3 * s3_t0 * s3_t4
+            - 61035156.25 * s1_t1 * s1_t3 * s3_t0 * dx_d * dy_d
+            - 7812.5 * dx * s1_t4 * dy_dd
+            + 61035156.25 * s1_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 61035156.25 * dx * dy * s1_t3 * s3_t0 * s3_t5 + q1_dd * id_soft_r12
+            + 125.0 * dx_d * id_soft_wx - 976562.5 * s1_t1 * s1_t4 * dx_d * id_soft_wx
+            + 1953125.0 * s1_t1 * s2_t0 * dx_d * id_soft_wx
+            + 976562.5 * dx * dy * s1_t4 * dy_d * id_soft_wx
+            - 1953125.0 * dx * dy * s2_t0 * dy_d * id_soft_wx
+            + 1953125.0 * s1_t0 * s2_t0 * dy_d * id_soft_wy
+            - 976562.5 * s1_t0 * s1_t4 * dy_d * id_soft_wy + 125.0 * dy_d * id_soft_wy
+            - 1953125.0 * dx * dy * s2_t0 * dx_d * id_soft_wy
+            + 976562.5 * dx * dy * s1_t4 * dx_d * id_soft_wy;
+        let s4_t0 = dl + 0.06;
+        let s4_t1 = sphj2(62.5 * s1_t2);
+        let s4_t2 = s3_t0 * s3_t0;
+        let s4_t3 = q1_d * q1_d;
+        let id_soft_ux = id_knuckle_ax + 62.5 * s4_t0 * s1_t4 * dx_dd
+            - 488281.25 * s4_t0 * s1_t0 * s1_t3 * s3_t0 * dx_dd
+            + 1907348632.8125 * s4_t0 * s3_t1 * s4_t2 * s3_t4
+            + 1907348632.8125 * s4_t0 * s1_t3 * s3_t1 * s4_t1 * s3_t4
+            - 1464843.75 * dx * s4_t0 * s1_t3 * s3_t0 * s3_t4
+            - 488281.25 * dx * dy * s4_t0 * s1_t3 * s3_t0 * dy_dd
+            - 976562.5 * dy * s4_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 3814697265.625 * dy * s4_t0 * s1_t0 * dx_d * dy_d * s4_t2
+            + 3814697265.625 * dy * s4_t0 * s1_t0 * s1_t3 * dx_d * dy_d * s4_t1
+            - 488281.25 * dx * s4_t0 * s1_t3 * s3_t0 * s3_t5
+            + 1907348632.8125 * dx * s4_t0 * s1_t1 * s4_t2 * s3_t5
+            + 1907348632.8125 * dx * s4_t0 * s1_t1 * s1_t3 * s4_t1 * s3_t5
+            + 62.5 * dx * s1_t4 * dl_dd + 125.0 * s1_t4 * dx_d * dl_d
+            - 976562.5 * s1_t0 * s1_t3 * s3_t0 * dx_d * dl_d
+            - 976562.5 * dx * dy * s1_t3 * s3_t0 * dy_d * dl_d + s4_t0 * s1_t5 * q1_dd
+            - 62.5 * dx * s4_t0 * s1_t4 * s4_t3
+            - 31250.0 * dx * s4_t0 * s2_t0 * q1_d * dx_d
+            - 31250.0 * dy * s4_t0 * s2_t0 * q1_d * dy_d + 2.0 * s1_t5 * q1_d * dl_d;
+        let id_soft_uy = 1907348632.8125 * dy * s4_t0 * s1_t0 * s4_t2 * s3_t4
+            - 488281.25 * dx * dy * s4_t0 * s1_t3 * s3_t0 * dx_dd
+            - 488281.25 * dy * s4_t0 * s1_t3 * s3_t0 * s3_t4
+            + 1907348632.8125 * dy * s4_t0 * s1_t0 * s1_t3 * s4_t1 * s3_t4
+            + 62.5 * s4_t0 * s1_t4 * dy_dd
+            - 488281.25 * s4_t0 * s1_t1 * s1_t3 * s3_t0 * dy_dd
+            - 976562.5 * dx * s4_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 3814697265.625 * dx * s4_t0 * s1_t1 * dx_d * dy_d * s4_t2
+            + 3814697265.625 * dx * s4_t0 * s1_t1 * s1_t3 * dx_d * dy_d * s4_t1
+            + 1907348632.8125 * s4_t0 * s3_t2 * s4_t2 * s3_t5
+            + 1907348632.8125 * s4_t0 * s1_t3 * s3_t2 * s4_t1 * s3_t5
+            - 1464843.75 * dy * s4_t0 * s1_t3 * s3_t0 * s3_t5 + 62.5 * dy * s1_t4 * dl_dd
+            - 976562.5 * dx * dy * s1_t3 * s3_t0 * dx_d * dl_d
+            + 125.0 * s1_t4 * dy_d * dl_d
+            - 976562.5 * s1_t1 * s1_t3 * s3_t0 * dy_d * dl_d + 9.81;
+        let id_soft_uz = id_knuckle_az - 15625.0 * dx * s4_t0 * s2_t0 * dx_dd
+            - 15625.0 * s4_t0 * s2_t0 * s3_t4
+            + 244140625.0 * s4_t0 * s1_t0 * s3_t3 * s3_t4
+            - 15625.0 * dy * s4_t0 * s2_t0 * dy_dd
+            + 488281250.0 * dx * dy * s4_t0 * dx_d * dy_d * s3_t3
+            - 15625.0 * s4_t0 * s2_t0 * s3_t5
+            + 244140625.0 * s4_t0 * s1_t1 * s3_t3 * s3_t5 + s1_t5 * dl_dd
+            - 31250.0 * dx * s2_t0 * dx_d * dl_d - 31250.0 * dy * s2_t0 * dy_d * dl_d
+            - 62.5 * dx * s4_t0 * s1_t4 * q1_dd - s4_t0 * s1_t5 * s4_t3
+            - 125.0 * dx * s1_t4 * q1_d * dl_d
+            + 976562.5 * dx * dy * s4_t0 * s1_t3 * s3_t0 * q1_d * dy_d
+            + 976562.5 * s4_t0 * s1_t0 * s1_t3 * s3_t0 * q1_d * dx_d
+            - 125.0 * s4_t0 * s1_t4 * q1_d * dx_d;
+        let id_soft_ax = id_soft_r00 * id_soft_ux + id_soft_r10 * id_soft_uy
+            + id_soft_r20 * id_soft_uz;
+        let id_soft_ay = id_soft_r01 * id_soft_ux + id_soft_r11 * id_soft_uy
+            + id_soft_r21 * id_soft_uz;
+        let id_soft_az = id_soft_r02 * id_soft_ux + id_soft_r12 * id_soft_uy
+            + id_soft_r22 * id_soft_uz;
+        let id_tip_ux = id_soft_ax + 0.015 * id_soft_dwy
+            + 0.015 * id_soft_wx * id_soft_wz;
+        let id_tip_uy = id_soft_ay - 0.015 * id_soft_dwx
+            + 0.015 * id_soft_wy * id_soft_wz;
+        let id_tip_uz = id_soft_az - 0.015 * id_soft_wx * id_soft_wx
+            - 0.015 * id_soft_wy * id_soft_wy;
+        let s7_t00 = 14.087708172407288 * s1_t2;
+        let s7_t01 = 7.043854086203644 * s1_t2;
+        let s7_t02 = sphj0(s7_t01);
+        let s7_t03 = s7_t02 * s7_t02;
+        let s7_t04 = sphj0(s7_t00);
+        let s7_t05 = sphj1(s7_t01);
+        let s7_t06 = sphj1(s7_t00);
+        let s7_t07 = s7_t05 * s7_t05;
+        let s7_t08 = sphj2(s7_t01);
+        let s7_t09 = sphj2(s7_t00);
+        let id_knuckle_m1_ux = id_knuckle_ax
+            + 0.7938540862036443 * s4_t0 * s7_t03 * dx_dd
+            - 78.77553877277789 * s4_t0 * s1_t0 * s7_t02 * s7_t05 * dx_dd
+            + 3908.517709228959 * s4_t0 * s3_t1 * s7_t07 * s3_t4
+            + 3908.517709228959 * s4_t0 * s3_t1 * s7_t02 * s7_t08 * s3_t4
+            - 236.32661631833366 * dx * s4_t0 * s7_t02 * s7_t05 * s3_t4
+            - 78.77553877277789 * dx * dy * s4_t0 * s7_t02 * s7_t05 * dy_dd
+            - 157.55107754555578 * dy * s4_t0 * s7_t02 * s7_t05 * dx_d * dy_d
+            + 7817.035418457918 * dy * s4_t0 * s1_t0 * s7_t07 * dx_d * dy_d
+            + 7817.035418457918 * dy * s4_t0 * s1_t0 * s7_t02 * dx_d * dy_d * s7_t08
+            - 78.77553877277789 * dx * s4_t0 * s7_t02 * s7_t05 * s3_t5
+            + 3908.517709228959 * dx * s4_t0 * s1_t1 * s7_t07 * s3_t5
+            + 3908.517709228959 * dx * s4_t0 * s1_t1 * s7_t02 * s7_t08 * s3_t5
+            + 0.7938540862036443 * dx * s7_t03 * dl_dd
+            + 1.5877081724072886 * s7_t03 * dx_d * dl_d
+            - 157.55107754555578 * s1_t0 * s7_t02 * s7_t05 * dx_d * dl_d
+            - 157.55107754555578 * dx * dy * s7_t02 * s7_t05 * dy_d * dl_d
+            + 0.1127016653792583 * s4_t0 * s7_t04 * q1_dd
+            - 0.7938540862036443 * dx * s4_t0 * s7_t03 * s4_t3
+            - 44.73433879164 * dx * s4_t0 * s7_t06 * q1_d * dx_d
+            - 44.73433879164 * dy * s4_t0 * s7_t06 * q1_d * dy_d
+            + 0.2254033307585166 * s7_t04 * q1_d * dl_d;
+        let id_knuckle_m1_uy = 3908.517709228959 * dy * s4_t0 * s1_t0 * s7_t07 * s3_t4
+            - 78.77553877277789 * dx * dy * s4_t0 * s7_t02 * s7_t05 * dx_dd
+            - 78.77553877277789 * dy * s4_t0 * s7_t02 * s7_t05 * s3_t4
+            + 3908.517709228959 * dy * s4_t0 * s1_t0 * s7_t02 * s7_t08 * s3_t4
+            + 0.7938540862036443 * s4_t0 * s7_t03 * dy_dd
+            - 78.77553877277789 * s4_t0 * s1_t1 * s7_t02 * s7_t05 * dy_dd
+            - 157.55107754555578 * dx * s4_t0 * s7_t02 * s7_t05 * dx_d * dy_d
+            + 7817.035418457918 * dx * s4_t0 * s1_t1 * s7_t07 * dx_d * dy_d
+            + 7817.035418457918 * dx * s4_t0 * s1_t1 * s7_t02 * dx_d * dy_d * s7_t08
+            + 3908.517709228959 * s4_t0 * s3_t2 * s7_t07 * s3_t5
+            + 3908.517709228959 * s4_t0 * s3_t2 * s7_t02 * s7_t08 * s3_t5
+            - 236.32661631833366 * dy * s4_t0 * s7_t02 * s7_t05 * s3_t5
+            + 0.7938540862036443 * dy * s7_t03 * dl_dd
+            - 157.55107754555578 * dx * dy * s7_t02 * s7_t05 * dx_d * dl_d
+            + 1.5877081724072886 * s7_t03 * dy_d * dl_d
+            - 157.55107754555578 * s1_t1 * s7_t02 * s7_t05 * dy_d * dl_d + 9.81;
+        let id_knuckle_m1_uz = id_knuckle_az
+            - 22.36716939582 * dx * s4_t0 * s7_t06 * dx_dd
+            - 22.36716939582 * s4_t0 * s7_t06 * s3_t4
+            + 4439.067205420201 * s4_t0 * s1_t0 * s7_t09 * s3_t4
+            - 22.36716939582 * dy * s4_t0 * s7_t06 * dy_dd
+            + 8878.134410840403 * dx * dy * s4_t0 * dx_d * dy_d * s7_t09
+            - 22.36716939582 * s4_t0 * s7_t06 * s3_t5
+            + 4439.067205420201 * s4_t0 * s1_t1 * s7_t09 * s3_t5
+            + 0.1127016653792583 * s7_t04 * dl_dd
+            - 44.73433879164 * dx * s7_t06 * dx_d * dl_d
+            - 44.73433879164 * dy * s7_t06 * dy_d * dl_d
+            - 0.7938540862036443 * dx * s4_t0 * s7_t03 * q1_dd
+            - 0.1127016653792583 * s4_t0 * s7_t04 * s4_t3
+            - 1.5877081724072886 * dx * s7_t03 * q1_d * dl_d
+            + 157.55107754555578 * dx * dy * s4_t0 * s7_t02 * s7_t05 * q1_d * dy_d
+            + 157.55107754555578 * s4_t0 * s1_t0 * s7_t02 * s7_t05 * q1_d * dx_d
+            - 1.5877081724072886 * s4_t0 * s7_t03 * q1_d * dx_d;
+        let s8_t00 = 62.5 * s1_t2;
+        let s8_t01 = 31.25 * s1_t2;
+        let s8_t02 = sphj0(s8_t01);
+        let s8_t03 = s8_t02 * s8_t02;
+        let s8_t04 = sphj0(s8_t00);
+        let s8_t05 = sphj1(s8_t01);
+        let s8_t06 = sphj1(s8_t00);
+        let s8_t07 = s8_t05 * s8_t05;
+        let s8_t08 = sphj2(s8_t01);
+        let s8_t09 = sphj2(s8_t00);
+        let id_knuckle_m2_ux = id_knuckle_ax + 15.625 * s4_t0 * s8_t03 * dx_dd
+            - 30517.578125 * s4_t0 * s1_t0 * s8_t02 * s8_t05 * dx_dd
+            + 29802322.387695313 * s4_t0 * s3_t1 * s8_t07 * s3_t4
+            + 29802322.387695313 * s4_t0 * s3_t1 * s8_t02 * s8_t08 * s3_t4
+            - 91552.734375 * dx * s4_t0 * s8_t02 * s8_t05 * s3_t4
+            - 30517.578125 * dx * dy * s4_t0 * s8_t02 * s8_t05 * dy_dd
+            - 61035.15625 * dy * s4_t0 * s8_t02 * s8_t05 * dx_d * dy_d
+            + 59604644.775390625 * dy * s4_t0 * s1_t0 * s8_t07 * dx_d * dy_d
+            + 59604644.775390625 * dy * s4_t0 * s1_t0 * s8_t02 * dx_d * dy_d * s8_t08
+            - 30517.578125 * dx * s4_t0 * s8_t02 * s8_t05 * s3_t5
+            + 29802322.387695313 * dx * s4_t0 * s1_t1 * s8_t07 * s3_t5
+            + 29802322.387695313 * dx * s4_t0 * s1_t1 * s8_t02 * s8_t08 * s3_t5
+            + 15.625 * dx * s8_t03 * dl_dd + 31.25 * s8_t03 * dx_d * dl_d
+            - 61035.15625 * s1_t0 * s8_t02 * s8_t05 * dx_d * dl_d
+            - 61035.15625 * dx * dy * s8_t02 * s8_t05 * dy_d * dl_d
+            + 0.5 * s4_t0 * s8_t04 * q1_dd - 15.625 * dx * s4_t0 * s8_t03 * s4_t3
+            + s8_t04 * q1_d * dl_d - 3906.25 * dx * s4_t0 * s8_t06 * q1_d * dx_d
+            - 3906.25 * dy * s4_t0 * s8_t06 * q1_d * dy_d;
+        let id_knuckle_m2_uy = 29802322.387695313 * dy * s4_t0 * s1_t0 * s8_t07 * s3_t4
+            - 30517.578125 * dx * dy * s4_t0 * s8_t02 * s8_t05 * dx_dd
+            - 30517.578125 * dy * s4_t0 * s8_t02 * s8_t05 * s3_t4
+            + 29802322.387695313 * dy * s4_t0 * s1_t0 * s8_t02 * s8_t08 * s3_t4
+            + 15.625 * s4_t0 * s8_t03 * dy_dd
+            - 30517.578125 * s4_t0 * s1_t1 * s8_t02 * s8_t05 * dy_dd
+            - 61035.15625 * dx * s4_t0 * s8_t02 * s8_t05 * dx_d * dy_d
+            + 59604644.775390625 * dx * s4_t0 * s1_t1 * s8_t07 * dx_d * dy_d
+            + 59604644.775390625 * dx * s4_t0 * s1_t1 * s8_t02 * dx_d * dy_d * s8_t08
+            + 29802322.387695313 * s4_t0 * s3_t2 * s8_t07 * s3_t5
+            + 29802322.387695313 * s4_t0 * s3_t2 * s8_t02 * s8_t08 * s3_t5
+            - 91552.734375 * dy * s4_t0 * s8_t02 * s8_t05 * s3_t5
+            + 15.625 * dy * s8_t03 * dl_dd
+            - 61035.15625 * dx * dy * s8_t02 * s8_t05 * dx_d * dl_d
+            + 31.25 * s8_t03 * dy_d * dl_d
+            - 61035.15625 * s1_t1 * s8_t02 * s8_t05 * dy_d * dl_d + 9.81;
+        let id_knuckle_m2_uz = id_knuckle_az - 1953.125 * dx * s4_t0 * s8_t06 * dx_dd
+            - 1953.125 * s4_t0 * s8_t06 * s3_t4
+            + 7629394.53125 * s4_t0 * s1_t0 * s8_t09 * s3_t4
+            - 1953.125 * dy * s4_t0 * s8_t06 * dy_dd
+            + 15258789.0625 * dx * dy * s4_t0 * dx_d * dy_d * s8_t09
+            - 1953.125 * s4_t0 * s8_t06 * s3_t5
+            + 7629394.53125 * s4_t0 * s1_t1 * s8_t09 * s3_t5 + 0.5 * s8_t04 * dl_dd
+            - 3906.25 * dx * s8_t06 * dx_d * dl_d - 3906.25 * dy * s8_t06 * dy_d * dl_d
+            - 15.625 * dx * s4_t0 * s8_t03 * q1_dd - 0.5 * s4_t0 * s8_t04 * s4_t3
+            - 31.25 * dx * s8_t03 * q1_d * dl_d
+            + 61035.15625 * dx * dy * s4_t0 * s8_t02 * s8_t05 * q1_d * dy_d
+            + 61035.15625 * s4_t0 * s1_t0 * s8_t02 * s8_t05 * q1_d * dx_d
+            - 31.25 * s4_t0 * s8_t03 * q1_d * dx_d;
+        let s9_t00 = 110.91229182759271 * s1_t2;
+        let s9_t01 = 55.456145913796355 * s1_t2;
+        let s9_t02 = sphj0(s9_t01);
+        let s9_t03 = s9_t02 * s9_t02;
+        let s9_t04 = sphj0(s9_t00);
+        let s9_t05 = sphj1(s9_t01);
+        let s9_t06 = sphj1(s9_t00);
+        let s9_t07 = s9_t05 * s9_t05;
+        let s9_t08 = sphj2(s9_t01);
+        let s9_t09 = sphj2(s9_t00);
+        let id_knuckle_m3_ux = id_knuckle_ax
+            + 49.206145913796355 * s4_t0 * s9_t03 * dx_dd
+            - 302655.5994612272 * s4_t0 * s1_t0 * s9_t02 * s9_t05 * dx_dd
+            + 930782224.2947906 * s4_t0 * s3_t1 * s9_t07 * s3_t4
+            + 930782224.2947906 * s4_t0 * s3_t1 * s9_t02 * s9_t08 * s3_t4
+            - 907966.7983836816 * dx * s4_t0 * s9_t02 * s9_t05 * s3_t4
+            - 302655.5994612272 * dx * dy * s4_t0 * s9_t02 * s9_t05 * dy_dd
+            - 605311.1989224544 * dy * s4_t0 * s9_t02 * s9_t05 * dx_d * dy_d
+            + 1861564448.5895813 * dy * s4_t0 * s1_t0 * s9_t07 * dx_d * dy_d
+            + 1861564448.5895813 * dy * s4_t0 * s1_t0 * s9_t02 * dx_d * dy_d * s9_t08
+            - 302655.5994612272 * dx * s4_t0 * s9_t02 * s9_t05 * s3_t5
+            + 930782224.2947906 * dx * s4_t0 * s1_t1 * s9_t07 * s3_t5
+            + 930782224.2947906 * dx * s4_t0 * s1_t1 * s9_t02 * s9_t08 * s3_t5
+            + 49.206145913796355 * dx * s9_t03 * dl_dd
+            + 98.41229182759271 * s9_t03 * dx_d * dl_d
+            - 605311.1989224544 * s1_t0 * s9_t02 * s9_t05 * dx_d * dl_d
+            - 605311.1989224544 * dx * dy * s9_t02 * s9_t05 * dy_d * dl_d
+            + 0.8872983346207417 * s4_t0 * s9_t04 * q1_dd
+            - 49.206145913796355 * dx * s4_t0 * s9_t03 * s4_t3
+            - 21830.26566120836 * dx * s4_t0 * s9_t06 * q1_d * dx_d
+            - 21830.26566120836 * dy * s4_t0 * s9_t06 * q1_d * dy_d
+            + 1.7745966692414834 * s9_t04 * q1_d * dl_d;
+        let id_knuckle_m3_uy = 930782224.2947906 * dy * s4_t0 * s1_t0 * s9_t07 * s3_t4
+            - 302655.5994612272 * dx * dy * s4_t0 * s9_t02 * s9_t05 * dx_dd
+            - 302655.5994612272 * dy * s4_t0 * s9_t02 * s9_t05 * s3_t4
+            + 930782224.2947906 * dy * s4_t0 * s1_t0 * s9_t02 * s9_t08 * s3_t4
+            + 49.206145913796355 * s4_t0 * s9_t03 * dy_dd
+            - 302655.5994612272 * s4_t0 * s1_t1 * s9_t02 * s9_t05 * dy_dd
+            - 605311.1989224544 * dx * s4_t0 * s9_t02 * s9_t05 * dx_d * dy_d
+            + 1861564448.5895813 * dx * s4_t0 * s1_t1 * s9_t07 * dx_d * dy_d
+            + 1861564448.5895813 * dx * s4_t0 * s1_t1 * s9_t02 * dx_d * dy_d * s9_t08
+            + 930782224.2947906 * s4_t0 * s3_t2 * s9_t07 * s3_t5
+            + 930782224.2947906 * s4_t0 * s3_t2 * s9_t02 * s9_t08 * s3_t5
+            - 907966.7983836816 * dy * s4_t0 * s9_t02 * s9_t05 * s3_t5
+            + 49.206145913796355 * dy * s9_t03 * dl_dd
+            - 605311.1989224544 * dx * dy * s9_t02 * s9_t05 * dx_d * dl_d
+            + 98.41229182759271 * s9_t03 * dy_d * dl_d
+            - 605311.1989224544 * s1_t1 * s9_t02 * s9_t05 * dy_d * dl_d + 9.81;
+        let id_knuckle_m3_uz = id_knuckle_az
+            - 10915.13283060418 * dx * s4_t0 * s9_t06 * dx_dd
+            - 10915.13283060418 * s4_t0 * s9_t06 * s3_t4
+            + 134272904.68279457 * s4_t0 * s1_t0 * s9_t09 * s3_t4
+            - 10915.13283060418 * dy * s4_t0 * s9_t06 * dy_dd
+            + 268545809.36558914 * dx * dy * s4_t0 * dx_d * dy_d * s9_t09
+            - 10915.13283060418 * s4_t0 * s9_t06 * s3_t5
+            + 134272904.68279457 * s4_t0 * s1_t1 * s9_t09 * s3_t5
+            + 0.8872983346207417 * s9_t04 * dl_dd
+            - 21830.26566120836 * dx * s9_t06 * dx_d * dl_d
+            - 21830.26566120836 * dy * s9_t06 * dy_d * dl_d
+            - 49.206145913796355 * dx * s4_t0 * s9_t03 * q1_dd
+            - 0.8872983346207417 * s4_t0 * s9_t04 * s4_t3
+            - 98.41229182759271 * dx * s9_t03 * q1_d * dl_d
+            + 605311.1989224544 * dx * dy * s4_t0 * s9_t02 * s9_t05 * q1_d * dy_d
+            + 605311.1989224544 * s4_t0 * s1_t0 * s9_t02 * s9_t05 * q1_d * dx_d
+            - 98.41229182759271 * s4_t0 * s9_t03 * q1_d * dx_d;
+        let id_knuckle_m3_fbx = 0.005555555555555552 * id_knuckle_m3_ux;
+        let id_knuckle_m3_fby = 0.005555555555555552 * id_knuckle_m3_uy;
+        let id_knuckle_m3_fbz = 0.005555555555555552 * id_knuckle_m3_uz;
+        let id_knuckle_m2_fbx = 0.008888888888888889 * id_knuckle_m2_ux;
+        let id_knuckle_m2_fby = 0.008888888888888889 * id_knuckle_m2_uy;
+        let id_knuckle_m2_fbz = 0.008888888888888889 * id_knuckle_m2_uz;
+        let id_knuckle_m1_fbx = 0.005555555555555552 * id_knuckle_m1_ux;
+        let id_knuckle_m1_fby = 0.005555555555555552 * id_knuckle_m1_uy;
+        let id_knuckle_m1_fbz = 0.005555555555555552 * id_knuckle_m1_uz;
+        let id_tip_fbx = 0.005 * id_tip_ux;
+        let id_tip_fby = 0.005 * id_tip_uy;
+        let id_tip_fbz = 0.005 * id_tip_uz;
+        let id_tip_iwx = 1e-8 * id_soft_wx;
+        let id_tip_iwy = 1e-8 * id_soft_wy;
+        let id_tip_iwz = 1e-8 * id_soft_wz;
+        let id_tip_nx = 1e-8 * id_soft_dwx + id_soft_wy * id_tip_iwz
+            - id_soft_wz * id_tip_iwy;
+        let id_tip_ny = 1e-8 * id_soft_dwy + id_soft_wz * id_tip_iwx
+            - id_soft_wx * id_tip_iwz;
+        let id_tip_nz = 1e-8 * id_soft_dwz + id_soft_wx * id_tip_iwy
+            - id_soft_wy * id_tip_iwx;
+        let id_soft_nx = id_tip_nx - 0.015 * id_tip_fby;
+        let id_soft_ny = id_tip_ny + 0.015 * id_tip_fbx;
+        let id_soft_rfx = id_soft_r00 * id_tip_fbx + id_soft_r01 * id_tip_fby
+            + id_soft_r02 * id_tip_fbz;
+        let id_soft_rfz = id_soft_r20 * id_tip_fbx + id_soft_r21 * id_tip_fby
+            + id_soft_r22 * id_tip_fbz;
+        let id_knuckle_fbz = 0.01 * id_knuckle_az + 0.00015 * q1_dd;
+        let id_knuckle_fz = id_knuckle_m3_fbz + id_knuckle_m2_fbz + id_knuckle_m1_fbz
+            + id_soft_rfz + id_knuckle_fbz;
+        let id_knuckle_ny = 0.8872983346207417 * s4_t0 * s9_t04 * id_knuckle_m3_fbx
+            - 49.206145913796355 * dx * s4_t0 * s9_t03 * id_knuckle_m3_fbz
+            + 0.5 * s4_t0 * s8_t04 * id_knuckle_m2_fbx
+            - 15.625 * dx * s4_t0 * s8_t03 * id_knuckle_m2_fbz
+            + 0.1127016653792583 * s4_t0 * s7_t04 * id_knuckle_m1_fbx
+            - 0.7938540862036443 * dx * s4_t0 * s7_t03 * id_knuckle_m1_fbz
+            + id_soft_r10 * id_soft_nx + id_soft_r11 * id_soft_ny
+            + id_soft_r12 * id_tip_nz + s4_t0 * s1_t5 * id_soft_rfx
+            - 62.5 * dx * s4_t0 * s1_t4 * id_soft_rfz + 7.5e-7 * q1_dd
+            + 0.015 * id_knuckle_fbz;
         // outputs
+        let s19_t0 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
+        let s19_t1 = s1_t5 * s1_t5;
+        let s19_t2 = s1_t3 * s1_t3 * s1_t3;
         [
             id_knuckle_ny - 0.03 * id_knuckle_fz,
-            50.0 * dx / s2_t00 + 49.206145913796355 * s2_t00 * s10_t3 * id_knuckle_m3_fx
-                - 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5
-                    * id_knuckle_m3_fx
-                - 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5
-                    * id_knuckle_m3_fy
-                - 10915.13283060418 * dx * s2_t00 * s10_t6 * id_knuckle_m3_fz
-                + 15.625 * s2_t00 * s8_t3 * id_knuckle_m2_fx
-                - 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * id_knuckle_m2_fx
-                - 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * id_knuckle_m2_fy
-                - 1953.125 * dx * s2_t00 * s8_t6 * id_knuckle_m2_fz
-                + 0.7938540862036443 * s2_t00 * s6_t3 * id_knuckle_m1_fx
-                - 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * id_knuckle_m1_fx
-                - 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * id_knuckle_m1_fy
-                - 22.36716939582 * dx * s2_t00 * s6_t6 * id_knuckle_m1_fz
-                - 976562.5 * dx * dy * s2_t07 * id_soft_nx
-                + 1953125.0 * dx * dy * s2_t09 * id_soft_nx + 125.0 * id_soft_ny
-                - 976562.5 * s2_t02 * s2_t07 * id_soft_ny
-                + 1953125.0 * s2_t02 * s2_t09 * id_soft_ny
-                + 7812.5 * dy * s2_t07 * id_tip_nz + 62.5 * s2_t00 * s2_t07 * id_tip_fx
-                - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * id_tip_fx
-                - 488281.25 * s2_t00 * s2_t01 * s2_t12 * id_tip_fx
-                + 3814697265.625 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * id_tip_fx
-                + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * id_tip_fx
-                + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * id_tip_fx
-                - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * id_tip_fy
-                - 488281.25 * dx * dy * s2_t00 * s2_t12 * id_tip_fy
-                + 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * id_tip_fy
-                + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * id_tip_fy
-                + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * id_tip_fy
-                - 15625.0 * dx * s2_t00 * s2_t09 * id_tip_fz
-                + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * id_tip_fz
-                - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * id_tip_fz
-                - 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10
-                    * id_tip_fz
-                + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * id_tip_fz
-                + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * id_tip_fz
+            50.0 * dx / s4_t0 + 49.206145913796355 * s4_t0 * s9_t03 * id_knuckle_m3_fbx
+                - 302655.5994612272 * s4_t0 * s1_t0 * s9_t02 * s9_t05 * id_knuckle_m3_fbx
+                - 302655.5994612272 * dx * dy * s4_t0 * s9_t02 * s9_t05
+                    * id_knuckle_m3_fby
+                - 10915.13283060418 * dx * s4_t0 * s9_t06 * id_knuckle_m3_fbz
+                + 15.625 * s4_t0 * s8_t03 * id_knuckle_m2_fbx
+                - 30517.578125 * s4_t0 * s1_t0 * s8_t02 * s8_t05 * id_knuckle_m2_fbx
+                - 30517.578125 * dx * dy * s4_t0 * s8_t02 * s8_t05 * id_knuckle_m2_fby
+                - 1953.125 * dx * s4_t0 * s8_t06 * id_knuckle_m2_fbz
+                + 0.7938540862036443 * s4_t0 * s7_t03 * id_knuckle_m1_fbx
+                - 78.77553877277789 * s4_t0 * s1_t0 * s7_t02 * s7_t05 * id_knuckle_m1_fbx
+                - 78.77553877277789 * dx * dy * s4_t0 * s7_t02 * s7_t05
+                    * id_knuckle_m1_fby
+                - 22.36716939582 * dx * s4_t0 * s7_t06 * id_knuckle_m1_fbz
+                - 976562.5 * dx * dy * s1_t4 * id_soft_nx
+                + 1953125.0 * dx * dy * s2_t0 * id_soft_nx + 125.0 * id_soft_ny
+                - 976562.5 * s1_t1 * s1_t4 * id_soft_ny
+                + 1953125.0 * s1_t1 * s2_t0 * id_soft_ny
+                + 7812.5 * dy * s1_t4 * id_tip_nz + 62.5 * s4_t0 * s1_t4 * id_tip_fbx
+                - 488281.25 * s4_t0 * s1_t0 * s1_t3 * s3_t0 * id_tip_fbx
+                - 488281.25 * s4_t0 * s1_t0 * s19_t0 * id_tip_fbx
+                + 3814697265.625 * s4_t0 * s3_t0 * dx * dx * dx * dx * s19_t2
+                    * id_tip_fbx
+                + 3814697265.625 * s4_t0 * s1_t0 * s1_t1 * s3_t0 * s19_t2 * id_tip_fbx
+                + 1953125.0 * s4_t0 * s1_t0 * s1_t5 * s2_t0 * id_tip_fbx
+                - 488281.25 * dx * dy * s4_t0 * s1_t3 * s3_t0 * id_tip_fby
+                - 488281.25 * dx * dy * s4_t0 * s19_t0 * id_tip_fby
+                + 3814697265.625 * dy * s4_t0 * s3_t0 * s3_t1 * s19_t2 * id_tip_fby
+                + 3814697265.625 * dx * s4_t0 * s3_t0 * s3_t2 * s19_t2 * id_tip_fby
+                + 1953125.0 * dx * dy * s4_t0 * s1_t5 * s2_t0 * id_tip_fby
+                - 15625.0 * dx * s4_t0 * s2_t0 * id_tip_fbz
+                + 7812.5 * dx * s4_t0 * s1_t4 * s1_t5 * id_tip_fbz
+                - 61035156.25 * s4_t0 * s1_t3 * s1_t5 * s3_t0 * s3_t1 * id_tip_fbz
+                - 61035156.25 * dx * s4_t0 * s1_t1 * s1_t3 * s1_t5 * s3_t0 * id_tip_fbz
+                + 122070312.5 * s4_t0 * s1_t4 * s2_t0 * s3_t1 * id_tip_fbz
+                + 122070312.5 * dx * s4_t0 * s1_t1 * s1_t4 * s2_t0 * id_tip_fbz
                 + 0.0001 * dx_d,
-            50.0 * dy / s2_t00
-                - 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5
-                    * id_knuckle_m3_fx
-                + 49.206145913796355 * s2_t00 * s10_t3 * id_knuckle_m3_fy
-                - 302655.5994612272 * s2_t00 * s2_t02 * s10_t2 * s10_t5
-                    * id_knuckle_m3_fy
-                - 10915.13283060418 * dy * s2_t00 * s10_t6 * id_knuckle_m3_fz
-                - 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * id_knuckle_m2_fx
-                + 15.625 * s2_t00 * s8_t3 * id_knuckle_m2_fy
-                - 30517.578125 * s2_t00 * s2_t02 * s8_t2 * s8_t5 * id_knuckle_m2_fy
-                - 1953.125 * dy * s2_t00 * s8_t6 * id_knuckle_m2_fz
-                - 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * id_knuckle_m1_fx
-                + 0.7938540862036443 * s2_t00 * s6_t3 * id_knuckle_m1_fy
-                - 78.77553877277789 * s2_t00 * s2_t02 * s6_t2 * s6_t5 * id_knuckle_m1_fy
-                - 22.36716939582 * dy * s2_t00 * s6_t6 * id_knuckle_m1_fz
-                - 125.0 * id_soft_nx + 976562.5 * s2_t01 * s2_t07 * id_soft_nx
-                - 1953125.0 * s2_t01 * s2_t09 * id_soft_nx
-                + 976562.5 * dx * dy * s2_t07 * id_soft_ny
-                - 1953125.0 * dx * dy * s2_t09 * id_soft_ny
-                - 7812.5 * dx * s2_t07 * id_tip_nz
-                - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * id_tip_fx
-                - 488281.25 * dx * dy * s2_t00 * s2_t12 * id_tip_fx
-                + 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * id_tip_fx
-                + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * id_tip_fx
-                + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * id_tip_fx
-                + 62.5 * s2_t00 * s2_t07 * id_tip_fy
-                - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * id_tip_fy
-                + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * id_tip_fy
-                - 488281.25 * s2_t00 * s2_t02 * s2_t12 * id_tip_fy
-                + 3814697265.625 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * id_tip_fy
-                + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * id_tip_fy
-                - 15625.0 * dy * s2_t00 * s2_t09 * id_tip_fz
-                - 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10
-                    * id_tip_fz + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * id_tip_fz
-                - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * id_tip_fz
-                + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * id_tip_fz
-                + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * id_tip_fz
+            50.0 * dy / s4_t0
+                - 302655.5994612272 * dx * dy * s4_t0 * s9_t02 * s9_t05
+                    * id_knuckle_m3_fbx
+                + 49.206145913796355 * s4_t0 * s9_t03 * id_knuckle_m3_fby
+                - 302655.5994612272 * s4_t0 * s1_t1 * s9_t02 * s9_t05 * id_knuckle_m3_fby
+                - 10915.13283060418 * dy * s4_t0 * s9_t06 * id_knuckle_m3_fbz
+                - 30517.578125 * dx * dy * s4_t0 * s8_t02 * s8_t05 * id_knuckle_m2_fbx
+                + 15.625 * s4_t0 * s8_t03 * id_knuckle_m2_fby
+                - 30517.578125 * s4_t0 * s1_t1 * s8_t02 * s8_t05 * id_knuckle_m2_fby
+                - 1953.125 * dy * s4_t0 * s8_t06 * id_knuckle_m2_fbz
+                - 78.77553877277789 * dx * dy * s4_t0 * s7_t02 * s7_t05
+                    * id_knuckle_m1_fbx
+                + 0.7938540862036443 * s4_t0 * s7_t03 * id_knuckle_m1_fby
+                - 78.77553877277789 * s4_t0 * s1_t1 * s7_t02 * s7_t05 * id_knuckle_m1_fby
+                - 22.36716939582 * dy * s4_t0 * s7_t06 * id_knuckle_m1_fbz
+                - 125.0 * id_soft_nx + 976562.5 * s1_t0 * s1_t4 * id_soft_nx
+                - 1953125.0 * s1_t0 * s2_t0 * id_soft_nx
+                + 976562.5 * dx * dy * s1_t4 * id_soft_ny
+                - 1953125.0 * dx * dy * s2_t0 * id_soft_ny
+                - 7812.5 * dx * s1_t4 * id_tip_nz
+                - 488281.25 * dx * dy * s4_t0 * s1_t3 * s3_t0 * id_tip_fbx
+                - 488281.25 * dx * dy * s4_t0 * s19_t0 * id_tip_fbx
+                + 3814697265.625 * dy * s4_t0 * s3_t0 * s3_t1 * s19_t2 * id_tip_fbx
+                + 3814697265.625 * dx * s4_t0 * s3_t0 * s3_t2 * s19_t2 * id_tip_fbx
+                + 1953125.0 * dx * dy * s4_t0 * s1_t5 * s2_t0 * id_tip_fbx
+                + 62.5 * s4_t0 * s1_t4 * id_tip_fby
+                - 488281.25 * s4_t0 * s1_t1 * s1_t3 * s3_t0 * id_tip_fby
+                + 3814697265.625 * s4_t0 * s1_t0 * s1_t1 * s3_t0 * s19_t2 * id_tip_fby
+                - 488281.25 * s4_t0 * s1_t1 * s19_t0 * id_tip_fby
+                + 3814697265.625 * s4_t0 * s3_t0 * dy * dy * dy * dy * s19_t2
+                    * id_tip_fby + 1953125.0 * s4_t0 * s1_t1 * s1_t5 * s2_t0 * id_tip_fby
+                - 15625.0 * dy * s4_t0 * s2_t0 * id_tip_fbz
+                - 61035156.25 * dy * s4_t0 * s1_t0 * s1_t3 * s1_t5 * s3_t0 * id_tip_fbz
+                + 7812.5 * dy * s4_t0 * s1_t4 * s1_t5 * id_tip_fbz
+                - 61035156.25 * s4_t0 * s1_t3 * s1_t5 * s3_t0 * s3_t2 * id_tip_fbz
+                + 122070312.5 * dy * s4_t0 * s1_t0 * s1_t4 * s2_t0 * id_tip_fbz
+                + 122070312.5 * s4_t0 * s1_t4 * s2_t0 * s3_t2 * id_tip_fbz
                 + 0.0001 * dy_d,
-            200.0 * dl - 25.0 * (s2_t01 + s2_t02) / (s2_t00 * s2_t00)
-                + 49.206145913796355 * dx * s10_t3 * id_knuckle_m3_fx
-                + 49.206145913796355 * dy * s10_t3 * id_knuckle_m3_fy
-                + 0.8872983346207417 * s10_t4 * id_knuckle_m3_fz
-                + 15.625 * dx * s8_t3 * id_knuckle_m2_fx
-                + 15.625 * dy * s8_t3 * id_knuckle_m2_fy + 0.5 * s8_t4 * id_knuckle_m2_fz
-                + 0.7938540862036443 * dx * s6_t3 * id_knuckle_m1_fx
-                + 0.7938540862036443 * dy * s6_t3 * id_knuckle_m1_fy
-                + 0.1127016653792583 * s6_t4 * id_knuckle_m1_fz
-                + 62.5 * dx * s2_t07 * id_tip_fx
-                - 488281.25 * s2_t11 * s2_t12 * id_tip_fx
-                - 488281.25 * dx * s2_t02 * s2_t12 * id_tip_fx
-                - 125.0 * dx * s2_t14 * id_tip_fx + 62.5 * dy * s2_t07 * id_tip_fy
-                - 488281.25 * dy * s2_t01 * s2_t12 * id_tip_fy
-                - 488281.25 * s2_t12 * s2_t13 * id_tip_fy
-                - 125.0 * dy * s2_t14 * id_tip_fy + s2_t08 * id_tip_fz + 0.0001 * dl_d,
+            200.0 * dl - 25.0 * (s1_t0 + s1_t1) / (s4_t0 * s4_t0)
+                + 49.206145913796355 * dx * s9_t03 * id_knuckle_m3_fbx
+                + 49.206145913796355 * dy * s9_t03 * id_knuckle_m3_fby
+                + 0.8872983346207417 * s9_t04 * id_knuckle_m3_fbz
+                + 15.625 * dx * s8_t03 * id_knuckle_m2_fbx
+                + 15.625 * dy * s8_t03 * id_knuckle_m2_fby
+                + 0.5 * s8_t04 * id_knuckle_m2_fbz
+                + 0.7938540862036443 * dx * s7_t03 * id_knuckle_m1_fbx
+                + 0.7938540862036443 * dy * s7_t03 * id_knuckle_m1_fby
+                + 0.1127016653792583 * s7_t04 * id_knuckle_m1_fbz
+                + 62.5 * dx * s1_t4 * id_tip_fbx
+                - 488281.25 * s3_t1 * s19_t0 * id_tip_fbx
+                - 488281.25 * dx * s1_t1 * s19_t0 * id_tip_fbx
+                - 125.0 * dx * s19_t1 * id_tip_fbx + 62.5 * dy * s1_t4 * id_tip_fby
+                - 488281.25 * dy * s1_t0 * s19_t0 * id_tip_fby
+                - 488281.25 * s19_t0 * s3_t2 * id_tip_fby
+                - 125.0 * dy * s19_t1 * id_tip_fby + s1_t5 * id_tip_fbz + 0.0001 * dl_d,
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -5202,11 +4527,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (3890 ops for this part; the Lagrangian terms would take 5454). `D` is computed from the Lagrangian terms (1213 ops for this part; symbolic recursive Newton-Euler passes would take 1937).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (1936 ops for this part; the Lagrangian terms would take 5454). `D` is computed from the Lagrangian terms (1213 ops for this part; symbolic recursive Newton-Euler passes would take 1716).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 5128 (960 add, 4136 mul, 7 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 3175 (642 add, 2501 mul, 7 div, 0 trig, 1 sqrt, 24 special).
     ///
     /// # Arguments
     ///
@@ -5220,967 +4545,645 @@ pub mod f64 {
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         let [q1_tau, dx_tau, dy_tau, dl_tau] = *tau;
         // bi_: Newton-Euler pass, C qd + G
-        let bi_knuckle_vz = -0.03 * q1_d;
-        let bi_knuckle_dvx = -0.03 * q1_d * q1_d - q1_d * bi_knuckle_vz;
-        let s2_t00 = dl + 0.06;
-        let s2_t01 = dx * dx;
-        let s2_t02 = dy * dy;
-        let s2_t03 = libm::sqrt(s2_t01 + s2_t02);
-        let s2_t04 = 125.0 * s2_t03;
-        let s2_t05 = 62.5 * s2_t03;
-        let s2_t06 = sphj0(s2_t05);
-        let s2_t07 = s2_t06 * s2_t06;
-        let s2_t08 = sphj0(s2_t04);
-        let s2_t09 = sphj1(s2_t04);
-        let s2_t10 = sphj1(s2_t05);
-        let s2_t11 = dx * dx * dx;
-        let s2_t12 = s2_t06 * s2_t06 * s2_t06 * s2_t06;
-        let s2_t13 = dy * dy * dy;
-        let s2_t14 = s2_t08 * s2_t08;
-        let s2_t15 = s2_t06 * s2_t06 * s2_t06;
-        let bi_soft_wx = 1953125.0 * dx * dy * s2_t09 * dx_d
-            - 7812.5 * dx * dy * s2_t07 * q1_d - 976562.5 * dx * dy * s2_t07 * dx_d
-            - 125.0 * dy_d + 976562.5 * s2_t01 * s2_t07 * dy_d
-            - 1953125.0 * s2_t01 * s2_t09 * dy_d;
-        let bi_soft_wy = q1_d - 7812.5 * s2_t02 * s2_t07 * q1_d + 125.0 * dx_d
-            - 976562.5 * s2_t02 * s2_t07 * dx_d + 1953125.0 * s2_t02 * s2_t09 * dx_d
-            + 976562.5 * dx * dy * s2_t07 * dy_d - 1953125.0 * dx * dy * s2_t09 * dy_d;
-        let bi_soft_wz = 125.0 * dy * s2_t08 * q1_d + 7812.5 * dy * s2_t07 * dx_d
-            - 7812.5 * dx * s2_t07 * dy_d;
-        let bi_soft_vx = s2_t00 * s2_t08 * q1_d + 62.5 * s2_t00 * s2_t07 * dx_d
-            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_d
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d
-            + 3814697265.625 * s2_t00 * s2_t10 * dx * dx * dx * dx * s2_t15 * dx_d
-            + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d
-            + 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d
-            + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_d
-            + 62.5 * dx * s2_t07 * dl_d - 488281.25 * s2_t11 * s2_t12 * dl_d
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d - 125.0 * dx * s2_t14 * dl_d
-            - 125.0 * dx * s2_t08 * bi_knuckle_vz;
-        let bi_soft_vy = 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d
-            + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_d
-            + 62.5 * s2_t00 * s2_t07 * dy_d
-            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_d
-            + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d
-            - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d
-            + 3814697265.625 * s2_t00 * s2_t10 * dy * dy * dy * dy * s2_t15 * dy_d
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_d
-            + 62.5 * dy * s2_t07 * dl_d - 488281.25 * dy * s2_t01 * s2_t12 * dl_d
-            - 488281.25 * s2_t12 * s2_t13 * dl_d - 125.0 * dy * s2_t14 * dl_d
-            - 125.0 * dy * s2_t08 * bi_knuckle_vz;
-        let bi_soft_vz = 125.0 * dx * s2_t00 * s2_t14 * q1_d
-            - 62.5 * dx * s2_t00 * s2_t07 * q1_d
-            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * q1_d
-            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * q1_d
-            - 15625.0 * dx * s2_t00 * s2_t09 * dx_d
-            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d
-            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_d
-            - 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_d
-            + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d
-            - 15625.0 * dy * s2_t00 * s2_t09 * dy_d
-            - 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-            + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d
-            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_d
-            + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_d + s2_t08 * dl_d
-            + bi_knuckle_vz - 7812.5 * s2_t01 * s2_t07 * bi_knuckle_vz
-            - 7812.5 * s2_t02 * s2_t07 * bi_knuckle_vz;
-        let s3_t00 = dy * dy * dy * dy;
-        let s3_t01 = dx * dx * dx * dx;
-        let s3_t02 = s2_t09 * s2_t09;
-        let s3_t03 = sphj2(s2_t04);
-        let s3_t04 = sphj2(s2_t05);
-        let s3_t05 = s2_t10 * s2_t10;
-        let s3_t06 = dx * dx * dx * dx * dx;
-        let s3_t07 = -14901161193847.656 * s2_t00 * s2_t02 * s2_t11 * s2_t15 * dx_d
-            * s3_t04;
-        let s3_t08 = -44703483581542.97 * s2_t00 * s2_t02 * s2_t07 * s2_t11 * dx_d
-            * s3_t05;
-        let s3_t09 = -14901161193847.656 * s2_t00 * s2_t01 * s2_t13 * s2_t15 * dy_d
-            * s3_t04;
-        let s3_t10 = -44703483581542.97 * s2_t00 * s2_t01 * s2_t07 * s2_t13 * dy_d
-            * s3_t05;
-        let s3_t11 = 62.5 * s2_t07 * dl_d;
-        let s3_t12 = 3814697265.625 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dl_d;
-        let s3_t13 = 1907348632.8125 * dy * s2_t00 * s2_t01 * dx_d * s3_t05
-            - 488281.25 * dy * s2_t00 * s2_t06 * s2_t10 * dx_d
-            + 1907348632.8125 * dy * s2_t00 * s2_t01 * s2_t06 * dx_d * s3_t04
-            - 488281.25 * dy * s2_t00 * s2_t12 * dx_d
-            - 14901161193847.656 * dy * s2_t00 * s3_t01 * s2_t15 * dx_d * s3_t04
-            - 44703483581542.97 * dy * s2_t00 * s2_t07 * s3_t01 * dx_d * s3_t05
-            + 3814697265.625 * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d
-            - 14901161193847.656 * s2_t00 * s2_t01 * s2_t13 * s2_t15 * dx_d * s3_t04
-            - 44703483581542.97 * s2_t00 * s2_t01 * s2_t07 * s2_t13 * dx_d * s3_t05
-            + 1953125.0 * dy * s2_t00 * s2_t08 * s2_t09 * dx_d
-            - 30517578125.0 * dy * s2_t00 * s2_t01 * s3_t02 * dx_d
-            - 30517578125.0 * dy * s2_t00 * s2_t01 * s2_t08 * dx_d * s3_t03
-            + 19073486328.125 * dy * s2_t00 * s2_t01 * s2_t10 * s2_t15 * dx_d
-            - 488281.25 * dx * s2_t00 * s2_t06 * s2_t10 * dy_d
-            - 14901161193847.656 * s2_t00 * s2_t02 * s2_t11 * s2_t15 * dy_d * s3_t04
-            - 44703483581542.97 * s2_t00 * s2_t02 * s2_t07 * s2_t11 * dy_d * s3_t05
-            + 1907348632.8125 * dx * s2_t00 * s2_t02 * dy_d * s3_t05
-            + 1907348632.8125 * dx * s2_t00 * s2_t02 * s2_t06 * dy_d * s3_t04
-            - 488281.25 * dx * s2_t00 * s2_t12 * dy_d
-            + 3814697265.625 * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d
-            - 14901161193847.656 * dx * s2_t00 * s3_t00 * s2_t15 * dy_d * s3_t04
-            - 44703483581542.97 * dx * s2_t00 * s2_t07 * s3_t00 * dy_d * s3_t05
-            + 1953125.0 * dx * s2_t00 * s2_t08 * s2_t09 * dy_d
-            - 30517578125.0 * dx * s2_t00 * s2_t02 * s3_t02 * dy_d
-            - 30517578125.0 * dx * s2_t00 * s2_t02 * s2_t08 * dy_d * s3_t03
-            + 19073486328.125 * dx * s2_t00 * s2_t02 * s2_t10 * s2_t15 * dy_d
-            - 488281.25 * dx * dy * s2_t06 * s2_t10 * dl_d
-            - 488281.25 * dx * dy * s2_t12 * dl_d
-            + 3814697265.625 * dy * s2_t10 * s2_t11 * s2_t15 * dl_d
-            + 3814697265.625 * dx * s2_t10 * s2_t13 * s2_t15 * dl_d
-            + 1953125.0 * dx * dy * s2_t08 * s2_t09 * dl_d;
-        let s3_t14 = dy * dy * dy * dy * dy;
-        let s3_t15 = dx_d * dx_d;
-        let s3_t16 = dy_d * dy_d;
-        let bi_soft_dwx = 7629394531.25 * dy * s2_t01 * s2_t06 * s2_t10 * s3_t15
-            - 976562.5 * dy * s2_t07 * s3_t15 + 1953125.0 * dy * s2_t09 * s3_t15
-            - 30517578125.0 * dy * s2_t01 * s3_t03 * s3_t15
-            + 7629394531.25 * dx * s2_t02 * s2_t06 * s2_t10 * dx_d * dy_d
-            - 30517578125.0 * dx * s2_t02 * dx_d * dy_d * s3_t03
-            - 7629394531.25 * s2_t06 * s2_t10 * s2_t11 * dx_d * dy_d
-            + 30517578125.0 * s2_t11 * dx_d * dy_d * s3_t03
-            - 7629394531.25 * dy * s2_t01 * s2_t06 * s2_t10 * s3_t16
-            + 30517578125.0 * dy * s2_t01 * s3_t03 * s3_t16
-            + 976562.5 * dx * s2_t07 * dx_d * dy_d
-            - 1953125.0 * dx * s2_t09 * dx_d * dy_d
-            + 7812.5 * dy * s2_t07 * dx_d * bi_soft_wy
-            - 7812.5 * dx * s2_t07 * dy_d * bi_soft_wy
-            + 1953125.0 * dx * dy * s2_t09 * dy_d * bi_soft_wz
-            - 976562.5 * dx * dy * s2_t07 * dy_d * bi_soft_wz
-            - 1953125.0 * s2_t02 * s2_t09 * dx_d * bi_soft_wz
-            + 976562.5 * s2_t02 * s2_t07 * dx_d * bi_soft_wz - 125.0 * dx_d * bi_soft_wz;
-        let bi_soft_dwy = 7629394531.25 * dx * s2_t02 * s2_t06 * s2_t10 * s3_t15
-            - 30517578125.0 * dx * s2_t02 * s3_t03 * s3_t15
-            + 7629394531.25 * s2_t06 * s2_t10 * s2_t13 * dx_d * dy_d
-            - 30517578125.0 * s2_t13 * dx_d * dy_d * s3_t03
-            - 7629394531.25 * dy * s2_t01 * s2_t06 * s2_t10 * dx_d * dy_d
-            + 30517578125.0 * dy * s2_t01 * dx_d * dy_d * s3_t03
-            + 976562.5 * dx * s2_t07 * s3_t16
-            - 7629394531.25 * dx * s2_t02 * s2_t06 * s2_t10 * s3_t16
-            - 1953125.0 * dx * s2_t09 * s3_t16
-            + 30517578125.0 * dx * s2_t02 * s3_t03 * s3_t16
-            - 976562.5 * dy * s2_t07 * dx_d * dy_d
-            + 1953125.0 * dy * s2_t09 * dx_d * dy_d
-            - 976562.5 * dx * dy * s2_t07 * dx_d * bi_soft_wz
-            + 1953125.0 * dx * dy * s2_t09 * dx_d * bi_soft_wz
-            - 125.0 * dy_d * bi_soft_wz + 976562.5 * s2_t01 * s2_t07 * dy_d * bi_soft_wz
-            - 1953125.0 * s2_t01 * s2_t09 * dy_d * bi_soft_wz
-            + 7812.5 * dx * s2_t07 * dy_d * bi_soft_wx
-            - 7812.5 * dy * s2_t07 * dx_d * bi_soft_wx;
-        let bi_soft_dwz = 61035156.25 * s2_t01 * s2_t06 * s2_t10 * dx_d * dy_d
-            - 61035156.25 * dx * dy * s2_t06 * s2_t10 * s3_t15
-            - 61035156.25 * s2_t02 * s2_t06 * s2_t10 * dx_d * dy_d
-            + 61035156.25 * dx * dy * s2_t06 * s2_t10 * s3_t16
-            + 125.0 * dx_d * bi_soft_wx - 976562.5 * s2_t02 * s2_t07 * dx_d * bi_soft_wx
-            + 1953125.0 * s2_t02 * s2_t09 * dx_d * bi_soft_wx
-            + 976562.5 * dx * dy * s2_t07 * dy_d * bi_soft_wx
-            - 1953125.0 * dx * dy * s2_t09 * dy_d * bi_soft_wx
-            + 1953125.0 * s2_t01 * s2_t09 * dy_d * bi_soft_wy
-            - 976562.5 * s2_t01 * s2_t07 * dy_d * bi_soft_wy + 125.0 * dy_d * bi_soft_wy
-            - 1953125.0 * dx * dy * s2_t09 * dx_d * bi_soft_wy
-            + 976562.5 * dx * dy * s2_t07 * dx_d * bi_soft_wy;
-        let bi_soft_dvx = dx_d
-            * (1907348632.8125 * s2_t00 * s2_t11 * dx_d * s3_t05
-                + 1907348632.8125 * s2_t00 * s2_t06 * s2_t11 * dx_d * s3_t04
-                - 976562.5 * dx * s2_t00 * s2_t12 * dx_d
-                - 14901161193847.656 * s2_t00 * s2_t15 * dx_d * s3_t04 * s3_t06
-                - 44703483581542.97 * s2_t00 * s2_t07 * dx_d * s3_t05 * s3_t06
-                + 7629394531.25 * dx * s2_t00 * s2_t02 * s2_t10 * s2_t15 * dx_d + s3_t07
-                + s3_t08 + 3906250.0 * dx * s2_t00 * s2_t08 * s2_t09 * dx_d
-                - 30517578125.0 * s2_t00 * s2_t11 * s3_t02 * dx_d
-                - 30517578125.0 * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t03
-                - 1464843.75 * dx * s2_t00 * s2_t06 * s2_t10 * dx_d
-                + 22888183593.75 * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d
-                - 488281.25 * dy * s2_t00 * s2_t06 * s2_t10 * dy_d
-                + 1907348632.8125 * dy * s2_t00 * s2_t01 * dy_d * s3_t05
-                + 1907348632.8125 * dy * s2_t00 * s2_t01 * s2_t06 * dy_d * s3_t04
-                - 14901161193847.656 * dy * s2_t00 * s3_t01 * s2_t15 * dy_d * s3_t04
-                - 44703483581542.97 * dy * s2_t00 * s2_t07 * s3_t01 * dy_d * s3_t05
-                + s3_t09 + s3_t10 - 30517578125.0 * dy * s2_t00 * s2_t01 * s3_t02 * dy_d
-                - 30517578125.0 * dy * s2_t00 * s2_t01 * s2_t08 * dy_d * s3_t03
-                + 15258789062.5 * dy * s2_t00 * s2_t01 * s2_t10 * s2_t15 * dy_d + s3_t11
-                - 488281.25 * s2_t01 * s2_t06 * s2_t10 * dl_d
-                - 488281.25 * s2_t01 * s2_t12 * dl_d
-                + 3814697265.625 * s2_t10 * s3_t01 * s2_t15 * dl_d + s3_t12
-                + 1953125.0 * s2_t01 * s2_t08 * s2_t09 * dl_d)
-            - 76640.625 * dx * dy * s2_t07 + dy_d * s3_t13 + 62.5 * s2_t07 * dx_d * dl_d
-            - 488281.25 * s2_t01 * s2_t06 * s2_t10 * dx_d * dl_d
-            - 488281.25 * s2_t02 * s2_t12 * dx_d * dl_d
-            - 1464843.75 * s2_t01 * s2_t12 * dx_d * dl_d
-            + 7629394531.25 * s2_t10 * s3_t01 * s2_t15 * dx_d * dl_d
-            + 7629394531.25 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d * dl_d
-            - 125.0 * s2_t14 * dx_d * dl_d
-            + 3906250.0 * s2_t01 * s2_t08 * s2_t09 * dx_d * dl_d
-            - 488281.25 * dx * dy * s2_t06 * s2_t10 * dy_d * dl_d
-            - 976562.5 * dx * dy * s2_t12 * dy_d * dl_d
-            + 7629394531.25 * dy * s2_t10 * s2_t11 * s2_t15 * dy_d * dl_d
-            + 7629394531.25 * dx * s2_t10 * s2_t13 * s2_t15 * dy_d * dl_d
-            + 3906250.0 * dx * dy * s2_t08 * s2_t09 * dy_d * dl_d + bi_knuckle_dvx
-            - 7812.5 * s2_t01 * s2_t07 * bi_knuckle_dvx
-            - 15625.0 * dx * s2_t00 * s2_t09 * dx_d * bi_soft_wy
-            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * bi_soft_wy
-            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_d
-                * bi_soft_wy
-            - 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                * bi_soft_wy
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_d * bi_soft_wy
-            + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d * bi_soft_wy
-            - 15625.0 * dy * s2_t00 * s2_t09 * dy_d * bi_soft_wy
-            - 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                * bi_soft_wy + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * bi_soft_wy
-            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_d
-                * bi_soft_wy
-            + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d * bi_soft_wy
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_d * bi_soft_wy
-            + s2_t08 * dl_d * bi_soft_wy + 125.0 * dy * s2_t14 * dl_d * bi_soft_wz
-            + 488281.25 * s2_t12 * s2_t13 * dl_d * bi_soft_wz
-            + 488281.25 * dy * s2_t01 * s2_t12 * dl_d * bi_soft_wz
-            - 62.5 * dy * s2_t07 * dl_d * bi_soft_wz
-            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_d * bi_soft_wz
-            - 3814697265.625 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * dy_d * bi_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * bi_soft_wz
-            - 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d
-                * bi_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_d * bi_soft_wz
-            - 62.5 * s2_t00 * s2_t07 * dy_d * bi_soft_wz
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_d * bi_soft_wz
-            - 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d * bi_soft_wz
-            - 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d * bi_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * bi_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_d * bi_soft_wz
-            + 7812.5 * dy * s2_t07 * dx_d * bi_soft_vy
-            - 7812.5 * dx * s2_t07 * dy_d * bi_soft_vy
-            + 1953125.0 * dx * dy * s2_t09 * dy_d * bi_soft_vz
-            - 976562.5 * dx * dy * s2_t07 * dy_d * bi_soft_vz
-            - 1953125.0 * s2_t02 * s2_t09 * dx_d * bi_soft_vz
-            + 976562.5 * s2_t02 * s2_t07 * dx_d * bi_soft_vz - 125.0 * dx_d * bi_soft_vz;
-        let bi_soft_dvy = dx_d * s3_t13 - 76640.625 * s2_t02 * s2_t07
-            + dy_d
-                * (s3_t07 + s3_t08 + s3_t09 + s3_t10 + s3_t11 + s3_t12
-                    - 488281.25 * dx * s2_t00 * s2_t06 * s2_t10 * dx_d
-                    + 1907348632.8125 * dx * s2_t00 * s2_t02 * dx_d * s3_t05
-                    + 1907348632.8125 * dx * s2_t00 * s2_t02 * s2_t06 * dx_d * s3_t04
-                    - 14901161193847.656 * dx * s2_t00 * s3_t00 * s2_t15 * dx_d * s3_t04
-                    - 44703483581542.97 * dx * s2_t00 * s2_t07 * s3_t00 * dx_d * s3_t05
-                    - 30517578125.0 * dx * s2_t00 * s2_t02 * s3_t02 * dx_d
-                    - 30517578125.0 * dx * s2_t00 * s2_t02 * s2_t08 * dx_d * s3_t03
-                    + 15258789062.5 * dx * s2_t00 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                    + 7629394531.25 * dy * s2_t00 * s2_t01 * s2_t10 * s2_t15 * dy_d
-                    + 1907348632.8125 * s2_t00 * s2_t13 * dy_d * s3_t05
-                    + 1907348632.8125 * s2_t00 * s2_t06 * s2_t13 * dy_d * s3_t04
-                    - 976562.5 * dy * s2_t00 * s2_t12 * dy_d
-                    - 14901161193847.656 * s2_t00 * s2_t15 * dy_d * s3_t04 * s3_t14
-                    - 44703483581542.97 * s2_t00 * s2_t07 * dy_d * s3_t05 * s3_t14
-                    + 3906250.0 * dy * s2_t00 * s2_t08 * s2_t09 * dy_d
-                    - 30517578125.0 * s2_t00 * s2_t13 * s3_t02 * dy_d
-                    - 30517578125.0 * s2_t00 * s2_t08 * s2_t13 * dy_d * s3_t03
-                    - 1464843.75 * dy * s2_t00 * s2_t06 * s2_t10 * dy_d
-                    + 22888183593.75 * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d
-                    - 488281.25 * s2_t02 * s2_t06 * s2_t10 * dl_d
-                    - 488281.25 * s2_t02 * s2_t12 * dl_d
-                    + 3814697265.625 * s2_t10 * s3_t00 * s2_t15 * dl_d
-                    + 1953125.0 * s2_t02 * s2_t08 * s2_t09 * dl_d)
-            - 488281.25 * dx * dy * s2_t06 * s2_t10 * dx_d * dl_d
-            - 976562.5 * dx * dy * s2_t12 * dx_d * dl_d
-            + 7629394531.25 * dy * s2_t10 * s2_t11 * s2_t15 * dx_d * dl_d
-            + 7629394531.25 * dx * s2_t10 * s2_t13 * s2_t15 * dx_d * dl_d
-            + 3906250.0 * dx * dy * s2_t08 * s2_t09 * dx_d * dl_d
-            + 62.5 * s2_t07 * dy_d * dl_d - 488281.25 * s2_t01 * s2_t12 * dy_d * dl_d
-            - 488281.25 * s2_t02 * s2_t06 * s2_t10 * dy_d * dl_d
-            + 7629394531.25 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d * dl_d
-            - 125.0 * s2_t14 * dy_d * dl_d
-            + 7629394531.25 * s2_t10 * s3_t00 * s2_t15 * dy_d * dl_d
-            - 1464843.75 * s2_t02 * s2_t12 * dy_d * dl_d
-            + 3906250.0 * s2_t02 * s2_t08 * s2_t09 * dy_d * dl_d
-            - 7812.5 * dx * dy * s2_t07 * bi_knuckle_dvx
-            + 62.5 * s2_t00 * s2_t07 * dx_d * bi_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_d * bi_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * bi_soft_wz
-            + 3814697265.625 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * dx_d * bi_soft_wz
-            + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                * bi_soft_wz
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_d * bi_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_d * bi_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * bi_soft_wz
-            + 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d * bi_soft_wz
-            + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d * bi_soft_wz
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_d * bi_soft_wz
-            + 62.5 * dx * s2_t07 * dl_d * bi_soft_wz
-            - 488281.25 * s2_t11 * s2_t12 * dl_d * bi_soft_wz
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d * bi_soft_wz
-            - 125.0 * dx * s2_t14 * dl_d * bi_soft_wz - s2_t08 * dl_d * bi_soft_wx
-            - 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_d * bi_soft_wx
-            - 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d * bi_soft_wx
-            + 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_d
-                * bi_soft_wx - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * bi_soft_wx
-            + 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                * bi_soft_wx + 15625.0 * dy * s2_t00 * s2_t09 * dy_d * bi_soft_wx
-            - 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d * bi_soft_wx
-            - 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_d * bi_soft_wx
-            + 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                * bi_soft_wx
-            + 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_d
-                * bi_soft_wx - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * bi_soft_wx
-            + 15625.0 * dx * s2_t00 * s2_t09 * dx_d * bi_soft_wx
-            - 976562.5 * dx * dy * s2_t07 * dx_d * bi_soft_vz
-            + 1953125.0 * dx * dy * s2_t09 * dx_d * bi_soft_vz
-            - 125.0 * dy_d * bi_soft_vz + 976562.5 * s2_t01 * s2_t07 * dy_d * bi_soft_vz
-            - 1953125.0 * s2_t01 * s2_t09 * dy_d * bi_soft_vz
-            + 7812.5 * dx * s2_t07 * dy_d * bi_soft_vx
-            - 7812.5 * dy * s2_t07 * dx_d * bi_soft_vx + 9.81;
-        let bi_soft_dvz = 1226.25 * dy * s2_t08
-            + dx_d
-                * (244140625.0 * s2_t00 * s2_t01 * dx_d * s3_t03
-                    - 15625.0 * s2_t00 * s2_t09 * dx_d
-                    + 7812.5 * s2_t00 * s2_t07 * s2_t08 * dx_d
-                    + 238418579101.5625 * s2_t00 * s2_t08 * s3_t01 * dx_d * s3_t05
-                    + 238418579101.5625 * s2_t00 * s2_t06 * s2_t08 * s3_t01 * dx_d
-                        * s3_t04
-                    - 61035156.25 * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                    + 238418579101.5625 * s2_t00 * s2_t01 * s2_t02 * s2_t08 * dx_d
-                        * s3_t05
-                    + 238418579101.5625 * s2_t00 * s2_t01 * s2_t02 * s2_t06 * s2_t08
-                        * dx_d * s3_t04
-                    - 1907348632812.5 * s2_t00 * s2_t07 * s3_t01 * dx_d * s3_t03
-                    + 122070312.5 * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d
-                    - 1907348632812.5 * s2_t00 * s2_t01 * s2_t02 * s2_t07 * dx_d * s3_t03
-                    - 244140625.0 * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                    + 244140625.0 * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dx_d
-                    + 244140625.0 * dx * dy * s2_t00 * dy_d * s3_t03
-                    + 238418579101.5625 * dy * s2_t00 * s2_t08 * s2_t11 * dy_d * s3_t05
-                    + 238418579101.5625 * dy * s2_t00 * s2_t06 * s2_t08 * s2_t11 * dy_d
-                        * s3_t04
-                    + 238418579101.5625 * dx * s2_t00 * s2_t08 * s2_t13 * dy_d * s3_t05
-                    + 238418579101.5625 * dx * s2_t00 * s2_t06 * s2_t08 * s2_t13 * dy_d
-                        * s3_t04
-                    - 1907348632812.5 * dy * s2_t00 * s2_t07 * s2_t11 * dy_d * s3_t03
-                    - 1907348632812.5 * dx * s2_t00 * s2_t07 * s2_t13 * dy_d * s3_t03
-                    - 183105468.75 * dx * dy * s2_t00 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                    + 122070312.5 * dx * dy * s2_t00 * s2_t07 * s2_t09 * dy_d
-                    - 15625.0 * dx * s2_t09 * dl_d + 7812.5 * dx * s2_t07 * s2_t08 * dl_d
-                    - 61035156.25 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dl_d
-                    - 61035156.25 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dl_d
-                    + 122070312.5 * s2_t07 * s2_t09 * s2_t11 * dl_d
-                    + 122070312.5 * dx * s2_t02 * s2_t07 * s2_t09 * dl_d)
-            + dy_d
-                * (244140625.0 * dx * dy * s2_t00 * dx_d * s3_t03
-                    + 238418579101.5625 * dy * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t05
-                    + 238418579101.5625 * dy * s2_t00 * s2_t06 * s2_t08 * s2_t11 * dx_d
-                        * s3_t04
-                    + 238418579101.5625 * dx * s2_t00 * s2_t08 * s2_t13 * dx_d * s3_t05
-                    + 238418579101.5625 * dx * s2_t00 * s2_t06 * s2_t08 * s2_t13 * dx_d
-                        * s3_t04
-                    - 1907348632812.5 * dy * s2_t00 * s2_t07 * s2_t11 * dx_d * s3_t03
-                    - 1907348632812.5 * dx * s2_t00 * s2_t07 * s2_t13 * dx_d * s3_t03
-                    - 183105468.75 * dx * dy * s2_t00 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                    + 122070312.5 * dx * dy * s2_t00 * s2_t07 * s2_t09 * dx_d
-                    - 15625.0 * s2_t00 * s2_t09 * dy_d
-                    + 7812.5 * s2_t00 * s2_t07 * s2_t08 * dy_d
-                    - 61035156.25 * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                    + 238418579101.5625 * s2_t00 * s2_t01 * s2_t02 * s2_t08 * dy_d
-                        * s3_t05
-                    + 238418579101.5625 * s2_t00 * s2_t01 * s2_t02 * s2_t06 * s2_t08
-                        * dy_d * s3_t04
-                    - 1907348632812.5 * s2_t00 * s2_t01 * s2_t02 * s2_t07 * dy_d * s3_t03
-                    + 244140625.0 * s2_t00 * s2_t02 * dy_d * s3_t03
-                    + 238418579101.5625 * s2_t00 * s2_t08 * s3_t00 * dy_d * s3_t05
-                    + 238418579101.5625 * s2_t00 * s2_t06 * s2_t08 * s3_t00 * dy_d
-                        * s3_t04 + 122070312.5 * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d
-                    - 1907348632812.5 * s2_t00 * s2_t07 * s3_t00 * dy_d * s3_t03
-                    - 244140625.0 * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                    + 244140625.0 * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dy_d
-                    - 15625.0 * dy * s2_t09 * dl_d
-                    - 61035156.25 * dy * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dl_d
-                    + 7812.5 * dy * s2_t07 * s2_t08 * dl_d
-                    - 61035156.25 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dl_d
-                    + 122070312.5 * dy * s2_t01 * s2_t07 * s2_t09 * dl_d
-                    + 122070312.5 * s2_t07 * s2_t09 * s2_t13 * dl_d)
-            - 15625.0 * dx * s2_t09 * dx_d * dl_d - 15625.0 * dy * s2_t09 * dy_d * dl_d
-            + 125.0 * dx * s2_t08 * bi_knuckle_dvx
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_d * bi_soft_wx
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * bi_soft_wx
-            + 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d * bi_soft_wx
-            + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d * bi_soft_wx
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_d * bi_soft_wx
-            + 62.5 * s2_t00 * s2_t07 * dy_d * bi_soft_wx
-            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_d * bi_soft_wx
-            + 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d
-                * bi_soft_wx - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * bi_soft_wx
-            + 3814697265.625 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * dy_d * bi_soft_wx
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_d * bi_soft_wx
-            + 62.5 * dy * s2_t07 * dl_d * bi_soft_wx
-            - 488281.25 * dy * s2_t01 * s2_t12 * dl_d * bi_soft_wx
-            - 488281.25 * s2_t12 * s2_t13 * dl_d * bi_soft_wx
-            - 125.0 * dy * s2_t14 * dl_d * bi_soft_wx
-            + 125.0 * dx * s2_t14 * dl_d * bi_soft_wy
-            + 488281.25 * dx * s2_t02 * s2_t12 * dl_d * bi_soft_wy
-            + 488281.25 * s2_t11 * s2_t12 * dl_d * bi_soft_wy
-            - 62.5 * dx * s2_t07 * dl_d * bi_soft_wy
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_d * bi_soft_wy
-            - 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d * bi_soft_wy
-            - 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d * bi_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * bi_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_d * bi_soft_wy
-            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_d * bi_soft_wy
-            - 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                * bi_soft_wy
-            - 3814697265.625 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * dx_d * bi_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * bi_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_d * bi_soft_wy
-            - 62.5 * s2_t00 * s2_t07 * dx_d * bi_soft_wy + 125.0 * dx_d * bi_soft_vx
-            - 976562.5 * s2_t02 * s2_t07 * dx_d * bi_soft_vx
-            + 1953125.0 * s2_t02 * s2_t09 * dx_d * bi_soft_vx
-            + 976562.5 * dx * dy * s2_t07 * dy_d * bi_soft_vx
-            - 1953125.0 * dx * dy * s2_t09 * dy_d * bi_soft_vx
-            + 1953125.0 * s2_t01 * s2_t09 * dy_d * bi_soft_vy
-            - 976562.5 * s2_t01 * s2_t07 * dy_d * bi_soft_vy + 125.0 * dy_d * bi_soft_vy
-            - 1953125.0 * dx * dy * s2_t09 * dx_d * bi_soft_vy
-            + 976562.5 * dx * dy * s2_t07 * dx_d * bi_soft_vy;
-        let bi_tip_vx = bi_soft_vx + 0.015 * bi_soft_wy;
-        let bi_tip_vy = bi_soft_vy - 0.015 * bi_soft_wx;
-        let bi_tip_dvx = bi_soft_dvx + 0.015 * bi_soft_dwy;
-        let bi_tip_dvy = bi_soft_dvy - 0.015 * bi_soft_dwx;
-        let s6_t0 = 14.087708172407288 * s2_t03;
-        let s6_t1 = 7.043854086203644 * s2_t03;
-        let s6_t2 = sphj0(s6_t1);
-        let s6_t3 = s6_t2 * s6_t2;
-        let s6_t4 = sphj0(s6_t0);
-        let s6_t5 = sphj1(s6_t1);
-        let s6_t6 = sphj1(s6_t0);
-        let bi_knuckle_m1_vx = 0.1127016653792583 * s2_t00 * s6_t4 * q1_d
-            + 0.7938540862036443 * s2_t00 * s6_t3 * dx_d
-            - 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * dx_d
-            - 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dy_d
-            + 0.7938540862036443 * dx * s6_t3 * dl_d;
-        let bi_knuckle_m1_vz = 0.1127016653792583 * s6_t4 * dl_d
-            - 0.7938540862036443 * dx * s2_t00 * s6_t3 * q1_d
-            - 22.36716939582 * dx * s2_t00 * s6_t6 * dx_d
-            - 22.36716939582 * dy * s2_t00 * s6_t6 * dy_d + bi_knuckle_vz;
-        let s7_t0 = s6_t5 * s6_t5;
-        let s7_t1 = sphj2(s6_t1);
-        let s7_t2 = sphj2(s6_t0);
-        let bi_knuckle_m1_dvx = 3908.517709228959 * s2_t00 * s2_t11 * s7_t0 * s3_t15
-            + 3908.517709228959 * s2_t00 * s2_t11 * s6_t2 * s7_t1 * s3_t15
-            - 236.32661631833366 * dx * s2_t00 * s6_t2 * s6_t5 * s3_t15
-            - 78.77553877277789 * dx * s2_t00 * s6_t2 * s6_t5 * s3_t16
-            + 3908.517709228959 * dx * s2_t00 * s2_t02 * s7_t0 * s3_t16
-            + 3908.517709228959 * dx * s2_t00 * s2_t02 * s6_t2 * s7_t1 * s3_t16
-            - 157.55107754555578 * dy * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
-            + 7817.035418457918 * dy * s2_t00 * s2_t01 * s7_t0 * dx_d * dy_d
-            + 7817.035418457918 * dy * s2_t00 * s2_t01 * s6_t2 * dx_d * dy_d * s7_t1
-            + 1.5877081724072886 * s6_t3 * dx_d * dl_d
-            - 157.55107754555578 * s2_t01 * s6_t2 * s6_t5 * dx_d * dl_d
-            - 157.55107754555578 * dx * dy * s6_t2 * s6_t5 * dy_d * dl_d
-            - 22.36716939582 * dx * s2_t00 * s6_t6 * q1_d * dx_d
-            - 22.36716939582 * dy * s2_t00 * s6_t6 * q1_d * dy_d
-            + 0.1127016653792583 * s6_t4 * q1_d * dl_d + bi_knuckle_dvx;
-        let bi_knuckle_m1_dvy = 3908.517709228959 * dy * s2_t00 * s2_t01 * s7_t0 * s3_t15
-            - 78.77553877277789 * dy * s2_t00 * s6_t2 * s6_t5 * s3_t15
-            + 3908.517709228959 * dy * s2_t00 * s2_t01 * s6_t2 * s7_t1 * s3_t15
-            + 3908.517709228959 * s2_t00 * s2_t13 * s7_t0 * s3_t16
-            + 3908.517709228959 * s2_t00 * s2_t13 * s6_t2 * s7_t1 * s3_t16
-            - 236.32661631833366 * dy * s2_t00 * s6_t2 * s6_t5 * s3_t16
-            - 157.55107754555578 * dx * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
-            + 7817.035418457918 * dx * s2_t00 * s2_t02 * s7_t0 * dx_d * dy_d
-            + 7817.035418457918 * dx * s2_t00 * s2_t02 * s6_t2 * dx_d * dy_d * s7_t1
-            - 157.55107754555578 * dx * dy * s6_t2 * s6_t5 * dx_d * dl_d
-            + 1.5877081724072886 * s6_t3 * dy_d * dl_d
-            - 157.55107754555578 * s2_t02 * s6_t2 * s6_t5 * dy_d * dl_d + 9.81;
-        let bi_knuckle_m1_dvz = 4439.067205420201 * s2_t00 * s2_t01 * s7_t2 * s3_t15
-            - 22.36716939582 * s2_t00 * s6_t6 * s3_t15
-            - 22.36716939582 * s2_t00 * s6_t6 * s3_t16
-            + 4439.067205420201 * s2_t00 * s2_t02 * s7_t2 * s3_t16
-            + 8878.134410840403 * dx * dy * s2_t00 * dx_d * dy_d * s7_t2
-            - 44.73433879164 * dx * s6_t6 * dx_d * dl_d
-            - 44.73433879164 * dy * s6_t6 * dy_d * dl_d
-            - 0.7938540862036443 * dx * s6_t3 * q1_d * dl_d
-            + 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * q1_d * dy_d
-            + 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * q1_d * dx_d
-            - 0.7938540862036443 * s2_t00 * s6_t3 * q1_d * dx_d;
-        let s8_t0 = 62.5 * s2_t03;
-        let s8_t1 = 31.25 * s2_t03;
-        let s8_t2 = sphj0(s8_t1);
-        let s8_t3 = s8_t2 * s8_t2;
-        let s8_t4 = sphj0(s8_t0);
-        let s8_t5 = sphj1(s8_t1);
-        let s8_t6 = sphj1(s8_t0);
-        let bi_knuckle_m2_vx = 0.5 * s2_t00 * s8_t4 * q1_d
-            + 15.625 * s2_t00 * s8_t3 * dx_d
-            - 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * dx_d
-            - 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dy_d
-            + 15.625 * dx * s8_t3 * dl_d;
-        let bi_knuckle_m2_vz = 0.5 * s8_t4 * dl_d - 15.625 * dx * s2_t00 * s8_t3 * q1_d
-            - 1953.125 * dx * s2_t00 * s8_t6 * dx_d
-            - 1953.125 * dy * s2_t00 * s8_t6 * dy_d + bi_knuckle_vz;
-        let s9_t0 = s8_t5 * s8_t5;
-        let s9_t1 = sphj2(s8_t1);
-        let s9_t2 = sphj2(s8_t0);
-        let bi_knuckle_m2_dvx = 29802322.387695313 * s2_t00 * s2_t11 * s9_t0 * s3_t15
-            + 29802322.387695313 * s2_t00 * s2_t11 * s8_t2 * s9_t1 * s3_t15
-            - 91552.734375 * dx * s2_t00 * s8_t2 * s8_t5 * s3_t15
-            - 30517.578125 * dx * s2_t00 * s8_t2 * s8_t5 * s3_t16
-            + 29802322.387695313 * dx * s2_t00 * s2_t02 * s9_t0 * s3_t16
-            + 29802322.387695313 * dx * s2_t00 * s2_t02 * s8_t2 * s9_t1 * s3_t16
-            - 61035.15625 * dy * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
-            + 59604644.775390625 * dy * s2_t00 * s2_t01 * s9_t0 * dx_d * dy_d
-            + 59604644.775390625 * dy * s2_t00 * s2_t01 * s8_t2 * dx_d * dy_d * s9_t1
-            + 31.25 * s8_t3 * dx_d * dl_d
-            - 61035.15625 * s2_t01 * s8_t2 * s8_t5 * dx_d * dl_d
-            - 61035.15625 * dx * dy * s8_t2 * s8_t5 * dy_d * dl_d
-            - 1953.125 * dx * s2_t00 * s8_t6 * q1_d * dx_d
-            - 1953.125 * dy * s2_t00 * s8_t6 * q1_d * dy_d + 0.5 * s8_t4 * q1_d * dl_d
-            + bi_knuckle_dvx;
-        let bi_knuckle_m2_dvy = 29802322.387695313 * dy * s2_t00 * s2_t01 * s9_t0
-            * s3_t15 - 30517.578125 * dy * s2_t00 * s8_t2 * s8_t5 * s3_t15
-            + 29802322.387695313 * dy * s2_t00 * s2_t01 * s8_t2 * s9_t1 * s3_t15
-            + 29802322.387695313 * s2_t00 * s2_t13 * s9_t0 * s3_t16
-            + 29802322.387695313 * s2_t00 * s2_t13 * s8_t2 * s9_t1 * s3_t16
-            - 91552.734375 * dy * s2_t00 * s8_t2 * s8_t5 * s3_t16
-            - 61035.15625 * dx * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
-            + 59604644.775390625 * dx * s2_t00 * s2_t02 * s9_t0 * dx_d * dy_d
-            + 59604644.775390625 * dx * s2_t00 * s2_t02 * s8_t2 * dx_d * dy_d * s9_t1
-            - 61035.15625 * dx * dy * s8_t2 * s8_t5 * dx_d * dl_d
-            + 31.25 * s8_t3 * dy_d * dl_d
-            - 61035.15625 * s2_t02 * s8_t2 * s8_t5 * dy_d * dl_d + 9.81;
-        let bi_knuckle_m2_dvz = 7629394.53125 * s2_t00 * s2_t01 * s9_t2 * s3_t15
-            - 1953.125 * s2_t00 * s8_t6 * s3_t15 - 1953.125 * s2_t00 * s8_t6 * s3_t16
-            + 7629394.53125 * s2_t00 * s2_t02 * s9_t2 * s3_t16
-            + 15258789.0625 * dx * dy * s2_t00 * dx_d * dy_d * s9_t2
-            - 3906.25 * dx * s8_t6 * dx_d * dl_d - 3906.25 * dy * s8_t6 * dy_d * dl_d
-            - 15.625 * dx * s8_t3 * q1_d * dl_d
-            + 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * q1_d * dy_d
-            + 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * q1_d * dx_d
-            - 15.625 * s2_t00 * s8_t3 * q1_d * dx_d;
-        let s10_t0 = 110.91229182759271 * s2_t03;
-        let s10_t1 = 55.456145913796355 * s2_t03;
-        let s10_t2 = sphj0(s10_t1);
-        let s10_t3 = s10_t2 * s10_t2;
-        let s10_t4 = sphj0(s10_t0);
-        let s10_t5 = sphj1(s10_t1);
-        let s10_t6 = sphj1(s10_t0);
-        let bi_knuckle_m3_vx = 0.8872983346207417 * s2_t00 * s10_t4 * q1_d
-            + 49.206145913796355 * s2_t00 * s10_t3 * dx_d
-            - 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * dx_d
-            - 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dy_d
-            + 49.206145913796355 * dx * s10_t3 * dl_d;
-        let bi_knuckle_m3_vz = 0.8872983346207417 * s10_t4 * dl_d
-            - 49.206145913796355 * dx * s2_t00 * s10_t3 * q1_d
-            - 10915.13283060418 * dx * s2_t00 * s10_t6 * dx_d
-            - 10915.13283060418 * dy * s2_t00 * s10_t6 * dy_d + bi_knuckle_vz;
-        let s11_t0 = s10_t5 * s10_t5;
-        let s11_t1 = sphj2(s10_t1);
-        let s11_t2 = sphj2(s10_t0);
-        let bi_knuckle_m3_dvx = 930782224.2947906 * s2_t00 * s2_t11 * s11_t0 * s3_t15
-            + 930782224.2947906 * s2_t00 * s2_t11 * s10_t2 * s11_t1 * s3_t15
-            - 907966.7983836816 * dx * s2_t00 * s10_t2 * s10_t5 * s3_t15
-            - 302655.5994612272 * dx * s2_t00 * s10_t2 * s10_t5 * s3_t16
-            + 930782224.2947906 * dx * s2_t00 * s2_t02 * s11_t0 * s3_t16
-            + 930782224.2947906 * dx * s2_t00 * s2_t02 * s10_t2 * s11_t1 * s3_t16
-            - 605311.1989224544 * dy * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
-            + 1861564448.5895813 * dy * s2_t00 * s2_t01 * s11_t0 * dx_d * dy_d
-            + 1861564448.5895813 * dy * s2_t00 * s2_t01 * s10_t2 * dx_d * dy_d * s11_t1
-            + 98.41229182759271 * s10_t3 * dx_d * dl_d
-            - 605311.1989224544 * s2_t01 * s10_t2 * s10_t5 * dx_d * dl_d
-            - 605311.1989224544 * dx * dy * s10_t2 * s10_t5 * dy_d * dl_d
-            - 10915.13283060418 * dx * s2_t00 * s10_t6 * q1_d * dx_d
-            - 10915.13283060418 * dy * s2_t00 * s10_t6 * q1_d * dy_d
-            + 0.8872983346207417 * s10_t4 * q1_d * dl_d + bi_knuckle_dvx;
-        let bi_knuckle_m3_dvy = 930782224.2947906 * dy * s2_t00 * s2_t01 * s11_t0
-            * s3_t15 - 302655.5994612272 * dy * s2_t00 * s10_t2 * s10_t5 * s3_t15
-            + 930782224.2947906 * dy * s2_t00 * s2_t01 * s10_t2 * s11_t1 * s3_t15
-            + 930782224.2947906 * s2_t00 * s2_t13 * s11_t0 * s3_t16
-            + 930782224.2947906 * s2_t00 * s2_t13 * s10_t2 * s11_t1 * s3_t16
-            - 907966.7983836816 * dy * s2_t00 * s10_t2 * s10_t5 * s3_t16
-            - 605311.1989224544 * dx * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
-            + 1861564448.5895813 * dx * s2_t00 * s2_t02 * s11_t0 * dx_d * dy_d
-            + 1861564448.5895813 * dx * s2_t00 * s2_t02 * s10_t2 * dx_d * dy_d * s11_t1
-            - 605311.1989224544 * dx * dy * s10_t2 * s10_t5 * dx_d * dl_d
-            + 98.41229182759271 * s10_t3 * dy_d * dl_d
-            - 605311.1989224544 * s2_t02 * s10_t2 * s10_t5 * dy_d * dl_d + 9.81;
-        let bi_knuckle_m3_dvz = 134272904.68279457 * s2_t00 * s2_t01 * s11_t2 * s3_t15
-            - 10915.13283060418 * s2_t00 * s10_t6 * s3_t15
-            - 10915.13283060418 * s2_t00 * s10_t6 * s3_t16
-            + 134272904.68279457 * s2_t00 * s2_t02 * s11_t2 * s3_t16
-            + 268545809.36558914 * dx * dy * s2_t00 * dx_d * dy_d * s11_t2
-            - 21830.26566120836 * dx * s10_t6 * dx_d * dl_d
-            - 21830.26566120836 * dy * s10_t6 * dy_d * dl_d
-            - 49.206145913796355 * dx * s10_t3 * q1_d * dl_d
-            + 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * q1_d * dy_d
-            + 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * q1_d * dx_d
-            - 49.206145913796355 * s2_t00 * s10_t3 * q1_d * dx_d;
-        let bi_knuckle_m3_fx = 0.005555555555555552 * bi_knuckle_m3_dvx
-            + 0.005555555555555552 * q1_d * bi_knuckle_m3_vz;
-        let bi_knuckle_m3_fy = 0.005555555555555552 * bi_knuckle_m3_dvy;
-        let bi_knuckle_m3_fz = 0.005555555555555552 * bi_knuckle_m3_dvz
-            - 0.005555555555555552 * q1_d * bi_knuckle_m3_vx;
-        let bi_knuckle_m2_fx = 0.008888888888888889 * bi_knuckle_m2_dvx
-            + 0.008888888888888889 * q1_d * bi_knuckle_m2_vz;
-        let bi_knuckle_m2_fy = 0.008888888888888889 * bi_knuckle_m2_dvy;
-        let bi_knuckle_m2_fz = 0.008888888888888889 * bi_knuckle_m2_dvz
-            - 0.008888888888888889 * q1_d * bi_knuckle_m2_vx;
-        let bi_knuckle_m1_fx = 0.005555555555555552 * bi_knuckle_m1_dvx
-            + 0.005555555555555552 * q1_d * bi_knuckle_m1_vz;
-        let bi_knuckle_m1_fy = 0.005555555555555552 * bi_knuckle_m1_dvy;
-        let bi_knuckle_m1_fz = 0.005555555555555552 * bi_knuckle_m1_dvz
-            - 0.005555555555555552 * q1_d * bi_knuckle_m1_vx;
-        let bi_tip_nx = 1e-8 * bi_soft_dwx;
-        let bi_tip_ny = 1e-8 * bi_soft_dwy;
-        let bi_tip_nz = 1e-8 * bi_soft_dwz;
-        let bi_tip_fx = 0.005 * bi_tip_dvx + 0.005 * bi_soft_wy * bi_soft_vz
-            - 0.005 * bi_soft_wz * bi_tip_vy;
-        let bi_tip_fy = 0.005 * bi_tip_dvy + 0.005 * bi_soft_wz * bi_tip_vx
-            - 0.005 * bi_soft_wx * bi_soft_vz;
-        let bi_tip_fz = 0.005 * bi_soft_dvz + 0.005 * bi_soft_wx * bi_tip_vy
-            - 0.005 * bi_soft_wy * bi_tip_vx;
-        let bi_soft_nx = bi_tip_nx - 0.015 * bi_tip_fy;
-        let bi_soft_ny = bi_tip_ny + 0.015 * bi_tip_fx;
-        let bi_knuckle_ny = 0.8872983346207417 * s2_t00 * s10_t4 * bi_knuckle_m3_fx
-            - 49.206145913796355 * dx * s2_t00 * s10_t3 * bi_knuckle_m3_fz
-            + 0.5 * s2_t00 * s8_t4 * bi_knuckle_m2_fx
-            - 15.625 * dx * s2_t00 * s8_t3 * bi_knuckle_m2_fz
-            + 0.1127016653792583 * s2_t00 * s6_t4 * bi_knuckle_m1_fx
-            - 0.7938540862036443 * dx * s2_t00 * s6_t3 * bi_knuckle_m1_fz + bi_soft_ny
-            - 7812.5 * dx * dy * s2_t07 * bi_soft_nx
-            - 7812.5 * s2_t02 * s2_t07 * bi_soft_ny + 125.0 * dy * s2_t08 * bi_tip_nz
-            + s2_t00 * s2_t08 * bi_tip_fx + 125.0 * dx * s2_t00 * s2_t14 * bi_tip_fz
-            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * bi_tip_fz
-            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * bi_tip_fz
-            - 62.5 * dx * s2_t00 * s2_t07 * bi_tip_fz;
-        let bi_knuckle_fz = bi_knuckle_m3_fz + bi_knuckle_m2_fz + bi_knuckle_m1_fz
-            + bi_tip_fz - 125.0 * dx * s2_t08 * bi_tip_fx
-            - 125.0 * dy * s2_t08 * bi_tip_fy - 7812.5 * s2_t01 * s2_t07 * bi_tip_fz
-            - 7812.5 * s2_t02 * s2_t07 * bi_tip_fz;
+        let bi_knuckle_ax = -0.03 * q1_d * q1_d;
+        let s1_t0 = dx * dx;
+        let s1_t1 = dy * dy;
+        let s1_t2 = libm::sqrt(s1_t0 + s1_t1);
+        let s1_t3 = sphj0(62.5 * s1_t2);
+        let s1_t4 = s1_t3 * s1_t3;
+        let s1_t5 = sphj0(125.0 * s1_t2);
+        let s1_t6 = -7812.5 * s1_t0 * s1_t4;
+        let s1_t7 = -7812.5 * s1_t1 * s1_t4;
+        let s1_t8 = -7812.5 * dx * dy * s1_t4;
+        let bi_soft_r00 = s1_t6 + 1.0;
+        let bi_soft_r01 = s1_t8;
+        let bi_soft_r02 = 125.0 * dx * s1_t5;
+        let bi_soft_r10 = s1_t8;
+        let bi_soft_r11 = s1_t7 + 1.0;
+        let bi_soft_r12 = 125.0 * dy * s1_t5;
+        let bi_soft_r20 = -125.0 * dx * s1_t5;
+        let bi_soft_r21 = -125.0 * dy * s1_t5;
+        let bi_soft_r22 = s1_t6 + s1_t7 + 1.0;
+        let s2_t0 = sphj1(125.0 * s1_t2);
+        let bi_soft_wx = 1953125.0 * dx * dy * s2_t0 * dx_d
+            - 976562.5 * dx * dy * s1_t4 * dx_d - 125.0 * dy_d
+            + 976562.5 * s1_t0 * s1_t4 * dy_d - 1953125.0 * s1_t0 * s2_t0 * dy_d
+            + q1_d * bi_soft_r10;
+        let bi_soft_wy = 125.0 * dx_d - 976562.5 * s1_t1 * s1_t4 * dx_d
+            + 1953125.0 * s1_t1 * s2_t0 * dx_d + 976562.5 * dx * dy * s1_t4 * dy_d
+            - 1953125.0 * dx * dy * s2_t0 * dy_d + q1_d * bi_soft_r11;
+        let bi_soft_wz = 7812.5 * dy * s1_t4 * dx_d - 7812.5 * dx * s1_t4 * dy_d
+            + q1_d * bi_soft_r12;
+        let s3_t0 = sphj1(62.5 * s1_t2);
+        let s3_t1 = dx * dx * dx;
+        let s3_t2 = dy * dy * dy;
+        let s3_t3 = sphj2(125.0 * s1_t2);
+        let s3_t4 = dx_d * dx_d;
+        let s3_t5 = dy_d * dy_d;
+        let bi_soft_dwx = 7629394531.25 * dy * s1_t0 * s1_t3 * s3_t0 * s3_t4
+            - 976562.5 * dy * s1_t4 * s3_t4 + 1953125.0 * dy * s2_t0 * s3_t4
+            - 30517578125.0 * dy * s1_t0 * s3_t3 * s3_t4
+            + 7629394531.25 * dx * s1_t1 * s1_t3 * s3_t0 * dx_d * dy_d
+            - 30517578125.0 * dx * s1_t1 * dx_d * dy_d * s3_t3
+            - 7629394531.25 * s1_t3 * s3_t0 * s3_t1 * dx_d * dy_d
+            + 30517578125.0 * s3_t1 * dx_d * dy_d * s3_t3
+            - 7629394531.25 * dy * s1_t0 * s1_t3 * s3_t0 * s3_t5
+            + 30517578125.0 * dy * s1_t0 * s3_t3 * s3_t5
+            + 976562.5 * dx * s1_t4 * dx_d * dy_d - 1953125.0 * dx * s2_t0 * dx_d * dy_d
+            + 7812.5 * dy * s1_t4 * dx_d * bi_soft_wy
+            - 7812.5 * dx * s1_t4 * dy_d * bi_soft_wy
+            + 1953125.0 * dx * dy * s2_t0 * dy_d * bi_soft_wz
+            - 976562.5 * dx * dy * s1_t4 * dy_d * bi_soft_wz
+            - 1953125.0 * s1_t1 * s2_t0 * dx_d * bi_soft_wz
+            + 976562.5 * s1_t1 * s1_t4 * dx_d * bi_soft_wz - 125.0 * dx_d * bi_soft_wz;
+        let bi_soft_dwy = 7629394531.25 * dx * s1_t1 * s1_t3 * s3_t0 * s3_t4
+            - 30517578125.0 * dx * s1_t1 * s3_t3 * s3_t4
+            + 7629394531.25 * s1_t3 * s3_t0 * s3_t2 * dx_d * dy_d
+            - 30517578125.0 * s3_t2 * dx_d * dy_d * s3_t3
+            - 7629394531.25 * dy * s1_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 30517578125.0 * dy * s1_t0 * dx_d * dy_d * s3_t3
+            + 976562.5 * dx * s1_t4 * s3_t5
+            - 7629394531.25 * dx * s1_t1 * s1_t3 * s3_t0 * s3_t5
+            - 1953125.0 * dx * s2_t0 * s3_t5 + 30517578125.0 * dx * s1_t1 * s3_t3 * s3_t5
+            - 976562.5 * dy * s1_t4 * dx_d * dy_d + 1953125.0 * dy * s2_t0 * dx_d * dy_d
+            - 976562.5 * dx * dy * s1_t4 * dx_d * bi_soft_wz
+            + 1953125.0 * dx * dy * s2_t0 * dx_d * bi_soft_wz - 125.0 * dy_d * bi_soft_wz
+            + 976562.5 * s1_t0 * s1_t4 * dy_d * bi_soft_wz
+            - 1953125.0 * s1_t0 * s2_t0 * dy_d * bi_soft_wz
+            + 7812.5 * dx * s1_t4 * dy_d * bi_soft_wx
+            - 7812.5 * dy * s1_t4 * dx_d * bi_soft_wx;
+        let bi_soft_dwz = 61035156.25 * s1_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            - 61035156.25 * dx * dy * s1_t3 * s3_t0 * s3_t4
+            - 61035156.25 * s1_t1 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 61035156.25 * dx * dy * s1_t3 * s3_t0 * s3_t5 + 125.0 * dx_d * bi_soft_wx
+            - 976562.5 * s1_t1 * s1_t4 * dx_d * bi_soft_wx
+            + 1953125.0 * s1_t1 * s2_t0 * dx_d * bi_soft_wx
+            + 976562.5 * dx * dy * s1_t4 * dy_d * bi_soft_wx
+            - 1953125.0 * dx * dy * s2_t0 * dy_d * bi_soft_wx
+            + 1953125.0 * s1_t0 * s2_t0 * dy_d * bi_soft_wy
+            - 976562.5 * s1_t0 * s1_t4 * dy_d * bi_soft_wy + 125.0 * dy_d * bi_soft_wy
+            - 1953125.0 * dx * dy * s2_t0 * dx_d * bi_soft_wy
+            + 976562.5 * dx * dy * s1_t4 * dx_d * bi_soft_wy;
+        let s4_t0 = dl + 0.06;
+        let s4_t1 = sphj2(62.5 * s1_t2);
+        let s4_t2 = s3_t0 * s3_t0;
+        let s4_t3 = q1_d * q1_d;
+        let bi_soft_ux = 1907348632.8125 * s4_t0 * s3_t1 * s4_t2 * s3_t4
+            + 1907348632.8125 * s4_t0 * s1_t3 * s3_t1 * s4_t1 * s3_t4
+            - 1464843.75 * dx * s4_t0 * s1_t3 * s3_t0 * s3_t4
+            - 976562.5 * dy * s4_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 3814697265.625 * dy * s4_t0 * s1_t0 * dx_d * dy_d * s4_t2
+            + 3814697265.625 * dy * s4_t0 * s1_t0 * s1_t3 * dx_d * dy_d * s4_t1
+            - 488281.25 * dx * s4_t0 * s1_t3 * s3_t0 * s3_t5
+            + 1907348632.8125 * dx * s4_t0 * s1_t1 * s4_t2 * s3_t5
+            + 1907348632.8125 * dx * s4_t0 * s1_t1 * s1_t3 * s4_t1 * s3_t5
+            + 125.0 * s1_t4 * dx_d * dl_d
+            - 976562.5 * s1_t0 * s1_t3 * s3_t0 * dx_d * dl_d
+            - 976562.5 * dx * dy * s1_t3 * s3_t0 * dy_d * dl_d
+            - 62.5 * dx * s4_t0 * s1_t4 * s4_t3
+            - 31250.0 * dx * s4_t0 * s2_t0 * q1_d * dx_d
+            - 31250.0 * dy * s4_t0 * s2_t0 * q1_d * dy_d + 2.0 * s1_t5 * q1_d * dl_d
+            + bi_knuckle_ax;
+        let bi_soft_uy = 1907348632.8125 * dy * s4_t0 * s1_t0 * s4_t2 * s3_t4
+            - 488281.25 * dy * s4_t0 * s1_t3 * s3_t0 * s3_t4
+            + 1907348632.8125 * dy * s4_t0 * s1_t0 * s1_t3 * s4_t1 * s3_t4
+            - 976562.5 * dx * s4_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 3814697265.625 * dx * s4_t0 * s1_t1 * dx_d * dy_d * s4_t2
+            + 3814697265.625 * dx * s4_t0 * s1_t1 * s1_t3 * dx_d * dy_d * s4_t1
+            + 1907348632.8125 * s4_t0 * s3_t2 * s4_t2 * s3_t5
+            + 1907348632.8125 * s4_t0 * s1_t3 * s3_t2 * s4_t1 * s3_t5
+            - 1464843.75 * dy * s4_t0 * s1_t3 * s3_t0 * s3_t5
+            - 976562.5 * dx * dy * s1_t3 * s3_t0 * dx_d * dl_d
+            + 125.0 * s1_t4 * dy_d * dl_d
+            - 976562.5 * s1_t1 * s1_t3 * s3_t0 * dy_d * dl_d + 9.81;
+        let bi_soft_uz = 244140625.0 * s4_t0 * s1_t0 * s3_t3 * s3_t4
+            - 15625.0 * s4_t0 * s2_t0 * s3_t4
+            + 488281250.0 * dx * dy * s4_t0 * dx_d * dy_d * s3_t3
+            - 15625.0 * s4_t0 * s2_t0 * s3_t5
+            + 244140625.0 * s4_t0 * s1_t1 * s3_t3 * s3_t5
+            - 31250.0 * dx * s2_t0 * dx_d * dl_d - 31250.0 * dy * s2_t0 * dy_d * dl_d
+            - s4_t0 * s1_t5 * s4_t3 - 125.0 * dx * s1_t4 * q1_d * dl_d
+            + 976562.5 * dx * dy * s4_t0 * s1_t3 * s3_t0 * q1_d * dy_d
+            + 976562.5 * s4_t0 * s1_t0 * s1_t3 * s3_t0 * q1_d * dx_d
+            - 125.0 * s4_t0 * s1_t4 * q1_d * dx_d;
+        let bi_soft_ax = bi_soft_r00 * bi_soft_ux + bi_soft_r10 * bi_soft_uy
+            + bi_soft_r20 * bi_soft_uz;
+        let bi_soft_ay = bi_soft_r01 * bi_soft_ux + bi_soft_r11 * bi_soft_uy
+            + bi_soft_r21 * bi_soft_uz;
+        let bi_soft_az = bi_soft_r02 * bi_soft_ux + bi_soft_r12 * bi_soft_uy
+            + bi_soft_r22 * bi_soft_uz;
+        let bi_tip_ux = bi_soft_ax + 0.015 * bi_soft_dwy
+            + 0.015 * bi_soft_wx * bi_soft_wz;
+        let bi_tip_uy = bi_soft_ay - 0.015 * bi_soft_dwx
+            + 0.015 * bi_soft_wy * bi_soft_wz;
+        let bi_tip_uz = bi_soft_az - 0.015 * bi_soft_wx * bi_soft_wx
+            - 0.015 * bi_soft_wy * bi_soft_wy;
+        let s7_t00 = 14.087708172407288 * s1_t2;
+        let s7_t01 = 7.043854086203644 * s1_t2;
+        let s7_t02 = sphj0(s7_t01);
+        let s7_t03 = s7_t02 * s7_t02;
+        let s7_t04 = sphj0(s7_t00);
+        let s7_t05 = sphj1(s7_t01);
+        let s7_t06 = sphj1(s7_t00);
+        let s7_t07 = s7_t05 * s7_t05;
+        let s7_t08 = sphj2(s7_t01);
+        let s7_t09 = sphj2(s7_t00);
+        let bi_knuckle_m1_ux = 3908.517709228959 * s4_t0 * s3_t1 * s7_t07 * s3_t4
+            + 3908.517709228959 * s4_t0 * s3_t1 * s7_t02 * s7_t08 * s3_t4
+            - 236.32661631833366 * dx * s4_t0 * s7_t02 * s7_t05 * s3_t4
+            - 157.55107754555578 * dy * s4_t0 * s7_t02 * s7_t05 * dx_d * dy_d
+            + 7817.035418457918 * dy * s4_t0 * s1_t0 * s7_t07 * dx_d * dy_d
+            + 7817.035418457918 * dy * s4_t0 * s1_t0 * s7_t02 * dx_d * dy_d * s7_t08
+            - 78.77553877277789 * dx * s4_t0 * s7_t02 * s7_t05 * s3_t5
+            + 3908.517709228959 * dx * s4_t0 * s1_t1 * s7_t07 * s3_t5
+            + 3908.517709228959 * dx * s4_t0 * s1_t1 * s7_t02 * s7_t08 * s3_t5
+            + 1.5877081724072886 * s7_t03 * dx_d * dl_d
+            - 157.55107754555578 * s1_t0 * s7_t02 * s7_t05 * dx_d * dl_d
+            - 157.55107754555578 * dx * dy * s7_t02 * s7_t05 * dy_d * dl_d
+            - 0.7938540862036443 * dx * s4_t0 * s7_t03 * s4_t3
+            - 44.73433879164 * dx * s4_t0 * s7_t06 * q1_d * dx_d
+            - 44.73433879164 * dy * s4_t0 * s7_t06 * q1_d * dy_d
+            + 0.2254033307585166 * s7_t04 * q1_d * dl_d + bi_knuckle_ax;
+        let bi_knuckle_m1_uy = 3908.517709228959 * dy * s4_t0 * s1_t0 * s7_t07 * s3_t4
+            - 78.77553877277789 * dy * s4_t0 * s7_t02 * s7_t05 * s3_t4
+            + 3908.517709228959 * dy * s4_t0 * s1_t0 * s7_t02 * s7_t08 * s3_t4
+            - 157.55107754555578 * dx * s4_t0 * s7_t02 * s7_t05 * dx_d * dy_d
+            + 7817.035418457918 * dx * s4_t0 * s1_t1 * s7_t07 * dx_d * dy_d
+            + 7817.035418457918 * dx * s4_t0 * s1_t1 * s7_t02 * dx_d * dy_d * s7_t08
+            + 3908.517709228959 * s4_t0 * s3_t2 * s7_t07 * s3_t5
+            + 3908.517709228959 * s4_t0 * s3_t2 * s7_t02 * s7_t08 * s3_t5
+            - 236.32661631833366 * dy * s4_t0 * s7_t02 * s7_t05 * s3_t5
+            - 157.55107754555578 * dx * dy * s7_t02 * s7_t05 * dx_d * dl_d
+            + 1.5877081724072886 * s7_t03 * dy_d * dl_d
+            - 157.55107754555578 * s1_t1 * s7_t02 * s7_t05 * dy_d * dl_d + 9.81;
+        let bi_knuckle_m1_uz = 4439.067205420201 * s4_t0 * s1_t0 * s7_t09 * s3_t4
+            - 22.36716939582 * s4_t0 * s7_t06 * s3_t4
+            + 8878.134410840403 * dx * dy * s4_t0 * dx_d * dy_d * s7_t09
+            - 22.36716939582 * s4_t0 * s7_t06 * s3_t5
+            + 4439.067205420201 * s4_t0 * s1_t1 * s7_t09 * s3_t5
+            - 44.73433879164 * dx * s7_t06 * dx_d * dl_d
+            - 44.73433879164 * dy * s7_t06 * dy_d * dl_d
+            - 0.1127016653792583 * s4_t0 * s7_t04 * s4_t3
+            - 1.5877081724072886 * dx * s7_t03 * q1_d * dl_d
+            + 157.55107754555578 * dx * dy * s4_t0 * s7_t02 * s7_t05 * q1_d * dy_d
+            + 157.55107754555578 * s4_t0 * s1_t0 * s7_t02 * s7_t05 * q1_d * dx_d
+            - 1.5877081724072886 * s4_t0 * s7_t03 * q1_d * dx_d;
+        let s8_t00 = 62.5 * s1_t2;
+        let s8_t01 = 31.25 * s1_t2;
+        let s8_t02 = sphj0(s8_t01);
+        let s8_t03 = s8_t02 * s8_t02;
+        let s8_t04 = sphj0(s8_t00);
+        let s8_t05 = sphj1(s8_t01);
+        let s8_t06 = sphj1(s8_t00);
+        let s8_t07 = s8_t05 * s8_t05;
+        let s8_t08 = sphj2(s8_t01);
+        let s8_t09 = sphj2(s8_t00);
+        let bi_knuckle_m2_ux = 29802322.387695313 * s4_t0 * s3_t1 * s8_t07 * s3_t4
+            + 29802322.387695313 * s4_t0 * s3_t1 * s8_t02 * s8_t08 * s3_t4
+            - 91552.734375 * dx * s4_t0 * s8_t02 * s8_t05 * s3_t4
+            - 61035.15625 * dy * s4_t0 * s8_t02 * s8_t05 * dx_d * dy_d
+            + 59604644.775390625 * dy * s4_t0 * s1_t0 * s8_t07 * dx_d * dy_d
+            + 59604644.775390625 * dy * s4_t0 * s1_t0 * s8_t02 * dx_d * dy_d * s8_t08
+            - 30517.578125 * dx * s4_t0 * s8_t02 * s8_t05 * s3_t5
+            + 29802322.387695313 * dx * s4_t0 * s1_t1 * s8_t07 * s3_t5
+            + 29802322.387695313 * dx * s4_t0 * s1_t1 * s8_t02 * s8_t08 * s3_t5
+            + 31.25 * s8_t03 * dx_d * dl_d
+            - 61035.15625 * s1_t0 * s8_t02 * s8_t05 * dx_d * dl_d
+            - 61035.15625 * dx * dy * s8_t02 * s8_t05 * dy_d * dl_d
+            - 15.625 * dx * s4_t0 * s8_t03 * s4_t3 + s8_t04 * q1_d * dl_d
+            - 3906.25 * dx * s4_t0 * s8_t06 * q1_d * dx_d
+            - 3906.25 * dy * s4_t0 * s8_t06 * q1_d * dy_d + bi_knuckle_ax;
+        let bi_knuckle_m2_uy = 29802322.387695313 * dy * s4_t0 * s1_t0 * s8_t07 * s3_t4
+            - 30517.578125 * dy * s4_t0 * s8_t02 * s8_t05 * s3_t4
+            + 29802322.387695313 * dy * s4_t0 * s1_t0 * s8_t02 * s8_t08 * s3_t4
+            - 61035.15625 * dx * s4_t0 * s8_t02 * s8_t05 * dx_d * dy_d
+            + 59604644.775390625 * dx * s4_t0 * s1_t1 * s8_t07 * dx_d * dy_d
+            + 59604644.775390625 * dx * s4_t0 * s1_t1 * s8_t02 * dx_d * dy_d * s8_t08
+            + 29802322.387695313 * s4_t0 * s3_t2 * s8_t07 * s3_t5
+            + 29802322.387695313 * s4_t0 * s3_t2 * s8_t02 * s8_t08 * s3_t5
+            - 91552.734375 * dy * s4_t0 * s8_t02 * s8_t05 * s3_t5
+            - 61035.15625 * dx * dy * s8_t02 * s8_t05 * dx_d * dl_d
+            + 31.25 * s8_t03 * dy_d * dl_d
+            - 61035.15625 * s1_t1 * s8_t02 * s8_t05 * dy_d * dl_d + 9.81;
+        let bi_knuckle_m2_uz = 7629394.53125 * s4_t0 * s1_t0 * s8_t09 * s3_t4
+            - 1953.125 * s4_t0 * s8_t06 * s3_t4
+            + 15258789.0625 * dx * dy * s4_t0 * dx_d * dy_d * s8_t09
+            - 1953.125 * s4_t0 * s8_t06 * s3_t5
+            + 7629394.53125 * s4_t0 * s1_t1 * s8_t09 * s3_t5
+            - 3906.25 * dx * s8_t06 * dx_d * dl_d - 3906.25 * dy * s8_t06 * dy_d * dl_d
+            - 0.5 * s4_t0 * s8_t04 * s4_t3 - 31.25 * dx * s8_t03 * q1_d * dl_d
+            + 61035.15625 * dx * dy * s4_t0 * s8_t02 * s8_t05 * q1_d * dy_d
+            + 61035.15625 * s4_t0 * s1_t0 * s8_t02 * s8_t05 * q1_d * dx_d
+            - 31.25 * s4_t0 * s8_t03 * q1_d * dx_d;
+        let s9_t00 = 110.91229182759271 * s1_t2;
+        let s9_t01 = 55.456145913796355 * s1_t2;
+        let s9_t02 = sphj0(s9_t01);
+        let s9_t03 = s9_t02 * s9_t02;
+        let s9_t04 = sphj0(s9_t00);
+        let s9_t05 = sphj1(s9_t01);
+        let s9_t06 = sphj1(s9_t00);
+        let s9_t07 = s9_t05 * s9_t05;
+        let s9_t08 = sphj2(s9_t01);
+        let s9_t09 = sphj2(s9_t00);
+        let bi_knuckle_m3_ux = 930782224.2947906 * s4_t0 * s3_t1 * s9_t07 * s3_t4
+            + 930782224.2947906 * s4_t0 * s3_t1 * s9_t02 * s9_t08 * s3_t4
+            - 907966.7983836816 * dx * s4_t0 * s9_t02 * s9_t05 * s3_t4
+            - 605311.1989224544 * dy * s4_t0 * s9_t02 * s9_t05 * dx_d * dy_d
+            + 1861564448.5895813 * dy * s4_t0 * s1_t0 * s9_t07 * dx_d * dy_d
+            + 1861564448.5895813 * dy * s4_t0 * s1_t0 * s9_t02 * dx_d * dy_d * s9_t08
+            - 302655.5994612272 * dx * s4_t0 * s9_t02 * s9_t05 * s3_t5
+            + 930782224.2947906 * dx * s4_t0 * s1_t1 * s9_t07 * s3_t5
+            + 930782224.2947906 * dx * s4_t0 * s1_t1 * s9_t02 * s9_t08 * s3_t5
+            + 98.41229182759271 * s9_t03 * dx_d * dl_d
+            - 605311.1989224544 * s1_t0 * s9_t02 * s9_t05 * dx_d * dl_d
+            - 605311.1989224544 * dx * dy * s9_t02 * s9_t05 * dy_d * dl_d
+            - 49.206145913796355 * dx * s4_t0 * s9_t03 * s4_t3
+            - 21830.26566120836 * dx * s4_t0 * s9_t06 * q1_d * dx_d
+            - 21830.26566120836 * dy * s4_t0 * s9_t06 * q1_d * dy_d
+            + 1.7745966692414834 * s9_t04 * q1_d * dl_d + bi_knuckle_ax;
+        let bi_knuckle_m3_uy = 930782224.2947906 * dy * s4_t0 * s1_t0 * s9_t07 * s3_t4
+            - 302655.5994612272 * dy * s4_t0 * s9_t02 * s9_t05 * s3_t4
+            + 930782224.2947906 * dy * s4_t0 * s1_t0 * s9_t02 * s9_t08 * s3_t4
+            - 605311.1989224544 * dx * s4_t0 * s9_t02 * s9_t05 * dx_d * dy_d
+            + 1861564448.5895813 * dx * s4_t0 * s1_t1 * s9_t07 * dx_d * dy_d
+            + 1861564448.5895813 * dx * s4_t0 * s1_t1 * s9_t02 * dx_d * dy_d * s9_t08
+            + 930782224.2947906 * s4_t0 * s3_t2 * s9_t07 * s3_t5
+            + 930782224.2947906 * s4_t0 * s3_t2 * s9_t02 * s9_t08 * s3_t5
+            - 907966.7983836816 * dy * s4_t0 * s9_t02 * s9_t05 * s3_t5
+            - 605311.1989224544 * dx * dy * s9_t02 * s9_t05 * dx_d * dl_d
+            + 98.41229182759271 * s9_t03 * dy_d * dl_d
+            - 605311.1989224544 * s1_t1 * s9_t02 * s9_t05 * dy_d * dl_d + 9.81;
+        let bi_knuckle_m3_uz = 134272904.68279457 * s4_t0 * s1_t0 * s9_t09 * s3_t4
+            - 10915.13283060418 * s4_t0 * s9_t06 * s3_t4
+            + 268545809.36558914 * dx * dy * s4_t0 * dx_d * dy_d * s9_t09
+            - 10915.13283060418 * s4_t0 * s9_t06 * s3_t5
+            + 134272904.68279457 * s4_t0 * s1_t1 * s9_t09 * s3_t5
+            - 21830.26566120836 * dx * s9_t06 * dx_d * dl_d
+            - 21830.26566120836 * dy * s9_t06 * dy_d * dl_d
+            - 0.8872983346207417 * s4_t0 * s9_t04 * s4_t3
+            - 98.41229182759271 * dx * s9_t03 * q1_d * dl_d
+            + 605311.1989224544 * dx * dy * s4_t0 * s9_t02 * s9_t05 * q1_d * dy_d
+            + 605311.1989224544 * s4_t0 * s1_t0 * s9_t02 * s9_t05 * q1_d * dx_d
+            - 98.41229182759271 * s4_t0 * s9_t03 * q1_d * dx_d;
+        let bi_knuckle_m3_fbx = 0.005555555555555552 * bi_knuckle_m3_ux;
+        let bi_knuckle_m3_fby = 0.005555555555555552 * bi_knuckle_m3_uy;
+        let bi_knuckle_m3_fbz = 0.005555555555555552 * bi_knuckle_m3_uz;
+        let bi_knuckle_m2_fbx = 0.008888888888888889 * bi_knuckle_m2_ux;
+        let bi_knuckle_m2_fby = 0.008888888888888889 * bi_knuckle_m2_uy;
+        let bi_knuckle_m2_fbz = 0.008888888888888889 * bi_knuckle_m2_uz;
+        let bi_knuckle_m1_fbx = 0.005555555555555552 * bi_knuckle_m1_ux;
+        let bi_knuckle_m1_fby = 0.005555555555555552 * bi_knuckle_m1_uy;
+        let bi_knuckle_m1_fbz = 0.005555555555555552 * bi_knuckle_m1_uz;
+        let bi_tip_fbx = 0.005 * bi_tip_ux;
+        let bi_tip_fby = 0.005 * bi_tip_uy;
+        let bi_tip_fbz = 0.005 * bi_tip_uz;
+        let bi_tip_iwx = 1e-8 * bi_soft_wx;
+        let bi_tip_iwy = 1e-8 * bi_soft_wy;
+        let bi_tip_iwz = 1e-8 * bi_soft_wz;
+        let bi_tip_nx = 1e-8 * bi_soft_dwx + bi_soft_wy * bi_tip_iwz
+            - bi_soft_wz * bi_tip_iwy;
+        let bi_tip_ny = 1e-8 * bi_soft_dwy + bi_soft_wz * bi_tip_iwx
+            - bi_soft_wx * bi_tip_iwz;
+        let bi_tip_nz = 1e-8 * bi_soft_dwz + bi_soft_wx * bi_tip_iwy
+            - bi_soft_wy * bi_tip_iwx;
+        let bi_soft_nx = bi_tip_nx - 0.015 * bi_tip_fby;
+        let bi_soft_ny = bi_tip_ny + 0.015 * bi_tip_fbx;
+        let bi_soft_rfx = bi_soft_r00 * bi_tip_fbx + bi_soft_r01 * bi_tip_fby
+            + bi_soft_r02 * bi_tip_fbz;
+        let bi_soft_rfz = bi_soft_r20 * bi_tip_fbx + bi_soft_r21 * bi_tip_fby
+            + bi_soft_r22 * bi_tip_fbz;
+        let bi_knuckle_fz = bi_knuckle_m3_fbz + bi_knuckle_m2_fbz + bi_knuckle_m1_fbz
+            + bi_soft_rfz;
+        let bi_knuckle_ny = 0.8872983346207417 * s4_t0 * s9_t04 * bi_knuckle_m3_fbx
+            - 49.206145913796355 * dx * s4_t0 * s9_t03 * bi_knuckle_m3_fbz
+            + 0.5 * s4_t0 * s8_t04 * bi_knuckle_m2_fbx
+            - 15.625 * dx * s4_t0 * s8_t03 * bi_knuckle_m2_fbz
+            + 0.1127016653792583 * s4_t0 * s7_t04 * bi_knuckle_m1_fbx
+            - 0.7938540862036443 * dx * s4_t0 * s7_t03 * bi_knuckle_m1_fbz
+            + bi_soft_r10 * bi_soft_nx + bi_soft_r11 * bi_soft_ny
+            + bi_soft_r12 * bi_tip_nz + s4_t0 * s1_t5 * bi_soft_rfx
+            - 62.5 * dx * s4_t0 * s1_t4 * bi_soft_rfz;
         // D and tau - C qd - G - F for the solve
-        let s18_t00 = 62.5 * s2_t00 * s2_t07;
-        let s18_t01 = 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15;
-        let s18_t02 = 7812.5 * dx * s2_t00 * s2_t07 * s2_t08
-            - 15625.0 * dx * s2_t00 * s2_t09
-            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11
-            - 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t11
-            + 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09;
-        let s18_t03 = s18_t00 - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10
-            - 14648.4375 * s2_t02 * s2_t07 + 29296.875 * s2_t02 * s2_t09
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12
-            + 3814697265.625 * s2_t00 * s2_t10 * s3_t01 * s2_t15 + s18_t01
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 + 1.875;
-        let s18_t04 = 14648.4375 * dx * dy * s2_t07
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10
-            - 29296.875 * dx * dy * s2_t09 - 488281.25 * dx * dy * s2_t00 * s2_t12
-            + 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15
-            + 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09;
-        let s18_t05 = 7812.5 * dy * s2_t00 * s2_t07 * s2_t08
-            - 15625.0 * dy * s2_t00 * s2_t09
-            - 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10
-            - 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13
-            + 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09
-            + 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t13;
-        let s18_t06 = s18_t00 - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 + s18_t01
-            + 29296.875 * s2_t01 * s2_t09 - 14648.4375 * s2_t01 * s2_t07
-            - 488281.25 * s2_t00 * s2_t02 * s2_t12
-            + 3814697265.625 * s2_t00 * s2_t10 * s3_t00 * s2_t15
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 + 1.875;
-        let s18_t07 = 62.5 * dx * s2_t07 - 488281.25 * s2_t11 * s2_t12
-            - 488281.25 * dx * s2_t02 * s2_t12 - 125.0 * dx * s2_t14;
-        let s18_t08 = 62.5 * dy * s2_t07 - 488281.25 * dy * s2_t01 * s2_t12
-            - 488281.25 * s2_t12 * s2_t13 - 125.0 * dy * s2_t14;
-        let s18_t09 = s2_t00 * s2_t08 - 117.1875 * s2_t02 * s2_t07
-            + 915527.34375 * s2_t12 * s3_t01 + 915527.34375 * s2_t01 * s2_t02 * s2_t12
-            - 234.375 * s2_t01 * s2_t07 + 3.75 * dx * s2_t08 + 234.375 * s2_t01 * s2_t14
+        let s18_t00 = 62.5 * s4_t0 * s1_t4;
+        let s18_t01 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
+        let s18_t02 = dy * dy * dy * dy;
+        let s18_t03 = dx * dx * dx * dx;
+        let s18_t04 = s1_t5 * s1_t5;
+        let s18_t05 = s1_t3 * s1_t3 * s1_t3;
+        let s18_t06 = 3814697265.625 * s4_t0 * s1_t0 * s1_t1 * s3_t0 * s18_t05;
+        let s18_t07 = 7812.5 * dx * s4_t0 * s1_t4 * s1_t5 - 15625.0 * dx * s4_t0 * s2_t0
+            - 61035156.25 * s4_t0 * s1_t3 * s1_t5 * s3_t0 * s3_t1
+            - 61035156.25 * dx * s4_t0 * s1_t1 * s1_t3 * s1_t5 * s3_t0
+            + 122070312.5 * s4_t0 * s1_t4 * s2_t0 * s3_t1
+            + 122070312.5 * dx * s4_t0 * s1_t1 * s1_t4 * s2_t0;
+        let s18_t08 = s18_t00 - 488281.25 * s4_t0 * s1_t0 * s1_t3 * s3_t0
+            - 14648.4375 * s1_t1 * s1_t4 + 29296.875 * s1_t1 * s2_t0
+            - 488281.25 * s4_t0 * s1_t0 * s18_t01
+            + 3814697265.625 * s4_t0 * s3_t0 * s18_t03 * s18_t05 + s18_t06
+            + 1953125.0 * s4_t0 * s1_t0 * s1_t5 * s2_t0 + 1.875;
+        let s18_t09 = 14648.4375 * dx * dy * s1_t4
+            - 488281.25 * dx * dy * s4_t0 * s1_t3 * s3_t0 - 29296.875 * dx * dy * s2_t0
+            - 488281.25 * dx * dy * s4_t0 * s18_t01
+            + 3814697265.625 * dy * s4_t0 * s3_t0 * s3_t1 * s18_t05
+            + 3814697265.625 * dx * s4_t0 * s3_t0 * s3_t2 * s18_t05
+            + 1953125.0 * dx * dy * s4_t0 * s1_t5 * s2_t0;
+        let s18_t10 = 7812.5 * dy * s4_t0 * s1_t4 * s1_t5 - 15625.0 * dy * s4_t0 * s2_t0
+            - 61035156.25 * dy * s4_t0 * s1_t0 * s1_t3 * s1_t5 * s3_t0
+            - 61035156.25 * s4_t0 * s1_t3 * s1_t5 * s3_t0 * s3_t2
+            + 122070312.5 * dy * s4_t0 * s1_t0 * s1_t4 * s2_t0
+            + 122070312.5 * s4_t0 * s1_t4 * s2_t0 * s3_t2;
+        let s18_t11 = s18_t00 - 488281.25 * s4_t0 * s1_t1 * s1_t3 * s3_t0 + s18_t06
+            + 29296.875 * s1_t0 * s2_t0 - 14648.4375 * s1_t0 * s1_t4
+            - 488281.25 * s4_t0 * s1_t1 * s18_t01
+            + 3814697265.625 * s4_t0 * s3_t0 * s18_t02 * s18_t05
+            + 1953125.0 * s4_t0 * s1_t1 * s1_t5 * s2_t0 + 1.875;
+        let s18_t12 = 62.5 * dx * s1_t4 - 488281.25 * s3_t1 * s18_t01
+            - 488281.25 * dx * s1_t1 * s18_t01 - 125.0 * dx * s18_t04;
+        let s18_t13 = 62.5 * dy * s1_t4 - 488281.25 * dy * s1_t0 * s18_t01
+            - 488281.25 * s18_t01 * s3_t2 - 125.0 * dy * s18_t04;
+        let s18_t14 = s4_t0 * s1_t5 - 117.1875 * s1_t1 * s1_t4
+            + 915527.34375 * s18_t01 * s18_t03 + 915527.34375 * s1_t0 * s1_t1 * s18_t01
+            - 234.375 * s1_t0 * s1_t4 + 3.75 * dx * s1_t5 + 234.375 * s1_t0 * s18_t04
             + 0.015;
-        let s18_t10 = 915527.34375 * dy * s2_t11 * s2_t12 - 117.1875 * dx * dy * s2_t07
-            + 915527.34375 * dx * s2_t12 * s2_t13 + 3.75 * dy * s2_t08
-            + 234.375 * dx * dy * s2_t14;
-        let s18_t11 = 125.0 * dx * s2_t00 * s2_t14 - 62.5 * dx * s2_t00 * s2_t07
-            + 234.375 * s2_t01 * s2_t07 + 488281.25 * s2_t00 * s2_t11 * s2_t12
-            + 234.375 * s2_t02 * s2_t07 + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12
-            - 0.03;
-        let s18_t12 = 0.005 * s18_t04 * s18_t04;
-        let s18_t13 = 9536.7431640625 * s2_t01 * s2_t02 * s2_t12;
-        let s18_t14 = 38146.97265625 * s2_t01 * s2_t02 * s3_t02;
-        let s18_t15 = -38146.97265625 * s2_t01 * s2_t02 * s2_t07 * s2_t09;
-        let s18_t16 = s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06;
-        let s18_t17 = s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06
-            * s2_t06;
-        let s18_t18 = s2_t08 * s2_t08 * s2_t08 * s2_t08;
-        let s18_t19 = s2_t00 * s2_t00;
-        let s18_t20 = s6_t4 * s6_t4;
-        let s18_t21 = s6_t2 * s6_t2 * s6_t2 * s6_t2;
-        let s18_t22 = s6_t2 * s6_t2 * s6_t2;
-        let s18_t23 = s6_t6 * s6_t6;
-        let s18_t24 = 0.0035011350565679043 * s18_t19 * s18_t21;
-        let s18_t25 = 34.47547504967461 * s2_t01 * s2_t02 * s6_t3 * s18_t19 * s7_t0;
-        let s18_t26 = s8_t4 * s8_t4;
-        let s18_t27 = s8_t2 * s8_t2 * s8_t2 * s8_t2;
-        let s18_t28 = s8_t2 * s8_t2 * s8_t2;
-        let s18_t29 = s8_t6 * s8_t6;
-        let s18_t30 = 2.170138888888889 * s18_t19 * s18_t27;
-        let s18_t31 = 8278422.88547092 * s2_t01 * s2_t02 * s8_t3 * s18_t19 * s9_t0;
-        let s18_t32 = s10_t4 * s10_t4;
-        let s18_t33 = s10_t2 * s10_t2 * s10_t2 * s10_t2;
-        let s18_t34 = s10_t2 * s10_t2 * s10_t2;
-        let s18_t35 = s10_t6 * s10_t6;
-        let s18_t36 = 13.451359976054535 * s18_t19 * s18_t33;
-        let s18_t37 = 508891177.140193 * s2_t01 * s2_t02 * s10_t3 * s18_t19 * s11_t0;
-        let d0_0 = 0.005 * s18_t09 * s18_t09 + 0.005 * s18_t10 * s18_t10
-            + 0.005 * s18_t11 * s18_t11 + 0.6103515625 * s2_t01 * s2_t02 * s2_t12
-            + 0.6103515625 * s2_t12 * s3_t00 - 0.00015625 * s2_t02 * s2_t07
-            + 0.00015625 * s2_t02 * s2_t14 + 7.056480766254612e-5 * s18_t19 * s18_t20
-            + 0.0035011350565679043 * s2_t01 * s18_t19 * s18_t21
-            + 0.00026461802873454794 * dx * s2_t00 * s6_t3
-            + 0.0022222222222222222 * s18_t19 * s18_t26
-            + 2.170138888888889 * s2_t01 * s18_t19 * s18_t27
-            + 0.008333333333333333 * dx * s2_t00 * s8_t3
-            + 0.004373879636781896 * s18_t19 * s18_t32
-            + 13.451359976054535 * s2_t01 * s18_t19 * s18_t33
-            + 0.01640204863793211 * dx * s2_t00 * s10_t3 + 2.1009999999999994e-5;
-        let d0_1 = 0.01953125 * s2_t02 * s2_t09 + 0.005 * s18_t03 * s18_t09
-            + 0.005 * s18_t04 * s18_t10 + 0.005 * s18_t02 * s18_t11
-            + 76.2939453125 * s2_t01 * s2_t02 * s2_t12
-            - 152.587890625 * s2_t01 * s2_t02 * s2_t07 * s2_t09
-            + 76.2939453125 * s2_t12 * s3_t00 - 152.587890625 * s2_t07 * s2_t09 * s3_t00
-            - 0.01953125 * s2_t02 * s2_t07 + 0.009765625 * s2_t02 * s2_t07 * s2_t08
-            + 0.0004970482087959996 * s6_t3 * s6_t4 * s18_t19
-            - 0.04932296894911332 * s2_t01 * s6_t2 * s6_t4 * s6_t5 * s18_t19
-            + 0.0037278615659699973 * dx * s2_t00 * s6_t6
-            + 0.09864593789822663 * s2_t01 * s6_t3 * s6_t6 * s18_t19
-            + 0.06944444444444445 * s8_t3 * s8_t4 * s18_t19
-            - 135.63368055555554 * s2_t01 * s8_t2 * s8_t4 * s18_t19 * s8_t5
-            + 0.5208333333333334 * dx * s2_t00 * s8_t6
-            + 271.2673611111111 * s2_t01 * s8_t3 * s18_t19 * s8_t6
-            + 0.24255850734675943 * s10_t3 * s10_t4 * s18_t19
-            - 1491.9211631421608 * s2_t01 * s10_t2 * s10_t4 * s18_t19 * s10_t5
-            + 1.8191888051006957 * dx * s2_t00 * s10_t6
-            + 2983.8423262843226 * s2_t01 * s10_t3 * s18_t19 * s10_t6 + 1.25e-6;
-        let d0_2 = 0.005 * s18_t04 * s18_t09 - 0.01953125 * dx * dy * s2_t09
-            + 0.005 * s18_t06 * s18_t10 + 0.005 * s18_t05 * s18_t11
-            - 76.2939453125 * dy * s2_t11 * s2_t12
-            + 152.587890625 * dy * s2_t07 * s2_t09 * s2_t11
-            - 76.2939453125 * dx * s2_t12 * s2_t13
-            + 152.587890625 * dx * s2_t07 * s2_t09 * s2_t13
-            - 0.009765625 * dx * dy * s2_t07 * s2_t08 + 0.01953125 * dx * dy * s2_t07
-            - 0.04932296894911332 * dx * dy * s6_t2 * s6_t4 * s6_t5 * s18_t19
-            + 0.0037278615659699973 * dy * s2_t00 * s6_t6
-            + 0.09864593789822663 * dx * dy * s6_t3 * s6_t6 * s18_t19
-            - 135.63368055555554 * dx * dy * s8_t2 * s8_t4 * s18_t19 * s8_t5
-            + 0.5208333333333334 * dy * s2_t00 * s8_t6
-            + 271.2673611111111 * dx * dy * s8_t3 * s18_t19 * s8_t6
-            - 1491.9211631421608 * dx * dy * s10_t2 * s10_t4 * s18_t19 * s10_t5
-            + 1.8191888051006957 * dy * s2_t00 * s10_t6
-            + 2983.8423262843226 * dx * dy * s10_t3 * s18_t19 * s10_t6;
-        let d0_3 = 0.005 * s18_t07 * s18_t09 + 0.005 * s18_t08 * s18_t10
-            - 0.00015 * s2_t08 + 0.625 * dx * s2_t00 * s2_t08 * s2_t08 * s2_t08
-            - 0.3125 * dx * s2_t00 * s2_t07 * s2_t08
-            + 1.171875 * s2_t01 * s2_t07 * s2_t08
-            + 2441.40625 * s2_t00 * s2_t08 * s2_t11 * s2_t12
-            + 1.171875 * s2_t02 * s2_t07 * s2_t08
-            + 2441.40625 * dx * s2_t00 * s2_t02 * s2_t08 * s2_t12
-            - 1.8783610896543038e-5 * s6_t4 - 0.00013333333333333334 * s8_t4
-            - 0.0001478830557701235 * s10_t4;
-        let d1_1 = 0.005 * s18_t03 * s18_t03 + s18_t12 + 0.005 * s18_t02 * s18_t02
-            + s18_t13 + s18_t14 + s18_t15 + 9536.7431640625 * s2_t12 * s3_t00
-            + 38146.97265625 * s3_t00 * s3_t02 - 2.44140625 * s2_t02 * s2_t07
-            + 4.8828125 * s2_t02 * s2_t09 - 38146.97265625 * s2_t07 * s2_t09 * s3_t00
-            + 0.6103515625 * s2_t02 * s2_t12 + s18_t24
-            + 34.47547504967461 * s3_t01 * s6_t3 * s18_t19 * s7_t0
-            - 0.6948475927518145 * s2_t01 * s6_t5 * s18_t19 * s18_t22 + s18_t25
-            + 2.7793903710072585 * s2_t01 * s18_t19 * s18_t23 + s18_t30
-            + 8278422.88547092 * s3_t01 * s8_t3 * s18_t19 * s9_t0
-            - 8477.105034722223 * s2_t01 * s18_t19 * s8_t5 * s18_t28 + s18_t31
-            + 33908.42013888889 * s2_t01 * s18_t19 * s18_t29 + s18_t36
-            + 508891177.140193 * s3_t01 * s10_t3 * s18_t19 * s11_t0
-            - 165472.3954301849 * s2_t01 * s18_t19 * s10_t5 * s18_t34 + s18_t37
-            + 661889.5817207396 * s2_t01 * s18_t19 * s18_t35 + 0.00015625;
-        let d1_2 = 0.005 * s18_t03 * s18_t04 + 0.005 * s18_t04 * s18_t06
-            + 0.005 * s18_t02 * s18_t05 - 9536.7431640625 * dy * s2_t11 * s2_t12
-            - 38146.97265625 * dy * s2_t11 * s3_t02
-            + 38146.97265625 * dy * s2_t07 * s2_t09 * s2_t11
-            - 9536.7431640625 * dx * s2_t12 * s2_t13
-            - 38146.97265625 * dx * s2_t13 * s3_t02
-            + 38146.97265625 * dx * s2_t07 * s2_t09 * s2_t13
-            - 0.6103515625 * dx * dy * s2_t12 + 2.44140625 * dx * dy * s2_t07
-            - 4.8828125 * dx * dy * s2_t09
-            + 34.47547504967461 * dy * s2_t11 * s6_t3 * s18_t19 * s7_t0
-            + 34.47547504967461 * dx * s2_t13 * s6_t3 * s18_t19 * s7_t0
-            + 2.7793903710072585 * dx * dy * s18_t19 * s18_t23
-            - 0.6948475927518145 * dx * dy * s6_t5 * s18_t19 * s18_t22
-            + 8278422.88547092 * dy * s2_t11 * s8_t3 * s18_t19 * s9_t0
-            + 8278422.88547092 * dx * s2_t13 * s8_t3 * s18_t19 * s9_t0
-            + 33908.42013888889 * dx * dy * s18_t19 * s18_t29
-            - 8477.105034722223 * dx * dy * s18_t19 * s8_t5 * s18_t28
-            + 508891177.140193 * dy * s2_t11 * s10_t3 * s18_t19 * s11_t0
-            + 508891177.140193 * dx * s2_t13 * s10_t3 * s18_t19 * s11_t0
-            + 661889.5817207396 * dx * dy * s18_t19 * s18_t35
-            - 165472.3954301849 * dx * dy * s18_t19 * s10_t5 * s18_t34;
-        let d1_3 = 0.005 * s18_t03 * s18_t07 + 0.005 * s18_t04 * s18_t08
-            - 78.125 * dx * s2_t00 * s2_t08 * s2_t09
-            + 39.0625 * dx * s2_t00 * s2_t07 * s2_t14
-            - 305175.78125 * s2_t00 * s2_t06 * s2_t10 * s2_t11 * s2_t14
-            - 305175.78125 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t10 * s2_t14
-            + 610351.5625 * s2_t00 * s2_t07 * s2_t08 * s2_t09 * s2_t11
-            + 610351.5625 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t08 * s2_t09
-            + 0.0035011350565679043 * dx * s2_t00 * s18_t21
-            - 0.34742379637590726 * s2_t00 * s2_t11 * s6_t5 * s18_t22
-            - 0.34742379637590726 * dx * s2_t00 * s2_t02 * s6_t5 * s18_t22
-            - 0.014004540226271617 * dx * s2_t00 * s6_t4 * s6_t6
-            + 2.170138888888889 * dx * s2_t00 * s18_t27
-            - 4238.552517361111 * s2_t00 * s2_t11 * s8_t5 * s18_t28
-            - 4238.552517361111 * dx * s2_t00 * s2_t02 * s8_t5 * s18_t28
-            - 8.680555555555555 * dx * s2_t00 * s8_t4 * s8_t6
-            + 13.451359976054535 * dx * s2_t00 * s18_t33
-            - 82736.19771509245 * s2_t00 * s2_t11 * s10_t5 * s18_t34
-            - 82736.19771509245 * dx * s2_t00 * s2_t02 * s10_t5 * s18_t34
-            - 53.80543990421814 * dx * s2_t00 * s10_t4 * s10_t6;
-        let d2_2 = s18_t12 + s18_t13 + s18_t14 + s18_t15 + 0.005 * s18_t06 * s18_t06
-            + 0.005 * s18_t05 * s18_t05 + 9536.7431640625 * s2_t12 * s3_t01
-            + 38146.97265625 * s3_t01 * s3_t02 - 2.44140625 * s2_t01 * s2_t07
-            + 4.8828125 * s2_t01 * s2_t09 - 38146.97265625 * s2_t07 * s2_t09 * s3_t01
-            + 0.6103515625 * s2_t01 * s2_t12 + s18_t24 + s18_t25
-            + 34.47547504967461 * s3_t00 * s6_t3 * s18_t19 * s7_t0
-            - 0.6948475927518145 * s2_t02 * s6_t5 * s18_t19 * s18_t22
-            + 2.7793903710072585 * s2_t02 * s18_t19 * s18_t23 + s18_t30 + s18_t31
-            + 8278422.88547092 * s3_t00 * s8_t3 * s18_t19 * s9_t0
-            - 8477.105034722223 * s2_t02 * s18_t19 * s8_t5 * s18_t28
-            + 33908.42013888889 * s2_t02 * s18_t19 * s18_t29 + s18_t36 + s18_t37
-            + 508891177.140193 * s3_t00 * s10_t3 * s18_t19 * s11_t0
-            - 165472.3954301849 * s2_t02 * s18_t19 * s10_t5 * s18_t34
-            + 661889.5817207396 * s2_t02 * s18_t19 * s18_t35 + 0.00015625;
-        let d2_3 = 0.005 * s18_t04 * s18_t07 + 0.005 * s18_t06 * s18_t08
-            - 78.125 * dy * s2_t00 * s2_t08 * s2_t09
-            - 305175.78125 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t10 * s2_t14
-            + 39.0625 * dy * s2_t00 * s2_t07 * s2_t14
-            - 305175.78125 * s2_t00 * s2_t06 * s2_t10 * s2_t13 * s2_t14
-            + 610351.5625 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t08 * s2_t09
-            + 610351.5625 * s2_t00 * s2_t07 * s2_t08 * s2_t09 * s2_t13
-            - 0.34742379637590726 * dy * s2_t00 * s2_t01 * s6_t5 * s18_t22
-            + 0.0035011350565679043 * dy * s2_t00 * s18_t21
-            - 0.34742379637590726 * s2_t00 * s2_t13 * s6_t5 * s18_t22
-            - 0.014004540226271617 * dy * s2_t00 * s6_t4 * s6_t6
-            - 4238.552517361111 * dy * s2_t00 * s2_t01 * s8_t5 * s18_t28
-            + 2.170138888888889 * dy * s2_t00 * s18_t27
-            - 4238.552517361111 * s2_t00 * s2_t13 * s8_t5 * s18_t28
-            - 8.680555555555555 * dy * s2_t00 * s8_t4 * s8_t6
-            - 82736.19771509245 * dy * s2_t00 * s2_t01 * s10_t5 * s18_t34
-            + 13.451359976054535 * dy * s2_t00 * s18_t33
-            - 82736.19771509245 * s2_t00 * s2_t13 * s10_t5 * s18_t34
-            - 53.80543990421814 * dy * s2_t00 * s10_t4 * s10_t6;
-        let d3_3 = 1220703.125 * s2_t01 * s2_t02 * s2_t12 * s2_t14
-            + 3576278686.5234375 * s2_t02 * s3_t01 * s18_t17
-            - 610351.5625 * s2_t01 * s2_t02 * s18_t16
-            + 3576278686.5234375 * s2_t01 * s3_t00 * s18_t17
-            + 610351.5625 * s2_t12 * s3_t00 * s2_t14 - 78.125 * s2_t02 * s2_t07 * s2_t14
-            - 305175.78125 * s3_t00 * s18_t16 + 78.125 * s2_t02 * s18_t18
-            + 1192092895.5078125 * s18_t17 * dy * dy * dy * dy * dy * dy
-            + 19.53125 * s2_t02 * s2_t12 + 610351.5625 * s2_t12 * s3_t01 * s2_t14
-            - 78.125 * s2_t01 * s2_t07 * s2_t14 - 305175.78125 * s3_t01 * s18_t16
-            + 78.125 * s2_t01 * s18_t18
-            + 1192092895.5078125 * dx * dx * dx * dx * dx * dx * s18_t17
-            + 19.53125 * s2_t01 * s2_t12 + 0.005 * s2_t14
-            + 0.0035011350565679043 * s2_t01 * s18_t21
-            + 0.0035011350565679043 * s2_t02 * s18_t21 + 7.056480766254612e-5 * s18_t20
-            + 2.170138888888889 * s2_t01 * s18_t27 + 2.170138888888889 * s2_t02 * s18_t27
-            + 0.0022222222222222222 * s18_t26 + 13.451359976054535 * s2_t01 * s18_t33
-            + 13.451359976054535 * s2_t02 * s18_t33 + 0.004373879636781896 * s18_t32;
+        let s18_t15 = 915527.34375 * dy * s3_t1 * s18_t01 - 117.1875 * dx * dy * s1_t4
+            + 915527.34375 * dx * s18_t01 * s3_t2 + 3.75 * dy * s1_t5
+            + 234.375 * dx * dy * s18_t04;
+        let s18_t16 = 125.0 * dx * s4_t0 * s18_t04 - 62.5 * dx * s4_t0 * s1_t4
+            + 234.375 * s1_t0 * s1_t4 + 488281.25 * s4_t0 * s3_t1 * s18_t01
+            + 234.375 * s1_t1 * s1_t4 + 488281.25 * dx * s4_t0 * s1_t1 * s18_t01 - 0.03;
+        let s18_t17 = 0.005 * s18_t09 * s18_t09;
+        let s18_t18 = 9536.7431640625 * s1_t0 * s1_t1 * s18_t01;
+        let s18_t19 = s2_t0 * s2_t0;
+        let s18_t20 = 38146.97265625 * s1_t0 * s1_t1 * s18_t19;
+        let s18_t21 = -38146.97265625 * s1_t0 * s1_t1 * s1_t4 * s2_t0;
+        let s18_t22 = s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3;
+        let s18_t23 = s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3;
+        let s18_t24 = s1_t5 * s1_t5 * s1_t5 * s1_t5;
+        let s18_t25 = s4_t0 * s4_t0;
+        let s18_t26 = s7_t04 * s7_t04;
+        let s18_t27 = s7_t02 * s7_t02 * s7_t02 * s7_t02;
+        let s18_t28 = s7_t02 * s7_t02 * s7_t02;
+        let s18_t29 = s7_t06 * s7_t06;
+        let s18_t30 = 0.0035011350565679043 * s18_t25 * s18_t27;
+        let s18_t31 = 34.47547504967461 * s1_t0 * s1_t1 * s7_t03 * s18_t25 * s7_t07;
+        let s18_t32 = s8_t04 * s8_t04;
+        let s18_t33 = s8_t02 * s8_t02 * s8_t02 * s8_t02;
+        let s18_t34 = s8_t02 * s8_t02 * s8_t02;
+        let s18_t35 = s8_t06 * s8_t06;
+        let s18_t36 = 2.170138888888889 * s18_t25 * s18_t33;
+        let s18_t37 = 8278422.88547092 * s1_t0 * s1_t1 * s8_t03 * s18_t25 * s8_t07;
+        let s18_t38 = s9_t04 * s9_t04;
+        let s18_t39 = s9_t02 * s9_t02 * s9_t02 * s9_t02;
+        let s18_t40 = s9_t02 * s9_t02 * s9_t02;
+        let s18_t41 = s9_t06 * s9_t06;
+        let s18_t42 = 13.451359976054535 * s18_t25 * s18_t39;
+        let s18_t43 = 508891177.140193 * s1_t0 * s1_t1 * s9_t03 * s18_t25 * s9_t07;
+        let d0_0 = 0.005 * s18_t14 * s18_t14 + 0.005 * s18_t15 * s18_t15
+            + 0.005 * s18_t16 * s18_t16 + 0.6103515625 * s1_t0 * s1_t1 * s18_t01
+            + 0.6103515625 * s18_t01 * s18_t02 - 0.00015625 * s1_t1 * s1_t4
+            + 0.00015625 * s1_t1 * s18_t04 + 7.056480766254612e-5 * s18_t25 * s18_t26
+            + 0.0035011350565679043 * s1_t0 * s18_t25 * s18_t27
+            + 0.00026461802873454794 * dx * s4_t0 * s7_t03
+            + 0.0022222222222222222 * s18_t25 * s18_t32
+            + 2.170138888888889 * s1_t0 * s18_t25 * s18_t33
+            + 0.008333333333333333 * dx * s4_t0 * s8_t03
+            + 0.004373879636781896 * s18_t25 * s18_t38
+            + 13.451359976054535 * s1_t0 * s18_t25 * s18_t39
+            + 0.01640204863793211 * dx * s4_t0 * s9_t03 + 2.1009999999999994e-5;
+        let d0_1 = 0.01953125 * s1_t1 * s2_t0 + 0.005 * s18_t08 * s18_t14
+            + 0.005 * s18_t09 * s18_t15 + 0.005 * s18_t07 * s18_t16
+            + 76.2939453125 * s1_t0 * s1_t1 * s18_t01
+            - 152.587890625 * s1_t0 * s1_t1 * s1_t4 * s2_t0
+            + 76.2939453125 * s18_t01 * s18_t02 - 152.587890625 * s1_t4 * s2_t0 * s18_t02
+            - 0.01953125 * s1_t1 * s1_t4 + 0.009765625 * s1_t1 * s1_t4 * s1_t5
+            + 0.0004970482087959996 * s7_t03 * s7_t04 * s18_t25
+            - 0.04932296894911332 * s1_t0 * s7_t02 * s7_t04 * s7_t05 * s18_t25
+            + 0.0037278615659699973 * dx * s4_t0 * s7_t06
+            + 0.09864593789822663 * s1_t0 * s7_t03 * s7_t06 * s18_t25
+            + 0.06944444444444445 * s8_t03 * s8_t04 * s18_t25
+            - 135.63368055555554 * s1_t0 * s8_t02 * s8_t04 * s18_t25 * s8_t05
+            + 0.5208333333333334 * dx * s4_t0 * s8_t06
+            + 271.2673611111111 * s1_t0 * s8_t03 * s18_t25 * s8_t06
+            + 0.24255850734675943 * s9_t03 * s9_t04 * s18_t25
+            - 1491.9211631421608 * s1_t0 * s9_t02 * s9_t04 * s18_t25 * s9_t05
+            + 1.8191888051006957 * dx * s4_t0 * s9_t06
+            + 2983.8423262843226 * s1_t0 * s9_t03 * s18_t25 * s9_t06 + 1.25e-6;
+        let d0_2 = 0.005 * s18_t09 * s18_t14 - 0.01953125 * dx * dy * s2_t0
+            + 0.005 * s18_t11 * s18_t15 + 0.005 * s18_t10 * s18_t16
+            - 76.2939453125 * dy * s3_t1 * s18_t01
+            + 152.587890625 * dy * s1_t4 * s2_t0 * s3_t1
+            - 76.2939453125 * dx * s18_t01 * s3_t2
+            + 152.587890625 * dx * s1_t4 * s2_t0 * s3_t2
+            - 0.009765625 * dx * dy * s1_t4 * s1_t5 + 0.01953125 * dx * dy * s1_t4
+            - 0.04932296894911332 * dx * dy * s7_t02 * s7_t04 * s7_t05 * s18_t25
+            + 0.0037278615659699973 * dy * s4_t0 * s7_t06
+            + 0.09864593789822663 * dx * dy * s7_t03 * s7_t06 * s18_t25
+            - 135.63368055555554 * dx * dy * s8_t02 * s8_t04 * s18_t25 * s8_t05
+            + 0.5208333333333334 * dy * s4_t0 * s8_t06
+            + 271.2673611111111 * dx * dy * s8_t03 * s18_t25 * s8_t06
+            - 1491.9211631421608 * dx * dy * s9_t02 * s9_t04 * s18_t25 * s9_t05
+            + 1.8191888051006957 * dy * s4_t0 * s9_t06
+            + 2983.8423262843226 * dx * dy * s9_t03 * s18_t25 * s9_t06;
+        let d0_3 = 0.005 * s18_t12 * s18_t14 + 0.005 * s18_t13 * s18_t15
+            - 0.00015 * s1_t5 + 0.625 * dx * s4_t0 * s1_t5 * s1_t5 * s1_t5
+            - 0.3125 * dx * s4_t0 * s1_t4 * s1_t5 + 1.171875 * s1_t0 * s1_t4 * s1_t5
+            + 2441.40625 * s4_t0 * s1_t5 * s3_t1 * s18_t01
+            + 1.171875 * s1_t1 * s1_t4 * s1_t5
+            + 2441.40625 * dx * s4_t0 * s1_t1 * s1_t5 * s18_t01
+            - 1.8783610896543038e-5 * s7_t04 - 0.00013333333333333334 * s8_t04
+            - 0.0001478830557701235 * s9_t04;
+        let d1_1 = 0.005 * s18_t08 * s18_t08 + s18_t17 + 0.005 * s18_t07 * s18_t07
+            + s18_t18 + s18_t20 + s18_t21 + 9536.7431640625 * s18_t01 * s18_t02
+            + 38146.97265625 * s18_t02 * s18_t19 - 2.44140625 * s1_t1 * s1_t4
+            + 4.8828125 * s1_t1 * s2_t0 - 38146.97265625 * s1_t4 * s2_t0 * s18_t02
+            + 0.6103515625 * s1_t1 * s18_t01 + s18_t30
+            + 34.47547504967461 * s18_t03 * s7_t03 * s18_t25 * s7_t07
+            - 0.6948475927518145 * s1_t0 * s7_t05 * s18_t25 * s18_t28 + s18_t31
+            + 2.7793903710072585 * s1_t0 * s18_t25 * s18_t29 + s18_t36
+            + 8278422.88547092 * s18_t03 * s8_t03 * s18_t25 * s8_t07
+            - 8477.105034722223 * s1_t0 * s18_t25 * s8_t05 * s18_t34 + s18_t37
+            + 33908.42013888889 * s1_t0 * s18_t25 * s18_t35 + s18_t42
+            + 508891177.140193 * s18_t03 * s9_t03 * s18_t25 * s9_t07
+            - 165472.3954301849 * s1_t0 * s18_t25 * s9_t05 * s18_t40 + s18_t43
+            + 661889.5817207396 * s1_t0 * s18_t25 * s18_t41 + 0.00015625;
+        let d1_2 = 0.005 * s18_t08 * s18_t09 + 0.005 * s18_t09 * s18_t11
+            + 0.005 * s18_t07 * s18_t10 - 9536.7431640625 * dy * s3_t1 * s18_t01
+            - 38146.97265625 * dy * s3_t1 * s18_t19
+            + 38146.97265625 * dy * s1_t4 * s2_t0 * s3_t1
+            - 9536.7431640625 * dx * s18_t01 * s3_t2
+            - 38146.97265625 * dx * s3_t2 * s18_t19
+            + 38146.97265625 * dx * s1_t4 * s2_t0 * s3_t2
+            - 0.6103515625 * dx * dy * s18_t01 + 2.44140625 * dx * dy * s1_t4
+            - 4.8828125 * dx * dy * s2_t0
+            + 34.47547504967461 * dy * s3_t1 * s7_t03 * s18_t25 * s7_t07
+            + 34.47547504967461 * dx * s3_t2 * s7_t03 * s18_t25 * s7_t07
+            + 2.7793903710072585 * dx * dy * s18_t25 * s18_t29
+            - 0.6948475927518145 * dx * dy * s7_t05 * s18_t25 * s18_t28
+            + 8278422.88547092 * dy * s3_t1 * s8_t03 * s18_t25 * s8_t07
+            + 8278422.88547092 * dx * s3_t2 * s8_t03 * s18_t25 * s8_t07
+            + 33908.42013888889 * dx * dy * s18_t25 * s18_t35
+            - 8477.105034722223 * dx * dy * s18_t25 * s8_t05 * s18_t34
+            + 508891177.140193 * dy * s3_t1 * s9_t03 * s18_t25 * s9_t07
+            + 508891177.140193 * dx * s3_t2 * s9_t03 * s18_t25 * s9_t07
+            + 661889.5817207396 * dx * dy * s18_t25 * s18_t41
+            - 165472.3954301849 * dx * dy * s18_t25 * s9_t05 * s18_t40;
+        let d1_3 = 0.005 * s18_t08 * s18_t12 + 0.005 * s18_t09 * s18_t13
+            - 78.125 * dx * s4_t0 * s1_t5 * s2_t0
+            + 39.0625 * dx * s4_t0 * s1_t4 * s18_t04
+            - 305175.78125 * s4_t0 * s1_t3 * s3_t0 * s3_t1 * s18_t04
+            - 305175.78125 * dx * s4_t0 * s1_t1 * s1_t3 * s3_t0 * s18_t04
+            + 610351.5625 * s4_t0 * s1_t4 * s1_t5 * s2_t0 * s3_t1
+            + 610351.5625 * dx * s4_t0 * s1_t1 * s1_t4 * s1_t5 * s2_t0
+            + 0.0035011350565679043 * dx * s4_t0 * s18_t27
+            - 0.34742379637590726 * s4_t0 * s3_t1 * s7_t05 * s18_t28
+            - 0.34742379637590726 * dx * s4_t0 * s1_t1 * s7_t05 * s18_t28
+            - 0.014004540226271617 * dx * s4_t0 * s7_t04 * s7_t06
+            + 2.170138888888889 * dx * s4_t0 * s18_t33
+            - 4238.552517361111 * s4_t0 * s3_t1 * s8_t05 * s18_t34
+            - 4238.552517361111 * dx * s4_t0 * s1_t1 * s8_t05 * s18_t34
+            - 8.680555555555555 * dx * s4_t0 * s8_t04 * s8_t06
+            + 13.451359976054535 * dx * s4_t0 * s18_t39
+            - 82736.19771509245 * s4_t0 * s3_t1 * s9_t05 * s18_t40
+            - 82736.19771509245 * dx * s4_t0 * s1_t1 * s9_t05 * s18_t40
+            - 53.80543990421814 * dx * s4_t0 * s9_t04 * s9_t06;
+        let d2_2 = s18_t17 + s18_t18 + s18_t20 + s18_t21 + 0.005 * s18_t11 * s18_t11
+            + 0.005 * s18_t10 * s18_t10 + 9536.7431640625 * s18_t01 * s18_t03
+            + 38146.97265625 * s18_t03 * s18_t19 - 2.44140625 * s1_t0 * s1_t4
+            + 4.8828125 * s1_t0 * s2_t0 - 38146.97265625 * s1_t4 * s2_t0 * s18_t03
+            + 0.6103515625 * s1_t0 * s18_t01 + s18_t30 + s18_t31
+            + 34.47547504967461 * s18_t02 * s7_t03 * s18_t25 * s7_t07
+            - 0.6948475927518145 * s1_t1 * s7_t05 * s18_t25 * s18_t28
+            + 2.7793903710072585 * s1_t1 * s18_t25 * s18_t29 + s18_t36 + s18_t37
+            + 8278422.88547092 * s18_t02 * s8_t03 * s18_t25 * s8_t07
+            - 8477.105034722223 * s1_t1 * s18_t25 * s8_t05 * s18_t34
+            + 33908.42013888889 * s1_t1 * s18_t25 * s18_t35 + s18_t42 + s18_t43
+            + 508891177.140193 * s18_t02 * s9_t03 * s18_t25 * s9_t07
+            - 165472.3954301849 * s1_t1 * s18_t25 * s9_t05 * s18_t40
+            + 661889.5817207396 * s1_t1 * s18_t25 * s18_t41 + 0.00015625;
+        let d2_3 = 0.005 * s18_t09 * s18_t12 + 0.005 * s18_t11 * s18_t13
+            - 78.125 * dy * s4_t0 * s1_t5 * s2_t0
+            - 305175.78125 * dy * s4_t0 * s1_t0 * s1_t3 * s3_t0 * s18_t04
+            + 39.0625 * dy * s4_t0 * s1_t4 * s18_t04
+            - 305175.78125 * s4_t0 * s1_t3 * s3_t0 * s3_t2 * s18_t04
+            + 610351.5625 * dy * s4_t0 * s1_t0 * s1_t4 * s1_t5 * s2_t0
+            + 610351.5625 * s4_t0 * s1_t4 * s1_t5 * s2_t0 * s3_t2
+            - 0.34742379637590726 * dy * s4_t0 * s1_t0 * s7_t05 * s18_t28
+            + 0.0035011350565679043 * dy * s4_t0 * s18_t27
+            - 0.34742379637590726 * s4_t0 * s3_t2 * s7_t05 * s18_t28
+            - 0.014004540226271617 * dy * s4_t0 * s7_t04 * s7_t06
+            - 4238.552517361111 * dy * s4_t0 * s1_t0 * s8_t05 * s18_t34
+            + 2.170138888888889 * dy * s4_t0 * s18_t33
+            - 4238.552517361111 * s4_t0 * s3_t2 * s8_t05 * s18_t34
+            - 8.680555555555555 * dy * s4_t0 * s8_t04 * s8_t06
+            - 82736.19771509245 * dy * s4_t0 * s1_t0 * s9_t05 * s18_t40
+            + 13.451359976054535 * dy * s4_t0 * s18_t39
+            - 82736.19771509245 * s4_t0 * s3_t2 * s9_t05 * s18_t40
+            - 53.80543990421814 * dy * s4_t0 * s9_t04 * s9_t06;
+        let d3_3 = 1220703.125 * s1_t0 * s1_t1 * s18_t01 * s18_t04
+            + 3576278686.5234375 * s1_t1 * s18_t03 * s18_t23
+            - 610351.5625 * s1_t0 * s1_t1 * s18_t22
+            + 3576278686.5234375 * s1_t0 * s18_t02 * s18_t23
+            + 610351.5625 * s18_t01 * s18_t02 * s18_t04
+            - 78.125 * s1_t1 * s1_t4 * s18_t04 - 305175.78125 * s18_t02 * s18_t22
+            + 78.125 * s1_t1 * s18_t24
+            + 1192092895.5078125 * s18_t23 * dy * dy * dy * dy * dy * dy
+            + 19.53125 * s1_t1 * s18_t01 + 610351.5625 * s18_t01 * s18_t03 * s18_t04
+            - 78.125 * s1_t0 * s1_t4 * s18_t04 - 305175.78125 * s18_t03 * s18_t22
+            + 78.125 * s1_t0 * s18_t24
+            + 1192092895.5078125 * dx * dx * dx * dx * dx * dx * s18_t23
+            + 19.53125 * s1_t0 * s18_t01 + 0.005 * s18_t04
+            + 0.0035011350565679043 * s1_t0 * s18_t27
+            + 0.0035011350565679043 * s1_t1 * s18_t27 + 7.056480766254612e-5 * s18_t26
+            + 2.170138888888889 * s1_t0 * s18_t33 + 2.170138888888889 * s1_t1 * s18_t33
+            + 0.0022222222222222222 * s18_t32 + 13.451359976054535 * s1_t0 * s18_t39
+            + 13.451359976054535 * s1_t1 * s18_t39 + 0.004373879636781896 * s18_t38;
         let b0 = q1_tau + 0.03 * bi_knuckle_fz - bi_knuckle_ny;
         let b1 = dx_tau - 0.0001 * dx_d
-            - 122070312.5 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * bi_tip_fz
-            - 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * bi_tip_fz
-            + 61035156.25 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * bi_tip_fz
-            + 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * bi_tip_fz
-            - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * bi_tip_fz
-            + 15625.0 * dx * s2_t00 * s2_t09 * bi_tip_fz
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * bi_tip_fy
-            - 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * bi_tip_fy
-            - 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * bi_tip_fy
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * bi_tip_fy
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * bi_tip_fy
-            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * bi_tip_fx
-            - 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * bi_tip_fx
-            - 3814697265.625 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * bi_tip_fx
-            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * bi_tip_fx
-            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * bi_tip_fx
-            - 62.5 * s2_t00 * s2_t07 * bi_tip_fx - 7812.5 * dy * s2_t07 * bi_tip_nz
-            - 1953125.0 * s2_t02 * s2_t09 * bi_soft_ny
-            + 976562.5 * s2_t02 * s2_t07 * bi_soft_ny - 125.0 * bi_soft_ny
-            - 1953125.0 * dx * dy * s2_t09 * bi_soft_nx
-            + 976562.5 * dx * dy * s2_t07 * bi_soft_nx
-            + 22.36716939582 * dx * s2_t00 * s6_t6 * bi_knuckle_m1_fz
-            + 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * bi_knuckle_m1_fy
-            + 78.77553877277789 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * bi_knuckle_m1_fx
-            - 0.7938540862036443 * s2_t00 * s6_t3 * bi_knuckle_m1_fx
-            + 1953.125 * dx * s2_t00 * s8_t6 * bi_knuckle_m2_fz
-            + 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * bi_knuckle_m2_fy
-            + 30517.578125 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * bi_knuckle_m2_fx
-            - 15.625 * s2_t00 * s8_t3 * bi_knuckle_m2_fx
-            + 10915.13283060418 * dx * s2_t00 * s10_t6 * bi_knuckle_m3_fz
-            + 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * bi_knuckle_m3_fy
-            + 302655.5994612272 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * bi_knuckle_m3_fx
-            - 49.206145913796355 * s2_t00 * s10_t3 * bi_knuckle_m3_fx
-            - 50.0 * dx / s2_t00;
+            - 122070312.5 * dx * s4_t0 * s1_t1 * s1_t4 * s2_t0 * bi_tip_fbz
+            - 122070312.5 * s4_t0 * s1_t4 * s2_t0 * s3_t1 * bi_tip_fbz
+            + 61035156.25 * dx * s4_t0 * s1_t1 * s1_t3 * s1_t5 * s3_t0 * bi_tip_fbz
+            + 61035156.25 * s4_t0 * s1_t3 * s1_t5 * s3_t0 * s3_t1 * bi_tip_fbz
+            - 7812.5 * dx * s4_t0 * s1_t4 * s1_t5 * bi_tip_fbz
+            + 15625.0 * dx * s4_t0 * s2_t0 * bi_tip_fbz
+            - 1953125.0 * dx * dy * s4_t0 * s1_t5 * s2_t0 * bi_tip_fby
+            - 3814697265.625 * dx * s4_t0 * s3_t0 * s3_t2 * s18_t05 * bi_tip_fby
+            - 3814697265.625 * dy * s4_t0 * s3_t0 * s3_t1 * s18_t05 * bi_tip_fby
+            + 488281.25 * dx * dy * s4_t0 * s18_t01 * bi_tip_fby
+            + 488281.25 * dx * dy * s4_t0 * s1_t3 * s3_t0 * bi_tip_fby
+            - 1953125.0 * s4_t0 * s1_t0 * s1_t5 * s2_t0 * bi_tip_fbx
+            - 3814697265.625 * s4_t0 * s1_t0 * s1_t1 * s3_t0 * s18_t05 * bi_tip_fbx
+            - 3814697265.625 * s4_t0 * s3_t0 * s18_t03 * s18_t05 * bi_tip_fbx
+            + 488281.25 * s4_t0 * s1_t0 * s18_t01 * bi_tip_fbx
+            + 488281.25 * s4_t0 * s1_t0 * s1_t3 * s3_t0 * bi_tip_fbx
+            - 62.5 * s4_t0 * s1_t4 * bi_tip_fbx - 7812.5 * dy * s1_t4 * bi_tip_nz
+            - 1953125.0 * s1_t1 * s2_t0 * bi_soft_ny
+            + 976562.5 * s1_t1 * s1_t4 * bi_soft_ny - 125.0 * bi_soft_ny
+            - 1953125.0 * dx * dy * s2_t0 * bi_soft_nx
+            + 976562.5 * dx * dy * s1_t4 * bi_soft_nx
+            + 22.36716939582 * dx * s4_t0 * s7_t06 * bi_knuckle_m1_fbz
+            + 78.77553877277789 * dx * dy * s4_t0 * s7_t02 * s7_t05 * bi_knuckle_m1_fby
+            + 78.77553877277789 * s4_t0 * s1_t0 * s7_t02 * s7_t05 * bi_knuckle_m1_fbx
+            - 0.7938540862036443 * s4_t0 * s7_t03 * bi_knuckle_m1_fbx
+            + 1953.125 * dx * s4_t0 * s8_t06 * bi_knuckle_m2_fbz
+            + 30517.578125 * dx * dy * s4_t0 * s8_t02 * s8_t05 * bi_knuckle_m2_fby
+            + 30517.578125 * s4_t0 * s1_t0 * s8_t02 * s8_t05 * bi_knuckle_m2_fbx
+            - 15.625 * s4_t0 * s8_t03 * bi_knuckle_m2_fbx
+            + 10915.13283060418 * dx * s4_t0 * s9_t06 * bi_knuckle_m3_fbz
+            + 302655.5994612272 * dx * dy * s4_t0 * s9_t02 * s9_t05 * bi_knuckle_m3_fby
+            + 302655.5994612272 * s4_t0 * s1_t0 * s9_t02 * s9_t05 * bi_knuckle_m3_fbx
+            - 49.206145913796355 * s4_t0 * s9_t03 * bi_knuckle_m3_fbx
+            - 50.0 * dx / s4_t0;
         let b2 = dy_tau - 0.0001 * dy_d
-            - 122070312.5 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * bi_tip_fz
-            - 122070312.5 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * bi_tip_fz
-            + 61035156.25 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * bi_tip_fz
-            - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * bi_tip_fz
-            + 61035156.25 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * bi_tip_fz
-            + 15625.0 * dy * s2_t00 * s2_t09 * bi_tip_fz
-            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * bi_tip_fy
-            - 3814697265.625 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * bi_tip_fy
-            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * bi_tip_fy
-            - 3814697265.625 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * bi_tip_fy
-            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * bi_tip_fy
-            - 62.5 * s2_t00 * s2_t07 * bi_tip_fy
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * bi_tip_fx
-            - 3814697265.625 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * bi_tip_fx
-            - 3814697265.625 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * bi_tip_fx
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * bi_tip_fx
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * bi_tip_fx
-            + 7812.5 * dx * s2_t07 * bi_tip_nz
-            + 1953125.0 * dx * dy * s2_t09 * bi_soft_ny
-            - 976562.5 * dx * dy * s2_t07 * bi_soft_ny
-            + 1953125.0 * s2_t01 * s2_t09 * bi_soft_nx
-            - 976562.5 * s2_t01 * s2_t07 * bi_soft_nx + 125.0 * bi_soft_nx
-            + 22.36716939582 * dy * s2_t00 * s6_t6 * bi_knuckle_m1_fz
-            + 78.77553877277789 * s2_t00 * s2_t02 * s6_t2 * s6_t5 * bi_knuckle_m1_fy
-            - 0.7938540862036443 * s2_t00 * s6_t3 * bi_knuckle_m1_fy
-            + 78.77553877277789 * dx * dy * s2_t00 * s6_t2 * s6_t5 * bi_knuckle_m1_fx
-            + 1953.125 * dy * s2_t00 * s8_t6 * bi_knuckle_m2_fz
-            + 30517.578125 * s2_t00 * s2_t02 * s8_t2 * s8_t5 * bi_knuckle_m2_fy
-            - 15.625 * s2_t00 * s8_t3 * bi_knuckle_m2_fy
-            + 30517.578125 * dx * dy * s2_t00 * s8_t2 * s8_t5 * bi_knuckle_m2_fx
-            + 10915.13283060418 * dy * s2_t00 * s10_t6 * bi_knuckle_m3_fz
-            + 302655.5994612272 * s2_t00 * s2_t02 * s10_t2 * s10_t5 * bi_knuckle_m3_fy
-            - 49.206145913796355 * s2_t00 * s10_t3 * bi_knuckle_m3_fy
-            + 302655.5994612272 * dx * dy * s2_t00 * s10_t2 * s10_t5 * bi_knuckle_m3_fx
-            - 50.0 * dy / s2_t00;
-        let b3 = dl_tau - 0.0001 * dl_d - s2_t08 * bi_tip_fz
-            + 125.0 * dy * s2_t14 * bi_tip_fy + 488281.25 * s2_t12 * s2_t13 * bi_tip_fy
-            + 488281.25 * dy * s2_t01 * s2_t12 * bi_tip_fy
-            - 62.5 * dy * s2_t07 * bi_tip_fy + 125.0 * dx * s2_t14 * bi_tip_fx
-            + 488281.25 * dx * s2_t02 * s2_t12 * bi_tip_fx
-            + 488281.25 * s2_t11 * s2_t12 * bi_tip_fx - 62.5 * dx * s2_t07 * bi_tip_fx
-            - 0.1127016653792583 * s6_t4 * bi_knuckle_m1_fz
-            - 0.7938540862036443 * dy * s6_t3 * bi_knuckle_m1_fy
-            - 0.7938540862036443 * dx * s6_t3 * bi_knuckle_m1_fx
-            - 0.5 * s8_t4 * bi_knuckle_m2_fz - 15.625 * dy * s8_t3 * bi_knuckle_m2_fy
-            - 15.625 * dx * s8_t3 * bi_knuckle_m2_fx
-            - 0.8872983346207417 * s10_t4 * bi_knuckle_m3_fz
-            - 49.206145913796355 * dy * s10_t3 * bi_knuckle_m3_fy
-            - 49.206145913796355 * dx * s10_t3 * bi_knuckle_m3_fx - 200.0 * dl
-            + 25.0 * (s2_t01 + s2_t02) / (s2_t00 * s2_t00);
+            - 122070312.5 * s4_t0 * s1_t4 * s2_t0 * s3_t2 * bi_tip_fbz
+            - 122070312.5 * dy * s4_t0 * s1_t0 * s1_t4 * s2_t0 * bi_tip_fbz
+            + 61035156.25 * s4_t0 * s1_t3 * s1_t5 * s3_t0 * s3_t2 * bi_tip_fbz
+            - 7812.5 * dy * s4_t0 * s1_t4 * s1_t5 * bi_tip_fbz
+            + 61035156.25 * dy * s4_t0 * s1_t0 * s1_t3 * s1_t5 * s3_t0 * bi_tip_fbz
+            + 15625.0 * dy * s4_t0 * s2_t0 * bi_tip_fbz
+            - 1953125.0 * s4_t0 * s1_t1 * s1_t5 * s2_t0 * bi_tip_fby
+            - 3814697265.625 * s4_t0 * s3_t0 * s18_t02 * s18_t05 * bi_tip_fby
+            + 488281.25 * s4_t0 * s1_t1 * s18_t01 * bi_tip_fby
+            - 3814697265.625 * s4_t0 * s1_t0 * s1_t1 * s3_t0 * s18_t05 * bi_tip_fby
+            + 488281.25 * s4_t0 * s1_t1 * s1_t3 * s3_t0 * bi_tip_fby
+            - 62.5 * s4_t0 * s1_t4 * bi_tip_fby
+            - 1953125.0 * dx * dy * s4_t0 * s1_t5 * s2_t0 * bi_tip_fbx
+            - 3814697265.625 * dx * s4_t0 * s3_t0 * s3_t2 * s18_t05 * bi_tip_fbx
+            - 3814697265.625 * dy * s4_t0 * s3_t0 * s3_t1 * s18_t05 * bi_tip_fbx
+            + 488281.25 * dx * dy * s4_t0 * s18_t01 * bi_tip_fbx
+            + 488281.25 * dx * dy * s4_t0 * s1_t3 * s3_t0 * bi_tip_fbx
+            + 7812.5 * dx * s1_t4 * bi_tip_nz + 1953125.0 * dx * dy * s2_t0 * bi_soft_ny
+            - 976562.5 * dx * dy * s1_t4 * bi_soft_ny
+            + 1953125.0 * s1_t0 * s2_t0 * bi_soft_nx
+            - 976562.5 * s1_t0 * s1_t4 * bi_soft_nx + 125.0 * bi_soft_nx
+            + 22.36716939582 * dy * s4_t0 * s7_t06 * bi_knuckle_m1_fbz
+            + 78.77553877277789 * s4_t0 * s1_t1 * s7_t02 * s7_t05 * bi_knuckle_m1_fby
+            - 0.7938540862036443 * s4_t0 * s7_t03 * bi_knuckle_m1_fby
+            + 78.77553877277789 * dx * dy * s4_t0 * s7_t02 * s7_t05 * bi_knuckle_m1_fbx
+            + 1953.125 * dy * s4_t0 * s8_t06 * bi_knuckle_m2_fbz
+            + 30517.578125 * s4_t0 * s1_t1 * s8_t02 * s8_t05 * bi_knuckle_m2_fby
+            - 15.625 * s4_t0 * s8_t03 * bi_knuckle_m2_fby
+            + 30517.578125 * dx * dy * s4_t0 * s8_t02 * s8_t05 * bi_knuckle_m2_fbx
+            + 10915.13283060418 * dy * s4_t0 * s9_t06 * bi_knuckle_m3_fbz
+            + 302655.5994612272 * s4_t0 * s1_t1 * s9_t02 * s9_t05 * bi_knuckle_m3_fby
+            - 49.206145913796355 * s4_t0 * s9_t03 * bi_knuckle_m3_fby
+            + 302655.5994612272 * dx * dy * s4_t0 * s9_t02 * s9_t05 * bi_knuckle_m3_fbx
+            - 50.0 * dy / s4_t0;
+        let b3 = dl_tau - 0.0001 * dl_d - s1_t5 * bi_tip_fbz
+            + 125.0 * dy * s18_t04 * bi_tip_fby
+            + 488281.25 * s18_t01 * s3_t2 * bi_tip_fby
+            + 488281.25 * dy * s1_t0 * s18_t01 * bi_tip_fby
+            - 62.5 * dy * s1_t4 * bi_tip_fby + 125.0 * dx * s18_t04 * bi_tip_fbx
+            + 488281.25 * dx * s1_t1 * s18_t01 * bi_tip_fbx
+            + 488281.25 * s3_t1 * s18_t01 * bi_tip_fbx - 62.5 * dx * s1_t4 * bi_tip_fbx
+            - 0.1127016653792583 * s7_t04 * bi_knuckle_m1_fbz
+            - 0.7938540862036443 * dy * s7_t03 * bi_knuckle_m1_fby
+            - 0.7938540862036443 * dx * s7_t03 * bi_knuckle_m1_fbx
+            - 0.5 * s8_t04 * bi_knuckle_m2_fbz - 15.625 * dy * s8_t03 * bi_knuckle_m2_fby
+            - 15.625 * dx * s8_t03 * bi_knuckle_m2_fbx
+            - 0.8872983346207417 * s9_t04 * bi_knuckle_m3_fbz
+            - 49.206145913796355 * dy * s9_t03 * bi_knuckle_m3_fby
+            - 49.206145913796355 * dx * s9_t03 * bi_knuckle_m3_fbx - 200.0 * dl
+            + 25.0 * (s1_t0 + s1_t1) / (s4_t0 * s4_t0);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -6215,11 +5218,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (1176 ops for this part; `1/2 qd^T D qd` would take 1246).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (940 ops for this part; `1/2 qd^T D qd` would take 1246).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 1176 (216 add, 943 mul, 0 div, 0 trig, 1 sqrt, 16 special).
+    /// Operation count after CSE: 940 (182 add, 741 mul, 0 div, 0 trig, 1 sqrt, 16 special).
     ///
     /// # Arguments
     ///
@@ -6231,273 +5234,252 @@ pub mod f64 {
         let [_, dx, dy, dl] = *q;
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         // p_: Newton-Euler pass, momentum D qd
-        let p_knuckle_dvz = -0.03 * q1_d;
-        let s1_t00 = dl + 0.06;
-        let s1_t01 = dx * dx;
-        let s1_t02 = dy * dy;
-        let s1_t03 = libm::sqrt(s1_t01 + s1_t02);
-        let s1_t04 = 125.0 * s1_t03;
-        let s1_t05 = 62.5 * s1_t03;
-        let s1_t06 = sphj0(s1_t05);
-        let s1_t07 = s1_t06 * s1_t06;
-        let s1_t08 = sphj0(s1_t04);
-        let s1_t09 = sphj1(s1_t04);
-        let s1_t10 = sphj1(s1_t05);
-        let s1_t11 = dx * dx * dx;
-        let s1_t12 = s1_t06 * s1_t06 * s1_t06 * s1_t06;
-        let s1_t13 = dy * dy * dy;
-        let s1_t14 = s1_t08 * s1_t08;
-        let s1_t15 = s1_t06 * s1_t06 * s1_t06;
-        let p_soft_dwx = 1953125.0 * dx * dy * s1_t09 * dx_d
-            - 7812.5 * dx * dy * s1_t07 * q1_d - 976562.5 * dx * dy * s1_t07 * dx_d
-            - 125.0 * dy_d + 976562.5 * s1_t01 * s1_t07 * dy_d
-            - 1953125.0 * s1_t01 * s1_t09 * dy_d;
-        let p_soft_dwy = q1_d - 7812.5 * s1_t02 * s1_t07 * q1_d + 125.0 * dx_d
-            - 976562.5 * s1_t02 * s1_t07 * dx_d + 1953125.0 * s1_t02 * s1_t09 * dx_d
-            + 976562.5 * dx * dy * s1_t07 * dy_d - 1953125.0 * dx * dy * s1_t09 * dy_d;
-        let p_soft_dwz = 125.0 * dy * s1_t08 * q1_d + 7812.5 * dy * s1_t07 * dx_d
-            - 7812.5 * dx * s1_t07 * dy_d;
-        let p_soft_dvx = s1_t00 * s1_t08 * q1_d + 62.5 * s1_t00 * s1_t07 * dx_d
-            - 488281.25 * s1_t00 * s1_t01 * s1_t06 * s1_t10 * dx_d
-            - 488281.25 * s1_t00 * s1_t01 * s1_t12 * dx_d
-            + 3814697265.625 * s1_t00 * s1_t10 * dx * dx * dx * dx * s1_t15 * dx_d
-            + 3814697265.625 * s1_t00 * s1_t01 * s1_t02 * s1_t10 * s1_t15 * dx_d
-            + 1953125.0 * s1_t00 * s1_t01 * s1_t08 * s1_t09 * dx_d
-            - 488281.25 * dx * dy * s1_t00 * s1_t06 * s1_t10 * dy_d
-            - 488281.25 * dx * dy * s1_t00 * s1_t12 * dy_d
-            + 3814697265.625 * dy * s1_t00 * s1_t10 * s1_t11 * s1_t15 * dy_d
-            + 3814697265.625 * dx * s1_t00 * s1_t10 * s1_t13 * s1_t15 * dy_d
-            + 1953125.0 * dx * dy * s1_t00 * s1_t08 * s1_t09 * dy_d
-            + 62.5 * dx * s1_t07 * dl_d - 488281.25 * s1_t11 * s1_t12 * dl_d
-            - 488281.25 * dx * s1_t02 * s1_t12 * dl_d - 125.0 * dx * s1_t14 * dl_d
-            - 125.0 * dx * s1_t08 * p_knuckle_dvz;
-        let p_soft_dvy = 3814697265.625 * dy * s1_t00 * s1_t10 * s1_t11 * s1_t15 * dx_d
-            - 488281.25 * dx * dy * s1_t00 * s1_t06 * s1_t10 * dx_d
-            - 488281.25 * dx * dy * s1_t00 * s1_t12 * dx_d
-            + 3814697265.625 * dx * s1_t00 * s1_t10 * s1_t13 * s1_t15 * dx_d
-            + 1953125.0 * dx * dy * s1_t00 * s1_t08 * s1_t09 * dx_d
-            + 62.5 * s1_t00 * s1_t07 * dy_d
-            - 488281.25 * s1_t00 * s1_t02 * s1_t06 * s1_t10 * dy_d
-            + 3814697265.625 * s1_t00 * s1_t01 * s1_t02 * s1_t10 * s1_t15 * dy_d
-            - 488281.25 * s1_t00 * s1_t02 * s1_t12 * dy_d
-            + 3814697265.625 * s1_t00 * s1_t10 * dy * dy * dy * dy * s1_t15 * dy_d
-            + 1953125.0 * s1_t00 * s1_t02 * s1_t08 * s1_t09 * dy_d
-            + 62.5 * dy * s1_t07 * dl_d - 488281.25 * dy * s1_t01 * s1_t12 * dl_d
-            - 488281.25 * s1_t12 * s1_t13 * dl_d - 125.0 * dy * s1_t14 * dl_d
-            - 125.0 * dy * s1_t08 * p_knuckle_dvz;
-        let p_soft_dvz = 125.0 * dx * s1_t00 * s1_t14 * q1_d
-            - 62.5 * dx * s1_t00 * s1_t07 * q1_d
-            + 488281.25 * s1_t00 * s1_t11 * s1_t12 * q1_d
-            + 488281.25 * dx * s1_t00 * s1_t02 * s1_t12 * q1_d
-            - 15625.0 * dx * s1_t00 * s1_t09 * dx_d
-            + 7812.5 * dx * s1_t00 * s1_t07 * s1_t08 * dx_d
-            - 61035156.25 * s1_t00 * s1_t06 * s1_t08 * s1_t10 * s1_t11 * dx_d
-            - 61035156.25 * dx * s1_t00 * s1_t02 * s1_t06 * s1_t08 * s1_t10 * dx_d
-            + 122070312.5 * s1_t00 * s1_t07 * s1_t09 * s1_t11 * dx_d
-            + 122070312.5 * dx * s1_t00 * s1_t02 * s1_t07 * s1_t09 * dx_d
-            - 15625.0 * dy * s1_t00 * s1_t09 * dy_d
-            - 61035156.25 * dy * s1_t00 * s1_t01 * s1_t06 * s1_t08 * s1_t10 * dy_d
-            + 7812.5 * dy * s1_t00 * s1_t07 * s1_t08 * dy_d
-            - 61035156.25 * s1_t00 * s1_t06 * s1_t08 * s1_t10 * s1_t13 * dy_d
-            + 122070312.5 * dy * s1_t00 * s1_t01 * s1_t07 * s1_t09 * dy_d
-            + 122070312.5 * s1_t00 * s1_t07 * s1_t09 * s1_t13 * dy_d + s1_t08 * dl_d
-            + p_knuckle_dvz - 7812.5 * s1_t01 * s1_t07 * p_knuckle_dvz
-            - 7812.5 * s1_t02 * s1_t07 * p_knuckle_dvz;
-        let p_tip_dvx = p_soft_dvx + 0.015 * p_soft_dwy;
-        let p_tip_dvy = p_soft_dvy - 0.015 * p_soft_dwx;
-        let s3_t0 = 14.087708172407288 * s1_t03;
-        let s3_t1 = 7.043854086203644 * s1_t03;
-        let s3_t2 = sphj0(s3_t1);
-        let s3_t3 = s3_t2 * s3_t2;
-        let s3_t4 = sphj0(s3_t0);
-        let s3_t5 = sphj1(s3_t1);
-        let s3_t6 = sphj1(s3_t0);
-        let p_knuckle_m1_dvx = 0.1127016653792583 * s1_t00 * s3_t4 * q1_d
-            + 0.7938540862036443 * s1_t00 * s3_t3 * dx_d
-            - 78.77553877277789 * s1_t00 * s1_t01 * s3_t2 * s3_t5 * dx_d
-            - 78.77553877277789 * dx * dy * s1_t00 * s3_t2 * s3_t5 * dy_d
-            + 0.7938540862036443 * dx * s3_t3 * dl_d;
-        let p_knuckle_m1_dvy = 0.7938540862036443 * s1_t00 * s3_t3 * dy_d
-            - 78.77553877277789 * dx * dy * s1_t00 * s3_t2 * s3_t5 * dx_d
-            - 78.77553877277789 * s1_t00 * s1_t02 * s3_t2 * s3_t5 * dy_d
-            + 0.7938540862036443 * dy * s3_t3 * dl_d;
-        let p_knuckle_m1_dvz = 0.1127016653792583 * s3_t4 * dl_d
-            - 0.7938540862036443 * dx * s1_t00 * s3_t3 * q1_d
-            - 22.36716939582 * dx * s1_t00 * s3_t6 * dx_d
-            - 22.36716939582 * dy * s1_t00 * s3_t6 * dy_d + p_knuckle_dvz;
-        let s4_t0 = 62.5 * s1_t03;
-        let s4_t1 = 31.25 * s1_t03;
-        let s4_t2 = sphj0(s4_t1);
-        let s4_t3 = s4_t2 * s4_t2;
-        let s4_t4 = sphj0(s4_t0);
-        let s4_t5 = sphj1(s4_t1);
-        let s4_t6 = sphj1(s4_t0);
-        let p_knuckle_m2_dvx = 0.5 * s1_t00 * s4_t4 * q1_d
-            + 15.625 * s1_t00 * s4_t3 * dx_d
-            - 30517.578125 * s1_t00 * s1_t01 * s4_t2 * s4_t5 * dx_d
-            - 30517.578125 * dx * dy * s1_t00 * s4_t2 * s4_t5 * dy_d
-            + 15.625 * dx * s4_t3 * dl_d;
-        let p_knuckle_m2_dvy = 15.625 * s1_t00 * s4_t3 * dy_d
-            - 30517.578125 * dx * dy * s1_t00 * s4_t2 * s4_t5 * dx_d
-            - 30517.578125 * s1_t00 * s1_t02 * s4_t2 * s4_t5 * dy_d
-            + 15.625 * dy * s4_t3 * dl_d;
-        let p_knuckle_m2_dvz = 0.5 * s4_t4 * dl_d - 15.625 * dx * s1_t00 * s4_t3 * q1_d
-            - 1953.125 * dx * s1_t00 * s4_t6 * dx_d
-            - 1953.125 * dy * s1_t00 * s4_t6 * dy_d + p_knuckle_dvz;
-        let s5_t0 = 110.91229182759271 * s1_t03;
-        let s5_t1 = 55.456145913796355 * s1_t03;
-        let s5_t2 = sphj0(s5_t1);
-        let s5_t3 = s5_t2 * s5_t2;
-        let s5_t4 = sphj0(s5_t0);
-        let s5_t5 = sphj1(s5_t1);
-        let s5_t6 = sphj1(s5_t0);
-        let p_knuckle_m3_dvx = 0.8872983346207417 * s1_t00 * s5_t4 * q1_d
-            + 49.206145913796355 * s1_t00 * s5_t3 * dx_d
-            - 302655.5994612272 * s1_t00 * s1_t01 * s5_t2 * s5_t5 * dx_d
-            - 302655.5994612272 * dx * dy * s1_t00 * s5_t2 * s5_t5 * dy_d
-            + 49.206145913796355 * dx * s5_t3 * dl_d;
-        let p_knuckle_m3_dvy = 49.206145913796355 * s1_t00 * s5_t3 * dy_d
-            - 302655.5994612272 * dx * dy * s1_t00 * s5_t2 * s5_t5 * dx_d
-            - 302655.5994612272 * s1_t00 * s1_t02 * s5_t2 * s5_t5 * dy_d
-            + 49.206145913796355 * dy * s5_t3 * dl_d;
-        let p_knuckle_m3_dvz = 0.8872983346207417 * s5_t4 * dl_d
-            - 49.206145913796355 * dx * s1_t00 * s5_t3 * q1_d
-            - 10915.13283060418 * dx * s1_t00 * s5_t6 * dx_d
-            - 10915.13283060418 * dy * s1_t00 * s5_t6 * dy_d + p_knuckle_dvz;
-        let p_knuckle_m3_fx = 0.005555555555555552 * p_knuckle_m3_dvx;
-        let p_knuckle_m3_fy = 0.005555555555555552 * p_knuckle_m3_dvy;
-        let p_knuckle_m3_fz = 0.005555555555555552 * p_knuckle_m3_dvz;
-        let p_knuckle_m2_fx = 0.008888888888888889 * p_knuckle_m2_dvx;
-        let p_knuckle_m2_fy = 0.008888888888888889 * p_knuckle_m2_dvy;
-        let p_knuckle_m2_fz = 0.008888888888888889 * p_knuckle_m2_dvz;
-        let p_knuckle_m1_fx = 0.005555555555555552 * p_knuckle_m1_dvx;
-        let p_knuckle_m1_fy = 0.005555555555555552 * p_knuckle_m1_dvy;
-        let p_knuckle_m1_fz = 0.005555555555555552 * p_knuckle_m1_dvz;
+        let p_knuckle_az = -0.03 * q1_d;
+        let s1_t0 = dx * dx;
+        let s1_t1 = dy * dy;
+        let s1_t2 = libm::sqrt(s1_t0 + s1_t1);
+        let s1_t3 = sphj0(62.5 * s1_t2);
+        let s1_t4 = s1_t3 * s1_t3;
+        let s1_t5 = sphj0(125.0 * s1_t2);
+        let s1_t6 = -7812.5 * s1_t0 * s1_t4;
+        let s1_t7 = -7812.5 * s1_t1 * s1_t4;
+        let s1_t8 = -7812.5 * dx * dy * s1_t4;
+        let p_soft_r00 = s1_t6 + 1.0;
+        let p_soft_r01 = s1_t8;
+        let p_soft_r02 = 125.0 * dx * s1_t5;
+        let p_soft_r10 = s1_t8;
+        let p_soft_r11 = s1_t7 + 1.0;
+        let p_soft_r12 = 125.0 * dy * s1_t5;
+        let p_soft_r20 = -125.0 * dx * s1_t5;
+        let p_soft_r21 = -125.0 * dy * s1_t5;
+        let p_soft_r22 = s1_t6 + s1_t7 + 1.0;
+        let s2_t0 = sphj1(125.0 * s1_t2);
+        let p_soft_dwx = 1953125.0 * dx * dy * s2_t0 * dx_d
+            - 976562.5 * dx * dy * s1_t4 * dx_d - 125.0 * dy_d
+            + 976562.5 * s1_t0 * s1_t4 * dy_d - 1953125.0 * s1_t0 * s2_t0 * dy_d
+            + q1_d * p_soft_r10;
+        let p_soft_dwy = 125.0 * dx_d - 976562.5 * s1_t1 * s1_t4 * dx_d
+            + 1953125.0 * s1_t1 * s2_t0 * dx_d + 976562.5 * dx * dy * s1_t4 * dy_d
+            - 1953125.0 * dx * dy * s2_t0 * dy_d + q1_d * p_soft_r11;
+        let p_soft_dwz = 7812.5 * dy * s1_t4 * dx_d - 7812.5 * dx * s1_t4 * dy_d
+            + q1_d * p_soft_r12;
+        let s3_t0 = dl + 0.06;
+        let s3_t1 = sphj1(62.5 * s1_t2);
+        let p_soft_ux = 62.5 * s3_t0 * s1_t4 * dx_d
+            - 488281.25 * s3_t0 * s1_t0 * s1_t3 * s3_t1 * dx_d
+            - 488281.25 * dx * dy * s3_t0 * s1_t3 * s3_t1 * dy_d
+            + 62.5 * dx * s1_t4 * dl_d + s3_t0 * s1_t5 * q1_d;
+        let p_soft_uy = 62.5 * s3_t0 * s1_t4 * dy_d
+            - 488281.25 * dx * dy * s3_t0 * s1_t3 * s3_t1 * dx_d
+            - 488281.25 * s3_t0 * s1_t1 * s1_t3 * s3_t1 * dy_d
+            + 62.5 * dy * s1_t4 * dl_d;
+        let p_soft_uz = s1_t5 * dl_d - 15625.0 * dx * s3_t0 * s2_t0 * dx_d
+            - 15625.0 * dy * s3_t0 * s2_t0 * dy_d - 62.5 * dx * s3_t0 * s1_t4 * q1_d
+            + p_knuckle_az;
+        let p_soft_ax = p_soft_r00 * p_soft_ux + p_soft_r10 * p_soft_uy
+            + p_soft_r20 * p_soft_uz;
+        let p_soft_ay = p_soft_r01 * p_soft_ux + p_soft_r11 * p_soft_uy
+            + p_soft_r21 * p_soft_uz;
+        let p_soft_az = p_soft_r02 * p_soft_ux + p_soft_r12 * p_soft_uy
+            + p_soft_r22 * p_soft_uz;
+        let p_tip_ux = p_soft_ax + 0.015 * p_soft_dwy;
+        let p_tip_uy = p_soft_ay - 0.015 * p_soft_dwx;
+        let s6_t0 = 14.087708172407288 * s1_t2;
+        let s6_t1 = 7.043854086203644 * s1_t2;
+        let s6_t2 = sphj0(s6_t1);
+        let s6_t3 = s6_t2 * s6_t2;
+        let s6_t4 = sphj0(s6_t0);
+        let s6_t5 = sphj1(s6_t1);
+        let s6_t6 = sphj1(s6_t0);
+        let p_knuckle_m1_ux = 0.7938540862036443 * s3_t0 * s6_t3 * dx_d
+            - 78.77553877277789 * s3_t0 * s1_t0 * s6_t2 * s6_t5 * dx_d
+            - 78.77553877277789 * dx * dy * s3_t0 * s6_t2 * s6_t5 * dy_d
+            + 0.7938540862036443 * dx * s6_t3 * dl_d
+            + 0.1127016653792583 * s3_t0 * s6_t4 * q1_d;
+        let p_knuckle_m1_uy = 0.7938540862036443 * s3_t0 * s6_t3 * dy_d
+            - 78.77553877277789 * dx * dy * s3_t0 * s6_t2 * s6_t5 * dx_d
+            - 78.77553877277789 * s3_t0 * s1_t1 * s6_t2 * s6_t5 * dy_d
+            + 0.7938540862036443 * dy * s6_t3 * dl_d;
+        let p_knuckle_m1_uz = 0.1127016653792583 * s6_t4 * dl_d
+            - 22.36716939582 * dx * s3_t0 * s6_t6 * dx_d
+            - 22.36716939582 * dy * s3_t0 * s6_t6 * dy_d
+            - 0.7938540862036443 * dx * s3_t0 * s6_t3 * q1_d + p_knuckle_az;
+        let s7_t0 = 62.5 * s1_t2;
+        let s7_t1 = 31.25 * s1_t2;
+        let s7_t2 = sphj0(s7_t1);
+        let s7_t3 = s7_t2 * s7_t2;
+        let s7_t4 = sphj0(s7_t0);
+        let s7_t5 = sphj1(s7_t1);
+        let s7_t6 = sphj1(s7_t0);
+        let p_knuckle_m2_ux = 15.625 * s3_t0 * s7_t3 * dx_d
+            - 30517.578125 * s3_t0 * s1_t0 * s7_t2 * s7_t5 * dx_d
+            - 30517.578125 * dx * dy * s3_t0 * s7_t2 * s7_t5 * dy_d
+            + 15.625 * dx * s7_t3 * dl_d + 0.5 * s3_t0 * s7_t4 * q1_d;
+        let p_knuckle_m2_uy = 15.625 * s3_t0 * s7_t3 * dy_d
+            - 30517.578125 * dx * dy * s3_t0 * s7_t2 * s7_t5 * dx_d
+            - 30517.578125 * s3_t0 * s1_t1 * s7_t2 * s7_t5 * dy_d
+            + 15.625 * dy * s7_t3 * dl_d;
+        let p_knuckle_m2_uz = 0.5 * s7_t4 * dl_d - 1953.125 * dx * s3_t0 * s7_t6 * dx_d
+            - 1953.125 * dy * s3_t0 * s7_t6 * dy_d - 15.625 * dx * s3_t0 * s7_t3 * q1_d
+            + p_knuckle_az;
+        let s8_t0 = 110.91229182759271 * s1_t2;
+        let s8_t1 = 55.456145913796355 * s1_t2;
+        let s8_t2 = sphj0(s8_t1);
+        let s8_t3 = s8_t2 * s8_t2;
+        let s8_t4 = sphj0(s8_t0);
+        let s8_t5 = sphj1(s8_t1);
+        let s8_t6 = sphj1(s8_t0);
+        let p_knuckle_m3_ux = 49.206145913796355 * s3_t0 * s8_t3 * dx_d
+            - 302655.5994612272 * s3_t0 * s1_t0 * s8_t2 * s8_t5 * dx_d
+            - 302655.5994612272 * dx * dy * s3_t0 * s8_t2 * s8_t5 * dy_d
+            + 49.206145913796355 * dx * s8_t3 * dl_d
+            + 0.8872983346207417 * s3_t0 * s8_t4 * q1_d;
+        let p_knuckle_m3_uy = 49.206145913796355 * s3_t0 * s8_t3 * dy_d
+            - 302655.5994612272 * dx * dy * s3_t0 * s8_t2 * s8_t5 * dx_d
+            - 302655.5994612272 * s3_t0 * s1_t1 * s8_t2 * s8_t5 * dy_d
+            + 49.206145913796355 * dy * s8_t3 * dl_d;
+        let p_knuckle_m3_uz = 0.8872983346207417 * s8_t4 * dl_d
+            - 10915.13283060418 * dx * s3_t0 * s8_t6 * dx_d
+            - 10915.13283060418 * dy * s3_t0 * s8_t6 * dy_d
+            - 49.206145913796355 * dx * s3_t0 * s8_t3 * q1_d + p_knuckle_az;
+        let p_knuckle_m3_fbx = 0.005555555555555552 * p_knuckle_m3_ux;
+        let p_knuckle_m3_fby = 0.005555555555555552 * p_knuckle_m3_uy;
+        let p_knuckle_m3_fbz = 0.005555555555555552 * p_knuckle_m3_uz;
+        let p_knuckle_m2_fbx = 0.008888888888888889 * p_knuckle_m2_ux;
+        let p_knuckle_m2_fby = 0.008888888888888889 * p_knuckle_m2_uy;
+        let p_knuckle_m2_fbz = 0.008888888888888889 * p_knuckle_m2_uz;
+        let p_knuckle_m1_fbx = 0.005555555555555552 * p_knuckle_m1_ux;
+        let p_knuckle_m1_fby = 0.005555555555555552 * p_knuckle_m1_uy;
+        let p_knuckle_m1_fbz = 0.005555555555555552 * p_knuckle_m1_uz;
+        let p_tip_fbx = 0.005 * p_tip_ux;
+        let p_tip_fby = 0.005 * p_tip_uy;
+        let p_tip_fbz = 0.005 * p_soft_az;
         let p_tip_nx = 1e-8 * p_soft_dwx;
         let p_tip_ny = 1e-8 * p_soft_dwy;
         let p_tip_nz = 1e-8 * p_soft_dwz;
-        let p_tip_fx = 0.005 * p_tip_dvx;
-        let p_tip_fy = 0.005 * p_tip_dvy;
-        let p_tip_fz = 0.005 * p_soft_dvz;
-        let p_soft_nx = p_tip_nx - 0.015 * p_tip_fy;
-        let p_soft_ny = p_tip_ny + 0.015 * p_tip_fx;
-        let p_knuckle_ny = 3e-6 * q1_d
-            + 0.8872983346207417 * s1_t00 * s5_t4 * p_knuckle_m3_fx
-            - 49.206145913796355 * dx * s1_t00 * s5_t3 * p_knuckle_m3_fz
-            + 0.5 * s1_t00 * s4_t4 * p_knuckle_m2_fx
-            - 15.625 * dx * s1_t00 * s4_t3 * p_knuckle_m2_fz
-            + 0.1127016653792583 * s1_t00 * s3_t4 * p_knuckle_m1_fx
-            - 0.7938540862036443 * dx * s1_t00 * s3_t3 * p_knuckle_m1_fz + p_soft_ny
-            - 7812.5 * dx * dy * s1_t07 * p_soft_nx
-            - 7812.5 * s1_t02 * s1_t07 * p_soft_ny + 125.0 * dy * s1_t08 * p_tip_nz
-            + s1_t00 * s1_t08 * p_tip_fx + 125.0 * dx * s1_t00 * s1_t14 * p_tip_fz
-            + 488281.25 * dx * s1_t00 * s1_t02 * s1_t12 * p_tip_fz
-            + 488281.25 * s1_t00 * s1_t11 * s1_t12 * p_tip_fz
-            - 62.5 * dx * s1_t00 * s1_t07 * p_tip_fz + 0.00015 * p_knuckle_dvz;
-        let p_knuckle_fz = 0.00015 * q1_d + p_knuckle_m3_fz + p_knuckle_m2_fz
-            + p_knuckle_m1_fz + p_tip_fz - 125.0 * dx * s1_t08 * p_tip_fx
-            - 125.0 * dy * s1_t08 * p_tip_fy - 7812.5 * s1_t01 * s1_t07 * p_tip_fz
-            - 7812.5 * s1_t02 * s1_t07 * p_tip_fz + 0.01 * p_knuckle_dvz;
+        let p_soft_nx = p_tip_nx - 0.015 * p_tip_fby;
+        let p_soft_ny = p_tip_ny + 0.015 * p_tip_fbx;
+        let p_soft_rfx = p_soft_r00 * p_tip_fbx + p_soft_r01 * p_tip_fby
+            + p_soft_r02 * p_tip_fbz;
+        let p_soft_rfz = p_soft_r20 * p_tip_fbx + p_soft_r21 * p_tip_fby
+            + p_soft_r22 * p_tip_fbz;
+        let p_knuckle_fbz = 0.00015 * q1_d + 0.01 * p_knuckle_az;
+        let p_knuckle_fz = p_knuckle_m3_fbz + p_knuckle_m2_fbz + p_knuckle_m1_fbz
+            + p_soft_rfz + p_knuckle_fbz;
+        let p_knuckle_ny = 7.5e-7 * q1_d
+            + 0.8872983346207417 * s3_t0 * s8_t4 * p_knuckle_m3_fbx
+            - 49.206145913796355 * dx * s3_t0 * s8_t3 * p_knuckle_m3_fbz
+            + 0.5 * s3_t0 * s7_t4 * p_knuckle_m2_fbx
+            - 15.625 * dx * s3_t0 * s7_t3 * p_knuckle_m2_fbz
+            + 0.1127016653792583 * s3_t0 * s6_t4 * p_knuckle_m1_fbx
+            - 0.7938540862036443 * dx * s3_t0 * s6_t3 * p_knuckle_m1_fbz
+            + p_soft_r10 * p_soft_nx + p_soft_r11 * p_soft_ny + p_soft_r12 * p_tip_nz
+            + s3_t0 * s1_t5 * p_soft_rfx - 62.5 * dx * s3_t0 * s1_t4 * p_soft_rfz
+            + 0.015 * p_knuckle_fbz;
         // outputs
+        let s18_t0 = dx * dx * dx;
+        let s18_t1 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
+        let s18_t2 = dy * dy * dy;
+        let s18_t3 = s1_t5 * s1_t5;
+        let s18_t4 = s1_t3 * s1_t3 * s1_t3;
         0.5 * q1_d * (p_knuckle_ny - 0.03 * p_knuckle_fz)
             + 0.5 * dx_d
-                * (49.206145913796355 * s1_t00 * s5_t3 * p_knuckle_m3_fx
-                    - 302655.5994612272 * s1_t00 * s1_t01 * s5_t2 * s5_t5
-                        * p_knuckle_m3_fx
-                    - 302655.5994612272 * dx * dy * s1_t00 * s5_t2 * s5_t5
-                        * p_knuckle_m3_fy
-                    - 10915.13283060418 * dx * s1_t00 * s5_t6 * p_knuckle_m3_fz
-                    + 15.625 * s1_t00 * s4_t3 * p_knuckle_m2_fx
-                    - 30517.578125 * s1_t00 * s1_t01 * s4_t2 * s4_t5 * p_knuckle_m2_fx
-                    - 30517.578125 * dx * dy * s1_t00 * s4_t2 * s4_t5 * p_knuckle_m2_fy
-                    - 1953.125 * dx * s1_t00 * s4_t6 * p_knuckle_m2_fz
-                    + 0.7938540862036443 * s1_t00 * s3_t3 * p_knuckle_m1_fx
-                    - 78.77553877277789 * s1_t00 * s1_t01 * s3_t2 * s3_t5
-                        * p_knuckle_m1_fx
-                    - 78.77553877277789 * dx * dy * s1_t00 * s3_t2 * s3_t5
-                        * p_knuckle_m1_fy
-                    - 22.36716939582 * dx * s1_t00 * s3_t6 * p_knuckle_m1_fz
-                    - 976562.5 * dx * dy * s1_t07 * p_soft_nx
-                    + 1953125.0 * dx * dy * s1_t09 * p_soft_nx + 125.0 * p_soft_ny
-                    - 976562.5 * s1_t02 * s1_t07 * p_soft_ny
-                    + 1953125.0 * s1_t02 * s1_t09 * p_soft_ny
-                    + 7812.5 * dy * s1_t07 * p_tip_nz + 62.5 * s1_t00 * s1_t07 * p_tip_fx
-                    - 488281.25 * s1_t00 * s1_t01 * s1_t06 * s1_t10 * p_tip_fx
-                    - 488281.25 * s1_t00 * s1_t01 * s1_t12 * p_tip_fx
-                    + 3814697265.625 * s1_t00 * s1_t10 * dx * dx * dx * dx * s1_t15
-                        * p_tip_fx
-                    + 3814697265.625 * s1_t00 * s1_t01 * s1_t02 * s1_t10 * s1_t15
-                        * p_tip_fx
-                    + 1953125.0 * s1_t00 * s1_t01 * s1_t08 * s1_t09 * p_tip_fx
-                    - 488281.25 * dx * dy * s1_t00 * s1_t06 * s1_t10 * p_tip_fy
-                    - 488281.25 * dx * dy * s1_t00 * s1_t12 * p_tip_fy
-                    + 3814697265.625 * dy * s1_t00 * s1_t10 * s1_t11 * s1_t15 * p_tip_fy
-                    + 3814697265.625 * dx * s1_t00 * s1_t10 * s1_t13 * s1_t15 * p_tip_fy
-                    + 1953125.0 * dx * dy * s1_t00 * s1_t08 * s1_t09 * p_tip_fy
-                    - 15625.0 * dx * s1_t00 * s1_t09 * p_tip_fz
-                    + 7812.5 * dx * s1_t00 * s1_t07 * s1_t08 * p_tip_fz
-                    - 61035156.25 * s1_t00 * s1_t06 * s1_t08 * s1_t10 * s1_t11 * p_tip_fz
-                    - 61035156.25 * dx * s1_t00 * s1_t02 * s1_t06 * s1_t08 * s1_t10
-                        * p_tip_fz
-                    + 122070312.5 * s1_t00 * s1_t07 * s1_t09 * s1_t11 * p_tip_fz
-                    + 122070312.5 * dx * s1_t00 * s1_t02 * s1_t07 * s1_t09 * p_tip_fz)
+                * (49.206145913796355 * s3_t0 * s8_t3 * p_knuckle_m3_fbx
+                    - 302655.5994612272 * s3_t0 * s1_t0 * s8_t2 * s8_t5
+                        * p_knuckle_m3_fbx
+                    - 302655.5994612272 * dx * dy * s3_t0 * s8_t2 * s8_t5
+                        * p_knuckle_m3_fby
+                    - 10915.13283060418 * dx * s3_t0 * s8_t6 * p_knuckle_m3_fbz
+                    + 15.625 * s3_t0 * s7_t3 * p_knuckle_m2_fbx
+                    - 30517.578125 * s3_t0 * s1_t0 * s7_t2 * s7_t5 * p_knuckle_m2_fbx
+                    - 30517.578125 * dx * dy * s3_t0 * s7_t2 * s7_t5 * p_knuckle_m2_fby
+                    - 1953.125 * dx * s3_t0 * s7_t6 * p_knuckle_m2_fbz
+                    + 0.7938540862036443 * s3_t0 * s6_t3 * p_knuckle_m1_fbx
+                    - 78.77553877277789 * s3_t0 * s1_t0 * s6_t2 * s6_t5
+                        * p_knuckle_m1_fbx
+                    - 78.77553877277789 * dx * dy * s3_t0 * s6_t2 * s6_t5
+                        * p_knuckle_m1_fby
+                    - 22.36716939582 * dx * s3_t0 * s6_t6 * p_knuckle_m1_fbz
+                    - 976562.5 * dx * dy * s1_t4 * p_soft_nx
+                    + 1953125.0 * dx * dy * s2_t0 * p_soft_nx + 125.0 * p_soft_ny
+                    - 976562.5 * s1_t1 * s1_t4 * p_soft_ny
+                    + 1953125.0 * s1_t1 * s2_t0 * p_soft_ny
+                    + 7812.5 * dy * s1_t4 * p_tip_nz + 62.5 * s3_t0 * s1_t4 * p_tip_fbx
+                    - 488281.25 * s3_t0 * s1_t0 * s1_t3 * s3_t1 * p_tip_fbx
+                    - 488281.25 * s3_t0 * s1_t0 * s18_t1 * p_tip_fbx
+                    + 3814697265.625 * s3_t0 * s3_t1 * dx * dx * dx * dx * s18_t4
+                        * p_tip_fbx
+                    + 3814697265.625 * s3_t0 * s1_t0 * s1_t1 * s3_t1 * s18_t4 * p_tip_fbx
+                    + 1953125.0 * s3_t0 * s1_t0 * s1_t5 * s2_t0 * p_tip_fbx
+                    - 488281.25 * dx * dy * s3_t0 * s1_t3 * s3_t1 * p_tip_fby
+                    - 488281.25 * dx * dy * s3_t0 * s18_t1 * p_tip_fby
+                    + 3814697265.625 * dy * s3_t0 * s3_t1 * s18_t0 * s18_t4 * p_tip_fby
+                    + 3814697265.625 * dx * s3_t0 * s3_t1 * s18_t2 * s18_t4 * p_tip_fby
+                    + 1953125.0 * dx * dy * s3_t0 * s1_t5 * s2_t0 * p_tip_fby
+                    - 15625.0 * dx * s3_t0 * s2_t0 * p_tip_fbz
+                    + 7812.5 * dx * s3_t0 * s1_t4 * s1_t5 * p_tip_fbz
+                    - 61035156.25 * s3_t0 * s1_t3 * s1_t5 * s3_t1 * s18_t0 * p_tip_fbz
+                    - 61035156.25 * dx * s3_t0 * s1_t1 * s1_t3 * s1_t5 * s3_t1
+                        * p_tip_fbz
+                    + 122070312.5 * s3_t0 * s1_t4 * s2_t0 * s18_t0 * p_tip_fbz
+                    + 122070312.5 * dx * s3_t0 * s1_t1 * s1_t4 * s2_t0 * p_tip_fbz)
             + 0.5 * dy_d
-                * (49.206145913796355 * s1_t00 * s5_t3 * p_knuckle_m3_fy
-                    - 302655.5994612272 * dx * dy * s1_t00 * s5_t2 * s5_t5
-                        * p_knuckle_m3_fx
-                    - 302655.5994612272 * s1_t00 * s1_t02 * s5_t2 * s5_t5
-                        * p_knuckle_m3_fy
-                    - 10915.13283060418 * dy * s1_t00 * s5_t6 * p_knuckle_m3_fz
-                    - 30517.578125 * dx * dy * s1_t00 * s4_t2 * s4_t5 * p_knuckle_m2_fx
-                    + 15.625 * s1_t00 * s4_t3 * p_knuckle_m2_fy
-                    - 30517.578125 * s1_t00 * s1_t02 * s4_t2 * s4_t5 * p_knuckle_m2_fy
-                    - 1953.125 * dy * s1_t00 * s4_t6 * p_knuckle_m2_fz
-                    - 78.77553877277789 * dx * dy * s1_t00 * s3_t2 * s3_t5
-                        * p_knuckle_m1_fx
-                    + 0.7938540862036443 * s1_t00 * s3_t3 * p_knuckle_m1_fy
-                    - 78.77553877277789 * s1_t00 * s1_t02 * s3_t2 * s3_t5
-                        * p_knuckle_m1_fy
-                    - 22.36716939582 * dy * s1_t00 * s3_t6 * p_knuckle_m1_fz
-                    - 125.0 * p_soft_nx + 976562.5 * s1_t01 * s1_t07 * p_soft_nx
-                    - 1953125.0 * s1_t01 * s1_t09 * p_soft_nx
-                    + 976562.5 * dx * dy * s1_t07 * p_soft_ny
-                    - 1953125.0 * dx * dy * s1_t09 * p_soft_ny
-                    - 7812.5 * dx * s1_t07 * p_tip_nz
-                    - 488281.25 * dx * dy * s1_t00 * s1_t06 * s1_t10 * p_tip_fx
-                    - 488281.25 * dx * dy * s1_t00 * s1_t12 * p_tip_fx
-                    + 3814697265.625 * dy * s1_t00 * s1_t10 * s1_t11 * s1_t15 * p_tip_fx
-                    + 3814697265.625 * dx * s1_t00 * s1_t10 * s1_t13 * s1_t15 * p_tip_fx
-                    + 1953125.0 * dx * dy * s1_t00 * s1_t08 * s1_t09 * p_tip_fx
-                    + 62.5 * s1_t00 * s1_t07 * p_tip_fy
-                    - 488281.25 * s1_t00 * s1_t02 * s1_t06 * s1_t10 * p_tip_fy
-                    + 3814697265.625 * s1_t00 * s1_t01 * s1_t02 * s1_t10 * s1_t15
-                        * p_tip_fy - 488281.25 * s1_t00 * s1_t02 * s1_t12 * p_tip_fy
-                    + 3814697265.625 * s1_t00 * s1_t10 * dy * dy * dy * dy * s1_t15
-                        * p_tip_fy
-                    + 1953125.0 * s1_t00 * s1_t02 * s1_t08 * s1_t09 * p_tip_fy
-                    - 15625.0 * dy * s1_t00 * s1_t09 * p_tip_fz
-                    - 61035156.25 * dy * s1_t00 * s1_t01 * s1_t06 * s1_t08 * s1_t10
-                        * p_tip_fz + 7812.5 * dy * s1_t00 * s1_t07 * s1_t08 * p_tip_fz
-                    - 61035156.25 * s1_t00 * s1_t06 * s1_t08 * s1_t10 * s1_t13 * p_tip_fz
-                    + 122070312.5 * dy * s1_t00 * s1_t01 * s1_t07 * s1_t09 * p_tip_fz
-                    + 122070312.5 * s1_t00 * s1_t07 * s1_t09 * s1_t13 * p_tip_fz)
+                * (49.206145913796355 * s3_t0 * s8_t3 * p_knuckle_m3_fby
+                    - 302655.5994612272 * dx * dy * s3_t0 * s8_t2 * s8_t5
+                        * p_knuckle_m3_fbx
+                    - 302655.5994612272 * s3_t0 * s1_t1 * s8_t2 * s8_t5
+                        * p_knuckle_m3_fby
+                    - 10915.13283060418 * dy * s3_t0 * s8_t6 * p_knuckle_m3_fbz
+                    - 30517.578125 * dx * dy * s3_t0 * s7_t2 * s7_t5 * p_knuckle_m2_fbx
+                    + 15.625 * s3_t0 * s7_t3 * p_knuckle_m2_fby
+                    - 30517.578125 * s3_t0 * s1_t1 * s7_t2 * s7_t5 * p_knuckle_m2_fby
+                    - 1953.125 * dy * s3_t0 * s7_t6 * p_knuckle_m2_fbz
+                    - 78.77553877277789 * dx * dy * s3_t0 * s6_t2 * s6_t5
+                        * p_knuckle_m1_fbx
+                    + 0.7938540862036443 * s3_t0 * s6_t3 * p_knuckle_m1_fby
+                    - 78.77553877277789 * s3_t0 * s1_t1 * s6_t2 * s6_t5
+                        * p_knuckle_m1_fby
+                    - 22.36716939582 * dy * s3_t0 * s6_t6 * p_knuckle_m1_fbz
+                    - 125.0 * p_soft_nx + 976562.5 * s1_t0 * s1_t4 * p_soft_nx
+                    - 1953125.0 * s1_t0 * s2_t0 * p_soft_nx
+                    + 976562.5 * dx * dy * s1_t4 * p_soft_ny
+                    - 1953125.0 * dx * dy * s2_t0 * p_soft_ny
+                    - 7812.5 * dx * s1_t4 * p_tip_nz
+                    - 488281.25 * dx * dy * s3_t0 * s1_t3 * s3_t1 * p_tip_fbx
+                    - 488281.25 * dx * dy * s3_t0 * s18_t1 * p_tip_fbx
+                    + 3814697265.625 * dy * s3_t0 * s3_t1 * s18_t0 * s18_t4 * p_tip_fbx
+                    + 3814697265.625 * dx * s3_t0 * s3_t1 * s18_t2 * s18_t4 * p_tip_fbx
+                    + 1953125.0 * dx * dy * s3_t0 * s1_t5 * s2_t0 * p_tip_fbx
+                    + 62.5 * s3_t0 * s1_t4 * p_tip_fby
+                    - 488281.25 * s3_t0 * s1_t1 * s1_t3 * s3_t1 * p_tip_fby
+                    + 3814697265.625 * s3_t0 * s1_t0 * s1_t1 * s3_t1 * s18_t4 * p_tip_fby
+                    - 488281.25 * s3_t0 * s1_t1 * s18_t1 * p_tip_fby
+                    + 3814697265.625 * s3_t0 * s3_t1 * dy * dy * dy * dy * s18_t4
+                        * p_tip_fby
+                    + 1953125.0 * s3_t0 * s1_t1 * s1_t5 * s2_t0 * p_tip_fby
+                    - 15625.0 * dy * s3_t0 * s2_t0 * p_tip_fbz
+                    - 61035156.25 * dy * s3_t0 * s1_t0 * s1_t3 * s1_t5 * s3_t1
+                        * p_tip_fbz + 7812.5 * dy * s3_t0 * s1_t4 * s1_t5 * p_tip_fbz
+                    - 61035156.25 * s3_t0 * s1_t3 * s1_t5 * s3_t1 * s18_t2 * p_tip_fbz
+                    + 122070312.5 * dy * s3_t0 * s1_t0 * s1_t4 * s2_t0 * p_tip_fbz
+                    + 122070312.5 * s3_t0 * s1_t4 * s2_t0 * s18_t2 * p_tip_fbz)
             + 0.5 * dl_d
-                * (49.206145913796355 * dx * s5_t3 * p_knuckle_m3_fx
-                    + 49.206145913796355 * dy * s5_t3 * p_knuckle_m3_fy
-                    + 0.8872983346207417 * s5_t4 * p_knuckle_m3_fz
-                    + 15.625 * dx * s4_t3 * p_knuckle_m2_fx
-                    + 15.625 * dy * s4_t3 * p_knuckle_m2_fy
-                    + 0.5 * s4_t4 * p_knuckle_m2_fz
-                    + 0.7938540862036443 * dx * s3_t3 * p_knuckle_m1_fx
-                    + 0.7938540862036443 * dy * s3_t3 * p_knuckle_m1_fy
-                    + 0.1127016653792583 * s3_t4 * p_knuckle_m1_fz
-                    + 62.5 * dx * s1_t07 * p_tip_fx
-                    - 488281.25 * s1_t11 * s1_t12 * p_tip_fx
-                    - 488281.25 * dx * s1_t02 * s1_t12 * p_tip_fx
-                    - 125.0 * dx * s1_t14 * p_tip_fx + 62.5 * dy * s1_t07 * p_tip_fy
-                    - 488281.25 * dy * s1_t01 * s1_t12 * p_tip_fy
-                    - 488281.25 * s1_t12 * s1_t13 * p_tip_fy
-                    - 125.0 * dy * s1_t14 * p_tip_fy + s1_t08 * p_tip_fz)
+                * (49.206145913796355 * dx * s8_t3 * p_knuckle_m3_fbx
+                    + 49.206145913796355 * dy * s8_t3 * p_knuckle_m3_fby
+                    + 0.8872983346207417 * s8_t4 * p_knuckle_m3_fbz
+                    + 15.625 * dx * s7_t3 * p_knuckle_m2_fbx
+                    + 15.625 * dy * s7_t3 * p_knuckle_m2_fby
+                    + 0.5 * s7_t4 * p_knuckle_m2_fbz
+                    + 0.7938540862036443 * dx * s6_t3 * p_knuckle_m1_fbx
+                    + 0.7938540862036443 * dy * s6_t3 * p_knuckle_m1_fby
+                    + 0.1127016653792583 * s6_t4 * p_knuckle_m1_fbz
+                    + 62.5 * dx * s1_t4 * p_tip_fbx
+                    - 488281.25 * s18_t0 * s18_t1 * p_tip_fbx
+                    - 488281.25 * dx * s1_t1 * s18_t1 * p_tip_fbx
+                    - 125.0 * dx * s18_t3 * p_tip_fbx + 62.5 * dy * s1_t4 * p_tip_fby
+                    - 488281.25 * dy * s1_t0 * s18_t1 * p_tip_fby
+                    - 488281.25 * s18_t1 * s18_t2 * p_tip_fby
+                    - 125.0 * dy * s18_t3 * p_tip_fby + s1_t5 * p_tip_fbz)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
@@ -7137,7 +6119,7 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (1213 ops for this part; symbolic recursive Newton-Euler passes would take 1937).
+    /// Computed from the Lagrangian terms (1213 ops for this part; symbolic recursive Newton-Euler passes would take 1716).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -7391,7 +6373,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (110 ops for this part; symbolic recursive Newton-Euler passes would take 462).
+    /// Computed from the Lagrangian terms (110 ops for this part; symbolic recursive Newton-Euler passes would take 443).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -7448,11 +6430,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (3863 ops for this part; the Lagrangian terms would take 5365).
+    /// Computed by symbolic recursive Newton-Euler passes (1919 ops for this part; the Lagrangian terms would take 5365).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 3863 (657 add, 3181 mul, 0 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 1919 (342 add, 1552 mul, 0 div, 0 trig, 1 sqrt, 24 special).
     ///
     /// # Arguments
     ///
@@ -7464,721 +6446,410 @@ pub mod f32 {
         let [_, dx, dy, dl] = *q;
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         // cq_: Newton-Euler pass, C qd
-        let cq_knuckle_vz = -0.03 * q1_d;
-        let cq_knuckle_dvx = -0.03 * q1_d * q1_d - q1_d * cq_knuckle_vz;
-        let s2_t00 = dl + 0.06;
-        let s2_t01 = dx * dx;
-        let s2_t02 = dy * dy;
-        let s2_t03 = libm::sqrtf(s2_t01 + s2_t02);
-        let s2_t04 = 125.0 * s2_t03;
-        let s2_t05 = 62.5 * s2_t03;
-        let s2_t06 = sphj0(s2_t05);
-        let s2_t07 = s2_t06 * s2_t06;
-        let s2_t08 = sphj0(s2_t04);
-        let s2_t09 = sphj1(s2_t04);
-        let s2_t10 = sphj1(s2_t05);
-        let s2_t11 = dx * dx * dx;
-        let s2_t12 = s2_t06 * s2_t06 * s2_t06 * s2_t06;
-        let s2_t13 = dy * dy * dy;
-        let s2_t14 = s2_t08 * s2_t08;
-        let s2_t15 = s2_t06 * s2_t06 * s2_t06;
-        let cq_soft_wx = 1953125.0 * dx * dy * s2_t09 * dx_d
-            - 7812.5 * dx * dy * s2_t07 * q1_d - 976562.5 * dx * dy * s2_t07 * dx_d
-            - 125.0 * dy_d + 976562.5 * s2_t01 * s2_t07 * dy_d
-            - 1953125.0 * s2_t01 * s2_t09 * dy_d;
-        let cq_soft_wy = q1_d - 7812.5 * s2_t02 * s2_t07 * q1_d + 125.0 * dx_d
-            - 976562.5 * s2_t02 * s2_t07 * dx_d + 1953125.0 * s2_t02 * s2_t09 * dx_d
-            + 976562.5 * dx * dy * s2_t07 * dy_d - 1953125.0 * dx * dy * s2_t09 * dy_d;
-        let cq_soft_wz = 125.0 * dy * s2_t08 * q1_d + 7812.5 * dy * s2_t07 * dx_d
-            - 7812.5 * dx * s2_t07 * dy_d;
-        let cq_soft_vx = s2_t00 * s2_t08 * q1_d + 62.5 * s2_t00 * s2_t07 * dx_d
-            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_d
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d
-            + 3814697200.0 * s2_t00 * s2_t10 * dx * dx * dx * dx * s2_t15 * dx_d
-            + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d
-            + 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d
-            + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_d
-            + 62.5 * dx * s2_t07 * dl_d - 488281.25 * s2_t11 * s2_t12 * dl_d
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d - 125.0 * dx * s2_t14 * dl_d
-            - 125.0 * dx * s2_t08 * cq_knuckle_vz;
-        let cq_soft_vy = 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d
-            + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_d
-            + 62.5 * s2_t00 * s2_t07 * dy_d
-            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_d
-            + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d
-            - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d
-            + 3814697200.0 * s2_t00 * s2_t10 * dy * dy * dy * dy * s2_t15 * dy_d
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_d
-            + 62.5 * dy * s2_t07 * dl_d - 488281.25 * dy * s2_t01 * s2_t12 * dl_d
-            - 488281.25 * s2_t12 * s2_t13 * dl_d - 125.0 * dy * s2_t14 * dl_d
-            - 125.0 * dy * s2_t08 * cq_knuckle_vz;
-        let cq_soft_vz = 125.0 * dx * s2_t00 * s2_t14 * q1_d
-            - 62.5 * dx * s2_t00 * s2_t07 * q1_d
-            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * q1_d
-            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * q1_d
-            - 15625.0 * dx * s2_t00 * s2_t09 * dx_d
-            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_d
-            - 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_d
-            + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d
-            - 15625.0 * dy * s2_t00 * s2_t09 * dy_d
-            - 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-            + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_d
-            + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_d + s2_t08 * dl_d
-            + cq_knuckle_vz - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_vz
-            - 7812.5 * s2_t02 * s2_t07 * cq_knuckle_vz;
-        let s3_t00 = dy * dy * dy * dy;
-        let s3_t01 = dx * dx * dx * dx;
-        let s3_t02 = s2_t09 * s2_t09;
-        let s3_t03 = sphj2(s2_t04);
-        let s3_t04 = sphj2(s2_t05);
-        let s3_t05 = s2_t10 * s2_t10;
-        let s3_t06 = dx * dx * dx * dx * dx;
-        let s3_t07 = -14901161000000.0 * s2_t00 * s2_t02 * s2_t11 * s2_t15 * dx_d
-            * s3_t04;
-        let s3_t08 = -44703483000000.0 * s2_t00 * s2_t02 * s2_t07 * s2_t11 * dx_d
-            * s3_t05;
-        let s3_t09 = -14901161000000.0 * s2_t00 * s2_t01 * s2_t13 * s2_t15 * dy_d
-            * s3_t04;
-        let s3_t10 = -44703483000000.0 * s2_t00 * s2_t01 * s2_t07 * s2_t13 * dy_d
-            * s3_t05;
-        let s3_t11 = 62.5 * s2_t07 * dl_d;
-        let s3_t12 = 3814697200.0 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dl_d;
-        let s3_t13 = 1907348600.0 * dy * s2_t00 * s2_t01 * dx_d * s3_t05
-            - 488281.25 * dy * s2_t00 * s2_t06 * s2_t10 * dx_d
-            + 1907348600.0 * dy * s2_t00 * s2_t01 * s2_t06 * dx_d * s3_t04
-            - 488281.25 * dy * s2_t00 * s2_t12 * dx_d
-            - 14901161000000.0 * dy * s2_t00 * s3_t01 * s2_t15 * dx_d * s3_t04
-            - 44703483000000.0 * dy * s2_t00 * s2_t07 * s3_t01 * dx_d * s3_t05
-            + 3814697200.0 * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d
-            - 14901161000000.0 * s2_t00 * s2_t01 * s2_t13 * s2_t15 * dx_d * s3_t04
-            - 44703483000000.0 * s2_t00 * s2_t01 * s2_t07 * s2_t13 * dx_d * s3_t05
-            + 1953125.0 * dy * s2_t00 * s2_t08 * s2_t09 * dx_d
-            - 30517578000.0 * dy * s2_t00 * s2_t01 * s3_t02 * dx_d
-            - 30517578000.0 * dy * s2_t00 * s2_t01 * s2_t08 * dx_d * s3_t03
-            + 19073487000.0 * dy * s2_t00 * s2_t01 * s2_t10 * s2_t15 * dx_d
-            - 488281.25 * dx * s2_t00 * s2_t06 * s2_t10 * dy_d
-            - 14901161000000.0 * s2_t00 * s2_t02 * s2_t11 * s2_t15 * dy_d * s3_t04
-            - 44703483000000.0 * s2_t00 * s2_t02 * s2_t07 * s2_t11 * dy_d * s3_t05
-            + 1907348600.0 * dx * s2_t00 * s2_t02 * dy_d * s3_t05
-            + 1907348600.0 * dx * s2_t00 * s2_t02 * s2_t06 * dy_d * s3_t04
-            - 488281.25 * dx * s2_t00 * s2_t12 * dy_d
-            + 3814697200.0 * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d
-            - 14901161000000.0 * dx * s2_t00 * s3_t00 * s2_t15 * dy_d * s3_t04
-            - 44703483000000.0 * dx * s2_t00 * s2_t07 * s3_t00 * dy_d * s3_t05
-            + 1953125.0 * dx * s2_t00 * s2_t08 * s2_t09 * dy_d
-            - 30517578000.0 * dx * s2_t00 * s2_t02 * s3_t02 * dy_d
-            - 30517578000.0 * dx * s2_t00 * s2_t02 * s2_t08 * dy_d * s3_t03
-            + 19073487000.0 * dx * s2_t00 * s2_t02 * s2_t10 * s2_t15 * dy_d
-            - 488281.25 * dx * dy * s2_t06 * s2_t10 * dl_d
-            - 488281.25 * dx * dy * s2_t12 * dl_d
-            + 3814697200.0 * dy * s2_t10 * s2_t11 * s2_t15 * dl_d
-            + 3814697200.0 * dx * s2_t10 * s2_t13 * s2_t15 * dl_d
-            + 1953125.0 * dx * dy * s2_t08 * s2_t09 * dl_d;
-        let s3_t14 = dy * dy * dy * dy * dy;
-        let s3_t15 = dx_d * dx_d;
-        let s3_t16 = dy_d * dy_d;
-        let cq_soft_dwx = 7629394400.0 * dy * s2_t01 * s2_t06 * s2_t10 * s3_t15
-            - 976562.5 * dy * s2_t07 * s3_t15 + 1953125.0 * dy * s2_t09 * s3_t15
-            - 30517578000.0 * dy * s2_t01 * s3_t03 * s3_t15
-            + 7629394400.0 * dx * s2_t02 * s2_t06 * s2_t10 * dx_d * dy_d
-            - 30517578000.0 * dx * s2_t02 * dx_d * dy_d * s3_t03
-            - 7629394400.0 * s2_t06 * s2_t10 * s2_t11 * dx_d * dy_d
-            + 30517578000.0 * s2_t11 * dx_d * dy_d * s3_t03
-            - 7629394400.0 * dy * s2_t01 * s2_t06 * s2_t10 * s3_t16
-            + 30517578000.0 * dy * s2_t01 * s3_t03 * s3_t16
-            + 976562.5 * dx * s2_t07 * dx_d * dy_d
-            - 1953125.0 * dx * s2_t09 * dx_d * dy_d
-            + 7812.5 * dy * s2_t07 * dx_d * cq_soft_wy
-            - 7812.5 * dx * s2_t07 * dy_d * cq_soft_wy
-            + 1953125.0 * dx * dy * s2_t09 * dy_d * cq_soft_wz
-            - 976562.5 * dx * dy * s2_t07 * dy_d * cq_soft_wz
-            - 1953125.0 * s2_t02 * s2_t09 * dx_d * cq_soft_wz
-            + 976562.5 * s2_t02 * s2_t07 * dx_d * cq_soft_wz - 125.0 * dx_d * cq_soft_wz;
-        let cq_soft_dwy = 7629394400.0 * dx * s2_t02 * s2_t06 * s2_t10 * s3_t15
-            - 30517578000.0 * dx * s2_t02 * s3_t03 * s3_t15
-            + 7629394400.0 * s2_t06 * s2_t10 * s2_t13 * dx_d * dy_d
-            - 30517578000.0 * s2_t13 * dx_d * dy_d * s3_t03
-            - 7629394400.0 * dy * s2_t01 * s2_t06 * s2_t10 * dx_d * dy_d
-            + 30517578000.0 * dy * s2_t01 * dx_d * dy_d * s3_t03
-            + 976562.5 * dx * s2_t07 * s3_t16
-            - 7629394400.0 * dx * s2_t02 * s2_t06 * s2_t10 * s3_t16
-            - 1953125.0 * dx * s2_t09 * s3_t16
-            + 30517578000.0 * dx * s2_t02 * s3_t03 * s3_t16
-            - 976562.5 * dy * s2_t07 * dx_d * dy_d
-            + 1953125.0 * dy * s2_t09 * dx_d * dy_d
-            - 976562.5 * dx * dy * s2_t07 * dx_d * cq_soft_wz
-            + 1953125.0 * dx * dy * s2_t09 * dx_d * cq_soft_wz
-            - 125.0 * dy_d * cq_soft_wz + 976562.5 * s2_t01 * s2_t07 * dy_d * cq_soft_wz
-            - 1953125.0 * s2_t01 * s2_t09 * dy_d * cq_soft_wz
-            + 7812.5 * dx * s2_t07 * dy_d * cq_soft_wx
-            - 7812.5 * dy * s2_t07 * dx_d * cq_soft_wx;
-        let cq_soft_dwz = 61035156.0 * s2_t01 * s2_t06 * s2_t10 * dx_d * dy_d
-            - 61035156.0 * dx * dy * s2_t06 * s2_t10 * s3_t15
-            - 61035156.0 * s2_t02 * s2_t06 * s2_t10 * dx_d * dy_d
-            + 61035156.0 * dx * dy * s2_t06 * s2_t10 * s3_t16 + 125.0 * dx_d * cq_soft_wx
-            - 976562.5 * s2_t02 * s2_t07 * dx_d * cq_soft_wx
-            + 1953125.0 * s2_t02 * s2_t09 * dx_d * cq_soft_wx
-            + 976562.5 * dx * dy * s2_t07 * dy_d * cq_soft_wx
-            - 1953125.0 * dx * dy * s2_t09 * dy_d * cq_soft_wx
-            + 1953125.0 * s2_t01 * s2_t09 * dy_d * cq_soft_wy
-            - 976562.5 * s2_t01 * s2_t07 * dy_d * cq_soft_wy + 125.0 * dy_d * cq_soft_wy
-            - 1953125.0 * dx * dy * s2_t09 * dx_d * cq_soft_wy
-            + 976562.5 * dx * dy * s2_t07 * dx_d * cq_soft_wy;
-        let cq_soft_dvx = dx_d
-            * (1907348600.0 * s2_t00 * s2_t11 * dx_d * s3_t05
-                + 1907348600.0 * s2_t00 * s2_t06 * s2_t11 * dx_d * s3_t04
-                - 976562.5 * dx * s2_t00 * s2_t12 * dx_d
-                - 14901161000000.0 * s2_t00 * s2_t15 * dx_d * s3_t04 * s3_t06
-                - 44703483000000.0 * s2_t00 * s2_t07 * dx_d * s3_t05 * s3_t06
-                + 7629394400.0 * dx * s2_t00 * s2_t02 * s2_t10 * s2_t15 * dx_d + s3_t07
-                + s3_t08 + 3906250.0 * dx * s2_t00 * s2_t08 * s2_t09 * dx_d
-                - 30517578000.0 * s2_t00 * s2_t11 * s3_t02 * dx_d
-                - 30517578000.0 * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t03
-                - 1464843.8 * dx * s2_t00 * s2_t06 * s2_t10 * dx_d
-                + 22888184000.0 * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d
-                - 488281.25 * dy * s2_t00 * s2_t06 * s2_t10 * dy_d
-                + 1907348600.0 * dy * s2_t00 * s2_t01 * dy_d * s3_t05
-                + 1907348600.0 * dy * s2_t00 * s2_t01 * s2_t06 * dy_d * s3_t04
-                - 14901161000000.0 * dy * s2_t00 * s3_t01 * s2_t15 * dy_d * s3_t04
-                - 44703483000000.0 * dy * s2_t00 * s2_t07 * s3_t01 * dy_d * s3_t05
-                + s3_t09 + s3_t10 - 30517578000.0 * dy * s2_t00 * s2_t01 * s3_t02 * dy_d
-                - 30517578000.0 * dy * s2_t00 * s2_t01 * s2_t08 * dy_d * s3_t03
-                + 15258789000.0 * dy * s2_t00 * s2_t01 * s2_t10 * s2_t15 * dy_d + s3_t11
-                - 488281.25 * s2_t01 * s2_t06 * s2_t10 * dl_d
-                - 488281.25 * s2_t01 * s2_t12 * dl_d
-                + 3814697200.0 * s2_t10 * s3_t01 * s2_t15 * dl_d + s3_t12
-                + 1953125.0 * s2_t01 * s2_t08 * s2_t09 * dl_d) + dy_d * s3_t13
-            + 62.5 * s2_t07 * dx_d * dl_d
-            - 488281.25 * s2_t01 * s2_t06 * s2_t10 * dx_d * dl_d
-            - 488281.25 * s2_t02 * s2_t12 * dx_d * dl_d
-            - 1464843.8 * s2_t01 * s2_t12 * dx_d * dl_d
-            + 7629394400.0 * s2_t10 * s3_t01 * s2_t15 * dx_d * dl_d
-            + 7629394400.0 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d * dl_d
-            - 125.0 * s2_t14 * dx_d * dl_d
-            + 3906250.0 * s2_t01 * s2_t08 * s2_t09 * dx_d * dl_d
-            - 488281.25 * dx * dy * s2_t06 * s2_t10 * dy_d * dl_d
-            - 976562.5 * dx * dy * s2_t12 * dy_d * dl_d
-            + 7629394400.0 * dy * s2_t10 * s2_t11 * s2_t15 * dy_d * dl_d
-            + 7629394400.0 * dx * s2_t10 * s2_t13 * s2_t15 * dy_d * dl_d
-            + 3906250.0 * dx * dy * s2_t08 * s2_t09 * dy_d * dl_d + cq_knuckle_dvx
-            - 7812.5 * s2_t01 * s2_t07 * cq_knuckle_dvx
-            - 15625.0 * dx * s2_t00 * s2_t09 * dx_d * cq_soft_wy
-            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * cq_soft_wy
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_d * cq_soft_wy
-            - 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                * cq_soft_wy
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_d * cq_soft_wy
-            + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d * cq_soft_wy
-            - 15625.0 * dy * s2_t00 * s2_t09 * dy_d * cq_soft_wy
-            - 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                * cq_soft_wy + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * cq_soft_wy
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_d * cq_soft_wy
-            + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d * cq_soft_wy
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_d * cq_soft_wy
-            + s2_t08 * dl_d * cq_soft_wy + 125.0 * dy * s2_t14 * dl_d * cq_soft_wz
-            + 488281.25 * s2_t12 * s2_t13 * dl_d * cq_soft_wz
-            + 488281.25 * dy * s2_t01 * s2_t12 * dl_d * cq_soft_wz
-            - 62.5 * dy * s2_t07 * dl_d * cq_soft_wz
-            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_d * cq_soft_wz
-            - 3814697200.0 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * dy_d * cq_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * cq_soft_wz
-            - 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d
-                * cq_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_d * cq_soft_wz
-            - 62.5 * s2_t00 * s2_t07 * dy_d * cq_soft_wz
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_d * cq_soft_wz
-            - 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d * cq_soft_wz
-            - 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d * cq_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * cq_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_d * cq_soft_wz
-            + 7812.5 * dy * s2_t07 * dx_d * cq_soft_vy
-            - 7812.5 * dx * s2_t07 * dy_d * cq_soft_vy
-            + 1953125.0 * dx * dy * s2_t09 * dy_d * cq_soft_vz
-            - 976562.5 * dx * dy * s2_t07 * dy_d * cq_soft_vz
-            - 1953125.0 * s2_t02 * s2_t09 * dx_d * cq_soft_vz
-            + 976562.5 * s2_t02 * s2_t07 * dx_d * cq_soft_vz - 125.0 * dx_d * cq_soft_vz;
-        let cq_soft_dvy = dx_d * s3_t13
-            + dy_d
-                * (s3_t07 + s3_t08 + s3_t09 + s3_t10 + s3_t11 + s3_t12
-                    - 488281.25 * dx * s2_t00 * s2_t06 * s2_t10 * dx_d
-                    + 1907348600.0 * dx * s2_t00 * s2_t02 * dx_d * s3_t05
-                    + 1907348600.0 * dx * s2_t00 * s2_t02 * s2_t06 * dx_d * s3_t04
-                    - 14901161000000.0 * dx * s2_t00 * s3_t00 * s2_t15 * dx_d * s3_t04
-                    - 44703483000000.0 * dx * s2_t00 * s2_t07 * s3_t00 * dx_d * s3_t05
-                    - 30517578000.0 * dx * s2_t00 * s2_t02 * s3_t02 * dx_d
-                    - 30517578000.0 * dx * s2_t00 * s2_t02 * s2_t08 * dx_d * s3_t03
-                    + 15258789000.0 * dx * s2_t00 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                    + 7629394400.0 * dy * s2_t00 * s2_t01 * s2_t10 * s2_t15 * dy_d
-                    + 1907348600.0 * s2_t00 * s2_t13 * dy_d * s3_t05
-                    + 1907348600.0 * s2_t00 * s2_t06 * s2_t13 * dy_d * s3_t04
-                    - 976562.5 * dy * s2_t00 * s2_t12 * dy_d
-                    - 14901161000000.0 * s2_t00 * s2_t15 * dy_d * s3_t04 * s3_t14
-                    - 44703483000000.0 * s2_t00 * s2_t07 * dy_d * s3_t05 * s3_t14
-                    + 3906250.0 * dy * s2_t00 * s2_t08 * s2_t09 * dy_d
-                    - 30517578000.0 * s2_t00 * s2_t13 * s3_t02 * dy_d
-                    - 30517578000.0 * s2_t00 * s2_t08 * s2_t13 * dy_d * s3_t03
-                    - 1464843.8 * dy * s2_t00 * s2_t06 * s2_t10 * dy_d
-                    + 22888184000.0 * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d
-                    - 488281.25 * s2_t02 * s2_t06 * s2_t10 * dl_d
-                    - 488281.25 * s2_t02 * s2_t12 * dl_d
-                    + 3814697200.0 * s2_t10 * s3_t00 * s2_t15 * dl_d
-                    + 1953125.0 * s2_t02 * s2_t08 * s2_t09 * dl_d)
-            - 488281.25 * dx * dy * s2_t06 * s2_t10 * dx_d * dl_d
-            - 976562.5 * dx * dy * s2_t12 * dx_d * dl_d
-            + 7629394400.0 * dy * s2_t10 * s2_t11 * s2_t15 * dx_d * dl_d
-            + 7629394400.0 * dx * s2_t10 * s2_t13 * s2_t15 * dx_d * dl_d
-            + 3906250.0 * dx * dy * s2_t08 * s2_t09 * dx_d * dl_d
-            + 62.5 * s2_t07 * dy_d * dl_d - 488281.25 * s2_t01 * s2_t12 * dy_d * dl_d
-            - 488281.25 * s2_t02 * s2_t06 * s2_t10 * dy_d * dl_d
-            + 7629394400.0 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d * dl_d
-            - 125.0 * s2_t14 * dy_d * dl_d
-            + 7629394400.0 * s2_t10 * s3_t00 * s2_t15 * dy_d * dl_d
-            - 1464843.8 * s2_t02 * s2_t12 * dy_d * dl_d
-            + 3906250.0 * s2_t02 * s2_t08 * s2_t09 * dy_d * dl_d
-            - 7812.5 * dx * dy * s2_t07 * cq_knuckle_dvx
-            + 62.5 * s2_t00 * s2_t07 * dx_d * cq_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_d * cq_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * cq_soft_wz
-            + 3814697200.0 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * dx_d * cq_soft_wz
-            + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                * cq_soft_wz
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_d * cq_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_d * cq_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * cq_soft_wz
-            + 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d * cq_soft_wz
-            + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d * cq_soft_wz
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_d * cq_soft_wz
-            + 62.5 * dx * s2_t07 * dl_d * cq_soft_wz
-            - 488281.25 * s2_t11 * s2_t12 * dl_d * cq_soft_wz
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d * cq_soft_wz
-            - 125.0 * dx * s2_t14 * dl_d * cq_soft_wz - s2_t08 * dl_d * cq_soft_wx
-            - 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_d * cq_soft_wx
-            - 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d * cq_soft_wx
-            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_d * cq_soft_wx
-            - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * cq_soft_wx
-            + 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                * cq_soft_wx + 15625.0 * dy * s2_t00 * s2_t09 * dy_d * cq_soft_wx
-            - 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d * cq_soft_wx
-            - 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_d * cq_soft_wx
-            + 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                * cq_soft_wx
-            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_d * cq_soft_wx
-            - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * cq_soft_wx
-            + 15625.0 * dx * s2_t00 * s2_t09 * dx_d * cq_soft_wx
-            - 976562.5 * dx * dy * s2_t07 * dx_d * cq_soft_vz
-            + 1953125.0 * dx * dy * s2_t09 * dx_d * cq_soft_vz
-            - 125.0 * dy_d * cq_soft_vz + 976562.5 * s2_t01 * s2_t07 * dy_d * cq_soft_vz
-            - 1953125.0 * s2_t01 * s2_t09 * dy_d * cq_soft_vz
-            + 7812.5 * dx * s2_t07 * dy_d * cq_soft_vx
-            - 7812.5 * dy * s2_t07 * dx_d * cq_soft_vx;
-        let cq_soft_dvz = dx_d
-            * (244140620.0 * s2_t00 * s2_t01 * dx_d * s3_t03
-                - 15625.0 * s2_t00 * s2_t09 * dx_d
-                + 7812.5 * s2_t00 * s2_t07 * s2_t08 * dx_d
-                + 238418580000.0 * s2_t00 * s2_t08 * s3_t01 * dx_d * s3_t05
-                + 238418580000.0 * s2_t00 * s2_t06 * s2_t08 * s3_t01 * dx_d * s3_t04
-                - 61035156.0 * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                + 238418580000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t08 * dx_d * s3_t05
-                + 238418580000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * dx_d
-                    * s3_t04 - 1907348600000.0 * s2_t00 * s2_t07 * s3_t01 * dx_d * s3_t03
-                + 122070310.0 * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d
-                - 1907348600000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t07 * dx_d * s3_t03
-                - 244140620.0 * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                + 244140620.0 * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dx_d
-                + 244140620.0 * dx * dy * s2_t00 * dy_d * s3_t03
-                + 238418580000.0 * dy * s2_t00 * s2_t08 * s2_t11 * dy_d * s3_t05
-                + 238418580000.0 * dy * s2_t00 * s2_t06 * s2_t08 * s2_t11 * dy_d * s3_t04
-                + 238418580000.0 * dx * s2_t00 * s2_t08 * s2_t13 * dy_d * s3_t05
-                + 238418580000.0 * dx * s2_t00 * s2_t06 * s2_t08 * s2_t13 * dy_d * s3_t04
-                - 1907348600000.0 * dy * s2_t00 * s2_t07 * s2_t11 * dy_d * s3_t03
-                - 1907348600000.0 * dx * s2_t00 * s2_t07 * s2_t13 * dy_d * s3_t03
-                - 183105470.0 * dx * dy * s2_t00 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                + 122070310.0 * dx * dy * s2_t00 * s2_t07 * s2_t09 * dy_d
-                - 15625.0 * dx * s2_t09 * dl_d + 7812.5 * dx * s2_t07 * s2_t08 * dl_d
-                - 61035156.0 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dl_d
-                - 61035156.0 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dl_d
-                + 122070310.0 * s2_t07 * s2_t09 * s2_t11 * dl_d
-                + 122070310.0 * dx * s2_t02 * s2_t07 * s2_t09 * dl_d)
-            + dy_d
-                * (244140620.0 * dx * dy * s2_t00 * dx_d * s3_t03
-                    + 238418580000.0 * dy * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t05
-                    + 238418580000.0 * dy * s2_t00 * s2_t06 * s2_t08 * s2_t11 * dx_d
-                        * s3_t04
-                    + 238418580000.0 * dx * s2_t00 * s2_t08 * s2_t13 * dx_d * s3_t05
-                    + 238418580000.0 * dx * s2_t00 * s2_t06 * s2_t08 * s2_t13 * dx_d
-                        * s3_t04
-                    - 1907348600000.0 * dy * s2_t00 * s2_t07 * s2_t11 * dx_d * s3_t03
-                    - 1907348600000.0 * dx * s2_t00 * s2_t07 * s2_t13 * dx_d * s3_t03
-                    - 183105470.0 * dx * dy * s2_t00 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                    + 122070310.0 * dx * dy * s2_t00 * s2_t07 * s2_t09 * dx_d
-                    - 15625.0 * s2_t00 * s2_t09 * dy_d
-                    + 7812.5 * s2_t00 * s2_t07 * s2_t08 * dy_d
-                    - 61035156.0 * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                    + 238418580000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t08 * dy_d * s3_t05
-                    + 238418580000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * dy_d
-                        * s3_t04
-                    - 1907348600000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t07 * dy_d * s3_t03
-                    + 244140620.0 * s2_t00 * s2_t02 * dy_d * s3_t03
-                    + 238418580000.0 * s2_t00 * s2_t08 * s3_t00 * dy_d * s3_t05
-                    + 238418580000.0 * s2_t00 * s2_t06 * s2_t08 * s3_t00 * dy_d * s3_t04
-                    + 122070310.0 * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d
-                    - 1907348600000.0 * s2_t00 * s2_t07 * s3_t00 * dy_d * s3_t03
-                    - 244140620.0 * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                    + 244140620.0 * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dy_d
-                    - 15625.0 * dy * s2_t09 * dl_d
-                    - 61035156.0 * dy * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dl_d
-                    + 7812.5 * dy * s2_t07 * s2_t08 * dl_d
-                    - 61035156.0 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dl_d
-                    + 122070310.0 * dy * s2_t01 * s2_t07 * s2_t09 * dl_d
-                    + 122070310.0 * s2_t07 * s2_t09 * s2_t13 * dl_d)
-            - 15625.0 * dx * s2_t09 * dx_d * dl_d - 15625.0 * dy * s2_t09 * dy_d * dl_d
-            + 125.0 * dx * s2_t08 * cq_knuckle_dvx
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_d * cq_soft_wx
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * cq_soft_wx
-            + 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d * cq_soft_wx
-            + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d * cq_soft_wx
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_d * cq_soft_wx
-            + 62.5 * s2_t00 * s2_t07 * dy_d * cq_soft_wx
-            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_d * cq_soft_wx
-            + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d
-                * cq_soft_wx - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * cq_soft_wx
-            + 3814697200.0 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * dy_d * cq_soft_wx
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_d * cq_soft_wx
-            + 62.5 * dy * s2_t07 * dl_d * cq_soft_wx
-            - 488281.25 * dy * s2_t01 * s2_t12 * dl_d * cq_soft_wx
-            - 488281.25 * s2_t12 * s2_t13 * dl_d * cq_soft_wx
-            - 125.0 * dy * s2_t14 * dl_d * cq_soft_wx
-            + 125.0 * dx * s2_t14 * dl_d * cq_soft_wy
-            + 488281.25 * dx * s2_t02 * s2_t12 * dl_d * cq_soft_wy
-            + 488281.25 * s2_t11 * s2_t12 * dl_d * cq_soft_wy
-            - 62.5 * dx * s2_t07 * dl_d * cq_soft_wy
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_d * cq_soft_wy
-            - 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d * cq_soft_wy
-            - 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d * cq_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * cq_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_d * cq_soft_wy
-            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_d * cq_soft_wy
-            - 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                * cq_soft_wy
-            - 3814697200.0 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * dx_d * cq_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * cq_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_d * cq_soft_wy
-            - 62.5 * s2_t00 * s2_t07 * dx_d * cq_soft_wy + 125.0 * dx_d * cq_soft_vx
-            - 976562.5 * s2_t02 * s2_t07 * dx_d * cq_soft_vx
-            + 1953125.0 * s2_t02 * s2_t09 * dx_d * cq_soft_vx
-            + 976562.5 * dx * dy * s2_t07 * dy_d * cq_soft_vx
-            - 1953125.0 * dx * dy * s2_t09 * dy_d * cq_soft_vx
-            + 1953125.0 * s2_t01 * s2_t09 * dy_d * cq_soft_vy
-            - 976562.5 * s2_t01 * s2_t07 * dy_d * cq_soft_vy + 125.0 * dy_d * cq_soft_vy
-            - 1953125.0 * dx * dy * s2_t09 * dx_d * cq_soft_vy
-            + 976562.5 * dx * dy * s2_t07 * dx_d * cq_soft_vy;
-        let cq_tip_vx = cq_soft_vx + 0.015 * cq_soft_wy;
-        let cq_tip_vy = cq_soft_vy - 0.015 * cq_soft_wx;
-        let cq_tip_dvx = cq_soft_dvx + 0.015 * cq_soft_dwy;
-        let cq_tip_dvy = cq_soft_dvy - 0.015 * cq_soft_dwx;
-        let s6_t0 = 14.087708 * s2_t03;
-        let s6_t1 = 7.043854 * s2_t03;
-        let s6_t2 = sphj0(s6_t1);
-        let s6_t3 = s6_t2 * s6_t2;
-        let s6_t4 = sphj0(s6_t0);
-        let s6_t5 = sphj1(s6_t1);
-        let s6_t6 = sphj1(s6_t0);
-        let cq_knuckle_m1_vx = 0.11270166 * s2_t00 * s6_t4 * q1_d
-            + 0.79385406 * s2_t00 * s6_t3 * dx_d
-            - 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * dx_d
-            - 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dy_d
-            + 0.79385406 * dx * s6_t3 * dl_d;
-        let cq_knuckle_m1_vz = 0.11270166 * s6_t4 * dl_d
-            - 0.79385406 * dx * s2_t00 * s6_t3 * q1_d
-            - 22.36717 * dx * s2_t00 * s6_t6 * dx_d
-            - 22.36717 * dy * s2_t00 * s6_t6 * dy_d + cq_knuckle_vz;
-        let s7_t0 = s6_t5 * s6_t5;
-        let s7_t1 = sphj2(s6_t1);
-        let s7_t2 = sphj2(s6_t0);
-        let cq_knuckle_m1_dvx = 3908.5178 * s2_t00 * s2_t11 * s7_t0 * s3_t15
-            + 3908.5178 * s2_t00 * s2_t11 * s6_t2 * s7_t1 * s3_t15
-            - 236.32661 * dx * s2_t00 * s6_t2 * s6_t5 * s3_t15
-            - 78.775536 * dx * s2_t00 * s6_t2 * s6_t5 * s3_t16
-            + 3908.5178 * dx * s2_t00 * s2_t02 * s7_t0 * s3_t16
-            + 3908.5178 * dx * s2_t00 * s2_t02 * s6_t2 * s7_t1 * s3_t16
-            - 157.55107 * dy * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
-            + 7817.0356 * dy * s2_t00 * s2_t01 * s7_t0 * dx_d * dy_d
-            + 7817.0356 * dy * s2_t00 * s2_t01 * s6_t2 * dx_d * dy_d * s7_t1
-            + 1.5877081 * s6_t3 * dx_d * dl_d
-            - 157.55107 * s2_t01 * s6_t2 * s6_t5 * dx_d * dl_d
-            - 157.55107 * dx * dy * s6_t2 * s6_t5 * dy_d * dl_d
-            - 22.36717 * dx * s2_t00 * s6_t6 * q1_d * dx_d
-            - 22.36717 * dy * s2_t00 * s6_t6 * q1_d * dy_d
-            + 0.11270166 * s6_t4 * q1_d * dl_d + cq_knuckle_dvx;
-        let cq_knuckle_m1_dvy = 3908.5178 * dy * s2_t00 * s2_t01 * s7_t0 * s3_t15
-            - 78.775536 * dy * s2_t00 * s6_t2 * s6_t5 * s3_t15
-            + 3908.5178 * dy * s2_t00 * s2_t01 * s6_t2 * s7_t1 * s3_t15
-            + 3908.5178 * s2_t00 * s2_t13 * s7_t0 * s3_t16
-            + 3908.5178 * s2_t00 * s2_t13 * s6_t2 * s7_t1 * s3_t16
-            - 236.32661 * dy * s2_t00 * s6_t2 * s6_t5 * s3_t16
-            - 157.55107 * dx * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
-            + 7817.0356 * dx * s2_t00 * s2_t02 * s7_t0 * dx_d * dy_d
-            + 7817.0356 * dx * s2_t00 * s2_t02 * s6_t2 * dx_d * dy_d * s7_t1
-            - 157.55107 * dx * dy * s6_t2 * s6_t5 * dx_d * dl_d
-            + 1.5877081 * s6_t3 * dy_d * dl_d
-            - 157.55107 * s2_t02 * s6_t2 * s6_t5 * dy_d * dl_d;
-        let cq_knuckle_m1_dvz = 4439.0674 * s2_t00 * s2_t01 * s7_t2 * s3_t15
-            - 22.36717 * s2_t00 * s6_t6 * s3_t15 - 22.36717 * s2_t00 * s6_t6 * s3_t16
-            + 4439.0674 * s2_t00 * s2_t02 * s7_t2 * s3_t16
-            + 8878.135 * dx * dy * s2_t00 * dx_d * dy_d * s7_t2
-            - 44.73434 * dx * s6_t6 * dx_d * dl_d - 44.73434 * dy * s6_t6 * dy_d * dl_d
-            - 0.79385406 * dx * s6_t3 * q1_d * dl_d
-            + 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * q1_d * dy_d
-            + 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * q1_d * dx_d
-            - 0.79385406 * s2_t00 * s6_t3 * q1_d * dx_d;
-        let s8_t0 = 62.5 * s2_t03;
-        let s8_t1 = 31.25 * s2_t03;
-        let s8_t2 = sphj0(s8_t1);
-        let s8_t3 = s8_t2 * s8_t2;
-        let s8_t4 = sphj0(s8_t0);
-        let s8_t5 = sphj1(s8_t1);
-        let s8_t6 = sphj1(s8_t0);
-        let cq_knuckle_m2_vx = 0.5 * s2_t00 * s8_t4 * q1_d
-            + 15.625 * s2_t00 * s8_t3 * dx_d
-            - 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * dx_d
-            - 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dy_d
-            + 15.625 * dx * s8_t3 * dl_d;
-        let cq_knuckle_m2_vz = 0.5 * s8_t4 * dl_d - 15.625 * dx * s2_t00 * s8_t3 * q1_d
-            - 1953.125 * dx * s2_t00 * s8_t6 * dx_d
-            - 1953.125 * dy * s2_t00 * s8_t6 * dy_d + cq_knuckle_vz;
-        let s9_t0 = s8_t5 * s8_t5;
-        let s9_t1 = sphj2(s8_t1);
-        let s9_t2 = sphj2(s8_t0);
-        let cq_knuckle_m2_dvx = 29802322.0 * s2_t00 * s2_t11 * s9_t0 * s3_t15
-            + 29802322.0 * s2_t00 * s2_t11 * s8_t2 * s9_t1 * s3_t15
-            - 91552.734 * dx * s2_t00 * s8_t2 * s8_t5 * s3_t15
-            - 30517.578 * dx * s2_t00 * s8_t2 * s8_t5 * s3_t16
-            + 29802322.0 * dx * s2_t00 * s2_t02 * s9_t0 * s3_t16
-            + 29802322.0 * dx * s2_t00 * s2_t02 * s8_t2 * s9_t1 * s3_t16
-            - 61035.156 * dy * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
-            + 59604644.0 * dy * s2_t00 * s2_t01 * s9_t0 * dx_d * dy_d
-            + 59604644.0 * dy * s2_t00 * s2_t01 * s8_t2 * dx_d * dy_d * s9_t1
-            + 31.25 * s8_t3 * dx_d * dl_d
-            - 61035.156 * s2_t01 * s8_t2 * s8_t5 * dx_d * dl_d
-            - 61035.156 * dx * dy * s8_t2 * s8_t5 * dy_d * dl_d
-            - 1953.125 * dx * s2_t00 * s8_t6 * q1_d * dx_d
-            - 1953.125 * dy * s2_t00 * s8_t6 * q1_d * dy_d + 0.5 * s8_t4 * q1_d * dl_d
-            + cq_knuckle_dvx;
-        let cq_knuckle_m2_dvy = 29802322.0 * dy * s2_t00 * s2_t01 * s9_t0 * s3_t15
-            - 30517.578 * dy * s2_t00 * s8_t2 * s8_t5 * s3_t15
-            + 29802322.0 * dy * s2_t00 * s2_t01 * s8_t2 * s9_t1 * s3_t15
-            + 29802322.0 * s2_t00 * s2_t13 * s9_t0 * s3_t16
-            + 29802322.0 * s2_t00 * s2_t13 * s8_t2 * s9_t1 * s3_t16
-            - 91552.734 * dy * s2_t00 * s8_t2 * s8_t5 * s3_t16
-            - 61035.156 * dx * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
-            + 59604644.0 * dx * s2_t00 * s2_t02 * s9_t0 * dx_d * dy_d
-            + 59604644.0 * dx * s2_t00 * s2_t02 * s8_t2 * dx_d * dy_d * s9_t1
-            - 61035.156 * dx * dy * s8_t2 * s8_t5 * dx_d * dl_d
-            + 31.25 * s8_t3 * dy_d * dl_d
-            - 61035.156 * s2_t02 * s8_t2 * s8_t5 * dy_d * dl_d;
-        let cq_knuckle_m2_dvz = 7629394.5 * s2_t00 * s2_t01 * s9_t2 * s3_t15
-            - 1953.125 * s2_t00 * s8_t6 * s3_t15 - 1953.125 * s2_t00 * s8_t6 * s3_t16
-            + 7629394.5 * s2_t00 * s2_t02 * s9_t2 * s3_t16
-            + 15258789.0 * dx * dy * s2_t00 * dx_d * dy_d * s9_t2
-            - 3906.25 * dx * s8_t6 * dx_d * dl_d - 3906.25 * dy * s8_t6 * dy_d * dl_d
-            - 15.625 * dx * s8_t3 * q1_d * dl_d
-            + 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * q1_d * dy_d
-            + 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * q1_d * dx_d
-            - 15.625 * s2_t00 * s8_t3 * q1_d * dx_d;
-        let s10_t0 = 110.91229 * s2_t03;
-        let s10_t1 = 55.456146 * s2_t03;
-        let s10_t2 = sphj0(s10_t1);
-        let s10_t3 = s10_t2 * s10_t2;
-        let s10_t4 = sphj0(s10_t0);
-        let s10_t5 = sphj1(s10_t1);
-        let s10_t6 = sphj1(s10_t0);
-        let cq_knuckle_m3_vx = 0.88729835 * s2_t00 * s10_t4 * q1_d
-            + 49.206146 * s2_t00 * s10_t3 * dx_d
-            - 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * dx_d
-            - 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dy_d
-            + 49.206146 * dx * s10_t3 * dl_d;
-        let cq_knuckle_m3_vz = 0.88729835 * s10_t4 * dl_d
-            - 49.206146 * dx * s2_t00 * s10_t3 * q1_d
-            - 10915.133 * dx * s2_t00 * s10_t6 * dx_d
-            - 10915.133 * dy * s2_t00 * s10_t6 * dy_d + cq_knuckle_vz;
-        let s11_t0 = s10_t5 * s10_t5;
-        let s11_t1 = sphj2(s10_t1);
-        let s11_t2 = sphj2(s10_t0);
-        let cq_knuckle_m3_dvx = 930782200.0 * s2_t00 * s2_t11 * s11_t0 * s3_t15
-            + 930782200.0 * s2_t00 * s2_t11 * s10_t2 * s11_t1 * s3_t15
-            - 907966.8 * dx * s2_t00 * s10_t2 * s10_t5 * s3_t15
-            - 302655.6 * dx * s2_t00 * s10_t2 * s10_t5 * s3_t16
-            + 930782200.0 * dx * s2_t00 * s2_t02 * s11_t0 * s3_t16
-            + 930782200.0 * dx * s2_t00 * s2_t02 * s10_t2 * s11_t1 * s3_t16
-            - 605311.2 * dy * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
-            + 1861564400.0 * dy * s2_t00 * s2_t01 * s11_t0 * dx_d * dy_d
-            + 1861564400.0 * dy * s2_t00 * s2_t01 * s10_t2 * dx_d * dy_d * s11_t1
-            + 98.41229 * s10_t3 * dx_d * dl_d
-            - 605311.2 * s2_t01 * s10_t2 * s10_t5 * dx_d * dl_d
-            - 605311.2 * dx * dy * s10_t2 * s10_t5 * dy_d * dl_d
-            - 10915.133 * dx * s2_t00 * s10_t6 * q1_d * dx_d
-            - 10915.133 * dy * s2_t00 * s10_t6 * q1_d * dy_d
-            + 0.88729835 * s10_t4 * q1_d * dl_d + cq_knuckle_dvx;
-        let cq_knuckle_m3_dvy = 930782200.0 * dy * s2_t00 * s2_t01 * s11_t0 * s3_t15
-            - 302655.6 * dy * s2_t00 * s10_t2 * s10_t5 * s3_t15
-            + 930782200.0 * dy * s2_t00 * s2_t01 * s10_t2 * s11_t1 * s3_t15
-            + 930782200.0 * s2_t00 * s2_t13 * s11_t0 * s3_t16
-            + 930782200.0 * s2_t00 * s2_t13 * s10_t2 * s11_t1 * s3_t16
-            - 907966.8 * dy * s2_t00 * s10_t2 * s10_t5 * s3_t16
-            - 605311.2 * dx * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
-            + 1861564400.0 * dx * s2_t00 * s2_t02 * s11_t0 * dx_d * dy_d
-            + 1861564400.0 * dx * s2_t00 * s2_t02 * s10_t2 * dx_d * dy_d * s11_t1
-            - 605311.2 * dx * dy * s10_t2 * s10_t5 * dx_d * dl_d
-            + 98.41229 * s10_t3 * dy_d * dl_d
-            - 605311.2 * s2_t02 * s10_t2 * s10_t5 * dy_d * dl_d;
-        let cq_knuckle_m3_dvz = 134272910.0 * s2_t00 * s2_t01 * s11_t2 * s3_t15
-            - 10915.133 * s2_t00 * s10_t6 * s3_t15 - 10915.133 * s2_t00 * s10_t6 * s3_t16
-            + 134272910.0 * s2_t00 * s2_t02 * s11_t2 * s3_t16
-            + 268545820.0 * dx * dy * s2_t00 * dx_d * dy_d * s11_t2
-            - 21830.266 * dx * s10_t6 * dx_d * dl_d
-            - 21830.266 * dy * s10_t6 * dy_d * dl_d
-            - 49.206146 * dx * s10_t3 * q1_d * dl_d
-            + 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * q1_d * dy_d
-            + 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * q1_d * dx_d
-            - 49.206146 * s2_t00 * s10_t3 * q1_d * dx_d;
-        let cq_knuckle_m3_fx = 0.0055555557 * cq_knuckle_m3_dvx
-            + 0.0055555557 * q1_d * cq_knuckle_m3_vz;
-        let cq_knuckle_m3_fy = 0.0055555557 * cq_knuckle_m3_dvy;
-        let cq_knuckle_m3_fz = 0.0055555557 * cq_knuckle_m3_dvz
-            - 0.0055555557 * q1_d * cq_knuckle_m3_vx;
-        let cq_knuckle_m2_fx = 0.008888889 * cq_knuckle_m2_dvx
-            + 0.008888889 * q1_d * cq_knuckle_m2_vz;
-        let cq_knuckle_m2_fy = 0.008888889 * cq_knuckle_m2_dvy;
-        let cq_knuckle_m2_fz = 0.008888889 * cq_knuckle_m2_dvz
-            - 0.008888889 * q1_d * cq_knuckle_m2_vx;
-        let cq_knuckle_m1_fx = 0.0055555557 * cq_knuckle_m1_dvx
-            + 0.0055555557 * q1_d * cq_knuckle_m1_vz;
-        let cq_knuckle_m1_fy = 0.0055555557 * cq_knuckle_m1_dvy;
-        let cq_knuckle_m1_fz = 0.0055555557 * cq_knuckle_m1_dvz
-            - 0.0055555557 * q1_d * cq_knuckle_m1_vx;
-        let cq_tip_nx = 1e-8 * cq_soft_dwx;
-        let cq_tip_ny = 1e-8 * cq_soft_dwy;
-        let cq_tip_nz = 1e-8 * cq_soft_dwz;
-        let cq_tip_fx = 0.005 * cq_tip_dvx + 0.005 * cq_soft_wy * cq_soft_vz
-            - 0.005 * cq_soft_wz * cq_tip_vy;
-        let cq_tip_fy = 0.005 * cq_tip_dvy + 0.005 * cq_soft_wz * cq_tip_vx
-            - 0.005 * cq_soft_wx * cq_soft_vz;
-        let cq_tip_fz = 0.005 * cq_soft_dvz + 0.005 * cq_soft_wx * cq_tip_vy
-            - 0.005 * cq_soft_wy * cq_tip_vx;
-        let cq_soft_nx = cq_tip_nx - 0.015 * cq_tip_fy;
-        let cq_soft_ny = cq_tip_ny + 0.015 * cq_tip_fx;
-        let cq_knuckle_ny = 0.88729835 * s2_t00 * s10_t4 * cq_knuckle_m3_fx
-            - 49.206146 * dx * s2_t00 * s10_t3 * cq_knuckle_m3_fz
-            + 0.5 * s2_t00 * s8_t4 * cq_knuckle_m2_fx
-            - 15.625 * dx * s2_t00 * s8_t3 * cq_knuckle_m2_fz
-            + 0.11270166 * s2_t00 * s6_t4 * cq_knuckle_m1_fx
-            - 0.79385406 * dx * s2_t00 * s6_t3 * cq_knuckle_m1_fz + cq_soft_ny
-            - 7812.5 * dx * dy * s2_t07 * cq_soft_nx
-            - 7812.5 * s2_t02 * s2_t07 * cq_soft_ny + 125.0 * dy * s2_t08 * cq_tip_nz
-            + s2_t00 * s2_t08 * cq_tip_fx + 125.0 * dx * s2_t00 * s2_t14 * cq_tip_fz
-            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * cq_tip_fz
-            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * cq_tip_fz
-            - 62.5 * dx * s2_t00 * s2_t07 * cq_tip_fz;
-        let cq_knuckle_fz = cq_knuckle_m3_fz + cq_knuckle_m2_fz + cq_knuckle_m1_fz
-            + cq_tip_fz - 125.0 * dx * s2_t08 * cq_tip_fx
-            - 125.0 * dy * s2_t08 * cq_tip_fy - 7812.5 * s2_t01 * s2_t07 * cq_tip_fz
-            - 7812.5 * s2_t02 * s2_t07 * cq_tip_fz;
+        let cq_knuckle_ax = -0.03 * q1_d * q1_d;
+        let s1_t0 = dx * dx;
+        let s1_t1 = dy * dy;
+        let s1_t2 = libm::sqrtf(s1_t0 + s1_t1);
+        let s1_t3 = sphj0(62.5 * s1_t2);
+        let s1_t4 = s1_t3 * s1_t3;
+        let s1_t5 = sphj0(125.0 * s1_t2);
+        let s1_t6 = -7812.5 * s1_t0 * s1_t4;
+        let s1_t7 = -7812.5 * s1_t1 * s1_t4;
+        let s1_t8 = -7812.5 * dx * dy * s1_t4;
+        let cq_soft_r00 = s1_t6 + 1.0;
+        let cq_soft_r01 = s1_t8;
+        let cq_soft_r02 = 125.0 * dx * s1_t5;
+        let cq_soft_r10 = s1_t8;
+        let cq_soft_r11 = s1_t7 + 1.0;
+        let cq_soft_r12 = 125.0 * dy * s1_t5;
+        let cq_soft_r20 = -125.0 * dx * s1_t5;
+        let cq_soft_r21 = -125.0 * dy * s1_t5;
+        let cq_soft_r22 = s1_t6 + s1_t7 + 1.0;
+        let s2_t0 = sphj1(125.0 * s1_t2);
+        let cq_soft_wx = 1953125.0 * dx * dy * s2_t0 * dx_d
+            - 976562.5 * dx * dy * s1_t4 * dx_d - 125.0 * dy_d
+            + 976562.5 * s1_t0 * s1_t4 * dy_d - 1953125.0 * s1_t0 * s2_t0 * dy_d
+            + q1_d * cq_soft_r10;
+        let cq_soft_wy = 125.0 * dx_d - 976562.5 * s1_t1 * s1_t4 * dx_d
+            + 1953125.0 * s1_t1 * s2_t0 * dx_d + 976562.5 * dx * dy * s1_t4 * dy_d
+            - 1953125.0 * dx * dy * s2_t0 * dy_d + q1_d * cq_soft_r11;
+        let cq_soft_wz = 7812.5 * dy * s1_t4 * dx_d - 7812.5 * dx * s1_t4 * dy_d
+            + q1_d * cq_soft_r12;
+        let s3_t0 = sphj1(62.5 * s1_t2);
+        let s3_t1 = dx * dx * dx;
+        let s3_t2 = dy * dy * dy;
+        let s3_t3 = sphj2(125.0 * s1_t2);
+        let s3_t4 = dx_d * dx_d;
+        let s3_t5 = dy_d * dy_d;
+        let cq_soft_dwx = 7629394400.0 * dy * s1_t0 * s1_t3 * s3_t0 * s3_t4
+            - 976562.5 * dy * s1_t4 * s3_t4 + 1953125.0 * dy * s2_t0 * s3_t4
+            - 30517578000.0 * dy * s1_t0 * s3_t3 * s3_t4
+            + 7629394400.0 * dx * s1_t1 * s1_t3 * s3_t0 * dx_d * dy_d
+            - 30517578000.0 * dx * s1_t1 * dx_d * dy_d * s3_t3
+            - 7629394400.0 * s1_t3 * s3_t0 * s3_t1 * dx_d * dy_d
+            + 30517578000.0 * s3_t1 * dx_d * dy_d * s3_t3
+            - 7629394400.0 * dy * s1_t0 * s1_t3 * s3_t0 * s3_t5
+            + 30517578000.0 * dy * s1_t0 * s3_t3 * s3_t5
+            + 976562.5 * dx * s1_t4 * dx_d * dy_d - 1953125.0 * dx * s2_t0 * dx_d * dy_d
+            + 7812.5 * dy * s1_t4 * dx_d * cq_soft_wy
+            - 7812.5 * dx * s1_t4 * dy_d * cq_soft_wy
+            + 1953125.0 * dx * dy * s2_t0 * dy_d * cq_soft_wz
+            - 976562.5 * dx * dy * s1_t4 * dy_d * cq_soft_wz
+            - 1953125.0 * s1_t1 * s2_t0 * dx_d * cq_soft_wz
+            + 976562.5 * s1_t1 * s1_t4 * dx_d * cq_soft_wz - 125.0 * dx_d * cq_soft_wz;
+        let cq_soft_dwy = 7629394400.0 * dx * s1_t1 * s1_t3 * s3_t0 * s3_t4
+            - 30517578000.0 * dx * s1_t1 * s3_t3 * s3_t4
+            + 7629394400.0 * s1_t3 * s3_t0 * s3_t2 * dx_d * dy_d
+            - 30517578000.0 * s3_t2 * dx_d * dy_d * s3_t3
+            - 7629394400.0 * dy * s1_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 30517578000.0 * dy * s1_t0 * dx_d * dy_d * s3_t3
+            + 976562.5 * dx * s1_t4 * s3_t5
+            - 7629394400.0 * dx * s1_t1 * s1_t3 * s3_t0 * s3_t5
+            - 1953125.0 * dx * s2_t0 * s3_t5 + 30517578000.0 * dx * s1_t1 * s3_t3 * s3_t5
+            - 976562.5 * dy * s1_t4 * dx_d * dy_d + 1953125.0 * dy * s2_t0 * dx_d * dy_d
+            - 976562.5 * dx * dy * s1_t4 * dx_d * cq_soft_wz
+            + 1953125.0 * dx * dy * s2_t0 * dx_d * cq_soft_wz - 125.0 * dy_d * cq_soft_wz
+            + 976562.5 * s1_t0 * s1_t4 * dy_d * cq_soft_wz
+            - 1953125.0 * s1_t0 * s2_t0 * dy_d * cq_soft_wz
+            + 7812.5 * dx * s1_t4 * dy_d * cq_soft_wx
+            - 7812.5 * dy * s1_t4 * dx_d * cq_soft_wx;
+        let cq_soft_dwz = 61035156.0 * s1_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            - 61035156.0 * dx * dy * s1_t3 * s3_t0 * s3_t4
+            - 61035156.0 * s1_t1 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 61035156.0 * dx * dy * s1_t3 * s3_t0 * s3_t5 + 125.0 * dx_d * cq_soft_wx
+            - 976562.5 * s1_t1 * s1_t4 * dx_d * cq_soft_wx
+            + 1953125.0 * s1_t1 * s2_t0 * dx_d * cq_soft_wx
+            + 976562.5 * dx * dy * s1_t4 * dy_d * cq_soft_wx
+            - 1953125.0 * dx * dy * s2_t0 * dy_d * cq_soft_wx
+            + 1953125.0 * s1_t0 * s2_t0 * dy_d * cq_soft_wy
+            - 976562.5 * s1_t0 * s1_t4 * dy_d * cq_soft_wy + 125.0 * dy_d * cq_soft_wy
+            - 1953125.0 * dx * dy * s2_t0 * dx_d * cq_soft_wy
+            + 976562.5 * dx * dy * s1_t4 * dx_d * cq_soft_wy;
+        let s4_t0 = dl + 0.06;
+        let s4_t1 = sphj2(62.5 * s1_t2);
+        let s4_t2 = s3_t0 * s3_t0;
+        let s4_t3 = q1_d * q1_d;
+        let cq_soft_ux = 1907348600.0 * s4_t0 * s3_t1 * s4_t2 * s3_t4
+            + 1907348600.0 * s4_t0 * s1_t3 * s3_t1 * s4_t1 * s3_t4
+            - 1464843.8 * dx * s4_t0 * s1_t3 * s3_t0 * s3_t4
+            - 976562.5 * dy * s4_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 3814697200.0 * dy * s4_t0 * s1_t0 * dx_d * dy_d * s4_t2
+            + 3814697200.0 * dy * s4_t0 * s1_t0 * s1_t3 * dx_d * dy_d * s4_t1
+            - 488281.25 * dx * s4_t0 * s1_t3 * s3_t0 * s3_t5
+            + 1907348600.0 * dx * s4_t0 * s1_t1 * s4_t2 * s3_t5
+            + 1907348600.0 * dx * s4_t0 * s1_t1 * s1_t3 * s4_t1 * s3_t5
+            + 125.0 * s1_t4 * dx_d * dl_d
+            - 976562.5 * s1_t0 * s1_t3 * s3_t0 * dx_d * dl_d
+            - 976562.5 * dx * dy * s1_t3 * s3_t0 * dy_d * dl_d
+            - 62.5 * dx * s4_t0 * s1_t4 * s4_t3
+            - 31250.0 * dx * s4_t0 * s2_t0 * q1_d * dx_d
+            - 31250.0 * dy * s4_t0 * s2_t0 * q1_d * dy_d + 2.0 * s1_t5 * q1_d * dl_d
+            + cq_knuckle_ax;
+        let cq_soft_uy = 1907348600.0 * dy * s4_t0 * s1_t0 * s4_t2 * s3_t4
+            - 488281.25 * dy * s4_t0 * s1_t3 * s3_t0 * s3_t4
+            + 1907348600.0 * dy * s4_t0 * s1_t0 * s1_t3 * s4_t1 * s3_t4
+            - 976562.5 * dx * s4_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 3814697200.0 * dx * s4_t0 * s1_t1 * dx_d * dy_d * s4_t2
+            + 3814697200.0 * dx * s4_t0 * s1_t1 * s1_t3 * dx_d * dy_d * s4_t1
+            + 1907348600.0 * s4_t0 * s3_t2 * s4_t2 * s3_t5
+            + 1907348600.0 * s4_t0 * s1_t3 * s3_t2 * s4_t1 * s3_t5
+            - 1464843.8 * dy * s4_t0 * s1_t3 * s3_t0 * s3_t5
+            - 976562.5 * dx * dy * s1_t3 * s3_t0 * dx_d * dl_d
+            + 125.0 * s1_t4 * dy_d * dl_d
+            - 976562.5 * s1_t1 * s1_t3 * s3_t0 * dy_d * dl_d;
+        let cq_soft_uz = 244140620.0 * s4_t0 * s1_t0 * s3_t3 * s3_t4
+            - 15625.0 * s4_t0 * s2_t0 * s3_t4
+            + 488281250.0 * dx * dy * s4_t0 * dx_d * dy_d * s3_t3
+            - 15625.0 * s4_t0 * s2_t0 * s3_t5
+            + 244140620.0 * s4_t0 * s1_t1 * s3_t3 * s3_t5
+            - 31250.0 * dx * s2_t0 * dx_d * dl_d - 31250.0 * dy * s2_t0 * dy_d * dl_d
+            - s4_t0 * s1_t5 * s4_t3 - 125.0 * dx * s1_t4 * q1_d * dl_d
+            + 976562.5 * dx * dy * s4_t0 * s1_t3 * s3_t0 * q1_d * dy_d
+            + 976562.5 * s4_t0 * s1_t0 * s1_t3 * s3_t0 * q1_d * dx_d
+            - 125.0 * s4_t0 * s1_t4 * q1_d * dx_d;
+        let cq_soft_ax = cq_soft_r00 * cq_soft_ux + cq_soft_r10 * cq_soft_uy
+            + cq_soft_r20 * cq_soft_uz;
+        let cq_soft_ay = cq_soft_r01 * cq_soft_ux + cq_soft_r11 * cq_soft_uy
+            + cq_soft_r21 * cq_soft_uz;
+        let cq_soft_az = cq_soft_r02 * cq_soft_ux + cq_soft_r12 * cq_soft_uy
+            + cq_soft_r22 * cq_soft_uz;
+        let cq_tip_ux = cq_soft_ax + 0.015 * cq_soft_dwy
+            + 0.015 * cq_soft_wx * cq_soft_wz;
+        let cq_tip_uy = cq_soft_ay - 0.015 * cq_soft_dwx
+            + 0.015 * cq_soft_wy * cq_soft_wz;
+        let cq_tip_uz = cq_soft_az - 0.015 * cq_soft_wx * cq_soft_wx
+            - 0.015 * cq_soft_wy * cq_soft_wy;
+        let s7_t00 = 14.087708 * s1_t2;
+        let s7_t01 = 7.043854 * s1_t2;
+        let s7_t02 = sphj0(s7_t01);
+        let s7_t03 = s7_t02 * s7_t02;
+        let s7_t04 = sphj0(s7_t00);
+        let s7_t05 = sphj1(s7_t01);
+        let s7_t06 = sphj1(s7_t00);
+        let s7_t07 = s7_t05 * s7_t05;
+        let s7_t08 = sphj2(s7_t01);
+        let s7_t09 = sphj2(s7_t00);
+        let cq_knuckle_m1_ux = 3908.5178 * s4_t0 * s3_t1 * s7_t07 * s3_t4
+            + 3908.5178 * s4_t0 * s3_t1 * s7_t02 * s7_t08 * s3_t4
+            - 236.32661 * dx * s4_t0 * s7_t02 * s7_t05 * s3_t4
+            - 157.55107 * dy * s4_t0 * s7_t02 * s7_t05 * dx_d * dy_d
+            + 7817.0356 * dy * s4_t0 * s1_t0 * s7_t07 * dx_d * dy_d
+            + 7817.0356 * dy * s4_t0 * s1_t0 * s7_t02 * dx_d * dy_d * s7_t08
+            - 78.775536 * dx * s4_t0 * s7_t02 * s7_t05 * s3_t5
+            + 3908.5178 * dx * s4_t0 * s1_t1 * s7_t07 * s3_t5
+            + 3908.5178 * dx * s4_t0 * s1_t1 * s7_t02 * s7_t08 * s3_t5
+            + 1.5877081 * s7_t03 * dx_d * dl_d
+            - 157.55107 * s1_t0 * s7_t02 * s7_t05 * dx_d * dl_d
+            - 157.55107 * dx * dy * s7_t02 * s7_t05 * dy_d * dl_d
+            - 0.79385406 * dx * s4_t0 * s7_t03 * s4_t3
+            - 44.73434 * dx * s4_t0 * s7_t06 * q1_d * dx_d
+            - 44.73434 * dy * s4_t0 * s7_t06 * q1_d * dy_d
+            + 0.22540332 * s7_t04 * q1_d * dl_d + cq_knuckle_ax;
+        let cq_knuckle_m1_uy = 3908.5178 * dy * s4_t0 * s1_t0 * s7_t07 * s3_t4
+            - 78.775536 * dy * s4_t0 * s7_t02 * s7_t05 * s3_t4
+            + 3908.5178 * dy * s4_t0 * s1_t0 * s7_t02 * s7_t08 * s3_t4
+            - 157.55107 * dx * s4_t0 * s7_t02 * s7_t05 * dx_d * dy_d
+            + 7817.0356 * dx * s4_t0 * s1_t1 * s7_t07 * dx_d * dy_d
+            + 7817.0356 * dx * s4_t0 * s1_t1 * s7_t02 * dx_d * dy_d * s7_t08
+            + 3908.5178 * s4_t0 * s3_t2 * s7_t07 * s3_t5
+            + 3908.5178 * s4_t0 * s3_t2 * s7_t02 * s7_t08 * s3_t5
+            - 236.32661 * dy * s4_t0 * s7_t02 * s7_t05 * s3_t5
+            - 157.55107 * dx * dy * s7_t02 * s7_t05 * dx_d * dl_d
+            + 1.5877081 * s7_t03 * dy_d * dl_d
+            - 157.55107 * s1_t1 * s7_t02 * s7_t05 * dy_d * dl_d;
+        let cq_knuckle_m1_uz = 4439.0674 * s4_t0 * s1_t0 * s7_t09 * s3_t4
+            - 22.36717 * s4_t0 * s7_t06 * s3_t4
+            + 8878.135 * dx * dy * s4_t0 * dx_d * dy_d * s7_t09
+            - 22.36717 * s4_t0 * s7_t06 * s3_t5
+            + 4439.0674 * s4_t0 * s1_t1 * s7_t09 * s3_t5
+            - 44.73434 * dx * s7_t06 * dx_d * dl_d - 44.73434 * dy * s7_t06 * dy_d * dl_d
+            - 0.11270166 * s4_t0 * s7_t04 * s4_t3 - 1.5877081 * dx * s7_t03 * q1_d * dl_d
+            + 157.55107 * dx * dy * s4_t0 * s7_t02 * s7_t05 * q1_d * dy_d
+            + 157.55107 * s4_t0 * s1_t0 * s7_t02 * s7_t05 * q1_d * dx_d
+            - 1.5877081 * s4_t0 * s7_t03 * q1_d * dx_d;
+        let s8_t00 = 62.5 * s1_t2;
+        let s8_t01 = 31.25 * s1_t2;
+        let s8_t02 = sphj0(s8_t01);
+        let s8_t03 = s8_t02 * s8_t02;
+        let s8_t04 = sphj0(s8_t00);
+        let s8_t05 = sphj1(s8_t01);
+        let s8_t06 = sphj1(s8_t00);
+        let s8_t07 = s8_t05 * s8_t05;
+        let s8_t08 = sphj2(s8_t01);
+        let s8_t09 = sphj2(s8_t00);
+        let cq_knuckle_m2_ux = 29802322.0 * s4_t0 * s3_t1 * s8_t07 * s3_t4
+            + 29802322.0 * s4_t0 * s3_t1 * s8_t02 * s8_t08 * s3_t4
+            - 91552.734 * dx * s4_t0 * s8_t02 * s8_t05 * s3_t4
+            - 61035.156 * dy * s4_t0 * s8_t02 * s8_t05 * dx_d * dy_d
+            + 59604644.0 * dy * s4_t0 * s1_t0 * s8_t07 * dx_d * dy_d
+            + 59604644.0 * dy * s4_t0 * s1_t0 * s8_t02 * dx_d * dy_d * s8_t08
+            - 30517.578 * dx * s4_t0 * s8_t02 * s8_t05 * s3_t5
+            + 29802322.0 * dx * s4_t0 * s1_t1 * s8_t07 * s3_t5
+            + 29802322.0 * dx * s4_t0 * s1_t1 * s8_t02 * s8_t08 * s3_t5
+            + 31.25 * s8_t03 * dx_d * dl_d
+            - 61035.156 * s1_t0 * s8_t02 * s8_t05 * dx_d * dl_d
+            - 61035.156 * dx * dy * s8_t02 * s8_t05 * dy_d * dl_d
+            - 15.625 * dx * s4_t0 * s8_t03 * s4_t3 + s8_t04 * q1_d * dl_d
+            - 3906.25 * dx * s4_t0 * s8_t06 * q1_d * dx_d
+            - 3906.25 * dy * s4_t0 * s8_t06 * q1_d * dy_d + cq_knuckle_ax;
+        let cq_knuckle_m2_uy = 29802322.0 * dy * s4_t0 * s1_t0 * s8_t07 * s3_t4
+            - 30517.578 * dy * s4_t0 * s8_t02 * s8_t05 * s3_t4
+            + 29802322.0 * dy * s4_t0 * s1_t0 * s8_t02 * s8_t08 * s3_t4
+            - 61035.156 * dx * s4_t0 * s8_t02 * s8_t05 * dx_d * dy_d
+            + 59604644.0 * dx * s4_t0 * s1_t1 * s8_t07 * dx_d * dy_d
+            + 59604644.0 * dx * s4_t0 * s1_t1 * s8_t02 * dx_d * dy_d * s8_t08
+            + 29802322.0 * s4_t0 * s3_t2 * s8_t07 * s3_t5
+            + 29802322.0 * s4_t0 * s3_t2 * s8_t02 * s8_t08 * s3_t5
+            - 91552.734 * dy * s4_t0 * s8_t02 * s8_t05 * s3_t5
+            - 61035.156 * dx * dy * s8_t02 * s8_t05 * dx_d * dl_d
+            + 31.25 * s8_t03 * dy_d * dl_d
+            - 61035.156 * s1_t1 * s8_t02 * s8_t05 * dy_d * dl_d;
+        let cq_knuckle_m2_uz = 7629394.5 * s4_t0 * s1_t0 * s8_t09 * s3_t4
+            - 1953.125 * s4_t0 * s8_t06 * s3_t4
+            + 15258789.0 * dx * dy * s4_t0 * dx_d * dy_d * s8_t09
+            - 1953.125 * s4_t0 * s8_t06 * s3_t5
+            + 7629394.5 * s4_t0 * s1_t1 * s8_t09 * s3_t5
+            - 3906.25 * dx * s8_t06 * dx_d * dl_d - 3906.25 * dy * s8_t06 * dy_d * dl_d
+            - 0.5 * s4_t0 * s8_t04 * s4_t3 - 31.25 * dx * s8_t03 * q1_d * dl_d
+            + 61035.156 * dx * dy * s4_t0 * s8_t02 * s8_t05 * q1_d * dy_d
+            + 61035.156 * s4_t0 * s1_t0 * s8_t02 * s8_t05 * q1_d * dx_d
+            - 31.25 * s4_t0 * s8_t03 * q1_d * dx_d;
+        let s9_t00 = 110.91229 * s1_t2;
+        let s9_t01 = 55.456146 * s1_t2;
+        let s9_t02 = sphj0(s9_t01);
+        let s9_t03 = s9_t02 * s9_t02;
+        let s9_t04 = sphj0(s9_t00);
+        let s9_t05 = sphj1(s9_t01);
+        let s9_t06 = sphj1(s9_t00);
+        let s9_t07 = s9_t05 * s9_t05;
+        let s9_t08 = sphj2(s9_t01);
+        let s9_t09 = sphj2(s9_t00);
+        let cq_knuckle_m3_ux = 930782200.0 * s4_t0 * s3_t1 * s9_t07 * s3_t4
+            + 930782200.0 * s4_t0 * s3_t1 * s9_t02 * s9_t08 * s3_t4
+            - 907966.8 * dx * s4_t0 * s9_t02 * s9_t05 * s3_t4
+            - 605311.2 * dy * s4_t0 * s9_t02 * s9_t05 * dx_d * dy_d
+            + 1861564400.0 * dy * s4_t0 * s1_t0 * s9_t07 * dx_d * dy_d
+            + 1861564400.0 * dy * s4_t0 * s1_t0 * s9_t02 * dx_d * dy_d * s9_t08
+            - 302655.6 * dx * s4_t0 * s9_t02 * s9_t05 * s3_t5
+            + 930782200.0 * dx * s4_t0 * s1_t1 * s9_t07 * s3_t5
+            + 930782200.0 * dx * s4_t0 * s1_t1 * s9_t02 * s9_t08 * s3_t5
+            + 98.41229 * s9_t03 * dx_d * dl_d
+            - 605311.2 * s1_t0 * s9_t02 * s9_t05 * dx_d * dl_d
+            - 605311.2 * dx * dy * s9_t02 * s9_t05 * dy_d * dl_d
+            - 49.206146 * dx * s4_t0 * s9_t03 * s4_t3
+            - 21830.266 * dx * s4_t0 * s9_t06 * q1_d * dx_d
+            - 21830.266 * dy * s4_t0 * s9_t06 * q1_d * dy_d
+            + 1.7745967 * s9_t04 * q1_d * dl_d + cq_knuckle_ax;
+        let cq_knuckle_m3_uy = 930782200.0 * dy * s4_t0 * s1_t0 * s9_t07 * s3_t4
+            - 302655.6 * dy * s4_t0 * s9_t02 * s9_t05 * s3_t4
+            + 930782200.0 * dy * s4_t0 * s1_t0 * s9_t02 * s9_t08 * s3_t4
+            - 605311.2 * dx * s4_t0 * s9_t02 * s9_t05 * dx_d * dy_d
+            + 1861564400.0 * dx * s4_t0 * s1_t1 * s9_t07 * dx_d * dy_d
+            + 1861564400.0 * dx * s4_t0 * s1_t1 * s9_t02 * dx_d * dy_d * s9_t08
+            + 930782200.0 * s4_t0 * s3_t2 * s9_t07 * s3_t5
+            + 930782200.0 * s4_t0 * s3_t2 * s9_t02 * s9_t08 * s3_t5
+            - 907966.8 * dy * s4_t0 * s9_t02 * s9_t05 * s3_t5
+            - 605311.2 * dx * dy * s9_t02 * s9_t05 * dx_d * dl_d
+            + 98.41229 * s9_t03 * dy_d * dl_d
+            - 605311.2 * s1_t1 * s9_t02 * s9_t05 * dy_d * dl_d;
+        let cq_knuckle_m3_uz = 134272910.0 * s4_t0 * s1_t0 * s9_t09 * s3_t4
+            - 10915.133 * s4_t0 * s9_t06 * s3_t4
+            + 268545820.0 * dx * dy * s4_t0 * dx_d * dy_d * s9_t09
+            - 10915.133 * s4_t0 * s9_t06 * s3_t5
+            + 134272910.0 * s4_t0 * s1_t1 * s9_t09 * s3_t5
+            - 21830.266 * dx * s9_t06 * dx_d * dl_d
+            - 21830.266 * dy * s9_t06 * dy_d * dl_d - 0.88729835 * s4_t0 * s9_t04 * s4_t3
+            - 98.41229 * dx * s9_t03 * q1_d * dl_d
+            + 605311.2 * dx * dy * s4_t0 * s9_t02 * s9_t05 * q1_d * dy_d
+            + 605311.2 * s4_t0 * s1_t0 * s9_t02 * s9_t05 * q1_d * dx_d
+            - 98.41229 * s4_t0 * s9_t03 * q1_d * dx_d;
+        let cq_knuckle_m3_fbx = 0.0055555557 * cq_knuckle_m3_ux;
+        let cq_knuckle_m3_fby = 0.0055555557 * cq_knuckle_m3_uy;
+        let cq_knuckle_m3_fbz = 0.0055555557 * cq_knuckle_m3_uz;
+        let cq_knuckle_m2_fbx = 0.008888889 * cq_knuckle_m2_ux;
+        let cq_knuckle_m2_fby = 0.008888889 * cq_knuckle_m2_uy;
+        let cq_knuckle_m2_fbz = 0.008888889 * cq_knuckle_m2_uz;
+        let cq_knuckle_m1_fbx = 0.0055555557 * cq_knuckle_m1_ux;
+        let cq_knuckle_m1_fby = 0.0055555557 * cq_knuckle_m1_uy;
+        let cq_knuckle_m1_fbz = 0.0055555557 * cq_knuckle_m1_uz;
+        let cq_tip_fbx = 0.005 * cq_tip_ux;
+        let cq_tip_fby = 0.005 * cq_tip_uy;
+        let cq_tip_fbz = 0.005 * cq_tip_uz;
+        let cq_tip_iwx = 1e-8 * cq_soft_wx;
+        let cq_tip_iwy = 1e-8 * cq_soft_wy;
+        let cq_tip_iwz = 1e-8 * cq_soft_wz;
+        let cq_tip_nx = 1e-8 * cq_soft_dwx + cq_soft_wy * cq_tip_iwz
+            - cq_soft_wz * cq_tip_iwy;
+        let cq_tip_ny = 1e-8 * cq_soft_dwy + cq_soft_wz * cq_tip_iwx
+            - cq_soft_wx * cq_tip_iwz;
+        let cq_tip_nz = 1e-8 * cq_soft_dwz + cq_soft_wx * cq_tip_iwy
+            - cq_soft_wy * cq_tip_iwx;
+        let cq_soft_nx = cq_tip_nx - 0.015 * cq_tip_fby;
+        let cq_soft_ny = cq_tip_ny + 0.015 * cq_tip_fbx;
+        let cq_soft_rfx = cq_soft_r00 * cq_tip_fbx + cq_soft_r01 * cq_tip_fby
+            + cq_soft_r02 * cq_tip_fbz;
+        let cq_soft_rfz = cq_soft_r20 * cq_tip_fbx + cq_soft_r21 * cq_tip_fby
+            + cq_soft_r22 * cq_tip_fbz;
+        let cq_knuckle_fz = cq_knuckle_m3_fbz + cq_knuckle_m2_fbz + cq_knuckle_m1_fbz
+            + cq_soft_rfz;
+        let cq_knuckle_ny = 0.88729835 * s4_t0 * s9_t04 * cq_knuckle_m3_fbx
+            - 49.206146 * dx * s4_t0 * s9_t03 * cq_knuckle_m3_fbz
+            + 0.5 * s4_t0 * s8_t04 * cq_knuckle_m2_fbx
+            - 15.625 * dx * s4_t0 * s8_t03 * cq_knuckle_m2_fbz
+            + 0.11270166 * s4_t0 * s7_t04 * cq_knuckle_m1_fbx
+            - 0.79385406 * dx * s4_t0 * s7_t03 * cq_knuckle_m1_fbz
+            + cq_soft_r10 * cq_soft_nx + cq_soft_r11 * cq_soft_ny
+            + cq_soft_r12 * cq_tip_nz + s4_t0 * s1_t5 * cq_soft_rfx
+            - 62.5 * dx * s4_t0 * s1_t4 * cq_soft_rfz;
         // outputs
+        let s18_t0 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
+        let s18_t1 = s1_t5 * s1_t5;
+        let s18_t2 = s1_t3 * s1_t3 * s1_t3;
         [
             cq_knuckle_ny - 0.03 * cq_knuckle_fz,
-            49.206146 * s2_t00 * s10_t3 * cq_knuckle_m3_fx
-                - 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * cq_knuckle_m3_fx
-                - 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * cq_knuckle_m3_fy
-                - 10915.133 * dx * s2_t00 * s10_t6 * cq_knuckle_m3_fz
-                + 15.625 * s2_t00 * s8_t3 * cq_knuckle_m2_fx
-                - 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * cq_knuckle_m2_fx
-                - 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * cq_knuckle_m2_fy
-                - 1953.125 * dx * s2_t00 * s8_t6 * cq_knuckle_m2_fz
-                + 0.79385406 * s2_t00 * s6_t3 * cq_knuckle_m1_fx
-                - 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * cq_knuckle_m1_fx
-                - 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * cq_knuckle_m1_fy
-                - 22.36717 * dx * s2_t00 * s6_t6 * cq_knuckle_m1_fz
-                - 976562.5 * dx * dy * s2_t07 * cq_soft_nx
-                + 1953125.0 * dx * dy * s2_t09 * cq_soft_nx + 125.0 * cq_soft_ny
-                - 976562.5 * s2_t02 * s2_t07 * cq_soft_ny
-                + 1953125.0 * s2_t02 * s2_t09 * cq_soft_ny
-                + 7812.5 * dy * s2_t07 * cq_tip_nz + 62.5 * s2_t00 * s2_t07 * cq_tip_fx
-                - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * cq_tip_fx
-                - 488281.25 * s2_t00 * s2_t01 * s2_t12 * cq_tip_fx
-                + 3814697200.0 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * cq_tip_fx
-                + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * cq_tip_fx
-                + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * cq_tip_fx
-                - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * cq_tip_fy
-                - 488281.25 * dx * dy * s2_t00 * s2_t12 * cq_tip_fy
-                + 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * cq_tip_fy
-                + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * cq_tip_fy
-                + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * cq_tip_fy
-                - 15625.0 * dx * s2_t00 * s2_t09 * cq_tip_fz
-                + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * cq_tip_fz
-                - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * cq_tip_fz
-                - 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10
-                    * cq_tip_fz
-                + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * cq_tip_fz
-                + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * cq_tip_fz,
-            49.206146 * s2_t00 * s10_t3 * cq_knuckle_m3_fy
-                - 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * cq_knuckle_m3_fx
-                - 302655.6 * s2_t00 * s2_t02 * s10_t2 * s10_t5 * cq_knuckle_m3_fy
-                - 10915.133 * dy * s2_t00 * s10_t6 * cq_knuckle_m3_fz
-                - 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * cq_knuckle_m2_fx
-                + 15.625 * s2_t00 * s8_t3 * cq_knuckle_m2_fy
-                - 30517.578 * s2_t00 * s2_t02 * s8_t2 * s8_t5 * cq_knuckle_m2_fy
-                - 1953.125 * dy * s2_t00 * s8_t6 * cq_knuckle_m2_fz
-                - 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * cq_knuckle_m1_fx
-                + 0.79385406 * s2_t00 * s6_t3 * cq_knuckle_m1_fy
-                - 78.775536 * s2_t00 * s2_t02 * s6_t2 * s6_t5 * cq_knuckle_m1_fy
-                - 22.36717 * dy * s2_t00 * s6_t6 * cq_knuckle_m1_fz - 125.0 * cq_soft_nx
-                + 976562.5 * s2_t01 * s2_t07 * cq_soft_nx
-                - 1953125.0 * s2_t01 * s2_t09 * cq_soft_nx
-                + 976562.5 * dx * dy * s2_t07 * cq_soft_ny
-                - 1953125.0 * dx * dy * s2_t09 * cq_soft_ny
-                - 7812.5 * dx * s2_t07 * cq_tip_nz
-                - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * cq_tip_fx
-                - 488281.25 * dx * dy * s2_t00 * s2_t12 * cq_tip_fx
-                + 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * cq_tip_fx
-                + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * cq_tip_fx
-                + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * cq_tip_fx
-                + 62.5 * s2_t00 * s2_t07 * cq_tip_fy
-                - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * cq_tip_fy
-                + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * cq_tip_fy
-                - 488281.25 * s2_t00 * s2_t02 * s2_t12 * cq_tip_fy
-                + 3814697200.0 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * cq_tip_fy
-                + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * cq_tip_fy
-                - 15625.0 * dy * s2_t00 * s2_t09 * cq_tip_fz
-                - 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10
-                    * cq_tip_fz + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * cq_tip_fz
-                - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * cq_tip_fz
-                + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * cq_tip_fz
-                + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * cq_tip_fz,
-            49.206146 * dx * s10_t3 * cq_knuckle_m3_fx
-                + 49.206146 * dy * s10_t3 * cq_knuckle_m3_fy
-                + 0.88729835 * s10_t4 * cq_knuckle_m3_fz
-                + 15.625 * dx * s8_t3 * cq_knuckle_m2_fx
-                + 15.625 * dy * s8_t3 * cq_knuckle_m2_fy + 0.5 * s8_t4 * cq_knuckle_m2_fz
-                + 0.79385406 * dx * s6_t3 * cq_knuckle_m1_fx
-                + 0.79385406 * dy * s6_t3 * cq_knuckle_m1_fy
-                + 0.11270166 * s6_t4 * cq_knuckle_m1_fz + 62.5 * dx * s2_t07 * cq_tip_fx
-                - 488281.25 * s2_t11 * s2_t12 * cq_tip_fx
-                - 488281.25 * dx * s2_t02 * s2_t12 * cq_tip_fx
-                - 125.0 * dx * s2_t14 * cq_tip_fx + 62.5 * dy * s2_t07 * cq_tip_fy
-                - 488281.25 * dy * s2_t01 * s2_t12 * cq_tip_fy
-                - 488281.25 * s2_t12 * s2_t13 * cq_tip_fy
-                - 125.0 * dy * s2_t14 * cq_tip_fy + s2_t08 * cq_tip_fz,
+            49.206146 * s4_t0 * s9_t03 * cq_knuckle_m3_fbx
+                - 302655.6 * s4_t0 * s1_t0 * s9_t02 * s9_t05 * cq_knuckle_m3_fbx
+                - 302655.6 * dx * dy * s4_t0 * s9_t02 * s9_t05 * cq_knuckle_m3_fby
+                - 10915.133 * dx * s4_t0 * s9_t06 * cq_knuckle_m3_fbz
+                + 15.625 * s4_t0 * s8_t03 * cq_knuckle_m2_fbx
+                - 30517.578 * s4_t0 * s1_t0 * s8_t02 * s8_t05 * cq_knuckle_m2_fbx
+                - 30517.578 * dx * dy * s4_t0 * s8_t02 * s8_t05 * cq_knuckle_m2_fby
+                - 1953.125 * dx * s4_t0 * s8_t06 * cq_knuckle_m2_fbz
+                + 0.79385406 * s4_t0 * s7_t03 * cq_knuckle_m1_fbx
+                - 78.775536 * s4_t0 * s1_t0 * s7_t02 * s7_t05 * cq_knuckle_m1_fbx
+                - 78.775536 * dx * dy * s4_t0 * s7_t02 * s7_t05 * cq_knuckle_m1_fby
+                - 22.36717 * dx * s4_t0 * s7_t06 * cq_knuckle_m1_fbz
+                - 976562.5 * dx * dy * s1_t4 * cq_soft_nx
+                + 1953125.0 * dx * dy * s2_t0 * cq_soft_nx + 125.0 * cq_soft_ny
+                - 976562.5 * s1_t1 * s1_t4 * cq_soft_ny
+                + 1953125.0 * s1_t1 * s2_t0 * cq_soft_ny
+                + 7812.5 * dy * s1_t4 * cq_tip_nz + 62.5 * s4_t0 * s1_t4 * cq_tip_fbx
+                - 488281.25 * s4_t0 * s1_t0 * s1_t3 * s3_t0 * cq_tip_fbx
+                - 488281.25 * s4_t0 * s1_t0 * s18_t0 * cq_tip_fbx
+                + 3814697200.0 * s4_t0 * s3_t0 * dx * dx * dx * dx * s18_t2 * cq_tip_fbx
+                + 3814697200.0 * s4_t0 * s1_t0 * s1_t1 * s3_t0 * s18_t2 * cq_tip_fbx
+                + 1953125.0 * s4_t0 * s1_t0 * s1_t5 * s2_t0 * cq_tip_fbx
+                - 488281.25 * dx * dy * s4_t0 * s1_t3 * s3_t0 * cq_tip_fby
+                - 488281.25 * dx * dy * s4_t0 * s18_t0 * cq_tip_fby
+                + 3814697200.0 * dy * s4_t0 * s3_t0 * s3_t1 * s18_t2 * cq_tip_fby
+                + 3814697200.0 * dx * s4_t0 * s3_t0 * s3_t2 * s18_t2 * cq_tip_fby
+                + 1953125.0 * dx * dy * s4_t0 * s1_t5 * s2_t0 * cq_tip_fby
+                - 15625.0 * dx * s4_t0 * s2_t0 * cq_tip_fbz
+                + 7812.5 * dx * s4_t0 * s1_t4 * s1_t5 * cq_tip_fbz
+                - 61035156.0 * s4_t0 * s1_t3 * s1_t5 * s3_t0 * s3_t1 * cq_tip_fbz
+                - 61035156.0 * dx * s4_t0 * s1_t1 * s1_t3 * s1_t5 * s3_t0 * cq_tip_fbz
+                + 122070310.0 * s4_t0 * s1_t4 * s2_t0 * s3_t1 * cq_tip_fbz
+                + 122070310.0 * dx * s4_t0 * s1_t1 * s1_t4 * s2_t0 * cq_tip_fbz,
+            49.206146 * s4_t0 * s9_t03 * cq_knuckle_m3_fby
+                - 302655.6 * dx * dy * s4_t0 * s9_t02 * s9_t05 * cq_knuckle_m3_fbx
+                - 302655.6 * s4_t0 * s1_t1 * s9_t02 * s9_t05 * cq_knuckle_m3_fby
+                - 10915.133 * dy * s4_t0 * s9_t06 * cq_knuckle_m3_fbz
+                - 30517.578 * dx * dy * s4_t0 * s8_t02 * s8_t05 * cq_knuckle_m2_fbx
+                + 15.625 * s4_t0 * s8_t03 * cq_knuckle_m2_fby
+                - 30517.578 * s4_t0 * s1_t1 * s8_t02 * s8_t05 * cq_knuckle_m2_fby
+                - 1953.125 * dy * s4_t0 * s8_t06 * cq_knuckle_m2_fbz
+                - 78.775536 * dx * dy * s4_t0 * s7_t02 * s7_t05 * cq_knuckle_m1_fbx
+                + 0.79385406 * s4_t0 * s7_t03 * cq_knuckle_m1_fby
+                - 78.775536 * s4_t0 * s1_t1 * s7_t02 * s7_t05 * cq_knuckle_m1_fby
+                - 22.36717 * dy * s4_t0 * s7_t06 * cq_knuckle_m1_fbz - 125.0 * cq_soft_nx
+                + 976562.5 * s1_t0 * s1_t4 * cq_soft_nx
+                - 1953125.0 * s1_t0 * s2_t0 * cq_soft_nx
+                + 976562.5 * dx * dy * s1_t4 * cq_soft_ny
+                - 1953125.0 * dx * dy * s2_t0 * cq_soft_ny
+                - 7812.5 * dx * s1_t4 * cq_tip_nz
+                - 488281.25 * dx * dy * s4_t0 * s1_t3 * s3_t0 * cq_tip_fbx
+                - 488281.25 * dx * dy * s4_t0 * s18_t0 * cq_tip_fbx
+                + 3814697200.0 * dy * s4_t0 * s3_t0 * s3_t1 * s18_t2 * cq_tip_fbx
+                + 3814697200.0 * dx * s4_t0 * s3_t0 * s3_t2 * s18_t2 * cq_tip_fbx
+                + 1953125.0 * dx * dy * s4_t0 * s1_t5 * s2_t0 * cq_tip_fbx
+                + 62.5 * s4_t0 * s1_t4 * cq_tip_fby
+                - 488281.25 * s4_t0 * s1_t1 * s1_t3 * s3_t0 * cq_tip_fby
+                + 3814697200.0 * s4_t0 * s1_t0 * s1_t1 * s3_t0 * s18_t2 * cq_tip_fby
+                - 488281.25 * s4_t0 * s1_t1 * s18_t0 * cq_tip_fby
+                + 3814697200.0 * s4_t0 * s3_t0 * dy * dy * dy * dy * s18_t2 * cq_tip_fby
+                + 1953125.0 * s4_t0 * s1_t1 * s1_t5 * s2_t0 * cq_tip_fby
+                - 15625.0 * dy * s4_t0 * s2_t0 * cq_tip_fbz
+                - 61035156.0 * dy * s4_t0 * s1_t0 * s1_t3 * s1_t5 * s3_t0 * cq_tip_fbz
+                + 7812.5 * dy * s4_t0 * s1_t4 * s1_t5 * cq_tip_fbz
+                - 61035156.0 * s4_t0 * s1_t3 * s1_t5 * s3_t0 * s3_t2 * cq_tip_fbz
+                + 122070310.0 * dy * s4_t0 * s1_t0 * s1_t4 * s2_t0 * cq_tip_fbz
+                + 122070310.0 * s4_t0 * s1_t4 * s2_t0 * s3_t2 * cq_tip_fbz,
+            49.206146 * dx * s9_t03 * cq_knuckle_m3_fbx
+                + 49.206146 * dy * s9_t03 * cq_knuckle_m3_fby
+                + 0.88729835 * s9_t04 * cq_knuckle_m3_fbz
+                + 15.625 * dx * s8_t03 * cq_knuckle_m2_fbx
+                + 15.625 * dy * s8_t03 * cq_knuckle_m2_fby
+                + 0.5 * s8_t04 * cq_knuckle_m2_fbz
+                + 0.79385406 * dx * s7_t03 * cq_knuckle_m1_fbx
+                + 0.79385406 * dy * s7_t03 * cq_knuckle_m1_fby
+                + 0.11270166 * s7_t04 * cq_knuckle_m1_fbz
+                + 62.5 * dx * s1_t4 * cq_tip_fbx
+                - 488281.25 * s3_t1 * s18_t0 * cq_tip_fbx
+                - 488281.25 * dx * s1_t1 * s18_t0 * cq_tip_fbx
+                - 125.0 * dx * s18_t1 * cq_tip_fbx + 62.5 * dy * s1_t4 * cq_tip_fby
+                - 488281.25 * dy * s1_t0 * s18_t0 * cq_tip_fby
+                - 488281.25 * s18_t0 * s3_t2 * cq_tip_fby
+                - 125.0 * dy * s18_t1 * cq_tip_fby + s1_t5 * cq_tip_fbz,
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
@@ -10668,11 +9339,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (4453 ops for this part; the Lagrangian terms would take 6356).
+    /// Computed by symbolic recursive Newton-Euler passes (2263 ops for this part; the Lagrangian terms would take 6356).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 4453 (787 add, 3638 mul, 3 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 2263 (429 add, 1806 mul, 3 div, 0 trig, 1 sqrt, 24 special).
     ///
     /// # Arguments
     ///
@@ -10686,814 +9357,463 @@ pub mod f32 {
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         let [q1_dd, dx_dd, dy_dd, dl_dd] = *qdd;
         // id_: Newton-Euler pass, D qdd + C qd + G
-        let id_knuckle_vz = -0.03 * q1_d;
-        let id_knuckle_dvx = -0.03 * q1_d * q1_d - q1_d * id_knuckle_vz;
-        let id_knuckle_dvz = -0.03 * q1_dd;
-        let s2_t00 = dl + 0.06;
-        let s2_t01 = dx * dx;
-        let s2_t02 = dy * dy;
-        let s2_t03 = libm::sqrtf(s2_t01 + s2_t02);
-        let s2_t04 = 125.0 * s2_t03;
-        let s2_t05 = 62.5 * s2_t03;
-        let s2_t06 = sphj0(s2_t05);
-        let s2_t07 = s2_t06 * s2_t06;
-        let s2_t08 = sphj0(s2_t04);
-        let s2_t09 = sphj1(s2_t04);
-        let s2_t10 = sphj1(s2_t05);
-        let s2_t11 = dx * dx * dx;
-        let s2_t12 = s2_t06 * s2_t06 * s2_t06 * s2_t06;
-        let s2_t13 = dy * dy * dy;
-        let s2_t14 = s2_t08 * s2_t08;
-        let s2_t15 = s2_t06 * s2_t06 * s2_t06;
-        let id_soft_wx = 1953125.0 * dx * dy * s2_t09 * dx_d
-            - 7812.5 * dx * dy * s2_t07 * q1_d - 976562.5 * dx * dy * s2_t07 * dx_d
-            - 125.0 * dy_d + 976562.5 * s2_t01 * s2_t07 * dy_d
-            - 1953125.0 * s2_t01 * s2_t09 * dy_d;
-        let id_soft_wy = q1_d - 7812.5 * s2_t02 * s2_t07 * q1_d + 125.0 * dx_d
-            - 976562.5 * s2_t02 * s2_t07 * dx_d + 1953125.0 * s2_t02 * s2_t09 * dx_d
-            + 976562.5 * dx * dy * s2_t07 * dy_d - 1953125.0 * dx * dy * s2_t09 * dy_d;
-        let id_soft_wz = 125.0 * dy * s2_t08 * q1_d + 7812.5 * dy * s2_t07 * dx_d
-            - 7812.5 * dx * s2_t07 * dy_d;
-        let id_soft_vx = s2_t00 * s2_t08 * q1_d - 125.0 * dx * s2_t08 * id_knuckle_vz
-            + 62.5 * s2_t00 * s2_t07 * dx_d
-            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_d
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d
-            + 3814697200.0 * s2_t00 * s2_t10 * dx * dx * dx * dx * s2_t15 * dx_d
-            + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d
-            + 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d
-            + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_d
-            + 62.5 * dx * s2_t07 * dl_d - 488281.25 * s2_t11 * s2_t12 * dl_d
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d - 125.0 * dx * s2_t14 * dl_d;
-        let id_soft_vy = 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d
-            - 125.0 * dy * s2_t08 * id_knuckle_vz
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d
-            + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_d
-            + 62.5 * s2_t00 * s2_t07 * dy_d
-            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_d
-            + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d
-            - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d
-            + 3814697200.0 * s2_t00 * s2_t10 * dy * dy * dy * dy * s2_t15 * dy_d
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_d
-            + 62.5 * dy * s2_t07 * dl_d - 488281.25 * dy * s2_t01 * s2_t12 * dl_d
-            - 488281.25 * s2_t12 * s2_t13 * dl_d - 125.0 * dy * s2_t14 * dl_d;
-        let id_soft_vz = id_knuckle_vz - 62.5 * dx * s2_t00 * s2_t07 * q1_d
-            + 125.0 * dx * s2_t00 * s2_t14 * q1_d
-            - 7812.5 * s2_t01 * s2_t07 * id_knuckle_vz
-            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * q1_d
-            - 7812.5 * s2_t02 * s2_t07 * id_knuckle_vz
-            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * q1_d
-            - 15625.0 * dx * s2_t00 * s2_t09 * dx_d
-            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_d
-            - 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_d
-            + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d
-            - 15625.0 * dy * s2_t00 * s2_t09 * dy_d
-            - 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-            + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_d
-            + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_d + s2_t08 * dl_d;
-        let s3_t00 = dy * dy * dy * dy;
-        let s3_t01 = dx * dx * dx * dx;
-        let s3_t02 = s2_t09 * s2_t09;
-        let s3_t03 = sphj2(s2_t04);
-        let s3_t04 = sphj2(s2_t05);
-        let s3_t05 = s2_t10 * s2_t10;
-        let s3_t06 = dx * dx * dx * dx * dx;
-        let s3_t07 = -14901161000000.0 * s2_t00 * s2_t02 * s2_t11 * s2_t15 * dx_d
-            * s3_t04;
-        let s3_t08 = -44703483000000.0 * s2_t00 * s2_t02 * s2_t07 * s2_t11 * dx_d
-            * s3_t05;
-        let s3_t09 = -14901161000000.0 * s2_t00 * s2_t01 * s2_t13 * s2_t15 * dy_d
-            * s3_t04;
-        let s3_t10 = -44703483000000.0 * s2_t00 * s2_t01 * s2_t07 * s2_t13 * dy_d
-            * s3_t05;
-        let s3_t11 = 62.5 * s2_t07 * dl_d;
-        let s3_t12 = 3814697200.0 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dl_d;
-        let s3_t13 = 1907348600.0 * dy * s2_t00 * s2_t01 * dx_d * s3_t05
-            - 488281.25 * dy * s2_t00 * s2_t06 * s2_t10 * dx_d
-            + 1907348600.0 * dy * s2_t00 * s2_t01 * s2_t06 * dx_d * s3_t04
-            - 488281.25 * dy * s2_t00 * s2_t12 * dx_d
-            - 14901161000000.0 * dy * s2_t00 * s3_t01 * s2_t15 * dx_d * s3_t04
-            - 44703483000000.0 * dy * s2_t00 * s2_t07 * s3_t01 * dx_d * s3_t05
-            + 3814697200.0 * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d
-            - 14901161000000.0 * s2_t00 * s2_t01 * s2_t13 * s2_t15 * dx_d * s3_t04
-            - 44703483000000.0 * s2_t00 * s2_t01 * s2_t07 * s2_t13 * dx_d * s3_t05
-            + 1953125.0 * dy * s2_t00 * s2_t08 * s2_t09 * dx_d
-            - 30517578000.0 * dy * s2_t00 * s2_t01 * s3_t02 * dx_d
-            - 30517578000.0 * dy * s2_t00 * s2_t01 * s2_t08 * dx_d * s3_t03
-            + 19073487000.0 * dy * s2_t00 * s2_t01 * s2_t10 * s2_t15 * dx_d
-            - 488281.25 * dx * s2_t00 * s2_t06 * s2_t10 * dy_d
-            - 14901161000000.0 * s2_t00 * s2_t02 * s2_t11 * s2_t15 * dy_d * s3_t04
-            - 44703483000000.0 * s2_t00 * s2_t02 * s2_t07 * s2_t11 * dy_d * s3_t05
-            + 1907348600.0 * dx * s2_t00 * s2_t02 * dy_d * s3_t05
-            + 1907348600.0 * dx * s2_t00 * s2_t02 * s2_t06 * dy_d * s3_t04
-            - 488281.25 * dx * s2_t00 * s2_t12 * dy_d
-            + 3814697200.0 * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d
-            - 14901161000000.0 * dx * s2_t00 * s3_t00 * s2_t15 * dy_d * s3_t04
-            - 44703483000000.0 * dx * s2_t00 * s2_t07 * s3_t00 * dy_d * s3_t05
-            + 1953125.0 * dx * s2_t00 * s2_t08 * s2_t09 * dy_d
-            - 30517578000.0 * dx * s2_t00 * s2_t02 * s3_t02 * dy_d
-            - 30517578000.0 * dx * s2_t00 * s2_t02 * s2_t08 * dy_d * s3_t03
-            + 19073487000.0 * dx * s2_t00 * s2_t02 * s2_t10 * s2_t15 * dy_d
-            - 488281.25 * dx * dy * s2_t06 * s2_t10 * dl_d
-            - 488281.25 * dx * dy * s2_t12 * dl_d
-            + 3814697200.0 * dy * s2_t10 * s2_t11 * s2_t15 * dl_d
-            + 3814697200.0 * dx * s2_t10 * s2_t13 * s2_t15 * dl_d
-            + 1953125.0 * dx * dy * s2_t08 * s2_t09 * dl_d;
-        let s3_t14 = dy * dy * dy * dy * dy;
-        let s3_t15 = dx_d * dx_d;
-        let s3_t16 = dy_d * dy_d;
-        let id_soft_dwx = 1953125.0 * dx * dy * s2_t09 * dx_dd
-            - 7812.5 * dx * dy * s2_t07 * q1_dd - 976562.5 * dx * dy * s2_t07 * dx_dd
-            - 976562.5 * dy * s2_t07 * s3_t15
-            + 7629394400.0 * dy * s2_t01 * s2_t06 * s2_t10 * s3_t15
-            + 1953125.0 * dy * s2_t09 * s3_t15
-            - 30517578000.0 * dy * s2_t01 * s3_t03 * s3_t15
-            + 7629394400.0 * dx * s2_t02 * s2_t06 * s2_t10 * dx_d * dy_d
-            - 30517578000.0 * dx * s2_t02 * dx_d * dy_d * s3_t03 - 125.0 * dy_dd
-            + 976562.5 * s2_t01 * s2_t07 * dy_dd - 1953125.0 * s2_t01 * s2_t09 * dy_dd
-            - 7629394400.0 * s2_t06 * s2_t10 * s2_t11 * dx_d * dy_d
-            + 30517578000.0 * s2_t11 * dx_d * dy_d * s3_t03
-            - 7629394400.0 * dy * s2_t01 * s2_t06 * s2_t10 * s3_t16
-            + 30517578000.0 * dy * s2_t01 * s3_t03 * s3_t16
-            + 976562.5 * dx * s2_t07 * dx_d * dy_d
-            - 1953125.0 * dx * s2_t09 * dx_d * dy_d
-            + 7812.5 * dy * s2_t07 * dx_d * id_soft_wy
-            - 7812.5 * dx * s2_t07 * dy_d * id_soft_wy
-            + 1953125.0 * dx * dy * s2_t09 * dy_d * id_soft_wz
-            - 976562.5 * dx * dy * s2_t07 * dy_d * id_soft_wz
-            - 1953125.0 * s2_t02 * s2_t09 * dx_d * id_soft_wz
-            + 976562.5 * s2_t02 * s2_t07 * dx_d * id_soft_wz - 125.0 * dx_d * id_soft_wz;
-        let id_soft_dwy = q1_dd - 7812.5 * s2_t02 * s2_t07 * q1_dd + 125.0 * dx_dd
-            - 976562.5 * s2_t02 * s2_t07 * dx_dd + 1953125.0 * s2_t02 * s2_t09 * dx_dd
-            + 7629394400.0 * dx * s2_t02 * s2_t06 * s2_t10 * s3_t15
-            - 30517578000.0 * dx * s2_t02 * s3_t03 * s3_t15
-            + 7629394400.0 * s2_t06 * s2_t10 * s2_t13 * dx_d * dy_d
-            - 30517578000.0 * s2_t13 * dx_d * dy_d * s3_t03
-            + 976562.5 * dx * dy * s2_t07 * dy_dd - 1953125.0 * dx * dy * s2_t09 * dy_dd
-            - 7629394400.0 * dy * s2_t01 * s2_t06 * s2_t10 * dx_d * dy_d
-            + 30517578000.0 * dy * s2_t01 * dx_d * dy_d * s3_t03
-            + 976562.5 * dx * s2_t07 * s3_t16
-            - 7629394400.0 * dx * s2_t02 * s2_t06 * s2_t10 * s3_t16
-            - 1953125.0 * dx * s2_t09 * s3_t16
-            + 30517578000.0 * dx * s2_t02 * s3_t03 * s3_t16
-            - 976562.5 * dy * s2_t07 * dx_d * dy_d
-            + 1953125.0 * dy * s2_t09 * dx_d * dy_d
-            - 976562.5 * dx * dy * s2_t07 * dx_d * id_soft_wz
-            + 1953125.0 * dx * dy * s2_t09 * dx_d * id_soft_wz
-            - 125.0 * dy_d * id_soft_wz + 976562.5 * s2_t01 * s2_t07 * dy_d * id_soft_wz
-            - 1953125.0 * s2_t01 * s2_t09 * dy_d * id_soft_wz
-            + 7812.5 * dx * s2_t07 * dy_d * id_soft_wx
-            - 7812.5 * dy * s2_t07 * dx_d * id_soft_wx;
-        let id_soft_dwz = 125.0 * dy * s2_t08 * q1_dd + 7812.5 * dy * s2_t07 * dx_dd
-            - 61035156.0 * dx * dy * s2_t06 * s2_t10 * s3_t15
-            - 61035156.0 * s2_t02 * s2_t06 * s2_t10 * dx_d * dy_d
-            - 7812.5 * dx * s2_t07 * dy_dd
-            + 61035156.0 * s2_t01 * s2_t06 * s2_t10 * dx_d * dy_d
-            + 61035156.0 * dx * dy * s2_t06 * s2_t10 * s3_t16 + 125.0 * dx_d * id_soft_wx
-            - 976562.5 * s2_t02 * s2_t07 * dx_d * id_soft_wx
-            + 1953125.0 * s2_t02 * s2_t09 * dx_d * id_soft_wx
-            + 976562.5 * dx * dy * s2_t07 * dy_d * id_soft_wx
-            - 1953125.0 * dx * dy * s2_t09 * dy_d * id_soft_wx
-            + 1953125.0 * s2_t01 * s2_t09 * dy_d * id_soft_wy
-            - 976562.5 * s2_t01 * s2_t07 * dy_d * id_soft_wy + 125.0 * dy_d * id_soft_wy
-            - 1953125.0 * dx * dy * s2_t09 * dx_d * id_soft_wy
-            + 976562.5 * dx * dy * s2_t07 * dx_d * id_soft_wy;
-        let id_soft_dvx = id_knuckle_dvx + s2_t00 * s2_t08 * q1_dd
-            - 7812.5 * s2_t01 * s2_t07 * id_knuckle_dvx - 76640.625 * dx * dy * s2_t07
-            - 125.0 * dx * s2_t08 * id_knuckle_dvz + 62.5 * s2_t00 * s2_t07 * dx_dd
-            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_dd
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_dd
-            + 3814697200.0 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * dx_dd
-            + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_dd
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_dd
-            + dx_d
-                * (1907348600.0 * s2_t00 * s2_t11 * dx_d * s3_t05
-                    + 1907348600.0 * s2_t00 * s2_t06 * s2_t11 * dx_d * s3_t04
-                    - 976562.5 * dx * s2_t00 * s2_t12 * dx_d
-                    - 14901161000000.0 * s2_t00 * s2_t15 * dx_d * s3_t04 * s3_t06
-                    - 44703483000000.0 * s2_t00 * s2_t07 * dx_d * s3_t05 * s3_t06
-                    + 7629394400.0 * dx * s2_t00 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                    + s3_t07 + s3_t08 + 3906250.0 * dx * s2_t00 * s2_t08 * s2_t09 * dx_d
-                    - 30517578000.0 * s2_t00 * s2_t11 * s3_t02 * dx_d
-                    - 30517578000.0 * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t03
-                    - 1464843.8 * dx * s2_t00 * s2_t06 * s2_t10 * dx_d
-                    + 22888184000.0 * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d
-                    - 488281.25 * dy * s2_t00 * s2_t06 * s2_t10 * dy_d
-                    + 1907348600.0 * dy * s2_t00 * s2_t01 * dy_d * s3_t05
-                    + 1907348600.0 * dy * s2_t00 * s2_t01 * s2_t06 * dy_d * s3_t04
-                    - 14901161000000.0 * dy * s2_t00 * s3_t01 * s2_t15 * dy_d * s3_t04
-                    - 44703483000000.0 * dy * s2_t00 * s2_t07 * s3_t01 * dy_d * s3_t05
-                    + s3_t09 + s3_t10
-                    - 30517578000.0 * dy * s2_t00 * s2_t01 * s3_t02 * dy_d
-                    - 30517578000.0 * dy * s2_t00 * s2_t01 * s2_t08 * dy_d * s3_t03
-                    + 15258789000.0 * dy * s2_t00 * s2_t01 * s2_t10 * s2_t15 * dy_d
-                    + s3_t11 - 488281.25 * s2_t01 * s2_t06 * s2_t10 * dl_d
-                    - 488281.25 * s2_t01 * s2_t12 * dl_d
-                    + 3814697200.0 * s2_t10 * s3_t01 * s2_t15 * dl_d + s3_t12
-                    + 1953125.0 * s2_t01 * s2_t08 * s2_t09 * dl_d)
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_dd
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_dd
-            + 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_dd
-            + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_dd
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_dd + dy_d * s3_t13
-            + 62.5 * dx * s2_t07 * dl_dd - 488281.25 * s2_t11 * s2_t12 * dl_dd
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_dd - 125.0 * dx * s2_t14 * dl_dd
-            + 62.5 * s2_t07 * dx_d * dl_d
-            - 488281.25 * s2_t01 * s2_t06 * s2_t10 * dx_d * dl_d
-            - 488281.25 * s2_t02 * s2_t12 * dx_d * dl_d
-            - 1464843.8 * s2_t01 * s2_t12 * dx_d * dl_d
-            + 7629394400.0 * s2_t10 * s3_t01 * s2_t15 * dx_d * dl_d
-            + 7629394400.0 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d * dl_d
-            - 125.0 * s2_t14 * dx_d * dl_d
-            + 3906250.0 * s2_t01 * s2_t08 * s2_t09 * dx_d * dl_d
-            - 488281.25 * dx * dy * s2_t06 * s2_t10 * dy_d * dl_d
-            - 976562.5 * dx * dy * s2_t12 * dy_d * dl_d
-            + 7629394400.0 * dy * s2_t10 * s2_t11 * s2_t15 * dy_d * dl_d
-            + 7629394400.0 * dx * s2_t10 * s2_t13 * s2_t15 * dy_d * dl_d
-            + 3906250.0 * dx * dy * s2_t08 * s2_t09 * dy_d * dl_d
-            - 15625.0 * dx * s2_t00 * s2_t09 * dx_d * id_soft_wy
-            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * id_soft_wy
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_d * id_soft_wy
-            - 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                * id_soft_wy
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_d * id_soft_wy
-            + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d * id_soft_wy
-            - 15625.0 * dy * s2_t00 * s2_t09 * dy_d * id_soft_wy
-            - 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                * id_soft_wy + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * id_soft_wy
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_d * id_soft_wy
-            + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d * id_soft_wy
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_d * id_soft_wy
-            + s2_t08 * dl_d * id_soft_wy + 125.0 * dy * s2_t14 * dl_d * id_soft_wz
-            + 488281.25 * s2_t12 * s2_t13 * dl_d * id_soft_wz
-            + 488281.25 * dy * s2_t01 * s2_t12 * dl_d * id_soft_wz
-            - 62.5 * dy * s2_t07 * dl_d * id_soft_wz
-            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_d * id_soft_wz
-            - 3814697200.0 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * dy_d * id_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * id_soft_wz
-            - 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d
-                * id_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_d * id_soft_wz
-            - 62.5 * s2_t00 * s2_t07 * dy_d * id_soft_wz
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_d * id_soft_wz
-            - 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d * id_soft_wz
-            - 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d * id_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * id_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_d * id_soft_wz
-            + 7812.5 * dy * s2_t07 * dx_d * id_soft_vy
-            - 7812.5 * dx * s2_t07 * dy_d * id_soft_vy
-            + 1953125.0 * dx * dy * s2_t09 * dy_d * id_soft_vz
-            - 976562.5 * dx * dy * s2_t07 * dy_d * id_soft_vz
-            - 1953125.0 * s2_t02 * s2_t09 * dx_d * id_soft_vz
-            + 976562.5 * s2_t02 * s2_t07 * dx_d * id_soft_vz - 125.0 * dx_d * id_soft_vz;
-        let id_soft_dvy = 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_dd
-            - 7812.5 * dx * dy * s2_t07 * id_knuckle_dvx - 76640.625 * s2_t02 * s2_t07
-            - 125.0 * dy * s2_t08 * id_knuckle_dvz
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_dd
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_dd
-            + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_dd
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_dd + dx_d * s3_t13
-            + 62.5 * s2_t00 * s2_t07 * dy_dd
-            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_dd
-            + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_dd
-            - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_dd
-            + 3814697200.0 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * dy_dd
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_dd
-            + dy_d
-                * (s3_t07 + s3_t08 + s3_t09 + s3_t10 + s3_t11 + s3_t12
-                    - 488281.25 * dx * s2_t00 * s2_t06 * s2_t10 * dx_d
-                    + 1907348600.0 * dx * s2_t00 * s2_t02 * dx_d * s3_t05
-                    + 1907348600.0 * dx * s2_t00 * s2_t02 * s2_t06 * dx_d * s3_t04
-                    - 14901161000000.0 * dx * s2_t00 * s3_t00 * s2_t15 * dx_d * s3_t04
-                    - 44703483000000.0 * dx * s2_t00 * s2_t07 * s3_t00 * dx_d * s3_t05
-                    - 30517578000.0 * dx * s2_t00 * s2_t02 * s3_t02 * dx_d
-                    - 30517578000.0 * dx * s2_t00 * s2_t02 * s2_t08 * dx_d * s3_t03
-                    + 15258789000.0 * dx * s2_t00 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                    + 7629394400.0 * dy * s2_t00 * s2_t01 * s2_t10 * s2_t15 * dy_d
-                    + 1907348600.0 * s2_t00 * s2_t13 * dy_d * s3_t05
-                    + 1907348600.0 * s2_t00 * s2_t06 * s2_t13 * dy_d * s3_t04
-                    - 976562.5 * dy * s2_t00 * s2_t12 * dy_d
-                    - 14901161000000.0 * s2_t00 * s2_t15 * dy_d * s3_t04 * s3_t14
-                    - 44703483000000.0 * s2_t00 * s2_t07 * dy_d * s3_t05 * s3_t14
-                    + 3906250.0 * dy * s2_t00 * s2_t08 * s2_t09 * dy_d
-                    - 30517578000.0 * s2_t00 * s2_t13 * s3_t02 * dy_d
-                    - 30517578000.0 * s2_t00 * s2_t08 * s2_t13 * dy_d * s3_t03
-                    - 1464843.8 * dy * s2_t00 * s2_t06 * s2_t10 * dy_d
-                    + 22888184000.0 * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d
-                    - 488281.25 * s2_t02 * s2_t06 * s2_t10 * dl_d
-                    - 488281.25 * s2_t02 * s2_t12 * dl_d
-                    + 3814697200.0 * s2_t10 * s3_t00 * s2_t15 * dl_d
-                    + 1953125.0 * s2_t02 * s2_t08 * s2_t09 * dl_d)
-            + 62.5 * dy * s2_t07 * dl_dd - 488281.25 * dy * s2_t01 * s2_t12 * dl_dd
-            - 488281.25 * s2_t12 * s2_t13 * dl_dd - 125.0 * dy * s2_t14 * dl_dd
-            - 488281.25 * dx * dy * s2_t06 * s2_t10 * dx_d * dl_d
-            - 976562.5 * dx * dy * s2_t12 * dx_d * dl_d
-            + 7629394400.0 * dy * s2_t10 * s2_t11 * s2_t15 * dx_d * dl_d
-            + 7629394400.0 * dx * s2_t10 * s2_t13 * s2_t15 * dx_d * dl_d
-            + 3906250.0 * dx * dy * s2_t08 * s2_t09 * dx_d * dl_d
-            + 62.5 * s2_t07 * dy_d * dl_d - 488281.25 * s2_t01 * s2_t12 * dy_d * dl_d
-            - 488281.25 * s2_t02 * s2_t06 * s2_t10 * dy_d * dl_d
-            + 7629394400.0 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d * dl_d
-            - 125.0 * s2_t14 * dy_d * dl_d
-            + 7629394400.0 * s2_t10 * s3_t00 * s2_t15 * dy_d * dl_d
-            - 1464843.8 * s2_t02 * s2_t12 * dy_d * dl_d
-            + 3906250.0 * s2_t02 * s2_t08 * s2_t09 * dy_d * dl_d
-            + 62.5 * s2_t00 * s2_t07 * dx_d * id_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_d * id_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * id_soft_wz
-            + 3814697200.0 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * dx_d * id_soft_wz
-            + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                * id_soft_wz
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_d * id_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_d * id_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * id_soft_wz
-            + 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d * id_soft_wz
-            + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d * id_soft_wz
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_d * id_soft_wz
-            + 62.5 * dx * s2_t07 * dl_d * id_soft_wz
-            - 488281.25 * s2_t11 * s2_t12 * dl_d * id_soft_wz
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d * id_soft_wz
-            - 125.0 * dx * s2_t14 * dl_d * id_soft_wz - s2_t08 * dl_d * id_soft_wx
-            - 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_d * id_soft_wx
-            - 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d * id_soft_wx
-            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_d * id_soft_wx
-            - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * id_soft_wx
-            + 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                * id_soft_wx + 15625.0 * dy * s2_t00 * s2_t09 * dy_d * id_soft_wx
-            - 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d * id_soft_wx
-            - 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_d * id_soft_wx
-            + 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                * id_soft_wx
-            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_d * id_soft_wx
-            - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * id_soft_wx
-            + 15625.0 * dx * s2_t00 * s2_t09 * dx_d * id_soft_wx
-            - 976562.5 * dx * dy * s2_t07 * dx_d * id_soft_vz
-            + 1953125.0 * dx * dy * s2_t09 * dx_d * id_soft_vz
-            - 125.0 * dy_d * id_soft_vz + 976562.5 * s2_t01 * s2_t07 * dy_d * id_soft_vz
-            - 1953125.0 * s2_t01 * s2_t09 * dy_d * id_soft_vz
-            + 7812.5 * dx * s2_t07 * dy_d * id_soft_vx
-            - 7812.5 * dy * s2_t07 * dx_d * id_soft_vx + 9.81;
-        let id_soft_dvz = id_knuckle_dvz - 62.5 * dx * s2_t00 * s2_t07 * q1_dd
-            + 125.0 * dx * s2_t08 * id_knuckle_dvx + 125.0 * dx * s2_t00 * s2_t14 * q1_dd
-            + 1226.25 * dy * s2_t08 - 7812.5 * s2_t01 * s2_t07 * id_knuckle_dvz
-            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * q1_dd
-            - 7812.5 * s2_t02 * s2_t07 * id_knuckle_dvz
-            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * q1_dd
-            - 15625.0 * dx * s2_t00 * s2_t09 * dx_dd
-            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_dd
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_dd
-            - 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_dd
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_dd
-            + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_dd
-            + dx_d
-                * (244140620.0 * s2_t00 * s2_t01 * dx_d * s3_t03
-                    - 15625.0 * s2_t00 * s2_t09 * dx_d
-                    + 7812.5 * s2_t00 * s2_t07 * s2_t08 * dx_d
-                    + 238418580000.0 * s2_t00 * s2_t08 * s3_t01 * dx_d * s3_t05
-                    + 238418580000.0 * s2_t00 * s2_t06 * s2_t08 * s3_t01 * dx_d * s3_t04
-                    - 61035156.0 * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                    + 238418580000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t08 * dx_d * s3_t05
-                    + 238418580000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * dx_d
-                        * s3_t04
-                    - 1907348600000.0 * s2_t00 * s2_t07 * s3_t01 * dx_d * s3_t03
-                    + 122070310.0 * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d
-                    - 1907348600000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t07 * dx_d * s3_t03
-                    - 244140620.0 * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                    + 244140620.0 * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dx_d
-                    + 244140620.0 * dx * dy * s2_t00 * dy_d * s3_t03
-                    + 238418580000.0 * dy * s2_t00 * s2_t08 * s2_t11 * dy_d * s3_t05
-                    + 238418580000.0 * dy * s2_t00 * s2_t06 * s2_t08 * s2_t11 * dy_d
-                        * s3_t04
-                    + 238418580000.0 * dx * s2_t00 * s2_t08 * s2_t13 * dy_d * s3_t05
-                    + 238418580000.0 * dx * s2_t00 * s2_t06 * s2_t08 * s2_t13 * dy_d
-                        * s3_t04
-                    - 1907348600000.0 * dy * s2_t00 * s2_t07 * s2_t11 * dy_d * s3_t03
-                    - 1907348600000.0 * dx * s2_t00 * s2_t07 * s2_t13 * dy_d * s3_t03
-                    - 183105470.0 * dx * dy * s2_t00 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                    + 122070310.0 * dx * dy * s2_t00 * s2_t07 * s2_t09 * dy_d
-                    - 15625.0 * dx * s2_t09 * dl_d + 7812.5 * dx * s2_t07 * s2_t08 * dl_d
-                    - 61035156.0 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dl_d
-                    - 61035156.0 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dl_d
-                    + 122070310.0 * s2_t07 * s2_t09 * s2_t11 * dl_d
-                    + 122070310.0 * dx * s2_t02 * s2_t07 * s2_t09 * dl_d)
-            - 15625.0 * dy * s2_t00 * s2_t09 * dy_dd
-            - 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_dd
-            + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_dd
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_dd
-            + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_dd
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_dd
-            + dy_d
-                * (244140620.0 * dx * dy * s2_t00 * dx_d * s3_t03
-                    + 238418580000.0 * dy * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t05
-                    + 238418580000.0 * dy * s2_t00 * s2_t06 * s2_t08 * s2_t11 * dx_d
-                        * s3_t04
-                    + 238418580000.0 * dx * s2_t00 * s2_t08 * s2_t13 * dx_d * s3_t05
-                    + 238418580000.0 * dx * s2_t00 * s2_t06 * s2_t08 * s2_t13 * dx_d
-                        * s3_t04
-                    - 1907348600000.0 * dy * s2_t00 * s2_t07 * s2_t11 * dx_d * s3_t03
-                    - 1907348600000.0 * dx * s2_t00 * s2_t07 * s2_t13 * dx_d * s3_t03
-                    - 183105470.0 * dx * dy * s2_t00 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                    + 122070310.0 * dx * dy * s2_t00 * s2_t07 * s2_t09 * dx_d
-                    - 15625.0 * s2_t00 * s2_t09 * dy_d
-                    + 7812.5 * s2_t00 * s2_t07 * s2_t08 * dy_d
-                    - 61035156.0 * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                    + 238418580000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t08 * dy_d * s3_t05
-                    + 238418580000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * dy_d
-                        * s3_t04
-                    - 1907348600000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t07 * dy_d * s3_t03
-                    + 244140620.0 * s2_t00 * s2_t02 * dy_d * s3_t03
-                    + 238418580000.0 * s2_t00 * s2_t08 * s3_t00 * dy_d * s3_t05
-                    + 238418580000.0 * s2_t00 * s2_t06 * s2_t08 * s3_t00 * dy_d * s3_t04
-                    + 122070310.0 * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d
-                    - 1907348600000.0 * s2_t00 * s2_t07 * s3_t00 * dy_d * s3_t03
-                    - 244140620.0 * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                    + 244140620.0 * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dy_d
-                    - 15625.0 * dy * s2_t09 * dl_d
-                    - 61035156.0 * dy * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dl_d
-                    + 7812.5 * dy * s2_t07 * s2_t08 * dl_d
-                    - 61035156.0 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dl_d
-                    + 122070310.0 * dy * s2_t01 * s2_t07 * s2_t09 * dl_d
-                    + 122070310.0 * s2_t07 * s2_t09 * s2_t13 * dl_d) + s2_t08 * dl_dd
-            - 15625.0 * dx * s2_t09 * dx_d * dl_d - 15625.0 * dy * s2_t09 * dy_d * dl_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_d * id_soft_wx
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * id_soft_wx
-            + 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d * id_soft_wx
-            + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d * id_soft_wx
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_d * id_soft_wx
-            + 62.5 * s2_t00 * s2_t07 * dy_d * id_soft_wx
-            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_d * id_soft_wx
-            + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d
-                * id_soft_wx - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * id_soft_wx
-            + 3814697200.0 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * dy_d * id_soft_wx
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_d * id_soft_wx
-            + 62.5 * dy * s2_t07 * dl_d * id_soft_wx
-            - 488281.25 * dy * s2_t01 * s2_t12 * dl_d * id_soft_wx
-            - 488281.25 * s2_t12 * s2_t13 * dl_d * id_soft_wx
-            - 125.0 * dy * s2_t14 * dl_d * id_soft_wx
-            + 125.0 * dx * s2_t14 * dl_d * id_soft_wy
-            + 488281.25 * dx * s2_t02 * s2_t12 * dl_d * id_soft_wy
-            + 488281.25 * s2_t11 * s2_t12 * dl_d * id_soft_wy
-            - 62.5 * dx * s2_t07 * dl_d * id_soft_wy
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_d * id_soft_wy
-            - 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d * id_soft_wy
-            - 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d * id_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * id_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_d * id_soft_wy
-            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_d * id_soft_wy
-            - 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                * id_soft_wy
-            - 3814697200.0 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * dx_d * id_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * id_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_d * id_soft_wy
-            - 62.5 * s2_t00 * s2_t07 * dx_d * id_soft_wy + 125.0 * dx_d * id_soft_vx
-            - 976562.5 * s2_t02 * s2_t07 * dx_d * id_soft_vx
-            + 1953125.0 * s2_t02 * s2_t09 * dx_d * id_soft_vx
-            + 976562.5 * dx * dy * s2_t07 * dy_d * id_soft_vx
-            - 1953125.0 * dx * dy * s2_t09 * dy_d * id_soft_vx
-            + 1953125.0 * s2_t01 * s2_t09 * dy_d * id_soft_vy
-            - 976562.5 * s2_t01 * s2_t07 * dy_d * id_soft_vy + 125.0 * dy_d * id_soft_vy
-            - 1953125.0 * dx * dy * s2_t09 * dx_d * id_soft_vy
-            + 976562.5 * dx * dy * s2_t07 * dx_d * id_soft_vy;
-        let id_tip_vx = id_soft_vx + 0.015 * id_soft_wy;
-        let id_tip_vy = id_soft_vy - 0.015 * id_soft_wx;
-        let id_tip_dvx = id_soft_dvx + 0.015 * id_soft_dwy;
-        let id_tip_dvy = id_soft_dvy - 0.015 * id_soft_dwx;
-        let s6_t0 = 14.087708 * s2_t03;
-        let s6_t1 = 7.043854 * s2_t03;
-        let s6_t2 = sphj0(s6_t1);
-        let s6_t3 = s6_t2 * s6_t2;
-        let s6_t4 = sphj0(s6_t0);
-        let s6_t5 = sphj1(s6_t1);
-        let s6_t6 = sphj1(s6_t0);
-        let id_knuckle_m1_vx = 0.11270166 * s2_t00 * s6_t4 * q1_d
-            + 0.79385406 * s2_t00 * s6_t3 * dx_d
-            - 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * dx_d
-            - 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dy_d
-            + 0.79385406 * dx * s6_t3 * dl_d;
-        let id_knuckle_m1_vz = id_knuckle_vz - 0.79385406 * dx * s2_t00 * s6_t3 * q1_d
-            - 22.36717 * dx * s2_t00 * s6_t6 * dx_d
-            - 22.36717 * dy * s2_t00 * s6_t6 * dy_d + 0.11270166 * s6_t4 * dl_d;
-        let s7_t0 = s6_t5 * s6_t5;
-        let s7_t1 = sphj2(s6_t1);
-        let s7_t2 = sphj2(s6_t0);
-        let id_knuckle_m1_dvx = id_knuckle_dvx + 0.11270166 * s2_t00 * s6_t4 * q1_dd
-            + 0.79385406 * s2_t00 * s6_t3 * dx_dd
-            - 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * dx_dd
-            + 3908.5178 * s2_t00 * s2_t11 * s7_t0 * s3_t15
-            + 3908.5178 * s2_t00 * s2_t11 * s6_t2 * s7_t1 * s3_t15
-            - 236.32661 * dx * s2_t00 * s6_t2 * s6_t5 * s3_t15
-            - 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dy_dd
-            - 78.775536 * dx * s2_t00 * s6_t2 * s6_t5 * s3_t16
-            + 3908.5178 * dx * s2_t00 * s2_t02 * s7_t0 * s3_t16
-            + 3908.5178 * dx * s2_t00 * s2_t02 * s6_t2 * s7_t1 * s3_t16
-            - 157.55107 * dy * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
-            + 7817.0356 * dy * s2_t00 * s2_t01 * s7_t0 * dx_d * dy_d
-            + 7817.0356 * dy * s2_t00 * s2_t01 * s6_t2 * dx_d * dy_d * s7_t1
-            + 0.79385406 * dx * s6_t3 * dl_dd + 1.5877081 * s6_t3 * dx_d * dl_d
-            - 157.55107 * s2_t01 * s6_t2 * s6_t5 * dx_d * dl_d
-            - 157.55107 * dx * dy * s6_t2 * s6_t5 * dy_d * dl_d
-            - 22.36717 * dx * s2_t00 * s6_t6 * q1_d * dx_d
-            - 22.36717 * dy * s2_t00 * s6_t6 * q1_d * dy_d
-            + 0.11270166 * s6_t4 * q1_d * dl_d;
-        let id_knuckle_m1_dvy = 3908.5178 * dy * s2_t00 * s2_t01 * s7_t0 * s3_t15
-            - 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dx_dd
-            - 78.775536 * dy * s2_t00 * s6_t2 * s6_t5 * s3_t15
-            + 3908.5178 * dy * s2_t00 * s2_t01 * s6_t2 * s7_t1 * s3_t15
-            + 0.79385406 * s2_t00 * s6_t3 * dy_dd
-            - 78.775536 * s2_t00 * s2_t02 * s6_t2 * s6_t5 * dy_dd
-            + 3908.5178 * s2_t00 * s2_t13 * s7_t0 * s3_t16
-            + 3908.5178 * s2_t00 * s2_t13 * s6_t2 * s7_t1 * s3_t16
-            - 236.32661 * dy * s2_t00 * s6_t2 * s6_t5 * s3_t16
-            - 157.55107 * dx * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
-            + 7817.0356 * dx * s2_t00 * s2_t02 * s7_t0 * dx_d * dy_d
-            + 7817.0356 * dx * s2_t00 * s2_t02 * s6_t2 * dx_d * dy_d * s7_t1
-            + 0.79385406 * dy * s6_t3 * dl_dd
-            - 157.55107 * dx * dy * s6_t2 * s6_t5 * dx_d * dl_d
-            + 1.5877081 * s6_t3 * dy_d * dl_d
-            - 157.55107 * s2_t02 * s6_t2 * s6_t5 * dy_d * dl_d + 9.81;
-        let id_knuckle_m1_dvz = id_knuckle_dvz - 0.79385406 * dx * s2_t00 * s6_t3 * q1_dd
-            - 22.36717 * dx * s2_t00 * s6_t6 * dx_dd - 22.36717 * s2_t00 * s6_t6 * s3_t15
-            + 4439.0674 * s2_t00 * s2_t01 * s7_t2 * s3_t15
-            - 22.36717 * dy * s2_t00 * s6_t6 * dy_dd - 22.36717 * s2_t00 * s6_t6 * s3_t16
-            + 4439.0674 * s2_t00 * s2_t02 * s7_t2 * s3_t16
-            + 8878.135 * dx * dy * s2_t00 * dx_d * dy_d * s7_t2
-            + 0.11270166 * s6_t4 * dl_dd - 44.73434 * dx * s6_t6 * dx_d * dl_d
-            - 44.73434 * dy * s6_t6 * dy_d * dl_d - 0.79385406 * dx * s6_t3 * q1_d * dl_d
-            + 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * q1_d * dy_d
-            + 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * q1_d * dx_d
-            - 0.79385406 * s2_t00 * s6_t3 * q1_d * dx_d;
-        let s8_t0 = 62.5 * s2_t03;
-        let s8_t1 = 31.25 * s2_t03;
-        let s8_t2 = sphj0(s8_t1);
-        let s8_t3 = s8_t2 * s8_t2;
-        let s8_t4 = sphj0(s8_t0);
-        let s8_t5 = sphj1(s8_t1);
-        let s8_t6 = sphj1(s8_t0);
-        let id_knuckle_m2_vx = 0.5 * s2_t00 * s8_t4 * q1_d
-            + 15.625 * s2_t00 * s8_t3 * dx_d
-            - 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * dx_d
-            - 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dy_d
-            + 15.625 * dx * s8_t3 * dl_d;
-        let id_knuckle_m2_vz = id_knuckle_vz - 15.625 * dx * s2_t00 * s8_t3 * q1_d
-            - 1953.125 * dx * s2_t00 * s8_t6 * dx_d
-            - 1953.125 * dy * s2_t00 * s8_t6 * dy_d + 0.5 * s8_t4 * dl_d;
-        let s9_t0 = s8_t5 * s8_t5;
-        let s9_t1 = sphj2(s8_t1);
-        let s9_t2 = sphj2(s8_t0);
-        let id_knuckle_m2_dvx = id_knuckle_dvx + 0.5 * s2_t00 * s8_t4 * q1_dd
-            + 15.625 * s2_t00 * s8_t3 * dx_dd
-            - 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * dx_dd
-            + 29802322.0 * s2_t00 * s2_t11 * s9_t0 * s3_t15
-            + 29802322.0 * s2_t00 * s2_t11 * s8_t2 * s9_t1 * s3_t15
-            - 91552.734 * dx * s2_t00 * s8_t2 * s8_t5 * s3_t15
-            - 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dy_dd
-            - 30517.578 * dx * s2_t00 * s8_t2 * s8_t5 * s3_t16
-            + 29802322.0 * dx * s2_t00 * s2_t02 * s9_t0 * s3_t16
-            + 29802322.0 * dx * s2_t00 * s2_t02 * s8_t2 * s9_t1 * s3_t16
-            - 61035.156 * dy * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
-            + 59604644.0 * dy * s2_t00 * s2_t01 * s9_t0 * dx_d * dy_d
-            + 59604644.0 * dy * s2_t00 * s2_t01 * s8_t2 * dx_d * dy_d * s9_t1
-            + 15.625 * dx * s8_t3 * dl_dd + 31.25 * s8_t3 * dx_d * dl_d
-            - 61035.156 * s2_t01 * s8_t2 * s8_t5 * dx_d * dl_d
-            - 61035.156 * dx * dy * s8_t2 * s8_t5 * dy_d * dl_d
-            - 1953.125 * dx * s2_t00 * s8_t6 * q1_d * dx_d
-            - 1953.125 * dy * s2_t00 * s8_t6 * q1_d * dy_d + 0.5 * s8_t4 * q1_d * dl_d;
-        let id_knuckle_m2_dvy = 29802322.0 * dy * s2_t00 * s2_t01 * s9_t0 * s3_t15
-            - 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dx_dd
-            - 30517.578 * dy * s2_t00 * s8_t2 * s8_t5 * s3_t15
-            + 29802322.0 * dy * s2_t00 * s2_t01 * s8_t2 * s9_t1 * s3_t15
-            + 15.625 * s2_t00 * s8_t3 * dy_dd
-            - 30517.578 * s2_t00 * s2_t02 * s8_t2 * s8_t5 * dy_dd
-            + 29802322.0 * s2_t00 * s2_t13 * s9_t0 * s3_t16
-            + 29802322.0 * s2_t00 * s2_t13 * s8_t2 * s9_t1 * s3_t16
-            - 91552.734 * dy * s2_t00 * s8_t2 * s8_t5 * s3_t16
-            - 61035.156 * dx * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
-            + 59604644.0 * dx * s2_t00 * s2_t02 * s9_t0 * dx_d * dy_d
-            + 59604644.0 * dx * s2_t00 * s2_t02 * s8_t2 * dx_d * dy_d * s9_t1
-            + 15.625 * dy * s8_t3 * dl_dd
-            - 61035.156 * dx * dy * s8_t2 * s8_t5 * dx_d * dl_d
-            + 31.25 * s8_t3 * dy_d * dl_d
-            - 61035.156 * s2_t02 * s8_t2 * s8_t5 * dy_d * dl_d + 9.81;
-        let id_knuckle_m2_dvz = id_knuckle_dvz - 15.625 * dx * s2_t00 * s8_t3 * q1_dd
-            - 1953.125 * dx * s2_t00 * s8_t6 * dx_dd - 1953.125 * s2_t00 * s8_t6 * s3_t15
-            + 7629394.5 * s2_t00 * s2_t01 * s9_t2 * s3_t15
-            - 1953.125 * dy * s2_t00 * s8_t6 * dy_dd - 1953.125 * s2_t00 * s8_t6 * s3_t16
-            + 7629394.5 * s2_t00 * s2_t02 * s9_t2 * s3_t16
-            + 15258789.0 * dx * dy * s2_t00 * dx_d * dy_d * s9_t2 + 0.5 * s8_t4 * dl_dd
-            - 3906.25 * dx * s8_t6 * dx_d * dl_d - 3906.25 * dy * s8_t6 * dy_d * dl_d
-            - 15.625 * dx * s8_t3 * q1_d * dl_d
-            + 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * q1_d * dy_d
-            + 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * q1_d * dx_d
-            - 15.625 * s2_t00 * s8_t3 * q1_d * dx_d;
-        let s10_t0 = 110.91229 * s2_t03;
-        let s10_t1 = 55.456146 * s2_t03;
-        let s10_t2 = sphj0(s10_t1);
-        let s10_t3 = s10_t2 * s10_t2;
-        let s10_t4 = sphj0(s10_t0);
-        let s10_t5 = sphj1(s10_t1);
-        let s10_t6 = sphj1(s10_t0);
-        let id_knuckle_m3_vx = 0.88729835 * s2_t00 * s10_t4 * q1_d
-            + 49.206146 * s2_t00 * s10_t3 * dx_d
-            - 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * dx_d
-            - 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dy_d
-            + 49.206146 * dx * s10_t3 * dl_d;
-        let id_knuckle_m3_vz = id_knuckle_vz - 49.206146 * dx * s2_t00 * s10_t3 * q1_d
-            - 10915.133 * dx * s2_t00 * s10_t6 * dx_d
-            - 10915.133 * dy * s2_t00 * s10_t6 * dy_d + 0.88729835 * s10_t4 * dl_d;
-        let s11_t0 = s10_t5 * s10_t5;
-        let s11_t1 = sphj2(s10_t1);
-        let s11_t2 = sphj2(s10_t0);
-        let id_knuckle_m3_dvx = id_knuckle_dvx + 0.88729835 * s2_t00 * s10_t4 * q1_dd
-            + 49.206146 * s2_t00 * s10_t3 * dx_dd
-            - 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * dx_dd
-            + 930782200.0 * s2_t00 * s2_t11 * s11_t0 * s3_t15
-            + 930782200.0 * s2_t00 * s2_t11 * s10_t2 * s11_t1 * s3_t15
-            - 907966.8 * dx * s2_t00 * s10_t2 * s10_t5 * s3_t15
-            - 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dy_dd
-            - 302655.6 * dx * s2_t00 * s10_t2 * s10_t5 * s3_t16
-            + 930782200.0 * dx * s2_t00 * s2_t02 * s11_t0 * s3_t16
-            + 930782200.0 * dx * s2_t00 * s2_t02 * s10_t2 * s11_t1 * s3_t16
-            - 605311.2 * dy * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
-            + 1861564400.0 * dy * s2_t00 * s2_t01 * s11_t0 * dx_d * dy_d
-            + 1861564400.0 * dy * s2_t00 * s2_t01 * s10_t2 * dx_d * dy_d * s11_t1
-            + 49.206146 * dx * s10_t3 * dl_dd + 98.41229 * s10_t3 * dx_d * dl_d
-            - 605311.2 * s2_t01 * s10_t2 * s10_t5 * dx_d * dl_d
-            - 605311.2 * dx * dy * s10_t2 * s10_t5 * dy_d * dl_d
-            - 10915.133 * dx * s2_t00 * s10_t6 * q1_d * dx_d
-            - 10915.133 * dy * s2_t00 * s10_t6 * q1_d * dy_d
-            + 0.88729835 * s10_t4 * q1_d * dl_d;
-        let id_knuckle_m3_dvy = 930782200.0 * dy * s2_t00 * s2_t01 * s11_t0 * s3_t15
-            - 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dx_dd
-            - 302655.6 * dy * s2_t00 * s10_t2 * s10_t5 * s3_t15
-            + 930782200.0 * dy * s2_t00 * s2_t01 * s10_t2 * s11_t1 * s3_t15
-            + 49.206146 * s2_t00 * s10_t3 * dy_dd
-            - 302655.6 * s2_t00 * s2_t02 * s10_t2 * s10_t5 * dy_dd
-            + 930782200.0 * s2_t00 * s2_t13 * s11_t0 * s3_t16
-            + 930782200.0 * s2_t00 * s2_t13 * s10_t2 * s11_t1 * s3_t16
-            - 907966.8 * dy * s2_t00 * s10_t2 * s10_t5 * s3_t16
-            - 605311.2 * dx * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
-            + 1861564400.0 * dx * s2_t00 * s2_t02 * s11_t0 * dx_d * dy_d
-            + 1861564400.0 * dx * s2_t00 * s2_t02 * s10_t2 * dx_d * dy_d * s11_t1
-            + 49.206146 * dy * s10_t3 * dl_dd
-            - 605311.2 * dx * dy * s10_t2 * s10_t5 * dx_d * dl_d
-            + 98.41229 * s10_t3 * dy_d * dl_d
-            - 605311.2 * s2_t02 * s10_t2 * s10_t5 * dy_d * dl_d + 9.81;
-        let id_knuckle_m3_dvz = id_knuckle_dvz - 49.206146 * dx * s2_t00 * s10_t3 * q1_dd
-            - 10915.133 * dx * s2_t00 * s10_t6 * dx_dd
-            - 10915.133 * s2_t00 * s10_t6 * s3_t15
-            + 134272910.0 * s2_t00 * s2_t01 * s11_t2 * s3_t15
-            - 10915.133 * dy * s2_t00 * s10_t6 * dy_dd
-            - 10915.133 * s2_t00 * s10_t6 * s3_t16
-            + 134272910.0 * s2_t00 * s2_t02 * s11_t2 * s3_t16
-            + 268545820.0 * dx * dy * s2_t00 * dx_d * dy_d * s11_t2
-            + 0.88729835 * s10_t4 * dl_dd - 21830.266 * dx * s10_t6 * dx_d * dl_d
-            - 21830.266 * dy * s10_t6 * dy_d * dl_d
-            - 49.206146 * dx * s10_t3 * q1_d * dl_d
-            + 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * q1_d * dy_d
-            + 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * q1_d * dx_d
-            - 49.206146 * s2_t00 * s10_t3 * q1_d * dx_d;
-        let id_knuckle_m3_fx = 0.0055555557 * id_knuckle_m3_dvx
-            + 0.0055555557 * q1_d * id_knuckle_m3_vz;
-        let id_knuckle_m3_fy = 0.0055555557 * id_knuckle_m3_dvy;
-        let id_knuckle_m3_fz = 0.0055555557 * id_knuckle_m3_dvz
-            - 0.0055555557 * q1_d * id_knuckle_m3_vx;
-        let id_knuckle_m2_fx = 0.008888889 * id_knuckle_m2_dvx
-            + 0.008888889 * q1_d * id_knuckle_m2_vz;
-        let id_knuckle_m2_fy = 0.008888889 * id_knuckle_m2_dvy;
-        let id_knuckle_m2_fz = 0.008888889 * id_knuckle_m2_dvz
-            - 0.008888889 * q1_d * id_knuckle_m2_vx;
-        let id_knuckle_m1_fx = 0.0055555557 * id_knuckle_m1_dvx
-            + 0.0055555557 * q1_d * id_knuckle_m1_vz;
-        let id_knuckle_m1_fy = 0.0055555557 * id_knuckle_m1_dvy;
-        let id_knuckle_m1_fz = 0.0055555557 * id_knuckle_m1_dvz
-            - 0.0055555557 * q1_d * id_knuckle_m1_vx;
-        let id_tip_nx = 1e-8 * id_soft_dwx;
-        let id_tip_ny = 1e-8 * id_soft_dwy;
-        let id_tip_nz = 1e-8 * id_soft_dwz;
-        let id_tip_fx = 0.005 * id_tip_dvx + 0.005 * id_soft_wy * id_soft_vz
-            - 0.005 * id_soft_wz * id_tip_vy;
-        let id_tip_fy = 0.005 * id_tip_dvy + 0.005 * id_soft_wz * id_tip_vx
-            - 0.005 * id_soft_wx * id_soft_vz;
-        let id_tip_fz = 0.005 * id_soft_dvz + 0.005 * id_soft_wx * id_tip_vy
-            - 0.005 * id_soft_wy * id_tip_vx;
-        let id_soft_nx = id_tip_nx - 0.015 * id_tip_fy;
-        let id_soft_ny = id_tip_ny + 0.015 * id_tip_fx;
-        let id_knuckle_ny = 0.88729835 * s2_t00 * s10_t4 * id_knuckle_m3_fx
-            - 49.206146 * dx * s2_t00 * s10_t3 * id_knuckle_m3_fz
-            + 0.5 * s2_t00 * s8_t4 * id_knuckle_m2_fx
-            - 15.625 * dx * s2_t00 * s8_t3 * id_knuckle_m2_fz
-            + 0.11270166 * s2_t00 * s6_t4 * id_knuckle_m1_fx
-            - 0.79385406 * dx * s2_t00 * s6_t3 * id_knuckle_m1_fz + id_soft_ny
-            - 7812.5 * dx * dy * s2_t07 * id_soft_nx
-            - 7812.5 * s2_t02 * s2_t07 * id_soft_ny + 125.0 * dy * s2_t08 * id_tip_nz
-            + s2_t00 * s2_t08 * id_tip_fx + 125.0 * dx * s2_t00 * s2_t14 * id_tip_fz
-            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * id_tip_fz
-            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * id_tip_fz
-            - 62.5 * dx * s2_t00 * s2_t07 * id_tip_fz + 0.00015 * id_knuckle_dvz
-            + 3e-6 * q1_dd;
-        let id_knuckle_fz = id_knuckle_m3_fz + id_knuckle_m2_fz + id_knuckle_m1_fz
-            + id_tip_fz - 125.0 * dx * s2_t08 * id_tip_fx
-            - 125.0 * dy * s2_t08 * id_tip_fy - 7812.5 * s2_t01 * s2_t07 * id_tip_fz
-            - 7812.5 * s2_t02 * s2_t07 * id_tip_fz + 0.01 * id_knuckle_dvz
-            + 0.00015 * q1_dd;
+        let id_knuckle_ax = -0.03 * q1_d * q1_d;
+        let id_knuckle_az = -0.03 * q1_dd;
+        let s1_t0 = dx * dx;
+        let s1_t1 = dy * dy;
+        let s1_t2 = libm::sqrtf(s1_t0 + s1_t1);
+        let s1_t3 = sphj0(62.5 * s1_t2);
+        let s1_t4 = s1_t3 * s1_t3;
+        let s1_t5 = sphj0(125.0 * s1_t2);
+        let s1_t6 = -7812.5 * s1_t0 * s1_t4;
+        let s1_t7 = -7812.5 * s1_t1 * s1_t4;
+        let s1_t8 = -7812.5 * dx * dy * s1_t4;
+        let id_soft_r00 = s1_t6 + 1.0;
+        let id_soft_r01 = s1_t8;
+        let id_soft_r02 = 125.0 * dx * s1_t5;
+        let id_soft_r10 = s1_t8;
+        let id_soft_r11 = s1_t7 + 1.0;
+        let id_soft_r12 = 125.0 * dy * s1_t5;
+        let id_soft_r20 = -125.0 * dx * s1_t5;
+        let id_soft_r21 = -125.0 * dy * s1_t5;
+        let id_soft_r22 = s1_t6 + s1_t7 + 1.0;
+        let s2_t0 = sphj1(125.0 * s1_t2);
+        let id_soft_wx = 1953125.0 * dx * dy * s2_t0 * dx_d
+            - 976562.5 * dx * dy * s1_t4 * dx_d - 125.0 * dy_d
+            + 976562.5 * s1_t0 * s1_t4 * dy_d - 1953125.0 * s1_t0 * s2_t0 * dy_d
+            + q1_d * id_soft_r10;
+        let id_soft_wy = 125.0 * dx_d - 976562.5 * s1_t1 * s1_t4 * dx_d
+            + 1953125.0 * s1_t1 * s2_t0 * dx_d + 976562.5 * dx * dy * s1_t4 * dy_d
+            - 1953125.0 * dx * dy * s2_t0 * dy_d + q1_d * id_soft_r11;
+        let id_soft_wz = 7812.5 * dy * s1_t4 * dx_d - 7812.5 * dx * s1_t4 * dy_d
+            + q1_d * id_soft_r12;
+        let s3_t0 = sphj1(62.5 * s1_t2);
+        let s3_t1 = dx * dx * dx;
+        let s3_t2 = dy * dy * dy;
+        let s3_t3 = sphj2(125.0 * s1_t2);
+        let s3_t4 = dx_d * dx_d;
+        let s3_t5 = dy_d * dy_d;
+        let id_soft_dwx = 1953125.0 * dx * dy * s2_t0 * dx_dd
+            - 976562.5 * dx * dy * s1_t4 * dx_dd - 976562.5 * dy * s1_t4 * s3_t4
+            + 7629394400.0 * dy * s1_t0 * s1_t3 * s3_t0 * s3_t4
+            + 1953125.0 * dy * s2_t0 * s3_t4 - 30517578000.0 * dy * s1_t0 * s3_t3 * s3_t4
+            + 7629394400.0 * dx * s1_t1 * s1_t3 * s3_t0 * dx_d * dy_d
+            - 30517578000.0 * dx * s1_t1 * dx_d * dy_d * s3_t3 - 125.0 * dy_dd
+            + 976562.5 * s1_t0 * s1_t4 * dy_dd - 1953125.0 * s1_t0 * s2_t0 * dy_dd
+            - 7629394400.0 * s1_t3 * s3_t0 * s3_t1 * dx_d * dy_d
+            + 30517578000.0 * s3_t1 * dx_d * dy_d * s3_t3
+            - 7629394400.0 * dy * s1_t0 * s1_t3 * s3_t0 * s3_t5
+            + 30517578000.0 * dy * s1_t0 * s3_t3 * s3_t5
+            + 976562.5 * dx * s1_t4 * dx_d * dy_d - 1953125.0 * dx * s2_t0 * dx_d * dy_d
+            + q1_dd * id_soft_r10 + 7812.5 * dy * s1_t4 * dx_d * id_soft_wy
+            - 7812.5 * dx * s1_t4 * dy_d * id_soft_wy
+            + 1953125.0 * dx * dy * s2_t0 * dy_d * id_soft_wz
+            - 976562.5 * dx * dy * s1_t4 * dy_d * id_soft_wz
+            - 1953125.0 * s1_t1 * s2_t0 * dx_d * id_soft_wz
+            + 976562.5 * s1_t1 * s1_t4 * dx_d * id_soft_wz - 125.0 * dx_d * id_soft_wz;
+        let id_soft_dwy = 125.0 * dx_dd - 976562.5 * s1_t1 * s1_t4 * dx_dd
+            + 1953125.0 * s1_t1 * s2_t0 * dx_dd
+            + 7629394400.0 * dx * s1_t1 * s1_t3 * s3_t0 * s3_t4
+            - 30517578000.0 * dx * s1_t1 * s3_t3 * s3_t4
+            + 7629394400.0 * s1_t3 * s3_t0 * s3_t2 * dx_d * dy_d
+            - 30517578000.0 * s3_t2 * dx_d * dy_d * s3_t3
+            + 976562.5 * dx * dy * s1_t4 * dy_dd - 1953125.0 * dx * dy * s2_t0 * dy_dd
+            - 7629394400.0 * dy * s1_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 30517578000.0 * dy * s1_t0 * dx_d * dy_d * s3_t3
+            + 976562.5 * dx * s1_t4 * s3_t5
+            - 7629394400.0 * dx * s1_t1 * s1_t3 * s3_t0 * s3_t5
+            - 1953125.0 * dx * s2_t0 * s3_t5 + 30517578000.0 * dx * s1_t1 * s3_t3 * s3_t5
+            - 976562.5 * dy * s1_t4 * dx_d * dy_d + 1953125.0 * dy * s2_t0 * dx_d * dy_d
+            + q1_dd * id_soft_r11 - 976562.5 * dx * dy * s1_t4 * dx_d * id_soft_wz
+            + 1953125.0 * dx * dy * s2_t0 * dx_d * id_soft_wz - 125.0 * dy_d * id_soft_wz
+            + 976562.5 * s1_t0 * s1_t4 * dy_d * id_soft_wz
+            - 1953125.0 * s1_t0 * s2_t0 * dy_d * id_soft_wz
+            + 7812.5 * dx * s1_t4 * dy_d * id_soft_wx
+            - 7812.5 * dy * s1_t4 * dx_d * id_soft_wx;
+        let id_soft_dwz = 7812.5 * dy * s1_t4 * dx_dd
+            - 61035156.0 * dx * dy * s1_t3 * s3_t0 * s3_t4
+            - 61035156.0 * s1_t1 * s1_t3 * s3_t0 * dx_d * dy_d
+            - 7812.5 * dx * s1_t4 * dy_dd
+            + 61035156.0 * s1_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 61035156.0 * dx * dy * s1_t3 * s3_t0 * s3_t5 + q1_dd * id_soft_r12
+            + 125.0 * dx_d * id_soft_wx - 976562.5 * s1_t1 * s1_t4 * dx_d * id_soft_wx
+            + 1953125.0 * s1_t1 * s2_t0 * dx_d * id_soft_wx
+            + 976562.5 * dx * dy * s1_t4 * dy_d * id_soft_wx
+            - 1953125.0 * dx * dy * s2_t0 * dy_d * id_soft_wx
+            + 1953125.0 * s1_t0 * s2_t0 * dy_d * id_soft_wy
+            - 976562.5 * s1_t0 * s1_t4 * dy_d * id_soft_wy + 125.0 * dy_d * id_soft_wy
+            - 1953125.0 * dx * dy * s2_t0 * dx_d * id_soft_wy
+            + 976562.5 * dx * dy * s1_t4 * dx_d * id_soft_wy;
+        let s4_t0 = dl + 0.06;
+        let s4_t1 = sphj2(62.5 * s1_t2);
+        let s4_t2 = s3_t0 * s3_t0;
+        let s4_t3 = q1_d * q1_d;
+        let id_soft_ux = id_knuckle_ax + 62.5 * s4_t0 * s1_t4 * dx_dd
+            - 488281.25 * s4_t0 * s1_t0 * s1_t3 * s3_t0 * dx_dd
+            + 1907348600.0 * s4_t0 * s3_t1 * s4_t2 * s3_t4
+            + 1907348600.0 * s4_t0 * s1_t3 * s3_t1 * s4_t1 * s3_t4
+            - 1464843.8 * dx * s4_t0 * s1_t3 * s3_t0 * s3_t4
+            - 488281.25 * dx * dy * s4_t0 * s1_t3 * s3_t0 * dy_dd
+            - 976562.5 * dy * s4_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 3814697200.0 * dy * s4_t0 * s1_t0 * dx_d * dy_d * s4_t2
+            + 3814697200.0 * dy * s4_t0 * s1_t0 * s1_t3 * dx_d * dy_d * s4_t1
+            - 488281.25 * dx * s4_t0 * s1_t3 * s3_t0 * s3_t5
+            + 1907348600.0 * dx * s4_t0 * s1_t1 * s4_t2 * s3_t5
+            + 1907348600.0 * dx * s4_t0 * s1_t1 * s1_t3 * s4_t1 * s3_t5
+            + 62.5 * dx * s1_t4 * dl_dd + 125.0 * s1_t4 * dx_d * dl_d
+            - 976562.5 * s1_t0 * s1_t3 * s3_t0 * dx_d * dl_d
+            - 976562.5 * dx * dy * s1_t3 * s3_t0 * dy_d * dl_d + s4_t0 * s1_t5 * q1_dd
+            - 62.5 * dx * s4_t0 * s1_t4 * s4_t3
+            - 31250.0 * dx * s4_t0 * s2_t0 * q1_d * dx_d
+            - 31250.0 * dy * s4_t0 * s2_t0 * q1_d * dy_d + 2.0 * s1_t5 * q1_d * dl_d;
+        let id_soft_uy = 1907348600.0 * dy * s4_t0 * s1_t0 * s4_t2 * s3_t4
+            - 488281.25 * dx * dy * s4_t0 * s1_t3 * s3_t0 * dx_dd
+            - 488281.25 * dy * s4_t0 * s1_t3 * s3_t0 * s3_t4
+            + 1907348600.0 * dy * s4_t0 * s1_t0 * s1_t3 * s4_t1 * s3_t4
+            + 62.5 * s4_t0 * s1_t4 * dy_dd
+            - 488281.25 * s4_t0 * s1_t1 * s1_t3 * s3_t0 * dy_dd
+            - 976562.5 * dx * s4_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 3814697200.0 * dx * s4_t0 * s1_t1 * dx_d * dy_d * s4_t2
+            + 3814697200.0 * dx * s4_t0 * s1_t1 * s1_t3 * dx_d * dy_d * s4_t1
+            + 1907348600.0 * s4_t0 * s3_t2 * s4_t2 * s3_t5
+            + 1907348600.0 * s4_t0 * s1_t3 * s3_t2 * s4_t1 * s3_t5
+            - 1464843.8 * dy * s4_t0 * s1_t3 * s3_t0 * s3_t5 + 62.5 * dy * s1_t4 * dl_dd
+            - 976562.5 * dx * dy * s1_t3 * s3_t0 * dx_d * dl_d
+            + 125.0 * s1_t4 * dy_d * dl_d
+            - 976562.5 * s1_t1 * s1_t3 * s3_t0 * dy_d * dl_d + 9.81;
+        let id_soft_uz = id_knuckle_az - 15625.0 * dx * s4_t0 * s2_t0 * dx_dd
+            - 15625.0 * s4_t0 * s2_t0 * s3_t4
+            + 244140620.0 * s4_t0 * s1_t0 * s3_t3 * s3_t4
+            - 15625.0 * dy * s4_t0 * s2_t0 * dy_dd
+            + 488281250.0 * dx * dy * s4_t0 * dx_d * dy_d * s3_t3
+            - 15625.0 * s4_t0 * s2_t0 * s3_t5
+            + 244140620.0 * s4_t0 * s1_t1 * s3_t3 * s3_t5 + s1_t5 * dl_dd
+            - 31250.0 * dx * s2_t0 * dx_d * dl_d - 31250.0 * dy * s2_t0 * dy_d * dl_d
+            - 62.5 * dx * s4_t0 * s1_t4 * q1_dd - s4_t0 * s1_t5 * s4_t3
+            - 125.0 * dx * s1_t4 * q1_d * dl_d
+            + 976562.5 * dx * dy * s4_t0 * s1_t3 * s3_t0 * q1_d * dy_d
+            + 976562.5 * s4_t0 * s1_t0 * s1_t3 * s3_t0 * q1_d * dx_d
+            - 125.0 * s4_t0 * s1_t4 * q1_d * dx_d;
+        let id_soft_ax = id_soft_r00 * id_soft_ux + id_soft_r10 * id_soft_uy
+            + id_soft_r20 * id_soft_uz;
+        let id_soft_ay = id_soft_r01 * id_soft_ux + id_soft_r11 * id_soft_uy
+            + id_soft_r21 * id_soft_uz;
+        let id_soft_az = id_soft_r02 * id_soft_ux + id_soft_r12 * id_soft_uy
+            + id_soft_r22 * id_soft_uz;
+        let id_tip_ux = id_soft_ax + 0.015 * id_soft_dwy
+            + 0.015 * id_soft_wx * id_soft_wz;
+        let id_tip_uy = id_soft_ay - 0.015 * id_soft_dwx
+            + 0.015 * id_soft_wy * id_soft_wz;
+        let id_tip_uz = id_soft_az - 0.015 * id_soft_wx * id_soft_wx
+            - 0.015 * id_soft_wy * id_soft_wy;
+        let s7_t00 = 14.087708 * s1_t2;
+        let s7_t01 = 7.043854 * s1_t2;
+        let s7_t02 = sphj0(s7_t01);
+        let s7_t03 = s7_t02 * s7_t02;
+        let s7_t04 = sphj0(s7_t00);
+        let s7_t05 = sphj1(s7_t01);
+        let s7_t06 = sphj1(s7_t00);
+        let s7_t07 = s7_t05 * s7_t05;
+        let s7_t08 = sphj2(s7_t01);
+        let s7_t09 = sphj2(s7_t00);
+        let id_knuckle_m1_ux = id_knuckle_ax + 0.79385406 * s4_t0 * s7_t03 * dx_dd
+            - 78.775536 * s4_t0 * s1_t0 * s7_t02 * s7_t05 * dx_dd
+            + 3908.5178 * s4_t0 * s3_t1 * s7_t07 * s3_t4
+            + 3908.5178 * s4_t0 * s3_t1 * s7_t02 * s7_t08 * s3_t4
+            - 236.32661 * dx * s4_t0 * s7_t02 * s7_t05 * s3_t4
+            - 78.775536 * dx * dy * s4_t0 * s7_t02 * s7_t05 * dy_dd
+            - 157.55107 * dy * s4_t0 * s7_t02 * s7_t05 * dx_d * dy_d
+            + 7817.0356 * dy * s4_t0 * s1_t0 * s7_t07 * dx_d * dy_d
+            + 7817.0356 * dy * s4_t0 * s1_t0 * s7_t02 * dx_d * dy_d * s7_t08
+            - 78.775536 * dx * s4_t0 * s7_t02 * s7_t05 * s3_t5
+            + 3908.5178 * dx * s4_t0 * s1_t1 * s7_t07 * s3_t5
+            + 3908.5178 * dx * s4_t0 * s1_t1 * s7_t02 * s7_t08 * s3_t5
+            + 0.79385406 * dx * s7_t03 * dl_dd + 1.5877081 * s7_t03 * dx_d * dl_d
+            - 157.55107 * s1_t0 * s7_t02 * s7_t05 * dx_d * dl_d
+            - 157.55107 * dx * dy * s7_t02 * s7_t05 * dy_d * dl_d
+            + 0.11270166 * s4_t0 * s7_t04 * q1_dd
+            - 0.79385406 * dx * s4_t0 * s7_t03 * s4_t3
+            - 44.73434 * dx * s4_t0 * s7_t06 * q1_d * dx_d
+            - 44.73434 * dy * s4_t0 * s7_t06 * q1_d * dy_d
+            + 0.22540332 * s7_t04 * q1_d * dl_d;
+        let id_knuckle_m1_uy = 3908.5178 * dy * s4_t0 * s1_t0 * s7_t07 * s3_t4
+            - 78.775536 * dx * dy * s4_t0 * s7_t02 * s7_t05 * dx_dd
+            - 78.775536 * dy * s4_t0 * s7_t02 * s7_t05 * s3_t4
+            + 3908.5178 * dy * s4_t0 * s1_t0 * s7_t02 * s7_t08 * s3_t4
+            + 0.79385406 * s4_t0 * s7_t03 * dy_dd
+            - 78.775536 * s4_t0 * s1_t1 * s7_t02 * s7_t05 * dy_dd
+            - 157.55107 * dx * s4_t0 * s7_t02 * s7_t05 * dx_d * dy_d
+            + 7817.0356 * dx * s4_t0 * s1_t1 * s7_t07 * dx_d * dy_d
+            + 7817.0356 * dx * s4_t0 * s1_t1 * s7_t02 * dx_d * dy_d * s7_t08
+            + 3908.5178 * s4_t0 * s3_t2 * s7_t07 * s3_t5
+            + 3908.5178 * s4_t0 * s3_t2 * s7_t02 * s7_t08 * s3_t5
+            - 236.32661 * dy * s4_t0 * s7_t02 * s7_t05 * s3_t5
+            + 0.79385406 * dy * s7_t03 * dl_dd
+            - 157.55107 * dx * dy * s7_t02 * s7_t05 * dx_d * dl_d
+            + 1.5877081 * s7_t03 * dy_d * dl_d
+            - 157.55107 * s1_t1 * s7_t02 * s7_t05 * dy_d * dl_d + 9.81;
+        let id_knuckle_m1_uz = id_knuckle_az - 22.36717 * dx * s4_t0 * s7_t06 * dx_dd
+            - 22.36717 * s4_t0 * s7_t06 * s3_t4
+            + 4439.0674 * s4_t0 * s1_t0 * s7_t09 * s3_t4
+            - 22.36717 * dy * s4_t0 * s7_t06 * dy_dd
+            + 8878.135 * dx * dy * s4_t0 * dx_d * dy_d * s7_t09
+            - 22.36717 * s4_t0 * s7_t06 * s3_t5
+            + 4439.0674 * s4_t0 * s1_t1 * s7_t09 * s3_t5 + 0.11270166 * s7_t04 * dl_dd
+            - 44.73434 * dx * s7_t06 * dx_d * dl_d - 44.73434 * dy * s7_t06 * dy_d * dl_d
+            - 0.79385406 * dx * s4_t0 * s7_t03 * q1_dd
+            - 0.11270166 * s4_t0 * s7_t04 * s4_t3 - 1.5877081 * dx * s7_t03 * q1_d * dl_d
+            + 157.55107 * dx * dy * s4_t0 * s7_t02 * s7_t05 * q1_d * dy_d
+            + 157.55107 * s4_t0 * s1_t0 * s7_t02 * s7_t05 * q1_d * dx_d
+            - 1.5877081 * s4_t0 * s7_t03 * q1_d * dx_d;
+        let s8_t00 = 62.5 * s1_t2;
+        let s8_t01 = 31.25 * s1_t2;
+        let s8_t02 = sphj0(s8_t01);
+        let s8_t03 = s8_t02 * s8_t02;
+        let s8_t04 = sphj0(s8_t00);
+        let s8_t05 = sphj1(s8_t01);
+        let s8_t06 = sphj1(s8_t00);
+        let s8_t07 = s8_t05 * s8_t05;
+        let s8_t08 = sphj2(s8_t01);
+        let s8_t09 = sphj2(s8_t00);
+        let id_knuckle_m2_ux = id_knuckle_ax + 15.625 * s4_t0 * s8_t03 * dx_dd
+            - 30517.578 * s4_t0 * s1_t0 * s8_t02 * s8_t05 * dx_dd
+            + 29802322.0 * s4_t0 * s3_t1 * s8_t07 * s3_t4
+            + 29802322.0 * s4_t0 * s3_t1 * s8_t02 * s8_t08 * s3_t4
+            - 91552.734 * dx * s4_t0 * s8_t02 * s8_t05 * s3_t4
+            - 30517.578 * dx * dy * s4_t0 * s8_t02 * s8_t05 * dy_dd
+            - 61035.156 * dy * s4_t0 * s8_t02 * s8_t05 * dx_d * dy_d
+            + 59604644.0 * dy * s4_t0 * s1_t0 * s8_t07 * dx_d * dy_d
+            + 59604644.0 * dy * s4_t0 * s1_t0 * s8_t02 * dx_d * dy_d * s8_t08
+            - 30517.578 * dx * s4_t0 * s8_t02 * s8_t05 * s3_t5
+            + 29802322.0 * dx * s4_t0 * s1_t1 * s8_t07 * s3_t5
+            + 29802322.0 * dx * s4_t0 * s1_t1 * s8_t02 * s8_t08 * s3_t5
+            + 15.625 * dx * s8_t03 * dl_dd + 31.25 * s8_t03 * dx_d * dl_d
+            - 61035.156 * s1_t0 * s8_t02 * s8_t05 * dx_d * dl_d
+            - 61035.156 * dx * dy * s8_t02 * s8_t05 * dy_d * dl_d
+            + 0.5 * s4_t0 * s8_t04 * q1_dd - 15.625 * dx * s4_t0 * s8_t03 * s4_t3
+            + s8_t04 * q1_d * dl_d - 3906.25 * dx * s4_t0 * s8_t06 * q1_d * dx_d
+            - 3906.25 * dy * s4_t0 * s8_t06 * q1_d * dy_d;
+        let id_knuckle_m2_uy = 29802322.0 * dy * s4_t0 * s1_t0 * s8_t07 * s3_t4
+            - 30517.578 * dx * dy * s4_t0 * s8_t02 * s8_t05 * dx_dd
+            - 30517.578 * dy * s4_t0 * s8_t02 * s8_t05 * s3_t4
+            + 29802322.0 * dy * s4_t0 * s1_t0 * s8_t02 * s8_t08 * s3_t4
+            + 15.625 * s4_t0 * s8_t03 * dy_dd
+            - 30517.578 * s4_t0 * s1_t1 * s8_t02 * s8_t05 * dy_dd
+            - 61035.156 * dx * s4_t0 * s8_t02 * s8_t05 * dx_d * dy_d
+            + 59604644.0 * dx * s4_t0 * s1_t1 * s8_t07 * dx_d * dy_d
+            + 59604644.0 * dx * s4_t0 * s1_t1 * s8_t02 * dx_d * dy_d * s8_t08
+            + 29802322.0 * s4_t0 * s3_t2 * s8_t07 * s3_t5
+            + 29802322.0 * s4_t0 * s3_t2 * s8_t02 * s8_t08 * s3_t5
+            - 91552.734 * dy * s4_t0 * s8_t02 * s8_t05 * s3_t5
+            + 15.625 * dy * s8_t03 * dl_dd
+            - 61035.156 * dx * dy * s8_t02 * s8_t05 * dx_d * dl_d
+            + 31.25 * s8_t03 * dy_d * dl_d
+            - 61035.156 * s1_t1 * s8_t02 * s8_t05 * dy_d * dl_d + 9.81;
+        let id_knuckle_m2_uz = id_knuckle_az - 1953.125 * dx * s4_t0 * s8_t06 * dx_dd
+            - 1953.125 * s4_t0 * s8_t06 * s3_t4
+            + 7629394.5 * s4_t0 * s1_t0 * s8_t09 * s3_t4
+            - 1953.125 * dy * s4_t0 * s8_t06 * dy_dd
+            + 15258789.0 * dx * dy * s4_t0 * dx_d * dy_d * s8_t09
+            - 1953.125 * s4_t0 * s8_t06 * s3_t5
+            + 7629394.5 * s4_t0 * s1_t1 * s8_t09 * s3_t5 + 0.5 * s8_t04 * dl_dd
+            - 3906.25 * dx * s8_t06 * dx_d * dl_d - 3906.25 * dy * s8_t06 * dy_d * dl_d
+            - 15.625 * dx * s4_t0 * s8_t03 * q1_dd - 0.5 * s4_t0 * s8_t04 * s4_t3
+            - 31.25 * dx * s8_t03 * q1_d * dl_d
+            + 61035.156 * dx * dy * s4_t0 * s8_t02 * s8_t05 * q1_d * dy_d
+            + 61035.156 * s4_t0 * s1_t0 * s8_t02 * s8_t05 * q1_d * dx_d
+            - 31.25 * s4_t0 * s8_t03 * q1_d * dx_d;
+        let s9_t00 = 110.91229 * s1_t2;
+        let s9_t01 = 55.456146 * s1_t2;
+        let s9_t02 = sphj0(s9_t01);
+        let s9_t03 = s9_t02 * s9_t02;
+        let s9_t04 = sphj0(s9_t00);
+        let s9_t05 = sphj1(s9_t01);
+        let s9_t06 = sphj1(s9_t00);
+        let s9_t07 = s9_t05 * s9_t05;
+        let s9_t08 = sphj2(s9_t01);
+        let s9_t09 = sphj2(s9_t00);
+        let id_knuckle_m3_ux = id_knuckle_ax + 49.206146 * s4_t0 * s9_t03 * dx_dd
+            - 302655.6 * s4_t0 * s1_t0 * s9_t02 * s9_t05 * dx_dd
+            + 930782200.0 * s4_t0 * s3_t1 * s9_t07 * s3_t4
+            + 930782200.0 * s4_t0 * s3_t1 * s9_t02 * s9_t08 * s3_t4
+            - 907966.8 * dx * s4_t0 * s9_t02 * s9_t05 * s3_t4
+            - 302655.6 * dx * dy * s4_t0 * s9_t02 * s9_t05 * dy_dd
+            - 605311.2 * dy * s4_t0 * s9_t02 * s9_t05 * dx_d * dy_d
+            + 1861564400.0 * dy * s4_t0 * s1_t0 * s9_t07 * dx_d * dy_d
+            + 1861564400.0 * dy * s4_t0 * s1_t0 * s9_t02 * dx_d * dy_d * s9_t08
+            - 302655.6 * dx * s4_t0 * s9_t02 * s9_t05 * s3_t5
+            + 930782200.0 * dx * s4_t0 * s1_t1 * s9_t07 * s3_t5
+            + 930782200.0 * dx * s4_t0 * s1_t1 * s9_t02 * s9_t08 * s3_t5
+            + 49.206146 * dx * s9_t03 * dl_dd + 98.41229 * s9_t03 * dx_d * dl_d
+            - 605311.2 * s1_t0 * s9_t02 * s9_t05 * dx_d * dl_d
+            - 605311.2 * dx * dy * s9_t02 * s9_t05 * dy_d * dl_d
+            + 0.88729835 * s4_t0 * s9_t04 * q1_dd
+            - 49.206146 * dx * s4_t0 * s9_t03 * s4_t3
+            - 21830.266 * dx * s4_t0 * s9_t06 * q1_d * dx_d
+            - 21830.266 * dy * s4_t0 * s9_t06 * q1_d * dy_d
+            + 1.7745967 * s9_t04 * q1_d * dl_d;
+        let id_knuckle_m3_uy = 930782200.0 * dy * s4_t0 * s1_t0 * s9_t07 * s3_t4
+            - 302655.6 * dx * dy * s4_t0 * s9_t02 * s9_t05 * dx_dd
+            - 302655.6 * dy * s4_t0 * s9_t02 * s9_t05 * s3_t4
+            + 930782200.0 * dy * s4_t0 * s1_t0 * s9_t02 * s9_t08 * s3_t4
+            + 49.206146 * s4_t0 * s9_t03 * dy_dd
+            - 302655.6 * s4_t0 * s1_t1 * s9_t02 * s9_t05 * dy_dd
+            - 605311.2 * dx * s4_t0 * s9_t02 * s9_t05 * dx_d * dy_d
+            + 1861564400.0 * dx * s4_t0 * s1_t1 * s9_t07 * dx_d * dy_d
+            + 1861564400.0 * dx * s4_t0 * s1_t1 * s9_t02 * dx_d * dy_d * s9_t08
+            + 930782200.0 * s4_t0 * s3_t2 * s9_t07 * s3_t5
+            + 930782200.0 * s4_t0 * s3_t2 * s9_t02 * s9_t08 * s3_t5
+            - 907966.8 * dy * s4_t0 * s9_t02 * s9_t05 * s3_t5
+            + 49.206146 * dy * s9_t03 * dl_dd
+            - 605311.2 * dx * dy * s9_t02 * s9_t05 * dx_d * dl_d
+            + 98.41229 * s9_t03 * dy_d * dl_d
+            - 605311.2 * s1_t1 * s9_t02 * s9_t05 * dy_d * dl_d + 9.81;
+        let id_knuckle_m3_uz = id_knuckle_az - 10915.133 * dx * s4_t0 * s9_t06 * dx_dd
+            - 10915.133 * s4_t0 * s9_t06 * s3_t4
+            + 134272910.0 * s4_t0 * s1_t0 * s9_t09 * s3_t4
+            - 10915.133 * dy * s4_t0 * s9_t06 * dy_dd
+            + 268545820.0 * dx * dy * s4_t0 * dx_d * dy_d * s9_t09
+            - 10915.133 * s4_t0 * s9_t06 * s3_t5
+            + 134272910.0 * s4_t0 * s1_t1 * s9_t09 * s3_t5 + 0.88729835 * s9_t04 * dl_dd
+            - 21830.266 * dx * s9_t06 * dx_d * dl_d
+            - 21830.266 * dy * s9_t06 * dy_d * dl_d
+            - 49.206146 * dx * s4_t0 * s9_t03 * q1_dd
+            - 0.88729835 * s4_t0 * s9_t04 * s4_t3 - 98.41229 * dx * s9_t03 * q1_d * dl_d
+            + 605311.2 * dx * dy * s4_t0 * s9_t02 * s9_t05 * q1_d * dy_d
+            + 605311.2 * s4_t0 * s1_t0 * s9_t02 * s9_t05 * q1_d * dx_d
+            - 98.41229 * s4_t0 * s9_t03 * q1_d * dx_d;
+        let id_knuckle_m3_fbx = 0.0055555557 * id_knuckle_m3_ux;
+        let id_knuckle_m3_fby = 0.0055555557 * id_knuckle_m3_uy;
+        let id_knuckle_m3_fbz = 0.0055555557 * id_knuckle_m3_uz;
+        let id_knuckle_m2_fbx = 0.008888889 * id_knuckle_m2_ux;
+        let id_knuckle_m2_fby = 0.008888889 * id_knuckle_m2_uy;
+        let id_knuckle_m2_fbz = 0.008888889 * id_knuckle_m2_uz;
+        let id_knuckle_m1_fbx = 0.0055555557 * id_knuckle_m1_ux;
+        let id_knuckle_m1_fby = 0.0055555557 * id_knuckle_m1_uy;
+        let id_knuckle_m1_fbz = 0.0055555557 * id_knuckle_m1_uz;
+        let id_tip_fbx = 0.005 * id_tip_ux;
+        let id_tip_fby = 0.005 * id_tip_uy;
+        let id_tip_fbz = 0.005 * id_tip_uz;
+        let id_tip_iwx = 1e-8 * id_soft_wx;
+        let id_tip_iwy = 1e-8 * id_soft_wy;
+        let id_tip_iwz = 1e-8 * id_soft_wz;
+        let id_tip_nx = 1e-8 * id_soft_dwx + id_soft_wy * id_tip_iwz
+            - id_soft_wz * id_tip_iwy;
+        let id_tip_ny = 1e-8 * id_soft_dwy + id_soft_wz * id_tip_iwx
+            - id_soft_wx * id_tip_iwz;
+        let id_tip_nz = 1e-8 * id_soft_dwz + id_soft_wx * id_tip_iwy
+            - id_soft_wy * id_tip_iwx;
+        let id_soft_nx = id_tip_nx - 0.015 * id_tip_fby;
+        let id_soft_ny = id_tip_ny + 0.015 * id_tip_fbx;
+        let id_soft_rfx = id_soft_r00 * id_tip_fbx + id_soft_r01 * id_tip_fby
+            + id_soft_r02 * id_tip_fbz;
+        let id_soft_rfz = id_soft_r20 * id_tip_fbx + id_soft_r21 * id_tip_fby
+            + id_soft_r22 * id_tip_fbz;
+        let id_knuckle_fbz = 0.01 * id_knuckle_az + 0.00015 * q1_dd;
+        let id_knuckle_fz = id_knuckle_m3_fbz + id_knuckle_m2_fbz + id_knuckle_m1_fbz
+            + id_soft_rfz + id_knuckle_fbz;
+        let id_knuckle_ny = 0.88729835 * s4_t0 * s9_t04 * id_knuckle_m3_fbx
+            - 49.206146 * dx * s4_t0 * s9_t03 * id_knuckle_m3_fbz
+            + 0.5 * s4_t0 * s8_t04 * id_knuckle_m2_fbx
+            - 15.625 * dx * s4_t0 * s8_t03 * id_knuckle_m2_fbz
+            + 0.11270166 * s4_t0 * s7_t04 * id_knuckle_m1_fbx
+            - 0.79385406 * dx * s4_t0 * s7_t03 * id_knuckle_m1_fbz
+            + id_soft_r10 * id_soft_nx + id_soft_r11 * id_soft_ny
+            + id_soft_r12 * id_tip_nz + s4_t0 * s1_t5 * id_soft_rfx
+            - 62.5 * dx * s4_t0 * s1_t4 * id_soft_rfz + 7.5e-7 * q1_dd
+            + 0.015 * id_knuckle_fbz;
         // outputs
+        let s19_t0 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
+        let s19_t1 = s1_t5 * s1_t5;
+        let s19_t2 = s1_t3 * s1_t3 * s1_t3;
         [
             id_knuckle_ny - 0.03 * id_knuckle_fz,
-            50.0 * dx / s2_t00 + 49.206146 * s2_t00 * s10_t3 * id_knuckle_m3_fx
-                - 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * id_knuckle_m3_fx
-                - 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * id_knuckle_m3_fy
-                - 10915.133 * dx * s2_t00 * s10_t6 * id_knuckle_m3_fz
-                + 15.625 * s2_t00 * s8_t3 * id_knuckle_m2_fx
-                - 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * id_knuckle_m2_fx
-                - 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * id_knuckle_m2_fy
-                - 1953.125 * dx * s2_t00 * s8_t6 * id_knuckle_m2_fz
-                + 0.79385406 * s2_t00 * s6_t3 * id_knuckle_m1_fx
-                - 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * id_knuckle_m1_fx
-                - 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * id_knuckle_m1_fy
-                - 22.36717 * dx * s2_t00 * s6_t6 * id_knuckle_m1_fz
-                - 976562.5 * dx * dy * s2_t07 * id_soft_nx
-                + 1953125.0 * dx * dy * s2_t09 * id_soft_nx + 125.0 * id_soft_ny
-                - 976562.5 * s2_t02 * s2_t07 * id_soft_ny
-                + 1953125.0 * s2_t02 * s2_t09 * id_soft_ny
-                + 7812.5 * dy * s2_t07 * id_tip_nz + 62.5 * s2_t00 * s2_t07 * id_tip_fx
-                - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * id_tip_fx
-                - 488281.25 * s2_t00 * s2_t01 * s2_t12 * id_tip_fx
-                + 3814697200.0 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * id_tip_fx
-                + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * id_tip_fx
-                + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * id_tip_fx
-                - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * id_tip_fy
-                - 488281.25 * dx * dy * s2_t00 * s2_t12 * id_tip_fy
-                + 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * id_tip_fy
-                + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * id_tip_fy
-                + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * id_tip_fy
-                - 15625.0 * dx * s2_t00 * s2_t09 * id_tip_fz
-                + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * id_tip_fz
-                - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * id_tip_fz
-                - 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10
-                    * id_tip_fz
-                + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * id_tip_fz
-                + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * id_tip_fz
+            50.0 * dx / s4_t0 + 49.206146 * s4_t0 * s9_t03 * id_knuckle_m3_fbx
+                - 302655.6 * s4_t0 * s1_t0 * s9_t02 * s9_t05 * id_knuckle_m3_fbx
+                - 302655.6 * dx * dy * s4_t0 * s9_t02 * s9_t05 * id_knuckle_m3_fby
+                - 10915.133 * dx * s4_t0 * s9_t06 * id_knuckle_m3_fbz
+                + 15.625 * s4_t0 * s8_t03 * id_knuckle_m2_fbx
+                - 30517.578 * s4_t0 * s1_t0 * s8_t02 * s8_t05 * id_knuckle_m2_fbx
+                - 30517.578 * dx * dy * s4_t0 * s8_t02 * s8_t05 * id_knuckle_m2_fby
+                - 1953.125 * dx * s4_t0 * s8_t06 * id_knuckle_m2_fbz
+                + 0.79385406 * s4_t0 * s7_t03 * id_knuckle_m1_fbx
+                - 78.775536 * s4_t0 * s1_t0 * s7_t02 * s7_t05 * id_knuckle_m1_fbx
+                - 78.775536 * dx * dy * s4_t0 * s7_t02 * s7_t05 * id_knuckle_m1_fby
+                - 22.36717 * dx * s4_t0 * s7_t06 * id_knuckle_m1_fbz
+                - 976562.5 * dx * dy * s1_t4 * id_soft_nx
+                + 1953125.0 * dx * dy * s2_t0 * id_soft_nx + 125.0 * id_soft_ny
+                - 976562.5 * s1_t1 * s1_t4 * id_soft_ny
+                + 1953125.0 * s1_t1 * s2_t0 * id_soft_ny
+                + 7812.5 * dy * s1_t4 * id_tip_nz + 62.5 * s4_t0 * s1_t4 * id_tip_fbx
+                - 488281.25 * s4_t0 * s1_t0 * s1_t3 * s3_t0 * id_tip_fbx
+                - 488281.25 * s4_t0 * s1_t0 * s19_t0 * id_tip_fbx
+                + 3814697200.0 * s4_t0 * s3_t0 * dx * dx * dx * dx * s19_t2 * id_tip_fbx
+                + 3814697200.0 * s4_t0 * s1_t0 * s1_t1 * s3_t0 * s19_t2 * id_tip_fbx
+                + 1953125.0 * s4_t0 * s1_t0 * s1_t5 * s2_t0 * id_tip_fbx
+                - 488281.25 * dx * dy * s4_t0 * s1_t3 * s3_t0 * id_tip_fby
+                - 488281.25 * dx * dy * s4_t0 * s19_t0 * id_tip_fby
+                + 3814697200.0 * dy * s4_t0 * s3_t0 * s3_t1 * s19_t2 * id_tip_fby
+                + 3814697200.0 * dx * s4_t0 * s3_t0 * s3_t2 * s19_t2 * id_tip_fby
+                + 1953125.0 * dx * dy * s4_t0 * s1_t5 * s2_t0 * id_tip_fby
+                - 15625.0 * dx * s4_t0 * s2_t0 * id_tip_fbz
+                + 7812.5 * dx * s4_t0 * s1_t4 * s1_t5 * id_tip_fbz
+                - 61035156.0 * s4_t0 * s1_t3 * s1_t5 * s3_t0 * s3_t1 * id_tip_fbz
+                - 61035156.0 * dx * s4_t0 * s1_t1 * s1_t3 * s1_t5 * s3_t0 * id_tip_fbz
+                + 122070310.0 * s4_t0 * s1_t4 * s2_t0 * s3_t1 * id_tip_fbz
+                + 122070310.0 * dx * s4_t0 * s1_t1 * s1_t4 * s2_t0 * id_tip_fbz
                 + 1e-4 * dx_d,
-            50.0 * dy / s2_t00
-                - 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * id_knuckle_m3_fx
-                + 49.206146 * s2_t00 * s10_t3 * id_knuckle_m3_fy
-                - 302655.6 * s2_t00 * s2_t02 * s10_t2 * s10_t5 * id_knuckle_m3_fy
-                - 10915.133 * dy * s2_t00 * s10_t6 * id_knuckle_m3_fz
-                - 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * id_knuckle_m2_fx
-                + 15.625 * s2_t00 * s8_t3 * id_knuckle_m2_fy
-                - 30517.578 * s2_t00 * s2_t02 * s8_t2 * s8_t5 * id_knuckle_m2_fy
-                - 1953.125 * dy * s2_t00 * s8_t6 * id_knuckle_m2_fz
-                - 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * id_knuckle_m1_fx
-                + 0.79385406 * s2_t00 * s6_t3 * id_knuckle_m1_fy
-                - 78.775536 * s2_t00 * s2_t02 * s6_t2 * s6_t5 * id_knuckle_m1_fy
-                - 22.36717 * dy * s2_t00 * s6_t6 * id_knuckle_m1_fz - 125.0 * id_soft_nx
-                + 976562.5 * s2_t01 * s2_t07 * id_soft_nx
-                - 1953125.0 * s2_t01 * s2_t09 * id_soft_nx
-                + 976562.5 * dx * dy * s2_t07 * id_soft_ny
-                - 1953125.0 * dx * dy * s2_t09 * id_soft_ny
-                - 7812.5 * dx * s2_t07 * id_tip_nz
-                - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * id_tip_fx
-                - 488281.25 * dx * dy * s2_t00 * s2_t12 * id_tip_fx
-                + 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * id_tip_fx
-                + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * id_tip_fx
-                + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * id_tip_fx
-                + 62.5 * s2_t00 * s2_t07 * id_tip_fy
-                - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * id_tip_fy
-                + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * id_tip_fy
-                - 488281.25 * s2_t00 * s2_t02 * s2_t12 * id_tip_fy
-                + 3814697200.0 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * id_tip_fy
-                + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * id_tip_fy
-                - 15625.0 * dy * s2_t00 * s2_t09 * id_tip_fz
-                - 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10
-                    * id_tip_fz + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * id_tip_fz
-                - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * id_tip_fz
-                + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * id_tip_fz
-                + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * id_tip_fz
-                + 1e-4 * dy_d,
-            200.0 * dl - 25.0 * (s2_t01 + s2_t02) / (s2_t00 * s2_t00)
-                + 49.206146 * dx * s10_t3 * id_knuckle_m3_fx
-                + 49.206146 * dy * s10_t3 * id_knuckle_m3_fy
-                + 0.88729835 * s10_t4 * id_knuckle_m3_fz
-                + 15.625 * dx * s8_t3 * id_knuckle_m2_fx
-                + 15.625 * dy * s8_t3 * id_knuckle_m2_fy + 0.5 * s8_t4 * id_knuckle_m2_fz
-                + 0.79385406 * dx * s6_t3 * id_knuckle_m1_fx
-                + 0.79385406 * dy * s6_t3 * id_knuckle_m1_fy
-                + 0.11270166 * s6_t4 * id_knuckle_m1_fz + 62.5 * dx * s2_t07 * id_tip_fx
-                - 488281.25 * s2_t11 * s2_t12 * id_tip_fx
-                - 488281.25 * dx * s2_t02 * s2_t12 * id_tip_fx
-                - 125.0 * dx * s2_t14 * id_tip_fx + 62.5 * dy * s2_t07 * id_tip_fy
-                - 488281.25 * dy * s2_t01 * s2_t12 * id_tip_fy
-                - 488281.25 * s2_t12 * s2_t13 * id_tip_fy
-                - 125.0 * dy * s2_t14 * id_tip_fy + s2_t08 * id_tip_fz + 1e-4 * dl_d,
+            50.0 * dy / s4_t0
+                - 302655.6 * dx * dy * s4_t0 * s9_t02 * s9_t05 * id_knuckle_m3_fbx
+                + 49.206146 * s4_t0 * s9_t03 * id_knuckle_m3_fby
+                - 302655.6 * s4_t0 * s1_t1 * s9_t02 * s9_t05 * id_knuckle_m3_fby
+                - 10915.133 * dy * s4_t0 * s9_t06 * id_knuckle_m3_fbz
+                - 30517.578 * dx * dy * s4_t0 * s8_t02 * s8_t05 * id_knuckle_m2_fbx
+                + 15.625 * s4_t0 * s8_t03 * id_knuckle_m2_fby
+                - 30517.578 * s4_t0 * s1_t1 * s8_t02 * s8_t05 * id_knuckle_m2_fby
+                - 1953.125 * dy * s4_t0 * s8_t06 * id_knuckle_m2_fbz
+                - 78.775536 * dx * dy * s4_t0 * s7_t02 * s7_t05 * id_knuckle_m1_fbx
+                + 0.79385406 * s4_t0 * s7_t03 * id_knuckle_m1_fby
+                - 78.775536 * s4_t0 * s1_t1 * s7_t02 * s7_t05 * id_knuckle_m1_fby
+                - 22.36717 * dy * s4_t0 * s7_t06 * id_knuckle_m1_fbz - 125.0 * id_soft_nx
+                + 976562.5 * s1_t0 * s1_t4 * id_soft_nx
+                - 1953125.0 * s1_t0 * s2_t0 * id_soft_nx
+                + 976562.5 * dx * dy * s1_t4 * id_soft_ny
+                - 1953125.0 * dx * dy * s2_t0 * id_soft_ny
+                - 7812.5 * dx * s1_t4 * id_tip_nz
+                - 488281.25 * dx * dy * s4_t0 * s1_t3 * s3_t0 * id_tip_fbx
+                - 488281.25 * dx * dy * s4_t0 * s19_t0 * id_tip_fbx
+                + 3814697200.0 * dy * s4_t0 * s3_t0 * s3_t1 * s19_t2 * id_tip_fbx
+                + 3814697200.0 * dx * s4_t0 * s3_t0 * s3_t2 * s19_t2 * id_tip_fbx
+                + 1953125.0 * dx * dy * s4_t0 * s1_t5 * s2_t0 * id_tip_fbx
+                + 62.5 * s4_t0 * s1_t4 * id_tip_fby
+                - 488281.25 * s4_t0 * s1_t1 * s1_t3 * s3_t0 * id_tip_fby
+                + 3814697200.0 * s4_t0 * s1_t0 * s1_t1 * s3_t0 * s19_t2 * id_tip_fby
+                - 488281.25 * s4_t0 * s1_t1 * s19_t0 * id_tip_fby
+                + 3814697200.0 * s4_t0 * s3_t0 * dy * dy * dy * dy * s19_t2 * id_tip_fby
+                + 1953125.0 * s4_t0 * s1_t1 * s1_t5 * s2_t0 * id_tip_fby
+                - 15625.0 * dy * s4_t0 * s2_t0 * id_tip_fbz
+                - 61035156.0 * dy * s4_t0 * s1_t0 * s1_t3 * s1_t5 * s3_t0 * id_tip_fbz
+                + 7812.5 * dy * s4_t0 * s1_t4 * s1_t5 * id_tip_fbz
+                - 61035156.0 * s4_t0 * s1_t3 * s1_t5 * s3_t0 * s3_t2 * id_tip_fbz
+                + 122070310.0 * dy * s4_t0 * s1_t0 * s1_t4 * s2_t0 * id_tip_fbz
+                + 122070310.0 * s4_t0 * s1_t4 * s2_t0 * s3_t2 * id_tip_fbz + 1e-4 * dy_d,
+            200.0 * dl - 25.0 * (s1_t0 + s1_t1) / (s4_t0 * s4_t0)
+                + 49.206146 * dx * s9_t03 * id_knuckle_m3_fbx
+                + 49.206146 * dy * s9_t03 * id_knuckle_m3_fby
+                + 0.88729835 * s9_t04 * id_knuckle_m3_fbz
+                + 15.625 * dx * s8_t03 * id_knuckle_m2_fbx
+                + 15.625 * dy * s8_t03 * id_knuckle_m2_fby
+                + 0.5 * s8_t04 * id_knuckle_m2_fbz
+                + 0.79385406 * dx * s7_t03 * id_knuckle_m1_fbx
+                + 0.79385406 * dy * s7_t03 * id_knuckle_m1_fby
+                + 0.11270166 * s7_t04 * id_knuckle_m1_fbz
+                + 62.5 * dx * s1_t4 * id_tip_fbx
+                - 488281.25 * s3_t1 * s19_t0 * id_tip_fbx
+                - 488281.25 * dx * s1_t1 * s19_t0 * id_tip_fbx
+                - 125.0 * dx * s19_t1 * id_tip_fbx + 62.5 * dy * s1_t4 * id_tip_fby
+                - 488281.25 * dy * s1_t0 * s19_t0 * id_tip_fby
+                - 488281.25 * s19_t0 * s3_t2 * id_tip_fby
+                - 125.0 * dy * s19_t1 * id_tip_fby + s1_t5 * id_tip_fbz + 1e-4 * dl_d,
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -11502,11 +9822,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (3890 ops for this part; the Lagrangian terms would take 5454). `D` is computed from the Lagrangian terms (1213 ops for this part; symbolic recursive Newton-Euler passes would take 1937).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (1936 ops for this part; the Lagrangian terms would take 5454). `D` is computed from the Lagrangian terms (1213 ops for this part; symbolic recursive Newton-Euler passes would take 1716).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 5128 (960 add, 4136 mul, 7 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 3175 (642 add, 2501 mul, 7 div, 0 trig, 1 sqrt, 24 special).
     ///
     /// # Arguments
     ///
@@ -11520,951 +9840,630 @@ pub mod f32 {
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         let [q1_tau, dx_tau, dy_tau, dl_tau] = *tau;
         // bi_: Newton-Euler pass, C qd + G
-        let bi_knuckle_vz = -0.03 * q1_d;
-        let bi_knuckle_dvx = -0.03 * q1_d * q1_d - q1_d * bi_knuckle_vz;
-        let s2_t00 = dl + 0.06;
-        let s2_t01 = dx * dx;
-        let s2_t02 = dy * dy;
-        let s2_t03 = libm::sqrtf(s2_t01 + s2_t02);
-        let s2_t04 = 125.0 * s2_t03;
-        let s2_t05 = 62.5 * s2_t03;
-        let s2_t06 = sphj0(s2_t05);
-        let s2_t07 = s2_t06 * s2_t06;
-        let s2_t08 = sphj0(s2_t04);
-        let s2_t09 = sphj1(s2_t04);
-        let s2_t10 = sphj1(s2_t05);
-        let s2_t11 = dx * dx * dx;
-        let s2_t12 = s2_t06 * s2_t06 * s2_t06 * s2_t06;
-        let s2_t13 = dy * dy * dy;
-        let s2_t14 = s2_t08 * s2_t08;
-        let s2_t15 = s2_t06 * s2_t06 * s2_t06;
-        let bi_soft_wx = 1953125.0 * dx * dy * s2_t09 * dx_d
-            - 7812.5 * dx * dy * s2_t07 * q1_d - 976562.5 * dx * dy * s2_t07 * dx_d
-            - 125.0 * dy_d + 976562.5 * s2_t01 * s2_t07 * dy_d
-            - 1953125.0 * s2_t01 * s2_t09 * dy_d;
-        let bi_soft_wy = q1_d - 7812.5 * s2_t02 * s2_t07 * q1_d + 125.0 * dx_d
-            - 976562.5 * s2_t02 * s2_t07 * dx_d + 1953125.0 * s2_t02 * s2_t09 * dx_d
-            + 976562.5 * dx * dy * s2_t07 * dy_d - 1953125.0 * dx * dy * s2_t09 * dy_d;
-        let bi_soft_wz = 125.0 * dy * s2_t08 * q1_d + 7812.5 * dy * s2_t07 * dx_d
-            - 7812.5 * dx * s2_t07 * dy_d;
-        let bi_soft_vx = s2_t00 * s2_t08 * q1_d + 62.5 * s2_t00 * s2_t07 * dx_d
-            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_d
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d
-            + 3814697200.0 * s2_t00 * s2_t10 * dx * dx * dx * dx * s2_t15 * dx_d
-            + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d
-            + 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d
-            + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_d
-            + 62.5 * dx * s2_t07 * dl_d - 488281.25 * s2_t11 * s2_t12 * dl_d
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d - 125.0 * dx * s2_t14 * dl_d
-            - 125.0 * dx * s2_t08 * bi_knuckle_vz;
-        let bi_soft_vy = 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_d
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d
-            + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_d
-            + 62.5 * s2_t00 * s2_t07 * dy_d
-            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_d
-            + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d
-            - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d
-            + 3814697200.0 * s2_t00 * s2_t10 * dy * dy * dy * dy * s2_t15 * dy_d
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_d
-            + 62.5 * dy * s2_t07 * dl_d - 488281.25 * dy * s2_t01 * s2_t12 * dl_d
-            - 488281.25 * s2_t12 * s2_t13 * dl_d - 125.0 * dy * s2_t14 * dl_d
-            - 125.0 * dy * s2_t08 * bi_knuckle_vz;
-        let bi_soft_vz = 125.0 * dx * s2_t00 * s2_t14 * q1_d
-            - 62.5 * dx * s2_t00 * s2_t07 * q1_d
-            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * q1_d
-            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * q1_d
-            - 15625.0 * dx * s2_t00 * s2_t09 * dx_d
-            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_d
-            - 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_d
-            + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d
-            - 15625.0 * dy * s2_t00 * s2_t09 * dy_d
-            - 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-            + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_d
-            + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_d + s2_t08 * dl_d
-            + bi_knuckle_vz - 7812.5 * s2_t01 * s2_t07 * bi_knuckle_vz
-            - 7812.5 * s2_t02 * s2_t07 * bi_knuckle_vz;
-        let s3_t00 = dy * dy * dy * dy;
-        let s3_t01 = dx * dx * dx * dx;
-        let s3_t02 = s2_t09 * s2_t09;
-        let s3_t03 = sphj2(s2_t04);
-        let s3_t04 = sphj2(s2_t05);
-        let s3_t05 = s2_t10 * s2_t10;
-        let s3_t06 = dx * dx * dx * dx * dx;
-        let s3_t07 = -14901161000000.0 * s2_t00 * s2_t02 * s2_t11 * s2_t15 * dx_d
-            * s3_t04;
-        let s3_t08 = -44703483000000.0 * s2_t00 * s2_t02 * s2_t07 * s2_t11 * dx_d
-            * s3_t05;
-        let s3_t09 = -14901161000000.0 * s2_t00 * s2_t01 * s2_t13 * s2_t15 * dy_d
-            * s3_t04;
-        let s3_t10 = -44703483000000.0 * s2_t00 * s2_t01 * s2_t07 * s2_t13 * dy_d
-            * s3_t05;
-        let s3_t11 = 62.5 * s2_t07 * dl_d;
-        let s3_t12 = 3814697200.0 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dl_d;
-        let s3_t13 = 1907348600.0 * dy * s2_t00 * s2_t01 * dx_d * s3_t05
-            - 488281.25 * dy * s2_t00 * s2_t06 * s2_t10 * dx_d
-            + 1907348600.0 * dy * s2_t00 * s2_t01 * s2_t06 * dx_d * s3_t04
-            - 488281.25 * dy * s2_t00 * s2_t12 * dx_d
-            - 14901161000000.0 * dy * s2_t00 * s3_t01 * s2_t15 * dx_d * s3_t04
-            - 44703483000000.0 * dy * s2_t00 * s2_t07 * s3_t01 * dx_d * s3_t05
-            + 3814697200.0 * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d
-            - 14901161000000.0 * s2_t00 * s2_t01 * s2_t13 * s2_t15 * dx_d * s3_t04
-            - 44703483000000.0 * s2_t00 * s2_t01 * s2_t07 * s2_t13 * dx_d * s3_t05
-            + 1953125.0 * dy * s2_t00 * s2_t08 * s2_t09 * dx_d
-            - 30517578000.0 * dy * s2_t00 * s2_t01 * s3_t02 * dx_d
-            - 30517578000.0 * dy * s2_t00 * s2_t01 * s2_t08 * dx_d * s3_t03
-            + 19073487000.0 * dy * s2_t00 * s2_t01 * s2_t10 * s2_t15 * dx_d
-            - 488281.25 * dx * s2_t00 * s2_t06 * s2_t10 * dy_d
-            - 14901161000000.0 * s2_t00 * s2_t02 * s2_t11 * s2_t15 * dy_d * s3_t04
-            - 44703483000000.0 * s2_t00 * s2_t02 * s2_t07 * s2_t11 * dy_d * s3_t05
-            + 1907348600.0 * dx * s2_t00 * s2_t02 * dy_d * s3_t05
-            + 1907348600.0 * dx * s2_t00 * s2_t02 * s2_t06 * dy_d * s3_t04
-            - 488281.25 * dx * s2_t00 * s2_t12 * dy_d
-            + 3814697200.0 * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d
-            - 14901161000000.0 * dx * s2_t00 * s3_t00 * s2_t15 * dy_d * s3_t04
-            - 44703483000000.0 * dx * s2_t00 * s2_t07 * s3_t00 * dy_d * s3_t05
-            + 1953125.0 * dx * s2_t00 * s2_t08 * s2_t09 * dy_d
-            - 30517578000.0 * dx * s2_t00 * s2_t02 * s3_t02 * dy_d
-            - 30517578000.0 * dx * s2_t00 * s2_t02 * s2_t08 * dy_d * s3_t03
-            + 19073487000.0 * dx * s2_t00 * s2_t02 * s2_t10 * s2_t15 * dy_d
-            - 488281.25 * dx * dy * s2_t06 * s2_t10 * dl_d
-            - 488281.25 * dx * dy * s2_t12 * dl_d
-            + 3814697200.0 * dy * s2_t10 * s2_t11 * s2_t15 * dl_d
-            + 3814697200.0 * dx * s2_t10 * s2_t13 * s2_t15 * dl_d
-            + 1953125.0 * dx * dy * s2_t08 * s2_t09 * dl_d;
-        let s3_t14 = dy * dy * dy * dy * dy;
-        let s3_t15 = dx_d * dx_d;
-        let s3_t16 = dy_d * dy_d;
-        let bi_soft_dwx = 7629394400.0 * dy * s2_t01 * s2_t06 * s2_t10 * s3_t15
-            - 976562.5 * dy * s2_t07 * s3_t15 + 1953125.0 * dy * s2_t09 * s3_t15
-            - 30517578000.0 * dy * s2_t01 * s3_t03 * s3_t15
-            + 7629394400.0 * dx * s2_t02 * s2_t06 * s2_t10 * dx_d * dy_d
-            - 30517578000.0 * dx * s2_t02 * dx_d * dy_d * s3_t03
-            - 7629394400.0 * s2_t06 * s2_t10 * s2_t11 * dx_d * dy_d
-            + 30517578000.0 * s2_t11 * dx_d * dy_d * s3_t03
-            - 7629394400.0 * dy * s2_t01 * s2_t06 * s2_t10 * s3_t16
-            + 30517578000.0 * dy * s2_t01 * s3_t03 * s3_t16
-            + 976562.5 * dx * s2_t07 * dx_d * dy_d
-            - 1953125.0 * dx * s2_t09 * dx_d * dy_d
-            + 7812.5 * dy * s2_t07 * dx_d * bi_soft_wy
-            - 7812.5 * dx * s2_t07 * dy_d * bi_soft_wy
-            + 1953125.0 * dx * dy * s2_t09 * dy_d * bi_soft_wz
-            - 976562.5 * dx * dy * s2_t07 * dy_d * bi_soft_wz
-            - 1953125.0 * s2_t02 * s2_t09 * dx_d * bi_soft_wz
-            + 976562.5 * s2_t02 * s2_t07 * dx_d * bi_soft_wz - 125.0 * dx_d * bi_soft_wz;
-        let bi_soft_dwy = 7629394400.0 * dx * s2_t02 * s2_t06 * s2_t10 * s3_t15
-            - 30517578000.0 * dx * s2_t02 * s3_t03 * s3_t15
-            + 7629394400.0 * s2_t06 * s2_t10 * s2_t13 * dx_d * dy_d
-            - 30517578000.0 * s2_t13 * dx_d * dy_d * s3_t03
-            - 7629394400.0 * dy * s2_t01 * s2_t06 * s2_t10 * dx_d * dy_d
-            + 30517578000.0 * dy * s2_t01 * dx_d * dy_d * s3_t03
-            + 976562.5 * dx * s2_t07 * s3_t16
-            - 7629394400.0 * dx * s2_t02 * s2_t06 * s2_t10 * s3_t16
-            - 1953125.0 * dx * s2_t09 * s3_t16
-            + 30517578000.0 * dx * s2_t02 * s3_t03 * s3_t16
-            - 976562.5 * dy * s2_t07 * dx_d * dy_d
-            + 1953125.0 * dy * s2_t09 * dx_d * dy_d
-            - 976562.5 * dx * dy * s2_t07 * dx_d * bi_soft_wz
-            + 1953125.0 * dx * dy * s2_t09 * dx_d * bi_soft_wz
-            - 125.0 * dy_d * bi_soft_wz + 976562.5 * s2_t01 * s2_t07 * dy_d * bi_soft_wz
-            - 1953125.0 * s2_t01 * s2_t09 * dy_d * bi_soft_wz
-            + 7812.5 * dx * s2_t07 * dy_d * bi_soft_wx
-            - 7812.5 * dy * s2_t07 * dx_d * bi_soft_wx;
-        let bi_soft_dwz = 61035156.0 * s2_t01 * s2_t06 * s2_t10 * dx_d * dy_d
-            - 61035156.0 * dx * dy * s2_t06 * s2_t10 * s3_t15
-            - 61035156.0 * s2_t02 * s2_t06 * s2_t10 * dx_d * dy_d
-            + 61035156.0 * dx * dy * s2_t06 * s2_t10 * s3_t16 + 125.0 * dx_d * bi_soft_wx
-            - 976562.5 * s2_t02 * s2_t07 * dx_d * bi_soft_wx
-            + 1953125.0 * s2_t02 * s2_t09 * dx_d * bi_soft_wx
-            + 976562.5 * dx * dy * s2_t07 * dy_d * bi_soft_wx
-            - 1953125.0 * dx * dy * s2_t09 * dy_d * bi_soft_wx
-            + 1953125.0 * s2_t01 * s2_t09 * dy_d * bi_soft_wy
-            - 976562.5 * s2_t01 * s2_t07 * dy_d * bi_soft_wy + 125.0 * dy_d * bi_soft_wy
-            - 1953125.0 * dx * dy * s2_t09 * dx_d * bi_soft_wy
-            + 976562.5 * dx * dy * s2_t07 * dx_d * bi_soft_wy;
-        let bi_soft_dvx = dx_d
-            * (1907348600.0 * s2_t00 * s2_t11 * dx_d * s3_t05
-                + 1907348600.0 * s2_t00 * s2_t06 * s2_t11 * dx_d * s3_t04
-                - 976562.5 * dx * s2_t00 * s2_t12 * dx_d
-                - 14901161000000.0 * s2_t00 * s2_t15 * dx_d * s3_t04 * s3_t06
-                - 44703483000000.0 * s2_t00 * s2_t07 * dx_d * s3_t05 * s3_t06
-                + 7629394400.0 * dx * s2_t00 * s2_t02 * s2_t10 * s2_t15 * dx_d + s3_t07
-                + s3_t08 + 3906250.0 * dx * s2_t00 * s2_t08 * s2_t09 * dx_d
-                - 30517578000.0 * s2_t00 * s2_t11 * s3_t02 * dx_d
-                - 30517578000.0 * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t03
-                - 1464843.8 * dx * s2_t00 * s2_t06 * s2_t10 * dx_d
-                + 22888184000.0 * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d
-                - 488281.25 * dy * s2_t00 * s2_t06 * s2_t10 * dy_d
-                + 1907348600.0 * dy * s2_t00 * s2_t01 * dy_d * s3_t05
-                + 1907348600.0 * dy * s2_t00 * s2_t01 * s2_t06 * dy_d * s3_t04
-                - 14901161000000.0 * dy * s2_t00 * s3_t01 * s2_t15 * dy_d * s3_t04
-                - 44703483000000.0 * dy * s2_t00 * s2_t07 * s3_t01 * dy_d * s3_t05
-                + s3_t09 + s3_t10 - 30517578000.0 * dy * s2_t00 * s2_t01 * s3_t02 * dy_d
-                - 30517578000.0 * dy * s2_t00 * s2_t01 * s2_t08 * dy_d * s3_t03
-                + 15258789000.0 * dy * s2_t00 * s2_t01 * s2_t10 * s2_t15 * dy_d + s3_t11
-                - 488281.25 * s2_t01 * s2_t06 * s2_t10 * dl_d
-                - 488281.25 * s2_t01 * s2_t12 * dl_d
-                + 3814697200.0 * s2_t10 * s3_t01 * s2_t15 * dl_d + s3_t12
-                + 1953125.0 * s2_t01 * s2_t08 * s2_t09 * dl_d)
-            - 76640.625 * dx * dy * s2_t07 + dy_d * s3_t13 + 62.5 * s2_t07 * dx_d * dl_d
-            - 488281.25 * s2_t01 * s2_t06 * s2_t10 * dx_d * dl_d
-            - 488281.25 * s2_t02 * s2_t12 * dx_d * dl_d
-            - 1464843.8 * s2_t01 * s2_t12 * dx_d * dl_d
-            + 7629394400.0 * s2_t10 * s3_t01 * s2_t15 * dx_d * dl_d
-            + 7629394400.0 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d * dl_d
-            - 125.0 * s2_t14 * dx_d * dl_d
-            + 3906250.0 * s2_t01 * s2_t08 * s2_t09 * dx_d * dl_d
-            - 488281.25 * dx * dy * s2_t06 * s2_t10 * dy_d * dl_d
-            - 976562.5 * dx * dy * s2_t12 * dy_d * dl_d
-            + 7629394400.0 * dy * s2_t10 * s2_t11 * s2_t15 * dy_d * dl_d
-            + 7629394400.0 * dx * s2_t10 * s2_t13 * s2_t15 * dy_d * dl_d
-            + 3906250.0 * dx * dy * s2_t08 * s2_t09 * dy_d * dl_d + bi_knuckle_dvx
-            - 7812.5 * s2_t01 * s2_t07 * bi_knuckle_dvx
-            - 15625.0 * dx * s2_t00 * s2_t09 * dx_d * bi_soft_wy
-            + 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * bi_soft_wy
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_d * bi_soft_wy
-            - 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                * bi_soft_wy
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_d * bi_soft_wy
-            + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d * bi_soft_wy
-            - 15625.0 * dy * s2_t00 * s2_t09 * dy_d * bi_soft_wy
-            - 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                * bi_soft_wy + 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * bi_soft_wy
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_d * bi_soft_wy
-            + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d * bi_soft_wy
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_d * bi_soft_wy
-            + s2_t08 * dl_d * bi_soft_wy + 125.0 * dy * s2_t14 * dl_d * bi_soft_wz
-            + 488281.25 * s2_t12 * s2_t13 * dl_d * bi_soft_wz
-            + 488281.25 * dy * s2_t01 * s2_t12 * dl_d * bi_soft_wz
-            - 62.5 * dy * s2_t07 * dl_d * bi_soft_wz
-            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_d * bi_soft_wz
-            - 3814697200.0 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * dy_d * bi_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * bi_soft_wz
-            - 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d
-                * bi_soft_wz
-            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_d * bi_soft_wz
-            - 62.5 * s2_t00 * s2_t07 * dy_d * bi_soft_wz
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_d * bi_soft_wz
-            - 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d * bi_soft_wz
-            - 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d * bi_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * bi_soft_wz
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_d * bi_soft_wz
-            + 7812.5 * dy * s2_t07 * dx_d * bi_soft_vy
-            - 7812.5 * dx * s2_t07 * dy_d * bi_soft_vy
-            + 1953125.0 * dx * dy * s2_t09 * dy_d * bi_soft_vz
-            - 976562.5 * dx * dy * s2_t07 * dy_d * bi_soft_vz
-            - 1953125.0 * s2_t02 * s2_t09 * dx_d * bi_soft_vz
-            + 976562.5 * s2_t02 * s2_t07 * dx_d * bi_soft_vz - 125.0 * dx_d * bi_soft_vz;
-        let bi_soft_dvy = dx_d * s3_t13 - 76640.625 * s2_t02 * s2_t07
-            + dy_d
-                * (s3_t07 + s3_t08 + s3_t09 + s3_t10 + s3_t11 + s3_t12
-                    - 488281.25 * dx * s2_t00 * s2_t06 * s2_t10 * dx_d
-                    + 1907348600.0 * dx * s2_t00 * s2_t02 * dx_d * s3_t05
-                    + 1907348600.0 * dx * s2_t00 * s2_t02 * s2_t06 * dx_d * s3_t04
-                    - 14901161000000.0 * dx * s2_t00 * s3_t00 * s2_t15 * dx_d * s3_t04
-                    - 44703483000000.0 * dx * s2_t00 * s2_t07 * s3_t00 * dx_d * s3_t05
-                    - 30517578000.0 * dx * s2_t00 * s2_t02 * s3_t02 * dx_d
-                    - 30517578000.0 * dx * s2_t00 * s2_t02 * s2_t08 * dx_d * s3_t03
-                    + 15258789000.0 * dx * s2_t00 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                    + 7629394400.0 * dy * s2_t00 * s2_t01 * s2_t10 * s2_t15 * dy_d
-                    + 1907348600.0 * s2_t00 * s2_t13 * dy_d * s3_t05
-                    + 1907348600.0 * s2_t00 * s2_t06 * s2_t13 * dy_d * s3_t04
-                    - 976562.5 * dy * s2_t00 * s2_t12 * dy_d
-                    - 14901161000000.0 * s2_t00 * s2_t15 * dy_d * s3_t04 * s3_t14
-                    - 44703483000000.0 * s2_t00 * s2_t07 * dy_d * s3_t05 * s3_t14
-                    + 3906250.0 * dy * s2_t00 * s2_t08 * s2_t09 * dy_d
-                    - 30517578000.0 * s2_t00 * s2_t13 * s3_t02 * dy_d
-                    - 30517578000.0 * s2_t00 * s2_t08 * s2_t13 * dy_d * s3_t03
-                    - 1464843.8 * dy * s2_t00 * s2_t06 * s2_t10 * dy_d
-                    + 22888184000.0 * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d
-                    - 488281.25 * s2_t02 * s2_t06 * s2_t10 * dl_d
-                    - 488281.25 * s2_t02 * s2_t12 * dl_d
-                    + 3814697200.0 * s2_t10 * s3_t00 * s2_t15 * dl_d
-                    + 1953125.0 * s2_t02 * s2_t08 * s2_t09 * dl_d)
-            - 488281.25 * dx * dy * s2_t06 * s2_t10 * dx_d * dl_d
-            - 976562.5 * dx * dy * s2_t12 * dx_d * dl_d
-            + 7629394400.0 * dy * s2_t10 * s2_t11 * s2_t15 * dx_d * dl_d
-            + 7629394400.0 * dx * s2_t10 * s2_t13 * s2_t15 * dx_d * dl_d
-            + 3906250.0 * dx * dy * s2_t08 * s2_t09 * dx_d * dl_d
-            + 62.5 * s2_t07 * dy_d * dl_d - 488281.25 * s2_t01 * s2_t12 * dy_d * dl_d
-            - 488281.25 * s2_t02 * s2_t06 * s2_t10 * dy_d * dl_d
-            + 7629394400.0 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d * dl_d
-            - 125.0 * s2_t14 * dy_d * dl_d
-            + 7629394400.0 * s2_t10 * s3_t00 * s2_t15 * dy_d * dl_d
-            - 1464843.8 * s2_t02 * s2_t12 * dy_d * dl_d
-            + 3906250.0 * s2_t02 * s2_t08 * s2_t09 * dy_d * dl_d
-            - 7812.5 * dx * dy * s2_t07 * bi_knuckle_dvx
-            + 62.5 * s2_t00 * s2_t07 * dx_d * bi_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_d * bi_soft_wz
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * bi_soft_wz
-            + 3814697200.0 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * dx_d * bi_soft_wz
-            + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                * bi_soft_wz
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_d * bi_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_d * bi_soft_wz
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * bi_soft_wz
-            + 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d * bi_soft_wz
-            + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d * bi_soft_wz
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_d * bi_soft_wz
-            + 62.5 * dx * s2_t07 * dl_d * bi_soft_wz
-            - 488281.25 * s2_t11 * s2_t12 * dl_d * bi_soft_wz
-            - 488281.25 * dx * s2_t02 * s2_t12 * dl_d * bi_soft_wz
-            - 125.0 * dx * s2_t14 * dl_d * bi_soft_wz - s2_t08 * dl_d * bi_soft_wx
-            - 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * dy_d * bi_soft_wx
-            - 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d * bi_soft_wx
-            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dy_d * bi_soft_wx
-            - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * dy_d * bi_soft_wx
-            + 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                * bi_soft_wx + 15625.0 * dy * s2_t00 * s2_t09 * dy_d * bi_soft_wx
-            - 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d * bi_soft_wx
-            - 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * dx_d * bi_soft_wx
-            + 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                * bi_soft_wx
-            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dx_d * bi_soft_wx
-            - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * dx_d * bi_soft_wx
-            + 15625.0 * dx * s2_t00 * s2_t09 * dx_d * bi_soft_wx
-            - 976562.5 * dx * dy * s2_t07 * dx_d * bi_soft_vz
-            + 1953125.0 * dx * dy * s2_t09 * dx_d * bi_soft_vz
-            - 125.0 * dy_d * bi_soft_vz + 976562.5 * s2_t01 * s2_t07 * dy_d * bi_soft_vz
-            - 1953125.0 * s2_t01 * s2_t09 * dy_d * bi_soft_vz
-            + 7812.5 * dx * s2_t07 * dy_d * bi_soft_vx
-            - 7812.5 * dy * s2_t07 * dx_d * bi_soft_vx + 9.81;
-        let bi_soft_dvz = 1226.25 * dy * s2_t08
-            + dx_d
-                * (244140620.0 * s2_t00 * s2_t01 * dx_d * s3_t03
-                    - 15625.0 * s2_t00 * s2_t09 * dx_d
-                    + 7812.5 * s2_t00 * s2_t07 * s2_t08 * dx_d
-                    + 238418580000.0 * s2_t00 * s2_t08 * s3_t01 * dx_d * s3_t05
-                    + 238418580000.0 * s2_t00 * s2_t06 * s2_t08 * s3_t01 * dx_d * s3_t04
-                    - 61035156.0 * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                    + 238418580000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t08 * dx_d * s3_t05
-                    + 238418580000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * dx_d
-                        * s3_t04
-                    - 1907348600000.0 * s2_t00 * s2_t07 * s3_t01 * dx_d * s3_t03
-                    + 122070310.0 * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dx_d
-                    - 1907348600000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t07 * dx_d * s3_t03
-                    - 244140620.0 * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                    + 244140620.0 * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dx_d
-                    + 244140620.0 * dx * dy * s2_t00 * dy_d * s3_t03
-                    + 238418580000.0 * dy * s2_t00 * s2_t08 * s2_t11 * dy_d * s3_t05
-                    + 238418580000.0 * dy * s2_t00 * s2_t06 * s2_t08 * s2_t11 * dy_d
-                        * s3_t04
-                    + 238418580000.0 * dx * s2_t00 * s2_t08 * s2_t13 * dy_d * s3_t05
-                    + 238418580000.0 * dx * s2_t00 * s2_t06 * s2_t08 * s2_t13 * dy_d
-                        * s3_t04
-                    - 1907348600000.0 * dy * s2_t00 * s2_t07 * s2_t11 * dy_d * s3_t03
-                    - 1907348600000.0 * dx * s2_t00 * s2_t07 * s2_t13 * dy_d * s3_t03
-                    - 183105470.0 * dx * dy * s2_t00 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                    + 122070310.0 * dx * dy * s2_t00 * s2_t07 * s2_t09 * dy_d
-                    - 15625.0 * dx * s2_t09 * dl_d + 7812.5 * dx * s2_t07 * s2_t08 * dl_d
-                    - 61035156.0 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * dl_d
-                    - 61035156.0 * dx * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dl_d
-                    + 122070310.0 * s2_t07 * s2_t09 * s2_t11 * dl_d
-                    + 122070310.0 * dx * s2_t02 * s2_t07 * s2_t09 * dl_d)
-            + dy_d
-                * (244140620.0 * dx * dy * s2_t00 * dx_d * s3_t03
-                    + 238418580000.0 * dy * s2_t00 * s2_t08 * s2_t11 * dx_d * s3_t05
-                    + 238418580000.0 * dy * s2_t00 * s2_t06 * s2_t08 * s2_t11 * dx_d
-                        * s3_t04
-                    + 238418580000.0 * dx * s2_t00 * s2_t08 * s2_t13 * dx_d * s3_t05
-                    + 238418580000.0 * dx * s2_t00 * s2_t06 * s2_t08 * s2_t13 * dx_d
-                        * s3_t04
-                    - 1907348600000.0 * dy * s2_t00 * s2_t07 * s2_t11 * dx_d * s3_t03
-                    - 1907348600000.0 * dx * s2_t00 * s2_t07 * s2_t13 * dx_d * s3_t03
-                    - 183105470.0 * dx * dy * s2_t00 * s2_t06 * s2_t08 * s2_t10 * dx_d
-                    + 122070310.0 * dx * dy * s2_t00 * s2_t07 * s2_t09 * dx_d
-                    - 15625.0 * s2_t00 * s2_t09 * dy_d
-                    + 7812.5 * s2_t00 * s2_t07 * s2_t08 * dy_d
-                    - 61035156.0 * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                    + 238418580000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t08 * dy_d * s3_t05
-                    + 238418580000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t06 * s2_t08 * dy_d
-                        * s3_t04
-                    - 1907348600000.0 * s2_t00 * s2_t01 * s2_t02 * s2_t07 * dy_d * s3_t03
-                    + 244140620.0 * s2_t00 * s2_t02 * dy_d * s3_t03
-                    + 238418580000.0 * s2_t00 * s2_t08 * s3_t00 * dy_d * s3_t05
-                    + 238418580000.0 * s2_t00 * s2_t06 * s2_t08 * s3_t00 * dy_d * s3_t04
-                    + 122070310.0 * s2_t00 * s2_t01 * s2_t07 * s2_t09 * dy_d
-                    - 1907348600000.0 * s2_t00 * s2_t07 * s3_t00 * dy_d * s3_t03
-                    - 244140620.0 * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * dy_d
-                    + 244140620.0 * s2_t00 * s2_t02 * s2_t07 * s2_t09 * dy_d
-                    - 15625.0 * dy * s2_t09 * dl_d
-                    - 61035156.0 * dy * s2_t01 * s2_t06 * s2_t08 * s2_t10 * dl_d
-                    + 7812.5 * dy * s2_t07 * s2_t08 * dl_d
-                    - 61035156.0 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * dl_d
-                    + 122070310.0 * dy * s2_t01 * s2_t07 * s2_t09 * dl_d
-                    + 122070310.0 * s2_t07 * s2_t09 * s2_t13 * dl_d)
-            - 15625.0 * dx * s2_t09 * dx_d * dl_d - 15625.0 * dy * s2_t09 * dy_d * dl_d
-            + 125.0 * dx * s2_t08 * bi_knuckle_dvx
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dx_d * bi_soft_wx
-            - 488281.25 * dx * dy * s2_t00 * s2_t12 * dx_d * bi_soft_wx
-            + 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dx_d * bi_soft_wx
-            + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dx_d * bi_soft_wx
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dx_d * bi_soft_wx
-            + 62.5 * s2_t00 * s2_t07 * dy_d * bi_soft_wx
-            - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * dy_d * bi_soft_wx
-            + 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dy_d
-                * bi_soft_wx - 488281.25 * s2_t00 * s2_t02 * s2_t12 * dy_d * bi_soft_wx
-            + 3814697200.0 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * dy_d * bi_soft_wx
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * dy_d * bi_soft_wx
-            + 62.5 * dy * s2_t07 * dl_d * bi_soft_wx
-            - 488281.25 * dy * s2_t01 * s2_t12 * dl_d * bi_soft_wx
-            - 488281.25 * s2_t12 * s2_t13 * dl_d * bi_soft_wx
-            - 125.0 * dy * s2_t14 * dl_d * bi_soft_wx
-            + 125.0 * dx * s2_t14 * dl_d * bi_soft_wy
-            + 488281.25 * dx * s2_t02 * s2_t12 * dl_d * bi_soft_wy
-            + 488281.25 * s2_t11 * s2_t12 * dl_d * bi_soft_wy
-            - 62.5 * dx * s2_t07 * dl_d * bi_soft_wy
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * dy_d * bi_soft_wy
-            - 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * dy_d * bi_soft_wy
-            - 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * dy_d * bi_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * dy_d * bi_soft_wy
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * dy_d * bi_soft_wy
-            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * dx_d * bi_soft_wy
-            - 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * dx_d
-                * bi_soft_wy
-            - 3814697200.0 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * dx_d * bi_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * dx_d * bi_soft_wy
-            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * dx_d * bi_soft_wy
-            - 62.5 * s2_t00 * s2_t07 * dx_d * bi_soft_wy + 125.0 * dx_d * bi_soft_vx
-            - 976562.5 * s2_t02 * s2_t07 * dx_d * bi_soft_vx
-            + 1953125.0 * s2_t02 * s2_t09 * dx_d * bi_soft_vx
-            + 976562.5 * dx * dy * s2_t07 * dy_d * bi_soft_vx
-            - 1953125.0 * dx * dy * s2_t09 * dy_d * bi_soft_vx
-            + 1953125.0 * s2_t01 * s2_t09 * dy_d * bi_soft_vy
-            - 976562.5 * s2_t01 * s2_t07 * dy_d * bi_soft_vy + 125.0 * dy_d * bi_soft_vy
-            - 1953125.0 * dx * dy * s2_t09 * dx_d * bi_soft_vy
-            + 976562.5 * dx * dy * s2_t07 * dx_d * bi_soft_vy;
-        let bi_tip_vx = bi_soft_vx + 0.015 * bi_soft_wy;
-        let bi_tip_vy = bi_soft_vy - 0.015 * bi_soft_wx;
-        let bi_tip_dvx = bi_soft_dvx + 0.015 * bi_soft_dwy;
-        let bi_tip_dvy = bi_soft_dvy - 0.015 * bi_soft_dwx;
-        let s6_t0 = 14.087708 * s2_t03;
-        let s6_t1 = 7.043854 * s2_t03;
-        let s6_t2 = sphj0(s6_t1);
-        let s6_t3 = s6_t2 * s6_t2;
-        let s6_t4 = sphj0(s6_t0);
-        let s6_t5 = sphj1(s6_t1);
-        let s6_t6 = sphj1(s6_t0);
-        let bi_knuckle_m1_vx = 0.11270166 * s2_t00 * s6_t4 * q1_d
-            + 0.79385406 * s2_t00 * s6_t3 * dx_d
-            - 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * dx_d
-            - 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * dy_d
-            + 0.79385406 * dx * s6_t3 * dl_d;
-        let bi_knuckle_m1_vz = 0.11270166 * s6_t4 * dl_d
-            - 0.79385406 * dx * s2_t00 * s6_t3 * q1_d
-            - 22.36717 * dx * s2_t00 * s6_t6 * dx_d
-            - 22.36717 * dy * s2_t00 * s6_t6 * dy_d + bi_knuckle_vz;
-        let s7_t0 = s6_t5 * s6_t5;
-        let s7_t1 = sphj2(s6_t1);
-        let s7_t2 = sphj2(s6_t0);
-        let bi_knuckle_m1_dvx = 3908.5178 * s2_t00 * s2_t11 * s7_t0 * s3_t15
-            + 3908.5178 * s2_t00 * s2_t11 * s6_t2 * s7_t1 * s3_t15
-            - 236.32661 * dx * s2_t00 * s6_t2 * s6_t5 * s3_t15
-            - 78.775536 * dx * s2_t00 * s6_t2 * s6_t5 * s3_t16
-            + 3908.5178 * dx * s2_t00 * s2_t02 * s7_t0 * s3_t16
-            + 3908.5178 * dx * s2_t00 * s2_t02 * s6_t2 * s7_t1 * s3_t16
-            - 157.55107 * dy * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
-            + 7817.0356 * dy * s2_t00 * s2_t01 * s7_t0 * dx_d * dy_d
-            + 7817.0356 * dy * s2_t00 * s2_t01 * s6_t2 * dx_d * dy_d * s7_t1
-            + 1.5877081 * s6_t3 * dx_d * dl_d
-            - 157.55107 * s2_t01 * s6_t2 * s6_t5 * dx_d * dl_d
-            - 157.55107 * dx * dy * s6_t2 * s6_t5 * dy_d * dl_d
-            - 22.36717 * dx * s2_t00 * s6_t6 * q1_d * dx_d
-            - 22.36717 * dy * s2_t00 * s6_t6 * q1_d * dy_d
-            + 0.11270166 * s6_t4 * q1_d * dl_d + bi_knuckle_dvx;
-        let bi_knuckle_m1_dvy = 3908.5178 * dy * s2_t00 * s2_t01 * s7_t0 * s3_t15
-            - 78.775536 * dy * s2_t00 * s6_t2 * s6_t5 * s3_t15
-            + 3908.5178 * dy * s2_t00 * s2_t01 * s6_t2 * s7_t1 * s3_t15
-            + 3908.5178 * s2_t00 * s2_t13 * s7_t0 * s3_t16
-            + 3908.5178 * s2_t00 * s2_t13 * s6_t2 * s7_t1 * s3_t16
-            - 236.32661 * dy * s2_t00 * s6_t2 * s6_t5 * s3_t16
-            - 157.55107 * dx * s2_t00 * s6_t2 * s6_t5 * dx_d * dy_d
-            + 7817.0356 * dx * s2_t00 * s2_t02 * s7_t0 * dx_d * dy_d
-            + 7817.0356 * dx * s2_t00 * s2_t02 * s6_t2 * dx_d * dy_d * s7_t1
-            - 157.55107 * dx * dy * s6_t2 * s6_t5 * dx_d * dl_d
-            + 1.5877081 * s6_t3 * dy_d * dl_d
-            - 157.55107 * s2_t02 * s6_t2 * s6_t5 * dy_d * dl_d + 9.81;
-        let bi_knuckle_m1_dvz = 4439.0674 * s2_t00 * s2_t01 * s7_t2 * s3_t15
-            - 22.36717 * s2_t00 * s6_t6 * s3_t15 - 22.36717 * s2_t00 * s6_t6 * s3_t16
-            + 4439.0674 * s2_t00 * s2_t02 * s7_t2 * s3_t16
-            + 8878.135 * dx * dy * s2_t00 * dx_d * dy_d * s7_t2
-            - 44.73434 * dx * s6_t6 * dx_d * dl_d - 44.73434 * dy * s6_t6 * dy_d * dl_d
-            - 0.79385406 * dx * s6_t3 * q1_d * dl_d
-            + 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * q1_d * dy_d
-            + 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * q1_d * dx_d
-            - 0.79385406 * s2_t00 * s6_t3 * q1_d * dx_d;
-        let s8_t0 = 62.5 * s2_t03;
-        let s8_t1 = 31.25 * s2_t03;
-        let s8_t2 = sphj0(s8_t1);
-        let s8_t3 = s8_t2 * s8_t2;
-        let s8_t4 = sphj0(s8_t0);
-        let s8_t5 = sphj1(s8_t1);
-        let s8_t6 = sphj1(s8_t0);
-        let bi_knuckle_m2_vx = 0.5 * s2_t00 * s8_t4 * q1_d
-            + 15.625 * s2_t00 * s8_t3 * dx_d
-            - 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * dx_d
-            - 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * dy_d
-            + 15.625 * dx * s8_t3 * dl_d;
-        let bi_knuckle_m2_vz = 0.5 * s8_t4 * dl_d - 15.625 * dx * s2_t00 * s8_t3 * q1_d
-            - 1953.125 * dx * s2_t00 * s8_t6 * dx_d
-            - 1953.125 * dy * s2_t00 * s8_t6 * dy_d + bi_knuckle_vz;
-        let s9_t0 = s8_t5 * s8_t5;
-        let s9_t1 = sphj2(s8_t1);
-        let s9_t2 = sphj2(s8_t0);
-        let bi_knuckle_m2_dvx = 29802322.0 * s2_t00 * s2_t11 * s9_t0 * s3_t15
-            + 29802322.0 * s2_t00 * s2_t11 * s8_t2 * s9_t1 * s3_t15
-            - 91552.734 * dx * s2_t00 * s8_t2 * s8_t5 * s3_t15
-            - 30517.578 * dx * s2_t00 * s8_t2 * s8_t5 * s3_t16
-            + 29802322.0 * dx * s2_t00 * s2_t02 * s9_t0 * s3_t16
-            + 29802322.0 * dx * s2_t00 * s2_t02 * s8_t2 * s9_t1 * s3_t16
-            - 61035.156 * dy * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
-            + 59604644.0 * dy * s2_t00 * s2_t01 * s9_t0 * dx_d * dy_d
-            + 59604644.0 * dy * s2_t00 * s2_t01 * s8_t2 * dx_d * dy_d * s9_t1
-            + 31.25 * s8_t3 * dx_d * dl_d
-            - 61035.156 * s2_t01 * s8_t2 * s8_t5 * dx_d * dl_d
-            - 61035.156 * dx * dy * s8_t2 * s8_t5 * dy_d * dl_d
-            - 1953.125 * dx * s2_t00 * s8_t6 * q1_d * dx_d
-            - 1953.125 * dy * s2_t00 * s8_t6 * q1_d * dy_d + 0.5 * s8_t4 * q1_d * dl_d
-            + bi_knuckle_dvx;
-        let bi_knuckle_m2_dvy = 29802322.0 * dy * s2_t00 * s2_t01 * s9_t0 * s3_t15
-            - 30517.578 * dy * s2_t00 * s8_t2 * s8_t5 * s3_t15
-            + 29802322.0 * dy * s2_t00 * s2_t01 * s8_t2 * s9_t1 * s3_t15
-            + 29802322.0 * s2_t00 * s2_t13 * s9_t0 * s3_t16
-            + 29802322.0 * s2_t00 * s2_t13 * s8_t2 * s9_t1 * s3_t16
-            - 91552.734 * dy * s2_t00 * s8_t2 * s8_t5 * s3_t16
-            - 61035.156 * dx * s2_t00 * s8_t2 * s8_t5 * dx_d * dy_d
-            + 59604644.0 * dx * s2_t00 * s2_t02 * s9_t0 * dx_d * dy_d
-            + 59604644.0 * dx * s2_t00 * s2_t02 * s8_t2 * dx_d * dy_d * s9_t1
-            - 61035.156 * dx * dy * s8_t2 * s8_t5 * dx_d * dl_d
-            + 31.25 * s8_t3 * dy_d * dl_d
-            - 61035.156 * s2_t02 * s8_t2 * s8_t5 * dy_d * dl_d + 9.81;
-        let bi_knuckle_m2_dvz = 7629394.5 * s2_t00 * s2_t01 * s9_t2 * s3_t15
-            - 1953.125 * s2_t00 * s8_t6 * s3_t15 - 1953.125 * s2_t00 * s8_t6 * s3_t16
-            + 7629394.5 * s2_t00 * s2_t02 * s9_t2 * s3_t16
-            + 15258789.0 * dx * dy * s2_t00 * dx_d * dy_d * s9_t2
-            - 3906.25 * dx * s8_t6 * dx_d * dl_d - 3906.25 * dy * s8_t6 * dy_d * dl_d
-            - 15.625 * dx * s8_t3 * q1_d * dl_d
-            + 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * q1_d * dy_d
-            + 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * q1_d * dx_d
-            - 15.625 * s2_t00 * s8_t3 * q1_d * dx_d;
-        let s10_t0 = 110.91229 * s2_t03;
-        let s10_t1 = 55.456146 * s2_t03;
-        let s10_t2 = sphj0(s10_t1);
-        let s10_t3 = s10_t2 * s10_t2;
-        let s10_t4 = sphj0(s10_t0);
-        let s10_t5 = sphj1(s10_t1);
-        let s10_t6 = sphj1(s10_t0);
-        let bi_knuckle_m3_vx = 0.88729835 * s2_t00 * s10_t4 * q1_d
-            + 49.206146 * s2_t00 * s10_t3 * dx_d
-            - 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * dx_d
-            - 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * dy_d
-            + 49.206146 * dx * s10_t3 * dl_d;
-        let bi_knuckle_m3_vz = 0.88729835 * s10_t4 * dl_d
-            - 49.206146 * dx * s2_t00 * s10_t3 * q1_d
-            - 10915.133 * dx * s2_t00 * s10_t6 * dx_d
-            - 10915.133 * dy * s2_t00 * s10_t6 * dy_d + bi_knuckle_vz;
-        let s11_t0 = s10_t5 * s10_t5;
-        let s11_t1 = sphj2(s10_t1);
-        let s11_t2 = sphj2(s10_t0);
-        let bi_knuckle_m3_dvx = 930782200.0 * s2_t00 * s2_t11 * s11_t0 * s3_t15
-            + 930782200.0 * s2_t00 * s2_t11 * s10_t2 * s11_t1 * s3_t15
-            - 907966.8 * dx * s2_t00 * s10_t2 * s10_t5 * s3_t15
-            - 302655.6 * dx * s2_t00 * s10_t2 * s10_t5 * s3_t16
-            + 930782200.0 * dx * s2_t00 * s2_t02 * s11_t0 * s3_t16
-            + 930782200.0 * dx * s2_t00 * s2_t02 * s10_t2 * s11_t1 * s3_t16
-            - 605311.2 * dy * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
-            + 1861564400.0 * dy * s2_t00 * s2_t01 * s11_t0 * dx_d * dy_d
-            + 1861564400.0 * dy * s2_t00 * s2_t01 * s10_t2 * dx_d * dy_d * s11_t1
-            + 98.41229 * s10_t3 * dx_d * dl_d
-            - 605311.2 * s2_t01 * s10_t2 * s10_t5 * dx_d * dl_d
-            - 605311.2 * dx * dy * s10_t2 * s10_t5 * dy_d * dl_d
-            - 10915.133 * dx * s2_t00 * s10_t6 * q1_d * dx_d
-            - 10915.133 * dy * s2_t00 * s10_t6 * q1_d * dy_d
-            + 0.88729835 * s10_t4 * q1_d * dl_d + bi_knuckle_dvx;
-        let bi_knuckle_m3_dvy = 930782200.0 * dy * s2_t00 * s2_t01 * s11_t0 * s3_t15
-            - 302655.6 * dy * s2_t00 * s10_t2 * s10_t5 * s3_t15
-            + 930782200.0 * dy * s2_t00 * s2_t01 * s10_t2 * s11_t1 * s3_t15
-            + 930782200.0 * s2_t00 * s2_t13 * s11_t0 * s3_t16
-            + 930782200.0 * s2_t00 * s2_t13 * s10_t2 * s11_t1 * s3_t16
-            - 907966.8 * dy * s2_t00 * s10_t2 * s10_t5 * s3_t16
-            - 605311.2 * dx * s2_t00 * s10_t2 * s10_t5 * dx_d * dy_d
-            + 1861564400.0 * dx * s2_t00 * s2_t02 * s11_t0 * dx_d * dy_d
-            + 1861564400.0 * dx * s2_t00 * s2_t02 * s10_t2 * dx_d * dy_d * s11_t1
-            - 605311.2 * dx * dy * s10_t2 * s10_t5 * dx_d * dl_d
-            + 98.41229 * s10_t3 * dy_d * dl_d
-            - 605311.2 * s2_t02 * s10_t2 * s10_t5 * dy_d * dl_d + 9.81;
-        let bi_knuckle_m3_dvz = 134272910.0 * s2_t00 * s2_t01 * s11_t2 * s3_t15
-            - 10915.133 * s2_t00 * s10_t6 * s3_t15 - 10915.133 * s2_t00 * s10_t6 * s3_t16
-            + 134272910.0 * s2_t00 * s2_t02 * s11_t2 * s3_t16
-            + 268545820.0 * dx * dy * s2_t00 * dx_d * dy_d * s11_t2
-            - 21830.266 * dx * s10_t6 * dx_d * dl_d
-            - 21830.266 * dy * s10_t6 * dy_d * dl_d
-            - 49.206146 * dx * s10_t3 * q1_d * dl_d
-            + 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * q1_d * dy_d
-            + 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * q1_d * dx_d
-            - 49.206146 * s2_t00 * s10_t3 * q1_d * dx_d;
-        let bi_knuckle_m3_fx = 0.0055555557 * bi_knuckle_m3_dvx
-            + 0.0055555557 * q1_d * bi_knuckle_m3_vz;
-        let bi_knuckle_m3_fy = 0.0055555557 * bi_knuckle_m3_dvy;
-        let bi_knuckle_m3_fz = 0.0055555557 * bi_knuckle_m3_dvz
-            - 0.0055555557 * q1_d * bi_knuckle_m3_vx;
-        let bi_knuckle_m2_fx = 0.008888889 * bi_knuckle_m2_dvx
-            + 0.008888889 * q1_d * bi_knuckle_m2_vz;
-        let bi_knuckle_m2_fy = 0.008888889 * bi_knuckle_m2_dvy;
-        let bi_knuckle_m2_fz = 0.008888889 * bi_knuckle_m2_dvz
-            - 0.008888889 * q1_d * bi_knuckle_m2_vx;
-        let bi_knuckle_m1_fx = 0.0055555557 * bi_knuckle_m1_dvx
-            + 0.0055555557 * q1_d * bi_knuckle_m1_vz;
-        let bi_knuckle_m1_fy = 0.0055555557 * bi_knuckle_m1_dvy;
-        let bi_knuckle_m1_fz = 0.0055555557 * bi_knuckle_m1_dvz
-            - 0.0055555557 * q1_d * bi_knuckle_m1_vx;
-        let bi_tip_nx = 1e-8 * bi_soft_dwx;
-        let bi_tip_ny = 1e-8 * bi_soft_dwy;
-        let bi_tip_nz = 1e-8 * bi_soft_dwz;
-        let bi_tip_fx = 0.005 * bi_tip_dvx + 0.005 * bi_soft_wy * bi_soft_vz
-            - 0.005 * bi_soft_wz * bi_tip_vy;
-        let bi_tip_fy = 0.005 * bi_tip_dvy + 0.005 * bi_soft_wz * bi_tip_vx
-            - 0.005 * bi_soft_wx * bi_soft_vz;
-        let bi_tip_fz = 0.005 * bi_soft_dvz + 0.005 * bi_soft_wx * bi_tip_vy
-            - 0.005 * bi_soft_wy * bi_tip_vx;
-        let bi_soft_nx = bi_tip_nx - 0.015 * bi_tip_fy;
-        let bi_soft_ny = bi_tip_ny + 0.015 * bi_tip_fx;
-        let bi_knuckle_ny = 0.88729835 * s2_t00 * s10_t4 * bi_knuckle_m3_fx
-            - 49.206146 * dx * s2_t00 * s10_t3 * bi_knuckle_m3_fz
-            + 0.5 * s2_t00 * s8_t4 * bi_knuckle_m2_fx
-            - 15.625 * dx * s2_t00 * s8_t3 * bi_knuckle_m2_fz
-            + 0.11270166 * s2_t00 * s6_t4 * bi_knuckle_m1_fx
-            - 0.79385406 * dx * s2_t00 * s6_t3 * bi_knuckle_m1_fz + bi_soft_ny
-            - 7812.5 * dx * dy * s2_t07 * bi_soft_nx
-            - 7812.5 * s2_t02 * s2_t07 * bi_soft_ny + 125.0 * dy * s2_t08 * bi_tip_nz
-            + s2_t00 * s2_t08 * bi_tip_fx + 125.0 * dx * s2_t00 * s2_t14 * bi_tip_fz
-            + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12 * bi_tip_fz
-            + 488281.25 * s2_t00 * s2_t11 * s2_t12 * bi_tip_fz
-            - 62.5 * dx * s2_t00 * s2_t07 * bi_tip_fz;
-        let bi_knuckle_fz = bi_knuckle_m3_fz + bi_knuckle_m2_fz + bi_knuckle_m1_fz
-            + bi_tip_fz - 125.0 * dx * s2_t08 * bi_tip_fx
-            - 125.0 * dy * s2_t08 * bi_tip_fy - 7812.5 * s2_t01 * s2_t07 * bi_tip_fz
-            - 7812.5 * s2_t02 * s2_t07 * bi_tip_fz;
+        let bi_knuckle_ax = -0.03 * q1_d * q1_d;
+        let s1_t0 = dx * dx;
+        let s1_t1 = dy * dy;
+        let s1_t2 = libm::sqrtf(s1_t0 + s1_t1);
+        let s1_t3 = sphj0(62.5 * s1_t2);
+        let s1_t4 = s1_t3 * s1_t3;
+        let s1_t5 = sphj0(125.0 * s1_t2);
+        let s1_t6 = -7812.5 * s1_t0 * s1_t4;
+        let s1_t7 = -7812.5 * s1_t1 * s1_t4;
+        let s1_t8 = -7812.5 * dx * dy * s1_t4;
+        let bi_soft_r00 = s1_t6 + 1.0;
+        let bi_soft_r01 = s1_t8;
+        let bi_soft_r02 = 125.0 * dx * s1_t5;
+        let bi_soft_r10 = s1_t8;
+        let bi_soft_r11 = s1_t7 + 1.0;
+        let bi_soft_r12 = 125.0 * dy * s1_t5;
+        let bi_soft_r20 = -125.0 * dx * s1_t5;
+        let bi_soft_r21 = -125.0 * dy * s1_t5;
+        let bi_soft_r22 = s1_t6 + s1_t7 + 1.0;
+        let s2_t0 = sphj1(125.0 * s1_t2);
+        let bi_soft_wx = 1953125.0 * dx * dy * s2_t0 * dx_d
+            - 976562.5 * dx * dy * s1_t4 * dx_d - 125.0 * dy_d
+            + 976562.5 * s1_t0 * s1_t4 * dy_d - 1953125.0 * s1_t0 * s2_t0 * dy_d
+            + q1_d * bi_soft_r10;
+        let bi_soft_wy = 125.0 * dx_d - 976562.5 * s1_t1 * s1_t4 * dx_d
+            + 1953125.0 * s1_t1 * s2_t0 * dx_d + 976562.5 * dx * dy * s1_t4 * dy_d
+            - 1953125.0 * dx * dy * s2_t0 * dy_d + q1_d * bi_soft_r11;
+        let bi_soft_wz = 7812.5 * dy * s1_t4 * dx_d - 7812.5 * dx * s1_t4 * dy_d
+            + q1_d * bi_soft_r12;
+        let s3_t0 = sphj1(62.5 * s1_t2);
+        let s3_t1 = dx * dx * dx;
+        let s3_t2 = dy * dy * dy;
+        let s3_t3 = sphj2(125.0 * s1_t2);
+        let s3_t4 = dx_d * dx_d;
+        let s3_t5 = dy_d * dy_d;
+        let bi_soft_dwx = 7629394400.0 * dy * s1_t0 * s1_t3 * s3_t0 * s3_t4
+            - 976562.5 * dy * s1_t4 * s3_t4 + 1953125.0 * dy * s2_t0 * s3_t4
+            - 30517578000.0 * dy * s1_t0 * s3_t3 * s3_t4
+            + 7629394400.0 * dx * s1_t1 * s1_t3 * s3_t0 * dx_d * dy_d
+            - 30517578000.0 * dx * s1_t1 * dx_d * dy_d * s3_t3
+            - 7629394400.0 * s1_t3 * s3_t0 * s3_t1 * dx_d * dy_d
+            + 30517578000.0 * s3_t1 * dx_d * dy_d * s3_t3
+            - 7629394400.0 * dy * s1_t0 * s1_t3 * s3_t0 * s3_t5
+            + 30517578000.0 * dy * s1_t0 * s3_t3 * s3_t5
+            + 976562.5 * dx * s1_t4 * dx_d * dy_d - 1953125.0 * dx * s2_t0 * dx_d * dy_d
+            + 7812.5 * dy * s1_t4 * dx_d * bi_soft_wy
+            - 7812.5 * dx * s1_t4 * dy_d * bi_soft_wy
+            + 1953125.0 * dx * dy * s2_t0 * dy_d * bi_soft_wz
+            - 976562.5 * dx * dy * s1_t4 * dy_d * bi_soft_wz
+            - 1953125.0 * s1_t1 * s2_t0 * dx_d * bi_soft_wz
+            + 976562.5 * s1_t1 * s1_t4 * dx_d * bi_soft_wz - 125.0 * dx_d * bi_soft_wz;
+        let bi_soft_dwy = 7629394400.0 * dx * s1_t1 * s1_t3 * s3_t0 * s3_t4
+            - 30517578000.0 * dx * s1_t1 * s3_t3 * s3_t4
+            + 7629394400.0 * s1_t3 * s3_t0 * s3_t2 * dx_d * dy_d
+            - 30517578000.0 * s3_t2 * dx_d * dy_d * s3_t3
+            - 7629394400.0 * dy * s1_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 30517578000.0 * dy * s1_t0 * dx_d * dy_d * s3_t3
+            + 976562.5 * dx * s1_t4 * s3_t5
+            - 7629394400.0 * dx * s1_t1 * s1_t3 * s3_t0 * s3_t5
+            - 1953125.0 * dx * s2_t0 * s3_t5 + 30517578000.0 * dx * s1_t1 * s3_t3 * s3_t5
+            - 976562.5 * dy * s1_t4 * dx_d * dy_d + 1953125.0 * dy * s2_t0 * dx_d * dy_d
+            - 976562.5 * dx * dy * s1_t4 * dx_d * bi_soft_wz
+            + 1953125.0 * dx * dy * s2_t0 * dx_d * bi_soft_wz - 125.0 * dy_d * bi_soft_wz
+            + 976562.5 * s1_t0 * s1_t4 * dy_d * bi_soft_wz
+            - 1953125.0 * s1_t0 * s2_t0 * dy_d * bi_soft_wz
+            + 7812.5 * dx * s1_t4 * dy_d * bi_soft_wx
+            - 7812.5 * dy * s1_t4 * dx_d * bi_soft_wx;
+        let bi_soft_dwz = 61035156.0 * s1_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            - 61035156.0 * dx * dy * s1_t3 * s3_t0 * s3_t4
+            - 61035156.0 * s1_t1 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 61035156.0 * dx * dy * s1_t3 * s3_t0 * s3_t5 + 125.0 * dx_d * bi_soft_wx
+            - 976562.5 * s1_t1 * s1_t4 * dx_d * bi_soft_wx
+            + 1953125.0 * s1_t1 * s2_t0 * dx_d * bi_soft_wx
+            + 976562.5 * dx * dy * s1_t4 * dy_d * bi_soft_wx
+            - 1953125.0 * dx * dy * s2_t0 * dy_d * bi_soft_wx
+            + 1953125.0 * s1_t0 * s2_t0 * dy_d * bi_soft_wy
+            - 976562.5 * s1_t0 * s1_t4 * dy_d * bi_soft_wy + 125.0 * dy_d * bi_soft_wy
+            - 1953125.0 * dx * dy * s2_t0 * dx_d * bi_soft_wy
+            + 976562.5 * dx * dy * s1_t4 * dx_d * bi_soft_wy;
+        let s4_t0 = dl + 0.06;
+        let s4_t1 = sphj2(62.5 * s1_t2);
+        let s4_t2 = s3_t0 * s3_t0;
+        let s4_t3 = q1_d * q1_d;
+        let bi_soft_ux = 1907348600.0 * s4_t0 * s3_t1 * s4_t2 * s3_t4
+            + 1907348600.0 * s4_t0 * s1_t3 * s3_t1 * s4_t1 * s3_t4
+            - 1464843.8 * dx * s4_t0 * s1_t3 * s3_t0 * s3_t4
+            - 976562.5 * dy * s4_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 3814697200.0 * dy * s4_t0 * s1_t0 * dx_d * dy_d * s4_t2
+            + 3814697200.0 * dy * s4_t0 * s1_t0 * s1_t3 * dx_d * dy_d * s4_t1
+            - 488281.25 * dx * s4_t0 * s1_t3 * s3_t0 * s3_t5
+            + 1907348600.0 * dx * s4_t0 * s1_t1 * s4_t2 * s3_t5
+            + 1907348600.0 * dx * s4_t0 * s1_t1 * s1_t3 * s4_t1 * s3_t5
+            + 125.0 * s1_t4 * dx_d * dl_d
+            - 976562.5 * s1_t0 * s1_t3 * s3_t0 * dx_d * dl_d
+            - 976562.5 * dx * dy * s1_t3 * s3_t0 * dy_d * dl_d
+            - 62.5 * dx * s4_t0 * s1_t4 * s4_t3
+            - 31250.0 * dx * s4_t0 * s2_t0 * q1_d * dx_d
+            - 31250.0 * dy * s4_t0 * s2_t0 * q1_d * dy_d + 2.0 * s1_t5 * q1_d * dl_d
+            + bi_knuckle_ax;
+        let bi_soft_uy = 1907348600.0 * dy * s4_t0 * s1_t0 * s4_t2 * s3_t4
+            - 488281.25 * dy * s4_t0 * s1_t3 * s3_t0 * s3_t4
+            + 1907348600.0 * dy * s4_t0 * s1_t0 * s1_t3 * s4_t1 * s3_t4
+            - 976562.5 * dx * s4_t0 * s1_t3 * s3_t0 * dx_d * dy_d
+            + 3814697200.0 * dx * s4_t0 * s1_t1 * dx_d * dy_d * s4_t2
+            + 3814697200.0 * dx * s4_t0 * s1_t1 * s1_t3 * dx_d * dy_d * s4_t1
+            + 1907348600.0 * s4_t0 * s3_t2 * s4_t2 * s3_t5
+            + 1907348600.0 * s4_t0 * s1_t3 * s3_t2 * s4_t1 * s3_t5
+            - 1464843.8 * dy * s4_t0 * s1_t3 * s3_t0 * s3_t5
+            - 976562.5 * dx * dy * s1_t3 * s3_t0 * dx_d * dl_d
+            + 125.0 * s1_t4 * dy_d * dl_d
+            - 976562.5 * s1_t1 * s1_t3 * s3_t0 * dy_d * dl_d + 9.81;
+        let bi_soft_uz = 244140620.0 * s4_t0 * s1_t0 * s3_t3 * s3_t4
+            - 15625.0 * s4_t0 * s2_t0 * s3_t4
+            + 488281250.0 * dx * dy * s4_t0 * dx_d * dy_d * s3_t3
+            - 15625.0 * s4_t0 * s2_t0 * s3_t5
+            + 244140620.0 * s4_t0 * s1_t1 * s3_t3 * s3_t5
+            - 31250.0 * dx * s2_t0 * dx_d * dl_d - 31250.0 * dy * s2_t0 * dy_d * dl_d
+            - s4_t0 * s1_t5 * s4_t3 - 125.0 * dx * s1_t4 * q1_d * dl_d
+            + 976562.5 * dx * dy * s4_t0 * s1_t3 * s3_t0 * q1_d * dy_d
+            + 976562.5 * s4_t0 * s1_t0 * s1_t3 * s3_t0 * q1_d * dx_d
+            - 125.0 * s4_t0 * s1_t4 * q1_d * dx_d;
+        let bi_soft_ax = bi_soft_r00 * bi_soft_ux + bi_soft_r10 * bi_soft_uy
+            + bi_soft_r20 * bi_soft_uz;
+        let bi_soft_ay = bi_soft_r01 * bi_soft_ux + bi_soft_r11 * bi_soft_uy
+            + bi_soft_r21 * bi_soft_uz;
+        let bi_soft_az = bi_soft_r02 * bi_soft_ux + bi_soft_r12 * bi_soft_uy
+            + bi_soft_r22 * bi_soft_uz;
+        let bi_tip_ux = bi_soft_ax + 0.015 * bi_soft_dwy
+            + 0.015 * bi_soft_wx * bi_soft_wz;
+        let bi_tip_uy = bi_soft_ay - 0.015 * bi_soft_dwx
+            + 0.015 * bi_soft_wy * bi_soft_wz;
+        let bi_tip_uz = bi_soft_az - 0.015 * bi_soft_wx * bi_soft_wx
+            - 0.015 * bi_soft_wy * bi_soft_wy;
+        let s7_t00 = 14.087708 * s1_t2;
+        let s7_t01 = 7.043854 * s1_t2;
+        let s7_t02 = sphj0(s7_t01);
+        let s7_t03 = s7_t02 * s7_t02;
+        let s7_t04 = sphj0(s7_t00);
+        let s7_t05 = sphj1(s7_t01);
+        let s7_t06 = sphj1(s7_t00);
+        let s7_t07 = s7_t05 * s7_t05;
+        let s7_t08 = sphj2(s7_t01);
+        let s7_t09 = sphj2(s7_t00);
+        let bi_knuckle_m1_ux = 3908.5178 * s4_t0 * s3_t1 * s7_t07 * s3_t4
+            + 3908.5178 * s4_t0 * s3_t1 * s7_t02 * s7_t08 * s3_t4
+            - 236.32661 * dx * s4_t0 * s7_t02 * s7_t05 * s3_t4
+            - 157.55107 * dy * s4_t0 * s7_t02 * s7_t05 * dx_d * dy_d
+            + 7817.0356 * dy * s4_t0 * s1_t0 * s7_t07 * dx_d * dy_d
+            + 7817.0356 * dy * s4_t0 * s1_t0 * s7_t02 * dx_d * dy_d * s7_t08
+            - 78.775536 * dx * s4_t0 * s7_t02 * s7_t05 * s3_t5
+            + 3908.5178 * dx * s4_t0 * s1_t1 * s7_t07 * s3_t5
+            + 3908.5178 * dx * s4_t0 * s1_t1 * s7_t02 * s7_t08 * s3_t5
+            + 1.5877081 * s7_t03 * dx_d * dl_d
+            - 157.55107 * s1_t0 * s7_t02 * s7_t05 * dx_d * dl_d
+            - 157.55107 * dx * dy * s7_t02 * s7_t05 * dy_d * dl_d
+            - 0.79385406 * dx * s4_t0 * s7_t03 * s4_t3
+            - 44.73434 * dx * s4_t0 * s7_t06 * q1_d * dx_d
+            - 44.73434 * dy * s4_t0 * s7_t06 * q1_d * dy_d
+            + 0.22540332 * s7_t04 * q1_d * dl_d + bi_knuckle_ax;
+        let bi_knuckle_m1_uy = 3908.5178 * dy * s4_t0 * s1_t0 * s7_t07 * s3_t4
+            - 78.775536 * dy * s4_t0 * s7_t02 * s7_t05 * s3_t4
+            + 3908.5178 * dy * s4_t0 * s1_t0 * s7_t02 * s7_t08 * s3_t4
+            - 157.55107 * dx * s4_t0 * s7_t02 * s7_t05 * dx_d * dy_d
+            + 7817.0356 * dx * s4_t0 * s1_t1 * s7_t07 * dx_d * dy_d
+            + 7817.0356 * dx * s4_t0 * s1_t1 * s7_t02 * dx_d * dy_d * s7_t08
+            + 3908.5178 * s4_t0 * s3_t2 * s7_t07 * s3_t5
+            + 3908.5178 * s4_t0 * s3_t2 * s7_t02 * s7_t08 * s3_t5
+            - 236.32661 * dy * s4_t0 * s7_t02 * s7_t05 * s3_t5
+            - 157.55107 * dx * dy * s7_t02 * s7_t05 * dx_d * dl_d
+            + 1.5877081 * s7_t03 * dy_d * dl_d
+            - 157.55107 * s1_t1 * s7_t02 * s7_t05 * dy_d * dl_d + 9.81;
+        let bi_knuckle_m1_uz = 4439.0674 * s4_t0 * s1_t0 * s7_t09 * s3_t4
+            - 22.36717 * s4_t0 * s7_t06 * s3_t4
+            + 8878.135 * dx * dy * s4_t0 * dx_d * dy_d * s7_t09
+            - 22.36717 * s4_t0 * s7_t06 * s3_t5
+            + 4439.0674 * s4_t0 * s1_t1 * s7_t09 * s3_t5
+            - 44.73434 * dx * s7_t06 * dx_d * dl_d - 44.73434 * dy * s7_t06 * dy_d * dl_d
+            - 0.11270166 * s4_t0 * s7_t04 * s4_t3 - 1.5877081 * dx * s7_t03 * q1_d * dl_d
+            + 157.55107 * dx * dy * s4_t0 * s7_t02 * s7_t05 * q1_d * dy_d
+            + 157.55107 * s4_t0 * s1_t0 * s7_t02 * s7_t05 * q1_d * dx_d
+            - 1.5877081 * s4_t0 * s7_t03 * q1_d * dx_d;
+        let s8_t00 = 62.5 * s1_t2;
+        let s8_t01 = 31.25 * s1_t2;
+        let s8_t02 = sphj0(s8_t01);
+        let s8_t03 = s8_t02 * s8_t02;
+        let s8_t04 = sphj0(s8_t00);
+        let s8_t05 = sphj1(s8_t01);
+        let s8_t06 = sphj1(s8_t00);
+        let s8_t07 = s8_t05 * s8_t05;
+        let s8_t08 = sphj2(s8_t01);
+        let s8_t09 = sphj2(s8_t00);
+        let bi_knuckle_m2_ux = 29802322.0 * s4_t0 * s3_t1 * s8_t07 * s3_t4
+            + 29802322.0 * s4_t0 * s3_t1 * s8_t02 * s8_t08 * s3_t4
+            - 91552.734 * dx * s4_t0 * s8_t02 * s8_t05 * s3_t4
+            - 61035.156 * dy * s4_t0 * s8_t02 * s8_t05 * dx_d * dy_d
+            + 59604644.0 * dy * s4_t0 * s1_t0 * s8_t07 * dx_d * dy_d
+            + 59604644.0 * dy * s4_t0 * s1_t0 * s8_t02 * dx_d * dy_d * s8_t08
+            - 30517.578 * dx * s4_t0 * s8_t02 * s8_t05 * s3_t5
+            + 29802322.0 * dx * s4_t0 * s1_t1 * s8_t07 * s3_t5
+            + 29802322.0 * dx * s4_t0 * s1_t1 * s8_t02 * s8_t08 * s3_t5
+            + 31.25 * s8_t03 * dx_d * dl_d
+            - 61035.156 * s1_t0 * s8_t02 * s8_t05 * dx_d * dl_d
+            - 61035.156 * dx * dy * s8_t02 * s8_t05 * dy_d * dl_d
+            - 15.625 * dx * s4_t0 * s8_t03 * s4_t3 + s8_t04 * q1_d * dl_d
+            - 3906.25 * dx * s4_t0 * s8_t06 * q1_d * dx_d
+            - 3906.25 * dy * s4_t0 * s8_t06 * q1_d * dy_d + bi_knuckle_ax;
+        let bi_knuckle_m2_uy = 29802322.0 * dy * s4_t0 * s1_t0 * s8_t07 * s3_t4
+            - 30517.578 * dy * s4_t0 * s8_t02 * s8_t05 * s3_t4
+            + 29802322.0 * dy * s4_t0 * s1_t0 * s8_t02 * s8_t08 * s3_t4
+            - 61035.156 * dx * s4_t0 * s8_t02 * s8_t05 * dx_d * dy_d
+            + 59604644.0 * dx * s4_t0 * s1_t1 * s8_t07 * dx_d * dy_d
+            + 59604644.0 * dx * s4_t0 * s1_t1 * s8_t02 * dx_d * dy_d * s8_t08
+            + 29802322.0 * s4_t0 * s3_t2 * s8_t07 * s3_t5
+            + 29802322.0 * s4_t0 * s3_t2 * s8_t02 * s8_t08 * s3_t5
+            - 91552.734 * dy * s4_t0 * s8_t02 * s8_t05 * s3_t5
+            - 61035.156 * dx * dy * s8_t02 * s8_t05 * dx_d * dl_d
+            + 31.25 * s8_t03 * dy_d * dl_d
+            - 61035.156 * s1_t1 * s8_t02 * s8_t05 * dy_d * dl_d + 9.81;
+        let bi_knuckle_m2_uz = 7629394.5 * s4_t0 * s1_t0 * s8_t09 * s3_t4
+            - 1953.125 * s4_t0 * s8_t06 * s3_t4
+            + 15258789.0 * dx * dy * s4_t0 * dx_d * dy_d * s8_t09
+            - 1953.125 * s4_t0 * s8_t06 * s3_t5
+            + 7629394.5 * s4_t0 * s1_t1 * s8_t09 * s3_t5
+            - 3906.25 * dx * s8_t06 * dx_d * dl_d - 3906.25 * dy * s8_t06 * dy_d * dl_d
+            - 0.5 * s4_t0 * s8_t04 * s4_t3 - 31.25 * dx * s8_t03 * q1_d * dl_d
+            + 61035.156 * dx * dy * s4_t0 * s8_t02 * s8_t05 * q1_d * dy_d
+            + 61035.156 * s4_t0 * s1_t0 * s8_t02 * s8_t05 * q1_d * dx_d
+            - 31.25 * s4_t0 * s8_t03 * q1_d * dx_d;
+        let s9_t00 = 110.91229 * s1_t2;
+        let s9_t01 = 55.456146 * s1_t2;
+        let s9_t02 = sphj0(s9_t01);
+        let s9_t03 = s9_t02 * s9_t02;
+        let s9_t04 = sphj0(s9_t00);
+        let s9_t05 = sphj1(s9_t01);
+        let s9_t06 = sphj1(s9_t00);
+        let s9_t07 = s9_t05 * s9_t05;
+        let s9_t08 = sphj2(s9_t01);
+        let s9_t09 = sphj2(s9_t00);
+        let bi_knuckle_m3_ux = 930782200.0 * s4_t0 * s3_t1 * s9_t07 * s3_t4
+            + 930782200.0 * s4_t0 * s3_t1 * s9_t02 * s9_t08 * s3_t4
+            - 907966.8 * dx * s4_t0 * s9_t02 * s9_t05 * s3_t4
+            - 605311.2 * dy * s4_t0 * s9_t02 * s9_t05 * dx_d * dy_d
+            + 1861564400.0 * dy * s4_t0 * s1_t0 * s9_t07 * dx_d * dy_d
+            + 1861564400.0 * dy * s4_t0 * s1_t0 * s9_t02 * dx_d * dy_d * s9_t08
+            - 302655.6 * dx * s4_t0 * s9_t02 * s9_t05 * s3_t5
+            + 930782200.0 * dx * s4_t0 * s1_t1 * s9_t07 * s3_t5
+            + 930782200.0 * dx * s4_t0 * s1_t1 * s9_t02 * s9_t08 * s3_t5
+            + 98.41229 * s9_t03 * dx_d * dl_d
+            - 605311.2 * s1_t0 * s9_t02 * s9_t05 * dx_d * dl_d
+            - 605311.2 * dx * dy * s9_t02 * s9_t05 * dy_d * dl_d
+            - 49.206146 * dx * s4_t0 * s9_t03 * s4_t3
+            - 21830.266 * dx * s4_t0 * s9_t06 * q1_d * dx_d
+            - 21830.266 * dy * s4_t0 * s9_t06 * q1_d * dy_d
+            + 1.7745967 * s9_t04 * q1_d * dl_d + bi_knuckle_ax;
+        let bi_knuckle_m3_uy = 930782200.0 * dy * s4_t0 * s1_t0 * s9_t07 * s3_t4
+            - 302655.6 * dy * s4_t0 * s9_t02 * s9_t05 * s3_t4
+            + 930782200.0 * dy * s4_t0 * s1_t0 * s9_t02 * s9_t08 * s3_t4
+            - 605311.2 * dx * s4_t0 * s9_t02 * s9_t05 * dx_d * dy_d
+            + 1861564400.0 * dx * s4_t0 * s1_t1 * s9_t07 * dx_d * dy_d
+            + 1861564400.0 * dx * s4_t0 * s1_t1 * s9_t02 * dx_d * dy_d * s9_t08
+            + 930782200.0 * s4_t0 * s3_t2 * s9_t07 * s3_t5
+            + 930782200.0 * s4_t0 * s3_t2 * s9_t02 * s9_t08 * s3_t5
+            - 907966.8 * dy * s4_t0 * s9_t02 * s9_t05 * s3_t5
+            - 605311.2 * dx * dy * s9_t02 * s9_t05 * dx_d * dl_d
+            + 98.41229 * s9_t03 * dy_d * dl_d
+            - 605311.2 * s1_t1 * s9_t02 * s9_t05 * dy_d * dl_d + 9.81;
+        let bi_knuckle_m3_uz = 134272910.0 * s4_t0 * s1_t0 * s9_t09 * s3_t4
+            - 10915.133 * s4_t0 * s9_t06 * s3_t4
+            + 268545820.0 * dx * dy * s4_t0 * dx_d * dy_d * s9_t09
+            - 10915.133 * s4_t0 * s9_t06 * s3_t5
+            + 134272910.0 * s4_t0 * s1_t1 * s9_t09 * s3_t5
+            - 21830.266 * dx * s9_t06 * dx_d * dl_d
+            - 21830.266 * dy * s9_t06 * dy_d * dl_d - 0.88729835 * s4_t0 * s9_t04 * s4_t3
+            - 98.41229 * dx * s9_t03 * q1_d * dl_d
+            + 605311.2 * dx * dy * s4_t0 * s9_t02 * s9_t05 * q1_d * dy_d
+            + 605311.2 * s4_t0 * s1_t0 * s9_t02 * s9_t05 * q1_d * dx_d
+            - 98.41229 * s4_t0 * s9_t03 * q1_d * dx_d;
+        let bi_knuckle_m3_fbx = 0.0055555557 * bi_knuckle_m3_ux;
+        let bi_knuckle_m3_fby = 0.0055555557 * bi_knuckle_m3_uy;
+        let bi_knuckle_m3_fbz = 0.0055555557 * bi_knuckle_m3_uz;
+        let bi_knuckle_m2_fbx = 0.008888889 * bi_knuckle_m2_ux;
+        let bi_knuckle_m2_fby = 0.008888889 * bi_knuckle_m2_uy;
+        let bi_knuckle_m2_fbz = 0.008888889 * bi_knuckle_m2_uz;
+        let bi_knuckle_m1_fbx = 0.0055555557 * bi_knuckle_m1_ux;
+        let bi_knuckle_m1_fby = 0.0055555557 * bi_knuckle_m1_uy;
+        let bi_knuckle_m1_fbz = 0.0055555557 * bi_knuckle_m1_uz;
+        let bi_tip_fbx = 0.005 * bi_tip_ux;
+        let bi_tip_fby = 0.005 * bi_tip_uy;
+        let bi_tip_fbz = 0.005 * bi_tip_uz;
+        let bi_tip_iwx = 1e-8 * bi_soft_wx;
+        let bi_tip_iwy = 1e-8 * bi_soft_wy;
+        let bi_tip_iwz = 1e-8 * bi_soft_wz;
+        let bi_tip_nx = 1e-8 * bi_soft_dwx + bi_soft_wy * bi_tip_iwz
+            - bi_soft_wz * bi_tip_iwy;
+        let bi_tip_ny = 1e-8 * bi_soft_dwy + bi_soft_wz * bi_tip_iwx
+            - bi_soft_wx * bi_tip_iwz;
+        let bi_tip_nz = 1e-8 * bi_soft_dwz + bi_soft_wx * bi_tip_iwy
+            - bi_soft_wy * bi_tip_iwx;
+        let bi_soft_nx = bi_tip_nx - 0.015 * bi_tip_fby;
+        let bi_soft_ny = bi_tip_ny + 0.015 * bi_tip_fbx;
+        let bi_soft_rfx = bi_soft_r00 * bi_tip_fbx + bi_soft_r01 * bi_tip_fby
+            + bi_soft_r02 * bi_tip_fbz;
+        let bi_soft_rfz = bi_soft_r20 * bi_tip_fbx + bi_soft_r21 * bi_tip_fby
+            + bi_soft_r22 * bi_tip_fbz;
+        let bi_knuckle_fz = bi_knuckle_m3_fbz + bi_knuckle_m2_fbz + bi_knuckle_m1_fbz
+            + bi_soft_rfz;
+        let bi_knuckle_ny = 0.88729835 * s4_t0 * s9_t04 * bi_knuckle_m3_fbx
+            - 49.206146 * dx * s4_t0 * s9_t03 * bi_knuckle_m3_fbz
+            + 0.5 * s4_t0 * s8_t04 * bi_knuckle_m2_fbx
+            - 15.625 * dx * s4_t0 * s8_t03 * bi_knuckle_m2_fbz
+            + 0.11270166 * s4_t0 * s7_t04 * bi_knuckle_m1_fbx
+            - 0.79385406 * dx * s4_t0 * s7_t03 * bi_knuckle_m1_fbz
+            + bi_soft_r10 * bi_soft_nx + bi_soft_r11 * bi_soft_ny
+            + bi_soft_r12 * bi_tip_nz + s4_t0 * s1_t5 * bi_soft_rfx
+            - 62.5 * dx * s4_t0 * s1_t4 * bi_soft_rfz;
         // D and tau - C qd - G - F for the solve
-        let s18_t00 = 62.5 * s2_t00 * s2_t07;
-        let s18_t01 = 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15;
-        let s18_t02 = 7812.5 * dx * s2_t00 * s2_t07 * s2_t08
-            - 15625.0 * dx * s2_t00 * s2_t09
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11
-            - 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t11
-            + 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09;
-        let s18_t03 = s18_t00 - 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10
-            - 14648.4375 * s2_t02 * s2_t07 + 29296.875 * s2_t02 * s2_t09
-            - 488281.25 * s2_t00 * s2_t01 * s2_t12
-            + 3814697200.0 * s2_t00 * s2_t10 * s3_t01 * s2_t15 + s18_t01
-            + 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 + 1.875;
-        let s18_t04 = 14648.4375 * dx * dy * s2_t07
-            - 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10
-            - 29296.875 * dx * dy * s2_t09 - 488281.25 * dx * dy * s2_t00 * s2_t12
-            + 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15
-            + 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15
-            + 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09;
-        let s18_t05 = 7812.5 * dy * s2_t00 * s2_t07 * s2_t08
-            - 15625.0 * dy * s2_t00 * s2_t09
-            - 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10
-            - 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13
-            + 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09
-            + 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t13;
-        let s18_t06 = s18_t00 - 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 + s18_t01
-            + 29296.875 * s2_t01 * s2_t09 - 14648.4375 * s2_t01 * s2_t07
-            - 488281.25 * s2_t00 * s2_t02 * s2_t12
-            + 3814697200.0 * s2_t00 * s2_t10 * s3_t00 * s2_t15
-            + 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 + 1.875;
-        let s18_t07 = 62.5 * dx * s2_t07 - 488281.25 * s2_t11 * s2_t12
-            - 488281.25 * dx * s2_t02 * s2_t12 - 125.0 * dx * s2_t14;
-        let s18_t08 = 62.5 * dy * s2_t07 - 488281.25 * dy * s2_t01 * s2_t12
-            - 488281.25 * s2_t12 * s2_t13 - 125.0 * dy * s2_t14;
-        let s18_t09 = s2_t00 * s2_t08 - 117.1875 * s2_t02 * s2_t07
-            + 915527.4 * s2_t12 * s3_t01 + 915527.4 * s2_t01 * s2_t02 * s2_t12
-            - 234.375 * s2_t01 * s2_t07 + 3.75 * dx * s2_t08 + 234.375 * s2_t01 * s2_t14
+        let s18_t00 = 62.5 * s4_t0 * s1_t4;
+        let s18_t01 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
+        let s18_t02 = dy * dy * dy * dy;
+        let s18_t03 = dx * dx * dx * dx;
+        let s18_t04 = s1_t5 * s1_t5;
+        let s18_t05 = s1_t3 * s1_t3 * s1_t3;
+        let s18_t06 = 3814697200.0 * s4_t0 * s1_t0 * s1_t1 * s3_t0 * s18_t05;
+        let s18_t07 = 7812.5 * dx * s4_t0 * s1_t4 * s1_t5 - 15625.0 * dx * s4_t0 * s2_t0
+            - 61035156.0 * s4_t0 * s1_t3 * s1_t5 * s3_t0 * s3_t1
+            - 61035156.0 * dx * s4_t0 * s1_t1 * s1_t3 * s1_t5 * s3_t0
+            + 122070310.0 * s4_t0 * s1_t4 * s2_t0 * s3_t1
+            + 122070310.0 * dx * s4_t0 * s1_t1 * s1_t4 * s2_t0;
+        let s18_t08 = s18_t00 - 488281.25 * s4_t0 * s1_t0 * s1_t3 * s3_t0
+            - 14648.4375 * s1_t1 * s1_t4 + 29296.875 * s1_t1 * s2_t0
+            - 488281.25 * s4_t0 * s1_t0 * s18_t01
+            + 3814697200.0 * s4_t0 * s3_t0 * s18_t03 * s18_t05 + s18_t06
+            + 1953125.0 * s4_t0 * s1_t0 * s1_t5 * s2_t0 + 1.875;
+        let s18_t09 = 14648.4375 * dx * dy * s1_t4
+            - 488281.25 * dx * dy * s4_t0 * s1_t3 * s3_t0 - 29296.875 * dx * dy * s2_t0
+            - 488281.25 * dx * dy * s4_t0 * s18_t01
+            + 3814697200.0 * dy * s4_t0 * s3_t0 * s3_t1 * s18_t05
+            + 3814697200.0 * dx * s4_t0 * s3_t0 * s3_t2 * s18_t05
+            + 1953125.0 * dx * dy * s4_t0 * s1_t5 * s2_t0;
+        let s18_t10 = 7812.5 * dy * s4_t0 * s1_t4 * s1_t5 - 15625.0 * dy * s4_t0 * s2_t0
+            - 61035156.0 * dy * s4_t0 * s1_t0 * s1_t3 * s1_t5 * s3_t0
+            - 61035156.0 * s4_t0 * s1_t3 * s1_t5 * s3_t0 * s3_t2
+            + 122070310.0 * dy * s4_t0 * s1_t0 * s1_t4 * s2_t0
+            + 122070310.0 * s4_t0 * s1_t4 * s2_t0 * s3_t2;
+        let s18_t11 = s18_t00 - 488281.25 * s4_t0 * s1_t1 * s1_t3 * s3_t0 + s18_t06
+            + 29296.875 * s1_t0 * s2_t0 - 14648.4375 * s1_t0 * s1_t4
+            - 488281.25 * s4_t0 * s1_t1 * s18_t01
+            + 3814697200.0 * s4_t0 * s3_t0 * s18_t02 * s18_t05
+            + 1953125.0 * s4_t0 * s1_t1 * s1_t5 * s2_t0 + 1.875;
+        let s18_t12 = 62.5 * dx * s1_t4 - 488281.25 * s3_t1 * s18_t01
+            - 488281.25 * dx * s1_t1 * s18_t01 - 125.0 * dx * s18_t04;
+        let s18_t13 = 62.5 * dy * s1_t4 - 488281.25 * dy * s1_t0 * s18_t01
+            - 488281.25 * s18_t01 * s3_t2 - 125.0 * dy * s18_t04;
+        let s18_t14 = s4_t0 * s1_t5 - 117.1875 * s1_t1 * s1_t4
+            + 915527.4 * s18_t01 * s18_t03 + 915527.4 * s1_t0 * s1_t1 * s18_t01
+            - 234.375 * s1_t0 * s1_t4 + 3.75 * dx * s1_t5 + 234.375 * s1_t0 * s18_t04
             + 0.015;
-        let s18_t10 = 915527.4 * dy * s2_t11 * s2_t12 - 117.1875 * dx * dy * s2_t07
-            + 915527.4 * dx * s2_t12 * s2_t13 + 3.75 * dy * s2_t08
-            + 234.375 * dx * dy * s2_t14;
-        let s18_t11 = 125.0 * dx * s2_t00 * s2_t14 - 62.5 * dx * s2_t00 * s2_t07
-            + 234.375 * s2_t01 * s2_t07 + 488281.25 * s2_t00 * s2_t11 * s2_t12
-            + 234.375 * s2_t02 * s2_t07 + 488281.25 * dx * s2_t00 * s2_t02 * s2_t12
-            - 0.03;
-        let s18_t12 = 0.005 * s18_t04 * s18_t04;
-        let s18_t13 = 9536.743 * s2_t01 * s2_t02 * s2_t12;
-        let s18_t14 = 38146.973 * s2_t01 * s2_t02 * s3_t02;
-        let s18_t15 = -38146.973 * s2_t01 * s2_t02 * s2_t07 * s2_t09;
-        let s18_t16 = s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06;
-        let s18_t17 = s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06 * s2_t06
-            * s2_t06;
-        let s18_t18 = s2_t08 * s2_t08 * s2_t08 * s2_t08;
-        let s18_t19 = s2_t00 * s2_t00;
-        let s18_t20 = s6_t4 * s6_t4;
-        let s18_t21 = s6_t2 * s6_t2 * s6_t2 * s6_t2;
-        let s18_t22 = s6_t2 * s6_t2 * s6_t2;
-        let s18_t23 = s6_t6 * s6_t6;
-        let s18_t24 = 0.0035011352 * s18_t19 * s18_t21;
-        let s18_t25 = 34.475475 * s2_t01 * s2_t02 * s6_t3 * s18_t19 * s7_t0;
-        let s18_t26 = s8_t4 * s8_t4;
-        let s18_t27 = s8_t2 * s8_t2 * s8_t2 * s8_t2;
-        let s18_t28 = s8_t2 * s8_t2 * s8_t2;
-        let s18_t29 = s8_t6 * s8_t6;
-        let s18_t30 = 2.1701388 * s18_t19 * s18_t27;
-        let s18_t31 = 8278423.0 * s2_t01 * s2_t02 * s8_t3 * s18_t19 * s9_t0;
-        let s18_t32 = s10_t4 * s10_t4;
-        let s18_t33 = s10_t2 * s10_t2 * s10_t2 * s10_t2;
-        let s18_t34 = s10_t2 * s10_t2 * s10_t2;
-        let s18_t35 = s10_t6 * s10_t6;
-        let s18_t36 = 13.45136 * s18_t19 * s18_t33;
-        let s18_t37 = 508891170.0 * s2_t01 * s2_t02 * s10_t3 * s18_t19 * s11_t0;
-        let d0_0 = 0.005 * s18_t09 * s18_t09 + 0.005 * s18_t10 * s18_t10
-            + 0.005 * s18_t11 * s18_t11 + 0.61035156 * s2_t01 * s2_t02 * s2_t12
-            + 0.61035156 * s2_t12 * s3_t00 - 0.00015625 * s2_t02 * s2_t07
-            + 0.00015625 * s2_t02 * s2_t14 + 7.0564805e-5 * s18_t19 * s18_t20
-            + 0.0035011352 * s2_t01 * s18_t19 * s18_t21
-            + 0.00026461802 * dx * s2_t00 * s6_t3 + 0.0022222223 * s18_t19 * s18_t26
-            + 2.1701388 * s2_t01 * s18_t19 * s18_t27 + 0.008333334 * dx * s2_t00 * s8_t3
-            + 0.0043738796 * s18_t19 * s18_t32 + 13.45136 * s2_t01 * s18_t19 * s18_t33
-            + 0.016402049 * dx * s2_t00 * s10_t3 + 2.101e-5;
-        let d0_1 = 0.01953125 * s2_t02 * s2_t09 + 0.005 * s18_t03 * s18_t09
-            + 0.005 * s18_t04 * s18_t10 + 0.005 * s18_t02 * s18_t11
-            + 76.293945 * s2_t01 * s2_t02 * s2_t12
-            - 152.58789 * s2_t01 * s2_t02 * s2_t07 * s2_t09 + 76.293945 * s2_t12 * s3_t00
-            - 152.58789 * s2_t07 * s2_t09 * s3_t00 - 0.01953125 * s2_t02 * s2_t07
-            + 0.009765625 * s2_t02 * s2_t07 * s2_t08
-            + 0.0004970482 * s6_t3 * s6_t4 * s18_t19
-            - 0.04932297 * s2_t01 * s6_t2 * s6_t4 * s6_t5 * s18_t19
-            + 0.0037278617 * dx * s2_t00 * s6_t6
-            + 0.09864594 * s2_t01 * s6_t3 * s6_t6 * s18_t19
-            + 0.06944445 * s8_t3 * s8_t4 * s18_t19
-            - 135.63368 * s2_t01 * s8_t2 * s8_t4 * s18_t19 * s8_t5
-            + 0.5208333 * dx * s2_t00 * s8_t6
-            + 271.26736 * s2_t01 * s8_t3 * s18_t19 * s8_t6
-            + 0.24255851 * s10_t3 * s10_t4 * s18_t19
-            - 1491.9211 * s2_t01 * s10_t2 * s10_t4 * s18_t19 * s10_t5
-            + 1.8191888 * dx * s2_t00 * s10_t6
-            + 2983.8423 * s2_t01 * s10_t3 * s18_t19 * s10_t6 + 1.25e-6;
-        let d0_2 = 0.005 * s18_t04 * s18_t09 - 0.01953125 * dx * dy * s2_t09
-            + 0.005 * s18_t06 * s18_t10 + 0.005 * s18_t05 * s18_t11
-            - 76.293945 * dy * s2_t11 * s2_t12
-            + 152.58789 * dy * s2_t07 * s2_t09 * s2_t11
-            - 76.293945 * dx * s2_t12 * s2_t13
-            + 152.58789 * dx * s2_t07 * s2_t09 * s2_t13
-            - 0.009765625 * dx * dy * s2_t07 * s2_t08 + 0.01953125 * dx * dy * s2_t07
-            - 0.04932297 * dx * dy * s6_t2 * s6_t4 * s6_t5 * s18_t19
-            + 0.0037278617 * dy * s2_t00 * s6_t6
-            + 0.09864594 * dx * dy * s6_t3 * s6_t6 * s18_t19
-            - 135.63368 * dx * dy * s8_t2 * s8_t4 * s18_t19 * s8_t5
-            + 0.5208333 * dy * s2_t00 * s8_t6
-            + 271.26736 * dx * dy * s8_t3 * s18_t19 * s8_t6
-            - 1491.9211 * dx * dy * s10_t2 * s10_t4 * s18_t19 * s10_t5
-            + 1.8191888 * dy * s2_t00 * s10_t6
-            + 2983.8423 * dx * dy * s10_t3 * s18_t19 * s10_t6;
-        let d0_3 = 0.005 * s18_t07 * s18_t09 + 0.005 * s18_t08 * s18_t10
-            - 0.00015 * s2_t08 + 0.625 * dx * s2_t00 * s2_t08 * s2_t08 * s2_t08
-            - 0.3125 * dx * s2_t00 * s2_t07 * s2_t08
-            + 1.171875 * s2_t01 * s2_t07 * s2_t08
-            + 2441.4063 * s2_t00 * s2_t08 * s2_t11 * s2_t12
-            + 1.171875 * s2_t02 * s2_t07 * s2_t08
-            + 2441.4063 * dx * s2_t00 * s2_t02 * s2_t08 * s2_t12 - 1.878361e-5 * s6_t4
-            - 0.00013333333 * s8_t4 - 0.00014788305 * s10_t4;
-        let d1_1 = 0.005 * s18_t03 * s18_t03 + s18_t12 + 0.005 * s18_t02 * s18_t02
-            + s18_t13 + s18_t14 + s18_t15 + 9536.743 * s2_t12 * s3_t00
-            + 38146.973 * s3_t00 * s3_t02 - 2.4414063 * s2_t02 * s2_t07
-            + 4.8828125 * s2_t02 * s2_t09 - 38146.973 * s2_t07 * s2_t09 * s3_t00
-            + 0.61035156 * s2_t02 * s2_t12 + s18_t24
-            + 34.475475 * s3_t01 * s6_t3 * s18_t19 * s7_t0
-            - 0.6948476 * s2_t01 * s6_t5 * s18_t19 * s18_t22 + s18_t25
-            + 2.7793903 * s2_t01 * s18_t19 * s18_t23 + s18_t30
-            + 8278423.0 * s3_t01 * s8_t3 * s18_t19 * s9_t0
-            - 8477.105 * s2_t01 * s18_t19 * s8_t5 * s18_t28 + s18_t31
-            + 33908.42 * s2_t01 * s18_t19 * s18_t29 + s18_t36
-            + 508891170.0 * s3_t01 * s10_t3 * s18_t19 * s11_t0
-            - 165472.39 * s2_t01 * s18_t19 * s10_t5 * s18_t34 + s18_t37
-            + 661889.56 * s2_t01 * s18_t19 * s18_t35 + 0.00015625;
-        let d1_2 = 0.005 * s18_t03 * s18_t04 + 0.005 * s18_t04 * s18_t06
-            + 0.005 * s18_t02 * s18_t05 - 9536.743 * dy * s2_t11 * s2_t12
-            - 38146.973 * dy * s2_t11 * s3_t02
-            + 38146.973 * dy * s2_t07 * s2_t09 * s2_t11 - 9536.743 * dx * s2_t12 * s2_t13
-            - 38146.973 * dx * s2_t13 * s3_t02
-            + 38146.973 * dx * s2_t07 * s2_t09 * s2_t13 - 0.61035156 * dx * dy * s2_t12
-            + 2.4414063 * dx * dy * s2_t07 - 4.8828125 * dx * dy * s2_t09
-            + 34.475475 * dy * s2_t11 * s6_t3 * s18_t19 * s7_t0
-            + 34.475475 * dx * s2_t13 * s6_t3 * s18_t19 * s7_t0
-            + 2.7793903 * dx * dy * s18_t19 * s18_t23
-            - 0.6948476 * dx * dy * s6_t5 * s18_t19 * s18_t22
-            + 8278423.0 * dy * s2_t11 * s8_t3 * s18_t19 * s9_t0
-            + 8278423.0 * dx * s2_t13 * s8_t3 * s18_t19 * s9_t0
-            + 33908.42 * dx * dy * s18_t19 * s18_t29
-            - 8477.105 * dx * dy * s18_t19 * s8_t5 * s18_t28
-            + 508891170.0 * dy * s2_t11 * s10_t3 * s18_t19 * s11_t0
-            + 508891170.0 * dx * s2_t13 * s10_t3 * s18_t19 * s11_t0
-            + 661889.56 * dx * dy * s18_t19 * s18_t35
-            - 165472.39 * dx * dy * s18_t19 * s10_t5 * s18_t34;
-        let d1_3 = 0.005 * s18_t03 * s18_t07 + 0.005 * s18_t04 * s18_t08
-            - 78.125 * dx * s2_t00 * s2_t08 * s2_t09
-            + 39.0625 * dx * s2_t00 * s2_t07 * s2_t14
-            - 305175.78 * s2_t00 * s2_t06 * s2_t10 * s2_t11 * s2_t14
-            - 305175.78 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t10 * s2_t14
-            + 610351.56 * s2_t00 * s2_t07 * s2_t08 * s2_t09 * s2_t11
-            + 610351.56 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t08 * s2_t09
-            + 0.0035011352 * dx * s2_t00 * s18_t21
-            - 0.3474238 * s2_t00 * s2_t11 * s6_t5 * s18_t22
-            - 0.3474238 * dx * s2_t00 * s2_t02 * s6_t5 * s18_t22
-            - 0.014004541 * dx * s2_t00 * s6_t4 * s6_t6
-            + 2.1701388 * dx * s2_t00 * s18_t27
-            - 4238.5527 * s2_t00 * s2_t11 * s8_t5 * s18_t28
-            - 4238.5527 * dx * s2_t00 * s2_t02 * s8_t5 * s18_t28
-            - 8.680555 * dx * s2_t00 * s8_t4 * s8_t6 + 13.45136 * dx * s2_t00 * s18_t33
-            - 82736.195 * s2_t00 * s2_t11 * s10_t5 * s18_t34
-            - 82736.195 * dx * s2_t00 * s2_t02 * s10_t5 * s18_t34
-            - 53.80544 * dx * s2_t00 * s10_t4 * s10_t6;
-        let d2_2 = s18_t12 + s18_t13 + s18_t14 + s18_t15 + 0.005 * s18_t06 * s18_t06
-            + 0.005 * s18_t05 * s18_t05 + 9536.743 * s2_t12 * s3_t01
-            + 38146.973 * s3_t01 * s3_t02 - 2.4414063 * s2_t01 * s2_t07
-            + 4.8828125 * s2_t01 * s2_t09 - 38146.973 * s2_t07 * s2_t09 * s3_t01
-            + 0.61035156 * s2_t01 * s2_t12 + s18_t24 + s18_t25
-            + 34.475475 * s3_t00 * s6_t3 * s18_t19 * s7_t0
-            - 0.6948476 * s2_t02 * s6_t5 * s18_t19 * s18_t22
-            + 2.7793903 * s2_t02 * s18_t19 * s18_t23 + s18_t30 + s18_t31
-            + 8278423.0 * s3_t00 * s8_t3 * s18_t19 * s9_t0
-            - 8477.105 * s2_t02 * s18_t19 * s8_t5 * s18_t28
-            + 33908.42 * s2_t02 * s18_t19 * s18_t29 + s18_t36 + s18_t37
-            + 508891170.0 * s3_t00 * s10_t3 * s18_t19 * s11_t0
-            - 165472.39 * s2_t02 * s18_t19 * s10_t5 * s18_t34
-            + 661889.56 * s2_t02 * s18_t19 * s18_t35 + 0.00015625;
-        let d2_3 = 0.005 * s18_t04 * s18_t07 + 0.005 * s18_t06 * s18_t08
-            - 78.125 * dy * s2_t00 * s2_t08 * s2_t09
-            - 305175.78 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t10 * s2_t14
-            + 39.0625 * dy * s2_t00 * s2_t07 * s2_t14
-            - 305175.78 * s2_t00 * s2_t06 * s2_t10 * s2_t13 * s2_t14
-            + 610351.56 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t08 * s2_t09
-            + 610351.56 * s2_t00 * s2_t07 * s2_t08 * s2_t09 * s2_t13
-            - 0.3474238 * dy * s2_t00 * s2_t01 * s6_t5 * s18_t22
-            + 0.0035011352 * dy * s2_t00 * s18_t21
-            - 0.3474238 * s2_t00 * s2_t13 * s6_t5 * s18_t22
-            - 0.014004541 * dy * s2_t00 * s6_t4 * s6_t6
-            - 4238.5527 * dy * s2_t00 * s2_t01 * s8_t5 * s18_t28
-            + 2.1701388 * dy * s2_t00 * s18_t27
-            - 4238.5527 * s2_t00 * s2_t13 * s8_t5 * s18_t28
-            - 8.680555 * dy * s2_t00 * s8_t4 * s8_t6
-            - 82736.195 * dy * s2_t00 * s2_t01 * s10_t5 * s18_t34
-            + 13.45136 * dy * s2_t00 * s18_t33
-            - 82736.195 * s2_t00 * s2_t13 * s10_t5 * s18_t34
-            - 53.80544 * dy * s2_t00 * s10_t4 * s10_t6;
-        let d3_3 = 1220703.1 * s2_t01 * s2_t02 * s2_t12 * s2_t14
-            + 3576278800.0 * s2_t02 * s3_t01 * s18_t17
-            - 610351.56 * s2_t01 * s2_t02 * s18_t16
-            + 3576278800.0 * s2_t01 * s3_t00 * s18_t17
-            + 610351.56 * s2_t12 * s3_t00 * s2_t14 - 78.125 * s2_t02 * s2_t07 * s2_t14
-            - 305175.78 * s3_t00 * s18_t16 + 78.125 * s2_t02 * s18_t18
-            + 1192092900.0 * s18_t17 * dy * dy * dy * dy * dy * dy
-            + 19.53125 * s2_t02 * s2_t12 + 610351.56 * s2_t12 * s3_t01 * s2_t14
-            - 78.125 * s2_t01 * s2_t07 * s2_t14 - 305175.78 * s3_t01 * s18_t16
-            + 78.125 * s2_t01 * s18_t18
-            + 1192092900.0 * dx * dx * dx * dx * dx * dx * s18_t17
-            + 19.53125 * s2_t01 * s2_t12 + 0.005 * s2_t14
-            + 0.0035011352 * s2_t01 * s18_t21 + 0.0035011352 * s2_t02 * s18_t21
-            + 7.0564805e-5 * s18_t20 + 2.1701388 * s2_t01 * s18_t27
-            + 2.1701388 * s2_t02 * s18_t27 + 0.0022222223 * s18_t26
-            + 13.45136 * s2_t01 * s18_t33 + 13.45136 * s2_t02 * s18_t33
-            + 0.0043738796 * s18_t32;
+        let s18_t15 = 915527.4 * dy * s3_t1 * s18_t01 - 117.1875 * dx * dy * s1_t4
+            + 915527.4 * dx * s18_t01 * s3_t2 + 3.75 * dy * s1_t5
+            + 234.375 * dx * dy * s18_t04;
+        let s18_t16 = 125.0 * dx * s4_t0 * s18_t04 - 62.5 * dx * s4_t0 * s1_t4
+            + 234.375 * s1_t0 * s1_t4 + 488281.25 * s4_t0 * s3_t1 * s18_t01
+            + 234.375 * s1_t1 * s1_t4 + 488281.25 * dx * s4_t0 * s1_t1 * s18_t01 - 0.03;
+        let s18_t17 = 0.005 * s18_t09 * s18_t09;
+        let s18_t18 = 9536.743 * s1_t0 * s1_t1 * s18_t01;
+        let s18_t19 = s2_t0 * s2_t0;
+        let s18_t20 = 38146.973 * s1_t0 * s1_t1 * s18_t19;
+        let s18_t21 = -38146.973 * s1_t0 * s1_t1 * s1_t4 * s2_t0;
+        let s18_t22 = s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3;
+        let s18_t23 = s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3 * s1_t3;
+        let s18_t24 = s1_t5 * s1_t5 * s1_t5 * s1_t5;
+        let s18_t25 = s4_t0 * s4_t0;
+        let s18_t26 = s7_t04 * s7_t04;
+        let s18_t27 = s7_t02 * s7_t02 * s7_t02 * s7_t02;
+        let s18_t28 = s7_t02 * s7_t02 * s7_t02;
+        let s18_t29 = s7_t06 * s7_t06;
+        let s18_t30 = 0.0035011352 * s18_t25 * s18_t27;
+        let s18_t31 = 34.475475 * s1_t0 * s1_t1 * s7_t03 * s18_t25 * s7_t07;
+        let s18_t32 = s8_t04 * s8_t04;
+        let s18_t33 = s8_t02 * s8_t02 * s8_t02 * s8_t02;
+        let s18_t34 = s8_t02 * s8_t02 * s8_t02;
+        let s18_t35 = s8_t06 * s8_t06;
+        let s18_t36 = 2.1701388 * s18_t25 * s18_t33;
+        let s18_t37 = 8278423.0 * s1_t0 * s1_t1 * s8_t03 * s18_t25 * s8_t07;
+        let s18_t38 = s9_t04 * s9_t04;
+        let s18_t39 = s9_t02 * s9_t02 * s9_t02 * s9_t02;
+        let s18_t40 = s9_t02 * s9_t02 * s9_t02;
+        let s18_t41 = s9_t06 * s9_t06;
+        let s18_t42 = 13.45136 * s18_t25 * s18_t39;
+        let s18_t43 = 508891170.0 * s1_t0 * s1_t1 * s9_t03 * s18_t25 * s9_t07;
+        let d0_0 = 0.005 * s18_t14 * s18_t14 + 0.005 * s18_t15 * s18_t15
+            + 0.005 * s18_t16 * s18_t16 + 0.61035156 * s1_t0 * s1_t1 * s18_t01
+            + 0.61035156 * s18_t01 * s18_t02 - 0.00015625 * s1_t1 * s1_t4
+            + 0.00015625 * s1_t1 * s18_t04 + 7.0564805e-5 * s18_t25 * s18_t26
+            + 0.0035011352 * s1_t0 * s18_t25 * s18_t27
+            + 0.00026461802 * dx * s4_t0 * s7_t03 + 0.0022222223 * s18_t25 * s18_t32
+            + 2.1701388 * s1_t0 * s18_t25 * s18_t33 + 0.008333334 * dx * s4_t0 * s8_t03
+            + 0.0043738796 * s18_t25 * s18_t38 + 13.45136 * s1_t0 * s18_t25 * s18_t39
+            + 0.016402049 * dx * s4_t0 * s9_t03 + 2.101e-5;
+        let d0_1 = 0.01953125 * s1_t1 * s2_t0 + 0.005 * s18_t08 * s18_t14
+            + 0.005 * s18_t09 * s18_t15 + 0.005 * s18_t07 * s18_t16
+            + 76.293945 * s1_t0 * s1_t1 * s18_t01
+            - 152.58789 * s1_t0 * s1_t1 * s1_t4 * s2_t0 + 76.293945 * s18_t01 * s18_t02
+            - 152.58789 * s1_t4 * s2_t0 * s18_t02 - 0.01953125 * s1_t1 * s1_t4
+            + 0.009765625 * s1_t1 * s1_t4 * s1_t5
+            + 0.0004970482 * s7_t03 * s7_t04 * s18_t25
+            - 0.04932297 * s1_t0 * s7_t02 * s7_t04 * s7_t05 * s18_t25
+            + 0.0037278617 * dx * s4_t0 * s7_t06
+            + 0.09864594 * s1_t0 * s7_t03 * s7_t06 * s18_t25
+            + 0.06944445 * s8_t03 * s8_t04 * s18_t25
+            - 135.63368 * s1_t0 * s8_t02 * s8_t04 * s18_t25 * s8_t05
+            + 0.5208333 * dx * s4_t0 * s8_t06
+            + 271.26736 * s1_t0 * s8_t03 * s18_t25 * s8_t06
+            + 0.24255851 * s9_t03 * s9_t04 * s18_t25
+            - 1491.9211 * s1_t0 * s9_t02 * s9_t04 * s18_t25 * s9_t05
+            + 1.8191888 * dx * s4_t0 * s9_t06
+            + 2983.8423 * s1_t0 * s9_t03 * s18_t25 * s9_t06 + 1.25e-6;
+        let d0_2 = 0.005 * s18_t09 * s18_t14 - 0.01953125 * dx * dy * s2_t0
+            + 0.005 * s18_t11 * s18_t15 + 0.005 * s18_t10 * s18_t16
+            - 76.293945 * dy * s3_t1 * s18_t01 + 152.58789 * dy * s1_t4 * s2_t0 * s3_t1
+            - 76.293945 * dx * s18_t01 * s3_t2 + 152.58789 * dx * s1_t4 * s2_t0 * s3_t2
+            - 0.009765625 * dx * dy * s1_t4 * s1_t5 + 0.01953125 * dx * dy * s1_t4
+            - 0.04932297 * dx * dy * s7_t02 * s7_t04 * s7_t05 * s18_t25
+            + 0.0037278617 * dy * s4_t0 * s7_t06
+            + 0.09864594 * dx * dy * s7_t03 * s7_t06 * s18_t25
+            - 135.63368 * dx * dy * s8_t02 * s8_t04 * s18_t25 * s8_t05
+            + 0.5208333 * dy * s4_t0 * s8_t06
+            + 271.26736 * dx * dy * s8_t03 * s18_t25 * s8_t06
+            - 1491.9211 * dx * dy * s9_t02 * s9_t04 * s18_t25 * s9_t05
+            + 1.8191888 * dy * s4_t0 * s9_t06
+            + 2983.8423 * dx * dy * s9_t03 * s18_t25 * s9_t06;
+        let d0_3 = 0.005 * s18_t12 * s18_t14 + 0.005 * s18_t13 * s18_t15
+            - 0.00015 * s1_t5 + 0.625 * dx * s4_t0 * s1_t5 * s1_t5 * s1_t5
+            - 0.3125 * dx * s4_t0 * s1_t4 * s1_t5 + 1.171875 * s1_t0 * s1_t4 * s1_t5
+            + 2441.4063 * s4_t0 * s1_t5 * s3_t1 * s18_t01
+            + 1.171875 * s1_t1 * s1_t4 * s1_t5
+            + 2441.4063 * dx * s4_t0 * s1_t1 * s1_t5 * s18_t01 - 1.878361e-5 * s7_t04
+            - 0.00013333333 * s8_t04 - 0.00014788305 * s9_t04;
+        let d1_1 = 0.005 * s18_t08 * s18_t08 + s18_t17 + 0.005 * s18_t07 * s18_t07
+            + s18_t18 + s18_t20 + s18_t21 + 9536.743 * s18_t01 * s18_t02
+            + 38146.973 * s18_t02 * s18_t19 - 2.4414063 * s1_t1 * s1_t4
+            + 4.8828125 * s1_t1 * s2_t0 - 38146.973 * s1_t4 * s2_t0 * s18_t02
+            + 0.61035156 * s1_t1 * s18_t01 + s18_t30
+            + 34.475475 * s18_t03 * s7_t03 * s18_t25 * s7_t07
+            - 0.6948476 * s1_t0 * s7_t05 * s18_t25 * s18_t28 + s18_t31
+            + 2.7793903 * s1_t0 * s18_t25 * s18_t29 + s18_t36
+            + 8278423.0 * s18_t03 * s8_t03 * s18_t25 * s8_t07
+            - 8477.105 * s1_t0 * s18_t25 * s8_t05 * s18_t34 + s18_t37
+            + 33908.42 * s1_t0 * s18_t25 * s18_t35 + s18_t42
+            + 508891170.0 * s18_t03 * s9_t03 * s18_t25 * s9_t07
+            - 165472.39 * s1_t0 * s18_t25 * s9_t05 * s18_t40 + s18_t43
+            + 661889.56 * s1_t0 * s18_t25 * s18_t41 + 0.00015625;
+        let d1_2 = 0.005 * s18_t08 * s18_t09 + 0.005 * s18_t09 * s18_t11
+            + 0.005 * s18_t07 * s18_t10 - 9536.743 * dy * s3_t1 * s18_t01
+            - 38146.973 * dy * s3_t1 * s18_t19 + 38146.973 * dy * s1_t4 * s2_t0 * s3_t1
+            - 9536.743 * dx * s18_t01 * s3_t2 - 38146.973 * dx * s3_t2 * s18_t19
+            + 38146.973 * dx * s1_t4 * s2_t0 * s3_t2 - 0.61035156 * dx * dy * s18_t01
+            + 2.4414063 * dx * dy * s1_t4 - 4.8828125 * dx * dy * s2_t0
+            + 34.475475 * dy * s3_t1 * s7_t03 * s18_t25 * s7_t07
+            + 34.475475 * dx * s3_t2 * s7_t03 * s18_t25 * s7_t07
+            + 2.7793903 * dx * dy * s18_t25 * s18_t29
+            - 0.6948476 * dx * dy * s7_t05 * s18_t25 * s18_t28
+            + 8278423.0 * dy * s3_t1 * s8_t03 * s18_t25 * s8_t07
+            + 8278423.0 * dx * s3_t2 * s8_t03 * s18_t25 * s8_t07
+            + 33908.42 * dx * dy * s18_t25 * s18_t35
+            - 8477.105 * dx * dy * s18_t25 * s8_t05 * s18_t34
+            + 508891170.0 * dy * s3_t1 * s9_t03 * s18_t25 * s9_t07
+            + 508891170.0 * dx * s3_t2 * s9_t03 * s18_t25 * s9_t07
+            + 661889.56 * dx * dy * s18_t25 * s18_t41
+            - 165472.39 * dx * dy * s18_t25 * s9_t05 * s18_t40;
+        let d1_3 = 0.005 * s18_t08 * s18_t12 + 0.005 * s18_t09 * s18_t13
+            - 78.125 * dx * s4_t0 * s1_t5 * s2_t0
+            + 39.0625 * dx * s4_t0 * s1_t4 * s18_t04
+            - 305175.78 * s4_t0 * s1_t3 * s3_t0 * s3_t1 * s18_t04
+            - 305175.78 * dx * s4_t0 * s1_t1 * s1_t3 * s3_t0 * s18_t04
+            + 610351.56 * s4_t0 * s1_t4 * s1_t5 * s2_t0 * s3_t1
+            + 610351.56 * dx * s4_t0 * s1_t1 * s1_t4 * s1_t5 * s2_t0
+            + 0.0035011352 * dx * s4_t0 * s18_t27
+            - 0.3474238 * s4_t0 * s3_t1 * s7_t05 * s18_t28
+            - 0.3474238 * dx * s4_t0 * s1_t1 * s7_t05 * s18_t28
+            - 0.014004541 * dx * s4_t0 * s7_t04 * s7_t06
+            + 2.1701388 * dx * s4_t0 * s18_t33
+            - 4238.5527 * s4_t0 * s3_t1 * s8_t05 * s18_t34
+            - 4238.5527 * dx * s4_t0 * s1_t1 * s8_t05 * s18_t34
+            - 8.680555 * dx * s4_t0 * s8_t04 * s8_t06 + 13.45136 * dx * s4_t0 * s18_t39
+            - 82736.195 * s4_t0 * s3_t1 * s9_t05 * s18_t40
+            - 82736.195 * dx * s4_t0 * s1_t1 * s9_t05 * s18_t40
+            - 53.80544 * dx * s4_t0 * s9_t04 * s9_t06;
+        let d2_2 = s18_t17 + s18_t18 + s18_t20 + s18_t21 + 0.005 * s18_t11 * s18_t11
+            + 0.005 * s18_t10 * s18_t10 + 9536.743 * s18_t01 * s18_t03
+            + 38146.973 * s18_t03 * s18_t19 - 2.4414063 * s1_t0 * s1_t4
+            + 4.8828125 * s1_t0 * s2_t0 - 38146.973 * s1_t4 * s2_t0 * s18_t03
+            + 0.61035156 * s1_t0 * s18_t01 + s18_t30 + s18_t31
+            + 34.475475 * s18_t02 * s7_t03 * s18_t25 * s7_t07
+            - 0.6948476 * s1_t1 * s7_t05 * s18_t25 * s18_t28
+            + 2.7793903 * s1_t1 * s18_t25 * s18_t29 + s18_t36 + s18_t37
+            + 8278423.0 * s18_t02 * s8_t03 * s18_t25 * s8_t07
+            - 8477.105 * s1_t1 * s18_t25 * s8_t05 * s18_t34
+            + 33908.42 * s1_t1 * s18_t25 * s18_t35 + s18_t42 + s18_t43
+            + 508891170.0 * s18_t02 * s9_t03 * s18_t25 * s9_t07
+            - 165472.39 * s1_t1 * s18_t25 * s9_t05 * s18_t40
+            + 661889.56 * s1_t1 * s18_t25 * s18_t41 + 0.00015625;
+        let d2_3 = 0.005 * s18_t09 * s18_t12 + 0.005 * s18_t11 * s18_t13
+            - 78.125 * dy * s4_t0 * s1_t5 * s2_t0
+            - 305175.78 * dy * s4_t0 * s1_t0 * s1_t3 * s3_t0 * s18_t04
+            + 39.0625 * dy * s4_t0 * s1_t4 * s18_t04
+            - 305175.78 * s4_t0 * s1_t3 * s3_t0 * s3_t2 * s18_t04
+            + 610351.56 * dy * s4_t0 * s1_t0 * s1_t4 * s1_t5 * s2_t0
+            + 610351.56 * s4_t0 * s1_t4 * s1_t5 * s2_t0 * s3_t2
+            - 0.3474238 * dy * s4_t0 * s1_t0 * s7_t05 * s18_t28
+            + 0.0035011352 * dy * s4_t0 * s18_t27
+            - 0.3474238 * s4_t0 * s3_t2 * s7_t05 * s18_t28
+            - 0.014004541 * dy * s4_t0 * s7_t04 * s7_t06
+            - 4238.5527 * dy * s4_t0 * s1_t0 * s8_t05 * s18_t34
+            + 2.1701388 * dy * s4_t0 * s18_t33
+            - 4238.5527 * s4_t0 * s3_t2 * s8_t05 * s18_t34
+            - 8.680555 * dy * s4_t0 * s8_t04 * s8_t06
+            - 82736.195 * dy * s4_t0 * s1_t0 * s9_t05 * s18_t40
+            + 13.45136 * dy * s4_t0 * s18_t39
+            - 82736.195 * s4_t0 * s3_t2 * s9_t05 * s18_t40
+            - 53.80544 * dy * s4_t0 * s9_t04 * s9_t06;
+        let d3_3 = 1220703.1 * s1_t0 * s1_t1 * s18_t01 * s18_t04
+            + 3576278800.0 * s1_t1 * s18_t03 * s18_t23
+            - 610351.56 * s1_t0 * s1_t1 * s18_t22
+            + 3576278800.0 * s1_t0 * s18_t02 * s18_t23
+            + 610351.56 * s18_t01 * s18_t02 * s18_t04 - 78.125 * s1_t1 * s1_t4 * s18_t04
+            - 305175.78 * s18_t02 * s18_t22 + 78.125 * s1_t1 * s18_t24
+            + 1192092900.0 * s18_t23 * dy * dy * dy * dy * dy * dy
+            + 19.53125 * s1_t1 * s18_t01 + 610351.56 * s18_t01 * s18_t03 * s18_t04
+            - 78.125 * s1_t0 * s1_t4 * s18_t04 - 305175.78 * s18_t03 * s18_t22
+            + 78.125 * s1_t0 * s18_t24
+            + 1192092900.0 * dx * dx * dx * dx * dx * dx * s18_t23
+            + 19.53125 * s1_t0 * s18_t01 + 0.005 * s18_t04
+            + 0.0035011352 * s1_t0 * s18_t27 + 0.0035011352 * s1_t1 * s18_t27
+            + 7.0564805e-5 * s18_t26 + 2.1701388 * s1_t0 * s18_t33
+            + 2.1701388 * s1_t1 * s18_t33 + 0.0022222223 * s18_t32
+            + 13.45136 * s1_t0 * s18_t39 + 13.45136 * s1_t1 * s18_t39
+            + 0.0043738796 * s18_t38;
         let b0 = q1_tau + 0.03 * bi_knuckle_fz - bi_knuckle_ny;
         let b1 = dx_tau - 1e-4 * dx_d
-            - 122070310.0 * dx * s2_t00 * s2_t02 * s2_t07 * s2_t09 * bi_tip_fz
-            - 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t11 * bi_tip_fz
-            + 61035156.0 * dx * s2_t00 * s2_t02 * s2_t06 * s2_t08 * s2_t10 * bi_tip_fz
-            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t11 * bi_tip_fz
-            - 7812.5 * dx * s2_t00 * s2_t07 * s2_t08 * bi_tip_fz
-            + 15625.0 * dx * s2_t00 * s2_t09 * bi_tip_fz
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * bi_tip_fy
-            - 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * bi_tip_fy
-            - 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * bi_tip_fy
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * bi_tip_fy
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * bi_tip_fy
-            - 1953125.0 * s2_t00 * s2_t01 * s2_t08 * s2_t09 * bi_tip_fx
-            - 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * bi_tip_fx
-            - 3814697200.0 * s2_t00 * s2_t10 * s3_t01 * s2_t15 * bi_tip_fx
-            + 488281.25 * s2_t00 * s2_t01 * s2_t12 * bi_tip_fx
-            + 488281.25 * s2_t00 * s2_t01 * s2_t06 * s2_t10 * bi_tip_fx
-            - 62.5 * s2_t00 * s2_t07 * bi_tip_fx - 7812.5 * dy * s2_t07 * bi_tip_nz
-            - 1953125.0 * s2_t02 * s2_t09 * bi_soft_ny
-            + 976562.5 * s2_t02 * s2_t07 * bi_soft_ny - 125.0 * bi_soft_ny
-            - 1953125.0 * dx * dy * s2_t09 * bi_soft_nx
-            + 976562.5 * dx * dy * s2_t07 * bi_soft_nx
-            + 22.36717 * dx * s2_t00 * s6_t6 * bi_knuckle_m1_fz
-            + 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * bi_knuckle_m1_fy
-            + 78.775536 * s2_t00 * s2_t01 * s6_t2 * s6_t5 * bi_knuckle_m1_fx
-            - 0.79385406 * s2_t00 * s6_t3 * bi_knuckle_m1_fx
-            + 1953.125 * dx * s2_t00 * s8_t6 * bi_knuckle_m2_fz
-            + 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * bi_knuckle_m2_fy
-            + 30517.578 * s2_t00 * s2_t01 * s8_t2 * s8_t5 * bi_knuckle_m2_fx
-            - 15.625 * s2_t00 * s8_t3 * bi_knuckle_m2_fx
-            + 10915.133 * dx * s2_t00 * s10_t6 * bi_knuckle_m3_fz
-            + 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * bi_knuckle_m3_fy
-            + 302655.6 * s2_t00 * s2_t01 * s10_t2 * s10_t5 * bi_knuckle_m3_fx
-            - 49.206146 * s2_t00 * s10_t3 * bi_knuckle_m3_fx - 50.0 * dx / s2_t00;
+            - 122070310.0 * dx * s4_t0 * s1_t1 * s1_t4 * s2_t0 * bi_tip_fbz
+            - 122070310.0 * s4_t0 * s1_t4 * s2_t0 * s3_t1 * bi_tip_fbz
+            + 61035156.0 * dx * s4_t0 * s1_t1 * s1_t3 * s1_t5 * s3_t0 * bi_tip_fbz
+            + 61035156.0 * s4_t0 * s1_t3 * s1_t5 * s3_t0 * s3_t1 * bi_tip_fbz
+            - 7812.5 * dx * s4_t0 * s1_t4 * s1_t5 * bi_tip_fbz
+            + 15625.0 * dx * s4_t0 * s2_t0 * bi_tip_fbz
+            - 1953125.0 * dx * dy * s4_t0 * s1_t5 * s2_t0 * bi_tip_fby
+            - 3814697200.0 * dx * s4_t0 * s3_t0 * s3_t2 * s18_t05 * bi_tip_fby
+            - 3814697200.0 * dy * s4_t0 * s3_t0 * s3_t1 * s18_t05 * bi_tip_fby
+            + 488281.25 * dx * dy * s4_t0 * s18_t01 * bi_tip_fby
+            + 488281.25 * dx * dy * s4_t0 * s1_t3 * s3_t0 * bi_tip_fby
+            - 1953125.0 * s4_t0 * s1_t0 * s1_t5 * s2_t0 * bi_tip_fbx
+            - 3814697200.0 * s4_t0 * s1_t0 * s1_t1 * s3_t0 * s18_t05 * bi_tip_fbx
+            - 3814697200.0 * s4_t0 * s3_t0 * s18_t03 * s18_t05 * bi_tip_fbx
+            + 488281.25 * s4_t0 * s1_t0 * s18_t01 * bi_tip_fbx
+            + 488281.25 * s4_t0 * s1_t0 * s1_t3 * s3_t0 * bi_tip_fbx
+            - 62.5 * s4_t0 * s1_t4 * bi_tip_fbx - 7812.5 * dy * s1_t4 * bi_tip_nz
+            - 1953125.0 * s1_t1 * s2_t0 * bi_soft_ny
+            + 976562.5 * s1_t1 * s1_t4 * bi_soft_ny - 125.0 * bi_soft_ny
+            - 1953125.0 * dx * dy * s2_t0 * bi_soft_nx
+            + 976562.5 * dx * dy * s1_t4 * bi_soft_nx
+            + 22.36717 * dx * s4_t0 * s7_t06 * bi_knuckle_m1_fbz
+            + 78.775536 * dx * dy * s4_t0 * s7_t02 * s7_t05 * bi_knuckle_m1_fby
+            + 78.775536 * s4_t0 * s1_t0 * s7_t02 * s7_t05 * bi_knuckle_m1_fbx
+            - 0.79385406 * s4_t0 * s7_t03 * bi_knuckle_m1_fbx
+            + 1953.125 * dx * s4_t0 * s8_t06 * bi_knuckle_m2_fbz
+            + 30517.578 * dx * dy * s4_t0 * s8_t02 * s8_t05 * bi_knuckle_m2_fby
+            + 30517.578 * s4_t0 * s1_t0 * s8_t02 * s8_t05 * bi_knuckle_m2_fbx
+            - 15.625 * s4_t0 * s8_t03 * bi_knuckle_m2_fbx
+            + 10915.133 * dx * s4_t0 * s9_t06 * bi_knuckle_m3_fbz
+            + 302655.6 * dx * dy * s4_t0 * s9_t02 * s9_t05 * bi_knuckle_m3_fby
+            + 302655.6 * s4_t0 * s1_t0 * s9_t02 * s9_t05 * bi_knuckle_m3_fbx
+            - 49.206146 * s4_t0 * s9_t03 * bi_knuckle_m3_fbx - 50.0 * dx / s4_t0;
         let b2 = dy_tau - 1e-4 * dy_d
-            - 122070310.0 * s2_t00 * s2_t07 * s2_t09 * s2_t13 * bi_tip_fz
-            - 122070310.0 * dy * s2_t00 * s2_t01 * s2_t07 * s2_t09 * bi_tip_fz
-            + 61035156.0 * s2_t00 * s2_t06 * s2_t08 * s2_t10 * s2_t13 * bi_tip_fz
-            - 7812.5 * dy * s2_t00 * s2_t07 * s2_t08 * bi_tip_fz
-            + 61035156.0 * dy * s2_t00 * s2_t01 * s2_t06 * s2_t08 * s2_t10 * bi_tip_fz
-            + 15625.0 * dy * s2_t00 * s2_t09 * bi_tip_fz
-            - 1953125.0 * s2_t00 * s2_t02 * s2_t08 * s2_t09 * bi_tip_fy
-            - 3814697200.0 * s2_t00 * s2_t10 * s3_t00 * s2_t15 * bi_tip_fy
-            + 488281.25 * s2_t00 * s2_t02 * s2_t12 * bi_tip_fy
-            - 3814697200.0 * s2_t00 * s2_t01 * s2_t02 * s2_t10 * s2_t15 * bi_tip_fy
-            + 488281.25 * s2_t00 * s2_t02 * s2_t06 * s2_t10 * bi_tip_fy
-            - 62.5 * s2_t00 * s2_t07 * bi_tip_fy
-            - 1953125.0 * dx * dy * s2_t00 * s2_t08 * s2_t09 * bi_tip_fx
-            - 3814697200.0 * dx * s2_t00 * s2_t10 * s2_t13 * s2_t15 * bi_tip_fx
-            - 3814697200.0 * dy * s2_t00 * s2_t10 * s2_t11 * s2_t15 * bi_tip_fx
-            + 488281.25 * dx * dy * s2_t00 * s2_t12 * bi_tip_fx
-            + 488281.25 * dx * dy * s2_t00 * s2_t06 * s2_t10 * bi_tip_fx
-            + 7812.5 * dx * s2_t07 * bi_tip_nz
-            + 1953125.0 * dx * dy * s2_t09 * bi_soft_ny
-            - 976562.5 * dx * dy * s2_t07 * bi_soft_ny
-            + 1953125.0 * s2_t01 * s2_t09 * bi_soft_nx
-            - 976562.5 * s2_t01 * s2_t07 * bi_soft_nx + 125.0 * bi_soft_nx
-            + 22.36717 * dy * s2_t00 * s6_t6 * bi_knuckle_m1_fz
-            + 78.775536 * s2_t00 * s2_t02 * s6_t2 * s6_t5 * bi_knuckle_m1_fy
-            - 0.79385406 * s2_t00 * s6_t3 * bi_knuckle_m1_fy
-            + 78.775536 * dx * dy * s2_t00 * s6_t2 * s6_t5 * bi_knuckle_m1_fx
-            + 1953.125 * dy * s2_t00 * s8_t6 * bi_knuckle_m2_fz
-            + 30517.578 * s2_t00 * s2_t02 * s8_t2 * s8_t5 * bi_knuckle_m2_fy
-            - 15.625 * s2_t00 * s8_t3 * bi_knuckle_m2_fy
-            + 30517.578 * dx * dy * s2_t00 * s8_t2 * s8_t5 * bi_knuckle_m2_fx
-            + 10915.133 * dy * s2_t00 * s10_t6 * bi_knuckle_m3_fz
-            + 302655.6 * s2_t00 * s2_t02 * s10_t2 * s10_t5 * bi_knuckle_m3_fy
-            - 49.206146 * s2_t00 * s10_t3 * bi_knuckle_m3_fy
-            + 302655.6 * dx * dy * s2_t00 * s10_t2 * s10_t5 * bi_knuckle_m3_fx
-            - 50.0 * dy / s2_t00;
-        let b3 = dl_tau - 1e-4 * dl_d - s2_t08 * bi_tip_fz
-            + 125.0 * dy * s2_t14 * bi_tip_fy + 488281.25 * s2_t12 * s2_t13 * bi_tip_fy
-            + 488281.25 * dy * s2_t01 * s2_t12 * bi_tip_fy
-            - 62.5 * dy * s2_t07 * bi_tip_fy + 125.0 * dx * s2_t14 * bi_tip_fx
-            + 488281.25 * dx * s2_t02 * s2_t12 * bi_tip_fx
-            + 488281.25 * s2_t11 * s2_t12 * bi_tip_fx - 62.5 * dx * s2_t07 * bi_tip_fx
-            - 0.11270166 * s6_t4 * bi_knuckle_m1_fz
-            - 0.79385406 * dy * s6_t3 * bi_knuckle_m1_fy
-            - 0.79385406 * dx * s6_t3 * bi_knuckle_m1_fx - 0.5 * s8_t4 * bi_knuckle_m2_fz
-            - 15.625 * dy * s8_t3 * bi_knuckle_m2_fy
-            - 15.625 * dx * s8_t3 * bi_knuckle_m2_fx
-            - 0.88729835 * s10_t4 * bi_knuckle_m3_fz
-            - 49.206146 * dy * s10_t3 * bi_knuckle_m3_fy
-            - 49.206146 * dx * s10_t3 * bi_knuckle_m3_fx - 200.0 * dl
-            + 25.0 * (s2_t01 + s2_t02) / (s2_t00 * s2_t00);
+            - 122070310.0 * s4_t0 * s1_t4 * s2_t0 * s3_t2 * bi_tip_fbz
+            - 122070310.0 * dy * s4_t0 * s1_t0 * s1_t4 * s2_t0 * bi_tip_fbz
+            + 61035156.0 * s4_t0 * s1_t3 * s1_t5 * s3_t0 * s3_t2 * bi_tip_fbz
+            - 7812.5 * dy * s4_t0 * s1_t4 * s1_t5 * bi_tip_fbz
+            + 61035156.0 * dy * s4_t0 * s1_t0 * s1_t3 * s1_t5 * s3_t0 * bi_tip_fbz
+            + 15625.0 * dy * s4_t0 * s2_t0 * bi_tip_fbz
+            - 1953125.0 * s4_t0 * s1_t1 * s1_t5 * s2_t0 * bi_tip_fby
+            - 3814697200.0 * s4_t0 * s3_t0 * s18_t02 * s18_t05 * bi_tip_fby
+            + 488281.25 * s4_t0 * s1_t1 * s18_t01 * bi_tip_fby
+            - 3814697200.0 * s4_t0 * s1_t0 * s1_t1 * s3_t0 * s18_t05 * bi_tip_fby
+            + 488281.25 * s4_t0 * s1_t1 * s1_t3 * s3_t0 * bi_tip_fby
+            - 62.5 * s4_t0 * s1_t4 * bi_tip_fby
+            - 1953125.0 * dx * dy * s4_t0 * s1_t5 * s2_t0 * bi_tip_fbx
+            - 3814697200.0 * dx * s4_t0 * s3_t0 * s3_t2 * s18_t05 * bi_tip_fbx
+            - 3814697200.0 * dy * s4_t0 * s3_t0 * s3_t1 * s18_t05 * bi_tip_fbx
+            + 488281.25 * dx * dy * s4_t0 * s18_t01 * bi_tip_fbx
+            + 488281.25 * dx * dy * s4_t0 * s1_t3 * s3_t0 * bi_tip_fbx
+            + 7812.5 * dx * s1_t4 * bi_tip_nz + 1953125.0 * dx * dy * s2_t0 * bi_soft_ny
+            - 976562.5 * dx * dy * s1_t4 * bi_soft_ny
+            + 1953125.0 * s1_t0 * s2_t0 * bi_soft_nx
+            - 976562.5 * s1_t0 * s1_t4 * bi_soft_nx + 125.0 * bi_soft_nx
+            + 22.36717 * dy * s4_t0 * s7_t06 * bi_knuckle_m1_fbz
+            + 78.775536 * s4_t0 * s1_t1 * s7_t02 * s7_t05 * bi_knuckle_m1_fby
+            - 0.79385406 * s4_t0 * s7_t03 * bi_knuckle_m1_fby
+            + 78.775536 * dx * dy * s4_t0 * s7_t02 * s7_t05 * bi_knuckle_m1_fbx
+            + 1953.125 * dy * s4_t0 * s8_t06 * bi_knuckle_m2_fbz
+            + 30517.578 * s4_t0 * s1_t1 * s8_t02 * s8_t05 * bi_knuckle_m2_fby
+            - 15.625 * s4_t0 * s8_t03 * bi_knuckle_m2_fby
+            + 30517.578 * dx * dy * s4_t0 * s8_t02 * s8_t05 * bi_knuckle_m2_fbx
+            + 10915.133 * dy * s4_t0 * s9_t06 * bi_knuckle_m3_fbz
+            + 302655.6 * s4_t0 * s1_t1 * s9_t02 * s9_t05 * bi_knuckle_m3_fby
+            - 49.206146 * s4_t0 * s9_t03 * bi_knuckle_m3_fby
+            + 302655.6 * dx * dy * s4_t0 * s9_t02 * s9_t05 * bi_knuckle_m3_fbx
+            - 50.0 * dy / s4_t0;
+        let b3 = dl_tau - 1e-4 * dl_d - s1_t5 * bi_tip_fbz
+            + 125.0 * dy * s18_t04 * bi_tip_fby
+            + 488281.25 * s18_t01 * s3_t2 * bi_tip_fby
+            + 488281.25 * dy * s1_t0 * s18_t01 * bi_tip_fby
+            - 62.5 * dy * s1_t4 * bi_tip_fby + 125.0 * dx * s18_t04 * bi_tip_fbx
+            + 488281.25 * dx * s1_t1 * s18_t01 * bi_tip_fbx
+            + 488281.25 * s3_t1 * s18_t01 * bi_tip_fbx - 62.5 * dx * s1_t4 * bi_tip_fbx
+            - 0.11270166 * s7_t04 * bi_knuckle_m1_fbz
+            - 0.79385406 * dy * s7_t03 * bi_knuckle_m1_fby
+            - 0.79385406 * dx * s7_t03 * bi_knuckle_m1_fbx
+            - 0.5 * s8_t04 * bi_knuckle_m2_fbz - 15.625 * dy * s8_t03 * bi_knuckle_m2_fby
+            - 15.625 * dx * s8_t03 * bi_knuckle_m2_fbx
+            - 0.88729835 * s9_t04 * bi_knuckle_m3_fbz
+            - 49.206146 * dy * s9_t03 * bi_knuckle_m3_fby
+            - 49.206146 * dx * s9_t03 * bi_knuckle_m3_fbx - 200.0 * dl
+            + 25.0 * (s1_t0 + s1_t1) / (s4_t0 * s4_t0);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -12499,11 +10498,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (1176 ops for this part; `1/2 qd^T D qd` would take 1246).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (940 ops for this part; `1/2 qd^T D qd` would take 1246).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 1176 (216 add, 943 mul, 0 div, 0 trig, 1 sqrt, 16 special).
+    /// Operation count after CSE: 940 (182 add, 741 mul, 0 div, 0 trig, 1 sqrt, 16 special).
     ///
     /// # Arguments
     ///
@@ -12515,264 +10514,238 @@ pub mod f32 {
         let [_, dx, dy, dl] = *q;
         let [q1_d, dx_d, dy_d, dl_d] = *qd;
         // p_: Newton-Euler pass, momentum D qd
-        let p_knuckle_dvz = -0.03 * q1_d;
-        let s1_t00 = dl + 0.06;
-        let s1_t01 = dx * dx;
-        let s1_t02 = dy * dy;
-        let s1_t03 = libm::sqrtf(s1_t01 + s1_t02);
-        let s1_t04 = 125.0 * s1_t03;
-        let s1_t05 = 62.5 * s1_t03;
-        let s1_t06 = sphj0(s1_t05);
-        let s1_t07 = s1_t06 * s1_t06;
-        let s1_t08 = sphj0(s1_t04);
-        let s1_t09 = sphj1(s1_t04);
-        let s1_t10 = sphj1(s1_t05);
-        let s1_t11 = dx * dx * dx;
-        let s1_t12 = s1_t06 * s1_t06 * s1_t06 * s1_t06;
-        let s1_t13 = dy * dy * dy;
-        let s1_t14 = s1_t08 * s1_t08;
-        let s1_t15 = s1_t06 * s1_t06 * s1_t06;
-        let p_soft_dwx = 1953125.0 * dx * dy * s1_t09 * dx_d
-            - 7812.5 * dx * dy * s1_t07 * q1_d - 976562.5 * dx * dy * s1_t07 * dx_d
-            - 125.0 * dy_d + 976562.5 * s1_t01 * s1_t07 * dy_d
-            - 1953125.0 * s1_t01 * s1_t09 * dy_d;
-        let p_soft_dwy = q1_d - 7812.5 * s1_t02 * s1_t07 * q1_d + 125.0 * dx_d
-            - 976562.5 * s1_t02 * s1_t07 * dx_d + 1953125.0 * s1_t02 * s1_t09 * dx_d
-            + 976562.5 * dx * dy * s1_t07 * dy_d - 1953125.0 * dx * dy * s1_t09 * dy_d;
-        let p_soft_dwz = 125.0 * dy * s1_t08 * q1_d + 7812.5 * dy * s1_t07 * dx_d
-            - 7812.5 * dx * s1_t07 * dy_d;
-        let p_soft_dvx = s1_t00 * s1_t08 * q1_d + 62.5 * s1_t00 * s1_t07 * dx_d
-            - 488281.25 * s1_t00 * s1_t01 * s1_t06 * s1_t10 * dx_d
-            - 488281.25 * s1_t00 * s1_t01 * s1_t12 * dx_d
-            + 3814697200.0 * s1_t00 * s1_t10 * dx * dx * dx * dx * s1_t15 * dx_d
-            + 3814697200.0 * s1_t00 * s1_t01 * s1_t02 * s1_t10 * s1_t15 * dx_d
-            + 1953125.0 * s1_t00 * s1_t01 * s1_t08 * s1_t09 * dx_d
-            - 488281.25 * dx * dy * s1_t00 * s1_t06 * s1_t10 * dy_d
-            - 488281.25 * dx * dy * s1_t00 * s1_t12 * dy_d
-            + 3814697200.0 * dy * s1_t00 * s1_t10 * s1_t11 * s1_t15 * dy_d
-            + 3814697200.0 * dx * s1_t00 * s1_t10 * s1_t13 * s1_t15 * dy_d
-            + 1953125.0 * dx * dy * s1_t00 * s1_t08 * s1_t09 * dy_d
-            + 62.5 * dx * s1_t07 * dl_d - 488281.25 * s1_t11 * s1_t12 * dl_d
-            - 488281.25 * dx * s1_t02 * s1_t12 * dl_d - 125.0 * dx * s1_t14 * dl_d
-            - 125.0 * dx * s1_t08 * p_knuckle_dvz;
-        let p_soft_dvy = 3814697200.0 * dy * s1_t00 * s1_t10 * s1_t11 * s1_t15 * dx_d
-            - 488281.25 * dx * dy * s1_t00 * s1_t06 * s1_t10 * dx_d
-            - 488281.25 * dx * dy * s1_t00 * s1_t12 * dx_d
-            + 3814697200.0 * dx * s1_t00 * s1_t10 * s1_t13 * s1_t15 * dx_d
-            + 1953125.0 * dx * dy * s1_t00 * s1_t08 * s1_t09 * dx_d
-            + 62.5 * s1_t00 * s1_t07 * dy_d
-            - 488281.25 * s1_t00 * s1_t02 * s1_t06 * s1_t10 * dy_d
-            + 3814697200.0 * s1_t00 * s1_t01 * s1_t02 * s1_t10 * s1_t15 * dy_d
-            - 488281.25 * s1_t00 * s1_t02 * s1_t12 * dy_d
-            + 3814697200.0 * s1_t00 * s1_t10 * dy * dy * dy * dy * s1_t15 * dy_d
-            + 1953125.0 * s1_t00 * s1_t02 * s1_t08 * s1_t09 * dy_d
-            + 62.5 * dy * s1_t07 * dl_d - 488281.25 * dy * s1_t01 * s1_t12 * dl_d
-            - 488281.25 * s1_t12 * s1_t13 * dl_d - 125.0 * dy * s1_t14 * dl_d
-            - 125.0 * dy * s1_t08 * p_knuckle_dvz;
-        let p_soft_dvz = 125.0 * dx * s1_t00 * s1_t14 * q1_d
-            - 62.5 * dx * s1_t00 * s1_t07 * q1_d
-            + 488281.25 * s1_t00 * s1_t11 * s1_t12 * q1_d
-            + 488281.25 * dx * s1_t00 * s1_t02 * s1_t12 * q1_d
-            - 15625.0 * dx * s1_t00 * s1_t09 * dx_d
-            + 7812.5 * dx * s1_t00 * s1_t07 * s1_t08 * dx_d
-            - 61035156.0 * s1_t00 * s1_t06 * s1_t08 * s1_t10 * s1_t11 * dx_d
-            - 61035156.0 * dx * s1_t00 * s1_t02 * s1_t06 * s1_t08 * s1_t10 * dx_d
-            + 122070310.0 * s1_t00 * s1_t07 * s1_t09 * s1_t11 * dx_d
-            + 122070310.0 * dx * s1_t00 * s1_t02 * s1_t07 * s1_t09 * dx_d
-            - 15625.0 * dy * s1_t00 * s1_t09 * dy_d
-            - 61035156.0 * dy * s1_t00 * s1_t01 * s1_t06 * s1_t08 * s1_t10 * dy_d
-            + 7812.5 * dy * s1_t00 * s1_t07 * s1_t08 * dy_d
-            - 61035156.0 * s1_t00 * s1_t06 * s1_t08 * s1_t10 * s1_t13 * dy_d
-            + 122070310.0 * dy * s1_t00 * s1_t01 * s1_t07 * s1_t09 * dy_d
-            + 122070310.0 * s1_t00 * s1_t07 * s1_t09 * s1_t13 * dy_d + s1_t08 * dl_d
-            + p_knuckle_dvz - 7812.5 * s1_t01 * s1_t07 * p_knuckle_dvz
-            - 7812.5 * s1_t02 * s1_t07 * p_knuckle_dvz;
-        let p_tip_dvx = p_soft_dvx + 0.015 * p_soft_dwy;
-        let p_tip_dvy = p_soft_dvy - 0.015 * p_soft_dwx;
-        let s3_t0 = 14.087708 * s1_t03;
-        let s3_t1 = 7.043854 * s1_t03;
-        let s3_t2 = sphj0(s3_t1);
-        let s3_t3 = s3_t2 * s3_t2;
-        let s3_t4 = sphj0(s3_t0);
-        let s3_t5 = sphj1(s3_t1);
-        let s3_t6 = sphj1(s3_t0);
-        let p_knuckle_m1_dvx = 0.11270166 * s1_t00 * s3_t4 * q1_d
-            + 0.79385406 * s1_t00 * s3_t3 * dx_d
-            - 78.775536 * s1_t00 * s1_t01 * s3_t2 * s3_t5 * dx_d
-            - 78.775536 * dx * dy * s1_t00 * s3_t2 * s3_t5 * dy_d
-            + 0.79385406 * dx * s3_t3 * dl_d;
-        let p_knuckle_m1_dvy = 0.79385406 * s1_t00 * s3_t3 * dy_d
-            - 78.775536 * dx * dy * s1_t00 * s3_t2 * s3_t5 * dx_d
-            - 78.775536 * s1_t00 * s1_t02 * s3_t2 * s3_t5 * dy_d
-            + 0.79385406 * dy * s3_t3 * dl_d;
-        let p_knuckle_m1_dvz = 0.11270166 * s3_t4 * dl_d
-            - 0.79385406 * dx * s1_t00 * s3_t3 * q1_d
-            - 22.36717 * dx * s1_t00 * s3_t6 * dx_d
-            - 22.36717 * dy * s1_t00 * s3_t6 * dy_d + p_knuckle_dvz;
-        let s4_t0 = 62.5 * s1_t03;
-        let s4_t1 = 31.25 * s1_t03;
-        let s4_t2 = sphj0(s4_t1);
-        let s4_t3 = s4_t2 * s4_t2;
-        let s4_t4 = sphj0(s4_t0);
-        let s4_t5 = sphj1(s4_t1);
-        let s4_t6 = sphj1(s4_t0);
-        let p_knuckle_m2_dvx = 0.5 * s1_t00 * s4_t4 * q1_d
-            + 15.625 * s1_t00 * s4_t3 * dx_d
-            - 30517.578 * s1_t00 * s1_t01 * s4_t2 * s4_t5 * dx_d
-            - 30517.578 * dx * dy * s1_t00 * s4_t2 * s4_t5 * dy_d
-            + 15.625 * dx * s4_t3 * dl_d;
-        let p_knuckle_m2_dvy = 15.625 * s1_t00 * s4_t3 * dy_d
-            - 30517.578 * dx * dy * s1_t00 * s4_t2 * s4_t5 * dx_d
-            - 30517.578 * s1_t00 * s1_t02 * s4_t2 * s4_t5 * dy_d
-            + 15.625 * dy * s4_t3 * dl_d;
-        let p_knuckle_m2_dvz = 0.5 * s4_t4 * dl_d - 15.625 * dx * s1_t00 * s4_t3 * q1_d
-            - 1953.125 * dx * s1_t00 * s4_t6 * dx_d
-            - 1953.125 * dy * s1_t00 * s4_t6 * dy_d + p_knuckle_dvz;
-        let s5_t0 = 110.91229 * s1_t03;
-        let s5_t1 = 55.456146 * s1_t03;
-        let s5_t2 = sphj0(s5_t1);
-        let s5_t3 = s5_t2 * s5_t2;
-        let s5_t4 = sphj0(s5_t0);
-        let s5_t5 = sphj1(s5_t1);
-        let s5_t6 = sphj1(s5_t0);
-        let p_knuckle_m3_dvx = 0.88729835 * s1_t00 * s5_t4 * q1_d
-            + 49.206146 * s1_t00 * s5_t3 * dx_d
-            - 302655.6 * s1_t00 * s1_t01 * s5_t2 * s5_t5 * dx_d
-            - 302655.6 * dx * dy * s1_t00 * s5_t2 * s5_t5 * dy_d
-            + 49.206146 * dx * s5_t3 * dl_d;
-        let p_knuckle_m3_dvy = 49.206146 * s1_t00 * s5_t3 * dy_d
-            - 302655.6 * dx * dy * s1_t00 * s5_t2 * s5_t5 * dx_d
-            - 302655.6 * s1_t00 * s1_t02 * s5_t2 * s5_t5 * dy_d
-            + 49.206146 * dy * s5_t3 * dl_d;
-        let p_knuckle_m3_dvz = 0.88729835 * s5_t4 * dl_d
-            - 49.206146 * dx * s1_t00 * s5_t3 * q1_d
-            - 10915.133 * dx * s1_t00 * s5_t6 * dx_d
-            - 10915.133 * dy * s1_t00 * s5_t6 * dy_d + p_knuckle_dvz;
-        let p_knuckle_m3_fx = 0.0055555557 * p_knuckle_m3_dvx;
-        let p_knuckle_m3_fy = 0.0055555557 * p_knuckle_m3_dvy;
-        let p_knuckle_m3_fz = 0.0055555557 * p_knuckle_m3_dvz;
-        let p_knuckle_m2_fx = 0.008888889 * p_knuckle_m2_dvx;
-        let p_knuckle_m2_fy = 0.008888889 * p_knuckle_m2_dvy;
-        let p_knuckle_m2_fz = 0.008888889 * p_knuckle_m2_dvz;
-        let p_knuckle_m1_fx = 0.0055555557 * p_knuckle_m1_dvx;
-        let p_knuckle_m1_fy = 0.0055555557 * p_knuckle_m1_dvy;
-        let p_knuckle_m1_fz = 0.0055555557 * p_knuckle_m1_dvz;
+        let p_knuckle_az = -0.03 * q1_d;
+        let s1_t0 = dx * dx;
+        let s1_t1 = dy * dy;
+        let s1_t2 = libm::sqrtf(s1_t0 + s1_t1);
+        let s1_t3 = sphj0(62.5 * s1_t2);
+        let s1_t4 = s1_t3 * s1_t3;
+        let s1_t5 = sphj0(125.0 * s1_t2);
+        let s1_t6 = -7812.5 * s1_t0 * s1_t4;
+        let s1_t7 = -7812.5 * s1_t1 * s1_t4;
+        let s1_t8 = -7812.5 * dx * dy * s1_t4;
+        let p_soft_r00 = s1_t6 + 1.0;
+        let p_soft_r01 = s1_t8;
+        let p_soft_r02 = 125.0 * dx * s1_t5;
+        let p_soft_r10 = s1_t8;
+        let p_soft_r11 = s1_t7 + 1.0;
+        let p_soft_r12 = 125.0 * dy * s1_t5;
+        let p_soft_r20 = -125.0 * dx * s1_t5;
+        let p_soft_r21 = -125.0 * dy * s1_t5;
+        let p_soft_r22 = s1_t6 + s1_t7 + 1.0;
+        let s2_t0 = sphj1(125.0 * s1_t2);
+        let p_soft_dwx = 1953125.0 * dx * dy * s2_t0 * dx_d
+            - 976562.5 * dx * dy * s1_t4 * dx_d - 125.0 * dy_d
+            + 976562.5 * s1_t0 * s1_t4 * dy_d - 1953125.0 * s1_t0 * s2_t0 * dy_d
+            + q1_d * p_soft_r10;
+        let p_soft_dwy = 125.0 * dx_d - 976562.5 * s1_t1 * s1_t4 * dx_d
+            + 1953125.0 * s1_t1 * s2_t0 * dx_d + 976562.5 * dx * dy * s1_t4 * dy_d
+            - 1953125.0 * dx * dy * s2_t0 * dy_d + q1_d * p_soft_r11;
+        let p_soft_dwz = 7812.5 * dy * s1_t4 * dx_d - 7812.5 * dx * s1_t4 * dy_d
+            + q1_d * p_soft_r12;
+        let s3_t0 = dl + 0.06;
+        let s3_t1 = sphj1(62.5 * s1_t2);
+        let p_soft_ux = 62.5 * s3_t0 * s1_t4 * dx_d
+            - 488281.25 * s3_t0 * s1_t0 * s1_t3 * s3_t1 * dx_d
+            - 488281.25 * dx * dy * s3_t0 * s1_t3 * s3_t1 * dy_d
+            + 62.5 * dx * s1_t4 * dl_d + s3_t0 * s1_t5 * q1_d;
+        let p_soft_uy = 62.5 * s3_t0 * s1_t4 * dy_d
+            - 488281.25 * dx * dy * s3_t0 * s1_t3 * s3_t1 * dx_d
+            - 488281.25 * s3_t0 * s1_t1 * s1_t3 * s3_t1 * dy_d
+            + 62.5 * dy * s1_t4 * dl_d;
+        let p_soft_uz = s1_t5 * dl_d - 15625.0 * dx * s3_t0 * s2_t0 * dx_d
+            - 15625.0 * dy * s3_t0 * s2_t0 * dy_d - 62.5 * dx * s3_t0 * s1_t4 * q1_d
+            + p_knuckle_az;
+        let p_soft_ax = p_soft_r00 * p_soft_ux + p_soft_r10 * p_soft_uy
+            + p_soft_r20 * p_soft_uz;
+        let p_soft_ay = p_soft_r01 * p_soft_ux + p_soft_r11 * p_soft_uy
+            + p_soft_r21 * p_soft_uz;
+        let p_soft_az = p_soft_r02 * p_soft_ux + p_soft_r12 * p_soft_uy
+            + p_soft_r22 * p_soft_uz;
+        let p_tip_ux = p_soft_ax + 0.015 * p_soft_dwy;
+        let p_tip_uy = p_soft_ay - 0.015 * p_soft_dwx;
+        let s6_t0 = 14.087708 * s1_t2;
+        let s6_t1 = 7.043854 * s1_t2;
+        let s6_t2 = sphj0(s6_t1);
+        let s6_t3 = s6_t2 * s6_t2;
+        let s6_t4 = sphj0(s6_t0);
+        let s6_t5 = sphj1(s6_t1);
+        let s6_t6 = sphj1(s6_t0);
+        let p_knuckle_m1_ux = 0.79385406 * s3_t0 * s6_t3 * dx_d
+            - 78.775536 * s3_t0 * s1_t0 * s6_t2 * s6_t5 * dx_d
+            - 78.775536 * dx * dy * s3_t0 * s6_t2 * s6_t5 * dy_d
+            + 0.79385406 * dx * s6_t3 * dl_d + 0.11270166 * s3_t0 * s6_t4 * q1_d;
+        let p_knuckle_m1_uy = 0.79385406 * s3_t0 * s6_t3 * dy_d
+            - 78.775536 * dx * dy * s3_t0 * s6_t2 * s6_t5 * dx_d
+            - 78.775536 * s3_t0 * s1_t1 * s6_t2 * s6_t5 * dy_d
+            + 0.79385406 * dy * s6_t3 * dl_d;
+        let p_knuckle_m1_uz = 0.11270166 * s6_t4 * dl_d
+            - 22.36717 * dx * s3_t0 * s6_t6 * dx_d - 22.36717 * dy * s3_t0 * s6_t6 * dy_d
+            - 0.79385406 * dx * s3_t0 * s6_t3 * q1_d + p_knuckle_az;
+        let s7_t0 = 62.5 * s1_t2;
+        let s7_t1 = 31.25 * s1_t2;
+        let s7_t2 = sphj0(s7_t1);
+        let s7_t3 = s7_t2 * s7_t2;
+        let s7_t4 = sphj0(s7_t0);
+        let s7_t5 = sphj1(s7_t1);
+        let s7_t6 = sphj1(s7_t0);
+        let p_knuckle_m2_ux = 15.625 * s3_t0 * s7_t3 * dx_d
+            - 30517.578 * s3_t0 * s1_t0 * s7_t2 * s7_t5 * dx_d
+            - 30517.578 * dx * dy * s3_t0 * s7_t2 * s7_t5 * dy_d
+            + 15.625 * dx * s7_t3 * dl_d + 0.5 * s3_t0 * s7_t4 * q1_d;
+        let p_knuckle_m2_uy = 15.625 * s3_t0 * s7_t3 * dy_d
+            - 30517.578 * dx * dy * s3_t0 * s7_t2 * s7_t5 * dx_d
+            - 30517.578 * s3_t0 * s1_t1 * s7_t2 * s7_t5 * dy_d
+            + 15.625 * dy * s7_t3 * dl_d;
+        let p_knuckle_m2_uz = 0.5 * s7_t4 * dl_d - 1953.125 * dx * s3_t0 * s7_t6 * dx_d
+            - 1953.125 * dy * s3_t0 * s7_t6 * dy_d - 15.625 * dx * s3_t0 * s7_t3 * q1_d
+            + p_knuckle_az;
+        let s8_t0 = 110.91229 * s1_t2;
+        let s8_t1 = 55.456146 * s1_t2;
+        let s8_t2 = sphj0(s8_t1);
+        let s8_t3 = s8_t2 * s8_t2;
+        let s8_t4 = sphj0(s8_t0);
+        let s8_t5 = sphj1(s8_t1);
+        let s8_t6 = sphj1(s8_t0);
+        let p_knuckle_m3_ux = 49.206146 * s3_t0 * s8_t3 * dx_d
+            - 302655.6 * s3_t0 * s1_t0 * s8_t2 * s8_t5 * dx_d
+            - 302655.6 * dx * dy * s3_t0 * s8_t2 * s8_t5 * dy_d
+            + 49.206146 * dx * s8_t3 * dl_d + 0.88729835 * s3_t0 * s8_t4 * q1_d;
+        let p_knuckle_m3_uy = 49.206146 * s3_t0 * s8_t3 * dy_d
+            - 302655.6 * dx * dy * s3_t0 * s8_t2 * s8_t5 * dx_d
+            - 302655.6 * s3_t0 * s1_t1 * s8_t2 * s8_t5 * dy_d
+            + 49.206146 * dy * s8_t3 * dl_d;
+        let p_knuckle_m3_uz = 0.88729835 * s8_t4 * dl_d
+            - 10915.133 * dx * s3_t0 * s8_t6 * dx_d
+            - 10915.133 * dy * s3_t0 * s8_t6 * dy_d
+            - 49.206146 * dx * s3_t0 * s8_t3 * q1_d + p_knuckle_az;
+        let p_knuckle_m3_fbx = 0.0055555557 * p_knuckle_m3_ux;
+        let p_knuckle_m3_fby = 0.0055555557 * p_knuckle_m3_uy;
+        let p_knuckle_m3_fbz = 0.0055555557 * p_knuckle_m3_uz;
+        let p_knuckle_m2_fbx = 0.008888889 * p_knuckle_m2_ux;
+        let p_knuckle_m2_fby = 0.008888889 * p_knuckle_m2_uy;
+        let p_knuckle_m2_fbz = 0.008888889 * p_knuckle_m2_uz;
+        let p_knuckle_m1_fbx = 0.0055555557 * p_knuckle_m1_ux;
+        let p_knuckle_m1_fby = 0.0055555557 * p_knuckle_m1_uy;
+        let p_knuckle_m1_fbz = 0.0055555557 * p_knuckle_m1_uz;
+        let p_tip_fbx = 0.005 * p_tip_ux;
+        let p_tip_fby = 0.005 * p_tip_uy;
+        let p_tip_fbz = 0.005 * p_soft_az;
         let p_tip_nx = 1e-8 * p_soft_dwx;
         let p_tip_ny = 1e-8 * p_soft_dwy;
         let p_tip_nz = 1e-8 * p_soft_dwz;
-        let p_tip_fx = 0.005 * p_tip_dvx;
-        let p_tip_fy = 0.005 * p_tip_dvy;
-        let p_tip_fz = 0.005 * p_soft_dvz;
-        let p_soft_nx = p_tip_nx - 0.015 * p_tip_fy;
-        let p_soft_ny = p_tip_ny + 0.015 * p_tip_fx;
-        let p_knuckle_ny = 3e-6 * q1_d + 0.88729835 * s1_t00 * s5_t4 * p_knuckle_m3_fx
-            - 49.206146 * dx * s1_t00 * s5_t3 * p_knuckle_m3_fz
-            + 0.5 * s1_t00 * s4_t4 * p_knuckle_m2_fx
-            - 15.625 * dx * s1_t00 * s4_t3 * p_knuckle_m2_fz
-            + 0.11270166 * s1_t00 * s3_t4 * p_knuckle_m1_fx
-            - 0.79385406 * dx * s1_t00 * s3_t3 * p_knuckle_m1_fz + p_soft_ny
-            - 7812.5 * dx * dy * s1_t07 * p_soft_nx
-            - 7812.5 * s1_t02 * s1_t07 * p_soft_ny + 125.0 * dy * s1_t08 * p_tip_nz
-            + s1_t00 * s1_t08 * p_tip_fx + 125.0 * dx * s1_t00 * s1_t14 * p_tip_fz
-            + 488281.25 * dx * s1_t00 * s1_t02 * s1_t12 * p_tip_fz
-            + 488281.25 * s1_t00 * s1_t11 * s1_t12 * p_tip_fz
-            - 62.5 * dx * s1_t00 * s1_t07 * p_tip_fz + 0.00015 * p_knuckle_dvz;
-        let p_knuckle_fz = 0.00015 * q1_d + p_knuckle_m3_fz + p_knuckle_m2_fz
-            + p_knuckle_m1_fz + p_tip_fz - 125.0 * dx * s1_t08 * p_tip_fx
-            - 125.0 * dy * s1_t08 * p_tip_fy - 7812.5 * s1_t01 * s1_t07 * p_tip_fz
-            - 7812.5 * s1_t02 * s1_t07 * p_tip_fz + 0.01 * p_knuckle_dvz;
+        let p_soft_nx = p_tip_nx - 0.015 * p_tip_fby;
+        let p_soft_ny = p_tip_ny + 0.015 * p_tip_fbx;
+        let p_soft_rfx = p_soft_r00 * p_tip_fbx + p_soft_r01 * p_tip_fby
+            + p_soft_r02 * p_tip_fbz;
+        let p_soft_rfz = p_soft_r20 * p_tip_fbx + p_soft_r21 * p_tip_fby
+            + p_soft_r22 * p_tip_fbz;
+        let p_knuckle_fbz = 0.00015 * q1_d + 0.01 * p_knuckle_az;
+        let p_knuckle_fz = p_knuckle_m3_fbz + p_knuckle_m2_fbz + p_knuckle_m1_fbz
+            + p_soft_rfz + p_knuckle_fbz;
+        let p_knuckle_ny = 7.5e-7 * q1_d + 0.88729835 * s3_t0 * s8_t4 * p_knuckle_m3_fbx
+            - 49.206146 * dx * s3_t0 * s8_t3 * p_knuckle_m3_fbz
+            + 0.5 * s3_t0 * s7_t4 * p_knuckle_m2_fbx
+            - 15.625 * dx * s3_t0 * s7_t3 * p_knuckle_m2_fbz
+            + 0.11270166 * s3_t0 * s6_t4 * p_knuckle_m1_fbx
+            - 0.79385406 * dx * s3_t0 * s6_t3 * p_knuckle_m1_fbz + p_soft_r10 * p_soft_nx
+            + p_soft_r11 * p_soft_ny + p_soft_r12 * p_tip_nz + s3_t0 * s1_t5 * p_soft_rfx
+            - 62.5 * dx * s3_t0 * s1_t4 * p_soft_rfz + 0.015 * p_knuckle_fbz;
         // outputs
+        let s18_t0 = dx * dx * dx;
+        let s18_t1 = s1_t3 * s1_t3 * s1_t3 * s1_t3;
+        let s18_t2 = dy * dy * dy;
+        let s18_t3 = s1_t5 * s1_t5;
+        let s18_t4 = s1_t3 * s1_t3 * s1_t3;
         0.5 * q1_d * (p_knuckle_ny - 0.03 * p_knuckle_fz)
             + 0.5 * dx_d
-                * (49.206146 * s1_t00 * s5_t3 * p_knuckle_m3_fx
-                    - 302655.6 * s1_t00 * s1_t01 * s5_t2 * s5_t5 * p_knuckle_m3_fx
-                    - 302655.6 * dx * dy * s1_t00 * s5_t2 * s5_t5 * p_knuckle_m3_fy
-                    - 10915.133 * dx * s1_t00 * s5_t6 * p_knuckle_m3_fz
-                    + 15.625 * s1_t00 * s4_t3 * p_knuckle_m2_fx
-                    - 30517.578 * s1_t00 * s1_t01 * s4_t2 * s4_t5 * p_knuckle_m2_fx
-                    - 30517.578 * dx * dy * s1_t00 * s4_t2 * s4_t5 * p_knuckle_m2_fy
-                    - 1953.125 * dx * s1_t00 * s4_t6 * p_knuckle_m2_fz
-                    + 0.79385406 * s1_t00 * s3_t3 * p_knuckle_m1_fx
-                    - 78.775536 * s1_t00 * s1_t01 * s3_t2 * s3_t5 * p_knuckle_m1_fx
-                    - 78.775536 * dx * dy * s1_t00 * s3_t2 * s3_t5 * p_knuckle_m1_fy
-                    - 22.36717 * dx * s1_t00 * s3_t6 * p_knuckle_m1_fz
-                    - 976562.5 * dx * dy * s1_t07 * p_soft_nx
-                    + 1953125.0 * dx * dy * s1_t09 * p_soft_nx + 125.0 * p_soft_ny
-                    - 976562.5 * s1_t02 * s1_t07 * p_soft_ny
-                    + 1953125.0 * s1_t02 * s1_t09 * p_soft_ny
-                    + 7812.5 * dy * s1_t07 * p_tip_nz + 62.5 * s1_t00 * s1_t07 * p_tip_fx
-                    - 488281.25 * s1_t00 * s1_t01 * s1_t06 * s1_t10 * p_tip_fx
-                    - 488281.25 * s1_t00 * s1_t01 * s1_t12 * p_tip_fx
-                    + 3814697200.0 * s1_t00 * s1_t10 * dx * dx * dx * dx * s1_t15
-                        * p_tip_fx
-                    + 3814697200.0 * s1_t00 * s1_t01 * s1_t02 * s1_t10 * s1_t15
-                        * p_tip_fx
-                    + 1953125.0 * s1_t00 * s1_t01 * s1_t08 * s1_t09 * p_tip_fx
-                    - 488281.25 * dx * dy * s1_t00 * s1_t06 * s1_t10 * p_tip_fy
-                    - 488281.25 * dx * dy * s1_t00 * s1_t12 * p_tip_fy
-                    + 3814697200.0 * dy * s1_t00 * s1_t10 * s1_t11 * s1_t15 * p_tip_fy
-                    + 3814697200.0 * dx * s1_t00 * s1_t10 * s1_t13 * s1_t15 * p_tip_fy
-                    + 1953125.0 * dx * dy * s1_t00 * s1_t08 * s1_t09 * p_tip_fy
-                    - 15625.0 * dx * s1_t00 * s1_t09 * p_tip_fz
-                    + 7812.5 * dx * s1_t00 * s1_t07 * s1_t08 * p_tip_fz
-                    - 61035156.0 * s1_t00 * s1_t06 * s1_t08 * s1_t10 * s1_t11 * p_tip_fz
-                    - 61035156.0 * dx * s1_t00 * s1_t02 * s1_t06 * s1_t08 * s1_t10
-                        * p_tip_fz
-                    + 122070310.0 * s1_t00 * s1_t07 * s1_t09 * s1_t11 * p_tip_fz
-                    + 122070310.0 * dx * s1_t00 * s1_t02 * s1_t07 * s1_t09 * p_tip_fz)
+                * (49.206146 * s3_t0 * s8_t3 * p_knuckle_m3_fbx
+                    - 302655.6 * s3_t0 * s1_t0 * s8_t2 * s8_t5 * p_knuckle_m3_fbx
+                    - 302655.6 * dx * dy * s3_t0 * s8_t2 * s8_t5 * p_knuckle_m3_fby
+                    - 10915.133 * dx * s3_t0 * s8_t6 * p_knuckle_m3_fbz
+                    + 15.625 * s3_t0 * s7_t3 * p_knuckle_m2_fbx
+                    - 30517.578 * s3_t0 * s1_t0 * s7_t2 * s7_t5 * p_knuckle_m2_fbx
+                    - 30517.578 * dx * dy * s3_t0 * s7_t2 * s7_t5 * p_knuckle_m2_fby
+                    - 1953.125 * dx * s3_t0 * s7_t6 * p_knuckle_m2_fbz
+                    + 0.79385406 * s3_t0 * s6_t3 * p_knuckle_m1_fbx
+                    - 78.775536 * s3_t0 * s1_t0 * s6_t2 * s6_t5 * p_knuckle_m1_fbx
+                    - 78.775536 * dx * dy * s3_t0 * s6_t2 * s6_t5 * p_knuckle_m1_fby
+                    - 22.36717 * dx * s3_t0 * s6_t6 * p_knuckle_m1_fbz
+                    - 976562.5 * dx * dy * s1_t4 * p_soft_nx
+                    + 1953125.0 * dx * dy * s2_t0 * p_soft_nx + 125.0 * p_soft_ny
+                    - 976562.5 * s1_t1 * s1_t4 * p_soft_ny
+                    + 1953125.0 * s1_t1 * s2_t0 * p_soft_ny
+                    + 7812.5 * dy * s1_t4 * p_tip_nz + 62.5 * s3_t0 * s1_t4 * p_tip_fbx
+                    - 488281.25 * s3_t0 * s1_t0 * s1_t3 * s3_t1 * p_tip_fbx
+                    - 488281.25 * s3_t0 * s1_t0 * s18_t1 * p_tip_fbx
+                    + 3814697200.0 * s3_t0 * s3_t1 * dx * dx * dx * dx * s18_t4
+                        * p_tip_fbx
+                    + 3814697200.0 * s3_t0 * s1_t0 * s1_t1 * s3_t1 * s18_t4 * p_tip_fbx
+                    + 1953125.0 * s3_t0 * s1_t0 * s1_t5 * s2_t0 * p_tip_fbx
+                    - 488281.25 * dx * dy * s3_t0 * s1_t3 * s3_t1 * p_tip_fby
+                    - 488281.25 * dx * dy * s3_t0 * s18_t1 * p_tip_fby
+                    + 3814697200.0 * dy * s3_t0 * s3_t1 * s18_t0 * s18_t4 * p_tip_fby
+                    + 3814697200.0 * dx * s3_t0 * s3_t1 * s18_t2 * s18_t4 * p_tip_fby
+                    + 1953125.0 * dx * dy * s3_t0 * s1_t5 * s2_t0 * p_tip_fby
+                    - 15625.0 * dx * s3_t0 * s2_t0 * p_tip_fbz
+                    + 7812.5 * dx * s3_t0 * s1_t4 * s1_t5 * p_tip_fbz
+                    - 61035156.0 * s3_t0 * s1_t3 * s1_t5 * s3_t1 * s18_t0 * p_tip_fbz
+                    - 61035156.0 * dx * s3_t0 * s1_t1 * s1_t3 * s1_t5 * s3_t1 * p_tip_fbz
+                    + 122070310.0 * s3_t0 * s1_t4 * s2_t0 * s18_t0 * p_tip_fbz
+                    + 122070310.0 * dx * s3_t0 * s1_t1 * s1_t4 * s2_t0 * p_tip_fbz)
             + 0.5 * dy_d
-                * (49.206146 * s1_t00 * s5_t3 * p_knuckle_m3_fy
-                    - 302655.6 * dx * dy * s1_t00 * s5_t2 * s5_t5 * p_knuckle_m3_fx
-                    - 302655.6 * s1_t00 * s1_t02 * s5_t2 * s5_t5 * p_knuckle_m3_fy
-                    - 10915.133 * dy * s1_t00 * s5_t6 * p_knuckle_m3_fz
-                    - 30517.578 * dx * dy * s1_t00 * s4_t2 * s4_t5 * p_knuckle_m2_fx
-                    + 15.625 * s1_t00 * s4_t3 * p_knuckle_m2_fy
-                    - 30517.578 * s1_t00 * s1_t02 * s4_t2 * s4_t5 * p_knuckle_m2_fy
-                    - 1953.125 * dy * s1_t00 * s4_t6 * p_knuckle_m2_fz
-                    - 78.775536 * dx * dy * s1_t00 * s3_t2 * s3_t5 * p_knuckle_m1_fx
-                    + 0.79385406 * s1_t00 * s3_t3 * p_knuckle_m1_fy
-                    - 78.775536 * s1_t00 * s1_t02 * s3_t2 * s3_t5 * p_knuckle_m1_fy
-                    - 22.36717 * dy * s1_t00 * s3_t6 * p_knuckle_m1_fz
-                    - 125.0 * p_soft_nx + 976562.5 * s1_t01 * s1_t07 * p_soft_nx
-                    - 1953125.0 * s1_t01 * s1_t09 * p_soft_nx
-                    + 976562.5 * dx * dy * s1_t07 * p_soft_ny
-                    - 1953125.0 * dx * dy * s1_t09 * p_soft_ny
-                    - 7812.5 * dx * s1_t07 * p_tip_nz
-                    - 488281.25 * dx * dy * s1_t00 * s1_t06 * s1_t10 * p_tip_fx
-                    - 488281.25 * dx * dy * s1_t00 * s1_t12 * p_tip_fx
-                    + 3814697200.0 * dy * s1_t00 * s1_t10 * s1_t11 * s1_t15 * p_tip_fx
-                    + 3814697200.0 * dx * s1_t00 * s1_t10 * s1_t13 * s1_t15 * p_tip_fx
-                    + 1953125.0 * dx * dy * s1_t00 * s1_t08 * s1_t09 * p_tip_fx
-                    + 62.5 * s1_t00 * s1_t07 * p_tip_fy
-                    - 488281.25 * s1_t00 * s1_t02 * s1_t06 * s1_t10 * p_tip_fy
-                    + 3814697200.0 * s1_t00 * s1_t01 * s1_t02 * s1_t10 * s1_t15
-                        * p_tip_fy - 488281.25 * s1_t00 * s1_t02 * s1_t12 * p_tip_fy
-                    + 3814697200.0 * s1_t00 * s1_t10 * dy * dy * dy * dy * s1_t15
-                        * p_tip_fy
-                    + 1953125.0 * s1_t00 * s1_t02 * s1_t08 * s1_t09 * p_tip_fy
-                    - 15625.0 * dy * s1_t00 * s1_t09 * p_tip_fz
-                    - 61035156.0 * dy * s1_t00 * s1_t01 * s1_t06 * s1_t08 * s1_t10
-                        * p_tip_fz + 7812.5 * dy * s1_t00 * s1_t07 * s1_t08 * p_tip_fz
-                    - 61035156.0 * s1_t00 * s1_t06 * s1_t08 * s1_t10 * s1_t13 * p_tip_fz
-                    + 122070310.0 * dy * s1_t00 * s1_t01 * s1_t07 * s1_t09 * p_tip_fz
-                    + 122070310.0 * s1_t00 * s1_t07 * s1_t09 * s1_t13 * p_tip_fz)
+                * (49.206146 * s3_t0 * s8_t3 * p_knuckle_m3_fby
+                    - 302655.6 * dx * dy * s3_t0 * s8_t2 * s8_t5 * p_knuckle_m3_fbx
+                    - 302655.6 * s3_t0 * s1_t1 * s8_t2 * s8_t5 * p_knuckle_m3_fby
+                    - 10915.133 * dy * s3_t0 * s8_t6 * p_knuckle_m3_fbz
+                    - 30517.578 * dx * dy * s3_t0 * s7_t2 * s7_t5 * p_knuckle_m2_fbx
+                    + 15.625 * s3_t0 * s7_t3 * p_knuckle_m2_fby
+                    - 30517.578 * s3_t0 * s1_t1 * s7_t2 * s7_t5 * p_knuckle_m2_fby
+                    - 1953.125 * dy * s3_t0 * s7_t6 * p_knuckle_m2_fbz
+                    - 78.775536 * dx * dy * s3_t0 * s6_t2 * s6_t5 * p_knuckle_m1_fbx
+                    + 0.79385406 * s3_t0 * s6_t3 * p_knuckle_m1_fby
+                    - 78.775536 * s3_t0 * s1_t1 * s6_t2 * s6_t5 * p_knuckle_m1_fby
+                    - 22.36717 * dy * s3_t0 * s6_t6 * p_knuckle_m1_fbz
+                    - 125.0 * p_soft_nx + 976562.5 * s1_t0 * s1_t4 * p_soft_nx
+                    - 1953125.0 * s1_t0 * s2_t0 * p_soft_nx
+                    + 976562.5 * dx * dy * s1_t4 * p_soft_ny
+                    - 1953125.0 * dx * dy * s2_t0 * p_soft_ny
+                    - 7812.5 * dx * s1_t4 * p_tip_nz
+                    - 488281.25 * dx * dy * s3_t0 * s1_t3 * s3_t1 * p_tip_fbx
+                    - 488281.25 * dx * dy * s3_t0 * s18_t1 * p_tip_fbx
+                    + 3814697200.0 * dy * s3_t0 * s3_t1 * s18_t0 * s18_t4 * p_tip_fbx
+                    + 3814697200.0 * dx * s3_t0 * s3_t1 * s18_t2 * s18_t4 * p_tip_fbx
+                    + 1953125.0 * dx * dy * s3_t0 * s1_t5 * s2_t0 * p_tip_fbx
+                    + 62.5 * s3_t0 * s1_t4 * p_tip_fby
+                    - 488281.25 * s3_t0 * s1_t1 * s1_t3 * s3_t1 * p_tip_fby
+                    + 3814697200.0 * s3_t0 * s1_t0 * s1_t1 * s3_t1 * s18_t4 * p_tip_fby
+                    - 488281.25 * s3_t0 * s1_t1 * s18_t1 * p_tip_fby
+                    + 3814697200.0 * s3_t0 * s3_t1 * dy * dy * dy * dy * s18_t4
+                        * p_tip_fby
+                    + 1953125.0 * s3_t0 * s1_t1 * s1_t5 * s2_t0 * p_tip_fby
+                    - 15625.0 * dy * s3_t0 * s2_t0 * p_tip_fbz
+                    - 61035156.0 * dy * s3_t0 * s1_t0 * s1_t3 * s1_t5 * s3_t1 * p_tip_fbz
+                    + 7812.5 * dy * s3_t0 * s1_t4 * s1_t5 * p_tip_fbz
+                    - 61035156.0 * s3_t0 * s1_t3 * s1_t5 * s3_t1 * s18_t2 * p_tip_fbz
+                    + 122070310.0 * dy * s3_t0 * s1_t0 * s1_t4 * s2_t0 * p_tip_fbz
+                    + 122070310.0 * s3_t0 * s1_t4 * s2_t0 * s18_t2 * p_tip_fbz)
             + 0.5 * dl_d
-                * (49.206146 * dx * s5_t3 * p_knuckle_m3_fx
-                    + 49.206146 * dy * s5_t3 * p_knuckle_m3_fy
-                    + 0.88729835 * s5_t4 * p_knuckle_m3_fz
-                    + 15.625 * dx * s4_t3 * p_knuckle_m2_fx
-                    + 15.625 * dy * s4_t3 * p_knuckle_m2_fy
-                    + 0.5 * s4_t4 * p_knuckle_m2_fz
-                    + 0.79385406 * dx * s3_t3 * p_knuckle_m1_fx
-                    + 0.79385406 * dy * s3_t3 * p_knuckle_m1_fy
-                    + 0.11270166 * s3_t4 * p_knuckle_m1_fz
-                    + 62.5 * dx * s1_t07 * p_tip_fx
-                    - 488281.25 * s1_t11 * s1_t12 * p_tip_fx
-                    - 488281.25 * dx * s1_t02 * s1_t12 * p_tip_fx
-                    - 125.0 * dx * s1_t14 * p_tip_fx + 62.5 * dy * s1_t07 * p_tip_fy
-                    - 488281.25 * dy * s1_t01 * s1_t12 * p_tip_fy
-                    - 488281.25 * s1_t12 * s1_t13 * p_tip_fy
-                    - 125.0 * dy * s1_t14 * p_tip_fy + s1_t08 * p_tip_fz)
+                * (49.206146 * dx * s8_t3 * p_knuckle_m3_fbx
+                    + 49.206146 * dy * s8_t3 * p_knuckle_m3_fby
+                    + 0.88729835 * s8_t4 * p_knuckle_m3_fbz
+                    + 15.625 * dx * s7_t3 * p_knuckle_m2_fbx
+                    + 15.625 * dy * s7_t3 * p_knuckle_m2_fby
+                    + 0.5 * s7_t4 * p_knuckle_m2_fbz
+                    + 0.79385406 * dx * s6_t3 * p_knuckle_m1_fbx
+                    + 0.79385406 * dy * s6_t3 * p_knuckle_m1_fby
+                    + 0.11270166 * s6_t4 * p_knuckle_m1_fbz
+                    + 62.5 * dx * s1_t4 * p_tip_fbx
+                    - 488281.25 * s18_t0 * s18_t1 * p_tip_fbx
+                    - 488281.25 * dx * s1_t1 * s18_t1 * p_tip_fbx
+                    - 125.0 * dx * s18_t3 * p_tip_fbx + 62.5 * dy * s1_t4 * p_tip_fby
+                    - 488281.25 * dy * s1_t0 * s18_t1 * p_tip_fby
+                    - 488281.25 * s18_t1 * s18_t2 * p_tip_fby
+                    - 125.0 * dy * s18_t3 * p_tip_fby + s1_t5 * p_tip_fbz)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///

@@ -4,7 +4,7 @@
 
 use super::linalg::{self, Mat3, Vec3};
 use super::lower::Lowering;
-use super::rnea::{columns, Binder, Column, Spatial, Tree};
+use super::tree::{columns, Binder, Column, Spatial, Tree};
 use crate::kernel::Staged;
 use crate::sym::{Ctx, Id};
 

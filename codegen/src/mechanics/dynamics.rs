@@ -20,7 +20,7 @@ use super::lagrange::{self, Lagrangian};
 use super::limits::{Budget, LimitHit};
 use super::linalg;
 use super::lower::Lowering;
-use super::rnea;
+use super::{rnea, tree};
 use crate::kernel::choice::{Report, DYNAMICS_FORMS, D_NOT_FORMED, NOT_FORMED};
 use crate::kernel::{bind_named, jvp, Choice, Stage, Staged};
 use crate::sym::{Ctx, Id, SymId};
@@ -38,7 +38,7 @@ pub(crate) struct DynamicsTerms {
     pub coulomb: Vec<Id>,
     /// Reflected rotor inertia per coordinate (already on the diagonal of `D`).
     pub rotor: Vec<Id>,
-    /// Recursive Newton-Euler results (soft lumped masses on virtual frames, see [`rnea::Tree`]).
+    /// Recursive Newton-Euler results (soft lumped masses on virtual frames, see [`tree::Tree`]).
     pub rnea: RneaTerms,
     /// Shared by several kernels, so built once: the chosen form of `D`
     /// and the staged `dD/dq`.
@@ -152,7 +152,7 @@ impl DynamicsTerms {
         }
         let potential = cx.sum(&potential_terms);
         let gravity = low.q.iter().map(|&s| cx.diff(potential, s)).collect();
-        let tree = rnea::Tree::new(cx, low, kin, extra);
+        let tree = tree::Tree::new(cx, low, kin, extra);
         let rnea = {
             let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
             let qdd: Vec<Id> = low.qdd.iter().map(|&s| cx.sym_expr(s)).collect();

@@ -13,7 +13,8 @@
 //! | [`staged_kin`] | the same, link by link with bound world poses |
 //! | [`body`] | bodies beyond the frames' rigid inertia (soft lumped masses) |
 //! | [`lagrange`] | the Lagrangian terms: `D`, `V`, `G`, Christoffel symbols, `C` forms, `T` |
-//! | [`rnea`] | symbolic recursive Newton-Euler passes over spatial vectors |
+//! | [`tree`] | the tree the dynamics passes run over, joint motion columns, spatial vectors |
+//! | [`rnea`] | symbolic recursive Newton-Euler passes (3-vector form) |
 //! | [`crba`] | the symbolic composite-rigid-body algorithm |
 //! | [`ldlt`] | the unrolled `L D L^T` solve of forward dynamics |
 //! | [`dynamics`] | every dynamics quantity in both forms, the cheaper chosen |
@@ -39,6 +40,7 @@ pub(crate) mod soft_actuation;
 pub(crate) mod soft_dynamics;
 pub(crate) mod soft_kinematics;
 pub(crate) mod staged_kin;
+pub(crate) mod tree;
 
 #[cfg(test)]
 mod tests;

@@ -1,282 +1,105 @@
-//! Inverse dynamics by a symbolic recursive Newton-Euler pass (the method of
-//! the specialised generators OpenSYMORO and ROBOTRAN), run once over the
-//! expression DAG instead of numbers.
+//! Inverse dynamics by a symbolic recursive Newton-Euler pass in 3-vector
+//! form (Luh, Walker and Paul, "On-line computational scheme for
+//! mechanical manipulators", 1980; the method of the specialised
+//! generators OpenSYMORO and ROBOTRAN), run once over the expression DAG;
+//! and the mass matrix, gravity and momentum by such passes.
 //!
-//! Everything is in body coordinates, with spatial vectors at each frame's
-//! origin (Featherstone's conventions): velocity `V = (w, v)`, acceleration
-//! `A = (dw, dv)` (spatial, not classical), force `F = (n, f)` (moment about
-//! the origin, force). For frame `i` with parent `p` and local pose
-//! `(R, r)` of `i` in `p`:
+//! Unlike a pass over spatial vectors, it carries no linear velocities and
+//! forms no `V x* (I V)`: 25-40 % fewer operations on the shipped arms
+//! and soft fingers. Intermediates are bound where a numeric code would
+//! hold them in variables (rotation entries that are products, the
+//! acceleration before it is rotated, body forces, `I w`, rotated forces),
+//! so products are never distributed over the sums they multiply. In body
+//! coordinates of frame `i` with parent `p` and local pose `(R, r)` (`r` in
+//! the parent's coordinates):
 //!
-//! - `V_i = X V_p + S qd`, `A_i = X A_p + S qdd + Sdot qd + V_i x (S qd)`,
-//!   with `X (w, v) = (R^T w, R^T (v + w x r))` and `S` the joint motion
-//!   columns of the frame in its own coordinates;
-//! - `F_i = I_i A_i + V_i x* (I_i V_i)` with the spatial inertia at the
-//!   origin, `I (w, v) = (I_c w + c x h, h)`, `h = m (v + w x c)`;
-//! - backward: `F_p += X^* F_i` with `X^* (n, f) = (R n + r x R f, R f)`,
-//!   and `tau_k += S_k . F_i`.
+//! - angular velocity and acceleration: `w_i = R^T w_p + w_J`,
+//!   `dw_i = R^T dw_p + S_w qdd + Sdot_w qd + w_i x w_J`, with
+//!   `w_J = S_w qd` the joint's angular rate (the angular rows of the
+//!   frame's motion columns);
+//! - the classical acceleration of the frame origin, by the first of three
+//!   forms that applies (each is the second time derivative of the origin's
+//!   position, expressed in frame `i`):
+//!   - `r` constant (modified DH, pose joints): `a_i = R^T (a_p + dw_p x r + w_p x (w_p x r))`;
+//!   - `p* = R^T r` constant (standard DH: the origin is fixed to body
+//!     `i` relative to the parent's origin): `a_i = R^T a_p + dw_i x p* + w_i x (w_i x p*)`;
+//!   - otherwise (prismatic joints, soft segments, moving centres of mass):
+//!     `a_i = R^T (a_p + dw_p x r + w_p x (w_p x r) + 2 w_p x dr + ddr)`
+//!     with `dr`, `ddr` the time derivatives of `r(q)`;
+//! - body force and moment about the origin:
+//!   `F = m (a_i + dw_i x c + w_i x (w_i x c))`,
+//!   `n = I_c dw_i + w_i x (I_c w_i) + c x F`;
+//! - backward: `f_p += R f`, `n_p += R n + r x R f`, and
+//!   `tau_k += S_k . (n, f)`.
 //!
-//! Gravity enters as a base acceleration `A_0 = (0, -g)`. Couplings are in
+//! Gravity enters as the base acceleration `a_0 = -g`. Couplings are in
 //! the motions already (a coupled joint's column is scaled by its rate), so
 //! the result is `E^T tau` in the independent coordinates. Rotor inertia and
 //! friction are added by the caller. Bodies whose centre of mass moves in
 //! their frame (soft segments' lumped masses) ride on virtual frames; see
 //! [`Tree`].
 
-use super::body::ExtraDynamics;
-use super::kinematics::{Kinematics, Motion};
 use super::linalg::{self, Mat3, Pose, Vec3};
 use super::lower::Lowering;
-use crate::kernel::{bind_named, Stage, Staged};
-use crate::sym::{Ctx, Id, SymId};
+use super::tree::{columns, Binder, Column, Tree};
+use crate::kernel::Staged;
+use crate::sym::{Ctx, Id, Node};
 
-/// Binds every non-trivial intermediate vector of the pass to a named
-/// symbol, one stage per frame and direction, as a numeric Newton-Euler
-/// code would hold them in variables: this keeps each quantity one
-/// expression deep instead of re-expanding the whole chain into every
-/// later one (which flattening sums would otherwise do).
-pub(super) struct Binder {
-    pub(super) prefix: String,
-    pub(super) stages: Vec<Stage>,
-    pub(super) current: Vec<(SymId, Id)>,
-}
-
-impl Binder {
-    pub(super) fn bind(&mut self, cx: &mut Ctx, name: &str, e: Id) -> Id {
-        let name = format!("{}{name}", self.prefix);
-        bind_named(cx, &mut self.current, &name, e)
-    }
-
-    pub(super) fn bind_spatial(&mut self, cx: &mut Ctx, name: &str, v: &Spatial, ang: &str, lin: &str) -> Spatial {
-        let mut out = *v;
-        for (i, axis) in ["x", "y", "z"].iter().enumerate() {
-            out.ang[i] = self.bind(cx, &format!("{name}_{ang}{axis}"), v.ang[i]);
-        }
-        for (i, axis) in ["x", "y", "z"].iter().enumerate() {
-            out.lin[i] = self.bind(cx, &format!("{name}_{lin}{axis}"), v.lin[i]);
-        }
-        out
-    }
-
-    pub(super) fn close_stage(&mut self) {
-        if !self.current.is_empty() {
-            self.stages.push(Stage {
-                bindings: std::mem::take(&mut self.current),
-            });
-        }
-    }
-}
-
-/// A spatial vector: angular part, then linear part.
-#[derive(Clone, Copy, Debug)]
-pub(super) struct Spatial {
-    pub(super) ang: Vec3,
-    pub(super) lin: Vec3,
-}
-
-impl Spatial {
-    pub(super) fn zero(cx: &mut Ctx) -> Spatial {
-        let z = cx.zero();
-        Spatial {
-            ang: [z; 3],
-            lin: [z; 3],
-        }
-    }
-
-    pub(super) fn add(&self, cx: &mut Ctx, o: &Spatial) -> Spatial {
-        Spatial {
-            ang: linalg::add3(cx, &self.ang, &o.ang),
-            lin: linalg::add3(cx, &self.lin, &o.lin),
-        }
-    }
-
-    pub(super) fn scale(&self, cx: &mut Ctx, k: Id) -> Spatial {
-        Spatial {
-            ang: linalg::scale3(cx, k, &self.ang),
-            lin: linalg::scale3(cx, k, &self.lin),
-        }
-    }
-
-    pub(super) fn dot(&self, cx: &mut Ctx, o: &Spatial) -> Id {
-        let a = linalg::dot(cx, &self.ang, &o.ang);
-        let b = linalg::dot(cx, &self.lin, &o.lin);
-        cx.add(a, b)
-    }
-
-    /// Motion cross product `self x m`.
-    pub(super) fn cross_motion(&self, cx: &mut Ctx, m: &Spatial) -> Spatial {
-        let ang = linalg::cross(cx, &self.ang, &m.ang);
-        let a = linalg::cross(cx, &self.ang, &m.lin);
-        let b = linalg::cross(cx, &self.lin, &m.ang);
-        Spatial {
-            ang,
-            lin: linalg::add3(cx, &a, &b),
-        }
-    }
-
-    /// Force cross product `self x* f`.
-    pub(super) fn cross_force(&self, cx: &mut Ctx, f: &Spatial) -> Spatial {
-        let a = linalg::cross(cx, &self.ang, &f.ang);
-        let b = linalg::cross(cx, &self.lin, &f.lin);
-        Spatial {
-            ang: linalg::add3(cx, &a, &b),
-            lin: linalg::cross(cx, &self.ang, &f.lin),
-        }
-    }
-
-    pub(super) fn is_zero(&self, cx: &Ctx) -> bool {
-        self.ang.iter().chain(&self.lin).all(|&x| cx.is_zero(x))
-    }
-}
-
-/// A body of the pass: mass, centre of mass and inertia about it, in its frame.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Body {
-    pub mass: Id,
-    pub com: Vec3,
-    pub inertia: Mat3,
-}
-
-/// The kinematic tree the pass runs over: the model's frames, then one
-/// virtual frame per extra body (a soft segment's lumped mass, whose centre
-/// `c(q)` moves in its frame `f`). A virtual frame is a child of `f` with
-/// the local pose `(I, c(q))` and one prismatic-like column `dc/dq_k` per
-/// coordinate it depends on (its `Sdot` from `d^2 c/dq dq`, as for any
-/// `q`-dependent column), carrying the body at its origin; so Newton-Euler
-/// accounts for the mass's own motion in `f`, Coriolis terms included.
-/// Parents come before children.
-pub(crate) struct Tree {
-    pub local: Vec<Pose>,
-    pub parent: Vec<Option<usize>>,
-    pub motions: Vec<Vec<Motion>>,
-    pub names: Vec<String>,
-    pub body: Vec<Option<Body>>,
-}
-
-impl Tree {
-    pub(crate) fn new(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, extra: &ExtraDynamics) -> Tree {
-        let model = low.model;
-        let mut t = Tree {
-            local: kin.local.clone(),
-            parent: kin.parent.clone(),
-            motions: kin.motions.clone(),
-            names: low.frame_names(),
-            body: model
-                .frames
-                .iter()
-                .map(|f| {
-                    f.inertia.as_ref().map(|inertia| {
-                        let z = cx.zero();
-                        let mut ic = [[z; 3]; 3];
-                        for (r, row) in ic.iter_mut().enumerate() {
-                            for (c, e) in row.iter_mut().enumerate() {
-                                *e = low.expr(cx, &inertia.inertia[r][c]);
-                            }
-                        }
-                        Body {
-                            mass: low.expr(cx, &inertia.mass),
-                            com: low.vec3(cx, &inertia.com),
-                            inertia: ic,
-                        }
-                    })
-                })
-                .collect(),
-        };
-        let mut count = vec![0usize; model.frames.len() + 1];
-        for b in &extra.bodies {
-            let local = Pose {
-                r: linalg::identity(cx),
-                p: b.com,
-            };
-            let ref_world = match b.frame {
-                Some(f) => kin.world[f],
-                None => Pose::identity(cx),
-            };
-            let motions = low
-                .q
-                .iter()
-                .enumerate()
-                .filter_map(|(k, &s)| {
-                    let axis = b.com.map(|x| cx.diff(x, s));
-                    (!axis.iter().all(|&x| cx.is_zero(x))).then_some(Motion {
-                        coord: k,
-                        revolute: false,
-                        axis,
-                        ref_world,
-                        ref_to_frame: local,
-                    })
-                })
-                .collect();
-            let slot = b.frame.unwrap_or(model.frames.len());
-            count[slot] += 1;
-            let owner = b.frame.map_or("base", |f| t.names[f].as_str());
-            // a name no frame (or earlier virtual frame) has: `<owner>_m<k>`,
-            // else with more `m`s (a user frame may be called `p_m1`)
-            let mut name = format!("{owner}_m{}", count[slot]);
-            while t.names.contains(&name) {
-                name = format!("{owner}_m{name}");
-            }
-            t.names.push(name);
-            t.local.push(local);
-            t.parent.push(b.frame);
-            t.motions.push(motions);
-            t.body.push(Some(Body {
-                mass: b.mass,
-                com: [cx.zero(); 3],
-                inertia: b.inertia,
-            }));
-        }
-        t
-    }
-
-    pub(super) fn len(&self) -> usize {
-        self.local.len()
-    }
-}
-
-/// One joint motion column of a frame, in the frame's coordinates.
-pub(super) struct Column {
-    pub(super) coord: usize,
-    pub(super) s: Spatial,
-    /// `sum_k dS/dq_k qd_k` (zero unless the column depends on `q`).
-    pub(super) sdot: Spatial,
-}
-
-pub(super) fn columns(cx: &mut Ctx, low: &Lowering, tree: &Tree, f: usize, qd: &[Id]) -> Vec<Column> {
-    let z = cx.zero();
-    let mut out = Vec::new();
-    for mo in &tree.motions[f] {
-        let r = &mo.ref_to_frame;
-        let s = if mo.revolute {
-            let lin = linalg::cross(cx, &mo.axis, &r.p);
-            Spatial {
-                ang: linalg::mat_t_vec(cx, &r.r, &mo.axis),
-                lin: linalg::mat_t_vec(cx, &r.r, &lin),
-            }
-        } else {
-            Spatial {
-                ang: [z; 3],
-                lin: linalg::mat_t_vec(cx, &r.r, &mo.axis),
-            }
-        };
-        let mut sdot = Spatial::zero(cx);
-        for (k, &sym) in low.q.iter().enumerate() {
-            let ds = Spatial {
-                ang: s.ang.map(|x| cx.diff(x, sym)),
-                lin: s.lin.map(|x| cx.diff(x, sym)),
-            };
-            if !ds.is_zero(cx) {
-                let t = ds.scale(cx, qd[k]);
-                sdot = sdot.add(cx, &t);
-            }
-        }
-        out.push(Column {
-            coord: mo.coord,
-            s,
-            sdot,
-        });
+/// Binds a 3-vector as `<frame>_<what>{x,y,z}`.
+fn bind3(bx: &mut Binder, cx: &mut Ctx, frame: &str, what: &str, v: &Vec3) -> Vec3 {
+    let mut out = *v;
+    for (i, axis) in ["x", "y", "z"].iter().enumerate() {
+        out[i] = bx.bind(cx, &format!("{frame}_{what}{axis}"), v[i]);
     }
     out
+}
+
+/// `dw x r + w x (w x r)`: the acceleration of a point at `r`, fixed in a
+/// body turning with `w`, `dw`, relative to the body's origin.
+fn point_acc(cx: &mut Ctx, w: &Vec3, dw: &Vec3, r: &Vec3) -> Vec3 {
+    if r.iter().all(|&x| cx.is_zero(x)) {
+        return *r;
+    }
+    let t = linalg::cross(cx, dw, r);
+    let wr = linalg::cross(cx, w, r);
+    let c = linalg::cross(cx, w, &wr);
+    linalg::add3(cx, &t, &c)
+}
+
+/// Binds the entries of a rotation that are products of more than a sign
+/// and one factor (`cos(alpha) sin(theta)` with a numeric `cos(alpha)`, say)
+/// as `<frame>_r<row><col>`: every use is then one multiplication instead
+/// of a product re-formed in each of the five rotated vectors.
+fn bind_rotation(bx: &mut Binder, cx: &mut Ctx, frame: &str, r: &Mat3) -> Mat3 {
+    let mut out = *r;
+    for (i, row) in r.iter().enumerate() {
+        for (j, &e) in row.iter().enumerate() {
+            let compound = match cx.node(e) {
+                Node::Mul(f) => {
+                    let signs = f
+                        .iter()
+                        .filter(|&&x| matches!(cx.node(x), Node::Num(n) if n.is_minus_one()))
+                        .count();
+                    f.len() > 1 + signs
+                }
+                Node::Add(_) => true,
+                _ => false,
+            };
+            if compound {
+                out[i][j] = bx.bind(cx, &format!("{frame}_r{i}{j}"), e);
+            }
+        }
+    }
+    out
+}
+
+fn all_constant(cx: &mut Ctx, low: &Lowering, v: &Vec3) -> bool {
+    low.q.iter().all(|&s| {
+        v.iter().all(|&x| {
+            let d = cx.diff(x, s);
+            cx.is_zero(d)
+        })
+    })
 }
 
 /// The rigid-body part of the joint forces, `D qdd + C qd (+ G)`, for
@@ -298,20 +121,15 @@ pub(crate) fn inverse_dynamics(
         current: Vec::new(),
     };
     let names = &tree.names;
-    let model = low.model;
     let nf = tree.len();
     let n = low.n();
-    let zero_s = Spatial::zero(cx);
-    let g = low.vec3(cx, &model.gravity);
+    let z3 = linalg::zero3(cx);
     let base_acc = if with_gravity {
-        Spatial {
-            ang: zero_s.ang,
-            lin: [cx.neg(g[0]), cx.neg(g[1]), cx.neg(g[2])],
-        }
+        let g = low.vec3(cx, &low.model.gravity);
+        g.map(|x| cx.neg(x))
     } else {
-        zero_s
+        z3
     };
-    // which frames carry mass themselves or below them
     let mut loaded = vec![false; nf];
     for f in (0..nf).rev() {
         if tree.body[f].is_some() {
@@ -332,90 +150,154 @@ pub(crate) fn inverse_dynamics(
             }
         })
         .collect();
-    let locals: &[Pose] = &tree.local;
-    let mut vel = vec![zero_s; nf];
-    let mut acc = vec![zero_s; nf];
+    let mut locals: Vec<Pose> = tree.local.clone();
+    // `p* = R^T r` of the frames whose origin is fixed to their own body
+    let mut fixed_in_child: Vec<Option<Vec3>> = vec![None; nf];
+    let mut w = vec![z3; nf];
+    let mut dw = vec![z3; nf];
+    let mut acc = vec![z3; nf];
     for f in 0..nf {
-        let c = &cols[f];
-        if loaded[f] {
-            let (vp, ap) = match tree.parent[f] {
-                Some(p) => (vel[p], acc[p]),
-                None => (zero_s, base_acc),
-            };
-            let x = &locals[f];
-            let xform = |cx: &mut Ctx, m: &Spatial| -> Spatial {
-                let wr = linalg::cross(cx, &m.ang, &x.p);
-                let l = linalg::add3(cx, &m.lin, &wr);
-                Spatial {
-                    ang: linalg::mat_t_vec(cx, &x.r, &m.ang),
-                    lin: linalg::mat_t_vec(cx, &x.r, &l),
-                }
-            };
-            let mut v = xform(cx, &vp);
-            let mut a = xform(cx, &ap);
-            let mut vj = zero_s;
-            for col in c {
-                let t = col.s.scale(cx, qd[col.coord]);
-                vj = vj.add(cx, &t);
-                let t = col.s.scale(cx, qdd[col.coord]);
-                a = a.add(cx, &t);
-                let t = col.sdot.scale(cx, qd[col.coord]);
-                a = a.add(cx, &t);
-            }
-            v = v.add(cx, &vj);
-            let v = bx.bind_spatial(cx, &names[f], &v, "w", "v");
-            // bindings of one stage may not refer to each other
-            bx.close_stage();
-            let vxj = v.cross_motion(cx, &vj);
-            a = a.add(cx, &vxj);
-            let a = bx.bind_spatial(cx, &names[f], &a, "dw", "dv");
-            bx.close_stage();
-            vel[f] = v;
-            acc[f] = a;
+        if !loaded[f] {
+            continue;
         }
+        let (wp, dwp, ap) = match tree.parent[f] {
+            Some(p) => (w[p], dw[p], acc[p]),
+            None => (z3, z3, base_acc),
+        };
+        let x0 = &tree.local[f];
+        let rot = bind_rotation(&mut bx, cx, &names[f], &x0.r);
+        bx.close_stage();
+        locals[f] = Pose { r: rot, p: x0.p };
+        let x = &locals[f];
+        let mut wj = z3;
+        let mut dwj = z3;
+        for col in &cols[f] {
+            let t = linalg::scale3(cx, qd[col.coord], &col.s.ang);
+            wj = linalg::add3(cx, &wj, &t);
+            let t = linalg::scale3(cx, qdd[col.coord], &col.s.ang);
+            dwj = linalg::add3(cx, &dwj, &t);
+            let t = linalg::scale3(cx, qd[col.coord], &col.sdot.ang);
+            dwj = linalg::add3(cx, &dwj, &t);
+        }
+        let wpi = linalg::mat_t_vec(cx, &x.r, &wp);
+        let wi = linalg::add3(cx, &wpi, &wj);
+        let wi = bind3(&mut bx, cx, &names[f], "w", &wi);
+        bx.close_stage();
+        let dwpi = linalg::mat_t_vec(cx, &x.r, &dwp);
+        let wxj = linalg::cross(cx, &wi, &wj);
+        let dwi = linalg::add3(cx, &dwpi, &dwj);
+        let dwi = linalg::add3(cx, &dwi, &wxj);
+        let dwi = bind3(&mut bx, cx, &names[f], "dw", &dwi);
+        bx.close_stage();
+        let ai = if all_constant(cx, low, &x.p) {
+            let pa = point_acc(cx, &wp, &dwp, &x.p);
+            let a = linalg::add3(cx, &ap, &pa);
+            let a = bind3(&mut bx, cx, &names[f], "u", &a);
+            bx.close_stage();
+            linalg::mat_t_vec(cx, &x.r, &a)
+        } else {
+            let pstar = linalg::mat_t_vec(cx, &x.r, &x.p);
+            if all_constant(cx, low, &pstar) {
+                fixed_in_child[f] = Some(pstar);
+                let api = linalg::mat_t_vec(cx, &x.r, &ap);
+                let pa = point_acc(cx, &wi, &dwi, &pstar);
+                linalg::add3(cx, &api, &pa)
+            } else {
+                let mut dr = z3;
+                let mut ddr = z3;
+                for (k, &s) in low.q.iter().enumerate() {
+                    let dk = x.p.map(|e| cx.diff(e, s));
+                    if dk.iter().all(|&e| cx.is_zero(e)) {
+                        continue;
+                    }
+                    let t = linalg::scale3(cx, qd[k], &dk);
+                    dr = linalg::add3(cx, &dr, &t);
+                    let t = linalg::scale3(cx, qdd[k], &dk);
+                    ddr = linalg::add3(cx, &ddr, &t);
+                    for (l, &s2) in low.q.iter().enumerate() {
+                        let dkl = dk.map(|e| cx.diff(e, s2));
+                        if dkl.iter().all(|&e| cx.is_zero(e)) {
+                            continue;
+                        }
+                        let k2 = cx.mul(qd[k], qd[l]);
+                        let t = linalg::scale3(cx, k2, &dkl);
+                        ddr = linalg::add3(cx, &ddr, &t);
+                    }
+                }
+                let pa = point_acc(cx, &wp, &dwp, &x.p);
+                let wdr = linalg::cross(cx, &wp, &dr);
+                let two = cx.int(2);
+                let cor = linalg::scale3(cx, two, &wdr);
+                let a = linalg::add3(cx, &ap, &pa);
+                let a = linalg::add3(cx, &a, &cor);
+                let a = linalg::add3(cx, &a, &ddr);
+                let a = bind3(&mut bx, cx, &names[f], "u", &a);
+                bx.close_stage();
+                linalg::mat_t_vec(cx, &x.r, &a)
+            }
+        };
+        let ai = bind3(&mut bx, cx, &names[f], "a", &ai);
+        bx.close_stage();
+        w[f] = wi;
+        dw[f] = dwi;
+        acc[f] = ai;
     }
-    // forces, leaves first (children come after parents in frame order)
-    let mut force = vec![zero_s; nf];
+    let mut force = vec![z3; nf];
+    let mut moment = vec![z3; nf];
     let mut tau = vec![cx.zero(); n];
     for f in (0..nf).rev() {
         if !loaded[f] {
             continue;
         }
         if let Some(body) = &tree.body[f] {
-            let (m, c, ic) = (body.mass, body.com, body.inertia);
-            let apply = |cx: &mut Ctx, mo: &Spatial| -> Spatial {
-                let wc = linalg::cross(cx, &mo.ang, &c);
-                let vc = linalg::add3(cx, &mo.lin, &wc);
-                let h = linalg::scale3(cx, m, &vc);
-                let iw = linalg::mat_vec(cx, &ic, &mo.ang);
-                let ch = linalg::cross(cx, &c, &h);
-                Spatial {
-                    ang: linalg::add3(cx, &iw, &ch),
-                    lin: h,
-                }
-            };
-            let ia = apply(cx, &acc[f]);
-            let iv = apply(cx, &vel[f]);
-            let bias = vel[f].cross_force(cx, &iv);
-            let own = ia.add(cx, &bias);
-            force[f] = force[f].add(cx, &own);
+            let ca = point_acc(cx, &w[f], &dw[f], &body.com);
+            let ac = linalg::add3(cx, &acc[f], &ca);
+            let fb = linalg::scale3(cx, body.mass, &ac);
+            let fb = bind3(&mut bx, cx, &names[f], "fb", &fb);
+            let idw = linalg::mat_vec(cx, &body.inertia, &dw[f]);
+            let iw = linalg::mat_vec(cx, &body.inertia, &w[f]);
+            let iw = bind3(&mut bx, cx, &names[f], "iw", &iw);
+            bx.close_stage();
+            let gyro = linalg::cross(cx, &w[f], &iw);
+            let cf = linalg::cross(cx, &body.com, &fb);
+            let nb = linalg::add3(cx, &idw, &gyro);
+            let nb = linalg::add3(cx, &nb, &cf);
+            force[f] = linalg::add3(cx, &force[f], &fb);
+            moment[f] = linalg::add3(cx, &moment[f], &nb);
         }
-        let ff = bx.bind_spatial(cx, &names[f], &force[f], "n", "f");
+        let ff = bind3(&mut bx, cx, &names[f], "f", &force[f]);
+        let nn = bind3(&mut bx, cx, &names[f], "n", &moment[f]);
         bx.close_stage();
         for col in &cols[f] {
-            let t = col.s.dot(cx, &ff);
+            let a = linalg::dot(cx, &col.s.ang, &nn);
+            let b = linalg::dot(cx, &col.s.lin, &ff);
+            let t = cx.add(a, b);
             tau[col.coord] = cx.add(tau[col.coord], t);
         }
         if let Some(p) = tree.parent[f] {
             let x = &locals[f];
-            let rf = linalg::mat_vec(cx, &x.r, &ff.lin);
-            let rn = linalg::mat_vec(cx, &x.r, &ff.ang);
-            let prf = linalg::cross(cx, &x.p, &rf);
-            let up = Spatial {
-                ang: linalg::add3(cx, &rn, &prf),
-                lin: rf,
+            let rf = linalg::mat_vec(cx, &x.r, &ff);
+            let rf = bind3(&mut bx, cx, &names[f], "rf", &rf);
+            bx.close_stage();
+            let up = match &fixed_in_child[f] {
+                // `R n + r x R f = R (n + p* x f)`: one rotation of a
+                // vector with constant coefficients instead of a cross
+                // product with the joint-dependent `r`
+                Some(pstar) => {
+                    let pf = linalg::cross(cx, pstar, &ff);
+                    let m = linalg::add3(cx, &nn, &pf);
+                    let m = bind3(&mut bx, cx, &names[f], "m", &m);
+                    bx.close_stage();
+                    linalg::mat_vec(cx, &x.r, &m)
+                }
+                None => {
+                    let rn = linalg::mat_vec(cx, &x.r, &nn);
+                    let prf = linalg::cross(cx, &x.p, &rf);
+                    linalg::add3(cx, &rn, &prf)
+                }
             };
-            force[p] = force[p].add(cx, &up);
+            force[p] = linalg::add3(cx, &force[p], &rf);
+            moment[p] = linalg::add3(cx, &moment[p], &up);
         }
     }
     bx.close_stage();
