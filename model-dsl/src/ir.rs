@@ -517,6 +517,16 @@ pub struct Outputs {
     pub forward_dynamics: bool,
     /// `kinetic_energy(q, qd)` and `potential_energy(q)`.
     pub energy: bool,
+    /// `inverse_dynamics_dq(q, qd, qdd)` and `inverse_dynamics_dqd(q, qd)`:
+    /// `d tau / dq` and `d tau / dqd` (`d tau / dqdd` is `mass_matrix`).
+    pub inverse_dynamics_derivatives: bool,
+    /// `forward_dynamics_dq(q, qd, tau)` and `forward_dynamics_dqd(q, qd, tau)`:
+    /// `d qdd / dq` and `d qdd / dqd` (`d qdd / dtau` is `mass_matrix_inverse`).
+    pub forward_dynamics_derivatives: bool,
+    /// `mass_matrix_inverse(q)`: `D^-1`.
+    pub mass_matrix_inverse: bool,
+    /// `mass_matrix_dot(q, qd)`: the time derivative of `D` along `qd`.
+    pub mass_matrix_derivative: bool,
 }
 
 impl Outputs {
@@ -529,5 +539,9 @@ impl Outputs {
             || self.inverse_dynamics
             || self.forward_dynamics
             || self.energy
+            || self.inverse_dynamics_derivatives
+            || self.forward_dynamics_derivatives
+            || self.mass_matrix_inverse
+            || self.mass_matrix_derivative
     }
 }

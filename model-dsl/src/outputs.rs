@@ -17,6 +17,23 @@ pub(crate) const DYNAMICS: &[&str] = &[
     "energy",
 ];
 
+/// Derivative outputs: asked for by name in `dynamics` (not part of `"all"`:
+/// each is about `n` times the size of the kernel it differentiates).
+pub(crate) const DERIVATIVES: &[&str] = &[
+    "inverse_dynamics_derivatives",
+    "forward_dynamics_derivatives",
+    "mass_matrix_inverse",
+    "mass_matrix_derivative",
+];
+
+fn known(name: &str) -> bool {
+    DYNAMICS.contains(&name) || DERIVATIVES.contains(&name)
+}
+
+fn all_names() -> impl Iterator<Item = &'static str> {
+    DYNAMICS.iter().chain(DERIVATIVES).copied()
+}
+
 fn frames(cx: &mut Ctx, key: &str, list: &Option<Vec<Name>>, ids: &HashMap<String, Option<FrameId>>) -> Vec<FrameId> {
     let mut out = Vec::new();
     let mut seen: HashMap<&str, std::ops::Range<usize>> = HashMap::new();
@@ -99,14 +116,25 @@ pub(crate) fn lower(
                 let name = it.get_ref().as_str();
                 if v.contains(&name) {
                     cx.push(Diag::new(format!("`{name}` is listed twice in `dynamics`")).at(it.span(), "listed again"));
-                } else if DYNAMICS.contains(&name) {
+                } else if name == "all" {
+                    // the basic outputs, beside derivatives named in the list
+                    for d in DYNAMICS {
+                        if !v.contains(d) {
+                            v.push(d);
+                        }
+                    }
+                } else if known(name) {
                     v.push(name);
                 } else {
                     cx.push(
                         Diag::new(format!("unknown dynamics output `{name}`"))
                             .at(it.span(), "not a dynamics output")
-                            .help_opt(did_you_mean(name, DYNAMICS.iter().copied()))
-                            .note(format!("dynamics outputs: {}", DYNAMICS.join(", "))),
+                            .help_opt(did_you_mean(name, all_names()))
+                            .note(format!(
+                                "dynamics outputs: {}; derivatives (by name, not in \"all\"): {}",
+                                DYNAMICS.join(", "),
+                                DERIVATIVES.join(", ")
+                            )),
                     );
                 }
             }
@@ -121,6 +149,10 @@ pub(crate) fn lower(
             "gravity" => o.gravity = true,
             "inverse_dynamics" => o.inverse_dynamics = true,
             "forward_dynamics" => o.forward_dynamics = true,
+            "inverse_dynamics_derivatives" => o.inverse_dynamics_derivatives = true,
+            "forward_dynamics_derivatives" => o.forward_dynamics_derivatives = true,
+            "mass_matrix_inverse" => o.mass_matrix_inverse = true,
+            "mass_matrix_derivative" => o.mass_matrix_derivative = true,
             _ => o.energy = true,
         }
     }

@@ -17,10 +17,19 @@ pub enum Dynamics {
     ForwardDynamics,
     /// `kinetic_energy(q, qd)` and `potential_energy(q)`.
     Energy,
+    /// `inverse_dynamics_dq(q, qd, qdd)` and `inverse_dynamics_dqd(q, qd)`.
+    InverseDynamicsDerivatives,
+    /// `forward_dynamics_dq(q, qd, tau)` and `forward_dynamics_dqd(q, qd, tau)`.
+    ForwardDynamicsDerivatives,
+    /// `mass_matrix_inverse(q)`: `D^-1`.
+    MassMatrixInverse,
+    /// `mass_matrix_dot(q, qd)`: `dD/dt` along `qd`.
+    MassMatrixDerivative,
 }
 
 impl Dynamics {
-    /// Every dynamics output (what `dynamics = "all"` means).
+    /// The basic dynamics outputs (what `dynamics = "all"` means; the
+    /// derivative outputs are asked for by name).
     pub const ALL: [Dynamics; 7] = [
         Dynamics::MassMatrix,
         Dynamics::Coriolis,

@@ -95,6 +95,10 @@ pub(super) fn apply(cfg: &Config, model: &mut Model, path: &Path) -> Result<Vec<
                 Dynamics::InverseDynamics => outputs.inverse_dynamics = true,
                 Dynamics::ForwardDynamics => outputs.forward_dynamics = true,
                 Dynamics::Energy => outputs.energy = true,
+                Dynamics::InverseDynamicsDerivatives => outputs.inverse_dynamics_derivatives = true,
+                Dynamics::ForwardDynamicsDerivatives => outputs.forward_dynamics_derivatives = true,
+                Dynamics::MassMatrixInverse => outputs.mass_matrix_inverse = true,
+                Dynamics::MassMatrixDerivative => outputs.mass_matrix_derivative = true,
             }
         }
         if !o.value.dynamics.is_empty() && !has_mass(model) {

@@ -218,5 +218,5 @@ pub(crate) fn kernels(
         });
         budget.check(cx, "potential_energy")?;
     }
-    Ok(())
+    super::derivatives::kernels(cx, low, &dy, set, budget, progress, out)
 }

@@ -26,6 +26,9 @@ use crate::kernel::{bind_named, jvp, Choice, Stage, Staged};
 use crate::sym::{Ctx, Id, SymId};
 use std::cell::OnceCell;
 
+mod derivatives;
+pub(crate) use derivatives::Wrt;
+
 /// The dynamics terms of a model.
 pub(crate) struct DynamicsTerms {
     /// Number of coordinates.
@@ -402,6 +405,16 @@ impl DynamicsTerms {
             let cqd = self.lagrangian.coriolis_vector(cx, low);
             Staged::plain(self.inverse_dynamics_lagrangian(cx, low, &cqd))
         };
+        let ne = self.inverse_dynamics_staged(cx, low);
+        if !self.lagrangian.differentiable {
+            return Choice::staged_only_because(cx, ne, self.why_not());
+        }
+        let lag = lagrangian(cx);
+        Choice::cheaper(cx, ne, lag)
+    }
+
+    /// `tau` by the Newton-Euler pass, plus rotor inertia and friction.
+    pub(crate) fn inverse_dynamics_staged(&self, cx: &mut Ctx, low: &Lowering) -> Staged {
         let r = &self.rnea;
         let tau = (0..self.n)
             .map(|i| {
@@ -411,15 +424,10 @@ impl DynamicsTerms {
                 cx.sum(&[r.tau.values[i], rot, fr])
             })
             .collect();
-        let ne = Staged {
+        Staged {
             stages: r.tau.stages.clone(),
             values: tau,
-        };
-        if !self.lagrangian.differentiable {
-            return Choice::staged_only_because(cx, ne, self.why_not());
         }
-        let lag = lagrangian(cx);
-        Choice::cheaper(cx, ne, lag)
     }
 
     /// `C(q, qd) qd`: the cheaper of the Newton-Euler pass (`qdd = 0`, no
@@ -481,6 +489,17 @@ impl DynamicsTerms {
         low: &Lowering,
         tau: &[SymId],
     ) -> (Vec<Stage>, Vec<Id>, Vec<Report>) {
+        let (stages, x, how, _) = self.forward_dynamics_factored(cx, low, tau);
+        (stages, x, how)
+    }
+
+    /// [`Self::forward_dynamics`], and the factorisation of `D` it used.
+    pub(crate) fn forward_dynamics_factored(
+        &self,
+        cx: &mut Ctx,
+        low: &Lowering,
+        tau: &[SymId],
+    ) -> (Vec<Stage>, Vec<Id>, Vec<Report>, super::ldlt::Factor) {
         let n = self.n;
         let chosen = self.bias(cx, low);
         let mut how = vec![chosen.report("The bias `C qd + G` is computed")];
@@ -514,8 +533,9 @@ impl DynamicsTerms {
             b.push(cx.sym_expr(s));
         }
         stages.push(Stage { bindings: first });
-        let x = super::ldlt::solve(cx, &mut stages, &dsym, &b);
-        (stages, x, how)
+        let f = super::ldlt::factor(cx, &mut stages, &dsym);
+        let x = f.solve(cx, &mut stages, &b, "");
+        (stages, x, how, f)
     }
 
     /// Why the Lagrangian forms were not formed: the mass matrix was over

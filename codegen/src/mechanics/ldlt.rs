@@ -7,18 +7,25 @@
 use crate::kernel::Stage;
 use crate::sym::{Ctx, Id};
 
-/// `x = D^-1 b`, appending the stages of the factorisation and the solve to
-/// `stages`. `dsym` is the full symmetric `D` (entries normally bound
-/// symbols), `b` the right-hand side. Zero entries of `L` stay zero (a
-/// block-diagonal `D`, such as a hand's independent fingers, costs nothing
-/// across its blocks).
-pub(crate) fn solve(cx: &mut Ctx, stages: &mut Vec<Stage>, dsym: &[Vec<Id>], b: &[Id]) -> Vec<Id> {
-    let n = b.len();
-    let bind = |cx: &mut Ctx, stages: &mut Vec<Stage>, name: String, e: Id| -> Id {
-        let s = cx.internal_symbol(&name);
-        stages.push(Stage { bindings: vec![(s, e)] });
-        cx.sym_expr(s)
-    };
+/// The factors of `D = L D L^T`: unit lower `L` (entries bound or zero)
+/// and the reciprocals of the pivots.
+pub(crate) struct Factor {
+    l: Vec<Vec<Id>>,
+    rdg: Vec<Id>,
+}
+
+fn bind(cx: &mut Ctx, stages: &mut Vec<Stage>, name: String, e: Id) -> Id {
+    let s = cx.internal_symbol(&name);
+    stages.push(Stage { bindings: vec![(s, e)] });
+    cx.sym_expr(s)
+}
+
+/// The factorisation of `dsym`, its stages appended (solve with
+/// [`Factor::solve`]). `dsym` is the full symmetric `D` (entries normally
+/// bound symbols). Zero entries of `L` stay zero (a block-diagonal `D`,
+/// such as a hand's independent fingers, costs nothing across its blocks).
+pub(crate) fn factor(cx: &mut Ctx, stages: &mut Vec<Stage>, dsym: &[Vec<Id>]) -> Factor {
+    let n = dsym.len();
     let mut l = vec![vec![cx.zero(); n]; n];
     let mut dg = vec![cx.zero(); n];
     let mut rdg = vec![cx.zero(); n];
@@ -48,30 +55,44 @@ pub(crate) fn solve(cx: &mut Ctx, stages: &mut Vec<Stage>, dsym: &[Vec<Id>], b: 
             };
         }
     }
-    // L y = b, z = y / D, L^T x = z
-    let mut y = vec![cx.zero(); n];
-    for i in 0..n {
-        let mut t = vec![b[i]];
-        for k in 0..i {
-            let p = cx.mul(l[i][k], y[k]);
-            t.push(cx.neg(p));
+    Factor { l, rdg }
+}
+
+impl Factor {
+    /// `x = D^-1 b` by `L y = b`, `z = y / D`, `L^T x = z`, the stages
+    /// appended; intermediates are named `ldl_y<tag><i>`, `ldl_x<tag><i>`
+    /// (a distinct `tag` per right-hand side).
+    pub(crate) fn solve(&self, cx: &mut Ctx, stages: &mut Vec<Stage>, b: &[Id], tag: &str) -> Vec<Id> {
+        let (l, rdg) = (&self.l, &self.rdg);
+        let n = b.len();
+        let mut y = vec![cx.zero(); n];
+        for i in 0..n {
+            let mut t = vec![b[i]];
+            for k in 0..i {
+                let p = cx.mul(l[i][k], y[k]);
+                t.push(cx.neg(p));
+            }
+            let e = cx.sum(&t);
+            y[i] = if cx.is_zero(e) {
+                e
+            } else {
+                bind(cx, stages, format!("ldl_y{tag}{i}"), e)
+            };
         }
-        let e = cx.sum(&t);
-        y[i] = bind(cx, stages, format!("ldl_y{i}"), e);
-    }
-    let mut x = vec![cx.zero(); n];
-    for i in (0..n).rev() {
-        let mut t = vec![cx.mul(y[i], rdg[i])];
-        for k in i + 1..n {
-            let p = cx.mul(l[k][i], x[k]);
-            t.push(cx.neg(p));
+        let mut x = vec![cx.zero(); n];
+        for i in (0..n).rev() {
+            let mut t = vec![cx.mul(y[i], rdg[i])];
+            for k in i + 1..n {
+                let p = cx.mul(l[k][i], x[k]);
+                t.push(cx.neg(p));
+            }
+            let e = cx.sum(&t);
+            x[i] = if i == 0 || cx.is_zero(e) {
+                e
+            } else {
+                bind(cx, stages, format!("ldl_x{tag}{i}"), e)
+            };
         }
-        let e = cx.sum(&t);
-        x[i] = if i == 0 {
-            e
-        } else {
-            bind(cx, stages, format!("ldl_x{i}"), e)
-        };
+        x
     }
-    x
 }

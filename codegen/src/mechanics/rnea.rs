@@ -39,11 +39,11 @@
 //! their frame (soft segments' lumped masses) ride on virtual frames; see
 //! [`Tree`].
 
-use super::linalg::{self, Mat3, Pose, Vec3};
+use super::linalg::{self, Pose, Vec3};
 use super::lower::Lowering;
 use super::tree::{columns, Binder, Column, Tree};
 use crate::kernel::Staged;
-use crate::sym::{Ctx, Id, Node};
+use crate::sym::{Ctx, Id};
 
 /// Binds a 3-vector as `<frame>_<what>{x,y,z}`.
 fn bind3(bx: &mut Binder, cx: &mut Ctx, frame: &str, what: &str, v: &Vec3) -> Vec3 {
@@ -64,33 +64,6 @@ fn point_acc(cx: &mut Ctx, w: &Vec3, dw: &Vec3, r: &Vec3) -> Vec3 {
     let wr = linalg::cross(cx, w, r);
     let c = linalg::cross(cx, w, &wr);
     linalg::add3(cx, &t, &c)
-}
-
-/// Binds the entries of a rotation that are products of more than a sign
-/// and one factor (`cos(alpha) sin(theta)` with a numeric `cos(alpha)`, say)
-/// as `<frame>_r<row><col>`: every use is then one multiplication instead
-/// of a product re-formed in each of the five rotated vectors.
-fn bind_rotation(bx: &mut Binder, cx: &mut Ctx, frame: &str, r: &Mat3) -> Mat3 {
-    let mut out = *r;
-    for (i, row) in r.iter().enumerate() {
-        for (j, &e) in row.iter().enumerate() {
-            let compound = match cx.node(e) {
-                Node::Mul(f) => {
-                    let signs = f
-                        .iter()
-                        .filter(|&&x| matches!(cx.node(x), Node::Num(n) if n.is_minus_one()))
-                        .count();
-                    f.len() > 1 + signs
-                }
-                Node::Add(_) => true,
-                _ => false,
-            };
-            if compound {
-                out[i][j] = bx.bind(cx, &format!("{frame}_r{i}{j}"), e);
-            }
-        }
-    }
-    out
 }
 
 fn all_constant(cx: &mut Ctx, low: &Lowering, v: &Vec3) -> bool {
@@ -165,7 +138,7 @@ pub(crate) fn inverse_dynamics(
             None => (z3, z3, base_acc),
         };
         let x0 = &tree.local[f];
-        let rot = bind_rotation(&mut bx, cx, &names[f], &x0.r);
+        let rot = bx.bind_rotation(cx, &names[f], &x0.r);
         bx.close_stage();
         locals[f] = Pose { r: rot, p: x0.p };
         let x = &locals[f];

@@ -12,7 +12,7 @@ use super::kinematics::{Kinematics, Motion};
 use super::linalg::{self, Mat3, Pose, Vec3};
 use super::lower::Lowering;
 use crate::kernel::{bind_named, Stage};
-use crate::sym::{Ctx, Id, SymId};
+use crate::sym::{Ctx, Id, Node, SymId};
 
 /// Binds every non-trivial intermediate vector of the pass to a named
 /// symbol, one stage per frame and direction, as a numeric Newton-Euler
@@ -38,6 +38,33 @@ impl Binder {
         }
         for (i, axis) in ["x", "y", "z"].iter().enumerate() {
             out.lin[i] = self.bind(cx, &format!("{name}_{lin}{axis}"), v.lin[i]);
+        }
+        out
+    }
+
+    /// Binds the entries of a rotation that are products of more than a sign
+    /// and one factor (`cos(alpha) sin(theta)` with a numeric `cos(alpha)`, say)
+    /// as `<frame>_r<row><col>`: every use is then one multiplication instead
+    /// of a product re-formed in each of the five rotated vectors.
+    pub(super) fn bind_rotation(&mut self, cx: &mut Ctx, frame: &str, r: &Mat3) -> Mat3 {
+        let mut out = *r;
+        for (i, row) in r.iter().enumerate() {
+            for (j, &e) in row.iter().enumerate() {
+                let compound = match cx.node(e) {
+                    Node::Mul(f) => {
+                        let signs = f
+                            .iter()
+                            .filter(|&&x| matches!(cx.node(x), Node::Num(n) if n.is_minus_one()))
+                            .count();
+                        f.len() > 1 + signs
+                    }
+                    Node::Add(_) => true,
+                    _ => false,
+                };
+                if compound {
+                    out[i][j] = self.bind(cx, &format!("{frame}_r{i}{j}"), e);
+                }
+            }
         }
         out
     }
