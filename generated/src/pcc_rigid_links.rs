@@ -14,8 +14,8 @@
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`).
-/// - `fd_qdd0`: other named intermediates.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `fd_qdd<i>`: the forward dynamics' `qdd`, at which `d tau / d(q, qd)` is taken.
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -667,7 +667,7 @@ pub mod f64 {
         let ldl_x3 = ldl_r3 * ldl_y3;
         let ldl_x2 = ldl_r2 * ldl_y2 - ldl_l3_2 * ldl_x3;
         let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3;
-        // intermediates
+        // fd_qdd: forward dynamics qdd
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2
             - ldl_l3_0 * ldl_x3;
         // ldl_: LDL^T factorisation and solve
@@ -1597,7 +1597,7 @@ pub mod f32 {
         let ldl_x3 = ldl_r3 * ldl_y3;
         let ldl_x2 = ldl_r2 * ldl_y2 - ldl_l3_2 * ldl_x3;
         let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3;
-        // intermediates
+        // fd_qdd: forward dynamics qdd
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2
             - ldl_l3_0 * ldl_x3;
         // ldl_: LDL^T factorisation and solve

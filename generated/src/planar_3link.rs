@@ -13,12 +13,12 @@
 /// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `w_fx`, `w_fy`, `w_fz`, `w_mx`, `w_my`, `w_mz`: the entries of `wrench`.
-/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_w<x|y|z>` and `<frame>_v<x|y|z>` its angular velocity and the velocity of its origin, `_dw*` and `_dv*` their accelerations (gravity enters as an acceleration of the base in passes with `G`), `_n*` and `_f*` the moment (about the origin) and the force its parent exerts on it through its joint.
+/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>` entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes and `_m*` the moment plus `p* x f`.
 /// - `id_`: Newton-Euler pass for `D qdd + C qd + G`.
 /// - `bi_`: Newton-Euler pass for the bias `C qd + G` (`qdd = 0`).
 /// - `cq_`: Newton-Euler pass for `C qd` (`qdd = 0`, no gravity).
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`).
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,

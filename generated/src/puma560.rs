@@ -14,7 +14,7 @@
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `w_fx`, `w_fy`, `w_fz`, `w_mx`, `w_my`, `w_mz`: the entries of `wrench`.
 /// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the base frame, composed link by link.
-/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_w<x|y|z>` and `<frame>_v<x|y|z>` its angular velocity and the velocity of its origin, `_dw*` and `_dv*` their accelerations (gravity enters as an acceleration of the base in passes with `G`), `_n*` and `_f*` the moment (about the origin) and the force its parent exerts on it through its joint.
+/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>` entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes and `_m*` the moment plus `p* x f`.
 /// - `id_`: Newton-Euler pass for `D qdd + C qd + G`.
 /// - `bi_`: Newton-Euler pass for the bias `C qd + G` (`qdd = 0`).
 /// - `cq_`: Newton-Euler pass for `C qd` (`qdd = 0`, no gravity).
@@ -22,10 +22,10 @@
 /// - `cr_`: composite-rigid-body algorithm for `D`: `cr_<frame>_m`, `cr_<frame>_h<x|y|z>`, `cr_<frame>_i<ab>` the mass, first moment `m c` and rotational inertia about the origin of the composite body at `<frame>` (the frame and everything outboard of it); `cr_<frame>_<k>_n*`, `_f*` the force `I^c S` of its `k`-th joint column, and `cr_<frame>_<k>_<ancestor>_n*`, `_f*` that force carried to an ancestor.
 /// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
 /// - `dt_<x>`: time derivative of intermediate `<x>` (along `qd`).
-/// - `dq<j>_<x>`: derivative along `q[j]` of momentum-pass intermediate `<x>`.
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`).
-/// - `dv0_cq_link2_wx`, `dv0_cq_link2_wy`, `dv0_cq_link2_dwx`, `dv0_cq_link2_dwy`, `dv0_cq_link2_ax`, `dv0_cq_link2_ay`, `dv0_cq_link2_az`, `dv0_cq_link3_wx`, ...: other named intermediates.
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
+/// - `fd_qdd<i>`: the forward dynamics' `qdd`, at which `d tau / d(q, qd)` is taken.
+/// - `tq<k>_<x>`, `tv<k>_<x>`: derivative of Newton-Euler intermediate `<x>` along `q[k]` and along `qd[k]` (forward mode).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -2904,672 +2904,672 @@ pub mod f64 {
             + q2_d * id_link2_iwx - id_link2_wx * id_link2_iwz + 0.2275 * id_link2_fbx
             + 0.3638 * id_link2_fbz;
         let id_link2_my = id_link2_ny - 0.4318 * id_link2_fz;
-        // dq1_: momentum derivatives along q2
-        let dq1_id_link2_wx = c_q2 * q1_d;
-        let dq1_id_link2_wy = -s_q2 * q1_d;
-        let dq1_id_link2_dwx = c_q2 * q1_dd + q2_d * dq1_id_link2_wy;
-        let dq1_id_link2_dwy = -s_q2 * q1_dd - q2_d * dq1_id_link2_wx;
-        let dq1_id_link2_ax = 9.81 * c_q2 - 0.8636 * id_link2_wy * dq1_id_link2_wy;
-        let dq1_id_link2_ay = 0.4318 * id_link2_wy * dq1_id_link2_wx - 9.81 * s_q2
-            + 0.4318 * id_link2_wx * dq1_id_link2_wy;
-        let dq1_id_link2_az = 0.4318 * q2_d * dq1_id_link2_wx
-            - 0.4318 * dq1_id_link2_dwy;
-        let dq1_id_link3_wx = c_q3 * dq1_id_link2_wx + s_q3 * dq1_id_link2_wy;
-        let dq1_id_link3_wz = c_q3 * dq1_id_link2_wy - s_q3 * dq1_id_link2_wx;
-        let dq1_id_link3_dwx = c_q3 * dq1_id_link2_dwx + s_q3 * dq1_id_link2_dwy
-            + q3_d * dq1_id_link3_wz;
-        let dq1_id_link3_dwz = c_q3 * dq1_id_link2_dwy - s_q3 * dq1_id_link2_dwx
-            - q3_d * dq1_id_link3_wx;
-        let dq1_id_link3_ax = c_q3 * dq1_id_link2_ax + s_q3 * dq1_id_link2_ay
-            - 0.15005 * id_link3_wy * dq1_id_link3_wx
-            - 0.0406 * id_link3_wz * dq1_id_link3_wz + 0.15005 * dq1_id_link3_dwz;
-        let dq1_id_link3_ay = dq1_id_link3_wx
-            * (0.0203 * id_link3_wy + 0.3001 * id_link3_wx) - dq1_id_link2_az
-            + 0.3001 * id_link3_wz * dq1_id_link3_wz + 0.0203 * dq1_id_link3_dwz;
-        let dq1_id_link3_az = c_q3 * dq1_id_link2_ay - s_q3 * dq1_id_link2_ax
-            + 0.0203 * id_link3_wz * dq1_id_link3_wx
-            + dq1_id_link3_wz * (0.0203 * id_link3_wx - 0.15005 * id_link3_wy)
-            - 0.15005 * dq1_id_link3_dwx;
-        let dq1_id_link4_wx = c_q4 * dq1_id_link3_wx;
-        let dq1_id_link4_wz = s_q4 * dq1_id_link3_wx;
-        let dq1_id_link4_dwx = c_q4 * dq1_id_link3_dwx - q4_d * dq1_id_link4_wz;
-        let dq1_id_link4_dwz = s_q4 * dq1_id_link3_dwx + q4_d * dq1_id_link4_wx;
-        let dq1_id_link4_ux = dq1_id_link3_ax + 0.4318 * id_link3_wz * dq1_id_link3_wx
-            + 0.4318 * id_link3_wx * dq1_id_link3_wz;
-        let dq1_id_link4_uy = dq1_id_link3_ay + 0.4318 * id_link3_wy * dq1_id_link3_wz
-            - 0.4318 * dq1_id_link3_dwx;
-        let dq1_id_link4_uz = dq1_id_link3_az - 0.8636 * id_link3_wx * dq1_id_link3_wx;
-        let dq1_id_link4_ax = c_q4 * dq1_id_link4_ux + s_q4 * dq1_id_link4_uy;
-        let dq1_id_link4_az = s_q4 * dq1_id_link4_ux - c_q4 * dq1_id_link4_uy;
-        let dq1_id_link5_wx = c_q5 * dq1_id_link4_wx + s_q5 * dq1_id_link3_wz;
-        let dq1_id_link5_wy = -dq1_id_link4_wz;
-        let dq1_id_link5_wz = c_q5 * dq1_id_link3_wz - s_q5 * dq1_id_link4_wx;
-        let dq1_id_link5_dwx = c_q5 * dq1_id_link4_dwx + s_q5 * dq1_id_link3_dwz
-            + q5_d * dq1_id_link5_wz;
-        let dq1_id_link5_dwy = -dq1_id_link4_dwz;
-        let dq1_id_link5_dwz = c_q5 * dq1_id_link3_dwz - s_q5 * dq1_id_link4_dwx
-            - q5_d * dq1_id_link5_wx;
-        let dq1_id_link5_ax = s_q5 * dq1_id_link4_uz + c_q5 * dq1_id_link4_ax;
-        let dq1_id_link5_ay = -dq1_id_link4_az;
-        let dq1_id_link5_az = c_q5 * dq1_id_link4_uz - s_q5 * dq1_id_link4_ax;
-        let dq1_id_link6_wx = c_q6 * dq1_id_link5_wx + s_q6 * dq1_id_link5_wy;
-        let dq1_id_link6_wy = c_q6 * dq1_id_link5_wy - s_q6 * dq1_id_link5_wx;
-        let dq1_id_link6_dwx = c_q6 * dq1_id_link5_dwx + s_q6 * dq1_id_link5_dwy
-            + q6_d * dq1_id_link6_wy;
-        let dq1_id_link6_dwy = c_q6 * dq1_id_link5_dwy - s_q6 * dq1_id_link5_dwx
-            - q6_d * dq1_id_link6_wx;
-        let dq1_id_link6_ax = c_q6 * dq1_id_link5_ax + s_q6 * dq1_id_link5_ay;
-        let dq1_id_link6_ay = c_q6 * dq1_id_link5_ay - s_q6 * dq1_id_link5_ax;
-        let dq1_id_link6_fbx = 0.00288 * id_link6_wz * dq1_id_link6_wx
-            + 0.00288 * id_link6_wx * dq1_id_link5_wz + 0.00288 * dq1_id_link6_dwy
-            + 0.09 * dq1_id_link6_ax;
-        let dq1_id_link6_fby = 0.00288 * id_link6_wz * dq1_id_link6_wy
-            + 0.00288 * id_link6_wy * dq1_id_link5_wz - 0.00288 * dq1_id_link6_dwx
-            + 0.09 * dq1_id_link6_ay;
-        let dq1_id_link6_fbz = 0.09 * dq1_id_link5_az
-            - 0.00576 * id_link6_wx * dq1_id_link6_wx
-            - 0.00576 * id_link6_wy * dq1_id_link6_wy;
-        let dq1_id_link6_iwx = 0.00015 * dq1_id_link6_wx;
-        let dq1_id_link6_iwy = 0.00015 * dq1_id_link6_wy;
-        let dq1_id_link6_iwz = 4e-5 * dq1_id_link5_wz;
-        let dq1_id_link6_nx = id_link6_iwz * dq1_id_link6_wy
-            - id_link6_iwy * dq1_id_link5_wz + 0.00015 * dq1_id_link6_dwx
-            - 0.032 * dq1_id_link6_fby - id_link6_wz * dq1_id_link6_iwy
-            + id_link6_wy * dq1_id_link6_iwz;
-        let dq1_id_link6_ny = id_link6_iwx * dq1_id_link5_wz
-            - id_link6_iwz * dq1_id_link6_wx + 0.00015 * dq1_id_link6_dwy
-            + 0.032 * dq1_id_link6_fbx + id_link6_wz * dq1_id_link6_iwx
-            - id_link6_wx * dq1_id_link6_iwz;
-        let dq1_id_link6_nz = id_link6_iwy * dq1_id_link6_wx
-            - id_link6_iwx * dq1_id_link6_wy + 4e-5 * dq1_id_link5_dwz
-            - id_link6_wy * dq1_id_link6_iwx + id_link6_wx * dq1_id_link6_iwy;
-        let dq1_id_link6_rfx = c_q6 * dq1_id_link6_fbx - s_q6 * dq1_id_link6_fby;
-        let dq1_id_link6_rfy = s_q6 * dq1_id_link6_fbx + c_q6 * dq1_id_link6_fby;
-        let dq1_id_link5_fbx = 0.34 * dq1_id_link5_ax;
-        let dq1_id_link5_fby = 0.34 * dq1_id_link5_ay;
-        let dq1_id_link5_fbz = 0.34 * dq1_id_link5_az;
-        let dq1_id_link5_iwx = 0.0003 * dq1_id_link5_wx;
-        let dq1_id_link5_iwy = 0.0004 * dq1_id_link5_wy;
-        let dq1_id_link5_iwz = 0.0003 * dq1_id_link5_wz;
-        let dq1_id_link5_fx = dq1_id_link6_rfx + dq1_id_link5_fbx;
-        let dq1_id_link5_fy = dq1_id_link6_rfy + dq1_id_link5_fby;
-        let dq1_id_link5_fz = dq1_id_link6_fbz + dq1_id_link5_fbz;
-        let dq1_id_link5_nx = id_link5_iwz * dq1_id_link5_wy
-            - id_link5_iwy * dq1_id_link5_wz + 0.0003 * dq1_id_link5_dwx
-            + c_q6 * dq1_id_link6_nx - s_q6 * dq1_id_link6_ny
-            - id_link5_wz * dq1_id_link5_iwy + id_link5_wy * dq1_id_link5_iwz;
-        let dq1_id_link5_ny = id_link5_iwx * dq1_id_link5_wz
-            - id_link5_iwz * dq1_id_link5_wx + 0.0004 * dq1_id_link5_dwy
-            + s_q6 * dq1_id_link6_nx + c_q6 * dq1_id_link6_ny
-            + id_link5_wz * dq1_id_link5_iwx - id_link5_wx * dq1_id_link5_iwz;
-        let dq1_id_link5_nz = dq1_id_link6_nz + id_link5_iwy * dq1_id_link5_wx
-            - id_link5_iwx * dq1_id_link5_wy + 0.0003 * dq1_id_link5_dwz
-            - id_link5_wy * dq1_id_link5_iwx + id_link5_wx * dq1_id_link5_iwy;
-        let dq1_id_link5_rfx = c_q5 * dq1_id_link5_fx - s_q5 * dq1_id_link5_fz;
-        let dq1_id_link5_rfy = s_q5 * dq1_id_link5_fx + c_q5 * dq1_id_link5_fz;
-        let dq1_id_link5_rfz = -dq1_id_link5_fy;
-        let dq1_id_link4_fbx = 0.01558 * id_link4_wy * dq1_id_link4_wx
-            + 0.01558 * id_link4_wx * dq1_id_link3_wz - 0.01558 * dq1_id_link4_dwz
-            + 0.82 * dq1_id_link4_ax;
-        let dq1_id_link4_fby = 0.82 * dq1_id_link4_uz
-            - 0.03116 * id_link4_wx * dq1_id_link4_wx
-            - 0.03116 * id_link4_wz * dq1_id_link4_wz;
-        let dq1_id_link4_fbz = 0.01558 * id_link4_wz * dq1_id_link3_wz
-            + 0.01558 * id_link4_wy * dq1_id_link4_wz + 0.01558 * dq1_id_link4_dwx
-            + 0.82 * dq1_id_link4_az;
-        let dq1_id_link4_iwx = 0.0018 * dq1_id_link4_wx;
-        let dq1_id_link4_iwy = 0.0013 * dq1_id_link3_wz;
-        let dq1_id_link4_iwz = 0.0018 * dq1_id_link4_wz;
-        let dq1_id_link4_fx = dq1_id_link5_rfx + dq1_id_link4_fbx;
-        let dq1_id_link4_fy = dq1_id_link5_rfy + dq1_id_link4_fby;
-        let dq1_id_link4_fz = dq1_id_link5_rfz + dq1_id_link4_fbz;
-        let dq1_id_link4_nx = id_link4_iwz * dq1_id_link3_wz
-            - id_link4_iwy * dq1_id_link4_wz + 0.0018 * dq1_id_link4_dwx
-            + c_q5 * dq1_id_link5_nx - s_q5 * dq1_id_link5_nz + 0.019 * dq1_id_link4_fbz
-            - id_link4_wz * dq1_id_link4_iwy + id_link4_wy * dq1_id_link4_iwz;
-        let dq1_id_link4_ny = id_link4_iwx * dq1_id_link4_wz
-            - id_link4_iwz * dq1_id_link4_wx + 0.0013 * dq1_id_link3_dwz
-            + s_q5 * dq1_id_link5_nx + c_q5 * dq1_id_link5_nz
-            + id_link4_wz * dq1_id_link4_iwx - id_link4_wx * dq1_id_link4_iwz;
-        let dq1_id_link4_nz = id_link4_iwy * dq1_id_link4_wx
-            - id_link4_iwx * dq1_id_link3_wz + 0.0018 * dq1_id_link4_dwz
-            - dq1_id_link5_ny - 0.019 * dq1_id_link4_fbx - id_link4_wy * dq1_id_link4_iwx
-            + id_link4_wx * dq1_id_link4_iwy;
-        let dq1_id_link4_rfx = c_q4 * dq1_id_link4_fx + s_q4 * dq1_id_link4_fz;
-        let dq1_id_link4_rfy = s_q4 * dq1_id_link4_fx - c_q4 * dq1_id_link4_fz;
+        // tq1_: Newton-Euler tangents along q2
+        let tq1_id_link2_wx = c_q2 * q1_d;
+        let tq1_id_link2_wy = -s_q2 * q1_d;
+        let tq1_id_link2_dwx = c_q2 * q1_dd + q2_d * tq1_id_link2_wy;
+        let tq1_id_link2_dwy = -s_q2 * q1_dd - q2_d * tq1_id_link2_wx;
+        let tq1_id_link2_ax = 9.81 * c_q2 - 0.8636 * id_link2_wy * tq1_id_link2_wy;
+        let tq1_id_link2_ay = 0.4318 * id_link2_wy * tq1_id_link2_wx - 9.81 * s_q2
+            + 0.4318 * id_link2_wx * tq1_id_link2_wy;
+        let tq1_id_link2_az = 0.4318 * q2_d * tq1_id_link2_wx
+            - 0.4318 * tq1_id_link2_dwy;
+        let tq1_id_link3_wx = c_q3 * tq1_id_link2_wx + s_q3 * tq1_id_link2_wy;
+        let tq1_id_link3_wz = c_q3 * tq1_id_link2_wy - s_q3 * tq1_id_link2_wx;
+        let tq1_id_link3_dwx = c_q3 * tq1_id_link2_dwx + s_q3 * tq1_id_link2_dwy
+            + q3_d * tq1_id_link3_wz;
+        let tq1_id_link3_dwz = c_q3 * tq1_id_link2_dwy - s_q3 * tq1_id_link2_dwx
+            - q3_d * tq1_id_link3_wx;
+        let tq1_id_link3_ax = c_q3 * tq1_id_link2_ax + s_q3 * tq1_id_link2_ay
+            - 0.15005 * id_link3_wy * tq1_id_link3_wx
+            - 0.0406 * id_link3_wz * tq1_id_link3_wz + 0.15005 * tq1_id_link3_dwz;
+        let tq1_id_link3_ay = tq1_id_link3_wx
+            * (0.0203 * id_link3_wy + 0.3001 * id_link3_wx) - tq1_id_link2_az
+            + 0.3001 * id_link3_wz * tq1_id_link3_wz + 0.0203 * tq1_id_link3_dwz;
+        let tq1_id_link3_az = c_q3 * tq1_id_link2_ay - s_q3 * tq1_id_link2_ax
+            + 0.0203 * id_link3_wz * tq1_id_link3_wx
+            + tq1_id_link3_wz * (0.0203 * id_link3_wx - 0.15005 * id_link3_wy)
+            - 0.15005 * tq1_id_link3_dwx;
+        let tq1_id_link4_wx = c_q4 * tq1_id_link3_wx;
+        let tq1_id_link4_wz = s_q4 * tq1_id_link3_wx;
+        let tq1_id_link4_dwx = c_q4 * tq1_id_link3_dwx - q4_d * tq1_id_link4_wz;
+        let tq1_id_link4_dwz = s_q4 * tq1_id_link3_dwx + q4_d * tq1_id_link4_wx;
+        let tq1_id_link4_ux = tq1_id_link3_ax + 0.4318 * id_link3_wz * tq1_id_link3_wx
+            + 0.4318 * id_link3_wx * tq1_id_link3_wz;
+        let tq1_id_link4_uy = tq1_id_link3_ay + 0.4318 * id_link3_wy * tq1_id_link3_wz
+            - 0.4318 * tq1_id_link3_dwx;
+        let tq1_id_link4_uz = tq1_id_link3_az - 0.8636 * id_link3_wx * tq1_id_link3_wx;
+        let tq1_id_link4_ax = c_q4 * tq1_id_link4_ux + s_q4 * tq1_id_link4_uy;
+        let tq1_id_link4_az = s_q4 * tq1_id_link4_ux - c_q4 * tq1_id_link4_uy;
+        let tq1_id_link5_wx = c_q5 * tq1_id_link4_wx + s_q5 * tq1_id_link3_wz;
+        let tq1_id_link5_wy = -tq1_id_link4_wz;
+        let tq1_id_link5_wz = c_q5 * tq1_id_link3_wz - s_q5 * tq1_id_link4_wx;
+        let tq1_id_link5_dwx = c_q5 * tq1_id_link4_dwx + s_q5 * tq1_id_link3_dwz
+            + q5_d * tq1_id_link5_wz;
+        let tq1_id_link5_dwy = -tq1_id_link4_dwz;
+        let tq1_id_link5_dwz = c_q5 * tq1_id_link3_dwz - s_q5 * tq1_id_link4_dwx
+            - q5_d * tq1_id_link5_wx;
+        let tq1_id_link5_ax = s_q5 * tq1_id_link4_uz + c_q5 * tq1_id_link4_ax;
+        let tq1_id_link5_ay = -tq1_id_link4_az;
+        let tq1_id_link5_az = c_q5 * tq1_id_link4_uz - s_q5 * tq1_id_link4_ax;
+        let tq1_id_link6_wx = c_q6 * tq1_id_link5_wx + s_q6 * tq1_id_link5_wy;
+        let tq1_id_link6_wy = c_q6 * tq1_id_link5_wy - s_q6 * tq1_id_link5_wx;
+        let tq1_id_link6_dwx = c_q6 * tq1_id_link5_dwx + s_q6 * tq1_id_link5_dwy
+            + q6_d * tq1_id_link6_wy;
+        let tq1_id_link6_dwy = c_q6 * tq1_id_link5_dwy - s_q6 * tq1_id_link5_dwx
+            - q6_d * tq1_id_link6_wx;
+        let tq1_id_link6_ax = c_q6 * tq1_id_link5_ax + s_q6 * tq1_id_link5_ay;
+        let tq1_id_link6_ay = c_q6 * tq1_id_link5_ay - s_q6 * tq1_id_link5_ax;
+        let tq1_id_link6_fbx = 0.00288 * id_link6_wz * tq1_id_link6_wx
+            + 0.00288 * id_link6_wx * tq1_id_link5_wz + 0.00288 * tq1_id_link6_dwy
+            + 0.09 * tq1_id_link6_ax;
+        let tq1_id_link6_fby = 0.00288 * id_link6_wz * tq1_id_link6_wy
+            + 0.00288 * id_link6_wy * tq1_id_link5_wz - 0.00288 * tq1_id_link6_dwx
+            + 0.09 * tq1_id_link6_ay;
+        let tq1_id_link6_fbz = 0.09 * tq1_id_link5_az
+            - 0.00576 * id_link6_wx * tq1_id_link6_wx
+            - 0.00576 * id_link6_wy * tq1_id_link6_wy;
+        let tq1_id_link6_iwx = 0.00015 * tq1_id_link6_wx;
+        let tq1_id_link6_iwy = 0.00015 * tq1_id_link6_wy;
+        let tq1_id_link6_iwz = 4e-5 * tq1_id_link5_wz;
+        let tq1_id_link6_nx = id_link6_iwz * tq1_id_link6_wy
+            - id_link6_iwy * tq1_id_link5_wz + 0.00015 * tq1_id_link6_dwx
+            - 0.032 * tq1_id_link6_fby - id_link6_wz * tq1_id_link6_iwy
+            + id_link6_wy * tq1_id_link6_iwz;
+        let tq1_id_link6_ny = id_link6_iwx * tq1_id_link5_wz
+            - id_link6_iwz * tq1_id_link6_wx + 0.00015 * tq1_id_link6_dwy
+            + 0.032 * tq1_id_link6_fbx + id_link6_wz * tq1_id_link6_iwx
+            - id_link6_wx * tq1_id_link6_iwz;
+        let tq1_id_link6_nz = id_link6_iwy * tq1_id_link6_wx
+            - id_link6_iwx * tq1_id_link6_wy + 4e-5 * tq1_id_link5_dwz
+            - id_link6_wy * tq1_id_link6_iwx + id_link6_wx * tq1_id_link6_iwy;
+        let tq1_id_link6_rfx = c_q6 * tq1_id_link6_fbx - s_q6 * tq1_id_link6_fby;
+        let tq1_id_link6_rfy = s_q6 * tq1_id_link6_fbx + c_q6 * tq1_id_link6_fby;
+        let tq1_id_link5_fbx = 0.34 * tq1_id_link5_ax;
+        let tq1_id_link5_fby = 0.34 * tq1_id_link5_ay;
+        let tq1_id_link5_fbz = 0.34 * tq1_id_link5_az;
+        let tq1_id_link5_iwx = 0.0003 * tq1_id_link5_wx;
+        let tq1_id_link5_iwy = 0.0004 * tq1_id_link5_wy;
+        let tq1_id_link5_iwz = 0.0003 * tq1_id_link5_wz;
+        let tq1_id_link5_fx = tq1_id_link6_rfx + tq1_id_link5_fbx;
+        let tq1_id_link5_fy = tq1_id_link6_rfy + tq1_id_link5_fby;
+        let tq1_id_link5_fz = tq1_id_link6_fbz + tq1_id_link5_fbz;
+        let tq1_id_link5_nx = id_link5_iwz * tq1_id_link5_wy
+            - id_link5_iwy * tq1_id_link5_wz + 0.0003 * tq1_id_link5_dwx
+            + c_q6 * tq1_id_link6_nx - s_q6 * tq1_id_link6_ny
+            - id_link5_wz * tq1_id_link5_iwy + id_link5_wy * tq1_id_link5_iwz;
+        let tq1_id_link5_ny = id_link5_iwx * tq1_id_link5_wz
+            - id_link5_iwz * tq1_id_link5_wx + 0.0004 * tq1_id_link5_dwy
+            + s_q6 * tq1_id_link6_nx + c_q6 * tq1_id_link6_ny
+            + id_link5_wz * tq1_id_link5_iwx - id_link5_wx * tq1_id_link5_iwz;
+        let tq1_id_link5_nz = tq1_id_link6_nz + id_link5_iwy * tq1_id_link5_wx
+            - id_link5_iwx * tq1_id_link5_wy + 0.0003 * tq1_id_link5_dwz
+            - id_link5_wy * tq1_id_link5_iwx + id_link5_wx * tq1_id_link5_iwy;
+        let tq1_id_link5_rfx = c_q5 * tq1_id_link5_fx - s_q5 * tq1_id_link5_fz;
+        let tq1_id_link5_rfy = s_q5 * tq1_id_link5_fx + c_q5 * tq1_id_link5_fz;
+        let tq1_id_link5_rfz = -tq1_id_link5_fy;
+        let tq1_id_link4_fbx = 0.01558 * id_link4_wy * tq1_id_link4_wx
+            + 0.01558 * id_link4_wx * tq1_id_link3_wz - 0.01558 * tq1_id_link4_dwz
+            + 0.82 * tq1_id_link4_ax;
+        let tq1_id_link4_fby = 0.82 * tq1_id_link4_uz
+            - 0.03116 * id_link4_wx * tq1_id_link4_wx
+            - 0.03116 * id_link4_wz * tq1_id_link4_wz;
+        let tq1_id_link4_fbz = 0.01558 * id_link4_wz * tq1_id_link3_wz
+            + 0.01558 * id_link4_wy * tq1_id_link4_wz + 0.01558 * tq1_id_link4_dwx
+            + 0.82 * tq1_id_link4_az;
+        let tq1_id_link4_iwx = 0.0018 * tq1_id_link4_wx;
+        let tq1_id_link4_iwy = 0.0013 * tq1_id_link3_wz;
+        let tq1_id_link4_iwz = 0.0018 * tq1_id_link4_wz;
+        let tq1_id_link4_fx = tq1_id_link5_rfx + tq1_id_link4_fbx;
+        let tq1_id_link4_fy = tq1_id_link5_rfy + tq1_id_link4_fby;
+        let tq1_id_link4_fz = tq1_id_link5_rfz + tq1_id_link4_fbz;
+        let tq1_id_link4_nx = id_link4_iwz * tq1_id_link3_wz
+            - id_link4_iwy * tq1_id_link4_wz + 0.0018 * tq1_id_link4_dwx
+            + c_q5 * tq1_id_link5_nx - s_q5 * tq1_id_link5_nz + 0.019 * tq1_id_link4_fbz
+            - id_link4_wz * tq1_id_link4_iwy + id_link4_wy * tq1_id_link4_iwz;
+        let tq1_id_link4_ny = id_link4_iwx * tq1_id_link4_wz
+            - id_link4_iwz * tq1_id_link4_wx + 0.0013 * tq1_id_link3_dwz
+            + s_q5 * tq1_id_link5_nx + c_q5 * tq1_id_link5_nz
+            + id_link4_wz * tq1_id_link4_iwx - id_link4_wx * tq1_id_link4_iwz;
+        let tq1_id_link4_nz = id_link4_iwy * tq1_id_link4_wx
+            - id_link4_iwx * tq1_id_link3_wz + 0.0018 * tq1_id_link4_dwz
+            - tq1_id_link5_ny - 0.019 * tq1_id_link4_fbx - id_link4_wy * tq1_id_link4_iwx
+            + id_link4_wx * tq1_id_link4_iwy;
+        let tq1_id_link4_rfx = c_q4 * tq1_id_link4_fx + s_q4 * tq1_id_link4_fz;
+        let tq1_id_link4_rfy = s_q4 * tq1_id_link4_fx - c_q4 * tq1_id_link4_fz;
         let s57_t0 = -0.06768 * id_link3_wy;
-        let dq1_id_link3_fbx = dq1_id_link3_wx * (s57_t0 + 0.336 * id_link3_wz)
-            + dq1_id_link3_wz * (0.19488 * id_link3_wz + 0.336 * id_link3_wx)
-            + 0.06768 * dq1_id_link3_dwz + 4.8 * dq1_id_link3_ax;
-        let dq1_id_link3_fby = dq1_id_link3_wx
+        let tq1_id_link3_fbx = tq1_id_link3_wx * (s57_t0 + 0.336 * id_link3_wz)
+            + tq1_id_link3_wz * (0.19488 * id_link3_wz + 0.336 * id_link3_wx)
+            + 0.06768 * tq1_id_link3_dwz + 4.8 * tq1_id_link3_ax;
+        let tq1_id_link3_fby = tq1_id_link3_wx
             * (0.13536 * id_link3_wx - 0.09744 * id_link3_wy)
-            + dq1_id_link3_wz * (0.336 * id_link3_wy + 0.13536 * id_link3_wz)
-            - 0.336 * dq1_id_link3_dwx - 0.09744 * dq1_id_link3_dwz
-            + 4.8 * dq1_id_link3_ay;
-        let dq1_id_link3_fbz = dq1_id_link3_wx
+            + tq1_id_link3_wz * (0.336 * id_link3_wy + 0.13536 * id_link3_wz)
+            - 0.336 * tq1_id_link3_dwx - 0.09744 * tq1_id_link3_dwz
+            + 4.8 * tq1_id_link3_ay;
+        let tq1_id_link3_fbz = tq1_id_link3_wx
             * (-0.09744 * id_link3_wz - 0.672 * id_link3_wx)
-            + dq1_id_link3_wz * (s57_t0 - 0.09744 * id_link3_wx)
-            - 0.06768 * dq1_id_link3_dwx + 4.8 * dq1_id_link3_az;
-        let dq1_id_link3_iwx = 0.066 * dq1_id_link3_wx;
-        let dq1_id_link3_iwz = 0.0125 * dq1_id_link3_wz;
-        let dq1_id_link3_fx = dq1_id_link4_rfx + dq1_id_link3_fbx;
-        let dq1_id_link3_fy = dq1_id_link4_rfy + dq1_id_link3_fby;
-        let dq1_id_link3_fz = dq1_id_link4_fy + dq1_id_link3_fbz;
-        let dq1_id_link3_nx = 0.066 * dq1_id_link3_dwx - id_link3_iwy * dq1_id_link3_wz
-            + c_q4 * dq1_id_link4_nx + s_q4 * dq1_id_link4_nz - 0.4318 * dq1_id_link4_rfy
-            - 0.07 * dq1_id_link3_fby - 0.0141 * dq1_id_link3_fbz
-            + id_link3_wy * dq1_id_link3_iwz;
-        let dq1_id_link3_ny = id_link3_iwx * dq1_id_link3_wz
-            - id_link3_iwz * dq1_id_link3_wx + s_q4 * dq1_id_link4_nx
-            - c_q4 * dq1_id_link4_nz + 0.4318 * dq1_id_link4_rfx
-            + 0.07 * dq1_id_link3_fbx + 0.0203 * dq1_id_link3_fbz
-            + id_link3_wz * dq1_id_link3_iwx - id_link3_wx * dq1_id_link3_iwz;
-        let dq1_id_link3_nz = dq1_id_link4_ny + id_link3_iwy * dq1_id_link3_wx
-            + 0.0125 * dq1_id_link3_dwz + 0.0141 * dq1_id_link3_fbx
-            - 0.0203 * dq1_id_link3_fby - id_link3_wy * dq1_id_link3_iwx;
-        let dq1_id_link3_rfy = s_q3 * dq1_id_link3_fx + c_q3 * dq1_id_link3_fz;
-        let dq1_id_link3_rfz = -dq1_id_link3_fy;
-        let dq1_id_link3_mx = dq1_id_link3_nx - 0.15005 * dq1_id_link3_fz;
-        let dq1_id_link3_my = dq1_id_link3_ny - 0.0203 * dq1_id_link3_fz;
-        let dq1_id_link3_mz = dq1_id_link3_nz + 0.15005 * dq1_id_link3_fx
-            + 0.0203 * dq1_id_link3_fy;
+            + tq1_id_link3_wz * (s57_t0 - 0.09744 * id_link3_wx)
+            - 0.06768 * tq1_id_link3_dwx + 4.8 * tq1_id_link3_az;
+        let tq1_id_link3_iwx = 0.066 * tq1_id_link3_wx;
+        let tq1_id_link3_iwz = 0.0125 * tq1_id_link3_wz;
+        let tq1_id_link3_fx = tq1_id_link4_rfx + tq1_id_link3_fbx;
+        let tq1_id_link3_fy = tq1_id_link4_rfy + tq1_id_link3_fby;
+        let tq1_id_link3_fz = tq1_id_link4_fy + tq1_id_link3_fbz;
+        let tq1_id_link3_nx = 0.066 * tq1_id_link3_dwx - id_link3_iwy * tq1_id_link3_wz
+            + c_q4 * tq1_id_link4_nx + s_q4 * tq1_id_link4_nz - 0.4318 * tq1_id_link4_rfy
+            - 0.07 * tq1_id_link3_fby - 0.0141 * tq1_id_link3_fbz
+            + id_link3_wy * tq1_id_link3_iwz;
+        let tq1_id_link3_ny = id_link3_iwx * tq1_id_link3_wz
+            - id_link3_iwz * tq1_id_link3_wx + s_q4 * tq1_id_link4_nx
+            - c_q4 * tq1_id_link4_nz + 0.4318 * tq1_id_link4_rfx
+            + 0.07 * tq1_id_link3_fbx + 0.0203 * tq1_id_link3_fbz
+            + id_link3_wz * tq1_id_link3_iwx - id_link3_wx * tq1_id_link3_iwz;
+        let tq1_id_link3_nz = tq1_id_link4_ny + id_link3_iwy * tq1_id_link3_wx
+            + 0.0125 * tq1_id_link3_dwz + 0.0141 * tq1_id_link3_fbx
+            - 0.0203 * tq1_id_link3_fby - id_link3_wy * tq1_id_link3_iwx;
+        let tq1_id_link3_rfy = s_q3 * tq1_id_link3_fx + c_q3 * tq1_id_link3_fz;
+        let tq1_id_link3_rfz = -tq1_id_link3_fy;
+        let tq1_id_link3_mx = tq1_id_link3_nx - 0.15005 * tq1_id_link3_fz;
+        let tq1_id_link3_my = tq1_id_link3_ny - 0.0203 * tq1_id_link3_fz;
+        let tq1_id_link3_mz = tq1_id_link3_nz + 0.15005 * tq1_id_link3_fx
+            + 0.0203 * tq1_id_link3_fy;
         let s61_t0 = 3.9585 * q2_d;
-        let dq1_id_link2_fbx = dq1_id_link2_wx * (0.1044 * id_link2_wy + s61_t0)
-            + dq1_id_link2_wy * (0.1044 * id_link2_wx + 12.66024 * id_link2_wy)
-            + 3.9585 * dq1_id_link2_dwy + 17.4 * dq1_id_link2_ax;
-        let dq1_id_link2_fby = dq1_id_link2_wx
+        let tq1_id_link2_fbx = tq1_id_link2_wx * (0.1044 * id_link2_wy + s61_t0)
+            + tq1_id_link2_wy * (0.1044 * id_link2_wx + 12.66024 * id_link2_wy)
+            + 3.9585 * tq1_id_link2_dwy + 17.4 * tq1_id_link2_ax;
+        let tq1_id_link2_fby = tq1_id_link2_wx
             * (-6.33012 * id_link2_wy - 0.2088 * id_link2_wx)
-            + dq1_id_link2_wy * (s61_t0 - 6.33012 * id_link2_wx)
-            - 3.9585 * dq1_id_link2_dwx + 17.4 * dq1_id_link2_ay;
-        let dq1_id_link2_fbz = dq1_id_link2_wx * (-6.33012 * q2_d - 7.917 * id_link2_wx)
-            + dq1_id_link2_wy * (0.1044 * q2_d - 7.917 * id_link2_wy)
-            + 0.1044 * dq1_id_link2_dwx + 6.33012 * dq1_id_link2_dwy
-            + 17.4 * dq1_id_link2_az;
-        let dq1_id_link2_iwx = 0.13 * dq1_id_link2_wx;
-        let dq1_id_link2_iwy = 0.524 * dq1_id_link2_wy;
-        let dq1_id_link2_fy = dq1_id_link3_rfy + dq1_id_link2_fby;
-        let dq1_id_link2_fz = dq1_id_link3_rfz + dq1_id_link2_fbz;
-        let dq1_id_link2_nx = id_link2_iwz * dq1_id_link2_wy + 0.13 * dq1_id_link2_dwx
-            + c_q3 * dq1_id_link3_mx - s_q3 * dq1_id_link3_mz - 0.2275 * dq1_id_link2_fby
-            + 0.006 * dq1_id_link2_fbz - q2_d * dq1_id_link2_iwy;
-        let dq1_id_link2_ny = 0.524 * dq1_id_link2_dwy - id_link2_iwz * dq1_id_link2_wx
-            + s_q3 * dq1_id_link3_mx + c_q3 * dq1_id_link3_mz + 0.2275 * dq1_id_link2_fbx
-            + 0.3638 * dq1_id_link2_fbz + q2_d * dq1_id_link2_iwx;
-        let dq1_id_link2_nz = id_link2_iwy * dq1_id_link2_wx
-            - id_link2_iwx * dq1_id_link2_wy - dq1_id_link3_my - 0.006 * dq1_id_link2_fbx
-            - 0.3638 * dq1_id_link2_fby - id_link2_wy * dq1_id_link2_iwx
-            + id_link2_wx * dq1_id_link2_iwy;
-        let dq1_id_link2_my = dq1_id_link2_ny - 0.4318 * dq1_id_link2_fz;
-        let dq1_id_link1_ny = c_q2 * id_link2_nx - s_q2 * id_link2_my
-            + s_q2 * dq1_id_link2_nx + c_q2 * dq1_id_link2_my;
-        // dq2_: momentum derivatives along q3
-        let dq2_id_link3_wx = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
-        let dq2_id_link3_wz = -c_q3 * id_link2_wx - s_q3 * id_link2_wy;
-        let dq2_id_link3_dwx = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
-            + q3_d * dq2_id_link3_wz;
-        let dq2_id_link3_dwz = -c_q3 * id_link2_dwx - s_q3 * id_link2_dwy
-            - q3_d * dq2_id_link3_wx;
-        let dq2_id_link3_ax = c_q3 * id_link2_ay - s_q3 * id_link2_ax
-            - 0.15005 * id_link3_wy * dq2_id_link3_wx
-            - 0.0406 * id_link3_wz * dq2_id_link3_wz + 0.15005 * dq2_id_link3_dwz;
-        let dq2_id_link3_ay = (0.0203 * id_link3_wy + 0.3001 * id_link3_wx)
-            * dq2_id_link3_wx + 0.3001 * id_link3_wz * dq2_id_link3_wz
-            + 0.0203 * dq2_id_link3_dwz;
-        let dq2_id_link3_az = 0.0203 * id_link3_wz * dq2_id_link3_wx - c_q3 * id_link2_ax
+            + tq1_id_link2_wy * (s61_t0 - 6.33012 * id_link2_wx)
+            - 3.9585 * tq1_id_link2_dwx + 17.4 * tq1_id_link2_ay;
+        let tq1_id_link2_fbz = tq1_id_link2_wx * (-6.33012 * q2_d - 7.917 * id_link2_wx)
+            + tq1_id_link2_wy * (0.1044 * q2_d - 7.917 * id_link2_wy)
+            + 0.1044 * tq1_id_link2_dwx + 6.33012 * tq1_id_link2_dwy
+            + 17.4 * tq1_id_link2_az;
+        let tq1_id_link2_iwx = 0.13 * tq1_id_link2_wx;
+        let tq1_id_link2_iwy = 0.524 * tq1_id_link2_wy;
+        let tq1_id_link2_fy = tq1_id_link3_rfy + tq1_id_link2_fby;
+        let tq1_id_link2_fz = tq1_id_link3_rfz + tq1_id_link2_fbz;
+        let tq1_id_link2_nx = id_link2_iwz * tq1_id_link2_wy + 0.13 * tq1_id_link2_dwx
+            + c_q3 * tq1_id_link3_mx - s_q3 * tq1_id_link3_mz - 0.2275 * tq1_id_link2_fby
+            + 0.006 * tq1_id_link2_fbz - q2_d * tq1_id_link2_iwy;
+        let tq1_id_link2_ny = 0.524 * tq1_id_link2_dwy - id_link2_iwz * tq1_id_link2_wx
+            + s_q3 * tq1_id_link3_mx + c_q3 * tq1_id_link3_mz + 0.2275 * tq1_id_link2_fbx
+            + 0.3638 * tq1_id_link2_fbz + q2_d * tq1_id_link2_iwx;
+        let tq1_id_link2_nz = id_link2_iwy * tq1_id_link2_wx
+            - id_link2_iwx * tq1_id_link2_wy - tq1_id_link3_my - 0.006 * tq1_id_link2_fbx
+            - 0.3638 * tq1_id_link2_fby - id_link2_wy * tq1_id_link2_iwx
+            + id_link2_wx * tq1_id_link2_iwy;
+        let tq1_id_link2_my = tq1_id_link2_ny - 0.4318 * tq1_id_link2_fz;
+        let tq1_id_link1_ny = c_q2 * id_link2_nx - s_q2 * id_link2_my
+            + s_q2 * tq1_id_link2_nx + c_q2 * tq1_id_link2_my;
+        // tq2_: Newton-Euler tangents along q3
+        let tq2_id_link3_wx = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
+        let tq2_id_link3_wz = -c_q3 * id_link2_wx - s_q3 * id_link2_wy;
+        let tq2_id_link3_dwx = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
+            + q3_d * tq2_id_link3_wz;
+        let tq2_id_link3_dwz = -c_q3 * id_link2_dwx - s_q3 * id_link2_dwy
+            - q3_d * tq2_id_link3_wx;
+        let tq2_id_link3_ax = c_q3 * id_link2_ay - s_q3 * id_link2_ax
+            - 0.15005 * id_link3_wy * tq2_id_link3_wx
+            - 0.0406 * id_link3_wz * tq2_id_link3_wz + 0.15005 * tq2_id_link3_dwz;
+        let tq2_id_link3_ay = (0.0203 * id_link3_wy + 0.3001 * id_link3_wx)
+            * tq2_id_link3_wx + 0.3001 * id_link3_wz * tq2_id_link3_wz
+            + 0.0203 * tq2_id_link3_dwz;
+        let tq2_id_link3_az = 0.0203 * id_link3_wz * tq2_id_link3_wx - c_q3 * id_link2_ax
             - s_q3 * id_link2_ay
-            + (0.0203 * id_link3_wx - 0.15005 * id_link3_wy) * dq2_id_link3_wz
-            - 0.15005 * dq2_id_link3_dwx;
-        let dq2_id_link4_wx = c_q4 * dq2_id_link3_wx;
-        let dq2_id_link4_wz = s_q4 * dq2_id_link3_wx;
-        let dq2_id_link4_dwx = c_q4 * dq2_id_link3_dwx - q4_d * dq2_id_link4_wz;
-        let dq2_id_link4_dwz = s_q4 * dq2_id_link3_dwx + q4_d * dq2_id_link4_wx;
-        let dq2_id_link4_ux = dq2_id_link3_ax + 0.4318 * id_link3_wz * dq2_id_link3_wx
-            + 0.4318 * id_link3_wx * dq2_id_link3_wz;
-        let dq2_id_link4_uy = dq2_id_link3_ay + 0.4318 * id_link3_wy * dq2_id_link3_wz
-            - 0.4318 * dq2_id_link3_dwx;
-        let dq2_id_link4_uz = dq2_id_link3_az - 0.8636 * id_link3_wx * dq2_id_link3_wx;
-        let dq2_id_link4_ax = c_q4 * dq2_id_link4_ux + s_q4 * dq2_id_link4_uy;
-        let dq2_id_link4_az = s_q4 * dq2_id_link4_ux - c_q4 * dq2_id_link4_uy;
-        let dq2_id_link5_wx = c_q5 * dq2_id_link4_wx + s_q5 * dq2_id_link3_wz;
-        let dq2_id_link5_wy = -dq2_id_link4_wz;
-        let dq2_id_link5_wz = c_q5 * dq2_id_link3_wz - s_q5 * dq2_id_link4_wx;
-        let dq2_id_link5_dwx = c_q5 * dq2_id_link4_dwx + s_q5 * dq2_id_link3_dwz
-            + q5_d * dq2_id_link5_wz;
-        let dq2_id_link5_dwy = -dq2_id_link4_dwz;
-        let dq2_id_link5_dwz = c_q5 * dq2_id_link3_dwz - s_q5 * dq2_id_link4_dwx
-            - q5_d * dq2_id_link5_wx;
-        let dq2_id_link5_ax = s_q5 * dq2_id_link4_uz + c_q5 * dq2_id_link4_ax;
-        let dq2_id_link5_ay = -dq2_id_link4_az;
-        let dq2_id_link5_az = c_q5 * dq2_id_link4_uz - s_q5 * dq2_id_link4_ax;
-        let dq2_id_link6_wx = c_q6 * dq2_id_link5_wx + s_q6 * dq2_id_link5_wy;
-        let dq2_id_link6_wy = c_q6 * dq2_id_link5_wy - s_q6 * dq2_id_link5_wx;
-        let dq2_id_link6_dwx = c_q6 * dq2_id_link5_dwx + s_q6 * dq2_id_link5_dwy
-            + q6_d * dq2_id_link6_wy;
-        let dq2_id_link6_dwy = c_q6 * dq2_id_link5_dwy - s_q6 * dq2_id_link5_dwx
-            - q6_d * dq2_id_link6_wx;
-        let dq2_id_link6_ax = c_q6 * dq2_id_link5_ax + s_q6 * dq2_id_link5_ay;
-        let dq2_id_link6_ay = c_q6 * dq2_id_link5_ay - s_q6 * dq2_id_link5_ax;
-        let dq2_id_link6_fbx = 0.00288 * id_link6_wz * dq2_id_link6_wx
-            + 0.00288 * id_link6_wx * dq2_id_link5_wz + 0.00288 * dq2_id_link6_dwy
-            + 0.09 * dq2_id_link6_ax;
-        let dq2_id_link6_fby = 0.00288 * id_link6_wz * dq2_id_link6_wy
-            + 0.00288 * id_link6_wy * dq2_id_link5_wz - 0.00288 * dq2_id_link6_dwx
-            + 0.09 * dq2_id_link6_ay;
-        let dq2_id_link6_fbz = 0.09 * dq2_id_link5_az
-            - 0.00576 * id_link6_wx * dq2_id_link6_wx
-            - 0.00576 * id_link6_wy * dq2_id_link6_wy;
-        let dq2_id_link6_iwx = 0.00015 * dq2_id_link6_wx;
-        let dq2_id_link6_iwy = 0.00015 * dq2_id_link6_wy;
-        let dq2_id_link6_iwz = 4e-5 * dq2_id_link5_wz;
-        let dq2_id_link6_nx = id_link6_iwz * dq2_id_link6_wy
-            - id_link6_iwy * dq2_id_link5_wz + 0.00015 * dq2_id_link6_dwx
-            - 0.032 * dq2_id_link6_fby - id_link6_wz * dq2_id_link6_iwy
-            + id_link6_wy * dq2_id_link6_iwz;
-        let dq2_id_link6_ny = id_link6_iwx * dq2_id_link5_wz
-            - id_link6_iwz * dq2_id_link6_wx + 0.00015 * dq2_id_link6_dwy
-            + 0.032 * dq2_id_link6_fbx + id_link6_wz * dq2_id_link6_iwx
-            - id_link6_wx * dq2_id_link6_iwz;
-        let dq2_id_link6_nz = id_link6_iwy * dq2_id_link6_wx
-            - id_link6_iwx * dq2_id_link6_wy + 4e-5 * dq2_id_link5_dwz
-            - id_link6_wy * dq2_id_link6_iwx + id_link6_wx * dq2_id_link6_iwy;
-        let dq2_id_link6_rfx = c_q6 * dq2_id_link6_fbx - s_q6 * dq2_id_link6_fby;
-        let dq2_id_link6_rfy = s_q6 * dq2_id_link6_fbx + c_q6 * dq2_id_link6_fby;
-        let dq2_id_link5_fbx = 0.34 * dq2_id_link5_ax;
-        let dq2_id_link5_fby = 0.34 * dq2_id_link5_ay;
-        let dq2_id_link5_fbz = 0.34 * dq2_id_link5_az;
-        let dq2_id_link5_iwx = 0.0003 * dq2_id_link5_wx;
-        let dq2_id_link5_iwy = 0.0004 * dq2_id_link5_wy;
-        let dq2_id_link5_iwz = 0.0003 * dq2_id_link5_wz;
-        let dq2_id_link5_fx = dq2_id_link6_rfx + dq2_id_link5_fbx;
-        let dq2_id_link5_fy = dq2_id_link6_rfy + dq2_id_link5_fby;
-        let dq2_id_link5_fz = dq2_id_link6_fbz + dq2_id_link5_fbz;
-        let dq2_id_link5_nx = id_link5_iwz * dq2_id_link5_wy
-            - id_link5_iwy * dq2_id_link5_wz + 0.0003 * dq2_id_link5_dwx
-            + c_q6 * dq2_id_link6_nx - s_q6 * dq2_id_link6_ny
-            - id_link5_wz * dq2_id_link5_iwy + id_link5_wy * dq2_id_link5_iwz;
-        let dq2_id_link5_ny = id_link5_iwx * dq2_id_link5_wz
-            - id_link5_iwz * dq2_id_link5_wx + 0.0004 * dq2_id_link5_dwy
-            + s_q6 * dq2_id_link6_nx + c_q6 * dq2_id_link6_ny
-            + id_link5_wz * dq2_id_link5_iwx - id_link5_wx * dq2_id_link5_iwz;
-        let dq2_id_link5_nz = dq2_id_link6_nz + id_link5_iwy * dq2_id_link5_wx
-            - id_link5_iwx * dq2_id_link5_wy + 0.0003 * dq2_id_link5_dwz
-            - id_link5_wy * dq2_id_link5_iwx + id_link5_wx * dq2_id_link5_iwy;
-        let dq2_id_link5_rfx = c_q5 * dq2_id_link5_fx - s_q5 * dq2_id_link5_fz;
-        let dq2_id_link5_rfy = s_q5 * dq2_id_link5_fx + c_q5 * dq2_id_link5_fz;
-        let dq2_id_link5_rfz = -dq2_id_link5_fy;
-        let dq2_id_link4_fbx = 0.01558 * id_link4_wy * dq2_id_link4_wx
-            + 0.01558 * id_link4_wx * dq2_id_link3_wz - 0.01558 * dq2_id_link4_dwz
-            + 0.82 * dq2_id_link4_ax;
-        let dq2_id_link4_fby = 0.82 * dq2_id_link4_uz
-            - 0.03116 * id_link4_wx * dq2_id_link4_wx
-            - 0.03116 * id_link4_wz * dq2_id_link4_wz;
-        let dq2_id_link4_fbz = 0.01558 * id_link4_wz * dq2_id_link3_wz
-            + 0.01558 * id_link4_wy * dq2_id_link4_wz + 0.01558 * dq2_id_link4_dwx
-            + 0.82 * dq2_id_link4_az;
-        let dq2_id_link4_iwx = 0.0018 * dq2_id_link4_wx;
-        let dq2_id_link4_iwy = 0.0013 * dq2_id_link3_wz;
-        let dq2_id_link4_iwz = 0.0018 * dq2_id_link4_wz;
-        let dq2_id_link4_fx = dq2_id_link5_rfx + dq2_id_link4_fbx;
-        let dq2_id_link4_fy = dq2_id_link5_rfy + dq2_id_link4_fby;
-        let dq2_id_link4_fz = dq2_id_link5_rfz + dq2_id_link4_fbz;
-        let dq2_id_link4_nx = id_link4_iwz * dq2_id_link3_wz
-            - id_link4_iwy * dq2_id_link4_wz + 0.0018 * dq2_id_link4_dwx
-            + c_q5 * dq2_id_link5_nx - s_q5 * dq2_id_link5_nz + 0.019 * dq2_id_link4_fbz
-            - id_link4_wz * dq2_id_link4_iwy + id_link4_wy * dq2_id_link4_iwz;
-        let dq2_id_link4_ny = id_link4_iwx * dq2_id_link4_wz
-            - id_link4_iwz * dq2_id_link4_wx + 0.0013 * dq2_id_link3_dwz
-            + s_q5 * dq2_id_link5_nx + c_q5 * dq2_id_link5_nz
-            + id_link4_wz * dq2_id_link4_iwx - id_link4_wx * dq2_id_link4_iwz;
-        let dq2_id_link4_nz = id_link4_iwy * dq2_id_link4_wx
-            - id_link4_iwx * dq2_id_link3_wz + 0.0018 * dq2_id_link4_dwz
-            - dq2_id_link5_ny - 0.019 * dq2_id_link4_fbx - id_link4_wy * dq2_id_link4_iwx
-            + id_link4_wx * dq2_id_link4_iwy;
-        let dq2_id_link4_rfx = c_q4 * dq2_id_link4_fx + s_q4 * dq2_id_link4_fz;
-        let dq2_id_link4_rfy = s_q4 * dq2_id_link4_fx - c_q4 * dq2_id_link4_fz;
-        let dq2_id_link3_fbx = (s57_t0 + 0.336 * id_link3_wz) * dq2_id_link3_wx
-            + (0.19488 * id_link3_wz + 0.336 * id_link3_wx) * dq2_id_link3_wz
-            + 0.06768 * dq2_id_link3_dwz + 4.8 * dq2_id_link3_ax;
-        let dq2_id_link3_fby = (0.13536 * id_link3_wx - 0.09744 * id_link3_wy)
-            * dq2_id_link3_wx
-            + (0.336 * id_link3_wy + 0.13536 * id_link3_wz) * dq2_id_link3_wz
-            - 0.336 * dq2_id_link3_dwx - 0.09744 * dq2_id_link3_dwz
-            + 4.8 * dq2_id_link3_ay;
-        let dq2_id_link3_fbz = (-0.09744 * id_link3_wz - 0.672 * id_link3_wx)
-            * dq2_id_link3_wx + (s57_t0 - 0.09744 * id_link3_wx) * dq2_id_link3_wz
-            - 0.06768 * dq2_id_link3_dwx + 4.8 * dq2_id_link3_az;
-        let dq2_id_link3_iwx = 0.066 * dq2_id_link3_wx;
-        let dq2_id_link3_iwz = 0.0125 * dq2_id_link3_wz;
-        let dq2_id_link3_fx = dq2_id_link4_rfx + dq2_id_link3_fbx;
-        let dq2_id_link3_fy = dq2_id_link4_rfy + dq2_id_link3_fby;
-        let dq2_id_link3_fz = dq2_id_link4_fy + dq2_id_link3_fbz;
-        let dq2_id_link3_nx = 0.066 * dq2_id_link3_dwx - id_link3_iwy * dq2_id_link3_wz
-            + c_q4 * dq2_id_link4_nx + s_q4 * dq2_id_link4_nz - 0.4318 * dq2_id_link4_rfy
-            - 0.07 * dq2_id_link3_fby - 0.0141 * dq2_id_link3_fbz
-            + id_link3_wy * dq2_id_link3_iwz;
-        let dq2_id_link3_ny = id_link3_iwx * dq2_id_link3_wz
-            - id_link3_iwz * dq2_id_link3_wx + s_q4 * dq2_id_link4_nx
-            - c_q4 * dq2_id_link4_nz + 0.4318 * dq2_id_link4_rfx
-            + 0.07 * dq2_id_link3_fbx + 0.0203 * dq2_id_link3_fbz
-            + id_link3_wz * dq2_id_link3_iwx - id_link3_wx * dq2_id_link3_iwz;
-        let dq2_id_link3_nz = dq2_id_link4_ny + id_link3_iwy * dq2_id_link3_wx
-            + 0.0125 * dq2_id_link3_dwz + 0.0141 * dq2_id_link3_fbx
-            - 0.0203 * dq2_id_link3_fby - id_link3_wy * dq2_id_link3_iwx;
-        let dq2_id_link3_rfy = c_q3 * id_link3_fx - s_q3 * id_link3_fz
-            + s_q3 * dq2_id_link3_fx + c_q3 * dq2_id_link3_fz;
-        let dq2_id_link3_rfz = -dq2_id_link3_fy;
-        let dq2_id_link3_mx = dq2_id_link3_nx - 0.15005 * dq2_id_link3_fz;
-        let dq2_id_link3_my = dq2_id_link3_ny - 0.0203 * dq2_id_link3_fz;
-        let dq2_id_link3_mz = dq2_id_link3_nz + 0.15005 * dq2_id_link3_fx
-            + 0.0203 * dq2_id_link3_fy;
-        let dq2_id_link2_nx = c_q3 * dq2_id_link3_mx - s_q3 * id_link3_mx
-            - c_q3 * id_link3_mz - s_q3 * dq2_id_link3_mz;
-        let dq2_id_link2_ny = c_q3 * id_link3_mx - s_q3 * id_link3_mz
-            + s_q3 * dq2_id_link3_mx + c_q3 * dq2_id_link3_mz;
-        let dq2_id_link2_nz = -dq2_id_link3_my;
-        let dq2_id_link2_my = dq2_id_link2_ny - 0.4318 * dq2_id_link3_rfz;
-        let dq2_id_link1_ny = s_q2 * dq2_id_link2_nx + c_q2 * dq2_id_link2_my;
-        // dq3_: momentum derivatives along q4
-        let dq3_id_link4_wx = c_q4 * id_link3_wy - s_q4 * id_link3_wx;
-        let dq3_id_link4_wz = c_q4 * id_link3_wx + s_q4 * id_link3_wy;
-        let dq3_id_link4_dwx = c_q4 * id_link3_dwy - s_q4 * id_link3_dwx
-            - q4_d * dq3_id_link4_wz;
-        let dq3_id_link4_dwz = c_q4 * id_link3_dwx + s_q4 * id_link3_dwy
-            + q4_d * dq3_id_link4_wx;
-        let dq3_id_link4_ax = c_q4 * id_link4_uy - s_q4 * id_link4_ux;
-        let dq3_id_link4_az = c_q4 * id_link4_ux + s_q4 * id_link4_uy;
-        let dq3_id_link5_wx = c_q5 * dq3_id_link4_wx;
-        let dq3_id_link5_wy = -dq3_id_link4_wz;
-        let dq3_id_link5_wz = -s_q5 * dq3_id_link4_wx;
-        let dq3_id_link5_dwx = c_q5 * dq3_id_link4_dwx + q5_d * dq3_id_link5_wz;
-        let dq3_id_link5_dwy = -dq3_id_link4_dwz;
-        let dq3_id_link5_dwz = -s_q5 * dq3_id_link4_dwx - q5_d * dq3_id_link5_wx;
-        let dq3_id_link5_ax = c_q5 * dq3_id_link4_ax;
-        let dq3_id_link5_ay = -dq3_id_link4_az;
-        let dq3_id_link5_az = -s_q5 * dq3_id_link4_ax;
-        let dq3_id_link6_wx = c_q6 * dq3_id_link5_wx + s_q6 * dq3_id_link5_wy;
-        let dq3_id_link6_wy = c_q6 * dq3_id_link5_wy - s_q6 * dq3_id_link5_wx;
-        let dq3_id_link6_dwx = c_q6 * dq3_id_link5_dwx + s_q6 * dq3_id_link5_dwy
-            + q6_d * dq3_id_link6_wy;
-        let dq3_id_link6_dwy = c_q6 * dq3_id_link5_dwy - s_q6 * dq3_id_link5_dwx
-            - q6_d * dq3_id_link6_wx;
-        let dq3_id_link6_ax = c_q6 * dq3_id_link5_ax + s_q6 * dq3_id_link5_ay;
-        let dq3_id_link6_ay = c_q6 * dq3_id_link5_ay - s_q6 * dq3_id_link5_ax;
-        let dq3_id_link6_fbx = 0.00288 * id_link6_wz * dq3_id_link6_wx
-            + 0.00288 * id_link6_wx * dq3_id_link5_wz + 0.00288 * dq3_id_link6_dwy
-            + 0.09 * dq3_id_link6_ax;
-        let dq3_id_link6_fby = 0.00288 * id_link6_wz * dq3_id_link6_wy
-            + 0.00288 * id_link6_wy * dq3_id_link5_wz - 0.00288 * dq3_id_link6_dwx
-            + 0.09 * dq3_id_link6_ay;
-        let dq3_id_link6_fbz = 0.09 * dq3_id_link5_az
-            - 0.00576 * id_link6_wx * dq3_id_link6_wx
-            - 0.00576 * id_link6_wy * dq3_id_link6_wy;
-        let dq3_id_link6_iwx = 0.00015 * dq3_id_link6_wx;
-        let dq3_id_link6_iwy = 0.00015 * dq3_id_link6_wy;
-        let dq3_id_link6_iwz = 4e-5 * dq3_id_link5_wz;
-        let dq3_id_link6_nx = id_link6_iwz * dq3_id_link6_wy
-            - id_link6_iwy * dq3_id_link5_wz + 0.00015 * dq3_id_link6_dwx
-            - 0.032 * dq3_id_link6_fby - id_link6_wz * dq3_id_link6_iwy
-            + id_link6_wy * dq3_id_link6_iwz;
-        let dq3_id_link6_ny = id_link6_iwx * dq3_id_link5_wz
-            - id_link6_iwz * dq3_id_link6_wx + 0.00015 * dq3_id_link6_dwy
-            + 0.032 * dq3_id_link6_fbx + id_link6_wz * dq3_id_link6_iwx
-            - id_link6_wx * dq3_id_link6_iwz;
-        let dq3_id_link6_nz = id_link6_iwy * dq3_id_link6_wx
-            - id_link6_iwx * dq3_id_link6_wy + 4e-5 * dq3_id_link5_dwz
-            - id_link6_wy * dq3_id_link6_iwx + id_link6_wx * dq3_id_link6_iwy;
-        let dq3_id_link6_rfx = c_q6 * dq3_id_link6_fbx - s_q6 * dq3_id_link6_fby;
-        let dq3_id_link6_rfy = s_q6 * dq3_id_link6_fbx + c_q6 * dq3_id_link6_fby;
-        let dq3_id_link5_fbx = 0.34 * dq3_id_link5_ax;
-        let dq3_id_link5_fby = 0.34 * dq3_id_link5_ay;
-        let dq3_id_link5_fbz = 0.34 * dq3_id_link5_az;
-        let dq3_id_link5_iwx = 0.0003 * dq3_id_link5_wx;
-        let dq3_id_link5_iwy = 0.0004 * dq3_id_link5_wy;
-        let dq3_id_link5_iwz = 0.0003 * dq3_id_link5_wz;
-        let dq3_id_link5_fx = dq3_id_link6_rfx + dq3_id_link5_fbx;
-        let dq3_id_link5_fy = dq3_id_link6_rfy + dq3_id_link5_fby;
-        let dq3_id_link5_fz = dq3_id_link6_fbz + dq3_id_link5_fbz;
-        let dq3_id_link5_nx = id_link5_iwz * dq3_id_link5_wy
-            - id_link5_iwy * dq3_id_link5_wz + 0.0003 * dq3_id_link5_dwx
-            + c_q6 * dq3_id_link6_nx - s_q6 * dq3_id_link6_ny
-            - id_link5_wz * dq3_id_link5_iwy + id_link5_wy * dq3_id_link5_iwz;
-        let dq3_id_link5_ny = id_link5_iwx * dq3_id_link5_wz
-            - id_link5_iwz * dq3_id_link5_wx + 0.0004 * dq3_id_link5_dwy
-            + s_q6 * dq3_id_link6_nx + c_q6 * dq3_id_link6_ny
-            + id_link5_wz * dq3_id_link5_iwx - id_link5_wx * dq3_id_link5_iwz;
-        let dq3_id_link5_nz = dq3_id_link6_nz + id_link5_iwy * dq3_id_link5_wx
-            - id_link5_iwx * dq3_id_link5_wy + 0.0003 * dq3_id_link5_dwz
-            - id_link5_wy * dq3_id_link5_iwx + id_link5_wx * dq3_id_link5_iwy;
-        let dq3_id_link5_rfx = c_q5 * dq3_id_link5_fx - s_q5 * dq3_id_link5_fz;
-        let dq3_id_link5_rfy = s_q5 * dq3_id_link5_fx + c_q5 * dq3_id_link5_fz;
-        let dq3_id_link5_rfz = -dq3_id_link5_fy;
-        let dq3_id_link4_fbx = 0.01558 * id_link4_wy * dq3_id_link4_wx
-            - 0.01558 * dq3_id_link4_dwz + 0.82 * dq3_id_link4_ax;
-        let dq3_id_link4_fby = -0.03116 * id_link4_wx * dq3_id_link4_wx
-            - 0.03116 * id_link4_wz * dq3_id_link4_wz;
-        let dq3_id_link4_fbz = 0.01558 * id_link4_wy * dq3_id_link4_wz
-            + 0.01558 * dq3_id_link4_dwx + 0.82 * dq3_id_link4_az;
-        let dq3_id_link4_iwx = 0.0018 * dq3_id_link4_wx;
-        let dq3_id_link4_iwz = 0.0018 * dq3_id_link4_wz;
-        let dq3_id_link4_fx = dq3_id_link5_rfx + dq3_id_link4_fbx;
-        let dq3_id_link4_fy = dq3_id_link5_rfy + dq3_id_link4_fby;
-        let dq3_id_link4_fz = dq3_id_link5_rfz + dq3_id_link4_fbz;
-        let dq3_id_link4_nx = 0.0018 * dq3_id_link4_dwx - id_link4_iwy * dq3_id_link4_wz
-            + c_q5 * dq3_id_link5_nx - s_q5 * dq3_id_link5_nz + 0.019 * dq3_id_link4_fbz
-            + id_link4_wy * dq3_id_link4_iwz;
-        let dq3_id_link4_ny = id_link4_iwx * dq3_id_link4_wz
-            - id_link4_iwz * dq3_id_link4_wx + s_q5 * dq3_id_link5_nx
-            + c_q5 * dq3_id_link5_nz + id_link4_wz * dq3_id_link4_iwx
-            - id_link4_wx * dq3_id_link4_iwz;
-        let dq3_id_link4_nz = id_link4_iwy * dq3_id_link4_wx + 0.0018 * dq3_id_link4_dwz
-            - dq3_id_link5_ny - 0.019 * dq3_id_link4_fbx
-            - id_link4_wy * dq3_id_link4_iwx;
-        let dq3_id_link4_rfx = c_q4 * id_link4_fz - s_q4 * id_link4_fx
-            + c_q4 * dq3_id_link4_fx + s_q4 * dq3_id_link4_fz;
-        let dq3_id_link4_rfy = c_q4 * id_link4_fx + s_q4 * id_link4_fz
-            + s_q4 * dq3_id_link4_fx - c_q4 * dq3_id_link4_fz;
-        let dq3_id_link3_nx = c_q4 * id_link4_nz - s_q4 * id_link4_nx
-            + c_q4 * dq3_id_link4_nx + s_q4 * dq3_id_link4_nz
-            - 0.4318 * dq3_id_link4_rfy;
-        let dq3_id_link3_ny = c_q4 * id_link4_nx + s_q4 * id_link4_nz
-            + s_q4 * dq3_id_link4_nx - c_q4 * dq3_id_link4_nz
-            + 0.4318 * dq3_id_link4_rfx;
-        let dq3_id_link3_rfy = s_q3 * dq3_id_link4_rfx + c_q3 * dq3_id_link4_fy;
-        let dq3_id_link3_rfz = -dq3_id_link4_rfy;
-        let dq3_id_link3_mx = dq3_id_link3_nx - 0.15005 * dq3_id_link4_fy;
-        let dq3_id_link3_my = dq3_id_link3_ny - 0.0203 * dq3_id_link4_fy;
-        let dq3_id_link3_mz = dq3_id_link4_ny + 0.15005 * dq3_id_link4_rfx
-            + 0.0203 * dq3_id_link4_rfy;
-        let dq3_id_link2_nx = c_q3 * dq3_id_link3_mx - s_q3 * dq3_id_link3_mz;
-        let dq3_id_link2_ny = s_q3 * dq3_id_link3_mx + c_q3 * dq3_id_link3_mz;
-        let dq3_id_link2_nz = -dq3_id_link3_my;
-        let dq3_id_link2_my = dq3_id_link2_ny - 0.4318 * dq3_id_link3_rfz;
-        let dq3_id_link1_ny = s_q2 * dq3_id_link2_nx + c_q2 * dq3_id_link2_my;
-        // dq4_: momentum derivatives along q5
-        let dq4_id_link5_wx = c_q5 * id_link4_wy - s_q5 * id_link4_wx;
-        let dq4_id_link5_wz = -c_q5 * id_link4_wx - s_q5 * id_link4_wy;
-        let dq4_id_link5_dwx = c_q5 * id_link4_dwy - s_q5 * id_link4_dwx
-            + q5_d * dq4_id_link5_wz;
-        let dq4_id_link5_dwz = -c_q5 * id_link4_dwx - s_q5 * id_link4_dwy
-            - q5_d * dq4_id_link5_wx;
-        let dq4_id_link5_ax = c_q5 * id_link4_uz - s_q5 * id_link4_ax;
-        let dq4_id_link5_az = -c_q5 * id_link4_ax - s_q5 * id_link4_uz;
-        let dq4_id_link6_wx = c_q6 * dq4_id_link5_wx;
-        let dq4_id_link6_wy = -s_q6 * dq4_id_link5_wx;
-        let dq4_id_link6_dwx = c_q6 * dq4_id_link5_dwx + q6_d * dq4_id_link6_wy;
-        let dq4_id_link6_dwy = -s_q6 * dq4_id_link5_dwx - q6_d * dq4_id_link6_wx;
-        let dq4_id_link6_ax = c_q6 * dq4_id_link5_ax;
-        let dq4_id_link6_ay = -s_q6 * dq4_id_link5_ax;
-        let dq4_id_link6_fbx = 0.00288 * id_link6_wz * dq4_id_link6_wx
-            + 0.00288 * id_link6_wx * dq4_id_link5_wz + 0.00288 * dq4_id_link6_dwy
-            + 0.09 * dq4_id_link6_ax;
-        let dq4_id_link6_fby = 0.00288 * id_link6_wz * dq4_id_link6_wy
-            + 0.00288 * id_link6_wy * dq4_id_link5_wz - 0.00288 * dq4_id_link6_dwx
-            + 0.09 * dq4_id_link6_ay;
-        let dq4_id_link6_fbz = 0.09 * dq4_id_link5_az
-            - 0.00576 * id_link6_wx * dq4_id_link6_wx
-            - 0.00576 * id_link6_wy * dq4_id_link6_wy;
-        let dq4_id_link6_iwx = 0.00015 * dq4_id_link6_wx;
-        let dq4_id_link6_iwy = 0.00015 * dq4_id_link6_wy;
-        let dq4_id_link6_iwz = 4e-5 * dq4_id_link5_wz;
-        let dq4_id_link6_nx = id_link6_iwz * dq4_id_link6_wy
-            - id_link6_iwy * dq4_id_link5_wz + 0.00015 * dq4_id_link6_dwx
-            - 0.032 * dq4_id_link6_fby - id_link6_wz * dq4_id_link6_iwy
-            + id_link6_wy * dq4_id_link6_iwz;
-        let dq4_id_link6_ny = id_link6_iwx * dq4_id_link5_wz
-            - id_link6_iwz * dq4_id_link6_wx + 0.00015 * dq4_id_link6_dwy
-            + 0.032 * dq4_id_link6_fbx + id_link6_wz * dq4_id_link6_iwx
-            - id_link6_wx * dq4_id_link6_iwz;
-        let dq4_id_link6_nz = id_link6_iwy * dq4_id_link6_wx
-            - id_link6_iwx * dq4_id_link6_wy + 4e-5 * dq4_id_link5_dwz
-            - id_link6_wy * dq4_id_link6_iwx + id_link6_wx * dq4_id_link6_iwy;
-        let dq4_id_link6_rfx = c_q6 * dq4_id_link6_fbx - s_q6 * dq4_id_link6_fby;
-        let dq4_id_link6_rfy = s_q6 * dq4_id_link6_fbx + c_q6 * dq4_id_link6_fby;
-        let dq4_id_link5_fbx = 0.34 * dq4_id_link5_ax;
-        let dq4_id_link5_fbz = 0.34 * dq4_id_link5_az;
-        let dq4_id_link5_iwx = 0.0003 * dq4_id_link5_wx;
-        let dq4_id_link5_iwz = 0.0003 * dq4_id_link5_wz;
-        let dq4_id_link5_fx = dq4_id_link6_rfx + dq4_id_link5_fbx;
-        let dq4_id_link5_fz = dq4_id_link6_fbz + dq4_id_link5_fbz;
-        let dq4_id_link5_nx = 0.0003 * dq4_id_link5_dwx - id_link5_iwy * dq4_id_link5_wz
-            + c_q6 * dq4_id_link6_nx - s_q6 * dq4_id_link6_ny
-            + id_link5_wy * dq4_id_link5_iwz;
-        let dq4_id_link5_ny = id_link5_iwx * dq4_id_link5_wz
-            - id_link5_iwz * dq4_id_link5_wx + s_q6 * dq4_id_link6_nx
-            + c_q6 * dq4_id_link6_ny + id_link5_wz * dq4_id_link5_iwx
-            - id_link5_wx * dq4_id_link5_iwz;
-        let dq4_id_link5_nz = dq4_id_link6_nz + id_link5_iwy * dq4_id_link5_wx
-            + 0.0003 * dq4_id_link5_dwz - id_link5_wy * dq4_id_link5_iwx;
-        let dq4_id_link5_rfx = c_q5 * dq4_id_link5_fx - s_q5 * id_link5_fx
-            - c_q5 * id_link5_fz - s_q5 * dq4_id_link5_fz;
-        let dq4_id_link5_rfy = c_q5 * id_link5_fx - s_q5 * id_link5_fz
-            + s_q5 * dq4_id_link5_fx + c_q5 * dq4_id_link5_fz;
-        let dq4_id_link5_rfz = -dq4_id_link6_rfy;
-        let dq4_id_link4_nx = c_q5 * dq4_id_link5_nx - s_q5 * id_link5_nx
-            - c_q5 * id_link5_nz - s_q5 * dq4_id_link5_nz;
-        let dq4_id_link4_ny = c_q5 * id_link5_nx - s_q5 * id_link5_nz
-            + s_q5 * dq4_id_link5_nx + c_q5 * dq4_id_link5_nz;
-        let dq4_id_link4_nz = -dq4_id_link5_ny;
-        let dq4_id_link4_rfx = c_q4 * dq4_id_link5_rfx + s_q4 * dq4_id_link5_rfz;
-        let dq4_id_link4_rfy = s_q4 * dq4_id_link5_rfx - c_q4 * dq4_id_link5_rfz;
-        let dq4_id_link3_nx = c_q4 * dq4_id_link4_nx + s_q4 * dq4_id_link4_nz
-            - 0.4318 * dq4_id_link4_rfy;
-        let dq4_id_link3_ny = s_q4 * dq4_id_link4_nx - c_q4 * dq4_id_link4_nz
-            + 0.4318 * dq4_id_link4_rfx;
-        let dq4_id_link3_rfy = s_q3 * dq4_id_link4_rfx + c_q3 * dq4_id_link5_rfy;
-        let dq4_id_link3_rfz = -dq4_id_link4_rfy;
-        let dq4_id_link3_mx = dq4_id_link3_nx - 0.15005 * dq4_id_link5_rfy;
-        let dq4_id_link3_my = dq4_id_link3_ny - 0.0203 * dq4_id_link5_rfy;
-        let dq4_id_link3_mz = dq4_id_link4_ny + 0.15005 * dq4_id_link4_rfx
-            + 0.0203 * dq4_id_link4_rfy;
-        let dq4_id_link2_nx = c_q3 * dq4_id_link3_mx - s_q3 * dq4_id_link3_mz;
-        let dq4_id_link2_ny = s_q3 * dq4_id_link3_mx + c_q3 * dq4_id_link3_mz;
-        let dq4_id_link2_nz = -dq4_id_link3_my;
-        let dq4_id_link2_my = dq4_id_link2_ny - 0.4318 * dq4_id_link3_rfz;
-        let dq4_id_link1_ny = s_q2 * dq4_id_link2_nx + c_q2 * dq4_id_link2_my;
-        // dq5_: momentum derivatives along q6
-        let dq5_id_link6_wx = c_q6 * id_link5_wy - s_q6 * id_link5_wx;
-        let dq5_id_link6_wy = -c_q6 * id_link5_wx - s_q6 * id_link5_wy;
-        let dq5_id_link6_dwx = c_q6 * id_link5_dwy - s_q6 * id_link5_dwx
-            + q6_d * dq5_id_link6_wy;
-        let dq5_id_link6_dwy = -c_q6 * id_link5_dwx - s_q6 * id_link5_dwy
-            - q6_d * dq5_id_link6_wx;
-        let dq5_id_link6_ax = c_q6 * id_link5_ay - s_q6 * id_link5_ax;
-        let dq5_id_link6_ay = -c_q6 * id_link5_ax - s_q6 * id_link5_ay;
-        let dq5_id_link6_fbx = 0.00288 * id_link6_wz * dq5_id_link6_wx
-            + 0.00288 * dq5_id_link6_dwy + 0.09 * dq5_id_link6_ax;
-        let dq5_id_link6_fby = 0.00288 * id_link6_wz * dq5_id_link6_wy
-            - 0.00288 * dq5_id_link6_dwx + 0.09 * dq5_id_link6_ay;
-        let dq5_id_link6_fbz = -0.00576 * id_link6_wx * dq5_id_link6_wx
-            - 0.00576 * id_link6_wy * dq5_id_link6_wy;
-        let dq5_id_link6_iwx = 0.00015 * dq5_id_link6_wx;
-        let dq5_id_link6_iwy = 0.00015 * dq5_id_link6_wy;
-        let dq5_id_link6_nx = id_link6_iwz * dq5_id_link6_wy + 0.00015 * dq5_id_link6_dwx
-            - 0.032 * dq5_id_link6_fby - id_link6_wz * dq5_id_link6_iwy;
-        let dq5_id_link6_ny = 0.00015 * dq5_id_link6_dwy - id_link6_iwz * dq5_id_link6_wx
-            + 0.032 * dq5_id_link6_fbx + id_link6_wz * dq5_id_link6_iwx;
-        let dq5_id_link6_nz = id_link6_iwy * dq5_id_link6_wx
-            - id_link6_iwx * dq5_id_link6_wy - id_link6_wy * dq5_id_link6_iwx
-            + id_link6_wx * dq5_id_link6_iwy;
-        let dq5_id_link6_rfx = c_q6 * dq5_id_link6_fbx - s_q6 * id_link6_fbx
-            - c_q6 * id_link6_fby - s_q6 * dq5_id_link6_fby;
-        let dq5_id_link6_rfy = c_q6 * id_link6_fbx - s_q6 * id_link6_fby
-            + s_q6 * dq5_id_link6_fbx + c_q6 * dq5_id_link6_fby;
-        let dq5_id_link5_nx = c_q6 * dq5_id_link6_nx - s_q6 * id_link6_nx
-            - c_q6 * id_link6_ny - s_q6 * dq5_id_link6_ny;
-        let dq5_id_link5_ny = c_q6 * id_link6_nx - s_q6 * id_link6_ny
-            + s_q6 * dq5_id_link6_nx + c_q6 * dq5_id_link6_ny;
-        let dq5_id_link5_rfx = c_q5 * dq5_id_link6_rfx - s_q5 * dq5_id_link6_fbz;
-        let dq5_id_link5_rfy = s_q5 * dq5_id_link6_rfx + c_q5 * dq5_id_link6_fbz;
-        let dq5_id_link5_rfz = -dq5_id_link6_rfy;
-        let dq5_id_link4_nx = c_q5 * dq5_id_link5_nx - s_q5 * dq5_id_link6_nz;
-        let dq5_id_link4_ny = s_q5 * dq5_id_link5_nx + c_q5 * dq5_id_link6_nz;
-        let dq5_id_link4_nz = -dq5_id_link5_ny;
-        let dq5_id_link4_rfx = c_q4 * dq5_id_link5_rfx + s_q4 * dq5_id_link5_rfz;
-        let dq5_id_link4_rfy = s_q4 * dq5_id_link5_rfx - c_q4 * dq5_id_link5_rfz;
-        let dq5_id_link3_nx = c_q4 * dq5_id_link4_nx + s_q4 * dq5_id_link4_nz
-            - 0.4318 * dq5_id_link4_rfy;
-        let dq5_id_link3_ny = s_q4 * dq5_id_link4_nx - c_q4 * dq5_id_link4_nz
-            + 0.4318 * dq5_id_link4_rfx;
-        let dq5_id_link3_rfy = s_q3 * dq5_id_link4_rfx + c_q3 * dq5_id_link5_rfy;
-        let dq5_id_link3_rfz = -dq5_id_link4_rfy;
-        let dq5_id_link3_mx = dq5_id_link3_nx - 0.15005 * dq5_id_link5_rfy;
-        let dq5_id_link3_my = dq5_id_link3_ny - 0.0203 * dq5_id_link5_rfy;
-        let dq5_id_link3_mz = dq5_id_link4_ny + 0.15005 * dq5_id_link4_rfx
-            + 0.0203 * dq5_id_link4_rfy;
-        let dq5_id_link2_nx = c_q3 * dq5_id_link3_mx - s_q3 * dq5_id_link3_mz;
-        let dq5_id_link2_ny = s_q3 * dq5_id_link3_mx + c_q3 * dq5_id_link3_mz;
-        let dq5_id_link2_nz = -dq5_id_link3_my;
-        let dq5_id_link2_my = dq5_id_link2_ny - 0.4318 * dq5_id_link3_rfz;
-        let dq5_id_link1_ny = s_q2 * dq5_id_link2_nx + c_q2 * dq5_id_link2_my;
+            + (0.0203 * id_link3_wx - 0.15005 * id_link3_wy) * tq2_id_link3_wz
+            - 0.15005 * tq2_id_link3_dwx;
+        let tq2_id_link4_wx = c_q4 * tq2_id_link3_wx;
+        let tq2_id_link4_wz = s_q4 * tq2_id_link3_wx;
+        let tq2_id_link4_dwx = c_q4 * tq2_id_link3_dwx - q4_d * tq2_id_link4_wz;
+        let tq2_id_link4_dwz = s_q4 * tq2_id_link3_dwx + q4_d * tq2_id_link4_wx;
+        let tq2_id_link4_ux = tq2_id_link3_ax + 0.4318 * id_link3_wz * tq2_id_link3_wx
+            + 0.4318 * id_link3_wx * tq2_id_link3_wz;
+        let tq2_id_link4_uy = tq2_id_link3_ay + 0.4318 * id_link3_wy * tq2_id_link3_wz
+            - 0.4318 * tq2_id_link3_dwx;
+        let tq2_id_link4_uz = tq2_id_link3_az - 0.8636 * id_link3_wx * tq2_id_link3_wx;
+        let tq2_id_link4_ax = c_q4 * tq2_id_link4_ux + s_q4 * tq2_id_link4_uy;
+        let tq2_id_link4_az = s_q4 * tq2_id_link4_ux - c_q4 * tq2_id_link4_uy;
+        let tq2_id_link5_wx = c_q5 * tq2_id_link4_wx + s_q5 * tq2_id_link3_wz;
+        let tq2_id_link5_wy = -tq2_id_link4_wz;
+        let tq2_id_link5_wz = c_q5 * tq2_id_link3_wz - s_q5 * tq2_id_link4_wx;
+        let tq2_id_link5_dwx = c_q5 * tq2_id_link4_dwx + s_q5 * tq2_id_link3_dwz
+            + q5_d * tq2_id_link5_wz;
+        let tq2_id_link5_dwy = -tq2_id_link4_dwz;
+        let tq2_id_link5_dwz = c_q5 * tq2_id_link3_dwz - s_q5 * tq2_id_link4_dwx
+            - q5_d * tq2_id_link5_wx;
+        let tq2_id_link5_ax = s_q5 * tq2_id_link4_uz + c_q5 * tq2_id_link4_ax;
+        let tq2_id_link5_ay = -tq2_id_link4_az;
+        let tq2_id_link5_az = c_q5 * tq2_id_link4_uz - s_q5 * tq2_id_link4_ax;
+        let tq2_id_link6_wx = c_q6 * tq2_id_link5_wx + s_q6 * tq2_id_link5_wy;
+        let tq2_id_link6_wy = c_q6 * tq2_id_link5_wy - s_q6 * tq2_id_link5_wx;
+        let tq2_id_link6_dwx = c_q6 * tq2_id_link5_dwx + s_q6 * tq2_id_link5_dwy
+            + q6_d * tq2_id_link6_wy;
+        let tq2_id_link6_dwy = c_q6 * tq2_id_link5_dwy - s_q6 * tq2_id_link5_dwx
+            - q6_d * tq2_id_link6_wx;
+        let tq2_id_link6_ax = c_q6 * tq2_id_link5_ax + s_q6 * tq2_id_link5_ay;
+        let tq2_id_link6_ay = c_q6 * tq2_id_link5_ay - s_q6 * tq2_id_link5_ax;
+        let tq2_id_link6_fbx = 0.00288 * id_link6_wz * tq2_id_link6_wx
+            + 0.00288 * id_link6_wx * tq2_id_link5_wz + 0.00288 * tq2_id_link6_dwy
+            + 0.09 * tq2_id_link6_ax;
+        let tq2_id_link6_fby = 0.00288 * id_link6_wz * tq2_id_link6_wy
+            + 0.00288 * id_link6_wy * tq2_id_link5_wz - 0.00288 * tq2_id_link6_dwx
+            + 0.09 * tq2_id_link6_ay;
+        let tq2_id_link6_fbz = 0.09 * tq2_id_link5_az
+            - 0.00576 * id_link6_wx * tq2_id_link6_wx
+            - 0.00576 * id_link6_wy * tq2_id_link6_wy;
+        let tq2_id_link6_iwx = 0.00015 * tq2_id_link6_wx;
+        let tq2_id_link6_iwy = 0.00015 * tq2_id_link6_wy;
+        let tq2_id_link6_iwz = 4e-5 * tq2_id_link5_wz;
+        let tq2_id_link6_nx = id_link6_iwz * tq2_id_link6_wy
+            - id_link6_iwy * tq2_id_link5_wz + 0.00015 * tq2_id_link6_dwx
+            - 0.032 * tq2_id_link6_fby - id_link6_wz * tq2_id_link6_iwy
+            + id_link6_wy * tq2_id_link6_iwz;
+        let tq2_id_link6_ny = id_link6_iwx * tq2_id_link5_wz
+            - id_link6_iwz * tq2_id_link6_wx + 0.00015 * tq2_id_link6_dwy
+            + 0.032 * tq2_id_link6_fbx + id_link6_wz * tq2_id_link6_iwx
+            - id_link6_wx * tq2_id_link6_iwz;
+        let tq2_id_link6_nz = id_link6_iwy * tq2_id_link6_wx
+            - id_link6_iwx * tq2_id_link6_wy + 4e-5 * tq2_id_link5_dwz
+            - id_link6_wy * tq2_id_link6_iwx + id_link6_wx * tq2_id_link6_iwy;
+        let tq2_id_link6_rfx = c_q6 * tq2_id_link6_fbx - s_q6 * tq2_id_link6_fby;
+        let tq2_id_link6_rfy = s_q6 * tq2_id_link6_fbx + c_q6 * tq2_id_link6_fby;
+        let tq2_id_link5_fbx = 0.34 * tq2_id_link5_ax;
+        let tq2_id_link5_fby = 0.34 * tq2_id_link5_ay;
+        let tq2_id_link5_fbz = 0.34 * tq2_id_link5_az;
+        let tq2_id_link5_iwx = 0.0003 * tq2_id_link5_wx;
+        let tq2_id_link5_iwy = 0.0004 * tq2_id_link5_wy;
+        let tq2_id_link5_iwz = 0.0003 * tq2_id_link5_wz;
+        let tq2_id_link5_fx = tq2_id_link6_rfx + tq2_id_link5_fbx;
+        let tq2_id_link5_fy = tq2_id_link6_rfy + tq2_id_link5_fby;
+        let tq2_id_link5_fz = tq2_id_link6_fbz + tq2_id_link5_fbz;
+        let tq2_id_link5_nx = id_link5_iwz * tq2_id_link5_wy
+            - id_link5_iwy * tq2_id_link5_wz + 0.0003 * tq2_id_link5_dwx
+            + c_q6 * tq2_id_link6_nx - s_q6 * tq2_id_link6_ny
+            - id_link5_wz * tq2_id_link5_iwy + id_link5_wy * tq2_id_link5_iwz;
+        let tq2_id_link5_ny = id_link5_iwx * tq2_id_link5_wz
+            - id_link5_iwz * tq2_id_link5_wx + 0.0004 * tq2_id_link5_dwy
+            + s_q6 * tq2_id_link6_nx + c_q6 * tq2_id_link6_ny
+            + id_link5_wz * tq2_id_link5_iwx - id_link5_wx * tq2_id_link5_iwz;
+        let tq2_id_link5_nz = tq2_id_link6_nz + id_link5_iwy * tq2_id_link5_wx
+            - id_link5_iwx * tq2_id_link5_wy + 0.0003 * tq2_id_link5_dwz
+            - id_link5_wy * tq2_id_link5_iwx + id_link5_wx * tq2_id_link5_iwy;
+        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq2_id_link5_fz;
+        let tq2_id_link5_rfy = s_q5 * tq2_id_link5_fx + c_q5 * tq2_id_link5_fz;
+        let tq2_id_link5_rfz = -tq2_id_link5_fy;
+        let tq2_id_link4_fbx = 0.01558 * id_link4_wy * tq2_id_link4_wx
+            + 0.01558 * id_link4_wx * tq2_id_link3_wz - 0.01558 * tq2_id_link4_dwz
+            + 0.82 * tq2_id_link4_ax;
+        let tq2_id_link4_fby = 0.82 * tq2_id_link4_uz
+            - 0.03116 * id_link4_wx * tq2_id_link4_wx
+            - 0.03116 * id_link4_wz * tq2_id_link4_wz;
+        let tq2_id_link4_fbz = 0.01558 * id_link4_wz * tq2_id_link3_wz
+            + 0.01558 * id_link4_wy * tq2_id_link4_wz + 0.01558 * tq2_id_link4_dwx
+            + 0.82 * tq2_id_link4_az;
+        let tq2_id_link4_iwx = 0.0018 * tq2_id_link4_wx;
+        let tq2_id_link4_iwy = 0.0013 * tq2_id_link3_wz;
+        let tq2_id_link4_iwz = 0.0018 * tq2_id_link4_wz;
+        let tq2_id_link4_fx = tq2_id_link5_rfx + tq2_id_link4_fbx;
+        let tq2_id_link4_fy = tq2_id_link5_rfy + tq2_id_link4_fby;
+        let tq2_id_link4_fz = tq2_id_link5_rfz + tq2_id_link4_fbz;
+        let tq2_id_link4_nx = id_link4_iwz * tq2_id_link3_wz
+            - id_link4_iwy * tq2_id_link4_wz + 0.0018 * tq2_id_link4_dwx
+            + c_q5 * tq2_id_link5_nx - s_q5 * tq2_id_link5_nz + 0.019 * tq2_id_link4_fbz
+            - id_link4_wz * tq2_id_link4_iwy + id_link4_wy * tq2_id_link4_iwz;
+        let tq2_id_link4_ny = id_link4_iwx * tq2_id_link4_wz
+            - id_link4_iwz * tq2_id_link4_wx + 0.0013 * tq2_id_link3_dwz
+            + s_q5 * tq2_id_link5_nx + c_q5 * tq2_id_link5_nz
+            + id_link4_wz * tq2_id_link4_iwx - id_link4_wx * tq2_id_link4_iwz;
+        let tq2_id_link4_nz = id_link4_iwy * tq2_id_link4_wx
+            - id_link4_iwx * tq2_id_link3_wz + 0.0018 * tq2_id_link4_dwz
+            - tq2_id_link5_ny - 0.019 * tq2_id_link4_fbx - id_link4_wy * tq2_id_link4_iwx
+            + id_link4_wx * tq2_id_link4_iwy;
+        let tq2_id_link4_rfx = c_q4 * tq2_id_link4_fx + s_q4 * tq2_id_link4_fz;
+        let tq2_id_link4_rfy = s_q4 * tq2_id_link4_fx - c_q4 * tq2_id_link4_fz;
+        let tq2_id_link3_fbx = (s57_t0 + 0.336 * id_link3_wz) * tq2_id_link3_wx
+            + (0.19488 * id_link3_wz + 0.336 * id_link3_wx) * tq2_id_link3_wz
+            + 0.06768 * tq2_id_link3_dwz + 4.8 * tq2_id_link3_ax;
+        let tq2_id_link3_fby = (0.13536 * id_link3_wx - 0.09744 * id_link3_wy)
+            * tq2_id_link3_wx
+            + (0.336 * id_link3_wy + 0.13536 * id_link3_wz) * tq2_id_link3_wz
+            - 0.336 * tq2_id_link3_dwx - 0.09744 * tq2_id_link3_dwz
+            + 4.8 * tq2_id_link3_ay;
+        let tq2_id_link3_fbz = (-0.09744 * id_link3_wz - 0.672 * id_link3_wx)
+            * tq2_id_link3_wx + (s57_t0 - 0.09744 * id_link3_wx) * tq2_id_link3_wz
+            - 0.06768 * tq2_id_link3_dwx + 4.8 * tq2_id_link3_az;
+        let tq2_id_link3_iwx = 0.066 * tq2_id_link3_wx;
+        let tq2_id_link3_iwz = 0.0125 * tq2_id_link3_wz;
+        let tq2_id_link3_fx = tq2_id_link4_rfx + tq2_id_link3_fbx;
+        let tq2_id_link3_fy = tq2_id_link4_rfy + tq2_id_link3_fby;
+        let tq2_id_link3_fz = tq2_id_link4_fy + tq2_id_link3_fbz;
+        let tq2_id_link3_nx = 0.066 * tq2_id_link3_dwx - id_link3_iwy * tq2_id_link3_wz
+            + c_q4 * tq2_id_link4_nx + s_q4 * tq2_id_link4_nz - 0.4318 * tq2_id_link4_rfy
+            - 0.07 * tq2_id_link3_fby - 0.0141 * tq2_id_link3_fbz
+            + id_link3_wy * tq2_id_link3_iwz;
+        let tq2_id_link3_ny = id_link3_iwx * tq2_id_link3_wz
+            - id_link3_iwz * tq2_id_link3_wx + s_q4 * tq2_id_link4_nx
+            - c_q4 * tq2_id_link4_nz + 0.4318 * tq2_id_link4_rfx
+            + 0.07 * tq2_id_link3_fbx + 0.0203 * tq2_id_link3_fbz
+            + id_link3_wz * tq2_id_link3_iwx - id_link3_wx * tq2_id_link3_iwz;
+        let tq2_id_link3_nz = tq2_id_link4_ny + id_link3_iwy * tq2_id_link3_wx
+            + 0.0125 * tq2_id_link3_dwz + 0.0141 * tq2_id_link3_fbx
+            - 0.0203 * tq2_id_link3_fby - id_link3_wy * tq2_id_link3_iwx;
+        let tq2_id_link3_rfy = c_q3 * id_link3_fx - s_q3 * id_link3_fz
+            + s_q3 * tq2_id_link3_fx + c_q3 * tq2_id_link3_fz;
+        let tq2_id_link3_rfz = -tq2_id_link3_fy;
+        let tq2_id_link3_mx = tq2_id_link3_nx - 0.15005 * tq2_id_link3_fz;
+        let tq2_id_link3_my = tq2_id_link3_ny - 0.0203 * tq2_id_link3_fz;
+        let tq2_id_link3_mz = tq2_id_link3_nz + 0.15005 * tq2_id_link3_fx
+            + 0.0203 * tq2_id_link3_fy;
+        let tq2_id_link2_nx = c_q3 * tq2_id_link3_mx - s_q3 * id_link3_mx
+            - c_q3 * id_link3_mz - s_q3 * tq2_id_link3_mz;
+        let tq2_id_link2_ny = c_q3 * id_link3_mx - s_q3 * id_link3_mz
+            + s_q3 * tq2_id_link3_mx + c_q3 * tq2_id_link3_mz;
+        let tq2_id_link2_nz = -tq2_id_link3_my;
+        let tq2_id_link2_my = tq2_id_link2_ny - 0.4318 * tq2_id_link3_rfz;
+        let tq2_id_link1_ny = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_my;
+        // tq3_: Newton-Euler tangents along q4
+        let tq3_id_link4_wx = c_q4 * id_link3_wy - s_q4 * id_link3_wx;
+        let tq3_id_link4_wz = c_q4 * id_link3_wx + s_q4 * id_link3_wy;
+        let tq3_id_link4_dwx = c_q4 * id_link3_dwy - s_q4 * id_link3_dwx
+            - q4_d * tq3_id_link4_wz;
+        let tq3_id_link4_dwz = c_q4 * id_link3_dwx + s_q4 * id_link3_dwy
+            + q4_d * tq3_id_link4_wx;
+        let tq3_id_link4_ax = c_q4 * id_link4_uy - s_q4 * id_link4_ux;
+        let tq3_id_link4_az = c_q4 * id_link4_ux + s_q4 * id_link4_uy;
+        let tq3_id_link5_wx = c_q5 * tq3_id_link4_wx;
+        let tq3_id_link5_wy = -tq3_id_link4_wz;
+        let tq3_id_link5_wz = -s_q5 * tq3_id_link4_wx;
+        let tq3_id_link5_dwx = c_q5 * tq3_id_link4_dwx + q5_d * tq3_id_link5_wz;
+        let tq3_id_link5_dwy = -tq3_id_link4_dwz;
+        let tq3_id_link5_dwz = -s_q5 * tq3_id_link4_dwx - q5_d * tq3_id_link5_wx;
+        let tq3_id_link5_ax = c_q5 * tq3_id_link4_ax;
+        let tq3_id_link5_ay = -tq3_id_link4_az;
+        let tq3_id_link5_az = -s_q5 * tq3_id_link4_ax;
+        let tq3_id_link6_wx = c_q6 * tq3_id_link5_wx + s_q6 * tq3_id_link5_wy;
+        let tq3_id_link6_wy = c_q6 * tq3_id_link5_wy - s_q6 * tq3_id_link5_wx;
+        let tq3_id_link6_dwx = c_q6 * tq3_id_link5_dwx + s_q6 * tq3_id_link5_dwy
+            + q6_d * tq3_id_link6_wy;
+        let tq3_id_link6_dwy = c_q6 * tq3_id_link5_dwy - s_q6 * tq3_id_link5_dwx
+            - q6_d * tq3_id_link6_wx;
+        let tq3_id_link6_ax = c_q6 * tq3_id_link5_ax + s_q6 * tq3_id_link5_ay;
+        let tq3_id_link6_ay = c_q6 * tq3_id_link5_ay - s_q6 * tq3_id_link5_ax;
+        let tq3_id_link6_fbx = 0.00288 * id_link6_wz * tq3_id_link6_wx
+            + 0.00288 * id_link6_wx * tq3_id_link5_wz + 0.00288 * tq3_id_link6_dwy
+            + 0.09 * tq3_id_link6_ax;
+        let tq3_id_link6_fby = 0.00288 * id_link6_wz * tq3_id_link6_wy
+            + 0.00288 * id_link6_wy * tq3_id_link5_wz - 0.00288 * tq3_id_link6_dwx
+            + 0.09 * tq3_id_link6_ay;
+        let tq3_id_link6_fbz = 0.09 * tq3_id_link5_az
+            - 0.00576 * id_link6_wx * tq3_id_link6_wx
+            - 0.00576 * id_link6_wy * tq3_id_link6_wy;
+        let tq3_id_link6_iwx = 0.00015 * tq3_id_link6_wx;
+        let tq3_id_link6_iwy = 0.00015 * tq3_id_link6_wy;
+        let tq3_id_link6_iwz = 4e-5 * tq3_id_link5_wz;
+        let tq3_id_link6_nx = id_link6_iwz * tq3_id_link6_wy
+            - id_link6_iwy * tq3_id_link5_wz + 0.00015 * tq3_id_link6_dwx
+            - 0.032 * tq3_id_link6_fby - id_link6_wz * tq3_id_link6_iwy
+            + id_link6_wy * tq3_id_link6_iwz;
+        let tq3_id_link6_ny = id_link6_iwx * tq3_id_link5_wz
+            - id_link6_iwz * tq3_id_link6_wx + 0.00015 * tq3_id_link6_dwy
+            + 0.032 * tq3_id_link6_fbx + id_link6_wz * tq3_id_link6_iwx
+            - id_link6_wx * tq3_id_link6_iwz;
+        let tq3_id_link6_nz = id_link6_iwy * tq3_id_link6_wx
+            - id_link6_iwx * tq3_id_link6_wy + 4e-5 * tq3_id_link5_dwz
+            - id_link6_wy * tq3_id_link6_iwx + id_link6_wx * tq3_id_link6_iwy;
+        let tq3_id_link6_rfx = c_q6 * tq3_id_link6_fbx - s_q6 * tq3_id_link6_fby;
+        let tq3_id_link6_rfy = s_q6 * tq3_id_link6_fbx + c_q6 * tq3_id_link6_fby;
+        let tq3_id_link5_fbx = 0.34 * tq3_id_link5_ax;
+        let tq3_id_link5_fby = 0.34 * tq3_id_link5_ay;
+        let tq3_id_link5_fbz = 0.34 * tq3_id_link5_az;
+        let tq3_id_link5_iwx = 0.0003 * tq3_id_link5_wx;
+        let tq3_id_link5_iwy = 0.0004 * tq3_id_link5_wy;
+        let tq3_id_link5_iwz = 0.0003 * tq3_id_link5_wz;
+        let tq3_id_link5_fx = tq3_id_link6_rfx + tq3_id_link5_fbx;
+        let tq3_id_link5_fy = tq3_id_link6_rfy + tq3_id_link5_fby;
+        let tq3_id_link5_fz = tq3_id_link6_fbz + tq3_id_link5_fbz;
+        let tq3_id_link5_nx = id_link5_iwz * tq3_id_link5_wy
+            - id_link5_iwy * tq3_id_link5_wz + 0.0003 * tq3_id_link5_dwx
+            + c_q6 * tq3_id_link6_nx - s_q6 * tq3_id_link6_ny
+            - id_link5_wz * tq3_id_link5_iwy + id_link5_wy * tq3_id_link5_iwz;
+        let tq3_id_link5_ny = id_link5_iwx * tq3_id_link5_wz
+            - id_link5_iwz * tq3_id_link5_wx + 0.0004 * tq3_id_link5_dwy
+            + s_q6 * tq3_id_link6_nx + c_q6 * tq3_id_link6_ny
+            + id_link5_wz * tq3_id_link5_iwx - id_link5_wx * tq3_id_link5_iwz;
+        let tq3_id_link5_nz = tq3_id_link6_nz + id_link5_iwy * tq3_id_link5_wx
+            - id_link5_iwx * tq3_id_link5_wy + 0.0003 * tq3_id_link5_dwz
+            - id_link5_wy * tq3_id_link5_iwx + id_link5_wx * tq3_id_link5_iwy;
+        let tq3_id_link5_rfx = c_q5 * tq3_id_link5_fx - s_q5 * tq3_id_link5_fz;
+        let tq3_id_link5_rfy = s_q5 * tq3_id_link5_fx + c_q5 * tq3_id_link5_fz;
+        let tq3_id_link5_rfz = -tq3_id_link5_fy;
+        let tq3_id_link4_fbx = 0.01558 * id_link4_wy * tq3_id_link4_wx
+            - 0.01558 * tq3_id_link4_dwz + 0.82 * tq3_id_link4_ax;
+        let tq3_id_link4_fby = -0.03116 * id_link4_wx * tq3_id_link4_wx
+            - 0.03116 * id_link4_wz * tq3_id_link4_wz;
+        let tq3_id_link4_fbz = 0.01558 * id_link4_wy * tq3_id_link4_wz
+            + 0.01558 * tq3_id_link4_dwx + 0.82 * tq3_id_link4_az;
+        let tq3_id_link4_iwx = 0.0018 * tq3_id_link4_wx;
+        let tq3_id_link4_iwz = 0.0018 * tq3_id_link4_wz;
+        let tq3_id_link4_fx = tq3_id_link5_rfx + tq3_id_link4_fbx;
+        let tq3_id_link4_fy = tq3_id_link5_rfy + tq3_id_link4_fby;
+        let tq3_id_link4_fz = tq3_id_link5_rfz + tq3_id_link4_fbz;
+        let tq3_id_link4_nx = 0.0018 * tq3_id_link4_dwx - id_link4_iwy * tq3_id_link4_wz
+            + c_q5 * tq3_id_link5_nx - s_q5 * tq3_id_link5_nz + 0.019 * tq3_id_link4_fbz
+            + id_link4_wy * tq3_id_link4_iwz;
+        let tq3_id_link4_ny = id_link4_iwx * tq3_id_link4_wz
+            - id_link4_iwz * tq3_id_link4_wx + s_q5 * tq3_id_link5_nx
+            + c_q5 * tq3_id_link5_nz + id_link4_wz * tq3_id_link4_iwx
+            - id_link4_wx * tq3_id_link4_iwz;
+        let tq3_id_link4_nz = id_link4_iwy * tq3_id_link4_wx + 0.0018 * tq3_id_link4_dwz
+            - tq3_id_link5_ny - 0.019 * tq3_id_link4_fbx
+            - id_link4_wy * tq3_id_link4_iwx;
+        let tq3_id_link4_rfx = c_q4 * id_link4_fz - s_q4 * id_link4_fx
+            + c_q4 * tq3_id_link4_fx + s_q4 * tq3_id_link4_fz;
+        let tq3_id_link4_rfy = c_q4 * id_link4_fx + s_q4 * id_link4_fz
+            + s_q4 * tq3_id_link4_fx - c_q4 * tq3_id_link4_fz;
+        let tq3_id_link3_nx = c_q4 * id_link4_nz - s_q4 * id_link4_nx
+            + c_q4 * tq3_id_link4_nx + s_q4 * tq3_id_link4_nz
+            - 0.4318 * tq3_id_link4_rfy;
+        let tq3_id_link3_ny = c_q4 * id_link4_nx + s_q4 * id_link4_nz
+            + s_q4 * tq3_id_link4_nx - c_q4 * tq3_id_link4_nz
+            + 0.4318 * tq3_id_link4_rfx;
+        let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link4_fy;
+        let tq3_id_link3_rfz = -tq3_id_link4_rfy;
+        let tq3_id_link3_mx = tq3_id_link3_nx - 0.15005 * tq3_id_link4_fy;
+        let tq3_id_link3_my = tq3_id_link3_ny - 0.0203 * tq3_id_link4_fy;
+        let tq3_id_link3_mz = tq3_id_link4_ny + 0.15005 * tq3_id_link4_rfx
+            + 0.0203 * tq3_id_link4_rfy;
+        let tq3_id_link2_nx = c_q3 * tq3_id_link3_mx - s_q3 * tq3_id_link3_mz;
+        let tq3_id_link2_ny = s_q3 * tq3_id_link3_mx + c_q3 * tq3_id_link3_mz;
+        let tq3_id_link2_nz = -tq3_id_link3_my;
+        let tq3_id_link2_my = tq3_id_link2_ny - 0.4318 * tq3_id_link3_rfz;
+        let tq3_id_link1_ny = s_q2 * tq3_id_link2_nx + c_q2 * tq3_id_link2_my;
+        // tq4_: Newton-Euler tangents along q5
+        let tq4_id_link5_wx = c_q5 * id_link4_wy - s_q5 * id_link4_wx;
+        let tq4_id_link5_wz = -c_q5 * id_link4_wx - s_q5 * id_link4_wy;
+        let tq4_id_link5_dwx = c_q5 * id_link4_dwy - s_q5 * id_link4_dwx
+            + q5_d * tq4_id_link5_wz;
+        let tq4_id_link5_dwz = -c_q5 * id_link4_dwx - s_q5 * id_link4_dwy
+            - q5_d * tq4_id_link5_wx;
+        let tq4_id_link5_ax = c_q5 * id_link4_uz - s_q5 * id_link4_ax;
+        let tq4_id_link5_az = -c_q5 * id_link4_ax - s_q5 * id_link4_uz;
+        let tq4_id_link6_wx = c_q6 * tq4_id_link5_wx;
+        let tq4_id_link6_wy = -s_q6 * tq4_id_link5_wx;
+        let tq4_id_link6_dwx = c_q6 * tq4_id_link5_dwx + q6_d * tq4_id_link6_wy;
+        let tq4_id_link6_dwy = -s_q6 * tq4_id_link5_dwx - q6_d * tq4_id_link6_wx;
+        let tq4_id_link6_ax = c_q6 * tq4_id_link5_ax;
+        let tq4_id_link6_ay = -s_q6 * tq4_id_link5_ax;
+        let tq4_id_link6_fbx = 0.00288 * id_link6_wz * tq4_id_link6_wx
+            + 0.00288 * id_link6_wx * tq4_id_link5_wz + 0.00288 * tq4_id_link6_dwy
+            + 0.09 * tq4_id_link6_ax;
+        let tq4_id_link6_fby = 0.00288 * id_link6_wz * tq4_id_link6_wy
+            + 0.00288 * id_link6_wy * tq4_id_link5_wz - 0.00288 * tq4_id_link6_dwx
+            + 0.09 * tq4_id_link6_ay;
+        let tq4_id_link6_fbz = 0.09 * tq4_id_link5_az
+            - 0.00576 * id_link6_wx * tq4_id_link6_wx
+            - 0.00576 * id_link6_wy * tq4_id_link6_wy;
+        let tq4_id_link6_iwx = 0.00015 * tq4_id_link6_wx;
+        let tq4_id_link6_iwy = 0.00015 * tq4_id_link6_wy;
+        let tq4_id_link6_iwz = 4e-5 * tq4_id_link5_wz;
+        let tq4_id_link6_nx = id_link6_iwz * tq4_id_link6_wy
+            - id_link6_iwy * tq4_id_link5_wz + 0.00015 * tq4_id_link6_dwx
+            - 0.032 * tq4_id_link6_fby - id_link6_wz * tq4_id_link6_iwy
+            + id_link6_wy * tq4_id_link6_iwz;
+        let tq4_id_link6_ny = id_link6_iwx * tq4_id_link5_wz
+            - id_link6_iwz * tq4_id_link6_wx + 0.00015 * tq4_id_link6_dwy
+            + 0.032 * tq4_id_link6_fbx + id_link6_wz * tq4_id_link6_iwx
+            - id_link6_wx * tq4_id_link6_iwz;
+        let tq4_id_link6_nz = id_link6_iwy * tq4_id_link6_wx
+            - id_link6_iwx * tq4_id_link6_wy + 4e-5 * tq4_id_link5_dwz
+            - id_link6_wy * tq4_id_link6_iwx + id_link6_wx * tq4_id_link6_iwy;
+        let tq4_id_link6_rfx = c_q6 * tq4_id_link6_fbx - s_q6 * tq4_id_link6_fby;
+        let tq4_id_link6_rfy = s_q6 * tq4_id_link6_fbx + c_q6 * tq4_id_link6_fby;
+        let tq4_id_link5_fbx = 0.34 * tq4_id_link5_ax;
+        let tq4_id_link5_fbz = 0.34 * tq4_id_link5_az;
+        let tq4_id_link5_iwx = 0.0003 * tq4_id_link5_wx;
+        let tq4_id_link5_iwz = 0.0003 * tq4_id_link5_wz;
+        let tq4_id_link5_fx = tq4_id_link6_rfx + tq4_id_link5_fbx;
+        let tq4_id_link5_fz = tq4_id_link6_fbz + tq4_id_link5_fbz;
+        let tq4_id_link5_nx = 0.0003 * tq4_id_link5_dwx - id_link5_iwy * tq4_id_link5_wz
+            + c_q6 * tq4_id_link6_nx - s_q6 * tq4_id_link6_ny
+            + id_link5_wy * tq4_id_link5_iwz;
+        let tq4_id_link5_ny = id_link5_iwx * tq4_id_link5_wz
+            - id_link5_iwz * tq4_id_link5_wx + s_q6 * tq4_id_link6_nx
+            + c_q6 * tq4_id_link6_ny + id_link5_wz * tq4_id_link5_iwx
+            - id_link5_wx * tq4_id_link5_iwz;
+        let tq4_id_link5_nz = tq4_id_link6_nz + id_link5_iwy * tq4_id_link5_wx
+            + 0.0003 * tq4_id_link5_dwz - id_link5_wy * tq4_id_link5_iwx;
+        let tq4_id_link5_rfx = c_q5 * tq4_id_link5_fx - s_q5 * id_link5_fx
+            - c_q5 * id_link5_fz - s_q5 * tq4_id_link5_fz;
+        let tq4_id_link5_rfy = c_q5 * id_link5_fx - s_q5 * id_link5_fz
+            + s_q5 * tq4_id_link5_fx + c_q5 * tq4_id_link5_fz;
+        let tq4_id_link5_rfz = -tq4_id_link6_rfy;
+        let tq4_id_link4_nx = c_q5 * tq4_id_link5_nx - s_q5 * id_link5_nx
+            - c_q5 * id_link5_nz - s_q5 * tq4_id_link5_nz;
+        let tq4_id_link4_ny = c_q5 * id_link5_nx - s_q5 * id_link5_nz
+            + s_q5 * tq4_id_link5_nx + c_q5 * tq4_id_link5_nz;
+        let tq4_id_link4_nz = -tq4_id_link5_ny;
+        let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx + s_q4 * tq4_id_link5_rfz;
+        let tq4_id_link4_rfy = s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfz;
+        let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx + s_q4 * tq4_id_link4_nz
+            - 0.4318 * tq4_id_link4_rfy;
+        let tq4_id_link3_ny = s_q4 * tq4_id_link4_nx - c_q4 * tq4_id_link4_nz
+            + 0.4318 * tq4_id_link4_rfx;
+        let tq4_id_link3_rfy = s_q3 * tq4_id_link4_rfx + c_q3 * tq4_id_link5_rfy;
+        let tq4_id_link3_rfz = -tq4_id_link4_rfy;
+        let tq4_id_link3_mx = tq4_id_link3_nx - 0.15005 * tq4_id_link5_rfy;
+        let tq4_id_link3_my = tq4_id_link3_ny - 0.0203 * tq4_id_link5_rfy;
+        let tq4_id_link3_mz = tq4_id_link4_ny + 0.15005 * tq4_id_link4_rfx
+            + 0.0203 * tq4_id_link4_rfy;
+        let tq4_id_link2_nx = c_q3 * tq4_id_link3_mx - s_q3 * tq4_id_link3_mz;
+        let tq4_id_link2_ny = s_q3 * tq4_id_link3_mx + c_q3 * tq4_id_link3_mz;
+        let tq4_id_link2_nz = -tq4_id_link3_my;
+        let tq4_id_link2_my = tq4_id_link2_ny - 0.4318 * tq4_id_link3_rfz;
+        let tq4_id_link1_ny = s_q2 * tq4_id_link2_nx + c_q2 * tq4_id_link2_my;
+        // tq5_: Newton-Euler tangents along q6
+        let tq5_id_link6_wx = c_q6 * id_link5_wy - s_q6 * id_link5_wx;
+        let tq5_id_link6_wy = -c_q6 * id_link5_wx - s_q6 * id_link5_wy;
+        let tq5_id_link6_dwx = c_q6 * id_link5_dwy - s_q6 * id_link5_dwx
+            + q6_d * tq5_id_link6_wy;
+        let tq5_id_link6_dwy = -c_q6 * id_link5_dwx - s_q6 * id_link5_dwy
+            - q6_d * tq5_id_link6_wx;
+        let tq5_id_link6_ax = c_q6 * id_link5_ay - s_q6 * id_link5_ax;
+        let tq5_id_link6_ay = -c_q6 * id_link5_ax - s_q6 * id_link5_ay;
+        let tq5_id_link6_fbx = 0.00288 * id_link6_wz * tq5_id_link6_wx
+            + 0.00288 * tq5_id_link6_dwy + 0.09 * tq5_id_link6_ax;
+        let tq5_id_link6_fby = 0.00288 * id_link6_wz * tq5_id_link6_wy
+            - 0.00288 * tq5_id_link6_dwx + 0.09 * tq5_id_link6_ay;
+        let tq5_id_link6_fbz = -0.00576 * id_link6_wx * tq5_id_link6_wx
+            - 0.00576 * id_link6_wy * tq5_id_link6_wy;
+        let tq5_id_link6_iwx = 0.00015 * tq5_id_link6_wx;
+        let tq5_id_link6_iwy = 0.00015 * tq5_id_link6_wy;
+        let tq5_id_link6_nx = id_link6_iwz * tq5_id_link6_wy + 0.00015 * tq5_id_link6_dwx
+            - 0.032 * tq5_id_link6_fby - id_link6_wz * tq5_id_link6_iwy;
+        let tq5_id_link6_ny = 0.00015 * tq5_id_link6_dwy - id_link6_iwz * tq5_id_link6_wx
+            + 0.032 * tq5_id_link6_fbx + id_link6_wz * tq5_id_link6_iwx;
+        let tq5_id_link6_nz = id_link6_iwy * tq5_id_link6_wx
+            - id_link6_iwx * tq5_id_link6_wy - id_link6_wy * tq5_id_link6_iwx
+            + id_link6_wx * tq5_id_link6_iwy;
+        let tq5_id_link6_rfx = c_q6 * tq5_id_link6_fbx - s_q6 * id_link6_fbx
+            - c_q6 * id_link6_fby - s_q6 * tq5_id_link6_fby;
+        let tq5_id_link6_rfy = c_q6 * id_link6_fbx - s_q6 * id_link6_fby
+            + s_q6 * tq5_id_link6_fbx + c_q6 * tq5_id_link6_fby;
+        let tq5_id_link5_nx = c_q6 * tq5_id_link6_nx - s_q6 * id_link6_nx
+            - c_q6 * id_link6_ny - s_q6 * tq5_id_link6_ny;
+        let tq5_id_link5_ny = c_q6 * id_link6_nx - s_q6 * id_link6_ny
+            + s_q6 * tq5_id_link6_nx + c_q6 * tq5_id_link6_ny;
+        let tq5_id_link5_rfx = c_q5 * tq5_id_link6_rfx - s_q5 * tq5_id_link6_fbz;
+        let tq5_id_link5_rfy = s_q5 * tq5_id_link6_rfx + c_q5 * tq5_id_link6_fbz;
+        let tq5_id_link5_rfz = -tq5_id_link6_rfy;
+        let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx - s_q5 * tq5_id_link6_nz;
+        let tq5_id_link4_ny = s_q5 * tq5_id_link5_nx + c_q5 * tq5_id_link6_nz;
+        let tq5_id_link4_nz = -tq5_id_link5_ny;
+        let tq5_id_link4_rfx = c_q4 * tq5_id_link5_rfx + s_q4 * tq5_id_link5_rfz;
+        let tq5_id_link4_rfy = s_q4 * tq5_id_link5_rfx - c_q4 * tq5_id_link5_rfz;
+        let tq5_id_link3_nx = c_q4 * tq5_id_link4_nx + s_q4 * tq5_id_link4_nz
+            - 0.4318 * tq5_id_link4_rfy;
+        let tq5_id_link3_ny = s_q4 * tq5_id_link4_nx - c_q4 * tq5_id_link4_nz
+            + 0.4318 * tq5_id_link4_rfx;
+        let tq5_id_link3_rfy = s_q3 * tq5_id_link4_rfx + c_q3 * tq5_id_link5_rfy;
+        let tq5_id_link3_rfz = -tq5_id_link4_rfy;
+        let tq5_id_link3_mx = tq5_id_link3_nx - 0.15005 * tq5_id_link5_rfy;
+        let tq5_id_link3_my = tq5_id_link3_ny - 0.0203 * tq5_id_link5_rfy;
+        let tq5_id_link3_mz = tq5_id_link4_ny + 0.15005 * tq5_id_link4_rfx
+            + 0.0203 * tq5_id_link4_rfy;
+        let tq5_id_link2_nx = c_q3 * tq5_id_link3_mx - s_q3 * tq5_id_link3_mz;
+        let tq5_id_link2_ny = s_q3 * tq5_id_link3_mx + c_q3 * tq5_id_link3_mz;
+        let tq5_id_link2_nz = -tq5_id_link3_my;
+        let tq5_id_link2_my = tq5_id_link2_ny - 0.4318 * tq5_id_link3_rfz;
+        let tq5_id_link1_ny = s_q2 * tq5_id_link2_nx + c_q2 * tq5_id_link2_my;
         // outputs
         [
             [
                 0.0,
-                dq1_id_link1_ny,
-                dq2_id_link1_ny,
-                dq3_id_link1_ny,
-                dq4_id_link1_ny,
-                dq5_id_link1_ny,
+                tq1_id_link1_ny,
+                tq2_id_link1_ny,
+                tq3_id_link1_ny,
+                tq4_id_link1_ny,
+                tq5_id_link1_ny,
             ],
             [
                 0.0,
-                dq1_id_link2_nz + 0.4318 * dq1_id_link2_fy,
-                dq2_id_link2_nz + 0.4318 * dq2_id_link3_rfy,
-                dq3_id_link2_nz + 0.4318 * dq3_id_link3_rfy,
-                dq4_id_link2_nz + 0.4318 * dq4_id_link3_rfy,
-                dq5_id_link2_nz + 0.4318 * dq5_id_link3_rfy,
+                tq1_id_link2_nz + 0.4318 * tq1_id_link2_fy,
+                tq2_id_link2_nz + 0.4318 * tq2_id_link3_rfy,
+                tq3_id_link2_nz + 0.4318 * tq3_id_link3_rfy,
+                tq4_id_link2_nz + 0.4318 * tq4_id_link3_rfy,
+                tq5_id_link2_nz + 0.4318 * tq5_id_link3_rfy,
             ],
             [
                 0.0,
-                0.0203 * dq1_id_link3_fz - dq1_id_link3_ny,
-                0.0203 * dq2_id_link3_fz - dq2_id_link3_ny,
-                0.0203 * dq3_id_link4_fy - dq3_id_link3_ny,
-                0.0203 * dq4_id_link5_rfy - dq4_id_link3_ny,
-                0.0203 * dq5_id_link5_rfy - dq5_id_link3_ny,
+                0.0203 * tq1_id_link3_fz - tq1_id_link3_ny,
+                0.0203 * tq2_id_link3_fz - tq2_id_link3_ny,
+                0.0203 * tq3_id_link4_fy - tq3_id_link3_ny,
+                0.0203 * tq4_id_link5_rfy - tq4_id_link3_ny,
+                0.0203 * tq5_id_link5_rfy - tq5_id_link3_ny,
             ],
             [
                 0.0,
-                dq1_id_link4_ny,
-                dq2_id_link4_ny,
-                dq3_id_link4_ny,
-                dq4_id_link4_ny,
-                dq5_id_link4_ny,
+                tq1_id_link4_ny,
+                tq2_id_link4_ny,
+                tq3_id_link4_ny,
+                tq4_id_link4_ny,
+                tq5_id_link4_ny,
             ],
             [
                 0.0,
-                -dq1_id_link5_ny,
-                -dq2_id_link5_ny,
-                -dq3_id_link5_ny,
-                -dq4_id_link5_ny,
-                -dq5_id_link5_ny,
+                -tq1_id_link5_ny,
+                -tq2_id_link5_ny,
+                -tq3_id_link5_ny,
+                -tq4_id_link5_ny,
+                -tq5_id_link5_ny,
             ],
             [
                 0.0,
-                dq1_id_link6_nz,
-                dq2_id_link6_nz,
-                dq3_id_link6_nz,
-                dq4_id_link6_nz,
-                dq5_id_link6_nz,
+                tq1_id_link6_nz,
+                tq2_id_link6_nz,
+                tq3_id_link6_nz,
+                tq4_id_link6_nz,
+                tq5_id_link6_nz,
             ],
         ]
     }
@@ -3629,688 +3629,693 @@ pub mod f64 {
         let cq_link2_iwx = 0.13 * cq_link2_wx;
         let cq_link2_iwy = 0.524 * cq_link2_wy;
         let cq_link2_iwz = 0.539 * q2_d;
-        // intermediates
-        let dv0_cq_link2_wx = s_q2;
-        let dv0_cq_link2_wy = c_q2;
-        let dv0_cq_link2_dwx = q2_d * dv0_cq_link2_wy;
-        let dv0_cq_link2_dwy = -q2_d * dv0_cq_link2_wx;
-        let dv0_cq_link2_ax = -0.8636 * cq_link2_wy * dv0_cq_link2_wy;
-        let dv0_cq_link2_ay = 0.4318 * cq_link2_wy * dv0_cq_link2_wx
-            + 0.4318 * cq_link2_wx * dv0_cq_link2_wy;
-        let dv0_cq_link2_az = 0.4318 * q2_d * dv0_cq_link2_wx
-            - 0.4318 * dv0_cq_link2_dwy;
-        let dv0_cq_link3_wx = c_q3 * dv0_cq_link2_wx + s_q3 * dv0_cq_link2_wy;
-        let dv0_cq_link3_wz = c_q3 * dv0_cq_link2_wy - s_q3 * dv0_cq_link2_wx;
-        let dv0_cq_link3_dwx = c_q3 * dv0_cq_link2_dwx + s_q3 * dv0_cq_link2_dwy
-            + q3_d * dv0_cq_link3_wz;
-        let dv0_cq_link3_dwz = c_q3 * dv0_cq_link2_dwy - s_q3 * dv0_cq_link2_dwx
-            - q3_d * dv0_cq_link3_wx;
-        let dv0_cq_link3_ax = c_q3 * dv0_cq_link2_ax + s_q3 * dv0_cq_link2_ay
-            - 0.15005 * cq_link3_wy * dv0_cq_link3_wx
-            - 0.0406 * cq_link3_wz * dv0_cq_link3_wz + 0.15005 * dv0_cq_link3_dwz;
-        let dv0_cq_link3_ay = dv0_cq_link3_wx
-            * (0.0203 * cq_link3_wy + 0.3001 * cq_link3_wx) - dv0_cq_link2_az
-            + 0.3001 * cq_link3_wz * dv0_cq_link3_wz + 0.0203 * dv0_cq_link3_dwz;
-        let dv0_cq_link3_az = c_q3 * dv0_cq_link2_ay - s_q3 * dv0_cq_link2_ax
-            + 0.0203 * cq_link3_wz * dv0_cq_link3_wx
-            + dv0_cq_link3_wz * (0.0203 * cq_link3_wx - 0.15005 * cq_link3_wy)
-            - 0.15005 * dv0_cq_link3_dwx;
-        let dv0_cq_link4_wx = c_q4 * dv0_cq_link3_wx;
-        let dv0_cq_link4_wz = s_q4 * dv0_cq_link3_wx;
-        let dv0_cq_link4_dwx = c_q4 * dv0_cq_link3_dwx - q4_d * dv0_cq_link4_wz;
-        let dv0_cq_link4_dwz = s_q4 * dv0_cq_link3_dwx + q4_d * dv0_cq_link4_wx;
-        let dv0_cq_link4_ux = dv0_cq_link3_ax + 0.4318 * cq_link3_wz * dv0_cq_link3_wx
-            + 0.4318 * cq_link3_wx * dv0_cq_link3_wz;
-        let dv0_cq_link4_uy = dv0_cq_link3_ay + 0.4318 * cq_link3_wy * dv0_cq_link3_wz
-            - 0.4318 * dv0_cq_link3_dwx;
-        let dv0_cq_link4_uz = dv0_cq_link3_az - 0.8636 * cq_link3_wx * dv0_cq_link3_wx;
-        let dv0_cq_link4_ax = c_q4 * dv0_cq_link4_ux + s_q4 * dv0_cq_link4_uy;
-        let dv0_cq_link4_az = s_q4 * dv0_cq_link4_ux - c_q4 * dv0_cq_link4_uy;
-        let dv0_cq_link5_wx = c_q5 * dv0_cq_link4_wx + s_q5 * dv0_cq_link3_wz;
-        let dv0_cq_link5_wy = -dv0_cq_link4_wz;
-        let dv0_cq_link5_wz = c_q5 * dv0_cq_link3_wz - s_q5 * dv0_cq_link4_wx;
-        let dv0_cq_link5_dwx = s_q5 * dv0_cq_link3_dwz + c_q5 * dv0_cq_link4_dwx
-            + q5_d * dv0_cq_link5_wz;
-        let dv0_cq_link5_dwy = -dv0_cq_link4_dwz;
-        let dv0_cq_link5_dwz = c_q5 * dv0_cq_link3_dwz - s_q5 * dv0_cq_link4_dwx
-            - q5_d * dv0_cq_link5_wx;
-        let dv0_cq_link5_ax = s_q5 * dv0_cq_link4_uz + c_q5 * dv0_cq_link4_ax;
-        let dv0_cq_link5_ay = -dv0_cq_link4_az;
-        let dv0_cq_link5_az = c_q5 * dv0_cq_link4_uz - s_q5 * dv0_cq_link4_ax;
-        let dv0_cq_link6_wx = c_q6 * dv0_cq_link5_wx + s_q6 * dv0_cq_link5_wy;
-        let dv0_cq_link6_wy = c_q6 * dv0_cq_link5_wy - s_q6 * dv0_cq_link5_wx;
-        let dv0_cq_link6_dwx = c_q6 * dv0_cq_link5_dwx + s_q6 * dv0_cq_link5_dwy
-            + q6_d * dv0_cq_link6_wy;
-        let dv0_cq_link6_dwy = c_q6 * dv0_cq_link5_dwy - s_q6 * dv0_cq_link5_dwx
-            - q6_d * dv0_cq_link6_wx;
-        let dv0_cq_link6_ax = c_q6 * dv0_cq_link5_ax + s_q6 * dv0_cq_link5_ay;
-        let dv0_cq_link6_ay = c_q6 * dv0_cq_link5_ay - s_q6 * dv0_cq_link5_ax;
-        let dv0_cq_link6_fbx = 0.00288 * cq_link6_wz * dv0_cq_link6_wx
-            + 0.00288 * cq_link6_wx * dv0_cq_link5_wz + 0.00288 * dv0_cq_link6_dwy
-            + 0.09 * dv0_cq_link6_ax;
-        let dv0_cq_link6_fby = 0.00288 * cq_link6_wz * dv0_cq_link6_wy
-            + 0.00288 * cq_link6_wy * dv0_cq_link5_wz - 0.00288 * dv0_cq_link6_dwx
-            + 0.09 * dv0_cq_link6_ay;
-        let dv0_cq_link6_fbz = 0.09 * dv0_cq_link5_az
-            - 0.00576 * cq_link6_wx * dv0_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv0_cq_link6_wy;
-        let dv0_cq_link6_iwx = 0.00015 * dv0_cq_link6_wx;
-        let dv0_cq_link6_iwy = 0.00015 * dv0_cq_link6_wy;
-        let dv0_cq_link6_iwz = 4e-5 * dv0_cq_link5_wz;
-        let dv0_cq_link6_nx = cq_link6_iwz * dv0_cq_link6_wy
-            - cq_link6_iwy * dv0_cq_link5_wz + 0.00015 * dv0_cq_link6_dwx
-            - 0.032 * dv0_cq_link6_fby - cq_link6_wz * dv0_cq_link6_iwy
-            + cq_link6_wy * dv0_cq_link6_iwz;
-        let dv0_cq_link6_ny = cq_link6_iwx * dv0_cq_link5_wz
-            - cq_link6_iwz * dv0_cq_link6_wx + 0.00015 * dv0_cq_link6_dwy
-            + 0.032 * dv0_cq_link6_fbx + cq_link6_wz * dv0_cq_link6_iwx
-            - cq_link6_wx * dv0_cq_link6_iwz;
-        let dv0_cq_link6_nz = 4e-5 * dv0_cq_link5_dwz + cq_link6_iwy * dv0_cq_link6_wx
-            - cq_link6_iwx * dv0_cq_link6_wy - cq_link6_wy * dv0_cq_link6_iwx
-            + cq_link6_wx * dv0_cq_link6_iwy;
-        let dv0_cq_link6_rfx = c_q6 * dv0_cq_link6_fbx - s_q6 * dv0_cq_link6_fby;
-        let dv0_cq_link6_rfy = s_q6 * dv0_cq_link6_fbx + c_q6 * dv0_cq_link6_fby;
-        let dv0_cq_link5_fbx = 0.34 * dv0_cq_link5_ax;
-        let dv0_cq_link5_fby = 0.34 * dv0_cq_link5_ay;
-        let dv0_cq_link5_fbz = 0.34 * dv0_cq_link5_az;
-        let dv0_cq_link5_iwx = 0.0003 * dv0_cq_link5_wx;
-        let dv0_cq_link5_iwy = 0.0004 * dv0_cq_link5_wy;
-        let dv0_cq_link5_iwz = 0.0003 * dv0_cq_link5_wz;
-        let dv0_cq_link5_fx = dv0_cq_link6_rfx + dv0_cq_link5_fbx;
-        let dv0_cq_link5_fy = dv0_cq_link6_rfy + dv0_cq_link5_fby;
-        let dv0_cq_link5_fz = dv0_cq_link6_fbz + dv0_cq_link5_fbz;
-        let dv0_cq_link5_nx = cq_link5_iwz * dv0_cq_link5_wy
-            - cq_link5_iwy * dv0_cq_link5_wz + 0.0003 * dv0_cq_link5_dwx
-            + c_q6 * dv0_cq_link6_nx - s_q6 * dv0_cq_link6_ny
-            - cq_link5_wz * dv0_cq_link5_iwy + cq_link5_wy * dv0_cq_link5_iwz;
-        let dv0_cq_link5_ny = cq_link5_iwx * dv0_cq_link5_wz
-            - cq_link5_iwz * dv0_cq_link5_wx + 0.0004 * dv0_cq_link5_dwy
-            + s_q6 * dv0_cq_link6_nx + c_q6 * dv0_cq_link6_ny
-            + cq_link5_wz * dv0_cq_link5_iwx - cq_link5_wx * dv0_cq_link5_iwz;
-        let dv0_cq_link5_nz = dv0_cq_link6_nz + cq_link5_iwy * dv0_cq_link5_wx
-            - cq_link5_iwx * dv0_cq_link5_wy + 0.0003 * dv0_cq_link5_dwz
-            - cq_link5_wy * dv0_cq_link5_iwx + cq_link5_wx * dv0_cq_link5_iwy;
-        let dv0_cq_link5_rfx = c_q5 * dv0_cq_link5_fx - s_q5 * dv0_cq_link5_fz;
-        let dv0_cq_link5_rfy = s_q5 * dv0_cq_link5_fx + c_q5 * dv0_cq_link5_fz;
-        let dv0_cq_link5_rfz = -dv0_cq_link5_fy;
-        let dv0_cq_link4_fbx = 0.01558 * cq_link4_wy * dv0_cq_link4_wx
-            + 0.01558 * cq_link4_wx * dv0_cq_link3_wz - 0.01558 * dv0_cq_link4_dwz
-            + 0.82 * dv0_cq_link4_ax;
-        let dv0_cq_link4_fby = 0.82 * dv0_cq_link4_uz
-            - 0.03116 * cq_link4_wx * dv0_cq_link4_wx
-            - 0.03116 * cq_link4_wz * dv0_cq_link4_wz;
-        let dv0_cq_link4_fbz = 0.01558 * cq_link4_wz * dv0_cq_link3_wz
-            + 0.01558 * cq_link4_wy * dv0_cq_link4_wz + 0.01558 * dv0_cq_link4_dwx
-            + 0.82 * dv0_cq_link4_az;
-        let dv0_cq_link4_iwx = 0.0018 * dv0_cq_link4_wx;
-        let dv0_cq_link4_iwy = 0.0013 * dv0_cq_link3_wz;
-        let dv0_cq_link4_iwz = 0.0018 * dv0_cq_link4_wz;
-        let dv0_cq_link4_fx = dv0_cq_link5_rfx + dv0_cq_link4_fbx;
-        let dv0_cq_link4_fy = dv0_cq_link5_rfy + dv0_cq_link4_fby;
-        let dv0_cq_link4_fz = dv0_cq_link5_rfz + dv0_cq_link4_fbz;
-        let dv0_cq_link4_nx = cq_link4_iwz * dv0_cq_link3_wz
-            - cq_link4_iwy * dv0_cq_link4_wz + 0.0018 * dv0_cq_link4_dwx
-            + c_q5 * dv0_cq_link5_nx - s_q5 * dv0_cq_link5_nz + 0.019 * dv0_cq_link4_fbz
-            - cq_link4_wz * dv0_cq_link4_iwy + cq_link4_wy * dv0_cq_link4_iwz;
-        let dv0_cq_link4_ny = 0.0013 * dv0_cq_link3_dwz - cq_link4_iwz * dv0_cq_link4_wx
-            + cq_link4_iwx * dv0_cq_link4_wz + s_q5 * dv0_cq_link5_nx
-            + c_q5 * dv0_cq_link5_nz + cq_link4_wz * dv0_cq_link4_iwx
-            - cq_link4_wx * dv0_cq_link4_iwz;
-        let dv0_cq_link4_nz = cq_link4_iwy * dv0_cq_link4_wx
-            - cq_link4_iwx * dv0_cq_link3_wz + 0.0018 * dv0_cq_link4_dwz
-            - dv0_cq_link5_ny - 0.019 * dv0_cq_link4_fbx - cq_link4_wy * dv0_cq_link4_iwx
-            + cq_link4_wx * dv0_cq_link4_iwy;
-        let dv0_cq_link4_rfx = c_q4 * dv0_cq_link4_fx + s_q4 * dv0_cq_link4_fz;
-        let dv0_cq_link4_rfy = s_q4 * dv0_cq_link4_fx - c_q4 * dv0_cq_link4_fz;
+        // tv0_: Newton-Euler tangents along the rate of q1
+        let tv0_cq_link2_wx = s_q2;
+        let tv0_cq_link2_wy = c_q2;
+        let tv0_cq_link2_dwx = q2_d * tv0_cq_link2_wy;
+        let tv0_cq_link2_dwy = -q2_d * tv0_cq_link2_wx;
+        let tv0_cq_link2_ax = -0.8636 * cq_link2_wy * tv0_cq_link2_wy;
+        let tv0_cq_link2_ay = 0.4318 * cq_link2_wy * tv0_cq_link2_wx
+            + 0.4318 * cq_link2_wx * tv0_cq_link2_wy;
+        let tv0_cq_link2_az = 0.4318 * q2_d * tv0_cq_link2_wx
+            - 0.4318 * tv0_cq_link2_dwy;
+        let tv0_cq_link3_wx = c_q3 * tv0_cq_link2_wx + s_q3 * tv0_cq_link2_wy;
+        let tv0_cq_link3_wz = c_q3 * tv0_cq_link2_wy - s_q3 * tv0_cq_link2_wx;
+        let tv0_cq_link3_dwx = c_q3 * tv0_cq_link2_dwx + s_q3 * tv0_cq_link2_dwy
+            + q3_d * tv0_cq_link3_wz;
+        let tv0_cq_link3_dwz = c_q3 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link2_dwx
+            - q3_d * tv0_cq_link3_wx;
+        let tv0_cq_link3_ax = c_q3 * tv0_cq_link2_ax + s_q3 * tv0_cq_link2_ay
+            - 0.15005 * cq_link3_wy * tv0_cq_link3_wx
+            - 0.0406 * cq_link3_wz * tv0_cq_link3_wz + 0.15005 * tv0_cq_link3_dwz;
+        let tv0_cq_link3_ay = tv0_cq_link3_wx
+            * (0.0203 * cq_link3_wy + 0.3001 * cq_link3_wx) - tv0_cq_link2_az
+            + 0.3001 * cq_link3_wz * tv0_cq_link3_wz + 0.0203 * tv0_cq_link3_dwz;
+        let tv0_cq_link3_az = c_q3 * tv0_cq_link2_ay - s_q3 * tv0_cq_link2_ax
+            + 0.0203 * cq_link3_wz * tv0_cq_link3_wx
+            + tv0_cq_link3_wz * (0.0203 * cq_link3_wx - 0.15005 * cq_link3_wy)
+            - 0.15005 * tv0_cq_link3_dwx;
+        let tv0_cq_link4_wx = c_q4 * tv0_cq_link3_wx;
+        let tv0_cq_link4_wz = s_q4 * tv0_cq_link3_wx;
+        let tv0_cq_link4_dwx = c_q4 * tv0_cq_link3_dwx - q4_d * tv0_cq_link4_wz;
+        let tv0_cq_link4_dwz = s_q4 * tv0_cq_link3_dwx + q4_d * tv0_cq_link4_wx;
+        let tv0_cq_link4_ux = tv0_cq_link3_ax + 0.4318 * cq_link3_wz * tv0_cq_link3_wx
+            + 0.4318 * cq_link3_wx * tv0_cq_link3_wz;
+        let tv0_cq_link4_uy = tv0_cq_link3_ay + 0.4318 * cq_link3_wy * tv0_cq_link3_wz
+            - 0.4318 * tv0_cq_link3_dwx;
+        let tv0_cq_link4_uz = tv0_cq_link3_az - 0.8636 * cq_link3_wx * tv0_cq_link3_wx;
+        let tv0_cq_link4_ax = c_q4 * tv0_cq_link4_ux + s_q4 * tv0_cq_link4_uy;
+        let tv0_cq_link4_az = s_q4 * tv0_cq_link4_ux - c_q4 * tv0_cq_link4_uy;
+        let tv0_cq_link5_wx = c_q5 * tv0_cq_link4_wx + s_q5 * tv0_cq_link3_wz;
+        let tv0_cq_link5_wy = -tv0_cq_link4_wz;
+        let tv0_cq_link5_wz = c_q5 * tv0_cq_link3_wz - s_q5 * tv0_cq_link4_wx;
+        let tv0_cq_link5_dwx = s_q5 * tv0_cq_link3_dwz + c_q5 * tv0_cq_link4_dwx
+            + q5_d * tv0_cq_link5_wz;
+        let tv0_cq_link5_dwy = -tv0_cq_link4_dwz;
+        let tv0_cq_link5_dwz = c_q5 * tv0_cq_link3_dwz - s_q5 * tv0_cq_link4_dwx
+            - q5_d * tv0_cq_link5_wx;
+        let tv0_cq_link5_ax = s_q5 * tv0_cq_link4_uz + c_q5 * tv0_cq_link4_ax;
+        let tv0_cq_link5_ay = -tv0_cq_link4_az;
+        let tv0_cq_link5_az = c_q5 * tv0_cq_link4_uz - s_q5 * tv0_cq_link4_ax;
+        let tv0_cq_link6_wx = c_q6 * tv0_cq_link5_wx + s_q6 * tv0_cq_link5_wy;
+        let tv0_cq_link6_wy = c_q6 * tv0_cq_link5_wy - s_q6 * tv0_cq_link5_wx;
+        let tv0_cq_link6_dwx = c_q6 * tv0_cq_link5_dwx + s_q6 * tv0_cq_link5_dwy
+            + q6_d * tv0_cq_link6_wy;
+        let tv0_cq_link6_dwy = c_q6 * tv0_cq_link5_dwy - s_q6 * tv0_cq_link5_dwx
+            - q6_d * tv0_cq_link6_wx;
+        let tv0_cq_link6_ax = c_q6 * tv0_cq_link5_ax + s_q6 * tv0_cq_link5_ay;
+        let tv0_cq_link6_ay = c_q6 * tv0_cq_link5_ay - s_q6 * tv0_cq_link5_ax;
+        let tv0_cq_link6_fbx = 0.00288 * cq_link6_wz * tv0_cq_link6_wx
+            + 0.00288 * cq_link6_wx * tv0_cq_link5_wz + 0.00288 * tv0_cq_link6_dwy
+            + 0.09 * tv0_cq_link6_ax;
+        let tv0_cq_link6_fby = 0.00288 * cq_link6_wz * tv0_cq_link6_wy
+            + 0.00288 * cq_link6_wy * tv0_cq_link5_wz - 0.00288 * tv0_cq_link6_dwx
+            + 0.09 * tv0_cq_link6_ay;
+        let tv0_cq_link6_fbz = 0.09 * tv0_cq_link5_az
+            - 0.00576 * cq_link6_wx * tv0_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv0_cq_link6_wy;
+        let tv0_cq_link6_iwx = 0.00015 * tv0_cq_link6_wx;
+        let tv0_cq_link6_iwy = 0.00015 * tv0_cq_link6_wy;
+        let tv0_cq_link6_iwz = 4e-5 * tv0_cq_link5_wz;
+        let tv0_cq_link6_nx = cq_link6_iwz * tv0_cq_link6_wy
+            - cq_link6_iwy * tv0_cq_link5_wz + 0.00015 * tv0_cq_link6_dwx
+            - 0.032 * tv0_cq_link6_fby - cq_link6_wz * tv0_cq_link6_iwy
+            + cq_link6_wy * tv0_cq_link6_iwz;
+        let tv0_cq_link6_ny = cq_link6_iwx * tv0_cq_link5_wz
+            - cq_link6_iwz * tv0_cq_link6_wx + 0.00015 * tv0_cq_link6_dwy
+            + 0.032 * tv0_cq_link6_fbx + cq_link6_wz * tv0_cq_link6_iwx
+            - cq_link6_wx * tv0_cq_link6_iwz;
+        let tv0_cq_link6_nz = 4e-5 * tv0_cq_link5_dwz + cq_link6_iwy * tv0_cq_link6_wx
+            - cq_link6_iwx * tv0_cq_link6_wy - cq_link6_wy * tv0_cq_link6_iwx
+            + cq_link6_wx * tv0_cq_link6_iwy;
+        let tv0_cq_link6_rfx = c_q6 * tv0_cq_link6_fbx - s_q6 * tv0_cq_link6_fby;
+        let tv0_cq_link6_rfy = s_q6 * tv0_cq_link6_fbx + c_q6 * tv0_cq_link6_fby;
+        let tv0_cq_link5_fbx = 0.34 * tv0_cq_link5_ax;
+        let tv0_cq_link5_fby = 0.34 * tv0_cq_link5_ay;
+        let tv0_cq_link5_fbz = 0.34 * tv0_cq_link5_az;
+        let tv0_cq_link5_iwx = 0.0003 * tv0_cq_link5_wx;
+        let tv0_cq_link5_iwy = 0.0004 * tv0_cq_link5_wy;
+        let tv0_cq_link5_iwz = 0.0003 * tv0_cq_link5_wz;
+        let tv0_cq_link5_fx = tv0_cq_link6_rfx + tv0_cq_link5_fbx;
+        let tv0_cq_link5_fy = tv0_cq_link6_rfy + tv0_cq_link5_fby;
+        let tv0_cq_link5_fz = tv0_cq_link6_fbz + tv0_cq_link5_fbz;
+        let tv0_cq_link5_nx = cq_link5_iwz * tv0_cq_link5_wy
+            - cq_link5_iwy * tv0_cq_link5_wz + 0.0003 * tv0_cq_link5_dwx
+            + c_q6 * tv0_cq_link6_nx - s_q6 * tv0_cq_link6_ny
+            - cq_link5_wz * tv0_cq_link5_iwy + cq_link5_wy * tv0_cq_link5_iwz;
+        let tv0_cq_link5_ny = cq_link5_iwx * tv0_cq_link5_wz
+            - cq_link5_iwz * tv0_cq_link5_wx + 0.0004 * tv0_cq_link5_dwy
+            + s_q6 * tv0_cq_link6_nx + c_q6 * tv0_cq_link6_ny
+            + cq_link5_wz * tv0_cq_link5_iwx - cq_link5_wx * tv0_cq_link5_iwz;
+        let tv0_cq_link5_nz = tv0_cq_link6_nz + cq_link5_iwy * tv0_cq_link5_wx
+            - cq_link5_iwx * tv0_cq_link5_wy + 0.0003 * tv0_cq_link5_dwz
+            - cq_link5_wy * tv0_cq_link5_iwx + cq_link5_wx * tv0_cq_link5_iwy;
+        let tv0_cq_link5_rfx = c_q5 * tv0_cq_link5_fx - s_q5 * tv0_cq_link5_fz;
+        let tv0_cq_link5_rfy = s_q5 * tv0_cq_link5_fx + c_q5 * tv0_cq_link5_fz;
+        let tv0_cq_link5_rfz = -tv0_cq_link5_fy;
+        let tv0_cq_link4_fbx = 0.01558 * cq_link4_wy * tv0_cq_link4_wx
+            + 0.01558 * cq_link4_wx * tv0_cq_link3_wz - 0.01558 * tv0_cq_link4_dwz
+            + 0.82 * tv0_cq_link4_ax;
+        let tv0_cq_link4_fby = 0.82 * tv0_cq_link4_uz
+            - 0.03116 * cq_link4_wx * tv0_cq_link4_wx
+            - 0.03116 * cq_link4_wz * tv0_cq_link4_wz;
+        let tv0_cq_link4_fbz = 0.01558 * cq_link4_wz * tv0_cq_link3_wz
+            + 0.01558 * cq_link4_wy * tv0_cq_link4_wz + 0.01558 * tv0_cq_link4_dwx
+            + 0.82 * tv0_cq_link4_az;
+        let tv0_cq_link4_iwx = 0.0018 * tv0_cq_link4_wx;
+        let tv0_cq_link4_iwy = 0.0013 * tv0_cq_link3_wz;
+        let tv0_cq_link4_iwz = 0.0018 * tv0_cq_link4_wz;
+        let tv0_cq_link4_fx = tv0_cq_link5_rfx + tv0_cq_link4_fbx;
+        let tv0_cq_link4_fy = tv0_cq_link5_rfy + tv0_cq_link4_fby;
+        let tv0_cq_link4_fz = tv0_cq_link5_rfz + tv0_cq_link4_fbz;
+        let tv0_cq_link4_nx = cq_link4_iwz * tv0_cq_link3_wz
+            - cq_link4_iwy * tv0_cq_link4_wz + 0.0018 * tv0_cq_link4_dwx
+            + c_q5 * tv0_cq_link5_nx - s_q5 * tv0_cq_link5_nz + 0.019 * tv0_cq_link4_fbz
+            - cq_link4_wz * tv0_cq_link4_iwy + cq_link4_wy * tv0_cq_link4_iwz;
+        let tv0_cq_link4_ny = 0.0013 * tv0_cq_link3_dwz - cq_link4_iwz * tv0_cq_link4_wx
+            + cq_link4_iwx * tv0_cq_link4_wz + s_q5 * tv0_cq_link5_nx
+            + c_q5 * tv0_cq_link5_nz + cq_link4_wz * tv0_cq_link4_iwx
+            - cq_link4_wx * tv0_cq_link4_iwz;
+        let tv0_cq_link4_nz = cq_link4_iwy * tv0_cq_link4_wx
+            - cq_link4_iwx * tv0_cq_link3_wz + 0.0018 * tv0_cq_link4_dwz
+            - tv0_cq_link5_ny - 0.019 * tv0_cq_link4_fbx - cq_link4_wy * tv0_cq_link4_iwx
+            + cq_link4_wx * tv0_cq_link4_iwy;
+        let tv0_cq_link4_rfx = c_q4 * tv0_cq_link4_fx + s_q4 * tv0_cq_link4_fz;
+        let tv0_cq_link4_rfy = s_q4 * tv0_cq_link4_fx - c_q4 * tv0_cq_link4_fz;
         let s35_t0 = -0.06768 * cq_link3_wy;
-        let dv0_cq_link3_fbx = dv0_cq_link3_wx * (s35_t0 + 0.336 * cq_link3_wz)
-            + dv0_cq_link3_wz * (0.19488 * cq_link3_wz + 0.336 * cq_link3_wx)
-            + 0.06768 * dv0_cq_link3_dwz + 4.8 * dv0_cq_link3_ax;
-        let dv0_cq_link3_fby = dv0_cq_link3_wx
+        let tv0_cq_link3_fbx = tv0_cq_link3_wx * (s35_t0 + 0.336 * cq_link3_wz)
+            + tv0_cq_link3_wz * (0.19488 * cq_link3_wz + 0.336 * cq_link3_wx)
+            + 0.06768 * tv0_cq_link3_dwz + 4.8 * tv0_cq_link3_ax;
+        let tv0_cq_link3_fby = tv0_cq_link3_wx
             * (0.13536 * cq_link3_wx - 0.09744 * cq_link3_wy)
-            + dv0_cq_link3_wz * (0.336 * cq_link3_wy + 0.13536 * cq_link3_wz)
-            - 0.336 * dv0_cq_link3_dwx - 0.09744 * dv0_cq_link3_dwz
-            + 4.8 * dv0_cq_link3_ay;
-        let dv0_cq_link3_fbz = dv0_cq_link3_wx
+            + tv0_cq_link3_wz * (0.336 * cq_link3_wy + 0.13536 * cq_link3_wz)
+            - 0.336 * tv0_cq_link3_dwx - 0.09744 * tv0_cq_link3_dwz
+            + 4.8 * tv0_cq_link3_ay;
+        let tv0_cq_link3_fbz = tv0_cq_link3_wx
             * (-0.09744 * cq_link3_wz - 0.672 * cq_link3_wx)
-            + dv0_cq_link3_wz * (s35_t0 - 0.09744 * cq_link3_wx)
-            - 0.06768 * dv0_cq_link3_dwx + 4.8 * dv0_cq_link3_az;
-        let dv0_cq_link3_iwx = 0.066 * dv0_cq_link3_wx;
-        let dv0_cq_link3_iwz = 0.0125 * dv0_cq_link3_wz;
-        let dv0_cq_link3_fx = dv0_cq_link4_rfx + dv0_cq_link3_fbx;
-        let dv0_cq_link3_fy = dv0_cq_link4_rfy + dv0_cq_link3_fby;
-        let dv0_cq_link3_fz = dv0_cq_link4_fy + dv0_cq_link3_fbz;
-        let dv0_cq_link3_nx = 0.066 * dv0_cq_link3_dwx - cq_link3_iwy * dv0_cq_link3_wz
-            + c_q4 * dv0_cq_link4_nx + s_q4 * dv0_cq_link4_nz - 0.4318 * dv0_cq_link4_rfy
-            - 0.07 * dv0_cq_link3_fby - 0.0141 * dv0_cq_link3_fbz
-            + cq_link3_wy * dv0_cq_link3_iwz;
-        let dv0_cq_link3_ny = cq_link3_iwx * dv0_cq_link3_wz
-            - cq_link3_iwz * dv0_cq_link3_wx + s_q4 * dv0_cq_link4_nx
-            - c_q4 * dv0_cq_link4_nz + 0.4318 * dv0_cq_link4_rfx
-            + 0.07 * dv0_cq_link3_fbx + 0.0203 * dv0_cq_link3_fbz
-            + cq_link3_wz * dv0_cq_link3_iwx - cq_link3_wx * dv0_cq_link3_iwz;
-        let dv0_cq_link3_nz = dv0_cq_link4_ny + cq_link3_iwy * dv0_cq_link3_wx
-            + 0.0125 * dv0_cq_link3_dwz + 0.0141 * dv0_cq_link3_fbx
-            - 0.0203 * dv0_cq_link3_fby - cq_link3_wy * dv0_cq_link3_iwx;
-        let dv0_cq_link3_rfy = s_q3 * dv0_cq_link3_fx + c_q3 * dv0_cq_link3_fz;
-        let dv0_cq_link3_rfz = -dv0_cq_link3_fy;
-        let dv0_cq_link3_mx = dv0_cq_link3_nx - 0.15005 * dv0_cq_link3_fz;
-        let dv0_cq_link3_my = dv0_cq_link3_ny - 0.0203 * dv0_cq_link3_fz;
-        let dv0_cq_link3_mz = dv0_cq_link3_nz + 0.15005 * dv0_cq_link3_fx
-            + 0.0203 * dv0_cq_link3_fy;
+            + tv0_cq_link3_wz * (s35_t0 - 0.09744 * cq_link3_wx)
+            - 0.06768 * tv0_cq_link3_dwx + 4.8 * tv0_cq_link3_az;
+        let tv0_cq_link3_iwx = 0.066 * tv0_cq_link3_wx;
+        let tv0_cq_link3_iwz = 0.0125 * tv0_cq_link3_wz;
+        let tv0_cq_link3_fx = tv0_cq_link4_rfx + tv0_cq_link3_fbx;
+        let tv0_cq_link3_fy = tv0_cq_link4_rfy + tv0_cq_link3_fby;
+        let tv0_cq_link3_fz = tv0_cq_link4_fy + tv0_cq_link3_fbz;
+        let tv0_cq_link3_nx = 0.066 * tv0_cq_link3_dwx - cq_link3_iwy * tv0_cq_link3_wz
+            + c_q4 * tv0_cq_link4_nx + s_q4 * tv0_cq_link4_nz - 0.4318 * tv0_cq_link4_rfy
+            - 0.07 * tv0_cq_link3_fby - 0.0141 * tv0_cq_link3_fbz
+            + cq_link3_wy * tv0_cq_link3_iwz;
+        let tv0_cq_link3_ny = cq_link3_iwx * tv0_cq_link3_wz
+            - cq_link3_iwz * tv0_cq_link3_wx + s_q4 * tv0_cq_link4_nx
+            - c_q4 * tv0_cq_link4_nz + 0.4318 * tv0_cq_link4_rfx
+            + 0.07 * tv0_cq_link3_fbx + 0.0203 * tv0_cq_link3_fbz
+            + cq_link3_wz * tv0_cq_link3_iwx - cq_link3_wx * tv0_cq_link3_iwz;
+        let tv0_cq_link3_nz = tv0_cq_link4_ny + cq_link3_iwy * tv0_cq_link3_wx
+            + 0.0125 * tv0_cq_link3_dwz + 0.0141 * tv0_cq_link3_fbx
+            - 0.0203 * tv0_cq_link3_fby - cq_link3_wy * tv0_cq_link3_iwx;
+        let tv0_cq_link3_rfy = s_q3 * tv0_cq_link3_fx + c_q3 * tv0_cq_link3_fz;
+        let tv0_cq_link3_rfz = -tv0_cq_link3_fy;
+        let tv0_cq_link3_mx = tv0_cq_link3_nx - 0.15005 * tv0_cq_link3_fz;
+        let tv0_cq_link3_my = tv0_cq_link3_ny - 0.0203 * tv0_cq_link3_fz;
+        let tv0_cq_link3_mz = tv0_cq_link3_nz + 0.15005 * tv0_cq_link3_fx
+            + 0.0203 * tv0_cq_link3_fy;
         let s39_t0 = 3.9585 * q2_d;
-        let dv0_cq_link2_fbx = dv0_cq_link2_wx * (s39_t0 + 0.1044 * cq_link2_wy)
-            + dv0_cq_link2_wy * (0.1044 * cq_link2_wx + 12.66024 * cq_link2_wy)
-            + 3.9585 * dv0_cq_link2_dwy + 17.4 * dv0_cq_link2_ax;
-        let dv0_cq_link2_fby = dv0_cq_link2_wx
+        let tv0_cq_link2_fbx = tv0_cq_link2_wx * (s39_t0 + 0.1044 * cq_link2_wy)
+            + tv0_cq_link2_wy * (0.1044 * cq_link2_wx + 12.66024 * cq_link2_wy)
+            + 3.9585 * tv0_cq_link2_dwy + 17.4 * tv0_cq_link2_ax;
+        let tv0_cq_link2_fby = tv0_cq_link2_wx
             * (-6.33012 * cq_link2_wy - 0.2088 * cq_link2_wx)
-            + dv0_cq_link2_wy * (s39_t0 - 6.33012 * cq_link2_wx)
-            - 3.9585 * dv0_cq_link2_dwx + 17.4 * dv0_cq_link2_ay;
-        let dv0_cq_link2_fbz = dv0_cq_link2_wx * (-6.33012 * q2_d - 7.917 * cq_link2_wx)
-            + dv0_cq_link2_wy * (0.1044 * q2_d - 7.917 * cq_link2_wy)
-            + 0.1044 * dv0_cq_link2_dwx + 6.33012 * dv0_cq_link2_dwy
-            + 17.4 * dv0_cq_link2_az;
-        let dv0_cq_link2_iwx = 0.13 * dv0_cq_link2_wx;
-        let dv0_cq_link2_iwy = 0.524 * dv0_cq_link2_wy;
-        let dv0_cq_link2_fy = dv0_cq_link3_rfy + dv0_cq_link2_fby;
-        let dv0_cq_link2_fz = dv0_cq_link3_rfz + dv0_cq_link2_fbz;
-        let dv0_cq_link2_nx = cq_link2_iwz * dv0_cq_link2_wy + 0.13 * dv0_cq_link2_dwx
-            + c_q3 * dv0_cq_link3_mx - s_q3 * dv0_cq_link3_mz - 0.2275 * dv0_cq_link2_fby
-            + 0.006 * dv0_cq_link2_fbz - q2_d * dv0_cq_link2_iwy;
-        let dv0_cq_link2_ny = 0.524 * dv0_cq_link2_dwy - cq_link2_iwz * dv0_cq_link2_wx
-            + s_q3 * dv0_cq_link3_mx + c_q3 * dv0_cq_link3_mz + 0.2275 * dv0_cq_link2_fbx
-            + 0.3638 * dv0_cq_link2_fbz + q2_d * dv0_cq_link2_iwx;
-        let dv0_cq_link2_nz = cq_link2_iwy * dv0_cq_link2_wx
-            - cq_link2_iwx * dv0_cq_link2_wy - dv0_cq_link3_my - 0.006 * dv0_cq_link2_fbx
-            - 0.3638 * dv0_cq_link2_fby - cq_link2_wy * dv0_cq_link2_iwx
-            + cq_link2_wx * dv0_cq_link2_iwy;
-        let dv0_cq_link2_my = dv0_cq_link2_ny - 0.4318 * dv0_cq_link2_fz;
-        let dv0_cq_link1_ny = s_q2 * dv0_cq_link2_nx + c_q2 * dv0_cq_link2_my;
-        let dv1_cq_link2_dwy = -cq_link2_wx;
-        let dv1_cq_link2_ax = -0.8636 * q2_d;
-        let dv1_cq_link2_az = 0.4318 * cq_link2_wx - 0.4318 * dv1_cq_link2_dwy;
-        let dv1_cq_link3_dwx = c_q3 * cq_link2_wy + s_q3 * dv1_cq_link2_dwy;
-        let dv1_cq_link3_dwz = c_q3 * dv1_cq_link2_dwy - s_q3 * cq_link2_wy;
-        let dv1_cq_link3_ax = c_q3 * dv1_cq_link2_ax + 0.15005 * dv1_cq_link3_dwz
+            + tv0_cq_link2_wy * (s39_t0 - 6.33012 * cq_link2_wx)
+            - 3.9585 * tv0_cq_link2_dwx + 17.4 * tv0_cq_link2_ay;
+        let tv0_cq_link2_fbz = tv0_cq_link2_wx * (-6.33012 * q2_d - 7.917 * cq_link2_wx)
+            + tv0_cq_link2_wy * (0.1044 * q2_d - 7.917 * cq_link2_wy)
+            + 0.1044 * tv0_cq_link2_dwx + 6.33012 * tv0_cq_link2_dwy
+            + 17.4 * tv0_cq_link2_az;
+        let tv0_cq_link2_iwx = 0.13 * tv0_cq_link2_wx;
+        let tv0_cq_link2_iwy = 0.524 * tv0_cq_link2_wy;
+        let tv0_cq_link2_fy = tv0_cq_link3_rfy + tv0_cq_link2_fby;
+        let tv0_cq_link2_fz = tv0_cq_link3_rfz + tv0_cq_link2_fbz;
+        let tv0_cq_link2_nx = cq_link2_iwz * tv0_cq_link2_wy + 0.13 * tv0_cq_link2_dwx
+            + c_q3 * tv0_cq_link3_mx - s_q3 * tv0_cq_link3_mz - 0.2275 * tv0_cq_link2_fby
+            + 0.006 * tv0_cq_link2_fbz - q2_d * tv0_cq_link2_iwy;
+        let tv0_cq_link2_ny = 0.524 * tv0_cq_link2_dwy - cq_link2_iwz * tv0_cq_link2_wx
+            + s_q3 * tv0_cq_link3_mx + c_q3 * tv0_cq_link3_mz + 0.2275 * tv0_cq_link2_fbx
+            + 0.3638 * tv0_cq_link2_fbz + q2_d * tv0_cq_link2_iwx;
+        let tv0_cq_link2_nz = cq_link2_iwy * tv0_cq_link2_wx
+            - cq_link2_iwx * tv0_cq_link2_wy - tv0_cq_link3_my - 0.006 * tv0_cq_link2_fbx
+            - 0.3638 * tv0_cq_link2_fby - cq_link2_wy * tv0_cq_link2_iwx
+            + cq_link2_wx * tv0_cq_link2_iwy;
+        let tv0_cq_link2_my = tv0_cq_link2_ny - 0.4318 * tv0_cq_link2_fz;
+        let tv0_cq_link1_ny = s_q2 * tv0_cq_link2_nx + c_q2 * tv0_cq_link2_my;
+        // tv1_: Newton-Euler tangents along the rate of q2
+        let tv1_cq_link2_dwy = -cq_link2_wx;
+        let tv1_cq_link2_ax = -0.8636 * q2_d;
+        let tv1_cq_link2_az = 0.4318 * cq_link2_wx - 0.4318 * tv1_cq_link2_dwy;
+        let tv1_cq_link3_dwx = c_q3 * cq_link2_wy + s_q3 * tv1_cq_link2_dwy;
+        let tv1_cq_link3_dwz = c_q3 * tv1_cq_link2_dwy - s_q3 * cq_link2_wy;
+        let tv1_cq_link3_ax = c_q3 * tv1_cq_link2_ax + 0.15005 * tv1_cq_link3_dwz
             + 0.0406 * cq_link3_wy + 0.15005 * cq_link3_wx;
-        let dv1_cq_link3_ay = 0.0203 * dv1_cq_link3_dwz - dv1_cq_link2_az
+        let tv1_cq_link3_ay = 0.0203 * tv1_cq_link3_dwz - tv1_cq_link2_az
             - 0.0203 * cq_link3_wx;
-        let dv1_cq_link3_az = 0.15005 * cq_link3_wz - s_q3 * dv1_cq_link2_ax
-            - 0.15005 * dv1_cq_link3_dwx;
-        let dv1_cq_link4_wx = -s_q4;
-        let dv1_cq_link4_wz = c_q4;
-        let dv1_cq_link4_dwx = c_q4 * dv1_cq_link3_dwx - q4_d * dv1_cq_link4_wz;
-        let dv1_cq_link4_dwz = s_q4 * dv1_cq_link3_dwx + q4_d * dv1_cq_link4_wx;
-        let dv1_cq_link4_uy = dv1_cq_link3_ay - 0.4318 * cq_link3_wz
-            - 0.4318 * dv1_cq_link3_dwx;
-        let dv1_cq_link4_uz = dv1_cq_link3_az + 0.8636 * cq_link3_wy;
-        let dv1_cq_link4_ax = c_q4 * dv1_cq_link3_ax + s_q4 * dv1_cq_link4_uy;
-        let dv1_cq_link4_az = s_q4 * dv1_cq_link3_ax - c_q4 * dv1_cq_link4_uy;
-        let dv1_cq_link5_wx = c_q5 * dv1_cq_link4_wx;
-        let dv1_cq_link5_wy = -dv1_cq_link4_wz;
-        let dv1_cq_link5_wz = -s_q5 * dv1_cq_link4_wx;
-        let dv1_cq_link5_dwx = s_q5 * dv1_cq_link3_dwz + c_q5 * dv1_cq_link4_dwx
-            + q5_d * dv1_cq_link5_wz;
-        let dv1_cq_link5_dwy = -dv1_cq_link4_dwz;
-        let dv1_cq_link5_dwz = c_q5 * dv1_cq_link3_dwz - s_q5 * dv1_cq_link4_dwx
-            - q5_d * dv1_cq_link5_wx;
-        let dv1_cq_link5_ax = s_q5 * dv1_cq_link4_uz + c_q5 * dv1_cq_link4_ax;
-        let dv1_cq_link5_ay = -dv1_cq_link4_az;
-        let dv1_cq_link5_az = c_q5 * dv1_cq_link4_uz - s_q5 * dv1_cq_link4_ax;
-        let dv1_cq_link6_wx = c_q6 * dv1_cq_link5_wx + s_q6 * dv1_cq_link5_wy;
-        let dv1_cq_link6_wy = c_q6 * dv1_cq_link5_wy - s_q6 * dv1_cq_link5_wx;
-        let dv1_cq_link6_dwx = c_q6 * dv1_cq_link5_dwx + s_q6 * dv1_cq_link5_dwy
-            + q6_d * dv1_cq_link6_wy;
-        let dv1_cq_link6_dwy = c_q6 * dv1_cq_link5_dwy - s_q6 * dv1_cq_link5_dwx
-            - q6_d * dv1_cq_link6_wx;
-        let dv1_cq_link6_ax = c_q6 * dv1_cq_link5_ax + s_q6 * dv1_cq_link5_ay;
-        let dv1_cq_link6_ay = c_q6 * dv1_cq_link5_ay - s_q6 * dv1_cq_link5_ax;
-        let dv1_cq_link6_fbx = 0.00288 * cq_link6_wz * dv1_cq_link6_wx
-            + 0.00288 * cq_link6_wx * dv1_cq_link5_wz + 0.00288 * dv1_cq_link6_dwy
-            + 0.09 * dv1_cq_link6_ax;
-        let dv1_cq_link6_fby = 0.00288 * cq_link6_wz * dv1_cq_link6_wy
-            + 0.00288 * cq_link6_wy * dv1_cq_link5_wz - 0.00288 * dv1_cq_link6_dwx
-            + 0.09 * dv1_cq_link6_ay;
-        let dv1_cq_link6_fbz = 0.09 * dv1_cq_link5_az
-            - 0.00576 * cq_link6_wx * dv1_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv1_cq_link6_wy;
-        let dv1_cq_link6_iwx = 0.00015 * dv1_cq_link6_wx;
-        let dv1_cq_link6_iwy = 0.00015 * dv1_cq_link6_wy;
-        let dv1_cq_link6_iwz = 4e-5 * dv1_cq_link5_wz;
-        let dv1_cq_link6_nx = cq_link6_iwz * dv1_cq_link6_wy
-            - cq_link6_iwy * dv1_cq_link5_wz + 0.00015 * dv1_cq_link6_dwx
-            - 0.032 * dv1_cq_link6_fby - cq_link6_wz * dv1_cq_link6_iwy
-            + cq_link6_wy * dv1_cq_link6_iwz;
-        let dv1_cq_link6_ny = cq_link6_iwx * dv1_cq_link5_wz
-            - cq_link6_iwz * dv1_cq_link6_wx + 0.00015 * dv1_cq_link6_dwy
-            + 0.032 * dv1_cq_link6_fbx + cq_link6_wz * dv1_cq_link6_iwx
-            - cq_link6_wx * dv1_cq_link6_iwz;
-        let dv1_cq_link6_nz = 4e-5 * dv1_cq_link5_dwz + cq_link6_iwy * dv1_cq_link6_wx
-            - cq_link6_iwx * dv1_cq_link6_wy - cq_link6_wy * dv1_cq_link6_iwx
-            + cq_link6_wx * dv1_cq_link6_iwy;
-        let dv1_cq_link6_rfx = c_q6 * dv1_cq_link6_fbx - s_q6 * dv1_cq_link6_fby;
-        let dv1_cq_link6_rfy = s_q6 * dv1_cq_link6_fbx + c_q6 * dv1_cq_link6_fby;
-        let dv1_cq_link5_fbx = 0.34 * dv1_cq_link5_ax;
-        let dv1_cq_link5_fby = 0.34 * dv1_cq_link5_ay;
-        let dv1_cq_link5_fbz = 0.34 * dv1_cq_link5_az;
-        let dv1_cq_link5_iwx = 0.0003 * dv1_cq_link5_wx;
-        let dv1_cq_link5_iwy = 0.0004 * dv1_cq_link5_wy;
-        let dv1_cq_link5_iwz = 0.0003 * dv1_cq_link5_wz;
-        let dv1_cq_link5_fx = dv1_cq_link6_rfx + dv1_cq_link5_fbx;
-        let dv1_cq_link5_fy = dv1_cq_link6_rfy + dv1_cq_link5_fby;
-        let dv1_cq_link5_fz = dv1_cq_link6_fbz + dv1_cq_link5_fbz;
-        let dv1_cq_link5_nx = cq_link5_iwz * dv1_cq_link5_wy
-            - cq_link5_iwy * dv1_cq_link5_wz + 0.0003 * dv1_cq_link5_dwx
-            + c_q6 * dv1_cq_link6_nx - s_q6 * dv1_cq_link6_ny
-            - cq_link5_wz * dv1_cq_link5_iwy + cq_link5_wy * dv1_cq_link5_iwz;
-        let dv1_cq_link5_ny = cq_link5_iwx * dv1_cq_link5_wz
-            - cq_link5_iwz * dv1_cq_link5_wx + 0.0004 * dv1_cq_link5_dwy
-            + s_q6 * dv1_cq_link6_nx + c_q6 * dv1_cq_link6_ny
-            + cq_link5_wz * dv1_cq_link5_iwx - cq_link5_wx * dv1_cq_link5_iwz;
-        let dv1_cq_link5_nz = dv1_cq_link6_nz + cq_link5_iwy * dv1_cq_link5_wx
-            - cq_link5_iwx * dv1_cq_link5_wy + 0.0003 * dv1_cq_link5_dwz
-            - cq_link5_wy * dv1_cq_link5_iwx + cq_link5_wx * dv1_cq_link5_iwy;
-        let dv1_cq_link5_rfx = c_q5 * dv1_cq_link5_fx - s_q5 * dv1_cq_link5_fz;
-        let dv1_cq_link5_rfy = s_q5 * dv1_cq_link5_fx + c_q5 * dv1_cq_link5_fz;
-        let dv1_cq_link5_rfz = -dv1_cq_link5_fy;
-        let dv1_cq_link4_fbx = 0.01558 * cq_link4_wy * dv1_cq_link4_wx
-            - 0.01558 * dv1_cq_link4_dwz + 0.82 * dv1_cq_link4_ax;
-        let dv1_cq_link4_fby = 0.82 * dv1_cq_link4_uz
-            - 0.03116 * cq_link4_wx * dv1_cq_link4_wx
-            - 0.03116 * cq_link4_wz * dv1_cq_link4_wz;
-        let dv1_cq_link4_fbz = 0.01558 * cq_link4_wy * dv1_cq_link4_wz
-            + 0.01558 * dv1_cq_link4_dwx + 0.82 * dv1_cq_link4_az;
-        let dv1_cq_link4_iwx = 0.0018 * dv1_cq_link4_wx;
-        let dv1_cq_link4_iwz = 0.0018 * dv1_cq_link4_wz;
-        let dv1_cq_link4_fx = dv1_cq_link5_rfx + dv1_cq_link4_fbx;
-        let dv1_cq_link4_fy = dv1_cq_link5_rfy + dv1_cq_link4_fby;
-        let dv1_cq_link4_fz = dv1_cq_link5_rfz + dv1_cq_link4_fbz;
-        let dv1_cq_link4_nx = 0.0018 * dv1_cq_link4_dwx - cq_link4_iwy * dv1_cq_link4_wz
-            + c_q5 * dv1_cq_link5_nx - s_q5 * dv1_cq_link5_nz + 0.019 * dv1_cq_link4_fbz
-            + cq_link4_wy * dv1_cq_link4_iwz;
-        let dv1_cq_link4_ny = 0.0013 * dv1_cq_link3_dwz - cq_link4_iwz * dv1_cq_link4_wx
-            + cq_link4_iwx * dv1_cq_link4_wz + s_q5 * dv1_cq_link5_nx
-            + c_q5 * dv1_cq_link5_nz + cq_link4_wz * dv1_cq_link4_iwx
-            - cq_link4_wx * dv1_cq_link4_iwz;
-        let dv1_cq_link4_nz = cq_link4_iwy * dv1_cq_link4_wx + 0.0018 * dv1_cq_link4_dwz
-            - dv1_cq_link5_ny - 0.019 * dv1_cq_link4_fbx
-            - cq_link4_wy * dv1_cq_link4_iwx;
-        let dv1_cq_link4_rfx = c_q4 * dv1_cq_link4_fx + s_q4 * dv1_cq_link4_fz;
-        let dv1_cq_link4_rfy = s_q4 * dv1_cq_link4_fx - c_q4 * dv1_cq_link4_fz;
-        let dv1_cq_link3_fbx = 0.06768 * dv1_cq_link3_dwz + 4.8 * dv1_cq_link3_ax
+        let tv1_cq_link3_az = 0.15005 * cq_link3_wz - s_q3 * tv1_cq_link2_ax
+            - 0.15005 * tv1_cq_link3_dwx;
+        let tv1_cq_link4_wx = -s_q4;
+        let tv1_cq_link4_wz = c_q4;
+        let tv1_cq_link4_dwx = c_q4 * tv1_cq_link3_dwx - q4_d * tv1_cq_link4_wz;
+        let tv1_cq_link4_dwz = s_q4 * tv1_cq_link3_dwx + q4_d * tv1_cq_link4_wx;
+        let tv1_cq_link4_uy = tv1_cq_link3_ay - 0.4318 * cq_link3_wz
+            - 0.4318 * tv1_cq_link3_dwx;
+        let tv1_cq_link4_uz = tv1_cq_link3_az + 0.8636 * cq_link3_wy;
+        let tv1_cq_link4_ax = c_q4 * tv1_cq_link3_ax + s_q4 * tv1_cq_link4_uy;
+        let tv1_cq_link4_az = s_q4 * tv1_cq_link3_ax - c_q4 * tv1_cq_link4_uy;
+        let tv1_cq_link5_wx = c_q5 * tv1_cq_link4_wx;
+        let tv1_cq_link5_wy = -tv1_cq_link4_wz;
+        let tv1_cq_link5_wz = -s_q5 * tv1_cq_link4_wx;
+        let tv1_cq_link5_dwx = s_q5 * tv1_cq_link3_dwz + c_q5 * tv1_cq_link4_dwx
+            + q5_d * tv1_cq_link5_wz;
+        let tv1_cq_link5_dwy = -tv1_cq_link4_dwz;
+        let tv1_cq_link5_dwz = c_q5 * tv1_cq_link3_dwz - s_q5 * tv1_cq_link4_dwx
+            - q5_d * tv1_cq_link5_wx;
+        let tv1_cq_link5_ax = s_q5 * tv1_cq_link4_uz + c_q5 * tv1_cq_link4_ax;
+        let tv1_cq_link5_ay = -tv1_cq_link4_az;
+        let tv1_cq_link5_az = c_q5 * tv1_cq_link4_uz - s_q5 * tv1_cq_link4_ax;
+        let tv1_cq_link6_wx = c_q6 * tv1_cq_link5_wx + s_q6 * tv1_cq_link5_wy;
+        let tv1_cq_link6_wy = c_q6 * tv1_cq_link5_wy - s_q6 * tv1_cq_link5_wx;
+        let tv1_cq_link6_dwx = c_q6 * tv1_cq_link5_dwx + s_q6 * tv1_cq_link5_dwy
+            + q6_d * tv1_cq_link6_wy;
+        let tv1_cq_link6_dwy = c_q6 * tv1_cq_link5_dwy - s_q6 * tv1_cq_link5_dwx
+            - q6_d * tv1_cq_link6_wx;
+        let tv1_cq_link6_ax = c_q6 * tv1_cq_link5_ax + s_q6 * tv1_cq_link5_ay;
+        let tv1_cq_link6_ay = c_q6 * tv1_cq_link5_ay - s_q6 * tv1_cq_link5_ax;
+        let tv1_cq_link6_fbx = 0.00288 * cq_link6_wz * tv1_cq_link6_wx
+            + 0.00288 * cq_link6_wx * tv1_cq_link5_wz + 0.00288 * tv1_cq_link6_dwy
+            + 0.09 * tv1_cq_link6_ax;
+        let tv1_cq_link6_fby = 0.00288 * cq_link6_wz * tv1_cq_link6_wy
+            + 0.00288 * cq_link6_wy * tv1_cq_link5_wz - 0.00288 * tv1_cq_link6_dwx
+            + 0.09 * tv1_cq_link6_ay;
+        let tv1_cq_link6_fbz = 0.09 * tv1_cq_link5_az
+            - 0.00576 * cq_link6_wx * tv1_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv1_cq_link6_wy;
+        let tv1_cq_link6_iwx = 0.00015 * tv1_cq_link6_wx;
+        let tv1_cq_link6_iwy = 0.00015 * tv1_cq_link6_wy;
+        let tv1_cq_link6_iwz = 4e-5 * tv1_cq_link5_wz;
+        let tv1_cq_link6_nx = cq_link6_iwz * tv1_cq_link6_wy
+            - cq_link6_iwy * tv1_cq_link5_wz + 0.00015 * tv1_cq_link6_dwx
+            - 0.032 * tv1_cq_link6_fby - cq_link6_wz * tv1_cq_link6_iwy
+            + cq_link6_wy * tv1_cq_link6_iwz;
+        let tv1_cq_link6_ny = cq_link6_iwx * tv1_cq_link5_wz
+            - cq_link6_iwz * tv1_cq_link6_wx + 0.00015 * tv1_cq_link6_dwy
+            + 0.032 * tv1_cq_link6_fbx + cq_link6_wz * tv1_cq_link6_iwx
+            - cq_link6_wx * tv1_cq_link6_iwz;
+        let tv1_cq_link6_nz = 4e-5 * tv1_cq_link5_dwz + cq_link6_iwy * tv1_cq_link6_wx
+            - cq_link6_iwx * tv1_cq_link6_wy - cq_link6_wy * tv1_cq_link6_iwx
+            + cq_link6_wx * tv1_cq_link6_iwy;
+        let tv1_cq_link6_rfx = c_q6 * tv1_cq_link6_fbx - s_q6 * tv1_cq_link6_fby;
+        let tv1_cq_link6_rfy = s_q6 * tv1_cq_link6_fbx + c_q6 * tv1_cq_link6_fby;
+        let tv1_cq_link5_fbx = 0.34 * tv1_cq_link5_ax;
+        let tv1_cq_link5_fby = 0.34 * tv1_cq_link5_ay;
+        let tv1_cq_link5_fbz = 0.34 * tv1_cq_link5_az;
+        let tv1_cq_link5_iwx = 0.0003 * tv1_cq_link5_wx;
+        let tv1_cq_link5_iwy = 0.0004 * tv1_cq_link5_wy;
+        let tv1_cq_link5_iwz = 0.0003 * tv1_cq_link5_wz;
+        let tv1_cq_link5_fx = tv1_cq_link6_rfx + tv1_cq_link5_fbx;
+        let tv1_cq_link5_fy = tv1_cq_link6_rfy + tv1_cq_link5_fby;
+        let tv1_cq_link5_fz = tv1_cq_link6_fbz + tv1_cq_link5_fbz;
+        let tv1_cq_link5_nx = cq_link5_iwz * tv1_cq_link5_wy
+            - cq_link5_iwy * tv1_cq_link5_wz + 0.0003 * tv1_cq_link5_dwx
+            + c_q6 * tv1_cq_link6_nx - s_q6 * tv1_cq_link6_ny
+            - cq_link5_wz * tv1_cq_link5_iwy + cq_link5_wy * tv1_cq_link5_iwz;
+        let tv1_cq_link5_ny = cq_link5_iwx * tv1_cq_link5_wz
+            - cq_link5_iwz * tv1_cq_link5_wx + 0.0004 * tv1_cq_link5_dwy
+            + s_q6 * tv1_cq_link6_nx + c_q6 * tv1_cq_link6_ny
+            + cq_link5_wz * tv1_cq_link5_iwx - cq_link5_wx * tv1_cq_link5_iwz;
+        let tv1_cq_link5_nz = tv1_cq_link6_nz + cq_link5_iwy * tv1_cq_link5_wx
+            - cq_link5_iwx * tv1_cq_link5_wy + 0.0003 * tv1_cq_link5_dwz
+            - cq_link5_wy * tv1_cq_link5_iwx + cq_link5_wx * tv1_cq_link5_iwy;
+        let tv1_cq_link5_rfx = c_q5 * tv1_cq_link5_fx - s_q5 * tv1_cq_link5_fz;
+        let tv1_cq_link5_rfy = s_q5 * tv1_cq_link5_fx + c_q5 * tv1_cq_link5_fz;
+        let tv1_cq_link5_rfz = -tv1_cq_link5_fy;
+        let tv1_cq_link4_fbx = 0.01558 * cq_link4_wy * tv1_cq_link4_wx
+            - 0.01558 * tv1_cq_link4_dwz + 0.82 * tv1_cq_link4_ax;
+        let tv1_cq_link4_fby = 0.82 * tv1_cq_link4_uz
+            - 0.03116 * cq_link4_wx * tv1_cq_link4_wx
+            - 0.03116 * cq_link4_wz * tv1_cq_link4_wz;
+        let tv1_cq_link4_fbz = 0.01558 * cq_link4_wy * tv1_cq_link4_wz
+            + 0.01558 * tv1_cq_link4_dwx + 0.82 * tv1_cq_link4_az;
+        let tv1_cq_link4_iwx = 0.0018 * tv1_cq_link4_wx;
+        let tv1_cq_link4_iwz = 0.0018 * tv1_cq_link4_wz;
+        let tv1_cq_link4_fx = tv1_cq_link5_rfx + tv1_cq_link4_fbx;
+        let tv1_cq_link4_fy = tv1_cq_link5_rfy + tv1_cq_link4_fby;
+        let tv1_cq_link4_fz = tv1_cq_link5_rfz + tv1_cq_link4_fbz;
+        let tv1_cq_link4_nx = 0.0018 * tv1_cq_link4_dwx - cq_link4_iwy * tv1_cq_link4_wz
+            + c_q5 * tv1_cq_link5_nx - s_q5 * tv1_cq_link5_nz + 0.019 * tv1_cq_link4_fbz
+            + cq_link4_wy * tv1_cq_link4_iwz;
+        let tv1_cq_link4_ny = 0.0013 * tv1_cq_link3_dwz - cq_link4_iwz * tv1_cq_link4_wx
+            + cq_link4_iwx * tv1_cq_link4_wz + s_q5 * tv1_cq_link5_nx
+            + c_q5 * tv1_cq_link5_nz + cq_link4_wz * tv1_cq_link4_iwx
+            - cq_link4_wx * tv1_cq_link4_iwz;
+        let tv1_cq_link4_nz = cq_link4_iwy * tv1_cq_link4_wx + 0.0018 * tv1_cq_link4_dwz
+            - tv1_cq_link5_ny - 0.019 * tv1_cq_link4_fbx
+            - cq_link4_wy * tv1_cq_link4_iwx;
+        let tv1_cq_link4_rfx = c_q4 * tv1_cq_link4_fx + s_q4 * tv1_cq_link4_fz;
+        let tv1_cq_link4_rfy = s_q4 * tv1_cq_link4_fx - c_q4 * tv1_cq_link4_fz;
+        let tv1_cq_link3_fbx = 0.06768 * tv1_cq_link3_dwz + 4.8 * tv1_cq_link3_ax
             + 0.06768 * cq_link3_wx - 0.19488 * cq_link3_wy;
-        let dv1_cq_link3_fby = 4.8 * dv1_cq_link3_ay - 0.336 * dv1_cq_link3_dwx
-            - 0.09744 * dv1_cq_link3_dwz + 0.09744 * cq_link3_wx - 0.336 * cq_link3_wz;
-        let dv1_cq_link3_fbz = 4.8 * dv1_cq_link3_az - 0.06768 * dv1_cq_link3_dwx
+        let tv1_cq_link3_fby = 4.8 * tv1_cq_link3_ay - 0.336 * tv1_cq_link3_dwx
+            - 0.09744 * tv1_cq_link3_dwz + 0.09744 * cq_link3_wx - 0.336 * cq_link3_wz;
+        let tv1_cq_link3_fbz = 4.8 * tv1_cq_link3_az - 0.06768 * tv1_cq_link3_dwx
             + 0.672 * cq_link3_wy + 0.06768 * cq_link3_wz;
-        let dv1_cq_link3_fx = dv1_cq_link4_rfx + dv1_cq_link3_fbx;
-        let dv1_cq_link3_fy = dv1_cq_link4_rfy + dv1_cq_link3_fby;
-        let dv1_cq_link3_fz = dv1_cq_link4_fy + dv1_cq_link3_fbz;
-        let dv1_cq_link3_nx = 0.066 * dv1_cq_link3_dwx - cq_link3_iwz
-            + c_q4 * dv1_cq_link4_nx + s_q4 * dv1_cq_link4_nz - 0.4318 * dv1_cq_link4_rfy
-            - 0.07 * dv1_cq_link3_fby - 0.0141 * dv1_cq_link3_fbz + 0.086 * cq_link3_wz;
-        let dv1_cq_link3_ny = s_q4 * dv1_cq_link4_nx - c_q4 * dv1_cq_link4_nz
-            + 0.4318 * dv1_cq_link4_rfx + 0.07 * dv1_cq_link3_fbx
-            + 0.0203 * dv1_cq_link3_fbz;
-        let dv1_cq_link3_nz = cq_link3_iwx + dv1_cq_link4_ny + 0.0125 * dv1_cq_link3_dwz
-            + 0.0141 * dv1_cq_link3_fbx - 0.0203 * dv1_cq_link3_fby
+        let tv1_cq_link3_fx = tv1_cq_link4_rfx + tv1_cq_link3_fbx;
+        let tv1_cq_link3_fy = tv1_cq_link4_rfy + tv1_cq_link3_fby;
+        let tv1_cq_link3_fz = tv1_cq_link4_fy + tv1_cq_link3_fbz;
+        let tv1_cq_link3_nx = 0.066 * tv1_cq_link3_dwx - cq_link3_iwz
+            + c_q4 * tv1_cq_link4_nx + s_q4 * tv1_cq_link4_nz - 0.4318 * tv1_cq_link4_rfy
+            - 0.07 * tv1_cq_link3_fby - 0.0141 * tv1_cq_link3_fbz + 0.086 * cq_link3_wz;
+        let tv1_cq_link3_ny = s_q4 * tv1_cq_link4_nx - c_q4 * tv1_cq_link4_nz
+            + 0.4318 * tv1_cq_link4_rfx + 0.07 * tv1_cq_link3_fbx
+            + 0.0203 * tv1_cq_link3_fbz;
+        let tv1_cq_link3_nz = cq_link3_iwx + tv1_cq_link4_ny + 0.0125 * tv1_cq_link3_dwz
+            + 0.0141 * tv1_cq_link3_fbx - 0.0203 * tv1_cq_link3_fby
             - 0.086 * cq_link3_wx;
-        let dv1_cq_link3_rfy = s_q3 * dv1_cq_link3_fx + c_q3 * dv1_cq_link3_fz;
-        let dv1_cq_link3_rfz = -dv1_cq_link3_fy;
-        let dv1_cq_link3_mx = dv1_cq_link3_nx - 0.15005 * dv1_cq_link3_fz;
-        let dv1_cq_link3_my = dv1_cq_link3_ny - 0.0203 * dv1_cq_link3_fz;
-        let dv1_cq_link3_mz = dv1_cq_link3_nz + 0.15005 * dv1_cq_link3_fx
-            + 0.0203 * dv1_cq_link3_fy;
-        let dv1_cq_link2_fbx = 12.66024 * q2_d + 3.9585 * cq_link2_wx
-            + 3.9585 * dv1_cq_link2_dwy + 17.4 * dv1_cq_link2_ax;
-        let dv1_cq_link2_fby = -0.2088 * q2_d;
-        let dv1_cq_link2_fbz = 6.33012 * dv1_cq_link2_dwy - 6.33012 * cq_link2_wx
-            + 17.4 * dv1_cq_link2_az + 0.2088 * cq_link2_wy;
-        let dv1_cq_link2_fy = dv1_cq_link3_rfy + dv1_cq_link2_fby;
-        let dv1_cq_link2_fz = dv1_cq_link3_rfz + dv1_cq_link2_fbz;
-        let dv1_cq_link2_nx = c_q3 * dv1_cq_link3_mx - cq_link2_iwy
-            - s_q3 * dv1_cq_link3_mz - 0.2275 * dv1_cq_link2_fby
-            + 0.006 * dv1_cq_link2_fbz + 0.669 * cq_link2_wy;
-        let dv1_cq_link2_ny = cq_link2_iwx + 0.524 * dv1_cq_link2_dwy
-            + s_q3 * dv1_cq_link3_mx + c_q3 * dv1_cq_link3_mz + 0.2275 * dv1_cq_link2_fbx
-            + 0.3638 * dv1_cq_link2_fbz - 0.539 * cq_link2_wx;
-        let dv1_cq_link2_nz = -dv1_cq_link3_my - 0.006 * dv1_cq_link2_fbx
-            - 0.3638 * dv1_cq_link2_fby;
-        let dv1_cq_link2_my = dv1_cq_link2_ny - 0.4318 * dv1_cq_link2_fz;
-        let dv1_cq_link1_ny = s_q2 * dv1_cq_link2_nx + c_q2 * dv1_cq_link2_my;
-        let dv2_cq_link3_dwz = -cq_link3_wx;
-        let dv2_cq_link3_ax = 0.0406 * cq_link3_wy + 0.15005 * cq_link3_wx
-            + 0.15005 * dv2_cq_link3_dwz;
-        let dv2_cq_link3_ay = 0.0203 * dv2_cq_link3_dwz - 0.0203 * cq_link3_wx;
-        let dv2_cq_link4_wx = -s_q4;
-        let dv2_cq_link4_wz = c_q4;
-        let dv2_cq_link4_dwx = c_q4 * cq_link3_wz - q4_d * dv2_cq_link4_wz;
-        let dv2_cq_link4_dwz = s_q4 * cq_link3_wz + q4_d * dv2_cq_link4_wx;
-        let dv2_cq_link4_uy = dv2_cq_link3_ay - 0.8636 * cq_link3_wz;
-        let dv2_cq_link4_uz = 0.8636 * cq_link3_wy;
-        let dv2_cq_link4_ax = c_q4 * dv2_cq_link3_ax + s_q4 * dv2_cq_link4_uy;
-        let dv2_cq_link4_az = s_q4 * dv2_cq_link3_ax - c_q4 * dv2_cq_link4_uy;
-        let dv2_cq_link5_wx = c_q5 * dv2_cq_link4_wx;
-        let dv2_cq_link5_wy = -dv2_cq_link4_wz;
-        let dv2_cq_link5_wz = -s_q5 * dv2_cq_link4_wx;
-        let dv2_cq_link5_dwx = s_q5 * dv2_cq_link3_dwz + c_q5 * dv2_cq_link4_dwx
-            + q5_d * dv2_cq_link5_wz;
-        let dv2_cq_link5_dwy = -dv2_cq_link4_dwz;
-        let dv2_cq_link5_dwz = c_q5 * dv2_cq_link3_dwz - s_q5 * dv2_cq_link4_dwx
-            - q5_d * dv2_cq_link5_wx;
-        let dv2_cq_link5_ax = s_q5 * dv2_cq_link4_uz + c_q5 * dv2_cq_link4_ax;
-        let dv2_cq_link5_ay = -dv2_cq_link4_az;
-        let dv2_cq_link5_az = c_q5 * dv2_cq_link4_uz - s_q5 * dv2_cq_link4_ax;
-        let dv2_cq_link6_wx = c_q6 * dv2_cq_link5_wx + s_q6 * dv2_cq_link5_wy;
-        let dv2_cq_link6_wy = c_q6 * dv2_cq_link5_wy - s_q6 * dv2_cq_link5_wx;
-        let dv2_cq_link6_dwx = c_q6 * dv2_cq_link5_dwx + s_q6 * dv2_cq_link5_dwy
-            + q6_d * dv2_cq_link6_wy;
-        let dv2_cq_link6_dwy = c_q6 * dv2_cq_link5_dwy - s_q6 * dv2_cq_link5_dwx
-            - q6_d * dv2_cq_link6_wx;
-        let dv2_cq_link6_ax = c_q6 * dv2_cq_link5_ax + s_q6 * dv2_cq_link5_ay;
-        let dv2_cq_link6_ay = c_q6 * dv2_cq_link5_ay - s_q6 * dv2_cq_link5_ax;
-        let dv2_cq_link6_fbx = 0.00288 * cq_link6_wz * dv2_cq_link6_wx
-            + 0.00288 * cq_link6_wx * dv2_cq_link5_wz + 0.00288 * dv2_cq_link6_dwy
-            + 0.09 * dv2_cq_link6_ax;
-        let dv2_cq_link6_fby = 0.00288 * cq_link6_wz * dv2_cq_link6_wy
-            + 0.00288 * cq_link6_wy * dv2_cq_link5_wz - 0.00288 * dv2_cq_link6_dwx
-            + 0.09 * dv2_cq_link6_ay;
-        let dv2_cq_link6_fbz = 0.09 * dv2_cq_link5_az
-            - 0.00576 * cq_link6_wx * dv2_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv2_cq_link6_wy;
-        let dv2_cq_link6_iwx = 0.00015 * dv2_cq_link6_wx;
-        let dv2_cq_link6_iwy = 0.00015 * dv2_cq_link6_wy;
-        let dv2_cq_link6_iwz = 4e-5 * dv2_cq_link5_wz;
-        let dv2_cq_link6_nx = cq_link6_iwz * dv2_cq_link6_wy
-            - cq_link6_iwy * dv2_cq_link5_wz + 0.00015 * dv2_cq_link6_dwx
-            - 0.032 * dv2_cq_link6_fby - cq_link6_wz * dv2_cq_link6_iwy
-            + cq_link6_wy * dv2_cq_link6_iwz;
-        let dv2_cq_link6_ny = cq_link6_iwx * dv2_cq_link5_wz
-            - cq_link6_iwz * dv2_cq_link6_wx + 0.00015 * dv2_cq_link6_dwy
-            + 0.032 * dv2_cq_link6_fbx + cq_link6_wz * dv2_cq_link6_iwx
-            - cq_link6_wx * dv2_cq_link6_iwz;
-        let dv2_cq_link6_nz = 4e-5 * dv2_cq_link5_dwz + cq_link6_iwy * dv2_cq_link6_wx
-            - cq_link6_iwx * dv2_cq_link6_wy - cq_link6_wy * dv2_cq_link6_iwx
-            + cq_link6_wx * dv2_cq_link6_iwy;
-        let dv2_cq_link6_rfx = c_q6 * dv2_cq_link6_fbx - s_q6 * dv2_cq_link6_fby;
-        let dv2_cq_link6_rfy = s_q6 * dv2_cq_link6_fbx + c_q6 * dv2_cq_link6_fby;
-        let dv2_cq_link5_fbx = 0.34 * dv2_cq_link5_ax;
-        let dv2_cq_link5_fby = 0.34 * dv2_cq_link5_ay;
-        let dv2_cq_link5_fbz = 0.34 * dv2_cq_link5_az;
-        let dv2_cq_link5_iwx = 0.0003 * dv2_cq_link5_wx;
-        let dv2_cq_link5_iwy = 0.0004 * dv2_cq_link5_wy;
-        let dv2_cq_link5_iwz = 0.0003 * dv2_cq_link5_wz;
-        let dv2_cq_link5_fx = dv2_cq_link6_rfx + dv2_cq_link5_fbx;
-        let dv2_cq_link5_fy = dv2_cq_link6_rfy + dv2_cq_link5_fby;
-        let dv2_cq_link5_fz = dv2_cq_link6_fbz + dv2_cq_link5_fbz;
-        let dv2_cq_link5_nx = cq_link5_iwz * dv2_cq_link5_wy
-            - cq_link5_iwy * dv2_cq_link5_wz + 0.0003 * dv2_cq_link5_dwx
-            + c_q6 * dv2_cq_link6_nx - s_q6 * dv2_cq_link6_ny
-            - cq_link5_wz * dv2_cq_link5_iwy + cq_link5_wy * dv2_cq_link5_iwz;
-        let dv2_cq_link5_ny = cq_link5_iwx * dv2_cq_link5_wz
-            - cq_link5_iwz * dv2_cq_link5_wx + 0.0004 * dv2_cq_link5_dwy
-            + s_q6 * dv2_cq_link6_nx + c_q6 * dv2_cq_link6_ny
-            + cq_link5_wz * dv2_cq_link5_iwx - cq_link5_wx * dv2_cq_link5_iwz;
-        let dv2_cq_link5_nz = dv2_cq_link6_nz + cq_link5_iwy * dv2_cq_link5_wx
-            - cq_link5_iwx * dv2_cq_link5_wy + 0.0003 * dv2_cq_link5_dwz
-            - cq_link5_wy * dv2_cq_link5_iwx + cq_link5_wx * dv2_cq_link5_iwy;
-        let dv2_cq_link5_rfx = c_q5 * dv2_cq_link5_fx - s_q5 * dv2_cq_link5_fz;
-        let dv2_cq_link5_rfy = s_q5 * dv2_cq_link5_fx + c_q5 * dv2_cq_link5_fz;
-        let dv2_cq_link5_rfz = -dv2_cq_link5_fy;
-        let dv2_cq_link4_fbx = 0.01558 * cq_link4_wy * dv2_cq_link4_wx
-            - 0.01558 * dv2_cq_link4_dwz + 0.82 * dv2_cq_link4_ax;
-        let dv2_cq_link4_fby = 0.82 * dv2_cq_link4_uz
-            - 0.03116 * cq_link4_wx * dv2_cq_link4_wx
-            - 0.03116 * cq_link4_wz * dv2_cq_link4_wz;
-        let dv2_cq_link4_fbz = 0.01558 * cq_link4_wy * dv2_cq_link4_wz
-            + 0.01558 * dv2_cq_link4_dwx + 0.82 * dv2_cq_link4_az;
-        let dv2_cq_link4_iwx = 0.0018 * dv2_cq_link4_wx;
-        let dv2_cq_link4_iwz = 0.0018 * dv2_cq_link4_wz;
-        let dv2_cq_link4_fx = dv2_cq_link5_rfx + dv2_cq_link4_fbx;
-        let dv2_cq_link4_fy = dv2_cq_link5_rfy + dv2_cq_link4_fby;
-        let dv2_cq_link4_fz = dv2_cq_link5_rfz + dv2_cq_link4_fbz;
-        let dv2_cq_link4_nx = 0.0018 * dv2_cq_link4_dwx - cq_link4_iwy * dv2_cq_link4_wz
-            + c_q5 * dv2_cq_link5_nx - s_q5 * dv2_cq_link5_nz + 0.019 * dv2_cq_link4_fbz
-            + cq_link4_wy * dv2_cq_link4_iwz;
-        let dv2_cq_link4_ny = 0.0013 * dv2_cq_link3_dwz - cq_link4_iwz * dv2_cq_link4_wx
-            + cq_link4_iwx * dv2_cq_link4_wz + s_q5 * dv2_cq_link5_nx
-            + c_q5 * dv2_cq_link5_nz + cq_link4_wz * dv2_cq_link4_iwx
-            - cq_link4_wx * dv2_cq_link4_iwz;
-        let dv2_cq_link4_nz = cq_link4_iwy * dv2_cq_link4_wx + 0.0018 * dv2_cq_link4_dwz
-            - dv2_cq_link5_ny - 0.019 * dv2_cq_link4_fbx
-            - cq_link4_wy * dv2_cq_link4_iwx;
-        let dv2_cq_link4_rfx = c_q4 * dv2_cq_link4_fx + s_q4 * dv2_cq_link4_fz;
-        let dv2_cq_link4_rfy = s_q4 * dv2_cq_link4_fx - c_q4 * dv2_cq_link4_fz;
-        let dv2_cq_link3_fbx = 0.06768 * cq_link3_wx - 0.19488 * cq_link3_wy
-            + 0.06768 * dv2_cq_link3_dwz + 4.8 * dv2_cq_link3_ax;
-        let dv2_cq_link3_fby = 0.09744 * cq_link3_wx - 0.09744 * dv2_cq_link3_dwz
-            + 4.8 * dv2_cq_link3_ay - 0.672 * cq_link3_wz;
-        let dv2_cq_link3_fbz = 0.672 * cq_link3_wy;
-        let dv2_cq_link3_fx = dv2_cq_link4_rfx + dv2_cq_link3_fbx;
-        let dv2_cq_link3_fy = dv2_cq_link4_rfy + dv2_cq_link3_fby;
-        let dv2_cq_link3_fz = dv2_cq_link4_fy + dv2_cq_link3_fbz;
-        let dv2_cq_link3_nx = c_q4 * dv2_cq_link4_nx - cq_link3_iwz
-            + s_q4 * dv2_cq_link4_nz - 0.4318 * dv2_cq_link4_rfy
-            - 0.07 * dv2_cq_link3_fby - 0.0141 * dv2_cq_link3_fbz + 0.152 * cq_link3_wz;
-        let dv2_cq_link3_ny = s_q4 * dv2_cq_link4_nx - c_q4 * dv2_cq_link4_nz
-            + 0.4318 * dv2_cq_link4_rfx + 0.07 * dv2_cq_link3_fbx
-            + 0.0203 * dv2_cq_link3_fbz;
-        let dv2_cq_link3_nz = cq_link3_iwx - 0.086 * cq_link3_wx + dv2_cq_link4_ny
-            + 0.0125 * dv2_cq_link3_dwz + 0.0141 * dv2_cq_link3_fbx
-            - 0.0203 * dv2_cq_link3_fby;
-        let dv2_cq_link3_rfy = s_q3 * dv2_cq_link3_fx + c_q3 * dv2_cq_link3_fz;
-        let dv2_cq_link3_rfz = -dv2_cq_link3_fy;
-        let dv2_cq_link3_mx = dv2_cq_link3_nx - 0.15005 * dv2_cq_link3_fz;
-        let dv2_cq_link3_my = dv2_cq_link3_ny - 0.0203 * dv2_cq_link3_fz;
-        let dv2_cq_link3_mz = dv2_cq_link3_nz + 0.15005 * dv2_cq_link3_fx
-            + 0.0203 * dv2_cq_link3_fy;
-        let dv2_cq_link2_nx = c_q3 * dv2_cq_link3_mx - s_q3 * dv2_cq_link3_mz;
-        let dv2_cq_link2_ny = s_q3 * dv2_cq_link3_mx + c_q3 * dv2_cq_link3_mz;
-        let dv2_cq_link2_nz = -dv2_cq_link3_my;
-        let dv2_cq_link2_my = dv2_cq_link2_ny - 0.4318 * dv2_cq_link3_rfz;
-        let dv2_cq_link1_ny = s_q2 * dv2_cq_link2_nx + c_q2 * dv2_cq_link2_my;
-        let dv3_cq_link4_dwx = -cq_link4_wz;
-        let dv3_cq_link5_wx = s_q5;
-        let dv3_cq_link5_wz = c_q5;
-        let dv3_cq_link5_dwx = c_q5 * dv3_cq_link4_dwx + q5_d * dv3_cq_link5_wz;
-        let dv3_cq_link5_dwy = -cq_link4_wx;
-        let dv3_cq_link5_dwz = -s_q5 * dv3_cq_link4_dwx - q5_d * dv3_cq_link5_wx;
-        let dv3_cq_link6_wx = c_q6 * dv3_cq_link5_wx;
-        let dv3_cq_link6_wy = -s_q6 * dv3_cq_link5_wx;
-        let dv3_cq_link6_dwx = c_q6 * dv3_cq_link5_dwx + s_q6 * dv3_cq_link5_dwy
-            + q6_d * dv3_cq_link6_wy;
-        let dv3_cq_link6_dwy = c_q6 * dv3_cq_link5_dwy - s_q6 * dv3_cq_link5_dwx
-            - q6_d * dv3_cq_link6_wx;
-        let dv3_cq_link6_fbx = 0.00288 * cq_link6_wz * dv3_cq_link6_wx
-            + 0.00288 * cq_link6_wx * dv3_cq_link5_wz + 0.00288 * dv3_cq_link6_dwy;
-        let dv3_cq_link6_fby = 0.00288 * cq_link6_wz * dv3_cq_link6_wy
-            + 0.00288 * cq_link6_wy * dv3_cq_link5_wz - 0.00288 * dv3_cq_link6_dwx;
-        let dv3_cq_link6_fbz = -0.00576 * cq_link6_wx * dv3_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv3_cq_link6_wy;
-        let dv3_cq_link6_iwx = 0.00015 * dv3_cq_link6_wx;
-        let dv3_cq_link6_iwy = 0.00015 * dv3_cq_link6_wy;
-        let dv3_cq_link6_iwz = 4e-5 * dv3_cq_link5_wz;
-        let dv3_cq_link6_nx = cq_link6_iwz * dv3_cq_link6_wy
-            - cq_link6_iwy * dv3_cq_link5_wz + 0.00015 * dv3_cq_link6_dwx
-            - 0.032 * dv3_cq_link6_fby - cq_link6_wz * dv3_cq_link6_iwy
-            + cq_link6_wy * dv3_cq_link6_iwz;
-        let dv3_cq_link6_ny = cq_link6_iwx * dv3_cq_link5_wz
-            - cq_link6_iwz * dv3_cq_link6_wx + 0.00015 * dv3_cq_link6_dwy
-            + 0.032 * dv3_cq_link6_fbx + cq_link6_wz * dv3_cq_link6_iwx
-            - cq_link6_wx * dv3_cq_link6_iwz;
-        let dv3_cq_link6_nz = 4e-5 * dv3_cq_link5_dwz + cq_link6_iwy * dv3_cq_link6_wx
-            - cq_link6_iwx * dv3_cq_link6_wy - cq_link6_wy * dv3_cq_link6_iwx
-            + cq_link6_wx * dv3_cq_link6_iwy;
-        let dv3_cq_link6_rfx = c_q6 * dv3_cq_link6_fbx - s_q6 * dv3_cq_link6_fby;
-        let dv3_cq_link6_rfy = s_q6 * dv3_cq_link6_fbx + c_q6 * dv3_cq_link6_fby;
-        let dv3_cq_link5_iwx = 0.0003 * dv3_cq_link5_wx;
-        let dv3_cq_link5_iwz = 0.0003 * dv3_cq_link5_wz;
-        let dv3_cq_link5_nx = 0.0003 * dv3_cq_link5_dwx - cq_link5_iwy * dv3_cq_link5_wz
-            + c_q6 * dv3_cq_link6_nx - s_q6 * dv3_cq_link6_ny
-            + cq_link5_wy * dv3_cq_link5_iwz;
-        let dv3_cq_link5_ny = cq_link5_iwx * dv3_cq_link5_wz
-            - cq_link5_iwz * dv3_cq_link5_wx + 0.0004 * dv3_cq_link5_dwy
-            + s_q6 * dv3_cq_link6_nx + c_q6 * dv3_cq_link6_ny
-            + cq_link5_wz * dv3_cq_link5_iwx - cq_link5_wx * dv3_cq_link5_iwz;
-        let dv3_cq_link5_nz = dv3_cq_link6_nz + cq_link5_iwy * dv3_cq_link5_wx
-            + 0.0003 * dv3_cq_link5_dwz - cq_link5_wy * dv3_cq_link5_iwx;
-        let dv3_cq_link5_rfx = c_q5 * dv3_cq_link6_rfx - s_q5 * dv3_cq_link6_fbz;
-        let dv3_cq_link5_rfy = s_q5 * dv3_cq_link6_rfx + c_q5 * dv3_cq_link6_fbz;
-        let dv3_cq_link5_rfz = -dv3_cq_link6_rfy;
-        let dv3_cq_link4_fbz = 0.01558 * cq_link4_wz + 0.01558 * dv3_cq_link4_dwx;
-        let dv3_cq_link4_fz = dv3_cq_link5_rfz + dv3_cq_link4_fbz;
-        let dv3_cq_link4_nx = cq_link4_iwz + 0.0018 * dv3_cq_link4_dwx
-            + c_q5 * dv3_cq_link5_nx - s_q5 * dv3_cq_link5_nz + 0.019 * dv3_cq_link4_fbz
+        let tv1_cq_link3_rfy = s_q3 * tv1_cq_link3_fx + c_q3 * tv1_cq_link3_fz;
+        let tv1_cq_link3_rfz = -tv1_cq_link3_fy;
+        let tv1_cq_link3_mx = tv1_cq_link3_nx - 0.15005 * tv1_cq_link3_fz;
+        let tv1_cq_link3_my = tv1_cq_link3_ny - 0.0203 * tv1_cq_link3_fz;
+        let tv1_cq_link3_mz = tv1_cq_link3_nz + 0.15005 * tv1_cq_link3_fx
+            + 0.0203 * tv1_cq_link3_fy;
+        let tv1_cq_link2_fbx = 12.66024 * q2_d + 3.9585 * cq_link2_wx
+            + 3.9585 * tv1_cq_link2_dwy + 17.4 * tv1_cq_link2_ax;
+        let tv1_cq_link2_fby = -0.2088 * q2_d;
+        let tv1_cq_link2_fbz = 6.33012 * tv1_cq_link2_dwy - 6.33012 * cq_link2_wx
+            + 17.4 * tv1_cq_link2_az + 0.2088 * cq_link2_wy;
+        let tv1_cq_link2_fy = tv1_cq_link3_rfy + tv1_cq_link2_fby;
+        let tv1_cq_link2_fz = tv1_cq_link3_rfz + tv1_cq_link2_fbz;
+        let tv1_cq_link2_nx = c_q3 * tv1_cq_link3_mx - cq_link2_iwy
+            - s_q3 * tv1_cq_link3_mz - 0.2275 * tv1_cq_link2_fby
+            + 0.006 * tv1_cq_link2_fbz + 0.669 * cq_link2_wy;
+        let tv1_cq_link2_ny = cq_link2_iwx + 0.524 * tv1_cq_link2_dwy
+            + s_q3 * tv1_cq_link3_mx + c_q3 * tv1_cq_link3_mz + 0.2275 * tv1_cq_link2_fbx
+            + 0.3638 * tv1_cq_link2_fbz - 0.539 * cq_link2_wx;
+        let tv1_cq_link2_nz = -tv1_cq_link3_my - 0.006 * tv1_cq_link2_fbx
+            - 0.3638 * tv1_cq_link2_fby;
+        let tv1_cq_link2_my = tv1_cq_link2_ny - 0.4318 * tv1_cq_link2_fz;
+        let tv1_cq_link1_ny = s_q2 * tv1_cq_link2_nx + c_q2 * tv1_cq_link2_my;
+        // tv2_: Newton-Euler tangents along the rate of q3
+        let tv2_cq_link3_dwz = -cq_link3_wx;
+        let tv2_cq_link3_ax = 0.0406 * cq_link3_wy + 0.15005 * cq_link3_wx
+            + 0.15005 * tv2_cq_link3_dwz;
+        let tv2_cq_link3_ay = 0.0203 * tv2_cq_link3_dwz - 0.0203 * cq_link3_wx;
+        let tv2_cq_link4_wx = -s_q4;
+        let tv2_cq_link4_wz = c_q4;
+        let tv2_cq_link4_dwx = c_q4 * cq_link3_wz - q4_d * tv2_cq_link4_wz;
+        let tv2_cq_link4_dwz = s_q4 * cq_link3_wz + q4_d * tv2_cq_link4_wx;
+        let tv2_cq_link4_uy = tv2_cq_link3_ay - 0.8636 * cq_link3_wz;
+        let tv2_cq_link4_uz = 0.8636 * cq_link3_wy;
+        let tv2_cq_link4_ax = c_q4 * tv2_cq_link3_ax + s_q4 * tv2_cq_link4_uy;
+        let tv2_cq_link4_az = s_q4 * tv2_cq_link3_ax - c_q4 * tv2_cq_link4_uy;
+        let tv2_cq_link5_wx = c_q5 * tv2_cq_link4_wx;
+        let tv2_cq_link5_wy = -tv2_cq_link4_wz;
+        let tv2_cq_link5_wz = -s_q5 * tv2_cq_link4_wx;
+        let tv2_cq_link5_dwx = s_q5 * tv2_cq_link3_dwz + c_q5 * tv2_cq_link4_dwx
+            + q5_d * tv2_cq_link5_wz;
+        let tv2_cq_link5_dwy = -tv2_cq_link4_dwz;
+        let tv2_cq_link5_dwz = c_q5 * tv2_cq_link3_dwz - s_q5 * tv2_cq_link4_dwx
+            - q5_d * tv2_cq_link5_wx;
+        let tv2_cq_link5_ax = s_q5 * tv2_cq_link4_uz + c_q5 * tv2_cq_link4_ax;
+        let tv2_cq_link5_ay = -tv2_cq_link4_az;
+        let tv2_cq_link5_az = c_q5 * tv2_cq_link4_uz - s_q5 * tv2_cq_link4_ax;
+        let tv2_cq_link6_wx = c_q6 * tv2_cq_link5_wx + s_q6 * tv2_cq_link5_wy;
+        let tv2_cq_link6_wy = c_q6 * tv2_cq_link5_wy - s_q6 * tv2_cq_link5_wx;
+        let tv2_cq_link6_dwx = c_q6 * tv2_cq_link5_dwx + s_q6 * tv2_cq_link5_dwy
+            + q6_d * tv2_cq_link6_wy;
+        let tv2_cq_link6_dwy = c_q6 * tv2_cq_link5_dwy - s_q6 * tv2_cq_link5_dwx
+            - q6_d * tv2_cq_link6_wx;
+        let tv2_cq_link6_ax = c_q6 * tv2_cq_link5_ax + s_q6 * tv2_cq_link5_ay;
+        let tv2_cq_link6_ay = c_q6 * tv2_cq_link5_ay - s_q6 * tv2_cq_link5_ax;
+        let tv2_cq_link6_fbx = 0.00288 * cq_link6_wz * tv2_cq_link6_wx
+            + 0.00288 * cq_link6_wx * tv2_cq_link5_wz + 0.00288 * tv2_cq_link6_dwy
+            + 0.09 * tv2_cq_link6_ax;
+        let tv2_cq_link6_fby = 0.00288 * cq_link6_wz * tv2_cq_link6_wy
+            + 0.00288 * cq_link6_wy * tv2_cq_link5_wz - 0.00288 * tv2_cq_link6_dwx
+            + 0.09 * tv2_cq_link6_ay;
+        let tv2_cq_link6_fbz = 0.09 * tv2_cq_link5_az
+            - 0.00576 * cq_link6_wx * tv2_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv2_cq_link6_wy;
+        let tv2_cq_link6_iwx = 0.00015 * tv2_cq_link6_wx;
+        let tv2_cq_link6_iwy = 0.00015 * tv2_cq_link6_wy;
+        let tv2_cq_link6_iwz = 4e-5 * tv2_cq_link5_wz;
+        let tv2_cq_link6_nx = cq_link6_iwz * tv2_cq_link6_wy
+            - cq_link6_iwy * tv2_cq_link5_wz + 0.00015 * tv2_cq_link6_dwx
+            - 0.032 * tv2_cq_link6_fby - cq_link6_wz * tv2_cq_link6_iwy
+            + cq_link6_wy * tv2_cq_link6_iwz;
+        let tv2_cq_link6_ny = cq_link6_iwx * tv2_cq_link5_wz
+            - cq_link6_iwz * tv2_cq_link6_wx + 0.00015 * tv2_cq_link6_dwy
+            + 0.032 * tv2_cq_link6_fbx + cq_link6_wz * tv2_cq_link6_iwx
+            - cq_link6_wx * tv2_cq_link6_iwz;
+        let tv2_cq_link6_nz = 4e-5 * tv2_cq_link5_dwz + cq_link6_iwy * tv2_cq_link6_wx
+            - cq_link6_iwx * tv2_cq_link6_wy - cq_link6_wy * tv2_cq_link6_iwx
+            + cq_link6_wx * tv2_cq_link6_iwy;
+        let tv2_cq_link6_rfx = c_q6 * tv2_cq_link6_fbx - s_q6 * tv2_cq_link6_fby;
+        let tv2_cq_link6_rfy = s_q6 * tv2_cq_link6_fbx + c_q6 * tv2_cq_link6_fby;
+        let tv2_cq_link5_fbx = 0.34 * tv2_cq_link5_ax;
+        let tv2_cq_link5_fby = 0.34 * tv2_cq_link5_ay;
+        let tv2_cq_link5_fbz = 0.34 * tv2_cq_link5_az;
+        let tv2_cq_link5_iwx = 0.0003 * tv2_cq_link5_wx;
+        let tv2_cq_link5_iwy = 0.0004 * tv2_cq_link5_wy;
+        let tv2_cq_link5_iwz = 0.0003 * tv2_cq_link5_wz;
+        let tv2_cq_link5_fx = tv2_cq_link6_rfx + tv2_cq_link5_fbx;
+        let tv2_cq_link5_fy = tv2_cq_link6_rfy + tv2_cq_link5_fby;
+        let tv2_cq_link5_fz = tv2_cq_link6_fbz + tv2_cq_link5_fbz;
+        let tv2_cq_link5_nx = cq_link5_iwz * tv2_cq_link5_wy
+            - cq_link5_iwy * tv2_cq_link5_wz + 0.0003 * tv2_cq_link5_dwx
+            + c_q6 * tv2_cq_link6_nx - s_q6 * tv2_cq_link6_ny
+            - cq_link5_wz * tv2_cq_link5_iwy + cq_link5_wy * tv2_cq_link5_iwz;
+        let tv2_cq_link5_ny = cq_link5_iwx * tv2_cq_link5_wz
+            - cq_link5_iwz * tv2_cq_link5_wx + 0.0004 * tv2_cq_link5_dwy
+            + s_q6 * tv2_cq_link6_nx + c_q6 * tv2_cq_link6_ny
+            + cq_link5_wz * tv2_cq_link5_iwx - cq_link5_wx * tv2_cq_link5_iwz;
+        let tv2_cq_link5_nz = tv2_cq_link6_nz + cq_link5_iwy * tv2_cq_link5_wx
+            - cq_link5_iwx * tv2_cq_link5_wy + 0.0003 * tv2_cq_link5_dwz
+            - cq_link5_wy * tv2_cq_link5_iwx + cq_link5_wx * tv2_cq_link5_iwy;
+        let tv2_cq_link5_rfx = c_q5 * tv2_cq_link5_fx - s_q5 * tv2_cq_link5_fz;
+        let tv2_cq_link5_rfy = s_q5 * tv2_cq_link5_fx + c_q5 * tv2_cq_link5_fz;
+        let tv2_cq_link5_rfz = -tv2_cq_link5_fy;
+        let tv2_cq_link4_fbx = 0.01558 * cq_link4_wy * tv2_cq_link4_wx
+            - 0.01558 * tv2_cq_link4_dwz + 0.82 * tv2_cq_link4_ax;
+        let tv2_cq_link4_fby = 0.82 * tv2_cq_link4_uz
+            - 0.03116 * cq_link4_wx * tv2_cq_link4_wx
+            - 0.03116 * cq_link4_wz * tv2_cq_link4_wz;
+        let tv2_cq_link4_fbz = 0.01558 * cq_link4_wy * tv2_cq_link4_wz
+            + 0.01558 * tv2_cq_link4_dwx + 0.82 * tv2_cq_link4_az;
+        let tv2_cq_link4_iwx = 0.0018 * tv2_cq_link4_wx;
+        let tv2_cq_link4_iwz = 0.0018 * tv2_cq_link4_wz;
+        let tv2_cq_link4_fx = tv2_cq_link5_rfx + tv2_cq_link4_fbx;
+        let tv2_cq_link4_fy = tv2_cq_link5_rfy + tv2_cq_link4_fby;
+        let tv2_cq_link4_fz = tv2_cq_link5_rfz + tv2_cq_link4_fbz;
+        let tv2_cq_link4_nx = 0.0018 * tv2_cq_link4_dwx - cq_link4_iwy * tv2_cq_link4_wz
+            + c_q5 * tv2_cq_link5_nx - s_q5 * tv2_cq_link5_nz + 0.019 * tv2_cq_link4_fbz
+            + cq_link4_wy * tv2_cq_link4_iwz;
+        let tv2_cq_link4_ny = 0.0013 * tv2_cq_link3_dwz - cq_link4_iwz * tv2_cq_link4_wx
+            + cq_link4_iwx * tv2_cq_link4_wz + s_q5 * tv2_cq_link5_nx
+            + c_q5 * tv2_cq_link5_nz + cq_link4_wz * tv2_cq_link4_iwx
+            - cq_link4_wx * tv2_cq_link4_iwz;
+        let tv2_cq_link4_nz = cq_link4_iwy * tv2_cq_link4_wx + 0.0018 * tv2_cq_link4_dwz
+            - tv2_cq_link5_ny - 0.019 * tv2_cq_link4_fbx
+            - cq_link4_wy * tv2_cq_link4_iwx;
+        let tv2_cq_link4_rfx = c_q4 * tv2_cq_link4_fx + s_q4 * tv2_cq_link4_fz;
+        let tv2_cq_link4_rfy = s_q4 * tv2_cq_link4_fx - c_q4 * tv2_cq_link4_fz;
+        let tv2_cq_link3_fbx = 0.06768 * cq_link3_wx - 0.19488 * cq_link3_wy
+            + 0.06768 * tv2_cq_link3_dwz + 4.8 * tv2_cq_link3_ax;
+        let tv2_cq_link3_fby = 0.09744 * cq_link3_wx - 0.09744 * tv2_cq_link3_dwz
+            + 4.8 * tv2_cq_link3_ay - 0.672 * cq_link3_wz;
+        let tv2_cq_link3_fbz = 0.672 * cq_link3_wy;
+        let tv2_cq_link3_fx = tv2_cq_link4_rfx + tv2_cq_link3_fbx;
+        let tv2_cq_link3_fy = tv2_cq_link4_rfy + tv2_cq_link3_fby;
+        let tv2_cq_link3_fz = tv2_cq_link4_fy + tv2_cq_link3_fbz;
+        let tv2_cq_link3_nx = c_q4 * tv2_cq_link4_nx - cq_link3_iwz
+            + s_q4 * tv2_cq_link4_nz - 0.4318 * tv2_cq_link4_rfy
+            - 0.07 * tv2_cq_link3_fby - 0.0141 * tv2_cq_link3_fbz + 0.152 * cq_link3_wz;
+        let tv2_cq_link3_ny = s_q4 * tv2_cq_link4_nx - c_q4 * tv2_cq_link4_nz
+            + 0.4318 * tv2_cq_link4_rfx + 0.07 * tv2_cq_link3_fbx
+            + 0.0203 * tv2_cq_link3_fbz;
+        let tv2_cq_link3_nz = cq_link3_iwx - 0.086 * cq_link3_wx + tv2_cq_link4_ny
+            + 0.0125 * tv2_cq_link3_dwz + 0.0141 * tv2_cq_link3_fbx
+            - 0.0203 * tv2_cq_link3_fby;
+        let tv2_cq_link3_rfy = s_q3 * tv2_cq_link3_fx + c_q3 * tv2_cq_link3_fz;
+        let tv2_cq_link3_rfz = -tv2_cq_link3_fy;
+        let tv2_cq_link3_mx = tv2_cq_link3_nx - 0.15005 * tv2_cq_link3_fz;
+        let tv2_cq_link3_my = tv2_cq_link3_ny - 0.0203 * tv2_cq_link3_fz;
+        let tv2_cq_link3_mz = tv2_cq_link3_nz + 0.15005 * tv2_cq_link3_fx
+            + 0.0203 * tv2_cq_link3_fy;
+        let tv2_cq_link2_nx = c_q3 * tv2_cq_link3_mx - s_q3 * tv2_cq_link3_mz;
+        let tv2_cq_link2_ny = s_q3 * tv2_cq_link3_mx + c_q3 * tv2_cq_link3_mz;
+        let tv2_cq_link2_nz = -tv2_cq_link3_my;
+        let tv2_cq_link2_my = tv2_cq_link2_ny - 0.4318 * tv2_cq_link3_rfz;
+        let tv2_cq_link1_ny = s_q2 * tv2_cq_link2_nx + c_q2 * tv2_cq_link2_my;
+        // tv3_: Newton-Euler tangents along the rate of q4
+        let tv3_cq_link4_dwx = -cq_link4_wz;
+        let tv3_cq_link5_wx = s_q5;
+        let tv3_cq_link5_wz = c_q5;
+        let tv3_cq_link5_dwx = c_q5 * tv3_cq_link4_dwx + q5_d * tv3_cq_link5_wz;
+        let tv3_cq_link5_dwy = -cq_link4_wx;
+        let tv3_cq_link5_dwz = -s_q5 * tv3_cq_link4_dwx - q5_d * tv3_cq_link5_wx;
+        let tv3_cq_link6_wx = c_q6 * tv3_cq_link5_wx;
+        let tv3_cq_link6_wy = -s_q6 * tv3_cq_link5_wx;
+        let tv3_cq_link6_dwx = c_q6 * tv3_cq_link5_dwx + s_q6 * tv3_cq_link5_dwy
+            + q6_d * tv3_cq_link6_wy;
+        let tv3_cq_link6_dwy = c_q6 * tv3_cq_link5_dwy - s_q6 * tv3_cq_link5_dwx
+            - q6_d * tv3_cq_link6_wx;
+        let tv3_cq_link6_fbx = 0.00288 * cq_link6_wz * tv3_cq_link6_wx
+            + 0.00288 * cq_link6_wx * tv3_cq_link5_wz + 0.00288 * tv3_cq_link6_dwy;
+        let tv3_cq_link6_fby = 0.00288 * cq_link6_wz * tv3_cq_link6_wy
+            + 0.00288 * cq_link6_wy * tv3_cq_link5_wz - 0.00288 * tv3_cq_link6_dwx;
+        let tv3_cq_link6_fbz = -0.00576 * cq_link6_wx * tv3_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv3_cq_link6_wy;
+        let tv3_cq_link6_iwx = 0.00015 * tv3_cq_link6_wx;
+        let tv3_cq_link6_iwy = 0.00015 * tv3_cq_link6_wy;
+        let tv3_cq_link6_iwz = 4e-5 * tv3_cq_link5_wz;
+        let tv3_cq_link6_nx = cq_link6_iwz * tv3_cq_link6_wy
+            - cq_link6_iwy * tv3_cq_link5_wz + 0.00015 * tv3_cq_link6_dwx
+            - 0.032 * tv3_cq_link6_fby - cq_link6_wz * tv3_cq_link6_iwy
+            + cq_link6_wy * tv3_cq_link6_iwz;
+        let tv3_cq_link6_ny = cq_link6_iwx * tv3_cq_link5_wz
+            - cq_link6_iwz * tv3_cq_link6_wx + 0.00015 * tv3_cq_link6_dwy
+            + 0.032 * tv3_cq_link6_fbx + cq_link6_wz * tv3_cq_link6_iwx
+            - cq_link6_wx * tv3_cq_link6_iwz;
+        let tv3_cq_link6_nz = 4e-5 * tv3_cq_link5_dwz + cq_link6_iwy * tv3_cq_link6_wx
+            - cq_link6_iwx * tv3_cq_link6_wy - cq_link6_wy * tv3_cq_link6_iwx
+            + cq_link6_wx * tv3_cq_link6_iwy;
+        let tv3_cq_link6_rfx = c_q6 * tv3_cq_link6_fbx - s_q6 * tv3_cq_link6_fby;
+        let tv3_cq_link6_rfy = s_q6 * tv3_cq_link6_fbx + c_q6 * tv3_cq_link6_fby;
+        let tv3_cq_link5_iwx = 0.0003 * tv3_cq_link5_wx;
+        let tv3_cq_link5_iwz = 0.0003 * tv3_cq_link5_wz;
+        let tv3_cq_link5_nx = 0.0003 * tv3_cq_link5_dwx - cq_link5_iwy * tv3_cq_link5_wz
+            + c_q6 * tv3_cq_link6_nx - s_q6 * tv3_cq_link6_ny
+            + cq_link5_wy * tv3_cq_link5_iwz;
+        let tv3_cq_link5_ny = cq_link5_iwx * tv3_cq_link5_wz
+            - cq_link5_iwz * tv3_cq_link5_wx + 0.0004 * tv3_cq_link5_dwy
+            + s_q6 * tv3_cq_link6_nx + c_q6 * tv3_cq_link6_ny
+            + cq_link5_wz * tv3_cq_link5_iwx - cq_link5_wx * tv3_cq_link5_iwz;
+        let tv3_cq_link5_nz = tv3_cq_link6_nz + cq_link5_iwy * tv3_cq_link5_wx
+            + 0.0003 * tv3_cq_link5_dwz - cq_link5_wy * tv3_cq_link5_iwx;
+        let tv3_cq_link5_rfx = c_q5 * tv3_cq_link6_rfx - s_q5 * tv3_cq_link6_fbz;
+        let tv3_cq_link5_rfy = s_q5 * tv3_cq_link6_rfx + c_q5 * tv3_cq_link6_fbz;
+        let tv3_cq_link5_rfz = -tv3_cq_link6_rfy;
+        let tv3_cq_link4_fbz = 0.01558 * cq_link4_wz + 0.01558 * tv3_cq_link4_dwx;
+        let tv3_cq_link4_fz = tv3_cq_link5_rfz + tv3_cq_link4_fbz;
+        let tv3_cq_link4_nx = cq_link4_iwz + 0.0018 * tv3_cq_link4_dwx
+            + c_q5 * tv3_cq_link5_nx - s_q5 * tv3_cq_link5_nz + 0.019 * tv3_cq_link4_fbz
             - 0.0013 * cq_link4_wz;
-        let dv3_cq_link4_ny = s_q5 * dv3_cq_link5_nx + c_q5 * dv3_cq_link5_nz;
-        let dv3_cq_link4_nz = 0.0031 * cq_link4_wx - cq_link4_iwx - dv3_cq_link5_ny;
-        let dv3_cq_link4_rfx = c_q4 * dv3_cq_link5_rfx + s_q4 * dv3_cq_link4_fz;
-        let dv3_cq_link4_rfy = s_q4 * dv3_cq_link5_rfx - c_q4 * dv3_cq_link4_fz;
-        let dv3_cq_link3_nx = c_q4 * dv3_cq_link4_nx + s_q4 * dv3_cq_link4_nz
-            - 0.4318 * dv3_cq_link4_rfy;
-        let dv3_cq_link3_ny = s_q4 * dv3_cq_link4_nx - c_q4 * dv3_cq_link4_nz
-            + 0.4318 * dv3_cq_link4_rfx;
-        let dv3_cq_link3_rfy = s_q3 * dv3_cq_link4_rfx + c_q3 * dv3_cq_link5_rfy;
-        let dv3_cq_link3_rfz = -dv3_cq_link4_rfy;
-        let dv3_cq_link3_mx = dv3_cq_link3_nx - 0.15005 * dv3_cq_link5_rfy;
-        let dv3_cq_link3_my = dv3_cq_link3_ny - 0.0203 * dv3_cq_link5_rfy;
-        let dv3_cq_link3_mz = dv3_cq_link4_ny + 0.15005 * dv3_cq_link4_rfx
-            + 0.0203 * dv3_cq_link4_rfy;
-        let dv3_cq_link2_nx = c_q3 * dv3_cq_link3_mx - s_q3 * dv3_cq_link3_mz;
-        let dv3_cq_link2_ny = s_q3 * dv3_cq_link3_mx + c_q3 * dv3_cq_link3_mz;
-        let dv3_cq_link2_nz = -dv3_cq_link3_my;
-        let dv3_cq_link2_my = dv3_cq_link2_ny - 0.4318 * dv3_cq_link3_rfz;
-        let dv3_cq_link1_ny = s_q2 * dv3_cq_link2_nx + c_q2 * dv3_cq_link2_my;
-        let dv4_cq_link5_dwz = -cq_link5_wx;
-        let dv4_cq_link6_wx = -s_q6;
-        let dv4_cq_link6_wy = -c_q6;
-        let dv4_cq_link6_dwx = c_q6 * cq_link5_wz + q6_d * dv4_cq_link6_wy;
-        let dv4_cq_link6_dwy = -s_q6 * cq_link5_wz - q6_d * dv4_cq_link6_wx;
-        let dv4_cq_link6_fbx = 0.00288 * cq_link6_wz * dv4_cq_link6_wx
-            + 0.00288 * dv4_cq_link6_dwy;
-        let dv4_cq_link6_fby = 0.00288 * cq_link6_wz * dv4_cq_link6_wy
-            - 0.00288 * dv4_cq_link6_dwx;
-        let dv4_cq_link6_fbz = -0.00576 * cq_link6_wx * dv4_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv4_cq_link6_wy;
-        let dv4_cq_link6_iwx = 0.00015 * dv4_cq_link6_wx;
-        let dv4_cq_link6_iwy = 0.00015 * dv4_cq_link6_wy;
-        let dv4_cq_link6_nx = cq_link6_iwz * dv4_cq_link6_wy + 0.00015 * dv4_cq_link6_dwx
-            - 0.032 * dv4_cq_link6_fby - cq_link6_wz * dv4_cq_link6_iwy;
-        let dv4_cq_link6_ny = 0.00015 * dv4_cq_link6_dwy - cq_link6_iwz * dv4_cq_link6_wx
-            + 0.032 * dv4_cq_link6_fbx + cq_link6_wz * dv4_cq_link6_iwx;
-        let dv4_cq_link6_nz = 4e-5 * dv4_cq_link5_dwz + cq_link6_iwy * dv4_cq_link6_wx
-            - cq_link6_iwx * dv4_cq_link6_wy - cq_link6_wy * dv4_cq_link6_iwx
-            + cq_link6_wx * dv4_cq_link6_iwy;
-        let dv4_cq_link6_rfx = c_q6 * dv4_cq_link6_fbx - s_q6 * dv4_cq_link6_fby;
-        let dv4_cq_link6_rfy = s_q6 * dv4_cq_link6_fbx + c_q6 * dv4_cq_link6_fby;
-        let dv4_cq_link5_nx = c_q6 * dv4_cq_link6_nx - cq_link5_iwz
-            - s_q6 * dv4_cq_link6_ny + 0.0007 * cq_link5_wz;
-        let dv4_cq_link5_ny = s_q6 * dv4_cq_link6_nx + c_q6 * dv4_cq_link6_ny;
-        let dv4_cq_link5_nz = cq_link5_iwx + dv4_cq_link6_nz + 0.0003 * dv4_cq_link5_dwz
+        let tv3_cq_link4_ny = s_q5 * tv3_cq_link5_nx + c_q5 * tv3_cq_link5_nz;
+        let tv3_cq_link4_nz = 0.0031 * cq_link4_wx - cq_link4_iwx - tv3_cq_link5_ny;
+        let tv3_cq_link4_rfx = c_q4 * tv3_cq_link5_rfx + s_q4 * tv3_cq_link4_fz;
+        let tv3_cq_link4_rfy = s_q4 * tv3_cq_link5_rfx - c_q4 * tv3_cq_link4_fz;
+        let tv3_cq_link3_nx = c_q4 * tv3_cq_link4_nx + s_q4 * tv3_cq_link4_nz
+            - 0.4318 * tv3_cq_link4_rfy;
+        let tv3_cq_link3_ny = s_q4 * tv3_cq_link4_nx - c_q4 * tv3_cq_link4_nz
+            + 0.4318 * tv3_cq_link4_rfx;
+        let tv3_cq_link3_rfy = s_q3 * tv3_cq_link4_rfx + c_q3 * tv3_cq_link5_rfy;
+        let tv3_cq_link3_rfz = -tv3_cq_link4_rfy;
+        let tv3_cq_link3_mx = tv3_cq_link3_nx - 0.15005 * tv3_cq_link5_rfy;
+        let tv3_cq_link3_my = tv3_cq_link3_ny - 0.0203 * tv3_cq_link5_rfy;
+        let tv3_cq_link3_mz = tv3_cq_link4_ny + 0.15005 * tv3_cq_link4_rfx
+            + 0.0203 * tv3_cq_link4_rfy;
+        let tv3_cq_link2_nx = c_q3 * tv3_cq_link3_mx - s_q3 * tv3_cq_link3_mz;
+        let tv3_cq_link2_ny = s_q3 * tv3_cq_link3_mx + c_q3 * tv3_cq_link3_mz;
+        let tv3_cq_link2_nz = -tv3_cq_link3_my;
+        let tv3_cq_link2_my = tv3_cq_link2_ny - 0.4318 * tv3_cq_link3_rfz;
+        let tv3_cq_link1_ny = s_q2 * tv3_cq_link2_nx + c_q2 * tv3_cq_link2_my;
+        // tv4_: Newton-Euler tangents along the rate of q5
+        let tv4_cq_link5_dwz = -cq_link5_wx;
+        let tv4_cq_link6_wx = -s_q6;
+        let tv4_cq_link6_wy = -c_q6;
+        let tv4_cq_link6_dwx = c_q6 * cq_link5_wz + q6_d * tv4_cq_link6_wy;
+        let tv4_cq_link6_dwy = -s_q6 * cq_link5_wz - q6_d * tv4_cq_link6_wx;
+        let tv4_cq_link6_fbx = 0.00288 * cq_link6_wz * tv4_cq_link6_wx
+            + 0.00288 * tv4_cq_link6_dwy;
+        let tv4_cq_link6_fby = 0.00288 * cq_link6_wz * tv4_cq_link6_wy
+            - 0.00288 * tv4_cq_link6_dwx;
+        let tv4_cq_link6_fbz = -0.00576 * cq_link6_wx * tv4_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv4_cq_link6_wy;
+        let tv4_cq_link6_iwx = 0.00015 * tv4_cq_link6_wx;
+        let tv4_cq_link6_iwy = 0.00015 * tv4_cq_link6_wy;
+        let tv4_cq_link6_nx = cq_link6_iwz * tv4_cq_link6_wy + 0.00015 * tv4_cq_link6_dwx
+            - 0.032 * tv4_cq_link6_fby - cq_link6_wz * tv4_cq_link6_iwy;
+        let tv4_cq_link6_ny = 0.00015 * tv4_cq_link6_dwy - cq_link6_iwz * tv4_cq_link6_wx
+            + 0.032 * tv4_cq_link6_fbx + cq_link6_wz * tv4_cq_link6_iwx;
+        let tv4_cq_link6_nz = 4e-5 * tv4_cq_link5_dwz + cq_link6_iwy * tv4_cq_link6_wx
+            - cq_link6_iwx * tv4_cq_link6_wy - cq_link6_wy * tv4_cq_link6_iwx
+            + cq_link6_wx * tv4_cq_link6_iwy;
+        let tv4_cq_link6_rfx = c_q6 * tv4_cq_link6_fbx - s_q6 * tv4_cq_link6_fby;
+        let tv4_cq_link6_rfy = s_q6 * tv4_cq_link6_fbx + c_q6 * tv4_cq_link6_fby;
+        let tv4_cq_link5_nx = c_q6 * tv4_cq_link6_nx - cq_link5_iwz
+            - s_q6 * tv4_cq_link6_ny + 0.0007 * cq_link5_wz;
+        let tv4_cq_link5_ny = s_q6 * tv4_cq_link6_nx + c_q6 * tv4_cq_link6_ny;
+        let tv4_cq_link5_nz = cq_link5_iwx + tv4_cq_link6_nz + 0.0003 * tv4_cq_link5_dwz
             - 0.0004 * cq_link5_wx;
-        let dv4_cq_link5_rfx = c_q5 * dv4_cq_link6_rfx - s_q5 * dv4_cq_link6_fbz;
-        let dv4_cq_link5_rfy = s_q5 * dv4_cq_link6_rfx + c_q5 * dv4_cq_link6_fbz;
-        let dv4_cq_link5_rfz = -dv4_cq_link6_rfy;
-        let dv4_cq_link4_nx = c_q5 * dv4_cq_link5_nx - s_q5 * dv4_cq_link5_nz;
-        let dv4_cq_link4_ny = s_q5 * dv4_cq_link5_nx + c_q5 * dv4_cq_link5_nz;
-        let dv4_cq_link4_nz = -dv4_cq_link5_ny;
-        let dv4_cq_link4_rfx = c_q4 * dv4_cq_link5_rfx + s_q4 * dv4_cq_link5_rfz;
-        let dv4_cq_link4_rfy = s_q4 * dv4_cq_link5_rfx - c_q4 * dv4_cq_link5_rfz;
-        let dv4_cq_link3_nx = c_q4 * dv4_cq_link4_nx + s_q4 * dv4_cq_link4_nz
-            - 0.4318 * dv4_cq_link4_rfy;
-        let dv4_cq_link3_ny = s_q4 * dv4_cq_link4_nx - c_q4 * dv4_cq_link4_nz
-            + 0.4318 * dv4_cq_link4_rfx;
-        let dv4_cq_link3_rfy = s_q3 * dv4_cq_link4_rfx + c_q3 * dv4_cq_link5_rfy;
-        let dv4_cq_link3_rfz = -dv4_cq_link4_rfy;
-        let dv4_cq_link3_mx = dv4_cq_link3_nx - 0.15005 * dv4_cq_link5_rfy;
-        let dv4_cq_link3_my = dv4_cq_link3_ny - 0.0203 * dv4_cq_link5_rfy;
-        let dv4_cq_link3_mz = dv4_cq_link4_ny + 0.15005 * dv4_cq_link4_rfx
-            + 0.0203 * dv4_cq_link4_rfy;
-        let dv4_cq_link2_nx = c_q3 * dv4_cq_link3_mx - s_q3 * dv4_cq_link3_mz;
-        let dv4_cq_link2_ny = s_q3 * dv4_cq_link3_mx + c_q3 * dv4_cq_link3_mz;
-        let dv4_cq_link2_nz = -dv4_cq_link3_my;
-        let dv4_cq_link2_my = dv4_cq_link2_ny - 0.4318 * dv4_cq_link3_rfz;
-        let dv4_cq_link1_ny = s_q2 * dv4_cq_link2_nx + c_q2 * dv4_cq_link2_my;
-        let dv5_cq_link6_dwy = -cq_link6_wx;
-        let dv5_cq_link6_fbx = 0.00288 * cq_link6_wx + 0.00288 * dv5_cq_link6_dwy;
-        let dv5_cq_link6_nx = 0.00019 * cq_link6_wy - cq_link6_iwy;
-        let dv5_cq_link6_ny = cq_link6_iwx + 0.00015 * dv5_cq_link6_dwy
-            + 0.032 * dv5_cq_link6_fbx - 4e-5 * cq_link6_wx;
-        let dv5_cq_link6_rfx = c_q6 * dv5_cq_link6_fbx;
-        let dv5_cq_link6_rfy = s_q6 * dv5_cq_link6_fbx;
-        let dv5_cq_link5_nx = c_q6 * dv5_cq_link6_nx - s_q6 * dv5_cq_link6_ny;
-        let dv5_cq_link5_ny = s_q6 * dv5_cq_link6_nx + c_q6 * dv5_cq_link6_ny;
-        let dv5_cq_link5_rfx = c_q5 * dv5_cq_link6_rfx;
-        let dv5_cq_link5_rfy = s_q5 * dv5_cq_link6_rfx;
-        let dv5_cq_link5_rfz = -dv5_cq_link6_rfy;
-        let dv5_cq_link4_nx = c_q5 * dv5_cq_link5_nx;
-        let dv5_cq_link4_ny = s_q5 * dv5_cq_link5_nx;
-        let dv5_cq_link4_nz = -dv5_cq_link5_ny;
-        let dv5_cq_link4_rfx = c_q4 * dv5_cq_link5_rfx + s_q4 * dv5_cq_link5_rfz;
-        let dv5_cq_link4_rfy = s_q4 * dv5_cq_link5_rfx - c_q4 * dv5_cq_link5_rfz;
-        let dv5_cq_link3_nx = c_q4 * dv5_cq_link4_nx + s_q4 * dv5_cq_link4_nz
-            - 0.4318 * dv5_cq_link4_rfy;
-        let dv5_cq_link3_ny = s_q4 * dv5_cq_link4_nx - c_q4 * dv5_cq_link4_nz
-            + 0.4318 * dv5_cq_link4_rfx;
-        let dv5_cq_link3_rfy = s_q3 * dv5_cq_link4_rfx + c_q3 * dv5_cq_link5_rfy;
-        let dv5_cq_link3_rfz = -dv5_cq_link4_rfy;
-        let dv5_cq_link3_mx = dv5_cq_link3_nx - 0.15005 * dv5_cq_link5_rfy;
-        let dv5_cq_link3_my = dv5_cq_link3_ny - 0.0203 * dv5_cq_link5_rfy;
-        let dv5_cq_link3_mz = dv5_cq_link4_ny + 0.15005 * dv5_cq_link4_rfx
-            + 0.0203 * dv5_cq_link4_rfy;
-        let dv5_cq_link2_nx = c_q3 * dv5_cq_link3_mx - s_q3 * dv5_cq_link3_mz;
-        let dv5_cq_link2_ny = s_q3 * dv5_cq_link3_mx + c_q3 * dv5_cq_link3_mz;
-        let dv5_cq_link2_nz = -dv5_cq_link3_my;
-        let dv5_cq_link2_my = dv5_cq_link2_ny - 0.4318 * dv5_cq_link3_rfz;
-        let dv5_cq_link1_ny = s_q2 * dv5_cq_link2_nx + c_q2 * dv5_cq_link2_my;
+        let tv4_cq_link5_rfx = c_q5 * tv4_cq_link6_rfx - s_q5 * tv4_cq_link6_fbz;
+        let tv4_cq_link5_rfy = s_q5 * tv4_cq_link6_rfx + c_q5 * tv4_cq_link6_fbz;
+        let tv4_cq_link5_rfz = -tv4_cq_link6_rfy;
+        let tv4_cq_link4_nx = c_q5 * tv4_cq_link5_nx - s_q5 * tv4_cq_link5_nz;
+        let tv4_cq_link4_ny = s_q5 * tv4_cq_link5_nx + c_q5 * tv4_cq_link5_nz;
+        let tv4_cq_link4_nz = -tv4_cq_link5_ny;
+        let tv4_cq_link4_rfx = c_q4 * tv4_cq_link5_rfx + s_q4 * tv4_cq_link5_rfz;
+        let tv4_cq_link4_rfy = s_q4 * tv4_cq_link5_rfx - c_q4 * tv4_cq_link5_rfz;
+        let tv4_cq_link3_nx = c_q4 * tv4_cq_link4_nx + s_q4 * tv4_cq_link4_nz
+            - 0.4318 * tv4_cq_link4_rfy;
+        let tv4_cq_link3_ny = s_q4 * tv4_cq_link4_nx - c_q4 * tv4_cq_link4_nz
+            + 0.4318 * tv4_cq_link4_rfx;
+        let tv4_cq_link3_rfy = s_q3 * tv4_cq_link4_rfx + c_q3 * tv4_cq_link5_rfy;
+        let tv4_cq_link3_rfz = -tv4_cq_link4_rfy;
+        let tv4_cq_link3_mx = tv4_cq_link3_nx - 0.15005 * tv4_cq_link5_rfy;
+        let tv4_cq_link3_my = tv4_cq_link3_ny - 0.0203 * tv4_cq_link5_rfy;
+        let tv4_cq_link3_mz = tv4_cq_link4_ny + 0.15005 * tv4_cq_link4_rfx
+            + 0.0203 * tv4_cq_link4_rfy;
+        let tv4_cq_link2_nx = c_q3 * tv4_cq_link3_mx - s_q3 * tv4_cq_link3_mz;
+        let tv4_cq_link2_ny = s_q3 * tv4_cq_link3_mx + c_q3 * tv4_cq_link3_mz;
+        let tv4_cq_link2_nz = -tv4_cq_link3_my;
+        let tv4_cq_link2_my = tv4_cq_link2_ny - 0.4318 * tv4_cq_link3_rfz;
+        let tv4_cq_link1_ny = s_q2 * tv4_cq_link2_nx + c_q2 * tv4_cq_link2_my;
+        // tv5_: Newton-Euler tangents along the rate of q6
+        let tv5_cq_link6_dwy = -cq_link6_wx;
+        let tv5_cq_link6_fbx = 0.00288 * cq_link6_wx + 0.00288 * tv5_cq_link6_dwy;
+        let tv5_cq_link6_nx = 0.00019 * cq_link6_wy - cq_link6_iwy;
+        let tv5_cq_link6_ny = cq_link6_iwx + 0.00015 * tv5_cq_link6_dwy
+            + 0.032 * tv5_cq_link6_fbx - 4e-5 * cq_link6_wx;
+        let tv5_cq_link6_rfx = c_q6 * tv5_cq_link6_fbx;
+        let tv5_cq_link6_rfy = s_q6 * tv5_cq_link6_fbx;
+        let tv5_cq_link5_nx = c_q6 * tv5_cq_link6_nx - s_q6 * tv5_cq_link6_ny;
+        let tv5_cq_link5_ny = s_q6 * tv5_cq_link6_nx + c_q6 * tv5_cq_link6_ny;
+        let tv5_cq_link5_rfx = c_q5 * tv5_cq_link6_rfx;
+        let tv5_cq_link5_rfy = s_q5 * tv5_cq_link6_rfx;
+        let tv5_cq_link5_rfz = -tv5_cq_link6_rfy;
+        let tv5_cq_link4_nx = c_q5 * tv5_cq_link5_nx;
+        let tv5_cq_link4_ny = s_q5 * tv5_cq_link5_nx;
+        let tv5_cq_link4_nz = -tv5_cq_link5_ny;
+        let tv5_cq_link4_rfx = c_q4 * tv5_cq_link5_rfx + s_q4 * tv5_cq_link5_rfz;
+        let tv5_cq_link4_rfy = s_q4 * tv5_cq_link5_rfx - c_q4 * tv5_cq_link5_rfz;
+        let tv5_cq_link3_nx = c_q4 * tv5_cq_link4_nx + s_q4 * tv5_cq_link4_nz
+            - 0.4318 * tv5_cq_link4_rfy;
+        let tv5_cq_link3_ny = s_q4 * tv5_cq_link4_nx - c_q4 * tv5_cq_link4_nz
+            + 0.4318 * tv5_cq_link4_rfx;
+        let tv5_cq_link3_rfy = s_q3 * tv5_cq_link4_rfx + c_q3 * tv5_cq_link5_rfy;
+        let tv5_cq_link3_rfz = -tv5_cq_link4_rfy;
+        let tv5_cq_link3_mx = tv5_cq_link3_nx - 0.15005 * tv5_cq_link5_rfy;
+        let tv5_cq_link3_my = tv5_cq_link3_ny - 0.0203 * tv5_cq_link5_rfy;
+        let tv5_cq_link3_mz = tv5_cq_link4_ny + 0.15005 * tv5_cq_link4_rfx
+            + 0.0203 * tv5_cq_link4_rfy;
+        let tv5_cq_link2_nx = c_q3 * tv5_cq_link3_mx - s_q3 * tv5_cq_link3_mz;
+        let tv5_cq_link2_ny = s_q3 * tv5_cq_link3_mx + c_q3 * tv5_cq_link3_mz;
+        let tv5_cq_link2_nz = -tv5_cq_link3_my;
+        let tv5_cq_link2_my = tv5_cq_link2_ny - 0.4318 * tv5_cq_link3_rfz;
+        let tv5_cq_link1_ny = s_q2 * tv5_cq_link2_nx + c_q2 * tv5_cq_link2_my;
         // outputs
         [
             [
-                dv0_cq_link1_ny + 5.8018217679508,
-                dv1_cq_link1_ny,
-                dv2_cq_link1_ny,
-                dv3_cq_link1_ny,
-                dv4_cq_link1_ny,
-                dv5_cq_link1_ny,
+                tv0_cq_link1_ny + 5.8018217679508,
+                tv1_cq_link1_ny,
+                tv2_cq_link1_ny,
+                tv3_cq_link1_ny,
+                tv4_cq_link1_ny,
+                tv5_cq_link1_ny,
             ],
             [
-                dv0_cq_link2_nz + 0.4318 * dv0_cq_link2_fy,
-                dv1_cq_link2_nz + 0.4318 * dv1_cq_link2_fy + 9.496868641825,
-                dv2_cq_link2_nz + 0.4318 * dv2_cq_link3_rfy,
-                dv3_cq_link2_nz + 0.4318 * dv3_cq_link3_rfy,
-                dv4_cq_link2_nz + 0.4318 * dv4_cq_link3_rfy,
-                dv5_cq_link2_nz + 0.4318 * dv5_cq_link3_rfy,
+                tv0_cq_link2_nz + 0.4318 * tv0_cq_link2_fy,
+                tv1_cq_link2_nz + 0.4318 * tv1_cq_link2_fy + 9.496868641825,
+                tv2_cq_link2_nz + 0.4318 * tv2_cq_link3_rfy,
+                tv3_cq_link2_nz + 0.4318 * tv3_cq_link3_rfy,
+                tv4_cq_link2_nz + 0.4318 * tv4_cq_link3_rfy,
+                tv5_cq_link2_nz + 0.4318 * tv5_cq_link3_rfy,
             ],
             [
-                0.0203 * dv0_cq_link3_fz - dv0_cq_link3_ny,
-                0.0203 * dv1_cq_link3_fz - dv1_cq_link3_ny,
-                0.0203 * dv2_cq_link3_fz - dv2_cq_link3_ny + 3.9804259903722,
-                0.0203 * dv3_cq_link5_rfy - dv3_cq_link3_ny,
-                0.0203 * dv4_cq_link5_rfy - dv4_cq_link3_ny,
-                0.0203 * dv5_cq_link5_rfy - dv5_cq_link3_ny,
+                0.0203 * tv0_cq_link3_fz - tv0_cq_link3_ny,
+                0.0203 * tv1_cq_link3_fz - tv1_cq_link3_ny,
+                0.0203 * tv2_cq_link3_fz - tv2_cq_link3_ny + 3.9804259903722,
+                0.0203 * tv3_cq_link5_rfy - tv3_cq_link3_ny,
+                0.0203 * tv4_cq_link5_rfy - tv4_cq_link3_ny,
+                0.0203 * tv5_cq_link5_rfy - tv5_cq_link3_ny,
             ],
             [
-                dv0_cq_link4_ny,
-                dv1_cq_link4_ny,
-                dv2_cq_link4_ny,
-                dv3_cq_link4_ny + 0.411645229697152,
-                dv4_cq_link4_ny,
-                dv5_cq_link4_ny,
+                tv0_cq_link4_ny,
+                tv1_cq_link4_ny,
+                tv2_cq_link4_ny,
+                tv3_cq_link4_ny + 0.411645229697152,
+                tv4_cq_link4_ny,
+                tv5_cq_link4_ny,
             ],
             [
-                -dv0_cq_link5_ny,
-                -dv1_cq_link5_ny,
-                -dv2_cq_link5_ny,
-                -dv3_cq_link5_ny,
-                0.4272830209354 - dv4_cq_link5_ny,
-                -dv5_cq_link5_ny,
+                -tv0_cq_link5_ny,
+                -tv1_cq_link5_ny,
+                -tv2_cq_link5_ny,
+                -tv3_cq_link5_ny,
+                0.4272830209354 - tv4_cq_link5_ny,
+                -tv5_cq_link5_ny,
             ],
             [
-                dv0_cq_link6_nz,
-                dv1_cq_link6_nz,
-                dv2_cq_link6_nz,
-                dv3_cq_link6_nz,
-                dv4_cq_link6_nz,
+                tv0_cq_link6_nz,
+                tv1_cq_link6_nz,
+                tv2_cq_link6_nz,
+                tv3_cq_link6_nz,
+                tv4_cq_link6_nz,
                 0.2158232532732,
             ],
         ]
@@ -4725,7 +4730,7 @@ pub mod f64 {
             - ldl_l5_2 * ldl_x5;
         let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3
             - ldl_l4_1 * ldl_x4 - ldl_l5_1 * ldl_x5;
-        // intermediates
+        // fd_qdd: forward dynamics qdd
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2
             - ldl_l3_0 * ldl_x3 - ldl_l4_0 * ldl_x4 - ldl_l5_0 * ldl_x5;
         // id_: Newton-Euler pass, D qdd + C qd + G
@@ -4897,634 +4902,634 @@ pub mod f64 {
             + q2_d * id_link2_iwx - id_link2_wx * id_link2_iwz + 0.2275 * id_link2_fbx
             + 0.3638 * id_link2_fbz;
         let id_link2_my = id_link2_ny - 0.4318 * id_link2_fz;
-        // dq1_: momentum derivatives along q2
-        let dq1_id_link2_wx = c_q2 * q1_d;
-        let dq1_id_link2_wy = -s_q2 * q1_d;
-        let dq1_id_link2_dwx = q2_d * dq1_id_link2_wy + c_q2 * fd_qdd0;
-        let dq1_id_link2_dwy = -q2_d * dq1_id_link2_wx - s_q2 * fd_qdd0;
-        let dq1_id_link2_ax = 9.81 * c_q2 - 0.8636 * id_link2_wy * dq1_id_link2_wy;
-        let dq1_id_link2_ay = 0.4318 * id_link2_wy * dq1_id_link2_wx - 9.81 * s_q2
-            + 0.4318 * id_link2_wx * dq1_id_link2_wy;
-        let dq1_id_link2_az = 0.4318 * q2_d * dq1_id_link2_wx
-            - 0.4318 * dq1_id_link2_dwy;
-        let dq1_id_link3_wx = c_q3 * dq1_id_link2_wx + s_q3 * dq1_id_link2_wy;
-        let dq1_id_link3_wz = c_q3 * dq1_id_link2_wy - s_q3 * dq1_id_link2_wx;
-        let dq1_id_link3_dwx = c_q3 * dq1_id_link2_dwx + s_q3 * dq1_id_link2_dwy
-            + q3_d * dq1_id_link3_wz;
-        let dq1_id_link3_dwz = c_q3 * dq1_id_link2_dwy - s_q3 * dq1_id_link2_dwx
-            - q3_d * dq1_id_link3_wx;
-        let dq1_id_link3_ax = c_q3 * dq1_id_link2_ax + s_q3 * dq1_id_link2_ay
-            - 0.15005 * id_link3_wy * dq1_id_link3_wx
-            - 0.0406 * id_link3_wz * dq1_id_link3_wz + 0.15005 * dq1_id_link3_dwz;
-        let dq1_id_link3_ay = dq1_id_link3_wx
-            * (0.0203 * id_link3_wy + 0.3001 * id_link3_wx) - dq1_id_link2_az
-            + 0.3001 * id_link3_wz * dq1_id_link3_wz + 0.0203 * dq1_id_link3_dwz;
-        let dq1_id_link3_az = c_q3 * dq1_id_link2_ay - s_q3 * dq1_id_link2_ax
-            + 0.0203 * id_link3_wz * dq1_id_link3_wx
-            + dq1_id_link3_wz * (0.0203 * id_link3_wx - 0.15005 * id_link3_wy)
-            - 0.15005 * dq1_id_link3_dwx;
-        let dq1_id_link4_wx = c_q4 * dq1_id_link3_wx;
-        let dq1_id_link4_wz = s_q4 * dq1_id_link3_wx;
-        let dq1_id_link4_dwx = c_q4 * dq1_id_link3_dwx - q4_d * dq1_id_link4_wz;
-        let dq1_id_link4_dwz = s_q4 * dq1_id_link3_dwx + q4_d * dq1_id_link4_wx;
-        let dq1_id_link4_ux = dq1_id_link3_ax + 0.4318 * id_link3_wz * dq1_id_link3_wx
-            + 0.4318 * id_link3_wx * dq1_id_link3_wz;
-        let dq1_id_link4_uy = dq1_id_link3_ay + 0.4318 * id_link3_wy * dq1_id_link3_wz
-            - 0.4318 * dq1_id_link3_dwx;
-        let dq1_id_link4_uz = dq1_id_link3_az - 0.8636 * id_link3_wx * dq1_id_link3_wx;
-        let dq1_id_link4_ax = c_q4 * dq1_id_link4_ux + s_q4 * dq1_id_link4_uy;
-        let dq1_id_link4_az = s_q4 * dq1_id_link4_ux - c_q4 * dq1_id_link4_uy;
-        let dq1_id_link5_wx = c_q5 * dq1_id_link4_wx + s_q5 * dq1_id_link3_wz;
-        let dq1_id_link5_wy = -dq1_id_link4_wz;
-        let dq1_id_link5_wz = c_q5 * dq1_id_link3_wz - s_q5 * dq1_id_link4_wx;
-        let dq1_id_link5_dwx = c_q5 * dq1_id_link4_dwx + s_q5 * dq1_id_link3_dwz
-            + q5_d * dq1_id_link5_wz;
-        let dq1_id_link5_dwy = -dq1_id_link4_dwz;
-        let dq1_id_link5_dwz = c_q5 * dq1_id_link3_dwz - s_q5 * dq1_id_link4_dwx
-            - q5_d * dq1_id_link5_wx;
-        let dq1_id_link5_ax = s_q5 * dq1_id_link4_uz + c_q5 * dq1_id_link4_ax;
-        let dq1_id_link5_ay = -dq1_id_link4_az;
-        let dq1_id_link5_az = c_q5 * dq1_id_link4_uz - s_q5 * dq1_id_link4_ax;
-        let dq1_id_link6_wx = c_q6 * dq1_id_link5_wx + s_q6 * dq1_id_link5_wy;
-        let dq1_id_link6_wy = c_q6 * dq1_id_link5_wy - s_q6 * dq1_id_link5_wx;
-        let dq1_id_link6_dwx = c_q6 * dq1_id_link5_dwx + s_q6 * dq1_id_link5_dwy
-            + q6_d * dq1_id_link6_wy;
-        let dq1_id_link6_dwy = c_q6 * dq1_id_link5_dwy - s_q6 * dq1_id_link5_dwx
-            - q6_d * dq1_id_link6_wx;
-        let dq1_id_link6_ax = c_q6 * dq1_id_link5_ax + s_q6 * dq1_id_link5_ay;
-        let dq1_id_link6_ay = c_q6 * dq1_id_link5_ay - s_q6 * dq1_id_link5_ax;
-        let dq1_id_link6_fbx = 0.00288 * id_link6_wz * dq1_id_link6_wx
-            + 0.00288 * id_link6_wx * dq1_id_link5_wz + 0.00288 * dq1_id_link6_dwy
-            + 0.09 * dq1_id_link6_ax;
-        let dq1_id_link6_fby = 0.00288 * id_link6_wz * dq1_id_link6_wy
-            + 0.00288 * id_link6_wy * dq1_id_link5_wz - 0.00288 * dq1_id_link6_dwx
-            + 0.09 * dq1_id_link6_ay;
-        let dq1_id_link6_fbz = 0.09 * dq1_id_link5_az
-            - 0.00576 * id_link6_wx * dq1_id_link6_wx
-            - 0.00576 * id_link6_wy * dq1_id_link6_wy;
-        let dq1_id_link6_iwx = 0.00015 * dq1_id_link6_wx;
-        let dq1_id_link6_iwy = 0.00015 * dq1_id_link6_wy;
-        let dq1_id_link6_iwz = 4e-5 * dq1_id_link5_wz;
-        let dq1_id_link6_nx = id_link6_iwz * dq1_id_link6_wy
-            - id_link6_iwy * dq1_id_link5_wz + 0.00015 * dq1_id_link6_dwx
-            - 0.032 * dq1_id_link6_fby - id_link6_wz * dq1_id_link6_iwy
-            + id_link6_wy * dq1_id_link6_iwz;
-        let dq1_id_link6_ny = id_link6_iwx * dq1_id_link5_wz
-            - id_link6_iwz * dq1_id_link6_wx + 0.00015 * dq1_id_link6_dwy
-            + 0.032 * dq1_id_link6_fbx + id_link6_wz * dq1_id_link6_iwx
-            - id_link6_wx * dq1_id_link6_iwz;
-        let dq1_id_link6_nz = id_link6_iwy * dq1_id_link6_wx
-            - id_link6_iwx * dq1_id_link6_wy + 4e-5 * dq1_id_link5_dwz
-            - id_link6_wy * dq1_id_link6_iwx + id_link6_wx * dq1_id_link6_iwy;
-        let dq1_id_link6_rfx = c_q6 * dq1_id_link6_fbx - s_q6 * dq1_id_link6_fby;
-        let dq1_id_link6_rfy = s_q6 * dq1_id_link6_fbx + c_q6 * dq1_id_link6_fby;
-        let dq1_id_link5_fbx = 0.34 * dq1_id_link5_ax;
-        let dq1_id_link5_fby = 0.34 * dq1_id_link5_ay;
-        let dq1_id_link5_fbz = 0.34 * dq1_id_link5_az;
-        let dq1_id_link5_iwx = 0.0003 * dq1_id_link5_wx;
-        let dq1_id_link5_iwy = 0.0004 * dq1_id_link5_wy;
-        let dq1_id_link5_iwz = 0.0003 * dq1_id_link5_wz;
-        let dq1_id_link5_fx = dq1_id_link6_rfx + dq1_id_link5_fbx;
-        let dq1_id_link5_fy = dq1_id_link6_rfy + dq1_id_link5_fby;
-        let dq1_id_link5_fz = dq1_id_link6_fbz + dq1_id_link5_fbz;
-        let dq1_id_link5_nx = id_link5_iwz * dq1_id_link5_wy
-            - id_link5_iwy * dq1_id_link5_wz + 0.0003 * dq1_id_link5_dwx
-            + c_q6 * dq1_id_link6_nx - s_q6 * dq1_id_link6_ny
-            - id_link5_wz * dq1_id_link5_iwy + id_link5_wy * dq1_id_link5_iwz;
-        let dq1_id_link5_ny = id_link5_iwx * dq1_id_link5_wz
-            - id_link5_iwz * dq1_id_link5_wx + 0.0004 * dq1_id_link5_dwy
-            + s_q6 * dq1_id_link6_nx + c_q6 * dq1_id_link6_ny
-            + id_link5_wz * dq1_id_link5_iwx - id_link5_wx * dq1_id_link5_iwz;
-        let dq1_id_link5_nz = dq1_id_link6_nz + id_link5_iwy * dq1_id_link5_wx
-            - id_link5_iwx * dq1_id_link5_wy + 0.0003 * dq1_id_link5_dwz
-            - id_link5_wy * dq1_id_link5_iwx + id_link5_wx * dq1_id_link5_iwy;
-        let dq1_id_link5_rfx = c_q5 * dq1_id_link5_fx - s_q5 * dq1_id_link5_fz;
-        let dq1_id_link5_rfy = s_q5 * dq1_id_link5_fx + c_q5 * dq1_id_link5_fz;
-        let dq1_id_link5_rfz = -dq1_id_link5_fy;
-        let dq1_id_link4_fbx = 0.01558 * id_link4_wy * dq1_id_link4_wx
-            + 0.01558 * id_link4_wx * dq1_id_link3_wz - 0.01558 * dq1_id_link4_dwz
-            + 0.82 * dq1_id_link4_ax;
-        let dq1_id_link4_fby = 0.82 * dq1_id_link4_uz
-            - 0.03116 * id_link4_wx * dq1_id_link4_wx
-            - 0.03116 * id_link4_wz * dq1_id_link4_wz;
-        let dq1_id_link4_fbz = 0.01558 * id_link4_wz * dq1_id_link3_wz
-            + 0.01558 * id_link4_wy * dq1_id_link4_wz + 0.01558 * dq1_id_link4_dwx
-            + 0.82 * dq1_id_link4_az;
-        let dq1_id_link4_iwx = 0.0018 * dq1_id_link4_wx;
-        let dq1_id_link4_iwy = 0.0013 * dq1_id_link3_wz;
-        let dq1_id_link4_iwz = 0.0018 * dq1_id_link4_wz;
-        let dq1_id_link4_fx = dq1_id_link5_rfx + dq1_id_link4_fbx;
-        let dq1_id_link4_fy = dq1_id_link5_rfy + dq1_id_link4_fby;
-        let dq1_id_link4_fz = dq1_id_link5_rfz + dq1_id_link4_fbz;
-        let dq1_id_link4_nx = id_link4_iwz * dq1_id_link3_wz
-            - id_link4_iwy * dq1_id_link4_wz + 0.0018 * dq1_id_link4_dwx
-            + c_q5 * dq1_id_link5_nx - s_q5 * dq1_id_link5_nz + 0.019 * dq1_id_link4_fbz
-            - id_link4_wz * dq1_id_link4_iwy + id_link4_wy * dq1_id_link4_iwz;
-        let dq1_id_link4_ny = id_link4_iwx * dq1_id_link4_wz
-            - id_link4_iwz * dq1_id_link4_wx + 0.0013 * dq1_id_link3_dwz
-            + s_q5 * dq1_id_link5_nx + c_q5 * dq1_id_link5_nz
-            + id_link4_wz * dq1_id_link4_iwx - id_link4_wx * dq1_id_link4_iwz;
-        let dq1_id_link4_nz = id_link4_iwy * dq1_id_link4_wx
-            - id_link4_iwx * dq1_id_link3_wz + 0.0018 * dq1_id_link4_dwz
-            - dq1_id_link5_ny - 0.019 * dq1_id_link4_fbx - id_link4_wy * dq1_id_link4_iwx
-            + id_link4_wx * dq1_id_link4_iwy;
-        let dq1_id_link4_rfx = c_q4 * dq1_id_link4_fx + s_q4 * dq1_id_link4_fz;
-        let dq1_id_link4_rfy = s_q4 * dq1_id_link4_fx - c_q4 * dq1_id_link4_fz;
+        // tq1_: Newton-Euler tangents along q2
+        let tq1_id_link2_wx = c_q2 * q1_d;
+        let tq1_id_link2_wy = -s_q2 * q1_d;
+        let tq1_id_link2_dwx = q2_d * tq1_id_link2_wy + c_q2 * fd_qdd0;
+        let tq1_id_link2_dwy = -q2_d * tq1_id_link2_wx - s_q2 * fd_qdd0;
+        let tq1_id_link2_ax = 9.81 * c_q2 - 0.8636 * id_link2_wy * tq1_id_link2_wy;
+        let tq1_id_link2_ay = 0.4318 * id_link2_wy * tq1_id_link2_wx - 9.81 * s_q2
+            + 0.4318 * id_link2_wx * tq1_id_link2_wy;
+        let tq1_id_link2_az = 0.4318 * q2_d * tq1_id_link2_wx
+            - 0.4318 * tq1_id_link2_dwy;
+        let tq1_id_link3_wx = c_q3 * tq1_id_link2_wx + s_q3 * tq1_id_link2_wy;
+        let tq1_id_link3_wz = c_q3 * tq1_id_link2_wy - s_q3 * tq1_id_link2_wx;
+        let tq1_id_link3_dwx = c_q3 * tq1_id_link2_dwx + s_q3 * tq1_id_link2_dwy
+            + q3_d * tq1_id_link3_wz;
+        let tq1_id_link3_dwz = c_q3 * tq1_id_link2_dwy - s_q3 * tq1_id_link2_dwx
+            - q3_d * tq1_id_link3_wx;
+        let tq1_id_link3_ax = c_q3 * tq1_id_link2_ax + s_q3 * tq1_id_link2_ay
+            - 0.15005 * id_link3_wy * tq1_id_link3_wx
+            - 0.0406 * id_link3_wz * tq1_id_link3_wz + 0.15005 * tq1_id_link3_dwz;
+        let tq1_id_link3_ay = tq1_id_link3_wx
+            * (0.0203 * id_link3_wy + 0.3001 * id_link3_wx) - tq1_id_link2_az
+            + 0.3001 * id_link3_wz * tq1_id_link3_wz + 0.0203 * tq1_id_link3_dwz;
+        let tq1_id_link3_az = c_q3 * tq1_id_link2_ay - s_q3 * tq1_id_link2_ax
+            + 0.0203 * id_link3_wz * tq1_id_link3_wx
+            + tq1_id_link3_wz * (0.0203 * id_link3_wx - 0.15005 * id_link3_wy)
+            - 0.15005 * tq1_id_link3_dwx;
+        let tq1_id_link4_wx = c_q4 * tq1_id_link3_wx;
+        let tq1_id_link4_wz = s_q4 * tq1_id_link3_wx;
+        let tq1_id_link4_dwx = c_q4 * tq1_id_link3_dwx - q4_d * tq1_id_link4_wz;
+        let tq1_id_link4_dwz = s_q4 * tq1_id_link3_dwx + q4_d * tq1_id_link4_wx;
+        let tq1_id_link4_ux = tq1_id_link3_ax + 0.4318 * id_link3_wz * tq1_id_link3_wx
+            + 0.4318 * id_link3_wx * tq1_id_link3_wz;
+        let tq1_id_link4_uy = tq1_id_link3_ay + 0.4318 * id_link3_wy * tq1_id_link3_wz
+            - 0.4318 * tq1_id_link3_dwx;
+        let tq1_id_link4_uz = tq1_id_link3_az - 0.8636 * id_link3_wx * tq1_id_link3_wx;
+        let tq1_id_link4_ax = c_q4 * tq1_id_link4_ux + s_q4 * tq1_id_link4_uy;
+        let tq1_id_link4_az = s_q4 * tq1_id_link4_ux - c_q4 * tq1_id_link4_uy;
+        let tq1_id_link5_wx = c_q5 * tq1_id_link4_wx + s_q5 * tq1_id_link3_wz;
+        let tq1_id_link5_wy = -tq1_id_link4_wz;
+        let tq1_id_link5_wz = c_q5 * tq1_id_link3_wz - s_q5 * tq1_id_link4_wx;
+        let tq1_id_link5_dwx = c_q5 * tq1_id_link4_dwx + s_q5 * tq1_id_link3_dwz
+            + q5_d * tq1_id_link5_wz;
+        let tq1_id_link5_dwy = -tq1_id_link4_dwz;
+        let tq1_id_link5_dwz = c_q5 * tq1_id_link3_dwz - s_q5 * tq1_id_link4_dwx
+            - q5_d * tq1_id_link5_wx;
+        let tq1_id_link5_ax = s_q5 * tq1_id_link4_uz + c_q5 * tq1_id_link4_ax;
+        let tq1_id_link5_ay = -tq1_id_link4_az;
+        let tq1_id_link5_az = c_q5 * tq1_id_link4_uz - s_q5 * tq1_id_link4_ax;
+        let tq1_id_link6_wx = c_q6 * tq1_id_link5_wx + s_q6 * tq1_id_link5_wy;
+        let tq1_id_link6_wy = c_q6 * tq1_id_link5_wy - s_q6 * tq1_id_link5_wx;
+        let tq1_id_link6_dwx = c_q6 * tq1_id_link5_dwx + s_q6 * tq1_id_link5_dwy
+            + q6_d * tq1_id_link6_wy;
+        let tq1_id_link6_dwy = c_q6 * tq1_id_link5_dwy - s_q6 * tq1_id_link5_dwx
+            - q6_d * tq1_id_link6_wx;
+        let tq1_id_link6_ax = c_q6 * tq1_id_link5_ax + s_q6 * tq1_id_link5_ay;
+        let tq1_id_link6_ay = c_q6 * tq1_id_link5_ay - s_q6 * tq1_id_link5_ax;
+        let tq1_id_link6_fbx = 0.00288 * id_link6_wz * tq1_id_link6_wx
+            + 0.00288 * id_link6_wx * tq1_id_link5_wz + 0.00288 * tq1_id_link6_dwy
+            + 0.09 * tq1_id_link6_ax;
+        let tq1_id_link6_fby = 0.00288 * id_link6_wz * tq1_id_link6_wy
+            + 0.00288 * id_link6_wy * tq1_id_link5_wz - 0.00288 * tq1_id_link6_dwx
+            + 0.09 * tq1_id_link6_ay;
+        let tq1_id_link6_fbz = 0.09 * tq1_id_link5_az
+            - 0.00576 * id_link6_wx * tq1_id_link6_wx
+            - 0.00576 * id_link6_wy * tq1_id_link6_wy;
+        let tq1_id_link6_iwx = 0.00015 * tq1_id_link6_wx;
+        let tq1_id_link6_iwy = 0.00015 * tq1_id_link6_wy;
+        let tq1_id_link6_iwz = 4e-5 * tq1_id_link5_wz;
+        let tq1_id_link6_nx = id_link6_iwz * tq1_id_link6_wy
+            - id_link6_iwy * tq1_id_link5_wz + 0.00015 * tq1_id_link6_dwx
+            - 0.032 * tq1_id_link6_fby - id_link6_wz * tq1_id_link6_iwy
+            + id_link6_wy * tq1_id_link6_iwz;
+        let tq1_id_link6_ny = id_link6_iwx * tq1_id_link5_wz
+            - id_link6_iwz * tq1_id_link6_wx + 0.00015 * tq1_id_link6_dwy
+            + 0.032 * tq1_id_link6_fbx + id_link6_wz * tq1_id_link6_iwx
+            - id_link6_wx * tq1_id_link6_iwz;
+        let tq1_id_link6_nz = id_link6_iwy * tq1_id_link6_wx
+            - id_link6_iwx * tq1_id_link6_wy + 4e-5 * tq1_id_link5_dwz
+            - id_link6_wy * tq1_id_link6_iwx + id_link6_wx * tq1_id_link6_iwy;
+        let tq1_id_link6_rfx = c_q6 * tq1_id_link6_fbx - s_q6 * tq1_id_link6_fby;
+        let tq1_id_link6_rfy = s_q6 * tq1_id_link6_fbx + c_q6 * tq1_id_link6_fby;
+        let tq1_id_link5_fbx = 0.34 * tq1_id_link5_ax;
+        let tq1_id_link5_fby = 0.34 * tq1_id_link5_ay;
+        let tq1_id_link5_fbz = 0.34 * tq1_id_link5_az;
+        let tq1_id_link5_iwx = 0.0003 * tq1_id_link5_wx;
+        let tq1_id_link5_iwy = 0.0004 * tq1_id_link5_wy;
+        let tq1_id_link5_iwz = 0.0003 * tq1_id_link5_wz;
+        let tq1_id_link5_fx = tq1_id_link6_rfx + tq1_id_link5_fbx;
+        let tq1_id_link5_fy = tq1_id_link6_rfy + tq1_id_link5_fby;
+        let tq1_id_link5_fz = tq1_id_link6_fbz + tq1_id_link5_fbz;
+        let tq1_id_link5_nx = id_link5_iwz * tq1_id_link5_wy
+            - id_link5_iwy * tq1_id_link5_wz + 0.0003 * tq1_id_link5_dwx
+            + c_q6 * tq1_id_link6_nx - s_q6 * tq1_id_link6_ny
+            - id_link5_wz * tq1_id_link5_iwy + id_link5_wy * tq1_id_link5_iwz;
+        let tq1_id_link5_ny = id_link5_iwx * tq1_id_link5_wz
+            - id_link5_iwz * tq1_id_link5_wx + 0.0004 * tq1_id_link5_dwy
+            + s_q6 * tq1_id_link6_nx + c_q6 * tq1_id_link6_ny
+            + id_link5_wz * tq1_id_link5_iwx - id_link5_wx * tq1_id_link5_iwz;
+        let tq1_id_link5_nz = tq1_id_link6_nz + id_link5_iwy * tq1_id_link5_wx
+            - id_link5_iwx * tq1_id_link5_wy + 0.0003 * tq1_id_link5_dwz
+            - id_link5_wy * tq1_id_link5_iwx + id_link5_wx * tq1_id_link5_iwy;
+        let tq1_id_link5_rfx = c_q5 * tq1_id_link5_fx - s_q5 * tq1_id_link5_fz;
+        let tq1_id_link5_rfy = s_q5 * tq1_id_link5_fx + c_q5 * tq1_id_link5_fz;
+        let tq1_id_link5_rfz = -tq1_id_link5_fy;
+        let tq1_id_link4_fbx = 0.01558 * id_link4_wy * tq1_id_link4_wx
+            + 0.01558 * id_link4_wx * tq1_id_link3_wz - 0.01558 * tq1_id_link4_dwz
+            + 0.82 * tq1_id_link4_ax;
+        let tq1_id_link4_fby = 0.82 * tq1_id_link4_uz
+            - 0.03116 * id_link4_wx * tq1_id_link4_wx
+            - 0.03116 * id_link4_wz * tq1_id_link4_wz;
+        let tq1_id_link4_fbz = 0.01558 * id_link4_wz * tq1_id_link3_wz
+            + 0.01558 * id_link4_wy * tq1_id_link4_wz + 0.01558 * tq1_id_link4_dwx
+            + 0.82 * tq1_id_link4_az;
+        let tq1_id_link4_iwx = 0.0018 * tq1_id_link4_wx;
+        let tq1_id_link4_iwy = 0.0013 * tq1_id_link3_wz;
+        let tq1_id_link4_iwz = 0.0018 * tq1_id_link4_wz;
+        let tq1_id_link4_fx = tq1_id_link5_rfx + tq1_id_link4_fbx;
+        let tq1_id_link4_fy = tq1_id_link5_rfy + tq1_id_link4_fby;
+        let tq1_id_link4_fz = tq1_id_link5_rfz + tq1_id_link4_fbz;
+        let tq1_id_link4_nx = id_link4_iwz * tq1_id_link3_wz
+            - id_link4_iwy * tq1_id_link4_wz + 0.0018 * tq1_id_link4_dwx
+            + c_q5 * tq1_id_link5_nx - s_q5 * tq1_id_link5_nz + 0.019 * tq1_id_link4_fbz
+            - id_link4_wz * tq1_id_link4_iwy + id_link4_wy * tq1_id_link4_iwz;
+        let tq1_id_link4_ny = id_link4_iwx * tq1_id_link4_wz
+            - id_link4_iwz * tq1_id_link4_wx + 0.0013 * tq1_id_link3_dwz
+            + s_q5 * tq1_id_link5_nx + c_q5 * tq1_id_link5_nz
+            + id_link4_wz * tq1_id_link4_iwx - id_link4_wx * tq1_id_link4_iwz;
+        let tq1_id_link4_nz = id_link4_iwy * tq1_id_link4_wx
+            - id_link4_iwx * tq1_id_link3_wz + 0.0018 * tq1_id_link4_dwz
+            - tq1_id_link5_ny - 0.019 * tq1_id_link4_fbx - id_link4_wy * tq1_id_link4_iwx
+            + id_link4_wx * tq1_id_link4_iwy;
+        let tq1_id_link4_rfx = c_q4 * tq1_id_link4_fx + s_q4 * tq1_id_link4_fz;
+        let tq1_id_link4_rfy = s_q4 * tq1_id_link4_fx - c_q4 * tq1_id_link4_fz;
         let s151_t0 = -0.06768 * id_link3_wy;
-        let dq1_id_link3_fbx = dq1_id_link3_wx * (s151_t0 + 0.336 * id_link3_wz)
-            + dq1_id_link3_wz * (0.19488 * id_link3_wz + 0.336 * id_link3_wx)
-            + 0.06768 * dq1_id_link3_dwz + 4.8 * dq1_id_link3_ax;
-        let dq1_id_link3_fby = dq1_id_link3_wx
+        let tq1_id_link3_fbx = tq1_id_link3_wx * (s151_t0 + 0.336 * id_link3_wz)
+            + tq1_id_link3_wz * (0.19488 * id_link3_wz + 0.336 * id_link3_wx)
+            + 0.06768 * tq1_id_link3_dwz + 4.8 * tq1_id_link3_ax;
+        let tq1_id_link3_fby = tq1_id_link3_wx
             * (0.13536 * id_link3_wx - 0.09744 * id_link3_wy)
-            + dq1_id_link3_wz * (0.336 * id_link3_wy + 0.13536 * id_link3_wz)
-            - 0.336 * dq1_id_link3_dwx - 0.09744 * dq1_id_link3_dwz
-            + 4.8 * dq1_id_link3_ay;
-        let dq1_id_link3_fbz = dq1_id_link3_wx
+            + tq1_id_link3_wz * (0.336 * id_link3_wy + 0.13536 * id_link3_wz)
+            - 0.336 * tq1_id_link3_dwx - 0.09744 * tq1_id_link3_dwz
+            + 4.8 * tq1_id_link3_ay;
+        let tq1_id_link3_fbz = tq1_id_link3_wx
             * (-0.09744 * id_link3_wz - 0.672 * id_link3_wx)
-            + dq1_id_link3_wz * (s151_t0 - 0.09744 * id_link3_wx)
-            - 0.06768 * dq1_id_link3_dwx + 4.8 * dq1_id_link3_az;
-        let dq1_id_link3_iwx = 0.066 * dq1_id_link3_wx;
-        let dq1_id_link3_iwz = 0.0125 * dq1_id_link3_wz;
-        let dq1_id_link3_fx = dq1_id_link4_rfx + dq1_id_link3_fbx;
-        let dq1_id_link3_fy = dq1_id_link4_rfy + dq1_id_link3_fby;
-        let dq1_id_link3_fz = dq1_id_link4_fy + dq1_id_link3_fbz;
-        let dq1_id_link3_nx = 0.066 * dq1_id_link3_dwx - id_link3_iwy * dq1_id_link3_wz
-            + c_q4 * dq1_id_link4_nx + s_q4 * dq1_id_link4_nz - 0.4318 * dq1_id_link4_rfy
-            - 0.07 * dq1_id_link3_fby - 0.0141 * dq1_id_link3_fbz
-            + id_link3_wy * dq1_id_link3_iwz;
-        let dq1_id_link3_ny = id_link3_iwx * dq1_id_link3_wz
-            - id_link3_iwz * dq1_id_link3_wx + s_q4 * dq1_id_link4_nx
-            - c_q4 * dq1_id_link4_nz + 0.4318 * dq1_id_link4_rfx
-            + 0.07 * dq1_id_link3_fbx + 0.0203 * dq1_id_link3_fbz
-            + id_link3_wz * dq1_id_link3_iwx - id_link3_wx * dq1_id_link3_iwz;
-        let dq1_id_link3_nz = dq1_id_link4_ny + id_link3_iwy * dq1_id_link3_wx
-            + 0.0125 * dq1_id_link3_dwz + 0.0141 * dq1_id_link3_fbx
-            - 0.0203 * dq1_id_link3_fby - id_link3_wy * dq1_id_link3_iwx;
-        let dq1_id_link3_rfy = s_q3 * dq1_id_link3_fx + c_q3 * dq1_id_link3_fz;
-        let dq1_id_link3_rfz = -dq1_id_link3_fy;
-        let dq1_id_link3_mx = dq1_id_link3_nx - 0.15005 * dq1_id_link3_fz;
-        let dq1_id_link3_my = dq1_id_link3_ny - 0.0203 * dq1_id_link3_fz;
-        let dq1_id_link3_mz = dq1_id_link3_nz + 0.15005 * dq1_id_link3_fx
-            + 0.0203 * dq1_id_link3_fy;
+            + tq1_id_link3_wz * (s151_t0 - 0.09744 * id_link3_wx)
+            - 0.06768 * tq1_id_link3_dwx + 4.8 * tq1_id_link3_az;
+        let tq1_id_link3_iwx = 0.066 * tq1_id_link3_wx;
+        let tq1_id_link3_iwz = 0.0125 * tq1_id_link3_wz;
+        let tq1_id_link3_fx = tq1_id_link4_rfx + tq1_id_link3_fbx;
+        let tq1_id_link3_fy = tq1_id_link4_rfy + tq1_id_link3_fby;
+        let tq1_id_link3_fz = tq1_id_link4_fy + tq1_id_link3_fbz;
+        let tq1_id_link3_nx = 0.066 * tq1_id_link3_dwx - id_link3_iwy * tq1_id_link3_wz
+            + c_q4 * tq1_id_link4_nx + s_q4 * tq1_id_link4_nz - 0.4318 * tq1_id_link4_rfy
+            - 0.07 * tq1_id_link3_fby - 0.0141 * tq1_id_link3_fbz
+            + id_link3_wy * tq1_id_link3_iwz;
+        let tq1_id_link3_ny = id_link3_iwx * tq1_id_link3_wz
+            - id_link3_iwz * tq1_id_link3_wx + s_q4 * tq1_id_link4_nx
+            - c_q4 * tq1_id_link4_nz + 0.4318 * tq1_id_link4_rfx
+            + 0.07 * tq1_id_link3_fbx + 0.0203 * tq1_id_link3_fbz
+            + id_link3_wz * tq1_id_link3_iwx - id_link3_wx * tq1_id_link3_iwz;
+        let tq1_id_link3_nz = tq1_id_link4_ny + id_link3_iwy * tq1_id_link3_wx
+            + 0.0125 * tq1_id_link3_dwz + 0.0141 * tq1_id_link3_fbx
+            - 0.0203 * tq1_id_link3_fby - id_link3_wy * tq1_id_link3_iwx;
+        let tq1_id_link3_rfy = s_q3 * tq1_id_link3_fx + c_q3 * tq1_id_link3_fz;
+        let tq1_id_link3_rfz = -tq1_id_link3_fy;
+        let tq1_id_link3_mx = tq1_id_link3_nx - 0.15005 * tq1_id_link3_fz;
+        let tq1_id_link3_my = tq1_id_link3_ny - 0.0203 * tq1_id_link3_fz;
+        let tq1_id_link3_mz = tq1_id_link3_nz + 0.15005 * tq1_id_link3_fx
+            + 0.0203 * tq1_id_link3_fy;
         let s155_t0 = 3.9585 * q2_d;
-        let dq1_id_link2_fbx = dq1_id_link2_wx * (0.1044 * id_link2_wy + s155_t0)
-            + dq1_id_link2_wy * (0.1044 * id_link2_wx + 12.66024 * id_link2_wy)
-            + 3.9585 * dq1_id_link2_dwy + 17.4 * dq1_id_link2_ax;
-        let dq1_id_link2_fby = dq1_id_link2_wx
+        let tq1_id_link2_fbx = tq1_id_link2_wx * (0.1044 * id_link2_wy + s155_t0)
+            + tq1_id_link2_wy * (0.1044 * id_link2_wx + 12.66024 * id_link2_wy)
+            + 3.9585 * tq1_id_link2_dwy + 17.4 * tq1_id_link2_ax;
+        let tq1_id_link2_fby = tq1_id_link2_wx
             * (-6.33012 * id_link2_wy - 0.2088 * id_link2_wx)
-            + dq1_id_link2_wy * (s155_t0 - 6.33012 * id_link2_wx)
-            - 3.9585 * dq1_id_link2_dwx + 17.4 * dq1_id_link2_ay;
-        let dq1_id_link2_fbz = dq1_id_link2_wx * (-6.33012 * q2_d - 7.917 * id_link2_wx)
-            + dq1_id_link2_wy * (0.1044 * q2_d - 7.917 * id_link2_wy)
-            + 0.1044 * dq1_id_link2_dwx + 6.33012 * dq1_id_link2_dwy
-            + 17.4 * dq1_id_link2_az;
-        let dq1_id_link2_iwx = 0.13 * dq1_id_link2_wx;
-        let dq1_id_link2_iwy = 0.524 * dq1_id_link2_wy;
-        let dq1_id_link2_fy = dq1_id_link3_rfy + dq1_id_link2_fby;
-        let dq1_id_link2_fz = dq1_id_link3_rfz + dq1_id_link2_fbz;
-        let dq1_id_link2_nx = id_link2_iwz * dq1_id_link2_wy + 0.13 * dq1_id_link2_dwx
-            + c_q3 * dq1_id_link3_mx - s_q3 * dq1_id_link3_mz - 0.2275 * dq1_id_link2_fby
-            + 0.006 * dq1_id_link2_fbz - q2_d * dq1_id_link2_iwy;
-        let dq1_id_link2_ny = 0.524 * dq1_id_link2_dwy - id_link2_iwz * dq1_id_link2_wx
-            + s_q3 * dq1_id_link3_mx + c_q3 * dq1_id_link3_mz + 0.2275 * dq1_id_link2_fbx
-            + 0.3638 * dq1_id_link2_fbz + q2_d * dq1_id_link2_iwx;
-        let dq1_id_link2_nz = id_link2_iwy * dq1_id_link2_wx
-            - id_link2_iwx * dq1_id_link2_wy - dq1_id_link3_my - 0.006 * dq1_id_link2_fbx
-            - 0.3638 * dq1_id_link2_fby - id_link2_wy * dq1_id_link2_iwx
-            + id_link2_wx * dq1_id_link2_iwy;
-        let dq1_id_link2_my = dq1_id_link2_ny - 0.4318 * dq1_id_link2_fz;
-        let dq1_id_link1_ny = c_q2 * id_link2_nx - s_q2 * id_link2_my
-            + s_q2 * dq1_id_link2_nx + c_q2 * dq1_id_link2_my;
-        // dq2_: momentum derivatives along q3
-        let dq2_id_link3_wx = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
-        let dq2_id_link3_wz = -c_q3 * id_link2_wx - s_q3 * id_link2_wy;
-        let dq2_id_link3_dwx = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
-            + q3_d * dq2_id_link3_wz;
-        let dq2_id_link3_dwz = -c_q3 * id_link2_dwx - s_q3 * id_link2_dwy
-            - q3_d * dq2_id_link3_wx;
-        let dq2_id_link3_ax = c_q3 * id_link2_ay - s_q3 * id_link2_ax
-            - 0.15005 * id_link3_wy * dq2_id_link3_wx
-            - 0.0406 * id_link3_wz * dq2_id_link3_wz + 0.15005 * dq2_id_link3_dwz;
-        let dq2_id_link3_ay = (0.0203 * id_link3_wy + 0.3001 * id_link3_wx)
-            * dq2_id_link3_wx + 0.3001 * id_link3_wz * dq2_id_link3_wz
-            + 0.0203 * dq2_id_link3_dwz;
-        let dq2_id_link3_az = 0.0203 * id_link3_wz * dq2_id_link3_wx - c_q3 * id_link2_ax
+            + tq1_id_link2_wy * (s155_t0 - 6.33012 * id_link2_wx)
+            - 3.9585 * tq1_id_link2_dwx + 17.4 * tq1_id_link2_ay;
+        let tq1_id_link2_fbz = tq1_id_link2_wx * (-6.33012 * q2_d - 7.917 * id_link2_wx)
+            + tq1_id_link2_wy * (0.1044 * q2_d - 7.917 * id_link2_wy)
+            + 0.1044 * tq1_id_link2_dwx + 6.33012 * tq1_id_link2_dwy
+            + 17.4 * tq1_id_link2_az;
+        let tq1_id_link2_iwx = 0.13 * tq1_id_link2_wx;
+        let tq1_id_link2_iwy = 0.524 * tq1_id_link2_wy;
+        let tq1_id_link2_fy = tq1_id_link3_rfy + tq1_id_link2_fby;
+        let tq1_id_link2_fz = tq1_id_link3_rfz + tq1_id_link2_fbz;
+        let tq1_id_link2_nx = id_link2_iwz * tq1_id_link2_wy + 0.13 * tq1_id_link2_dwx
+            + c_q3 * tq1_id_link3_mx - s_q3 * tq1_id_link3_mz - 0.2275 * tq1_id_link2_fby
+            + 0.006 * tq1_id_link2_fbz - q2_d * tq1_id_link2_iwy;
+        let tq1_id_link2_ny = 0.524 * tq1_id_link2_dwy - id_link2_iwz * tq1_id_link2_wx
+            + s_q3 * tq1_id_link3_mx + c_q3 * tq1_id_link3_mz + 0.2275 * tq1_id_link2_fbx
+            + 0.3638 * tq1_id_link2_fbz + q2_d * tq1_id_link2_iwx;
+        let tq1_id_link2_nz = id_link2_iwy * tq1_id_link2_wx
+            - id_link2_iwx * tq1_id_link2_wy - tq1_id_link3_my - 0.006 * tq1_id_link2_fbx
+            - 0.3638 * tq1_id_link2_fby - id_link2_wy * tq1_id_link2_iwx
+            + id_link2_wx * tq1_id_link2_iwy;
+        let tq1_id_link2_my = tq1_id_link2_ny - 0.4318 * tq1_id_link2_fz;
+        let tq1_id_link1_ny = c_q2 * id_link2_nx - s_q2 * id_link2_my
+            + s_q2 * tq1_id_link2_nx + c_q2 * tq1_id_link2_my;
+        // tq2_: Newton-Euler tangents along q3
+        let tq2_id_link3_wx = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
+        let tq2_id_link3_wz = -c_q3 * id_link2_wx - s_q3 * id_link2_wy;
+        let tq2_id_link3_dwx = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
+            + q3_d * tq2_id_link3_wz;
+        let tq2_id_link3_dwz = -c_q3 * id_link2_dwx - s_q3 * id_link2_dwy
+            - q3_d * tq2_id_link3_wx;
+        let tq2_id_link3_ax = c_q3 * id_link2_ay - s_q3 * id_link2_ax
+            - 0.15005 * id_link3_wy * tq2_id_link3_wx
+            - 0.0406 * id_link3_wz * tq2_id_link3_wz + 0.15005 * tq2_id_link3_dwz;
+        let tq2_id_link3_ay = (0.0203 * id_link3_wy + 0.3001 * id_link3_wx)
+            * tq2_id_link3_wx + 0.3001 * id_link3_wz * tq2_id_link3_wz
+            + 0.0203 * tq2_id_link3_dwz;
+        let tq2_id_link3_az = 0.0203 * id_link3_wz * tq2_id_link3_wx - c_q3 * id_link2_ax
             - s_q3 * id_link2_ay
-            + (0.0203 * id_link3_wx - 0.15005 * id_link3_wy) * dq2_id_link3_wz
-            - 0.15005 * dq2_id_link3_dwx;
-        let dq2_id_link4_wx = c_q4 * dq2_id_link3_wx;
-        let dq2_id_link4_wz = s_q4 * dq2_id_link3_wx;
-        let dq2_id_link4_dwx = c_q4 * dq2_id_link3_dwx - q4_d * dq2_id_link4_wz;
-        let dq2_id_link4_dwz = s_q4 * dq2_id_link3_dwx + q4_d * dq2_id_link4_wx;
-        let dq2_id_link4_ux = dq2_id_link3_ax + 0.4318 * id_link3_wz * dq2_id_link3_wx
-            + 0.4318 * id_link3_wx * dq2_id_link3_wz;
-        let dq2_id_link4_uy = dq2_id_link3_ay + 0.4318 * id_link3_wy * dq2_id_link3_wz
-            - 0.4318 * dq2_id_link3_dwx;
-        let dq2_id_link4_uz = dq2_id_link3_az - 0.8636 * id_link3_wx * dq2_id_link3_wx;
-        let dq2_id_link4_ax = c_q4 * dq2_id_link4_ux + s_q4 * dq2_id_link4_uy;
-        let dq2_id_link4_az = s_q4 * dq2_id_link4_ux - c_q4 * dq2_id_link4_uy;
-        let dq2_id_link5_wx = c_q5 * dq2_id_link4_wx + s_q5 * dq2_id_link3_wz;
-        let dq2_id_link5_wy = -dq2_id_link4_wz;
-        let dq2_id_link5_wz = c_q5 * dq2_id_link3_wz - s_q5 * dq2_id_link4_wx;
-        let dq2_id_link5_dwx = c_q5 * dq2_id_link4_dwx + s_q5 * dq2_id_link3_dwz
-            + q5_d * dq2_id_link5_wz;
-        let dq2_id_link5_dwy = -dq2_id_link4_dwz;
-        let dq2_id_link5_dwz = c_q5 * dq2_id_link3_dwz - s_q5 * dq2_id_link4_dwx
-            - q5_d * dq2_id_link5_wx;
-        let dq2_id_link5_ax = s_q5 * dq2_id_link4_uz + c_q5 * dq2_id_link4_ax;
-        let dq2_id_link5_ay = -dq2_id_link4_az;
-        let dq2_id_link5_az = c_q5 * dq2_id_link4_uz - s_q5 * dq2_id_link4_ax;
-        let dq2_id_link6_wx = c_q6 * dq2_id_link5_wx + s_q6 * dq2_id_link5_wy;
-        let dq2_id_link6_wy = c_q6 * dq2_id_link5_wy - s_q6 * dq2_id_link5_wx;
-        let dq2_id_link6_dwx = c_q6 * dq2_id_link5_dwx + s_q6 * dq2_id_link5_dwy
-            + q6_d * dq2_id_link6_wy;
-        let dq2_id_link6_dwy = c_q6 * dq2_id_link5_dwy - s_q6 * dq2_id_link5_dwx
-            - q6_d * dq2_id_link6_wx;
-        let dq2_id_link6_ax = c_q6 * dq2_id_link5_ax + s_q6 * dq2_id_link5_ay;
-        let dq2_id_link6_ay = c_q6 * dq2_id_link5_ay - s_q6 * dq2_id_link5_ax;
-        let dq2_id_link6_fbx = 0.00288 * id_link6_wz * dq2_id_link6_wx
-            + 0.00288 * id_link6_wx * dq2_id_link5_wz + 0.00288 * dq2_id_link6_dwy
-            + 0.09 * dq2_id_link6_ax;
-        let dq2_id_link6_fby = 0.00288 * id_link6_wz * dq2_id_link6_wy
-            + 0.00288 * id_link6_wy * dq2_id_link5_wz - 0.00288 * dq2_id_link6_dwx
-            + 0.09 * dq2_id_link6_ay;
-        let dq2_id_link6_fbz = 0.09 * dq2_id_link5_az
-            - 0.00576 * id_link6_wx * dq2_id_link6_wx
-            - 0.00576 * id_link6_wy * dq2_id_link6_wy;
-        let dq2_id_link6_iwx = 0.00015 * dq2_id_link6_wx;
-        let dq2_id_link6_iwy = 0.00015 * dq2_id_link6_wy;
-        let dq2_id_link6_iwz = 4e-5 * dq2_id_link5_wz;
-        let dq2_id_link6_nx = id_link6_iwz * dq2_id_link6_wy
-            - id_link6_iwy * dq2_id_link5_wz + 0.00015 * dq2_id_link6_dwx
-            - 0.032 * dq2_id_link6_fby - id_link6_wz * dq2_id_link6_iwy
-            + id_link6_wy * dq2_id_link6_iwz;
-        let dq2_id_link6_ny = id_link6_iwx * dq2_id_link5_wz
-            - id_link6_iwz * dq2_id_link6_wx + 0.00015 * dq2_id_link6_dwy
-            + 0.032 * dq2_id_link6_fbx + id_link6_wz * dq2_id_link6_iwx
-            - id_link6_wx * dq2_id_link6_iwz;
-        let dq2_id_link6_nz = id_link6_iwy * dq2_id_link6_wx
-            - id_link6_iwx * dq2_id_link6_wy + 4e-5 * dq2_id_link5_dwz
-            - id_link6_wy * dq2_id_link6_iwx + id_link6_wx * dq2_id_link6_iwy;
-        let dq2_id_link6_rfx = c_q6 * dq2_id_link6_fbx - s_q6 * dq2_id_link6_fby;
-        let dq2_id_link6_rfy = s_q6 * dq2_id_link6_fbx + c_q6 * dq2_id_link6_fby;
-        let dq2_id_link5_fbx = 0.34 * dq2_id_link5_ax;
-        let dq2_id_link5_fby = 0.34 * dq2_id_link5_ay;
-        let dq2_id_link5_fbz = 0.34 * dq2_id_link5_az;
-        let dq2_id_link5_iwx = 0.0003 * dq2_id_link5_wx;
-        let dq2_id_link5_iwy = 0.0004 * dq2_id_link5_wy;
-        let dq2_id_link5_iwz = 0.0003 * dq2_id_link5_wz;
-        let dq2_id_link5_fx = dq2_id_link6_rfx + dq2_id_link5_fbx;
-        let dq2_id_link5_fy = dq2_id_link6_rfy + dq2_id_link5_fby;
-        let dq2_id_link5_fz = dq2_id_link6_fbz + dq2_id_link5_fbz;
-        let dq2_id_link5_nx = id_link5_iwz * dq2_id_link5_wy
-            - id_link5_iwy * dq2_id_link5_wz + 0.0003 * dq2_id_link5_dwx
-            + c_q6 * dq2_id_link6_nx - s_q6 * dq2_id_link6_ny
-            - id_link5_wz * dq2_id_link5_iwy + id_link5_wy * dq2_id_link5_iwz;
-        let dq2_id_link5_ny = id_link5_iwx * dq2_id_link5_wz
-            - id_link5_iwz * dq2_id_link5_wx + 0.0004 * dq2_id_link5_dwy
-            + s_q6 * dq2_id_link6_nx + c_q6 * dq2_id_link6_ny
-            + id_link5_wz * dq2_id_link5_iwx - id_link5_wx * dq2_id_link5_iwz;
-        let dq2_id_link5_nz = dq2_id_link6_nz + id_link5_iwy * dq2_id_link5_wx
-            - id_link5_iwx * dq2_id_link5_wy + 0.0003 * dq2_id_link5_dwz
-            - id_link5_wy * dq2_id_link5_iwx + id_link5_wx * dq2_id_link5_iwy;
-        let dq2_id_link5_rfx = c_q5 * dq2_id_link5_fx - s_q5 * dq2_id_link5_fz;
-        let dq2_id_link5_rfy = s_q5 * dq2_id_link5_fx + c_q5 * dq2_id_link5_fz;
-        let dq2_id_link5_rfz = -dq2_id_link5_fy;
-        let dq2_id_link4_fbx = 0.01558 * id_link4_wy * dq2_id_link4_wx
-            + 0.01558 * id_link4_wx * dq2_id_link3_wz - 0.01558 * dq2_id_link4_dwz
-            + 0.82 * dq2_id_link4_ax;
-        let dq2_id_link4_fby = 0.82 * dq2_id_link4_uz
-            - 0.03116 * id_link4_wx * dq2_id_link4_wx
-            - 0.03116 * id_link4_wz * dq2_id_link4_wz;
-        let dq2_id_link4_fbz = 0.01558 * id_link4_wz * dq2_id_link3_wz
-            + 0.01558 * id_link4_wy * dq2_id_link4_wz + 0.01558 * dq2_id_link4_dwx
-            + 0.82 * dq2_id_link4_az;
-        let dq2_id_link4_iwx = 0.0018 * dq2_id_link4_wx;
-        let dq2_id_link4_iwy = 0.0013 * dq2_id_link3_wz;
-        let dq2_id_link4_iwz = 0.0018 * dq2_id_link4_wz;
-        let dq2_id_link4_fx = dq2_id_link5_rfx + dq2_id_link4_fbx;
-        let dq2_id_link4_fy = dq2_id_link5_rfy + dq2_id_link4_fby;
-        let dq2_id_link4_fz = dq2_id_link5_rfz + dq2_id_link4_fbz;
-        let dq2_id_link4_nx = id_link4_iwz * dq2_id_link3_wz
-            - id_link4_iwy * dq2_id_link4_wz + 0.0018 * dq2_id_link4_dwx
-            + c_q5 * dq2_id_link5_nx - s_q5 * dq2_id_link5_nz + 0.019 * dq2_id_link4_fbz
-            - id_link4_wz * dq2_id_link4_iwy + id_link4_wy * dq2_id_link4_iwz;
-        let dq2_id_link4_ny = id_link4_iwx * dq2_id_link4_wz
-            - id_link4_iwz * dq2_id_link4_wx + 0.0013 * dq2_id_link3_dwz
-            + s_q5 * dq2_id_link5_nx + c_q5 * dq2_id_link5_nz
-            + id_link4_wz * dq2_id_link4_iwx - id_link4_wx * dq2_id_link4_iwz;
-        let dq2_id_link4_nz = id_link4_iwy * dq2_id_link4_wx
-            - id_link4_iwx * dq2_id_link3_wz + 0.0018 * dq2_id_link4_dwz
-            - dq2_id_link5_ny - 0.019 * dq2_id_link4_fbx - id_link4_wy * dq2_id_link4_iwx
-            + id_link4_wx * dq2_id_link4_iwy;
-        let dq2_id_link4_rfx = c_q4 * dq2_id_link4_fx + s_q4 * dq2_id_link4_fz;
-        let dq2_id_link4_rfy = s_q4 * dq2_id_link4_fx - c_q4 * dq2_id_link4_fz;
-        let dq2_id_link3_fbx = (s151_t0 + 0.336 * id_link3_wz) * dq2_id_link3_wx
-            + (0.19488 * id_link3_wz + 0.336 * id_link3_wx) * dq2_id_link3_wz
-            + 0.06768 * dq2_id_link3_dwz + 4.8 * dq2_id_link3_ax;
-        let dq2_id_link3_fby = (0.13536 * id_link3_wx - 0.09744 * id_link3_wy)
-            * dq2_id_link3_wx
-            + (0.336 * id_link3_wy + 0.13536 * id_link3_wz) * dq2_id_link3_wz
-            - 0.336 * dq2_id_link3_dwx - 0.09744 * dq2_id_link3_dwz
-            + 4.8 * dq2_id_link3_ay;
-        let dq2_id_link3_fbz = (-0.09744 * id_link3_wz - 0.672 * id_link3_wx)
-            * dq2_id_link3_wx + (s151_t0 - 0.09744 * id_link3_wx) * dq2_id_link3_wz
-            - 0.06768 * dq2_id_link3_dwx + 4.8 * dq2_id_link3_az;
-        let dq2_id_link3_iwx = 0.066 * dq2_id_link3_wx;
-        let dq2_id_link3_iwz = 0.0125 * dq2_id_link3_wz;
-        let dq2_id_link3_fx = dq2_id_link4_rfx + dq2_id_link3_fbx;
-        let dq2_id_link3_fy = dq2_id_link4_rfy + dq2_id_link3_fby;
-        let dq2_id_link3_fz = dq2_id_link4_fy + dq2_id_link3_fbz;
-        let dq2_id_link3_nx = 0.066 * dq2_id_link3_dwx - id_link3_iwy * dq2_id_link3_wz
-            + c_q4 * dq2_id_link4_nx + s_q4 * dq2_id_link4_nz - 0.4318 * dq2_id_link4_rfy
-            - 0.07 * dq2_id_link3_fby - 0.0141 * dq2_id_link3_fbz
-            + id_link3_wy * dq2_id_link3_iwz;
-        let dq2_id_link3_ny = id_link3_iwx * dq2_id_link3_wz
-            - id_link3_iwz * dq2_id_link3_wx + s_q4 * dq2_id_link4_nx
-            - c_q4 * dq2_id_link4_nz + 0.4318 * dq2_id_link4_rfx
-            + 0.07 * dq2_id_link3_fbx + 0.0203 * dq2_id_link3_fbz
-            + id_link3_wz * dq2_id_link3_iwx - id_link3_wx * dq2_id_link3_iwz;
-        let dq2_id_link3_nz = dq2_id_link4_ny + id_link3_iwy * dq2_id_link3_wx
-            + 0.0125 * dq2_id_link3_dwz + 0.0141 * dq2_id_link3_fbx
-            - 0.0203 * dq2_id_link3_fby - id_link3_wy * dq2_id_link3_iwx;
-        let dq2_id_link3_rfy = c_q3 * id_link3_fx - s_q3 * id_link3_fz
-            + s_q3 * dq2_id_link3_fx + c_q3 * dq2_id_link3_fz;
-        let dq2_id_link3_rfz = -dq2_id_link3_fy;
-        let dq2_id_link3_mx = dq2_id_link3_nx - 0.15005 * dq2_id_link3_fz;
-        let dq2_id_link3_my = dq2_id_link3_ny - 0.0203 * dq2_id_link3_fz;
-        let dq2_id_link3_mz = dq2_id_link3_nz + 0.15005 * dq2_id_link3_fx
-            + 0.0203 * dq2_id_link3_fy;
-        let dq2_id_link2_nx = c_q3 * dq2_id_link3_mx - s_q3 * id_link3_mx
-            - c_q3 * id_link3_mz - s_q3 * dq2_id_link3_mz;
-        let dq2_id_link2_ny = c_q3 * id_link3_mx - s_q3 * id_link3_mz
-            + s_q3 * dq2_id_link3_mx + c_q3 * dq2_id_link3_mz;
-        let dq2_id_link2_nz = -dq2_id_link3_my;
-        let dq2_id_link2_my = dq2_id_link2_ny - 0.4318 * dq2_id_link3_rfz;
-        let dq2_id_link1_ny = s_q2 * dq2_id_link2_nx + c_q2 * dq2_id_link2_my;
-        // dq3_: momentum derivatives along q4
-        let dq3_id_link4_wx = c_q4 * id_link3_wy - s_q4 * id_link3_wx;
-        let dq3_id_link4_wz = c_q4 * id_link3_wx + s_q4 * id_link3_wy;
-        let dq3_id_link4_dwx = c_q4 * id_link3_dwy - s_q4 * id_link3_dwx
-            - q4_d * dq3_id_link4_wz;
-        let dq3_id_link4_dwz = c_q4 * id_link3_dwx + s_q4 * id_link3_dwy
-            + q4_d * dq3_id_link4_wx;
-        let dq3_id_link4_ax = c_q4 * id_link4_uy - s_q4 * id_link4_ux;
-        let dq3_id_link4_az = c_q4 * id_link4_ux + s_q4 * id_link4_uy;
-        let dq3_id_link5_wx = c_q5 * dq3_id_link4_wx;
-        let dq3_id_link5_wy = -dq3_id_link4_wz;
-        let dq3_id_link5_wz = -s_q5 * dq3_id_link4_wx;
-        let dq3_id_link5_dwx = c_q5 * dq3_id_link4_dwx + q5_d * dq3_id_link5_wz;
-        let dq3_id_link5_dwy = -dq3_id_link4_dwz;
-        let dq3_id_link5_dwz = -s_q5 * dq3_id_link4_dwx - q5_d * dq3_id_link5_wx;
-        let dq3_id_link5_ax = c_q5 * dq3_id_link4_ax;
-        let dq3_id_link5_ay = -dq3_id_link4_az;
-        let dq3_id_link5_az = -s_q5 * dq3_id_link4_ax;
-        let dq3_id_link6_wx = c_q6 * dq3_id_link5_wx + s_q6 * dq3_id_link5_wy;
-        let dq3_id_link6_wy = c_q6 * dq3_id_link5_wy - s_q6 * dq3_id_link5_wx;
-        let dq3_id_link6_dwx = c_q6 * dq3_id_link5_dwx + s_q6 * dq3_id_link5_dwy
-            + q6_d * dq3_id_link6_wy;
-        let dq3_id_link6_dwy = c_q6 * dq3_id_link5_dwy - s_q6 * dq3_id_link5_dwx
-            - q6_d * dq3_id_link6_wx;
-        let dq3_id_link6_ax = c_q6 * dq3_id_link5_ax + s_q6 * dq3_id_link5_ay;
-        let dq3_id_link6_ay = c_q6 * dq3_id_link5_ay - s_q6 * dq3_id_link5_ax;
-        let dq3_id_link6_fbx = 0.00288 * id_link6_wz * dq3_id_link6_wx
-            + 0.00288 * id_link6_wx * dq3_id_link5_wz + 0.00288 * dq3_id_link6_dwy
-            + 0.09 * dq3_id_link6_ax;
-        let dq3_id_link6_fby = 0.00288 * id_link6_wz * dq3_id_link6_wy
-            + 0.00288 * id_link6_wy * dq3_id_link5_wz - 0.00288 * dq3_id_link6_dwx
-            + 0.09 * dq3_id_link6_ay;
-        let dq3_id_link6_fbz = 0.09 * dq3_id_link5_az
-            - 0.00576 * id_link6_wx * dq3_id_link6_wx
-            - 0.00576 * id_link6_wy * dq3_id_link6_wy;
-        let dq3_id_link6_iwx = 0.00015 * dq3_id_link6_wx;
-        let dq3_id_link6_iwy = 0.00015 * dq3_id_link6_wy;
-        let dq3_id_link6_iwz = 4e-5 * dq3_id_link5_wz;
-        let dq3_id_link6_nx = id_link6_iwz * dq3_id_link6_wy
-            - id_link6_iwy * dq3_id_link5_wz + 0.00015 * dq3_id_link6_dwx
-            - 0.032 * dq3_id_link6_fby - id_link6_wz * dq3_id_link6_iwy
-            + id_link6_wy * dq3_id_link6_iwz;
-        let dq3_id_link6_ny = id_link6_iwx * dq3_id_link5_wz
-            - id_link6_iwz * dq3_id_link6_wx + 0.00015 * dq3_id_link6_dwy
-            + 0.032 * dq3_id_link6_fbx + id_link6_wz * dq3_id_link6_iwx
-            - id_link6_wx * dq3_id_link6_iwz;
-        let dq3_id_link6_nz = id_link6_iwy * dq3_id_link6_wx
-            - id_link6_iwx * dq3_id_link6_wy + 4e-5 * dq3_id_link5_dwz
-            - id_link6_wy * dq3_id_link6_iwx + id_link6_wx * dq3_id_link6_iwy;
-        let dq3_id_link6_rfx = c_q6 * dq3_id_link6_fbx - s_q6 * dq3_id_link6_fby;
-        let dq3_id_link6_rfy = s_q6 * dq3_id_link6_fbx + c_q6 * dq3_id_link6_fby;
-        let dq3_id_link5_fbx = 0.34 * dq3_id_link5_ax;
-        let dq3_id_link5_fby = 0.34 * dq3_id_link5_ay;
-        let dq3_id_link5_fbz = 0.34 * dq3_id_link5_az;
-        let dq3_id_link5_iwx = 0.0003 * dq3_id_link5_wx;
-        let dq3_id_link5_iwy = 0.0004 * dq3_id_link5_wy;
-        let dq3_id_link5_iwz = 0.0003 * dq3_id_link5_wz;
-        let dq3_id_link5_fx = dq3_id_link6_rfx + dq3_id_link5_fbx;
-        let dq3_id_link5_fy = dq3_id_link6_rfy + dq3_id_link5_fby;
-        let dq3_id_link5_fz = dq3_id_link6_fbz + dq3_id_link5_fbz;
-        let dq3_id_link5_nx = id_link5_iwz * dq3_id_link5_wy
-            - id_link5_iwy * dq3_id_link5_wz + 0.0003 * dq3_id_link5_dwx
-            + c_q6 * dq3_id_link6_nx - s_q6 * dq3_id_link6_ny
-            - id_link5_wz * dq3_id_link5_iwy + id_link5_wy * dq3_id_link5_iwz;
-        let dq3_id_link5_ny = id_link5_iwx * dq3_id_link5_wz
-            - id_link5_iwz * dq3_id_link5_wx + 0.0004 * dq3_id_link5_dwy
-            + s_q6 * dq3_id_link6_nx + c_q6 * dq3_id_link6_ny
-            + id_link5_wz * dq3_id_link5_iwx - id_link5_wx * dq3_id_link5_iwz;
-        let dq3_id_link5_nz = dq3_id_link6_nz + id_link5_iwy * dq3_id_link5_wx
-            - id_link5_iwx * dq3_id_link5_wy + 0.0003 * dq3_id_link5_dwz
-            - id_link5_wy * dq3_id_link5_iwx + id_link5_wx * dq3_id_link5_iwy;
-        let dq3_id_link5_rfx = c_q5 * dq3_id_link5_fx - s_q5 * dq3_id_link5_fz;
-        let dq3_id_link5_rfy = s_q5 * dq3_id_link5_fx + c_q5 * dq3_id_link5_fz;
-        let dq3_id_link5_rfz = -dq3_id_link5_fy;
-        let dq3_id_link4_fbx = 0.01558 * id_link4_wy * dq3_id_link4_wx
-            - 0.01558 * dq3_id_link4_dwz + 0.82 * dq3_id_link4_ax;
-        let dq3_id_link4_fby = -0.03116 * id_link4_wx * dq3_id_link4_wx
-            - 0.03116 * id_link4_wz * dq3_id_link4_wz;
-        let dq3_id_link4_fbz = 0.01558 * id_link4_wy * dq3_id_link4_wz
-            + 0.01558 * dq3_id_link4_dwx + 0.82 * dq3_id_link4_az;
-        let dq3_id_link4_iwx = 0.0018 * dq3_id_link4_wx;
-        let dq3_id_link4_iwz = 0.0018 * dq3_id_link4_wz;
-        let dq3_id_link4_fx = dq3_id_link5_rfx + dq3_id_link4_fbx;
-        let dq3_id_link4_fy = dq3_id_link5_rfy + dq3_id_link4_fby;
-        let dq3_id_link4_fz = dq3_id_link5_rfz + dq3_id_link4_fbz;
-        let dq3_id_link4_nx = 0.0018 * dq3_id_link4_dwx - id_link4_iwy * dq3_id_link4_wz
-            + c_q5 * dq3_id_link5_nx - s_q5 * dq3_id_link5_nz + 0.019 * dq3_id_link4_fbz
-            + id_link4_wy * dq3_id_link4_iwz;
-        let dq3_id_link4_ny = id_link4_iwx * dq3_id_link4_wz
-            - id_link4_iwz * dq3_id_link4_wx + s_q5 * dq3_id_link5_nx
-            + c_q5 * dq3_id_link5_nz + id_link4_wz * dq3_id_link4_iwx
-            - id_link4_wx * dq3_id_link4_iwz;
-        let dq3_id_link4_nz = id_link4_iwy * dq3_id_link4_wx + 0.0018 * dq3_id_link4_dwz
-            - dq3_id_link5_ny - 0.019 * dq3_id_link4_fbx
-            - id_link4_wy * dq3_id_link4_iwx;
-        let dq3_id_link4_rfx = c_q4 * id_link4_fz - s_q4 * id_link4_fx
-            + c_q4 * dq3_id_link4_fx + s_q4 * dq3_id_link4_fz;
-        let dq3_id_link4_rfy = c_q4 * id_link4_fx + s_q4 * id_link4_fz
-            + s_q4 * dq3_id_link4_fx - c_q4 * dq3_id_link4_fz;
-        let dq3_id_link3_nx = c_q4 * id_link4_nz - s_q4 * id_link4_nx
-            + c_q4 * dq3_id_link4_nx + s_q4 * dq3_id_link4_nz
-            - 0.4318 * dq3_id_link4_rfy;
-        let dq3_id_link3_ny = c_q4 * id_link4_nx + s_q4 * id_link4_nz
-            + s_q4 * dq3_id_link4_nx - c_q4 * dq3_id_link4_nz
-            + 0.4318 * dq3_id_link4_rfx;
-        let dq3_id_link3_rfy = s_q3 * dq3_id_link4_rfx + c_q3 * dq3_id_link4_fy;
-        let dq3_id_link3_rfz = -dq3_id_link4_rfy;
-        let dq3_id_link3_mx = dq3_id_link3_nx - 0.15005 * dq3_id_link4_fy;
-        let dq3_id_link3_my = dq3_id_link3_ny - 0.0203 * dq3_id_link4_fy;
-        let dq3_id_link3_mz = dq3_id_link4_ny + 0.15005 * dq3_id_link4_rfx
-            + 0.0203 * dq3_id_link4_rfy;
-        let dq3_id_link2_nx = c_q3 * dq3_id_link3_mx - s_q3 * dq3_id_link3_mz;
-        let dq3_id_link2_ny = s_q3 * dq3_id_link3_mx + c_q3 * dq3_id_link3_mz;
-        let dq3_id_link2_nz = -dq3_id_link3_my;
-        let dq3_id_link2_my = dq3_id_link2_ny - 0.4318 * dq3_id_link3_rfz;
-        let dq3_id_link1_ny = s_q2 * dq3_id_link2_nx + c_q2 * dq3_id_link2_my;
-        // dq4_: momentum derivatives along q5
-        let dq4_id_link5_wx = c_q5 * id_link4_wy - s_q5 * id_link4_wx;
-        let dq4_id_link5_wz = -c_q5 * id_link4_wx - s_q5 * id_link4_wy;
-        let dq4_id_link5_dwx = c_q5 * id_link4_dwy - s_q5 * id_link4_dwx
-            + q5_d * dq4_id_link5_wz;
-        let dq4_id_link5_dwz = -c_q5 * id_link4_dwx - s_q5 * id_link4_dwy
-            - q5_d * dq4_id_link5_wx;
-        let dq4_id_link5_ax = c_q5 * id_link4_uz - s_q5 * id_link4_ax;
-        let dq4_id_link5_az = -c_q5 * id_link4_ax - s_q5 * id_link4_uz;
-        let dq4_id_link6_wx = c_q6 * dq4_id_link5_wx;
-        let dq4_id_link6_wy = -s_q6 * dq4_id_link5_wx;
-        let dq4_id_link6_dwx = c_q6 * dq4_id_link5_dwx + q6_d * dq4_id_link6_wy;
-        let dq4_id_link6_dwy = -s_q6 * dq4_id_link5_dwx - q6_d * dq4_id_link6_wx;
-        let dq4_id_link6_ax = c_q6 * dq4_id_link5_ax;
-        let dq4_id_link6_ay = -s_q6 * dq4_id_link5_ax;
-        let dq4_id_link6_fbx = 0.00288 * id_link6_wz * dq4_id_link6_wx
-            + 0.00288 * id_link6_wx * dq4_id_link5_wz + 0.00288 * dq4_id_link6_dwy
-            + 0.09 * dq4_id_link6_ax;
-        let dq4_id_link6_fby = 0.00288 * id_link6_wz * dq4_id_link6_wy
-            + 0.00288 * id_link6_wy * dq4_id_link5_wz - 0.00288 * dq4_id_link6_dwx
-            + 0.09 * dq4_id_link6_ay;
-        let dq4_id_link6_fbz = 0.09 * dq4_id_link5_az
-            - 0.00576 * id_link6_wx * dq4_id_link6_wx
-            - 0.00576 * id_link6_wy * dq4_id_link6_wy;
-        let dq4_id_link6_iwx = 0.00015 * dq4_id_link6_wx;
-        let dq4_id_link6_iwy = 0.00015 * dq4_id_link6_wy;
-        let dq4_id_link6_iwz = 4e-5 * dq4_id_link5_wz;
-        let dq4_id_link6_nx = id_link6_iwz * dq4_id_link6_wy
-            - id_link6_iwy * dq4_id_link5_wz + 0.00015 * dq4_id_link6_dwx
-            - 0.032 * dq4_id_link6_fby - id_link6_wz * dq4_id_link6_iwy
-            + id_link6_wy * dq4_id_link6_iwz;
-        let dq4_id_link6_ny = id_link6_iwx * dq4_id_link5_wz
-            - id_link6_iwz * dq4_id_link6_wx + 0.00015 * dq4_id_link6_dwy
-            + 0.032 * dq4_id_link6_fbx + id_link6_wz * dq4_id_link6_iwx
-            - id_link6_wx * dq4_id_link6_iwz;
-        let dq4_id_link6_nz = id_link6_iwy * dq4_id_link6_wx
-            - id_link6_iwx * dq4_id_link6_wy + 4e-5 * dq4_id_link5_dwz
-            - id_link6_wy * dq4_id_link6_iwx + id_link6_wx * dq4_id_link6_iwy;
-        let dq4_id_link6_rfx = c_q6 * dq4_id_link6_fbx - s_q6 * dq4_id_link6_fby;
-        let dq4_id_link6_rfy = s_q6 * dq4_id_link6_fbx + c_q6 * dq4_id_link6_fby;
-        let dq4_id_link5_fbx = 0.34 * dq4_id_link5_ax;
-        let dq4_id_link5_fbz = 0.34 * dq4_id_link5_az;
-        let dq4_id_link5_iwx = 0.0003 * dq4_id_link5_wx;
-        let dq4_id_link5_iwz = 0.0003 * dq4_id_link5_wz;
-        let dq4_id_link5_fx = dq4_id_link6_rfx + dq4_id_link5_fbx;
-        let dq4_id_link5_fz = dq4_id_link6_fbz + dq4_id_link5_fbz;
-        let dq4_id_link5_nx = 0.0003 * dq4_id_link5_dwx - id_link5_iwy * dq4_id_link5_wz
-            + c_q6 * dq4_id_link6_nx - s_q6 * dq4_id_link6_ny
-            + id_link5_wy * dq4_id_link5_iwz;
-        let dq4_id_link5_ny = id_link5_iwx * dq4_id_link5_wz
-            - id_link5_iwz * dq4_id_link5_wx + s_q6 * dq4_id_link6_nx
-            + c_q6 * dq4_id_link6_ny + id_link5_wz * dq4_id_link5_iwx
-            - id_link5_wx * dq4_id_link5_iwz;
-        let dq4_id_link5_nz = dq4_id_link6_nz + id_link5_iwy * dq4_id_link5_wx
-            + 0.0003 * dq4_id_link5_dwz - id_link5_wy * dq4_id_link5_iwx;
-        let dq4_id_link5_rfx = c_q5 * dq4_id_link5_fx - s_q5 * id_link5_fx
-            - c_q5 * id_link5_fz - s_q5 * dq4_id_link5_fz;
-        let dq4_id_link5_rfy = c_q5 * id_link5_fx - s_q5 * id_link5_fz
-            + s_q5 * dq4_id_link5_fx + c_q5 * dq4_id_link5_fz;
-        let dq4_id_link5_rfz = -dq4_id_link6_rfy;
-        let dq4_id_link4_nx = c_q5 * dq4_id_link5_nx - s_q5 * id_link5_nx
-            - c_q5 * id_link5_nz - s_q5 * dq4_id_link5_nz;
-        let dq4_id_link4_ny = c_q5 * id_link5_nx - s_q5 * id_link5_nz
-            + s_q5 * dq4_id_link5_nx + c_q5 * dq4_id_link5_nz;
-        let dq4_id_link4_nz = -dq4_id_link5_ny;
-        let dq4_id_link4_rfx = c_q4 * dq4_id_link5_rfx + s_q4 * dq4_id_link5_rfz;
-        let dq4_id_link4_rfy = s_q4 * dq4_id_link5_rfx - c_q4 * dq4_id_link5_rfz;
-        let dq4_id_link3_nx = c_q4 * dq4_id_link4_nx + s_q4 * dq4_id_link4_nz
-            - 0.4318 * dq4_id_link4_rfy;
-        let dq4_id_link3_ny = s_q4 * dq4_id_link4_nx - c_q4 * dq4_id_link4_nz
-            + 0.4318 * dq4_id_link4_rfx;
-        let dq4_id_link3_rfy = s_q3 * dq4_id_link4_rfx + c_q3 * dq4_id_link5_rfy;
-        let dq4_id_link3_rfz = -dq4_id_link4_rfy;
-        let dq4_id_link3_mx = dq4_id_link3_nx - 0.15005 * dq4_id_link5_rfy;
-        let dq4_id_link3_my = dq4_id_link3_ny - 0.0203 * dq4_id_link5_rfy;
-        let dq4_id_link3_mz = dq4_id_link4_ny + 0.15005 * dq4_id_link4_rfx
-            + 0.0203 * dq4_id_link4_rfy;
-        let dq4_id_link2_nx = c_q3 * dq4_id_link3_mx - s_q3 * dq4_id_link3_mz;
-        let dq4_id_link2_ny = s_q3 * dq4_id_link3_mx + c_q3 * dq4_id_link3_mz;
-        let dq4_id_link2_nz = -dq4_id_link3_my;
-        let dq4_id_link2_my = dq4_id_link2_ny - 0.4318 * dq4_id_link3_rfz;
-        let dq4_id_link1_ny = s_q2 * dq4_id_link2_nx + c_q2 * dq4_id_link2_my;
-        // dq5_: momentum derivatives along q6
-        let dq5_id_link6_wx = c_q6 * id_link5_wy - s_q6 * id_link5_wx;
-        let dq5_id_link6_wy = -c_q6 * id_link5_wx - s_q6 * id_link5_wy;
-        let dq5_id_link6_dwx = c_q6 * id_link5_dwy - s_q6 * id_link5_dwx
-            + q6_d * dq5_id_link6_wy;
-        let dq5_id_link6_dwy = -c_q6 * id_link5_dwx - s_q6 * id_link5_dwy
-            - q6_d * dq5_id_link6_wx;
-        let dq5_id_link6_ax = c_q6 * id_link5_ay - s_q6 * id_link5_ax;
-        let dq5_id_link6_ay = -c_q6 * id_link5_ax - s_q6 * id_link5_ay;
-        let dq5_id_link6_fbx = 0.00288 * id_link6_wz * dq5_id_link6_wx
-            + 0.00288 * dq5_id_link6_dwy + 0.09 * dq5_id_link6_ax;
-        let dq5_id_link6_fby = 0.00288 * id_link6_wz * dq5_id_link6_wy
-            - 0.00288 * dq5_id_link6_dwx + 0.09 * dq5_id_link6_ay;
-        let dq5_id_link6_fbz = -0.00576 * id_link6_wx * dq5_id_link6_wx
-            - 0.00576 * id_link6_wy * dq5_id_link6_wy;
-        let dq5_id_link6_iwx = 0.00015 * dq5_id_link6_wx;
-        let dq5_id_link6_iwy = 0.00015 * dq5_id_link6_wy;
-        let dq5_id_link6_nx = id_link6_iwz * dq5_id_link6_wy + 0.00015 * dq5_id_link6_dwx
-            - 0.032 * dq5_id_link6_fby - id_link6_wz * dq5_id_link6_iwy;
-        let dq5_id_link6_ny = 0.00015 * dq5_id_link6_dwy - id_link6_iwz * dq5_id_link6_wx
-            + 0.032 * dq5_id_link6_fbx + id_link6_wz * dq5_id_link6_iwx;
-        let dq5_id_link6_nz = id_link6_iwy * dq5_id_link6_wx
-            - id_link6_iwx * dq5_id_link6_wy - id_link6_wy * dq5_id_link6_iwx
-            + id_link6_wx * dq5_id_link6_iwy;
-        let dq5_id_link6_rfx = c_q6 * dq5_id_link6_fbx - s_q6 * id_link6_fbx
-            - c_q6 * id_link6_fby - s_q6 * dq5_id_link6_fby;
-        let dq5_id_link6_rfy = c_q6 * id_link6_fbx - s_q6 * id_link6_fby
-            + s_q6 * dq5_id_link6_fbx + c_q6 * dq5_id_link6_fby;
-        let dq5_id_link5_nx = c_q6 * dq5_id_link6_nx - s_q6 * id_link6_nx
-            - c_q6 * id_link6_ny - s_q6 * dq5_id_link6_ny;
-        let dq5_id_link5_ny = c_q6 * id_link6_nx - s_q6 * id_link6_ny
-            + s_q6 * dq5_id_link6_nx + c_q6 * dq5_id_link6_ny;
-        let dq5_id_link5_rfx = c_q5 * dq5_id_link6_rfx - s_q5 * dq5_id_link6_fbz;
-        let dq5_id_link5_rfy = s_q5 * dq5_id_link6_rfx + c_q5 * dq5_id_link6_fbz;
-        let dq5_id_link5_rfz = -dq5_id_link6_rfy;
-        let dq5_id_link4_nx = c_q5 * dq5_id_link5_nx - s_q5 * dq5_id_link6_nz;
-        let dq5_id_link4_ny = s_q5 * dq5_id_link5_nx + c_q5 * dq5_id_link6_nz;
-        let dq5_id_link4_nz = -dq5_id_link5_ny;
-        let dq5_id_link4_rfx = c_q4 * dq5_id_link5_rfx + s_q4 * dq5_id_link5_rfz;
-        let dq5_id_link4_rfy = s_q4 * dq5_id_link5_rfx - c_q4 * dq5_id_link5_rfz;
-        let dq5_id_link3_nx = c_q4 * dq5_id_link4_nx + s_q4 * dq5_id_link4_nz
-            - 0.4318 * dq5_id_link4_rfy;
-        let dq5_id_link3_ny = s_q4 * dq5_id_link4_nx - c_q4 * dq5_id_link4_nz
-            + 0.4318 * dq5_id_link4_rfx;
-        let dq5_id_link3_rfy = s_q3 * dq5_id_link4_rfx + c_q3 * dq5_id_link5_rfy;
-        let dq5_id_link3_rfz = -dq5_id_link4_rfy;
-        let dq5_id_link3_mx = dq5_id_link3_nx - 0.15005 * dq5_id_link5_rfy;
-        let dq5_id_link3_my = dq5_id_link3_ny - 0.0203 * dq5_id_link5_rfy;
-        let dq5_id_link3_mz = dq5_id_link4_ny + 0.15005 * dq5_id_link4_rfx
-            + 0.0203 * dq5_id_link4_rfy;
-        let dq5_id_link2_nx = c_q3 * dq5_id_link3_mx - s_q3 * dq5_id_link3_mz;
-        let dq5_id_link2_ny = s_q3 * dq5_id_link3_mx + c_q3 * dq5_id_link3_mz;
-        let dq5_id_link2_nz = -dq5_id_link3_my;
-        let dq5_id_link2_my = dq5_id_link2_ny - 0.4318 * dq5_id_link3_rfz;
-        let dq5_id_link1_ny = s_q2 * dq5_id_link2_nx + c_q2 * dq5_id_link2_my;
+            + (0.0203 * id_link3_wx - 0.15005 * id_link3_wy) * tq2_id_link3_wz
+            - 0.15005 * tq2_id_link3_dwx;
+        let tq2_id_link4_wx = c_q4 * tq2_id_link3_wx;
+        let tq2_id_link4_wz = s_q4 * tq2_id_link3_wx;
+        let tq2_id_link4_dwx = c_q4 * tq2_id_link3_dwx - q4_d * tq2_id_link4_wz;
+        let tq2_id_link4_dwz = s_q4 * tq2_id_link3_dwx + q4_d * tq2_id_link4_wx;
+        let tq2_id_link4_ux = tq2_id_link3_ax + 0.4318 * id_link3_wz * tq2_id_link3_wx
+            + 0.4318 * id_link3_wx * tq2_id_link3_wz;
+        let tq2_id_link4_uy = tq2_id_link3_ay + 0.4318 * id_link3_wy * tq2_id_link3_wz
+            - 0.4318 * tq2_id_link3_dwx;
+        let tq2_id_link4_uz = tq2_id_link3_az - 0.8636 * id_link3_wx * tq2_id_link3_wx;
+        let tq2_id_link4_ax = c_q4 * tq2_id_link4_ux + s_q4 * tq2_id_link4_uy;
+        let tq2_id_link4_az = s_q4 * tq2_id_link4_ux - c_q4 * tq2_id_link4_uy;
+        let tq2_id_link5_wx = c_q5 * tq2_id_link4_wx + s_q5 * tq2_id_link3_wz;
+        let tq2_id_link5_wy = -tq2_id_link4_wz;
+        let tq2_id_link5_wz = c_q5 * tq2_id_link3_wz - s_q5 * tq2_id_link4_wx;
+        let tq2_id_link5_dwx = c_q5 * tq2_id_link4_dwx + s_q5 * tq2_id_link3_dwz
+            + q5_d * tq2_id_link5_wz;
+        let tq2_id_link5_dwy = -tq2_id_link4_dwz;
+        let tq2_id_link5_dwz = c_q5 * tq2_id_link3_dwz - s_q5 * tq2_id_link4_dwx
+            - q5_d * tq2_id_link5_wx;
+        let tq2_id_link5_ax = s_q5 * tq2_id_link4_uz + c_q5 * tq2_id_link4_ax;
+        let tq2_id_link5_ay = -tq2_id_link4_az;
+        let tq2_id_link5_az = c_q5 * tq2_id_link4_uz - s_q5 * tq2_id_link4_ax;
+        let tq2_id_link6_wx = c_q6 * tq2_id_link5_wx + s_q6 * tq2_id_link5_wy;
+        let tq2_id_link6_wy = c_q6 * tq2_id_link5_wy - s_q6 * tq2_id_link5_wx;
+        let tq2_id_link6_dwx = c_q6 * tq2_id_link5_dwx + s_q6 * tq2_id_link5_dwy
+            + q6_d * tq2_id_link6_wy;
+        let tq2_id_link6_dwy = c_q6 * tq2_id_link5_dwy - s_q6 * tq2_id_link5_dwx
+            - q6_d * tq2_id_link6_wx;
+        let tq2_id_link6_ax = c_q6 * tq2_id_link5_ax + s_q6 * tq2_id_link5_ay;
+        let tq2_id_link6_ay = c_q6 * tq2_id_link5_ay - s_q6 * tq2_id_link5_ax;
+        let tq2_id_link6_fbx = 0.00288 * id_link6_wz * tq2_id_link6_wx
+            + 0.00288 * id_link6_wx * tq2_id_link5_wz + 0.00288 * tq2_id_link6_dwy
+            + 0.09 * tq2_id_link6_ax;
+        let tq2_id_link6_fby = 0.00288 * id_link6_wz * tq2_id_link6_wy
+            + 0.00288 * id_link6_wy * tq2_id_link5_wz - 0.00288 * tq2_id_link6_dwx
+            + 0.09 * tq2_id_link6_ay;
+        let tq2_id_link6_fbz = 0.09 * tq2_id_link5_az
+            - 0.00576 * id_link6_wx * tq2_id_link6_wx
+            - 0.00576 * id_link6_wy * tq2_id_link6_wy;
+        let tq2_id_link6_iwx = 0.00015 * tq2_id_link6_wx;
+        let tq2_id_link6_iwy = 0.00015 * tq2_id_link6_wy;
+        let tq2_id_link6_iwz = 4e-5 * tq2_id_link5_wz;
+        let tq2_id_link6_nx = id_link6_iwz * tq2_id_link6_wy
+            - id_link6_iwy * tq2_id_link5_wz + 0.00015 * tq2_id_link6_dwx
+            - 0.032 * tq2_id_link6_fby - id_link6_wz * tq2_id_link6_iwy
+            + id_link6_wy * tq2_id_link6_iwz;
+        let tq2_id_link6_ny = id_link6_iwx * tq2_id_link5_wz
+            - id_link6_iwz * tq2_id_link6_wx + 0.00015 * tq2_id_link6_dwy
+            + 0.032 * tq2_id_link6_fbx + id_link6_wz * tq2_id_link6_iwx
+            - id_link6_wx * tq2_id_link6_iwz;
+        let tq2_id_link6_nz = id_link6_iwy * tq2_id_link6_wx
+            - id_link6_iwx * tq2_id_link6_wy + 4e-5 * tq2_id_link5_dwz
+            - id_link6_wy * tq2_id_link6_iwx + id_link6_wx * tq2_id_link6_iwy;
+        let tq2_id_link6_rfx = c_q6 * tq2_id_link6_fbx - s_q6 * tq2_id_link6_fby;
+        let tq2_id_link6_rfy = s_q6 * tq2_id_link6_fbx + c_q6 * tq2_id_link6_fby;
+        let tq2_id_link5_fbx = 0.34 * tq2_id_link5_ax;
+        let tq2_id_link5_fby = 0.34 * tq2_id_link5_ay;
+        let tq2_id_link5_fbz = 0.34 * tq2_id_link5_az;
+        let tq2_id_link5_iwx = 0.0003 * tq2_id_link5_wx;
+        let tq2_id_link5_iwy = 0.0004 * tq2_id_link5_wy;
+        let tq2_id_link5_iwz = 0.0003 * tq2_id_link5_wz;
+        let tq2_id_link5_fx = tq2_id_link6_rfx + tq2_id_link5_fbx;
+        let tq2_id_link5_fy = tq2_id_link6_rfy + tq2_id_link5_fby;
+        let tq2_id_link5_fz = tq2_id_link6_fbz + tq2_id_link5_fbz;
+        let tq2_id_link5_nx = id_link5_iwz * tq2_id_link5_wy
+            - id_link5_iwy * tq2_id_link5_wz + 0.0003 * tq2_id_link5_dwx
+            + c_q6 * tq2_id_link6_nx - s_q6 * tq2_id_link6_ny
+            - id_link5_wz * tq2_id_link5_iwy + id_link5_wy * tq2_id_link5_iwz;
+        let tq2_id_link5_ny = id_link5_iwx * tq2_id_link5_wz
+            - id_link5_iwz * tq2_id_link5_wx + 0.0004 * tq2_id_link5_dwy
+            + s_q6 * tq2_id_link6_nx + c_q6 * tq2_id_link6_ny
+            + id_link5_wz * tq2_id_link5_iwx - id_link5_wx * tq2_id_link5_iwz;
+        let tq2_id_link5_nz = tq2_id_link6_nz + id_link5_iwy * tq2_id_link5_wx
+            - id_link5_iwx * tq2_id_link5_wy + 0.0003 * tq2_id_link5_dwz
+            - id_link5_wy * tq2_id_link5_iwx + id_link5_wx * tq2_id_link5_iwy;
+        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq2_id_link5_fz;
+        let tq2_id_link5_rfy = s_q5 * tq2_id_link5_fx + c_q5 * tq2_id_link5_fz;
+        let tq2_id_link5_rfz = -tq2_id_link5_fy;
+        let tq2_id_link4_fbx = 0.01558 * id_link4_wy * tq2_id_link4_wx
+            + 0.01558 * id_link4_wx * tq2_id_link3_wz - 0.01558 * tq2_id_link4_dwz
+            + 0.82 * tq2_id_link4_ax;
+        let tq2_id_link4_fby = 0.82 * tq2_id_link4_uz
+            - 0.03116 * id_link4_wx * tq2_id_link4_wx
+            - 0.03116 * id_link4_wz * tq2_id_link4_wz;
+        let tq2_id_link4_fbz = 0.01558 * id_link4_wz * tq2_id_link3_wz
+            + 0.01558 * id_link4_wy * tq2_id_link4_wz + 0.01558 * tq2_id_link4_dwx
+            + 0.82 * tq2_id_link4_az;
+        let tq2_id_link4_iwx = 0.0018 * tq2_id_link4_wx;
+        let tq2_id_link4_iwy = 0.0013 * tq2_id_link3_wz;
+        let tq2_id_link4_iwz = 0.0018 * tq2_id_link4_wz;
+        let tq2_id_link4_fx = tq2_id_link5_rfx + tq2_id_link4_fbx;
+        let tq2_id_link4_fy = tq2_id_link5_rfy + tq2_id_link4_fby;
+        let tq2_id_link4_fz = tq2_id_link5_rfz + tq2_id_link4_fbz;
+        let tq2_id_link4_nx = id_link4_iwz * tq2_id_link3_wz
+            - id_link4_iwy * tq2_id_link4_wz + 0.0018 * tq2_id_link4_dwx
+            + c_q5 * tq2_id_link5_nx - s_q5 * tq2_id_link5_nz + 0.019 * tq2_id_link4_fbz
+            - id_link4_wz * tq2_id_link4_iwy + id_link4_wy * tq2_id_link4_iwz;
+        let tq2_id_link4_ny = id_link4_iwx * tq2_id_link4_wz
+            - id_link4_iwz * tq2_id_link4_wx + 0.0013 * tq2_id_link3_dwz
+            + s_q5 * tq2_id_link5_nx + c_q5 * tq2_id_link5_nz
+            + id_link4_wz * tq2_id_link4_iwx - id_link4_wx * tq2_id_link4_iwz;
+        let tq2_id_link4_nz = id_link4_iwy * tq2_id_link4_wx
+            - id_link4_iwx * tq2_id_link3_wz + 0.0018 * tq2_id_link4_dwz
+            - tq2_id_link5_ny - 0.019 * tq2_id_link4_fbx - id_link4_wy * tq2_id_link4_iwx
+            + id_link4_wx * tq2_id_link4_iwy;
+        let tq2_id_link4_rfx = c_q4 * tq2_id_link4_fx + s_q4 * tq2_id_link4_fz;
+        let tq2_id_link4_rfy = s_q4 * tq2_id_link4_fx - c_q4 * tq2_id_link4_fz;
+        let tq2_id_link3_fbx = (s151_t0 + 0.336 * id_link3_wz) * tq2_id_link3_wx
+            + (0.19488 * id_link3_wz + 0.336 * id_link3_wx) * tq2_id_link3_wz
+            + 0.06768 * tq2_id_link3_dwz + 4.8 * tq2_id_link3_ax;
+        let tq2_id_link3_fby = (0.13536 * id_link3_wx - 0.09744 * id_link3_wy)
+            * tq2_id_link3_wx
+            + (0.336 * id_link3_wy + 0.13536 * id_link3_wz) * tq2_id_link3_wz
+            - 0.336 * tq2_id_link3_dwx - 0.09744 * tq2_id_link3_dwz
+            + 4.8 * tq2_id_link3_ay;
+        let tq2_id_link3_fbz = (-0.09744 * id_link3_wz - 0.672 * id_link3_wx)
+            * tq2_id_link3_wx + (s151_t0 - 0.09744 * id_link3_wx) * tq2_id_link3_wz
+            - 0.06768 * tq2_id_link3_dwx + 4.8 * tq2_id_link3_az;
+        let tq2_id_link3_iwx = 0.066 * tq2_id_link3_wx;
+        let tq2_id_link3_iwz = 0.0125 * tq2_id_link3_wz;
+        let tq2_id_link3_fx = tq2_id_link4_rfx + tq2_id_link3_fbx;
+        let tq2_id_link3_fy = tq2_id_link4_rfy + tq2_id_link3_fby;
+        let tq2_id_link3_fz = tq2_id_link4_fy + tq2_id_link3_fbz;
+        let tq2_id_link3_nx = 0.066 * tq2_id_link3_dwx - id_link3_iwy * tq2_id_link3_wz
+            + c_q4 * tq2_id_link4_nx + s_q4 * tq2_id_link4_nz - 0.4318 * tq2_id_link4_rfy
+            - 0.07 * tq2_id_link3_fby - 0.0141 * tq2_id_link3_fbz
+            + id_link3_wy * tq2_id_link3_iwz;
+        let tq2_id_link3_ny = id_link3_iwx * tq2_id_link3_wz
+            - id_link3_iwz * tq2_id_link3_wx + s_q4 * tq2_id_link4_nx
+            - c_q4 * tq2_id_link4_nz + 0.4318 * tq2_id_link4_rfx
+            + 0.07 * tq2_id_link3_fbx + 0.0203 * tq2_id_link3_fbz
+            + id_link3_wz * tq2_id_link3_iwx - id_link3_wx * tq2_id_link3_iwz;
+        let tq2_id_link3_nz = tq2_id_link4_ny + id_link3_iwy * tq2_id_link3_wx
+            + 0.0125 * tq2_id_link3_dwz + 0.0141 * tq2_id_link3_fbx
+            - 0.0203 * tq2_id_link3_fby - id_link3_wy * tq2_id_link3_iwx;
+        let tq2_id_link3_rfy = c_q3 * id_link3_fx - s_q3 * id_link3_fz
+            + s_q3 * tq2_id_link3_fx + c_q3 * tq2_id_link3_fz;
+        let tq2_id_link3_rfz = -tq2_id_link3_fy;
+        let tq2_id_link3_mx = tq2_id_link3_nx - 0.15005 * tq2_id_link3_fz;
+        let tq2_id_link3_my = tq2_id_link3_ny - 0.0203 * tq2_id_link3_fz;
+        let tq2_id_link3_mz = tq2_id_link3_nz + 0.15005 * tq2_id_link3_fx
+            + 0.0203 * tq2_id_link3_fy;
+        let tq2_id_link2_nx = c_q3 * tq2_id_link3_mx - s_q3 * id_link3_mx
+            - c_q3 * id_link3_mz - s_q3 * tq2_id_link3_mz;
+        let tq2_id_link2_ny = c_q3 * id_link3_mx - s_q3 * id_link3_mz
+            + s_q3 * tq2_id_link3_mx + c_q3 * tq2_id_link3_mz;
+        let tq2_id_link2_nz = -tq2_id_link3_my;
+        let tq2_id_link2_my = tq2_id_link2_ny - 0.4318 * tq2_id_link3_rfz;
+        let tq2_id_link1_ny = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_my;
+        // tq3_: Newton-Euler tangents along q4
+        let tq3_id_link4_wx = c_q4 * id_link3_wy - s_q4 * id_link3_wx;
+        let tq3_id_link4_wz = c_q4 * id_link3_wx + s_q4 * id_link3_wy;
+        let tq3_id_link4_dwx = c_q4 * id_link3_dwy - s_q4 * id_link3_dwx
+            - q4_d * tq3_id_link4_wz;
+        let tq3_id_link4_dwz = c_q4 * id_link3_dwx + s_q4 * id_link3_dwy
+            + q4_d * tq3_id_link4_wx;
+        let tq3_id_link4_ax = c_q4 * id_link4_uy - s_q4 * id_link4_ux;
+        let tq3_id_link4_az = c_q4 * id_link4_ux + s_q4 * id_link4_uy;
+        let tq3_id_link5_wx = c_q5 * tq3_id_link4_wx;
+        let tq3_id_link5_wy = -tq3_id_link4_wz;
+        let tq3_id_link5_wz = -s_q5 * tq3_id_link4_wx;
+        let tq3_id_link5_dwx = c_q5 * tq3_id_link4_dwx + q5_d * tq3_id_link5_wz;
+        let tq3_id_link5_dwy = -tq3_id_link4_dwz;
+        let tq3_id_link5_dwz = -s_q5 * tq3_id_link4_dwx - q5_d * tq3_id_link5_wx;
+        let tq3_id_link5_ax = c_q5 * tq3_id_link4_ax;
+        let tq3_id_link5_ay = -tq3_id_link4_az;
+        let tq3_id_link5_az = -s_q5 * tq3_id_link4_ax;
+        let tq3_id_link6_wx = c_q6 * tq3_id_link5_wx + s_q6 * tq3_id_link5_wy;
+        let tq3_id_link6_wy = c_q6 * tq3_id_link5_wy - s_q6 * tq3_id_link5_wx;
+        let tq3_id_link6_dwx = c_q6 * tq3_id_link5_dwx + s_q6 * tq3_id_link5_dwy
+            + q6_d * tq3_id_link6_wy;
+        let tq3_id_link6_dwy = c_q6 * tq3_id_link5_dwy - s_q6 * tq3_id_link5_dwx
+            - q6_d * tq3_id_link6_wx;
+        let tq3_id_link6_ax = c_q6 * tq3_id_link5_ax + s_q6 * tq3_id_link5_ay;
+        let tq3_id_link6_ay = c_q6 * tq3_id_link5_ay - s_q6 * tq3_id_link5_ax;
+        let tq3_id_link6_fbx = 0.00288 * id_link6_wz * tq3_id_link6_wx
+            + 0.00288 * id_link6_wx * tq3_id_link5_wz + 0.00288 * tq3_id_link6_dwy
+            + 0.09 * tq3_id_link6_ax;
+        let tq3_id_link6_fby = 0.00288 * id_link6_wz * tq3_id_link6_wy
+            + 0.00288 * id_link6_wy * tq3_id_link5_wz - 0.00288 * tq3_id_link6_dwx
+            + 0.09 * tq3_id_link6_ay;
+        let tq3_id_link6_fbz = 0.09 * tq3_id_link5_az
+            - 0.00576 * id_link6_wx * tq3_id_link6_wx
+            - 0.00576 * id_link6_wy * tq3_id_link6_wy;
+        let tq3_id_link6_iwx = 0.00015 * tq3_id_link6_wx;
+        let tq3_id_link6_iwy = 0.00015 * tq3_id_link6_wy;
+        let tq3_id_link6_iwz = 4e-5 * tq3_id_link5_wz;
+        let tq3_id_link6_nx = id_link6_iwz * tq3_id_link6_wy
+            - id_link6_iwy * tq3_id_link5_wz + 0.00015 * tq3_id_link6_dwx
+            - 0.032 * tq3_id_link6_fby - id_link6_wz * tq3_id_link6_iwy
+            + id_link6_wy * tq3_id_link6_iwz;
+        let tq3_id_link6_ny = id_link6_iwx * tq3_id_link5_wz
+            - id_link6_iwz * tq3_id_link6_wx + 0.00015 * tq3_id_link6_dwy
+            + 0.032 * tq3_id_link6_fbx + id_link6_wz * tq3_id_link6_iwx
+            - id_link6_wx * tq3_id_link6_iwz;
+        let tq3_id_link6_nz = id_link6_iwy * tq3_id_link6_wx
+            - id_link6_iwx * tq3_id_link6_wy + 4e-5 * tq3_id_link5_dwz
+            - id_link6_wy * tq3_id_link6_iwx + id_link6_wx * tq3_id_link6_iwy;
+        let tq3_id_link6_rfx = c_q6 * tq3_id_link6_fbx - s_q6 * tq3_id_link6_fby;
+        let tq3_id_link6_rfy = s_q6 * tq3_id_link6_fbx + c_q6 * tq3_id_link6_fby;
+        let tq3_id_link5_fbx = 0.34 * tq3_id_link5_ax;
+        let tq3_id_link5_fby = 0.34 * tq3_id_link5_ay;
+        let tq3_id_link5_fbz = 0.34 * tq3_id_link5_az;
+        let tq3_id_link5_iwx = 0.0003 * tq3_id_link5_wx;
+        let tq3_id_link5_iwy = 0.0004 * tq3_id_link5_wy;
+        let tq3_id_link5_iwz = 0.0003 * tq3_id_link5_wz;
+        let tq3_id_link5_fx = tq3_id_link6_rfx + tq3_id_link5_fbx;
+        let tq3_id_link5_fy = tq3_id_link6_rfy + tq3_id_link5_fby;
+        let tq3_id_link5_fz = tq3_id_link6_fbz + tq3_id_link5_fbz;
+        let tq3_id_link5_nx = id_link5_iwz * tq3_id_link5_wy
+            - id_link5_iwy * tq3_id_link5_wz + 0.0003 * tq3_id_link5_dwx
+            + c_q6 * tq3_id_link6_nx - s_q6 * tq3_id_link6_ny
+            - id_link5_wz * tq3_id_link5_iwy + id_link5_wy * tq3_id_link5_iwz;
+        let tq3_id_link5_ny = id_link5_iwx * tq3_id_link5_wz
+            - id_link5_iwz * tq3_id_link5_wx + 0.0004 * tq3_id_link5_dwy
+            + s_q6 * tq3_id_link6_nx + c_q6 * tq3_id_link6_ny
+            + id_link5_wz * tq3_id_link5_iwx - id_link5_wx * tq3_id_link5_iwz;
+        let tq3_id_link5_nz = tq3_id_link6_nz + id_link5_iwy * tq3_id_link5_wx
+            - id_link5_iwx * tq3_id_link5_wy + 0.0003 * tq3_id_link5_dwz
+            - id_link5_wy * tq3_id_link5_iwx + id_link5_wx * tq3_id_link5_iwy;
+        let tq3_id_link5_rfx = c_q5 * tq3_id_link5_fx - s_q5 * tq3_id_link5_fz;
+        let tq3_id_link5_rfy = s_q5 * tq3_id_link5_fx + c_q5 * tq3_id_link5_fz;
+        let tq3_id_link5_rfz = -tq3_id_link5_fy;
+        let tq3_id_link4_fbx = 0.01558 * id_link4_wy * tq3_id_link4_wx
+            - 0.01558 * tq3_id_link4_dwz + 0.82 * tq3_id_link4_ax;
+        let tq3_id_link4_fby = -0.03116 * id_link4_wx * tq3_id_link4_wx
+            - 0.03116 * id_link4_wz * tq3_id_link4_wz;
+        let tq3_id_link4_fbz = 0.01558 * id_link4_wy * tq3_id_link4_wz
+            + 0.01558 * tq3_id_link4_dwx + 0.82 * tq3_id_link4_az;
+        let tq3_id_link4_iwx = 0.0018 * tq3_id_link4_wx;
+        let tq3_id_link4_iwz = 0.0018 * tq3_id_link4_wz;
+        let tq3_id_link4_fx = tq3_id_link5_rfx + tq3_id_link4_fbx;
+        let tq3_id_link4_fy = tq3_id_link5_rfy + tq3_id_link4_fby;
+        let tq3_id_link4_fz = tq3_id_link5_rfz + tq3_id_link4_fbz;
+        let tq3_id_link4_nx = 0.0018 * tq3_id_link4_dwx - id_link4_iwy * tq3_id_link4_wz
+            + c_q5 * tq3_id_link5_nx - s_q5 * tq3_id_link5_nz + 0.019 * tq3_id_link4_fbz
+            + id_link4_wy * tq3_id_link4_iwz;
+        let tq3_id_link4_ny = id_link4_iwx * tq3_id_link4_wz
+            - id_link4_iwz * tq3_id_link4_wx + s_q5 * tq3_id_link5_nx
+            + c_q5 * tq3_id_link5_nz + id_link4_wz * tq3_id_link4_iwx
+            - id_link4_wx * tq3_id_link4_iwz;
+        let tq3_id_link4_nz = id_link4_iwy * tq3_id_link4_wx + 0.0018 * tq3_id_link4_dwz
+            - tq3_id_link5_ny - 0.019 * tq3_id_link4_fbx
+            - id_link4_wy * tq3_id_link4_iwx;
+        let tq3_id_link4_rfx = c_q4 * id_link4_fz - s_q4 * id_link4_fx
+            + c_q4 * tq3_id_link4_fx + s_q4 * tq3_id_link4_fz;
+        let tq3_id_link4_rfy = c_q4 * id_link4_fx + s_q4 * id_link4_fz
+            + s_q4 * tq3_id_link4_fx - c_q4 * tq3_id_link4_fz;
+        let tq3_id_link3_nx = c_q4 * id_link4_nz - s_q4 * id_link4_nx
+            + c_q4 * tq3_id_link4_nx + s_q4 * tq3_id_link4_nz
+            - 0.4318 * tq3_id_link4_rfy;
+        let tq3_id_link3_ny = c_q4 * id_link4_nx + s_q4 * id_link4_nz
+            + s_q4 * tq3_id_link4_nx - c_q4 * tq3_id_link4_nz
+            + 0.4318 * tq3_id_link4_rfx;
+        let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link4_fy;
+        let tq3_id_link3_rfz = -tq3_id_link4_rfy;
+        let tq3_id_link3_mx = tq3_id_link3_nx - 0.15005 * tq3_id_link4_fy;
+        let tq3_id_link3_my = tq3_id_link3_ny - 0.0203 * tq3_id_link4_fy;
+        let tq3_id_link3_mz = tq3_id_link4_ny + 0.15005 * tq3_id_link4_rfx
+            + 0.0203 * tq3_id_link4_rfy;
+        let tq3_id_link2_nx = c_q3 * tq3_id_link3_mx - s_q3 * tq3_id_link3_mz;
+        let tq3_id_link2_ny = s_q3 * tq3_id_link3_mx + c_q3 * tq3_id_link3_mz;
+        let tq3_id_link2_nz = -tq3_id_link3_my;
+        let tq3_id_link2_my = tq3_id_link2_ny - 0.4318 * tq3_id_link3_rfz;
+        let tq3_id_link1_ny = s_q2 * tq3_id_link2_nx + c_q2 * tq3_id_link2_my;
+        // tq4_: Newton-Euler tangents along q5
+        let tq4_id_link5_wx = c_q5 * id_link4_wy - s_q5 * id_link4_wx;
+        let tq4_id_link5_wz = -c_q5 * id_link4_wx - s_q5 * id_link4_wy;
+        let tq4_id_link5_dwx = c_q5 * id_link4_dwy - s_q5 * id_link4_dwx
+            + q5_d * tq4_id_link5_wz;
+        let tq4_id_link5_dwz = -c_q5 * id_link4_dwx - s_q5 * id_link4_dwy
+            - q5_d * tq4_id_link5_wx;
+        let tq4_id_link5_ax = c_q5 * id_link4_uz - s_q5 * id_link4_ax;
+        let tq4_id_link5_az = -c_q5 * id_link4_ax - s_q5 * id_link4_uz;
+        let tq4_id_link6_wx = c_q6 * tq4_id_link5_wx;
+        let tq4_id_link6_wy = -s_q6 * tq4_id_link5_wx;
+        let tq4_id_link6_dwx = c_q6 * tq4_id_link5_dwx + q6_d * tq4_id_link6_wy;
+        let tq4_id_link6_dwy = -s_q6 * tq4_id_link5_dwx - q6_d * tq4_id_link6_wx;
+        let tq4_id_link6_ax = c_q6 * tq4_id_link5_ax;
+        let tq4_id_link6_ay = -s_q6 * tq4_id_link5_ax;
+        let tq4_id_link6_fbx = 0.00288 * id_link6_wz * tq4_id_link6_wx
+            + 0.00288 * id_link6_wx * tq4_id_link5_wz + 0.00288 * tq4_id_link6_dwy
+            + 0.09 * tq4_id_link6_ax;
+        let tq4_id_link6_fby = 0.00288 * id_link6_wz * tq4_id_link6_wy
+            + 0.00288 * id_link6_wy * tq4_id_link5_wz - 0.00288 * tq4_id_link6_dwx
+            + 0.09 * tq4_id_link6_ay;
+        let tq4_id_link6_fbz = 0.09 * tq4_id_link5_az
+            - 0.00576 * id_link6_wx * tq4_id_link6_wx
+            - 0.00576 * id_link6_wy * tq4_id_link6_wy;
+        let tq4_id_link6_iwx = 0.00015 * tq4_id_link6_wx;
+        let tq4_id_link6_iwy = 0.00015 * tq4_id_link6_wy;
+        let tq4_id_link6_iwz = 4e-5 * tq4_id_link5_wz;
+        let tq4_id_link6_nx = id_link6_iwz * tq4_id_link6_wy
+            - id_link6_iwy * tq4_id_link5_wz + 0.00015 * tq4_id_link6_dwx
+            - 0.032 * tq4_id_link6_fby - id_link6_wz * tq4_id_link6_iwy
+            + id_link6_wy * tq4_id_link6_iwz;
+        let tq4_id_link6_ny = id_link6_iwx * tq4_id_link5_wz
+            - id_link6_iwz * tq4_id_link6_wx + 0.00015 * tq4_id_link6_dwy
+            + 0.032 * tq4_id_link6_fbx + id_link6_wz * tq4_id_link6_iwx
+            - id_link6_wx * tq4_id_link6_iwz;
+        let tq4_id_link6_nz = id_link6_iwy * tq4_id_link6_wx
+            - id_link6_iwx * tq4_id_link6_wy + 4e-5 * tq4_id_link5_dwz
+            - id_link6_wy * tq4_id_link6_iwx + id_link6_wx * tq4_id_link6_iwy;
+        let tq4_id_link6_rfx = c_q6 * tq4_id_link6_fbx - s_q6 * tq4_id_link6_fby;
+        let tq4_id_link6_rfy = s_q6 * tq4_id_link6_fbx + c_q6 * tq4_id_link6_fby;
+        let tq4_id_link5_fbx = 0.34 * tq4_id_link5_ax;
+        let tq4_id_link5_fbz = 0.34 * tq4_id_link5_az;
+        let tq4_id_link5_iwx = 0.0003 * tq4_id_link5_wx;
+        let tq4_id_link5_iwz = 0.0003 * tq4_id_link5_wz;
+        let tq4_id_link5_fx = tq4_id_link6_rfx + tq4_id_link5_fbx;
+        let tq4_id_link5_fz = tq4_id_link6_fbz + tq4_id_link5_fbz;
+        let tq4_id_link5_nx = 0.0003 * tq4_id_link5_dwx - id_link5_iwy * tq4_id_link5_wz
+            + c_q6 * tq4_id_link6_nx - s_q6 * tq4_id_link6_ny
+            + id_link5_wy * tq4_id_link5_iwz;
+        let tq4_id_link5_ny = id_link5_iwx * tq4_id_link5_wz
+            - id_link5_iwz * tq4_id_link5_wx + s_q6 * tq4_id_link6_nx
+            + c_q6 * tq4_id_link6_ny + id_link5_wz * tq4_id_link5_iwx
+            - id_link5_wx * tq4_id_link5_iwz;
+        let tq4_id_link5_nz = tq4_id_link6_nz + id_link5_iwy * tq4_id_link5_wx
+            + 0.0003 * tq4_id_link5_dwz - id_link5_wy * tq4_id_link5_iwx;
+        let tq4_id_link5_rfx = c_q5 * tq4_id_link5_fx - s_q5 * id_link5_fx
+            - c_q5 * id_link5_fz - s_q5 * tq4_id_link5_fz;
+        let tq4_id_link5_rfy = c_q5 * id_link5_fx - s_q5 * id_link5_fz
+            + s_q5 * tq4_id_link5_fx + c_q5 * tq4_id_link5_fz;
+        let tq4_id_link5_rfz = -tq4_id_link6_rfy;
+        let tq4_id_link4_nx = c_q5 * tq4_id_link5_nx - s_q5 * id_link5_nx
+            - c_q5 * id_link5_nz - s_q5 * tq4_id_link5_nz;
+        let tq4_id_link4_ny = c_q5 * id_link5_nx - s_q5 * id_link5_nz
+            + s_q5 * tq4_id_link5_nx + c_q5 * tq4_id_link5_nz;
+        let tq4_id_link4_nz = -tq4_id_link5_ny;
+        let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx + s_q4 * tq4_id_link5_rfz;
+        let tq4_id_link4_rfy = s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfz;
+        let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx + s_q4 * tq4_id_link4_nz
+            - 0.4318 * tq4_id_link4_rfy;
+        let tq4_id_link3_ny = s_q4 * tq4_id_link4_nx - c_q4 * tq4_id_link4_nz
+            + 0.4318 * tq4_id_link4_rfx;
+        let tq4_id_link3_rfy = s_q3 * tq4_id_link4_rfx + c_q3 * tq4_id_link5_rfy;
+        let tq4_id_link3_rfz = -tq4_id_link4_rfy;
+        let tq4_id_link3_mx = tq4_id_link3_nx - 0.15005 * tq4_id_link5_rfy;
+        let tq4_id_link3_my = tq4_id_link3_ny - 0.0203 * tq4_id_link5_rfy;
+        let tq4_id_link3_mz = tq4_id_link4_ny + 0.15005 * tq4_id_link4_rfx
+            + 0.0203 * tq4_id_link4_rfy;
+        let tq4_id_link2_nx = c_q3 * tq4_id_link3_mx - s_q3 * tq4_id_link3_mz;
+        let tq4_id_link2_ny = s_q3 * tq4_id_link3_mx + c_q3 * tq4_id_link3_mz;
+        let tq4_id_link2_nz = -tq4_id_link3_my;
+        let tq4_id_link2_my = tq4_id_link2_ny - 0.4318 * tq4_id_link3_rfz;
+        let tq4_id_link1_ny = s_q2 * tq4_id_link2_nx + c_q2 * tq4_id_link2_my;
+        // tq5_: Newton-Euler tangents along q6
+        let tq5_id_link6_wx = c_q6 * id_link5_wy - s_q6 * id_link5_wx;
+        let tq5_id_link6_wy = -c_q6 * id_link5_wx - s_q6 * id_link5_wy;
+        let tq5_id_link6_dwx = c_q6 * id_link5_dwy - s_q6 * id_link5_dwx
+            + q6_d * tq5_id_link6_wy;
+        let tq5_id_link6_dwy = -c_q6 * id_link5_dwx - s_q6 * id_link5_dwy
+            - q6_d * tq5_id_link6_wx;
+        let tq5_id_link6_ax = c_q6 * id_link5_ay - s_q6 * id_link5_ax;
+        let tq5_id_link6_ay = -c_q6 * id_link5_ax - s_q6 * id_link5_ay;
+        let tq5_id_link6_fbx = 0.00288 * id_link6_wz * tq5_id_link6_wx
+            + 0.00288 * tq5_id_link6_dwy + 0.09 * tq5_id_link6_ax;
+        let tq5_id_link6_fby = 0.00288 * id_link6_wz * tq5_id_link6_wy
+            - 0.00288 * tq5_id_link6_dwx + 0.09 * tq5_id_link6_ay;
+        let tq5_id_link6_fbz = -0.00576 * id_link6_wx * tq5_id_link6_wx
+            - 0.00576 * id_link6_wy * tq5_id_link6_wy;
+        let tq5_id_link6_iwx = 0.00015 * tq5_id_link6_wx;
+        let tq5_id_link6_iwy = 0.00015 * tq5_id_link6_wy;
+        let tq5_id_link6_nx = id_link6_iwz * tq5_id_link6_wy + 0.00015 * tq5_id_link6_dwx
+            - 0.032 * tq5_id_link6_fby - id_link6_wz * tq5_id_link6_iwy;
+        let tq5_id_link6_ny = 0.00015 * tq5_id_link6_dwy - id_link6_iwz * tq5_id_link6_wx
+            + 0.032 * tq5_id_link6_fbx + id_link6_wz * tq5_id_link6_iwx;
+        let tq5_id_link6_nz = id_link6_iwy * tq5_id_link6_wx
+            - id_link6_iwx * tq5_id_link6_wy - id_link6_wy * tq5_id_link6_iwx
+            + id_link6_wx * tq5_id_link6_iwy;
+        let tq5_id_link6_rfx = c_q6 * tq5_id_link6_fbx - s_q6 * id_link6_fbx
+            - c_q6 * id_link6_fby - s_q6 * tq5_id_link6_fby;
+        let tq5_id_link6_rfy = c_q6 * id_link6_fbx - s_q6 * id_link6_fby
+            + s_q6 * tq5_id_link6_fbx + c_q6 * tq5_id_link6_fby;
+        let tq5_id_link5_nx = c_q6 * tq5_id_link6_nx - s_q6 * id_link6_nx
+            - c_q6 * id_link6_ny - s_q6 * tq5_id_link6_ny;
+        let tq5_id_link5_ny = c_q6 * id_link6_nx - s_q6 * id_link6_ny
+            + s_q6 * tq5_id_link6_nx + c_q6 * tq5_id_link6_ny;
+        let tq5_id_link5_rfx = c_q5 * tq5_id_link6_rfx - s_q5 * tq5_id_link6_fbz;
+        let tq5_id_link5_rfy = s_q5 * tq5_id_link6_rfx + c_q5 * tq5_id_link6_fbz;
+        let tq5_id_link5_rfz = -tq5_id_link6_rfy;
+        let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx - s_q5 * tq5_id_link6_nz;
+        let tq5_id_link4_ny = s_q5 * tq5_id_link5_nx + c_q5 * tq5_id_link6_nz;
+        let tq5_id_link4_nz = -tq5_id_link5_ny;
+        let tq5_id_link4_rfx = c_q4 * tq5_id_link5_rfx + s_q4 * tq5_id_link5_rfz;
+        let tq5_id_link4_rfy = s_q4 * tq5_id_link5_rfx - c_q4 * tq5_id_link5_rfz;
+        let tq5_id_link3_nx = c_q4 * tq5_id_link4_nx + s_q4 * tq5_id_link4_nz
+            - 0.4318 * tq5_id_link4_rfy;
+        let tq5_id_link3_ny = s_q4 * tq5_id_link4_nx - c_q4 * tq5_id_link4_nz
+            + 0.4318 * tq5_id_link4_rfx;
+        let tq5_id_link3_rfy = s_q3 * tq5_id_link4_rfx + c_q3 * tq5_id_link5_rfy;
+        let tq5_id_link3_rfz = -tq5_id_link4_rfy;
+        let tq5_id_link3_mx = tq5_id_link3_nx - 0.15005 * tq5_id_link5_rfy;
+        let tq5_id_link3_my = tq5_id_link3_ny - 0.0203 * tq5_id_link5_rfy;
+        let tq5_id_link3_mz = tq5_id_link4_ny + 0.15005 * tq5_id_link4_rfx
+            + 0.0203 * tq5_id_link4_rfy;
+        let tq5_id_link2_nx = c_q3 * tq5_id_link3_mx - s_q3 * tq5_id_link3_mz;
+        let tq5_id_link2_ny = s_q3 * tq5_id_link3_mx + c_q3 * tq5_id_link3_mz;
+        let tq5_id_link2_nz = -tq5_id_link3_my;
+        let tq5_id_link2_my = tq5_id_link2_ny - 0.4318 * tq5_id_link3_rfz;
+        let tq5_id_link1_ny = s_q2 * tq5_id_link2_nx + c_q2 * tq5_id_link2_my;
         // ldl_: LDL^T factorisation and solve
-        let ldl_yq1_0 = -dq1_id_link1_ny;
-        let ldl_yq1_1 = -ldl_l1_0 * ldl_yq1_0 - 0.4318 * dq1_id_link2_fy
-            - dq1_id_link2_nz;
-        let ldl_yq1_2 = dq1_id_link3_ny - 0.0203 * dq1_id_link3_fz - ldl_l2_0 * ldl_yq1_0
+        let ldl_yq1_0 = -tq1_id_link1_ny;
+        let ldl_yq1_1 = -ldl_l1_0 * ldl_yq1_0 - 0.4318 * tq1_id_link2_fy
+            - tq1_id_link2_nz;
+        let ldl_yq1_2 = tq1_id_link3_ny - 0.0203 * tq1_id_link3_fz - ldl_l2_0 * ldl_yq1_0
             - ldl_l2_1 * ldl_yq1_1;
-        let ldl_yq1_3 = -dq1_id_link4_ny - ldl_l3_0 * ldl_yq1_0 - ldl_l3_1 * ldl_yq1_1
+        let ldl_yq1_3 = -tq1_id_link4_ny - ldl_l3_0 * ldl_yq1_0 - ldl_l3_1 * ldl_yq1_1
             - ldl_l3_2 * ldl_yq1_2;
-        let ldl_yq1_4 = dq1_id_link5_ny - ldl_l4_0 * ldl_yq1_0 - ldl_l4_1 * ldl_yq1_1
+        let ldl_yq1_4 = tq1_id_link5_ny - ldl_l4_0 * ldl_yq1_0 - ldl_l4_1 * ldl_yq1_1
             - ldl_l4_2 * ldl_yq1_2 - ldl_l4_3 * ldl_yq1_3;
-        let ldl_yq1_5 = -dq1_id_link6_nz - ldl_l5_0 * ldl_yq1_0 - ldl_l5_1 * ldl_yq1_1
+        let ldl_yq1_5 = -tq1_id_link6_nz - ldl_l5_0 * ldl_yq1_0 - ldl_l5_1 * ldl_yq1_1
             - ldl_l5_2 * ldl_yq1_2 - ldl_l5_3 * ldl_yq1_3 - ldl_l5_4 * ldl_yq1_4;
         let ldl_xq1_5 = ldl_r5 * ldl_yq1_5;
         let ldl_xq1_4 = ldl_r4 * ldl_yq1_4 - ldl_l5_4 * ldl_xq1_5;
@@ -5533,16 +5538,16 @@ pub mod f64 {
             - ldl_l5_2 * ldl_xq1_5;
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1 - ldl_l2_1 * ldl_xq1_2 - ldl_l3_1 * ldl_xq1_3
             - ldl_l4_1 * ldl_xq1_4 - ldl_l5_1 * ldl_xq1_5;
-        let ldl_yq2_0 = -dq2_id_link1_ny;
-        let ldl_yq2_1 = -ldl_l1_0 * ldl_yq2_0 - 0.4318 * dq2_id_link3_rfy
-            - dq2_id_link2_nz;
-        let ldl_yq2_2 = dq2_id_link3_ny - 0.0203 * dq2_id_link3_fz - ldl_l2_0 * ldl_yq2_0
+        let ldl_yq2_0 = -tq2_id_link1_ny;
+        let ldl_yq2_1 = -ldl_l1_0 * ldl_yq2_0 - 0.4318 * tq2_id_link3_rfy
+            - tq2_id_link2_nz;
+        let ldl_yq2_2 = tq2_id_link3_ny - 0.0203 * tq2_id_link3_fz - ldl_l2_0 * ldl_yq2_0
             - ldl_l2_1 * ldl_yq2_1;
-        let ldl_yq2_3 = -dq2_id_link4_ny - ldl_l3_0 * ldl_yq2_0 - ldl_l3_1 * ldl_yq2_1
+        let ldl_yq2_3 = -tq2_id_link4_ny - ldl_l3_0 * ldl_yq2_0 - ldl_l3_1 * ldl_yq2_1
             - ldl_l3_2 * ldl_yq2_2;
-        let ldl_yq2_4 = dq2_id_link5_ny - ldl_l4_0 * ldl_yq2_0 - ldl_l4_1 * ldl_yq2_1
+        let ldl_yq2_4 = tq2_id_link5_ny - ldl_l4_0 * ldl_yq2_0 - ldl_l4_1 * ldl_yq2_1
             - ldl_l4_2 * ldl_yq2_2 - ldl_l4_3 * ldl_yq2_3;
-        let ldl_yq2_5 = -dq2_id_link6_nz - ldl_l5_0 * ldl_yq2_0 - ldl_l5_1 * ldl_yq2_1
+        let ldl_yq2_5 = -tq2_id_link6_nz - ldl_l5_0 * ldl_yq2_0 - ldl_l5_1 * ldl_yq2_1
             - ldl_l5_2 * ldl_yq2_2 - ldl_l5_3 * ldl_yq2_3 - ldl_l5_4 * ldl_yq2_4;
         let ldl_xq2_5 = ldl_r5 * ldl_yq2_5;
         let ldl_xq2_4 = ldl_r4 * ldl_yq2_4 - ldl_l5_4 * ldl_xq2_5;
@@ -5551,16 +5556,16 @@ pub mod f64 {
             - ldl_l5_2 * ldl_xq2_5;
         let ldl_xq2_1 = ldl_r1 * ldl_yq2_1 - ldl_l2_1 * ldl_xq2_2 - ldl_l3_1 * ldl_xq2_3
             - ldl_l4_1 * ldl_xq2_4 - ldl_l5_1 * ldl_xq2_5;
-        let ldl_yq3_0 = -dq3_id_link1_ny;
-        let ldl_yq3_1 = -ldl_l1_0 * ldl_yq3_0 - 0.4318 * dq3_id_link3_rfy
-            - dq3_id_link2_nz;
-        let ldl_yq3_2 = dq3_id_link3_ny - 0.0203 * dq3_id_link4_fy - ldl_l2_0 * ldl_yq3_0
+        let ldl_yq3_0 = -tq3_id_link1_ny;
+        let ldl_yq3_1 = -ldl_l1_0 * ldl_yq3_0 - 0.4318 * tq3_id_link3_rfy
+            - tq3_id_link2_nz;
+        let ldl_yq3_2 = tq3_id_link3_ny - 0.0203 * tq3_id_link4_fy - ldl_l2_0 * ldl_yq3_0
             - ldl_l2_1 * ldl_yq3_1;
-        let ldl_yq3_3 = -dq3_id_link4_ny - ldl_l3_0 * ldl_yq3_0 - ldl_l3_1 * ldl_yq3_1
+        let ldl_yq3_3 = -tq3_id_link4_ny - ldl_l3_0 * ldl_yq3_0 - ldl_l3_1 * ldl_yq3_1
             - ldl_l3_2 * ldl_yq3_2;
-        let ldl_yq3_4 = dq3_id_link5_ny - ldl_l4_0 * ldl_yq3_0 - ldl_l4_1 * ldl_yq3_1
+        let ldl_yq3_4 = tq3_id_link5_ny - ldl_l4_0 * ldl_yq3_0 - ldl_l4_1 * ldl_yq3_1
             - ldl_l4_2 * ldl_yq3_2 - ldl_l4_3 * ldl_yq3_3;
-        let ldl_yq3_5 = -dq3_id_link6_nz - ldl_l5_0 * ldl_yq3_0 - ldl_l5_1 * ldl_yq3_1
+        let ldl_yq3_5 = -tq3_id_link6_nz - ldl_l5_0 * ldl_yq3_0 - ldl_l5_1 * ldl_yq3_1
             - ldl_l5_2 * ldl_yq3_2 - ldl_l5_3 * ldl_yq3_3 - ldl_l5_4 * ldl_yq3_4;
         let ldl_xq3_5 = ldl_r5 * ldl_yq3_5;
         let ldl_xq3_4 = ldl_r4 * ldl_yq3_4 - ldl_l5_4 * ldl_xq3_5;
@@ -5569,16 +5574,16 @@ pub mod f64 {
             - ldl_l5_2 * ldl_xq3_5;
         let ldl_xq3_1 = ldl_r1 * ldl_yq3_1 - ldl_l2_1 * ldl_xq3_2 - ldl_l3_1 * ldl_xq3_3
             - ldl_l4_1 * ldl_xq3_4 - ldl_l5_1 * ldl_xq3_5;
-        let ldl_yq4_0 = -dq4_id_link1_ny;
-        let ldl_yq4_1 = -ldl_l1_0 * ldl_yq4_0 - 0.4318 * dq4_id_link3_rfy
-            - dq4_id_link2_nz;
-        let ldl_yq4_2 = dq4_id_link3_ny - 0.0203 * dq4_id_link5_rfy
+        let ldl_yq4_0 = -tq4_id_link1_ny;
+        let ldl_yq4_1 = -ldl_l1_0 * ldl_yq4_0 - 0.4318 * tq4_id_link3_rfy
+            - tq4_id_link2_nz;
+        let ldl_yq4_2 = tq4_id_link3_ny - 0.0203 * tq4_id_link5_rfy
             - ldl_l2_0 * ldl_yq4_0 - ldl_l2_1 * ldl_yq4_1;
-        let ldl_yq4_3 = -dq4_id_link4_ny - ldl_l3_0 * ldl_yq4_0 - ldl_l3_1 * ldl_yq4_1
+        let ldl_yq4_3 = -tq4_id_link4_ny - ldl_l3_0 * ldl_yq4_0 - ldl_l3_1 * ldl_yq4_1
             - ldl_l3_2 * ldl_yq4_2;
-        let ldl_yq4_4 = dq4_id_link5_ny - ldl_l4_0 * ldl_yq4_0 - ldl_l4_1 * ldl_yq4_1
+        let ldl_yq4_4 = tq4_id_link5_ny - ldl_l4_0 * ldl_yq4_0 - ldl_l4_1 * ldl_yq4_1
             - ldl_l4_2 * ldl_yq4_2 - ldl_l4_3 * ldl_yq4_3;
-        let ldl_yq4_5 = -dq4_id_link6_nz - ldl_l5_0 * ldl_yq4_0 - ldl_l5_1 * ldl_yq4_1
+        let ldl_yq4_5 = -tq4_id_link6_nz - ldl_l5_0 * ldl_yq4_0 - ldl_l5_1 * ldl_yq4_1
             - ldl_l5_2 * ldl_yq4_2 - ldl_l5_3 * ldl_yq4_3 - ldl_l5_4 * ldl_yq4_4;
         let ldl_xq4_5 = ldl_r5 * ldl_yq4_5;
         let ldl_xq4_4 = ldl_r4 * ldl_yq4_4 - ldl_l5_4 * ldl_xq4_5;
@@ -5587,16 +5592,16 @@ pub mod f64 {
             - ldl_l5_2 * ldl_xq4_5;
         let ldl_xq4_1 = ldl_r1 * ldl_yq4_1 - ldl_l2_1 * ldl_xq4_2 - ldl_l3_1 * ldl_xq4_3
             - ldl_l4_1 * ldl_xq4_4 - ldl_l5_1 * ldl_xq4_5;
-        let ldl_yq5_0 = -dq5_id_link1_ny;
-        let ldl_yq5_1 = -ldl_l1_0 * ldl_yq5_0 - 0.4318 * dq5_id_link3_rfy
-            - dq5_id_link2_nz;
-        let ldl_yq5_2 = dq5_id_link3_ny - 0.0203 * dq5_id_link5_rfy
+        let ldl_yq5_0 = -tq5_id_link1_ny;
+        let ldl_yq5_1 = -ldl_l1_0 * ldl_yq5_0 - 0.4318 * tq5_id_link3_rfy
+            - tq5_id_link2_nz;
+        let ldl_yq5_2 = tq5_id_link3_ny - 0.0203 * tq5_id_link5_rfy
             - ldl_l2_0 * ldl_yq5_0 - ldl_l2_1 * ldl_yq5_1;
-        let ldl_yq5_3 = -dq5_id_link4_ny - ldl_l3_0 * ldl_yq5_0 - ldl_l3_1 * ldl_yq5_1
+        let ldl_yq5_3 = -tq5_id_link4_ny - ldl_l3_0 * ldl_yq5_0 - ldl_l3_1 * ldl_yq5_1
             - ldl_l3_2 * ldl_yq5_2;
-        let ldl_yq5_4 = dq5_id_link5_ny - ldl_l4_0 * ldl_yq5_0 - ldl_l4_1 * ldl_yq5_1
+        let ldl_yq5_4 = tq5_id_link5_ny - ldl_l4_0 * ldl_yq5_0 - ldl_l4_1 * ldl_yq5_1
             - ldl_l4_2 * ldl_yq5_2 - ldl_l4_3 * ldl_yq5_3;
-        let ldl_yq5_5 = -dq5_id_link6_nz - ldl_l5_0 * ldl_yq5_0 - ldl_l5_1 * ldl_yq5_1
+        let ldl_yq5_5 = -tq5_id_link6_nz - ldl_l5_0 * ldl_yq5_0 - ldl_l5_1 * ldl_yq5_1
             - ldl_l5_2 * ldl_yq5_2 - ldl_l5_3 * ldl_yq5_3 - ldl_l5_4 * ldl_yq5_4;
         let ldl_xq5_5 = ldl_r5 * ldl_yq5_5;
         let ldl_xq5_4 = ldl_r4 * ldl_yq5_4 - ldl_l5_4 * ldl_xq5_5;
@@ -5873,651 +5878,656 @@ pub mod f64 {
         let cq_link2_iwx = 0.13 * cq_link2_wx;
         let cq_link2_iwy = 0.524 * cq_link2_wy;
         let cq_link2_iwz = 0.539 * q2_d;
-        // intermediates
-        let dv0_cq_link2_wx = s_q2;
-        let dv0_cq_link2_wy = c_q2;
-        let dv0_cq_link2_dwx = q2_d * dv0_cq_link2_wy;
-        let dv0_cq_link2_dwy = -q2_d * dv0_cq_link2_wx;
-        let dv0_cq_link2_ax = -0.8636 * cq_link2_wy * dv0_cq_link2_wy;
-        let dv0_cq_link2_ay = 0.4318 * cq_link2_wy * dv0_cq_link2_wx
-            + 0.4318 * cq_link2_wx * dv0_cq_link2_wy;
-        let dv0_cq_link2_az = 0.4318 * q2_d * dv0_cq_link2_wx
-            - 0.4318 * dv0_cq_link2_dwy;
-        let dv0_cq_link3_wx = c_q3 * dv0_cq_link2_wx + s_q3 * dv0_cq_link2_wy;
-        let dv0_cq_link3_wz = c_q3 * dv0_cq_link2_wy - s_q3 * dv0_cq_link2_wx;
-        let dv0_cq_link3_dwx = c_q3 * dv0_cq_link2_dwx + s_q3 * dv0_cq_link2_dwy
-            + q3_d * dv0_cq_link3_wz;
-        let dv0_cq_link3_dwz = c_q3 * dv0_cq_link2_dwy - s_q3 * dv0_cq_link2_dwx
-            - q3_d * dv0_cq_link3_wx;
-        let dv0_cq_link3_ax = c_q3 * dv0_cq_link2_ax + s_q3 * dv0_cq_link2_ay
-            - 0.15005 * cq_link3_wy * dv0_cq_link3_wx
-            - 0.0406 * cq_link3_wz * dv0_cq_link3_wz + 0.15005 * dv0_cq_link3_dwz;
-        let dv0_cq_link3_ay = dv0_cq_link3_wx
-            * (0.0203 * cq_link3_wy + 0.3001 * cq_link3_wx) - dv0_cq_link2_az
-            + 0.3001 * cq_link3_wz * dv0_cq_link3_wz + 0.0203 * dv0_cq_link3_dwz;
-        let dv0_cq_link3_az = c_q3 * dv0_cq_link2_ay - s_q3 * dv0_cq_link2_ax
-            + 0.0203 * cq_link3_wz * dv0_cq_link3_wx
-            + dv0_cq_link3_wz * (0.0203 * cq_link3_wx - 0.15005 * cq_link3_wy)
-            - 0.15005 * dv0_cq_link3_dwx;
-        let dv0_cq_link4_wx = c_q4 * dv0_cq_link3_wx;
-        let dv0_cq_link4_wz = s_q4 * dv0_cq_link3_wx;
-        let dv0_cq_link4_dwx = c_q4 * dv0_cq_link3_dwx - q4_d * dv0_cq_link4_wz;
-        let dv0_cq_link4_dwz = s_q4 * dv0_cq_link3_dwx + q4_d * dv0_cq_link4_wx;
-        let dv0_cq_link4_ux = dv0_cq_link3_ax + 0.4318 * cq_link3_wz * dv0_cq_link3_wx
-            + 0.4318 * cq_link3_wx * dv0_cq_link3_wz;
-        let dv0_cq_link4_uy = dv0_cq_link3_ay + 0.4318 * cq_link3_wy * dv0_cq_link3_wz
-            - 0.4318 * dv0_cq_link3_dwx;
-        let dv0_cq_link4_uz = dv0_cq_link3_az - 0.8636 * cq_link3_wx * dv0_cq_link3_wx;
-        let dv0_cq_link4_ax = c_q4 * dv0_cq_link4_ux + s_q4 * dv0_cq_link4_uy;
-        let dv0_cq_link4_az = s_q4 * dv0_cq_link4_ux - c_q4 * dv0_cq_link4_uy;
-        let dv0_cq_link5_wx = c_q5 * dv0_cq_link4_wx + s_q5 * dv0_cq_link3_wz;
-        let dv0_cq_link5_wy = -dv0_cq_link4_wz;
-        let dv0_cq_link5_wz = c_q5 * dv0_cq_link3_wz - s_q5 * dv0_cq_link4_wx;
-        let dv0_cq_link5_dwx = s_q5 * dv0_cq_link3_dwz + c_q5 * dv0_cq_link4_dwx
-            + q5_d * dv0_cq_link5_wz;
-        let dv0_cq_link5_dwy = -dv0_cq_link4_dwz;
-        let dv0_cq_link5_dwz = c_q5 * dv0_cq_link3_dwz - s_q5 * dv0_cq_link4_dwx
-            - q5_d * dv0_cq_link5_wx;
-        let dv0_cq_link5_ax = s_q5 * dv0_cq_link4_uz + c_q5 * dv0_cq_link4_ax;
-        let dv0_cq_link5_ay = -dv0_cq_link4_az;
-        let dv0_cq_link5_az = c_q5 * dv0_cq_link4_uz - s_q5 * dv0_cq_link4_ax;
-        let dv0_cq_link6_wx = c_q6 * dv0_cq_link5_wx + s_q6 * dv0_cq_link5_wy;
-        let dv0_cq_link6_wy = c_q6 * dv0_cq_link5_wy - s_q6 * dv0_cq_link5_wx;
-        let dv0_cq_link6_dwx = c_q6 * dv0_cq_link5_dwx + s_q6 * dv0_cq_link5_dwy
-            + q6_d * dv0_cq_link6_wy;
-        let dv0_cq_link6_dwy = c_q6 * dv0_cq_link5_dwy - s_q6 * dv0_cq_link5_dwx
-            - q6_d * dv0_cq_link6_wx;
-        let dv0_cq_link6_ax = c_q6 * dv0_cq_link5_ax + s_q6 * dv0_cq_link5_ay;
-        let dv0_cq_link6_ay = c_q6 * dv0_cq_link5_ay - s_q6 * dv0_cq_link5_ax;
-        let dv0_cq_link6_fbx = 0.00288 * cq_link6_wz * dv0_cq_link6_wx
-            + 0.00288 * cq_link6_wx * dv0_cq_link5_wz + 0.00288 * dv0_cq_link6_dwy
-            + 0.09 * dv0_cq_link6_ax;
-        let dv0_cq_link6_fby = 0.00288 * cq_link6_wz * dv0_cq_link6_wy
-            + 0.00288 * cq_link6_wy * dv0_cq_link5_wz - 0.00288 * dv0_cq_link6_dwx
-            + 0.09 * dv0_cq_link6_ay;
-        let dv0_cq_link6_fbz = 0.09 * dv0_cq_link5_az
-            - 0.00576 * cq_link6_wx * dv0_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv0_cq_link6_wy;
-        let dv0_cq_link6_iwx = 0.00015 * dv0_cq_link6_wx;
-        let dv0_cq_link6_iwy = 0.00015 * dv0_cq_link6_wy;
-        let dv0_cq_link6_iwz = 4e-5 * dv0_cq_link5_wz;
-        let dv0_cq_link6_nx = cq_link6_iwz * dv0_cq_link6_wy
-            - cq_link6_iwy * dv0_cq_link5_wz + 0.00015 * dv0_cq_link6_dwx
-            - 0.032 * dv0_cq_link6_fby - cq_link6_wz * dv0_cq_link6_iwy
-            + cq_link6_wy * dv0_cq_link6_iwz;
-        let dv0_cq_link6_ny = cq_link6_iwx * dv0_cq_link5_wz
-            - cq_link6_iwz * dv0_cq_link6_wx + 0.00015 * dv0_cq_link6_dwy
-            + 0.032 * dv0_cq_link6_fbx + cq_link6_wz * dv0_cq_link6_iwx
-            - cq_link6_wx * dv0_cq_link6_iwz;
-        let dv0_cq_link6_nz = 4e-5 * dv0_cq_link5_dwz + cq_link6_iwy * dv0_cq_link6_wx
-            - cq_link6_iwx * dv0_cq_link6_wy - cq_link6_wy * dv0_cq_link6_iwx
-            + cq_link6_wx * dv0_cq_link6_iwy;
-        let dv0_cq_link6_rfx = c_q6 * dv0_cq_link6_fbx - s_q6 * dv0_cq_link6_fby;
-        let dv0_cq_link6_rfy = s_q6 * dv0_cq_link6_fbx + c_q6 * dv0_cq_link6_fby;
-        let dv0_cq_link5_fbx = 0.34 * dv0_cq_link5_ax;
-        let dv0_cq_link5_fby = 0.34 * dv0_cq_link5_ay;
-        let dv0_cq_link5_fbz = 0.34 * dv0_cq_link5_az;
-        let dv0_cq_link5_iwx = 0.0003 * dv0_cq_link5_wx;
-        let dv0_cq_link5_iwy = 0.0004 * dv0_cq_link5_wy;
-        let dv0_cq_link5_iwz = 0.0003 * dv0_cq_link5_wz;
-        let dv0_cq_link5_fx = dv0_cq_link6_rfx + dv0_cq_link5_fbx;
-        let dv0_cq_link5_fy = dv0_cq_link6_rfy + dv0_cq_link5_fby;
-        let dv0_cq_link5_fz = dv0_cq_link6_fbz + dv0_cq_link5_fbz;
-        let dv0_cq_link5_nx = cq_link5_iwz * dv0_cq_link5_wy
-            - cq_link5_iwy * dv0_cq_link5_wz + 0.0003 * dv0_cq_link5_dwx
-            + c_q6 * dv0_cq_link6_nx - s_q6 * dv0_cq_link6_ny
-            - cq_link5_wz * dv0_cq_link5_iwy + cq_link5_wy * dv0_cq_link5_iwz;
-        let dv0_cq_link5_ny = cq_link5_iwx * dv0_cq_link5_wz
-            - cq_link5_iwz * dv0_cq_link5_wx + 0.0004 * dv0_cq_link5_dwy
-            + s_q6 * dv0_cq_link6_nx + c_q6 * dv0_cq_link6_ny
-            + cq_link5_wz * dv0_cq_link5_iwx - cq_link5_wx * dv0_cq_link5_iwz;
-        let dv0_cq_link5_nz = dv0_cq_link6_nz + cq_link5_iwy * dv0_cq_link5_wx
-            - cq_link5_iwx * dv0_cq_link5_wy + 0.0003 * dv0_cq_link5_dwz
-            - cq_link5_wy * dv0_cq_link5_iwx + cq_link5_wx * dv0_cq_link5_iwy;
-        let dv0_cq_link5_rfx = c_q5 * dv0_cq_link5_fx - s_q5 * dv0_cq_link5_fz;
-        let dv0_cq_link5_rfy = s_q5 * dv0_cq_link5_fx + c_q5 * dv0_cq_link5_fz;
-        let dv0_cq_link5_rfz = -dv0_cq_link5_fy;
-        let dv0_cq_link4_fbx = 0.01558 * cq_link4_wy * dv0_cq_link4_wx
-            + 0.01558 * cq_link4_wx * dv0_cq_link3_wz - 0.01558 * dv0_cq_link4_dwz
-            + 0.82 * dv0_cq_link4_ax;
-        let dv0_cq_link4_fby = 0.82 * dv0_cq_link4_uz
-            - 0.03116 * cq_link4_wx * dv0_cq_link4_wx
-            - 0.03116 * cq_link4_wz * dv0_cq_link4_wz;
-        let dv0_cq_link4_fbz = 0.01558 * cq_link4_wz * dv0_cq_link3_wz
-            + 0.01558 * cq_link4_wy * dv0_cq_link4_wz + 0.01558 * dv0_cq_link4_dwx
-            + 0.82 * dv0_cq_link4_az;
-        let dv0_cq_link4_iwx = 0.0018 * dv0_cq_link4_wx;
-        let dv0_cq_link4_iwy = 0.0013 * dv0_cq_link3_wz;
-        let dv0_cq_link4_iwz = 0.0018 * dv0_cq_link4_wz;
-        let dv0_cq_link4_fx = dv0_cq_link5_rfx + dv0_cq_link4_fbx;
-        let dv0_cq_link4_fy = dv0_cq_link5_rfy + dv0_cq_link4_fby;
-        let dv0_cq_link4_fz = dv0_cq_link5_rfz + dv0_cq_link4_fbz;
-        let dv0_cq_link4_nx = cq_link4_iwz * dv0_cq_link3_wz
-            - cq_link4_iwy * dv0_cq_link4_wz + 0.0018 * dv0_cq_link4_dwx
-            + c_q5 * dv0_cq_link5_nx - s_q5 * dv0_cq_link5_nz + 0.019 * dv0_cq_link4_fbz
-            - cq_link4_wz * dv0_cq_link4_iwy + cq_link4_wy * dv0_cq_link4_iwz;
-        let dv0_cq_link4_ny = 0.0013 * dv0_cq_link3_dwz - cq_link4_iwz * dv0_cq_link4_wx
-            + cq_link4_iwx * dv0_cq_link4_wz + s_q5 * dv0_cq_link5_nx
-            + c_q5 * dv0_cq_link5_nz + cq_link4_wz * dv0_cq_link4_iwx
-            - cq_link4_wx * dv0_cq_link4_iwz;
-        let dv0_cq_link4_nz = cq_link4_iwy * dv0_cq_link4_wx
-            - cq_link4_iwx * dv0_cq_link3_wz + 0.0018 * dv0_cq_link4_dwz
-            - dv0_cq_link5_ny - 0.019 * dv0_cq_link4_fbx - cq_link4_wy * dv0_cq_link4_iwx
-            + cq_link4_wx * dv0_cq_link4_iwy;
-        let dv0_cq_link4_rfx = c_q4 * dv0_cq_link4_fx + s_q4 * dv0_cq_link4_fz;
-        let dv0_cq_link4_rfy = s_q4 * dv0_cq_link4_fx - c_q4 * dv0_cq_link4_fz;
+        // tv0_: Newton-Euler tangents along the rate of q1
+        let tv0_cq_link2_wx = s_q2;
+        let tv0_cq_link2_wy = c_q2;
+        let tv0_cq_link2_dwx = q2_d * tv0_cq_link2_wy;
+        let tv0_cq_link2_dwy = -q2_d * tv0_cq_link2_wx;
+        let tv0_cq_link2_ax = -0.8636 * cq_link2_wy * tv0_cq_link2_wy;
+        let tv0_cq_link2_ay = 0.4318 * cq_link2_wy * tv0_cq_link2_wx
+            + 0.4318 * cq_link2_wx * tv0_cq_link2_wy;
+        let tv0_cq_link2_az = 0.4318 * q2_d * tv0_cq_link2_wx
+            - 0.4318 * tv0_cq_link2_dwy;
+        let tv0_cq_link3_wx = c_q3 * tv0_cq_link2_wx + s_q3 * tv0_cq_link2_wy;
+        let tv0_cq_link3_wz = c_q3 * tv0_cq_link2_wy - s_q3 * tv0_cq_link2_wx;
+        let tv0_cq_link3_dwx = c_q3 * tv0_cq_link2_dwx + s_q3 * tv0_cq_link2_dwy
+            + q3_d * tv0_cq_link3_wz;
+        let tv0_cq_link3_dwz = c_q3 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link2_dwx
+            - q3_d * tv0_cq_link3_wx;
+        let tv0_cq_link3_ax = c_q3 * tv0_cq_link2_ax + s_q3 * tv0_cq_link2_ay
+            - 0.15005 * cq_link3_wy * tv0_cq_link3_wx
+            - 0.0406 * cq_link3_wz * tv0_cq_link3_wz + 0.15005 * tv0_cq_link3_dwz;
+        let tv0_cq_link3_ay = tv0_cq_link3_wx
+            * (0.0203 * cq_link3_wy + 0.3001 * cq_link3_wx) - tv0_cq_link2_az
+            + 0.3001 * cq_link3_wz * tv0_cq_link3_wz + 0.0203 * tv0_cq_link3_dwz;
+        let tv0_cq_link3_az = c_q3 * tv0_cq_link2_ay - s_q3 * tv0_cq_link2_ax
+            + 0.0203 * cq_link3_wz * tv0_cq_link3_wx
+            + tv0_cq_link3_wz * (0.0203 * cq_link3_wx - 0.15005 * cq_link3_wy)
+            - 0.15005 * tv0_cq_link3_dwx;
+        let tv0_cq_link4_wx = c_q4 * tv0_cq_link3_wx;
+        let tv0_cq_link4_wz = s_q4 * tv0_cq_link3_wx;
+        let tv0_cq_link4_dwx = c_q4 * tv0_cq_link3_dwx - q4_d * tv0_cq_link4_wz;
+        let tv0_cq_link4_dwz = s_q4 * tv0_cq_link3_dwx + q4_d * tv0_cq_link4_wx;
+        let tv0_cq_link4_ux = tv0_cq_link3_ax + 0.4318 * cq_link3_wz * tv0_cq_link3_wx
+            + 0.4318 * cq_link3_wx * tv0_cq_link3_wz;
+        let tv0_cq_link4_uy = tv0_cq_link3_ay + 0.4318 * cq_link3_wy * tv0_cq_link3_wz
+            - 0.4318 * tv0_cq_link3_dwx;
+        let tv0_cq_link4_uz = tv0_cq_link3_az - 0.8636 * cq_link3_wx * tv0_cq_link3_wx;
+        let tv0_cq_link4_ax = c_q4 * tv0_cq_link4_ux + s_q4 * tv0_cq_link4_uy;
+        let tv0_cq_link4_az = s_q4 * tv0_cq_link4_ux - c_q4 * tv0_cq_link4_uy;
+        let tv0_cq_link5_wx = c_q5 * tv0_cq_link4_wx + s_q5 * tv0_cq_link3_wz;
+        let tv0_cq_link5_wy = -tv0_cq_link4_wz;
+        let tv0_cq_link5_wz = c_q5 * tv0_cq_link3_wz - s_q5 * tv0_cq_link4_wx;
+        let tv0_cq_link5_dwx = s_q5 * tv0_cq_link3_dwz + c_q5 * tv0_cq_link4_dwx
+            + q5_d * tv0_cq_link5_wz;
+        let tv0_cq_link5_dwy = -tv0_cq_link4_dwz;
+        let tv0_cq_link5_dwz = c_q5 * tv0_cq_link3_dwz - s_q5 * tv0_cq_link4_dwx
+            - q5_d * tv0_cq_link5_wx;
+        let tv0_cq_link5_ax = s_q5 * tv0_cq_link4_uz + c_q5 * tv0_cq_link4_ax;
+        let tv0_cq_link5_ay = -tv0_cq_link4_az;
+        let tv0_cq_link5_az = c_q5 * tv0_cq_link4_uz - s_q5 * tv0_cq_link4_ax;
+        let tv0_cq_link6_wx = c_q6 * tv0_cq_link5_wx + s_q6 * tv0_cq_link5_wy;
+        let tv0_cq_link6_wy = c_q6 * tv0_cq_link5_wy - s_q6 * tv0_cq_link5_wx;
+        let tv0_cq_link6_dwx = c_q6 * tv0_cq_link5_dwx + s_q6 * tv0_cq_link5_dwy
+            + q6_d * tv0_cq_link6_wy;
+        let tv0_cq_link6_dwy = c_q6 * tv0_cq_link5_dwy - s_q6 * tv0_cq_link5_dwx
+            - q6_d * tv0_cq_link6_wx;
+        let tv0_cq_link6_ax = c_q6 * tv0_cq_link5_ax + s_q6 * tv0_cq_link5_ay;
+        let tv0_cq_link6_ay = c_q6 * tv0_cq_link5_ay - s_q6 * tv0_cq_link5_ax;
+        let tv0_cq_link6_fbx = 0.00288 * cq_link6_wz * tv0_cq_link6_wx
+            + 0.00288 * cq_link6_wx * tv0_cq_link5_wz + 0.00288 * tv0_cq_link6_dwy
+            + 0.09 * tv0_cq_link6_ax;
+        let tv0_cq_link6_fby = 0.00288 * cq_link6_wz * tv0_cq_link6_wy
+            + 0.00288 * cq_link6_wy * tv0_cq_link5_wz - 0.00288 * tv0_cq_link6_dwx
+            + 0.09 * tv0_cq_link6_ay;
+        let tv0_cq_link6_fbz = 0.09 * tv0_cq_link5_az
+            - 0.00576 * cq_link6_wx * tv0_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv0_cq_link6_wy;
+        let tv0_cq_link6_iwx = 0.00015 * tv0_cq_link6_wx;
+        let tv0_cq_link6_iwy = 0.00015 * tv0_cq_link6_wy;
+        let tv0_cq_link6_iwz = 4e-5 * tv0_cq_link5_wz;
+        let tv0_cq_link6_nx = cq_link6_iwz * tv0_cq_link6_wy
+            - cq_link6_iwy * tv0_cq_link5_wz + 0.00015 * tv0_cq_link6_dwx
+            - 0.032 * tv0_cq_link6_fby - cq_link6_wz * tv0_cq_link6_iwy
+            + cq_link6_wy * tv0_cq_link6_iwz;
+        let tv0_cq_link6_ny = cq_link6_iwx * tv0_cq_link5_wz
+            - cq_link6_iwz * tv0_cq_link6_wx + 0.00015 * tv0_cq_link6_dwy
+            + 0.032 * tv0_cq_link6_fbx + cq_link6_wz * tv0_cq_link6_iwx
+            - cq_link6_wx * tv0_cq_link6_iwz;
+        let tv0_cq_link6_nz = 4e-5 * tv0_cq_link5_dwz + cq_link6_iwy * tv0_cq_link6_wx
+            - cq_link6_iwx * tv0_cq_link6_wy - cq_link6_wy * tv0_cq_link6_iwx
+            + cq_link6_wx * tv0_cq_link6_iwy;
+        let tv0_cq_link6_rfx = c_q6 * tv0_cq_link6_fbx - s_q6 * tv0_cq_link6_fby;
+        let tv0_cq_link6_rfy = s_q6 * tv0_cq_link6_fbx + c_q6 * tv0_cq_link6_fby;
+        let tv0_cq_link5_fbx = 0.34 * tv0_cq_link5_ax;
+        let tv0_cq_link5_fby = 0.34 * tv0_cq_link5_ay;
+        let tv0_cq_link5_fbz = 0.34 * tv0_cq_link5_az;
+        let tv0_cq_link5_iwx = 0.0003 * tv0_cq_link5_wx;
+        let tv0_cq_link5_iwy = 0.0004 * tv0_cq_link5_wy;
+        let tv0_cq_link5_iwz = 0.0003 * tv0_cq_link5_wz;
+        let tv0_cq_link5_fx = tv0_cq_link6_rfx + tv0_cq_link5_fbx;
+        let tv0_cq_link5_fy = tv0_cq_link6_rfy + tv0_cq_link5_fby;
+        let tv0_cq_link5_fz = tv0_cq_link6_fbz + tv0_cq_link5_fbz;
+        let tv0_cq_link5_nx = cq_link5_iwz * tv0_cq_link5_wy
+            - cq_link5_iwy * tv0_cq_link5_wz + 0.0003 * tv0_cq_link5_dwx
+            + c_q6 * tv0_cq_link6_nx - s_q6 * tv0_cq_link6_ny
+            - cq_link5_wz * tv0_cq_link5_iwy + cq_link5_wy * tv0_cq_link5_iwz;
+        let tv0_cq_link5_ny = cq_link5_iwx * tv0_cq_link5_wz
+            - cq_link5_iwz * tv0_cq_link5_wx + 0.0004 * tv0_cq_link5_dwy
+            + s_q6 * tv0_cq_link6_nx + c_q6 * tv0_cq_link6_ny
+            + cq_link5_wz * tv0_cq_link5_iwx - cq_link5_wx * tv0_cq_link5_iwz;
+        let tv0_cq_link5_nz = tv0_cq_link6_nz + cq_link5_iwy * tv0_cq_link5_wx
+            - cq_link5_iwx * tv0_cq_link5_wy + 0.0003 * tv0_cq_link5_dwz
+            - cq_link5_wy * tv0_cq_link5_iwx + cq_link5_wx * tv0_cq_link5_iwy;
+        let tv0_cq_link5_rfx = c_q5 * tv0_cq_link5_fx - s_q5 * tv0_cq_link5_fz;
+        let tv0_cq_link5_rfy = s_q5 * tv0_cq_link5_fx + c_q5 * tv0_cq_link5_fz;
+        let tv0_cq_link5_rfz = -tv0_cq_link5_fy;
+        let tv0_cq_link4_fbx = 0.01558 * cq_link4_wy * tv0_cq_link4_wx
+            + 0.01558 * cq_link4_wx * tv0_cq_link3_wz - 0.01558 * tv0_cq_link4_dwz
+            + 0.82 * tv0_cq_link4_ax;
+        let tv0_cq_link4_fby = 0.82 * tv0_cq_link4_uz
+            - 0.03116 * cq_link4_wx * tv0_cq_link4_wx
+            - 0.03116 * cq_link4_wz * tv0_cq_link4_wz;
+        let tv0_cq_link4_fbz = 0.01558 * cq_link4_wz * tv0_cq_link3_wz
+            + 0.01558 * cq_link4_wy * tv0_cq_link4_wz + 0.01558 * tv0_cq_link4_dwx
+            + 0.82 * tv0_cq_link4_az;
+        let tv0_cq_link4_iwx = 0.0018 * tv0_cq_link4_wx;
+        let tv0_cq_link4_iwy = 0.0013 * tv0_cq_link3_wz;
+        let tv0_cq_link4_iwz = 0.0018 * tv0_cq_link4_wz;
+        let tv0_cq_link4_fx = tv0_cq_link5_rfx + tv0_cq_link4_fbx;
+        let tv0_cq_link4_fy = tv0_cq_link5_rfy + tv0_cq_link4_fby;
+        let tv0_cq_link4_fz = tv0_cq_link5_rfz + tv0_cq_link4_fbz;
+        let tv0_cq_link4_nx = cq_link4_iwz * tv0_cq_link3_wz
+            - cq_link4_iwy * tv0_cq_link4_wz + 0.0018 * tv0_cq_link4_dwx
+            + c_q5 * tv0_cq_link5_nx - s_q5 * tv0_cq_link5_nz + 0.019 * tv0_cq_link4_fbz
+            - cq_link4_wz * tv0_cq_link4_iwy + cq_link4_wy * tv0_cq_link4_iwz;
+        let tv0_cq_link4_ny = 0.0013 * tv0_cq_link3_dwz - cq_link4_iwz * tv0_cq_link4_wx
+            + cq_link4_iwx * tv0_cq_link4_wz + s_q5 * tv0_cq_link5_nx
+            + c_q5 * tv0_cq_link5_nz + cq_link4_wz * tv0_cq_link4_iwx
+            - cq_link4_wx * tv0_cq_link4_iwz;
+        let tv0_cq_link4_nz = cq_link4_iwy * tv0_cq_link4_wx
+            - cq_link4_iwx * tv0_cq_link3_wz + 0.0018 * tv0_cq_link4_dwz
+            - tv0_cq_link5_ny - 0.019 * tv0_cq_link4_fbx - cq_link4_wy * tv0_cq_link4_iwx
+            + cq_link4_wx * tv0_cq_link4_iwy;
+        let tv0_cq_link4_rfx = c_q4 * tv0_cq_link4_fx + s_q4 * tv0_cq_link4_fz;
+        let tv0_cq_link4_rfy = s_q4 * tv0_cq_link4_fx - c_q4 * tv0_cq_link4_fz;
         let s84_t0 = -0.06768 * cq_link3_wy;
-        let dv0_cq_link3_fbx = dv0_cq_link3_wx * (s84_t0 + 0.336 * cq_link3_wz)
-            + dv0_cq_link3_wz * (0.19488 * cq_link3_wz + 0.336 * cq_link3_wx)
-            + 0.06768 * dv0_cq_link3_dwz + 4.8 * dv0_cq_link3_ax;
-        let dv0_cq_link3_fby = dv0_cq_link3_wx
+        let tv0_cq_link3_fbx = tv0_cq_link3_wx * (s84_t0 + 0.336 * cq_link3_wz)
+            + tv0_cq_link3_wz * (0.19488 * cq_link3_wz + 0.336 * cq_link3_wx)
+            + 0.06768 * tv0_cq_link3_dwz + 4.8 * tv0_cq_link3_ax;
+        let tv0_cq_link3_fby = tv0_cq_link3_wx
             * (0.13536 * cq_link3_wx - 0.09744 * cq_link3_wy)
-            + dv0_cq_link3_wz * (0.336 * cq_link3_wy + 0.13536 * cq_link3_wz)
-            - 0.336 * dv0_cq_link3_dwx - 0.09744 * dv0_cq_link3_dwz
-            + 4.8 * dv0_cq_link3_ay;
-        let dv0_cq_link3_fbz = dv0_cq_link3_wx
+            + tv0_cq_link3_wz * (0.336 * cq_link3_wy + 0.13536 * cq_link3_wz)
+            - 0.336 * tv0_cq_link3_dwx - 0.09744 * tv0_cq_link3_dwz
+            + 4.8 * tv0_cq_link3_ay;
+        let tv0_cq_link3_fbz = tv0_cq_link3_wx
             * (-0.09744 * cq_link3_wz - 0.672 * cq_link3_wx)
-            + dv0_cq_link3_wz * (s84_t0 - 0.09744 * cq_link3_wx)
-            - 0.06768 * dv0_cq_link3_dwx + 4.8 * dv0_cq_link3_az;
-        let dv0_cq_link3_iwx = 0.066 * dv0_cq_link3_wx;
-        let dv0_cq_link3_iwz = 0.0125 * dv0_cq_link3_wz;
-        let dv0_cq_link3_fx = dv0_cq_link4_rfx + dv0_cq_link3_fbx;
-        let dv0_cq_link3_fy = dv0_cq_link4_rfy + dv0_cq_link3_fby;
-        let dv0_cq_link3_fz = dv0_cq_link4_fy + dv0_cq_link3_fbz;
-        let dv0_cq_link3_nx = 0.066 * dv0_cq_link3_dwx - cq_link3_iwy * dv0_cq_link3_wz
-            + c_q4 * dv0_cq_link4_nx + s_q4 * dv0_cq_link4_nz - 0.4318 * dv0_cq_link4_rfy
-            - 0.07 * dv0_cq_link3_fby - 0.0141 * dv0_cq_link3_fbz
-            + cq_link3_wy * dv0_cq_link3_iwz;
-        let dv0_cq_link3_ny = cq_link3_iwx * dv0_cq_link3_wz
-            - cq_link3_iwz * dv0_cq_link3_wx + s_q4 * dv0_cq_link4_nx
-            - c_q4 * dv0_cq_link4_nz + 0.4318 * dv0_cq_link4_rfx
-            + 0.07 * dv0_cq_link3_fbx + 0.0203 * dv0_cq_link3_fbz
-            + cq_link3_wz * dv0_cq_link3_iwx - cq_link3_wx * dv0_cq_link3_iwz;
-        let dv0_cq_link3_nz = dv0_cq_link4_ny + cq_link3_iwy * dv0_cq_link3_wx
-            + 0.0125 * dv0_cq_link3_dwz + 0.0141 * dv0_cq_link3_fbx
-            - 0.0203 * dv0_cq_link3_fby - cq_link3_wy * dv0_cq_link3_iwx;
-        let dv0_cq_link3_rfy = s_q3 * dv0_cq_link3_fx + c_q3 * dv0_cq_link3_fz;
-        let dv0_cq_link3_rfz = -dv0_cq_link3_fy;
-        let dv0_cq_link3_mx = dv0_cq_link3_nx - 0.15005 * dv0_cq_link3_fz;
-        let dv0_cq_link3_my = dv0_cq_link3_ny - 0.0203 * dv0_cq_link3_fz;
-        let dv0_cq_link3_mz = dv0_cq_link3_nz + 0.15005 * dv0_cq_link3_fx
-            + 0.0203 * dv0_cq_link3_fy;
+            + tv0_cq_link3_wz * (s84_t0 - 0.09744 * cq_link3_wx)
+            - 0.06768 * tv0_cq_link3_dwx + 4.8 * tv0_cq_link3_az;
+        let tv0_cq_link3_iwx = 0.066 * tv0_cq_link3_wx;
+        let tv0_cq_link3_iwz = 0.0125 * tv0_cq_link3_wz;
+        let tv0_cq_link3_fx = tv0_cq_link4_rfx + tv0_cq_link3_fbx;
+        let tv0_cq_link3_fy = tv0_cq_link4_rfy + tv0_cq_link3_fby;
+        let tv0_cq_link3_fz = tv0_cq_link4_fy + tv0_cq_link3_fbz;
+        let tv0_cq_link3_nx = 0.066 * tv0_cq_link3_dwx - cq_link3_iwy * tv0_cq_link3_wz
+            + c_q4 * tv0_cq_link4_nx + s_q4 * tv0_cq_link4_nz - 0.4318 * tv0_cq_link4_rfy
+            - 0.07 * tv0_cq_link3_fby - 0.0141 * tv0_cq_link3_fbz
+            + cq_link3_wy * tv0_cq_link3_iwz;
+        let tv0_cq_link3_ny = cq_link3_iwx * tv0_cq_link3_wz
+            - cq_link3_iwz * tv0_cq_link3_wx + s_q4 * tv0_cq_link4_nx
+            - c_q4 * tv0_cq_link4_nz + 0.4318 * tv0_cq_link4_rfx
+            + 0.07 * tv0_cq_link3_fbx + 0.0203 * tv0_cq_link3_fbz
+            + cq_link3_wz * tv0_cq_link3_iwx - cq_link3_wx * tv0_cq_link3_iwz;
+        let tv0_cq_link3_nz = tv0_cq_link4_ny + cq_link3_iwy * tv0_cq_link3_wx
+            + 0.0125 * tv0_cq_link3_dwz + 0.0141 * tv0_cq_link3_fbx
+            - 0.0203 * tv0_cq_link3_fby - cq_link3_wy * tv0_cq_link3_iwx;
+        let tv0_cq_link3_rfy = s_q3 * tv0_cq_link3_fx + c_q3 * tv0_cq_link3_fz;
+        let tv0_cq_link3_rfz = -tv0_cq_link3_fy;
+        let tv0_cq_link3_mx = tv0_cq_link3_nx - 0.15005 * tv0_cq_link3_fz;
+        let tv0_cq_link3_my = tv0_cq_link3_ny - 0.0203 * tv0_cq_link3_fz;
+        let tv0_cq_link3_mz = tv0_cq_link3_nz + 0.15005 * tv0_cq_link3_fx
+            + 0.0203 * tv0_cq_link3_fy;
         let s88_t0 = 3.9585 * q2_d;
-        let dv0_cq_link2_fbx = dv0_cq_link2_wx * (s88_t0 + 0.1044 * cq_link2_wy)
-            + dv0_cq_link2_wy * (0.1044 * cq_link2_wx + 12.66024 * cq_link2_wy)
-            + 3.9585 * dv0_cq_link2_dwy + 17.4 * dv0_cq_link2_ax;
-        let dv0_cq_link2_fby = dv0_cq_link2_wx
+        let tv0_cq_link2_fbx = tv0_cq_link2_wx * (s88_t0 + 0.1044 * cq_link2_wy)
+            + tv0_cq_link2_wy * (0.1044 * cq_link2_wx + 12.66024 * cq_link2_wy)
+            + 3.9585 * tv0_cq_link2_dwy + 17.4 * tv0_cq_link2_ax;
+        let tv0_cq_link2_fby = tv0_cq_link2_wx
             * (-6.33012 * cq_link2_wy - 0.2088 * cq_link2_wx)
-            + dv0_cq_link2_wy * (s88_t0 - 6.33012 * cq_link2_wx)
-            - 3.9585 * dv0_cq_link2_dwx + 17.4 * dv0_cq_link2_ay;
-        let dv0_cq_link2_fbz = dv0_cq_link2_wx * (-6.33012 * q2_d - 7.917 * cq_link2_wx)
-            + dv0_cq_link2_wy * (0.1044 * q2_d - 7.917 * cq_link2_wy)
-            + 0.1044 * dv0_cq_link2_dwx + 6.33012 * dv0_cq_link2_dwy
-            + 17.4 * dv0_cq_link2_az;
-        let dv0_cq_link2_iwx = 0.13 * dv0_cq_link2_wx;
-        let dv0_cq_link2_iwy = 0.524 * dv0_cq_link2_wy;
-        let dv0_cq_link2_fy = dv0_cq_link3_rfy + dv0_cq_link2_fby;
-        let dv0_cq_link2_fz = dv0_cq_link3_rfz + dv0_cq_link2_fbz;
-        let dv0_cq_link2_nx = cq_link2_iwz * dv0_cq_link2_wy + 0.13 * dv0_cq_link2_dwx
-            + c_q3 * dv0_cq_link3_mx - s_q3 * dv0_cq_link3_mz - 0.2275 * dv0_cq_link2_fby
-            + 0.006 * dv0_cq_link2_fbz - q2_d * dv0_cq_link2_iwy;
-        let dv0_cq_link2_ny = 0.524 * dv0_cq_link2_dwy - cq_link2_iwz * dv0_cq_link2_wx
-            + s_q3 * dv0_cq_link3_mx + c_q3 * dv0_cq_link3_mz + 0.2275 * dv0_cq_link2_fbx
-            + 0.3638 * dv0_cq_link2_fbz + q2_d * dv0_cq_link2_iwx;
-        let dv0_cq_link2_nz = cq_link2_iwy * dv0_cq_link2_wx
-            - cq_link2_iwx * dv0_cq_link2_wy - dv0_cq_link3_my - 0.006 * dv0_cq_link2_fbx
-            - 0.3638 * dv0_cq_link2_fby - cq_link2_wy * dv0_cq_link2_iwx
-            + cq_link2_wx * dv0_cq_link2_iwy;
-        let dv0_cq_link2_my = dv0_cq_link2_ny - 0.4318 * dv0_cq_link2_fz;
-        let dv0_cq_link1_ny = s_q2 * dv0_cq_link2_nx + c_q2 * dv0_cq_link2_my;
-        let dv1_cq_link2_dwy = -cq_link2_wx;
-        let dv1_cq_link2_ax = -0.8636 * q2_d;
-        let dv1_cq_link2_az = 0.4318 * cq_link2_wx - 0.4318 * dv1_cq_link2_dwy;
-        let dv1_cq_link3_dwx = c_q3 * cq_link2_wy + s_q3 * dv1_cq_link2_dwy;
-        let dv1_cq_link3_dwz = c_q3 * dv1_cq_link2_dwy - s_q3 * cq_link2_wy;
-        let dv1_cq_link3_ax = c_q3 * dv1_cq_link2_ax + 0.15005 * dv1_cq_link3_dwz
+            + tv0_cq_link2_wy * (s88_t0 - 6.33012 * cq_link2_wx)
+            - 3.9585 * tv0_cq_link2_dwx + 17.4 * tv0_cq_link2_ay;
+        let tv0_cq_link2_fbz = tv0_cq_link2_wx * (-6.33012 * q2_d - 7.917 * cq_link2_wx)
+            + tv0_cq_link2_wy * (0.1044 * q2_d - 7.917 * cq_link2_wy)
+            + 0.1044 * tv0_cq_link2_dwx + 6.33012 * tv0_cq_link2_dwy
+            + 17.4 * tv0_cq_link2_az;
+        let tv0_cq_link2_iwx = 0.13 * tv0_cq_link2_wx;
+        let tv0_cq_link2_iwy = 0.524 * tv0_cq_link2_wy;
+        let tv0_cq_link2_fy = tv0_cq_link3_rfy + tv0_cq_link2_fby;
+        let tv0_cq_link2_fz = tv0_cq_link3_rfz + tv0_cq_link2_fbz;
+        let tv0_cq_link2_nx = cq_link2_iwz * tv0_cq_link2_wy + 0.13 * tv0_cq_link2_dwx
+            + c_q3 * tv0_cq_link3_mx - s_q3 * tv0_cq_link3_mz - 0.2275 * tv0_cq_link2_fby
+            + 0.006 * tv0_cq_link2_fbz - q2_d * tv0_cq_link2_iwy;
+        let tv0_cq_link2_ny = 0.524 * tv0_cq_link2_dwy - cq_link2_iwz * tv0_cq_link2_wx
+            + s_q3 * tv0_cq_link3_mx + c_q3 * tv0_cq_link3_mz + 0.2275 * tv0_cq_link2_fbx
+            + 0.3638 * tv0_cq_link2_fbz + q2_d * tv0_cq_link2_iwx;
+        let tv0_cq_link2_nz = cq_link2_iwy * tv0_cq_link2_wx
+            - cq_link2_iwx * tv0_cq_link2_wy - tv0_cq_link3_my - 0.006 * tv0_cq_link2_fbx
+            - 0.3638 * tv0_cq_link2_fby - cq_link2_wy * tv0_cq_link2_iwx
+            + cq_link2_wx * tv0_cq_link2_iwy;
+        let tv0_cq_link2_my = tv0_cq_link2_ny - 0.4318 * tv0_cq_link2_fz;
+        let tv0_cq_link1_ny = s_q2 * tv0_cq_link2_nx + c_q2 * tv0_cq_link2_my;
+        // tv1_: Newton-Euler tangents along the rate of q2
+        let tv1_cq_link2_dwy = -cq_link2_wx;
+        let tv1_cq_link2_ax = -0.8636 * q2_d;
+        let tv1_cq_link2_az = 0.4318 * cq_link2_wx - 0.4318 * tv1_cq_link2_dwy;
+        let tv1_cq_link3_dwx = c_q3 * cq_link2_wy + s_q3 * tv1_cq_link2_dwy;
+        let tv1_cq_link3_dwz = c_q3 * tv1_cq_link2_dwy - s_q3 * cq_link2_wy;
+        let tv1_cq_link3_ax = c_q3 * tv1_cq_link2_ax + 0.15005 * tv1_cq_link3_dwz
             + 0.0406 * cq_link3_wy + 0.15005 * cq_link3_wx;
-        let dv1_cq_link3_ay = 0.0203 * dv1_cq_link3_dwz - dv1_cq_link2_az
+        let tv1_cq_link3_ay = 0.0203 * tv1_cq_link3_dwz - tv1_cq_link2_az
             - 0.0203 * cq_link3_wx;
-        let dv1_cq_link3_az = 0.15005 * cq_link3_wz - s_q3 * dv1_cq_link2_ax
-            - 0.15005 * dv1_cq_link3_dwx;
-        let dv1_cq_link4_wx = -s_q4;
-        let dv1_cq_link4_wz = c_q4;
-        let dv1_cq_link4_dwx = c_q4 * dv1_cq_link3_dwx - q4_d * dv1_cq_link4_wz;
-        let dv1_cq_link4_dwz = s_q4 * dv1_cq_link3_dwx + q4_d * dv1_cq_link4_wx;
-        let dv1_cq_link4_uy = dv1_cq_link3_ay - 0.4318 * cq_link3_wz
-            - 0.4318 * dv1_cq_link3_dwx;
-        let dv1_cq_link4_uz = dv1_cq_link3_az + 0.8636 * cq_link3_wy;
-        let dv1_cq_link4_ax = c_q4 * dv1_cq_link3_ax + s_q4 * dv1_cq_link4_uy;
-        let dv1_cq_link4_az = s_q4 * dv1_cq_link3_ax - c_q4 * dv1_cq_link4_uy;
-        let dv1_cq_link5_wx = c_q5 * dv1_cq_link4_wx;
-        let dv1_cq_link5_wy = -dv1_cq_link4_wz;
-        let dv1_cq_link5_wz = -s_q5 * dv1_cq_link4_wx;
-        let dv1_cq_link5_dwx = s_q5 * dv1_cq_link3_dwz + c_q5 * dv1_cq_link4_dwx
-            + q5_d * dv1_cq_link5_wz;
-        let dv1_cq_link5_dwy = -dv1_cq_link4_dwz;
-        let dv1_cq_link5_dwz = c_q5 * dv1_cq_link3_dwz - s_q5 * dv1_cq_link4_dwx
-            - q5_d * dv1_cq_link5_wx;
-        let dv1_cq_link5_ax = s_q5 * dv1_cq_link4_uz + c_q5 * dv1_cq_link4_ax;
-        let dv1_cq_link5_ay = -dv1_cq_link4_az;
-        let dv1_cq_link5_az = c_q5 * dv1_cq_link4_uz - s_q5 * dv1_cq_link4_ax;
-        let dv1_cq_link6_wx = c_q6 * dv1_cq_link5_wx + s_q6 * dv1_cq_link5_wy;
-        let dv1_cq_link6_wy = c_q6 * dv1_cq_link5_wy - s_q6 * dv1_cq_link5_wx;
-        let dv1_cq_link6_dwx = c_q6 * dv1_cq_link5_dwx + s_q6 * dv1_cq_link5_dwy
-            + q6_d * dv1_cq_link6_wy;
-        let dv1_cq_link6_dwy = c_q6 * dv1_cq_link5_dwy - s_q6 * dv1_cq_link5_dwx
-            - q6_d * dv1_cq_link6_wx;
-        let dv1_cq_link6_ax = c_q6 * dv1_cq_link5_ax + s_q6 * dv1_cq_link5_ay;
-        let dv1_cq_link6_ay = c_q6 * dv1_cq_link5_ay - s_q6 * dv1_cq_link5_ax;
-        let dv1_cq_link6_fbx = 0.00288 * cq_link6_wz * dv1_cq_link6_wx
-            + 0.00288 * cq_link6_wx * dv1_cq_link5_wz + 0.00288 * dv1_cq_link6_dwy
-            + 0.09 * dv1_cq_link6_ax;
-        let dv1_cq_link6_fby = 0.00288 * cq_link6_wz * dv1_cq_link6_wy
-            + 0.00288 * cq_link6_wy * dv1_cq_link5_wz - 0.00288 * dv1_cq_link6_dwx
-            + 0.09 * dv1_cq_link6_ay;
-        let dv1_cq_link6_fbz = 0.09 * dv1_cq_link5_az
-            - 0.00576 * cq_link6_wx * dv1_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv1_cq_link6_wy;
-        let dv1_cq_link6_iwx = 0.00015 * dv1_cq_link6_wx;
-        let dv1_cq_link6_iwy = 0.00015 * dv1_cq_link6_wy;
-        let dv1_cq_link6_iwz = 4e-5 * dv1_cq_link5_wz;
-        let dv1_cq_link6_nx = cq_link6_iwz * dv1_cq_link6_wy
-            - cq_link6_iwy * dv1_cq_link5_wz + 0.00015 * dv1_cq_link6_dwx
-            - 0.032 * dv1_cq_link6_fby - cq_link6_wz * dv1_cq_link6_iwy
-            + cq_link6_wy * dv1_cq_link6_iwz;
-        let dv1_cq_link6_ny = cq_link6_iwx * dv1_cq_link5_wz
-            - cq_link6_iwz * dv1_cq_link6_wx + 0.00015 * dv1_cq_link6_dwy
-            + 0.032 * dv1_cq_link6_fbx + cq_link6_wz * dv1_cq_link6_iwx
-            - cq_link6_wx * dv1_cq_link6_iwz;
-        let dv1_cq_link6_nz = 4e-5 * dv1_cq_link5_dwz + cq_link6_iwy * dv1_cq_link6_wx
-            - cq_link6_iwx * dv1_cq_link6_wy - cq_link6_wy * dv1_cq_link6_iwx
-            + cq_link6_wx * dv1_cq_link6_iwy;
-        let dv1_cq_link6_rfx = c_q6 * dv1_cq_link6_fbx - s_q6 * dv1_cq_link6_fby;
-        let dv1_cq_link6_rfy = s_q6 * dv1_cq_link6_fbx + c_q6 * dv1_cq_link6_fby;
-        let dv1_cq_link5_fbx = 0.34 * dv1_cq_link5_ax;
-        let dv1_cq_link5_fby = 0.34 * dv1_cq_link5_ay;
-        let dv1_cq_link5_fbz = 0.34 * dv1_cq_link5_az;
-        let dv1_cq_link5_iwx = 0.0003 * dv1_cq_link5_wx;
-        let dv1_cq_link5_iwy = 0.0004 * dv1_cq_link5_wy;
-        let dv1_cq_link5_iwz = 0.0003 * dv1_cq_link5_wz;
-        let dv1_cq_link5_fx = dv1_cq_link6_rfx + dv1_cq_link5_fbx;
-        let dv1_cq_link5_fy = dv1_cq_link6_rfy + dv1_cq_link5_fby;
-        let dv1_cq_link5_fz = dv1_cq_link6_fbz + dv1_cq_link5_fbz;
-        let dv1_cq_link5_nx = cq_link5_iwz * dv1_cq_link5_wy
-            - cq_link5_iwy * dv1_cq_link5_wz + 0.0003 * dv1_cq_link5_dwx
-            + c_q6 * dv1_cq_link6_nx - s_q6 * dv1_cq_link6_ny
-            - cq_link5_wz * dv1_cq_link5_iwy + cq_link5_wy * dv1_cq_link5_iwz;
-        let dv1_cq_link5_ny = cq_link5_iwx * dv1_cq_link5_wz
-            - cq_link5_iwz * dv1_cq_link5_wx + 0.0004 * dv1_cq_link5_dwy
-            + s_q6 * dv1_cq_link6_nx + c_q6 * dv1_cq_link6_ny
-            + cq_link5_wz * dv1_cq_link5_iwx - cq_link5_wx * dv1_cq_link5_iwz;
-        let dv1_cq_link5_nz = dv1_cq_link6_nz + cq_link5_iwy * dv1_cq_link5_wx
-            - cq_link5_iwx * dv1_cq_link5_wy + 0.0003 * dv1_cq_link5_dwz
-            - cq_link5_wy * dv1_cq_link5_iwx + cq_link5_wx * dv1_cq_link5_iwy;
-        let dv1_cq_link5_rfx = c_q5 * dv1_cq_link5_fx - s_q5 * dv1_cq_link5_fz;
-        let dv1_cq_link5_rfy = s_q5 * dv1_cq_link5_fx + c_q5 * dv1_cq_link5_fz;
-        let dv1_cq_link5_rfz = -dv1_cq_link5_fy;
-        let dv1_cq_link4_fbx = 0.01558 * cq_link4_wy * dv1_cq_link4_wx
-            - 0.01558 * dv1_cq_link4_dwz + 0.82 * dv1_cq_link4_ax;
-        let dv1_cq_link4_fby = 0.82 * dv1_cq_link4_uz
-            - 0.03116 * cq_link4_wx * dv1_cq_link4_wx
-            - 0.03116 * cq_link4_wz * dv1_cq_link4_wz;
-        let dv1_cq_link4_fbz = 0.01558 * cq_link4_wy * dv1_cq_link4_wz
-            + 0.01558 * dv1_cq_link4_dwx + 0.82 * dv1_cq_link4_az;
-        let dv1_cq_link4_iwx = 0.0018 * dv1_cq_link4_wx;
-        let dv1_cq_link4_iwz = 0.0018 * dv1_cq_link4_wz;
-        let dv1_cq_link4_fx = dv1_cq_link5_rfx + dv1_cq_link4_fbx;
-        let dv1_cq_link4_fy = dv1_cq_link5_rfy + dv1_cq_link4_fby;
-        let dv1_cq_link4_fz = dv1_cq_link5_rfz + dv1_cq_link4_fbz;
-        let dv1_cq_link4_nx = 0.0018 * dv1_cq_link4_dwx - cq_link4_iwy * dv1_cq_link4_wz
-            + c_q5 * dv1_cq_link5_nx - s_q5 * dv1_cq_link5_nz + 0.019 * dv1_cq_link4_fbz
-            + cq_link4_wy * dv1_cq_link4_iwz;
-        let dv1_cq_link4_ny = 0.0013 * dv1_cq_link3_dwz - cq_link4_iwz * dv1_cq_link4_wx
-            + cq_link4_iwx * dv1_cq_link4_wz + s_q5 * dv1_cq_link5_nx
-            + c_q5 * dv1_cq_link5_nz + cq_link4_wz * dv1_cq_link4_iwx
-            - cq_link4_wx * dv1_cq_link4_iwz;
-        let dv1_cq_link4_nz = cq_link4_iwy * dv1_cq_link4_wx + 0.0018 * dv1_cq_link4_dwz
-            - dv1_cq_link5_ny - 0.019 * dv1_cq_link4_fbx
-            - cq_link4_wy * dv1_cq_link4_iwx;
-        let dv1_cq_link4_rfx = c_q4 * dv1_cq_link4_fx + s_q4 * dv1_cq_link4_fz;
-        let dv1_cq_link4_rfy = s_q4 * dv1_cq_link4_fx - c_q4 * dv1_cq_link4_fz;
-        let dv1_cq_link3_fbx = 0.06768 * dv1_cq_link3_dwz + 4.8 * dv1_cq_link3_ax
+        let tv1_cq_link3_az = 0.15005 * cq_link3_wz - s_q3 * tv1_cq_link2_ax
+            - 0.15005 * tv1_cq_link3_dwx;
+        let tv1_cq_link4_wx = -s_q4;
+        let tv1_cq_link4_wz = c_q4;
+        let tv1_cq_link4_dwx = c_q4 * tv1_cq_link3_dwx - q4_d * tv1_cq_link4_wz;
+        let tv1_cq_link4_dwz = s_q4 * tv1_cq_link3_dwx + q4_d * tv1_cq_link4_wx;
+        let tv1_cq_link4_uy = tv1_cq_link3_ay - 0.4318 * cq_link3_wz
+            - 0.4318 * tv1_cq_link3_dwx;
+        let tv1_cq_link4_uz = tv1_cq_link3_az + 0.8636 * cq_link3_wy;
+        let tv1_cq_link4_ax = c_q4 * tv1_cq_link3_ax + s_q4 * tv1_cq_link4_uy;
+        let tv1_cq_link4_az = s_q4 * tv1_cq_link3_ax - c_q4 * tv1_cq_link4_uy;
+        let tv1_cq_link5_wx = c_q5 * tv1_cq_link4_wx;
+        let tv1_cq_link5_wy = -tv1_cq_link4_wz;
+        let tv1_cq_link5_wz = -s_q5 * tv1_cq_link4_wx;
+        let tv1_cq_link5_dwx = s_q5 * tv1_cq_link3_dwz + c_q5 * tv1_cq_link4_dwx
+            + q5_d * tv1_cq_link5_wz;
+        let tv1_cq_link5_dwy = -tv1_cq_link4_dwz;
+        let tv1_cq_link5_dwz = c_q5 * tv1_cq_link3_dwz - s_q5 * tv1_cq_link4_dwx
+            - q5_d * tv1_cq_link5_wx;
+        let tv1_cq_link5_ax = s_q5 * tv1_cq_link4_uz + c_q5 * tv1_cq_link4_ax;
+        let tv1_cq_link5_ay = -tv1_cq_link4_az;
+        let tv1_cq_link5_az = c_q5 * tv1_cq_link4_uz - s_q5 * tv1_cq_link4_ax;
+        let tv1_cq_link6_wx = c_q6 * tv1_cq_link5_wx + s_q6 * tv1_cq_link5_wy;
+        let tv1_cq_link6_wy = c_q6 * tv1_cq_link5_wy - s_q6 * tv1_cq_link5_wx;
+        let tv1_cq_link6_dwx = c_q6 * tv1_cq_link5_dwx + s_q6 * tv1_cq_link5_dwy
+            + q6_d * tv1_cq_link6_wy;
+        let tv1_cq_link6_dwy = c_q6 * tv1_cq_link5_dwy - s_q6 * tv1_cq_link5_dwx
+            - q6_d * tv1_cq_link6_wx;
+        let tv1_cq_link6_ax = c_q6 * tv1_cq_link5_ax + s_q6 * tv1_cq_link5_ay;
+        let tv1_cq_link6_ay = c_q6 * tv1_cq_link5_ay - s_q6 * tv1_cq_link5_ax;
+        let tv1_cq_link6_fbx = 0.00288 * cq_link6_wz * tv1_cq_link6_wx
+            + 0.00288 * cq_link6_wx * tv1_cq_link5_wz + 0.00288 * tv1_cq_link6_dwy
+            + 0.09 * tv1_cq_link6_ax;
+        let tv1_cq_link6_fby = 0.00288 * cq_link6_wz * tv1_cq_link6_wy
+            + 0.00288 * cq_link6_wy * tv1_cq_link5_wz - 0.00288 * tv1_cq_link6_dwx
+            + 0.09 * tv1_cq_link6_ay;
+        let tv1_cq_link6_fbz = 0.09 * tv1_cq_link5_az
+            - 0.00576 * cq_link6_wx * tv1_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv1_cq_link6_wy;
+        let tv1_cq_link6_iwx = 0.00015 * tv1_cq_link6_wx;
+        let tv1_cq_link6_iwy = 0.00015 * tv1_cq_link6_wy;
+        let tv1_cq_link6_iwz = 4e-5 * tv1_cq_link5_wz;
+        let tv1_cq_link6_nx = cq_link6_iwz * tv1_cq_link6_wy
+            - cq_link6_iwy * tv1_cq_link5_wz + 0.00015 * tv1_cq_link6_dwx
+            - 0.032 * tv1_cq_link6_fby - cq_link6_wz * tv1_cq_link6_iwy
+            + cq_link6_wy * tv1_cq_link6_iwz;
+        let tv1_cq_link6_ny = cq_link6_iwx * tv1_cq_link5_wz
+            - cq_link6_iwz * tv1_cq_link6_wx + 0.00015 * tv1_cq_link6_dwy
+            + 0.032 * tv1_cq_link6_fbx + cq_link6_wz * tv1_cq_link6_iwx
+            - cq_link6_wx * tv1_cq_link6_iwz;
+        let tv1_cq_link6_nz = 4e-5 * tv1_cq_link5_dwz + cq_link6_iwy * tv1_cq_link6_wx
+            - cq_link6_iwx * tv1_cq_link6_wy - cq_link6_wy * tv1_cq_link6_iwx
+            + cq_link6_wx * tv1_cq_link6_iwy;
+        let tv1_cq_link6_rfx = c_q6 * tv1_cq_link6_fbx - s_q6 * tv1_cq_link6_fby;
+        let tv1_cq_link6_rfy = s_q6 * tv1_cq_link6_fbx + c_q6 * tv1_cq_link6_fby;
+        let tv1_cq_link5_fbx = 0.34 * tv1_cq_link5_ax;
+        let tv1_cq_link5_fby = 0.34 * tv1_cq_link5_ay;
+        let tv1_cq_link5_fbz = 0.34 * tv1_cq_link5_az;
+        let tv1_cq_link5_iwx = 0.0003 * tv1_cq_link5_wx;
+        let tv1_cq_link5_iwy = 0.0004 * tv1_cq_link5_wy;
+        let tv1_cq_link5_iwz = 0.0003 * tv1_cq_link5_wz;
+        let tv1_cq_link5_fx = tv1_cq_link6_rfx + tv1_cq_link5_fbx;
+        let tv1_cq_link5_fy = tv1_cq_link6_rfy + tv1_cq_link5_fby;
+        let tv1_cq_link5_fz = tv1_cq_link6_fbz + tv1_cq_link5_fbz;
+        let tv1_cq_link5_nx = cq_link5_iwz * tv1_cq_link5_wy
+            - cq_link5_iwy * tv1_cq_link5_wz + 0.0003 * tv1_cq_link5_dwx
+            + c_q6 * tv1_cq_link6_nx - s_q6 * tv1_cq_link6_ny
+            - cq_link5_wz * tv1_cq_link5_iwy + cq_link5_wy * tv1_cq_link5_iwz;
+        let tv1_cq_link5_ny = cq_link5_iwx * tv1_cq_link5_wz
+            - cq_link5_iwz * tv1_cq_link5_wx + 0.0004 * tv1_cq_link5_dwy
+            + s_q6 * tv1_cq_link6_nx + c_q6 * tv1_cq_link6_ny
+            + cq_link5_wz * tv1_cq_link5_iwx - cq_link5_wx * tv1_cq_link5_iwz;
+        let tv1_cq_link5_nz = tv1_cq_link6_nz + cq_link5_iwy * tv1_cq_link5_wx
+            - cq_link5_iwx * tv1_cq_link5_wy + 0.0003 * tv1_cq_link5_dwz
+            - cq_link5_wy * tv1_cq_link5_iwx + cq_link5_wx * tv1_cq_link5_iwy;
+        let tv1_cq_link5_rfx = c_q5 * tv1_cq_link5_fx - s_q5 * tv1_cq_link5_fz;
+        let tv1_cq_link5_rfy = s_q5 * tv1_cq_link5_fx + c_q5 * tv1_cq_link5_fz;
+        let tv1_cq_link5_rfz = -tv1_cq_link5_fy;
+        let tv1_cq_link4_fbx = 0.01558 * cq_link4_wy * tv1_cq_link4_wx
+            - 0.01558 * tv1_cq_link4_dwz + 0.82 * tv1_cq_link4_ax;
+        let tv1_cq_link4_fby = 0.82 * tv1_cq_link4_uz
+            - 0.03116 * cq_link4_wx * tv1_cq_link4_wx
+            - 0.03116 * cq_link4_wz * tv1_cq_link4_wz;
+        let tv1_cq_link4_fbz = 0.01558 * cq_link4_wy * tv1_cq_link4_wz
+            + 0.01558 * tv1_cq_link4_dwx + 0.82 * tv1_cq_link4_az;
+        let tv1_cq_link4_iwx = 0.0018 * tv1_cq_link4_wx;
+        let tv1_cq_link4_iwz = 0.0018 * tv1_cq_link4_wz;
+        let tv1_cq_link4_fx = tv1_cq_link5_rfx + tv1_cq_link4_fbx;
+        let tv1_cq_link4_fy = tv1_cq_link5_rfy + tv1_cq_link4_fby;
+        let tv1_cq_link4_fz = tv1_cq_link5_rfz + tv1_cq_link4_fbz;
+        let tv1_cq_link4_nx = 0.0018 * tv1_cq_link4_dwx - cq_link4_iwy * tv1_cq_link4_wz
+            + c_q5 * tv1_cq_link5_nx - s_q5 * tv1_cq_link5_nz + 0.019 * tv1_cq_link4_fbz
+            + cq_link4_wy * tv1_cq_link4_iwz;
+        let tv1_cq_link4_ny = 0.0013 * tv1_cq_link3_dwz - cq_link4_iwz * tv1_cq_link4_wx
+            + cq_link4_iwx * tv1_cq_link4_wz + s_q5 * tv1_cq_link5_nx
+            + c_q5 * tv1_cq_link5_nz + cq_link4_wz * tv1_cq_link4_iwx
+            - cq_link4_wx * tv1_cq_link4_iwz;
+        let tv1_cq_link4_nz = cq_link4_iwy * tv1_cq_link4_wx + 0.0018 * tv1_cq_link4_dwz
+            - tv1_cq_link5_ny - 0.019 * tv1_cq_link4_fbx
+            - cq_link4_wy * tv1_cq_link4_iwx;
+        let tv1_cq_link4_rfx = c_q4 * tv1_cq_link4_fx + s_q4 * tv1_cq_link4_fz;
+        let tv1_cq_link4_rfy = s_q4 * tv1_cq_link4_fx - c_q4 * tv1_cq_link4_fz;
+        let tv1_cq_link3_fbx = 0.06768 * tv1_cq_link3_dwz + 4.8 * tv1_cq_link3_ax
             + 0.06768 * cq_link3_wx - 0.19488 * cq_link3_wy;
-        let dv1_cq_link3_fby = 4.8 * dv1_cq_link3_ay - 0.336 * dv1_cq_link3_dwx
-            - 0.09744 * dv1_cq_link3_dwz + 0.09744 * cq_link3_wx - 0.336 * cq_link3_wz;
-        let dv1_cq_link3_fbz = 4.8 * dv1_cq_link3_az - 0.06768 * dv1_cq_link3_dwx
+        let tv1_cq_link3_fby = 4.8 * tv1_cq_link3_ay - 0.336 * tv1_cq_link3_dwx
+            - 0.09744 * tv1_cq_link3_dwz + 0.09744 * cq_link3_wx - 0.336 * cq_link3_wz;
+        let tv1_cq_link3_fbz = 4.8 * tv1_cq_link3_az - 0.06768 * tv1_cq_link3_dwx
             + 0.672 * cq_link3_wy + 0.06768 * cq_link3_wz;
-        let dv1_cq_link3_fx = dv1_cq_link4_rfx + dv1_cq_link3_fbx;
-        let dv1_cq_link3_fy = dv1_cq_link4_rfy + dv1_cq_link3_fby;
-        let dv1_cq_link3_fz = dv1_cq_link4_fy + dv1_cq_link3_fbz;
-        let dv1_cq_link3_nx = 0.066 * dv1_cq_link3_dwx - cq_link3_iwz
-            + c_q4 * dv1_cq_link4_nx + s_q4 * dv1_cq_link4_nz - 0.4318 * dv1_cq_link4_rfy
-            - 0.07 * dv1_cq_link3_fby - 0.0141 * dv1_cq_link3_fbz + 0.086 * cq_link3_wz;
-        let dv1_cq_link3_ny = s_q4 * dv1_cq_link4_nx - c_q4 * dv1_cq_link4_nz
-            + 0.4318 * dv1_cq_link4_rfx + 0.07 * dv1_cq_link3_fbx
-            + 0.0203 * dv1_cq_link3_fbz;
-        let dv1_cq_link3_nz = cq_link3_iwx + dv1_cq_link4_ny + 0.0125 * dv1_cq_link3_dwz
-            + 0.0141 * dv1_cq_link3_fbx - 0.0203 * dv1_cq_link3_fby
+        let tv1_cq_link3_fx = tv1_cq_link4_rfx + tv1_cq_link3_fbx;
+        let tv1_cq_link3_fy = tv1_cq_link4_rfy + tv1_cq_link3_fby;
+        let tv1_cq_link3_fz = tv1_cq_link4_fy + tv1_cq_link3_fbz;
+        let tv1_cq_link3_nx = 0.066 * tv1_cq_link3_dwx - cq_link3_iwz
+            + c_q4 * tv1_cq_link4_nx + s_q4 * tv1_cq_link4_nz - 0.4318 * tv1_cq_link4_rfy
+            - 0.07 * tv1_cq_link3_fby - 0.0141 * tv1_cq_link3_fbz + 0.086 * cq_link3_wz;
+        let tv1_cq_link3_ny = s_q4 * tv1_cq_link4_nx - c_q4 * tv1_cq_link4_nz
+            + 0.4318 * tv1_cq_link4_rfx + 0.07 * tv1_cq_link3_fbx
+            + 0.0203 * tv1_cq_link3_fbz;
+        let tv1_cq_link3_nz = cq_link3_iwx + tv1_cq_link4_ny + 0.0125 * tv1_cq_link3_dwz
+            + 0.0141 * tv1_cq_link3_fbx - 0.0203 * tv1_cq_link3_fby
             - 0.086 * cq_link3_wx;
-        let dv1_cq_link3_rfy = s_q3 * dv1_cq_link3_fx + c_q3 * dv1_cq_link3_fz;
-        let dv1_cq_link3_rfz = -dv1_cq_link3_fy;
-        let dv1_cq_link3_mx = dv1_cq_link3_nx - 0.15005 * dv1_cq_link3_fz;
-        let dv1_cq_link3_my = dv1_cq_link3_ny - 0.0203 * dv1_cq_link3_fz;
-        let dv1_cq_link3_mz = dv1_cq_link3_nz + 0.15005 * dv1_cq_link3_fx
-            + 0.0203 * dv1_cq_link3_fy;
-        let dv1_cq_link2_fbx = 12.66024 * q2_d + 3.9585 * cq_link2_wx
-            + 3.9585 * dv1_cq_link2_dwy + 17.4 * dv1_cq_link2_ax;
-        let dv1_cq_link2_fby = -0.2088 * q2_d;
-        let dv1_cq_link2_fbz = 6.33012 * dv1_cq_link2_dwy - 6.33012 * cq_link2_wx
-            + 17.4 * dv1_cq_link2_az + 0.2088 * cq_link2_wy;
-        let dv1_cq_link2_fy = dv1_cq_link3_rfy + dv1_cq_link2_fby;
-        let dv1_cq_link2_fz = dv1_cq_link3_rfz + dv1_cq_link2_fbz;
-        let dv1_cq_link2_nx = c_q3 * dv1_cq_link3_mx - cq_link2_iwy
-            - s_q3 * dv1_cq_link3_mz - 0.2275 * dv1_cq_link2_fby
-            + 0.006 * dv1_cq_link2_fbz + 0.669 * cq_link2_wy;
-        let dv1_cq_link2_ny = cq_link2_iwx + 0.524 * dv1_cq_link2_dwy
-            + s_q3 * dv1_cq_link3_mx + c_q3 * dv1_cq_link3_mz + 0.2275 * dv1_cq_link2_fbx
-            + 0.3638 * dv1_cq_link2_fbz - 0.539 * cq_link2_wx;
-        let dv1_cq_link2_nz = -dv1_cq_link3_my - 0.006 * dv1_cq_link2_fbx
-            - 0.3638 * dv1_cq_link2_fby;
-        let dv1_cq_link2_my = dv1_cq_link2_ny - 0.4318 * dv1_cq_link2_fz;
-        let dv1_cq_link1_ny = s_q2 * dv1_cq_link2_nx + c_q2 * dv1_cq_link2_my;
-        let dv2_cq_link3_dwz = -cq_link3_wx;
-        let dv2_cq_link3_ax = 0.0406 * cq_link3_wy + 0.15005 * cq_link3_wx
-            + 0.15005 * dv2_cq_link3_dwz;
-        let dv2_cq_link3_ay = 0.0203 * dv2_cq_link3_dwz - 0.0203 * cq_link3_wx;
-        let dv2_cq_link4_wx = -s_q4;
-        let dv2_cq_link4_wz = c_q4;
-        let dv2_cq_link4_dwx = c_q4 * cq_link3_wz - q4_d * dv2_cq_link4_wz;
-        let dv2_cq_link4_dwz = s_q4 * cq_link3_wz + q4_d * dv2_cq_link4_wx;
-        let dv2_cq_link4_uy = dv2_cq_link3_ay - 0.8636 * cq_link3_wz;
-        let dv2_cq_link4_uz = 0.8636 * cq_link3_wy;
-        let dv2_cq_link4_ax = c_q4 * dv2_cq_link3_ax + s_q4 * dv2_cq_link4_uy;
-        let dv2_cq_link4_az = s_q4 * dv2_cq_link3_ax - c_q4 * dv2_cq_link4_uy;
-        let dv2_cq_link5_wx = c_q5 * dv2_cq_link4_wx;
-        let dv2_cq_link5_wy = -dv2_cq_link4_wz;
-        let dv2_cq_link5_wz = -s_q5 * dv2_cq_link4_wx;
-        let dv2_cq_link5_dwx = s_q5 * dv2_cq_link3_dwz + c_q5 * dv2_cq_link4_dwx
-            + q5_d * dv2_cq_link5_wz;
-        let dv2_cq_link5_dwy = -dv2_cq_link4_dwz;
-        let dv2_cq_link5_dwz = c_q5 * dv2_cq_link3_dwz - s_q5 * dv2_cq_link4_dwx
-            - q5_d * dv2_cq_link5_wx;
-        let dv2_cq_link5_ax = s_q5 * dv2_cq_link4_uz + c_q5 * dv2_cq_link4_ax;
-        let dv2_cq_link5_ay = -dv2_cq_link4_az;
-        let dv2_cq_link5_az = c_q5 * dv2_cq_link4_uz - s_q5 * dv2_cq_link4_ax;
-        let dv2_cq_link6_wx = c_q6 * dv2_cq_link5_wx + s_q6 * dv2_cq_link5_wy;
-        let dv2_cq_link6_wy = c_q6 * dv2_cq_link5_wy - s_q6 * dv2_cq_link5_wx;
-        let dv2_cq_link6_dwx = c_q6 * dv2_cq_link5_dwx + s_q6 * dv2_cq_link5_dwy
-            + q6_d * dv2_cq_link6_wy;
-        let dv2_cq_link6_dwy = c_q6 * dv2_cq_link5_dwy - s_q6 * dv2_cq_link5_dwx
-            - q6_d * dv2_cq_link6_wx;
-        let dv2_cq_link6_ax = c_q6 * dv2_cq_link5_ax + s_q6 * dv2_cq_link5_ay;
-        let dv2_cq_link6_ay = c_q6 * dv2_cq_link5_ay - s_q6 * dv2_cq_link5_ax;
-        let dv2_cq_link6_fbx = 0.00288 * cq_link6_wz * dv2_cq_link6_wx
-            + 0.00288 * cq_link6_wx * dv2_cq_link5_wz + 0.00288 * dv2_cq_link6_dwy
-            + 0.09 * dv2_cq_link6_ax;
-        let dv2_cq_link6_fby = 0.00288 * cq_link6_wz * dv2_cq_link6_wy
-            + 0.00288 * cq_link6_wy * dv2_cq_link5_wz - 0.00288 * dv2_cq_link6_dwx
-            + 0.09 * dv2_cq_link6_ay;
-        let dv2_cq_link6_fbz = 0.09 * dv2_cq_link5_az
-            - 0.00576 * cq_link6_wx * dv2_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv2_cq_link6_wy;
-        let dv2_cq_link6_iwx = 0.00015 * dv2_cq_link6_wx;
-        let dv2_cq_link6_iwy = 0.00015 * dv2_cq_link6_wy;
-        let dv2_cq_link6_iwz = 4e-5 * dv2_cq_link5_wz;
-        let dv2_cq_link6_nx = cq_link6_iwz * dv2_cq_link6_wy
-            - cq_link6_iwy * dv2_cq_link5_wz + 0.00015 * dv2_cq_link6_dwx
-            - 0.032 * dv2_cq_link6_fby - cq_link6_wz * dv2_cq_link6_iwy
-            + cq_link6_wy * dv2_cq_link6_iwz;
-        let dv2_cq_link6_ny = cq_link6_iwx * dv2_cq_link5_wz
-            - cq_link6_iwz * dv2_cq_link6_wx + 0.00015 * dv2_cq_link6_dwy
-            + 0.032 * dv2_cq_link6_fbx + cq_link6_wz * dv2_cq_link6_iwx
-            - cq_link6_wx * dv2_cq_link6_iwz;
-        let dv2_cq_link6_nz = 4e-5 * dv2_cq_link5_dwz + cq_link6_iwy * dv2_cq_link6_wx
-            - cq_link6_iwx * dv2_cq_link6_wy - cq_link6_wy * dv2_cq_link6_iwx
-            + cq_link6_wx * dv2_cq_link6_iwy;
-        let dv2_cq_link6_rfx = c_q6 * dv2_cq_link6_fbx - s_q6 * dv2_cq_link6_fby;
-        let dv2_cq_link6_rfy = s_q6 * dv2_cq_link6_fbx + c_q6 * dv2_cq_link6_fby;
-        let dv2_cq_link5_fbx = 0.34 * dv2_cq_link5_ax;
-        let dv2_cq_link5_fby = 0.34 * dv2_cq_link5_ay;
-        let dv2_cq_link5_fbz = 0.34 * dv2_cq_link5_az;
-        let dv2_cq_link5_iwx = 0.0003 * dv2_cq_link5_wx;
-        let dv2_cq_link5_iwy = 0.0004 * dv2_cq_link5_wy;
-        let dv2_cq_link5_iwz = 0.0003 * dv2_cq_link5_wz;
-        let dv2_cq_link5_fx = dv2_cq_link6_rfx + dv2_cq_link5_fbx;
-        let dv2_cq_link5_fy = dv2_cq_link6_rfy + dv2_cq_link5_fby;
-        let dv2_cq_link5_fz = dv2_cq_link6_fbz + dv2_cq_link5_fbz;
-        let dv2_cq_link5_nx = cq_link5_iwz * dv2_cq_link5_wy
-            - cq_link5_iwy * dv2_cq_link5_wz + 0.0003 * dv2_cq_link5_dwx
-            + c_q6 * dv2_cq_link6_nx - s_q6 * dv2_cq_link6_ny
-            - cq_link5_wz * dv2_cq_link5_iwy + cq_link5_wy * dv2_cq_link5_iwz;
-        let dv2_cq_link5_ny = cq_link5_iwx * dv2_cq_link5_wz
-            - cq_link5_iwz * dv2_cq_link5_wx + 0.0004 * dv2_cq_link5_dwy
-            + s_q6 * dv2_cq_link6_nx + c_q6 * dv2_cq_link6_ny
-            + cq_link5_wz * dv2_cq_link5_iwx - cq_link5_wx * dv2_cq_link5_iwz;
-        let dv2_cq_link5_nz = dv2_cq_link6_nz + cq_link5_iwy * dv2_cq_link5_wx
-            - cq_link5_iwx * dv2_cq_link5_wy + 0.0003 * dv2_cq_link5_dwz
-            - cq_link5_wy * dv2_cq_link5_iwx + cq_link5_wx * dv2_cq_link5_iwy;
-        let dv2_cq_link5_rfx = c_q5 * dv2_cq_link5_fx - s_q5 * dv2_cq_link5_fz;
-        let dv2_cq_link5_rfy = s_q5 * dv2_cq_link5_fx + c_q5 * dv2_cq_link5_fz;
-        let dv2_cq_link5_rfz = -dv2_cq_link5_fy;
-        let dv2_cq_link4_fbx = 0.01558 * cq_link4_wy * dv2_cq_link4_wx
-            - 0.01558 * dv2_cq_link4_dwz + 0.82 * dv2_cq_link4_ax;
-        let dv2_cq_link4_fby = 0.82 * dv2_cq_link4_uz
-            - 0.03116 * cq_link4_wx * dv2_cq_link4_wx
-            - 0.03116 * cq_link4_wz * dv2_cq_link4_wz;
-        let dv2_cq_link4_fbz = 0.01558 * cq_link4_wy * dv2_cq_link4_wz
-            + 0.01558 * dv2_cq_link4_dwx + 0.82 * dv2_cq_link4_az;
-        let dv2_cq_link4_iwx = 0.0018 * dv2_cq_link4_wx;
-        let dv2_cq_link4_iwz = 0.0018 * dv2_cq_link4_wz;
-        let dv2_cq_link4_fx = dv2_cq_link5_rfx + dv2_cq_link4_fbx;
-        let dv2_cq_link4_fy = dv2_cq_link5_rfy + dv2_cq_link4_fby;
-        let dv2_cq_link4_fz = dv2_cq_link5_rfz + dv2_cq_link4_fbz;
-        let dv2_cq_link4_nx = 0.0018 * dv2_cq_link4_dwx - cq_link4_iwy * dv2_cq_link4_wz
-            + c_q5 * dv2_cq_link5_nx - s_q5 * dv2_cq_link5_nz + 0.019 * dv2_cq_link4_fbz
-            + cq_link4_wy * dv2_cq_link4_iwz;
-        let dv2_cq_link4_ny = 0.0013 * dv2_cq_link3_dwz - cq_link4_iwz * dv2_cq_link4_wx
-            + cq_link4_iwx * dv2_cq_link4_wz + s_q5 * dv2_cq_link5_nx
-            + c_q5 * dv2_cq_link5_nz + cq_link4_wz * dv2_cq_link4_iwx
-            - cq_link4_wx * dv2_cq_link4_iwz;
-        let dv2_cq_link4_nz = cq_link4_iwy * dv2_cq_link4_wx + 0.0018 * dv2_cq_link4_dwz
-            - dv2_cq_link5_ny - 0.019 * dv2_cq_link4_fbx
-            - cq_link4_wy * dv2_cq_link4_iwx;
-        let dv2_cq_link4_rfx = c_q4 * dv2_cq_link4_fx + s_q4 * dv2_cq_link4_fz;
-        let dv2_cq_link4_rfy = s_q4 * dv2_cq_link4_fx - c_q4 * dv2_cq_link4_fz;
-        let dv2_cq_link3_fbx = 0.06768 * cq_link3_wx - 0.19488 * cq_link3_wy
-            + 0.06768 * dv2_cq_link3_dwz + 4.8 * dv2_cq_link3_ax;
-        let dv2_cq_link3_fby = 0.09744 * cq_link3_wx - 0.09744 * dv2_cq_link3_dwz
-            + 4.8 * dv2_cq_link3_ay - 0.672 * cq_link3_wz;
-        let dv2_cq_link3_fbz = 0.672 * cq_link3_wy;
-        let dv2_cq_link3_fx = dv2_cq_link4_rfx + dv2_cq_link3_fbx;
-        let dv2_cq_link3_fy = dv2_cq_link4_rfy + dv2_cq_link3_fby;
-        let dv2_cq_link3_fz = dv2_cq_link4_fy + dv2_cq_link3_fbz;
-        let dv2_cq_link3_nx = c_q4 * dv2_cq_link4_nx - cq_link3_iwz
-            + s_q4 * dv2_cq_link4_nz - 0.4318 * dv2_cq_link4_rfy
-            - 0.07 * dv2_cq_link3_fby - 0.0141 * dv2_cq_link3_fbz + 0.152 * cq_link3_wz;
-        let dv2_cq_link3_ny = s_q4 * dv2_cq_link4_nx - c_q4 * dv2_cq_link4_nz
-            + 0.4318 * dv2_cq_link4_rfx + 0.07 * dv2_cq_link3_fbx
-            + 0.0203 * dv2_cq_link3_fbz;
-        let dv2_cq_link3_nz = cq_link3_iwx - 0.086 * cq_link3_wx + dv2_cq_link4_ny
-            + 0.0125 * dv2_cq_link3_dwz + 0.0141 * dv2_cq_link3_fbx
-            - 0.0203 * dv2_cq_link3_fby;
-        let dv2_cq_link3_rfy = s_q3 * dv2_cq_link3_fx + c_q3 * dv2_cq_link3_fz;
-        let dv2_cq_link3_rfz = -dv2_cq_link3_fy;
-        let dv2_cq_link3_mx = dv2_cq_link3_nx - 0.15005 * dv2_cq_link3_fz;
-        let dv2_cq_link3_my = dv2_cq_link3_ny - 0.0203 * dv2_cq_link3_fz;
-        let dv2_cq_link3_mz = dv2_cq_link3_nz + 0.15005 * dv2_cq_link3_fx
-            + 0.0203 * dv2_cq_link3_fy;
-        let dv2_cq_link2_nx = c_q3 * dv2_cq_link3_mx - s_q3 * dv2_cq_link3_mz;
-        let dv2_cq_link2_ny = s_q3 * dv2_cq_link3_mx + c_q3 * dv2_cq_link3_mz;
-        let dv2_cq_link2_nz = -dv2_cq_link3_my;
-        let dv2_cq_link2_my = dv2_cq_link2_ny - 0.4318 * dv2_cq_link3_rfz;
-        let dv2_cq_link1_ny = s_q2 * dv2_cq_link2_nx + c_q2 * dv2_cq_link2_my;
-        let dv3_cq_link4_dwx = -cq_link4_wz;
-        let dv3_cq_link5_wx = s_q5;
-        let dv3_cq_link5_wz = c_q5;
-        let dv3_cq_link5_dwx = c_q5 * dv3_cq_link4_dwx + q5_d * dv3_cq_link5_wz;
-        let dv3_cq_link5_dwy = -cq_link4_wx;
-        let dv3_cq_link5_dwz = -s_q5 * dv3_cq_link4_dwx - q5_d * dv3_cq_link5_wx;
-        let dv3_cq_link6_wx = c_q6 * dv3_cq_link5_wx;
-        let dv3_cq_link6_wy = -s_q6 * dv3_cq_link5_wx;
-        let dv3_cq_link6_dwx = c_q6 * dv3_cq_link5_dwx + s_q6 * dv3_cq_link5_dwy
-            + q6_d * dv3_cq_link6_wy;
-        let dv3_cq_link6_dwy = c_q6 * dv3_cq_link5_dwy - s_q6 * dv3_cq_link5_dwx
-            - q6_d * dv3_cq_link6_wx;
-        let dv3_cq_link6_fbx = 0.00288 * cq_link6_wz * dv3_cq_link6_wx
-            + 0.00288 * cq_link6_wx * dv3_cq_link5_wz + 0.00288 * dv3_cq_link6_dwy;
-        let dv3_cq_link6_fby = 0.00288 * cq_link6_wz * dv3_cq_link6_wy
-            + 0.00288 * cq_link6_wy * dv3_cq_link5_wz - 0.00288 * dv3_cq_link6_dwx;
-        let dv3_cq_link6_fbz = -0.00576 * cq_link6_wx * dv3_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv3_cq_link6_wy;
-        let dv3_cq_link6_iwx = 0.00015 * dv3_cq_link6_wx;
-        let dv3_cq_link6_iwy = 0.00015 * dv3_cq_link6_wy;
-        let dv3_cq_link6_iwz = 4e-5 * dv3_cq_link5_wz;
-        let dv3_cq_link6_nx = cq_link6_iwz * dv3_cq_link6_wy
-            - cq_link6_iwy * dv3_cq_link5_wz + 0.00015 * dv3_cq_link6_dwx
-            - 0.032 * dv3_cq_link6_fby - cq_link6_wz * dv3_cq_link6_iwy
-            + cq_link6_wy * dv3_cq_link6_iwz;
-        let dv3_cq_link6_ny = cq_link6_iwx * dv3_cq_link5_wz
-            - cq_link6_iwz * dv3_cq_link6_wx + 0.00015 * dv3_cq_link6_dwy
-            + 0.032 * dv3_cq_link6_fbx + cq_link6_wz * dv3_cq_link6_iwx
-            - cq_link6_wx * dv3_cq_link6_iwz;
-        let dv3_cq_link6_nz = 4e-5 * dv3_cq_link5_dwz + cq_link6_iwy * dv3_cq_link6_wx
-            - cq_link6_iwx * dv3_cq_link6_wy - cq_link6_wy * dv3_cq_link6_iwx
-            + cq_link6_wx * dv3_cq_link6_iwy;
-        let dv3_cq_link6_rfx = c_q6 * dv3_cq_link6_fbx - s_q6 * dv3_cq_link6_fby;
-        let dv3_cq_link6_rfy = s_q6 * dv3_cq_link6_fbx + c_q6 * dv3_cq_link6_fby;
-        let dv3_cq_link5_iwx = 0.0003 * dv3_cq_link5_wx;
-        let dv3_cq_link5_iwz = 0.0003 * dv3_cq_link5_wz;
-        let dv3_cq_link5_nx = 0.0003 * dv3_cq_link5_dwx - cq_link5_iwy * dv3_cq_link5_wz
-            + c_q6 * dv3_cq_link6_nx - s_q6 * dv3_cq_link6_ny
-            + cq_link5_wy * dv3_cq_link5_iwz;
-        let dv3_cq_link5_ny = cq_link5_iwx * dv3_cq_link5_wz
-            - cq_link5_iwz * dv3_cq_link5_wx + 0.0004 * dv3_cq_link5_dwy
-            + s_q6 * dv3_cq_link6_nx + c_q6 * dv3_cq_link6_ny
-            + cq_link5_wz * dv3_cq_link5_iwx - cq_link5_wx * dv3_cq_link5_iwz;
-        let dv3_cq_link5_nz = dv3_cq_link6_nz + cq_link5_iwy * dv3_cq_link5_wx
-            + 0.0003 * dv3_cq_link5_dwz - cq_link5_wy * dv3_cq_link5_iwx;
-        let dv3_cq_link5_rfx = c_q5 * dv3_cq_link6_rfx - s_q5 * dv3_cq_link6_fbz;
-        let dv3_cq_link5_rfy = s_q5 * dv3_cq_link6_rfx + c_q5 * dv3_cq_link6_fbz;
-        let dv3_cq_link5_rfz = -dv3_cq_link6_rfy;
-        let dv3_cq_link4_fbz = 0.01558 * cq_link4_wz + 0.01558 * dv3_cq_link4_dwx;
-        let dv3_cq_link4_fz = dv3_cq_link5_rfz + dv3_cq_link4_fbz;
-        let dv3_cq_link4_nx = cq_link4_iwz + 0.0018 * dv3_cq_link4_dwx
-            + c_q5 * dv3_cq_link5_nx - s_q5 * dv3_cq_link5_nz + 0.019 * dv3_cq_link4_fbz
+        let tv1_cq_link3_rfy = s_q3 * tv1_cq_link3_fx + c_q3 * tv1_cq_link3_fz;
+        let tv1_cq_link3_rfz = -tv1_cq_link3_fy;
+        let tv1_cq_link3_mx = tv1_cq_link3_nx - 0.15005 * tv1_cq_link3_fz;
+        let tv1_cq_link3_my = tv1_cq_link3_ny - 0.0203 * tv1_cq_link3_fz;
+        let tv1_cq_link3_mz = tv1_cq_link3_nz + 0.15005 * tv1_cq_link3_fx
+            + 0.0203 * tv1_cq_link3_fy;
+        let tv1_cq_link2_fbx = 12.66024 * q2_d + 3.9585 * cq_link2_wx
+            + 3.9585 * tv1_cq_link2_dwy + 17.4 * tv1_cq_link2_ax;
+        let tv1_cq_link2_fby = -0.2088 * q2_d;
+        let tv1_cq_link2_fbz = 6.33012 * tv1_cq_link2_dwy - 6.33012 * cq_link2_wx
+            + 17.4 * tv1_cq_link2_az + 0.2088 * cq_link2_wy;
+        let tv1_cq_link2_fy = tv1_cq_link3_rfy + tv1_cq_link2_fby;
+        let tv1_cq_link2_fz = tv1_cq_link3_rfz + tv1_cq_link2_fbz;
+        let tv1_cq_link2_nx = c_q3 * tv1_cq_link3_mx - cq_link2_iwy
+            - s_q3 * tv1_cq_link3_mz - 0.2275 * tv1_cq_link2_fby
+            + 0.006 * tv1_cq_link2_fbz + 0.669 * cq_link2_wy;
+        let tv1_cq_link2_ny = cq_link2_iwx + 0.524 * tv1_cq_link2_dwy
+            + s_q3 * tv1_cq_link3_mx + c_q3 * tv1_cq_link3_mz + 0.2275 * tv1_cq_link2_fbx
+            + 0.3638 * tv1_cq_link2_fbz - 0.539 * cq_link2_wx;
+        let tv1_cq_link2_nz = -tv1_cq_link3_my - 0.006 * tv1_cq_link2_fbx
+            - 0.3638 * tv1_cq_link2_fby;
+        let tv1_cq_link2_my = tv1_cq_link2_ny - 0.4318 * tv1_cq_link2_fz;
+        let tv1_cq_link1_ny = s_q2 * tv1_cq_link2_nx + c_q2 * tv1_cq_link2_my;
+        // tv2_: Newton-Euler tangents along the rate of q3
+        let tv2_cq_link3_dwz = -cq_link3_wx;
+        let tv2_cq_link3_ax = 0.0406 * cq_link3_wy + 0.15005 * cq_link3_wx
+            + 0.15005 * tv2_cq_link3_dwz;
+        let tv2_cq_link3_ay = 0.0203 * tv2_cq_link3_dwz - 0.0203 * cq_link3_wx;
+        let tv2_cq_link4_wx = -s_q4;
+        let tv2_cq_link4_wz = c_q4;
+        let tv2_cq_link4_dwx = c_q4 * cq_link3_wz - q4_d * tv2_cq_link4_wz;
+        let tv2_cq_link4_dwz = s_q4 * cq_link3_wz + q4_d * tv2_cq_link4_wx;
+        let tv2_cq_link4_uy = tv2_cq_link3_ay - 0.8636 * cq_link3_wz;
+        let tv2_cq_link4_uz = 0.8636 * cq_link3_wy;
+        let tv2_cq_link4_ax = c_q4 * tv2_cq_link3_ax + s_q4 * tv2_cq_link4_uy;
+        let tv2_cq_link4_az = s_q4 * tv2_cq_link3_ax - c_q4 * tv2_cq_link4_uy;
+        let tv2_cq_link5_wx = c_q5 * tv2_cq_link4_wx;
+        let tv2_cq_link5_wy = -tv2_cq_link4_wz;
+        let tv2_cq_link5_wz = -s_q5 * tv2_cq_link4_wx;
+        let tv2_cq_link5_dwx = s_q5 * tv2_cq_link3_dwz + c_q5 * tv2_cq_link4_dwx
+            + q5_d * tv2_cq_link5_wz;
+        let tv2_cq_link5_dwy = -tv2_cq_link4_dwz;
+        let tv2_cq_link5_dwz = c_q5 * tv2_cq_link3_dwz - s_q5 * tv2_cq_link4_dwx
+            - q5_d * tv2_cq_link5_wx;
+        let tv2_cq_link5_ax = s_q5 * tv2_cq_link4_uz + c_q5 * tv2_cq_link4_ax;
+        let tv2_cq_link5_ay = -tv2_cq_link4_az;
+        let tv2_cq_link5_az = c_q5 * tv2_cq_link4_uz - s_q5 * tv2_cq_link4_ax;
+        let tv2_cq_link6_wx = c_q6 * tv2_cq_link5_wx + s_q6 * tv2_cq_link5_wy;
+        let tv2_cq_link6_wy = c_q6 * tv2_cq_link5_wy - s_q6 * tv2_cq_link5_wx;
+        let tv2_cq_link6_dwx = c_q6 * tv2_cq_link5_dwx + s_q6 * tv2_cq_link5_dwy
+            + q6_d * tv2_cq_link6_wy;
+        let tv2_cq_link6_dwy = c_q6 * tv2_cq_link5_dwy - s_q6 * tv2_cq_link5_dwx
+            - q6_d * tv2_cq_link6_wx;
+        let tv2_cq_link6_ax = c_q6 * tv2_cq_link5_ax + s_q6 * tv2_cq_link5_ay;
+        let tv2_cq_link6_ay = c_q6 * tv2_cq_link5_ay - s_q6 * tv2_cq_link5_ax;
+        let tv2_cq_link6_fbx = 0.00288 * cq_link6_wz * tv2_cq_link6_wx
+            + 0.00288 * cq_link6_wx * tv2_cq_link5_wz + 0.00288 * tv2_cq_link6_dwy
+            + 0.09 * tv2_cq_link6_ax;
+        let tv2_cq_link6_fby = 0.00288 * cq_link6_wz * tv2_cq_link6_wy
+            + 0.00288 * cq_link6_wy * tv2_cq_link5_wz - 0.00288 * tv2_cq_link6_dwx
+            + 0.09 * tv2_cq_link6_ay;
+        let tv2_cq_link6_fbz = 0.09 * tv2_cq_link5_az
+            - 0.00576 * cq_link6_wx * tv2_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv2_cq_link6_wy;
+        let tv2_cq_link6_iwx = 0.00015 * tv2_cq_link6_wx;
+        let tv2_cq_link6_iwy = 0.00015 * tv2_cq_link6_wy;
+        let tv2_cq_link6_iwz = 4e-5 * tv2_cq_link5_wz;
+        let tv2_cq_link6_nx = cq_link6_iwz * tv2_cq_link6_wy
+            - cq_link6_iwy * tv2_cq_link5_wz + 0.00015 * tv2_cq_link6_dwx
+            - 0.032 * tv2_cq_link6_fby - cq_link6_wz * tv2_cq_link6_iwy
+            + cq_link6_wy * tv2_cq_link6_iwz;
+        let tv2_cq_link6_ny = cq_link6_iwx * tv2_cq_link5_wz
+            - cq_link6_iwz * tv2_cq_link6_wx + 0.00015 * tv2_cq_link6_dwy
+            + 0.032 * tv2_cq_link6_fbx + cq_link6_wz * tv2_cq_link6_iwx
+            - cq_link6_wx * tv2_cq_link6_iwz;
+        let tv2_cq_link6_nz = 4e-5 * tv2_cq_link5_dwz + cq_link6_iwy * tv2_cq_link6_wx
+            - cq_link6_iwx * tv2_cq_link6_wy - cq_link6_wy * tv2_cq_link6_iwx
+            + cq_link6_wx * tv2_cq_link6_iwy;
+        let tv2_cq_link6_rfx = c_q6 * tv2_cq_link6_fbx - s_q6 * tv2_cq_link6_fby;
+        let tv2_cq_link6_rfy = s_q6 * tv2_cq_link6_fbx + c_q6 * tv2_cq_link6_fby;
+        let tv2_cq_link5_fbx = 0.34 * tv2_cq_link5_ax;
+        let tv2_cq_link5_fby = 0.34 * tv2_cq_link5_ay;
+        let tv2_cq_link5_fbz = 0.34 * tv2_cq_link5_az;
+        let tv2_cq_link5_iwx = 0.0003 * tv2_cq_link5_wx;
+        let tv2_cq_link5_iwy = 0.0004 * tv2_cq_link5_wy;
+        let tv2_cq_link5_iwz = 0.0003 * tv2_cq_link5_wz;
+        let tv2_cq_link5_fx = tv2_cq_link6_rfx + tv2_cq_link5_fbx;
+        let tv2_cq_link5_fy = tv2_cq_link6_rfy + tv2_cq_link5_fby;
+        let tv2_cq_link5_fz = tv2_cq_link6_fbz + tv2_cq_link5_fbz;
+        let tv2_cq_link5_nx = cq_link5_iwz * tv2_cq_link5_wy
+            - cq_link5_iwy * tv2_cq_link5_wz + 0.0003 * tv2_cq_link5_dwx
+            + c_q6 * tv2_cq_link6_nx - s_q6 * tv2_cq_link6_ny
+            - cq_link5_wz * tv2_cq_link5_iwy + cq_link5_wy * tv2_cq_link5_iwz;
+        let tv2_cq_link5_ny = cq_link5_iwx * tv2_cq_link5_wz
+            - cq_link5_iwz * tv2_cq_link5_wx + 0.0004 * tv2_cq_link5_dwy
+            + s_q6 * tv2_cq_link6_nx + c_q6 * tv2_cq_link6_ny
+            + cq_link5_wz * tv2_cq_link5_iwx - cq_link5_wx * tv2_cq_link5_iwz;
+        let tv2_cq_link5_nz = tv2_cq_link6_nz + cq_link5_iwy * tv2_cq_link5_wx
+            - cq_link5_iwx * tv2_cq_link5_wy + 0.0003 * tv2_cq_link5_dwz
+            - cq_link5_wy * tv2_cq_link5_iwx + cq_link5_wx * tv2_cq_link5_iwy;
+        let tv2_cq_link5_rfx = c_q5 * tv2_cq_link5_fx - s_q5 * tv2_cq_link5_fz;
+        let tv2_cq_link5_rfy = s_q5 * tv2_cq_link5_fx + c_q5 * tv2_cq_link5_fz;
+        let tv2_cq_link5_rfz = -tv2_cq_link5_fy;
+        let tv2_cq_link4_fbx = 0.01558 * cq_link4_wy * tv2_cq_link4_wx
+            - 0.01558 * tv2_cq_link4_dwz + 0.82 * tv2_cq_link4_ax;
+        let tv2_cq_link4_fby = 0.82 * tv2_cq_link4_uz
+            - 0.03116 * cq_link4_wx * tv2_cq_link4_wx
+            - 0.03116 * cq_link4_wz * tv2_cq_link4_wz;
+        let tv2_cq_link4_fbz = 0.01558 * cq_link4_wy * tv2_cq_link4_wz
+            + 0.01558 * tv2_cq_link4_dwx + 0.82 * tv2_cq_link4_az;
+        let tv2_cq_link4_iwx = 0.0018 * tv2_cq_link4_wx;
+        let tv2_cq_link4_iwz = 0.0018 * tv2_cq_link4_wz;
+        let tv2_cq_link4_fx = tv2_cq_link5_rfx + tv2_cq_link4_fbx;
+        let tv2_cq_link4_fy = tv2_cq_link5_rfy + tv2_cq_link4_fby;
+        let tv2_cq_link4_fz = tv2_cq_link5_rfz + tv2_cq_link4_fbz;
+        let tv2_cq_link4_nx = 0.0018 * tv2_cq_link4_dwx - cq_link4_iwy * tv2_cq_link4_wz
+            + c_q5 * tv2_cq_link5_nx - s_q5 * tv2_cq_link5_nz + 0.019 * tv2_cq_link4_fbz
+            + cq_link4_wy * tv2_cq_link4_iwz;
+        let tv2_cq_link4_ny = 0.0013 * tv2_cq_link3_dwz - cq_link4_iwz * tv2_cq_link4_wx
+            + cq_link4_iwx * tv2_cq_link4_wz + s_q5 * tv2_cq_link5_nx
+            + c_q5 * tv2_cq_link5_nz + cq_link4_wz * tv2_cq_link4_iwx
+            - cq_link4_wx * tv2_cq_link4_iwz;
+        let tv2_cq_link4_nz = cq_link4_iwy * tv2_cq_link4_wx + 0.0018 * tv2_cq_link4_dwz
+            - tv2_cq_link5_ny - 0.019 * tv2_cq_link4_fbx
+            - cq_link4_wy * tv2_cq_link4_iwx;
+        let tv2_cq_link4_rfx = c_q4 * tv2_cq_link4_fx + s_q4 * tv2_cq_link4_fz;
+        let tv2_cq_link4_rfy = s_q4 * tv2_cq_link4_fx - c_q4 * tv2_cq_link4_fz;
+        let tv2_cq_link3_fbx = 0.06768 * cq_link3_wx - 0.19488 * cq_link3_wy
+            + 0.06768 * tv2_cq_link3_dwz + 4.8 * tv2_cq_link3_ax;
+        let tv2_cq_link3_fby = 0.09744 * cq_link3_wx - 0.09744 * tv2_cq_link3_dwz
+            + 4.8 * tv2_cq_link3_ay - 0.672 * cq_link3_wz;
+        let tv2_cq_link3_fbz = 0.672 * cq_link3_wy;
+        let tv2_cq_link3_fx = tv2_cq_link4_rfx + tv2_cq_link3_fbx;
+        let tv2_cq_link3_fy = tv2_cq_link4_rfy + tv2_cq_link3_fby;
+        let tv2_cq_link3_fz = tv2_cq_link4_fy + tv2_cq_link3_fbz;
+        let tv2_cq_link3_nx = c_q4 * tv2_cq_link4_nx - cq_link3_iwz
+            + s_q4 * tv2_cq_link4_nz - 0.4318 * tv2_cq_link4_rfy
+            - 0.07 * tv2_cq_link3_fby - 0.0141 * tv2_cq_link3_fbz + 0.152 * cq_link3_wz;
+        let tv2_cq_link3_ny = s_q4 * tv2_cq_link4_nx - c_q4 * tv2_cq_link4_nz
+            + 0.4318 * tv2_cq_link4_rfx + 0.07 * tv2_cq_link3_fbx
+            + 0.0203 * tv2_cq_link3_fbz;
+        let tv2_cq_link3_nz = cq_link3_iwx - 0.086 * cq_link3_wx + tv2_cq_link4_ny
+            + 0.0125 * tv2_cq_link3_dwz + 0.0141 * tv2_cq_link3_fbx
+            - 0.0203 * tv2_cq_link3_fby;
+        let tv2_cq_link3_rfy = s_q3 * tv2_cq_link3_fx + c_q3 * tv2_cq_link3_fz;
+        let tv2_cq_link3_rfz = -tv2_cq_link3_fy;
+        let tv2_cq_link3_mx = tv2_cq_link3_nx - 0.15005 * tv2_cq_link3_fz;
+        let tv2_cq_link3_my = tv2_cq_link3_ny - 0.0203 * tv2_cq_link3_fz;
+        let tv2_cq_link3_mz = tv2_cq_link3_nz + 0.15005 * tv2_cq_link3_fx
+            + 0.0203 * tv2_cq_link3_fy;
+        let tv2_cq_link2_nx = c_q3 * tv2_cq_link3_mx - s_q3 * tv2_cq_link3_mz;
+        let tv2_cq_link2_ny = s_q3 * tv2_cq_link3_mx + c_q3 * tv2_cq_link3_mz;
+        let tv2_cq_link2_nz = -tv2_cq_link3_my;
+        let tv2_cq_link2_my = tv2_cq_link2_ny - 0.4318 * tv2_cq_link3_rfz;
+        let tv2_cq_link1_ny = s_q2 * tv2_cq_link2_nx + c_q2 * tv2_cq_link2_my;
+        // tv3_: Newton-Euler tangents along the rate of q4
+        let tv3_cq_link4_dwx = -cq_link4_wz;
+        let tv3_cq_link5_wx = s_q5;
+        let tv3_cq_link5_wz = c_q5;
+        let tv3_cq_link5_dwx = c_q5 * tv3_cq_link4_dwx + q5_d * tv3_cq_link5_wz;
+        let tv3_cq_link5_dwy = -cq_link4_wx;
+        let tv3_cq_link5_dwz = -s_q5 * tv3_cq_link4_dwx - q5_d * tv3_cq_link5_wx;
+        let tv3_cq_link6_wx = c_q6 * tv3_cq_link5_wx;
+        let tv3_cq_link6_wy = -s_q6 * tv3_cq_link5_wx;
+        let tv3_cq_link6_dwx = c_q6 * tv3_cq_link5_dwx + s_q6 * tv3_cq_link5_dwy
+            + q6_d * tv3_cq_link6_wy;
+        let tv3_cq_link6_dwy = c_q6 * tv3_cq_link5_dwy - s_q6 * tv3_cq_link5_dwx
+            - q6_d * tv3_cq_link6_wx;
+        let tv3_cq_link6_fbx = 0.00288 * cq_link6_wz * tv3_cq_link6_wx
+            + 0.00288 * cq_link6_wx * tv3_cq_link5_wz + 0.00288 * tv3_cq_link6_dwy;
+        let tv3_cq_link6_fby = 0.00288 * cq_link6_wz * tv3_cq_link6_wy
+            + 0.00288 * cq_link6_wy * tv3_cq_link5_wz - 0.00288 * tv3_cq_link6_dwx;
+        let tv3_cq_link6_fbz = -0.00576 * cq_link6_wx * tv3_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv3_cq_link6_wy;
+        let tv3_cq_link6_iwx = 0.00015 * tv3_cq_link6_wx;
+        let tv3_cq_link6_iwy = 0.00015 * tv3_cq_link6_wy;
+        let tv3_cq_link6_iwz = 4e-5 * tv3_cq_link5_wz;
+        let tv3_cq_link6_nx = cq_link6_iwz * tv3_cq_link6_wy
+            - cq_link6_iwy * tv3_cq_link5_wz + 0.00015 * tv3_cq_link6_dwx
+            - 0.032 * tv3_cq_link6_fby - cq_link6_wz * tv3_cq_link6_iwy
+            + cq_link6_wy * tv3_cq_link6_iwz;
+        let tv3_cq_link6_ny = cq_link6_iwx * tv3_cq_link5_wz
+            - cq_link6_iwz * tv3_cq_link6_wx + 0.00015 * tv3_cq_link6_dwy
+            + 0.032 * tv3_cq_link6_fbx + cq_link6_wz * tv3_cq_link6_iwx
+            - cq_link6_wx * tv3_cq_link6_iwz;
+        let tv3_cq_link6_nz = 4e-5 * tv3_cq_link5_dwz + cq_link6_iwy * tv3_cq_link6_wx
+            - cq_link6_iwx * tv3_cq_link6_wy - cq_link6_wy * tv3_cq_link6_iwx
+            + cq_link6_wx * tv3_cq_link6_iwy;
+        let tv3_cq_link6_rfx = c_q6 * tv3_cq_link6_fbx - s_q6 * tv3_cq_link6_fby;
+        let tv3_cq_link6_rfy = s_q6 * tv3_cq_link6_fbx + c_q6 * tv3_cq_link6_fby;
+        let tv3_cq_link5_iwx = 0.0003 * tv3_cq_link5_wx;
+        let tv3_cq_link5_iwz = 0.0003 * tv3_cq_link5_wz;
+        let tv3_cq_link5_nx = 0.0003 * tv3_cq_link5_dwx - cq_link5_iwy * tv3_cq_link5_wz
+            + c_q6 * tv3_cq_link6_nx - s_q6 * tv3_cq_link6_ny
+            + cq_link5_wy * tv3_cq_link5_iwz;
+        let tv3_cq_link5_ny = cq_link5_iwx * tv3_cq_link5_wz
+            - cq_link5_iwz * tv3_cq_link5_wx + 0.0004 * tv3_cq_link5_dwy
+            + s_q6 * tv3_cq_link6_nx + c_q6 * tv3_cq_link6_ny
+            + cq_link5_wz * tv3_cq_link5_iwx - cq_link5_wx * tv3_cq_link5_iwz;
+        let tv3_cq_link5_nz = tv3_cq_link6_nz + cq_link5_iwy * tv3_cq_link5_wx
+            + 0.0003 * tv3_cq_link5_dwz - cq_link5_wy * tv3_cq_link5_iwx;
+        let tv3_cq_link5_rfx = c_q5 * tv3_cq_link6_rfx - s_q5 * tv3_cq_link6_fbz;
+        let tv3_cq_link5_rfy = s_q5 * tv3_cq_link6_rfx + c_q5 * tv3_cq_link6_fbz;
+        let tv3_cq_link5_rfz = -tv3_cq_link6_rfy;
+        let tv3_cq_link4_fbz = 0.01558 * cq_link4_wz + 0.01558 * tv3_cq_link4_dwx;
+        let tv3_cq_link4_fz = tv3_cq_link5_rfz + tv3_cq_link4_fbz;
+        let tv3_cq_link4_nx = cq_link4_iwz + 0.0018 * tv3_cq_link4_dwx
+            + c_q5 * tv3_cq_link5_nx - s_q5 * tv3_cq_link5_nz + 0.019 * tv3_cq_link4_fbz
             - 0.0013 * cq_link4_wz;
-        let dv3_cq_link4_ny = s_q5 * dv3_cq_link5_nx + c_q5 * dv3_cq_link5_nz;
-        let dv3_cq_link4_nz = 0.0031 * cq_link4_wx - cq_link4_iwx - dv3_cq_link5_ny;
-        let dv3_cq_link4_rfx = c_q4 * dv3_cq_link5_rfx + s_q4 * dv3_cq_link4_fz;
-        let dv3_cq_link4_rfy = s_q4 * dv3_cq_link5_rfx - c_q4 * dv3_cq_link4_fz;
-        let dv3_cq_link3_nx = c_q4 * dv3_cq_link4_nx + s_q4 * dv3_cq_link4_nz
-            - 0.4318 * dv3_cq_link4_rfy;
-        let dv3_cq_link3_ny = s_q4 * dv3_cq_link4_nx - c_q4 * dv3_cq_link4_nz
-            + 0.4318 * dv3_cq_link4_rfx;
-        let dv3_cq_link3_rfy = s_q3 * dv3_cq_link4_rfx + c_q3 * dv3_cq_link5_rfy;
-        let dv3_cq_link3_rfz = -dv3_cq_link4_rfy;
-        let dv3_cq_link3_mx = dv3_cq_link3_nx - 0.15005 * dv3_cq_link5_rfy;
-        let dv3_cq_link3_my = dv3_cq_link3_ny - 0.0203 * dv3_cq_link5_rfy;
-        let dv3_cq_link3_mz = dv3_cq_link4_ny + 0.15005 * dv3_cq_link4_rfx
-            + 0.0203 * dv3_cq_link4_rfy;
-        let dv3_cq_link2_nx = c_q3 * dv3_cq_link3_mx - s_q3 * dv3_cq_link3_mz;
-        let dv3_cq_link2_ny = s_q3 * dv3_cq_link3_mx + c_q3 * dv3_cq_link3_mz;
-        let dv3_cq_link2_nz = -dv3_cq_link3_my;
-        let dv3_cq_link2_my = dv3_cq_link2_ny - 0.4318 * dv3_cq_link3_rfz;
-        let dv3_cq_link1_ny = s_q2 * dv3_cq_link2_nx + c_q2 * dv3_cq_link2_my;
-        let dv4_cq_link5_dwz = -cq_link5_wx;
-        let dv4_cq_link6_wx = -s_q6;
-        let dv4_cq_link6_wy = -c_q6;
-        let dv4_cq_link6_dwx = c_q6 * cq_link5_wz + q6_d * dv4_cq_link6_wy;
-        let dv4_cq_link6_dwy = -s_q6 * cq_link5_wz - q6_d * dv4_cq_link6_wx;
-        let dv4_cq_link6_fbx = 0.00288 * cq_link6_wz * dv4_cq_link6_wx
-            + 0.00288 * dv4_cq_link6_dwy;
-        let dv4_cq_link6_fby = 0.00288 * cq_link6_wz * dv4_cq_link6_wy
-            - 0.00288 * dv4_cq_link6_dwx;
-        let dv4_cq_link6_fbz = -0.00576 * cq_link6_wx * dv4_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv4_cq_link6_wy;
-        let dv4_cq_link6_iwx = 0.00015 * dv4_cq_link6_wx;
-        let dv4_cq_link6_iwy = 0.00015 * dv4_cq_link6_wy;
-        let dv4_cq_link6_nx = cq_link6_iwz * dv4_cq_link6_wy + 0.00015 * dv4_cq_link6_dwx
-            - 0.032 * dv4_cq_link6_fby - cq_link6_wz * dv4_cq_link6_iwy;
-        let dv4_cq_link6_ny = 0.00015 * dv4_cq_link6_dwy - cq_link6_iwz * dv4_cq_link6_wx
-            + 0.032 * dv4_cq_link6_fbx + cq_link6_wz * dv4_cq_link6_iwx;
-        let dv4_cq_link6_nz = 4e-5 * dv4_cq_link5_dwz + cq_link6_iwy * dv4_cq_link6_wx
-            - cq_link6_iwx * dv4_cq_link6_wy - cq_link6_wy * dv4_cq_link6_iwx
-            + cq_link6_wx * dv4_cq_link6_iwy;
-        let dv4_cq_link6_rfx = c_q6 * dv4_cq_link6_fbx - s_q6 * dv4_cq_link6_fby;
-        let dv4_cq_link6_rfy = s_q6 * dv4_cq_link6_fbx + c_q6 * dv4_cq_link6_fby;
-        let dv4_cq_link5_nx = c_q6 * dv4_cq_link6_nx - cq_link5_iwz
-            - s_q6 * dv4_cq_link6_ny + 0.0007 * cq_link5_wz;
-        let dv4_cq_link5_ny = s_q6 * dv4_cq_link6_nx + c_q6 * dv4_cq_link6_ny;
-        let dv4_cq_link5_nz = cq_link5_iwx + dv4_cq_link6_nz + 0.0003 * dv4_cq_link5_dwz
+        let tv3_cq_link4_ny = s_q5 * tv3_cq_link5_nx + c_q5 * tv3_cq_link5_nz;
+        let tv3_cq_link4_nz = 0.0031 * cq_link4_wx - cq_link4_iwx - tv3_cq_link5_ny;
+        let tv3_cq_link4_rfx = c_q4 * tv3_cq_link5_rfx + s_q4 * tv3_cq_link4_fz;
+        let tv3_cq_link4_rfy = s_q4 * tv3_cq_link5_rfx - c_q4 * tv3_cq_link4_fz;
+        let tv3_cq_link3_nx = c_q4 * tv3_cq_link4_nx + s_q4 * tv3_cq_link4_nz
+            - 0.4318 * tv3_cq_link4_rfy;
+        let tv3_cq_link3_ny = s_q4 * tv3_cq_link4_nx - c_q4 * tv3_cq_link4_nz
+            + 0.4318 * tv3_cq_link4_rfx;
+        let tv3_cq_link3_rfy = s_q3 * tv3_cq_link4_rfx + c_q3 * tv3_cq_link5_rfy;
+        let tv3_cq_link3_rfz = -tv3_cq_link4_rfy;
+        let tv3_cq_link3_mx = tv3_cq_link3_nx - 0.15005 * tv3_cq_link5_rfy;
+        let tv3_cq_link3_my = tv3_cq_link3_ny - 0.0203 * tv3_cq_link5_rfy;
+        let tv3_cq_link3_mz = tv3_cq_link4_ny + 0.15005 * tv3_cq_link4_rfx
+            + 0.0203 * tv3_cq_link4_rfy;
+        let tv3_cq_link2_nx = c_q3 * tv3_cq_link3_mx - s_q3 * tv3_cq_link3_mz;
+        let tv3_cq_link2_ny = s_q3 * tv3_cq_link3_mx + c_q3 * tv3_cq_link3_mz;
+        let tv3_cq_link2_nz = -tv3_cq_link3_my;
+        let tv3_cq_link2_my = tv3_cq_link2_ny - 0.4318 * tv3_cq_link3_rfz;
+        let tv3_cq_link1_ny = s_q2 * tv3_cq_link2_nx + c_q2 * tv3_cq_link2_my;
+        // tv4_: Newton-Euler tangents along the rate of q5
+        let tv4_cq_link5_dwz = -cq_link5_wx;
+        let tv4_cq_link6_wx = -s_q6;
+        let tv4_cq_link6_wy = -c_q6;
+        let tv4_cq_link6_dwx = c_q6 * cq_link5_wz + q6_d * tv4_cq_link6_wy;
+        let tv4_cq_link6_dwy = -s_q6 * cq_link5_wz - q6_d * tv4_cq_link6_wx;
+        let tv4_cq_link6_fbx = 0.00288 * cq_link6_wz * tv4_cq_link6_wx
+            + 0.00288 * tv4_cq_link6_dwy;
+        let tv4_cq_link6_fby = 0.00288 * cq_link6_wz * tv4_cq_link6_wy
+            - 0.00288 * tv4_cq_link6_dwx;
+        let tv4_cq_link6_fbz = -0.00576 * cq_link6_wx * tv4_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv4_cq_link6_wy;
+        let tv4_cq_link6_iwx = 0.00015 * tv4_cq_link6_wx;
+        let tv4_cq_link6_iwy = 0.00015 * tv4_cq_link6_wy;
+        let tv4_cq_link6_nx = cq_link6_iwz * tv4_cq_link6_wy + 0.00015 * tv4_cq_link6_dwx
+            - 0.032 * tv4_cq_link6_fby - cq_link6_wz * tv4_cq_link6_iwy;
+        let tv4_cq_link6_ny = 0.00015 * tv4_cq_link6_dwy - cq_link6_iwz * tv4_cq_link6_wx
+            + 0.032 * tv4_cq_link6_fbx + cq_link6_wz * tv4_cq_link6_iwx;
+        let tv4_cq_link6_nz = 4e-5 * tv4_cq_link5_dwz + cq_link6_iwy * tv4_cq_link6_wx
+            - cq_link6_iwx * tv4_cq_link6_wy - cq_link6_wy * tv4_cq_link6_iwx
+            + cq_link6_wx * tv4_cq_link6_iwy;
+        let tv4_cq_link6_rfx = c_q6 * tv4_cq_link6_fbx - s_q6 * tv4_cq_link6_fby;
+        let tv4_cq_link6_rfy = s_q6 * tv4_cq_link6_fbx + c_q6 * tv4_cq_link6_fby;
+        let tv4_cq_link5_nx = c_q6 * tv4_cq_link6_nx - cq_link5_iwz
+            - s_q6 * tv4_cq_link6_ny + 0.0007 * cq_link5_wz;
+        let tv4_cq_link5_ny = s_q6 * tv4_cq_link6_nx + c_q6 * tv4_cq_link6_ny;
+        let tv4_cq_link5_nz = cq_link5_iwx + tv4_cq_link6_nz + 0.0003 * tv4_cq_link5_dwz
             - 0.0004 * cq_link5_wx;
-        let dv4_cq_link5_rfx = c_q5 * dv4_cq_link6_rfx - s_q5 * dv4_cq_link6_fbz;
-        let dv4_cq_link5_rfy = s_q5 * dv4_cq_link6_rfx + c_q5 * dv4_cq_link6_fbz;
-        let dv4_cq_link5_rfz = -dv4_cq_link6_rfy;
-        let dv4_cq_link4_nx = c_q5 * dv4_cq_link5_nx - s_q5 * dv4_cq_link5_nz;
-        let dv4_cq_link4_ny = s_q5 * dv4_cq_link5_nx + c_q5 * dv4_cq_link5_nz;
-        let dv4_cq_link4_nz = -dv4_cq_link5_ny;
-        let dv4_cq_link4_rfx = c_q4 * dv4_cq_link5_rfx + s_q4 * dv4_cq_link5_rfz;
-        let dv4_cq_link4_rfy = s_q4 * dv4_cq_link5_rfx - c_q4 * dv4_cq_link5_rfz;
-        let dv4_cq_link3_nx = c_q4 * dv4_cq_link4_nx + s_q4 * dv4_cq_link4_nz
-            - 0.4318 * dv4_cq_link4_rfy;
-        let dv4_cq_link3_ny = s_q4 * dv4_cq_link4_nx - c_q4 * dv4_cq_link4_nz
-            + 0.4318 * dv4_cq_link4_rfx;
-        let dv4_cq_link3_rfy = s_q3 * dv4_cq_link4_rfx + c_q3 * dv4_cq_link5_rfy;
-        let dv4_cq_link3_rfz = -dv4_cq_link4_rfy;
-        let dv4_cq_link3_mx = dv4_cq_link3_nx - 0.15005 * dv4_cq_link5_rfy;
-        let dv4_cq_link3_my = dv4_cq_link3_ny - 0.0203 * dv4_cq_link5_rfy;
-        let dv4_cq_link3_mz = dv4_cq_link4_ny + 0.15005 * dv4_cq_link4_rfx
-            + 0.0203 * dv4_cq_link4_rfy;
-        let dv4_cq_link2_nx = c_q3 * dv4_cq_link3_mx - s_q3 * dv4_cq_link3_mz;
-        let dv4_cq_link2_ny = s_q3 * dv4_cq_link3_mx + c_q3 * dv4_cq_link3_mz;
-        let dv4_cq_link2_nz = -dv4_cq_link3_my;
-        let dv4_cq_link2_my = dv4_cq_link2_ny - 0.4318 * dv4_cq_link3_rfz;
-        let dv4_cq_link1_ny = s_q2 * dv4_cq_link2_nx + c_q2 * dv4_cq_link2_my;
-        let dv5_cq_link6_dwy = -cq_link6_wx;
-        let dv5_cq_link6_fbx = 0.00288 * cq_link6_wx + 0.00288 * dv5_cq_link6_dwy;
-        let dv5_cq_link6_nx = 0.00019 * cq_link6_wy - cq_link6_iwy;
-        let dv5_cq_link6_ny = cq_link6_iwx + 0.00015 * dv5_cq_link6_dwy
-            + 0.032 * dv5_cq_link6_fbx - 4e-5 * cq_link6_wx;
-        let dv5_cq_link6_rfx = c_q6 * dv5_cq_link6_fbx;
-        let dv5_cq_link6_rfy = s_q6 * dv5_cq_link6_fbx;
-        let dv5_cq_link5_nx = c_q6 * dv5_cq_link6_nx - s_q6 * dv5_cq_link6_ny;
-        let dv5_cq_link5_ny = s_q6 * dv5_cq_link6_nx + c_q6 * dv5_cq_link6_ny;
-        let dv5_cq_link5_rfx = c_q5 * dv5_cq_link6_rfx;
-        let dv5_cq_link5_rfy = s_q5 * dv5_cq_link6_rfx;
-        let dv5_cq_link5_rfz = -dv5_cq_link6_rfy;
-        let dv5_cq_link4_nx = c_q5 * dv5_cq_link5_nx;
-        let dv5_cq_link4_ny = s_q5 * dv5_cq_link5_nx;
-        let dv5_cq_link4_nz = -dv5_cq_link5_ny;
-        let dv5_cq_link4_rfx = c_q4 * dv5_cq_link5_rfx + s_q4 * dv5_cq_link5_rfz;
-        let dv5_cq_link4_rfy = s_q4 * dv5_cq_link5_rfx - c_q4 * dv5_cq_link5_rfz;
-        let dv5_cq_link3_nx = c_q4 * dv5_cq_link4_nx + s_q4 * dv5_cq_link4_nz
-            - 0.4318 * dv5_cq_link4_rfy;
-        let dv5_cq_link3_ny = s_q4 * dv5_cq_link4_nx - c_q4 * dv5_cq_link4_nz
-            + 0.4318 * dv5_cq_link4_rfx;
-        let dv5_cq_link3_rfy = s_q3 * dv5_cq_link4_rfx + c_q3 * dv5_cq_link5_rfy;
-        let dv5_cq_link3_rfz = -dv5_cq_link4_rfy;
-        let dv5_cq_link3_mx = dv5_cq_link3_nx - 0.15005 * dv5_cq_link5_rfy;
-        let dv5_cq_link3_my = dv5_cq_link3_ny - 0.0203 * dv5_cq_link5_rfy;
-        let dv5_cq_link3_mz = dv5_cq_link4_ny + 0.15005 * dv5_cq_link4_rfx
-            + 0.0203 * dv5_cq_link4_rfy;
-        let dv5_cq_link2_nx = c_q3 * dv5_cq_link3_mx - s_q3 * dv5_cq_link3_mz;
-        let dv5_cq_link2_ny = s_q3 * dv5_cq_link3_mx + c_q3 * dv5_cq_link3_mz;
-        let dv5_cq_link2_nz = -dv5_cq_link3_my;
-        let dv5_cq_link2_my = dv5_cq_link2_ny - 0.4318 * dv5_cq_link3_rfz;
-        let dv5_cq_link1_ny = s_q2 * dv5_cq_link2_nx + c_q2 * dv5_cq_link2_my;
+        let tv4_cq_link5_rfx = c_q5 * tv4_cq_link6_rfx - s_q5 * tv4_cq_link6_fbz;
+        let tv4_cq_link5_rfy = s_q5 * tv4_cq_link6_rfx + c_q5 * tv4_cq_link6_fbz;
+        let tv4_cq_link5_rfz = -tv4_cq_link6_rfy;
+        let tv4_cq_link4_nx = c_q5 * tv4_cq_link5_nx - s_q5 * tv4_cq_link5_nz;
+        let tv4_cq_link4_ny = s_q5 * tv4_cq_link5_nx + c_q5 * tv4_cq_link5_nz;
+        let tv4_cq_link4_nz = -tv4_cq_link5_ny;
+        let tv4_cq_link4_rfx = c_q4 * tv4_cq_link5_rfx + s_q4 * tv4_cq_link5_rfz;
+        let tv4_cq_link4_rfy = s_q4 * tv4_cq_link5_rfx - c_q4 * tv4_cq_link5_rfz;
+        let tv4_cq_link3_nx = c_q4 * tv4_cq_link4_nx + s_q4 * tv4_cq_link4_nz
+            - 0.4318 * tv4_cq_link4_rfy;
+        let tv4_cq_link3_ny = s_q4 * tv4_cq_link4_nx - c_q4 * tv4_cq_link4_nz
+            + 0.4318 * tv4_cq_link4_rfx;
+        let tv4_cq_link3_rfy = s_q3 * tv4_cq_link4_rfx + c_q3 * tv4_cq_link5_rfy;
+        let tv4_cq_link3_rfz = -tv4_cq_link4_rfy;
+        let tv4_cq_link3_mx = tv4_cq_link3_nx - 0.15005 * tv4_cq_link5_rfy;
+        let tv4_cq_link3_my = tv4_cq_link3_ny - 0.0203 * tv4_cq_link5_rfy;
+        let tv4_cq_link3_mz = tv4_cq_link4_ny + 0.15005 * tv4_cq_link4_rfx
+            + 0.0203 * tv4_cq_link4_rfy;
+        let tv4_cq_link2_nx = c_q3 * tv4_cq_link3_mx - s_q3 * tv4_cq_link3_mz;
+        let tv4_cq_link2_ny = s_q3 * tv4_cq_link3_mx + c_q3 * tv4_cq_link3_mz;
+        let tv4_cq_link2_nz = -tv4_cq_link3_my;
+        let tv4_cq_link2_my = tv4_cq_link2_ny - 0.4318 * tv4_cq_link3_rfz;
+        let tv4_cq_link1_ny = s_q2 * tv4_cq_link2_nx + c_q2 * tv4_cq_link2_my;
+        // tv5_: Newton-Euler tangents along the rate of q6
+        let tv5_cq_link6_dwy = -cq_link6_wx;
+        let tv5_cq_link6_fbx = 0.00288 * cq_link6_wx + 0.00288 * tv5_cq_link6_dwy;
+        let tv5_cq_link6_nx = 0.00019 * cq_link6_wy - cq_link6_iwy;
+        let tv5_cq_link6_ny = cq_link6_iwx + 0.00015 * tv5_cq_link6_dwy
+            + 0.032 * tv5_cq_link6_fbx - 4e-5 * cq_link6_wx;
+        let tv5_cq_link6_rfx = c_q6 * tv5_cq_link6_fbx;
+        let tv5_cq_link6_rfy = s_q6 * tv5_cq_link6_fbx;
+        let tv5_cq_link5_nx = c_q6 * tv5_cq_link6_nx - s_q6 * tv5_cq_link6_ny;
+        let tv5_cq_link5_ny = s_q6 * tv5_cq_link6_nx + c_q6 * tv5_cq_link6_ny;
+        let tv5_cq_link5_rfx = c_q5 * tv5_cq_link6_rfx;
+        let tv5_cq_link5_rfy = s_q5 * tv5_cq_link6_rfx;
+        let tv5_cq_link5_rfz = -tv5_cq_link6_rfy;
+        let tv5_cq_link4_nx = c_q5 * tv5_cq_link5_nx;
+        let tv5_cq_link4_ny = s_q5 * tv5_cq_link5_nx;
+        let tv5_cq_link4_nz = -tv5_cq_link5_ny;
+        let tv5_cq_link4_rfx = c_q4 * tv5_cq_link5_rfx + s_q4 * tv5_cq_link5_rfz;
+        let tv5_cq_link4_rfy = s_q4 * tv5_cq_link5_rfx - c_q4 * tv5_cq_link5_rfz;
+        let tv5_cq_link3_nx = c_q4 * tv5_cq_link4_nx + s_q4 * tv5_cq_link4_nz
+            - 0.4318 * tv5_cq_link4_rfy;
+        let tv5_cq_link3_ny = s_q4 * tv5_cq_link4_nx - c_q4 * tv5_cq_link4_nz
+            + 0.4318 * tv5_cq_link4_rfx;
+        let tv5_cq_link3_rfy = s_q3 * tv5_cq_link4_rfx + c_q3 * tv5_cq_link5_rfy;
+        let tv5_cq_link3_rfz = -tv5_cq_link4_rfy;
+        let tv5_cq_link3_mx = tv5_cq_link3_nx - 0.15005 * tv5_cq_link5_rfy;
+        let tv5_cq_link3_my = tv5_cq_link3_ny - 0.0203 * tv5_cq_link5_rfy;
+        let tv5_cq_link3_mz = tv5_cq_link4_ny + 0.15005 * tv5_cq_link4_rfx
+            + 0.0203 * tv5_cq_link4_rfy;
+        let tv5_cq_link2_nx = c_q3 * tv5_cq_link3_mx - s_q3 * tv5_cq_link3_mz;
+        let tv5_cq_link2_ny = s_q3 * tv5_cq_link3_mx + c_q3 * tv5_cq_link3_mz;
+        let tv5_cq_link2_nz = -tv5_cq_link3_my;
+        let tv5_cq_link2_my = tv5_cq_link2_ny - 0.4318 * tv5_cq_link3_rfz;
+        let tv5_cq_link1_ny = s_q2 * tv5_cq_link2_nx + c_q2 * tv5_cq_link2_my;
         // ldl_: LDL^T factorisation and solve
-        let ldl_yv0_0 = -dv0_cq_link1_ny - 5.8018217679508;
-        let ldl_yv0_1 = -ldl_l1_0 * ldl_yv0_0 - 0.4318 * dv0_cq_link2_fy
-            - dv0_cq_link2_nz;
-        let ldl_yv0_2 = dv0_cq_link3_ny - 0.0203 * dv0_cq_link3_fz - ldl_l2_0 * ldl_yv0_0
+        let ldl_yv0_0 = -tv0_cq_link1_ny - 5.8018217679508;
+        let ldl_yv0_1 = -ldl_l1_0 * ldl_yv0_0 - 0.4318 * tv0_cq_link2_fy
+            - tv0_cq_link2_nz;
+        let ldl_yv0_2 = tv0_cq_link3_ny - 0.0203 * tv0_cq_link3_fz - ldl_l2_0 * ldl_yv0_0
             - ldl_l2_1 * ldl_yv0_1;
-        let ldl_yv0_3 = -dv0_cq_link4_ny - ldl_l3_0 * ldl_yv0_0 - ldl_l3_1 * ldl_yv0_1
+        let ldl_yv0_3 = -tv0_cq_link4_ny - ldl_l3_0 * ldl_yv0_0 - ldl_l3_1 * ldl_yv0_1
             - ldl_l3_2 * ldl_yv0_2;
-        let ldl_yv0_4 = dv0_cq_link5_ny - ldl_l4_0 * ldl_yv0_0 - ldl_l4_1 * ldl_yv0_1
+        let ldl_yv0_4 = tv0_cq_link5_ny - ldl_l4_0 * ldl_yv0_0 - ldl_l4_1 * ldl_yv0_1
             - ldl_l4_2 * ldl_yv0_2 - ldl_l4_3 * ldl_yv0_3;
-        let ldl_yv0_5 = -dv0_cq_link6_nz - ldl_l5_0 * ldl_yv0_0 - ldl_l5_1 * ldl_yv0_1
+        let ldl_yv0_5 = -tv0_cq_link6_nz - ldl_l5_0 * ldl_yv0_0 - ldl_l5_1 * ldl_yv0_1
             - ldl_l5_2 * ldl_yv0_2 - ldl_l5_3 * ldl_yv0_3 - ldl_l5_4 * ldl_yv0_4;
         let ldl_xv0_5 = ldl_r5 * ldl_yv0_5;
         let ldl_xv0_4 = ldl_r4 * ldl_yv0_4 - ldl_l5_4 * ldl_xv0_5;
@@ -6526,16 +6536,16 @@ pub mod f64 {
             - ldl_l5_2 * ldl_xv0_5;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1 - ldl_l2_1 * ldl_xv0_2 - ldl_l3_1 * ldl_xv0_3
             - ldl_l4_1 * ldl_xv0_4 - ldl_l5_1 * ldl_xv0_5;
-        let ldl_yv1_0 = -dv1_cq_link1_ny;
-        let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0 - 0.4318 * dv1_cq_link2_fy
-            - dv1_cq_link2_nz - 9.496868641825;
-        let ldl_yv1_2 = dv1_cq_link3_ny - 0.0203 * dv1_cq_link3_fz - ldl_l2_0 * ldl_yv1_0
+        let ldl_yv1_0 = -tv1_cq_link1_ny;
+        let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0 - 0.4318 * tv1_cq_link2_fy
+            - tv1_cq_link2_nz - 9.496868641825;
+        let ldl_yv1_2 = tv1_cq_link3_ny - 0.0203 * tv1_cq_link3_fz - ldl_l2_0 * ldl_yv1_0
             - ldl_l2_1 * ldl_yv1_1;
-        let ldl_yv1_3 = -dv1_cq_link4_ny - ldl_l3_0 * ldl_yv1_0 - ldl_l3_1 * ldl_yv1_1
+        let ldl_yv1_3 = -tv1_cq_link4_ny - ldl_l3_0 * ldl_yv1_0 - ldl_l3_1 * ldl_yv1_1
             - ldl_l3_2 * ldl_yv1_2;
-        let ldl_yv1_4 = dv1_cq_link5_ny - ldl_l4_0 * ldl_yv1_0 - ldl_l4_1 * ldl_yv1_1
+        let ldl_yv1_4 = tv1_cq_link5_ny - ldl_l4_0 * ldl_yv1_0 - ldl_l4_1 * ldl_yv1_1
             - ldl_l4_2 * ldl_yv1_2 - ldl_l4_3 * ldl_yv1_3;
-        let ldl_yv1_5 = -dv1_cq_link6_nz - ldl_l5_0 * ldl_yv1_0 - ldl_l5_1 * ldl_yv1_1
+        let ldl_yv1_5 = -tv1_cq_link6_nz - ldl_l5_0 * ldl_yv1_0 - ldl_l5_1 * ldl_yv1_1
             - ldl_l5_2 * ldl_yv1_2 - ldl_l5_3 * ldl_yv1_3 - ldl_l5_4 * ldl_yv1_4;
         let ldl_xv1_5 = ldl_r5 * ldl_yv1_5;
         let ldl_xv1_4 = ldl_r4 * ldl_yv1_4 - ldl_l5_4 * ldl_xv1_5;
@@ -6544,16 +6554,16 @@ pub mod f64 {
             - ldl_l5_2 * ldl_xv1_5;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1 - ldl_l2_1 * ldl_xv1_2 - ldl_l3_1 * ldl_xv1_3
             - ldl_l4_1 * ldl_xv1_4 - ldl_l5_1 * ldl_xv1_5;
-        let ldl_yv2_0 = -dv2_cq_link1_ny;
-        let ldl_yv2_1 = -ldl_l1_0 * ldl_yv2_0 - 0.4318 * dv2_cq_link3_rfy
-            - dv2_cq_link2_nz;
-        let ldl_yv2_2 = dv2_cq_link3_ny - 0.0203 * dv2_cq_link3_fz - ldl_l2_0 * ldl_yv2_0
+        let ldl_yv2_0 = -tv2_cq_link1_ny;
+        let ldl_yv2_1 = -ldl_l1_0 * ldl_yv2_0 - 0.4318 * tv2_cq_link3_rfy
+            - tv2_cq_link2_nz;
+        let ldl_yv2_2 = tv2_cq_link3_ny - 0.0203 * tv2_cq_link3_fz - ldl_l2_0 * ldl_yv2_0
             - ldl_l2_1 * ldl_yv2_1 - 3.9804259903722;
-        let ldl_yv2_3 = -dv2_cq_link4_ny - ldl_l3_0 * ldl_yv2_0 - ldl_l3_1 * ldl_yv2_1
+        let ldl_yv2_3 = -tv2_cq_link4_ny - ldl_l3_0 * ldl_yv2_0 - ldl_l3_1 * ldl_yv2_1
             - ldl_l3_2 * ldl_yv2_2;
-        let ldl_yv2_4 = dv2_cq_link5_ny - ldl_l4_0 * ldl_yv2_0 - ldl_l4_1 * ldl_yv2_1
+        let ldl_yv2_4 = tv2_cq_link5_ny - ldl_l4_0 * ldl_yv2_0 - ldl_l4_1 * ldl_yv2_1
             - ldl_l4_2 * ldl_yv2_2 - ldl_l4_3 * ldl_yv2_3;
-        let ldl_yv2_5 = -dv2_cq_link6_nz - ldl_l5_0 * ldl_yv2_0 - ldl_l5_1 * ldl_yv2_1
+        let ldl_yv2_5 = -tv2_cq_link6_nz - ldl_l5_0 * ldl_yv2_0 - ldl_l5_1 * ldl_yv2_1
             - ldl_l5_2 * ldl_yv2_2 - ldl_l5_3 * ldl_yv2_3 - ldl_l5_4 * ldl_yv2_4;
         let ldl_xv2_5 = ldl_r5 * ldl_yv2_5;
         let ldl_xv2_4 = ldl_r4 * ldl_yv2_4 - ldl_l5_4 * ldl_xv2_5;
@@ -6562,16 +6572,16 @@ pub mod f64 {
             - ldl_l5_2 * ldl_xv2_5;
         let ldl_xv2_1 = ldl_r1 * ldl_yv2_1 - ldl_l2_1 * ldl_xv2_2 - ldl_l3_1 * ldl_xv2_3
             - ldl_l4_1 * ldl_xv2_4 - ldl_l5_1 * ldl_xv2_5;
-        let ldl_yv3_0 = -dv3_cq_link1_ny;
-        let ldl_yv3_1 = -ldl_l1_0 * ldl_yv3_0 - 0.4318 * dv3_cq_link3_rfy
-            - dv3_cq_link2_nz;
-        let ldl_yv3_2 = dv3_cq_link3_ny - 0.0203 * dv3_cq_link5_rfy
+        let ldl_yv3_0 = -tv3_cq_link1_ny;
+        let ldl_yv3_1 = -ldl_l1_0 * ldl_yv3_0 - 0.4318 * tv3_cq_link3_rfy
+            - tv3_cq_link2_nz;
+        let ldl_yv3_2 = tv3_cq_link3_ny - 0.0203 * tv3_cq_link5_rfy
             - ldl_l2_0 * ldl_yv3_0 - ldl_l2_1 * ldl_yv3_1;
         let ldl_yv3_3 = -ldl_l3_0 * ldl_yv3_0 - ldl_l3_1 * ldl_yv3_1
-            - ldl_l3_2 * ldl_yv3_2 - dv3_cq_link4_ny - 0.411645229697152;
-        let ldl_yv3_4 = dv3_cq_link5_ny - ldl_l4_0 * ldl_yv3_0 - ldl_l4_1 * ldl_yv3_1
+            - ldl_l3_2 * ldl_yv3_2 - tv3_cq_link4_ny - 0.411645229697152;
+        let ldl_yv3_4 = tv3_cq_link5_ny - ldl_l4_0 * ldl_yv3_0 - ldl_l4_1 * ldl_yv3_1
             - ldl_l4_2 * ldl_yv3_2 - ldl_l4_3 * ldl_yv3_3;
-        let ldl_yv3_5 = -dv3_cq_link6_nz - ldl_l5_0 * ldl_yv3_0 - ldl_l5_1 * ldl_yv3_1
+        let ldl_yv3_5 = -tv3_cq_link6_nz - ldl_l5_0 * ldl_yv3_0 - ldl_l5_1 * ldl_yv3_1
             - ldl_l5_2 * ldl_yv3_2 - ldl_l5_3 * ldl_yv3_3 - ldl_l5_4 * ldl_yv3_4;
         let ldl_xv3_5 = ldl_r5 * ldl_yv3_5;
         let ldl_xv3_4 = ldl_r4 * ldl_yv3_4 - ldl_l5_4 * ldl_xv3_5;
@@ -6580,16 +6590,16 @@ pub mod f64 {
             - ldl_l5_2 * ldl_xv3_5;
         let ldl_xv3_1 = ldl_r1 * ldl_yv3_1 - ldl_l2_1 * ldl_xv3_2 - ldl_l3_1 * ldl_xv3_3
             - ldl_l4_1 * ldl_xv3_4 - ldl_l5_1 * ldl_xv3_5;
-        let ldl_yv4_0 = -dv4_cq_link1_ny;
-        let ldl_yv4_1 = -ldl_l1_0 * ldl_yv4_0 - 0.4318 * dv4_cq_link3_rfy
-            - dv4_cq_link2_nz;
-        let ldl_yv4_2 = dv4_cq_link3_ny - 0.0203 * dv4_cq_link5_rfy
+        let ldl_yv4_0 = -tv4_cq_link1_ny;
+        let ldl_yv4_1 = -ldl_l1_0 * ldl_yv4_0 - 0.4318 * tv4_cq_link3_rfy
+            - tv4_cq_link2_nz;
+        let ldl_yv4_2 = tv4_cq_link3_ny - 0.0203 * tv4_cq_link5_rfy
             - ldl_l2_0 * ldl_yv4_0 - ldl_l2_1 * ldl_yv4_1;
-        let ldl_yv4_3 = -dv4_cq_link4_ny - ldl_l3_0 * ldl_yv4_0 - ldl_l3_1 * ldl_yv4_1
+        let ldl_yv4_3 = -tv4_cq_link4_ny - ldl_l3_0 * ldl_yv4_0 - ldl_l3_1 * ldl_yv4_1
             - ldl_l3_2 * ldl_yv4_2;
-        let ldl_yv4_4 = dv4_cq_link5_ny - ldl_l4_0 * ldl_yv4_0 - ldl_l4_1 * ldl_yv4_1
+        let ldl_yv4_4 = tv4_cq_link5_ny - ldl_l4_0 * ldl_yv4_0 - ldl_l4_1 * ldl_yv4_1
             - ldl_l4_2 * ldl_yv4_2 - ldl_l4_3 * ldl_yv4_3 - 0.4272830209354;
-        let ldl_yv4_5 = -dv4_cq_link6_nz - ldl_l5_0 * ldl_yv4_0 - ldl_l5_1 * ldl_yv4_1
+        let ldl_yv4_5 = -tv4_cq_link6_nz - ldl_l5_0 * ldl_yv4_0 - ldl_l5_1 * ldl_yv4_1
             - ldl_l5_2 * ldl_yv4_2 - ldl_l5_3 * ldl_yv4_3 - ldl_l5_4 * ldl_yv4_4;
         let ldl_xv4_5 = ldl_r5 * ldl_yv4_5;
         let ldl_xv4_4 = ldl_r4 * ldl_yv4_4 - ldl_l5_4 * ldl_xv4_5;
@@ -6598,14 +6608,14 @@ pub mod f64 {
             - ldl_l5_2 * ldl_xv4_5;
         let ldl_xv4_1 = ldl_r1 * ldl_yv4_1 - ldl_l2_1 * ldl_xv4_2 - ldl_l3_1 * ldl_xv4_3
             - ldl_l4_1 * ldl_xv4_4 - ldl_l5_1 * ldl_xv4_5;
-        let ldl_yv5_0 = -dv5_cq_link1_ny;
-        let ldl_yv5_1 = -ldl_l1_0 * ldl_yv5_0 - 0.4318 * dv5_cq_link3_rfy
-            - dv5_cq_link2_nz;
-        let ldl_yv5_2 = dv5_cq_link3_ny - 0.0203 * dv5_cq_link5_rfy
+        let ldl_yv5_0 = -tv5_cq_link1_ny;
+        let ldl_yv5_1 = -ldl_l1_0 * ldl_yv5_0 - 0.4318 * tv5_cq_link3_rfy
+            - tv5_cq_link2_nz;
+        let ldl_yv5_2 = tv5_cq_link3_ny - 0.0203 * tv5_cq_link5_rfy
             - ldl_l2_0 * ldl_yv5_0 - ldl_l2_1 * ldl_yv5_1;
-        let ldl_yv5_3 = -dv5_cq_link4_ny - ldl_l3_0 * ldl_yv5_0 - ldl_l3_1 * ldl_yv5_1
+        let ldl_yv5_3 = -tv5_cq_link4_ny - ldl_l3_0 * ldl_yv5_0 - ldl_l3_1 * ldl_yv5_1
             - ldl_l3_2 * ldl_yv5_2;
-        let ldl_yv5_4 = dv5_cq_link5_ny - ldl_l4_0 * ldl_yv5_0 - ldl_l4_1 * ldl_yv5_1
+        let ldl_yv5_4 = tv5_cq_link5_ny - ldl_l4_0 * ldl_yv5_0 - ldl_l4_1 * ldl_yv5_1
             - ldl_l4_2 * ldl_yv5_2 - ldl_l4_3 * ldl_yv5_3;
         let ldl_yv5_5 = -ldl_l5_0 * ldl_yv5_0 - ldl_l5_1 * ldl_yv5_1
             - ldl_l5_2 * ldl_yv5_2 - ldl_l5_3 * ldl_yv5_3 - ldl_l5_4 * ldl_yv5_4
@@ -10155,672 +10165,672 @@ pub mod f32 {
             + q2_d * id_link2_iwx - id_link2_wx * id_link2_iwz + 0.2275 * id_link2_fbx
             + 0.3638 * id_link2_fbz;
         let id_link2_my = id_link2_ny - 0.4318 * id_link2_fz;
-        // dq1_: momentum derivatives along q2
-        let dq1_id_link2_wx = c_q2 * q1_d;
-        let dq1_id_link2_wy = -s_q2 * q1_d;
-        let dq1_id_link2_dwx = c_q2 * q1_dd + q2_d * dq1_id_link2_wy;
-        let dq1_id_link2_dwy = -s_q2 * q1_dd - q2_d * dq1_id_link2_wx;
-        let dq1_id_link2_ax = 9.81 * c_q2 - 0.8636 * id_link2_wy * dq1_id_link2_wy;
-        let dq1_id_link2_ay = 0.4318 * id_link2_wy * dq1_id_link2_wx - 9.81 * s_q2
-            + 0.4318 * id_link2_wx * dq1_id_link2_wy;
-        let dq1_id_link2_az = 0.4318 * q2_d * dq1_id_link2_wx
-            - 0.4318 * dq1_id_link2_dwy;
-        let dq1_id_link3_wx = c_q3 * dq1_id_link2_wx + s_q3 * dq1_id_link2_wy;
-        let dq1_id_link3_wz = c_q3 * dq1_id_link2_wy - s_q3 * dq1_id_link2_wx;
-        let dq1_id_link3_dwx = c_q3 * dq1_id_link2_dwx + s_q3 * dq1_id_link2_dwy
-            + q3_d * dq1_id_link3_wz;
-        let dq1_id_link3_dwz = c_q3 * dq1_id_link2_dwy - s_q3 * dq1_id_link2_dwx
-            - q3_d * dq1_id_link3_wx;
-        let dq1_id_link3_ax = c_q3 * dq1_id_link2_ax + s_q3 * dq1_id_link2_ay
-            - 0.15005 * id_link3_wy * dq1_id_link3_wx
-            - 0.0406 * id_link3_wz * dq1_id_link3_wz + 0.15005 * dq1_id_link3_dwz;
-        let dq1_id_link3_ay = dq1_id_link3_wx
-            * (0.0203 * id_link3_wy + 0.3001 * id_link3_wx) - dq1_id_link2_az
-            + 0.3001 * id_link3_wz * dq1_id_link3_wz + 0.0203 * dq1_id_link3_dwz;
-        let dq1_id_link3_az = c_q3 * dq1_id_link2_ay - s_q3 * dq1_id_link2_ax
-            + 0.0203 * id_link3_wz * dq1_id_link3_wx
-            + dq1_id_link3_wz * (0.0203 * id_link3_wx - 0.15005 * id_link3_wy)
-            - 0.15005 * dq1_id_link3_dwx;
-        let dq1_id_link4_wx = c_q4 * dq1_id_link3_wx;
-        let dq1_id_link4_wz = s_q4 * dq1_id_link3_wx;
-        let dq1_id_link4_dwx = c_q4 * dq1_id_link3_dwx - q4_d * dq1_id_link4_wz;
-        let dq1_id_link4_dwz = s_q4 * dq1_id_link3_dwx + q4_d * dq1_id_link4_wx;
-        let dq1_id_link4_ux = dq1_id_link3_ax + 0.4318 * id_link3_wz * dq1_id_link3_wx
-            + 0.4318 * id_link3_wx * dq1_id_link3_wz;
-        let dq1_id_link4_uy = dq1_id_link3_ay + 0.4318 * id_link3_wy * dq1_id_link3_wz
-            - 0.4318 * dq1_id_link3_dwx;
-        let dq1_id_link4_uz = dq1_id_link3_az - 0.8636 * id_link3_wx * dq1_id_link3_wx;
-        let dq1_id_link4_ax = c_q4 * dq1_id_link4_ux + s_q4 * dq1_id_link4_uy;
-        let dq1_id_link4_az = s_q4 * dq1_id_link4_ux - c_q4 * dq1_id_link4_uy;
-        let dq1_id_link5_wx = c_q5 * dq1_id_link4_wx + s_q5 * dq1_id_link3_wz;
-        let dq1_id_link5_wy = -dq1_id_link4_wz;
-        let dq1_id_link5_wz = c_q5 * dq1_id_link3_wz - s_q5 * dq1_id_link4_wx;
-        let dq1_id_link5_dwx = c_q5 * dq1_id_link4_dwx + s_q5 * dq1_id_link3_dwz
-            + q5_d * dq1_id_link5_wz;
-        let dq1_id_link5_dwy = -dq1_id_link4_dwz;
-        let dq1_id_link5_dwz = c_q5 * dq1_id_link3_dwz - s_q5 * dq1_id_link4_dwx
-            - q5_d * dq1_id_link5_wx;
-        let dq1_id_link5_ax = s_q5 * dq1_id_link4_uz + c_q5 * dq1_id_link4_ax;
-        let dq1_id_link5_ay = -dq1_id_link4_az;
-        let dq1_id_link5_az = c_q5 * dq1_id_link4_uz - s_q5 * dq1_id_link4_ax;
-        let dq1_id_link6_wx = c_q6 * dq1_id_link5_wx + s_q6 * dq1_id_link5_wy;
-        let dq1_id_link6_wy = c_q6 * dq1_id_link5_wy - s_q6 * dq1_id_link5_wx;
-        let dq1_id_link6_dwx = c_q6 * dq1_id_link5_dwx + s_q6 * dq1_id_link5_dwy
-            + q6_d * dq1_id_link6_wy;
-        let dq1_id_link6_dwy = c_q6 * dq1_id_link5_dwy - s_q6 * dq1_id_link5_dwx
-            - q6_d * dq1_id_link6_wx;
-        let dq1_id_link6_ax = c_q6 * dq1_id_link5_ax + s_q6 * dq1_id_link5_ay;
-        let dq1_id_link6_ay = c_q6 * dq1_id_link5_ay - s_q6 * dq1_id_link5_ax;
-        let dq1_id_link6_fbx = 0.00288 * id_link6_wz * dq1_id_link6_wx
-            + 0.00288 * id_link6_wx * dq1_id_link5_wz + 0.00288 * dq1_id_link6_dwy
-            + 0.09 * dq1_id_link6_ax;
-        let dq1_id_link6_fby = 0.00288 * id_link6_wz * dq1_id_link6_wy
-            + 0.00288 * id_link6_wy * dq1_id_link5_wz - 0.00288 * dq1_id_link6_dwx
-            + 0.09 * dq1_id_link6_ay;
-        let dq1_id_link6_fbz = 0.09 * dq1_id_link5_az
-            - 0.00576 * id_link6_wx * dq1_id_link6_wx
-            - 0.00576 * id_link6_wy * dq1_id_link6_wy;
-        let dq1_id_link6_iwx = 0.00015 * dq1_id_link6_wx;
-        let dq1_id_link6_iwy = 0.00015 * dq1_id_link6_wy;
-        let dq1_id_link6_iwz = 4e-5 * dq1_id_link5_wz;
-        let dq1_id_link6_nx = id_link6_iwz * dq1_id_link6_wy
-            - id_link6_iwy * dq1_id_link5_wz + 0.00015 * dq1_id_link6_dwx
-            - 0.032 * dq1_id_link6_fby - id_link6_wz * dq1_id_link6_iwy
-            + id_link6_wy * dq1_id_link6_iwz;
-        let dq1_id_link6_ny = id_link6_iwx * dq1_id_link5_wz
-            - id_link6_iwz * dq1_id_link6_wx + 0.00015 * dq1_id_link6_dwy
-            + 0.032 * dq1_id_link6_fbx + id_link6_wz * dq1_id_link6_iwx
-            - id_link6_wx * dq1_id_link6_iwz;
-        let dq1_id_link6_nz = id_link6_iwy * dq1_id_link6_wx
-            - id_link6_iwx * dq1_id_link6_wy + 4e-5 * dq1_id_link5_dwz
-            - id_link6_wy * dq1_id_link6_iwx + id_link6_wx * dq1_id_link6_iwy;
-        let dq1_id_link6_rfx = c_q6 * dq1_id_link6_fbx - s_q6 * dq1_id_link6_fby;
-        let dq1_id_link6_rfy = s_q6 * dq1_id_link6_fbx + c_q6 * dq1_id_link6_fby;
-        let dq1_id_link5_fbx = 0.34 * dq1_id_link5_ax;
-        let dq1_id_link5_fby = 0.34 * dq1_id_link5_ay;
-        let dq1_id_link5_fbz = 0.34 * dq1_id_link5_az;
-        let dq1_id_link5_iwx = 0.0003 * dq1_id_link5_wx;
-        let dq1_id_link5_iwy = 0.0004 * dq1_id_link5_wy;
-        let dq1_id_link5_iwz = 0.0003 * dq1_id_link5_wz;
-        let dq1_id_link5_fx = dq1_id_link6_rfx + dq1_id_link5_fbx;
-        let dq1_id_link5_fy = dq1_id_link6_rfy + dq1_id_link5_fby;
-        let dq1_id_link5_fz = dq1_id_link6_fbz + dq1_id_link5_fbz;
-        let dq1_id_link5_nx = id_link5_iwz * dq1_id_link5_wy
-            - id_link5_iwy * dq1_id_link5_wz + 0.0003 * dq1_id_link5_dwx
-            + c_q6 * dq1_id_link6_nx - s_q6 * dq1_id_link6_ny
-            - id_link5_wz * dq1_id_link5_iwy + id_link5_wy * dq1_id_link5_iwz;
-        let dq1_id_link5_ny = id_link5_iwx * dq1_id_link5_wz
-            - id_link5_iwz * dq1_id_link5_wx + 0.0004 * dq1_id_link5_dwy
-            + s_q6 * dq1_id_link6_nx + c_q6 * dq1_id_link6_ny
-            + id_link5_wz * dq1_id_link5_iwx - id_link5_wx * dq1_id_link5_iwz;
-        let dq1_id_link5_nz = dq1_id_link6_nz + id_link5_iwy * dq1_id_link5_wx
-            - id_link5_iwx * dq1_id_link5_wy + 0.0003 * dq1_id_link5_dwz
-            - id_link5_wy * dq1_id_link5_iwx + id_link5_wx * dq1_id_link5_iwy;
-        let dq1_id_link5_rfx = c_q5 * dq1_id_link5_fx - s_q5 * dq1_id_link5_fz;
-        let dq1_id_link5_rfy = s_q5 * dq1_id_link5_fx + c_q5 * dq1_id_link5_fz;
-        let dq1_id_link5_rfz = -dq1_id_link5_fy;
-        let dq1_id_link4_fbx = 0.01558 * id_link4_wy * dq1_id_link4_wx
-            + 0.01558 * id_link4_wx * dq1_id_link3_wz - 0.01558 * dq1_id_link4_dwz
-            + 0.82 * dq1_id_link4_ax;
-        let dq1_id_link4_fby = 0.82 * dq1_id_link4_uz
-            - 0.03116 * id_link4_wx * dq1_id_link4_wx
-            - 0.03116 * id_link4_wz * dq1_id_link4_wz;
-        let dq1_id_link4_fbz = 0.01558 * id_link4_wz * dq1_id_link3_wz
-            + 0.01558 * id_link4_wy * dq1_id_link4_wz + 0.01558 * dq1_id_link4_dwx
-            + 0.82 * dq1_id_link4_az;
-        let dq1_id_link4_iwx = 0.0018 * dq1_id_link4_wx;
-        let dq1_id_link4_iwy = 0.0013 * dq1_id_link3_wz;
-        let dq1_id_link4_iwz = 0.0018 * dq1_id_link4_wz;
-        let dq1_id_link4_fx = dq1_id_link5_rfx + dq1_id_link4_fbx;
-        let dq1_id_link4_fy = dq1_id_link5_rfy + dq1_id_link4_fby;
-        let dq1_id_link4_fz = dq1_id_link5_rfz + dq1_id_link4_fbz;
-        let dq1_id_link4_nx = id_link4_iwz * dq1_id_link3_wz
-            - id_link4_iwy * dq1_id_link4_wz + 0.0018 * dq1_id_link4_dwx
-            + c_q5 * dq1_id_link5_nx - s_q5 * dq1_id_link5_nz + 0.019 * dq1_id_link4_fbz
-            - id_link4_wz * dq1_id_link4_iwy + id_link4_wy * dq1_id_link4_iwz;
-        let dq1_id_link4_ny = id_link4_iwx * dq1_id_link4_wz
-            - id_link4_iwz * dq1_id_link4_wx + 0.0013 * dq1_id_link3_dwz
-            + s_q5 * dq1_id_link5_nx + c_q5 * dq1_id_link5_nz
-            + id_link4_wz * dq1_id_link4_iwx - id_link4_wx * dq1_id_link4_iwz;
-        let dq1_id_link4_nz = id_link4_iwy * dq1_id_link4_wx
-            - id_link4_iwx * dq1_id_link3_wz + 0.0018 * dq1_id_link4_dwz
-            - dq1_id_link5_ny - 0.019 * dq1_id_link4_fbx - id_link4_wy * dq1_id_link4_iwx
-            + id_link4_wx * dq1_id_link4_iwy;
-        let dq1_id_link4_rfx = c_q4 * dq1_id_link4_fx + s_q4 * dq1_id_link4_fz;
-        let dq1_id_link4_rfy = s_q4 * dq1_id_link4_fx - c_q4 * dq1_id_link4_fz;
+        // tq1_: Newton-Euler tangents along q2
+        let tq1_id_link2_wx = c_q2 * q1_d;
+        let tq1_id_link2_wy = -s_q2 * q1_d;
+        let tq1_id_link2_dwx = c_q2 * q1_dd + q2_d * tq1_id_link2_wy;
+        let tq1_id_link2_dwy = -s_q2 * q1_dd - q2_d * tq1_id_link2_wx;
+        let tq1_id_link2_ax = 9.81 * c_q2 - 0.8636 * id_link2_wy * tq1_id_link2_wy;
+        let tq1_id_link2_ay = 0.4318 * id_link2_wy * tq1_id_link2_wx - 9.81 * s_q2
+            + 0.4318 * id_link2_wx * tq1_id_link2_wy;
+        let tq1_id_link2_az = 0.4318 * q2_d * tq1_id_link2_wx
+            - 0.4318 * tq1_id_link2_dwy;
+        let tq1_id_link3_wx = c_q3 * tq1_id_link2_wx + s_q3 * tq1_id_link2_wy;
+        let tq1_id_link3_wz = c_q3 * tq1_id_link2_wy - s_q3 * tq1_id_link2_wx;
+        let tq1_id_link3_dwx = c_q3 * tq1_id_link2_dwx + s_q3 * tq1_id_link2_dwy
+            + q3_d * tq1_id_link3_wz;
+        let tq1_id_link3_dwz = c_q3 * tq1_id_link2_dwy - s_q3 * tq1_id_link2_dwx
+            - q3_d * tq1_id_link3_wx;
+        let tq1_id_link3_ax = c_q3 * tq1_id_link2_ax + s_q3 * tq1_id_link2_ay
+            - 0.15005 * id_link3_wy * tq1_id_link3_wx
+            - 0.0406 * id_link3_wz * tq1_id_link3_wz + 0.15005 * tq1_id_link3_dwz;
+        let tq1_id_link3_ay = tq1_id_link3_wx
+            * (0.0203 * id_link3_wy + 0.3001 * id_link3_wx) - tq1_id_link2_az
+            + 0.3001 * id_link3_wz * tq1_id_link3_wz + 0.0203 * tq1_id_link3_dwz;
+        let tq1_id_link3_az = c_q3 * tq1_id_link2_ay - s_q3 * tq1_id_link2_ax
+            + 0.0203 * id_link3_wz * tq1_id_link3_wx
+            + tq1_id_link3_wz * (0.0203 * id_link3_wx - 0.15005 * id_link3_wy)
+            - 0.15005 * tq1_id_link3_dwx;
+        let tq1_id_link4_wx = c_q4 * tq1_id_link3_wx;
+        let tq1_id_link4_wz = s_q4 * tq1_id_link3_wx;
+        let tq1_id_link4_dwx = c_q4 * tq1_id_link3_dwx - q4_d * tq1_id_link4_wz;
+        let tq1_id_link4_dwz = s_q4 * tq1_id_link3_dwx + q4_d * tq1_id_link4_wx;
+        let tq1_id_link4_ux = tq1_id_link3_ax + 0.4318 * id_link3_wz * tq1_id_link3_wx
+            + 0.4318 * id_link3_wx * tq1_id_link3_wz;
+        let tq1_id_link4_uy = tq1_id_link3_ay + 0.4318 * id_link3_wy * tq1_id_link3_wz
+            - 0.4318 * tq1_id_link3_dwx;
+        let tq1_id_link4_uz = tq1_id_link3_az - 0.8636 * id_link3_wx * tq1_id_link3_wx;
+        let tq1_id_link4_ax = c_q4 * tq1_id_link4_ux + s_q4 * tq1_id_link4_uy;
+        let tq1_id_link4_az = s_q4 * tq1_id_link4_ux - c_q4 * tq1_id_link4_uy;
+        let tq1_id_link5_wx = c_q5 * tq1_id_link4_wx + s_q5 * tq1_id_link3_wz;
+        let tq1_id_link5_wy = -tq1_id_link4_wz;
+        let tq1_id_link5_wz = c_q5 * tq1_id_link3_wz - s_q5 * tq1_id_link4_wx;
+        let tq1_id_link5_dwx = c_q5 * tq1_id_link4_dwx + s_q5 * tq1_id_link3_dwz
+            + q5_d * tq1_id_link5_wz;
+        let tq1_id_link5_dwy = -tq1_id_link4_dwz;
+        let tq1_id_link5_dwz = c_q5 * tq1_id_link3_dwz - s_q5 * tq1_id_link4_dwx
+            - q5_d * tq1_id_link5_wx;
+        let tq1_id_link5_ax = s_q5 * tq1_id_link4_uz + c_q5 * tq1_id_link4_ax;
+        let tq1_id_link5_ay = -tq1_id_link4_az;
+        let tq1_id_link5_az = c_q5 * tq1_id_link4_uz - s_q5 * tq1_id_link4_ax;
+        let tq1_id_link6_wx = c_q6 * tq1_id_link5_wx + s_q6 * tq1_id_link5_wy;
+        let tq1_id_link6_wy = c_q6 * tq1_id_link5_wy - s_q6 * tq1_id_link5_wx;
+        let tq1_id_link6_dwx = c_q6 * tq1_id_link5_dwx + s_q6 * tq1_id_link5_dwy
+            + q6_d * tq1_id_link6_wy;
+        let tq1_id_link6_dwy = c_q6 * tq1_id_link5_dwy - s_q6 * tq1_id_link5_dwx
+            - q6_d * tq1_id_link6_wx;
+        let tq1_id_link6_ax = c_q6 * tq1_id_link5_ax + s_q6 * tq1_id_link5_ay;
+        let tq1_id_link6_ay = c_q6 * tq1_id_link5_ay - s_q6 * tq1_id_link5_ax;
+        let tq1_id_link6_fbx = 0.00288 * id_link6_wz * tq1_id_link6_wx
+            + 0.00288 * id_link6_wx * tq1_id_link5_wz + 0.00288 * tq1_id_link6_dwy
+            + 0.09 * tq1_id_link6_ax;
+        let tq1_id_link6_fby = 0.00288 * id_link6_wz * tq1_id_link6_wy
+            + 0.00288 * id_link6_wy * tq1_id_link5_wz - 0.00288 * tq1_id_link6_dwx
+            + 0.09 * tq1_id_link6_ay;
+        let tq1_id_link6_fbz = 0.09 * tq1_id_link5_az
+            - 0.00576 * id_link6_wx * tq1_id_link6_wx
+            - 0.00576 * id_link6_wy * tq1_id_link6_wy;
+        let tq1_id_link6_iwx = 0.00015 * tq1_id_link6_wx;
+        let tq1_id_link6_iwy = 0.00015 * tq1_id_link6_wy;
+        let tq1_id_link6_iwz = 4e-5 * tq1_id_link5_wz;
+        let tq1_id_link6_nx = id_link6_iwz * tq1_id_link6_wy
+            - id_link6_iwy * tq1_id_link5_wz + 0.00015 * tq1_id_link6_dwx
+            - 0.032 * tq1_id_link6_fby - id_link6_wz * tq1_id_link6_iwy
+            + id_link6_wy * tq1_id_link6_iwz;
+        let tq1_id_link6_ny = id_link6_iwx * tq1_id_link5_wz
+            - id_link6_iwz * tq1_id_link6_wx + 0.00015 * tq1_id_link6_dwy
+            + 0.032 * tq1_id_link6_fbx + id_link6_wz * tq1_id_link6_iwx
+            - id_link6_wx * tq1_id_link6_iwz;
+        let tq1_id_link6_nz = id_link6_iwy * tq1_id_link6_wx
+            - id_link6_iwx * tq1_id_link6_wy + 4e-5 * tq1_id_link5_dwz
+            - id_link6_wy * tq1_id_link6_iwx + id_link6_wx * tq1_id_link6_iwy;
+        let tq1_id_link6_rfx = c_q6 * tq1_id_link6_fbx - s_q6 * tq1_id_link6_fby;
+        let tq1_id_link6_rfy = s_q6 * tq1_id_link6_fbx + c_q6 * tq1_id_link6_fby;
+        let tq1_id_link5_fbx = 0.34 * tq1_id_link5_ax;
+        let tq1_id_link5_fby = 0.34 * tq1_id_link5_ay;
+        let tq1_id_link5_fbz = 0.34 * tq1_id_link5_az;
+        let tq1_id_link5_iwx = 0.0003 * tq1_id_link5_wx;
+        let tq1_id_link5_iwy = 0.0004 * tq1_id_link5_wy;
+        let tq1_id_link5_iwz = 0.0003 * tq1_id_link5_wz;
+        let tq1_id_link5_fx = tq1_id_link6_rfx + tq1_id_link5_fbx;
+        let tq1_id_link5_fy = tq1_id_link6_rfy + tq1_id_link5_fby;
+        let tq1_id_link5_fz = tq1_id_link6_fbz + tq1_id_link5_fbz;
+        let tq1_id_link5_nx = id_link5_iwz * tq1_id_link5_wy
+            - id_link5_iwy * tq1_id_link5_wz + 0.0003 * tq1_id_link5_dwx
+            + c_q6 * tq1_id_link6_nx - s_q6 * tq1_id_link6_ny
+            - id_link5_wz * tq1_id_link5_iwy + id_link5_wy * tq1_id_link5_iwz;
+        let tq1_id_link5_ny = id_link5_iwx * tq1_id_link5_wz
+            - id_link5_iwz * tq1_id_link5_wx + 0.0004 * tq1_id_link5_dwy
+            + s_q6 * tq1_id_link6_nx + c_q6 * tq1_id_link6_ny
+            + id_link5_wz * tq1_id_link5_iwx - id_link5_wx * tq1_id_link5_iwz;
+        let tq1_id_link5_nz = tq1_id_link6_nz + id_link5_iwy * tq1_id_link5_wx
+            - id_link5_iwx * tq1_id_link5_wy + 0.0003 * tq1_id_link5_dwz
+            - id_link5_wy * tq1_id_link5_iwx + id_link5_wx * tq1_id_link5_iwy;
+        let tq1_id_link5_rfx = c_q5 * tq1_id_link5_fx - s_q5 * tq1_id_link5_fz;
+        let tq1_id_link5_rfy = s_q5 * tq1_id_link5_fx + c_q5 * tq1_id_link5_fz;
+        let tq1_id_link5_rfz = -tq1_id_link5_fy;
+        let tq1_id_link4_fbx = 0.01558 * id_link4_wy * tq1_id_link4_wx
+            + 0.01558 * id_link4_wx * tq1_id_link3_wz - 0.01558 * tq1_id_link4_dwz
+            + 0.82 * tq1_id_link4_ax;
+        let tq1_id_link4_fby = 0.82 * tq1_id_link4_uz
+            - 0.03116 * id_link4_wx * tq1_id_link4_wx
+            - 0.03116 * id_link4_wz * tq1_id_link4_wz;
+        let tq1_id_link4_fbz = 0.01558 * id_link4_wz * tq1_id_link3_wz
+            + 0.01558 * id_link4_wy * tq1_id_link4_wz + 0.01558 * tq1_id_link4_dwx
+            + 0.82 * tq1_id_link4_az;
+        let tq1_id_link4_iwx = 0.0018 * tq1_id_link4_wx;
+        let tq1_id_link4_iwy = 0.0013 * tq1_id_link3_wz;
+        let tq1_id_link4_iwz = 0.0018 * tq1_id_link4_wz;
+        let tq1_id_link4_fx = tq1_id_link5_rfx + tq1_id_link4_fbx;
+        let tq1_id_link4_fy = tq1_id_link5_rfy + tq1_id_link4_fby;
+        let tq1_id_link4_fz = tq1_id_link5_rfz + tq1_id_link4_fbz;
+        let tq1_id_link4_nx = id_link4_iwz * tq1_id_link3_wz
+            - id_link4_iwy * tq1_id_link4_wz + 0.0018 * tq1_id_link4_dwx
+            + c_q5 * tq1_id_link5_nx - s_q5 * tq1_id_link5_nz + 0.019 * tq1_id_link4_fbz
+            - id_link4_wz * tq1_id_link4_iwy + id_link4_wy * tq1_id_link4_iwz;
+        let tq1_id_link4_ny = id_link4_iwx * tq1_id_link4_wz
+            - id_link4_iwz * tq1_id_link4_wx + 0.0013 * tq1_id_link3_dwz
+            + s_q5 * tq1_id_link5_nx + c_q5 * tq1_id_link5_nz
+            + id_link4_wz * tq1_id_link4_iwx - id_link4_wx * tq1_id_link4_iwz;
+        let tq1_id_link4_nz = id_link4_iwy * tq1_id_link4_wx
+            - id_link4_iwx * tq1_id_link3_wz + 0.0018 * tq1_id_link4_dwz
+            - tq1_id_link5_ny - 0.019 * tq1_id_link4_fbx - id_link4_wy * tq1_id_link4_iwx
+            + id_link4_wx * tq1_id_link4_iwy;
+        let tq1_id_link4_rfx = c_q4 * tq1_id_link4_fx + s_q4 * tq1_id_link4_fz;
+        let tq1_id_link4_rfy = s_q4 * tq1_id_link4_fx - c_q4 * tq1_id_link4_fz;
         let s57_t0 = -0.06768 * id_link3_wy;
-        let dq1_id_link3_fbx = dq1_id_link3_wx * (s57_t0 + 0.336 * id_link3_wz)
-            + dq1_id_link3_wz * (0.19488 * id_link3_wz + 0.336 * id_link3_wx)
-            + 0.06768 * dq1_id_link3_dwz + 4.8 * dq1_id_link3_ax;
-        let dq1_id_link3_fby = dq1_id_link3_wx
+        let tq1_id_link3_fbx = tq1_id_link3_wx * (s57_t0 + 0.336 * id_link3_wz)
+            + tq1_id_link3_wz * (0.19488 * id_link3_wz + 0.336 * id_link3_wx)
+            + 0.06768 * tq1_id_link3_dwz + 4.8 * tq1_id_link3_ax;
+        let tq1_id_link3_fby = tq1_id_link3_wx
             * (0.13536 * id_link3_wx - 0.09744 * id_link3_wy)
-            + dq1_id_link3_wz * (0.336 * id_link3_wy + 0.13536 * id_link3_wz)
-            - 0.336 * dq1_id_link3_dwx - 0.09744 * dq1_id_link3_dwz
-            + 4.8 * dq1_id_link3_ay;
-        let dq1_id_link3_fbz = dq1_id_link3_wx
+            + tq1_id_link3_wz * (0.336 * id_link3_wy + 0.13536 * id_link3_wz)
+            - 0.336 * tq1_id_link3_dwx - 0.09744 * tq1_id_link3_dwz
+            + 4.8 * tq1_id_link3_ay;
+        let tq1_id_link3_fbz = tq1_id_link3_wx
             * (-0.09744 * id_link3_wz - 0.672 * id_link3_wx)
-            + dq1_id_link3_wz * (s57_t0 - 0.09744 * id_link3_wx)
-            - 0.06768 * dq1_id_link3_dwx + 4.8 * dq1_id_link3_az;
-        let dq1_id_link3_iwx = 0.066 * dq1_id_link3_wx;
-        let dq1_id_link3_iwz = 0.0125 * dq1_id_link3_wz;
-        let dq1_id_link3_fx = dq1_id_link4_rfx + dq1_id_link3_fbx;
-        let dq1_id_link3_fy = dq1_id_link4_rfy + dq1_id_link3_fby;
-        let dq1_id_link3_fz = dq1_id_link4_fy + dq1_id_link3_fbz;
-        let dq1_id_link3_nx = 0.066 * dq1_id_link3_dwx - id_link3_iwy * dq1_id_link3_wz
-            + c_q4 * dq1_id_link4_nx + s_q4 * dq1_id_link4_nz - 0.4318 * dq1_id_link4_rfy
-            - 0.07 * dq1_id_link3_fby - 0.0141 * dq1_id_link3_fbz
-            + id_link3_wy * dq1_id_link3_iwz;
-        let dq1_id_link3_ny = id_link3_iwx * dq1_id_link3_wz
-            - id_link3_iwz * dq1_id_link3_wx + s_q4 * dq1_id_link4_nx
-            - c_q4 * dq1_id_link4_nz + 0.4318 * dq1_id_link4_rfx
-            + 0.07 * dq1_id_link3_fbx + 0.0203 * dq1_id_link3_fbz
-            + id_link3_wz * dq1_id_link3_iwx - id_link3_wx * dq1_id_link3_iwz;
-        let dq1_id_link3_nz = dq1_id_link4_ny + id_link3_iwy * dq1_id_link3_wx
-            + 0.0125 * dq1_id_link3_dwz + 0.0141 * dq1_id_link3_fbx
-            - 0.0203 * dq1_id_link3_fby - id_link3_wy * dq1_id_link3_iwx;
-        let dq1_id_link3_rfy = s_q3 * dq1_id_link3_fx + c_q3 * dq1_id_link3_fz;
-        let dq1_id_link3_rfz = -dq1_id_link3_fy;
-        let dq1_id_link3_mx = dq1_id_link3_nx - 0.15005 * dq1_id_link3_fz;
-        let dq1_id_link3_my = dq1_id_link3_ny - 0.0203 * dq1_id_link3_fz;
-        let dq1_id_link3_mz = dq1_id_link3_nz + 0.15005 * dq1_id_link3_fx
-            + 0.0203 * dq1_id_link3_fy;
+            + tq1_id_link3_wz * (s57_t0 - 0.09744 * id_link3_wx)
+            - 0.06768 * tq1_id_link3_dwx + 4.8 * tq1_id_link3_az;
+        let tq1_id_link3_iwx = 0.066 * tq1_id_link3_wx;
+        let tq1_id_link3_iwz = 0.0125 * tq1_id_link3_wz;
+        let tq1_id_link3_fx = tq1_id_link4_rfx + tq1_id_link3_fbx;
+        let tq1_id_link3_fy = tq1_id_link4_rfy + tq1_id_link3_fby;
+        let tq1_id_link3_fz = tq1_id_link4_fy + tq1_id_link3_fbz;
+        let tq1_id_link3_nx = 0.066 * tq1_id_link3_dwx - id_link3_iwy * tq1_id_link3_wz
+            + c_q4 * tq1_id_link4_nx + s_q4 * tq1_id_link4_nz - 0.4318 * tq1_id_link4_rfy
+            - 0.07 * tq1_id_link3_fby - 0.0141 * tq1_id_link3_fbz
+            + id_link3_wy * tq1_id_link3_iwz;
+        let tq1_id_link3_ny = id_link3_iwx * tq1_id_link3_wz
+            - id_link3_iwz * tq1_id_link3_wx + s_q4 * tq1_id_link4_nx
+            - c_q4 * tq1_id_link4_nz + 0.4318 * tq1_id_link4_rfx
+            + 0.07 * tq1_id_link3_fbx + 0.0203 * tq1_id_link3_fbz
+            + id_link3_wz * tq1_id_link3_iwx - id_link3_wx * tq1_id_link3_iwz;
+        let tq1_id_link3_nz = tq1_id_link4_ny + id_link3_iwy * tq1_id_link3_wx
+            + 0.0125 * tq1_id_link3_dwz + 0.0141 * tq1_id_link3_fbx
+            - 0.0203 * tq1_id_link3_fby - id_link3_wy * tq1_id_link3_iwx;
+        let tq1_id_link3_rfy = s_q3 * tq1_id_link3_fx + c_q3 * tq1_id_link3_fz;
+        let tq1_id_link3_rfz = -tq1_id_link3_fy;
+        let tq1_id_link3_mx = tq1_id_link3_nx - 0.15005 * tq1_id_link3_fz;
+        let tq1_id_link3_my = tq1_id_link3_ny - 0.0203 * tq1_id_link3_fz;
+        let tq1_id_link3_mz = tq1_id_link3_nz + 0.15005 * tq1_id_link3_fx
+            + 0.0203 * tq1_id_link3_fy;
         let s61_t0 = 3.9585 * q2_d;
-        let dq1_id_link2_fbx = dq1_id_link2_wx * (0.1044 * id_link2_wy + s61_t0)
-            + dq1_id_link2_wy * (0.1044 * id_link2_wx + 12.66024 * id_link2_wy)
-            + 3.9585 * dq1_id_link2_dwy + 17.4 * dq1_id_link2_ax;
-        let dq1_id_link2_fby = dq1_id_link2_wx
+        let tq1_id_link2_fbx = tq1_id_link2_wx * (0.1044 * id_link2_wy + s61_t0)
+            + tq1_id_link2_wy * (0.1044 * id_link2_wx + 12.66024 * id_link2_wy)
+            + 3.9585 * tq1_id_link2_dwy + 17.4 * tq1_id_link2_ax;
+        let tq1_id_link2_fby = tq1_id_link2_wx
             * (-6.33012 * id_link2_wy - 0.2088 * id_link2_wx)
-            + dq1_id_link2_wy * (s61_t0 - 6.33012 * id_link2_wx)
-            - 3.9585 * dq1_id_link2_dwx + 17.4 * dq1_id_link2_ay;
-        let dq1_id_link2_fbz = dq1_id_link2_wx * (-6.33012 * q2_d - 7.917 * id_link2_wx)
-            + dq1_id_link2_wy * (0.1044 * q2_d - 7.917 * id_link2_wy)
-            + 0.1044 * dq1_id_link2_dwx + 6.33012 * dq1_id_link2_dwy
-            + 17.4 * dq1_id_link2_az;
-        let dq1_id_link2_iwx = 0.13 * dq1_id_link2_wx;
-        let dq1_id_link2_iwy = 0.524 * dq1_id_link2_wy;
-        let dq1_id_link2_fy = dq1_id_link3_rfy + dq1_id_link2_fby;
-        let dq1_id_link2_fz = dq1_id_link3_rfz + dq1_id_link2_fbz;
-        let dq1_id_link2_nx = id_link2_iwz * dq1_id_link2_wy + 0.13 * dq1_id_link2_dwx
-            + c_q3 * dq1_id_link3_mx - s_q3 * dq1_id_link3_mz - 0.2275 * dq1_id_link2_fby
-            + 0.006 * dq1_id_link2_fbz - q2_d * dq1_id_link2_iwy;
-        let dq1_id_link2_ny = 0.524 * dq1_id_link2_dwy - id_link2_iwz * dq1_id_link2_wx
-            + s_q3 * dq1_id_link3_mx + c_q3 * dq1_id_link3_mz + 0.2275 * dq1_id_link2_fbx
-            + 0.3638 * dq1_id_link2_fbz + q2_d * dq1_id_link2_iwx;
-        let dq1_id_link2_nz = id_link2_iwy * dq1_id_link2_wx
-            - id_link2_iwx * dq1_id_link2_wy - dq1_id_link3_my - 0.006 * dq1_id_link2_fbx
-            - 0.3638 * dq1_id_link2_fby - id_link2_wy * dq1_id_link2_iwx
-            + id_link2_wx * dq1_id_link2_iwy;
-        let dq1_id_link2_my = dq1_id_link2_ny - 0.4318 * dq1_id_link2_fz;
-        let dq1_id_link1_ny = c_q2 * id_link2_nx - s_q2 * id_link2_my
-            + s_q2 * dq1_id_link2_nx + c_q2 * dq1_id_link2_my;
-        // dq2_: momentum derivatives along q3
-        let dq2_id_link3_wx = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
-        let dq2_id_link3_wz = -c_q3 * id_link2_wx - s_q3 * id_link2_wy;
-        let dq2_id_link3_dwx = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
-            + q3_d * dq2_id_link3_wz;
-        let dq2_id_link3_dwz = -c_q3 * id_link2_dwx - s_q3 * id_link2_dwy
-            - q3_d * dq2_id_link3_wx;
-        let dq2_id_link3_ax = c_q3 * id_link2_ay - s_q3 * id_link2_ax
-            - 0.15005 * id_link3_wy * dq2_id_link3_wx
-            - 0.0406 * id_link3_wz * dq2_id_link3_wz + 0.15005 * dq2_id_link3_dwz;
-        let dq2_id_link3_ay = (0.0203 * id_link3_wy + 0.3001 * id_link3_wx)
-            * dq2_id_link3_wx + 0.3001 * id_link3_wz * dq2_id_link3_wz
-            + 0.0203 * dq2_id_link3_dwz;
-        let dq2_id_link3_az = 0.0203 * id_link3_wz * dq2_id_link3_wx - c_q3 * id_link2_ax
+            + tq1_id_link2_wy * (s61_t0 - 6.33012 * id_link2_wx)
+            - 3.9585 * tq1_id_link2_dwx + 17.4 * tq1_id_link2_ay;
+        let tq1_id_link2_fbz = tq1_id_link2_wx * (-6.33012 * q2_d - 7.917 * id_link2_wx)
+            + tq1_id_link2_wy * (0.1044 * q2_d - 7.917 * id_link2_wy)
+            + 0.1044 * tq1_id_link2_dwx + 6.33012 * tq1_id_link2_dwy
+            + 17.4 * tq1_id_link2_az;
+        let tq1_id_link2_iwx = 0.13 * tq1_id_link2_wx;
+        let tq1_id_link2_iwy = 0.524 * tq1_id_link2_wy;
+        let tq1_id_link2_fy = tq1_id_link3_rfy + tq1_id_link2_fby;
+        let tq1_id_link2_fz = tq1_id_link3_rfz + tq1_id_link2_fbz;
+        let tq1_id_link2_nx = id_link2_iwz * tq1_id_link2_wy + 0.13 * tq1_id_link2_dwx
+            + c_q3 * tq1_id_link3_mx - s_q3 * tq1_id_link3_mz - 0.2275 * tq1_id_link2_fby
+            + 0.006 * tq1_id_link2_fbz - q2_d * tq1_id_link2_iwy;
+        let tq1_id_link2_ny = 0.524 * tq1_id_link2_dwy - id_link2_iwz * tq1_id_link2_wx
+            + s_q3 * tq1_id_link3_mx + c_q3 * tq1_id_link3_mz + 0.2275 * tq1_id_link2_fbx
+            + 0.3638 * tq1_id_link2_fbz + q2_d * tq1_id_link2_iwx;
+        let tq1_id_link2_nz = id_link2_iwy * tq1_id_link2_wx
+            - id_link2_iwx * tq1_id_link2_wy - tq1_id_link3_my - 0.006 * tq1_id_link2_fbx
+            - 0.3638 * tq1_id_link2_fby - id_link2_wy * tq1_id_link2_iwx
+            + id_link2_wx * tq1_id_link2_iwy;
+        let tq1_id_link2_my = tq1_id_link2_ny - 0.4318 * tq1_id_link2_fz;
+        let tq1_id_link1_ny = c_q2 * id_link2_nx - s_q2 * id_link2_my
+            + s_q2 * tq1_id_link2_nx + c_q2 * tq1_id_link2_my;
+        // tq2_: Newton-Euler tangents along q3
+        let tq2_id_link3_wx = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
+        let tq2_id_link3_wz = -c_q3 * id_link2_wx - s_q3 * id_link2_wy;
+        let tq2_id_link3_dwx = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
+            + q3_d * tq2_id_link3_wz;
+        let tq2_id_link3_dwz = -c_q3 * id_link2_dwx - s_q3 * id_link2_dwy
+            - q3_d * tq2_id_link3_wx;
+        let tq2_id_link3_ax = c_q3 * id_link2_ay - s_q3 * id_link2_ax
+            - 0.15005 * id_link3_wy * tq2_id_link3_wx
+            - 0.0406 * id_link3_wz * tq2_id_link3_wz + 0.15005 * tq2_id_link3_dwz;
+        let tq2_id_link3_ay = (0.0203 * id_link3_wy + 0.3001 * id_link3_wx)
+            * tq2_id_link3_wx + 0.3001 * id_link3_wz * tq2_id_link3_wz
+            + 0.0203 * tq2_id_link3_dwz;
+        let tq2_id_link3_az = 0.0203 * id_link3_wz * tq2_id_link3_wx - c_q3 * id_link2_ax
             - s_q3 * id_link2_ay
-            + (0.0203 * id_link3_wx - 0.15005 * id_link3_wy) * dq2_id_link3_wz
-            - 0.15005 * dq2_id_link3_dwx;
-        let dq2_id_link4_wx = c_q4 * dq2_id_link3_wx;
-        let dq2_id_link4_wz = s_q4 * dq2_id_link3_wx;
-        let dq2_id_link4_dwx = c_q4 * dq2_id_link3_dwx - q4_d * dq2_id_link4_wz;
-        let dq2_id_link4_dwz = s_q4 * dq2_id_link3_dwx + q4_d * dq2_id_link4_wx;
-        let dq2_id_link4_ux = dq2_id_link3_ax + 0.4318 * id_link3_wz * dq2_id_link3_wx
-            + 0.4318 * id_link3_wx * dq2_id_link3_wz;
-        let dq2_id_link4_uy = dq2_id_link3_ay + 0.4318 * id_link3_wy * dq2_id_link3_wz
-            - 0.4318 * dq2_id_link3_dwx;
-        let dq2_id_link4_uz = dq2_id_link3_az - 0.8636 * id_link3_wx * dq2_id_link3_wx;
-        let dq2_id_link4_ax = c_q4 * dq2_id_link4_ux + s_q4 * dq2_id_link4_uy;
-        let dq2_id_link4_az = s_q4 * dq2_id_link4_ux - c_q4 * dq2_id_link4_uy;
-        let dq2_id_link5_wx = c_q5 * dq2_id_link4_wx + s_q5 * dq2_id_link3_wz;
-        let dq2_id_link5_wy = -dq2_id_link4_wz;
-        let dq2_id_link5_wz = c_q5 * dq2_id_link3_wz - s_q5 * dq2_id_link4_wx;
-        let dq2_id_link5_dwx = c_q5 * dq2_id_link4_dwx + s_q5 * dq2_id_link3_dwz
-            + q5_d * dq2_id_link5_wz;
-        let dq2_id_link5_dwy = -dq2_id_link4_dwz;
-        let dq2_id_link5_dwz = c_q5 * dq2_id_link3_dwz - s_q5 * dq2_id_link4_dwx
-            - q5_d * dq2_id_link5_wx;
-        let dq2_id_link5_ax = s_q5 * dq2_id_link4_uz + c_q5 * dq2_id_link4_ax;
-        let dq2_id_link5_ay = -dq2_id_link4_az;
-        let dq2_id_link5_az = c_q5 * dq2_id_link4_uz - s_q5 * dq2_id_link4_ax;
-        let dq2_id_link6_wx = c_q6 * dq2_id_link5_wx + s_q6 * dq2_id_link5_wy;
-        let dq2_id_link6_wy = c_q6 * dq2_id_link5_wy - s_q6 * dq2_id_link5_wx;
-        let dq2_id_link6_dwx = c_q6 * dq2_id_link5_dwx + s_q6 * dq2_id_link5_dwy
-            + q6_d * dq2_id_link6_wy;
-        let dq2_id_link6_dwy = c_q6 * dq2_id_link5_dwy - s_q6 * dq2_id_link5_dwx
-            - q6_d * dq2_id_link6_wx;
-        let dq2_id_link6_ax = c_q6 * dq2_id_link5_ax + s_q6 * dq2_id_link5_ay;
-        let dq2_id_link6_ay = c_q6 * dq2_id_link5_ay - s_q6 * dq2_id_link5_ax;
-        let dq2_id_link6_fbx = 0.00288 * id_link6_wz * dq2_id_link6_wx
-            + 0.00288 * id_link6_wx * dq2_id_link5_wz + 0.00288 * dq2_id_link6_dwy
-            + 0.09 * dq2_id_link6_ax;
-        let dq2_id_link6_fby = 0.00288 * id_link6_wz * dq2_id_link6_wy
-            + 0.00288 * id_link6_wy * dq2_id_link5_wz - 0.00288 * dq2_id_link6_dwx
-            + 0.09 * dq2_id_link6_ay;
-        let dq2_id_link6_fbz = 0.09 * dq2_id_link5_az
-            - 0.00576 * id_link6_wx * dq2_id_link6_wx
-            - 0.00576 * id_link6_wy * dq2_id_link6_wy;
-        let dq2_id_link6_iwx = 0.00015 * dq2_id_link6_wx;
-        let dq2_id_link6_iwy = 0.00015 * dq2_id_link6_wy;
-        let dq2_id_link6_iwz = 4e-5 * dq2_id_link5_wz;
-        let dq2_id_link6_nx = id_link6_iwz * dq2_id_link6_wy
-            - id_link6_iwy * dq2_id_link5_wz + 0.00015 * dq2_id_link6_dwx
-            - 0.032 * dq2_id_link6_fby - id_link6_wz * dq2_id_link6_iwy
-            + id_link6_wy * dq2_id_link6_iwz;
-        let dq2_id_link6_ny = id_link6_iwx * dq2_id_link5_wz
-            - id_link6_iwz * dq2_id_link6_wx + 0.00015 * dq2_id_link6_dwy
-            + 0.032 * dq2_id_link6_fbx + id_link6_wz * dq2_id_link6_iwx
-            - id_link6_wx * dq2_id_link6_iwz;
-        let dq2_id_link6_nz = id_link6_iwy * dq2_id_link6_wx
-            - id_link6_iwx * dq2_id_link6_wy + 4e-5 * dq2_id_link5_dwz
-            - id_link6_wy * dq2_id_link6_iwx + id_link6_wx * dq2_id_link6_iwy;
-        let dq2_id_link6_rfx = c_q6 * dq2_id_link6_fbx - s_q6 * dq2_id_link6_fby;
-        let dq2_id_link6_rfy = s_q6 * dq2_id_link6_fbx + c_q6 * dq2_id_link6_fby;
-        let dq2_id_link5_fbx = 0.34 * dq2_id_link5_ax;
-        let dq2_id_link5_fby = 0.34 * dq2_id_link5_ay;
-        let dq2_id_link5_fbz = 0.34 * dq2_id_link5_az;
-        let dq2_id_link5_iwx = 0.0003 * dq2_id_link5_wx;
-        let dq2_id_link5_iwy = 0.0004 * dq2_id_link5_wy;
-        let dq2_id_link5_iwz = 0.0003 * dq2_id_link5_wz;
-        let dq2_id_link5_fx = dq2_id_link6_rfx + dq2_id_link5_fbx;
-        let dq2_id_link5_fy = dq2_id_link6_rfy + dq2_id_link5_fby;
-        let dq2_id_link5_fz = dq2_id_link6_fbz + dq2_id_link5_fbz;
-        let dq2_id_link5_nx = id_link5_iwz * dq2_id_link5_wy
-            - id_link5_iwy * dq2_id_link5_wz + 0.0003 * dq2_id_link5_dwx
-            + c_q6 * dq2_id_link6_nx - s_q6 * dq2_id_link6_ny
-            - id_link5_wz * dq2_id_link5_iwy + id_link5_wy * dq2_id_link5_iwz;
-        let dq2_id_link5_ny = id_link5_iwx * dq2_id_link5_wz
-            - id_link5_iwz * dq2_id_link5_wx + 0.0004 * dq2_id_link5_dwy
-            + s_q6 * dq2_id_link6_nx + c_q6 * dq2_id_link6_ny
-            + id_link5_wz * dq2_id_link5_iwx - id_link5_wx * dq2_id_link5_iwz;
-        let dq2_id_link5_nz = dq2_id_link6_nz + id_link5_iwy * dq2_id_link5_wx
-            - id_link5_iwx * dq2_id_link5_wy + 0.0003 * dq2_id_link5_dwz
-            - id_link5_wy * dq2_id_link5_iwx + id_link5_wx * dq2_id_link5_iwy;
-        let dq2_id_link5_rfx = c_q5 * dq2_id_link5_fx - s_q5 * dq2_id_link5_fz;
-        let dq2_id_link5_rfy = s_q5 * dq2_id_link5_fx + c_q5 * dq2_id_link5_fz;
-        let dq2_id_link5_rfz = -dq2_id_link5_fy;
-        let dq2_id_link4_fbx = 0.01558 * id_link4_wy * dq2_id_link4_wx
-            + 0.01558 * id_link4_wx * dq2_id_link3_wz - 0.01558 * dq2_id_link4_dwz
-            + 0.82 * dq2_id_link4_ax;
-        let dq2_id_link4_fby = 0.82 * dq2_id_link4_uz
-            - 0.03116 * id_link4_wx * dq2_id_link4_wx
-            - 0.03116 * id_link4_wz * dq2_id_link4_wz;
-        let dq2_id_link4_fbz = 0.01558 * id_link4_wz * dq2_id_link3_wz
-            + 0.01558 * id_link4_wy * dq2_id_link4_wz + 0.01558 * dq2_id_link4_dwx
-            + 0.82 * dq2_id_link4_az;
-        let dq2_id_link4_iwx = 0.0018 * dq2_id_link4_wx;
-        let dq2_id_link4_iwy = 0.0013 * dq2_id_link3_wz;
-        let dq2_id_link4_iwz = 0.0018 * dq2_id_link4_wz;
-        let dq2_id_link4_fx = dq2_id_link5_rfx + dq2_id_link4_fbx;
-        let dq2_id_link4_fy = dq2_id_link5_rfy + dq2_id_link4_fby;
-        let dq2_id_link4_fz = dq2_id_link5_rfz + dq2_id_link4_fbz;
-        let dq2_id_link4_nx = id_link4_iwz * dq2_id_link3_wz
-            - id_link4_iwy * dq2_id_link4_wz + 0.0018 * dq2_id_link4_dwx
-            + c_q5 * dq2_id_link5_nx - s_q5 * dq2_id_link5_nz + 0.019 * dq2_id_link4_fbz
-            - id_link4_wz * dq2_id_link4_iwy + id_link4_wy * dq2_id_link4_iwz;
-        let dq2_id_link4_ny = id_link4_iwx * dq2_id_link4_wz
-            - id_link4_iwz * dq2_id_link4_wx + 0.0013 * dq2_id_link3_dwz
-            + s_q5 * dq2_id_link5_nx + c_q5 * dq2_id_link5_nz
-            + id_link4_wz * dq2_id_link4_iwx - id_link4_wx * dq2_id_link4_iwz;
-        let dq2_id_link4_nz = id_link4_iwy * dq2_id_link4_wx
-            - id_link4_iwx * dq2_id_link3_wz + 0.0018 * dq2_id_link4_dwz
-            - dq2_id_link5_ny - 0.019 * dq2_id_link4_fbx - id_link4_wy * dq2_id_link4_iwx
-            + id_link4_wx * dq2_id_link4_iwy;
-        let dq2_id_link4_rfx = c_q4 * dq2_id_link4_fx + s_q4 * dq2_id_link4_fz;
-        let dq2_id_link4_rfy = s_q4 * dq2_id_link4_fx - c_q4 * dq2_id_link4_fz;
-        let dq2_id_link3_fbx = (s57_t0 + 0.336 * id_link3_wz) * dq2_id_link3_wx
-            + (0.19488 * id_link3_wz + 0.336 * id_link3_wx) * dq2_id_link3_wz
-            + 0.06768 * dq2_id_link3_dwz + 4.8 * dq2_id_link3_ax;
-        let dq2_id_link3_fby = (0.13536 * id_link3_wx - 0.09744 * id_link3_wy)
-            * dq2_id_link3_wx
-            + (0.336 * id_link3_wy + 0.13536 * id_link3_wz) * dq2_id_link3_wz
-            - 0.336 * dq2_id_link3_dwx - 0.09744 * dq2_id_link3_dwz
-            + 4.8 * dq2_id_link3_ay;
-        let dq2_id_link3_fbz = (-0.09744 * id_link3_wz - 0.672 * id_link3_wx)
-            * dq2_id_link3_wx + (s57_t0 - 0.09744 * id_link3_wx) * dq2_id_link3_wz
-            - 0.06768 * dq2_id_link3_dwx + 4.8 * dq2_id_link3_az;
-        let dq2_id_link3_iwx = 0.066 * dq2_id_link3_wx;
-        let dq2_id_link3_iwz = 0.0125 * dq2_id_link3_wz;
-        let dq2_id_link3_fx = dq2_id_link4_rfx + dq2_id_link3_fbx;
-        let dq2_id_link3_fy = dq2_id_link4_rfy + dq2_id_link3_fby;
-        let dq2_id_link3_fz = dq2_id_link4_fy + dq2_id_link3_fbz;
-        let dq2_id_link3_nx = 0.066 * dq2_id_link3_dwx - id_link3_iwy * dq2_id_link3_wz
-            + c_q4 * dq2_id_link4_nx + s_q4 * dq2_id_link4_nz - 0.4318 * dq2_id_link4_rfy
-            - 0.07 * dq2_id_link3_fby - 0.0141 * dq2_id_link3_fbz
-            + id_link3_wy * dq2_id_link3_iwz;
-        let dq2_id_link3_ny = id_link3_iwx * dq2_id_link3_wz
-            - id_link3_iwz * dq2_id_link3_wx + s_q4 * dq2_id_link4_nx
-            - c_q4 * dq2_id_link4_nz + 0.4318 * dq2_id_link4_rfx
-            + 0.07 * dq2_id_link3_fbx + 0.0203 * dq2_id_link3_fbz
-            + id_link3_wz * dq2_id_link3_iwx - id_link3_wx * dq2_id_link3_iwz;
-        let dq2_id_link3_nz = dq2_id_link4_ny + id_link3_iwy * dq2_id_link3_wx
-            + 0.0125 * dq2_id_link3_dwz + 0.0141 * dq2_id_link3_fbx
-            - 0.0203 * dq2_id_link3_fby - id_link3_wy * dq2_id_link3_iwx;
-        let dq2_id_link3_rfy = c_q3 * id_link3_fx - s_q3 * id_link3_fz
-            + s_q3 * dq2_id_link3_fx + c_q3 * dq2_id_link3_fz;
-        let dq2_id_link3_rfz = -dq2_id_link3_fy;
-        let dq2_id_link3_mx = dq2_id_link3_nx - 0.15005 * dq2_id_link3_fz;
-        let dq2_id_link3_my = dq2_id_link3_ny - 0.0203 * dq2_id_link3_fz;
-        let dq2_id_link3_mz = dq2_id_link3_nz + 0.15005 * dq2_id_link3_fx
-            + 0.0203 * dq2_id_link3_fy;
-        let dq2_id_link2_nx = c_q3 * dq2_id_link3_mx - s_q3 * id_link3_mx
-            - c_q3 * id_link3_mz - s_q3 * dq2_id_link3_mz;
-        let dq2_id_link2_ny = c_q3 * id_link3_mx - s_q3 * id_link3_mz
-            + s_q3 * dq2_id_link3_mx + c_q3 * dq2_id_link3_mz;
-        let dq2_id_link2_nz = -dq2_id_link3_my;
-        let dq2_id_link2_my = dq2_id_link2_ny - 0.4318 * dq2_id_link3_rfz;
-        let dq2_id_link1_ny = s_q2 * dq2_id_link2_nx + c_q2 * dq2_id_link2_my;
-        // dq3_: momentum derivatives along q4
-        let dq3_id_link4_wx = c_q4 * id_link3_wy - s_q4 * id_link3_wx;
-        let dq3_id_link4_wz = c_q4 * id_link3_wx + s_q4 * id_link3_wy;
-        let dq3_id_link4_dwx = c_q4 * id_link3_dwy - s_q4 * id_link3_dwx
-            - q4_d * dq3_id_link4_wz;
-        let dq3_id_link4_dwz = c_q4 * id_link3_dwx + s_q4 * id_link3_dwy
-            + q4_d * dq3_id_link4_wx;
-        let dq3_id_link4_ax = c_q4 * id_link4_uy - s_q4 * id_link4_ux;
-        let dq3_id_link4_az = c_q4 * id_link4_ux + s_q4 * id_link4_uy;
-        let dq3_id_link5_wx = c_q5 * dq3_id_link4_wx;
-        let dq3_id_link5_wy = -dq3_id_link4_wz;
-        let dq3_id_link5_wz = -s_q5 * dq3_id_link4_wx;
-        let dq3_id_link5_dwx = c_q5 * dq3_id_link4_dwx + q5_d * dq3_id_link5_wz;
-        let dq3_id_link5_dwy = -dq3_id_link4_dwz;
-        let dq3_id_link5_dwz = -s_q5 * dq3_id_link4_dwx - q5_d * dq3_id_link5_wx;
-        let dq3_id_link5_ax = c_q5 * dq3_id_link4_ax;
-        let dq3_id_link5_ay = -dq3_id_link4_az;
-        let dq3_id_link5_az = -s_q5 * dq3_id_link4_ax;
-        let dq3_id_link6_wx = c_q6 * dq3_id_link5_wx + s_q6 * dq3_id_link5_wy;
-        let dq3_id_link6_wy = c_q6 * dq3_id_link5_wy - s_q6 * dq3_id_link5_wx;
-        let dq3_id_link6_dwx = c_q6 * dq3_id_link5_dwx + s_q6 * dq3_id_link5_dwy
-            + q6_d * dq3_id_link6_wy;
-        let dq3_id_link6_dwy = c_q6 * dq3_id_link5_dwy - s_q6 * dq3_id_link5_dwx
-            - q6_d * dq3_id_link6_wx;
-        let dq3_id_link6_ax = c_q6 * dq3_id_link5_ax + s_q6 * dq3_id_link5_ay;
-        let dq3_id_link6_ay = c_q6 * dq3_id_link5_ay - s_q6 * dq3_id_link5_ax;
-        let dq3_id_link6_fbx = 0.00288 * id_link6_wz * dq3_id_link6_wx
-            + 0.00288 * id_link6_wx * dq3_id_link5_wz + 0.00288 * dq3_id_link6_dwy
-            + 0.09 * dq3_id_link6_ax;
-        let dq3_id_link6_fby = 0.00288 * id_link6_wz * dq3_id_link6_wy
-            + 0.00288 * id_link6_wy * dq3_id_link5_wz - 0.00288 * dq3_id_link6_dwx
-            + 0.09 * dq3_id_link6_ay;
-        let dq3_id_link6_fbz = 0.09 * dq3_id_link5_az
-            - 0.00576 * id_link6_wx * dq3_id_link6_wx
-            - 0.00576 * id_link6_wy * dq3_id_link6_wy;
-        let dq3_id_link6_iwx = 0.00015 * dq3_id_link6_wx;
-        let dq3_id_link6_iwy = 0.00015 * dq3_id_link6_wy;
-        let dq3_id_link6_iwz = 4e-5 * dq3_id_link5_wz;
-        let dq3_id_link6_nx = id_link6_iwz * dq3_id_link6_wy
-            - id_link6_iwy * dq3_id_link5_wz + 0.00015 * dq3_id_link6_dwx
-            - 0.032 * dq3_id_link6_fby - id_link6_wz * dq3_id_link6_iwy
-            + id_link6_wy * dq3_id_link6_iwz;
-        let dq3_id_link6_ny = id_link6_iwx * dq3_id_link5_wz
-            - id_link6_iwz * dq3_id_link6_wx + 0.00015 * dq3_id_link6_dwy
-            + 0.032 * dq3_id_link6_fbx + id_link6_wz * dq3_id_link6_iwx
-            - id_link6_wx * dq3_id_link6_iwz;
-        let dq3_id_link6_nz = id_link6_iwy * dq3_id_link6_wx
-            - id_link6_iwx * dq3_id_link6_wy + 4e-5 * dq3_id_link5_dwz
-            - id_link6_wy * dq3_id_link6_iwx + id_link6_wx * dq3_id_link6_iwy;
-        let dq3_id_link6_rfx = c_q6 * dq3_id_link6_fbx - s_q6 * dq3_id_link6_fby;
-        let dq3_id_link6_rfy = s_q6 * dq3_id_link6_fbx + c_q6 * dq3_id_link6_fby;
-        let dq3_id_link5_fbx = 0.34 * dq3_id_link5_ax;
-        let dq3_id_link5_fby = 0.34 * dq3_id_link5_ay;
-        let dq3_id_link5_fbz = 0.34 * dq3_id_link5_az;
-        let dq3_id_link5_iwx = 0.0003 * dq3_id_link5_wx;
-        let dq3_id_link5_iwy = 0.0004 * dq3_id_link5_wy;
-        let dq3_id_link5_iwz = 0.0003 * dq3_id_link5_wz;
-        let dq3_id_link5_fx = dq3_id_link6_rfx + dq3_id_link5_fbx;
-        let dq3_id_link5_fy = dq3_id_link6_rfy + dq3_id_link5_fby;
-        let dq3_id_link5_fz = dq3_id_link6_fbz + dq3_id_link5_fbz;
-        let dq3_id_link5_nx = id_link5_iwz * dq3_id_link5_wy
-            - id_link5_iwy * dq3_id_link5_wz + 0.0003 * dq3_id_link5_dwx
-            + c_q6 * dq3_id_link6_nx - s_q6 * dq3_id_link6_ny
-            - id_link5_wz * dq3_id_link5_iwy + id_link5_wy * dq3_id_link5_iwz;
-        let dq3_id_link5_ny = id_link5_iwx * dq3_id_link5_wz
-            - id_link5_iwz * dq3_id_link5_wx + 0.0004 * dq3_id_link5_dwy
-            + s_q6 * dq3_id_link6_nx + c_q6 * dq3_id_link6_ny
-            + id_link5_wz * dq3_id_link5_iwx - id_link5_wx * dq3_id_link5_iwz;
-        let dq3_id_link5_nz = dq3_id_link6_nz + id_link5_iwy * dq3_id_link5_wx
-            - id_link5_iwx * dq3_id_link5_wy + 0.0003 * dq3_id_link5_dwz
-            - id_link5_wy * dq3_id_link5_iwx + id_link5_wx * dq3_id_link5_iwy;
-        let dq3_id_link5_rfx = c_q5 * dq3_id_link5_fx - s_q5 * dq3_id_link5_fz;
-        let dq3_id_link5_rfy = s_q5 * dq3_id_link5_fx + c_q5 * dq3_id_link5_fz;
-        let dq3_id_link5_rfz = -dq3_id_link5_fy;
-        let dq3_id_link4_fbx = 0.01558 * id_link4_wy * dq3_id_link4_wx
-            - 0.01558 * dq3_id_link4_dwz + 0.82 * dq3_id_link4_ax;
-        let dq3_id_link4_fby = -0.03116 * id_link4_wx * dq3_id_link4_wx
-            - 0.03116 * id_link4_wz * dq3_id_link4_wz;
-        let dq3_id_link4_fbz = 0.01558 * id_link4_wy * dq3_id_link4_wz
-            + 0.01558 * dq3_id_link4_dwx + 0.82 * dq3_id_link4_az;
-        let dq3_id_link4_iwx = 0.0018 * dq3_id_link4_wx;
-        let dq3_id_link4_iwz = 0.0018 * dq3_id_link4_wz;
-        let dq3_id_link4_fx = dq3_id_link5_rfx + dq3_id_link4_fbx;
-        let dq3_id_link4_fy = dq3_id_link5_rfy + dq3_id_link4_fby;
-        let dq3_id_link4_fz = dq3_id_link5_rfz + dq3_id_link4_fbz;
-        let dq3_id_link4_nx = 0.0018 * dq3_id_link4_dwx - id_link4_iwy * dq3_id_link4_wz
-            + c_q5 * dq3_id_link5_nx - s_q5 * dq3_id_link5_nz + 0.019 * dq3_id_link4_fbz
-            + id_link4_wy * dq3_id_link4_iwz;
-        let dq3_id_link4_ny = id_link4_iwx * dq3_id_link4_wz
-            - id_link4_iwz * dq3_id_link4_wx + s_q5 * dq3_id_link5_nx
-            + c_q5 * dq3_id_link5_nz + id_link4_wz * dq3_id_link4_iwx
-            - id_link4_wx * dq3_id_link4_iwz;
-        let dq3_id_link4_nz = id_link4_iwy * dq3_id_link4_wx + 0.0018 * dq3_id_link4_dwz
-            - dq3_id_link5_ny - 0.019 * dq3_id_link4_fbx
-            - id_link4_wy * dq3_id_link4_iwx;
-        let dq3_id_link4_rfx = c_q4 * id_link4_fz - s_q4 * id_link4_fx
-            + c_q4 * dq3_id_link4_fx + s_q4 * dq3_id_link4_fz;
-        let dq3_id_link4_rfy = c_q4 * id_link4_fx + s_q4 * id_link4_fz
-            + s_q4 * dq3_id_link4_fx - c_q4 * dq3_id_link4_fz;
-        let dq3_id_link3_nx = c_q4 * id_link4_nz - s_q4 * id_link4_nx
-            + c_q4 * dq3_id_link4_nx + s_q4 * dq3_id_link4_nz
-            - 0.4318 * dq3_id_link4_rfy;
-        let dq3_id_link3_ny = c_q4 * id_link4_nx + s_q4 * id_link4_nz
-            + s_q4 * dq3_id_link4_nx - c_q4 * dq3_id_link4_nz
-            + 0.4318 * dq3_id_link4_rfx;
-        let dq3_id_link3_rfy = s_q3 * dq3_id_link4_rfx + c_q3 * dq3_id_link4_fy;
-        let dq3_id_link3_rfz = -dq3_id_link4_rfy;
-        let dq3_id_link3_mx = dq3_id_link3_nx - 0.15005 * dq3_id_link4_fy;
-        let dq3_id_link3_my = dq3_id_link3_ny - 0.0203 * dq3_id_link4_fy;
-        let dq3_id_link3_mz = dq3_id_link4_ny + 0.15005 * dq3_id_link4_rfx
-            + 0.0203 * dq3_id_link4_rfy;
-        let dq3_id_link2_nx = c_q3 * dq3_id_link3_mx - s_q3 * dq3_id_link3_mz;
-        let dq3_id_link2_ny = s_q3 * dq3_id_link3_mx + c_q3 * dq3_id_link3_mz;
-        let dq3_id_link2_nz = -dq3_id_link3_my;
-        let dq3_id_link2_my = dq3_id_link2_ny - 0.4318 * dq3_id_link3_rfz;
-        let dq3_id_link1_ny = s_q2 * dq3_id_link2_nx + c_q2 * dq3_id_link2_my;
-        // dq4_: momentum derivatives along q5
-        let dq4_id_link5_wx = c_q5 * id_link4_wy - s_q5 * id_link4_wx;
-        let dq4_id_link5_wz = -c_q5 * id_link4_wx - s_q5 * id_link4_wy;
-        let dq4_id_link5_dwx = c_q5 * id_link4_dwy - s_q5 * id_link4_dwx
-            + q5_d * dq4_id_link5_wz;
-        let dq4_id_link5_dwz = -c_q5 * id_link4_dwx - s_q5 * id_link4_dwy
-            - q5_d * dq4_id_link5_wx;
-        let dq4_id_link5_ax = c_q5 * id_link4_uz - s_q5 * id_link4_ax;
-        let dq4_id_link5_az = -c_q5 * id_link4_ax - s_q5 * id_link4_uz;
-        let dq4_id_link6_wx = c_q6 * dq4_id_link5_wx;
-        let dq4_id_link6_wy = -s_q6 * dq4_id_link5_wx;
-        let dq4_id_link6_dwx = c_q6 * dq4_id_link5_dwx + q6_d * dq4_id_link6_wy;
-        let dq4_id_link6_dwy = -s_q6 * dq4_id_link5_dwx - q6_d * dq4_id_link6_wx;
-        let dq4_id_link6_ax = c_q6 * dq4_id_link5_ax;
-        let dq4_id_link6_ay = -s_q6 * dq4_id_link5_ax;
-        let dq4_id_link6_fbx = 0.00288 * id_link6_wz * dq4_id_link6_wx
-            + 0.00288 * id_link6_wx * dq4_id_link5_wz + 0.00288 * dq4_id_link6_dwy
-            + 0.09 * dq4_id_link6_ax;
-        let dq4_id_link6_fby = 0.00288 * id_link6_wz * dq4_id_link6_wy
-            + 0.00288 * id_link6_wy * dq4_id_link5_wz - 0.00288 * dq4_id_link6_dwx
-            + 0.09 * dq4_id_link6_ay;
-        let dq4_id_link6_fbz = 0.09 * dq4_id_link5_az
-            - 0.00576 * id_link6_wx * dq4_id_link6_wx
-            - 0.00576 * id_link6_wy * dq4_id_link6_wy;
-        let dq4_id_link6_iwx = 0.00015 * dq4_id_link6_wx;
-        let dq4_id_link6_iwy = 0.00015 * dq4_id_link6_wy;
-        let dq4_id_link6_iwz = 4e-5 * dq4_id_link5_wz;
-        let dq4_id_link6_nx = id_link6_iwz * dq4_id_link6_wy
-            - id_link6_iwy * dq4_id_link5_wz + 0.00015 * dq4_id_link6_dwx
-            - 0.032 * dq4_id_link6_fby - id_link6_wz * dq4_id_link6_iwy
-            + id_link6_wy * dq4_id_link6_iwz;
-        let dq4_id_link6_ny = id_link6_iwx * dq4_id_link5_wz
-            - id_link6_iwz * dq4_id_link6_wx + 0.00015 * dq4_id_link6_dwy
-            + 0.032 * dq4_id_link6_fbx + id_link6_wz * dq4_id_link6_iwx
-            - id_link6_wx * dq4_id_link6_iwz;
-        let dq4_id_link6_nz = id_link6_iwy * dq4_id_link6_wx
-            - id_link6_iwx * dq4_id_link6_wy + 4e-5 * dq4_id_link5_dwz
-            - id_link6_wy * dq4_id_link6_iwx + id_link6_wx * dq4_id_link6_iwy;
-        let dq4_id_link6_rfx = c_q6 * dq4_id_link6_fbx - s_q6 * dq4_id_link6_fby;
-        let dq4_id_link6_rfy = s_q6 * dq4_id_link6_fbx + c_q6 * dq4_id_link6_fby;
-        let dq4_id_link5_fbx = 0.34 * dq4_id_link5_ax;
-        let dq4_id_link5_fbz = 0.34 * dq4_id_link5_az;
-        let dq4_id_link5_iwx = 0.0003 * dq4_id_link5_wx;
-        let dq4_id_link5_iwz = 0.0003 * dq4_id_link5_wz;
-        let dq4_id_link5_fx = dq4_id_link6_rfx + dq4_id_link5_fbx;
-        let dq4_id_link5_fz = dq4_id_link6_fbz + dq4_id_link5_fbz;
-        let dq4_id_link5_nx = 0.0003 * dq4_id_link5_dwx - id_link5_iwy * dq4_id_link5_wz
-            + c_q6 * dq4_id_link6_nx - s_q6 * dq4_id_link6_ny
-            + id_link5_wy * dq4_id_link5_iwz;
-        let dq4_id_link5_ny = id_link5_iwx * dq4_id_link5_wz
-            - id_link5_iwz * dq4_id_link5_wx + s_q6 * dq4_id_link6_nx
-            + c_q6 * dq4_id_link6_ny + id_link5_wz * dq4_id_link5_iwx
-            - id_link5_wx * dq4_id_link5_iwz;
-        let dq4_id_link5_nz = dq4_id_link6_nz + id_link5_iwy * dq4_id_link5_wx
-            + 0.0003 * dq4_id_link5_dwz - id_link5_wy * dq4_id_link5_iwx;
-        let dq4_id_link5_rfx = c_q5 * dq4_id_link5_fx - s_q5 * id_link5_fx
-            - c_q5 * id_link5_fz - s_q5 * dq4_id_link5_fz;
-        let dq4_id_link5_rfy = c_q5 * id_link5_fx - s_q5 * id_link5_fz
-            + s_q5 * dq4_id_link5_fx + c_q5 * dq4_id_link5_fz;
-        let dq4_id_link5_rfz = -dq4_id_link6_rfy;
-        let dq4_id_link4_nx = c_q5 * dq4_id_link5_nx - s_q5 * id_link5_nx
-            - c_q5 * id_link5_nz - s_q5 * dq4_id_link5_nz;
-        let dq4_id_link4_ny = c_q5 * id_link5_nx - s_q5 * id_link5_nz
-            + s_q5 * dq4_id_link5_nx + c_q5 * dq4_id_link5_nz;
-        let dq4_id_link4_nz = -dq4_id_link5_ny;
-        let dq4_id_link4_rfx = c_q4 * dq4_id_link5_rfx + s_q4 * dq4_id_link5_rfz;
-        let dq4_id_link4_rfy = s_q4 * dq4_id_link5_rfx - c_q4 * dq4_id_link5_rfz;
-        let dq4_id_link3_nx = c_q4 * dq4_id_link4_nx + s_q4 * dq4_id_link4_nz
-            - 0.4318 * dq4_id_link4_rfy;
-        let dq4_id_link3_ny = s_q4 * dq4_id_link4_nx - c_q4 * dq4_id_link4_nz
-            + 0.4318 * dq4_id_link4_rfx;
-        let dq4_id_link3_rfy = s_q3 * dq4_id_link4_rfx + c_q3 * dq4_id_link5_rfy;
-        let dq4_id_link3_rfz = -dq4_id_link4_rfy;
-        let dq4_id_link3_mx = dq4_id_link3_nx - 0.15005 * dq4_id_link5_rfy;
-        let dq4_id_link3_my = dq4_id_link3_ny - 0.0203 * dq4_id_link5_rfy;
-        let dq4_id_link3_mz = dq4_id_link4_ny + 0.15005 * dq4_id_link4_rfx
-            + 0.0203 * dq4_id_link4_rfy;
-        let dq4_id_link2_nx = c_q3 * dq4_id_link3_mx - s_q3 * dq4_id_link3_mz;
-        let dq4_id_link2_ny = s_q3 * dq4_id_link3_mx + c_q3 * dq4_id_link3_mz;
-        let dq4_id_link2_nz = -dq4_id_link3_my;
-        let dq4_id_link2_my = dq4_id_link2_ny - 0.4318 * dq4_id_link3_rfz;
-        let dq4_id_link1_ny = s_q2 * dq4_id_link2_nx + c_q2 * dq4_id_link2_my;
-        // dq5_: momentum derivatives along q6
-        let dq5_id_link6_wx = c_q6 * id_link5_wy - s_q6 * id_link5_wx;
-        let dq5_id_link6_wy = -c_q6 * id_link5_wx - s_q6 * id_link5_wy;
-        let dq5_id_link6_dwx = c_q6 * id_link5_dwy - s_q6 * id_link5_dwx
-            + q6_d * dq5_id_link6_wy;
-        let dq5_id_link6_dwy = -c_q6 * id_link5_dwx - s_q6 * id_link5_dwy
-            - q6_d * dq5_id_link6_wx;
-        let dq5_id_link6_ax = c_q6 * id_link5_ay - s_q6 * id_link5_ax;
-        let dq5_id_link6_ay = -c_q6 * id_link5_ax - s_q6 * id_link5_ay;
-        let dq5_id_link6_fbx = 0.00288 * id_link6_wz * dq5_id_link6_wx
-            + 0.00288 * dq5_id_link6_dwy + 0.09 * dq5_id_link6_ax;
-        let dq5_id_link6_fby = 0.00288 * id_link6_wz * dq5_id_link6_wy
-            - 0.00288 * dq5_id_link6_dwx + 0.09 * dq5_id_link6_ay;
-        let dq5_id_link6_fbz = -0.00576 * id_link6_wx * dq5_id_link6_wx
-            - 0.00576 * id_link6_wy * dq5_id_link6_wy;
-        let dq5_id_link6_iwx = 0.00015 * dq5_id_link6_wx;
-        let dq5_id_link6_iwy = 0.00015 * dq5_id_link6_wy;
-        let dq5_id_link6_nx = id_link6_iwz * dq5_id_link6_wy + 0.00015 * dq5_id_link6_dwx
-            - 0.032 * dq5_id_link6_fby - id_link6_wz * dq5_id_link6_iwy;
-        let dq5_id_link6_ny = 0.00015 * dq5_id_link6_dwy - id_link6_iwz * dq5_id_link6_wx
-            + 0.032 * dq5_id_link6_fbx + id_link6_wz * dq5_id_link6_iwx;
-        let dq5_id_link6_nz = id_link6_iwy * dq5_id_link6_wx
-            - id_link6_iwx * dq5_id_link6_wy - id_link6_wy * dq5_id_link6_iwx
-            + id_link6_wx * dq5_id_link6_iwy;
-        let dq5_id_link6_rfx = c_q6 * dq5_id_link6_fbx - s_q6 * id_link6_fbx
-            - c_q6 * id_link6_fby - s_q6 * dq5_id_link6_fby;
-        let dq5_id_link6_rfy = c_q6 * id_link6_fbx - s_q6 * id_link6_fby
-            + s_q6 * dq5_id_link6_fbx + c_q6 * dq5_id_link6_fby;
-        let dq5_id_link5_nx = c_q6 * dq5_id_link6_nx - s_q6 * id_link6_nx
-            - c_q6 * id_link6_ny - s_q6 * dq5_id_link6_ny;
-        let dq5_id_link5_ny = c_q6 * id_link6_nx - s_q6 * id_link6_ny
-            + s_q6 * dq5_id_link6_nx + c_q6 * dq5_id_link6_ny;
-        let dq5_id_link5_rfx = c_q5 * dq5_id_link6_rfx - s_q5 * dq5_id_link6_fbz;
-        let dq5_id_link5_rfy = s_q5 * dq5_id_link6_rfx + c_q5 * dq5_id_link6_fbz;
-        let dq5_id_link5_rfz = -dq5_id_link6_rfy;
-        let dq5_id_link4_nx = c_q5 * dq5_id_link5_nx - s_q5 * dq5_id_link6_nz;
-        let dq5_id_link4_ny = s_q5 * dq5_id_link5_nx + c_q5 * dq5_id_link6_nz;
-        let dq5_id_link4_nz = -dq5_id_link5_ny;
-        let dq5_id_link4_rfx = c_q4 * dq5_id_link5_rfx + s_q4 * dq5_id_link5_rfz;
-        let dq5_id_link4_rfy = s_q4 * dq5_id_link5_rfx - c_q4 * dq5_id_link5_rfz;
-        let dq5_id_link3_nx = c_q4 * dq5_id_link4_nx + s_q4 * dq5_id_link4_nz
-            - 0.4318 * dq5_id_link4_rfy;
-        let dq5_id_link3_ny = s_q4 * dq5_id_link4_nx - c_q4 * dq5_id_link4_nz
-            + 0.4318 * dq5_id_link4_rfx;
-        let dq5_id_link3_rfy = s_q3 * dq5_id_link4_rfx + c_q3 * dq5_id_link5_rfy;
-        let dq5_id_link3_rfz = -dq5_id_link4_rfy;
-        let dq5_id_link3_mx = dq5_id_link3_nx - 0.15005 * dq5_id_link5_rfy;
-        let dq5_id_link3_my = dq5_id_link3_ny - 0.0203 * dq5_id_link5_rfy;
-        let dq5_id_link3_mz = dq5_id_link4_ny + 0.15005 * dq5_id_link4_rfx
-            + 0.0203 * dq5_id_link4_rfy;
-        let dq5_id_link2_nx = c_q3 * dq5_id_link3_mx - s_q3 * dq5_id_link3_mz;
-        let dq5_id_link2_ny = s_q3 * dq5_id_link3_mx + c_q3 * dq5_id_link3_mz;
-        let dq5_id_link2_nz = -dq5_id_link3_my;
-        let dq5_id_link2_my = dq5_id_link2_ny - 0.4318 * dq5_id_link3_rfz;
-        let dq5_id_link1_ny = s_q2 * dq5_id_link2_nx + c_q2 * dq5_id_link2_my;
+            + (0.0203 * id_link3_wx - 0.15005 * id_link3_wy) * tq2_id_link3_wz
+            - 0.15005 * tq2_id_link3_dwx;
+        let tq2_id_link4_wx = c_q4 * tq2_id_link3_wx;
+        let tq2_id_link4_wz = s_q4 * tq2_id_link3_wx;
+        let tq2_id_link4_dwx = c_q4 * tq2_id_link3_dwx - q4_d * tq2_id_link4_wz;
+        let tq2_id_link4_dwz = s_q4 * tq2_id_link3_dwx + q4_d * tq2_id_link4_wx;
+        let tq2_id_link4_ux = tq2_id_link3_ax + 0.4318 * id_link3_wz * tq2_id_link3_wx
+            + 0.4318 * id_link3_wx * tq2_id_link3_wz;
+        let tq2_id_link4_uy = tq2_id_link3_ay + 0.4318 * id_link3_wy * tq2_id_link3_wz
+            - 0.4318 * tq2_id_link3_dwx;
+        let tq2_id_link4_uz = tq2_id_link3_az - 0.8636 * id_link3_wx * tq2_id_link3_wx;
+        let tq2_id_link4_ax = c_q4 * tq2_id_link4_ux + s_q4 * tq2_id_link4_uy;
+        let tq2_id_link4_az = s_q4 * tq2_id_link4_ux - c_q4 * tq2_id_link4_uy;
+        let tq2_id_link5_wx = c_q5 * tq2_id_link4_wx + s_q5 * tq2_id_link3_wz;
+        let tq2_id_link5_wy = -tq2_id_link4_wz;
+        let tq2_id_link5_wz = c_q5 * tq2_id_link3_wz - s_q5 * tq2_id_link4_wx;
+        let tq2_id_link5_dwx = c_q5 * tq2_id_link4_dwx + s_q5 * tq2_id_link3_dwz
+            + q5_d * tq2_id_link5_wz;
+        let tq2_id_link5_dwy = -tq2_id_link4_dwz;
+        let tq2_id_link5_dwz = c_q5 * tq2_id_link3_dwz - s_q5 * tq2_id_link4_dwx
+            - q5_d * tq2_id_link5_wx;
+        let tq2_id_link5_ax = s_q5 * tq2_id_link4_uz + c_q5 * tq2_id_link4_ax;
+        let tq2_id_link5_ay = -tq2_id_link4_az;
+        let tq2_id_link5_az = c_q5 * tq2_id_link4_uz - s_q5 * tq2_id_link4_ax;
+        let tq2_id_link6_wx = c_q6 * tq2_id_link5_wx + s_q6 * tq2_id_link5_wy;
+        let tq2_id_link6_wy = c_q6 * tq2_id_link5_wy - s_q6 * tq2_id_link5_wx;
+        let tq2_id_link6_dwx = c_q6 * tq2_id_link5_dwx + s_q6 * tq2_id_link5_dwy
+            + q6_d * tq2_id_link6_wy;
+        let tq2_id_link6_dwy = c_q6 * tq2_id_link5_dwy - s_q6 * tq2_id_link5_dwx
+            - q6_d * tq2_id_link6_wx;
+        let tq2_id_link6_ax = c_q6 * tq2_id_link5_ax + s_q6 * tq2_id_link5_ay;
+        let tq2_id_link6_ay = c_q6 * tq2_id_link5_ay - s_q6 * tq2_id_link5_ax;
+        let tq2_id_link6_fbx = 0.00288 * id_link6_wz * tq2_id_link6_wx
+            + 0.00288 * id_link6_wx * tq2_id_link5_wz + 0.00288 * tq2_id_link6_dwy
+            + 0.09 * tq2_id_link6_ax;
+        let tq2_id_link6_fby = 0.00288 * id_link6_wz * tq2_id_link6_wy
+            + 0.00288 * id_link6_wy * tq2_id_link5_wz - 0.00288 * tq2_id_link6_dwx
+            + 0.09 * tq2_id_link6_ay;
+        let tq2_id_link6_fbz = 0.09 * tq2_id_link5_az
+            - 0.00576 * id_link6_wx * tq2_id_link6_wx
+            - 0.00576 * id_link6_wy * tq2_id_link6_wy;
+        let tq2_id_link6_iwx = 0.00015 * tq2_id_link6_wx;
+        let tq2_id_link6_iwy = 0.00015 * tq2_id_link6_wy;
+        let tq2_id_link6_iwz = 4e-5 * tq2_id_link5_wz;
+        let tq2_id_link6_nx = id_link6_iwz * tq2_id_link6_wy
+            - id_link6_iwy * tq2_id_link5_wz + 0.00015 * tq2_id_link6_dwx
+            - 0.032 * tq2_id_link6_fby - id_link6_wz * tq2_id_link6_iwy
+            + id_link6_wy * tq2_id_link6_iwz;
+        let tq2_id_link6_ny = id_link6_iwx * tq2_id_link5_wz
+            - id_link6_iwz * tq2_id_link6_wx + 0.00015 * tq2_id_link6_dwy
+            + 0.032 * tq2_id_link6_fbx + id_link6_wz * tq2_id_link6_iwx
+            - id_link6_wx * tq2_id_link6_iwz;
+        let tq2_id_link6_nz = id_link6_iwy * tq2_id_link6_wx
+            - id_link6_iwx * tq2_id_link6_wy + 4e-5 * tq2_id_link5_dwz
+            - id_link6_wy * tq2_id_link6_iwx + id_link6_wx * tq2_id_link6_iwy;
+        let tq2_id_link6_rfx = c_q6 * tq2_id_link6_fbx - s_q6 * tq2_id_link6_fby;
+        let tq2_id_link6_rfy = s_q6 * tq2_id_link6_fbx + c_q6 * tq2_id_link6_fby;
+        let tq2_id_link5_fbx = 0.34 * tq2_id_link5_ax;
+        let tq2_id_link5_fby = 0.34 * tq2_id_link5_ay;
+        let tq2_id_link5_fbz = 0.34 * tq2_id_link5_az;
+        let tq2_id_link5_iwx = 0.0003 * tq2_id_link5_wx;
+        let tq2_id_link5_iwy = 0.0004 * tq2_id_link5_wy;
+        let tq2_id_link5_iwz = 0.0003 * tq2_id_link5_wz;
+        let tq2_id_link5_fx = tq2_id_link6_rfx + tq2_id_link5_fbx;
+        let tq2_id_link5_fy = tq2_id_link6_rfy + tq2_id_link5_fby;
+        let tq2_id_link5_fz = tq2_id_link6_fbz + tq2_id_link5_fbz;
+        let tq2_id_link5_nx = id_link5_iwz * tq2_id_link5_wy
+            - id_link5_iwy * tq2_id_link5_wz + 0.0003 * tq2_id_link5_dwx
+            + c_q6 * tq2_id_link6_nx - s_q6 * tq2_id_link6_ny
+            - id_link5_wz * tq2_id_link5_iwy + id_link5_wy * tq2_id_link5_iwz;
+        let tq2_id_link5_ny = id_link5_iwx * tq2_id_link5_wz
+            - id_link5_iwz * tq2_id_link5_wx + 0.0004 * tq2_id_link5_dwy
+            + s_q6 * tq2_id_link6_nx + c_q6 * tq2_id_link6_ny
+            + id_link5_wz * tq2_id_link5_iwx - id_link5_wx * tq2_id_link5_iwz;
+        let tq2_id_link5_nz = tq2_id_link6_nz + id_link5_iwy * tq2_id_link5_wx
+            - id_link5_iwx * tq2_id_link5_wy + 0.0003 * tq2_id_link5_dwz
+            - id_link5_wy * tq2_id_link5_iwx + id_link5_wx * tq2_id_link5_iwy;
+        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq2_id_link5_fz;
+        let tq2_id_link5_rfy = s_q5 * tq2_id_link5_fx + c_q5 * tq2_id_link5_fz;
+        let tq2_id_link5_rfz = -tq2_id_link5_fy;
+        let tq2_id_link4_fbx = 0.01558 * id_link4_wy * tq2_id_link4_wx
+            + 0.01558 * id_link4_wx * tq2_id_link3_wz - 0.01558 * tq2_id_link4_dwz
+            + 0.82 * tq2_id_link4_ax;
+        let tq2_id_link4_fby = 0.82 * tq2_id_link4_uz
+            - 0.03116 * id_link4_wx * tq2_id_link4_wx
+            - 0.03116 * id_link4_wz * tq2_id_link4_wz;
+        let tq2_id_link4_fbz = 0.01558 * id_link4_wz * tq2_id_link3_wz
+            + 0.01558 * id_link4_wy * tq2_id_link4_wz + 0.01558 * tq2_id_link4_dwx
+            + 0.82 * tq2_id_link4_az;
+        let tq2_id_link4_iwx = 0.0018 * tq2_id_link4_wx;
+        let tq2_id_link4_iwy = 0.0013 * tq2_id_link3_wz;
+        let tq2_id_link4_iwz = 0.0018 * tq2_id_link4_wz;
+        let tq2_id_link4_fx = tq2_id_link5_rfx + tq2_id_link4_fbx;
+        let tq2_id_link4_fy = tq2_id_link5_rfy + tq2_id_link4_fby;
+        let tq2_id_link4_fz = tq2_id_link5_rfz + tq2_id_link4_fbz;
+        let tq2_id_link4_nx = id_link4_iwz * tq2_id_link3_wz
+            - id_link4_iwy * tq2_id_link4_wz + 0.0018 * tq2_id_link4_dwx
+            + c_q5 * tq2_id_link5_nx - s_q5 * tq2_id_link5_nz + 0.019 * tq2_id_link4_fbz
+            - id_link4_wz * tq2_id_link4_iwy + id_link4_wy * tq2_id_link4_iwz;
+        let tq2_id_link4_ny = id_link4_iwx * tq2_id_link4_wz
+            - id_link4_iwz * tq2_id_link4_wx + 0.0013 * tq2_id_link3_dwz
+            + s_q5 * tq2_id_link5_nx + c_q5 * tq2_id_link5_nz
+            + id_link4_wz * tq2_id_link4_iwx - id_link4_wx * tq2_id_link4_iwz;
+        let tq2_id_link4_nz = id_link4_iwy * tq2_id_link4_wx
+            - id_link4_iwx * tq2_id_link3_wz + 0.0018 * tq2_id_link4_dwz
+            - tq2_id_link5_ny - 0.019 * tq2_id_link4_fbx - id_link4_wy * tq2_id_link4_iwx
+            + id_link4_wx * tq2_id_link4_iwy;
+        let tq2_id_link4_rfx = c_q4 * tq2_id_link4_fx + s_q4 * tq2_id_link4_fz;
+        let tq2_id_link4_rfy = s_q4 * tq2_id_link4_fx - c_q4 * tq2_id_link4_fz;
+        let tq2_id_link3_fbx = (s57_t0 + 0.336 * id_link3_wz) * tq2_id_link3_wx
+            + (0.19488 * id_link3_wz + 0.336 * id_link3_wx) * tq2_id_link3_wz
+            + 0.06768 * tq2_id_link3_dwz + 4.8 * tq2_id_link3_ax;
+        let tq2_id_link3_fby = (0.13536 * id_link3_wx - 0.09744 * id_link3_wy)
+            * tq2_id_link3_wx
+            + (0.336 * id_link3_wy + 0.13536 * id_link3_wz) * tq2_id_link3_wz
+            - 0.336 * tq2_id_link3_dwx - 0.09744 * tq2_id_link3_dwz
+            + 4.8 * tq2_id_link3_ay;
+        let tq2_id_link3_fbz = (-0.09744 * id_link3_wz - 0.672 * id_link3_wx)
+            * tq2_id_link3_wx + (s57_t0 - 0.09744 * id_link3_wx) * tq2_id_link3_wz
+            - 0.06768 * tq2_id_link3_dwx + 4.8 * tq2_id_link3_az;
+        let tq2_id_link3_iwx = 0.066 * tq2_id_link3_wx;
+        let tq2_id_link3_iwz = 0.0125 * tq2_id_link3_wz;
+        let tq2_id_link3_fx = tq2_id_link4_rfx + tq2_id_link3_fbx;
+        let tq2_id_link3_fy = tq2_id_link4_rfy + tq2_id_link3_fby;
+        let tq2_id_link3_fz = tq2_id_link4_fy + tq2_id_link3_fbz;
+        let tq2_id_link3_nx = 0.066 * tq2_id_link3_dwx - id_link3_iwy * tq2_id_link3_wz
+            + c_q4 * tq2_id_link4_nx + s_q4 * tq2_id_link4_nz - 0.4318 * tq2_id_link4_rfy
+            - 0.07 * tq2_id_link3_fby - 0.0141 * tq2_id_link3_fbz
+            + id_link3_wy * tq2_id_link3_iwz;
+        let tq2_id_link3_ny = id_link3_iwx * tq2_id_link3_wz
+            - id_link3_iwz * tq2_id_link3_wx + s_q4 * tq2_id_link4_nx
+            - c_q4 * tq2_id_link4_nz + 0.4318 * tq2_id_link4_rfx
+            + 0.07 * tq2_id_link3_fbx + 0.0203 * tq2_id_link3_fbz
+            + id_link3_wz * tq2_id_link3_iwx - id_link3_wx * tq2_id_link3_iwz;
+        let tq2_id_link3_nz = tq2_id_link4_ny + id_link3_iwy * tq2_id_link3_wx
+            + 0.0125 * tq2_id_link3_dwz + 0.0141 * tq2_id_link3_fbx
+            - 0.0203 * tq2_id_link3_fby - id_link3_wy * tq2_id_link3_iwx;
+        let tq2_id_link3_rfy = c_q3 * id_link3_fx - s_q3 * id_link3_fz
+            + s_q3 * tq2_id_link3_fx + c_q3 * tq2_id_link3_fz;
+        let tq2_id_link3_rfz = -tq2_id_link3_fy;
+        let tq2_id_link3_mx = tq2_id_link3_nx - 0.15005 * tq2_id_link3_fz;
+        let tq2_id_link3_my = tq2_id_link3_ny - 0.0203 * tq2_id_link3_fz;
+        let tq2_id_link3_mz = tq2_id_link3_nz + 0.15005 * tq2_id_link3_fx
+            + 0.0203 * tq2_id_link3_fy;
+        let tq2_id_link2_nx = c_q3 * tq2_id_link3_mx - s_q3 * id_link3_mx
+            - c_q3 * id_link3_mz - s_q3 * tq2_id_link3_mz;
+        let tq2_id_link2_ny = c_q3 * id_link3_mx - s_q3 * id_link3_mz
+            + s_q3 * tq2_id_link3_mx + c_q3 * tq2_id_link3_mz;
+        let tq2_id_link2_nz = -tq2_id_link3_my;
+        let tq2_id_link2_my = tq2_id_link2_ny - 0.4318 * tq2_id_link3_rfz;
+        let tq2_id_link1_ny = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_my;
+        // tq3_: Newton-Euler tangents along q4
+        let tq3_id_link4_wx = c_q4 * id_link3_wy - s_q4 * id_link3_wx;
+        let tq3_id_link4_wz = c_q4 * id_link3_wx + s_q4 * id_link3_wy;
+        let tq3_id_link4_dwx = c_q4 * id_link3_dwy - s_q4 * id_link3_dwx
+            - q4_d * tq3_id_link4_wz;
+        let tq3_id_link4_dwz = c_q4 * id_link3_dwx + s_q4 * id_link3_dwy
+            + q4_d * tq3_id_link4_wx;
+        let tq3_id_link4_ax = c_q4 * id_link4_uy - s_q4 * id_link4_ux;
+        let tq3_id_link4_az = c_q4 * id_link4_ux + s_q4 * id_link4_uy;
+        let tq3_id_link5_wx = c_q5 * tq3_id_link4_wx;
+        let tq3_id_link5_wy = -tq3_id_link4_wz;
+        let tq3_id_link5_wz = -s_q5 * tq3_id_link4_wx;
+        let tq3_id_link5_dwx = c_q5 * tq3_id_link4_dwx + q5_d * tq3_id_link5_wz;
+        let tq3_id_link5_dwy = -tq3_id_link4_dwz;
+        let tq3_id_link5_dwz = -s_q5 * tq3_id_link4_dwx - q5_d * tq3_id_link5_wx;
+        let tq3_id_link5_ax = c_q5 * tq3_id_link4_ax;
+        let tq3_id_link5_ay = -tq3_id_link4_az;
+        let tq3_id_link5_az = -s_q5 * tq3_id_link4_ax;
+        let tq3_id_link6_wx = c_q6 * tq3_id_link5_wx + s_q6 * tq3_id_link5_wy;
+        let tq3_id_link6_wy = c_q6 * tq3_id_link5_wy - s_q6 * tq3_id_link5_wx;
+        let tq3_id_link6_dwx = c_q6 * tq3_id_link5_dwx + s_q6 * tq3_id_link5_dwy
+            + q6_d * tq3_id_link6_wy;
+        let tq3_id_link6_dwy = c_q6 * tq3_id_link5_dwy - s_q6 * tq3_id_link5_dwx
+            - q6_d * tq3_id_link6_wx;
+        let tq3_id_link6_ax = c_q6 * tq3_id_link5_ax + s_q6 * tq3_id_link5_ay;
+        let tq3_id_link6_ay = c_q6 * tq3_id_link5_ay - s_q6 * tq3_id_link5_ax;
+        let tq3_id_link6_fbx = 0.00288 * id_link6_wz * tq3_id_link6_wx
+            + 0.00288 * id_link6_wx * tq3_id_link5_wz + 0.00288 * tq3_id_link6_dwy
+            + 0.09 * tq3_id_link6_ax;
+        let tq3_id_link6_fby = 0.00288 * id_link6_wz * tq3_id_link6_wy
+            + 0.00288 * id_link6_wy * tq3_id_link5_wz - 0.00288 * tq3_id_link6_dwx
+            + 0.09 * tq3_id_link6_ay;
+        let tq3_id_link6_fbz = 0.09 * tq3_id_link5_az
+            - 0.00576 * id_link6_wx * tq3_id_link6_wx
+            - 0.00576 * id_link6_wy * tq3_id_link6_wy;
+        let tq3_id_link6_iwx = 0.00015 * tq3_id_link6_wx;
+        let tq3_id_link6_iwy = 0.00015 * tq3_id_link6_wy;
+        let tq3_id_link6_iwz = 4e-5 * tq3_id_link5_wz;
+        let tq3_id_link6_nx = id_link6_iwz * tq3_id_link6_wy
+            - id_link6_iwy * tq3_id_link5_wz + 0.00015 * tq3_id_link6_dwx
+            - 0.032 * tq3_id_link6_fby - id_link6_wz * tq3_id_link6_iwy
+            + id_link6_wy * tq3_id_link6_iwz;
+        let tq3_id_link6_ny = id_link6_iwx * tq3_id_link5_wz
+            - id_link6_iwz * tq3_id_link6_wx + 0.00015 * tq3_id_link6_dwy
+            + 0.032 * tq3_id_link6_fbx + id_link6_wz * tq3_id_link6_iwx
+            - id_link6_wx * tq3_id_link6_iwz;
+        let tq3_id_link6_nz = id_link6_iwy * tq3_id_link6_wx
+            - id_link6_iwx * tq3_id_link6_wy + 4e-5 * tq3_id_link5_dwz
+            - id_link6_wy * tq3_id_link6_iwx + id_link6_wx * tq3_id_link6_iwy;
+        let tq3_id_link6_rfx = c_q6 * tq3_id_link6_fbx - s_q6 * tq3_id_link6_fby;
+        let tq3_id_link6_rfy = s_q6 * tq3_id_link6_fbx + c_q6 * tq3_id_link6_fby;
+        let tq3_id_link5_fbx = 0.34 * tq3_id_link5_ax;
+        let tq3_id_link5_fby = 0.34 * tq3_id_link5_ay;
+        let tq3_id_link5_fbz = 0.34 * tq3_id_link5_az;
+        let tq3_id_link5_iwx = 0.0003 * tq3_id_link5_wx;
+        let tq3_id_link5_iwy = 0.0004 * tq3_id_link5_wy;
+        let tq3_id_link5_iwz = 0.0003 * tq3_id_link5_wz;
+        let tq3_id_link5_fx = tq3_id_link6_rfx + tq3_id_link5_fbx;
+        let tq3_id_link5_fy = tq3_id_link6_rfy + tq3_id_link5_fby;
+        let tq3_id_link5_fz = tq3_id_link6_fbz + tq3_id_link5_fbz;
+        let tq3_id_link5_nx = id_link5_iwz * tq3_id_link5_wy
+            - id_link5_iwy * tq3_id_link5_wz + 0.0003 * tq3_id_link5_dwx
+            + c_q6 * tq3_id_link6_nx - s_q6 * tq3_id_link6_ny
+            - id_link5_wz * tq3_id_link5_iwy + id_link5_wy * tq3_id_link5_iwz;
+        let tq3_id_link5_ny = id_link5_iwx * tq3_id_link5_wz
+            - id_link5_iwz * tq3_id_link5_wx + 0.0004 * tq3_id_link5_dwy
+            + s_q6 * tq3_id_link6_nx + c_q6 * tq3_id_link6_ny
+            + id_link5_wz * tq3_id_link5_iwx - id_link5_wx * tq3_id_link5_iwz;
+        let tq3_id_link5_nz = tq3_id_link6_nz + id_link5_iwy * tq3_id_link5_wx
+            - id_link5_iwx * tq3_id_link5_wy + 0.0003 * tq3_id_link5_dwz
+            - id_link5_wy * tq3_id_link5_iwx + id_link5_wx * tq3_id_link5_iwy;
+        let tq3_id_link5_rfx = c_q5 * tq3_id_link5_fx - s_q5 * tq3_id_link5_fz;
+        let tq3_id_link5_rfy = s_q5 * tq3_id_link5_fx + c_q5 * tq3_id_link5_fz;
+        let tq3_id_link5_rfz = -tq3_id_link5_fy;
+        let tq3_id_link4_fbx = 0.01558 * id_link4_wy * tq3_id_link4_wx
+            - 0.01558 * tq3_id_link4_dwz + 0.82 * tq3_id_link4_ax;
+        let tq3_id_link4_fby = -0.03116 * id_link4_wx * tq3_id_link4_wx
+            - 0.03116 * id_link4_wz * tq3_id_link4_wz;
+        let tq3_id_link4_fbz = 0.01558 * id_link4_wy * tq3_id_link4_wz
+            + 0.01558 * tq3_id_link4_dwx + 0.82 * tq3_id_link4_az;
+        let tq3_id_link4_iwx = 0.0018 * tq3_id_link4_wx;
+        let tq3_id_link4_iwz = 0.0018 * tq3_id_link4_wz;
+        let tq3_id_link4_fx = tq3_id_link5_rfx + tq3_id_link4_fbx;
+        let tq3_id_link4_fy = tq3_id_link5_rfy + tq3_id_link4_fby;
+        let tq3_id_link4_fz = tq3_id_link5_rfz + tq3_id_link4_fbz;
+        let tq3_id_link4_nx = 0.0018 * tq3_id_link4_dwx - id_link4_iwy * tq3_id_link4_wz
+            + c_q5 * tq3_id_link5_nx - s_q5 * tq3_id_link5_nz + 0.019 * tq3_id_link4_fbz
+            + id_link4_wy * tq3_id_link4_iwz;
+        let tq3_id_link4_ny = id_link4_iwx * tq3_id_link4_wz
+            - id_link4_iwz * tq3_id_link4_wx + s_q5 * tq3_id_link5_nx
+            + c_q5 * tq3_id_link5_nz + id_link4_wz * tq3_id_link4_iwx
+            - id_link4_wx * tq3_id_link4_iwz;
+        let tq3_id_link4_nz = id_link4_iwy * tq3_id_link4_wx + 0.0018 * tq3_id_link4_dwz
+            - tq3_id_link5_ny - 0.019 * tq3_id_link4_fbx
+            - id_link4_wy * tq3_id_link4_iwx;
+        let tq3_id_link4_rfx = c_q4 * id_link4_fz - s_q4 * id_link4_fx
+            + c_q4 * tq3_id_link4_fx + s_q4 * tq3_id_link4_fz;
+        let tq3_id_link4_rfy = c_q4 * id_link4_fx + s_q4 * id_link4_fz
+            + s_q4 * tq3_id_link4_fx - c_q4 * tq3_id_link4_fz;
+        let tq3_id_link3_nx = c_q4 * id_link4_nz - s_q4 * id_link4_nx
+            + c_q4 * tq3_id_link4_nx + s_q4 * tq3_id_link4_nz
+            - 0.4318 * tq3_id_link4_rfy;
+        let tq3_id_link3_ny = c_q4 * id_link4_nx + s_q4 * id_link4_nz
+            + s_q4 * tq3_id_link4_nx - c_q4 * tq3_id_link4_nz
+            + 0.4318 * tq3_id_link4_rfx;
+        let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link4_fy;
+        let tq3_id_link3_rfz = -tq3_id_link4_rfy;
+        let tq3_id_link3_mx = tq3_id_link3_nx - 0.15005 * tq3_id_link4_fy;
+        let tq3_id_link3_my = tq3_id_link3_ny - 0.0203 * tq3_id_link4_fy;
+        let tq3_id_link3_mz = tq3_id_link4_ny + 0.15005 * tq3_id_link4_rfx
+            + 0.0203 * tq3_id_link4_rfy;
+        let tq3_id_link2_nx = c_q3 * tq3_id_link3_mx - s_q3 * tq3_id_link3_mz;
+        let tq3_id_link2_ny = s_q3 * tq3_id_link3_mx + c_q3 * tq3_id_link3_mz;
+        let tq3_id_link2_nz = -tq3_id_link3_my;
+        let tq3_id_link2_my = tq3_id_link2_ny - 0.4318 * tq3_id_link3_rfz;
+        let tq3_id_link1_ny = s_q2 * tq3_id_link2_nx + c_q2 * tq3_id_link2_my;
+        // tq4_: Newton-Euler tangents along q5
+        let tq4_id_link5_wx = c_q5 * id_link4_wy - s_q5 * id_link4_wx;
+        let tq4_id_link5_wz = -c_q5 * id_link4_wx - s_q5 * id_link4_wy;
+        let tq4_id_link5_dwx = c_q5 * id_link4_dwy - s_q5 * id_link4_dwx
+            + q5_d * tq4_id_link5_wz;
+        let tq4_id_link5_dwz = -c_q5 * id_link4_dwx - s_q5 * id_link4_dwy
+            - q5_d * tq4_id_link5_wx;
+        let tq4_id_link5_ax = c_q5 * id_link4_uz - s_q5 * id_link4_ax;
+        let tq4_id_link5_az = -c_q5 * id_link4_ax - s_q5 * id_link4_uz;
+        let tq4_id_link6_wx = c_q6 * tq4_id_link5_wx;
+        let tq4_id_link6_wy = -s_q6 * tq4_id_link5_wx;
+        let tq4_id_link6_dwx = c_q6 * tq4_id_link5_dwx + q6_d * tq4_id_link6_wy;
+        let tq4_id_link6_dwy = -s_q6 * tq4_id_link5_dwx - q6_d * tq4_id_link6_wx;
+        let tq4_id_link6_ax = c_q6 * tq4_id_link5_ax;
+        let tq4_id_link6_ay = -s_q6 * tq4_id_link5_ax;
+        let tq4_id_link6_fbx = 0.00288 * id_link6_wz * tq4_id_link6_wx
+            + 0.00288 * id_link6_wx * tq4_id_link5_wz + 0.00288 * tq4_id_link6_dwy
+            + 0.09 * tq4_id_link6_ax;
+        let tq4_id_link6_fby = 0.00288 * id_link6_wz * tq4_id_link6_wy
+            + 0.00288 * id_link6_wy * tq4_id_link5_wz - 0.00288 * tq4_id_link6_dwx
+            + 0.09 * tq4_id_link6_ay;
+        let tq4_id_link6_fbz = 0.09 * tq4_id_link5_az
+            - 0.00576 * id_link6_wx * tq4_id_link6_wx
+            - 0.00576 * id_link6_wy * tq4_id_link6_wy;
+        let tq4_id_link6_iwx = 0.00015 * tq4_id_link6_wx;
+        let tq4_id_link6_iwy = 0.00015 * tq4_id_link6_wy;
+        let tq4_id_link6_iwz = 4e-5 * tq4_id_link5_wz;
+        let tq4_id_link6_nx = id_link6_iwz * tq4_id_link6_wy
+            - id_link6_iwy * tq4_id_link5_wz + 0.00015 * tq4_id_link6_dwx
+            - 0.032 * tq4_id_link6_fby - id_link6_wz * tq4_id_link6_iwy
+            + id_link6_wy * tq4_id_link6_iwz;
+        let tq4_id_link6_ny = id_link6_iwx * tq4_id_link5_wz
+            - id_link6_iwz * tq4_id_link6_wx + 0.00015 * tq4_id_link6_dwy
+            + 0.032 * tq4_id_link6_fbx + id_link6_wz * tq4_id_link6_iwx
+            - id_link6_wx * tq4_id_link6_iwz;
+        let tq4_id_link6_nz = id_link6_iwy * tq4_id_link6_wx
+            - id_link6_iwx * tq4_id_link6_wy + 4e-5 * tq4_id_link5_dwz
+            - id_link6_wy * tq4_id_link6_iwx + id_link6_wx * tq4_id_link6_iwy;
+        let tq4_id_link6_rfx = c_q6 * tq4_id_link6_fbx - s_q6 * tq4_id_link6_fby;
+        let tq4_id_link6_rfy = s_q6 * tq4_id_link6_fbx + c_q6 * tq4_id_link6_fby;
+        let tq4_id_link5_fbx = 0.34 * tq4_id_link5_ax;
+        let tq4_id_link5_fbz = 0.34 * tq4_id_link5_az;
+        let tq4_id_link5_iwx = 0.0003 * tq4_id_link5_wx;
+        let tq4_id_link5_iwz = 0.0003 * tq4_id_link5_wz;
+        let tq4_id_link5_fx = tq4_id_link6_rfx + tq4_id_link5_fbx;
+        let tq4_id_link5_fz = tq4_id_link6_fbz + tq4_id_link5_fbz;
+        let tq4_id_link5_nx = 0.0003 * tq4_id_link5_dwx - id_link5_iwy * tq4_id_link5_wz
+            + c_q6 * tq4_id_link6_nx - s_q6 * tq4_id_link6_ny
+            + id_link5_wy * tq4_id_link5_iwz;
+        let tq4_id_link5_ny = id_link5_iwx * tq4_id_link5_wz
+            - id_link5_iwz * tq4_id_link5_wx + s_q6 * tq4_id_link6_nx
+            + c_q6 * tq4_id_link6_ny + id_link5_wz * tq4_id_link5_iwx
+            - id_link5_wx * tq4_id_link5_iwz;
+        let tq4_id_link5_nz = tq4_id_link6_nz + id_link5_iwy * tq4_id_link5_wx
+            + 0.0003 * tq4_id_link5_dwz - id_link5_wy * tq4_id_link5_iwx;
+        let tq4_id_link5_rfx = c_q5 * tq4_id_link5_fx - s_q5 * id_link5_fx
+            - c_q5 * id_link5_fz - s_q5 * tq4_id_link5_fz;
+        let tq4_id_link5_rfy = c_q5 * id_link5_fx - s_q5 * id_link5_fz
+            + s_q5 * tq4_id_link5_fx + c_q5 * tq4_id_link5_fz;
+        let tq4_id_link5_rfz = -tq4_id_link6_rfy;
+        let tq4_id_link4_nx = c_q5 * tq4_id_link5_nx - s_q5 * id_link5_nx
+            - c_q5 * id_link5_nz - s_q5 * tq4_id_link5_nz;
+        let tq4_id_link4_ny = c_q5 * id_link5_nx - s_q5 * id_link5_nz
+            + s_q5 * tq4_id_link5_nx + c_q5 * tq4_id_link5_nz;
+        let tq4_id_link4_nz = -tq4_id_link5_ny;
+        let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx + s_q4 * tq4_id_link5_rfz;
+        let tq4_id_link4_rfy = s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfz;
+        let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx + s_q4 * tq4_id_link4_nz
+            - 0.4318 * tq4_id_link4_rfy;
+        let tq4_id_link3_ny = s_q4 * tq4_id_link4_nx - c_q4 * tq4_id_link4_nz
+            + 0.4318 * tq4_id_link4_rfx;
+        let tq4_id_link3_rfy = s_q3 * tq4_id_link4_rfx + c_q3 * tq4_id_link5_rfy;
+        let tq4_id_link3_rfz = -tq4_id_link4_rfy;
+        let tq4_id_link3_mx = tq4_id_link3_nx - 0.15005 * tq4_id_link5_rfy;
+        let tq4_id_link3_my = tq4_id_link3_ny - 0.0203 * tq4_id_link5_rfy;
+        let tq4_id_link3_mz = tq4_id_link4_ny + 0.15005 * tq4_id_link4_rfx
+            + 0.0203 * tq4_id_link4_rfy;
+        let tq4_id_link2_nx = c_q3 * tq4_id_link3_mx - s_q3 * tq4_id_link3_mz;
+        let tq4_id_link2_ny = s_q3 * tq4_id_link3_mx + c_q3 * tq4_id_link3_mz;
+        let tq4_id_link2_nz = -tq4_id_link3_my;
+        let tq4_id_link2_my = tq4_id_link2_ny - 0.4318 * tq4_id_link3_rfz;
+        let tq4_id_link1_ny = s_q2 * tq4_id_link2_nx + c_q2 * tq4_id_link2_my;
+        // tq5_: Newton-Euler tangents along q6
+        let tq5_id_link6_wx = c_q6 * id_link5_wy - s_q6 * id_link5_wx;
+        let tq5_id_link6_wy = -c_q6 * id_link5_wx - s_q6 * id_link5_wy;
+        let tq5_id_link6_dwx = c_q6 * id_link5_dwy - s_q6 * id_link5_dwx
+            + q6_d * tq5_id_link6_wy;
+        let tq5_id_link6_dwy = -c_q6 * id_link5_dwx - s_q6 * id_link5_dwy
+            - q6_d * tq5_id_link6_wx;
+        let tq5_id_link6_ax = c_q6 * id_link5_ay - s_q6 * id_link5_ax;
+        let tq5_id_link6_ay = -c_q6 * id_link5_ax - s_q6 * id_link5_ay;
+        let tq5_id_link6_fbx = 0.00288 * id_link6_wz * tq5_id_link6_wx
+            + 0.00288 * tq5_id_link6_dwy + 0.09 * tq5_id_link6_ax;
+        let tq5_id_link6_fby = 0.00288 * id_link6_wz * tq5_id_link6_wy
+            - 0.00288 * tq5_id_link6_dwx + 0.09 * tq5_id_link6_ay;
+        let tq5_id_link6_fbz = -0.00576 * id_link6_wx * tq5_id_link6_wx
+            - 0.00576 * id_link6_wy * tq5_id_link6_wy;
+        let tq5_id_link6_iwx = 0.00015 * tq5_id_link6_wx;
+        let tq5_id_link6_iwy = 0.00015 * tq5_id_link6_wy;
+        let tq5_id_link6_nx = id_link6_iwz * tq5_id_link6_wy + 0.00015 * tq5_id_link6_dwx
+            - 0.032 * tq5_id_link6_fby - id_link6_wz * tq5_id_link6_iwy;
+        let tq5_id_link6_ny = 0.00015 * tq5_id_link6_dwy - id_link6_iwz * tq5_id_link6_wx
+            + 0.032 * tq5_id_link6_fbx + id_link6_wz * tq5_id_link6_iwx;
+        let tq5_id_link6_nz = id_link6_iwy * tq5_id_link6_wx
+            - id_link6_iwx * tq5_id_link6_wy - id_link6_wy * tq5_id_link6_iwx
+            + id_link6_wx * tq5_id_link6_iwy;
+        let tq5_id_link6_rfx = c_q6 * tq5_id_link6_fbx - s_q6 * id_link6_fbx
+            - c_q6 * id_link6_fby - s_q6 * tq5_id_link6_fby;
+        let tq5_id_link6_rfy = c_q6 * id_link6_fbx - s_q6 * id_link6_fby
+            + s_q6 * tq5_id_link6_fbx + c_q6 * tq5_id_link6_fby;
+        let tq5_id_link5_nx = c_q6 * tq5_id_link6_nx - s_q6 * id_link6_nx
+            - c_q6 * id_link6_ny - s_q6 * tq5_id_link6_ny;
+        let tq5_id_link5_ny = c_q6 * id_link6_nx - s_q6 * id_link6_ny
+            + s_q6 * tq5_id_link6_nx + c_q6 * tq5_id_link6_ny;
+        let tq5_id_link5_rfx = c_q5 * tq5_id_link6_rfx - s_q5 * tq5_id_link6_fbz;
+        let tq5_id_link5_rfy = s_q5 * tq5_id_link6_rfx + c_q5 * tq5_id_link6_fbz;
+        let tq5_id_link5_rfz = -tq5_id_link6_rfy;
+        let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx - s_q5 * tq5_id_link6_nz;
+        let tq5_id_link4_ny = s_q5 * tq5_id_link5_nx + c_q5 * tq5_id_link6_nz;
+        let tq5_id_link4_nz = -tq5_id_link5_ny;
+        let tq5_id_link4_rfx = c_q4 * tq5_id_link5_rfx + s_q4 * tq5_id_link5_rfz;
+        let tq5_id_link4_rfy = s_q4 * tq5_id_link5_rfx - c_q4 * tq5_id_link5_rfz;
+        let tq5_id_link3_nx = c_q4 * tq5_id_link4_nx + s_q4 * tq5_id_link4_nz
+            - 0.4318 * tq5_id_link4_rfy;
+        let tq5_id_link3_ny = s_q4 * tq5_id_link4_nx - c_q4 * tq5_id_link4_nz
+            + 0.4318 * tq5_id_link4_rfx;
+        let tq5_id_link3_rfy = s_q3 * tq5_id_link4_rfx + c_q3 * tq5_id_link5_rfy;
+        let tq5_id_link3_rfz = -tq5_id_link4_rfy;
+        let tq5_id_link3_mx = tq5_id_link3_nx - 0.15005 * tq5_id_link5_rfy;
+        let tq5_id_link3_my = tq5_id_link3_ny - 0.0203 * tq5_id_link5_rfy;
+        let tq5_id_link3_mz = tq5_id_link4_ny + 0.15005 * tq5_id_link4_rfx
+            + 0.0203 * tq5_id_link4_rfy;
+        let tq5_id_link2_nx = c_q3 * tq5_id_link3_mx - s_q3 * tq5_id_link3_mz;
+        let tq5_id_link2_ny = s_q3 * tq5_id_link3_mx + c_q3 * tq5_id_link3_mz;
+        let tq5_id_link2_nz = -tq5_id_link3_my;
+        let tq5_id_link2_my = tq5_id_link2_ny - 0.4318 * tq5_id_link3_rfz;
+        let tq5_id_link1_ny = s_q2 * tq5_id_link2_nx + c_q2 * tq5_id_link2_my;
         // outputs
         [
             [
                 0.0,
-                dq1_id_link1_ny,
-                dq2_id_link1_ny,
-                dq3_id_link1_ny,
-                dq4_id_link1_ny,
-                dq5_id_link1_ny,
+                tq1_id_link1_ny,
+                tq2_id_link1_ny,
+                tq3_id_link1_ny,
+                tq4_id_link1_ny,
+                tq5_id_link1_ny,
             ],
             [
                 0.0,
-                dq1_id_link2_nz + 0.4318 * dq1_id_link2_fy,
-                dq2_id_link2_nz + 0.4318 * dq2_id_link3_rfy,
-                dq3_id_link2_nz + 0.4318 * dq3_id_link3_rfy,
-                dq4_id_link2_nz + 0.4318 * dq4_id_link3_rfy,
-                dq5_id_link2_nz + 0.4318 * dq5_id_link3_rfy,
+                tq1_id_link2_nz + 0.4318 * tq1_id_link2_fy,
+                tq2_id_link2_nz + 0.4318 * tq2_id_link3_rfy,
+                tq3_id_link2_nz + 0.4318 * tq3_id_link3_rfy,
+                tq4_id_link2_nz + 0.4318 * tq4_id_link3_rfy,
+                tq5_id_link2_nz + 0.4318 * tq5_id_link3_rfy,
             ],
             [
                 0.0,
-                0.0203 * dq1_id_link3_fz - dq1_id_link3_ny,
-                0.0203 * dq2_id_link3_fz - dq2_id_link3_ny,
-                0.0203 * dq3_id_link4_fy - dq3_id_link3_ny,
-                0.0203 * dq4_id_link5_rfy - dq4_id_link3_ny,
-                0.0203 * dq5_id_link5_rfy - dq5_id_link3_ny,
+                0.0203 * tq1_id_link3_fz - tq1_id_link3_ny,
+                0.0203 * tq2_id_link3_fz - tq2_id_link3_ny,
+                0.0203 * tq3_id_link4_fy - tq3_id_link3_ny,
+                0.0203 * tq4_id_link5_rfy - tq4_id_link3_ny,
+                0.0203 * tq5_id_link5_rfy - tq5_id_link3_ny,
             ],
             [
                 0.0,
-                dq1_id_link4_ny,
-                dq2_id_link4_ny,
-                dq3_id_link4_ny,
-                dq4_id_link4_ny,
-                dq5_id_link4_ny,
+                tq1_id_link4_ny,
+                tq2_id_link4_ny,
+                tq3_id_link4_ny,
+                tq4_id_link4_ny,
+                tq5_id_link4_ny,
             ],
             [
                 0.0,
-                -dq1_id_link5_ny,
-                -dq2_id_link5_ny,
-                -dq3_id_link5_ny,
-                -dq4_id_link5_ny,
-                -dq5_id_link5_ny,
+                -tq1_id_link5_ny,
+                -tq2_id_link5_ny,
+                -tq3_id_link5_ny,
+                -tq4_id_link5_ny,
+                -tq5_id_link5_ny,
             ],
             [
                 0.0,
-                dq1_id_link6_nz,
-                dq2_id_link6_nz,
-                dq3_id_link6_nz,
-                dq4_id_link6_nz,
-                dq5_id_link6_nz,
+                tq1_id_link6_nz,
+                tq2_id_link6_nz,
+                tq3_id_link6_nz,
+                tq4_id_link6_nz,
+                tq5_id_link6_nz,
             ],
         ]
     }
@@ -10880,688 +10890,693 @@ pub mod f32 {
         let cq_link2_iwx = 0.13 * cq_link2_wx;
         let cq_link2_iwy = 0.524 * cq_link2_wy;
         let cq_link2_iwz = 0.539 * q2_d;
-        // intermediates
-        let dv0_cq_link2_wx = s_q2;
-        let dv0_cq_link2_wy = c_q2;
-        let dv0_cq_link2_dwx = q2_d * dv0_cq_link2_wy;
-        let dv0_cq_link2_dwy = -q2_d * dv0_cq_link2_wx;
-        let dv0_cq_link2_ax = -0.8636 * cq_link2_wy * dv0_cq_link2_wy;
-        let dv0_cq_link2_ay = 0.4318 * cq_link2_wy * dv0_cq_link2_wx
-            + 0.4318 * cq_link2_wx * dv0_cq_link2_wy;
-        let dv0_cq_link2_az = 0.4318 * q2_d * dv0_cq_link2_wx
-            - 0.4318 * dv0_cq_link2_dwy;
-        let dv0_cq_link3_wx = c_q3 * dv0_cq_link2_wx + s_q3 * dv0_cq_link2_wy;
-        let dv0_cq_link3_wz = c_q3 * dv0_cq_link2_wy - s_q3 * dv0_cq_link2_wx;
-        let dv0_cq_link3_dwx = c_q3 * dv0_cq_link2_dwx + s_q3 * dv0_cq_link2_dwy
-            + q3_d * dv0_cq_link3_wz;
-        let dv0_cq_link3_dwz = c_q3 * dv0_cq_link2_dwy - s_q3 * dv0_cq_link2_dwx
-            - q3_d * dv0_cq_link3_wx;
-        let dv0_cq_link3_ax = c_q3 * dv0_cq_link2_ax + s_q3 * dv0_cq_link2_ay
-            - 0.15005 * cq_link3_wy * dv0_cq_link3_wx
-            - 0.0406 * cq_link3_wz * dv0_cq_link3_wz + 0.15005 * dv0_cq_link3_dwz;
-        let dv0_cq_link3_ay = dv0_cq_link3_wx
-            * (0.0203 * cq_link3_wy + 0.3001 * cq_link3_wx) - dv0_cq_link2_az
-            + 0.3001 * cq_link3_wz * dv0_cq_link3_wz + 0.0203 * dv0_cq_link3_dwz;
-        let dv0_cq_link3_az = c_q3 * dv0_cq_link2_ay - s_q3 * dv0_cq_link2_ax
-            + 0.0203 * cq_link3_wz * dv0_cq_link3_wx
-            + dv0_cq_link3_wz * (0.0203 * cq_link3_wx - 0.15005 * cq_link3_wy)
-            - 0.15005 * dv0_cq_link3_dwx;
-        let dv0_cq_link4_wx = c_q4 * dv0_cq_link3_wx;
-        let dv0_cq_link4_wz = s_q4 * dv0_cq_link3_wx;
-        let dv0_cq_link4_dwx = c_q4 * dv0_cq_link3_dwx - q4_d * dv0_cq_link4_wz;
-        let dv0_cq_link4_dwz = s_q4 * dv0_cq_link3_dwx + q4_d * dv0_cq_link4_wx;
-        let dv0_cq_link4_ux = dv0_cq_link3_ax + 0.4318 * cq_link3_wz * dv0_cq_link3_wx
-            + 0.4318 * cq_link3_wx * dv0_cq_link3_wz;
-        let dv0_cq_link4_uy = dv0_cq_link3_ay + 0.4318 * cq_link3_wy * dv0_cq_link3_wz
-            - 0.4318 * dv0_cq_link3_dwx;
-        let dv0_cq_link4_uz = dv0_cq_link3_az - 0.8636 * cq_link3_wx * dv0_cq_link3_wx;
-        let dv0_cq_link4_ax = c_q4 * dv0_cq_link4_ux + s_q4 * dv0_cq_link4_uy;
-        let dv0_cq_link4_az = s_q4 * dv0_cq_link4_ux - c_q4 * dv0_cq_link4_uy;
-        let dv0_cq_link5_wx = c_q5 * dv0_cq_link4_wx + s_q5 * dv0_cq_link3_wz;
-        let dv0_cq_link5_wy = -dv0_cq_link4_wz;
-        let dv0_cq_link5_wz = c_q5 * dv0_cq_link3_wz - s_q5 * dv0_cq_link4_wx;
-        let dv0_cq_link5_dwx = s_q5 * dv0_cq_link3_dwz + c_q5 * dv0_cq_link4_dwx
-            + q5_d * dv0_cq_link5_wz;
-        let dv0_cq_link5_dwy = -dv0_cq_link4_dwz;
-        let dv0_cq_link5_dwz = c_q5 * dv0_cq_link3_dwz - s_q5 * dv0_cq_link4_dwx
-            - q5_d * dv0_cq_link5_wx;
-        let dv0_cq_link5_ax = s_q5 * dv0_cq_link4_uz + c_q5 * dv0_cq_link4_ax;
-        let dv0_cq_link5_ay = -dv0_cq_link4_az;
-        let dv0_cq_link5_az = c_q5 * dv0_cq_link4_uz - s_q5 * dv0_cq_link4_ax;
-        let dv0_cq_link6_wx = c_q6 * dv0_cq_link5_wx + s_q6 * dv0_cq_link5_wy;
-        let dv0_cq_link6_wy = c_q6 * dv0_cq_link5_wy - s_q6 * dv0_cq_link5_wx;
-        let dv0_cq_link6_dwx = c_q6 * dv0_cq_link5_dwx + s_q6 * dv0_cq_link5_dwy
-            + q6_d * dv0_cq_link6_wy;
-        let dv0_cq_link6_dwy = c_q6 * dv0_cq_link5_dwy - s_q6 * dv0_cq_link5_dwx
-            - q6_d * dv0_cq_link6_wx;
-        let dv0_cq_link6_ax = c_q6 * dv0_cq_link5_ax + s_q6 * dv0_cq_link5_ay;
-        let dv0_cq_link6_ay = c_q6 * dv0_cq_link5_ay - s_q6 * dv0_cq_link5_ax;
-        let dv0_cq_link6_fbx = 0.00288 * cq_link6_wz * dv0_cq_link6_wx
-            + 0.00288 * cq_link6_wx * dv0_cq_link5_wz + 0.00288 * dv0_cq_link6_dwy
-            + 0.09 * dv0_cq_link6_ax;
-        let dv0_cq_link6_fby = 0.00288 * cq_link6_wz * dv0_cq_link6_wy
-            + 0.00288 * cq_link6_wy * dv0_cq_link5_wz - 0.00288 * dv0_cq_link6_dwx
-            + 0.09 * dv0_cq_link6_ay;
-        let dv0_cq_link6_fbz = 0.09 * dv0_cq_link5_az
-            - 0.00576 * cq_link6_wx * dv0_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv0_cq_link6_wy;
-        let dv0_cq_link6_iwx = 0.00015 * dv0_cq_link6_wx;
-        let dv0_cq_link6_iwy = 0.00015 * dv0_cq_link6_wy;
-        let dv0_cq_link6_iwz = 4e-5 * dv0_cq_link5_wz;
-        let dv0_cq_link6_nx = cq_link6_iwz * dv0_cq_link6_wy
-            - cq_link6_iwy * dv0_cq_link5_wz + 0.00015 * dv0_cq_link6_dwx
-            - 0.032 * dv0_cq_link6_fby - cq_link6_wz * dv0_cq_link6_iwy
-            + cq_link6_wy * dv0_cq_link6_iwz;
-        let dv0_cq_link6_ny = cq_link6_iwx * dv0_cq_link5_wz
-            - cq_link6_iwz * dv0_cq_link6_wx + 0.00015 * dv0_cq_link6_dwy
-            + 0.032 * dv0_cq_link6_fbx + cq_link6_wz * dv0_cq_link6_iwx
-            - cq_link6_wx * dv0_cq_link6_iwz;
-        let dv0_cq_link6_nz = 4e-5 * dv0_cq_link5_dwz + cq_link6_iwy * dv0_cq_link6_wx
-            - cq_link6_iwx * dv0_cq_link6_wy - cq_link6_wy * dv0_cq_link6_iwx
-            + cq_link6_wx * dv0_cq_link6_iwy;
-        let dv0_cq_link6_rfx = c_q6 * dv0_cq_link6_fbx - s_q6 * dv0_cq_link6_fby;
-        let dv0_cq_link6_rfy = s_q6 * dv0_cq_link6_fbx + c_q6 * dv0_cq_link6_fby;
-        let dv0_cq_link5_fbx = 0.34 * dv0_cq_link5_ax;
-        let dv0_cq_link5_fby = 0.34 * dv0_cq_link5_ay;
-        let dv0_cq_link5_fbz = 0.34 * dv0_cq_link5_az;
-        let dv0_cq_link5_iwx = 0.0003 * dv0_cq_link5_wx;
-        let dv0_cq_link5_iwy = 0.0004 * dv0_cq_link5_wy;
-        let dv0_cq_link5_iwz = 0.0003 * dv0_cq_link5_wz;
-        let dv0_cq_link5_fx = dv0_cq_link6_rfx + dv0_cq_link5_fbx;
-        let dv0_cq_link5_fy = dv0_cq_link6_rfy + dv0_cq_link5_fby;
-        let dv0_cq_link5_fz = dv0_cq_link6_fbz + dv0_cq_link5_fbz;
-        let dv0_cq_link5_nx = cq_link5_iwz * dv0_cq_link5_wy
-            - cq_link5_iwy * dv0_cq_link5_wz + 0.0003 * dv0_cq_link5_dwx
-            + c_q6 * dv0_cq_link6_nx - s_q6 * dv0_cq_link6_ny
-            - cq_link5_wz * dv0_cq_link5_iwy + cq_link5_wy * dv0_cq_link5_iwz;
-        let dv0_cq_link5_ny = cq_link5_iwx * dv0_cq_link5_wz
-            - cq_link5_iwz * dv0_cq_link5_wx + 0.0004 * dv0_cq_link5_dwy
-            + s_q6 * dv0_cq_link6_nx + c_q6 * dv0_cq_link6_ny
-            + cq_link5_wz * dv0_cq_link5_iwx - cq_link5_wx * dv0_cq_link5_iwz;
-        let dv0_cq_link5_nz = dv0_cq_link6_nz + cq_link5_iwy * dv0_cq_link5_wx
-            - cq_link5_iwx * dv0_cq_link5_wy + 0.0003 * dv0_cq_link5_dwz
-            - cq_link5_wy * dv0_cq_link5_iwx + cq_link5_wx * dv0_cq_link5_iwy;
-        let dv0_cq_link5_rfx = c_q5 * dv0_cq_link5_fx - s_q5 * dv0_cq_link5_fz;
-        let dv0_cq_link5_rfy = s_q5 * dv0_cq_link5_fx + c_q5 * dv0_cq_link5_fz;
-        let dv0_cq_link5_rfz = -dv0_cq_link5_fy;
-        let dv0_cq_link4_fbx = 0.01558 * cq_link4_wy * dv0_cq_link4_wx
-            + 0.01558 * cq_link4_wx * dv0_cq_link3_wz - 0.01558 * dv0_cq_link4_dwz
-            + 0.82 * dv0_cq_link4_ax;
-        let dv0_cq_link4_fby = 0.82 * dv0_cq_link4_uz
-            - 0.03116 * cq_link4_wx * dv0_cq_link4_wx
-            - 0.03116 * cq_link4_wz * dv0_cq_link4_wz;
-        let dv0_cq_link4_fbz = 0.01558 * cq_link4_wz * dv0_cq_link3_wz
-            + 0.01558 * cq_link4_wy * dv0_cq_link4_wz + 0.01558 * dv0_cq_link4_dwx
-            + 0.82 * dv0_cq_link4_az;
-        let dv0_cq_link4_iwx = 0.0018 * dv0_cq_link4_wx;
-        let dv0_cq_link4_iwy = 0.0013 * dv0_cq_link3_wz;
-        let dv0_cq_link4_iwz = 0.0018 * dv0_cq_link4_wz;
-        let dv0_cq_link4_fx = dv0_cq_link5_rfx + dv0_cq_link4_fbx;
-        let dv0_cq_link4_fy = dv0_cq_link5_rfy + dv0_cq_link4_fby;
-        let dv0_cq_link4_fz = dv0_cq_link5_rfz + dv0_cq_link4_fbz;
-        let dv0_cq_link4_nx = cq_link4_iwz * dv0_cq_link3_wz
-            - cq_link4_iwy * dv0_cq_link4_wz + 0.0018 * dv0_cq_link4_dwx
-            + c_q5 * dv0_cq_link5_nx - s_q5 * dv0_cq_link5_nz + 0.019 * dv0_cq_link4_fbz
-            - cq_link4_wz * dv0_cq_link4_iwy + cq_link4_wy * dv0_cq_link4_iwz;
-        let dv0_cq_link4_ny = 0.0013 * dv0_cq_link3_dwz - cq_link4_iwz * dv0_cq_link4_wx
-            + cq_link4_iwx * dv0_cq_link4_wz + s_q5 * dv0_cq_link5_nx
-            + c_q5 * dv0_cq_link5_nz + cq_link4_wz * dv0_cq_link4_iwx
-            - cq_link4_wx * dv0_cq_link4_iwz;
-        let dv0_cq_link4_nz = cq_link4_iwy * dv0_cq_link4_wx
-            - cq_link4_iwx * dv0_cq_link3_wz + 0.0018 * dv0_cq_link4_dwz
-            - dv0_cq_link5_ny - 0.019 * dv0_cq_link4_fbx - cq_link4_wy * dv0_cq_link4_iwx
-            + cq_link4_wx * dv0_cq_link4_iwy;
-        let dv0_cq_link4_rfx = c_q4 * dv0_cq_link4_fx + s_q4 * dv0_cq_link4_fz;
-        let dv0_cq_link4_rfy = s_q4 * dv0_cq_link4_fx - c_q4 * dv0_cq_link4_fz;
+        // tv0_: Newton-Euler tangents along the rate of q1
+        let tv0_cq_link2_wx = s_q2;
+        let tv0_cq_link2_wy = c_q2;
+        let tv0_cq_link2_dwx = q2_d * tv0_cq_link2_wy;
+        let tv0_cq_link2_dwy = -q2_d * tv0_cq_link2_wx;
+        let tv0_cq_link2_ax = -0.8636 * cq_link2_wy * tv0_cq_link2_wy;
+        let tv0_cq_link2_ay = 0.4318 * cq_link2_wy * tv0_cq_link2_wx
+            + 0.4318 * cq_link2_wx * tv0_cq_link2_wy;
+        let tv0_cq_link2_az = 0.4318 * q2_d * tv0_cq_link2_wx
+            - 0.4318 * tv0_cq_link2_dwy;
+        let tv0_cq_link3_wx = c_q3 * tv0_cq_link2_wx + s_q3 * tv0_cq_link2_wy;
+        let tv0_cq_link3_wz = c_q3 * tv0_cq_link2_wy - s_q3 * tv0_cq_link2_wx;
+        let tv0_cq_link3_dwx = c_q3 * tv0_cq_link2_dwx + s_q3 * tv0_cq_link2_dwy
+            + q3_d * tv0_cq_link3_wz;
+        let tv0_cq_link3_dwz = c_q3 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link2_dwx
+            - q3_d * tv0_cq_link3_wx;
+        let tv0_cq_link3_ax = c_q3 * tv0_cq_link2_ax + s_q3 * tv0_cq_link2_ay
+            - 0.15005 * cq_link3_wy * tv0_cq_link3_wx
+            - 0.0406 * cq_link3_wz * tv0_cq_link3_wz + 0.15005 * tv0_cq_link3_dwz;
+        let tv0_cq_link3_ay = tv0_cq_link3_wx
+            * (0.0203 * cq_link3_wy + 0.3001 * cq_link3_wx) - tv0_cq_link2_az
+            + 0.3001 * cq_link3_wz * tv0_cq_link3_wz + 0.0203 * tv0_cq_link3_dwz;
+        let tv0_cq_link3_az = c_q3 * tv0_cq_link2_ay - s_q3 * tv0_cq_link2_ax
+            + 0.0203 * cq_link3_wz * tv0_cq_link3_wx
+            + tv0_cq_link3_wz * (0.0203 * cq_link3_wx - 0.15005 * cq_link3_wy)
+            - 0.15005 * tv0_cq_link3_dwx;
+        let tv0_cq_link4_wx = c_q4 * tv0_cq_link3_wx;
+        let tv0_cq_link4_wz = s_q4 * tv0_cq_link3_wx;
+        let tv0_cq_link4_dwx = c_q4 * tv0_cq_link3_dwx - q4_d * tv0_cq_link4_wz;
+        let tv0_cq_link4_dwz = s_q4 * tv0_cq_link3_dwx + q4_d * tv0_cq_link4_wx;
+        let tv0_cq_link4_ux = tv0_cq_link3_ax + 0.4318 * cq_link3_wz * tv0_cq_link3_wx
+            + 0.4318 * cq_link3_wx * tv0_cq_link3_wz;
+        let tv0_cq_link4_uy = tv0_cq_link3_ay + 0.4318 * cq_link3_wy * tv0_cq_link3_wz
+            - 0.4318 * tv0_cq_link3_dwx;
+        let tv0_cq_link4_uz = tv0_cq_link3_az - 0.8636 * cq_link3_wx * tv0_cq_link3_wx;
+        let tv0_cq_link4_ax = c_q4 * tv0_cq_link4_ux + s_q4 * tv0_cq_link4_uy;
+        let tv0_cq_link4_az = s_q4 * tv0_cq_link4_ux - c_q4 * tv0_cq_link4_uy;
+        let tv0_cq_link5_wx = c_q5 * tv0_cq_link4_wx + s_q5 * tv0_cq_link3_wz;
+        let tv0_cq_link5_wy = -tv0_cq_link4_wz;
+        let tv0_cq_link5_wz = c_q5 * tv0_cq_link3_wz - s_q5 * tv0_cq_link4_wx;
+        let tv0_cq_link5_dwx = s_q5 * tv0_cq_link3_dwz + c_q5 * tv0_cq_link4_dwx
+            + q5_d * tv0_cq_link5_wz;
+        let tv0_cq_link5_dwy = -tv0_cq_link4_dwz;
+        let tv0_cq_link5_dwz = c_q5 * tv0_cq_link3_dwz - s_q5 * tv0_cq_link4_dwx
+            - q5_d * tv0_cq_link5_wx;
+        let tv0_cq_link5_ax = s_q5 * tv0_cq_link4_uz + c_q5 * tv0_cq_link4_ax;
+        let tv0_cq_link5_ay = -tv0_cq_link4_az;
+        let tv0_cq_link5_az = c_q5 * tv0_cq_link4_uz - s_q5 * tv0_cq_link4_ax;
+        let tv0_cq_link6_wx = c_q6 * tv0_cq_link5_wx + s_q6 * tv0_cq_link5_wy;
+        let tv0_cq_link6_wy = c_q6 * tv0_cq_link5_wy - s_q6 * tv0_cq_link5_wx;
+        let tv0_cq_link6_dwx = c_q6 * tv0_cq_link5_dwx + s_q6 * tv0_cq_link5_dwy
+            + q6_d * tv0_cq_link6_wy;
+        let tv0_cq_link6_dwy = c_q6 * tv0_cq_link5_dwy - s_q6 * tv0_cq_link5_dwx
+            - q6_d * tv0_cq_link6_wx;
+        let tv0_cq_link6_ax = c_q6 * tv0_cq_link5_ax + s_q6 * tv0_cq_link5_ay;
+        let tv0_cq_link6_ay = c_q6 * tv0_cq_link5_ay - s_q6 * tv0_cq_link5_ax;
+        let tv0_cq_link6_fbx = 0.00288 * cq_link6_wz * tv0_cq_link6_wx
+            + 0.00288 * cq_link6_wx * tv0_cq_link5_wz + 0.00288 * tv0_cq_link6_dwy
+            + 0.09 * tv0_cq_link6_ax;
+        let tv0_cq_link6_fby = 0.00288 * cq_link6_wz * tv0_cq_link6_wy
+            + 0.00288 * cq_link6_wy * tv0_cq_link5_wz - 0.00288 * tv0_cq_link6_dwx
+            + 0.09 * tv0_cq_link6_ay;
+        let tv0_cq_link6_fbz = 0.09 * tv0_cq_link5_az
+            - 0.00576 * cq_link6_wx * tv0_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv0_cq_link6_wy;
+        let tv0_cq_link6_iwx = 0.00015 * tv0_cq_link6_wx;
+        let tv0_cq_link6_iwy = 0.00015 * tv0_cq_link6_wy;
+        let tv0_cq_link6_iwz = 4e-5 * tv0_cq_link5_wz;
+        let tv0_cq_link6_nx = cq_link6_iwz * tv0_cq_link6_wy
+            - cq_link6_iwy * tv0_cq_link5_wz + 0.00015 * tv0_cq_link6_dwx
+            - 0.032 * tv0_cq_link6_fby - cq_link6_wz * tv0_cq_link6_iwy
+            + cq_link6_wy * tv0_cq_link6_iwz;
+        let tv0_cq_link6_ny = cq_link6_iwx * tv0_cq_link5_wz
+            - cq_link6_iwz * tv0_cq_link6_wx + 0.00015 * tv0_cq_link6_dwy
+            + 0.032 * tv0_cq_link6_fbx + cq_link6_wz * tv0_cq_link6_iwx
+            - cq_link6_wx * tv0_cq_link6_iwz;
+        let tv0_cq_link6_nz = 4e-5 * tv0_cq_link5_dwz + cq_link6_iwy * tv0_cq_link6_wx
+            - cq_link6_iwx * tv0_cq_link6_wy - cq_link6_wy * tv0_cq_link6_iwx
+            + cq_link6_wx * tv0_cq_link6_iwy;
+        let tv0_cq_link6_rfx = c_q6 * tv0_cq_link6_fbx - s_q6 * tv0_cq_link6_fby;
+        let tv0_cq_link6_rfy = s_q6 * tv0_cq_link6_fbx + c_q6 * tv0_cq_link6_fby;
+        let tv0_cq_link5_fbx = 0.34 * tv0_cq_link5_ax;
+        let tv0_cq_link5_fby = 0.34 * tv0_cq_link5_ay;
+        let tv0_cq_link5_fbz = 0.34 * tv0_cq_link5_az;
+        let tv0_cq_link5_iwx = 0.0003 * tv0_cq_link5_wx;
+        let tv0_cq_link5_iwy = 0.0004 * tv0_cq_link5_wy;
+        let tv0_cq_link5_iwz = 0.0003 * tv0_cq_link5_wz;
+        let tv0_cq_link5_fx = tv0_cq_link6_rfx + tv0_cq_link5_fbx;
+        let tv0_cq_link5_fy = tv0_cq_link6_rfy + tv0_cq_link5_fby;
+        let tv0_cq_link5_fz = tv0_cq_link6_fbz + tv0_cq_link5_fbz;
+        let tv0_cq_link5_nx = cq_link5_iwz * tv0_cq_link5_wy
+            - cq_link5_iwy * tv0_cq_link5_wz + 0.0003 * tv0_cq_link5_dwx
+            + c_q6 * tv0_cq_link6_nx - s_q6 * tv0_cq_link6_ny
+            - cq_link5_wz * tv0_cq_link5_iwy + cq_link5_wy * tv0_cq_link5_iwz;
+        let tv0_cq_link5_ny = cq_link5_iwx * tv0_cq_link5_wz
+            - cq_link5_iwz * tv0_cq_link5_wx + 0.0004 * tv0_cq_link5_dwy
+            + s_q6 * tv0_cq_link6_nx + c_q6 * tv0_cq_link6_ny
+            + cq_link5_wz * tv0_cq_link5_iwx - cq_link5_wx * tv0_cq_link5_iwz;
+        let tv0_cq_link5_nz = tv0_cq_link6_nz + cq_link5_iwy * tv0_cq_link5_wx
+            - cq_link5_iwx * tv0_cq_link5_wy + 0.0003 * tv0_cq_link5_dwz
+            - cq_link5_wy * tv0_cq_link5_iwx + cq_link5_wx * tv0_cq_link5_iwy;
+        let tv0_cq_link5_rfx = c_q5 * tv0_cq_link5_fx - s_q5 * tv0_cq_link5_fz;
+        let tv0_cq_link5_rfy = s_q5 * tv0_cq_link5_fx + c_q5 * tv0_cq_link5_fz;
+        let tv0_cq_link5_rfz = -tv0_cq_link5_fy;
+        let tv0_cq_link4_fbx = 0.01558 * cq_link4_wy * tv0_cq_link4_wx
+            + 0.01558 * cq_link4_wx * tv0_cq_link3_wz - 0.01558 * tv0_cq_link4_dwz
+            + 0.82 * tv0_cq_link4_ax;
+        let tv0_cq_link4_fby = 0.82 * tv0_cq_link4_uz
+            - 0.03116 * cq_link4_wx * tv0_cq_link4_wx
+            - 0.03116 * cq_link4_wz * tv0_cq_link4_wz;
+        let tv0_cq_link4_fbz = 0.01558 * cq_link4_wz * tv0_cq_link3_wz
+            + 0.01558 * cq_link4_wy * tv0_cq_link4_wz + 0.01558 * tv0_cq_link4_dwx
+            + 0.82 * tv0_cq_link4_az;
+        let tv0_cq_link4_iwx = 0.0018 * tv0_cq_link4_wx;
+        let tv0_cq_link4_iwy = 0.0013 * tv0_cq_link3_wz;
+        let tv0_cq_link4_iwz = 0.0018 * tv0_cq_link4_wz;
+        let tv0_cq_link4_fx = tv0_cq_link5_rfx + tv0_cq_link4_fbx;
+        let tv0_cq_link4_fy = tv0_cq_link5_rfy + tv0_cq_link4_fby;
+        let tv0_cq_link4_fz = tv0_cq_link5_rfz + tv0_cq_link4_fbz;
+        let tv0_cq_link4_nx = cq_link4_iwz * tv0_cq_link3_wz
+            - cq_link4_iwy * tv0_cq_link4_wz + 0.0018 * tv0_cq_link4_dwx
+            + c_q5 * tv0_cq_link5_nx - s_q5 * tv0_cq_link5_nz + 0.019 * tv0_cq_link4_fbz
+            - cq_link4_wz * tv0_cq_link4_iwy + cq_link4_wy * tv0_cq_link4_iwz;
+        let tv0_cq_link4_ny = 0.0013 * tv0_cq_link3_dwz - cq_link4_iwz * tv0_cq_link4_wx
+            + cq_link4_iwx * tv0_cq_link4_wz + s_q5 * tv0_cq_link5_nx
+            + c_q5 * tv0_cq_link5_nz + cq_link4_wz * tv0_cq_link4_iwx
+            - cq_link4_wx * tv0_cq_link4_iwz;
+        let tv0_cq_link4_nz = cq_link4_iwy * tv0_cq_link4_wx
+            - cq_link4_iwx * tv0_cq_link3_wz + 0.0018 * tv0_cq_link4_dwz
+            - tv0_cq_link5_ny - 0.019 * tv0_cq_link4_fbx - cq_link4_wy * tv0_cq_link4_iwx
+            + cq_link4_wx * tv0_cq_link4_iwy;
+        let tv0_cq_link4_rfx = c_q4 * tv0_cq_link4_fx + s_q4 * tv0_cq_link4_fz;
+        let tv0_cq_link4_rfy = s_q4 * tv0_cq_link4_fx - c_q4 * tv0_cq_link4_fz;
         let s35_t0 = -0.06768 * cq_link3_wy;
-        let dv0_cq_link3_fbx = dv0_cq_link3_wx * (s35_t0 + 0.336 * cq_link3_wz)
-            + dv0_cq_link3_wz * (0.19488 * cq_link3_wz + 0.336 * cq_link3_wx)
-            + 0.06768 * dv0_cq_link3_dwz + 4.8 * dv0_cq_link3_ax;
-        let dv0_cq_link3_fby = dv0_cq_link3_wx
+        let tv0_cq_link3_fbx = tv0_cq_link3_wx * (s35_t0 + 0.336 * cq_link3_wz)
+            + tv0_cq_link3_wz * (0.19488 * cq_link3_wz + 0.336 * cq_link3_wx)
+            + 0.06768 * tv0_cq_link3_dwz + 4.8 * tv0_cq_link3_ax;
+        let tv0_cq_link3_fby = tv0_cq_link3_wx
             * (0.13536 * cq_link3_wx - 0.09744 * cq_link3_wy)
-            + dv0_cq_link3_wz * (0.336 * cq_link3_wy + 0.13536 * cq_link3_wz)
-            - 0.336 * dv0_cq_link3_dwx - 0.09744 * dv0_cq_link3_dwz
-            + 4.8 * dv0_cq_link3_ay;
-        let dv0_cq_link3_fbz = dv0_cq_link3_wx
+            + tv0_cq_link3_wz * (0.336 * cq_link3_wy + 0.13536 * cq_link3_wz)
+            - 0.336 * tv0_cq_link3_dwx - 0.09744 * tv0_cq_link3_dwz
+            + 4.8 * tv0_cq_link3_ay;
+        let tv0_cq_link3_fbz = tv0_cq_link3_wx
             * (-0.09744 * cq_link3_wz - 0.672 * cq_link3_wx)
-            + dv0_cq_link3_wz * (s35_t0 - 0.09744 * cq_link3_wx)
-            - 0.06768 * dv0_cq_link3_dwx + 4.8 * dv0_cq_link3_az;
-        let dv0_cq_link3_iwx = 0.066 * dv0_cq_link3_wx;
-        let dv0_cq_link3_iwz = 0.0125 * dv0_cq_link3_wz;
-        let dv0_cq_link3_fx = dv0_cq_link4_rfx + dv0_cq_link3_fbx;
-        let dv0_cq_link3_fy = dv0_cq_link4_rfy + dv0_cq_link3_fby;
-        let dv0_cq_link3_fz = dv0_cq_link4_fy + dv0_cq_link3_fbz;
-        let dv0_cq_link3_nx = 0.066 * dv0_cq_link3_dwx - cq_link3_iwy * dv0_cq_link3_wz
-            + c_q4 * dv0_cq_link4_nx + s_q4 * dv0_cq_link4_nz - 0.4318 * dv0_cq_link4_rfy
-            - 0.07 * dv0_cq_link3_fby - 0.0141 * dv0_cq_link3_fbz
-            + cq_link3_wy * dv0_cq_link3_iwz;
-        let dv0_cq_link3_ny = cq_link3_iwx * dv0_cq_link3_wz
-            - cq_link3_iwz * dv0_cq_link3_wx + s_q4 * dv0_cq_link4_nx
-            - c_q4 * dv0_cq_link4_nz + 0.4318 * dv0_cq_link4_rfx
-            + 0.07 * dv0_cq_link3_fbx + 0.0203 * dv0_cq_link3_fbz
-            + cq_link3_wz * dv0_cq_link3_iwx - cq_link3_wx * dv0_cq_link3_iwz;
-        let dv0_cq_link3_nz = dv0_cq_link4_ny + cq_link3_iwy * dv0_cq_link3_wx
-            + 0.0125 * dv0_cq_link3_dwz + 0.0141 * dv0_cq_link3_fbx
-            - 0.0203 * dv0_cq_link3_fby - cq_link3_wy * dv0_cq_link3_iwx;
-        let dv0_cq_link3_rfy = s_q3 * dv0_cq_link3_fx + c_q3 * dv0_cq_link3_fz;
-        let dv0_cq_link3_rfz = -dv0_cq_link3_fy;
-        let dv0_cq_link3_mx = dv0_cq_link3_nx - 0.15005 * dv0_cq_link3_fz;
-        let dv0_cq_link3_my = dv0_cq_link3_ny - 0.0203 * dv0_cq_link3_fz;
-        let dv0_cq_link3_mz = dv0_cq_link3_nz + 0.15005 * dv0_cq_link3_fx
-            + 0.0203 * dv0_cq_link3_fy;
+            + tv0_cq_link3_wz * (s35_t0 - 0.09744 * cq_link3_wx)
+            - 0.06768 * tv0_cq_link3_dwx + 4.8 * tv0_cq_link3_az;
+        let tv0_cq_link3_iwx = 0.066 * tv0_cq_link3_wx;
+        let tv0_cq_link3_iwz = 0.0125 * tv0_cq_link3_wz;
+        let tv0_cq_link3_fx = tv0_cq_link4_rfx + tv0_cq_link3_fbx;
+        let tv0_cq_link3_fy = tv0_cq_link4_rfy + tv0_cq_link3_fby;
+        let tv0_cq_link3_fz = tv0_cq_link4_fy + tv0_cq_link3_fbz;
+        let tv0_cq_link3_nx = 0.066 * tv0_cq_link3_dwx - cq_link3_iwy * tv0_cq_link3_wz
+            + c_q4 * tv0_cq_link4_nx + s_q4 * tv0_cq_link4_nz - 0.4318 * tv0_cq_link4_rfy
+            - 0.07 * tv0_cq_link3_fby - 0.0141 * tv0_cq_link3_fbz
+            + cq_link3_wy * tv0_cq_link3_iwz;
+        let tv0_cq_link3_ny = cq_link3_iwx * tv0_cq_link3_wz
+            - cq_link3_iwz * tv0_cq_link3_wx + s_q4 * tv0_cq_link4_nx
+            - c_q4 * tv0_cq_link4_nz + 0.4318 * tv0_cq_link4_rfx
+            + 0.07 * tv0_cq_link3_fbx + 0.0203 * tv0_cq_link3_fbz
+            + cq_link3_wz * tv0_cq_link3_iwx - cq_link3_wx * tv0_cq_link3_iwz;
+        let tv0_cq_link3_nz = tv0_cq_link4_ny + cq_link3_iwy * tv0_cq_link3_wx
+            + 0.0125 * tv0_cq_link3_dwz + 0.0141 * tv0_cq_link3_fbx
+            - 0.0203 * tv0_cq_link3_fby - cq_link3_wy * tv0_cq_link3_iwx;
+        let tv0_cq_link3_rfy = s_q3 * tv0_cq_link3_fx + c_q3 * tv0_cq_link3_fz;
+        let tv0_cq_link3_rfz = -tv0_cq_link3_fy;
+        let tv0_cq_link3_mx = tv0_cq_link3_nx - 0.15005 * tv0_cq_link3_fz;
+        let tv0_cq_link3_my = tv0_cq_link3_ny - 0.0203 * tv0_cq_link3_fz;
+        let tv0_cq_link3_mz = tv0_cq_link3_nz + 0.15005 * tv0_cq_link3_fx
+            + 0.0203 * tv0_cq_link3_fy;
         let s39_t0 = 3.9585 * q2_d;
-        let dv0_cq_link2_fbx = dv0_cq_link2_wx * (s39_t0 + 0.1044 * cq_link2_wy)
-            + dv0_cq_link2_wy * (0.1044 * cq_link2_wx + 12.66024 * cq_link2_wy)
-            + 3.9585 * dv0_cq_link2_dwy + 17.4 * dv0_cq_link2_ax;
-        let dv0_cq_link2_fby = dv0_cq_link2_wx
+        let tv0_cq_link2_fbx = tv0_cq_link2_wx * (s39_t0 + 0.1044 * cq_link2_wy)
+            + tv0_cq_link2_wy * (0.1044 * cq_link2_wx + 12.66024 * cq_link2_wy)
+            + 3.9585 * tv0_cq_link2_dwy + 17.4 * tv0_cq_link2_ax;
+        let tv0_cq_link2_fby = tv0_cq_link2_wx
             * (-6.33012 * cq_link2_wy - 0.2088 * cq_link2_wx)
-            + dv0_cq_link2_wy * (s39_t0 - 6.33012 * cq_link2_wx)
-            - 3.9585 * dv0_cq_link2_dwx + 17.4 * dv0_cq_link2_ay;
-        let dv0_cq_link2_fbz = dv0_cq_link2_wx * (-6.33012 * q2_d - 7.917 * cq_link2_wx)
-            + dv0_cq_link2_wy * (0.1044 * q2_d - 7.917 * cq_link2_wy)
-            + 0.1044 * dv0_cq_link2_dwx + 6.33012 * dv0_cq_link2_dwy
-            + 17.4 * dv0_cq_link2_az;
-        let dv0_cq_link2_iwx = 0.13 * dv0_cq_link2_wx;
-        let dv0_cq_link2_iwy = 0.524 * dv0_cq_link2_wy;
-        let dv0_cq_link2_fy = dv0_cq_link3_rfy + dv0_cq_link2_fby;
-        let dv0_cq_link2_fz = dv0_cq_link3_rfz + dv0_cq_link2_fbz;
-        let dv0_cq_link2_nx = cq_link2_iwz * dv0_cq_link2_wy + 0.13 * dv0_cq_link2_dwx
-            + c_q3 * dv0_cq_link3_mx - s_q3 * dv0_cq_link3_mz - 0.2275 * dv0_cq_link2_fby
-            + 0.006 * dv0_cq_link2_fbz - q2_d * dv0_cq_link2_iwy;
-        let dv0_cq_link2_ny = 0.524 * dv0_cq_link2_dwy - cq_link2_iwz * dv0_cq_link2_wx
-            + s_q3 * dv0_cq_link3_mx + c_q3 * dv0_cq_link3_mz + 0.2275 * dv0_cq_link2_fbx
-            + 0.3638 * dv0_cq_link2_fbz + q2_d * dv0_cq_link2_iwx;
-        let dv0_cq_link2_nz = cq_link2_iwy * dv0_cq_link2_wx
-            - cq_link2_iwx * dv0_cq_link2_wy - dv0_cq_link3_my - 0.006 * dv0_cq_link2_fbx
-            - 0.3638 * dv0_cq_link2_fby - cq_link2_wy * dv0_cq_link2_iwx
-            + cq_link2_wx * dv0_cq_link2_iwy;
-        let dv0_cq_link2_my = dv0_cq_link2_ny - 0.4318 * dv0_cq_link2_fz;
-        let dv0_cq_link1_ny = s_q2 * dv0_cq_link2_nx + c_q2 * dv0_cq_link2_my;
-        let dv1_cq_link2_dwy = -cq_link2_wx;
-        let dv1_cq_link2_ax = -0.8636 * q2_d;
-        let dv1_cq_link2_az = 0.4318 * cq_link2_wx - 0.4318 * dv1_cq_link2_dwy;
-        let dv1_cq_link3_dwx = c_q3 * cq_link2_wy + s_q3 * dv1_cq_link2_dwy;
-        let dv1_cq_link3_dwz = c_q3 * dv1_cq_link2_dwy - s_q3 * cq_link2_wy;
-        let dv1_cq_link3_ax = c_q3 * dv1_cq_link2_ax + 0.15005 * dv1_cq_link3_dwz
+            + tv0_cq_link2_wy * (s39_t0 - 6.33012 * cq_link2_wx)
+            - 3.9585 * tv0_cq_link2_dwx + 17.4 * tv0_cq_link2_ay;
+        let tv0_cq_link2_fbz = tv0_cq_link2_wx * (-6.33012 * q2_d - 7.917 * cq_link2_wx)
+            + tv0_cq_link2_wy * (0.1044 * q2_d - 7.917 * cq_link2_wy)
+            + 0.1044 * tv0_cq_link2_dwx + 6.33012 * tv0_cq_link2_dwy
+            + 17.4 * tv0_cq_link2_az;
+        let tv0_cq_link2_iwx = 0.13 * tv0_cq_link2_wx;
+        let tv0_cq_link2_iwy = 0.524 * tv0_cq_link2_wy;
+        let tv0_cq_link2_fy = tv0_cq_link3_rfy + tv0_cq_link2_fby;
+        let tv0_cq_link2_fz = tv0_cq_link3_rfz + tv0_cq_link2_fbz;
+        let tv0_cq_link2_nx = cq_link2_iwz * tv0_cq_link2_wy + 0.13 * tv0_cq_link2_dwx
+            + c_q3 * tv0_cq_link3_mx - s_q3 * tv0_cq_link3_mz - 0.2275 * tv0_cq_link2_fby
+            + 0.006 * tv0_cq_link2_fbz - q2_d * tv0_cq_link2_iwy;
+        let tv0_cq_link2_ny = 0.524 * tv0_cq_link2_dwy - cq_link2_iwz * tv0_cq_link2_wx
+            + s_q3 * tv0_cq_link3_mx + c_q3 * tv0_cq_link3_mz + 0.2275 * tv0_cq_link2_fbx
+            + 0.3638 * tv0_cq_link2_fbz + q2_d * tv0_cq_link2_iwx;
+        let tv0_cq_link2_nz = cq_link2_iwy * tv0_cq_link2_wx
+            - cq_link2_iwx * tv0_cq_link2_wy - tv0_cq_link3_my - 0.006 * tv0_cq_link2_fbx
+            - 0.3638 * tv0_cq_link2_fby - cq_link2_wy * tv0_cq_link2_iwx
+            + cq_link2_wx * tv0_cq_link2_iwy;
+        let tv0_cq_link2_my = tv0_cq_link2_ny - 0.4318 * tv0_cq_link2_fz;
+        let tv0_cq_link1_ny = s_q2 * tv0_cq_link2_nx + c_q2 * tv0_cq_link2_my;
+        // tv1_: Newton-Euler tangents along the rate of q2
+        let tv1_cq_link2_dwy = -cq_link2_wx;
+        let tv1_cq_link2_ax = -0.8636 * q2_d;
+        let tv1_cq_link2_az = 0.4318 * cq_link2_wx - 0.4318 * tv1_cq_link2_dwy;
+        let tv1_cq_link3_dwx = c_q3 * cq_link2_wy + s_q3 * tv1_cq_link2_dwy;
+        let tv1_cq_link3_dwz = c_q3 * tv1_cq_link2_dwy - s_q3 * cq_link2_wy;
+        let tv1_cq_link3_ax = c_q3 * tv1_cq_link2_ax + 0.15005 * tv1_cq_link3_dwz
             + 0.0406 * cq_link3_wy + 0.15005 * cq_link3_wx;
-        let dv1_cq_link3_ay = 0.0203 * dv1_cq_link3_dwz - dv1_cq_link2_az
+        let tv1_cq_link3_ay = 0.0203 * tv1_cq_link3_dwz - tv1_cq_link2_az
             - 0.0203 * cq_link3_wx;
-        let dv1_cq_link3_az = 0.15005 * cq_link3_wz - s_q3 * dv1_cq_link2_ax
-            - 0.15005 * dv1_cq_link3_dwx;
-        let dv1_cq_link4_wx = -s_q4;
-        let dv1_cq_link4_wz = c_q4;
-        let dv1_cq_link4_dwx = c_q4 * dv1_cq_link3_dwx - q4_d * dv1_cq_link4_wz;
-        let dv1_cq_link4_dwz = s_q4 * dv1_cq_link3_dwx + q4_d * dv1_cq_link4_wx;
-        let dv1_cq_link4_uy = dv1_cq_link3_ay - 0.4318 * cq_link3_wz
-            - 0.4318 * dv1_cq_link3_dwx;
-        let dv1_cq_link4_uz = dv1_cq_link3_az + 0.8636 * cq_link3_wy;
-        let dv1_cq_link4_ax = c_q4 * dv1_cq_link3_ax + s_q4 * dv1_cq_link4_uy;
-        let dv1_cq_link4_az = s_q4 * dv1_cq_link3_ax - c_q4 * dv1_cq_link4_uy;
-        let dv1_cq_link5_wx = c_q5 * dv1_cq_link4_wx;
-        let dv1_cq_link5_wy = -dv1_cq_link4_wz;
-        let dv1_cq_link5_wz = -s_q5 * dv1_cq_link4_wx;
-        let dv1_cq_link5_dwx = s_q5 * dv1_cq_link3_dwz + c_q5 * dv1_cq_link4_dwx
-            + q5_d * dv1_cq_link5_wz;
-        let dv1_cq_link5_dwy = -dv1_cq_link4_dwz;
-        let dv1_cq_link5_dwz = c_q5 * dv1_cq_link3_dwz - s_q5 * dv1_cq_link4_dwx
-            - q5_d * dv1_cq_link5_wx;
-        let dv1_cq_link5_ax = s_q5 * dv1_cq_link4_uz + c_q5 * dv1_cq_link4_ax;
-        let dv1_cq_link5_ay = -dv1_cq_link4_az;
-        let dv1_cq_link5_az = c_q5 * dv1_cq_link4_uz - s_q5 * dv1_cq_link4_ax;
-        let dv1_cq_link6_wx = c_q6 * dv1_cq_link5_wx + s_q6 * dv1_cq_link5_wy;
-        let dv1_cq_link6_wy = c_q6 * dv1_cq_link5_wy - s_q6 * dv1_cq_link5_wx;
-        let dv1_cq_link6_dwx = c_q6 * dv1_cq_link5_dwx + s_q6 * dv1_cq_link5_dwy
-            + q6_d * dv1_cq_link6_wy;
-        let dv1_cq_link6_dwy = c_q6 * dv1_cq_link5_dwy - s_q6 * dv1_cq_link5_dwx
-            - q6_d * dv1_cq_link6_wx;
-        let dv1_cq_link6_ax = c_q6 * dv1_cq_link5_ax + s_q6 * dv1_cq_link5_ay;
-        let dv1_cq_link6_ay = c_q6 * dv1_cq_link5_ay - s_q6 * dv1_cq_link5_ax;
-        let dv1_cq_link6_fbx = 0.00288 * cq_link6_wz * dv1_cq_link6_wx
-            + 0.00288 * cq_link6_wx * dv1_cq_link5_wz + 0.00288 * dv1_cq_link6_dwy
-            + 0.09 * dv1_cq_link6_ax;
-        let dv1_cq_link6_fby = 0.00288 * cq_link6_wz * dv1_cq_link6_wy
-            + 0.00288 * cq_link6_wy * dv1_cq_link5_wz - 0.00288 * dv1_cq_link6_dwx
-            + 0.09 * dv1_cq_link6_ay;
-        let dv1_cq_link6_fbz = 0.09 * dv1_cq_link5_az
-            - 0.00576 * cq_link6_wx * dv1_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv1_cq_link6_wy;
-        let dv1_cq_link6_iwx = 0.00015 * dv1_cq_link6_wx;
-        let dv1_cq_link6_iwy = 0.00015 * dv1_cq_link6_wy;
-        let dv1_cq_link6_iwz = 4e-5 * dv1_cq_link5_wz;
-        let dv1_cq_link6_nx = cq_link6_iwz * dv1_cq_link6_wy
-            - cq_link6_iwy * dv1_cq_link5_wz + 0.00015 * dv1_cq_link6_dwx
-            - 0.032 * dv1_cq_link6_fby - cq_link6_wz * dv1_cq_link6_iwy
-            + cq_link6_wy * dv1_cq_link6_iwz;
-        let dv1_cq_link6_ny = cq_link6_iwx * dv1_cq_link5_wz
-            - cq_link6_iwz * dv1_cq_link6_wx + 0.00015 * dv1_cq_link6_dwy
-            + 0.032 * dv1_cq_link6_fbx + cq_link6_wz * dv1_cq_link6_iwx
-            - cq_link6_wx * dv1_cq_link6_iwz;
-        let dv1_cq_link6_nz = 4e-5 * dv1_cq_link5_dwz + cq_link6_iwy * dv1_cq_link6_wx
-            - cq_link6_iwx * dv1_cq_link6_wy - cq_link6_wy * dv1_cq_link6_iwx
-            + cq_link6_wx * dv1_cq_link6_iwy;
-        let dv1_cq_link6_rfx = c_q6 * dv1_cq_link6_fbx - s_q6 * dv1_cq_link6_fby;
-        let dv1_cq_link6_rfy = s_q6 * dv1_cq_link6_fbx + c_q6 * dv1_cq_link6_fby;
-        let dv1_cq_link5_fbx = 0.34 * dv1_cq_link5_ax;
-        let dv1_cq_link5_fby = 0.34 * dv1_cq_link5_ay;
-        let dv1_cq_link5_fbz = 0.34 * dv1_cq_link5_az;
-        let dv1_cq_link5_iwx = 0.0003 * dv1_cq_link5_wx;
-        let dv1_cq_link5_iwy = 0.0004 * dv1_cq_link5_wy;
-        let dv1_cq_link5_iwz = 0.0003 * dv1_cq_link5_wz;
-        let dv1_cq_link5_fx = dv1_cq_link6_rfx + dv1_cq_link5_fbx;
-        let dv1_cq_link5_fy = dv1_cq_link6_rfy + dv1_cq_link5_fby;
-        let dv1_cq_link5_fz = dv1_cq_link6_fbz + dv1_cq_link5_fbz;
-        let dv1_cq_link5_nx = cq_link5_iwz * dv1_cq_link5_wy
-            - cq_link5_iwy * dv1_cq_link5_wz + 0.0003 * dv1_cq_link5_dwx
-            + c_q6 * dv1_cq_link6_nx - s_q6 * dv1_cq_link6_ny
-            - cq_link5_wz * dv1_cq_link5_iwy + cq_link5_wy * dv1_cq_link5_iwz;
-        let dv1_cq_link5_ny = cq_link5_iwx * dv1_cq_link5_wz
-            - cq_link5_iwz * dv1_cq_link5_wx + 0.0004 * dv1_cq_link5_dwy
-            + s_q6 * dv1_cq_link6_nx + c_q6 * dv1_cq_link6_ny
-            + cq_link5_wz * dv1_cq_link5_iwx - cq_link5_wx * dv1_cq_link5_iwz;
-        let dv1_cq_link5_nz = dv1_cq_link6_nz + cq_link5_iwy * dv1_cq_link5_wx
-            - cq_link5_iwx * dv1_cq_link5_wy + 0.0003 * dv1_cq_link5_dwz
-            - cq_link5_wy * dv1_cq_link5_iwx + cq_link5_wx * dv1_cq_link5_iwy;
-        let dv1_cq_link5_rfx = c_q5 * dv1_cq_link5_fx - s_q5 * dv1_cq_link5_fz;
-        let dv1_cq_link5_rfy = s_q5 * dv1_cq_link5_fx + c_q5 * dv1_cq_link5_fz;
-        let dv1_cq_link5_rfz = -dv1_cq_link5_fy;
-        let dv1_cq_link4_fbx = 0.01558 * cq_link4_wy * dv1_cq_link4_wx
-            - 0.01558 * dv1_cq_link4_dwz + 0.82 * dv1_cq_link4_ax;
-        let dv1_cq_link4_fby = 0.82 * dv1_cq_link4_uz
-            - 0.03116 * cq_link4_wx * dv1_cq_link4_wx
-            - 0.03116 * cq_link4_wz * dv1_cq_link4_wz;
-        let dv1_cq_link4_fbz = 0.01558 * cq_link4_wy * dv1_cq_link4_wz
-            + 0.01558 * dv1_cq_link4_dwx + 0.82 * dv1_cq_link4_az;
-        let dv1_cq_link4_iwx = 0.0018 * dv1_cq_link4_wx;
-        let dv1_cq_link4_iwz = 0.0018 * dv1_cq_link4_wz;
-        let dv1_cq_link4_fx = dv1_cq_link5_rfx + dv1_cq_link4_fbx;
-        let dv1_cq_link4_fy = dv1_cq_link5_rfy + dv1_cq_link4_fby;
-        let dv1_cq_link4_fz = dv1_cq_link5_rfz + dv1_cq_link4_fbz;
-        let dv1_cq_link4_nx = 0.0018 * dv1_cq_link4_dwx - cq_link4_iwy * dv1_cq_link4_wz
-            + c_q5 * dv1_cq_link5_nx - s_q5 * dv1_cq_link5_nz + 0.019 * dv1_cq_link4_fbz
-            + cq_link4_wy * dv1_cq_link4_iwz;
-        let dv1_cq_link4_ny = 0.0013 * dv1_cq_link3_dwz - cq_link4_iwz * dv1_cq_link4_wx
-            + cq_link4_iwx * dv1_cq_link4_wz + s_q5 * dv1_cq_link5_nx
-            + c_q5 * dv1_cq_link5_nz + cq_link4_wz * dv1_cq_link4_iwx
-            - cq_link4_wx * dv1_cq_link4_iwz;
-        let dv1_cq_link4_nz = cq_link4_iwy * dv1_cq_link4_wx + 0.0018 * dv1_cq_link4_dwz
-            - dv1_cq_link5_ny - 0.019 * dv1_cq_link4_fbx
-            - cq_link4_wy * dv1_cq_link4_iwx;
-        let dv1_cq_link4_rfx = c_q4 * dv1_cq_link4_fx + s_q4 * dv1_cq_link4_fz;
-        let dv1_cq_link4_rfy = s_q4 * dv1_cq_link4_fx - c_q4 * dv1_cq_link4_fz;
-        let dv1_cq_link3_fbx = 0.06768 * dv1_cq_link3_dwz + 4.8 * dv1_cq_link3_ax
+        let tv1_cq_link3_az = 0.15005 * cq_link3_wz - s_q3 * tv1_cq_link2_ax
+            - 0.15005 * tv1_cq_link3_dwx;
+        let tv1_cq_link4_wx = -s_q4;
+        let tv1_cq_link4_wz = c_q4;
+        let tv1_cq_link4_dwx = c_q4 * tv1_cq_link3_dwx - q4_d * tv1_cq_link4_wz;
+        let tv1_cq_link4_dwz = s_q4 * tv1_cq_link3_dwx + q4_d * tv1_cq_link4_wx;
+        let tv1_cq_link4_uy = tv1_cq_link3_ay - 0.4318 * cq_link3_wz
+            - 0.4318 * tv1_cq_link3_dwx;
+        let tv1_cq_link4_uz = tv1_cq_link3_az + 0.8636 * cq_link3_wy;
+        let tv1_cq_link4_ax = c_q4 * tv1_cq_link3_ax + s_q4 * tv1_cq_link4_uy;
+        let tv1_cq_link4_az = s_q4 * tv1_cq_link3_ax - c_q4 * tv1_cq_link4_uy;
+        let tv1_cq_link5_wx = c_q5 * tv1_cq_link4_wx;
+        let tv1_cq_link5_wy = -tv1_cq_link4_wz;
+        let tv1_cq_link5_wz = -s_q5 * tv1_cq_link4_wx;
+        let tv1_cq_link5_dwx = s_q5 * tv1_cq_link3_dwz + c_q5 * tv1_cq_link4_dwx
+            + q5_d * tv1_cq_link5_wz;
+        let tv1_cq_link5_dwy = -tv1_cq_link4_dwz;
+        let tv1_cq_link5_dwz = c_q5 * tv1_cq_link3_dwz - s_q5 * tv1_cq_link4_dwx
+            - q5_d * tv1_cq_link5_wx;
+        let tv1_cq_link5_ax = s_q5 * tv1_cq_link4_uz + c_q5 * tv1_cq_link4_ax;
+        let tv1_cq_link5_ay = -tv1_cq_link4_az;
+        let tv1_cq_link5_az = c_q5 * tv1_cq_link4_uz - s_q5 * tv1_cq_link4_ax;
+        let tv1_cq_link6_wx = c_q6 * tv1_cq_link5_wx + s_q6 * tv1_cq_link5_wy;
+        let tv1_cq_link6_wy = c_q6 * tv1_cq_link5_wy - s_q6 * tv1_cq_link5_wx;
+        let tv1_cq_link6_dwx = c_q6 * tv1_cq_link5_dwx + s_q6 * tv1_cq_link5_dwy
+            + q6_d * tv1_cq_link6_wy;
+        let tv1_cq_link6_dwy = c_q6 * tv1_cq_link5_dwy - s_q6 * tv1_cq_link5_dwx
+            - q6_d * tv1_cq_link6_wx;
+        let tv1_cq_link6_ax = c_q6 * tv1_cq_link5_ax + s_q6 * tv1_cq_link5_ay;
+        let tv1_cq_link6_ay = c_q6 * tv1_cq_link5_ay - s_q6 * tv1_cq_link5_ax;
+        let tv1_cq_link6_fbx = 0.00288 * cq_link6_wz * tv1_cq_link6_wx
+            + 0.00288 * cq_link6_wx * tv1_cq_link5_wz + 0.00288 * tv1_cq_link6_dwy
+            + 0.09 * tv1_cq_link6_ax;
+        let tv1_cq_link6_fby = 0.00288 * cq_link6_wz * tv1_cq_link6_wy
+            + 0.00288 * cq_link6_wy * tv1_cq_link5_wz - 0.00288 * tv1_cq_link6_dwx
+            + 0.09 * tv1_cq_link6_ay;
+        let tv1_cq_link6_fbz = 0.09 * tv1_cq_link5_az
+            - 0.00576 * cq_link6_wx * tv1_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv1_cq_link6_wy;
+        let tv1_cq_link6_iwx = 0.00015 * tv1_cq_link6_wx;
+        let tv1_cq_link6_iwy = 0.00015 * tv1_cq_link6_wy;
+        let tv1_cq_link6_iwz = 4e-5 * tv1_cq_link5_wz;
+        let tv1_cq_link6_nx = cq_link6_iwz * tv1_cq_link6_wy
+            - cq_link6_iwy * tv1_cq_link5_wz + 0.00015 * tv1_cq_link6_dwx
+            - 0.032 * tv1_cq_link6_fby - cq_link6_wz * tv1_cq_link6_iwy
+            + cq_link6_wy * tv1_cq_link6_iwz;
+        let tv1_cq_link6_ny = cq_link6_iwx * tv1_cq_link5_wz
+            - cq_link6_iwz * tv1_cq_link6_wx + 0.00015 * tv1_cq_link6_dwy
+            + 0.032 * tv1_cq_link6_fbx + cq_link6_wz * tv1_cq_link6_iwx
+            - cq_link6_wx * tv1_cq_link6_iwz;
+        let tv1_cq_link6_nz = 4e-5 * tv1_cq_link5_dwz + cq_link6_iwy * tv1_cq_link6_wx
+            - cq_link6_iwx * tv1_cq_link6_wy - cq_link6_wy * tv1_cq_link6_iwx
+            + cq_link6_wx * tv1_cq_link6_iwy;
+        let tv1_cq_link6_rfx = c_q6 * tv1_cq_link6_fbx - s_q6 * tv1_cq_link6_fby;
+        let tv1_cq_link6_rfy = s_q6 * tv1_cq_link6_fbx + c_q6 * tv1_cq_link6_fby;
+        let tv1_cq_link5_fbx = 0.34 * tv1_cq_link5_ax;
+        let tv1_cq_link5_fby = 0.34 * tv1_cq_link5_ay;
+        let tv1_cq_link5_fbz = 0.34 * tv1_cq_link5_az;
+        let tv1_cq_link5_iwx = 0.0003 * tv1_cq_link5_wx;
+        let tv1_cq_link5_iwy = 0.0004 * tv1_cq_link5_wy;
+        let tv1_cq_link5_iwz = 0.0003 * tv1_cq_link5_wz;
+        let tv1_cq_link5_fx = tv1_cq_link6_rfx + tv1_cq_link5_fbx;
+        let tv1_cq_link5_fy = tv1_cq_link6_rfy + tv1_cq_link5_fby;
+        let tv1_cq_link5_fz = tv1_cq_link6_fbz + tv1_cq_link5_fbz;
+        let tv1_cq_link5_nx = cq_link5_iwz * tv1_cq_link5_wy
+            - cq_link5_iwy * tv1_cq_link5_wz + 0.0003 * tv1_cq_link5_dwx
+            + c_q6 * tv1_cq_link6_nx - s_q6 * tv1_cq_link6_ny
+            - cq_link5_wz * tv1_cq_link5_iwy + cq_link5_wy * tv1_cq_link5_iwz;
+        let tv1_cq_link5_ny = cq_link5_iwx * tv1_cq_link5_wz
+            - cq_link5_iwz * tv1_cq_link5_wx + 0.0004 * tv1_cq_link5_dwy
+            + s_q6 * tv1_cq_link6_nx + c_q6 * tv1_cq_link6_ny
+            + cq_link5_wz * tv1_cq_link5_iwx - cq_link5_wx * tv1_cq_link5_iwz;
+        let tv1_cq_link5_nz = tv1_cq_link6_nz + cq_link5_iwy * tv1_cq_link5_wx
+            - cq_link5_iwx * tv1_cq_link5_wy + 0.0003 * tv1_cq_link5_dwz
+            - cq_link5_wy * tv1_cq_link5_iwx + cq_link5_wx * tv1_cq_link5_iwy;
+        let tv1_cq_link5_rfx = c_q5 * tv1_cq_link5_fx - s_q5 * tv1_cq_link5_fz;
+        let tv1_cq_link5_rfy = s_q5 * tv1_cq_link5_fx + c_q5 * tv1_cq_link5_fz;
+        let tv1_cq_link5_rfz = -tv1_cq_link5_fy;
+        let tv1_cq_link4_fbx = 0.01558 * cq_link4_wy * tv1_cq_link4_wx
+            - 0.01558 * tv1_cq_link4_dwz + 0.82 * tv1_cq_link4_ax;
+        let tv1_cq_link4_fby = 0.82 * tv1_cq_link4_uz
+            - 0.03116 * cq_link4_wx * tv1_cq_link4_wx
+            - 0.03116 * cq_link4_wz * tv1_cq_link4_wz;
+        let tv1_cq_link4_fbz = 0.01558 * cq_link4_wy * tv1_cq_link4_wz
+            + 0.01558 * tv1_cq_link4_dwx + 0.82 * tv1_cq_link4_az;
+        let tv1_cq_link4_iwx = 0.0018 * tv1_cq_link4_wx;
+        let tv1_cq_link4_iwz = 0.0018 * tv1_cq_link4_wz;
+        let tv1_cq_link4_fx = tv1_cq_link5_rfx + tv1_cq_link4_fbx;
+        let tv1_cq_link4_fy = tv1_cq_link5_rfy + tv1_cq_link4_fby;
+        let tv1_cq_link4_fz = tv1_cq_link5_rfz + tv1_cq_link4_fbz;
+        let tv1_cq_link4_nx = 0.0018 * tv1_cq_link4_dwx - cq_link4_iwy * tv1_cq_link4_wz
+            + c_q5 * tv1_cq_link5_nx - s_q5 * tv1_cq_link5_nz + 0.019 * tv1_cq_link4_fbz
+            + cq_link4_wy * tv1_cq_link4_iwz;
+        let tv1_cq_link4_ny = 0.0013 * tv1_cq_link3_dwz - cq_link4_iwz * tv1_cq_link4_wx
+            + cq_link4_iwx * tv1_cq_link4_wz + s_q5 * tv1_cq_link5_nx
+            + c_q5 * tv1_cq_link5_nz + cq_link4_wz * tv1_cq_link4_iwx
+            - cq_link4_wx * tv1_cq_link4_iwz;
+        let tv1_cq_link4_nz = cq_link4_iwy * tv1_cq_link4_wx + 0.0018 * tv1_cq_link4_dwz
+            - tv1_cq_link5_ny - 0.019 * tv1_cq_link4_fbx
+            - cq_link4_wy * tv1_cq_link4_iwx;
+        let tv1_cq_link4_rfx = c_q4 * tv1_cq_link4_fx + s_q4 * tv1_cq_link4_fz;
+        let tv1_cq_link4_rfy = s_q4 * tv1_cq_link4_fx - c_q4 * tv1_cq_link4_fz;
+        let tv1_cq_link3_fbx = 0.06768 * tv1_cq_link3_dwz + 4.8 * tv1_cq_link3_ax
             + 0.06768 * cq_link3_wx - 0.19488 * cq_link3_wy;
-        let dv1_cq_link3_fby = 4.8 * dv1_cq_link3_ay - 0.336 * dv1_cq_link3_dwx
-            - 0.09744 * dv1_cq_link3_dwz + 0.09744 * cq_link3_wx - 0.336 * cq_link3_wz;
-        let dv1_cq_link3_fbz = 4.8 * dv1_cq_link3_az - 0.06768 * dv1_cq_link3_dwx
+        let tv1_cq_link3_fby = 4.8 * tv1_cq_link3_ay - 0.336 * tv1_cq_link3_dwx
+            - 0.09744 * tv1_cq_link3_dwz + 0.09744 * cq_link3_wx - 0.336 * cq_link3_wz;
+        let tv1_cq_link3_fbz = 4.8 * tv1_cq_link3_az - 0.06768 * tv1_cq_link3_dwx
             + 0.672 * cq_link3_wy + 0.06768 * cq_link3_wz;
-        let dv1_cq_link3_fx = dv1_cq_link4_rfx + dv1_cq_link3_fbx;
-        let dv1_cq_link3_fy = dv1_cq_link4_rfy + dv1_cq_link3_fby;
-        let dv1_cq_link3_fz = dv1_cq_link4_fy + dv1_cq_link3_fbz;
-        let dv1_cq_link3_nx = 0.066 * dv1_cq_link3_dwx - cq_link3_iwz
-            + c_q4 * dv1_cq_link4_nx + s_q4 * dv1_cq_link4_nz - 0.4318 * dv1_cq_link4_rfy
-            - 0.07 * dv1_cq_link3_fby - 0.0141 * dv1_cq_link3_fbz + 0.086 * cq_link3_wz;
-        let dv1_cq_link3_ny = s_q4 * dv1_cq_link4_nx - c_q4 * dv1_cq_link4_nz
-            + 0.4318 * dv1_cq_link4_rfx + 0.07 * dv1_cq_link3_fbx
-            + 0.0203 * dv1_cq_link3_fbz;
-        let dv1_cq_link3_nz = cq_link3_iwx + dv1_cq_link4_ny + 0.0125 * dv1_cq_link3_dwz
-            + 0.0141 * dv1_cq_link3_fbx - 0.0203 * dv1_cq_link3_fby
+        let tv1_cq_link3_fx = tv1_cq_link4_rfx + tv1_cq_link3_fbx;
+        let tv1_cq_link3_fy = tv1_cq_link4_rfy + tv1_cq_link3_fby;
+        let tv1_cq_link3_fz = tv1_cq_link4_fy + tv1_cq_link3_fbz;
+        let tv1_cq_link3_nx = 0.066 * tv1_cq_link3_dwx - cq_link3_iwz
+            + c_q4 * tv1_cq_link4_nx + s_q4 * tv1_cq_link4_nz - 0.4318 * tv1_cq_link4_rfy
+            - 0.07 * tv1_cq_link3_fby - 0.0141 * tv1_cq_link3_fbz + 0.086 * cq_link3_wz;
+        let tv1_cq_link3_ny = s_q4 * tv1_cq_link4_nx - c_q4 * tv1_cq_link4_nz
+            + 0.4318 * tv1_cq_link4_rfx + 0.07 * tv1_cq_link3_fbx
+            + 0.0203 * tv1_cq_link3_fbz;
+        let tv1_cq_link3_nz = cq_link3_iwx + tv1_cq_link4_ny + 0.0125 * tv1_cq_link3_dwz
+            + 0.0141 * tv1_cq_link3_fbx - 0.0203 * tv1_cq_link3_fby
             - 0.086 * cq_link3_wx;
-        let dv1_cq_link3_rfy = s_q3 * dv1_cq_link3_fx + c_q3 * dv1_cq_link3_fz;
-        let dv1_cq_link3_rfz = -dv1_cq_link3_fy;
-        let dv1_cq_link3_mx = dv1_cq_link3_nx - 0.15005 * dv1_cq_link3_fz;
-        let dv1_cq_link3_my = dv1_cq_link3_ny - 0.0203 * dv1_cq_link3_fz;
-        let dv1_cq_link3_mz = dv1_cq_link3_nz + 0.15005 * dv1_cq_link3_fx
-            + 0.0203 * dv1_cq_link3_fy;
-        let dv1_cq_link2_fbx = 12.66024 * q2_d + 3.9585 * cq_link2_wx
-            + 3.9585 * dv1_cq_link2_dwy + 17.4 * dv1_cq_link2_ax;
-        let dv1_cq_link2_fby = -0.2088 * q2_d;
-        let dv1_cq_link2_fbz = 6.33012 * dv1_cq_link2_dwy - 6.33012 * cq_link2_wx
-            + 17.4 * dv1_cq_link2_az + 0.2088 * cq_link2_wy;
-        let dv1_cq_link2_fy = dv1_cq_link3_rfy + dv1_cq_link2_fby;
-        let dv1_cq_link2_fz = dv1_cq_link3_rfz + dv1_cq_link2_fbz;
-        let dv1_cq_link2_nx = c_q3 * dv1_cq_link3_mx - cq_link2_iwy
-            - s_q3 * dv1_cq_link3_mz - 0.2275 * dv1_cq_link2_fby
-            + 0.006 * dv1_cq_link2_fbz + 0.669 * cq_link2_wy;
-        let dv1_cq_link2_ny = cq_link2_iwx + 0.524 * dv1_cq_link2_dwy
-            + s_q3 * dv1_cq_link3_mx + c_q3 * dv1_cq_link3_mz + 0.2275 * dv1_cq_link2_fbx
-            + 0.3638 * dv1_cq_link2_fbz - 0.539 * cq_link2_wx;
-        let dv1_cq_link2_nz = -dv1_cq_link3_my - 0.006 * dv1_cq_link2_fbx
-            - 0.3638 * dv1_cq_link2_fby;
-        let dv1_cq_link2_my = dv1_cq_link2_ny - 0.4318 * dv1_cq_link2_fz;
-        let dv1_cq_link1_ny = s_q2 * dv1_cq_link2_nx + c_q2 * dv1_cq_link2_my;
-        let dv2_cq_link3_dwz = -cq_link3_wx;
-        let dv2_cq_link3_ax = 0.0406 * cq_link3_wy + 0.15005 * cq_link3_wx
-            + 0.15005 * dv2_cq_link3_dwz;
-        let dv2_cq_link3_ay = 0.0203 * dv2_cq_link3_dwz - 0.0203 * cq_link3_wx;
-        let dv2_cq_link4_wx = -s_q4;
-        let dv2_cq_link4_wz = c_q4;
-        let dv2_cq_link4_dwx = c_q4 * cq_link3_wz - q4_d * dv2_cq_link4_wz;
-        let dv2_cq_link4_dwz = s_q4 * cq_link3_wz + q4_d * dv2_cq_link4_wx;
-        let dv2_cq_link4_uy = dv2_cq_link3_ay - 0.8636 * cq_link3_wz;
-        let dv2_cq_link4_uz = 0.8636 * cq_link3_wy;
-        let dv2_cq_link4_ax = c_q4 * dv2_cq_link3_ax + s_q4 * dv2_cq_link4_uy;
-        let dv2_cq_link4_az = s_q4 * dv2_cq_link3_ax - c_q4 * dv2_cq_link4_uy;
-        let dv2_cq_link5_wx = c_q5 * dv2_cq_link4_wx;
-        let dv2_cq_link5_wy = -dv2_cq_link4_wz;
-        let dv2_cq_link5_wz = -s_q5 * dv2_cq_link4_wx;
-        let dv2_cq_link5_dwx = s_q5 * dv2_cq_link3_dwz + c_q5 * dv2_cq_link4_dwx
-            + q5_d * dv2_cq_link5_wz;
-        let dv2_cq_link5_dwy = -dv2_cq_link4_dwz;
-        let dv2_cq_link5_dwz = c_q5 * dv2_cq_link3_dwz - s_q5 * dv2_cq_link4_dwx
-            - q5_d * dv2_cq_link5_wx;
-        let dv2_cq_link5_ax = s_q5 * dv2_cq_link4_uz + c_q5 * dv2_cq_link4_ax;
-        let dv2_cq_link5_ay = -dv2_cq_link4_az;
-        let dv2_cq_link5_az = c_q5 * dv2_cq_link4_uz - s_q5 * dv2_cq_link4_ax;
-        let dv2_cq_link6_wx = c_q6 * dv2_cq_link5_wx + s_q6 * dv2_cq_link5_wy;
-        let dv2_cq_link6_wy = c_q6 * dv2_cq_link5_wy - s_q6 * dv2_cq_link5_wx;
-        let dv2_cq_link6_dwx = c_q6 * dv2_cq_link5_dwx + s_q6 * dv2_cq_link5_dwy
-            + q6_d * dv2_cq_link6_wy;
-        let dv2_cq_link6_dwy = c_q6 * dv2_cq_link5_dwy - s_q6 * dv2_cq_link5_dwx
-            - q6_d * dv2_cq_link6_wx;
-        let dv2_cq_link6_ax = c_q6 * dv2_cq_link5_ax + s_q6 * dv2_cq_link5_ay;
-        let dv2_cq_link6_ay = c_q6 * dv2_cq_link5_ay - s_q6 * dv2_cq_link5_ax;
-        let dv2_cq_link6_fbx = 0.00288 * cq_link6_wz * dv2_cq_link6_wx
-            + 0.00288 * cq_link6_wx * dv2_cq_link5_wz + 0.00288 * dv2_cq_link6_dwy
-            + 0.09 * dv2_cq_link6_ax;
-        let dv2_cq_link6_fby = 0.00288 * cq_link6_wz * dv2_cq_link6_wy
-            + 0.00288 * cq_link6_wy * dv2_cq_link5_wz - 0.00288 * dv2_cq_link6_dwx
-            + 0.09 * dv2_cq_link6_ay;
-        let dv2_cq_link6_fbz = 0.09 * dv2_cq_link5_az
-            - 0.00576 * cq_link6_wx * dv2_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv2_cq_link6_wy;
-        let dv2_cq_link6_iwx = 0.00015 * dv2_cq_link6_wx;
-        let dv2_cq_link6_iwy = 0.00015 * dv2_cq_link6_wy;
-        let dv2_cq_link6_iwz = 4e-5 * dv2_cq_link5_wz;
-        let dv2_cq_link6_nx = cq_link6_iwz * dv2_cq_link6_wy
-            - cq_link6_iwy * dv2_cq_link5_wz + 0.00015 * dv2_cq_link6_dwx
-            - 0.032 * dv2_cq_link6_fby - cq_link6_wz * dv2_cq_link6_iwy
-            + cq_link6_wy * dv2_cq_link6_iwz;
-        let dv2_cq_link6_ny = cq_link6_iwx * dv2_cq_link5_wz
-            - cq_link6_iwz * dv2_cq_link6_wx + 0.00015 * dv2_cq_link6_dwy
-            + 0.032 * dv2_cq_link6_fbx + cq_link6_wz * dv2_cq_link6_iwx
-            - cq_link6_wx * dv2_cq_link6_iwz;
-        let dv2_cq_link6_nz = 4e-5 * dv2_cq_link5_dwz + cq_link6_iwy * dv2_cq_link6_wx
-            - cq_link6_iwx * dv2_cq_link6_wy - cq_link6_wy * dv2_cq_link6_iwx
-            + cq_link6_wx * dv2_cq_link6_iwy;
-        let dv2_cq_link6_rfx = c_q6 * dv2_cq_link6_fbx - s_q6 * dv2_cq_link6_fby;
-        let dv2_cq_link6_rfy = s_q6 * dv2_cq_link6_fbx + c_q6 * dv2_cq_link6_fby;
-        let dv2_cq_link5_fbx = 0.34 * dv2_cq_link5_ax;
-        let dv2_cq_link5_fby = 0.34 * dv2_cq_link5_ay;
-        let dv2_cq_link5_fbz = 0.34 * dv2_cq_link5_az;
-        let dv2_cq_link5_iwx = 0.0003 * dv2_cq_link5_wx;
-        let dv2_cq_link5_iwy = 0.0004 * dv2_cq_link5_wy;
-        let dv2_cq_link5_iwz = 0.0003 * dv2_cq_link5_wz;
-        let dv2_cq_link5_fx = dv2_cq_link6_rfx + dv2_cq_link5_fbx;
-        let dv2_cq_link5_fy = dv2_cq_link6_rfy + dv2_cq_link5_fby;
-        let dv2_cq_link5_fz = dv2_cq_link6_fbz + dv2_cq_link5_fbz;
-        let dv2_cq_link5_nx = cq_link5_iwz * dv2_cq_link5_wy
-            - cq_link5_iwy * dv2_cq_link5_wz + 0.0003 * dv2_cq_link5_dwx
-            + c_q6 * dv2_cq_link6_nx - s_q6 * dv2_cq_link6_ny
-            - cq_link5_wz * dv2_cq_link5_iwy + cq_link5_wy * dv2_cq_link5_iwz;
-        let dv2_cq_link5_ny = cq_link5_iwx * dv2_cq_link5_wz
-            - cq_link5_iwz * dv2_cq_link5_wx + 0.0004 * dv2_cq_link5_dwy
-            + s_q6 * dv2_cq_link6_nx + c_q6 * dv2_cq_link6_ny
-            + cq_link5_wz * dv2_cq_link5_iwx - cq_link5_wx * dv2_cq_link5_iwz;
-        let dv2_cq_link5_nz = dv2_cq_link6_nz + cq_link5_iwy * dv2_cq_link5_wx
-            - cq_link5_iwx * dv2_cq_link5_wy + 0.0003 * dv2_cq_link5_dwz
-            - cq_link5_wy * dv2_cq_link5_iwx + cq_link5_wx * dv2_cq_link5_iwy;
-        let dv2_cq_link5_rfx = c_q5 * dv2_cq_link5_fx - s_q5 * dv2_cq_link5_fz;
-        let dv2_cq_link5_rfy = s_q5 * dv2_cq_link5_fx + c_q5 * dv2_cq_link5_fz;
-        let dv2_cq_link5_rfz = -dv2_cq_link5_fy;
-        let dv2_cq_link4_fbx = 0.01558 * cq_link4_wy * dv2_cq_link4_wx
-            - 0.01558 * dv2_cq_link4_dwz + 0.82 * dv2_cq_link4_ax;
-        let dv2_cq_link4_fby = 0.82 * dv2_cq_link4_uz
-            - 0.03116 * cq_link4_wx * dv2_cq_link4_wx
-            - 0.03116 * cq_link4_wz * dv2_cq_link4_wz;
-        let dv2_cq_link4_fbz = 0.01558 * cq_link4_wy * dv2_cq_link4_wz
-            + 0.01558 * dv2_cq_link4_dwx + 0.82 * dv2_cq_link4_az;
-        let dv2_cq_link4_iwx = 0.0018 * dv2_cq_link4_wx;
-        let dv2_cq_link4_iwz = 0.0018 * dv2_cq_link4_wz;
-        let dv2_cq_link4_fx = dv2_cq_link5_rfx + dv2_cq_link4_fbx;
-        let dv2_cq_link4_fy = dv2_cq_link5_rfy + dv2_cq_link4_fby;
-        let dv2_cq_link4_fz = dv2_cq_link5_rfz + dv2_cq_link4_fbz;
-        let dv2_cq_link4_nx = 0.0018 * dv2_cq_link4_dwx - cq_link4_iwy * dv2_cq_link4_wz
-            + c_q5 * dv2_cq_link5_nx - s_q5 * dv2_cq_link5_nz + 0.019 * dv2_cq_link4_fbz
-            + cq_link4_wy * dv2_cq_link4_iwz;
-        let dv2_cq_link4_ny = 0.0013 * dv2_cq_link3_dwz - cq_link4_iwz * dv2_cq_link4_wx
-            + cq_link4_iwx * dv2_cq_link4_wz + s_q5 * dv2_cq_link5_nx
-            + c_q5 * dv2_cq_link5_nz + cq_link4_wz * dv2_cq_link4_iwx
-            - cq_link4_wx * dv2_cq_link4_iwz;
-        let dv2_cq_link4_nz = cq_link4_iwy * dv2_cq_link4_wx + 0.0018 * dv2_cq_link4_dwz
-            - dv2_cq_link5_ny - 0.019 * dv2_cq_link4_fbx
-            - cq_link4_wy * dv2_cq_link4_iwx;
-        let dv2_cq_link4_rfx = c_q4 * dv2_cq_link4_fx + s_q4 * dv2_cq_link4_fz;
-        let dv2_cq_link4_rfy = s_q4 * dv2_cq_link4_fx - c_q4 * dv2_cq_link4_fz;
-        let dv2_cq_link3_fbx = 0.06768 * cq_link3_wx - 0.19488 * cq_link3_wy
-            + 0.06768 * dv2_cq_link3_dwz + 4.8 * dv2_cq_link3_ax;
-        let dv2_cq_link3_fby = 0.09744 * cq_link3_wx - 0.09744 * dv2_cq_link3_dwz
-            + 4.8 * dv2_cq_link3_ay - 0.672 * cq_link3_wz;
-        let dv2_cq_link3_fbz = 0.672 * cq_link3_wy;
-        let dv2_cq_link3_fx = dv2_cq_link4_rfx + dv2_cq_link3_fbx;
-        let dv2_cq_link3_fy = dv2_cq_link4_rfy + dv2_cq_link3_fby;
-        let dv2_cq_link3_fz = dv2_cq_link4_fy + dv2_cq_link3_fbz;
-        let dv2_cq_link3_nx = c_q4 * dv2_cq_link4_nx - cq_link3_iwz
-            + s_q4 * dv2_cq_link4_nz - 0.4318 * dv2_cq_link4_rfy
-            - 0.07 * dv2_cq_link3_fby - 0.0141 * dv2_cq_link3_fbz + 0.152 * cq_link3_wz;
-        let dv2_cq_link3_ny = s_q4 * dv2_cq_link4_nx - c_q4 * dv2_cq_link4_nz
-            + 0.4318 * dv2_cq_link4_rfx + 0.07 * dv2_cq_link3_fbx
-            + 0.0203 * dv2_cq_link3_fbz;
-        let dv2_cq_link3_nz = cq_link3_iwx - 0.086 * cq_link3_wx + dv2_cq_link4_ny
-            + 0.0125 * dv2_cq_link3_dwz + 0.0141 * dv2_cq_link3_fbx
-            - 0.0203 * dv2_cq_link3_fby;
-        let dv2_cq_link3_rfy = s_q3 * dv2_cq_link3_fx + c_q3 * dv2_cq_link3_fz;
-        let dv2_cq_link3_rfz = -dv2_cq_link3_fy;
-        let dv2_cq_link3_mx = dv2_cq_link3_nx - 0.15005 * dv2_cq_link3_fz;
-        let dv2_cq_link3_my = dv2_cq_link3_ny - 0.0203 * dv2_cq_link3_fz;
-        let dv2_cq_link3_mz = dv2_cq_link3_nz + 0.15005 * dv2_cq_link3_fx
-            + 0.0203 * dv2_cq_link3_fy;
-        let dv2_cq_link2_nx = c_q3 * dv2_cq_link3_mx - s_q3 * dv2_cq_link3_mz;
-        let dv2_cq_link2_ny = s_q3 * dv2_cq_link3_mx + c_q3 * dv2_cq_link3_mz;
-        let dv2_cq_link2_nz = -dv2_cq_link3_my;
-        let dv2_cq_link2_my = dv2_cq_link2_ny - 0.4318 * dv2_cq_link3_rfz;
-        let dv2_cq_link1_ny = s_q2 * dv2_cq_link2_nx + c_q2 * dv2_cq_link2_my;
-        let dv3_cq_link4_dwx = -cq_link4_wz;
-        let dv3_cq_link5_wx = s_q5;
-        let dv3_cq_link5_wz = c_q5;
-        let dv3_cq_link5_dwx = c_q5 * dv3_cq_link4_dwx + q5_d * dv3_cq_link5_wz;
-        let dv3_cq_link5_dwy = -cq_link4_wx;
-        let dv3_cq_link5_dwz = -s_q5 * dv3_cq_link4_dwx - q5_d * dv3_cq_link5_wx;
-        let dv3_cq_link6_wx = c_q6 * dv3_cq_link5_wx;
-        let dv3_cq_link6_wy = -s_q6 * dv3_cq_link5_wx;
-        let dv3_cq_link6_dwx = c_q6 * dv3_cq_link5_dwx + s_q6 * dv3_cq_link5_dwy
-            + q6_d * dv3_cq_link6_wy;
-        let dv3_cq_link6_dwy = c_q6 * dv3_cq_link5_dwy - s_q6 * dv3_cq_link5_dwx
-            - q6_d * dv3_cq_link6_wx;
-        let dv3_cq_link6_fbx = 0.00288 * cq_link6_wz * dv3_cq_link6_wx
-            + 0.00288 * cq_link6_wx * dv3_cq_link5_wz + 0.00288 * dv3_cq_link6_dwy;
-        let dv3_cq_link6_fby = 0.00288 * cq_link6_wz * dv3_cq_link6_wy
-            + 0.00288 * cq_link6_wy * dv3_cq_link5_wz - 0.00288 * dv3_cq_link6_dwx;
-        let dv3_cq_link6_fbz = -0.00576 * cq_link6_wx * dv3_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv3_cq_link6_wy;
-        let dv3_cq_link6_iwx = 0.00015 * dv3_cq_link6_wx;
-        let dv3_cq_link6_iwy = 0.00015 * dv3_cq_link6_wy;
-        let dv3_cq_link6_iwz = 4e-5 * dv3_cq_link5_wz;
-        let dv3_cq_link6_nx = cq_link6_iwz * dv3_cq_link6_wy
-            - cq_link6_iwy * dv3_cq_link5_wz + 0.00015 * dv3_cq_link6_dwx
-            - 0.032 * dv3_cq_link6_fby - cq_link6_wz * dv3_cq_link6_iwy
-            + cq_link6_wy * dv3_cq_link6_iwz;
-        let dv3_cq_link6_ny = cq_link6_iwx * dv3_cq_link5_wz
-            - cq_link6_iwz * dv3_cq_link6_wx + 0.00015 * dv3_cq_link6_dwy
-            + 0.032 * dv3_cq_link6_fbx + cq_link6_wz * dv3_cq_link6_iwx
-            - cq_link6_wx * dv3_cq_link6_iwz;
-        let dv3_cq_link6_nz = 4e-5 * dv3_cq_link5_dwz + cq_link6_iwy * dv3_cq_link6_wx
-            - cq_link6_iwx * dv3_cq_link6_wy - cq_link6_wy * dv3_cq_link6_iwx
-            + cq_link6_wx * dv3_cq_link6_iwy;
-        let dv3_cq_link6_rfx = c_q6 * dv3_cq_link6_fbx - s_q6 * dv3_cq_link6_fby;
-        let dv3_cq_link6_rfy = s_q6 * dv3_cq_link6_fbx + c_q6 * dv3_cq_link6_fby;
-        let dv3_cq_link5_iwx = 0.0003 * dv3_cq_link5_wx;
-        let dv3_cq_link5_iwz = 0.0003 * dv3_cq_link5_wz;
-        let dv3_cq_link5_nx = 0.0003 * dv3_cq_link5_dwx - cq_link5_iwy * dv3_cq_link5_wz
-            + c_q6 * dv3_cq_link6_nx - s_q6 * dv3_cq_link6_ny
-            + cq_link5_wy * dv3_cq_link5_iwz;
-        let dv3_cq_link5_ny = cq_link5_iwx * dv3_cq_link5_wz
-            - cq_link5_iwz * dv3_cq_link5_wx + 0.0004 * dv3_cq_link5_dwy
-            + s_q6 * dv3_cq_link6_nx + c_q6 * dv3_cq_link6_ny
-            + cq_link5_wz * dv3_cq_link5_iwx - cq_link5_wx * dv3_cq_link5_iwz;
-        let dv3_cq_link5_nz = dv3_cq_link6_nz + cq_link5_iwy * dv3_cq_link5_wx
-            + 0.0003 * dv3_cq_link5_dwz - cq_link5_wy * dv3_cq_link5_iwx;
-        let dv3_cq_link5_rfx = c_q5 * dv3_cq_link6_rfx - s_q5 * dv3_cq_link6_fbz;
-        let dv3_cq_link5_rfy = s_q5 * dv3_cq_link6_rfx + c_q5 * dv3_cq_link6_fbz;
-        let dv3_cq_link5_rfz = -dv3_cq_link6_rfy;
-        let dv3_cq_link4_fbz = 0.01558 * cq_link4_wz + 0.01558 * dv3_cq_link4_dwx;
-        let dv3_cq_link4_fz = dv3_cq_link5_rfz + dv3_cq_link4_fbz;
-        let dv3_cq_link4_nx = cq_link4_iwz + 0.0018 * dv3_cq_link4_dwx
-            + c_q5 * dv3_cq_link5_nx - s_q5 * dv3_cq_link5_nz + 0.019 * dv3_cq_link4_fbz
+        let tv1_cq_link3_rfy = s_q3 * tv1_cq_link3_fx + c_q3 * tv1_cq_link3_fz;
+        let tv1_cq_link3_rfz = -tv1_cq_link3_fy;
+        let tv1_cq_link3_mx = tv1_cq_link3_nx - 0.15005 * tv1_cq_link3_fz;
+        let tv1_cq_link3_my = tv1_cq_link3_ny - 0.0203 * tv1_cq_link3_fz;
+        let tv1_cq_link3_mz = tv1_cq_link3_nz + 0.15005 * tv1_cq_link3_fx
+            + 0.0203 * tv1_cq_link3_fy;
+        let tv1_cq_link2_fbx = 12.66024 * q2_d + 3.9585 * cq_link2_wx
+            + 3.9585 * tv1_cq_link2_dwy + 17.4 * tv1_cq_link2_ax;
+        let tv1_cq_link2_fby = -0.2088 * q2_d;
+        let tv1_cq_link2_fbz = 6.33012 * tv1_cq_link2_dwy - 6.33012 * cq_link2_wx
+            + 17.4 * tv1_cq_link2_az + 0.2088 * cq_link2_wy;
+        let tv1_cq_link2_fy = tv1_cq_link3_rfy + tv1_cq_link2_fby;
+        let tv1_cq_link2_fz = tv1_cq_link3_rfz + tv1_cq_link2_fbz;
+        let tv1_cq_link2_nx = c_q3 * tv1_cq_link3_mx - cq_link2_iwy
+            - s_q3 * tv1_cq_link3_mz - 0.2275 * tv1_cq_link2_fby
+            + 0.006 * tv1_cq_link2_fbz + 0.669 * cq_link2_wy;
+        let tv1_cq_link2_ny = cq_link2_iwx + 0.524 * tv1_cq_link2_dwy
+            + s_q3 * tv1_cq_link3_mx + c_q3 * tv1_cq_link3_mz + 0.2275 * tv1_cq_link2_fbx
+            + 0.3638 * tv1_cq_link2_fbz - 0.539 * cq_link2_wx;
+        let tv1_cq_link2_nz = -tv1_cq_link3_my - 0.006 * tv1_cq_link2_fbx
+            - 0.3638 * tv1_cq_link2_fby;
+        let tv1_cq_link2_my = tv1_cq_link2_ny - 0.4318 * tv1_cq_link2_fz;
+        let tv1_cq_link1_ny = s_q2 * tv1_cq_link2_nx + c_q2 * tv1_cq_link2_my;
+        // tv2_: Newton-Euler tangents along the rate of q3
+        let tv2_cq_link3_dwz = -cq_link3_wx;
+        let tv2_cq_link3_ax = 0.0406 * cq_link3_wy + 0.15005 * cq_link3_wx
+            + 0.15005 * tv2_cq_link3_dwz;
+        let tv2_cq_link3_ay = 0.0203 * tv2_cq_link3_dwz - 0.0203 * cq_link3_wx;
+        let tv2_cq_link4_wx = -s_q4;
+        let tv2_cq_link4_wz = c_q4;
+        let tv2_cq_link4_dwx = c_q4 * cq_link3_wz - q4_d * tv2_cq_link4_wz;
+        let tv2_cq_link4_dwz = s_q4 * cq_link3_wz + q4_d * tv2_cq_link4_wx;
+        let tv2_cq_link4_uy = tv2_cq_link3_ay - 0.8636 * cq_link3_wz;
+        let tv2_cq_link4_uz = 0.8636 * cq_link3_wy;
+        let tv2_cq_link4_ax = c_q4 * tv2_cq_link3_ax + s_q4 * tv2_cq_link4_uy;
+        let tv2_cq_link4_az = s_q4 * tv2_cq_link3_ax - c_q4 * tv2_cq_link4_uy;
+        let tv2_cq_link5_wx = c_q5 * tv2_cq_link4_wx;
+        let tv2_cq_link5_wy = -tv2_cq_link4_wz;
+        let tv2_cq_link5_wz = -s_q5 * tv2_cq_link4_wx;
+        let tv2_cq_link5_dwx = s_q5 * tv2_cq_link3_dwz + c_q5 * tv2_cq_link4_dwx
+            + q5_d * tv2_cq_link5_wz;
+        let tv2_cq_link5_dwy = -tv2_cq_link4_dwz;
+        let tv2_cq_link5_dwz = c_q5 * tv2_cq_link3_dwz - s_q5 * tv2_cq_link4_dwx
+            - q5_d * tv2_cq_link5_wx;
+        let tv2_cq_link5_ax = s_q5 * tv2_cq_link4_uz + c_q5 * tv2_cq_link4_ax;
+        let tv2_cq_link5_ay = -tv2_cq_link4_az;
+        let tv2_cq_link5_az = c_q5 * tv2_cq_link4_uz - s_q5 * tv2_cq_link4_ax;
+        let tv2_cq_link6_wx = c_q6 * tv2_cq_link5_wx + s_q6 * tv2_cq_link5_wy;
+        let tv2_cq_link6_wy = c_q6 * tv2_cq_link5_wy - s_q6 * tv2_cq_link5_wx;
+        let tv2_cq_link6_dwx = c_q6 * tv2_cq_link5_dwx + s_q6 * tv2_cq_link5_dwy
+            + q6_d * tv2_cq_link6_wy;
+        let tv2_cq_link6_dwy = c_q6 * tv2_cq_link5_dwy - s_q6 * tv2_cq_link5_dwx
+            - q6_d * tv2_cq_link6_wx;
+        let tv2_cq_link6_ax = c_q6 * tv2_cq_link5_ax + s_q6 * tv2_cq_link5_ay;
+        let tv2_cq_link6_ay = c_q6 * tv2_cq_link5_ay - s_q6 * tv2_cq_link5_ax;
+        let tv2_cq_link6_fbx = 0.00288 * cq_link6_wz * tv2_cq_link6_wx
+            + 0.00288 * cq_link6_wx * tv2_cq_link5_wz + 0.00288 * tv2_cq_link6_dwy
+            + 0.09 * tv2_cq_link6_ax;
+        let tv2_cq_link6_fby = 0.00288 * cq_link6_wz * tv2_cq_link6_wy
+            + 0.00288 * cq_link6_wy * tv2_cq_link5_wz - 0.00288 * tv2_cq_link6_dwx
+            + 0.09 * tv2_cq_link6_ay;
+        let tv2_cq_link6_fbz = 0.09 * tv2_cq_link5_az
+            - 0.00576 * cq_link6_wx * tv2_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv2_cq_link6_wy;
+        let tv2_cq_link6_iwx = 0.00015 * tv2_cq_link6_wx;
+        let tv2_cq_link6_iwy = 0.00015 * tv2_cq_link6_wy;
+        let tv2_cq_link6_iwz = 4e-5 * tv2_cq_link5_wz;
+        let tv2_cq_link6_nx = cq_link6_iwz * tv2_cq_link6_wy
+            - cq_link6_iwy * tv2_cq_link5_wz + 0.00015 * tv2_cq_link6_dwx
+            - 0.032 * tv2_cq_link6_fby - cq_link6_wz * tv2_cq_link6_iwy
+            + cq_link6_wy * tv2_cq_link6_iwz;
+        let tv2_cq_link6_ny = cq_link6_iwx * tv2_cq_link5_wz
+            - cq_link6_iwz * tv2_cq_link6_wx + 0.00015 * tv2_cq_link6_dwy
+            + 0.032 * tv2_cq_link6_fbx + cq_link6_wz * tv2_cq_link6_iwx
+            - cq_link6_wx * tv2_cq_link6_iwz;
+        let tv2_cq_link6_nz = 4e-5 * tv2_cq_link5_dwz + cq_link6_iwy * tv2_cq_link6_wx
+            - cq_link6_iwx * tv2_cq_link6_wy - cq_link6_wy * tv2_cq_link6_iwx
+            + cq_link6_wx * tv2_cq_link6_iwy;
+        let tv2_cq_link6_rfx = c_q6 * tv2_cq_link6_fbx - s_q6 * tv2_cq_link6_fby;
+        let tv2_cq_link6_rfy = s_q6 * tv2_cq_link6_fbx + c_q6 * tv2_cq_link6_fby;
+        let tv2_cq_link5_fbx = 0.34 * tv2_cq_link5_ax;
+        let tv2_cq_link5_fby = 0.34 * tv2_cq_link5_ay;
+        let tv2_cq_link5_fbz = 0.34 * tv2_cq_link5_az;
+        let tv2_cq_link5_iwx = 0.0003 * tv2_cq_link5_wx;
+        let tv2_cq_link5_iwy = 0.0004 * tv2_cq_link5_wy;
+        let tv2_cq_link5_iwz = 0.0003 * tv2_cq_link5_wz;
+        let tv2_cq_link5_fx = tv2_cq_link6_rfx + tv2_cq_link5_fbx;
+        let tv2_cq_link5_fy = tv2_cq_link6_rfy + tv2_cq_link5_fby;
+        let tv2_cq_link5_fz = tv2_cq_link6_fbz + tv2_cq_link5_fbz;
+        let tv2_cq_link5_nx = cq_link5_iwz * tv2_cq_link5_wy
+            - cq_link5_iwy * tv2_cq_link5_wz + 0.0003 * tv2_cq_link5_dwx
+            + c_q6 * tv2_cq_link6_nx - s_q6 * tv2_cq_link6_ny
+            - cq_link5_wz * tv2_cq_link5_iwy + cq_link5_wy * tv2_cq_link5_iwz;
+        let tv2_cq_link5_ny = cq_link5_iwx * tv2_cq_link5_wz
+            - cq_link5_iwz * tv2_cq_link5_wx + 0.0004 * tv2_cq_link5_dwy
+            + s_q6 * tv2_cq_link6_nx + c_q6 * tv2_cq_link6_ny
+            + cq_link5_wz * tv2_cq_link5_iwx - cq_link5_wx * tv2_cq_link5_iwz;
+        let tv2_cq_link5_nz = tv2_cq_link6_nz + cq_link5_iwy * tv2_cq_link5_wx
+            - cq_link5_iwx * tv2_cq_link5_wy + 0.0003 * tv2_cq_link5_dwz
+            - cq_link5_wy * tv2_cq_link5_iwx + cq_link5_wx * tv2_cq_link5_iwy;
+        let tv2_cq_link5_rfx = c_q5 * tv2_cq_link5_fx - s_q5 * tv2_cq_link5_fz;
+        let tv2_cq_link5_rfy = s_q5 * tv2_cq_link5_fx + c_q5 * tv2_cq_link5_fz;
+        let tv2_cq_link5_rfz = -tv2_cq_link5_fy;
+        let tv2_cq_link4_fbx = 0.01558 * cq_link4_wy * tv2_cq_link4_wx
+            - 0.01558 * tv2_cq_link4_dwz + 0.82 * tv2_cq_link4_ax;
+        let tv2_cq_link4_fby = 0.82 * tv2_cq_link4_uz
+            - 0.03116 * cq_link4_wx * tv2_cq_link4_wx
+            - 0.03116 * cq_link4_wz * tv2_cq_link4_wz;
+        let tv2_cq_link4_fbz = 0.01558 * cq_link4_wy * tv2_cq_link4_wz
+            + 0.01558 * tv2_cq_link4_dwx + 0.82 * tv2_cq_link4_az;
+        let tv2_cq_link4_iwx = 0.0018 * tv2_cq_link4_wx;
+        let tv2_cq_link4_iwz = 0.0018 * tv2_cq_link4_wz;
+        let tv2_cq_link4_fx = tv2_cq_link5_rfx + tv2_cq_link4_fbx;
+        let tv2_cq_link4_fy = tv2_cq_link5_rfy + tv2_cq_link4_fby;
+        let tv2_cq_link4_fz = tv2_cq_link5_rfz + tv2_cq_link4_fbz;
+        let tv2_cq_link4_nx = 0.0018 * tv2_cq_link4_dwx - cq_link4_iwy * tv2_cq_link4_wz
+            + c_q5 * tv2_cq_link5_nx - s_q5 * tv2_cq_link5_nz + 0.019 * tv2_cq_link4_fbz
+            + cq_link4_wy * tv2_cq_link4_iwz;
+        let tv2_cq_link4_ny = 0.0013 * tv2_cq_link3_dwz - cq_link4_iwz * tv2_cq_link4_wx
+            + cq_link4_iwx * tv2_cq_link4_wz + s_q5 * tv2_cq_link5_nx
+            + c_q5 * tv2_cq_link5_nz + cq_link4_wz * tv2_cq_link4_iwx
+            - cq_link4_wx * tv2_cq_link4_iwz;
+        let tv2_cq_link4_nz = cq_link4_iwy * tv2_cq_link4_wx + 0.0018 * tv2_cq_link4_dwz
+            - tv2_cq_link5_ny - 0.019 * tv2_cq_link4_fbx
+            - cq_link4_wy * tv2_cq_link4_iwx;
+        let tv2_cq_link4_rfx = c_q4 * tv2_cq_link4_fx + s_q4 * tv2_cq_link4_fz;
+        let tv2_cq_link4_rfy = s_q4 * tv2_cq_link4_fx - c_q4 * tv2_cq_link4_fz;
+        let tv2_cq_link3_fbx = 0.06768 * cq_link3_wx - 0.19488 * cq_link3_wy
+            + 0.06768 * tv2_cq_link3_dwz + 4.8 * tv2_cq_link3_ax;
+        let tv2_cq_link3_fby = 0.09744 * cq_link3_wx - 0.09744 * tv2_cq_link3_dwz
+            + 4.8 * tv2_cq_link3_ay - 0.672 * cq_link3_wz;
+        let tv2_cq_link3_fbz = 0.672 * cq_link3_wy;
+        let tv2_cq_link3_fx = tv2_cq_link4_rfx + tv2_cq_link3_fbx;
+        let tv2_cq_link3_fy = tv2_cq_link4_rfy + tv2_cq_link3_fby;
+        let tv2_cq_link3_fz = tv2_cq_link4_fy + tv2_cq_link3_fbz;
+        let tv2_cq_link3_nx = c_q4 * tv2_cq_link4_nx - cq_link3_iwz
+            + s_q4 * tv2_cq_link4_nz - 0.4318 * tv2_cq_link4_rfy
+            - 0.07 * tv2_cq_link3_fby - 0.0141 * tv2_cq_link3_fbz + 0.152 * cq_link3_wz;
+        let tv2_cq_link3_ny = s_q4 * tv2_cq_link4_nx - c_q4 * tv2_cq_link4_nz
+            + 0.4318 * tv2_cq_link4_rfx + 0.07 * tv2_cq_link3_fbx
+            + 0.0203 * tv2_cq_link3_fbz;
+        let tv2_cq_link3_nz = cq_link3_iwx - 0.086 * cq_link3_wx + tv2_cq_link4_ny
+            + 0.0125 * tv2_cq_link3_dwz + 0.0141 * tv2_cq_link3_fbx
+            - 0.0203 * tv2_cq_link3_fby;
+        let tv2_cq_link3_rfy = s_q3 * tv2_cq_link3_fx + c_q3 * tv2_cq_link3_fz;
+        let tv2_cq_link3_rfz = -tv2_cq_link3_fy;
+        let tv2_cq_link3_mx = tv2_cq_link3_nx - 0.15005 * tv2_cq_link3_fz;
+        let tv2_cq_link3_my = tv2_cq_link3_ny - 0.0203 * tv2_cq_link3_fz;
+        let tv2_cq_link3_mz = tv2_cq_link3_nz + 0.15005 * tv2_cq_link3_fx
+            + 0.0203 * tv2_cq_link3_fy;
+        let tv2_cq_link2_nx = c_q3 * tv2_cq_link3_mx - s_q3 * tv2_cq_link3_mz;
+        let tv2_cq_link2_ny = s_q3 * tv2_cq_link3_mx + c_q3 * tv2_cq_link3_mz;
+        let tv2_cq_link2_nz = -tv2_cq_link3_my;
+        let tv2_cq_link2_my = tv2_cq_link2_ny - 0.4318 * tv2_cq_link3_rfz;
+        let tv2_cq_link1_ny = s_q2 * tv2_cq_link2_nx + c_q2 * tv2_cq_link2_my;
+        // tv3_: Newton-Euler tangents along the rate of q4
+        let tv3_cq_link4_dwx = -cq_link4_wz;
+        let tv3_cq_link5_wx = s_q5;
+        let tv3_cq_link5_wz = c_q5;
+        let tv3_cq_link5_dwx = c_q5 * tv3_cq_link4_dwx + q5_d * tv3_cq_link5_wz;
+        let tv3_cq_link5_dwy = -cq_link4_wx;
+        let tv3_cq_link5_dwz = -s_q5 * tv3_cq_link4_dwx - q5_d * tv3_cq_link5_wx;
+        let tv3_cq_link6_wx = c_q6 * tv3_cq_link5_wx;
+        let tv3_cq_link6_wy = -s_q6 * tv3_cq_link5_wx;
+        let tv3_cq_link6_dwx = c_q6 * tv3_cq_link5_dwx + s_q6 * tv3_cq_link5_dwy
+            + q6_d * tv3_cq_link6_wy;
+        let tv3_cq_link6_dwy = c_q6 * tv3_cq_link5_dwy - s_q6 * tv3_cq_link5_dwx
+            - q6_d * tv3_cq_link6_wx;
+        let tv3_cq_link6_fbx = 0.00288 * cq_link6_wz * tv3_cq_link6_wx
+            + 0.00288 * cq_link6_wx * tv3_cq_link5_wz + 0.00288 * tv3_cq_link6_dwy;
+        let tv3_cq_link6_fby = 0.00288 * cq_link6_wz * tv3_cq_link6_wy
+            + 0.00288 * cq_link6_wy * tv3_cq_link5_wz - 0.00288 * tv3_cq_link6_dwx;
+        let tv3_cq_link6_fbz = -0.00576 * cq_link6_wx * tv3_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv3_cq_link6_wy;
+        let tv3_cq_link6_iwx = 0.00015 * tv3_cq_link6_wx;
+        let tv3_cq_link6_iwy = 0.00015 * tv3_cq_link6_wy;
+        let tv3_cq_link6_iwz = 4e-5 * tv3_cq_link5_wz;
+        let tv3_cq_link6_nx = cq_link6_iwz * tv3_cq_link6_wy
+            - cq_link6_iwy * tv3_cq_link5_wz + 0.00015 * tv3_cq_link6_dwx
+            - 0.032 * tv3_cq_link6_fby - cq_link6_wz * tv3_cq_link6_iwy
+            + cq_link6_wy * tv3_cq_link6_iwz;
+        let tv3_cq_link6_ny = cq_link6_iwx * tv3_cq_link5_wz
+            - cq_link6_iwz * tv3_cq_link6_wx + 0.00015 * tv3_cq_link6_dwy
+            + 0.032 * tv3_cq_link6_fbx + cq_link6_wz * tv3_cq_link6_iwx
+            - cq_link6_wx * tv3_cq_link6_iwz;
+        let tv3_cq_link6_nz = 4e-5 * tv3_cq_link5_dwz + cq_link6_iwy * tv3_cq_link6_wx
+            - cq_link6_iwx * tv3_cq_link6_wy - cq_link6_wy * tv3_cq_link6_iwx
+            + cq_link6_wx * tv3_cq_link6_iwy;
+        let tv3_cq_link6_rfx = c_q6 * tv3_cq_link6_fbx - s_q6 * tv3_cq_link6_fby;
+        let tv3_cq_link6_rfy = s_q6 * tv3_cq_link6_fbx + c_q6 * tv3_cq_link6_fby;
+        let tv3_cq_link5_iwx = 0.0003 * tv3_cq_link5_wx;
+        let tv3_cq_link5_iwz = 0.0003 * tv3_cq_link5_wz;
+        let tv3_cq_link5_nx = 0.0003 * tv3_cq_link5_dwx - cq_link5_iwy * tv3_cq_link5_wz
+            + c_q6 * tv3_cq_link6_nx - s_q6 * tv3_cq_link6_ny
+            + cq_link5_wy * tv3_cq_link5_iwz;
+        let tv3_cq_link5_ny = cq_link5_iwx * tv3_cq_link5_wz
+            - cq_link5_iwz * tv3_cq_link5_wx + 0.0004 * tv3_cq_link5_dwy
+            + s_q6 * tv3_cq_link6_nx + c_q6 * tv3_cq_link6_ny
+            + cq_link5_wz * tv3_cq_link5_iwx - cq_link5_wx * tv3_cq_link5_iwz;
+        let tv3_cq_link5_nz = tv3_cq_link6_nz + cq_link5_iwy * tv3_cq_link5_wx
+            + 0.0003 * tv3_cq_link5_dwz - cq_link5_wy * tv3_cq_link5_iwx;
+        let tv3_cq_link5_rfx = c_q5 * tv3_cq_link6_rfx - s_q5 * tv3_cq_link6_fbz;
+        let tv3_cq_link5_rfy = s_q5 * tv3_cq_link6_rfx + c_q5 * tv3_cq_link6_fbz;
+        let tv3_cq_link5_rfz = -tv3_cq_link6_rfy;
+        let tv3_cq_link4_fbz = 0.01558 * cq_link4_wz + 0.01558 * tv3_cq_link4_dwx;
+        let tv3_cq_link4_fz = tv3_cq_link5_rfz + tv3_cq_link4_fbz;
+        let tv3_cq_link4_nx = cq_link4_iwz + 0.0018 * tv3_cq_link4_dwx
+            + c_q5 * tv3_cq_link5_nx - s_q5 * tv3_cq_link5_nz + 0.019 * tv3_cq_link4_fbz
             - 0.0013 * cq_link4_wz;
-        let dv3_cq_link4_ny = s_q5 * dv3_cq_link5_nx + c_q5 * dv3_cq_link5_nz;
-        let dv3_cq_link4_nz = 0.0031 * cq_link4_wx - cq_link4_iwx - dv3_cq_link5_ny;
-        let dv3_cq_link4_rfx = c_q4 * dv3_cq_link5_rfx + s_q4 * dv3_cq_link4_fz;
-        let dv3_cq_link4_rfy = s_q4 * dv3_cq_link5_rfx - c_q4 * dv3_cq_link4_fz;
-        let dv3_cq_link3_nx = c_q4 * dv3_cq_link4_nx + s_q4 * dv3_cq_link4_nz
-            - 0.4318 * dv3_cq_link4_rfy;
-        let dv3_cq_link3_ny = s_q4 * dv3_cq_link4_nx - c_q4 * dv3_cq_link4_nz
-            + 0.4318 * dv3_cq_link4_rfx;
-        let dv3_cq_link3_rfy = s_q3 * dv3_cq_link4_rfx + c_q3 * dv3_cq_link5_rfy;
-        let dv3_cq_link3_rfz = -dv3_cq_link4_rfy;
-        let dv3_cq_link3_mx = dv3_cq_link3_nx - 0.15005 * dv3_cq_link5_rfy;
-        let dv3_cq_link3_my = dv3_cq_link3_ny - 0.0203 * dv3_cq_link5_rfy;
-        let dv3_cq_link3_mz = dv3_cq_link4_ny + 0.15005 * dv3_cq_link4_rfx
-            + 0.0203 * dv3_cq_link4_rfy;
-        let dv3_cq_link2_nx = c_q3 * dv3_cq_link3_mx - s_q3 * dv3_cq_link3_mz;
-        let dv3_cq_link2_ny = s_q3 * dv3_cq_link3_mx + c_q3 * dv3_cq_link3_mz;
-        let dv3_cq_link2_nz = -dv3_cq_link3_my;
-        let dv3_cq_link2_my = dv3_cq_link2_ny - 0.4318 * dv3_cq_link3_rfz;
-        let dv3_cq_link1_ny = s_q2 * dv3_cq_link2_nx + c_q2 * dv3_cq_link2_my;
-        let dv4_cq_link5_dwz = -cq_link5_wx;
-        let dv4_cq_link6_wx = -s_q6;
-        let dv4_cq_link6_wy = -c_q6;
-        let dv4_cq_link6_dwx = c_q6 * cq_link5_wz + q6_d * dv4_cq_link6_wy;
-        let dv4_cq_link6_dwy = -s_q6 * cq_link5_wz - q6_d * dv4_cq_link6_wx;
-        let dv4_cq_link6_fbx = 0.00288 * cq_link6_wz * dv4_cq_link6_wx
-            + 0.00288 * dv4_cq_link6_dwy;
-        let dv4_cq_link6_fby = 0.00288 * cq_link6_wz * dv4_cq_link6_wy
-            - 0.00288 * dv4_cq_link6_dwx;
-        let dv4_cq_link6_fbz = -0.00576 * cq_link6_wx * dv4_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv4_cq_link6_wy;
-        let dv4_cq_link6_iwx = 0.00015 * dv4_cq_link6_wx;
-        let dv4_cq_link6_iwy = 0.00015 * dv4_cq_link6_wy;
-        let dv4_cq_link6_nx = cq_link6_iwz * dv4_cq_link6_wy + 0.00015 * dv4_cq_link6_dwx
-            - 0.032 * dv4_cq_link6_fby - cq_link6_wz * dv4_cq_link6_iwy;
-        let dv4_cq_link6_ny = 0.00015 * dv4_cq_link6_dwy - cq_link6_iwz * dv4_cq_link6_wx
-            + 0.032 * dv4_cq_link6_fbx + cq_link6_wz * dv4_cq_link6_iwx;
-        let dv4_cq_link6_nz = 4e-5 * dv4_cq_link5_dwz + cq_link6_iwy * dv4_cq_link6_wx
-            - cq_link6_iwx * dv4_cq_link6_wy - cq_link6_wy * dv4_cq_link6_iwx
-            + cq_link6_wx * dv4_cq_link6_iwy;
-        let dv4_cq_link6_rfx = c_q6 * dv4_cq_link6_fbx - s_q6 * dv4_cq_link6_fby;
-        let dv4_cq_link6_rfy = s_q6 * dv4_cq_link6_fbx + c_q6 * dv4_cq_link6_fby;
-        let dv4_cq_link5_nx = c_q6 * dv4_cq_link6_nx - cq_link5_iwz
-            - s_q6 * dv4_cq_link6_ny + 0.0007 * cq_link5_wz;
-        let dv4_cq_link5_ny = s_q6 * dv4_cq_link6_nx + c_q6 * dv4_cq_link6_ny;
-        let dv4_cq_link5_nz = cq_link5_iwx + dv4_cq_link6_nz + 0.0003 * dv4_cq_link5_dwz
+        let tv3_cq_link4_ny = s_q5 * tv3_cq_link5_nx + c_q5 * tv3_cq_link5_nz;
+        let tv3_cq_link4_nz = 0.0031 * cq_link4_wx - cq_link4_iwx - tv3_cq_link5_ny;
+        let tv3_cq_link4_rfx = c_q4 * tv3_cq_link5_rfx + s_q4 * tv3_cq_link4_fz;
+        let tv3_cq_link4_rfy = s_q4 * tv3_cq_link5_rfx - c_q4 * tv3_cq_link4_fz;
+        let tv3_cq_link3_nx = c_q4 * tv3_cq_link4_nx + s_q4 * tv3_cq_link4_nz
+            - 0.4318 * tv3_cq_link4_rfy;
+        let tv3_cq_link3_ny = s_q4 * tv3_cq_link4_nx - c_q4 * tv3_cq_link4_nz
+            + 0.4318 * tv3_cq_link4_rfx;
+        let tv3_cq_link3_rfy = s_q3 * tv3_cq_link4_rfx + c_q3 * tv3_cq_link5_rfy;
+        let tv3_cq_link3_rfz = -tv3_cq_link4_rfy;
+        let tv3_cq_link3_mx = tv3_cq_link3_nx - 0.15005 * tv3_cq_link5_rfy;
+        let tv3_cq_link3_my = tv3_cq_link3_ny - 0.0203 * tv3_cq_link5_rfy;
+        let tv3_cq_link3_mz = tv3_cq_link4_ny + 0.15005 * tv3_cq_link4_rfx
+            + 0.0203 * tv3_cq_link4_rfy;
+        let tv3_cq_link2_nx = c_q3 * tv3_cq_link3_mx - s_q3 * tv3_cq_link3_mz;
+        let tv3_cq_link2_ny = s_q3 * tv3_cq_link3_mx + c_q3 * tv3_cq_link3_mz;
+        let tv3_cq_link2_nz = -tv3_cq_link3_my;
+        let tv3_cq_link2_my = tv3_cq_link2_ny - 0.4318 * tv3_cq_link3_rfz;
+        let tv3_cq_link1_ny = s_q2 * tv3_cq_link2_nx + c_q2 * tv3_cq_link2_my;
+        // tv4_: Newton-Euler tangents along the rate of q5
+        let tv4_cq_link5_dwz = -cq_link5_wx;
+        let tv4_cq_link6_wx = -s_q6;
+        let tv4_cq_link6_wy = -c_q6;
+        let tv4_cq_link6_dwx = c_q6 * cq_link5_wz + q6_d * tv4_cq_link6_wy;
+        let tv4_cq_link6_dwy = -s_q6 * cq_link5_wz - q6_d * tv4_cq_link6_wx;
+        let tv4_cq_link6_fbx = 0.00288 * cq_link6_wz * tv4_cq_link6_wx
+            + 0.00288 * tv4_cq_link6_dwy;
+        let tv4_cq_link6_fby = 0.00288 * cq_link6_wz * tv4_cq_link6_wy
+            - 0.00288 * tv4_cq_link6_dwx;
+        let tv4_cq_link6_fbz = -0.00576 * cq_link6_wx * tv4_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv4_cq_link6_wy;
+        let tv4_cq_link6_iwx = 0.00015 * tv4_cq_link6_wx;
+        let tv4_cq_link6_iwy = 0.00015 * tv4_cq_link6_wy;
+        let tv4_cq_link6_nx = cq_link6_iwz * tv4_cq_link6_wy + 0.00015 * tv4_cq_link6_dwx
+            - 0.032 * tv4_cq_link6_fby - cq_link6_wz * tv4_cq_link6_iwy;
+        let tv4_cq_link6_ny = 0.00015 * tv4_cq_link6_dwy - cq_link6_iwz * tv4_cq_link6_wx
+            + 0.032 * tv4_cq_link6_fbx + cq_link6_wz * tv4_cq_link6_iwx;
+        let tv4_cq_link6_nz = 4e-5 * tv4_cq_link5_dwz + cq_link6_iwy * tv4_cq_link6_wx
+            - cq_link6_iwx * tv4_cq_link6_wy - cq_link6_wy * tv4_cq_link6_iwx
+            + cq_link6_wx * tv4_cq_link6_iwy;
+        let tv4_cq_link6_rfx = c_q6 * tv4_cq_link6_fbx - s_q6 * tv4_cq_link6_fby;
+        let tv4_cq_link6_rfy = s_q6 * tv4_cq_link6_fbx + c_q6 * tv4_cq_link6_fby;
+        let tv4_cq_link5_nx = c_q6 * tv4_cq_link6_nx - cq_link5_iwz
+            - s_q6 * tv4_cq_link6_ny + 0.0007 * cq_link5_wz;
+        let tv4_cq_link5_ny = s_q6 * tv4_cq_link6_nx + c_q6 * tv4_cq_link6_ny;
+        let tv4_cq_link5_nz = cq_link5_iwx + tv4_cq_link6_nz + 0.0003 * tv4_cq_link5_dwz
             - 0.0004 * cq_link5_wx;
-        let dv4_cq_link5_rfx = c_q5 * dv4_cq_link6_rfx - s_q5 * dv4_cq_link6_fbz;
-        let dv4_cq_link5_rfy = s_q5 * dv4_cq_link6_rfx + c_q5 * dv4_cq_link6_fbz;
-        let dv4_cq_link5_rfz = -dv4_cq_link6_rfy;
-        let dv4_cq_link4_nx = c_q5 * dv4_cq_link5_nx - s_q5 * dv4_cq_link5_nz;
-        let dv4_cq_link4_ny = s_q5 * dv4_cq_link5_nx + c_q5 * dv4_cq_link5_nz;
-        let dv4_cq_link4_nz = -dv4_cq_link5_ny;
-        let dv4_cq_link4_rfx = c_q4 * dv4_cq_link5_rfx + s_q4 * dv4_cq_link5_rfz;
-        let dv4_cq_link4_rfy = s_q4 * dv4_cq_link5_rfx - c_q4 * dv4_cq_link5_rfz;
-        let dv4_cq_link3_nx = c_q4 * dv4_cq_link4_nx + s_q4 * dv4_cq_link4_nz
-            - 0.4318 * dv4_cq_link4_rfy;
-        let dv4_cq_link3_ny = s_q4 * dv4_cq_link4_nx - c_q4 * dv4_cq_link4_nz
-            + 0.4318 * dv4_cq_link4_rfx;
-        let dv4_cq_link3_rfy = s_q3 * dv4_cq_link4_rfx + c_q3 * dv4_cq_link5_rfy;
-        let dv4_cq_link3_rfz = -dv4_cq_link4_rfy;
-        let dv4_cq_link3_mx = dv4_cq_link3_nx - 0.15005 * dv4_cq_link5_rfy;
-        let dv4_cq_link3_my = dv4_cq_link3_ny - 0.0203 * dv4_cq_link5_rfy;
-        let dv4_cq_link3_mz = dv4_cq_link4_ny + 0.15005 * dv4_cq_link4_rfx
-            + 0.0203 * dv4_cq_link4_rfy;
-        let dv4_cq_link2_nx = c_q3 * dv4_cq_link3_mx - s_q3 * dv4_cq_link3_mz;
-        let dv4_cq_link2_ny = s_q3 * dv4_cq_link3_mx + c_q3 * dv4_cq_link3_mz;
-        let dv4_cq_link2_nz = -dv4_cq_link3_my;
-        let dv4_cq_link2_my = dv4_cq_link2_ny - 0.4318 * dv4_cq_link3_rfz;
-        let dv4_cq_link1_ny = s_q2 * dv4_cq_link2_nx + c_q2 * dv4_cq_link2_my;
-        let dv5_cq_link6_dwy = -cq_link6_wx;
-        let dv5_cq_link6_fbx = 0.00288 * cq_link6_wx + 0.00288 * dv5_cq_link6_dwy;
-        let dv5_cq_link6_nx = 0.00019 * cq_link6_wy - cq_link6_iwy;
-        let dv5_cq_link6_ny = cq_link6_iwx + 0.00015 * dv5_cq_link6_dwy
-            + 0.032 * dv5_cq_link6_fbx - 4e-5 * cq_link6_wx;
-        let dv5_cq_link6_rfx = c_q6 * dv5_cq_link6_fbx;
-        let dv5_cq_link6_rfy = s_q6 * dv5_cq_link6_fbx;
-        let dv5_cq_link5_nx = c_q6 * dv5_cq_link6_nx - s_q6 * dv5_cq_link6_ny;
-        let dv5_cq_link5_ny = s_q6 * dv5_cq_link6_nx + c_q6 * dv5_cq_link6_ny;
-        let dv5_cq_link5_rfx = c_q5 * dv5_cq_link6_rfx;
-        let dv5_cq_link5_rfy = s_q5 * dv5_cq_link6_rfx;
-        let dv5_cq_link5_rfz = -dv5_cq_link6_rfy;
-        let dv5_cq_link4_nx = c_q5 * dv5_cq_link5_nx;
-        let dv5_cq_link4_ny = s_q5 * dv5_cq_link5_nx;
-        let dv5_cq_link4_nz = -dv5_cq_link5_ny;
-        let dv5_cq_link4_rfx = c_q4 * dv5_cq_link5_rfx + s_q4 * dv5_cq_link5_rfz;
-        let dv5_cq_link4_rfy = s_q4 * dv5_cq_link5_rfx - c_q4 * dv5_cq_link5_rfz;
-        let dv5_cq_link3_nx = c_q4 * dv5_cq_link4_nx + s_q4 * dv5_cq_link4_nz
-            - 0.4318 * dv5_cq_link4_rfy;
-        let dv5_cq_link3_ny = s_q4 * dv5_cq_link4_nx - c_q4 * dv5_cq_link4_nz
-            + 0.4318 * dv5_cq_link4_rfx;
-        let dv5_cq_link3_rfy = s_q3 * dv5_cq_link4_rfx + c_q3 * dv5_cq_link5_rfy;
-        let dv5_cq_link3_rfz = -dv5_cq_link4_rfy;
-        let dv5_cq_link3_mx = dv5_cq_link3_nx - 0.15005 * dv5_cq_link5_rfy;
-        let dv5_cq_link3_my = dv5_cq_link3_ny - 0.0203 * dv5_cq_link5_rfy;
-        let dv5_cq_link3_mz = dv5_cq_link4_ny + 0.15005 * dv5_cq_link4_rfx
-            + 0.0203 * dv5_cq_link4_rfy;
-        let dv5_cq_link2_nx = c_q3 * dv5_cq_link3_mx - s_q3 * dv5_cq_link3_mz;
-        let dv5_cq_link2_ny = s_q3 * dv5_cq_link3_mx + c_q3 * dv5_cq_link3_mz;
-        let dv5_cq_link2_nz = -dv5_cq_link3_my;
-        let dv5_cq_link2_my = dv5_cq_link2_ny - 0.4318 * dv5_cq_link3_rfz;
-        let dv5_cq_link1_ny = s_q2 * dv5_cq_link2_nx + c_q2 * dv5_cq_link2_my;
+        let tv4_cq_link5_rfx = c_q5 * tv4_cq_link6_rfx - s_q5 * tv4_cq_link6_fbz;
+        let tv4_cq_link5_rfy = s_q5 * tv4_cq_link6_rfx + c_q5 * tv4_cq_link6_fbz;
+        let tv4_cq_link5_rfz = -tv4_cq_link6_rfy;
+        let tv4_cq_link4_nx = c_q5 * tv4_cq_link5_nx - s_q5 * tv4_cq_link5_nz;
+        let tv4_cq_link4_ny = s_q5 * tv4_cq_link5_nx + c_q5 * tv4_cq_link5_nz;
+        let tv4_cq_link4_nz = -tv4_cq_link5_ny;
+        let tv4_cq_link4_rfx = c_q4 * tv4_cq_link5_rfx + s_q4 * tv4_cq_link5_rfz;
+        let tv4_cq_link4_rfy = s_q4 * tv4_cq_link5_rfx - c_q4 * tv4_cq_link5_rfz;
+        let tv4_cq_link3_nx = c_q4 * tv4_cq_link4_nx + s_q4 * tv4_cq_link4_nz
+            - 0.4318 * tv4_cq_link4_rfy;
+        let tv4_cq_link3_ny = s_q4 * tv4_cq_link4_nx - c_q4 * tv4_cq_link4_nz
+            + 0.4318 * tv4_cq_link4_rfx;
+        let tv4_cq_link3_rfy = s_q3 * tv4_cq_link4_rfx + c_q3 * tv4_cq_link5_rfy;
+        let tv4_cq_link3_rfz = -tv4_cq_link4_rfy;
+        let tv4_cq_link3_mx = tv4_cq_link3_nx - 0.15005 * tv4_cq_link5_rfy;
+        let tv4_cq_link3_my = tv4_cq_link3_ny - 0.0203 * tv4_cq_link5_rfy;
+        let tv4_cq_link3_mz = tv4_cq_link4_ny + 0.15005 * tv4_cq_link4_rfx
+            + 0.0203 * tv4_cq_link4_rfy;
+        let tv4_cq_link2_nx = c_q3 * tv4_cq_link3_mx - s_q3 * tv4_cq_link3_mz;
+        let tv4_cq_link2_ny = s_q3 * tv4_cq_link3_mx + c_q3 * tv4_cq_link3_mz;
+        let tv4_cq_link2_nz = -tv4_cq_link3_my;
+        let tv4_cq_link2_my = tv4_cq_link2_ny - 0.4318 * tv4_cq_link3_rfz;
+        let tv4_cq_link1_ny = s_q2 * tv4_cq_link2_nx + c_q2 * tv4_cq_link2_my;
+        // tv5_: Newton-Euler tangents along the rate of q6
+        let tv5_cq_link6_dwy = -cq_link6_wx;
+        let tv5_cq_link6_fbx = 0.00288 * cq_link6_wx + 0.00288 * tv5_cq_link6_dwy;
+        let tv5_cq_link6_nx = 0.00019 * cq_link6_wy - cq_link6_iwy;
+        let tv5_cq_link6_ny = cq_link6_iwx + 0.00015 * tv5_cq_link6_dwy
+            + 0.032 * tv5_cq_link6_fbx - 4e-5 * cq_link6_wx;
+        let tv5_cq_link6_rfx = c_q6 * tv5_cq_link6_fbx;
+        let tv5_cq_link6_rfy = s_q6 * tv5_cq_link6_fbx;
+        let tv5_cq_link5_nx = c_q6 * tv5_cq_link6_nx - s_q6 * tv5_cq_link6_ny;
+        let tv5_cq_link5_ny = s_q6 * tv5_cq_link6_nx + c_q6 * tv5_cq_link6_ny;
+        let tv5_cq_link5_rfx = c_q5 * tv5_cq_link6_rfx;
+        let tv5_cq_link5_rfy = s_q5 * tv5_cq_link6_rfx;
+        let tv5_cq_link5_rfz = -tv5_cq_link6_rfy;
+        let tv5_cq_link4_nx = c_q5 * tv5_cq_link5_nx;
+        let tv5_cq_link4_ny = s_q5 * tv5_cq_link5_nx;
+        let tv5_cq_link4_nz = -tv5_cq_link5_ny;
+        let tv5_cq_link4_rfx = c_q4 * tv5_cq_link5_rfx + s_q4 * tv5_cq_link5_rfz;
+        let tv5_cq_link4_rfy = s_q4 * tv5_cq_link5_rfx - c_q4 * tv5_cq_link5_rfz;
+        let tv5_cq_link3_nx = c_q4 * tv5_cq_link4_nx + s_q4 * tv5_cq_link4_nz
+            - 0.4318 * tv5_cq_link4_rfy;
+        let tv5_cq_link3_ny = s_q4 * tv5_cq_link4_nx - c_q4 * tv5_cq_link4_nz
+            + 0.4318 * tv5_cq_link4_rfx;
+        let tv5_cq_link3_rfy = s_q3 * tv5_cq_link4_rfx + c_q3 * tv5_cq_link5_rfy;
+        let tv5_cq_link3_rfz = -tv5_cq_link4_rfy;
+        let tv5_cq_link3_mx = tv5_cq_link3_nx - 0.15005 * tv5_cq_link5_rfy;
+        let tv5_cq_link3_my = tv5_cq_link3_ny - 0.0203 * tv5_cq_link5_rfy;
+        let tv5_cq_link3_mz = tv5_cq_link4_ny + 0.15005 * tv5_cq_link4_rfx
+            + 0.0203 * tv5_cq_link4_rfy;
+        let tv5_cq_link2_nx = c_q3 * tv5_cq_link3_mx - s_q3 * tv5_cq_link3_mz;
+        let tv5_cq_link2_ny = s_q3 * tv5_cq_link3_mx + c_q3 * tv5_cq_link3_mz;
+        let tv5_cq_link2_nz = -tv5_cq_link3_my;
+        let tv5_cq_link2_my = tv5_cq_link2_ny - 0.4318 * tv5_cq_link3_rfz;
+        let tv5_cq_link1_ny = s_q2 * tv5_cq_link2_nx + c_q2 * tv5_cq_link2_my;
         // outputs
         [
             [
-                dv0_cq_link1_ny + 5.8018217,
-                dv1_cq_link1_ny,
-                dv2_cq_link1_ny,
-                dv3_cq_link1_ny,
-                dv4_cq_link1_ny,
-                dv5_cq_link1_ny,
+                tv0_cq_link1_ny + 5.8018217,
+                tv1_cq_link1_ny,
+                tv2_cq_link1_ny,
+                tv3_cq_link1_ny,
+                tv4_cq_link1_ny,
+                tv5_cq_link1_ny,
             ],
             [
-                dv0_cq_link2_nz + 0.4318 * dv0_cq_link2_fy,
-                dv1_cq_link2_nz + 0.4318 * dv1_cq_link2_fy + 9.496869,
-                dv2_cq_link2_nz + 0.4318 * dv2_cq_link3_rfy,
-                dv3_cq_link2_nz + 0.4318 * dv3_cq_link3_rfy,
-                dv4_cq_link2_nz + 0.4318 * dv4_cq_link3_rfy,
-                dv5_cq_link2_nz + 0.4318 * dv5_cq_link3_rfy,
+                tv0_cq_link2_nz + 0.4318 * tv0_cq_link2_fy,
+                tv1_cq_link2_nz + 0.4318 * tv1_cq_link2_fy + 9.496869,
+                tv2_cq_link2_nz + 0.4318 * tv2_cq_link3_rfy,
+                tv3_cq_link2_nz + 0.4318 * tv3_cq_link3_rfy,
+                tv4_cq_link2_nz + 0.4318 * tv4_cq_link3_rfy,
+                tv5_cq_link2_nz + 0.4318 * tv5_cq_link3_rfy,
             ],
             [
-                0.0203 * dv0_cq_link3_fz - dv0_cq_link3_ny,
-                0.0203 * dv1_cq_link3_fz - dv1_cq_link3_ny,
-                0.0203 * dv2_cq_link3_fz - dv2_cq_link3_ny + 3.980426,
-                0.0203 * dv3_cq_link5_rfy - dv3_cq_link3_ny,
-                0.0203 * dv4_cq_link5_rfy - dv4_cq_link3_ny,
-                0.0203 * dv5_cq_link5_rfy - dv5_cq_link3_ny,
+                0.0203 * tv0_cq_link3_fz - tv0_cq_link3_ny,
+                0.0203 * tv1_cq_link3_fz - tv1_cq_link3_ny,
+                0.0203 * tv2_cq_link3_fz - tv2_cq_link3_ny + 3.980426,
+                0.0203 * tv3_cq_link5_rfy - tv3_cq_link3_ny,
+                0.0203 * tv4_cq_link5_rfy - tv4_cq_link3_ny,
+                0.0203 * tv5_cq_link5_rfy - tv5_cq_link3_ny,
             ],
             [
-                dv0_cq_link4_ny,
-                dv1_cq_link4_ny,
-                dv2_cq_link4_ny,
-                dv3_cq_link4_ny + 0.41164523,
-                dv4_cq_link4_ny,
-                dv5_cq_link4_ny,
+                tv0_cq_link4_ny,
+                tv1_cq_link4_ny,
+                tv2_cq_link4_ny,
+                tv3_cq_link4_ny + 0.41164523,
+                tv4_cq_link4_ny,
+                tv5_cq_link4_ny,
             ],
             [
-                -dv0_cq_link5_ny,
-                -dv1_cq_link5_ny,
-                -dv2_cq_link5_ny,
-                -dv3_cq_link5_ny,
-                0.42728302 - dv4_cq_link5_ny,
-                -dv5_cq_link5_ny,
+                -tv0_cq_link5_ny,
+                -tv1_cq_link5_ny,
+                -tv2_cq_link5_ny,
+                -tv3_cq_link5_ny,
+                0.42728302 - tv4_cq_link5_ny,
+                -tv5_cq_link5_ny,
             ],
             [
-                dv0_cq_link6_nz,
-                dv1_cq_link6_nz,
-                dv2_cq_link6_nz,
-                dv3_cq_link6_nz,
-                dv4_cq_link6_nz,
+                tv0_cq_link6_nz,
+                tv1_cq_link6_nz,
+                tv2_cq_link6_nz,
+                tv3_cq_link6_nz,
+                tv4_cq_link6_nz,
                 0.21582325,
             ],
         ]
@@ -11976,7 +11991,7 @@ pub mod f32 {
             - ldl_l5_2 * ldl_x5;
         let ldl_x1 = ldl_r1 * ldl_y1 - ldl_l2_1 * ldl_x2 - ldl_l3_1 * ldl_x3
             - ldl_l4_1 * ldl_x4 - ldl_l5_1 * ldl_x5;
-        // intermediates
+        // fd_qdd: forward dynamics qdd
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2
             - ldl_l3_0 * ldl_x3 - ldl_l4_0 * ldl_x4 - ldl_l5_0 * ldl_x5;
         // id_: Newton-Euler pass, D qdd + C qd + G
@@ -12148,634 +12163,634 @@ pub mod f32 {
             + q2_d * id_link2_iwx - id_link2_wx * id_link2_iwz + 0.2275 * id_link2_fbx
             + 0.3638 * id_link2_fbz;
         let id_link2_my = id_link2_ny - 0.4318 * id_link2_fz;
-        // dq1_: momentum derivatives along q2
-        let dq1_id_link2_wx = c_q2 * q1_d;
-        let dq1_id_link2_wy = -s_q2 * q1_d;
-        let dq1_id_link2_dwx = q2_d * dq1_id_link2_wy + c_q2 * fd_qdd0;
-        let dq1_id_link2_dwy = -q2_d * dq1_id_link2_wx - s_q2 * fd_qdd0;
-        let dq1_id_link2_ax = 9.81 * c_q2 - 0.8636 * id_link2_wy * dq1_id_link2_wy;
-        let dq1_id_link2_ay = 0.4318 * id_link2_wy * dq1_id_link2_wx - 9.81 * s_q2
-            + 0.4318 * id_link2_wx * dq1_id_link2_wy;
-        let dq1_id_link2_az = 0.4318 * q2_d * dq1_id_link2_wx
-            - 0.4318 * dq1_id_link2_dwy;
-        let dq1_id_link3_wx = c_q3 * dq1_id_link2_wx + s_q3 * dq1_id_link2_wy;
-        let dq1_id_link3_wz = c_q3 * dq1_id_link2_wy - s_q3 * dq1_id_link2_wx;
-        let dq1_id_link3_dwx = c_q3 * dq1_id_link2_dwx + s_q3 * dq1_id_link2_dwy
-            + q3_d * dq1_id_link3_wz;
-        let dq1_id_link3_dwz = c_q3 * dq1_id_link2_dwy - s_q3 * dq1_id_link2_dwx
-            - q3_d * dq1_id_link3_wx;
-        let dq1_id_link3_ax = c_q3 * dq1_id_link2_ax + s_q3 * dq1_id_link2_ay
-            - 0.15005 * id_link3_wy * dq1_id_link3_wx
-            - 0.0406 * id_link3_wz * dq1_id_link3_wz + 0.15005 * dq1_id_link3_dwz;
-        let dq1_id_link3_ay = dq1_id_link3_wx
-            * (0.0203 * id_link3_wy + 0.3001 * id_link3_wx) - dq1_id_link2_az
-            + 0.3001 * id_link3_wz * dq1_id_link3_wz + 0.0203 * dq1_id_link3_dwz;
-        let dq1_id_link3_az = c_q3 * dq1_id_link2_ay - s_q3 * dq1_id_link2_ax
-            + 0.0203 * id_link3_wz * dq1_id_link3_wx
-            + dq1_id_link3_wz * (0.0203 * id_link3_wx - 0.15005 * id_link3_wy)
-            - 0.15005 * dq1_id_link3_dwx;
-        let dq1_id_link4_wx = c_q4 * dq1_id_link3_wx;
-        let dq1_id_link4_wz = s_q4 * dq1_id_link3_wx;
-        let dq1_id_link4_dwx = c_q4 * dq1_id_link3_dwx - q4_d * dq1_id_link4_wz;
-        let dq1_id_link4_dwz = s_q4 * dq1_id_link3_dwx + q4_d * dq1_id_link4_wx;
-        let dq1_id_link4_ux = dq1_id_link3_ax + 0.4318 * id_link3_wz * dq1_id_link3_wx
-            + 0.4318 * id_link3_wx * dq1_id_link3_wz;
-        let dq1_id_link4_uy = dq1_id_link3_ay + 0.4318 * id_link3_wy * dq1_id_link3_wz
-            - 0.4318 * dq1_id_link3_dwx;
-        let dq1_id_link4_uz = dq1_id_link3_az - 0.8636 * id_link3_wx * dq1_id_link3_wx;
-        let dq1_id_link4_ax = c_q4 * dq1_id_link4_ux + s_q4 * dq1_id_link4_uy;
-        let dq1_id_link4_az = s_q4 * dq1_id_link4_ux - c_q4 * dq1_id_link4_uy;
-        let dq1_id_link5_wx = c_q5 * dq1_id_link4_wx + s_q5 * dq1_id_link3_wz;
-        let dq1_id_link5_wy = -dq1_id_link4_wz;
-        let dq1_id_link5_wz = c_q5 * dq1_id_link3_wz - s_q5 * dq1_id_link4_wx;
-        let dq1_id_link5_dwx = c_q5 * dq1_id_link4_dwx + s_q5 * dq1_id_link3_dwz
-            + q5_d * dq1_id_link5_wz;
-        let dq1_id_link5_dwy = -dq1_id_link4_dwz;
-        let dq1_id_link5_dwz = c_q5 * dq1_id_link3_dwz - s_q5 * dq1_id_link4_dwx
-            - q5_d * dq1_id_link5_wx;
-        let dq1_id_link5_ax = s_q5 * dq1_id_link4_uz + c_q5 * dq1_id_link4_ax;
-        let dq1_id_link5_ay = -dq1_id_link4_az;
-        let dq1_id_link5_az = c_q5 * dq1_id_link4_uz - s_q5 * dq1_id_link4_ax;
-        let dq1_id_link6_wx = c_q6 * dq1_id_link5_wx + s_q6 * dq1_id_link5_wy;
-        let dq1_id_link6_wy = c_q6 * dq1_id_link5_wy - s_q6 * dq1_id_link5_wx;
-        let dq1_id_link6_dwx = c_q6 * dq1_id_link5_dwx + s_q6 * dq1_id_link5_dwy
-            + q6_d * dq1_id_link6_wy;
-        let dq1_id_link6_dwy = c_q6 * dq1_id_link5_dwy - s_q6 * dq1_id_link5_dwx
-            - q6_d * dq1_id_link6_wx;
-        let dq1_id_link6_ax = c_q6 * dq1_id_link5_ax + s_q6 * dq1_id_link5_ay;
-        let dq1_id_link6_ay = c_q6 * dq1_id_link5_ay - s_q6 * dq1_id_link5_ax;
-        let dq1_id_link6_fbx = 0.00288 * id_link6_wz * dq1_id_link6_wx
-            + 0.00288 * id_link6_wx * dq1_id_link5_wz + 0.00288 * dq1_id_link6_dwy
-            + 0.09 * dq1_id_link6_ax;
-        let dq1_id_link6_fby = 0.00288 * id_link6_wz * dq1_id_link6_wy
-            + 0.00288 * id_link6_wy * dq1_id_link5_wz - 0.00288 * dq1_id_link6_dwx
-            + 0.09 * dq1_id_link6_ay;
-        let dq1_id_link6_fbz = 0.09 * dq1_id_link5_az
-            - 0.00576 * id_link6_wx * dq1_id_link6_wx
-            - 0.00576 * id_link6_wy * dq1_id_link6_wy;
-        let dq1_id_link6_iwx = 0.00015 * dq1_id_link6_wx;
-        let dq1_id_link6_iwy = 0.00015 * dq1_id_link6_wy;
-        let dq1_id_link6_iwz = 4e-5 * dq1_id_link5_wz;
-        let dq1_id_link6_nx = id_link6_iwz * dq1_id_link6_wy
-            - id_link6_iwy * dq1_id_link5_wz + 0.00015 * dq1_id_link6_dwx
-            - 0.032 * dq1_id_link6_fby - id_link6_wz * dq1_id_link6_iwy
-            + id_link6_wy * dq1_id_link6_iwz;
-        let dq1_id_link6_ny = id_link6_iwx * dq1_id_link5_wz
-            - id_link6_iwz * dq1_id_link6_wx + 0.00015 * dq1_id_link6_dwy
-            + 0.032 * dq1_id_link6_fbx + id_link6_wz * dq1_id_link6_iwx
-            - id_link6_wx * dq1_id_link6_iwz;
-        let dq1_id_link6_nz = id_link6_iwy * dq1_id_link6_wx
-            - id_link6_iwx * dq1_id_link6_wy + 4e-5 * dq1_id_link5_dwz
-            - id_link6_wy * dq1_id_link6_iwx + id_link6_wx * dq1_id_link6_iwy;
-        let dq1_id_link6_rfx = c_q6 * dq1_id_link6_fbx - s_q6 * dq1_id_link6_fby;
-        let dq1_id_link6_rfy = s_q6 * dq1_id_link6_fbx + c_q6 * dq1_id_link6_fby;
-        let dq1_id_link5_fbx = 0.34 * dq1_id_link5_ax;
-        let dq1_id_link5_fby = 0.34 * dq1_id_link5_ay;
-        let dq1_id_link5_fbz = 0.34 * dq1_id_link5_az;
-        let dq1_id_link5_iwx = 0.0003 * dq1_id_link5_wx;
-        let dq1_id_link5_iwy = 0.0004 * dq1_id_link5_wy;
-        let dq1_id_link5_iwz = 0.0003 * dq1_id_link5_wz;
-        let dq1_id_link5_fx = dq1_id_link6_rfx + dq1_id_link5_fbx;
-        let dq1_id_link5_fy = dq1_id_link6_rfy + dq1_id_link5_fby;
-        let dq1_id_link5_fz = dq1_id_link6_fbz + dq1_id_link5_fbz;
-        let dq1_id_link5_nx = id_link5_iwz * dq1_id_link5_wy
-            - id_link5_iwy * dq1_id_link5_wz + 0.0003 * dq1_id_link5_dwx
-            + c_q6 * dq1_id_link6_nx - s_q6 * dq1_id_link6_ny
-            - id_link5_wz * dq1_id_link5_iwy + id_link5_wy * dq1_id_link5_iwz;
-        let dq1_id_link5_ny = id_link5_iwx * dq1_id_link5_wz
-            - id_link5_iwz * dq1_id_link5_wx + 0.0004 * dq1_id_link5_dwy
-            + s_q6 * dq1_id_link6_nx + c_q6 * dq1_id_link6_ny
-            + id_link5_wz * dq1_id_link5_iwx - id_link5_wx * dq1_id_link5_iwz;
-        let dq1_id_link5_nz = dq1_id_link6_nz + id_link5_iwy * dq1_id_link5_wx
-            - id_link5_iwx * dq1_id_link5_wy + 0.0003 * dq1_id_link5_dwz
-            - id_link5_wy * dq1_id_link5_iwx + id_link5_wx * dq1_id_link5_iwy;
-        let dq1_id_link5_rfx = c_q5 * dq1_id_link5_fx - s_q5 * dq1_id_link5_fz;
-        let dq1_id_link5_rfy = s_q5 * dq1_id_link5_fx + c_q5 * dq1_id_link5_fz;
-        let dq1_id_link5_rfz = -dq1_id_link5_fy;
-        let dq1_id_link4_fbx = 0.01558 * id_link4_wy * dq1_id_link4_wx
-            + 0.01558 * id_link4_wx * dq1_id_link3_wz - 0.01558 * dq1_id_link4_dwz
-            + 0.82 * dq1_id_link4_ax;
-        let dq1_id_link4_fby = 0.82 * dq1_id_link4_uz
-            - 0.03116 * id_link4_wx * dq1_id_link4_wx
-            - 0.03116 * id_link4_wz * dq1_id_link4_wz;
-        let dq1_id_link4_fbz = 0.01558 * id_link4_wz * dq1_id_link3_wz
-            + 0.01558 * id_link4_wy * dq1_id_link4_wz + 0.01558 * dq1_id_link4_dwx
-            + 0.82 * dq1_id_link4_az;
-        let dq1_id_link4_iwx = 0.0018 * dq1_id_link4_wx;
-        let dq1_id_link4_iwy = 0.0013 * dq1_id_link3_wz;
-        let dq1_id_link4_iwz = 0.0018 * dq1_id_link4_wz;
-        let dq1_id_link4_fx = dq1_id_link5_rfx + dq1_id_link4_fbx;
-        let dq1_id_link4_fy = dq1_id_link5_rfy + dq1_id_link4_fby;
-        let dq1_id_link4_fz = dq1_id_link5_rfz + dq1_id_link4_fbz;
-        let dq1_id_link4_nx = id_link4_iwz * dq1_id_link3_wz
-            - id_link4_iwy * dq1_id_link4_wz + 0.0018 * dq1_id_link4_dwx
-            + c_q5 * dq1_id_link5_nx - s_q5 * dq1_id_link5_nz + 0.019 * dq1_id_link4_fbz
-            - id_link4_wz * dq1_id_link4_iwy + id_link4_wy * dq1_id_link4_iwz;
-        let dq1_id_link4_ny = id_link4_iwx * dq1_id_link4_wz
-            - id_link4_iwz * dq1_id_link4_wx + 0.0013 * dq1_id_link3_dwz
-            + s_q5 * dq1_id_link5_nx + c_q5 * dq1_id_link5_nz
-            + id_link4_wz * dq1_id_link4_iwx - id_link4_wx * dq1_id_link4_iwz;
-        let dq1_id_link4_nz = id_link4_iwy * dq1_id_link4_wx
-            - id_link4_iwx * dq1_id_link3_wz + 0.0018 * dq1_id_link4_dwz
-            - dq1_id_link5_ny - 0.019 * dq1_id_link4_fbx - id_link4_wy * dq1_id_link4_iwx
-            + id_link4_wx * dq1_id_link4_iwy;
-        let dq1_id_link4_rfx = c_q4 * dq1_id_link4_fx + s_q4 * dq1_id_link4_fz;
-        let dq1_id_link4_rfy = s_q4 * dq1_id_link4_fx - c_q4 * dq1_id_link4_fz;
+        // tq1_: Newton-Euler tangents along q2
+        let tq1_id_link2_wx = c_q2 * q1_d;
+        let tq1_id_link2_wy = -s_q2 * q1_d;
+        let tq1_id_link2_dwx = q2_d * tq1_id_link2_wy + c_q2 * fd_qdd0;
+        let tq1_id_link2_dwy = -q2_d * tq1_id_link2_wx - s_q2 * fd_qdd0;
+        let tq1_id_link2_ax = 9.81 * c_q2 - 0.8636 * id_link2_wy * tq1_id_link2_wy;
+        let tq1_id_link2_ay = 0.4318 * id_link2_wy * tq1_id_link2_wx - 9.81 * s_q2
+            + 0.4318 * id_link2_wx * tq1_id_link2_wy;
+        let tq1_id_link2_az = 0.4318 * q2_d * tq1_id_link2_wx
+            - 0.4318 * tq1_id_link2_dwy;
+        let tq1_id_link3_wx = c_q3 * tq1_id_link2_wx + s_q3 * tq1_id_link2_wy;
+        let tq1_id_link3_wz = c_q3 * tq1_id_link2_wy - s_q3 * tq1_id_link2_wx;
+        let tq1_id_link3_dwx = c_q3 * tq1_id_link2_dwx + s_q3 * tq1_id_link2_dwy
+            + q3_d * tq1_id_link3_wz;
+        let tq1_id_link3_dwz = c_q3 * tq1_id_link2_dwy - s_q3 * tq1_id_link2_dwx
+            - q3_d * tq1_id_link3_wx;
+        let tq1_id_link3_ax = c_q3 * tq1_id_link2_ax + s_q3 * tq1_id_link2_ay
+            - 0.15005 * id_link3_wy * tq1_id_link3_wx
+            - 0.0406 * id_link3_wz * tq1_id_link3_wz + 0.15005 * tq1_id_link3_dwz;
+        let tq1_id_link3_ay = tq1_id_link3_wx
+            * (0.0203 * id_link3_wy + 0.3001 * id_link3_wx) - tq1_id_link2_az
+            + 0.3001 * id_link3_wz * tq1_id_link3_wz + 0.0203 * tq1_id_link3_dwz;
+        let tq1_id_link3_az = c_q3 * tq1_id_link2_ay - s_q3 * tq1_id_link2_ax
+            + 0.0203 * id_link3_wz * tq1_id_link3_wx
+            + tq1_id_link3_wz * (0.0203 * id_link3_wx - 0.15005 * id_link3_wy)
+            - 0.15005 * tq1_id_link3_dwx;
+        let tq1_id_link4_wx = c_q4 * tq1_id_link3_wx;
+        let tq1_id_link4_wz = s_q4 * tq1_id_link3_wx;
+        let tq1_id_link4_dwx = c_q4 * tq1_id_link3_dwx - q4_d * tq1_id_link4_wz;
+        let tq1_id_link4_dwz = s_q4 * tq1_id_link3_dwx + q4_d * tq1_id_link4_wx;
+        let tq1_id_link4_ux = tq1_id_link3_ax + 0.4318 * id_link3_wz * tq1_id_link3_wx
+            + 0.4318 * id_link3_wx * tq1_id_link3_wz;
+        let tq1_id_link4_uy = tq1_id_link3_ay + 0.4318 * id_link3_wy * tq1_id_link3_wz
+            - 0.4318 * tq1_id_link3_dwx;
+        let tq1_id_link4_uz = tq1_id_link3_az - 0.8636 * id_link3_wx * tq1_id_link3_wx;
+        let tq1_id_link4_ax = c_q4 * tq1_id_link4_ux + s_q4 * tq1_id_link4_uy;
+        let tq1_id_link4_az = s_q4 * tq1_id_link4_ux - c_q4 * tq1_id_link4_uy;
+        let tq1_id_link5_wx = c_q5 * tq1_id_link4_wx + s_q5 * tq1_id_link3_wz;
+        let tq1_id_link5_wy = -tq1_id_link4_wz;
+        let tq1_id_link5_wz = c_q5 * tq1_id_link3_wz - s_q5 * tq1_id_link4_wx;
+        let tq1_id_link5_dwx = c_q5 * tq1_id_link4_dwx + s_q5 * tq1_id_link3_dwz
+            + q5_d * tq1_id_link5_wz;
+        let tq1_id_link5_dwy = -tq1_id_link4_dwz;
+        let tq1_id_link5_dwz = c_q5 * tq1_id_link3_dwz - s_q5 * tq1_id_link4_dwx
+            - q5_d * tq1_id_link5_wx;
+        let tq1_id_link5_ax = s_q5 * tq1_id_link4_uz + c_q5 * tq1_id_link4_ax;
+        let tq1_id_link5_ay = -tq1_id_link4_az;
+        let tq1_id_link5_az = c_q5 * tq1_id_link4_uz - s_q5 * tq1_id_link4_ax;
+        let tq1_id_link6_wx = c_q6 * tq1_id_link5_wx + s_q6 * tq1_id_link5_wy;
+        let tq1_id_link6_wy = c_q6 * tq1_id_link5_wy - s_q6 * tq1_id_link5_wx;
+        let tq1_id_link6_dwx = c_q6 * tq1_id_link5_dwx + s_q6 * tq1_id_link5_dwy
+            + q6_d * tq1_id_link6_wy;
+        let tq1_id_link6_dwy = c_q6 * tq1_id_link5_dwy - s_q6 * tq1_id_link5_dwx
+            - q6_d * tq1_id_link6_wx;
+        let tq1_id_link6_ax = c_q6 * tq1_id_link5_ax + s_q6 * tq1_id_link5_ay;
+        let tq1_id_link6_ay = c_q6 * tq1_id_link5_ay - s_q6 * tq1_id_link5_ax;
+        let tq1_id_link6_fbx = 0.00288 * id_link6_wz * tq1_id_link6_wx
+            + 0.00288 * id_link6_wx * tq1_id_link5_wz + 0.00288 * tq1_id_link6_dwy
+            + 0.09 * tq1_id_link6_ax;
+        let tq1_id_link6_fby = 0.00288 * id_link6_wz * tq1_id_link6_wy
+            + 0.00288 * id_link6_wy * tq1_id_link5_wz - 0.00288 * tq1_id_link6_dwx
+            + 0.09 * tq1_id_link6_ay;
+        let tq1_id_link6_fbz = 0.09 * tq1_id_link5_az
+            - 0.00576 * id_link6_wx * tq1_id_link6_wx
+            - 0.00576 * id_link6_wy * tq1_id_link6_wy;
+        let tq1_id_link6_iwx = 0.00015 * tq1_id_link6_wx;
+        let tq1_id_link6_iwy = 0.00015 * tq1_id_link6_wy;
+        let tq1_id_link6_iwz = 4e-5 * tq1_id_link5_wz;
+        let tq1_id_link6_nx = id_link6_iwz * tq1_id_link6_wy
+            - id_link6_iwy * tq1_id_link5_wz + 0.00015 * tq1_id_link6_dwx
+            - 0.032 * tq1_id_link6_fby - id_link6_wz * tq1_id_link6_iwy
+            + id_link6_wy * tq1_id_link6_iwz;
+        let tq1_id_link6_ny = id_link6_iwx * tq1_id_link5_wz
+            - id_link6_iwz * tq1_id_link6_wx + 0.00015 * tq1_id_link6_dwy
+            + 0.032 * tq1_id_link6_fbx + id_link6_wz * tq1_id_link6_iwx
+            - id_link6_wx * tq1_id_link6_iwz;
+        let tq1_id_link6_nz = id_link6_iwy * tq1_id_link6_wx
+            - id_link6_iwx * tq1_id_link6_wy + 4e-5 * tq1_id_link5_dwz
+            - id_link6_wy * tq1_id_link6_iwx + id_link6_wx * tq1_id_link6_iwy;
+        let tq1_id_link6_rfx = c_q6 * tq1_id_link6_fbx - s_q6 * tq1_id_link6_fby;
+        let tq1_id_link6_rfy = s_q6 * tq1_id_link6_fbx + c_q6 * tq1_id_link6_fby;
+        let tq1_id_link5_fbx = 0.34 * tq1_id_link5_ax;
+        let tq1_id_link5_fby = 0.34 * tq1_id_link5_ay;
+        let tq1_id_link5_fbz = 0.34 * tq1_id_link5_az;
+        let tq1_id_link5_iwx = 0.0003 * tq1_id_link5_wx;
+        let tq1_id_link5_iwy = 0.0004 * tq1_id_link5_wy;
+        let tq1_id_link5_iwz = 0.0003 * tq1_id_link5_wz;
+        let tq1_id_link5_fx = tq1_id_link6_rfx + tq1_id_link5_fbx;
+        let tq1_id_link5_fy = tq1_id_link6_rfy + tq1_id_link5_fby;
+        let tq1_id_link5_fz = tq1_id_link6_fbz + tq1_id_link5_fbz;
+        let tq1_id_link5_nx = id_link5_iwz * tq1_id_link5_wy
+            - id_link5_iwy * tq1_id_link5_wz + 0.0003 * tq1_id_link5_dwx
+            + c_q6 * tq1_id_link6_nx - s_q6 * tq1_id_link6_ny
+            - id_link5_wz * tq1_id_link5_iwy + id_link5_wy * tq1_id_link5_iwz;
+        let tq1_id_link5_ny = id_link5_iwx * tq1_id_link5_wz
+            - id_link5_iwz * tq1_id_link5_wx + 0.0004 * tq1_id_link5_dwy
+            + s_q6 * tq1_id_link6_nx + c_q6 * tq1_id_link6_ny
+            + id_link5_wz * tq1_id_link5_iwx - id_link5_wx * tq1_id_link5_iwz;
+        let tq1_id_link5_nz = tq1_id_link6_nz + id_link5_iwy * tq1_id_link5_wx
+            - id_link5_iwx * tq1_id_link5_wy + 0.0003 * tq1_id_link5_dwz
+            - id_link5_wy * tq1_id_link5_iwx + id_link5_wx * tq1_id_link5_iwy;
+        let tq1_id_link5_rfx = c_q5 * tq1_id_link5_fx - s_q5 * tq1_id_link5_fz;
+        let tq1_id_link5_rfy = s_q5 * tq1_id_link5_fx + c_q5 * tq1_id_link5_fz;
+        let tq1_id_link5_rfz = -tq1_id_link5_fy;
+        let tq1_id_link4_fbx = 0.01558 * id_link4_wy * tq1_id_link4_wx
+            + 0.01558 * id_link4_wx * tq1_id_link3_wz - 0.01558 * tq1_id_link4_dwz
+            + 0.82 * tq1_id_link4_ax;
+        let tq1_id_link4_fby = 0.82 * tq1_id_link4_uz
+            - 0.03116 * id_link4_wx * tq1_id_link4_wx
+            - 0.03116 * id_link4_wz * tq1_id_link4_wz;
+        let tq1_id_link4_fbz = 0.01558 * id_link4_wz * tq1_id_link3_wz
+            + 0.01558 * id_link4_wy * tq1_id_link4_wz + 0.01558 * tq1_id_link4_dwx
+            + 0.82 * tq1_id_link4_az;
+        let tq1_id_link4_iwx = 0.0018 * tq1_id_link4_wx;
+        let tq1_id_link4_iwy = 0.0013 * tq1_id_link3_wz;
+        let tq1_id_link4_iwz = 0.0018 * tq1_id_link4_wz;
+        let tq1_id_link4_fx = tq1_id_link5_rfx + tq1_id_link4_fbx;
+        let tq1_id_link4_fy = tq1_id_link5_rfy + tq1_id_link4_fby;
+        let tq1_id_link4_fz = tq1_id_link5_rfz + tq1_id_link4_fbz;
+        let tq1_id_link4_nx = id_link4_iwz * tq1_id_link3_wz
+            - id_link4_iwy * tq1_id_link4_wz + 0.0018 * tq1_id_link4_dwx
+            + c_q5 * tq1_id_link5_nx - s_q5 * tq1_id_link5_nz + 0.019 * tq1_id_link4_fbz
+            - id_link4_wz * tq1_id_link4_iwy + id_link4_wy * tq1_id_link4_iwz;
+        let tq1_id_link4_ny = id_link4_iwx * tq1_id_link4_wz
+            - id_link4_iwz * tq1_id_link4_wx + 0.0013 * tq1_id_link3_dwz
+            + s_q5 * tq1_id_link5_nx + c_q5 * tq1_id_link5_nz
+            + id_link4_wz * tq1_id_link4_iwx - id_link4_wx * tq1_id_link4_iwz;
+        let tq1_id_link4_nz = id_link4_iwy * tq1_id_link4_wx
+            - id_link4_iwx * tq1_id_link3_wz + 0.0018 * tq1_id_link4_dwz
+            - tq1_id_link5_ny - 0.019 * tq1_id_link4_fbx - id_link4_wy * tq1_id_link4_iwx
+            + id_link4_wx * tq1_id_link4_iwy;
+        let tq1_id_link4_rfx = c_q4 * tq1_id_link4_fx + s_q4 * tq1_id_link4_fz;
+        let tq1_id_link4_rfy = s_q4 * tq1_id_link4_fx - c_q4 * tq1_id_link4_fz;
         let s151_t0 = -0.06768 * id_link3_wy;
-        let dq1_id_link3_fbx = dq1_id_link3_wx * (s151_t0 + 0.336 * id_link3_wz)
-            + dq1_id_link3_wz * (0.19488 * id_link3_wz + 0.336 * id_link3_wx)
-            + 0.06768 * dq1_id_link3_dwz + 4.8 * dq1_id_link3_ax;
-        let dq1_id_link3_fby = dq1_id_link3_wx
+        let tq1_id_link3_fbx = tq1_id_link3_wx * (s151_t0 + 0.336 * id_link3_wz)
+            + tq1_id_link3_wz * (0.19488 * id_link3_wz + 0.336 * id_link3_wx)
+            + 0.06768 * tq1_id_link3_dwz + 4.8 * tq1_id_link3_ax;
+        let tq1_id_link3_fby = tq1_id_link3_wx
             * (0.13536 * id_link3_wx - 0.09744 * id_link3_wy)
-            + dq1_id_link3_wz * (0.336 * id_link3_wy + 0.13536 * id_link3_wz)
-            - 0.336 * dq1_id_link3_dwx - 0.09744 * dq1_id_link3_dwz
-            + 4.8 * dq1_id_link3_ay;
-        let dq1_id_link3_fbz = dq1_id_link3_wx
+            + tq1_id_link3_wz * (0.336 * id_link3_wy + 0.13536 * id_link3_wz)
+            - 0.336 * tq1_id_link3_dwx - 0.09744 * tq1_id_link3_dwz
+            + 4.8 * tq1_id_link3_ay;
+        let tq1_id_link3_fbz = tq1_id_link3_wx
             * (-0.09744 * id_link3_wz - 0.672 * id_link3_wx)
-            + dq1_id_link3_wz * (s151_t0 - 0.09744 * id_link3_wx)
-            - 0.06768 * dq1_id_link3_dwx + 4.8 * dq1_id_link3_az;
-        let dq1_id_link3_iwx = 0.066 * dq1_id_link3_wx;
-        let dq1_id_link3_iwz = 0.0125 * dq1_id_link3_wz;
-        let dq1_id_link3_fx = dq1_id_link4_rfx + dq1_id_link3_fbx;
-        let dq1_id_link3_fy = dq1_id_link4_rfy + dq1_id_link3_fby;
-        let dq1_id_link3_fz = dq1_id_link4_fy + dq1_id_link3_fbz;
-        let dq1_id_link3_nx = 0.066 * dq1_id_link3_dwx - id_link3_iwy * dq1_id_link3_wz
-            + c_q4 * dq1_id_link4_nx + s_q4 * dq1_id_link4_nz - 0.4318 * dq1_id_link4_rfy
-            - 0.07 * dq1_id_link3_fby - 0.0141 * dq1_id_link3_fbz
-            + id_link3_wy * dq1_id_link3_iwz;
-        let dq1_id_link3_ny = id_link3_iwx * dq1_id_link3_wz
-            - id_link3_iwz * dq1_id_link3_wx + s_q4 * dq1_id_link4_nx
-            - c_q4 * dq1_id_link4_nz + 0.4318 * dq1_id_link4_rfx
-            + 0.07 * dq1_id_link3_fbx + 0.0203 * dq1_id_link3_fbz
-            + id_link3_wz * dq1_id_link3_iwx - id_link3_wx * dq1_id_link3_iwz;
-        let dq1_id_link3_nz = dq1_id_link4_ny + id_link3_iwy * dq1_id_link3_wx
-            + 0.0125 * dq1_id_link3_dwz + 0.0141 * dq1_id_link3_fbx
-            - 0.0203 * dq1_id_link3_fby - id_link3_wy * dq1_id_link3_iwx;
-        let dq1_id_link3_rfy = s_q3 * dq1_id_link3_fx + c_q3 * dq1_id_link3_fz;
-        let dq1_id_link3_rfz = -dq1_id_link3_fy;
-        let dq1_id_link3_mx = dq1_id_link3_nx - 0.15005 * dq1_id_link3_fz;
-        let dq1_id_link3_my = dq1_id_link3_ny - 0.0203 * dq1_id_link3_fz;
-        let dq1_id_link3_mz = dq1_id_link3_nz + 0.15005 * dq1_id_link3_fx
-            + 0.0203 * dq1_id_link3_fy;
+            + tq1_id_link3_wz * (s151_t0 - 0.09744 * id_link3_wx)
+            - 0.06768 * tq1_id_link3_dwx + 4.8 * tq1_id_link3_az;
+        let tq1_id_link3_iwx = 0.066 * tq1_id_link3_wx;
+        let tq1_id_link3_iwz = 0.0125 * tq1_id_link3_wz;
+        let tq1_id_link3_fx = tq1_id_link4_rfx + tq1_id_link3_fbx;
+        let tq1_id_link3_fy = tq1_id_link4_rfy + tq1_id_link3_fby;
+        let tq1_id_link3_fz = tq1_id_link4_fy + tq1_id_link3_fbz;
+        let tq1_id_link3_nx = 0.066 * tq1_id_link3_dwx - id_link3_iwy * tq1_id_link3_wz
+            + c_q4 * tq1_id_link4_nx + s_q4 * tq1_id_link4_nz - 0.4318 * tq1_id_link4_rfy
+            - 0.07 * tq1_id_link3_fby - 0.0141 * tq1_id_link3_fbz
+            + id_link3_wy * tq1_id_link3_iwz;
+        let tq1_id_link3_ny = id_link3_iwx * tq1_id_link3_wz
+            - id_link3_iwz * tq1_id_link3_wx + s_q4 * tq1_id_link4_nx
+            - c_q4 * tq1_id_link4_nz + 0.4318 * tq1_id_link4_rfx
+            + 0.07 * tq1_id_link3_fbx + 0.0203 * tq1_id_link3_fbz
+            + id_link3_wz * tq1_id_link3_iwx - id_link3_wx * tq1_id_link3_iwz;
+        let tq1_id_link3_nz = tq1_id_link4_ny + id_link3_iwy * tq1_id_link3_wx
+            + 0.0125 * tq1_id_link3_dwz + 0.0141 * tq1_id_link3_fbx
+            - 0.0203 * tq1_id_link3_fby - id_link3_wy * tq1_id_link3_iwx;
+        let tq1_id_link3_rfy = s_q3 * tq1_id_link3_fx + c_q3 * tq1_id_link3_fz;
+        let tq1_id_link3_rfz = -tq1_id_link3_fy;
+        let tq1_id_link3_mx = tq1_id_link3_nx - 0.15005 * tq1_id_link3_fz;
+        let tq1_id_link3_my = tq1_id_link3_ny - 0.0203 * tq1_id_link3_fz;
+        let tq1_id_link3_mz = tq1_id_link3_nz + 0.15005 * tq1_id_link3_fx
+            + 0.0203 * tq1_id_link3_fy;
         let s155_t0 = 3.9585 * q2_d;
-        let dq1_id_link2_fbx = dq1_id_link2_wx * (0.1044 * id_link2_wy + s155_t0)
-            + dq1_id_link2_wy * (0.1044 * id_link2_wx + 12.66024 * id_link2_wy)
-            + 3.9585 * dq1_id_link2_dwy + 17.4 * dq1_id_link2_ax;
-        let dq1_id_link2_fby = dq1_id_link2_wx
+        let tq1_id_link2_fbx = tq1_id_link2_wx * (0.1044 * id_link2_wy + s155_t0)
+            + tq1_id_link2_wy * (0.1044 * id_link2_wx + 12.66024 * id_link2_wy)
+            + 3.9585 * tq1_id_link2_dwy + 17.4 * tq1_id_link2_ax;
+        let tq1_id_link2_fby = tq1_id_link2_wx
             * (-6.33012 * id_link2_wy - 0.2088 * id_link2_wx)
-            + dq1_id_link2_wy * (s155_t0 - 6.33012 * id_link2_wx)
-            - 3.9585 * dq1_id_link2_dwx + 17.4 * dq1_id_link2_ay;
-        let dq1_id_link2_fbz = dq1_id_link2_wx * (-6.33012 * q2_d - 7.917 * id_link2_wx)
-            + dq1_id_link2_wy * (0.1044 * q2_d - 7.917 * id_link2_wy)
-            + 0.1044 * dq1_id_link2_dwx + 6.33012 * dq1_id_link2_dwy
-            + 17.4 * dq1_id_link2_az;
-        let dq1_id_link2_iwx = 0.13 * dq1_id_link2_wx;
-        let dq1_id_link2_iwy = 0.524 * dq1_id_link2_wy;
-        let dq1_id_link2_fy = dq1_id_link3_rfy + dq1_id_link2_fby;
-        let dq1_id_link2_fz = dq1_id_link3_rfz + dq1_id_link2_fbz;
-        let dq1_id_link2_nx = id_link2_iwz * dq1_id_link2_wy + 0.13 * dq1_id_link2_dwx
-            + c_q3 * dq1_id_link3_mx - s_q3 * dq1_id_link3_mz - 0.2275 * dq1_id_link2_fby
-            + 0.006 * dq1_id_link2_fbz - q2_d * dq1_id_link2_iwy;
-        let dq1_id_link2_ny = 0.524 * dq1_id_link2_dwy - id_link2_iwz * dq1_id_link2_wx
-            + s_q3 * dq1_id_link3_mx + c_q3 * dq1_id_link3_mz + 0.2275 * dq1_id_link2_fbx
-            + 0.3638 * dq1_id_link2_fbz + q2_d * dq1_id_link2_iwx;
-        let dq1_id_link2_nz = id_link2_iwy * dq1_id_link2_wx
-            - id_link2_iwx * dq1_id_link2_wy - dq1_id_link3_my - 0.006 * dq1_id_link2_fbx
-            - 0.3638 * dq1_id_link2_fby - id_link2_wy * dq1_id_link2_iwx
-            + id_link2_wx * dq1_id_link2_iwy;
-        let dq1_id_link2_my = dq1_id_link2_ny - 0.4318 * dq1_id_link2_fz;
-        let dq1_id_link1_ny = c_q2 * id_link2_nx - s_q2 * id_link2_my
-            + s_q2 * dq1_id_link2_nx + c_q2 * dq1_id_link2_my;
-        // dq2_: momentum derivatives along q3
-        let dq2_id_link3_wx = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
-        let dq2_id_link3_wz = -c_q3 * id_link2_wx - s_q3 * id_link2_wy;
-        let dq2_id_link3_dwx = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
-            + q3_d * dq2_id_link3_wz;
-        let dq2_id_link3_dwz = -c_q3 * id_link2_dwx - s_q3 * id_link2_dwy
-            - q3_d * dq2_id_link3_wx;
-        let dq2_id_link3_ax = c_q3 * id_link2_ay - s_q3 * id_link2_ax
-            - 0.15005 * id_link3_wy * dq2_id_link3_wx
-            - 0.0406 * id_link3_wz * dq2_id_link3_wz + 0.15005 * dq2_id_link3_dwz;
-        let dq2_id_link3_ay = (0.0203 * id_link3_wy + 0.3001 * id_link3_wx)
-            * dq2_id_link3_wx + 0.3001 * id_link3_wz * dq2_id_link3_wz
-            + 0.0203 * dq2_id_link3_dwz;
-        let dq2_id_link3_az = 0.0203 * id_link3_wz * dq2_id_link3_wx - c_q3 * id_link2_ax
+            + tq1_id_link2_wy * (s155_t0 - 6.33012 * id_link2_wx)
+            - 3.9585 * tq1_id_link2_dwx + 17.4 * tq1_id_link2_ay;
+        let tq1_id_link2_fbz = tq1_id_link2_wx * (-6.33012 * q2_d - 7.917 * id_link2_wx)
+            + tq1_id_link2_wy * (0.1044 * q2_d - 7.917 * id_link2_wy)
+            + 0.1044 * tq1_id_link2_dwx + 6.33012 * tq1_id_link2_dwy
+            + 17.4 * tq1_id_link2_az;
+        let tq1_id_link2_iwx = 0.13 * tq1_id_link2_wx;
+        let tq1_id_link2_iwy = 0.524 * tq1_id_link2_wy;
+        let tq1_id_link2_fy = tq1_id_link3_rfy + tq1_id_link2_fby;
+        let tq1_id_link2_fz = tq1_id_link3_rfz + tq1_id_link2_fbz;
+        let tq1_id_link2_nx = id_link2_iwz * tq1_id_link2_wy + 0.13 * tq1_id_link2_dwx
+            + c_q3 * tq1_id_link3_mx - s_q3 * tq1_id_link3_mz - 0.2275 * tq1_id_link2_fby
+            + 0.006 * tq1_id_link2_fbz - q2_d * tq1_id_link2_iwy;
+        let tq1_id_link2_ny = 0.524 * tq1_id_link2_dwy - id_link2_iwz * tq1_id_link2_wx
+            + s_q3 * tq1_id_link3_mx + c_q3 * tq1_id_link3_mz + 0.2275 * tq1_id_link2_fbx
+            + 0.3638 * tq1_id_link2_fbz + q2_d * tq1_id_link2_iwx;
+        let tq1_id_link2_nz = id_link2_iwy * tq1_id_link2_wx
+            - id_link2_iwx * tq1_id_link2_wy - tq1_id_link3_my - 0.006 * tq1_id_link2_fbx
+            - 0.3638 * tq1_id_link2_fby - id_link2_wy * tq1_id_link2_iwx
+            + id_link2_wx * tq1_id_link2_iwy;
+        let tq1_id_link2_my = tq1_id_link2_ny - 0.4318 * tq1_id_link2_fz;
+        let tq1_id_link1_ny = c_q2 * id_link2_nx - s_q2 * id_link2_my
+            + s_q2 * tq1_id_link2_nx + c_q2 * tq1_id_link2_my;
+        // tq2_: Newton-Euler tangents along q3
+        let tq2_id_link3_wx = c_q3 * id_link2_wy - s_q3 * id_link2_wx;
+        let tq2_id_link3_wz = -c_q3 * id_link2_wx - s_q3 * id_link2_wy;
+        let tq2_id_link3_dwx = c_q3 * id_link2_dwy - s_q3 * id_link2_dwx
+            + q3_d * tq2_id_link3_wz;
+        let tq2_id_link3_dwz = -c_q3 * id_link2_dwx - s_q3 * id_link2_dwy
+            - q3_d * tq2_id_link3_wx;
+        let tq2_id_link3_ax = c_q3 * id_link2_ay - s_q3 * id_link2_ax
+            - 0.15005 * id_link3_wy * tq2_id_link3_wx
+            - 0.0406 * id_link3_wz * tq2_id_link3_wz + 0.15005 * tq2_id_link3_dwz;
+        let tq2_id_link3_ay = (0.0203 * id_link3_wy + 0.3001 * id_link3_wx)
+            * tq2_id_link3_wx + 0.3001 * id_link3_wz * tq2_id_link3_wz
+            + 0.0203 * tq2_id_link3_dwz;
+        let tq2_id_link3_az = 0.0203 * id_link3_wz * tq2_id_link3_wx - c_q3 * id_link2_ax
             - s_q3 * id_link2_ay
-            + (0.0203 * id_link3_wx - 0.15005 * id_link3_wy) * dq2_id_link3_wz
-            - 0.15005 * dq2_id_link3_dwx;
-        let dq2_id_link4_wx = c_q4 * dq2_id_link3_wx;
-        let dq2_id_link4_wz = s_q4 * dq2_id_link3_wx;
-        let dq2_id_link4_dwx = c_q4 * dq2_id_link3_dwx - q4_d * dq2_id_link4_wz;
-        let dq2_id_link4_dwz = s_q4 * dq2_id_link3_dwx + q4_d * dq2_id_link4_wx;
-        let dq2_id_link4_ux = dq2_id_link3_ax + 0.4318 * id_link3_wz * dq2_id_link3_wx
-            + 0.4318 * id_link3_wx * dq2_id_link3_wz;
-        let dq2_id_link4_uy = dq2_id_link3_ay + 0.4318 * id_link3_wy * dq2_id_link3_wz
-            - 0.4318 * dq2_id_link3_dwx;
-        let dq2_id_link4_uz = dq2_id_link3_az - 0.8636 * id_link3_wx * dq2_id_link3_wx;
-        let dq2_id_link4_ax = c_q4 * dq2_id_link4_ux + s_q4 * dq2_id_link4_uy;
-        let dq2_id_link4_az = s_q4 * dq2_id_link4_ux - c_q4 * dq2_id_link4_uy;
-        let dq2_id_link5_wx = c_q5 * dq2_id_link4_wx + s_q5 * dq2_id_link3_wz;
-        let dq2_id_link5_wy = -dq2_id_link4_wz;
-        let dq2_id_link5_wz = c_q5 * dq2_id_link3_wz - s_q5 * dq2_id_link4_wx;
-        let dq2_id_link5_dwx = c_q5 * dq2_id_link4_dwx + s_q5 * dq2_id_link3_dwz
-            + q5_d * dq2_id_link5_wz;
-        let dq2_id_link5_dwy = -dq2_id_link4_dwz;
-        let dq2_id_link5_dwz = c_q5 * dq2_id_link3_dwz - s_q5 * dq2_id_link4_dwx
-            - q5_d * dq2_id_link5_wx;
-        let dq2_id_link5_ax = s_q5 * dq2_id_link4_uz + c_q5 * dq2_id_link4_ax;
-        let dq2_id_link5_ay = -dq2_id_link4_az;
-        let dq2_id_link5_az = c_q5 * dq2_id_link4_uz - s_q5 * dq2_id_link4_ax;
-        let dq2_id_link6_wx = c_q6 * dq2_id_link5_wx + s_q6 * dq2_id_link5_wy;
-        let dq2_id_link6_wy = c_q6 * dq2_id_link5_wy - s_q6 * dq2_id_link5_wx;
-        let dq2_id_link6_dwx = c_q6 * dq2_id_link5_dwx + s_q6 * dq2_id_link5_dwy
-            + q6_d * dq2_id_link6_wy;
-        let dq2_id_link6_dwy = c_q6 * dq2_id_link5_dwy - s_q6 * dq2_id_link5_dwx
-            - q6_d * dq2_id_link6_wx;
-        let dq2_id_link6_ax = c_q6 * dq2_id_link5_ax + s_q6 * dq2_id_link5_ay;
-        let dq2_id_link6_ay = c_q6 * dq2_id_link5_ay - s_q6 * dq2_id_link5_ax;
-        let dq2_id_link6_fbx = 0.00288 * id_link6_wz * dq2_id_link6_wx
-            + 0.00288 * id_link6_wx * dq2_id_link5_wz + 0.00288 * dq2_id_link6_dwy
-            + 0.09 * dq2_id_link6_ax;
-        let dq2_id_link6_fby = 0.00288 * id_link6_wz * dq2_id_link6_wy
-            + 0.00288 * id_link6_wy * dq2_id_link5_wz - 0.00288 * dq2_id_link6_dwx
-            + 0.09 * dq2_id_link6_ay;
-        let dq2_id_link6_fbz = 0.09 * dq2_id_link5_az
-            - 0.00576 * id_link6_wx * dq2_id_link6_wx
-            - 0.00576 * id_link6_wy * dq2_id_link6_wy;
-        let dq2_id_link6_iwx = 0.00015 * dq2_id_link6_wx;
-        let dq2_id_link6_iwy = 0.00015 * dq2_id_link6_wy;
-        let dq2_id_link6_iwz = 4e-5 * dq2_id_link5_wz;
-        let dq2_id_link6_nx = id_link6_iwz * dq2_id_link6_wy
-            - id_link6_iwy * dq2_id_link5_wz + 0.00015 * dq2_id_link6_dwx
-            - 0.032 * dq2_id_link6_fby - id_link6_wz * dq2_id_link6_iwy
-            + id_link6_wy * dq2_id_link6_iwz;
-        let dq2_id_link6_ny = id_link6_iwx * dq2_id_link5_wz
-            - id_link6_iwz * dq2_id_link6_wx + 0.00015 * dq2_id_link6_dwy
-            + 0.032 * dq2_id_link6_fbx + id_link6_wz * dq2_id_link6_iwx
-            - id_link6_wx * dq2_id_link6_iwz;
-        let dq2_id_link6_nz = id_link6_iwy * dq2_id_link6_wx
-            - id_link6_iwx * dq2_id_link6_wy + 4e-5 * dq2_id_link5_dwz
-            - id_link6_wy * dq2_id_link6_iwx + id_link6_wx * dq2_id_link6_iwy;
-        let dq2_id_link6_rfx = c_q6 * dq2_id_link6_fbx - s_q6 * dq2_id_link6_fby;
-        let dq2_id_link6_rfy = s_q6 * dq2_id_link6_fbx + c_q6 * dq2_id_link6_fby;
-        let dq2_id_link5_fbx = 0.34 * dq2_id_link5_ax;
-        let dq2_id_link5_fby = 0.34 * dq2_id_link5_ay;
-        let dq2_id_link5_fbz = 0.34 * dq2_id_link5_az;
-        let dq2_id_link5_iwx = 0.0003 * dq2_id_link5_wx;
-        let dq2_id_link5_iwy = 0.0004 * dq2_id_link5_wy;
-        let dq2_id_link5_iwz = 0.0003 * dq2_id_link5_wz;
-        let dq2_id_link5_fx = dq2_id_link6_rfx + dq2_id_link5_fbx;
-        let dq2_id_link5_fy = dq2_id_link6_rfy + dq2_id_link5_fby;
-        let dq2_id_link5_fz = dq2_id_link6_fbz + dq2_id_link5_fbz;
-        let dq2_id_link5_nx = id_link5_iwz * dq2_id_link5_wy
-            - id_link5_iwy * dq2_id_link5_wz + 0.0003 * dq2_id_link5_dwx
-            + c_q6 * dq2_id_link6_nx - s_q6 * dq2_id_link6_ny
-            - id_link5_wz * dq2_id_link5_iwy + id_link5_wy * dq2_id_link5_iwz;
-        let dq2_id_link5_ny = id_link5_iwx * dq2_id_link5_wz
-            - id_link5_iwz * dq2_id_link5_wx + 0.0004 * dq2_id_link5_dwy
-            + s_q6 * dq2_id_link6_nx + c_q6 * dq2_id_link6_ny
-            + id_link5_wz * dq2_id_link5_iwx - id_link5_wx * dq2_id_link5_iwz;
-        let dq2_id_link5_nz = dq2_id_link6_nz + id_link5_iwy * dq2_id_link5_wx
-            - id_link5_iwx * dq2_id_link5_wy + 0.0003 * dq2_id_link5_dwz
-            - id_link5_wy * dq2_id_link5_iwx + id_link5_wx * dq2_id_link5_iwy;
-        let dq2_id_link5_rfx = c_q5 * dq2_id_link5_fx - s_q5 * dq2_id_link5_fz;
-        let dq2_id_link5_rfy = s_q5 * dq2_id_link5_fx + c_q5 * dq2_id_link5_fz;
-        let dq2_id_link5_rfz = -dq2_id_link5_fy;
-        let dq2_id_link4_fbx = 0.01558 * id_link4_wy * dq2_id_link4_wx
-            + 0.01558 * id_link4_wx * dq2_id_link3_wz - 0.01558 * dq2_id_link4_dwz
-            + 0.82 * dq2_id_link4_ax;
-        let dq2_id_link4_fby = 0.82 * dq2_id_link4_uz
-            - 0.03116 * id_link4_wx * dq2_id_link4_wx
-            - 0.03116 * id_link4_wz * dq2_id_link4_wz;
-        let dq2_id_link4_fbz = 0.01558 * id_link4_wz * dq2_id_link3_wz
-            + 0.01558 * id_link4_wy * dq2_id_link4_wz + 0.01558 * dq2_id_link4_dwx
-            + 0.82 * dq2_id_link4_az;
-        let dq2_id_link4_iwx = 0.0018 * dq2_id_link4_wx;
-        let dq2_id_link4_iwy = 0.0013 * dq2_id_link3_wz;
-        let dq2_id_link4_iwz = 0.0018 * dq2_id_link4_wz;
-        let dq2_id_link4_fx = dq2_id_link5_rfx + dq2_id_link4_fbx;
-        let dq2_id_link4_fy = dq2_id_link5_rfy + dq2_id_link4_fby;
-        let dq2_id_link4_fz = dq2_id_link5_rfz + dq2_id_link4_fbz;
-        let dq2_id_link4_nx = id_link4_iwz * dq2_id_link3_wz
-            - id_link4_iwy * dq2_id_link4_wz + 0.0018 * dq2_id_link4_dwx
-            + c_q5 * dq2_id_link5_nx - s_q5 * dq2_id_link5_nz + 0.019 * dq2_id_link4_fbz
-            - id_link4_wz * dq2_id_link4_iwy + id_link4_wy * dq2_id_link4_iwz;
-        let dq2_id_link4_ny = id_link4_iwx * dq2_id_link4_wz
-            - id_link4_iwz * dq2_id_link4_wx + 0.0013 * dq2_id_link3_dwz
-            + s_q5 * dq2_id_link5_nx + c_q5 * dq2_id_link5_nz
-            + id_link4_wz * dq2_id_link4_iwx - id_link4_wx * dq2_id_link4_iwz;
-        let dq2_id_link4_nz = id_link4_iwy * dq2_id_link4_wx
-            - id_link4_iwx * dq2_id_link3_wz + 0.0018 * dq2_id_link4_dwz
-            - dq2_id_link5_ny - 0.019 * dq2_id_link4_fbx - id_link4_wy * dq2_id_link4_iwx
-            + id_link4_wx * dq2_id_link4_iwy;
-        let dq2_id_link4_rfx = c_q4 * dq2_id_link4_fx + s_q4 * dq2_id_link4_fz;
-        let dq2_id_link4_rfy = s_q4 * dq2_id_link4_fx - c_q4 * dq2_id_link4_fz;
-        let dq2_id_link3_fbx = (s151_t0 + 0.336 * id_link3_wz) * dq2_id_link3_wx
-            + (0.19488 * id_link3_wz + 0.336 * id_link3_wx) * dq2_id_link3_wz
-            + 0.06768 * dq2_id_link3_dwz + 4.8 * dq2_id_link3_ax;
-        let dq2_id_link3_fby = (0.13536 * id_link3_wx - 0.09744 * id_link3_wy)
-            * dq2_id_link3_wx
-            + (0.336 * id_link3_wy + 0.13536 * id_link3_wz) * dq2_id_link3_wz
-            - 0.336 * dq2_id_link3_dwx - 0.09744 * dq2_id_link3_dwz
-            + 4.8 * dq2_id_link3_ay;
-        let dq2_id_link3_fbz = (-0.09744 * id_link3_wz - 0.672 * id_link3_wx)
-            * dq2_id_link3_wx + (s151_t0 - 0.09744 * id_link3_wx) * dq2_id_link3_wz
-            - 0.06768 * dq2_id_link3_dwx + 4.8 * dq2_id_link3_az;
-        let dq2_id_link3_iwx = 0.066 * dq2_id_link3_wx;
-        let dq2_id_link3_iwz = 0.0125 * dq2_id_link3_wz;
-        let dq2_id_link3_fx = dq2_id_link4_rfx + dq2_id_link3_fbx;
-        let dq2_id_link3_fy = dq2_id_link4_rfy + dq2_id_link3_fby;
-        let dq2_id_link3_fz = dq2_id_link4_fy + dq2_id_link3_fbz;
-        let dq2_id_link3_nx = 0.066 * dq2_id_link3_dwx - id_link3_iwy * dq2_id_link3_wz
-            + c_q4 * dq2_id_link4_nx + s_q4 * dq2_id_link4_nz - 0.4318 * dq2_id_link4_rfy
-            - 0.07 * dq2_id_link3_fby - 0.0141 * dq2_id_link3_fbz
-            + id_link3_wy * dq2_id_link3_iwz;
-        let dq2_id_link3_ny = id_link3_iwx * dq2_id_link3_wz
-            - id_link3_iwz * dq2_id_link3_wx + s_q4 * dq2_id_link4_nx
-            - c_q4 * dq2_id_link4_nz + 0.4318 * dq2_id_link4_rfx
-            + 0.07 * dq2_id_link3_fbx + 0.0203 * dq2_id_link3_fbz
-            + id_link3_wz * dq2_id_link3_iwx - id_link3_wx * dq2_id_link3_iwz;
-        let dq2_id_link3_nz = dq2_id_link4_ny + id_link3_iwy * dq2_id_link3_wx
-            + 0.0125 * dq2_id_link3_dwz + 0.0141 * dq2_id_link3_fbx
-            - 0.0203 * dq2_id_link3_fby - id_link3_wy * dq2_id_link3_iwx;
-        let dq2_id_link3_rfy = c_q3 * id_link3_fx - s_q3 * id_link3_fz
-            + s_q3 * dq2_id_link3_fx + c_q3 * dq2_id_link3_fz;
-        let dq2_id_link3_rfz = -dq2_id_link3_fy;
-        let dq2_id_link3_mx = dq2_id_link3_nx - 0.15005 * dq2_id_link3_fz;
-        let dq2_id_link3_my = dq2_id_link3_ny - 0.0203 * dq2_id_link3_fz;
-        let dq2_id_link3_mz = dq2_id_link3_nz + 0.15005 * dq2_id_link3_fx
-            + 0.0203 * dq2_id_link3_fy;
-        let dq2_id_link2_nx = c_q3 * dq2_id_link3_mx - s_q3 * id_link3_mx
-            - c_q3 * id_link3_mz - s_q3 * dq2_id_link3_mz;
-        let dq2_id_link2_ny = c_q3 * id_link3_mx - s_q3 * id_link3_mz
-            + s_q3 * dq2_id_link3_mx + c_q3 * dq2_id_link3_mz;
-        let dq2_id_link2_nz = -dq2_id_link3_my;
-        let dq2_id_link2_my = dq2_id_link2_ny - 0.4318 * dq2_id_link3_rfz;
-        let dq2_id_link1_ny = s_q2 * dq2_id_link2_nx + c_q2 * dq2_id_link2_my;
-        // dq3_: momentum derivatives along q4
-        let dq3_id_link4_wx = c_q4 * id_link3_wy - s_q4 * id_link3_wx;
-        let dq3_id_link4_wz = c_q4 * id_link3_wx + s_q4 * id_link3_wy;
-        let dq3_id_link4_dwx = c_q4 * id_link3_dwy - s_q4 * id_link3_dwx
-            - q4_d * dq3_id_link4_wz;
-        let dq3_id_link4_dwz = c_q4 * id_link3_dwx + s_q4 * id_link3_dwy
-            + q4_d * dq3_id_link4_wx;
-        let dq3_id_link4_ax = c_q4 * id_link4_uy - s_q4 * id_link4_ux;
-        let dq3_id_link4_az = c_q4 * id_link4_ux + s_q4 * id_link4_uy;
-        let dq3_id_link5_wx = c_q5 * dq3_id_link4_wx;
-        let dq3_id_link5_wy = -dq3_id_link4_wz;
-        let dq3_id_link5_wz = -s_q5 * dq3_id_link4_wx;
-        let dq3_id_link5_dwx = c_q5 * dq3_id_link4_dwx + q5_d * dq3_id_link5_wz;
-        let dq3_id_link5_dwy = -dq3_id_link4_dwz;
-        let dq3_id_link5_dwz = -s_q5 * dq3_id_link4_dwx - q5_d * dq3_id_link5_wx;
-        let dq3_id_link5_ax = c_q5 * dq3_id_link4_ax;
-        let dq3_id_link5_ay = -dq3_id_link4_az;
-        let dq3_id_link5_az = -s_q5 * dq3_id_link4_ax;
-        let dq3_id_link6_wx = c_q6 * dq3_id_link5_wx + s_q6 * dq3_id_link5_wy;
-        let dq3_id_link6_wy = c_q6 * dq3_id_link5_wy - s_q6 * dq3_id_link5_wx;
-        let dq3_id_link6_dwx = c_q6 * dq3_id_link5_dwx + s_q6 * dq3_id_link5_dwy
-            + q6_d * dq3_id_link6_wy;
-        let dq3_id_link6_dwy = c_q6 * dq3_id_link5_dwy - s_q6 * dq3_id_link5_dwx
-            - q6_d * dq3_id_link6_wx;
-        let dq3_id_link6_ax = c_q6 * dq3_id_link5_ax + s_q6 * dq3_id_link5_ay;
-        let dq3_id_link6_ay = c_q6 * dq3_id_link5_ay - s_q6 * dq3_id_link5_ax;
-        let dq3_id_link6_fbx = 0.00288 * id_link6_wz * dq3_id_link6_wx
-            + 0.00288 * id_link6_wx * dq3_id_link5_wz + 0.00288 * dq3_id_link6_dwy
-            + 0.09 * dq3_id_link6_ax;
-        let dq3_id_link6_fby = 0.00288 * id_link6_wz * dq3_id_link6_wy
-            + 0.00288 * id_link6_wy * dq3_id_link5_wz - 0.00288 * dq3_id_link6_dwx
-            + 0.09 * dq3_id_link6_ay;
-        let dq3_id_link6_fbz = 0.09 * dq3_id_link5_az
-            - 0.00576 * id_link6_wx * dq3_id_link6_wx
-            - 0.00576 * id_link6_wy * dq3_id_link6_wy;
-        let dq3_id_link6_iwx = 0.00015 * dq3_id_link6_wx;
-        let dq3_id_link6_iwy = 0.00015 * dq3_id_link6_wy;
-        let dq3_id_link6_iwz = 4e-5 * dq3_id_link5_wz;
-        let dq3_id_link6_nx = id_link6_iwz * dq3_id_link6_wy
-            - id_link6_iwy * dq3_id_link5_wz + 0.00015 * dq3_id_link6_dwx
-            - 0.032 * dq3_id_link6_fby - id_link6_wz * dq3_id_link6_iwy
-            + id_link6_wy * dq3_id_link6_iwz;
-        let dq3_id_link6_ny = id_link6_iwx * dq3_id_link5_wz
-            - id_link6_iwz * dq3_id_link6_wx + 0.00015 * dq3_id_link6_dwy
-            + 0.032 * dq3_id_link6_fbx + id_link6_wz * dq3_id_link6_iwx
-            - id_link6_wx * dq3_id_link6_iwz;
-        let dq3_id_link6_nz = id_link6_iwy * dq3_id_link6_wx
-            - id_link6_iwx * dq3_id_link6_wy + 4e-5 * dq3_id_link5_dwz
-            - id_link6_wy * dq3_id_link6_iwx + id_link6_wx * dq3_id_link6_iwy;
-        let dq3_id_link6_rfx = c_q6 * dq3_id_link6_fbx - s_q6 * dq3_id_link6_fby;
-        let dq3_id_link6_rfy = s_q6 * dq3_id_link6_fbx + c_q6 * dq3_id_link6_fby;
-        let dq3_id_link5_fbx = 0.34 * dq3_id_link5_ax;
-        let dq3_id_link5_fby = 0.34 * dq3_id_link5_ay;
-        let dq3_id_link5_fbz = 0.34 * dq3_id_link5_az;
-        let dq3_id_link5_iwx = 0.0003 * dq3_id_link5_wx;
-        let dq3_id_link5_iwy = 0.0004 * dq3_id_link5_wy;
-        let dq3_id_link5_iwz = 0.0003 * dq3_id_link5_wz;
-        let dq3_id_link5_fx = dq3_id_link6_rfx + dq3_id_link5_fbx;
-        let dq3_id_link5_fy = dq3_id_link6_rfy + dq3_id_link5_fby;
-        let dq3_id_link5_fz = dq3_id_link6_fbz + dq3_id_link5_fbz;
-        let dq3_id_link5_nx = id_link5_iwz * dq3_id_link5_wy
-            - id_link5_iwy * dq3_id_link5_wz + 0.0003 * dq3_id_link5_dwx
-            + c_q6 * dq3_id_link6_nx - s_q6 * dq3_id_link6_ny
-            - id_link5_wz * dq3_id_link5_iwy + id_link5_wy * dq3_id_link5_iwz;
-        let dq3_id_link5_ny = id_link5_iwx * dq3_id_link5_wz
-            - id_link5_iwz * dq3_id_link5_wx + 0.0004 * dq3_id_link5_dwy
-            + s_q6 * dq3_id_link6_nx + c_q6 * dq3_id_link6_ny
-            + id_link5_wz * dq3_id_link5_iwx - id_link5_wx * dq3_id_link5_iwz;
-        let dq3_id_link5_nz = dq3_id_link6_nz + id_link5_iwy * dq3_id_link5_wx
-            - id_link5_iwx * dq3_id_link5_wy + 0.0003 * dq3_id_link5_dwz
-            - id_link5_wy * dq3_id_link5_iwx + id_link5_wx * dq3_id_link5_iwy;
-        let dq3_id_link5_rfx = c_q5 * dq3_id_link5_fx - s_q5 * dq3_id_link5_fz;
-        let dq3_id_link5_rfy = s_q5 * dq3_id_link5_fx + c_q5 * dq3_id_link5_fz;
-        let dq3_id_link5_rfz = -dq3_id_link5_fy;
-        let dq3_id_link4_fbx = 0.01558 * id_link4_wy * dq3_id_link4_wx
-            - 0.01558 * dq3_id_link4_dwz + 0.82 * dq3_id_link4_ax;
-        let dq3_id_link4_fby = -0.03116 * id_link4_wx * dq3_id_link4_wx
-            - 0.03116 * id_link4_wz * dq3_id_link4_wz;
-        let dq3_id_link4_fbz = 0.01558 * id_link4_wy * dq3_id_link4_wz
-            + 0.01558 * dq3_id_link4_dwx + 0.82 * dq3_id_link4_az;
-        let dq3_id_link4_iwx = 0.0018 * dq3_id_link4_wx;
-        let dq3_id_link4_iwz = 0.0018 * dq3_id_link4_wz;
-        let dq3_id_link4_fx = dq3_id_link5_rfx + dq3_id_link4_fbx;
-        let dq3_id_link4_fy = dq3_id_link5_rfy + dq3_id_link4_fby;
-        let dq3_id_link4_fz = dq3_id_link5_rfz + dq3_id_link4_fbz;
-        let dq3_id_link4_nx = 0.0018 * dq3_id_link4_dwx - id_link4_iwy * dq3_id_link4_wz
-            + c_q5 * dq3_id_link5_nx - s_q5 * dq3_id_link5_nz + 0.019 * dq3_id_link4_fbz
-            + id_link4_wy * dq3_id_link4_iwz;
-        let dq3_id_link4_ny = id_link4_iwx * dq3_id_link4_wz
-            - id_link4_iwz * dq3_id_link4_wx + s_q5 * dq3_id_link5_nx
-            + c_q5 * dq3_id_link5_nz + id_link4_wz * dq3_id_link4_iwx
-            - id_link4_wx * dq3_id_link4_iwz;
-        let dq3_id_link4_nz = id_link4_iwy * dq3_id_link4_wx + 0.0018 * dq3_id_link4_dwz
-            - dq3_id_link5_ny - 0.019 * dq3_id_link4_fbx
-            - id_link4_wy * dq3_id_link4_iwx;
-        let dq3_id_link4_rfx = c_q4 * id_link4_fz - s_q4 * id_link4_fx
-            + c_q4 * dq3_id_link4_fx + s_q4 * dq3_id_link4_fz;
-        let dq3_id_link4_rfy = c_q4 * id_link4_fx + s_q4 * id_link4_fz
-            + s_q4 * dq3_id_link4_fx - c_q4 * dq3_id_link4_fz;
-        let dq3_id_link3_nx = c_q4 * id_link4_nz - s_q4 * id_link4_nx
-            + c_q4 * dq3_id_link4_nx + s_q4 * dq3_id_link4_nz
-            - 0.4318 * dq3_id_link4_rfy;
-        let dq3_id_link3_ny = c_q4 * id_link4_nx + s_q4 * id_link4_nz
-            + s_q4 * dq3_id_link4_nx - c_q4 * dq3_id_link4_nz
-            + 0.4318 * dq3_id_link4_rfx;
-        let dq3_id_link3_rfy = s_q3 * dq3_id_link4_rfx + c_q3 * dq3_id_link4_fy;
-        let dq3_id_link3_rfz = -dq3_id_link4_rfy;
-        let dq3_id_link3_mx = dq3_id_link3_nx - 0.15005 * dq3_id_link4_fy;
-        let dq3_id_link3_my = dq3_id_link3_ny - 0.0203 * dq3_id_link4_fy;
-        let dq3_id_link3_mz = dq3_id_link4_ny + 0.15005 * dq3_id_link4_rfx
-            + 0.0203 * dq3_id_link4_rfy;
-        let dq3_id_link2_nx = c_q3 * dq3_id_link3_mx - s_q3 * dq3_id_link3_mz;
-        let dq3_id_link2_ny = s_q3 * dq3_id_link3_mx + c_q3 * dq3_id_link3_mz;
-        let dq3_id_link2_nz = -dq3_id_link3_my;
-        let dq3_id_link2_my = dq3_id_link2_ny - 0.4318 * dq3_id_link3_rfz;
-        let dq3_id_link1_ny = s_q2 * dq3_id_link2_nx + c_q2 * dq3_id_link2_my;
-        // dq4_: momentum derivatives along q5
-        let dq4_id_link5_wx = c_q5 * id_link4_wy - s_q5 * id_link4_wx;
-        let dq4_id_link5_wz = -c_q5 * id_link4_wx - s_q5 * id_link4_wy;
-        let dq4_id_link5_dwx = c_q5 * id_link4_dwy - s_q5 * id_link4_dwx
-            + q5_d * dq4_id_link5_wz;
-        let dq4_id_link5_dwz = -c_q5 * id_link4_dwx - s_q5 * id_link4_dwy
-            - q5_d * dq4_id_link5_wx;
-        let dq4_id_link5_ax = c_q5 * id_link4_uz - s_q5 * id_link4_ax;
-        let dq4_id_link5_az = -c_q5 * id_link4_ax - s_q5 * id_link4_uz;
-        let dq4_id_link6_wx = c_q6 * dq4_id_link5_wx;
-        let dq4_id_link6_wy = -s_q6 * dq4_id_link5_wx;
-        let dq4_id_link6_dwx = c_q6 * dq4_id_link5_dwx + q6_d * dq4_id_link6_wy;
-        let dq4_id_link6_dwy = -s_q6 * dq4_id_link5_dwx - q6_d * dq4_id_link6_wx;
-        let dq4_id_link6_ax = c_q6 * dq4_id_link5_ax;
-        let dq4_id_link6_ay = -s_q6 * dq4_id_link5_ax;
-        let dq4_id_link6_fbx = 0.00288 * id_link6_wz * dq4_id_link6_wx
-            + 0.00288 * id_link6_wx * dq4_id_link5_wz + 0.00288 * dq4_id_link6_dwy
-            + 0.09 * dq4_id_link6_ax;
-        let dq4_id_link6_fby = 0.00288 * id_link6_wz * dq4_id_link6_wy
-            + 0.00288 * id_link6_wy * dq4_id_link5_wz - 0.00288 * dq4_id_link6_dwx
-            + 0.09 * dq4_id_link6_ay;
-        let dq4_id_link6_fbz = 0.09 * dq4_id_link5_az
-            - 0.00576 * id_link6_wx * dq4_id_link6_wx
-            - 0.00576 * id_link6_wy * dq4_id_link6_wy;
-        let dq4_id_link6_iwx = 0.00015 * dq4_id_link6_wx;
-        let dq4_id_link6_iwy = 0.00015 * dq4_id_link6_wy;
-        let dq4_id_link6_iwz = 4e-5 * dq4_id_link5_wz;
-        let dq4_id_link6_nx = id_link6_iwz * dq4_id_link6_wy
-            - id_link6_iwy * dq4_id_link5_wz + 0.00015 * dq4_id_link6_dwx
-            - 0.032 * dq4_id_link6_fby - id_link6_wz * dq4_id_link6_iwy
-            + id_link6_wy * dq4_id_link6_iwz;
-        let dq4_id_link6_ny = id_link6_iwx * dq4_id_link5_wz
-            - id_link6_iwz * dq4_id_link6_wx + 0.00015 * dq4_id_link6_dwy
-            + 0.032 * dq4_id_link6_fbx + id_link6_wz * dq4_id_link6_iwx
-            - id_link6_wx * dq4_id_link6_iwz;
-        let dq4_id_link6_nz = id_link6_iwy * dq4_id_link6_wx
-            - id_link6_iwx * dq4_id_link6_wy + 4e-5 * dq4_id_link5_dwz
-            - id_link6_wy * dq4_id_link6_iwx + id_link6_wx * dq4_id_link6_iwy;
-        let dq4_id_link6_rfx = c_q6 * dq4_id_link6_fbx - s_q6 * dq4_id_link6_fby;
-        let dq4_id_link6_rfy = s_q6 * dq4_id_link6_fbx + c_q6 * dq4_id_link6_fby;
-        let dq4_id_link5_fbx = 0.34 * dq4_id_link5_ax;
-        let dq4_id_link5_fbz = 0.34 * dq4_id_link5_az;
-        let dq4_id_link5_iwx = 0.0003 * dq4_id_link5_wx;
-        let dq4_id_link5_iwz = 0.0003 * dq4_id_link5_wz;
-        let dq4_id_link5_fx = dq4_id_link6_rfx + dq4_id_link5_fbx;
-        let dq4_id_link5_fz = dq4_id_link6_fbz + dq4_id_link5_fbz;
-        let dq4_id_link5_nx = 0.0003 * dq4_id_link5_dwx - id_link5_iwy * dq4_id_link5_wz
-            + c_q6 * dq4_id_link6_nx - s_q6 * dq4_id_link6_ny
-            + id_link5_wy * dq4_id_link5_iwz;
-        let dq4_id_link5_ny = id_link5_iwx * dq4_id_link5_wz
-            - id_link5_iwz * dq4_id_link5_wx + s_q6 * dq4_id_link6_nx
-            + c_q6 * dq4_id_link6_ny + id_link5_wz * dq4_id_link5_iwx
-            - id_link5_wx * dq4_id_link5_iwz;
-        let dq4_id_link5_nz = dq4_id_link6_nz + id_link5_iwy * dq4_id_link5_wx
-            + 0.0003 * dq4_id_link5_dwz - id_link5_wy * dq4_id_link5_iwx;
-        let dq4_id_link5_rfx = c_q5 * dq4_id_link5_fx - s_q5 * id_link5_fx
-            - c_q5 * id_link5_fz - s_q5 * dq4_id_link5_fz;
-        let dq4_id_link5_rfy = c_q5 * id_link5_fx - s_q5 * id_link5_fz
-            + s_q5 * dq4_id_link5_fx + c_q5 * dq4_id_link5_fz;
-        let dq4_id_link5_rfz = -dq4_id_link6_rfy;
-        let dq4_id_link4_nx = c_q5 * dq4_id_link5_nx - s_q5 * id_link5_nx
-            - c_q5 * id_link5_nz - s_q5 * dq4_id_link5_nz;
-        let dq4_id_link4_ny = c_q5 * id_link5_nx - s_q5 * id_link5_nz
-            + s_q5 * dq4_id_link5_nx + c_q5 * dq4_id_link5_nz;
-        let dq4_id_link4_nz = -dq4_id_link5_ny;
-        let dq4_id_link4_rfx = c_q4 * dq4_id_link5_rfx + s_q4 * dq4_id_link5_rfz;
-        let dq4_id_link4_rfy = s_q4 * dq4_id_link5_rfx - c_q4 * dq4_id_link5_rfz;
-        let dq4_id_link3_nx = c_q4 * dq4_id_link4_nx + s_q4 * dq4_id_link4_nz
-            - 0.4318 * dq4_id_link4_rfy;
-        let dq4_id_link3_ny = s_q4 * dq4_id_link4_nx - c_q4 * dq4_id_link4_nz
-            + 0.4318 * dq4_id_link4_rfx;
-        let dq4_id_link3_rfy = s_q3 * dq4_id_link4_rfx + c_q3 * dq4_id_link5_rfy;
-        let dq4_id_link3_rfz = -dq4_id_link4_rfy;
-        let dq4_id_link3_mx = dq4_id_link3_nx - 0.15005 * dq4_id_link5_rfy;
-        let dq4_id_link3_my = dq4_id_link3_ny - 0.0203 * dq4_id_link5_rfy;
-        let dq4_id_link3_mz = dq4_id_link4_ny + 0.15005 * dq4_id_link4_rfx
-            + 0.0203 * dq4_id_link4_rfy;
-        let dq4_id_link2_nx = c_q3 * dq4_id_link3_mx - s_q3 * dq4_id_link3_mz;
-        let dq4_id_link2_ny = s_q3 * dq4_id_link3_mx + c_q3 * dq4_id_link3_mz;
-        let dq4_id_link2_nz = -dq4_id_link3_my;
-        let dq4_id_link2_my = dq4_id_link2_ny - 0.4318 * dq4_id_link3_rfz;
-        let dq4_id_link1_ny = s_q2 * dq4_id_link2_nx + c_q2 * dq4_id_link2_my;
-        // dq5_: momentum derivatives along q6
-        let dq5_id_link6_wx = c_q6 * id_link5_wy - s_q6 * id_link5_wx;
-        let dq5_id_link6_wy = -c_q6 * id_link5_wx - s_q6 * id_link5_wy;
-        let dq5_id_link6_dwx = c_q6 * id_link5_dwy - s_q6 * id_link5_dwx
-            + q6_d * dq5_id_link6_wy;
-        let dq5_id_link6_dwy = -c_q6 * id_link5_dwx - s_q6 * id_link5_dwy
-            - q6_d * dq5_id_link6_wx;
-        let dq5_id_link6_ax = c_q6 * id_link5_ay - s_q6 * id_link5_ax;
-        let dq5_id_link6_ay = -c_q6 * id_link5_ax - s_q6 * id_link5_ay;
-        let dq5_id_link6_fbx = 0.00288 * id_link6_wz * dq5_id_link6_wx
-            + 0.00288 * dq5_id_link6_dwy + 0.09 * dq5_id_link6_ax;
-        let dq5_id_link6_fby = 0.00288 * id_link6_wz * dq5_id_link6_wy
-            - 0.00288 * dq5_id_link6_dwx + 0.09 * dq5_id_link6_ay;
-        let dq5_id_link6_fbz = -0.00576 * id_link6_wx * dq5_id_link6_wx
-            - 0.00576 * id_link6_wy * dq5_id_link6_wy;
-        let dq5_id_link6_iwx = 0.00015 * dq5_id_link6_wx;
-        let dq5_id_link6_iwy = 0.00015 * dq5_id_link6_wy;
-        let dq5_id_link6_nx = id_link6_iwz * dq5_id_link6_wy + 0.00015 * dq5_id_link6_dwx
-            - 0.032 * dq5_id_link6_fby - id_link6_wz * dq5_id_link6_iwy;
-        let dq5_id_link6_ny = 0.00015 * dq5_id_link6_dwy - id_link6_iwz * dq5_id_link6_wx
-            + 0.032 * dq5_id_link6_fbx + id_link6_wz * dq5_id_link6_iwx;
-        let dq5_id_link6_nz = id_link6_iwy * dq5_id_link6_wx
-            - id_link6_iwx * dq5_id_link6_wy - id_link6_wy * dq5_id_link6_iwx
-            + id_link6_wx * dq5_id_link6_iwy;
-        let dq5_id_link6_rfx = c_q6 * dq5_id_link6_fbx - s_q6 * id_link6_fbx
-            - c_q6 * id_link6_fby - s_q6 * dq5_id_link6_fby;
-        let dq5_id_link6_rfy = c_q6 * id_link6_fbx - s_q6 * id_link6_fby
-            + s_q6 * dq5_id_link6_fbx + c_q6 * dq5_id_link6_fby;
-        let dq5_id_link5_nx = c_q6 * dq5_id_link6_nx - s_q6 * id_link6_nx
-            - c_q6 * id_link6_ny - s_q6 * dq5_id_link6_ny;
-        let dq5_id_link5_ny = c_q6 * id_link6_nx - s_q6 * id_link6_ny
-            + s_q6 * dq5_id_link6_nx + c_q6 * dq5_id_link6_ny;
-        let dq5_id_link5_rfx = c_q5 * dq5_id_link6_rfx - s_q5 * dq5_id_link6_fbz;
-        let dq5_id_link5_rfy = s_q5 * dq5_id_link6_rfx + c_q5 * dq5_id_link6_fbz;
-        let dq5_id_link5_rfz = -dq5_id_link6_rfy;
-        let dq5_id_link4_nx = c_q5 * dq5_id_link5_nx - s_q5 * dq5_id_link6_nz;
-        let dq5_id_link4_ny = s_q5 * dq5_id_link5_nx + c_q5 * dq5_id_link6_nz;
-        let dq5_id_link4_nz = -dq5_id_link5_ny;
-        let dq5_id_link4_rfx = c_q4 * dq5_id_link5_rfx + s_q4 * dq5_id_link5_rfz;
-        let dq5_id_link4_rfy = s_q4 * dq5_id_link5_rfx - c_q4 * dq5_id_link5_rfz;
-        let dq5_id_link3_nx = c_q4 * dq5_id_link4_nx + s_q4 * dq5_id_link4_nz
-            - 0.4318 * dq5_id_link4_rfy;
-        let dq5_id_link3_ny = s_q4 * dq5_id_link4_nx - c_q4 * dq5_id_link4_nz
-            + 0.4318 * dq5_id_link4_rfx;
-        let dq5_id_link3_rfy = s_q3 * dq5_id_link4_rfx + c_q3 * dq5_id_link5_rfy;
-        let dq5_id_link3_rfz = -dq5_id_link4_rfy;
-        let dq5_id_link3_mx = dq5_id_link3_nx - 0.15005 * dq5_id_link5_rfy;
-        let dq5_id_link3_my = dq5_id_link3_ny - 0.0203 * dq5_id_link5_rfy;
-        let dq5_id_link3_mz = dq5_id_link4_ny + 0.15005 * dq5_id_link4_rfx
-            + 0.0203 * dq5_id_link4_rfy;
-        let dq5_id_link2_nx = c_q3 * dq5_id_link3_mx - s_q3 * dq5_id_link3_mz;
-        let dq5_id_link2_ny = s_q3 * dq5_id_link3_mx + c_q3 * dq5_id_link3_mz;
-        let dq5_id_link2_nz = -dq5_id_link3_my;
-        let dq5_id_link2_my = dq5_id_link2_ny - 0.4318 * dq5_id_link3_rfz;
-        let dq5_id_link1_ny = s_q2 * dq5_id_link2_nx + c_q2 * dq5_id_link2_my;
+            + (0.0203 * id_link3_wx - 0.15005 * id_link3_wy) * tq2_id_link3_wz
+            - 0.15005 * tq2_id_link3_dwx;
+        let tq2_id_link4_wx = c_q4 * tq2_id_link3_wx;
+        let tq2_id_link4_wz = s_q4 * tq2_id_link3_wx;
+        let tq2_id_link4_dwx = c_q4 * tq2_id_link3_dwx - q4_d * tq2_id_link4_wz;
+        let tq2_id_link4_dwz = s_q4 * tq2_id_link3_dwx + q4_d * tq2_id_link4_wx;
+        let tq2_id_link4_ux = tq2_id_link3_ax + 0.4318 * id_link3_wz * tq2_id_link3_wx
+            + 0.4318 * id_link3_wx * tq2_id_link3_wz;
+        let tq2_id_link4_uy = tq2_id_link3_ay + 0.4318 * id_link3_wy * tq2_id_link3_wz
+            - 0.4318 * tq2_id_link3_dwx;
+        let tq2_id_link4_uz = tq2_id_link3_az - 0.8636 * id_link3_wx * tq2_id_link3_wx;
+        let tq2_id_link4_ax = c_q4 * tq2_id_link4_ux + s_q4 * tq2_id_link4_uy;
+        let tq2_id_link4_az = s_q4 * tq2_id_link4_ux - c_q4 * tq2_id_link4_uy;
+        let tq2_id_link5_wx = c_q5 * tq2_id_link4_wx + s_q5 * tq2_id_link3_wz;
+        let tq2_id_link5_wy = -tq2_id_link4_wz;
+        let tq2_id_link5_wz = c_q5 * tq2_id_link3_wz - s_q5 * tq2_id_link4_wx;
+        let tq2_id_link5_dwx = c_q5 * tq2_id_link4_dwx + s_q5 * tq2_id_link3_dwz
+            + q5_d * tq2_id_link5_wz;
+        let tq2_id_link5_dwy = -tq2_id_link4_dwz;
+        let tq2_id_link5_dwz = c_q5 * tq2_id_link3_dwz - s_q5 * tq2_id_link4_dwx
+            - q5_d * tq2_id_link5_wx;
+        let tq2_id_link5_ax = s_q5 * tq2_id_link4_uz + c_q5 * tq2_id_link4_ax;
+        let tq2_id_link5_ay = -tq2_id_link4_az;
+        let tq2_id_link5_az = c_q5 * tq2_id_link4_uz - s_q5 * tq2_id_link4_ax;
+        let tq2_id_link6_wx = c_q6 * tq2_id_link5_wx + s_q6 * tq2_id_link5_wy;
+        let tq2_id_link6_wy = c_q6 * tq2_id_link5_wy - s_q6 * tq2_id_link5_wx;
+        let tq2_id_link6_dwx = c_q6 * tq2_id_link5_dwx + s_q6 * tq2_id_link5_dwy
+            + q6_d * tq2_id_link6_wy;
+        let tq2_id_link6_dwy = c_q6 * tq2_id_link5_dwy - s_q6 * tq2_id_link5_dwx
+            - q6_d * tq2_id_link6_wx;
+        let tq2_id_link6_ax = c_q6 * tq2_id_link5_ax + s_q6 * tq2_id_link5_ay;
+        let tq2_id_link6_ay = c_q6 * tq2_id_link5_ay - s_q6 * tq2_id_link5_ax;
+        let tq2_id_link6_fbx = 0.00288 * id_link6_wz * tq2_id_link6_wx
+            + 0.00288 * id_link6_wx * tq2_id_link5_wz + 0.00288 * tq2_id_link6_dwy
+            + 0.09 * tq2_id_link6_ax;
+        let tq2_id_link6_fby = 0.00288 * id_link6_wz * tq2_id_link6_wy
+            + 0.00288 * id_link6_wy * tq2_id_link5_wz - 0.00288 * tq2_id_link6_dwx
+            + 0.09 * tq2_id_link6_ay;
+        let tq2_id_link6_fbz = 0.09 * tq2_id_link5_az
+            - 0.00576 * id_link6_wx * tq2_id_link6_wx
+            - 0.00576 * id_link6_wy * tq2_id_link6_wy;
+        let tq2_id_link6_iwx = 0.00015 * tq2_id_link6_wx;
+        let tq2_id_link6_iwy = 0.00015 * tq2_id_link6_wy;
+        let tq2_id_link6_iwz = 4e-5 * tq2_id_link5_wz;
+        let tq2_id_link6_nx = id_link6_iwz * tq2_id_link6_wy
+            - id_link6_iwy * tq2_id_link5_wz + 0.00015 * tq2_id_link6_dwx
+            - 0.032 * tq2_id_link6_fby - id_link6_wz * tq2_id_link6_iwy
+            + id_link6_wy * tq2_id_link6_iwz;
+        let tq2_id_link6_ny = id_link6_iwx * tq2_id_link5_wz
+            - id_link6_iwz * tq2_id_link6_wx + 0.00015 * tq2_id_link6_dwy
+            + 0.032 * tq2_id_link6_fbx + id_link6_wz * tq2_id_link6_iwx
+            - id_link6_wx * tq2_id_link6_iwz;
+        let tq2_id_link6_nz = id_link6_iwy * tq2_id_link6_wx
+            - id_link6_iwx * tq2_id_link6_wy + 4e-5 * tq2_id_link5_dwz
+            - id_link6_wy * tq2_id_link6_iwx + id_link6_wx * tq2_id_link6_iwy;
+        let tq2_id_link6_rfx = c_q6 * tq2_id_link6_fbx - s_q6 * tq2_id_link6_fby;
+        let tq2_id_link6_rfy = s_q6 * tq2_id_link6_fbx + c_q6 * tq2_id_link6_fby;
+        let tq2_id_link5_fbx = 0.34 * tq2_id_link5_ax;
+        let tq2_id_link5_fby = 0.34 * tq2_id_link5_ay;
+        let tq2_id_link5_fbz = 0.34 * tq2_id_link5_az;
+        let tq2_id_link5_iwx = 0.0003 * tq2_id_link5_wx;
+        let tq2_id_link5_iwy = 0.0004 * tq2_id_link5_wy;
+        let tq2_id_link5_iwz = 0.0003 * tq2_id_link5_wz;
+        let tq2_id_link5_fx = tq2_id_link6_rfx + tq2_id_link5_fbx;
+        let tq2_id_link5_fy = tq2_id_link6_rfy + tq2_id_link5_fby;
+        let tq2_id_link5_fz = tq2_id_link6_fbz + tq2_id_link5_fbz;
+        let tq2_id_link5_nx = id_link5_iwz * tq2_id_link5_wy
+            - id_link5_iwy * tq2_id_link5_wz + 0.0003 * tq2_id_link5_dwx
+            + c_q6 * tq2_id_link6_nx - s_q6 * tq2_id_link6_ny
+            - id_link5_wz * tq2_id_link5_iwy + id_link5_wy * tq2_id_link5_iwz;
+        let tq2_id_link5_ny = id_link5_iwx * tq2_id_link5_wz
+            - id_link5_iwz * tq2_id_link5_wx + 0.0004 * tq2_id_link5_dwy
+            + s_q6 * tq2_id_link6_nx + c_q6 * tq2_id_link6_ny
+            + id_link5_wz * tq2_id_link5_iwx - id_link5_wx * tq2_id_link5_iwz;
+        let tq2_id_link5_nz = tq2_id_link6_nz + id_link5_iwy * tq2_id_link5_wx
+            - id_link5_iwx * tq2_id_link5_wy + 0.0003 * tq2_id_link5_dwz
+            - id_link5_wy * tq2_id_link5_iwx + id_link5_wx * tq2_id_link5_iwy;
+        let tq2_id_link5_rfx = c_q5 * tq2_id_link5_fx - s_q5 * tq2_id_link5_fz;
+        let tq2_id_link5_rfy = s_q5 * tq2_id_link5_fx + c_q5 * tq2_id_link5_fz;
+        let tq2_id_link5_rfz = -tq2_id_link5_fy;
+        let tq2_id_link4_fbx = 0.01558 * id_link4_wy * tq2_id_link4_wx
+            + 0.01558 * id_link4_wx * tq2_id_link3_wz - 0.01558 * tq2_id_link4_dwz
+            + 0.82 * tq2_id_link4_ax;
+        let tq2_id_link4_fby = 0.82 * tq2_id_link4_uz
+            - 0.03116 * id_link4_wx * tq2_id_link4_wx
+            - 0.03116 * id_link4_wz * tq2_id_link4_wz;
+        let tq2_id_link4_fbz = 0.01558 * id_link4_wz * tq2_id_link3_wz
+            + 0.01558 * id_link4_wy * tq2_id_link4_wz + 0.01558 * tq2_id_link4_dwx
+            + 0.82 * tq2_id_link4_az;
+        let tq2_id_link4_iwx = 0.0018 * tq2_id_link4_wx;
+        let tq2_id_link4_iwy = 0.0013 * tq2_id_link3_wz;
+        let tq2_id_link4_iwz = 0.0018 * tq2_id_link4_wz;
+        let tq2_id_link4_fx = tq2_id_link5_rfx + tq2_id_link4_fbx;
+        let tq2_id_link4_fy = tq2_id_link5_rfy + tq2_id_link4_fby;
+        let tq2_id_link4_fz = tq2_id_link5_rfz + tq2_id_link4_fbz;
+        let tq2_id_link4_nx = id_link4_iwz * tq2_id_link3_wz
+            - id_link4_iwy * tq2_id_link4_wz + 0.0018 * tq2_id_link4_dwx
+            + c_q5 * tq2_id_link5_nx - s_q5 * tq2_id_link5_nz + 0.019 * tq2_id_link4_fbz
+            - id_link4_wz * tq2_id_link4_iwy + id_link4_wy * tq2_id_link4_iwz;
+        let tq2_id_link4_ny = id_link4_iwx * tq2_id_link4_wz
+            - id_link4_iwz * tq2_id_link4_wx + 0.0013 * tq2_id_link3_dwz
+            + s_q5 * tq2_id_link5_nx + c_q5 * tq2_id_link5_nz
+            + id_link4_wz * tq2_id_link4_iwx - id_link4_wx * tq2_id_link4_iwz;
+        let tq2_id_link4_nz = id_link4_iwy * tq2_id_link4_wx
+            - id_link4_iwx * tq2_id_link3_wz + 0.0018 * tq2_id_link4_dwz
+            - tq2_id_link5_ny - 0.019 * tq2_id_link4_fbx - id_link4_wy * tq2_id_link4_iwx
+            + id_link4_wx * tq2_id_link4_iwy;
+        let tq2_id_link4_rfx = c_q4 * tq2_id_link4_fx + s_q4 * tq2_id_link4_fz;
+        let tq2_id_link4_rfy = s_q4 * tq2_id_link4_fx - c_q4 * tq2_id_link4_fz;
+        let tq2_id_link3_fbx = (s151_t0 + 0.336 * id_link3_wz) * tq2_id_link3_wx
+            + (0.19488 * id_link3_wz + 0.336 * id_link3_wx) * tq2_id_link3_wz
+            + 0.06768 * tq2_id_link3_dwz + 4.8 * tq2_id_link3_ax;
+        let tq2_id_link3_fby = (0.13536 * id_link3_wx - 0.09744 * id_link3_wy)
+            * tq2_id_link3_wx
+            + (0.336 * id_link3_wy + 0.13536 * id_link3_wz) * tq2_id_link3_wz
+            - 0.336 * tq2_id_link3_dwx - 0.09744 * tq2_id_link3_dwz
+            + 4.8 * tq2_id_link3_ay;
+        let tq2_id_link3_fbz = (-0.09744 * id_link3_wz - 0.672 * id_link3_wx)
+            * tq2_id_link3_wx + (s151_t0 - 0.09744 * id_link3_wx) * tq2_id_link3_wz
+            - 0.06768 * tq2_id_link3_dwx + 4.8 * tq2_id_link3_az;
+        let tq2_id_link3_iwx = 0.066 * tq2_id_link3_wx;
+        let tq2_id_link3_iwz = 0.0125 * tq2_id_link3_wz;
+        let tq2_id_link3_fx = tq2_id_link4_rfx + tq2_id_link3_fbx;
+        let tq2_id_link3_fy = tq2_id_link4_rfy + tq2_id_link3_fby;
+        let tq2_id_link3_fz = tq2_id_link4_fy + tq2_id_link3_fbz;
+        let tq2_id_link3_nx = 0.066 * tq2_id_link3_dwx - id_link3_iwy * tq2_id_link3_wz
+            + c_q4 * tq2_id_link4_nx + s_q4 * tq2_id_link4_nz - 0.4318 * tq2_id_link4_rfy
+            - 0.07 * tq2_id_link3_fby - 0.0141 * tq2_id_link3_fbz
+            + id_link3_wy * tq2_id_link3_iwz;
+        let tq2_id_link3_ny = id_link3_iwx * tq2_id_link3_wz
+            - id_link3_iwz * tq2_id_link3_wx + s_q4 * tq2_id_link4_nx
+            - c_q4 * tq2_id_link4_nz + 0.4318 * tq2_id_link4_rfx
+            + 0.07 * tq2_id_link3_fbx + 0.0203 * tq2_id_link3_fbz
+            + id_link3_wz * tq2_id_link3_iwx - id_link3_wx * tq2_id_link3_iwz;
+        let tq2_id_link3_nz = tq2_id_link4_ny + id_link3_iwy * tq2_id_link3_wx
+            + 0.0125 * tq2_id_link3_dwz + 0.0141 * tq2_id_link3_fbx
+            - 0.0203 * tq2_id_link3_fby - id_link3_wy * tq2_id_link3_iwx;
+        let tq2_id_link3_rfy = c_q3 * id_link3_fx - s_q3 * id_link3_fz
+            + s_q3 * tq2_id_link3_fx + c_q3 * tq2_id_link3_fz;
+        let tq2_id_link3_rfz = -tq2_id_link3_fy;
+        let tq2_id_link3_mx = tq2_id_link3_nx - 0.15005 * tq2_id_link3_fz;
+        let tq2_id_link3_my = tq2_id_link3_ny - 0.0203 * tq2_id_link3_fz;
+        let tq2_id_link3_mz = tq2_id_link3_nz + 0.15005 * tq2_id_link3_fx
+            + 0.0203 * tq2_id_link3_fy;
+        let tq2_id_link2_nx = c_q3 * tq2_id_link3_mx - s_q3 * id_link3_mx
+            - c_q3 * id_link3_mz - s_q3 * tq2_id_link3_mz;
+        let tq2_id_link2_ny = c_q3 * id_link3_mx - s_q3 * id_link3_mz
+            + s_q3 * tq2_id_link3_mx + c_q3 * tq2_id_link3_mz;
+        let tq2_id_link2_nz = -tq2_id_link3_my;
+        let tq2_id_link2_my = tq2_id_link2_ny - 0.4318 * tq2_id_link3_rfz;
+        let tq2_id_link1_ny = s_q2 * tq2_id_link2_nx + c_q2 * tq2_id_link2_my;
+        // tq3_: Newton-Euler tangents along q4
+        let tq3_id_link4_wx = c_q4 * id_link3_wy - s_q4 * id_link3_wx;
+        let tq3_id_link4_wz = c_q4 * id_link3_wx + s_q4 * id_link3_wy;
+        let tq3_id_link4_dwx = c_q4 * id_link3_dwy - s_q4 * id_link3_dwx
+            - q4_d * tq3_id_link4_wz;
+        let tq3_id_link4_dwz = c_q4 * id_link3_dwx + s_q4 * id_link3_dwy
+            + q4_d * tq3_id_link4_wx;
+        let tq3_id_link4_ax = c_q4 * id_link4_uy - s_q4 * id_link4_ux;
+        let tq3_id_link4_az = c_q4 * id_link4_ux + s_q4 * id_link4_uy;
+        let tq3_id_link5_wx = c_q5 * tq3_id_link4_wx;
+        let tq3_id_link5_wy = -tq3_id_link4_wz;
+        let tq3_id_link5_wz = -s_q5 * tq3_id_link4_wx;
+        let tq3_id_link5_dwx = c_q5 * tq3_id_link4_dwx + q5_d * tq3_id_link5_wz;
+        let tq3_id_link5_dwy = -tq3_id_link4_dwz;
+        let tq3_id_link5_dwz = -s_q5 * tq3_id_link4_dwx - q5_d * tq3_id_link5_wx;
+        let tq3_id_link5_ax = c_q5 * tq3_id_link4_ax;
+        let tq3_id_link5_ay = -tq3_id_link4_az;
+        let tq3_id_link5_az = -s_q5 * tq3_id_link4_ax;
+        let tq3_id_link6_wx = c_q6 * tq3_id_link5_wx + s_q6 * tq3_id_link5_wy;
+        let tq3_id_link6_wy = c_q6 * tq3_id_link5_wy - s_q6 * tq3_id_link5_wx;
+        let tq3_id_link6_dwx = c_q6 * tq3_id_link5_dwx + s_q6 * tq3_id_link5_dwy
+            + q6_d * tq3_id_link6_wy;
+        let tq3_id_link6_dwy = c_q6 * tq3_id_link5_dwy - s_q6 * tq3_id_link5_dwx
+            - q6_d * tq3_id_link6_wx;
+        let tq3_id_link6_ax = c_q6 * tq3_id_link5_ax + s_q6 * tq3_id_link5_ay;
+        let tq3_id_link6_ay = c_q6 * tq3_id_link5_ay - s_q6 * tq3_id_link5_ax;
+        let tq3_id_link6_fbx = 0.00288 * id_link6_wz * tq3_id_link6_wx
+            + 0.00288 * id_link6_wx * tq3_id_link5_wz + 0.00288 * tq3_id_link6_dwy
+            + 0.09 * tq3_id_link6_ax;
+        let tq3_id_link6_fby = 0.00288 * id_link6_wz * tq3_id_link6_wy
+            + 0.00288 * id_link6_wy * tq3_id_link5_wz - 0.00288 * tq3_id_link6_dwx
+            + 0.09 * tq3_id_link6_ay;
+        let tq3_id_link6_fbz = 0.09 * tq3_id_link5_az
+            - 0.00576 * id_link6_wx * tq3_id_link6_wx
+            - 0.00576 * id_link6_wy * tq3_id_link6_wy;
+        let tq3_id_link6_iwx = 0.00015 * tq3_id_link6_wx;
+        let tq3_id_link6_iwy = 0.00015 * tq3_id_link6_wy;
+        let tq3_id_link6_iwz = 4e-5 * tq3_id_link5_wz;
+        let tq3_id_link6_nx = id_link6_iwz * tq3_id_link6_wy
+            - id_link6_iwy * tq3_id_link5_wz + 0.00015 * tq3_id_link6_dwx
+            - 0.032 * tq3_id_link6_fby - id_link6_wz * tq3_id_link6_iwy
+            + id_link6_wy * tq3_id_link6_iwz;
+        let tq3_id_link6_ny = id_link6_iwx * tq3_id_link5_wz
+            - id_link6_iwz * tq3_id_link6_wx + 0.00015 * tq3_id_link6_dwy
+            + 0.032 * tq3_id_link6_fbx + id_link6_wz * tq3_id_link6_iwx
+            - id_link6_wx * tq3_id_link6_iwz;
+        let tq3_id_link6_nz = id_link6_iwy * tq3_id_link6_wx
+            - id_link6_iwx * tq3_id_link6_wy + 4e-5 * tq3_id_link5_dwz
+            - id_link6_wy * tq3_id_link6_iwx + id_link6_wx * tq3_id_link6_iwy;
+        let tq3_id_link6_rfx = c_q6 * tq3_id_link6_fbx - s_q6 * tq3_id_link6_fby;
+        let tq3_id_link6_rfy = s_q6 * tq3_id_link6_fbx + c_q6 * tq3_id_link6_fby;
+        let tq3_id_link5_fbx = 0.34 * tq3_id_link5_ax;
+        let tq3_id_link5_fby = 0.34 * tq3_id_link5_ay;
+        let tq3_id_link5_fbz = 0.34 * tq3_id_link5_az;
+        let tq3_id_link5_iwx = 0.0003 * tq3_id_link5_wx;
+        let tq3_id_link5_iwy = 0.0004 * tq3_id_link5_wy;
+        let tq3_id_link5_iwz = 0.0003 * tq3_id_link5_wz;
+        let tq3_id_link5_fx = tq3_id_link6_rfx + tq3_id_link5_fbx;
+        let tq3_id_link5_fy = tq3_id_link6_rfy + tq3_id_link5_fby;
+        let tq3_id_link5_fz = tq3_id_link6_fbz + tq3_id_link5_fbz;
+        let tq3_id_link5_nx = id_link5_iwz * tq3_id_link5_wy
+            - id_link5_iwy * tq3_id_link5_wz + 0.0003 * tq3_id_link5_dwx
+            + c_q6 * tq3_id_link6_nx - s_q6 * tq3_id_link6_ny
+            - id_link5_wz * tq3_id_link5_iwy + id_link5_wy * tq3_id_link5_iwz;
+        let tq3_id_link5_ny = id_link5_iwx * tq3_id_link5_wz
+            - id_link5_iwz * tq3_id_link5_wx + 0.0004 * tq3_id_link5_dwy
+            + s_q6 * tq3_id_link6_nx + c_q6 * tq3_id_link6_ny
+            + id_link5_wz * tq3_id_link5_iwx - id_link5_wx * tq3_id_link5_iwz;
+        let tq3_id_link5_nz = tq3_id_link6_nz + id_link5_iwy * tq3_id_link5_wx
+            - id_link5_iwx * tq3_id_link5_wy + 0.0003 * tq3_id_link5_dwz
+            - id_link5_wy * tq3_id_link5_iwx + id_link5_wx * tq3_id_link5_iwy;
+        let tq3_id_link5_rfx = c_q5 * tq3_id_link5_fx - s_q5 * tq3_id_link5_fz;
+        let tq3_id_link5_rfy = s_q5 * tq3_id_link5_fx + c_q5 * tq3_id_link5_fz;
+        let tq3_id_link5_rfz = -tq3_id_link5_fy;
+        let tq3_id_link4_fbx = 0.01558 * id_link4_wy * tq3_id_link4_wx
+            - 0.01558 * tq3_id_link4_dwz + 0.82 * tq3_id_link4_ax;
+        let tq3_id_link4_fby = -0.03116 * id_link4_wx * tq3_id_link4_wx
+            - 0.03116 * id_link4_wz * tq3_id_link4_wz;
+        let tq3_id_link4_fbz = 0.01558 * id_link4_wy * tq3_id_link4_wz
+            + 0.01558 * tq3_id_link4_dwx + 0.82 * tq3_id_link4_az;
+        let tq3_id_link4_iwx = 0.0018 * tq3_id_link4_wx;
+        let tq3_id_link4_iwz = 0.0018 * tq3_id_link4_wz;
+        let tq3_id_link4_fx = tq3_id_link5_rfx + tq3_id_link4_fbx;
+        let tq3_id_link4_fy = tq3_id_link5_rfy + tq3_id_link4_fby;
+        let tq3_id_link4_fz = tq3_id_link5_rfz + tq3_id_link4_fbz;
+        let tq3_id_link4_nx = 0.0018 * tq3_id_link4_dwx - id_link4_iwy * tq3_id_link4_wz
+            + c_q5 * tq3_id_link5_nx - s_q5 * tq3_id_link5_nz + 0.019 * tq3_id_link4_fbz
+            + id_link4_wy * tq3_id_link4_iwz;
+        let tq3_id_link4_ny = id_link4_iwx * tq3_id_link4_wz
+            - id_link4_iwz * tq3_id_link4_wx + s_q5 * tq3_id_link5_nx
+            + c_q5 * tq3_id_link5_nz + id_link4_wz * tq3_id_link4_iwx
+            - id_link4_wx * tq3_id_link4_iwz;
+        let tq3_id_link4_nz = id_link4_iwy * tq3_id_link4_wx + 0.0018 * tq3_id_link4_dwz
+            - tq3_id_link5_ny - 0.019 * tq3_id_link4_fbx
+            - id_link4_wy * tq3_id_link4_iwx;
+        let tq3_id_link4_rfx = c_q4 * id_link4_fz - s_q4 * id_link4_fx
+            + c_q4 * tq3_id_link4_fx + s_q4 * tq3_id_link4_fz;
+        let tq3_id_link4_rfy = c_q4 * id_link4_fx + s_q4 * id_link4_fz
+            + s_q4 * tq3_id_link4_fx - c_q4 * tq3_id_link4_fz;
+        let tq3_id_link3_nx = c_q4 * id_link4_nz - s_q4 * id_link4_nx
+            + c_q4 * tq3_id_link4_nx + s_q4 * tq3_id_link4_nz
+            - 0.4318 * tq3_id_link4_rfy;
+        let tq3_id_link3_ny = c_q4 * id_link4_nx + s_q4 * id_link4_nz
+            + s_q4 * tq3_id_link4_nx - c_q4 * tq3_id_link4_nz
+            + 0.4318 * tq3_id_link4_rfx;
+        let tq3_id_link3_rfy = s_q3 * tq3_id_link4_rfx + c_q3 * tq3_id_link4_fy;
+        let tq3_id_link3_rfz = -tq3_id_link4_rfy;
+        let tq3_id_link3_mx = tq3_id_link3_nx - 0.15005 * tq3_id_link4_fy;
+        let tq3_id_link3_my = tq3_id_link3_ny - 0.0203 * tq3_id_link4_fy;
+        let tq3_id_link3_mz = tq3_id_link4_ny + 0.15005 * tq3_id_link4_rfx
+            + 0.0203 * tq3_id_link4_rfy;
+        let tq3_id_link2_nx = c_q3 * tq3_id_link3_mx - s_q3 * tq3_id_link3_mz;
+        let tq3_id_link2_ny = s_q3 * tq3_id_link3_mx + c_q3 * tq3_id_link3_mz;
+        let tq3_id_link2_nz = -tq3_id_link3_my;
+        let tq3_id_link2_my = tq3_id_link2_ny - 0.4318 * tq3_id_link3_rfz;
+        let tq3_id_link1_ny = s_q2 * tq3_id_link2_nx + c_q2 * tq3_id_link2_my;
+        // tq4_: Newton-Euler tangents along q5
+        let tq4_id_link5_wx = c_q5 * id_link4_wy - s_q5 * id_link4_wx;
+        let tq4_id_link5_wz = -c_q5 * id_link4_wx - s_q5 * id_link4_wy;
+        let tq4_id_link5_dwx = c_q5 * id_link4_dwy - s_q5 * id_link4_dwx
+            + q5_d * tq4_id_link5_wz;
+        let tq4_id_link5_dwz = -c_q5 * id_link4_dwx - s_q5 * id_link4_dwy
+            - q5_d * tq4_id_link5_wx;
+        let tq4_id_link5_ax = c_q5 * id_link4_uz - s_q5 * id_link4_ax;
+        let tq4_id_link5_az = -c_q5 * id_link4_ax - s_q5 * id_link4_uz;
+        let tq4_id_link6_wx = c_q6 * tq4_id_link5_wx;
+        let tq4_id_link6_wy = -s_q6 * tq4_id_link5_wx;
+        let tq4_id_link6_dwx = c_q6 * tq4_id_link5_dwx + q6_d * tq4_id_link6_wy;
+        let tq4_id_link6_dwy = -s_q6 * tq4_id_link5_dwx - q6_d * tq4_id_link6_wx;
+        let tq4_id_link6_ax = c_q6 * tq4_id_link5_ax;
+        let tq4_id_link6_ay = -s_q6 * tq4_id_link5_ax;
+        let tq4_id_link6_fbx = 0.00288 * id_link6_wz * tq4_id_link6_wx
+            + 0.00288 * id_link6_wx * tq4_id_link5_wz + 0.00288 * tq4_id_link6_dwy
+            + 0.09 * tq4_id_link6_ax;
+        let tq4_id_link6_fby = 0.00288 * id_link6_wz * tq4_id_link6_wy
+            + 0.00288 * id_link6_wy * tq4_id_link5_wz - 0.00288 * tq4_id_link6_dwx
+            + 0.09 * tq4_id_link6_ay;
+        let tq4_id_link6_fbz = 0.09 * tq4_id_link5_az
+            - 0.00576 * id_link6_wx * tq4_id_link6_wx
+            - 0.00576 * id_link6_wy * tq4_id_link6_wy;
+        let tq4_id_link6_iwx = 0.00015 * tq4_id_link6_wx;
+        let tq4_id_link6_iwy = 0.00015 * tq4_id_link6_wy;
+        let tq4_id_link6_iwz = 4e-5 * tq4_id_link5_wz;
+        let tq4_id_link6_nx = id_link6_iwz * tq4_id_link6_wy
+            - id_link6_iwy * tq4_id_link5_wz + 0.00015 * tq4_id_link6_dwx
+            - 0.032 * tq4_id_link6_fby - id_link6_wz * tq4_id_link6_iwy
+            + id_link6_wy * tq4_id_link6_iwz;
+        let tq4_id_link6_ny = id_link6_iwx * tq4_id_link5_wz
+            - id_link6_iwz * tq4_id_link6_wx + 0.00015 * tq4_id_link6_dwy
+            + 0.032 * tq4_id_link6_fbx + id_link6_wz * tq4_id_link6_iwx
+            - id_link6_wx * tq4_id_link6_iwz;
+        let tq4_id_link6_nz = id_link6_iwy * tq4_id_link6_wx
+            - id_link6_iwx * tq4_id_link6_wy + 4e-5 * tq4_id_link5_dwz
+            - id_link6_wy * tq4_id_link6_iwx + id_link6_wx * tq4_id_link6_iwy;
+        let tq4_id_link6_rfx = c_q6 * tq4_id_link6_fbx - s_q6 * tq4_id_link6_fby;
+        let tq4_id_link6_rfy = s_q6 * tq4_id_link6_fbx + c_q6 * tq4_id_link6_fby;
+        let tq4_id_link5_fbx = 0.34 * tq4_id_link5_ax;
+        let tq4_id_link5_fbz = 0.34 * tq4_id_link5_az;
+        let tq4_id_link5_iwx = 0.0003 * tq4_id_link5_wx;
+        let tq4_id_link5_iwz = 0.0003 * tq4_id_link5_wz;
+        let tq4_id_link5_fx = tq4_id_link6_rfx + tq4_id_link5_fbx;
+        let tq4_id_link5_fz = tq4_id_link6_fbz + tq4_id_link5_fbz;
+        let tq4_id_link5_nx = 0.0003 * tq4_id_link5_dwx - id_link5_iwy * tq4_id_link5_wz
+            + c_q6 * tq4_id_link6_nx - s_q6 * tq4_id_link6_ny
+            + id_link5_wy * tq4_id_link5_iwz;
+        let tq4_id_link5_ny = id_link5_iwx * tq4_id_link5_wz
+            - id_link5_iwz * tq4_id_link5_wx + s_q6 * tq4_id_link6_nx
+            + c_q6 * tq4_id_link6_ny + id_link5_wz * tq4_id_link5_iwx
+            - id_link5_wx * tq4_id_link5_iwz;
+        let tq4_id_link5_nz = tq4_id_link6_nz + id_link5_iwy * tq4_id_link5_wx
+            + 0.0003 * tq4_id_link5_dwz - id_link5_wy * tq4_id_link5_iwx;
+        let tq4_id_link5_rfx = c_q5 * tq4_id_link5_fx - s_q5 * id_link5_fx
+            - c_q5 * id_link5_fz - s_q5 * tq4_id_link5_fz;
+        let tq4_id_link5_rfy = c_q5 * id_link5_fx - s_q5 * id_link5_fz
+            + s_q5 * tq4_id_link5_fx + c_q5 * tq4_id_link5_fz;
+        let tq4_id_link5_rfz = -tq4_id_link6_rfy;
+        let tq4_id_link4_nx = c_q5 * tq4_id_link5_nx - s_q5 * id_link5_nx
+            - c_q5 * id_link5_nz - s_q5 * tq4_id_link5_nz;
+        let tq4_id_link4_ny = c_q5 * id_link5_nx - s_q5 * id_link5_nz
+            + s_q5 * tq4_id_link5_nx + c_q5 * tq4_id_link5_nz;
+        let tq4_id_link4_nz = -tq4_id_link5_ny;
+        let tq4_id_link4_rfx = c_q4 * tq4_id_link5_rfx + s_q4 * tq4_id_link5_rfz;
+        let tq4_id_link4_rfy = s_q4 * tq4_id_link5_rfx - c_q4 * tq4_id_link5_rfz;
+        let tq4_id_link3_nx = c_q4 * tq4_id_link4_nx + s_q4 * tq4_id_link4_nz
+            - 0.4318 * tq4_id_link4_rfy;
+        let tq4_id_link3_ny = s_q4 * tq4_id_link4_nx - c_q4 * tq4_id_link4_nz
+            + 0.4318 * tq4_id_link4_rfx;
+        let tq4_id_link3_rfy = s_q3 * tq4_id_link4_rfx + c_q3 * tq4_id_link5_rfy;
+        let tq4_id_link3_rfz = -tq4_id_link4_rfy;
+        let tq4_id_link3_mx = tq4_id_link3_nx - 0.15005 * tq4_id_link5_rfy;
+        let tq4_id_link3_my = tq4_id_link3_ny - 0.0203 * tq4_id_link5_rfy;
+        let tq4_id_link3_mz = tq4_id_link4_ny + 0.15005 * tq4_id_link4_rfx
+            + 0.0203 * tq4_id_link4_rfy;
+        let tq4_id_link2_nx = c_q3 * tq4_id_link3_mx - s_q3 * tq4_id_link3_mz;
+        let tq4_id_link2_ny = s_q3 * tq4_id_link3_mx + c_q3 * tq4_id_link3_mz;
+        let tq4_id_link2_nz = -tq4_id_link3_my;
+        let tq4_id_link2_my = tq4_id_link2_ny - 0.4318 * tq4_id_link3_rfz;
+        let tq4_id_link1_ny = s_q2 * tq4_id_link2_nx + c_q2 * tq4_id_link2_my;
+        // tq5_: Newton-Euler tangents along q6
+        let tq5_id_link6_wx = c_q6 * id_link5_wy - s_q6 * id_link5_wx;
+        let tq5_id_link6_wy = -c_q6 * id_link5_wx - s_q6 * id_link5_wy;
+        let tq5_id_link6_dwx = c_q6 * id_link5_dwy - s_q6 * id_link5_dwx
+            + q6_d * tq5_id_link6_wy;
+        let tq5_id_link6_dwy = -c_q6 * id_link5_dwx - s_q6 * id_link5_dwy
+            - q6_d * tq5_id_link6_wx;
+        let tq5_id_link6_ax = c_q6 * id_link5_ay - s_q6 * id_link5_ax;
+        let tq5_id_link6_ay = -c_q6 * id_link5_ax - s_q6 * id_link5_ay;
+        let tq5_id_link6_fbx = 0.00288 * id_link6_wz * tq5_id_link6_wx
+            + 0.00288 * tq5_id_link6_dwy + 0.09 * tq5_id_link6_ax;
+        let tq5_id_link6_fby = 0.00288 * id_link6_wz * tq5_id_link6_wy
+            - 0.00288 * tq5_id_link6_dwx + 0.09 * tq5_id_link6_ay;
+        let tq5_id_link6_fbz = -0.00576 * id_link6_wx * tq5_id_link6_wx
+            - 0.00576 * id_link6_wy * tq5_id_link6_wy;
+        let tq5_id_link6_iwx = 0.00015 * tq5_id_link6_wx;
+        let tq5_id_link6_iwy = 0.00015 * tq5_id_link6_wy;
+        let tq5_id_link6_nx = id_link6_iwz * tq5_id_link6_wy + 0.00015 * tq5_id_link6_dwx
+            - 0.032 * tq5_id_link6_fby - id_link6_wz * tq5_id_link6_iwy;
+        let tq5_id_link6_ny = 0.00015 * tq5_id_link6_dwy - id_link6_iwz * tq5_id_link6_wx
+            + 0.032 * tq5_id_link6_fbx + id_link6_wz * tq5_id_link6_iwx;
+        let tq5_id_link6_nz = id_link6_iwy * tq5_id_link6_wx
+            - id_link6_iwx * tq5_id_link6_wy - id_link6_wy * tq5_id_link6_iwx
+            + id_link6_wx * tq5_id_link6_iwy;
+        let tq5_id_link6_rfx = c_q6 * tq5_id_link6_fbx - s_q6 * id_link6_fbx
+            - c_q6 * id_link6_fby - s_q6 * tq5_id_link6_fby;
+        let tq5_id_link6_rfy = c_q6 * id_link6_fbx - s_q6 * id_link6_fby
+            + s_q6 * tq5_id_link6_fbx + c_q6 * tq5_id_link6_fby;
+        let tq5_id_link5_nx = c_q6 * tq5_id_link6_nx - s_q6 * id_link6_nx
+            - c_q6 * id_link6_ny - s_q6 * tq5_id_link6_ny;
+        let tq5_id_link5_ny = c_q6 * id_link6_nx - s_q6 * id_link6_ny
+            + s_q6 * tq5_id_link6_nx + c_q6 * tq5_id_link6_ny;
+        let tq5_id_link5_rfx = c_q5 * tq5_id_link6_rfx - s_q5 * tq5_id_link6_fbz;
+        let tq5_id_link5_rfy = s_q5 * tq5_id_link6_rfx + c_q5 * tq5_id_link6_fbz;
+        let tq5_id_link5_rfz = -tq5_id_link6_rfy;
+        let tq5_id_link4_nx = c_q5 * tq5_id_link5_nx - s_q5 * tq5_id_link6_nz;
+        let tq5_id_link4_ny = s_q5 * tq5_id_link5_nx + c_q5 * tq5_id_link6_nz;
+        let tq5_id_link4_nz = -tq5_id_link5_ny;
+        let tq5_id_link4_rfx = c_q4 * tq5_id_link5_rfx + s_q4 * tq5_id_link5_rfz;
+        let tq5_id_link4_rfy = s_q4 * tq5_id_link5_rfx - c_q4 * tq5_id_link5_rfz;
+        let tq5_id_link3_nx = c_q4 * tq5_id_link4_nx + s_q4 * tq5_id_link4_nz
+            - 0.4318 * tq5_id_link4_rfy;
+        let tq5_id_link3_ny = s_q4 * tq5_id_link4_nx - c_q4 * tq5_id_link4_nz
+            + 0.4318 * tq5_id_link4_rfx;
+        let tq5_id_link3_rfy = s_q3 * tq5_id_link4_rfx + c_q3 * tq5_id_link5_rfy;
+        let tq5_id_link3_rfz = -tq5_id_link4_rfy;
+        let tq5_id_link3_mx = tq5_id_link3_nx - 0.15005 * tq5_id_link5_rfy;
+        let tq5_id_link3_my = tq5_id_link3_ny - 0.0203 * tq5_id_link5_rfy;
+        let tq5_id_link3_mz = tq5_id_link4_ny + 0.15005 * tq5_id_link4_rfx
+            + 0.0203 * tq5_id_link4_rfy;
+        let tq5_id_link2_nx = c_q3 * tq5_id_link3_mx - s_q3 * tq5_id_link3_mz;
+        let tq5_id_link2_ny = s_q3 * tq5_id_link3_mx + c_q3 * tq5_id_link3_mz;
+        let tq5_id_link2_nz = -tq5_id_link3_my;
+        let tq5_id_link2_my = tq5_id_link2_ny - 0.4318 * tq5_id_link3_rfz;
+        let tq5_id_link1_ny = s_q2 * tq5_id_link2_nx + c_q2 * tq5_id_link2_my;
         // ldl_: LDL^T factorisation and solve
-        let ldl_yq1_0 = -dq1_id_link1_ny;
-        let ldl_yq1_1 = -ldl_l1_0 * ldl_yq1_0 - 0.4318 * dq1_id_link2_fy
-            - dq1_id_link2_nz;
-        let ldl_yq1_2 = dq1_id_link3_ny - 0.0203 * dq1_id_link3_fz - ldl_l2_0 * ldl_yq1_0
+        let ldl_yq1_0 = -tq1_id_link1_ny;
+        let ldl_yq1_1 = -ldl_l1_0 * ldl_yq1_0 - 0.4318 * tq1_id_link2_fy
+            - tq1_id_link2_nz;
+        let ldl_yq1_2 = tq1_id_link3_ny - 0.0203 * tq1_id_link3_fz - ldl_l2_0 * ldl_yq1_0
             - ldl_l2_1 * ldl_yq1_1;
-        let ldl_yq1_3 = -dq1_id_link4_ny - ldl_l3_0 * ldl_yq1_0 - ldl_l3_1 * ldl_yq1_1
+        let ldl_yq1_3 = -tq1_id_link4_ny - ldl_l3_0 * ldl_yq1_0 - ldl_l3_1 * ldl_yq1_1
             - ldl_l3_2 * ldl_yq1_2;
-        let ldl_yq1_4 = dq1_id_link5_ny - ldl_l4_0 * ldl_yq1_0 - ldl_l4_1 * ldl_yq1_1
+        let ldl_yq1_4 = tq1_id_link5_ny - ldl_l4_0 * ldl_yq1_0 - ldl_l4_1 * ldl_yq1_1
             - ldl_l4_2 * ldl_yq1_2 - ldl_l4_3 * ldl_yq1_3;
-        let ldl_yq1_5 = -dq1_id_link6_nz - ldl_l5_0 * ldl_yq1_0 - ldl_l5_1 * ldl_yq1_1
+        let ldl_yq1_5 = -tq1_id_link6_nz - ldl_l5_0 * ldl_yq1_0 - ldl_l5_1 * ldl_yq1_1
             - ldl_l5_2 * ldl_yq1_2 - ldl_l5_3 * ldl_yq1_3 - ldl_l5_4 * ldl_yq1_4;
         let ldl_xq1_5 = ldl_r5 * ldl_yq1_5;
         let ldl_xq1_4 = ldl_r4 * ldl_yq1_4 - ldl_l5_4 * ldl_xq1_5;
@@ -12784,16 +12799,16 @@ pub mod f32 {
             - ldl_l5_2 * ldl_xq1_5;
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1 - ldl_l2_1 * ldl_xq1_2 - ldl_l3_1 * ldl_xq1_3
             - ldl_l4_1 * ldl_xq1_4 - ldl_l5_1 * ldl_xq1_5;
-        let ldl_yq2_0 = -dq2_id_link1_ny;
-        let ldl_yq2_1 = -ldl_l1_0 * ldl_yq2_0 - 0.4318 * dq2_id_link3_rfy
-            - dq2_id_link2_nz;
-        let ldl_yq2_2 = dq2_id_link3_ny - 0.0203 * dq2_id_link3_fz - ldl_l2_0 * ldl_yq2_0
+        let ldl_yq2_0 = -tq2_id_link1_ny;
+        let ldl_yq2_1 = -ldl_l1_0 * ldl_yq2_0 - 0.4318 * tq2_id_link3_rfy
+            - tq2_id_link2_nz;
+        let ldl_yq2_2 = tq2_id_link3_ny - 0.0203 * tq2_id_link3_fz - ldl_l2_0 * ldl_yq2_0
             - ldl_l2_1 * ldl_yq2_1;
-        let ldl_yq2_3 = -dq2_id_link4_ny - ldl_l3_0 * ldl_yq2_0 - ldl_l3_1 * ldl_yq2_1
+        let ldl_yq2_3 = -tq2_id_link4_ny - ldl_l3_0 * ldl_yq2_0 - ldl_l3_1 * ldl_yq2_1
             - ldl_l3_2 * ldl_yq2_2;
-        let ldl_yq2_4 = dq2_id_link5_ny - ldl_l4_0 * ldl_yq2_0 - ldl_l4_1 * ldl_yq2_1
+        let ldl_yq2_4 = tq2_id_link5_ny - ldl_l4_0 * ldl_yq2_0 - ldl_l4_1 * ldl_yq2_1
             - ldl_l4_2 * ldl_yq2_2 - ldl_l4_3 * ldl_yq2_3;
-        let ldl_yq2_5 = -dq2_id_link6_nz - ldl_l5_0 * ldl_yq2_0 - ldl_l5_1 * ldl_yq2_1
+        let ldl_yq2_5 = -tq2_id_link6_nz - ldl_l5_0 * ldl_yq2_0 - ldl_l5_1 * ldl_yq2_1
             - ldl_l5_2 * ldl_yq2_2 - ldl_l5_3 * ldl_yq2_3 - ldl_l5_4 * ldl_yq2_4;
         let ldl_xq2_5 = ldl_r5 * ldl_yq2_5;
         let ldl_xq2_4 = ldl_r4 * ldl_yq2_4 - ldl_l5_4 * ldl_xq2_5;
@@ -12802,16 +12817,16 @@ pub mod f32 {
             - ldl_l5_2 * ldl_xq2_5;
         let ldl_xq2_1 = ldl_r1 * ldl_yq2_1 - ldl_l2_1 * ldl_xq2_2 - ldl_l3_1 * ldl_xq2_3
             - ldl_l4_1 * ldl_xq2_4 - ldl_l5_1 * ldl_xq2_5;
-        let ldl_yq3_0 = -dq3_id_link1_ny;
-        let ldl_yq3_1 = -ldl_l1_0 * ldl_yq3_0 - 0.4318 * dq3_id_link3_rfy
-            - dq3_id_link2_nz;
-        let ldl_yq3_2 = dq3_id_link3_ny - 0.0203 * dq3_id_link4_fy - ldl_l2_0 * ldl_yq3_0
+        let ldl_yq3_0 = -tq3_id_link1_ny;
+        let ldl_yq3_1 = -ldl_l1_0 * ldl_yq3_0 - 0.4318 * tq3_id_link3_rfy
+            - tq3_id_link2_nz;
+        let ldl_yq3_2 = tq3_id_link3_ny - 0.0203 * tq3_id_link4_fy - ldl_l2_0 * ldl_yq3_0
             - ldl_l2_1 * ldl_yq3_1;
-        let ldl_yq3_3 = -dq3_id_link4_ny - ldl_l3_0 * ldl_yq3_0 - ldl_l3_1 * ldl_yq3_1
+        let ldl_yq3_3 = -tq3_id_link4_ny - ldl_l3_0 * ldl_yq3_0 - ldl_l3_1 * ldl_yq3_1
             - ldl_l3_2 * ldl_yq3_2;
-        let ldl_yq3_4 = dq3_id_link5_ny - ldl_l4_0 * ldl_yq3_0 - ldl_l4_1 * ldl_yq3_1
+        let ldl_yq3_4 = tq3_id_link5_ny - ldl_l4_0 * ldl_yq3_0 - ldl_l4_1 * ldl_yq3_1
             - ldl_l4_2 * ldl_yq3_2 - ldl_l4_3 * ldl_yq3_3;
-        let ldl_yq3_5 = -dq3_id_link6_nz - ldl_l5_0 * ldl_yq3_0 - ldl_l5_1 * ldl_yq3_1
+        let ldl_yq3_5 = -tq3_id_link6_nz - ldl_l5_0 * ldl_yq3_0 - ldl_l5_1 * ldl_yq3_1
             - ldl_l5_2 * ldl_yq3_2 - ldl_l5_3 * ldl_yq3_3 - ldl_l5_4 * ldl_yq3_4;
         let ldl_xq3_5 = ldl_r5 * ldl_yq3_5;
         let ldl_xq3_4 = ldl_r4 * ldl_yq3_4 - ldl_l5_4 * ldl_xq3_5;
@@ -12820,16 +12835,16 @@ pub mod f32 {
             - ldl_l5_2 * ldl_xq3_5;
         let ldl_xq3_1 = ldl_r1 * ldl_yq3_1 - ldl_l2_1 * ldl_xq3_2 - ldl_l3_1 * ldl_xq3_3
             - ldl_l4_1 * ldl_xq3_4 - ldl_l5_1 * ldl_xq3_5;
-        let ldl_yq4_0 = -dq4_id_link1_ny;
-        let ldl_yq4_1 = -ldl_l1_0 * ldl_yq4_0 - 0.4318 * dq4_id_link3_rfy
-            - dq4_id_link2_nz;
-        let ldl_yq4_2 = dq4_id_link3_ny - 0.0203 * dq4_id_link5_rfy
+        let ldl_yq4_0 = -tq4_id_link1_ny;
+        let ldl_yq4_1 = -ldl_l1_0 * ldl_yq4_0 - 0.4318 * tq4_id_link3_rfy
+            - tq4_id_link2_nz;
+        let ldl_yq4_2 = tq4_id_link3_ny - 0.0203 * tq4_id_link5_rfy
             - ldl_l2_0 * ldl_yq4_0 - ldl_l2_1 * ldl_yq4_1;
-        let ldl_yq4_3 = -dq4_id_link4_ny - ldl_l3_0 * ldl_yq4_0 - ldl_l3_1 * ldl_yq4_1
+        let ldl_yq4_3 = -tq4_id_link4_ny - ldl_l3_0 * ldl_yq4_0 - ldl_l3_1 * ldl_yq4_1
             - ldl_l3_2 * ldl_yq4_2;
-        let ldl_yq4_4 = dq4_id_link5_ny - ldl_l4_0 * ldl_yq4_0 - ldl_l4_1 * ldl_yq4_1
+        let ldl_yq4_4 = tq4_id_link5_ny - ldl_l4_0 * ldl_yq4_0 - ldl_l4_1 * ldl_yq4_1
             - ldl_l4_2 * ldl_yq4_2 - ldl_l4_3 * ldl_yq4_3;
-        let ldl_yq4_5 = -dq4_id_link6_nz - ldl_l5_0 * ldl_yq4_0 - ldl_l5_1 * ldl_yq4_1
+        let ldl_yq4_5 = -tq4_id_link6_nz - ldl_l5_0 * ldl_yq4_0 - ldl_l5_1 * ldl_yq4_1
             - ldl_l5_2 * ldl_yq4_2 - ldl_l5_3 * ldl_yq4_3 - ldl_l5_4 * ldl_yq4_4;
         let ldl_xq4_5 = ldl_r5 * ldl_yq4_5;
         let ldl_xq4_4 = ldl_r4 * ldl_yq4_4 - ldl_l5_4 * ldl_xq4_5;
@@ -12838,16 +12853,16 @@ pub mod f32 {
             - ldl_l5_2 * ldl_xq4_5;
         let ldl_xq4_1 = ldl_r1 * ldl_yq4_1 - ldl_l2_1 * ldl_xq4_2 - ldl_l3_1 * ldl_xq4_3
             - ldl_l4_1 * ldl_xq4_4 - ldl_l5_1 * ldl_xq4_5;
-        let ldl_yq5_0 = -dq5_id_link1_ny;
-        let ldl_yq5_1 = -ldl_l1_0 * ldl_yq5_0 - 0.4318 * dq5_id_link3_rfy
-            - dq5_id_link2_nz;
-        let ldl_yq5_2 = dq5_id_link3_ny - 0.0203 * dq5_id_link5_rfy
+        let ldl_yq5_0 = -tq5_id_link1_ny;
+        let ldl_yq5_1 = -ldl_l1_0 * ldl_yq5_0 - 0.4318 * tq5_id_link3_rfy
+            - tq5_id_link2_nz;
+        let ldl_yq5_2 = tq5_id_link3_ny - 0.0203 * tq5_id_link5_rfy
             - ldl_l2_0 * ldl_yq5_0 - ldl_l2_1 * ldl_yq5_1;
-        let ldl_yq5_3 = -dq5_id_link4_ny - ldl_l3_0 * ldl_yq5_0 - ldl_l3_1 * ldl_yq5_1
+        let ldl_yq5_3 = -tq5_id_link4_ny - ldl_l3_0 * ldl_yq5_0 - ldl_l3_1 * ldl_yq5_1
             - ldl_l3_2 * ldl_yq5_2;
-        let ldl_yq5_4 = dq5_id_link5_ny - ldl_l4_0 * ldl_yq5_0 - ldl_l4_1 * ldl_yq5_1
+        let ldl_yq5_4 = tq5_id_link5_ny - ldl_l4_0 * ldl_yq5_0 - ldl_l4_1 * ldl_yq5_1
             - ldl_l4_2 * ldl_yq5_2 - ldl_l4_3 * ldl_yq5_3;
-        let ldl_yq5_5 = -dq5_id_link6_nz - ldl_l5_0 * ldl_yq5_0 - ldl_l5_1 * ldl_yq5_1
+        let ldl_yq5_5 = -tq5_id_link6_nz - ldl_l5_0 * ldl_yq5_0 - ldl_l5_1 * ldl_yq5_1
             - ldl_l5_2 * ldl_yq5_2 - ldl_l5_3 * ldl_yq5_3 - ldl_l5_4 * ldl_yq5_4;
         let ldl_xq5_5 = ldl_r5 * ldl_yq5_5;
         let ldl_xq5_4 = ldl_r4 * ldl_yq5_4 - ldl_l5_4 * ldl_xq5_5;
@@ -13124,651 +13139,656 @@ pub mod f32 {
         let cq_link2_iwx = 0.13 * cq_link2_wx;
         let cq_link2_iwy = 0.524 * cq_link2_wy;
         let cq_link2_iwz = 0.539 * q2_d;
-        // intermediates
-        let dv0_cq_link2_wx = s_q2;
-        let dv0_cq_link2_wy = c_q2;
-        let dv0_cq_link2_dwx = q2_d * dv0_cq_link2_wy;
-        let dv0_cq_link2_dwy = -q2_d * dv0_cq_link2_wx;
-        let dv0_cq_link2_ax = -0.8636 * cq_link2_wy * dv0_cq_link2_wy;
-        let dv0_cq_link2_ay = 0.4318 * cq_link2_wy * dv0_cq_link2_wx
-            + 0.4318 * cq_link2_wx * dv0_cq_link2_wy;
-        let dv0_cq_link2_az = 0.4318 * q2_d * dv0_cq_link2_wx
-            - 0.4318 * dv0_cq_link2_dwy;
-        let dv0_cq_link3_wx = c_q3 * dv0_cq_link2_wx + s_q3 * dv0_cq_link2_wy;
-        let dv0_cq_link3_wz = c_q3 * dv0_cq_link2_wy - s_q3 * dv0_cq_link2_wx;
-        let dv0_cq_link3_dwx = c_q3 * dv0_cq_link2_dwx + s_q3 * dv0_cq_link2_dwy
-            + q3_d * dv0_cq_link3_wz;
-        let dv0_cq_link3_dwz = c_q3 * dv0_cq_link2_dwy - s_q3 * dv0_cq_link2_dwx
-            - q3_d * dv0_cq_link3_wx;
-        let dv0_cq_link3_ax = c_q3 * dv0_cq_link2_ax + s_q3 * dv0_cq_link2_ay
-            - 0.15005 * cq_link3_wy * dv0_cq_link3_wx
-            - 0.0406 * cq_link3_wz * dv0_cq_link3_wz + 0.15005 * dv0_cq_link3_dwz;
-        let dv0_cq_link3_ay = dv0_cq_link3_wx
-            * (0.0203 * cq_link3_wy + 0.3001 * cq_link3_wx) - dv0_cq_link2_az
-            + 0.3001 * cq_link3_wz * dv0_cq_link3_wz + 0.0203 * dv0_cq_link3_dwz;
-        let dv0_cq_link3_az = c_q3 * dv0_cq_link2_ay - s_q3 * dv0_cq_link2_ax
-            + 0.0203 * cq_link3_wz * dv0_cq_link3_wx
-            + dv0_cq_link3_wz * (0.0203 * cq_link3_wx - 0.15005 * cq_link3_wy)
-            - 0.15005 * dv0_cq_link3_dwx;
-        let dv0_cq_link4_wx = c_q4 * dv0_cq_link3_wx;
-        let dv0_cq_link4_wz = s_q4 * dv0_cq_link3_wx;
-        let dv0_cq_link4_dwx = c_q4 * dv0_cq_link3_dwx - q4_d * dv0_cq_link4_wz;
-        let dv0_cq_link4_dwz = s_q4 * dv0_cq_link3_dwx + q4_d * dv0_cq_link4_wx;
-        let dv0_cq_link4_ux = dv0_cq_link3_ax + 0.4318 * cq_link3_wz * dv0_cq_link3_wx
-            + 0.4318 * cq_link3_wx * dv0_cq_link3_wz;
-        let dv0_cq_link4_uy = dv0_cq_link3_ay + 0.4318 * cq_link3_wy * dv0_cq_link3_wz
-            - 0.4318 * dv0_cq_link3_dwx;
-        let dv0_cq_link4_uz = dv0_cq_link3_az - 0.8636 * cq_link3_wx * dv0_cq_link3_wx;
-        let dv0_cq_link4_ax = c_q4 * dv0_cq_link4_ux + s_q4 * dv0_cq_link4_uy;
-        let dv0_cq_link4_az = s_q4 * dv0_cq_link4_ux - c_q4 * dv0_cq_link4_uy;
-        let dv0_cq_link5_wx = c_q5 * dv0_cq_link4_wx + s_q5 * dv0_cq_link3_wz;
-        let dv0_cq_link5_wy = -dv0_cq_link4_wz;
-        let dv0_cq_link5_wz = c_q5 * dv0_cq_link3_wz - s_q5 * dv0_cq_link4_wx;
-        let dv0_cq_link5_dwx = s_q5 * dv0_cq_link3_dwz + c_q5 * dv0_cq_link4_dwx
-            + q5_d * dv0_cq_link5_wz;
-        let dv0_cq_link5_dwy = -dv0_cq_link4_dwz;
-        let dv0_cq_link5_dwz = c_q5 * dv0_cq_link3_dwz - s_q5 * dv0_cq_link4_dwx
-            - q5_d * dv0_cq_link5_wx;
-        let dv0_cq_link5_ax = s_q5 * dv0_cq_link4_uz + c_q5 * dv0_cq_link4_ax;
-        let dv0_cq_link5_ay = -dv0_cq_link4_az;
-        let dv0_cq_link5_az = c_q5 * dv0_cq_link4_uz - s_q5 * dv0_cq_link4_ax;
-        let dv0_cq_link6_wx = c_q6 * dv0_cq_link5_wx + s_q6 * dv0_cq_link5_wy;
-        let dv0_cq_link6_wy = c_q6 * dv0_cq_link5_wy - s_q6 * dv0_cq_link5_wx;
-        let dv0_cq_link6_dwx = c_q6 * dv0_cq_link5_dwx + s_q6 * dv0_cq_link5_dwy
-            + q6_d * dv0_cq_link6_wy;
-        let dv0_cq_link6_dwy = c_q6 * dv0_cq_link5_dwy - s_q6 * dv0_cq_link5_dwx
-            - q6_d * dv0_cq_link6_wx;
-        let dv0_cq_link6_ax = c_q6 * dv0_cq_link5_ax + s_q6 * dv0_cq_link5_ay;
-        let dv0_cq_link6_ay = c_q6 * dv0_cq_link5_ay - s_q6 * dv0_cq_link5_ax;
-        let dv0_cq_link6_fbx = 0.00288 * cq_link6_wz * dv0_cq_link6_wx
-            + 0.00288 * cq_link6_wx * dv0_cq_link5_wz + 0.00288 * dv0_cq_link6_dwy
-            + 0.09 * dv0_cq_link6_ax;
-        let dv0_cq_link6_fby = 0.00288 * cq_link6_wz * dv0_cq_link6_wy
-            + 0.00288 * cq_link6_wy * dv0_cq_link5_wz - 0.00288 * dv0_cq_link6_dwx
-            + 0.09 * dv0_cq_link6_ay;
-        let dv0_cq_link6_fbz = 0.09 * dv0_cq_link5_az
-            - 0.00576 * cq_link6_wx * dv0_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv0_cq_link6_wy;
-        let dv0_cq_link6_iwx = 0.00015 * dv0_cq_link6_wx;
-        let dv0_cq_link6_iwy = 0.00015 * dv0_cq_link6_wy;
-        let dv0_cq_link6_iwz = 4e-5 * dv0_cq_link5_wz;
-        let dv0_cq_link6_nx = cq_link6_iwz * dv0_cq_link6_wy
-            - cq_link6_iwy * dv0_cq_link5_wz + 0.00015 * dv0_cq_link6_dwx
-            - 0.032 * dv0_cq_link6_fby - cq_link6_wz * dv0_cq_link6_iwy
-            + cq_link6_wy * dv0_cq_link6_iwz;
-        let dv0_cq_link6_ny = cq_link6_iwx * dv0_cq_link5_wz
-            - cq_link6_iwz * dv0_cq_link6_wx + 0.00015 * dv0_cq_link6_dwy
-            + 0.032 * dv0_cq_link6_fbx + cq_link6_wz * dv0_cq_link6_iwx
-            - cq_link6_wx * dv0_cq_link6_iwz;
-        let dv0_cq_link6_nz = 4e-5 * dv0_cq_link5_dwz + cq_link6_iwy * dv0_cq_link6_wx
-            - cq_link6_iwx * dv0_cq_link6_wy - cq_link6_wy * dv0_cq_link6_iwx
-            + cq_link6_wx * dv0_cq_link6_iwy;
-        let dv0_cq_link6_rfx = c_q6 * dv0_cq_link6_fbx - s_q6 * dv0_cq_link6_fby;
-        let dv0_cq_link6_rfy = s_q6 * dv0_cq_link6_fbx + c_q6 * dv0_cq_link6_fby;
-        let dv0_cq_link5_fbx = 0.34 * dv0_cq_link5_ax;
-        let dv0_cq_link5_fby = 0.34 * dv0_cq_link5_ay;
-        let dv0_cq_link5_fbz = 0.34 * dv0_cq_link5_az;
-        let dv0_cq_link5_iwx = 0.0003 * dv0_cq_link5_wx;
-        let dv0_cq_link5_iwy = 0.0004 * dv0_cq_link5_wy;
-        let dv0_cq_link5_iwz = 0.0003 * dv0_cq_link5_wz;
-        let dv0_cq_link5_fx = dv0_cq_link6_rfx + dv0_cq_link5_fbx;
-        let dv0_cq_link5_fy = dv0_cq_link6_rfy + dv0_cq_link5_fby;
-        let dv0_cq_link5_fz = dv0_cq_link6_fbz + dv0_cq_link5_fbz;
-        let dv0_cq_link5_nx = cq_link5_iwz * dv0_cq_link5_wy
-            - cq_link5_iwy * dv0_cq_link5_wz + 0.0003 * dv0_cq_link5_dwx
-            + c_q6 * dv0_cq_link6_nx - s_q6 * dv0_cq_link6_ny
-            - cq_link5_wz * dv0_cq_link5_iwy + cq_link5_wy * dv0_cq_link5_iwz;
-        let dv0_cq_link5_ny = cq_link5_iwx * dv0_cq_link5_wz
-            - cq_link5_iwz * dv0_cq_link5_wx + 0.0004 * dv0_cq_link5_dwy
-            + s_q6 * dv0_cq_link6_nx + c_q6 * dv0_cq_link6_ny
-            + cq_link5_wz * dv0_cq_link5_iwx - cq_link5_wx * dv0_cq_link5_iwz;
-        let dv0_cq_link5_nz = dv0_cq_link6_nz + cq_link5_iwy * dv0_cq_link5_wx
-            - cq_link5_iwx * dv0_cq_link5_wy + 0.0003 * dv0_cq_link5_dwz
-            - cq_link5_wy * dv0_cq_link5_iwx + cq_link5_wx * dv0_cq_link5_iwy;
-        let dv0_cq_link5_rfx = c_q5 * dv0_cq_link5_fx - s_q5 * dv0_cq_link5_fz;
-        let dv0_cq_link5_rfy = s_q5 * dv0_cq_link5_fx + c_q5 * dv0_cq_link5_fz;
-        let dv0_cq_link5_rfz = -dv0_cq_link5_fy;
-        let dv0_cq_link4_fbx = 0.01558 * cq_link4_wy * dv0_cq_link4_wx
-            + 0.01558 * cq_link4_wx * dv0_cq_link3_wz - 0.01558 * dv0_cq_link4_dwz
-            + 0.82 * dv0_cq_link4_ax;
-        let dv0_cq_link4_fby = 0.82 * dv0_cq_link4_uz
-            - 0.03116 * cq_link4_wx * dv0_cq_link4_wx
-            - 0.03116 * cq_link4_wz * dv0_cq_link4_wz;
-        let dv0_cq_link4_fbz = 0.01558 * cq_link4_wz * dv0_cq_link3_wz
-            + 0.01558 * cq_link4_wy * dv0_cq_link4_wz + 0.01558 * dv0_cq_link4_dwx
-            + 0.82 * dv0_cq_link4_az;
-        let dv0_cq_link4_iwx = 0.0018 * dv0_cq_link4_wx;
-        let dv0_cq_link4_iwy = 0.0013 * dv0_cq_link3_wz;
-        let dv0_cq_link4_iwz = 0.0018 * dv0_cq_link4_wz;
-        let dv0_cq_link4_fx = dv0_cq_link5_rfx + dv0_cq_link4_fbx;
-        let dv0_cq_link4_fy = dv0_cq_link5_rfy + dv0_cq_link4_fby;
-        let dv0_cq_link4_fz = dv0_cq_link5_rfz + dv0_cq_link4_fbz;
-        let dv0_cq_link4_nx = cq_link4_iwz * dv0_cq_link3_wz
-            - cq_link4_iwy * dv0_cq_link4_wz + 0.0018 * dv0_cq_link4_dwx
-            + c_q5 * dv0_cq_link5_nx - s_q5 * dv0_cq_link5_nz + 0.019 * dv0_cq_link4_fbz
-            - cq_link4_wz * dv0_cq_link4_iwy + cq_link4_wy * dv0_cq_link4_iwz;
-        let dv0_cq_link4_ny = 0.0013 * dv0_cq_link3_dwz - cq_link4_iwz * dv0_cq_link4_wx
-            + cq_link4_iwx * dv0_cq_link4_wz + s_q5 * dv0_cq_link5_nx
-            + c_q5 * dv0_cq_link5_nz + cq_link4_wz * dv0_cq_link4_iwx
-            - cq_link4_wx * dv0_cq_link4_iwz;
-        let dv0_cq_link4_nz = cq_link4_iwy * dv0_cq_link4_wx
-            - cq_link4_iwx * dv0_cq_link3_wz + 0.0018 * dv0_cq_link4_dwz
-            - dv0_cq_link5_ny - 0.019 * dv0_cq_link4_fbx - cq_link4_wy * dv0_cq_link4_iwx
-            + cq_link4_wx * dv0_cq_link4_iwy;
-        let dv0_cq_link4_rfx = c_q4 * dv0_cq_link4_fx + s_q4 * dv0_cq_link4_fz;
-        let dv0_cq_link4_rfy = s_q4 * dv0_cq_link4_fx - c_q4 * dv0_cq_link4_fz;
+        // tv0_: Newton-Euler tangents along the rate of q1
+        let tv0_cq_link2_wx = s_q2;
+        let tv0_cq_link2_wy = c_q2;
+        let tv0_cq_link2_dwx = q2_d * tv0_cq_link2_wy;
+        let tv0_cq_link2_dwy = -q2_d * tv0_cq_link2_wx;
+        let tv0_cq_link2_ax = -0.8636 * cq_link2_wy * tv0_cq_link2_wy;
+        let tv0_cq_link2_ay = 0.4318 * cq_link2_wy * tv0_cq_link2_wx
+            + 0.4318 * cq_link2_wx * tv0_cq_link2_wy;
+        let tv0_cq_link2_az = 0.4318 * q2_d * tv0_cq_link2_wx
+            - 0.4318 * tv0_cq_link2_dwy;
+        let tv0_cq_link3_wx = c_q3 * tv0_cq_link2_wx + s_q3 * tv0_cq_link2_wy;
+        let tv0_cq_link3_wz = c_q3 * tv0_cq_link2_wy - s_q3 * tv0_cq_link2_wx;
+        let tv0_cq_link3_dwx = c_q3 * tv0_cq_link2_dwx + s_q3 * tv0_cq_link2_dwy
+            + q3_d * tv0_cq_link3_wz;
+        let tv0_cq_link3_dwz = c_q3 * tv0_cq_link2_dwy - s_q3 * tv0_cq_link2_dwx
+            - q3_d * tv0_cq_link3_wx;
+        let tv0_cq_link3_ax = c_q3 * tv0_cq_link2_ax + s_q3 * tv0_cq_link2_ay
+            - 0.15005 * cq_link3_wy * tv0_cq_link3_wx
+            - 0.0406 * cq_link3_wz * tv0_cq_link3_wz + 0.15005 * tv0_cq_link3_dwz;
+        let tv0_cq_link3_ay = tv0_cq_link3_wx
+            * (0.0203 * cq_link3_wy + 0.3001 * cq_link3_wx) - tv0_cq_link2_az
+            + 0.3001 * cq_link3_wz * tv0_cq_link3_wz + 0.0203 * tv0_cq_link3_dwz;
+        let tv0_cq_link3_az = c_q3 * tv0_cq_link2_ay - s_q3 * tv0_cq_link2_ax
+            + 0.0203 * cq_link3_wz * tv0_cq_link3_wx
+            + tv0_cq_link3_wz * (0.0203 * cq_link3_wx - 0.15005 * cq_link3_wy)
+            - 0.15005 * tv0_cq_link3_dwx;
+        let tv0_cq_link4_wx = c_q4 * tv0_cq_link3_wx;
+        let tv0_cq_link4_wz = s_q4 * tv0_cq_link3_wx;
+        let tv0_cq_link4_dwx = c_q4 * tv0_cq_link3_dwx - q4_d * tv0_cq_link4_wz;
+        let tv0_cq_link4_dwz = s_q4 * tv0_cq_link3_dwx + q4_d * tv0_cq_link4_wx;
+        let tv0_cq_link4_ux = tv0_cq_link3_ax + 0.4318 * cq_link3_wz * tv0_cq_link3_wx
+            + 0.4318 * cq_link3_wx * tv0_cq_link3_wz;
+        let tv0_cq_link4_uy = tv0_cq_link3_ay + 0.4318 * cq_link3_wy * tv0_cq_link3_wz
+            - 0.4318 * tv0_cq_link3_dwx;
+        let tv0_cq_link4_uz = tv0_cq_link3_az - 0.8636 * cq_link3_wx * tv0_cq_link3_wx;
+        let tv0_cq_link4_ax = c_q4 * tv0_cq_link4_ux + s_q4 * tv0_cq_link4_uy;
+        let tv0_cq_link4_az = s_q4 * tv0_cq_link4_ux - c_q4 * tv0_cq_link4_uy;
+        let tv0_cq_link5_wx = c_q5 * tv0_cq_link4_wx + s_q5 * tv0_cq_link3_wz;
+        let tv0_cq_link5_wy = -tv0_cq_link4_wz;
+        let tv0_cq_link5_wz = c_q5 * tv0_cq_link3_wz - s_q5 * tv0_cq_link4_wx;
+        let tv0_cq_link5_dwx = s_q5 * tv0_cq_link3_dwz + c_q5 * tv0_cq_link4_dwx
+            + q5_d * tv0_cq_link5_wz;
+        let tv0_cq_link5_dwy = -tv0_cq_link4_dwz;
+        let tv0_cq_link5_dwz = c_q5 * tv0_cq_link3_dwz - s_q5 * tv0_cq_link4_dwx
+            - q5_d * tv0_cq_link5_wx;
+        let tv0_cq_link5_ax = s_q5 * tv0_cq_link4_uz + c_q5 * tv0_cq_link4_ax;
+        let tv0_cq_link5_ay = -tv0_cq_link4_az;
+        let tv0_cq_link5_az = c_q5 * tv0_cq_link4_uz - s_q5 * tv0_cq_link4_ax;
+        let tv0_cq_link6_wx = c_q6 * tv0_cq_link5_wx + s_q6 * tv0_cq_link5_wy;
+        let tv0_cq_link6_wy = c_q6 * tv0_cq_link5_wy - s_q6 * tv0_cq_link5_wx;
+        let tv0_cq_link6_dwx = c_q6 * tv0_cq_link5_dwx + s_q6 * tv0_cq_link5_dwy
+            + q6_d * tv0_cq_link6_wy;
+        let tv0_cq_link6_dwy = c_q6 * tv0_cq_link5_dwy - s_q6 * tv0_cq_link5_dwx
+            - q6_d * tv0_cq_link6_wx;
+        let tv0_cq_link6_ax = c_q6 * tv0_cq_link5_ax + s_q6 * tv0_cq_link5_ay;
+        let tv0_cq_link6_ay = c_q6 * tv0_cq_link5_ay - s_q6 * tv0_cq_link5_ax;
+        let tv0_cq_link6_fbx = 0.00288 * cq_link6_wz * tv0_cq_link6_wx
+            + 0.00288 * cq_link6_wx * tv0_cq_link5_wz + 0.00288 * tv0_cq_link6_dwy
+            + 0.09 * tv0_cq_link6_ax;
+        let tv0_cq_link6_fby = 0.00288 * cq_link6_wz * tv0_cq_link6_wy
+            + 0.00288 * cq_link6_wy * tv0_cq_link5_wz - 0.00288 * tv0_cq_link6_dwx
+            + 0.09 * tv0_cq_link6_ay;
+        let tv0_cq_link6_fbz = 0.09 * tv0_cq_link5_az
+            - 0.00576 * cq_link6_wx * tv0_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv0_cq_link6_wy;
+        let tv0_cq_link6_iwx = 0.00015 * tv0_cq_link6_wx;
+        let tv0_cq_link6_iwy = 0.00015 * tv0_cq_link6_wy;
+        let tv0_cq_link6_iwz = 4e-5 * tv0_cq_link5_wz;
+        let tv0_cq_link6_nx = cq_link6_iwz * tv0_cq_link6_wy
+            - cq_link6_iwy * tv0_cq_link5_wz + 0.00015 * tv0_cq_link6_dwx
+            - 0.032 * tv0_cq_link6_fby - cq_link6_wz * tv0_cq_link6_iwy
+            + cq_link6_wy * tv0_cq_link6_iwz;
+        let tv0_cq_link6_ny = cq_link6_iwx * tv0_cq_link5_wz
+            - cq_link6_iwz * tv0_cq_link6_wx + 0.00015 * tv0_cq_link6_dwy
+            + 0.032 * tv0_cq_link6_fbx + cq_link6_wz * tv0_cq_link6_iwx
+            - cq_link6_wx * tv0_cq_link6_iwz;
+        let tv0_cq_link6_nz = 4e-5 * tv0_cq_link5_dwz + cq_link6_iwy * tv0_cq_link6_wx
+            - cq_link6_iwx * tv0_cq_link6_wy - cq_link6_wy * tv0_cq_link6_iwx
+            + cq_link6_wx * tv0_cq_link6_iwy;
+        let tv0_cq_link6_rfx = c_q6 * tv0_cq_link6_fbx - s_q6 * tv0_cq_link6_fby;
+        let tv0_cq_link6_rfy = s_q6 * tv0_cq_link6_fbx + c_q6 * tv0_cq_link6_fby;
+        let tv0_cq_link5_fbx = 0.34 * tv0_cq_link5_ax;
+        let tv0_cq_link5_fby = 0.34 * tv0_cq_link5_ay;
+        let tv0_cq_link5_fbz = 0.34 * tv0_cq_link5_az;
+        let tv0_cq_link5_iwx = 0.0003 * tv0_cq_link5_wx;
+        let tv0_cq_link5_iwy = 0.0004 * tv0_cq_link5_wy;
+        let tv0_cq_link5_iwz = 0.0003 * tv0_cq_link5_wz;
+        let tv0_cq_link5_fx = tv0_cq_link6_rfx + tv0_cq_link5_fbx;
+        let tv0_cq_link5_fy = tv0_cq_link6_rfy + tv0_cq_link5_fby;
+        let tv0_cq_link5_fz = tv0_cq_link6_fbz + tv0_cq_link5_fbz;
+        let tv0_cq_link5_nx = cq_link5_iwz * tv0_cq_link5_wy
+            - cq_link5_iwy * tv0_cq_link5_wz + 0.0003 * tv0_cq_link5_dwx
+            + c_q6 * tv0_cq_link6_nx - s_q6 * tv0_cq_link6_ny
+            - cq_link5_wz * tv0_cq_link5_iwy + cq_link5_wy * tv0_cq_link5_iwz;
+        let tv0_cq_link5_ny = cq_link5_iwx * tv0_cq_link5_wz
+            - cq_link5_iwz * tv0_cq_link5_wx + 0.0004 * tv0_cq_link5_dwy
+            + s_q6 * tv0_cq_link6_nx + c_q6 * tv0_cq_link6_ny
+            + cq_link5_wz * tv0_cq_link5_iwx - cq_link5_wx * tv0_cq_link5_iwz;
+        let tv0_cq_link5_nz = tv0_cq_link6_nz + cq_link5_iwy * tv0_cq_link5_wx
+            - cq_link5_iwx * tv0_cq_link5_wy + 0.0003 * tv0_cq_link5_dwz
+            - cq_link5_wy * tv0_cq_link5_iwx + cq_link5_wx * tv0_cq_link5_iwy;
+        let tv0_cq_link5_rfx = c_q5 * tv0_cq_link5_fx - s_q5 * tv0_cq_link5_fz;
+        let tv0_cq_link5_rfy = s_q5 * tv0_cq_link5_fx + c_q5 * tv0_cq_link5_fz;
+        let tv0_cq_link5_rfz = -tv0_cq_link5_fy;
+        let tv0_cq_link4_fbx = 0.01558 * cq_link4_wy * tv0_cq_link4_wx
+            + 0.01558 * cq_link4_wx * tv0_cq_link3_wz - 0.01558 * tv0_cq_link4_dwz
+            + 0.82 * tv0_cq_link4_ax;
+        let tv0_cq_link4_fby = 0.82 * tv0_cq_link4_uz
+            - 0.03116 * cq_link4_wx * tv0_cq_link4_wx
+            - 0.03116 * cq_link4_wz * tv0_cq_link4_wz;
+        let tv0_cq_link4_fbz = 0.01558 * cq_link4_wz * tv0_cq_link3_wz
+            + 0.01558 * cq_link4_wy * tv0_cq_link4_wz + 0.01558 * tv0_cq_link4_dwx
+            + 0.82 * tv0_cq_link4_az;
+        let tv0_cq_link4_iwx = 0.0018 * tv0_cq_link4_wx;
+        let tv0_cq_link4_iwy = 0.0013 * tv0_cq_link3_wz;
+        let tv0_cq_link4_iwz = 0.0018 * tv0_cq_link4_wz;
+        let tv0_cq_link4_fx = tv0_cq_link5_rfx + tv0_cq_link4_fbx;
+        let tv0_cq_link4_fy = tv0_cq_link5_rfy + tv0_cq_link4_fby;
+        let tv0_cq_link4_fz = tv0_cq_link5_rfz + tv0_cq_link4_fbz;
+        let tv0_cq_link4_nx = cq_link4_iwz * tv0_cq_link3_wz
+            - cq_link4_iwy * tv0_cq_link4_wz + 0.0018 * tv0_cq_link4_dwx
+            + c_q5 * tv0_cq_link5_nx - s_q5 * tv0_cq_link5_nz + 0.019 * tv0_cq_link4_fbz
+            - cq_link4_wz * tv0_cq_link4_iwy + cq_link4_wy * tv0_cq_link4_iwz;
+        let tv0_cq_link4_ny = 0.0013 * tv0_cq_link3_dwz - cq_link4_iwz * tv0_cq_link4_wx
+            + cq_link4_iwx * tv0_cq_link4_wz + s_q5 * tv0_cq_link5_nx
+            + c_q5 * tv0_cq_link5_nz + cq_link4_wz * tv0_cq_link4_iwx
+            - cq_link4_wx * tv0_cq_link4_iwz;
+        let tv0_cq_link4_nz = cq_link4_iwy * tv0_cq_link4_wx
+            - cq_link4_iwx * tv0_cq_link3_wz + 0.0018 * tv0_cq_link4_dwz
+            - tv0_cq_link5_ny - 0.019 * tv0_cq_link4_fbx - cq_link4_wy * tv0_cq_link4_iwx
+            + cq_link4_wx * tv0_cq_link4_iwy;
+        let tv0_cq_link4_rfx = c_q4 * tv0_cq_link4_fx + s_q4 * tv0_cq_link4_fz;
+        let tv0_cq_link4_rfy = s_q4 * tv0_cq_link4_fx - c_q4 * tv0_cq_link4_fz;
         let s84_t0 = -0.06768 * cq_link3_wy;
-        let dv0_cq_link3_fbx = dv0_cq_link3_wx * (s84_t0 + 0.336 * cq_link3_wz)
-            + dv0_cq_link3_wz * (0.19488 * cq_link3_wz + 0.336 * cq_link3_wx)
-            + 0.06768 * dv0_cq_link3_dwz + 4.8 * dv0_cq_link3_ax;
-        let dv0_cq_link3_fby = dv0_cq_link3_wx
+        let tv0_cq_link3_fbx = tv0_cq_link3_wx * (s84_t0 + 0.336 * cq_link3_wz)
+            + tv0_cq_link3_wz * (0.19488 * cq_link3_wz + 0.336 * cq_link3_wx)
+            + 0.06768 * tv0_cq_link3_dwz + 4.8 * tv0_cq_link3_ax;
+        let tv0_cq_link3_fby = tv0_cq_link3_wx
             * (0.13536 * cq_link3_wx - 0.09744 * cq_link3_wy)
-            + dv0_cq_link3_wz * (0.336 * cq_link3_wy + 0.13536 * cq_link3_wz)
-            - 0.336 * dv0_cq_link3_dwx - 0.09744 * dv0_cq_link3_dwz
-            + 4.8 * dv0_cq_link3_ay;
-        let dv0_cq_link3_fbz = dv0_cq_link3_wx
+            + tv0_cq_link3_wz * (0.336 * cq_link3_wy + 0.13536 * cq_link3_wz)
+            - 0.336 * tv0_cq_link3_dwx - 0.09744 * tv0_cq_link3_dwz
+            + 4.8 * tv0_cq_link3_ay;
+        let tv0_cq_link3_fbz = tv0_cq_link3_wx
             * (-0.09744 * cq_link3_wz - 0.672 * cq_link3_wx)
-            + dv0_cq_link3_wz * (s84_t0 - 0.09744 * cq_link3_wx)
-            - 0.06768 * dv0_cq_link3_dwx + 4.8 * dv0_cq_link3_az;
-        let dv0_cq_link3_iwx = 0.066 * dv0_cq_link3_wx;
-        let dv0_cq_link3_iwz = 0.0125 * dv0_cq_link3_wz;
-        let dv0_cq_link3_fx = dv0_cq_link4_rfx + dv0_cq_link3_fbx;
-        let dv0_cq_link3_fy = dv0_cq_link4_rfy + dv0_cq_link3_fby;
-        let dv0_cq_link3_fz = dv0_cq_link4_fy + dv0_cq_link3_fbz;
-        let dv0_cq_link3_nx = 0.066 * dv0_cq_link3_dwx - cq_link3_iwy * dv0_cq_link3_wz
-            + c_q4 * dv0_cq_link4_nx + s_q4 * dv0_cq_link4_nz - 0.4318 * dv0_cq_link4_rfy
-            - 0.07 * dv0_cq_link3_fby - 0.0141 * dv0_cq_link3_fbz
-            + cq_link3_wy * dv0_cq_link3_iwz;
-        let dv0_cq_link3_ny = cq_link3_iwx * dv0_cq_link3_wz
-            - cq_link3_iwz * dv0_cq_link3_wx + s_q4 * dv0_cq_link4_nx
-            - c_q4 * dv0_cq_link4_nz + 0.4318 * dv0_cq_link4_rfx
-            + 0.07 * dv0_cq_link3_fbx + 0.0203 * dv0_cq_link3_fbz
-            + cq_link3_wz * dv0_cq_link3_iwx - cq_link3_wx * dv0_cq_link3_iwz;
-        let dv0_cq_link3_nz = dv0_cq_link4_ny + cq_link3_iwy * dv0_cq_link3_wx
-            + 0.0125 * dv0_cq_link3_dwz + 0.0141 * dv0_cq_link3_fbx
-            - 0.0203 * dv0_cq_link3_fby - cq_link3_wy * dv0_cq_link3_iwx;
-        let dv0_cq_link3_rfy = s_q3 * dv0_cq_link3_fx + c_q3 * dv0_cq_link3_fz;
-        let dv0_cq_link3_rfz = -dv0_cq_link3_fy;
-        let dv0_cq_link3_mx = dv0_cq_link3_nx - 0.15005 * dv0_cq_link3_fz;
-        let dv0_cq_link3_my = dv0_cq_link3_ny - 0.0203 * dv0_cq_link3_fz;
-        let dv0_cq_link3_mz = dv0_cq_link3_nz + 0.15005 * dv0_cq_link3_fx
-            + 0.0203 * dv0_cq_link3_fy;
+            + tv0_cq_link3_wz * (s84_t0 - 0.09744 * cq_link3_wx)
+            - 0.06768 * tv0_cq_link3_dwx + 4.8 * tv0_cq_link3_az;
+        let tv0_cq_link3_iwx = 0.066 * tv0_cq_link3_wx;
+        let tv0_cq_link3_iwz = 0.0125 * tv0_cq_link3_wz;
+        let tv0_cq_link3_fx = tv0_cq_link4_rfx + tv0_cq_link3_fbx;
+        let tv0_cq_link3_fy = tv0_cq_link4_rfy + tv0_cq_link3_fby;
+        let tv0_cq_link3_fz = tv0_cq_link4_fy + tv0_cq_link3_fbz;
+        let tv0_cq_link3_nx = 0.066 * tv0_cq_link3_dwx - cq_link3_iwy * tv0_cq_link3_wz
+            + c_q4 * tv0_cq_link4_nx + s_q4 * tv0_cq_link4_nz - 0.4318 * tv0_cq_link4_rfy
+            - 0.07 * tv0_cq_link3_fby - 0.0141 * tv0_cq_link3_fbz
+            + cq_link3_wy * tv0_cq_link3_iwz;
+        let tv0_cq_link3_ny = cq_link3_iwx * tv0_cq_link3_wz
+            - cq_link3_iwz * tv0_cq_link3_wx + s_q4 * tv0_cq_link4_nx
+            - c_q4 * tv0_cq_link4_nz + 0.4318 * tv0_cq_link4_rfx
+            + 0.07 * tv0_cq_link3_fbx + 0.0203 * tv0_cq_link3_fbz
+            + cq_link3_wz * tv0_cq_link3_iwx - cq_link3_wx * tv0_cq_link3_iwz;
+        let tv0_cq_link3_nz = tv0_cq_link4_ny + cq_link3_iwy * tv0_cq_link3_wx
+            + 0.0125 * tv0_cq_link3_dwz + 0.0141 * tv0_cq_link3_fbx
+            - 0.0203 * tv0_cq_link3_fby - cq_link3_wy * tv0_cq_link3_iwx;
+        let tv0_cq_link3_rfy = s_q3 * tv0_cq_link3_fx + c_q3 * tv0_cq_link3_fz;
+        let tv0_cq_link3_rfz = -tv0_cq_link3_fy;
+        let tv0_cq_link3_mx = tv0_cq_link3_nx - 0.15005 * tv0_cq_link3_fz;
+        let tv0_cq_link3_my = tv0_cq_link3_ny - 0.0203 * tv0_cq_link3_fz;
+        let tv0_cq_link3_mz = tv0_cq_link3_nz + 0.15005 * tv0_cq_link3_fx
+            + 0.0203 * tv0_cq_link3_fy;
         let s88_t0 = 3.9585 * q2_d;
-        let dv0_cq_link2_fbx = dv0_cq_link2_wx * (s88_t0 + 0.1044 * cq_link2_wy)
-            + dv0_cq_link2_wy * (0.1044 * cq_link2_wx + 12.66024 * cq_link2_wy)
-            + 3.9585 * dv0_cq_link2_dwy + 17.4 * dv0_cq_link2_ax;
-        let dv0_cq_link2_fby = dv0_cq_link2_wx
+        let tv0_cq_link2_fbx = tv0_cq_link2_wx * (s88_t0 + 0.1044 * cq_link2_wy)
+            + tv0_cq_link2_wy * (0.1044 * cq_link2_wx + 12.66024 * cq_link2_wy)
+            + 3.9585 * tv0_cq_link2_dwy + 17.4 * tv0_cq_link2_ax;
+        let tv0_cq_link2_fby = tv0_cq_link2_wx
             * (-6.33012 * cq_link2_wy - 0.2088 * cq_link2_wx)
-            + dv0_cq_link2_wy * (s88_t0 - 6.33012 * cq_link2_wx)
-            - 3.9585 * dv0_cq_link2_dwx + 17.4 * dv0_cq_link2_ay;
-        let dv0_cq_link2_fbz = dv0_cq_link2_wx * (-6.33012 * q2_d - 7.917 * cq_link2_wx)
-            + dv0_cq_link2_wy * (0.1044 * q2_d - 7.917 * cq_link2_wy)
-            + 0.1044 * dv0_cq_link2_dwx + 6.33012 * dv0_cq_link2_dwy
-            + 17.4 * dv0_cq_link2_az;
-        let dv0_cq_link2_iwx = 0.13 * dv0_cq_link2_wx;
-        let dv0_cq_link2_iwy = 0.524 * dv0_cq_link2_wy;
-        let dv0_cq_link2_fy = dv0_cq_link3_rfy + dv0_cq_link2_fby;
-        let dv0_cq_link2_fz = dv0_cq_link3_rfz + dv0_cq_link2_fbz;
-        let dv0_cq_link2_nx = cq_link2_iwz * dv0_cq_link2_wy + 0.13 * dv0_cq_link2_dwx
-            + c_q3 * dv0_cq_link3_mx - s_q3 * dv0_cq_link3_mz - 0.2275 * dv0_cq_link2_fby
-            + 0.006 * dv0_cq_link2_fbz - q2_d * dv0_cq_link2_iwy;
-        let dv0_cq_link2_ny = 0.524 * dv0_cq_link2_dwy - cq_link2_iwz * dv0_cq_link2_wx
-            + s_q3 * dv0_cq_link3_mx + c_q3 * dv0_cq_link3_mz + 0.2275 * dv0_cq_link2_fbx
-            + 0.3638 * dv0_cq_link2_fbz + q2_d * dv0_cq_link2_iwx;
-        let dv0_cq_link2_nz = cq_link2_iwy * dv0_cq_link2_wx
-            - cq_link2_iwx * dv0_cq_link2_wy - dv0_cq_link3_my - 0.006 * dv0_cq_link2_fbx
-            - 0.3638 * dv0_cq_link2_fby - cq_link2_wy * dv0_cq_link2_iwx
-            + cq_link2_wx * dv0_cq_link2_iwy;
-        let dv0_cq_link2_my = dv0_cq_link2_ny - 0.4318 * dv0_cq_link2_fz;
-        let dv0_cq_link1_ny = s_q2 * dv0_cq_link2_nx + c_q2 * dv0_cq_link2_my;
-        let dv1_cq_link2_dwy = -cq_link2_wx;
-        let dv1_cq_link2_ax = -0.8636 * q2_d;
-        let dv1_cq_link2_az = 0.4318 * cq_link2_wx - 0.4318 * dv1_cq_link2_dwy;
-        let dv1_cq_link3_dwx = c_q3 * cq_link2_wy + s_q3 * dv1_cq_link2_dwy;
-        let dv1_cq_link3_dwz = c_q3 * dv1_cq_link2_dwy - s_q3 * cq_link2_wy;
-        let dv1_cq_link3_ax = c_q3 * dv1_cq_link2_ax + 0.15005 * dv1_cq_link3_dwz
+            + tv0_cq_link2_wy * (s88_t0 - 6.33012 * cq_link2_wx)
+            - 3.9585 * tv0_cq_link2_dwx + 17.4 * tv0_cq_link2_ay;
+        let tv0_cq_link2_fbz = tv0_cq_link2_wx * (-6.33012 * q2_d - 7.917 * cq_link2_wx)
+            + tv0_cq_link2_wy * (0.1044 * q2_d - 7.917 * cq_link2_wy)
+            + 0.1044 * tv0_cq_link2_dwx + 6.33012 * tv0_cq_link2_dwy
+            + 17.4 * tv0_cq_link2_az;
+        let tv0_cq_link2_iwx = 0.13 * tv0_cq_link2_wx;
+        let tv0_cq_link2_iwy = 0.524 * tv0_cq_link2_wy;
+        let tv0_cq_link2_fy = tv0_cq_link3_rfy + tv0_cq_link2_fby;
+        let tv0_cq_link2_fz = tv0_cq_link3_rfz + tv0_cq_link2_fbz;
+        let tv0_cq_link2_nx = cq_link2_iwz * tv0_cq_link2_wy + 0.13 * tv0_cq_link2_dwx
+            + c_q3 * tv0_cq_link3_mx - s_q3 * tv0_cq_link3_mz - 0.2275 * tv0_cq_link2_fby
+            + 0.006 * tv0_cq_link2_fbz - q2_d * tv0_cq_link2_iwy;
+        let tv0_cq_link2_ny = 0.524 * tv0_cq_link2_dwy - cq_link2_iwz * tv0_cq_link2_wx
+            + s_q3 * tv0_cq_link3_mx + c_q3 * tv0_cq_link3_mz + 0.2275 * tv0_cq_link2_fbx
+            + 0.3638 * tv0_cq_link2_fbz + q2_d * tv0_cq_link2_iwx;
+        let tv0_cq_link2_nz = cq_link2_iwy * tv0_cq_link2_wx
+            - cq_link2_iwx * tv0_cq_link2_wy - tv0_cq_link3_my - 0.006 * tv0_cq_link2_fbx
+            - 0.3638 * tv0_cq_link2_fby - cq_link2_wy * tv0_cq_link2_iwx
+            + cq_link2_wx * tv0_cq_link2_iwy;
+        let tv0_cq_link2_my = tv0_cq_link2_ny - 0.4318 * tv0_cq_link2_fz;
+        let tv0_cq_link1_ny = s_q2 * tv0_cq_link2_nx + c_q2 * tv0_cq_link2_my;
+        // tv1_: Newton-Euler tangents along the rate of q2
+        let tv1_cq_link2_dwy = -cq_link2_wx;
+        let tv1_cq_link2_ax = -0.8636 * q2_d;
+        let tv1_cq_link2_az = 0.4318 * cq_link2_wx - 0.4318 * tv1_cq_link2_dwy;
+        let tv1_cq_link3_dwx = c_q3 * cq_link2_wy + s_q3 * tv1_cq_link2_dwy;
+        let tv1_cq_link3_dwz = c_q3 * tv1_cq_link2_dwy - s_q3 * cq_link2_wy;
+        let tv1_cq_link3_ax = c_q3 * tv1_cq_link2_ax + 0.15005 * tv1_cq_link3_dwz
             + 0.0406 * cq_link3_wy + 0.15005 * cq_link3_wx;
-        let dv1_cq_link3_ay = 0.0203 * dv1_cq_link3_dwz - dv1_cq_link2_az
+        let tv1_cq_link3_ay = 0.0203 * tv1_cq_link3_dwz - tv1_cq_link2_az
             - 0.0203 * cq_link3_wx;
-        let dv1_cq_link3_az = 0.15005 * cq_link3_wz - s_q3 * dv1_cq_link2_ax
-            - 0.15005 * dv1_cq_link3_dwx;
-        let dv1_cq_link4_wx = -s_q4;
-        let dv1_cq_link4_wz = c_q4;
-        let dv1_cq_link4_dwx = c_q4 * dv1_cq_link3_dwx - q4_d * dv1_cq_link4_wz;
-        let dv1_cq_link4_dwz = s_q4 * dv1_cq_link3_dwx + q4_d * dv1_cq_link4_wx;
-        let dv1_cq_link4_uy = dv1_cq_link3_ay - 0.4318 * cq_link3_wz
-            - 0.4318 * dv1_cq_link3_dwx;
-        let dv1_cq_link4_uz = dv1_cq_link3_az + 0.8636 * cq_link3_wy;
-        let dv1_cq_link4_ax = c_q4 * dv1_cq_link3_ax + s_q4 * dv1_cq_link4_uy;
-        let dv1_cq_link4_az = s_q4 * dv1_cq_link3_ax - c_q4 * dv1_cq_link4_uy;
-        let dv1_cq_link5_wx = c_q5 * dv1_cq_link4_wx;
-        let dv1_cq_link5_wy = -dv1_cq_link4_wz;
-        let dv1_cq_link5_wz = -s_q5 * dv1_cq_link4_wx;
-        let dv1_cq_link5_dwx = s_q5 * dv1_cq_link3_dwz + c_q5 * dv1_cq_link4_dwx
-            + q5_d * dv1_cq_link5_wz;
-        let dv1_cq_link5_dwy = -dv1_cq_link4_dwz;
-        let dv1_cq_link5_dwz = c_q5 * dv1_cq_link3_dwz - s_q5 * dv1_cq_link4_dwx
-            - q5_d * dv1_cq_link5_wx;
-        let dv1_cq_link5_ax = s_q5 * dv1_cq_link4_uz + c_q5 * dv1_cq_link4_ax;
-        let dv1_cq_link5_ay = -dv1_cq_link4_az;
-        let dv1_cq_link5_az = c_q5 * dv1_cq_link4_uz - s_q5 * dv1_cq_link4_ax;
-        let dv1_cq_link6_wx = c_q6 * dv1_cq_link5_wx + s_q6 * dv1_cq_link5_wy;
-        let dv1_cq_link6_wy = c_q6 * dv1_cq_link5_wy - s_q6 * dv1_cq_link5_wx;
-        let dv1_cq_link6_dwx = c_q6 * dv1_cq_link5_dwx + s_q6 * dv1_cq_link5_dwy
-            + q6_d * dv1_cq_link6_wy;
-        let dv1_cq_link6_dwy = c_q6 * dv1_cq_link5_dwy - s_q6 * dv1_cq_link5_dwx
-            - q6_d * dv1_cq_link6_wx;
-        let dv1_cq_link6_ax = c_q6 * dv1_cq_link5_ax + s_q6 * dv1_cq_link5_ay;
-        let dv1_cq_link6_ay = c_q6 * dv1_cq_link5_ay - s_q6 * dv1_cq_link5_ax;
-        let dv1_cq_link6_fbx = 0.00288 * cq_link6_wz * dv1_cq_link6_wx
-            + 0.00288 * cq_link6_wx * dv1_cq_link5_wz + 0.00288 * dv1_cq_link6_dwy
-            + 0.09 * dv1_cq_link6_ax;
-        let dv1_cq_link6_fby = 0.00288 * cq_link6_wz * dv1_cq_link6_wy
-            + 0.00288 * cq_link6_wy * dv1_cq_link5_wz - 0.00288 * dv1_cq_link6_dwx
-            + 0.09 * dv1_cq_link6_ay;
-        let dv1_cq_link6_fbz = 0.09 * dv1_cq_link5_az
-            - 0.00576 * cq_link6_wx * dv1_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv1_cq_link6_wy;
-        let dv1_cq_link6_iwx = 0.00015 * dv1_cq_link6_wx;
-        let dv1_cq_link6_iwy = 0.00015 * dv1_cq_link6_wy;
-        let dv1_cq_link6_iwz = 4e-5 * dv1_cq_link5_wz;
-        let dv1_cq_link6_nx = cq_link6_iwz * dv1_cq_link6_wy
-            - cq_link6_iwy * dv1_cq_link5_wz + 0.00015 * dv1_cq_link6_dwx
-            - 0.032 * dv1_cq_link6_fby - cq_link6_wz * dv1_cq_link6_iwy
-            + cq_link6_wy * dv1_cq_link6_iwz;
-        let dv1_cq_link6_ny = cq_link6_iwx * dv1_cq_link5_wz
-            - cq_link6_iwz * dv1_cq_link6_wx + 0.00015 * dv1_cq_link6_dwy
-            + 0.032 * dv1_cq_link6_fbx + cq_link6_wz * dv1_cq_link6_iwx
-            - cq_link6_wx * dv1_cq_link6_iwz;
-        let dv1_cq_link6_nz = 4e-5 * dv1_cq_link5_dwz + cq_link6_iwy * dv1_cq_link6_wx
-            - cq_link6_iwx * dv1_cq_link6_wy - cq_link6_wy * dv1_cq_link6_iwx
-            + cq_link6_wx * dv1_cq_link6_iwy;
-        let dv1_cq_link6_rfx = c_q6 * dv1_cq_link6_fbx - s_q6 * dv1_cq_link6_fby;
-        let dv1_cq_link6_rfy = s_q6 * dv1_cq_link6_fbx + c_q6 * dv1_cq_link6_fby;
-        let dv1_cq_link5_fbx = 0.34 * dv1_cq_link5_ax;
-        let dv1_cq_link5_fby = 0.34 * dv1_cq_link5_ay;
-        let dv1_cq_link5_fbz = 0.34 * dv1_cq_link5_az;
-        let dv1_cq_link5_iwx = 0.0003 * dv1_cq_link5_wx;
-        let dv1_cq_link5_iwy = 0.0004 * dv1_cq_link5_wy;
-        let dv1_cq_link5_iwz = 0.0003 * dv1_cq_link5_wz;
-        let dv1_cq_link5_fx = dv1_cq_link6_rfx + dv1_cq_link5_fbx;
-        let dv1_cq_link5_fy = dv1_cq_link6_rfy + dv1_cq_link5_fby;
-        let dv1_cq_link5_fz = dv1_cq_link6_fbz + dv1_cq_link5_fbz;
-        let dv1_cq_link5_nx = cq_link5_iwz * dv1_cq_link5_wy
-            - cq_link5_iwy * dv1_cq_link5_wz + 0.0003 * dv1_cq_link5_dwx
-            + c_q6 * dv1_cq_link6_nx - s_q6 * dv1_cq_link6_ny
-            - cq_link5_wz * dv1_cq_link5_iwy + cq_link5_wy * dv1_cq_link5_iwz;
-        let dv1_cq_link5_ny = cq_link5_iwx * dv1_cq_link5_wz
-            - cq_link5_iwz * dv1_cq_link5_wx + 0.0004 * dv1_cq_link5_dwy
-            + s_q6 * dv1_cq_link6_nx + c_q6 * dv1_cq_link6_ny
-            + cq_link5_wz * dv1_cq_link5_iwx - cq_link5_wx * dv1_cq_link5_iwz;
-        let dv1_cq_link5_nz = dv1_cq_link6_nz + cq_link5_iwy * dv1_cq_link5_wx
-            - cq_link5_iwx * dv1_cq_link5_wy + 0.0003 * dv1_cq_link5_dwz
-            - cq_link5_wy * dv1_cq_link5_iwx + cq_link5_wx * dv1_cq_link5_iwy;
-        let dv1_cq_link5_rfx = c_q5 * dv1_cq_link5_fx - s_q5 * dv1_cq_link5_fz;
-        let dv1_cq_link5_rfy = s_q5 * dv1_cq_link5_fx + c_q5 * dv1_cq_link5_fz;
-        let dv1_cq_link5_rfz = -dv1_cq_link5_fy;
-        let dv1_cq_link4_fbx = 0.01558 * cq_link4_wy * dv1_cq_link4_wx
-            - 0.01558 * dv1_cq_link4_dwz + 0.82 * dv1_cq_link4_ax;
-        let dv1_cq_link4_fby = 0.82 * dv1_cq_link4_uz
-            - 0.03116 * cq_link4_wx * dv1_cq_link4_wx
-            - 0.03116 * cq_link4_wz * dv1_cq_link4_wz;
-        let dv1_cq_link4_fbz = 0.01558 * cq_link4_wy * dv1_cq_link4_wz
-            + 0.01558 * dv1_cq_link4_dwx + 0.82 * dv1_cq_link4_az;
-        let dv1_cq_link4_iwx = 0.0018 * dv1_cq_link4_wx;
-        let dv1_cq_link4_iwz = 0.0018 * dv1_cq_link4_wz;
-        let dv1_cq_link4_fx = dv1_cq_link5_rfx + dv1_cq_link4_fbx;
-        let dv1_cq_link4_fy = dv1_cq_link5_rfy + dv1_cq_link4_fby;
-        let dv1_cq_link4_fz = dv1_cq_link5_rfz + dv1_cq_link4_fbz;
-        let dv1_cq_link4_nx = 0.0018 * dv1_cq_link4_dwx - cq_link4_iwy * dv1_cq_link4_wz
-            + c_q5 * dv1_cq_link5_nx - s_q5 * dv1_cq_link5_nz + 0.019 * dv1_cq_link4_fbz
-            + cq_link4_wy * dv1_cq_link4_iwz;
-        let dv1_cq_link4_ny = 0.0013 * dv1_cq_link3_dwz - cq_link4_iwz * dv1_cq_link4_wx
-            + cq_link4_iwx * dv1_cq_link4_wz + s_q5 * dv1_cq_link5_nx
-            + c_q5 * dv1_cq_link5_nz + cq_link4_wz * dv1_cq_link4_iwx
-            - cq_link4_wx * dv1_cq_link4_iwz;
-        let dv1_cq_link4_nz = cq_link4_iwy * dv1_cq_link4_wx + 0.0018 * dv1_cq_link4_dwz
-            - dv1_cq_link5_ny - 0.019 * dv1_cq_link4_fbx
-            - cq_link4_wy * dv1_cq_link4_iwx;
-        let dv1_cq_link4_rfx = c_q4 * dv1_cq_link4_fx + s_q4 * dv1_cq_link4_fz;
-        let dv1_cq_link4_rfy = s_q4 * dv1_cq_link4_fx - c_q4 * dv1_cq_link4_fz;
-        let dv1_cq_link3_fbx = 0.06768 * dv1_cq_link3_dwz + 4.8 * dv1_cq_link3_ax
+        let tv1_cq_link3_az = 0.15005 * cq_link3_wz - s_q3 * tv1_cq_link2_ax
+            - 0.15005 * tv1_cq_link3_dwx;
+        let tv1_cq_link4_wx = -s_q4;
+        let tv1_cq_link4_wz = c_q4;
+        let tv1_cq_link4_dwx = c_q4 * tv1_cq_link3_dwx - q4_d * tv1_cq_link4_wz;
+        let tv1_cq_link4_dwz = s_q4 * tv1_cq_link3_dwx + q4_d * tv1_cq_link4_wx;
+        let tv1_cq_link4_uy = tv1_cq_link3_ay - 0.4318 * cq_link3_wz
+            - 0.4318 * tv1_cq_link3_dwx;
+        let tv1_cq_link4_uz = tv1_cq_link3_az + 0.8636 * cq_link3_wy;
+        let tv1_cq_link4_ax = c_q4 * tv1_cq_link3_ax + s_q4 * tv1_cq_link4_uy;
+        let tv1_cq_link4_az = s_q4 * tv1_cq_link3_ax - c_q4 * tv1_cq_link4_uy;
+        let tv1_cq_link5_wx = c_q5 * tv1_cq_link4_wx;
+        let tv1_cq_link5_wy = -tv1_cq_link4_wz;
+        let tv1_cq_link5_wz = -s_q5 * tv1_cq_link4_wx;
+        let tv1_cq_link5_dwx = s_q5 * tv1_cq_link3_dwz + c_q5 * tv1_cq_link4_dwx
+            + q5_d * tv1_cq_link5_wz;
+        let tv1_cq_link5_dwy = -tv1_cq_link4_dwz;
+        let tv1_cq_link5_dwz = c_q5 * tv1_cq_link3_dwz - s_q5 * tv1_cq_link4_dwx
+            - q5_d * tv1_cq_link5_wx;
+        let tv1_cq_link5_ax = s_q5 * tv1_cq_link4_uz + c_q5 * tv1_cq_link4_ax;
+        let tv1_cq_link5_ay = -tv1_cq_link4_az;
+        let tv1_cq_link5_az = c_q5 * tv1_cq_link4_uz - s_q5 * tv1_cq_link4_ax;
+        let tv1_cq_link6_wx = c_q6 * tv1_cq_link5_wx + s_q6 * tv1_cq_link5_wy;
+        let tv1_cq_link6_wy = c_q6 * tv1_cq_link5_wy - s_q6 * tv1_cq_link5_wx;
+        let tv1_cq_link6_dwx = c_q6 * tv1_cq_link5_dwx + s_q6 * tv1_cq_link5_dwy
+            + q6_d * tv1_cq_link6_wy;
+        let tv1_cq_link6_dwy = c_q6 * tv1_cq_link5_dwy - s_q6 * tv1_cq_link5_dwx
+            - q6_d * tv1_cq_link6_wx;
+        let tv1_cq_link6_ax = c_q6 * tv1_cq_link5_ax + s_q6 * tv1_cq_link5_ay;
+        let tv1_cq_link6_ay = c_q6 * tv1_cq_link5_ay - s_q6 * tv1_cq_link5_ax;
+        let tv1_cq_link6_fbx = 0.00288 * cq_link6_wz * tv1_cq_link6_wx
+            + 0.00288 * cq_link6_wx * tv1_cq_link5_wz + 0.00288 * tv1_cq_link6_dwy
+            + 0.09 * tv1_cq_link6_ax;
+        let tv1_cq_link6_fby = 0.00288 * cq_link6_wz * tv1_cq_link6_wy
+            + 0.00288 * cq_link6_wy * tv1_cq_link5_wz - 0.00288 * tv1_cq_link6_dwx
+            + 0.09 * tv1_cq_link6_ay;
+        let tv1_cq_link6_fbz = 0.09 * tv1_cq_link5_az
+            - 0.00576 * cq_link6_wx * tv1_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv1_cq_link6_wy;
+        let tv1_cq_link6_iwx = 0.00015 * tv1_cq_link6_wx;
+        let tv1_cq_link6_iwy = 0.00015 * tv1_cq_link6_wy;
+        let tv1_cq_link6_iwz = 4e-5 * tv1_cq_link5_wz;
+        let tv1_cq_link6_nx = cq_link6_iwz * tv1_cq_link6_wy
+            - cq_link6_iwy * tv1_cq_link5_wz + 0.00015 * tv1_cq_link6_dwx
+            - 0.032 * tv1_cq_link6_fby - cq_link6_wz * tv1_cq_link6_iwy
+            + cq_link6_wy * tv1_cq_link6_iwz;
+        let tv1_cq_link6_ny = cq_link6_iwx * tv1_cq_link5_wz
+            - cq_link6_iwz * tv1_cq_link6_wx + 0.00015 * tv1_cq_link6_dwy
+            + 0.032 * tv1_cq_link6_fbx + cq_link6_wz * tv1_cq_link6_iwx
+            - cq_link6_wx * tv1_cq_link6_iwz;
+        let tv1_cq_link6_nz = 4e-5 * tv1_cq_link5_dwz + cq_link6_iwy * tv1_cq_link6_wx
+            - cq_link6_iwx * tv1_cq_link6_wy - cq_link6_wy * tv1_cq_link6_iwx
+            + cq_link6_wx * tv1_cq_link6_iwy;
+        let tv1_cq_link6_rfx = c_q6 * tv1_cq_link6_fbx - s_q6 * tv1_cq_link6_fby;
+        let tv1_cq_link6_rfy = s_q6 * tv1_cq_link6_fbx + c_q6 * tv1_cq_link6_fby;
+        let tv1_cq_link5_fbx = 0.34 * tv1_cq_link5_ax;
+        let tv1_cq_link5_fby = 0.34 * tv1_cq_link5_ay;
+        let tv1_cq_link5_fbz = 0.34 * tv1_cq_link5_az;
+        let tv1_cq_link5_iwx = 0.0003 * tv1_cq_link5_wx;
+        let tv1_cq_link5_iwy = 0.0004 * tv1_cq_link5_wy;
+        let tv1_cq_link5_iwz = 0.0003 * tv1_cq_link5_wz;
+        let tv1_cq_link5_fx = tv1_cq_link6_rfx + tv1_cq_link5_fbx;
+        let tv1_cq_link5_fy = tv1_cq_link6_rfy + tv1_cq_link5_fby;
+        let tv1_cq_link5_fz = tv1_cq_link6_fbz + tv1_cq_link5_fbz;
+        let tv1_cq_link5_nx = cq_link5_iwz * tv1_cq_link5_wy
+            - cq_link5_iwy * tv1_cq_link5_wz + 0.0003 * tv1_cq_link5_dwx
+            + c_q6 * tv1_cq_link6_nx - s_q6 * tv1_cq_link6_ny
+            - cq_link5_wz * tv1_cq_link5_iwy + cq_link5_wy * tv1_cq_link5_iwz;
+        let tv1_cq_link5_ny = cq_link5_iwx * tv1_cq_link5_wz
+            - cq_link5_iwz * tv1_cq_link5_wx + 0.0004 * tv1_cq_link5_dwy
+            + s_q6 * tv1_cq_link6_nx + c_q6 * tv1_cq_link6_ny
+            + cq_link5_wz * tv1_cq_link5_iwx - cq_link5_wx * tv1_cq_link5_iwz;
+        let tv1_cq_link5_nz = tv1_cq_link6_nz + cq_link5_iwy * tv1_cq_link5_wx
+            - cq_link5_iwx * tv1_cq_link5_wy + 0.0003 * tv1_cq_link5_dwz
+            - cq_link5_wy * tv1_cq_link5_iwx + cq_link5_wx * tv1_cq_link5_iwy;
+        let tv1_cq_link5_rfx = c_q5 * tv1_cq_link5_fx - s_q5 * tv1_cq_link5_fz;
+        let tv1_cq_link5_rfy = s_q5 * tv1_cq_link5_fx + c_q5 * tv1_cq_link5_fz;
+        let tv1_cq_link5_rfz = -tv1_cq_link5_fy;
+        let tv1_cq_link4_fbx = 0.01558 * cq_link4_wy * tv1_cq_link4_wx
+            - 0.01558 * tv1_cq_link4_dwz + 0.82 * tv1_cq_link4_ax;
+        let tv1_cq_link4_fby = 0.82 * tv1_cq_link4_uz
+            - 0.03116 * cq_link4_wx * tv1_cq_link4_wx
+            - 0.03116 * cq_link4_wz * tv1_cq_link4_wz;
+        let tv1_cq_link4_fbz = 0.01558 * cq_link4_wy * tv1_cq_link4_wz
+            + 0.01558 * tv1_cq_link4_dwx + 0.82 * tv1_cq_link4_az;
+        let tv1_cq_link4_iwx = 0.0018 * tv1_cq_link4_wx;
+        let tv1_cq_link4_iwz = 0.0018 * tv1_cq_link4_wz;
+        let tv1_cq_link4_fx = tv1_cq_link5_rfx + tv1_cq_link4_fbx;
+        let tv1_cq_link4_fy = tv1_cq_link5_rfy + tv1_cq_link4_fby;
+        let tv1_cq_link4_fz = tv1_cq_link5_rfz + tv1_cq_link4_fbz;
+        let tv1_cq_link4_nx = 0.0018 * tv1_cq_link4_dwx - cq_link4_iwy * tv1_cq_link4_wz
+            + c_q5 * tv1_cq_link5_nx - s_q5 * tv1_cq_link5_nz + 0.019 * tv1_cq_link4_fbz
+            + cq_link4_wy * tv1_cq_link4_iwz;
+        let tv1_cq_link4_ny = 0.0013 * tv1_cq_link3_dwz - cq_link4_iwz * tv1_cq_link4_wx
+            + cq_link4_iwx * tv1_cq_link4_wz + s_q5 * tv1_cq_link5_nx
+            + c_q5 * tv1_cq_link5_nz + cq_link4_wz * tv1_cq_link4_iwx
+            - cq_link4_wx * tv1_cq_link4_iwz;
+        let tv1_cq_link4_nz = cq_link4_iwy * tv1_cq_link4_wx + 0.0018 * tv1_cq_link4_dwz
+            - tv1_cq_link5_ny - 0.019 * tv1_cq_link4_fbx
+            - cq_link4_wy * tv1_cq_link4_iwx;
+        let tv1_cq_link4_rfx = c_q4 * tv1_cq_link4_fx + s_q4 * tv1_cq_link4_fz;
+        let tv1_cq_link4_rfy = s_q4 * tv1_cq_link4_fx - c_q4 * tv1_cq_link4_fz;
+        let tv1_cq_link3_fbx = 0.06768 * tv1_cq_link3_dwz + 4.8 * tv1_cq_link3_ax
             + 0.06768 * cq_link3_wx - 0.19488 * cq_link3_wy;
-        let dv1_cq_link3_fby = 4.8 * dv1_cq_link3_ay - 0.336 * dv1_cq_link3_dwx
-            - 0.09744 * dv1_cq_link3_dwz + 0.09744 * cq_link3_wx - 0.336 * cq_link3_wz;
-        let dv1_cq_link3_fbz = 4.8 * dv1_cq_link3_az - 0.06768 * dv1_cq_link3_dwx
+        let tv1_cq_link3_fby = 4.8 * tv1_cq_link3_ay - 0.336 * tv1_cq_link3_dwx
+            - 0.09744 * tv1_cq_link3_dwz + 0.09744 * cq_link3_wx - 0.336 * cq_link3_wz;
+        let tv1_cq_link3_fbz = 4.8 * tv1_cq_link3_az - 0.06768 * tv1_cq_link3_dwx
             + 0.672 * cq_link3_wy + 0.06768 * cq_link3_wz;
-        let dv1_cq_link3_fx = dv1_cq_link4_rfx + dv1_cq_link3_fbx;
-        let dv1_cq_link3_fy = dv1_cq_link4_rfy + dv1_cq_link3_fby;
-        let dv1_cq_link3_fz = dv1_cq_link4_fy + dv1_cq_link3_fbz;
-        let dv1_cq_link3_nx = 0.066 * dv1_cq_link3_dwx - cq_link3_iwz
-            + c_q4 * dv1_cq_link4_nx + s_q4 * dv1_cq_link4_nz - 0.4318 * dv1_cq_link4_rfy
-            - 0.07 * dv1_cq_link3_fby - 0.0141 * dv1_cq_link3_fbz + 0.086 * cq_link3_wz;
-        let dv1_cq_link3_ny = s_q4 * dv1_cq_link4_nx - c_q4 * dv1_cq_link4_nz
-            + 0.4318 * dv1_cq_link4_rfx + 0.07 * dv1_cq_link3_fbx
-            + 0.0203 * dv1_cq_link3_fbz;
-        let dv1_cq_link3_nz = cq_link3_iwx + dv1_cq_link4_ny + 0.0125 * dv1_cq_link3_dwz
-            + 0.0141 * dv1_cq_link3_fbx - 0.0203 * dv1_cq_link3_fby
+        let tv1_cq_link3_fx = tv1_cq_link4_rfx + tv1_cq_link3_fbx;
+        let tv1_cq_link3_fy = tv1_cq_link4_rfy + tv1_cq_link3_fby;
+        let tv1_cq_link3_fz = tv1_cq_link4_fy + tv1_cq_link3_fbz;
+        let tv1_cq_link3_nx = 0.066 * tv1_cq_link3_dwx - cq_link3_iwz
+            + c_q4 * tv1_cq_link4_nx + s_q4 * tv1_cq_link4_nz - 0.4318 * tv1_cq_link4_rfy
+            - 0.07 * tv1_cq_link3_fby - 0.0141 * tv1_cq_link3_fbz + 0.086 * cq_link3_wz;
+        let tv1_cq_link3_ny = s_q4 * tv1_cq_link4_nx - c_q4 * tv1_cq_link4_nz
+            + 0.4318 * tv1_cq_link4_rfx + 0.07 * tv1_cq_link3_fbx
+            + 0.0203 * tv1_cq_link3_fbz;
+        let tv1_cq_link3_nz = cq_link3_iwx + tv1_cq_link4_ny + 0.0125 * tv1_cq_link3_dwz
+            + 0.0141 * tv1_cq_link3_fbx - 0.0203 * tv1_cq_link3_fby
             - 0.086 * cq_link3_wx;
-        let dv1_cq_link3_rfy = s_q3 * dv1_cq_link3_fx + c_q3 * dv1_cq_link3_fz;
-        let dv1_cq_link3_rfz = -dv1_cq_link3_fy;
-        let dv1_cq_link3_mx = dv1_cq_link3_nx - 0.15005 * dv1_cq_link3_fz;
-        let dv1_cq_link3_my = dv1_cq_link3_ny - 0.0203 * dv1_cq_link3_fz;
-        let dv1_cq_link3_mz = dv1_cq_link3_nz + 0.15005 * dv1_cq_link3_fx
-            + 0.0203 * dv1_cq_link3_fy;
-        let dv1_cq_link2_fbx = 12.66024 * q2_d + 3.9585 * cq_link2_wx
-            + 3.9585 * dv1_cq_link2_dwy + 17.4 * dv1_cq_link2_ax;
-        let dv1_cq_link2_fby = -0.2088 * q2_d;
-        let dv1_cq_link2_fbz = 6.33012 * dv1_cq_link2_dwy - 6.33012 * cq_link2_wx
-            + 17.4 * dv1_cq_link2_az + 0.2088 * cq_link2_wy;
-        let dv1_cq_link2_fy = dv1_cq_link3_rfy + dv1_cq_link2_fby;
-        let dv1_cq_link2_fz = dv1_cq_link3_rfz + dv1_cq_link2_fbz;
-        let dv1_cq_link2_nx = c_q3 * dv1_cq_link3_mx - cq_link2_iwy
-            - s_q3 * dv1_cq_link3_mz - 0.2275 * dv1_cq_link2_fby
-            + 0.006 * dv1_cq_link2_fbz + 0.669 * cq_link2_wy;
-        let dv1_cq_link2_ny = cq_link2_iwx + 0.524 * dv1_cq_link2_dwy
-            + s_q3 * dv1_cq_link3_mx + c_q3 * dv1_cq_link3_mz + 0.2275 * dv1_cq_link2_fbx
-            + 0.3638 * dv1_cq_link2_fbz - 0.539 * cq_link2_wx;
-        let dv1_cq_link2_nz = -dv1_cq_link3_my - 0.006 * dv1_cq_link2_fbx
-            - 0.3638 * dv1_cq_link2_fby;
-        let dv1_cq_link2_my = dv1_cq_link2_ny - 0.4318 * dv1_cq_link2_fz;
-        let dv1_cq_link1_ny = s_q2 * dv1_cq_link2_nx + c_q2 * dv1_cq_link2_my;
-        let dv2_cq_link3_dwz = -cq_link3_wx;
-        let dv2_cq_link3_ax = 0.0406 * cq_link3_wy + 0.15005 * cq_link3_wx
-            + 0.15005 * dv2_cq_link3_dwz;
-        let dv2_cq_link3_ay = 0.0203 * dv2_cq_link3_dwz - 0.0203 * cq_link3_wx;
-        let dv2_cq_link4_wx = -s_q4;
-        let dv2_cq_link4_wz = c_q4;
-        let dv2_cq_link4_dwx = c_q4 * cq_link3_wz - q4_d * dv2_cq_link4_wz;
-        let dv2_cq_link4_dwz = s_q4 * cq_link3_wz + q4_d * dv2_cq_link4_wx;
-        let dv2_cq_link4_uy = dv2_cq_link3_ay - 0.8636 * cq_link3_wz;
-        let dv2_cq_link4_uz = 0.8636 * cq_link3_wy;
-        let dv2_cq_link4_ax = c_q4 * dv2_cq_link3_ax + s_q4 * dv2_cq_link4_uy;
-        let dv2_cq_link4_az = s_q4 * dv2_cq_link3_ax - c_q4 * dv2_cq_link4_uy;
-        let dv2_cq_link5_wx = c_q5 * dv2_cq_link4_wx;
-        let dv2_cq_link5_wy = -dv2_cq_link4_wz;
-        let dv2_cq_link5_wz = -s_q5 * dv2_cq_link4_wx;
-        let dv2_cq_link5_dwx = s_q5 * dv2_cq_link3_dwz + c_q5 * dv2_cq_link4_dwx
-            + q5_d * dv2_cq_link5_wz;
-        let dv2_cq_link5_dwy = -dv2_cq_link4_dwz;
-        let dv2_cq_link5_dwz = c_q5 * dv2_cq_link3_dwz - s_q5 * dv2_cq_link4_dwx
-            - q5_d * dv2_cq_link5_wx;
-        let dv2_cq_link5_ax = s_q5 * dv2_cq_link4_uz + c_q5 * dv2_cq_link4_ax;
-        let dv2_cq_link5_ay = -dv2_cq_link4_az;
-        let dv2_cq_link5_az = c_q5 * dv2_cq_link4_uz - s_q5 * dv2_cq_link4_ax;
-        let dv2_cq_link6_wx = c_q6 * dv2_cq_link5_wx + s_q6 * dv2_cq_link5_wy;
-        let dv2_cq_link6_wy = c_q6 * dv2_cq_link5_wy - s_q6 * dv2_cq_link5_wx;
-        let dv2_cq_link6_dwx = c_q6 * dv2_cq_link5_dwx + s_q6 * dv2_cq_link5_dwy
-            + q6_d * dv2_cq_link6_wy;
-        let dv2_cq_link6_dwy = c_q6 * dv2_cq_link5_dwy - s_q6 * dv2_cq_link5_dwx
-            - q6_d * dv2_cq_link6_wx;
-        let dv2_cq_link6_ax = c_q6 * dv2_cq_link5_ax + s_q6 * dv2_cq_link5_ay;
-        let dv2_cq_link6_ay = c_q6 * dv2_cq_link5_ay - s_q6 * dv2_cq_link5_ax;
-        let dv2_cq_link6_fbx = 0.00288 * cq_link6_wz * dv2_cq_link6_wx
-            + 0.00288 * cq_link6_wx * dv2_cq_link5_wz + 0.00288 * dv2_cq_link6_dwy
-            + 0.09 * dv2_cq_link6_ax;
-        let dv2_cq_link6_fby = 0.00288 * cq_link6_wz * dv2_cq_link6_wy
-            + 0.00288 * cq_link6_wy * dv2_cq_link5_wz - 0.00288 * dv2_cq_link6_dwx
-            + 0.09 * dv2_cq_link6_ay;
-        let dv2_cq_link6_fbz = 0.09 * dv2_cq_link5_az
-            - 0.00576 * cq_link6_wx * dv2_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv2_cq_link6_wy;
-        let dv2_cq_link6_iwx = 0.00015 * dv2_cq_link6_wx;
-        let dv2_cq_link6_iwy = 0.00015 * dv2_cq_link6_wy;
-        let dv2_cq_link6_iwz = 4e-5 * dv2_cq_link5_wz;
-        let dv2_cq_link6_nx = cq_link6_iwz * dv2_cq_link6_wy
-            - cq_link6_iwy * dv2_cq_link5_wz + 0.00015 * dv2_cq_link6_dwx
-            - 0.032 * dv2_cq_link6_fby - cq_link6_wz * dv2_cq_link6_iwy
-            + cq_link6_wy * dv2_cq_link6_iwz;
-        let dv2_cq_link6_ny = cq_link6_iwx * dv2_cq_link5_wz
-            - cq_link6_iwz * dv2_cq_link6_wx + 0.00015 * dv2_cq_link6_dwy
-            + 0.032 * dv2_cq_link6_fbx + cq_link6_wz * dv2_cq_link6_iwx
-            - cq_link6_wx * dv2_cq_link6_iwz;
-        let dv2_cq_link6_nz = 4e-5 * dv2_cq_link5_dwz + cq_link6_iwy * dv2_cq_link6_wx
-            - cq_link6_iwx * dv2_cq_link6_wy - cq_link6_wy * dv2_cq_link6_iwx
-            + cq_link6_wx * dv2_cq_link6_iwy;
-        let dv2_cq_link6_rfx = c_q6 * dv2_cq_link6_fbx - s_q6 * dv2_cq_link6_fby;
-        let dv2_cq_link6_rfy = s_q6 * dv2_cq_link6_fbx + c_q6 * dv2_cq_link6_fby;
-        let dv2_cq_link5_fbx = 0.34 * dv2_cq_link5_ax;
-        let dv2_cq_link5_fby = 0.34 * dv2_cq_link5_ay;
-        let dv2_cq_link5_fbz = 0.34 * dv2_cq_link5_az;
-        let dv2_cq_link5_iwx = 0.0003 * dv2_cq_link5_wx;
-        let dv2_cq_link5_iwy = 0.0004 * dv2_cq_link5_wy;
-        let dv2_cq_link5_iwz = 0.0003 * dv2_cq_link5_wz;
-        let dv2_cq_link5_fx = dv2_cq_link6_rfx + dv2_cq_link5_fbx;
-        let dv2_cq_link5_fy = dv2_cq_link6_rfy + dv2_cq_link5_fby;
-        let dv2_cq_link5_fz = dv2_cq_link6_fbz + dv2_cq_link5_fbz;
-        let dv2_cq_link5_nx = cq_link5_iwz * dv2_cq_link5_wy
-            - cq_link5_iwy * dv2_cq_link5_wz + 0.0003 * dv2_cq_link5_dwx
-            + c_q6 * dv2_cq_link6_nx - s_q6 * dv2_cq_link6_ny
-            - cq_link5_wz * dv2_cq_link5_iwy + cq_link5_wy * dv2_cq_link5_iwz;
-        let dv2_cq_link5_ny = cq_link5_iwx * dv2_cq_link5_wz
-            - cq_link5_iwz * dv2_cq_link5_wx + 0.0004 * dv2_cq_link5_dwy
-            + s_q6 * dv2_cq_link6_nx + c_q6 * dv2_cq_link6_ny
-            + cq_link5_wz * dv2_cq_link5_iwx - cq_link5_wx * dv2_cq_link5_iwz;
-        let dv2_cq_link5_nz = dv2_cq_link6_nz + cq_link5_iwy * dv2_cq_link5_wx
-            - cq_link5_iwx * dv2_cq_link5_wy + 0.0003 * dv2_cq_link5_dwz
-            - cq_link5_wy * dv2_cq_link5_iwx + cq_link5_wx * dv2_cq_link5_iwy;
-        let dv2_cq_link5_rfx = c_q5 * dv2_cq_link5_fx - s_q5 * dv2_cq_link5_fz;
-        let dv2_cq_link5_rfy = s_q5 * dv2_cq_link5_fx + c_q5 * dv2_cq_link5_fz;
-        let dv2_cq_link5_rfz = -dv2_cq_link5_fy;
-        let dv2_cq_link4_fbx = 0.01558 * cq_link4_wy * dv2_cq_link4_wx
-            - 0.01558 * dv2_cq_link4_dwz + 0.82 * dv2_cq_link4_ax;
-        let dv2_cq_link4_fby = 0.82 * dv2_cq_link4_uz
-            - 0.03116 * cq_link4_wx * dv2_cq_link4_wx
-            - 0.03116 * cq_link4_wz * dv2_cq_link4_wz;
-        let dv2_cq_link4_fbz = 0.01558 * cq_link4_wy * dv2_cq_link4_wz
-            + 0.01558 * dv2_cq_link4_dwx + 0.82 * dv2_cq_link4_az;
-        let dv2_cq_link4_iwx = 0.0018 * dv2_cq_link4_wx;
-        let dv2_cq_link4_iwz = 0.0018 * dv2_cq_link4_wz;
-        let dv2_cq_link4_fx = dv2_cq_link5_rfx + dv2_cq_link4_fbx;
-        let dv2_cq_link4_fy = dv2_cq_link5_rfy + dv2_cq_link4_fby;
-        let dv2_cq_link4_fz = dv2_cq_link5_rfz + dv2_cq_link4_fbz;
-        let dv2_cq_link4_nx = 0.0018 * dv2_cq_link4_dwx - cq_link4_iwy * dv2_cq_link4_wz
-            + c_q5 * dv2_cq_link5_nx - s_q5 * dv2_cq_link5_nz + 0.019 * dv2_cq_link4_fbz
-            + cq_link4_wy * dv2_cq_link4_iwz;
-        let dv2_cq_link4_ny = 0.0013 * dv2_cq_link3_dwz - cq_link4_iwz * dv2_cq_link4_wx
-            + cq_link4_iwx * dv2_cq_link4_wz + s_q5 * dv2_cq_link5_nx
-            + c_q5 * dv2_cq_link5_nz + cq_link4_wz * dv2_cq_link4_iwx
-            - cq_link4_wx * dv2_cq_link4_iwz;
-        let dv2_cq_link4_nz = cq_link4_iwy * dv2_cq_link4_wx + 0.0018 * dv2_cq_link4_dwz
-            - dv2_cq_link5_ny - 0.019 * dv2_cq_link4_fbx
-            - cq_link4_wy * dv2_cq_link4_iwx;
-        let dv2_cq_link4_rfx = c_q4 * dv2_cq_link4_fx + s_q4 * dv2_cq_link4_fz;
-        let dv2_cq_link4_rfy = s_q4 * dv2_cq_link4_fx - c_q4 * dv2_cq_link4_fz;
-        let dv2_cq_link3_fbx = 0.06768 * cq_link3_wx - 0.19488 * cq_link3_wy
-            + 0.06768 * dv2_cq_link3_dwz + 4.8 * dv2_cq_link3_ax;
-        let dv2_cq_link3_fby = 0.09744 * cq_link3_wx - 0.09744 * dv2_cq_link3_dwz
-            + 4.8 * dv2_cq_link3_ay - 0.672 * cq_link3_wz;
-        let dv2_cq_link3_fbz = 0.672 * cq_link3_wy;
-        let dv2_cq_link3_fx = dv2_cq_link4_rfx + dv2_cq_link3_fbx;
-        let dv2_cq_link3_fy = dv2_cq_link4_rfy + dv2_cq_link3_fby;
-        let dv2_cq_link3_fz = dv2_cq_link4_fy + dv2_cq_link3_fbz;
-        let dv2_cq_link3_nx = c_q4 * dv2_cq_link4_nx - cq_link3_iwz
-            + s_q4 * dv2_cq_link4_nz - 0.4318 * dv2_cq_link4_rfy
-            - 0.07 * dv2_cq_link3_fby - 0.0141 * dv2_cq_link3_fbz + 0.152 * cq_link3_wz;
-        let dv2_cq_link3_ny = s_q4 * dv2_cq_link4_nx - c_q4 * dv2_cq_link4_nz
-            + 0.4318 * dv2_cq_link4_rfx + 0.07 * dv2_cq_link3_fbx
-            + 0.0203 * dv2_cq_link3_fbz;
-        let dv2_cq_link3_nz = cq_link3_iwx - 0.086 * cq_link3_wx + dv2_cq_link4_ny
-            + 0.0125 * dv2_cq_link3_dwz + 0.0141 * dv2_cq_link3_fbx
-            - 0.0203 * dv2_cq_link3_fby;
-        let dv2_cq_link3_rfy = s_q3 * dv2_cq_link3_fx + c_q3 * dv2_cq_link3_fz;
-        let dv2_cq_link3_rfz = -dv2_cq_link3_fy;
-        let dv2_cq_link3_mx = dv2_cq_link3_nx - 0.15005 * dv2_cq_link3_fz;
-        let dv2_cq_link3_my = dv2_cq_link3_ny - 0.0203 * dv2_cq_link3_fz;
-        let dv2_cq_link3_mz = dv2_cq_link3_nz + 0.15005 * dv2_cq_link3_fx
-            + 0.0203 * dv2_cq_link3_fy;
-        let dv2_cq_link2_nx = c_q3 * dv2_cq_link3_mx - s_q3 * dv2_cq_link3_mz;
-        let dv2_cq_link2_ny = s_q3 * dv2_cq_link3_mx + c_q3 * dv2_cq_link3_mz;
-        let dv2_cq_link2_nz = -dv2_cq_link3_my;
-        let dv2_cq_link2_my = dv2_cq_link2_ny - 0.4318 * dv2_cq_link3_rfz;
-        let dv2_cq_link1_ny = s_q2 * dv2_cq_link2_nx + c_q2 * dv2_cq_link2_my;
-        let dv3_cq_link4_dwx = -cq_link4_wz;
-        let dv3_cq_link5_wx = s_q5;
-        let dv3_cq_link5_wz = c_q5;
-        let dv3_cq_link5_dwx = c_q5 * dv3_cq_link4_dwx + q5_d * dv3_cq_link5_wz;
-        let dv3_cq_link5_dwy = -cq_link4_wx;
-        let dv3_cq_link5_dwz = -s_q5 * dv3_cq_link4_dwx - q5_d * dv3_cq_link5_wx;
-        let dv3_cq_link6_wx = c_q6 * dv3_cq_link5_wx;
-        let dv3_cq_link6_wy = -s_q6 * dv3_cq_link5_wx;
-        let dv3_cq_link6_dwx = c_q6 * dv3_cq_link5_dwx + s_q6 * dv3_cq_link5_dwy
-            + q6_d * dv3_cq_link6_wy;
-        let dv3_cq_link6_dwy = c_q6 * dv3_cq_link5_dwy - s_q6 * dv3_cq_link5_dwx
-            - q6_d * dv3_cq_link6_wx;
-        let dv3_cq_link6_fbx = 0.00288 * cq_link6_wz * dv3_cq_link6_wx
-            + 0.00288 * cq_link6_wx * dv3_cq_link5_wz + 0.00288 * dv3_cq_link6_dwy;
-        let dv3_cq_link6_fby = 0.00288 * cq_link6_wz * dv3_cq_link6_wy
-            + 0.00288 * cq_link6_wy * dv3_cq_link5_wz - 0.00288 * dv3_cq_link6_dwx;
-        let dv3_cq_link6_fbz = -0.00576 * cq_link6_wx * dv3_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv3_cq_link6_wy;
-        let dv3_cq_link6_iwx = 0.00015 * dv3_cq_link6_wx;
-        let dv3_cq_link6_iwy = 0.00015 * dv3_cq_link6_wy;
-        let dv3_cq_link6_iwz = 4e-5 * dv3_cq_link5_wz;
-        let dv3_cq_link6_nx = cq_link6_iwz * dv3_cq_link6_wy
-            - cq_link6_iwy * dv3_cq_link5_wz + 0.00015 * dv3_cq_link6_dwx
-            - 0.032 * dv3_cq_link6_fby - cq_link6_wz * dv3_cq_link6_iwy
-            + cq_link6_wy * dv3_cq_link6_iwz;
-        let dv3_cq_link6_ny = cq_link6_iwx * dv3_cq_link5_wz
-            - cq_link6_iwz * dv3_cq_link6_wx + 0.00015 * dv3_cq_link6_dwy
-            + 0.032 * dv3_cq_link6_fbx + cq_link6_wz * dv3_cq_link6_iwx
-            - cq_link6_wx * dv3_cq_link6_iwz;
-        let dv3_cq_link6_nz = 4e-5 * dv3_cq_link5_dwz + cq_link6_iwy * dv3_cq_link6_wx
-            - cq_link6_iwx * dv3_cq_link6_wy - cq_link6_wy * dv3_cq_link6_iwx
-            + cq_link6_wx * dv3_cq_link6_iwy;
-        let dv3_cq_link6_rfx = c_q6 * dv3_cq_link6_fbx - s_q6 * dv3_cq_link6_fby;
-        let dv3_cq_link6_rfy = s_q6 * dv3_cq_link6_fbx + c_q6 * dv3_cq_link6_fby;
-        let dv3_cq_link5_iwx = 0.0003 * dv3_cq_link5_wx;
-        let dv3_cq_link5_iwz = 0.0003 * dv3_cq_link5_wz;
-        let dv3_cq_link5_nx = 0.0003 * dv3_cq_link5_dwx - cq_link5_iwy * dv3_cq_link5_wz
-            + c_q6 * dv3_cq_link6_nx - s_q6 * dv3_cq_link6_ny
-            + cq_link5_wy * dv3_cq_link5_iwz;
-        let dv3_cq_link5_ny = cq_link5_iwx * dv3_cq_link5_wz
-            - cq_link5_iwz * dv3_cq_link5_wx + 0.0004 * dv3_cq_link5_dwy
-            + s_q6 * dv3_cq_link6_nx + c_q6 * dv3_cq_link6_ny
-            + cq_link5_wz * dv3_cq_link5_iwx - cq_link5_wx * dv3_cq_link5_iwz;
-        let dv3_cq_link5_nz = dv3_cq_link6_nz + cq_link5_iwy * dv3_cq_link5_wx
-            + 0.0003 * dv3_cq_link5_dwz - cq_link5_wy * dv3_cq_link5_iwx;
-        let dv3_cq_link5_rfx = c_q5 * dv3_cq_link6_rfx - s_q5 * dv3_cq_link6_fbz;
-        let dv3_cq_link5_rfy = s_q5 * dv3_cq_link6_rfx + c_q5 * dv3_cq_link6_fbz;
-        let dv3_cq_link5_rfz = -dv3_cq_link6_rfy;
-        let dv3_cq_link4_fbz = 0.01558 * cq_link4_wz + 0.01558 * dv3_cq_link4_dwx;
-        let dv3_cq_link4_fz = dv3_cq_link5_rfz + dv3_cq_link4_fbz;
-        let dv3_cq_link4_nx = cq_link4_iwz + 0.0018 * dv3_cq_link4_dwx
-            + c_q5 * dv3_cq_link5_nx - s_q5 * dv3_cq_link5_nz + 0.019 * dv3_cq_link4_fbz
+        let tv1_cq_link3_rfy = s_q3 * tv1_cq_link3_fx + c_q3 * tv1_cq_link3_fz;
+        let tv1_cq_link3_rfz = -tv1_cq_link3_fy;
+        let tv1_cq_link3_mx = tv1_cq_link3_nx - 0.15005 * tv1_cq_link3_fz;
+        let tv1_cq_link3_my = tv1_cq_link3_ny - 0.0203 * tv1_cq_link3_fz;
+        let tv1_cq_link3_mz = tv1_cq_link3_nz + 0.15005 * tv1_cq_link3_fx
+            + 0.0203 * tv1_cq_link3_fy;
+        let tv1_cq_link2_fbx = 12.66024 * q2_d + 3.9585 * cq_link2_wx
+            + 3.9585 * tv1_cq_link2_dwy + 17.4 * tv1_cq_link2_ax;
+        let tv1_cq_link2_fby = -0.2088 * q2_d;
+        let tv1_cq_link2_fbz = 6.33012 * tv1_cq_link2_dwy - 6.33012 * cq_link2_wx
+            + 17.4 * tv1_cq_link2_az + 0.2088 * cq_link2_wy;
+        let tv1_cq_link2_fy = tv1_cq_link3_rfy + tv1_cq_link2_fby;
+        let tv1_cq_link2_fz = tv1_cq_link3_rfz + tv1_cq_link2_fbz;
+        let tv1_cq_link2_nx = c_q3 * tv1_cq_link3_mx - cq_link2_iwy
+            - s_q3 * tv1_cq_link3_mz - 0.2275 * tv1_cq_link2_fby
+            + 0.006 * tv1_cq_link2_fbz + 0.669 * cq_link2_wy;
+        let tv1_cq_link2_ny = cq_link2_iwx + 0.524 * tv1_cq_link2_dwy
+            + s_q3 * tv1_cq_link3_mx + c_q3 * tv1_cq_link3_mz + 0.2275 * tv1_cq_link2_fbx
+            + 0.3638 * tv1_cq_link2_fbz - 0.539 * cq_link2_wx;
+        let tv1_cq_link2_nz = -tv1_cq_link3_my - 0.006 * tv1_cq_link2_fbx
+            - 0.3638 * tv1_cq_link2_fby;
+        let tv1_cq_link2_my = tv1_cq_link2_ny - 0.4318 * tv1_cq_link2_fz;
+        let tv1_cq_link1_ny = s_q2 * tv1_cq_link2_nx + c_q2 * tv1_cq_link2_my;
+        // tv2_: Newton-Euler tangents along the rate of q3
+        let tv2_cq_link3_dwz = -cq_link3_wx;
+        let tv2_cq_link3_ax = 0.0406 * cq_link3_wy + 0.15005 * cq_link3_wx
+            + 0.15005 * tv2_cq_link3_dwz;
+        let tv2_cq_link3_ay = 0.0203 * tv2_cq_link3_dwz - 0.0203 * cq_link3_wx;
+        let tv2_cq_link4_wx = -s_q4;
+        let tv2_cq_link4_wz = c_q4;
+        let tv2_cq_link4_dwx = c_q4 * cq_link3_wz - q4_d * tv2_cq_link4_wz;
+        let tv2_cq_link4_dwz = s_q4 * cq_link3_wz + q4_d * tv2_cq_link4_wx;
+        let tv2_cq_link4_uy = tv2_cq_link3_ay - 0.8636 * cq_link3_wz;
+        let tv2_cq_link4_uz = 0.8636 * cq_link3_wy;
+        let tv2_cq_link4_ax = c_q4 * tv2_cq_link3_ax + s_q4 * tv2_cq_link4_uy;
+        let tv2_cq_link4_az = s_q4 * tv2_cq_link3_ax - c_q4 * tv2_cq_link4_uy;
+        let tv2_cq_link5_wx = c_q5 * tv2_cq_link4_wx;
+        let tv2_cq_link5_wy = -tv2_cq_link4_wz;
+        let tv2_cq_link5_wz = -s_q5 * tv2_cq_link4_wx;
+        let tv2_cq_link5_dwx = s_q5 * tv2_cq_link3_dwz + c_q5 * tv2_cq_link4_dwx
+            + q5_d * tv2_cq_link5_wz;
+        let tv2_cq_link5_dwy = -tv2_cq_link4_dwz;
+        let tv2_cq_link5_dwz = c_q5 * tv2_cq_link3_dwz - s_q5 * tv2_cq_link4_dwx
+            - q5_d * tv2_cq_link5_wx;
+        let tv2_cq_link5_ax = s_q5 * tv2_cq_link4_uz + c_q5 * tv2_cq_link4_ax;
+        let tv2_cq_link5_ay = -tv2_cq_link4_az;
+        let tv2_cq_link5_az = c_q5 * tv2_cq_link4_uz - s_q5 * tv2_cq_link4_ax;
+        let tv2_cq_link6_wx = c_q6 * tv2_cq_link5_wx + s_q6 * tv2_cq_link5_wy;
+        let tv2_cq_link6_wy = c_q6 * tv2_cq_link5_wy - s_q6 * tv2_cq_link5_wx;
+        let tv2_cq_link6_dwx = c_q6 * tv2_cq_link5_dwx + s_q6 * tv2_cq_link5_dwy
+            + q6_d * tv2_cq_link6_wy;
+        let tv2_cq_link6_dwy = c_q6 * tv2_cq_link5_dwy - s_q6 * tv2_cq_link5_dwx
+            - q6_d * tv2_cq_link6_wx;
+        let tv2_cq_link6_ax = c_q6 * tv2_cq_link5_ax + s_q6 * tv2_cq_link5_ay;
+        let tv2_cq_link6_ay = c_q6 * tv2_cq_link5_ay - s_q6 * tv2_cq_link5_ax;
+        let tv2_cq_link6_fbx = 0.00288 * cq_link6_wz * tv2_cq_link6_wx
+            + 0.00288 * cq_link6_wx * tv2_cq_link5_wz + 0.00288 * tv2_cq_link6_dwy
+            + 0.09 * tv2_cq_link6_ax;
+        let tv2_cq_link6_fby = 0.00288 * cq_link6_wz * tv2_cq_link6_wy
+            + 0.00288 * cq_link6_wy * tv2_cq_link5_wz - 0.00288 * tv2_cq_link6_dwx
+            + 0.09 * tv2_cq_link6_ay;
+        let tv2_cq_link6_fbz = 0.09 * tv2_cq_link5_az
+            - 0.00576 * cq_link6_wx * tv2_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv2_cq_link6_wy;
+        let tv2_cq_link6_iwx = 0.00015 * tv2_cq_link6_wx;
+        let tv2_cq_link6_iwy = 0.00015 * tv2_cq_link6_wy;
+        let tv2_cq_link6_iwz = 4e-5 * tv2_cq_link5_wz;
+        let tv2_cq_link6_nx = cq_link6_iwz * tv2_cq_link6_wy
+            - cq_link6_iwy * tv2_cq_link5_wz + 0.00015 * tv2_cq_link6_dwx
+            - 0.032 * tv2_cq_link6_fby - cq_link6_wz * tv2_cq_link6_iwy
+            + cq_link6_wy * tv2_cq_link6_iwz;
+        let tv2_cq_link6_ny = cq_link6_iwx * tv2_cq_link5_wz
+            - cq_link6_iwz * tv2_cq_link6_wx + 0.00015 * tv2_cq_link6_dwy
+            + 0.032 * tv2_cq_link6_fbx + cq_link6_wz * tv2_cq_link6_iwx
+            - cq_link6_wx * tv2_cq_link6_iwz;
+        let tv2_cq_link6_nz = 4e-5 * tv2_cq_link5_dwz + cq_link6_iwy * tv2_cq_link6_wx
+            - cq_link6_iwx * tv2_cq_link6_wy - cq_link6_wy * tv2_cq_link6_iwx
+            + cq_link6_wx * tv2_cq_link6_iwy;
+        let tv2_cq_link6_rfx = c_q6 * tv2_cq_link6_fbx - s_q6 * tv2_cq_link6_fby;
+        let tv2_cq_link6_rfy = s_q6 * tv2_cq_link6_fbx + c_q6 * tv2_cq_link6_fby;
+        let tv2_cq_link5_fbx = 0.34 * tv2_cq_link5_ax;
+        let tv2_cq_link5_fby = 0.34 * tv2_cq_link5_ay;
+        let tv2_cq_link5_fbz = 0.34 * tv2_cq_link5_az;
+        let tv2_cq_link5_iwx = 0.0003 * tv2_cq_link5_wx;
+        let tv2_cq_link5_iwy = 0.0004 * tv2_cq_link5_wy;
+        let tv2_cq_link5_iwz = 0.0003 * tv2_cq_link5_wz;
+        let tv2_cq_link5_fx = tv2_cq_link6_rfx + tv2_cq_link5_fbx;
+        let tv2_cq_link5_fy = tv2_cq_link6_rfy + tv2_cq_link5_fby;
+        let tv2_cq_link5_fz = tv2_cq_link6_fbz + tv2_cq_link5_fbz;
+        let tv2_cq_link5_nx = cq_link5_iwz * tv2_cq_link5_wy
+            - cq_link5_iwy * tv2_cq_link5_wz + 0.0003 * tv2_cq_link5_dwx
+            + c_q6 * tv2_cq_link6_nx - s_q6 * tv2_cq_link6_ny
+            - cq_link5_wz * tv2_cq_link5_iwy + cq_link5_wy * tv2_cq_link5_iwz;
+        let tv2_cq_link5_ny = cq_link5_iwx * tv2_cq_link5_wz
+            - cq_link5_iwz * tv2_cq_link5_wx + 0.0004 * tv2_cq_link5_dwy
+            + s_q6 * tv2_cq_link6_nx + c_q6 * tv2_cq_link6_ny
+            + cq_link5_wz * tv2_cq_link5_iwx - cq_link5_wx * tv2_cq_link5_iwz;
+        let tv2_cq_link5_nz = tv2_cq_link6_nz + cq_link5_iwy * tv2_cq_link5_wx
+            - cq_link5_iwx * tv2_cq_link5_wy + 0.0003 * tv2_cq_link5_dwz
+            - cq_link5_wy * tv2_cq_link5_iwx + cq_link5_wx * tv2_cq_link5_iwy;
+        let tv2_cq_link5_rfx = c_q5 * tv2_cq_link5_fx - s_q5 * tv2_cq_link5_fz;
+        let tv2_cq_link5_rfy = s_q5 * tv2_cq_link5_fx + c_q5 * tv2_cq_link5_fz;
+        let tv2_cq_link5_rfz = -tv2_cq_link5_fy;
+        let tv2_cq_link4_fbx = 0.01558 * cq_link4_wy * tv2_cq_link4_wx
+            - 0.01558 * tv2_cq_link4_dwz + 0.82 * tv2_cq_link4_ax;
+        let tv2_cq_link4_fby = 0.82 * tv2_cq_link4_uz
+            - 0.03116 * cq_link4_wx * tv2_cq_link4_wx
+            - 0.03116 * cq_link4_wz * tv2_cq_link4_wz;
+        let tv2_cq_link4_fbz = 0.01558 * cq_link4_wy * tv2_cq_link4_wz
+            + 0.01558 * tv2_cq_link4_dwx + 0.82 * tv2_cq_link4_az;
+        let tv2_cq_link4_iwx = 0.0018 * tv2_cq_link4_wx;
+        let tv2_cq_link4_iwz = 0.0018 * tv2_cq_link4_wz;
+        let tv2_cq_link4_fx = tv2_cq_link5_rfx + tv2_cq_link4_fbx;
+        let tv2_cq_link4_fy = tv2_cq_link5_rfy + tv2_cq_link4_fby;
+        let tv2_cq_link4_fz = tv2_cq_link5_rfz + tv2_cq_link4_fbz;
+        let tv2_cq_link4_nx = 0.0018 * tv2_cq_link4_dwx - cq_link4_iwy * tv2_cq_link4_wz
+            + c_q5 * tv2_cq_link5_nx - s_q5 * tv2_cq_link5_nz + 0.019 * tv2_cq_link4_fbz
+            + cq_link4_wy * tv2_cq_link4_iwz;
+        let tv2_cq_link4_ny = 0.0013 * tv2_cq_link3_dwz - cq_link4_iwz * tv2_cq_link4_wx
+            + cq_link4_iwx * tv2_cq_link4_wz + s_q5 * tv2_cq_link5_nx
+            + c_q5 * tv2_cq_link5_nz + cq_link4_wz * tv2_cq_link4_iwx
+            - cq_link4_wx * tv2_cq_link4_iwz;
+        let tv2_cq_link4_nz = cq_link4_iwy * tv2_cq_link4_wx + 0.0018 * tv2_cq_link4_dwz
+            - tv2_cq_link5_ny - 0.019 * tv2_cq_link4_fbx
+            - cq_link4_wy * tv2_cq_link4_iwx;
+        let tv2_cq_link4_rfx = c_q4 * tv2_cq_link4_fx + s_q4 * tv2_cq_link4_fz;
+        let tv2_cq_link4_rfy = s_q4 * tv2_cq_link4_fx - c_q4 * tv2_cq_link4_fz;
+        let tv2_cq_link3_fbx = 0.06768 * cq_link3_wx - 0.19488 * cq_link3_wy
+            + 0.06768 * tv2_cq_link3_dwz + 4.8 * tv2_cq_link3_ax;
+        let tv2_cq_link3_fby = 0.09744 * cq_link3_wx - 0.09744 * tv2_cq_link3_dwz
+            + 4.8 * tv2_cq_link3_ay - 0.672 * cq_link3_wz;
+        let tv2_cq_link3_fbz = 0.672 * cq_link3_wy;
+        let tv2_cq_link3_fx = tv2_cq_link4_rfx + tv2_cq_link3_fbx;
+        let tv2_cq_link3_fy = tv2_cq_link4_rfy + tv2_cq_link3_fby;
+        let tv2_cq_link3_fz = tv2_cq_link4_fy + tv2_cq_link3_fbz;
+        let tv2_cq_link3_nx = c_q4 * tv2_cq_link4_nx - cq_link3_iwz
+            + s_q4 * tv2_cq_link4_nz - 0.4318 * tv2_cq_link4_rfy
+            - 0.07 * tv2_cq_link3_fby - 0.0141 * tv2_cq_link3_fbz + 0.152 * cq_link3_wz;
+        let tv2_cq_link3_ny = s_q4 * tv2_cq_link4_nx - c_q4 * tv2_cq_link4_nz
+            + 0.4318 * tv2_cq_link4_rfx + 0.07 * tv2_cq_link3_fbx
+            + 0.0203 * tv2_cq_link3_fbz;
+        let tv2_cq_link3_nz = cq_link3_iwx - 0.086 * cq_link3_wx + tv2_cq_link4_ny
+            + 0.0125 * tv2_cq_link3_dwz + 0.0141 * tv2_cq_link3_fbx
+            - 0.0203 * tv2_cq_link3_fby;
+        let tv2_cq_link3_rfy = s_q3 * tv2_cq_link3_fx + c_q3 * tv2_cq_link3_fz;
+        let tv2_cq_link3_rfz = -tv2_cq_link3_fy;
+        let tv2_cq_link3_mx = tv2_cq_link3_nx - 0.15005 * tv2_cq_link3_fz;
+        let tv2_cq_link3_my = tv2_cq_link3_ny - 0.0203 * tv2_cq_link3_fz;
+        let tv2_cq_link3_mz = tv2_cq_link3_nz + 0.15005 * tv2_cq_link3_fx
+            + 0.0203 * tv2_cq_link3_fy;
+        let tv2_cq_link2_nx = c_q3 * tv2_cq_link3_mx - s_q3 * tv2_cq_link3_mz;
+        let tv2_cq_link2_ny = s_q3 * tv2_cq_link3_mx + c_q3 * tv2_cq_link3_mz;
+        let tv2_cq_link2_nz = -tv2_cq_link3_my;
+        let tv2_cq_link2_my = tv2_cq_link2_ny - 0.4318 * tv2_cq_link3_rfz;
+        let tv2_cq_link1_ny = s_q2 * tv2_cq_link2_nx + c_q2 * tv2_cq_link2_my;
+        // tv3_: Newton-Euler tangents along the rate of q4
+        let tv3_cq_link4_dwx = -cq_link4_wz;
+        let tv3_cq_link5_wx = s_q5;
+        let tv3_cq_link5_wz = c_q5;
+        let tv3_cq_link5_dwx = c_q5 * tv3_cq_link4_dwx + q5_d * tv3_cq_link5_wz;
+        let tv3_cq_link5_dwy = -cq_link4_wx;
+        let tv3_cq_link5_dwz = -s_q5 * tv3_cq_link4_dwx - q5_d * tv3_cq_link5_wx;
+        let tv3_cq_link6_wx = c_q6 * tv3_cq_link5_wx;
+        let tv3_cq_link6_wy = -s_q6 * tv3_cq_link5_wx;
+        let tv3_cq_link6_dwx = c_q6 * tv3_cq_link5_dwx + s_q6 * tv3_cq_link5_dwy
+            + q6_d * tv3_cq_link6_wy;
+        let tv3_cq_link6_dwy = c_q6 * tv3_cq_link5_dwy - s_q6 * tv3_cq_link5_dwx
+            - q6_d * tv3_cq_link6_wx;
+        let tv3_cq_link6_fbx = 0.00288 * cq_link6_wz * tv3_cq_link6_wx
+            + 0.00288 * cq_link6_wx * tv3_cq_link5_wz + 0.00288 * tv3_cq_link6_dwy;
+        let tv3_cq_link6_fby = 0.00288 * cq_link6_wz * tv3_cq_link6_wy
+            + 0.00288 * cq_link6_wy * tv3_cq_link5_wz - 0.00288 * tv3_cq_link6_dwx;
+        let tv3_cq_link6_fbz = -0.00576 * cq_link6_wx * tv3_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv3_cq_link6_wy;
+        let tv3_cq_link6_iwx = 0.00015 * tv3_cq_link6_wx;
+        let tv3_cq_link6_iwy = 0.00015 * tv3_cq_link6_wy;
+        let tv3_cq_link6_iwz = 4e-5 * tv3_cq_link5_wz;
+        let tv3_cq_link6_nx = cq_link6_iwz * tv3_cq_link6_wy
+            - cq_link6_iwy * tv3_cq_link5_wz + 0.00015 * tv3_cq_link6_dwx
+            - 0.032 * tv3_cq_link6_fby - cq_link6_wz * tv3_cq_link6_iwy
+            + cq_link6_wy * tv3_cq_link6_iwz;
+        let tv3_cq_link6_ny = cq_link6_iwx * tv3_cq_link5_wz
+            - cq_link6_iwz * tv3_cq_link6_wx + 0.00015 * tv3_cq_link6_dwy
+            + 0.032 * tv3_cq_link6_fbx + cq_link6_wz * tv3_cq_link6_iwx
+            - cq_link6_wx * tv3_cq_link6_iwz;
+        let tv3_cq_link6_nz = 4e-5 * tv3_cq_link5_dwz + cq_link6_iwy * tv3_cq_link6_wx
+            - cq_link6_iwx * tv3_cq_link6_wy - cq_link6_wy * tv3_cq_link6_iwx
+            + cq_link6_wx * tv3_cq_link6_iwy;
+        let tv3_cq_link6_rfx = c_q6 * tv3_cq_link6_fbx - s_q6 * tv3_cq_link6_fby;
+        let tv3_cq_link6_rfy = s_q6 * tv3_cq_link6_fbx + c_q6 * tv3_cq_link6_fby;
+        let tv3_cq_link5_iwx = 0.0003 * tv3_cq_link5_wx;
+        let tv3_cq_link5_iwz = 0.0003 * tv3_cq_link5_wz;
+        let tv3_cq_link5_nx = 0.0003 * tv3_cq_link5_dwx - cq_link5_iwy * tv3_cq_link5_wz
+            + c_q6 * tv3_cq_link6_nx - s_q6 * tv3_cq_link6_ny
+            + cq_link5_wy * tv3_cq_link5_iwz;
+        let tv3_cq_link5_ny = cq_link5_iwx * tv3_cq_link5_wz
+            - cq_link5_iwz * tv3_cq_link5_wx + 0.0004 * tv3_cq_link5_dwy
+            + s_q6 * tv3_cq_link6_nx + c_q6 * tv3_cq_link6_ny
+            + cq_link5_wz * tv3_cq_link5_iwx - cq_link5_wx * tv3_cq_link5_iwz;
+        let tv3_cq_link5_nz = tv3_cq_link6_nz + cq_link5_iwy * tv3_cq_link5_wx
+            + 0.0003 * tv3_cq_link5_dwz - cq_link5_wy * tv3_cq_link5_iwx;
+        let tv3_cq_link5_rfx = c_q5 * tv3_cq_link6_rfx - s_q5 * tv3_cq_link6_fbz;
+        let tv3_cq_link5_rfy = s_q5 * tv3_cq_link6_rfx + c_q5 * tv3_cq_link6_fbz;
+        let tv3_cq_link5_rfz = -tv3_cq_link6_rfy;
+        let tv3_cq_link4_fbz = 0.01558 * cq_link4_wz + 0.01558 * tv3_cq_link4_dwx;
+        let tv3_cq_link4_fz = tv3_cq_link5_rfz + tv3_cq_link4_fbz;
+        let tv3_cq_link4_nx = cq_link4_iwz + 0.0018 * tv3_cq_link4_dwx
+            + c_q5 * tv3_cq_link5_nx - s_q5 * tv3_cq_link5_nz + 0.019 * tv3_cq_link4_fbz
             - 0.0013 * cq_link4_wz;
-        let dv3_cq_link4_ny = s_q5 * dv3_cq_link5_nx + c_q5 * dv3_cq_link5_nz;
-        let dv3_cq_link4_nz = 0.0031 * cq_link4_wx - cq_link4_iwx - dv3_cq_link5_ny;
-        let dv3_cq_link4_rfx = c_q4 * dv3_cq_link5_rfx + s_q4 * dv3_cq_link4_fz;
-        let dv3_cq_link4_rfy = s_q4 * dv3_cq_link5_rfx - c_q4 * dv3_cq_link4_fz;
-        let dv3_cq_link3_nx = c_q4 * dv3_cq_link4_nx + s_q4 * dv3_cq_link4_nz
-            - 0.4318 * dv3_cq_link4_rfy;
-        let dv3_cq_link3_ny = s_q4 * dv3_cq_link4_nx - c_q4 * dv3_cq_link4_nz
-            + 0.4318 * dv3_cq_link4_rfx;
-        let dv3_cq_link3_rfy = s_q3 * dv3_cq_link4_rfx + c_q3 * dv3_cq_link5_rfy;
-        let dv3_cq_link3_rfz = -dv3_cq_link4_rfy;
-        let dv3_cq_link3_mx = dv3_cq_link3_nx - 0.15005 * dv3_cq_link5_rfy;
-        let dv3_cq_link3_my = dv3_cq_link3_ny - 0.0203 * dv3_cq_link5_rfy;
-        let dv3_cq_link3_mz = dv3_cq_link4_ny + 0.15005 * dv3_cq_link4_rfx
-            + 0.0203 * dv3_cq_link4_rfy;
-        let dv3_cq_link2_nx = c_q3 * dv3_cq_link3_mx - s_q3 * dv3_cq_link3_mz;
-        let dv3_cq_link2_ny = s_q3 * dv3_cq_link3_mx + c_q3 * dv3_cq_link3_mz;
-        let dv3_cq_link2_nz = -dv3_cq_link3_my;
-        let dv3_cq_link2_my = dv3_cq_link2_ny - 0.4318 * dv3_cq_link3_rfz;
-        let dv3_cq_link1_ny = s_q2 * dv3_cq_link2_nx + c_q2 * dv3_cq_link2_my;
-        let dv4_cq_link5_dwz = -cq_link5_wx;
-        let dv4_cq_link6_wx = -s_q6;
-        let dv4_cq_link6_wy = -c_q6;
-        let dv4_cq_link6_dwx = c_q6 * cq_link5_wz + q6_d * dv4_cq_link6_wy;
-        let dv4_cq_link6_dwy = -s_q6 * cq_link5_wz - q6_d * dv4_cq_link6_wx;
-        let dv4_cq_link6_fbx = 0.00288 * cq_link6_wz * dv4_cq_link6_wx
-            + 0.00288 * dv4_cq_link6_dwy;
-        let dv4_cq_link6_fby = 0.00288 * cq_link6_wz * dv4_cq_link6_wy
-            - 0.00288 * dv4_cq_link6_dwx;
-        let dv4_cq_link6_fbz = -0.00576 * cq_link6_wx * dv4_cq_link6_wx
-            - 0.00576 * cq_link6_wy * dv4_cq_link6_wy;
-        let dv4_cq_link6_iwx = 0.00015 * dv4_cq_link6_wx;
-        let dv4_cq_link6_iwy = 0.00015 * dv4_cq_link6_wy;
-        let dv4_cq_link6_nx = cq_link6_iwz * dv4_cq_link6_wy + 0.00015 * dv4_cq_link6_dwx
-            - 0.032 * dv4_cq_link6_fby - cq_link6_wz * dv4_cq_link6_iwy;
-        let dv4_cq_link6_ny = 0.00015 * dv4_cq_link6_dwy - cq_link6_iwz * dv4_cq_link6_wx
-            + 0.032 * dv4_cq_link6_fbx + cq_link6_wz * dv4_cq_link6_iwx;
-        let dv4_cq_link6_nz = 4e-5 * dv4_cq_link5_dwz + cq_link6_iwy * dv4_cq_link6_wx
-            - cq_link6_iwx * dv4_cq_link6_wy - cq_link6_wy * dv4_cq_link6_iwx
-            + cq_link6_wx * dv4_cq_link6_iwy;
-        let dv4_cq_link6_rfx = c_q6 * dv4_cq_link6_fbx - s_q6 * dv4_cq_link6_fby;
-        let dv4_cq_link6_rfy = s_q6 * dv4_cq_link6_fbx + c_q6 * dv4_cq_link6_fby;
-        let dv4_cq_link5_nx = c_q6 * dv4_cq_link6_nx - cq_link5_iwz
-            - s_q6 * dv4_cq_link6_ny + 0.0007 * cq_link5_wz;
-        let dv4_cq_link5_ny = s_q6 * dv4_cq_link6_nx + c_q6 * dv4_cq_link6_ny;
-        let dv4_cq_link5_nz = cq_link5_iwx + dv4_cq_link6_nz + 0.0003 * dv4_cq_link5_dwz
+        let tv3_cq_link4_ny = s_q5 * tv3_cq_link5_nx + c_q5 * tv3_cq_link5_nz;
+        let tv3_cq_link4_nz = 0.0031 * cq_link4_wx - cq_link4_iwx - tv3_cq_link5_ny;
+        let tv3_cq_link4_rfx = c_q4 * tv3_cq_link5_rfx + s_q4 * tv3_cq_link4_fz;
+        let tv3_cq_link4_rfy = s_q4 * tv3_cq_link5_rfx - c_q4 * tv3_cq_link4_fz;
+        let tv3_cq_link3_nx = c_q4 * tv3_cq_link4_nx + s_q4 * tv3_cq_link4_nz
+            - 0.4318 * tv3_cq_link4_rfy;
+        let tv3_cq_link3_ny = s_q4 * tv3_cq_link4_nx - c_q4 * tv3_cq_link4_nz
+            + 0.4318 * tv3_cq_link4_rfx;
+        let tv3_cq_link3_rfy = s_q3 * tv3_cq_link4_rfx + c_q3 * tv3_cq_link5_rfy;
+        let tv3_cq_link3_rfz = -tv3_cq_link4_rfy;
+        let tv3_cq_link3_mx = tv3_cq_link3_nx - 0.15005 * tv3_cq_link5_rfy;
+        let tv3_cq_link3_my = tv3_cq_link3_ny - 0.0203 * tv3_cq_link5_rfy;
+        let tv3_cq_link3_mz = tv3_cq_link4_ny + 0.15005 * tv3_cq_link4_rfx
+            + 0.0203 * tv3_cq_link4_rfy;
+        let tv3_cq_link2_nx = c_q3 * tv3_cq_link3_mx - s_q3 * tv3_cq_link3_mz;
+        let tv3_cq_link2_ny = s_q3 * tv3_cq_link3_mx + c_q3 * tv3_cq_link3_mz;
+        let tv3_cq_link2_nz = -tv3_cq_link3_my;
+        let tv3_cq_link2_my = tv3_cq_link2_ny - 0.4318 * tv3_cq_link3_rfz;
+        let tv3_cq_link1_ny = s_q2 * tv3_cq_link2_nx + c_q2 * tv3_cq_link2_my;
+        // tv4_: Newton-Euler tangents along the rate of q5
+        let tv4_cq_link5_dwz = -cq_link5_wx;
+        let tv4_cq_link6_wx = -s_q6;
+        let tv4_cq_link6_wy = -c_q6;
+        let tv4_cq_link6_dwx = c_q6 * cq_link5_wz + q6_d * tv4_cq_link6_wy;
+        let tv4_cq_link6_dwy = -s_q6 * cq_link5_wz - q6_d * tv4_cq_link6_wx;
+        let tv4_cq_link6_fbx = 0.00288 * cq_link6_wz * tv4_cq_link6_wx
+            + 0.00288 * tv4_cq_link6_dwy;
+        let tv4_cq_link6_fby = 0.00288 * cq_link6_wz * tv4_cq_link6_wy
+            - 0.00288 * tv4_cq_link6_dwx;
+        let tv4_cq_link6_fbz = -0.00576 * cq_link6_wx * tv4_cq_link6_wx
+            - 0.00576 * cq_link6_wy * tv4_cq_link6_wy;
+        let tv4_cq_link6_iwx = 0.00015 * tv4_cq_link6_wx;
+        let tv4_cq_link6_iwy = 0.00015 * tv4_cq_link6_wy;
+        let tv4_cq_link6_nx = cq_link6_iwz * tv4_cq_link6_wy + 0.00015 * tv4_cq_link6_dwx
+            - 0.032 * tv4_cq_link6_fby - cq_link6_wz * tv4_cq_link6_iwy;
+        let tv4_cq_link6_ny = 0.00015 * tv4_cq_link6_dwy - cq_link6_iwz * tv4_cq_link6_wx
+            + 0.032 * tv4_cq_link6_fbx + cq_link6_wz * tv4_cq_link6_iwx;
+        let tv4_cq_link6_nz = 4e-5 * tv4_cq_link5_dwz + cq_link6_iwy * tv4_cq_link6_wx
+            - cq_link6_iwx * tv4_cq_link6_wy - cq_link6_wy * tv4_cq_link6_iwx
+            + cq_link6_wx * tv4_cq_link6_iwy;
+        let tv4_cq_link6_rfx = c_q6 * tv4_cq_link6_fbx - s_q6 * tv4_cq_link6_fby;
+        let tv4_cq_link6_rfy = s_q6 * tv4_cq_link6_fbx + c_q6 * tv4_cq_link6_fby;
+        let tv4_cq_link5_nx = c_q6 * tv4_cq_link6_nx - cq_link5_iwz
+            - s_q6 * tv4_cq_link6_ny + 0.0007 * cq_link5_wz;
+        let tv4_cq_link5_ny = s_q6 * tv4_cq_link6_nx + c_q6 * tv4_cq_link6_ny;
+        let tv4_cq_link5_nz = cq_link5_iwx + tv4_cq_link6_nz + 0.0003 * tv4_cq_link5_dwz
             - 0.0004 * cq_link5_wx;
-        let dv4_cq_link5_rfx = c_q5 * dv4_cq_link6_rfx - s_q5 * dv4_cq_link6_fbz;
-        let dv4_cq_link5_rfy = s_q5 * dv4_cq_link6_rfx + c_q5 * dv4_cq_link6_fbz;
-        let dv4_cq_link5_rfz = -dv4_cq_link6_rfy;
-        let dv4_cq_link4_nx = c_q5 * dv4_cq_link5_nx - s_q5 * dv4_cq_link5_nz;
-        let dv4_cq_link4_ny = s_q5 * dv4_cq_link5_nx + c_q5 * dv4_cq_link5_nz;
-        let dv4_cq_link4_nz = -dv4_cq_link5_ny;
-        let dv4_cq_link4_rfx = c_q4 * dv4_cq_link5_rfx + s_q4 * dv4_cq_link5_rfz;
-        let dv4_cq_link4_rfy = s_q4 * dv4_cq_link5_rfx - c_q4 * dv4_cq_link5_rfz;
-        let dv4_cq_link3_nx = c_q4 * dv4_cq_link4_nx + s_q4 * dv4_cq_link4_nz
-            - 0.4318 * dv4_cq_link4_rfy;
-        let dv4_cq_link3_ny = s_q4 * dv4_cq_link4_nx - c_q4 * dv4_cq_link4_nz
-            + 0.4318 * dv4_cq_link4_rfx;
-        let dv4_cq_link3_rfy = s_q3 * dv4_cq_link4_rfx + c_q3 * dv4_cq_link5_rfy;
-        let dv4_cq_link3_rfz = -dv4_cq_link4_rfy;
-        let dv4_cq_link3_mx = dv4_cq_link3_nx - 0.15005 * dv4_cq_link5_rfy;
-        let dv4_cq_link3_my = dv4_cq_link3_ny - 0.0203 * dv4_cq_link5_rfy;
-        let dv4_cq_link3_mz = dv4_cq_link4_ny + 0.15005 * dv4_cq_link4_rfx
-            + 0.0203 * dv4_cq_link4_rfy;
-        let dv4_cq_link2_nx = c_q3 * dv4_cq_link3_mx - s_q3 * dv4_cq_link3_mz;
-        let dv4_cq_link2_ny = s_q3 * dv4_cq_link3_mx + c_q3 * dv4_cq_link3_mz;
-        let dv4_cq_link2_nz = -dv4_cq_link3_my;
-        let dv4_cq_link2_my = dv4_cq_link2_ny - 0.4318 * dv4_cq_link3_rfz;
-        let dv4_cq_link1_ny = s_q2 * dv4_cq_link2_nx + c_q2 * dv4_cq_link2_my;
-        let dv5_cq_link6_dwy = -cq_link6_wx;
-        let dv5_cq_link6_fbx = 0.00288 * cq_link6_wx + 0.00288 * dv5_cq_link6_dwy;
-        let dv5_cq_link6_nx = 0.00019 * cq_link6_wy - cq_link6_iwy;
-        let dv5_cq_link6_ny = cq_link6_iwx + 0.00015 * dv5_cq_link6_dwy
-            + 0.032 * dv5_cq_link6_fbx - 4e-5 * cq_link6_wx;
-        let dv5_cq_link6_rfx = c_q6 * dv5_cq_link6_fbx;
-        let dv5_cq_link6_rfy = s_q6 * dv5_cq_link6_fbx;
-        let dv5_cq_link5_nx = c_q6 * dv5_cq_link6_nx - s_q6 * dv5_cq_link6_ny;
-        let dv5_cq_link5_ny = s_q6 * dv5_cq_link6_nx + c_q6 * dv5_cq_link6_ny;
-        let dv5_cq_link5_rfx = c_q5 * dv5_cq_link6_rfx;
-        let dv5_cq_link5_rfy = s_q5 * dv5_cq_link6_rfx;
-        let dv5_cq_link5_rfz = -dv5_cq_link6_rfy;
-        let dv5_cq_link4_nx = c_q5 * dv5_cq_link5_nx;
-        let dv5_cq_link4_ny = s_q5 * dv5_cq_link5_nx;
-        let dv5_cq_link4_nz = -dv5_cq_link5_ny;
-        let dv5_cq_link4_rfx = c_q4 * dv5_cq_link5_rfx + s_q4 * dv5_cq_link5_rfz;
-        let dv5_cq_link4_rfy = s_q4 * dv5_cq_link5_rfx - c_q4 * dv5_cq_link5_rfz;
-        let dv5_cq_link3_nx = c_q4 * dv5_cq_link4_nx + s_q4 * dv5_cq_link4_nz
-            - 0.4318 * dv5_cq_link4_rfy;
-        let dv5_cq_link3_ny = s_q4 * dv5_cq_link4_nx - c_q4 * dv5_cq_link4_nz
-            + 0.4318 * dv5_cq_link4_rfx;
-        let dv5_cq_link3_rfy = s_q3 * dv5_cq_link4_rfx + c_q3 * dv5_cq_link5_rfy;
-        let dv5_cq_link3_rfz = -dv5_cq_link4_rfy;
-        let dv5_cq_link3_mx = dv5_cq_link3_nx - 0.15005 * dv5_cq_link5_rfy;
-        let dv5_cq_link3_my = dv5_cq_link3_ny - 0.0203 * dv5_cq_link5_rfy;
-        let dv5_cq_link3_mz = dv5_cq_link4_ny + 0.15005 * dv5_cq_link4_rfx
-            + 0.0203 * dv5_cq_link4_rfy;
-        let dv5_cq_link2_nx = c_q3 * dv5_cq_link3_mx - s_q3 * dv5_cq_link3_mz;
-        let dv5_cq_link2_ny = s_q3 * dv5_cq_link3_mx + c_q3 * dv5_cq_link3_mz;
-        let dv5_cq_link2_nz = -dv5_cq_link3_my;
-        let dv5_cq_link2_my = dv5_cq_link2_ny - 0.4318 * dv5_cq_link3_rfz;
-        let dv5_cq_link1_ny = s_q2 * dv5_cq_link2_nx + c_q2 * dv5_cq_link2_my;
+        let tv4_cq_link5_rfx = c_q5 * tv4_cq_link6_rfx - s_q5 * tv4_cq_link6_fbz;
+        let tv4_cq_link5_rfy = s_q5 * tv4_cq_link6_rfx + c_q5 * tv4_cq_link6_fbz;
+        let tv4_cq_link5_rfz = -tv4_cq_link6_rfy;
+        let tv4_cq_link4_nx = c_q5 * tv4_cq_link5_nx - s_q5 * tv4_cq_link5_nz;
+        let tv4_cq_link4_ny = s_q5 * tv4_cq_link5_nx + c_q5 * tv4_cq_link5_nz;
+        let tv4_cq_link4_nz = -tv4_cq_link5_ny;
+        let tv4_cq_link4_rfx = c_q4 * tv4_cq_link5_rfx + s_q4 * tv4_cq_link5_rfz;
+        let tv4_cq_link4_rfy = s_q4 * tv4_cq_link5_rfx - c_q4 * tv4_cq_link5_rfz;
+        let tv4_cq_link3_nx = c_q4 * tv4_cq_link4_nx + s_q4 * tv4_cq_link4_nz
+            - 0.4318 * tv4_cq_link4_rfy;
+        let tv4_cq_link3_ny = s_q4 * tv4_cq_link4_nx - c_q4 * tv4_cq_link4_nz
+            + 0.4318 * tv4_cq_link4_rfx;
+        let tv4_cq_link3_rfy = s_q3 * tv4_cq_link4_rfx + c_q3 * tv4_cq_link5_rfy;
+        let tv4_cq_link3_rfz = -tv4_cq_link4_rfy;
+        let tv4_cq_link3_mx = tv4_cq_link3_nx - 0.15005 * tv4_cq_link5_rfy;
+        let tv4_cq_link3_my = tv4_cq_link3_ny - 0.0203 * tv4_cq_link5_rfy;
+        let tv4_cq_link3_mz = tv4_cq_link4_ny + 0.15005 * tv4_cq_link4_rfx
+            + 0.0203 * tv4_cq_link4_rfy;
+        let tv4_cq_link2_nx = c_q3 * tv4_cq_link3_mx - s_q3 * tv4_cq_link3_mz;
+        let tv4_cq_link2_ny = s_q3 * tv4_cq_link3_mx + c_q3 * tv4_cq_link3_mz;
+        let tv4_cq_link2_nz = -tv4_cq_link3_my;
+        let tv4_cq_link2_my = tv4_cq_link2_ny - 0.4318 * tv4_cq_link3_rfz;
+        let tv4_cq_link1_ny = s_q2 * tv4_cq_link2_nx + c_q2 * tv4_cq_link2_my;
+        // tv5_: Newton-Euler tangents along the rate of q6
+        let tv5_cq_link6_dwy = -cq_link6_wx;
+        let tv5_cq_link6_fbx = 0.00288 * cq_link6_wx + 0.00288 * tv5_cq_link6_dwy;
+        let tv5_cq_link6_nx = 0.00019 * cq_link6_wy - cq_link6_iwy;
+        let tv5_cq_link6_ny = cq_link6_iwx + 0.00015 * tv5_cq_link6_dwy
+            + 0.032 * tv5_cq_link6_fbx - 4e-5 * cq_link6_wx;
+        let tv5_cq_link6_rfx = c_q6 * tv5_cq_link6_fbx;
+        let tv5_cq_link6_rfy = s_q6 * tv5_cq_link6_fbx;
+        let tv5_cq_link5_nx = c_q6 * tv5_cq_link6_nx - s_q6 * tv5_cq_link6_ny;
+        let tv5_cq_link5_ny = s_q6 * tv5_cq_link6_nx + c_q6 * tv5_cq_link6_ny;
+        let tv5_cq_link5_rfx = c_q5 * tv5_cq_link6_rfx;
+        let tv5_cq_link5_rfy = s_q5 * tv5_cq_link6_rfx;
+        let tv5_cq_link5_rfz = -tv5_cq_link6_rfy;
+        let tv5_cq_link4_nx = c_q5 * tv5_cq_link5_nx;
+        let tv5_cq_link4_ny = s_q5 * tv5_cq_link5_nx;
+        let tv5_cq_link4_nz = -tv5_cq_link5_ny;
+        let tv5_cq_link4_rfx = c_q4 * tv5_cq_link5_rfx + s_q4 * tv5_cq_link5_rfz;
+        let tv5_cq_link4_rfy = s_q4 * tv5_cq_link5_rfx - c_q4 * tv5_cq_link5_rfz;
+        let tv5_cq_link3_nx = c_q4 * tv5_cq_link4_nx + s_q4 * tv5_cq_link4_nz
+            - 0.4318 * tv5_cq_link4_rfy;
+        let tv5_cq_link3_ny = s_q4 * tv5_cq_link4_nx - c_q4 * tv5_cq_link4_nz
+            + 0.4318 * tv5_cq_link4_rfx;
+        let tv5_cq_link3_rfy = s_q3 * tv5_cq_link4_rfx + c_q3 * tv5_cq_link5_rfy;
+        let tv5_cq_link3_rfz = -tv5_cq_link4_rfy;
+        let tv5_cq_link3_mx = tv5_cq_link3_nx - 0.15005 * tv5_cq_link5_rfy;
+        let tv5_cq_link3_my = tv5_cq_link3_ny - 0.0203 * tv5_cq_link5_rfy;
+        let tv5_cq_link3_mz = tv5_cq_link4_ny + 0.15005 * tv5_cq_link4_rfx
+            + 0.0203 * tv5_cq_link4_rfy;
+        let tv5_cq_link2_nx = c_q3 * tv5_cq_link3_mx - s_q3 * tv5_cq_link3_mz;
+        let tv5_cq_link2_ny = s_q3 * tv5_cq_link3_mx + c_q3 * tv5_cq_link3_mz;
+        let tv5_cq_link2_nz = -tv5_cq_link3_my;
+        let tv5_cq_link2_my = tv5_cq_link2_ny - 0.4318 * tv5_cq_link3_rfz;
+        let tv5_cq_link1_ny = s_q2 * tv5_cq_link2_nx + c_q2 * tv5_cq_link2_my;
         // ldl_: LDL^T factorisation and solve
-        let ldl_yv0_0 = -dv0_cq_link1_ny - 5.8018217;
-        let ldl_yv0_1 = -ldl_l1_0 * ldl_yv0_0 - 0.4318 * dv0_cq_link2_fy
-            - dv0_cq_link2_nz;
-        let ldl_yv0_2 = dv0_cq_link3_ny - 0.0203 * dv0_cq_link3_fz - ldl_l2_0 * ldl_yv0_0
+        let ldl_yv0_0 = -tv0_cq_link1_ny - 5.8018217;
+        let ldl_yv0_1 = -ldl_l1_0 * ldl_yv0_0 - 0.4318 * tv0_cq_link2_fy
+            - tv0_cq_link2_nz;
+        let ldl_yv0_2 = tv0_cq_link3_ny - 0.0203 * tv0_cq_link3_fz - ldl_l2_0 * ldl_yv0_0
             - ldl_l2_1 * ldl_yv0_1;
-        let ldl_yv0_3 = -dv0_cq_link4_ny - ldl_l3_0 * ldl_yv0_0 - ldl_l3_1 * ldl_yv0_1
+        let ldl_yv0_3 = -tv0_cq_link4_ny - ldl_l3_0 * ldl_yv0_0 - ldl_l3_1 * ldl_yv0_1
             - ldl_l3_2 * ldl_yv0_2;
-        let ldl_yv0_4 = dv0_cq_link5_ny - ldl_l4_0 * ldl_yv0_0 - ldl_l4_1 * ldl_yv0_1
+        let ldl_yv0_4 = tv0_cq_link5_ny - ldl_l4_0 * ldl_yv0_0 - ldl_l4_1 * ldl_yv0_1
             - ldl_l4_2 * ldl_yv0_2 - ldl_l4_3 * ldl_yv0_3;
-        let ldl_yv0_5 = -dv0_cq_link6_nz - ldl_l5_0 * ldl_yv0_0 - ldl_l5_1 * ldl_yv0_1
+        let ldl_yv0_5 = -tv0_cq_link6_nz - ldl_l5_0 * ldl_yv0_0 - ldl_l5_1 * ldl_yv0_1
             - ldl_l5_2 * ldl_yv0_2 - ldl_l5_3 * ldl_yv0_3 - ldl_l5_4 * ldl_yv0_4;
         let ldl_xv0_5 = ldl_r5 * ldl_yv0_5;
         let ldl_xv0_4 = ldl_r4 * ldl_yv0_4 - ldl_l5_4 * ldl_xv0_5;
@@ -13777,16 +13797,16 @@ pub mod f32 {
             - ldl_l5_2 * ldl_xv0_5;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1 - ldl_l2_1 * ldl_xv0_2 - ldl_l3_1 * ldl_xv0_3
             - ldl_l4_1 * ldl_xv0_4 - ldl_l5_1 * ldl_xv0_5;
-        let ldl_yv1_0 = -dv1_cq_link1_ny;
-        let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0 - 0.4318 * dv1_cq_link2_fy
-            - dv1_cq_link2_nz - 9.496869;
-        let ldl_yv1_2 = dv1_cq_link3_ny - 0.0203 * dv1_cq_link3_fz - ldl_l2_0 * ldl_yv1_0
+        let ldl_yv1_0 = -tv1_cq_link1_ny;
+        let ldl_yv1_1 = -ldl_l1_0 * ldl_yv1_0 - 0.4318 * tv1_cq_link2_fy
+            - tv1_cq_link2_nz - 9.496869;
+        let ldl_yv1_2 = tv1_cq_link3_ny - 0.0203 * tv1_cq_link3_fz - ldl_l2_0 * ldl_yv1_0
             - ldl_l2_1 * ldl_yv1_1;
-        let ldl_yv1_3 = -dv1_cq_link4_ny - ldl_l3_0 * ldl_yv1_0 - ldl_l3_1 * ldl_yv1_1
+        let ldl_yv1_3 = -tv1_cq_link4_ny - ldl_l3_0 * ldl_yv1_0 - ldl_l3_1 * ldl_yv1_1
             - ldl_l3_2 * ldl_yv1_2;
-        let ldl_yv1_4 = dv1_cq_link5_ny - ldl_l4_0 * ldl_yv1_0 - ldl_l4_1 * ldl_yv1_1
+        let ldl_yv1_4 = tv1_cq_link5_ny - ldl_l4_0 * ldl_yv1_0 - ldl_l4_1 * ldl_yv1_1
             - ldl_l4_2 * ldl_yv1_2 - ldl_l4_3 * ldl_yv1_3;
-        let ldl_yv1_5 = -dv1_cq_link6_nz - ldl_l5_0 * ldl_yv1_0 - ldl_l5_1 * ldl_yv1_1
+        let ldl_yv1_5 = -tv1_cq_link6_nz - ldl_l5_0 * ldl_yv1_0 - ldl_l5_1 * ldl_yv1_1
             - ldl_l5_2 * ldl_yv1_2 - ldl_l5_3 * ldl_yv1_3 - ldl_l5_4 * ldl_yv1_4;
         let ldl_xv1_5 = ldl_r5 * ldl_yv1_5;
         let ldl_xv1_4 = ldl_r4 * ldl_yv1_4 - ldl_l5_4 * ldl_xv1_5;
@@ -13795,16 +13815,16 @@ pub mod f32 {
             - ldl_l5_2 * ldl_xv1_5;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1 - ldl_l2_1 * ldl_xv1_2 - ldl_l3_1 * ldl_xv1_3
             - ldl_l4_1 * ldl_xv1_4 - ldl_l5_1 * ldl_xv1_5;
-        let ldl_yv2_0 = -dv2_cq_link1_ny;
-        let ldl_yv2_1 = -ldl_l1_0 * ldl_yv2_0 - 0.4318 * dv2_cq_link3_rfy
-            - dv2_cq_link2_nz;
-        let ldl_yv2_2 = dv2_cq_link3_ny - 0.0203 * dv2_cq_link3_fz - ldl_l2_0 * ldl_yv2_0
+        let ldl_yv2_0 = -tv2_cq_link1_ny;
+        let ldl_yv2_1 = -ldl_l1_0 * ldl_yv2_0 - 0.4318 * tv2_cq_link3_rfy
+            - tv2_cq_link2_nz;
+        let ldl_yv2_2 = tv2_cq_link3_ny - 0.0203 * tv2_cq_link3_fz - ldl_l2_0 * ldl_yv2_0
             - ldl_l2_1 * ldl_yv2_1 - 3.980426;
-        let ldl_yv2_3 = -dv2_cq_link4_ny - ldl_l3_0 * ldl_yv2_0 - ldl_l3_1 * ldl_yv2_1
+        let ldl_yv2_3 = -tv2_cq_link4_ny - ldl_l3_0 * ldl_yv2_0 - ldl_l3_1 * ldl_yv2_1
             - ldl_l3_2 * ldl_yv2_2;
-        let ldl_yv2_4 = dv2_cq_link5_ny - ldl_l4_0 * ldl_yv2_0 - ldl_l4_1 * ldl_yv2_1
+        let ldl_yv2_4 = tv2_cq_link5_ny - ldl_l4_0 * ldl_yv2_0 - ldl_l4_1 * ldl_yv2_1
             - ldl_l4_2 * ldl_yv2_2 - ldl_l4_3 * ldl_yv2_3;
-        let ldl_yv2_5 = -dv2_cq_link6_nz - ldl_l5_0 * ldl_yv2_0 - ldl_l5_1 * ldl_yv2_1
+        let ldl_yv2_5 = -tv2_cq_link6_nz - ldl_l5_0 * ldl_yv2_0 - ldl_l5_1 * ldl_yv2_1
             - ldl_l5_2 * ldl_yv2_2 - ldl_l5_3 * ldl_yv2_3 - ldl_l5_4 * ldl_yv2_4;
         let ldl_xv2_5 = ldl_r5 * ldl_yv2_5;
         let ldl_xv2_4 = ldl_r4 * ldl_yv2_4 - ldl_l5_4 * ldl_xv2_5;
@@ -13813,16 +13833,16 @@ pub mod f32 {
             - ldl_l5_2 * ldl_xv2_5;
         let ldl_xv2_1 = ldl_r1 * ldl_yv2_1 - ldl_l2_1 * ldl_xv2_2 - ldl_l3_1 * ldl_xv2_3
             - ldl_l4_1 * ldl_xv2_4 - ldl_l5_1 * ldl_xv2_5;
-        let ldl_yv3_0 = -dv3_cq_link1_ny;
-        let ldl_yv3_1 = -ldl_l1_0 * ldl_yv3_0 - 0.4318 * dv3_cq_link3_rfy
-            - dv3_cq_link2_nz;
-        let ldl_yv3_2 = dv3_cq_link3_ny - 0.0203 * dv3_cq_link5_rfy
+        let ldl_yv3_0 = -tv3_cq_link1_ny;
+        let ldl_yv3_1 = -ldl_l1_0 * ldl_yv3_0 - 0.4318 * tv3_cq_link3_rfy
+            - tv3_cq_link2_nz;
+        let ldl_yv3_2 = tv3_cq_link3_ny - 0.0203 * tv3_cq_link5_rfy
             - ldl_l2_0 * ldl_yv3_0 - ldl_l2_1 * ldl_yv3_1;
         let ldl_yv3_3 = -ldl_l3_0 * ldl_yv3_0 - ldl_l3_1 * ldl_yv3_1
-            - ldl_l3_2 * ldl_yv3_2 - dv3_cq_link4_ny - 0.41164523;
-        let ldl_yv3_4 = dv3_cq_link5_ny - ldl_l4_0 * ldl_yv3_0 - ldl_l4_1 * ldl_yv3_1
+            - ldl_l3_2 * ldl_yv3_2 - tv3_cq_link4_ny - 0.41164523;
+        let ldl_yv3_4 = tv3_cq_link5_ny - ldl_l4_0 * ldl_yv3_0 - ldl_l4_1 * ldl_yv3_1
             - ldl_l4_2 * ldl_yv3_2 - ldl_l4_3 * ldl_yv3_3;
-        let ldl_yv3_5 = -dv3_cq_link6_nz - ldl_l5_0 * ldl_yv3_0 - ldl_l5_1 * ldl_yv3_1
+        let ldl_yv3_5 = -tv3_cq_link6_nz - ldl_l5_0 * ldl_yv3_0 - ldl_l5_1 * ldl_yv3_1
             - ldl_l5_2 * ldl_yv3_2 - ldl_l5_3 * ldl_yv3_3 - ldl_l5_4 * ldl_yv3_4;
         let ldl_xv3_5 = ldl_r5 * ldl_yv3_5;
         let ldl_xv3_4 = ldl_r4 * ldl_yv3_4 - ldl_l5_4 * ldl_xv3_5;
@@ -13831,16 +13851,16 @@ pub mod f32 {
             - ldl_l5_2 * ldl_xv3_5;
         let ldl_xv3_1 = ldl_r1 * ldl_yv3_1 - ldl_l2_1 * ldl_xv3_2 - ldl_l3_1 * ldl_xv3_3
             - ldl_l4_1 * ldl_xv3_4 - ldl_l5_1 * ldl_xv3_5;
-        let ldl_yv4_0 = -dv4_cq_link1_ny;
-        let ldl_yv4_1 = -ldl_l1_0 * ldl_yv4_0 - 0.4318 * dv4_cq_link3_rfy
-            - dv4_cq_link2_nz;
-        let ldl_yv4_2 = dv4_cq_link3_ny - 0.0203 * dv4_cq_link5_rfy
+        let ldl_yv4_0 = -tv4_cq_link1_ny;
+        let ldl_yv4_1 = -ldl_l1_0 * ldl_yv4_0 - 0.4318 * tv4_cq_link3_rfy
+            - tv4_cq_link2_nz;
+        let ldl_yv4_2 = tv4_cq_link3_ny - 0.0203 * tv4_cq_link5_rfy
             - ldl_l2_0 * ldl_yv4_0 - ldl_l2_1 * ldl_yv4_1;
-        let ldl_yv4_3 = -dv4_cq_link4_ny - ldl_l3_0 * ldl_yv4_0 - ldl_l3_1 * ldl_yv4_1
+        let ldl_yv4_3 = -tv4_cq_link4_ny - ldl_l3_0 * ldl_yv4_0 - ldl_l3_1 * ldl_yv4_1
             - ldl_l3_2 * ldl_yv4_2;
-        let ldl_yv4_4 = dv4_cq_link5_ny - ldl_l4_0 * ldl_yv4_0 - ldl_l4_1 * ldl_yv4_1
+        let ldl_yv4_4 = tv4_cq_link5_ny - ldl_l4_0 * ldl_yv4_0 - ldl_l4_1 * ldl_yv4_1
             - ldl_l4_2 * ldl_yv4_2 - ldl_l4_3 * ldl_yv4_3 - 0.42728302;
-        let ldl_yv4_5 = -dv4_cq_link6_nz - ldl_l5_0 * ldl_yv4_0 - ldl_l5_1 * ldl_yv4_1
+        let ldl_yv4_5 = -tv4_cq_link6_nz - ldl_l5_0 * ldl_yv4_0 - ldl_l5_1 * ldl_yv4_1
             - ldl_l5_2 * ldl_yv4_2 - ldl_l5_3 * ldl_yv4_3 - ldl_l5_4 * ldl_yv4_4;
         let ldl_xv4_5 = ldl_r5 * ldl_yv4_5;
         let ldl_xv4_4 = ldl_r4 * ldl_yv4_4 - ldl_l5_4 * ldl_xv4_5;
@@ -13849,14 +13869,14 @@ pub mod f32 {
             - ldl_l5_2 * ldl_xv4_5;
         let ldl_xv4_1 = ldl_r1 * ldl_yv4_1 - ldl_l2_1 * ldl_xv4_2 - ldl_l3_1 * ldl_xv4_3
             - ldl_l4_1 * ldl_xv4_4 - ldl_l5_1 * ldl_xv4_5;
-        let ldl_yv5_0 = -dv5_cq_link1_ny;
-        let ldl_yv5_1 = -ldl_l1_0 * ldl_yv5_0 - 0.4318 * dv5_cq_link3_rfy
-            - dv5_cq_link2_nz;
-        let ldl_yv5_2 = dv5_cq_link3_ny - 0.0203 * dv5_cq_link5_rfy
+        let ldl_yv5_0 = -tv5_cq_link1_ny;
+        let ldl_yv5_1 = -ldl_l1_0 * ldl_yv5_0 - 0.4318 * tv5_cq_link3_rfy
+            - tv5_cq_link2_nz;
+        let ldl_yv5_2 = tv5_cq_link3_ny - 0.0203 * tv5_cq_link5_rfy
             - ldl_l2_0 * ldl_yv5_0 - ldl_l2_1 * ldl_yv5_1;
-        let ldl_yv5_3 = -dv5_cq_link4_ny - ldl_l3_0 * ldl_yv5_0 - ldl_l3_1 * ldl_yv5_1
+        let ldl_yv5_3 = -tv5_cq_link4_ny - ldl_l3_0 * ldl_yv5_0 - ldl_l3_1 * ldl_yv5_1
             - ldl_l3_2 * ldl_yv5_2;
-        let ldl_yv5_4 = dv5_cq_link5_ny - ldl_l4_0 * ldl_yv5_0 - ldl_l4_1 * ldl_yv5_1
+        let ldl_yv5_4 = tv5_cq_link5_ny - ldl_l4_0 * ldl_yv5_0 - ldl_l4_1 * ldl_yv5_1
             - ldl_l4_2 * ldl_yv5_2 - ldl_l4_3 * ldl_yv5_3;
         let ldl_yv5_5 = -ldl_l5_0 * ldl_yv5_0 - ldl_l5_1 * ldl_yv5_1
             - ldl_l5_2 * ldl_yv5_2 - ldl_l5_3 * ldl_yv5_3 - ldl_l5_4 * ldl_yv5_4

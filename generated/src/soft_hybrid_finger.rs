@@ -16,14 +16,14 @@
 /// - `dp_x`, `dp_y`, `dp_z`: the entries of `dp`.
 /// - `lambda_dls`: the entry of `lambda`.
 /// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the base frame, composed link by link.
-/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_w<x|y|z>` and `<frame>_v<x|y|z>` its angular velocity and the velocity of its origin, `_dw*` and `_dv*` their accelerations (gravity enters as an acceleration of the base in passes with `G`), `_n*` and `_f*` the moment (about the origin) and the force its parent exerts on it through its joint.
+/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>` entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes and `_m*` the moment plus `p* x f`.
 /// - `id_`: Newton-Euler pass for `D qdd + C qd + G`.
 /// - `bi_`: Newton-Euler pass for the bias `C qd + G` (`qdd = 0`).
 /// - `cq_`: Newton-Euler pass for `C qd` (`qdd = 0`, no gravity).
 /// - `p_`: Newton-Euler pass for the momentum `D qd` (zero velocity, `qdd = qd`, no gravity).
 /// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
-/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`).
+/// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
 /// - `jv_<r>_<c>`, `lq_<r>_<c>`: the entries of the position Jacobian `J_v` of the frame origin and of the actuator Jacobian `L = dl/dq`.
 /// - `a_<r><c>`: the entries of `J_v J_v^T + lambda^2 I`.
 #[allow(

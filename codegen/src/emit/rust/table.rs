@@ -14,10 +14,12 @@ const DOC_STAGE_TEMP: &str = "common subexpressions of stage `k` of a staged ker
      intermediates stage by stage, each from the inputs and earlier stages, and the outputs last";
 const DOC_TRIG: &str = "`sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of \
      symbols (`c_q2_q3 = cos(q2 + q3)`)";
-const DOC_NE: &str = "Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_w<x|y|z>` and \
-     `<frame>_v<x|y|z>` its angular velocity and the velocity of its origin, `_dw*` and `_dv*` their \
-     accelerations (gravity enters as an acceleration of the base in passes with `G`), `_n*` and `_f*` the moment \
-     (about the origin) and the force its parent exerts on it through its joint";
+const DOC_NE: &str = "Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>` \
+     entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its angular \
+     acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the same in its own \
+     (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and `_iw*` its body's inertial \
+     force and `I w`, `_f*` and `_n*` the force and the moment (about the origin) its parent exerts on it \
+     through its joint, `_rf*` that force in the parent's axes and `_m*` the moment plus `p* x f`";
 const DOC_FK: &str = "`fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in \
      the base frame, composed link by link";
 const DOC_ID: &str = "`id_`: Newton-Euler pass for `D qdd + C qd + G`";
@@ -35,12 +37,17 @@ const DOC_DD: &str = "`dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]`
 const DOC_DT: &str = "`dt_<x>`: time derivative of intermediate `<x>` (along `qd`)";
 const DOC_DDOT: &str = "`ddot<k>_<j>`: the entries of `dD/dt`";
 const DOC_DQ: &str = "`dq<j>_<x>`: derivative along `q[j]` of momentum-pass intermediate `<x>`";
+const DOC_TQ: &str = "`tq<k>_<x>`, `tv<k>_<x>`: derivative of Newton-Euler intermediate `<x>` along `q[k]` \
+     and along `qd[k]` (forward mode)";
+const DOC_FDQDD: &str = "`fd_qdd<i>`: the forward dynamics' `qdd`, at which `d tau / d(q, qd)` is taken";
 const DOC_DPDQ: &str = "`dp<k>_dq<j>`: `d(D qd)[k] / dq[j]`";
 const DOC_SYS: &str = "`d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, \
      the system the `LDL^T` solve works on";
 const DOC_LDL: &str = "`ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, \
      `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and \
-     `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`)";
+     `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name \
+     them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or \
+     `-d tau / dqd`) or `e<k>_` (column `k` of the identity)";
 const DOC_JV: &str = "`jv_<r>_<c>`, `lq_<r>_<c>`: the entries of the position Jacobian `J_v` of the frame \
      origin and of the actuator Jacobian `L = dl/dq`";
 const DOC_A: &str = "`a_<r><c>`: the entries of `J_v J_v^T + lambda^2 I`";
@@ -81,6 +88,18 @@ pub(super) fn name_group(name: &str, coords: &[&str]) -> Option<(&'static str, S
     };
     if let Some(i) = numbered("dd") {
         return Some((DOC_DD, format!("dd{i}_: derivatives along {}", coord(&i))));
+    }
+    if let Some(k) = numbered("tq") {
+        return Some((DOC_TQ, format!("tq{k}_: Newton-Euler tangents along {}", coord(&k))));
+    }
+    if let Some(k) = numbered("tv") {
+        return Some((
+            DOC_TQ,
+            format!("tv{k}_: Newton-Euler tangents along the rate of {}", coord(&k)),
+        ));
+    }
+    if name.strip_prefix("fd_qdd").is_some_and(digits) {
+        return Some((DOC_FDQDD, "fd_qdd: forward dynamics qdd".into()));
     }
     if let Some(j) = numbered("dq") {
         return Some((DOC_DQ, format!("dq{j}_: momentum derivatives along {}", coord(&j))));
@@ -221,9 +240,9 @@ pub fn names_doc(cx: &Ctx, kernels: &[Kernel]) -> Vec<String> {
     }
     out.extend(entries.iter().map(|e| format!("- {e}.")));
     // in the order of the derivations: kinematics, Newton-Euler passes, CRBA, derivatives, solve
-    const ORDER: [&str; 19] = [
+    const ORDER: [&str; 21] = [
         DOC_FK, DOC_NE, DOC_ID, DOC_BI, DOC_CQ, DOC_G, DOC_P, DOC_M, DOC_CR, DOC_DD, DOC_DT, DOC_DDOT, DOC_DQ,
-        DOC_DPDQ, DOC_SYS, DOC_LDL, DOC_JV, DOC_A, DOC_CONF,
+        DOC_DPDQ, DOC_SYS, DOC_LDL, DOC_FDQDD, DOC_TQ, DOC_JV, DOC_A, DOC_CONF,
     ];
     if ne {
         groups.push(DOC_NE);

@@ -47,6 +47,13 @@ impl Wrt {
             Wrt::Qd => "v",
         }
     }
+
+    fn tangent_prefix(self) -> &'static str {
+        match self {
+            Wrt::Q => "tq",
+            Wrt::Qd => "tv",
+        }
+    }
 }
 
 const ID_TANGENTS: &str = "forward-mode tangents of the staged Newton-Euler pass";
@@ -95,7 +102,7 @@ impl DynamicsTerms {
         let mut stages = base.stages.clone();
         let mut values = vec![cx.zero(); n * n];
         for (k, &x) in xs.iter().enumerate() {
-            let t = jvp(cx, &base, &[(x, one)], &format!("d{}{k}_", wrt.tag()));
+            let t = jvp(cx, &base, &[(x, one)], &format!("{}{k}_", wrt.tangent_prefix()));
             stages.extend(t.stages);
             for i in 0..n {
                 values[i * n + k] = t.values[i];
