@@ -503,6 +503,9 @@ pub struct Outputs {
     pub jacobian: Vec<FrameId>,
     /// tau = J^T F for a wrench at each listed frame.
     pub static_force: Vec<FrameId>,
+    /// `jdot_<frame>(q, qd)`, the time derivative of the geometric
+    /// Jacobian, and `jdot_qd_<frame>(q, qd) = Jdot qd`, of each listed frame.
+    pub jacobian_derivative: Vec<FrameId>,
     /// `mass_matrix(q)`.
     pub mass_matrix: bool,
     /// `coriolis_vector(q, qd)` and `coriolis_matrix(q, qd)`.

@@ -87,8 +87,28 @@ pub(crate) fn lower(
     o.fk = frames(cx, "fk", &r.fk, ids);
     o.jacobian = frames(cx, "jacobian", &r.jacobian, ids);
     o.static_force = frames(cx, "static_force", &r.static_force, ids);
+    o.jacobian_derivative = frames(cx, "jacobian_derivative", &r.jacobian_derivative, ids);
+    // `jdot_<qd_x>` would be `jdot_qd_<x>`
+    let listed: Vec<&Name> = r.jacobian_derivative.iter().flatten().collect();
+    for n in &listed {
+        let name = n.get_ref().as_str();
+        if let Some(other) = listed.iter().find(|m| m.get_ref().as_str() == format!("qd_{name}")) {
+            cx.push(
+                Diag::new(format!(
+                    "frames `{name}` and `qd_{name}` in `jacobian_derivative` would both give a kernel `jdot_qd_{name}`"
+                ))
+                .at(other.span(), "its `jdot_` kernel is the other's `jdot_qd_`")
+                .also(n.span(), "listed here")
+                .help(format!("rename frame `qd_{name}`")),
+            );
+        }
+    }
     if dofs == Some(0) {
-        for (key, list) in [("jacobian", &r.jacobian), ("static_force", &r.static_force)] {
+        for (key, list) in [
+            ("jacobian", &r.jacobian),
+            ("static_force", &r.static_force),
+            ("jacobian_derivative", &r.jacobian_derivative),
+        ] {
             if let Some(first) = list.as_ref().and_then(|l| l.first()) {
                 cx.push(no_dofs(key, first.span()));
             }

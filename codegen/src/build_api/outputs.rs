@@ -55,6 +55,7 @@ pub struct OutputSet {
     pub(super) fk: Vec<String>,
     pub(super) jacobian: Vec<String>,
     pub(super) static_force: Vec<String>,
+    pub(super) jacobian_derivative: Vec<String>,
     pub(super) dynamics: Vec<Dynamics>,
 }
 
@@ -82,6 +83,12 @@ impl OutputSet {
         self
     }
 
+    /// Add Jacobian time derivatives `jdot_<frame>` and `jdot_qd_<frame>`.
+    pub fn jacobian_derivative(mut self, frames: &[&str]) -> Self {
+        self.jacobian_derivative.extend(frames.iter().map(|s| s.to_string()));
+        self
+    }
+
     /// Add dynamics outputs.
     pub fn dynamics(mut self, which: &[Dynamics]) -> Self {
         self.dynamics.extend_from_slice(which);
@@ -92,6 +99,10 @@ impl OutputSet {
 
     /// Whether nothing is selected.
     pub fn is_empty(&self) -> bool {
-        self.fk.is_empty() && self.jacobian.is_empty() && self.static_force.is_empty() && self.dynamics.is_empty()
+        self.fk.is_empty()
+            && self.jacobian.is_empty()
+            && self.static_force.is_empty()
+            && self.jacobian_derivative.is_empty()
+            && self.dynamics.is_empty()
     }
 }

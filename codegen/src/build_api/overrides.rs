@@ -86,6 +86,11 @@ pub(super) fn apply(cfg: &Config, model: &mut Model, path: &Path) -> Result<Vec<
         lookup(&o.value.fk, "fk", &mut outputs.fk);
         lookup(&o.value.jacobian, "jacobian", &mut outputs.jacobian);
         lookup(&o.value.static_force, "static_force", &mut outputs.static_force);
+        lookup(
+            &o.value.jacobian_derivative,
+            "jacobian_derivative",
+            &mut outputs.jacobian_derivative,
+        );
         for d in &o.value.dynamics {
             match d {
                 Dynamics::MassMatrix => outputs.mass_matrix = true,
@@ -135,6 +140,7 @@ fn describe(o: &OutputSet) -> String {
         ("fk", &o.fk),
         ("jacobian", &o.jacobian),
         ("static_force", &o.static_force),
+        ("jacobian_derivative", &o.jacobian_derivative),
     ] {
         if !list.is_empty() {
             parts.push(format!("{key} [{}]", list.join(", ")));

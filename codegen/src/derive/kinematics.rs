@@ -1,7 +1,8 @@
 //! Kinematics kernels of the frames listed in `[outputs]`: forward
 //! kinematics `fk_<frame>`, geometric Jacobians `jacobian_<frame>` and
 //! static force maps `static_force_<frame>`, each in the cheaper of the
-//! expanded and the link-by-link form.
+//! expanded and the link-by-link form; and the Jacobians' time derivatives
+//! `jdot_<frame>`, `jdot_qd_<frame>`.
 
 use super::ArgSet;
 use crate::kernel::choice::Report;
@@ -32,6 +33,104 @@ pub(crate) fn kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgS
         for &f in frames {
             out.push(frame_kernel(cx, low, kin, set, kind, f));
         }
+    }
+    for &f in &outs.jacobian_derivative {
+        jacobian_rate_kernels(cx, low, kin, set, f, out);
+    }
+}
+
+/// `jdot_<frame>(q, qd)` (`dJ/dt = sum_k dJ/dq_k qd_k`, 6 x n) and
+/// `jdot_qd_<frame>(q, qd)` (`dJ/dt qd`, the velocity-product part of the
+/// frame's acceleration: `[a; dw] = J qdd + Jdot qd`), each the cheaper of
+/// forward-mode tangents of the link-by-link Jacobian along `qd` and the
+/// derivatives of the expanded one.
+fn jacobian_rate_kernels(
+    cx: &mut Ctx,
+    low: &Lowering,
+    kin: &Kinematics,
+    set: &ArgSet,
+    f: FrameId,
+    out: &mut Vec<Kernel>,
+) {
+    let n = low.n();
+    let fname = &low.model.frames[f.0].name;
+    let id = ident(fname);
+    let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
+    let staged = staged_kin::geometric_jacobian(cx, low, kin, n, f.0);
+    let seeds: Vec<(SymId, Id)> = (0..n).map(|i| (low.q[i], qd[i])).collect();
+    let t = crate::kernel::jvp(cx, &staged, &seeds, "dt_");
+    let mut stages = staged.stages.clone();
+    stages.extend(t.stages);
+    let jdot_staged = Staged {
+        stages,
+        values: t.values,
+    };
+    let j = kin.geometric_jacobian(cx, n, f);
+    let jdot_plain: Vec<Id> = j
+        .iter()
+        .flatten()
+        .map(|&e| {
+            let terms: Vec<Id> = (0..n)
+                .map(|k| {
+                    let d = cx.diff(e, low.q[k]);
+                    cx.mul(d, qd[k])
+                })
+                .collect();
+            cx.sum(&terms)
+        })
+        .collect();
+    let times_qd = |cx: &mut Ctx, m: &[Id]| -> Vec<Id> {
+        (0..6)
+            .map(|r| {
+                let terms: Vec<Id> = (0..n).map(|c| cx.mul(m[r * n + c], qd[c])).collect();
+                cx.sum(&terms)
+            })
+            .collect()
+    };
+    let jdqd_staged = Staged {
+        stages: jdot_staged.stages.clone(),
+        values: times_qd(cx, &jdot_staged.values),
+    };
+    let jdqd_plain = times_qd(cx, &jdot_plain);
+    let names = (
+        "forward-mode tangents of the link-by-link Jacobian",
+        "the derivatives of the expanded Jacobian",
+    );
+    let rows = "rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6 angular, base-frame coordinates";
+    for (name, summary, what, shape, label, staged, plain) in [
+        (
+            format!("jdot_{id}"),
+            format!("Time derivative `dJ/dt = sum_k dJ/dq_k qd_k` of frame `{fname}`'s geometric Jacobian."),
+            format!("Returns `Jdot` (6 x {n}, row-major; {rows}); column `k` belongs to `q[k]`."),
+            Shape::Matrix(6, n),
+            format!("Jdot_{id}"),
+            jdot_staged,
+            jdot_plain,
+        ),
+        (
+            format!("jdot_qd_{id}"),
+            format!("`Jdot qd` of frame `{fname}`: the part of its acceleration `[a; dw] = J qdd + Jdot qd` that joint accelerations do not give."),
+            "Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular acceleration in rad/s^2, base-frame coordinates).".to_string(),
+            Shape::Vector(6),
+            format!("Jdqd_{id}"),
+            jdqd_staged,
+            jdqd_plain,
+        ),
+    ] {
+        let c = Choice::cheaper(cx, staged, Staged::plain(plain)).named(names.0, names.1);
+        let report = c.report("Computed");
+        let Staged { stages, values } = c.value;
+        out.push(Kernel {
+            name,
+            summary,
+            doc: vec![what, report.to_string(), set.q_doc()],
+            args: set.with_params(vec![set.q.clone(), set.qd.clone()]),
+            shape,
+            label,
+            stages,
+            exprs: values,
+            forms: vec![report],
+        });
     }
 }
 

@@ -180,6 +180,18 @@ pub fn derive_with<'m>(
             kernels.push(k);
         }
     }
+    let mut seen = std::collections::BTreeSet::new();
+    for k in &kernels {
+        if !seen.insert(k.name.as_str()) {
+            return Err(DeriveError::Invalid(Invalid::NameClash {
+                name: k.name.clone(),
+                message: format!(
+                    "two kernels would be named `{}` (frame kernels are `<kind>_<frame>`); rename one of the frames",
+                    k.name
+                ),
+            }));
+        }
+    }
     let owners = owners(&cx, &low)?;
     validate(&cx, &kernels, &owners)?;
     Ok(Derived { cx, low, kernels })
