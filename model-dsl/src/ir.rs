@@ -530,6 +530,9 @@ pub struct Outputs {
     pub mass_matrix_inverse: bool,
     /// `mass_matrix_dot(q, qd)`: the time derivative of `D` along `qd`.
     pub mass_matrix_derivative: bool,
+    /// `regressor(q, qd, qdd)` (`tau = Y pi`), `standard_parameters()`,
+    /// `base_regressor(q, qd, qdd)` and `base_parameters(pi)`.
+    pub regressor: bool,
 }
 
 impl Outputs {
@@ -546,5 +549,6 @@ impl Outputs {
             || self.forward_dynamics_derivatives
             || self.mass_matrix_inverse
             || self.mass_matrix_derivative
+            || self.regressor
     }
 }

@@ -132,6 +132,22 @@ fn gravity(cx: &mut Ctx, m: &RawModel) -> [Expr; 3] {
 }
 
 /// Whether any inertia or soft-segment mass is written in the file.
+/// Whether any chain row or frame is a soft segment.
+fn soft_written(raw: &RawFile) -> bool {
+    let rows = raw.chain.iter().flatten().any(|c| match c.get_ref() {
+        Checked::Ok(c) => c
+            .rows
+            .iter()
+            .any(|r| matches!(r.get_ref(), Checked::Ok(r) if r.soft.is_some())),
+        Checked::Err(_) => false,
+    });
+    rows || raw
+        .frame
+        .iter()
+        .flatten()
+        .any(|f| matches!(f.get_ref(), Checked::Ok(f) if f.soft.is_some()))
+}
+
 fn mass_written(raw: &RawFile) -> bool {
     let rows = raw.chain.iter().flatten().flat_map(|c| match c.get_ref() {
         Checked::Ok(c) => c.rows.iter().collect::<Vec<_>>(),
@@ -282,7 +298,15 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
         Checked::Ok(r) => Some(r),
         Checked::Err(_) => None,
     });
-    let outputs = crate::outputs::lower(&mut cx, outs, &ids, mass_written(raw), elastic_written(raw), dofs);
+    let outputs = crate::outputs::lower(
+        &mut cx,
+        outs,
+        &ids,
+        mass_written(raw),
+        elastic_written(raw),
+        soft_written(raw),
+        dofs,
+    );
     if !cx.diags.is_empty() {
         return Err(cx.diags);
     }

@@ -17,13 +17,15 @@ pub(crate) const DYNAMICS: &[&str] = &[
     "energy",
 ];
 
-/// Derivative outputs: asked for by name in `dynamics` (not part of `"all"`:
-/// each is about `n` times the size of the kernel it differentiates).
+/// Outputs asked for by name in `dynamics`, not part of `"all"`: the
+/// derivatives (each about `n` times the size of the kernel it
+/// differentiates) and the identification regressor.
 pub(crate) const DERIVATIVES: &[&str] = &[
     "inverse_dynamics_derivatives",
     "forward_dynamics_derivatives",
     "mass_matrix_inverse",
     "mass_matrix_derivative",
+    "regressor",
 ];
 
 fn known(name: &str) -> bool {
@@ -80,6 +82,7 @@ pub(crate) fn lower(
     ids: &HashMap<String, Option<FrameId>>,
     mass_written: bool,
     elastic_written: bool,
+    soft_written: bool,
     dofs: Option<usize>,
 ) -> Outputs {
     let mut o = Outputs::default();
@@ -173,8 +176,17 @@ pub(crate) fn lower(
             "forward_dynamics_derivatives" => o.forward_dynamics_derivatives = true,
             "mass_matrix_inverse" => o.mass_matrix_inverse = true,
             "mass_matrix_derivative" => o.mass_matrix_derivative = true,
+            "regressor" => o.regressor = true,
             _ => o.energy = true,
         }
+    }
+    if o.regressor && soft_written {
+        cx.push(
+            Diag::new("`regressor` covers rigid bodies and joint drives, but this model has soft segments")
+                .at(dy.span(), "requested here")
+                .note("a soft segment's lumped masses move within it and its elastic forces are not inertial parameters, so `tau = Y pi` would not hold")
+                .help("remove `regressor` from `dynamics`"),
+        );
     }
     let needs_mass: Vec<&str> = chosen
         .iter()

@@ -104,6 +104,7 @@ pub(super) fn apply(cfg: &Config, model: &mut Model, path: &Path) -> Result<Vec<
                 Dynamics::ForwardDynamicsDerivatives => outputs.forward_dynamics_derivatives = true,
                 Dynamics::MassMatrixInverse => outputs.mass_matrix_inverse = true,
                 Dynamics::MassMatrixDerivative => outputs.mass_matrix_derivative = true,
+                Dynamics::Regressor => outputs.regressor = true,
             }
         }
         if !o.value.dynamics.is_empty() && !has_mass(model) {

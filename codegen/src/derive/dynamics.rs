@@ -218,5 +218,6 @@ pub(crate) fn kernels(
         });
         budget.check(cx, "potential_energy")?;
     }
-    super::derivatives::kernels(cx, low, &dy, set, budget, progress, out)
+    super::derivatives::kernels(cx, low, &dy, set, budget, progress, out)?;
+    super::identification::kernels(cx, low, kin, &extra, &dy, set, budget, progress, out)
 }

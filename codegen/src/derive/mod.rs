@@ -9,6 +9,7 @@
 //! | [`kinematics`] | `fk_<frame>`, `jacobian_<frame>`, `static_force_<frame>` |
 //! | [`dynamics`] | mass matrix, Coriolis vector and matrix, Christoffel symbols, gravity, inverse and forward dynamics, energies |
 //! | [`derivatives`] | `d tau / dq`, `d tau / dqd`, `d qdd / dq`, `d qdd / dqd`, `D^-1`, `dD/dt` |
+//! | [`identification`] | `regressor`, `standard_parameters`, `base_regressor`, `base_parameters` |
 //! | [`soft`] | backbone shapes, cable lengths and Jacobians, cable steps and inverse maps, pressure equilibria and forces, tube curvatures |
 //!
 //! Every kernel is validated ([`crate::kernel::validate`]) before it is
@@ -16,6 +17,7 @@
 
 pub(crate) mod derivatives;
 pub(crate) mod dynamics;
+pub(crate) mod identification;
 pub(crate) mod kinematics;
 pub(crate) mod soft;
 

@@ -23,6 +23,26 @@ impl Staged {
         Staged { stages: vec![], values }
     }
 
+    /// The same values without the bindings nothing uses (a base pass
+    /// whose tangents alone are kept, say).
+    pub(crate) fn pruned(&self, cx: &Ctx) -> Staged {
+        let mut live: std::collections::HashSet<SymId> = cx.free_symbols(&self.values).into_iter().collect();
+        let mut stages: Vec<Stage> = Vec::with_capacity(self.stages.len());
+        for st in self.stages.iter().rev() {
+            let bindings: Vec<(SymId, Id)> = st.bindings.iter().filter(|b| live.contains(&b.0)).copied().collect();
+            let ids: Vec<Id> = bindings.iter().map(|b| b.1).collect();
+            live.extend(cx.free_symbols(&ids));
+            if !bindings.is_empty() {
+                stages.push(Stage { bindings });
+            }
+        }
+        stages.reverse();
+        Staged {
+            stages,
+            values: self.values.clone(),
+        }
+    }
+
     /// Operations after CSE, all stages included (bindings nothing uses are
     /// not counted: they are not emitted).
     pub(crate) fn op_count(&self, cx: &Ctx) -> OpCount {

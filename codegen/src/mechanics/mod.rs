@@ -15,6 +15,7 @@
 //! | [`lagrange`] | the Lagrangian terms: `D`, `V`, `G`, Christoffel symbols, `C` forms, `T` |
 //! | [`tree`] | the tree the dynamics passes run over, joint motion columns, spatial vectors |
 //! | [`rnea`] | symbolic recursive Newton-Euler passes (3-vector form) |
+//! | [`regressor`] | identification: `tau = Y pi`, base parameters by column-pivoted QR |
 //! | [`crba`] | the symbolic composite-rigid-body algorithm |
 //! | [`ldlt`] | the unrolled `L D L^T` solve of forward dynamics |
 //! | [`dynamics`] | every dynamics quantity in both forms, the cheaper chosen |
@@ -35,6 +36,7 @@ pub(crate) mod ldlt;
 pub(crate) mod limits;
 pub(crate) mod linalg;
 pub(crate) mod lower;
+pub(crate) mod regressor;
 pub(crate) mod rnea;
 pub(crate) mod soft_actuation;
 pub(crate) mod soft_dynamics;

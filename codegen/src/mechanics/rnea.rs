@@ -39,7 +39,7 @@
 //! their frame (soft segments' lumped masses) ride on virtual frames; see
 //! [`Tree`].
 
-use super::linalg::{self, Pose, Vec3};
+use super::linalg::{self, Mat3, Pose, Vec3};
 use super::lower::Lowering;
 use super::tree::{columns, Binder, Column, Tree};
 use crate::kernel::Staged;
@@ -88,6 +88,53 @@ pub(crate) fn inverse_dynamics(
     with_gravity: bool,
     prefix: &str,
 ) -> Staged {
+    pass(cx, low, tree, None, qd, qdd, with_gravity, prefix)
+}
+
+/// A body's inertial parameters in the form `tau` is linear in: mass `m`,
+/// first moment `h = m c` and inertia `I_o` about the frame origin, in the
+/// frame's axes.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct OriginInertia {
+    pub m: Id,
+    pub h: Vec3,
+    pub io: Mat3,
+}
+
+/// [`inverse_dynamics`] with the bodies of the frames given by `bodies`
+/// (one entry per frame of `tree`, `None` for a massless one) in origin
+/// form: `F = m a + dw x h + w x (w x h)`, `n = I_o dw + w x (I_o w) + h x a`
+/// (the Newton-Euler equations about the frame origin, linear in
+/// `(m, h, I_o)`).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn inverse_dynamics_linear(
+    cx: &mut Ctx,
+    low: &Lowering,
+    tree: &Tree,
+    bodies: &[Option<OriginInertia>],
+    qd: &[Id],
+    qdd: &[Id],
+    with_gravity: bool,
+    prefix: &str,
+) -> Staged {
+    pass(cx, low, tree, Some(bodies), qd, qdd, with_gravity, prefix)
+}
+
+#[allow(clippy::too_many_arguments)]
+fn pass(
+    cx: &mut Ctx,
+    low: &Lowering,
+    tree: &Tree,
+    origin: Option<&[Option<OriginInertia>]>,
+    qd: &[Id],
+    qdd: &[Id],
+    with_gravity: bool,
+    prefix: &str,
+) -> Staged {
+    let has_body = |f: usize| match origin {
+        Some(b) => b[f].is_some(),
+        None => tree.body[f].is_some(),
+    };
     let mut bx = Binder {
         prefix: prefix.to_string(),
         stages: Vec::new(),
@@ -105,7 +152,7 @@ pub(crate) fn inverse_dynamics(
     };
     let mut loaded = vec![false; nf];
     for f in (0..nf).rev() {
-        if tree.body[f].is_some() {
+        if has_body(f) {
             loaded[f] = true;
         }
         if loaded[f] {
@@ -222,7 +269,24 @@ pub(crate) fn inverse_dynamics(
         if !loaded[f] {
             continue;
         }
-        if let Some(body) = &tree.body[f] {
+        if let Some(Some(b)) = origin.map(|o| o[f]) {
+            let wh = linalg::cross(cx, &w[f], &b.h);
+            let dwh = linalg::cross(cx, &dw[f], &b.h);
+            let wwh = linalg::cross(cx, &w[f], &wh);
+            let ma = linalg::scale3(cx, b.m, &acc[f]);
+            let fb = linalg::add3(cx, &ma, &dwh);
+            let fb = linalg::add3(cx, &fb, &wwh);
+            let idw = linalg::mat_vec(cx, &b.io, &dw[f]);
+            let iw = linalg::mat_vec(cx, &b.io, &w[f]);
+            let iw = bind3(&mut bx, cx, &names[f], "iw", &iw);
+            bx.close_stage();
+            let gyro = linalg::cross(cx, &w[f], &iw);
+            let ha = linalg::cross(cx, &b.h, &acc[f]);
+            let nb = linalg::add3(cx, &idw, &gyro);
+            let nb = linalg::add3(cx, &nb, &ha);
+            force[f] = linalg::add3(cx, &force[f], &fb);
+            moment[f] = linalg::add3(cx, &moment[f], &nb);
+        } else if let (None, Some(body)) = (origin, &tree.body[f]) {
             let ca = point_acc(cx, &w[f], &dw[f], &body.com);
             let ac = linalg::add3(cx, &acc[f], &ca);
             let fb = linalg::scale3(cx, body.mass, &ac);
