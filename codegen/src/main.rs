@@ -107,6 +107,12 @@ enum Cmd {
         /// Model files or folders (default: models/).
         inputs: Vec<PathBuf>,
     },
+    /// Print the model file (TOML) of a URDF robot: `modelc import robot.urdf > robot.toml`.
+    ///
+    /// Every link becomes a frame, every moving joint a joint, with a comment
+    /// saying where each value came from; `check` accepts the result. Errors
+    /// name the URDF's line and column (exit 1).
+    Import { urdf: PathBuf },
     /// Print the equation listing of a model.
     Equations { model: PathBuf },
     /// Print operation counts (before and after CSE) and generation time per output.
@@ -433,6 +439,20 @@ fn main() -> ExitCode {
                 fail(&errs)
             }
         }
+        Cmd::Import { urdf } => match model_dsl::read_model_file(&urdf) {
+            Ok(text) if urdf.extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf")) => {
+                print!("{text}");
+                ExitCode::SUCCESS
+            }
+            Ok(_) => {
+                eprintln!(
+                    "error: `{}` is not a URDF file (`*.urdf`)\n  = help: `modelc import robot.urdf > robot.toml`",
+                    urdf.display()
+                );
+                ExitCode::from(64)
+            }
+            Err(e) => fail(&[GenError::Model(e)]),
+        },
         Cmd::Equations { model } => match generate::load(&model) {
             Ok((m, src)) => match generate::generate_loaded(&m, &model, &src, &opts) {
                 Ok(o) => {

@@ -12,11 +12,13 @@
 //! - `params`, `joints`, `frames`, `inertia`, `soft`, `outputs`: validation
 //!   and lowering of each part of the file; `lower` runs them in order.
 //! - `diag`: diagnostics, rendered with codespan-reporting.
+//! - `urdf`: URDF input ([`import_str`], `.urdf` paths, the `urdf` key).
 //!
 //! Entry points: [`load_file`], [`load_bytes`], [`load_str`], and
-//! [`read_model_file`] for loaders that read files themselves.
+//! [`read_model_file`] for loaders that read files themselves;
+//! [`import_str`] and [`model_dependencies`] for URDF input.
 //!
-//! May depend on: serde, toml, thiserror, codespan-reporting. Must not
+//! May depend on: serde, toml, thiserror, codespan-reporting, roxmltree. Must not
 //! depend on `codegen` (data flows one way: model-dsl -> sym -> mechanics -> emit).
 
 pub mod ir;
@@ -37,9 +39,11 @@ mod schema;
 mod soft;
 mod unit_parse;
 mod units;
+mod urdf;
 
 pub use diag::{Diagnostic, Diagnostics};
 pub use ir::*;
+pub use urdf::import_str;
 
 use std::path::Path;
 
@@ -54,6 +58,9 @@ const MAX_FILE_BYTES: u64 = 64 << 20;
 /// diagnostics index the file's bytes.
 pub fn load_file(path: &Path) -> Result<Model, Diagnostics> {
     let name = path.display().to_string();
+    if is_urdf(path) {
+        return load_str(&name, &read_model_file(path)?);
+    }
     let bytes = read_bytes(path)?;
     load_bytes(&name, &bytes)
 }
@@ -64,7 +71,54 @@ pub fn load_file(path: &Path) -> Result<Model, Diagnostics> {
 /// read), at most 64 MiB, and valid UTF-8 (else a diagnostic at the first
 /// invalid byte); a leading byte-order mark is removed, so offsets and
 /// columns in later diagnostics are those an editor shows.
+///
+/// A path ending in `.urdf` is a URDF file: its text is the model file
+/// [`import_str`] writes for it (URDF errors are diagnostics in the URDF).
 pub fn read_model_file(path: &Path) -> Result<String, Diagnostics> {
+    let name = path.display().to_string();
+    if is_urdf(path) {
+        return import_str(&name, &read_text(path)?);
+    }
+    read_text(path)
+}
+
+/// Whether a path names a URDF file (`*.urdf`, any case).
+fn is_urdf(path: &Path) -> bool {
+    path.extension().is_some_and(|e| e.eq_ignore_ascii_case("urdf"))
+}
+
+/// The files a model file reads besides itself, for build scripts'
+/// `cargo:rerun-if-changed`: the URDF named by its `urdf` key (resolved
+/// against the model file's folder), if it has one. A file that cannot be
+/// read or parsed has none (loading it reports the error).
+pub fn model_dependencies(path: &Path) -> Vec<std::path::PathBuf> {
+    if is_urdf(path) {
+        return Vec::new();
+    }
+    let Ok(text) = std::fs::read_to_string(path) else {
+        return Vec::new();
+    };
+    let Ok(table) = text.parse::<toml::Table>() else {
+        return Vec::new();
+    };
+    match table.get("urdf").and_then(|v| v.as_str()) {
+        Some(u) => vec![urdf_path(&path.display().to_string(), u)],
+        None => Vec::new(),
+    }
+}
+
+/// The URDF named by a model file's `urdf` key: relative to the folder of
+/// the model file (as named to the loader).
+fn urdf_path(model_file: &str, urdf: &str) -> std::path::PathBuf {
+    let u = Path::new(urdf);
+    match Path::new(model_file).parent() {
+        Some(dir) if u.is_relative() => dir.join(u),
+        _ => u.to_path_buf(),
+    }
+}
+
+/// A UTF-8 text file without its byte-order mark.
+fn read_text(path: &Path) -> Result<String, Diagnostics> {
     let name = path.display().to_string();
     let bytes = read_bytes(path)?;
     match String::from_utf8(bytes) {
@@ -231,10 +285,43 @@ fn load_text(file_name: &str, src: &str) -> Result<Model, Diagnostics> {
         Ok(r) => r,
         Err(e) => return Err(diag::render(file_name, src, vec![schema::toml_error(&e, src)])),
     };
+    if let Some(u) = &raw.urdf {
+        return load_with_urdf(file_name, src, u);
+    }
     let mut errors = Vec::new();
     schema::collect(&raw, src, &mut errors);
     if !errors.is_empty() {
         return Err(diag::render(file_name, src, errors));
     }
     lower::lower(file_name, src, &raw).map_err(|d| diag::render(file_name, src, d))
+}
+
+/// A model file with `urdf = "robot.urdf"`: the file's text followed by
+/// the URDF's frames and joints as [`import_str`] writes them, loaded as
+/// one model file. Errors in the URDF are diagnostics in the URDF.
+fn load_with_urdf(file_name: &str, src: &str, u: &raw::Spanned<String>) -> Result<Model, Diagnostics> {
+    let path = urdf_path(file_name, u.get_ref());
+    let shown = path.display().to_string();
+    let text = match read_text(&path) {
+        Ok(t) => t,
+        Err(e) => {
+            let d = diag::Diag::new(format!("cannot read the URDF file `{shown}`"))
+                .at(u.span(), "named here")
+                .note(e.rendered.lines().next().unwrap_or("").to_string())
+                .help("the path is relative to the folder of this model file");
+            return Err(diag::render(file_name, src, vec![d]));
+        }
+    };
+    let body = urdf::body_str(&shown, &text)?;
+    let combined = format!("{src}\n\n# ---- from the URDF file `{shown}` ----\n{body}");
+    let raw: raw::RawFile = match toml::from_str(&combined) {
+        Ok(r) => r,
+        Err(e) => return Err(diag::render(file_name, &combined, vec![schema::toml_error(&e, &combined)])),
+    };
+    let mut errors = Vec::new();
+    schema::collect(&raw, &combined, &mut errors);
+    if !errors.is_empty() {
+        return Err(diag::render(file_name, &combined, errors));
+    }
+    lower::lower(file_name, &combined, &raw).map_err(|d| diag::render(file_name, &combined, d))
 }

@@ -192,6 +192,8 @@ pub(crate) type Name = Spanned<String>;
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawFile {
+    /// `urdf = "robot.urdf"`: the URDF whose links and joints the model adds.
+    pub urdf: Option<Spanned<String>>,
     pub model: Option<Spanned<Checked<RawModel>>>,
     pub params: Option<Entries<Spanned<Checked<Short<RawParam>>>>>,
     pub joints: Option<Entries<Spanned<Checked<Short<RawJoint>>>>>,

@@ -28,9 +28,12 @@
 //!   and/or `pub mod f32` with the kernels. The file has no inner attributes
 //!   (`#![...]`), so `include!` accepts it inside any module;
 //! - a `cargo:rerun-if-changed=<path>` line for every model file read (and
-//!   every folder given, so that new model files are noticed); the model
-//!   format has no include mechanism, so the model file is everything a
-//!   model reads;
+//!   every folder given, so that new model files are noticed), and for the
+//!   URDF file a model file names with `urdf = "robot.urdf"`: the only
+//!   other file a model reads. A URDF path (`*.urdf`) is accepted like a
+//!   model file: it is read as the model `modelc import` writes for it
+//!   (FK and Jacobians of its leaf links, all dynamics; [`Config::outputs`]
+//!   chooses others);
 //! - files are written only when their content changed, so an unchanged
 //!   model does not recompile the crate that includes it;
 //! - on a bad model, an [`Error`] whose `Display` (and `Debug`) is exactly the
@@ -279,6 +282,12 @@ impl Config {
             // the model files of folders given (the folders themselves are already listed)
             for f in files.iter().filter(|f| !models.contains(f)) {
                 println!("cargo:rerun-if-changed={}", f.display());
+            }
+            // the URDF files that model files name with `urdf = "..."`
+            for f in &files {
+                for d in model_dsl::model_dependencies(f) {
+                    println!("cargo:rerun-if-changed={}", d.display());
+                }
             }
         }
         if let Some(m) = &self.module_name {

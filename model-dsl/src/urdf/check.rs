@@ -1,0 +1,341 @@
+//! The consistency of a URDF robot: unique names, joints that name
+//! existing links, one parent per link, no closed loops, one root, mimic
+//! joints that follow an existing joint of the same kind, names usable in
+//! the model format, and inertias that are physically valid.
+
+use super::read::{Joint, Kind, Robot};
+use crate::diag::Diag;
+use crate::inertia::sym_eigenvalues;
+use crate::names;
+use std::collections::HashMap;
+
+/// The checked tree: the root link and, per link, its children's joints.
+pub(crate) struct Tree {
+    /// Index of the root link.
+    pub root: usize,
+    /// Link index -> indices of the joints whose parent it is (file order).
+    pub children: Vec<Vec<usize>>,
+    /// Link name -> index.
+    pub link_index: HashMap<String, usize>,
+}
+
+fn duplicates<'a>(what: &str, items: impl Iterator<Item = &'a super::read::Named>, errors: &mut Vec<Diag>) {
+    let mut seen: HashMap<&str, &super::read::Named> = HashMap::new();
+    for n in items {
+        if let Some(first) = seen.get(n.text.as_str()) {
+            errors.push(
+                Diag::new(format!("two {what}s are called `{}`", n.text))
+                    .at(n.span.clone(), "the second")
+                    .also(first.span.clone(), "the first")
+                    .help(format!("give every {what} a unique name")),
+            );
+        } else {
+            seen.insert(&n.text, n);
+        }
+    }
+}
+
+/// Check everything; `None` when an error was found.
+pub(crate) fn tree(robot: &Robot, errors: &mut Vec<Diag>) -> Option<Tree> {
+    let before = errors.len();
+    duplicates("link", robot.links.iter().map(|l| &l.name), errors);
+    duplicates("joint", robot.joints.iter().map(|j| &j.name), errors);
+    if let Some(p) = names::module_name_problem(&names::module_name(&robot.name.text)) {
+        errors.push(
+            Diag::new(format!("the robot name `{}` gives no usable module name: {p}", robot.name.text))
+                .at(robot.name.span.clone(), "this name")
+                .help("rename the robot (e.g. `arm_7dof`), or import it and change `[model] name`"),
+        );
+    }
+    let link_index: HashMap<String, usize> = robot
+        .links
+        .iter()
+        .enumerate()
+        .map(|(i, l)| (l.name.text.clone(), i))
+        .collect();
+    let link_names: Vec<&str> = robot.links.iter().map(|l| l.name.text.as_str()).collect();
+    for l in &robot.links {
+        if let Some((_, c)) = names::control_character(&l.name.text) {
+            errors.push(
+                Diag::new(format!("the link name holds the control character {}", names::describe_char(c)))
+                    .at(l.name.span.clone(), "this name")
+                    .help("link names become frame names in generated code: use printable characters"),
+            );
+        }
+    }
+    for j in &robot.joints {
+        joint_name(j, errors);
+        for (what, r) in [("parent", &j.parent), ("child", &j.child)] {
+            if !link_index.contains_key(&r.text) {
+                errors.push(
+                    Diag::new(format!("joint `{}` names the {what} link `{}`, which does not exist", j.name.text, r.text))
+                        .at(r.span.clone(), "no link of this name")
+                        .help_opt(names::did_you_mean(&r.text, link_names.iter().copied()))
+                        .note(format!("every {what} of a joint is a `<link name=\"...\">` of the file")),
+                );
+            }
+        }
+    }
+    if errors.len() > before {
+        return None;
+    }
+    let n = robot.links.len();
+    let mut parent_joint: Vec<Option<usize>> = vec![None; n];
+    let mut children: Vec<Vec<usize>> = vec![Vec::new(); n];
+    for (ji, j) in robot.joints.iter().enumerate() {
+        let c = link_index[&j.child.text];
+        if let Some(first) = parent_joint[c] {
+            errors.push(
+                Diag::new(format!(
+                    "link `{}` has two parents: it is the child of joints `{}` and `{}`",
+                    j.child.text, robot.joints[first].name.text, j.name.text
+                ))
+                .at(j.child.span.clone(), "the second parent joint")
+                .also(robot.joints[first].child.span.clone(), "the first")
+                .help("a URDF is a tree (closed kinematic loops are not supported): every link is the child of at most one joint")
+                .note("a parallel mechanism can be modelled as a tree of its independent joints with `coupling`s"),
+            );
+            continue;
+        }
+        parent_joint[c] = Some(ji);
+        children[link_index[&j.parent.text]].push(ji);
+    }
+    // closed loops: walking up from a link comes back to it
+    let mut reported = vec![false; robot.joints.len()];
+    for start in 0..n {
+        let mut seen = vec![false; n];
+        let mut at = start;
+        while let Some(ji) = parent_joint[at] {
+            if seen[at] {
+                if !reported[ji] {
+                    let mut cycle = Vec::new();
+                    let mut k = at;
+                    loop {
+                        let jk = parent_joint[k].expect("on the cycle");
+                        reported[jk] = true;
+                        cycle.push(robot.joints[jk].name.text.clone());
+                        k = link_index[&robot.joints[jk].parent.text];
+                        if k == at {
+                            break;
+                        }
+                    }
+                    let j = &robot.joints[ji];
+                    errors.push(
+                        Diag::new(format!("the joints {} form a closed loop", quoted(&cycle)))
+                            .at(j.parent.span.clone(), "this parent closes the loop")
+                            .help("a URDF is a tree: closed kinematic loops are not supported; cut the loop and couple the joints with `mimic` or `coupling`"),
+                    );
+                }
+                break;
+            }
+            seen[at] = true;
+            at = link_index[&robot.joints[ji].parent.text];
+        }
+    }
+    if errors.len() > before {
+        return None;
+    }
+    let roots: Vec<usize> = (0..n).filter(|&i| parent_joint[i].is_none()).collect();
+    if roots.is_empty() {
+        // only possible without links
+        errors.push(
+            Diag::new("the robot has no links")
+                .at(robot.name.span.clone(), "this robot")
+                .help("a URDF has links connected by joints: `<link name=\"base\"/>` ..."),
+        );
+        return None;
+    }
+    if roots.len() > 1 {
+        let (a, b) = (&robot.links[roots[0]], &robot.links[roots[1]]);
+        errors.push(
+            Diag::new(format!(
+                "the robot has {} root links (`{}` and `{}`{}): its links are not connected into one tree",
+                roots.len(),
+                a.name.text,
+                b.name.text,
+                if roots.len() > 2 { ", ..." } else { "" }
+            ))
+            .at(b.name.span.clone(), "not the child of any joint")
+            .also(a.name.span.clone(), "the first root")
+            .help("connect every link but one (the root) to a parent with a joint"),
+        );
+        return None;
+    }
+    let root = roots[0];
+    for (i, l) in robot.links.iter().enumerate() {
+        if i != root && l.name.text == "base" {
+            errors.push(
+                Diag::new("a link called `base` that is not the root")
+                    .at(l.name.span.clone(), "this link")
+                    .help("`base` is the fixed world frame of the model format: only the root link may be called `base`; rename this link"),
+            );
+        }
+    }
+    if robot.joints.is_empty() {
+        errors.push(
+            Diag::new("the robot has no joints: there is nothing to model")
+                .at(robot.name.span.clone(), "this robot")
+                .help("add the joints connecting the links"),
+        );
+    }
+    mimics(robot, errors);
+    for l in &robot.links {
+        if let Some(i) = &l.inertial {
+            inertia(&l.name.text, i, errors);
+        }
+    }
+    (errors.len() == before).then_some(Tree {
+        root,
+        children,
+        link_index,
+    })
+}
+
+fn quoted(v: &[String]) -> String {
+    v.iter().map(|s| format!("`{s}`")).collect::<Vec<_>>().join(", ")
+}
+
+/// A joint name becomes a coordinate name of the model.
+fn joint_name(j: &Joint, errors: &mut Vec<Diag>) {
+    let t = &j.name.text;
+    let expression_name = t.chars().next().is_some_and(|c| c.is_ascii_alphabetic() || c == '_')
+        && t.chars().all(|c| c.is_ascii_alphanumeric() || c == '_');
+    let why = if !expression_name {
+        Some("joint names become coordinate names: ASCII letters, digits and `_`, not starting with a digit")
+    } else if t == "pi" {
+        Some("`pi` is the constant")
+    } else {
+        names::symbol_problem(t)
+    };
+    if let Some(why) = why {
+        errors.push(
+            Diag::new(format!("the joint name `{t}` cannot be a coordinate name: {why}"))
+                .at(j.name.span.clone(), "this name")
+                .help(format!(
+                    "rename the joint in the URDF (e.g. `{}`)",
+                    names::rename_hint(&names::ident(t))
+                )),
+        );
+    }
+}
+
+fn mimics(robot: &Robot, errors: &mut Vec<Diag>) {
+    let by_name: HashMap<&str, usize> = robot
+        .joints
+        .iter()
+        .enumerate()
+        .map(|(i, j)| (j.name.text.as_str(), i))
+        .collect();
+    for (ji, j) in robot.joints.iter().enumerate() {
+        let Some(m) = &j.mimic else { continue };
+        let Some(&ti) = by_name.get(m.joint.text.as_str()) else {
+            errors.push(
+                Diag::new(format!("joint `{}` mimics `{}`, which does not exist", j.name.text, m.joint.text))
+                    .at(m.joint.span.clone(), "no joint of this name")
+                    .help_opt(names::did_you_mean(&m.joint.text, robot.joints.iter().map(|j| j.name.text.as_str()))),
+            );
+            continue;
+        };
+        let t = &robot.joints[ti];
+        let problem = if ti == ji {
+            Some("a joint cannot mimic itself".to_string())
+        } else if j.kind == Kind::Fixed || t.kind == Kind::Fixed {
+            Some("fixed joints neither mimic nor are mimicked".to_string())
+        } else if j.kind.rotates() != t.kind.rotates() {
+            Some(format!(
+                "`{}` is {} and `{}` is {}: a mimic joint follows a joint of its own kind here",
+                j.name.text,
+                j.kind.word(),
+                t.name.text,
+                t.kind.word()
+            ))
+        } else {
+            // a loop of mimics
+            let mut k = ti;
+            let mut steps = 0;
+            while let Some(next) = robot.joints[k].mimic.as_ref().and_then(|m| by_name.get(m.joint.text.as_str())) {
+                k = *next;
+                steps += 1;
+                if k == ji {
+                    break;
+                }
+                if steps > robot.joints.len() {
+                    break;
+                }
+            }
+            (k == ji).then(|| "the mimic joints form a loop (each follows the next)".to_string())
+        };
+        if let Some(p) = problem {
+            errors.push(
+                Diag::new(format!("joint `{}` cannot mimic `{}`: {p}", j.name.text, t.name.text))
+                    .at(m.joint.span.clone(), "this mimic")
+                    .help("a mimic joint follows one independent (or mimic) joint of the same kind, without loops"),
+            );
+        }
+    }
+}
+
+/// The rotation matrix of URDF roll-pitch-yaw angles: `Rz(yaw) Ry(pitch) Rx(roll)`.
+pub(crate) fn rpy_matrix(rpy: [f64; 3]) -> [[f64; 3]; 3] {
+    let (sr, cr) = rpy[0].sin_cos();
+    let (sp, cp) = rpy[1].sin_cos();
+    let (sy, cy) = rpy[2].sin_cos();
+    [
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ]
+}
+
+/// The tensor of an `<inertial>` in the link frame: `R I R^T` with `R` the
+/// rotation of the inertial's origin (URDF gives the tensor in the
+/// inertial frame).
+pub(crate) fn link_tensor(i: &super::read::Inertial) -> [[f64; 3]; 3] {
+    let [ixx, ixy, ixz, iyy, iyz, izz] = i.tensor;
+    let t = [[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]];
+    if i.origin.rpy == [0.0; 3] {
+        return t;
+    }
+    let r = rpy_matrix(i.origin.rpy);
+    let mut rt = [[0.0; 3]; 3];
+    for a in 0..3 {
+        for b in 0..3 {
+            rt[a][b] = (0..3).map(|k| r[a][k] * t[k][b]).sum();
+        }
+    }
+    let mut out = [[0.0; 3]; 3];
+    for a in 0..3 {
+        for b in 0..3 {
+            out[a][b] = (0..3).map(|k| rt[a][k] * r[b][k]).sum();
+        }
+    }
+    // exactly symmetric
+    for (a, b) in [(0, 1), (0, 2), (1, 2)] {
+        let m = 0.5 * (out[a][b] + out[b][a]);
+        out[a][b] = m;
+        out[b][a] = m;
+    }
+    out
+}
+
+/// Whether a link's inertial is no body at all (zero mass and tensor):
+/// URDF's way of writing a massless link.
+pub(crate) fn is_empty(i: &super::read::Inertial) -> bool {
+    i.mass == 0.0 && i.tensor.iter().all(|&x| x == 0.0)
+}
+
+fn inertia(link: &str, i: &super::read::Inertial, errors: &mut Vec<Diag>) {
+    if is_empty(i) {
+        return;
+    }
+    let [ixx, ixy, ixz, iyy, iyz, izz] = i.tensor;
+    let e = sym_eigenvalues(&[[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]);
+    if !(e[0] > 0.0) {
+        errors.push(
+            Diag::new(format!("the inertia tensor of link `{link}` is not positive definite"))
+                .at(i.span.clone(), format!("principal moments {:.6e}, {:.6e}, {:.6e} kg m^2", e[0], e[1], e[2]))
+                .help("every principal moment of a body is > 0: check the signs of the products of inertia (URDF's `ixy` is -∫xy dm) and the units (kg m^2)")
+                .note("a massless link is written without `<inertial>` (or with mass and all six entries 0)"),
+        );
+    }
+}

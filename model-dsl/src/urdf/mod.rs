@@ -1,0 +1,126 @@
+//! URDF input: a URDF file read as a model (`modelc import`, a model
+//! file's `urdf = "robot.urdf"`, a `.urdf` path given to the loader).
+//!
+//! The XML is parsed with roxmltree, which keeps the byte position of every
+//! element and attribute, so that every problem of the URDF is a
+//! diagnostic at its line and column, rendered like a model file's. (The
+//! `urdf-rs` crate drops positions, so it is not used.) `read` turns the
+//! XML into plain structs, `check` checks the tree and the inertias, and
+//! `write` writes the robot as model-file text, which the ordinary loader
+//! then reads: a URDF and the model file imported from it give the same
+//! model, by construction.
+//!
+//! Xacro is out of scope: a file that still holds `xacro:` elements or
+//! `${...}` / `$(...)` substitutions in attributes is an error saying so.
+
+mod check;
+mod read;
+mod write;
+
+use crate::diag::{self, Diag};
+use crate::Diagnostics;
+
+/// The part of the file name shown in comments of the written model (no
+/// folders, so the text does not depend on where the file was read from).
+fn short_name(file_name: &str) -> &str {
+    file_name.rsplit(['/', '\\']).next().unwrap_or(file_name)
+}
+
+const XACRO_HINT: &str =
+    "xacro is out of scope: expand the file first (`xacro robot.urdf.xacro > robot.urdf`) and give the plain URDF";
+
+/// A `<xacro:...>` element in text that is not XML on its own (the
+/// `xacro` prefix undeclared).
+fn xacro_text(src: &str) -> Option<Diag> {
+    let at = src.find("<xacro:")?;
+    let end = src[at..].find([' ', '>', '/', '\n']).map(|e| at + e).unwrap_or(at + 7);
+    Some(
+        Diag::new(format!("this is a xacro file: it holds `<{}>` elements", &src[at + 1..end]))
+            .at(at..end, "a xacro element")
+            .help(XACRO_HINT),
+    )
+}
+
+/// Xacro left in a parsed document: elements of the xacro namespace, or
+/// `${...}` / `$(...)` substitutions in attribute values.
+fn xacro(doc: &roxmltree::Document) -> Option<Diag> {
+    for n in doc.descendants().filter(|n| n.is_element()) {
+        let tag = n.tag_name();
+        if tag.namespace().is_some_and(|ns| ns.contains("xacro")) {
+            return Some(
+                Diag::new(format!("this is a xacro file: it holds `<xacro:{}>` elements", tag.name()))
+                    .at(read::tag_span(&n), "a xacro element")
+                    .help(XACRO_HINT),
+            );
+        }
+        for a in n.attributes() {
+            if a.value().contains("${") || a.value().contains("$(") {
+                return Some(
+                    Diag::new(format!("`{}` holds the xacro substitution `{}`", a.name(), a.value()))
+                        .at(a.range_value(), "a xacro substitution")
+                        .help(XACRO_HINT),
+                );
+            }
+        }
+    }
+    None
+}
+
+/// Parse and check a URDF; the robot and its tree, or every error found.
+fn parse(file_name: &str, src: &str) -> Result<(read::Robot, check::Tree), Diagnostics> {
+    let doc = match roxmltree::Document::parse(src) {
+        Ok(d) => d,
+        Err(_) if xacro_text(src).is_some() => {
+            return Err(diag::render(file_name, src, xacro_text(src).into_iter().collect()));
+        }
+        Err(e) => {
+            let p = e.pos();
+            let at = offset_of(src, p.row as usize, p.col as usize);
+            let d = Diag::new(format!("this is not well-formed XML: {e}"))
+                .at(at..at, "here")
+                .help("a URDF file is XML: check the tag and the quotes around here");
+            return Err(diag::render(file_name, src, vec![d]));
+        }
+    };
+    if let Some(d) = xacro(&doc) {
+        return Err(diag::render(file_name, src, vec![d]));
+    }
+    let mut errors = Vec::new();
+    let robot = read::robot(src, &doc, &mut errors);
+    let tree = robot.as_ref().and_then(|r| check::tree(r, &mut errors));
+    match (robot, tree) {
+        (Some(r), Some(t)) if errors.is_empty() => Ok((r, t)),
+        _ => Err(diag::render(file_name, src, errors)),
+    }
+}
+
+/// Byte offset of a 1-based row and column (in characters).
+fn offset_of(src: &str, row: usize, col: usize) -> usize {
+    let mut at = 0;
+    for (i, line) in src.split_inclusive('\n').enumerate() {
+        if i + 1 == row {
+            return at + line.char_indices().nth(col.saturating_sub(1)).map(|c| c.0).unwrap_or(line.len());
+        }
+        at += line.len();
+    }
+    src.len()
+}
+
+/// The model file (TOML text) of a URDF robot, as `modelc import` prints
+/// it: `[model]` named after the robot, a frame per link and joint, and
+/// `[outputs]` with FK and Jacobians of the leaf links and all dynamics
+/// when the robot has inertial data. Errors are diagnostics at the line
+/// and column of the URDF (`file_name` names it in messages).
+pub fn import_str(file_name: &str, src: &str) -> Result<String, Diagnostics> {
+    let src = src.strip_prefix(crate::BOM).unwrap_or(src);
+    let (robot, tree) = parse(file_name, src)?;
+    Ok(write::full(&robot, &tree, short_name(file_name)))
+}
+
+/// The frames and joints of a URDF robot as model-file text, without
+/// `[model]` and `[outputs]`: what a model file's `urdf = "..."` adds.
+pub(crate) fn body_str(file_name: &str, src: &str) -> Result<String, Diagnostics> {
+    let src = src.strip_prefix(crate::BOM).unwrap_or(src);
+    let (robot, tree) = parse(file_name, src)?;
+    Ok(write::body(&robot, &tree, short_name(file_name)))
+}

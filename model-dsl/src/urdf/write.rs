@@ -1,0 +1,319 @@
+//! Writing a checked URDF robot as model-file text (TOML), with a comment
+//! at every value saying where in the URDF it came from.
+//!
+//! Every link becomes a `[[frame]]` of the same name (so any link can be an
+//! output), except a root link called `base`, which is the model's base
+//! frame. A joint becomes a `[joints.<name>]` table (revolute and
+//! continuous: `revolute`; prismatic: `prismatic`; fixed: none) and the
+//! frame of its child link. A moving joint whose origin rotates (`rpy` not
+//! zero) adds a fixed frame named after the joint, its frame at rest
+//! (`Trans(xyz) Rpy(rpy)`), under which the child link's frame turns or
+//! slides. Every length and angle carries its unit (`"0.1 m"`,
+//! `"1.5708 rad"`), so the text means the same in a file whose default
+//! units are mm and degrees.
+
+use super::check::{is_empty, link_tensor, Tree};
+use super::read::{Joint, Kind, Link, Robot};
+use crate::inertia::{check_tensor, TensorError};
+use std::fmt::Write;
+
+/// A number as the shortest text that reads back as the same `f64`.
+fn num(v: f64) -> String {
+    let v = if v == 0.0 { 0.0 } else { v };
+    format!("{v:?}")
+}
+
+fn toml_str(s: &str) -> String {
+    toml::Value::String(s.to_string()).to_string()
+}
+
+fn with_unit(v: f64, unit: &str) -> String {
+    format!("\"{} {unit}\"", num(v))
+}
+
+fn vec3(v: [f64; 3], unit: &str) -> String {
+    format!("[{}, {}, {}]", with_unit(v[0], unit), with_unit(v[1], unit), with_unit(v[2], unit))
+}
+
+fn nonzero(v: [f64; 3]) -> bool {
+    v.iter().any(|&x| x != 0.0)
+}
+
+/// The frame name of a moving joint's rest frame: the joint's name, or
+/// `<joint>_origin` when a link has that name.
+fn joint_frame_name(tree: &Tree, j: &Joint) -> String {
+    if tree.link_index.contains_key(&j.name.text) {
+        format!("{}_origin", j.name.text)
+    } else {
+        j.name.text.clone()
+    }
+}
+
+/// The model text of a URDF robot's links and joints (no `[model]`, no
+/// `[outputs]`); `file` names the URDF in the comments.
+pub(crate) fn body(robot: &Robot, tree: &Tree, file: &str) -> String {
+    let mut out = String::new();
+    let root = &robot.links[tree.root];
+    let root_is_base = root.name.text == "base";
+    if root_is_base {
+        let _ = writeln!(
+            out,
+            "# Root link `base` ({file} line {}): the model's base frame.{}",
+            root.line,
+            if root.inertial.is_some() {
+                " Its <inertial> does not move and is not used."
+            } else {
+                ""
+            }
+        );
+    } else {
+        let _ = writeln!(
+            out,
+            "# Root link `{}` ({file} line {}), fixed at the model's base frame.",
+            root.name.text, root.line
+        );
+        let _ = writeln!(out, "[[frame]]\nname = {}\nparent = \"base\"", toml_str(&root.name.text));
+        inertia_line(&mut out, root, file);
+        if tree.children[tree.root].is_empty() {
+            out.push_str("tool = true\n");
+        }
+    }
+    // depth first from the root, children in file order
+    let mut stack: Vec<usize> = tree.children[tree.root].iter().rev().copied().collect();
+    while let Some(ji) = stack.pop() {
+        let j = &robot.joints[ji];
+        let c = tree.link_index[&j.child.text];
+        joint(&mut out, tree, j, &robot.links[c], root_is_base, file);
+        stack.extend(tree.children[c].iter().rev().copied());
+    }
+    out
+}
+
+fn joint(out: &mut String, tree: &Tree, j: &Joint, link: &Link, root_is_base: bool, file: &str) {
+    let parent = if root_is_base && j.parent.text == "base" {
+        "base".to_string()
+    } else {
+        j.parent.text.clone()
+    };
+    let _ = writeln!(
+        out,
+        "\n# ---- joint `{}` ({}, {file} line {}): `{}` -> `{}` ----",
+        j.name.text,
+        j.kind.word(),
+        j.line,
+        j.parent.text,
+        j.child.text
+    );
+    if j.kind != Kind::Fixed {
+        let _ = writeln!(out, "[joints.{}]", j.name.text);
+        let (kind, unit, per_s, force) = if j.kind.rotates() {
+            ("revolute", "rad", "rad/s", "N m")
+        } else {
+            ("prismatic", "m", "m/s", "N")
+        };
+        let _ = writeln!(out, "kind = \"{kind}\"");
+        if let Some(l) = &j.limit {
+            if let (Some(lo), Some(hi), true) = (l.lower, l.upper, j.kind != Kind::Continuous) {
+                let _ = writeln!(
+                    out,
+                    "limits = [{}, {}]  # <limit lower upper>",
+                    with_unit(lo, unit),
+                    with_unit(hi, unit)
+                );
+            }
+        }
+        if let Some(m) = &j.mimic {
+            let mut e = if m.multiplier == 1.0 {
+                m.joint.text.clone()
+            } else {
+                format!("{}*{}", num(m.multiplier), m.joint.text)
+            };
+            if m.offset != 0.0 {
+                let sign = if m.offset < 0.0 { '-' } else { '+' };
+                let _ = write!(e, " {sign} {} {unit}", num(m.offset.abs()));
+            }
+            let _ = writeln!(out, "coupling = {}  # <mimic joint multiplier offset>", toml_str(&e));
+        }
+        if let Some(l) = &j.limit {
+            let mut parts = Vec::new();
+            if let Some(e) = l.effort {
+                parts.push(format!("effort {} {force}", num(e)));
+            }
+            if let Some(v) = l.velocity {
+                parts.push(format!("velocity {} {per_s}", num(v)));
+            }
+            if !parts.is_empty() {
+                let _ = writeln!(out, "# <limit>: {} (documentation only: not used by the kernels)", parts.join(", "));
+            }
+        }
+        if let Some((d, f)) = j.dynamics {
+            let mut parts = Vec::new();
+            if let Some(d) = d {
+                parts.push(format!("damping {}", num(d)));
+            }
+            if let Some(f) = f {
+                parts.push(format!("friction {}", num(f)));
+            }
+            if !parts.is_empty() {
+                let _ = writeln!(
+                    out,
+                    "# <dynamics>: {} (not used: write `viscous` / `coulomb` here to model friction)",
+                    parts.join(", ")
+                );
+            }
+        }
+        out.push('\n');
+    }
+    let o = &j.origin;
+    let mut link_parent = parent;
+    let mut xyz_in_link = o.xyz;
+    if j.kind != Kind::Fixed && nonzero(o.rpy) {
+        let name = joint_frame_name(tree, j);
+        let _ = writeln!(out, "# the frame of joint `{}` at rest: <origin xyz rpy>", j.name.text);
+        let _ = writeln!(out, "[[frame]]\nname = {}\nparent = {}", toml_str(&name), toml_str(&link_parent));
+        if nonzero(o.xyz) {
+            let _ = writeln!(out, "translation = {}", vec3(o.xyz, "m"));
+        }
+        let _ = writeln!(out, "rpy = {}\n", vec3(o.rpy, "rad"));
+        link_parent = name;
+        xyz_in_link = [0.0; 3];
+    }
+    let _ = writeln!(out, "[[frame]]\nname = {}\nparent = {}", toml_str(&link.name.text), toml_str(&link_parent));
+    match j.kind {
+        Kind::Fixed => {
+            if nonzero(o.xyz) {
+                let _ = writeln!(out, "translation = {}  # <origin xyz>", vec3(o.xyz, "m"));
+            }
+            if nonzero(o.rpy) {
+                let _ = writeln!(out, "rpy = {}  # <origin rpy>", vec3(o.rpy, "rad"));
+            }
+        }
+        Kind::Revolute | Kind::Continuous => {
+            if nonzero(xyz_in_link) {
+                let _ = writeln!(out, "translation = {}  # <origin xyz>", vec3(xyz_in_link, "m"));
+            }
+            let a = j.axis;
+            let _ = writeln!(
+                out,
+                "axis_angle = {{ axis = [{}, {}, {}], angle = {} }}  # <axis xyz>",
+                num(a[0]),
+                num(a[1]),
+                num(a[2]),
+                toml_str(&j.name.text)
+            );
+        }
+        Kind::Prismatic => {
+            let parts: Vec<String> = (0..3)
+                .map(|k| {
+                    let (x, a) = (xyz_in_link[k], j.axis[k]);
+                    let q = format!("{}*{}", num(a), j.name.text);
+                    match (x == 0.0, a == 0.0) {
+                        (_, true) => with_unit(x, "m"),
+                        (true, false) => toml_str(&q),
+                        (false, false) => {
+                            let sign = if x < 0.0 { '-' } else { '+' };
+                            toml_str(&format!("{q} {sign} {} m", num(x.abs())))
+                        }
+                    }
+                })
+                .collect();
+            let _ = writeln!(
+                out,
+                "translation = [{}]  # <origin xyz> + <axis xyz> times the joint",
+                parts.join(", ")
+            );
+        }
+    }
+    inertia_line(out, link, file);
+    if tree.children[tree.link_index[&link.name.text]].is_empty() {
+        out.push_str("tool = true\n");
+    }
+}
+
+fn inertia_line(out: &mut String, link: &Link, file: &str) {
+    let Some(i) = &link.inertial else { return };
+    if is_empty(i) {
+        let _ = writeln!(out, "# <inertial> of `{}`: mass and tensor 0, no body", link.name.text);
+        return;
+    }
+    let t = link_tensor(i);
+    let rotated = nonzero(i.origin.rpy);
+    let _ = writeln!(
+        out,
+        "# <inertial> of `{}` ({file} line {}): com = <origin xyz>; tensor {}",
+        link.name.text,
+        link.line,
+        if rotated {
+            format!(
+                "R I R^T with R = Rpy({} {} {}) of <origin rpy> (URDF gives it in the inertial frame; here in the link frame)",
+                num(i.origin.rpy[0]),
+                num(i.origin.rpy[1]),
+                num(i.origin.rpy[2])
+            )
+        } else {
+            "as written (kg m^2)".to_string()
+        }
+    );
+    let triangle = !matches!(check_tensor(&t, true), Err(TensorError::Triangle { .. }));
+    if !triangle {
+        let _ = writeln!(
+            out,
+            "# (the URDF's tensor violates the triangle inequality of principal moments; accepted as published)"
+        );
+    }
+    let _ = writeln!(
+        out,
+        "inertia = {{ mass = {}, com = {}, ixx = {}, iyy = {}, izz = {}, ixy = {}, ixz = {}, iyz = {}{} }}",
+        num(i.mass),
+        vec3(i.origin.xyz, "m"),
+        num(t[0][0]),
+        num(t[1][1]),
+        num(t[2][2]),
+        num(t[0][1]),
+        num(t[0][2]),
+        num(t[1][2]),
+        if triangle { "" } else { ", check_triangle = false" }
+    );
+}
+
+/// The whole model file of a URDF robot: `[model]`, the body, and
+/// `[outputs]` (FK and Jacobians of the leaf links, all dynamics when the
+/// robot has inertial data).
+pub(crate) fn full(robot: &Robot, tree: &Tree, file: &str) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "# Imported from the URDF file `{file}` (robot `{}`) by `modelc import`.\n\
+         # Every URDF link is a frame of the same name; the comments say where each\n\
+         # value came from. Extend this file like any model (frames, tools, outputs),\n\
+         # or keep the URDF as the source of truth with `urdf = \"{file}\"`.\n",
+        robot.name.text
+    );
+    let _ = writeln!(
+        out,
+        "[model]\nname = {}\nunits = {{ length = \"m\", angle = \"rad\" }}\ngravity = [0, 0, -9.81]  # URDF has no gravity: -z, as in ROS (REP 103)\n",
+        toml_str(&robot.name.text)
+    );
+    out.push_str(&body(robot, tree, file));
+    let leaves: Vec<String> = robot
+        .links
+        .iter()
+        .enumerate()
+        .filter(|(i, l)| tree.children[*i].is_empty() && !(*i == tree.root && l.name.text == "base"))
+        .map(|(_, l)| toml_str(&l.name.text))
+        .collect();
+    let moving = robot.joints.iter().any(|j| j.kind != Kind::Fixed && j.mimic.is_none());
+    let bodies = robot
+        .links
+        .iter()
+        .enumerate()
+        .any(|(i, l)| i != tree.root && l.inertial.as_ref().is_some_and(|x| !is_empty(x)));
+    let _ = writeln!(out, "\n[outputs]\nfk = [{}]", leaves.join(", "));
+    if moving {
+        let _ = writeln!(out, "jacobian = [{}]", leaves.join(", "));
+        if bodies {
+            out.push_str("dynamics = \"all\"\n");
+        }
+    }
+    out
+}
