@@ -307,7 +307,14 @@ fn load_with_urdf(file_name: &str, src: &str, u: &raw::Spanned<String>) -> Resul
         Err(e) => {
             let d = diag::Diag::new(format!("cannot read the URDF file `{shown}`"))
                 .at(u.span(), "named here")
-                .note(e.rendered.lines().next().unwrap_or("").to_string())
+                .note(
+                    e.rendered
+                        .lines()
+                        .next()
+                        .unwrap_or("")
+                        .trim_start_matches("error: ")
+                        .replace("model file ", ""),
+                )
                 .help("the path is relative to the folder of this model file");
             return Err(diag::render(file_name, src, vec![d]));
         }
@@ -323,5 +330,18 @@ fn load_with_urdf(file_name: &str, src: &str, u: &raw::Spanned<String>) -> Resul
     if !errors.is_empty() {
         return Err(diag::render(file_name, &combined, errors));
     }
-    lower::lower(file_name, &combined, &raw).map_err(|d| diag::render(file_name, &combined, d))
+    lower::lower(file_name, &combined, &raw).map_err(|d| {
+        // a position past the file's own text is in the URDF's part
+        let first = diag::line_col(&combined, src.len()).0 + 1;
+        let d = d
+            .into_iter()
+            .map(|d| match d.labels.iter().find(|l| l.2) {
+                Some(l) if l.0.start >= src.len() => d.note(format!(
+                    "lines from {first} on are the links and joints of `{shown}` as `modelc import {shown}` writes them"
+                )),
+                _ => d,
+            })
+            .collect();
+        diag::render(file_name, &combined, d)
+    })
 }

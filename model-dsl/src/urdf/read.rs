@@ -117,7 +117,11 @@ pub(crate) struct Robot {
 /// The start tag `<name` of an element (where its diagnostics point).
 pub(crate) fn tag_span(n: &Node) -> Range<usize> {
     let s = n.range().start;
-    s..s + 1 + n.tag_name().name().len()
+    let text = n.document().input_text();
+    let end = text[s + 1..]
+        .find(|c: char| c.is_whitespace() || c == '>' || c == '/')
+        .map_or(text.len(), |e| s + 1 + e);
+    s..end
 }
 
 fn line_of(src: &str, at: usize) -> usize {

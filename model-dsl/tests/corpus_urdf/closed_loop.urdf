@@ -1,0 +1,27 @@
+<?xml version="1.0"?>
+<robot name="bad">
+  <link name="base"/>
+  <link name="a"/>
+  <link name="b"/>
+  <link name="c"/>
+  <joint name="j1" type="revolute">
+    <parent link="base"/>
+    <child link="a"/>
+    <axis xyz="0 0 1"/>
+  </joint>
+  <joint name="j2" type="revolute">
+    <parent link="a"/>
+    <child link="b"/>
+    <axis xyz="0 0 1"/>
+  </joint>
+  <joint name="j3" type="revolute">
+    <parent link="b"/>
+    <child link="c"/>
+    <axis xyz="0 0 1"/>
+  </joint>
+  <joint name="j4" type="revolute">
+    <parent link="c"/>
+    <child link="b"/>
+    <axis xyz="0 0 1"/>
+  </joint>
+</robot>

@@ -1,0 +1,18 @@
+<?xml version="1.0"?>
+<robot name="bad">
+  <link name="base"/>
+  <link name="a"/>
+  <link name="b"/>
+  <joint name="j1" type="revolute">
+    <parent link="base"/>
+    <child link="a"/>
+    <axis xyz="0 0 1"/>
+    <mimic joint="j2"/>
+  </joint>
+  <joint name="j2" type="revolute">
+    <parent link="a"/>
+    <child link="b"/>
+    <axis xyz="0 0 1"/>
+    <mimic joint="j1"/>
+  </joint>
+</robot>

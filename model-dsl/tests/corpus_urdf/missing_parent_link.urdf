@@ -1,0 +1,10 @@
+<?xml version="1.0"?>
+<robot name="bad">
+  <link name="base"/>
+  <link name="a"/>
+  <joint name="j1" type="revolute">
+    <parent link="bsae"/>
+    <child link="a"/>
+    <axis xyz="0 0 1"/>
+  </joint>
+</robot>

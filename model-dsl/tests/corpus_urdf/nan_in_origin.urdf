@@ -1,0 +1,11 @@
+<?xml version="1.0"?>
+<robot name="bad">
+  <link name="base"/>
+  <link name="a"/>
+  <joint name="j1" type="revolute">
+    <origin xyz="0 nan 0.1" rpy="0 0 0"/>
+    <parent link="base"/>
+    <child link="a"/>
+    <axis xyz="0 0 1"/>
+  </joint>
+</robot>
