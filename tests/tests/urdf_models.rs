@@ -310,3 +310,42 @@ fn kinova_gen3_urdf_matches_the_references_on_an_independent_reading() {
         &[0, 1, 2, 3, 4, 5, 6],
     );
 }
+
+// ---------------------------------------------------------------- import round trip
+
+/// URDF -> `modelc import` -> model file -> generate equals URDF ->
+/// generate, byte for byte, but for the source file named in the header.
+#[test]
+fn import_round_trip_generates_the_same_code() {
+    let dir = root().join("target/urdf_round_trip");
+    std::fs::create_dir_all(&dir).unwrap();
+    for name in ["planar_2link", "puma560", "barrett_finger", "kinova_gen3"] {
+        let urdf = root().join("models/urdf").join(format!("{name}.urdf"));
+        let (m1, src1) = generate::load(&urdf).unwrap_or_else(|e| panic!("{e}"));
+        let out1 = generate::generate_loaded(&m1, &urdf, &src1, &generate::EmitOptions::default()).unwrap();
+        let imported = model_dsl::import_str(&urdf.display().to_string(), &std::fs::read_to_string(&urdf).unwrap())
+            .unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(imported, src1, "{name}: the loader reads a URDF as its import");
+        let toml = dir.join(format!("{name}.toml"));
+        std::fs::write(&toml, &imported).unwrap();
+        let (m2, src2) = generate::load(&toml).unwrap_or_else(|e| panic!("{e}"));
+        let out2 = generate::generate_loaded(&m2, &toml, &src2, &generate::EmitOptions::default()).unwrap();
+        let (a, b) = (generate::display_path(&toml), generate::display_path(&urdf));
+        assert!(out2.rust.starts_with("// @generated") && out2.rust.lines().next().unwrap().contains(&a));
+        assert_eq!(out2.rust.replace(&a, &b), out1.rust, "{name}: generated module");
+        assert_eq!(out2.listing.replace(&a, &b), out1.listing, "{name}: equation listing");
+    }
+}
+
+/// A model file with `urdf = "..."` has the URDF's frames and joints, as
+/// the imported model file does.
+#[test]
+fn the_urdf_key_reads_the_same_robot_as_import() {
+    let keyed = load("models/urdf/planar_2link.toml");
+    let imported = load("models/urdf/planar_2link.urdf");
+    assert_eq!(keyed.frames, imported.frames);
+    assert_eq!(keyed.joints, imported.joints);
+    assert_eq!(keyed.name, "planar_2link_urdf");
+    assert_eq!(keyed.gravity[1], Expr::Num(-9.81));
+    assert_eq!(imported.gravity[2], Expr::Num(-9.81));
+}
