@@ -200,3 +200,41 @@ fn eval_takes_named_array_arguments() {
     assert_eq!(bad.status.code(), Some(64));
     assert!(String::from_utf8_lossy(&bad.stderr).contains("--arg name=v1,v2"));
 }
+
+#[test]
+fn import_prints_a_model_file_that_check_accepts() {
+    let urdf = root().join("models/urdf/puma560.urdf");
+    let out = modelc().arg("import").arg(&urdf).output().unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let want = model_dsl::import_str(&urdf.display().to_string(), &std::fs::read_to_string(&urdf).unwrap()).unwrap();
+    assert_eq!(text, want);
+    assert!(text.contains("[joints.q2]") && text.contains("# ---- joint `q2` (revolute, puma560.urdf line"));
+    let dir = tmpdir("import");
+    let toml = dir.join("puma560.toml");
+    std::fs::write(&toml, &text).unwrap();
+    let check = modelc().arg("check").arg(&toml).output().unwrap();
+    assert!(check.status.success(), "{}", String::from_utf8_lossy(&check.stderr));
+    // `check` takes the URDF itself too
+    assert!(modelc().arg("check").arg(&urdf).output().unwrap().status.success());
+}
+
+#[test]
+fn import_of_a_bad_urdf_exits_2_with_the_urdf_location() {
+    let dir = tmpdir("import_bad");
+    let urdf = dir.join("arm.urdf");
+    std::fs::write(
+        &urdf,
+        "<robot name=\"arm\">\n  <link name=\"base\"/>\n  <link name=\"a\"/>\n  <joint name=\"j\" type=\"floating\">\n    <parent link=\"base\"/>\n    <child link=\"a\"/>\n  </joint>\n</robot>\n",
+    )
+    .unwrap();
+    let out = modelc().arg("import").arg(&urdf).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("arm.urdf:4:25"), "{err}");
+    assert!(err.contains("a floating base is not supported"), "{err}");
+    assert!(out.stdout.is_empty());
+    // a model file is not a URDF
+    let toml = root().join("models/planar_2link.toml");
+    assert_eq!(modelc().arg("import").arg(&toml).output().unwrap().status.code(), Some(64));
+}
