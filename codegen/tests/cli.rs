@@ -236,5 +236,8 @@ fn import_of_a_bad_urdf_exits_2_with_the_urdf_location() {
     assert!(out.stdout.is_empty());
     // a model file is not a URDF
     let toml = root().join("models/planar_2link.toml");
-    assert_eq!(modelc().arg("import").arg(&toml).output().unwrap().status.code(), Some(64));
+    assert_eq!(
+        modelc().arg("import").arg(&toml).output().unwrap().status.code(),
+        Some(64)
+    );
 }

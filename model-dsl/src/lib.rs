@@ -323,7 +323,13 @@ fn load_with_urdf(file_name: &str, src: &str, u: &raw::Spanned<String>) -> Resul
     let combined = format!("{src}\n\n# ---- from the URDF file `{shown}` ----\n{body}");
     let raw: raw::RawFile = match toml::from_str(&combined) {
         Ok(r) => r,
-        Err(e) => return Err(diag::render(file_name, &combined, vec![schema::toml_error(&e, &combined)])),
+        Err(e) => {
+            return Err(diag::render(
+                file_name,
+                &combined,
+                vec![schema::toml_error(&e, &combined)],
+            ))
+        }
     };
     let mut errors = Vec::new();
     schema::collect(&raw, &combined, &mut errors);

@@ -56,7 +56,9 @@ fn bad_urdfs_are_rejected_with_located_diagnostics() {
 #[test]
 fn model_files_naming_urdfs_report_where_the_error_is() {
     for path in files("tests/corpus_urdf", "toml") {
-        let e = load_file(&path).err().unwrap_or_else(|| panic!("{} loaded", path.display()));
+        let e = load_file(&path)
+            .err()
+            .unwrap_or_else(|| panic!("{} loaded", path.display()));
         // errors of the URDF are located in the URDF, the others in the model file
         let urdf = e.rendered.contains(".urdf:");
         let shown = if urdf {
@@ -83,7 +85,13 @@ fn a_root_that_is_not_base_is_a_frame_on_the_base() {
     let m = gripper();
     let palm = frame(&m, "palm");
     assert_eq!(palm.parent, None);
-    assert!(matches!(&palm.transform, Transform::Pose { rotation: Rotation::Identity, .. }));
+    assert!(matches!(
+        &palm.transform,
+        Transform::Pose {
+            rotation: Rotation::Identity,
+            ..
+        }
+    ));
     // leaf links are tool frames and the default outputs
     let tools: Vec<&str> = m.frames.iter().filter(|f| f.tool).map(|f| f.name.as_str()).collect();
     assert_eq!(tools, ["left_tip", "right"]);
@@ -112,13 +120,17 @@ fn a_prismatic_joint_with_a_rotated_origin_slides_along_its_axis_in_the_joint_fr
     let m = gripper();
     // the rest frame named after the joint: Trans(xyz) Rpy(rpy)
     let rest = frame(&m, "left_slide");
-    let Transform::Pose { translation, rotation } = &rest.transform else { panic!() };
+    let Transform::Pose { translation, rotation } = &rest.transform else {
+        panic!()
+    };
     let t: Vec<f64> = translation.iter().map(|e| e.eval_const(&m)).collect();
     assert_eq!(t, [0.0, 0.01, 0.04]);
     assert!(matches!(rotation, Rotation::Rpy { .. }));
     // the link slides by q along -x of that frame
     let left = frame(&m, "left");
-    let Transform::Pose { translation, .. } = &left.transform else { panic!() };
+    let Transform::Pose { translation, .. } = &left.transform else {
+        panic!()
+    };
     let j = m.joint_by_name("left_slide").unwrap();
     let at = |q: f64| -> Vec<f64> { translation.iter().map(|e| e.eval(&m, &|_| q)).collect() };
     assert_eq!(at(0.0), [0.0, 0.0, 0.0]);
@@ -132,7 +144,11 @@ fn inertial_origin_rotations_are_applied_to_the_tensor() {
     let m = gripper();
     let palm = frame(&m, "palm");
     let i = palm.inertia.as_ref().unwrap();
-    let t: Vec<Vec<f64>> = i.inertia.iter().map(|r| r.iter().map(|e| e.eval_const(&m)).collect()).collect();
+    let t: Vec<Vec<f64>> = i
+        .inertia
+        .iter()
+        .map(|r| r.iter().map(|e| e.eval_const(&m)).collect())
+        .collect();
     // R I R^T with R = Rz(0.1) Ry(-0.2) Rx(0.3), computed here independently
     let (r, p, y): (f64, f64, f64) = (0.3, -0.2, 0.1);
     let rx = [[1.0, 0.0, 0.0], [0.0, r.cos(), -r.sin()], [0.0, r.sin(), r.cos()]];
@@ -153,7 +169,12 @@ fn inertial_origin_rotations_are_applied_to_the_tensor() {
     let want = mul(rot, mul(i0, tr(rot)));
     for a in 0..3 {
         for b in 0..3 {
-            assert!((t[a][b] - want[a][b]).abs() < 1e-18, "[{a}][{b}] {} vs {}", t[a][b], want[a][b]);
+            assert!(
+                (t[a][b] - want[a][b]).abs() < 1e-18,
+                "[{a}][{b}] {} vs {}",
+                t[a][b],
+                want[a][b]
+            );
         }
     }
     // the trace is invariant, the products changed
@@ -173,7 +194,10 @@ fn the_imported_text_is_a_model_file_check_accepts() {
     direct.path = m.path.clone();
     assert_eq!(m, direct);
     // comments say where values came from
-    assert!(text.contains("# ---- joint `right_slide` (prismatic, tree_with_mimic.urdf line 41)"), "{text}");
+    assert!(
+        text.contains("# ---- joint `right_slide` (prismatic, tree_with_mimic.urdf line 41)"),
+        "{text}"
+    );
     assert!(text.contains("coupling = \"left_slide - 0.001 m\"  # <mimic joint multiplier offset>"));
     assert!(text.contains("# <dynamics>: damping 0.5, friction 0.1"));
     assert!(!text.contains("package://"));

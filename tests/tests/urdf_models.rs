@@ -37,13 +37,19 @@ fn eval(d: &codegen::internal::Derived, k: &Kernel, args: &[(&str, &DVector<f64>
     for a in &k.args {
         match a {
             Arg::Array { name, syms, .. } => {
-                let v = args.iter().find(|x| x.0 == name).unwrap_or_else(|| panic!("no {name}")).1;
+                let v = args
+                    .iter()
+                    .find(|x| x.0 == name)
+                    .unwrap_or_else(|| panic!("no {name}"))
+                    .1;
                 env.extend(syms.iter().copied().zip(v.iter().copied()));
             }
             Arg::Params { .. } => panic!("{}: no runtime parameters expected", k.name),
         }
     }
-    k.eval(&d.cx, &|s| env.iter().find(|e| e.0 == s).map(|e| e.1).unwrap_or(f64::NAN))
+    k.eval(&d.cx, &|s| {
+        env.iter().find(|e| e.0 == s).map(|e| e.1).unwrap_or(f64::NAN)
+    })
 }
 
 fn kernel<'a>(d: &'a codegen::internal::Derived, name: &str) -> &'a Kernel {
@@ -54,7 +60,9 @@ fn kernel<'a>(d: &'a codegen::internal::Derived, name: &str) -> &'a Kernel {
 }
 
 fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
-    (0..m.nrows()).flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)])).collect()
+    (0..m.nrows())
+        .flat_map(|r| (0..m.ncols()).map(move |c| m[(r, c)]))
+        .collect()
 }
 
 fn assert_close(what: &str, got: &[f64], want: &[f64]) {
@@ -101,17 +109,33 @@ fn compare(urdf_model: &Model, urdf_tool: &str, reference: &Model, ref_tool: &st
         assert_close(&format!("{fk} {at}"), &eval(&d, kernel(&d, &fk), &args), &want);
         let j = tests::geometric_jacobian(reference, &qr, f).unwrap();
         let j = DMatrix::from_fn(6, n, |r, c| j[(r, map[c])]);
-        assert_close(&format!("{jac} {at}"), &eval(&d, kernel(&d, &jac), &args), &row_major(&j));
+        assert_close(
+            &format!("{jac} {at}"),
+            &eval(&d, kernel(&d, &jac), &args),
+            &row_major(&j),
+        );
         let m = tests::crba(reference, &qr, Drive::Excluded).unwrap();
         let m = DMatrix::from_fn(n, n, |r, c| m[(map[r], map[c])]);
-        assert_close(&format!("mass_matrix {at}"), &eval(&d, kernel(&d, "mass_matrix"), &args), &row_major(&m));
+        assert_close(
+            &format!("mass_matrix {at}"),
+            &eval(&d, kernel(&d, "mass_matrix"), &args),
+            &row_major(&m),
+        );
         let pick = |v: DVector<f64>| -> Vec<f64> { map.iter().map(|&r| v[r]).collect() };
         let g = pick(tests::gravity(reference, &qr).unwrap());
         assert_close(&format!("gravity {at}"), &eval(&d, kernel(&d, "gravity"), &args), &g);
         let c = pick(tests::coriolis_vector(reference, &qr, &qdr).unwrap());
-        assert_close(&format!("coriolis_vector {at}"), &eval(&d, kernel(&d, "coriolis_vector"), &args), &c);
+        assert_close(
+            &format!("coriolis_vector {at}"),
+            &eval(&d, kernel(&d, "coriolis_vector"), &args),
+            &c,
+        );
         let id = pick(tests::rnea(reference, &qr, &qdr, &qddr, true, Drive::Excluded).unwrap());
-        assert_close(&format!("inverse_dynamics {at}"), &eval(&d, kernel(&d, "inverse_dynamics"), &args), &id);
+        assert_close(
+            &format!("inverse_dynamics {at}"),
+            &eval(&d, kernel(&d, "inverse_dynamics"), &args),
+            &id,
+        );
     }
 }
 
@@ -152,7 +176,11 @@ fn el<'a, 'i>(n: roxmltree::Node<'a, 'i>, tag: &str) -> Option<roxmltree::Node<'
 }
 
 fn vec3(s: Option<&str>) -> [f64; 3] {
-    let v: Vec<f64> = s.unwrap_or("0 0 0").split_whitespace().map(|x| x.parse().unwrap()).collect();
+    let v: Vec<f64> = s
+        .unwrap_or("0 0 0")
+        .split_whitespace()
+        .map(|x| x.parse().unwrap())
+        .collect();
     [v[0], v[1], v[2]]
 }
 
@@ -210,7 +238,11 @@ fn reference_model(path: &Path) -> Model {
     let root = links
         .iter()
         .map(|l| l.attribute("name").unwrap())
-        .find(|n| !joints.iter().any(|j| el(*j, "child").unwrap().attribute("link") == Some(*n)))
+        .find(|n| {
+            !joints
+                .iter()
+                .any(|j| el(*j, "child").unwrap().attribute("link") == Some(*n))
+        })
         .unwrap();
     frames.push(Frame {
         name: root.to_string(),

@@ -230,11 +230,14 @@ fn missing_out_dir_is_a_clear_error() {
 #[test]
 fn urdf_paths_compile_like_model_files() {
     let urdf = models().join("urdf/planar_2link.urdf");
-    let files = quiet().generate(&[urdf.clone()]).unwrap();
+    let files = quiet().generate(std::slice::from_ref(&urdf)).unwrap();
     assert_eq!(files[0].path, PathBuf::from("planar_2link_urdf.rs"));
     // the imported model's outputs: FK and Jacobian of the leaf link, dynamics
     let fns = pub_fns(&files[0].contents);
-    assert!(fns.contains(&"fk_link2_tip".to_string()) && fns.contains(&"mass_matrix".to_string()), "{fns:?}");
+    assert!(
+        fns.contains(&"fk_link2_tip".to_string()) && fns.contains(&"mass_matrix".to_string()),
+        "{fns:?}"
+    );
     // chosen outputs, as for a model file
     let cfg = quiet().outputs(OutputSet::new().fk(&["link1"]));
     let files = cfg.generate(&[urdf]).unwrap();
@@ -242,7 +245,10 @@ fn urdf_paths_compile_like_model_files() {
     assert!(fns.iter().all(|f| f == "fk_link1"), "{fns:?}");
     // a model file naming a URDF reads it, and lists it for cargo
     let keyed = models().join("urdf/planar_2link.toml");
-    assert!(quiet().generate(&[keyed.clone()]).is_ok());
-    assert_eq!(model_dsl::model_dependencies(&keyed), [models().join("urdf/planar_2link.urdf")]);
+    assert!(quiet().generate(std::slice::from_ref(&keyed)).is_ok());
+    assert_eq!(
+        model_dsl::model_dependencies(&keyed),
+        [models().join("urdf/planar_2link.urdf")]
+    );
     assert!(model_dsl::model_dependencies(&models().join("puma560.toml")).is_empty());
 }

@@ -42,9 +42,12 @@ pub(crate) fn tree(robot: &Robot, errors: &mut Vec<Diag>) -> Option<Tree> {
     duplicates("joint", robot.joints.iter().map(|j| &j.name), errors);
     if let Some(p) = names::module_name_problem(&names::module_name(&robot.name.text)) {
         errors.push(
-            Diag::new(format!("the robot name `{}` gives no usable module name: {p}", robot.name.text))
-                .at(robot.name.span.clone(), "this name")
-                .help("rename the robot (e.g. `arm_7dof`), or import it and change `[model] name`"),
+            Diag::new(format!(
+                "the robot name `{}` gives no usable module name: {p}",
+                robot.name.text
+            ))
+            .at(robot.name.span.clone(), "this name")
+            .help("rename the robot (e.g. `arm_7dof`), or import it and change `[model] name`"),
         );
     }
     let link_index: HashMap<String, usize> = robot
@@ -57,9 +60,12 @@ pub(crate) fn tree(robot: &Robot, errors: &mut Vec<Diag>) -> Option<Tree> {
     for l in &robot.links {
         if let Some((_, c)) = names::control_character(&l.name.text) {
             errors.push(
-                Diag::new(format!("the link name holds the control character {}", names::describe_char(c)))
-                    .at(l.name.span.clone(), "this name")
-                    .help("link names become frame names in generated code: use printable characters"),
+                Diag::new(format!(
+                    "the link name holds the control character {}",
+                    names::describe_char(c)
+                ))
+                .at(l.name.span.clone(), "this name")
+                .help("link names become frame names in generated code: use printable characters"),
             );
         }
     }
@@ -68,10 +74,15 @@ pub(crate) fn tree(robot: &Robot, errors: &mut Vec<Diag>) -> Option<Tree> {
         for (what, r) in [("parent", &j.parent), ("child", &j.child)] {
             if !link_index.contains_key(&r.text) {
                 errors.push(
-                    Diag::new(format!("joint `{}` names the {what} link `{}`, which does not exist", j.name.text, r.text))
-                        .at(r.span.clone(), "no link of this name")
-                        .help_opt(names::did_you_mean(&r.text, link_names.iter().copied()))
-                        .note(format!("every {what} of a joint is a `<link name=\"...\">` of the file")),
+                    Diag::new(format!(
+                        "joint `{}` names the {what} link `{}`, which does not exist",
+                        j.name.text, r.text
+                    ))
+                    .at(r.span.clone(), "no link of this name")
+                    .help_opt(names::did_you_mean(&r.text, link_names.iter().copied()))
+                    .note(format!(
+                        "every {what} of a joint is a `<link name=\"...\">` of the file"
+                    )),
                 );
             }
         }
@@ -230,9 +241,15 @@ fn mimics(robot: &Robot, errors: &mut Vec<Diag>) {
         let Some(m) = &j.mimic else { continue };
         let Some(&ti) = by_name.get(m.joint.text.as_str()) else {
             errors.push(
-                Diag::new(format!("joint `{}` mimics `{}`, which does not exist", j.name.text, m.joint.text))
-                    .at(m.joint.span.clone(), "no joint of this name")
-                    .help_opt(names::did_you_mean(&m.joint.text, robot.joints.iter().map(|j| j.name.text.as_str()))),
+                Diag::new(format!(
+                    "joint `{}` mimics `{}`, which does not exist",
+                    j.name.text, m.joint.text
+                ))
+                .at(m.joint.span.clone(), "no joint of this name")
+                .help_opt(names::did_you_mean(
+                    &m.joint.text,
+                    robot.joints.iter().map(|j| j.name.text.as_str()),
+                )),
             );
             continue;
         };
@@ -253,7 +270,11 @@ fn mimics(robot: &Robot, errors: &mut Vec<Diag>) {
             // a loop of mimics
             let mut k = ti;
             let mut steps = 0;
-            while let Some(next) = robot.joints[k].mimic.as_ref().and_then(|m| by_name.get(m.joint.text.as_str())) {
+            while let Some(next) = robot.joints[k]
+                .mimic
+                .as_ref()
+                .and_then(|m| by_name.get(m.joint.text.as_str()))
+            {
                 k = *next;
                 steps += 1;
                 if k == ji {
@@ -330,7 +351,7 @@ fn inertia(link: &str, i: &super::read::Inertial, errors: &mut Vec<Diag>) {
     }
     let [ixx, ixy, ixz, iyy, iyz, izz] = i.tensor;
     let e = sym_eigenvalues(&[[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]]);
-    if !(e[0] > 0.0) {
+    if e[0].is_nan() || e[0] <= 0.0 {
         errors.push(
             Diag::new(format!("the inertia tensor of link `{link}` is not positive definite"))
                 .at(i.span.clone(), format!("principal moments {:.6e}, {:.6e}, {:.6e} kg m^2", e[0], e[1], e[2]))

@@ -35,9 +35,12 @@ fn xacro_text(src: &str) -> Option<Diag> {
     let at = src.find("<xacro:")?;
     let end = src[at..].find([' ', '>', '/', '\n']).map(|e| at + e).unwrap_or(at + 7);
     Some(
-        Diag::new(format!("this is a xacro file: it holds `<{}>` elements", &src[at + 1..end]))
-            .at(at..end, "a xacro element")
-            .help(XACRO_HINT),
+        Diag::new(format!(
+            "this is a xacro file: it holds `<{}>` elements",
+            &src[at + 1..end]
+        ))
+        .at(at..end, "a xacro element")
+        .help(XACRO_HINT),
     )
 }
 
@@ -48,9 +51,12 @@ fn xacro(doc: &roxmltree::Document) -> Option<Diag> {
         let tag = n.tag_name();
         if tag.namespace().is_some_and(|ns| ns.contains("xacro")) {
             return Some(
-                Diag::new(format!("this is a xacro file: it holds `<xacro:{}>` elements", tag.name()))
-                    .at(read::tag_span(&n), "a xacro element")
-                    .help(XACRO_HINT),
+                Diag::new(format!(
+                    "this is a xacro file: it holds `<xacro:{}>` elements",
+                    tag.name()
+                ))
+                .at(read::tag_span(&n), "a xacro element")
+                .help(XACRO_HINT),
             );
         }
         for a in n.attributes() {
@@ -99,7 +105,12 @@ fn offset_of(src: &str, row: usize, col: usize) -> usize {
     let mut at = 0;
     for (i, line) in src.split_inclusive('\n').enumerate() {
         if i + 1 == row {
-            return at + line.char_indices().nth(col.saturating_sub(1)).map(|c| c.0).unwrap_or(line.len());
+            return at
+                + line
+                    .char_indices()
+                    .nth(col.saturating_sub(1))
+                    .map(|c| c.0)
+                    .unwrap_or(line.len());
         }
         at += line.len();
     }

@@ -162,7 +162,10 @@ impl Reader<'_> {
             );
             return None;
         }
-        Some(Named { text, span: a.range_value() })
+        Some(Named {
+            text,
+            span: a.range_value(),
+        })
     }
 
     /// One finite number.
@@ -306,7 +309,9 @@ impl Reader<'_> {
 
     fn joint(&mut self, src: &str, n: &Node) -> Option<Joint> {
         let name = self.name(n, "name", "joint1");
-        let kind = self.required(n, "type", "revolute").and_then(|a| self.kind(&a, name.as_ref()));
+        let kind = self
+            .required(n, "type", "revolute")
+            .and_then(|a| self.kind(&a, name.as_ref()));
         let origin = self.origin(n);
         let link_ref = |r: &mut Self, tag: &str| -> Option<Named> {
             match child(n, tag) {
@@ -378,7 +383,8 @@ impl Reader<'_> {
                 ),
             ),
         };
-        self.errors.push(Diag::new(msg).at(a.range_value(), "this joint type").help(help));
+        self.errors
+            .push(Diag::new(msg).at(a.range_value(), "this joint type").help(help));
         None
     }
 
@@ -391,7 +397,7 @@ impl Reader<'_> {
             return Some([1.0, 0.0, 0.0]);
         }
         let norm = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-        if !(norm > 0.0) || !norm.is_finite() {
+        if norm.is_nan() || norm <= 0.0 || norm.is_infinite() {
             self.errors.push(
                 Diag::new("the joint axis is zero")
                     .at(a.range_value(), "no direction")
@@ -444,9 +450,12 @@ pub(crate) fn robot(src: &str, doc: &roxmltree::Document, errors: &mut Vec<Diag>
     let root = doc.root_element();
     if root.tag_name().name() != "robot" {
         errors.push(
-            Diag::new(format!("the root element is `<{}>`, not `<robot>`", root.tag_name().name()))
-                .at(tag_span(&root), "expected `<robot name=\"...\">`")
-                .help("give a URDF file: its root element is `<robot name=\"my_robot\">`"),
+            Diag::new(format!(
+                "the root element is `<{}>`, not `<robot>`",
+                root.tag_name().name()
+            ))
+            .at(tag_span(&root), "expected `<robot name=\"...\">`")
+            .help("give a URDF file: its root element is `<robot name=\"my_robot\">`"),
         );
         return None;
     }

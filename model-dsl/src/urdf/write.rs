@@ -32,7 +32,12 @@ fn with_unit(v: f64, unit: &str) -> String {
 }
 
 fn vec3(v: [f64; 3], unit: &str) -> String {
-    format!("[{}, {}, {}]", with_unit(v[0], unit), with_unit(v[1], unit), with_unit(v[2], unit))
+    format!(
+        "[{}, {}, {}]",
+        with_unit(v[0], unit),
+        with_unit(v[1], unit),
+        with_unit(v[2], unit)
+    )
 }
 
 fn nonzero(v: [f64; 3]) -> bool {
@@ -72,7 +77,11 @@ pub(crate) fn body(robot: &Robot, tree: &Tree, file: &str) -> String {
             "# Root link `{}` ({file} line {}), fixed at the model's base frame.",
             root.name.text, root.line
         );
-        let _ = writeln!(out, "[[frame]]\nname = {}\nparent = \"base\"", toml_str(&root.name.text));
+        let _ = writeln!(
+            out,
+            "[[frame]]\nname = {}\nparent = \"base\"",
+            toml_str(&root.name.text)
+        );
         inertia_line(&mut out, root, file);
         if tree.children[tree.root].is_empty() {
             out.push_str("tool = true\n");
@@ -143,7 +152,11 @@ fn joint(out: &mut String, tree: &Tree, j: &Joint, link: &Link, root_is_base: bo
                 parts.push(format!("velocity {} {per_s}", num(v)));
             }
             if !parts.is_empty() {
-                let _ = writeln!(out, "# <limit>: {} (documentation only: not used by the kernels)", parts.join(", "));
+                let _ = writeln!(
+                    out,
+                    "# <limit>: {} (documentation only: not used by the kernels)",
+                    parts.join(", ")
+                );
             }
         }
         if let Some((d, f)) = j.dynamics {
@@ -170,7 +183,12 @@ fn joint(out: &mut String, tree: &Tree, j: &Joint, link: &Link, root_is_base: bo
     if j.kind != Kind::Fixed && nonzero(o.rpy) {
         let name = joint_frame_name(tree, j);
         let _ = writeln!(out, "# the frame of joint `{}` at rest: <origin xyz rpy>", j.name.text);
-        let _ = writeln!(out, "[[frame]]\nname = {}\nparent = {}", toml_str(&name), toml_str(&link_parent));
+        let _ = writeln!(
+            out,
+            "[[frame]]\nname = {}\nparent = {}",
+            toml_str(&name),
+            toml_str(&link_parent)
+        );
         if nonzero(o.xyz) {
             let _ = writeln!(out, "translation = {}", vec3(o.xyz, "m"));
         }
@@ -178,7 +196,12 @@ fn joint(out: &mut String, tree: &Tree, j: &Joint, link: &Link, root_is_base: bo
         link_parent = name;
         xyz_in_link = [0.0; 3];
     }
-    let _ = writeln!(out, "[[frame]]\nname = {}\nparent = {}", toml_str(&link.name.text), toml_str(&link_parent));
+    let _ = writeln!(
+        out,
+        "[[frame]]\nname = {}\nparent = {}",
+        toml_str(&link.name.text),
+        toml_str(&link_parent)
+    );
     match j.kind {
         Kind::Fixed => {
             if nonzero(o.xyz) {
