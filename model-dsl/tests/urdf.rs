@@ -202,3 +202,30 @@ fn the_imported_text_is_a_model_file_check_accepts() {
     assert!(text.contains("# <dynamics>: damping 0.5, friction 0.1"));
     assert!(!text.contains("package://"));
 }
+
+/// Truncated and corrupted URDFs give diagnostics, never a panic.
+#[test]
+fn mangled_urdfs_never_panic() {
+    let path = "tests/corpus_urdf/accepted/tree_with_mimic.urdf";
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut cuts = 0;
+    for end in (0..text.len()).step_by(5).filter(|&e| text.is_char_boundary(e)) {
+        if model_dsl::import_str("cut.urdf", &text[..end]).is_err() {
+            cuts += 1;
+        }
+    }
+    assert!(cuts > 100, "{cuts}");
+    // every number replaced in turn by something that is not a usable number
+    let mut at = 0;
+    let mut n = 0;
+    while let Some(i) = text[at..].find(|c: char| c.is_ascii_digit()) {
+        let i = at + i;
+        for bad in ["nan", "-inf", "1e999", "x", "", "0 0", "-1"] {
+            let mangled = format!("{}{bad}{}", &text[..i], &text[i + 1..]);
+            let _ = model_dsl::import_str("mangled.urdf", &mangled);
+            n += 1;
+        }
+        at = i + 1;
+    }
+    assert!(n > 500, "{n}");
+}
