@@ -229,3 +229,22 @@ fn mangled_urdfs_never_panic() {
     }
     assert!(n > 500, "{n}");
 }
+
+#[test]
+fn the_urdf_part_means_the_same_in_a_file_of_mm_and_degrees() {
+    let m =
+        load_file(Path::new("tests/corpus_urdf/accepted/gripper_in_mm_and_deg.toml")).unwrap_or_else(|e| panic!("{e}"));
+    let g = gripper();
+    assert_eq!(m.frames, g.frames);
+    assert_eq!(m.joints, g.joints);
+    // the rest frame's yaw, 1.5707963267948966 in the URDF, is exactly pi/2
+    let Transform::Pose {
+        rotation: Rotation::Rpy { yaw, .. },
+        ..
+    } = &frame(&m, "left_slide").transform
+    else {
+        panic!()
+    };
+    assert_eq!(yaw.eval_const(&m), std::f64::consts::FRAC_PI_2);
+    assert!(format!("{yaw:?}").contains("Pi"), "{yaw:?}");
+}

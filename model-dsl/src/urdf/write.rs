@@ -40,6 +40,39 @@ fn vec3(v: [f64; 3], unit: &str) -> String {
     )
 }
 
+/// An angle of a pose: a multiple of pi/2 to within f64 rounding (how
+/// URDF files write `pi/2`: `1.5707963267948966`) is written exactly
+/// (`"pi/2"`), so that the symbolic engine folds its sine and cosine;
+/// any other value as written (`"1.5708 rad"`).
+fn angle(v: f64) -> String {
+    let k = (v / std::f64::consts::FRAC_PI_2).round();
+    if k == 0.0 || k.abs() > 8.0 || (v - k * std::f64::consts::FRAC_PI_2).abs() > 4.0 * f64::EPSILON * v.abs() {
+        return with_unit(v, "rad");
+    }
+    let k = k as i64;
+    let text = match (k % 2 == 0, k / 2, k) {
+        (true, 1, _) => "pi".to_string(),
+        (true, -1, _) => "-pi".to_string(),
+        (true, h, _) => format!("{h}*pi"),
+        (false, _, 1) => "pi/2".to_string(),
+        (false, _, -1) => "-pi/2".to_string(),
+        (false, _, k) => format!("{k}*pi/2"),
+    };
+    format!("\"{text}\"")
+}
+
+fn angles(v: [f64; 3]) -> String {
+    format!("[{}, {}, {}]", angle(v[0]), angle(v[1]), angle(v[2]))
+}
+
+/// The comment for angles written exactly: their values in the URDF.
+fn exact_note(v: [f64; 3]) -> String {
+    if v.iter().all(|&x| angle(x).ends_with(" rad\"") || x == 0.0) {
+        return String::new();
+    }
+    format!(" = {} {} {} in the URDF", num(v[0]), num(v[1]), num(v[2]))
+}
+
 fn nonzero(v: [f64; 3]) -> bool {
     v.iter().any(|&x| x != 0.0)
 }
@@ -192,7 +225,7 @@ fn joint(out: &mut String, tree: &Tree, j: &Joint, link: &Link, root_is_base: bo
         if nonzero(o.xyz) {
             let _ = writeln!(out, "translation = {}", vec3(o.xyz, "m"));
         }
-        let _ = writeln!(out, "rpy = {}\n", vec3(o.rpy, "rad"));
+        let _ = writeln!(out, "rpy = {}  # <origin rpy>{}\n", angles(o.rpy), exact_note(o.rpy));
         link_parent = name;
         xyz_in_link = [0.0; 3];
     }
@@ -208,7 +241,7 @@ fn joint(out: &mut String, tree: &Tree, j: &Joint, link: &Link, root_is_base: bo
                 let _ = writeln!(out, "translation = {}  # <origin xyz>", vec3(o.xyz, "m"));
             }
             if nonzero(o.rpy) {
-                let _ = writeln!(out, "rpy = {}  # <origin rpy>", vec3(o.rpy, "rad"));
+                let _ = writeln!(out, "rpy = {}  # <origin rpy>{}", angles(o.rpy), exact_note(o.rpy));
             }
         }
         Kind::Revolute | Kind::Continuous => {
