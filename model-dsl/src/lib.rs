@@ -55,7 +55,8 @@ const MAX_FILE_BYTES: u64 = 64 << 20;
 
 /// Load and validate a model file from disk: [`read_model_file`]'s checks
 /// (a regular file, UTF-8), then [`load_bytes`]. Byte offsets in the
-/// diagnostics index the file's bytes.
+/// diagnostics index the file's bytes. A path ending in `.urdf` is a URDF
+/// file, loaded as the model file [`import_str`] writes for it.
 pub fn load_file(path: &Path) -> Result<Model, Diagnostics> {
     let name = path.display().to_string();
     if is_urdf(path) {
