@@ -1,0 +1,38 @@
+//! # modelc-runtime: generic run-time pieces for firmware
+//!
+//! What a control loop needs besides the per-model kernels that `modelc`
+//! generates: reference trajectories, a joint (or motor) controller and the
+//! model-based torque laws that combine them with the kernels' outputs.
+//! None of it depends on a model, so it is written once here rather than
+//! generated into every model module; the generated crate keeps `libm` as
+//! its only dependency, and a firmware crate depends on both.
+//!
+//! | module | contents |
+//! |---|---|
+//! | [`real`] | the [`Real`] trait (implemented for `f32` and `f64`) |
+//! | [`trajectory`] | cubic and quintic point-to-point polynomials, their synchronised multi-joint form |
+//! | [`trapezoid`] | trapezoidal-velocity profiles under velocity and acceleration limits (triangular when the limit is not reached) |
+//! | [`pid`] | a PID position controller: derivative of the filtered measurement, output saturation, anti-windup |
+//! | [`control`] | gravity compensation and computed torque from the generated `gravity`, `mass_matrix` and `coriolis_vector` |
+//!
+//! Every profile gives position, velocity and acceleration at a time `t`
+//! ([`Sample`]). Constructors that could receive meaningless arguments (a
+//! non-positive duration, a negative limit, a NaN) return `None` instead of
+//! building something that would later divide by zero.
+//!
+//! `#![no_std]`, no allocation, no `unsafe`, no indexing, no `unwrap`: the
+//! code has no panicking path. Maths through `libm`.
+
+#![no_std]
+#![forbid(unsafe_code)]
+
+pub mod control;
+pub mod pid;
+pub mod real;
+pub mod trajectory;
+pub mod trapezoid;
+
+pub use pid::{AntiWindup, Pid, PidGains};
+pub use real::Real;
+pub use trajectory::{Cubic, Multi, Profile, Quintic, Sample};
+pub use trapezoid::Trapezoid;
