@@ -31,8 +31,13 @@ pub fn pd_gravity<T: Real, const N: usize>(
     kd: &[T; N],
 ) -> [T; N] {
     let mut tau = *g;
-    for (((((t, &q), &qd), &r), &rd), (&kp, &kd)) in
-        tau.iter_mut().zip(q).zip(qd).zip(q_ref).zip(qd_ref).zip(kp.iter().zip(kd))
+    for (((((t, &q), &qd), &r), &rd), (&kp, &kd)) in tau
+        .iter_mut()
+        .zip(q)
+        .zip(qd)
+        .zip(q_ref)
+        .zip(qd_ref)
+        .zip(kp.iter().zip(kd))
     {
         *t += kp * (r - q) + kd * (rd - qd);
     }
@@ -56,8 +61,13 @@ pub fn computed_torque<T: Real, const N: usize>(
     let (q_ref, qd_ref, qdd_ref) = reference;
     // the commanded acceleration
     let mut a = *qdd_ref;
-    for (((((a, &q), &qd), &r), &rd), (&kp, &kd)) in
-        a.iter_mut().zip(q).zip(qd).zip(q_ref).zip(qd_ref).zip(kp.iter().zip(kd))
+    for (((((a, &q), &qd), &r), &rd), (&kp, &kd)) in a
+        .iter_mut()
+        .zip(q)
+        .zip(qd)
+        .zip(q_ref)
+        .zip(qd_ref)
+        .zip(kp.iter().zip(kd))
     {
         *a += kp * (r - q) + kd * (rd - qd);
     }

@@ -89,7 +89,8 @@ impl<T: Real> Pid<T> {
     pub fn new(gains: PidGains<T>) -> Option<Self> {
         let g = &gains;
         let finite = [g.kp, g.ki, g.kd, g.tau_f].iter().all(|x| x.is_finite());
-        let limits_ok = !(g.u_min > g.u_max) && !(g.u_min != g.u_min) && !(g.u_max != g.u_max);
+        // false when either limit is NaN
+        let limits_ok = g.u_min <= g.u_max;
         let aw_ok = match g.anti_windup {
             AntiWindup::BackCalculation { tt } => tt.is_finite() && tt > T::ZERO,
             _ => true,

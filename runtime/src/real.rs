@@ -33,6 +33,11 @@ pub trait Real:
     /// Whether the value is neither infinite nor NaN.
     fn is_finite(self) -> bool;
 
+    /// Whether the value is greater than zero (false for NaN).
+    fn is_positive(self) -> bool {
+        self > Self::ZERO
+    }
+
     /// `self` limited to `[lo, hi]` (`lo <= hi` is the caller's business;
     /// a NaN passes through unchanged).
     fn clamp_to(self, lo: Self, hi: Self) -> Self {

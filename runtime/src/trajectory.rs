@@ -91,7 +91,7 @@ impl<T: Real> Cubic<T> {
 
 impl<T: Real> Profile<T> for Cubic<T> {
     fn sample(&self, t: T) -> Sample<T> {
-        if !(t > T::ZERO) {
+        if !t.is_positive() {
             return Sample::rest(self.q0);
         }
         if t >= self.tf {
@@ -148,7 +148,7 @@ impl<T: Real> Quintic<T> {
 
 impl<T: Real> Profile<T> for Quintic<T> {
     fn sample(&self, t: T) -> Sample<T> {
-        if !(t > T::ZERO) {
+        if !t.is_positive() {
             return Sample::rest(self.q0);
         }
         if t >= self.tf {

@@ -94,7 +94,7 @@ impl<T: Real> Trapezoid<T> {
 
     /// Whether the cruise phase is empty (the velocity limit not reached).
     pub fn is_triangular(&self) -> bool {
-        !(self.tc > T::ZERO)
+        !self.tc.is_positive()
     }
 
     /// The largest speed reached, `v_p`.
@@ -123,12 +123,16 @@ impl<T: Real> Profile<T> for Trapezoid<T> {
         let half = T::from_f32(0.5);
         let tf = self.duration();
         // distance, speed and acceleration along the direction of motion
-        let (s, v, a) = if !(t > T::ZERO) {
+        let (s, v, a) = if !t.is_positive() {
             (T::ZERO, T::ZERO, T::ZERO)
         } else if t < self.ta {
             (half * self.acc * t * t, self.acc * t, self.acc)
         } else if t < self.ta + self.tc {
-            (half * self.acc * self.ta * self.ta + self.vp * (t - self.ta), self.vp, T::ZERO)
+            (
+                half * self.acc * self.ta * self.ta + self.vp * (t - self.ta),
+                self.vp,
+                T::ZERO,
+            )
         } else if t < tf {
             let r = tf - t;
             (self.dist - half * self.acc * r * r, self.acc * r, -self.acc)
@@ -162,7 +166,7 @@ impl<T: Real, const N: usize> Multi<Trapezoid<T>, N> {
                 tf = d;
             }
         }
-        if !(tf > T::ZERO) {
+        if !tf.is_positive() {
             return Some(Multi { profiles });
         }
         for p in profiles.iter_mut() {

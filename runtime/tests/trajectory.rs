@@ -5,6 +5,9 @@
 //! shares nothing with the closed forms in the crate), and velocity and
 //! acceleration against central differences of the sampled position.
 
+// Test code indexes matrices and joints by number.
+#![allow(clippy::needless_range_loop)]
+
 use modelc_runtime::{Cubic, Multi, Profile, Quintic};
 
 /// Solve `a x = b` by Gaussian elimination with partial pivoting.
@@ -62,7 +65,14 @@ fn thesis_example_cubic_coefficients() {
 fn quintic_coefficients_solve_boundary_conditions() {
     for &(q0, qf, tf) in &[(10.0, 40.0, 4.0), (-1.3, 2.1, 0.7), (3.0, -5.0, 12.5), (0.0, 0.0, 1.0)] {
         let c = Quintic::new(q0, qf, tf).unwrap().coefficients();
-        let a = [row::<6>(0.0, 0), row(0.0, 1), row(0.0, 2), row(tf, 0), row(tf, 1), row(tf, 2)];
+        let a = [
+            row::<6>(0.0, 0),
+            row(0.0, 1),
+            row(0.0, 2),
+            row(tf, 0),
+            row(tf, 1),
+            row(tf, 2),
+        ];
         let x = solve(a, [q0, 0.0, 0.0, qf, 0.0, 0.0]);
         let scale = 1.0 + (qf - q0).abs();
         for k in 0..6 {

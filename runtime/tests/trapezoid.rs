@@ -5,6 +5,9 @@
 //! integral of the sampled velocity (trapezoidal rule); the minimum time
 //! of a bang-coast-bang move derived here separately for both cases.
 
+// Test code indexes matrices and joints by number.
+#![allow(clippy::needless_range_loop)]
+
 use modelc_runtime::{Multi, Profile, Trapezoid};
 
 /// splitmix64 in [0, 1).
@@ -56,7 +59,10 @@ fn check(p: &Trapezoid<f64>, q0: f64, qf: f64, vmax: f64, amax: f64) {
     // velocity piecewise linear: the trapezoidal rule is exact on each piece
     // and errs only on the <= 4 grid cells containing a corner, each by at
     // most amax dt^2 / 4
-    assert!((q0 + integral - qf).abs() <= amax * dt * dt + 1e-12 * (1.0 + d), "integral");
+    assert!(
+        (q0 + integral - qf).abs() <= amax * dt * dt + 1e-12 * (1.0 + d),
+        "integral"
+    );
     let end = p.sample(tf);
     assert!((end.pos - qf).abs() <= 1e-12 * (1.0 + qf.abs()) && end.vel == 0.0);
     // position continuous at the phase boundaries (velocity integrated)
