@@ -321,6 +321,17 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
         file: file.clone(),
         msg: e.to_string(),
     };
+    // closed-form finger IK: template functions, not kernels
+    let iks = model
+        .outputs
+        .ik_closed_form
+        .iter()
+        .map(|&f| model_dsl::finger_ik::analyse(&model.frames, &model.joints, &model.params, f))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|msg| GenError::Emit {
+            file: file.clone(),
+            msg,
+        })?;
     let mut precisions = model.precisions.clone();
     precisions.sort();
     precisions.dedup();
@@ -340,6 +351,7 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
             .map(|k| rust::function(&d.cx, k, float, &op_doc(k, &d)))
             .collect::<Result<Vec<_>, _>>()
             .map_err(emit_err)?;
+        let ik_fns = rust::ik_module_items(model, &iks, float).map_err(emit_err)?;
         let mut doc = vec![format!("`{}` kernels of `{}` in `{ty}`.", model.module, model.name)];
         if i == 0 {
             if !names.is_empty() {
@@ -363,6 +375,7 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
                 pub const N: usize = #n;
                 #params
                 #(#fns)*
+                #ik_fns
             }
         });
     }
@@ -425,6 +438,7 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
             forms: k.forms.clone(),
         });
     }
+    listing_text.push_str(&crate::emit::ik_listing::finger_iks(model, &iks));
     Ok(ModelOutput {
         module: model.module.clone(),
         description: model.description.clone(),

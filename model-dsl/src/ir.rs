@@ -503,6 +503,9 @@ pub struct Outputs {
     pub jacobian: Vec<FrameId>,
     /// tau = J^T F for a wrench at each listed frame.
     pub static_force: Vec<FrameId>,
+    /// Closed-form finger inverse kinematics `ik_<frame>` of each listed
+    /// frame (see [`crate::finger_ik`]).
+    pub ik_closed_form: Vec<FrameId>,
     /// `mass_matrix(q)`.
     pub mass_matrix: bool,
     /// `coriolis_vector(q, qd)` and `coriolis_matrix(q, qd)`.

@@ -19,6 +19,7 @@
 //! May depend on: serde, toml, thiserror, codespan-reporting. Must not
 //! depend on `codegen` (data flows one way: model-dsl -> sym -> mechanics -> emit).
 
+pub mod finger_ik;
 pub mod ir;
 pub mod names;
 

@@ -283,6 +283,7 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
         Checked::Err(_) => None,
     });
     let outputs = crate::outputs::lower(&mut cx, outs, &ids, mass_written(raw), elastic_written(raw), dofs);
+    crate::finger_ik::check(&mut cx, outs, &ids, &frames, &joints);
     if !cx.diags.is_empty() {
         return Err(cx.diags);
     }

@@ -70,6 +70,7 @@ pub(crate) fn lower(
     o.fk = frames(cx, "fk", &r.fk, ids);
     o.jacobian = frames(cx, "jacobian", &r.jacobian, ids);
     o.static_force = frames(cx, "static_force", &r.static_force, ids);
+    o.ik_closed_form = frames(cx, "ik_closed_form", &r.ik_closed_form, ids);
     if dofs == Some(0) {
         for (key, list) in [("jacobian", &r.jacobian), ("static_force", &r.static_force)] {
             if let Some(first) = list.as_ref().and_then(|l| l.first()) {

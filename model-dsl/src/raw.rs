@@ -396,5 +396,6 @@ pub(crate) struct RawOutputs {
     pub fk: Option<Vec<Name>>,
     pub jacobian: Option<Vec<Name>>,
     pub static_force: Option<Vec<Name>>,
+    pub ik_closed_form: Option<Vec<Name>>,
     pub dynamics: Option<Spanned<AllOrList>>,
 }

@@ -38,6 +38,7 @@
 mod expr;
 mod format;
 mod function;
+mod ik;
 mod literal;
 mod names;
 mod special;
@@ -46,6 +47,7 @@ mod text;
 
 pub use format::{format_file, strip_sections, SECTION_MIN_STATEMENTS};
 pub use function::{function, Docs};
+pub use ik::{ik_eps, ik_items, ik_module_items, IK_CALLS};
 pub use literal::{float_literal, float_name, float_type, EmitError};
 pub(crate) use names::temp_names;
 pub use special::{
