@@ -52,6 +52,9 @@ pub mod chain7;
 #[doc = "Two-tube concentric-tube section (stiffness-weighted curvature, no torsion)"]
 #[rustfmt::skip]
 pub mod concentric_tubes;
+#[doc = "Kernels of the model `finger_3r_offset`."]
+#[rustfmt::skip]
+pub mod finger_3r_offset;
 #[doc = "4-DoF rigid-link equivalent of one PCC segment (Webster & Jones 2010 DH rows), q = [phi, kappa l/2, chord d3, q4], standard DH"]
 #[rustfmt::skip]
 pub mod pcc_rigid_links;

@@ -1,5 +1,8 @@
-//! Closed-form inverse kinematics of the Barrett BH8-282 fingers
-//! (`[outputs] ik_closed_form` in `models/barrett_bh282.toml`).
+//! Closed-form inverse kinematics (`[outputs] ik_closed_form`): the
+//! Barrett BH8-282 fingers (`models/barrett_bh282.toml`) and a general
+//! test finger (`models/finger_3r_offset.toml`: standard DH, a mounting
+//! rotation, the finger plane offset from the spread axis, a negated joint
+//! angle, joints without limits).
 //!
 //! References: the generated forward kinematics (a symbolic derivation
 //! sharing nothing with the IK's numeric structure analysis and template),
@@ -215,4 +218,42 @@ fn thesis_worked_example_quadrant() {
         .iter()
         .find(|s| s.q.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-12));
     assert!(matches!(hit, Some(s) if s.status == IkStatus::Ok), "{sols:?}");
+}
+
+/// The general finger over all angles (unlimited spread and outer joints:
+/// -3..3 rad; inner -0.15..2.05 rad, inside its limits): IK∘FK recovers q
+/// up to 2 pi, FK∘IK reaches the target. Bound 1e-11 rad: without joint
+/// limits the samples come within 1e-3 of the elbow's straight and folded
+/// configurations, where the elbow angle's conditioning is 1/sin(elbow),
+/// up to about 1e3 times the 1e-15 rounding.
+#[test]
+fn general_finger_round_trips() {
+    use generated::finger_3r_offset::f64 as g;
+    let mut rng = Rng::new(11);
+    let (mut worst_q, mut worst_p, mut n) = (0.0_f64, 0.0_f64, 0);
+    let wrap = |d: f64| {
+        let d = d.rem_euclid(2.0 * PI);
+        d.min(2.0 * PI - d)
+    };
+    for _ in 0..5000 {
+        let q = [rng.range(-3.0, 3.0), rng.range(-0.15, 2.05), rng.range(-3.0, 3.0)];
+        let t = g::fk_distal(&q);
+        let p = [t[0][3], t[1][3], t[2][3]];
+        let sols = g::ik_distal(&p);
+        let best = sols
+            .iter()
+            .filter(|s| s.status != g::IkStatus::Unreachable)
+            .map(|s| s.q.iter().zip(&q).map(|(a, b)| wrap(a - b)).fold(0.0, f64::max))
+            .fold(f64::INFINITY, f64::min);
+        assert!(best < 1e-11, "q {q:?}: nearest solution off by {best}: {sols:?}");
+        worst_q = worst_q.max(best);
+        for s in sols.iter().filter(|s| s.status != g::IkStatus::Unreachable) {
+            let t = g::fk_distal(&s.q);
+            let e = dist([t[0][3], t[1][3], t[2][3]], p);
+            assert!(e < 1e-12, "{s:?} misses {p:?} by {e}");
+            worst_p = worst_p.max(e);
+            n += 1;
+        }
+    }
+    println!("general finger: {n} solutions, worst joint error {worst_q:.2e} rad, worst tip error {worst_p:.2e} m");
 }
