@@ -13,6 +13,7 @@
 //! | [`trajectory`] | cubic and quintic point-to-point polynomials, their synchronised multi-joint form |
 //! | [`trapezoid`] | trapezoidal-velocity profiles under velocity and acceleration limits (triangular when the limit is not reached) |
 //! | [`pid`] | a PID position controller: derivative of the filtered measurement, output saturation, anti-windup |
+//! | [`ik`] | numeric inverse kinematics of any frame origin: damped least squares on the generated `fk_<frame>` and `jacobian_<frame>` |
 //! | [`control`] | gravity compensation and computed torque from the generated `gravity`, `mass_matrix` and `coriolis_vector` |
 //!
 //! Every profile gives position, velocity and acceleration at a time `t`
@@ -27,11 +28,13 @@
 #![forbid(unsafe_code)]
 
 pub mod control;
+pub mod ik;
 pub mod pid;
 pub mod real;
 pub mod trajectory;
 pub mod trapezoid;
 
+pub use ik::{solve_position, DlsOptions, DlsResult};
 pub use pid::{AntiWindup, Pid, PidGains};
 pub use real::Real;
 pub use trajectory::{Cubic, Multi, Profile, Quintic, Sample};
