@@ -101,6 +101,7 @@ fn planar_2link() -> Model {
             inverse_dynamics: true,
             forward_dynamics: true,
             energy: true,
+            ..Outputs::default()
         },
         precisions: vec![Precision::F64, Precision::F32],
     }
