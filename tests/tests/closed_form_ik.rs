@@ -257,3 +257,23 @@ fn general_finger_round_trips() {
     }
     println!("general finger: {n} solutions, worst joint error {worst_q:.2e} rad, worst tip error {worst_p:.2e} m");
 }
+
+/// The general finger with its outer link straight in line with the inner
+/// one (outer angle 0 in its standard DH rows): both elbow branches give
+/// the configuration, flagged `Singular` (no limit excludes it there).
+#[test]
+fn straight_elbow_is_singular() {
+    use generated::finger_3r_offset::f64 as g;
+    let q = [0.3, 0.5, 0.0];
+    let t = g::fk_distal(&q);
+    let sols = g::ik_distal(&[t[0][3], t[1][3], t[2][3]]);
+    let near: Vec<_> = sols
+        .iter()
+        .filter(|s| s.q.iter().zip(&q).all(|(a, b)| (a - b).abs() < 1e-7))
+        .collect();
+    // elbow + and elbow - of the matching spread branch; 1e-7 rad: at a
+    // straight elbow the angle is atan2(sqrt(1 - d^2), d) with `1 - d^2` a
+    // rounding error (1e-16), i.e. about 1e-8 rad
+    assert_eq!(near.len(), 2, "{sols:?}");
+    assert!(near.iter().all(|s| s.status == g::IkStatus::Singular), "{near:?}");
+}
