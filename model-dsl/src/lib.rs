@@ -5,6 +5,9 @@
 //! - [`ir`]: the validated model IR the rest of the compiler consumes.
 //! - [`names`]: the naming policy (which names a file may use, how they
 //!   become Rust identifiers), shared with the code generator.
+//! - [`finger_ik`]: recognising a finger-like chain (spread joint, two
+//!   parallel joints) and the constants of its closed-form inverse
+//!   kinematics, for `[outputs] ik_closed_form`.
 //! - `raw`: serde structs of the file as written (with spans).
 //! - `schema`: TOML syntax and schema (unknown/missing key, wrong type) errors.
 //! - `expr`, `units`, `numeric`: the expression language, units and
