@@ -506,6 +506,9 @@ pub struct Outputs {
     /// `jdot_<frame>(q, qd)`, the time derivative of the geometric
     /// Jacobian, and `jdot_qd_<frame>(q, qd) = Jdot qd`, of each listed frame.
     pub jacobian_derivative: Vec<FrameId>,
+    /// Closed-form finger inverse kinematics `ik_<frame>` of each listed
+    /// frame (see [`crate::finger_ik`]).
+    pub ik_closed_form: Vec<FrameId>,
     /// `mass_matrix(q)`.
     pub mass_matrix: bool,
     /// `coriolis_vector(q, qd)` and `coriolis_matrix(q, qd)`.

@@ -307,6 +307,7 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
         soft_written(raw),
         dofs,
     );
+    crate::finger_ik::check(&mut cx, outs, &ids, &frames, &joints);
     if !cx.diags.is_empty() {
         return Err(cx.diags);
     }

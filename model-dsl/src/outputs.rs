@@ -106,6 +106,8 @@ pub(crate) fn lower(
             );
         }
     }
+
+    o.ik_closed_form = frames(cx, "ik_closed_form", &r.ik_closed_form, ids);
     if dofs == Some(0) {
         for (key, list) in [
             ("jacobian", &r.jacobian),

@@ -399,5 +399,6 @@ pub(crate) struct RawOutputs {
     pub jacobian: Option<Vec<Name>>,
     pub static_force: Option<Vec<Name>>,
     pub jacobian_derivative: Option<Vec<Name>>,
+    pub ik_closed_form: Option<Vec<Name>>,
     pub dynamics: Option<Spanned<AllOrList>>,
 }
