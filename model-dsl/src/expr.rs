@@ -3,15 +3,23 @@
 //! ```text
 //! expr    := term   (('+' | '-') term)*
 //! term    := unary  (('*' | '/') unary)*
-//! unary   := ('-' | '+') unary | atom
-//! atom    := number [unit] | identifier | '(' expr ')'
+//! unary   := ('-' | '+') unary | power
+//! power   := atom ['^' exponent]
+//! exponent:= ['-'] digits | '(' ['-'] digits ['/' digits] ')'
+//! atom    := number [unit] | identifier | func '(' expr (',' expr)* ')' | '(' expr ')'
+//! func    := sqrt | sin | cos | tan | exp | log | atan2 | abs
 //! number  := digits ['.' digits] [('e' | 'E') ['+' | '-'] digits]   (also `.5`, `5.`)
 //! ident   := [A-Za-z_][A-Za-z0-9_]*
 //! ```
 //!
 //! A unit (see [`crate::units::parse_unit`]) binds to the number literal
-//! right before it. Spans are byte offsets into the expression string.
+//! right before it (so `2 m^2` is an area, while `L^2` squares the
+//! parameter `L`). `^` binds tighter than a sign: `-x^2` is `-(x^2)`.
+//! Exponents are exact rationals. Spans are byte offsets into the
+//! expression string.
 
+use crate::formula::{Exponent, Func};
+use crate::names::did_you_mean;
 use crate::unit_parse::parse_unit;
 use crate::units::{scaled, scaled_value, Unit};
 use std::ops::Range;
@@ -46,14 +54,27 @@ pub(crate) enum Node {
         rhs: Box<Node>,
         span: Range<usize>,
     },
+    Pow {
+        base: Box<Node>,
+        exp: Exponent,
+        span: Range<usize>,
+    },
+    Call {
+        func: Func,
+        args: Vec<Node>,
+        span: Range<usize>,
+    },
 }
 
 impl Node {
     pub(crate) fn span(&self) -> Range<usize> {
         match self {
-            Node::Num { span, .. } | Node::Ident { span, .. } | Node::Neg { span, .. } | Node::Bin { span, .. } => {
-                span.clone()
-            }
+            Node::Num { span, .. }
+            | Node::Ident { span, .. }
+            | Node::Neg { span, .. }
+            | Node::Bin { span, .. }
+            | Node::Pow { span, .. }
+            | Node::Call { span, .. } => span.clone(),
         }
     }
 
@@ -97,6 +118,9 @@ struct Parser<'a> {
     depth: usize,
     ops: usize,
 }
+
+/// Largest numerator or denominator of an exponent (`x^1000` is plenty).
+const MAX_EXPONENT: i64 = 1000;
 
 /// Most binary operators accepted in one expression (keeps trees shallow
 /// enough for the recursive passes that follow).
@@ -265,8 +289,164 @@ impl Parser<'_> {
                 self.pos += 1;
                 self.unary()
             }
-            _ => self.atom(),
+            _ => self.power(),
         }
+    }
+
+    fn power(&mut self) -> Result<Node, ParseError> {
+        let start = self.pos;
+        let base = self.atom()?;
+        let save = self.pos;
+        self.skip_ws();
+        if self.peek() != Some(b'^') {
+            self.pos = save;
+            return Ok(base);
+        }
+        let caret = self.pos;
+        self.pos += 1;
+        self.count_op()?;
+        let exp = self.exponent(caret)?;
+        Ok(Node::Pow {
+            base: Box::new(base),
+            exp,
+            span: start..self.pos,
+        })
+    }
+
+    /// The exponent after `^` (at `caret`): an integer, or a fraction in parentheses.
+    fn exponent(&mut self, caret: usize) -> Result<Exponent, ParseError> {
+        let bad = |p: &Parser, at: usize| ParseError {
+            help: Some(
+                "an exponent is an integer or a fraction in parentheses: `x^2`, `x^-1`, `x^(1/2)`, `x^(-3/2)`".into(),
+            ),
+            ..err(
+                "malformed exponent",
+                "expected an integer or a fraction in parentheses here",
+                at..(at + p.s[at..].chars().next().map(char::len_utf8).unwrap_or(0)).max(caret + 1),
+            )
+        };
+        self.skip_ws();
+        let paren = self.peek() == Some(b'(');
+        if paren {
+            self.pos += 1;
+            self.skip_ws();
+        }
+        let neg = self.peek() == Some(b'-');
+        if neg {
+            self.pos += 1;
+            self.skip_ws();
+        }
+        let int = |p: &mut Parser| -> Result<i64, ParseError> {
+            let at = p.pos;
+            if p.digits() == 0 {
+                return Err(bad(p, at));
+            }
+            if matches!(p.peek(), Some(b'.' | b'e' | b'E')) {
+                return Err(bad(p, at));
+            }
+            match p.s[at..p.pos].parse::<i64>() {
+                Ok(v) if v <= MAX_EXPONENT => Ok(v),
+                _ => Err(err(
+                    "exponent too large",
+                    format!("at most {MAX_EXPONENT}"),
+                    at..p.pos,
+                )),
+            }
+        };
+        let mut num = int(self)?;
+        let mut den = 1;
+        if paren {
+            self.skip_ws();
+            if self.peek() == Some(b'/') {
+                self.pos += 1;
+                self.skip_ws();
+                let at = self.pos;
+                den = int(self)?;
+                if den == 0 {
+                    return Err(err("exponent divides by zero", "this is zero", at..self.pos));
+                }
+                self.skip_ws();
+            }
+            if self.peek() != Some(b')') {
+                return Err(bad(self, self.pos));
+            }
+            self.pos += 1;
+        }
+        if neg {
+            num = -num;
+        }
+        let g = gcd(num.unsigned_abs(), den as u64).max(1) as i64;
+        Ok(Exponent {
+            num: (num / g) as i32,
+            den: (den / g) as i32,
+        })
+    }
+
+    /// A function call whose name is `s[start..name_end]`; the `(` is next.
+    fn call(&mut self, start: usize, name_end: usize) -> Result<Node, ParseError> {
+        let name = &self.s[start..name_end];
+        let Some(func) = Func::from_name(name) else {
+            let names = Func::ALL.map(Func::name);
+            let hint = did_you_mean(name, names.iter().copied());
+            return Err(ParseError {
+                help: Some(match hint {
+                    Some(h) => format!("{h} (a name followed by `(` is a function call; write `{name}*(...)` to multiply)"),
+                    None => format!(
+                        "the functions are {}; write `{name}*(...)` to multiply by `{name}`",
+                        names.map(|n| format!("`{n}`")).join(", ")
+                    ),
+                }),
+                ..err(format!("unknown function `{name}`"), "not a function", start..name_end)
+            });
+        };
+        self.skip_ws();
+        let open = self.pos;
+        self.pos += 1; // `(`
+        let mut args = Vec::new();
+        loop {
+            args.push(self.expr()?);
+            self.skip_ws();
+            match self.peek() {
+                Some(b',') => self.pos += 1,
+                Some(b')') => {
+                    self.pos += 1;
+                    break;
+                }
+                None => {
+                    return Err(err("unclosed `(`", "this `(` is never closed", open..open + 1));
+                }
+                Some(_) => {
+                    let at = self.pos;
+                    let c = self.peek_char().map(char::len_utf8).unwrap_or(1);
+                    return Err(err(
+                        format!("expected `,` or `)` in the arguments of `{name}`, found `{}`", self.word_at(at)),
+                        "expected `,` or `)` here",
+                        at..at + c,
+                    ));
+                }
+            }
+        }
+        let span = start..self.pos;
+        if args.len() != func.arity() {
+            let want = func.arity();
+            let plural = |n: usize| if n == 1 { "argument" } else { "arguments" };
+            return Err(ParseError {
+                help: Some(match func {
+                    Func::Atan2 => "write `atan2(y, x)`".to_string(),
+                    _ => format!("write `{name}(x)`"),
+                }),
+                ..err(
+                    format!(
+                        "`{name}` takes {want} {}, found {}",
+                        plural(want),
+                        args.len()
+                    ),
+                    format!("{} {} here", args.len(), plural(args.len())),
+                    span,
+                )
+            });
+        }
+        Ok(Node::Call { func, args, span })
     }
 
     fn atom(&mut self) -> Result<Node, ParseError> {
@@ -297,6 +477,12 @@ impl Parser<'_> {
                 while matches!(self.peek(), Some(c) if c.is_ascii_alphanumeric() || c == b'_') {
                     self.pos += 1;
                 }
+                let name_end = self.pos;
+                self.skip_ws();
+                if self.peek() == Some(b'(') {
+                    return self.call(start, name_end);
+                }
+                self.pos = name_end;
                 Ok(Node::Ident {
                     name: self.s[start..self.pos].to_string(),
                     span: start..self.pos,
@@ -401,6 +587,14 @@ impl Parser<'_> {
     }
 }
 
+fn gcd(a: u64, b: u64) -> u64 {
+    if b == 0 {
+        a
+    } else {
+        gcd(b, a % b)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -421,6 +615,11 @@ mod tests {
                     BinOp::Div => "/",
                 };
                 format!("({} {o} {})", show(lhs), show(rhs))
+            }
+            Node::Pow { base, exp, .. } => format!("({}^{}/{})", show(base), exp.num, exp.den),
+            Node::Call { func, args, .. } => {
+                let a: Vec<String> = args.iter().map(show).collect();
+                format!("{}({})", func.name(), a.join(", "))
             }
         }
     }
@@ -453,6 +652,46 @@ mod tests {
         assert_eq!(p("pi/2"), "(pi / 2)");
         assert_eq!(p("2*A1"), "(2 * A1)");
         assert_eq!(p("2 m * m"), "(2[m] * m)");
+    }
+
+    #[test]
+    fn powers_and_calls() {
+        assert_eq!(p("x^2"), "(x^2/1)");
+        assert_eq!(p("-x^2"), "(-(x^2/1))");
+        assert_eq!(p("2*x ^ -1"), "(2 * (x^-1/1))");
+        assert_eq!(p("x^(2/4)"), "(x^1/2)");
+        assert_eq!(p("x^( -3 / 2 )"), "(x^-3/2)");
+        assert_eq!(p("(a + b)^2"), "((a + b)^2/1)");
+        assert_eq!(p("2 m^2"), "2[m^2]");
+        assert_eq!(p("sin(th)*cos (th)"), "(sin(th) * cos(th))");
+        assert_eq!(p("atan2(y, x + 1)"), "atan2(y, (x + 1))");
+        assert_eq!(p("sqrt(x)^3"), "(sqrt(x)^3/1)");
+        assert_eq!(parse("x^2 + 1").unwrap().span(), 0..7);
+        if let Node::Bin { lhs, .. } = parse("x^2 + 1").unwrap() {
+            assert_eq!(lhs.span(), 0..3);
+        }
+    }
+
+    #[test]
+    fn power_and_call_errors() {
+        assert_eq!(parse("x^0.5").unwrap_err().message, "malformed exponent");
+        assert_eq!(parse("x^y").unwrap_err().span, 2..3);
+        assert_eq!(parse("x^(1/0)").unwrap_err().message, "exponent divides by zero");
+        assert_eq!(parse("x^(1/2").unwrap_err().message, "malformed exponent");
+        assert_eq!(parse("x^").unwrap_err().message, "malformed exponent");
+        assert_eq!(parse("x^99999").unwrap_err().message, "exponent too large");
+        let e = parse("2*son(x)").unwrap_err();
+        assert_eq!(e.message, "unknown function `son`");
+        assert_eq!(e.span, 2..5);
+        assert!(e.help.unwrap().starts_with("did you mean `sin`?"));
+        let e = parse("atan2(x)").unwrap_err();
+        assert_eq!(e.message, "`atan2` takes 2 arguments, found 1");
+        assert_eq!(e.span, 0..8);
+        assert_eq!(parse("sin(x, y)").unwrap_err().message, "`sin` takes 1 argument, found 2");
+        assert_eq!(parse("sin(x").unwrap_err().message, "unclosed `(`");
+        assert!(parse("sin(x y)").unwrap_err().message.starts_with("expected `,` or `)`"));
+        assert!(parse("sin()").is_err());
+        assert!(parse(&"sin(".repeat(10_000)).is_err());
     }
 
     #[test]

@@ -116,6 +116,9 @@ pub struct Model {
     pub outputs: Outputs,
     /// The float types to generate (sorted, no duplicates).
     pub precisions: Vec<Precision>,
+    /// The energies of the `[lagrangian]` section, if any (a model without
+    /// frames is described by them alone).
+    pub energies: Option<crate::formula::Energies>,
 }
 
 impl Model {

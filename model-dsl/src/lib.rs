@@ -9,6 +9,9 @@
 //! - `schema`: TOML syntax and schema (unknown/missing key, wrong type) errors.
 //! - `expr`, `units`, `numeric`: the expression language, units and
 //!   dimension checks of numeric fields.
+//! - [`formula`]: the span-carrying expression tree of energy expressions
+//!   (and of any later quantity of the coordinates); `energies` validates
+//!   the `[lagrangian]` section into it.
 //! - `params`, `joints`, `frames`, `inertia`, `soft`, `outputs`: validation
 //!   and lowering of each part of the file; `lower` runs them in order.
 //! - `diag`: diagnostics, rendered with codespan-reporting.
@@ -19,11 +22,13 @@
 //! May depend on: serde, toml, thiserror, codespan-reporting. Must not
 //! depend on `codegen` (data flows one way: model-dsl -> sym -> mechanics -> emit).
 
+pub mod formula;
 pub mod ir;
 pub mod names;
 
 mod ctx;
 mod diag;
+mod energies;
 mod expr;
 mod frames;
 mod inertia;
@@ -39,6 +44,7 @@ mod unit_parse;
 mod units;
 
 pub use diag::{Diagnostic, Diagnostics};
+pub use formula::{Energies, Exponent, Formula, FormulaNode, Func, Inputs};
 pub use ir::*;
 
 use std::path::Path;

@@ -270,11 +270,13 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
     symbol_clashes(&mut cx);
     let chains = raw.chain.as_deref().unwrap_or(&[]);
     let frames_raw = raw.frame.as_deref().unwrap_or(&[]);
-    if chains.is_empty() && frames_raw.is_empty() {
+    let has_frames = !chains.is_empty() || !frames_raw.is_empty();
+    let energies = crate::energies::lower(&mut cx, raw.lagrangian.as_ref(), &joints, has_frames);
+    if !has_frames && raw.lagrangian.is_none() {
         cx.push(
             Diag::new("the model has no frames")
                 .at(m.name.span(), "this model")
-                .help("describe the robot with [[chain]] (DH rows) and/or [[frame]] tables"),
+                .help("describe the robot with [[chain]] (DH rows) and/or [[frame]] tables, or by its energies in [lagrangian]"),
         );
     }
     let (frames, ids) = crate::frames::lower(&mut cx, chains, frames_raw, raw.inertia.as_ref(), &joints);
@@ -282,7 +284,18 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
         Checked::Ok(r) => Some(r),
         Checked::Err(_) => None,
     });
-    let outputs = crate::outputs::lower(&mut cx, outs, &ids, mass_written(raw), elastic_written(raw), dofs);
+    let (kinetic, potential) = raw.lagrangian.as_ref().map_or((false, false), |l| match l.get_ref() {
+        Checked::Ok(l) => (l.kinetic.is_some(), l.potential.is_some()),
+        Checked::Err(_) => (false, false),
+    });
+    let outputs = crate::outputs::lower(
+        &mut cx,
+        outs,
+        &ids,
+        mass_written(raw) || kinetic,
+        elastic_written(raw) || potential,
+        dofs,
+    );
     if !cx.diags.is_empty() {
         return Err(cx.diags);
     }
@@ -298,5 +311,6 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
         gravity,
         outputs,
         precisions,
+        energies,
     })
 }

@@ -61,7 +61,7 @@ impl Value {
 }
 
 /// Maps offsets inside a TOML string to source offsets.
-struct Mapper {
+pub(crate) struct Mapper {
     /// Source offset of the string's first content byte, when offsets map
     /// one to one (no escapes).
     base: Option<usize>,
@@ -69,7 +69,7 @@ struct Mapper {
 }
 
 impl Mapper {
-    fn new(src: &str, span: &Range<usize>) -> Mapper {
+    pub(crate) fn new(src: &str, span: &Range<usize>) -> Mapper {
         let text = src.get(span.clone()).unwrap_or("");
         let base = if text.starts_with("\"\"\"") || text.starts_with("'''") {
             None
@@ -84,7 +84,7 @@ impl Mapper {
         }
     }
 
-    fn map(&self, r: Range<usize>) -> Range<usize> {
+    pub(crate) fn map(&self, r: Range<usize>) -> Range<usize> {
         match self.base {
             Some(b) => {
                 let end = self.whole.end.saturating_sub(1).max(b);
@@ -240,6 +240,7 @@ impl Ctx<'_> {
                 })
             }
             Node::Ident { name, span } => self.ident(name, m.map(span.clone()), f, joints),
+            Node::Pow { .. } | Node::Call { .. } => self.folded(n, m, f, joints),
             Node::Bin { op, lhs, rhs, span } => {
                 let l = self.analyze(lhs, m, f, joints)?;
                 let r = self.analyze(rhs, m, f, joints)?;
@@ -286,6 +287,70 @@ impl Ctx<'_> {
                         })
                     }
                 }
+            }
+        }
+    }
+
+    /// A power or function call of constants, folded to its value (the
+    /// numeric fields' IR has neither; energy expressions keep them).
+    fn folded(&mut self, n: &Node, m: &Mapper, f: Field, joints: &mut Vec<(JointId, Range<usize>)>) -> Result<Info, Stop> {
+        let kids: Vec<&Node> = match n {
+            Node::Pow { base, .. } => vec![&**base],
+            Node::Call { args, .. } => args.iter().collect(),
+            _ => Vec::new(),
+        };
+        let mut infos = Vec::with_capacity(kids.len());
+        for k in kids {
+            infos.push(self.analyze(k, m, f, joints)?);
+        }
+        let span = m.map(n.span());
+        if infos.iter().any(|i| i.varies) {
+            self.push(
+                Diag::new(format!("`{}` must be affine in the joint coordinates", f.name))
+                    .at(span, "a power or function of a joint coordinate")
+                    .help("powers and functions of the coordinates are written in energy expressions (`[lagrangian]`); here joints may only be scaled and added"),
+            );
+            return Err(Stop);
+        }
+        if infos.iter().any(|i| self.mentions_runtime(&i.expr)) {
+            self.push(
+                Diag::new(format!("`{}` applies a power or function to a runtime parameter", f.name))
+                    .at(span, "folded to a number at compile time")
+                    .help("powers and functions in numeric fields are evaluated when the model is compiled; make the parameter a compile-time one, or write the field without them"),
+            );
+            return Err(Stop);
+        }
+        let dims: Vec<Option<Dim>> = infos.iter().map(|i| i.dim).collect();
+        let vals: Vec<f64> = infos.iter().map(|i| self.eval(&i.expr)).collect();
+        let (dim, value) = match n {
+            Node::Pow { exp, .. } => (
+                crate::energies::pow_dim(dims[0], *exp),
+                crate::formula::pow(vals[0], *exp),
+            ),
+            Node::Call { func, .. } => (crate::energies::call_dim(*func, &dims), func.apply(&vals)),
+            _ => (Ok(None), f64::NAN),
+        };
+        match dim {
+            Ok(dim) => Ok(Info {
+                expr: Expr::Num(value),
+                dim,
+                varies: false,
+                bare: false,
+            }),
+            Err(msg) => {
+                self.push(Diag::new(msg.0).at(span, msg.1).help(msg.2));
+                Err(Stop)
+            }
+        }
+    }
+
+    fn mentions_runtime(&self, e: &Expr) -> bool {
+        match e {
+            Expr::Param(p) => self.params.get(p.0).is_some_and(|p| p.runtime),
+            Expr::Num(_) | Expr::Pi | Expr::Joint(_) => false,
+            Expr::Neg(a) => self.mentions_runtime(a),
+            Expr::Add(a, b) | Expr::Sub(a, b) | Expr::Mul(a, b) | Expr::Div(a, b) => {
+                self.mentions_runtime(a) || self.mentions_runtime(b)
             }
         }
     }

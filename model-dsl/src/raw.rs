@@ -200,6 +200,21 @@ pub(crate) struct RawFile {
     /// Inertial data keyed by frame name (alternative to inline `inertia`).
     pub inertia: Option<Entries<Spanned<Checked<RawInertia>>>>,
     pub outputs: Option<Spanned<Checked<RawOutputs>>>,
+    /// Energy expressions (`[lagrangian]`).
+    pub lagrangian: Option<Spanned<Checked<RawLagrangian>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a table (`[lagrangian]` with `kinetic`, `potential`, `dissipation`, `inputs`, `input_map`)"
+)]
+pub(crate) struct RawLagrangian {
+    pub kinetic: Option<Spanned<String>>,
+    pub potential: Option<Spanned<String>>,
+    pub dissipation: Option<Spanned<String>>,
+    pub inputs: Option<Spanned<Vec<Name>>>,
+    pub input_map: Option<Spanned<Vec<Spanned<Vec<Spanned<String>>>>>>,
 }
 
 #[derive(Debug, Deserialize)]

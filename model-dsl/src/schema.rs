@@ -73,6 +73,9 @@ pub(crate) fn collect(raw: &RawFile, src: &str, out: &mut Vec<Diag>) {
     if let Some(o) = &raw.outputs {
         check(&o.span(), err_of(o.get_ref()), "[outputs]");
     }
+    if let Some(l) = &raw.lagrangian {
+        check(&l.span(), err_of(l.get_ref()), "[lagrangian]");
+    }
 }
 
 fn err_of<T>(c: &Checked<T>) -> Option<&String> {

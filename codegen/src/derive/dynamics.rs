@@ -27,7 +27,11 @@ pub(crate) fn kernels(
         return Ok(());
     }
     progress("dynamics terms");
-    let extra = soft_dynamics::extra_dynamics(cx, low, kin);
+    if low.model.energies.as_ref().is_some_and(|e| e.kinetic.is_some()) {
+        return super::energies::kernels(cx, low, set, budget, progress, out);
+    }
+    let mut extra = soft_dynamics::extra_dynamics(cx, low, kin);
+    crate::mechanics::energies::add_to_bodies(cx, low, &mut extra);
     let dy = DynamicsTerms::derive(cx, low, kin, &extra, budget)?;
     let n = dy.n;
     let q_doc = set.q_doc();

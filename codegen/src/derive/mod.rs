@@ -8,12 +8,14 @@
 //! |---|---|
 //! | [`kinematics`] | `fk_<frame>`, `jacobian_<frame>`, `static_force_<frame>` |
 //! | [`dynamics`] | mass matrix, Coriolis vector and matrix, Christoffel symbols, gravity, inverse and forward dynamics, energies |
+//! | [`energies`] | the same kernels for a model given by its energies, its input map and Euler-Lagrange residual |
 //! | [`soft`] | backbone shapes, cable lengths and Jacobians, cable steps and inverse maps, pressure equilibria and forces, tube curvatures |
 //!
 //! Every kernel is validated ([`crate::kernel::validate`]) before it is
 //! returned. May depend on: `mechanics`, `kernel`, `sym`, `model-dsl`.
 
 pub(crate) mod dynamics;
+pub(crate) mod energies;
 pub(crate) mod kinematics;
 pub(crate) mod soft;
 

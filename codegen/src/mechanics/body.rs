@@ -28,6 +28,9 @@ pub(crate) struct ExtraDynamics {
     pub potential: Vec<Id>,
     /// Additional viscous damping `(coordinate, coefficient)`, added to the joint's viscous term.
     pub damping: Vec<(usize, Id)>,
+    /// Dissipative force `dR/dqd` of a Rayleigh function written in the
+    /// model file, one entry per coordinate (empty: none).
+    pub dissipation: Vec<Id>,
 }
 
 /// The rigid bodies of the model frames, then `extra.bodies`.

@@ -38,6 +38,8 @@ pub(crate) struct DynamicsTerms {
     pub coulomb: Vec<Id>,
     /// Reflected rotor inertia per coordinate (already on the diagonal of `D`).
     pub rotor: Vec<Id>,
+    /// `dR/dqd` of the model file's Rayleigh dissipation, per coordinate (zero without one).
+    pub dissipation: Vec<Id>,
     /// Recursive Newton-Euler results (soft lumped masses on virtual frames, see [`rnea::Tree`]).
     pub rnea: RneaTerms,
     /// Shared by several kernels, so built once: the chosen form of `D`
@@ -189,8 +191,14 @@ impl DynamicsTerms {
                 potential: staged_potential(cx, low, kin, extra),
             }
         };
+        let dissipation = if extra.dissipation.len() == n {
+            extra.dissipation.clone()
+        } else {
+            vec![cx.zero(); n]
+        };
         Ok(DynamicsTerms {
             n,
+            dissipation,
             lagrangian: Lagrangian::new(cx, d, potential, gravity, budget.limits),
             viscous,
             coulomb,
@@ -368,13 +376,14 @@ impl DynamicsTerms {
         Staged { stages, values: c }
     }
 
-    /// Joint friction of coordinate `i`: `viscous qd + coulomb sign(qd)`.
+    /// Joint friction of coordinate `i`: `viscous qd + coulomb sign(qd)`,
+    /// plus `dR/dqd` of the model file's dissipation.
     pub(crate) fn friction(&self, cx: &mut Ctx, low: &Lowering, i: usize) -> Id {
         let qd = cx.sym_expr(low.qd[i]);
         let v = cx.mul(self.viscous[i], qd);
         let sg = cx.sign(qd);
         let c = cx.mul(self.coulomb[i], sg);
-        cx.add(v, c)
+        cx.sum(&[v, c, self.dissipation[i]])
     }
 
     /// `D qdd + C qd + G + viscous qd` from the Lagrangian terms (for

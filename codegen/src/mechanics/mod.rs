@@ -17,6 +17,7 @@
 //! | [`crba`] | the symbolic composite-rigid-body algorithm |
 //! | [`ldlt`] | the unrolled `L D L^T` solve of forward dynamics |
 //! | [`dynamics`] | every dynamics quantity in both forms, the cheaper chosen |
+//! | [`energies`] | formulas lowered; `M`, `G`, dissipation and inputs of a model given by its energies |
 //! | [`soft_kinematics`] | the PCC arc transform, its motions and the backbone |
 //! | [`soft_actuation`] | cables, pneumatic chambers, concentric tubes, the three-cable inverse |
 //! | [`soft_dynamics`] | lumped masses, elastic energy and damping of soft segments |
@@ -28,6 +29,7 @@ pub(crate) mod body;
 pub(crate) mod crba;
 pub(crate) mod dls;
 pub(crate) mod dynamics;
+pub(crate) mod energies;
 pub(crate) mod kinematics;
 pub(crate) mod lagrange;
 pub(crate) mod ldlt;

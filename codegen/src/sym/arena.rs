@@ -29,6 +29,12 @@ pub enum Special {
     /// `sign(x)`: -1, 0 or 1 (Coulomb friction). Derivative 0 (taken away
     /// from 0, where it is not defined).
     Sign,
+    /// `exp(x)`.
+    Exp,
+    /// The natural logarithm `ln(x)`.
+    Ln,
+    /// `|x|`; derivative `sign(x)`.
+    Abs,
 }
 
 /// One node of the DAG. Sums and products are flat, with their numeric

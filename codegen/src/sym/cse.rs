@@ -164,6 +164,9 @@ impl Program {
             Node::Atan2([y, x]) => ch(*y).atan2(ch(*x)),
             Node::Fn(super::arena::Special::SphJ(n), a) => super::special::sphj(*n, ch(*a)),
             Node::Fn(super::arena::Special::Sign, a) => super::special::sign(ch(*a)),
+            Node::Fn(super::arena::Special::Exp, a) => ch(*a).exp(),
+            Node::Fn(super::arena::Special::Ln, a) => ch(*a).ln(),
+            Node::Fn(super::arena::Special::Abs, a) => ch(*a).abs(),
         }
     }
 

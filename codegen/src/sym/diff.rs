@@ -93,6 +93,20 @@ impl Ctx {
                 }
             }
             Node::Fn(Special::Sign, _) => self.zero(),
+            Node::Fn(f @ (Special::Exp | Special::Ln | Special::Abs), x) => {
+                let dx = self.diff(x, s);
+                if self.is_zero(dx) {
+                    self.zero()
+                } else {
+                    // exp' = exp, ln' = 1/x, |x|' = sign(x)
+                    let outer = match f {
+                        Special::Exp => e,
+                        Special::Ln => self.powi(x, -1),
+                        _ => self.sign(x),
+                    };
+                    self.mul(outer, dx)
+                }
+            }
             Node::Fn(Special::SphJ(n), x) => {
                 let dx = self.diff(x, s);
                 if self.is_zero(dx) {

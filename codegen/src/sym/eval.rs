@@ -24,6 +24,9 @@ impl Ctx {
                 Node::Atan2([y, x]) => val[y].atan2(val[x]),
                 Node::Fn(Special::SphJ(n), a) => sphj(*n, val[a]),
                 Node::Fn(Special::Sign, a) => super::special::sign(val[a]),
+                Node::Fn(Special::Exp, a) => val[a].exp(),
+                Node::Fn(Special::Ln, a) => val[a].ln(),
+                Node::Fn(Special::Abs, a) => val[a].abs(),
             };
             val.insert(id, x);
         }
@@ -96,6 +99,18 @@ impl Ctx {
                 Node::Fn(Special::Sign, a) => {
                     let a = memo[a];
                     self.sign(a)
+                }
+                Node::Fn(Special::Exp, a) => {
+                    let a = memo[a];
+                    self.exp(a)
+                }
+                Node::Fn(Special::Ln, a) => {
+                    let a = memo[a];
+                    self.ln(a)
+                }
+                Node::Fn(Special::Abs, a) => {
+                    let a = memo[a];
+                    self.abs(a)
                 }
             };
             memo.insert(id, r);

@@ -10,6 +10,7 @@
 //! | [`arena`] | nodes, typed handles ([`Id`]), the unique table, symbols |
 //! | [`build`] | the simplifying constructors (`sum`, `product`, `powi`, ...) |
 //! | [`trig`] | trigonometric and special-function constructors, trigonometric pair rules |
+//! | [`elementary`] | `exp`, `ln`, `abs` constructors |
 //! | [`diff`] | memoised derivatives |
 //! | [`eval`] | f64 evaluation and substitution |
 //! | [`special`] | numeric values of the removable-singularity functions |
@@ -38,6 +39,7 @@ pub mod build;
 pub mod count;
 pub mod cse;
 pub mod diff;
+pub mod elementary;
 pub mod eval;
 pub mod num;
 pub mod parse;

@@ -31,6 +31,9 @@ fn special_name(s: Special) -> String {
     match s {
         Special::SphJ(n) => format!("S{n}"),
         Special::Sign => "sign".into(),
+        Special::Exp => "exp".into(),
+        Special::Ln => "ln".into(),
+        Special::Abs => "abs".into(),
     }
 }
 

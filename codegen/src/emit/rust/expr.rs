@@ -125,6 +125,9 @@ impl ExprEmitter<'_> {
                     Prec::Atom,
                 )
             }
+            Node::Fn(Special::Exp, a) => self.call("exp", &[*a]),
+            Node::Fn(Special::Ln, a) => self.call("log", &[*a]),
+            Node::Fn(Special::Abs, a) => self.call("fabs", &[*a]),
             Node::Fn(Special::SphJ(n), a) => {
                 // a helper of the model module's private `special` module (see `special_use`)
                 let f = format_ident!("sphj{}", n);
