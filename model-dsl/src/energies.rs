@@ -143,6 +143,13 @@ pub(crate) fn lower(
         .as_ref()
         .and_then(|v| expression(cx, joints, v, Key { name: "dissipation", want: Some(POWER), rates: true }));
     let inputs = inputs(cx, r, joints);
+    if let (true, Some(i)) = (has_frames, &r.inputs) {
+        cx.push(
+            Diag::new("`inputs` in a model with frames")
+                .at(i.span(), "inputs are for models described by their energies alone")
+                .help("a model with frames takes joint torques `tau` in its dynamics kernels; remove `inputs` and `input_map`"),
+        );
+    }
     Some(Energies {
         kinetic,
         potential,

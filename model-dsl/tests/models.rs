@@ -23,7 +23,11 @@ fn every_shipped_model_loads() {
                 if std::env::var("SHOW_MODELS").is_ok() {
                     println!("{m:#?}");
                 }
-                assert!(!m.frames.is_empty(), "{} has no frames", f.display());
+                assert!(
+                    !m.frames.is_empty() || m.energies.as_ref().is_some_and(|e| e.kinetic.is_some()),
+                    "{} has neither frames nor a kinetic energy",
+                    f.display()
+                );
             }
             Err(e) => panic!("{} does not load:\n{}", f.display(), e.rendered),
         }
