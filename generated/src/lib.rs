@@ -46,18 +46,33 @@ pub mod barrett_bh282;
 #[doc = "Barrett BH8-282 hand, 4 motor-side joints, distal joints coupled 1:3 (modified DH, Barrett's published BH8-series kinematics)"]
 #[rustfmt::skip]
 pub mod barrett_bh282_actuated;
+#[doc = "Cart-pole with a force on the cart, from its energies"]
+#[rustfmt::skip]
+pub mod cart_pole;
 #[doc = "Synthetic 7-DoF modified-DH chain with full inertias (benchmark model, not a real robot)"]
 #[rustfmt::skip]
 pub mod chain7;
 #[doc = "Two-tube concentric-tube section (stiffness-weighted curvature, no torsion)"]
 #[rustfmt::skip]
 pub mod concentric_tubes;
+#[doc = "Double pendulum (point masses, absolute angles), from its energies"]
+#[rustfmt::skip]
+pub mod double_pendulum;
+#[doc = "Single-link arm with an elastic joint (link and motor angles), from its energies"]
+#[rustfmt::skip]
+pub mod elastic_joint_arm;
 #[doc = "4-DoF rigid-link equivalent of one PCC segment (Webster & Jones 2010 DH rows), q = [phi, kappa l/2, chord d3, q4], standard DH"]
 #[rustfmt::skip]
 pub mod pcc_rigid_links;
+#[doc = "Simple pendulum with viscous damping, from its energies"]
+#[rustfmt::skip]
+pub mod pendulum;
 #[doc = "Planar 2-link arm (planar elbow manipulator), standard DH"]
 #[rustfmt::skip]
 pub mod planar_2link;
+#[doc = "Planar 2-link arm (planar elbow manipulator) from its energies"]
+#[rustfmt::skip]
+pub mod planar_2link_energies;
 #[doc = "Planar 3-link arm rotating about y, URDF-style pose joints"]
 #[rustfmt::skip]
 pub mod planar_3link;
