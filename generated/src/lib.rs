@@ -70,6 +70,9 @@ pub mod pendulum;
 #[doc = "Planar 2-link arm (planar elbow manipulator), standard DH"]
 #[rustfmt::skip]
 pub mod planar_2link;
+#[doc = "Planar 2-link arm (standard DH) with joint springs and dampers written as energies"]
+#[rustfmt::skip]
+pub mod planar_2link_elastic;
 #[doc = "Planar 2-link arm (planar elbow manipulator) from its energies"]
 #[rustfmt::skip]
 pub mod planar_2link_energies;

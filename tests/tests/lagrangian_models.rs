@@ -346,3 +346,95 @@ fn cart_pole_listing_of_m_c_g() {
         .collect();
     insta::assert_snapshot!(text.join("\n"));
 }
+
+/// A DH model with energy terms: the planar 2-link arm plus a shoulder
+/// flexure `k1 (1 - cos q1)`, an elbow spring `k2/2 (q2 - q20)^2` and the
+/// Rayleigh function `b1/2 q1_d^2 + b2/2 q2_d^2`, against the plain DH arm
+/// plus those terms' forces written out here.
+#[test]
+fn energy_terms_add_to_a_dh_model() {
+    use generated::planar_2link_elastic::f64 as hy;
+    use planar_2link::f64 as dh;
+    let (k1, k2, q20, b1, b2) = (4.0, 6.0, 30f64.to_radians(), 0.2, 0.1);
+    let mut rng = Rng::new(51);
+    for _ in 0..200 {
+        let (q, qd, qdd) = state(&mut rng);
+        let spring = [k1 * q[0].sin(), k2 * (q[1] - q20)];
+        let damper = [b1 * qd[0], b2 * qd[1]];
+        let (a, b) = (dh::mass_matrix(&q), hy::mass_matrix(&q));
+        for i in 0..2 {
+            close_vec("D", &b[i], &a[i], TOL);
+        }
+        close_vec("C qd", &hy::coriolis_vector(&q, &qd), &dh::coriolis_vector(&q, &qd), TOL);
+        let g = dh::gravity(&q);
+        close_vec("G", &hy::gravity(&q), &[g[0] + spring[0], g[1] + spring[1]], TOL);
+        let t = dh::inverse_dynamics(&q, &qd, &qdd);
+        let want = [t[0] + spring[0] + damper[0], t[1] + spring[1] + damper[1]];
+        close_vec("tau", &hy::inverse_dynamics(&q, &qd, &qdd), &want, TOL);
+        close_vec("qdd", &hy::forward_dynamics(&q, &qd, &want), &qdd, 1e-10);
+        let v = dh::potential_energy(&q) + k1 * (1.0 - q[0].cos()) + 0.5 * k2 * (q[1] - q20).powi(2);
+        close("V", hy::potential_energy(&q), v, TOL);
+    }
+}
+
+/// Every function and power of the expression language, lowered into the
+/// engine and derived (`codegen/tests/corpus/valid/energy_functions.toml`),
+/// against the front end's own numeric value of the formulas (`Formula::eval`,
+/// which shares no code with the symbolic path): `G = dV/dq` by central
+/// differences, and `M` by polarisation of `T`, exact for a quadratic form:
+/// `M_ii = 2 T(e_i)`, `M_ij = T(e_i + e_j) - T(e_i) - T(e_j)`.
+#[test]
+fn functions_and_powers_lower_to_their_values() {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../codegen/tests/corpus/valid/energy_functions.toml");
+    let model = model_dsl::load_file(&p).unwrap_or_else(|e| panic!("{}", e.rendered));
+    let d = codegen::internal::derive(&model).expect("derives");
+    let en = model.energies.as_ref().expect("energies");
+    let (t, v) = (en.kinetic.as_ref().unwrap(), en.potential.as_ref().unwrap());
+    let ind_v = model.independent_joints();
+    let ind = ind_v.as_slice();
+    let kernel = |name: &str| d.kernels.iter().find(|k| k.name == name).expect("kernel");
+    let m_param = model.params.iter().position(|p| p.name == "m").unwrap();
+    let mut rng = Rng::new(61);
+    for _ in 0..50 {
+        let q = [rng.range(-2.0, 2.0), rng.range(-2.0, 2.0)];
+        let env = |s: codegen::sym::SymId| {
+            if let Some(k) = d.low.q.iter().position(|&x| x == s) {
+                q[k]
+            } else if d.low.param_syms[m_param] == Some(s) {
+                model.params[m_param].value
+            } else {
+                f64::NAN
+            }
+        };
+        let at = |dq: [f64; 2]| {
+            move |j: model_dsl::JointId| {
+                let k = ind.iter().position(|&i| i == j).unwrap();
+                q[k] + dq[k]
+            }
+        };
+        let zero = |_: model_dsl::JointId| 0.0;
+        let h = 1e-5;
+        let g = kernel("gravity").eval(&d.cx, &env);
+        for k in 0..2 {
+            let mut e = [0.0; 2];
+            e[k] = h;
+            let vp = v.eval(&model, &at(e), &zero);
+            e[k] = -h;
+            let vm = v.eval(&model, &at(e), &zero);
+            // O(h^2 V''') ~ 1e-10 truncation, 1e-16 V / h ~ 1e-11 round-off
+            close(&format!("G[{k}]"), g[k], (vp - vm) / (2.0 * h), 1e-8);
+        }
+        let m = kernel("mass_matrix").eval(&d.cx, &env);
+        let tq = |a: f64, b: f64| {
+            let rate = move |j: model_dsl::JointId| if ind[0] == j { a } else { b };
+            t.eval(&model, &at([0.0; 2]), &rate)
+        };
+        let want = [
+            2.0 * tq(1.0, 0.0),
+            tq(1.0, 1.0) - tq(1.0, 0.0) - tq(0.0, 1.0),
+            tq(1.0, 1.0) - tq(1.0, 0.0) - tq(0.0, 1.0),
+            2.0 * tq(0.0, 1.0),
+        ];
+        close_vec("M", &m, &want, TOL);
+    }
+}

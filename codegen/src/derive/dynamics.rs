@@ -35,7 +35,15 @@ pub(crate) fn kernels(
     let dy = DynamicsTerms::derive(cx, low, kin, &extra, budget)?;
     let n = dy.n;
     let q_doc = set.q_doc();
-    let units = "Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.".to_string();
+    let mut units = "Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.".to_string();
+    if let Some(en) = &low.model.energies {
+        if en.potential.is_some() {
+            units.push_str(" `G` and `V` include the potential energy written in the model file's `[lagrangian]`.");
+        }
+        if en.dissipation.is_some() {
+            units.push_str(" `F` includes `dR/dqd` of the Rayleigh dissipation function written there.");
+        }
+    }
     if o.mass_matrix {
         progress("mass_matrix");
         let chosen = dy.mass_matrix_chosen(cx);
