@@ -125,23 +125,44 @@ pub(crate) fn lower(
             return None;
         }
         let t = expression(cx, joints, k, Key { name: "kinetic", want: Some(ENERGY), rates: true })?;
-        quadratic(cx, &t).then_some(t)
+        crate::quadratic::check(cx, &t).then_some(t)
     });
     if !has_frames && r.kinetic.is_none() {
         cx.push(
             Diag::new("a model without frames needs a kinetic energy")
-                .at(sec.span().start..sec.span().start + "[lagrangian]".len().min(sec.span().len()), "no `kinetic` here")
-                .help("write the kinetic energy as a quadratic form in the velocities, e.g. `kinetic = \"0.5*m*x_d^2\"`"),
+                .at(
+                    sec.span().start..sec.span().start + "[lagrangian]".len().min(sec.span().len()),
+                    "no `kinetic` here",
+                )
+                .help(
+                    "write the kinetic energy as a quadratic form in the velocities, e.g. `kinetic = \"0.5*m*x_d^2\"`",
+                ),
         );
     }
-    let potential = r
-        .potential
-        .as_ref()
-        .and_then(|v| expression(cx, joints, v, Key { name: "potential", want: Some(ENERGY), rates: false }));
-    let dissipation = r
-        .dissipation
-        .as_ref()
-        .and_then(|v| expression(cx, joints, v, Key { name: "dissipation", want: Some(POWER), rates: true }));
+    let potential = r.potential.as_ref().and_then(|v| {
+        expression(
+            cx,
+            joints,
+            v,
+            Key {
+                name: "potential",
+                want: Some(ENERGY),
+                rates: false,
+            },
+        )
+    });
+    let dissipation = r.dissipation.as_ref().and_then(|v| {
+        expression(
+            cx,
+            joints,
+            v,
+            Key {
+                name: "dissipation",
+                want: Some(POWER),
+                rates: true,
+            },
+        )
+    });
     let inputs = inputs(cx, r, joints);
     if let (true, Some(i)) = (has_frames, &r.inputs) {
         cx.push(
@@ -183,7 +204,11 @@ fn inputs(cx: &mut Ctx, r: &RawLagrangian, joints: &[Joint]) -> Option<Inputs> {
     let mut ok = true;
     let mut out_names: Vec<String> = Vec::new();
     if names.get_ref().is_empty() {
-        cx.push(Diag::new("`inputs` is empty").at(names.span(), "no input").help("name at least one input, or remove `inputs` and `input_map`"));
+        cx.push(
+            Diag::new("`inputs` is empty")
+                .at(names.span(), "no input")
+                .help("name at least one input, or remove `inputs` and `input_map`"),
+        );
         ok = false;
     }
     for nm in names.get_ref() {
@@ -204,9 +229,12 @@ fn inputs(cx: &mut Ctx, r: &RawLagrangian, joints: &[Joint]) -> Option<Inputs> {
     let rows = map.get_ref();
     if rows.len() != n {
         cx.push(
-            Diag::new(format!("`input_map` needs {n} rows (one per independent coordinate), found {}", rows.len()))
-                .at(map.span(), format!("{} rows", rows.len()))
-                .help("row i holds the generalized force on coordinate i per unit of each input"),
+            Diag::new(format!(
+                "`input_map` needs {n} rows (one per independent coordinate), found {}",
+                rows.len()
+            ))
+            .at(map.span(), format!("{} rows", rows.len()))
+            .help("row i holds the generalized force on coordinate i per unit of each input"),
         );
         return None;
     }
@@ -226,7 +254,16 @@ fn inputs(cx: &mut Ctx, r: &RawLagrangian, joints: &[Joint]) -> Option<Inputs> {
         }
         let mut r = Vec::new();
         for e in row.get_ref() {
-            match expression(cx, joints, e, Key { name: "input_map", want: None, rates: false }) {
+            match expression(
+                cx,
+                joints,
+                e,
+                Key {
+                    name: "input_map",
+                    want: None,
+                    rates: false,
+                },
+            ) {
                 Some(f) => r.push(f),
                 None => ok = false,
             }
@@ -339,7 +376,8 @@ impl Pass<'_, '_> {
                     BinOp::Div => {
                         if self.const_value(&b) == Some(0.0) {
                             self.cx.push(
-                                Diag::new(format!("division by zero in `{}`", self.key.name)).at(b.span.clone(), "this is zero"),
+                                Diag::new(format!("division by zero in `{}`", self.key.name))
+                                    .at(b.span.clone(), "this is zero"),
                             );
                             return Err(Stop);
                         }
@@ -381,7 +419,8 @@ impl Pass<'_, '_> {
 
     fn dim_ok(&mut self, r: Result<Option<Dim>, DimError>, span: &Range<usize>) -> Result<Option<Dim>, Stop> {
         r.map_err(|(msg, label, help)| {
-            self.cx.push(Diag::new(msg).at(self.m.map(span.clone()), label).help(help));
+            self.cx
+                .push(Diag::new(msg).at(self.m.map(span.clone()), label).help(help));
             Stop
         })
     }
@@ -481,88 +520,4 @@ impl Pass<'_, '_> {
         });
         Err(Stop)
     }
-}
-
-/// The degree of a formula in the velocities, or the part that is not a
-/// polynomial of one degree in them: (span, why).
-fn degree(f: &Formula) -> Result<u32, (Range<usize>, String)> {
-    match &f.node {
-        FormulaNode::Rate(_) => Ok(1),
-        FormulaNode::Num(_) | FormulaNode::Pi | FormulaNode::Param(_) | FormulaNode::Coord(_) => Ok(0),
-        FormulaNode::Neg(a) => degree(a),
-        FormulaNode::Add(a, b) | FormulaNode::Sub(a, b) => {
-            let (x, y) = (degree(a)?, degree(b)?);
-            if x == y {
-                Ok(x)
-            } else {
-                Err((
-                    f.span.clone(),
-                    format!("adds terms of degree {x} and {y} in the velocities"),
-                ))
-            }
-        }
-        FormulaNode::Mul(a, b) => Ok(degree(a)? + degree(b)?),
-        FormulaNode::Div(a, b) => {
-            if degree(b)? > 0 {
-                return Err((b.span.clone(), "divides by a velocity".into()));
-            }
-            degree(a)
-        }
-        FormulaNode::Pow(a, e) => {
-            let d = degree(a)?;
-            if d == 0 {
-                Ok(0)
-            } else if e.den == 1 && e.num >= 0 {
-                Ok(d * e.num as u32)
-            } else {
-                Err((f.span.clone(), format!("raises a velocity to the power {}/{}", e.num, e.den)))
-            }
-        }
-        FormulaNode::Call(func, args) => {
-            for a in args {
-                if degree(a)? > 0 {
-                    return Err((f.span.clone(), format!("applies `{}` to a velocity", func.name())));
-                }
-            }
-            Ok(0)
-        }
-    }
-}
-
-/// The terms of a sum, through `+` and `-`.
-fn terms(f: &Formula, out: &mut Vec<Formula>) {
-    match &f.node {
-        FormulaNode::Add(a, b) | FormulaNode::Sub(a, b) => {
-            terms(a, out);
-            terms(b, out);
-        }
-        _ => out.push(f.clone()),
-    }
-}
-
-const QUADRATIC_HELP: &str = "`kinetic` must be a quadratic form in the velocities, `1/2 qd^T M(q) qd`: every term a product of exactly two velocities (or a square) with factors of the coordinates and parameters. Terms linear in or free of the velocities (a moving frame, a rheonomic constraint) are not supported: write the model in coordinates of an inertial frame, or put a velocity-free term, with its sign reversed, into `potential`";
-
-/// Report every term of `T` that is not of degree 2 in the velocities.
-fn quadratic(cx: &mut Ctx, t: &Formula) -> bool {
-    let mut ts = Vec::new();
-    terms(t, &mut ts);
-    let mut ok = true;
-    for term in &ts {
-        let text = cx.src.get(term.span.clone()).unwrap_or("").trim().to_string();
-        let problem = match degree(term) {
-            Ok(2) => continue,
-            Ok(0) => (term.span.clone(), "does not depend on the velocities".to_string()),
-            Ok(1) => (term.span.clone(), "is linear in the velocities".to_string()),
-            Ok(k) => (term.span.clone(), format!("is of degree {k} in the velocities")),
-            Err(e) => e,
-        };
-        ok = false;
-        cx.push(
-            Diag::new(format!("the kinetic energy is not quadratic in the velocities: the term `{text}` {}", 
-                if problem.0 == term.span { problem.1.clone() } else { format!("has a part that {}", problem.1) }))
-                .at(problem.0, problem.1)
-                .help(QUADRATIC_HELP),
-        );
-    }
-    ok
 }

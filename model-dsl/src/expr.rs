@@ -346,11 +346,7 @@ impl Parser<'_> {
             }
             match p.s[at..p.pos].parse::<i64>() {
                 Ok(v) if v <= MAX_EXPONENT => Ok(v),
-                _ => Err(err(
-                    "exponent too large",
-                    format!("at most {MAX_EXPONENT}"),
-                    at..p.pos,
-                )),
+                _ => Err(err("exponent too large", format!("at most {MAX_EXPONENT}"), at..p.pos)),
             }
         };
         let mut num = int(self)?;
@@ -390,7 +386,9 @@ impl Parser<'_> {
             let hint = did_you_mean(name, names.iter().copied());
             return Err(ParseError {
                 help: Some(match hint {
-                    Some(h) => format!("{h} (a name followed by `(` is a function call; write `{name}*(...)` to multiply)"),
+                    Some(h) => {
+                        format!("{h} (a name followed by `(` is a function call; write `{name}*(...)` to multiply)")
+                    }
                     None => format!(
                         "the functions are {}; write `{name}*(...)` to multiply by `{name}`",
                         names.map(|n| format!("`{n}`")).join(", ")
@@ -419,7 +417,10 @@ impl Parser<'_> {
                     let at = self.pos;
                     let c = self.peek_char().map(char::len_utf8).unwrap_or(1);
                     return Err(err(
-                        format!("expected `,` or `)` in the arguments of `{name}`, found `{}`", self.word_at(at)),
+                        format!(
+                            "expected `,` or `)` in the arguments of `{name}`, found `{}`",
+                            self.word_at(at)
+                        ),
                         "expected `,` or `)` here",
                         at..at + c,
                     ));
@@ -436,11 +437,7 @@ impl Parser<'_> {
                     _ => format!("write `{name}(x)`"),
                 }),
                 ..err(
-                    format!(
-                        "`{name}` takes {want} {}, found {}",
-                        plural(want),
-                        args.len()
-                    ),
+                    format!("`{name}` takes {want} {}, found {}", plural(want), args.len()),
                     format!("{} {} here", args.len(), plural(args.len())),
                     span,
                 )

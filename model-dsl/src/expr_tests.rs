@@ -89,9 +89,15 @@ fn power_and_call_errors() {
     let e = parse("atan2(x)").unwrap_err();
     assert_eq!(e.message, "`atan2` takes 2 arguments, found 1");
     assert_eq!(e.span, 0..8);
-    assert_eq!(parse("sin(x, y)").unwrap_err().message, "`sin` takes 1 argument, found 2");
+    assert_eq!(
+        parse("sin(x, y)").unwrap_err().message,
+        "`sin` takes 1 argument, found 2"
+    );
     assert_eq!(parse("sin(x").unwrap_err().message, "unclosed `(`");
-    assert!(parse("sin(x y)").unwrap_err().message.starts_with("expected `,` or `)`"));
+    assert!(parse("sin(x y)")
+        .unwrap_err()
+        .message
+        .starts_with("expected `,` or `)`"));
     assert!(parse("sin()").is_err());
     assert!(parse(&"sin(".repeat(10_000)).is_err());
 }

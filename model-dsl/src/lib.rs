@@ -11,7 +11,7 @@
 //!   dimension checks of numeric fields.
 //! - [`formula`]: the span-carrying expression tree of energy expressions
 //!   (and of any later quantity of the coordinates); `energies` validates
-//!   the `[lagrangian]` section into it.
+//!   the `[lagrangian]` section into it, `quadratic` checks its kinetic energy.
 //! - `params`, `joints`, `frames`, `inertia`, `soft`, `outputs`: validation
 //!   and lowering of each part of the file; `lower` runs them in order.
 //! - `diag`: diagnostics, rendered with codespan-reporting.
@@ -37,6 +37,7 @@ mod lower;
 mod numeric;
 mod outputs;
 mod params;
+mod quadratic;
 mod raw;
 mod schema;
 mod soft;

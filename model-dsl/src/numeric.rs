@@ -293,7 +293,13 @@ impl Ctx<'_> {
 
     /// A power or function call of constants, folded to its value (the
     /// numeric fields' IR has neither; energy expressions keep them).
-    fn folded(&mut self, n: &Node, m: &Mapper, f: Field, joints: &mut Vec<(JointId, Range<usize>)>) -> Result<Info, Stop> {
+    fn folded(
+        &mut self,
+        n: &Node,
+        m: &Mapper,
+        f: Field,
+        joints: &mut Vec<(JointId, Range<usize>)>,
+    ) -> Result<Info, Stop> {
         let kids: Vec<&Node> = match n {
             Node::Pow { base, .. } => vec![&**base],
             Node::Call { args, .. } => args.iter().collect(),

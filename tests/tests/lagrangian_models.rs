@@ -95,7 +95,12 @@ fn double_pendulum_matches_its_closed_form() {
         close_vec("tau", &k::inverse_dynamics(&q, &qd, &qdd), &tau, TOL);
         // M is well conditioned here (det >= m1 m2 l1^2 l2^2 > 0): 1e-10
         close_vec("qdd", &k::forward_dynamics(&q, &qd, &tau), &qdd, 1e-10);
-        close_vec("residual", &k::euler_lagrange_residual(&q, &qd, &qdd, &tau), &[0.0; 2], TOL * 50.0);
+        close_vec(
+            "residual",
+            &k::euler_lagrange_residual(&q, &qd, &qdd, &tau),
+            &[0.0; 2],
+            TOL * 50.0,
+        );
         // Mdot - 2C is skew: x^T (Mdot - 2C) x = 0, Mdot by central differences
         let h = 1e-6;
         let (mp, mm) = (
@@ -169,10 +174,25 @@ fn cart_pole_matches_its_closed_form() {
         let f = rng.range(-10.0, 10.0);
         let acc = k::forward_dynamics(&q, &qd, &[f]);
         let lhs = mat_vec(&m, &acc);
-        close_vec("M qdd + C qd + G", &[lhs[0] + cqd[0] + g[0], lhs[1] + cqd[1] + g[1]], &[f, 0.0], 1e-10);
+        close_vec(
+            "M qdd + C qd + G",
+            &[lhs[0] + cqd[0] + g[0], lhs[1] + cqd[1] + g[1]],
+            &[f, 0.0],
+            1e-10,
+        );
         let mq = mat_vec(&m, &qdd);
-        close_vec("Q", &k::inverse_dynamics(&q, &qd, &qdd), &[mq[0] + cqd[0] + g[0], mq[1] + cqd[1] + g[1]], TOL);
-        close_vec("residual", &k::euler_lagrange_residual(&q, &qd, &acc, &[f]), &[0.0; 2], 1e-10);
+        close_vec(
+            "Q",
+            &k::inverse_dynamics(&q, &qd, &qdd),
+            &[mq[0] + cqd[0] + g[0], mq[1] + cqd[1] + g[1]],
+            TOL,
+        );
+        close_vec(
+            "residual",
+            &k::euler_lagrange_residual(&q, &qd, &acc, &[f]),
+            &[0.0; 2],
+            1e-10,
+        );
     }
 }
 
@@ -198,11 +218,26 @@ fn planar_2link_from_energies_equals_the_dh_model() {
         for i in 0..2 {
             close_vec("c_ijk", &b[i], &a[i], TOL);
         }
-        close_vec("C qd", &en::coriolis_vector(&q, &qd), &dh::coriolis_vector(&q, &qd), TOL);
+        close_vec(
+            "C qd",
+            &en::coriolis_vector(&q, &qd),
+            &dh::coriolis_vector(&q, &qd),
+            TOL,
+        );
         close_vec("G", &en::gravity(&q), &dh::gravity(&q), TOL);
-        close_vec("tau", &en::inverse_dynamics(&q, &qd, &qdd), &dh::inverse_dynamics(&q, &qd, &qdd), TOL);
+        close_vec(
+            "tau",
+            &en::inverse_dynamics(&q, &qd, &qdd),
+            &dh::inverse_dynamics(&q, &qd, &qdd),
+            TOL,
+        );
         let tau = dh::inverse_dynamics(&q, &qd, &qdd);
-        close_vec("qdd", &en::forward_dynamics(&q, &qd, &tau), &dh::forward_dynamics(&q, &qd, &tau), 1e-10);
+        close_vec(
+            "qdd",
+            &en::forward_dynamics(&q, &qd, &tau),
+            &dh::forward_dynamics(&q, &qd, &tau),
+            1e-10,
+        );
         close("T", en::kinetic_energy(&q, &qd), dh::kinetic_energy(&q, &qd), TOL);
         close("V", en::potential_energy(&q), dh::potential_energy(&q), TOL);
     }
@@ -255,7 +290,10 @@ fn double_pendulum_conserves_energy_under_rk4() {
     for (h, next) in [(2e-3, 1e-3), (1e-3, 5e-4)] {
         let (a, b) = (double_pendulum_drift(x0, h), double_pendulum_drift(x0, next));
         let bound = 2.0 * w.powi(5) * h.powi(4) * scale;
-        println!("h = {h}: drift {a:.3e} J (bound {bound:.1e}), at h/2 {b:.3e} J, ratio {:.1}", a / b);
+        println!(
+            "h = {h}: drift {a:.3e} J (bound {bound:.1e}), at h/2 {b:.3e} J, ratio {:.1}",
+            a / b
+        );
         assert!(a < bound, "drift {a} over the RK4 bound {bound} at h = {h}");
         assert!(a / b > 8.0, "drift {a} -> {b} when h halves: not fourth order");
     }
@@ -282,7 +320,14 @@ fn check_dissipation(
         // dE/dt = d/ds E(q + s qd, qd + s qdd) at s = 0
         let xd = f(x);
         let s = 1e-6;
-        let shifted = |sg: f64| [x[0] + sg * xd[0], x[1] + sg * xd[1], x[2] + sg * xd[2], x[3] + sg * xd[3]];
+        let shifted = |sg: f64| {
+            [
+                x[0] + sg * xd[0],
+                x[1] + sg * xd[1],
+                x[2] + sg * xd[2],
+                x[3] + sg * xd[3],
+            ]
+        };
         let de = (e(shifted(s)) - e(shifted(-s))) / (2.0 * s);
         let r2 = 2.0 * rayleigh([x[2], x[3]]);
         // O(s^2) truncation and ~1e-16 E / s round-off: 1e-7 absolute
@@ -304,7 +349,7 @@ fn check_dissipation(
 fn damped_pendulum_loses_energy_at_twice_its_rayleigh_function() {
     use pendulum::f64 as k;
     let b = 0.02; // N m s/rad, R = 1/2 b th_d^2
-    // one coordinate: padded to the two-coordinate helper with a frozen second one
+                  // one coordinate: padded to the two-coordinate helper with a frozen second one
     check_dissipation(
         &|q, qd| [k::forward_dynamics(&[q[0]], &[qd[0]], &[0.0])[0], 0.0],
         &|q, qd| k::kinetic_energy(&[q[0]], &[qd[0]]) + k::potential_energy(&[q[0]]),
@@ -365,7 +410,12 @@ fn energy_terms_add_to_a_dh_model() {
         for i in 0..2 {
             close_vec("D", &b[i], &a[i], TOL);
         }
-        close_vec("C qd", &hy::coriolis_vector(&q, &qd), &dh::coriolis_vector(&q, &qd), TOL);
+        close_vec(
+            "C qd",
+            &hy::coriolis_vector(&q, &qd),
+            &dh::coriolis_vector(&q, &qd),
+            TOL,
+        );
         let g = dh::gravity(&q);
         close_vec("G", &hy::gravity(&q), &[g[0] + spring[0], g[1] + spring[1]], TOL);
         let t = dh::inverse_dynamics(&q, &qd, &qdd);

@@ -76,21 +76,30 @@ pub(crate) fn kernels(
     // the generalized force: B(q) u with inputs, else tau
     let (force_arg, force): (Arg, Vec<Id>) = match inputs {
         Some(inp) => {
-            let syms: Vec<SymId> = (0..inp.names.len()).map(|k| cx.internal_symbol(&format!("u_{k}"))).collect();
+            let syms: Vec<SymId> = (0..inp.names.len())
+                .map(|k| cx.internal_symbol(&format!("u_{k}")))
+                .collect();
             let u: Vec<Id> = syms.iter().map(|&s| cx.sym_expr(s)).collect();
             let f = et.input_force(cx, &u).unwrap_or_default();
             let names: Vec<String> = inp.names.iter().map(|n| format!("`{n}`")).collect();
             (
                 Arg::Array {
                     name: "u".into(),
-                    doc: format!("inputs, in order: {} (generalized force `B(q) u`, see `input_map`)", names.join(", ")),
+                    doc: format!(
+                        "inputs, in order: {} (generalized force `B(q) u`, see `input_map`)",
+                        names.join(", ")
+                    ),
                     syms,
                 },
                 f,
             )
         }
         None => {
-            let syms: Vec<SymId> = low.q_names.iter().map(|q| cx.internal_symbol(&format!("{q}_tau"))).collect();
+            let syms: Vec<SymId> = low
+                .q_names
+                .iter()
+                .map(|q| cx.internal_symbol(&format!("{q}_tau")))
+                .collect();
             let f = syms.iter().map(|&s| cx.sym_expr(s)).collect();
             (
                 Arg::Array {
@@ -102,11 +111,7 @@ pub(crate) fn kernels(
             )
         }
     };
-    let force_doc = if inputs.is_some() {
-        "`Q = B(q) u`"
-    } else {
-        "`Q = tau`"
-    };
+    let force_doc = if inputs.is_some() { "`Q = B(q) u`" } else { "`Q = tau`" };
     let units = "Generalized forces in N m (revolute) or N (prismatic) and SI units for other coordinates.".to_string();
     let mut k = Out { set, out };
     if o.mass_matrix {
@@ -173,7 +178,10 @@ pub(crate) fn kernels(
         k.push(
             "christoffel",
             "Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.".into(),
-            vec![format!("Returns `c` ({n} x {}) with `c[i][j * {n} + k] = c_ijk`.", n * n)],
+            vec![format!(
+                "Returns `c` ({n} x {}) with `c[i][j * {n} + k] = c_ijk`.",
+                n * n
+            )],
             vec![q.clone()],
             Shape::Matrix(n, n * n),
             "c",
@@ -268,7 +276,9 @@ pub(crate) fn kernels(
         k.push(
             "input_map",
             "Input map `B(q)`: the generalized force of the inputs is `B(q) u`.".into(),
-            vec![format!("Returns `B` ({n} x {m}); column k is the force per unit of input k.")],
+            vec![format!(
+                "Returns `B` ({n} x {m}); column k is the force per unit of input k."
+            )],
             vec![q.clone()],
             Shape::Matrix(n, m),
             "B",
