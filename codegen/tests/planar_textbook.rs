@@ -103,6 +103,7 @@ fn planar_2link() -> Model {
             energy: true,
         },
         precisions: vec![Precision::F64, Precision::F32],
+        energies: None,
     }
 }
 

@@ -29,7 +29,7 @@ pub(crate) type DimError = (String, String, String);
 /// by `den` (angles, dimensionless, are let through).
 pub(crate) fn pow_dim(d: Option<Dim>, e: Exponent) -> Result<Option<Dim>, DimError> {
     let Some(d) = d else { return Ok(None) };
-    let (p, q) = (i32::from(e.num), i32::from(e.den));
+    let (p, q) = (e.num, e.den);
     let scale = |x: i8| -> Option<i8> {
         let v = i32::from(x) * p;
         (v % q == 0).then(|| i8::try_from(v / q).ok()).flatten()

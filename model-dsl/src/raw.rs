@@ -187,6 +187,8 @@ pub(crate) type Num = Spanned<RawNum>;
 pub(crate) type Vec3 = Spanned<Vec<Num>>;
 pub(crate) type Mat3 = Spanned<Vec<Spanned<Vec<Num>>>>;
 pub(crate) type Name = Spanned<String>;
+/// A row of expression strings (`input_map`).
+pub(crate) type StrRow = Spanned<Vec<Spanned<String>>>;
 
 /// The whole file.
 #[derive(Debug, Deserialize)]
@@ -214,7 +216,7 @@ pub(crate) struct RawLagrangian {
     pub potential: Option<Spanned<String>>,
     pub dissipation: Option<Spanned<String>>,
     pub inputs: Option<Spanned<Vec<Name>>>,
-    pub input_map: Option<Spanned<Vec<Spanned<Vec<Spanned<String>>>>>>,
+    pub input_map: Option<Spanned<Vec<StrRow>>>,
 }
 
 #[derive(Debug, Deserialize)]

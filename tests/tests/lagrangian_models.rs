@@ -488,3 +488,29 @@ fn functions_and_powers_lower_to_their_values() {
         close_vec("M", &m, &want, TOL);
     }
 }
+
+/// Through the build.rs API: a Lagrangian model with a runtime parameter,
+/// f32 only, compiles into a module with the energy model's kernels.
+#[test]
+fn build_api_compiles_a_lagrangian_model() {
+    let dir = std::env::temp_dir().join(format!("modelc_lagrangian_build_{}", std::process::id()));
+    let model = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models/cart_pole.toml");
+    let files = codegen::Config::new()
+        .out_dir(&dir)
+        .precisions(&[codegen::Precision::F32])
+        .runtime_params(&["mp"])
+        .cargo_metadata(false)
+        .compile(&[model])
+        .unwrap_or_else(|e| panic!("{e}"));
+    let text: String = files.iter().map(|f| std::fs::read_to_string(f).unwrap()).collect();
+    for want in [
+        "pub fn forward_dynamics(q: &[f32; 2], qd: &[f32; 2], u: &[f32; 1], p: &Params) -> [f32; 2]",
+        "pub fn euler_lagrange_residual(",
+        "pub fn input_map(",
+        "pub mp: f32",
+    ] {
+        assert!(text.contains(want), "no `{want}` in the generated module");
+    }
+    assert!(!text.contains("f64"), "f32 only");
+    std::fs::remove_dir_all(&dir).ok();
+}
