@@ -62,8 +62,10 @@ pub fn all() -> Vec<Dyn> {
         kernels!(barrett_bh282),
         kernels!(barrett_bh282_actuated),
         kernels!(chain7),
+        kernels!(double_pendulum),
         kernels!(pcc_rigid_links),
         kernels!(planar_2link),
+        kernels!(planar_2link_energies),
         kernels!(planar_3link),
         kernels!(puma560),
         kernels!(soft_hybrid_finger),
@@ -95,7 +97,11 @@ pub fn dynamics_modules_in_models_dir() -> Vec<String> {
         .filter(|p| p.extension().is_some_and(|x| x == "toml"))
         .filter_map(|p| {
             let m = model_dsl::load_file(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()));
-            has_dynamics(&m).then(|| m.module.clone())
+            // energy models with inputs (`forward_dynamics(q, qd, u)`) or a
+            // Rayleigh dissipation (not a joint coefficient the friction
+            // helpers read) are checked in lagrangian_models.rs
+            let own = m.energies.as_ref().is_some_and(|e| e.inputs.is_some() || e.dissipation.is_some());
+            (has_dynamics(&m) && !own).then(|| m.module.clone())
         })
         .collect();
     v.sort();
