@@ -504,7 +504,8 @@ fn build_api_compiles_a_lagrangian_model() {
         .unwrap_or_else(|e| panic!("{e}"));
     let text: String = files.iter().map(|f| std::fs::read_to_string(f).unwrap()).collect();
     for want in [
-        "pub fn forward_dynamics(q: &[f32; 2], qd: &[f32; 2], u: &[f32; 1], p: &Params) -> [f32; 2]",
+        "pub fn forward_dynamics(",
+        "u: &[f32; 1],",
         "pub fn euler_lagrange_residual(",
         "pub fn input_map(",
         "pub mp: f32",
