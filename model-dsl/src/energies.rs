@@ -125,7 +125,11 @@ pub(crate) fn lower(
             return None;
         }
         let t = expression(cx, joints, k, Key { name: "kinetic", want: Some(ENERGY), rates: true })?;
-        crate::quadratic::check(cx, &t).then_some(t)
+        let ok = crate::quadratic::check(cx, &t);
+        if ok {
+            crate::quadratic::check_definite(cx, joints, &t);
+        }
+        ok.then_some(t)
     });
     if !has_frames && r.kinetic.is_none() {
         cx.push(

@@ -3,7 +3,8 @@
 //! them, with coefficients of the coordinates and parameters (so that
 //! `T = 1/2 qd^T M(q) qd` with `M = d^2T/dqd^2`). Terms of another degree,
 //! velocities under functions, in denominators or fractional powers are
-//! errors naming the term.
+//! errors naming the term. A kinetic energy that is negative for some
+//! velocity at a sampled configuration is an error too.
 
 use crate::ctx::Ctx;
 use crate::diag::Diag;
@@ -101,4 +102,107 @@ pub(crate) fn check(cx: &mut Ctx, t: &Formula) -> bool {
         );
     }
     ok
+}
+
+/// The value of `t` at coordinates `q` and velocities `qd` (both indexed
+/// by joint), or `None` where it mentions a coupled joint.
+fn value(cx: &Ctx, joints: &[crate::ir::Joint], t: &Formula, q: &[f64], qd: &[f64]) -> Option<f64> {
+    let v = |f: &Formula| value(cx, joints, f, q, qd);
+    Some(match &t.node {
+        FormulaNode::Num(x) => *x,
+        FormulaNode::Pi => std::f64::consts::PI,
+        FormulaNode::Param(p) => cx.params.get(p.0)?.value,
+        FormulaNode::Coord(j) => {
+            if joints.get(j.0)?.coupling.is_some() {
+                return None;
+            }
+            q[j.0]
+        }
+        FormulaNode::Rate(j) => qd[j.0],
+        FormulaNode::Neg(a) => -v(a)?,
+        FormulaNode::Add(a, b) => v(a)? + v(b)?,
+        FormulaNode::Sub(a, b) => v(a)? - v(b)?,
+        FormulaNode::Mul(a, b) => v(a)? * v(b)?,
+        FormulaNode::Div(a, b) => v(a)? / v(b)?,
+        FormulaNode::Pow(a, e) => crate::formula::pow(v(a)?, *e),
+        FormulaNode::Call(f, args) => {
+            let xs: Option<Vec<f64>> = args.iter().map(v).collect();
+            f.apply(&xs?)
+        }
+    })
+}
+
+/// Report a kinetic energy that is negative for some velocity at one of a
+/// few sampled configurations (`q = 0` and three fixed points with entries
+/// in [-1.5, 1.5]): its `M = d^2T/dqd^2` (by polarisation, exact for a
+/// quadratic form) has a negative pivot in an `L D L^T` factorisation. A
+/// singular `M` (a coordinate that moves no mass there) is accepted.
+pub(crate) fn check_definite(cx: &mut Ctx, joints: &[crate::ir::Joint], t: &Formula) {
+    let n = joints.len();
+    let ind: Vec<usize> = (0..n).filter(|&j| joints[j].coupling.is_none()).collect();
+    let samples: [[f64; 3]; 4] = [[0.0; 3], [0.7, -1.1, 0.3], [-1.3, 0.4, 1.5], [1.5, 1.2, -0.8]];
+    for s in samples {
+        // `+ 0.0` turns `-0` into `0` for the message
+        let q: Vec<f64> = (0..n)
+            .map(|j| s[j % 3] * (if j % 2 == 0 { 1.0 } else { -0.9 }) + 0.0)
+            .collect();
+        let tv = |a: usize, b: Option<usize>| {
+            let mut qd = vec![0.0; n];
+            qd[ind[a]] = 1.0;
+            if let Some(b) = b {
+                qd[ind[b]] += 1.0;
+            }
+            value(cx, joints, t, &q, &qd)
+        };
+        let k = ind.len();
+        let mut m = vec![vec![0.0; k]; k];
+        for a in 0..k {
+            let Some(taa) = tv(a, None) else { return };
+            m[a][a] = 2.0 * taa;
+            for b in 0..a {
+                let (Some(tab), Some(tbb)) = (tv(a, Some(b)), tv(b, None)) else {
+                    return;
+                };
+                m[a][b] = tab - taa - tbb;
+                m[b][a] = m[a][b];
+            }
+        }
+        let scale = (0..k).map(|a| m[a][a].abs()).fold(0.0, f64::max);
+        if !scale.is_finite() || scale == 0.0 {
+            continue;
+        }
+        // L D L^T without pivoting; a pivot below -1e-9 of the scale is negative
+        let mut d = vec![0.0; k];
+        let mut l = vec![vec![0.0; k]; k];
+        let mut negative = false;
+        for j in 0..k {
+            d[j] = m[j][j] - (0..j).map(|p| l[j][p] * l[j][p] * d[p]).sum::<f64>();
+            if d[j] < -1e-9 * scale {
+                negative = true;
+                break;
+            }
+            for i in j + 1..k {
+                l[i][j] = if d[j].abs() > 1e-12 * scale {
+                    (m[i][j] - (0..j).map(|p| l[i][p] * l[j][p] * d[p]).sum::<f64>()) / d[j]
+                } else {
+                    0.0
+                };
+            }
+        }
+        if negative {
+            let at: Vec<String> = ind
+                .iter()
+                .map(|&j| format!("{} = {}", cx.joint_names.get(j).map_or("?", String::as_str), q[j]))
+                .collect();
+            cx.push(
+                Diag::new("the kinetic energy is negative for some velocities")
+                    .at(
+                        t.span.clone(),
+                        format!("`M = d^2T/dqd^2` is not positive semi-definite at {}", at.join(", ")),
+                    )
+                    .help("a kinetic energy is never negative; check the signs and the parameters of the terms"),
+            );
+            return;
+        }
+    }
 }

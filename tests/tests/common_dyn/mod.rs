@@ -100,7 +100,10 @@ pub fn dynamics_modules_in_models_dir() -> Vec<String> {
             // energy models with inputs (`forward_dynamics(q, qd, u)`) or a
             // Rayleigh dissipation (not a joint coefficient the friction
             // helpers read) are checked in lagrangian_models.rs
-            let own = m.energies.as_ref().is_some_and(|e| e.inputs.is_some() || e.dissipation.is_some());
+            let own = m
+                .energies
+                .as_ref()
+                .is_some_and(|e| e.inputs.is_some() || e.dissipation.is_some());
             (has_dynamics(&m) && !own).then(|| m.module.clone())
         })
         .collect();
