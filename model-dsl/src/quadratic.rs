@@ -137,6 +137,7 @@ fn value(cx: &Ctx, joints: &[crate::ir::Joint], t: &Formula, q: &[f64], qd: &[f6
 /// in [-1.5, 1.5]): its `M = d^2T/dqd^2` (by polarisation, exact for a
 /// quadratic form) has a negative pivot in an `L D L^T` factorisation. A
 /// singular `M` (a coordinate that moves no mass there) is accepted.
+#[allow(clippy::needless_range_loop)] // M[a][b] and M[b][a] are filled together
 pub(crate) fn check_definite(cx: &mut Ctx, joints: &[crate::ir::Joint], t: &Formula) {
     let n = joints.len();
     let ind: Vec<usize> = (0..n).filter(|&j| joints[j].coupling.is_none()).collect();
