@@ -104,6 +104,7 @@ fn planar_2link() -> Model {
             ..Outputs::default()
         },
         precisions: vec![Precision::F64, Precision::F32],
+        energies: None,
     }
 }
 

@@ -12,6 +12,9 @@
 //! - `schema`: TOML syntax and schema (unknown/missing key, wrong type) errors.
 //! - `expr`, `units`, `numeric`: the expression language, units and
 //!   dimension checks of numeric fields.
+//! - [`formula`]: the span-carrying expression tree of energy expressions
+//!   (and of any later quantity of the coordinates); `energies` validates
+//!   the `[lagrangian]` section into it, `quadratic` checks its kinetic energy.
 //! - `params`, `joints`, `frames`, `inertia`, `soft`, `outputs`: validation
 //!   and lowering of each part of the file; `lower` runs them in order.
 //! - `diag`: diagnostics, rendered with codespan-reporting.
@@ -25,11 +28,13 @@
 //! depend on `codegen` (data flows one way: model-dsl -> sym -> mechanics -> emit).
 
 pub mod finger_ik;
+pub mod formula;
 pub mod ir;
 pub mod names;
 
 mod ctx;
 mod diag;
+mod energies;
 mod expr;
 mod frames;
 mod inertia;
@@ -38,6 +43,7 @@ mod lower;
 mod numeric;
 mod outputs;
 mod params;
+mod quadratic;
 mod raw;
 mod schema;
 mod soft;
@@ -46,6 +52,7 @@ mod units;
 mod urdf;
 
 pub use diag::{Diagnostic, Diagnostics};
+pub use formula::{Energies, Exponent, Formula, FormulaNode, Func, Inputs};
 pub use ir::*;
 pub use urdf::import_str;
 

@@ -61,7 +61,7 @@ impl Value {
 }
 
 /// Maps offsets inside a TOML string to source offsets.
-struct Mapper {
+pub(crate) struct Mapper {
     /// Source offset of the string's first content byte, when offsets map
     /// one to one (no escapes).
     base: Option<usize>,
@@ -69,7 +69,7 @@ struct Mapper {
 }
 
 impl Mapper {
-    fn new(src: &str, span: &Range<usize>) -> Mapper {
+    pub(crate) fn new(src: &str, span: &Range<usize>) -> Mapper {
         let text = src.get(span.clone()).unwrap_or("");
         let base = if text.starts_with("\"\"\"") || text.starts_with("'''") {
             None
@@ -84,7 +84,7 @@ impl Mapper {
         }
     }
 
-    fn map(&self, r: Range<usize>) -> Range<usize> {
+    pub(crate) fn map(&self, r: Range<usize>) -> Range<usize> {
         match self.base {
             Some(b) => {
                 let end = self.whole.end.saturating_sub(1).max(b);
@@ -240,6 +240,7 @@ impl Ctx<'_> {
                 })
             }
             Node::Ident { name, span } => self.ident(name, m.map(span.clone()), f, joints),
+            Node::Pow { .. } | Node::Call { .. } => self.folded(n, m, f, joints),
             Node::Bin { op, lhs, rhs, span } => {
                 let l = self.analyze(lhs, m, f, joints)?;
                 let r = self.analyze(rhs, m, f, joints)?;
@@ -286,6 +287,76 @@ impl Ctx<'_> {
                         })
                     }
                 }
+            }
+        }
+    }
+
+    /// A power or function call of constants, folded to its value (the
+    /// numeric fields' IR has neither; energy expressions keep them).
+    fn folded(
+        &mut self,
+        n: &Node,
+        m: &Mapper,
+        f: Field,
+        joints: &mut Vec<(JointId, Range<usize>)>,
+    ) -> Result<Info, Stop> {
+        let kids: Vec<&Node> = match n {
+            Node::Pow { base, .. } => vec![&**base],
+            Node::Call { args, .. } => args.iter().collect(),
+            _ => Vec::new(),
+        };
+        let mut infos = Vec::with_capacity(kids.len());
+        for k in kids {
+            infos.push(self.analyze(k, m, f, joints)?);
+        }
+        let span = m.map(n.span());
+        if infos.iter().any(|i| i.varies) {
+            self.push(
+                Diag::new(format!("`{}` must be affine in the joint coordinates", f.name))
+                    .at(span, "a power or function of a joint coordinate")
+                    .help("powers and functions of the coordinates are written in energy expressions (`[lagrangian]`); here joints may only be scaled and added"),
+            );
+            return Err(Stop);
+        }
+        if infos.iter().any(|i| self.mentions_runtime(&i.expr)) {
+            self.push(
+                Diag::new(format!("`{}` applies a power or function to a runtime parameter", f.name))
+                    .at(span, "folded to a number at compile time")
+                    .help("powers and functions in numeric fields are evaluated when the model is compiled; make the parameter a compile-time one, or write the field without them"),
+            );
+            return Err(Stop);
+        }
+        let dims: Vec<Option<Dim>> = infos.iter().map(|i| i.dim).collect();
+        let vals: Vec<f64> = infos.iter().map(|i| self.eval(&i.expr)).collect();
+        let (dim, value) = match n {
+            Node::Pow { exp, .. } => (
+                crate::energies::pow_dim(dims[0], *exp),
+                crate::formula::pow(vals[0], *exp),
+            ),
+            Node::Call { func, .. } => (crate::energies::call_dim(*func, &dims), func.apply(&vals)),
+            _ => (Ok(None), f64::NAN),
+        };
+        match dim {
+            Ok(dim) => Ok(Info {
+                expr: Expr::Num(value),
+                dim,
+                varies: false,
+                bare: false,
+            }),
+            Err(msg) => {
+                self.push(Diag::new(msg.0).at(span, msg.1).help(msg.2));
+                Err(Stop)
+            }
+        }
+    }
+
+    fn mentions_runtime(&self, e: &Expr) -> bool {
+        match e {
+            Expr::Param(p) => self.params.get(p.0).is_some_and(|p| p.runtime),
+            Expr::Num(_) | Expr::Pi | Expr::Joint(_) => false,
+            Expr::Neg(a) => self.mentions_runtime(a),
+            Expr::Add(a, b) | Expr::Sub(a, b) | Expr::Mul(a, b) | Expr::Div(a, b) => {
+                self.mentions_runtime(a) || self.mentions_runtime(b)
             }
         }
     }
@@ -485,110 +556,5 @@ pub(crate) fn example(k: FieldKind) -> &'static str {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::ir::{LengthUnit, Units};
-    use crate::raw::Spanned;
-
-    fn ctx(src: &str) -> Ctx<'_> {
-        Ctx::new(
-            src,
-            Units {
-                length: LengthUnit::Mm,
-                angle: AngleUnit::Deg,
-            },
-        )
-    }
-
-    /// The whole `src` is the TOML string literal of the field.
-    fn raw(src: &str) -> Num {
-        let v: toml::Value = toml::from_str(&format!("x = {src}")).unwrap();
-        let r = match &v["x"] {
-            toml::Value::String(s) => RawNum::Str(s.clone()),
-            toml::Value::Integer(i) => RawNum::Int(*i),
-            toml::Value::Float(f) => RawNum::Float(*f),
-            _ => RawNum::Wrong("other"),
-        };
-        Spanned::new(0..src.len(), r)
-    }
-
-    fn lower(src: &str, f: Field) -> Result<Expr, String> {
-        let mut c = ctx(src);
-        c.declare("J1", 0..0, "joint", Sym::Joint(JointId(0)));
-        c.joint_dims.push(Some(Dim::ANGLE));
-        c.joint_names.push("J1".into());
-        c.declare("A1", 0..0, "parameter", Sym::Param(crate::ir::ParamId(0)));
-        c.params.push(crate::ir::Param {
-            name: "A1".into(),
-            value: 0.05,
-            quantity: crate::ir::Quantity::Length,
-            runtime: false,
-            doc: String::new(),
-        });
-        c.param_dims.push(Dim::LENGTH);
-        match c.num(&raw(src), f) {
-            Some(v) => Ok(v.expr),
-            None => Err(c.diags[0].message.clone()),
-        }
-    }
-
-    const LEN: Field = Field {
-        name: "a",
-        kind: FieldKind::Length,
-        joints: false,
-        consts_only: false,
-    };
-    const ANG: Field = Field {
-        name: "theta",
-        kind: FieldKind::Angle,
-        joints: true,
-        consts_only: false,
-    };
-
-    #[test]
-    fn defaults_and_units() {
-        assert_eq!(lower("50", LEN), Ok(Expr::Num(0.05)));
-        assert_eq!(lower("\"50\"", LEN), Ok(Expr::Num(0.05)));
-        assert_eq!(lower("\"0.3 m\"", LEN), Ok(Expr::Num(0.3)));
-        assert_eq!(lower("\"-90\"", ANG), Ok(crate::units::degrees(-90.0)));
-        assert_eq!(lower("\"pi\"", ANG), Ok(Expr::Pi));
-        assert_eq!(
-            lower("\"2*A1\"", LEN),
-            Ok(Expr::Mul(
-                Box::new(Expr::Num(2.0)),
-                Box::new(Expr::Param(crate::ir::ParamId(0)))
-            ))
-        );
-    }
-
-    #[test]
-    fn dimension_errors() {
-        assert_eq!(
-            lower("\"90 deg\"", LEN).unwrap_err(),
-            "`a` expects a length, found an angle"
-        );
-        assert_eq!(
-            lower("\"A1 + 90 deg\"", LEN).unwrap_err(),
-            "cannot add a length and an angle"
-        );
-        assert_eq!(
-            lower("\"A1 + 5\"", LEN).unwrap_err(),
-            "cannot add a length and a plain number (no unit)"
-        );
-        assert!(lower("\"J1 + 90\"", ANG)
-            .unwrap_err()
-            .starts_with("number without a unit next to an angle"));
-        assert!(lower("\"J1 + pi/2\"", ANG).is_ok());
-        assert!(lower("\"J1/3 + 2 deg\"", ANG).is_ok());
-    }
-
-    #[test]
-    fn joints_and_affinity() {
-        assert_eq!(lower("\"J1\"", LEN).unwrap_err(), "joint `J1` cannot be used in `a`");
-        assert!(lower("\"J1*J1\"", ANG).unwrap_err().contains("affine"));
-        assert!(lower("\"1/J1\"", ANG).unwrap_err().contains("affine"));
-        assert_eq!(lower("\"J1/0\"", ANG).unwrap_err(), "division by zero in `theta`");
-        assert_eq!(lower("\"J2\"", ANG).unwrap_err(), "unknown name `J2` in `theta`");
-        assert!(lower("\"-J1\"", ANG).is_ok());
-    }
-}
+#[path = "numeric_tests.rs"]
+mod tests;

@@ -82,7 +82,7 @@ pub(crate) fn lower(
     ids: &HashMap<String, Option<FrameId>>,
     mass_written: bool,
     elastic_written: bool,
-    soft_written: bool,
+    not_rigid: bool,
     dofs: Option<usize>,
 ) -> Outputs {
     let mut o = Outputs::default();
@@ -182,11 +182,11 @@ pub(crate) fn lower(
             _ => o.energy = true,
         }
     }
-    if o.regressor && soft_written {
+    if o.regressor && not_rigid {
         cx.push(
-            Diag::new("`regressor` covers rigid bodies and joint drives, but this model has soft segments")
+            Diag::new("`regressor` covers rigid bodies and joint drives, but this model has soft segments or energy terms")
                 .at(dy.span(), "requested here")
-                .note("a soft segment's lumped masses move within it and its elastic forces are not inertial parameters, so `tau = Y pi` would not hold")
+                .note("a soft segment's lumped masses move within it, and elastic forces and `[lagrangian]` energies are not inertial parameters, so `tau = Y pi` would not hold")
                 .help("remove `regressor` from `dynamics`"),
         );
     }

@@ -187,6 +187,8 @@ pub(crate) type Num = Spanned<RawNum>;
 pub(crate) type Vec3 = Spanned<Vec<Num>>;
 pub(crate) type Mat3 = Spanned<Vec<Spanned<Vec<Num>>>>;
 pub(crate) type Name = Spanned<String>;
+/// A row of expression strings (`input_map`).
+pub(crate) type StrRow = Spanned<Vec<Spanned<String>>>;
 
 /// The whole file.
 #[derive(Debug, Deserialize)]
@@ -202,6 +204,21 @@ pub(crate) struct RawFile {
     /// Inertial data keyed by frame name (alternative to inline `inertia`).
     pub inertia: Option<Entries<Spanned<Checked<RawInertia>>>>,
     pub outputs: Option<Spanned<Checked<RawOutputs>>>,
+    /// Energy expressions (`[lagrangian]`).
+    pub lagrangian: Option<Spanned<Checked<RawLagrangian>>>,
+}
+
+#[derive(Debug, Deserialize)]
+#[serde(
+    deny_unknown_fields,
+    expecting = "a table (`[lagrangian]` with `kinetic`, `potential`, `dissipation`, `inputs`, `input_map`)"
+)]
+pub(crate) struct RawLagrangian {
+    pub kinetic: Option<Spanned<String>>,
+    pub potential: Option<Spanned<String>>,
+    pub dissipation: Option<Spanned<String>>,
+    pub inputs: Option<Spanned<Vec<Name>>>,
+    pub input_map: Option<Spanned<Vec<StrRow>>>,
 }
 
 #[derive(Debug, Deserialize)]

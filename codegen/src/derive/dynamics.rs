@@ -27,11 +27,23 @@ pub(crate) fn kernels(
         return Ok(());
     }
     progress("dynamics terms");
-    let extra = soft_dynamics::extra_dynamics(cx, low, kin);
+    if low.model.energies.as_ref().is_some_and(|e| e.kinetic.is_some()) {
+        return super::energies::kernels(cx, low, set, budget, progress, out);
+    }
+    let mut extra = soft_dynamics::extra_dynamics(cx, low, kin);
+    crate::mechanics::energies::add_to_bodies(cx, low, &mut extra);
     let dy = DynamicsTerms::derive(cx, low, kin, &extra, budget)?;
     let n = dy.n;
     let q_doc = set.q_doc();
-    let units = "Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.".to_string();
+    let mut units = "Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.".to_string();
+    if let Some(en) = &low.model.energies {
+        if en.potential.is_some() {
+            units.push_str(" `G` and `V` include the potential energy written in the model file's `[lagrangian]`.");
+        }
+        if en.dissipation.is_some() {
+            units.push_str(" `F` includes `dR/dqd` of the Rayleigh dissipation function written there.");
+        }
+    }
     if o.mass_matrix {
         progress("mass_matrix");
         let chosen = dy.mass_matrix_chosen(cx);
