@@ -79,3 +79,6 @@ pub mod soft_needle_2;
 #[doc = "Two-section pneumatic soft finger (one closed chamber per section), pressure-driven PCC"]
 #[rustfmt::skip]
 pub mod soft_pneumatic_finger;
+#[doc = "Three-joint tendon-driven finger with rolling contact joints (2R = 18, 12, 9 mm) and four tendons."]
+#[rustfmt::skip]
+pub mod tendon_finger;

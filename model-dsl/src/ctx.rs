@@ -34,6 +34,8 @@ pub(crate) struct Ctx<'a> {
     /// Every declared joint and parameter name with its span and kind
     /// (`"joint"`, `"parameter"`), in declaration order.
     pub declared: Vec<(String, Range<usize>, &'static str)>,
+    /// The rolling contact joints lowered so far (for tendon routing).
+    pub rolling: Vec<crate::rolling::RollingJoint>,
 }
 
 impl<'a> Ctx<'a> {
@@ -48,6 +50,7 @@ impl<'a> Ctx<'a> {
             joint_dims: Vec::new(),
             joint_names: Vec::new(),
             declared: Vec::new(),
+            rolling: Vec::new(),
         }
     }
 

@@ -1,6 +1,9 @@
 //! The frame tree: `[[chain]]` rows and `[[frame]]`s, parents resolved,
 //! cycles found, frames put in topological order and their transforms
 //! lowered.
+//!
+//! Over 600 lines because the passes over the tree (gathering, names,
+//! parents, order, transforms) share the private `Decl` type.
 
 use crate::ctx::Ctx;
 use crate::diag::Diag;
@@ -18,6 +21,8 @@ pub(crate) const BASE: &str = "base";
 enum Body<'r> {
     Dh(&'r RawRow, Option<DhConvention>, Range<usize>),
     Pose(&'r RawFrame),
+    /// One of the frames a rolling contact joint lowers to ([`crate::rolling`]).
+    Rolling(&'r RawFrame, crate::rolling::Part),
 }
 
 struct Decl<'r> {
@@ -117,6 +122,23 @@ fn gather<'r>(
     }
     for f in frames {
         let Checked::Ok(fr) = f.get_ref() else { continue };
+        for (part, name, parent) in fr.rolling.iter().flat_map(|r| crate::rolling::pieces(fr, r.get_ref())) {
+            let last = part == crate::rolling::Part::Last;
+            let parent = parent.map(|p| (p, fr.name.span()));
+            out.push(Decl {
+                name,
+                name_span: fr.name.span(),
+                parent: parent.or_else(|| (fr.parent.get_ref() != BASE).then(|| (fr.parent.get_ref().clone(), fr.parent.span()))),
+                body: Body::Rolling(fr, part),
+                soft: None,
+                inertia: fr.inertia.as_ref().filter(|_| last).map(|i| (i.get_ref(), i.span())),
+                tool: last && fr.tool.unwrap_or(false),
+                order: f.span().start,
+            });
+        }
+        if fr.rolling.is_some() {
+            continue;
+        }
         out.push(Decl {
             name: fr.name.get_ref().clone(),
             name_span: fr.name.span(),
@@ -338,6 +360,7 @@ fn attach_inertias<'r>(
 
 fn transform(cx: &mut Ctx, d: &Decl, joints: &[Joint]) -> Option<Transform> {
     match &d.body {
+        Body::Rolling(f, part) => crate::rolling::transform(cx, f, f.rolling.as_ref()?, *part, joints),
         Body::Dh(row, conv, span) => {
             if let Some(soft) = d.soft {
                 let extra: Vec<&str> = [

@@ -116,6 +116,8 @@ pub struct Model {
     pub outputs: Outputs,
     /// The float types to generate (sorted, no duplicates).
     pub precisions: Vec<Precision>,
+    /// Tendons (`[[tendon]]`), in file order.
+    pub tendons: Vec<crate::tendon_ir::Tendon>,
 }
 
 impl Model {
@@ -503,6 +505,8 @@ pub struct Outputs {
     pub jacobian: Vec<FrameId>,
     /// tau = J^T F for a wrench at each listed frame.
     pub static_force: Vec<FrameId>,
+    /// Tendon tensions that balance a force at each listed frame.
+    pub tensions: Vec<FrameId>,
     /// `mass_matrix(q)`.
     pub mass_matrix: bool,
     /// `coriolis_vector(q, qd)` and `coriolis_matrix(q, qd)`.

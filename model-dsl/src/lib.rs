@@ -21,6 +21,7 @@
 
 pub mod ir;
 pub mod names;
+pub mod tendon_ir;
 
 mod ctx;
 mod diag;
@@ -33,13 +34,16 @@ mod numeric;
 mod outputs;
 mod params;
 mod raw;
+mod rolling;
 mod schema;
 mod soft;
+mod tendons;
 mod unit_parse;
 mod units;
 
 pub use diag::{Diagnostic, Diagnostics};
 pub use ir::*;
+pub use tendon_ir::{Routing, Tendon};
 
 use std::path::Path;
 

@@ -283,6 +283,8 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
         Checked::Err(_) => None,
     });
     let outputs = crate::outputs::lower(&mut cx, outs, &ids, mass_written(raw), elastic_written(raw), dofs);
+    let asked = outs.and_then(|o| o.tensions.as_ref()).and_then(|t| t.first());
+    let tendons = crate::tendons::lower(&mut cx, raw.tendon.as_deref(), &joints, (&outputs.tensions, asked), dofs);
     if !cx.diags.is_empty() {
         return Err(cx.diags);
     }
@@ -298,5 +300,6 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
         gravity,
         outputs,
         precisions,
+        tendons,
     })
 }

@@ -32,7 +32,7 @@
 //! identifier must not be a Rust keyword (`type`, `fn`, `Self` → `self`,
 //! ...), `_`, or one of [`RESERVED_NAMES`], the generator's argument and
 //! item names (`q`, `qd`, `qdd`, `tau`, `wrench`, `p`, `arc`, `lengths`,
-//! `dp`, `lambda`, `pressure`, `libm`). Joints and parameters share one
+//! `dp`, `lambda`, `pressure`, `tensions`, `force`, `libm`). Joints and parameters share one
 //! namespace: two of them must not have the same identifier (`J1`, `j1`),
 //! and none may be called like the velocity `<joint>_d` or acceleration
 //! `<joint>_dd` of a joint (by identifier: `q1_d`, `Q1_DD`). This holds for
@@ -105,7 +105,8 @@ pub const RESERVED_MODULE_NAMES: &[&str] = &["lib", "std", "core", "alloc", "f32
 /// `libm` crate). No joint or parameter may have one of these as its
 /// [`ident`].
 pub const RESERVED_NAMES: &[&str] = &[
-    "q", "qd", "qdd", "tau", "wrench", "p", "arc", "lengths", "dp", "lambda", "pressure", "libm",
+    "q", "qd", "qdd", "tau", "wrench", "p", "arc", "lengths", "dp", "lambda", "pressure", "libm", "tensions",
+    "force",
 ];
 
 /// Whether `s` is a Rust keyword ([`KEYWORDS`]).

@@ -200,6 +200,8 @@ pub(crate) struct RawFile {
     /// Inertial data keyed by frame name (alternative to inline `inertia`).
     pub inertia: Option<Entries<Spanned<Checked<RawInertia>>>>,
     pub outputs: Option<Spanned<Checked<RawOutputs>>>,
+    /// Tendons (`[[tendon]]`).
+    pub tendon: Option<Vec<Spanned<Checked<crate::tendons::RawTendon>>>>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -286,6 +288,7 @@ pub(crate) struct RawFrame {
     pub axis_angle: Option<Spanned<RawAxisAngle>>,
     pub matrix: Option<Mat3>,
     pub soft: Option<Spanned<RawSoft>>,
+    pub rolling: Option<Spanned<crate::rolling::RawRolling>>,
     pub inertia: Option<Spanned<RawInertia>>,
     pub tool: Option<bool>,
 }
@@ -396,5 +399,6 @@ pub(crate) struct RawOutputs {
     pub fk: Option<Vec<Name>>,
     pub jacobian: Option<Vec<Name>>,
     pub static_force: Option<Vec<Name>>,
+    pub tensions: Option<Vec<Name>>,
     pub dynamics: Option<Spanned<AllOrList>>,
 }

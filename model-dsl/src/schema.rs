@@ -73,6 +73,9 @@ pub(crate) fn collect(raw: &RawFile, src: &str, out: &mut Vec<Diag>) {
     if let Some(o) = &raw.outputs {
         check(&o.span(), err_of(o.get_ref()), "[outputs]");
     }
+    for t in raw.tendon.iter().flatten() {
+        check(&t.span(), err_of(t.get_ref()), "[[tendon]]");
+    }
 }
 
 fn err_of<T>(c: &Checked<T>) -> Option<&String> {

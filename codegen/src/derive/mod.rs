@@ -9,6 +9,7 @@
 //! | [`kinematics`] | `fk_<frame>`, `jacobian_<frame>`, `static_force_<frame>` |
 //! | [`dynamics`] | mass matrix, Coriolis vector and matrix, Christoffel symbols, gravity, inverse and forward dynamics, energies |
 //! | [`soft`] | backbone shapes, cable lengths and Jacobians, cable steps and inverse maps, pressure equilibria and forces, tube curvatures |
+//! | [`tendons`] | tendon lengths, motor positions, their Jacobians, torques from tensions, fingertip tension maps |
 //!
 //! Every kernel is validated ([`crate::kernel::validate`]) before it is
 //! returned. May depend on: `mechanics`, `kernel`, `sym`, `model-dsl`.
@@ -16,6 +17,7 @@
 pub(crate) mod dynamics;
 pub(crate) mod kinematics;
 pub(crate) mod soft;
+pub(crate) mod tendons;
 
 pub(crate) use crate::kernel::validate::Invalid;
 use crate::kernel::validate::{validate, Owners};
@@ -172,6 +174,8 @@ pub fn derive_with<'m>(
     budget.check(&cx, "the kinematics").map_err(hit)?;
     soft::shape_and_actuation_kernels(&mut cx, &low, &kin, &set, &mut kernels);
     budget.check(&cx, "the soft-segment kernels").map_err(hit)?;
+    tendons::kernels(&mut cx, &low, &kin, &set, &mut kernels);
+    budget.check(&cx, "the tendon kernels").map_err(hit)?;
     dynamics::kernels(&mut cx, &low, &kin, &set, &budget, progress, &mut kernels).map_err(hit)?;
     if !kernels.is_empty() {
         if let Some(k) = soft::pressure_forces_kernel(&mut cx, &low, &set) {

@@ -21,6 +21,8 @@
 //! | [`soft_actuation`] | cables, pneumatic chambers, concentric tubes, the three-cable inverse |
 //! | [`soft_dynamics`] | lumped masses, elastic energy and damping of soft segments |
 //! | [`dls`] | the damped-least-squares step through an actuator map |
+//! | [`tendons`] | tendon lengths over pulleys, pin and rolling contact joints; spool motor angles |
+//! | [`tension`] | tendon tensions for a fingertip force: minimum norm, null space, guarded |
 //!
 //! May depend on: `sym`, `kernel` (staged values and choices), `model-dsl`.
 
@@ -39,6 +41,8 @@ pub(crate) mod soft_actuation;
 pub(crate) mod soft_dynamics;
 pub(crate) mod soft_kinematics;
 pub(crate) mod staged_kin;
+pub(crate) mod tendons;
+pub(crate) mod tension;
 
 #[cfg(test)]
 mod tests;

@@ -1,0 +1,178 @@
+//! Kernels of tendon-driven joints: tendon lengths, motor positions, their
+//! Jacobians, joint torques from tensions and the tension map of a
+//! fingertip force.
+
+use super::ArgSet;
+use crate::kernel::{Arg, Kernel, Shape, Stage};
+use crate::mechanics::kinematics::Kinematics;
+use crate::mechanics::lower::{ident, Lowering};
+use crate::mechanics::{tendons, tension};
+use crate::sym::{Ctx, Id, SymId};
+
+fn kernel(set: &ArgSet, name: &str, summary: String, doc: String, args: Vec<Arg>, shape: Shape, exprs: Vec<Id>) -> Kernel {
+    Kernel {
+        name: name.into(),
+        summary,
+        doc: vec![doc, set.q_doc()],
+        args: set.with_params(args),
+        shape,
+        label: name.into(),
+        stages: vec![],
+        exprs,
+        forms: vec![],
+    }
+}
+
+/// Append the tendon kernels of a model with `[[tendon]]`s.
+pub(crate) fn kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgSet, out: &mut Vec<Kernel>) {
+    let model = low.model;
+    let (m, n) = (model.tendons.len(), low.n());
+    if m == 0 || n == 0 {
+        return;
+    }
+    let names: Vec<String> = model.tendons.iter().map(|t| format!("`{}`", t.name)).collect();
+    let order = format!("Tendons in file order: {}.", names.join(", "));
+    let lens: Vec<Id> = model.tendons.iter().map(|t| tendons::length(cx, low, t)).collect();
+    let pos: Vec<Id> = model
+        .tendons
+        .iter()
+        .zip(&lens)
+        .map(|(t, &l)| tendons::motor_position(cx, low, t, l))
+        .collect();
+    let grad = |cx: &mut Ctx, e: &[Id]| -> Vec<Id> {
+        e.iter()
+            .flat_map(|&x| low.q.iter().map(move |&s| (x, s)))
+            .map(|(x, s)| cx.diff(x, s))
+            .collect()
+    };
+    let rates = grad(cx, &lens);
+    let prates = grad(cx, &pos);
+    let q = set.q.clone();
+    out.push(kernel(
+        set,
+        "tendon_lengths",
+        format!("Lengths `l(q)` of the {m} tendons, m: the sum of each tendon's routing elements."),
+        format!(
+            "{order} Pulley `l = sign r q`; pin joint `l = sqrt(a^2 + b^2 - 2 a b cos(beta0 + sign q))` (law of \
+             cosines); rolling contact joint `l = |-u + Rx(theta/2) Ry(alpha) [0, 0, 2R] + Rx(theta/2) Ry(2 alpha) \
+             Rx(theta/2) v|` between the holes `u` (proximal frame) and `v` (distal frame)."
+        ),
+        vec![q.clone()],
+        Shape::Vector(m),
+        lens,
+    ));
+    out.push(kernel(
+        set,
+        "motor_positions",
+        format!("Motor angles `p(q)` of the {m} tendons' spools, rad (winding in is positive)."),
+        format!("{order} `p = offset + (l(0) - l(q)) / r_spool`: `p = offset` at `q = 0`."),
+        vec![q.clone()],
+        Shape::Vector(m),
+        pos,
+    ));
+    out.push(kernel(
+        set,
+        "tendon_jacobian",
+        format!("Tendon Jacobian `L = dl/dq` ({m} x {n}, row-major), m/rad: `l_dot = L q_dot`."),
+        format!("{order} Row `i` is the gradient of tendon `i`'s length; `-L[i][k]` is its moment arm about `q_k`."),
+        vec![q.clone()],
+        Shape::Matrix(m, n),
+        rates.clone(),
+    ));
+    out.push(kernel(
+        set,
+        "motor_jacobian",
+        format!("Motor Jacobian `J_m = dp/dq` ({m} x {n}, row-major), rad/rad: `p_dot = J_m q_dot`."),
+        format!(
+            "{order} `J_m = -L / r_spool` row by row. With motor torques `T_m` (N m, winding in positive) the \
+             joint torques are `tau = J_m^T T_m`, and power balances: `tau^T q_dot = T_m^T p_dot`."
+        ),
+        vec![q.clone()],
+        Shape::Matrix(m, n),
+        prates,
+    ));
+    let t_syms: Vec<SymId> = (0..m).map(|i| cx.internal_symbol(&format!("tension_{i}"))).collect();
+    let t: Vec<Id> = t_syms.iter().map(|&s| cx.sym_expr(s)).collect();
+    let tau: Vec<Id> = (0..n)
+        .map(|k| {
+            let terms: Vec<Id> = (0..m).map(|i| cx.mul(rates[i * n + k], t[i])).collect();
+            let s = cx.sum(&terms);
+            cx.neg(s)
+        })
+        .collect();
+    out.push(kernel(
+        set,
+        "tendon_torques",
+        "Joint torques `tau = -L^T T` from tendon tensions `T` (N), N m.".to_string(),
+        format!(
+            "{order} `tensions`: each tendon's tension, N (a tendon pulls: `T >= 0`). Equal to `J_m^T T_m` with \
+             the motor torques `T_m = r_spool T`."
+        ),
+        vec![
+            q.clone(),
+            Arg::Array {
+                name: "tensions".into(),
+                doc: "tendon tensions".into(),
+                syms: t_syms,
+            },
+        ],
+        Shape::Vector(n),
+        tau,
+    ));
+    let pre: Vec<Id> = model.tendons.iter().map(|t| low.expr(cx, &t.pretension)).collect();
+    for &f in &model.outputs.tensions {
+        let (_, body) = super::kinematics::jacobian(cx, low, kin, f);
+        let mut stages: Vec<Stage> = body.stages;
+        let jv: Vec<Id> = body.values[..3 * n].to_vec();
+        let res = tension::tensions(cx, &mut stages, &rates, &jv, &pre, n, m);
+        let fname = &model.frames[f.0].name;
+        let id = ident(fname);
+        let layout = if m == n {
+            format!(
+                "Returns `[T (m = {m}), slack, regular]`: the tensions `T = A^-1 J_v^T F` (N, by the adjugate), \
+                 `slack = min_i (T_i - P_i)` (>= 0: every tendon holds at least its pretension `P_i`), and \
+                 `regular` = 1 where `A` is invertible (0 at a singular configuration: then `T = 0`; 1/2 exactly \
+                 at the threshold)."
+            )
+        } else {
+            format!(
+                "Returns `[T (m = {m}), T_0 ({m}), n ({m}), margin, regular]`: `T_0 = A^T (A A^T)^-1 J_v^T F`, the \
+                 minimum-norm tensions (N); `n`, the unit null vector of `A` (`A n = 0`, entries summing to >= 0); \
+                 `margin = min_i n_i`; `T = T_0 + lambda n` with `lambda = max_i (P_i - T0_i) / n_i`, the least \
+                 tensions with every `T_i >= P_i` (the pretensions) when `margin > 1e-6` (the routing is \
+                 force-closed: any force can be held with positive tensions), else `T = T_0`; `regular` = 1 \
+                 where `A` has full rank (0 at a singular configuration: then `T = T_0 = n = 0`; 1/2 exactly at \
+                 the threshold). Use `T` only when `regular == 1` and `margin > 1e-6`."
+            )
+        };
+        let len = res.out.len();
+        out.push(Kernel {
+            name: format!("tensions_{id}"),
+            summary: format!(
+                "Tendon tensions that hold the force `F` at frame `{fname}`: `A T = J_v^T F` with `A = -L^T`."
+            ),
+            doc: vec![
+                format!(
+                    "{order} `force` = `[fx, fy, fz]`, N, in base-frame coordinates, applied by the finger at the \
+                     origin of `{fname}`; `J_v` is its position Jacobian. {layout} Never NaN for finite input: the \
+                     solve is regular when `det(A A^T) > {:e} (sum A_ij^2)^n`.",
+                    tension::SINGULAR_REL
+                ),
+                set.q_doc(),
+            ],
+            args: set.with_params(vec![
+                q.clone(),
+                Arg::Array {
+                    name: "force".into(),
+                    doc: "fingertip force".into(),
+                    syms: res.force,
+                },
+            ]),
+            shape: Shape::Vector(len),
+            label: format!("tensions_{id}"),
+            stages,
+            exprs: res.out,
+            forms: vec![],
+        });
+    }
+}
