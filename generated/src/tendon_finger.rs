@@ -829,7 +829,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 615 (237 add, 337 mul, 19 div, 6 trig, 6 sqrt, 10 special).
+    /// Operation count after CSE: 603 (225 add, 337 mul, 19 div, 6 trig, 6 sqrt, 10 special).
     ///
     /// # Arguments
     ///
@@ -1001,36 +1001,36 @@ pub mod f64 {
             0.0
         };
         let ten_regular = 0.5 * (1.0 - s12_t1);
+        let ten_singular = 0.5 * (s12_t1 + 1.0);
         let s13_t0 = ten_m_01 * ten_m_22 - ten_m_02 * ten_m_12;
         let s13_t1 = ten_m_01 * ten_m_12 - ten_m_02 * ten_m_11;
         let s13_t2 = ten_m_00 * ten_m_12 - ten_m_01 * ten_m_02;
-        let s13_t3 = -ten_regular;
-        let s13_t4 = if ten_n_0 + ten_n_1 + ten_n_2 + ten_n_3 > 0.0 {
+        let s13_t3 = if ten_n_0 + ten_n_1 + ten_n_2 + ten_n_3 > 0.0 {
             1.0
         } else if ten_n_0 + ten_n_1 + ten_n_2 + ten_n_3 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s13_t5 = if s13_t4 + 1.0 > 0.0 {
+        let s13_t4 = if s13_t3 + 1.0 > 0.0 {
             1.0
-        } else if s13_t4 + 1.0 < 0.0 {
+        } else if s13_t3 + 1.0 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s13_t6 = libm::sqrt(ten_d);
+        let s13_t5 = libm::sqrt(ten_d);
         let ten_y_0 = ten_regular
             * (ten_b_0 * (ten_m_11 * ten_m_22 - ten_m_12 * ten_m_12) - ten_b_1 * s13_t0
-                + ten_b_2 * s13_t1) / (ten_d + s13_t3 + 1.0);
+                + ten_b_2 * s13_t1) / (ten_d + ten_singular);
         let ten_y_1 = ten_regular
             * (ten_b_1 * (ten_m_00 * ten_m_22 - ten_m_02 * ten_m_02) - ten_b_0 * s13_t0
-                - ten_b_2 * s13_t2) / (ten_d + s13_t3 + 1.0);
+                - ten_b_2 * s13_t2) / (ten_d + ten_singular);
         let ten_y_2 = ten_regular
             * (ten_b_0 * s13_t1 - ten_b_1 * s13_t2
                 + ten_b_2 * (ten_m_00 * ten_m_11 - ten_m_01 * ten_m_01))
-            / (ten_d + s13_t3 + 1.0);
-        let ten_k = ten_regular * (2.0 * s13_t5 - 1.0) / (s13_t3 + s13_t6 + 1.0);
+            / (ten_d + ten_singular);
+        let ten_k = ten_regular * (2.0 * s13_t4 - 1.0) / (ten_singular + s13_t5);
         let ten_t0_0 = ten_a_0_0 * ten_y_0 + ten_a_1_0 * ten_y_1 + ten_a_2_0 * ten_y_2;
         let ten_t0_1 = ten_a_0_1 * ten_y_0 + ten_a_1_1 * ten_y_1 + ten_a_2_1 * ten_y_2;
         let ten_t0_2 = ten_a_0_2 * ten_y_0 + ten_a_1_2 * ten_y_1 + ten_a_2_2 * ten_y_2;
@@ -1080,52 +1080,52 @@ pub mod f64 {
             0.0
         };
         let ten_closed = 0.5 * (s16_t0 + 1.0);
+        let ten_open2 = 1.0 - s16_t0;
         // outputs
-        let s17_t00 = -2.0 * ten_closed;
-        let s17_t01 = 1.0 - ten_t0_0;
-        let s17_t02 = 1.0 - ten_t0_1;
-        let s17_t03 = s17_t01 / (ten_nu_0 + s17_t00 + 2.0)
-            - s17_t02 / (ten_nu_1 + s17_t00 + 2.0);
-        let s17_t04 = if s17_t03 > 0.0 {
+        let s17_t00 = 1.0 - ten_t0_0;
+        let s17_t01 = 1.0 - ten_t0_1;
+        let s17_t02 = s17_t00 / (ten_nu_0 + ten_open2)
+            - s17_t01 / (ten_nu_1 + ten_open2);
+        let s17_t03 = if s17_t02 > 0.0 {
             1.0
-        } else if s17_t03 < 0.0 {
+        } else if s17_t02 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s17_t05 = 1.0 - ten_t0_2;
-        let s17_t06 = 0.5 * s17_t03 * s17_t04 - s17_t05 / (ten_nu_2 + s17_t00 + 2.0)
-            + 0.5 * s17_t02 / (ten_nu_1 + s17_t00 + 2.0)
-            + 0.5 * s17_t01 / (ten_nu_0 + s17_t00 + 2.0);
-        let s17_t07 = if s17_t06 > 0.0 {
+        let s17_t04 = 1.0 - ten_t0_2;
+        let s17_t05 = 0.5 * s17_t02 * s17_t03 - s17_t04 / (ten_nu_2 + ten_open2)
+            + 0.5 * s17_t01 / (ten_nu_1 + ten_open2)
+            + 0.5 * s17_t00 / (ten_nu_0 + ten_open2);
+        let s17_t06 = if s17_t05 > 0.0 {
             1.0
-        } else if s17_t06 < 0.0 {
+        } else if s17_t05 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s17_t08 = 1.0 - ten_t0_3;
-        let s17_t09 = 0.5 * s17_t06 * s17_t07;
-        let s17_t10 = 0.25 * s17_t01 / (ten_nu_0 + s17_t00 + 2.0);
-        let s17_t11 = 0.25 * s17_t02 / (ten_nu_1 + s17_t00 + 2.0);
-        let s17_t12 = 0.25 * s17_t03 * s17_t04;
-        let s17_t13 = 0.5 * s17_t05 / (ten_nu_2 + s17_t00 + 2.0);
-        let s17_t14 = s17_t09 - s17_t08 / (ten_nu_3 + s17_t00 + 2.0) + s17_t10 + s17_t11
-            + s17_t12 + s17_t13;
-        let s17_t15 = if s17_t14 > 0.0 {
+        let s17_t07 = 1.0 - ten_t0_3;
+        let s17_t08 = 0.5 * s17_t05 * s17_t06;
+        let s17_t09 = 0.25 * s17_t00 / (ten_nu_0 + ten_open2);
+        let s17_t10 = 0.25 * s17_t01 / (ten_nu_1 + ten_open2);
+        let s17_t11 = 0.25 * s17_t02 * s17_t03;
+        let s17_t12 = 0.5 * s17_t04 / (ten_nu_2 + ten_open2);
+        let s17_t13 = s17_t08 - s17_t07 / (ten_nu_3 + ten_open2) + s17_t09 + s17_t10
+            + s17_t11 + s17_t12;
+        let s17_t14 = if s17_t13 > 0.0 {
             1.0
-        } else if s17_t14 < 0.0 {
+        } else if s17_t13 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s17_t16 = s17_t08 / (ten_nu_3 + s17_t00 + 2.0) + s17_t09 + s17_t10 + s17_t11
-            + s17_t12 + s17_t13 + s17_t14 * s17_t15;
+        let s17_t15 = s17_t07 / (ten_nu_3 + ten_open2) + s17_t08 + s17_t09 + s17_t10
+            + s17_t11 + s17_t12 + s17_t13 * s17_t14;
         [
-            ten_t0_0 + 0.5 * ten_nu_0 * ten_closed * s17_t16,
-            ten_t0_1 + 0.5 * ten_nu_1 * ten_closed * s17_t16,
-            ten_t0_2 + 0.5 * ten_nu_2 * ten_closed * s17_t16,
-            ten_t0_3 + 0.5 * ten_nu_3 * ten_closed * s17_t16,
+            ten_t0_0 + 0.5 * ten_nu_0 * ten_closed * s17_t15,
+            ten_t0_1 + 0.5 * ten_nu_1 * ten_closed * s17_t15,
+            ten_t0_2 + 0.5 * ten_nu_2 * ten_closed * s17_t15,
+            ten_t0_3 + 0.5 * ten_nu_3 * ten_closed * s17_t15,
             ten_t0_0,
             ten_t0_1,
             ten_t0_2,
@@ -3612,7 +3612,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 615 (237 add, 337 mul, 19 div, 6 trig, 6 sqrt, 10 special).
+    /// Operation count after CSE: 603 (225 add, 337 mul, 19 div, 6 trig, 6 sqrt, 10 special).
     ///
     /// # Arguments
     ///
@@ -3784,36 +3784,36 @@ pub mod f32 {
             0.0
         };
         let ten_regular = 0.5 * (1.0 - s12_t1);
+        let ten_singular = 0.5 * (s12_t1 + 1.0);
         let s13_t0 = ten_m_01 * ten_m_22 - ten_m_02 * ten_m_12;
         let s13_t1 = ten_m_01 * ten_m_12 - ten_m_02 * ten_m_11;
         let s13_t2 = ten_m_00 * ten_m_12 - ten_m_01 * ten_m_02;
-        let s13_t3 = -ten_regular;
-        let s13_t4 = if ten_n_0 + ten_n_1 + ten_n_2 + ten_n_3 > 0.0 {
+        let s13_t3 = if ten_n_0 + ten_n_1 + ten_n_2 + ten_n_3 > 0.0 {
             1.0
         } else if ten_n_0 + ten_n_1 + ten_n_2 + ten_n_3 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s13_t5 = if s13_t4 + 1.0 > 0.0 {
+        let s13_t4 = if s13_t3 + 1.0 > 0.0 {
             1.0
-        } else if s13_t4 + 1.0 < 0.0 {
+        } else if s13_t3 + 1.0 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s13_t6 = libm::sqrtf(ten_d);
+        let s13_t5 = libm::sqrtf(ten_d);
         let ten_y_0 = ten_regular
             * (ten_b_0 * (ten_m_11 * ten_m_22 - ten_m_12 * ten_m_12) - ten_b_1 * s13_t0
-                + ten_b_2 * s13_t1) / (ten_d + s13_t3 + 1.0);
+                + ten_b_2 * s13_t1) / (ten_d + ten_singular);
         let ten_y_1 = ten_regular
             * (ten_b_1 * (ten_m_00 * ten_m_22 - ten_m_02 * ten_m_02) - ten_b_0 * s13_t0
-                - ten_b_2 * s13_t2) / (ten_d + s13_t3 + 1.0);
+                - ten_b_2 * s13_t2) / (ten_d + ten_singular);
         let ten_y_2 = ten_regular
             * (ten_b_0 * s13_t1 - ten_b_1 * s13_t2
                 + ten_b_2 * (ten_m_00 * ten_m_11 - ten_m_01 * ten_m_01))
-            / (ten_d + s13_t3 + 1.0);
-        let ten_k = ten_regular * (2.0 * s13_t5 - 1.0) / (s13_t3 + s13_t6 + 1.0);
+            / (ten_d + ten_singular);
+        let ten_k = ten_regular * (2.0 * s13_t4 - 1.0) / (ten_singular + s13_t5);
         let ten_t0_0 = ten_a_0_0 * ten_y_0 + ten_a_1_0 * ten_y_1 + ten_a_2_0 * ten_y_2;
         let ten_t0_1 = ten_a_0_1 * ten_y_0 + ten_a_1_1 * ten_y_1 + ten_a_2_1 * ten_y_2;
         let ten_t0_2 = ten_a_0_2 * ten_y_0 + ten_a_1_2 * ten_y_1 + ten_a_2_2 * ten_y_2;
@@ -3863,52 +3863,52 @@ pub mod f32 {
             0.0
         };
         let ten_closed = 0.5 * (s16_t0 + 1.0);
+        let ten_open2 = 1.0 - s16_t0;
         // outputs
-        let s17_t00 = -2.0 * ten_closed;
-        let s17_t01 = 1.0 - ten_t0_0;
-        let s17_t02 = 1.0 - ten_t0_1;
-        let s17_t03 = s17_t01 / (ten_nu_0 + s17_t00 + 2.0)
-            - s17_t02 / (ten_nu_1 + s17_t00 + 2.0);
-        let s17_t04 = if s17_t03 > 0.0 {
+        let s17_t00 = 1.0 - ten_t0_0;
+        let s17_t01 = 1.0 - ten_t0_1;
+        let s17_t02 = s17_t00 / (ten_nu_0 + ten_open2)
+            - s17_t01 / (ten_nu_1 + ten_open2);
+        let s17_t03 = if s17_t02 > 0.0 {
             1.0
-        } else if s17_t03 < 0.0 {
+        } else if s17_t02 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s17_t05 = 1.0 - ten_t0_2;
-        let s17_t06 = 0.5 * s17_t03 * s17_t04 - s17_t05 / (ten_nu_2 + s17_t00 + 2.0)
-            + 0.5 * s17_t02 / (ten_nu_1 + s17_t00 + 2.0)
-            + 0.5 * s17_t01 / (ten_nu_0 + s17_t00 + 2.0);
-        let s17_t07 = if s17_t06 > 0.0 {
+        let s17_t04 = 1.0 - ten_t0_2;
+        let s17_t05 = 0.5 * s17_t02 * s17_t03 - s17_t04 / (ten_nu_2 + ten_open2)
+            + 0.5 * s17_t01 / (ten_nu_1 + ten_open2)
+            + 0.5 * s17_t00 / (ten_nu_0 + ten_open2);
+        let s17_t06 = if s17_t05 > 0.0 {
             1.0
-        } else if s17_t06 < 0.0 {
+        } else if s17_t05 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s17_t08 = 1.0 - ten_t0_3;
-        let s17_t09 = 0.5 * s17_t06 * s17_t07;
-        let s17_t10 = 0.25 * s17_t01 / (ten_nu_0 + s17_t00 + 2.0);
-        let s17_t11 = 0.25 * s17_t02 / (ten_nu_1 + s17_t00 + 2.0);
-        let s17_t12 = 0.25 * s17_t03 * s17_t04;
-        let s17_t13 = 0.5 * s17_t05 / (ten_nu_2 + s17_t00 + 2.0);
-        let s17_t14 = s17_t09 - s17_t08 / (ten_nu_3 + s17_t00 + 2.0) + s17_t10 + s17_t11
-            + s17_t12 + s17_t13;
-        let s17_t15 = if s17_t14 > 0.0 {
+        let s17_t07 = 1.0 - ten_t0_3;
+        let s17_t08 = 0.5 * s17_t05 * s17_t06;
+        let s17_t09 = 0.25 * s17_t00 / (ten_nu_0 + ten_open2);
+        let s17_t10 = 0.25 * s17_t01 / (ten_nu_1 + ten_open2);
+        let s17_t11 = 0.25 * s17_t02 * s17_t03;
+        let s17_t12 = 0.5 * s17_t04 / (ten_nu_2 + ten_open2);
+        let s17_t13 = s17_t08 - s17_t07 / (ten_nu_3 + ten_open2) + s17_t09 + s17_t10
+            + s17_t11 + s17_t12;
+        let s17_t14 = if s17_t13 > 0.0 {
             1.0
-        } else if s17_t14 < 0.0 {
+        } else if s17_t13 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s17_t16 = s17_t08 / (ten_nu_3 + s17_t00 + 2.0) + s17_t09 + s17_t10 + s17_t11
-            + s17_t12 + s17_t13 + s17_t14 * s17_t15;
+        let s17_t15 = s17_t07 / (ten_nu_3 + ten_open2) + s17_t08 + s17_t09 + s17_t10
+            + s17_t11 + s17_t12 + s17_t13 * s17_t14;
         [
-            ten_t0_0 + 0.5 * ten_nu_0 * ten_closed * s17_t16,
-            ten_t0_1 + 0.5 * ten_nu_1 * ten_closed * s17_t16,
-            ten_t0_2 + 0.5 * ten_nu_2 * ten_closed * s17_t16,
-            ten_t0_3 + 0.5 * ten_nu_3 * ten_closed * s17_t16,
+            ten_t0_0 + 0.5 * ten_nu_0 * ten_closed * s17_t15,
+            ten_t0_1 + 0.5 * ten_nu_1 * ten_closed * s17_t15,
+            ten_t0_2 + 0.5 * ten_nu_2 * ten_closed * s17_t15,
+            ten_t0_3 + 0.5 * ten_nu_3 * ten_closed * s17_t15,
             ten_t0_0,
             ten_t0_1,
             ten_t0_2,

@@ -19,8 +19,9 @@
 //! Singular configurations are detected, not divided by: the solve counts
 //! as regular when `det(A A^T) > 1e-9 (sum A_ij^2)^n` (scale-free; about a
 //! condition number below 10^4 for n = 3). A guard `g = (1 + sign(x)) / 2`
-//! (1, 1/2 exactly at the threshold, 0) replaces `1/d` by `g / (d + 1 - g)`,
-//! so that the result is finite for every finite input.
+//! (1, 1/2 exactly at the threshold, 0) replaces `1/d` by `g / (d + (1 - g))`
+//! with `1 - g` computed on its own (so that `d` is not rounded away against
+//! the 1), and the result is finite for every finite input.
 
 use crate::kernel::Stage;
 use crate::sym::{Ctx, Id, Num, SymId};
@@ -84,11 +85,19 @@ fn step(cx: &mut Ctx, x: Id) -> Id {
     cx.scale(Num::rat(1, 2), t)
 }
 
-/// `g / (d + 1 - g)`: `1/d` when `g = 1`, finite otherwise.
-fn guarded_inv(cx: &mut Ctx, d: Id, g: Id) -> Id {
+/// `(1 - sign(x)) / 2 = 1 - step(x)`, computed on its own: `d + (1 - g)`
+/// written as one sum would round `d` away against the 1.
+fn step_complement(cx: &mut Ctx, x: Id) -> Id {
+    let s = cx.sign(x);
     let one = cx.one();
-    let ng = cx.neg(g);
-    let den = cx.sum(&[d, one, ng]);
+    let t = cx.sub(one, s);
+    cx.scale(Num::rat(1, 2), t)
+}
+
+/// `g / (d + gc)` with `gc = 1 - g` a bound symbol: `1/d` when `g = 1`,
+/// finite otherwise.
+fn guarded_inv(cx: &mut Ctx, d: Id, g: Id, gc: Id) -> Id {
+    let den = cx.add(d, gc);
     let inv = cx.powi(den, -1);
     cx.mul(g, inv)
 }
@@ -170,9 +179,13 @@ pub(crate) fn tensions(
         stages.push(Stage { bindings: b2 });
         let d2 = cx.powi(d, 2);
         let x = cx.sub(d2, thr);
-        let g = step(cx, x);
+        let mut b3 = Vec::new();
+        let (g, gc) = (step(cx, x), step_complement(cx, x));
+        let g = bind(cx, &mut b3, "ten_regular".into(), g);
+        let gc = bind(cx, &mut b3, "ten_singular".into(), gc);
+        stages.push(Stage { bindings: b3 });
         // d / d^2 = 1/d, guarded: d g / (d^2 + 1 - g)
-        let inv = guarded_inv(cx, d2, g);
+        let inv = guarded_inv(cx, d2, g, gc);
         let inv = cx.mul(d, inv);
         let t: Vec<Id> = (0..m)
             .map(|i| {
@@ -220,12 +233,13 @@ pub(crate) fn tensions(
     stages.push(Stage { bindings: b3 });
     let mut b3 = Vec::new();
     let x = cx.sub(d, thr);
-    let g = step(cx, x);
+    let (g, gc) = (step(cx, x), step_complement(cx, x));
     let g = bind(cx, &mut b3, "ten_regular".into(), g);
+    let gc = bind(cx, &mut b3, "ten_singular".into(), gc);
     stages.push(Stage { bindings: b3 });
     let mut b3 = Vec::new();
     let adj = adjugate(cx, &mm);
-    let inv_d = guarded_inv(cx, d, g);
+    let inv_d = guarded_inv(cx, d, g, gc);
     let mut y = Vec::new();
     for r in 0..n {
         let t: Vec<Id> = (0..n).map(|k| cx.mul(adj[r][k], rhs[k])).collect();
@@ -242,7 +256,7 @@ pub(crate) fn tensions(
     let s3 = cx.scale(Num::int(2), s2);
     let orient = cx.sub(s3, one);
     let root = cx.sqrt(d);
-    let inv_root = guarded_inv(cx, root, g);
+    let inv_root = guarded_inv(cx, root, g, gc);
     let k = cx.mul(orient, inv_root);
     let k = bind(cx, &mut b3, "ten_k".into(), k);
     stages.push(Stage { bindings: b3 });
@@ -271,19 +285,19 @@ pub(crate) fn tensions(
     let mut b4 = Vec::new();
     let cm = cx.float(CLOSURE_MIN);
     let xm = cx.sub(margin, cm);
-    let closed = step(cx, xm);
+    let (closed, open) = (step(cx, xm), step_complement(cx, xm));
     let closed = bind(cx, &mut b4, "ten_closed".into(), closed);
+    let two_open = cx.scale(Num::int(2), open);
+    let two_open = bind(cx, &mut b4, "ten_open2".into(), two_open);
     stages.push(Stage { bindings: b4 });
     // lambda = closed * max_i (P_i - T0_i) / (n_i + 2 (1 - closed)): the
     // denominator is n_i > 0 when closed, >= 1e-6 at the threshold, and
     // n_i + 2 >= 1 otherwise (|n_i| <= 1).
     let one = cx.one();
-    let two = cx.int(2);
-    let nc = cx.scale(Num::int(-2), closed);
     let mut lam = None;
     for i in 0..m {
         let num = cx.sub(pre[i], t0[i]);
-        let den = cx.sum(&[nu[i], two, nc]);
+        let den = cx.add(nu[i], two_open);
         let inv = cx.powi(den, -1);
         let q = cx.mul(num, inv);
         lam = Some(match lam {

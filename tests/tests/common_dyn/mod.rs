@@ -68,6 +68,7 @@ pub fn all() -> Vec<Dyn> {
         kernels!(puma560),
         kernels!(soft_hybrid_finger),
         kernels!(soft_pneumatic_finger),
+        kernels!(tendon_finger),
     ]
 }
 
