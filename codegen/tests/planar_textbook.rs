@@ -94,6 +94,7 @@ fn planar_2link() -> Model {
             fk: vec![FrameId(1)],
             jacobian: vec![FrameId(1)],
             static_force: vec![FrameId(1)],
+            tensions: vec![],
             mass_matrix: true,
             coriolis: true,
             christoffel: true,
@@ -103,6 +104,7 @@ fn planar_2link() -> Model {
             energy: true,
         },
         precisions: vec![Precision::F64, Precision::F32],
+        tendons: vec![],
     }
 }
 

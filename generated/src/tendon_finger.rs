@@ -14,6 +14,7 @@
 /// - `w_fx`, `w_fy`, `w_fz`, `w_mx`, `w_my`, `w_mz`: the entries of `wrench`.
 /// - `tension_0`, `tension_1`, `tension_2`, `tension_3`: the entries of `tensions`.
 /// - `force_x`, `force_y`, `force_z`: the entries of `force`.
+/// - `ten_`: the tension map: `ten_a_<k>_<i>` the entries of `A = -L^T`, `ten_b_<k>` of `J_v^T F`, `ten_n_<i>` the null vector of `A` (signed maximal minors), `ten_m_<r><c>` of `A A^T`, `ten_d` its determinant `|n|^2`, `ten_regular` and `ten_singular` the rank guard and its complement, `ten_y_<r>` `(A A^T)^-1 J_v^T F`, `ten_k` the null vector's scale, `ten_t0_<i>` the minimum-norm tensions, `ten_nu_<i>` the unit null vector, `ten_margin`, `ten_closed`, `ten_open2` the force-closure test; `ten_det` is `det A` (square case).
 /// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the base frame, composed link by link.
 /// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_w<x|y|z>` and `<frame>_v<x|y|z>` its angular velocity and the velocity of its origin, `_dw*` and `_dv*` their accelerations (gravity enters as an acceleration of the base in passes with `G`), `_n*` and `_f*` the moment (about the origin) and the force its parent exerts on it through its joint.
 /// - `id_`: Newton-Euler pass for `D qdd + C qd + G`.
@@ -25,7 +26,6 @@
 /// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
 /// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`).
-/// - `ten_a_0_0`, `ten_a_1_0`, `ten_a_2_0`, `ten_a_0_1`, `ten_a_1_1`, `ten_a_2_1`, `ten_a_0_2`, `ten_a_1_2`, ...: other named intermediates.
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -891,7 +891,7 @@ pub mod f64 {
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
         let fk_fingertip_pz = fk_distal_pz + 0.0155 * fk_distal_r22;
-        // intermediates
+        // ten_: tension map
         let s9_t00 = s0_t1 * s0_t1;
         let s9_t01 = s0_t2 * s0_t2;
         let s9_t02 = s3_t1 * s3_t1;
@@ -3674,7 +3674,7 @@ pub mod f32 {
         let fk_distal_pz = fk_middle_end_pz + 0.009 * fk_distal_rolling_r22;
         let fk_fingertip_py = fk_distal_py + 0.0155 * fk_distal_r12;
         let fk_fingertip_pz = fk_distal_pz + 0.0155 * fk_distal_r22;
-        // intermediates
+        // ten_: tension map
         let s9_t00 = s0_t1 * s0_t1;
         let s9_t01 = s0_t2 * s0_t2;
         let s9_t02 = s3_t1 * s3_t1;

@@ -391,3 +391,33 @@ fn conical_joint_pin_joint_and_square_tension_map() {
     println!("worst conical-joint / pin error {worst:e}, square tension map {worst_t:e} N");
     assert!(worst < 1e-12 && worst_t < 1e-9, "{worst:e} {worst_t:e}");
 }
+
+/// The committed listing (kept fresh by `generated_crate.rs`) shows the
+/// tendon kernels a reviewer checks: lengths without any division (finite
+/// for every `q`: each rolling path is bounded below by `2(R - d) > 0`), the
+/// tension map's guards through `sign`, and every tendon kernel present.
+#[test]
+fn listing_shows_the_tendon_kernels() {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../generated/equations/tendon_finger.txt");
+    let text = std::fs::read_to_string(p).unwrap();
+    for name in [
+        "tendon_lengths",
+        "motor_positions",
+        "tendon_jacobian",
+        "motor_jacobian",
+        "tendon_torques",
+        "tensions_fingertip",
+    ] {
+        let head = text
+            .lines()
+            .find(|l| l.starts_with(&format!("## {name}  (")))
+            .unwrap_or_else(|| panic!("no section {name}"));
+        if name == "tendon_lengths" || name == "motor_positions" {
+            assert!(head.contains(" 0 div,") && head.contains("5 sqrt"), "{head}");
+        }
+        if name == "tensions_fingertip" {
+            assert!(head.contains("special"), "{head}");
+        }
+    }
+    assert!(text.contains("sign("), "the guards are written with sign()");
+}

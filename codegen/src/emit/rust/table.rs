@@ -43,6 +43,12 @@ const DOC_LDL: &str = "`ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl
      `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`)";
 const DOC_JV: &str = "`jv_<r>_<c>`, `lq_<r>_<c>`: the entries of the position Jacobian `J_v` of the frame \
      origin and of the actuator Jacobian `L = dl/dq`";
+const DOC_TEN: &str = "`ten_`: the tension map: `ten_a_<k>_<i>` the entries of `A = -L^T`, `ten_b_<k>` of \
+     `J_v^T F`, `ten_n_<i>` the null vector of `A` (signed maximal minors), `ten_m_<r><c>` of `A A^T`, `ten_d` its \
+     determinant `|n|^2`, `ten_regular` and `ten_singular` the rank guard and its complement, `ten_y_<r>` \
+     `(A A^T)^-1 J_v^T F`, `ten_k` the null vector's scale, `ten_t0_<i>` the minimum-norm tensions, `ten_nu_<i>` \
+     the unit null vector, `ten_margin`, `ten_closed`, `ten_open2` the force-closure test; `ten_det` is `det A` \
+     (square case)";
 const DOC_A: &str = "`a_<r><c>`: the entries of `J_v J_v^T + lambda^2 I`";
 const DOC_CONF: &str = "`kappa_<segment>`, `phi_<segment>`, `len_<segment>`: the segment's curvature, bending \
      plane and length from the inverse map";
@@ -52,7 +58,7 @@ const DOC_CONF: &str = "`kappa_<segment>`, `phi_<segment>`, `len_<segment>`: the
 /// build them); `None` for a name of no known kind. `coords` names the
 /// coordinates in the section comments (`q[2]` is `q3` for a PUMA).
 pub(super) fn name_group(name: &str, coords: &[&str]) -> Option<(&'static str, String)> {
-    const FIXED: [(&str, &str, &str); 10] = [
+    const FIXED: [(&str, &str, &str); 11] = [
         ("fk_", DOC_FK, "fk_: frame poses, link by link"),
         ("id_", DOC_ID, "id_: Newton-Euler pass, D qdd + C qd + G"),
         ("bi_", DOC_BI, "bi_: Newton-Euler pass, C qd + G"),
@@ -63,6 +69,7 @@ pub(super) fn name_group(name: &str, coords: &[&str]) -> Option<(&'static str, S
         ("dt_", DOC_DT, "dt_: time derivatives"),
         ("ldl_", DOC_LDL, "ldl_: LDL^T factorisation and solve"),
         ("a_", DOC_A, "a_: J_v J_v^T + lambda^2 I"),
+        ("ten_", DOC_TEN, "ten_: tension map"),
     ];
     let digits = |s: &str| !s.is_empty() && s.bytes().all(|b| b.is_ascii_digit());
     // `<p><digits>_<rest>` -> digits
