@@ -128,7 +128,8 @@ fn gather<'r>(
             out.push(Decl {
                 name,
                 name_span: fr.name.span(),
-                parent: parent.or_else(|| (fr.parent.get_ref() != BASE).then(|| (fr.parent.get_ref().clone(), fr.parent.span()))),
+                parent: parent
+                    .or_else(|| (fr.parent.get_ref() != BASE).then(|| (fr.parent.get_ref().clone(), fr.parent.span()))),
                 body: Body::Rolling(fr, part),
                 soft: None,
                 inertia: fr.inertia.as_ref().filter(|_| last).map(|i| (i.get_ref(), i.span())),

@@ -284,7 +284,13 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
     });
     let outputs = crate::outputs::lower(&mut cx, outs, &ids, mass_written(raw), elastic_written(raw), dofs);
     let asked = outs.and_then(|o| o.tensions.as_ref()).and_then(|t| t.first());
-    let tendons = crate::tendons::lower(&mut cx, raw.tendon.as_deref(), &joints, (&outputs.tensions, asked), dofs);
+    let tendons = crate::tendons::lower(
+        &mut cx,
+        raw.tendon.as_deref(),
+        &joints,
+        (&outputs.tensions, asked),
+        dofs,
+    );
     if !cx.diags.is_empty() {
         return Err(cx.diags);
     }

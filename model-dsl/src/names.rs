@@ -105,8 +105,7 @@ pub const RESERVED_MODULE_NAMES: &[&str] = &["lib", "std", "core", "alloc", "f32
 /// `libm` crate). No joint or parameter may have one of these as its
 /// [`ident`].
 pub const RESERVED_NAMES: &[&str] = &[
-    "q", "qd", "qdd", "tau", "wrench", "p", "arc", "lengths", "dp", "lambda", "pressure", "libm", "tensions",
-    "force",
+    "q", "qd", "qdd", "tau", "wrench", "p", "arc", "lengths", "dp", "lambda", "pressure", "libm", "tensions", "force",
 ];
 
 /// Whether `s` is a Rust keyword ([`KEYWORDS`]).

@@ -72,7 +72,11 @@ pub(crate) fn lower(
     o.static_force = frames(cx, "static_force", &r.static_force, ids);
     o.tensions = frames(cx, "tensions", &r.tensions, ids);
     if dofs == Some(0) {
-        for (key, list) in [("jacobian", &r.jacobian), ("static_force", &r.static_force), ("tensions", &r.tensions)] {
+        for (key, list) in [
+            ("jacobian", &r.jacobian),
+            ("static_force", &r.static_force),
+            ("tensions", &r.tensions),
+        ] {
             if let Some(first) = list.as_ref().and_then(|l| l.first()) {
                 cx.push(no_dofs(key, first.span()));
             }

@@ -113,11 +113,7 @@ pub(crate) fn transform(
         Part::Tilt => {
             let r2 = cx.eval(&two_r);
             Transform::Pose {
-                translation: [
-                    Expr::Num(r2 * alpha.sin()),
-                    Expr::Num(0.0),
-                    Expr::Num(r2 * alpha.cos()),
-                ],
+                translation: [Expr::Num(r2 * alpha.sin()), Expr::Num(0.0), Expr::Num(r2 * alpha.cos())],
                 rotation: Rotation::Rpy {
                     roll: Expr::Num(0.0),
                     pitch: Expr::Mul(Box::new(Expr::Num(2.0)), Box::new(g.cone_half_angle.clone())),
@@ -141,12 +137,7 @@ pub(crate) fn transform(
 }
 
 /// Check the fields; the joint's geometry and the half-angle in rad.
-fn geometry(
-    cx: &mut Ctx,
-    f: &RawFrame,
-    r: &Spanned<RawRolling>,
-    joints: &[Joint],
-) -> Option<(RollingJoint, f64)> {
+fn geometry(cx: &mut Ctx, f: &RawFrame, r: &Spanned<RawRolling>, joints: &[Joint]) -> Option<(RollingJoint, f64)> {
     let name = f.name.get_ref();
     let pose_keys: Vec<&str> = [
         ("translation", f.translation.is_some()),
@@ -192,9 +183,11 @@ fn geometry(
         (Some(_), Some((av, ax))) => {
             if !(ax > 0.0 && ax < std::f64::consts::FRAC_PI_2) {
                 cx.push(
-                    Diag::new(format!("the cone half-angle of rolling contact joint `{name}` is out of range"))
-                        .at(av.span, format!("evaluates to {ax} rad"))
-                        .help("a cone half-angle lies strictly between 0 and 90 deg; leave the key out for cylinders"),
+                    Diag::new(format!(
+                        "the cone half-angle of rolling contact joint `{name}` is out of range"
+                    ))
+                    .at(av.span, format!("evaluates to {ax} rad"))
+                    .help("a cone half-angle lies strictly between 0 and 90 deg; leave the key out for cylinders"),
                 );
                 return None;
             }
@@ -218,16 +211,12 @@ pub(crate) fn rolling_joint(cx: &mut Ctx, name: &Name, joints: &[Joint]) -> Opti
     if kind != JointKind::Revolute {
         let what = crate::joints::kind_name(kind);
         cx.push(
-            Diag::new(format!(
-                "rolling contact joint `{}` is declared {what}",
-                name.get_ref()
-            ))
-            .at(name.span(), format!("a {what} joint"))
-            .note("a rolling contact joint turns: its coordinate is the angle theta between the two bodies")
-            .help(format!("declare it `{} = \"revolute\"` in [joints]", name.get_ref())),
+            Diag::new(format!("rolling contact joint `{}` is declared {what}", name.get_ref()))
+                .at(name.span(), format!("a {what} joint"))
+                .note("a rolling contact joint turns: its coordinate is the angle theta between the two bodies")
+                .help(format!("declare it `{} = \"revolute\"` in [joints]", name.get_ref())),
         );
         return None;
     }
     Some(j)
 }
-

@@ -286,7 +286,8 @@ fn element(cx: &mut Ctx, e: &Spanned<RawRoute>, joints: &[Joint]) -> Option<Rout
         "pulley" => {
             let ok = extra_keys(cx, e, kind, &["radius", "sign"]);
             let j = angle_joint(cx, name, joints, kind);
-            let radius = required(cx, &r.radius, "radius", e, kind).and_then(|x| positive(cx, x, "radius", "a pulley radius"));
+            let radius =
+                required(cx, &r.radius, "radius", e, kind).and_then(|x| positive(cx, x, "radius", "a pulley radius"));
             let s = sign(cx, e);
             ok.then_some(())?;
             Some(Routing::Pulley {
@@ -298,8 +299,10 @@ fn element(cx: &mut Ctx, e: &Spanned<RawRoute>, joints: &[Joint]) -> Option<Rout
         "pin" => {
             let ok = extra_keys(cx, e, kind, &["a", "b", "beta0", "sign"]);
             let j = angle_joint(cx, name, joints, kind);
-            let a = required(cx, &r.a, "a", e, kind).and_then(|x| positive(cx, x, "a", "a hole's distance from the axis"));
-            let b = required(cx, &r.b, "b", e, kind).and_then(|x| positive(cx, x, "b", "a hole's distance from the axis"));
+            let a =
+                required(cx, &r.a, "a", e, kind).and_then(|x| positive(cx, x, "a", "a hole's distance from the axis"));
+            let b =
+                required(cx, &r.b, "b", e, kind).and_then(|x| positive(cx, x, "b", "a hole's distance from the axis"));
             let beta0 = required(cx, &r.beta0, "beta0", e, kind)
                 .and_then(|x| cx.constant(x, Field::new("beta0", FieldKind::Angle)));
             let s = sign(cx, e);
@@ -320,13 +323,21 @@ fn element(cx: &mut Ctx, e: &Spanned<RawRoute>, joints: &[Joint]) -> Option<Rout
                 );
                 return None;
             }
-            Some(Routing::Pin { joint: j, a, b, beta0: beta0.expr, sign: s })
+            Some(Routing::Pin {
+                joint: j,
+                a,
+                b,
+                beta0: beta0.expr,
+                sign: s,
+            })
         }
         _ => {
             let ok = extra_keys(cx, e, kind, &["from", "to"]);
             let j = crate::rolling::rolling_joint(cx, name, joints);
-            let from = required(cx, &r.from, "from", e, kind).and_then(|v| cx.const_vec3(v, Field::new("from", FieldKind::Length)));
-            let to = required(cx, &r.to, "to", e, kind).and_then(|v| cx.const_vec3(v, Field::new("to", FieldKind::Length)));
+            let from = required(cx, &r.from, "from", e, kind)
+                .and_then(|v| cx.const_vec3(v, Field::new("from", FieldKind::Length)));
+            let to =
+                required(cx, &r.to, "to", e, kind).and_then(|v| cx.const_vec3(v, Field::new("to", FieldKind::Length)));
             ok.then_some(())?;
             let (j, (from, fx), (to, tx)) = (j?, from?, to?);
             let Some(g) = cx.rolling.iter().find(|g| g.joint == j).cloned() else {
@@ -348,10 +359,12 @@ fn element(cx: &mut Ctx, e: &Spanned<RawRoute>, joints: &[Joint]) -> Option<Rout
                 .fold(f64::INFINITY, f64::min);
             if min < 1e-3 * rad {
                 cx.push(
-                    Diag::new("this rolling-joint tendon path shrinks to (nearly) zero length within the joint's range")
-                        .at(e.span(), format!("shortest length {min:.3e} m"))
-                        .note("the length's derivative is undefined where the two holes meet")
-                        .help("move the holes away from the contact line (e.g. off the joint's centre plane)"),
+                    Diag::new(
+                        "this rolling-joint tendon path shrinks to (nearly) zero length within the joint's range",
+                    )
+                    .at(e.span(), format!("shortest length {min:.3e} m"))
+                    .note("the length's derivative is undefined where the two holes meet")
+                    .help("move the holes away from the contact line (e.g. off the joint's centre plane)"),
                 );
                 return None;
             }

@@ -47,8 +47,11 @@ fn m4(t: [[f64; 4]; 4]) -> Matrix4<f64> {
 }
 
 fn rx(a: f64) -> Matrix4<f64> {
-    Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&Vector3::x_axis(), a))
-        .to_homogeneous()
+    Isometry3::from_parts(
+        Translation3::identity(),
+        UnitQuaternion::from_axis_angle(&Vector3::x_axis(), a),
+    )
+    .to_homogeneous()
 }
 
 fn tz(z: f64) -> Matrix4<f64> {
@@ -265,7 +268,9 @@ fn tension_map_matches_an_svd_solve() {
         let svd = nalgebra::SVD::new(a.clone().insert_row(3, 0.0), true, true);
         let v_t = svd.v_t.clone().unwrap();
         // the right singular vector of the smallest singular value (the zero row added)
-        let smallest = (0..4).min_by(|&x, &y| svd.singular_values[x].total_cmp(&svd.singular_values[y])).unwrap();
+        let smallest = (0..4)
+            .min_by(|&x, &y| svd.singular_values[x].total_cmp(&svd.singular_values[y]))
+            .unwrap();
         let mut nref = DVector::from_fn(4, |i, _| v_t[(smallest, i)]);
         if nref.sum() < 0.0 {
             nref = -nref;
@@ -273,13 +278,17 @@ fn tension_map_matches_an_svd_solve() {
         let t0 = a.clone().pseudo_inverse(1e-14).unwrap() * &b;
         assert_eq!(out[13], 1.0, "regular at q = {q:?}");
         for i in 0..4 {
-            worst = worst.max((out[4 + i] - t0[i]).abs()).max((out[8 + i] - nref[i]).abs() * 100.0);
+            worst = worst
+                .max((out[4 + i] - t0[i]).abs())
+                .max((out[8 + i] - nref[i]).abs() * 100.0);
         }
         let margin = nref.min();
         worst = worst.max((out[12] - margin).abs() * 100.0);
         if margin > 1e-6 {
             closed_seen += 1;
-            let lam = (0..4).map(|i| (1.0 - t0[i]) / nref[i]).fold(f64::NEG_INFINITY, f64::max);
+            let lam = (0..4)
+                .map(|i| (1.0 - t0[i]) / nref[i])
+                .fold(f64::NEG_INFINITY, f64::max);
             let t = &t0 + lam * &nref;
             for i in 0..4 {
                 worst = worst.max((out[i] - t[i]).abs());
@@ -303,7 +312,10 @@ fn tension_map_flags_a_singular_configuration() {
         let out = k::tensions_fingertip(&[pi, pi, pi], &f);
         assert!(out.iter().all(|x| x.is_finite()), "{out:?}");
         assert_eq!(out[13], 0.0, "{out:?}");
-        let of = generated::tendon_finger::f32::tensions_fingertip(&[pi as f32; 3], &[f[0] as f32, f[1] as f32, f[2] as f32]);
+        let of = generated::tendon_finger::f32::tensions_fingertip(
+            &[pi as f32; 3],
+            &[f[0] as f32, f[1] as f32, f[2] as f32],
+        );
         assert!(of.iter().all(|x| x.is_finite()), "{of:?}");
         assert_eq!(of[13], 0.0, "{of:?}");
     }
@@ -376,7 +388,11 @@ fn conical_joint_pin_joint_and_square_tension_map() {
         worst = worst.max((l[1] - (6.0 * MM * th + 5.0 * MM * pin)).abs());
         // square map: A T = J_v^T F by LU
         let f = rng.unit3();
-        let out = eval(&d.cx, kern("tensions_tip"), &[("q", q.as_slice()), ("force", f.as_slice())]);
+        let out = eval(
+            &d.cx,
+            kern("tensions_tip"),
+            &[("q", q.as_slice()), ("force", f.as_slice())],
+        );
         let lj = eval(&d.cx, kern("tendon_jacobian"), &[("q", q.as_slice())]);
         let jac = eval(&d.cx, kern("jacobian_tip"), &[("q", q.as_slice())]);
         let amat = -DMatrix::from_row_slice(2, 2, &lj).transpose();

@@ -9,7 +9,15 @@ use crate::mechanics::lower::{ident, Lowering};
 use crate::mechanics::{tendons, tension};
 use crate::sym::{Ctx, Id, SymId};
 
-fn kernel(set: &ArgSet, name: &str, summary: String, doc: String, args: Vec<Arg>, shape: Shape, exprs: Vec<Id>) -> Kernel {
+fn kernel(
+    set: &ArgSet,
+    name: &str,
+    summary: String,
+    doc: String,
+    args: Vec<Arg>,
+    shape: Shape,
+    exprs: Vec<Id>,
+) -> Kernel {
     Kernel {
         name: name.into(),
         summary,

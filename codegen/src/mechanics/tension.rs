@@ -44,7 +44,13 @@ fn det(cx: &mut Ctx, m: &[Vec<Id>]) -> Id {
         .map(|c| {
             let minor: Vec<Vec<Id>> = m[1..]
                 .iter()
-                .map(|row| row.iter().enumerate().filter(|(k, _)| *k != c).map(|(_, x)| *x).collect())
+                .map(|row| {
+                    row.iter()
+                        .enumerate()
+                        .filter(|(k, _)| *k != c)
+                        .map(|(_, x)| *x)
+                        .collect()
+                })
                 .collect();
             let d = det(cx, &minor);
             let t = cx.mul(m[0][c], d);
@@ -68,7 +74,13 @@ fn adjugate(cx: &mut Ctx, m: &[Vec<Id>]) -> Vec<Vec<Id>> {
                 .iter()
                 .enumerate()
                 .filter(|(k, _)| *k != r)
-                .map(|(_, row)| row.iter().enumerate().filter(|(k, _)| *k != c).map(|(_, x)| *x).collect())
+                .map(|(_, row)| {
+                    row.iter()
+                        .enumerate()
+                        .filter(|(k, _)| *k != c)
+                        .map(|(_, x)| *x)
+                        .collect()
+                })
                 .collect();
             let d = det(cx, &minor);
             adj[c][r] = if (r + c) % 2 == 1 { cx.neg(d) } else { d };
@@ -158,7 +170,10 @@ pub(crate) fn tensions(
             a[k][i] = bind(cx, &mut b1, format!("ten_a_{k}_{i}"), e);
         }
     }
-    let force: Vec<SymId> = ["x", "y", "z"].iter().map(|c| cx.internal_symbol(&format!("force_{c}"))).collect();
+    let force: Vec<SymId> = ["x", "y", "z"]
+        .iter()
+        .map(|c| cx.internal_symbol(&format!("force_{c}")))
+        .collect();
     let f: Vec<Id> = force.iter().map(|&s| cx.sym_expr(s)).collect();
     let mut rhs = Vec::new();
     for k in 0..n {
@@ -209,7 +224,13 @@ pub(crate) fn tensions(
     for i in 0..m {
         let minor: Vec<Vec<Id>> = a
             .iter()
-            .map(|row| row.iter().enumerate().filter(|(k, _)| *k != i).map(|(_, x)| *x).collect())
+            .map(|row| {
+                row.iter()
+                    .enumerate()
+                    .filter(|(k, _)| *k != i)
+                    .map(|(_, x)| *x)
+                    .collect()
+            })
             .collect();
         let d = det(cx, &minor);
         let d = if i % 2 == 1 { cx.neg(d) } else { d };
