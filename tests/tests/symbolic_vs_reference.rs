@@ -130,6 +130,21 @@ const SOFT_MODELS: [(&str, &str); 6] = [
     ("soft_pneumatic_finger", "soft_pressure.rs, soft_straight_dynamics.rs"),
 ];
 
+/// Tendon kernels, compared in `tendon_finger.rs` instead (against the
+/// rolling-joint geometry, central differences, the power balance and an
+/// SVD solve): the rigid-body references here have no tendons.
+fn tendon_kernel(name: &str) -> bool {
+    [
+        "tendon_lengths",
+        "motor_positions",
+        "tendon_jacobian",
+        "motor_jacobian",
+        "tendon_torques",
+    ]
+    .contains(&name)
+        || name.starts_with("tensions_")
+}
+
 #[test]
 fn every_output_matches_the_independent_reference() {
     // (model, kind) -> comparisons made
@@ -150,7 +165,7 @@ fn every_output_matches_the_independent_reference() {
             continue;
         }
         let d = generate::derive_model(&m, &path.display().to_string()).unwrap();
-        for k in &d.kernels {
+        for k in d.kernels.iter().filter(|k| !tendon_kernel(&k.name)) {
             let kind = kind_of(&k.name)
                 .unwrap_or_else(|| panic!("{}: kernel `{}` of a kind this test does not know", m.module, k.name));
             *expected.entry((m.module.clone(), kind)).or_default() += SAMPLES;
@@ -167,7 +182,7 @@ fn every_output_matches_the_independent_reference() {
             // the differenced symbols, shared by `christoffel` and `coriolis_matrix`
             let symbols = std::cell::OnceCell::new();
             let christoffel = || symbols.get_or_init(|| tests::christoffel(&m, &q).unwrap());
-            for k in &d.kernels {
+            for k in d.kernels.iter().filter(|k| !tendon_kernel(&k.name)) {
                 let got = eval(&d, k, &args);
                 let what = format!("{} {} at q={:?}", m.module, k.name, q.as_slice());
                 let frame = |prefix: &str| m.frame_by_name_ident(&k.name[prefix.len()..]);
