@@ -29,7 +29,7 @@ use crate::sym::{Ctx, Id, Num, SymId};
 /// Relative threshold of the regularity test (see the module docs).
 pub(crate) const SINGULAR_REL: f64 = 1e-9;
 
-/// The minimum-norm solution threshold on the closure margin `min_i n_i`.
+/// The least closure margin `min_i n_i` at which the tensions are raised to the pretensions.
 pub(crate) const CLOSURE_MIN: f64 = 1e-6;
 
 fn det(cx: &mut Ctx, m: &[Vec<Id>]) -> Id {
