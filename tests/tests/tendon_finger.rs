@@ -437,3 +437,35 @@ fn listing_shows_the_tendon_kernels() {
     }
     assert!(text.contains("sign("), "the guards are written with sign()");
 }
+
+/// Motor-to-joint inversion of an antagonistic pulley pair (corpus model
+/// `antagonistic_pulleys.toml`): `joints_from_motors(motor_positions(q))`
+/// recovers `q1` (bound 1e-12 rad); with the motor angles perturbed it is
+/// the least-squares solution of `p - offset = -a q1`, `a = sign r / r_spool`
+/// from the file's numbers, solved by nalgebra's SVD (bound 1e-12 rad).
+#[test]
+fn antagonistic_pair_inverts_motor_angles() {
+    let p = Path::new(env!("CARGO_MANIFEST_DIR")).join("../codegen/tests/corpus/valid/antagonistic_pulleys.toml");
+    let m = model_dsl::load_file(&p).unwrap_or_else(|e| panic!("{e}"));
+    let d = generate::derive(&m).unwrap();
+    let kern = |name: &str| d.kernels.iter().find(|k| k.name == name).unwrap();
+    // y = p - offset = -a q1 with a = sign r / r_spool: -a = [8/6, -7/5]
+    let a = DMatrix::from_column_slice(2, 1, &[8.0 / 6.0, -7.0 / 5.0]);
+    let off = [30f64.to_radians(), -10f64.to_radians()];
+    let mut rng = Rng::new(14);
+    let mut worst = 0.0f64;
+    for _ in 0..SAMPLES {
+        let q = sample_q(&m, &mut rng);
+        let pm = eval(&d.cx, kern("motor_positions"), &[("q", q.as_slice())]);
+        let back = eval(&d.cx, kern("joints_from_motors"), &[("p", &pm)]);
+        assert_eq!(back.len(), 1, "only q1 is driven antagonistically");
+        worst = worst.max((back[0] - q[0]).abs());
+        let noisy: Vec<f64> = pm.iter().map(|x| x + rng.range(-0.01, 0.01)).collect();
+        let got = eval(&d.cx, kern("joints_from_motors"), &[("p", &noisy)]);
+        let y = DVector::from_column_slice(&[noisy[0] - off[0], noisy[1] - off[1]]);
+        let want = a.clone().svd(true, true).solve(&y, 1e-14).unwrap();
+        worst = worst.max((got[0] - want[0]).abs());
+    }
+    println!("worst motor-to-joint inversion error {worst:e} rad");
+    assert!(worst < 1e-12, "{worst:e}");
+}

@@ -9,7 +9,7 @@
 //! | [`kinematics`] | `fk_<frame>`, `jacobian_<frame>`, `static_force_<frame>` |
 //! | [`dynamics`] | mass matrix, Coriolis vector and matrix, Christoffel symbols, gravity, inverse and forward dynamics, energies |
 //! | [`soft`] | backbone shapes, cable lengths and Jacobians, cable steps and inverse maps, pressure equilibria and forces, tube curvatures |
-//! | [`tendons`] | tendon lengths, motor positions, their Jacobians, torques from tensions, fingertip tension maps |
+//! | [`tendons`] | tendon lengths, motor positions, their Jacobians, torques from tensions, fingertip tension maps, motor-to-joint inversion of antagonistic pairs |
 //!
 //! Every kernel is validated ([`crate::kernel::validate`]) before it is
 //! returned. May depend on: `mechanics`, `kernel`, `sym`, `model-dsl`.

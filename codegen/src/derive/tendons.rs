@@ -1,6 +1,6 @@
 //! Kernels of tendon-driven joints: tendon lengths, motor positions, their
-//! Jacobians, joint torques from tensions and the tension map of a
-//! fingertip force.
+//! Jacobians, joint torques from tensions, the tension map of a fingertip
+//! force and the motor-to-joint inversion of antagonistic pulley pairs.
 
 use super::ArgSet;
 use crate::kernel::{Arg, Kernel, Shape, Stage};
@@ -127,6 +127,9 @@ pub(crate) fn kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgS
         Shape::Vector(n),
         tau,
     ));
+    if let Some(k) = inversion_kernel(cx, low, set, &order) {
+        out.push(k);
+    }
     let pre: Vec<Id> = model.tendons.iter().map(|t| low.expr(cx, &t.pretension)).collect();
     for &f in &model.outputs.tensions {
         let (_, body) = super::kinematics::jacobian(cx, low, kin, f);
@@ -183,4 +186,80 @@ pub(crate) fn kernels(cx: &mut Ctx, low: &Lowering, kin: &Kinematics, set: &ArgS
             forms: vec![],
         });
     }
+}
+
+/// Motor-to-joint inversion where the routing admits it: a coordinate with
+/// tendons that each run over one pulley on it alone, in both directions
+/// (an antagonistic pair or more). Each gives `p_i = offset_i - a_i q`
+/// with `a_i = sign_i r_i / r_spool_i`; the least-squares joint angle is
+/// `q = -sum a_i (p_i - offset_i) / sum a_i^2`.
+fn inversion_kernel(cx: &mut Ctx, low: &Lowering, set: &ArgSet, order: &str) -> Option<Kernel> {
+    let model = low.model;
+    let ind = model.independent_joints();
+    let p_syms: Vec<SymId> = (0..model.tendons.len())
+        .map(|i| cx.internal_symbol(&format!("motor_{i}")))
+        .collect();
+    let mut exprs = Vec::new();
+    let mut names = Vec::new();
+    for j in &ind {
+        let mut terms = Vec::new();
+        let mut signs = (false, false);
+        for (i, t) in model.tendons.iter().enumerate() {
+            let [model_dsl::Routing::Pulley { joint, radius, sign }] = t.route.as_slice() else {
+                continue;
+            };
+            if joint != j {
+                continue;
+            }
+            if *sign > 0.0 {
+                signs.0 = true;
+            } else {
+                signs.1 = true;
+            }
+            let r = low.expr(cx, radius);
+            let rs = low.expr(cx, &t.spool_radius);
+            let inv = cx.powi(rs, -1);
+            let a = cx.mul(r, inv);
+            let a = if *sign < 0.0 { cx.neg(a) } else { a };
+            let off = low.expr(cx, &t.offset);
+            let p = cx.sym_expr(p_syms[i]);
+            let y = cx.sub(p, off);
+            terms.push((a, y));
+        }
+        if !(signs.0 && signs.1) {
+            continue;
+        }
+        let num: Vec<Id> = terms.iter().map(|&(a, y)| cx.mul(a, y)).collect();
+        let den: Vec<Id> = terms.iter().map(|&(a, _)| cx.powi(a, 2)).collect();
+        let (num, den) = (cx.sum(&num), cx.sum(&den));
+        let inv = cx.powi(den, -1);
+        let q = cx.mul(num, inv);
+        exprs.push(cx.neg(q));
+        names.push(format!("`{}`", model.joints[j.0].name));
+    }
+    if exprs.is_empty() {
+        return None;
+    }
+    let k = exprs.len();
+    Some(Kernel {
+        name: "joints_from_motors".into(),
+        summary: format!("Joint angles of the {k} antagonistically driven coordinates from the motor angles, rad."),
+        doc: vec![format!(
+            "{order} `p`: every tendon's motor angle (rad), as `motor_positions` returns them. Returns, in order, \
+             {}: each is driven by tendons that run over one pulley on it alone, in both directions, so \
+             `p_i = offset_i - a_i q` with `a_i = sign_i r_i / r_spool_i`; the result is the least-squares \
+             `q = -sum a_i (p_i - offset_i) / sum a_i^2` (exact when the tendons are taut and inextensible).",
+            names.join(", ")
+        )],
+        args: set.with_params(vec![Arg::Array {
+            name: "p".into(),
+            doc: "motor angles".into(),
+            syms: p_syms,
+        }]),
+        shape: Shape::Vector(k),
+        label: "q_from_motors".into(),
+        stages: vec![],
+        exprs,
+        forms: vec![],
+    })
 }
