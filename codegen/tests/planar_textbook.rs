@@ -94,6 +94,7 @@ fn planar_2link() -> Model {
             fk: vec![FrameId(1)],
             jacobian: vec![FrameId(1)],
             static_force: vec![FrameId(1)],
+            tensions: vec![],
             mass_matrix: true,
             coriolis: true,
             christoffel: true,
@@ -105,6 +106,7 @@ fn planar_2link() -> Model {
         },
         precisions: vec![Precision::F64, Precision::F32],
         energies: None,
+        tendons: vec![],
     }
 }
 

@@ -119,6 +119,8 @@ pub struct Model {
     /// The energies of the `[lagrangian]` section, if any (a model without
     /// frames is described by them alone).
     pub energies: Option<crate::formula::Energies>,
+    /// Tendons (`[[tendon]]`), in file order.
+    pub tendons: Vec<crate::tendon_ir::Tendon>,
 }
 
 impl Model {
@@ -512,6 +514,8 @@ pub struct Outputs {
     /// Closed-form finger inverse kinematics `ik_<frame>` of each listed
     /// frame (see [`crate::finger_ik`]).
     pub ik_closed_form: Vec<FrameId>,
+    /// Tendon tensions that balance a force at each listed frame.
+    pub tensions: Vec<FrameId>,
     /// `mass_matrix(q)`.
     pub mass_matrix: bool,
     /// `coriolis_vector(q, qd)` and `coriolis_matrix(q, qd)`.

@@ -31,6 +31,7 @@ pub mod finger_ik;
 pub mod formula;
 pub mod ir;
 pub mod names;
+pub mod tendon_ir;
 
 mod ctx;
 mod diag;
@@ -45,8 +46,10 @@ mod outputs;
 mod params;
 mod quadratic;
 mod raw;
+mod rolling;
 mod schema;
 mod soft;
+mod tendons;
 mod unit_parse;
 mod units;
 mod urdf;
@@ -54,6 +57,7 @@ mod urdf;
 pub use diag::{Diagnostic, Diagnostics};
 pub use formula::{Energies, Exponent, Formula, FormulaNode, Func, Inputs};
 pub use ir::*;
+pub use tendon_ir::{Routing, Tendon};
 pub use urdf::import_str;
 
 use std::path::Path;

@@ -314,6 +314,14 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
         dofs,
     );
     crate::finger_ik::check(&mut cx, outs, &ids, &frames, &joints);
+    let asked = outs.and_then(|o| o.tensions.as_ref()).and_then(|t| t.first());
+    let tendons = crate::tendons::lower(
+        &mut cx,
+        raw.tendon.as_deref(),
+        &joints,
+        (&outputs.tensions, asked),
+        dofs,
+    );
     if !cx.diags.is_empty() {
         return Err(cx.diags);
     }
@@ -330,5 +338,6 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
         outputs,
         precisions,
         energies,
+        tendons,
     })
 }

@@ -106,13 +106,14 @@ pub(crate) fn lower(
             );
         }
     }
-
     o.ik_closed_form = frames(cx, "ik_closed_form", &r.ik_closed_form, ids);
+    o.tensions = frames(cx, "tensions", &r.tensions, ids);
     if dofs == Some(0) {
         for (key, list) in [
             ("jacobian", &r.jacobian),
             ("static_force", &r.static_force),
             ("jacobian_derivative", &r.jacobian_derivative),
+            ("tensions", &r.tensions),
         ] {
             if let Some(first) = list.as_ref().and_then(|l| l.first()) {
                 cx.push(no_dofs(key, first.span()));

@@ -204,6 +204,8 @@ pub(crate) struct RawFile {
     /// Inertial data keyed by frame name (alternative to inline `inertia`).
     pub inertia: Option<Entries<Spanned<Checked<RawInertia>>>>,
     pub outputs: Option<Spanned<Checked<RawOutputs>>>,
+    /// Tendons (`[[tendon]]`).
+    pub tendon: Option<Vec<Spanned<Checked<crate::tendons::RawTendon>>>>,
     /// Energy expressions (`[lagrangian]`).
     pub lagrangian: Option<Spanned<Checked<RawLagrangian>>>,
 }
@@ -305,6 +307,7 @@ pub(crate) struct RawFrame {
     pub axis_angle: Option<Spanned<RawAxisAngle>>,
     pub matrix: Option<Mat3>,
     pub soft: Option<Spanned<RawSoft>>,
+    pub rolling: Option<Spanned<crate::rolling::RawRolling>>,
     pub inertia: Option<Spanned<RawInertia>>,
     pub tool: Option<bool>,
 }
@@ -417,5 +420,6 @@ pub(crate) struct RawOutputs {
     pub static_force: Option<Vec<Name>>,
     pub jacobian_derivative: Option<Vec<Name>>,
     pub ik_closed_form: Option<Vec<Name>>,
+    pub tensions: Option<Vec<Name>>,
     pub dynamics: Option<Spanned<AllOrList>>,
 }

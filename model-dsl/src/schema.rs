@@ -76,6 +76,9 @@ pub(crate) fn collect(raw: &RawFile, src: &str, out: &mut Vec<Diag>) {
     if let Some(l) = &raw.lagrangian {
         check(&l.span(), err_of(l.get_ref()), "[lagrangian]");
     }
+    for t in raw.tendon.iter().flatten() {
+        check(&t.span(), err_of(t.get_ref()), "[[tendon]]");
+    }
 }
 
 fn err_of<T>(c: &Checked<T>) -> Option<&String> {

@@ -108,6 +108,7 @@ impl Builder {
                 outputs: Outputs::default(),
                 precisions: vec![Precision::F64],
                 energies: None,
+                tendons: Vec::new(),
             },
         }
     }
