@@ -90,12 +90,12 @@ struct Stop;
 
 /// What one energy expression is.
 #[derive(Clone, Copy)]
-struct Key {
-    name: &'static str,
+pub(crate) struct Key {
+    pub(crate) name: &'static str,
     /// The dimension it must have (`None`: unchecked).
-    want: Option<Dim>,
+    pub(crate) want: Option<Dim>,
     /// May velocities appear?
-    rates: bool,
+    pub(crate) rates: bool,
 }
 
 struct Pass<'c, 'a> {
@@ -281,7 +281,7 @@ fn inputs(cx: &mut Ctx, r: &RawLagrangian, joints: &[Joint]) -> Option<Inputs> {
 }
 
 /// Parse, resolve and check one expression string.
-fn expression(cx: &mut Ctx, joints: &[Joint], raw: &Spanned<String>, key: Key) -> Option<Formula> {
+pub(crate) fn expression(cx: &mut Ctx, joints: &[Joint], raw: &Spanned<String>, key: Key) -> Option<Formula> {
     let m = Mapper::new(cx.src, &raw.span());
     let node = match parse(raw.get_ref()) {
         Ok(n) => n,
@@ -297,6 +297,8 @@ fn expression(cx: &mut Ctx, joints: &[Joint], raw: &Spanned<String>, key: Key) -
         if !want.compatible(got) {
             let what = if key.name == "dissipation" {
                 "a power (W = J/s): the Rayleigh dissipation function"
+            } else if key.name == "length" {
+                "a length (m): the element's part of the tendon length"
             } else {
                 "an energy (J = kg m^2/s^2)"
             };

@@ -48,13 +48,21 @@ pub enum Routing {
         /// The distal hole, m, in the distal frame.
         to: [Expr; 3],
     },
+    /// Any other routing, given by its length as an expression of the
+    /// coordinates (`length = "..."` in the file), m.
+    Length {
+        /// `l(q)`: mentions at least one coordinate and no velocity.
+        formula: crate::formula::Formula,
+    },
 }
 
 impl Routing {
-    /// The joint the element runs over.
-    pub fn joint(&self) -> JointId {
+    /// The joint the element runs over (`None` for a length expression,
+    /// which may involve several).
+    pub fn joint(&self) -> Option<JointId> {
         match self {
-            Routing::Pulley { joint, .. } | Routing::Pin { joint, .. } | Routing::Rolling { joint, .. } => *joint,
+            Routing::Pulley { joint, .. } | Routing::Pin { joint, .. } | Routing::Rolling { joint, .. } => Some(*joint),
+            Routing::Length { .. } => None,
         }
     }
 }

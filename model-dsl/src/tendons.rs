@@ -53,9 +53,10 @@ pub(crate) struct RawRoute {
     pub beta0: Option<Num>,
     pub from: Option<Vec3>,
     pub to: Option<Vec3>,
+    pub length: Option<Spanned<String>>,
 }
 
-const ELEMENTS: &str = "`pulley`, `pin` or `rolling`";
+const ELEMENTS: &str = "`pulley`, `pin`, `rolling` or `length`";
 
 /// The joint called `name`, or an error at it.
 pub(crate) fn joint_named(cx: &mut Ctx, name: &Name) -> Option<JointId> {
@@ -264,8 +265,59 @@ fn range(joints: &[Joint], j: JointId) -> (f64, f64) {
     joints[j.0].limits.unwrap_or((-PI, PI))
 }
 
+/// Whether a coordinate occurs in `f`.
+fn mentions_coord(f: &crate::formula::Formula) -> bool {
+    use crate::formula::FormulaNode as N;
+    match &f.node {
+        N::Coord(_) => true,
+        N::Num(_) | N::Pi | N::Param(_) | N::Rate(_) => false,
+        N::Neg(a) | N::Pow(a, _) => mentions_coord(a),
+        N::Add(a, b) | N::Sub(a, b) | N::Mul(a, b) | N::Div(a, b) => mentions_coord(a) || mentions_coord(b),
+        N::Call(_, args) => args.iter().any(mentions_coord),
+    }
+}
+
+/// `{ length = "..." }`: a routing element given by its length `l(q)`.
+fn length_element(cx: &mut Ctx, e: &Spanned<RawRoute>, joints: &[Joint], text: &Spanned<String>) -> Option<Routing> {
+    let r = e.get_ref();
+    let others = [r.pulley.is_some(), r.pin.is_some(), r.rolling.is_some()];
+    let extra = r.radius.is_some()
+        || r.sign.is_some()
+        || r.a.is_some()
+        || r.b.is_some()
+        || r.beta0.is_some()
+        || r.from.is_some()
+        || r.to.is_some();
+    if others.iter().any(|&o| o) || extra {
+        cx.push(
+            Diag::new("a `length` element is its expression alone")
+                .at(e.span(), "this element")
+                .help("write the whole element's length in `length`, e.g. `{ length = \"0.006*th1 + 0.004*sin(th2)\" }`, or use a `pulley`, `pin` or `rolling` element"),
+        );
+        return None;
+    }
+    let key = crate::energies::Key {
+        name: "length",
+        want: Some(crate::units::Dim::LENGTH),
+        rates: false,
+    };
+    let formula = crate::energies::expression(cx, joints, text, key)?;
+    if !mentions_coord(&formula) {
+        cx.push(
+            Diag::new("this `length` element names no joint")
+                .at(text.span(), "a constant length")
+                .help("a routing element's length changes with at least one coordinate; a constant part of a tendon adds nothing to its Jacobian and can be left out"),
+        );
+        return None;
+    }
+    Some(Routing::Length { formula })
+}
+
 fn element(cx: &mut Ctx, e: &Spanned<RawRoute>, joints: &[Joint]) -> Option<Routing> {
     let r = e.get_ref();
+    if let Some(text) = &r.length {
+        return length_element(cx, e, joints, text);
+    }
     let named: Vec<(&str, &Name)> = [("pulley", &r.pulley), ("pin", &r.pin), ("rolling", &r.rolling)]
         .into_iter()
         .filter_map(|(k, v)| v.as_ref().map(|v| (k, v)))

@@ -89,6 +89,7 @@ fn element(cx: &mut Ctx, low: &Lowering, e: &Routing, q: Id) -> Id {
             let dd = linalg::dot(cx, &d, &d);
             cx.sqrt(dd)
         }
+        Routing::Length { formula } => super::energies::formula(cx, low, formula),
     }
 }
 
@@ -98,7 +99,8 @@ pub(crate) fn length(cx: &mut Ctx, low: &Lowering, t: &Tendon) -> Id {
         .route
         .iter()
         .map(|e| {
-            let q = low.joint(e.joint());
+            // a length expression lowers its coordinates itself
+            let q = e.joint().map_or_else(|| cx.zero(), |j| low.joint(j));
             element(cx, low, e, q)
         })
         .collect();
