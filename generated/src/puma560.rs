@@ -27,7 +27,7 @@
 /// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
 /// - `fd_qdd<i>`: the forward dynamics' `qdd`, at which `d tau / d(q, qd)` is taken.
 /// - `tq<k>_<x>`, `tv<k>_<x>`: derivative of Newton-Euler intermediate `<x>` along `q[k]` and along `qd[k]` (forward mode).
-/// - `rg_link2_wx`, `rg_link2_wy`, `rg_link2_dwx`, `rg_link2_dwy`, `rg_link2_ax`, `rg_link2_ay`, `rg_link2_az`, `rg_link3_wx`, ...: other named intermediates.
+/// - `rg_`: Newton-Euler pass of the regressor, the bodies' parameters as symbols; `y<j>_<x>`: its intermediate `<x>` per unit of standard parameter `j` (forward mode).
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -7532,7 +7532,7 @@ pub mod f64 {
         let [_, q2, q3, q4, q5, q6] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         let [q1_dd, q2_dd, q3_dd, q4_dd, q5_dd, q6_dd] = *qdd;
-        // intermediates
+        // rg_: regressor pass
         let (s_q2, c_q2) = libm::sincos(q2);
         let rg_link2_wx = s_q2 * q1_d;
         let rg_link2_wy = c_q2 * q1_d;
@@ -7601,44 +7601,55 @@ pub mod f64 {
         let rg_link6_dwz = q6_dd + rg_link5_dwz;
         let rg_link6_ax = c_q6 * rg_link5_ax + s_q6 * rg_link5_ay;
         let rg_link6_ay = c_q6 * rg_link5_ay - s_q6 * rg_link5_ax;
+        // y10_: regressor column 10
         let y10_rg_link2_my = -0.4318 * rg_link2_az;
         let y10_rg_link1_ny = c_q2 * y10_rg_link2_my;
+        // y11_: regressor column 11
         let y11_rg_link2_fy = q2_dd + rg_link2_wx * rg_link2_wy;
         let y11_rg_link2_fz = q2_d * rg_link2_wx - rg_link2_dwy;
         let y11_rg_link2_ny = -rg_link2_az;
         let y11_rg_link2_my = y11_rg_link2_ny - 0.4318 * y11_rg_link2_fz;
         let y11_rg_link1_ny = c_q2 * y11_rg_link2_my;
+        // y12_: regressor column 12
         let y12_rg_link2_fy = -q2_d * q2_d - rg_link2_wx * rg_link2_wx;
         let y12_rg_link2_fz = q2_d * rg_link2_wy + rg_link2_dwx;
         let y12_rg_link2_nz = -rg_link2_ax;
         let y12_rg_link2_my = -0.4318 * y12_rg_link2_fz;
         let y12_rg_link1_ny = s_q2 * rg_link2_az + c_q2 * y12_rg_link2_my;
+        // y13_: regressor column 13
         let y13_rg_link2_fy = q2_d * rg_link2_wy - rg_link2_dwx;
         let y13_rg_link2_fz = -rg_link2_wy * rg_link2_wy - rg_link2_wx * rg_link2_wx;
         let y13_rg_link2_nx = -rg_link2_ay;
         let y13_rg_link2_my = rg_link2_ax - 0.4318 * y13_rg_link2_fz;
         let y13_rg_link1_ny = s_q2 * y13_rg_link2_nx + c_q2 * y13_rg_link2_my;
+        // y14_: regressor column 14
         let y14_rg_link2_ny = q2_d * rg_link2_wx;
         let y14_rg_link2_nz = -rg_link2_wx * rg_link2_wy;
         let y14_rg_link1_ny = s_q2 * rg_link2_dwx + c_q2 * y14_rg_link2_ny;
+        // y15_: regressor column 15
         let y15_rg_link2_nx = rg_link2_dwy - q2_d * rg_link2_wx;
         let y15_rg_link2_ny = q2_d * rg_link2_wy + rg_link2_dwx;
         let y15_rg_link2_nz = rg_link2_wx * rg_link2_wx - rg_link2_wy * rg_link2_wy;
         let y15_rg_link1_ny = s_q2 * y15_rg_link2_nx + c_q2 * y15_rg_link2_ny;
+        // y16_: regressor column 16
         let y16_rg_link2_nx = q2_dd + rg_link2_wx * rg_link2_wy;
         let y16_rg_link2_ny = q2_d * q2_d - rg_link2_wx * rg_link2_wx;
         let y16_rg_link2_nz = rg_link2_dwx - q2_d * rg_link2_wy;
         let y16_rg_link1_ny = s_q2 * y16_rg_link2_nx + c_q2 * y16_rg_link2_ny;
+        // y17_: regressor column 17
         let y17_rg_link2_nx = -q2_d * rg_link2_wy;
         let y17_rg_link2_nz = rg_link2_wx * rg_link2_wy;
         let y17_rg_link1_ny = s_q2 * y17_rg_link2_nx + c_q2 * rg_link2_dwy;
+        // y18_: regressor column 18
         let y18_rg_link2_nx = rg_link2_wy * rg_link2_wy - q2_d * q2_d;
         let y18_rg_link2_ny = q2_dd - rg_link2_wx * rg_link2_wy;
         let y18_rg_link2_nz = q2_d * rg_link2_wx + rg_link2_dwy;
         let y18_rg_link1_ny = s_q2 * y18_rg_link2_nx + c_q2 * y18_rg_link2_ny;
+        // y19_: regressor column 19
         let y19_rg_link2_nx = q2_d * rg_link2_wy;
         let y19_rg_link2_ny = -q2_d * rg_link2_wx;
         let y19_rg_link1_ny = s_q2 * y19_rg_link2_nx + c_q2 * y19_rg_link2_ny;
+        // y20_: regressor column 20
         let y20_rg_link3_rfy = s_q3 * rg_link3_ax + c_q3 * rg_link3_az;
         let y20_rg_link3_rfz = -rg_link3_ay;
         let y20_rg_link3_mx = -0.15005 * rg_link3_az;
@@ -7649,6 +7660,7 @@ pub mod f64 {
         let y20_rg_link2_nz = -y20_rg_link3_my;
         let y20_rg_link2_my = y20_rg_link2_ny - 0.4318 * y20_rg_link3_rfz;
         let y20_rg_link1_ny = s_q2 * y20_rg_link2_nx + c_q2 * y20_rg_link2_my;
+        // y21_: regressor column 21
         let y21_rg_link3_fx = -rg_link3_wy * rg_link3_wy - s5_t0;
         let y21_rg_link3_fy = rg_link3_dwz + rg_link3_wx * rg_link3_wy;
         let y21_rg_link3_fz = rg_link3_wx * rg_link3_wz - rg_link3_dwy;
@@ -7664,6 +7676,7 @@ pub mod f64 {
         let y21_rg_link2_nz = -y21_rg_link3_my;
         let y21_rg_link2_my = y21_rg_link2_ny - 0.4318 * y21_rg_link3_rfz;
         let y21_rg_link1_ny = s_q2 * y21_rg_link2_nx + c_q2 * y21_rg_link2_my;
+        // y22_: regressor column 22
         let y22_rg_link3_fx = rg_link3_wx * rg_link3_wy - rg_link3_dwz;
         let y22_rg_link3_fy = -s5_t0 - rg_link3_wx * rg_link3_wx;
         let y22_rg_link3_fz = rg_link3_dwx + rg_link3_wy * rg_link3_wz;
@@ -7679,6 +7692,7 @@ pub mod f64 {
         let y22_rg_link2_nz = -y22_rg_link3_my;
         let y22_rg_link2_my = y22_rg_link2_ny - 0.4318 * y22_rg_link3_rfz;
         let y22_rg_link1_ny = s_q2 * y22_rg_link2_nx + c_q2 * y22_rg_link2_my;
+        // y23_: regressor column 23
         let y23_rg_link3_fx = rg_link3_dwy + rg_link3_wx * rg_link3_wz;
         let y23_rg_link3_fy = rg_link3_wy * rg_link3_wz - rg_link3_dwx;
         let y23_rg_link3_fz = -rg_link3_wy * rg_link3_wy - rg_link3_wx * rg_link3_wx;
@@ -7693,12 +7707,14 @@ pub mod f64 {
         let y23_rg_link2_nz = -y23_rg_link3_my;
         let y23_rg_link2_my = y23_rg_link2_ny - 0.4318 * y23_rg_link3_rfz;
         let y23_rg_link1_ny = s_q2 * y23_rg_link2_nx + c_q2 * y23_rg_link2_my;
+        // y24_: regressor column 24
         let y24_rg_link3_ny = rg_link3_wx * rg_link3_wz;
         let y24_rg_link3_nz = -rg_link3_wx * rg_link3_wy;
         let y24_rg_link2_nx = c_q3 * rg_link3_dwx - s_q3 * y24_rg_link3_nz;
         let y24_rg_link2_ny = s_q3 * rg_link3_dwx + c_q3 * y24_rg_link3_nz;
         let y24_rg_link2_nz = -y24_rg_link3_ny;
         let y24_rg_link1_ny = s_q2 * y24_rg_link2_nx + c_q2 * y24_rg_link2_ny;
+        // y25_: regressor column 25
         let y25_rg_link3_nx = rg_link3_dwy - rg_link3_wx * rg_link3_wz;
         let y25_rg_link3_ny = rg_link3_dwx + rg_link3_wy * rg_link3_wz;
         let y25_rg_link3_nz = rg_link3_wx * rg_link3_wx - rg_link3_wy * rg_link3_wy;
@@ -7706,6 +7722,7 @@ pub mod f64 {
         let y25_rg_link2_ny = s_q3 * y25_rg_link3_nx + c_q3 * y25_rg_link3_nz;
         let y25_rg_link2_nz = -y25_rg_link3_ny;
         let y25_rg_link1_ny = s_q2 * y25_rg_link2_nx + c_q2 * y25_rg_link2_ny;
+        // y26_: regressor column 26
         let y26_rg_link3_nx = rg_link3_dwz + rg_link3_wx * rg_link3_wy;
         let y26_rg_link3_ny = s5_t0 - rg_link3_wx * rg_link3_wx;
         let y26_rg_link3_nz = rg_link3_dwx - rg_link3_wy * rg_link3_wz;
@@ -7713,12 +7730,14 @@ pub mod f64 {
         let y26_rg_link2_ny = s_q3 * y26_rg_link3_nx + c_q3 * y26_rg_link3_nz;
         let y26_rg_link2_nz = -y26_rg_link3_ny;
         let y26_rg_link1_ny = s_q2 * y26_rg_link2_nx + c_q2 * y26_rg_link2_ny;
+        // y27_: regressor column 27
         let y27_rg_link3_nx = -rg_link3_wy * rg_link3_wz;
         let y27_rg_link3_nz = rg_link3_wx * rg_link3_wy;
         let y27_rg_link2_nx = c_q3 * y27_rg_link3_nx - s_q3 * y27_rg_link3_nz;
         let y27_rg_link2_ny = s_q3 * y27_rg_link3_nx + c_q3 * y27_rg_link3_nz;
         let y27_rg_link2_nz = -rg_link3_dwy;
         let y27_rg_link1_ny = s_q2 * y27_rg_link2_nx + c_q2 * y27_rg_link2_ny;
+        // y28_: regressor column 28
         let y28_rg_link3_nx = rg_link3_wy * rg_link3_wy - s5_t0;
         let y28_rg_link3_ny = rg_link3_dwz - rg_link3_wx * rg_link3_wy;
         let y28_rg_link3_nz = rg_link3_dwy + rg_link3_wx * rg_link3_wz;
@@ -7726,12 +7745,14 @@ pub mod f64 {
         let y28_rg_link2_ny = s_q3 * y28_rg_link3_nx + c_q3 * y28_rg_link3_nz;
         let y28_rg_link2_nz = -y28_rg_link3_ny;
         let y28_rg_link1_ny = s_q2 * y28_rg_link2_nx + c_q2 * y28_rg_link2_ny;
+        // y29_: regressor column 29
         let y29_rg_link3_nx = rg_link3_wy * rg_link3_wz;
         let y29_rg_link3_ny = -rg_link3_wx * rg_link3_wz;
         let y29_rg_link2_nx = c_q3 * y29_rg_link3_nx - s_q3 * rg_link3_dwz;
         let y29_rg_link2_ny = s_q3 * y29_rg_link3_nx + c_q3 * rg_link3_dwz;
         let y29_rg_link2_nz = -y29_rg_link3_ny;
         let y29_rg_link1_ny = s_q2 * y29_rg_link2_nx + c_q2 * y29_rg_link2_ny;
+        // y30_: regressor column 30
         let y30_rg_link4_rfx = c_q4 * rg_link4_ax + s_q4 * rg_link4_az;
         let y30_rg_link4_rfy = s_q4 * rg_link4_ax - c_q4 * rg_link4_az;
         let y30_rg_link3_nx = -0.4318 * y30_rg_link4_rfy;
@@ -7746,6 +7767,7 @@ pub mod f64 {
         let y30_rg_link2_nz = -y30_rg_link3_my;
         let y30_rg_link2_my = y30_rg_link2_ny - 0.4318 * y30_rg_link3_rfz;
         let y30_rg_link1_ny = s_q2 * y30_rg_link2_nx + c_q2 * y30_rg_link2_my;
+        // y31_: regressor column 31
         let y31_rg_link4_fx = -rg_link4_wy * rg_link4_wy - rg_link4_wz * rg_link4_wz;
         let y31_rg_link4_fy = rg_link4_dwz + rg_link4_wx * rg_link4_wy;
         let y31_rg_link4_fz = rg_link4_wx * rg_link4_wz - rg_link4_dwy;
@@ -7765,6 +7787,7 @@ pub mod f64 {
         let y31_rg_link2_nz = -y31_rg_link3_my;
         let y31_rg_link2_my = y31_rg_link2_ny - 0.4318 * y31_rg_link3_rfz;
         let y31_rg_link1_ny = s_q2 * y31_rg_link2_nx + c_q2 * y31_rg_link2_my;
+        // y32_: regressor column 32
         let y32_rg_link4_fx = rg_link4_wx * rg_link4_wy - rg_link4_dwz;
         let y32_rg_link4_fy = -rg_link4_wz * rg_link4_wz - rg_link4_wx * rg_link4_wx;
         let y32_rg_link4_fz = rg_link4_dwx + rg_link4_wy * rg_link4_wz;
@@ -7785,6 +7808,7 @@ pub mod f64 {
         let y32_rg_link2_nz = -y32_rg_link3_my;
         let y32_rg_link2_my = y32_rg_link2_ny - 0.4318 * y32_rg_link3_rfz;
         let y32_rg_link1_ny = s_q2 * y32_rg_link2_nx + c_q2 * y32_rg_link2_my;
+        // y33_: regressor column 33
         let y33_rg_link4_fx = rg_link4_dwy + rg_link4_wx * rg_link4_wz;
         let y33_rg_link4_fy = rg_link4_wy * rg_link4_wz - rg_link4_dwx;
         let y33_rg_link4_fz = -rg_link4_wy * rg_link4_wy - rg_link4_wx * rg_link4_wx;
@@ -7804,6 +7828,7 @@ pub mod f64 {
         let y33_rg_link2_nz = -y33_rg_link3_my;
         let y33_rg_link2_my = y33_rg_link2_ny - 0.4318 * y33_rg_link3_rfz;
         let y33_rg_link1_ny = s_q2 * y33_rg_link2_nx + c_q2 * y33_rg_link2_my;
+        // y34_: regressor column 34
         let y34_rg_link4_ny = rg_link4_wx * rg_link4_wz;
         let y34_rg_link4_nz = -rg_link4_wx * rg_link4_wy;
         let y34_rg_link3_nx = c_q4 * rg_link4_dwx + s_q4 * y34_rg_link4_nz;
@@ -7812,6 +7837,7 @@ pub mod f64 {
         let y34_rg_link2_ny = s_q3 * y34_rg_link3_nx + c_q3 * y34_rg_link4_ny;
         let y34_rg_link2_nz = -y34_rg_link3_ny;
         let y34_rg_link1_ny = s_q2 * y34_rg_link2_nx + c_q2 * y34_rg_link2_ny;
+        // y35_: regressor column 35
         let y35_rg_link4_nx = rg_link4_dwy - rg_link4_wx * rg_link4_wz;
         let y35_rg_link4_ny = rg_link4_dwx + rg_link4_wy * rg_link4_wz;
         let y35_rg_link4_nz = rg_link4_wx * rg_link4_wx - rg_link4_wy * rg_link4_wy;
@@ -7821,6 +7847,7 @@ pub mod f64 {
         let y35_rg_link2_ny = s_q3 * y35_rg_link3_nx + c_q3 * y35_rg_link4_ny;
         let y35_rg_link2_nz = -y35_rg_link3_ny;
         let y35_rg_link1_ny = s_q2 * y35_rg_link2_nx + c_q2 * y35_rg_link2_ny;
+        // y36_: regressor column 36
         let y36_rg_link4_nx = rg_link4_dwz + rg_link4_wx * rg_link4_wy;
         let y36_rg_link4_ny = rg_link4_wz * rg_link4_wz - rg_link4_wx * rg_link4_wx;
         let y36_rg_link4_nz = rg_link4_dwx - rg_link4_wy * rg_link4_wz;
@@ -7830,6 +7857,7 @@ pub mod f64 {
         let y36_rg_link2_ny = s_q3 * y36_rg_link3_nx + c_q3 * y36_rg_link4_ny;
         let y36_rg_link2_nz = -y36_rg_link3_ny;
         let y36_rg_link1_ny = s_q2 * y36_rg_link2_nx + c_q2 * y36_rg_link2_ny;
+        // y37_: regressor column 37
         let y37_rg_link4_nx = -rg_link4_wy * rg_link4_wz;
         let y37_rg_link4_nz = rg_link4_wx * rg_link4_wy;
         let y37_rg_link3_nx = c_q4 * y37_rg_link4_nx + s_q4 * y37_rg_link4_nz;
@@ -7838,6 +7866,7 @@ pub mod f64 {
         let y37_rg_link2_ny = s_q3 * y37_rg_link3_nx + c_q3 * rg_link4_dwy;
         let y37_rg_link2_nz = -y37_rg_link3_ny;
         let y37_rg_link1_ny = s_q2 * y37_rg_link2_nx + c_q2 * y37_rg_link2_ny;
+        // y38_: regressor column 38
         let y38_rg_link4_nx = rg_link4_wy * rg_link4_wy - rg_link4_wz * rg_link4_wz;
         let y38_rg_link4_ny = rg_link4_dwz - rg_link4_wx * rg_link4_wy;
         let y38_rg_link4_nz = rg_link4_dwy + rg_link4_wx * rg_link4_wz;
@@ -7847,6 +7876,7 @@ pub mod f64 {
         let y38_rg_link2_ny = s_q3 * y38_rg_link3_nx + c_q3 * y38_rg_link4_ny;
         let y38_rg_link2_nz = -y38_rg_link3_ny;
         let y38_rg_link1_ny = s_q2 * y38_rg_link2_nx + c_q2 * y38_rg_link2_ny;
+        // y39_: regressor column 39
         let y39_rg_link4_nx = rg_link4_wy * rg_link4_wz;
         let y39_rg_link4_ny = -rg_link4_wx * rg_link4_wz;
         let y39_rg_link3_nx = c_q4 * y39_rg_link4_nx + s_q4 * rg_link4_dwz;
@@ -7855,6 +7885,7 @@ pub mod f64 {
         let y39_rg_link2_ny = s_q3 * y39_rg_link3_nx + c_q3 * y39_rg_link4_ny;
         let y39_rg_link2_nz = -y39_rg_link3_ny;
         let y39_rg_link1_ny = s_q2 * y39_rg_link2_nx + c_q2 * y39_rg_link2_ny;
+        // y40_: regressor column 40
         let y40_rg_link5_rfx = c_q5 * rg_link5_ax - s_q5 * rg_link5_az;
         let y40_rg_link5_rfy = s_q5 * rg_link5_ax + c_q5 * rg_link5_az;
         let y40_rg_link5_rfz = -rg_link5_ay;
@@ -7872,6 +7903,7 @@ pub mod f64 {
         let y40_rg_link2_nz = -y40_rg_link3_my;
         let y40_rg_link2_my = y40_rg_link2_ny - 0.4318 * y40_rg_link3_rfz;
         let y40_rg_link1_ny = s_q2 * y40_rg_link2_nx + c_q2 * y40_rg_link2_my;
+        // y41_: regressor column 41
         let y41_rg_link5_fx = -rg_link5_wy * rg_link5_wy - rg_link5_wz * rg_link5_wz;
         let y41_rg_link5_fy = rg_link5_dwz + rg_link5_wx * rg_link5_wy;
         let y41_rg_link5_fz = rg_link5_wx * rg_link5_wz - rg_link5_dwy;
@@ -7899,6 +7931,7 @@ pub mod f64 {
         let y41_rg_link2_nz = -y41_rg_link3_my;
         let y41_rg_link2_my = y41_rg_link2_ny - 0.4318 * y41_rg_link3_rfz;
         let y41_rg_link1_ny = s_q2 * y41_rg_link2_nx + c_q2 * y41_rg_link2_my;
+        // y42_: regressor column 42
         let y42_rg_link5_fx = rg_link5_wx * rg_link5_wy - rg_link5_dwz;
         let y42_rg_link5_fy = -rg_link5_wz * rg_link5_wz - rg_link5_wx * rg_link5_wx;
         let y42_rg_link5_fz = rg_link5_dwx + rg_link5_wy * rg_link5_wz;
@@ -7923,6 +7956,7 @@ pub mod f64 {
         let y42_rg_link2_nz = -y42_rg_link3_my;
         let y42_rg_link2_my = y42_rg_link2_ny - 0.4318 * y42_rg_link3_rfz;
         let y42_rg_link1_ny = s_q2 * y42_rg_link2_nx + c_q2 * y42_rg_link2_my;
+        // y43_: regressor column 43
         let y43_rg_link5_fx = rg_link5_dwy + rg_link5_wx * rg_link5_wz;
         let y43_rg_link5_fy = rg_link5_wy * rg_link5_wz - rg_link5_dwx;
         let y43_rg_link5_fz = -rg_link5_wy * rg_link5_wy - rg_link5_wx * rg_link5_wx;
@@ -7950,6 +7984,7 @@ pub mod f64 {
         let y43_rg_link2_nz = -y43_rg_link3_my;
         let y43_rg_link2_my = y43_rg_link2_ny - 0.4318 * y43_rg_link3_rfz;
         let y43_rg_link1_ny = s_q2 * y43_rg_link2_nx + c_q2 * y43_rg_link2_my;
+        // y44_: regressor column 44
         let y44_rg_link5_ny = rg_link5_wx * rg_link5_wz;
         let y44_rg_link5_nz = -rg_link5_wx * rg_link5_wy;
         let y44_rg_link4_nx = c_q5 * rg_link5_dwx - s_q5 * y44_rg_link5_nz;
@@ -7961,6 +7996,7 @@ pub mod f64 {
         let y44_rg_link2_ny = s_q3 * y44_rg_link3_nx + c_q3 * y44_rg_link4_ny;
         let y44_rg_link2_nz = -y44_rg_link3_ny;
         let y44_rg_link1_ny = s_q2 * y44_rg_link2_nx + c_q2 * y44_rg_link2_ny;
+        // y45_: regressor column 45
         let y45_rg_link5_nx = rg_link5_dwy - rg_link5_wx * rg_link5_wz;
         let y45_rg_link5_ny = rg_link5_dwx + rg_link5_wy * rg_link5_wz;
         let y45_rg_link5_nz = rg_link5_wx * rg_link5_wx - rg_link5_wy * rg_link5_wy;
@@ -7973,6 +8009,7 @@ pub mod f64 {
         let y45_rg_link2_ny = s_q3 * y45_rg_link3_nx + c_q3 * y45_rg_link4_ny;
         let y45_rg_link2_nz = -y45_rg_link3_ny;
         let y45_rg_link1_ny = s_q2 * y45_rg_link2_nx + c_q2 * y45_rg_link2_ny;
+        // y46_: regressor column 46
         let y46_rg_link5_nx = rg_link5_dwz + rg_link5_wx * rg_link5_wy;
         let y46_rg_link5_ny = rg_link5_wz * rg_link5_wz - rg_link5_wx * rg_link5_wx;
         let y46_rg_link5_nz = rg_link5_dwx - rg_link5_wy * rg_link5_wz;
@@ -7985,6 +8022,7 @@ pub mod f64 {
         let y46_rg_link2_ny = s_q3 * y46_rg_link3_nx + c_q3 * y46_rg_link4_ny;
         let y46_rg_link2_nz = -y46_rg_link3_ny;
         let y46_rg_link1_ny = s_q2 * y46_rg_link2_nx + c_q2 * y46_rg_link2_ny;
+        // y47_: regressor column 47
         let y47_rg_link5_nx = -rg_link5_wy * rg_link5_wz;
         let y47_rg_link5_nz = rg_link5_wx * rg_link5_wy;
         let y47_rg_link4_nx = c_q5 * y47_rg_link5_nx - s_q5 * y47_rg_link5_nz;
@@ -7996,6 +8034,7 @@ pub mod f64 {
         let y47_rg_link2_ny = s_q3 * y47_rg_link3_nx + c_q3 * y47_rg_link4_ny;
         let y47_rg_link2_nz = -y47_rg_link3_ny;
         let y47_rg_link1_ny = s_q2 * y47_rg_link2_nx + c_q2 * y47_rg_link2_ny;
+        // y48_: regressor column 48
         let y48_rg_link5_nx = rg_link5_wy * rg_link5_wy - rg_link5_wz * rg_link5_wz;
         let y48_rg_link5_ny = rg_link5_dwz - rg_link5_wx * rg_link5_wy;
         let y48_rg_link5_nz = rg_link5_dwy + rg_link5_wx * rg_link5_wz;
@@ -8008,6 +8047,7 @@ pub mod f64 {
         let y48_rg_link2_ny = s_q3 * y48_rg_link3_nx + c_q3 * y48_rg_link4_ny;
         let y48_rg_link2_nz = -y48_rg_link3_ny;
         let y48_rg_link1_ny = s_q2 * y48_rg_link2_nx + c_q2 * y48_rg_link2_ny;
+        // y49_: regressor column 49
         let y49_rg_link5_nx = rg_link5_wy * rg_link5_wz;
         let y49_rg_link5_ny = -rg_link5_wx * rg_link5_wz;
         let y49_rg_link4_nx = c_q5 * y49_rg_link5_nx - s_q5 * rg_link5_dwz;
@@ -8019,6 +8059,7 @@ pub mod f64 {
         let y49_rg_link2_ny = s_q3 * y49_rg_link3_nx + c_q3 * y49_rg_link4_ny;
         let y49_rg_link2_nz = -y49_rg_link3_ny;
         let y49_rg_link1_ny = s_q2 * y49_rg_link2_nx + c_q2 * y49_rg_link2_ny;
+        // y50_: regressor column 50
         let y50_rg_link6_rfx = c_q6 * rg_link6_ax - s_q6 * rg_link6_ay;
         let y50_rg_link6_rfy = s_q6 * rg_link6_ax + c_q6 * rg_link6_ay;
         let y50_rg_link5_rfx = c_q5 * y50_rg_link6_rfx - s_q5 * rg_link5_az;
@@ -8038,6 +8079,7 @@ pub mod f64 {
         let y50_rg_link2_nz = -y50_rg_link3_my;
         let y50_rg_link2_my = y50_rg_link2_ny - 0.4318 * y50_rg_link3_rfz;
         let y50_rg_link1_ny = s_q2 * y50_rg_link2_nx + c_q2 * y50_rg_link2_my;
+        // y51_: regressor column 51
         let y51_rg_link6_fx = -rg_link6_wy * rg_link6_wy - rg_link6_wz * rg_link6_wz;
         let y51_rg_link6_fy = rg_link6_dwz + rg_link6_wx * rg_link6_wy;
         let y51_rg_link6_fz = rg_link6_wx * rg_link6_wz - rg_link6_dwy;
@@ -8069,6 +8111,7 @@ pub mod f64 {
         let y51_rg_link2_nz = -y51_rg_link3_my;
         let y51_rg_link2_my = y51_rg_link2_ny - 0.4318 * y51_rg_link3_rfz;
         let y51_rg_link1_ny = s_q2 * y51_rg_link2_nx + c_q2 * y51_rg_link2_my;
+        // y52_: regressor column 52
         let y52_rg_link6_fx = rg_link6_wx * rg_link6_wy - rg_link6_dwz;
         let y52_rg_link6_fy = -rg_link6_wz * rg_link6_wz - rg_link6_wx * rg_link6_wx;
         let y52_rg_link6_fz = rg_link6_dwx + rg_link6_wy * rg_link6_wz;
@@ -8100,6 +8143,7 @@ pub mod f64 {
         let y52_rg_link2_nz = -y52_rg_link3_my;
         let y52_rg_link2_my = y52_rg_link2_ny - 0.4318 * y52_rg_link3_rfz;
         let y52_rg_link1_ny = s_q2 * y52_rg_link2_nx + c_q2 * y52_rg_link2_my;
+        // y53_: regressor column 53
         let y53_rg_link6_fx = rg_link6_dwy + rg_link6_wx * rg_link6_wz;
         let y53_rg_link6_fy = rg_link6_wy * rg_link6_wz - rg_link6_dwx;
         let y53_rg_link6_fz = -rg_link6_wy * rg_link6_wy - rg_link6_wx * rg_link6_wx;
@@ -8131,6 +8175,7 @@ pub mod f64 {
         let y53_rg_link2_nz = -y53_rg_link3_my;
         let y53_rg_link2_my = y53_rg_link2_ny - 0.4318 * y53_rg_link3_rfz;
         let y53_rg_link1_ny = s_q2 * y53_rg_link2_nx + c_q2 * y53_rg_link2_my;
+        // y54_: regressor column 54
         let y54_rg_link6_ny = rg_link6_wx * rg_link6_wz;
         let y54_rg_link6_nz = -rg_link6_wx * rg_link6_wy;
         let y54_rg_link5_nx = c_q6 * rg_link6_dwx - s_q6 * y54_rg_link6_ny;
@@ -8144,6 +8189,7 @@ pub mod f64 {
         let y54_rg_link2_ny = s_q3 * y54_rg_link3_nx + c_q3 * y54_rg_link4_ny;
         let y54_rg_link2_nz = -y54_rg_link3_ny;
         let y54_rg_link1_ny = s_q2 * y54_rg_link2_nx + c_q2 * y54_rg_link2_ny;
+        // y55_: regressor column 55
         let y55_rg_link6_nx = rg_link6_dwy - rg_link6_wx * rg_link6_wz;
         let y55_rg_link6_ny = rg_link6_dwx + rg_link6_wy * rg_link6_wz;
         let y55_rg_link6_nz = rg_link6_wx * rg_link6_wx - rg_link6_wy * rg_link6_wy;
@@ -8158,6 +8204,7 @@ pub mod f64 {
         let y55_rg_link2_ny = s_q3 * y55_rg_link3_nx + c_q3 * y55_rg_link4_ny;
         let y55_rg_link2_nz = -y55_rg_link3_ny;
         let y55_rg_link1_ny = s_q2 * y55_rg_link2_nx + c_q2 * y55_rg_link2_ny;
+        // y56_: regressor column 56
         let y56_rg_link6_nx = rg_link6_dwz + rg_link6_wx * rg_link6_wy;
         let y56_rg_link6_ny = rg_link6_wz * rg_link6_wz - rg_link6_wx * rg_link6_wx;
         let y56_rg_link6_nz = rg_link6_dwx - rg_link6_wy * rg_link6_wz;
@@ -8172,6 +8219,7 @@ pub mod f64 {
         let y56_rg_link2_ny = s_q3 * y56_rg_link3_nx + c_q3 * y56_rg_link4_ny;
         let y56_rg_link2_nz = -y56_rg_link3_ny;
         let y56_rg_link1_ny = s_q2 * y56_rg_link2_nx + c_q2 * y56_rg_link2_ny;
+        // y57_: regressor column 57
         let y57_rg_link6_nx = -rg_link6_wy * rg_link6_wz;
         let y57_rg_link6_nz = rg_link6_wx * rg_link6_wy;
         let y57_rg_link5_nx = c_q6 * y57_rg_link6_nx - s_q6 * rg_link6_dwy;
@@ -8185,6 +8233,7 @@ pub mod f64 {
         let y57_rg_link2_ny = s_q3 * y57_rg_link3_nx + c_q3 * y57_rg_link4_ny;
         let y57_rg_link2_nz = -y57_rg_link3_ny;
         let y57_rg_link1_ny = s_q2 * y57_rg_link2_nx + c_q2 * y57_rg_link2_ny;
+        // y58_: regressor column 58
         let y58_rg_link6_nx = rg_link6_wy * rg_link6_wy - rg_link6_wz * rg_link6_wz;
         let y58_rg_link6_ny = rg_link6_dwz - rg_link6_wx * rg_link6_wy;
         let y58_rg_link6_nz = rg_link6_dwy + rg_link6_wx * rg_link6_wz;
@@ -8199,6 +8248,7 @@ pub mod f64 {
         let y58_rg_link2_ny = s_q3 * y58_rg_link3_nx + c_q3 * y58_rg_link4_ny;
         let y58_rg_link2_nz = -y58_rg_link3_ny;
         let y58_rg_link1_ny = s_q2 * y58_rg_link2_nx + c_q2 * y58_rg_link2_ny;
+        // y59_: regressor column 59
         let y59_rg_link6_nx = rg_link6_wy * rg_link6_wz;
         let y59_rg_link6_ny = -rg_link6_wx * rg_link6_wz;
         let y59_rg_link5_nx = c_q6 * y59_rg_link6_nx - s_q6 * y59_rg_link6_ny;
@@ -8767,7 +8817,7 @@ pub mod f64 {
         let [_, q2, q3, q4, q5, q6] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         let [q1_dd, q2_dd, q3_dd, q4_dd, q5_dd, q6_dd] = *qdd;
-        // intermediates
+        // rg_: regressor pass
         let (s_q2, c_q2) = libm::sincos(q2);
         let rg_link2_wx = s_q2 * q1_d;
         let rg_link2_wy = c_q2 * q1_d;
@@ -8836,34 +8886,42 @@ pub mod f64 {
         let rg_link6_dwz = q6_dd + rg_link5_dwz;
         let rg_link6_ax = c_q6 * rg_link5_ax + s_q6 * rg_link5_ay;
         let rg_link6_ay = c_q6 * rg_link5_ay - s_q6 * rg_link5_ax;
+        // y11_: regressor column 11
         let y11_rg_link2_fy = q2_dd + rg_link2_wx * rg_link2_wy;
         let y11_rg_link2_fz = q2_d * rg_link2_wx - rg_link2_dwy;
         let y11_rg_link2_ny = -rg_link2_az;
         let y11_rg_link2_my = y11_rg_link2_ny - 0.4318 * y11_rg_link2_fz;
         let y11_rg_link1_ny = c_q2 * y11_rg_link2_my;
+        // y12_: regressor column 12
         let y12_rg_link2_fy = -q2_d * q2_d - rg_link2_wx * rg_link2_wx;
         let y12_rg_link2_fz = q2_d * rg_link2_wy + rg_link2_dwx;
         let y12_rg_link2_nz = -rg_link2_ax;
         let y12_rg_link2_my = -0.4318 * y12_rg_link2_fz;
         let y12_rg_link1_ny = s_q2 * rg_link2_az + c_q2 * y12_rg_link2_my;
+        // y15_: regressor column 15
         let y15_rg_link2_nx = rg_link2_dwy - q2_d * rg_link2_wx;
         let y15_rg_link2_ny = q2_d * rg_link2_wy + rg_link2_dwx;
         let y15_rg_link2_nz = rg_link2_wx * rg_link2_wx - rg_link2_wy * rg_link2_wy;
         let y15_rg_link1_ny = s_q2 * y15_rg_link2_nx + c_q2 * y15_rg_link2_ny;
+        // y16_: regressor column 16
         let y16_rg_link2_nx = q2_dd + rg_link2_wx * rg_link2_wy;
         let y16_rg_link2_ny = q2_d * q2_d - rg_link2_wx * rg_link2_wx;
         let y16_rg_link2_nz = rg_link2_dwx - q2_d * rg_link2_wy;
         let y16_rg_link1_ny = s_q2 * y16_rg_link2_nx + c_q2 * y16_rg_link2_ny;
+        // y17_: regressor column 17
         let y17_rg_link2_nx = -q2_d * rg_link2_wy;
         let y17_rg_link2_nz = rg_link2_wx * rg_link2_wy;
         let y17_rg_link1_ny = s_q2 * y17_rg_link2_nx + c_q2 * rg_link2_dwy;
+        // y18_: regressor column 18
         let y18_rg_link2_nx = rg_link2_wy * rg_link2_wy - q2_d * q2_d;
         let y18_rg_link2_ny = q2_dd - rg_link2_wx * rg_link2_wy;
         let y18_rg_link2_nz = q2_d * rg_link2_wx + rg_link2_dwy;
         let y18_rg_link1_ny = s_q2 * y18_rg_link2_nx + c_q2 * y18_rg_link2_ny;
+        // y19_: regressor column 19
         let y19_rg_link2_nx = q2_d * rg_link2_wy;
         let y19_rg_link2_ny = -q2_d * rg_link2_wx;
         let y19_rg_link1_ny = s_q2 * y19_rg_link2_nx + c_q2 * y19_rg_link2_ny;
+        // y21_: regressor column 21
         let y21_rg_link3_fx = -rg_link3_wy * rg_link3_wy - s5_t0;
         let y21_rg_link3_fy = rg_link3_dwz + rg_link3_wx * rg_link3_wy;
         let y21_rg_link3_fz = rg_link3_wx * rg_link3_wz - rg_link3_dwy;
@@ -8879,6 +8937,7 @@ pub mod f64 {
         let y21_rg_link2_nz = -y21_rg_link3_my;
         let y21_rg_link2_my = y21_rg_link2_ny - 0.4318 * y21_rg_link3_rfz;
         let y21_rg_link1_ny = s_q2 * y21_rg_link2_nx + c_q2 * y21_rg_link2_my;
+        // y25_: regressor column 25
         let y25_rg_link3_nx = rg_link3_dwy - rg_link3_wx * rg_link3_wz;
         let y25_rg_link3_ny = rg_link3_dwx + rg_link3_wy * rg_link3_wz;
         let y25_rg_link3_nz = rg_link3_wx * rg_link3_wx - rg_link3_wy * rg_link3_wy;
@@ -8886,6 +8945,7 @@ pub mod f64 {
         let y25_rg_link2_ny = s_q3 * y25_rg_link3_nx + c_q3 * y25_rg_link3_nz;
         let y25_rg_link2_nz = -y25_rg_link3_ny;
         let y25_rg_link1_ny = s_q2 * y25_rg_link2_nx + c_q2 * y25_rg_link2_ny;
+        // y26_: regressor column 26
         let y26_rg_link3_nx = rg_link3_dwz + rg_link3_wx * rg_link3_wy;
         let y26_rg_link3_ny = s5_t0 - rg_link3_wx * rg_link3_wx;
         let y26_rg_link3_nz = rg_link3_dwx - rg_link3_wy * rg_link3_wz;
@@ -8893,12 +8953,14 @@ pub mod f64 {
         let y26_rg_link2_ny = s_q3 * y26_rg_link3_nx + c_q3 * y26_rg_link3_nz;
         let y26_rg_link2_nz = -y26_rg_link3_ny;
         let y26_rg_link1_ny = s_q2 * y26_rg_link2_nx + c_q2 * y26_rg_link2_ny;
+        // y27_: regressor column 27
         let y27_rg_link3_nx = -rg_link3_wy * rg_link3_wz;
         let y27_rg_link3_nz = rg_link3_wx * rg_link3_wy;
         let y27_rg_link2_nx = c_q3 * y27_rg_link3_nx - s_q3 * y27_rg_link3_nz;
         let y27_rg_link2_ny = s_q3 * y27_rg_link3_nx + c_q3 * y27_rg_link3_nz;
         let y27_rg_link2_nz = -rg_link3_dwy;
         let y27_rg_link1_ny = s_q2 * y27_rg_link2_nx + c_q2 * y27_rg_link2_ny;
+        // y28_: regressor column 28
         let y28_rg_link3_nx = rg_link3_wy * rg_link3_wy - s5_t0;
         let y28_rg_link3_ny = rg_link3_dwz - rg_link3_wx * rg_link3_wy;
         let y28_rg_link3_nz = rg_link3_dwy + rg_link3_wx * rg_link3_wz;
@@ -8906,6 +8968,7 @@ pub mod f64 {
         let y28_rg_link2_ny = s_q3 * y28_rg_link3_nx + c_q3 * y28_rg_link3_nz;
         let y28_rg_link2_nz = -y28_rg_link3_ny;
         let y28_rg_link1_ny = s_q2 * y28_rg_link2_nx + c_q2 * y28_rg_link2_ny;
+        // y31_: regressor column 31
         let y31_rg_link4_fx = -rg_link4_wy * rg_link4_wy - rg_link4_wz * rg_link4_wz;
         let y31_rg_link4_fy = rg_link4_dwz + rg_link4_wx * rg_link4_wy;
         let y31_rg_link4_fz = rg_link4_wx * rg_link4_wz - rg_link4_dwy;
@@ -8925,6 +8988,7 @@ pub mod f64 {
         let y31_rg_link2_nz = -y31_rg_link3_my;
         let y31_rg_link2_my = y31_rg_link2_ny - 0.4318 * y31_rg_link3_rfz;
         let y31_rg_link1_ny = s_q2 * y31_rg_link2_nx + c_q2 * y31_rg_link2_my;
+        // y32_: regressor column 32
         let y32_rg_link4_fx = rg_link4_wx * rg_link4_wy - rg_link4_dwz;
         let y32_rg_link4_fy = -rg_link4_wz * rg_link4_wz - rg_link4_wx * rg_link4_wx;
         let y32_rg_link4_fz = rg_link4_dwx + rg_link4_wy * rg_link4_wz;
@@ -8945,6 +9009,7 @@ pub mod f64 {
         let y32_rg_link2_nz = -y32_rg_link3_my;
         let y32_rg_link2_my = y32_rg_link2_ny - 0.4318 * y32_rg_link3_rfz;
         let y32_rg_link1_ny = s_q2 * y32_rg_link2_nx + c_q2 * y32_rg_link2_my;
+        // y35_: regressor column 35
         let y35_rg_link4_nx = rg_link4_dwy - rg_link4_wx * rg_link4_wz;
         let y35_rg_link4_ny = rg_link4_dwx + rg_link4_wy * rg_link4_wz;
         let y35_rg_link4_nz = rg_link4_wx * rg_link4_wx - rg_link4_wy * rg_link4_wy;
@@ -8954,6 +9019,7 @@ pub mod f64 {
         let y35_rg_link2_ny = s_q3 * y35_rg_link3_nx + c_q3 * y35_rg_link4_ny;
         let y35_rg_link2_nz = -y35_rg_link3_ny;
         let y35_rg_link1_ny = s_q2 * y35_rg_link2_nx + c_q2 * y35_rg_link2_ny;
+        // y36_: regressor column 36
         let y36_rg_link4_nx = rg_link4_dwz + rg_link4_wx * rg_link4_wy;
         let y36_rg_link4_ny = rg_link4_wz * rg_link4_wz - rg_link4_wx * rg_link4_wx;
         let y36_rg_link4_nz = rg_link4_dwx - rg_link4_wy * rg_link4_wz;
@@ -8963,6 +9029,7 @@ pub mod f64 {
         let y36_rg_link2_ny = s_q3 * y36_rg_link3_nx + c_q3 * y36_rg_link4_ny;
         let y36_rg_link2_nz = -y36_rg_link3_ny;
         let y36_rg_link1_ny = s_q2 * y36_rg_link2_nx + c_q2 * y36_rg_link2_ny;
+        // y37_: regressor column 37
         let y37_rg_link4_nx = -rg_link4_wy * rg_link4_wz;
         let y37_rg_link4_nz = rg_link4_wx * rg_link4_wy;
         let y37_rg_link3_nx = c_q4 * y37_rg_link4_nx + s_q4 * y37_rg_link4_nz;
@@ -8971,6 +9038,7 @@ pub mod f64 {
         let y37_rg_link2_ny = s_q3 * y37_rg_link3_nx + c_q3 * rg_link4_dwy;
         let y37_rg_link2_nz = -y37_rg_link3_ny;
         let y37_rg_link1_ny = s_q2 * y37_rg_link2_nx + c_q2 * y37_rg_link2_ny;
+        // y38_: regressor column 38
         let y38_rg_link4_nx = rg_link4_wy * rg_link4_wy - rg_link4_wz * rg_link4_wz;
         let y38_rg_link4_ny = rg_link4_dwz - rg_link4_wx * rg_link4_wy;
         let y38_rg_link4_nz = rg_link4_dwy + rg_link4_wx * rg_link4_wz;
@@ -8980,6 +9048,7 @@ pub mod f64 {
         let y38_rg_link2_ny = s_q3 * y38_rg_link3_nx + c_q3 * y38_rg_link4_ny;
         let y38_rg_link2_nz = -y38_rg_link3_ny;
         let y38_rg_link1_ny = s_q2 * y38_rg_link2_nx + c_q2 * y38_rg_link2_ny;
+        // y39_: regressor column 39
         let y39_rg_link4_nx = rg_link4_wy * rg_link4_wz;
         let y39_rg_link4_ny = -rg_link4_wx * rg_link4_wz;
         let y39_rg_link3_nx = c_q4 * y39_rg_link4_nx + s_q4 * rg_link4_dwz;
@@ -8988,6 +9057,7 @@ pub mod f64 {
         let y39_rg_link2_ny = s_q3 * y39_rg_link3_nx + c_q3 * y39_rg_link4_ny;
         let y39_rg_link2_nz = -y39_rg_link3_ny;
         let y39_rg_link1_ny = s_q2 * y39_rg_link2_nx + c_q2 * y39_rg_link2_ny;
+        // y41_: regressor column 41
         let y41_rg_link5_fx = -rg_link5_wy * rg_link5_wy - rg_link5_wz * rg_link5_wz;
         let y41_rg_link5_fy = rg_link5_dwz + rg_link5_wx * rg_link5_wy;
         let y41_rg_link5_fz = rg_link5_wx * rg_link5_wz - rg_link5_dwy;
@@ -9015,6 +9085,7 @@ pub mod f64 {
         let y41_rg_link2_nz = -y41_rg_link3_my;
         let y41_rg_link2_my = y41_rg_link2_ny - 0.4318 * y41_rg_link3_rfz;
         let y41_rg_link1_ny = s_q2 * y41_rg_link2_nx + c_q2 * y41_rg_link2_my;
+        // y42_: regressor column 42
         let y42_rg_link5_fx = rg_link5_wx * rg_link5_wy - rg_link5_dwz;
         let y42_rg_link5_fy = -rg_link5_wz * rg_link5_wz - rg_link5_wx * rg_link5_wx;
         let y42_rg_link5_fz = rg_link5_dwx + rg_link5_wy * rg_link5_wz;
@@ -9039,6 +9110,7 @@ pub mod f64 {
         let y42_rg_link2_nz = -y42_rg_link3_my;
         let y42_rg_link2_my = y42_rg_link2_ny - 0.4318 * y42_rg_link3_rfz;
         let y42_rg_link1_ny = s_q2 * y42_rg_link2_nx + c_q2 * y42_rg_link2_my;
+        // y43_: regressor column 43
         let y43_rg_link5_fx = rg_link5_dwy + rg_link5_wx * rg_link5_wz;
         let y43_rg_link5_fy = rg_link5_wy * rg_link5_wz - rg_link5_dwx;
         let y43_rg_link5_fz = -rg_link5_wy * rg_link5_wy - rg_link5_wx * rg_link5_wx;
@@ -9066,6 +9138,7 @@ pub mod f64 {
         let y43_rg_link2_nz = -y43_rg_link3_my;
         let y43_rg_link2_my = y43_rg_link2_ny - 0.4318 * y43_rg_link3_rfz;
         let y43_rg_link1_ny = s_q2 * y43_rg_link2_nx + c_q2 * y43_rg_link2_my;
+        // y44_: regressor column 44
         let y44_rg_link5_ny = rg_link5_wx * rg_link5_wz;
         let y44_rg_link5_nz = -rg_link5_wx * rg_link5_wy;
         let y44_rg_link4_nx = c_q5 * rg_link5_dwx - s_q5 * y44_rg_link5_nz;
@@ -9077,6 +9150,7 @@ pub mod f64 {
         let y44_rg_link2_ny = s_q3 * y44_rg_link3_nx + c_q3 * y44_rg_link4_ny;
         let y44_rg_link2_nz = -y44_rg_link3_ny;
         let y44_rg_link1_ny = s_q2 * y44_rg_link2_nx + c_q2 * y44_rg_link2_ny;
+        // y45_: regressor column 45
         let y45_rg_link5_nx = rg_link5_dwy - rg_link5_wx * rg_link5_wz;
         let y45_rg_link5_ny = rg_link5_dwx + rg_link5_wy * rg_link5_wz;
         let y45_rg_link5_nz = rg_link5_wx * rg_link5_wx - rg_link5_wy * rg_link5_wy;
@@ -9089,6 +9163,7 @@ pub mod f64 {
         let y45_rg_link2_ny = s_q3 * y45_rg_link3_nx + c_q3 * y45_rg_link4_ny;
         let y45_rg_link2_nz = -y45_rg_link3_ny;
         let y45_rg_link1_ny = s_q2 * y45_rg_link2_nx + c_q2 * y45_rg_link2_ny;
+        // y46_: regressor column 46
         let y46_rg_link5_nx = rg_link5_dwz + rg_link5_wx * rg_link5_wy;
         let y46_rg_link5_ny = rg_link5_wz * rg_link5_wz - rg_link5_wx * rg_link5_wx;
         let y46_rg_link5_nz = rg_link5_dwx - rg_link5_wy * rg_link5_wz;
@@ -9101,6 +9176,7 @@ pub mod f64 {
         let y46_rg_link2_ny = s_q3 * y46_rg_link3_nx + c_q3 * y46_rg_link4_ny;
         let y46_rg_link2_nz = -y46_rg_link3_ny;
         let y46_rg_link1_ny = s_q2 * y46_rg_link2_nx + c_q2 * y46_rg_link2_ny;
+        // y47_: regressor column 47
         let y47_rg_link5_nx = -rg_link5_wy * rg_link5_wz;
         let y47_rg_link5_nz = rg_link5_wx * rg_link5_wy;
         let y47_rg_link4_nx = c_q5 * y47_rg_link5_nx - s_q5 * y47_rg_link5_nz;
@@ -9112,6 +9188,7 @@ pub mod f64 {
         let y47_rg_link2_ny = s_q3 * y47_rg_link3_nx + c_q3 * y47_rg_link4_ny;
         let y47_rg_link2_nz = -y47_rg_link3_ny;
         let y47_rg_link1_ny = s_q2 * y47_rg_link2_nx + c_q2 * y47_rg_link2_ny;
+        // y48_: regressor column 48
         let y48_rg_link5_nx = rg_link5_wy * rg_link5_wy - rg_link5_wz * rg_link5_wz;
         let y48_rg_link5_ny = rg_link5_dwz - rg_link5_wx * rg_link5_wy;
         let y48_rg_link5_nz = rg_link5_dwy + rg_link5_wx * rg_link5_wz;
@@ -9124,6 +9201,7 @@ pub mod f64 {
         let y48_rg_link2_ny = s_q3 * y48_rg_link3_nx + c_q3 * y48_rg_link4_ny;
         let y48_rg_link2_nz = -y48_rg_link3_ny;
         let y48_rg_link1_ny = s_q2 * y48_rg_link2_nx + c_q2 * y48_rg_link2_ny;
+        // y49_: regressor column 49
         let y49_rg_link5_nx = rg_link5_wy * rg_link5_wz;
         let y49_rg_link5_ny = -rg_link5_wx * rg_link5_wz;
         let y49_rg_link4_nx = c_q5 * y49_rg_link5_nx - s_q5 * rg_link5_dwz;
@@ -9135,6 +9213,7 @@ pub mod f64 {
         let y49_rg_link2_ny = s_q3 * y49_rg_link3_nx + c_q3 * y49_rg_link4_ny;
         let y49_rg_link2_nz = -y49_rg_link3_ny;
         let y49_rg_link1_ny = s_q2 * y49_rg_link2_nx + c_q2 * y49_rg_link2_ny;
+        // y51_: regressor column 51
         let y51_rg_link6_fx = -rg_link6_wy * rg_link6_wy - rg_link6_wz * rg_link6_wz;
         let y51_rg_link6_fy = rg_link6_dwz + rg_link6_wx * rg_link6_wy;
         let y51_rg_link6_fz = rg_link6_wx * rg_link6_wz - rg_link6_dwy;
@@ -9166,6 +9245,7 @@ pub mod f64 {
         let y51_rg_link2_nz = -y51_rg_link3_my;
         let y51_rg_link2_my = y51_rg_link2_ny - 0.4318 * y51_rg_link3_rfz;
         let y51_rg_link1_ny = s_q2 * y51_rg_link2_nx + c_q2 * y51_rg_link2_my;
+        // y52_: regressor column 52
         let y52_rg_link6_fx = rg_link6_wx * rg_link6_wy - rg_link6_dwz;
         let y52_rg_link6_fy = -rg_link6_wz * rg_link6_wz - rg_link6_wx * rg_link6_wx;
         let y52_rg_link6_fz = rg_link6_dwx + rg_link6_wy * rg_link6_wz;
@@ -9197,6 +9277,7 @@ pub mod f64 {
         let y52_rg_link2_nz = -y52_rg_link3_my;
         let y52_rg_link2_my = y52_rg_link2_ny - 0.4318 * y52_rg_link3_rfz;
         let y52_rg_link1_ny = s_q2 * y52_rg_link2_nx + c_q2 * y52_rg_link2_my;
+        // y54_: regressor column 54
         let y54_rg_link6_ny = rg_link6_wx * rg_link6_wz;
         let y54_rg_link6_nz = -rg_link6_wx * rg_link6_wy;
         let y54_rg_link5_nx = c_q6 * rg_link6_dwx - s_q6 * y54_rg_link6_ny;
@@ -9210,6 +9291,7 @@ pub mod f64 {
         let y54_rg_link2_ny = s_q3 * y54_rg_link3_nx + c_q3 * y54_rg_link4_ny;
         let y54_rg_link2_nz = -y54_rg_link3_ny;
         let y54_rg_link1_ny = s_q2 * y54_rg_link2_nx + c_q2 * y54_rg_link2_ny;
+        // y55_: regressor column 55
         let y55_rg_link6_nx = rg_link6_dwy - rg_link6_wx * rg_link6_wz;
         let y55_rg_link6_ny = rg_link6_dwx + rg_link6_wy * rg_link6_wz;
         let y55_rg_link6_nz = rg_link6_wx * rg_link6_wx - rg_link6_wy * rg_link6_wy;
@@ -9224,6 +9306,7 @@ pub mod f64 {
         let y55_rg_link2_ny = s_q3 * y55_rg_link3_nx + c_q3 * y55_rg_link4_ny;
         let y55_rg_link2_nz = -y55_rg_link3_ny;
         let y55_rg_link1_ny = s_q2 * y55_rg_link2_nx + c_q2 * y55_rg_link2_ny;
+        // y56_: regressor column 56
         let y56_rg_link6_nx = rg_link6_dwz + rg_link6_wx * rg_link6_wy;
         let y56_rg_link6_ny = rg_link6_wz * rg_link6_wz - rg_link6_wx * rg_link6_wx;
         let y56_rg_link6_nz = rg_link6_dwx - rg_link6_wy * rg_link6_wz;
@@ -9238,6 +9321,7 @@ pub mod f64 {
         let y56_rg_link2_ny = s_q3 * y56_rg_link3_nx + c_q3 * y56_rg_link4_ny;
         let y56_rg_link2_nz = -y56_rg_link3_ny;
         let y56_rg_link1_ny = s_q2 * y56_rg_link2_nx + c_q2 * y56_rg_link2_ny;
+        // y58_: regressor column 58
         let y58_rg_link6_nx = rg_link6_wy * rg_link6_wy - rg_link6_wz * rg_link6_wz;
         let y58_rg_link6_ny = rg_link6_dwz - rg_link6_wx * rg_link6_wy;
         let y58_rg_link6_nz = rg_link6_dwy + rg_link6_wx * rg_link6_wz;
@@ -9252,6 +9336,7 @@ pub mod f64 {
         let y58_rg_link2_ny = s_q3 * y58_rg_link3_nx + c_q3 * y58_rg_link4_ny;
         let y58_rg_link2_nz = -y58_rg_link3_ny;
         let y58_rg_link1_ny = s_q2 * y58_rg_link2_nx + c_q2 * y58_rg_link2_ny;
+        // y59_: regressor column 59
         let y59_rg_link6_nx = rg_link6_wy * rg_link6_wz;
         let y59_rg_link6_ny = -rg_link6_wx * rg_link6_wz;
         let y59_rg_link5_nx = c_q6 * y59_rg_link6_nx - s_q6 * y59_rg_link6_ny;
@@ -17163,7 +17248,7 @@ pub mod f32 {
         let [_, q2, q3, q4, q5, q6] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         let [q1_dd, q2_dd, q3_dd, q4_dd, q5_dd, q6_dd] = *qdd;
-        // intermediates
+        // rg_: regressor pass
         let (s_q2, c_q2) = libm::sincosf(q2);
         let rg_link2_wx = s_q2 * q1_d;
         let rg_link2_wy = c_q2 * q1_d;
@@ -17232,44 +17317,55 @@ pub mod f32 {
         let rg_link6_dwz = q6_dd + rg_link5_dwz;
         let rg_link6_ax = c_q6 * rg_link5_ax + s_q6 * rg_link5_ay;
         let rg_link6_ay = c_q6 * rg_link5_ay - s_q6 * rg_link5_ax;
+        // y10_: regressor column 10
         let y10_rg_link2_my = -0.4318 * rg_link2_az;
         let y10_rg_link1_ny = c_q2 * y10_rg_link2_my;
+        // y11_: regressor column 11
         let y11_rg_link2_fy = q2_dd + rg_link2_wx * rg_link2_wy;
         let y11_rg_link2_fz = q2_d * rg_link2_wx - rg_link2_dwy;
         let y11_rg_link2_ny = -rg_link2_az;
         let y11_rg_link2_my = y11_rg_link2_ny - 0.4318 * y11_rg_link2_fz;
         let y11_rg_link1_ny = c_q2 * y11_rg_link2_my;
+        // y12_: regressor column 12
         let y12_rg_link2_fy = -q2_d * q2_d - rg_link2_wx * rg_link2_wx;
         let y12_rg_link2_fz = q2_d * rg_link2_wy + rg_link2_dwx;
         let y12_rg_link2_nz = -rg_link2_ax;
         let y12_rg_link2_my = -0.4318 * y12_rg_link2_fz;
         let y12_rg_link1_ny = s_q2 * rg_link2_az + c_q2 * y12_rg_link2_my;
+        // y13_: regressor column 13
         let y13_rg_link2_fy = q2_d * rg_link2_wy - rg_link2_dwx;
         let y13_rg_link2_fz = -rg_link2_wy * rg_link2_wy - rg_link2_wx * rg_link2_wx;
         let y13_rg_link2_nx = -rg_link2_ay;
         let y13_rg_link2_my = rg_link2_ax - 0.4318 * y13_rg_link2_fz;
         let y13_rg_link1_ny = s_q2 * y13_rg_link2_nx + c_q2 * y13_rg_link2_my;
+        // y14_: regressor column 14
         let y14_rg_link2_ny = q2_d * rg_link2_wx;
         let y14_rg_link2_nz = -rg_link2_wx * rg_link2_wy;
         let y14_rg_link1_ny = s_q2 * rg_link2_dwx + c_q2 * y14_rg_link2_ny;
+        // y15_: regressor column 15
         let y15_rg_link2_nx = rg_link2_dwy - q2_d * rg_link2_wx;
         let y15_rg_link2_ny = q2_d * rg_link2_wy + rg_link2_dwx;
         let y15_rg_link2_nz = rg_link2_wx * rg_link2_wx - rg_link2_wy * rg_link2_wy;
         let y15_rg_link1_ny = s_q2 * y15_rg_link2_nx + c_q2 * y15_rg_link2_ny;
+        // y16_: regressor column 16
         let y16_rg_link2_nx = q2_dd + rg_link2_wx * rg_link2_wy;
         let y16_rg_link2_ny = q2_d * q2_d - rg_link2_wx * rg_link2_wx;
         let y16_rg_link2_nz = rg_link2_dwx - q2_d * rg_link2_wy;
         let y16_rg_link1_ny = s_q2 * y16_rg_link2_nx + c_q2 * y16_rg_link2_ny;
+        // y17_: regressor column 17
         let y17_rg_link2_nx = -q2_d * rg_link2_wy;
         let y17_rg_link2_nz = rg_link2_wx * rg_link2_wy;
         let y17_rg_link1_ny = s_q2 * y17_rg_link2_nx + c_q2 * rg_link2_dwy;
+        // y18_: regressor column 18
         let y18_rg_link2_nx = rg_link2_wy * rg_link2_wy - q2_d * q2_d;
         let y18_rg_link2_ny = q2_dd - rg_link2_wx * rg_link2_wy;
         let y18_rg_link2_nz = q2_d * rg_link2_wx + rg_link2_dwy;
         let y18_rg_link1_ny = s_q2 * y18_rg_link2_nx + c_q2 * y18_rg_link2_ny;
+        // y19_: regressor column 19
         let y19_rg_link2_nx = q2_d * rg_link2_wy;
         let y19_rg_link2_ny = -q2_d * rg_link2_wx;
         let y19_rg_link1_ny = s_q2 * y19_rg_link2_nx + c_q2 * y19_rg_link2_ny;
+        // y20_: regressor column 20
         let y20_rg_link3_rfy = s_q3 * rg_link3_ax + c_q3 * rg_link3_az;
         let y20_rg_link3_rfz = -rg_link3_ay;
         let y20_rg_link3_mx = -0.15005 * rg_link3_az;
@@ -17280,6 +17376,7 @@ pub mod f32 {
         let y20_rg_link2_nz = -y20_rg_link3_my;
         let y20_rg_link2_my = y20_rg_link2_ny - 0.4318 * y20_rg_link3_rfz;
         let y20_rg_link1_ny = s_q2 * y20_rg_link2_nx + c_q2 * y20_rg_link2_my;
+        // y21_: regressor column 21
         let y21_rg_link3_fx = -rg_link3_wy * rg_link3_wy - s5_t0;
         let y21_rg_link3_fy = rg_link3_dwz + rg_link3_wx * rg_link3_wy;
         let y21_rg_link3_fz = rg_link3_wx * rg_link3_wz - rg_link3_dwy;
@@ -17295,6 +17392,7 @@ pub mod f32 {
         let y21_rg_link2_nz = -y21_rg_link3_my;
         let y21_rg_link2_my = y21_rg_link2_ny - 0.4318 * y21_rg_link3_rfz;
         let y21_rg_link1_ny = s_q2 * y21_rg_link2_nx + c_q2 * y21_rg_link2_my;
+        // y22_: regressor column 22
         let y22_rg_link3_fx = rg_link3_wx * rg_link3_wy - rg_link3_dwz;
         let y22_rg_link3_fy = -s5_t0 - rg_link3_wx * rg_link3_wx;
         let y22_rg_link3_fz = rg_link3_dwx + rg_link3_wy * rg_link3_wz;
@@ -17310,6 +17408,7 @@ pub mod f32 {
         let y22_rg_link2_nz = -y22_rg_link3_my;
         let y22_rg_link2_my = y22_rg_link2_ny - 0.4318 * y22_rg_link3_rfz;
         let y22_rg_link1_ny = s_q2 * y22_rg_link2_nx + c_q2 * y22_rg_link2_my;
+        // y23_: regressor column 23
         let y23_rg_link3_fx = rg_link3_dwy + rg_link3_wx * rg_link3_wz;
         let y23_rg_link3_fy = rg_link3_wy * rg_link3_wz - rg_link3_dwx;
         let y23_rg_link3_fz = -rg_link3_wy * rg_link3_wy - rg_link3_wx * rg_link3_wx;
@@ -17324,12 +17423,14 @@ pub mod f32 {
         let y23_rg_link2_nz = -y23_rg_link3_my;
         let y23_rg_link2_my = y23_rg_link2_ny - 0.4318 * y23_rg_link3_rfz;
         let y23_rg_link1_ny = s_q2 * y23_rg_link2_nx + c_q2 * y23_rg_link2_my;
+        // y24_: regressor column 24
         let y24_rg_link3_ny = rg_link3_wx * rg_link3_wz;
         let y24_rg_link3_nz = -rg_link3_wx * rg_link3_wy;
         let y24_rg_link2_nx = c_q3 * rg_link3_dwx - s_q3 * y24_rg_link3_nz;
         let y24_rg_link2_ny = s_q3 * rg_link3_dwx + c_q3 * y24_rg_link3_nz;
         let y24_rg_link2_nz = -y24_rg_link3_ny;
         let y24_rg_link1_ny = s_q2 * y24_rg_link2_nx + c_q2 * y24_rg_link2_ny;
+        // y25_: regressor column 25
         let y25_rg_link3_nx = rg_link3_dwy - rg_link3_wx * rg_link3_wz;
         let y25_rg_link3_ny = rg_link3_dwx + rg_link3_wy * rg_link3_wz;
         let y25_rg_link3_nz = rg_link3_wx * rg_link3_wx - rg_link3_wy * rg_link3_wy;
@@ -17337,6 +17438,7 @@ pub mod f32 {
         let y25_rg_link2_ny = s_q3 * y25_rg_link3_nx + c_q3 * y25_rg_link3_nz;
         let y25_rg_link2_nz = -y25_rg_link3_ny;
         let y25_rg_link1_ny = s_q2 * y25_rg_link2_nx + c_q2 * y25_rg_link2_ny;
+        // y26_: regressor column 26
         let y26_rg_link3_nx = rg_link3_dwz + rg_link3_wx * rg_link3_wy;
         let y26_rg_link3_ny = s5_t0 - rg_link3_wx * rg_link3_wx;
         let y26_rg_link3_nz = rg_link3_dwx - rg_link3_wy * rg_link3_wz;
@@ -17344,12 +17446,14 @@ pub mod f32 {
         let y26_rg_link2_ny = s_q3 * y26_rg_link3_nx + c_q3 * y26_rg_link3_nz;
         let y26_rg_link2_nz = -y26_rg_link3_ny;
         let y26_rg_link1_ny = s_q2 * y26_rg_link2_nx + c_q2 * y26_rg_link2_ny;
+        // y27_: regressor column 27
         let y27_rg_link3_nx = -rg_link3_wy * rg_link3_wz;
         let y27_rg_link3_nz = rg_link3_wx * rg_link3_wy;
         let y27_rg_link2_nx = c_q3 * y27_rg_link3_nx - s_q3 * y27_rg_link3_nz;
         let y27_rg_link2_ny = s_q3 * y27_rg_link3_nx + c_q3 * y27_rg_link3_nz;
         let y27_rg_link2_nz = -rg_link3_dwy;
         let y27_rg_link1_ny = s_q2 * y27_rg_link2_nx + c_q2 * y27_rg_link2_ny;
+        // y28_: regressor column 28
         let y28_rg_link3_nx = rg_link3_wy * rg_link3_wy - s5_t0;
         let y28_rg_link3_ny = rg_link3_dwz - rg_link3_wx * rg_link3_wy;
         let y28_rg_link3_nz = rg_link3_dwy + rg_link3_wx * rg_link3_wz;
@@ -17357,12 +17461,14 @@ pub mod f32 {
         let y28_rg_link2_ny = s_q3 * y28_rg_link3_nx + c_q3 * y28_rg_link3_nz;
         let y28_rg_link2_nz = -y28_rg_link3_ny;
         let y28_rg_link1_ny = s_q2 * y28_rg_link2_nx + c_q2 * y28_rg_link2_ny;
+        // y29_: regressor column 29
         let y29_rg_link3_nx = rg_link3_wy * rg_link3_wz;
         let y29_rg_link3_ny = -rg_link3_wx * rg_link3_wz;
         let y29_rg_link2_nx = c_q3 * y29_rg_link3_nx - s_q3 * rg_link3_dwz;
         let y29_rg_link2_ny = s_q3 * y29_rg_link3_nx + c_q3 * rg_link3_dwz;
         let y29_rg_link2_nz = -y29_rg_link3_ny;
         let y29_rg_link1_ny = s_q2 * y29_rg_link2_nx + c_q2 * y29_rg_link2_ny;
+        // y30_: regressor column 30
         let y30_rg_link4_rfx = c_q4 * rg_link4_ax + s_q4 * rg_link4_az;
         let y30_rg_link4_rfy = s_q4 * rg_link4_ax - c_q4 * rg_link4_az;
         let y30_rg_link3_nx = -0.4318 * y30_rg_link4_rfy;
@@ -17377,6 +17483,7 @@ pub mod f32 {
         let y30_rg_link2_nz = -y30_rg_link3_my;
         let y30_rg_link2_my = y30_rg_link2_ny - 0.4318 * y30_rg_link3_rfz;
         let y30_rg_link1_ny = s_q2 * y30_rg_link2_nx + c_q2 * y30_rg_link2_my;
+        // y31_: regressor column 31
         let y31_rg_link4_fx = -rg_link4_wy * rg_link4_wy - rg_link4_wz * rg_link4_wz;
         let y31_rg_link4_fy = rg_link4_dwz + rg_link4_wx * rg_link4_wy;
         let y31_rg_link4_fz = rg_link4_wx * rg_link4_wz - rg_link4_dwy;
@@ -17396,6 +17503,7 @@ pub mod f32 {
         let y31_rg_link2_nz = -y31_rg_link3_my;
         let y31_rg_link2_my = y31_rg_link2_ny - 0.4318 * y31_rg_link3_rfz;
         let y31_rg_link1_ny = s_q2 * y31_rg_link2_nx + c_q2 * y31_rg_link2_my;
+        // y32_: regressor column 32
         let y32_rg_link4_fx = rg_link4_wx * rg_link4_wy - rg_link4_dwz;
         let y32_rg_link4_fy = -rg_link4_wz * rg_link4_wz - rg_link4_wx * rg_link4_wx;
         let y32_rg_link4_fz = rg_link4_dwx + rg_link4_wy * rg_link4_wz;
@@ -17416,6 +17524,7 @@ pub mod f32 {
         let y32_rg_link2_nz = -y32_rg_link3_my;
         let y32_rg_link2_my = y32_rg_link2_ny - 0.4318 * y32_rg_link3_rfz;
         let y32_rg_link1_ny = s_q2 * y32_rg_link2_nx + c_q2 * y32_rg_link2_my;
+        // y33_: regressor column 33
         let y33_rg_link4_fx = rg_link4_dwy + rg_link4_wx * rg_link4_wz;
         let y33_rg_link4_fy = rg_link4_wy * rg_link4_wz - rg_link4_dwx;
         let y33_rg_link4_fz = -rg_link4_wy * rg_link4_wy - rg_link4_wx * rg_link4_wx;
@@ -17435,6 +17544,7 @@ pub mod f32 {
         let y33_rg_link2_nz = -y33_rg_link3_my;
         let y33_rg_link2_my = y33_rg_link2_ny - 0.4318 * y33_rg_link3_rfz;
         let y33_rg_link1_ny = s_q2 * y33_rg_link2_nx + c_q2 * y33_rg_link2_my;
+        // y34_: regressor column 34
         let y34_rg_link4_ny = rg_link4_wx * rg_link4_wz;
         let y34_rg_link4_nz = -rg_link4_wx * rg_link4_wy;
         let y34_rg_link3_nx = c_q4 * rg_link4_dwx + s_q4 * y34_rg_link4_nz;
@@ -17443,6 +17553,7 @@ pub mod f32 {
         let y34_rg_link2_ny = s_q3 * y34_rg_link3_nx + c_q3 * y34_rg_link4_ny;
         let y34_rg_link2_nz = -y34_rg_link3_ny;
         let y34_rg_link1_ny = s_q2 * y34_rg_link2_nx + c_q2 * y34_rg_link2_ny;
+        // y35_: regressor column 35
         let y35_rg_link4_nx = rg_link4_dwy - rg_link4_wx * rg_link4_wz;
         let y35_rg_link4_ny = rg_link4_dwx + rg_link4_wy * rg_link4_wz;
         let y35_rg_link4_nz = rg_link4_wx * rg_link4_wx - rg_link4_wy * rg_link4_wy;
@@ -17452,6 +17563,7 @@ pub mod f32 {
         let y35_rg_link2_ny = s_q3 * y35_rg_link3_nx + c_q3 * y35_rg_link4_ny;
         let y35_rg_link2_nz = -y35_rg_link3_ny;
         let y35_rg_link1_ny = s_q2 * y35_rg_link2_nx + c_q2 * y35_rg_link2_ny;
+        // y36_: regressor column 36
         let y36_rg_link4_nx = rg_link4_dwz + rg_link4_wx * rg_link4_wy;
         let y36_rg_link4_ny = rg_link4_wz * rg_link4_wz - rg_link4_wx * rg_link4_wx;
         let y36_rg_link4_nz = rg_link4_dwx - rg_link4_wy * rg_link4_wz;
@@ -17461,6 +17573,7 @@ pub mod f32 {
         let y36_rg_link2_ny = s_q3 * y36_rg_link3_nx + c_q3 * y36_rg_link4_ny;
         let y36_rg_link2_nz = -y36_rg_link3_ny;
         let y36_rg_link1_ny = s_q2 * y36_rg_link2_nx + c_q2 * y36_rg_link2_ny;
+        // y37_: regressor column 37
         let y37_rg_link4_nx = -rg_link4_wy * rg_link4_wz;
         let y37_rg_link4_nz = rg_link4_wx * rg_link4_wy;
         let y37_rg_link3_nx = c_q4 * y37_rg_link4_nx + s_q4 * y37_rg_link4_nz;
@@ -17469,6 +17582,7 @@ pub mod f32 {
         let y37_rg_link2_ny = s_q3 * y37_rg_link3_nx + c_q3 * rg_link4_dwy;
         let y37_rg_link2_nz = -y37_rg_link3_ny;
         let y37_rg_link1_ny = s_q2 * y37_rg_link2_nx + c_q2 * y37_rg_link2_ny;
+        // y38_: regressor column 38
         let y38_rg_link4_nx = rg_link4_wy * rg_link4_wy - rg_link4_wz * rg_link4_wz;
         let y38_rg_link4_ny = rg_link4_dwz - rg_link4_wx * rg_link4_wy;
         let y38_rg_link4_nz = rg_link4_dwy + rg_link4_wx * rg_link4_wz;
@@ -17478,6 +17592,7 @@ pub mod f32 {
         let y38_rg_link2_ny = s_q3 * y38_rg_link3_nx + c_q3 * y38_rg_link4_ny;
         let y38_rg_link2_nz = -y38_rg_link3_ny;
         let y38_rg_link1_ny = s_q2 * y38_rg_link2_nx + c_q2 * y38_rg_link2_ny;
+        // y39_: regressor column 39
         let y39_rg_link4_nx = rg_link4_wy * rg_link4_wz;
         let y39_rg_link4_ny = -rg_link4_wx * rg_link4_wz;
         let y39_rg_link3_nx = c_q4 * y39_rg_link4_nx + s_q4 * rg_link4_dwz;
@@ -17486,6 +17601,7 @@ pub mod f32 {
         let y39_rg_link2_ny = s_q3 * y39_rg_link3_nx + c_q3 * y39_rg_link4_ny;
         let y39_rg_link2_nz = -y39_rg_link3_ny;
         let y39_rg_link1_ny = s_q2 * y39_rg_link2_nx + c_q2 * y39_rg_link2_ny;
+        // y40_: regressor column 40
         let y40_rg_link5_rfx = c_q5 * rg_link5_ax - s_q5 * rg_link5_az;
         let y40_rg_link5_rfy = s_q5 * rg_link5_ax + c_q5 * rg_link5_az;
         let y40_rg_link5_rfz = -rg_link5_ay;
@@ -17503,6 +17619,7 @@ pub mod f32 {
         let y40_rg_link2_nz = -y40_rg_link3_my;
         let y40_rg_link2_my = y40_rg_link2_ny - 0.4318 * y40_rg_link3_rfz;
         let y40_rg_link1_ny = s_q2 * y40_rg_link2_nx + c_q2 * y40_rg_link2_my;
+        // y41_: regressor column 41
         let y41_rg_link5_fx = -rg_link5_wy * rg_link5_wy - rg_link5_wz * rg_link5_wz;
         let y41_rg_link5_fy = rg_link5_dwz + rg_link5_wx * rg_link5_wy;
         let y41_rg_link5_fz = rg_link5_wx * rg_link5_wz - rg_link5_dwy;
@@ -17530,6 +17647,7 @@ pub mod f32 {
         let y41_rg_link2_nz = -y41_rg_link3_my;
         let y41_rg_link2_my = y41_rg_link2_ny - 0.4318 * y41_rg_link3_rfz;
         let y41_rg_link1_ny = s_q2 * y41_rg_link2_nx + c_q2 * y41_rg_link2_my;
+        // y42_: regressor column 42
         let y42_rg_link5_fx = rg_link5_wx * rg_link5_wy - rg_link5_dwz;
         let y42_rg_link5_fy = -rg_link5_wz * rg_link5_wz - rg_link5_wx * rg_link5_wx;
         let y42_rg_link5_fz = rg_link5_dwx + rg_link5_wy * rg_link5_wz;
@@ -17554,6 +17672,7 @@ pub mod f32 {
         let y42_rg_link2_nz = -y42_rg_link3_my;
         let y42_rg_link2_my = y42_rg_link2_ny - 0.4318 * y42_rg_link3_rfz;
         let y42_rg_link1_ny = s_q2 * y42_rg_link2_nx + c_q2 * y42_rg_link2_my;
+        // y43_: regressor column 43
         let y43_rg_link5_fx = rg_link5_dwy + rg_link5_wx * rg_link5_wz;
         let y43_rg_link5_fy = rg_link5_wy * rg_link5_wz - rg_link5_dwx;
         let y43_rg_link5_fz = -rg_link5_wy * rg_link5_wy - rg_link5_wx * rg_link5_wx;
@@ -17581,6 +17700,7 @@ pub mod f32 {
         let y43_rg_link2_nz = -y43_rg_link3_my;
         let y43_rg_link2_my = y43_rg_link2_ny - 0.4318 * y43_rg_link3_rfz;
         let y43_rg_link1_ny = s_q2 * y43_rg_link2_nx + c_q2 * y43_rg_link2_my;
+        // y44_: regressor column 44
         let y44_rg_link5_ny = rg_link5_wx * rg_link5_wz;
         let y44_rg_link5_nz = -rg_link5_wx * rg_link5_wy;
         let y44_rg_link4_nx = c_q5 * rg_link5_dwx - s_q5 * y44_rg_link5_nz;
@@ -17592,6 +17712,7 @@ pub mod f32 {
         let y44_rg_link2_ny = s_q3 * y44_rg_link3_nx + c_q3 * y44_rg_link4_ny;
         let y44_rg_link2_nz = -y44_rg_link3_ny;
         let y44_rg_link1_ny = s_q2 * y44_rg_link2_nx + c_q2 * y44_rg_link2_ny;
+        // y45_: regressor column 45
         let y45_rg_link5_nx = rg_link5_dwy - rg_link5_wx * rg_link5_wz;
         let y45_rg_link5_ny = rg_link5_dwx + rg_link5_wy * rg_link5_wz;
         let y45_rg_link5_nz = rg_link5_wx * rg_link5_wx - rg_link5_wy * rg_link5_wy;
@@ -17604,6 +17725,7 @@ pub mod f32 {
         let y45_rg_link2_ny = s_q3 * y45_rg_link3_nx + c_q3 * y45_rg_link4_ny;
         let y45_rg_link2_nz = -y45_rg_link3_ny;
         let y45_rg_link1_ny = s_q2 * y45_rg_link2_nx + c_q2 * y45_rg_link2_ny;
+        // y46_: regressor column 46
         let y46_rg_link5_nx = rg_link5_dwz + rg_link5_wx * rg_link5_wy;
         let y46_rg_link5_ny = rg_link5_wz * rg_link5_wz - rg_link5_wx * rg_link5_wx;
         let y46_rg_link5_nz = rg_link5_dwx - rg_link5_wy * rg_link5_wz;
@@ -17616,6 +17738,7 @@ pub mod f32 {
         let y46_rg_link2_ny = s_q3 * y46_rg_link3_nx + c_q3 * y46_rg_link4_ny;
         let y46_rg_link2_nz = -y46_rg_link3_ny;
         let y46_rg_link1_ny = s_q2 * y46_rg_link2_nx + c_q2 * y46_rg_link2_ny;
+        // y47_: regressor column 47
         let y47_rg_link5_nx = -rg_link5_wy * rg_link5_wz;
         let y47_rg_link5_nz = rg_link5_wx * rg_link5_wy;
         let y47_rg_link4_nx = c_q5 * y47_rg_link5_nx - s_q5 * y47_rg_link5_nz;
@@ -17627,6 +17750,7 @@ pub mod f32 {
         let y47_rg_link2_ny = s_q3 * y47_rg_link3_nx + c_q3 * y47_rg_link4_ny;
         let y47_rg_link2_nz = -y47_rg_link3_ny;
         let y47_rg_link1_ny = s_q2 * y47_rg_link2_nx + c_q2 * y47_rg_link2_ny;
+        // y48_: regressor column 48
         let y48_rg_link5_nx = rg_link5_wy * rg_link5_wy - rg_link5_wz * rg_link5_wz;
         let y48_rg_link5_ny = rg_link5_dwz - rg_link5_wx * rg_link5_wy;
         let y48_rg_link5_nz = rg_link5_dwy + rg_link5_wx * rg_link5_wz;
@@ -17639,6 +17763,7 @@ pub mod f32 {
         let y48_rg_link2_ny = s_q3 * y48_rg_link3_nx + c_q3 * y48_rg_link4_ny;
         let y48_rg_link2_nz = -y48_rg_link3_ny;
         let y48_rg_link1_ny = s_q2 * y48_rg_link2_nx + c_q2 * y48_rg_link2_ny;
+        // y49_: regressor column 49
         let y49_rg_link5_nx = rg_link5_wy * rg_link5_wz;
         let y49_rg_link5_ny = -rg_link5_wx * rg_link5_wz;
         let y49_rg_link4_nx = c_q5 * y49_rg_link5_nx - s_q5 * rg_link5_dwz;
@@ -17650,6 +17775,7 @@ pub mod f32 {
         let y49_rg_link2_ny = s_q3 * y49_rg_link3_nx + c_q3 * y49_rg_link4_ny;
         let y49_rg_link2_nz = -y49_rg_link3_ny;
         let y49_rg_link1_ny = s_q2 * y49_rg_link2_nx + c_q2 * y49_rg_link2_ny;
+        // y50_: regressor column 50
         let y50_rg_link6_rfx = c_q6 * rg_link6_ax - s_q6 * rg_link6_ay;
         let y50_rg_link6_rfy = s_q6 * rg_link6_ax + c_q6 * rg_link6_ay;
         let y50_rg_link5_rfx = c_q5 * y50_rg_link6_rfx - s_q5 * rg_link5_az;
@@ -17669,6 +17795,7 @@ pub mod f32 {
         let y50_rg_link2_nz = -y50_rg_link3_my;
         let y50_rg_link2_my = y50_rg_link2_ny - 0.4318 * y50_rg_link3_rfz;
         let y50_rg_link1_ny = s_q2 * y50_rg_link2_nx + c_q2 * y50_rg_link2_my;
+        // y51_: regressor column 51
         let y51_rg_link6_fx = -rg_link6_wy * rg_link6_wy - rg_link6_wz * rg_link6_wz;
         let y51_rg_link6_fy = rg_link6_dwz + rg_link6_wx * rg_link6_wy;
         let y51_rg_link6_fz = rg_link6_wx * rg_link6_wz - rg_link6_dwy;
@@ -17700,6 +17827,7 @@ pub mod f32 {
         let y51_rg_link2_nz = -y51_rg_link3_my;
         let y51_rg_link2_my = y51_rg_link2_ny - 0.4318 * y51_rg_link3_rfz;
         let y51_rg_link1_ny = s_q2 * y51_rg_link2_nx + c_q2 * y51_rg_link2_my;
+        // y52_: regressor column 52
         let y52_rg_link6_fx = rg_link6_wx * rg_link6_wy - rg_link6_dwz;
         let y52_rg_link6_fy = -rg_link6_wz * rg_link6_wz - rg_link6_wx * rg_link6_wx;
         let y52_rg_link6_fz = rg_link6_dwx + rg_link6_wy * rg_link6_wz;
@@ -17731,6 +17859,7 @@ pub mod f32 {
         let y52_rg_link2_nz = -y52_rg_link3_my;
         let y52_rg_link2_my = y52_rg_link2_ny - 0.4318 * y52_rg_link3_rfz;
         let y52_rg_link1_ny = s_q2 * y52_rg_link2_nx + c_q2 * y52_rg_link2_my;
+        // y53_: regressor column 53
         let y53_rg_link6_fx = rg_link6_dwy + rg_link6_wx * rg_link6_wz;
         let y53_rg_link6_fy = rg_link6_wy * rg_link6_wz - rg_link6_dwx;
         let y53_rg_link6_fz = -rg_link6_wy * rg_link6_wy - rg_link6_wx * rg_link6_wx;
@@ -17762,6 +17891,7 @@ pub mod f32 {
         let y53_rg_link2_nz = -y53_rg_link3_my;
         let y53_rg_link2_my = y53_rg_link2_ny - 0.4318 * y53_rg_link3_rfz;
         let y53_rg_link1_ny = s_q2 * y53_rg_link2_nx + c_q2 * y53_rg_link2_my;
+        // y54_: regressor column 54
         let y54_rg_link6_ny = rg_link6_wx * rg_link6_wz;
         let y54_rg_link6_nz = -rg_link6_wx * rg_link6_wy;
         let y54_rg_link5_nx = c_q6 * rg_link6_dwx - s_q6 * y54_rg_link6_ny;
@@ -17775,6 +17905,7 @@ pub mod f32 {
         let y54_rg_link2_ny = s_q3 * y54_rg_link3_nx + c_q3 * y54_rg_link4_ny;
         let y54_rg_link2_nz = -y54_rg_link3_ny;
         let y54_rg_link1_ny = s_q2 * y54_rg_link2_nx + c_q2 * y54_rg_link2_ny;
+        // y55_: regressor column 55
         let y55_rg_link6_nx = rg_link6_dwy - rg_link6_wx * rg_link6_wz;
         let y55_rg_link6_ny = rg_link6_dwx + rg_link6_wy * rg_link6_wz;
         let y55_rg_link6_nz = rg_link6_wx * rg_link6_wx - rg_link6_wy * rg_link6_wy;
@@ -17789,6 +17920,7 @@ pub mod f32 {
         let y55_rg_link2_ny = s_q3 * y55_rg_link3_nx + c_q3 * y55_rg_link4_ny;
         let y55_rg_link2_nz = -y55_rg_link3_ny;
         let y55_rg_link1_ny = s_q2 * y55_rg_link2_nx + c_q2 * y55_rg_link2_ny;
+        // y56_: regressor column 56
         let y56_rg_link6_nx = rg_link6_dwz + rg_link6_wx * rg_link6_wy;
         let y56_rg_link6_ny = rg_link6_wz * rg_link6_wz - rg_link6_wx * rg_link6_wx;
         let y56_rg_link6_nz = rg_link6_dwx - rg_link6_wy * rg_link6_wz;
@@ -17803,6 +17935,7 @@ pub mod f32 {
         let y56_rg_link2_ny = s_q3 * y56_rg_link3_nx + c_q3 * y56_rg_link4_ny;
         let y56_rg_link2_nz = -y56_rg_link3_ny;
         let y56_rg_link1_ny = s_q2 * y56_rg_link2_nx + c_q2 * y56_rg_link2_ny;
+        // y57_: regressor column 57
         let y57_rg_link6_nx = -rg_link6_wy * rg_link6_wz;
         let y57_rg_link6_nz = rg_link6_wx * rg_link6_wy;
         let y57_rg_link5_nx = c_q6 * y57_rg_link6_nx - s_q6 * rg_link6_dwy;
@@ -17816,6 +17949,7 @@ pub mod f32 {
         let y57_rg_link2_ny = s_q3 * y57_rg_link3_nx + c_q3 * y57_rg_link4_ny;
         let y57_rg_link2_nz = -y57_rg_link3_ny;
         let y57_rg_link1_ny = s_q2 * y57_rg_link2_nx + c_q2 * y57_rg_link2_ny;
+        // y58_: regressor column 58
         let y58_rg_link6_nx = rg_link6_wy * rg_link6_wy - rg_link6_wz * rg_link6_wz;
         let y58_rg_link6_ny = rg_link6_dwz - rg_link6_wx * rg_link6_wy;
         let y58_rg_link6_nz = rg_link6_dwy + rg_link6_wx * rg_link6_wz;
@@ -17830,6 +17964,7 @@ pub mod f32 {
         let y58_rg_link2_ny = s_q3 * y58_rg_link3_nx + c_q3 * y58_rg_link4_ny;
         let y58_rg_link2_nz = -y58_rg_link3_ny;
         let y58_rg_link1_ny = s_q2 * y58_rg_link2_nx + c_q2 * y58_rg_link2_ny;
+        // y59_: regressor column 59
         let y59_rg_link6_nx = rg_link6_wy * rg_link6_wz;
         let y59_rg_link6_ny = -rg_link6_wx * rg_link6_wz;
         let y59_rg_link5_nx = c_q6 * y59_rg_link6_nx - s_q6 * y59_rg_link6_ny;
@@ -18398,7 +18533,7 @@ pub mod f32 {
         let [_, q2, q3, q4, q5, q6] = *q;
         let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
         let [q1_dd, q2_dd, q3_dd, q4_dd, q5_dd, q6_dd] = *qdd;
-        // intermediates
+        // rg_: regressor pass
         let (s_q2, c_q2) = libm::sincosf(q2);
         let rg_link2_wx = s_q2 * q1_d;
         let rg_link2_wy = c_q2 * q1_d;
@@ -18467,34 +18602,42 @@ pub mod f32 {
         let rg_link6_dwz = q6_dd + rg_link5_dwz;
         let rg_link6_ax = c_q6 * rg_link5_ax + s_q6 * rg_link5_ay;
         let rg_link6_ay = c_q6 * rg_link5_ay - s_q6 * rg_link5_ax;
+        // y11_: regressor column 11
         let y11_rg_link2_fy = q2_dd + rg_link2_wx * rg_link2_wy;
         let y11_rg_link2_fz = q2_d * rg_link2_wx - rg_link2_dwy;
         let y11_rg_link2_ny = -rg_link2_az;
         let y11_rg_link2_my = y11_rg_link2_ny - 0.4318 * y11_rg_link2_fz;
         let y11_rg_link1_ny = c_q2 * y11_rg_link2_my;
+        // y12_: regressor column 12
         let y12_rg_link2_fy = -q2_d * q2_d - rg_link2_wx * rg_link2_wx;
         let y12_rg_link2_fz = q2_d * rg_link2_wy + rg_link2_dwx;
         let y12_rg_link2_nz = -rg_link2_ax;
         let y12_rg_link2_my = -0.4318 * y12_rg_link2_fz;
         let y12_rg_link1_ny = s_q2 * rg_link2_az + c_q2 * y12_rg_link2_my;
+        // y15_: regressor column 15
         let y15_rg_link2_nx = rg_link2_dwy - q2_d * rg_link2_wx;
         let y15_rg_link2_ny = q2_d * rg_link2_wy + rg_link2_dwx;
         let y15_rg_link2_nz = rg_link2_wx * rg_link2_wx - rg_link2_wy * rg_link2_wy;
         let y15_rg_link1_ny = s_q2 * y15_rg_link2_nx + c_q2 * y15_rg_link2_ny;
+        // y16_: regressor column 16
         let y16_rg_link2_nx = q2_dd + rg_link2_wx * rg_link2_wy;
         let y16_rg_link2_ny = q2_d * q2_d - rg_link2_wx * rg_link2_wx;
         let y16_rg_link2_nz = rg_link2_dwx - q2_d * rg_link2_wy;
         let y16_rg_link1_ny = s_q2 * y16_rg_link2_nx + c_q2 * y16_rg_link2_ny;
+        // y17_: regressor column 17
         let y17_rg_link2_nx = -q2_d * rg_link2_wy;
         let y17_rg_link2_nz = rg_link2_wx * rg_link2_wy;
         let y17_rg_link1_ny = s_q2 * y17_rg_link2_nx + c_q2 * rg_link2_dwy;
+        // y18_: regressor column 18
         let y18_rg_link2_nx = rg_link2_wy * rg_link2_wy - q2_d * q2_d;
         let y18_rg_link2_ny = q2_dd - rg_link2_wx * rg_link2_wy;
         let y18_rg_link2_nz = q2_d * rg_link2_wx + rg_link2_dwy;
         let y18_rg_link1_ny = s_q2 * y18_rg_link2_nx + c_q2 * y18_rg_link2_ny;
+        // y19_: regressor column 19
         let y19_rg_link2_nx = q2_d * rg_link2_wy;
         let y19_rg_link2_ny = -q2_d * rg_link2_wx;
         let y19_rg_link1_ny = s_q2 * y19_rg_link2_nx + c_q2 * y19_rg_link2_ny;
+        // y21_: regressor column 21
         let y21_rg_link3_fx = -rg_link3_wy * rg_link3_wy - s5_t0;
         let y21_rg_link3_fy = rg_link3_dwz + rg_link3_wx * rg_link3_wy;
         let y21_rg_link3_fz = rg_link3_wx * rg_link3_wz - rg_link3_dwy;
@@ -18510,6 +18653,7 @@ pub mod f32 {
         let y21_rg_link2_nz = -y21_rg_link3_my;
         let y21_rg_link2_my = y21_rg_link2_ny - 0.4318 * y21_rg_link3_rfz;
         let y21_rg_link1_ny = s_q2 * y21_rg_link2_nx + c_q2 * y21_rg_link2_my;
+        // y25_: regressor column 25
         let y25_rg_link3_nx = rg_link3_dwy - rg_link3_wx * rg_link3_wz;
         let y25_rg_link3_ny = rg_link3_dwx + rg_link3_wy * rg_link3_wz;
         let y25_rg_link3_nz = rg_link3_wx * rg_link3_wx - rg_link3_wy * rg_link3_wy;
@@ -18517,6 +18661,7 @@ pub mod f32 {
         let y25_rg_link2_ny = s_q3 * y25_rg_link3_nx + c_q3 * y25_rg_link3_nz;
         let y25_rg_link2_nz = -y25_rg_link3_ny;
         let y25_rg_link1_ny = s_q2 * y25_rg_link2_nx + c_q2 * y25_rg_link2_ny;
+        // y26_: regressor column 26
         let y26_rg_link3_nx = rg_link3_dwz + rg_link3_wx * rg_link3_wy;
         let y26_rg_link3_ny = s5_t0 - rg_link3_wx * rg_link3_wx;
         let y26_rg_link3_nz = rg_link3_dwx - rg_link3_wy * rg_link3_wz;
@@ -18524,12 +18669,14 @@ pub mod f32 {
         let y26_rg_link2_ny = s_q3 * y26_rg_link3_nx + c_q3 * y26_rg_link3_nz;
         let y26_rg_link2_nz = -y26_rg_link3_ny;
         let y26_rg_link1_ny = s_q2 * y26_rg_link2_nx + c_q2 * y26_rg_link2_ny;
+        // y27_: regressor column 27
         let y27_rg_link3_nx = -rg_link3_wy * rg_link3_wz;
         let y27_rg_link3_nz = rg_link3_wx * rg_link3_wy;
         let y27_rg_link2_nx = c_q3 * y27_rg_link3_nx - s_q3 * y27_rg_link3_nz;
         let y27_rg_link2_ny = s_q3 * y27_rg_link3_nx + c_q3 * y27_rg_link3_nz;
         let y27_rg_link2_nz = -rg_link3_dwy;
         let y27_rg_link1_ny = s_q2 * y27_rg_link2_nx + c_q2 * y27_rg_link2_ny;
+        // y28_: regressor column 28
         let y28_rg_link3_nx = rg_link3_wy * rg_link3_wy - s5_t0;
         let y28_rg_link3_ny = rg_link3_dwz - rg_link3_wx * rg_link3_wy;
         let y28_rg_link3_nz = rg_link3_dwy + rg_link3_wx * rg_link3_wz;
@@ -18537,6 +18684,7 @@ pub mod f32 {
         let y28_rg_link2_ny = s_q3 * y28_rg_link3_nx + c_q3 * y28_rg_link3_nz;
         let y28_rg_link2_nz = -y28_rg_link3_ny;
         let y28_rg_link1_ny = s_q2 * y28_rg_link2_nx + c_q2 * y28_rg_link2_ny;
+        // y31_: regressor column 31
         let y31_rg_link4_fx = -rg_link4_wy * rg_link4_wy - rg_link4_wz * rg_link4_wz;
         let y31_rg_link4_fy = rg_link4_dwz + rg_link4_wx * rg_link4_wy;
         let y31_rg_link4_fz = rg_link4_wx * rg_link4_wz - rg_link4_dwy;
@@ -18556,6 +18704,7 @@ pub mod f32 {
         let y31_rg_link2_nz = -y31_rg_link3_my;
         let y31_rg_link2_my = y31_rg_link2_ny - 0.4318 * y31_rg_link3_rfz;
         let y31_rg_link1_ny = s_q2 * y31_rg_link2_nx + c_q2 * y31_rg_link2_my;
+        // y32_: regressor column 32
         let y32_rg_link4_fx = rg_link4_wx * rg_link4_wy - rg_link4_dwz;
         let y32_rg_link4_fy = -rg_link4_wz * rg_link4_wz - rg_link4_wx * rg_link4_wx;
         let y32_rg_link4_fz = rg_link4_dwx + rg_link4_wy * rg_link4_wz;
@@ -18576,6 +18725,7 @@ pub mod f32 {
         let y32_rg_link2_nz = -y32_rg_link3_my;
         let y32_rg_link2_my = y32_rg_link2_ny - 0.4318 * y32_rg_link3_rfz;
         let y32_rg_link1_ny = s_q2 * y32_rg_link2_nx + c_q2 * y32_rg_link2_my;
+        // y35_: regressor column 35
         let y35_rg_link4_nx = rg_link4_dwy - rg_link4_wx * rg_link4_wz;
         let y35_rg_link4_ny = rg_link4_dwx + rg_link4_wy * rg_link4_wz;
         let y35_rg_link4_nz = rg_link4_wx * rg_link4_wx - rg_link4_wy * rg_link4_wy;
@@ -18585,6 +18735,7 @@ pub mod f32 {
         let y35_rg_link2_ny = s_q3 * y35_rg_link3_nx + c_q3 * y35_rg_link4_ny;
         let y35_rg_link2_nz = -y35_rg_link3_ny;
         let y35_rg_link1_ny = s_q2 * y35_rg_link2_nx + c_q2 * y35_rg_link2_ny;
+        // y36_: regressor column 36
         let y36_rg_link4_nx = rg_link4_dwz + rg_link4_wx * rg_link4_wy;
         let y36_rg_link4_ny = rg_link4_wz * rg_link4_wz - rg_link4_wx * rg_link4_wx;
         let y36_rg_link4_nz = rg_link4_dwx - rg_link4_wy * rg_link4_wz;
@@ -18594,6 +18745,7 @@ pub mod f32 {
         let y36_rg_link2_ny = s_q3 * y36_rg_link3_nx + c_q3 * y36_rg_link4_ny;
         let y36_rg_link2_nz = -y36_rg_link3_ny;
         let y36_rg_link1_ny = s_q2 * y36_rg_link2_nx + c_q2 * y36_rg_link2_ny;
+        // y37_: regressor column 37
         let y37_rg_link4_nx = -rg_link4_wy * rg_link4_wz;
         let y37_rg_link4_nz = rg_link4_wx * rg_link4_wy;
         let y37_rg_link3_nx = c_q4 * y37_rg_link4_nx + s_q4 * y37_rg_link4_nz;
@@ -18602,6 +18754,7 @@ pub mod f32 {
         let y37_rg_link2_ny = s_q3 * y37_rg_link3_nx + c_q3 * rg_link4_dwy;
         let y37_rg_link2_nz = -y37_rg_link3_ny;
         let y37_rg_link1_ny = s_q2 * y37_rg_link2_nx + c_q2 * y37_rg_link2_ny;
+        // y38_: regressor column 38
         let y38_rg_link4_nx = rg_link4_wy * rg_link4_wy - rg_link4_wz * rg_link4_wz;
         let y38_rg_link4_ny = rg_link4_dwz - rg_link4_wx * rg_link4_wy;
         let y38_rg_link4_nz = rg_link4_dwy + rg_link4_wx * rg_link4_wz;
@@ -18611,6 +18764,7 @@ pub mod f32 {
         let y38_rg_link2_ny = s_q3 * y38_rg_link3_nx + c_q3 * y38_rg_link4_ny;
         let y38_rg_link2_nz = -y38_rg_link3_ny;
         let y38_rg_link1_ny = s_q2 * y38_rg_link2_nx + c_q2 * y38_rg_link2_ny;
+        // y39_: regressor column 39
         let y39_rg_link4_nx = rg_link4_wy * rg_link4_wz;
         let y39_rg_link4_ny = -rg_link4_wx * rg_link4_wz;
         let y39_rg_link3_nx = c_q4 * y39_rg_link4_nx + s_q4 * rg_link4_dwz;
@@ -18619,6 +18773,7 @@ pub mod f32 {
         let y39_rg_link2_ny = s_q3 * y39_rg_link3_nx + c_q3 * y39_rg_link4_ny;
         let y39_rg_link2_nz = -y39_rg_link3_ny;
         let y39_rg_link1_ny = s_q2 * y39_rg_link2_nx + c_q2 * y39_rg_link2_ny;
+        // y41_: regressor column 41
         let y41_rg_link5_fx = -rg_link5_wy * rg_link5_wy - rg_link5_wz * rg_link5_wz;
         let y41_rg_link5_fy = rg_link5_dwz + rg_link5_wx * rg_link5_wy;
         let y41_rg_link5_fz = rg_link5_wx * rg_link5_wz - rg_link5_dwy;
@@ -18646,6 +18801,7 @@ pub mod f32 {
         let y41_rg_link2_nz = -y41_rg_link3_my;
         let y41_rg_link2_my = y41_rg_link2_ny - 0.4318 * y41_rg_link3_rfz;
         let y41_rg_link1_ny = s_q2 * y41_rg_link2_nx + c_q2 * y41_rg_link2_my;
+        // y42_: regressor column 42
         let y42_rg_link5_fx = rg_link5_wx * rg_link5_wy - rg_link5_dwz;
         let y42_rg_link5_fy = -rg_link5_wz * rg_link5_wz - rg_link5_wx * rg_link5_wx;
         let y42_rg_link5_fz = rg_link5_dwx + rg_link5_wy * rg_link5_wz;
@@ -18670,6 +18826,7 @@ pub mod f32 {
         let y42_rg_link2_nz = -y42_rg_link3_my;
         let y42_rg_link2_my = y42_rg_link2_ny - 0.4318 * y42_rg_link3_rfz;
         let y42_rg_link1_ny = s_q2 * y42_rg_link2_nx + c_q2 * y42_rg_link2_my;
+        // y43_: regressor column 43
         let y43_rg_link5_fx = rg_link5_dwy + rg_link5_wx * rg_link5_wz;
         let y43_rg_link5_fy = rg_link5_wy * rg_link5_wz - rg_link5_dwx;
         let y43_rg_link5_fz = -rg_link5_wy * rg_link5_wy - rg_link5_wx * rg_link5_wx;
@@ -18697,6 +18854,7 @@ pub mod f32 {
         let y43_rg_link2_nz = -y43_rg_link3_my;
         let y43_rg_link2_my = y43_rg_link2_ny - 0.4318 * y43_rg_link3_rfz;
         let y43_rg_link1_ny = s_q2 * y43_rg_link2_nx + c_q2 * y43_rg_link2_my;
+        // y44_: regressor column 44
         let y44_rg_link5_ny = rg_link5_wx * rg_link5_wz;
         let y44_rg_link5_nz = -rg_link5_wx * rg_link5_wy;
         let y44_rg_link4_nx = c_q5 * rg_link5_dwx - s_q5 * y44_rg_link5_nz;
@@ -18708,6 +18866,7 @@ pub mod f32 {
         let y44_rg_link2_ny = s_q3 * y44_rg_link3_nx + c_q3 * y44_rg_link4_ny;
         let y44_rg_link2_nz = -y44_rg_link3_ny;
         let y44_rg_link1_ny = s_q2 * y44_rg_link2_nx + c_q2 * y44_rg_link2_ny;
+        // y45_: regressor column 45
         let y45_rg_link5_nx = rg_link5_dwy - rg_link5_wx * rg_link5_wz;
         let y45_rg_link5_ny = rg_link5_dwx + rg_link5_wy * rg_link5_wz;
         let y45_rg_link5_nz = rg_link5_wx * rg_link5_wx - rg_link5_wy * rg_link5_wy;
@@ -18720,6 +18879,7 @@ pub mod f32 {
         let y45_rg_link2_ny = s_q3 * y45_rg_link3_nx + c_q3 * y45_rg_link4_ny;
         let y45_rg_link2_nz = -y45_rg_link3_ny;
         let y45_rg_link1_ny = s_q2 * y45_rg_link2_nx + c_q2 * y45_rg_link2_ny;
+        // y46_: regressor column 46
         let y46_rg_link5_nx = rg_link5_dwz + rg_link5_wx * rg_link5_wy;
         let y46_rg_link5_ny = rg_link5_wz * rg_link5_wz - rg_link5_wx * rg_link5_wx;
         let y46_rg_link5_nz = rg_link5_dwx - rg_link5_wy * rg_link5_wz;
@@ -18732,6 +18892,7 @@ pub mod f32 {
         let y46_rg_link2_ny = s_q3 * y46_rg_link3_nx + c_q3 * y46_rg_link4_ny;
         let y46_rg_link2_nz = -y46_rg_link3_ny;
         let y46_rg_link1_ny = s_q2 * y46_rg_link2_nx + c_q2 * y46_rg_link2_ny;
+        // y47_: regressor column 47
         let y47_rg_link5_nx = -rg_link5_wy * rg_link5_wz;
         let y47_rg_link5_nz = rg_link5_wx * rg_link5_wy;
         let y47_rg_link4_nx = c_q5 * y47_rg_link5_nx - s_q5 * y47_rg_link5_nz;
@@ -18743,6 +18904,7 @@ pub mod f32 {
         let y47_rg_link2_ny = s_q3 * y47_rg_link3_nx + c_q3 * y47_rg_link4_ny;
         let y47_rg_link2_nz = -y47_rg_link3_ny;
         let y47_rg_link1_ny = s_q2 * y47_rg_link2_nx + c_q2 * y47_rg_link2_ny;
+        // y48_: regressor column 48
         let y48_rg_link5_nx = rg_link5_wy * rg_link5_wy - rg_link5_wz * rg_link5_wz;
         let y48_rg_link5_ny = rg_link5_dwz - rg_link5_wx * rg_link5_wy;
         let y48_rg_link5_nz = rg_link5_dwy + rg_link5_wx * rg_link5_wz;
@@ -18755,6 +18917,7 @@ pub mod f32 {
         let y48_rg_link2_ny = s_q3 * y48_rg_link3_nx + c_q3 * y48_rg_link4_ny;
         let y48_rg_link2_nz = -y48_rg_link3_ny;
         let y48_rg_link1_ny = s_q2 * y48_rg_link2_nx + c_q2 * y48_rg_link2_ny;
+        // y49_: regressor column 49
         let y49_rg_link5_nx = rg_link5_wy * rg_link5_wz;
         let y49_rg_link5_ny = -rg_link5_wx * rg_link5_wz;
         let y49_rg_link4_nx = c_q5 * y49_rg_link5_nx - s_q5 * rg_link5_dwz;
@@ -18766,6 +18929,7 @@ pub mod f32 {
         let y49_rg_link2_ny = s_q3 * y49_rg_link3_nx + c_q3 * y49_rg_link4_ny;
         let y49_rg_link2_nz = -y49_rg_link3_ny;
         let y49_rg_link1_ny = s_q2 * y49_rg_link2_nx + c_q2 * y49_rg_link2_ny;
+        // y51_: regressor column 51
         let y51_rg_link6_fx = -rg_link6_wy * rg_link6_wy - rg_link6_wz * rg_link6_wz;
         let y51_rg_link6_fy = rg_link6_dwz + rg_link6_wx * rg_link6_wy;
         let y51_rg_link6_fz = rg_link6_wx * rg_link6_wz - rg_link6_dwy;
@@ -18797,6 +18961,7 @@ pub mod f32 {
         let y51_rg_link2_nz = -y51_rg_link3_my;
         let y51_rg_link2_my = y51_rg_link2_ny - 0.4318 * y51_rg_link3_rfz;
         let y51_rg_link1_ny = s_q2 * y51_rg_link2_nx + c_q2 * y51_rg_link2_my;
+        // y52_: regressor column 52
         let y52_rg_link6_fx = rg_link6_wx * rg_link6_wy - rg_link6_dwz;
         let y52_rg_link6_fy = -rg_link6_wz * rg_link6_wz - rg_link6_wx * rg_link6_wx;
         let y52_rg_link6_fz = rg_link6_dwx + rg_link6_wy * rg_link6_wz;
@@ -18828,6 +18993,7 @@ pub mod f32 {
         let y52_rg_link2_nz = -y52_rg_link3_my;
         let y52_rg_link2_my = y52_rg_link2_ny - 0.4318 * y52_rg_link3_rfz;
         let y52_rg_link1_ny = s_q2 * y52_rg_link2_nx + c_q2 * y52_rg_link2_my;
+        // y54_: regressor column 54
         let y54_rg_link6_ny = rg_link6_wx * rg_link6_wz;
         let y54_rg_link6_nz = -rg_link6_wx * rg_link6_wy;
         let y54_rg_link5_nx = c_q6 * rg_link6_dwx - s_q6 * y54_rg_link6_ny;
@@ -18841,6 +19007,7 @@ pub mod f32 {
         let y54_rg_link2_ny = s_q3 * y54_rg_link3_nx + c_q3 * y54_rg_link4_ny;
         let y54_rg_link2_nz = -y54_rg_link3_ny;
         let y54_rg_link1_ny = s_q2 * y54_rg_link2_nx + c_q2 * y54_rg_link2_ny;
+        // y55_: regressor column 55
         let y55_rg_link6_nx = rg_link6_dwy - rg_link6_wx * rg_link6_wz;
         let y55_rg_link6_ny = rg_link6_dwx + rg_link6_wy * rg_link6_wz;
         let y55_rg_link6_nz = rg_link6_wx * rg_link6_wx - rg_link6_wy * rg_link6_wy;
@@ -18855,6 +19022,7 @@ pub mod f32 {
         let y55_rg_link2_ny = s_q3 * y55_rg_link3_nx + c_q3 * y55_rg_link4_ny;
         let y55_rg_link2_nz = -y55_rg_link3_ny;
         let y55_rg_link1_ny = s_q2 * y55_rg_link2_nx + c_q2 * y55_rg_link2_ny;
+        // y56_: regressor column 56
         let y56_rg_link6_nx = rg_link6_dwz + rg_link6_wx * rg_link6_wy;
         let y56_rg_link6_ny = rg_link6_wz * rg_link6_wz - rg_link6_wx * rg_link6_wx;
         let y56_rg_link6_nz = rg_link6_dwx - rg_link6_wy * rg_link6_wz;
@@ -18869,6 +19037,7 @@ pub mod f32 {
         let y56_rg_link2_ny = s_q3 * y56_rg_link3_nx + c_q3 * y56_rg_link4_ny;
         let y56_rg_link2_nz = -y56_rg_link3_ny;
         let y56_rg_link1_ny = s_q2 * y56_rg_link2_nx + c_q2 * y56_rg_link2_ny;
+        // y58_: regressor column 58
         let y58_rg_link6_nx = rg_link6_wy * rg_link6_wy - rg_link6_wz * rg_link6_wz;
         let y58_rg_link6_ny = rg_link6_dwz - rg_link6_wx * rg_link6_wy;
         let y58_rg_link6_nz = rg_link6_dwy + rg_link6_wx * rg_link6_wz;
@@ -18883,6 +19052,7 @@ pub mod f32 {
         let y58_rg_link2_ny = s_q3 * y58_rg_link3_nx + c_q3 * y58_rg_link4_ny;
         let y58_rg_link2_nz = -y58_rg_link3_ny;
         let y58_rg_link1_ny = s_q2 * y58_rg_link2_nx + c_q2 * y58_rg_link2_ny;
+        // y59_: regressor column 59
         let y59_rg_link6_nx = rg_link6_wy * rg_link6_wz;
         let y59_rg_link6_ny = -rg_link6_wx * rg_link6_wz;
         let y59_rg_link5_nx = c_q6 * y59_rg_link6_nx - s_q6 * y59_rg_link6_ny;

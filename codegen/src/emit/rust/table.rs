@@ -39,6 +39,8 @@ const DOC_DDOT: &str = "`ddot<k>_<j>`: the entries of `dD/dt`";
 const DOC_DQ: &str = "`dq<j>_<x>`: derivative along `q[j]` of momentum-pass intermediate `<x>`";
 const DOC_TQ: &str = "`tq<k>_<x>`, `tv<k>_<x>`: derivative of Newton-Euler intermediate `<x>` along `q[k]` \
      and along `qd[k]` (forward mode)";
+const DOC_RG: &str = "`rg_`: Newton-Euler pass of the regressor, the bodies' parameters as symbols; `y<j>_<x>`: \
+     its intermediate `<x>` per unit of standard parameter `j` (forward mode)";
 const DOC_FDQDD: &str = "`fd_qdd<i>`: the forward dynamics' `qdd`, at which `d tau / d(q, qd)` is taken";
 const DOC_DPDQ: &str = "`dp<k>_dq<j>`: `d(D qd)[k] / dq[j]`";
 const DOC_SYS: &str = "`d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, \
@@ -104,6 +106,12 @@ pub(super) fn name_group(name: &str, coords: &[&str]) -> Option<(&'static str, S
             DOC_TQ,
             format!("tv{k}_: Newton-Euler tangents along the rate of {}", coord(&k)),
         ));
+    }
+    if name.starts_with("rg_") {
+        return Some((DOC_RG, "rg_: regressor pass".into()));
+    }
+    if let Some(j) = numbered("y") {
+        return Some((DOC_RG, format!("y{j}_: regressor column {j}")));
     }
     if name.strip_prefix("fd_qdd").is_some_and(digits) {
         return Some((DOC_FDQDD, "fd_qdd: forward dynamics qdd".into()));
@@ -178,7 +186,7 @@ pub fn names_doc(cx: &Ctx, kernels: &[Kernel]) -> Vec<String> {
                 let name = cx.sym_name(b);
                 match name_group(name, &[]) {
                     Some((doc, _)) => {
-                        ne |= [DOC_ID, DOC_BI, DOC_CQ, DOC_G, DOC_P, DOC_M].contains(&doc);
+                        ne |= [DOC_ID, DOC_BI, DOC_CQ, DOC_G, DOC_P, DOC_M, DOC_RG].contains(&doc);
                         if !groups.contains(&doc) {
                             groups.push(doc);
                         }
@@ -247,9 +255,9 @@ pub fn names_doc(cx: &Ctx, kernels: &[Kernel]) -> Vec<String> {
     }
     out.extend(entries.iter().map(|e| format!("- {e}.")));
     // in the order of the derivations: kinematics, Newton-Euler passes, CRBA, derivatives, solve
-    const ORDER: [&str; 21] = [
+    const ORDER: [&str; 22] = [
         DOC_FK, DOC_NE, DOC_ID, DOC_BI, DOC_CQ, DOC_G, DOC_P, DOC_M, DOC_CR, DOC_DD, DOC_DT, DOC_DDOT, DOC_DQ,
-        DOC_DPDQ, DOC_SYS, DOC_LDL, DOC_FDQDD, DOC_TQ, DOC_JV, DOC_A, DOC_CONF,
+        DOC_DPDQ, DOC_SYS, DOC_LDL, DOC_FDQDD, DOC_TQ, DOC_RG, DOC_JV, DOC_A, DOC_CONF,
     ];
     if ne {
         groups.push(DOC_NE);
