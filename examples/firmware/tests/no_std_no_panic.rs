@@ -229,7 +229,10 @@ fn kernels_of(file: &str, path: &str) -> Vec<KernelFn> {
             }
             let ret = match &f.sig.output {
                 syn::ReturnType::Default => String::new(),
-                syn::ReturnType::Type(_, t) => format!("-> {}", quote::quote!(#t)),
+                // types the module defines (the closed-form IK's solutions) by path
+                syn::ReturnType::Type(_, t) => {
+                    format!("-> {}", quote::quote!(#t)).replace("IkSolution", &format!("{module}::IkSolution"))
+                }
             };
             let body = quote::quote!(#f).to_string();
             let mut features = features_of(&body);
