@@ -130,9 +130,12 @@ const SOFT_MODELS: [(&str, &str); 6] = [
     ("soft_pneumatic_finger", "soft_pressure.rs, soft_straight_dynamics.rs"),
 ];
 
-/// Tendon kernels, compared in `tendon_finger.rs` instead (against the
-/// rolling-joint geometry, central differences, the power balance and an
-/// SVD solve): the rigid-body references here have no tendons.
+/// Kernels compared elsewhere: tendon kernels in `tendon_finger.rs`
+/// (against the rolling-joint geometry, central differences, the power
+/// balance and an SVD solve: the rigid-body references here have no
+/// tendons); the derivatives of the dynamics and of the Jacobians in
+/// `dynamics_derivatives.rs` and `jacobian_rate.rs` (central differences
+/// of these references); the identification kernels in `regressor.rs`.
 fn tendon_kernel(name: &str) -> bool {
     [
         "tendon_lengths",
@@ -140,9 +143,20 @@ fn tendon_kernel(name: &str) -> bool {
         "tendon_jacobian",
         "motor_jacobian",
         "tendon_torques",
+        "inverse_dynamics_dq",
+        "inverse_dynamics_dqd",
+        "forward_dynamics_dq",
+        "forward_dynamics_dqd",
+        "mass_matrix_inverse",
+        "mass_matrix_dot",
+        "regressor",
+        "standard_parameters",
+        "base_regressor",
+        "base_parameters",
     ]
     .contains(&name)
         || name.starts_with("tensions_")
+        || name.starts_with("jdot_")
 }
 
 #[test]
@@ -161,7 +175,10 @@ fn every_output_matches_the_independent_reference() {
             "{}: soft segments {soft}, listed in SOFT_MODELS {listed}",
             m.module
         );
-        if soft {
+        // models given by (or adding) energy expressions: the rigid-body
+        // references know no springs or Lagrangians; `lagrangian_models.rs`
+        // compares them with hand-derived equations and their DH versions
+        if soft || m.energies.is_some() {
             continue;
         }
         let d = generate::derive_model(&m, &path.display().to_string()).unwrap();
@@ -288,8 +305,9 @@ fn every_output_matches_the_independent_reference() {
         assert!(checked.keys().any(|k| k.1 == kind), "no model has a `{kind}` kernel");
     }
     let rigid: BTreeSet<&str> = checked.keys().map(|k| k.0.as_str()).collect();
+    let energy_models = models().iter().filter(|(_, m)| m.energies.is_some()).count();
     assert_eq!(
-        rigid.len() + SOFT_MODELS.len(),
+        rigid.len() + SOFT_MODELS.len() + energy_models,
         models().len(),
         "rigid models compared: {rigid:?}"
     );
