@@ -46,6 +46,12 @@ pub mod barrett_bh282;
 #[doc = "Barrett BH8-282 hand, 4 motor-side joints, distal joints coupled 1:3 (modified DH, Barrett's published BH8-series kinematics)"]
 #[rustfmt::skip]
 pub mod barrett_bh282_actuated;
+#[doc = "Barrett BH8-282 hand in motor coordinates (m1, m2, m3 flexion, m4 spread), TorqueSwitch engaged: outer joints coupled 1:3, motor reductions and rotor inertias reflected"]
+#[rustfmt::skip]
+pub mod barrett_bh282_motors;
+#[doc = "Barrett BH8-282 hand in motor coordinates (m1, m2, m3 flexion, m4 spread), every TorqueSwitch broken away: inner joints held at their breakaway angles, outer joints driven by the motors"]
+#[rustfmt::skip]
+pub mod barrett_bh282_motors_broken;
 #[doc = "Cart-pole with a force on the cart, from its energies"]
 #[rustfmt::skip]
 pub mod cart_pole;
