@@ -55,12 +55,48 @@ macro_rules! kernels {
     }};
 }
 
+/// [`kernels!`] for a model with runtime parameters: its kernels take
+/// `&Params`, evaluated here at `Params::default()` (the model file's
+/// values, which the IR of [`model`] holds too).
+macro_rules! kernels_with_params {
+    ($m:ident) => {{
+        use generated::$m::f64 as k;
+        const N: usize = k::N;
+        fn a(x: &[f64]) -> [f64; N] {
+            x.try_into().expect("argument length")
+        }
+        fn mat(m: [[f64; N]; N]) -> DMatrix<f64> {
+            DMatrix::from_fn(N, N, |r, c| m[r][c])
+        }
+        fn vec(v: [f64; N]) -> DVector<f64> {
+            DVector::from_column_slice(&v)
+        }
+        fn p() -> k::Params {
+            k::Params::default()
+        }
+        Dyn {
+            module: stringify!($m),
+            n: N,
+            mass_matrix: |q| mat(k::mass_matrix(&a(q), &p())),
+            gravity: |q| vec(k::gravity(&a(q), &p())),
+            coriolis_vector: |q, qd| vec(k::coriolis_vector(&a(q), &a(qd), &p())),
+            coriolis_matrix: |q, qd| mat(k::coriolis_matrix(&a(q), &a(qd), &p())),
+            inverse_dynamics: |q, qd, qdd| vec(k::inverse_dynamics(&a(q), &a(qd), &a(qdd), &p())),
+            forward_dynamics: |q, qd, tau| vec(k::forward_dynamics(&a(q), &a(qd), &a(tau), &p())),
+            kinetic_energy: |q, qd| k::kinetic_energy(&a(q), &a(qd), &p()),
+            potential_energy: |q| k::potential_energy(&a(q), &p()),
+        }
+    }};
+}
+
 /// Every generated model with dynamics outputs. [`all_dynamics_models_listed`]
 /// fails when `models/` has one that is missing here.
 pub fn all() -> Vec<Dyn> {
     vec![
         kernels!(barrett_bh282),
         kernels!(barrett_bh282_actuated),
+        kernels!(barrett_bh282_motors),
+        kernels_with_params!(barrett_bh282_motors_broken),
         kernels!(chain7),
         kernels!(double_pendulum),
         kernels!(pcc_rigid_links),
