@@ -59,16 +59,36 @@ fn s_matrix(coupled: bool) -> DMatrix<f64> {
 
 /// The joint angles of the coupled regime at motor angles `m`.
 fn q_coupled(m: &[f64; 4]) -> [f64; 7] {
-    [m[3] / GS, m[0] / G, m[0] / (N * G), m[1] / G, m[1] / (N * G), m[2] / G, m[2] / (N * G)]
+    [
+        m[3] / GS,
+        m[0] / G,
+        m[0] / (N * G),
+        m[1] / G,
+        m[1] / (N * G),
+        m[2] / G,
+        m[2] / (N * G),
+    ]
 }
 
 /// The joint angles of the broken-away regime (inner angles `brk`).
 fn q_broken(m: &[f64; 4], brk: &[f64; 3]) -> [f64; 7] {
-    [m[3] / GS, brk[0], m[0] / (N * G), brk[1], m[1] / (N * G), brk[2], m[2] / (N * G)]
+    [
+        m[3] / GS,
+        brk[0],
+        m[0] / (N * G),
+        brk[1],
+        m[1] / (N * G),
+        brk[2],
+        m[2] / (N * G),
+    ]
 }
 
 fn params(brk: &[f64; 3]) -> broken::Params {
-    broken::Params { j11_break: brk[0], j21_break: brk[1], j31_break: brk[2] }
+    broken::Params {
+        j11_break: brk[0],
+        j21_break: brk[1],
+        j31_break: brk[2],
+    }
 }
 
 fn mat<const R: usize, const C: usize>(a: [[f64; C]; R]) -> DMatrix<f64> {
@@ -87,7 +107,10 @@ fn rel(a: &DMatrix<f64>, reference: &DMatrix<f64>) -> f64 {
 }
 
 fn relv(a: &DVector<f64>, reference: &DVector<f64>) -> f64 {
-    rel(&DMatrix::from_column_slice(a.len(), 1, a.as_slice()), &DMatrix::from_column_slice(reference.len(), 1, reference.as_slice()))
+    rel(
+        &DMatrix::from_column_slice(a.len(), 1, a.as_slice()),
+        &DMatrix::from_column_slice(reference.len(), 1, reference.as_slice()),
+    )
 }
 
 const BOUND: f64 = 1e-12;
@@ -95,7 +118,12 @@ const BOUND: f64 = 1e-12;
 /// Motor angles over the motor ranges (inner joint 0..140 deg, spread
 /// 0..180 deg), rates up to a third of the range per second.
 fn sample(rng: &mut Rng) -> ([f64; 4], [f64; 4], [f64; 4]) {
-    let hi = [G * 140f64.to_radians(), G * 140f64.to_radians(), G * 140f64.to_radians(), GS * 180f64.to_radians()];
+    let hi = [
+        G * 140f64.to_radians(),
+        G * 140f64.to_radians(),
+        G * 140f64.to_radians(),
+        GS * 180f64.to_radians(),
+    ];
     let mut m = [0.0; 4];
     let mut md = [0.0; 4];
     let mut mdd = [0.0; 4];
@@ -149,8 +177,16 @@ fn coupled_kernels(m: &[f64; 4], md: &[f64; 4], mdd: &[f64; 4]) -> Kernels {
         c: vec(coupled::coriolis_vector(m, md)),
         g: vec(coupled::gravity(m)),
         tau: vec(coupled::inverse_dynamics(m, md, mdd)),
-        fk: [mat(coupled::fk_f1_tip(m)), mat(coupled::fk_f2_tip(m)), mat(coupled::fk_f3_tip(m))],
-        jac: [mat(coupled::jacobian_f1_tip(m)), mat(coupled::jacobian_f2_tip(m)), mat(coupled::jacobian_f3_tip(m))],
+        fk: [
+            mat(coupled::fk_f1_tip(m)),
+            mat(coupled::fk_f2_tip(m)),
+            mat(coupled::fk_f3_tip(m)),
+        ],
+        jac: [
+            mat(coupled::jacobian_f1_tip(m)),
+            mat(coupled::jacobian_f2_tip(m)),
+            mat(coupled::jacobian_f3_tip(m)),
+        ],
         v: coupled::potential_energy(m),
     }
 }
@@ -162,14 +198,26 @@ fn broken_kernels(m: &[f64; 4], md: &[f64; 4], mdd: &[f64; 4], brk: &[f64; 3]) -
         c: vec(broken::coriolis_vector(m, md, &p)),
         g: vec(broken::gravity(m, &p)),
         tau: vec(broken::inverse_dynamics(m, md, mdd, &p)),
-        fk: [mat(broken::fk_f1_tip(m, &p)), mat(broken::fk_f2_tip(m, &p)), mat(broken::fk_f3_tip(m, &p))],
-        jac: [mat(broken::jacobian_f1_tip(m, &p)), mat(broken::jacobian_f2_tip(m, &p)), mat(broken::jacobian_f3_tip(m, &p))],
+        fk: [
+            mat(broken::fk_f1_tip(m, &p)),
+            mat(broken::fk_f2_tip(m, &p)),
+            mat(broken::fk_f3_tip(m, &p)),
+        ],
+        jac: [
+            mat(broken::jacobian_f1_tip(m, &p)),
+            mat(broken::jacobian_f2_tip(m, &p)),
+            mat(broken::jacobian_f3_tip(m, &p)),
+        ],
         v: broken::potential_energy(m, &p),
     }
 }
 
 fn fk_joint(q: &[f64; 7]) -> [DMatrix<f64>; 3] {
-    [mat(joint::fk_f1_tip(q)), mat(joint::fk_f2_tip(q)), mat(joint::fk_f3_tip(q))]
+    [
+        mat(joint::fk_f1_tip(q)),
+        mat(joint::fk_f2_tip(q)),
+        mat(joint::fk_f3_tip(q)),
+    ]
 }
 
 /// Checks one model's kernels against the reflection of the 7-joint model;
@@ -197,7 +245,11 @@ fn check_against_joint_space(k: &Kernels, q: &[f64; 7], s: &DMatrix<f64>, md: &[
         let e = rel(&k.fk[f], &fk[f]);
         assert!(e <= BOUND, "fk of finger {} tip: relative error {e:e}", f + 1);
         let e = rel(&k.jac[f], &r.jac[f]);
-        assert!(e <= BOUND, "Jacobian of finger {} tip vs J_q S: relative error {e:e}", f + 1);
+        assert!(
+            e <= BOUND,
+            "Jacobian of finger {} tip vs J_q S: relative error {e:e}",
+            f + 1
+        );
         worst = worst.max(e);
     }
     worst
@@ -212,9 +264,25 @@ fn motor_coordinates_reflect_the_joint_space_model() {
     let (mut wc, mut wb) = (0.0f64, 0.0f64);
     for _ in 0..SAMPLES {
         let (m, md, mdd) = sample(&mut rng);
-        wc = wc.max(check_against_joint_space(&coupled_kernels(&m, &md, &mdd), &q_coupled(&m), &sc, &md, &mdd));
-        let brk = [rng.range(0.0, 140f64.to_radians()), rng.range(0.0, 140f64.to_radians()), rng.range(0.0, 140f64.to_radians())];
-        wb = wb.max(check_against_joint_space(&broken_kernels(&m, &md, &mdd, &brk), &q_broken(&m, &brk), &sb, &md, &mdd));
+        wc = wc.max(check_against_joint_space(
+            &coupled_kernels(&m, &md, &mdd),
+            &q_coupled(&m),
+            &sc,
+            &md,
+            &mdd,
+        ));
+        let brk = [
+            rng.range(0.0, 140f64.to_radians()),
+            rng.range(0.0, 140f64.to_radians()),
+            rng.range(0.0, 140f64.to_radians()),
+        ];
+        wb = wb.max(check_against_joint_space(
+            &broken_kernels(&m, &md, &mdd, &brk),
+            &q_broken(&m, &brk),
+            &sb,
+            &md,
+            &mdd,
+        ));
     }
     println!("worst relative error vs the 7-joint model: coupled {wc:e}, broken away {wb:e} (bound {BOUND:e})");
 }
@@ -271,7 +339,10 @@ fn regimes_agree_at_the_breakaway_instant() {
     // above would not notice a broken model equal to the coupled one)
     let m = [G, 2.0 * G, 0.5 * G, GS];
     let brk = [1.0, 2.0, 0.5];
-    let (c, b) = (coupled_kernels(&m, &[0.0; 4], &[0.0; 4]), broken_kernels(&m, &[0.0; 4], &[0.0; 4], &brk));
+    let (c, b) = (
+        coupled_kernels(&m, &[0.0; 4], &[0.0; 4]),
+        broken_kernels(&m, &[0.0; 4], &[0.0; 4], &brk),
+    );
     let d = joint::mass_matrix(&q_coupled(&m));
     let share = (d[1][1] + 2.0 * d[1][2] / N) / (G * G);
     let e = ((c.m[(0, 0)] - b.m[(0, 0)]) - share).abs() / share;
@@ -291,11 +362,19 @@ fn after_breakaway_a_motor_moves_only_its_outer_joint() {
         let (m, _, _) = sample(&mut rng);
         let brk = [m[0] / G, m[1] / G, m[2] / G];
         let p = params(&brk);
-        let before = [mat(broken::fk_f1_tip(&m, &p)), mat(broken::fk_f2_tip(&m, &p)), mat(broken::fk_f3_tip(&m, &p))];
+        let before = [
+            mat(broken::fk_f1_tip(&m, &p)),
+            mat(broken::fk_f2_tip(&m, &p)),
+            mat(broken::fk_f3_tip(&m, &p)),
+        ];
         for f in 0..3 {
             let mut m2 = m;
             m2[f] += rng.range(0.0, 20f64.to_radians()) * G; // up to 20 deg of inner-joint travel
-            let after = [mat(broken::fk_f1_tip(&m2, &p)), mat(broken::fk_f2_tip(&m2, &p)), mat(broken::fk_f3_tip(&m2, &p))];
+            let after = [
+                mat(broken::fk_f1_tip(&m2, &p)),
+                mat(broken::fk_f2_tip(&m2, &p)),
+                mat(broken::fk_f3_tip(&m2, &p)),
+            ];
             // the reference: inner joints held, outer joint of finger f at m2[f]/(3G)
             let mut q = q_coupled(&m);
             q[2 + 2 * f] = m2[f] / (N * G);
@@ -309,12 +388,24 @@ fn after_breakaway_a_motor_moves_only_its_outer_joint() {
                 }
             }
             // the tip moved (the motor did something) by the outer joint's rotation
-            assert!(rel(&after[f], &before[f]) > 1e-6, "motor {} did not move its fingertip", f + 1);
+            assert!(
+                rel(&after[f], &before[f]) > 1e-6,
+                "motor {} did not move its fingertip",
+                f + 1
+            );
         }
         // Jacobian columns of the flexion motors: the outer joint's column / (3G)
         let q = q_broken(&m, &brk);
-        let jq = [mat(joint::jacobian_f1_tip(&q)), mat(joint::jacobian_f2_tip(&q)), mat(joint::jacobian_f3_tip(&q))];
-        let jm = [mat(broken::jacobian_f1_tip(&m, &p)), mat(broken::jacobian_f2_tip(&m, &p)), mat(broken::jacobian_f3_tip(&m, &p))];
+        let jq = [
+            mat(joint::jacobian_f1_tip(&q)),
+            mat(joint::jacobian_f2_tip(&q)),
+            mat(joint::jacobian_f3_tip(&q)),
+        ];
+        let jm = [
+            mat(broken::jacobian_f1_tip(&m, &p)),
+            mat(broken::jacobian_f2_tip(&m, &p)),
+            mat(broken::jacobian_f3_tip(&m, &p)),
+        ];
         for f in 0..3 {
             let expected = jq[f].column(2 + 2 * f) / (N * G);
             let got = jm[f].column(f).into_owned();

@@ -123,7 +123,8 @@ fn mass_matrix_is_symmetric_positive_definite() {
 /// truncation `h^4/30 |d^5 D/dt^5|` is ~`r^4 (2 pi)^5 |D|/30 ~ 3e-14 |D|`,
 /// and the rounding `1.5 eps |D| / h` relative to `|Ddot| ~ |D| r / h` is
 /// ~`1.5 eps / r ~ 3e-12`.
-fn ddot(k: &Dyn, scales: &DVector<f64>, q: &DVector<f64>, qd: &DVector<f64>) -> DMatrix<f64> {
+/// Returns `(Ddot, h)`.
+fn ddot(k: &Dyn, scales: &DVector<f64>, q: &DVector<f64>, qd: &DVector<f64>) -> (DMatrix<f64>, f64) {
     let h = 1e-4
         * scales
             .iter()
@@ -131,7 +132,7 @@ fn ddot(k: &Dyn, scales: &DVector<f64>, q: &DVector<f64>, qd: &DVector<f64>) -> 
             .map(|(s, v)| s / v.abs())
             .fold(f64::INFINITY, f64::min);
     let at = |t: f64| (k.mass_matrix)((q + qd * t).as_slice());
-    (at(-2.0 * h) - at(2.0 * h) + (at(h) - at(-h)) * 8.0) / (12.0 * h)
+    ((at(-2.0 * h) - at(2.0 * h) + (at(h) - at(-h)) * 8.0) / (12.0 * h), h)
 }
 
 #[test]
@@ -141,17 +142,24 @@ fn ddot_minus_two_c_is_skew_symmetric() {
     // ~ 1e-5 kg m^2 are held to the same standard as the PUMA). The finite
     // differences contribute ~3e-12 of it (see `ddot`; measured up to
     // 4.4e-11, planar_2link, where Ddot is small against D); a wrong
-    // Christoffel symbol contributes O(1).
+    // Christoffel symbol contributes O(1). Plus the rounding floor of the
+    // difference quotient itself, 1.5 * 16 eps max|D| / h (the weights
+    // (1 + 8 + 8 + 1) / 12 times an error of 16 eps max|D| per evaluated
+    // entry): it matters only where D is mostly constant, as in the Barrett
+    // motor-coordinate models, whose rotor inertias (2e-6 kg m^2) are ~200
+    // times the reflected link inertias that Ddot sees.
     each_model(|k, m, states| {
         let scales = coordinate_scales(m);
         let (mut worst, mut moving) = (0.0f64, 0.0f64);
         for s in states {
-            let dd = ddot(k, &scales, &s.q, &s.qd);
+            let (dd, h) = ddot(k, &scales, &s.q, &s.qd);
             let c = (k.coriolis_matrix)(s.q.as_slice(), s.qd.as_slice());
             let n = &dd - &c * 2.0;
             let sym = &n + n.transpose();
             let scale = max_abs(&dd).max(2.0 * max_abs(&c)).max(f64::MIN_POSITIVE);
-            let err = max_abs(&sym) / scale;
+            let floor = 1.5 * 16.0 * f64::EPSILON * max_abs(&(k.mass_matrix)(s.q.as_slice())) / h;
+            // N + N^T adds two entries of Ddot: twice the floor
+            let err = (max_abs(&sym) - 2.0 * floor).max(0.0) / scale;
             assert!(
                 err <= 1e-9,
                 "{}: Ddot - 2C not skew-symmetric at q = {:?}, qd = {:?}: max |N + N^T| = {:.3e}, scale {scale:.3e}\nN = {n}",

@@ -2,10 +2,14 @@
 //! motor of finger 1 under motor-space PID with gravity compensation,
 //! following a cubic trajectory, across the TorqueSwitch breakaway.
 //!
-//! Kernels: the committed `generated::barrett_bh282::f32` module (the
-//! 7-joint model: `J41, J11, J12, J21, J22, J31, J32`); trajectories and
-//! the PID from `modelc-runtime`. `#![no_std]`, no heap, no `unsafe`, no
-//! indexing (arrays are destructured), nothing that panics.
+//! Kernels: the committed motor-coordinate modules
+//! `generated::barrett_bh282_motors::f32` (every TorqueSwitch engaged) and
+//! `generated::barrett_bh282_motors_broken::f32` (broken away, the inner
+//! angle at breakaway a runtime parameter), whose coordinates are the motor
+//! angles `m1, m2, m3, m4` (flexion of fingers 1, 2, 3, spread; see
+//! `models/barrett_bh282_motors.toml`); trajectories and the PID from
+//! `modelc-runtime`. `#![no_std]`, no heap, no `unsafe`, no indexing
+//! (arrays are destructured), nothing that panics.
 //!
 //! # Motor coordinates and the two regimes
 //!
@@ -29,8 +33,10 @@
 //! joint's rate drops to zero there. On the motor side the dynamics are
 //! `I_m(q) m'' + S^T (C(q, q') q' + G(q)) + b m' = tau_m` with the
 //! reflected inertia `I_m = J_m + S^T D(q) S` (`D` the 7 x 7 mass matrix of
-//! the generated model): the link inertias reach the motor divided by
-//! `G^2`.
+//! the joint-space model): the link inertias reach the motor divided by
+//! `G^2`. The generated motor-coordinate kernels are exactly these
+//! reflections (the coupling is in the model file), so [`motor_inertia`]
+//! and [`motor_gravity`] read them off those kernels.
 //!
 //! What the loop calls in each regime: the same [`Finger::step`], told the
 //! regime (the breakaway state is an input, as the hand's controller knows
@@ -40,16 +46,22 @@
 //!
 //! The drive constants ([`GEAR`], [`MOTOR_INERTIA`], [`MOTOR_VISCOUS`]) are
 //! ASSUMED round values of the order of a small geared DC motor, not Barrett
-//! data: replace them with the drive's datasheet values.
+//! data: replace them with the drive's datasheet values (in the model files
+//! too: the generated kernels hold the files' values; this crate's tests
+//! compare the kernels' motor-side inertia and gravity with the 7-joint
+//! model reflected through these constants).
 
 #![no_std]
 #![forbid(unsafe_code)]
 
-use generated::barrett_bh282::f32 as hand;
+use generated::barrett_bh282_motors::f32 as coupled;
+use generated::barrett_bh282_motors_broken::f32 as broken;
 use modelc_runtime::{AntiWindup, Cubic, Pid, PidGains, Profile};
 
-/// Motor-to-inner-joint reduction `G` (assumed).
+/// Motor-to-inner-joint reduction `G` (assumed; `G` in the model files).
 pub const GEAR: f32 = 125.0;
+/// Spread motor reduction (assumed; `Gs` in the model files).
+pub const SPREAD_GEAR: f32 = 125.0;
 /// Motor rotor inertia `J_m` (kg m^2, assumed).
 pub const MOTOR_INERTIA: f32 = 2.0e-6;
 /// Motor viscous friction `b` (N m s/rad, assumed).
@@ -96,18 +108,42 @@ pub fn q7(m: f32, regime: Regime, spread: f32) -> [f32; 7] {
     [spread, j11, j12, 0.0, 0.0, 0.0, 0.0]
 }
 
-/// Gravity at the motor, `S^T G(q)` (N m).
-pub fn motor_gravity(m: f32, regime: Regime, spread: f32) -> f32 {
-    let [_, g11, g12, ..] = hand::gravity(&q7(m, regime, spread));
-    let (s1, s2) = rates(regime);
-    s1 * g11 + s2 * g12
+/// The motor angles `(m1, m2, m3, m4)` with finger 1's motor at `m`, the
+/// spread joint at `spread` (rad) and the other fingers open.
+pub fn motors(m: f32, spread: f32) -> [f32; 4] {
+    [m, 0.0, 0.0, spread * SPREAD_GEAR]
 }
 
-/// The reflected inertia `J_m + S^T D(q) S` (kg m^2).
+/// The broken-away model's parameters: finger 1's inner angle at breakaway
+/// `motor / G`, the other (open) fingers' inner angles 0, so that their
+/// joints are where the coupled model puts them.
+pub fn broken_params(motor: f32) -> broken::Params {
+    broken::Params {
+        j11_break: motor / GEAR,
+        j21_break: 0.0,
+        j31_break: 0.0,
+    }
+}
+
+/// Gravity at the motor, `S^T G(q)` (N m): finger 1's entry of the
+/// generated motor-coordinate gravity of `regime`.
+pub fn motor_gravity(m: f32, regime: Regime, spread: f32) -> f32 {
+    let [g1, ..] = match regime {
+        Regime::Coupled => coupled::gravity(&motors(m, spread)),
+        Regime::BrokenAway { motor } => broken::gravity(&motors(m, spread), &broken_params(motor)),
+    };
+    g1
+}
+
+/// The reflected inertia `J_m + S^T D(q) S` (kg m^2): finger 1's diagonal
+/// entry of the generated motor-coordinate mass matrix of `regime` (the
+/// model files put `J_m` on the motor coordinates).
 pub fn motor_inertia(m: f32, regime: Regime, spread: f32) -> f32 {
-    let [_, [_, d11, d12, ..], [_, _, d22, ..], ..] = hand::mass_matrix(&q7(m, regime, spread));
-    let (s1, s2) = rates(regime);
-    MOTOR_INERTIA + s1 * s1 * d11 + 2.0 * s1 * s2 * d12 + s2 * s2 * d22
+    let [[i11, ..], ..] = match regime {
+        Regime::Coupled => coupled::mass_matrix(&motors(m, spread)),
+        Regime::BrokenAway { motor } => broken::mass_matrix(&motors(m, spread), &broken_params(motor)),
+    };
+    i11
 }
 
 /// PID gains placing the three closed-loop poles of
