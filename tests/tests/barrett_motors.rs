@@ -27,6 +27,10 @@
 //! divided by `G^2`) is compared without the rotor inertia (`2e-6 kg m^2`),
 //! so the bound is relative to the part under test.
 
+// finger and motor indices address several arrays at once (poses, Jacobians,
+// columns of S)
+#![allow(clippy::needless_range_loop)]
+
 use generated::barrett_bh282::f64 as joint;
 use generated::barrett_bh282_motors::f64 as coupled;
 use generated::barrett_bh282_motors_broken::f64 as broken;
