@@ -106,6 +106,12 @@ fn newton_euler_equals_lagrange_on_every_model_with_mass() {
             for &s in low.qd.iter().chain(&low.qdd) {
                 vals.push((s, rng.range(-2.0, 2.0)));
             }
+            // runtime parameters at their defaults
+            for (p, s) in model.params.iter().zip(&low.param_syms) {
+                if let Some(s) = s {
+                    vals.push((*s, p.value));
+                }
+            }
             let env = |s: SymId| vals.iter().find(|v| v.0 == s).map(|v| v.1).unwrap_or(f64::NAN);
             for (what, a, b) in &pairs {
                 let (x, y) = (a.eval(&cx, &env), b.eval(&cx, &env));
