@@ -337,11 +337,8 @@ impl DynamicsTerms {
     pub(crate) fn coriolis_matrix_tangent(&self, cx: &mut Ctx, low: &Lowering) -> Staged {
         let r = &self.rnea;
         let n = self.n;
-        let dm = self.mass_matrix_chosen(cx).value;
-        let seeds: Vec<(SymId, Id)> = (0..n).map(|i| (low.q[i], cx.sym_expr(low.qd[i]))).collect();
-        let ddot = jvp(cx, &dm, &seeds, "dt_");
-        let mut stages = dm.stages.clone();
-        stages.extend(ddot.stages);
+        let ddot = self.mass_matrix_dot_staged(cx, low);
+        let mut stages = ddot.stages;
         stages.extend(r.momentum.stages.iter().cloned());
         let one = cx.one();
         let mut jp = Vec::with_capacity(n);
@@ -377,6 +374,20 @@ impl DynamicsTerms {
             }
         }
         Staged { stages, values: c }
+    }
+
+    /// `dD/dt = sum_i dD/dq_i qd_i` by forward-mode tangents (`dt_`) of the
+    /// chosen staged `D` along `qd`: the stages of `D`, then its tangents.
+    pub(crate) fn mass_matrix_dot_staged(&self, cx: &mut Ctx, low: &Lowering) -> Staged {
+        let dm = self.mass_matrix_chosen(cx).value;
+        let seeds: Vec<(SymId, Id)> = (0..self.n).map(|i| (low.q[i], cx.sym_expr(low.qd[i]))).collect();
+        let t = jvp(cx, &dm, &seeds, "dt_");
+        let mut stages = dm.stages;
+        stages.extend(t.stages);
+        Staged {
+            stages,
+            values: t.values,
+        }
     }
 
     /// Joint friction of coordinate `i`: `viscous qd + coulomb sign(qd)`,

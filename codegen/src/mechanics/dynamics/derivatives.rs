@@ -195,15 +195,7 @@ impl DynamicsTerms {
     /// symbolic `D`.
     pub(crate) fn mass_matrix_dot(&self, cx: &mut Ctx, low: &Lowering) -> Choice {
         let n = self.n;
-        let dm = self.mass_matrix_chosen(cx).value;
-        let seeds: Vec<(SymId, Id)> = (0..n).map(|i| (low.q[i], cx.sym_expr(low.qd[i]))).collect();
-        let t = jvp(cx, &dm, &seeds, "dt_");
-        let mut stages = dm.stages.clone();
-        stages.extend(t.stages);
-        let staged = Staged {
-            stages,
-            values: t.values,
-        };
+        let staged = self.mass_matrix_dot_staged(cx, low);
         let chosen = match &self.lagrangian.d {
             Some(d) if self.lagrangian.differentiable => {
                 let mut m = vec![cx.zero(); n * n];
