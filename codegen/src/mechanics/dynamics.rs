@@ -376,20 +376,6 @@ impl DynamicsTerms {
         Staged { stages, values: c }
     }
 
-    /// `dD/dt = sum_i dD/dq_i qd_i` by forward-mode tangents (`dt_`) of the
-    /// chosen staged `D` along `qd`: the stages of `D`, then its tangents.
-    pub(crate) fn mass_matrix_dot_staged(&self, cx: &mut Ctx, low: &Lowering) -> Staged {
-        let dm = self.mass_matrix_chosen(cx).value;
-        let seeds: Vec<(SymId, Id)> = (0..self.n).map(|i| (low.q[i], cx.sym_expr(low.qd[i]))).collect();
-        let t = jvp(cx, &dm, &seeds, "dt_");
-        let mut stages = dm.stages;
-        stages.extend(t.stages);
-        Staged {
-            stages,
-            values: t.values,
-        }
-    }
-
     /// Joint friction of coordinate `i`: `viscous qd + coulomb sign(qd)`,
     /// plus `dR/dqd` of the model file's dissipation.
     pub(crate) fn friction(&self, cx: &mut Ctx, low: &Lowering, i: usize) -> Id {

@@ -78,6 +78,20 @@ fn substituted(cx: &mut Ctx, st: &Staged, map: &HashMap<SymId, Id>) -> Staged {
 }
 
 impl DynamicsTerms {
+    /// `dD/dt = sum_i dD/dq_i qd_i` by forward-mode tangents (`dt_`) of the
+    /// chosen staged `D` along `qd`: the stages of `D`, then its tangents.
+    pub(crate) fn mass_matrix_dot_staged(&self, cx: &mut Ctx, low: &Lowering) -> Staged {
+        let dm = self.mass_matrix_chosen(cx).value;
+        let seeds: Vec<(SymId, Id)> = (0..self.n).map(|i| (low.q[i], cx.sym_expr(low.qd[i]))).collect();
+        let t = jvp(cx, &dm, &seeds, "dt_");
+        let mut stages = dm.stages;
+        stages.extend(t.stages);
+        Staged {
+            stages,
+            values: t.values,
+        }
+    }
+
     /// `d tau / dx` (row-major `n x n`, entry `(i, k) = d tau_i / dx_k`).
     pub(crate) fn inverse_dynamics_partials(&self, cx: &mut Ctx, low: &Lowering, wrt: Wrt) -> Choice {
         let n = self.n;
