@@ -14,6 +14,7 @@
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `w_fx`, `w_fy`, `w_fz`, `w_mx`, `w_my`, `w_mz`: the entries of `wrench`.
 /// - `pi_link1_m`, `pi_link1_hx`, `pi_link1_hy`, `pi_link1_hz`, `pi_link1_ixx`, `pi_link1_ixy`, `pi_link1_ixz`, `pi_link1_iyy`, `pi_link1_iyz`, `pi_link1_izz`, `pi_link2_m`, `pi_link2_hx`, `pi_link2_hy`, `pi_link2_hz`, `pi_link2_ixx`, `pi_link2_ixy`, `pi_link2_ixz`, `pi_link2_iyy`, `pi_link2_iyz`, `pi_link2_izz`, `pi_link3_m`, `pi_link3_hx`, `pi_link3_hy`, `pi_link3_hz`, `pi_link3_ixx`, `pi_link3_ixy`, `pi_link3_ixz`, `pi_link3_iyy`, `pi_link3_iyz`, `pi_link3_izz`, `pi_link4_m`, `pi_link4_hx`, `pi_link4_hy`, `pi_link4_hz`, `pi_link4_ixx`, `pi_link4_ixy`, `pi_link4_ixz`, `pi_link4_iyy`, `pi_link4_iyz`, `pi_link4_izz`, `pi_link5_m`, `pi_link5_hx`, `pi_link5_hy`, `pi_link5_hz`, `pi_link5_ixx`, `pi_link5_ixy`, `pi_link5_ixz`, `pi_link5_iyy`, `pi_link5_iyz`, `pi_link5_izz`, `pi_link6_m`, `pi_link6_hx`, `pi_link6_hy`, `pi_link6_hz`, `pi_link6_ixx`, `pi_link6_ixy`, `pi_link6_ixz`, `pi_link6_iyy`, `pi_link6_iyz`, `pi_link6_izz`, `pi_q1_rotor`, `pi_q1_viscous`, `pi_q2_rotor`, `pi_q2_viscous`, `pi_q3_rotor`, `pi_q3_viscous`, `pi_q4_rotor`, `pi_q4_viscous`, `pi_q5_rotor`, `pi_q5_viscous`, `pi_q6_rotor`, `pi_q6_viscous`: the entries of `pi`.
+/// - `he_<frame>_w*`, `he_<frame>_v*`: angular velocity and origin velocity of `<frame>`, in its own axes (the velocity pass of the energy regressor).
 /// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the base frame, composed link by link.
 /// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>` entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes and `_m*` the moment plus `p* x f`.
 /// - `id_`: Newton-Euler pass for `D qdd + C qd + G`.
@@ -9743,6 +9744,307 @@ pub mod f64 {
             pi_q6_viscous,
         ]
     }
+    /// Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard parameters of `regressor`.
+    ///
+    /// Returns `Y_e` (1 x 72): column `j` is the energy (J) per unit of parameter `j`, in the order of `regressor`.
+    ///
+    /// Per body (origin velocity `v`, angular velocity `w`, both in the frame's axes; world pose `(R, p)`; gravity `g`): `T = 1/2 m v.v + h.(v x w) + 1/2 w^T I_o w` and `V = -g.(m p + R h)`, linear in `m`, `h = m c`, `I_o`; a rotor inertia adds `1/2 J qd^2`; friction stores no energy (its columns are zero). `v` and `w` come from one velocity pass over the frames (Gautier and Khalil 1988).
+    ///
+    /// For energy-based identification (`H(t_2) - H(t_1)` is the work of the joint torques less the friction losses), which needs no accelerations.
+    ///
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    ///
+    /// Operation count after CSE: 287 (79 add, 198 mul, 0 div, 10 trig, 0 sqrt).
+    ///
+    /// # Arguments
+    ///
+    /// * `q: &[f64; 6]`: joint positions (rad)
+    /// * `qd: &[f64; 6]`: joint velocities (rad/s)
+    #[inline]
+    pub fn energy_regressor(q: &[f64; 6], qd: &[f64; 6]) -> [[f64; 72]; 1] {
+        // inputs
+        let [_, q2, q3, q4, q5, q6] = *q;
+        let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
+        // he_: frame velocities
+        let (s_q2, c_q2) = libm::sincos(q2);
+        let he_link2_wx = s_q2 * q1_d;
+        let he_link2_wy = c_q2 * q1_d;
+        let he_link2_vy = 0.4318 * q2_d;
+        let he_link2_vz = -0.4318 * c_q2 * q1_d;
+        let (s_q3, c_q3) = libm::sincos(q3);
+        let he_link3_wx = c_q3 * he_link2_wx + s_q3 * he_link2_wy;
+        let he_link3_vx = 0.15005 * c_q3 * he_link2_wy + s_q3 * he_link2_vy
+            - 0.15005 * s_q3 * he_link2_wx;
+        let he_link3_wy = -q3_d - q2_d;
+        let he_link3_vy = 0.0203 * c_q3 * he_link2_wy - he_link2_vz
+            - 0.0203 * s_q3 * he_link2_wx;
+        let he_link3_wz = c_q3 * he_link2_wy - s_q3 * he_link2_wx;
+        let he_link3_vz = c_q3 * he_link2_vy - 0.15005 * s_q3 * he_link2_wy
+            - 0.15005 * c_q3 * he_link2_wx + 0.0203 * q2_d + 0.0203 * q3_d;
+        let (s_q4, c_q4) = libm::sincos(q4);
+        let he_link4_wx = c_q4 * he_link3_wx + s_q4 * he_link3_wy;
+        let he_link4_vx = c_q4 * he_link3_vx + 0.4318 * c_q4 * he_link3_wy
+            + s_q4 * he_link3_vy - 0.4318 * s_q4 * he_link3_wx;
+        let he_link4_wy = q4_d + he_link3_wz;
+        let he_link4_wz = s_q4 * he_link3_wx - c_q4 * he_link3_wy;
+        let he_link4_vz = s_q4 * he_link3_vx + 0.4318 * s_q4 * he_link3_wy
+            - c_q4 * he_link3_vy + 0.4318 * c_q4 * he_link3_wx;
+        let (s_q5, c_q5) = libm::sincos(q5);
+        let he_link5_wx = c_q5 * he_link4_wx + s_q5 * he_link4_wy;
+        let he_link5_vx = c_q5 * he_link4_vx + s_q5 * he_link3_vz;
+        let he_link5_wy = -q5_d - he_link4_wz;
+        let he_link5_vy = -he_link4_vz;
+        let he_link5_wz = c_q5 * he_link4_wy - s_q5 * he_link4_wx;
+        let he_link5_vz = c_q5 * he_link3_vz - s_q5 * he_link4_vx;
+        let (s_q6, c_q6) = libm::sincos(q6);
+        let he_link6_wx = c_q6 * he_link5_wx + s_q6 * he_link5_wy;
+        let he_link6_vx = c_q6 * he_link5_vx + s_q6 * he_link5_vy;
+        let he_link6_wy = c_q6 * he_link5_wy - s_q6 * he_link5_wx;
+        let he_link6_vy = c_q6 * he_link5_vy - s_q6 * he_link5_vx;
+        let he_link6_wz = q6_d + he_link5_wz;
+        // fk_: frame poses, link by link
+        let fk_link2_r20 = s_q2;
+        let fk_link2_r21 = c_q2;
+        let fk_link2_pz = 0.4318 * s_q2;
+        let fk_link3_r20 = c_q3 * fk_link2_r20 + s_q3 * fk_link2_r21;
+        let fk_link3_r22 = c_q3 * fk_link2_r21 - s_q3 * fk_link2_r20;
+        let fk_link3_pz = fk_link2_pz + 0.0203 * c_q3 * fk_link2_r20
+            + 0.0203 * s_q3 * fk_link2_r21;
+        let fk_link4_r20 = c_q4 * fk_link3_r20;
+        let fk_link4_r22 = s_q4 * fk_link3_r20;
+        let fk_link4_pz = fk_link3_pz + 0.4318 * fk_link3_r22;
+        let fk_link5_r20 = c_q5 * fk_link4_r20 + s_q5 * fk_link3_r22;
+        let fk_link5_r21 = -fk_link4_r22;
+        let fk_link5_r22 = c_q5 * fk_link3_r22 - s_q5 * fk_link4_r20;
+        let fk_link6_r20 = c_q6 * fk_link5_r20 + s_q6 * fk_link5_r21;
+        let fk_link6_r21 = c_q6 * fk_link5_r21 - s_q6 * fk_link5_r20;
+        // outputs
+        let s10_t0 = 0.5 * q1_d * q1_d;
+        let s10_t1 = 0.5 * q2_d * q2_d;
+        let s10_t2 = 0.5 * he_link3_vz * he_link3_vz;
+        let s10_t3 = 9.81 * fk_link3_r22;
+        let s10_t4 = 9.81 * fk_link4_pz;
+        let s10_t5 = 0.5 * he_link5_vz * he_link5_vz;
+        let s10_t6 = 9.81 * fk_link5_r22;
+        [
+            [
+                0.0,
+                0.0,
+                9.81,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                s10_t0,
+                0.0,
+                0.0,
+                9.81 * fk_link2_pz + 0.5 * he_link2_vz * he_link2_vz
+                    + 0.5 * he_link2_vy * he_link2_vy,
+                q2_d * he_link2_vy - he_link2_wy * he_link2_vz + 9.81 * fk_link2_r20,
+                he_link2_wx * he_link2_vz + 9.81 * fk_link2_r21,
+                -he_link2_wx * he_link2_vy,
+                0.5 * he_link2_wx * he_link2_wx,
+                he_link2_wx * he_link2_wy,
+                q2_d * he_link2_wx,
+                0.5 * he_link2_wy * he_link2_wy,
+                q2_d * he_link2_wy,
+                s10_t1,
+                9.81 * fk_link3_pz + s10_t2 + 0.5 * he_link3_vy * he_link3_vy
+                    + 0.5 * he_link3_vx * he_link3_vx,
+                he_link3_vy * he_link3_wz - he_link3_wy * he_link3_vz
+                    + 9.81 * fk_link3_r20,
+                he_link3_wx * he_link3_vz - he_link3_vx * he_link3_wz,
+                he_link3_vx * he_link3_wy - he_link3_wx * he_link3_vy + s10_t3,
+                0.5 * he_link3_wx * he_link3_wx,
+                he_link3_wx * he_link3_wy,
+                he_link3_wx * he_link3_wz,
+                0.5 * he_link3_wy * he_link3_wy,
+                he_link3_wy * he_link3_wz,
+                0.5 * he_link3_wz * he_link3_wz,
+                s10_t2 + s10_t4 + 0.5 * he_link4_vz * he_link4_vz
+                    + 0.5 * he_link4_vx * he_link4_vx,
+                he_link3_vz * he_link4_wz - he_link4_wy * he_link4_vz
+                    + 9.81 * fk_link4_r20,
+                s10_t3 + he_link4_wx * he_link4_vz - he_link4_vx * he_link4_wz,
+                he_link4_vx * he_link4_wy - he_link3_vz * he_link4_wx
+                    + 9.81 * fk_link4_r22,
+                0.5 * he_link4_wx * he_link4_wx,
+                he_link4_wx * he_link4_wy,
+                he_link4_wx * he_link4_wz,
+                0.5 * he_link4_wy * he_link4_wy,
+                he_link4_wy * he_link4_wz,
+                0.5 * he_link4_wz * he_link4_wz,
+                s10_t4 + s10_t5 + 0.5 * he_link5_vy * he_link5_vy
+                    + 0.5 * he_link5_vx * he_link5_vx,
+                he_link5_vy * he_link5_wz - he_link5_wy * he_link5_vz
+                    + 9.81 * fk_link5_r20,
+                he_link5_wx * he_link5_vz - he_link5_vx * he_link5_wz
+                    + 9.81 * fk_link5_r21,
+                he_link5_vx * he_link5_wy - he_link5_wx * he_link5_vy + s10_t6,
+                0.5 * he_link5_wx * he_link5_wx,
+                he_link5_wx * he_link5_wy,
+                he_link5_wx * he_link5_wz,
+                0.5 * he_link5_wy * he_link5_wy,
+                he_link5_wy * he_link5_wz,
+                0.5 * he_link5_wz * he_link5_wz,
+                s10_t4 + s10_t5 + 0.5 * he_link6_vy * he_link6_vy
+                    + 0.5 * he_link6_vx * he_link6_vx,
+                he_link6_vy * he_link6_wz - he_link5_vz * he_link6_wy
+                    + 9.81 * fk_link6_r20,
+                he_link5_vz * he_link6_wx - he_link6_vx * he_link6_wz
+                    + 9.81 * fk_link6_r21,
+                s10_t6 + he_link6_vx * he_link6_wy - he_link6_wx * he_link6_vy,
+                0.5 * he_link6_wx * he_link6_wx,
+                he_link6_wx * he_link6_wy,
+                he_link6_wx * he_link6_wz,
+                0.5 * he_link6_wy * he_link6_wy,
+                he_link6_wy * he_link6_wz,
+                0.5 * he_link6_wz * he_link6_wz,
+                s10_t0,
+                0.0,
+                s10_t1,
+                0.0,
+                0.5 * q3_d * q3_d,
+                0.0,
+                0.5 * q4_d * q4_d,
+                0.0,
+                0.5 * q5_d * q5_d,
+                0.0,
+                0.5 * q6_d * q6_d,
+                0.0,
+            ],
+        ]
+    }
+    /// Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
+    ///
+    /// Returns `Y_eb` (1 x 46): the columns of `energy_regressor` that belong to the base parameters.
+    ///
+    /// The constant `H_0` does not depend on the state, so energy differences between states are `Y_eb pi_b` differences: a dependency among the columns of `Y` (which defines the base parameters) is one among the columns of `Y_e` up to a constant, since a Lagrangian whose Euler-Lagrange equations vanish identically has no kinetic part and a constant potential.
+    ///
+    /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12 (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2 I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz), 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38 (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44 (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5 I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6 I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction), 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6 viscous friction) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    ///
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    ///
+    /// Operation count after CSE: 210 (55 add, 145 mul, 0 div, 10 trig, 0 sqrt).
+    ///
+    /// # Arguments
+    ///
+    /// * `q: &[f64; 6]`: joint positions (rad)
+    /// * `qd: &[f64; 6]`: joint velocities (rad/s)
+    #[inline]
+    pub fn energy_base_regressor(q: &[f64; 6], qd: &[f64; 6]) -> [[f64; 46]; 1] {
+        // inputs
+        let [_, q2, q3, q4, q5, q6] = *q;
+        let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
+        // he_: frame velocities
+        let (s_q2, c_q2) = libm::sincos(q2);
+        let he_link2_wx = s_q2 * q1_d;
+        let he_link2_wy = c_q2 * q1_d;
+        let he_link2_vy = 0.4318 * q2_d;
+        let he_link2_vz = -0.4318 * c_q2 * q1_d;
+        let (s_q3, c_q3) = libm::sincos(q3);
+        let he_link3_wx = c_q3 * he_link2_wx + s_q3 * he_link2_wy;
+        let he_link3_vx = 0.15005 * c_q3 * he_link2_wy + s_q3 * he_link2_vy
+            - 0.15005 * s_q3 * he_link2_wx;
+        let he_link3_wy = -q3_d - q2_d;
+        let he_link3_vy = 0.0203 * c_q3 * he_link2_wy - he_link2_vz
+            - 0.0203 * s_q3 * he_link2_wx;
+        let he_link3_wz = c_q3 * he_link2_wy - s_q3 * he_link2_wx;
+        let he_link3_vz = c_q3 * he_link2_vy - 0.15005 * s_q3 * he_link2_wy
+            - 0.15005 * c_q3 * he_link2_wx + 0.0203 * q2_d + 0.0203 * q3_d;
+        let (s_q4, c_q4) = libm::sincos(q4);
+        let he_link4_wx = c_q4 * he_link3_wx + s_q4 * he_link3_wy;
+        let he_link4_vx = c_q4 * he_link3_vx + 0.4318 * c_q4 * he_link3_wy
+            + s_q4 * he_link3_vy - 0.4318 * s_q4 * he_link3_wx;
+        let he_link4_wy = q4_d + he_link3_wz;
+        let he_link4_wz = s_q4 * he_link3_wx - c_q4 * he_link3_wy;
+        let he_link4_vz = s_q4 * he_link3_vx + 0.4318 * s_q4 * he_link3_wy
+            - c_q4 * he_link3_vy + 0.4318 * c_q4 * he_link3_wx;
+        let (s_q5, c_q5) = libm::sincos(q5);
+        let he_link5_wx = c_q5 * he_link4_wx + s_q5 * he_link4_wy;
+        let he_link5_vx = c_q5 * he_link4_vx + s_q5 * he_link3_vz;
+        let he_link5_wy = -q5_d - he_link4_wz;
+        let he_link5_vy = -he_link4_vz;
+        let he_link5_wz = c_q5 * he_link4_wy - s_q5 * he_link4_wx;
+        let he_link5_vz = c_q5 * he_link3_vz - s_q5 * he_link4_vx;
+        let (s_q6, c_q6) = libm::sincos(q6);
+        let he_link6_wx = c_q6 * he_link5_wx + s_q6 * he_link5_wy;
+        let he_link6_vx = c_q6 * he_link5_vx + s_q6 * he_link5_vy;
+        let he_link6_wy = c_q6 * he_link5_wy - s_q6 * he_link5_wx;
+        let he_link6_vy = c_q6 * he_link5_vy - s_q6 * he_link5_vx;
+        let he_link6_wz = q6_d + he_link5_wz;
+        // fk_: frame poses, link by link
+        let fk_link2_r20 = s_q2;
+        let fk_link2_r21 = c_q2;
+        let fk_link3_r20 = c_q3 * fk_link2_r20 + s_q3 * fk_link2_r21;
+        let fk_link3_r22 = c_q3 * fk_link2_r21 - s_q3 * fk_link2_r20;
+        let fk_link4_r20 = c_q4 * fk_link3_r20;
+        let fk_link4_r22 = s_q4 * fk_link3_r20;
+        let fk_link5_r20 = c_q5 * fk_link4_r20 + s_q5 * fk_link3_r22;
+        let fk_link5_r21 = -fk_link4_r22;
+        let fk_link5_r22 = c_q5 * fk_link3_r22 - s_q5 * fk_link4_r20;
+        let fk_link6_r20 = c_q6 * fk_link5_r20 + s_q6 * fk_link5_r21;
+        let fk_link6_r21 = c_q6 * fk_link5_r21 - s_q6 * fk_link5_r20;
+        // outputs
+        [
+            [
+                0.5 * q1_d * q1_d,
+                q2_d * he_link2_vy - he_link2_wy * he_link2_vz + 9.81 * fk_link2_r20,
+                he_link2_wx * he_link2_vz + 9.81 * fk_link2_r21,
+                he_link2_wx * he_link2_wy,
+                q2_d * he_link2_wx,
+                0.5 * he_link2_wy * he_link2_wy,
+                q2_d * he_link2_wy,
+                0.5 * q2_d * q2_d,
+                he_link3_vy * he_link3_wz - he_link3_wy * he_link3_vz
+                    + 9.81 * fk_link3_r20,
+                he_link3_wx * he_link3_wy,
+                he_link3_wx * he_link3_wz,
+                0.5 * he_link3_wy * he_link3_wy,
+                he_link3_wy * he_link3_wz,
+                he_link3_vz * he_link4_wz - he_link4_wy * he_link4_vz
+                    + 9.81 * fk_link4_r20,
+                9.81 * fk_link3_r22 + he_link4_wx * he_link4_vz
+                    - he_link4_vx * he_link4_wz,
+                he_link4_wx * he_link4_wy,
+                he_link4_wx * he_link4_wz,
+                0.5 * he_link4_wy * he_link4_wy,
+                he_link4_wy * he_link4_wz,
+                0.5 * he_link4_wz * he_link4_wz,
+                he_link5_vy * he_link5_wz - he_link5_wy * he_link5_vz
+                    + 9.81 * fk_link5_r20,
+                he_link5_wx * he_link5_vz - he_link5_vx * he_link5_wz
+                    + 9.81 * fk_link5_r21,
+                he_link5_vx * he_link5_wy - he_link5_wx * he_link5_vy
+                    + 9.81 * fk_link5_r22,
+                0.5 * he_link5_wx * he_link5_wx,
+                he_link5_wx * he_link5_wy,
+                he_link5_wx * he_link5_wz,
+                0.5 * he_link5_wy * he_link5_wy,
+                he_link5_wy * he_link5_wz,
+                0.5 * he_link5_wz * he_link5_wz,
+                he_link6_vy * he_link6_wz - he_link5_vz * he_link6_wy
+                    + 9.81 * fk_link6_r20,
+                he_link5_vz * he_link6_wx - he_link6_vx * he_link6_wz
+                    + 9.81 * fk_link6_r21,
+                0.5 * he_link6_wx * he_link6_wx,
+                he_link6_wx * he_link6_wy,
+                he_link6_wx * he_link6_wz,
+                he_link6_wy * he_link6_wz,
+                0.5 * he_link6_wz * he_link6_wz,
+                0.0,
+                0.0,
+                0.5 * q3_d * q3_d,
+                0.0,
+                0.5 * q4_d * q4_d,
+                0.0,
+                0.5 * q5_d * q5_d,
+                0.0,
+                0.5 * q6_d * q6_d,
+                0.0,
+            ],
+        ]
+    }
 }
 /// `puma560` kernels of `puma560` in `f32`.
 ///
@@ -19455,6 +19757,307 @@ pub mod f32 {
             pi_q5_viscous,
             pi_q6_rotor,
             pi_q6_viscous,
+        ]
+    }
+    /// Energy regressor `Y_e(q, qd)`: the total energy is `T + V = Y_e pi` in the standard parameters of `regressor`.
+    ///
+    /// Returns `Y_e` (1 x 72): column `j` is the energy (J) per unit of parameter `j`, in the order of `regressor`.
+    ///
+    /// Per body (origin velocity `v`, angular velocity `w`, both in the frame's axes; world pose `(R, p)`; gravity `g`): `T = 1/2 m v.v + h.(v x w) + 1/2 w^T I_o w` and `V = -g.(m p + R h)`, linear in `m`, `h = m c`, `I_o`; a rotor inertia adds `1/2 J qd^2`; friction stores no energy (its columns are zero). `v` and `w` come from one velocity pass over the frames (Gautier and Khalil 1988).
+    ///
+    /// For energy-based identification (`H(t_2) - H(t_1)` is the work of the joint torques less the friction losses), which needs no accelerations.
+    ///
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    ///
+    /// Operation count after CSE: 287 (79 add, 198 mul, 0 div, 10 trig, 0 sqrt).
+    ///
+    /// # Arguments
+    ///
+    /// * `q: &[f32; 6]`: joint positions (rad)
+    /// * `qd: &[f32; 6]`: joint velocities (rad/s)
+    #[inline]
+    pub fn energy_regressor(q: &[f32; 6], qd: &[f32; 6]) -> [[f32; 72]; 1] {
+        // inputs
+        let [_, q2, q3, q4, q5, q6] = *q;
+        let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
+        // he_: frame velocities
+        let (s_q2, c_q2) = libm::sincosf(q2);
+        let he_link2_wx = s_q2 * q1_d;
+        let he_link2_wy = c_q2 * q1_d;
+        let he_link2_vy = 0.4318 * q2_d;
+        let he_link2_vz = -0.4318 * c_q2 * q1_d;
+        let (s_q3, c_q3) = libm::sincosf(q3);
+        let he_link3_wx = c_q3 * he_link2_wx + s_q3 * he_link2_wy;
+        let he_link3_vx = 0.15005 * c_q3 * he_link2_wy + s_q3 * he_link2_vy
+            - 0.15005 * s_q3 * he_link2_wx;
+        let he_link3_wy = -q3_d - q2_d;
+        let he_link3_vy = 0.0203 * c_q3 * he_link2_wy - he_link2_vz
+            - 0.0203 * s_q3 * he_link2_wx;
+        let he_link3_wz = c_q3 * he_link2_wy - s_q3 * he_link2_wx;
+        let he_link3_vz = c_q3 * he_link2_vy - 0.15005 * s_q3 * he_link2_wy
+            - 0.15005 * c_q3 * he_link2_wx + 0.0203 * q2_d + 0.0203 * q3_d;
+        let (s_q4, c_q4) = libm::sincosf(q4);
+        let he_link4_wx = c_q4 * he_link3_wx + s_q4 * he_link3_wy;
+        let he_link4_vx = c_q4 * he_link3_vx + 0.4318 * c_q4 * he_link3_wy
+            + s_q4 * he_link3_vy - 0.4318 * s_q4 * he_link3_wx;
+        let he_link4_wy = q4_d + he_link3_wz;
+        let he_link4_wz = s_q4 * he_link3_wx - c_q4 * he_link3_wy;
+        let he_link4_vz = s_q4 * he_link3_vx + 0.4318 * s_q4 * he_link3_wy
+            - c_q4 * he_link3_vy + 0.4318 * c_q4 * he_link3_wx;
+        let (s_q5, c_q5) = libm::sincosf(q5);
+        let he_link5_wx = c_q5 * he_link4_wx + s_q5 * he_link4_wy;
+        let he_link5_vx = c_q5 * he_link4_vx + s_q5 * he_link3_vz;
+        let he_link5_wy = -q5_d - he_link4_wz;
+        let he_link5_vy = -he_link4_vz;
+        let he_link5_wz = c_q5 * he_link4_wy - s_q5 * he_link4_wx;
+        let he_link5_vz = c_q5 * he_link3_vz - s_q5 * he_link4_vx;
+        let (s_q6, c_q6) = libm::sincosf(q6);
+        let he_link6_wx = c_q6 * he_link5_wx + s_q6 * he_link5_wy;
+        let he_link6_vx = c_q6 * he_link5_vx + s_q6 * he_link5_vy;
+        let he_link6_wy = c_q6 * he_link5_wy - s_q6 * he_link5_wx;
+        let he_link6_vy = c_q6 * he_link5_vy - s_q6 * he_link5_vx;
+        let he_link6_wz = q6_d + he_link5_wz;
+        // fk_: frame poses, link by link
+        let fk_link2_r20 = s_q2;
+        let fk_link2_r21 = c_q2;
+        let fk_link2_pz = 0.4318 * s_q2;
+        let fk_link3_r20 = c_q3 * fk_link2_r20 + s_q3 * fk_link2_r21;
+        let fk_link3_r22 = c_q3 * fk_link2_r21 - s_q3 * fk_link2_r20;
+        let fk_link3_pz = fk_link2_pz + 0.0203 * c_q3 * fk_link2_r20
+            + 0.0203 * s_q3 * fk_link2_r21;
+        let fk_link4_r20 = c_q4 * fk_link3_r20;
+        let fk_link4_r22 = s_q4 * fk_link3_r20;
+        let fk_link4_pz = fk_link3_pz + 0.4318 * fk_link3_r22;
+        let fk_link5_r20 = c_q5 * fk_link4_r20 + s_q5 * fk_link3_r22;
+        let fk_link5_r21 = -fk_link4_r22;
+        let fk_link5_r22 = c_q5 * fk_link3_r22 - s_q5 * fk_link4_r20;
+        let fk_link6_r20 = c_q6 * fk_link5_r20 + s_q6 * fk_link5_r21;
+        let fk_link6_r21 = c_q6 * fk_link5_r21 - s_q6 * fk_link5_r20;
+        // outputs
+        let s10_t0 = 0.5 * q1_d * q1_d;
+        let s10_t1 = 0.5 * q2_d * q2_d;
+        let s10_t2 = 0.5 * he_link3_vz * he_link3_vz;
+        let s10_t3 = 9.81 * fk_link3_r22;
+        let s10_t4 = 9.81 * fk_link4_pz;
+        let s10_t5 = 0.5 * he_link5_vz * he_link5_vz;
+        let s10_t6 = 9.81 * fk_link5_r22;
+        [
+            [
+                0.0,
+                0.0,
+                9.81,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                s10_t0,
+                0.0,
+                0.0,
+                9.81 * fk_link2_pz + 0.5 * he_link2_vz * he_link2_vz
+                    + 0.5 * he_link2_vy * he_link2_vy,
+                q2_d * he_link2_vy - he_link2_wy * he_link2_vz + 9.81 * fk_link2_r20,
+                he_link2_wx * he_link2_vz + 9.81 * fk_link2_r21,
+                -he_link2_wx * he_link2_vy,
+                0.5 * he_link2_wx * he_link2_wx,
+                he_link2_wx * he_link2_wy,
+                q2_d * he_link2_wx,
+                0.5 * he_link2_wy * he_link2_wy,
+                q2_d * he_link2_wy,
+                s10_t1,
+                9.81 * fk_link3_pz + s10_t2 + 0.5 * he_link3_vy * he_link3_vy
+                    + 0.5 * he_link3_vx * he_link3_vx,
+                he_link3_vy * he_link3_wz - he_link3_wy * he_link3_vz
+                    + 9.81 * fk_link3_r20,
+                he_link3_wx * he_link3_vz - he_link3_vx * he_link3_wz,
+                he_link3_vx * he_link3_wy - he_link3_wx * he_link3_vy + s10_t3,
+                0.5 * he_link3_wx * he_link3_wx,
+                he_link3_wx * he_link3_wy,
+                he_link3_wx * he_link3_wz,
+                0.5 * he_link3_wy * he_link3_wy,
+                he_link3_wy * he_link3_wz,
+                0.5 * he_link3_wz * he_link3_wz,
+                s10_t2 + s10_t4 + 0.5 * he_link4_vz * he_link4_vz
+                    + 0.5 * he_link4_vx * he_link4_vx,
+                he_link3_vz * he_link4_wz - he_link4_wy * he_link4_vz
+                    + 9.81 * fk_link4_r20,
+                s10_t3 + he_link4_wx * he_link4_vz - he_link4_vx * he_link4_wz,
+                he_link4_vx * he_link4_wy - he_link3_vz * he_link4_wx
+                    + 9.81 * fk_link4_r22,
+                0.5 * he_link4_wx * he_link4_wx,
+                he_link4_wx * he_link4_wy,
+                he_link4_wx * he_link4_wz,
+                0.5 * he_link4_wy * he_link4_wy,
+                he_link4_wy * he_link4_wz,
+                0.5 * he_link4_wz * he_link4_wz,
+                s10_t4 + s10_t5 + 0.5 * he_link5_vy * he_link5_vy
+                    + 0.5 * he_link5_vx * he_link5_vx,
+                he_link5_vy * he_link5_wz - he_link5_wy * he_link5_vz
+                    + 9.81 * fk_link5_r20,
+                he_link5_wx * he_link5_vz - he_link5_vx * he_link5_wz
+                    + 9.81 * fk_link5_r21,
+                he_link5_vx * he_link5_wy - he_link5_wx * he_link5_vy + s10_t6,
+                0.5 * he_link5_wx * he_link5_wx,
+                he_link5_wx * he_link5_wy,
+                he_link5_wx * he_link5_wz,
+                0.5 * he_link5_wy * he_link5_wy,
+                he_link5_wy * he_link5_wz,
+                0.5 * he_link5_wz * he_link5_wz,
+                s10_t4 + s10_t5 + 0.5 * he_link6_vy * he_link6_vy
+                    + 0.5 * he_link6_vx * he_link6_vx,
+                he_link6_vy * he_link6_wz - he_link5_vz * he_link6_wy
+                    + 9.81 * fk_link6_r20,
+                he_link5_vz * he_link6_wx - he_link6_vx * he_link6_wz
+                    + 9.81 * fk_link6_r21,
+                s10_t6 + he_link6_vx * he_link6_wy - he_link6_wx * he_link6_vy,
+                0.5 * he_link6_wx * he_link6_wx,
+                he_link6_wx * he_link6_wy,
+                he_link6_wx * he_link6_wz,
+                0.5 * he_link6_wy * he_link6_wy,
+                he_link6_wy * he_link6_wz,
+                0.5 * he_link6_wz * he_link6_wz,
+                s10_t0,
+                0.0,
+                s10_t1,
+                0.0,
+                0.5 * q3_d * q3_d,
+                0.0,
+                0.5 * q4_d * q4_d,
+                0.0,
+                0.5 * q5_d * q5_d,
+                0.0,
+                0.5 * q6_d * q6_d,
+                0.0,
+            ],
+        ]
+    }
+    /// Energy regressor in the base parameters: `T + V = Y_eb base_parameters(pi) + H_0`, `H_0` a constant.
+    ///
+    /// Returns `Y_eb` (1 x 46): the columns of `energy_regressor` that belong to the base parameters.
+    ///
+    /// The constant `H_0` does not depend on the state, so energy differences between states are `Y_eb pi_b` differences: a dependency among the columns of `Y` (which defines the base parameters) is one among the columns of `Y_e` up to a constant, since a Lagrangian whose Euler-Lagrange equations vanish identically has no kinetic part and a constant potential.
+    ///
+    /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12 (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2 I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz), 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38 (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44 (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5 I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6 I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction), 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6 viscous friction) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
+    ///
+    /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
+    ///
+    /// Operation count after CSE: 210 (55 add, 145 mul, 0 div, 10 trig, 0 sqrt).
+    ///
+    /// # Arguments
+    ///
+    /// * `q: &[f32; 6]`: joint positions (rad)
+    /// * `qd: &[f32; 6]`: joint velocities (rad/s)
+    #[inline]
+    pub fn energy_base_regressor(q: &[f32; 6], qd: &[f32; 6]) -> [[f32; 46]; 1] {
+        // inputs
+        let [_, q2, q3, q4, q5, q6] = *q;
+        let [q1_d, q2_d, q3_d, q4_d, q5_d, q6_d] = *qd;
+        // he_: frame velocities
+        let (s_q2, c_q2) = libm::sincosf(q2);
+        let he_link2_wx = s_q2 * q1_d;
+        let he_link2_wy = c_q2 * q1_d;
+        let he_link2_vy = 0.4318 * q2_d;
+        let he_link2_vz = -0.4318 * c_q2 * q1_d;
+        let (s_q3, c_q3) = libm::sincosf(q3);
+        let he_link3_wx = c_q3 * he_link2_wx + s_q3 * he_link2_wy;
+        let he_link3_vx = 0.15005 * c_q3 * he_link2_wy + s_q3 * he_link2_vy
+            - 0.15005 * s_q3 * he_link2_wx;
+        let he_link3_wy = -q3_d - q2_d;
+        let he_link3_vy = 0.0203 * c_q3 * he_link2_wy - he_link2_vz
+            - 0.0203 * s_q3 * he_link2_wx;
+        let he_link3_wz = c_q3 * he_link2_wy - s_q3 * he_link2_wx;
+        let he_link3_vz = c_q3 * he_link2_vy - 0.15005 * s_q3 * he_link2_wy
+            - 0.15005 * c_q3 * he_link2_wx + 0.0203 * q2_d + 0.0203 * q3_d;
+        let (s_q4, c_q4) = libm::sincosf(q4);
+        let he_link4_wx = c_q4 * he_link3_wx + s_q4 * he_link3_wy;
+        let he_link4_vx = c_q4 * he_link3_vx + 0.4318 * c_q4 * he_link3_wy
+            + s_q4 * he_link3_vy - 0.4318 * s_q4 * he_link3_wx;
+        let he_link4_wy = q4_d + he_link3_wz;
+        let he_link4_wz = s_q4 * he_link3_wx - c_q4 * he_link3_wy;
+        let he_link4_vz = s_q4 * he_link3_vx + 0.4318 * s_q4 * he_link3_wy
+            - c_q4 * he_link3_vy + 0.4318 * c_q4 * he_link3_wx;
+        let (s_q5, c_q5) = libm::sincosf(q5);
+        let he_link5_wx = c_q5 * he_link4_wx + s_q5 * he_link4_wy;
+        let he_link5_vx = c_q5 * he_link4_vx + s_q5 * he_link3_vz;
+        let he_link5_wy = -q5_d - he_link4_wz;
+        let he_link5_vy = -he_link4_vz;
+        let he_link5_wz = c_q5 * he_link4_wy - s_q5 * he_link4_wx;
+        let he_link5_vz = c_q5 * he_link3_vz - s_q5 * he_link4_vx;
+        let (s_q6, c_q6) = libm::sincosf(q6);
+        let he_link6_wx = c_q6 * he_link5_wx + s_q6 * he_link5_wy;
+        let he_link6_vx = c_q6 * he_link5_vx + s_q6 * he_link5_vy;
+        let he_link6_wy = c_q6 * he_link5_wy - s_q6 * he_link5_wx;
+        let he_link6_vy = c_q6 * he_link5_vy - s_q6 * he_link5_vx;
+        let he_link6_wz = q6_d + he_link5_wz;
+        // fk_: frame poses, link by link
+        let fk_link2_r20 = s_q2;
+        let fk_link2_r21 = c_q2;
+        let fk_link3_r20 = c_q3 * fk_link2_r20 + s_q3 * fk_link2_r21;
+        let fk_link3_r22 = c_q3 * fk_link2_r21 - s_q3 * fk_link2_r20;
+        let fk_link4_r20 = c_q4 * fk_link3_r20;
+        let fk_link4_r22 = s_q4 * fk_link3_r20;
+        let fk_link5_r20 = c_q5 * fk_link4_r20 + s_q5 * fk_link3_r22;
+        let fk_link5_r21 = -fk_link4_r22;
+        let fk_link5_r22 = c_q5 * fk_link3_r22 - s_q5 * fk_link4_r20;
+        let fk_link6_r20 = c_q6 * fk_link5_r20 + s_q6 * fk_link5_r21;
+        let fk_link6_r21 = c_q6 * fk_link5_r21 - s_q6 * fk_link5_r20;
+        // outputs
+        [
+            [
+                0.5 * q1_d * q1_d,
+                q2_d * he_link2_vy - he_link2_wy * he_link2_vz + 9.81 * fk_link2_r20,
+                he_link2_wx * he_link2_vz + 9.81 * fk_link2_r21,
+                he_link2_wx * he_link2_wy,
+                q2_d * he_link2_wx,
+                0.5 * he_link2_wy * he_link2_wy,
+                q2_d * he_link2_wy,
+                0.5 * q2_d * q2_d,
+                he_link3_vy * he_link3_wz - he_link3_wy * he_link3_vz
+                    + 9.81 * fk_link3_r20,
+                he_link3_wx * he_link3_wy,
+                he_link3_wx * he_link3_wz,
+                0.5 * he_link3_wy * he_link3_wy,
+                he_link3_wy * he_link3_wz,
+                he_link3_vz * he_link4_wz - he_link4_wy * he_link4_vz
+                    + 9.81 * fk_link4_r20,
+                9.81 * fk_link3_r22 + he_link4_wx * he_link4_vz
+                    - he_link4_vx * he_link4_wz,
+                he_link4_wx * he_link4_wy,
+                he_link4_wx * he_link4_wz,
+                0.5 * he_link4_wy * he_link4_wy,
+                he_link4_wy * he_link4_wz,
+                0.5 * he_link4_wz * he_link4_wz,
+                he_link5_vy * he_link5_wz - he_link5_wy * he_link5_vz
+                    + 9.81 * fk_link5_r20,
+                he_link5_wx * he_link5_vz - he_link5_vx * he_link5_wz
+                    + 9.81 * fk_link5_r21,
+                he_link5_vx * he_link5_wy - he_link5_wx * he_link5_vy
+                    + 9.81 * fk_link5_r22,
+                0.5 * he_link5_wx * he_link5_wx,
+                he_link5_wx * he_link5_wy,
+                he_link5_wx * he_link5_wz,
+                0.5 * he_link5_wy * he_link5_wy,
+                he_link5_wy * he_link5_wz,
+                0.5 * he_link5_wz * he_link5_wz,
+                he_link6_vy * he_link6_wz - he_link5_vz * he_link6_wy
+                    + 9.81 * fk_link6_r20,
+                he_link5_vz * he_link6_wx - he_link6_vx * he_link6_wz
+                    + 9.81 * fk_link6_r21,
+                0.5 * he_link6_wx * he_link6_wx,
+                he_link6_wx * he_link6_wy,
+                he_link6_wx * he_link6_wz,
+                he_link6_wy * he_link6_wz,
+                0.5 * he_link6_wz * he_link6_wz,
+                0.0,
+                0.0,
+                0.5 * q3_d * q3_d,
+                0.0,
+                0.5 * q4_d * q4_d,
+                0.0,
+                0.5 * q5_d * q5_d,
+                0.0,
+                0.5 * q6_d * q6_d,
+                0.0,
+            ],
         ]
     }
 }

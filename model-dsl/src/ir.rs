@@ -541,7 +541,8 @@ pub struct Outputs {
     /// `mass_matrix_dot(q, qd)`: the time derivative of `D` along `qd`.
     pub mass_matrix_derivative: bool,
     /// `regressor(q, qd, qdd)` (`tau = Y pi`), `standard_parameters()`,
-    /// `base_regressor(q, qd, qdd)` and `base_parameters(pi)`.
+    /// `base_regressor(q, qd, qdd)`, `base_parameters(pi)`,
+    /// `energy_regressor(q, qd)` and `energy_base_regressor(q, qd)`.
     pub regressor: bool,
 }
 

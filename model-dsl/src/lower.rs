@@ -314,20 +314,6 @@ pub(crate) fn lower(file_name: &str, src: &str, raw: &RawFile) -> Result<Model, 
         dofs,
     );
     crate::finger_ik::check(&mut cx, outs, &ids, &frames, &joints);
-    let o = &outputs;
-    let derivatives = o.inverse_dynamics_derivatives
-        || o.forward_dynamics_derivatives
-        || o.mass_matrix_inverse
-        || o.mass_matrix_derivative;
-    if kinetic && derivatives {
-        if let Some(dy) = outs.and_then(|o| o.dynamics.as_ref()) {
-            cx.push(
-                Diag::new("derivative outputs are not generated yet for a model given by its energies")
-                    .at(dy.span(), "requested here")
-                    .help("remove `inverse_dynamics_derivatives`, `forward_dynamics_derivatives`, `mass_matrix_inverse` and `mass_matrix_derivative`; the energy model's `mass_matrix`, `coriolis` and `inverse_dynamics` are generated"),
-            );
-        }
-    }
     let asked = outs.and_then(|o| o.tensions.as_ref()).and_then(|t| t.first());
     let tendons = crate::tendons::lower(
         &mut cx,

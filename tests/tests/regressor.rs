@@ -1,5 +1,6 @@
 //! The generated identification kernels of the PUMA 560 (`regressor`,
-//! `standard_parameters`, `base_regressor`, `base_parameters`):
+//! `standard_parameters`, `base_regressor`, `base_parameters`,
+//! `energy_regressor`, `energy_base_regressor`):
 //!
 //! * `Y pi = tau` with the model's own parameters, against the generated
 //!   inverse dynamics, to 1e-12 of the torque scale (both are the same
@@ -14,7 +15,9 @@
 //! * the base regressor stacked at 40 random states has full column rank,
 //!   and the number of base parameters equals the numerical rank (SVD,
 //!   relative threshold 1e-9) of the independent regressor stacked the same
-//!   way.
+//!   way;
+//! * the energy regressor `Y_e(q, qd)`: `Y_e pi = T + V` against the
+//!   independent energies, column by column, and in the base parameters.
 
 use model_dsl::{Expr, Model};
 use nalgebra::{DMatrix, DVector};
@@ -152,4 +155,75 @@ fn regressor_matches_an_independent_regressor_and_the_base_count_its_rank() {
         cond < 1e9,
         "base regressor not of full column rank: condition {cond:.1e}"
     );
+}
+
+/// `T + V` from the independent reference (`tests/src/dynamics/energy.rs`:
+/// centre-of-mass Jacobians and positions, not the mass matrix), plus the
+/// rotors' `1/2 J qd^2`, which that reference leaves to the drive terms.
+fn reference_energy(m: &Model, q: &DVector<f64>, qd: &DVector<f64>) -> f64 {
+    let t = tests::dynamics::kinetic_energy(m, q, qd).unwrap();
+    let v = tests::dynamics::potential_energy(m, q).unwrap();
+    let rotor: f64 = m
+        .independent_joints()
+        .iter()
+        .enumerate()
+        .map(|(k, j)| {
+            let jm = m.joints[j.0].rotor_inertia.as_ref().map_or(0.0, |e| e.eval_const(m));
+            0.5 * jm * qd[k] * qd[k]
+        })
+        .sum();
+    t + v + rotor
+}
+
+/// The energy regressor: `Y_e pi = T + V` with the model's parameters; each
+/// column against the reference energy by linearity around `pi0` (as for
+/// `Y`; exact up to rounding, 1e-9); energy differences between states
+/// from the base columns and the base parameters, to 1e-10 (the
+/// regrouping's floating-point coefficients; the constant `H_0` cancels).
+#[test]
+fn energy_regressor_gives_the_energy_and_matches_an_independent_one() {
+    let m = model();
+    let pi = k::standard_parameters();
+    let np = pi.len();
+    let pib = k::base_parameters(&pi);
+    let mut pi0 = vec![0.0; np];
+    let bodies = m.frames.iter().filter(|f| f.inertia.is_some()).count();
+    for b in 0..bodies {
+        pi0[10 * b] = 1.0;
+        for d in [4, 7, 9] {
+            pi0[10 * b + d] = 1.0;
+        }
+    }
+    let mut rng = Rng::new(0x3D);
+    let mut prev: Option<(f64, f64)> = None;
+    for _ in 0..20 {
+        let (q, qd, _) = state(&m, &mut rng);
+        let ye = k::energy_regressor(&arr(&q), &arr(&qd))[0];
+        let h: f64 = ye.iter().zip(&pi).map(|(a, b)| a * b).sum();
+        let want = reference_energy(&m, &q, &qd);
+        let scale = want.abs().max(1.0);
+        assert!((h - want).abs() < 1e-12 * scale, "Y_e pi = {h}, T + V = {want}");
+        for j in 0..np {
+            let (mut plus, mut minus) = (pi0.clone(), pi0.clone());
+            plus[j] += 0.5;
+            minus[j] -= 0.5;
+            let col = reference_energy(&with_parameters(&m, &plus), &q, &qd)
+                - reference_energy(&with_parameters(&m, &minus), &q, &qd);
+            assert!(
+                (ye[j] - col).abs() < 1e-9 * col.abs().max(1.0),
+                "column {j}: {} against {col}",
+                ye[j]
+            );
+        }
+        let yeb = k::energy_base_regressor(&arr(&q), &arr(&qd))[0];
+        let hb: f64 = yeb.iter().zip(&pib).map(|(a, b)| a * b).sum();
+        if let Some((h0, hb0)) = prev {
+            let (d, db) = (h - h0, hb - hb0);
+            assert!(
+                (d - db).abs() < 1e-10 * scale,
+                "energy difference {d} against {db} from the base columns"
+            );
+        }
+        prev = Some((h, hb));
+    }
 }

@@ -25,7 +25,8 @@ pub enum Dynamics {
     MassMatrixInverse,
     /// `mass_matrix_dot(q, qd)`: `dD/dt` along `qd`.
     MassMatrixDerivative,
-    /// `regressor(q, qd, qdd)`, `standard_parameters()`, `base_regressor(q, qd, qdd)`, `base_parameters(pi)`.
+    /// `regressor(q, qd, qdd)`, `standard_parameters()`, `base_regressor(q, qd, qdd)`, `base_parameters(pi)`,
+    /// `energy_regressor(q, qd)`, `energy_base_regressor(q, qd)`.
     Regressor,
 }
 

@@ -11,6 +11,7 @@
 //! the right, `M qdd + C qd + G + dR/dqd = Q`, `Q = B(q) u` with inputs
 //! (else `Q = tau`, a force per coordinate).
 
+use super::energy_derivatives::Force;
 use super::ArgSet;
 use crate::kernel::choice::Report;
 use crate::kernel::{Arg, Kernel, Shape, Stage};
@@ -192,15 +193,7 @@ pub(crate) fn kernels(
     }
     if o.inverse_dynamics {
         progress("inverse_dynamics");
-        let cqd = lg.coriolis_vector(cx, low);
-        let acc: Vec<Id> = low.qdd.iter().map(|&s| cx.sym_expr(s)).collect();
-        let tau: Vec<Id> = (0..n)
-            .map(|i| {
-                let mut t: Vec<Id> = (0..n).map(|j| cx.mul(lg.full_d()[i][j], acc[j])).collect();
-                t.extend([cqd[i], lg.gravity[i], et.dissipation[i]]);
-                cx.sum(&t)
-            })
-            .collect();
+        let tau = inverse_dynamics(cx, low, &et);
         k.push(
             "inverse_dynamics",
             "Inverse dynamics: the generalized force `Q = M(q) qdd + C(q, qd) qd + G(q) + dR/dqd` that produces `qdd`.".into(),
@@ -322,5 +315,25 @@ pub(crate) fn kernels(
         }
         budget.check(cx, "energy")?;
     }
-    Ok(())
+    let tau = inverse_dynamics(cx, low, &et);
+    let force = Force {
+        arg: &force_arg,
+        value: &force,
+        doc: force_doc,
+    };
+    super::energy_derivatives::kernels(cx, low, &et, &tau, &force, set, budget, progress, out)
+}
+
+/// Inverse dynamics `Q = M qdd + C qd + G + dR/dqd`.
+fn inverse_dynamics(cx: &mut Ctx, low: &Lowering, et: &EnergyTerms) -> Vec<Id> {
+    let lg = &et.lagrangian;
+    let cqd = lg.coriolis_vector(cx, low);
+    let acc: Vec<Id> = low.qdd.iter().map(|&s| cx.sym_expr(s)).collect();
+    (0..low.n())
+        .map(|i| {
+            let mut t: Vec<Id> = (0..low.n()).map(|j| cx.mul(lg.full_d()[i][j], acc[j])).collect();
+            t.extend([cqd[i], lg.gravity[i], et.dissipation[i]]);
+            cx.sum(&t)
+        })
+        .collect()
 }

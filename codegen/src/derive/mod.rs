@@ -9,8 +9,9 @@
 //! | [`kinematics`] | `fk_<frame>`, `jacobian_<frame>`, `static_force_<frame>` |
 //! | [`dynamics`] | mass matrix, Coriolis vector and matrix, Christoffel symbols, gravity, inverse and forward dynamics, energies |
 //! | [`derivatives`] | `d tau / dq`, `d tau / dqd`, `d qdd / dq`, `d qdd / dqd`, `D^-1`, `dD/dt` |
-//! | [`identification`] | `regressor`, `standard_parameters`, `base_regressor`, `base_parameters` |
+//! | [`identification`] | `regressor`, `standard_parameters`, `base_regressor`, `base_parameters`, `energy_regressor`, `energy_base_regressor` |
 //! | [`energies`] | the same kernels for a model given by its energies, its input map and Euler-Lagrange residual |
+//! | [`energy_derivatives`] | the derivative kernels of a model given by its energies |
 //! | [`soft`] | backbone shapes, cable lengths and Jacobians, cable steps and inverse maps, pressure equilibria and forces, tube curvatures |
 //! | [`tendons`] | tendon lengths, motor positions, their Jacobians, torques from tensions, fingertip tension maps, motor-to-joint inversion of antagonistic pairs |
 //!
@@ -20,6 +21,7 @@
 pub(crate) mod derivatives;
 pub(crate) mod dynamics;
 pub(crate) mod energies;
+mod energy_derivatives;
 pub(crate) mod identification;
 pub(crate) mod kinematics;
 pub(crate) mod soft;

@@ -16,6 +16,7 @@
 //! | [`tree`] | the tree the dynamics passes run over, joint motion columns, spatial vectors |
 //! | [`rnea`] | symbolic recursive Newton-Euler passes (3-vector form) |
 //! | [`regressor`] | identification: `tau = Y pi`, base parameters by column-pivoted QR |
+//! | [`energy_regressor`] | identification from energy: `T + V = Y_e pi` |
 //! | [`crba`] | the symbolic composite-rigid-body algorithm |
 //! | [`ldlt`] | the unrolled `L D L^T` solve of forward dynamics |
 //! | [`dynamics`] | every dynamics quantity in both forms, the cheaper chosen |
@@ -34,6 +35,7 @@ pub(crate) mod crba;
 pub(crate) mod dls;
 pub(crate) mod dynamics;
 pub(crate) mod energies;
+pub(crate) mod energy_regressor;
 pub(crate) mod kinematics;
 pub(crate) mod lagrange;
 pub(crate) mod ldlt;

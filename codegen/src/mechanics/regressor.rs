@@ -44,6 +44,21 @@ pub(crate) struct Regressor {
     pub base: Vec<usize>,
     /// `pi_b` in terms of the parameter symbols.
     pub regroup: Vec<Id>,
+    /// The bodies in origin form, in the parameter symbols (per tree frame).
+    pub bodies: Vec<Option<OriginInertia>>,
+    /// The drive parameters: `(parameter index, coordinate, kind)`.
+    pub drives: Vec<(usize, usize, Drive)>,
+}
+
+/// A drive parameter's kind.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Drive {
+    /// Rotor inertia (column `qdd_k`).
+    Rotor,
+    /// Viscous friction (column `qd_k`).
+    Viscous,
+    /// Coulomb friction (column `sign(qd_k)`).
+    Coulomb,
 }
 
 const NAMES: [&str; 10] = [
@@ -136,17 +151,19 @@ impl Regressor {
         }
         // drive parameters: one column each, non-zero in its joint's row
         let ind = model.independent_joints();
+        let mut drives = Vec::new();
         for (k, j) in ind.iter().enumerate() {
             let joint = &model.joints[j.0];
             let sign = cx.sign(qd[k]);
-            for (what, tag, coef, x) in [
-                ("rotor inertia", "rotor", dy.rotor[k], qdd[k]),
-                ("viscous friction", "viscous", dy.viscous[k], qd[k]),
-                ("Coulomb friction", "coulomb", dy.coulomb[k], sign),
+            for (what, tag, coef, x, kind) in [
+                ("rotor inertia", "rotor", dy.rotor[k], qdd[k], Drive::Rotor),
+                ("viscous friction", "viscous", dy.viscous[k], qd[k], Drive::Viscous),
+                ("Coulomb friction", "coulomb", dy.coulomb[k], sign, Drive::Coulomb),
             ] {
                 if cx.is_zero(coef) {
                     continue;
                 }
+                drives.push((params.len(), k, kind));
                 let s = cx.internal_symbol(&format!("pi_{}_{tag}", low.q_names[k]));
                 let mut col = vec![cx.zero(); n];
                 col[k] = x;
@@ -173,6 +190,8 @@ impl Regressor {
             values,
             base,
             regroup,
+            bodies,
+            drives,
         }
     }
 }

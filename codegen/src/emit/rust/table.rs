@@ -41,6 +41,8 @@ const DOC_TQ: &str = "`tq<k>_<x>`, `tv<k>_<x>`: derivative of Newton-Euler inter
      and along `qd[k]` (forward mode)";
 const DOC_RG: &str = "`rg_`: Newton-Euler pass of the regressor, the bodies' parameters as symbols; `y<j>_<x>`: \
      its intermediate `<x>` per unit of standard parameter `j` (forward mode)";
+const DOC_HE: &str = "`he_<frame>_w*`, `he_<frame>_v*`: angular velocity and origin velocity of `<frame>`, in \
+     its own axes (the velocity pass of the energy regressor)";
 const DOC_FDQDD: &str = "`fd_qdd<i>`: the forward dynamics' `qdd`, at which `d tau / d(q, qd)` is taken";
 const DOC_DPDQ: &str = "`dp<k>_dq<j>`: `d(D qd)[k] / dq[j]`";
 const DOC_SYS: &str = "`d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, \
@@ -112,6 +114,9 @@ pub(super) fn name_group(name: &str, coords: &[&str]) -> Option<(&'static str, S
     }
     if let Some(j) = numbered("y") {
         return Some((DOC_RG, format!("y{j}_: regressor column {j}")));
+    }
+    if name.starts_with("he_") {
+        return Some((DOC_HE, "he_: frame velocities".into()));
     }
     if name.strip_prefix("fd_qdd").is_some_and(digits) {
         return Some((DOC_FDQDD, "fd_qdd: forward dynamics qdd".into()));
