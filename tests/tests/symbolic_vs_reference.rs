@@ -153,6 +153,8 @@ fn tendon_kernel(name: &str) -> bool {
         "standard_parameters",
         "base_regressor",
         "base_parameters",
+        "energy_regressor",
+        "energy_base_regressor",
     ]
     .contains(&name)
         || name.starts_with("tensions_")
