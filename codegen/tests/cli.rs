@@ -1,5 +1,7 @@
 //! The `modelc` command line: exit codes, diagnostics, no half-written output.
 
+mod common;
+use common::Scratch;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -14,11 +16,8 @@ fn modelc() -> Command {
     c
 }
 
-fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("modelc-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmpdir(name: &str) -> Scratch {
+    Scratch::new("modelc-test", name)
 }
 
 #[test]

@@ -4,7 +4,9 @@
 //! where a file should be, a name longer than NAME_MAX, a file where a
 //! folder should be, a read-only folder when not running as root).
 
+mod common;
 use codegen::internal::{self as generate, GeneratedFile, Holder, OutputLock};
+use common::Scratch;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant, SystemTime};
@@ -15,11 +17,8 @@ fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("..")
 }
 
-fn tmpdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("modelc-writes-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+fn tmpdir(name: &str) -> Scratch {
+    Scratch::new("modelc-writes", name)
 }
 
 fn gf(path: &str, contents: &str) -> GeneratedFile {
@@ -102,7 +101,7 @@ fn old_crate() -> Vec<GeneratedFile> {
 
 /// The old crate, with every file's mtime set far back (so that a file
 /// rewritten or restored by copying would show).
-fn with_old_crate(name: &str) -> PathBuf {
+fn with_old_crate(name: &str) -> Scratch {
     let d = tmpdir(name);
     write(&d, &old_crate()).unwrap();
     set_old_mtimes(&d);
@@ -251,7 +250,8 @@ fn a_read_only_folder_changes_nothing() {
 
 #[test]
 fn a_failure_in_a_new_folder_leaves_no_folder() {
-    let d = tmpdir("fresh").join("out");
+    let base = tmpdir("fresh");
+    let d = base.join("out");
     let err = write(&d, &new_crate(&format!("src/{}.rs", "m".repeat(300)))).unwrap_err();
     assert!(!d.exists(), "a failed first write left {} behind ({err})", d.display());
 }

@@ -1,6 +1,8 @@
 //! `modelc eval` takes only finite numbers and only the arguments the output
 //! takes; anything else is a bad command line (exit 64) that says why.
 
+mod common;
+use common::Scratch;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -115,9 +117,7 @@ fn a_missing_argument_names_its_flag() {
 
 #[test]
 fn a_fifo_model_is_refused_without_blocking() {
-    let dir = std::env::temp_dir().join(format!("modelc-eval-fifo-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = Scratch::new("modelc-eval", "fifo");
     let fifo = dir.join("pipe.toml");
     match Command::new("mkfifo").arg(&fifo).status() {
         Ok(s) if s.success() => {}
