@@ -91,6 +91,10 @@ pub mod f64 {
         Singular,
         /// A solution, but outside the joint limits.
         OutsideLimits,
+        /// Two-joint (planar) fingers only: the target is farther from
+        /// the plane of motion than the caller's tolerance; the angles
+        /// reach its projection on the plane.
+        OffPlane,
     }
     /// One closed-form inverse kinematics solution: joint angles (rad)
     /// of the spread, inner and outer joints, and how it came out.
@@ -253,6 +257,10 @@ pub mod f32 {
         Singular,
         /// A solution, but outside the joint limits.
         OutsideLimits,
+        /// Two-joint (planar) fingers only: the target is farther from
+        /// the plane of motion than the caller's tolerance; the angles
+        /// reach its projection on the plane.
+        OffPlane,
     }
     /// One closed-form inverse kinematics solution: joint angles (rad)
     /// of the spread, inner and outer joints, and how it came out.

@@ -36,6 +36,10 @@
 //! (f64, at the parameters' values), so geometry with runtime parameters
 //! is refused. The derivation is in the spirit of Pieper's decomposition
 //! (Pieper 1968; Craig, *Introduction to Robotics*, section 4.7).
+//!
+//! A chain of two parallel revolute joints (a finger without a spread
+//! joint) is reduced by [`crate::planar_ik`]; [`analyse`] walks the chain
+//! once and returns either form as a [`ClosedFormIk`].
 
 use crate::ir::{DhConvention, Expr, Frame, FrameId, Joint, JointId, JointKind, Param, Rotation, Transform};
 
@@ -79,6 +83,25 @@ pub struct FingerIk {
     pub s: f64,
     /// The joints' limits (rad), if any.
     pub limits: [Option<(f64, f64)>; 3],
+}
+
+/// The closed form of one frame of `[outputs] ik_closed_form`.
+#[derive(Clone, Debug, PartialEq)]
+pub enum ClosedFormIk {
+    /// A spread joint, then two parallel joints (three joints).
+    Spread(FingerIk),
+    /// Two parallel joints (a planar two-link finger).
+    Planar(crate::planar_ik::PlanarIk),
+}
+
+impl ClosedFormIk {
+    /// The frame whose origin is solved for.
+    pub fn frame(&self) -> FrameId {
+        match self {
+            ClosedFormIk::Spread(ik) => ik.frame,
+            ClosedFormIk::Planar(ik) => ik.frame,
+        }
+    }
 }
 
 type Mat = [[f64; 4]; 4];
@@ -297,9 +320,10 @@ fn angle(x: f64, y: f64) -> f64 {
     y.atan2(x)
 }
 
-/// Recognise frame `f`'s chain (see the module docs). `Err` says, in a
-/// sentence, why it does not qualify.
-pub fn analyse(frames: &[Frame], joints: &[Joint], params: &[Param], f: FrameId) -> Result<FingerIk, String> {
+/// Recognise frame `f`'s chain (see the module docs and
+/// [`crate::planar_ik`]). `Err` says, in a sentence, why it does not
+/// qualify.
+pub fn analyse(frames: &[Frame], joints: &[Joint], params: &[Param], f: FrameId) -> Result<ClosedFormIk, String> {
     let mut path = Vec::new();
     let mut at = Some(f);
     while let Some(id) = at {
@@ -325,10 +349,21 @@ pub fn analyse(frames: &[Frame], joints: &[Joint], params: &[Param], f: FrameId)
             Err(why) => return Err(format!("frame `{}` on the way depends on {why}", fr.name)),
         }
     }
+    if js.len() == 2 && js[0].0 == js[1].0 {
+        return Err("one joint drives both of the chain's rows".into());
+    }
+    if js.len() == 2 {
+        for s in segs.iter_mut() {
+            snap(s);
+        }
+        let lim = |j: JointId| joints[j.0].limits;
+        let limits = [lim(js[0].0), lim(js[1].0)];
+        return crate::planar_ik::reduce(f, &segs, &js, limits).map(ClosedFormIk::Planar);
+    }
     if js.len() != 3 {
         let names: Vec<String> = js.iter().map(|(j, _)| format!("`{}`", joints[j.0].name)).collect();
         return Err(format!(
-            "the chain from the base has {} joint{} ({}), not three (spread, inner, outer)",
+            "the chain from the base has {} joint{} ({}), not two (parallel) or three (spread, inner, outer)",
             js.len(),
             if js.len() == 1 { "" } else { "s" },
             if names.is_empty() {
@@ -379,7 +414,7 @@ pub fn analyse(frames: &[Frame], joints: &[Joint], params: &[Param], f: FrameId)
     }
     let lim = |j: JointId| joints[j.0].limits;
     let zero = |x: f64| if x.abs() < 1e-15 { 0.0 } else { x };
-    Ok(FingerIk {
+    Ok(ClosedFormIk::Spread(FingerIk {
         frame: f,
         joints: [js[0].0, js[1].0, js[2].0],
         signs: [js[0].1, js[1].1, js[2].1],
@@ -400,7 +435,7 @@ pub fn analyse(frames: &[Frame], joints: &[Joint], params: &[Param], f: FrameId)
         beta: angle(g2[0][0], g2[1][0]),
         s,
         limits: [lim(js[0].0), lim(js[1].0), lim(js[2].0)],
-    })
+    }))
 }
 
 /// Check every frame of `[outputs] ik_closed_form` (once the rest of the
@@ -430,8 +465,8 @@ pub(crate) fn check(
                 ))
                 .at(name.span(), "listed in `ik_closed_form`")
                 .note(
-                    "closed-form IK needs a chain of three revolute DH joints: a spread joint whose axis is \
-                     perpendicular to the next, then two parallel joints (a planar two-link finger)",
+                    "closed-form IK needs a chain of revolute DH joints: two parallel joints (a planar two-link \
+                     finger), or a spread joint whose axis is perpendicular to the next, then two parallel joints",
                 )
                 .help("list only such frames in `ik_closed_form`"),
             );

@@ -7,7 +7,8 @@
 //!   become Rust identifiers), shared with the code generator.
 //! - [`finger_ik`]: recognising a finger-like chain (spread joint, two
 //!   parallel joints) and the constants of its closed-form inverse
-//!   kinematics, for `[outputs] ik_closed_form`.
+//!   kinematics, for `[outputs] ik_closed_form`; [`planar_ik`]: the same
+//!   for a chain of two parallel joints (a finger without a spread joint).
 //! - `raw`: serde structs of the file as written (with spans).
 //! - `schema`: TOML syntax and schema (unknown/missing key, wrong type) errors.
 //! - `expr`, `units`, `numeric`: the expression language, units and
@@ -31,6 +32,7 @@ pub mod finger_ik;
 pub mod formula;
 pub mod ir;
 pub mod names;
+pub mod planar_ik;
 pub mod tendon_ir;
 
 mod ctx;

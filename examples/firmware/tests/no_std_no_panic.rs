@@ -230,9 +230,9 @@ fn kernels_of(file: &str, path: &str) -> Vec<KernelFn> {
             let ret = match &f.sig.output {
                 syn::ReturnType::Default => String::new(),
                 // types the module defines (the closed-form IK's solutions) by path
-                syn::ReturnType::Type(_, t) => {
-                    format!("-> {}", quote::quote!(#t)).replace("IkSolution", &format!("{module}::IkSolution"))
-                }
+                syn::ReturnType::Type(_, t) => format!("-> {}", quote::quote!(#t))
+                    .replace("IkSolution", &format!("{module}::IkSolution"))
+                    .replace("IkPlanar", &format!("{module}::IkPlanar")),
             };
             let body = quote::quote!(#f).to_string();
             let mut features = features_of(&body);
@@ -275,7 +275,10 @@ impl KernelFn {
             .iter()
             .map(|(_, t)| {
                 let inner = t.trim_start_matches('&').trim();
-                if inner.ends_with("Params") {
+                if !t.starts_with('&') {
+                    // a scalar (the planar IK's plane tolerance)
+                    format!("std::hint::black_box({{ let v: {t} = From::from(1u8); v }})")
+                } else if inner.ends_with("Params") {
                     format!("&std::hint::black_box({inner}::default())")
                 } else {
                     // arrays of f32/f64: 0, 1, 2, ...

@@ -1,7 +1,8 @@
 //! Closed-form finger inverse kinematics to Rust: the `IkStatus` and
 //! `IkSolution` items of a precision module and one `ik_<frame>` function
 //! per frame, from the constants [`model_dsl::finger_ik::FingerIk`] (the
-//! derivation is in that module's docs).
+//! derivation is in that module's docs); two-joint frames
+//! ([`model_dsl::planar_ik::PlanarIk`]) are written by `ik_planar`.
 //!
 //! Unlike the kernels these functions branch (four solutions, a status
 //! each), so they are written from a fixed template with the model's
@@ -12,7 +13,7 @@
 
 use super::literal::{float_literal, float_name, float_type, libm_fn, EmitError};
 use super::text::doc_attrs;
-use model_dsl::finger_ik::FingerIk;
+use model_dsl::finger_ik::{ClosedFormIk, FingerIk};
 use model_dsl::{Model, Precision};
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
@@ -32,7 +33,7 @@ pub const IK_CALLS: &str =
     "at most 17 `atan2`, 5 `sqrt`, 4 `sincos`, 12 `round`, 8 `fabs`, 4 `fmin` and 4 `fmax` calls";
 
 /// `sum coef_i var_i + constant`, dropping zero terms and unit factors.
-fn lincomb(float: Precision, terms: &[(f64, TokenStream)], constant: f64) -> Result<TokenStream, f64> {
+pub(super) fn lincomb(float: Precision, terms: &[(f64, TokenStream)], constant: f64) -> Result<TokenStream, f64> {
     let mut out = TokenStream::new();
     let mut first = true;
     for (c, v) in terms.iter().filter(|(c, _)| *c != 0.0) {
@@ -81,6 +82,10 @@ pub fn ik_items(float: Precision) -> TokenStream {
             Singular,
             /// A solution, but outside the joint limits.
             OutsideLimits,
+            /// Two-joint (planar) fingers only: the target is farther from
+            /// the plane of motion than the caller's tolerance; the angles
+            /// reach its projection on the plane.
+            OffPlane,
         }
 
         /// One closed-form inverse kinematics solution: joint angles (rad)
@@ -97,16 +102,24 @@ pub fn ik_items(float: Precision) -> TokenStream {
 
 /// The items and functions of a precision module for the frames of
 /// `[outputs] ik_closed_form` (nothing when there are none).
-pub fn ik_module_items(model: &Model, iks: &[FingerIk], float: Precision) -> Result<TokenStream, EmitError> {
+pub fn ik_module_items(model: &Model, iks: &[ClosedFormIk], float: Precision) -> Result<TokenStream, EmitError> {
     if iks.is_empty() {
         return Ok(TokenStream::new());
     }
     let items = ik_items(float);
+    let planar_items = if iks.iter().any(|ik| matches!(ik, ClosedFormIk::Planar(_))) {
+        super::ik_planar::planar_items(float)
+    } else {
+        TokenStream::new()
+    };
     let fns = iks
         .iter()
-        .map(|ik| ik_function(model, ik, float))
+        .map(|ik| match ik {
+            ClosedFormIk::Spread(ik) => ik_function(model, ik, float),
+            ClosedFormIk::Planar(ik) => super::ik_planar::planar_function(model, ik, float),
+        })
         .collect::<Result<Vec<_>, _>>()?;
-    Ok(quote!(#items #(#fns)*))
+    Ok(quote!(#items #planar_items #(#fns)*))
 }
 
 /// The doc lines of `ik_<frame>`.

@@ -34,11 +34,13 @@
 //! | `text` | the one escaping path for model text |
 //! | `format` | `prettyplease` formatting and section comments |
 //! | `special` | the `S_n` helpers of soft segments |
+//! | `ik`, `ik_planar` | closed-form finger inverse kinematics (three-joint, two-joint) from a fixed template |
 
 mod expr;
 mod format;
 mod function;
 mod ik;
+mod ik_planar;
 mod literal;
 mod names;
 mod special;
@@ -48,6 +50,7 @@ mod text;
 pub use format::{format_file, strip_sections, SECTION_MIN_STATEMENTS};
 pub use function::{function, Docs};
 pub use ik::{ik_eps, ik_items, ik_module_items, IK_CALLS};
+pub use ik_planar::PLANAR_IK_CALLS;
 pub use literal::{float_literal, float_name, float_type, EmitError};
 pub(crate) use names::temp_names;
 pub use special::{
