@@ -514,6 +514,10 @@ pub struct Outputs {
     /// Closed-form finger inverse kinematics `ik_<frame>` of each listed
     /// frame (see [`crate::finger_ik`]).
     pub ik_closed_form: Vec<FrameId>,
+    /// Numeric full-pose inverse kinematics `ik_<frame>` of each listed
+    /// frame (damped least squares on its `fk_<frame>` and
+    /// `jacobian_<frame>`, which the frame is added to).
+    pub ik_numeric: Vec<FrameId>,
     /// Tendon tensions that balance a force at each listed frame.
     pub tensions: Vec<FrameId>,
     /// `mass_matrix(q)`.

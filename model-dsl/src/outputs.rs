@@ -107,12 +107,37 @@ pub(crate) fn lower(
         }
     }
     o.ik_closed_form = frames(cx, "ik_closed_form", &r.ik_closed_form, ids);
+    o.ik_numeric = frames(cx, "ik_numeric", &r.ik_numeric, ids);
+    // both would be `ik_<frame>`
+    for n in r.ik_numeric.iter().flatten() {
+        let name = n.get_ref().as_str();
+        if let Some(other) = r.ik_closed_form.iter().flatten().find(|m| m.get_ref().as_str() == name) {
+            cx.push(
+                Diag::new(format!(
+                    "frame `{name}` is listed in both `ik_closed_form` and `ik_numeric`, which would both give a function `ik_{name}`"
+                ))
+                .at(n.span(), "listed in `ik_numeric`")
+                .also(other.span(), "listed in `ik_closed_form`")
+                .help("list the frame in one of them"),
+            );
+        }
+    }
+    // the numeric IK calls the frame's FK and Jacobian
+    for &f in &o.ik_numeric {
+        if !o.fk.contains(&f) {
+            o.fk.push(f);
+        }
+        if !o.jacobian.contains(&f) {
+            o.jacobian.push(f);
+        }
+    }
     o.tensions = frames(cx, "tensions", &r.tensions, ids);
     if dofs == Some(0) {
         for (key, list) in [
             ("jacobian", &r.jacobian),
             ("static_force", &r.static_force),
             ("jacobian_derivative", &r.jacobian_derivative),
+            ("ik_numeric", &r.ik_numeric),
             ("tensions", &r.tensions),
         ] {
             if let Some(first) = list.as_ref().and_then(|l| l.first()) {

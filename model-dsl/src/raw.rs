@@ -420,6 +420,7 @@ pub(crate) struct RawOutputs {
     pub static_force: Option<Vec<Name>>,
     pub jacobian_derivative: Option<Vec<Name>>,
     pub ik_closed_form: Option<Vec<Name>>,
+    pub ik_numeric: Option<Vec<Name>>,
     pub tensions: Option<Vec<Name>>,
     pub dynamics: Option<Spanned<AllOrList>>,
 }

@@ -1,7 +1,8 @@
-//! Numeric inverse kinematics of a point: damped least squares on the
-//! generated forward kinematics and Jacobian of any tool frame.
+//! Numeric inverse kinematics of a point ([`solve_position`]) or a full
+//! pose ([`solve_pose`]): damped least squares on the generated forward
+//! kinematics and Jacobian of any tool frame.
 //!
-//! Each iteration moves the frame origin's position `p(q)` towards the
+//! **Position.** Each iteration moves the frame origin's position `p(q)` towards the
 //! target `p*` by the damped-least-squares step (Wampler 1986; Nakamura &
 //! Hanafusa 1986)
 //!
@@ -16,12 +17,44 @@
 //! solved by Cholesky factorisation. The iteration stops when `|e| <=
 //! tolerance` or after `max_iterations` steps; nothing allocates.
 //!
-//! The solver is generic, not generated per model: the model enters only
-//! through the two kernels it is given (`fk_<frame>` and
-//! `jacobian_<frame>` of the generated module), so one copy serves rigid,
-//! coupled and soft chains alike.
+//! **Pose.** [`solve_pose`] does the same on the 6-D error of a target
+//! pose `(R*, p*)`: the position error `e_p = p* - p(q)` and the
+//! orientation error `e_o = log(R* R(q)^T)`, the rotation vector of the
+//! rotation that takes the frame's orientation to the target's, in the base
+//! frame ([`crate::rotation::rotation_vector`]; for small errors its rate
+//! is `-omega`, so the angular rows `J_w` of the geometric Jacobian map
+//! joint steps to it). With weights `w_p` (dimensionless) and `w_o` (m/rad)
+//! the weighted error `e = (w_p e_p, w_o e_o)` (m) and Jacobian
+//! `J = (w_p J_v; w_o J_w)` give
+//!
+//! ```text
+//! mu = lambda^2 + |e|^2 / 2,   dq = J^T (J J^T + mu I_6)^-1 e,   q <- clamp(q + dq, lower, upper)
+//! ```
+//!
+//! (Siciliano et al., *Robotics*, section 3.7; Buss 2004, *Introduction to
+//! inverse kinematics with Jacobian transpose, pseudoinverse and damped
+//! least squares methods*), the 6 x 6 system solved by Cholesky. The
+//! damping grows with the error, as in the Levenberg-Marquardt method of
+//! Sugihara (2011, *Solvability-unconcerned inverse kinematics by the
+//! Levenberg-Marquardt method*, IEEE T-RO 27(5)): far from the target the
+//! step is short (`|dq| <= |e| / (2 sqrt(mu)) <= 1/sqrt(2)` in the weighted
+//! units) and needs no scale from the caller; near it `mu -> lambda^2`, a
+//! small bias, and the steps become Gauss-Newton steps, which converge
+//! fast whatever the size of the robot. A zero
+//! weight drops that part of the pose (a soft segment without torsion, or
+//! a finger with fewer than six joints, cannot reach every orientation:
+//! `w_o = 0` solves the position alone and still reports the orientation
+//! residual). The iteration stops when every weighted part is within its
+//! tolerance or after `max_iterations` steps.
+//!
+//! The solvers are generic: the model enters only through the two kernels
+//! they are given (`fk_<frame>` and `jacobian_<frame>` of the generated
+//! module), so one copy serves rigid, coupled and soft chains alike. The
+//! generated `ik_<frame>` of `[outputs] ik_numeric` call [`solve_pose`]
+//! with a model's own kernels and joint limits.
 
 use crate::real::Real;
+use crate::rotation::rotation_vector;
 
 /// Settings of [`solve_position`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -138,4 +171,170 @@ fn cholesky_solve3<T: Real>(a: [T; 6], b: [T; 3]) -> [T; 3] {
     let y1 = (z1 - l21 * y2) / l11;
     let y0 = (z0 - l10 * y1 - l20 * y2) / l00;
     [y0, y1, y2]
+}
+
+/// Settings of [`solve_pose`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PoseOptions<T, const N: usize> {
+    /// Stop when the position error is at most this (m).
+    pub tolerance: T,
+    /// Stop when the orientation error (the angle of `R* R(q)^T`) is at
+    /// most this (rad).
+    pub angle_tolerance: T,
+    /// `w_p` (dimensionless, >= 0); 0 leaves the position free.
+    pub position_weight: T,
+    /// `w_o` (m/rad, >= 0): how many metres of position error one radian of
+    /// orientation error is worth; 0 leaves the orientation free.
+    pub orientation_weight: T,
+    /// The damping bias `lambda` (m; > 0), added to the error-dependent
+    /// damping (see the module docs).
+    pub damping: T,
+    /// The iteration cap.
+    pub max_iterations: u32,
+    /// Lower joint limits (use `-inf` for none).
+    pub lower: [T; N],
+    /// Upper joint limits (use `+inf` for none).
+    pub upper: [T; N],
+}
+
+/// The outcome of [`solve_pose`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PoseResult<T, const N: usize> {
+    /// The last iterate (within the limits).
+    pub q: [T; N],
+    /// `|p* - p(q)|` at `q` (m), whatever its weight.
+    pub position_residual: T,
+    /// The angle of `R* R(q)^T` at `q` (rad, in `[0, pi]`), whatever its weight.
+    pub orientation_residual: T,
+    /// Steps taken.
+    pub iterations: u32,
+    /// Whether every part with a positive weight is within its tolerance.
+    pub converged: bool,
+}
+
+/// Damped-least-squares inverse kinematics of a frame's pose (see the
+/// module docs). `fk` and `jacobian` are the generated kernels of one
+/// frame; `target` a homogeneous transform (4 x 4, row-major, base frame;
+/// only its rotation block and translation column are read); `q0` the
+/// start. A non-positive or NaN damping, a negative or NaN weight, or both
+/// weights zero is refused by returning `q0` (clamped) unconverged with its
+/// residuals.
+pub fn solve_pose<T: Real, const N: usize>(
+    fk: impl Fn(&[T; N]) -> [[T; 4]; 4],
+    jacobian: impl Fn(&[T; N]) -> [[T; N]; 6],
+    target: &[[T; 4]; 4],
+    q0: &[T; N],
+    opts: &PoseOptions<T, N>,
+) -> PoseResult<T, N> {
+    let mut q = *q0;
+    for (v, (&lo, &hi)) in q.iter_mut().zip(opts.lower.iter().zip(&opts.upper)) {
+        *v = v.clamp_to(lo, hi);
+    }
+    let (wp, wo) = (opts.position_weight, opts.orientation_weight);
+    let valid = opts.damping.is_positive() && wp >= T::ZERO && wo >= T::ZERO && (wp.is_positive() || wo.is_positive());
+    let lam2 = opts.damping * opts.damping;
+    let mut iterations = 0;
+    loop {
+        let (ep, eo) = pose_error(&fk(&q), target);
+        let (position_residual, orientation_residual) = (norm(&ep), norm(&eo));
+        let converged = valid
+            && (!wp.is_positive() || position_residual <= opts.tolerance)
+            && (!wo.is_positive() || orientation_residual <= opts.angle_tolerance);
+        if converged || iterations >= opts.max_iterations || !valid {
+            return PoseResult {
+                q,
+                position_residual,
+                orientation_residual,
+                iterations,
+                converged,
+            };
+        }
+        // weighted rows and error
+        let rows = jacobian(&q);
+        let mut k = 0;
+        let rows = rows.map(|r| {
+            let w = if k < 3 { wp } else { wo };
+            k += 1;
+            r.map(|x| x * w)
+        });
+        let [e0, e1, e2] = ep.map(|x| x * wp);
+        let [e3, e4, e5] = eo.map(|x| x * wo);
+        let mu = lam2 + (e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3 + e4 * e4 + e5 * e5) * T::from_f32(0.5);
+        // A = J J^T + mu I
+        let mut a = [[T::ZERO; 6]; 6];
+        for (i, (ar, ri)) in a.iter_mut().zip(&rows).enumerate() {
+            for (j, (aij, rj)) in ar.iter_mut().zip(&rows).enumerate() {
+                *aij = dot(ri, rj) + if i == j { mu } else { T::ZERO };
+            }
+        }
+        let y = cholesky_solve(&a, &[e0, e1, e2, e3, e4, e5]);
+        // dq = J^T y, then the limits
+        for (k, v) in q.iter_mut().enumerate() {
+            let dq = rows
+                .iter()
+                .zip(&y)
+                .fold(T::ZERO, |s, (r, &yi)| s + r.get(k).copied().unwrap_or(T::ZERO) * yi);
+            let lo = opts.lower.get(k).copied().unwrap_or(T::ZERO);
+            let hi = opts.upper.get(k).copied().unwrap_or(T::ZERO);
+            *v = (*v + dq).clamp_to(lo, hi);
+        }
+        iterations += 1;
+    }
+}
+
+/// `(p* - p, log(R* R^T))` of a frame `t` and a target.
+fn pose_error<T: Real>(t: &[[T; 4]; 4], target: &[[T; 4]; 4]) -> ([T; 3], [T; 3]) {
+    let p = |m: &[[T; 4]; 4]| [m[0][3], m[1][3], m[2][3]];
+    let (pt, pq) = (p(target), p(t));
+    let ep = [pt[0] - pq[0], pt[1] - pq[1], pt[2] - pq[2]];
+    // E = R* R^T: E_ij = sum_k R*_ik R_jk
+    let mut e = [[T::ZERO; 3]; 3];
+    for (er, tr) in e.iter_mut().zip(target) {
+        for (eij, qr) in er.iter_mut().zip(t) {
+            *eij = tr[0] * qr[0] + tr[1] * qr[1] + tr[2] * qr[2];
+        }
+    }
+    (ep, rotation_vector(&e))
+}
+
+/// Solve `A y = b` for a symmetric positive definite `A` (M x M) by
+/// `A = L L^T`. No indexing: entries are read through `get` (every index is
+/// in range; an out-of-range read would give zero, not a panic).
+fn cholesky_solve<T: Real, const M: usize>(a: &[[T; M]; M], b: &[T; M]) -> [T; M] {
+    let at = |m: &[[T; M]; M], i: usize, j: usize| m.get(i).and_then(|r| r.get(j)).copied().unwrap_or(T::ZERO);
+    let mut l = [[T::ZERO; M]; M];
+    for i in 0..M {
+        for j in 0..=i {
+            let mut s = at(a, i, j);
+            for k in 0..j {
+                s -= at(&l, i, k) * at(&l, j, k);
+            }
+            let v = if i == j { s.sqrt() } else { s / at(&l, j, j) };
+            if let Some(x) = l.get_mut(i).and_then(|r| r.get_mut(j)) {
+                *x = v;
+            }
+        }
+    }
+    // L z = b, then L^T y = z
+    let mut z = [T::ZERO; M];
+    for i in 0..M {
+        let mut s = b.get(i).copied().unwrap_or(T::ZERO);
+        for k in 0..i {
+            s -= at(&l, i, k) * z.get(k).copied().unwrap_or(T::ZERO);
+        }
+        if let Some(x) = z.get_mut(i) {
+            *x = s / at(&l, i, i);
+        }
+    }
+    let mut y = [T::ZERO; M];
+    for i in (0..M).rev() {
+        let mut s = z.get(i).copied().unwrap_or(T::ZERO);
+        for k in i + 1..M {
+            s -= at(&l, k, i) * y.get(k).copied().unwrap_or(T::ZERO);
+        }
+        if let Some(x) = y.get_mut(i) {
+            *x = s / at(&l, i, i);
+        }
+    }
+    y
 }

@@ -4,8 +4,9 @@
 //! generates: reference trajectories, a joint (or motor) controller and the
 //! model-based torque laws that combine them with the kernels' outputs.
 //! None of it depends on a model, so it is written once here rather than
-//! generated into every model module; the generated crate keeps `libm` as
-//! its only dependency, and a firmware crate depends on both.
+//! generated into every model module; a generated module needs only `libm`
+//! unless its model asks for `[outputs] ik_numeric`, whose `ik_<frame>`
+//! call [`solve_pose`] here, and a firmware crate depends on both.
 //!
 //! | module | contents |
 //! |---|---|
@@ -13,7 +14,8 @@
 //! | [`trajectory`] | cubic and quintic point-to-point polynomials, their synchronised multi-joint form |
 //! | [`trapezoid`] | trapezoidal-velocity profiles under velocity and acceleration limits (triangular when the limit is not reached) |
 //! | [`pid`] | a PID position controller: derivative of the filtered measurement, output saturation, anti-windup |
-//! | [`ik`] | numeric inverse kinematics of any frame origin: damped least squares on the generated `fk_<frame>` and `jacobian_<frame>` |
+//! | [`ik`] | numeric inverse kinematics of any frame's origin or full pose: damped least squares on the generated `fk_<frame>` and `jacobian_<frame>` |
+//! | [`rotation`] | the rotation vector (matrix logarithm) of a rotation matrix, for orientation errors |
 //! | [`control`] | gravity compensation and computed torque from the generated `gravity`, `mass_matrix` and `coriolis_vector` |
 //!
 //! Every profile gives position, velocity and acceleration at a time `t`
@@ -31,10 +33,11 @@ pub mod control;
 pub mod ik;
 pub mod pid;
 pub mod real;
+pub mod rotation;
 pub mod trajectory;
 pub mod trapezoid;
 
-pub use ik::{solve_position, DlsOptions, DlsResult};
+pub use ik::{solve_pose, solve_position, DlsOptions, DlsResult, PoseOptions, PoseResult};
 pub use pid::{AntiWindup, Pid, PidGains};
 pub use real::Real;
 pub use trajectory::{Cubic, Multi, Profile, Quintic, Sample};

@@ -1,5 +1,5 @@
 //! The scalar type of the run-time pieces: [`Real`], implemented for `f32`
-//! and `f64` with `libm`'s square root.
+//! and `f64` with `libm`'s square root and arc tangent.
 //!
 //! The generated kernels come in two concrete precisions; the run-time code
 //! is hand-written once, generic over this trait, and monomorphised at the
@@ -30,6 +30,8 @@ pub trait Real:
     fn sqrt(self) -> Self;
     /// The absolute value.
     fn abs(self) -> Self;
+    /// `atan2(self, x)`: the angle of `(x, self)` in `[-pi, pi]` (`libm`).
+    fn atan2(self, x: Self) -> Self;
     /// Whether the value is neither infinite nor NaN.
     fn is_finite(self) -> bool;
 
@@ -63,6 +65,9 @@ impl Real for f32 {
     fn abs(self) -> Self {
         libm::fabsf(self)
     }
+    fn atan2(self, x: Self) -> Self {
+        libm::atan2f(self, x)
+    }
     fn is_finite(self) -> bool {
         f32::is_finite(self)
     }
@@ -79,6 +84,9 @@ impl Real for f64 {
     }
     fn abs(self) -> Self {
         libm::fabs(self)
+    }
+    fn atan2(self, x: Self) -> Self {
+        libm::atan2(self, x)
     }
     fn is_finite(self) -> bool {
         f64::is_finite(self)

@@ -1,5 +1,6 @@
 //! The committed `generated/` crate is exactly what `models/` produce now,
-//! generation is deterministic, and the crate is `no_std` with only `libm`.
+//! generation is deterministic, and the crate is `no_std` with only `libm`
+//! (and `modelc-runtime` while a model asks for `ik_numeric`).
 //!
 //! The whole crate is generated once per run of this binary ([`fresh`]) and
 //! shared by the tests that read it.
@@ -154,10 +155,12 @@ fn generated_sources_are_no_std_and_panic_free_by_construction() {
     assert!(lib.contents.contains("\n#![no_std]\n"));
 }
 
+/// The manifest's dependencies: `libm` (no dependencies of its own, no
+/// std feature enabled here), and `modelc-runtime` (itself `libm` only)
+/// exactly when the generated code calls it (the `ik_<frame>` of
+/// `[outputs] ik_numeric`).
 #[test]
-fn generated_depends_only_on_libm() {
-    // the manifest is the dependency tree's root: only libm, which itself
-    // has no dependencies (and no std feature enabled here)
+fn generated_depends_only_on_libm_and_the_runtime_when_used() {
     let manifest = std::fs::read_to_string(root().join("generated/Cargo.toml")).unwrap();
     let deps: Vec<&str> = manifest
         .split("[dependencies]")
@@ -168,6 +171,22 @@ fn generated_depends_only_on_libm() {
         .take_while(|l| !l.starts_with('['))
         .filter(|l| !l.is_empty() && !l.starts_with('#'))
         .collect();
-    assert_eq!(deps, vec!["libm.workspace = true"], "{manifest}");
+    let uses_runtime = fresh().iter().any(|f| f.contents.contains("modelc_runtime::"));
+    let mut want = vec!["libm.workspace = true"];
+    if uses_runtime {
+        want.push("modelc-runtime.workspace = true");
+    }
+    assert_eq!(deps, want, "{manifest}");
     assert!(!manifest.contains("[dev-dependencies]") && !manifest.contains("[build-dependencies]"));
+    let runtime = std::fs::read_to_string(root().join("runtime/Cargo.toml")).unwrap();
+    let rdeps: Vec<&str> = runtime
+        .split("[dependencies]")
+        .nth(1)
+        .unwrap_or("")
+        .lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with('['))
+        .filter(|l| !l.is_empty() && !l.starts_with('#'))
+        .collect();
+    assert_eq!(rdeps, vec!["libm.workspace = true"], "{runtime}");
 }

@@ -44,6 +44,9 @@
 //!
 //! The generated code needs only `libm` at run time: add
 //! `libm = "0.2"` to `[dependencies]` and `codegen` to `[build-dependencies]`.
+//! A model that asks for `[outputs] ik_numeric` also needs `modelc-runtime`
+//! in `[dependencies]`: its `ik_<frame>` functions call that crate's
+//! `solve_pose` (`#![no_std]`, `libm` only) with the model's kernels.
 //!
 //! There is deliberately no helper macro for the `include!`: a macro would
 //! have to live in a crate the firmware depends on at run time, and

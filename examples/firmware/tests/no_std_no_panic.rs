@@ -2,7 +2,10 @@
 //! allocation-free and panic-free.
 //!
 //! - Dependencies: `cargo tree -e normal` of each crate lists only itself and
-//!   `libm` (codegen is a build-dependency of the firmware, and must stay one).
+//!   `libm` (codegen is a build-dependency of the firmware, and must stay one),
+//!   and for `generated/` `modelc-runtime`, whose numeric IK solver the
+//!   `ik_numeric` functions call (`generated_crate.rs` checks it is there
+//!   only while a model asks for them).
 //! - Sources: `#![no_std]`, no `std`/`alloc`/heap types, no `unsafe`, no
 //!   `unwrap`/`expect`/`panic!`, and the build.rs output has no inner
 //!   attribute (so `include!` accepts it).
@@ -60,7 +63,13 @@ fn normal_dependencies_are_only_libm() {
             String::from_utf8_lossy(&out.stderr)
         );
         let names: BTreeSet<&str> = stdout.lines().filter_map(|l| l.split_whitespace().next()).collect();
-        let want: BTreeSet<&str> = [pkg, "libm"].into_iter().collect();
+        // the generated crate also depends on modelc-runtime (itself libm
+        // only) when some model asks for `ik_numeric`
+        let want: BTreeSet<&str> = if pkg == "generated" {
+            [pkg, "libm", "modelc-runtime"].into_iter().collect()
+        } else {
+            [pkg, "libm"].into_iter().collect()
+        };
         assert_eq!(names, want, "normal dependency tree of {pkg}:\n{stdout}");
     }
 }
@@ -275,7 +284,14 @@ impl KernelFn {
             .iter()
             .map(|(_, t)| {
                 let inner = t.trim_start_matches('&').trim();
-                if !t.starts_with('&') {
+                if inner.contains("PoseOptions") {
+                    // the numeric IK's settings: the module's defaults
+                    let frame = self.name.trim_start_matches("ik_").to_uppercase();
+                    format!("&std::hint::black_box({}::IK_{frame}_OPTIONS)", self.module)
+                } else if inner.starts_with("[[") {
+                    // a 4 x 4 target pose
+                    format!("&std::hint::black_box({{ let v: {inner} = core::array::from_fn(|i| core::array::from_fn(|j| From::from((4 * i + j) as u8))); v }})")
+                } else if !t.starts_with('&') {
                     // a scalar (the planar IK's plane tolerance)
                     format!("std::hint::black_box({{ let v: {t} = From::from(1u8); v }})")
                 } else if inner.ends_with("Params") {
@@ -366,7 +382,9 @@ fn public_kernels_are_panic_free_in_release() {
     // The check crate compiles the firmware's own source (`#[path]`) and
     // the kernels its build.rs wrote (copied by a two-line build script),
     // so it needs neither codegen nor its dependencies: only libm and no-panic.
-    let cargo_toml = r#"# written by examples/firmware/tests/no_std_no_panic.rs
+    // modelc-runtime: the generated numeric IK (`ik_numeric`) calls its solver
+    let cargo_toml = format!(
+        r#"# written by examples/firmware/tests/no_std_no_panic.rs
 [package]
 name = "no-panic-check"
 version = "0.0.0"
@@ -378,11 +396,14 @@ publish = false
 [dependencies]
 libm = "0.2"
 no-panic = "0.1"
+modelc-runtime = {{ path = {:?} }}
 
 [profile.release]
 lto = "fat"
 debug = false
-"#;
+"#,
+        root.join("runtime").display().to_string()
+    );
     let build_rs = format!(
         "fn main() {{\n    let out = std::env::var(\"OUT_DIR\").unwrap();\n    \
          std::fs::copy({built:?}, format!(\"{{out}}/puma560.rs\")).unwrap();\n    \
@@ -436,7 +457,7 @@ debug = false
                    fn main() {\n    let v = std::hint::black_box(vec![1.0f32; 3]);\n    \
                    std::hint::black_box(indexes(&v, std::hint::black_box(7)));\n}\n";
     let write = |p: &str, s: &str| nested::write_if_changed(&dir.join(p), s);
-    write("Cargo.toml", cargo_toml);
+    write("Cargo.toml", &cargo_toml);
     write("build.rs", &build_rs);
     write("src/main.rs", &main);
     write("src/bin/control.rs", control);

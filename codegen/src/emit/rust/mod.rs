@@ -35,11 +35,13 @@
 //! | `format` | `prettyplease` formatting and section comments |
 //! | `special` | the `S_n` helpers of soft segments |
 //! | `ik`, `ik_planar` | closed-form finger inverse kinematics (three-joint, two-joint) from a fixed template |
+//! | `ik_numeric` | numeric full-pose inverse kinematics: the model's kernels and limits passed to the runtime's solver |
 
 mod expr;
 mod format;
 mod function;
 mod ik;
+mod ik_numeric;
 mod ik_planar;
 mod literal;
 mod names;
@@ -50,6 +52,7 @@ mod text;
 pub use format::{format_file, strip_sections, SECTION_MIN_STATEMENTS};
 pub use function::{function, Docs};
 pub use ik::{ik_eps, ik_items, ik_module_items, IK_CALLS};
+pub use ik_numeric::{numeric_ik_defaults, numeric_ik_items, NumericIkDefaults, NumericIkFrame};
 pub use ik_planar::PLANAR_IK_CALLS;
 pub use literal::{float_literal, float_name, float_type, EmitError};
 pub(crate) use names::temp_names;
