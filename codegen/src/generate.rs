@@ -333,31 +333,8 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
             msg,
         })?;
     // numeric IK: the frames, how many coordinates move each, the limits
-    let numeric_iks: Vec<rust::NumericIkFrame> = model
-        .outputs
-        .ik_numeric
-        .iter()
-        .map(|&f| {
-            let name = model.frames[f.0].name.clone();
-            let ident = model_dsl::names::ident(&name);
-            let jac = format!("jacobian_{ident}");
-            let n = d.low.n();
-            let moving = d.kernels.iter().find(|k| k.name == jac).map_or(n, |k| {
-                (0..n)
-                    .filter(|&c| (0..6).any(|r| k.exprs.get(r * n + c).is_some_and(|&e| !d.cx.is_zero(e))))
-                    .count()
-            });
-            rust::NumericIkFrame { name, ident, moving }
-        })
-        .collect();
-    // the independent joints are the coordinates, in order; if they were
-    // not (nothing known does that), every coordinate is left unlimited
-    let independent = model.independent_joints();
-    let coordinate_limits: Vec<Option<(f64, f64)>> = if independent.len() == d.low.n() {
-        independent.iter().map(|j| model.joints[j.0].limits).collect()
-    } else {
-        vec![None; d.low.n()]
-    };
+    let numeric_iks = rust::numeric_ik_frames(model, &d.cx, &d.kernels, d.low.n());
+    let coordinate_limits = rust::coordinate_limits(model, d.low.n());
     let takes_params = d.low.param_syms.iter().any(Option::is_some);
     let mut precisions = model.precisions.clone();
     precisions.sort();

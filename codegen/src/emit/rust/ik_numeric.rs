@@ -8,7 +8,9 @@
 
 use super::literal::{float_literal, float_name, float_type, EmitError};
 use super::text::doc_attrs;
-use model_dsl::Precision;
+use crate::kernel::Kernel;
+use crate::sym::Ctx;
+use model_dsl::{Model, Precision};
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
@@ -20,6 +22,40 @@ pub struct NumericIkFrame {
     pub ident: String,
     /// How many coordinates move it (non-zero columns of its Jacobian).
     pub moving: usize,
+}
+
+/// The frames of `[outputs] ik_numeric`, with the number of coordinates
+/// that move each: the columns of its `jacobian_<frame>` kernel (among
+/// `kernels`, `n` coordinates) that are not identically zero.
+pub fn numeric_ik_frames(model: &Model, cx: &Ctx, kernels: &[Kernel], n: usize) -> Vec<NumericIkFrame> {
+    model
+        .outputs
+        .ik_numeric
+        .iter()
+        .map(|&f| {
+            let name = model.frames[f.0].name.clone();
+            let ident = model_dsl::names::ident(&name);
+            let jac = format!("jacobian_{ident}");
+            let moving = kernels.iter().find(|k| k.name == jac).map_or(n, |k| {
+                (0..n)
+                    .filter(|&c| (0..6).any(|r| k.exprs.get(r * n + c).is_some_and(|&e| !cx.is_zero(e))))
+                    .count()
+            });
+            NumericIkFrame { name, ident, moving }
+        })
+        .collect()
+}
+
+/// The limits of the `n` coordinates: the independent joints', in order
+/// (if they were not the coordinates, which nothing known does, every
+/// coordinate is left unlimited).
+pub fn coordinate_limits(model: &Model, n: usize) -> Vec<Option<(f64, f64)>> {
+    let independent = model.independent_joints();
+    if independent.len() == n {
+        independent.iter().map(|j| model.joints[j.0].limits).collect()
+    } else {
+        vec![None; n]
+    }
 }
 
 /// The default settings of the generated solvers (documented on each

@@ -52,7 +52,9 @@ mod text;
 pub use format::{format_file, strip_sections, SECTION_MIN_STATEMENTS};
 pub use function::{function, Docs};
 pub use ik::{ik_eps, ik_items, ik_module_items, IK_CALLS};
-pub use ik_numeric::{numeric_ik_defaults, numeric_ik_items, NumericIkDefaults, NumericIkFrame};
+pub use ik_numeric::{
+    coordinate_limits, numeric_ik_defaults, numeric_ik_frames, numeric_ik_items, NumericIkDefaults, NumericIkFrame,
+};
 pub use ik_planar::PLANAR_IK_CALLS;
 pub use literal::{float_literal, float_name, float_type, EmitError};
 pub(crate) use names::temp_names;
