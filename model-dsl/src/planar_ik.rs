@@ -33,7 +33,7 @@
 //! 2.12.1), here for general DH geometry.
 //!
 //! May import: [`crate::ir`] (and the chain walk of [`crate::finger_ik`],
-//! which calls [`reduce`]).
+//! which calls `reduce`).
 
 use crate::ir::{FrameId, JointId};
 
