@@ -332,6 +332,10 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
             file: file.clone(),
             msg,
         })?;
+    // numeric IK: the frames, how many coordinates move each, the limits
+    let numeric_iks = rust::numeric_ik_frames(model, &d.cx, &d.kernels, d.low.n());
+    let coordinate_limits = rust::coordinate_limits(model, d.low.n());
+    let takes_params = d.low.param_syms.iter().any(Option::is_some);
     let mut precisions = model.precisions.clone();
     precisions.sort();
     precisions.dedup();
@@ -352,6 +356,8 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
             .collect::<Result<Vec<_>, _>>()
             .map_err(emit_err)?;
         let ik_fns = rust::ik_module_items(model, &iks, float).map_err(emit_err)?;
+        let numeric_ik_fns = rust::numeric_ik_items(&numeric_iks, &coordinate_limits, d.low.n(), takes_params, float)
+            .map_err(emit_err)?;
         let mut doc = vec![format!("`{}` kernels of `{}` in `{ty}`.", model.module, model.name)];
         if i == 0 {
             if !names.is_empty() {
@@ -376,6 +382,7 @@ pub fn generate_loaded(model: &Model, path: &Path, src: &str, opts: &EmitOptions
                 #params
                 #(#fns)*
                 #ik_fns
+                #numeric_ik_fns
             }
         });
     }
