@@ -10,6 +10,8 @@
 //! * [`chains`]: random modified-DH chains with full inertias, as model-file
 //!   text, for the generator benchmarks.
 //! * [`timing`]: the median-of-N timer, statistics and the least-squares growth fit.
+//! * [`baselines`]: the `BENCHMARKS.md` section of the optional Pinocchio
+//!   and CasADi baselines (`bench/baselines/`, outside CI).
 //!
 //! Nothing here shares code with the symbolic path: the baselines read the
 //! model IR once (`model_dsl::load_file`) and compute numerically.
@@ -17,6 +19,7 @@
 // Matrix code indexes rows and columns symmetrically.
 #![allow(clippy::needless_range_loop)]
 
+pub mod baselines;
 pub mod chains;
 pub mod numeric;
 pub mod soft;

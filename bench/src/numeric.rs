@@ -47,9 +47,16 @@
 //!
 //! Not covered (setup returns an error): pose (URDF-style) joints, couplings,
 //! soft segments (see [`crate::soft`]), joints used non-affinely.
+//!
+//! [`NumericRobot::tree_joints`] and its siblings (in `numeric/tree.rs`)
+//! hand the folded tree out as plain numbers, for exporting the model to
+//! other libraries (`export_model`, used by `bench/baselines/`).
 
 use model_dsl::{DhConvention, Expr, JointId, Model, Rotation, Transform};
+
+mod tree;
 use nalgebra::{Cholesky, Matrix3, Matrix4, RealField, SMatrix, SVector, Vector3};
+pub use tree::{TreeDrive, TreeFrame, TreeJoint};
 
 /// Why a model cannot be compiled into the numeric baseline.
 #[derive(Debug, Clone, PartialEq)]

@@ -601,6 +601,9 @@ fn main() {
         }
     }
 
+    // ---------------- baselines (stored results of bench/baselines/run.sh) ----------------
+    w.push_str(&bench::baselines::section(&root));
+
     // ---------------- goals ----------------
     let _ = writeln!(w, "## Goals\n");
     let _ = writeln!(w, "| goal | status | figures |");

@@ -1,0 +1,139 @@
+//! `extern "C"` wrappers of the committed generated kernels of `puma560`,
+//! `chain7` and `barrett_bh282` (the modules are included from
+//! `generated/src/` as they are, so this library times exactly the shipped
+//! code), for the C++ harness of `bench/baselines/`.
+//!
+//! Every wrapper has the same C signature,
+//!
+//! ```c
+//! void <model>_<f64|f32>_<kernel>(const T *q, const T *qd, const T *x, T *out);
+//! ```
+//!
+//! with `q`, `qd`, `x` arrays of `n` entries (`x` is `qdd` for inverse
+//! dynamics and its `d/dq`, `tau` for forward dynamics and its
+//! derivatives; inputs a kernel does not take are ignored but must point to
+//! `n` readable entries) and `out` the kernel's result, row-major: `n` for
+//! vectors, `n x n` for matrices, `4 x 4` for forward kinematics, `6 x n`
+//! for the Jacobian (linear rows first, base frame). `mcg` writes `M`, then
+//! `C` (the Christoffel-consistent Coriolis matrix), then `G`: `2 n^2 + n`
+//! entries. The caller owns all memory; pointers must be valid and aligned
+//! (the references below state it).
+
+#[path = "../../../../generated/src/puma560.rs"]
+#[allow(missing_docs, dead_code, clippy::all)]
+mod puma560;
+
+#[path = "../../../../generated/src/chain7.rs"]
+#[allow(missing_docs, dead_code, clippy::all)]
+mod chain7;
+
+#[path = "../../../../generated/src/barrett_bh282.rs"]
+#[allow(missing_docs, dead_code, clippy::all)]
+mod barrett_bh282;
+
+/// `M`, `C`, `G` laid out one after the other, as the C side reads them.
+#[repr(C)]
+pub struct Mcg<T, const N: usize> {
+    m: [[T; N]; N],
+    c: [[T; N]; N],
+    g: [T; N],
+}
+
+/// The wrappers of the basic dynamics set and one frame's FK and Jacobian.
+macro_rules! basic {
+    ($m:ident, $p:ident, $n:literal, $fk:ident, $jac:ident) => {
+        pub mod $p {
+            use crate::$m::$p as k;
+            type T = $p;
+            const N: usize = $n;
+            #[export_name = concat!(stringify!($m), "_", stringify!($p), "_mass_matrix")]
+            pub extern "C" fn mass_matrix(q: &[T; N], _qd: &[T; N], _x: &[T; N], out: &mut [[T; N]; N]) {
+                *out = k::mass_matrix(q);
+            }
+            #[export_name = concat!(stringify!($m), "_", stringify!($p), "_coriolis_matrix")]
+            pub extern "C" fn coriolis_matrix(q: &[T; N], qd: &[T; N], _x: &[T; N], out: &mut [[T; N]; N]) {
+                *out = k::coriolis_matrix(q, qd);
+            }
+            #[export_name = concat!(stringify!($m), "_", stringify!($p), "_coriolis_vector")]
+            pub extern "C" fn coriolis_vector(q: &[T; N], qd: &[T; N], _x: &[T; N], out: &mut [T; N]) {
+                *out = k::coriolis_vector(q, qd);
+            }
+            #[export_name = concat!(stringify!($m), "_", stringify!($p), "_gravity")]
+            pub extern "C" fn gravity(q: &[T; N], _qd: &[T; N], _x: &[T; N], out: &mut [T; N]) {
+                *out = k::gravity(q);
+            }
+            #[export_name = concat!(stringify!($m), "_", stringify!($p), "_mcg")]
+            pub extern "C" fn mcg(q: &[T; N], qd: &[T; N], _x: &[T; N], out: &mut crate::Mcg<T, N>) {
+                out.m = k::mass_matrix(q);
+                out.c = k::coriolis_matrix(q, qd);
+                out.g = k::gravity(q);
+            }
+            #[export_name = concat!(stringify!($m), "_", stringify!($p), "_inverse_dynamics")]
+            pub extern "C" fn inverse_dynamics(q: &[T; N], qd: &[T; N], qdd: &[T; N], out: &mut [T; N]) {
+                *out = k::inverse_dynamics(q, qd, qdd);
+            }
+            #[export_name = concat!(stringify!($m), "_", stringify!($p), "_forward_dynamics")]
+            pub extern "C" fn forward_dynamics(q: &[T; N], qd: &[T; N], tau: &[T; N], out: &mut [T; N]) {
+                *out = k::forward_dynamics(q, qd, tau);
+            }
+            #[export_name = concat!(stringify!($m), "_", stringify!($p), "_fk")]
+            pub extern "C" fn fk(q: &[T; N], _qd: &[T; N], _x: &[T; N], out: &mut [[T; 4]; 4]) {
+                *out = k::$fk(q);
+            }
+            #[export_name = concat!(stringify!($m), "_", stringify!($p), "_jacobian")]
+            pub extern "C" fn jacobian(q: &[T; N], _qd: &[T; N], _x: &[T; N], out: &mut [[T; N]; 6]) {
+                *out = k::$jac(q);
+            }
+        }
+    };
+}
+
+/// The wrappers of the derivative kernels.
+macro_rules! derivatives {
+    ($m:ident, $p:ident, $n:literal) => {
+        pub mod $p {
+            use crate::$m::$p as k;
+            type T = $p;
+            const N: usize = $n;
+            #[export_name = concat!(stringify!($m), "_", stringify!($p), "_inverse_dynamics_dq")]
+            pub extern "C" fn inverse_dynamics_dq(q: &[T; N], qd: &[T; N], qdd: &[T; N], out: &mut [[T; N]; N]) {
+                *out = k::inverse_dynamics_dq(q, qd, qdd);
+            }
+            #[export_name = concat!(stringify!($m), "_", stringify!($p), "_inverse_dynamics_dqd")]
+            pub extern "C" fn inverse_dynamics_dqd(q: &[T; N], qd: &[T; N], _x: &[T; N], out: &mut [[T; N]; N]) {
+                *out = k::inverse_dynamics_dqd(q, qd);
+            }
+            #[export_name = concat!(stringify!($m), "_", stringify!($p), "_forward_dynamics_dq")]
+            pub extern "C" fn forward_dynamics_dq(q: &[T; N], qd: &[T; N], tau: &[T; N], out: &mut [[T; N]; N]) {
+                *out = k::forward_dynamics_dq(q, qd, tau);
+            }
+            #[export_name = concat!(stringify!($m), "_", stringify!($p), "_forward_dynamics_dqd")]
+            pub extern "C" fn forward_dynamics_dqd(q: &[T; N], qd: &[T; N], tau: &[T; N], out: &mut [[T; N]; N]) {
+                *out = k::forward_dynamics_dqd(q, qd, tau);
+            }
+        }
+    };
+}
+
+/// `puma560` (6 coordinates; frame `link6`).
+pub mod puma560_ffi {
+    basic!(puma560, f64, 6, fk_link6, jacobian_link6);
+    basic!(puma560, f32, 6, fk_link6, jacobian_link6);
+    /// Derivative kernels of `puma560`.
+    pub mod derivatives {
+        derivatives!(puma560, f64, 6);
+        derivatives!(puma560, f32, 6);
+    }
+}
+
+/// `chain7` (7 coordinates; frame `tool`).
+pub mod chain7_ffi {
+    basic!(chain7, f64, 7, fk_tool, jacobian_tool);
+    basic!(chain7, f32, 7, fk_tool, jacobian_tool);
+}
+
+/// `barrett_bh282` (the whole hand, 7 coordinates; frame `f1_tip`).
+pub mod barrett_bh282_ffi {
+    basic!(barrett_bh282, f64, 7, fk_f1_tip, jacobian_f1_tip);
+    basic!(barrett_bh282, f32, 7, fk_f1_tip, jacobian_f1_tip);
+}

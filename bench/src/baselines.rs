@@ -1,0 +1,51 @@
+//! The section of `BENCHMARKS.md` on the optional Pinocchio and CasADi
+//! baselines (`bench/baselines/`): the one command, what it installs, and
+//! the results of its last run, copied from `bench/baselines/RESULTS.md`
+//! (which `bench/baselines/run.sh` writes; nothing here runs it).
+
+use std::path::Path;
+
+/// Where `run.sh` writes its results, relative to the workspace root.
+pub const RESULTS: &str = "bench/baselines/RESULTS.md";
+
+/// The Markdown section, ending with a blank line.
+pub fn section(root: &Path) -> String {
+    let mut s = String::from(
+        "## 4. Baselines: Pinocchio and CasADi (optional, not in CI)\n\n\
+         `bash bench/baselines/run.sh` (with `--native`, a second run with `-march=native` and \
+         `-C target-cpu=native`) installs what is missing — `pip install pin casadi` (Pinocchio's wheel \
+         ships its C++ headers and Boost; CasADi its code generator) and Debian's `libeigen3-dev` when no \
+         Eigen headers are found — exports each model's joint tree \
+         (`cargo run -p bench --bin export_model -- models/<model>.toml`), traces it in CasADi and generates C, \
+         builds one C++ harness with Pinocchio, the CasADi C and the generated kernels (a Rust static library, \
+         `bench/baselines/ffi/`, outside the workspace), checks every competitor's values against the generated \
+         kernels, times them interleaved and writes [`bench/baselines/RESULTS.md`](bench/baselines/RESULTS.md). \
+         `report` copies that file here (without its title); run the script to refresh it.\n\n",
+    );
+    match std::fs::read_to_string(root.join(RESULTS)) {
+        Ok(text) => {
+            let body: Vec<&str> = text.lines().skip_while(|l| !l.starts_with("# ")).skip(1).collect();
+            s.push_str(body.join("\n").trim());
+            s.push_str("\n\n");
+        }
+        Err(_) => s.push_str("Not run yet.\n\n"),
+    }
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    /// The committed `BENCHMARKS.md` carries the section as `report` would
+    /// write it from the committed results file.
+    #[test]
+    fn benchmarks_md_has_the_current_baselines_section() {
+        let root = crate::workspace_root();
+        let md = std::fs::read_to_string(root.join("BENCHMARKS.md")).unwrap_or_default();
+        let section = super::section(&root);
+        assert!(
+            md.contains(&section),
+            "BENCHMARKS.md lacks the baselines section of {} (regenerate with `cargo run -p bench --release --bin report`)",
+            super::RESULTS
+        );
+    }
+}
