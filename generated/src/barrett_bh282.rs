@@ -28,11 +28,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (41 ops for this part; link-by-link products of the frame transforms would take 52).
+    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 52).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 41 (12 add, 23 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (12 add, 17 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -50,15 +50,13 @@ pub mod f64 {
                 c_j41 * t4,
                 s_j41,
                 -c_j41 * t5,
-                0.05 * c_j41 + 0.07 * c_j41 * t1 + 0.05 * c_j41 * t4
-                    - 0.0095 * c_j41 * t5,
+                c_j41 * (0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05),
             ],
             [
                 -s_j41 * t4,
                 c_j41,
                 s_j41 * t5,
-                0.0095 * s_j41 * t5 - 0.05 * s_j41 - 0.07 * s_j41 * t1
-                    - 0.05 * s_j41 * t4 - 0.025,
+                s_j41 * (0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05) - 0.025,
             ],
             [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
             [0.0, 0.0, 0.0, 1.0],
@@ -68,11 +66,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (41 ops for this part; link-by-link products of the frame transforms would take 52).
+    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 52).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 41 (12 add, 23 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -85,21 +83,10 @@ pub mod f64 {
         let (t2, t1) = libm::sincos(t0);
         let t3 = j21 + j22 + 0.29144444444444445 * core::f64::consts::PI;
         let (t5, t4) = libm::sincos(t3);
+        let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
         [
-            [
-                c_j41 * t4,
-                -s_j41,
-                -c_j41 * t5,
-                0.05 * c_j41 + 0.07 * c_j41 * t1 + 0.05 * c_j41 * t4
-                    - 0.0095 * c_j41 * t5,
-            ],
-            [
-                s_j41 * t4,
-                c_j41,
-                -s_j41 * t5,
-                0.05 * s_j41 + 0.07 * s_j41 * t1 + 0.05 * s_j41 * t4
-                    - 0.0095 * s_j41 * t5 + 0.025,
-            ],
+            [c_j41 * t4, -s_j41, -c_j41 * t5, c_j41 * t6],
+            [s_j41 * t4, c_j41, -s_j41 * t5, s_j41 * t6 + 0.025],
             [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
             [0.0, 0.0, 0.0, 1.0],
         ]
@@ -135,20 +122,18 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (55 ops for this part; link-by-link products of the frame transforms would take 71).
+    /// Computed from the expanded products (40 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 55 (18 add, 31 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 7]`: joint positions (rad)
     #[inline]
     pub fn jacobian_f1_tip(q: &[f64; 7]) -> [[f64; 7]; 6] {
-        // inputs
         let [j41, j11, j12, _, _, _, _] = *q;
-        // intermediates
         let (s_j41, c_j41) = libm::sincos(j41);
         let t00 = -s_j41;
         let t01 = -c_j41;
@@ -156,35 +141,14 @@ pub mod f64 {
         let (t04, t03) = libm::sincos(t02);
         let t05 = j11 + j12 + 0.29144444444444445 * core::f64::consts::PI;
         let (t07, t06) = libm::sincos(t05);
-        let t08 = -0.05 * c_j41 * t07;
-        let t09 = -0.0095 * c_j41 * t06;
-        let t10 = 0.0095 * s_j41 * t06;
-        let t11 = 0.05 * s_j41 * t07;
-        let t12 = 0.05 * t06;
-        let t13 = -0.0095 * t07;
-        // outputs
+        let t08 = 0.0095 * t07 - 0.07 * t03 - 0.05 * t06 - 0.05;
+        let t09 = -0.05 * c_j41 * t07 - 0.0095 * c_j41 * t06;
+        let t10 = 0.0095 * s_j41 * t06 + 0.05 * s_j41 * t07;
+        let t11 = 0.05 * t06 - 0.0095 * t07;
         [
-            [
-                0.0095 * s_j41 * t07 - 0.05 * s_j41 - 0.07 * s_j41 * t03
-                    - 0.05 * s_j41 * t06,
-                t08 - 0.07 * c_j41 * t04 + t09,
-                t08 + t09,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-            ],
-            [
-                0.0095 * c_j41 * t07 - 0.05 * c_j41 - 0.07 * c_j41 * t03
-                    - 0.05 * c_j41 * t06,
-                t10 + t11 + 0.07 * s_j41 * t04,
-                t10 + t11,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-            ],
-            [0.0, 0.07 * t03 + t12 + t13, t12 + t13, 0.0, 0.0, 0.0, 0.0],
+            [s_j41 * t08, t09 - 0.07 * c_j41 * t04, t09, 0.0, 0.0, 0.0, 0.0],
+            [c_j41 * t08, 0.07 * s_j41 * t04 + t10, t10, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.07 * t03 + t11, t11, 0.0, 0.0, 0.0, 0.0],
             [0.0, t00, t00, 0.0, 0.0, 0.0, 0.0],
             [0.0, t01, t01, 0.0, 0.0, 0.0, 0.0],
             [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -194,11 +158,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (55 ops for this part; link-by-link products of the frame transforms would take 71).
+    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 55 (18 add, 31 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (13 add, 19 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -214,35 +178,26 @@ pub mod f64 {
         let (t03, t02) = libm::sincos(t01);
         let t04 = j21 + j22 + 0.29144444444444445 * core::f64::consts::PI;
         let (t06, t05) = libm::sincos(t04);
-        let t07 = -0.05 * c_j41 * t06;
-        let t08 = -0.0095 * c_j41 * t05;
-        let t09 = -0.0095 * s_j41 * t05;
-        let t10 = -0.05 * s_j41 * t06;
-        let t11 = 0.05 * t05;
-        let t12 = -0.0095 * t06;
+        let t07 = -0.07 * t03;
+        let t08 = 0.05 * t05 - 0.0095 * t06;
+        let t09 = 0.07 * t02 + t08;
+        let t10 = -0.05 * t06;
+        let t11 = -0.0095 * t05;
+        let t12 = c_j41 * t10 + c_j41 * t11;
+        let t13 = s_j41 * t11 + s_j41 * t10;
         // outputs
         [
             [
-                0.0095 * s_j41 * t06 - 0.05 * s_j41 - 0.05 * s_j41 * t05
-                    - 0.07 * s_j41 * t02,
+                s_j41 * (0.0095 * t06 - 0.05 * t05 - 0.07 * t02 - 0.05),
                 0.0,
                 0.0,
-                t07 - 0.07 * c_j41 * t03 + t08,
-                t07 + t08,
-                0.0,
-                0.0,
-            ],
-            [
-                0.05 * c_j41 + 0.07 * c_j41 * t02 + 0.05 * c_j41 * t05
-                    - 0.0095 * c_j41 * t06,
-                0.0,
-                0.0,
-                t09 + t10 - 0.07 * s_j41 * t03,
-                t09 + t10,
+                c_j41 * t07 + t12,
+                t12,
                 0.0,
                 0.0,
             ],
-            [0.0, 0.0, 0.0, 0.07 * t02 + t11 + t12, t11 + t12, 0.0, 0.0],
+            [c_j41 * (t09 + 0.05), 0.0, 0.0, s_j41 * t07 + t13, t13, 0.0, 0.0],
+            [0.0, 0.0, 0.0, t09, t08, 0.0, 0.0],
             [0.0, 0.0, 0.0, s_j41, s_j41, 0.0, 0.0],
             [0.0, 0.0, 0.0, t00, t00, 0.0, 0.0],
             [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -252,11 +207,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 21 (9 add, 8 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -264,18 +219,16 @@ pub mod f64 {
     #[inline]
     pub fn jacobian_f3_tip(q: &[f64; 7]) -> [[f64; 7]; 6] {
         let [_, _, _, _, _, j31, j32] = *q;
-        let t00 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t02, t01) = libm::sincos(t00);
-        let t03 = j31 + j32 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t05, t04) = libm::sincos(t03);
-        let t06 = 0.05 * t05;
-        let t07 = 0.0095 * t04;
-        let t08 = -0.0095 * t05;
-        let t09 = 0.05 * t04;
+        let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
+        let (t2, t1) = libm::sincos(t0);
+        let t3 = j31 + j32 + 0.29144444444444445 * core::f64::consts::PI;
+        let (t5, t4) = libm::sincos(t3);
+        let t6 = 0.05 * t5 + 0.0095 * t4;
+        let t7 = 0.05 * t4 - 0.0095 * t5;
         [
-            [0.0, 0.0, 0.0, 0.0, 0.0, 0.07 * t02 + t06 + t07, t06 + t07],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.07 * t2 + t6, t6],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0, 0.0, 0.0, t08 + t09 + 0.07 * t01, t08 + t09],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.07 * t1 + t7, t7],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -285,11 +238,11 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (55 ops for this part; link-by-link products of the frame transforms would take 71).
+    /// Computed from the expanded products (40 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 75 (28 add, 41 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 59 (21 add, 32 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -297,33 +250,23 @@ pub mod f64 {
     /// * `wrench: &[f64; 6]`: wrench (N and N m)
     #[inline]
     pub fn static_force_f1_tip(q: &[f64; 7], wrench: &[f64; 6]) -> [f64; 7] {
-        // inputs
         let [j41, j11, j12, _, _, _, _] = *q;
         let [w_fx, w_fy, w_fz, w_mx, w_my, w_mz] = *wrench;
-        // intermediates
         let (s_j41, c_j41) = libm::sincos(j41);
         let t00 = j11 + 0.013666666666666667 * core::f64::consts::PI;
         let (t02, t01) = libm::sincos(t00);
         let t03 = j11 + j12 + 0.29144444444444445 * core::f64::consts::PI;
         let (t05, t04) = libm::sincos(t03);
-        let t06 = -0.05 * c_j41 * t05;
-        let t07 = -0.0095 * c_j41 * t04;
-        let t08 = 0.0095 * s_j41 * t04;
-        let t09 = 0.05 * s_j41 * t05;
-        let t10 = 0.05 * t04;
-        let t11 = -0.0095 * t05;
-        let t12 = -s_j41 * w_mx;
-        let t13 = -c_j41 * w_my;
-        // outputs
+        let t06 = 0.0095 * t05 - 0.07 * t01 - 0.05 * t04 - 0.05;
+        let t07 = -0.05 * c_j41 * t05 - 0.0095 * c_j41 * t04;
+        let t08 = 0.0095 * s_j41 * t04 + 0.05 * s_j41 * t05;
+        let t09 = 0.05 * t04 - 0.0095 * t05;
+        let t10 = -s_j41 * w_mx - c_j41 * w_my;
         [
-            (0.0095 * s_j41 * t05 - 0.05 * s_j41 - 0.07 * s_j41 * t01
-                - 0.05 * s_j41 * t04) * w_fx
-                + (0.0095 * c_j41 * t05 - 0.05 * c_j41 - 0.07 * c_j41 * t01
-                    - 0.05 * c_j41 * t04) * w_fy - w_mz,
-            (t06 - 0.07 * c_j41 * t02 + t07) * w_fx
-                + (t08 + t09 + 0.07 * s_j41 * t02) * w_fy
-                + (0.07 * t01 + t10 + t11) * w_fz + t12 + t13,
-            t12 + t13 + (t06 + t07) * w_fx + (t08 + t09) * w_fy + (t10 + t11) * w_fz,
+            s_j41 * t06 * w_fx - w_mz + c_j41 * t06 * w_fy,
+            (0.07 * t01 + t09) * w_fz + t10 + (t07 - 0.07 * c_j41 * t02) * w_fx
+                + (0.07 * s_j41 * t02 + t08) * w_fy,
+            t07 * w_fx + t08 * w_fy + t09 * w_fz + t10,
             0.0,
             0.0,
             0.0,
@@ -334,11 +277,11 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (55 ops for this part; link-by-link products of the frame transforms would take 71).
+    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 75 (28 add, 41 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 57 (22 add, 29 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -355,27 +298,22 @@ pub mod f64 {
         let (t02, t01) = libm::sincos(t00);
         let t03 = j21 + j22 + 0.29144444444444445 * core::f64::consts::PI;
         let (t05, t04) = libm::sincos(t03);
-        let t06 = -0.05 * c_j41 * t05;
-        let t07 = -0.0095 * c_j41 * t04;
-        let t08 = -0.0095 * s_j41 * t04;
-        let t09 = -0.05 * s_j41 * t05;
-        let t10 = 0.05 * t04;
-        let t11 = -0.0095 * t05;
-        let t12 = -c_j41 * w_my;
-        let t13 = s_j41 * w_mx;
+        let t06 = -0.07 * t02;
+        let t07 = 0.05 * t04 - 0.0095 * t05;
+        let t08 = 0.07 * t01 + t07;
+        let t09 = -0.05 * t05;
+        let t10 = -0.0095 * t04;
+        let t11 = c_j41 * t09 + c_j41 * t10;
+        let t12 = s_j41 * t10 + s_j41 * t09;
+        let t13 = s_j41 * w_mx - c_j41 * w_my;
         // outputs
         [
-            w_mz
-                + (0.0095 * s_j41 * t05 - 0.05 * s_j41 - 0.05 * s_j41 * t04
-                    - 0.07 * s_j41 * t01) * w_fx
-                + (0.05 * c_j41 + 0.07 * c_j41 * t01 + 0.05 * c_j41 * t04
-                    - 0.0095 * c_j41 * t05) * w_fy,
+            w_mz + s_j41 * (0.0095 * t05 - 0.05 * t04 - 0.07 * t01 - 0.05) * w_fx
+                + c_j41 * (t08 + 0.05) * w_fy,
             0.0,
             0.0,
-            t12 + t13 + (t06 - 0.07 * c_j41 * t02 + t07) * w_fx
-                + (t08 + t09 - 0.07 * s_j41 * t02) * w_fy
-                + (0.07 * t01 + t10 + t11) * w_fz,
-            t12 + t13 + (t06 + t07) * w_fx + (t08 + t09) * w_fy + (t10 + t11) * w_fz,
+            t08 * w_fz + t13 + (c_j41 * t06 + t11) * w_fx + (s_j41 * t06 + t12) * w_fy,
+            t07 * w_fz + t13 + t11 * w_fx + t12 * w_fy,
             0.0,
             0.0,
         ]
@@ -384,11 +322,11 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 29 (13 add, 12 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 27 (11 add, 12 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -398,33 +336,31 @@ pub mod f64 {
     pub fn static_force_f3_tip(q: &[f64; 7], wrench: &[f64; 6]) -> [f64; 7] {
         let [_, _, _, _, _, j31, j32] = *q;
         let [w_fx, _, w_fz, _, w_my, _] = *wrench;
-        let t00 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t02, t01) = libm::sincos(t00);
-        let t03 = j31 + j32 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t05, t04) = libm::sincos(t03);
-        let t06 = 0.05 * t05;
-        let t07 = 0.0095 * t04;
-        let t08 = -0.0095 * t05;
-        let t09 = 0.05 * t04;
+        let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
+        let (t2, t1) = libm::sincos(t0);
+        let t3 = j31 + j32 + 0.29144444444444445 * core::f64::consts::PI;
+        let (t5, t4) = libm::sincos(t3);
+        let t6 = 0.05 * t5 + 0.0095 * t4;
+        let t7 = 0.05 * t4 - 0.0095 * t5;
         [
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            w_my + (0.07 * t02 + t06 + t07) * w_fx + (t08 + t09 + 0.07 * t01) * w_fz,
-            w_my + (t06 + t07) * w_fx + (t08 + t09) * w_fz,
+            w_my + (0.07 * t2 + t6) * w_fx + (0.07 * t1 + t7) * w_fz,
+            w_my + t6 * w_fx + t7 * w_fz,
         ]
     }
     /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
     ///
     /// Returns `D` (7 x 7); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (73 ops for this part; the symbolic composite-rigid-body algorithm would take 100).
+    /// Computed from the Lagrangian terms (66 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 73 (29 add, 33 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 66 (29 add, 26 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -454,11 +390,11 @@ pub mod f64 {
         // outputs
         [
             [
-                3.86667e-6 * t03 * t03 + 8.55e-5 * t08 + 0.0001197 * t02 * t08
-                    + 2.28e-6 * t09 * t09 + 0.0004424 * t02 + 0.0002642467 * t02 * t02
-                    + 2.964e-5 * t08 * t08 + 3.86667e-6 * t12 * t12 + 8.55e-5 * t15
-                    + 0.0001197 * t11 * t15 + 2.28e-6 * t16 * t16 + 0.0004424 * t11
-                    + 0.0002642467 * t11 * t11 + 2.964e-5 * t15 * t15 + 0.0007426666,
+                t02 * (0.0001197 * t08 + 0.0004424) + t11 * (0.0001197 * t15 + 0.0004424)
+                    + 3.86667e-6 * (t03 * t03 + t12 * t12)
+                    + 2.28e-6 * (t09 * t09 + t16 * t16) + 8.55e-5 * (t08 + t15)
+                    + 0.0002642467 * (t02 * t02 + t11 * t11)
+                    + 2.964e-5 * (t08 * t08 + t15 * t15) + 0.0007426666,
                 0.0,
                 0.0,
                 0.0,
@@ -515,11 +451,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (113 ops for this part; symbolic recursive Newton-Euler passes would take 299).
+    /// Computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 253).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 113 (35 add, 65 mul, 0 div, 13 trig, 0 sqrt).
+    /// Operation count after CSE: 101 (33 add, 55 mul, 0 div, 13 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -545,30 +481,24 @@ pub mod f64 {
         let t14 = j21 + j22 + t06;
         let (t16, t15) = libm::sincos(t14);
         let t17 = libm::sin(j32 + t04);
-        let t18 = j41_d * j41_d;
-        let t19 = -8.55e-5 * t09;
-        let t20 = 0.3051111111111111 * core::f64::consts::PI;
-        let t21 = libm::sin(j12 + 2.0 * j11 + t20);
-        let t22 = -5.472e-5 * t08 * t09;
-        let t23 = t19 - 0.0001197 * t21 - 0.0004424 * t03 - 0.00052076006 * t02 * t03
-            + t22;
-        let t24 = t19 - 0.0001197 * t02 * t09 + t22;
-        let t25 = -8.55e-5 * t16;
-        let t26 = libm::sin(j22 + t20 + 2.0 * j21);
-        let t27 = -5.472e-5 * t15 * t16;
-        let t28 = t25 - 0.0001197 * t26 - 0.0004424 * t12 - 0.00052076006 * t11 * t12
-            + t27;
-        let t29 = t25 - 0.0001197 * t11 * t16 + t27;
+        let t18 = 0.3051111111111111 * core::f64::consts::PI;
+        let t19 = libm::sin(j12 + 2.0 * j11 + t18);
+        let t20 = libm::sin(j22 + t18 + 2.0 * j21);
+        let t21 = -0.5 * j41_d * j41_d;
+        let t22 = t09 * (-5.472e-5 * t08 - 8.55e-5);
+        let t23 = t22 - 0.0001197 * t19 + t03 * (-0.00052076006 * t02 - 0.0004424);
+        let t24 = t22 - 0.0001197 * t02 * t09;
+        let t25 = t16 * (-5.472e-5 * t15 - 8.55e-5);
+        let t26 = t25 - 0.0001197 * t20 + t12 * (-0.00052076006 * t11 - 0.0004424);
+        let t27 = t25 - 0.0001197 * t11 * t16;
         // outputs
         [
-            j41_d * (j11_d * t23 + j12_d * t24 + j21_d * t28 + j22_d * t29),
-            -0.0001197 * t05 * j11_d * j12_d - 5.985e-5 * t05 * j12_d * j12_d
-                - 0.5 * t18 * t23,
-            5.985e-5 * t05 * j11_d * j11_d - 0.5 * t18 * t24,
-            -0.0001197 * t13 * j21_d * j22_d - 5.985e-5 * t13 * j22_d * j22_d
-                - 0.5 * t18 * t28,
-            5.985e-5 * t13 * j21_d * j21_d - 0.5 * t18 * t29,
-            -0.0001197 * t17 * j31_d * j32_d - 5.985e-5 * t17 * j32_d * j32_d,
+            j41_d * (j11_d * t23 + j12_d * t24 + j21_d * t26 + j22_d * t27),
+            t21 * t23 + t05 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d),
+            5.985e-5 * t05 * j11_d * j11_d + t21 * t24,
+            t21 * t26 + t13 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d),
+            5.985e-5 * t13 * j21_d * j21_d + t21 * t27,
+            t17 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
             5.985e-5 * t17 * j31_d * j31_d,
         ]
     }
@@ -576,11 +506,11 @@ pub mod f64 {
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (116 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 130).
+    /// Computed from the Lagrangian terms (95 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 113).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 116 (31 add, 72 mul, 0 div, 13 trig, 0 sqrt).
+    /// Operation count after CSE: 95 (29 add, 53 mul, 0 div, 13 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -606,71 +536,67 @@ pub mod f64 {
         let t14 = j21 + j22 + t06;
         let (t16, t15) = libm::sincos(t14);
         let t17 = libm::sin(j32 + t04);
-        let t18 = -8.55e-5 * t09;
-        let t19 = 0.3051111111111111 * core::f64::consts::PI;
-        let t20 = libm::sin(j12 + 2.0 * j11 + t19);
-        let t21 = -5.472e-5 * t08 * t09;
-        let t22 = t18 - 0.0001197 * t20 - 0.0004424 * t03 - 0.00052076006 * t02 * t03
-            + t21;
-        let t23 = t18 - 0.0001197 * t02 * t09 + t21;
-        let t24 = -8.55e-5 * t16;
-        let t25 = libm::sin(j22 + t19 + 2.0 * j21);
-        let t26 = -5.472e-5 * t15 * t16;
-        let t27 = t24 - 0.0001197 * t25 - 0.0004424 * t12 - 0.00052076006 * t11 * t12
-            + t26;
-        let t28 = t24 - 0.0001197 * t11 * t16 + t26;
+        let t18 = 0.3051111111111111 * core::f64::consts::PI;
+        let t19 = libm::sin(j12 + 2.0 * j11 + t18);
+        let t20 = libm::sin(j22 + t18 + 2.0 * j21);
+        let t21 = t05 * j12_d;
+        let t22 = t13 * j22_d;
+        let t23 = t17 * j32_d;
+        let t24 = t09 * (-5.472e-5 * t08 - 8.55e-5);
+        let t25 = t24 - 0.0001197 * t19 + t03 * (-0.00052076006 * t02 - 0.0004424);
+        let t26 = t24 - 0.0001197 * t02 * t09;
+        let t27 = t16 * (-5.472e-5 * t15 - 8.55e-5);
+        let t28 = t27 - 0.0001197 * t20 + t12 * (-0.00052076006 * t11 - 0.0004424);
+        let t29 = t27 - 0.0001197 * t11 * t16;
+        let t30 = t05 * j11_d;
+        let t31 = t13 * j21_d;
+        let t32 = t17 * j31_d;
+        let t33 = 0.5 * j41_d;
+        let t34 = -0.5 * j41_d;
         // outputs
         [
             [
-                0.5 * (j11_d * t22 + j12_d * t23 + j21_d * t27 + j22_d * t28),
-                0.5 * j41_d * t22,
-                0.5 * j41_d * t23,
-                0.5 * j41_d * t27,
-                0.5 * j41_d * t28,
+                0.5 * (j11_d * t25 + j12_d * t26 + j21_d * t28 + j22_d * t29),
+                t25 * t33,
+                t26 * t33,
+                t28 * t33,
+                t29 * t33,
                 0.0,
                 0.0,
             ],
             [
-                -0.5 * j41_d * t22,
-                -5.985e-5 * t05 * j12_d,
-                0.5 * (-0.0001197 * t05 * j12_d - 0.0001197 * t05 * j11_d),
+                t25 * t34,
+                -5.985e-5 * t21,
+                0.5 * 0.0001197 * (-t21 - t30),
                 0.0,
                 0.0,
                 0.0,
                 0.0,
             ],
-            [-0.5 * j41_d * t23, 5.985e-5 * t05 * j11_d, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [t26 * t34, 5.985e-5 * t30, 0.0, 0.0, 0.0, 0.0, 0.0],
             [
-                -0.5 * j41_d * t27,
+                t28 * t34,
                 0.0,
                 0.0,
-                -5.985e-5 * t13 * j22_d,
-                0.5 * (-0.0001197 * t13 * j22_d - 0.0001197 * t13 * j21_d),
+                -5.985e-5 * t22,
+                0.5 * 0.0001197 * (-t22 - t31),
                 0.0,
                 0.0,
             ],
-            [-0.5 * j41_d * t28, 0.0, 0.0, 5.985e-5 * t13 * j21_d, 0.0, 0.0, 0.0],
-            [
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                -5.985e-5 * t17 * j32_d,
-                0.5 * (-0.0001197 * t17 * j32_d - 0.0001197 * t17 * j31_d),
-            ],
-            [0.0, 0.0, 0.0, 0.0, 0.0, 5.985e-5 * t17 * j31_d, 0.0],
+            [t29 * t34, 0.0, 0.0, 5.985e-5 * t31, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, -5.985e-5 * t23, 0.5 * 0.0001197 * (-t23 - t32)],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 5.985e-5 * t32, 0.0],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (7 x 49) with `c[i][j * 7 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (93 ops for this part; the Lagrangian terms would take 106).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (85 ops for this part; the Lagrangian terms would take 94).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 93 (25 add, 55 mul, 0 div, 13 trig, 0 sqrt).
+    /// Operation count after CSE: 85 (25 add, 47 mul, 0 div, 13 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -687,12 +613,11 @@ pub mod f64 {
         let s0_t6 = libm::sin(
             j12 + 2.0 * j11 + 0.3051111111111111 * core::f64::consts::PI,
         );
-        let dd1_0_0 = -8.55e-5 * s0_t5 - 0.0001197 * s0_t6 - 0.0004424 * s0_t2
-            - 0.00052076006 * s0_t1 * s0_t2 - 5.472e-5 * s0_t4 * s0_t5;
+        let dd1_0_0 = s0_t5 * (-5.472e-5 * s0_t4 - 8.55e-5) - 0.0001197 * s0_t6
+            + s0_t2 * (-0.00052076006 * s0_t1 - 0.0004424);
         // dd2_: derivatives along j12
         let s1_t0 = libm::sin(j12 + 0.2777777777777778 * core::f64::consts::PI);
-        let dd2_0_0 = -8.55e-5 * s0_t5 - 0.0001197 * s0_t1 * s0_t5
-            - 5.472e-5 * s0_t4 * s0_t5;
+        let dd2_0_0 = s0_t5 * (-5.472e-5 * s0_t4 - 0.0001197 * s0_t1 - 8.55e-5);
         let dd2_1_1 = -0.0001197 * s1_t0;
         let dd2_1_2 = -5.985e-5 * s1_t0;
         // dd3_: derivatives along j21
@@ -703,12 +628,11 @@ pub mod f64 {
         let s2_t6 = libm::sin(
             j22 + 0.3051111111111111 * core::f64::consts::PI + 2.0 * j21,
         );
-        let dd3_0_0 = -8.55e-5 * s2_t5 - 0.0001197 * s2_t6 - 0.0004424 * s2_t2
-            - 0.00052076006 * s2_t1 * s2_t2 - 5.472e-5 * s2_t4 * s2_t5;
+        let dd3_0_0 = s2_t5 * (-5.472e-5 * s2_t4 - 8.55e-5) - 0.0001197 * s2_t6
+            + s2_t2 * (-0.00052076006 * s2_t1 - 0.0004424);
         // dd4_: derivatives along j22
         let s3_t0 = libm::sin(j22 + 0.2777777777777778 * core::f64::consts::PI);
-        let dd4_0_0 = -8.55e-5 * s2_t5 - 0.0001197 * s2_t1 * s2_t5
-            - 5.472e-5 * s2_t4 * s2_t5;
+        let dd4_0_0 = s2_t5 * (-5.472e-5 * s2_t4 - 0.0001197 * s2_t1 - 8.55e-5);
         let dd4_3_3 = -0.0001197 * s3_t0;
         let dd4_3_4 = -5.985e-5 * s3_t0;
         // dd6_: derivatives along j32
@@ -1087,11 +1011,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (212 ops for this part; symbolic recursive Newton-Euler passes would take 380).
+    /// Computed from the Lagrangian terms (193 ops for this part; symbolic recursive Newton-Euler passes would take 328).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 212 (80 add, 114 mul, 0 div, 18 trig, 0 sqrt).
+    /// Operation count after CSE: 193 (78 add, 97 mul, 0 div, 18 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1130,41 +1054,38 @@ pub mod f64 {
         let t29 = 0.00838755 * t10;
         let t30 = 0.00838755 * t19;
         let t31 = 0.00838755 * t25;
-        let t32 = j41_d * j41_d;
-        let t33 = -8.55e-5 * t11;
-        let t34 = 0.3051111111111111 * core::f64::consts::PI;
-        let t35 = libm::sin(j12 + 2.0 * j11 + t34);
-        let t36 = -5.472e-5 * t10 * t11;
-        let t37 = t33 - 0.0001197 * t35 - 0.0004424 * t03 - 0.00052076006 * t02 * t03
-            + t36;
-        let t38 = t33 - 0.0001197 * t02 * t11 + t36;
-        let t39 = -8.55e-5 * t20;
-        let t40 = libm::sin(j22 + t34 + 2.0 * j21);
-        let t41 = -5.472e-5 * t19 * t20;
-        let t42 = t39 - 0.0001197 * t40 - 0.0004424 * t14 - 0.00052076006 * t13 * t14
-            + t41;
-        let t43 = t39 - 0.0001197 * t13 * t20 + t41;
+        let t32 = 0.3051111111111111 * core::f64::consts::PI;
+        let t33 = libm::sin(j12 + 2.0 * j11 + t32);
+        let t34 = libm::sin(j22 + t32 + 2.0 * j21);
+        let t35 = -0.5 * j41_d * j41_d;
+        let t36 = t11 * (-5.472e-5 * t10 - 8.55e-5);
+        let t37 = t36 - 0.0001197 * t33 + t03 * (-0.00052076006 * t02 - 0.0004424);
+        let t38 = t36 - 0.0001197 * t02 * t11;
+        let t39 = t20 * (-5.472e-5 * t19 - 8.55e-5);
+        let t40 = t39 - 0.0001197 * t34 + t14 * (-0.00052076006 * t13 - 0.0004424);
+        let t41 = t39 - 0.0001197 * t13 * t20;
         // outputs
         [
-            j41_d * (j11_d * t37 + j12_d * t38 + j21_d * t42 + j22_d * t43)
-                + (3.86667e-6 * t03 * t03 + 8.55e-5 * t10 + 0.0001197 * t02 * t10
-                    + 2.28e-6 * t11 * t11 + 0.0004424 * t02 + 0.0002642467 * t02 * t02
-                    + 2.964e-5 * t10 * t10 + 3.86667e-6 * t14 * t14 + 8.55e-5 * t19
-                    + 0.0001197 * t13 * t19 + 2.28e-6 * t20 * t20 + 0.0004424 * t13
-                    + 0.0002642467 * t13 * t13 + 2.964e-5 * t19 * t19 + 0.0007426666)
-                    * j41_dd,
-            t29 + 0.04339944 * t02 - 0.0001197 * t07 * j11_d * j12_d
-                - 5.985e-5 * t07 * j12_d * j12_d - 0.5 * t32 * t37
+            j41_d * (j11_d * t37 + j12_d * t38 + j21_d * t40 + j22_d * t41)
+                + j41_dd
+                    * (t02 * (0.0001197 * t10 + 0.0004424)
+                        + t13 * (0.0001197 * t19 + 0.0004424)
+                        + 3.86667e-6 * (t03 * t03 + t14 * t14)
+                        + 2.28e-6 * (t11 * t11 + t20 * t20) + 8.55e-5 * (t10 + t19)
+                        + 0.0002642467 * (t02 * t02 + t13 * t13)
+                        + 2.964e-5 * (t10 * t10 + t19 * t19) + 0.0007426666),
+            t29 + 0.04339944 * t02 + t35 * t37
+                + t07 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d)
                 + (0.0001197 * t06 + 0.0002938867) * j11_dd + t26 * j12_dd,
-            t29 + 5.985e-5 * t07 * j11_d * j11_d - 0.5 * t32 * t38 + t26 * j11_dd
+            t29 + 5.985e-5 * t07 * j11_d * j11_d + t35 * t38 + t26 * j11_dd
                 + 2.964e-5 * j12_dd,
-            t30 + 0.04339944 * t13 - 0.0001197 * t17 * j21_d * j22_d
-                - 5.985e-5 * t17 * j22_d * j22_d - 0.5 * t32 * t42
+            t30 + 0.04339944 * t13 + t35 * t40
+                + t17 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d)
                 + (0.0001197 * t16 + 0.0002938867) * j21_dd + t27 * j22_dd,
-            t30 + 5.985e-5 * t17 * j21_d * j21_d - 0.5 * t32 * t43 + t27 * j21_dd
+            t30 + 5.985e-5 * t17 * j21_d * j21_d + t35 * t41 + t27 * j21_dd
                 + 2.964e-5 * j22_dd,
-            t31 + 0.04339944 * t21 - 0.0001197 * t24 * j31_d * j32_d
-                - 5.985e-5 * t24 * j32_d * j32_d
+            t31 + 0.04339944 * t21
+                + t24 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d)
                 + (0.0001197 * t23 + 0.0002938867) * j31_dd + t28 * j32_dd,
             t31 + 5.985e-5 * t24 * j31_d * j31_d + t28 * j31_dd + 2.964e-5 * j32_dd,
         ]
@@ -1175,11 +1096,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 321). `D` is computed from the Lagrangian terms (73 ops for this part; the symbolic composite-rigid-body algorithm would take 100).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (121 ops for this part; symbolic recursive Newton-Euler passes would take 275). `D` is computed from the Lagrangian terms (66 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 480 (172 add, 283 mul, 7 div, 18 trig, 0 sqrt).
+    /// Operation count after CSE: 461 (170 add, 266 mul, 7 div, 18 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1212,30 +1133,27 @@ pub mod f64 {
         let s0_t22 = j32 + s0_t04;
         let (s0_t24, s0_t23) = libm::sincos(s0_t22);
         let s0_t25 = libm::cos(j31 + j32 + s0_t08);
-        let s0_t26 = j41_d * j41_d;
-        let s0_t27 = -8.55e-5 * s0_t11;
-        let s0_t28 = 0.3051111111111111 * core::f64::consts::PI;
-        let s0_t29 = libm::sin(j12 + 2.0 * j11 + s0_t28);
-        let s0_t30 = -5.472e-5 * s0_t10 * s0_t11;
-        let s0_t31 = s0_t27 - 0.0001197 * s0_t29 - 0.0004424 * s0_t03
-            - 0.00052076006 * s0_t02 * s0_t03 + s0_t30;
-        let s0_t32 = s0_t27 - 0.0001197 * s0_t02 * s0_t11 + s0_t30;
-        let s0_t33 = -8.55e-5 * s0_t20;
-        let s0_t34 = libm::sin(j22 + s0_t28 + 2.0 * j21);
-        let s0_t35 = -5.472e-5 * s0_t19 * s0_t20;
-        let s0_t36 = s0_t33 - 0.0001197 * s0_t34 - 0.0004424 * s0_t14
-            - 0.00052076006 * s0_t13 * s0_t14 + s0_t35;
-        let s0_t37 = s0_t33 - 0.0001197 * s0_t13 * s0_t20 + s0_t35;
-        let s0_t38 = -0.00838755 * s0_t10;
-        let s0_t39 = -0.00838755 * s0_t19;
-        let s0_t40 = -0.00838755 * s0_t25;
-        let d0_0 = 3.86667e-6 * s0_t03 * s0_t03 + 8.55e-5 * s0_t10
-            + 0.0001197 * s0_t02 * s0_t10 + 2.28e-6 * s0_t11 * s0_t11
-            + 0.0004424 * s0_t02 + 0.0002642467 * s0_t02 * s0_t02
-            + 2.964e-5 * s0_t10 * s0_t10 + 3.86667e-6 * s0_t14 * s0_t14
-            + 8.55e-5 * s0_t19 + 0.0001197 * s0_t13 * s0_t19 + 2.28e-6 * s0_t20 * s0_t20
-            + 0.0004424 * s0_t13 + 0.0002642467 * s0_t13 * s0_t13
-            + 2.964e-5 * s0_t19 * s0_t19 + 0.0007426666;
+        let s0_t26 = 0.3051111111111111 * core::f64::consts::PI;
+        let s0_t27 = libm::sin(j12 + 2.0 * j11 + s0_t26);
+        let s0_t28 = libm::sin(j22 + s0_t26 + 2.0 * j21);
+        let s0_t29 = s0_t11 * (-5.472e-5 * s0_t10 - 8.55e-5);
+        let s0_t30 = s0_t29 - 0.0001197 * s0_t27
+            + s0_t03 * (-0.00052076006 * s0_t02 - 0.0004424);
+        let s0_t31 = s0_t29 - 0.0001197 * s0_t02 * s0_t11;
+        let s0_t32 = s0_t20 * (-5.472e-5 * s0_t19 - 8.55e-5);
+        let s0_t33 = s0_t32 - 0.0001197 * s0_t28
+            + s0_t14 * (-0.00052076006 * s0_t13 - 0.0004424);
+        let s0_t34 = s0_t32 - 0.0001197 * s0_t13 * s0_t20;
+        let s0_t35 = -0.00838755 * s0_t10;
+        let s0_t36 = -0.00838755 * s0_t19;
+        let s0_t37 = -0.00838755 * s0_t25;
+        let s0_t38 = 0.5 * j41_d * j41_d;
+        let d0_0 = s0_t02 * (0.0001197 * s0_t10 + 0.0004424)
+            + s0_t13 * (0.0001197 * s0_t19 + 0.0004424)
+            + 3.86667e-6 * (s0_t03 * s0_t03 + s0_t14 * s0_t14)
+            + 2.28e-6 * (s0_t11 * s0_t11 + s0_t20 * s0_t20) + 8.55e-5 * (s0_t10 + s0_t19)
+            + 0.0002642467 * (s0_t02 * s0_t02 + s0_t13 * s0_t13)
+            + 2.964e-5 * (s0_t10 * s0_t10 + s0_t19 * s0_t19) + 0.0007426666;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
@@ -1265,18 +1183,16 @@ pub mod f64 {
         let d6_6 = 2.964e-5;
         let b0 = j41_tau
             - j41_d
-                * (j11_d * s0_t31 + j12_d * s0_t32 + j21_d * s0_t36 + j22_d * s0_t37);
-        let b1 = j11_tau + 0.5 * s0_t26 * s0_t31 + 5.985e-5 * s0_t07 * j12_d * j12_d
-            + 0.0001197 * s0_t07 * j11_d * j12_d - 0.04339944 * s0_t02 + s0_t38;
-        let b2 = s0_t38 + j12_tau + 0.5 * s0_t26 * s0_t32
-            - 5.985e-5 * s0_t07 * j11_d * j11_d;
-        let b3 = j21_tau + 0.5 * s0_t26 * s0_t36 + 5.985e-5 * s0_t17 * j22_d * j22_d
-            + 0.0001197 * s0_t17 * j21_d * j22_d - 0.04339944 * s0_t13 + s0_t39;
-        let b4 = s0_t39 + j22_tau + 0.5 * s0_t26 * s0_t37
-            - 5.985e-5 * s0_t17 * j21_d * j21_d;
-        let b5 = j31_tau + 5.985e-5 * s0_t24 * j32_d * j32_d
-            + 0.0001197 * s0_t24 * j31_d * j32_d - 0.04339944 * s0_t21 + s0_t40;
-        let b6 = s0_t40 + j32_tau - 5.985e-5 * s0_t24 * j31_d * j31_d;
+                * (j11_d * s0_t30 + j12_d * s0_t31 + j21_d * s0_t33 + j22_d * s0_t34);
+        let b1 = j11_tau - 0.04339944 * s0_t02 + s0_t35 + s0_t30 * s0_t38
+            + s0_t07 * (5.985e-5 * j12_d * j12_d + 0.0001197 * j11_d * j12_d);
+        let b2 = s0_t35 + j12_tau - 5.985e-5 * s0_t07 * j11_d * j11_d + s0_t31 * s0_t38;
+        let b3 = j21_tau - 0.04339944 * s0_t13 + s0_t36 + s0_t33 * s0_t38
+            + s0_t17 * (5.985e-5 * j22_d * j22_d + 0.0001197 * j21_d * j22_d);
+        let b4 = s0_t36 + j22_tau - 5.985e-5 * s0_t17 * j21_d * j21_d + s0_t34 * s0_t38;
+        let b5 = j31_tau - 0.04339944 * s0_t21 + s0_t37
+            + s0_t24 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
+        let b6 = s0_t37 + j32_tau - 5.985e-5 * s0_t24 * j31_d * j31_d;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -1369,11 +1285,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (106 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 196).
+    /// Computed from `1/2 qd^T D qd` (94 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 190).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 106 (38 add, 57 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 94 (38 add, 45 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1400,26 +1316,29 @@ pub mod f64 {
         let (t16, t15) = libm::sincos(t14);
         let t17 = libm::cos(j32 + t04);
         // outputs
-        0.5
-            * (3.86667e-6 * t03 * t03 + 8.55e-5 * t08 + 0.0001197 * t02 * t08
-                + 2.28e-6 * t09 * t09 + 0.0004424 * t02 + 0.0002642467 * t02 * t02
-                + 2.964e-5 * t08 * t08 + 3.86667e-6 * t12 * t12 + 8.55e-5 * t15
-                + 0.0001197 * t11 * t15 + 2.28e-6 * t16 * t16 + 0.0004424 * t11
-                + 0.0002642467 * t11 * t11 + 2.964e-5 * t15 * t15 + 0.0007426666) * j41_d
-            * j41_d + 0.5 * (0.0001197 * t05 + 0.0002938867) * j11_d * j11_d
-            + (5.985e-5 * t05 + 2.964e-5) * j11_d * j12_d + 1.482e-5 * j12_d * j12_d
-            + 0.5 * (0.0001197 * t13 + 0.0002938867) * j21_d * j21_d
-            + (5.985e-5 * t13 + 2.964e-5) * j21_d * j22_d + 1.482e-5 * j22_d * j22_d
-            + 0.5 * (0.0001197 * t17 + 0.0002938867) * j31_d * j31_d
-            + (5.985e-5 * t17 + 2.964e-5) * j31_d * j32_d + 1.482e-5 * j32_d * j32_d
+        (5.985e-5 * t05 + 2.964e-5) * j11_d * j12_d
+            + (5.985e-5 * t13 + 2.964e-5) * j21_d * j22_d
+            + (5.985e-5 * t17 + 2.964e-5) * j31_d * j32_d
+            + 0.5
+                * ((0.0001197 * t05 + 0.0002938867) * j11_d * j11_d
+                    + (0.0001197 * t13 + 0.0002938867) * j21_d * j21_d
+                    + (0.0001197 * t17 + 0.0002938867) * j31_d * j31_d
+                    + j41_d * j41_d
+                        * (t02 * (0.0001197 * t08 + 0.0004424)
+                            + t11 * (0.0001197 * t15 + 0.0004424)
+                            + 3.86667e-6 * (t03 * t03 + t12 * t12)
+                            + 2.28e-6 * (t09 * t09 + t16 * t16) + 8.55e-5 * (t08 + t15)
+                            + 0.0002642467 * (t02 * t02 + t11 * t11)
+                            + 2.964e-5 * (t08 * t08 + t15 * t15) + 0.0007426666))
+            + 1.482e-5 * (j12_d * j12_d + j22_d * j22_d + j32_d * j32_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (28 ops for this part; world poses bound link by link would take 53).
+    /// Computed from expanded world positions (24 ops for this part; world poses bound link by link would take 47).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 28 (14 add, 8 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 24 (14 add, 4 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1435,8 +1354,7 @@ pub mod f64 {
         let t5 = libm::sin(j21 + j22 + t2);
         let t6 = libm::sin(j31 + t0);
         let t7 = libm::sin(j31 + j32 + t2);
-        0.00838755 * t3 + 0.00838755 * t5 + 0.00838755 * t7 + 0.04339944 * t1
-            + 0.04339944 * t4 + 0.04339944 * t6
+        0.00838755 * (t3 + t5 + t7) + 0.04339944 * (t1 + t4 + t6)
     }
     /// The outcome of one closed-form inverse kinematics solution.
     #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -1630,11 +1548,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (41 ops for this part; link-by-link products of the frame transforms would take 52).
+    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 52).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 41 (12 add, 23 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (12 add, 17 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1652,15 +1570,13 @@ pub mod f32 {
                 c_j41 * t4,
                 s_j41,
                 -c_j41 * t5,
-                0.05 * c_j41 + 0.07 * c_j41 * t1 + 0.05 * c_j41 * t4
-                    - 0.0095 * c_j41 * t5,
+                c_j41 * (0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05),
             ],
             [
                 -s_j41 * t4,
                 c_j41,
                 s_j41 * t5,
-                0.0095 * s_j41 * t5 - 0.05 * s_j41 - 0.07 * s_j41 * t1
-                    - 0.05 * s_j41 * t4 - 0.025,
+                s_j41 * (0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05) - 0.025,
             ],
             [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
             [0.0, 0.0, 0.0, 1.0],
@@ -1670,11 +1586,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (41 ops for this part; link-by-link products of the frame transforms would take 52).
+    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 52).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 41 (12 add, 23 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1687,21 +1603,10 @@ pub mod f32 {
         let (t2, t1) = libm::sincosf(t0);
         let t3 = j21 + j22 + 0.29144445 * core::f32::consts::PI;
         let (t5, t4) = libm::sincosf(t3);
+        let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
         [
-            [
-                c_j41 * t4,
-                -s_j41,
-                -c_j41 * t5,
-                0.05 * c_j41 + 0.07 * c_j41 * t1 + 0.05 * c_j41 * t4
-                    - 0.0095 * c_j41 * t5,
-            ],
-            [
-                s_j41 * t4,
-                c_j41,
-                -s_j41 * t5,
-                0.05 * s_j41 + 0.07 * s_j41 * t1 + 0.05 * s_j41 * t4
-                    - 0.0095 * s_j41 * t5 + 0.025,
-            ],
+            [c_j41 * t4, -s_j41, -c_j41 * t5, c_j41 * t6],
+            [s_j41 * t4, c_j41, -s_j41 * t5, s_j41 * t6 + 0.025],
             [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
             [0.0, 0.0, 0.0, 1.0],
         ]
@@ -1737,20 +1642,18 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (55 ops for this part; link-by-link products of the frame transforms would take 71).
+    /// Computed from the expanded products (40 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 55 (18 add, 31 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 7]`: joint positions (rad)
     #[inline]
     pub fn jacobian_f1_tip(q: &[f32; 7]) -> [[f32; 7]; 6] {
-        // inputs
         let [j41, j11, j12, _, _, _, _] = *q;
-        // intermediates
         let (s_j41, c_j41) = libm::sincosf(j41);
         let t00 = -s_j41;
         let t01 = -c_j41;
@@ -1758,35 +1661,14 @@ pub mod f32 {
         let (t04, t03) = libm::sincosf(t02);
         let t05 = j11 + j12 + 0.29144445 * core::f32::consts::PI;
         let (t07, t06) = libm::sincosf(t05);
-        let t08 = -0.05 * c_j41 * t07;
-        let t09 = -0.0095 * c_j41 * t06;
-        let t10 = 0.0095 * s_j41 * t06;
-        let t11 = 0.05 * s_j41 * t07;
-        let t12 = 0.05 * t06;
-        let t13 = -0.0095 * t07;
-        // outputs
+        let t08 = 0.0095 * t07 - 0.07 * t03 - 0.05 * t06 - 0.05;
+        let t09 = -0.05 * c_j41 * t07 - 0.0095 * c_j41 * t06;
+        let t10 = 0.0095 * s_j41 * t06 + 0.05 * s_j41 * t07;
+        let t11 = 0.05 * t06 - 0.0095 * t07;
         [
-            [
-                0.0095 * s_j41 * t07 - 0.05 * s_j41 - 0.07 * s_j41 * t03
-                    - 0.05 * s_j41 * t06,
-                t08 - 0.07 * c_j41 * t04 + t09,
-                t08 + t09,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-            ],
-            [
-                0.0095 * c_j41 * t07 - 0.05 * c_j41 - 0.07 * c_j41 * t03
-                    - 0.05 * c_j41 * t06,
-                t10 + t11 + 0.07 * s_j41 * t04,
-                t10 + t11,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-            ],
-            [0.0, 0.07 * t03 + t12 + t13, t12 + t13, 0.0, 0.0, 0.0, 0.0],
+            [s_j41 * t08, t09 - 0.07 * c_j41 * t04, t09, 0.0, 0.0, 0.0, 0.0],
+            [c_j41 * t08, 0.07 * s_j41 * t04 + t10, t10, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.07 * t03 + t11, t11, 0.0, 0.0, 0.0, 0.0],
             [0.0, t00, t00, 0.0, 0.0, 0.0, 0.0],
             [0.0, t01, t01, 0.0, 0.0, 0.0, 0.0],
             [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -1796,11 +1678,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (55 ops for this part; link-by-link products of the frame transforms would take 71).
+    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 55 (18 add, 31 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (13 add, 19 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1816,35 +1698,26 @@ pub mod f32 {
         let (t03, t02) = libm::sincosf(t01);
         let t04 = j21 + j22 + 0.29144445 * core::f32::consts::PI;
         let (t06, t05) = libm::sincosf(t04);
-        let t07 = -0.05 * c_j41 * t06;
-        let t08 = -0.0095 * c_j41 * t05;
-        let t09 = -0.0095 * s_j41 * t05;
-        let t10 = -0.05 * s_j41 * t06;
-        let t11 = 0.05 * t05;
-        let t12 = -0.0095 * t06;
+        let t07 = -0.07 * t03;
+        let t08 = 0.05 * t05 - 0.0095 * t06;
+        let t09 = 0.07 * t02 + t08;
+        let t10 = -0.05 * t06;
+        let t11 = -0.0095 * t05;
+        let t12 = c_j41 * t10 + c_j41 * t11;
+        let t13 = s_j41 * t11 + s_j41 * t10;
         // outputs
         [
             [
-                0.0095 * s_j41 * t06 - 0.05 * s_j41 - 0.05 * s_j41 * t05
-                    - 0.07 * s_j41 * t02,
+                s_j41 * (0.0095 * t06 - 0.05 * t05 - 0.07 * t02 - 0.05),
                 0.0,
                 0.0,
-                t07 - 0.07 * c_j41 * t03 + t08,
-                t07 + t08,
-                0.0,
-                0.0,
-            ],
-            [
-                0.05 * c_j41 + 0.07 * c_j41 * t02 + 0.05 * c_j41 * t05
-                    - 0.0095 * c_j41 * t06,
-                0.0,
-                0.0,
-                t09 + t10 - 0.07 * s_j41 * t03,
-                t09 + t10,
+                c_j41 * t07 + t12,
+                t12,
                 0.0,
                 0.0,
             ],
-            [0.0, 0.0, 0.0, 0.07 * t02 + t11 + t12, t11 + t12, 0.0, 0.0],
+            [c_j41 * (t09 + 0.05), 0.0, 0.0, s_j41 * t07 + t13, t13, 0.0, 0.0],
+            [0.0, 0.0, 0.0, t09, t08, 0.0, 0.0],
             [0.0, 0.0, 0.0, s_j41, s_j41, 0.0, 0.0],
             [0.0, 0.0, 0.0, t00, t00, 0.0, 0.0],
             [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -1854,11 +1727,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 21 (9 add, 8 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1866,18 +1739,16 @@ pub mod f32 {
     #[inline]
     pub fn jacobian_f3_tip(q: &[f32; 7]) -> [[f32; 7]; 6] {
         let [_, _, _, _, _, j31, j32] = *q;
-        let t00 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t02, t01) = libm::sincosf(t00);
-        let t03 = j31 + j32 + 0.29144445 * core::f32::consts::PI;
-        let (t05, t04) = libm::sincosf(t03);
-        let t06 = 0.05 * t05;
-        let t07 = 0.0095 * t04;
-        let t08 = -0.0095 * t05;
-        let t09 = 0.05 * t04;
+        let t0 = j31 + 0.013666667 * core::f32::consts::PI;
+        let (t2, t1) = libm::sincosf(t0);
+        let t3 = j31 + j32 + 0.29144445 * core::f32::consts::PI;
+        let (t5, t4) = libm::sincosf(t3);
+        let t6 = 0.05 * t5 + 0.0095 * t4;
+        let t7 = 0.05 * t4 - 0.0095 * t5;
         [
-            [0.0, 0.0, 0.0, 0.0, 0.0, 0.07 * t02 + t06 + t07, t06 + t07],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.07 * t2 + t6, t6],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0, 0.0, 0.0, t08 + t09 + 0.07 * t01, t08 + t09],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.07 * t1 + t7, t7],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 1.0],
             [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -1887,11 +1758,11 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (55 ops for this part; link-by-link products of the frame transforms would take 71).
+    /// Computed from the expanded products (40 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 75 (28 add, 41 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 59 (21 add, 32 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1899,33 +1770,23 @@ pub mod f32 {
     /// * `wrench: &[f32; 6]`: wrench (N and N m)
     #[inline]
     pub fn static_force_f1_tip(q: &[f32; 7], wrench: &[f32; 6]) -> [f32; 7] {
-        // inputs
         let [j41, j11, j12, _, _, _, _] = *q;
         let [w_fx, w_fy, w_fz, w_mx, w_my, w_mz] = *wrench;
-        // intermediates
         let (s_j41, c_j41) = libm::sincosf(j41);
         let t00 = j11 + 0.013666667 * core::f32::consts::PI;
         let (t02, t01) = libm::sincosf(t00);
         let t03 = j11 + j12 + 0.29144445 * core::f32::consts::PI;
         let (t05, t04) = libm::sincosf(t03);
-        let t06 = -0.05 * c_j41 * t05;
-        let t07 = -0.0095 * c_j41 * t04;
-        let t08 = 0.0095 * s_j41 * t04;
-        let t09 = 0.05 * s_j41 * t05;
-        let t10 = 0.05 * t04;
-        let t11 = -0.0095 * t05;
-        let t12 = -s_j41 * w_mx;
-        let t13 = -c_j41 * w_my;
-        // outputs
+        let t06 = 0.0095 * t05 - 0.07 * t01 - 0.05 * t04 - 0.05;
+        let t07 = -0.05 * c_j41 * t05 - 0.0095 * c_j41 * t04;
+        let t08 = 0.0095 * s_j41 * t04 + 0.05 * s_j41 * t05;
+        let t09 = 0.05 * t04 - 0.0095 * t05;
+        let t10 = -s_j41 * w_mx - c_j41 * w_my;
         [
-            (0.0095 * s_j41 * t05 - 0.05 * s_j41 - 0.07 * s_j41 * t01
-                - 0.05 * s_j41 * t04) * w_fx
-                + (0.0095 * c_j41 * t05 - 0.05 * c_j41 - 0.07 * c_j41 * t01
-                    - 0.05 * c_j41 * t04) * w_fy - w_mz,
-            (t06 - 0.07 * c_j41 * t02 + t07) * w_fx
-                + (t08 + t09 + 0.07 * s_j41 * t02) * w_fy
-                + (0.07 * t01 + t10 + t11) * w_fz + t12 + t13,
-            t12 + t13 + (t06 + t07) * w_fx + (t08 + t09) * w_fy + (t10 + t11) * w_fz,
+            s_j41 * t06 * w_fx - w_mz + c_j41 * t06 * w_fy,
+            (0.07 * t01 + t09) * w_fz + t10 + (t07 - 0.07 * c_j41 * t02) * w_fx
+                + (0.07 * s_j41 * t02 + t08) * w_fy,
+            t07 * w_fx + t08 * w_fy + t09 * w_fz + t10,
             0.0,
             0.0,
             0.0,
@@ -1936,11 +1797,11 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (55 ops for this part; link-by-link products of the frame transforms would take 71).
+    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 75 (28 add, 41 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 57 (22 add, 29 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1957,27 +1818,22 @@ pub mod f32 {
         let (t02, t01) = libm::sincosf(t00);
         let t03 = j21 + j22 + 0.29144445 * core::f32::consts::PI;
         let (t05, t04) = libm::sincosf(t03);
-        let t06 = -0.05 * c_j41 * t05;
-        let t07 = -0.0095 * c_j41 * t04;
-        let t08 = -0.0095 * s_j41 * t04;
-        let t09 = -0.05 * s_j41 * t05;
-        let t10 = 0.05 * t04;
-        let t11 = -0.0095 * t05;
-        let t12 = -c_j41 * w_my;
-        let t13 = s_j41 * w_mx;
+        let t06 = -0.07 * t02;
+        let t07 = 0.05 * t04 - 0.0095 * t05;
+        let t08 = 0.07 * t01 + t07;
+        let t09 = -0.05 * t05;
+        let t10 = -0.0095 * t04;
+        let t11 = c_j41 * t09 + c_j41 * t10;
+        let t12 = s_j41 * t10 + s_j41 * t09;
+        let t13 = s_j41 * w_mx - c_j41 * w_my;
         // outputs
         [
-            w_mz
-                + (0.0095 * s_j41 * t05 - 0.05 * s_j41 - 0.05 * s_j41 * t04
-                    - 0.07 * s_j41 * t01) * w_fx
-                + (0.05 * c_j41 + 0.07 * c_j41 * t01 + 0.05 * c_j41 * t04
-                    - 0.0095 * c_j41 * t05) * w_fy,
+            w_mz + s_j41 * (0.0095 * t05 - 0.05 * t04 - 0.07 * t01 - 0.05) * w_fx
+                + c_j41 * (t08 + 0.05) * w_fy,
             0.0,
             0.0,
-            t12 + t13 + (t06 - 0.07 * c_j41 * t02 + t07) * w_fx
-                + (t08 + t09 - 0.07 * s_j41 * t02) * w_fy
-                + (0.07 * t01 + t10 + t11) * w_fz,
-            t12 + t13 + (t06 + t07) * w_fx + (t08 + t09) * w_fy + (t10 + t11) * w_fz,
+            t08 * w_fz + t13 + (c_j41 * t06 + t11) * w_fx + (s_j41 * t06 + t12) * w_fy,
+            t07 * w_fz + t13 + t11 * w_fx + t12 * w_fy,
             0.0,
             0.0,
         ]
@@ -1986,11 +1842,11 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 34).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 34).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 29 (13 add, 12 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 27 (11 add, 12 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2000,33 +1856,31 @@ pub mod f32 {
     pub fn static_force_f3_tip(q: &[f32; 7], wrench: &[f32; 6]) -> [f32; 7] {
         let [_, _, _, _, _, j31, j32] = *q;
         let [w_fx, _, w_fz, _, w_my, _] = *wrench;
-        let t00 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t02, t01) = libm::sincosf(t00);
-        let t03 = j31 + j32 + 0.29144445 * core::f32::consts::PI;
-        let (t05, t04) = libm::sincosf(t03);
-        let t06 = 0.05 * t05;
-        let t07 = 0.0095 * t04;
-        let t08 = -0.0095 * t05;
-        let t09 = 0.05 * t04;
+        let t0 = j31 + 0.013666667 * core::f32::consts::PI;
+        let (t2, t1) = libm::sincosf(t0);
+        let t3 = j31 + j32 + 0.29144445 * core::f32::consts::PI;
+        let (t5, t4) = libm::sincosf(t3);
+        let t6 = 0.05 * t5 + 0.0095 * t4;
+        let t7 = 0.05 * t4 - 0.0095 * t5;
         [
             0.0,
             0.0,
             0.0,
             0.0,
             0.0,
-            w_my + (0.07 * t02 + t06 + t07) * w_fx + (t08 + t09 + 0.07 * t01) * w_fz,
-            w_my + (t06 + t07) * w_fx + (t08 + t09) * w_fz,
+            w_my + (0.07 * t2 + t6) * w_fx + (0.07 * t1 + t7) * w_fz,
+            w_my + t6 * w_fx + t7 * w_fz,
         ]
     }
     /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
     ///
     /// Returns `D` (7 x 7); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (73 ops for this part; the symbolic composite-rigid-body algorithm would take 100).
+    /// Computed from the Lagrangian terms (66 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 73 (29 add, 33 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 66 (29 add, 26 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2056,11 +1910,11 @@ pub mod f32 {
         // outputs
         [
             [
-                3.86667e-6 * t03 * t03 + 8.55e-5 * t08 + 0.0001197 * t02 * t08
-                    + 2.28e-6 * t09 * t09 + 0.0004424 * t02 + 0.0002642467 * t02 * t02
-                    + 2.964e-5 * t08 * t08 + 3.86667e-6 * t12 * t12 + 8.55e-5 * t15
-                    + 0.0001197 * t11 * t15 + 2.28e-6 * t16 * t16 + 0.0004424 * t11
-                    + 0.0002642467 * t11 * t11 + 2.964e-5 * t15 * t15 + 0.0007426666,
+                t02 * (0.0001197 * t08 + 0.0004424) + t11 * (0.0001197 * t15 + 0.0004424)
+                    + 3.86667e-6 * (t03 * t03 + t12 * t12)
+                    + 2.28e-6 * (t09 * t09 + t16 * t16) + 8.55e-5 * (t08 + t15)
+                    + 0.0002642467 * (t02 * t02 + t11 * t11)
+                    + 2.964e-5 * (t08 * t08 + t15 * t15) + 0.0007426666,
                 0.0,
                 0.0,
                 0.0,
@@ -2117,11 +1971,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (113 ops for this part; symbolic recursive Newton-Euler passes would take 299).
+    /// Computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 253).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 113 (35 add, 65 mul, 0 div, 13 trig, 0 sqrt).
+    /// Operation count after CSE: 101 (33 add, 55 mul, 0 div, 13 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2147,30 +2001,24 @@ pub mod f32 {
         let t14 = j21 + j22 + t06;
         let (t16, t15) = libm::sincosf(t14);
         let t17 = libm::sinf(j32 + t04);
-        let t18 = j41_d * j41_d;
-        let t19 = -8.55e-5 * t09;
-        let t20 = 0.3051111 * core::f32::consts::PI;
-        let t21 = libm::sinf(j12 + 2.0 * j11 + t20);
-        let t22 = -5.472e-5 * t08 * t09;
-        let t23 = t19 - 0.0001197 * t21 - 0.0004424 * t03 - 0.0005207601 * t02 * t03
-            + t22;
-        let t24 = t19 - 0.0001197 * t02 * t09 + t22;
-        let t25 = -8.55e-5 * t16;
-        let t26 = libm::sinf(j22 + t20 + 2.0 * j21);
-        let t27 = -5.472e-5 * t15 * t16;
-        let t28 = t25 - 0.0001197 * t26 - 0.0004424 * t12 - 0.0005207601 * t11 * t12
-            + t27;
-        let t29 = t25 - 0.0001197 * t11 * t16 + t27;
+        let t18 = 0.3051111 * core::f32::consts::PI;
+        let t19 = libm::sinf(j12 + 2.0 * j11 + t18);
+        let t20 = libm::sinf(j22 + t18 + 2.0 * j21);
+        let t21 = -0.5 * j41_d * j41_d;
+        let t22 = t09 * (-5.472e-5 * t08 - 8.55e-5);
+        let t23 = t22 - 0.0001197 * t19 + t03 * (-0.0005207601 * t02 - 0.0004424);
+        let t24 = t22 - 0.0001197 * t02 * t09;
+        let t25 = t16 * (-5.472e-5 * t15 - 8.55e-5);
+        let t26 = t25 - 0.0001197 * t20 + t12 * (-0.0005207601 * t11 - 0.0004424);
+        let t27 = t25 - 0.0001197 * t11 * t16;
         // outputs
         [
-            j41_d * (j11_d * t23 + j12_d * t24 + j21_d * t28 + j22_d * t29),
-            -0.0001197 * t05 * j11_d * j12_d - 5.985e-5 * t05 * j12_d * j12_d
-                - 0.5 * t18 * t23,
-            5.985e-5 * t05 * j11_d * j11_d - 0.5 * t18 * t24,
-            -0.0001197 * t13 * j21_d * j22_d - 5.985e-5 * t13 * j22_d * j22_d
-                - 0.5 * t18 * t28,
-            5.985e-5 * t13 * j21_d * j21_d - 0.5 * t18 * t29,
-            -0.0001197 * t17 * j31_d * j32_d - 5.985e-5 * t17 * j32_d * j32_d,
+            j41_d * (j11_d * t23 + j12_d * t24 + j21_d * t26 + j22_d * t27),
+            t21 * t23 + t05 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d),
+            5.985e-5 * t05 * j11_d * j11_d + t21 * t24,
+            t21 * t26 + t13 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d),
+            5.985e-5 * t13 * j21_d * j21_d + t21 * t27,
+            t17 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
             5.985e-5 * t17 * j31_d * j31_d,
         ]
     }
@@ -2178,11 +2026,11 @@ pub mod f32 {
     ///
     /// Returns `C` (7 x 7), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (116 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 130).
+    /// Computed from the Lagrangian terms (95 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 113).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 116 (31 add, 72 mul, 0 div, 13 trig, 0 sqrt).
+    /// Operation count after CSE: 95 (29 add, 53 mul, 0 div, 13 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2208,71 +2056,67 @@ pub mod f32 {
         let t14 = j21 + j22 + t06;
         let (t16, t15) = libm::sincosf(t14);
         let t17 = libm::sinf(j32 + t04);
-        let t18 = -8.55e-5 * t09;
-        let t19 = 0.3051111 * core::f32::consts::PI;
-        let t20 = libm::sinf(j12 + 2.0 * j11 + t19);
-        let t21 = -5.472e-5 * t08 * t09;
-        let t22 = t18 - 0.0001197 * t20 - 0.0004424 * t03 - 0.0005207601 * t02 * t03
-            + t21;
-        let t23 = t18 - 0.0001197 * t02 * t09 + t21;
-        let t24 = -8.55e-5 * t16;
-        let t25 = libm::sinf(j22 + t19 + 2.0 * j21);
-        let t26 = -5.472e-5 * t15 * t16;
-        let t27 = t24 - 0.0001197 * t25 - 0.0004424 * t12 - 0.0005207601 * t11 * t12
-            + t26;
-        let t28 = t24 - 0.0001197 * t11 * t16 + t26;
+        let t18 = 0.3051111 * core::f32::consts::PI;
+        let t19 = libm::sinf(j12 + 2.0 * j11 + t18);
+        let t20 = libm::sinf(j22 + t18 + 2.0 * j21);
+        let t21 = t05 * j12_d;
+        let t22 = t13 * j22_d;
+        let t23 = t17 * j32_d;
+        let t24 = t09 * (-5.472e-5 * t08 - 8.55e-5);
+        let t25 = t24 - 0.0001197 * t19 + t03 * (-0.0005207601 * t02 - 0.0004424);
+        let t26 = t24 - 0.0001197 * t02 * t09;
+        let t27 = t16 * (-5.472e-5 * t15 - 8.55e-5);
+        let t28 = t27 - 0.0001197 * t20 + t12 * (-0.0005207601 * t11 - 0.0004424);
+        let t29 = t27 - 0.0001197 * t11 * t16;
+        let t30 = t05 * j11_d;
+        let t31 = t13 * j21_d;
+        let t32 = t17 * j31_d;
+        let t33 = 0.5 * j41_d;
+        let t34 = -0.5 * j41_d;
         // outputs
         [
             [
-                0.5 * (j11_d * t22 + j12_d * t23 + j21_d * t27 + j22_d * t28),
-                0.5 * j41_d * t22,
-                0.5 * j41_d * t23,
-                0.5 * j41_d * t27,
-                0.5 * j41_d * t28,
+                0.5 * (j11_d * t25 + j12_d * t26 + j21_d * t28 + j22_d * t29),
+                t25 * t33,
+                t26 * t33,
+                t28 * t33,
+                t29 * t33,
                 0.0,
                 0.0,
             ],
             [
-                -0.5 * j41_d * t22,
-                -5.985e-5 * t05 * j12_d,
-                0.5 * (-0.0001197 * t05 * j12_d - 0.0001197 * t05 * j11_d),
+                t25 * t34,
+                -5.985e-5 * t21,
+                0.5 * 0.0001197 * (-t21 - t30),
                 0.0,
                 0.0,
                 0.0,
                 0.0,
             ],
-            [-0.5 * j41_d * t23, 5.985e-5 * t05 * j11_d, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [t26 * t34, 5.985e-5 * t30, 0.0, 0.0, 0.0, 0.0, 0.0],
             [
-                -0.5 * j41_d * t27,
+                t28 * t34,
                 0.0,
                 0.0,
-                -5.985e-5 * t13 * j22_d,
-                0.5 * (-0.0001197 * t13 * j22_d - 0.0001197 * t13 * j21_d),
+                -5.985e-5 * t22,
+                0.5 * 0.0001197 * (-t22 - t31),
                 0.0,
                 0.0,
             ],
-            [-0.5 * j41_d * t28, 0.0, 0.0, 5.985e-5 * t13 * j21_d, 0.0, 0.0, 0.0],
-            [
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                -5.985e-5 * t17 * j32_d,
-                0.5 * (-0.0001197 * t17 * j32_d - 0.0001197 * t17 * j31_d),
-            ],
-            [0.0, 0.0, 0.0, 0.0, 0.0, 5.985e-5 * t17 * j31_d, 0.0],
+            [t29 * t34, 0.0, 0.0, 5.985e-5 * t31, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, -5.985e-5 * t23, 0.5 * 0.0001197 * (-t23 - t32)],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 5.985e-5 * t32, 0.0],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (7 x 49) with `c[i][j * 7 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (93 ops for this part; the Lagrangian terms would take 106).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (85 ops for this part; the Lagrangian terms would take 94).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 93 (25 add, 55 mul, 0 div, 13 trig, 0 sqrt).
+    /// Operation count after CSE: 85 (25 add, 47 mul, 0 div, 13 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2287,12 +2131,11 @@ pub mod f32 {
         let s0_t3 = j11 + j12 + 0.29144445 * core::f32::consts::PI;
         let (s0_t5, s0_t4) = libm::sincosf(s0_t3);
         let s0_t6 = libm::sinf(j12 + 2.0 * j11 + 0.3051111 * core::f32::consts::PI);
-        let dd1_0_0 = -8.55e-5 * s0_t5 - 0.0001197 * s0_t6 - 0.0004424 * s0_t2
-            - 0.0005207601 * s0_t1 * s0_t2 - 5.472e-5 * s0_t4 * s0_t5;
+        let dd1_0_0 = s0_t5 * (-5.472e-5 * s0_t4 - 8.55e-5) - 0.0001197 * s0_t6
+            + s0_t2 * (-0.0005207601 * s0_t1 - 0.0004424);
         // dd2_: derivatives along j12
         let s1_t0 = libm::sinf(j12 + 0.2777778 * core::f32::consts::PI);
-        let dd2_0_0 = -8.55e-5 * s0_t5 - 0.0001197 * s0_t1 * s0_t5
-            - 5.472e-5 * s0_t4 * s0_t5;
+        let dd2_0_0 = s0_t5 * (-5.472e-5 * s0_t4 - 0.0001197 * s0_t1 - 8.55e-5);
         let dd2_1_1 = -0.0001197 * s1_t0;
         let dd2_1_2 = -5.985e-5 * s1_t0;
         // dd3_: derivatives along j21
@@ -2301,12 +2144,11 @@ pub mod f32 {
         let s2_t3 = j21 + j22 + 0.29144445 * core::f32::consts::PI;
         let (s2_t5, s2_t4) = libm::sincosf(s2_t3);
         let s2_t6 = libm::sinf(j22 + 0.3051111 * core::f32::consts::PI + 2.0 * j21);
-        let dd3_0_0 = -8.55e-5 * s2_t5 - 0.0001197 * s2_t6 - 0.0004424 * s2_t2
-            - 0.0005207601 * s2_t1 * s2_t2 - 5.472e-5 * s2_t4 * s2_t5;
+        let dd3_0_0 = s2_t5 * (-5.472e-5 * s2_t4 - 8.55e-5) - 0.0001197 * s2_t6
+            + s2_t2 * (-0.0005207601 * s2_t1 - 0.0004424);
         // dd4_: derivatives along j22
         let s3_t0 = libm::sinf(j22 + 0.2777778 * core::f32::consts::PI);
-        let dd4_0_0 = -8.55e-5 * s2_t5 - 0.0001197 * s2_t1 * s2_t5
-            - 5.472e-5 * s2_t4 * s2_t5;
+        let dd4_0_0 = s2_t5 * (-5.472e-5 * s2_t4 - 0.0001197 * s2_t1 - 8.55e-5);
         let dd4_3_3 = -0.0001197 * s3_t0;
         let dd4_3_4 = -5.985e-5 * s3_t0;
         // dd6_: derivatives along j32
@@ -2685,11 +2527,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (212 ops for this part; symbolic recursive Newton-Euler passes would take 380).
+    /// Computed from the Lagrangian terms (193 ops for this part; symbolic recursive Newton-Euler passes would take 328).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 212 (80 add, 114 mul, 0 div, 18 trig, 0 sqrt).
+    /// Operation count after CSE: 193 (78 add, 97 mul, 0 div, 18 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2728,41 +2570,38 @@ pub mod f32 {
         let t29 = 0.00838755 * t10;
         let t30 = 0.00838755 * t19;
         let t31 = 0.00838755 * t25;
-        let t32 = j41_d * j41_d;
-        let t33 = -8.55e-5 * t11;
-        let t34 = 0.3051111 * core::f32::consts::PI;
-        let t35 = libm::sinf(j12 + 2.0 * j11 + t34);
-        let t36 = -5.472e-5 * t10 * t11;
-        let t37 = t33 - 0.0001197 * t35 - 0.0004424 * t03 - 0.0005207601 * t02 * t03
-            + t36;
-        let t38 = t33 - 0.0001197 * t02 * t11 + t36;
-        let t39 = -8.55e-5 * t20;
-        let t40 = libm::sinf(j22 + t34 + 2.0 * j21);
-        let t41 = -5.472e-5 * t19 * t20;
-        let t42 = t39 - 0.0001197 * t40 - 0.0004424 * t14 - 0.0005207601 * t13 * t14
-            + t41;
-        let t43 = t39 - 0.0001197 * t13 * t20 + t41;
+        let t32 = 0.3051111 * core::f32::consts::PI;
+        let t33 = libm::sinf(j12 + 2.0 * j11 + t32);
+        let t34 = libm::sinf(j22 + t32 + 2.0 * j21);
+        let t35 = -0.5 * j41_d * j41_d;
+        let t36 = t11 * (-5.472e-5 * t10 - 8.55e-5);
+        let t37 = t36 - 0.0001197 * t33 + t03 * (-0.0005207601 * t02 - 0.0004424);
+        let t38 = t36 - 0.0001197 * t02 * t11;
+        let t39 = t20 * (-5.472e-5 * t19 - 8.55e-5);
+        let t40 = t39 - 0.0001197 * t34 + t14 * (-0.0005207601 * t13 - 0.0004424);
+        let t41 = t39 - 0.0001197 * t13 * t20;
         // outputs
         [
-            j41_d * (j11_d * t37 + j12_d * t38 + j21_d * t42 + j22_d * t43)
-                + (3.86667e-6 * t03 * t03 + 8.55e-5 * t10 + 0.0001197 * t02 * t10
-                    + 2.28e-6 * t11 * t11 + 0.0004424 * t02 + 0.0002642467 * t02 * t02
-                    + 2.964e-5 * t10 * t10 + 3.86667e-6 * t14 * t14 + 8.55e-5 * t19
-                    + 0.0001197 * t13 * t19 + 2.28e-6 * t20 * t20 + 0.0004424 * t13
-                    + 0.0002642467 * t13 * t13 + 2.964e-5 * t19 * t19 + 0.0007426666)
-                    * j41_dd,
-            t29 + 0.04339944 * t02 - 0.0001197 * t07 * j11_d * j12_d
-                - 5.985e-5 * t07 * j12_d * j12_d - 0.5 * t32 * t37
+            j41_d * (j11_d * t37 + j12_d * t38 + j21_d * t40 + j22_d * t41)
+                + j41_dd
+                    * (t02 * (0.0001197 * t10 + 0.0004424)
+                        + t13 * (0.0001197 * t19 + 0.0004424)
+                        + 3.86667e-6 * (t03 * t03 + t14 * t14)
+                        + 2.28e-6 * (t11 * t11 + t20 * t20) + 8.55e-5 * (t10 + t19)
+                        + 0.0002642467 * (t02 * t02 + t13 * t13)
+                        + 2.964e-5 * (t10 * t10 + t19 * t19) + 0.0007426666),
+            t29 + 0.04339944 * t02 + t35 * t37
+                + t07 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d)
                 + (0.0001197 * t06 + 0.0002938867) * j11_dd + t26 * j12_dd,
-            t29 + 5.985e-5 * t07 * j11_d * j11_d - 0.5 * t32 * t38 + t26 * j11_dd
+            t29 + 5.985e-5 * t07 * j11_d * j11_d + t35 * t38 + t26 * j11_dd
                 + 2.964e-5 * j12_dd,
-            t30 + 0.04339944 * t13 - 0.0001197 * t17 * j21_d * j22_d
-                - 5.985e-5 * t17 * j22_d * j22_d - 0.5 * t32 * t42
+            t30 + 0.04339944 * t13 + t35 * t40
+                + t17 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d)
                 + (0.0001197 * t16 + 0.0002938867) * j21_dd + t27 * j22_dd,
-            t30 + 5.985e-5 * t17 * j21_d * j21_d - 0.5 * t32 * t43 + t27 * j21_dd
+            t30 + 5.985e-5 * t17 * j21_d * j21_d + t35 * t41 + t27 * j21_dd
                 + 2.964e-5 * j22_dd,
-            t31 + 0.04339944 * t21 - 0.0001197 * t24 * j31_d * j32_d
-                - 5.985e-5 * t24 * j32_d * j32_d
+            t31 + 0.04339944 * t21
+                + t24 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d)
                 + (0.0001197 * t23 + 0.0002938867) * j31_dd + t28 * j32_dd,
             t31 + 5.985e-5 * t24 * j31_d * j31_d + t28 * j31_dd + 2.964e-5 * j32_dd,
         ]
@@ -2773,11 +2612,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 321). `D` is computed from the Lagrangian terms (73 ops for this part; the symbolic composite-rigid-body algorithm would take 100).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (121 ops for this part; symbolic recursive Newton-Euler passes would take 275). `D` is computed from the Lagrangian terms (66 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 480 (172 add, 283 mul, 7 div, 18 trig, 0 sqrt).
+    /// Operation count after CSE: 461 (170 add, 266 mul, 7 div, 18 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2810,30 +2649,27 @@ pub mod f32 {
         let s0_t22 = j32 + s0_t04;
         let (s0_t24, s0_t23) = libm::sincosf(s0_t22);
         let s0_t25 = libm::cosf(j31 + j32 + s0_t08);
-        let s0_t26 = j41_d * j41_d;
-        let s0_t27 = -8.55e-5 * s0_t11;
-        let s0_t28 = 0.3051111 * core::f32::consts::PI;
-        let s0_t29 = libm::sinf(j12 + 2.0 * j11 + s0_t28);
-        let s0_t30 = -5.472e-5 * s0_t10 * s0_t11;
-        let s0_t31 = s0_t27 - 0.0001197 * s0_t29 - 0.0004424 * s0_t03
-            - 0.0005207601 * s0_t02 * s0_t03 + s0_t30;
-        let s0_t32 = s0_t27 - 0.0001197 * s0_t02 * s0_t11 + s0_t30;
-        let s0_t33 = -8.55e-5 * s0_t20;
-        let s0_t34 = libm::sinf(j22 + s0_t28 + 2.0 * j21);
-        let s0_t35 = -5.472e-5 * s0_t19 * s0_t20;
-        let s0_t36 = s0_t33 - 0.0001197 * s0_t34 - 0.0004424 * s0_t14
-            - 0.0005207601 * s0_t13 * s0_t14 + s0_t35;
-        let s0_t37 = s0_t33 - 0.0001197 * s0_t13 * s0_t20 + s0_t35;
-        let s0_t38 = -0.00838755 * s0_t10;
-        let s0_t39 = -0.00838755 * s0_t19;
-        let s0_t40 = -0.00838755 * s0_t25;
-        let d0_0 = 3.86667e-6 * s0_t03 * s0_t03 + 8.55e-5 * s0_t10
-            + 0.0001197 * s0_t02 * s0_t10 + 2.28e-6 * s0_t11 * s0_t11
-            + 0.0004424 * s0_t02 + 0.0002642467 * s0_t02 * s0_t02
-            + 2.964e-5 * s0_t10 * s0_t10 + 3.86667e-6 * s0_t14 * s0_t14
-            + 8.55e-5 * s0_t19 + 0.0001197 * s0_t13 * s0_t19 + 2.28e-6 * s0_t20 * s0_t20
-            + 0.0004424 * s0_t13 + 0.0002642467 * s0_t13 * s0_t13
-            + 2.964e-5 * s0_t19 * s0_t19 + 0.0007426666;
+        let s0_t26 = 0.3051111 * core::f32::consts::PI;
+        let s0_t27 = libm::sinf(j12 + 2.0 * j11 + s0_t26);
+        let s0_t28 = libm::sinf(j22 + s0_t26 + 2.0 * j21);
+        let s0_t29 = s0_t11 * (-5.472e-5 * s0_t10 - 8.55e-5);
+        let s0_t30 = s0_t29 - 0.0001197 * s0_t27
+            + s0_t03 * (-0.0005207601 * s0_t02 - 0.0004424);
+        let s0_t31 = s0_t29 - 0.0001197 * s0_t02 * s0_t11;
+        let s0_t32 = s0_t20 * (-5.472e-5 * s0_t19 - 8.55e-5);
+        let s0_t33 = s0_t32 - 0.0001197 * s0_t28
+            + s0_t14 * (-0.0005207601 * s0_t13 - 0.0004424);
+        let s0_t34 = s0_t32 - 0.0001197 * s0_t13 * s0_t20;
+        let s0_t35 = -0.00838755 * s0_t10;
+        let s0_t36 = -0.00838755 * s0_t19;
+        let s0_t37 = -0.00838755 * s0_t25;
+        let s0_t38 = 0.5 * j41_d * j41_d;
+        let d0_0 = s0_t02 * (0.0001197 * s0_t10 + 0.0004424)
+            + s0_t13 * (0.0001197 * s0_t19 + 0.0004424)
+            + 3.86667e-6 * (s0_t03 * s0_t03 + s0_t14 * s0_t14)
+            + 2.28e-6 * (s0_t11 * s0_t11 + s0_t20 * s0_t20) + 8.55e-5 * (s0_t10 + s0_t19)
+            + 0.0002642467 * (s0_t02 * s0_t02 + s0_t13 * s0_t13)
+            + 2.964e-5 * (s0_t10 * s0_t10 + s0_t19 * s0_t19) + 0.0007426666;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
@@ -2863,18 +2699,16 @@ pub mod f32 {
         let d6_6 = 2.964e-5;
         let b0 = j41_tau
             - j41_d
-                * (j11_d * s0_t31 + j12_d * s0_t32 + j21_d * s0_t36 + j22_d * s0_t37);
-        let b1 = j11_tau + 0.5 * s0_t26 * s0_t31 + 5.985e-5 * s0_t07 * j12_d * j12_d
-            + 0.0001197 * s0_t07 * j11_d * j12_d - 0.04339944 * s0_t02 + s0_t38;
-        let b2 = s0_t38 + j12_tau + 0.5 * s0_t26 * s0_t32
-            - 5.985e-5 * s0_t07 * j11_d * j11_d;
-        let b3 = j21_tau + 0.5 * s0_t26 * s0_t36 + 5.985e-5 * s0_t17 * j22_d * j22_d
-            + 0.0001197 * s0_t17 * j21_d * j22_d - 0.04339944 * s0_t13 + s0_t39;
-        let b4 = s0_t39 + j22_tau + 0.5 * s0_t26 * s0_t37
-            - 5.985e-5 * s0_t17 * j21_d * j21_d;
-        let b5 = j31_tau + 5.985e-5 * s0_t24 * j32_d * j32_d
-            + 0.0001197 * s0_t24 * j31_d * j32_d - 0.04339944 * s0_t21 + s0_t40;
-        let b6 = s0_t40 + j32_tau - 5.985e-5 * s0_t24 * j31_d * j31_d;
+                * (j11_d * s0_t30 + j12_d * s0_t31 + j21_d * s0_t33 + j22_d * s0_t34);
+        let b1 = j11_tau - 0.04339944 * s0_t02 + s0_t35 + s0_t30 * s0_t38
+            + s0_t07 * (5.985e-5 * j12_d * j12_d + 0.0001197 * j11_d * j12_d);
+        let b2 = s0_t35 + j12_tau - 5.985e-5 * s0_t07 * j11_d * j11_d + s0_t31 * s0_t38;
+        let b3 = j21_tau - 0.04339944 * s0_t13 + s0_t36 + s0_t33 * s0_t38
+            + s0_t17 * (5.985e-5 * j22_d * j22_d + 0.0001197 * j21_d * j22_d);
+        let b4 = s0_t36 + j22_tau - 5.985e-5 * s0_t17 * j21_d * j21_d + s0_t34 * s0_t38;
+        let b5 = j31_tau - 0.04339944 * s0_t21 + s0_t37
+            + s0_t24 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
+        let b6 = s0_t37 + j32_tau - 5.985e-5 * s0_t24 * j31_d * j31_d;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -2967,11 +2801,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (106 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 196).
+    /// Computed from `1/2 qd^T D qd` (94 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 190).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 106 (38 add, 57 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 94 (38 add, 45 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2998,26 +2832,29 @@ pub mod f32 {
         let (t16, t15) = libm::sincosf(t14);
         let t17 = libm::cosf(j32 + t04);
         // outputs
-        0.5
-            * (3.86667e-6 * t03 * t03 + 8.55e-5 * t08 + 0.0001197 * t02 * t08
-                + 2.28e-6 * t09 * t09 + 0.0004424 * t02 + 0.0002642467 * t02 * t02
-                + 2.964e-5 * t08 * t08 + 3.86667e-6 * t12 * t12 + 8.55e-5 * t15
-                + 0.0001197 * t11 * t15 + 2.28e-6 * t16 * t16 + 0.0004424 * t11
-                + 0.0002642467 * t11 * t11 + 2.964e-5 * t15 * t15 + 0.0007426666) * j41_d
-            * j41_d + 0.5 * (0.0001197 * t05 + 0.0002938867) * j11_d * j11_d
-            + (5.985e-5 * t05 + 2.964e-5) * j11_d * j12_d + 1.482e-5 * j12_d * j12_d
-            + 0.5 * (0.0001197 * t13 + 0.0002938867) * j21_d * j21_d
-            + (5.985e-5 * t13 + 2.964e-5) * j21_d * j22_d + 1.482e-5 * j22_d * j22_d
-            + 0.5 * (0.0001197 * t17 + 0.0002938867) * j31_d * j31_d
-            + (5.985e-5 * t17 + 2.964e-5) * j31_d * j32_d + 1.482e-5 * j32_d * j32_d
+        (5.985e-5 * t05 + 2.964e-5) * j11_d * j12_d
+            + (5.985e-5 * t13 + 2.964e-5) * j21_d * j22_d
+            + (5.985e-5 * t17 + 2.964e-5) * j31_d * j32_d
+            + 0.5
+                * ((0.0001197 * t05 + 0.0002938867) * j11_d * j11_d
+                    + (0.0001197 * t13 + 0.0002938867) * j21_d * j21_d
+                    + (0.0001197 * t17 + 0.0002938867) * j31_d * j31_d
+                    + j41_d * j41_d
+                        * (t02 * (0.0001197 * t08 + 0.0004424)
+                            + t11 * (0.0001197 * t15 + 0.0004424)
+                            + 3.86667e-6 * (t03 * t03 + t12 * t12)
+                            + 2.28e-6 * (t09 * t09 + t16 * t16) + 8.55e-5 * (t08 + t15)
+                            + 0.0002642467 * (t02 * t02 + t11 * t11)
+                            + 2.964e-5 * (t08 * t08 + t15 * t15) + 0.0007426666))
+            + 1.482e-5 * (j12_d * j12_d + j22_d * j22_d + j32_d * j32_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (28 ops for this part; world poses bound link by link would take 53).
+    /// Computed from expanded world positions (24 ops for this part; world poses bound link by link would take 47).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 28 (14 add, 8 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 24 (14 add, 4 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3033,8 +2870,7 @@ pub mod f32 {
         let t5 = libm::sinf(j21 + j22 + t2);
         let t6 = libm::sinf(j31 + t0);
         let t7 = libm::sinf(j31 + j32 + t2);
-        0.00838755 * t3 + 0.00838755 * t5 + 0.00838755 * t7 + 0.04339944 * t1
-            + 0.04339944 * t4 + 0.04339944 * t6
+        0.00838755 * (t3 + t5 + t7) + 0.04339944 * (t1 + t4 + t6)
     }
     /// The outcome of one closed-form inverse kinematics solution.
     #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -28,11 +28,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (41 ops for this part; link-by-link products of the frame transforms would take 53).
+    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 53).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 41 (11 add, 24 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -50,15 +50,13 @@ pub mod f64 {
                 c_j41 * t4,
                 s_j41,
                 -c_j41 * t5,
-                0.05 * c_j41 + 0.07 * c_j41 * t1 + 0.05 * c_j41 * t4
-                    - 0.0095 * c_j41 * t5,
+                c_j41 * (0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05),
             ],
             [
                 -s_j41 * t4,
                 c_j41,
                 s_j41 * t5,
-                0.0095 * s_j41 * t5 - 0.05 * s_j41 - 0.07 * s_j41 * t1
-                    - 0.05 * s_j41 * t4 - 0.025,
+                s_j41 * (0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05) - 0.025,
             ],
             [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
             [0.0, 0.0, 0.0, 1.0],
@@ -68,11 +66,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (41 ops for this part; link-by-link products of the frame transforms would take 53).
+    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 53).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 41 (11 add, 24 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -85,21 +83,10 @@ pub mod f64 {
         let (t2, t1) = libm::sincos(t0);
         let t3 = 0.29144444444444445 * core::f64::consts::PI + 1.3333333333333333 * j21;
         let (t5, t4) = libm::sincos(t3);
+        let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
         [
-            [
-                c_j41 * t4,
-                -s_j41,
-                -c_j41 * t5,
-                0.05 * c_j41 + 0.07 * c_j41 * t1 + 0.05 * c_j41 * t4
-                    - 0.0095 * c_j41 * t5,
-            ],
-            [
-                s_j41 * t4,
-                c_j41,
-                -s_j41 * t5,
-                0.05 * s_j41 + 0.07 * s_j41 * t1 + 0.05 * s_j41 * t4
-                    - 0.0095 * s_j41 * t5 + 0.025,
-            ],
+            [c_j41 * t4, -s_j41, -c_j41 * t5, c_j41 * t6],
+            [s_j41 * t4, c_j41, -s_j41 * t5, s_j41 * t6 + 0.025],
             [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
             [0.0, 0.0, 0.0, 1.0],
         ]
@@ -135,11 +122,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 81).
+    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 75).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 54 (14 add, 34 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (11 add, 21 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -152,20 +139,20 @@ pub mod f64 {
         let (t2, t1) = libm::sincos(t0);
         let t3 = 1.3333333333333333 * j11 + 0.29144444444444445 * core::f64::consts::PI;
         let (t5, t4) = libm::sincos(t3);
+        let t6 = 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05;
         [
             [
-                0.0095 * s_j41 * t5 - 0.05 * s_j41 - 0.07 * s_j41 * t1
-                    - 0.05 * s_j41 * t4,
-                -0.07 * c_j41 * t2 - 0.06666666666666667 * c_j41 * t5
-                    - 0.012666666666666666 * c_j41 * t4,
+                s_j41 * t6,
+                c_j41
+                    * (-0.07 * t2 - 0.06666666666666667 * t5
+                        - 0.012666666666666666 * t4),
                 0.0,
                 0.0,
             ],
             [
-                0.0095 * c_j41 * t5 - 0.05 * c_j41 - 0.07 * c_j41 * t1
-                    - 0.05 * c_j41 * t4,
-                0.07 * s_j41 * t2 + 0.012666666666666666 * s_j41 * t4
-                    + 0.06666666666666667 * s_j41 * t5,
+                c_j41 * t6,
+                s_j41
+                    * (0.07 * t2 + 0.012666666666666666 * t4 + 0.06666666666666667 * t5),
                 0.0,
                 0.0,
             ],
@@ -184,11 +171,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 81).
+    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 75).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 54 (14 add, 34 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (12 add, 20 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -201,29 +188,12 @@ pub mod f64 {
         let (t2, t1) = libm::sincos(t0);
         let t3 = 0.29144444444444445 * core::f64::consts::PI + 1.3333333333333333 * j21;
         let (t5, t4) = libm::sincos(t3);
+        let t6 = 0.07 * t1;
+        let t7 = -0.07 * t2 - 0.012666666666666666 * t4 - 0.06666666666666667 * t5;
         [
-            [
-                0.0095 * s_j41 * t5 - 0.05 * s_j41 - 0.05 * s_j41 * t4
-                    - 0.07 * s_j41 * t1,
-                0.0,
-                -0.07 * c_j41 * t2 - 0.06666666666666667 * c_j41 * t5
-                    - 0.012666666666666666 * c_j41 * t4,
-                0.0,
-            ],
-            [
-                0.05 * c_j41 + 0.07 * c_j41 * t1 + 0.05 * c_j41 * t4
-                    - 0.0095 * c_j41 * t5,
-                0.0,
-                -0.07 * s_j41 * t2 - 0.012666666666666666 * s_j41 * t4
-                    - 0.06666666666666667 * s_j41 * t5,
-                0.0,
-            ],
-            [
-                0.0,
-                0.0,
-                0.07 * t1 + 0.06666666666666667 * t4 - 0.012666666666666666 * t5,
-                0.0,
-            ],
+            [s_j41 * (0.0095 * t5 - 0.05 * t4 - 0.07 * t1 - 0.05), 0.0, c_j41 * t7, 0.0],
+            [c_j41 * (t6 + 0.05 * t4 - 0.0095 * t5 + 0.05), 0.0, s_j41 * t7, 0.0],
+            [0.0, 0.0, t6 + 0.06666666666666667 * t4 - 0.012666666666666666 * t5, 0.0],
             [0.0, 0.0, 1.3333333333333333 * s_j41, 0.0],
             [0.0, 0.0, -1.3333333333333333 * c_j41, 0.0],
             [1.0, 0.0, 0.0, 0.0],
@@ -272,11 +242,11 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 81).
+    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 75).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 67 (20 add, 41 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 50 (17 add, 27 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -291,18 +261,17 @@ pub mod f64 {
         let (t2, t1) = libm::sincos(t0);
         let t3 = 1.3333333333333333 * j11 + 0.29144444444444445 * core::f64::consts::PI;
         let (t5, t4) = libm::sincos(t3);
+        let t6 = 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05;
         [
-            (0.0095 * s_j41 * t5 - 0.05 * s_j41 - 0.07 * s_j41 * t1 - 0.05 * s_j41 * t4)
-                * w_fx
-                + (0.0095 * c_j41 * t5 - 0.05 * c_j41 - 0.07 * c_j41 * t1
-                    - 0.05 * c_j41 * t4) * w_fy - w_mz,
-            (-0.07 * c_j41 * t2 - 0.06666666666666667 * c_j41 * t5
-                - 0.012666666666666666 * c_j41 * t4) * w_fx
-                + (0.07 * s_j41 * t2 + 0.012666666666666666 * s_j41 * t4
-                    + 0.06666666666666667 * s_j41 * t5) * w_fy
-                + (0.07 * t1 + 0.06666666666666667 * t4 - 0.012666666666666666 * t5)
-                    * w_fz - 1.3333333333333333 * s_j41 * w_mx
-                - 1.3333333333333333 * c_j41 * w_my,
+            s_j41 * t6 * w_fx - w_mz + c_j41 * t6 * w_fy,
+            (0.07 * t1 + 0.06666666666666667 * t4 - 0.012666666666666666 * t5) * w_fz
+                + 1.3333333333333333 * (-s_j41 * w_mx - c_j41 * w_my)
+                + c_j41
+                    * (-0.07 * t2 - 0.06666666666666667 * t5 - 0.012666666666666666 * t4)
+                    * w_fx
+                + s_j41
+                    * (0.07 * t2 + 0.012666666666666666 * t4 + 0.06666666666666667 * t5)
+                    * w_fy,
             0.0,
             0.0,
         ]
@@ -311,11 +280,11 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 81).
+    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 75).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 67 (20 add, 41 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 50 (18 add, 26 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -330,20 +299,15 @@ pub mod f64 {
         let (t2, t1) = libm::sincos(t0);
         let t3 = 0.29144444444444445 * core::f64::consts::PI + 1.3333333333333333 * j21;
         let (t5, t4) = libm::sincos(t3);
+        let t6 = 0.07 * t1;
+        let t7 = -0.07 * t2 - 0.012666666666666666 * t4 - 0.06666666666666667 * t5;
         [
-            w_mz
-                + (0.0095 * s_j41 * t5 - 0.05 * s_j41 - 0.05 * s_j41 * t4
-                    - 0.07 * s_j41 * t1) * w_fx
-                + (0.05 * c_j41 + 0.07 * c_j41 * t1 + 0.05 * c_j41 * t4
-                    - 0.0095 * c_j41 * t5) * w_fy,
+            w_mz + s_j41 * (0.0095 * t5 - 0.05 * t4 - 0.07 * t1 - 0.05) * w_fx
+                + c_j41 * (t6 + 0.05 * t4 - 0.0095 * t5 + 0.05) * w_fy,
             0.0,
-            (-0.07 * c_j41 * t2 - 0.06666666666666667 * c_j41 * t5
-                - 0.012666666666666666 * c_j41 * t4) * w_fx
-                - 1.3333333333333333 * c_j41 * w_my
-                + (-0.07 * s_j41 * t2 - 0.012666666666666666 * s_j41 * t4
-                    - 0.06666666666666667 * s_j41 * t5) * w_fy
-                + (0.07 * t1 + 0.06666666666666667 * t4 - 0.012666666666666666 * t5)
-                    * w_fz + 1.3333333333333333 * s_j41 * w_mx,
+            (t6 + 0.06666666666666667 * t4 - 0.012666666666666666 * t5) * w_fz
+                + 1.3333333333333333 * (s_j41 * w_mx - c_j41 * w_my) + c_j41 * t7 * w_fx
+                + s_j41 * t7 * w_fy,
             0.0,
         ]
     }
@@ -382,11 +346,11 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 112).
+    /// Computed from the Lagrangian terms (63 ops for this part; the symbolic composite-rigid-body algorithm would take 108).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 70 (24 add, 35 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 63 (24 add, 28 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -413,11 +377,11 @@ pub mod f64 {
         // outputs
         [
             [
-                3.86667e-6 * t03 * t03 + 8.55e-5 * t08 + 0.0001197 * t02 * t08
-                    + 2.28e-6 * t09 * t09 + 0.0004424 * t02 + 0.0002642467 * t02 * t02
-                    + 2.964e-5 * t08 * t08 + 3.86667e-6 * t12 * t12 + 8.55e-5 * t15
-                    + 0.0001197 * t11 * t15 + 2.28e-6 * t16 * t16 + 0.0004424 * t11
-                    + 0.0002642467 * t11 * t11 + 2.964e-5 * t15 * t15 + 0.0007426666,
+                t02 * (0.0001197 * t08 + 0.0004424) + t11 * (0.0001197 * t15 + 0.0004424)
+                    + 3.86667e-6 * (t03 * t03 + t12 * t12)
+                    + 2.28e-6 * (t09 * t09 + t16 * t16) + 8.55e-5 * (t08 + t15)
+                    + 0.0002642467 * (t02 * t02 + t11 * t11)
+                    + 2.964e-5 * (t08 * t08 + t15 * t15) + 0.0007426666,
                 0.0,
                 0.0,
                 0.0,
@@ -462,11 +426,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (76 ops for this part; symbolic recursive Newton-Euler passes would take 312).
+    /// Computed from the Lagrangian terms (67 ops for this part; symbolic recursive Newton-Euler passes would take 266).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 76 (20 add, 45 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 67 (20 add, 36 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -492,16 +456,16 @@ pub mod f64 {
         let t14 = t06 + 1.3333333333333333 * j21;
         let (t16, t15) = libm::sincos(t14);
         let t17 = libm::sin(0.3333333333333333 * j31 + t04);
-        let t18 = j41_d * j41_d;
-        let t19 = -0.000114 * t09 - 0.0001197 * t03 * t08 - 0.0001596 * t02 * t09
-            - 0.0004424 * t03 - 0.00052076006 * t02 * t03 - 7.296e-5 * t08 * t09;
-        let t20 = -0.000114 * t16 - 0.0001197 * t12 * t15 - 0.0001596 * t11 * t16
-            - 0.0004424 * t12 - 0.00052076006 * t11 * t12 - 7.296e-5 * t15 * t16;
+        let t18 = -0.5 * j41_d * j41_d;
+        let t19 = t03 * (-0.0001197 * t08 - 0.00052076006 * t02 - 0.0004424)
+            + t09 * (-0.0001596 * t02 - 7.296e-5 * t08 - 0.000114);
+        let t20 = t12 * (-0.0001197 * t15 - 0.00052076006 * t11 - 0.0004424)
+            + t16 * (-0.0001596 * t11 - 7.296e-5 * t15 - 0.000114);
         // outputs
         [
             j41_d * (j11_d * t19 + j21_d * t20),
-            -0.5 * t18 * t19 - 2.66e-5 * t05 * j11_d * j11_d,
-            -0.5 * t18 * t20 - 2.66e-5 * t13 * j21_d * j21_d,
+            t18 * t19 - 2.66e-5 * t05 * j11_d * j11_d,
+            t18 * t20 - 2.66e-5 * t13 * j21_d * j21_d,
             -2.66e-5 * t17 * j31_d * j31_d,
         ]
     }
@@ -509,11 +473,11 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (74 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 81).
+    /// Computed from the Lagrangian terms (64 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 71).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 74 (18 add, 45 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 64 (18 add, 35 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -539,20 +503,17 @@ pub mod f64 {
         let t14 = t06 + 1.3333333333333333 * j21;
         let (t16, t15) = libm::sincos(t14);
         let t17 = libm::sin(0.3333333333333333 * j31 + t04);
-        let t18 = -0.000114 * t09 - 0.0001197 * t03 * t08 - 0.0001596 * t02 * t09
-            - 0.0004424 * t03 - 0.00052076006 * t02 * t03 - 7.296e-5 * t08 * t09;
-        let t19 = -0.000114 * t16 - 0.0001197 * t12 * t15 - 0.0001596 * t11 * t16
-            - 0.0004424 * t12 - 0.00052076006 * t11 * t12 - 7.296e-5 * t15 * t16;
+        let t18 = t03 * (-0.0001197 * t08 - 0.00052076006 * t02 - 0.0004424)
+            + t09 * (-0.0001596 * t02 - 7.296e-5 * t08 - 0.000114);
+        let t19 = t12 * (-0.0001197 * t15 - 0.00052076006 * t11 - 0.0004424)
+            + t16 * (-0.0001596 * t11 - 7.296e-5 * t15 - 0.000114);
+        let t20 = 0.5 * j41_d;
+        let t21 = -0.5 * j41_d;
         // outputs
         [
-            [
-                0.5 * (j11_d * t18 + j21_d * t19),
-                0.5 * j41_d * t18,
-                0.5 * j41_d * t19,
-                0.0,
-            ],
-            [-0.5 * j41_d * t18, -2.66e-5 * t05 * j11_d, 0.0, 0.0],
-            [-0.5 * j41_d * t19, 0.0, -2.66e-5 * t13 * j21_d, 0.0],
+            [0.5 * (j11_d * t18 + j21_d * t19), t18 * t20, t19 * t20, 0.0],
+            [t18 * t21, -2.66e-5 * t05 * j11_d, 0.0, 0.0],
+            [t19 * t21, 0.0, -2.66e-5 * t13 * j21_d, 0.0],
             [0.0, 0.0, 0.0, -2.66e-5 * t17 * j31_d],
         ]
     }
@@ -560,11 +521,11 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (70 ops for this part; the Lagrangian terms would take 93).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (62 ops for this part; the Lagrangian terms would take 77).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 70 (17 add, 42 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 62 (17 add, 34 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -582,9 +543,8 @@ pub mod f64 {
         let s0_t4 = 1.3333333333333333 * j11
             + 0.29144444444444445 * core::f64::consts::PI;
         let (s0_t6, s0_t5) = libm::sincos(s0_t4);
-        let dd1_0_0 = -0.000114 * s0_t6 - 0.0001197 * s0_t2 * s0_t5
-            - 0.0001596 * s0_t1 * s0_t6 - 0.0004424 * s0_t2
-            - 0.00052076006 * s0_t1 * s0_t2 - 7.296e-5 * s0_t5 * s0_t6;
+        let dd1_0_0 = s0_t2 * (-0.0001197 * s0_t5 - 0.00052076006 * s0_t1 - 0.0004424)
+            + s0_t6 * (-0.0001596 * s0_t1 - 7.296e-5 * s0_t5 - 0.000114);
         let dd1_1_1 = -5.32e-5 * s0_t3;
         // dd2_: derivatives along j21
         let s1_t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
@@ -595,9 +555,8 @@ pub mod f64 {
         let s1_t4 = 0.29144444444444445 * core::f64::consts::PI
             + 1.3333333333333333 * j21;
         let (s1_t6, s1_t5) = libm::sincos(s1_t4);
-        let dd2_0_0 = -0.000114 * s1_t6 - 0.0001197 * s1_t2 * s1_t5
-            - 0.0001596 * s1_t1 * s1_t6 - 0.0004424 * s1_t2
-            - 0.00052076006 * s1_t1 * s1_t2 - 7.296e-5 * s1_t5 * s1_t6;
+        let dd2_0_0 = s1_t2 * (-0.0001197 * s1_t5 - 0.00052076006 * s1_t1 - 0.0004424)
+            + s1_t6 * (-0.0001596 * s1_t1 - 7.296e-5 * s1_t5 - 0.000114);
         let dd2_2_2 = -5.32e-5 * s1_t3;
         // dd3_: derivatives along j31
         let s2_t0 = libm::sin(
@@ -686,11 +645,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 393).
+    /// Computed from the Lagrangian terms (132 ops for this part; symbolic recursive Newton-Euler passes would take 341).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 148 (49 add, 83 mul, 0 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 132 (49 add, 67 mul, 0 div, 16 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -723,26 +682,25 @@ pub mod f64 {
         let t22 = 0.3333333333333333 * j31 + t04;
         let (t24, t23) = libm::sincos(t22);
         let t25 = libm::cos(t08 + 1.3333333333333333 * j31);
-        let t26 = j41_d * j41_d;
-        let t27 = -0.000114 * t11 - 0.0001197 * t03 * t10 - 0.0001596 * t02 * t11
-            - 0.0004424 * t03 - 0.00052076006 * t02 * t03 - 7.296e-5 * t10 * t11;
-        let t28 = -0.000114 * t20 - 0.0001197 * t14 * t19 - 0.0001596 * t13 * t20
-            - 0.0004424 * t14 - 0.00052076006 * t13 * t14 - 7.296e-5 * t19 * t20;
+        let t26 = -0.5 * j41_d * j41_d;
+        let t27 = t03 * (-0.0001197 * t10 - 0.00052076006 * t02 - 0.0004424)
+            + t11 * (-0.0001596 * t02 - 7.296e-5 * t10 - 0.000114);
+        let t28 = t14 * (-0.0001197 * t19 - 0.00052076006 * t13 - 0.0004424)
+            + t20 * (-0.0001596 * t13 - 7.296e-5 * t19 - 0.000114);
         // outputs
         [
             j41_d * (j11_d * t27 + j21_d * t28)
-                + (3.86667e-6 * t03 * t03 + 8.55e-5 * t10 + 0.0001197 * t02 * t10
-                    + 2.28e-6 * t11 * t11 + 0.0004424 * t02 + 0.0002642467 * t02 * t02
-                    + 2.964e-5 * t10 * t10 + 3.86667e-6 * t14 * t14 + 8.55e-5 * t19
-                    + 0.0001197 * t13 * t19 + 2.28e-6 * t20 * t20 + 0.0004424 * t13
-                    + 0.0002642467 * t13 * t13 + 2.964e-5 * t19 * t19 + 0.0007426666)
-                    * j41_dd,
-            0.0111834 * t10 + 0.04339944 * t02 - 0.5 * t26 * t27
-                - 2.66e-5 * t07 * j11_d * j11_d
-                + (0.0001596 * t06 + 0.0003169400333333333) * j11_dd,
-            0.0111834 * t19 + 0.04339944 * t13 - 0.5 * t26 * t28
-                - 2.66e-5 * t17 * j21_d * j21_d
-                + (0.0001596 * t16 + 0.0003169400333333333) * j21_dd,
+                + j41_dd
+                    * (t02 * (0.0001197 * t10 + 0.0004424)
+                        + t13 * (0.0001197 * t19 + 0.0004424)
+                        + 3.86667e-6 * (t03 * t03 + t14 * t14)
+                        + 2.28e-6 * (t11 * t11 + t20 * t20) + 8.55e-5 * (t10 + t19)
+                        + 0.0002642467 * (t02 * t02 + t13 * t13)
+                        + 2.964e-5 * (t10 * t10 + t19 * t19) + 0.0007426666),
+            0.0111834 * t10 + 0.04339944 * t02 - 2.66e-5 * t07 * j11_d * j11_d
+                + t26 * t27 + (0.0001596 * t06 + 0.0003169400333333333) * j11_dd,
+            0.0111834 * t19 + 0.04339944 * t13 - 2.66e-5 * t17 * j21_d * j21_d
+                + t26 * t28 + (0.0001596 * t16 + 0.0003169400333333333) * j21_dd,
             0.0111834 * t25 + 0.04339944 * t21 - 2.66e-5 * t24 * j31_d * j31_d
                 + (0.0001596 * t23 + 0.0003169400333333333) * j31_dd,
         ]
@@ -753,11 +711,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (93 ops for this part; symbolic recursive Newton-Euler passes would take 334). `D` is computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 112).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (84 ops for this part; symbolic recursive Newton-Euler passes would take 288). `D` is computed from the Lagrangian terms (63 ops for this part; the symbolic composite-rigid-body algorithm would take 108).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 212 (71 add, 121 mul, 4 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 196 (71 add, 105 mul, 4 div, 16 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -790,20 +748,17 @@ pub mod f64 {
         let s0_t22 = 0.3333333333333333 * j31 + s0_t04;
         let (s0_t24, s0_t23) = libm::sincos(s0_t22);
         let s0_t25 = libm::cos(s0_t08 + 1.3333333333333333 * j31);
-        let s0_t26 = j41_d * j41_d;
-        let s0_t27 = -0.000114 * s0_t11 - 0.0001197 * s0_t03 * s0_t10
-            - 0.0001596 * s0_t02 * s0_t11 - 0.0004424 * s0_t03
-            - 0.00052076006 * s0_t02 * s0_t03 - 7.296e-5 * s0_t10 * s0_t11;
-        let s0_t28 = -0.000114 * s0_t20 - 0.0001197 * s0_t14 * s0_t19
-            - 0.0001596 * s0_t13 * s0_t20 - 0.0004424 * s0_t14
-            - 0.00052076006 * s0_t13 * s0_t14 - 7.296e-5 * s0_t19 * s0_t20;
-        let d0_0 = 3.86667e-6 * s0_t03 * s0_t03 + 8.55e-5 * s0_t10
-            + 0.0001197 * s0_t02 * s0_t10 + 2.28e-6 * s0_t11 * s0_t11
-            + 0.0004424 * s0_t02 + 0.0002642467 * s0_t02 * s0_t02
-            + 2.964e-5 * s0_t10 * s0_t10 + 3.86667e-6 * s0_t14 * s0_t14
-            + 8.55e-5 * s0_t19 + 0.0001197 * s0_t13 * s0_t19 + 2.28e-6 * s0_t20 * s0_t20
-            + 0.0004424 * s0_t13 + 0.0002642467 * s0_t13 * s0_t13
-            + 2.964e-5 * s0_t19 * s0_t19 + 0.0007426666;
+        let s0_t26 = s0_t03 * (-0.0001197 * s0_t10 - 0.00052076006 * s0_t02 - 0.0004424)
+            + s0_t11 * (-0.0001596 * s0_t02 - 7.296e-5 * s0_t10 - 0.000114);
+        let s0_t27 = s0_t14 * (-0.0001197 * s0_t19 - 0.00052076006 * s0_t13 - 0.0004424)
+            + s0_t20 * (-0.0001596 * s0_t13 - 7.296e-5 * s0_t19 - 0.000114);
+        let s0_t28 = 0.5 * j41_d * j41_d;
+        let d0_0 = s0_t02 * (0.0001197 * s0_t10 + 0.0004424)
+            + s0_t13 * (0.0001197 * s0_t19 + 0.0004424)
+            + 3.86667e-6 * (s0_t03 * s0_t03 + s0_t14 * s0_t14)
+            + 2.28e-6 * (s0_t11 * s0_t11 + s0_t20 * s0_t20) + 8.55e-5 * (s0_t10 + s0_t19)
+            + 0.0002642467 * (s0_t02 * s0_t02 + s0_t13 * s0_t13)
+            + 2.964e-5 * (s0_t10 * s0_t10 + s0_t19 * s0_t19) + 0.0007426666;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
@@ -813,11 +768,11 @@ pub mod f64 {
         let d2_2 = 0.0001596 * s0_t16 + 0.0003169400333333333;
         let d2_3 = 0.0;
         let d3_3 = 0.0001596 * s0_t23 + 0.0003169400333333333;
-        let b0 = j41_tau - j41_d * (j11_d * s0_t27 + j21_d * s0_t28);
-        let b1 = 2.66e-5 * s0_t07 * j11_d * j11_d + j11_tau + 0.5 * s0_t26 * s0_t27
-            - 0.04339944 * s0_t02 - 0.0111834 * s0_t10;
-        let b2 = 2.66e-5 * s0_t17 * j21_d * j21_d + j21_tau + 0.5 * s0_t26 * s0_t28
-            - 0.04339944 * s0_t13 - 0.0111834 * s0_t19;
+        let b0 = j41_tau - j41_d * (j11_d * s0_t26 + j21_d * s0_t27);
+        let b1 = 2.66e-5 * s0_t07 * j11_d * j11_d + j11_tau - 0.04339944 * s0_t02
+            - 0.0111834 * s0_t10 + s0_t26 * s0_t28;
+        let b2 = 2.66e-5 * s0_t17 * j21_d * j21_d + j21_tau - 0.04339944 * s0_t13
+            - 0.0111834 * s0_t19 + s0_t27 * s0_t28;
         let b3 = 2.66e-5 * s0_t24 * j31_d * j31_d + j31_tau - 0.04339944 * s0_t21
             - 0.0111834 * s0_t25;
         // ldl_: LDL^T factorisation and solve
@@ -854,11 +809,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (85 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 196).
+    /// Computed from `1/2 qd^T D qd` (75 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 193).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 85 (27 add, 47 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 75 (27 add, 37 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -886,22 +841,24 @@ pub mod f64 {
         let t17 = libm::cos(0.3333333333333333 * j31 + t04);
         // outputs
         0.5
-            * (3.86667e-6 * t03 * t03 + 8.55e-5 * t08 + 0.0001197 * t02 * t08
-                + 2.28e-6 * t09 * t09 + 0.0004424 * t02 + 0.0002642467 * t02 * t02
-                + 2.964e-5 * t08 * t08 + 3.86667e-6 * t12 * t12 + 8.55e-5 * t15
-                + 0.0001197 * t11 * t15 + 2.28e-6 * t16 * t16 + 0.0004424 * t11
-                + 0.0002642467 * t11 * t11 + 2.964e-5 * t15 * t15 + 0.0007426666) * j41_d
-            * j41_d + 0.5 * (0.0001596 * t05 + 0.0003169400333333333) * j11_d * j11_d
-            + 0.5 * (0.0001596 * t13 + 0.0003169400333333333) * j21_d * j21_d
-            + 0.5 * (0.0001596 * t17 + 0.0003169400333333333) * j31_d * j31_d
+            * ((0.0001596 * t05 + 0.0003169400333333333) * j11_d * j11_d
+                + (0.0001596 * t13 + 0.0003169400333333333) * j21_d * j21_d
+                + (0.0001596 * t17 + 0.0003169400333333333) * j31_d * j31_d
+                + j41_d * j41_d
+                    * (t02 * (0.0001197 * t08 + 0.0004424)
+                        + t11 * (0.0001197 * t15 + 0.0004424)
+                        + 3.86667e-6 * (t03 * t03 + t12 * t12)
+                        + 2.28e-6 * (t09 * t09 + t16 * t16) + 8.55e-5 * (t08 + t15)
+                        + 0.0002642467 * (t02 * t02 + t11 * t11)
+                        + 2.964e-5 * (t08 * t08 + t15 * t15) + 0.0007426666))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (28 ops for this part; world poses bound link by link would take 56).
+    /// Computed from expanded world positions (24 ops for this part; world poses bound link by link would take 50).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 28 (11 add, 11 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 24 (11 add, 7 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -917,8 +874,7 @@ pub mod f64 {
         let t5 = libm::sin(t2 + 1.3333333333333333 * j21);
         let t6 = libm::sin(j31 + t0);
         let t7 = libm::sin(t2 + 1.3333333333333333 * j31);
-        0.00838755 * t3 + 0.00838755 * t5 + 0.00838755 * t7 + 0.04339944 * t1
-            + 0.04339944 * t4 + 0.04339944 * t6
+        0.00838755 * (t3 + t5 + t7) + 0.04339944 * (t1 + t4 + t6)
     }
 }
 /// `barrett_bh282_actuated` kernels of `barrett_bh282_actuated` in `f32`.
@@ -936,11 +892,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (41 ops for this part; link-by-link products of the frame transforms would take 53).
+    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 53).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 41 (11 add, 24 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -958,15 +914,13 @@ pub mod f32 {
                 c_j41 * t4,
                 s_j41,
                 -c_j41 * t5,
-                0.05 * c_j41 + 0.07 * c_j41 * t1 + 0.05 * c_j41 * t4
-                    - 0.0095 * c_j41 * t5,
+                c_j41 * (0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05),
             ],
             [
                 -s_j41 * t4,
                 c_j41,
                 s_j41 * t5,
-                0.0095 * s_j41 * t5 - 0.05 * s_j41 - 0.07 * s_j41 * t1
-                    - 0.05 * s_j41 * t4 - 0.025,
+                s_j41 * (0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05) - 0.025,
             ],
             [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
             [0.0, 0.0, 0.0, 1.0],
@@ -976,11 +930,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (41 ops for this part; link-by-link products of the frame transforms would take 53).
+    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 53).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 41 (11 add, 24 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -993,21 +947,10 @@ pub mod f32 {
         let (t2, t1) = libm::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j21;
         let (t5, t4) = libm::sincosf(t3);
+        let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
         [
-            [
-                c_j41 * t4,
-                -s_j41,
-                -c_j41 * t5,
-                0.05 * c_j41 + 0.07 * c_j41 * t1 + 0.05 * c_j41 * t4
-                    - 0.0095 * c_j41 * t5,
-            ],
-            [
-                s_j41 * t4,
-                c_j41,
-                -s_j41 * t5,
-                0.05 * s_j41 + 0.07 * s_j41 * t1 + 0.05 * s_j41 * t4
-                    - 0.0095 * s_j41 * t5 + 0.025,
-            ],
+            [c_j41 * t4, -s_j41, -c_j41 * t5, c_j41 * t6],
+            [s_j41 * t4, c_j41, -s_j41 * t5, s_j41 * t6 + 0.025],
             [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
             [0.0, 0.0, 0.0, 1.0],
         ]
@@ -1043,11 +986,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 81).
+    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 75).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 54 (14 add, 34 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (11 add, 21 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1060,18 +1003,17 @@ pub mod f32 {
         let (t2, t1) = libm::sincosf(t0);
         let t3 = 1.3333334 * j11 + 0.29144445 * core::f32::consts::PI;
         let (t5, t4) = libm::sincosf(t3);
+        let t6 = 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05;
         [
             [
-                0.0095 * s_j41 * t5 - 0.05 * s_j41 - 0.07 * s_j41 * t1
-                    - 0.05 * s_j41 * t4,
-                -0.07 * c_j41 * t2 - 0.06666667 * c_j41 * t5 - 0.012666667 * c_j41 * t4,
+                s_j41 * t6,
+                c_j41 * (-0.07 * t2 - 0.06666667 * t5 - 0.012666667 * t4),
                 0.0,
                 0.0,
             ],
             [
-                0.0095 * c_j41 * t5 - 0.05 * c_j41 - 0.07 * c_j41 * t1
-                    - 0.05 * c_j41 * t4,
-                0.07 * s_j41 * t2 + 0.012666667 * s_j41 * t4 + 0.06666667 * s_j41 * t5,
+                c_j41 * t6,
+                s_j41 * (0.07 * t2 + 0.012666667 * t4 + 0.06666667 * t5),
                 0.0,
                 0.0,
             ],
@@ -1085,11 +1027,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 81).
+    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 75).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 54 (14 add, 34 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (12 add, 20 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1102,22 +1044,12 @@ pub mod f32 {
         let (t2, t1) = libm::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j21;
         let (t5, t4) = libm::sincosf(t3);
+        let t6 = 0.07 * t1;
+        let t7 = -0.07 * t2 - 0.012666667 * t4 - 0.06666667 * t5;
         [
-            [
-                0.0095 * s_j41 * t5 - 0.05 * s_j41 - 0.05 * s_j41 * t4
-                    - 0.07 * s_j41 * t1,
-                0.0,
-                -0.07 * c_j41 * t2 - 0.06666667 * c_j41 * t5 - 0.012666667 * c_j41 * t4,
-                0.0,
-            ],
-            [
-                0.05 * c_j41 + 0.07 * c_j41 * t1 + 0.05 * c_j41 * t4
-                    - 0.0095 * c_j41 * t5,
-                0.0,
-                -0.07 * s_j41 * t2 - 0.012666667 * s_j41 * t4 - 0.06666667 * s_j41 * t5,
-                0.0,
-            ],
-            [0.0, 0.0, 0.07 * t1 + 0.06666667 * t4 - 0.012666667 * t5, 0.0],
+            [s_j41 * (0.0095 * t5 - 0.05 * t4 - 0.07 * t1 - 0.05), 0.0, c_j41 * t7, 0.0],
+            [c_j41 * (t6 + 0.05 * t4 - 0.0095 * t5 + 0.05), 0.0, s_j41 * t7, 0.0],
+            [0.0, 0.0, t6 + 0.06666667 * t4 - 0.012666667 * t5, 0.0],
             [0.0, 0.0, 1.3333334 * s_j41, 0.0],
             [0.0, 0.0, -1.3333334 * c_j41, 0.0],
             [1.0, 0.0, 0.0, 0.0],
@@ -1156,11 +1088,11 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 81).
+    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 75).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 67 (20 add, 41 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 50 (17 add, 27 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1175,17 +1107,13 @@ pub mod f32 {
         let (t2, t1) = libm::sincosf(t0);
         let t3 = 1.3333334 * j11 + 0.29144445 * core::f32::consts::PI;
         let (t5, t4) = libm::sincosf(t3);
+        let t6 = 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05;
         [
-            (0.0095 * s_j41 * t5 - 0.05 * s_j41 - 0.07 * s_j41 * t1 - 0.05 * s_j41 * t4)
-                * w_fx
-                + (0.0095 * c_j41 * t5 - 0.05 * c_j41 - 0.07 * c_j41 * t1
-                    - 0.05 * c_j41 * t4) * w_fy - w_mz,
-            (-0.07 * c_j41 * t2 - 0.06666667 * c_j41 * t5 - 0.012666667 * c_j41 * t4)
-                * w_fx
-                + (0.07 * s_j41 * t2 + 0.012666667 * s_j41 * t4
-                    + 0.06666667 * s_j41 * t5) * w_fy
-                + (0.07 * t1 + 0.06666667 * t4 - 0.012666667 * t5) * w_fz
-                - 1.3333334 * s_j41 * w_mx - 1.3333334 * c_j41 * w_my,
+            s_j41 * t6 * w_fx - w_mz + c_j41 * t6 * w_fy,
+            (0.07 * t1 + 0.06666667 * t4 - 0.012666667 * t5) * w_fz
+                + 1.3333334 * (-s_j41 * w_mx - c_j41 * w_my)
+                + c_j41 * (-0.07 * t2 - 0.06666667 * t5 - 0.012666667 * t4) * w_fx
+                + s_j41 * (0.07 * t2 + 0.012666667 * t4 + 0.06666667 * t5) * w_fy,
             0.0,
             0.0,
         ]
@@ -1194,11 +1122,11 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 81).
+    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 75).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 67 (20 add, 41 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 50 (18 add, 26 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1213,19 +1141,15 @@ pub mod f32 {
         let (t2, t1) = libm::sincosf(t0);
         let t3 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j21;
         let (t5, t4) = libm::sincosf(t3);
+        let t6 = 0.07 * t1;
+        let t7 = -0.07 * t2 - 0.012666667 * t4 - 0.06666667 * t5;
         [
-            w_mz
-                + (0.0095 * s_j41 * t5 - 0.05 * s_j41 - 0.05 * s_j41 * t4
-                    - 0.07 * s_j41 * t1) * w_fx
-                + (0.05 * c_j41 + 0.07 * c_j41 * t1 + 0.05 * c_j41 * t4
-                    - 0.0095 * c_j41 * t5) * w_fy,
+            w_mz + s_j41 * (0.0095 * t5 - 0.05 * t4 - 0.07 * t1 - 0.05) * w_fx
+                + c_j41 * (t6 + 0.05 * t4 - 0.0095 * t5 + 0.05) * w_fy,
             0.0,
-            (-0.07 * c_j41 * t2 - 0.06666667 * c_j41 * t5 - 0.012666667 * c_j41 * t4)
-                * w_fx - 1.3333334 * c_j41 * w_my
-                + (-0.07 * s_j41 * t2 - 0.012666667 * s_j41 * t4
-                    - 0.06666667 * s_j41 * t5) * w_fy
-                + (0.07 * t1 + 0.06666667 * t4 - 0.012666667 * t5) * w_fz
-                + 1.3333334 * s_j41 * w_mx,
+            (t6 + 0.06666667 * t4 - 0.012666667 * t5) * w_fz
+                + 1.3333334 * (s_j41 * w_mx - c_j41 * w_my) + c_j41 * t7 * w_fx
+                + s_j41 * t7 * w_fy,
             0.0,
         ]
     }
@@ -1264,11 +1188,11 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 112).
+    /// Computed from the Lagrangian terms (63 ops for this part; the symbolic composite-rigid-body algorithm would take 108).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 70 (24 add, 35 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 63 (24 add, 28 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1295,11 +1219,11 @@ pub mod f32 {
         // outputs
         [
             [
-                3.86667e-6 * t03 * t03 + 8.55e-5 * t08 + 0.0001197 * t02 * t08
-                    + 2.28e-6 * t09 * t09 + 0.0004424 * t02 + 0.0002642467 * t02 * t02
-                    + 2.964e-5 * t08 * t08 + 3.86667e-6 * t12 * t12 + 8.55e-5 * t15
-                    + 0.0001197 * t11 * t15 + 2.28e-6 * t16 * t16 + 0.0004424 * t11
-                    + 0.0002642467 * t11 * t11 + 2.964e-5 * t15 * t15 + 0.0007426666,
+                t02 * (0.0001197 * t08 + 0.0004424) + t11 * (0.0001197 * t15 + 0.0004424)
+                    + 3.86667e-6 * (t03 * t03 + t12 * t12)
+                    + 2.28e-6 * (t09 * t09 + t16 * t16) + 8.55e-5 * (t08 + t15)
+                    + 0.0002642467 * (t02 * t02 + t11 * t11)
+                    + 2.964e-5 * (t08 * t08 + t15 * t15) + 0.0007426666,
                 0.0,
                 0.0,
                 0.0,
@@ -1344,11 +1268,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (76 ops for this part; symbolic recursive Newton-Euler passes would take 312).
+    /// Computed from the Lagrangian terms (67 ops for this part; symbolic recursive Newton-Euler passes would take 266).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 76 (20 add, 45 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 67 (20 add, 36 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1374,16 +1298,16 @@ pub mod f32 {
         let t14 = t06 + 1.3333334 * j21;
         let (t16, t15) = libm::sincosf(t14);
         let t17 = libm::sinf(0.33333334 * j31 + t04);
-        let t18 = j41_d * j41_d;
-        let t19 = -0.000114 * t09 - 0.0001197 * t03 * t08 - 0.0001596 * t02 * t09
-            - 0.0004424 * t03 - 0.0005207601 * t02 * t03 - 7.296e-5 * t08 * t09;
-        let t20 = -0.000114 * t16 - 0.0001197 * t12 * t15 - 0.0001596 * t11 * t16
-            - 0.0004424 * t12 - 0.0005207601 * t11 * t12 - 7.296e-5 * t15 * t16;
+        let t18 = -0.5 * j41_d * j41_d;
+        let t19 = t03 * (-0.0001197 * t08 - 0.0005207601 * t02 - 0.0004424)
+            + t09 * (-0.0001596 * t02 - 7.296e-5 * t08 - 0.000114);
+        let t20 = t12 * (-0.0001197 * t15 - 0.0005207601 * t11 - 0.0004424)
+            + t16 * (-0.0001596 * t11 - 7.296e-5 * t15 - 0.000114);
         // outputs
         [
             j41_d * (j11_d * t19 + j21_d * t20),
-            -0.5 * t18 * t19 - 2.66e-5 * t05 * j11_d * j11_d,
-            -0.5 * t18 * t20 - 2.66e-5 * t13 * j21_d * j21_d,
+            t18 * t19 - 2.66e-5 * t05 * j11_d * j11_d,
+            t18 * t20 - 2.66e-5 * t13 * j21_d * j21_d,
             -2.66e-5 * t17 * j31_d * j31_d,
         ]
     }
@@ -1391,11 +1315,11 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (74 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 81).
+    /// Computed from the Lagrangian terms (64 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 71).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 74 (18 add, 45 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 64 (18 add, 35 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1421,20 +1345,17 @@ pub mod f32 {
         let t14 = t06 + 1.3333334 * j21;
         let (t16, t15) = libm::sincosf(t14);
         let t17 = libm::sinf(0.33333334 * j31 + t04);
-        let t18 = -0.000114 * t09 - 0.0001197 * t03 * t08 - 0.0001596 * t02 * t09
-            - 0.0004424 * t03 - 0.0005207601 * t02 * t03 - 7.296e-5 * t08 * t09;
-        let t19 = -0.000114 * t16 - 0.0001197 * t12 * t15 - 0.0001596 * t11 * t16
-            - 0.0004424 * t12 - 0.0005207601 * t11 * t12 - 7.296e-5 * t15 * t16;
+        let t18 = t03 * (-0.0001197 * t08 - 0.0005207601 * t02 - 0.0004424)
+            + t09 * (-0.0001596 * t02 - 7.296e-5 * t08 - 0.000114);
+        let t19 = t12 * (-0.0001197 * t15 - 0.0005207601 * t11 - 0.0004424)
+            + t16 * (-0.0001596 * t11 - 7.296e-5 * t15 - 0.000114);
+        let t20 = 0.5 * j41_d;
+        let t21 = -0.5 * j41_d;
         // outputs
         [
-            [
-                0.5 * (j11_d * t18 + j21_d * t19),
-                0.5 * j41_d * t18,
-                0.5 * j41_d * t19,
-                0.0,
-            ],
-            [-0.5 * j41_d * t18, -2.66e-5 * t05 * j11_d, 0.0, 0.0],
-            [-0.5 * j41_d * t19, 0.0, -2.66e-5 * t13 * j21_d, 0.0],
+            [0.5 * (j11_d * t18 + j21_d * t19), t18 * t20, t19 * t20, 0.0],
+            [t18 * t21, -2.66e-5 * t05 * j11_d, 0.0, 0.0],
+            [t19 * t21, 0.0, -2.66e-5 * t13 * j21_d, 0.0],
             [0.0, 0.0, 0.0, -2.66e-5 * t17 * j31_d],
         ]
     }
@@ -1442,11 +1363,11 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (70 ops for this part; the Lagrangian terms would take 93).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (62 ops for this part; the Lagrangian terms would take 77).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 70 (17 add, 42 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 62 (17 add, 34 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1461,9 +1382,8 @@ pub mod f32 {
         let s0_t3 = libm::sinf(0.33333334 * j11 + 0.2777778 * core::f32::consts::PI);
         let s0_t4 = 1.3333334 * j11 + 0.29144445 * core::f32::consts::PI;
         let (s0_t6, s0_t5) = libm::sincosf(s0_t4);
-        let dd1_0_0 = -0.000114 * s0_t6 - 0.0001197 * s0_t2 * s0_t5
-            - 0.0001596 * s0_t1 * s0_t6 - 0.0004424 * s0_t2
-            - 0.0005207601 * s0_t1 * s0_t2 - 7.296e-5 * s0_t5 * s0_t6;
+        let dd1_0_0 = s0_t2 * (-0.0001197 * s0_t5 - 0.0005207601 * s0_t1 - 0.0004424)
+            + s0_t6 * (-0.0001596 * s0_t1 - 7.296e-5 * s0_t5 - 0.000114);
         let dd1_1_1 = -5.32e-5 * s0_t3;
         // dd2_: derivatives along j21
         let s1_t0 = j21 + 0.013666667 * core::f32::consts::PI;
@@ -1471,9 +1391,8 @@ pub mod f32 {
         let s1_t3 = libm::sinf(0.33333334 * j21 + 0.2777778 * core::f32::consts::PI);
         let s1_t4 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j21;
         let (s1_t6, s1_t5) = libm::sincosf(s1_t4);
-        let dd2_0_0 = -0.000114 * s1_t6 - 0.0001197 * s1_t2 * s1_t5
-            - 0.0001596 * s1_t1 * s1_t6 - 0.0004424 * s1_t2
-            - 0.0005207601 * s1_t1 * s1_t2 - 7.296e-5 * s1_t5 * s1_t6;
+        let dd2_0_0 = s1_t2 * (-0.0001197 * s1_t5 - 0.0005207601 * s1_t1 - 0.0004424)
+            + s1_t6 * (-0.0001596 * s1_t1 - 7.296e-5 * s1_t5 - 0.000114);
         let dd2_2_2 = -5.32e-5 * s1_t3;
         // dd3_: derivatives along j31
         let s2_t0 = libm::sinf(0.33333334 * j31 + 0.2777778 * core::f32::consts::PI);
@@ -1560,11 +1479,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 393).
+    /// Computed from the Lagrangian terms (132 ops for this part; symbolic recursive Newton-Euler passes would take 341).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 148 (49 add, 83 mul, 0 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 132 (49 add, 67 mul, 0 div, 16 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1597,26 +1516,25 @@ pub mod f32 {
         let t22 = 0.33333334 * j31 + t04;
         let (t24, t23) = libm::sincosf(t22);
         let t25 = libm::cosf(t08 + 1.3333334 * j31);
-        let t26 = j41_d * j41_d;
-        let t27 = -0.000114 * t11 - 0.0001197 * t03 * t10 - 0.0001596 * t02 * t11
-            - 0.0004424 * t03 - 0.0005207601 * t02 * t03 - 7.296e-5 * t10 * t11;
-        let t28 = -0.000114 * t20 - 0.0001197 * t14 * t19 - 0.0001596 * t13 * t20
-            - 0.0004424 * t14 - 0.0005207601 * t13 * t14 - 7.296e-5 * t19 * t20;
+        let t26 = -0.5 * j41_d * j41_d;
+        let t27 = t03 * (-0.0001197 * t10 - 0.0005207601 * t02 - 0.0004424)
+            + t11 * (-0.0001596 * t02 - 7.296e-5 * t10 - 0.000114);
+        let t28 = t14 * (-0.0001197 * t19 - 0.0005207601 * t13 - 0.0004424)
+            + t20 * (-0.0001596 * t13 - 7.296e-5 * t19 - 0.000114);
         // outputs
         [
             j41_d * (j11_d * t27 + j21_d * t28)
-                + (3.86667e-6 * t03 * t03 + 8.55e-5 * t10 + 0.0001197 * t02 * t10
-                    + 2.28e-6 * t11 * t11 + 0.0004424 * t02 + 0.0002642467 * t02 * t02
-                    + 2.964e-5 * t10 * t10 + 3.86667e-6 * t14 * t14 + 8.55e-5 * t19
-                    + 0.0001197 * t13 * t19 + 2.28e-6 * t20 * t20 + 0.0004424 * t13
-                    + 0.0002642467 * t13 * t13 + 2.964e-5 * t19 * t19 + 0.0007426666)
-                    * j41_dd,
-            0.0111834 * t10 + 0.04339944 * t02 - 0.5 * t26 * t27
-                - 2.66e-5 * t07 * j11_d * j11_d
-                + (0.0001596 * t06 + 0.00031694004) * j11_dd,
-            0.0111834 * t19 + 0.04339944 * t13 - 0.5 * t26 * t28
-                - 2.66e-5 * t17 * j21_d * j21_d
-                + (0.0001596 * t16 + 0.00031694004) * j21_dd,
+                + j41_dd
+                    * (t02 * (0.0001197 * t10 + 0.0004424)
+                        + t13 * (0.0001197 * t19 + 0.0004424)
+                        + 3.86667e-6 * (t03 * t03 + t14 * t14)
+                        + 2.28e-6 * (t11 * t11 + t20 * t20) + 8.55e-5 * (t10 + t19)
+                        + 0.0002642467 * (t02 * t02 + t13 * t13)
+                        + 2.964e-5 * (t10 * t10 + t19 * t19) + 0.0007426666),
+            0.0111834 * t10 + 0.04339944 * t02 - 2.66e-5 * t07 * j11_d * j11_d
+                + t26 * t27 + (0.0001596 * t06 + 0.00031694004) * j11_dd,
+            0.0111834 * t19 + 0.04339944 * t13 - 2.66e-5 * t17 * j21_d * j21_d
+                + t26 * t28 + (0.0001596 * t16 + 0.00031694004) * j21_dd,
             0.0111834 * t25 + 0.04339944 * t21 - 2.66e-5 * t24 * j31_d * j31_d
                 + (0.0001596 * t23 + 0.00031694004) * j31_dd,
         ]
@@ -1627,11 +1545,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (93 ops for this part; symbolic recursive Newton-Euler passes would take 334). `D` is computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 112).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (84 ops for this part; symbolic recursive Newton-Euler passes would take 288). `D` is computed from the Lagrangian terms (63 ops for this part; the symbolic composite-rigid-body algorithm would take 108).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 212 (71 add, 121 mul, 4 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 196 (71 add, 105 mul, 4 div, 16 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1664,20 +1582,17 @@ pub mod f32 {
         let s0_t22 = 0.33333334 * j31 + s0_t04;
         let (s0_t24, s0_t23) = libm::sincosf(s0_t22);
         let s0_t25 = libm::cosf(s0_t08 + 1.3333334 * j31);
-        let s0_t26 = j41_d * j41_d;
-        let s0_t27 = -0.000114 * s0_t11 - 0.0001197 * s0_t03 * s0_t10
-            - 0.0001596 * s0_t02 * s0_t11 - 0.0004424 * s0_t03
-            - 0.0005207601 * s0_t02 * s0_t03 - 7.296e-5 * s0_t10 * s0_t11;
-        let s0_t28 = -0.000114 * s0_t20 - 0.0001197 * s0_t14 * s0_t19
-            - 0.0001596 * s0_t13 * s0_t20 - 0.0004424 * s0_t14
-            - 0.0005207601 * s0_t13 * s0_t14 - 7.296e-5 * s0_t19 * s0_t20;
-        let d0_0 = 3.86667e-6 * s0_t03 * s0_t03 + 8.55e-5 * s0_t10
-            + 0.0001197 * s0_t02 * s0_t10 + 2.28e-6 * s0_t11 * s0_t11
-            + 0.0004424 * s0_t02 + 0.0002642467 * s0_t02 * s0_t02
-            + 2.964e-5 * s0_t10 * s0_t10 + 3.86667e-6 * s0_t14 * s0_t14
-            + 8.55e-5 * s0_t19 + 0.0001197 * s0_t13 * s0_t19 + 2.28e-6 * s0_t20 * s0_t20
-            + 0.0004424 * s0_t13 + 0.0002642467 * s0_t13 * s0_t13
-            + 2.964e-5 * s0_t19 * s0_t19 + 0.0007426666;
+        let s0_t26 = s0_t03 * (-0.0001197 * s0_t10 - 0.0005207601 * s0_t02 - 0.0004424)
+            + s0_t11 * (-0.0001596 * s0_t02 - 7.296e-5 * s0_t10 - 0.000114);
+        let s0_t27 = s0_t14 * (-0.0001197 * s0_t19 - 0.0005207601 * s0_t13 - 0.0004424)
+            + s0_t20 * (-0.0001596 * s0_t13 - 7.296e-5 * s0_t19 - 0.000114);
+        let s0_t28 = 0.5 * j41_d * j41_d;
+        let d0_0 = s0_t02 * (0.0001197 * s0_t10 + 0.0004424)
+            + s0_t13 * (0.0001197 * s0_t19 + 0.0004424)
+            + 3.86667e-6 * (s0_t03 * s0_t03 + s0_t14 * s0_t14)
+            + 2.28e-6 * (s0_t11 * s0_t11 + s0_t20 * s0_t20) + 8.55e-5 * (s0_t10 + s0_t19)
+            + 0.0002642467 * (s0_t02 * s0_t02 + s0_t13 * s0_t13)
+            + 2.964e-5 * (s0_t10 * s0_t10 + s0_t19 * s0_t19) + 0.0007426666;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
@@ -1687,11 +1602,11 @@ pub mod f32 {
         let d2_2 = 0.0001596 * s0_t16 + 0.00031694004;
         let d2_3 = 0.0;
         let d3_3 = 0.0001596 * s0_t23 + 0.00031694004;
-        let b0 = j41_tau - j41_d * (j11_d * s0_t27 + j21_d * s0_t28);
-        let b1 = 2.66e-5 * s0_t07 * j11_d * j11_d + j11_tau + 0.5 * s0_t26 * s0_t27
-            - 0.04339944 * s0_t02 - 0.0111834 * s0_t10;
-        let b2 = 2.66e-5 * s0_t17 * j21_d * j21_d + j21_tau + 0.5 * s0_t26 * s0_t28
-            - 0.04339944 * s0_t13 - 0.0111834 * s0_t19;
+        let b0 = j41_tau - j41_d * (j11_d * s0_t26 + j21_d * s0_t27);
+        let b1 = 2.66e-5 * s0_t07 * j11_d * j11_d + j11_tau - 0.04339944 * s0_t02
+            - 0.0111834 * s0_t10 + s0_t26 * s0_t28;
+        let b2 = 2.66e-5 * s0_t17 * j21_d * j21_d + j21_tau - 0.04339944 * s0_t13
+            - 0.0111834 * s0_t19 + s0_t27 * s0_t28;
         let b3 = 2.66e-5 * s0_t24 * j31_d * j31_d + j31_tau - 0.04339944 * s0_t21
             - 0.0111834 * s0_t25;
         // ldl_: LDL^T factorisation and solve
@@ -1728,11 +1643,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (85 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 196).
+    /// Computed from `1/2 qd^T D qd` (75 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 193).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 85 (27 add, 47 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 75 (27 add, 37 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1760,22 +1675,24 @@ pub mod f32 {
         let t17 = libm::cosf(0.33333334 * j31 + t04);
         // outputs
         0.5
-            * (3.86667e-6 * t03 * t03 + 8.55e-5 * t08 + 0.0001197 * t02 * t08
-                + 2.28e-6 * t09 * t09 + 0.0004424 * t02 + 0.0002642467 * t02 * t02
-                + 2.964e-5 * t08 * t08 + 3.86667e-6 * t12 * t12 + 8.55e-5 * t15
-                + 0.0001197 * t11 * t15 + 2.28e-6 * t16 * t16 + 0.0004424 * t11
-                + 0.0002642467 * t11 * t11 + 2.964e-5 * t15 * t15 + 0.0007426666) * j41_d
-            * j41_d + 0.5 * (0.0001596 * t05 + 0.00031694004) * j11_d * j11_d
-            + 0.5 * (0.0001596 * t13 + 0.00031694004) * j21_d * j21_d
-            + 0.5 * (0.0001596 * t17 + 0.00031694004) * j31_d * j31_d
+            * ((0.0001596 * t05 + 0.00031694004) * j11_d * j11_d
+                + (0.0001596 * t13 + 0.00031694004) * j21_d * j21_d
+                + (0.0001596 * t17 + 0.00031694004) * j31_d * j31_d
+                + j41_d * j41_d
+                    * (t02 * (0.0001197 * t08 + 0.0004424)
+                        + t11 * (0.0001197 * t15 + 0.0004424)
+                        + 3.86667e-6 * (t03 * t03 + t12 * t12)
+                        + 2.28e-6 * (t09 * t09 + t16 * t16) + 8.55e-5 * (t08 + t15)
+                        + 0.0002642467 * (t02 * t02 + t11 * t11)
+                        + 2.964e-5 * (t08 * t08 + t15 * t15) + 0.0007426666))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (28 ops for this part; world poses bound link by link would take 56).
+    /// Computed from expanded world positions (24 ops for this part; world poses bound link by link would take 50).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 28 (11 add, 11 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 24 (11 add, 7 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1791,7 +1708,6 @@ pub mod f32 {
         let t5 = libm::sinf(t2 + 1.3333334 * j21);
         let t6 = libm::sinf(j31 + t0);
         let t7 = libm::sinf(t2 + 1.3333334 * j31);
-        0.00838755 * t3 + 0.00838755 * t5 + 0.00838755 * t7 + 0.04339944 * t1
-            + 0.04339944 * t4 + 0.04339944 * t6
+        0.00838755 * (t3 + t5 + t7) + 0.04339944 * (t1 + t4 + t6)
     }
 }

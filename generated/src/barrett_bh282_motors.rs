@@ -26,11 +26,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (43 ops for this part; link-by-link products of the frame transforms would take 55).
+    /// Computed from the expanded products (37 ops for this part; link-by-link products of the frame transforms would take 55).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 43 (11 add, 26 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (11 add, 20 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -45,17 +45,12 @@ pub mod f64 {
         let t6 = 0.010666666666666666 * m1 + 0.29144444444444445 * core::f64::consts::PI;
         let (t8, t7) = libm::sincos(t6);
         [
-            [
-                t1 * t7,
-                t2,
-                -t1 * t8,
-                0.05 * t1 + 0.07 * t1 * t4 + 0.05 * t1 * t7 - 0.0095 * t1 * t8,
-            ],
+            [t1 * t7, t2, -t1 * t8, t1 * (0.07 * t4 + 0.05 * t7 - 0.0095 * t8 + 0.05)],
             [
                 -t2 * t7,
                 t1,
                 t2 * t8,
-                0.0095 * t2 * t8 - 0.05 * t2 - 0.07 * t2 * t4 - 0.05 * t2 * t7 - 0.025,
+                t2 * (0.0095 * t8 - 0.07 * t4 - 0.05 * t7 - 0.05) - 0.025,
             ],
             [t8, 0.0, t7, 0.07 * t5 + 0.05 * t8 + 0.0095 * t7],
             [0.0, 0.0, 0.0, 1.0],
@@ -65,11 +60,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (43 ops for this part; link-by-link products of the frame transforms would take 55).
+    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 55).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 43 (11 add, 26 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -77,26 +72,18 @@ pub mod f64 {
     #[inline]
     pub fn fk_f2_tip(q: &[f64; 4]) -> [[f64; 4]; 4] {
         let [_, m2, _, m4] = *q;
-        let t0 = 0.008 * m4;
-        let (t2, t1) = libm::sincos(t0);
-        let t3 = 0.008 * m2 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 0.29144444444444445 * core::f64::consts::PI + 0.010666666666666666 * m2;
-        let (t8, t7) = libm::sincos(t6);
+        let t00 = 0.008 * m4;
+        let (t02, t01) = libm::sincos(t00);
+        let t03 = 0.008 * m2 + 0.013666666666666667 * core::f64::consts::PI;
+        let (t05, t04) = libm::sincos(t03);
+        let t06 = 0.29144444444444445 * core::f64::consts::PI
+            + 0.010666666666666666 * m2;
+        let (t08, t07) = libm::sincos(t06);
+        let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
         [
-            [
-                t1 * t7,
-                -t2,
-                -t1 * t8,
-                0.05 * t1 + 0.07 * t1 * t4 + 0.05 * t1 * t7 - 0.0095 * t1 * t8,
-            ],
-            [
-                t2 * t7,
-                t1,
-                -t2 * t8,
-                0.05 * t2 + 0.07 * t2 * t4 + 0.05 * t2 * t7 - 0.0095 * t2 * t8 + 0.025,
-            ],
-            [t8, 0.0, t7, 0.07 * t5 + 0.05 * t8 + 0.0095 * t7],
+            [t01 * t07, -t02, -t01 * t08, t01 * t09],
+            [t02 * t07, t01, -t02 * t08, t02 * t09 + 0.025],
+            [t08, 0.0, t07, 0.07 * t05 + 0.05 * t08 + 0.0095 * t07],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -131,11 +118,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (56 ops for this part; link-by-link products of the frame transforms would take 87).
+    /// Computed from the expanded products (40 ops for this part; link-by-link products of the frame transforms would take 81).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 56 (14 add, 36 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 40 (11 add, 23 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -143,35 +130,40 @@ pub mod f64 {
     #[inline]
     pub fn jacobian_f1_tip(q: &[f64; 4]) -> [[f64; 4]; 6] {
         let [m1, _, _, m4] = *q;
-        let t0 = 0.008 * m4;
-        let (t2, t1) = libm::sincos(t0);
-        let t3 = 0.008 * m1 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 0.010666666666666666 * m1 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t8, t7) = libm::sincos(t6);
+        let t00 = 0.008 * m4;
+        let (t02, t01) = libm::sincos(t00);
+        let t03 = 0.008 * m1 + 0.013666666666666667 * core::f64::consts::PI;
+        let (t05, t04) = libm::sincos(t03);
+        let t06 = 0.010666666666666666 * m1
+            + 0.29144444444444445 * core::f64::consts::PI;
+        let (t08, t07) = libm::sincos(t06);
+        let t09 = 7.6e-5 * t08 - 0.00056 * t04 - 0.0004 * t07 - 0.0004;
         [
             [
-                -0.00056 * t1 * t5 - 0.0005333333333333334 * t1 * t8
-                    - 0.00010133333333333333 * t1 * t7,
+                t01
+                    * (-0.00056 * t05 - 0.0005333333333333334 * t08
+                        - 0.00010133333333333333 * t07),
                 0.0,
                 0.0,
-                7.6e-5 * t2 * t8 - 0.0004 * t2 * t7 - 0.00056 * t2 * t4 - 0.0004 * t2,
+                t02 * t09,
             ],
             [
-                0.00056 * t2 * t5 + 0.00010133333333333333 * t2 * t7
-                    + 0.0005333333333333334 * t2 * t8,
+                t02
+                    * (0.00056 * t05 + 0.00010133333333333333 * t07
+                        + 0.0005333333333333334 * t08),
                 0.0,
                 0.0,
-                7.6e-5 * t1 * t8 - 0.0004 * t1 - 0.00056 * t1 * t4 - 0.0004 * t1 * t7,
+                t01 * t09,
             ],
             [
-                0.00056 * t4 + 0.0005333333333333334 * t7 - 0.00010133333333333333 * t8,
+                0.00056 * t04 + 0.0005333333333333334 * t07
+                    - 0.00010133333333333333 * t08,
                 0.0,
                 0.0,
                 0.0,
             ],
-            [-0.010666666666666666 * t2, 0.0, 0.0, 0.0],
-            [-0.010666666666666666 * t1, 0.0, 0.0, 0.0],
+            [-0.010666666666666666 * t02, 0.0, 0.0, 0.0],
+            [-0.010666666666666666 * t01, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, -0.008],
         ]
     }
@@ -179,11 +171,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (56 ops for this part; link-by-link products of the frame transforms would take 87).
+    /// Computed from the expanded products (40 ops for this part; link-by-link products of the frame transforms would take 81).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 56 (14 add, 36 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -191,35 +183,32 @@ pub mod f64 {
     #[inline]
     pub fn jacobian_f2_tip(q: &[f64; 4]) -> [[f64; 4]; 6] {
         let [_, m2, _, m4] = *q;
-        let t0 = 0.008 * m4;
-        let (t2, t1) = libm::sincos(t0);
-        let t3 = 0.008 * m2 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 0.29144444444444445 * core::f64::consts::PI + 0.010666666666666666 * m2;
-        let (t8, t7) = libm::sincos(t6);
+        let t00 = 0.008 * m4;
+        let (t02, t01) = libm::sincos(t00);
+        let t03 = 0.008 * m2 + 0.013666666666666667 * core::f64::consts::PI;
+        let (t05, t04) = libm::sincos(t03);
+        let t06 = 0.29144444444444445 * core::f64::consts::PI
+            + 0.010666666666666666 * m2;
+        let (t08, t07) = libm::sincos(t06);
+        let t09 = 0.00056 * t04;
+        let t10 = -0.00056 * t05 - 0.0005333333333333334 * t08
+            - 0.00010133333333333333 * t07;
         [
             [
                 0.0,
-                -0.00056 * t1 * t5 - 0.0005333333333333334 * t1 * t8
-                    - 0.00010133333333333333 * t1 * t7,
+                t01 * t10,
                 0.0,
-                7.6e-5 * t2 * t8 - 0.0004 * t2 - 0.0004 * t2 * t7 - 0.00056 * t2 * t4,
+                t02 * (7.6e-5 * t08 - 0.0004 * t07 - 0.00056 * t04 - 0.0004),
             ],
+            [0.0, t02 * t10, 0.0, t01 * (t09 + 0.0004 * t07 - 7.6e-5 * t08 + 0.0004)],
             [
                 0.0,
-                -0.00056 * t2 * t5 - 0.00010133333333333333 * t2 * t7
-                    - 0.0005333333333333334 * t2 * t8,
-                0.0,
-                0.0004 * t1 + 0.00056 * t1 * t4 + 0.0004 * t1 * t7 - 7.6e-5 * t1 * t8,
-            ],
-            [
-                0.0,
-                0.00056 * t4 + 0.0005333333333333334 * t7 - 0.00010133333333333333 * t8,
+                t09 + 0.0005333333333333334 * t07 - 0.00010133333333333333 * t08,
                 0.0,
                 0.0,
             ],
-            [0.0, 0.010666666666666666 * t2, 0.0, 0.0],
-            [0.0, -0.010666666666666666 * t1, 0.0, 0.0],
+            [0.0, 0.010666666666666666 * t02, 0.0, 0.0],
+            [0.0, -0.010666666666666666 * t01, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.008],
         ]
     }
@@ -266,11 +255,11 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (72 ops for this part; the symbolic composite-rigid-body algorithm would take 125).
+    /// Computed from the Lagrangian terms (65 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 72 (24 add, 37 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 65 (24 add, 30 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -303,13 +292,12 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                2.4746688e-10 * t03 * t03 + 5.472e-9 * t08 + 7.6608e-9 * t02 * t08
-                    + 1.4592e-10 * t09 * t09 + 2.83136e-8 * t02
-                    + 1.69117888e-8 * t02 * t02 + 1.89696e-9 * t08 * t08
-                    + 2.4746688e-10 * t12 * t12 + 5.472e-9 * t15 + 7.6608e-9 * t11 * t15
-                    + 1.4592e-10 * t16 * t16 + 2.83136e-8 * t11
-                    + 1.69117888e-8 * t11 * t11 + 1.89696e-9 * t15 * t15
-                    + 2.0475306624e-6,
+                t02 * (7.6608e-9 * t08 + 2.83136e-8)
+                    + t11 * (7.6608e-9 * t15 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t12 * t12) + 5.472e-9 * (t08 + t15)
+                    + 1.4592e-10 * (t09 * t09 + t16 * t16)
+                    + 1.69117888e-8 * (t02 * t02 + t11 * t11)
+                    + 1.89696e-9 * (t08 * t08 + t15 * t15) + 2.0475306624e-6,
             ],
         ]
     }
@@ -348,11 +336,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (78 ops for this part; symbolic recursive Newton-Euler passes would take 331).
+    /// Computed from the Lagrangian terms (69 ops for this part; symbolic recursive Newton-Euler passes would take 284).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 78 (20 add, 47 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 69 (20 add, 38 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -378,30 +366,28 @@ pub mod f64 {
         let t14 = t06 + 0.010666666666666666 * m2;
         let (t16, t15) = libm::sincos(t14);
         let t17 = libm::sin(0.0026666666666666666 * m3 + t04);
-        let t18 = -5.8368e-11 * t09 - 6.12864e-11 * t03 * t08 - 8.17152e-11 * t02 * t09
-            - 2.265088e-10 * t03 - 2.6662915072e-10 * t02 * t03
-            - 3.735552e-11 * t08 * t09;
-        let t19 = -5.8368e-11 * t16 - 6.12864e-11 * t12 * t15 - 8.17152e-11 * t11 * t16
-            - 2.265088e-10 * t12 - 2.6662915072e-10 * t11 * t12
-            - 3.735552e-11 * t15 * t16;
-        let t20 = m4_d * m4_d;
+        let t18 = -0.5 * m4_d * m4_d;
+        let t19 = t03 * (-6.12864e-11 * t08 - 2.6662915072e-10 * t02 - 2.265088e-10)
+            + t09 * (-8.17152e-11 * t02 - 3.735552e-11 * t08 - 5.8368e-11);
+        let t20 = t12 * (-6.12864e-11 * t15 - 2.6662915072e-10 * t11 - 2.265088e-10)
+            + t16 * (-8.17152e-11 * t11 - 3.735552e-11 * t15 - 5.8368e-11);
         // outputs
         [
-            -0.5 * t18 * t20 - 1.36192e-11 * t05 * m1_d * m1_d,
-            -0.5 * t19 * t20 - 1.36192e-11 * t13 * m2_d * m2_d,
+            t18 * t19 - 1.36192e-11 * t05 * m1_d * m1_d,
+            t18 * t20 - 1.36192e-11 * t13 * m2_d * m2_d,
             -1.36192e-11 * t17 * m3_d * m3_d,
-            m4_d * (m1_d * t18 + m2_d * t19),
+            m4_d * (m1_d * t19 + m2_d * t20),
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (83 ops for this part; the Lagrangian terms would take 106).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (73 ops for this part; the Lagrangian terms would take 88).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 83 (18 add, 54 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 73 (18 add, 44 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -422,9 +408,9 @@ pub mod f64 {
             + 0.29144444444444445 * core::f64::consts::PI;
         let (s0_t6, s0_t5) = libm::sincos(s0_t4);
         let dd0_0_0 = -2.72384e-11 * s0_t3;
-        let dd0_3_3 = -5.8368e-11 * s0_t6 - 6.12864e-11 * s0_t2 * s0_t5
-            - 8.17152e-11 * s0_t1 * s0_t6 - 2.265088e-10 * s0_t2
-            - 2.6662915072e-10 * s0_t1 * s0_t2 - 3.735552e-11 * s0_t5 * s0_t6;
+        let dd0_3_3 = s0_t2
+            * (-6.12864e-11 * s0_t5 - 2.6662915072e-10 * s0_t1 - 2.265088e-10)
+            + s0_t6 * (-8.17152e-11 * s0_t1 - 3.735552e-11 * s0_t5 - 5.8368e-11);
         // dd1_: derivatives along m2
         let s1_t0 = 0.008 * m2 + 0.013666666666666667 * core::f64::consts::PI;
         let (s1_t2, s1_t1) = libm::sincos(s1_t0);
@@ -435,22 +421,24 @@ pub mod f64 {
             + 0.010666666666666666 * m2;
         let (s1_t6, s1_t5) = libm::sincos(s1_t4);
         let dd1_1_1 = -2.72384e-11 * s1_t3;
-        let dd1_3_3 = -5.8368e-11 * s1_t6 - 6.12864e-11 * s1_t2 * s1_t5
-            - 8.17152e-11 * s1_t1 * s1_t6 - 2.265088e-10 * s1_t2
-            - 2.6662915072e-10 * s1_t1 * s1_t2 - 3.735552e-11 * s1_t5 * s1_t6;
+        let dd1_3_3 = s1_t2
+            * (-6.12864e-11 * s1_t5 - 2.6662915072e-10 * s1_t1 - 2.265088e-10)
+            + s1_t6 * (-8.17152e-11 * s1_t1 - 3.735552e-11 * s1_t5 - 5.8368e-11);
         // dd2_: derivatives along m3
         let s2_t0 = libm::sin(
             0.0026666666666666666 * m3 + 0.2777777777777778 * core::f64::consts::PI,
         );
         let dd2_2_2 = -2.72384e-11 * s2_t0;
         // outputs
+        let s3_t0 = -0.5 * m4_d;
+        let s3_t1 = 0.5 * m4_d;
         [
-            [0.5 * m1_d * dd0_0_0, 0.0, 0.0, -0.5 * m4_d * dd0_3_3],
-            [0.0, 0.5 * m2_d * dd1_1_1, 0.0, -0.5 * m4_d * dd1_3_3],
+            [0.5 * m1_d * dd0_0_0, 0.0, 0.0, dd0_3_3 * s3_t0],
+            [0.0, 0.5 * m2_d * dd1_1_1, 0.0, dd1_3_3 * s3_t0],
             [0.0, 0.0, 0.5 * m3_d * dd2_2_2, 0.0],
             [
-                0.5 * m4_d * dd0_3_3,
-                0.5 * m4_d * dd1_3_3,
+                dd0_3_3 * s3_t1,
+                dd1_3_3 * s3_t1,
                 0.0,
                 0.5 * (m1_d * dd0_3_3 + m2_d * dd1_3_3),
             ],
@@ -460,11 +448,11 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (72 ops for this part; the Lagrangian terms would take 95).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (64 ops for this part; the Lagrangian terms would take 79).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 72 (17 add, 44 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 64 (17 add, 36 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -483,9 +471,9 @@ pub mod f64 {
             + 0.29144444444444445 * core::f64::consts::PI;
         let (s0_t6, s0_t5) = libm::sincos(s0_t4);
         let dd0_0_0 = -2.72384e-11 * s0_t3;
-        let dd0_3_3 = -5.8368e-11 * s0_t6 - 6.12864e-11 * s0_t2 * s0_t5
-            - 8.17152e-11 * s0_t1 * s0_t6 - 2.265088e-10 * s0_t2
-            - 2.6662915072e-10 * s0_t1 * s0_t2 - 3.735552e-11 * s0_t5 * s0_t6;
+        let dd0_3_3 = s0_t2
+            * (-6.12864e-11 * s0_t5 - 2.6662915072e-10 * s0_t1 - 2.265088e-10)
+            + s0_t6 * (-8.17152e-11 * s0_t1 - 3.735552e-11 * s0_t5 - 5.8368e-11);
         // dd1_: derivatives along m2
         let s1_t0 = 0.008 * m2 + 0.013666666666666667 * core::f64::consts::PI;
         let (s1_t2, s1_t1) = libm::sincos(s1_t0);
@@ -496,9 +484,9 @@ pub mod f64 {
             + 0.010666666666666666 * m2;
         let (s1_t6, s1_t5) = libm::sincos(s1_t4);
         let dd1_1_1 = -2.72384e-11 * s1_t3;
-        let dd1_3_3 = -5.8368e-11 * s1_t6 - 6.12864e-11 * s1_t2 * s1_t5
-            - 8.17152e-11 * s1_t1 * s1_t6 - 2.265088e-10 * s1_t2
-            - 2.6662915072e-10 * s1_t1 * s1_t2 - 3.735552e-11 * s1_t5 * s1_t6;
+        let dd1_3_3 = s1_t2
+            * (-6.12864e-11 * s1_t5 - 2.6662915072e-10 * s1_t1 - 2.265088e-10)
+            + s1_t6 * (-8.17152e-11 * s1_t1 - 3.735552e-11 * s1_t5 - 5.8368e-11);
         // dd2_: derivatives along m3
         let s2_t0 = libm::sin(
             0.0026666666666666666 * m3 + 0.2777777777777778 * core::f64::consts::PI,
@@ -586,11 +574,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (159 ops for this part; symbolic recursive Newton-Euler passes would take 437).
+    /// Computed from the Lagrangian terms (142 ops for this part; symbolic recursive Newton-Euler passes would take 384).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 159 (53 add, 90 mul, 0 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 142 (53 add, 73 mul, 0 div, 16 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -623,31 +611,29 @@ pub mod f64 {
         let t22 = 0.0026666666666666666 * m3 + t04;
         let (t24, t23) = libm::sincos(t22);
         let t25 = libm::cos(t08 + 0.010666666666666666 * m3);
-        let t26 = -5.8368e-11 * t11 - 6.12864e-11 * t03 * t10 - 8.17152e-11 * t02 * t11
-            - 2.265088e-10 * t03 - 2.6662915072e-10 * t02 * t03
-            - 3.735552e-11 * t10 * t11;
-        let t27 = -5.8368e-11 * t20 - 6.12864e-11 * t14 * t19 - 8.17152e-11 * t13 * t20
-            - 2.265088e-10 * t14 - 2.6662915072e-10 * t13 * t14
-            - 3.735552e-11 * t19 * t20;
-        let t28 = m4_d * m4_d;
+        let t26 = -0.5 * m4_d * m4_d;
+        let t27 = t03 * (-6.12864e-11 * t10 - 2.6662915072e-10 * t02 - 2.265088e-10)
+            + t11 * (-8.17152e-11 * t02 - 3.735552e-11 * t10 - 5.8368e-11);
+        let t28 = t14 * (-6.12864e-11 * t19 - 2.6662915072e-10 * t13 - 2.265088e-10)
+            + t20 * (-8.17152e-11 * t13 - 3.735552e-11 * t19 - 5.8368e-11);
         // outputs
         [
-            8.94672e-5 * t10 + 0.00034719552 * t02 - 0.5 * t26 * t28
-                - 1.36192e-11 * t07 * m1_d * m1_d + 1e-5 * m1_d
+            8.94672e-5 * t10 + 0.00034719552 * t02 - 1.36192e-11 * t07 * m1_d * m1_d
+                + t26 * t27 + 1e-5 * m1_d
                 + (1.02144e-8 * t06 + 2.0202841621333335e-6) * m1_dd,
-            8.94672e-5 * t19 + 0.00034719552 * t13 - 0.5 * t27 * t28
-                - 1.36192e-11 * t17 * m2_d * m2_d + 1e-5 * m2_d
+            8.94672e-5 * t19 + 0.00034719552 * t13 - 1.36192e-11 * t17 * m2_d * m2_d
+                + t26 * t28 + 1e-5 * m2_d
                 + (1.02144e-8 * t16 + 2.0202841621333335e-6) * m2_dd,
             8.94672e-5 * t25 + 0.00034719552 * t21 - 1.36192e-11 * t24 * m3_d * m3_d
                 + 1e-5 * m3_d + (1.02144e-8 * t23 + 2.0202841621333335e-6) * m3_dd,
-            m4_d * (m1_d * t26 + m2_d * t27) + 1e-5 * m4_d
-                + (2.4746688e-10 * t03 * t03 + 5.472e-9 * t10 + 7.6608e-9 * t02 * t10
-                    + 1.4592e-10 * t11 * t11 + 2.83136e-8 * t02
-                    + 1.69117888e-8 * t02 * t02 + 1.89696e-9 * t10 * t10
-                    + 2.4746688e-10 * t14 * t14 + 5.472e-9 * t19 + 7.6608e-9 * t13 * t19
-                    + 1.4592e-10 * t20 * t20 + 2.83136e-8 * t13
-                    + 1.69117888e-8 * t13 * t13 + 1.89696e-9 * t19 * t19
-                    + 2.0475306624e-6) * m4_dd,
+            m4_dd
+                * (t02 * (7.6608e-9 * t10 + 2.83136e-8)
+                    + t13 * (7.6608e-9 * t19 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t14 * t14) + 5.472e-9 * (t10 + t19)
+                    + 1.4592e-10 * (t11 * t11 + t20 * t20)
+                    + 1.69117888e-8 * (t02 * t02 + t13 * t13)
+                    + 1.89696e-9 * (t10 * t10 + t19 * t19) + 2.0475306624e-6)
+                + m4_d * ((m1_d * t27 + m2_d * t28) + 1e-5),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -656,11 +642,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (96 ops for this part; symbolic recursive Newton-Euler passes would take 354). `D` is computed from the Lagrangian terms (72 ops for this part; the symbolic composite-rigid-body algorithm would take 125).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (87 ops for this part; symbolic recursive Newton-Euler passes would take 307). `D` is computed from the Lagrangian terms (65 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 223 (75 add, 128 mul, 4 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 206 (75 add, 111 mul, 4 div, 16 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -693,13 +679,13 @@ pub mod f64 {
         let s0_t22 = 0.0026666666666666666 * m3 + s0_t04;
         let (s0_t24, s0_t23) = libm::sincos(s0_t22);
         let s0_t25 = libm::cos(s0_t08 + 0.010666666666666666 * m3);
-        let s0_t26 = -5.8368e-11 * s0_t11 - 6.12864e-11 * s0_t03 * s0_t10
-            - 8.17152e-11 * s0_t02 * s0_t11 - 2.265088e-10 * s0_t03
-            - 2.6662915072e-10 * s0_t02 * s0_t03 - 3.735552e-11 * s0_t10 * s0_t11;
-        let s0_t27 = -5.8368e-11 * s0_t20 - 6.12864e-11 * s0_t14 * s0_t19
-            - 8.17152e-11 * s0_t13 * s0_t20 - 2.265088e-10 * s0_t14
-            - 2.6662915072e-10 * s0_t13 * s0_t14 - 3.735552e-11 * s0_t19 * s0_t20;
-        let s0_t28 = m4_d * m4_d;
+        let s0_t26 = s0_t03
+            * (-6.12864e-11 * s0_t10 - 2.6662915072e-10 * s0_t02 - 2.265088e-10)
+            + s0_t11 * (-8.17152e-11 * s0_t02 - 3.735552e-11 * s0_t10 - 5.8368e-11);
+        let s0_t27 = s0_t14
+            * (-6.12864e-11 * s0_t19 - 2.6662915072e-10 * s0_t13 - 2.265088e-10)
+            + s0_t20 * (-8.17152e-11 * s0_t13 - 3.735552e-11 * s0_t19 - 5.8368e-11);
+        let s0_t28 = 0.5 * m4_d * m4_d;
         let d0_0 = 1.02144e-8 * s0_t06 + 2.0202841621333335e-6;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
@@ -709,21 +695,20 @@ pub mod f64 {
         let d1_3 = 0.0;
         let d2_2 = 1.02144e-8 * s0_t23 + 2.0202841621333335e-6;
         let d2_3 = 0.0;
-        let d3_3 = 2.4746688e-10 * s0_t03 * s0_t03 + 5.472e-9 * s0_t10
-            + 7.6608e-9 * s0_t02 * s0_t10 + 1.4592e-10 * s0_t11 * s0_t11
-            + 2.83136e-8 * s0_t02 + 1.69117888e-8 * s0_t02 * s0_t02
-            + 1.89696e-9 * s0_t10 * s0_t10 + 2.4746688e-10 * s0_t14 * s0_t14
-            + 5.472e-9 * s0_t19 + 7.6608e-9 * s0_t13 * s0_t19
-            + 1.4592e-10 * s0_t20 * s0_t20 + 2.83136e-8 * s0_t13
-            + 1.69117888e-8 * s0_t13 * s0_t13 + 1.89696e-9 * s0_t19 * s0_t19
-            + 2.0475306624e-6;
+        let d3_3 = s0_t02 * (7.6608e-9 * s0_t10 + 2.83136e-8)
+            + s0_t13 * (7.6608e-9 * s0_t19 + 2.83136e-8)
+            + 2.4746688e-10 * (s0_t03 * s0_t03 + s0_t14 * s0_t14)
+            + 5.472e-9 * (s0_t10 + s0_t19)
+            + 1.4592e-10 * (s0_t11 * s0_t11 + s0_t20 * s0_t20)
+            + 1.69117888e-8 * (s0_t02 * s0_t02 + s0_t13 * s0_t13)
+            + 1.89696e-9 * (s0_t10 * s0_t10 + s0_t19 * s0_t19) + 2.0475306624e-6;
         let b0 = 1.36192e-11 * s0_t07 * m1_d * m1_d + m1_tau - 1e-5 * m1_d
-            + 0.5 * s0_t26 * s0_t28 - 0.00034719552 * s0_t02 - 8.94672e-5 * s0_t10;
+            - 0.00034719552 * s0_t02 - 8.94672e-5 * s0_t10 + s0_t26 * s0_t28;
         let b1 = 1.36192e-11 * s0_t17 * m2_d * m2_d + m2_tau - 1e-5 * m2_d
-            + 0.5 * s0_t27 * s0_t28 - 0.00034719552 * s0_t13 - 8.94672e-5 * s0_t19;
+            - 0.00034719552 * s0_t13 - 8.94672e-5 * s0_t19 + s0_t27 * s0_t28;
         let b2 = 1.36192e-11 * s0_t24 * m3_d * m3_d + m3_tau - 1e-5 * m3_d
             - 0.00034719552 * s0_t21 - 8.94672e-5 * s0_t25;
-        let b3 = m4_tau - 1e-5 * m4_d - m4_d * (m1_d * s0_t26 + m2_d * s0_t27);
+        let b3 = m4_tau + m4_d * (-(m1_d * s0_t26 + m2_d * s0_t27) - 1e-5);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -758,11 +743,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (87 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 219).
+    /// Computed from `1/2 qd^T D qd` (77 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 215).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 87 (27 add, 49 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 77 (27 add, 39 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -789,25 +774,25 @@ pub mod f64 {
         let (t16, t15) = libm::sincos(t14);
         let t17 = libm::cos(0.0026666666666666666 * m3 + t04);
         // outputs
-        0.5 * (1.02144e-8 * t05 + 2.0202841621333335e-6) * m1_d * m1_d
-            + 0.5 * (1.02144e-8 * t13 + 2.0202841621333335e-6) * m2_d * m2_d
-            + 0.5 * (1.02144e-8 * t17 + 2.0202841621333335e-6) * m3_d * m3_d
-            + 0.5
-                * (2.4746688e-10 * t03 * t03 + 5.472e-9 * t08 + 7.6608e-9 * t02 * t08
-                    + 1.4592e-10 * t09 * t09 + 2.83136e-8 * t02
-                    + 1.69117888e-8 * t02 * t02 + 1.89696e-9 * t08 * t08
-                    + 2.4746688e-10 * t12 * t12 + 5.472e-9 * t15 + 7.6608e-9 * t11 * t15
-                    + 1.4592e-10 * t16 * t16 + 2.83136e-8 * t11
-                    + 1.69117888e-8 * t11 * t11 + 1.89696e-9 * t15 * t15
-                    + 2.0475306624e-6) * m4_d * m4_d
+        0.5
+            * ((1.02144e-8 * t05 + 2.0202841621333335e-6) * m1_d * m1_d
+                + (1.02144e-8 * t13 + 2.0202841621333335e-6) * m2_d * m2_d
+                + (1.02144e-8 * t17 + 2.0202841621333335e-6) * m3_d * m3_d
+                + (t02 * (7.6608e-9 * t08 + 2.83136e-8)
+                    + t11 * (7.6608e-9 * t15 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t12 * t12) + 5.472e-9 * (t08 + t15)
+                    + 1.4592e-10 * (t09 * t09 + t16 * t16)
+                    + 1.69117888e-8 * (t02 * t02 + t11 * t11)
+                    + 1.89696e-9 * (t08 * t08 + t15 * t15) + 2.0475306624e-6) * m4_d
+                    * m4_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (31 ops for this part; world poses bound link by link would take 59).
+    /// Computed from expanded world positions (27 ops for this part; world poses bound link by link would take 53).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (11 add, 14 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 27 (11 add, 10 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -823,8 +808,7 @@ pub mod f64 {
         let t5 = libm::sin(t2 + 0.010666666666666666 * m2);
         let t6 = libm::sin(0.008 * m3 + t0);
         let t7 = libm::sin(t2 + 0.010666666666666666 * m3);
-        0.00838755 * t3 + 0.00838755 * t5 + 0.00838755 * t7 + 0.04339944 * t1
-            + 0.04339944 * t4 + 0.04339944 * t6
+        0.00838755 * (t3 + t5 + t7) + 0.04339944 * (t1 + t4 + t6)
     }
 }
 /// `barrett_bh282_motors` kernels of `barrett_bh282_motors` in `f32`.
@@ -842,11 +826,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (43 ops for this part; link-by-link products of the frame transforms would take 55).
+    /// Computed from the expanded products (37 ops for this part; link-by-link products of the frame transforms would take 55).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 43 (11 add, 26 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (11 add, 20 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -861,17 +845,12 @@ pub mod f32 {
         let t6 = 0.010666667 * m1 + 0.29144445 * core::f32::consts::PI;
         let (t8, t7) = libm::sincosf(t6);
         [
-            [
-                t1 * t7,
-                t2,
-                -t1 * t8,
-                0.05 * t1 + 0.07 * t1 * t4 + 0.05 * t1 * t7 - 0.0095 * t1 * t8,
-            ],
+            [t1 * t7, t2, -t1 * t8, t1 * (0.07 * t4 + 0.05 * t7 - 0.0095 * t8 + 0.05)],
             [
                 -t2 * t7,
                 t1,
                 t2 * t8,
-                0.0095 * t2 * t8 - 0.05 * t2 - 0.07 * t2 * t4 - 0.05 * t2 * t7 - 0.025,
+                t2 * (0.0095 * t8 - 0.07 * t4 - 0.05 * t7 - 0.05) - 0.025,
             ],
             [t8, 0.0, t7, 0.07 * t5 + 0.05 * t8 + 0.0095 * t7],
             [0.0, 0.0, 0.0, 1.0],
@@ -881,11 +860,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (43 ops for this part; link-by-link products of the frame transforms would take 55).
+    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 55).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 43 (11 add, 26 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -893,26 +872,17 @@ pub mod f32 {
     #[inline]
     pub fn fk_f2_tip(q: &[f32; 4]) -> [[f32; 4]; 4] {
         let [_, m2, _, m4] = *q;
-        let t0 = 0.008 * m4;
-        let (t2, t1) = libm::sincosf(t0);
-        let t3 = 0.008 * m2 + 0.013666667 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
-        let t6 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m2;
-        let (t8, t7) = libm::sincosf(t6);
+        let t00 = 0.008 * m4;
+        let (t02, t01) = libm::sincosf(t00);
+        let t03 = 0.008 * m2 + 0.013666667 * core::f32::consts::PI;
+        let (t05, t04) = libm::sincosf(t03);
+        let t06 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m2;
+        let (t08, t07) = libm::sincosf(t06);
+        let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
         [
-            [
-                t1 * t7,
-                -t2,
-                -t1 * t8,
-                0.05 * t1 + 0.07 * t1 * t4 + 0.05 * t1 * t7 - 0.0095 * t1 * t8,
-            ],
-            [
-                t2 * t7,
-                t1,
-                -t2 * t8,
-                0.05 * t2 + 0.07 * t2 * t4 + 0.05 * t2 * t7 - 0.0095 * t2 * t8 + 0.025,
-            ],
-            [t8, 0.0, t7, 0.07 * t5 + 0.05 * t8 + 0.0095 * t7],
+            [t01 * t07, -t02, -t01 * t08, t01 * t09],
+            [t02 * t07, t01, -t02 * t08, t02 * t09 + 0.025],
+            [t08, 0.0, t07, 0.07 * t05 + 0.05 * t08 + 0.0095 * t07],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -947,11 +917,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (56 ops for this part; link-by-link products of the frame transforms would take 87).
+    /// Computed from the expanded products (40 ops for this part; link-by-link products of the frame transforms would take 81).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 56 (14 add, 36 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 40 (11 add, 23 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -959,28 +929,29 @@ pub mod f32 {
     #[inline]
     pub fn jacobian_f1_tip(q: &[f32; 4]) -> [[f32; 4]; 6] {
         let [m1, _, _, m4] = *q;
-        let t0 = 0.008 * m4;
-        let (t2, t1) = libm::sincosf(t0);
-        let t3 = 0.008 * m1 + 0.013666667 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
-        let t6 = 0.010666667 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (t8, t7) = libm::sincosf(t6);
+        let t00 = 0.008 * m4;
+        let (t02, t01) = libm::sincosf(t00);
+        let t03 = 0.008 * m1 + 0.013666667 * core::f32::consts::PI;
+        let (t05, t04) = libm::sincosf(t03);
+        let t06 = 0.010666667 * m1 + 0.29144445 * core::f32::consts::PI;
+        let (t08, t07) = libm::sincosf(t06);
+        let t09 = 7.6e-5 * t08 - 0.00056 * t04 - 0.0004 * t07 - 0.0004;
         [
             [
-                -0.00056 * t1 * t5 - 0.00053333334 * t1 * t8 - 0.00010133333 * t1 * t7,
+                t01 * (-0.00056 * t05 - 0.00053333334 * t08 - 0.00010133333 * t07),
                 0.0,
                 0.0,
-                7.6e-5 * t2 * t8 - 0.0004 * t2 * t7 - 0.00056 * t2 * t4 - 0.0004 * t2,
+                t02 * t09,
             ],
             [
-                0.00056 * t2 * t5 + 0.00010133333 * t2 * t7 + 0.00053333334 * t2 * t8,
+                t02 * (0.00056 * t05 + 0.00010133333 * t07 + 0.00053333334 * t08),
                 0.0,
                 0.0,
-                7.6e-5 * t1 * t8 - 0.0004 * t1 - 0.00056 * t1 * t4 - 0.0004 * t1 * t7,
+                t01 * t09,
             ],
-            [0.00056 * t4 + 0.00053333334 * t7 - 0.00010133333 * t8, 0.0, 0.0, 0.0],
-            [-0.010666667 * t2, 0.0, 0.0, 0.0],
-            [-0.010666667 * t1, 0.0, 0.0, 0.0],
+            [0.00056 * t04 + 0.00053333334 * t07 - 0.00010133333 * t08, 0.0, 0.0, 0.0],
+            [-0.010666667 * t02, 0.0, 0.0, 0.0],
+            [-0.010666667 * t01, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, -0.008],
         ]
     }
@@ -988,11 +959,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (56 ops for this part; link-by-link products of the frame transforms would take 87).
+    /// Computed from the expanded products (40 ops for this part; link-by-link products of the frame transforms would take 81).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 56 (14 add, 36 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1000,28 +971,25 @@ pub mod f32 {
     #[inline]
     pub fn jacobian_f2_tip(q: &[f32; 4]) -> [[f32; 4]; 6] {
         let [_, m2, _, m4] = *q;
-        let t0 = 0.008 * m4;
-        let (t2, t1) = libm::sincosf(t0);
-        let t3 = 0.008 * m2 + 0.013666667 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
-        let t6 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m2;
-        let (t8, t7) = libm::sincosf(t6);
+        let t00 = 0.008 * m4;
+        let (t02, t01) = libm::sincosf(t00);
+        let t03 = 0.008 * m2 + 0.013666667 * core::f32::consts::PI;
+        let (t05, t04) = libm::sincosf(t03);
+        let t06 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m2;
+        let (t08, t07) = libm::sincosf(t06);
+        let t09 = 0.00056 * t04;
+        let t10 = -0.00056 * t05 - 0.00053333334 * t08 - 0.00010133333 * t07;
         [
             [
                 0.0,
-                -0.00056 * t1 * t5 - 0.00053333334 * t1 * t8 - 0.00010133333 * t1 * t7,
+                t01 * t10,
                 0.0,
-                7.6e-5 * t2 * t8 - 0.0004 * t2 - 0.0004 * t2 * t7 - 0.00056 * t2 * t4,
+                t02 * (7.6e-5 * t08 - 0.0004 * t07 - 0.00056 * t04 - 0.0004),
             ],
-            [
-                0.0,
-                -0.00056 * t2 * t5 - 0.00010133333 * t2 * t7 - 0.00053333334 * t2 * t8,
-                0.0,
-                0.0004 * t1 + 0.00056 * t1 * t4 + 0.0004 * t1 * t7 - 7.6e-5 * t1 * t8,
-            ],
-            [0.0, 0.00056 * t4 + 0.00053333334 * t7 - 0.00010133333 * t8, 0.0, 0.0],
-            [0.0, 0.010666667 * t2, 0.0, 0.0],
-            [0.0, -0.010666667 * t1, 0.0, 0.0],
+            [0.0, t02 * t10, 0.0, t01 * (t09 + 0.0004 * t07 - 7.6e-5 * t08 + 0.0004)],
+            [0.0, t09 + 0.00053333334 * t07 - 0.00010133333 * t08, 0.0, 0.0],
+            [0.0, 0.010666667 * t02, 0.0, 0.0],
+            [0.0, -0.010666667 * t01, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.008],
         ]
     }
@@ -1058,11 +1026,11 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (72 ops for this part; the symbolic composite-rigid-body algorithm would take 125).
+    /// Computed from the Lagrangian terms (65 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 72 (24 add, 37 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 65 (24 add, 30 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1095,11 +1063,12 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                2.4746688e-10 * t03 * t03 + 5.472e-9 * t08 + 7.6608e-9 * t02 * t08
-                    + 1.4592e-10 * t09 * t09 + 2.83136e-8 * t02 + 1.691179e-8 * t02 * t02
-                    + 1.89696e-9 * t08 * t08 + 2.4746688e-10 * t12 * t12 + 5.472e-9 * t15
-                    + 7.6608e-9 * t11 * t15 + 1.4592e-10 * t16 * t16 + 2.83136e-8 * t11
-                    + 1.691179e-8 * t11 * t11 + 1.89696e-9 * t15 * t15 + 2.0475306e-6,
+                t02 * (7.6608e-9 * t08 + 2.83136e-8)
+                    + t11 * (7.6608e-9 * t15 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t12 * t12) + 5.472e-9 * (t08 + t15)
+                    + 1.4592e-10 * (t09 * t09 + t16 * t16)
+                    + 1.691179e-8 * (t02 * t02 + t11 * t11)
+                    + 1.89696e-9 * (t08 * t08 + t15 * t15) + 2.0475306e-6,
             ],
         ]
     }
@@ -1138,11 +1107,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (78 ops for this part; symbolic recursive Newton-Euler passes would take 331).
+    /// Computed from the Lagrangian terms (69 ops for this part; symbolic recursive Newton-Euler passes would take 284).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 78 (20 add, 47 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 69 (20 add, 38 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1168,28 +1137,28 @@ pub mod f32 {
         let t14 = t06 + 0.010666667 * m2;
         let (t16, t15) = libm::sincosf(t14);
         let t17 = libm::sinf(0.0026666666 * m3 + t04);
-        let t18 = -5.8368e-11 * t09 - 6.12864e-11 * t03 * t08 - 8.17152e-11 * t02 * t09
-            - 2.265088e-10 * t03 - 2.6662916e-10 * t02 * t03 - 3.735552e-11 * t08 * t09;
-        let t19 = -5.8368e-11 * t16 - 6.12864e-11 * t12 * t15 - 8.17152e-11 * t11 * t16
-            - 2.265088e-10 * t12 - 2.6662916e-10 * t11 * t12 - 3.735552e-11 * t15 * t16;
-        let t20 = m4_d * m4_d;
+        let t18 = -0.5 * m4_d * m4_d;
+        let t19 = t03 * (-6.12864e-11 * t08 - 2.6662916e-10 * t02 - 2.265088e-10)
+            + t09 * (-8.17152e-11 * t02 - 3.735552e-11 * t08 - 5.8368e-11);
+        let t20 = t12 * (-6.12864e-11 * t15 - 2.6662916e-10 * t11 - 2.265088e-10)
+            + t16 * (-8.17152e-11 * t11 - 3.735552e-11 * t15 - 5.8368e-11);
         // outputs
         [
-            -0.5 * t18 * t20 - 1.36192e-11 * t05 * m1_d * m1_d,
-            -0.5 * t19 * t20 - 1.36192e-11 * t13 * m2_d * m2_d,
+            t18 * t19 - 1.36192e-11 * t05 * m1_d * m1_d,
+            t18 * t20 - 1.36192e-11 * t13 * m2_d * m2_d,
             -1.36192e-11 * t17 * m3_d * m3_d,
-            m4_d * (m1_d * t18 + m2_d * t19),
+            m4_d * (m1_d * t19 + m2_d * t20),
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (83 ops for this part; the Lagrangian terms would take 106).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (73 ops for this part; the Lagrangian terms would take 88).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 83 (18 add, 54 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 73 (18 add, 44 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1207,9 +1176,9 @@ pub mod f32 {
         let s0_t4 = 0.010666667 * m1 + 0.29144445 * core::f32::consts::PI;
         let (s0_t6, s0_t5) = libm::sincosf(s0_t4);
         let dd0_0_0 = -2.72384e-11 * s0_t3;
-        let dd0_3_3 = -5.8368e-11 * s0_t6 - 6.12864e-11 * s0_t2 * s0_t5
-            - 8.17152e-11 * s0_t1 * s0_t6 - 2.265088e-10 * s0_t2
-            - 2.6662916e-10 * s0_t1 * s0_t2 - 3.735552e-11 * s0_t5 * s0_t6;
+        let dd0_3_3 = s0_t2
+            * (-6.12864e-11 * s0_t5 - 2.6662916e-10 * s0_t1 - 2.265088e-10)
+            + s0_t6 * (-8.17152e-11 * s0_t1 - 3.735552e-11 * s0_t5 - 5.8368e-11);
         // dd1_: derivatives along m2
         let s1_t0 = 0.008 * m2 + 0.013666667 * core::f32::consts::PI;
         let (s1_t2, s1_t1) = libm::sincosf(s1_t0);
@@ -1217,20 +1186,22 @@ pub mod f32 {
         let s1_t4 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m2;
         let (s1_t6, s1_t5) = libm::sincosf(s1_t4);
         let dd1_1_1 = -2.72384e-11 * s1_t3;
-        let dd1_3_3 = -5.8368e-11 * s1_t6 - 6.12864e-11 * s1_t2 * s1_t5
-            - 8.17152e-11 * s1_t1 * s1_t6 - 2.265088e-10 * s1_t2
-            - 2.6662916e-10 * s1_t1 * s1_t2 - 3.735552e-11 * s1_t5 * s1_t6;
+        let dd1_3_3 = s1_t2
+            * (-6.12864e-11 * s1_t5 - 2.6662916e-10 * s1_t1 - 2.265088e-10)
+            + s1_t6 * (-8.17152e-11 * s1_t1 - 3.735552e-11 * s1_t5 - 5.8368e-11);
         // dd2_: derivatives along m3
         let s2_t0 = libm::sinf(0.0026666666 * m3 + 0.2777778 * core::f32::consts::PI);
         let dd2_2_2 = -2.72384e-11 * s2_t0;
         // outputs
+        let s3_t0 = -0.5 * m4_d;
+        let s3_t1 = 0.5 * m4_d;
         [
-            [0.5 * m1_d * dd0_0_0, 0.0, 0.0, -0.5 * m4_d * dd0_3_3],
-            [0.0, 0.5 * m2_d * dd1_1_1, 0.0, -0.5 * m4_d * dd1_3_3],
+            [0.5 * m1_d * dd0_0_0, 0.0, 0.0, dd0_3_3 * s3_t0],
+            [0.0, 0.5 * m2_d * dd1_1_1, 0.0, dd1_3_3 * s3_t0],
             [0.0, 0.0, 0.5 * m3_d * dd2_2_2, 0.0],
             [
-                0.5 * m4_d * dd0_3_3,
-                0.5 * m4_d * dd1_3_3,
+                dd0_3_3 * s3_t1,
+                dd1_3_3 * s3_t1,
                 0.0,
                 0.5 * (m1_d * dd0_3_3 + m2_d * dd1_3_3),
             ],
@@ -1240,11 +1211,11 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (72 ops for this part; the Lagrangian terms would take 95).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (64 ops for this part; the Lagrangian terms would take 79).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 72 (17 add, 44 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 64 (17 add, 36 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1260,9 +1231,9 @@ pub mod f32 {
         let s0_t4 = 0.010666667 * m1 + 0.29144445 * core::f32::consts::PI;
         let (s0_t6, s0_t5) = libm::sincosf(s0_t4);
         let dd0_0_0 = -2.72384e-11 * s0_t3;
-        let dd0_3_3 = -5.8368e-11 * s0_t6 - 6.12864e-11 * s0_t2 * s0_t5
-            - 8.17152e-11 * s0_t1 * s0_t6 - 2.265088e-10 * s0_t2
-            - 2.6662916e-10 * s0_t1 * s0_t2 - 3.735552e-11 * s0_t5 * s0_t6;
+        let dd0_3_3 = s0_t2
+            * (-6.12864e-11 * s0_t5 - 2.6662916e-10 * s0_t1 - 2.265088e-10)
+            + s0_t6 * (-8.17152e-11 * s0_t1 - 3.735552e-11 * s0_t5 - 5.8368e-11);
         // dd1_: derivatives along m2
         let s1_t0 = 0.008 * m2 + 0.013666667 * core::f32::consts::PI;
         let (s1_t2, s1_t1) = libm::sincosf(s1_t0);
@@ -1270,9 +1241,9 @@ pub mod f32 {
         let s1_t4 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m2;
         let (s1_t6, s1_t5) = libm::sincosf(s1_t4);
         let dd1_1_1 = -2.72384e-11 * s1_t3;
-        let dd1_3_3 = -5.8368e-11 * s1_t6 - 6.12864e-11 * s1_t2 * s1_t5
-            - 8.17152e-11 * s1_t1 * s1_t6 - 2.265088e-10 * s1_t2
-            - 2.6662916e-10 * s1_t1 * s1_t2 - 3.735552e-11 * s1_t5 * s1_t6;
+        let dd1_3_3 = s1_t2
+            * (-6.12864e-11 * s1_t5 - 2.6662916e-10 * s1_t1 - 2.265088e-10)
+            + s1_t6 * (-8.17152e-11 * s1_t1 - 3.735552e-11 * s1_t5 - 5.8368e-11);
         // dd2_: derivatives along m3
         let s2_t0 = libm::sinf(0.0026666666 * m3 + 0.2777778 * core::f32::consts::PI);
         let dd2_2_2 = -2.72384e-11 * s2_t0;
@@ -1358,11 +1329,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (159 ops for this part; symbolic recursive Newton-Euler passes would take 437).
+    /// Computed from the Lagrangian terms (142 ops for this part; symbolic recursive Newton-Euler passes would take 384).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 159 (53 add, 90 mul, 0 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 142 (53 add, 73 mul, 0 div, 16 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1395,28 +1366,27 @@ pub mod f32 {
         let t22 = 0.0026666666 * m3 + t04;
         let (t24, t23) = libm::sincosf(t22);
         let t25 = libm::cosf(t08 + 0.010666667 * m3);
-        let t26 = -5.8368e-11 * t11 - 6.12864e-11 * t03 * t10 - 8.17152e-11 * t02 * t11
-            - 2.265088e-10 * t03 - 2.6662916e-10 * t02 * t03 - 3.735552e-11 * t10 * t11;
-        let t27 = -5.8368e-11 * t20 - 6.12864e-11 * t14 * t19 - 8.17152e-11 * t13 * t20
-            - 2.265088e-10 * t14 - 2.6662916e-10 * t13 * t14 - 3.735552e-11 * t19 * t20;
-        let t28 = m4_d * m4_d;
+        let t26 = -0.5 * m4_d * m4_d;
+        let t27 = t03 * (-6.12864e-11 * t10 - 2.6662916e-10 * t02 - 2.265088e-10)
+            + t11 * (-8.17152e-11 * t02 - 3.735552e-11 * t10 - 5.8368e-11);
+        let t28 = t14 * (-6.12864e-11 * t19 - 2.6662916e-10 * t13 - 2.265088e-10)
+            + t20 * (-8.17152e-11 * t13 - 3.735552e-11 * t19 - 5.8368e-11);
         // outputs
         [
-            8.94672e-5 * t10 + 0.0003471955 * t02 - 0.5 * t26 * t28
-                - 1.36192e-11 * t07 * m1_d * m1_d + 1e-5 * m1_d
-                + (1.02144e-8 * t06 + 2.0202842e-6) * m1_dd,
-            8.94672e-5 * t19 + 0.0003471955 * t13 - 0.5 * t27 * t28
-                - 1.36192e-11 * t17 * m2_d * m2_d + 1e-5 * m2_d
-                + (1.02144e-8 * t16 + 2.0202842e-6) * m2_dd,
+            8.94672e-5 * t10 + 0.0003471955 * t02 - 1.36192e-11 * t07 * m1_d * m1_d
+                + t26 * t27 + 1e-5 * m1_d + (1.02144e-8 * t06 + 2.0202842e-6) * m1_dd,
+            8.94672e-5 * t19 + 0.0003471955 * t13 - 1.36192e-11 * t17 * m2_d * m2_d
+                + t26 * t28 + 1e-5 * m2_d + (1.02144e-8 * t16 + 2.0202842e-6) * m2_dd,
             8.94672e-5 * t25 + 0.0003471955 * t21 - 1.36192e-11 * t24 * m3_d * m3_d
                 + 1e-5 * m3_d + (1.02144e-8 * t23 + 2.0202842e-6) * m3_dd,
-            m4_d * (m1_d * t26 + m2_d * t27) + 1e-5 * m4_d
-                + (2.4746688e-10 * t03 * t03 + 5.472e-9 * t10 + 7.6608e-9 * t02 * t10
-                    + 1.4592e-10 * t11 * t11 + 2.83136e-8 * t02 + 1.691179e-8 * t02 * t02
-                    + 1.89696e-9 * t10 * t10 + 2.4746688e-10 * t14 * t14 + 5.472e-9 * t19
-                    + 7.6608e-9 * t13 * t19 + 1.4592e-10 * t20 * t20 + 2.83136e-8 * t13
-                    + 1.691179e-8 * t13 * t13 + 1.89696e-9 * t19 * t19 + 2.0475306e-6)
-                    * m4_dd,
+            m4_dd
+                * (t02 * (7.6608e-9 * t10 + 2.83136e-8)
+                    + t13 * (7.6608e-9 * t19 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t14 * t14) + 5.472e-9 * (t10 + t19)
+                    + 1.4592e-10 * (t11 * t11 + t20 * t20)
+                    + 1.691179e-8 * (t02 * t02 + t13 * t13)
+                    + 1.89696e-9 * (t10 * t10 + t19 * t19) + 2.0475306e-6)
+                + m4_d * ((m1_d * t27 + m2_d * t28) + 1e-5),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -1425,11 +1395,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (96 ops for this part; symbolic recursive Newton-Euler passes would take 354). `D` is computed from the Lagrangian terms (72 ops for this part; the symbolic composite-rigid-body algorithm would take 125).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (87 ops for this part; symbolic recursive Newton-Euler passes would take 307). `D` is computed from the Lagrangian terms (65 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 223 (75 add, 128 mul, 4 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 206 (75 add, 111 mul, 4 div, 16 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1462,13 +1432,13 @@ pub mod f32 {
         let s0_t22 = 0.0026666666 * m3 + s0_t04;
         let (s0_t24, s0_t23) = libm::sincosf(s0_t22);
         let s0_t25 = libm::cosf(s0_t08 + 0.010666667 * m3);
-        let s0_t26 = -5.8368e-11 * s0_t11 - 6.12864e-11 * s0_t03 * s0_t10
-            - 8.17152e-11 * s0_t02 * s0_t11 - 2.265088e-10 * s0_t03
-            - 2.6662916e-10 * s0_t02 * s0_t03 - 3.735552e-11 * s0_t10 * s0_t11;
-        let s0_t27 = -5.8368e-11 * s0_t20 - 6.12864e-11 * s0_t14 * s0_t19
-            - 8.17152e-11 * s0_t13 * s0_t20 - 2.265088e-10 * s0_t14
-            - 2.6662916e-10 * s0_t13 * s0_t14 - 3.735552e-11 * s0_t19 * s0_t20;
-        let s0_t28 = m4_d * m4_d;
+        let s0_t26 = s0_t03
+            * (-6.12864e-11 * s0_t10 - 2.6662916e-10 * s0_t02 - 2.265088e-10)
+            + s0_t11 * (-8.17152e-11 * s0_t02 - 3.735552e-11 * s0_t10 - 5.8368e-11);
+        let s0_t27 = s0_t14
+            * (-6.12864e-11 * s0_t19 - 2.6662916e-10 * s0_t13 - 2.265088e-10)
+            + s0_t20 * (-8.17152e-11 * s0_t13 - 3.735552e-11 * s0_t19 - 5.8368e-11);
+        let s0_t28 = 0.5 * m4_d * m4_d;
         let d0_0 = 1.02144e-8 * s0_t06 + 2.0202842e-6;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
@@ -1478,21 +1448,20 @@ pub mod f32 {
         let d1_3 = 0.0;
         let d2_2 = 1.02144e-8 * s0_t23 + 2.0202842e-6;
         let d2_3 = 0.0;
-        let d3_3 = 2.4746688e-10 * s0_t03 * s0_t03 + 5.472e-9 * s0_t10
-            + 7.6608e-9 * s0_t02 * s0_t10 + 1.4592e-10 * s0_t11 * s0_t11
-            + 2.83136e-8 * s0_t02 + 1.691179e-8 * s0_t02 * s0_t02
-            + 1.89696e-9 * s0_t10 * s0_t10 + 2.4746688e-10 * s0_t14 * s0_t14
-            + 5.472e-9 * s0_t19 + 7.6608e-9 * s0_t13 * s0_t19
-            + 1.4592e-10 * s0_t20 * s0_t20 + 2.83136e-8 * s0_t13
-            + 1.691179e-8 * s0_t13 * s0_t13 + 1.89696e-9 * s0_t19 * s0_t19
-            + 2.0475306e-6;
+        let d3_3 = s0_t02 * (7.6608e-9 * s0_t10 + 2.83136e-8)
+            + s0_t13 * (7.6608e-9 * s0_t19 + 2.83136e-8)
+            + 2.4746688e-10 * (s0_t03 * s0_t03 + s0_t14 * s0_t14)
+            + 5.472e-9 * (s0_t10 + s0_t19)
+            + 1.4592e-10 * (s0_t11 * s0_t11 + s0_t20 * s0_t20)
+            + 1.691179e-8 * (s0_t02 * s0_t02 + s0_t13 * s0_t13)
+            + 1.89696e-9 * (s0_t10 * s0_t10 + s0_t19 * s0_t19) + 2.0475306e-6;
         let b0 = 1.36192e-11 * s0_t07 * m1_d * m1_d + m1_tau - 1e-5 * m1_d
-            + 0.5 * s0_t26 * s0_t28 - 0.0003471955 * s0_t02 - 8.94672e-5 * s0_t10;
+            - 0.0003471955 * s0_t02 - 8.94672e-5 * s0_t10 + s0_t26 * s0_t28;
         let b1 = 1.36192e-11 * s0_t17 * m2_d * m2_d + m2_tau - 1e-5 * m2_d
-            + 0.5 * s0_t27 * s0_t28 - 0.0003471955 * s0_t13 - 8.94672e-5 * s0_t19;
+            - 0.0003471955 * s0_t13 - 8.94672e-5 * s0_t19 + s0_t27 * s0_t28;
         let b2 = 1.36192e-11 * s0_t24 * m3_d * m3_d + m3_tau - 1e-5 * m3_d
             - 0.0003471955 * s0_t21 - 8.94672e-5 * s0_t25;
-        let b3 = m4_tau - 1e-5 * m4_d - m4_d * (m1_d * s0_t26 + m2_d * s0_t27);
+        let b3 = m4_tau + m4_d * (-(m1_d * s0_t26 + m2_d * s0_t27) - 1e-5);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -1527,11 +1496,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (87 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 219).
+    /// Computed from `1/2 qd^T D qd` (77 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 215).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 87 (27 add, 49 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 77 (27 add, 39 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1558,24 +1527,24 @@ pub mod f32 {
         let (t16, t15) = libm::sincosf(t14);
         let t17 = libm::cosf(0.0026666666 * m3 + t04);
         // outputs
-        0.5 * (1.02144e-8 * t05 + 2.0202842e-6) * m1_d * m1_d
-            + 0.5 * (1.02144e-8 * t13 + 2.0202842e-6) * m2_d * m2_d
-            + 0.5 * (1.02144e-8 * t17 + 2.0202842e-6) * m3_d * m3_d
-            + 0.5
-                * (2.4746688e-10 * t03 * t03 + 5.472e-9 * t08 + 7.6608e-9 * t02 * t08
-                    + 1.4592e-10 * t09 * t09 + 2.83136e-8 * t02 + 1.691179e-8 * t02 * t02
-                    + 1.89696e-9 * t08 * t08 + 2.4746688e-10 * t12 * t12 + 5.472e-9 * t15
-                    + 7.6608e-9 * t11 * t15 + 1.4592e-10 * t16 * t16 + 2.83136e-8 * t11
-                    + 1.691179e-8 * t11 * t11 + 1.89696e-9 * t15 * t15 + 2.0475306e-6)
-                * m4_d * m4_d
+        0.5
+            * ((1.02144e-8 * t05 + 2.0202842e-6) * m1_d * m1_d
+                + (1.02144e-8 * t13 + 2.0202842e-6) * m2_d * m2_d
+                + (1.02144e-8 * t17 + 2.0202842e-6) * m3_d * m3_d
+                + (t02 * (7.6608e-9 * t08 + 2.83136e-8)
+                    + t11 * (7.6608e-9 * t15 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t12 * t12) + 5.472e-9 * (t08 + t15)
+                    + 1.4592e-10 * (t09 * t09 + t16 * t16)
+                    + 1.691179e-8 * (t02 * t02 + t11 * t11)
+                    + 1.89696e-9 * (t08 * t08 + t15 * t15) + 2.0475306e-6) * m4_d * m4_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (31 ops for this part; world poses bound link by link would take 59).
+    /// Computed from expanded world positions (27 ops for this part; world poses bound link by link would take 53).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (11 add, 14 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 27 (11 add, 10 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1591,7 +1560,6 @@ pub mod f32 {
         let t5 = libm::sinf(t2 + 0.010666667 * m2);
         let t6 = libm::sinf(0.008 * m3 + t0);
         let t7 = libm::sinf(t2 + 0.010666667 * m3);
-        0.00838755 * t3 + 0.00838755 * t5 + 0.00838755 * t7 + 0.04339944 * t1
-            + 0.04339944 * t4 + 0.04339944 * t6
+        0.00838755 * (t3 + t5 + t7) + 0.04339944 * (t1 + t4 + t6)
     }
 }

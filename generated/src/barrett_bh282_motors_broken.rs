@@ -45,11 +45,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (43 ops for this part; link-by-link products of the frame transforms would take 54).
+    /// Computed from the expanded products (37 ops for this part; link-by-link products of the frame transforms would take 54).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 43 (12 add, 25 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (12 add, 19 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -67,17 +67,12 @@ pub mod f64 {
             + 0.29144444444444445 * core::f64::consts::PI;
         let (t8, t7) = libm::sincos(t6);
         [
-            [
-                t1 * t7,
-                t2,
-                -t1 * t8,
-                0.05 * t1 + 0.07 * t1 * t4 + 0.05 * t1 * t7 - 0.0095 * t1 * t8,
-            ],
+            [t1 * t7, t2, -t1 * t8, t1 * (0.07 * t4 + 0.05 * t7 - 0.0095 * t8 + 0.05)],
             [
                 -t2 * t7,
                 t1,
                 t2 * t8,
-                0.0095 * t2 * t8 - 0.05 * t2 - 0.07 * t2 * t4 - 0.05 * t2 * t7 - 0.025,
+                t2 * (0.0095 * t8 - 0.07 * t4 - 0.05 * t7 - 0.05) - 0.025,
             ],
             [t8, 0.0, t7, 0.07 * t5 + 0.05 * t8 + 0.0095 * t7],
             [0.0, 0.0, 0.0, 1.0],
@@ -87,11 +82,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (43 ops for this part; link-by-link products of the frame transforms would take 54).
+    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 54).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 43 (12 add, 25 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -101,27 +96,18 @@ pub mod f64 {
     pub fn fk_f2_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         let [_, m2, _, m4] = *q;
         let j21_break = p.j21_break;
-        let t0 = 0.008 * m4;
-        let (t2, t1) = libm::sincos(t0);
-        let t3 = j21_break + 0.013666666666666667 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = j21_break + 0.0026666666666666666 * m2
+        let t00 = 0.008 * m4;
+        let (t02, t01) = libm::sincos(t00);
+        let t03 = j21_break + 0.013666666666666667 * core::f64::consts::PI;
+        let (t05, t04) = libm::sincos(t03);
+        let t06 = j21_break + 0.0026666666666666666 * m2
             + 0.29144444444444445 * core::f64::consts::PI;
-        let (t8, t7) = libm::sincos(t6);
+        let (t08, t07) = libm::sincos(t06);
+        let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
         [
-            [
-                t1 * t7,
-                -t2,
-                -t1 * t8,
-                0.05 * t1 + 0.07 * t1 * t4 + 0.05 * t1 * t7 - 0.0095 * t1 * t8,
-            ],
-            [
-                t2 * t7,
-                t1,
-                -t2 * t8,
-                0.05 * t2 + 0.07 * t2 * t4 + 0.05 * t2 * t7 - 0.0095 * t2 * t8 + 0.025,
-            ],
-            [t8, 0.0, t7, 0.07 * t5 + 0.05 * t8 + 0.0095 * t7],
+            [t01 * t07, -t02, -t01 * t08, t01 * t09],
+            [t02 * t07, t01, -t02 * t08, t02 * t09 + 0.025],
+            [t08, 0.0, t07, 0.07 * t05 + 0.05 * t08 + 0.0095 * t07],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -159,11 +145,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (47 ops for this part; link-by-link products of the frame transforms would take 80).
+    /// Computed from the expanded products (33 ops for this part; link-by-link products of the frame transforms would take 71).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 47 (12 add, 30 mul, 0 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 33 (9 add, 19 mul, 0 div, 5 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -179,18 +165,19 @@ pub mod f64 {
         let t4 = j11_break + 0.0026666666666666666 * m1
             + 0.29144444444444445 * core::f64::consts::PI;
         let (t6, t5) = libm::sincos(t4);
+        let t7 = 7.6e-5 * t6 - 0.00056 * t3 - 0.0004 * t5 - 0.0004;
         [
             [
-                -0.00013333333333333334 * t1 * t6 - 2.5333333333333334e-5 * t1 * t5,
+                t1 * (-0.00013333333333333334 * t6 - 2.5333333333333334e-5 * t5),
                 0.0,
                 0.0,
-                7.6e-5 * t2 * t6 - 0.0004 * t2 * t5 - 0.00056 * t2 * t3 - 0.0004 * t2,
+                t2 * t7,
             ],
             [
-                2.5333333333333334e-5 * t2 * t5 + 0.00013333333333333334 * t2 * t6,
+                t2 * (2.5333333333333334e-5 * t5 + 0.00013333333333333334 * t6),
                 0.0,
                 0.0,
-                7.6e-5 * t1 * t6 - 0.0004 * t1 - 0.00056 * t1 * t3 - 0.0004 * t1 * t5,
+                t1 * t7,
             ],
             [0.00013333333333333334 * t5 - 2.5333333333333334e-5 * t6, 0.0, 0.0, 0.0],
             [-0.0026666666666666666 * t2, 0.0, 0.0, 0.0],
@@ -202,11 +189,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (47 ops for this part; link-by-link products of the frame transforms would take 80).
+    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 71).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 47 (12 add, 30 mul, 0 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (11 add, 20 mul, 0 div, 5 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -222,18 +209,19 @@ pub mod f64 {
         let t4 = j21_break + 0.0026666666666666666 * m2
             + 0.29144444444444445 * core::f64::consts::PI;
         let (t6, t5) = libm::sincos(t4);
+        let t7 = -0.00013333333333333334 * t6 - 2.5333333333333334e-5 * t5;
         [
             [
                 0.0,
-                -0.00013333333333333334 * t1 * t6 - 2.5333333333333334e-5 * t1 * t5,
+                t1 * t7,
                 0.0,
-                7.6e-5 * t2 * t6 - 0.0004 * t2 - 0.0004 * t2 * t5 - 0.00056 * t2 * t3,
+                t2 * (7.6e-5 * t6 - 0.00056 * t3 - 0.0004 * t5 - 0.0004),
             ],
             [
                 0.0,
-                -2.5333333333333334e-5 * t2 * t5 - 0.00013333333333333334 * t2 * t6,
+                t2 * t7,
                 0.0,
-                0.0004 * t1 + 0.00056 * t1 * t3 + 0.0004 * t1 * t5 - 7.6e-5 * t1 * t6,
+                t1 * (0.00056 * t3 + 0.0004 * t5 - 7.6e-5 * t6 + 0.0004),
             ],
             [0.0, 0.00013333333333333334 * t5 - 2.5333333333333334e-5 * t6, 0.0, 0.0],
             [0.0, 0.0026666666666666666 * t2, 0.0, 0.0],
@@ -245,7 +233,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 38).
+    /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 36).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -275,11 +263,11 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (56 ops for this part; the symbolic composite-rigid-body algorithm would take 94).
+    /// Computed from the Lagrangian terms (49 ops for this part; the symbolic composite-rigid-body algorithm would take 89).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 56 (20 add, 28 mul, 0 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 49 (20 add, 21 mul, 0 div, 8 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -311,13 +299,12 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                2.4746688e-10 * t03 * t03 + 5.472e-9 * t06 + 7.6608e-9 * t02 * t06
-                    + 1.4592e-10 * t07 * t07 + 2.83136e-8 * t02
-                    + 1.69117888e-8 * t02 * t02 + 1.89696e-9 * t06 * t06
-                    + 2.4746688e-10 * t10 * t10 + 5.472e-9 * t12 + 7.6608e-9 * t09 * t12
-                    + 1.4592e-10 * t13 * t13 + 2.83136e-8 * t09
-                    + 1.69117888e-8 * t09 * t09 + 1.89696e-9 * t12 * t12
-                    + 2.0475306624e-6,
+                t02 * (7.6608e-9 * t06 + 2.83136e-8)
+                    + t09 * (7.6608e-9 * t12 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t06 + t12)
+                    + 1.4592e-10 * (t07 * t07 + t13 * t13)
+                    + 1.69117888e-8 * (t02 * t02 + t09 * t09)
+                    + 1.89696e-9 * (t06 * t06 + t12 * t12) + 2.0475306624e-6,
             ],
         ]
     }
@@ -351,11 +338,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 159).
+    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 138).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 39 (11 add, 22 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (11 add, 17 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -378,21 +365,21 @@ pub mod f64 {
         let t06 = libm::cos(j21_break + t00);
         let t07 = j21_break + 0.0026666666666666666 * m2 + t02;
         let (t09, t08) = libm::sincos(t07);
-        let t10 = -1.4592e-11 * t05 - 2.04288e-11 * t01 * t05 - 9.33888e-12 * t04 * t05;
-        let t11 = -1.4592e-11 * t09 - 2.04288e-11 * t06 * t09 - 9.33888e-12 * t08 * t09;
-        let t12 = m4_d * m4_d;
+        let t10 = -0.5 * m4_d * m4_d;
+        let t11 = t05 * (-2.04288e-11 * t01 - 9.33888e-12 * t04 - 1.4592e-11);
+        let t12 = t09 * (-2.04288e-11 * t06 - 9.33888e-12 * t08 - 1.4592e-11);
         // outputs
-        [-0.5 * t10 * t12, -0.5 * t11 * t12, 0.0, m4_d * (m1_d * t10 + m2_d * t11)]
+        [t10 * t11, t10 * t12, 0.0, m4_d * (m1_d * t11 + m2_d * t12)]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (44 ops for this part; the Lagrangian terms would take 56).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (38 ops for this part; the Lagrangian terms would take 46).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 44 (11 add, 27 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (11 add, 21 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -401,29 +388,33 @@ pub mod f64 {
     /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
     #[inline]
     pub fn coriolis_matrix(q: &[f64; 4], qd: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
+        // inputs
         let [m1, m2, _, _] = *q;
         let [m1_d, m2_d, _, m4_d] = *qd;
         let j11_break = p.j11_break;
         let j21_break = p.j21_break;
+        // dd0_: derivatives along m1
         let s0_t0 = libm::cos(j11_break + 0.013666666666666667 * core::f64::consts::PI);
         let s0_t1 = j11_break + 0.0026666666666666666 * m1
             + 0.29144444444444445 * core::f64::consts::PI;
         let (s0_t3, s0_t2) = libm::sincos(s0_t1);
-        let dd0_3_3 = -1.4592e-11 * s0_t3 - 2.04288e-11 * s0_t0 * s0_t3
-            - 9.33888e-12 * s0_t2 * s0_t3;
+        let dd0_3_3 = s0_t3 * (-2.04288e-11 * s0_t0 - 9.33888e-12 * s0_t2 - 1.4592e-11);
+        // dd1_: derivatives along m2
         let s1_t0 = libm::cos(j21_break + 0.013666666666666667 * core::f64::consts::PI);
         let s1_t1 = j21_break + 0.0026666666666666666 * m2
             + 0.29144444444444445 * core::f64::consts::PI;
         let (s1_t3, s1_t2) = libm::sincos(s1_t1);
-        let dd1_3_3 = -1.4592e-11 * s1_t3 - 2.04288e-11 * s1_t0 * s1_t3
-            - 9.33888e-12 * s1_t2 * s1_t3;
+        let dd1_3_3 = s1_t3 * (-2.04288e-11 * s1_t0 - 9.33888e-12 * s1_t2 - 1.4592e-11);
+        // outputs
+        let s2_t0 = -0.5 * m4_d;
+        let s2_t1 = 0.5 * m4_d;
         [
-            [0.0, 0.0, 0.0, -0.5 * m4_d * dd0_3_3],
-            [0.0, 0.0, 0.0, -0.5 * m4_d * dd1_3_3],
+            [0.0, 0.0, 0.0, dd0_3_3 * s2_t0],
+            [0.0, 0.0, 0.0, dd1_3_3 * s2_t0],
             [0.0, 0.0, 0.0, 0.0],
             [
-                0.5 * m4_d * dd0_3_3,
-                0.5 * m4_d * dd1_3_3,
+                dd0_3_3 * s2_t1,
+                dd1_3_3 * s2_t1,
                 0.0,
                 0.5 * (m1_d * dd0_3_3 + m2_d * dd1_3_3),
             ],
@@ -433,11 +424,11 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (36 ops for this part; the Lagrangian terms would take 48).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (32 ops for this part; the Lagrangian terms would take 40).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 36 (10 add, 20 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -454,15 +445,13 @@ pub mod f64 {
         let s0_t1 = j11_break + 0.0026666666666666666 * m1
             + 0.29144444444444445 * core::f64::consts::PI;
         let (s0_t3, s0_t2) = libm::sincos(s0_t1);
-        let dd0_3_3 = -1.4592e-11 * s0_t3 - 2.04288e-11 * s0_t0 * s0_t3
-            - 9.33888e-12 * s0_t2 * s0_t3;
+        let dd0_3_3 = s0_t3 * (-2.04288e-11 * s0_t0 - 9.33888e-12 * s0_t2 - 1.4592e-11);
         // dd1_: derivatives along m2
         let s1_t0 = libm::cos(j21_break + 0.013666666666666667 * core::f64::consts::PI);
         let s1_t1 = j21_break + 0.0026666666666666666 * m2
             + 0.29144444444444445 * core::f64::consts::PI;
         let (s1_t3, s1_t2) = libm::sincos(s1_t1);
-        let dd1_3_3 = -1.4592e-11 * s1_t3 - 2.04288e-11 * s1_t0 * s1_t3
-            - 9.33888e-12 * s1_t2 * s1_t3;
+        let dd1_3_3 = s1_t3 * (-2.04288e-11 * s1_t0 - 9.33888e-12 * s1_t2 - 1.4592e-11);
         // outputs
         let s2_t0 = 0.5 * dd0_3_3;
         let s2_t1 = 0.5 * dd1_3_3;
@@ -545,11 +534,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (104 ops for this part; symbolic recursive Newton-Euler passes would take 277).
+    /// Computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 254).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 104 (37 add, 58 mul, 0 div, 9 trig, 0 sqrt).
+    /// Operation count after CSE: 91 (37 add, 45 mul, 0 div, 9 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -583,24 +572,22 @@ pub mod f64 {
         let t11 = j21_break + 0.0026666666666666666 * m2 + t04;
         let (t13, t12) = libm::sincos(t11);
         let t14 = libm::cos(j31_break + 0.0026666666666666666 * m3 + t04);
-        let t15 = -1.4592e-11 * t07 - 2.04288e-11 * t02 * t07 - 9.33888e-12 * t06 * t07;
-        let t16 = -1.4592e-11 * t13 - 2.04288e-11 * t09 * t13 - 9.33888e-12 * t12 * t13;
-        let t17 = m4_d * m4_d;
+        let t15 = -0.5 * m4_d * m4_d;
+        let t16 = t07 * (-2.04288e-11 * t02 - 9.33888e-12 * t06 - 1.4592e-11);
+        let t17 = t13 * (-2.04288e-11 * t09 - 9.33888e-12 * t12 - 1.4592e-11);
         // outputs
         [
-            2.23668e-5 * t06 - 0.5 * t15 * t17 + 1e-5 * m1_d
-                + 2.0002107733333332e-6 * m1_dd,
-            2.23668e-5 * t12 - 0.5 * t16 * t17 + 1e-5 * m2_d
-                + 2.0002107733333332e-6 * m2_dd,
+            2.23668e-5 * t06 + t15 * t16 + 1e-5 * m1_d + 2.0002107733333332e-6 * m1_dd,
+            2.23668e-5 * t12 + t15 * t17 + 1e-5 * m2_d + 2.0002107733333332e-6 * m2_dd,
             2.23668e-5 * t14 + 1e-5 * m3_d + 2.0002107733333332e-6 * m3_dd,
-            m4_d * (m1_d * t15 + m2_d * t16) + 1e-5 * m4_d
-                + (2.4746688e-10 * t03 * t03 + 5.472e-9 * t06 + 7.6608e-9 * t02 * t06
-                    + 1.4592e-10 * t07 * t07 + 2.83136e-8 * t02
-                    + 1.69117888e-8 * t02 * t02 + 1.89696e-9 * t06 * t06
-                    + 2.4746688e-10 * t10 * t10 + 5.472e-9 * t12 + 7.6608e-9 * t09 * t12
-                    + 1.4592e-10 * t13 * t13 + 2.83136e-8 * t09
-                    + 1.69117888e-8 * t09 * t09 + 1.89696e-9 * t12 * t12
-                    + 2.0475306624e-6) * m4_dd,
+            m4_dd
+                * (t02 * (7.6608e-9 * t06 + 2.83136e-8)
+                    + t09 * (7.6608e-9 * t12 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t06 + t12)
+                    + 1.4592e-10 * (t07 * t07 + t13 * t13)
+                    + 1.69117888e-8 * (t02 * t02 + t09 * t09)
+                    + 1.89696e-9 * (t06 * t06 + t12 * t12) + 2.0475306624e-6)
+                + m4_d * ((m1_d * t16 + m2_d * t17) + 1e-5),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -609,11 +596,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 184). `D` is computed from the Lagrangian terms (56 ops for this part; the symbolic composite-rigid-body algorithm would take 94).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 163). `D` is computed from the Lagrangian terms (49 ops for this part; the symbolic composite-rigid-body algorithm would take 89).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 168 (59 add, 96 mul, 4 div, 9 trig, 0 sqrt).
+    /// Operation count after CSE: 155 (59 add, 83 mul, 4 div, 9 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -647,11 +634,11 @@ pub mod f64 {
         let s0_t11 = j21_break + 0.0026666666666666666 * m2 + s0_t04;
         let (s0_t13, s0_t12) = libm::sincos(s0_t11);
         let s0_t14 = libm::cos(j31_break + 0.0026666666666666666 * m3 + s0_t04);
-        let s0_t15 = -1.4592e-11 * s0_t07 - 2.04288e-11 * s0_t02 * s0_t07
-            - 9.33888e-12 * s0_t06 * s0_t07;
-        let s0_t16 = -1.4592e-11 * s0_t13 - 2.04288e-11 * s0_t09 * s0_t13
-            - 9.33888e-12 * s0_t12 * s0_t13;
-        let s0_t17 = m4_d * m4_d;
+        let s0_t15 = s0_t07
+            * (-2.04288e-11 * s0_t02 - 9.33888e-12 * s0_t06 - 1.4592e-11);
+        let s0_t16 = s0_t13
+            * (-2.04288e-11 * s0_t09 - 9.33888e-12 * s0_t12 - 1.4592e-11);
+        let s0_t17 = 0.5 * m4_d * m4_d;
         let d0_0 = 2.0002107733333332e-6;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
@@ -661,18 +648,17 @@ pub mod f64 {
         let d1_3 = 0.0;
         let d2_2 = 2.0002107733333332e-6;
         let d2_3 = 0.0;
-        let d3_3 = 2.4746688e-10 * s0_t03 * s0_t03 + 5.472e-9 * s0_t06
-            + 7.6608e-9 * s0_t02 * s0_t06 + 1.4592e-10 * s0_t07 * s0_t07
-            + 2.83136e-8 * s0_t02 + 1.69117888e-8 * s0_t02 * s0_t02
-            + 1.89696e-9 * s0_t06 * s0_t06 + 2.4746688e-10 * s0_t10 * s0_t10
-            + 5.472e-9 * s0_t12 + 7.6608e-9 * s0_t09 * s0_t12
-            + 1.4592e-10 * s0_t13 * s0_t13 + 2.83136e-8 * s0_t09
-            + 1.69117888e-8 * s0_t09 * s0_t09 + 1.89696e-9 * s0_t12 * s0_t12
-            + 2.0475306624e-6;
-        let b0 = m1_tau - 1e-5 * m1_d + 0.5 * s0_t15 * s0_t17 - 2.23668e-5 * s0_t06;
-        let b1 = m2_tau - 1e-5 * m2_d + 0.5 * s0_t16 * s0_t17 - 2.23668e-5 * s0_t12;
+        let d3_3 = s0_t02 * (7.6608e-9 * s0_t06 + 2.83136e-8)
+            + s0_t09 * (7.6608e-9 * s0_t12 + 2.83136e-8)
+            + 2.4746688e-10 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
+            + 5.472e-9 * (s0_t06 + s0_t12)
+            + 1.4592e-10 * (s0_t07 * s0_t07 + s0_t13 * s0_t13)
+            + 1.69117888e-8 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
+            + 1.89696e-9 * (s0_t06 * s0_t06 + s0_t12 * s0_t12) + 2.0475306624e-6;
+        let b0 = m1_tau - 1e-5 * m1_d - 2.23668e-5 * s0_t06 + s0_t15 * s0_t17;
+        let b1 = m2_tau - 1e-5 * m2_d - 2.23668e-5 * s0_t12 + s0_t16 * s0_t17;
         let b2 = m3_tau - 1e-5 * m3_d - 2.23668e-5 * s0_t14;
-        let b3 = m4_tau - 1e-5 * m4_d - m4_d * (m1_d * s0_t15 + m2_d * s0_t16);
+        let b3 = m4_tau + m4_d * (-(m1_d * s0_t15 + m2_d * s0_t16) - 1e-5);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -707,11 +693,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (68 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 152).
+    /// Computed from `1/2 qd^T D qd` (59 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 148).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 68 (23 add, 37 mul, 0 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 59 (23 add, 28 mul, 0 div, 8 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -737,24 +723,22 @@ pub mod f64 {
         let t11 = j21_break + 0.0026666666666666666 * m2 + t04;
         let (t13, t12) = libm::sincos(t11);
         // outputs
-        1.0001053866666666e-6 * m1_d * m1_d + 1.0001053866666666e-6 * m2_d * m2_d
-            + 1.0001053866666666e-6 * m3_d * m3_d
-            + 0.5
-                * (2.4746688e-10 * t03 * t03 + 5.472e-9 * t06 + 7.6608e-9 * t02 * t06
-                    + 1.4592e-10 * t07 * t07 + 2.83136e-8 * t02
-                    + 1.69117888e-8 * t02 * t02 + 1.89696e-9 * t06 * t06
-                    + 2.4746688e-10 * t10 * t10 + 5.472e-9 * t12 + 7.6608e-9 * t09 * t12
-                    + 1.4592e-10 * t13 * t13 + 2.83136e-8 * t09
-                    + 1.69117888e-8 * t09 * t09 + 1.89696e-9 * t12 * t12
-                    + 2.0475306624e-6) * m4_d * m4_d
+        0.5
+            * (t02 * (7.6608e-9 * t06 + 2.83136e-8)
+                + t09 * (7.6608e-9 * t12 + 2.83136e-8)
+                + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t06 + t12)
+                + 1.4592e-10 * (t07 * t07 + t13 * t13)
+                + 1.69117888e-8 * (t02 * t02 + t09 * t09)
+                + 1.89696e-9 * (t06 * t06 + t12 * t12) + 2.0475306624e-6) * m4_d * m4_d
+            + 1.0001053866666666e-6 * (m1_d * m1_d + m2_d * m2_d + m3_d * m3_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (31 ops for this part; world poses bound link by link would take 56).
+    /// Computed from expanded world positions (27 ops for this part; world poses bound link by link would take 50).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (14 add, 11 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 27 (14 add, 7 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -774,8 +758,7 @@ pub mod f64 {
         let t5 = libm::sin(j21_break + 0.0026666666666666666 * m2 + t2);
         let t6 = libm::sin(j31_break + t0);
         let t7 = libm::sin(j31_break + 0.0026666666666666666 * m3 + t2);
-        0.00838755 * t3 + 0.00838755 * t5 + 0.00838755 * t7 + 0.04339944 * t1
-            + 0.04339944 * t4 + 0.04339944 * t6
+        0.00838755 * (t3 + t5 + t7) + 0.04339944 * (t1 + t4 + t6)
     }
 }
 /// `barrett_bh282_motors_broken` kernels of `barrett_bh282_motors_broken` in `f32`.
@@ -812,11 +795,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (43 ops for this part; link-by-link products of the frame transforms would take 54).
+    /// Computed from the expanded products (37 ops for this part; link-by-link products of the frame transforms would take 54).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 43 (12 add, 25 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (12 add, 19 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -833,17 +816,12 @@ pub mod f32 {
         let t6 = j11_break + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
         let (t8, t7) = libm::sincosf(t6);
         [
-            [
-                t1 * t7,
-                t2,
-                -t1 * t8,
-                0.05 * t1 + 0.07 * t1 * t4 + 0.05 * t1 * t7 - 0.0095 * t1 * t8,
-            ],
+            [t1 * t7, t2, -t1 * t8, t1 * (0.07 * t4 + 0.05 * t7 - 0.0095 * t8 + 0.05)],
             [
                 -t2 * t7,
                 t1,
                 t2 * t8,
-                0.0095 * t2 * t8 - 0.05 * t2 - 0.07 * t2 * t4 - 0.05 * t2 * t7 - 0.025,
+                t2 * (0.0095 * t8 - 0.07 * t4 - 0.05 * t7 - 0.05) - 0.025,
             ],
             [t8, 0.0, t7, 0.07 * t5 + 0.05 * t8 + 0.0095 * t7],
             [0.0, 0.0, 0.0, 1.0],
@@ -853,11 +831,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (43 ops for this part; link-by-link products of the frame transforms would take 54).
+    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 54).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 43 (12 add, 25 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -867,26 +845,17 @@ pub mod f32 {
     pub fn fk_f2_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         let [_, m2, _, m4] = *q;
         let j21_break = p.j21_break;
-        let t0 = 0.008 * m4;
-        let (t2, t1) = libm::sincosf(t0);
-        let t3 = j21_break + 0.013666667 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
-        let t6 = j21_break + 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI;
-        let (t8, t7) = libm::sincosf(t6);
+        let t00 = 0.008 * m4;
+        let (t02, t01) = libm::sincosf(t00);
+        let t03 = j21_break + 0.013666667 * core::f32::consts::PI;
+        let (t05, t04) = libm::sincosf(t03);
+        let t06 = j21_break + 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI;
+        let (t08, t07) = libm::sincosf(t06);
+        let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
         [
-            [
-                t1 * t7,
-                -t2,
-                -t1 * t8,
-                0.05 * t1 + 0.07 * t1 * t4 + 0.05 * t1 * t7 - 0.0095 * t1 * t8,
-            ],
-            [
-                t2 * t7,
-                t1,
-                -t2 * t8,
-                0.05 * t2 + 0.07 * t2 * t4 + 0.05 * t2 * t7 - 0.0095 * t2 * t8 + 0.025,
-            ],
-            [t8, 0.0, t7, 0.07 * t5 + 0.05 * t8 + 0.0095 * t7],
+            [t01 * t07, -t02, -t01 * t08, t01 * t09],
+            [t02 * t07, t01, -t02 * t08, t02 * t09 + 0.025],
+            [t08, 0.0, t07, 0.07 * t05 + 0.05 * t08 + 0.0095 * t07],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -923,11 +892,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (47 ops for this part; link-by-link products of the frame transforms would take 80).
+    /// Computed from the expanded products (33 ops for this part; link-by-link products of the frame transforms would take 71).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 47 (12 add, 30 mul, 0 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 33 (9 add, 19 mul, 0 div, 5 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -942,19 +911,10 @@ pub mod f32 {
         let t3 = libm::cosf(j11_break + 0.013666667 * core::f32::consts::PI);
         let t4 = j11_break + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
         let (t6, t5) = libm::sincosf(t4);
+        let t7 = 7.6e-5 * t6 - 0.00056 * t3 - 0.0004 * t5 - 0.0004;
         [
-            [
-                -0.00013333333 * t1 * t6 - 2.5333333e-5 * t1 * t5,
-                0.0,
-                0.0,
-                7.6e-5 * t2 * t6 - 0.0004 * t2 * t5 - 0.00056 * t2 * t3 - 0.0004 * t2,
-            ],
-            [
-                2.5333333e-5 * t2 * t5 + 0.00013333333 * t2 * t6,
-                0.0,
-                0.0,
-                7.6e-5 * t1 * t6 - 0.0004 * t1 - 0.00056 * t1 * t3 - 0.0004 * t1 * t5,
-            ],
+            [t1 * (-0.00013333333 * t6 - 2.5333333e-5 * t5), 0.0, 0.0, t2 * t7],
+            [t2 * (2.5333333e-5 * t5 + 0.00013333333 * t6), 0.0, 0.0, t1 * t7],
             [0.00013333333 * t5 - 2.5333333e-5 * t6, 0.0, 0.0, 0.0],
             [-0.0026666666 * t2, 0.0, 0.0, 0.0],
             [-0.0026666666 * t1, 0.0, 0.0, 0.0],
@@ -965,11 +925,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (47 ops for this part; link-by-link products of the frame transforms would take 80).
+    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 71).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 47 (12 add, 30 mul, 0 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (11 add, 20 mul, 0 div, 5 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -984,18 +944,19 @@ pub mod f32 {
         let t3 = libm::cosf(j21_break + 0.013666667 * core::f32::consts::PI);
         let t4 = j21_break + 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI;
         let (t6, t5) = libm::sincosf(t4);
+        let t7 = -0.00013333333 * t6 - 2.5333333e-5 * t5;
         [
             [
                 0.0,
-                -0.00013333333 * t1 * t6 - 2.5333333e-5 * t1 * t5,
+                t1 * t7,
                 0.0,
-                7.6e-5 * t2 * t6 - 0.0004 * t2 - 0.0004 * t2 * t5 - 0.00056 * t2 * t3,
+                t2 * (7.6e-5 * t6 - 0.00056 * t3 - 0.0004 * t5 - 0.0004),
             ],
             [
                 0.0,
-                -2.5333333e-5 * t2 * t5 - 0.00013333333 * t2 * t6,
+                t2 * t7,
                 0.0,
-                0.0004 * t1 + 0.00056 * t1 * t3 + 0.0004 * t1 * t5 - 7.6e-5 * t1 * t6,
+                t1 * (0.00056 * t3 + 0.0004 * t5 - 7.6e-5 * t6 + 0.0004),
             ],
             [0.0, 0.00013333333 * t5 - 2.5333333e-5 * t6, 0.0, 0.0],
             [0.0, 0.0026666666 * t2, 0.0, 0.0],
@@ -1007,7 +968,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 38).
+    /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 36).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1036,11 +997,11 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (56 ops for this part; the symbolic composite-rigid-body algorithm would take 94).
+    /// Computed from the Lagrangian terms (49 ops for this part; the symbolic composite-rigid-body algorithm would take 89).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 56 (20 add, 28 mul, 0 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 49 (20 add, 21 mul, 0 div, 8 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1072,11 +1033,12 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                2.4746688e-10 * t03 * t03 + 5.472e-9 * t06 + 7.6608e-9 * t02 * t06
-                    + 1.4592e-10 * t07 * t07 + 2.83136e-8 * t02 + 1.691179e-8 * t02 * t02
-                    + 1.89696e-9 * t06 * t06 + 2.4746688e-10 * t10 * t10 + 5.472e-9 * t12
-                    + 7.6608e-9 * t09 * t12 + 1.4592e-10 * t13 * t13 + 2.83136e-8 * t09
-                    + 1.691179e-8 * t09 * t09 + 1.89696e-9 * t12 * t12 + 2.0475306e-6,
+                t02 * (7.6608e-9 * t06 + 2.83136e-8)
+                    + t09 * (7.6608e-9 * t12 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t06 + t12)
+                    + 1.4592e-10 * (t07 * t07 + t13 * t13)
+                    + 1.691179e-8 * (t02 * t02 + t09 * t09)
+                    + 1.89696e-9 * (t06 * t06 + t12 * t12) + 2.0475306e-6,
             ],
         ]
     }
@@ -1110,11 +1072,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 159).
+    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 138).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 39 (11 add, 22 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (11 add, 17 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1137,21 +1099,21 @@ pub mod f32 {
         let t06 = libm::cosf(j21_break + t00);
         let t07 = j21_break + 0.0026666666 * m2 + t02;
         let (t09, t08) = libm::sincosf(t07);
-        let t10 = -1.4592e-11 * t05 - 2.04288e-11 * t01 * t05 - 9.33888e-12 * t04 * t05;
-        let t11 = -1.4592e-11 * t09 - 2.04288e-11 * t06 * t09 - 9.33888e-12 * t08 * t09;
-        let t12 = m4_d * m4_d;
+        let t10 = -0.5 * m4_d * m4_d;
+        let t11 = t05 * (-2.04288e-11 * t01 - 9.33888e-12 * t04 - 1.4592e-11);
+        let t12 = t09 * (-2.04288e-11 * t06 - 9.33888e-12 * t08 - 1.4592e-11);
         // outputs
-        [-0.5 * t10 * t12, -0.5 * t11 * t12, 0.0, m4_d * (m1_d * t10 + m2_d * t11)]
+        [t10 * t11, t10 * t12, 0.0, m4_d * (m1_d * t11 + m2_d * t12)]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (44 ops for this part; the Lagrangian terms would take 56).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (38 ops for this part; the Lagrangian terms would take 46).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 44 (11 add, 27 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (11 add, 21 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1160,27 +1122,31 @@ pub mod f32 {
     /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
     #[inline]
     pub fn coriolis_matrix(q: &[f32; 4], qd: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
+        // inputs
         let [m1, m2, _, _] = *q;
         let [m1_d, m2_d, _, m4_d] = *qd;
         let j11_break = p.j11_break;
         let j21_break = p.j21_break;
+        // dd0_: derivatives along m1
         let s0_t0 = libm::cosf(j11_break + 0.013666667 * core::f32::consts::PI);
         let s0_t1 = j11_break + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
         let (s0_t3, s0_t2) = libm::sincosf(s0_t1);
-        let dd0_3_3 = -1.4592e-11 * s0_t3 - 2.04288e-11 * s0_t0 * s0_t3
-            - 9.33888e-12 * s0_t2 * s0_t3;
+        let dd0_3_3 = s0_t3 * (-2.04288e-11 * s0_t0 - 9.33888e-12 * s0_t2 - 1.4592e-11);
+        // dd1_: derivatives along m2
         let s1_t0 = libm::cosf(j21_break + 0.013666667 * core::f32::consts::PI);
         let s1_t1 = j21_break + 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI;
         let (s1_t3, s1_t2) = libm::sincosf(s1_t1);
-        let dd1_3_3 = -1.4592e-11 * s1_t3 - 2.04288e-11 * s1_t0 * s1_t3
-            - 9.33888e-12 * s1_t2 * s1_t3;
+        let dd1_3_3 = s1_t3 * (-2.04288e-11 * s1_t0 - 9.33888e-12 * s1_t2 - 1.4592e-11);
+        // outputs
+        let s2_t0 = -0.5 * m4_d;
+        let s2_t1 = 0.5 * m4_d;
         [
-            [0.0, 0.0, 0.0, -0.5 * m4_d * dd0_3_3],
-            [0.0, 0.0, 0.0, -0.5 * m4_d * dd1_3_3],
+            [0.0, 0.0, 0.0, dd0_3_3 * s2_t0],
+            [0.0, 0.0, 0.0, dd1_3_3 * s2_t0],
             [0.0, 0.0, 0.0, 0.0],
             [
-                0.5 * m4_d * dd0_3_3,
-                0.5 * m4_d * dd1_3_3,
+                dd0_3_3 * s2_t1,
+                dd1_3_3 * s2_t1,
                 0.0,
                 0.5 * (m1_d * dd0_3_3 + m2_d * dd1_3_3),
             ],
@@ -1190,11 +1156,11 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (36 ops for this part; the Lagrangian terms would take 48).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (32 ops for this part; the Lagrangian terms would take 40).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 36 (10 add, 20 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1210,14 +1176,12 @@ pub mod f32 {
         let s0_t0 = libm::cosf(j11_break + 0.013666667 * core::f32::consts::PI);
         let s0_t1 = j11_break + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
         let (s0_t3, s0_t2) = libm::sincosf(s0_t1);
-        let dd0_3_3 = -1.4592e-11 * s0_t3 - 2.04288e-11 * s0_t0 * s0_t3
-            - 9.33888e-12 * s0_t2 * s0_t3;
+        let dd0_3_3 = s0_t3 * (-2.04288e-11 * s0_t0 - 9.33888e-12 * s0_t2 - 1.4592e-11);
         // dd1_: derivatives along m2
         let s1_t0 = libm::cosf(j21_break + 0.013666667 * core::f32::consts::PI);
         let s1_t1 = j21_break + 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI;
         let (s1_t3, s1_t2) = libm::sincosf(s1_t1);
-        let dd1_3_3 = -1.4592e-11 * s1_t3 - 2.04288e-11 * s1_t0 * s1_t3
-            - 9.33888e-12 * s1_t2 * s1_t3;
+        let dd1_3_3 = s1_t3 * (-2.04288e-11 * s1_t0 - 9.33888e-12 * s1_t2 - 1.4592e-11);
         // outputs
         let s2_t0 = 0.5 * dd0_3_3;
         let s2_t1 = 0.5 * dd1_3_3;
@@ -1300,11 +1264,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (104 ops for this part; symbolic recursive Newton-Euler passes would take 277).
+    /// Computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 254).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 104 (37 add, 58 mul, 0 div, 9 trig, 0 sqrt).
+    /// Operation count after CSE: 91 (37 add, 45 mul, 0 div, 9 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1338,21 +1302,22 @@ pub mod f32 {
         let t11 = j21_break + 0.0026666666 * m2 + t04;
         let (t13, t12) = libm::sincosf(t11);
         let t14 = libm::cosf(j31_break + 0.0026666666 * m3 + t04);
-        let t15 = -1.4592e-11 * t07 - 2.04288e-11 * t02 * t07 - 9.33888e-12 * t06 * t07;
-        let t16 = -1.4592e-11 * t13 - 2.04288e-11 * t09 * t13 - 9.33888e-12 * t12 * t13;
-        let t17 = m4_d * m4_d;
+        let t15 = -0.5 * m4_d * m4_d;
+        let t16 = t07 * (-2.04288e-11 * t02 - 9.33888e-12 * t06 - 1.4592e-11);
+        let t17 = t13 * (-2.04288e-11 * t09 - 9.33888e-12 * t12 - 1.4592e-11);
         // outputs
         [
-            2.23668e-5 * t06 - 0.5 * t15 * t17 + 1e-5 * m1_d + 2.0002108e-6 * m1_dd,
-            2.23668e-5 * t12 - 0.5 * t16 * t17 + 1e-5 * m2_d + 2.0002108e-6 * m2_dd,
+            2.23668e-5 * t06 + t15 * t16 + 1e-5 * m1_d + 2.0002108e-6 * m1_dd,
+            2.23668e-5 * t12 + t15 * t17 + 1e-5 * m2_d + 2.0002108e-6 * m2_dd,
             2.23668e-5 * t14 + 1e-5 * m3_d + 2.0002108e-6 * m3_dd,
-            m4_d * (m1_d * t15 + m2_d * t16) + 1e-5 * m4_d
-                + (2.4746688e-10 * t03 * t03 + 5.472e-9 * t06 + 7.6608e-9 * t02 * t06
-                    + 1.4592e-10 * t07 * t07 + 2.83136e-8 * t02 + 1.691179e-8 * t02 * t02
-                    + 1.89696e-9 * t06 * t06 + 2.4746688e-10 * t10 * t10 + 5.472e-9 * t12
-                    + 7.6608e-9 * t09 * t12 + 1.4592e-10 * t13 * t13 + 2.83136e-8 * t09
-                    + 1.691179e-8 * t09 * t09 + 1.89696e-9 * t12 * t12 + 2.0475306e-6)
-                    * m4_dd,
+            m4_dd
+                * (t02 * (7.6608e-9 * t06 + 2.83136e-8)
+                    + t09 * (7.6608e-9 * t12 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t06 + t12)
+                    + 1.4592e-10 * (t07 * t07 + t13 * t13)
+                    + 1.691179e-8 * (t02 * t02 + t09 * t09)
+                    + 1.89696e-9 * (t06 * t06 + t12 * t12) + 2.0475306e-6)
+                + m4_d * ((m1_d * t16 + m2_d * t17) + 1e-5),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -1361,11 +1326,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 184). `D` is computed from the Lagrangian terms (56 ops for this part; the symbolic composite-rigid-body algorithm would take 94).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 163). `D` is computed from the Lagrangian terms (49 ops for this part; the symbolic composite-rigid-body algorithm would take 89).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 168 (59 add, 96 mul, 4 div, 9 trig, 0 sqrt).
+    /// Operation count after CSE: 155 (59 add, 83 mul, 4 div, 9 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1399,11 +1364,11 @@ pub mod f32 {
         let s0_t11 = j21_break + 0.0026666666 * m2 + s0_t04;
         let (s0_t13, s0_t12) = libm::sincosf(s0_t11);
         let s0_t14 = libm::cosf(j31_break + 0.0026666666 * m3 + s0_t04);
-        let s0_t15 = -1.4592e-11 * s0_t07 - 2.04288e-11 * s0_t02 * s0_t07
-            - 9.33888e-12 * s0_t06 * s0_t07;
-        let s0_t16 = -1.4592e-11 * s0_t13 - 2.04288e-11 * s0_t09 * s0_t13
-            - 9.33888e-12 * s0_t12 * s0_t13;
-        let s0_t17 = m4_d * m4_d;
+        let s0_t15 = s0_t07
+            * (-2.04288e-11 * s0_t02 - 9.33888e-12 * s0_t06 - 1.4592e-11);
+        let s0_t16 = s0_t13
+            * (-2.04288e-11 * s0_t09 - 9.33888e-12 * s0_t12 - 1.4592e-11);
+        let s0_t17 = 0.5 * m4_d * m4_d;
         let d0_0 = 2.0002108e-6;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
@@ -1413,18 +1378,17 @@ pub mod f32 {
         let d1_3 = 0.0;
         let d2_2 = 2.0002108e-6;
         let d2_3 = 0.0;
-        let d3_3 = 2.4746688e-10 * s0_t03 * s0_t03 + 5.472e-9 * s0_t06
-            + 7.6608e-9 * s0_t02 * s0_t06 + 1.4592e-10 * s0_t07 * s0_t07
-            + 2.83136e-8 * s0_t02 + 1.691179e-8 * s0_t02 * s0_t02
-            + 1.89696e-9 * s0_t06 * s0_t06 + 2.4746688e-10 * s0_t10 * s0_t10
-            + 5.472e-9 * s0_t12 + 7.6608e-9 * s0_t09 * s0_t12
-            + 1.4592e-10 * s0_t13 * s0_t13 + 2.83136e-8 * s0_t09
-            + 1.691179e-8 * s0_t09 * s0_t09 + 1.89696e-9 * s0_t12 * s0_t12
-            + 2.0475306e-6;
-        let b0 = m1_tau - 1e-5 * m1_d + 0.5 * s0_t15 * s0_t17 - 2.23668e-5 * s0_t06;
-        let b1 = m2_tau - 1e-5 * m2_d + 0.5 * s0_t16 * s0_t17 - 2.23668e-5 * s0_t12;
+        let d3_3 = s0_t02 * (7.6608e-9 * s0_t06 + 2.83136e-8)
+            + s0_t09 * (7.6608e-9 * s0_t12 + 2.83136e-8)
+            + 2.4746688e-10 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
+            + 5.472e-9 * (s0_t06 + s0_t12)
+            + 1.4592e-10 * (s0_t07 * s0_t07 + s0_t13 * s0_t13)
+            + 1.691179e-8 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
+            + 1.89696e-9 * (s0_t06 * s0_t06 + s0_t12 * s0_t12) + 2.0475306e-6;
+        let b0 = m1_tau - 1e-5 * m1_d - 2.23668e-5 * s0_t06 + s0_t15 * s0_t17;
+        let b1 = m2_tau - 1e-5 * m2_d - 2.23668e-5 * s0_t12 + s0_t16 * s0_t17;
         let b2 = m3_tau - 1e-5 * m3_d - 2.23668e-5 * s0_t14;
-        let b3 = m4_tau - 1e-5 * m4_d - m4_d * (m1_d * s0_t15 + m2_d * s0_t16);
+        let b3 = m4_tau + m4_d * (-(m1_d * s0_t15 + m2_d * s0_t16) - 1e-5);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -1459,11 +1423,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (68 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 152).
+    /// Computed from `1/2 qd^T D qd` (59 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 148).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 68 (23 add, 37 mul, 0 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 59 (23 add, 28 mul, 0 div, 8 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1489,23 +1453,22 @@ pub mod f32 {
         let t11 = j21_break + 0.0026666666 * m2 + t04;
         let (t13, t12) = libm::sincosf(t11);
         // outputs
-        1.0001054e-6 * m1_d * m1_d + 1.0001054e-6 * m2_d * m2_d
-            + 1.0001054e-6 * m3_d * m3_d
-            + 0.5
-                * (2.4746688e-10 * t03 * t03 + 5.472e-9 * t06 + 7.6608e-9 * t02 * t06
-                    + 1.4592e-10 * t07 * t07 + 2.83136e-8 * t02 + 1.691179e-8 * t02 * t02
-                    + 1.89696e-9 * t06 * t06 + 2.4746688e-10 * t10 * t10 + 5.472e-9 * t12
-                    + 7.6608e-9 * t09 * t12 + 1.4592e-10 * t13 * t13 + 2.83136e-8 * t09
-                    + 1.691179e-8 * t09 * t09 + 1.89696e-9 * t12 * t12 + 2.0475306e-6)
-                * m4_d * m4_d
+        0.5
+            * (t02 * (7.6608e-9 * t06 + 2.83136e-8)
+                + t09 * (7.6608e-9 * t12 + 2.83136e-8)
+                + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t06 + t12)
+                + 1.4592e-10 * (t07 * t07 + t13 * t13)
+                + 1.691179e-8 * (t02 * t02 + t09 * t09)
+                + 1.89696e-9 * (t06 * t06 + t12 * t12) + 2.0475306e-6) * m4_d * m4_d
+            + 1.0001054e-6 * (m1_d * m1_d + m2_d * m2_d + m3_d * m3_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (31 ops for this part; world poses bound link by link would take 56).
+    /// Computed from expanded world positions (27 ops for this part; world poses bound link by link would take 50).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (14 add, 11 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 27 (14 add, 7 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1525,7 +1488,6 @@ pub mod f32 {
         let t5 = libm::sinf(j21_break + 0.0026666666 * m2 + t2);
         let t6 = libm::sinf(j31_break + t0);
         let t7 = libm::sinf(j31_break + 0.0026666666 * m3 + t2);
-        0.00838755 * t3 + 0.00838755 * t5 + 0.00838755 * t7 + 0.04339944 * t1
-            + 0.04339944 * t4 + 0.04339944 * t6
+        0.00838755 * (t3 + t5 + t7) + 0.04339944 * (t1 + t4 + t6)
     }
 }

@@ -132,7 +132,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 16 (4 add, 10 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 15 (4 add, 9 mul, 0 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -145,9 +145,10 @@ pub mod f64 {
         let [_, th_d] = *qd;
         let [x_dd, th_dd] = *qdd;
         let (s_th, c_th) = libm::sincos(th);
+        let t0 = 0.05 * c_th;
         [
-            1.1 * x_dd - 0.05 * th_d * th_d * s_th + 0.05 * c_th * th_dd,
-            0.4905 * s_th + 0.05 * c_th * x_dd + 0.025 * th_dd,
+            1.1 * x_dd - 0.05 * th_d * th_d * s_th + t0 * th_dd,
+            0.4905 * s_th + 0.025 * th_dd + t0 * x_dd,
         ]
     }
     /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
@@ -160,7 +161,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 17 (5 add, 10 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 16 (5 add, 9 mul, 0 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -180,9 +181,10 @@ pub mod f64 {
         let [x_dd, th_dd] = *qdd;
         let [u_0] = *u;
         let (s_th, c_th) = libm::sincos(th);
+        let t0 = 0.05 * c_th;
         [
-            1.1 * x_dd - 0.05 * th_d * th_d * s_th + 0.05 * c_th * th_dd - u_0,
-            0.4905 * s_th + 0.05 * c_th * x_dd + 0.025 * th_dd,
+            1.1 * x_dd - 0.05 * th_d * th_d * s_th - u_0 + t0 * th_dd,
+            0.4905 * s_th + 0.025 * th_dd + t0 * x_dd,
         ]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
@@ -402,7 +404,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 16 (4 add, 10 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 15 (4 add, 9 mul, 0 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -415,9 +417,10 @@ pub mod f32 {
         let [_, th_d] = *qd;
         let [x_dd, th_dd] = *qdd;
         let (s_th, c_th) = libm::sincosf(th);
+        let t0 = 0.05 * c_th;
         [
-            1.1 * x_dd - 0.05 * th_d * th_d * s_th + 0.05 * c_th * th_dd,
-            0.4905 * s_th + 0.05 * c_th * x_dd + 0.025 * th_dd,
+            1.1 * x_dd - 0.05 * th_d * th_d * s_th + t0 * th_dd,
+            0.4905 * s_th + 0.025 * th_dd + t0 * x_dd,
         ]
     }
     /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
@@ -430,7 +433,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 17 (5 add, 10 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 16 (5 add, 9 mul, 0 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -450,9 +453,10 @@ pub mod f32 {
         let [x_dd, th_dd] = *qdd;
         let [u_0] = *u;
         let (s_th, c_th) = libm::sincosf(th);
+        let t0 = 0.05 * c_th;
         [
-            1.1 * x_dd - 0.05 * th_d * th_d * s_th + 0.05 * c_th * th_dd - u_0,
-            0.4905 * s_th + 0.05 * c_th * x_dd + 0.025 * th_dd,
+            1.1 * x_dd - 0.05 * th_d * th_d * s_th - u_0 + t0 * th_dd,
+            0.4905 * s_th + 0.025 * th_dd + t0 * x_dd,
         ]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.

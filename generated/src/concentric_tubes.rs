@@ -26,11 +26,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (44 ops for this part; link-by-link products of the frame transforms would take 44).
+    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 36).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 44 (7 add, 30 mul, 0 div, 4 trig, 1 sqrt, 2 special).
+    /// Operation count after CSE: 36 (6 add, 23 mul, 0 div, 4 trig, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -46,18 +46,22 @@ pub mod f64 {
         let t01 = 3.681393593167247 * s_th_inner + 6.159303203416377 * s_th_outer;
         let t02 = t00 * t00;
         let t03 = t01 * t01;
-        let t04 = libm::sqrt(0.0036 * t02 + 0.0036 * t03);
+        let t04 = libm::sqrt(0.0036 * (t02 + t03));
         let t05 = sphj0(0.5 * t04);
         let t06 = t05 * t05;
         let t07 = sphj0(t04);
-        let t08 = -0.0018 * t02 * t06;
-        let t09 = -0.0018 * t03 * t06;
-        let t10 = -0.0018 * t00 * t01 * t06;
+        let t08 = 0.06 * t07;
+        let t09 = 0.0018 * t06;
+        let t10 = -0.0018 * t06;
+        let t11 = t02 * t10 + 1.0;
+        let t12 = t03 * t10;
+        let t13 = t00 * t01 * t10;
+        let t14 = -0.06 * t07;
         // outputs
         [
-            [t08 + 1.0, t10, 0.06 * t00 * t07, 0.0018 * t00 * t06],
-            [t10, t09 + 1.0, 0.06 * t01 * t07, 0.0018 * t01 * t06],
-            [-0.06 * t00 * t07, -0.06 * t01 * t07, t08 + t09 + 1.0, 0.06 * t07],
+            [t11, t13, t00 * t08, t00 * t09],
+            [t13, t12 + 1.0, t01 * t08, t01 * t09],
+            [t00 * t14, t01 * t14, t11 + t12, t08],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -65,11 +69,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (438 ops for this part; the expanded products would take 519).
+    /// Computed by link-by-link products of the frame transforms (155 ops for this part; the expanded products would take 215).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 438 (79 add, 350 mul, 0 div, 4 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 155 (42 add, 104 mul, 0 div, 4 trig, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -85,138 +89,79 @@ pub mod f64 {
         let s0_t01 = 3.681393593167247 * s_th_inner + 6.159303203416377 * s_th_outer;
         let s0_t02 = s0_t00 * s0_t00;
         let s0_t03 = s0_t01 * s0_t01;
-        let s0_t04 = libm::sqrt(0.0036 * s0_t02 + 0.0036 * s0_t03);
+        let s0_t04 = libm::sqrt(0.0036 * (s0_t02 + s0_t03));
         let s0_t05 = sphj0(0.5 * s0_t04);
-        let s0_t06 = s0_t05 * s0_t05;
-        let s0_t07 = sphj0(s0_t04);
-        let s0_t08 = -0.0018 * s0_t02 * s0_t06;
-        let s0_t09 = -0.0018 * s0_t03 * s0_t06;
-        let s0_t10 = -0.0018 * s0_t00 * s0_t01 * s0_t06;
-        let fk_ctr_r00 = s0_t08 + 1.0;
-        let fk_ctr_r01 = s0_t10;
-        let fk_ctr_r02 = 0.06 * s0_t00 * s0_t07;
-        let fk_ctr_r10 = s0_t10;
-        let fk_ctr_r11 = s0_t09 + 1.0;
-        let fk_ctr_r12 = 0.06 * s0_t01 * s0_t07;
-        let fk_ctr_r20 = -0.06 * s0_t00 * s0_t07;
-        let fk_ctr_r21 = -0.06 * s0_t01 * s0_t07;
-        let fk_ctr_r22 = s0_t08 + s0_t09 + 1.0;
+        let s0_t06 = sphj0(s0_t04);
+        let s0_t07 = 0.06 * s0_t06;
+        let s0_t08 = -0.0018 * s0_t05 * s0_t05;
+        let s0_t09 = s0_t02 * s0_t08 + 1.0;
+        let s0_t10 = s0_t03 * s0_t08;
+        let s0_t11 = s0_t00 * s0_t01 * s0_t08;
+        let s0_t12 = -0.06 * s0_t06;
+        let fk_ctr_r00 = s0_t09;
+        let fk_ctr_r01 = s0_t11;
+        let fk_ctr_r02 = s0_t00 * s0_t07;
+        let fk_ctr_r10 = s0_t11;
+        let fk_ctr_r11 = s0_t10 + 1.0;
+        let fk_ctr_r12 = s0_t01 * s0_t07;
+        let fk_ctr_r20 = s0_t00 * s0_t12;
+        let fk_ctr_r21 = s0_t01 * s0_t12;
+        let fk_ctr_r22 = s0_t09 + s0_t10;
         // outputs
-        let s1_t0 = 0.026506033870804177 * c_th_inner * s0_t01
-            - 0.026506033870804177 * s_th_inner * s0_t00;
-        let s1_t1 = sphj1(0.5 * s0_t04);
-        let s1_t2 = sphj1(s0_t04);
-        let s1_t3 = 0.04434698306459791 * c_th_outer * s0_t01
-            - 0.04434698306459791 * s_th_outer * s0_t00;
+        let s1_t00 = c_th_inner * s0_t02;
+        let s1_t01 = s_th_inner * s0_t03;
+        let s1_t02 = c_th_outer * s0_t02;
+        let s1_t03 = s_th_outer * s0_t03;
+        let s1_t04 = s0_t05 * s0_t05;
+        let s1_t05 = s0_t00 * s0_t01;
+        let s1_t06 = s_th_inner * s1_t05;
+        let s1_t07 = c_th_inner * s1_t05;
+        let s1_t08 = s_th_outer * s1_t05;
+        let s1_t09 = c_th_outer * s1_t05;
+        let s1_t10 = sphj1(0.5 * s0_t04);
+        let s1_t11 = sphj1(s0_t04);
+        let s1_t12 = -0.006626508467701044 * s1_t04;
+        let s1_t13 = s_th_inner * s1_t12;
+        let s1_t14 = -0.00045 * s0_t05 * s1_t10;
+        let s1_t15 = s0_t00 * s1_t14;
+        let s1_t16 = s0_t01 * s1_t14;
+        let s1_t17 = -0.03 * s1_t11;
+        let s1_t18 = -0.011086745766149477 * s1_t04;
+        let s1_t19 = s_th_outer * s1_t18;
+        let s1_t20 = 0.00039759050806206266 * s1_t04;
+        let s1_t21 = -0.0007951810161241253 * s1_t11;
+        let s1_t22 = 0.0006652047459689686 * s1_t04;
+        let s1_t23 = -0.0013304094919379373 * s1_t11;
+        let s1_t24 = 0.026506033870804177 * (c_th_inner * s0_t01 - s_th_inner * s0_t00);
+        let s1_t25 = 0.04434698306459791 * (c_th_outer * s0_t01 - s_th_outer * s0_t00);
+        let s1_t26 = s1_t06 * s1_t20 - 0.2208836155900348 * c_th_inner + s1_t00 * s1_t20
+            + s1_t06 * s1_t21 + s1_t00 * s1_t21;
+        let s1_t27 = s1_t07 * s1_t20 - 0.2208836155900348 * s_th_inner + s1_t01 * s1_t20
+            + s1_t07 * s1_t21 + s1_t01 * s1_t21;
+        let s1_t28 = c_th_inner * s0_t00 * s1_t12 + s0_t01 * s1_t13;
+        let s1_t29 = s1_t08 * s1_t22 - 0.3695581922049826 * c_th_outer + s1_t02 * s1_t22
+            + s1_t08 * s1_t23 + s1_t02 * s1_t23;
+        let s1_t30 = s1_t09 * s1_t22 - 0.3695581922049826 * s_th_outer + s1_t03 * s1_t22
+            + s1_t09 * s1_t23 + s1_t03 * s1_t23;
+        let s1_t31 = c_th_outer * s0_t00 * s1_t18 + s0_t01 * s1_t19;
         [
+            [s1_t13 + s1_t15 * s1_t24, s1_t19 + s1_t15 * s1_t25],
             [
-                -0.006626508467701044 * s_th_inner * s0_t06
-                    - 0.00045 * s0_t00 * s0_t05 * s1_t0 * s1_t1,
-                -0.011086745766149477 * s_th_outer * s0_t06
-                    - 0.00045 * s0_t00 * s0_t05 * s1_t1 * s1_t3,
+                0.006626508467701044 * c_th_inner * s1_t04 + s1_t16 * s1_t24,
+                0.011086745766149477 * c_th_outer * s1_t04 + s1_t16 * s1_t25,
+            ],
+            [s1_t17 * s1_t24, s1_t17 * s1_t25],
+            [
+                fk_ctr_r00 * s1_t26 + fk_ctr_r01 * s1_t27 + fk_ctr_r02 * s1_t28,
+                fk_ctr_r00 * s1_t29 + fk_ctr_r01 * s1_t30 + fk_ctr_r02 * s1_t31,
             ],
             [
-                0.006626508467701044 * c_th_inner * s0_t06
-                    - 0.00045 * s0_t01 * s0_t05 * s1_t0 * s1_t1,
-                0.011086745766149477 * c_th_outer * s0_t06
-                    - 0.00045 * s0_t01 * s0_t05 * s1_t1 * s1_t3,
-            ],
-            [-0.03 * s1_t0 * s1_t2, -0.03 * s1_t2 * s1_t3],
-            [
-                0.00039759050806206266 * s_th_inner * s0_t00 * s0_t01 * s0_t06
-                    * fk_ctr_r00 - 0.2208836155900348 * c_th_inner * fk_ctr_r00
-                    + 0.00039759050806206266 * c_th_inner * s0_t02 * s0_t06 * fk_ctr_r00
-                    - 0.0007951810161241253 * s_th_inner * s0_t00 * s0_t01 * s1_t2
-                        * fk_ctr_r00
-                    - 0.0007951810161241253 * c_th_inner * s0_t02 * s1_t2 * fk_ctr_r00
-                    - 0.2208836155900348 * s_th_inner * fk_ctr_r01
-                    + 0.00039759050806206266 * c_th_inner * s0_t00 * s0_t01 * s0_t06
-                        * fk_ctr_r01
-                    + 0.00039759050806206266 * s_th_inner * s0_t03 * s0_t06 * fk_ctr_r01
-                    - 0.0007951810161241253 * c_th_inner * s0_t00 * s0_t01 * s1_t2
-                        * fk_ctr_r01
-                    - 0.0007951810161241253 * s_th_inner * s0_t03 * s1_t2 * fk_ctr_r01
-                    - 0.006626508467701044 * c_th_inner * s0_t00 * s0_t06 * fk_ctr_r02
-                    - 0.006626508467701044 * s_th_inner * s0_t01 * s0_t06 * fk_ctr_r02,
-                0.0006652047459689686 * s_th_outer * s0_t00 * s0_t01 * s0_t06
-                    * fk_ctr_r00 - 0.3695581922049826 * c_th_outer * fk_ctr_r00
-                    + 0.0006652047459689686 * c_th_outer * s0_t02 * s0_t06 * fk_ctr_r00
-                    - 0.0013304094919379373 * s_th_outer * s0_t00 * s0_t01 * s1_t2
-                        * fk_ctr_r00
-                    - 0.0013304094919379373 * c_th_outer * s0_t02 * s1_t2 * fk_ctr_r00
-                    - 0.3695581922049826 * s_th_outer * fk_ctr_r01
-                    + 0.0006652047459689686 * c_th_outer * s0_t00 * s0_t01 * s0_t06
-                        * fk_ctr_r01
-                    + 0.0006652047459689686 * s_th_outer * s0_t03 * s0_t06 * fk_ctr_r01
-                    - 0.0013304094919379373 * c_th_outer * s0_t00 * s0_t01 * s1_t2
-                        * fk_ctr_r01
-                    - 0.0013304094919379373 * s_th_outer * s0_t03 * s1_t2 * fk_ctr_r01
-                    - 0.011086745766149477 * c_th_outer * s0_t00 * s0_t06 * fk_ctr_r02
-                    - 0.011086745766149477 * s_th_outer * s0_t01 * s0_t06 * fk_ctr_r02,
+                fk_ctr_r10 * s1_t26 + fk_ctr_r11 * s1_t27 + fk_ctr_r12 * s1_t28,
+                fk_ctr_r10 * s1_t29 + fk_ctr_r11 * s1_t30 + fk_ctr_r12 * s1_t31,
             ],
             [
-                0.00039759050806206266 * s_th_inner * s0_t00 * s0_t01 * s0_t06
-                    * fk_ctr_r10 - 0.2208836155900348 * c_th_inner * fk_ctr_r10
-                    + 0.00039759050806206266 * c_th_inner * s0_t02 * s0_t06 * fk_ctr_r10
-                    - 0.0007951810161241253 * s_th_inner * s0_t00 * s0_t01 * s1_t2
-                        * fk_ctr_r10
-                    - 0.0007951810161241253 * c_th_inner * s0_t02 * s1_t2 * fk_ctr_r10
-                    - 0.2208836155900348 * s_th_inner * fk_ctr_r11
-                    + 0.00039759050806206266 * c_th_inner * s0_t00 * s0_t01 * s0_t06
-                        * fk_ctr_r11
-                    + 0.00039759050806206266 * s_th_inner * s0_t03 * s0_t06 * fk_ctr_r11
-                    - 0.0007951810161241253 * c_th_inner * s0_t00 * s0_t01 * s1_t2
-                        * fk_ctr_r11
-                    - 0.0007951810161241253 * s_th_inner * s0_t03 * s1_t2 * fk_ctr_r11
-                    - 0.006626508467701044 * c_th_inner * s0_t00 * s0_t06 * fk_ctr_r12
-                    - 0.006626508467701044 * s_th_inner * s0_t01 * s0_t06 * fk_ctr_r12,
-                0.0006652047459689686 * s_th_outer * s0_t00 * s0_t01 * s0_t06
-                    * fk_ctr_r10 - 0.3695581922049826 * c_th_outer * fk_ctr_r10
-                    + 0.0006652047459689686 * c_th_outer * s0_t02 * s0_t06 * fk_ctr_r10
-                    - 0.0013304094919379373 * s_th_outer * s0_t00 * s0_t01 * s1_t2
-                        * fk_ctr_r10
-                    - 0.0013304094919379373 * c_th_outer * s0_t02 * s1_t2 * fk_ctr_r10
-                    - 0.3695581922049826 * s_th_outer * fk_ctr_r11
-                    + 0.0006652047459689686 * c_th_outer * s0_t00 * s0_t01 * s0_t06
-                        * fk_ctr_r11
-                    + 0.0006652047459689686 * s_th_outer * s0_t03 * s0_t06 * fk_ctr_r11
-                    - 0.0013304094919379373 * c_th_outer * s0_t00 * s0_t01 * s1_t2
-                        * fk_ctr_r11
-                    - 0.0013304094919379373 * s_th_outer * s0_t03 * s1_t2 * fk_ctr_r11
-                    - 0.011086745766149477 * c_th_outer * s0_t00 * s0_t06 * fk_ctr_r12
-                    - 0.011086745766149477 * s_th_outer * s0_t01 * s0_t06 * fk_ctr_r12,
-            ],
-            [
-                0.00039759050806206266 * s_th_inner * s0_t00 * s0_t01 * s0_t06
-                    * fk_ctr_r20 - 0.2208836155900348 * c_th_inner * fk_ctr_r20
-                    + 0.00039759050806206266 * c_th_inner * s0_t02 * s0_t06 * fk_ctr_r20
-                    - 0.0007951810161241253 * s_th_inner * s0_t00 * s0_t01 * s1_t2
-                        * fk_ctr_r20
-                    - 0.0007951810161241253 * c_th_inner * s0_t02 * s1_t2 * fk_ctr_r20
-                    - 0.2208836155900348 * s_th_inner * fk_ctr_r21
-                    + 0.00039759050806206266 * c_th_inner * s0_t00 * s0_t01 * s0_t06
-                        * fk_ctr_r21
-                    + 0.00039759050806206266 * s_th_inner * s0_t03 * s0_t06 * fk_ctr_r21
-                    - 0.0007951810161241253 * c_th_inner * s0_t00 * s0_t01 * s1_t2
-                        * fk_ctr_r21
-                    - 0.0007951810161241253 * s_th_inner * s0_t03 * s1_t2 * fk_ctr_r21
-                    - 0.006626508467701044 * c_th_inner * s0_t00 * s0_t06 * fk_ctr_r22
-                    - 0.006626508467701044 * s_th_inner * s0_t01 * s0_t06 * fk_ctr_r22,
-                0.0006652047459689686 * s_th_outer * s0_t00 * s0_t01 * s0_t06
-                    * fk_ctr_r20 - 0.3695581922049826 * c_th_outer * fk_ctr_r20
-                    + 0.0006652047459689686 * c_th_outer * s0_t02 * s0_t06 * fk_ctr_r20
-                    - 0.0013304094919379373 * s_th_outer * s0_t00 * s0_t01 * s1_t2
-                        * fk_ctr_r20
-                    - 0.0013304094919379373 * c_th_outer * s0_t02 * s1_t2 * fk_ctr_r20
-                    - 0.3695581922049826 * s_th_outer * fk_ctr_r21
-                    + 0.0006652047459689686 * c_th_outer * s0_t00 * s0_t01 * s0_t06
-                        * fk_ctr_r21
-                    + 0.0006652047459689686 * s_th_outer * s0_t03 * s0_t06 * fk_ctr_r21
-                    - 0.0013304094919379373 * c_th_outer * s0_t00 * s0_t01 * s1_t2
-                        * fk_ctr_r21
-                    - 0.0013304094919379373 * s_th_outer * s0_t03 * s1_t2 * fk_ctr_r21
-                    - 0.011086745766149477 * c_th_outer * s0_t00 * s0_t06 * fk_ctr_r22
-                    - 0.011086745766149477 * s_th_outer * s0_t01 * s0_t06 * fk_ctr_r22,
+                fk_ctr_r20 * s1_t26 + fk_ctr_r21 * s1_t27 + fk_ctr_r22 * s1_t28,
+                fk_ctr_r20 * s1_t29 + fk_ctr_r21 * s1_t30 + fk_ctr_r22 * s1_t31,
             ],
         ]
     }
@@ -226,7 +171,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 28 (3 add, 18 mul, 0 div, 4 trig, 1 sqrt, 2 special).
+    /// Operation count after CSE: 25 (3 add, 15 mul, 0 div, 4 trig, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -241,11 +186,11 @@ pub mod f64 {
         let t0 = 3.681393593167247 * c_th_inner + 6.159303203416377 * c_th_outer;
         let t1 = 3.681393593167247 * s_th_inner + 6.159303203416377 * s_th_outer;
         let t2 = s_arc * s_arc;
-        let t3 = libm::sqrt(t0 * t0 * t2 + t1 * t1 * t2);
+        let t3 = libm::sqrt((t0 * t0 + t1 * t1) * t2);
         let t4 = sphj0(0.5 * t3);
-        let t5 = t4 * t4;
-        let t6 = sphj0(t3);
-        [0.5 * t0 * t2 * t5, 0.5 * t1 * t2 * t5, s_arc * t6]
+        let t5 = sphj0(t3);
+        let t6 = 0.5 * t2 * t4 * t4;
+        [t0 * t6, t1 * t6, s_arc * t5]
     }
     /// Resulting curvature of the concentric tubes of segment `ctr`.
     ///
@@ -275,11 +220,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (38 ops for this part; symbolic recursive Newton-Euler passes would take 38).
+    /// Computed from the Lagrangian terms (28 ops for this part; symbolic recursive Newton-Euler passes would take 28).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 38 (10 add, 24 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -294,14 +239,8 @@ pub mod f64 {
         let t2 = 3.681393593167247 * c_th_inner - 1.8406967965836234 * c_th_outer;
         let t3 = 3.681393593167247 * s_th_inner - 1.8406967965836234 * s_th_outer;
         [
-            0.0007546378284825745 * c_th_inner * t3
-                - 0.0007546378284825745 * s_th_inner * t2
-                + 0.0007546378284825745 * s_th_inner * t0
-                - 0.0007546378284825745 * c_th_inner * t1,
-            0.00037731891424128724 * s_th_outer * t2
-                - 0.00037731891424128724 * c_th_outer * t3
-                - 0.00037731891424128724 * s_th_outer * t0
-                + 0.00037731891424128724 * c_th_outer * t1,
+            0.0007546378284825745 * (c_th_inner * (t3 - t1) + s_th_inner * (t0 - t2)),
+            0.00037731891424128724 * (c_th_outer * (t1 - t3) + s_th_outer * (t2 - t0)),
         ]
     }
 }
@@ -321,11 +260,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (44 ops for this part; link-by-link products of the frame transforms would take 44).
+    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 36).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 44 (7 add, 30 mul, 0 div, 4 trig, 1 sqrt, 2 special).
+    /// Operation count after CSE: 36 (6 add, 23 mul, 0 div, 4 trig, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -341,18 +280,22 @@ pub mod f32 {
         let t01 = 3.6813936 * s_th_inner + 6.159303 * s_th_outer;
         let t02 = t00 * t00;
         let t03 = t01 * t01;
-        let t04 = libm::sqrtf(0.0036 * t02 + 0.0036 * t03);
+        let t04 = libm::sqrtf(0.0036 * (t02 + t03));
         let t05 = sphj0(0.5 * t04);
         let t06 = t05 * t05;
         let t07 = sphj0(t04);
-        let t08 = -0.0018 * t02 * t06;
-        let t09 = -0.0018 * t03 * t06;
-        let t10 = -0.0018 * t00 * t01 * t06;
+        let t08 = 0.06 * t07;
+        let t09 = 0.0018 * t06;
+        let t10 = -0.0018 * t06;
+        let t11 = t02 * t10 + 1.0;
+        let t12 = t03 * t10;
+        let t13 = t00 * t01 * t10;
+        let t14 = -0.06 * t07;
         // outputs
         [
-            [t08 + 1.0, t10, 0.06 * t00 * t07, 0.0018 * t00 * t06],
-            [t10, t09 + 1.0, 0.06 * t01 * t07, 0.0018 * t01 * t06],
-            [-0.06 * t00 * t07, -0.06 * t01 * t07, t08 + t09 + 1.0, 0.06 * t07],
+            [t11, t13, t00 * t08, t00 * t09],
+            [t13, t12 + 1.0, t01 * t08, t01 * t09],
+            [t00 * t14, t01 * t14, t11 + t12, t08],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -360,11 +303,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (438 ops for this part; the expanded products would take 519).
+    /// Computed by link-by-link products of the frame transforms (155 ops for this part; the expanded products would take 215).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 438 (79 add, 350 mul, 0 div, 4 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 155 (42 add, 104 mul, 0 div, 4 trig, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -380,120 +323,79 @@ pub mod f32 {
         let s0_t01 = 3.6813936 * s_th_inner + 6.159303 * s_th_outer;
         let s0_t02 = s0_t00 * s0_t00;
         let s0_t03 = s0_t01 * s0_t01;
-        let s0_t04 = libm::sqrtf(0.0036 * s0_t02 + 0.0036 * s0_t03);
+        let s0_t04 = libm::sqrtf(0.0036 * (s0_t02 + s0_t03));
         let s0_t05 = sphj0(0.5 * s0_t04);
-        let s0_t06 = s0_t05 * s0_t05;
-        let s0_t07 = sphj0(s0_t04);
-        let s0_t08 = -0.0018 * s0_t02 * s0_t06;
-        let s0_t09 = -0.0018 * s0_t03 * s0_t06;
-        let s0_t10 = -0.0018 * s0_t00 * s0_t01 * s0_t06;
-        let fk_ctr_r00 = s0_t08 + 1.0;
-        let fk_ctr_r01 = s0_t10;
-        let fk_ctr_r02 = 0.06 * s0_t00 * s0_t07;
-        let fk_ctr_r10 = s0_t10;
-        let fk_ctr_r11 = s0_t09 + 1.0;
-        let fk_ctr_r12 = 0.06 * s0_t01 * s0_t07;
-        let fk_ctr_r20 = -0.06 * s0_t00 * s0_t07;
-        let fk_ctr_r21 = -0.06 * s0_t01 * s0_t07;
-        let fk_ctr_r22 = s0_t08 + s0_t09 + 1.0;
+        let s0_t06 = sphj0(s0_t04);
+        let s0_t07 = 0.06 * s0_t06;
+        let s0_t08 = -0.0018 * s0_t05 * s0_t05;
+        let s0_t09 = s0_t02 * s0_t08 + 1.0;
+        let s0_t10 = s0_t03 * s0_t08;
+        let s0_t11 = s0_t00 * s0_t01 * s0_t08;
+        let s0_t12 = -0.06 * s0_t06;
+        let fk_ctr_r00 = s0_t09;
+        let fk_ctr_r01 = s0_t11;
+        let fk_ctr_r02 = s0_t00 * s0_t07;
+        let fk_ctr_r10 = s0_t11;
+        let fk_ctr_r11 = s0_t10 + 1.0;
+        let fk_ctr_r12 = s0_t01 * s0_t07;
+        let fk_ctr_r20 = s0_t00 * s0_t12;
+        let fk_ctr_r21 = s0_t01 * s0_t12;
+        let fk_ctr_r22 = s0_t09 + s0_t10;
         // outputs
-        let s1_t0 = 0.026506035 * c_th_inner * s0_t01
-            - 0.026506035 * s_th_inner * s0_t00;
-        let s1_t1 = sphj1(0.5 * s0_t04);
-        let s1_t2 = sphj1(s0_t04);
-        let s1_t3 = 0.044346984 * c_th_outer * s0_t01
-            - 0.044346984 * s_th_outer * s0_t00;
+        let s1_t00 = c_th_inner * s0_t02;
+        let s1_t01 = s_th_inner * s0_t03;
+        let s1_t02 = c_th_outer * s0_t02;
+        let s1_t03 = s_th_outer * s0_t03;
+        let s1_t04 = s0_t05 * s0_t05;
+        let s1_t05 = s0_t00 * s0_t01;
+        let s1_t06 = s_th_inner * s1_t05;
+        let s1_t07 = c_th_inner * s1_t05;
+        let s1_t08 = s_th_outer * s1_t05;
+        let s1_t09 = c_th_outer * s1_t05;
+        let s1_t10 = sphj1(0.5 * s0_t04);
+        let s1_t11 = sphj1(s0_t04);
+        let s1_t12 = -0.0066265087 * s1_t04;
+        let s1_t13 = s_th_inner * s1_t12;
+        let s1_t14 = -0.00045 * s0_t05 * s1_t10;
+        let s1_t15 = s0_t00 * s1_t14;
+        let s1_t16 = s0_t01 * s1_t14;
+        let s1_t17 = -0.03 * s1_t11;
+        let s1_t18 = -0.011086746 * s1_t04;
+        let s1_t19 = s_th_outer * s1_t18;
+        let s1_t20 = 0.0003975905 * s1_t04;
+        let s1_t21 = -0.000795181 * s1_t11;
+        let s1_t22 = 0.0006652048 * s1_t04;
+        let s1_t23 = -0.0013304095 * s1_t11;
+        let s1_t24 = 0.026506035 * (c_th_inner * s0_t01 - s_th_inner * s0_t00);
+        let s1_t25 = 0.044346984 * (c_th_outer * s0_t01 - s_th_outer * s0_t00);
+        let s1_t26 = s1_t06 * s1_t20 - 0.22088362 * c_th_inner + s1_t00 * s1_t20
+            + s1_t06 * s1_t21 + s1_t00 * s1_t21;
+        let s1_t27 = s1_t07 * s1_t20 - 0.22088362 * s_th_inner + s1_t01 * s1_t20
+            + s1_t07 * s1_t21 + s1_t01 * s1_t21;
+        let s1_t28 = c_th_inner * s0_t00 * s1_t12 + s0_t01 * s1_t13;
+        let s1_t29 = s1_t08 * s1_t22 - 0.3695582 * c_th_outer + s1_t02 * s1_t22
+            + s1_t08 * s1_t23 + s1_t02 * s1_t23;
+        let s1_t30 = s1_t09 * s1_t22 - 0.3695582 * s_th_outer + s1_t03 * s1_t22
+            + s1_t09 * s1_t23 + s1_t03 * s1_t23;
+        let s1_t31 = c_th_outer * s0_t00 * s1_t18 + s0_t01 * s1_t19;
         [
+            [s1_t13 + s1_t15 * s1_t24, s1_t19 + s1_t15 * s1_t25],
             [
-                -0.0066265087 * s_th_inner * s0_t06
-                    - 0.00045 * s0_t00 * s0_t05 * s1_t0 * s1_t1,
-                -0.011086746 * s_th_outer * s0_t06
-                    - 0.00045 * s0_t00 * s0_t05 * s1_t1 * s1_t3,
+                0.0066265087 * c_th_inner * s1_t04 + s1_t16 * s1_t24,
+                0.011086746 * c_th_outer * s1_t04 + s1_t16 * s1_t25,
+            ],
+            [s1_t17 * s1_t24, s1_t17 * s1_t25],
+            [
+                fk_ctr_r00 * s1_t26 + fk_ctr_r01 * s1_t27 + fk_ctr_r02 * s1_t28,
+                fk_ctr_r00 * s1_t29 + fk_ctr_r01 * s1_t30 + fk_ctr_r02 * s1_t31,
             ],
             [
-                0.0066265087 * c_th_inner * s0_t06
-                    - 0.00045 * s0_t01 * s0_t05 * s1_t0 * s1_t1,
-                0.011086746 * c_th_outer * s0_t06
-                    - 0.00045 * s0_t01 * s0_t05 * s1_t1 * s1_t3,
-            ],
-            [-0.03 * s1_t0 * s1_t2, -0.03 * s1_t2 * s1_t3],
-            [
-                0.0003975905 * s_th_inner * s0_t00 * s0_t01 * s0_t06 * fk_ctr_r00
-                    - 0.22088362 * c_th_inner * fk_ctr_r00
-                    + 0.0003975905 * c_th_inner * s0_t02 * s0_t06 * fk_ctr_r00
-                    - 0.000795181 * s_th_inner * s0_t00 * s0_t01 * s1_t2 * fk_ctr_r00
-                    - 0.000795181 * c_th_inner * s0_t02 * s1_t2 * fk_ctr_r00
-                    - 0.22088362 * s_th_inner * fk_ctr_r01
-                    + 0.0003975905 * c_th_inner * s0_t00 * s0_t01 * s0_t06 * fk_ctr_r01
-                    + 0.0003975905 * s_th_inner * s0_t03 * s0_t06 * fk_ctr_r01
-                    - 0.000795181 * c_th_inner * s0_t00 * s0_t01 * s1_t2 * fk_ctr_r01
-                    - 0.000795181 * s_th_inner * s0_t03 * s1_t2 * fk_ctr_r01
-                    - 0.0066265087 * c_th_inner * s0_t00 * s0_t06 * fk_ctr_r02
-                    - 0.0066265087 * s_th_inner * s0_t01 * s0_t06 * fk_ctr_r02,
-                0.0006652048 * s_th_outer * s0_t00 * s0_t01 * s0_t06 * fk_ctr_r00
-                    - 0.3695582 * c_th_outer * fk_ctr_r00
-                    + 0.0006652048 * c_th_outer * s0_t02 * s0_t06 * fk_ctr_r00
-                    - 0.0013304095 * s_th_outer * s0_t00 * s0_t01 * s1_t2 * fk_ctr_r00
-                    - 0.0013304095 * c_th_outer * s0_t02 * s1_t2 * fk_ctr_r00
-                    - 0.3695582 * s_th_outer * fk_ctr_r01
-                    + 0.0006652048 * c_th_outer * s0_t00 * s0_t01 * s0_t06 * fk_ctr_r01
-                    + 0.0006652048 * s_th_outer * s0_t03 * s0_t06 * fk_ctr_r01
-                    - 0.0013304095 * c_th_outer * s0_t00 * s0_t01 * s1_t2 * fk_ctr_r01
-                    - 0.0013304095 * s_th_outer * s0_t03 * s1_t2 * fk_ctr_r01
-                    - 0.011086746 * c_th_outer * s0_t00 * s0_t06 * fk_ctr_r02
-                    - 0.011086746 * s_th_outer * s0_t01 * s0_t06 * fk_ctr_r02,
+                fk_ctr_r10 * s1_t26 + fk_ctr_r11 * s1_t27 + fk_ctr_r12 * s1_t28,
+                fk_ctr_r10 * s1_t29 + fk_ctr_r11 * s1_t30 + fk_ctr_r12 * s1_t31,
             ],
             [
-                0.0003975905 * s_th_inner * s0_t00 * s0_t01 * s0_t06 * fk_ctr_r10
-                    - 0.22088362 * c_th_inner * fk_ctr_r10
-                    + 0.0003975905 * c_th_inner * s0_t02 * s0_t06 * fk_ctr_r10
-                    - 0.000795181 * s_th_inner * s0_t00 * s0_t01 * s1_t2 * fk_ctr_r10
-                    - 0.000795181 * c_th_inner * s0_t02 * s1_t2 * fk_ctr_r10
-                    - 0.22088362 * s_th_inner * fk_ctr_r11
-                    + 0.0003975905 * c_th_inner * s0_t00 * s0_t01 * s0_t06 * fk_ctr_r11
-                    + 0.0003975905 * s_th_inner * s0_t03 * s0_t06 * fk_ctr_r11
-                    - 0.000795181 * c_th_inner * s0_t00 * s0_t01 * s1_t2 * fk_ctr_r11
-                    - 0.000795181 * s_th_inner * s0_t03 * s1_t2 * fk_ctr_r11
-                    - 0.0066265087 * c_th_inner * s0_t00 * s0_t06 * fk_ctr_r12
-                    - 0.0066265087 * s_th_inner * s0_t01 * s0_t06 * fk_ctr_r12,
-                0.0006652048 * s_th_outer * s0_t00 * s0_t01 * s0_t06 * fk_ctr_r10
-                    - 0.3695582 * c_th_outer * fk_ctr_r10
-                    + 0.0006652048 * c_th_outer * s0_t02 * s0_t06 * fk_ctr_r10
-                    - 0.0013304095 * s_th_outer * s0_t00 * s0_t01 * s1_t2 * fk_ctr_r10
-                    - 0.0013304095 * c_th_outer * s0_t02 * s1_t2 * fk_ctr_r10
-                    - 0.3695582 * s_th_outer * fk_ctr_r11
-                    + 0.0006652048 * c_th_outer * s0_t00 * s0_t01 * s0_t06 * fk_ctr_r11
-                    + 0.0006652048 * s_th_outer * s0_t03 * s0_t06 * fk_ctr_r11
-                    - 0.0013304095 * c_th_outer * s0_t00 * s0_t01 * s1_t2 * fk_ctr_r11
-                    - 0.0013304095 * s_th_outer * s0_t03 * s1_t2 * fk_ctr_r11
-                    - 0.011086746 * c_th_outer * s0_t00 * s0_t06 * fk_ctr_r12
-                    - 0.011086746 * s_th_outer * s0_t01 * s0_t06 * fk_ctr_r12,
-            ],
-            [
-                0.0003975905 * s_th_inner * s0_t00 * s0_t01 * s0_t06 * fk_ctr_r20
-                    - 0.22088362 * c_th_inner * fk_ctr_r20
-                    + 0.0003975905 * c_th_inner * s0_t02 * s0_t06 * fk_ctr_r20
-                    - 0.000795181 * s_th_inner * s0_t00 * s0_t01 * s1_t2 * fk_ctr_r20
-                    - 0.000795181 * c_th_inner * s0_t02 * s1_t2 * fk_ctr_r20
-                    - 0.22088362 * s_th_inner * fk_ctr_r21
-                    + 0.0003975905 * c_th_inner * s0_t00 * s0_t01 * s0_t06 * fk_ctr_r21
-                    + 0.0003975905 * s_th_inner * s0_t03 * s0_t06 * fk_ctr_r21
-                    - 0.000795181 * c_th_inner * s0_t00 * s0_t01 * s1_t2 * fk_ctr_r21
-                    - 0.000795181 * s_th_inner * s0_t03 * s1_t2 * fk_ctr_r21
-                    - 0.0066265087 * c_th_inner * s0_t00 * s0_t06 * fk_ctr_r22
-                    - 0.0066265087 * s_th_inner * s0_t01 * s0_t06 * fk_ctr_r22,
-                0.0006652048 * s_th_outer * s0_t00 * s0_t01 * s0_t06 * fk_ctr_r20
-                    - 0.3695582 * c_th_outer * fk_ctr_r20
-                    + 0.0006652048 * c_th_outer * s0_t02 * s0_t06 * fk_ctr_r20
-                    - 0.0013304095 * s_th_outer * s0_t00 * s0_t01 * s1_t2 * fk_ctr_r20
-                    - 0.0013304095 * c_th_outer * s0_t02 * s1_t2 * fk_ctr_r20
-                    - 0.3695582 * s_th_outer * fk_ctr_r21
-                    + 0.0006652048 * c_th_outer * s0_t00 * s0_t01 * s0_t06 * fk_ctr_r21
-                    + 0.0006652048 * s_th_outer * s0_t03 * s0_t06 * fk_ctr_r21
-                    - 0.0013304095 * c_th_outer * s0_t00 * s0_t01 * s1_t2 * fk_ctr_r21
-                    - 0.0013304095 * s_th_outer * s0_t03 * s1_t2 * fk_ctr_r21
-                    - 0.011086746 * c_th_outer * s0_t00 * s0_t06 * fk_ctr_r22
-                    - 0.011086746 * s_th_outer * s0_t01 * s0_t06 * fk_ctr_r22,
+                fk_ctr_r20 * s1_t26 + fk_ctr_r21 * s1_t27 + fk_ctr_r22 * s1_t28,
+                fk_ctr_r20 * s1_t29 + fk_ctr_r21 * s1_t30 + fk_ctr_r22 * s1_t31,
             ],
         ]
     }
@@ -503,7 +405,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 28 (3 add, 18 mul, 0 div, 4 trig, 1 sqrt, 2 special).
+    /// Operation count after CSE: 25 (3 add, 15 mul, 0 div, 4 trig, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -518,11 +420,11 @@ pub mod f32 {
         let t0 = 3.6813936 * c_th_inner + 6.159303 * c_th_outer;
         let t1 = 3.6813936 * s_th_inner + 6.159303 * s_th_outer;
         let t2 = s_arc * s_arc;
-        let t3 = libm::sqrtf(t0 * t0 * t2 + t1 * t1 * t2);
+        let t3 = libm::sqrtf((t0 * t0 + t1 * t1) * t2);
         let t4 = sphj0(0.5 * t3);
-        let t5 = t4 * t4;
-        let t6 = sphj0(t3);
-        [0.5 * t0 * t2 * t5, 0.5 * t1 * t2 * t5, s_arc * t6]
+        let t5 = sphj0(t3);
+        let t6 = 0.5 * t2 * t4 * t4;
+        [t0 * t6, t1 * t6, s_arc * t5]
     }
     /// Resulting curvature of the concentric tubes of segment `ctr`.
     ///
@@ -552,11 +454,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (38 ops for this part; symbolic recursive Newton-Euler passes would take 38).
+    /// Computed from the Lagrangian terms (28 ops for this part; symbolic recursive Newton-Euler passes would take 28).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 38 (10 add, 24 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -571,10 +473,8 @@ pub mod f32 {
         let t2 = 3.6813936 * c_th_inner - 1.8406968 * c_th_outer;
         let t3 = 3.6813936 * s_th_inner - 1.8406968 * s_th_outer;
         [
-            0.0007546378 * c_th_inner * t3 - 0.0007546378 * s_th_inner * t2
-                + 0.0007546378 * s_th_inner * t0 - 0.0007546378 * c_th_inner * t1,
-            0.0003773189 * s_th_outer * t2 - 0.0003773189 * c_th_outer * t3
-                - 0.0003773189 * s_th_outer * t0 + 0.0003773189 * c_th_outer * t1,
+            0.0007546378 * (c_th_inner * (t3 - t1) + s_th_inner * (t0 - t2)),
+            0.0003773189 * (c_th_outer * (t1 - t3) + s_th_outer * (t2 - t0)),
         ]
     }
 }

@@ -70,7 +70,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 17 (4 add, 12 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 13 (4 add, 8 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -81,8 +81,11 @@ pub mod f64 {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
         let t0 = libm::sin(th1 - th2);
-        let t1 = 0.14 * th2_d * t0 - 0.14 * th1_d * t0;
-        [th2_d * t1 + 0.14 * th1_d * th2_d * t0, th1_d * t1 - 0.14 * th1_d * th2_d * t0]
+        let t1 = th1_d * t0;
+        let t2 = -0.14 * t1;
+        let t3 = 0.14 * th2_d;
+        let t4 = t2 + t0 * t3;
+        [th2_d * t4 + t1 * t3, th1_d * t4 + th2_d * t2]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
     ///
@@ -134,7 +137,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 34 (10 add, 20 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 29 (10 add, 15 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -147,15 +150,17 @@ pub mod f64 {
         let [th1_d, th2_d] = *qd;
         let [th1_dd, th2_dd] = *qdd;
         let t0 = th1 - th2;
-        let (t2, t1) = libm::sincos(t0);
+        let (t3, t1) = libm::sincos(t0);
+        let t2 = 0.14 * t1;
         let s_th1 = libm::sin(th1);
         let s_th2 = libm::sin(th2);
-        let t3 = 0.14 * th2_d * t2 - 0.14 * th1_d * t2;
+        let t4 = th1_d * t3;
+        let t5 = -0.14 * t4;
+        let t6 = 0.14 * th2_d;
+        let t7 = t5 + t3 * t6;
         [
-            8.3385 * s_th1 + th2_d * t3 + 0.14 * th1_d * th2_d * t2 + 0.425 * th1_dd
-                + 0.14 * t1 * th2_dd,
-            2.7468 * s_th2 + th1_d * t3 - 0.14 * th1_d * th2_d * t2 + 0.14 * t1 * th1_dd
-                + 0.112 * th2_dd,
+            8.3385 * s_th1 + 0.425 * th1_dd + th2_d * t7 + t4 * t6 + t2 * th2_dd,
+            2.7468 * s_th2 + 0.112 * th2_dd + th1_d * t7 + th2_d * t5 + t2 * th1_dd,
         ]
     }
     /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
@@ -168,7 +173,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 27 (9 add, 14 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 25 (9 add, 12 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -192,10 +197,10 @@ pub mod f64 {
         let s_th1 = libm::sin(th1);
         let s_th2 = libm::sin(th2);
         [
-            8.3385 * s_th1 + 0.425 * th1_dd + 0.14 * t1 * th2_dd
-                + 0.14 * th2_d * th2_d * t2 - th1_tau,
-            2.7468 * s_th2 + 0.14 * t1 * th1_dd + 0.112 * th2_dd
-                - 0.14 * th1_d * th1_d * t2 - th2_tau,
+            8.3385 * s_th1 + 0.425 * th1_dd - th1_tau
+                + 0.14 * (t1 * th2_dd + th2_d * th2_d * t2),
+            2.7468 * s_th2 + 0.112 * th2_dd - th2_tau
+                + 0.14 * (t1 * th1_dd - th1_d * th1_d * t2),
         ]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
@@ -208,7 +213,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 39 (11 add, 22 mul, 2 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (11 add, 17 mul, 2 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -226,12 +231,15 @@ pub mod f64 {
         let (s0_t2, s0_t1) = libm::sincos(s0_t0);
         let s_th1 = libm::sin(th1);
         let s_th2 = libm::sin(th2);
-        let s0_t3 = 0.14 * th2_d * s0_t2 - 0.14 * th1_d * s0_t2;
+        let s0_t3 = th1_d * s0_t2;
+        let s0_t4 = -0.14 * s0_t3;
+        let s0_t5 = 0.14 * th2_d;
+        let s0_t6 = s0_t4 + s0_t2 * s0_t5;
         let d0_0 = 0.425;
         let d0_1 = 0.14 * s0_t1;
         let d1_1 = 0.112;
-        let b0 = th1_tau - 0.14 * th1_d * th2_d * s0_t2 - th2_d * s0_t3 - 8.3385 * s_th1;
-        let b1 = th2_tau + 0.14 * th1_d * th2_d * s0_t2 - th1_d * s0_t3 - 2.7468 * s_th2;
+        let b0 = th1_tau - 8.3385 * s_th1 + th2_d * (s0_t4 - s0_t6);
+        let b1 = th2_tau - 2.7468 * s_th2 + s0_t3 * s0_t5 - th1_d * s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -341,7 +349,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 17 (4 add, 12 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 13 (4 add, 8 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -352,8 +360,11 @@ pub mod f32 {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
         let t0 = libm::sinf(th1 - th2);
-        let t1 = 0.14 * th2_d * t0 - 0.14 * th1_d * t0;
-        [th2_d * t1 + 0.14 * th1_d * th2_d * t0, th1_d * t1 - 0.14 * th1_d * th2_d * t0]
+        let t1 = th1_d * t0;
+        let t2 = -0.14 * t1;
+        let t3 = 0.14 * th2_d;
+        let t4 = t2 + t0 * t3;
+        [th2_d * t4 + t1 * t3, th1_d * t4 + th2_d * t2]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
     ///
@@ -405,7 +416,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 34 (10 add, 20 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 29 (10 add, 15 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -418,15 +429,17 @@ pub mod f32 {
         let [th1_d, th2_d] = *qd;
         let [th1_dd, th2_dd] = *qdd;
         let t0 = th1 - th2;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t3, t1) = libm::sincosf(t0);
+        let t2 = 0.14 * t1;
         let s_th1 = libm::sinf(th1);
         let s_th2 = libm::sinf(th2);
-        let t3 = 0.14 * th2_d * t2 - 0.14 * th1_d * t2;
+        let t4 = th1_d * t3;
+        let t5 = -0.14 * t4;
+        let t6 = 0.14 * th2_d;
+        let t7 = t5 + t3 * t6;
         [
-            8.3385 * s_th1 + th2_d * t3 + 0.14 * th1_d * th2_d * t2 + 0.425 * th1_dd
-                + 0.14 * t1 * th2_dd,
-            2.7468 * s_th2 + th1_d * t3 - 0.14 * th1_d * th2_d * t2 + 0.14 * t1 * th1_dd
-                + 0.112 * th2_dd,
+            8.3385 * s_th1 + 0.425 * th1_dd + th2_d * t7 + t4 * t6 + t2 * th2_dd,
+            2.7468 * s_th2 + 0.112 * th2_dd + th1_d * t7 + th2_d * t5 + t2 * th1_dd,
         ]
     }
     /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
@@ -439,7 +452,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 27 (9 add, 14 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 25 (9 add, 12 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -463,10 +476,10 @@ pub mod f32 {
         let s_th1 = libm::sinf(th1);
         let s_th2 = libm::sinf(th2);
         [
-            8.3385 * s_th1 + 0.425 * th1_dd + 0.14 * t1 * th2_dd
-                + 0.14 * th2_d * th2_d * t2 - th1_tau,
-            2.7468 * s_th2 + 0.14 * t1 * th1_dd + 0.112 * th2_dd
-                - 0.14 * th1_d * th1_d * t2 - th2_tau,
+            8.3385 * s_th1 + 0.425 * th1_dd - th1_tau
+                + 0.14 * (t1 * th2_dd + th2_d * th2_d * t2),
+            2.7468 * s_th2 + 0.112 * th2_dd - th2_tau
+                + 0.14 * (t1 * th1_dd - th1_d * th1_d * t2),
         ]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
@@ -479,7 +492,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 39 (11 add, 22 mul, 2 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (11 add, 17 mul, 2 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -497,12 +510,15 @@ pub mod f32 {
         let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
         let s_th1 = libm::sinf(th1);
         let s_th2 = libm::sinf(th2);
-        let s0_t3 = 0.14 * th2_d * s0_t2 - 0.14 * th1_d * s0_t2;
+        let s0_t3 = th1_d * s0_t2;
+        let s0_t4 = -0.14 * s0_t3;
+        let s0_t5 = 0.14 * th2_d;
+        let s0_t6 = s0_t4 + s0_t2 * s0_t5;
         let d0_0 = 0.425;
         let d0_1 = 0.14 * s0_t1;
         let d1_1 = 0.112;
-        let b0 = th1_tau - 0.14 * th1_d * th2_d * s0_t2 - th2_d * s0_t3 - 8.3385 * s_th1;
-        let b1 = th2_tau + 0.14 * th1_d * th2_d * s0_t2 - th1_d * s0_t3 - 2.7468 * s_th2;
+        let b0 = th1_tau - 8.3385 * s_th1 + th2_d * (s0_t4 - s0_t6);
+        let b1 = th2_tau - 2.7468 * s_th2 + s0_t3 * s0_t5 - th1_d * s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;

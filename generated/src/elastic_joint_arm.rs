@@ -47,7 +47,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
     ///
-    /// Operation count after CSE: 9 (3 add, 5 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 7 (3 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -56,7 +56,7 @@ pub mod f64 {
     pub fn gravity(q: &[f64; 2]) -> [f64; 2] {
         let [ql, qm] = *q;
         let s_ql = libm::sin(ql);
-        [30.0 * ql - 30.0 * qm + 1.962 * s_ql, 30.0 * qm - 30.0 * ql]
+        [30.0 * (ql - qm) + 1.962 * s_ql, 30.0 * (qm - ql)]
     }
     /// Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
     ///
@@ -121,7 +121,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
     ///
-    /// Operation count after CSE: 21 (9 add, 11 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 17 (9 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -135,9 +135,8 @@ pub mod f64 {
         let [ql_dd, qm_dd] = *qdd;
         let s_ql = libm::sin(ql);
         [
-            0.05 * ql_d - 30.0 * qm + 30.0 * ql + 1.962 * s_ql - 0.05 * qm_d
-                + 0.05 * ql_dd,
-            30.0 * qm - 30.0 * ql - 0.05 * ql_d + 0.06 * qm_d + 0.02 * qm_dd,
+            30.0 * (ql - qm) + 1.962 * s_ql + 0.05 * (ql_d - qm_d + ql_dd),
+            0.06 * qm_d - 0.05 * ql_d + 0.02 * qm_dd + 30.0 * (qm - ql),
         ]
     }
     /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
@@ -150,7 +149,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
     ///
-    /// Operation count after CSE: 22 (10 add, 11 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 18 (10 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -171,9 +170,8 @@ pub mod f64 {
         let [u_0] = *u;
         let s_ql = libm::sin(ql);
         [
-            0.05 * ql_d - 30.0 * qm + 30.0 * ql + 1.962 * s_ql - 0.05 * qm_d
-                + 0.05 * ql_dd,
-            30.0 * qm - 30.0 * ql - 0.05 * ql_d + 0.06 * qm_d + 0.02 * qm_dd - u_0,
+            30.0 * (ql - qm) + 1.962 * s_ql + 0.05 * (ql_d - qm_d + ql_dd),
+            0.06 * qm_d - 0.05 * ql_d + 0.02 * qm_dd - u_0 + 30.0 * (qm - ql),
         ]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
@@ -186,7 +184,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
     ///
-    /// Operation count after CSE: 30 (11 add, 16 mul, 2 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 27 (11 add, 13 mul, 2 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -204,8 +202,8 @@ pub mod f64 {
         let d0_0 = 0.05;
         let d0_1 = 0.0;
         let d1_1 = 0.02;
-        let b0 = 30.0 * qm - 30.0 * ql + 0.05 * qm_d - 0.05 * ql_d - 1.962 * s_ql;
-        let b1 = 0.05 * ql_d - 30.0 * qm + 30.0 * ql + u_0 - 0.06 * qm_d;
+        let b0 = 30.0 * (qm - ql) - 1.962 * s_ql + 0.05 * (qm_d - ql_d);
+        let b1 = 0.05 * ql_d + 30.0 * (ql - qm) + u_0 - 0.06 * qm_d;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -327,7 +325,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
     ///
-    /// Operation count after CSE: 9 (3 add, 5 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 7 (3 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -336,7 +334,7 @@ pub mod f32 {
     pub fn gravity(q: &[f32; 2]) -> [f32; 2] {
         let [ql, qm] = *q;
         let s_ql = libm::sinf(ql);
-        [30.0 * ql - 30.0 * qm + 1.962 * s_ql, 30.0 * qm - 30.0 * ql]
+        [30.0 * (ql - qm) + 1.962 * s_ql, 30.0 * (qm - ql)]
     }
     /// Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
     ///
@@ -401,7 +399,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
     ///
-    /// Operation count after CSE: 21 (9 add, 11 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 17 (9 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -415,9 +413,8 @@ pub mod f32 {
         let [ql_dd, qm_dd] = *qdd;
         let s_ql = libm::sinf(ql);
         [
-            0.05 * ql_d - 30.0 * qm + 30.0 * ql + 1.962 * s_ql - 0.05 * qm_d
-                + 0.05 * ql_dd,
-            30.0 * qm - 30.0 * ql - 0.05 * ql_d + 0.06 * qm_d + 0.02 * qm_dd,
+            30.0 * (ql - qm) + 1.962 * s_ql + 0.05 * (ql_d - qm_d + ql_dd),
+            0.06 * qm_d - 0.05 * ql_d + 0.02 * qm_dd + 30.0 * (qm - ql),
         ]
     }
     /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
@@ -430,7 +427,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
     ///
-    /// Operation count after CSE: 22 (10 add, 11 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 18 (10 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -451,9 +448,8 @@ pub mod f32 {
         let [u_0] = *u;
         let s_ql = libm::sinf(ql);
         [
-            0.05 * ql_d - 30.0 * qm + 30.0 * ql + 1.962 * s_ql - 0.05 * qm_d
-                + 0.05 * ql_dd,
-            30.0 * qm - 30.0 * ql - 0.05 * ql_d + 0.06 * qm_d + 0.02 * qm_dd - u_0,
+            30.0 * (ql - qm) + 1.962 * s_ql + 0.05 * (ql_d - qm_d + ql_dd),
+            0.06 * qm_d - 0.05 * ql_d + 0.02 * qm_dd - u_0 + 30.0 * (qm - ql),
         ]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
@@ -466,7 +462,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
     ///
-    /// Operation count after CSE: 30 (11 add, 16 mul, 2 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 27 (11 add, 13 mul, 2 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -484,8 +480,8 @@ pub mod f32 {
         let d0_0 = 0.05;
         let d0_1 = 0.0;
         let d1_1 = 0.02;
-        let b0 = 30.0 * qm - 30.0 * ql + 0.05 * qm_d - 0.05 * ql_d - 1.962 * s_ql;
-        let b1 = 0.05 * ql_d - 30.0 * qm + 30.0 * ql + u_0 - 0.06 * qm_d;
+        let b0 = 30.0 * (qm - ql) - 1.962 * s_ql + 0.05 * (qm_d - ql_d);
+        let b1 = 0.05 * ql_d + 30.0 * (ql - qm) + u_0 - 0.06 * qm_d;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;

@@ -28,11 +28,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (16 ops for this part; link-by-link products of the frame transforms would take 43).
+    /// Computed from the expanded products (15 ops for this part; link-by-link products of the frame transforms would take 38).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 16 (1 add, 9 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -44,9 +44,10 @@ pub mod f64 {
         let (s_q2, c_q2) = libm::sincos(q2);
         let t0 = q2 + q4;
         let (s_q2_q4, c_q2_q4) = libm::sincos(t0);
+        let t1 = d3 * s_q2;
         [
-            [c_q1 * c_q2_q4, -s_q1, c_q1 * s_q2_q4, d3 * c_q1 * s_q2],
-            [s_q1 * c_q2_q4, c_q1, s_q1 * s_q2_q4, d3 * s_q1 * s_q2],
+            [c_q1 * c_q2_q4, -s_q1, c_q1 * s_q2_q4, c_q1 * t1],
+            [s_q1 * c_q2_q4, c_q1, s_q1 * s_q2_q4, s_q1 * t1],
             [-s_q2_q4, 0.0, c_q2_q4, d3 * c_q2],
             [0.0, 0.0, 0.0, 1.0],
         ]
@@ -55,11 +56,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (15 ops for this part; link-by-link products of the frame transforms would take 35).
+    /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 27).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 15 (0 add, 11 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -70,10 +71,12 @@ pub mod f64 {
         let (s_q1, c_q1) = libm::sincos(q1);
         let t0 = -s_q1;
         let (s_q2, c_q2) = libm::sincos(q2);
+        let t1 = d3 * c_q2;
+        let t2 = d3 * s_q2;
         [
-            [-d3 * s_q1 * s_q2, d3 * c_q1 * c_q2, c_q1 * s_q2, 0.0],
-            [d3 * c_q1 * s_q2, d3 * s_q1 * c_q2, s_q1 * s_q2, 0.0],
-            [0.0, -d3 * s_q2, c_q2, 0.0],
+            [-s_q1 * t2, c_q1 * t1, c_q1 * s_q2, 0.0],
+            [c_q1 * t2, s_q1 * t1, s_q1 * s_q2, 0.0],
+            [0.0, -t2, c_q2, 0.0],
             [0.0, t0, 0.0, t0],
             [0.0, c_q1, 0.0, c_q1],
             [1.0, 0.0, 0.0, 0.0],
@@ -83,11 +86,11 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (22 ops for this part; the symbolic composite-rigid-body algorithm would take 37).
+    /// Computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 22 (6 add, 12 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -98,17 +101,16 @@ pub mod f64 {
         let (s_q2, c_q2) = libm::sincos(q2);
         let t0 = q2 + q4;
         let (s_q2_q4, c_q2_q4) = libm::sincos(t0);
-        let t1 = d3 * d3;
-        let t2 = s_q2 * s_q2;
+        let t1 = 0.15 * d3 * d3;
         [
             [
-                0.00017167 * t2 + 1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
-                    + 2e-5 * c_q2_q4 * c_q2_q4 + 0.15 * t1 * t2,
+                1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
+                    + 2e-5 * c_q2_q4 * c_q2_q4 + s_q2 * s_q2 * (t1 + 0.00017167),
                 0.0,
                 0.0,
                 0.0,
             ],
-            [0.0, 0.15 * t1 + 0.000182503, 0.0, 1.0833e-5],
+            [0.0, t1 + 0.000182503, 0.0, 1.0833e-5],
             [0.0, 0.0, 0.15, 0.0],
             [0.0, 1.0833e-5, 0.0, 1.0833e-5],
         ]
@@ -117,7 +119,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 32).
+    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 31).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -136,11 +138,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 148).
+    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 116).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 43 (7 add, 32 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -154,27 +156,27 @@ pub mod f64 {
         let t0 = q2 + q4;
         let (s_q2_q4, c_q2_q4) = libm::sincos(t0);
         let t1 = s_q2 * s_q2;
-        let t2 = 0.3 * c_q2 * s_q2 * d3 * d3 + 0.00032334 * c_q2 * s_q2
-            - 1.8334e-5 * c_q2_q4 * s_q2_q4;
+        let t2 = c_q2_q4 * s_q2_q4;
         let t3 = q1_d * q1_d;
+        let t4 = -1.8334e-5 * t2;
+        let t5 = 0.3 * d3 * d3_d;
+        let t6 = t4 + c_q2 * s_q2 * (0.3 * d3 * d3 + 0.00032334);
         [
-            q1_d
-                * (q2_d * t2 + 0.3 * d3 * t1 * d3_d
-                    - 1.8334e-5 * c_q2_q4 * s_q2_q4 * q4_d),
-            0.3 * d3 * q2_d * d3_d - 0.5 * t2 * t3,
-            -0.15 * d3 * q2_d * q2_d - 0.15 * d3 * t1 * t3,
-            9.167e-6 * c_q2_q4 * s_q2_q4 * t3,
+            q1_d * (q4_d * t4 + t1 * t5 + q2_d * t6),
+            q2_d * t5 - 0.5 * t3 * t6,
+            d3 * 0.15 * (-q2_d * q2_d - t1 * t3),
+            9.167e-6 * t2 * t3,
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (45 ops for this part; the Lagrangian terms would take 48).
+    /// Computed from the Lagrangian terms (36 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 37).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 45 (5 add, 36 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (5 add, 27 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -182,66 +184,74 @@ pub mod f64 {
     /// * `qd: &[f64; 4]`: joint velocities (rad/s for revolute, m/s for prismatic coordinates)
     #[inline]
     pub fn coriolis_matrix(q: &[f64; 4], qd: &[f64; 4]) -> [[f64; 4]; 4] {
+        // inputs
         let [_, q2, d3, q4] = *q;
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
+        // intermediates
         let (s_q2, c_q2) = libm::sincos(q2);
-        let s0_t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincos(s0_t0);
-        let dd1_0_0 = 0.3 * c_q2 * s_q2 * d3 * d3 + 0.00032334 * c_q2 * s_q2
-            - 1.8334e-5 * c_q2_q4 * s_q2_q4;
-        let dd2_0_0 = 0.3 * d3 * s_q2 * s_q2;
-        let dd2_1_1 = 0.3 * d3;
-        let dd3_0_0 = -1.8334e-5 * c_q2_q4 * s_q2_q4;
+        let t0 = q2 + q4;
+        let (s_q2_q4, c_q2_q4) = libm::sincos(t0);
+        let t1 = 0.15 * d3;
+        let t2 = c_q2_q4 * s_q2_q4;
+        let t3 = d3 * s_q2 * s_q2;
+        let t4 = -1.8334e-5 * t2;
+        let t5 = t4 + c_q2 * s_q2 * (0.3 * d3 * d3 + 0.00032334);
+        let t6 = q1_d * t3;
+        let t7 = q1_d * t2;
+        let t8 = q1_d * t5;
+        // outputs
         [
             [
-                0.5 * (q2_d * dd1_0_0 + d3_d * dd2_0_0 + q4_d * dd3_0_0),
-                0.5 * q1_d * dd1_0_0,
-                0.5 * q1_d * dd2_0_0,
-                0.5 * q1_d * dd3_0_0,
+                0.5 * (q4_d * t4 + q2_d * t5 + 0.3 * d3_d * t3),
+                0.5 * t8,
+                0.15 * t6,
+                -9.167e-6 * t7,
             ],
-            [-0.5 * q1_d * dd1_0_0, 0.5 * d3_d * dd2_1_1, 0.5 * q2_d * dd2_1_1, 0.0],
-            [-0.5 * q1_d * dd2_0_0, -0.5 * q2_d * dd2_1_1, 0.0, 0.0],
-            [-0.5 * q1_d * dd3_0_0, 0.0, 0.0, 0.0],
+            [-0.5 * t8, d3_d * t1, q2_d * t1, 0.0],
+            [-0.15 * t6, -0.15 * d3 * q2_d, 0.0, 0.0],
+            [9.167e-6 * t7, 0.0, 0.0, 0.0],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (29 ops for this part; the Lagrangian terms would take 37).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (26 ops for this part; the Lagrangian terms would take 29).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 29 (3 add, 22 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 26 (3 add, 19 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad for revolute, m for prismatic coordinates)
     #[inline]
     pub fn christoffel(q: &[f64; 4]) -> [[f64; 16]; 4] {
+        // inputs
         let [_, q2, d3, q4] = *q;
+        // dd1_: derivatives along q2
         let (s_q2, c_q2) = libm::sincos(q2);
         let s0_t0 = q2 + q4;
         let (s_q2_q4, c_q2_q4) = libm::sincos(s0_t0);
-        let dd1_0_0 = 0.3 * c_q2 * s_q2 * d3 * d3 + 0.00032334 * c_q2 * s_q2
+        let dd1_0_0 = c_q2 * s_q2 * (0.3 * d3 * d3 + 0.00032334)
             - 1.8334e-5 * c_q2_q4 * s_q2_q4;
-        let dd2_0_0 = 0.3 * d3 * s_q2 * s_q2;
-        let dd2_1_1 = 0.3 * d3;
+        // dd2_: derivatives along d3
+        let s1_t0 = 0.3 * d3;
+        let dd2_0_0 = s_q2 * s_q2 * s1_t0;
+        let dd2_1_1 = s1_t0;
+        // dd3_: derivatives along q4
         let dd3_0_0 = -1.8334e-5 * c_q2_q4 * s_q2_q4;
-        let s3_t0 = 0.5 * dd1_0_0;
-        let s3_t1 = 0.5 * dd2_0_0;
-        let s3_t2 = 0.5 * dd3_0_0;
-        let s3_t3 = 0.5 * dd2_1_1;
+        // outputs
+        let s3_t0 = 0.5 * dd2_1_1;
+        let s3_t1 = 0.5 * dd1_0_0;
+        let s3_t2 = 0.5 * dd2_0_0;
+        let s3_t3 = 0.5 * dd3_0_0;
         [
             [
                 0.0,
                 -0.5 * dd1_0_0,
                 -0.5 * dd2_0_0,
                 -0.5 * dd3_0_0,
-                s3_t0,
-                0.0,
-                0.0,
-                0.0,
                 s3_t1,
                 0.0,
                 0.0,
@@ -250,9 +260,13 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
+                s3_t3,
+                0.0,
+                0.0,
+                0.0,
             ],
             [
-                s3_t0,
+                s3_t1,
                 0.0,
                 0.0,
                 0.0,
@@ -261,25 +275,7 @@ pub mod f64 {
                 -0.5 * dd2_1_1,
                 0.0,
                 0.0,
-                s3_t3,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-            ],
-            [
-                s3_t1,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                s3_t3,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
+                s3_t0,
                 0.0,
                 0.0,
                 0.0,
@@ -289,6 +285,24 @@ pub mod f64 {
             ],
             [
                 s3_t2,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                s3_t0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [
+                s3_t3,
                 0.0,
                 0.0,
                 0.0,
@@ -311,11 +325,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 171).
+    /// Computed from the Lagrangian terms (62 ops for this part; symbolic recursive Newton-Euler passes would take 137).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 74 (20 add, 50 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 62 (20 add, 38 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -324,28 +338,34 @@ pub mod f64 {
     /// * `qdd: &[f64; 4]`: joint accelerations (rad/s^2 for revolute, m/s^2 for prismatic coordinates)
     #[inline]
     pub fn inverse_dynamics(q: &[f64; 4], qd: &[f64; 4], qdd: &[f64; 4]) -> [f64; 4] {
+        // inputs
         let [_, q2, d3, q4] = *q;
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
         let [q1_dd, q2_dd, d3_dd, q4_dd] = *qdd;
+        // intermediates
         let (s_q2, c_q2) = libm::sincos(q2);
-        let t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincos(t0);
-        let t1 = d3 * d3;
-        let t2 = s_q2 * s_q2;
-        let t3 = 0.3 * c_q2 * s_q2 * t1 + 0.00032334 * c_q2 * s_q2
-            - 1.8334e-5 * c_q2_q4 * s_q2_q4;
-        let t4 = q1_d * q1_d;
-        let t5 = 1.0833e-5 * q4_dd;
+        let t00 = q2 + q4;
+        let (s_q2_q4, c_q2_q4) = libm::sincos(t00);
+        let t01 = d3 * d3;
+        let t02 = s_q2 * s_q2;
+        let t03 = 0.15 * t01;
+        let t04 = c_q2_q4 * s_q2_q4;
+        let t05 = d3 * t02;
+        let t06 = q1_d * q1_d;
+        let t07 = -1.8334e-5 * t04;
+        let t08 = 0.3 * d3_d;
+        let t09 = t07 + c_q2 * s_q2 * (0.3 * t01 + 0.00032334);
+        let t10 = 1.0833e-5 * q4_dd;
+        // outputs
         [
-            q1_d
-                * (q2_d * t3 + 0.3 * d3 * t2 * d3_d
-                    - 1.8334e-5 * c_q2_q4 * s_q2_q4 * q4_d)
-                + (0.00017167 * t2 + 1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
-                    + 2e-5 * c_q2_q4 * c_q2_q4 + 0.15 * t1 * t2) * q1_dd,
-            0.3 * d3 * q2_d * d3_d - 1.962 * d3 * s_q2 - 0.5 * t3 * t4
-                + (0.15 * t1 + 0.000182503) * q2_dd + t5,
-            1.962 * c_q2 - 0.15 * d3 * q2_d * q2_d - 0.15 * d3 * t2 * t4 + 0.15 * d3_dd,
-            9.167e-6 * c_q2_q4 * s_q2_q4 * t4 + t5 + 1.0833e-5 * q2_dd,
+            q1_d * (t05 * t08 + q4_d * t07 + q2_d * t09)
+                + q1_dd
+                    * (1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
+                        + 2e-5 * c_q2_q4 * c_q2_q4 + t02 * (t03 + 0.00017167)),
+            (t03 + 0.000182503) * q2_dd - 0.5 * t06 * t09 + t10
+                + d3 * (q2_d * t08 - 1.962 * s_q2),
+            1.962 * c_q2 + 0.15 * (d3_dd - d3 * q2_d * q2_d - t05 * t06),
+            9.167e-6 * t04 * t06 + t10 + 1.0833e-5 * q2_dd,
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -354,11 +374,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 152). `D` is computed from the Lagrangian terms (22 ops for this part; the symbolic composite-rigid-body algorithm would take 37).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 120). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 135 (40 add, 87 mul, 4 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 125 (40 add, 77 mul, 4 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -377,30 +397,27 @@ pub mod f64 {
         let (s_q2_q4, c_q2_q4) = libm::sincos(s0_t0);
         let s0_t1 = d3 * d3;
         let s0_t2 = s_q2 * s_q2;
-        let s0_t3 = 0.3 * c_q2 * s_q2 * s0_t1 + 0.00032334 * c_q2 * s_q2
-            - 1.8334e-5 * c_q2_q4 * s_q2_q4;
-        let s0_t4 = q1_d * q1_d;
-        let d0_0 = 0.00017167 * s0_t2 + 1e-5 * c_q2 * c_q2
-            + 1.0833e-5 * s_q2_q4 * s_q2_q4 + 2e-5 * c_q2_q4 * c_q2_q4
-            + 0.15 * s0_t1 * s0_t2;
+        let s0_t3 = 0.15 * s0_t1;
+        let s0_t4 = c_q2_q4 * s_q2_q4;
+        let s0_t5 = d3 * s0_t2;
+        let s0_t6 = q1_d * q1_d;
+        let s0_t7 = -1.8334e-5 * s0_t4;
+        let s0_t8 = s0_t7 + c_q2 * s_q2 * (0.3 * s0_t1 + 0.00032334);
+        let d0_0 = 1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
+            + 2e-5 * c_q2_q4 * c_q2_q4 + s0_t2 * (s0_t3 + 0.00017167);
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
-        let d1_1 = 0.15 * s0_t1 + 0.000182503;
+        let d1_1 = s0_t3 + 0.000182503;
         let d1_2 = 0.0;
         let d1_3 = 1.0833e-5;
         let d2_2 = 0.15;
         let d2_3 = 0.0;
         let d3_3 = 1.0833e-5;
-        let b0 = q1_tau
-            - q1_d
-                * (q2_d * s0_t3 + 0.3 * d3 * s0_t2 * d3_d
-                    - 1.8334e-5 * c_q2_q4 * s_q2_q4 * q4_d);
-        let b1 = q2_tau + 0.5 * s0_t3 * s0_t4 - 0.3 * d3 * q2_d * d3_d
-            + 1.962 * d3 * s_q2;
-        let b2 = d3_tau + 0.15 * d3 * s0_t2 * s0_t4 + 0.15 * d3 * q2_d * q2_d
-            - 1.962 * c_q2;
-        let b3 = q4_tau - 9.167e-6 * c_q2_q4 * s_q2_q4 * s0_t4;
+        let b0 = q1_tau - q1_d * (q4_d * s0_t7 + q2_d * s0_t8 + 0.3 * d3_d * s0_t5);
+        let b1 = q2_tau + 0.5 * s0_t6 * s0_t8 + d3 * (1.962 * s_q2 - 0.3 * q2_d * d3_d);
+        let b2 = d3_tau - 1.962 * c_q2 + 0.15 * (d3 * q2_d * q2_d + s0_t5 * s0_t6);
+        let b3 = q4_tau - 9.167e-6 * s0_t4 * s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -435,11 +452,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (38 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 91).
+    /// Computed from `1/2 qd^T D qd` (35 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 87).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 38 (10 add, 24 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (10 add, 21 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -452,13 +469,13 @@ pub mod f64 {
         let (s_q2, c_q2) = libm::sincos(q2);
         let t0 = q2 + q4;
         let (s_q2_q4, c_q2_q4) = libm::sincos(t0);
-        let t1 = d3 * d3;
-        let t2 = s_q2 * s_q2;
-        0.5
-            * (0.00017167 * t2 + 1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
-                + 2e-5 * c_q2_q4 * c_q2_q4 + 0.15 * t1 * t2) * q1_d * q1_d
-            + 0.5 * (0.15 * t1 + 0.000182503) * q2_d * q2_d + 1.0833e-5 * q2_d * q4_d
-            + 0.075 * d3_d * d3_d + 5.4165e-6 * q4_d * q4_d
+        let t1 = 0.15 * d3 * d3;
+        1.0833e-5 * q2_d * q4_d + 0.075 * d3_d * d3_d + 5.4165e-6 * q4_d * q4_d
+            + 0.5
+                * ((t1 + 0.000182503) * q2_d * q2_d
+                    + (1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
+                        + 2e-5 * c_q2_q4 * c_q2_q4 + s_q2 * s_q2 * (t1 + 0.00017167))
+                        * q1_d * q1_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
@@ -483,11 +500,11 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (99 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 452).
+    /// Computed from the derivatives of the Lagrangian terms (72 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 358).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 99 (25 add, 70 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 72 (20 add, 48 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -510,40 +527,38 @@ pub mod f64 {
         let (s_q2_q4, c_q2_q4) = libm::sincos(t00);
         let t01 = d3 * d3;
         let t02 = s_q2 * s_q2;
-        let t03 = c_q2 * c_q2;
-        let t04 = s_q2_q4 * s_q2_q4;
-        let t05 = c_q2_q4 * c_q2_q4;
-        let t06 = q1_d * q1_d;
-        let t07 = 1.8334e-5 * t04;
-        let t08 = -1.8334e-5 * t05;
-        let t09 = t07 + t08;
-        let t10 = 0.3 * t01 * t03 - 0.3 * t01 * t02 - 0.00032334 * t02 + 0.00032334 * t03
-            + t07 + t08;
-        let t11 = 1.8334e-5 * t04 * q4_d;
-        let t12 = -1.8334e-5 * t05 * q4_d;
-        let t13 = -1.962 * s_q2;
-        let t14 = -0.3 * d3 * c_q2 * s_q2 * t06;
-        let t15 = 9.167e-6 * t05 * t06 - 9.167e-6 * t04 * t06;
+        let t03 = s_q2_q4 * s_q2_q4;
+        let t04 = c_q2_q4 * c_q2_q4;
+        let t05 = c_q2 * s_q2;
+        let t06 = 0.3 * d3;
+        let t07 = q1_d * q1_d;
+        let t08 = -1.8334e-5 * c_q2_q4 * s_q2_q4;
+        let t09 = 0.3 * d3_d;
+        let t10 = 0.3 * t01 + 0.00032334;
+        let t11 = 1.8334e-5 * t03 - 1.8334e-5 * t04;
+        let t12 = d3 * t05;
+        let t13 = 0.6 * t12;
+        let t14 = -0.5 * t07;
+        let t15 = -1.962 * s_q2 - 0.3 * t07 * t12;
+        let t16 = 9.167e-6 * t07 * (t04 - t03);
+        let t17 = t11 + t02 * (-0.3 * t01 - 0.00032334) + c_q2 * c_q2 * t10;
+        let t18 = q4_d * t11;
         // outputs
         [
             [
                 0.0,
-                q1_d * (q2_d * t10 + 0.6 * d3 * c_q2 * s_q2 * d3_d + t11 + t12)
-                    + q1_dd
-                        * (0.3 * c_q2 * s_q2 * t01 + 0.00032334 * c_q2 * s_q2
-                            - 1.8334e-5 * c_q2_q4 * s_q2_q4),
-                q1_d * (0.6 * d3 * c_q2 * s_q2 * q2_d + 0.3 * t02 * d3_d)
-                    + 0.3 * d3 * t02 * q1_dd,
-                q1_d * (t11 + t12 + q2_d * t09) - 1.8334e-5 * c_q2_q4 * s_q2_q4 * q1_dd,
+                q1_dd * (t08 + t05 * t10) + q1_d * (d3_d * t13 + q2_d * t17 + t18),
+                q1_d * (q2_d * t13 + t02 * t09) + t02 * q1_dd * t06,
+                q1_dd * t08 + q1_d * (q2_d * t11 + t18),
             ],
             [
                 0.0,
-                -1.962 * d3 * c_q2 - 0.5 * t06 * t10,
-                t13 + 0.3 * q2_d * d3_d + t14 + 0.3 * d3 * q2_dd,
-                -0.5 * t06 * t09,
+                t14 * t17 - 1.962 * d3 * c_q2,
+                q2_d * t09 + q2_dd * t06 + t15,
+                t11 * t14,
             ],
-            [0.0, t13 + t14, -0.15 * q2_d * q2_d - 0.15 * t02 * t06, 0.0],
-            [0.0, t15, 0.0, t15],
+            [0.0, t15, 0.15 * (-q2_d * q2_d - t02 * t07), 0.0],
+            [0.0, t16, 0.0, t16],
         ]
     }
     /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
@@ -552,11 +567,11 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (45 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 287).
+    /// Computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 238).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 45 (5 add, 36 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -564,24 +579,28 @@ pub mod f64 {
     /// * `qd: &[f64; 4]`: joint velocities (rad/s for revolute, m/s for prismatic coordinates)
     #[inline]
     pub fn inverse_dynamics_dqd(q: &[f64; 4], qd: &[f64; 4]) -> [[f64; 4]; 4] {
+        // inputs
         let [_, q2, d3, q4] = *q;
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
+        // intermediates
         let (s_q2, c_q2) = libm::sincos(q2);
-        let t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincos(t0);
-        let t1 = s_q2 * s_q2;
-        let t2 = 0.3 * c_q2 * s_q2 * d3 * d3 + 0.00032334 * c_q2 * s_q2
-            - 1.8334e-5 * c_q2_q4 * s_q2_q4;
+        let t00 = q2 + q4;
+        let (s_q2_q4, c_q2_q4) = libm::sincos(t00);
+        let t01 = s_q2 * s_q2;
+        let t02 = c_q2_q4 * s_q2_q4;
+        let t03 = 0.3 * d3;
+        let t04 = -1.8334e-5 * t02;
+        let t05 = t04 + c_q2 * s_q2 * (0.3 * d3 * d3 + 0.00032334);
+        let t06 = -0.3 * d3;
+        let t07 = q1_d * t05;
+        let t08 = d3_d * t03;
+        let t09 = t01 * q1_d;
+        // outputs
         [
-            [
-                q2_d * t2 + 0.3 * d3 * t1 * d3_d - 1.8334e-5 * c_q2_q4 * s_q2_q4 * q4_d,
-                q1_d * t2,
-                0.3 * d3 * t1 * q1_d,
-                -1.8334e-5 * c_q2_q4 * s_q2_q4 * q1_d,
-            ],
-            [-q1_d * t2, 0.3 * d3 * d3_d, 0.3 * d3 * q2_d, 0.0],
-            [-0.3 * d3 * t1 * q1_d, -0.3 * d3 * q2_d, 0.0, 0.0],
-            [1.8334e-5 * c_q2_q4 * s_q2_q4 * q1_d, 0.0, 0.0, 0.0],
+            [q4_d * t04 + q2_d * t05 + t01 * t08, t07, t03 * t09, q1_d * t04],
+            [-t07, t08, q2_d * t03, 0.0],
+            [t06 * t09, q2_d * t06, 0.0, 0.0],
+            [1.8334e-5 * q1_d * t02, 0.0, 0.0, 0.0],
         ]
     }
     /// `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
@@ -592,11 +611,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 152). `D` is computed from the Lagrangian terms (22 ops for this part; the symbolic composite-rigid-body algorithm would take 37). `d tau / dq` is computed from the derivatives of the Lagrangian terms (99 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 452).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 120). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dq` is computed from the derivatives of the Lagrangian terms (72 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 358).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 331 (103 add, 220 mul, 4 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 289 (95 add, 186 mul, 4 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -619,30 +638,26 @@ pub mod f64 {
         let (s_q2_q4, c_q2_q4) = libm::sincos(s0_t0);
         let s0_t1 = d3 * d3;
         let s0_t2 = s_q2 * s_q2;
-        let s0_t3 = 0.3 * c_q2 * s_q2 * s0_t1 + 0.00032334 * c_q2 * s_q2
-            - 1.8334e-5 * c_q2_q4 * s_q2_q4;
-        let s0_t4 = q1_d * q1_d;
-        let d0_0 = 0.00017167 * s0_t2 + 1e-5 * c_q2 * c_q2
-            + 1.0833e-5 * s_q2_q4 * s_q2_q4 + 2e-5 * c_q2_q4 * c_q2_q4
-            + 0.15 * s0_t1 * s0_t2;
+        let s0_t3 = 0.15 * s0_t1;
+        let s0_t4 = c_q2_q4 * s_q2_q4;
+        let s0_t5 = q1_d * q1_d;
+        let s0_t6 = -1.8334e-5 * s0_t4;
+        let s0_t7 = s0_t6 + c_q2 * s_q2 * (0.3 * s0_t1 + 0.00032334);
+        let d0_0 = 1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
+            + 2e-5 * c_q2_q4 * c_q2_q4 + s0_t2 * (s0_t3 + 0.00017167);
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
-        let d1_1 = 0.15 * s0_t1 + 0.000182503;
+        let d1_1 = s0_t3 + 0.000182503;
         let d1_2 = 0.0;
         let d1_3 = 1.0833e-5;
         let d2_2 = 0.15;
         let d2_3 = 0.0;
         let d3_3 = 1.0833e-5;
-        let b0 = q1_tau
-            - q1_d
-                * (q2_d * s0_t3 + 0.3 * d3 * s0_t2 * d3_d
-                    - 1.8334e-5 * c_q2_q4 * s_q2_q4 * q4_d);
-        let b1 = q2_tau + 0.5 * s0_t3 * s0_t4 - 0.3 * d3 * q2_d * d3_d
-            + 1.962 * d3 * s_q2;
-        let b2 = d3_tau + 0.15 * d3 * s0_t2 * s0_t4 + 0.15 * d3 * q2_d * q2_d
-            - 1.962 * c_q2;
-        let b3 = q4_tau - 9.167e-6 * c_q2_q4 * s_q2_q4 * s0_t4;
+        let b0 = q1_tau - q1_d * (0.3 * d3 * s0_t2 * d3_d + q4_d * s0_t6 + q2_d * s0_t7);
+        let b1 = q2_tau + d3 * (1.962 * s_q2 - 0.3 * q2_d * d3_d) + 0.5 * s0_t5 * s0_t7;
+        let b2 = d3_tau - 1.962 * c_q2 + d3 * 0.15 * (q2_d * q2_d + s0_t2 * s0_t5);
+        let b3 = q4_tau - 9.167e-6 * s0_t4 * s0_t5;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -671,46 +686,37 @@ pub mod f64 {
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2
             - ldl_l3_0 * ldl_x3;
         // ldl_: LDL^T factorisation and solve
-        let s23_t0 = c_q2 * c_q2;
-        let s23_t1 = s_q2_q4 * s_q2_q4;
-        let s23_t2 = c_q2_q4 * c_q2_q4;
-        let ldl_yq1_0 = -s0_t3 * fd_qdd0
-            - q1_d
-                * (q2_d
-                    * (0.3 * s0_t1 * s23_t0 - 0.3 * s0_t1 * s0_t2 - 0.00032334 * s0_t2
-                        + 0.00032334 * s23_t0 + 1.8334e-5 * s23_t1 - 1.8334e-5 * s23_t2)
-                    + 0.6 * d3 * c_q2 * s_q2 * d3_d + 1.8334e-5 * s23_t1 * q4_d
-                    - 1.8334e-5 * s23_t2 * q4_d);
+        let s23_t0 = c_q2 * c_q2 - s0_t2;
+        let s23_t1 = 1.8334e-5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4);
+        let ldl_yq1_0 = -q1_d
+            * (0.6 * d3 * c_q2 * s_q2 * d3_d
+                + q2_d * (s0_t1 * 0.3 * s23_t0 + 0.00032334 * s23_t0 + s23_t1)
+                + q4_d * s23_t1) - s0_t7 * fd_qdd0;
         let ldl_yq1_1 = 1.962 * d3 * c_q2 - ldl_l1_0 * ldl_yq1_0
-            + 0.5 * s0_t4
-                * (0.3 * s0_t1 * s23_t0 - 0.3 * s0_t1 * s0_t2 - 0.00032334 * s0_t2
-                    + 0.00032334 * s23_t0 + 1.8334e-5 * s23_t1 - 1.8334e-5 * s23_t2);
-        let ldl_yq1_2 = 0.3 * d3 * c_q2 * s_q2 * s0_t4 - ldl_l2_0 * ldl_yq1_0
-            - ldl_l2_1 * ldl_yq1_1 + 1.962 * s_q2;
-        let ldl_yq1_3 = 9.167e-6 * s23_t1 * s0_t4 - ldl_l3_0 * ldl_yq1_0
-            - ldl_l3_1 * ldl_yq1_1 - ldl_l3_2 * ldl_yq1_2 - 9.167e-6 * s23_t2 * s0_t4;
+            + 0.5 * s0_t5 * (s0_t1 * 0.3 * s23_t0 + 0.00032334 * s23_t0 + s23_t1);
+        let ldl_yq1_2 = s_q2 * (0.3 * d3 * c_q2 * s0_t5 + 1.962) - ldl_l2_0 * ldl_yq1_0
+            - ldl_l2_1 * ldl_yq1_1;
+        let ldl_yq1_3 = 9.167e-6 * s0_t5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4)
+            - ldl_l3_0 * ldl_yq1_0 - ldl_l3_1 * ldl_yq1_1 - ldl_l3_2 * ldl_yq1_2;
         let ldl_xq1_3 = ldl_r3 * ldl_yq1_3;
         let ldl_xq1_2 = ldl_r2 * ldl_yq1_2 - ldl_l3_2 * ldl_xq1_3;
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1 - ldl_l2_1 * ldl_xq1_2 - ldl_l3_1 * ldl_xq1_3;
         let ldl_yq2_0 = -0.3 * d3 * s0_t2 * fd_qdd0
             - q1_d * (0.6 * d3 * c_q2 * s_q2 * q2_d + 0.3 * s0_t2 * d3_d);
-        let ldl_yq2_1 = 0.3 * d3 * c_q2 * s_q2 * s0_t4 + 1.962 * s_q2
-            - ldl_l1_0 * ldl_yq2_0 - 0.3 * d3 * ldl_x1 - 0.3 * q2_d * d3_d;
-        let ldl_yq2_2 = 0.15 * s0_t2 * s0_t4 - ldl_l2_0 * ldl_yq2_0
-            - ldl_l2_1 * ldl_yq2_1 + 0.15 * q2_d * q2_d;
+        let ldl_yq2_1 = 1.962 * s_q2 - ldl_l1_0 * ldl_yq2_0
+            + 0.3 * (d3 * (c_q2 * s_q2 * s0_t5 - ldl_x1) - q2_d * d3_d);
+        let ldl_yq2_2 = 0.15 * (q2_d * q2_d + s0_t2 * s0_t5) - ldl_l2_0 * ldl_yq2_0
+            - ldl_l2_1 * ldl_yq2_1;
         let ldl_yq2_3 = -ldl_l3_0 * ldl_yq2_0 - ldl_l3_1 * ldl_yq2_1
             - ldl_l3_2 * ldl_yq2_2;
         let ldl_xq2_3 = ldl_r3 * ldl_yq2_3;
         let ldl_xq2_2 = ldl_r2 * ldl_yq2_2 - ldl_l3_2 * ldl_xq2_3;
         let ldl_xq2_1 = ldl_r1 * ldl_yq2_1 - ldl_l2_1 * ldl_xq2_2 - ldl_l3_1 * ldl_xq2_3;
         let ldl_yq3_0 = 1.8334e-5 * c_q2_q4 * s_q2_q4 * fd_qdd0
-            - q1_d
-                * (1.8334e-5 * s23_t1 * q4_d - 1.8334e-5 * s23_t2 * q4_d
-                    + q2_d * (1.8334e-5 * s23_t1 - 1.8334e-5 * s23_t2));
-        let ldl_yq3_1 = 0.5 * s0_t4 * (1.8334e-5 * s23_t1 - 1.8334e-5 * s23_t2)
-            - ldl_l1_0 * ldl_yq3_0;
+            - q1_d * (q4_d * s23_t1 + q2_d * s23_t1);
+        let ldl_yq3_1 = 0.5 * s0_t5 * s23_t1 - ldl_l1_0 * ldl_yq3_0;
         let ldl_yq3_2 = -ldl_l2_0 * ldl_yq3_0 - ldl_l2_1 * ldl_yq3_1;
-        let ldl_yq3_3 = 9.167e-6 * s23_t1 * s0_t4 - 9.167e-6 * s23_t2 * s0_t4
+        let ldl_yq3_3 = 9.167e-6 * s0_t5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4)
             - ldl_l3_0 * ldl_yq3_0 - ldl_l3_1 * ldl_yq3_1 - ldl_l3_2 * ldl_yq3_2;
         let ldl_xq3_3 = ldl_r3 * ldl_yq3_3;
         let ldl_xq3_2 = ldl_r2 * ldl_yq3_2 - ldl_l3_2 * ldl_xq3_3;
@@ -739,11 +745,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 152). `D` is computed from the Lagrangian terms (22 ops for this part; the symbolic composite-rigid-body algorithm would take 37). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (45 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 287).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 120). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 238).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 224 (66 add, 150 mul, 4 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 218 (66 add, 144 mul, 4 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -763,15 +769,14 @@ pub mod f64 {
         let (s_q2, c_q2) = libm::sincos(q2);
         let s0_t0 = q2 + q4;
         let (s_q2_q4, c_q2_q4) = libm::sincos(s0_t0);
-        let s0_t1 = d3 * d3;
-        let s0_t2 = s_q2 * s_q2;
-        let d0_0 = 0.00017167 * s0_t2 + 1e-5 * c_q2 * c_q2
-            + 1.0833e-5 * s_q2_q4 * s_q2_q4 + 2e-5 * c_q2_q4 * c_q2_q4
-            + 0.15 * s0_t1 * s0_t2;
+        let s0_t1 = s_q2 * s_q2;
+        let s0_t2 = 0.15 * d3 * d3;
+        let d0_0 = 0.00017167 * s0_t1 + 1e-5 * c_q2 * c_q2
+            + 1.0833e-5 * s_q2_q4 * s_q2_q4 + 2e-5 * c_q2_q4 * c_q2_q4 + s0_t1 * s0_t2;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
-        let d1_1 = 0.15 * s0_t1 + 0.000182503;
+        let d1_1 = s0_t2 + 0.000182503;
         let d1_2 = 0.0;
         let d1_3 = 1.0833e-5;
         let d2_2 = 0.15;
@@ -794,14 +799,14 @@ pub mod f64 {
         let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
             - ldl_d2 * ldl_l3_2 * ldl_l3_2;
         let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_yv0_0 = 1.8334e-5 * c_q2_q4 * s_q2_q4 * q4_d - 0.3 * d3 * s0_t2 * d3_d
-            - q2_d
-                * (0.3 * c_q2 * s_q2 * s0_t1 + 0.00032334 * c_q2 * s_q2
-                    - 1.8334e-5 * c_q2_q4 * s_q2_q4);
+        let s15_t0 = c_q2 * s_q2;
+        let s15_t1 = c_q2_q4 * s_q2_q4;
+        let ldl_yv0_0 = 1.8334e-5 * q4_d * s15_t1 - 0.3 * d3 * s0_t1 * d3_d
+            - q2_d * (0.3 * d3 * d3 * s15_t0 + 0.00032334 * s15_t0 - 1.8334e-5 * s15_t1);
         let ldl_yv0_1 = q1_d
-            * (0.3 * c_q2 * s_q2 * s0_t1 + 0.00032334 * c_q2 * s_q2
-                - 1.8334e-5 * c_q2_q4 * s_q2_q4) - ldl_l1_0 * ldl_yv0_0;
-        let ldl_yv0_2 = 0.3 * d3 * s0_t2 * q1_d - ldl_l2_0 * ldl_yv0_0
+            * (0.3 * d3 * d3 * s15_t0 + 0.00032334 * s15_t0 - 1.8334e-5 * s15_t1)
+            - ldl_l1_0 * ldl_yv0_0;
+        let ldl_yv0_2 = 0.3 * d3 * s0_t1 * q1_d - ldl_l2_0 * ldl_yv0_0
             - ldl_l2_1 * ldl_yv0_1;
         let ldl_yv0_3 = -1.8334e-5 * c_q2_q4 * s_q2_q4 * q1_d - ldl_l3_0 * ldl_yv0_0
             - ldl_l3_1 * ldl_yv0_1 - ldl_l3_2 * ldl_yv0_2;
@@ -809,8 +814,7 @@ pub mod f64 {
         let ldl_xv0_2 = ldl_r2 * ldl_yv0_2 - ldl_l3_2 * ldl_xv0_3;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1 - ldl_l2_1 * ldl_xv0_2 - ldl_l3_1 * ldl_xv0_3;
         let ldl_yv1_0 = -q1_d
-            * (0.3 * c_q2 * s_q2 * s0_t1 + 0.00032334 * c_q2 * s_q2
-                - 1.8334e-5 * c_q2_q4 * s_q2_q4);
+            * (0.3 * d3 * d3 * s15_t0 + 0.00032334 * s15_t0 - 1.8334e-5 * s15_t1);
         let ldl_yv1_1 = -0.3 * d3 * d3_d - ldl_l1_0 * ldl_yv1_0;
         let ldl_yv1_2 = 0.3 * d3 * q2_d - ldl_l2_0 * ldl_yv1_0 - ldl_l2_1 * ldl_yv1_1;
         let ldl_yv1_3 = -ldl_l3_0 * ldl_yv1_0 - ldl_l3_1 * ldl_yv1_1
@@ -818,7 +822,7 @@ pub mod f64 {
         let ldl_xv1_3 = ldl_r3 * ldl_yv1_3;
         let ldl_xv1_2 = ldl_r2 * ldl_yv1_2 - ldl_l3_2 * ldl_xv1_3;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1 - ldl_l2_1 * ldl_xv1_2 - ldl_l3_1 * ldl_xv1_3;
-        let ldl_yv2_0 = -0.3 * d3 * s0_t2 * q1_d;
+        let ldl_yv2_0 = -0.3 * d3 * s0_t1 * q1_d;
         let ldl_yv2_1 = -0.3 * d3 * q2_d - ldl_l1_0 * ldl_yv2_0;
         let ldl_yv2_2 = -ldl_l2_0 * ldl_yv2_0 - ldl_l2_1 * ldl_yv2_1;
         let ldl_yv2_3 = -ldl_l3_0 * ldl_yv2_0 - ldl_l3_1 * ldl_yv2_1
@@ -855,11 +859,11 @@ pub mod f64 {
     ///
     /// Returns `D^-1` (4 x 4) by an unrolled `L D L^T` factorisation and one solve per column of the identity. Defined where `D` is positive definite (not finite where a pivot is zero; no panic).
     ///
-    /// `D` is computed from the Lagrangian terms (22 ops for this part; the symbolic composite-rigid-body algorithm would take 37).
+    /// `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 39 (8 add, 23 mul, 4 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (8 add, 21 mul, 4 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -872,12 +876,10 @@ pub mod f64 {
         let (s_q2, c_q2) = libm::sincos(q2);
         let s0_t0 = q2 + q4;
         let (s_q2_q4, c_q2_q4) = libm::sincos(s0_t0);
-        let s0_t1 = d3 * d3;
-        let s0_t2 = s_q2 * s_q2;
-        let d0_0 = 0.00017167 * s0_t2 + 1e-5 * c_q2 * c_q2
-            + 1.0833e-5 * s_q2_q4 * s_q2_q4 + 2e-5 * c_q2_q4 * c_q2_q4
-            + 0.15 * s0_t1 * s0_t2;
-        let d1_1 = 0.15 * s0_t1 + 0.000182503;
+        let s0_t1 = 0.15 * d3 * d3;
+        let d0_0 = 1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
+            + 2e-5 * c_q2_q4 * c_q2_q4 + s_q2 * s_q2 * (s0_t1 + 0.00017167);
+        let d1_1 = s0_t1 + 0.000182503;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -910,11 +912,11 @@ pub mod f64 {
     ///
     /// Returns `dD/dt` (4 x 4, symmetric). Units kg m^2/s (or kg m/s, kg/s).
     ///
-    /// Computed from the Lagrangian terms (27 ops for this part; forward-mode tangents of the staged mass matrix would take 27).
+    /// Computed from the Lagrangian terms (21 ops for this part; forward-mode tangents of the staged mass matrix would take 21).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 27 (5 add, 18 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 21 (5 add, 12 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -927,17 +929,17 @@ pub mod f64 {
         let (s_q2, c_q2) = libm::sincos(q2);
         let t0 = q2 + q4;
         let (s_q2_q4, c_q2_q4) = libm::sincos(t0);
+        let t1 = -1.8334e-5 * c_q2_q4 * s_q2_q4;
+        let t2 = 0.3 * d3 * d3_d;
         [
             [
-                q2_d
-                    * (0.3 * c_q2 * s_q2 * d3 * d3 + 0.00032334 * c_q2 * s_q2
-                        - 1.8334e-5 * c_q2_q4 * s_q2_q4) + 0.3 * d3 * s_q2 * s_q2 * d3_d
-                    - 1.8334e-5 * c_q2_q4 * s_q2_q4 * q4_d,
+                q4_d * t1 + q2_d * (t1 + c_q2 * s_q2 * (0.3 * d3 * d3 + 0.00032334))
+                    + s_q2 * s_q2 * t2,
                 0.0,
                 0.0,
                 0.0,
             ],
-            [0.0, 0.3 * d3 * d3_d, 0.0, 0.0],
+            [0.0, t2, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.0],
         ]
@@ -958,11 +960,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (16 ops for this part; link-by-link products of the frame transforms would take 43).
+    /// Computed from the expanded products (15 ops for this part; link-by-link products of the frame transforms would take 38).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 16 (1 add, 9 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -974,9 +976,10 @@ pub mod f32 {
         let (s_q2, c_q2) = libm::sincosf(q2);
         let t0 = q2 + q4;
         let (s_q2_q4, c_q2_q4) = libm::sincosf(t0);
+        let t1 = d3 * s_q2;
         [
-            [c_q1 * c_q2_q4, -s_q1, c_q1 * s_q2_q4, d3 * c_q1 * s_q2],
-            [s_q1 * c_q2_q4, c_q1, s_q1 * s_q2_q4, d3 * s_q1 * s_q2],
+            [c_q1 * c_q2_q4, -s_q1, c_q1 * s_q2_q4, c_q1 * t1],
+            [s_q1 * c_q2_q4, c_q1, s_q1 * s_q2_q4, s_q1 * t1],
             [-s_q2_q4, 0.0, c_q2_q4, d3 * c_q2],
             [0.0, 0.0, 0.0, 1.0],
         ]
@@ -985,11 +988,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (15 ops for this part; link-by-link products of the frame transforms would take 35).
+    /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 27).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 15 (0 add, 11 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1000,10 +1003,12 @@ pub mod f32 {
         let (s_q1, c_q1) = libm::sincosf(q1);
         let t0 = -s_q1;
         let (s_q2, c_q2) = libm::sincosf(q2);
+        let t1 = d3 * c_q2;
+        let t2 = d3 * s_q2;
         [
-            [-d3 * s_q1 * s_q2, d3 * c_q1 * c_q2, c_q1 * s_q2, 0.0],
-            [d3 * c_q1 * s_q2, d3 * s_q1 * c_q2, s_q1 * s_q2, 0.0],
-            [0.0, -d3 * s_q2, c_q2, 0.0],
+            [-s_q1 * t2, c_q1 * t1, c_q1 * s_q2, 0.0],
+            [c_q1 * t2, s_q1 * t1, s_q1 * s_q2, 0.0],
+            [0.0, -t2, c_q2, 0.0],
             [0.0, t0, 0.0, t0],
             [0.0, c_q1, 0.0, c_q1],
             [1.0, 0.0, 0.0, 0.0],
@@ -1013,11 +1018,11 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (22 ops for this part; the symbolic composite-rigid-body algorithm would take 37).
+    /// Computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 22 (6 add, 12 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1028,17 +1033,16 @@ pub mod f32 {
         let (s_q2, c_q2) = libm::sincosf(q2);
         let t0 = q2 + q4;
         let (s_q2_q4, c_q2_q4) = libm::sincosf(t0);
-        let t1 = d3 * d3;
-        let t2 = s_q2 * s_q2;
+        let t1 = 0.15 * d3 * d3;
         [
             [
-                0.00017167 * t2 + 1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
-                    + 2e-5 * c_q2_q4 * c_q2_q4 + 0.15 * t1 * t2,
+                1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
+                    + 2e-5 * c_q2_q4 * c_q2_q4 + s_q2 * s_q2 * (t1 + 0.00017167),
                 0.0,
                 0.0,
                 0.0,
             ],
-            [0.0, 0.15 * t1 + 0.000182503, 0.0, 1.0833e-5],
+            [0.0, t1 + 0.000182503, 0.0, 1.0833e-5],
             [0.0, 0.0, 0.15, 0.0],
             [0.0, 1.0833e-5, 0.0, 1.0833e-5],
         ]
@@ -1047,7 +1051,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 32).
+    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 31).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -1066,11 +1070,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 148).
+    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 116).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 43 (7 add, 32 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1084,27 +1088,27 @@ pub mod f32 {
         let t0 = q2 + q4;
         let (s_q2_q4, c_q2_q4) = libm::sincosf(t0);
         let t1 = s_q2 * s_q2;
-        let t2 = 0.3 * c_q2 * s_q2 * d3 * d3 + 0.00032334 * c_q2 * s_q2
-            - 1.8334e-5 * c_q2_q4 * s_q2_q4;
+        let t2 = c_q2_q4 * s_q2_q4;
         let t3 = q1_d * q1_d;
+        let t4 = -1.8334e-5 * t2;
+        let t5 = 0.3 * d3 * d3_d;
+        let t6 = t4 + c_q2 * s_q2 * (0.3 * d3 * d3 + 0.00032334);
         [
-            q1_d
-                * (q2_d * t2 + 0.3 * d3 * t1 * d3_d
-                    - 1.8334e-5 * c_q2_q4 * s_q2_q4 * q4_d),
-            0.3 * d3 * q2_d * d3_d - 0.5 * t2 * t3,
-            -0.15 * d3 * q2_d * q2_d - 0.15 * d3 * t1 * t3,
-            9.167e-6 * c_q2_q4 * s_q2_q4 * t3,
+            q1_d * (q4_d * t4 + t1 * t5 + q2_d * t6),
+            q2_d * t5 - 0.5 * t3 * t6,
+            d3 * 0.15 * (-q2_d * q2_d - t1 * t3),
+            9.167e-6 * t2 * t3,
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (45 ops for this part; the Lagrangian terms would take 48).
+    /// Computed from the Lagrangian terms (36 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 37).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 45 (5 add, 36 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (5 add, 27 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1112,66 +1116,74 @@ pub mod f32 {
     /// * `qd: &[f32; 4]`: joint velocities (rad/s for revolute, m/s for prismatic coordinates)
     #[inline]
     pub fn coriolis_matrix(q: &[f32; 4], qd: &[f32; 4]) -> [[f32; 4]; 4] {
+        // inputs
         let [_, q2, d3, q4] = *q;
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
+        // intermediates
         let (s_q2, c_q2) = libm::sincosf(q2);
-        let s0_t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincosf(s0_t0);
-        let dd1_0_0 = 0.3 * c_q2 * s_q2 * d3 * d3 + 0.00032334 * c_q2 * s_q2
-            - 1.8334e-5 * c_q2_q4 * s_q2_q4;
-        let dd2_0_0 = 0.3 * d3 * s_q2 * s_q2;
-        let dd2_1_1 = 0.3 * d3;
-        let dd3_0_0 = -1.8334e-5 * c_q2_q4 * s_q2_q4;
+        let t0 = q2 + q4;
+        let (s_q2_q4, c_q2_q4) = libm::sincosf(t0);
+        let t1 = 0.15 * d3;
+        let t2 = c_q2_q4 * s_q2_q4;
+        let t3 = d3 * s_q2 * s_q2;
+        let t4 = -1.8334e-5 * t2;
+        let t5 = t4 + c_q2 * s_q2 * (0.3 * d3 * d3 + 0.00032334);
+        let t6 = q1_d * t3;
+        let t7 = q1_d * t2;
+        let t8 = q1_d * t5;
+        // outputs
         [
             [
-                0.5 * (q2_d * dd1_0_0 + d3_d * dd2_0_0 + q4_d * dd3_0_0),
-                0.5 * q1_d * dd1_0_0,
-                0.5 * q1_d * dd2_0_0,
-                0.5 * q1_d * dd3_0_0,
+                0.5 * (q4_d * t4 + q2_d * t5 + 0.3 * d3_d * t3),
+                0.5 * t8,
+                0.15 * t6,
+                -9.167e-6 * t7,
             ],
-            [-0.5 * q1_d * dd1_0_0, 0.5 * d3_d * dd2_1_1, 0.5 * q2_d * dd2_1_1, 0.0],
-            [-0.5 * q1_d * dd2_0_0, -0.5 * q2_d * dd2_1_1, 0.0, 0.0],
-            [-0.5 * q1_d * dd3_0_0, 0.0, 0.0, 0.0],
+            [-0.5 * t8, d3_d * t1, q2_d * t1, 0.0],
+            [-0.15 * t6, -0.15 * d3 * q2_d, 0.0, 0.0],
+            [9.167e-6 * t7, 0.0, 0.0, 0.0],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (29 ops for this part; the Lagrangian terms would take 37).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (26 ops for this part; the Lagrangian terms would take 29).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 29 (3 add, 22 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 26 (3 add, 19 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad for revolute, m for prismatic coordinates)
     #[inline]
     pub fn christoffel(q: &[f32; 4]) -> [[f32; 16]; 4] {
+        // inputs
         let [_, q2, d3, q4] = *q;
+        // dd1_: derivatives along q2
         let (s_q2, c_q2) = libm::sincosf(q2);
         let s0_t0 = q2 + q4;
         let (s_q2_q4, c_q2_q4) = libm::sincosf(s0_t0);
-        let dd1_0_0 = 0.3 * c_q2 * s_q2 * d3 * d3 + 0.00032334 * c_q2 * s_q2
+        let dd1_0_0 = c_q2 * s_q2 * (0.3 * d3 * d3 + 0.00032334)
             - 1.8334e-5 * c_q2_q4 * s_q2_q4;
-        let dd2_0_0 = 0.3 * d3 * s_q2 * s_q2;
-        let dd2_1_1 = 0.3 * d3;
+        // dd2_: derivatives along d3
+        let s1_t0 = 0.3 * d3;
+        let dd2_0_0 = s_q2 * s_q2 * s1_t0;
+        let dd2_1_1 = s1_t0;
+        // dd3_: derivatives along q4
         let dd3_0_0 = -1.8334e-5 * c_q2_q4 * s_q2_q4;
-        let s3_t0 = 0.5 * dd1_0_0;
-        let s3_t1 = 0.5 * dd2_0_0;
-        let s3_t2 = 0.5 * dd3_0_0;
-        let s3_t3 = 0.5 * dd2_1_1;
+        // outputs
+        let s3_t0 = 0.5 * dd2_1_1;
+        let s3_t1 = 0.5 * dd1_0_0;
+        let s3_t2 = 0.5 * dd2_0_0;
+        let s3_t3 = 0.5 * dd3_0_0;
         [
             [
                 0.0,
                 -0.5 * dd1_0_0,
                 -0.5 * dd2_0_0,
                 -0.5 * dd3_0_0,
-                s3_t0,
-                0.0,
-                0.0,
-                0.0,
                 s3_t1,
                 0.0,
                 0.0,
@@ -1180,9 +1192,13 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
+                s3_t3,
+                0.0,
+                0.0,
+                0.0,
             ],
             [
-                s3_t0,
+                s3_t1,
                 0.0,
                 0.0,
                 0.0,
@@ -1191,25 +1207,7 @@ pub mod f32 {
                 -0.5 * dd2_1_1,
                 0.0,
                 0.0,
-                s3_t3,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-            ],
-            [
-                s3_t1,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                s3_t3,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
+                s3_t0,
                 0.0,
                 0.0,
                 0.0,
@@ -1219,6 +1217,24 @@ pub mod f32 {
             ],
             [
                 s3_t2,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                s3_t0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [
+                s3_t3,
                 0.0,
                 0.0,
                 0.0,
@@ -1241,11 +1257,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 171).
+    /// Computed from the Lagrangian terms (62 ops for this part; symbolic recursive Newton-Euler passes would take 137).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 74 (20 add, 50 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 62 (20 add, 38 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1254,28 +1270,34 @@ pub mod f32 {
     /// * `qdd: &[f32; 4]`: joint accelerations (rad/s^2 for revolute, m/s^2 for prismatic coordinates)
     #[inline]
     pub fn inverse_dynamics(q: &[f32; 4], qd: &[f32; 4], qdd: &[f32; 4]) -> [f32; 4] {
+        // inputs
         let [_, q2, d3, q4] = *q;
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
         let [q1_dd, q2_dd, d3_dd, q4_dd] = *qdd;
+        // intermediates
         let (s_q2, c_q2) = libm::sincosf(q2);
-        let t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincosf(t0);
-        let t1 = d3 * d3;
-        let t2 = s_q2 * s_q2;
-        let t3 = 0.3 * c_q2 * s_q2 * t1 + 0.00032334 * c_q2 * s_q2
-            - 1.8334e-5 * c_q2_q4 * s_q2_q4;
-        let t4 = q1_d * q1_d;
-        let t5 = 1.0833e-5 * q4_dd;
+        let t00 = q2 + q4;
+        let (s_q2_q4, c_q2_q4) = libm::sincosf(t00);
+        let t01 = d3 * d3;
+        let t02 = s_q2 * s_q2;
+        let t03 = 0.15 * t01;
+        let t04 = c_q2_q4 * s_q2_q4;
+        let t05 = d3 * t02;
+        let t06 = q1_d * q1_d;
+        let t07 = -1.8334e-5 * t04;
+        let t08 = 0.3 * d3_d;
+        let t09 = t07 + c_q2 * s_q2 * (0.3 * t01 + 0.00032334);
+        let t10 = 1.0833e-5 * q4_dd;
+        // outputs
         [
-            q1_d
-                * (q2_d * t3 + 0.3 * d3 * t2 * d3_d
-                    - 1.8334e-5 * c_q2_q4 * s_q2_q4 * q4_d)
-                + (0.00017167 * t2 + 1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
-                    + 2e-5 * c_q2_q4 * c_q2_q4 + 0.15 * t1 * t2) * q1_dd,
-            0.3 * d3 * q2_d * d3_d - 1.962 * d3 * s_q2 - 0.5 * t3 * t4
-                + (0.15 * t1 + 0.000182503) * q2_dd + t5,
-            1.962 * c_q2 - 0.15 * d3 * q2_d * q2_d - 0.15 * d3 * t2 * t4 + 0.15 * d3_dd,
-            9.167e-6 * c_q2_q4 * s_q2_q4 * t4 + t5 + 1.0833e-5 * q2_dd,
+            q1_d * (t05 * t08 + q4_d * t07 + q2_d * t09)
+                + q1_dd
+                    * (1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
+                        + 2e-5 * c_q2_q4 * c_q2_q4 + t02 * (t03 + 0.00017167)),
+            (t03 + 0.000182503) * q2_dd - 0.5 * t06 * t09 + t10
+                + d3 * (q2_d * t08 - 1.962 * s_q2),
+            1.962 * c_q2 + 0.15 * (d3_dd - d3 * q2_d * q2_d - t05 * t06),
+            9.167e-6 * t04 * t06 + t10 + 1.0833e-5 * q2_dd,
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -1284,11 +1306,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 152). `D` is computed from the Lagrangian terms (22 ops for this part; the symbolic composite-rigid-body algorithm would take 37).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 120). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 135 (40 add, 87 mul, 4 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 125 (40 add, 77 mul, 4 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1307,30 +1329,27 @@ pub mod f32 {
         let (s_q2_q4, c_q2_q4) = libm::sincosf(s0_t0);
         let s0_t1 = d3 * d3;
         let s0_t2 = s_q2 * s_q2;
-        let s0_t3 = 0.3 * c_q2 * s_q2 * s0_t1 + 0.00032334 * c_q2 * s_q2
-            - 1.8334e-5 * c_q2_q4 * s_q2_q4;
-        let s0_t4 = q1_d * q1_d;
-        let d0_0 = 0.00017167 * s0_t2 + 1e-5 * c_q2 * c_q2
-            + 1.0833e-5 * s_q2_q4 * s_q2_q4 + 2e-5 * c_q2_q4 * c_q2_q4
-            + 0.15 * s0_t1 * s0_t2;
+        let s0_t3 = 0.15 * s0_t1;
+        let s0_t4 = c_q2_q4 * s_q2_q4;
+        let s0_t5 = d3 * s0_t2;
+        let s0_t6 = q1_d * q1_d;
+        let s0_t7 = -1.8334e-5 * s0_t4;
+        let s0_t8 = s0_t7 + c_q2 * s_q2 * (0.3 * s0_t1 + 0.00032334);
+        let d0_0 = 1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
+            + 2e-5 * c_q2_q4 * c_q2_q4 + s0_t2 * (s0_t3 + 0.00017167);
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
-        let d1_1 = 0.15 * s0_t1 + 0.000182503;
+        let d1_1 = s0_t3 + 0.000182503;
         let d1_2 = 0.0;
         let d1_3 = 1.0833e-5;
         let d2_2 = 0.15;
         let d2_3 = 0.0;
         let d3_3 = 1.0833e-5;
-        let b0 = q1_tau
-            - q1_d
-                * (q2_d * s0_t3 + 0.3 * d3 * s0_t2 * d3_d
-                    - 1.8334e-5 * c_q2_q4 * s_q2_q4 * q4_d);
-        let b1 = q2_tau + 0.5 * s0_t3 * s0_t4 - 0.3 * d3 * q2_d * d3_d
-            + 1.962 * d3 * s_q2;
-        let b2 = d3_tau + 0.15 * d3 * s0_t2 * s0_t4 + 0.15 * d3 * q2_d * q2_d
-            - 1.962 * c_q2;
-        let b3 = q4_tau - 9.167e-6 * c_q2_q4 * s_q2_q4 * s0_t4;
+        let b0 = q1_tau - q1_d * (q4_d * s0_t7 + q2_d * s0_t8 + 0.3 * d3_d * s0_t5);
+        let b1 = q2_tau + 0.5 * s0_t6 * s0_t8 + d3 * (1.962 * s_q2 - 0.3 * q2_d * d3_d);
+        let b2 = d3_tau - 1.962 * c_q2 + 0.15 * (d3 * q2_d * q2_d + s0_t5 * s0_t6);
+        let b3 = q4_tau - 9.167e-6 * s0_t4 * s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -1365,11 +1384,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (38 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 91).
+    /// Computed from `1/2 qd^T D qd` (35 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 87).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 38 (10 add, 24 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (10 add, 21 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1382,13 +1401,13 @@ pub mod f32 {
         let (s_q2, c_q2) = libm::sincosf(q2);
         let t0 = q2 + q4;
         let (s_q2_q4, c_q2_q4) = libm::sincosf(t0);
-        let t1 = d3 * d3;
-        let t2 = s_q2 * s_q2;
-        0.5
-            * (0.00017167 * t2 + 1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
-                + 2e-5 * c_q2_q4 * c_q2_q4 + 0.15 * t1 * t2) * q1_d * q1_d
-            + 0.5 * (0.15 * t1 + 0.000182503) * q2_d * q2_d + 1.0833e-5 * q2_d * q4_d
-            + 0.075 * d3_d * d3_d + 5.4165e-6 * q4_d * q4_d
+        let t1 = 0.15 * d3 * d3;
+        1.0833e-5 * q2_d * q4_d + 0.075 * d3_d * d3_d + 5.4165e-6 * q4_d * q4_d
+            + 0.5
+                * ((t1 + 0.000182503) * q2_d * q2_d
+                    + (1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
+                        + 2e-5 * c_q2_q4 * c_q2_q4 + s_q2 * s_q2 * (t1 + 0.00017167))
+                        * q1_d * q1_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
@@ -1413,11 +1432,11 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (99 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 452).
+    /// Computed from the derivatives of the Lagrangian terms (72 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 358).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 99 (25 add, 70 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 72 (20 add, 48 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1440,40 +1459,38 @@ pub mod f32 {
         let (s_q2_q4, c_q2_q4) = libm::sincosf(t00);
         let t01 = d3 * d3;
         let t02 = s_q2 * s_q2;
-        let t03 = c_q2 * c_q2;
-        let t04 = s_q2_q4 * s_q2_q4;
-        let t05 = c_q2_q4 * c_q2_q4;
-        let t06 = q1_d * q1_d;
-        let t07 = 1.8334e-5 * t04;
-        let t08 = -1.8334e-5 * t05;
-        let t09 = t07 + t08;
-        let t10 = 0.3 * t01 * t03 - 0.3 * t01 * t02 - 0.00032334 * t02 + 0.00032334 * t03
-            + t07 + t08;
-        let t11 = 1.8334e-5 * t04 * q4_d;
-        let t12 = -1.8334e-5 * t05 * q4_d;
-        let t13 = -1.962 * s_q2;
-        let t14 = -0.3 * d3 * c_q2 * s_q2 * t06;
-        let t15 = 9.167e-6 * t05 * t06 - 9.167e-6 * t04 * t06;
+        let t03 = s_q2_q4 * s_q2_q4;
+        let t04 = c_q2_q4 * c_q2_q4;
+        let t05 = c_q2 * s_q2;
+        let t06 = 0.3 * d3;
+        let t07 = q1_d * q1_d;
+        let t08 = -1.8334e-5 * c_q2_q4 * s_q2_q4;
+        let t09 = 0.3 * d3_d;
+        let t10 = 0.3 * t01 + 0.00032334;
+        let t11 = 1.8334e-5 * t03 - 1.8334e-5 * t04;
+        let t12 = d3 * t05;
+        let t13 = 0.6 * t12;
+        let t14 = -0.5 * t07;
+        let t15 = -1.962 * s_q2 - 0.3 * t07 * t12;
+        let t16 = 9.167e-6 * t07 * (t04 - t03);
+        let t17 = t11 + t02 * (-0.3 * t01 - 0.00032334) + c_q2 * c_q2 * t10;
+        let t18 = q4_d * t11;
         // outputs
         [
             [
                 0.0,
-                q1_d * (q2_d * t10 + 0.6 * d3 * c_q2 * s_q2 * d3_d + t11 + t12)
-                    + q1_dd
-                        * (0.3 * c_q2 * s_q2 * t01 + 0.00032334 * c_q2 * s_q2
-                            - 1.8334e-5 * c_q2_q4 * s_q2_q4),
-                q1_d * (0.6 * d3 * c_q2 * s_q2 * q2_d + 0.3 * t02 * d3_d)
-                    + 0.3 * d3 * t02 * q1_dd,
-                q1_d * (t11 + t12 + q2_d * t09) - 1.8334e-5 * c_q2_q4 * s_q2_q4 * q1_dd,
+                q1_dd * (t08 + t05 * t10) + q1_d * (d3_d * t13 + q2_d * t17 + t18),
+                q1_d * (q2_d * t13 + t02 * t09) + t02 * q1_dd * t06,
+                q1_dd * t08 + q1_d * (q2_d * t11 + t18),
             ],
             [
                 0.0,
-                -1.962 * d3 * c_q2 - 0.5 * t06 * t10,
-                t13 + 0.3 * q2_d * d3_d + t14 + 0.3 * d3 * q2_dd,
-                -0.5 * t06 * t09,
+                t14 * t17 - 1.962 * d3 * c_q2,
+                q2_d * t09 + q2_dd * t06 + t15,
+                t11 * t14,
             ],
-            [0.0, t13 + t14, -0.15 * q2_d * q2_d - 0.15 * t02 * t06, 0.0],
-            [0.0, t15, 0.0, t15],
+            [0.0, t15, 0.15 * (-q2_d * q2_d - t02 * t07), 0.0],
+            [0.0, t16, 0.0, t16],
         ]
     }
     /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
@@ -1482,11 +1499,11 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (45 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 287).
+    /// Computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 238).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 45 (5 add, 36 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1494,24 +1511,28 @@ pub mod f32 {
     /// * `qd: &[f32; 4]`: joint velocities (rad/s for revolute, m/s for prismatic coordinates)
     #[inline]
     pub fn inverse_dynamics_dqd(q: &[f32; 4], qd: &[f32; 4]) -> [[f32; 4]; 4] {
+        // inputs
         let [_, q2, d3, q4] = *q;
         let [q1_d, q2_d, d3_d, q4_d] = *qd;
+        // intermediates
         let (s_q2, c_q2) = libm::sincosf(q2);
-        let t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincosf(t0);
-        let t1 = s_q2 * s_q2;
-        let t2 = 0.3 * c_q2 * s_q2 * d3 * d3 + 0.00032334 * c_q2 * s_q2
-            - 1.8334e-5 * c_q2_q4 * s_q2_q4;
+        let t00 = q2 + q4;
+        let (s_q2_q4, c_q2_q4) = libm::sincosf(t00);
+        let t01 = s_q2 * s_q2;
+        let t02 = c_q2_q4 * s_q2_q4;
+        let t03 = 0.3 * d3;
+        let t04 = -1.8334e-5 * t02;
+        let t05 = t04 + c_q2 * s_q2 * (0.3 * d3 * d3 + 0.00032334);
+        let t06 = -0.3 * d3;
+        let t07 = q1_d * t05;
+        let t08 = d3_d * t03;
+        let t09 = t01 * q1_d;
+        // outputs
         [
-            [
-                q2_d * t2 + 0.3 * d3 * t1 * d3_d - 1.8334e-5 * c_q2_q4 * s_q2_q4 * q4_d,
-                q1_d * t2,
-                0.3 * d3 * t1 * q1_d,
-                -1.8334e-5 * c_q2_q4 * s_q2_q4 * q1_d,
-            ],
-            [-q1_d * t2, 0.3 * d3 * d3_d, 0.3 * d3 * q2_d, 0.0],
-            [-0.3 * d3 * t1 * q1_d, -0.3 * d3 * q2_d, 0.0, 0.0],
-            [1.8334e-5 * c_q2_q4 * s_q2_q4 * q1_d, 0.0, 0.0, 0.0],
+            [q4_d * t04 + q2_d * t05 + t01 * t08, t07, t03 * t09, q1_d * t04],
+            [-t07, t08, q2_d * t03, 0.0],
+            [t06 * t09, q2_d * t06, 0.0, 0.0],
+            [1.8334e-5 * q1_d * t02, 0.0, 0.0, 0.0],
         ]
     }
     /// `d qdd / dq` of forward dynamics `qdd(q, qd, tau)`, as `-D^-1 d tau / dq` at the forward dynamics' `qdd`.
@@ -1522,11 +1543,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 152). `D` is computed from the Lagrangian terms (22 ops for this part; the symbolic composite-rigid-body algorithm would take 37). `d tau / dq` is computed from the derivatives of the Lagrangian terms (99 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 452).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 120). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dq` is computed from the derivatives of the Lagrangian terms (72 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 358).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 331 (103 add, 220 mul, 4 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 289 (95 add, 186 mul, 4 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1549,30 +1570,26 @@ pub mod f32 {
         let (s_q2_q4, c_q2_q4) = libm::sincosf(s0_t0);
         let s0_t1 = d3 * d3;
         let s0_t2 = s_q2 * s_q2;
-        let s0_t3 = 0.3 * c_q2 * s_q2 * s0_t1 + 0.00032334 * c_q2 * s_q2
-            - 1.8334e-5 * c_q2_q4 * s_q2_q4;
-        let s0_t4 = q1_d * q1_d;
-        let d0_0 = 0.00017167 * s0_t2 + 1e-5 * c_q2 * c_q2
-            + 1.0833e-5 * s_q2_q4 * s_q2_q4 + 2e-5 * c_q2_q4 * c_q2_q4
-            + 0.15 * s0_t1 * s0_t2;
+        let s0_t3 = 0.15 * s0_t1;
+        let s0_t4 = c_q2_q4 * s_q2_q4;
+        let s0_t5 = q1_d * q1_d;
+        let s0_t6 = -1.8334e-5 * s0_t4;
+        let s0_t7 = s0_t6 + c_q2 * s_q2 * (0.3 * s0_t1 + 0.00032334);
+        let d0_0 = 1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
+            + 2e-5 * c_q2_q4 * c_q2_q4 + s0_t2 * (s0_t3 + 0.00017167);
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
-        let d1_1 = 0.15 * s0_t1 + 0.000182503;
+        let d1_1 = s0_t3 + 0.000182503;
         let d1_2 = 0.0;
         let d1_3 = 1.0833e-5;
         let d2_2 = 0.15;
         let d2_3 = 0.0;
         let d3_3 = 1.0833e-5;
-        let b0 = q1_tau
-            - q1_d
-                * (q2_d * s0_t3 + 0.3 * d3 * s0_t2 * d3_d
-                    - 1.8334e-5 * c_q2_q4 * s_q2_q4 * q4_d);
-        let b1 = q2_tau + 0.5 * s0_t3 * s0_t4 - 0.3 * d3 * q2_d * d3_d
-            + 1.962 * d3 * s_q2;
-        let b2 = d3_tau + 0.15 * d3 * s0_t2 * s0_t4 + 0.15 * d3 * q2_d * q2_d
-            - 1.962 * c_q2;
-        let b3 = q4_tau - 9.167e-6 * c_q2_q4 * s_q2_q4 * s0_t4;
+        let b0 = q1_tau - q1_d * (0.3 * d3 * s0_t2 * d3_d + q4_d * s0_t6 + q2_d * s0_t7);
+        let b1 = q2_tau + d3 * (1.962 * s_q2 - 0.3 * q2_d * d3_d) + 0.5 * s0_t5 * s0_t7;
+        let b2 = d3_tau - 1.962 * c_q2 + d3 * 0.15 * (q2_d * q2_d + s0_t2 * s0_t5);
+        let b3 = q4_tau - 9.167e-6 * s0_t4 * s0_t5;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -1601,46 +1618,37 @@ pub mod f32 {
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1 - ldl_l2_0 * ldl_x2
             - ldl_l3_0 * ldl_x3;
         // ldl_: LDL^T factorisation and solve
-        let s23_t0 = c_q2 * c_q2;
-        let s23_t1 = s_q2_q4 * s_q2_q4;
-        let s23_t2 = c_q2_q4 * c_q2_q4;
-        let ldl_yq1_0 = -s0_t3 * fd_qdd0
-            - q1_d
-                * (q2_d
-                    * (0.3 * s0_t1 * s23_t0 - 0.3 * s0_t1 * s0_t2 - 0.00032334 * s0_t2
-                        + 0.00032334 * s23_t0 + 1.8334e-5 * s23_t1 - 1.8334e-5 * s23_t2)
-                    + 0.6 * d3 * c_q2 * s_q2 * d3_d + 1.8334e-5 * s23_t1 * q4_d
-                    - 1.8334e-5 * s23_t2 * q4_d);
+        let s23_t0 = c_q2 * c_q2 - s0_t2;
+        let s23_t1 = 1.8334e-5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4);
+        let ldl_yq1_0 = -q1_d
+            * (0.6 * d3 * c_q2 * s_q2 * d3_d
+                + q2_d * (s0_t1 * 0.3 * s23_t0 + 0.00032334 * s23_t0 + s23_t1)
+                + q4_d * s23_t1) - s0_t7 * fd_qdd0;
         let ldl_yq1_1 = 1.962 * d3 * c_q2 - ldl_l1_0 * ldl_yq1_0
-            + 0.5 * s0_t4
-                * (0.3 * s0_t1 * s23_t0 - 0.3 * s0_t1 * s0_t2 - 0.00032334 * s0_t2
-                    + 0.00032334 * s23_t0 + 1.8334e-5 * s23_t1 - 1.8334e-5 * s23_t2);
-        let ldl_yq1_2 = 0.3 * d3 * c_q2 * s_q2 * s0_t4 - ldl_l2_0 * ldl_yq1_0
-            - ldl_l2_1 * ldl_yq1_1 + 1.962 * s_q2;
-        let ldl_yq1_3 = 9.167e-6 * s23_t1 * s0_t4 - ldl_l3_0 * ldl_yq1_0
-            - ldl_l3_1 * ldl_yq1_1 - ldl_l3_2 * ldl_yq1_2 - 9.167e-6 * s23_t2 * s0_t4;
+            + 0.5 * s0_t5 * (s0_t1 * 0.3 * s23_t0 + 0.00032334 * s23_t0 + s23_t1);
+        let ldl_yq1_2 = s_q2 * (0.3 * d3 * c_q2 * s0_t5 + 1.962) - ldl_l2_0 * ldl_yq1_0
+            - ldl_l2_1 * ldl_yq1_1;
+        let ldl_yq1_3 = 9.167e-6 * s0_t5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4)
+            - ldl_l3_0 * ldl_yq1_0 - ldl_l3_1 * ldl_yq1_1 - ldl_l3_2 * ldl_yq1_2;
         let ldl_xq1_3 = ldl_r3 * ldl_yq1_3;
         let ldl_xq1_2 = ldl_r2 * ldl_yq1_2 - ldl_l3_2 * ldl_xq1_3;
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1 - ldl_l2_1 * ldl_xq1_2 - ldl_l3_1 * ldl_xq1_3;
         let ldl_yq2_0 = -0.3 * d3 * s0_t2 * fd_qdd0
             - q1_d * (0.6 * d3 * c_q2 * s_q2 * q2_d + 0.3 * s0_t2 * d3_d);
-        let ldl_yq2_1 = 0.3 * d3 * c_q2 * s_q2 * s0_t4 + 1.962 * s_q2
-            - ldl_l1_0 * ldl_yq2_0 - 0.3 * d3 * ldl_x1 - 0.3 * q2_d * d3_d;
-        let ldl_yq2_2 = 0.15 * s0_t2 * s0_t4 - ldl_l2_0 * ldl_yq2_0
-            - ldl_l2_1 * ldl_yq2_1 + 0.15 * q2_d * q2_d;
+        let ldl_yq2_1 = 1.962 * s_q2 - ldl_l1_0 * ldl_yq2_0
+            + 0.3 * (d3 * (c_q2 * s_q2 * s0_t5 - ldl_x1) - q2_d * d3_d);
+        let ldl_yq2_2 = 0.15 * (q2_d * q2_d + s0_t2 * s0_t5) - ldl_l2_0 * ldl_yq2_0
+            - ldl_l2_1 * ldl_yq2_1;
         let ldl_yq2_3 = -ldl_l3_0 * ldl_yq2_0 - ldl_l3_1 * ldl_yq2_1
             - ldl_l3_2 * ldl_yq2_2;
         let ldl_xq2_3 = ldl_r3 * ldl_yq2_3;
         let ldl_xq2_2 = ldl_r2 * ldl_yq2_2 - ldl_l3_2 * ldl_xq2_3;
         let ldl_xq2_1 = ldl_r1 * ldl_yq2_1 - ldl_l2_1 * ldl_xq2_2 - ldl_l3_1 * ldl_xq2_3;
         let ldl_yq3_0 = 1.8334e-5 * c_q2_q4 * s_q2_q4 * fd_qdd0
-            - q1_d
-                * (1.8334e-5 * s23_t1 * q4_d - 1.8334e-5 * s23_t2 * q4_d
-                    + q2_d * (1.8334e-5 * s23_t1 - 1.8334e-5 * s23_t2));
-        let ldl_yq3_1 = 0.5 * s0_t4 * (1.8334e-5 * s23_t1 - 1.8334e-5 * s23_t2)
-            - ldl_l1_0 * ldl_yq3_0;
+            - q1_d * (q4_d * s23_t1 + q2_d * s23_t1);
+        let ldl_yq3_1 = 0.5 * s0_t5 * s23_t1 - ldl_l1_0 * ldl_yq3_0;
         let ldl_yq3_2 = -ldl_l2_0 * ldl_yq3_0 - ldl_l2_1 * ldl_yq3_1;
-        let ldl_yq3_3 = 9.167e-6 * s23_t1 * s0_t4 - 9.167e-6 * s23_t2 * s0_t4
+        let ldl_yq3_3 = 9.167e-6 * s0_t5 * (s_q2_q4 * s_q2_q4 - c_q2_q4 * c_q2_q4)
             - ldl_l3_0 * ldl_yq3_0 - ldl_l3_1 * ldl_yq3_1 - ldl_l3_2 * ldl_yq3_2;
         let ldl_xq3_3 = ldl_r3 * ldl_yq3_3;
         let ldl_xq3_2 = ldl_r2 * ldl_yq3_2 - ldl_l3_2 * ldl_xq3_3;
@@ -1669,11 +1677,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (48 ops for this part; symbolic recursive Newton-Euler passes would take 152). `D` is computed from the Lagrangian terms (22 ops for this part; the symbolic composite-rigid-body algorithm would take 37). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (45 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 287).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 120). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 238).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 224 (66 add, 150 mul, 4 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 218 (66 add, 144 mul, 4 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1693,15 +1701,14 @@ pub mod f32 {
         let (s_q2, c_q2) = libm::sincosf(q2);
         let s0_t0 = q2 + q4;
         let (s_q2_q4, c_q2_q4) = libm::sincosf(s0_t0);
-        let s0_t1 = d3 * d3;
-        let s0_t2 = s_q2 * s_q2;
-        let d0_0 = 0.00017167 * s0_t2 + 1e-5 * c_q2 * c_q2
-            + 1.0833e-5 * s_q2_q4 * s_q2_q4 + 2e-5 * c_q2_q4 * c_q2_q4
-            + 0.15 * s0_t1 * s0_t2;
+        let s0_t1 = s_q2 * s_q2;
+        let s0_t2 = 0.15 * d3 * d3;
+        let d0_0 = 0.00017167 * s0_t1 + 1e-5 * c_q2 * c_q2
+            + 1.0833e-5 * s_q2_q4 * s_q2_q4 + 2e-5 * c_q2_q4 * c_q2_q4 + s0_t1 * s0_t2;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
-        let d1_1 = 0.15 * s0_t1 + 0.000182503;
+        let d1_1 = s0_t2 + 0.000182503;
         let d1_2 = 0.0;
         let d1_3 = 1.0833e-5;
         let d2_2 = 0.15;
@@ -1724,14 +1731,14 @@ pub mod f32 {
         let ldl_d3 = d3_3 - ldl_d0 * ldl_l3_0 * ldl_l3_0 - ldl_d1 * ldl_l3_1 * ldl_l3_1
             - ldl_d2 * ldl_l3_2 * ldl_l3_2;
         let ldl_r3 = 1.0 / ldl_d3;
-        let ldl_yv0_0 = 1.8334e-5 * c_q2_q4 * s_q2_q4 * q4_d - 0.3 * d3 * s0_t2 * d3_d
-            - q2_d
-                * (0.3 * c_q2 * s_q2 * s0_t1 + 0.00032334 * c_q2 * s_q2
-                    - 1.8334e-5 * c_q2_q4 * s_q2_q4);
+        let s15_t0 = c_q2 * s_q2;
+        let s15_t1 = c_q2_q4 * s_q2_q4;
+        let ldl_yv0_0 = 1.8334e-5 * q4_d * s15_t1 - 0.3 * d3 * s0_t1 * d3_d
+            - q2_d * (0.3 * d3 * d3 * s15_t0 + 0.00032334 * s15_t0 - 1.8334e-5 * s15_t1);
         let ldl_yv0_1 = q1_d
-            * (0.3 * c_q2 * s_q2 * s0_t1 + 0.00032334 * c_q2 * s_q2
-                - 1.8334e-5 * c_q2_q4 * s_q2_q4) - ldl_l1_0 * ldl_yv0_0;
-        let ldl_yv0_2 = 0.3 * d3 * s0_t2 * q1_d - ldl_l2_0 * ldl_yv0_0
+            * (0.3 * d3 * d3 * s15_t0 + 0.00032334 * s15_t0 - 1.8334e-5 * s15_t1)
+            - ldl_l1_0 * ldl_yv0_0;
+        let ldl_yv0_2 = 0.3 * d3 * s0_t1 * q1_d - ldl_l2_0 * ldl_yv0_0
             - ldl_l2_1 * ldl_yv0_1;
         let ldl_yv0_3 = -1.8334e-5 * c_q2_q4 * s_q2_q4 * q1_d - ldl_l3_0 * ldl_yv0_0
             - ldl_l3_1 * ldl_yv0_1 - ldl_l3_2 * ldl_yv0_2;
@@ -1739,8 +1746,7 @@ pub mod f32 {
         let ldl_xv0_2 = ldl_r2 * ldl_yv0_2 - ldl_l3_2 * ldl_xv0_3;
         let ldl_xv0_1 = ldl_r1 * ldl_yv0_1 - ldl_l2_1 * ldl_xv0_2 - ldl_l3_1 * ldl_xv0_3;
         let ldl_yv1_0 = -q1_d
-            * (0.3 * c_q2 * s_q2 * s0_t1 + 0.00032334 * c_q2 * s_q2
-                - 1.8334e-5 * c_q2_q4 * s_q2_q4);
+            * (0.3 * d3 * d3 * s15_t0 + 0.00032334 * s15_t0 - 1.8334e-5 * s15_t1);
         let ldl_yv1_1 = -0.3 * d3 * d3_d - ldl_l1_0 * ldl_yv1_0;
         let ldl_yv1_2 = 0.3 * d3 * q2_d - ldl_l2_0 * ldl_yv1_0 - ldl_l2_1 * ldl_yv1_1;
         let ldl_yv1_3 = -ldl_l3_0 * ldl_yv1_0 - ldl_l3_1 * ldl_yv1_1
@@ -1748,7 +1754,7 @@ pub mod f32 {
         let ldl_xv1_3 = ldl_r3 * ldl_yv1_3;
         let ldl_xv1_2 = ldl_r2 * ldl_yv1_2 - ldl_l3_2 * ldl_xv1_3;
         let ldl_xv1_1 = ldl_r1 * ldl_yv1_1 - ldl_l2_1 * ldl_xv1_2 - ldl_l3_1 * ldl_xv1_3;
-        let ldl_yv2_0 = -0.3 * d3 * s0_t2 * q1_d;
+        let ldl_yv2_0 = -0.3 * d3 * s0_t1 * q1_d;
         let ldl_yv2_1 = -0.3 * d3 * q2_d - ldl_l1_0 * ldl_yv2_0;
         let ldl_yv2_2 = -ldl_l2_0 * ldl_yv2_0 - ldl_l2_1 * ldl_yv2_1;
         let ldl_yv2_3 = -ldl_l3_0 * ldl_yv2_0 - ldl_l3_1 * ldl_yv2_1
@@ -1785,11 +1791,11 @@ pub mod f32 {
     ///
     /// Returns `D^-1` (4 x 4) by an unrolled `L D L^T` factorisation and one solve per column of the identity. Defined where `D` is positive definite (not finite where a pivot is zero; no panic).
     ///
-    /// `D` is computed from the Lagrangian terms (22 ops for this part; the symbolic composite-rigid-body algorithm would take 37).
+    /// `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 39 (8 add, 23 mul, 4 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (8 add, 21 mul, 4 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1802,12 +1808,10 @@ pub mod f32 {
         let (s_q2, c_q2) = libm::sincosf(q2);
         let s0_t0 = q2 + q4;
         let (s_q2_q4, c_q2_q4) = libm::sincosf(s0_t0);
-        let s0_t1 = d3 * d3;
-        let s0_t2 = s_q2 * s_q2;
-        let d0_0 = 0.00017167 * s0_t2 + 1e-5 * c_q2 * c_q2
-            + 1.0833e-5 * s_q2_q4 * s_q2_q4 + 2e-5 * c_q2_q4 * c_q2_q4
-            + 0.15 * s0_t1 * s0_t2;
-        let d1_1 = 0.15 * s0_t1 + 0.000182503;
+        let s0_t1 = 0.15 * d3 * d3;
+        let d0_0 = 1e-5 * c_q2 * c_q2 + 1.0833e-5 * s_q2_q4 * s_q2_q4
+            + 2e-5 * c_q2_q4 * c_q2_q4 + s_q2 * s_q2 * (s0_t1 + 0.00017167);
+        let d1_1 = s0_t1 + 0.000182503;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -1840,11 +1844,11 @@ pub mod f32 {
     ///
     /// Returns `dD/dt` (4 x 4, symmetric). Units kg m^2/s (or kg m/s, kg/s).
     ///
-    /// Computed from the Lagrangian terms (27 ops for this part; forward-mode tangents of the staged mass matrix would take 27).
+    /// Computed from the Lagrangian terms (21 ops for this part; forward-mode tangents of the staged mass matrix would take 21).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 27 (5 add, 18 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 21 (5 add, 12 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1857,17 +1861,17 @@ pub mod f32 {
         let (s_q2, c_q2) = libm::sincosf(q2);
         let t0 = q2 + q4;
         let (s_q2_q4, c_q2_q4) = libm::sincosf(t0);
+        let t1 = -1.8334e-5 * c_q2_q4 * s_q2_q4;
+        let t2 = 0.3 * d3 * d3_d;
         [
             [
-                q2_d
-                    * (0.3 * c_q2 * s_q2 * d3 * d3 + 0.00032334 * c_q2 * s_q2
-                        - 1.8334e-5 * c_q2_q4 * s_q2_q4) + 0.3 * d3 * s_q2 * s_q2 * d3_d
-                    - 1.8334e-5 * c_q2_q4 * s_q2_q4 * q4_d,
+                q4_d * t1 + q2_d * (t1 + c_q2 * s_q2 * (0.3 * d3 * d3 + 0.00032334))
+                    + s_q2 * s_q2 * t2,
                 0.0,
                 0.0,
                 0.0,
             ],
-            [0.0, 0.3 * d3 * d3_d, 0.0, 0.0],
+            [0.0, t2, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.0],
         ]

@@ -51,7 +51,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 28).
+    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 20).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -77,7 +77,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 28).
+    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 20).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -107,11 +107,11 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 28).
+    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 20).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 17 (7 add, 6 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -124,10 +124,9 @@ pub mod f64 {
         let (s_q1, c_q1) = libm::sincos(q1);
         let t0 = q1 + q2;
         let (s_q1_q2, c_q1_q2) = libm::sincos(t0);
-        [
-            w_mz + (-s_q1 - 0.8 * s_q1_q2) * w_fx + (c_q1 + 0.8 * c_q1_q2) * w_fy,
-            w_mz - 0.8 * s_q1_q2 * w_fx + 0.8 * c_q1_q2 * w_fy,
-        ]
+        let t1 = 0.8 * c_q1_q2;
+        let t2 = -0.8 * s_q1_q2;
+        [w_mz + (t2 - s_q1) * w_fx + (c_q1 + t1) * w_fy, w_mz + t2 * w_fx + t1 * w_fy]
     }
     /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
     ///
@@ -174,11 +173,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (11 ops for this part; symbolic recursive Newton-Euler passes would take 23).
+    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 23).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 11 (1 add, 9 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 10 (1 add, 8 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -189,20 +188,17 @@ pub mod f64 {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
         let s_q2 = libm::sin(q2);
-        [
-            -0.72 * s_q2 * q1_d * q2_d - 0.36 * s_q2 * q2_d * q2_d,
-            0.36 * s_q2 * q1_d * q1_d,
-        ]
+        [s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d), 0.36 * s_q2 * q1_d * q1_d]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (8 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 12).
+    /// Computed from the Lagrangian terms (7 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 11).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 8 (1 add, 6 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 7 (1 add, 5 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -213,8 +209,9 @@ pub mod f64 {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
         let s_q2 = libm::sin(q2);
-        let t0 = -0.36 * s_q2 * q2_d;
-        [[t0, t0 - 0.36 * s_q2 * q1_d], [0.36 * s_q2 * q1_d, 0.0]]
+        let t0 = s_q2 * q1_d;
+        let t1 = -0.36 * s_q2 * q2_d;
+        [[t1, t1 - 0.36 * t0], [0.36 * t0, 0.0]]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
@@ -240,11 +237,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (32 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// Computed from the Lagrangian terms (31 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 32 (11 add, 17 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (11 add, 16 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -262,7 +259,7 @@ pub mod f64 {
         let t0 = 0.36 * c_q2 + 0.19209;
         let t1 = 3.5316 * c_q1_q2;
         [
-            t1 + 14.715 * c_q1 - 0.72 * s_q2 * q1_d * q2_d - 0.36 * s_q2 * q2_d * q2_d
+            t1 + 14.715 * c_q1 + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d)
                 + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd,
             t1 + 0.36 * s_q2 * q1_d * q1_d + t0 * q1_dd + 0.19209 * q2_dd,
         ]
@@ -273,11 +270,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (19 ops for this part; symbolic recursive Newton-Euler passes would take 36). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (18 ops for this part; symbolic recursive Newton-Euler passes would take 36). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 38 (12 add, 20 mul, 2 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (12 add, 19 mul, 2 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -298,8 +295,8 @@ pub mod f64 {
         let d0_0 = 0.72 * c_q2 + 1.49221;
         let d0_1 = 0.36 * c_q2 + 0.19209;
         let d1_1 = 0.19209;
-        let b0 = q1_tau + 0.36 * s_q2 * q2_d * q2_d + 0.72 * s_q2 * q1_d * q2_d
-            - 14.715 * c_q1 + s0_t0;
+        let b0 = q1_tau - 14.715 * c_q1 + s0_t0
+            + s_q2 * (0.36 * q2_d * q2_d + 0.72 * q1_d * q2_d);
         let b1 = s0_t0 + q2_tau - 0.36 * s_q2 * q1_d * q1_d;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -315,7 +312,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 33).
+    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 32).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -335,7 +332,7 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (6 ops for this part; world poses bound link by link would take 20).
+    /// Computed from expanded world positions (6 ops for this part; world poses bound link by link would take 16).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -391,7 +388,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 28).
+    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 20).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -417,7 +414,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 28).
+    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 20).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -447,11 +444,11 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 28).
+    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 20).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 17 (7 add, 6 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -464,10 +461,9 @@ pub mod f32 {
         let (s_q1, c_q1) = libm::sincosf(q1);
         let t0 = q1 + q2;
         let (s_q1_q2, c_q1_q2) = libm::sincosf(t0);
-        [
-            w_mz + (-s_q1 - 0.8 * s_q1_q2) * w_fx + (c_q1 + 0.8 * c_q1_q2) * w_fy,
-            w_mz - 0.8 * s_q1_q2 * w_fx + 0.8 * c_q1_q2 * w_fy,
-        ]
+        let t1 = 0.8 * c_q1_q2;
+        let t2 = -0.8 * s_q1_q2;
+        [w_mz + (t2 - s_q1) * w_fx + (c_q1 + t1) * w_fy, w_mz + t2 * w_fx + t1 * w_fy]
     }
     /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
     ///
@@ -514,11 +510,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (11 ops for this part; symbolic recursive Newton-Euler passes would take 23).
+    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 23).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 11 (1 add, 9 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 10 (1 add, 8 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -529,20 +525,17 @@ pub mod f32 {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
         let s_q2 = libm::sinf(q2);
-        [
-            -0.72 * s_q2 * q1_d * q2_d - 0.36 * s_q2 * q2_d * q2_d,
-            0.36 * s_q2 * q1_d * q1_d,
-        ]
+        [s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d), 0.36 * s_q2 * q1_d * q1_d]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (8 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 12).
+    /// Computed from the Lagrangian terms (7 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 11).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 8 (1 add, 6 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 7 (1 add, 5 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -553,8 +546,9 @@ pub mod f32 {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
         let s_q2 = libm::sinf(q2);
-        let t0 = -0.36 * s_q2 * q2_d;
-        [[t0, t0 - 0.36 * s_q2 * q1_d], [0.36 * s_q2 * q1_d, 0.0]]
+        let t0 = s_q2 * q1_d;
+        let t1 = -0.36 * s_q2 * q2_d;
+        [[t1, t1 - 0.36 * t0], [0.36 * t0, 0.0]]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
@@ -580,11 +574,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (32 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// Computed from the Lagrangian terms (31 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 32 (11 add, 17 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (11 add, 16 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -602,7 +596,7 @@ pub mod f32 {
         let t0 = 0.36 * c_q2 + 0.19209;
         let t1 = 3.5316 * c_q1_q2;
         [
-            t1 + 14.715 * c_q1 - 0.72 * s_q2 * q1_d * q2_d - 0.36 * s_q2 * q2_d * q2_d
+            t1 + 14.715 * c_q1 + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d)
                 + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd,
             t1 + 0.36 * s_q2 * q1_d * q1_d + t0 * q1_dd + 0.19209 * q2_dd,
         ]
@@ -613,11 +607,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (19 ops for this part; symbolic recursive Newton-Euler passes would take 36). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (18 ops for this part; symbolic recursive Newton-Euler passes would take 36). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 38 (12 add, 20 mul, 2 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (12 add, 19 mul, 2 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -638,8 +632,8 @@ pub mod f32 {
         let d0_0 = 0.72 * c_q2 + 1.49221;
         let d0_1 = 0.36 * c_q2 + 0.19209;
         let d1_1 = 0.19209;
-        let b0 = q1_tau + 0.36 * s_q2 * q2_d * q2_d + 0.72 * s_q2 * q1_d * q2_d
-            - 14.715 * c_q1 + s0_t0;
+        let b0 = q1_tau - 14.715 * c_q1 + s0_t0
+            + s_q2 * (0.36 * q2_d * q2_d + 0.72 * q1_d * q2_d);
         let b1 = s0_t0 + q2_tau - 0.36 * s_q2 * q1_d * q1_d;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -655,7 +649,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 33).
+    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 32).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -675,7 +669,7 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (6 ops for this part; world poses bound link by link would take 20).
+    /// Computed from expanded world positions (6 ops for this part; world poses bound link by link would take 16).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///

@@ -26,7 +26,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 28).
+    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 20).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -93,11 +93,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s. `G` and `V` include the potential energy written in the model file's `[lagrangian]`. `F` includes `dR/dqd` of the Rayleigh dissipation function written there.
     ///
-    /// Computed from the Lagrangian terms (11 ops for this part; symbolic recursive Newton-Euler passes would take 23).
+    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 23).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 11 (1 add, 9 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 10 (1 add, 8 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -108,20 +108,17 @@ pub mod f64 {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
         let s_q2 = libm::sin(q2);
-        [
-            -0.72 * s_q2 * q1_d * q2_d - 0.36 * s_q2 * q2_d * q2_d,
-            0.36 * s_q2 * q1_d * q1_d,
-        ]
+        [s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d), 0.36 * s_q2 * q1_d * q1_d]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (8 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 12).
+    /// Computed from the Lagrangian terms (7 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 11).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 8 (1 add, 6 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 7 (1 add, 5 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -132,8 +129,9 @@ pub mod f64 {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
         let s_q2 = libm::sin(q2);
-        let t0 = -0.36 * s_q2 * q2_d;
-        [[t0, t0 - 0.36 * s_q2 * q1_d], [0.36 * s_q2 * q1_d, 0.0]]
+        let t0 = s_q2 * q1_d;
+        let t1 = -0.36 * s_q2 * q2_d;
+        [[t1, t1 - 0.36 * t0], [0.36 * t0, 0.0]]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
@@ -159,11 +157,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s. `G` and `V` include the potential energy written in the model file's `[lagrangian]`. `F` includes `dR/dqd` of the Rayleigh dissipation function written there.
     ///
-    /// Computed from the Lagrangian terms (42 ops for this part; symbolic recursive Newton-Euler passes would take 57).
+    /// Computed from the Lagrangian terms (41 ops for this part; symbolic recursive Newton-Euler passes would take 57).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 42 (16 add, 21 mul, 0 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 41 (16 add, 20 mul, 0 div, 5 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -181,9 +179,9 @@ pub mod f64 {
         let t0 = 0.36 * c_q2 + 0.19209;
         let t1 = 3.5316 * c_q1_q2;
         [
-            0.2 * q1_d + 4.0 * s_q1 + t1 + 14.715 * c_q1 - 0.72 * s_q2 * q1_d * q2_d
-                - 0.36 * s_q2 * q2_d * q2_d + (0.72 * c_q2 + 1.49221) * q1_dd
-                + t0 * q2_dd,
+            0.2 * q1_d + 4.0 * s_q1 + t1 + 14.715 * c_q1
+                + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d)
+                + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd,
             0.1 * q2_d + t1 - core::f64::consts::PI + 6.0 * q2
                 + 0.36 * s_q2 * q1_d * q1_d + t0 * q1_dd + 0.19209 * q2_dd,
         ]
@@ -194,11 +192,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 41). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (24 ops for this part; symbolic recursive Newton-Euler passes would take 41). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 48 (17 add, 24 mul, 2 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 47 (17 add, 23 mul, 2 div, 5 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -219,8 +217,8 @@ pub mod f64 {
         let d0_0 = 0.72 * c_q2 + 1.49221;
         let d0_1 = 0.36 * c_q2 + 0.19209;
         let d1_1 = 0.19209;
-        let b0 = q1_tau + 0.36 * s_q2 * q2_d * q2_d + 0.72 * s_q2 * q1_d * q2_d
-            - 14.715 * c_q1 + s0_t0 - 4.0 * s_q1 - 0.2 * q1_d;
+        let b0 = q1_tau - 14.715 * c_q1 + s0_t0 - 4.0 * s_q1 - 0.2 * q1_d
+            + s_q2 * (0.36 * q2_d * q2_d + 0.72 * q1_d * q2_d);
         let b1 = core::f64::consts::PI + s0_t0 + q2_tau - 0.36 * s_q2 * q1_d * q1_d
             - 6.0 * q2 - 0.1 * q2_d;
         // ldl_: LDL^T factorisation and solve
@@ -237,7 +235,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 33).
+    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 32).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -257,7 +255,7 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (15 ops for this part; world poses bound link by link would take 28).
+    /// Computed from expanded world positions (15 ops for this part; world poses bound link by link would take 24).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -290,7 +288,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 28).
+    /// Computed from the expanded products (9 ops for this part; link-by-link products of the frame transforms would take 20).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -357,11 +355,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s. `G` and `V` include the potential energy written in the model file's `[lagrangian]`. `F` includes `dR/dqd` of the Rayleigh dissipation function written there.
     ///
-    /// Computed from the Lagrangian terms (11 ops for this part; symbolic recursive Newton-Euler passes would take 23).
+    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 23).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 11 (1 add, 9 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 10 (1 add, 8 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -372,20 +370,17 @@ pub mod f32 {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
         let s_q2 = libm::sinf(q2);
-        [
-            -0.72 * s_q2 * q1_d * q2_d - 0.36 * s_q2 * q2_d * q2_d,
-            0.36 * s_q2 * q1_d * q1_d,
-        ]
+        [s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d), 0.36 * s_q2 * q1_d * q1_d]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (2 x 2), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (8 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 12).
+    /// Computed from the Lagrangian terms (7 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 11).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 8 (1 add, 6 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 7 (1 add, 5 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -396,8 +391,9 @@ pub mod f32 {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
         let s_q2 = libm::sinf(q2);
-        let t0 = -0.36 * s_q2 * q2_d;
-        [[t0, t0 - 0.36 * s_q2 * q1_d], [0.36 * s_q2 * q1_d, 0.0]]
+        let t0 = s_q2 * q1_d;
+        let t1 = -0.36 * s_q2 * q2_d;
+        [[t1, t1 - 0.36 * t0], [0.36 * t0, 0.0]]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
@@ -423,11 +419,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s. `G` and `V` include the potential energy written in the model file's `[lagrangian]`. `F` includes `dR/dqd` of the Rayleigh dissipation function written there.
     ///
-    /// Computed from the Lagrangian terms (42 ops for this part; symbolic recursive Newton-Euler passes would take 57).
+    /// Computed from the Lagrangian terms (41 ops for this part; symbolic recursive Newton-Euler passes would take 57).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 42 (16 add, 21 mul, 0 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 41 (16 add, 20 mul, 0 div, 5 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -445,9 +441,9 @@ pub mod f32 {
         let t0 = 0.36 * c_q2 + 0.19209;
         let t1 = 3.5316 * c_q1_q2;
         [
-            0.2 * q1_d + 4.0 * s_q1 + t1 + 14.715 * c_q1 - 0.72 * s_q2 * q1_d * q2_d
-                - 0.36 * s_q2 * q2_d * q2_d + (0.72 * c_q2 + 1.49221) * q1_dd
-                + t0 * q2_dd,
+            0.2 * q1_d + 4.0 * s_q1 + t1 + 14.715 * c_q1
+                + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d)
+                + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd,
             0.1 * q2_d + t1 - core::f32::consts::PI + 6.0 * q2
                 + 0.36 * s_q2 * q1_d * q1_d + t0 * q1_dd + 0.19209 * q2_dd,
         ]
@@ -458,11 +454,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 41). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (24 ops for this part; symbolic recursive Newton-Euler passes would take 41). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 48 (17 add, 24 mul, 2 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 47 (17 add, 23 mul, 2 div, 5 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -483,8 +479,8 @@ pub mod f32 {
         let d0_0 = 0.72 * c_q2 + 1.49221;
         let d0_1 = 0.36 * c_q2 + 0.19209;
         let d1_1 = 0.19209;
-        let b0 = q1_tau + 0.36 * s_q2 * q2_d * q2_d + 0.72 * s_q2 * q1_d * q2_d
-            - 14.715 * c_q1 + s0_t0 - 4.0 * s_q1 - 0.2 * q1_d;
+        let b0 = q1_tau - 14.715 * c_q1 + s0_t0 - 4.0 * s_q1 - 0.2 * q1_d
+            + s_q2 * (0.36 * q2_d * q2_d + 0.72 * q1_d * q2_d);
         let b1 = core::f32::consts::PI + s0_t0 + q2_tau - 0.36 * s_q2 * q1_d * q1_d
             - 6.0 * q2 - 0.1 * q2_d;
         // ldl_: LDL^T factorisation and solve
@@ -501,7 +497,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 33).
+    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 32).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -521,7 +517,7 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (15 ops for this part; world poses bound link by link would take 28).
+    /// Computed from expanded world positions (15 ops for this part; world poses bound link by link would take 24).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///

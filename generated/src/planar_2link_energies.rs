@@ -71,7 +71,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 11 (1 add, 9 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 10 (1 add, 8 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -82,10 +82,7 @@ pub mod f64 {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
         let s_q2 = libm::sin(q2);
-        [
-            -0.72 * q1_d * q2_d * s_q2 - 0.36 * s_q2 * q2_d * q2_d,
-            0.36 * q1_d * q1_d * s_q2,
-        ]
+        [s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d), 0.36 * q1_d * q1_d * s_q2]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
     ///
@@ -95,7 +92,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 8 (1 add, 6 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 7 (1 add, 5 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -107,7 +104,8 @@ pub mod f64 {
         let [q1_d, q2_d] = *qd;
         let s_q2 = libm::sin(q2);
         let t0 = -0.36 * q2_d * s_q2;
-        [[t0, t0 - 0.36 * q1_d * s_q2], [0.36 * q1_d * s_q2, 0.0]]
+        let t1 = q1_d * s_q2;
+        [[t0, t0 - 0.36 * t1], [0.36 * t1, 0.0]]
     }
     /// Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
     ///
@@ -139,7 +137,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 32 (11 add, 17 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (11 add, 16 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -157,8 +155,8 @@ pub mod f64 {
         let c_q1 = libm::cos(q1);
         let t1 = 3.5316 * c_q1_q2;
         [
-            14.715 * c_q1 + t1 - 0.72 * q1_d * q2_d * s_q2 - 0.36 * s_q2 * q2_d * q2_d
-                + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd,
+            14.715 * c_q1 + t1 + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd
+                + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d),
             t1 + 0.36 * q1_d * q1_d * s_q2 + t0 * q1_dd + 0.19209 * q2_dd,
         ]
     }
@@ -172,7 +170,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 38 (15 add, 19 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 33 (15 add, 14 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -198,10 +196,9 @@ pub mod f64 {
         let c_q1 = libm::cos(q1);
         let t2 = 3.5316 * c_q1_q2;
         [
-            14.715 * c_q1 + t2 + (0.72 * c_q2 + 1.49221) * q1_dd + t1 * q2_dd
-                + q2_d * (-0.36 * q1_d * s_q2 - 0.36 * t0 * s_q2) - q1_tau,
-            t2 - 0.36 * q1_d * q2_d * s_q2 + t1 * q1_dd + 0.19209 * q2_dd
-                + 0.36 * q1_d * t0 * s_q2 - q2_tau,
+            14.715 * c_q1 + t2 + (0.72 * c_q2 + 1.49221) * q1_dd + t1 * q2_dd - q1_tau
+                + q2_d * 0.36 * s_q2 * (-q1_d - t0),
+            t2 + t1 * q1_dd + 0.19209 * q2_dd - q2_tau + q1_d * 0.36 * s_q2 * (t0 - q2_d),
         ]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
@@ -214,7 +211,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 38 (12 add, 20 mul, 2 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (12 add, 19 mul, 2 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -235,8 +232,8 @@ pub mod f64 {
         let d0_0 = 0.72 * c_q2 + 1.49221;
         let d0_1 = 0.36 * c_q2 + 0.19209;
         let d1_1 = 0.19209;
-        let b0 = q1_tau + 0.36 * s_q2 * q2_d * q2_d + 0.72 * q1_d * q2_d * s_q2 + s0_t0
-            - 14.715 * c_q1;
+        let b0 = q1_tau + s0_t0 - 14.715 * c_q1
+            + s_q2 * (0.36 * q2_d * q2_d + 0.72 * q1_d * q2_d);
         let b1 = q2_tau + s0_t0 - 0.36 * q1_d * q1_d * s_q2;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -349,7 +346,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 11 (1 add, 9 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 10 (1 add, 8 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -360,10 +357,7 @@ pub mod f32 {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
         let s_q2 = libm::sinf(q2);
-        [
-            -0.72 * q1_d * q2_d * s_q2 - 0.36 * s_q2 * q2_d * q2_d,
-            0.36 * q1_d * q1_d * s_q2,
-        ]
+        [s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d), 0.36 * q1_d * q1_d * s_q2]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
     ///
@@ -373,7 +367,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 8 (1 add, 6 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 7 (1 add, 5 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -385,7 +379,8 @@ pub mod f32 {
         let [q1_d, q2_d] = *qd;
         let s_q2 = libm::sinf(q2);
         let t0 = -0.36 * q2_d * s_q2;
-        [[t0, t0 - 0.36 * q1_d * s_q2], [0.36 * q1_d * s_q2, 0.0]]
+        let t1 = q1_d * s_q2;
+        [[t0, t0 - 0.36 * t1], [0.36 * t1, 0.0]]
     }
     /// Christoffel symbols of the first kind `c_ijk = 1/2 (dM_kj/dq_i + dM_ki/dq_j - dM_ij/dq_k)`.
     ///
@@ -417,7 +412,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 32 (11 add, 17 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (11 add, 16 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -435,8 +430,8 @@ pub mod f32 {
         let c_q1 = libm::cosf(q1);
         let t1 = 3.5316 * c_q1_q2;
         [
-            14.715 * c_q1 + t1 - 0.72 * q1_d * q2_d * s_q2 - 0.36 * s_q2 * q2_d * q2_d
-                + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd,
+            14.715 * c_q1 + t1 + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd
+                + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d),
             t1 + 0.36 * q1_d * q1_d * s_q2 + t0 * q1_dd + 0.19209 * q2_dd,
         ]
     }
@@ -450,7 +445,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 38 (15 add, 19 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 33 (15 add, 14 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -476,10 +471,9 @@ pub mod f32 {
         let c_q1 = libm::cosf(q1);
         let t2 = 3.5316 * c_q1_q2;
         [
-            14.715 * c_q1 + t2 + (0.72 * c_q2 + 1.49221) * q1_dd + t1 * q2_dd
-                + q2_d * (-0.36 * q1_d * s_q2 - 0.36 * t0 * s_q2) - q1_tau,
-            t2 - 0.36 * q1_d * q2_d * s_q2 + t1 * q1_dd + 0.19209 * q2_dd
-                + 0.36 * q1_d * t0 * s_q2 - q2_tau,
+            14.715 * c_q1 + t2 + (0.72 * c_q2 + 1.49221) * q1_dd + t1 * q2_dd - q1_tau
+                + q2_d * 0.36 * s_q2 * (-q1_d - t0),
+            t2 + t1 * q1_dd + 0.19209 * q2_dd - q2_tau + q1_d * 0.36 * s_q2 * (t0 - q2_d),
         ]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
@@ -492,7 +486,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 38 (12 add, 20 mul, 2 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (12 add, 19 mul, 2 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -513,8 +507,8 @@ pub mod f32 {
         let d0_0 = 0.72 * c_q2 + 1.49221;
         let d0_1 = 0.36 * c_q2 + 0.19209;
         let d1_1 = 0.19209;
-        let b0 = q1_tau + 0.36 * s_q2 * q2_d * q2_d + 0.72 * q1_d * q2_d * s_q2 + s0_t0
-            - 14.715 * c_q1;
+        let b0 = q1_tau + s0_t0 - 14.715 * c_q1
+            + s_q2 * (0.36 * q2_d * q2_d + 0.72 * q1_d * q2_d);
         let b1 = q2_tau + s0_t0 - 0.36 * q1_d * q1_d * s_q2;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;

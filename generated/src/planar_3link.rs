@@ -81,11 +81,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (16 ops for this part; link-by-link products of the frame transforms would take 37).
+    /// Computed from the expanded products (15 ops for this part; link-by-link products of the frame transforms would take 37).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 16 (6 add, 4 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 15 (5 add, 4 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -96,7 +96,7 @@ pub mod f64 {
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let t0 = phi1 + phi2;
         let (s_phi1_phi2, c_phi1_phi2) = libm::sincos(t0);
-        let t1 = phi1 + phi2 + phi3;
+        let t1 = phi3 + t0;
         let (t3, t2) = libm::sincos(t1);
         [
             [t2, 0.0, t3, 0.3 * s_phi1 + 0.25 * s_phi1_phi2],
@@ -109,11 +109,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 41).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 41).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 6 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 19 (7 add, 6 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -124,7 +124,7 @@ pub mod f64 {
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let t0 = phi1 + phi2;
         let (s_phi1_phi2, c_phi1_phi2) = libm::sincos(t0);
-        let t1 = phi1 + phi2 + phi3;
+        let t1 = phi3 + t0;
         let (t3, t2) = libm::sincos(t1);
         [
             [t2, 0.0, t3, 0.3 * s_phi1 + 0.25 * s_phi1_phi2 + 0.1 * t3],
@@ -137,11 +137,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 40).
+    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 40).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 21 (9 add, 6 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 18 (6 add, 6 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -152,16 +152,16 @@ pub mod f64 {
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let t0 = phi1 + phi2;
         let (s_phi1_phi2, c_phi1_phi2) = libm::sincos(t0);
-        let t1 = phi1 + phi2 + phi3;
+        let t1 = phi3 + t0;
         let (t3, t2) = libm::sincos(t1);
-        let t4 = 0.25 * c_phi1_phi2;
-        let t5 = 0.1 * t2;
+        let t4 = 0.1 * t2;
+        let t5 = 0.25 * c_phi1_phi2 + t4;
         let t6 = -0.1 * t3;
-        let t7 = -0.25 * s_phi1_phi2;
+        let t7 = t6 - 0.25 * s_phi1_phi2;
         [
-            [0.3 * c_phi1 + t4 + t5, t4 + t5, t5],
+            [0.3 * c_phi1 + t5, t5, t4],
             [0.0, 0.0, 0.0],
-            [t6 + t7 - 0.3 * s_phi1, t6 + t7, t6],
+            [t7 - 0.3 * s_phi1, t7, t6],
             [0.0, 0.0, 0.0],
             [1.0, 1.0, 1.0],
             [0.0, 0.0, 0.0],
@@ -171,11 +171,11 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 40).
+    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 40).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 35 (15 add, 14 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 30 (12 add, 12 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -188,27 +188,27 @@ pub mod f64 {
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let t0 = phi1 + phi2;
         let (s_phi1_phi2, c_phi1_phi2) = libm::sincos(t0);
-        let t1 = phi1 + phi2 + phi3;
+        let t1 = phi3 + t0;
         let (t3, t2) = libm::sincos(t1);
-        let t4 = 0.25 * c_phi1_phi2;
-        let t5 = 0.1 * t2;
+        let t4 = 0.1 * t2;
+        let t5 = 0.25 * c_phi1_phi2 + t4;
         let t6 = -0.1 * t3;
-        let t7 = -0.25 * s_phi1_phi2;
+        let t7 = t6 - 0.25 * s_phi1_phi2;
         [
-            w_my + (0.3 * c_phi1 + t4 + t5) * w_fx + (t6 + t7 - 0.3 * s_phi1) * w_fz,
-            w_my + (t4 + t5) * w_fx + (t6 + t7) * w_fz,
-            w_my + 0.1 * t2 * w_fx - 0.1 * t3 * w_fz,
+            w_my + (0.3 * c_phi1 + t5) * w_fx + (t7 - 0.3 * s_phi1) * w_fz,
+            w_my + t5 * w_fx + t7 * w_fz,
+            w_my + t4 * w_fx + t6 * w_fz,
         ]
     }
     /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 32).
+    /// Computed from the Lagrangian terms (18 ops for this part; the symbolic composite-rigid-body algorithm would take 29).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 20 (11 add, 6 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 18 (9 add, 6 mul, 0 div, 3 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -221,25 +221,25 @@ pub mod f64 {
         let c_phi2_phi3 = libm::cos(phi2 + phi3);
         let t0 = 0.0125 * c_phi3;
         let t1 = 0.0075 * c_phi2_phi3;
-        let t2 = t0 + t1 + 0.09375 * c_phi2 + 0.064366667;
-        let t3 = 0.00625 * c_phi3;
-        let t4 = t1 + t3 + 0.001716667;
-        let t5 = t3 + 0.001716667;
+        let t2 = t0 + 0.064366667;
+        let t3 = 0.00625 * c_phi3 + 0.001716667;
+        let t4 = t1 + 0.09375 * c_phi2 + t2;
+        let t5 = t1 + t3;
         [
-            [t0 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.304566667, t2, t4],
-            [t2, t0 + 0.064366667, t5],
-            [t4, t5, 0.001716667],
+            [t0 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.304566667, t4, t5],
+            [t4, t2, t3],
+            [t5, t3, 0.001716667],
         ]
     }
     /// Gravity vector `G(q) = dV/dq`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 45).
+    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 45).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 12 (6 add, 3 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 10 (4 add, 3 mul, 0 div, 3 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -248,17 +248,18 @@ pub mod f64 {
     pub fn gravity(q: &[f64; 3]) -> [f64; 3] {
         let [phi1, phi2, phi3] = *q;
         let s_phi1 = libm::sin(phi1);
-        let s_phi1_phi2 = libm::sin(phi1 + phi2);
-        let t0 = libm::sin(phi1 + phi2 + phi3);
-        let t1 = -0.24525 * t0;
-        let t2 = -3.065625 * s_phi1_phi2;
-        [t1 - 8.829 * s_phi1 + t2, t1 + t2, t1]
+        let t0 = phi1 + phi2;
+        let s_phi1_phi2 = libm::sin(t0);
+        let t1 = libm::sin(phi3 + t0);
+        let t2 = -0.24525 * t1;
+        let t3 = t2 - 3.065625 * s_phi1_phi2;
+        [t3 - 8.829 * s_phi1, t3, t2]
     }
     /// Coriolis and centrifugal torques `C(q, qd) qd`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (47 ops for this part; the Lagrangian terms would take 64).
+    /// Computed by symbolic recursive Newton-Euler passes (47 ops for this part; the Lagrangian terms would take 55).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -303,11 +304,11 @@ pub mod f64 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (48 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 62).
+    /// Computed from the Lagrangian terms (38 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 55).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 48 (15 add, 30 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (14 add, 21 mul, 0 div, 3 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -322,31 +323,23 @@ pub mod f64 {
         let s_phi2 = libm::sin(phi2);
         let s_phi3 = libm::sin(phi3);
         let s_phi2_phi3 = libm::sin(phi2 + phi3);
-        let t0 = -0.015 * s_phi2_phi3;
-        let t1 = t0 - 0.1875 * s_phi2;
-        let t2 = t0 - 0.0125 * s_phi3;
-        let t3 = -0.00625 * s_phi3 * phi3_d;
-        let t4 = 0.015 * s_phi2_phi3;
-        let t5 = 0.5 * phi2_d * t1;
-        let t6 = 0.5 * phi3_d * t2;
-        let t7 = 0.00625 * s_phi3 * phi2_d;
+        let t00 = 0.00625 * s_phi3;
+        let t01 = -0.00625 * s_phi3;
+        let t02 = -0.015 * s_phi2_phi3;
+        let t03 = t02 - 0.1875 * s_phi2;
+        let t04 = t02 - 0.0125 * s_phi3;
+        let t05 = 0.015 * s_phi2_phi3;
+        let t06 = 0.5 * phi3_d * t04;
+        let t07 = phi3_d * t01;
+        let t08 = 0.5 * phi2_d;
+        let t09 = t06 + t03 * t08;
+        let t10 = 0.5 * phi1_d;
+        let t11 = phi2_d * t00;
         // outputs
         [
-            [
-                t5 + t6,
-                t5 + t6 + 0.5 * phi1_d * t1,
-                t6 + 0.5 * phi1_d * t2 + 0.5 * phi2_d * t2,
-            ],
-            [
-                t3 + 0.5 * phi1_d * (0.1875 * s_phi2 + t4),
-                t3,
-                t3 - 0.00625 * s_phi3 * phi1_d - 0.00625 * s_phi3 * phi2_d,
-            ],
-            [
-                0.5 * phi1_d * (t4 + 0.0125 * s_phi3) + t7,
-                t7 + 0.00625 * s_phi3 * phi1_d,
-                0.0,
-            ],
+            [t09, t09 + t03 * t10, t06 + t04 * (t08 + t10)],
+            [t07 + (0.1875 * s_phi2 + t05) * t10, t07, t07 + (phi1_d + phi2_d) * t01],
+            [(t05 + 0.0125 * s_phi3) * t10 + t11, t11 + phi1_d * t00, 0.0],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
@@ -394,7 +387,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (77 ops for this part; the Lagrangian terms would take 116).
+    /// Computed by symbolic recursive Newton-Euler passes (77 ops for this part; the Lagrangian terms would take 103).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -453,11 +446,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 79). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 32).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 68). `D` is computed from the Lagrangian terms (18 ops for this part; the symbolic composite-rigid-body algorithm would take 29).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 113 (43 add, 60 mul, 3 div, 7 trig, 0 sqrt).
+    /// Operation count after CSE: 111 (41 add, 60 mul, 3 div, 7 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -501,12 +494,13 @@ pub mod f64 {
         let c_phi2_phi3 = libm::cos(phi2 + phi3);
         let s15_t0 = 0.0125 * c_phi3;
         let s15_t1 = 0.0075 * c_phi2_phi3;
-        let s15_t2 = 0.00625 * c_phi3;
+        let s15_t2 = s15_t0 + 0.064366667;
+        let s15_t3 = 0.00625 * c_phi3 + 0.001716667;
         let d0_0 = s15_t0 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.304566667;
-        let d0_1 = s15_t0 + s15_t1 + 0.09375 * c_phi2 + 0.064366667;
-        let d0_2 = s15_t1 + s15_t2 + 0.001716667;
-        let d1_1 = s15_t0 + 0.064366667;
-        let d1_2 = s15_t2 + 0.001716667;
+        let d0_1 = s15_t1 + 0.09375 * c_phi2 + s15_t2;
+        let d0_2 = s15_t1 + s15_t3;
+        let d1_1 = s15_t2;
+        let d1_2 = s15_t3;
         let d2_2 = 0.001716667;
         let b0 = phi1_tau - bi_link1_ny;
         let b1 = phi2_tau - bi_link2_ny;
@@ -531,11 +525,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (39 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 60).
+    /// Computed from `1/2 qd^T D qd` (35 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 58).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 39 (16 add, 20 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (14 add, 18 mul, 0 div, 3 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -550,20 +544,21 @@ pub mod f64 {
         let c_phi2_phi3 = libm::cos(phi2 + phi3);
         let t0 = 0.0125 * c_phi3;
         let t1 = 0.0075 * c_phi2_phi3;
-        let t2 = 0.00625 * c_phi3;
-        0.5 * (t0 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.304566667) * phi1_d
-            * phi1_d + (t0 + t1 + 0.09375 * c_phi2 + 0.064366667) * phi1_d * phi2_d
-            + (t1 + t2 + 0.001716667) * phi1_d * phi3_d
-            + 0.5 * (t0 + 0.064366667) * phi2_d * phi2_d
-            + (t2 + 0.001716667) * phi2_d * phi3_d + 0.0008583335 * phi3_d * phi3_d
+        let t2 = t0 + 0.064366667;
+        let t3 = 0.00625 * c_phi3 + 0.001716667;
+        t3 * phi2_d * phi3_d + 0.0008583335 * phi3_d * phi3_d
+            + 0.5
+                * ((t0 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.304566667) * phi1_d
+                    * phi1_d + t2 * phi2_d * phi2_d)
+            + phi1_d * (phi2_d * (t1 + 0.09375 * c_phi2 + t2) + phi3_d * (t1 + t3))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (12 ops for this part; world poses bound link by link would take 29).
+    /// Computed from expanded world positions (11 ops for this part; world poses bound link by link would take 29).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 12 (6 add, 3 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 11 (5 add, 3 mul, 0 div, 3 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -572,9 +567,10 @@ pub mod f64 {
     pub fn potential_energy(q: &[f64; 3]) -> f64 {
         let [phi1, phi2, phi3] = *q;
         let c_phi1 = libm::cos(phi1);
-        let c_phi1_phi2 = libm::cos(phi1 + phi2);
-        let t0 = libm::cos(phi1 + phi2 + phi3);
-        0.24525 * t0 + 8.829 * c_phi1 + 3.065625 * c_phi1_phi2 + 3.924
+        let t0 = phi1 + phi2;
+        let c_phi1_phi2 = libm::cos(t0);
+        let t1 = libm::cos(phi3 + t0);
+        8.829 * c_phi1 + 3.065625 * c_phi1_phi2 + 0.24525 * t1 + 3.924
     }
 }
 /// `planar_3link` kernels of `planar_3link` in `f32`.
@@ -642,11 +638,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (16 ops for this part; link-by-link products of the frame transforms would take 37).
+    /// Computed from the expanded products (15 ops for this part; link-by-link products of the frame transforms would take 37).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 16 (6 add, 4 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 15 (5 add, 4 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -657,7 +653,7 @@ pub mod f32 {
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
         let t0 = phi1 + phi2;
         let (s_phi1_phi2, c_phi1_phi2) = libm::sincosf(t0);
-        let t1 = phi1 + phi2 + phi3;
+        let t1 = phi3 + t0;
         let (t3, t2) = libm::sincosf(t1);
         [
             [t2, 0.0, t3, 0.3 * s_phi1 + 0.25 * s_phi1_phi2],
@@ -670,11 +666,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 41).
+    /// Computed from the expanded products (19 ops for this part; link-by-link products of the frame transforms would take 41).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 6 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 19 (7 add, 6 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -685,7 +681,7 @@ pub mod f32 {
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
         let t0 = phi1 + phi2;
         let (s_phi1_phi2, c_phi1_phi2) = libm::sincosf(t0);
-        let t1 = phi1 + phi2 + phi3;
+        let t1 = phi3 + t0;
         let (t3, t2) = libm::sincosf(t1);
         [
             [t2, 0.0, t3, 0.3 * s_phi1 + 0.25 * s_phi1_phi2 + 0.1 * t3],
@@ -698,11 +694,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 40).
+    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 40).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 21 (9 add, 6 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 18 (6 add, 6 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -713,16 +709,16 @@ pub mod f32 {
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
         let t0 = phi1 + phi2;
         let (s_phi1_phi2, c_phi1_phi2) = libm::sincosf(t0);
-        let t1 = phi1 + phi2 + phi3;
+        let t1 = phi3 + t0;
         let (t3, t2) = libm::sincosf(t1);
-        let t4 = 0.25 * c_phi1_phi2;
-        let t5 = 0.1 * t2;
+        let t4 = 0.1 * t2;
+        let t5 = 0.25 * c_phi1_phi2 + t4;
         let t6 = -0.1 * t3;
-        let t7 = -0.25 * s_phi1_phi2;
+        let t7 = t6 - 0.25 * s_phi1_phi2;
         [
-            [0.3 * c_phi1 + t4 + t5, t4 + t5, t5],
+            [0.3 * c_phi1 + t5, t5, t4],
             [0.0, 0.0, 0.0],
-            [t6 + t7 - 0.3 * s_phi1, t6 + t7, t6],
+            [t7 - 0.3 * s_phi1, t7, t6],
             [0.0, 0.0, 0.0],
             [1.0, 1.0, 1.0],
             [0.0, 0.0, 0.0],
@@ -732,11 +728,11 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (21 ops for this part; link-by-link products of the frame transforms would take 40).
+    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 40).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 35 (15 add, 14 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 30 (12 add, 12 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -749,27 +745,27 @@ pub mod f32 {
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
         let t0 = phi1 + phi2;
         let (s_phi1_phi2, c_phi1_phi2) = libm::sincosf(t0);
-        let t1 = phi1 + phi2 + phi3;
+        let t1 = phi3 + t0;
         let (t3, t2) = libm::sincosf(t1);
-        let t4 = 0.25 * c_phi1_phi2;
-        let t5 = 0.1 * t2;
+        let t4 = 0.1 * t2;
+        let t5 = 0.25 * c_phi1_phi2 + t4;
         let t6 = -0.1 * t3;
-        let t7 = -0.25 * s_phi1_phi2;
+        let t7 = t6 - 0.25 * s_phi1_phi2;
         [
-            w_my + (0.3 * c_phi1 + t4 + t5) * w_fx + (t6 + t7 - 0.3 * s_phi1) * w_fz,
-            w_my + (t4 + t5) * w_fx + (t6 + t7) * w_fz,
-            w_my + 0.1 * t2 * w_fx - 0.1 * t3 * w_fz,
+            w_my + (0.3 * c_phi1 + t5) * w_fx + (t7 - 0.3 * s_phi1) * w_fz,
+            w_my + t5 * w_fx + t7 * w_fz,
+            w_my + t4 * w_fx + t6 * w_fz,
         ]
     }
     /// Joint-space mass matrix `D(q)` (symmetric, positive definite where every coordinate moves mass).
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 32).
+    /// Computed from the Lagrangian terms (18 ops for this part; the symbolic composite-rigid-body algorithm would take 29).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 20 (11 add, 6 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 18 (9 add, 6 mul, 0 div, 3 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -782,25 +778,25 @@ pub mod f32 {
         let c_phi2_phi3 = libm::cosf(phi2 + phi3);
         let t0 = 0.0125 * c_phi3;
         let t1 = 0.0075 * c_phi2_phi3;
-        let t2 = t0 + t1 + 0.09375 * c_phi2 + 0.06436667;
-        let t3 = 0.00625 * c_phi3;
-        let t4 = t1 + t3 + 0.001716667;
-        let t5 = t3 + 0.001716667;
+        let t2 = t0 + 0.06436667;
+        let t3 = 0.00625 * c_phi3 + 0.001716667;
+        let t4 = t1 + 0.09375 * c_phi2 + t2;
+        let t5 = t1 + t3;
         [
-            [t0 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.30456668, t2, t4],
-            [t2, t0 + 0.06436667, t5],
-            [t4, t5, 0.001716667],
+            [t0 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.30456668, t4, t5],
+            [t4, t2, t3],
+            [t5, t3, 0.001716667],
         ]
     }
     /// Gravity vector `G(q) = dV/dq`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 45).
+    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 45).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 12 (6 add, 3 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 10 (4 add, 3 mul, 0 div, 3 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -809,17 +805,18 @@ pub mod f32 {
     pub fn gravity(q: &[f32; 3]) -> [f32; 3] {
         let [phi1, phi2, phi3] = *q;
         let s_phi1 = libm::sinf(phi1);
-        let s_phi1_phi2 = libm::sinf(phi1 + phi2);
-        let t0 = libm::sinf(phi1 + phi2 + phi3);
-        let t1 = -0.24525 * t0;
-        let t2 = -3.065625 * s_phi1_phi2;
-        [t1 - 8.829 * s_phi1 + t2, t1 + t2, t1]
+        let t0 = phi1 + phi2;
+        let s_phi1_phi2 = libm::sinf(t0);
+        let t1 = libm::sinf(phi3 + t0);
+        let t2 = -0.24525 * t1;
+        let t3 = t2 - 3.065625 * s_phi1_phi2;
+        [t3 - 8.829 * s_phi1, t3, t2]
     }
     /// Coriolis and centrifugal torques `C(q, qd) qd`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (47 ops for this part; the Lagrangian terms would take 64).
+    /// Computed by symbolic recursive Newton-Euler passes (47 ops for this part; the Lagrangian terms would take 55).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -864,11 +861,11 @@ pub mod f32 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (48 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 62).
+    /// Computed from the Lagrangian terms (38 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 55).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 48 (15 add, 30 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (14 add, 21 mul, 0 div, 3 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -883,31 +880,23 @@ pub mod f32 {
         let s_phi2 = libm::sinf(phi2);
         let s_phi3 = libm::sinf(phi3);
         let s_phi2_phi3 = libm::sinf(phi2 + phi3);
-        let t0 = -0.015 * s_phi2_phi3;
-        let t1 = t0 - 0.1875 * s_phi2;
-        let t2 = t0 - 0.0125 * s_phi3;
-        let t3 = -0.00625 * s_phi3 * phi3_d;
-        let t4 = 0.015 * s_phi2_phi3;
-        let t5 = 0.5 * phi2_d * t1;
-        let t6 = 0.5 * phi3_d * t2;
-        let t7 = 0.00625 * s_phi3 * phi2_d;
+        let t00 = 0.00625 * s_phi3;
+        let t01 = -0.00625 * s_phi3;
+        let t02 = -0.015 * s_phi2_phi3;
+        let t03 = t02 - 0.1875 * s_phi2;
+        let t04 = t02 - 0.0125 * s_phi3;
+        let t05 = 0.015 * s_phi2_phi3;
+        let t06 = 0.5 * phi3_d * t04;
+        let t07 = phi3_d * t01;
+        let t08 = 0.5 * phi2_d;
+        let t09 = t06 + t03 * t08;
+        let t10 = 0.5 * phi1_d;
+        let t11 = phi2_d * t00;
         // outputs
         [
-            [
-                t5 + t6,
-                t5 + t6 + 0.5 * phi1_d * t1,
-                t6 + 0.5 * phi1_d * t2 + 0.5 * phi2_d * t2,
-            ],
-            [
-                t3 + 0.5 * phi1_d * (0.1875 * s_phi2 + t4),
-                t3,
-                t3 - 0.00625 * s_phi3 * phi1_d - 0.00625 * s_phi3 * phi2_d,
-            ],
-            [
-                0.5 * phi1_d * (t4 + 0.0125 * s_phi3) + t7,
-                t7 + 0.00625 * s_phi3 * phi1_d,
-                0.0,
-            ],
+            [t09, t09 + t03 * t10, t06 + t04 * (t08 + t10)],
+            [t07 + (0.1875 * s_phi2 + t05) * t10, t07, t07 + (phi1_d + phi2_d) * t01],
+            [(t05 + 0.0125 * s_phi3) * t10 + t11, t11 + phi1_d * t00, 0.0],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
@@ -955,7 +944,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (77 ops for this part; the Lagrangian terms would take 116).
+    /// Computed by symbolic recursive Newton-Euler passes (77 ops for this part; the Lagrangian terms would take 103).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
@@ -1014,11 +1003,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 79). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 32).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 68). `D` is computed from the Lagrangian terms (18 ops for this part; the symbolic composite-rigid-body algorithm would take 29).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 113 (43 add, 60 mul, 3 div, 7 trig, 0 sqrt).
+    /// Operation count after CSE: 111 (41 add, 60 mul, 3 div, 7 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1062,12 +1051,13 @@ pub mod f32 {
         let c_phi2_phi3 = libm::cosf(phi2 + phi3);
         let s15_t0 = 0.0125 * c_phi3;
         let s15_t1 = 0.0075 * c_phi2_phi3;
-        let s15_t2 = 0.00625 * c_phi3;
+        let s15_t2 = s15_t0 + 0.06436667;
+        let s15_t3 = 0.00625 * c_phi3 + 0.001716667;
         let d0_0 = s15_t0 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.30456668;
-        let d0_1 = s15_t0 + s15_t1 + 0.09375 * c_phi2 + 0.06436667;
-        let d0_2 = s15_t1 + s15_t2 + 0.001716667;
-        let d1_1 = s15_t0 + 0.06436667;
-        let d1_2 = s15_t2 + 0.001716667;
+        let d0_1 = s15_t1 + 0.09375 * c_phi2 + s15_t2;
+        let d0_2 = s15_t1 + s15_t3;
+        let d1_1 = s15_t2;
+        let d1_2 = s15_t3;
         let d2_2 = 0.001716667;
         let b0 = phi1_tau - bi_link1_ny;
         let b1 = phi2_tau - bi_link2_ny;
@@ -1092,11 +1082,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (39 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 60).
+    /// Computed from `1/2 qd^T D qd` (35 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 58).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 39 (16 add, 20 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (14 add, 18 mul, 0 div, 3 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1111,20 +1101,21 @@ pub mod f32 {
         let c_phi2_phi3 = libm::cosf(phi2 + phi3);
         let t0 = 0.0125 * c_phi3;
         let t1 = 0.0075 * c_phi2_phi3;
-        let t2 = 0.00625 * c_phi3;
-        0.5 * (t0 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.30456668) * phi1_d * phi1_d
-            + (t0 + t1 + 0.09375 * c_phi2 + 0.06436667) * phi1_d * phi2_d
-            + (t1 + t2 + 0.001716667) * phi1_d * phi3_d
-            + 0.5 * (t0 + 0.06436667) * phi2_d * phi2_d
-            + (t2 + 0.001716667) * phi2_d * phi3_d + 0.0008583335 * phi3_d * phi3_d
+        let t2 = t0 + 0.06436667;
+        let t3 = 0.00625 * c_phi3 + 0.001716667;
+        t3 * phi2_d * phi3_d + 0.0008583335 * phi3_d * phi3_d
+            + 0.5
+                * ((t0 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.30456668) * phi1_d
+                    * phi1_d + t2 * phi2_d * phi2_d)
+            + phi1_d * (phi2_d * (t1 + 0.09375 * c_phi2 + t2) + phi3_d * (t1 + t3))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed from expanded world positions (12 ops for this part; world poses bound link by link would take 29).
+    /// Computed from expanded world positions (11 ops for this part; world poses bound link by link would take 29).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 12 (6 add, 3 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 11 (5 add, 3 mul, 0 div, 3 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1133,8 +1124,9 @@ pub mod f32 {
     pub fn potential_energy(q: &[f32; 3]) -> f32 {
         let [phi1, phi2, phi3] = *q;
         let c_phi1 = libm::cosf(phi1);
-        let c_phi1_phi2 = libm::cosf(phi1 + phi2);
-        let t0 = libm::cosf(phi1 + phi2 + phi3);
-        0.24525 * t0 + 8.829 * c_phi1 + 3.065625 * c_phi1_phi2 + 3.924
+        let t0 = phi1 + phi2;
+        let c_phi1_phi2 = libm::cosf(t0);
+        let t1 = libm::cosf(phi3 + t0);
+        8.829 * c_phi1 + 3.065625 * c_phi1_phi2 + 0.24525 * t1 + 3.924
     }
 }

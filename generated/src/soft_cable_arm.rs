@@ -34,11 +34,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (44 ops for this part; link-by-link products of the frame transforms would take 44).
+    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 31).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 44 (3 add, 37 mul, 0 div, 2 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 31 (3 add, 24 mul, 0 div, 2 trig, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -50,27 +50,16 @@ pub mod f64 {
         let t0 = sphj0(0.008 * kappa1);
         let t1 = t0 * t0;
         let t2 = sphj0(0.016 * kappa1);
-        let t3 = kappa1 * kappa1;
-        let t4 = -0.000128 * c_phi1 * s_phi1 * t1 * t3;
+        let t3 = 0.000128 * kappa1 * t1;
+        let t4 = kappa1 * t2;
+        let t5 = 0.016 * t4;
+        let t6 = -0.000128 * t1 * kappa1 * kappa1;
+        let t7 = c_phi1 * s_phi1 * t6;
+        let t8 = -0.016 * t4;
         [
-            [
-                1.0 - 0.000128 * t1 * t3 * c_phi1 * c_phi1,
-                t4,
-                0.016 * kappa1 * c_phi1 * t2,
-                0.000128 * kappa1 * c_phi1 * t1,
-            ],
-            [
-                t4,
-                1.0 - 0.000128 * t1 * t3 * s_phi1 * s_phi1,
-                0.016 * kappa1 * s_phi1 * t2,
-                0.000128 * kappa1 * s_phi1 * t1,
-            ],
-            [
-                -0.016 * kappa1 * c_phi1 * t2,
-                -0.016 * kappa1 * s_phi1 * t2,
-                1.0 - 0.000128 * t1 * t3,
-                0.016 * t2,
-            ],
+            [c_phi1 * c_phi1 * t6 + 1.0, t7, c_phi1 * t5, c_phi1 * t3],
+            [t7, s_phi1 * s_phi1 * t6 + 1.0, s_phi1 * t5, s_phi1 * t3],
+            [c_phi1 * t8, s_phi1 * t8, t6 + 1.0, 0.016 * t2],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -78,11 +67,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (231 ops for this part; the expanded products would take 328).
+    /// Computed by link-by-link products of the frame transforms (131 ops for this part; the expanded products would take 158).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 231 (39 add, 184 mul, 0 div, 4 trig, 0 sqrt, 4 special).
+    /// Operation count after CSE: 131 (39 add, 84 mul, 0 div, 4 trig, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -96,66 +85,67 @@ pub mod f64 {
         let s0_t0 = sphj0(0.008 * kappa1);
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = kappa1 * kappa1;
-        let s0_t4 = -0.000128 * c_phi1 * s_phi1 * s0_t1 * s0_t3;
-        let fk_seg1_r00 = 1.0 - 0.000128 * s0_t1 * s0_t3 * c_phi1 * c_phi1;
-        let fk_seg1_r01 = s0_t4;
-        let fk_seg1_r02 = 0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r10 = s0_t4;
-        let fk_seg1_r11 = 1.0 - 0.000128 * s0_t1 * s0_t3 * s_phi1 * s_phi1;
-        let fk_seg1_r12 = 0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r20 = -0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r21 = -0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r22 = 1.0 - 0.000128 * s0_t1 * s0_t3;
-        let fk_seg1_px = 0.000128 * kappa1 * c_phi1 * s0_t1;
-        let fk_seg1_py = 0.000128 * kappa1 * s_phi1 * s0_t1;
+        let s0_t3 = 0.000128 * kappa1 * s0_t1;
+        let s0_t4 = kappa1 * s0_t2;
+        let s0_t5 = 0.016 * s0_t4;
+        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
+        let s0_t8 = -0.016 * s0_t4;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = s0_t7;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r10 = s0_t7;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r20 = c_phi1 * s0_t8;
+        let fk_seg1_r21 = s_phi1 * s0_t8;
+        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t3;
+        let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
-        let s1_t0 = sphj0(0.003 * kappa2);
-        let s1_t1 = s1_t0 * s1_t0;
-        let s1_t2 = sphj0(0.006 * kappa2);
-        let s1_t3 = kappa2 * kappa2;
-        let s1_t4 = c_phi2 * c_phi2;
-        let s1_t5 = s_phi2 * s_phi2;
-        let fk_seg2_r00 = fk_seg1_r00 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r00
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r01
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r01 = fk_seg1_r01
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r00
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r01
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r02 = fk_seg1_r02 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r00
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r01
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r02;
-        let fk_seg2_r10 = fk_seg1_r10 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r10
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r11
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r11 = fk_seg1_r11
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r10
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r11
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r12 = fk_seg1_r12 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r11
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r12;
-        let fk_seg2_r20 = fk_seg1_r20 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r20
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r21
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r21 = fk_seg1_r21
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r20
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r21
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r22 = fk_seg1_r22 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r20
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r21
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r22;
-        let fk_seg2_px = fk_seg1_px + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r00
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r01
-            + 0.006 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r10
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r11
-            + 0.006 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r20
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r21
-            + 0.006 * s1_t2 * fk_seg1_r22;
+        let s1_t00 = sphj0(0.003 * kappa2);
+        let s1_t01 = s1_t00 * s1_t00;
+        let s1_t02 = sphj0(0.006 * kappa2);
+        let s1_t03 = 0.006 * s1_t02;
+        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
+        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
+        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
+        let s1_t07 = kappa2 * s1_t02;
+        let s1_t08 = -0.006 * s1_t07;
+        let s1_t09 = c_phi2 * s1_t08;
+        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
+        let s1_t11 = s_phi2 * s1_t08;
+        let s1_t12 = 0.006 * s1_t07;
+        let s1_t13 = c_phi2 * s1_t12;
+        let s1_t14 = s_phi2 * s1_t12;
+        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
+        let s1_t16 = c_phi2 * s1_t15;
+        let s1_t17 = s_phi2 * s1_t15;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
+            + fk_seg1_r02 * s1_t09;
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
+            + fk_seg1_r02 * s1_t11;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
+            + fk_seg1_r02 * s1_t04;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
+            + fk_seg1_r12 * s1_t09;
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
+            + fk_seg1_r12 * s1_t11;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
+            + fk_seg1_r12 * s1_t04;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
+            + fk_seg1_r22 * s1_t09;
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
+            + fk_seg1_r22 * s1_t11;
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
+            + fk_seg1_r22 * s1_t04;
+        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
+            + s1_t03 * fk_seg1_r02;
+        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
+            + s1_t03 * fk_seg1_r12;
+        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
+            + s1_t03 * fk_seg1_r22;
         // outputs
         [
             [fk_seg2_r00, fk_seg2_r01, fk_seg2_r02, fk_seg2_px],
@@ -168,11 +158,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (418 ops for this part; the expanded products would take 1799).
+    /// Computed by link-by-link products of the frame transforms (231 ops for this part; the expanded products would take 526).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 418 (75 add, 331 mul, 0 div, 6 trig, 0 sqrt, 6 special).
+    /// Operation count after CSE: 231 (75 add, 144 mul, 0 div, 6 trig, 0 sqrt, 6 special).
     ///
     /// # Arguments
     ///
@@ -186,112 +176,110 @@ pub mod f64 {
         let s0_t0 = sphj0(0.008 * kappa1);
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = kappa1 * kappa1;
-        let s0_t4 = -0.000128 * c_phi1 * s_phi1 * s0_t1 * s0_t3;
-        let fk_seg1_r00 = 1.0 - 0.000128 * s0_t1 * s0_t3 * c_phi1 * c_phi1;
-        let fk_seg1_r01 = s0_t4;
-        let fk_seg1_r02 = 0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r10 = s0_t4;
-        let fk_seg1_r11 = 1.0 - 0.000128 * s0_t1 * s0_t3 * s_phi1 * s_phi1;
-        let fk_seg1_r12 = 0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r20 = -0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r21 = -0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r22 = 1.0 - 0.000128 * s0_t1 * s0_t3;
-        let fk_seg1_px = 0.000128 * kappa1 * c_phi1 * s0_t1;
-        let fk_seg1_py = 0.000128 * kappa1 * s_phi1 * s0_t1;
+        let s0_t3 = 0.000128 * kappa1 * s0_t1;
+        let s0_t4 = kappa1 * s0_t2;
+        let s0_t5 = 0.016 * s0_t4;
+        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
+        let s0_t8 = -0.016 * s0_t4;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = s0_t7;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r10 = s0_t7;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r20 = c_phi1 * s0_t8;
+        let fk_seg1_r21 = s_phi1 * s0_t8;
+        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t3;
+        let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
-        let s1_t0 = sphj0(0.003 * kappa2);
-        let s1_t1 = s1_t0 * s1_t0;
-        let s1_t2 = sphj0(0.006 * kappa2);
-        let s1_t3 = kappa2 * kappa2;
-        let s1_t4 = c_phi2 * c_phi2;
-        let s1_t5 = s_phi2 * s_phi2;
-        let fk_seg2_r00 = fk_seg1_r00 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r00
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r01
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r01 = fk_seg1_r01
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r00
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r01
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r02 = fk_seg1_r02 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r00
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r01
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r02;
-        let fk_seg2_r10 = fk_seg1_r10 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r10
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r11
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r11 = fk_seg1_r11
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r10
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r11
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r12 = fk_seg1_r12 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r11
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r12;
-        let fk_seg2_r20 = fk_seg1_r20 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r20
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r21
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r21 = fk_seg1_r21
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r20
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r21
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r22 = fk_seg1_r22 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r20
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r21
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r22;
-        let fk_seg2_px = fk_seg1_px + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r00
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r01
-            + 0.006 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r10
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r11
-            + 0.006 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r20
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r21
-            + 0.006 * s1_t2 * fk_seg1_r22;
+        let s1_t00 = sphj0(0.003 * kappa2);
+        let s1_t01 = s1_t00 * s1_t00;
+        let s1_t02 = sphj0(0.006 * kappa2);
+        let s1_t03 = 0.006 * s1_t02;
+        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
+        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
+        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
+        let s1_t07 = kappa2 * s1_t02;
+        let s1_t08 = -0.006 * s1_t07;
+        let s1_t09 = c_phi2 * s1_t08;
+        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
+        let s1_t11 = s_phi2 * s1_t08;
+        let s1_t12 = 0.006 * s1_t07;
+        let s1_t13 = c_phi2 * s1_t12;
+        let s1_t14 = s_phi2 * s1_t12;
+        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
+        let s1_t16 = c_phi2 * s1_t15;
+        let s1_t17 = s_phi2 * s1_t15;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
+            + fk_seg1_r02 * s1_t09;
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
+            + fk_seg1_r02 * s1_t11;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
+            + fk_seg1_r02 * s1_t04;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
+            + fk_seg1_r12 * s1_t09;
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
+            + fk_seg1_r12 * s1_t11;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
+            + fk_seg1_r12 * s1_t04;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
+            + fk_seg1_r22 * s1_t09;
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
+            + fk_seg1_r22 * s1_t11;
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
+            + fk_seg1_r22 * s1_t04;
+        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
+            + s1_t03 * fk_seg1_r02;
+        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
+            + s1_t03 * fk_seg1_r12;
+        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
+            + s1_t03 * fk_seg1_r22;
         let (s_phi3, c_phi3) = libm::sincos(phi3);
-        let s2_t0 = sphj0(0.03 * kappa3);
-        let s2_t1 = s2_t0 * s2_t0;
-        let s2_t2 = sphj0(0.06 * kappa3);
-        let s2_t3 = kappa3 * kappa3;
-        let s2_t4 = c_phi3 * c_phi3;
-        let s2_t5 = s_phi3 * s_phi3;
-        let fk_seg3_r00 = fk_seg2_r00 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r00
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r01
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_r01 = fk_seg2_r01
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r00
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r01
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_r02 = fk_seg2_r02 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r00
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r01
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r02;
-        let fk_seg3_r10 = fk_seg2_r10 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r10
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r11
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_r11 = fk_seg2_r11
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r10
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r11
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_r12 = fk_seg2_r12 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r10
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r11
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r12;
-        let fk_seg3_r20 = fk_seg2_r20 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r20
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r21
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r22;
-        let fk_seg3_r21 = fk_seg2_r21
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r20
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r21
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r22;
-        let fk_seg3_r22 = fk_seg2_r22 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r20
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r21
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r22;
-        let fk_seg3_px = fk_seg2_px + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r00
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r01
-            + 0.06 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_py = fk_seg2_py + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r10
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r11
-            + 0.06 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_pz = fk_seg2_pz + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r20
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r21
-            + 0.06 * s2_t2 * fk_seg2_r22;
+        let s2_t00 = sphj0(0.03 * kappa3);
+        let s2_t01 = s2_t00 * s2_t00;
+        let s2_t02 = sphj0(0.06 * kappa3);
+        let s2_t03 = 0.06 * s2_t02;
+        let s2_t04 = -0.0018 * s2_t01 * kappa3 * kappa3;
+        let s2_t05 = c_phi3 * c_phi3 * s2_t04;
+        let s2_t06 = s2_t04 * c_phi3 * s_phi3;
+        let s2_t07 = kappa3 * s2_t02;
+        let s2_t08 = -0.06 * s2_t07;
+        let s2_t09 = c_phi3 * s2_t08;
+        let s2_t10 = s_phi3 * s_phi3 * s2_t04;
+        let s2_t11 = s_phi3 * s2_t08;
+        let s2_t12 = 0.06 * s2_t07;
+        let s2_t13 = c_phi3 * s2_t12;
+        let s2_t14 = s_phi3 * s2_t12;
+        let s2_t15 = 0.0018 * kappa3 * s2_t01;
+        let s2_t16 = c_phi3 * s2_t15;
+        let s2_t17 = s_phi3 * s2_t15;
+        let fk_seg3_r00 = fk_seg2_r00 + fk_seg2_r00 * s2_t05 + fk_seg2_r01 * s2_t06
+            + fk_seg2_r02 * s2_t09;
+        let fk_seg3_r01 = fk_seg2_r01 + fk_seg2_r00 * s2_t06 + fk_seg2_r01 * s2_t10
+            + fk_seg2_r02 * s2_t11;
+        let fk_seg3_r02 = fk_seg2_r02 + fk_seg2_r00 * s2_t13 + fk_seg2_r01 * s2_t14
+            + fk_seg2_r02 * s2_t04;
+        let fk_seg3_r10 = fk_seg2_r10 + fk_seg2_r10 * s2_t05 + fk_seg2_r11 * s2_t06
+            + fk_seg2_r12 * s2_t09;
+        let fk_seg3_r11 = fk_seg2_r11 + fk_seg2_r10 * s2_t06 + fk_seg2_r11 * s2_t10
+            + fk_seg2_r12 * s2_t11;
+        let fk_seg3_r12 = fk_seg2_r12 + fk_seg2_r10 * s2_t13 + fk_seg2_r11 * s2_t14
+            + fk_seg2_r12 * s2_t04;
+        let fk_seg3_r20 = fk_seg2_r20 + fk_seg2_r20 * s2_t05 + fk_seg2_r21 * s2_t06
+            + fk_seg2_r22 * s2_t09;
+        let fk_seg3_r21 = fk_seg2_r21 + fk_seg2_r20 * s2_t06 + fk_seg2_r21 * s2_t10
+            + fk_seg2_r22 * s2_t11;
+        let fk_seg3_r22 = fk_seg2_r22 + fk_seg2_r20 * s2_t13 + fk_seg2_r21 * s2_t14
+            + fk_seg2_r22 * s2_t04;
+        let fk_seg3_px = fk_seg2_px + fk_seg2_r00 * s2_t16 + fk_seg2_r01 * s2_t17
+            + s2_t03 * fk_seg2_r02;
+        let fk_seg3_py = fk_seg2_py + fk_seg2_r10 * s2_t16 + fk_seg2_r11 * s2_t17
+            + s2_t03 * fk_seg2_r12;
+        let fk_seg3_pz = fk_seg2_pz + fk_seg2_r20 * s2_t16 + fk_seg2_r21 * s2_t17
+            + s2_t03 * fk_seg2_r22;
         // outputs
         [
             [fk_seg3_r00, fk_seg3_r01, fk_seg3_r02, fk_seg3_px],
@@ -304,11 +292,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (1405 ops for this part; the expanded products would take 3710).
+    /// Computed by link-by-link products of the frame transforms (601 ops for this part; the expanded products would take 1137).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 1405 (253 add, 1134 mul, 0 div, 6 trig, 0 sqrt, 12 special).
+    /// Operation count after CSE: 601 (197 add, 386 mul, 0 div, 6 trig, 0 sqrt, 12 special).
     ///
     /// # Arguments
     ///
@@ -322,333 +310,264 @@ pub mod f64 {
         let s0_t0 = sphj0(0.008 * kappa1);
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = kappa1 * kappa1;
-        let s0_t4 = -0.000128 * c_phi1 * s_phi1 * s0_t1 * s0_t3;
-        let fk_seg1_r00 = 1.0 - 0.000128 * s0_t1 * s0_t3 * c_phi1 * c_phi1;
-        let fk_seg1_r01 = s0_t4;
-        let fk_seg1_r02 = 0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r10 = s0_t4;
-        let fk_seg1_r11 = 1.0 - 0.000128 * s0_t1 * s0_t3 * s_phi1 * s_phi1;
-        let fk_seg1_r12 = 0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r20 = -0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r21 = -0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r22 = 1.0 - 0.000128 * s0_t1 * s0_t3;
-        let fk_seg1_px = 0.000128 * kappa1 * c_phi1 * s0_t1;
-        let fk_seg1_py = 0.000128 * kappa1 * s_phi1 * s0_t1;
+        let s0_t3 = 0.000128 * kappa1 * s0_t1;
+        let s0_t4 = kappa1 * s0_t2;
+        let s0_t5 = 0.016 * s0_t4;
+        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
+        let s0_t8 = -0.016 * s0_t4;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = s0_t7;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r10 = s0_t7;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r20 = c_phi1 * s0_t8;
+        let fk_seg1_r21 = s_phi1 * s0_t8;
+        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t3;
+        let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
-        let s1_t0 = sphj0(0.003 * kappa2);
-        let s1_t1 = s1_t0 * s1_t0;
-        let s1_t2 = sphj0(0.006 * kappa2);
-        let s1_t3 = kappa2 * kappa2;
-        let s1_t4 = c_phi2 * c_phi2;
-        let s1_t5 = s_phi2 * s_phi2;
-        let fk_seg2_r00 = fk_seg1_r00 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r00
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r01
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r01 = fk_seg1_r01
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r00
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r01
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r02 = fk_seg1_r02 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r00
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r01
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r02;
-        let fk_seg2_r10 = fk_seg1_r10 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r10
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r11
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r11 = fk_seg1_r11
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r10
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r11
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r12 = fk_seg1_r12 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r11
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r12;
-        let fk_seg2_r20 = fk_seg1_r20 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r20
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r21
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r21 = fk_seg1_r21
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r20
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r21
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r22 = fk_seg1_r22 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r20
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r21
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r22;
-        let fk_seg2_px = fk_seg1_px + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r00
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r01
-            + 0.006 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r10
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r11
-            + 0.006 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r20
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r21
-            + 0.006 * s1_t2 * fk_seg1_r22;
+        let s1_t00 = sphj0(0.003 * kappa2);
+        let s1_t01 = s1_t00 * s1_t00;
+        let s1_t02 = sphj0(0.006 * kappa2);
+        let s1_t03 = 0.006 * s1_t02;
+        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
+        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
+        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
+        let s1_t07 = kappa2 * s1_t02;
+        let s1_t08 = -0.006 * s1_t07;
+        let s1_t09 = c_phi2 * s1_t08;
+        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
+        let s1_t11 = s_phi2 * s1_t08;
+        let s1_t12 = 0.006 * s1_t07;
+        let s1_t13 = c_phi2 * s1_t12;
+        let s1_t14 = s_phi2 * s1_t12;
+        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
+        let s1_t16 = c_phi2 * s1_t15;
+        let s1_t17 = s_phi2 * s1_t15;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
+            + fk_seg1_r02 * s1_t09;
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
+            + fk_seg1_r02 * s1_t11;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
+            + fk_seg1_r02 * s1_t04;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
+            + fk_seg1_r12 * s1_t09;
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
+            + fk_seg1_r12 * s1_t11;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
+            + fk_seg1_r12 * s1_t04;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
+            + fk_seg1_r22 * s1_t09;
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
+            + fk_seg1_r22 * s1_t11;
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
+            + fk_seg1_r22 * s1_t04;
+        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
+            + s1_t03 * fk_seg1_r02;
+        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
+            + s1_t03 * fk_seg1_r12;
+        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
+            + s1_t03 * fk_seg1_r22;
         let (s_phi3, c_phi3) = libm::sincos(phi3);
-        let s2_t0 = sphj0(0.03 * kappa3);
-        let s2_t1 = s2_t0 * s2_t0;
-        let s2_t2 = sphj0(0.06 * kappa3);
-        let s2_t3 = kappa3 * kappa3;
-        let s2_t4 = c_phi3 * c_phi3;
-        let s2_t5 = s_phi3 * s_phi3;
-        let fk_seg3_r00 = fk_seg2_r00 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r00
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r01
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_r01 = fk_seg2_r01
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r00
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r01
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_r02 = fk_seg2_r02 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r00
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r01
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r02;
-        let fk_seg3_r10 = fk_seg2_r10 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r10
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r11
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_r11 = fk_seg2_r11
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r10
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r11
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_r12 = fk_seg2_r12 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r10
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r11
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r12;
-        let fk_seg3_r20 = fk_seg2_r20 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r20
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r21
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r22;
-        let fk_seg3_r21 = fk_seg2_r21
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r20
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r21
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r22;
-        let fk_seg3_r22 = fk_seg2_r22 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r20
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r21
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r22;
-        let fk_seg3_px = fk_seg2_px + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r00
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r01
-            + 0.06 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_py = fk_seg2_py + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r10
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r11
-            + 0.06 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_pz = fk_seg2_pz + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r20
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r21
-            + 0.06 * s2_t2 * fk_seg2_r22;
+        let s2_t00 = sphj0(0.03 * kappa3);
+        let s2_t01 = s2_t00 * s2_t00;
+        let s2_t02 = sphj0(0.06 * kappa3);
+        let s2_t03 = 0.06 * s2_t02;
+        let s2_t04 = -0.0018 * s2_t01 * kappa3 * kappa3;
+        let s2_t05 = c_phi3 * c_phi3 * s2_t04;
+        let s2_t06 = s2_t04 * c_phi3 * s_phi3;
+        let s2_t07 = kappa3 * s2_t02;
+        let s2_t08 = -0.06 * s2_t07;
+        let s2_t09 = c_phi3 * s2_t08;
+        let s2_t10 = s_phi3 * s_phi3 * s2_t04;
+        let s2_t11 = s_phi3 * s2_t08;
+        let s2_t12 = 0.06 * s2_t07;
+        let s2_t13 = c_phi3 * s2_t12;
+        let s2_t14 = s_phi3 * s2_t12;
+        let s2_t15 = 0.0018 * kappa3 * s2_t01;
+        let s2_t16 = c_phi3 * s2_t15;
+        let s2_t17 = s_phi3 * s2_t15;
+        let fk_seg3_r00 = fk_seg2_r00 + fk_seg2_r00 * s2_t05 + fk_seg2_r01 * s2_t06
+            + fk_seg2_r02 * s2_t09;
+        let fk_seg3_r01 = fk_seg2_r01 + fk_seg2_r00 * s2_t06 + fk_seg2_r01 * s2_t10
+            + fk_seg2_r02 * s2_t11;
+        let fk_seg3_r02 = fk_seg2_r02 + fk_seg2_r00 * s2_t13 + fk_seg2_r01 * s2_t14
+            + fk_seg2_r02 * s2_t04;
+        let fk_seg3_r10 = fk_seg2_r10 + fk_seg2_r10 * s2_t05 + fk_seg2_r11 * s2_t06
+            + fk_seg2_r12 * s2_t09;
+        let fk_seg3_r11 = fk_seg2_r11 + fk_seg2_r10 * s2_t06 + fk_seg2_r11 * s2_t10
+            + fk_seg2_r12 * s2_t11;
+        let fk_seg3_r12 = fk_seg2_r12 + fk_seg2_r10 * s2_t13 + fk_seg2_r11 * s2_t14
+            + fk_seg2_r12 * s2_t04;
+        let fk_seg3_r20 = fk_seg2_r20 + fk_seg2_r20 * s2_t05 + fk_seg2_r21 * s2_t06
+            + fk_seg2_r22 * s2_t09;
+        let fk_seg3_r21 = fk_seg2_r21 + fk_seg2_r20 * s2_t06 + fk_seg2_r21 * s2_t10
+            + fk_seg2_r22 * s2_t11;
+        let fk_seg3_r22 = fk_seg2_r22 + fk_seg2_r20 * s2_t13 + fk_seg2_r21 * s2_t14
+            + fk_seg2_r22 * s2_t04;
+        let fk_seg3_px = fk_seg2_px + fk_seg2_r00 * s2_t16 + fk_seg2_r01 * s2_t17
+            + s2_t03 * fk_seg2_r02;
+        let fk_seg3_py = fk_seg2_py + fk_seg2_r10 * s2_t16 + fk_seg2_r11 * s2_t17
+            + s2_t03 * fk_seg2_r12;
+        let fk_seg3_pz = fk_seg2_pz + fk_seg2_r20 * s2_t16 + fk_seg2_r21 * s2_t17
+            + s2_t03 * fk_seg2_r22;
         // outputs
-        let s3_t0 = sphj1(0.008 * kappa1);
-        let s3_t1 = sphj1(0.016 * kappa1);
-        let s3_t2 = sphj1(0.003 * kappa2);
-        let s3_t3 = sphj1(0.006 * kappa2);
-        let s3_t4 = sphj1(0.03 * kappa3);
-        let s3_t5 = sphj1(0.06 * kappa3);
+        let s3_t00 = kappa1 * kappa1;
+        let s3_t01 = sphj1(0.008 * kappa1);
+        let s3_t02 = s_phi1 * s0_t1;
+        let s3_t03 = sphj1(0.016 * kappa1);
+        let s3_t04 = -0.016 * s_phi1;
+        let s3_t05 = 0.016 * c_phi1;
+        let s3_t06 = kappa2 * kappa2;
+        let s3_t07 = sphj1(0.003 * kappa2);
+        let s3_t08 = sphj1(0.006 * kappa2);
+        let s3_t09 = -0.006 * s_phi2;
+        let s3_t10 = 0.006 * c_phi2;
+        let s3_t11 = kappa3 * kappa3;
+        let s3_t12 = sphj1(0.03 * kappa3);
+        let s3_t13 = sphj1(0.06 * kappa3);
+        let s3_t14 = -0.06 * s_phi3;
+        let s3_t15 = 0.06 * c_phi3;
+        let s3_t16 = 0.006 * s_phi2;
+        let s3_t17 = -0.016 * c_phi1;
+        let s3_t18 = -0.006 * c_phi2;
+        let s3_t19 = -0.06 * s2_t02;
+        let s3_t20 = 1.8e-5 * s1_t01;
+        let s3_t21 = s0_t0 * s3_t00 * -1.6384e-8 * s3_t01;
+        let s3_t22 = c_phi2 * s3_t20;
+        let s3_t23 = 0.0018 * s2_t01;
+        let s3_t24 = s3_t04 * fk_seg1_r00 + s3_t05 * fk_seg1_r01;
+        let s3_t25 = s3_t04 * fk_seg1_r10 + s3_t05 * fk_seg1_r11;
+        let s3_t26 = s3_t04 * fk_seg1_r20 + s3_t05 * fk_seg1_r21;
+        let s3_t27 = 0.016 * s_phi1;
+        let s3_t28 = s0_t4 * s3_t17;
+        let s3_t29 = s3_t04 * s0_t4;
+        let s3_t30 = fk_seg1_r00 * s3_t28 + fk_seg1_r01 * s3_t29 + fk_seg1_r02 * s0_t6;
+        let s3_t31 = fk_seg1_r10 * s3_t28 + fk_seg1_r11 * s3_t29 + fk_seg1_r12 * s0_t6;
+        let s3_t32 = fk_seg1_r20 * s3_t28 + fk_seg1_r21 * s3_t29 + fk_seg1_r22 * s0_t6;
+        let s3_t33 = s3_t05 * s0_t4;
+        let s3_t34 = s0_t4 * s3_t27;
+        let s3_t35 = 0.000128 * s0_t1 * s3_t00;
+        let s3_t36 = fk_seg1_r12 * s3_t35;
+        let s3_t37 = fk_seg1_r22 * s3_t35;
+        let s3_t38 = fk_seg1_r02 * s3_t35;
+        let s3_t39 = s3_t09 * fk_seg2_r00 + s3_t10 * fk_seg2_r01;
+        let s3_t40 = s3_t09 * fk_seg2_r10 + s3_t10 * fk_seg2_r11;
+        let s3_t41 = s3_t09 * fk_seg2_r20 + s3_t10 * fk_seg2_r21;
+        let s3_t42 = s1_t00 * s3_t06 * -3.24e-10 * s3_t07;
+        let s3_t43 = -2.16e-7 * kappa2 * s3_t08;
+        let s3_t44 = s1_t07 * s3_t18;
+        let s3_t45 = s3_t09 * s1_t07;
+        let s3_t46 = -1.8e-5 * s1_t01;
+        let s3_t47 = s3_t06 * s3_t46;
+        let s3_t48 = fk_seg2_r00 * s3_t44 + fk_seg2_r01 * s3_t45 + fk_seg2_r02 * s3_t47;
+        let s3_t49 = fk_seg2_r10 * s3_t44 + fk_seg2_r11 * s3_t45 + fk_seg2_r12 * s3_t47;
+        let s3_t50 = fk_seg2_r20 * s3_t44 + fk_seg2_r21 * s3_t45 + fk_seg2_r22 * s3_t47;
+        let s3_t51 = s3_t10 * s1_t07;
+        let s3_t52 = s1_t07 * s3_t16;
+        let s3_t53 = s3_t06 * s3_t20;
+        let s3_t54 = fk_seg2_r12 * s3_t53;
+        let s3_t55 = fk_seg2_r22 * s3_t53;
+        let s3_t56 = fk_seg2_r02 * s3_t53;
+        let s3_t57 = s3_t46 * kappa2 * s_phi2;
+        let s3_t58 = kappa2 * s3_t22;
+        let s3_t59 = s2_t00 * s3_t11 * -3.24e-6 * s3_t12;
+        let s3_t60 = -0.000216 * kappa3 * s3_t13;
+        let s3_t61 = kappa3 * c_phi3;
+        let s3_t62 = s3_t19 * s3_t61;
+        let s3_t63 = kappa3 * s_phi3;
+        let s3_t64 = s3_t19 * s3_t63;
+        let s3_t65 = -0.0018 * s2_t01;
+        let s3_t66 = s3_t11 * s3_t65;
+        let s3_t67 = s3_t63 * s3_t65;
+        let s3_t68 = s3_t23 * s3_t61;
+        let s3_t69 = fk_seg1_r11 * fk_seg1_pz + fk_seg1_r21 * fk_seg3_py;
+        let s3_t70 = fk_seg1_r10 * fk_seg1_pz + fk_seg1_r20 * fk_seg3_py;
+        let s3_t71 = fk_seg1_r21 * fk_seg1_px + fk_seg1_r01 * fk_seg3_pz;
+        let s3_t72 = fk_seg1_r20 * fk_seg1_px + fk_seg1_r00 * fk_seg3_pz;
+        let s3_t73 = fk_seg1_r01 * fk_seg1_py + fk_seg1_r11 * fk_seg3_px;
+        let s3_t74 = fk_seg1_r00 * fk_seg1_py + fk_seg1_r10 * fk_seg3_px;
+        let s3_t75 = s3_t22 + c_phi2 * s3_t42;
+        let s3_t76 = s_phi2 * s3_t20 + s_phi2 * s3_t42;
+        let s3_t77 = fk_seg2_r10 * fk_seg2_pz + fk_seg2_r20 * fk_seg3_py;
+        let s3_t78 = fk_seg2_r11 * fk_seg2_pz + fk_seg2_r21 * fk_seg3_py;
+        let s3_t79 = fk_seg2_r20 * fk_seg2_px + fk_seg2_r00 * fk_seg3_pz;
+        let s3_t80 = fk_seg2_r21 * fk_seg2_px + fk_seg2_r01 * fk_seg3_pz;
+        let s3_t81 = fk_seg2_r00 * fk_seg2_py + fk_seg2_r10 * fk_seg3_px;
+        let s3_t82 = fk_seg2_r01 * fk_seg2_py + fk_seg2_r11 * fk_seg3_px;
+        let s3_t83 = c_phi3 * s3_t23 + c_phi3 * s3_t59;
+        let s3_t84 = s_phi3 * s3_t23 + s_phi3 * s3_t59;
         [
             [
-                0.000128 * c_phi1 * s0_t1 - 1.6384e-8 * c_phi1 * s0_t0 * s0_t3 * s3_t0
-                    - 0.016 * s_phi1 * fk_seg1_r10 * fk_seg3_pz
-                    + 0.016 * s_phi1 * fk_seg1_r10 * fk_seg1_pz
-                    + 0.016 * c_phi1 * fk_seg1_r11 * fk_seg3_pz
-                    - 0.016 * c_phi1 * fk_seg1_r11 * fk_seg1_pz
-                    + 0.016 * c_phi1 * fk_seg1_r21 * fk_seg1_py
-                    - 0.016 * c_phi1 * fk_seg1_r21 * fk_seg3_py
-                    - 0.016 * s_phi1 * fk_seg1_r20 * fk_seg1_py
-                    + 0.016 * s_phi1 * fk_seg1_r20 * fk_seg3_py,
-                0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_pz
-                    - 0.000128 * kappa1 * s_phi1 * s0_t1
-                    - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_pz
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_pz
-                    + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_pz
-                    - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg3_pz
-                    + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg1_pz
-                    - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg1_py
-                    + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg3_py
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_py
-                    + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_py
-                    - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_py
-                    + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_py,
-                0.006 * s_phi2 * fk_seg2_r10 * fk_seg2_pz
-                    - 0.006 * s_phi2 * fk_seg2_r10 * fk_seg3_pz
-                    + 0.006 * c_phi2 * fk_seg2_r11 * fk_seg3_pz
-                    - 0.006 * c_phi2 * fk_seg2_r11 * fk_seg2_pz
-                    + 0.006 * c_phi2 * fk_seg2_r21 * fk_seg2_py
-                    - 0.006 * c_phi2 * fk_seg2_r21 * fk_seg3_py
-                    - 0.006 * s_phi2 * fk_seg2_r20 * fk_seg2_py
-                    + 0.006 * s_phi2 * fk_seg2_r20 * fk_seg3_py
-                    + 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r00
-                    - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s3_t2 * fk_seg1_r00
-                    + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r01
-                    - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s3_t2 * fk_seg1_r01
-                    - 2.16e-7 * kappa2 * s3_t3 * fk_seg1_r02,
-                0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_pz
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_pz
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_pz
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_pz
-                    - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12 * fk_seg3_pz
-                    + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12 * fk_seg2_pz
-                    - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22 * fk_seg2_py
-                    + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22 * fk_seg3_py
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_py
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_py
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_py
-                    + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_py
-                    - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r00
-                    + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r01,
-                0.0018 * c_phi3 * s2_t1 * fk_seg2_r00
-                    - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s3_t4 * fk_seg2_r00
-                    + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r01
-                    - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s3_t4 * fk_seg2_r01
-                    - 0.000216 * kappa3 * s3_t5 * fk_seg2_r02,
-                0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r01
-                    - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r00,
+                c_phi1 * (0.000128 * s0_t1 + s3_t21) + fk_seg1_py * s3_t26
+                    + s3_t17 * s3_t69 + fk_seg3_pz * s3_t25 + s3_t27 * s3_t70,
+                fk_seg1_pz * s3_t36 - 0.000128 * kappa1 * s3_t02 + fk_seg3_py * s3_t37
+                    + fk_seg1_py * s3_t32 + fk_seg3_pz * s3_t31 + s3_t33 * s3_t70
+                    + s3_t34 * s3_t69,
+                fk_seg1_r02 * s3_t43 + fk_seg1_r00 * s3_t75 + fk_seg1_r01 * s3_t76
+                    + fk_seg2_py * s3_t41 + s3_t16 * s3_t77 + fk_seg3_pz * s3_t40
+                    + s3_t18 * s3_t78,
+                fk_seg2_pz * s3_t54 + fk_seg3_py * s3_t55 + fk_seg1_r00 * s3_t57
+                    + fk_seg1_r01 * s3_t58 + fk_seg2_py * s3_t50 + fk_seg3_pz * s3_t49
+                    + s3_t51 * s3_t77 + s3_t52 * s3_t78,
+                fk_seg2_r02 * s3_t60 + fk_seg2_r00 * s3_t83 + fk_seg2_r01 * s3_t84,
+                fk_seg2_r00 * s3_t67 + fk_seg2_r01 * s3_t68,
             ],
             [
-                0.000128 * s_phi1 * s0_t1 - 1.6384e-8 * s_phi1 * s0_t0 * s0_t3 * s3_t0
-                    - 0.016 * s_phi1 * fk_seg1_r20 * fk_seg3_px
-                    + 0.016 * s_phi1 * fk_seg1_r20 * fk_seg1_px
-                    + 0.016 * c_phi1 * fk_seg1_r21 * fk_seg3_px
-                    - 0.016 * c_phi1 * fk_seg1_r21 * fk_seg1_px
-                    + 0.016 * c_phi1 * fk_seg1_r01 * fk_seg1_pz
-                    - 0.016 * c_phi1 * fk_seg1_r01 * fk_seg3_pz
-                    - 0.016 * s_phi1 * fk_seg1_r00 * fk_seg1_pz
-                    + 0.016 * s_phi1 * fk_seg1_r00 * fk_seg3_pz,
-                0.000128 * kappa1 * c_phi1 * s0_t1
-                    - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_px
-                    + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_px
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_px
-                    + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_px
-                    - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg3_px
-                    + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg1_px
-                    - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg1_pz
-                    + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg3_pz
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_pz
-                    + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_pz
-                    - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_pz
-                    + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_pz,
-                0.006 * s_phi2 * fk_seg2_r20 * fk_seg2_px
-                    - 0.006 * s_phi2 * fk_seg2_r20 * fk_seg3_px
-                    + 0.006 * c_phi2 * fk_seg2_r21 * fk_seg3_px
-                    - 0.006 * c_phi2 * fk_seg2_r21 * fk_seg2_px
-                    + 0.006 * c_phi2 * fk_seg2_r01 * fk_seg2_pz
-                    - 0.006 * c_phi2 * fk_seg2_r01 * fk_seg3_pz
-                    - 0.006 * s_phi2 * fk_seg2_r00 * fk_seg2_pz
-                    + 0.006 * s_phi2 * fk_seg2_r00 * fk_seg3_pz
-                    + 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r10
-                    - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s3_t2 * fk_seg1_r10
-                    + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r11
-                    - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s3_t2 * fk_seg1_r11
-                    - 2.16e-7 * kappa2 * s3_t3 * fk_seg1_r12,
-                0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_px
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_px
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_px
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_px
-                    - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22 * fk_seg3_px
-                    + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22 * fk_seg2_px
-                    - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02 * fk_seg2_pz
-                    + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02 * fk_seg3_pz
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_pz
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_pz
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_pz
-                    + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_pz
-                    - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r10
-                    + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r11,
-                0.0018 * c_phi3 * s2_t1 * fk_seg2_r10
-                    - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s3_t4 * fk_seg2_r10
-                    + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r11
-                    - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s3_t4 * fk_seg2_r11
-                    - 0.000216 * kappa3 * s3_t5 * fk_seg2_r12,
-                0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r11
-                    - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r10,
+                0.000128 * s3_t02 + s_phi1 * s3_t21 + fk_seg1_pz * s3_t24
+                    + s3_t17 * s3_t71 + fk_seg3_px * s3_t26 + s3_t27 * s3_t72,
+                c_phi1 * s0_t3 + fk_seg1_px * s3_t37 + fk_seg3_pz * s3_t38
+                    + fk_seg1_pz * s3_t30 + fk_seg3_px * s3_t32 + s3_t33 * s3_t72
+                    + s3_t34 * s3_t71,
+                fk_seg1_r12 * s3_t43 + fk_seg1_r10 * s3_t75 + fk_seg1_r11 * s3_t76
+                    + fk_seg2_pz * s3_t39 + s3_t16 * s3_t79 + fk_seg3_px * s3_t41
+                    + s3_t18 * s3_t80,
+                fk_seg2_px * s3_t55 + fk_seg3_pz * s3_t56 + fk_seg1_r10 * s3_t57
+                    + fk_seg1_r11 * s3_t58 + fk_seg2_pz * s3_t48 + fk_seg3_px * s3_t50
+                    + s3_t51 * s3_t79 + s3_t52 * s3_t80,
+                fk_seg2_r12 * s3_t60 + fk_seg2_r10 * s3_t83 + fk_seg2_r11 * s3_t84,
+                fk_seg2_r10 * s3_t67 + fk_seg2_r11 * s3_t68,
             ],
             [
-                0.016 * s_phi1 * fk_seg1_r00 * fk_seg1_py - 4.096e-6 * kappa1 * s3_t1
-                    - 0.016 * s_phi1 * fk_seg1_r00 * fk_seg3_py
-                    + 0.016 * c_phi1 * fk_seg1_r01 * fk_seg3_py
-                    - 0.016 * c_phi1 * fk_seg1_r01 * fk_seg1_py
-                    + 0.016 * c_phi1 * fk_seg1_r11 * fk_seg1_px
-                    - 0.016 * c_phi1 * fk_seg1_r11 * fk_seg3_px
-                    - 0.016 * s_phi1 * fk_seg1_r10 * fk_seg1_px
-                    + 0.016 * s_phi1 * fk_seg1_r10 * fk_seg3_px,
-                0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_py
-                    - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_py
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_py
-                    + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_py
-                    - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg3_py
-                    + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg1_py
-                    - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg1_px
-                    + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg3_px
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_px
-                    + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_px
-                    - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_px
-                    + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_px,
-                0.006 * s_phi2 * fk_seg2_r00 * fk_seg2_py
-                    - 0.006 * s_phi2 * fk_seg2_r00 * fk_seg3_py
-                    + 0.006 * c_phi2 * fk_seg2_r01 * fk_seg3_py
-                    - 0.006 * c_phi2 * fk_seg2_r01 * fk_seg2_py
-                    + 0.006 * c_phi2 * fk_seg2_r11 * fk_seg2_px
-                    - 0.006 * c_phi2 * fk_seg2_r11 * fk_seg3_px
-                    - 0.006 * s_phi2 * fk_seg2_r10 * fk_seg2_px
-                    + 0.006 * s_phi2 * fk_seg2_r10 * fk_seg3_px
-                    + 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r20
-                    - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s3_t2 * fk_seg1_r20
-                    + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r21
-                    - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s3_t2 * fk_seg1_r21
-                    - 2.16e-7 * kappa2 * s3_t3 * fk_seg1_r22,
-                0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_py
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_py
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_py
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_py
-                    - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02 * fk_seg3_py
-                    + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02 * fk_seg2_py
-                    - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12 * fk_seg2_px
-                    + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12 * fk_seg3_px
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_px
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_px
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_px
-                    + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_px
-                    - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r20
-                    + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r21,
-                0.0018 * c_phi3 * s2_t1 * fk_seg2_r20
-                    - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s3_t4 * fk_seg2_r20
-                    + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r21
-                    - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s3_t4 * fk_seg2_r21
-                    - 0.000216 * kappa3 * s3_t5 * fk_seg2_r22,
-                0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r21
-                    - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r20,
+                fk_seg1_px * s3_t25 - 4.096e-6 * kappa1 * s3_t03 + s3_t17 * s3_t73
+                    + fk_seg3_py * s3_t24 + s3_t27 * s3_t74,
+                fk_seg1_py * s3_t38 + fk_seg3_px * s3_t36 + fk_seg1_px * s3_t31
+                    + fk_seg3_py * s3_t30 + s3_t33 * s3_t74 + s3_t34 * s3_t73,
+                fk_seg1_r22 * s3_t43 + fk_seg1_r20 * s3_t75 + fk_seg1_r21 * s3_t76
+                    + fk_seg2_px * s3_t40 + s3_t16 * s3_t81 + fk_seg3_py * s3_t39
+                    + s3_t18 * s3_t82,
+                fk_seg2_py * s3_t56 + fk_seg3_px * s3_t54 + fk_seg1_r20 * s3_t57
+                    + fk_seg1_r21 * s3_t58 + fk_seg2_px * s3_t49 + fk_seg3_py * s3_t48
+                    + s3_t51 * s3_t81 + s3_t52 * s3_t82,
+                fk_seg2_r22 * s3_t60 + fk_seg2_r20 * s3_t83 + fk_seg2_r21 * s3_t84,
+                fk_seg2_r20 * s3_t67 + fk_seg2_r21 * s3_t68,
             ],
             [
-                0.016 * c_phi1 * fk_seg1_r01 - 0.016 * s_phi1 * fk_seg1_r00,
-                -0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01
-                    - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02,
-                0.006 * c_phi2 * fk_seg2_r01 - 0.006 * s_phi2 * fk_seg2_r00,
-                -0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01
-                    - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02,
-                0.06 * c_phi3 * fk_seg3_r01 - 0.06 * s_phi3 * fk_seg3_r00,
-                -0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg3_r00
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg3_r01
-                    - 0.0018 * s2_t1 * s2_t3 * fk_seg3_r02,
+                s3_t24,
+                s3_t30,
+                s3_t39,
+                s3_t48,
+                s3_t14 * fk_seg3_r00 + s3_t15 * fk_seg3_r01,
+                fk_seg3_r00 * s3_t62 + fk_seg3_r01 * s3_t64 + fk_seg3_r02 * s3_t66,
             ],
             [
-                0.016 * c_phi1 * fk_seg1_r11 - 0.016 * s_phi1 * fk_seg1_r10,
-                -0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11
-                    - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12,
-                0.006 * c_phi2 * fk_seg2_r11 - 0.006 * s_phi2 * fk_seg2_r10,
-                -0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11
-                    - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12,
-                0.06 * c_phi3 * fk_seg3_r11 - 0.06 * s_phi3 * fk_seg3_r10,
-                -0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg3_r10
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg3_r11
-                    - 0.0018 * s2_t1 * s2_t3 * fk_seg3_r12,
+                s3_t25,
+                s3_t31,
+                s3_t40,
+                s3_t49,
+                s3_t14 * fk_seg3_r10 + s3_t15 * fk_seg3_r11,
+                fk_seg3_r10 * s3_t62 + fk_seg3_r11 * s3_t64 + fk_seg3_r12 * s3_t66,
             ],
             [
-                0.016 * c_phi1 * fk_seg1_r21 - 0.016 * s_phi1 * fk_seg1_r20,
-                -0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21
-                    - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22,
-                0.006 * c_phi2 * fk_seg2_r21 - 0.006 * s_phi2 * fk_seg2_r20,
-                -0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21
-                    - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22,
-                0.06 * c_phi3 * fk_seg3_r21 - 0.06 * s_phi3 * fk_seg3_r20,
-                -0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg3_r20
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg3_r21
-                    - 0.0018 * s2_t1 * s2_t3 * fk_seg3_r22,
+                s3_t26,
+                s3_t32,
+                s3_t41,
+                s3_t50,
+                s3_t14 * fk_seg3_r20 + s3_t15 * fk_seg3_r21,
+                fk_seg3_r20 * s3_t62 + fk_seg3_r21 * s3_t64 + fk_seg3_r22 * s3_t66,
             ],
         ]
     }
@@ -656,11 +575,11 @@ pub mod f64 {
     ///
     /// Returns `Jdot` (6 x 6, row-major; rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6 angular, base-frame coordinates); column `k` belongs to `q[k]`.
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (5375 ops for this part; the derivatives of the expanded Jacobian would take 27578).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (2332 ops for this part; the derivatives of the expanded Jacobian would take 7124).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 5375 (1059 add, 4292 mul, 0 div, 6 trig, 0 sqrt, 18 special).
+    /// Operation count after CSE: 2332 (864 add, 1444 mul, 0 div, 6 trig, 0 sqrt, 18 special).
     ///
     /// # Arguments
     ///
@@ -676,1265 +595,877 @@ pub mod f64 {
         let s0_t0 = sphj0(0.008 * kappa1);
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = kappa1 * kappa1;
-        let s0_t4 = -0.000128 * c_phi1 * s_phi1 * s0_t1 * s0_t3;
-        let fk_seg1_r00 = 1.0 - 0.000128 * s0_t1 * s0_t3 * c_phi1 * c_phi1;
-        let fk_seg1_r01 = s0_t4;
-        let fk_seg1_r02 = 0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r10 = s0_t4;
-        let fk_seg1_r11 = 1.0 - 0.000128 * s0_t1 * s0_t3 * s_phi1 * s_phi1;
-        let fk_seg1_r12 = 0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r20 = -0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r21 = -0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r22 = 1.0 - 0.000128 * s0_t1 * s0_t3;
-        let fk_seg1_px = 0.000128 * kappa1 * c_phi1 * s0_t1;
-        let fk_seg1_py = 0.000128 * kappa1 * s_phi1 * s0_t1;
+        let s0_t3 = 0.000128 * kappa1 * s0_t1;
+        let s0_t4 = kappa1 * s0_t2;
+        let s0_t5 = 0.016 * s0_t4;
+        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
+        let s0_t8 = -0.016 * s0_t4;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = s0_t7;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r10 = s0_t7;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r20 = c_phi1 * s0_t8;
+        let fk_seg1_r21 = s_phi1 * s0_t8;
+        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t3;
+        let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
-        let s1_t0 = sphj0(0.003 * kappa2);
-        let s1_t1 = s1_t0 * s1_t0;
-        let s1_t2 = sphj0(0.006 * kappa2);
-        let s1_t3 = kappa2 * kappa2;
-        let s1_t4 = c_phi2 * c_phi2;
-        let s1_t5 = s_phi2 * s_phi2;
-        let fk_seg2_r00 = fk_seg1_r00 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r00
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r01
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r01 = fk_seg1_r01
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r00
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r01
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r02 = fk_seg1_r02 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r00
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r01
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r02;
-        let fk_seg2_r10 = fk_seg1_r10 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r10
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r11
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r11 = fk_seg1_r11
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r10
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r11
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r12 = fk_seg1_r12 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r11
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r12;
-        let fk_seg2_r20 = fk_seg1_r20 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r20
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r21
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r21 = fk_seg1_r21
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r20
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r21
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r22 = fk_seg1_r22 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r20
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r21
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r22;
-        let fk_seg2_px = fk_seg1_px + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r00
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r01
-            + 0.006 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r10
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r11
-            + 0.006 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r20
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r21
-            + 0.006 * s1_t2 * fk_seg1_r22;
+        let s1_t00 = sphj0(0.003 * kappa2);
+        let s1_t01 = s1_t00 * s1_t00;
+        let s1_t02 = sphj0(0.006 * kappa2);
+        let s1_t03 = 0.006 * s1_t02;
+        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
+        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
+        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
+        let s1_t07 = kappa2 * s1_t02;
+        let s1_t08 = -0.006 * s1_t07;
+        let s1_t09 = c_phi2 * s1_t08;
+        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
+        let s1_t11 = s_phi2 * s1_t08;
+        let s1_t12 = 0.006 * s1_t07;
+        let s1_t13 = c_phi2 * s1_t12;
+        let s1_t14 = s_phi2 * s1_t12;
+        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
+        let s1_t16 = c_phi2 * s1_t15;
+        let s1_t17 = s_phi2 * s1_t15;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
+            + fk_seg1_r02 * s1_t09;
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
+            + fk_seg1_r02 * s1_t11;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
+            + fk_seg1_r02 * s1_t04;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
+            + fk_seg1_r12 * s1_t09;
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
+            + fk_seg1_r12 * s1_t11;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
+            + fk_seg1_r12 * s1_t04;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
+            + fk_seg1_r22 * s1_t09;
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
+            + fk_seg1_r22 * s1_t11;
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
+            + fk_seg1_r22 * s1_t04;
+        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
+            + s1_t03 * fk_seg1_r02;
+        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
+            + s1_t03 * fk_seg1_r12;
+        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
+            + s1_t03 * fk_seg1_r22;
         let (s_phi3, c_phi3) = libm::sincos(phi3);
-        let s2_t0 = sphj0(0.03 * kappa3);
-        let s2_t1 = s2_t0 * s2_t0;
-        let s2_t2 = sphj0(0.06 * kappa3);
-        let s2_t3 = kappa3 * kappa3;
-        let s2_t4 = c_phi3 * c_phi3;
-        let s2_t5 = s_phi3 * s_phi3;
-        let fk_seg3_r00 = fk_seg2_r00 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r00
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r01
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_r01 = fk_seg2_r01
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r00
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r01
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_r02 = fk_seg2_r02 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r00
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r01
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r02;
-        let fk_seg3_r10 = fk_seg2_r10 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r10
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r11
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_r11 = fk_seg2_r11
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r10
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r11
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_r12 = fk_seg2_r12 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r10
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r11
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r12;
-        let fk_seg3_r20 = fk_seg2_r20 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r20
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r21
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r22;
-        let fk_seg3_r21 = fk_seg2_r21
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r20
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r21
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r22;
-        let fk_seg3_r22 = fk_seg2_r22 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r20
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r21
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r22;
-        let fk_seg3_px = fk_seg2_px + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r00
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r01
-            + 0.06 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_py = fk_seg2_py + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r10
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r11
-            + 0.06 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_pz = fk_seg2_pz + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r20
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r21
-            + 0.06 * s2_t2 * fk_seg2_r22;
+        let s2_t00 = sphj0(0.03 * kappa3);
+        let s2_t01 = s2_t00 * s2_t00;
+        let s2_t02 = sphj0(0.06 * kappa3);
+        let s2_t03 = 0.06 * s2_t02;
+        let s2_t04 = -0.0018 * s2_t01 * kappa3 * kappa3;
+        let s2_t05 = c_phi3 * c_phi3 * s2_t04;
+        let s2_t06 = s2_t04 * c_phi3 * s_phi3;
+        let s2_t07 = kappa3 * s2_t02;
+        let s2_t08 = -0.06 * s2_t07;
+        let s2_t09 = c_phi3 * s2_t08;
+        let s2_t10 = s_phi3 * s_phi3 * s2_t04;
+        let s2_t11 = s_phi3 * s2_t08;
+        let s2_t12 = 0.06 * s2_t07;
+        let s2_t13 = c_phi3 * s2_t12;
+        let s2_t14 = s_phi3 * s2_t12;
+        let s2_t15 = 0.0018 * kappa3 * s2_t01;
+        let s2_t16 = c_phi3 * s2_t15;
+        let s2_t17 = s_phi3 * s2_t15;
+        let fk_seg3_r00 = fk_seg2_r00 + fk_seg2_r00 * s2_t05 + fk_seg2_r01 * s2_t06
+            + fk_seg2_r02 * s2_t09;
+        let fk_seg3_r01 = fk_seg2_r01 + fk_seg2_r00 * s2_t06 + fk_seg2_r01 * s2_t10
+            + fk_seg2_r02 * s2_t11;
+        let fk_seg3_r02 = fk_seg2_r02 + fk_seg2_r00 * s2_t13 + fk_seg2_r01 * s2_t14
+            + fk_seg2_r02 * s2_t04;
+        let fk_seg3_r10 = fk_seg2_r10 + fk_seg2_r10 * s2_t05 + fk_seg2_r11 * s2_t06
+            + fk_seg2_r12 * s2_t09;
+        let fk_seg3_r11 = fk_seg2_r11 + fk_seg2_r10 * s2_t06 + fk_seg2_r11 * s2_t10
+            + fk_seg2_r12 * s2_t11;
+        let fk_seg3_r12 = fk_seg2_r12 + fk_seg2_r10 * s2_t13 + fk_seg2_r11 * s2_t14
+            + fk_seg2_r12 * s2_t04;
+        let fk_seg3_r20 = fk_seg2_r20 + fk_seg2_r20 * s2_t05 + fk_seg2_r21 * s2_t06
+            + fk_seg2_r22 * s2_t09;
+        let fk_seg3_r21 = fk_seg2_r21 + fk_seg2_r20 * s2_t06 + fk_seg2_r21 * s2_t10
+            + fk_seg2_r22 * s2_t11;
+        let fk_seg3_r22 = fk_seg2_r22 + fk_seg2_r20 * s2_t13 + fk_seg2_r21 * s2_t14
+            + fk_seg2_r22 * s2_t04;
+        let fk_seg3_px = fk_seg2_px + fk_seg2_r00 * s2_t16 + fk_seg2_r01 * s2_t17
+            + s2_t03 * fk_seg2_r02;
+        let fk_seg3_py = fk_seg2_py + fk_seg2_r10 * s2_t16 + fk_seg2_r11 * s2_t17
+            + s2_t03 * fk_seg2_r12;
+        let fk_seg3_pz = fk_seg2_pz + fk_seg2_r20 * s2_t16 + fk_seg2_r21 * s2_t17
+            + s2_t03 * fk_seg2_r22;
         // dt_: time derivatives
-        let s3_t0 = c_phi1 * c_phi1;
-        let s3_t1 = s_phi1 * s_phi1;
-        let s3_t2 = sphj1(0.008 * kappa1);
-        let s3_t3 = sphj1(0.016 * kappa1);
-        let s3_t4 = kappa1 * kappa1 * kappa1;
-        let s3_t5 = kappa1_d
-            * (1.6384e-8 * c_phi1 * s_phi1 * s0_t0 * s3_t2 * s3_t4
-                - 0.000256 * kappa1 * c_phi1 * s_phi1 * s0_t1)
-            + phi1_d
-                * (0.000128 * s0_t1 * s0_t3 * s3_t1 - 0.000128 * s0_t1 * s0_t3 * s3_t0);
-        let dt_fk_seg1_r00 = kappa1_d
-            * (1.6384e-8 * s0_t0 * s3_t0 * s3_t2 * s3_t4
-                - 0.000256 * kappa1 * s0_t1 * s3_t0)
-            + 0.000256 * c_phi1 * s_phi1 * s0_t1 * s0_t3 * phi1_d;
-        let dt_fk_seg1_r01 = s3_t5;
-        let dt_fk_seg1_r02 = kappa1_d
-            * (0.016 * c_phi1 * s0_t2 - 4.096e-6 * c_phi1 * s0_t3 * s3_t3)
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * phi1_d;
-        let dt_fk_seg1_r10 = s3_t5;
-        let dt_fk_seg1_r11 = kappa1_d
-            * (1.6384e-8 * s0_t0 * s3_t1 * s3_t2 * s3_t4
-                - 0.000256 * kappa1 * s0_t1 * s3_t1)
-            - 0.000256 * c_phi1 * s_phi1 * s0_t1 * s0_t3 * phi1_d;
-        let dt_fk_seg1_r12 = kappa1_d
-            * (0.016 * s_phi1 * s0_t2 - 4.096e-6 * s_phi1 * s0_t3 * s3_t3)
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * phi1_d;
-        let dt_fk_seg1_r20 = kappa1_d
-            * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 - 0.016 * c_phi1 * s0_t2)
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * phi1_d;
-        let dt_fk_seg1_r21 = kappa1_d
-            * (4.096e-6 * s_phi1 * s0_t3 * s3_t3 - 0.016 * s_phi1 * s0_t2)
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * phi1_d;
-        let dt_fk_seg1_r22 = kappa1_d
-            * (1.6384e-8 * s0_t0 * s3_t2 * s3_t4 - 0.000256 * kappa1 * s0_t1);
-        let dt_fk_seg1_px = (0.000128 * c_phi1 * s0_t1
-            - 1.6384e-8 * c_phi1 * s0_t0 * s0_t3 * s3_t2) * kappa1_d
-            - 0.000128 * kappa1 * s_phi1 * s0_t1 * phi1_d;
-        let dt_fk_seg1_py = (0.000128 * s_phi1 * s0_t1
-            - 1.6384e-8 * s_phi1 * s0_t0 * s0_t3 * s3_t2) * kappa1_d
-            + 0.000128 * kappa1 * c_phi1 * s0_t1 * phi1_d;
-        let dt_fk_seg1_pz = -4.096e-6 * kappa1 * s3_t3 * kappa1_d;
-        let s4_t0 = 1.0 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4;
-        let s4_t1 = 1.0 - 1.8e-5 * s1_t1 * s1_t3 * s1_t5;
-        let s4_t2 = 1.0 - 1.8e-5 * s1_t1 * s1_t3;
-        let s4_t3 = sphj1(0.003 * kappa2);
-        let s4_t4 = sphj1(0.006 * kappa2);
-        let s4_t5 = kappa2 * kappa2 * kappa2;
-        let dt_fk_seg2_r00 = kappa2_d
-            * (3.24e-10 * s1_t0 * s1_t4 * s4_t3 * fk_seg1_r00 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t4 * fk_seg1_r00
-                + 3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r01 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r01
-                - 0.006 * c_phi2 * s1_t2 * fk_seg1_r02
-                + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r02)
+        let s3_t00 = 0.016 * s0_t2;
+        let s3_t01 = kappa1 * kappa1;
+        let s3_t02 = c_phi1 * c_phi1;
+        let s3_t03 = s_phi1 * s_phi1;
+        let s3_t04 = sphj1(0.008 * kappa1);
+        let s3_t05 = sphj1(0.016 * kappa1);
+        let s3_t06 = kappa1 * s0_t1;
+        let s3_t07 = 0.000128 * s0_t1;
+        let s3_t08 = -0.016 * s0_t2;
+        let s3_t09 = -4.096e-6 * s3_t05;
+        let s3_t10 = c_phi1 * phi1_d;
+        let s3_t11 = s_phi1 * phi1_d;
+        let s3_t12 = c_phi1 * s3_t01;
+        let s3_t13 = s0_t0 * s3_t04;
+        let s3_t14 = -1.6384e-8 * s3_t13;
+        let s3_t15 = s_phi1 * s3_t01;
+        let s3_t16 = s3_t11 * s0_t1 * s3_t12;
+        let s3_t17 = 4.096e-6 * s3_t05;
+        let s3_t18 = s3_t13 * 1.6384e-8 * kappa1 * kappa1 * kappa1 - 0.000256 * s3_t06;
+        let s3_t19 = phi1_d * (s3_t02 * s0_t6 + s3_t01 * s3_t03 * s3_t07)
+            + kappa1_d * c_phi1 * s_phi1 * s3_t18;
+        let dt_fk_seg1_r00 = 0.000256 * s3_t16 + kappa1_d * s3_t02 * s3_t18;
+        let dt_fk_seg1_r01 = s3_t19;
+        let dt_fk_seg1_r02 = kappa1_d * (c_phi1 * s3_t00 + s3_t09 * s3_t12)
+            + s0_t8 * s3_t11;
+        let dt_fk_seg1_r10 = s3_t19;
+        let dt_fk_seg1_r11 = kappa1_d * s3_t03 * s3_t18 - 0.000256 * s3_t16;
+        let dt_fk_seg1_r12 = kappa1_d * (s_phi1 * s3_t00 + s3_t09 * s3_t15)
+            + s0_t5 * s3_t10;
+        let dt_fk_seg1_r20 = kappa1_d * (c_phi1 * s3_t08 + s3_t12 * s3_t17)
+            + s0_t5 * s3_t11;
+        let dt_fk_seg1_r21 = kappa1_d * (s_phi1 * s3_t08 + s3_t15 * s3_t17)
+            + s0_t8 * s3_t10;
+        let dt_fk_seg1_r22 = kappa1_d * s3_t18;
+        let dt_fk_seg1_px = kappa1_d * (c_phi1 * s3_t07 + s3_t12 * s3_t14)
+            - 0.000128 * s3_t06 * s3_t11;
+        let dt_fk_seg1_py = kappa1_d * (s_phi1 * s3_t07 + s3_t14 * s3_t15)
+            + 0.000128 * s3_t06 * s3_t10;
+        let dt_fk_seg1_pz = kappa1 * kappa1_d * s3_t09;
+        let s4_t00 = kappa2 * kappa2;
+        let s4_t01 = c_phi2 * c_phi2;
+        let s4_t02 = s_phi2 * s_phi2;
+        let s4_t03 = s1_t01 * s4_t00;
+        let s4_t04 = sphj1(0.003 * kappa2);
+        let s4_t05 = sphj1(0.006 * kappa2);
+        let s4_t06 = -0.006 * s_phi2;
+        let s4_t07 = c_phi2 * s_phi2;
+        let s4_t08 = kappa2 * s1_t01;
+        let s4_t09 = 1.8e-5 * c_phi2;
+        let s4_t10 = 1.8e-5 * s_phi2;
+        let s4_t11 = s4_t03 * s4_t07;
+        let s4_t12 = -0.006 * c_phi2;
+        let s4_t13 = -2.16e-7 * kappa2 * s4_t05;
+        let s4_t14 = s1_t07 * s4_t12;
+        let s4_t15 = s4_t06 * s1_t07;
+        let s4_t16 = s4_t08 * s4_t09;
+        let s4_t17 = s1_t05 + 1.0;
+        let s4_t18 = s1_t10 + 1.0;
+        let s4_t19 = s1_t04 + 1.0;
+        let s4_t20 = s1_t00 * s4_t04;
+        let s4_t21 = s4_t20 * -3.24e-10 * s4_t00;
+        let s4_t22 = s4_t08 * -1.8e-5 * s_phi2;
+        let s4_t23 = s4_t20 * 3.24e-10 * kappa2 * kappa2 * kappa2;
+        let s4_t24 = -3.6e-5 * s4_t08;
+        let s4_t25 = s4_t00 * s4_t05;
+        let s4_t26 = c_phi2 * s4_t25;
+        let s4_t27 = 3.6e-5 * s4_t11;
+        let s4_t28 = s_phi2 * s4_t25;
+        let s4_t29 = -3.6e-5 * s4_t11;
+        let s4_t30 = s4_t08 * s4_t10;
+        let s4_t31 = s1_t01 * s4_t09 + c_phi2 * s4_t21;
+        let s4_t32 = s1_t01 * s4_t10 + s_phi2 * s4_t21;
+        let s4_t33 = s4_t01 * s4_t23 + s4_t01 * s4_t24;
+        let s4_t34 = s4_t07 * s4_t23 + s4_t07 * s4_t24;
+        let s4_t35 = s1_t02 * s4_t12 + 2.16e-7 * s4_t26;
+        let s4_t36 = s1_t05 + s4_t03 * 1.8e-5 * s4_t02;
+        let s4_t37 = s4_t02 * s4_t23 + s4_t02 * s4_t24;
+        let s4_t38 = s1_t02 * s4_t06 + 2.16e-7 * s4_t28;
+        let s4_t39 = c_phi2 * s1_t03 - 2.16e-7 * s4_t26;
+        let s4_t40 = s_phi2 * s1_t03 - 2.16e-7 * s4_t28;
+        let s4_t41 = s4_t23 + s4_t24;
+        let dt_fk_seg2_r00 = dt_fk_seg1_r00 * s4_t17 + s1_t06 * dt_fk_seg1_r01
+            + s4_t14 * dt_fk_seg1_r02
+            + kappa2_d
+                * (fk_seg1_r00 * s4_t33 + fk_seg1_r01 * s4_t34 + fk_seg1_r02 * s4_t35)
             + phi2_d
-                * (3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r00
-                    + 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r01
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r01
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r02)
-            + s4_t0 * dt_fk_seg1_r00
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r01
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r02;
-        let dt_fk_seg2_r01 = kappa2_d
-            * (3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r00 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r00
-                + 3.24e-10 * s1_t0 * s1_t5 * s4_t3 * fk_seg1_r01 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t5 * fk_seg1_r01
-                - 0.006 * s_phi2 * s1_t2 * fk_seg1_r02
-                + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r02)
+                * (fk_seg1_r00 * s4_t27 + fk_seg1_r02 * s1_t14 + fk_seg1_r01 * s4_t36);
+        let dt_fk_seg2_r01 = s1_t06 * dt_fk_seg1_r00 + dt_fk_seg1_r01 * s4_t18
+            + s4_t15 * dt_fk_seg1_r02
+            + kappa2_d
+                * (fk_seg1_r00 * s4_t34 + fk_seg1_r01 * s4_t37 + fk_seg1_r02 * s4_t38)
             + phi2_d
-                * (1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r00
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r00
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r02
-                    - 3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r01)
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r00
-            + s4_t1 * dt_fk_seg1_r01 - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r02;
-        let dt_fk_seg2_r02 = kappa2_d
-            * (0.006 * c_phi2 * s1_t2 * fk_seg1_r00
-                - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r00
-                + 0.006 * s_phi2 * s1_t2 * fk_seg1_r01
-                - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r01
-                + 3.24e-10 * s1_t0 * s4_t3 * fk_seg1_r02 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * fk_seg1_r02)
+                * (fk_seg1_r02 * s1_t09 + fk_seg1_r01 * s4_t29 + fk_seg1_r00 * s4_t36);
+        let dt_fk_seg2_r02 = phi2_d * (fk_seg1_r00 * s4_t15 + fk_seg1_r01 * s1_t13)
+            + s1_t13 * dt_fk_seg1_r00 + s1_t14 * dt_fk_seg1_r01 + dt_fk_seg1_r02 * s4_t19
+            + kappa2_d
+                * (fk_seg1_r00 * s4_t39 + fk_seg1_r01 * s4_t40 + fk_seg1_r02 * s4_t41);
+        let dt_fk_seg2_r10 = dt_fk_seg1_r10 * s4_t17 + s1_t06 * dt_fk_seg1_r11
+            + s4_t14 * dt_fk_seg1_r12
+            + kappa2_d
+                * (fk_seg1_r10 * s4_t33 + fk_seg1_r11 * s4_t34 + fk_seg1_r12 * s4_t35)
             + phi2_d
-                * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r01
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r00)
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r00
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r01 + s4_t2 * dt_fk_seg1_r02;
-        let dt_fk_seg2_r10 = kappa2_d
-            * (3.24e-10 * s1_t0 * s1_t4 * s4_t3 * fk_seg1_r10 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t4 * fk_seg1_r10
-                + 3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r11 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r11
-                - 0.006 * c_phi2 * s1_t2 * fk_seg1_r12
-                + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r12)
+                * (fk_seg1_r10 * s4_t27 + fk_seg1_r12 * s1_t14 + fk_seg1_r11 * s4_t36);
+        let dt_fk_seg2_r11 = s1_t06 * dt_fk_seg1_r10 + dt_fk_seg1_r11 * s4_t18
+            + s4_t15 * dt_fk_seg1_r12
+            + kappa2_d
+                * (fk_seg1_r10 * s4_t34 + fk_seg1_r11 * s4_t37 + fk_seg1_r12 * s4_t38)
             + phi2_d
-                * (3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r10
-                    + 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r11
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r11
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r12)
-            + s4_t0 * dt_fk_seg1_r10
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r11
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r12;
-        let dt_fk_seg2_r11 = kappa2_d
-            * (3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r10 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r10
-                + 3.24e-10 * s1_t0 * s1_t5 * s4_t3 * fk_seg1_r11 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t5 * fk_seg1_r11
-                - 0.006 * s_phi2 * s1_t2 * fk_seg1_r12
-                + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r12)
+                * (fk_seg1_r12 * s1_t09 + fk_seg1_r11 * s4_t29 + fk_seg1_r10 * s4_t36);
+        let dt_fk_seg2_r12 = phi2_d * (fk_seg1_r10 * s4_t15 + fk_seg1_r11 * s1_t13)
+            + s1_t13 * dt_fk_seg1_r10 + s1_t14 * dt_fk_seg1_r11 + dt_fk_seg1_r12 * s4_t19
+            + kappa2_d
+                * (fk_seg1_r10 * s4_t39 + fk_seg1_r11 * s4_t40 + fk_seg1_r12 * s4_t41);
+        let dt_fk_seg2_r20 = dt_fk_seg1_r20 * s4_t17 + s1_t06 * dt_fk_seg1_r21
+            + s4_t14 * dt_fk_seg1_r22
+            + kappa2_d
+                * (fk_seg1_r20 * s4_t33 + fk_seg1_r21 * s4_t34 + fk_seg1_r22 * s4_t35)
             + phi2_d
-                * (1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r10
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r10
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r12
-                    - 3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r11)
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r10
-            + s4_t1 * dt_fk_seg1_r11 - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r12;
-        let dt_fk_seg2_r12 = kappa2_d
-            * (0.006 * c_phi2 * s1_t2 * fk_seg1_r10
-                - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r10
-                + 0.006 * s_phi2 * s1_t2 * fk_seg1_r11
-                - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r11
-                + 3.24e-10 * s1_t0 * s4_t3 * fk_seg1_r12 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * fk_seg1_r12)
+                * (fk_seg1_r20 * s4_t27 + fk_seg1_r22 * s1_t14 + fk_seg1_r21 * s4_t36);
+        let dt_fk_seg2_r21 = s1_t06 * dt_fk_seg1_r20 + dt_fk_seg1_r21 * s4_t18
+            + s4_t15 * dt_fk_seg1_r22
+            + kappa2_d
+                * (fk_seg1_r20 * s4_t34 + fk_seg1_r21 * s4_t37 + fk_seg1_r22 * s4_t38)
             + phi2_d
-                * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r11
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r10)
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r11 + s4_t2 * dt_fk_seg1_r12;
-        let dt_fk_seg2_r20 = kappa2_d
-            * (3.24e-10 * s1_t0 * s1_t4 * s4_t3 * fk_seg1_r20 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t4 * fk_seg1_r20
-                + 3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r21 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r21
-                - 0.006 * c_phi2 * s1_t2 * fk_seg1_r22
-                + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r22)
-            + phi2_d
-                * (3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r20
-                    + 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r21
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r21
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r22)
-            + s4_t0 * dt_fk_seg1_r20
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r21
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r22;
-        let dt_fk_seg2_r21 = kappa2_d
-            * (3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r20 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r20
-                + 3.24e-10 * s1_t0 * s1_t5 * s4_t3 * fk_seg1_r21 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t5 * fk_seg1_r21
-                - 0.006 * s_phi2 * s1_t2 * fk_seg1_r22
-                + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r22)
-            + phi2_d
-                * (1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r20
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r20
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r22
-                    - 3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r21)
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r20
-            + s4_t1 * dt_fk_seg1_r21 - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r22;
-        let dt_fk_seg2_r22 = kappa2_d
-            * (0.006 * c_phi2 * s1_t2 * fk_seg1_r20
-                - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r20
-                + 0.006 * s_phi2 * s1_t2 * fk_seg1_r21
-                - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r21
-                + 3.24e-10 * s1_t0 * s4_t3 * fk_seg1_r22 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * fk_seg1_r22)
-            + phi2_d
-                * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r21
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r20)
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r20
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r21 + s4_t2 * dt_fk_seg1_r22;
+                * (fk_seg1_r22 * s1_t09 + fk_seg1_r21 * s4_t29 + fk_seg1_r20 * s4_t36);
+        let dt_fk_seg2_r22 = phi2_d * (fk_seg1_r20 * s4_t15 + fk_seg1_r21 * s1_t13)
+            + s1_t13 * dt_fk_seg1_r20 + s1_t14 * dt_fk_seg1_r21 + dt_fk_seg1_r22 * s4_t19
+            + kappa2_d
+                * (fk_seg1_r20 * s4_t39 + fk_seg1_r21 * s4_t40 + fk_seg1_r22 * s4_t41);
         let dt_fk_seg2_px = dt_fk_seg1_px
-            + (1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r00
-                - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r00
-                + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r01
-                - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r01
-                - 2.16e-7 * kappa2 * s4_t4 * fk_seg1_r02) * kappa2_d
-            + (1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r01
-                - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r00) * phi2_d
-            + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r00
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r01
-            + 0.006 * s1_t2 * dt_fk_seg1_r02;
+            + phi2_d * (fk_seg1_r00 * s4_t22 + fk_seg1_r01 * s4_t16)
+            + s4_t16 * dt_fk_seg1_r00 + dt_fk_seg1_r01 * s4_t30 + s1_t03 * dt_fk_seg1_r02
+            + kappa2_d
+                * (fk_seg1_r02 * s4_t13 + fk_seg1_r00 * s4_t31 + fk_seg1_r01 * s4_t32);
         let dt_fk_seg2_py = dt_fk_seg1_py
-            + (1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r10
-                - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r10
-                + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r11
-                - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r11
-                - 2.16e-7 * kappa2 * s4_t4 * fk_seg1_r12) * kappa2_d
-            + (1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r11
-                - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r10) * phi2_d
-            + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r10
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r11
-            + 0.006 * s1_t2 * dt_fk_seg1_r12;
+            + phi2_d * (fk_seg1_r10 * s4_t22 + fk_seg1_r11 * s4_t16)
+            + s4_t16 * dt_fk_seg1_r10 + dt_fk_seg1_r11 * s4_t30 + s1_t03 * dt_fk_seg1_r12
+            + kappa2_d
+                * (fk_seg1_r12 * s4_t13 + fk_seg1_r10 * s4_t31 + fk_seg1_r11 * s4_t32);
         let dt_fk_seg2_pz = dt_fk_seg1_pz
-            + (1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r20
-                - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r20
-                + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r21
-                - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r21
-                - 2.16e-7 * kappa2 * s4_t4 * fk_seg1_r22) * kappa2_d
-            + (1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r21
-                - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r20) * phi2_d
-            + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r20
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r21
-            + 0.006 * s1_t2 * dt_fk_seg1_r22;
-        let s5_t0 = 1.0 - 0.0018 * s2_t1 * s2_t3 * s2_t4;
-        let s5_t1 = 1.0 - 0.0018 * s2_t1 * s2_t3 * s2_t5;
-        let s5_t2 = 1.0 - 0.0018 * s2_t1 * s2_t3;
-        let s5_t3 = sphj1(0.03 * kappa3);
-        let s5_t4 = sphj1(0.06 * kappa3);
-        let s5_t5 = kappa3 * kappa3 * kappa3;
-        let dt_fk_seg3_r00 = kappa3_d
-            * (3.24e-6 * s2_t0 * s2_t4 * s5_t3 * fk_seg2_r00 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r00
-                + 3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r01 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r01
-                - 0.06 * c_phi3 * s2_t2 * fk_seg2_r02
-                + 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r02)
+            + phi2_d * (fk_seg1_r20 * s4_t22 + fk_seg1_r21 * s4_t16)
+            + s4_t16 * dt_fk_seg1_r20 + dt_fk_seg1_r21 * s4_t30 + s1_t03 * dt_fk_seg1_r22
+            + kappa2_d
+                * (fk_seg1_r22 * s4_t13 + fk_seg1_r20 * s4_t31 + fk_seg1_r21 * s4_t32);
+        let s5_t00 = kappa3 * kappa3;
+        let s5_t01 = c_phi3 * c_phi3;
+        let s5_t02 = s_phi3 * s_phi3;
+        let s5_t03 = s2_t01 * s5_t00;
+        let s5_t04 = sphj1(0.03 * kappa3);
+        let s5_t05 = sphj1(0.06 * kappa3);
+        let s5_t06 = -0.06 * s_phi3;
+        let s5_t07 = c_phi3 * s_phi3;
+        let s5_t08 = kappa3 * s2_t01;
+        let s5_t09 = s5_t03 * s5_t07;
+        let s5_t10 = 0.0018 * c_phi3;
+        let s5_t11 = 0.0018 * s_phi3;
+        let s5_t12 = -0.000216 * kappa3 * s5_t05;
+        let s5_t13 = s2_t05 + 1.0;
+        let s5_t14 = s2_t10 + 1.0;
+        let s5_t15 = s2_t04 + 1.0;
+        let s5_t16 = s2_t00 * s5_t04;
+        let s5_t17 = s5_t16 * -3.24e-6 * s5_t00;
+        let s5_t18 = s5_t08 * -0.0018 * s_phi3;
+        let s5_t19 = s5_t08 * s5_t10;
+        let s5_t20 = s5_t16 * 3.24e-6 * kappa3 * kappa3 * kappa3;
+        let s5_t21 = -0.0036 * s5_t08;
+        let s5_t22 = -0.06 * c_phi3;
+        let s5_t23 = s5_t00 * s5_t05;
+        let s5_t24 = c_phi3 * s5_t23;
+        let s5_t25 = 0.0036 * s5_t09;
+        let s5_t26 = s2_t07 * s5_t22;
+        let s5_t27 = s_phi3 * s5_t23;
+        let s5_t28 = -0.0036 * s5_t09;
+        let s5_t29 = s5_t06 * s2_t07;
+        let s5_t30 = s5_t08 * s5_t11;
+        let s5_t31 = s2_t01 * s5_t10 + c_phi3 * s5_t17;
+        let s5_t32 = s2_t01 * s5_t11 + s_phi3 * s5_t17;
+        let s5_t33 = s5_t01 * s5_t20 + s5_t01 * s5_t21;
+        let s5_t34 = s5_t07 * s5_t20 + s5_t07 * s5_t21;
+        let s5_t35 = s2_t02 * s5_t22 + 0.000216 * s5_t24;
+        let s5_t36 = s2_t05 + s5_t03 * 0.0018 * s5_t02;
+        let s5_t37 = s5_t02 * s5_t20 + s5_t02 * s5_t21;
+        let s5_t38 = s2_t02 * s5_t06 + 0.000216 * s5_t27;
+        let s5_t39 = c_phi3 * s2_t03 - 0.000216 * s5_t24;
+        let s5_t40 = s_phi3 * s2_t03 - 0.000216 * s5_t27;
+        let s5_t41 = s5_t20 + s5_t21;
+        let dt_fk_seg3_r00 = dt_fk_seg2_r00 * s5_t13 + s2_t06 * dt_fk_seg2_r01
+            + dt_fk_seg2_r02 * s5_t26
+            + kappa3_d
+                * (fk_seg2_r00 * s5_t33 + fk_seg2_r01 * s5_t34 + fk_seg2_r02 * s5_t35)
             + phi3_d
-                * (0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r00
-                    + 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r01
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r01
-                    + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r02)
-            + s5_t0 * dt_fk_seg2_r00
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r01
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r02;
-        let dt_fk_seg3_r01 = kappa3_d
-            * (3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r00 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r00
-                + 3.24e-6 * s2_t0 * s2_t5 * s5_t3 * fk_seg2_r01 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t5 * fk_seg2_r01
-                - 0.06 * s_phi3 * s2_t2 * fk_seg2_r02
-                + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r02)
+                * (fk_seg2_r00 * s5_t25 + fk_seg2_r02 * s2_t14 + fk_seg2_r01 * s5_t36);
+        let dt_fk_seg3_r01 = s2_t06 * dt_fk_seg2_r00 + dt_fk_seg2_r01 * s5_t14
+            + dt_fk_seg2_r02 * s5_t29
+            + kappa3_d
+                * (fk_seg2_r00 * s5_t34 + fk_seg2_r01 * s5_t37 + fk_seg2_r02 * s5_t38)
             + phi3_d
-                * (0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r00
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r00
-                    - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r02
-                    - 0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r01)
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r00
-            + s5_t1 * dt_fk_seg2_r01 - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r02;
-        let dt_fk_seg3_r02 = kappa3_d
-            * (0.06 * c_phi3 * s2_t2 * fk_seg2_r00
-                - 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r00
-                + 0.06 * s_phi3 * s2_t2 * fk_seg2_r01
-                - 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r01
-                + 3.24e-6 * s2_t0 * s5_t3 * fk_seg2_r02 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * fk_seg2_r02)
+                * (fk_seg2_r02 * s2_t09 + fk_seg2_r01 * s5_t28 + fk_seg2_r00 * s5_t36);
+        let dt_fk_seg3_r02 = phi3_d * (fk_seg2_r00 * s5_t29 + fk_seg2_r01 * s2_t13)
+            + s2_t13 * dt_fk_seg2_r00 + s2_t14 * dt_fk_seg2_r01 + dt_fk_seg2_r02 * s5_t15
+            + kappa3_d
+                * (fk_seg2_r00 * s5_t39 + fk_seg2_r01 * s5_t40 + fk_seg2_r02 * s5_t41);
+        let dt_fk_seg3_r10 = dt_fk_seg2_r10 * s5_t13 + s2_t06 * dt_fk_seg2_r11
+            + dt_fk_seg2_r12 * s5_t26
+            + kappa3_d
+                * (fk_seg2_r10 * s5_t33 + fk_seg2_r11 * s5_t34 + fk_seg2_r12 * s5_t35)
             + phi3_d
-                * (0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r01
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r00)
-            + 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r00
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r01 + s5_t2 * dt_fk_seg2_r02;
-        let dt_fk_seg3_r10 = kappa3_d
-            * (3.24e-6 * s2_t0 * s2_t4 * s5_t3 * fk_seg2_r10 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r10
-                + 3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r11 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r11
-                - 0.06 * c_phi3 * s2_t2 * fk_seg2_r12
-                + 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r12)
+                * (fk_seg2_r10 * s5_t25 + fk_seg2_r12 * s2_t14 + fk_seg2_r11 * s5_t36);
+        let dt_fk_seg3_r11 = s2_t06 * dt_fk_seg2_r10 + dt_fk_seg2_r11 * s5_t14
+            + dt_fk_seg2_r12 * s5_t29
+            + kappa3_d
+                * (fk_seg2_r10 * s5_t34 + fk_seg2_r11 * s5_t37 + fk_seg2_r12 * s5_t38)
             + phi3_d
-                * (0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r10
-                    + 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r11
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r11
-                    + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r12)
-            + s5_t0 * dt_fk_seg2_r10
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r11
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r12;
-        let dt_fk_seg3_r11 = kappa3_d
-            * (3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r10 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r10
-                + 3.24e-6 * s2_t0 * s2_t5 * s5_t3 * fk_seg2_r11 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t5 * fk_seg2_r11
-                - 0.06 * s_phi3 * s2_t2 * fk_seg2_r12
-                + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r12)
+                * (fk_seg2_r12 * s2_t09 + fk_seg2_r11 * s5_t28 + fk_seg2_r10 * s5_t36);
+        let dt_fk_seg3_r12 = phi3_d * (fk_seg2_r10 * s5_t29 + fk_seg2_r11 * s2_t13)
+            + s2_t13 * dt_fk_seg2_r10 + s2_t14 * dt_fk_seg2_r11 + dt_fk_seg2_r12 * s5_t15
+            + kappa3_d
+                * (fk_seg2_r10 * s5_t39 + fk_seg2_r11 * s5_t40 + fk_seg2_r12 * s5_t41);
+        let dt_fk_seg3_r20 = dt_fk_seg2_r20 * s5_t13 + s2_t06 * dt_fk_seg2_r21
+            + dt_fk_seg2_r22 * s5_t26
+            + kappa3_d
+                * (fk_seg2_r20 * s5_t33 + fk_seg2_r21 * s5_t34 + fk_seg2_r22 * s5_t35)
             + phi3_d
-                * (0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r10
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r10
-                    - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r12
-                    - 0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r11)
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r10
-            + s5_t1 * dt_fk_seg2_r11 - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r12;
-        let dt_fk_seg3_r12 = kappa3_d
-            * (0.06 * c_phi3 * s2_t2 * fk_seg2_r10
-                - 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r10
-                + 0.06 * s_phi3 * s2_t2 * fk_seg2_r11
-                - 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r11
-                + 3.24e-6 * s2_t0 * s5_t3 * fk_seg2_r12 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * fk_seg2_r12)
+                * (fk_seg2_r20 * s5_t25 + fk_seg2_r22 * s2_t14 + fk_seg2_r21 * s5_t36);
+        let dt_fk_seg3_r21 = s2_t06 * dt_fk_seg2_r20 + dt_fk_seg2_r21 * s5_t14
+            + dt_fk_seg2_r22 * s5_t29
+            + kappa3_d
+                * (fk_seg2_r20 * s5_t34 + fk_seg2_r21 * s5_t37 + fk_seg2_r22 * s5_t38)
             + phi3_d
-                * (0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r11
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r10)
-            + 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r10
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r11 + s5_t2 * dt_fk_seg2_r12;
-        let dt_fk_seg3_r20 = kappa3_d
-            * (3.24e-6 * s2_t0 * s2_t4 * s5_t3 * fk_seg2_r20 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r20
-                + 3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r21 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r21
-                - 0.06 * c_phi3 * s2_t2 * fk_seg2_r22
-                + 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r22)
-            + phi3_d
-                * (0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r20
-                    + 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r21
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r21
-                    + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r22)
-            + s5_t0 * dt_fk_seg2_r20
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r21
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r22;
-        let dt_fk_seg3_r21 = kappa3_d
-            * (3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r20 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r20
-                + 3.24e-6 * s2_t0 * s2_t5 * s5_t3 * fk_seg2_r21 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t5 * fk_seg2_r21
-                - 0.06 * s_phi3 * s2_t2 * fk_seg2_r22
-                + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r22)
-            + phi3_d
-                * (0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r20
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r20
-                    - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r22
-                    - 0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r21)
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r20
-            + s5_t1 * dt_fk_seg2_r21 - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r22;
-        let dt_fk_seg3_r22 = kappa3_d
-            * (0.06 * c_phi3 * s2_t2 * fk_seg2_r20
-                - 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r20
-                + 0.06 * s_phi3 * s2_t2 * fk_seg2_r21
-                - 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r21
-                + 3.24e-6 * s2_t0 * s5_t3 * fk_seg2_r22 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * fk_seg2_r22)
-            + phi3_d
-                * (0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r21
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r20)
-            + 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r20
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r21 + s5_t2 * dt_fk_seg2_r22;
+                * (fk_seg2_r22 * s2_t09 + fk_seg2_r21 * s5_t28 + fk_seg2_r20 * s5_t36);
+        let dt_fk_seg3_r22 = phi3_d * (fk_seg2_r20 * s5_t29 + fk_seg2_r21 * s2_t13)
+            + s2_t13 * dt_fk_seg2_r20 + s2_t14 * dt_fk_seg2_r21 + dt_fk_seg2_r22 * s5_t15
+            + kappa3_d
+                * (fk_seg2_r20 * s5_t39 + fk_seg2_r21 * s5_t40 + fk_seg2_r22 * s5_t41);
         let dt_fk_seg3_px = dt_fk_seg2_px
-            + (0.0018 * c_phi3 * s2_t1 * fk_seg2_r00
-                - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r00
-                + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r01
-                - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r01
-                - 0.000216 * kappa3 * s5_t4 * fk_seg2_r02) * kappa3_d
-            + (0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r01
-                - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r00) * phi3_d
-            + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r00
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r01
-            + 0.06 * s2_t2 * dt_fk_seg2_r02;
+            + phi3_d * (fk_seg2_r00 * s5_t18 + fk_seg2_r01 * s5_t19)
+            + dt_fk_seg2_r00 * s5_t19 + dt_fk_seg2_r01 * s5_t30 + s2_t03 * dt_fk_seg2_r02
+            + kappa3_d
+                * (fk_seg2_r02 * s5_t12 + fk_seg2_r00 * s5_t31 + fk_seg2_r01 * s5_t32);
         let dt_fk_seg3_py = dt_fk_seg2_py
-            + (0.0018 * c_phi3 * s2_t1 * fk_seg2_r10
-                - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r10
-                + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r11
-                - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r11
-                - 0.000216 * kappa3 * s5_t4 * fk_seg2_r12) * kappa3_d
-            + (0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r11
-                - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r10) * phi3_d
-            + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r10
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r11
-            + 0.06 * s2_t2 * dt_fk_seg2_r12;
+            + phi3_d * (fk_seg2_r10 * s5_t18 + fk_seg2_r11 * s5_t19)
+            + dt_fk_seg2_r10 * s5_t19 + dt_fk_seg2_r11 * s5_t30 + s2_t03 * dt_fk_seg2_r12
+            + kappa3_d
+                * (fk_seg2_r12 * s5_t12 + fk_seg2_r10 * s5_t31 + fk_seg2_r11 * s5_t32);
         let dt_fk_seg3_pz = dt_fk_seg2_pz
-            + (0.0018 * c_phi3 * s2_t1 * fk_seg2_r20
-                - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r20
-                + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r21
-                - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r21
-                - 0.000216 * kappa3 * s5_t4 * fk_seg2_r22) * kappa3_d
-            + (0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r21
-                - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r20) * phi3_d
-            + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r20
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r21
-            + 0.06 * s2_t2 * dt_fk_seg2_r22;
+            + phi3_d * (fk_seg2_r20 * s5_t18 + fk_seg2_r21 * s5_t19)
+            + dt_fk_seg2_r20 * s5_t19 + dt_fk_seg2_r21 * s5_t30 + s2_t03 * dt_fk_seg2_r22
+            + kappa3_d
+                * (fk_seg2_r22 * s5_t12 + fk_seg2_r20 * s5_t31 + fk_seg2_r21 * s5_t32);
         // outputs
-        let s6_t00 = 0.000128 * c_phi1 * s0_t1;
-        let s6_t01 = -1.6384e-8 * c_phi1 * s0_t0 * s0_t3 * s3_t2;
-        let s6_t02 = 1.8e-5 * c_phi2 * s1_t1 - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3;
-        let s6_t03 = 1.8e-5 * s_phi2 * s1_t1 - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3;
-        let s6_t04 = 0.0018 * c_phi3 * s2_t1 - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3;
-        let s6_t05 = 0.0018 * s_phi3 * s2_t1 - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3;
-        let s6_t06 = 0.016 * c_phi1 * fk_seg1_r01 - 0.016 * s_phi1 * fk_seg1_r00;
-        let s6_t07 = 0.016 * c_phi1 * fk_seg1_r11 - 0.016 * s_phi1 * fk_seg1_r10;
-        let s6_t08 = 0.016 * c_phi1 * fk_seg1_r21 - 0.016 * s_phi1 * fk_seg1_r20;
-        let s6_t09 = -0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02;
-        let s6_t10 = -0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12;
-        let s6_t11 = -0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22;
-        let s6_t12 = 0.006 * c_phi2 * fk_seg2_r01 - 0.006 * s_phi2 * fk_seg2_r00;
-        let s6_t13 = 0.006 * c_phi2 * fk_seg2_r11 - 0.006 * s_phi2 * fk_seg2_r10;
-        let s6_t14 = 0.006 * c_phi2 * fk_seg2_r21 - 0.006 * s_phi2 * fk_seg2_r20;
-        let s6_t15 = -0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02;
-        let s6_t16 = -0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12;
-        let s6_t17 = -0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22;
-        let s6_t18 = sphj2(0.008 * kappa1);
-        let s6_t19 = s3_t2 * s3_t2;
-        let s6_t20 = -0.000128 * s_phi1 * s0_t1;
-        let s6_t21 = 1.6384e-8 * s_phi1 * s0_t0 * s0_t3 * s3_t2;
-        let s6_t22 = 0.016 * s_phi1 * fk_seg1_r10 - 0.016 * c_phi1 * fk_seg1_r11;
-        let s6_t23 = 0.016 * s_phi1 * fk_seg1_r20 - 0.016 * c_phi1 * fk_seg1_r21;
-        let s6_t24 = 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12;
-        let s6_t25 = 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20;
-        let s6_t26 = sphj2(0.003 * kappa2);
-        let s6_t27 = s4_t3 * s4_t3;
-        let s6_t28 = sphj2(0.006 * kappa2);
-        let s6_t29 = -1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r00;
-        let s6_t30 = 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r00;
-        let s6_t31 = 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r01;
-        let s6_t32 = -3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r01;
-        let s6_t33 = 0.006 * s_phi2 * fk_seg2_r10 - 0.006 * c_phi2 * fk_seg2_r11;
-        let s6_t34 = 0.006 * s_phi2 * fk_seg2_r20 - 0.006 * c_phi2 * fk_seg2_r21;
-        let s6_t35 = 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11
-            + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12;
-        let s6_t36 = 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20;
-        let s6_t37 = sphj2(0.03 * kappa3);
-        let s6_t38 = s5_t3 * s5_t3;
-        let s6_t39 = sphj2(0.06 * kappa3);
-        let s6_t40 = 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r00
-            - 0.0018 * s_phi3 * s2_t1 * fk_seg2_r00
-            + 0.0018 * c_phi3 * s2_t1 * fk_seg2_r01
-            - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r01;
-        let s6_t41 = 0.016 * s_phi1 * fk_seg1_r00 - 0.016 * c_phi1 * fk_seg1_r01;
-        let s6_t42 = 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00;
-        let s6_t43 = -1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r10;
-        let s6_t44 = 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r10;
-        let s6_t45 = 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r11;
-        let s6_t46 = -3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r11;
-        let s6_t47 = 0.006 * s_phi2 * fk_seg2_r00 - 0.006 * c_phi2 * fk_seg2_r01;
-        let s6_t48 = 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00;
-        let s6_t49 = 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r10
-            - 0.0018 * s_phi3 * s2_t1 * fk_seg2_r10
-            + 0.0018 * c_phi3 * s2_t1 * fk_seg2_r11
-            - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r11;
-        let s6_t50 = sphj2(0.016 * kappa1);
-        let s6_t51 = -1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r20;
-        let s6_t52 = 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r20;
-        let s6_t53 = 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r21;
-        let s6_t54 = -3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r21;
-        let s6_t55 = 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r20
-            - 0.0018 * s_phi3 * s2_t1 * fk_seg2_r20
-            + 0.0018 * c_phi3 * s2_t1 * fk_seg2_r21
-            - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r21;
+        let s6_t000 = -0.016 * s_phi1;
+        let s6_t001 = 0.016 * c_phi1;
+        let s6_t002 = 0.006 * c_phi2;
+        let s6_t003 = 0.06 * c_phi3;
+        let s6_t004 = 0.006 * s_phi2;
+        let s6_t005 = -0.016 * c_phi1;
+        let s6_t006 = -0.06 * s2_t02;
+        let s6_t007 = kappa1 * kappa1 * kappa1;
+        let s6_t008 = kappa2 * kappa2 * kappa2;
+        let s6_t009 = 0.0018 * s2_t01;
+        let s6_t010 = s6_t000 * fk_seg1_r00 + s6_t001 * fk_seg1_r01;
+        let s6_t011 = s6_t000 * fk_seg1_r10 + s6_t001 * fk_seg1_r11;
+        let s6_t012 = s6_t000 * fk_seg1_r20 + s6_t001 * fk_seg1_r21;
+        let s6_t013 = 0.016 * s_phi1;
+        let s6_t014 = fk_seg1_r10 * fk_seg1_pz;
+        let s6_t015 = fk_seg1_r11 * fk_seg1_pz;
+        let s6_t016 = fk_seg1_r21 * fk_seg3_py;
+        let s6_t017 = fk_seg1_r20 * fk_seg3_py;
+        let s6_t018 = fk_seg1_r20 * fk_seg1_px;
+        let s6_t019 = fk_seg1_r21 * fk_seg1_px;
+        let s6_t020 = fk_seg1_r01 * fk_seg3_pz;
+        let s6_t021 = fk_seg1_r00 * fk_seg3_pz;
+        let s6_t022 = fk_seg1_r00 * fk_seg1_py;
+        let s6_t023 = fk_seg1_r01 * fk_seg1_py;
+        let s6_t024 = fk_seg1_r11 * fk_seg3_px;
+        let s6_t025 = fk_seg1_r10 * fk_seg3_px;
+        let s6_t026 = s0_t4 * s6_t005;
+        let s6_t027 = s6_t000 * s0_t4;
+        let s6_t028 = fk_seg1_r00 * s6_t026 + fk_seg1_r01 * s6_t027
+            + fk_seg1_r02 * s0_t6;
+        let s6_t029 = fk_seg1_r10 * s6_t026 + fk_seg1_r11 * s6_t027
+            + fk_seg1_r12 * s0_t6;
+        let s6_t030 = fk_seg1_r20 * s6_t026 + fk_seg1_r21 * s6_t027
+            + fk_seg1_r22 * s0_t6;
+        let s6_t031 = s6_t001 * s0_t4;
+        let s6_t032 = s0_t4 * s6_t013;
+        let s6_t033 = 0.000128 * s0_t1 * s3_t01;
+        let s6_t034 = s4_t06 * fk_seg2_r00 + s6_t002 * fk_seg2_r01;
+        let s6_t035 = s4_t06 * fk_seg2_r10 + s6_t002 * fk_seg2_r11;
+        let s6_t036 = s4_t06 * fk_seg2_r20 + s6_t002 * fk_seg2_r21;
+        let s6_t037 = fk_seg2_r10 * fk_seg2_pz;
+        let s6_t038 = fk_seg2_r11 * fk_seg2_pz;
+        let s6_t039 = fk_seg2_r21 * fk_seg3_py;
+        let s6_t040 = fk_seg2_r20 * fk_seg3_py;
+        let s6_t041 = fk_seg2_r20 * fk_seg2_px;
+        let s6_t042 = fk_seg2_r21 * fk_seg2_px;
+        let s6_t043 = fk_seg2_r01 * fk_seg3_pz;
+        let s6_t044 = fk_seg2_r00 * fk_seg3_pz;
+        let s6_t045 = fk_seg2_r00 * fk_seg2_py;
+        let s6_t046 = fk_seg2_r01 * fk_seg2_py;
+        let s6_t047 = fk_seg2_r11 * fk_seg3_px;
+        let s6_t048 = fk_seg2_r10 * fk_seg3_px;
+        let s6_t049 = s6_t002 * s1_t07;
+        let s6_t050 = s1_t07 * s6_t004;
+        let s6_t051 = kappa3 * c_phi3;
+        let s6_t052 = s6_t006 * s6_t051;
+        let s6_t053 = kappa3 * s_phi3;
+        let s6_t054 = s6_t006 * s6_t053;
+        let s6_t055 = -0.0018 * s2_t01;
+        let s6_t056 = s5_t00 * s6_t055;
+        let s6_t057 = s6_t053 * s6_t055;
+        let s6_t058 = s6_t009 * s6_t051;
+        let s6_t059 = s6_t015 + s6_t016;
+        let s6_t060 = s6_t014 + s6_t017;
+        let s6_t061 = s6_t019 + s6_t020;
+        let s6_t062 = s6_t018 + s6_t021;
+        let s6_t063 = s6_t023 + s6_t024;
+        let s6_t064 = s6_t022 + s6_t025;
+        let s6_t065 = s6_t037 + s6_t040;
+        let s6_t066 = s6_t038 + s6_t039;
+        let s6_t067 = s6_t041 + s6_t044;
+        let s6_t068 = s6_t042 + s6_t043;
+        let s6_t069 = s6_t045 + s6_t048;
+        let s6_t070 = s6_t046 + s6_t047;
+        let s6_t071 = fk_seg1_r11 * fk_seg3_pz;
+        let s6_t072 = fk_seg1_r21 * fk_seg1_py;
+        let s6_t073 = fk_seg1_r21 * fk_seg3_px;
+        let s6_t074 = fk_seg1_r01 * fk_seg1_pz;
+        let s6_t075 = fk_seg1_r01 * fk_seg3_py;
+        let s6_t076 = fk_seg1_r11 * fk_seg1_px;
+        let s6_t077 = fk_seg2_r11 * fk_seg3_pz;
+        let s6_t078 = fk_seg2_r21 * fk_seg2_py;
+        let s6_t079 = fk_seg2_r21 * fk_seg3_px;
+        let s6_t080 = fk_seg2_r01 * fk_seg2_pz;
+        let s6_t081 = fk_seg2_r01 * fk_seg3_py;
+        let s6_t082 = fk_seg2_r11 * fk_seg2_px;
+        let s6_t083 = s1_t01 * s4_t09;
+        let s6_t084 = -2.16e-7 * s4_t05;
+        let s6_t085 = -0.000216 * s5_t05;
+        let s6_t086 = sphj2(0.008 * kappa1);
+        let s6_t087 = sphj2(0.003 * kappa2);
+        let s6_t088 = s4_t04 * s4_t04;
+        let s6_t089 = sphj2(0.006 * kappa2);
+        let s6_t090 = sphj2(0.03 * kappa3);
+        let s6_t091 = s5_t04 * s5_t04;
+        let s6_t092 = sphj2(0.06 * kappa3);
+        let s6_t093 = sphj2(0.016 * kappa1);
+        let s6_t094 = c_phi1 * s3_t07 + s3_t12 * s3_t14;
+        let s6_t095 = -0.000256 * s3_t06;
+        let s6_t096 = s1_t02 * s4_t12;
+        let s6_t097 = -0.000128 * s_phi1;
+        let s6_t098 = s4_t00 * s4_t20;
+        let s6_t099 = -3.24e-10 * s6_t098;
+        let s6_t100 = c_phi2 * s6_t099;
+        let s6_t101 = s6_t083 + s6_t100;
+        let s6_t102 = s5_t00 * s5_t16;
+        let s6_t103 = -3.24e-6 * s6_t102;
+        let s6_t104 = c_phi3 * s6_t009 + c_phi3 * s6_t103;
+        let s6_t105 = fk_seg2_r00 * s4_t14 + fk_seg2_r01 * s4_t15 + fk_seg2_r02 * s1_t04;
+        let s6_t106 = fk_seg2_r10 * s4_t14 + fk_seg2_r11 * s4_t15 + fk_seg2_r12 * s1_t04;
+        let s6_t107 = fk_seg2_r20 * s4_t14 + fk_seg2_r21 * s4_t15 + fk_seg2_r22 * s1_t04;
+        let s6_t108 = s0_t2 * s6_t005;
+        let s6_t109 = s1_t01 * -1.8e-5 * s_phi2;
+        let s6_t110 = 1.048576e-12 * s6_t007;
+        let s6_t111 = -4.9152e-8 * kappa1;
+        let s6_t112 = s_phi1 * s3_t13;
+        let s6_t113 = fk_seg1_r10 * s6_t013 + fk_seg1_r11 * s6_t005;
+        let s6_t114 = fk_seg1_r21 * s6_t005 + fk_seg1_r20 * s6_t013;
+        let s6_t115 = s3_t01 * s3_t05;
+        let s6_t116 = 4.096e-6 * s6_t115;
+        let s6_t117 = c_phi1 * s6_t116;
+        let s6_t118 = -4.096e-6 * s6_t115;
+        let s6_t119 = s6_t007 * s3_t13;
+        let s6_t120 = 1.6384e-8 * s6_t119;
+        let s6_t121 = fk_seg1_r12 * s6_t120;
+        let s6_t122 = fk_seg1_r12 * s6_t095;
+        let s6_t123 = fk_seg1_r22 * s6_t120;
+        let s6_t124 = fk_seg1_r22 * s6_t095;
+        let s6_t125 = fk_seg1_r12 * s6_t033 + fk_seg1_r10 * s6_t031
+            + fk_seg1_r11 * s6_t032;
+        let s6_t126 = fk_seg1_r22 * s6_t033 + fk_seg1_r21 * s6_t032
+            + fk_seg1_r20 * s6_t031;
+        let s6_t127 = 2.916e-15 * s6_t008;
+        let s6_t128 = c_phi2 * s6_t127;
+        let s6_t129 = s1_t00 * s6_t087;
+        let s6_t130 = s_phi2 * s6_t127;
+        let s6_t131 = s4_t20 * -9.72e-10 * kappa2;
+        let s6_t132 = s6_t098 * 3.24e-10 * s_phi2;
+        let s6_t133 = kappa2 * s6_t084;
+        let s6_t134 = fk_seg2_r10 * s6_t004 + fk_seg2_r11 * s4_t12;
+        let s6_t135 = fk_seg2_r21 * s4_t12 + fk_seg2_r20 * s6_t004;
+        let s6_t136 = 2.16e-7 * s4_t25;
+        let s6_t137 = c_phi2 * s6_t136;
+        let s6_t138 = -2.16e-7 * s4_t25;
+        let s6_t139 = s6_t008 * s4_t20;
+        let s6_t140 = 3.24e-10 * s6_t139;
+        let s6_t141 = fk_seg2_r12 * s6_t140;
+        let s6_t142 = fk_seg2_r12 * s4_t24;
+        let s6_t143 = fk_seg2_r22 * s6_t140;
+        let s6_t144 = fk_seg2_r22 * s4_t24;
+        let s6_t145 = s4_t08 * -1.8e-5 * c_phi2;
+        let s6_t146 = 1.8e-5 * s4_t03;
+        let s6_t147 = fk_seg2_r10 * s6_t049 + fk_seg2_r11 * s6_t050
+            + fk_seg2_r12 * s6_t146;
+        let s6_t148 = fk_seg2_r22 * s6_t146 + fk_seg2_r21 * s6_t050
+            + fk_seg2_r20 * s6_t049;
+        let s6_t149 = 2.916e-9 * kappa3 * kappa3 * kappa3;
+        let s6_t150 = c_phi3 * s6_t149;
+        let s6_t151 = s2_t00 * s6_t090;
+        let s6_t152 = s_phi3 * s6_t149;
+        let s6_t153 = -9.72e-6 * s5_t16;
+        let s6_t154 = kappa3 * s6_t085;
+        let s6_t155 = s6_t051 * s6_t055;
+        let s6_t156 = fk_seg1_r01 * s6_t005 + fk_seg1_r00 * s6_t013;
+        let s6_t157 = fk_seg1_r02 * s6_t120;
+        let s6_t158 = fk_seg1_r02 * s6_t095;
+        let s6_t159 = fk_seg1_r02 * s6_t033 + fk_seg1_r01 * s6_t032
+            + fk_seg1_r00 * s6_t031;
+        let s6_t160 = fk_seg2_r01 * s4_t12 + fk_seg2_r00 * s6_t004;
+        let s6_t161 = fk_seg2_r02 * s6_t140;
+        let s6_t162 = fk_seg2_r02 * s4_t24;
+        let s6_t163 = fk_seg2_r02 * s6_t146 + fk_seg2_r01 * s6_t050
+            + fk_seg2_r00 * s6_t049;
+        let s6_t164 = 0.000216 * s5_t23;
+        let s6_t165 = s2_t03 * s6_t053;
+        let s6_t166 = s0_t1 * s6_t097 + 1.6384e-8 * s3_t01 * s6_t112;
+        let s6_t167 = (fk_seg1_r00 * s6_t109 + fk_seg1_r01 * s6_t083)
+            + (fk_seg1_r00 * s6_t132 + fk_seg1_r01 * s6_t100);
+        let s6_t168 = (fk_seg1_r10 * s6_t109 + fk_seg1_r11 * s6_t083)
+            + (fk_seg1_r10 * s6_t132 + fk_seg1_r11 * s6_t100);
+        let s6_t169 = (fk_seg1_r20 * s6_t109 + fk_seg1_r21 * s6_t083)
+            + (fk_seg1_r20 * s6_t132 + fk_seg1_r21 * s6_t100);
+        let s6_t170 = s_phi2 * (1.8e-5 * s1_t01 + s6_t099);
+        let s6_t171 = s_phi3 * (s6_t009 + s6_t103);
+        let s6_t172 = s3_t04 * s3_t04 + s0_t0 * s6_t086;
+        let s6_t173 = s6_t071 + s6_t072;
+        let s6_t174 = fk_seg1_r10 * fk_seg3_pz + fk_seg1_r20 * fk_seg1_py;
+        let s6_t175 = s6_t088 * s6_t128 + s6_t128 * s6_t129 + c_phi2 * s6_t131;
+        let s6_t176 = s6_t088 * s6_t130 + s6_t129 * s6_t130 + s_phi2 * s6_t131;
+        let s6_t177 = s6_t084 + 7.776e-12 * s4_t00 * s6_t089;
+        let s6_t178 = s6_t077 + s6_t078;
+        let s6_t179 = fk_seg2_r10 * fk_seg3_pz + fk_seg2_r20 * fk_seg2_py;
+        let s6_t180 = s6_t091 * s6_t150 + s6_t150 * s6_t151 + s6_t051 * s6_t153;
+        let s6_t181 = s6_t091 * s6_t152 + s6_t151 * s6_t152 + s6_t053 * s6_t153;
+        let s6_t182 = s6_t085 + 7.776e-7 * s5_t00 * s6_t092;
+        let s6_t183 = s_phi3 * s6_t055 + s6_t102 * 3.24e-6 * s_phi3;
+        let s6_t184 = fk_seg2_r00 * s6_t183 + fk_seg2_r01 * s6_t104;
+        let s6_t185 = s6_t073 + s6_t074;
+        let s6_t186 = fk_seg1_r20 * fk_seg3_px + fk_seg1_r00 * fk_seg1_pz;
+        let s6_t187 = s6_t079 + s6_t080;
+        let s6_t188 = fk_seg2_r20 * fk_seg3_px + fk_seg2_r00 * fk_seg2_pz;
+        let s6_t189 = fk_seg2_r10 * s6_t183 + fk_seg2_r11 * s6_t104;
+        let s6_t190 = s6_t075 + s6_t076;
+        let s6_t191 = fk_seg1_r00 * fk_seg3_py + fk_seg1_r10 * fk_seg1_px;
+        let s6_t192 = s6_t121 + s6_t122;
+        let s6_t193 = s6_t157 + s6_t158;
+        let s6_t194 = s0_t2 * s6_t001 + c_phi1 * s6_t118;
+        let s6_t195 = s0_t2 * s6_t013 + s_phi1 * s6_t118;
+        let s6_t196 = s0_t2 * s6_t000 + s_phi1 * s6_t116;
+        let s6_t197 = 0.000256 * s3_t06 - 1.6384e-8 * s6_t119;
+        let s6_t198 = s6_t081 + s6_t082;
+        let s6_t199 = fk_seg2_r00 * fk_seg3_py + fk_seg2_r10 * fk_seg2_px;
+        let s6_t200 = fk_seg2_r20 * s6_t183 + fk_seg2_r21 * s6_t104;
+        let s6_t201 = s6_t108 + s6_t117;
+        let s6_t202 = s6_t096 + s6_t137;
+        let s6_t203 = s1_t02 * s4_t06 + s_phi2 * s6_t136;
+        let s6_t204 = c_phi3 * s6_t006 + c_phi3 * s6_t164;
+        let s6_t205 = s_phi3 * s6_t006 + s_phi3 * s6_t164;
+        let s6_t206 = s6_t123 + s6_t124;
+        let s6_t207 = s6_t143 + s6_t144;
+        let s6_t208 = s6_t141 + s6_t142;
+        let s6_t209 = s1_t02 * s6_t002 + c_phi2 * s6_t138;
+        let s6_t210 = s1_t02 * s6_t004 + s_phi2 * s6_t138;
+        let s6_t211 = 3.6e-5 * s4_t08 - 3.24e-10 * s6_t139;
+        let s6_t212 = s6_t161 + s6_t162;
         [
             [
-                kappa1_d
-                    * (1.048576e-12 * c_phi1 * s3_t4 * s6_t19
-                        + 1.048576e-12 * c_phi1 * s0_t0 * s3_t4 * s6_t18
-                        - 4.9152e-8 * kappa1 * c_phi1 * s0_t0 * s3_t2)
+                dt_fk_seg1_r10 * (s6_t000 * fk_seg3_pz + fk_seg1_pz * s6_t013)
+                    + dt_fk_seg1_r11 * (s6_t001 * fk_seg3_pz + fk_seg1_pz * s6_t005)
+                    + dt_fk_seg1_r20 * (s6_t000 * fk_seg1_py + fk_seg3_py * s6_t013)
+                    + dt_fk_seg1_r21 * (s6_t001 * fk_seg1_py + s6_t005 * fk_seg3_py)
+                    + s6_t012 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t113
+                    + dt_fk_seg3_py * s6_t114 + s6_t011 * dt_fk_seg3_pz
+                    + kappa1_d * (c_phi1 * s3_t13 * s6_t111 + c_phi1 * s6_t110 * s6_t172)
                     + phi1_d
-                        * (s6_t20 + s6_t21 - 0.016 * c_phi1 * fk_seg1_r10 * fk_seg3_pz
-                            + 0.016 * c_phi1 * fk_seg1_r10 * fk_seg1_pz
-                            - 0.016 * s_phi1 * fk_seg1_r11 * fk_seg3_pz
-                            + 0.016 * s_phi1 * fk_seg1_r11 * fk_seg1_pz
-                            - 0.016 * s_phi1 * fk_seg1_r21 * fk_seg1_py
-                            + 0.016 * s_phi1 * fk_seg1_r21 * fk_seg3_py
-                            - 0.016 * c_phi1 * fk_seg1_r20 * fk_seg1_py
-                            + 0.016 * c_phi1 * fk_seg1_r20 * fk_seg3_py)
-                    + dt_fk_seg1_r10
-                        * (0.016 * s_phi1 * fk_seg1_pz - 0.016 * s_phi1 * fk_seg3_pz)
-                    + dt_fk_seg1_r11
-                        * (0.016 * c_phi1 * fk_seg3_pz - 0.016 * c_phi1 * fk_seg1_pz)
-                    + dt_fk_seg1_r20
-                        * (0.016 * s_phi1 * fk_seg3_py - 0.016 * s_phi1 * fk_seg1_py)
-                    + dt_fk_seg1_r21
-                        * (0.016 * c_phi1 * fk_seg1_py - 0.016 * c_phi1 * fk_seg3_py)
-                    + s6_t08 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t22
-                    + dt_fk_seg3_py * s6_t23 + s6_t07 * dt_fk_seg3_pz,
-                kappa1_d
-                    * (s6_t20 + s6_t21
-                        - 0.016 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_pz
-                        + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10 * fk_seg3_pz
-                        + 0.016 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_pz
-                        - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10 * fk_seg1_pz
-                        - 0.016 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_pz
-                        + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11 * fk_seg3_pz
-                        + 0.016 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_pz
-                        - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11 * fk_seg1_pz
-                        + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * fk_seg3_pz * s3_t4
-                        - 0.000256 * kappa1 * s0_t1 * fk_seg1_r12 * fk_seg3_pz
-                        - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * fk_seg1_pz * s3_t4
-                        + 0.000256 * kappa1 * s0_t1 * fk_seg1_r12 * fk_seg1_pz
-                        + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * fk_seg1_py * s3_t4
-                        - 0.000256 * kappa1 * s0_t1 * fk_seg1_r22 * fk_seg1_py
-                        - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * fk_seg3_py * s3_t4
-                        + 0.000256 * kappa1 * s0_t1 * fk_seg1_r22 * fk_seg3_py
-                        - 0.016 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_py
-                        + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21 * fk_seg1_py
-                        + 0.016 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_py
-                        - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21 * fk_seg3_py
-                        - 0.016 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_py
-                        + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20 * fk_seg1_py
-                        + 0.016 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_py
-                        - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20 * fk_seg3_py)
+                        * (s6_t166 + s6_t000 * s6_t173 + s6_t001 * s6_t060
+                            + s6_t005 * s6_t174 + s6_t013 * s6_t059),
+                dt_fk_seg1_r10 * (fk_seg3_pz * s6_t026 + fk_seg1_pz * s6_t031)
+                    + dt_fk_seg1_r11 * (fk_seg3_pz * s6_t027 + fk_seg1_pz * s6_t032)
+                    + dt_fk_seg1_r12 * (s0_t6 * fk_seg3_pz + fk_seg1_pz * s6_t033)
+                    + dt_fk_seg1_r20 * (fk_seg1_py * s6_t026 + fk_seg3_py * s6_t031)
+                    + dt_fk_seg1_r21 * (fk_seg1_py * s6_t027 + fk_seg3_py * s6_t032)
+                    + dt_fk_seg1_r22 * (fk_seg1_py * s0_t6 + fk_seg3_py * s6_t033)
+                    + s6_t030 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t125
+                    + dt_fk_seg3_py * s6_t126 + s6_t029 * dt_fk_seg3_pz
                     + phi1_d
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_pz
-                            - 0.000128 * kappa1 * c_phi1 * s0_t1
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_pz
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_pz
-                            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_pz
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_py
-                            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_py
-                            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_py
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_py)
-                    + dt_fk_seg1_r10
-                        * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_pz
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_pz)
-                    + dt_fk_seg1_r11
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_pz
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_pz)
-                    + dt_fk_seg1_r12
-                        * (0.000128 * s0_t1 * s0_t3 * fk_seg1_pz
-                            - 0.000128 * s0_t1 * s0_t3 * fk_seg3_pz)
-                    + dt_fk_seg1_r20
-                        * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_py
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_py)
-                    + dt_fk_seg1_r21
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_py
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_py)
-                    + dt_fk_seg1_r22
-                        * (0.000128 * s0_t1 * s0_t3 * fk_seg3_py
-                            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_py)
-                    + s6_t11 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t24
-                    + dt_fk_seg3_py * s6_t25 + s6_t10 * dt_fk_seg3_pz,
-                kappa2_d
-                    * (2.916e-15 * c_phi2 * fk_seg1_r00 * s4_t5 * s6_t27
-                        + 2.916e-15 * c_phi2 * s1_t0 * fk_seg1_r00 * s4_t5 * s6_t26
-                        + 2.916e-15 * s_phi2 * fk_seg1_r01 * s4_t5 * s6_t27
-                        + 2.916e-15 * s_phi2 * s1_t0 * fk_seg1_r01 * s4_t5 * s6_t26
-                        - 2.16e-7 * s4_t4 * fk_seg1_r02
-                        + 7.776e-12 * s1_t3 * fk_seg1_r02 * s6_t28
-                        - 9.72e-10 * kappa2 * c_phi2 * s1_t0 * s4_t3 * fk_seg1_r00
-                        - 9.72e-10 * kappa2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r01)
+                        * (s6_t026 * s6_t173 - 0.000128 * c_phi1 * s3_t06
+                            + s6_t027 * s6_t060 + s6_t031 * s6_t059 + s6_t032 * s6_t174)
+                    + kappa1_d
+                        * (s6_t166 + fk_seg1_py * s6_t206 + fk_seg3_pz * s6_t192
+                            + s6_t014 * s6_t194 + s6_t015 * s6_t195 + s6_t016 * s6_t195
+                            + s6_t017 * s6_t194 + s6_t071 * s6_t196 + s6_t072 * s6_t196
+                            + fk_seg1_r12 * fk_seg1_pz * s6_t197
+                            + fk_seg1_r22 * fk_seg3_py * s6_t197 + s6_t108 * s6_t174
+                            + s6_t117 * s6_t174),
+                dt_fk_seg1_r00 * s6_t101 + dt_fk_seg1_r02 * s6_t133
+                    + dt_fk_seg2_r10 * (s4_t06 * fk_seg3_pz + fk_seg2_pz * s6_t004)
+                    + dt_fk_seg2_r11 * (s6_t002 * fk_seg3_pz + fk_seg2_pz * s4_t12)
+                    + dt_fk_seg2_r20 * (s4_t06 * fk_seg2_py + s6_t004 * fk_seg3_py)
+                    + dt_fk_seg2_r21 * (s6_t002 * fk_seg2_py + fk_seg3_py * s4_t12)
+                    + s6_t036 * dt_fk_seg2_py + dt_fk_seg2_pz * s6_t134
+                    + dt_fk_seg3_py * s6_t135 + s6_t035 * dt_fk_seg3_pz
+                    + kappa2_d
+                        * (fk_seg1_r00 * s6_t175 + fk_seg1_r01 * s6_t176
+                            + fk_seg1_r02 * s6_t177) + dt_fk_seg1_r01 * s6_t170
                     + phi2_d
-                        * (0.006 * c_phi2 * fk_seg2_r10 * fk_seg2_pz
-                            - 0.006 * c_phi2 * fk_seg2_r10 * fk_seg3_pz
-                            - 0.006 * s_phi2 * fk_seg2_r11 * fk_seg3_pz
-                            + 0.006 * s_phi2 * fk_seg2_r11 * fk_seg2_pz
-                            - 0.006 * s_phi2 * fk_seg2_r21 * fk_seg2_py
-                            + 0.006 * s_phi2 * fk_seg2_r21 * fk_seg3_py
-                            - 0.006 * c_phi2 * fk_seg2_r20 * fk_seg2_py
-                            + 0.006 * c_phi2 * fk_seg2_r20 * fk_seg3_py + s6_t29 + s6_t30
-                            + s6_t31 + s6_t32) + s6_t02 * dt_fk_seg1_r00
-                    + s6_t03 * dt_fk_seg1_r01 - 2.16e-7 * kappa2 * s4_t4 * dt_fk_seg1_r02
-                    + dt_fk_seg2_r10
-                        * (0.006 * s_phi2 * fk_seg2_pz - 0.006 * s_phi2 * fk_seg3_pz)
-                    + dt_fk_seg2_r11
-                        * (0.006 * c_phi2 * fk_seg3_pz - 0.006 * c_phi2 * fk_seg2_pz)
-                    + dt_fk_seg2_r20
-                        * (0.006 * s_phi2 * fk_seg3_py - 0.006 * s_phi2 * fk_seg2_py)
-                    + dt_fk_seg2_r21
-                        * (0.006 * c_phi2 * fk_seg2_py - 0.006 * c_phi2 * fk_seg3_py)
-                    + s6_t14 * dt_fk_seg2_py + dt_fk_seg2_pz * s6_t33
-                    + dt_fk_seg3_py * s6_t34 + s6_t13 * dt_fk_seg3_pz,
-                kappa2_d
-                    * (s6_t29 + s6_t30 + s6_t31 + s6_t32
-                        - 0.006 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_pz
-                        + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10 * fk_seg3_pz
-                        + 0.006 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_pz
-                        - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10 * fk_seg2_pz
-                        - 0.006 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_pz
-                        + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11 * fk_seg3_pz
-                        + 0.006 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_pz
-                        - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11 * fk_seg2_pz
-                        + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * fk_seg3_pz * s4_t5
-                        - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12 * fk_seg3_pz
-                        - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * fk_seg2_pz * s4_t5
-                        + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12 * fk_seg2_pz
-                        + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * fk_seg2_py * s4_t5
-                        - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22 * fk_seg2_py
-                        - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * fk_seg3_py * s4_t5
-                        + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22 * fk_seg3_py
-                        - 0.006 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_py
-                        + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21 * fk_seg2_py
-                        + 0.006 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_py
-                        - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21 * fk_seg3_py
-                        - 0.006 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_py
-                        + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20 * fk_seg2_py
-                        + 0.006 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_py
-                        - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20 * fk_seg3_py)
+                        * (s6_t167 + s4_t06 * s6_t178 + s6_t002 * s6_t065
+                            + s6_t004 * s6_t066 + s4_t12 * s6_t179),
+                dt_fk_seg1_r00 * s4_t22 + s4_t16 * dt_fk_seg1_r01
+                    + dt_fk_seg2_r10 * (fk_seg3_pz * s4_t14 + fk_seg2_pz * s6_t049)
+                    + dt_fk_seg2_r11 * (fk_seg3_pz * s4_t15 + fk_seg2_pz * s6_t050)
+                    + dt_fk_seg2_r12 * (s1_t04 * fk_seg3_pz + fk_seg2_pz * s6_t146)
+                    + dt_fk_seg2_r20 * (fk_seg2_py * s4_t14 + fk_seg3_py * s6_t049)
+                    + dt_fk_seg2_r21 * (fk_seg2_py * s4_t15 + fk_seg3_py * s6_t050)
+                    + dt_fk_seg2_r22 * (fk_seg2_py * s1_t04 + fk_seg3_py * s6_t146)
+                    + dt_fk_seg2_py * s6_t107 + dt_fk_seg2_pz * s6_t147
+                    + dt_fk_seg3_py * s6_t148 + dt_fk_seg3_pz * s6_t106
                     + phi2_d
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_pz
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_pz
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_pz
-                            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_pz
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_py
-                            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_py
-                            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_py
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_py
-                            - 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r00
-                            - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r01)
-                    - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r00
-                    + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r01
-                    + dt_fk_seg2_r10
-                        * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_pz
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_pz)
-                    + dt_fk_seg2_r11
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_pz
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_pz)
-                    + dt_fk_seg2_r12
-                        * (1.8e-5 * s1_t1 * s1_t3 * fk_seg2_pz
-                            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg3_pz)
-                    + dt_fk_seg2_r20
-                        * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_py
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_py)
-                    + dt_fk_seg2_r21
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_py
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_py)
-                    + dt_fk_seg2_r22
-                        * (1.8e-5 * s1_t1 * s1_t3 * fk_seg3_py
-                            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_py)
-                    + s6_t17 * dt_fk_seg2_py + dt_fk_seg2_pz * s6_t35
-                    + dt_fk_seg3_py * s6_t36 + s6_t16 * dt_fk_seg3_pz,
-                kappa3_d
-                    * (2.916e-9 * c_phi3 * fk_seg2_r00 * s5_t5 * s6_t38
-                        + 2.916e-9 * c_phi3 * s2_t0 * fk_seg2_r00 * s5_t5 * s6_t37
-                        + 2.916e-9 * s_phi3 * fk_seg2_r01 * s5_t5 * s6_t38
-                        + 2.916e-9 * s_phi3 * s2_t0 * fk_seg2_r01 * s5_t5 * s6_t37
-                        - 0.000216 * s5_t4 * fk_seg2_r02
-                        + 7.776e-7 * s2_t3 * fk_seg2_r02 * s6_t39
-                        - 9.72e-6 * kappa3 * c_phi3 * s2_t0 * s5_t3 * fk_seg2_r00
-                        - 9.72e-6 * kappa3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r01)
-                    + phi3_d * s6_t40 + s6_t04 * dt_fk_seg2_r00 + s6_t05 * dt_fk_seg2_r01
-                    - 0.000216 * kappa3 * s5_t4 * dt_fk_seg2_r02,
-                kappa3_d * s6_t40
-                    + phi3_d
-                        * (-0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r00
-                            - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r01)
-                    - 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r00
-                    + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r01,
+                        * (fk_seg1_r00 * s6_t145 + fk_seg1_r01 * s4_t22
+                            + s4_t14 * s6_t178 + s4_t15 * s6_t065 + s6_t049 * s6_t066
+                            + s6_t050 * s6_t179)
+                    + kappa2_d
+                        * (s6_t167 + fk_seg2_py * s6_t207 + fk_seg3_pz * s6_t208
+                            + s6_t037 * s6_t209 + s6_t038 * s6_t210 + s6_t039 * s6_t210
+                            + s6_t040 * s6_t209 + s6_t077 * s6_t203 + s6_t078 * s6_t203
+                            + fk_seg2_r12 * fk_seg2_pz * s6_t211
+                            + fk_seg2_r22 * fk_seg3_py * s6_t211 + s6_t096 * s6_t179
+                            + s6_t137 * s6_t179),
+                dt_fk_seg2_r00 * s6_t104 + dt_fk_seg2_r02 * s6_t154
+                    + kappa3_d
+                        * (fk_seg2_r00 * s6_t180 + fk_seg2_r01 * s6_t181
+                            + fk_seg2_r02 * s6_t182) + phi3_d * s6_t184
+                    + dt_fk_seg2_r01 * s6_t171,
+                phi3_d * (fk_seg2_r00 * s6_t155 + fk_seg2_r01 * s6_t057)
+                    + s6_t057 * dt_fk_seg2_r00 + s6_t058 * dt_fk_seg2_r01
+                    + kappa3_d * s6_t184,
             ],
             [
-                kappa1_d
-                    * (1.048576e-12 * s_phi1 * s3_t4 * s6_t19
-                        + 1.048576e-12 * s_phi1 * s0_t0 * s3_t4 * s6_t18
-                        - 4.9152e-8 * kappa1 * s_phi1 * s0_t0 * s3_t2)
+                dt_fk_seg1_r00 * (s6_t000 * fk_seg1_pz + fk_seg3_pz * s6_t013)
+                    + dt_fk_seg1_r01 * (s6_t001 * fk_seg1_pz + s6_t005 * fk_seg3_pz)
+                    + dt_fk_seg1_r20 * (s6_t000 * fk_seg3_px + fk_seg1_px * s6_t013)
+                    + dt_fk_seg1_r21 * (s6_t001 * fk_seg3_px + fk_seg1_px * s6_t005)
+                    + dt_fk_seg1_px * s6_t114 + s6_t010 * dt_fk_seg1_pz
+                    + s6_t012 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t156
+                    + kappa1_d * (s6_t111 * s6_t112 + s_phi1 * s6_t110 * s6_t172)
                     + phi1_d
-                        * (s6_t00 + s6_t01 - 0.016 * c_phi1 * fk_seg1_r20 * fk_seg3_px
-                            + 0.016 * c_phi1 * fk_seg1_r20 * fk_seg1_px
-                            - 0.016 * s_phi1 * fk_seg1_r21 * fk_seg3_px
-                            + 0.016 * s_phi1 * fk_seg1_r21 * fk_seg1_px
-                            - 0.016 * s_phi1 * fk_seg1_r01 * fk_seg1_pz
-                            + 0.016 * s_phi1 * fk_seg1_r01 * fk_seg3_pz
-                            - 0.016 * c_phi1 * fk_seg1_r00 * fk_seg1_pz
-                            + 0.016 * c_phi1 * fk_seg1_r00 * fk_seg3_pz)
-                    + dt_fk_seg1_r00
-                        * (0.016 * s_phi1 * fk_seg3_pz - 0.016 * s_phi1 * fk_seg1_pz)
-                    + dt_fk_seg1_r01
-                        * (0.016 * c_phi1 * fk_seg1_pz - 0.016 * c_phi1 * fk_seg3_pz)
-                    + dt_fk_seg1_r20
-                        * (0.016 * s_phi1 * fk_seg1_px - 0.016 * s_phi1 * fk_seg3_px)
-                    + dt_fk_seg1_r21
-                        * (0.016 * c_phi1 * fk_seg3_px - 0.016 * c_phi1 * fk_seg1_px)
-                    + dt_fk_seg1_px * s6_t23 + s6_t06 * dt_fk_seg1_pz
-                    + s6_t08 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t41,
-                kappa1_d
-                    * (s6_t00 + s6_t01
-                        - 0.016 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_px
-                        + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20 * fk_seg3_px
-                        + 0.016 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_px
-                        - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20 * fk_seg1_px
-                        - 0.016 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_px
-                        + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21 * fk_seg3_px
-                        + 0.016 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_px
-                        - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21 * fk_seg1_px
-                        + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * fk_seg3_px * s3_t4
-                        - 0.000256 * kappa1 * s0_t1 * fk_seg1_r22 * fk_seg3_px
-                        - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * fk_seg1_px * s3_t4
-                        + 0.000256 * kappa1 * s0_t1 * fk_seg1_r22 * fk_seg1_px
-                        + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * fk_seg1_pz * s3_t4
-                        - 0.000256 * kappa1 * s0_t1 * fk_seg1_r02 * fk_seg1_pz
-                        - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * fk_seg3_pz * s3_t4
-                        + 0.000256 * kappa1 * s0_t1 * fk_seg1_r02 * fk_seg3_pz
-                        - 0.016 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_pz
-                        + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01 * fk_seg1_pz
-                        + 0.016 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_pz
-                        - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01 * fk_seg3_pz
-                        - 0.016 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_pz
-                        + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00 * fk_seg1_pz
-                        + 0.016 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_pz
-                        - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00 * fk_seg3_pz)
+                        * (s6_t094 + s6_t000 * s6_t185 + s6_t001 * s6_t062
+                            + s6_t005 * s6_t186 + s6_t013 * s6_t061),
+                dt_fk_seg1_r00 * (fk_seg1_pz * s6_t026 + fk_seg3_pz * s6_t031)
+                    + dt_fk_seg1_r01 * (fk_seg1_pz * s6_t027 + fk_seg3_pz * s6_t032)
+                    + dt_fk_seg1_r02 * (fk_seg1_pz * s0_t6 + fk_seg3_pz * s6_t033)
+                    + dt_fk_seg1_r20 * (fk_seg3_px * s6_t026 + fk_seg1_px * s6_t031)
+                    + dt_fk_seg1_r21 * (fk_seg3_px * s6_t027 + fk_seg1_px * s6_t032)
+                    + dt_fk_seg1_r22 * (s0_t6 * fk_seg3_px + fk_seg1_px * s6_t033)
+                    + dt_fk_seg1_px * s6_t126 + s6_t028 * dt_fk_seg1_pz
+                    + s6_t030 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t159
                     + phi1_d
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_px
-                            - 0.000128 * kappa1 * s_phi1 * s0_t1
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_px
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_px
-                            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_px
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_pz
-                            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_pz
-                            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_pz
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_pz)
-                    + dt_fk_seg1_r00
-                        * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_pz
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_pz)
-                    + dt_fk_seg1_r01
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_pz
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_pz)
-                    + dt_fk_seg1_r02
-                        * (0.000128 * s0_t1 * s0_t3 * fk_seg3_pz
-                            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_pz)
-                    + dt_fk_seg1_r20
-                        * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_px
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_px)
-                    + dt_fk_seg1_r21
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_px
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_px)
-                    + dt_fk_seg1_r22
-                        * (0.000128 * s0_t1 * s0_t3 * fk_seg1_px
-                            - 0.000128 * s0_t1 * s0_t3 * fk_seg3_px)
-                    + dt_fk_seg1_px * s6_t25 + s6_t09 * dt_fk_seg1_pz
-                    + s6_t11 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t42,
-                kappa2_d
-                    * (2.916e-15 * c_phi2 * fk_seg1_r10 * s4_t5 * s6_t27
-                        + 2.916e-15 * c_phi2 * s1_t0 * fk_seg1_r10 * s4_t5 * s6_t26
-                        + 2.916e-15 * s_phi2 * fk_seg1_r11 * s4_t5 * s6_t27
-                        + 2.916e-15 * s_phi2 * s1_t0 * fk_seg1_r11 * s4_t5 * s6_t26
-                        - 2.16e-7 * s4_t4 * fk_seg1_r12
-                        + 7.776e-12 * s1_t3 * fk_seg1_r12 * s6_t28
-                        - 9.72e-10 * kappa2 * c_phi2 * s1_t0 * s4_t3 * fk_seg1_r10
-                        - 9.72e-10 * kappa2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r11)
+                        * (s3_t06 * s6_t097 + s6_t026 * s6_t185 + s6_t027 * s6_t062
+                            + s6_t031 * s6_t061 + s6_t032 * s6_t186)
+                    + kappa1_d
+                        * (s6_t094 + fk_seg1_pz * s6_t193 + fk_seg3_px * s6_t206
+                            + s6_t018 * s6_t194 + s6_t019 * s6_t195 + s6_t020 * s6_t195
+                            + s6_t021 * s6_t194 + s6_t073 * s6_t196 + s6_t074 * s6_t196
+                            + fk_seg1_r22 * fk_seg1_px * s6_t197
+                            + fk_seg1_r02 * fk_seg3_pz * s6_t197 + s6_t108 * s6_t186
+                            + s6_t117 * s6_t186),
+                dt_fk_seg1_r10 * s6_t101 + dt_fk_seg1_r12 * s6_t133
+                    + dt_fk_seg2_r00 * (s4_t06 * fk_seg2_pz + s6_t004 * fk_seg3_pz)
+                    + dt_fk_seg2_r01 * (s6_t002 * fk_seg2_pz + fk_seg3_pz * s4_t12)
+                    + dt_fk_seg2_r20 * (s4_t06 * fk_seg3_px + fk_seg2_px * s6_t004)
+                    + dt_fk_seg2_r21 * (s6_t002 * fk_seg3_px + fk_seg2_px * s4_t12)
+                    + dt_fk_seg2_px * s6_t135 + s6_t034 * dt_fk_seg2_pz
+                    + s6_t036 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t160
+                    + kappa2_d
+                        * (fk_seg1_r10 * s6_t175 + fk_seg1_r11 * s6_t176
+                            + fk_seg1_r12 * s6_t177) + dt_fk_seg1_r11 * s6_t170
                     + phi2_d
-                        * (0.006 * c_phi2 * fk_seg2_r20 * fk_seg2_px
-                            - 0.006 * c_phi2 * fk_seg2_r20 * fk_seg3_px
-                            - 0.006 * s_phi2 * fk_seg2_r21 * fk_seg3_px
-                            + 0.006 * s_phi2 * fk_seg2_r21 * fk_seg2_px
-                            - 0.006 * s_phi2 * fk_seg2_r01 * fk_seg2_pz
-                            + 0.006 * s_phi2 * fk_seg2_r01 * fk_seg3_pz
-                            - 0.006 * c_phi2 * fk_seg2_r00 * fk_seg2_pz
-                            + 0.006 * c_phi2 * fk_seg2_r00 * fk_seg3_pz + s6_t43 + s6_t44
-                            + s6_t45 + s6_t46) + s6_t02 * dt_fk_seg1_r10
-                    + s6_t03 * dt_fk_seg1_r11 - 2.16e-7 * kappa2 * s4_t4 * dt_fk_seg1_r12
-                    + dt_fk_seg2_r00
-                        * (0.006 * s_phi2 * fk_seg3_pz - 0.006 * s_phi2 * fk_seg2_pz)
-                    + dt_fk_seg2_r01
-                        * (0.006 * c_phi2 * fk_seg2_pz - 0.006 * c_phi2 * fk_seg3_pz)
-                    + dt_fk_seg2_r20
-                        * (0.006 * s_phi2 * fk_seg2_px - 0.006 * s_phi2 * fk_seg3_px)
-                    + dt_fk_seg2_r21
-                        * (0.006 * c_phi2 * fk_seg3_px - 0.006 * c_phi2 * fk_seg2_px)
-                    + dt_fk_seg2_px * s6_t34 + s6_t12 * dt_fk_seg2_pz
-                    + s6_t14 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t47,
-                kappa2_d
-                    * (s6_t43 + s6_t44 + s6_t45 + s6_t46
-                        - 0.006 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_px
-                        + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20 * fk_seg3_px
-                        + 0.006 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_px
-                        - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20 * fk_seg2_px
-                        - 0.006 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_px
-                        + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21 * fk_seg3_px
-                        + 0.006 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_px
-                        - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21 * fk_seg2_px
-                        + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * fk_seg3_px * s4_t5
-                        - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22 * fk_seg3_px
-                        - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * fk_seg2_px * s4_t5
-                        + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22 * fk_seg2_px
-                        + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * fk_seg2_pz * s4_t5
-                        - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02 * fk_seg2_pz
-                        - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * fk_seg3_pz * s4_t5
-                        + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02 * fk_seg3_pz
-                        - 0.006 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_pz
-                        + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01 * fk_seg2_pz
-                        + 0.006 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_pz
-                        - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01 * fk_seg3_pz
-                        - 0.006 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_pz
-                        + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00 * fk_seg2_pz
-                        + 0.006 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_pz
-                        - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00 * fk_seg3_pz)
+                        * (s6_t168 + s4_t06 * s6_t187 + s6_t002 * s6_t067
+                            + s6_t004 * s6_t068 + s4_t12 * s6_t188),
+                dt_fk_seg1_r10 * s4_t22 + s4_t16 * dt_fk_seg1_r11
+                    + dt_fk_seg2_r00 * (fk_seg2_pz * s4_t14 + fk_seg3_pz * s6_t049)
+                    + dt_fk_seg2_r01 * (fk_seg2_pz * s4_t15 + fk_seg3_pz * s6_t050)
+                    + dt_fk_seg2_r02 * (fk_seg2_pz * s1_t04 + fk_seg3_pz * s6_t146)
+                    + dt_fk_seg2_r20 * (fk_seg3_px * s4_t14 + fk_seg2_px * s6_t049)
+                    + dt_fk_seg2_r21 * (fk_seg3_px * s4_t15 + fk_seg2_px * s6_t050)
+                    + dt_fk_seg2_r22 * (s1_t04 * fk_seg3_px + fk_seg2_px * s6_t146)
+                    + dt_fk_seg2_px * s6_t148 + dt_fk_seg2_pz * s6_t105
+                    + dt_fk_seg3_px * s6_t107 + dt_fk_seg3_pz * s6_t163
                     + phi2_d
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_px
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_px
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_px
-                            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_px
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_pz
-                            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_pz
-                            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_pz
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_pz
-                            - 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r10
-                            - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r11)
-                    - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r10
-                    + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r11
-                    + dt_fk_seg2_r00
-                        * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_pz
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_pz)
-                    + dt_fk_seg2_r01
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_pz
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_pz)
-                    + dt_fk_seg2_r02
-                        * (1.8e-5 * s1_t1 * s1_t3 * fk_seg3_pz
-                            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_pz)
-                    + dt_fk_seg2_r20
-                        * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_px
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_px)
-                    + dt_fk_seg2_r21
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_px
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_px)
-                    + dt_fk_seg2_r22
-                        * (1.8e-5 * s1_t1 * s1_t3 * fk_seg2_px
-                            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg3_px)
-                    + dt_fk_seg2_px * s6_t36 + s6_t15 * dt_fk_seg2_pz
-                    + s6_t17 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t48,
-                kappa3_d
-                    * (2.916e-9 * c_phi3 * fk_seg2_r10 * s5_t5 * s6_t38
-                        + 2.916e-9 * c_phi3 * s2_t0 * fk_seg2_r10 * s5_t5 * s6_t37
-                        + 2.916e-9 * s_phi3 * fk_seg2_r11 * s5_t5 * s6_t38
-                        + 2.916e-9 * s_phi3 * s2_t0 * fk_seg2_r11 * s5_t5 * s6_t37
-                        - 0.000216 * s5_t4 * fk_seg2_r12
-                        + 7.776e-7 * s2_t3 * fk_seg2_r12 * s6_t39
-                        - 9.72e-6 * kappa3 * c_phi3 * s2_t0 * s5_t3 * fk_seg2_r10
-                        - 9.72e-6 * kappa3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r11)
-                    + phi3_d * s6_t49 + s6_t04 * dt_fk_seg2_r10 + s6_t05 * dt_fk_seg2_r11
-                    - 0.000216 * kappa3 * s5_t4 * dt_fk_seg2_r12,
-                kappa3_d * s6_t49
-                    + phi3_d
-                        * (-0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r10
-                            - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r11)
-                    - 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r10
-                    + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r11,
+                        * (fk_seg1_r10 * s6_t145 + fk_seg1_r11 * s4_t22
+                            + s4_t14 * s6_t187 + s4_t15 * s6_t067 + s6_t049 * s6_t068
+                            + s6_t050 * s6_t188)
+                    + kappa2_d
+                        * (s6_t168 + fk_seg2_pz * s6_t212 + fk_seg3_px * s6_t207
+                            + s6_t041 * s6_t209 + s6_t042 * s6_t210 + s6_t043 * s6_t210
+                            + s6_t044 * s6_t209 + s6_t079 * s6_t203 + s6_t080 * s6_t203
+                            + fk_seg2_r22 * fk_seg2_px * s6_t211
+                            + fk_seg2_r02 * fk_seg3_pz * s6_t211 + s6_t096 * s6_t188
+                            + s6_t137 * s6_t188),
+                dt_fk_seg2_r10 * s6_t104 + dt_fk_seg2_r12 * s6_t154
+                    + kappa3_d
+                        * (fk_seg2_r10 * s6_t180 + fk_seg2_r11 * s6_t181
+                            + fk_seg2_r12 * s6_t182) + phi3_d * s6_t189
+                    + dt_fk_seg2_r11 * s6_t171,
+                phi3_d * (fk_seg2_r10 * s6_t155 + fk_seg2_r11 * s6_t057)
+                    + s6_t057 * dt_fk_seg2_r10 + s6_t058 * dt_fk_seg2_r11
+                    + kappa3_d * s6_t189,
             ],
             [
-                kappa1_d * (1.048576e-9 * s0_t3 * s6_t50 - 4.096e-6 * s3_t3)
+                kappa1_d * (s3_t09 + 1.048576e-9 * s3_t01 * s6_t093)
+                    + dt_fk_seg1_r00 * (s6_t000 * fk_seg3_py + fk_seg1_py * s6_t013)
+                    + dt_fk_seg1_r01 * (s6_t001 * fk_seg3_py + fk_seg1_py * s6_t005)
+                    + dt_fk_seg1_r10 * (s6_t000 * fk_seg1_px + fk_seg3_px * s6_t013)
+                    + dt_fk_seg1_r11 * (s6_t001 * fk_seg1_px + s6_t005 * fk_seg3_px)
+                    + s6_t011 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t156
+                    + dt_fk_seg3_px * s6_t113 + s6_t010 * dt_fk_seg3_py
                     + phi1_d
-                        * (0.016 * c_phi1 * fk_seg1_r00 * fk_seg1_py
-                            - 0.016 * c_phi1 * fk_seg1_r00 * fk_seg3_py
-                            - 0.016 * s_phi1 * fk_seg1_r01 * fk_seg3_py
-                            + 0.016 * s_phi1 * fk_seg1_r01 * fk_seg1_py
-                            - 0.016 * s_phi1 * fk_seg1_r11 * fk_seg1_px
-                            + 0.016 * s_phi1 * fk_seg1_r11 * fk_seg3_px
-                            - 0.016 * c_phi1 * fk_seg1_r10 * fk_seg1_px
-                            + 0.016 * c_phi1 * fk_seg1_r10 * fk_seg3_px)
-                    + dt_fk_seg1_r00
-                        * (0.016 * s_phi1 * fk_seg1_py - 0.016 * s_phi1 * fk_seg3_py)
-                    + dt_fk_seg1_r01
-                        * (0.016 * c_phi1 * fk_seg3_py - 0.016 * c_phi1 * fk_seg1_py)
-                    + dt_fk_seg1_r10
-                        * (0.016 * s_phi1 * fk_seg3_px - 0.016 * s_phi1 * fk_seg1_px)
-                    + dt_fk_seg1_r11
-                        * (0.016 * c_phi1 * fk_seg1_px - 0.016 * c_phi1 * fk_seg3_px)
-                    + s6_t07 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t41
-                    + dt_fk_seg3_px * s6_t22 + s6_t06 * dt_fk_seg3_py,
-                kappa1_d
-                    * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00 * fk_seg3_py
-                        - 0.016 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_py
-                        + 0.016 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_py
-                        - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00 * fk_seg1_py
-                        - 0.016 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_py
-                        + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01 * fk_seg3_py
-                        + 0.016 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_py
-                        - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01 * fk_seg1_py
-                        + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * fk_seg3_py * s3_t4
-                        - 0.000256 * kappa1 * s0_t1 * fk_seg1_r02 * fk_seg3_py
-                        - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * fk_seg1_py * s3_t4
-                        + 0.000256 * kappa1 * s0_t1 * fk_seg1_r02 * fk_seg1_py
-                        + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * fk_seg1_px * s3_t4
-                        - 0.000256 * kappa1 * s0_t1 * fk_seg1_r12 * fk_seg1_px
-                        - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * fk_seg3_px * s3_t4
-                        + 0.000256 * kappa1 * s0_t1 * fk_seg1_r12 * fk_seg3_px
-                        - 0.016 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_px
-                        + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11 * fk_seg1_px
-                        + 0.016 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_px
-                        - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11 * fk_seg3_px
-                        - 0.016 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_px
-                        + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10 * fk_seg1_px
-                        + 0.016 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_px
-                        - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10 * fk_seg3_px)
+                        * (s6_t000 * s6_t190 + s6_t001 * s6_t064 + s6_t005 * s6_t191
+                            + s6_t013 * s6_t063),
+                dt_fk_seg1_r00 * (fk_seg3_py * s6_t026 + fk_seg1_py * s6_t031)
+                    + dt_fk_seg1_r01 * (fk_seg3_py * s6_t027 + fk_seg1_py * s6_t032)
+                    + dt_fk_seg1_r02 * (s0_t6 * fk_seg3_py + fk_seg1_py * s6_t033)
+                    + dt_fk_seg1_r10 * (fk_seg1_px * s6_t026 + fk_seg3_px * s6_t031)
+                    + dt_fk_seg1_r11 * (fk_seg1_px * s6_t027 + fk_seg3_px * s6_t032)
+                    + dt_fk_seg1_r12 * (fk_seg1_px * s0_t6 + fk_seg3_px * s6_t033)
+                    + s6_t029 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t159
+                    + dt_fk_seg3_px * s6_t125 + s6_t028 * dt_fk_seg3_py
+                    + kappa1_d
+                        * (fk_seg1_px * s6_t192 + fk_seg3_py * s6_t193
+                            + s6_t022 * s6_t194 + s6_t023 * s6_t195 + s6_t024 * s6_t195
+                            + s6_t025 * s6_t194 + s6_t075 * s6_t196 + s6_t076 * s6_t196
+                            + fk_seg1_r02 * fk_seg1_py * s6_t197
+                            + fk_seg1_r12 * fk_seg3_px * s6_t197 + s6_t108 * s6_t191
+                            + s6_t117 * s6_t191)
                     + phi1_d
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_py
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_py
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_py
-                            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_py
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_px
-                            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_px
-                            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_px
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_px)
-                    + dt_fk_seg1_r00
-                        * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_py
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_py)
-                    + dt_fk_seg1_r01
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_py
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_py)
-                    + dt_fk_seg1_r02
-                        * (0.000128 * s0_t1 * s0_t3 * fk_seg1_py
-                            - 0.000128 * s0_t1 * s0_t3 * fk_seg3_py)
-                    + dt_fk_seg1_r10
-                        * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_px
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_px)
-                    + dt_fk_seg1_r11
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_px
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_px)
-                    + dt_fk_seg1_r12
-                        * (0.000128 * s0_t1 * s0_t3 * fk_seg3_px
-                            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_px)
-                    + s6_t10 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t42
-                    + dt_fk_seg3_px * s6_t24 + s6_t09 * dt_fk_seg3_py,
-                kappa2_d
-                    * (2.916e-15 * c_phi2 * fk_seg1_r20 * s4_t5 * s6_t27
-                        + 2.916e-15 * c_phi2 * s1_t0 * fk_seg1_r20 * s4_t5 * s6_t26
-                        + 2.916e-15 * s_phi2 * fk_seg1_r21 * s4_t5 * s6_t27
-                        + 2.916e-15 * s_phi2 * s1_t0 * fk_seg1_r21 * s4_t5 * s6_t26
-                        - 2.16e-7 * s4_t4 * fk_seg1_r22
-                        + 7.776e-12 * s1_t3 * fk_seg1_r22 * s6_t28
-                        - 9.72e-10 * kappa2 * c_phi2 * s1_t0 * s4_t3 * fk_seg1_r20
-                        - 9.72e-10 * kappa2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r21)
+                        * (s6_t026 * s6_t190 + s6_t027 * s6_t064 + s6_t031 * s6_t063
+                            + s6_t032 * s6_t191),
+                dt_fk_seg1_r20 * s6_t101 + dt_fk_seg1_r22 * s6_t133
+                    + dt_fk_seg2_r00 * (s4_t06 * fk_seg3_py + fk_seg2_py * s6_t004)
+                    + dt_fk_seg2_r01 * (s6_t002 * fk_seg3_py + fk_seg2_py * s4_t12)
+                    + dt_fk_seg2_r10 * (s4_t06 * fk_seg2_px + s6_t004 * fk_seg3_px)
+                    + dt_fk_seg2_r11 * (s6_t002 * fk_seg2_px + fk_seg3_px * s4_t12)
+                    + s6_t035 * dt_fk_seg2_px + dt_fk_seg2_py * s6_t160
+                    + dt_fk_seg3_px * s6_t134 + s6_t034 * dt_fk_seg3_py
+                    + kappa2_d
+                        * (fk_seg1_r20 * s6_t175 + fk_seg1_r21 * s6_t176
+                            + fk_seg1_r22 * s6_t177) + dt_fk_seg1_r21 * s6_t170
                     + phi2_d
-                        * (0.006 * c_phi2 * fk_seg2_r00 * fk_seg2_py
-                            - 0.006 * c_phi2 * fk_seg2_r00 * fk_seg3_py
-                            - 0.006 * s_phi2 * fk_seg2_r01 * fk_seg3_py
-                            + 0.006 * s_phi2 * fk_seg2_r01 * fk_seg2_py
-                            - 0.006 * s_phi2 * fk_seg2_r11 * fk_seg2_px
-                            + 0.006 * s_phi2 * fk_seg2_r11 * fk_seg3_px
-                            - 0.006 * c_phi2 * fk_seg2_r10 * fk_seg2_px
-                            + 0.006 * c_phi2 * fk_seg2_r10 * fk_seg3_px + s6_t51 + s6_t52
-                            + s6_t53 + s6_t54) + s6_t02 * dt_fk_seg1_r20
-                    + s6_t03 * dt_fk_seg1_r21 - 2.16e-7 * kappa2 * s4_t4 * dt_fk_seg1_r22
-                    + dt_fk_seg2_r00
-                        * (0.006 * s_phi2 * fk_seg2_py - 0.006 * s_phi2 * fk_seg3_py)
-                    + dt_fk_seg2_r01
-                        * (0.006 * c_phi2 * fk_seg3_py - 0.006 * c_phi2 * fk_seg2_py)
-                    + dt_fk_seg2_r10
-                        * (0.006 * s_phi2 * fk_seg3_px - 0.006 * s_phi2 * fk_seg2_px)
-                    + dt_fk_seg2_r11
-                        * (0.006 * c_phi2 * fk_seg2_px - 0.006 * c_phi2 * fk_seg3_px)
-                    + s6_t13 * dt_fk_seg2_px + dt_fk_seg2_py * s6_t47
-                    + dt_fk_seg3_px * s6_t33 + s6_t12 * dt_fk_seg3_py,
-                kappa2_d
-                    * (s6_t51 + s6_t52 + s6_t53 + s6_t54
-                        - 0.006 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_py
-                        + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00 * fk_seg3_py
-                        + 0.006 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_py
-                        - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00 * fk_seg2_py
-                        - 0.006 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_py
-                        + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01 * fk_seg3_py
-                        + 0.006 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_py
-                        - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01 * fk_seg2_py
-                        + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * fk_seg3_py * s4_t5
-                        - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02 * fk_seg3_py
-                        - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * fk_seg2_py * s4_t5
-                        + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02 * fk_seg2_py
-                        + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * fk_seg2_px * s4_t5
-                        - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12 * fk_seg2_px
-                        - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * fk_seg3_px * s4_t5
-                        + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12 * fk_seg3_px
-                        - 0.006 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_px
-                        + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11 * fk_seg2_px
-                        + 0.006 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_px
-                        - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11 * fk_seg3_px
-                        - 0.006 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_px
-                        + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10 * fk_seg2_px
-                        + 0.006 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_px
-                        - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10 * fk_seg3_px)
+                        * (s6_t169 + s4_t06 * s6_t198 + s6_t002 * s6_t069
+                            + s6_t004 * s6_t070 + s4_t12 * s6_t199),
+                dt_fk_seg1_r20 * s4_t22 + s4_t16 * dt_fk_seg1_r21
+                    + dt_fk_seg2_r00 * (fk_seg3_py * s4_t14 + fk_seg2_py * s6_t049)
+                    + dt_fk_seg2_r01 * (fk_seg3_py * s4_t15 + fk_seg2_py * s6_t050)
+                    + dt_fk_seg2_r02 * (s1_t04 * fk_seg3_py + fk_seg2_py * s6_t146)
+                    + dt_fk_seg2_r10 * (fk_seg2_px * s4_t14 + fk_seg3_px * s6_t049)
+                    + dt_fk_seg2_r11 * (fk_seg2_px * s4_t15 + fk_seg3_px * s6_t050)
+                    + dt_fk_seg2_r12 * (fk_seg2_px * s1_t04 + fk_seg3_px * s6_t146)
+                    + dt_fk_seg2_px * s6_t106 + dt_fk_seg2_py * s6_t163
+                    + dt_fk_seg3_px * s6_t147 + dt_fk_seg3_py * s6_t105
                     + phi2_d
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_py
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_py
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_py
-                            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_py
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_px
-                            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_px
-                            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_px
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_px
-                            - 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r20
-                            - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r21)
-                    - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r20
-                    + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r21
-                    + dt_fk_seg2_r00
-                        * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_py
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_py)
-                    + dt_fk_seg2_r01
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_py
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_py)
-                    + dt_fk_seg2_r02
-                        * (1.8e-5 * s1_t1 * s1_t3 * fk_seg2_py
-                            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg3_py)
-                    + dt_fk_seg2_r10
-                        * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_px
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_px)
-                    + dt_fk_seg2_r11
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_px
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_px)
-                    + dt_fk_seg2_r12
-                        * (1.8e-5 * s1_t1 * s1_t3 * fk_seg3_px
-                            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_px)
-                    + s6_t16 * dt_fk_seg2_px + dt_fk_seg2_py * s6_t48
-                    + dt_fk_seg3_px * s6_t35 + s6_t15 * dt_fk_seg3_py,
-                kappa3_d
-                    * (2.916e-9 * c_phi3 * fk_seg2_r20 * s5_t5 * s6_t38
-                        + 2.916e-9 * c_phi3 * s2_t0 * fk_seg2_r20 * s5_t5 * s6_t37
-                        + 2.916e-9 * s_phi3 * fk_seg2_r21 * s5_t5 * s6_t38
-                        + 2.916e-9 * s_phi3 * s2_t0 * fk_seg2_r21 * s5_t5 * s6_t37
-                        - 0.000216 * s5_t4 * fk_seg2_r22
-                        + 7.776e-7 * s2_t3 * fk_seg2_r22 * s6_t39
-                        - 9.72e-6 * kappa3 * c_phi3 * s2_t0 * s5_t3 * fk_seg2_r20
-                        - 9.72e-6 * kappa3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r21)
-                    + phi3_d * s6_t55 + s6_t04 * dt_fk_seg2_r20 + s6_t05 * dt_fk_seg2_r21
-                    - 0.000216 * kappa3 * s5_t4 * dt_fk_seg2_r22,
-                kappa3_d * s6_t55
-                    + phi3_d
-                        * (-0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r20
-                            - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r21)
-                    - 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r20
-                    + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r21,
+                        * (fk_seg1_r20 * s6_t145 + fk_seg1_r21 * s4_t22
+                            + s4_t14 * s6_t198 + s4_t15 * s6_t069 + s6_t049 * s6_t070
+                            + s6_t050 * s6_t199)
+                    + kappa2_d
+                        * (s6_t169 + fk_seg2_px * s6_t208 + fk_seg3_py * s6_t212
+                            + s6_t045 * s6_t209 + s6_t046 * s6_t210 + s6_t047 * s6_t210
+                            + s6_t048 * s6_t209 + s6_t081 * s6_t203 + s6_t082 * s6_t203
+                            + fk_seg2_r02 * fk_seg2_py * s6_t211
+                            + fk_seg2_r12 * fk_seg3_px * s6_t211 + s6_t096 * s6_t199
+                            + s6_t137 * s6_t199),
+                dt_fk_seg2_r20 * s6_t104 + dt_fk_seg2_r22 * s6_t154
+                    + kappa3_d
+                        * (fk_seg2_r20 * s6_t180 + fk_seg2_r21 * s6_t181
+                            + fk_seg2_r22 * s6_t182) + phi3_d * s6_t200
+                    + dt_fk_seg2_r21 * s6_t171,
+                phi3_d * (fk_seg2_r20 * s6_t155 + fk_seg2_r21 * s6_t057)
+                    + s6_t057 * dt_fk_seg2_r20 + s6_t058 * dt_fk_seg2_r21
+                    + kappa3_d * s6_t200,
             ],
             [
-                phi1_d * (-0.016 * c_phi1 * fk_seg1_r00 - 0.016 * s_phi1 * fk_seg1_r01)
-                    - 0.016 * s_phi1 * dt_fk_seg1_r00 + 0.016 * c_phi1 * dt_fk_seg1_r01,
-                kappa1_d
-                    * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00
-                        - 0.016 * c_phi1 * s0_t2 * fk_seg1_r00
-                        - 0.016 * s_phi1 * s0_t2 * fk_seg1_r01
-                        + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01
-                        + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * s3_t4
-                        - 0.000256 * kappa1 * s0_t1 * fk_seg1_r02)
-                    + phi1_d
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01)
-                    - 0.016 * kappa1 * c_phi1 * s0_t2 * dt_fk_seg1_r00
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * dt_fk_seg1_r01
-                    - 0.000128 * s0_t1 * s0_t3 * dt_fk_seg1_r02,
-                phi2_d * (-0.006 * c_phi2 * fk_seg2_r00 - 0.006 * s_phi2 * fk_seg2_r01)
-                    - 0.006 * s_phi2 * dt_fk_seg2_r00 + 0.006 * c_phi2 * dt_fk_seg2_r01,
-                kappa2_d
-                    * (2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00
-                        - 0.006 * c_phi2 * s1_t2 * fk_seg2_r00
-                        - 0.006 * s_phi2 * s1_t2 * fk_seg2_r01
-                        + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01
-                        + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * s4_t5
-                        - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02)
-                    + phi2_d
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01)
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg2_r00
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg2_r01
-                    - 1.8e-5 * s1_t1 * s1_t3 * dt_fk_seg2_r02,
-                phi3_d * (-0.06 * c_phi3 * fk_seg3_r00 - 0.06 * s_phi3 * fk_seg3_r01)
-                    - 0.06 * s_phi3 * dt_fk_seg3_r00 + 0.06 * c_phi3 * dt_fk_seg3_r01,
-                kappa3_d
-                    * (0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg3_r00
-                        - 0.06 * c_phi3 * s2_t2 * fk_seg3_r00
-                        - 0.06 * s_phi3 * s2_t2 * fk_seg3_r01
-                        + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg3_r01
-                        + 3.24e-6 * s2_t0 * s5_t3 * fk_seg3_r02 * s5_t5
-                        - 0.0036 * kappa3 * s2_t1 * fk_seg3_r02)
-                    + phi3_d
-                        * (0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg3_r00
-                            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg3_r01)
-                    - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg3_r00
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg3_r01
-                    - 0.0018 * s2_t1 * s2_t3 * dt_fk_seg3_r02,
+                phi1_d * (fk_seg1_r00 * s6_t005 + s6_t000 * fk_seg1_r01)
+                    + s6_t000 * dt_fk_seg1_r00 + s6_t001 * dt_fk_seg1_r01,
+                phi1_d * (fk_seg1_r00 * s6_t032 + fk_seg1_r01 * s6_t026)
+                    + s6_t026 * dt_fk_seg1_r00 + s6_t027 * dt_fk_seg1_r01
+                    + s0_t6 * dt_fk_seg1_r02
+                    + kappa1_d
+                        * (s6_t157 + s6_t158 + fk_seg1_r00 * s6_t201
+                            + fk_seg1_r01 * s6_t196),
+                phi2_d * (fk_seg2_r00 * s4_t12 + s4_t06 * fk_seg2_r01)
+                    + s4_t06 * dt_fk_seg2_r00 + s6_t002 * dt_fk_seg2_r01,
+                phi2_d * (fk_seg2_r00 * s6_t050 + fk_seg2_r01 * s4_t14)
+                    + s4_t14 * dt_fk_seg2_r00 + s4_t15 * dt_fk_seg2_r01
+                    + s1_t04 * dt_fk_seg2_r02
+                    + kappa2_d
+                        * (s6_t161 + s6_t162 + fk_seg2_r00 * s6_t202
+                            + fk_seg2_r01 * s6_t203),
+                phi3_d * (fk_seg3_r00 * s5_t22 + s5_t06 * fk_seg3_r01)
+                    + s5_t06 * dt_fk_seg3_r00 + s6_t003 * dt_fk_seg3_r01,
+                phi3_d * (fk_seg3_r00 * s6_t165 + fk_seg3_r01 * s6_t052)
+                    + s6_t052 * dt_fk_seg3_r00 + s6_t054 * dt_fk_seg3_r01
+                    + s6_t056 * dt_fk_seg3_r02
+                    + kappa3_d
+                        * (fk_seg3_r00 * s6_t204 + fk_seg3_r01 * s6_t205
+                            + fk_seg3_r02 * s5_t41),
             ],
             [
-                phi1_d * (-0.016 * c_phi1 * fk_seg1_r10 - 0.016 * s_phi1 * fk_seg1_r11)
-                    - 0.016 * s_phi1 * dt_fk_seg1_r10 + 0.016 * c_phi1 * dt_fk_seg1_r11,
-                kappa1_d
-                    * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10
-                        - 0.016 * c_phi1 * s0_t2 * fk_seg1_r10
-                        - 0.016 * s_phi1 * s0_t2 * fk_seg1_r11
-                        + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11
-                        + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * s3_t4
-                        - 0.000256 * kappa1 * s0_t1 * fk_seg1_r12)
-                    + phi1_d
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11)
-                    - 0.016 * kappa1 * c_phi1 * s0_t2 * dt_fk_seg1_r10
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * dt_fk_seg1_r11
-                    - 0.000128 * s0_t1 * s0_t3 * dt_fk_seg1_r12,
-                phi2_d * (-0.006 * c_phi2 * fk_seg2_r10 - 0.006 * s_phi2 * fk_seg2_r11)
-                    - 0.006 * s_phi2 * dt_fk_seg2_r10 + 0.006 * c_phi2 * dt_fk_seg2_r11,
-                kappa2_d
-                    * (2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10
-                        - 0.006 * c_phi2 * s1_t2 * fk_seg2_r10
-                        - 0.006 * s_phi2 * s1_t2 * fk_seg2_r11
-                        + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11
-                        + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * s4_t5
-                        - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12)
-                    + phi2_d
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11)
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg2_r10
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg2_r11
-                    - 1.8e-5 * s1_t1 * s1_t3 * dt_fk_seg2_r12,
-                phi3_d * (-0.06 * c_phi3 * fk_seg3_r10 - 0.06 * s_phi3 * fk_seg3_r11)
-                    - 0.06 * s_phi3 * dt_fk_seg3_r10 + 0.06 * c_phi3 * dt_fk_seg3_r11,
-                kappa3_d
-                    * (0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg3_r10
-                        - 0.06 * c_phi3 * s2_t2 * fk_seg3_r10
-                        - 0.06 * s_phi3 * s2_t2 * fk_seg3_r11
-                        + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg3_r11
-                        + 3.24e-6 * s2_t0 * s5_t3 * fk_seg3_r12 * s5_t5
-                        - 0.0036 * kappa3 * s2_t1 * fk_seg3_r12)
-                    + phi3_d
-                        * (0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg3_r10
-                            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg3_r11)
-                    - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg3_r10
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg3_r11
-                    - 0.0018 * s2_t1 * s2_t3 * dt_fk_seg3_r12,
+                phi1_d * (fk_seg1_r10 * s6_t005 + s6_t000 * fk_seg1_r11)
+                    + s6_t000 * dt_fk_seg1_r10 + s6_t001 * dt_fk_seg1_r11,
+                phi1_d * (fk_seg1_r10 * s6_t032 + fk_seg1_r11 * s6_t026)
+                    + s6_t026 * dt_fk_seg1_r10 + s6_t027 * dt_fk_seg1_r11
+                    + s0_t6 * dt_fk_seg1_r12
+                    + kappa1_d
+                        * (s6_t121 + s6_t122 + fk_seg1_r10 * s6_t201
+                            + fk_seg1_r11 * s6_t196),
+                phi2_d * (fk_seg2_r10 * s4_t12 + s4_t06 * fk_seg2_r11)
+                    + s4_t06 * dt_fk_seg2_r10 + s6_t002 * dt_fk_seg2_r11,
+                phi2_d * (fk_seg2_r10 * s6_t050 + fk_seg2_r11 * s4_t14)
+                    + s4_t14 * dt_fk_seg2_r10 + s4_t15 * dt_fk_seg2_r11
+                    + s1_t04 * dt_fk_seg2_r12
+                    + kappa2_d
+                        * (s6_t141 + s6_t142 + fk_seg2_r10 * s6_t202
+                            + fk_seg2_r11 * s6_t203),
+                phi3_d * (fk_seg3_r10 * s5_t22 + s5_t06 * fk_seg3_r11)
+                    + s5_t06 * dt_fk_seg3_r10 + s6_t003 * dt_fk_seg3_r11,
+                phi3_d * (fk_seg3_r10 * s6_t165 + fk_seg3_r11 * s6_t052)
+                    + s6_t052 * dt_fk_seg3_r10 + s6_t054 * dt_fk_seg3_r11
+                    + s6_t056 * dt_fk_seg3_r12
+                    + kappa3_d
+                        * (fk_seg3_r10 * s6_t204 + fk_seg3_r11 * s6_t205
+                            + fk_seg3_r12 * s5_t41),
             ],
             [
-                phi1_d * (-0.016 * c_phi1 * fk_seg1_r20 - 0.016 * s_phi1 * fk_seg1_r21)
-                    - 0.016 * s_phi1 * dt_fk_seg1_r20 + 0.016 * c_phi1 * dt_fk_seg1_r21,
-                kappa1_d
-                    * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20
-                        - 0.016 * c_phi1 * s0_t2 * fk_seg1_r20
-                        - 0.016 * s_phi1 * s0_t2 * fk_seg1_r21
-                        + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21
-                        + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * s3_t4
-                        - 0.000256 * kappa1 * s0_t1 * fk_seg1_r22)
-                    + phi1_d
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21)
-                    - 0.016 * kappa1 * c_phi1 * s0_t2 * dt_fk_seg1_r20
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * dt_fk_seg1_r21
-                    - 0.000128 * s0_t1 * s0_t3 * dt_fk_seg1_r22,
-                phi2_d * (-0.006 * c_phi2 * fk_seg2_r20 - 0.006 * s_phi2 * fk_seg2_r21)
-                    - 0.006 * s_phi2 * dt_fk_seg2_r20 + 0.006 * c_phi2 * dt_fk_seg2_r21,
-                kappa2_d
-                    * (2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20
-                        - 0.006 * c_phi2 * s1_t2 * fk_seg2_r20
-                        - 0.006 * s_phi2 * s1_t2 * fk_seg2_r21
-                        + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21
-                        + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * s4_t5
-                        - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22)
-                    + phi2_d
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21)
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg2_r20
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg2_r21
-                    - 1.8e-5 * s1_t1 * s1_t3 * dt_fk_seg2_r22,
-                phi3_d * (-0.06 * c_phi3 * fk_seg3_r20 - 0.06 * s_phi3 * fk_seg3_r21)
-                    - 0.06 * s_phi3 * dt_fk_seg3_r20 + 0.06 * c_phi3 * dt_fk_seg3_r21,
-                kappa3_d
-                    * (0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg3_r20
-                        - 0.06 * c_phi3 * s2_t2 * fk_seg3_r20
-                        - 0.06 * s_phi3 * s2_t2 * fk_seg3_r21
-                        + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg3_r21
-                        + 3.24e-6 * s2_t0 * s5_t3 * fk_seg3_r22 * s5_t5
-                        - 0.0036 * kappa3 * s2_t1 * fk_seg3_r22)
-                    + phi3_d
-                        * (0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg3_r20
-                            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg3_r21)
-                    - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg3_r20
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg3_r21
-                    - 0.0018 * s2_t1 * s2_t3 * dt_fk_seg3_r22,
+                phi1_d * (fk_seg1_r20 * s6_t005 + s6_t000 * fk_seg1_r21)
+                    + s6_t000 * dt_fk_seg1_r20 + s6_t001 * dt_fk_seg1_r21,
+                phi1_d * (fk_seg1_r20 * s6_t032 + fk_seg1_r21 * s6_t026)
+                    + s6_t026 * dt_fk_seg1_r20 + s6_t027 * dt_fk_seg1_r21
+                    + s0_t6 * dt_fk_seg1_r22
+                    + kappa1_d
+                        * (s6_t123 + s6_t124 + fk_seg1_r20 * s6_t201
+                            + fk_seg1_r21 * s6_t196),
+                phi2_d * (fk_seg2_r20 * s4_t12 + s4_t06 * fk_seg2_r21)
+                    + s4_t06 * dt_fk_seg2_r20 + s6_t002 * dt_fk_seg2_r21,
+                phi2_d * (fk_seg2_r20 * s6_t050 + fk_seg2_r21 * s4_t14)
+                    + s4_t14 * dt_fk_seg2_r20 + s4_t15 * dt_fk_seg2_r21
+                    + s1_t04 * dt_fk_seg2_r22
+                    + kappa2_d
+                        * (s6_t143 + s6_t144 + fk_seg2_r20 * s6_t202
+                            + fk_seg2_r21 * s6_t203),
+                phi3_d * (fk_seg3_r20 * s5_t22 + s5_t06 * fk_seg3_r21)
+                    + s5_t06 * dt_fk_seg3_r20 + s6_t003 * dt_fk_seg3_r21,
+                phi3_d * (fk_seg3_r20 * s6_t165 + fk_seg3_r21 * s6_t052)
+                    + s6_t052 * dt_fk_seg3_r20 + s6_t054 * dt_fk_seg3_r21
+                    + s6_t056 * dt_fk_seg3_r22
+                    + kappa3_d
+                        * (fk_seg3_r20 * s6_t204 + fk_seg3_r21 * s6_t205
+                            + fk_seg3_r22 * s5_t41),
             ],
         ]
     }
@@ -1942,11 +1473,11 @@ pub mod f64 {
     ///
     /// Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular acceleration in rad/s^2, base-frame coordinates).
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (5441 ops for this part; the derivatives of the expanded Jacobian would take 27642).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (2398 ops for this part; the derivatives of the expanded Jacobian would take 7186).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 5441 (1089 add, 4328 mul, 0 div, 6 trig, 0 sqrt, 18 special).
+    /// Operation count after CSE: 2398 (894 add, 1480 mul, 0 div, 6 trig, 0 sqrt, 18 special).
     ///
     /// # Arguments
     ///
@@ -1962,1352 +1493,903 @@ pub mod f64 {
         let s0_t0 = sphj0(0.008 * kappa1);
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = kappa1 * kappa1;
-        let s0_t4 = -0.000128 * c_phi1 * s_phi1 * s0_t1 * s0_t3;
-        let fk_seg1_r00 = 1.0 - 0.000128 * s0_t1 * s0_t3 * c_phi1 * c_phi1;
-        let fk_seg1_r01 = s0_t4;
-        let fk_seg1_r02 = 0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r10 = s0_t4;
-        let fk_seg1_r11 = 1.0 - 0.000128 * s0_t1 * s0_t3 * s_phi1 * s_phi1;
-        let fk_seg1_r12 = 0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r20 = -0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r21 = -0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r22 = 1.0 - 0.000128 * s0_t1 * s0_t3;
-        let fk_seg1_px = 0.000128 * kappa1 * c_phi1 * s0_t1;
-        let fk_seg1_py = 0.000128 * kappa1 * s_phi1 * s0_t1;
+        let s0_t3 = 0.000128 * kappa1 * s0_t1;
+        let s0_t4 = kappa1 * s0_t2;
+        let s0_t5 = 0.016 * s0_t4;
+        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
+        let s0_t8 = -0.016 * s0_t4;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = s0_t7;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r10 = s0_t7;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r20 = c_phi1 * s0_t8;
+        let fk_seg1_r21 = s_phi1 * s0_t8;
+        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t3;
+        let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
-        let s1_t0 = sphj0(0.003 * kappa2);
-        let s1_t1 = s1_t0 * s1_t0;
-        let s1_t2 = sphj0(0.006 * kappa2);
-        let s1_t3 = kappa2 * kappa2;
-        let s1_t4 = c_phi2 * c_phi2;
-        let s1_t5 = s_phi2 * s_phi2;
-        let fk_seg2_r00 = fk_seg1_r00 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r00
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r01
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r01 = fk_seg1_r01
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r00
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r01
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r02 = fk_seg1_r02 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r00
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r01
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r02;
-        let fk_seg2_r10 = fk_seg1_r10 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r10
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r11
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r11 = fk_seg1_r11
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r10
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r11
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r12 = fk_seg1_r12 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r11
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r12;
-        let fk_seg2_r20 = fk_seg1_r20 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r20
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r21
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r21 = fk_seg1_r21
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r20
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r21
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r22 = fk_seg1_r22 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r20
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r21
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r22;
-        let fk_seg2_px = fk_seg1_px + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r00
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r01
-            + 0.006 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r10
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r11
-            + 0.006 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r20
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r21
-            + 0.006 * s1_t2 * fk_seg1_r22;
+        let s1_t00 = sphj0(0.003 * kappa2);
+        let s1_t01 = s1_t00 * s1_t00;
+        let s1_t02 = sphj0(0.006 * kappa2);
+        let s1_t03 = 0.006 * s1_t02;
+        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
+        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
+        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
+        let s1_t07 = kappa2 * s1_t02;
+        let s1_t08 = -0.006 * s1_t07;
+        let s1_t09 = c_phi2 * s1_t08;
+        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
+        let s1_t11 = s_phi2 * s1_t08;
+        let s1_t12 = 0.006 * s1_t07;
+        let s1_t13 = c_phi2 * s1_t12;
+        let s1_t14 = s_phi2 * s1_t12;
+        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
+        let s1_t16 = c_phi2 * s1_t15;
+        let s1_t17 = s_phi2 * s1_t15;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
+            + fk_seg1_r02 * s1_t09;
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
+            + fk_seg1_r02 * s1_t11;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
+            + fk_seg1_r02 * s1_t04;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
+            + fk_seg1_r12 * s1_t09;
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
+            + fk_seg1_r12 * s1_t11;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
+            + fk_seg1_r12 * s1_t04;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
+            + fk_seg1_r22 * s1_t09;
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
+            + fk_seg1_r22 * s1_t11;
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
+            + fk_seg1_r22 * s1_t04;
+        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
+            + s1_t03 * fk_seg1_r02;
+        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
+            + s1_t03 * fk_seg1_r12;
+        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
+            + s1_t03 * fk_seg1_r22;
         let (s_phi3, c_phi3) = libm::sincos(phi3);
-        let s2_t0 = sphj0(0.03 * kappa3);
-        let s2_t1 = s2_t0 * s2_t0;
-        let s2_t2 = sphj0(0.06 * kappa3);
-        let s2_t3 = kappa3 * kappa3;
-        let s2_t4 = c_phi3 * c_phi3;
-        let s2_t5 = s_phi3 * s_phi3;
-        let fk_seg3_r00 = fk_seg2_r00 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r00
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r01
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_r01 = fk_seg2_r01
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r00
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r01
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_r02 = fk_seg2_r02 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r00
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r01
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r02;
-        let fk_seg3_r10 = fk_seg2_r10 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r10
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r11
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_r11 = fk_seg2_r11
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r10
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r11
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_r12 = fk_seg2_r12 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r10
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r11
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r12;
-        let fk_seg3_r20 = fk_seg2_r20 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r20
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r21
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r22;
-        let fk_seg3_r21 = fk_seg2_r21
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r20
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r21
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r22;
-        let fk_seg3_r22 = fk_seg2_r22 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r20
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r21
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r22;
-        let fk_seg3_px = fk_seg2_px + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r00
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r01
-            + 0.06 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_py = fk_seg2_py + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r10
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r11
-            + 0.06 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_pz = fk_seg2_pz + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r20
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r21
-            + 0.06 * s2_t2 * fk_seg2_r22;
+        let s2_t00 = sphj0(0.03 * kappa3);
+        let s2_t01 = s2_t00 * s2_t00;
+        let s2_t02 = sphj0(0.06 * kappa3);
+        let s2_t03 = 0.06 * s2_t02;
+        let s2_t04 = -0.0018 * s2_t01 * kappa3 * kappa3;
+        let s2_t05 = c_phi3 * c_phi3 * s2_t04;
+        let s2_t06 = s2_t04 * c_phi3 * s_phi3;
+        let s2_t07 = kappa3 * s2_t02;
+        let s2_t08 = -0.06 * s2_t07;
+        let s2_t09 = c_phi3 * s2_t08;
+        let s2_t10 = s_phi3 * s_phi3 * s2_t04;
+        let s2_t11 = s_phi3 * s2_t08;
+        let s2_t12 = 0.06 * s2_t07;
+        let s2_t13 = c_phi3 * s2_t12;
+        let s2_t14 = s_phi3 * s2_t12;
+        let s2_t15 = 0.0018 * kappa3 * s2_t01;
+        let s2_t16 = c_phi3 * s2_t15;
+        let s2_t17 = s_phi3 * s2_t15;
+        let fk_seg3_r00 = fk_seg2_r00 + fk_seg2_r00 * s2_t05 + fk_seg2_r01 * s2_t06
+            + fk_seg2_r02 * s2_t09;
+        let fk_seg3_r01 = fk_seg2_r01 + fk_seg2_r00 * s2_t06 + fk_seg2_r01 * s2_t10
+            + fk_seg2_r02 * s2_t11;
+        let fk_seg3_r02 = fk_seg2_r02 + fk_seg2_r00 * s2_t13 + fk_seg2_r01 * s2_t14
+            + fk_seg2_r02 * s2_t04;
+        let fk_seg3_r10 = fk_seg2_r10 + fk_seg2_r10 * s2_t05 + fk_seg2_r11 * s2_t06
+            + fk_seg2_r12 * s2_t09;
+        let fk_seg3_r11 = fk_seg2_r11 + fk_seg2_r10 * s2_t06 + fk_seg2_r11 * s2_t10
+            + fk_seg2_r12 * s2_t11;
+        let fk_seg3_r12 = fk_seg2_r12 + fk_seg2_r10 * s2_t13 + fk_seg2_r11 * s2_t14
+            + fk_seg2_r12 * s2_t04;
+        let fk_seg3_r20 = fk_seg2_r20 + fk_seg2_r20 * s2_t05 + fk_seg2_r21 * s2_t06
+            + fk_seg2_r22 * s2_t09;
+        let fk_seg3_r21 = fk_seg2_r21 + fk_seg2_r20 * s2_t06 + fk_seg2_r21 * s2_t10
+            + fk_seg2_r22 * s2_t11;
+        let fk_seg3_r22 = fk_seg2_r22 + fk_seg2_r20 * s2_t13 + fk_seg2_r21 * s2_t14
+            + fk_seg2_r22 * s2_t04;
+        let fk_seg3_px = fk_seg2_px + fk_seg2_r00 * s2_t16 + fk_seg2_r01 * s2_t17
+            + s2_t03 * fk_seg2_r02;
+        let fk_seg3_py = fk_seg2_py + fk_seg2_r10 * s2_t16 + fk_seg2_r11 * s2_t17
+            + s2_t03 * fk_seg2_r12;
+        let fk_seg3_pz = fk_seg2_pz + fk_seg2_r20 * s2_t16 + fk_seg2_r21 * s2_t17
+            + s2_t03 * fk_seg2_r22;
         // dt_: time derivatives
-        let s3_t0 = c_phi1 * c_phi1;
-        let s3_t1 = s_phi1 * s_phi1;
-        let s3_t2 = sphj1(0.008 * kappa1);
-        let s3_t3 = sphj1(0.016 * kappa1);
-        let s3_t4 = kappa1 * kappa1 * kappa1;
-        let s3_t5 = kappa1_d
-            * (1.6384e-8 * c_phi1 * s_phi1 * s0_t0 * s3_t2 * s3_t4
-                - 0.000256 * kappa1 * c_phi1 * s_phi1 * s0_t1)
-            + phi1_d
-                * (0.000128 * s0_t1 * s0_t3 * s3_t1 - 0.000128 * s0_t1 * s0_t3 * s3_t0);
-        let dt_fk_seg1_r00 = kappa1_d
-            * (1.6384e-8 * s0_t0 * s3_t0 * s3_t2 * s3_t4
-                - 0.000256 * kappa1 * s0_t1 * s3_t0)
-            + 0.000256 * c_phi1 * s_phi1 * s0_t1 * s0_t3 * phi1_d;
-        let dt_fk_seg1_r01 = s3_t5;
-        let dt_fk_seg1_r02 = kappa1_d
-            * (0.016 * c_phi1 * s0_t2 - 4.096e-6 * c_phi1 * s0_t3 * s3_t3)
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * phi1_d;
-        let dt_fk_seg1_r10 = s3_t5;
-        let dt_fk_seg1_r11 = kappa1_d
-            * (1.6384e-8 * s0_t0 * s3_t1 * s3_t2 * s3_t4
-                - 0.000256 * kappa1 * s0_t1 * s3_t1)
-            - 0.000256 * c_phi1 * s_phi1 * s0_t1 * s0_t3 * phi1_d;
-        let dt_fk_seg1_r12 = kappa1_d
-            * (0.016 * s_phi1 * s0_t2 - 4.096e-6 * s_phi1 * s0_t3 * s3_t3)
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * phi1_d;
-        let dt_fk_seg1_r20 = kappa1_d
-            * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 - 0.016 * c_phi1 * s0_t2)
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * phi1_d;
-        let dt_fk_seg1_r21 = kappa1_d
-            * (4.096e-6 * s_phi1 * s0_t3 * s3_t3 - 0.016 * s_phi1 * s0_t2)
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * phi1_d;
-        let dt_fk_seg1_r22 = kappa1_d
-            * (1.6384e-8 * s0_t0 * s3_t2 * s3_t4 - 0.000256 * kappa1 * s0_t1);
-        let dt_fk_seg1_px = (0.000128 * c_phi1 * s0_t1
-            - 1.6384e-8 * c_phi1 * s0_t0 * s0_t3 * s3_t2) * kappa1_d
-            - 0.000128 * kappa1 * s_phi1 * s0_t1 * phi1_d;
-        let dt_fk_seg1_py = (0.000128 * s_phi1 * s0_t1
-            - 1.6384e-8 * s_phi1 * s0_t0 * s0_t3 * s3_t2) * kappa1_d
-            + 0.000128 * kappa1 * c_phi1 * s0_t1 * phi1_d;
-        let dt_fk_seg1_pz = -4.096e-6 * kappa1 * s3_t3 * kappa1_d;
-        let s4_t0 = 1.0 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4;
-        let s4_t1 = 1.0 - 1.8e-5 * s1_t1 * s1_t3 * s1_t5;
-        let s4_t2 = 1.0 - 1.8e-5 * s1_t1 * s1_t3;
-        let s4_t3 = sphj1(0.003 * kappa2);
-        let s4_t4 = sphj1(0.006 * kappa2);
-        let s4_t5 = kappa2 * kappa2 * kappa2;
-        let dt_fk_seg2_r00 = kappa2_d
-            * (3.24e-10 * s1_t0 * s1_t4 * s4_t3 * fk_seg1_r00 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t4 * fk_seg1_r00
-                + 3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r01 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r01
-                - 0.006 * c_phi2 * s1_t2 * fk_seg1_r02
-                + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r02)
+        let s3_t00 = 0.016 * s0_t2;
+        let s3_t01 = kappa1 * kappa1;
+        let s3_t02 = c_phi1 * c_phi1;
+        let s3_t03 = s_phi1 * s_phi1;
+        let s3_t04 = sphj1(0.008 * kappa1);
+        let s3_t05 = sphj1(0.016 * kappa1);
+        let s3_t06 = kappa1 * s0_t1;
+        let s3_t07 = 0.000128 * s0_t1;
+        let s3_t08 = -0.016 * s0_t2;
+        let s3_t09 = -4.096e-6 * s3_t05;
+        let s3_t10 = c_phi1 * phi1_d;
+        let s3_t11 = s_phi1 * phi1_d;
+        let s3_t12 = c_phi1 * s3_t01;
+        let s3_t13 = s0_t0 * s3_t04;
+        let s3_t14 = -1.6384e-8 * s3_t13;
+        let s3_t15 = s_phi1 * s3_t01;
+        let s3_t16 = s3_t11 * s0_t1 * s3_t12;
+        let s3_t17 = 4.096e-6 * s3_t05;
+        let s3_t18 = s3_t13 * 1.6384e-8 * kappa1 * kappa1 * kappa1 - 0.000256 * s3_t06;
+        let s3_t19 = phi1_d * (s3_t02 * s0_t6 + s3_t01 * s3_t03 * s3_t07)
+            + kappa1_d * c_phi1 * s_phi1 * s3_t18;
+        let dt_fk_seg1_r00 = 0.000256 * s3_t16 + kappa1_d * s3_t02 * s3_t18;
+        let dt_fk_seg1_r01 = s3_t19;
+        let dt_fk_seg1_r02 = kappa1_d * (c_phi1 * s3_t00 + s3_t09 * s3_t12)
+            + s0_t8 * s3_t11;
+        let dt_fk_seg1_r10 = s3_t19;
+        let dt_fk_seg1_r11 = kappa1_d * s3_t03 * s3_t18 - 0.000256 * s3_t16;
+        let dt_fk_seg1_r12 = kappa1_d * (s_phi1 * s3_t00 + s3_t09 * s3_t15)
+            + s0_t5 * s3_t10;
+        let dt_fk_seg1_r20 = kappa1_d * (c_phi1 * s3_t08 + s3_t12 * s3_t17)
+            + s0_t5 * s3_t11;
+        let dt_fk_seg1_r21 = kappa1_d * (s_phi1 * s3_t08 + s3_t15 * s3_t17)
+            + s0_t8 * s3_t10;
+        let dt_fk_seg1_r22 = kappa1_d * s3_t18;
+        let dt_fk_seg1_px = kappa1_d * (c_phi1 * s3_t07 + s3_t12 * s3_t14)
+            - 0.000128 * s3_t06 * s3_t11;
+        let dt_fk_seg1_py = kappa1_d * (s_phi1 * s3_t07 + s3_t14 * s3_t15)
+            + 0.000128 * s3_t06 * s3_t10;
+        let dt_fk_seg1_pz = kappa1 * kappa1_d * s3_t09;
+        let s4_t00 = kappa2 * kappa2;
+        let s4_t01 = c_phi2 * c_phi2;
+        let s4_t02 = s_phi2 * s_phi2;
+        let s4_t03 = s1_t01 * s4_t00;
+        let s4_t04 = sphj1(0.003 * kappa2);
+        let s4_t05 = sphj1(0.006 * kappa2);
+        let s4_t06 = -0.006 * s_phi2;
+        let s4_t07 = c_phi2 * s_phi2;
+        let s4_t08 = kappa2 * s1_t01;
+        let s4_t09 = 1.8e-5 * c_phi2;
+        let s4_t10 = 1.8e-5 * s_phi2;
+        let s4_t11 = s4_t03 * s4_t07;
+        let s4_t12 = -0.006 * c_phi2;
+        let s4_t13 = -2.16e-7 * kappa2 * s4_t05;
+        let s4_t14 = s1_t07 * s4_t12;
+        let s4_t15 = s4_t06 * s1_t07;
+        let s4_t16 = s4_t08 * s4_t09;
+        let s4_t17 = s1_t05 + 1.0;
+        let s4_t18 = s1_t10 + 1.0;
+        let s4_t19 = s1_t04 + 1.0;
+        let s4_t20 = s1_t00 * s4_t04;
+        let s4_t21 = s4_t20 * -3.24e-10 * s4_t00;
+        let s4_t22 = s4_t08 * -1.8e-5 * s_phi2;
+        let s4_t23 = s4_t20 * 3.24e-10 * kappa2 * kappa2 * kappa2;
+        let s4_t24 = -3.6e-5 * s4_t08;
+        let s4_t25 = s4_t00 * s4_t05;
+        let s4_t26 = c_phi2 * s4_t25;
+        let s4_t27 = 3.6e-5 * s4_t11;
+        let s4_t28 = s_phi2 * s4_t25;
+        let s4_t29 = -3.6e-5 * s4_t11;
+        let s4_t30 = s4_t08 * s4_t10;
+        let s4_t31 = s1_t01 * s4_t09 + c_phi2 * s4_t21;
+        let s4_t32 = s1_t01 * s4_t10 + s_phi2 * s4_t21;
+        let s4_t33 = s4_t01 * s4_t23 + s4_t01 * s4_t24;
+        let s4_t34 = s4_t07 * s4_t23 + s4_t07 * s4_t24;
+        let s4_t35 = s1_t02 * s4_t12 + 2.16e-7 * s4_t26;
+        let s4_t36 = s1_t05 + s4_t03 * 1.8e-5 * s4_t02;
+        let s4_t37 = s4_t02 * s4_t23 + s4_t02 * s4_t24;
+        let s4_t38 = s1_t02 * s4_t06 + 2.16e-7 * s4_t28;
+        let s4_t39 = c_phi2 * s1_t03 - 2.16e-7 * s4_t26;
+        let s4_t40 = s_phi2 * s1_t03 - 2.16e-7 * s4_t28;
+        let s4_t41 = s4_t23 + s4_t24;
+        let dt_fk_seg2_r00 = dt_fk_seg1_r00 * s4_t17 + s1_t06 * dt_fk_seg1_r01
+            + s4_t14 * dt_fk_seg1_r02
+            + kappa2_d
+                * (fk_seg1_r00 * s4_t33 + fk_seg1_r01 * s4_t34 + fk_seg1_r02 * s4_t35)
             + phi2_d
-                * (3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r00
-                    + 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r01
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r01
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r02)
-            + s4_t0 * dt_fk_seg1_r00
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r01
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r02;
-        let dt_fk_seg2_r01 = kappa2_d
-            * (3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r00 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r00
-                + 3.24e-10 * s1_t0 * s1_t5 * s4_t3 * fk_seg1_r01 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t5 * fk_seg1_r01
-                - 0.006 * s_phi2 * s1_t2 * fk_seg1_r02
-                + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r02)
+                * (fk_seg1_r00 * s4_t27 + fk_seg1_r02 * s1_t14 + fk_seg1_r01 * s4_t36);
+        let dt_fk_seg2_r01 = s1_t06 * dt_fk_seg1_r00 + dt_fk_seg1_r01 * s4_t18
+            + s4_t15 * dt_fk_seg1_r02
+            + kappa2_d
+                * (fk_seg1_r00 * s4_t34 + fk_seg1_r01 * s4_t37 + fk_seg1_r02 * s4_t38)
             + phi2_d
-                * (1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r00
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r00
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r02
-                    - 3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r01)
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r00
-            + s4_t1 * dt_fk_seg1_r01 - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r02;
-        let dt_fk_seg2_r02 = kappa2_d
-            * (0.006 * c_phi2 * s1_t2 * fk_seg1_r00
-                - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r00
-                + 0.006 * s_phi2 * s1_t2 * fk_seg1_r01
-                - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r01
-                + 3.24e-10 * s1_t0 * s4_t3 * fk_seg1_r02 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * fk_seg1_r02)
+                * (fk_seg1_r02 * s1_t09 + fk_seg1_r01 * s4_t29 + fk_seg1_r00 * s4_t36);
+        let dt_fk_seg2_r02 = phi2_d * (fk_seg1_r00 * s4_t15 + fk_seg1_r01 * s1_t13)
+            + s1_t13 * dt_fk_seg1_r00 + s1_t14 * dt_fk_seg1_r01 + dt_fk_seg1_r02 * s4_t19
+            + kappa2_d
+                * (fk_seg1_r00 * s4_t39 + fk_seg1_r01 * s4_t40 + fk_seg1_r02 * s4_t41);
+        let dt_fk_seg2_r10 = dt_fk_seg1_r10 * s4_t17 + s1_t06 * dt_fk_seg1_r11
+            + s4_t14 * dt_fk_seg1_r12
+            + kappa2_d
+                * (fk_seg1_r10 * s4_t33 + fk_seg1_r11 * s4_t34 + fk_seg1_r12 * s4_t35)
             + phi2_d
-                * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r01
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r00)
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r00
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r01 + s4_t2 * dt_fk_seg1_r02;
-        let dt_fk_seg2_r10 = kappa2_d
-            * (3.24e-10 * s1_t0 * s1_t4 * s4_t3 * fk_seg1_r10 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t4 * fk_seg1_r10
-                + 3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r11 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r11
-                - 0.006 * c_phi2 * s1_t2 * fk_seg1_r12
-                + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r12)
+                * (fk_seg1_r10 * s4_t27 + fk_seg1_r12 * s1_t14 + fk_seg1_r11 * s4_t36);
+        let dt_fk_seg2_r11 = s1_t06 * dt_fk_seg1_r10 + dt_fk_seg1_r11 * s4_t18
+            + s4_t15 * dt_fk_seg1_r12
+            + kappa2_d
+                * (fk_seg1_r10 * s4_t34 + fk_seg1_r11 * s4_t37 + fk_seg1_r12 * s4_t38)
             + phi2_d
-                * (3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r10
-                    + 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r11
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r11
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r12)
-            + s4_t0 * dt_fk_seg1_r10
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r11
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r12;
-        let dt_fk_seg2_r11 = kappa2_d
-            * (3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r10 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r10
-                + 3.24e-10 * s1_t0 * s1_t5 * s4_t3 * fk_seg1_r11 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t5 * fk_seg1_r11
-                - 0.006 * s_phi2 * s1_t2 * fk_seg1_r12
-                + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r12)
+                * (fk_seg1_r12 * s1_t09 + fk_seg1_r11 * s4_t29 + fk_seg1_r10 * s4_t36);
+        let dt_fk_seg2_r12 = phi2_d * (fk_seg1_r10 * s4_t15 + fk_seg1_r11 * s1_t13)
+            + s1_t13 * dt_fk_seg1_r10 + s1_t14 * dt_fk_seg1_r11 + dt_fk_seg1_r12 * s4_t19
+            + kappa2_d
+                * (fk_seg1_r10 * s4_t39 + fk_seg1_r11 * s4_t40 + fk_seg1_r12 * s4_t41);
+        let dt_fk_seg2_r20 = dt_fk_seg1_r20 * s4_t17 + s1_t06 * dt_fk_seg1_r21
+            + s4_t14 * dt_fk_seg1_r22
+            + kappa2_d
+                * (fk_seg1_r20 * s4_t33 + fk_seg1_r21 * s4_t34 + fk_seg1_r22 * s4_t35)
             + phi2_d
-                * (1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r10
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r10
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r12
-                    - 3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r11)
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r10
-            + s4_t1 * dt_fk_seg1_r11 - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r12;
-        let dt_fk_seg2_r12 = kappa2_d
-            * (0.006 * c_phi2 * s1_t2 * fk_seg1_r10
-                - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r10
-                + 0.006 * s_phi2 * s1_t2 * fk_seg1_r11
-                - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r11
-                + 3.24e-10 * s1_t0 * s4_t3 * fk_seg1_r12 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * fk_seg1_r12)
+                * (fk_seg1_r20 * s4_t27 + fk_seg1_r22 * s1_t14 + fk_seg1_r21 * s4_t36);
+        let dt_fk_seg2_r21 = s1_t06 * dt_fk_seg1_r20 + dt_fk_seg1_r21 * s4_t18
+            + s4_t15 * dt_fk_seg1_r22
+            + kappa2_d
+                * (fk_seg1_r20 * s4_t34 + fk_seg1_r21 * s4_t37 + fk_seg1_r22 * s4_t38)
             + phi2_d
-                * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r11
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r10)
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r11 + s4_t2 * dt_fk_seg1_r12;
-        let dt_fk_seg2_r20 = kappa2_d
-            * (3.24e-10 * s1_t0 * s1_t4 * s4_t3 * fk_seg1_r20 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t4 * fk_seg1_r20
-                + 3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r21 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r21
-                - 0.006 * c_phi2 * s1_t2 * fk_seg1_r22
-                + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r22)
-            + phi2_d
-                * (3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r20
-                    + 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r21
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r21
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r22)
-            + s4_t0 * dt_fk_seg1_r20
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r21
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r22;
-        let dt_fk_seg2_r21 = kappa2_d
-            * (3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r20 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r20
-                + 3.24e-10 * s1_t0 * s1_t5 * s4_t3 * fk_seg1_r21 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t5 * fk_seg1_r21
-                - 0.006 * s_phi2 * s1_t2 * fk_seg1_r22
-                + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r22)
-            + phi2_d
-                * (1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r20
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r20
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r22
-                    - 3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r21)
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r20
-            + s4_t1 * dt_fk_seg1_r21 - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r22;
-        let dt_fk_seg2_r22 = kappa2_d
-            * (0.006 * c_phi2 * s1_t2 * fk_seg1_r20
-                - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r20
-                + 0.006 * s_phi2 * s1_t2 * fk_seg1_r21
-                - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r21
-                + 3.24e-10 * s1_t0 * s4_t3 * fk_seg1_r22 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * fk_seg1_r22)
-            + phi2_d
-                * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r21
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r20)
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r20
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r21 + s4_t2 * dt_fk_seg1_r22;
+                * (fk_seg1_r22 * s1_t09 + fk_seg1_r21 * s4_t29 + fk_seg1_r20 * s4_t36);
+        let dt_fk_seg2_r22 = phi2_d * (fk_seg1_r20 * s4_t15 + fk_seg1_r21 * s1_t13)
+            + s1_t13 * dt_fk_seg1_r20 + s1_t14 * dt_fk_seg1_r21 + dt_fk_seg1_r22 * s4_t19
+            + kappa2_d
+                * (fk_seg1_r20 * s4_t39 + fk_seg1_r21 * s4_t40 + fk_seg1_r22 * s4_t41);
         let dt_fk_seg2_px = dt_fk_seg1_px
-            + (1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r00
-                - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r00
-                + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r01
-                - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r01
-                - 2.16e-7 * kappa2 * s4_t4 * fk_seg1_r02) * kappa2_d
-            + (1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r01
-                - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r00) * phi2_d
-            + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r00
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r01
-            + 0.006 * s1_t2 * dt_fk_seg1_r02;
+            + phi2_d * (fk_seg1_r00 * s4_t22 + fk_seg1_r01 * s4_t16)
+            + s4_t16 * dt_fk_seg1_r00 + dt_fk_seg1_r01 * s4_t30 + s1_t03 * dt_fk_seg1_r02
+            + kappa2_d
+                * (fk_seg1_r02 * s4_t13 + fk_seg1_r00 * s4_t31 + fk_seg1_r01 * s4_t32);
         let dt_fk_seg2_py = dt_fk_seg1_py
-            + (1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r10
-                - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r10
-                + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r11
-                - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r11
-                - 2.16e-7 * kappa2 * s4_t4 * fk_seg1_r12) * kappa2_d
-            + (1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r11
-                - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r10) * phi2_d
-            + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r10
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r11
-            + 0.006 * s1_t2 * dt_fk_seg1_r12;
+            + phi2_d * (fk_seg1_r10 * s4_t22 + fk_seg1_r11 * s4_t16)
+            + s4_t16 * dt_fk_seg1_r10 + dt_fk_seg1_r11 * s4_t30 + s1_t03 * dt_fk_seg1_r12
+            + kappa2_d
+                * (fk_seg1_r12 * s4_t13 + fk_seg1_r10 * s4_t31 + fk_seg1_r11 * s4_t32);
         let dt_fk_seg2_pz = dt_fk_seg1_pz
-            + (1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r20
-                - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r20
-                + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r21
-                - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r21
-                - 2.16e-7 * kappa2 * s4_t4 * fk_seg1_r22) * kappa2_d
-            + (1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r21
-                - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r20) * phi2_d
-            + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r20
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r21
-            + 0.006 * s1_t2 * dt_fk_seg1_r22;
-        let s5_t0 = 1.0 - 0.0018 * s2_t1 * s2_t3 * s2_t4;
-        let s5_t1 = 1.0 - 0.0018 * s2_t1 * s2_t3 * s2_t5;
-        let s5_t2 = 1.0 - 0.0018 * s2_t1 * s2_t3;
-        let s5_t3 = sphj1(0.03 * kappa3);
-        let s5_t4 = sphj1(0.06 * kappa3);
-        let s5_t5 = kappa3 * kappa3 * kappa3;
-        let dt_fk_seg3_r00 = kappa3_d
-            * (3.24e-6 * s2_t0 * s2_t4 * s5_t3 * fk_seg2_r00 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r00
-                + 3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r01 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r01
-                - 0.06 * c_phi3 * s2_t2 * fk_seg2_r02
-                + 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r02)
+            + phi2_d * (fk_seg1_r20 * s4_t22 + fk_seg1_r21 * s4_t16)
+            + s4_t16 * dt_fk_seg1_r20 + dt_fk_seg1_r21 * s4_t30 + s1_t03 * dt_fk_seg1_r22
+            + kappa2_d
+                * (fk_seg1_r22 * s4_t13 + fk_seg1_r20 * s4_t31 + fk_seg1_r21 * s4_t32);
+        let s5_t00 = kappa3 * kappa3;
+        let s5_t01 = c_phi3 * c_phi3;
+        let s5_t02 = s_phi3 * s_phi3;
+        let s5_t03 = s2_t01 * s5_t00;
+        let s5_t04 = sphj1(0.03 * kappa3);
+        let s5_t05 = sphj1(0.06 * kappa3);
+        let s5_t06 = -0.06 * s_phi3;
+        let s5_t07 = c_phi3 * s_phi3;
+        let s5_t08 = kappa3 * s2_t01;
+        let s5_t09 = s5_t03 * s5_t07;
+        let s5_t10 = 0.0018 * c_phi3;
+        let s5_t11 = 0.0018 * s_phi3;
+        let s5_t12 = -0.000216 * kappa3 * s5_t05;
+        let s5_t13 = s2_t05 + 1.0;
+        let s5_t14 = s2_t10 + 1.0;
+        let s5_t15 = s2_t04 + 1.0;
+        let s5_t16 = s2_t00 * s5_t04;
+        let s5_t17 = s5_t16 * -3.24e-6 * s5_t00;
+        let s5_t18 = s5_t08 * -0.0018 * s_phi3;
+        let s5_t19 = s5_t08 * s5_t10;
+        let s5_t20 = s5_t16 * 3.24e-6 * kappa3 * kappa3 * kappa3;
+        let s5_t21 = -0.0036 * s5_t08;
+        let s5_t22 = -0.06 * c_phi3;
+        let s5_t23 = s5_t00 * s5_t05;
+        let s5_t24 = c_phi3 * s5_t23;
+        let s5_t25 = 0.0036 * s5_t09;
+        let s5_t26 = s2_t07 * s5_t22;
+        let s5_t27 = s_phi3 * s5_t23;
+        let s5_t28 = -0.0036 * s5_t09;
+        let s5_t29 = s5_t06 * s2_t07;
+        let s5_t30 = s5_t08 * s5_t11;
+        let s5_t31 = s2_t01 * s5_t10 + c_phi3 * s5_t17;
+        let s5_t32 = s2_t01 * s5_t11 + s_phi3 * s5_t17;
+        let s5_t33 = s5_t01 * s5_t20 + s5_t01 * s5_t21;
+        let s5_t34 = s5_t07 * s5_t20 + s5_t07 * s5_t21;
+        let s5_t35 = s2_t02 * s5_t22 + 0.000216 * s5_t24;
+        let s5_t36 = s2_t05 + s5_t03 * 0.0018 * s5_t02;
+        let s5_t37 = s5_t02 * s5_t20 + s5_t02 * s5_t21;
+        let s5_t38 = s2_t02 * s5_t06 + 0.000216 * s5_t27;
+        let s5_t39 = c_phi3 * s2_t03 - 0.000216 * s5_t24;
+        let s5_t40 = s_phi3 * s2_t03 - 0.000216 * s5_t27;
+        let s5_t41 = s5_t20 + s5_t21;
+        let dt_fk_seg3_r00 = dt_fk_seg2_r00 * s5_t13 + s2_t06 * dt_fk_seg2_r01
+            + dt_fk_seg2_r02 * s5_t26
+            + kappa3_d
+                * (fk_seg2_r00 * s5_t33 + fk_seg2_r01 * s5_t34 + fk_seg2_r02 * s5_t35)
             + phi3_d
-                * (0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r00
-                    + 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r01
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r01
-                    + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r02)
-            + s5_t0 * dt_fk_seg2_r00
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r01
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r02;
-        let dt_fk_seg3_r01 = kappa3_d
-            * (3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r00 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r00
-                + 3.24e-6 * s2_t0 * s2_t5 * s5_t3 * fk_seg2_r01 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t5 * fk_seg2_r01
-                - 0.06 * s_phi3 * s2_t2 * fk_seg2_r02
-                + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r02)
+                * (fk_seg2_r00 * s5_t25 + fk_seg2_r02 * s2_t14 + fk_seg2_r01 * s5_t36);
+        let dt_fk_seg3_r01 = s2_t06 * dt_fk_seg2_r00 + dt_fk_seg2_r01 * s5_t14
+            + dt_fk_seg2_r02 * s5_t29
+            + kappa3_d
+                * (fk_seg2_r00 * s5_t34 + fk_seg2_r01 * s5_t37 + fk_seg2_r02 * s5_t38)
             + phi3_d
-                * (0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r00
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r00
-                    - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r02
-                    - 0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r01)
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r00
-            + s5_t1 * dt_fk_seg2_r01 - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r02;
-        let dt_fk_seg3_r02 = kappa3_d
-            * (0.06 * c_phi3 * s2_t2 * fk_seg2_r00
-                - 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r00
-                + 0.06 * s_phi3 * s2_t2 * fk_seg2_r01
-                - 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r01
-                + 3.24e-6 * s2_t0 * s5_t3 * fk_seg2_r02 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * fk_seg2_r02)
+                * (fk_seg2_r02 * s2_t09 + fk_seg2_r01 * s5_t28 + fk_seg2_r00 * s5_t36);
+        let dt_fk_seg3_r02 = phi3_d * (fk_seg2_r00 * s5_t29 + fk_seg2_r01 * s2_t13)
+            + s2_t13 * dt_fk_seg2_r00 + s2_t14 * dt_fk_seg2_r01 + dt_fk_seg2_r02 * s5_t15
+            + kappa3_d
+                * (fk_seg2_r00 * s5_t39 + fk_seg2_r01 * s5_t40 + fk_seg2_r02 * s5_t41);
+        let dt_fk_seg3_r10 = dt_fk_seg2_r10 * s5_t13 + s2_t06 * dt_fk_seg2_r11
+            + dt_fk_seg2_r12 * s5_t26
+            + kappa3_d
+                * (fk_seg2_r10 * s5_t33 + fk_seg2_r11 * s5_t34 + fk_seg2_r12 * s5_t35)
             + phi3_d
-                * (0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r01
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r00)
-            + 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r00
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r01 + s5_t2 * dt_fk_seg2_r02;
-        let dt_fk_seg3_r10 = kappa3_d
-            * (3.24e-6 * s2_t0 * s2_t4 * s5_t3 * fk_seg2_r10 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r10
-                + 3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r11 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r11
-                - 0.06 * c_phi3 * s2_t2 * fk_seg2_r12
-                + 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r12)
+                * (fk_seg2_r10 * s5_t25 + fk_seg2_r12 * s2_t14 + fk_seg2_r11 * s5_t36);
+        let dt_fk_seg3_r11 = s2_t06 * dt_fk_seg2_r10 + dt_fk_seg2_r11 * s5_t14
+            + dt_fk_seg2_r12 * s5_t29
+            + kappa3_d
+                * (fk_seg2_r10 * s5_t34 + fk_seg2_r11 * s5_t37 + fk_seg2_r12 * s5_t38)
             + phi3_d
-                * (0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r10
-                    + 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r11
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r11
-                    + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r12)
-            + s5_t0 * dt_fk_seg2_r10
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r11
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r12;
-        let dt_fk_seg3_r11 = kappa3_d
-            * (3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r10 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r10
-                + 3.24e-6 * s2_t0 * s2_t5 * s5_t3 * fk_seg2_r11 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t5 * fk_seg2_r11
-                - 0.06 * s_phi3 * s2_t2 * fk_seg2_r12
-                + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r12)
+                * (fk_seg2_r12 * s2_t09 + fk_seg2_r11 * s5_t28 + fk_seg2_r10 * s5_t36);
+        let dt_fk_seg3_r12 = phi3_d * (fk_seg2_r10 * s5_t29 + fk_seg2_r11 * s2_t13)
+            + s2_t13 * dt_fk_seg2_r10 + s2_t14 * dt_fk_seg2_r11 + dt_fk_seg2_r12 * s5_t15
+            + kappa3_d
+                * (fk_seg2_r10 * s5_t39 + fk_seg2_r11 * s5_t40 + fk_seg2_r12 * s5_t41);
+        let dt_fk_seg3_r20 = dt_fk_seg2_r20 * s5_t13 + s2_t06 * dt_fk_seg2_r21
+            + dt_fk_seg2_r22 * s5_t26
+            + kappa3_d
+                * (fk_seg2_r20 * s5_t33 + fk_seg2_r21 * s5_t34 + fk_seg2_r22 * s5_t35)
             + phi3_d
-                * (0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r10
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r10
-                    - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r12
-                    - 0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r11)
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r10
-            + s5_t1 * dt_fk_seg2_r11 - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r12;
-        let dt_fk_seg3_r12 = kappa3_d
-            * (0.06 * c_phi3 * s2_t2 * fk_seg2_r10
-                - 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r10
-                + 0.06 * s_phi3 * s2_t2 * fk_seg2_r11
-                - 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r11
-                + 3.24e-6 * s2_t0 * s5_t3 * fk_seg2_r12 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * fk_seg2_r12)
+                * (fk_seg2_r20 * s5_t25 + fk_seg2_r22 * s2_t14 + fk_seg2_r21 * s5_t36);
+        let dt_fk_seg3_r21 = s2_t06 * dt_fk_seg2_r20 + dt_fk_seg2_r21 * s5_t14
+            + dt_fk_seg2_r22 * s5_t29
+            + kappa3_d
+                * (fk_seg2_r20 * s5_t34 + fk_seg2_r21 * s5_t37 + fk_seg2_r22 * s5_t38)
             + phi3_d
-                * (0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r11
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r10)
-            + 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r10
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r11 + s5_t2 * dt_fk_seg2_r12;
-        let dt_fk_seg3_r20 = kappa3_d
-            * (3.24e-6 * s2_t0 * s2_t4 * s5_t3 * fk_seg2_r20 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r20
-                + 3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r21 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r21
-                - 0.06 * c_phi3 * s2_t2 * fk_seg2_r22
-                + 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r22)
-            + phi3_d
-                * (0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r20
-                    + 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r21
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r21
-                    + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r22)
-            + s5_t0 * dt_fk_seg2_r20
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r21
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r22;
-        let dt_fk_seg3_r21 = kappa3_d
-            * (3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r20 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r20
-                + 3.24e-6 * s2_t0 * s2_t5 * s5_t3 * fk_seg2_r21 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t5 * fk_seg2_r21
-                - 0.06 * s_phi3 * s2_t2 * fk_seg2_r22
-                + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r22)
-            + phi3_d
-                * (0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r20
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r20
-                    - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r22
-                    - 0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r21)
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r20
-            + s5_t1 * dt_fk_seg2_r21 - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r22;
-        let dt_fk_seg3_r22 = kappa3_d
-            * (0.06 * c_phi3 * s2_t2 * fk_seg2_r20
-                - 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r20
-                + 0.06 * s_phi3 * s2_t2 * fk_seg2_r21
-                - 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r21
-                + 3.24e-6 * s2_t0 * s5_t3 * fk_seg2_r22 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * fk_seg2_r22)
-            + phi3_d
-                * (0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r21
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r20)
-            + 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r20
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r21 + s5_t2 * dt_fk_seg2_r22;
+                * (fk_seg2_r22 * s2_t09 + fk_seg2_r21 * s5_t28 + fk_seg2_r20 * s5_t36);
+        let dt_fk_seg3_r22 = phi3_d * (fk_seg2_r20 * s5_t29 + fk_seg2_r21 * s2_t13)
+            + s2_t13 * dt_fk_seg2_r20 + s2_t14 * dt_fk_seg2_r21 + dt_fk_seg2_r22 * s5_t15
+            + kappa3_d
+                * (fk_seg2_r20 * s5_t39 + fk_seg2_r21 * s5_t40 + fk_seg2_r22 * s5_t41);
         let dt_fk_seg3_px = dt_fk_seg2_px
-            + (0.0018 * c_phi3 * s2_t1 * fk_seg2_r00
-                - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r00
-                + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r01
-                - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r01
-                - 0.000216 * kappa3 * s5_t4 * fk_seg2_r02) * kappa3_d
-            + (0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r01
-                - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r00) * phi3_d
-            + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r00
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r01
-            + 0.06 * s2_t2 * dt_fk_seg2_r02;
+            + phi3_d * (fk_seg2_r00 * s5_t18 + fk_seg2_r01 * s5_t19)
+            + dt_fk_seg2_r00 * s5_t19 + dt_fk_seg2_r01 * s5_t30 + s2_t03 * dt_fk_seg2_r02
+            + kappa3_d
+                * (fk_seg2_r02 * s5_t12 + fk_seg2_r00 * s5_t31 + fk_seg2_r01 * s5_t32);
         let dt_fk_seg3_py = dt_fk_seg2_py
-            + (0.0018 * c_phi3 * s2_t1 * fk_seg2_r10
-                - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r10
-                + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r11
-                - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r11
-                - 0.000216 * kappa3 * s5_t4 * fk_seg2_r12) * kappa3_d
-            + (0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r11
-                - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r10) * phi3_d
-            + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r10
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r11
-            + 0.06 * s2_t2 * dt_fk_seg2_r12;
+            + phi3_d * (fk_seg2_r10 * s5_t18 + fk_seg2_r11 * s5_t19)
+            + dt_fk_seg2_r10 * s5_t19 + dt_fk_seg2_r11 * s5_t30 + s2_t03 * dt_fk_seg2_r12
+            + kappa3_d
+                * (fk_seg2_r12 * s5_t12 + fk_seg2_r10 * s5_t31 + fk_seg2_r11 * s5_t32);
         let dt_fk_seg3_pz = dt_fk_seg2_pz
-            + (0.0018 * c_phi3 * s2_t1 * fk_seg2_r20
-                - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r20
-                + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r21
-                - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r21
-                - 0.000216 * kappa3 * s5_t4 * fk_seg2_r22) * kappa3_d
-            + (0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r21
-                - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r20) * phi3_d
-            + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r20
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r21
-            + 0.06 * s2_t2 * dt_fk_seg2_r22;
+            + phi3_d * (fk_seg2_r20 * s5_t18 + fk_seg2_r21 * s5_t19)
+            + dt_fk_seg2_r20 * s5_t19 + dt_fk_seg2_r21 * s5_t30 + s2_t03 * dt_fk_seg2_r22
+            + kappa3_d
+                * (fk_seg2_r22 * s5_t12 + fk_seg2_r20 * s5_t31 + fk_seg2_r21 * s5_t32);
         // outputs
-        let s6_t00 = 0.000128 * c_phi1 * s0_t1;
-        let s6_t01 = -1.6384e-8 * c_phi1 * s0_t0 * s0_t3 * s3_t2;
-        let s6_t02 = 1.8e-5 * c_phi2 * s1_t1 - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3;
-        let s6_t03 = 1.8e-5 * s_phi2 * s1_t1 - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3;
-        let s6_t04 = 0.0018 * c_phi3 * s2_t1 - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3;
-        let s6_t05 = 0.0018 * s_phi3 * s2_t1 - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3;
-        let s6_t06 = 0.016 * c_phi1 * fk_seg1_r01 - 0.016 * s_phi1 * fk_seg1_r00;
-        let s6_t07 = 0.016 * c_phi1 * fk_seg1_r11 - 0.016 * s_phi1 * fk_seg1_r10;
-        let s6_t08 = 0.016 * c_phi1 * fk_seg1_r21 - 0.016 * s_phi1 * fk_seg1_r20;
-        let s6_t09 = -0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02;
-        let s6_t10 = -0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12;
-        let s6_t11 = -0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22;
-        let s6_t12 = 0.006 * c_phi2 * fk_seg2_r01 - 0.006 * s_phi2 * fk_seg2_r00;
-        let s6_t13 = 0.006 * c_phi2 * fk_seg2_r11 - 0.006 * s_phi2 * fk_seg2_r10;
-        let s6_t14 = 0.006 * c_phi2 * fk_seg2_r21 - 0.006 * s_phi2 * fk_seg2_r20;
-        let s6_t15 = -0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02;
-        let s6_t16 = -0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12;
-        let s6_t17 = -0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22;
-        let s6_t18 = sphj2(0.008 * kappa1);
-        let s6_t19 = s3_t2 * s3_t2;
-        let s6_t20 = -0.000128 * s_phi1 * s0_t1;
-        let s6_t21 = 1.6384e-8 * s_phi1 * s0_t0 * s0_t3 * s3_t2;
-        let s6_t22 = 0.016 * s_phi1 * fk_seg1_r10 - 0.016 * c_phi1 * fk_seg1_r11;
-        let s6_t23 = 0.016 * s_phi1 * fk_seg1_r20 - 0.016 * c_phi1 * fk_seg1_r21;
-        let s6_t24 = 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12;
-        let s6_t25 = 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20;
-        let s6_t26 = sphj2(0.003 * kappa2);
-        let s6_t27 = s4_t3 * s4_t3;
-        let s6_t28 = sphj2(0.006 * kappa2);
-        let s6_t29 = -1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r00;
-        let s6_t30 = 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r00;
-        let s6_t31 = 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r01;
-        let s6_t32 = -3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r01;
-        let s6_t33 = 0.006 * s_phi2 * fk_seg2_r10 - 0.006 * c_phi2 * fk_seg2_r11;
-        let s6_t34 = 0.006 * s_phi2 * fk_seg2_r20 - 0.006 * c_phi2 * fk_seg2_r21;
-        let s6_t35 = 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11
-            + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12;
-        let s6_t36 = 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20;
-        let s6_t37 = sphj2(0.03 * kappa3);
-        let s6_t38 = s5_t3 * s5_t3;
-        let s6_t39 = sphj2(0.06 * kappa3);
-        let s6_t40 = 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r00
-            - 0.0018 * s_phi3 * s2_t1 * fk_seg2_r00
-            + 0.0018 * c_phi3 * s2_t1 * fk_seg2_r01
-            - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r01;
-        let s6_t41 = 0.016 * s_phi1 * fk_seg1_r00 - 0.016 * c_phi1 * fk_seg1_r01;
-        let s6_t42 = 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00;
-        let s6_t43 = -1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r10;
-        let s6_t44 = 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r10;
-        let s6_t45 = 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r11;
-        let s6_t46 = -3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r11;
-        let s6_t47 = 0.006 * s_phi2 * fk_seg2_r00 - 0.006 * c_phi2 * fk_seg2_r01;
-        let s6_t48 = 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00;
-        let s6_t49 = 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r10
-            - 0.0018 * s_phi3 * s2_t1 * fk_seg2_r10
-            + 0.0018 * c_phi3 * s2_t1 * fk_seg2_r11
-            - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r11;
-        let s6_t50 = sphj2(0.016 * kappa1);
-        let s6_t51 = -1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r20;
-        let s6_t52 = 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r20;
-        let s6_t53 = 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r21;
-        let s6_t54 = -3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r21;
-        let s6_t55 = 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r20
-            - 0.0018 * s_phi3 * s2_t1 * fk_seg2_r20
-            + 0.0018 * c_phi3 * s2_t1 * fk_seg2_r21
-            - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r21;
+        let s6_t000 = -0.016 * s_phi1;
+        let s6_t001 = 0.016 * c_phi1;
+        let s6_t002 = 0.006 * c_phi2;
+        let s6_t003 = 0.06 * c_phi3;
+        let s6_t004 = 0.006 * s_phi2;
+        let s6_t005 = -0.016 * c_phi1;
+        let s6_t006 = -0.06 * s2_t02;
+        let s6_t007 = kappa1 * kappa1 * kappa1;
+        let s6_t008 = kappa2 * kappa2 * kappa2;
+        let s6_t009 = 0.0018 * s2_t01;
+        let s6_t010 = s6_t000 * fk_seg1_r00 + s6_t001 * fk_seg1_r01;
+        let s6_t011 = s6_t000 * fk_seg1_r10 + s6_t001 * fk_seg1_r11;
+        let s6_t012 = s6_t000 * fk_seg1_r20 + s6_t001 * fk_seg1_r21;
+        let s6_t013 = 0.016 * s_phi1;
+        let s6_t014 = fk_seg1_r10 * fk_seg1_pz;
+        let s6_t015 = fk_seg1_r11 * fk_seg1_pz;
+        let s6_t016 = fk_seg1_r21 * fk_seg3_py;
+        let s6_t017 = fk_seg1_r20 * fk_seg3_py;
+        let s6_t018 = fk_seg1_r20 * fk_seg1_px;
+        let s6_t019 = fk_seg1_r21 * fk_seg1_px;
+        let s6_t020 = fk_seg1_r01 * fk_seg3_pz;
+        let s6_t021 = fk_seg1_r00 * fk_seg3_pz;
+        let s6_t022 = fk_seg1_r00 * fk_seg1_py;
+        let s6_t023 = fk_seg1_r01 * fk_seg1_py;
+        let s6_t024 = fk_seg1_r11 * fk_seg3_px;
+        let s6_t025 = fk_seg1_r10 * fk_seg3_px;
+        let s6_t026 = s0_t4 * s6_t005;
+        let s6_t027 = s6_t000 * s0_t4;
+        let s6_t028 = fk_seg1_r00 * s6_t026 + fk_seg1_r01 * s6_t027
+            + fk_seg1_r02 * s0_t6;
+        let s6_t029 = fk_seg1_r10 * s6_t026 + fk_seg1_r11 * s6_t027
+            + fk_seg1_r12 * s0_t6;
+        let s6_t030 = fk_seg1_r20 * s6_t026 + fk_seg1_r21 * s6_t027
+            + fk_seg1_r22 * s0_t6;
+        let s6_t031 = s6_t001 * s0_t4;
+        let s6_t032 = s0_t4 * s6_t013;
+        let s6_t033 = 0.000128 * s0_t1 * s3_t01;
+        let s6_t034 = s4_t06 * fk_seg2_r00 + s6_t002 * fk_seg2_r01;
+        let s6_t035 = s4_t06 * fk_seg2_r10 + s6_t002 * fk_seg2_r11;
+        let s6_t036 = s4_t06 * fk_seg2_r20 + s6_t002 * fk_seg2_r21;
+        let s6_t037 = fk_seg2_r10 * fk_seg2_pz;
+        let s6_t038 = fk_seg2_r11 * fk_seg2_pz;
+        let s6_t039 = fk_seg2_r21 * fk_seg3_py;
+        let s6_t040 = fk_seg2_r20 * fk_seg3_py;
+        let s6_t041 = fk_seg2_r20 * fk_seg2_px;
+        let s6_t042 = fk_seg2_r21 * fk_seg2_px;
+        let s6_t043 = fk_seg2_r01 * fk_seg3_pz;
+        let s6_t044 = fk_seg2_r00 * fk_seg3_pz;
+        let s6_t045 = fk_seg2_r00 * fk_seg2_py;
+        let s6_t046 = fk_seg2_r01 * fk_seg2_py;
+        let s6_t047 = fk_seg2_r11 * fk_seg3_px;
+        let s6_t048 = fk_seg2_r10 * fk_seg3_px;
+        let s6_t049 = s6_t002 * s1_t07;
+        let s6_t050 = s1_t07 * s6_t004;
+        let s6_t051 = kappa3 * c_phi3;
+        let s6_t052 = s6_t006 * s6_t051;
+        let s6_t053 = kappa3 * s_phi3;
+        let s6_t054 = s6_t006 * s6_t053;
+        let s6_t055 = -0.0018 * s2_t01;
+        let s6_t056 = s5_t00 * s6_t055;
+        let s6_t057 = s6_t053 * s6_t055;
+        let s6_t058 = s6_t009 * s6_t051;
+        let s6_t059 = s6_t015 + s6_t016;
+        let s6_t060 = s6_t014 + s6_t017;
+        let s6_t061 = s6_t019 + s6_t020;
+        let s6_t062 = s6_t018 + s6_t021;
+        let s6_t063 = s6_t023 + s6_t024;
+        let s6_t064 = s6_t022 + s6_t025;
+        let s6_t065 = s6_t037 + s6_t040;
+        let s6_t066 = s6_t038 + s6_t039;
+        let s6_t067 = s6_t041 + s6_t044;
+        let s6_t068 = s6_t042 + s6_t043;
+        let s6_t069 = s6_t045 + s6_t048;
+        let s6_t070 = s6_t046 + s6_t047;
+        let s6_t071 = fk_seg1_r11 * fk_seg3_pz;
+        let s6_t072 = fk_seg1_r21 * fk_seg1_py;
+        let s6_t073 = fk_seg1_r21 * fk_seg3_px;
+        let s6_t074 = fk_seg1_r01 * fk_seg1_pz;
+        let s6_t075 = fk_seg1_r01 * fk_seg3_py;
+        let s6_t076 = fk_seg1_r11 * fk_seg1_px;
+        let s6_t077 = fk_seg2_r11 * fk_seg3_pz;
+        let s6_t078 = fk_seg2_r21 * fk_seg2_py;
+        let s6_t079 = fk_seg2_r21 * fk_seg3_px;
+        let s6_t080 = fk_seg2_r01 * fk_seg2_pz;
+        let s6_t081 = fk_seg2_r01 * fk_seg3_py;
+        let s6_t082 = fk_seg2_r11 * fk_seg2_px;
+        let s6_t083 = s1_t01 * s4_t09;
+        let s6_t084 = -2.16e-7 * s4_t05;
+        let s6_t085 = -0.000216 * s5_t05;
+        let s6_t086 = sphj2(0.008 * kappa1);
+        let s6_t087 = sphj2(0.003 * kappa2);
+        let s6_t088 = s4_t04 * s4_t04;
+        let s6_t089 = sphj2(0.006 * kappa2);
+        let s6_t090 = sphj2(0.03 * kappa3);
+        let s6_t091 = s5_t04 * s5_t04;
+        let s6_t092 = sphj2(0.06 * kappa3);
+        let s6_t093 = sphj2(0.016 * kappa1);
+        let s6_t094 = c_phi1 * s3_t07 + s3_t12 * s3_t14;
+        let s6_t095 = -0.000256 * s3_t06;
+        let s6_t096 = s1_t02 * s4_t12;
+        let s6_t097 = -0.000128 * s_phi1;
+        let s6_t098 = s4_t00 * s4_t20;
+        let s6_t099 = -3.24e-10 * s6_t098;
+        let s6_t100 = c_phi2 * s6_t099;
+        let s6_t101 = s6_t083 + s6_t100;
+        let s6_t102 = s5_t00 * s5_t16;
+        let s6_t103 = -3.24e-6 * s6_t102;
+        let s6_t104 = c_phi3 * s6_t009 + c_phi3 * s6_t103;
+        let s6_t105 = fk_seg2_r00 * s4_t14 + fk_seg2_r01 * s4_t15 + fk_seg2_r02 * s1_t04;
+        let s6_t106 = fk_seg2_r10 * s4_t14 + fk_seg2_r11 * s4_t15 + fk_seg2_r12 * s1_t04;
+        let s6_t107 = fk_seg2_r20 * s4_t14 + fk_seg2_r21 * s4_t15 + fk_seg2_r22 * s1_t04;
+        let s6_t108 = s0_t2 * s6_t005;
+        let s6_t109 = s1_t01 * -1.8e-5 * s_phi2;
+        let s6_t110 = 1.048576e-12 * s6_t007;
+        let s6_t111 = -4.9152e-8 * kappa1;
+        let s6_t112 = s_phi1 * s3_t13;
+        let s6_t113 = fk_seg1_r10 * s6_t013 + fk_seg1_r11 * s6_t005;
+        let s6_t114 = fk_seg1_r21 * s6_t005 + fk_seg1_r20 * s6_t013;
+        let s6_t115 = s3_t01 * s3_t05;
+        let s6_t116 = 4.096e-6 * s6_t115;
+        let s6_t117 = c_phi1 * s6_t116;
+        let s6_t118 = -4.096e-6 * s6_t115;
+        let s6_t119 = s6_t007 * s3_t13;
+        let s6_t120 = 1.6384e-8 * s6_t119;
+        let s6_t121 = fk_seg1_r12 * s6_t120;
+        let s6_t122 = fk_seg1_r12 * s6_t095;
+        let s6_t123 = fk_seg1_r22 * s6_t120;
+        let s6_t124 = fk_seg1_r22 * s6_t095;
+        let s6_t125 = fk_seg1_r12 * s6_t033 + fk_seg1_r10 * s6_t031
+            + fk_seg1_r11 * s6_t032;
+        let s6_t126 = fk_seg1_r22 * s6_t033 + fk_seg1_r21 * s6_t032
+            + fk_seg1_r20 * s6_t031;
+        let s6_t127 = 2.916e-15 * s6_t008;
+        let s6_t128 = c_phi2 * s6_t127;
+        let s6_t129 = s1_t00 * s6_t087;
+        let s6_t130 = s_phi2 * s6_t127;
+        let s6_t131 = s4_t20 * -9.72e-10 * kappa2;
+        let s6_t132 = s6_t098 * 3.24e-10 * s_phi2;
+        let s6_t133 = kappa2 * s6_t084;
+        let s6_t134 = fk_seg2_r10 * s6_t004 + fk_seg2_r11 * s4_t12;
+        let s6_t135 = fk_seg2_r21 * s4_t12 + fk_seg2_r20 * s6_t004;
+        let s6_t136 = 2.16e-7 * s4_t25;
+        let s6_t137 = c_phi2 * s6_t136;
+        let s6_t138 = -2.16e-7 * s4_t25;
+        let s6_t139 = s6_t008 * s4_t20;
+        let s6_t140 = 3.24e-10 * s6_t139;
+        let s6_t141 = fk_seg2_r12 * s6_t140;
+        let s6_t142 = fk_seg2_r12 * s4_t24;
+        let s6_t143 = fk_seg2_r22 * s6_t140;
+        let s6_t144 = fk_seg2_r22 * s4_t24;
+        let s6_t145 = s4_t08 * -1.8e-5 * c_phi2;
+        let s6_t146 = 1.8e-5 * s4_t03;
+        let s6_t147 = fk_seg2_r10 * s6_t049 + fk_seg2_r11 * s6_t050
+            + fk_seg2_r12 * s6_t146;
+        let s6_t148 = fk_seg2_r22 * s6_t146 + fk_seg2_r21 * s6_t050
+            + fk_seg2_r20 * s6_t049;
+        let s6_t149 = 2.916e-9 * kappa3 * kappa3 * kappa3;
+        let s6_t150 = c_phi3 * s6_t149;
+        let s6_t151 = s2_t00 * s6_t090;
+        let s6_t152 = s_phi3 * s6_t149;
+        let s6_t153 = -9.72e-6 * s5_t16;
+        let s6_t154 = kappa3 * s6_t085;
+        let s6_t155 = s6_t051 * s6_t055;
+        let s6_t156 = fk_seg1_r01 * s6_t005 + fk_seg1_r00 * s6_t013;
+        let s6_t157 = fk_seg1_r02 * s6_t120;
+        let s6_t158 = fk_seg1_r02 * s6_t095;
+        let s6_t159 = fk_seg1_r02 * s6_t033 + fk_seg1_r01 * s6_t032
+            + fk_seg1_r00 * s6_t031;
+        let s6_t160 = fk_seg2_r01 * s4_t12 + fk_seg2_r00 * s6_t004;
+        let s6_t161 = fk_seg2_r02 * s6_t140;
+        let s6_t162 = fk_seg2_r02 * s4_t24;
+        let s6_t163 = fk_seg2_r02 * s6_t146 + fk_seg2_r01 * s6_t050
+            + fk_seg2_r00 * s6_t049;
+        let s6_t164 = 0.000216 * s5_t23;
+        let s6_t165 = s2_t03 * s6_t053;
+        let s6_t166 = s0_t1 * s6_t097 + 1.6384e-8 * s3_t01 * s6_t112;
+        let s6_t167 = (fk_seg1_r00 * s6_t109 + fk_seg1_r01 * s6_t083)
+            + (fk_seg1_r00 * s6_t132 + fk_seg1_r01 * s6_t100);
+        let s6_t168 = (fk_seg1_r10 * s6_t109 + fk_seg1_r11 * s6_t083)
+            + (fk_seg1_r10 * s6_t132 + fk_seg1_r11 * s6_t100);
+        let s6_t169 = (fk_seg1_r20 * s6_t109 + fk_seg1_r21 * s6_t083)
+            + (fk_seg1_r20 * s6_t132 + fk_seg1_r21 * s6_t100);
+        let s6_t170 = s_phi2 * (1.8e-5 * s1_t01 + s6_t099);
+        let s6_t171 = s_phi3 * (s6_t009 + s6_t103);
+        let s6_t172 = s3_t04 * s3_t04 + s0_t0 * s6_t086;
+        let s6_t173 = s6_t071 + s6_t072;
+        let s6_t174 = fk_seg1_r10 * fk_seg3_pz + fk_seg1_r20 * fk_seg1_py;
+        let s6_t175 = s6_t088 * s6_t128 + s6_t128 * s6_t129 + c_phi2 * s6_t131;
+        let s6_t176 = s6_t088 * s6_t130 + s6_t129 * s6_t130 + s_phi2 * s6_t131;
+        let s6_t177 = s6_t084 + 7.776e-12 * s4_t00 * s6_t089;
+        let s6_t178 = s6_t077 + s6_t078;
+        let s6_t179 = fk_seg2_r10 * fk_seg3_pz + fk_seg2_r20 * fk_seg2_py;
+        let s6_t180 = s6_t091 * s6_t150 + s6_t150 * s6_t151 + s6_t051 * s6_t153;
+        let s6_t181 = s6_t091 * s6_t152 + s6_t151 * s6_t152 + s6_t053 * s6_t153;
+        let s6_t182 = s6_t085 + 7.776e-7 * s5_t00 * s6_t092;
+        let s6_t183 = s_phi3 * s6_t055 + s6_t102 * 3.24e-6 * s_phi3;
+        let s6_t184 = fk_seg2_r00 * s6_t183 + fk_seg2_r01 * s6_t104;
+        let s6_t185 = s6_t073 + s6_t074;
+        let s6_t186 = fk_seg1_r20 * fk_seg3_px + fk_seg1_r00 * fk_seg1_pz;
+        let s6_t187 = s6_t079 + s6_t080;
+        let s6_t188 = fk_seg2_r20 * fk_seg3_px + fk_seg2_r00 * fk_seg2_pz;
+        let s6_t189 = fk_seg2_r10 * s6_t183 + fk_seg2_r11 * s6_t104;
+        let s6_t190 = s6_t075 + s6_t076;
+        let s6_t191 = fk_seg1_r00 * fk_seg3_py + fk_seg1_r10 * fk_seg1_px;
+        let s6_t192 = s6_t121 + s6_t122;
+        let s6_t193 = s6_t157 + s6_t158;
+        let s6_t194 = s0_t2 * s6_t001 + c_phi1 * s6_t118;
+        let s6_t195 = s0_t2 * s6_t013 + s_phi1 * s6_t118;
+        let s6_t196 = s0_t2 * s6_t000 + s_phi1 * s6_t116;
+        let s6_t197 = 0.000256 * s3_t06 - 1.6384e-8 * s6_t119;
+        let s6_t198 = s6_t081 + s6_t082;
+        let s6_t199 = fk_seg2_r00 * fk_seg3_py + fk_seg2_r10 * fk_seg2_px;
+        let s6_t200 = fk_seg2_r20 * s6_t183 + fk_seg2_r21 * s6_t104;
+        let s6_t201 = s6_t108 + s6_t117;
+        let s6_t202 = s6_t096 + s6_t137;
+        let s6_t203 = s1_t02 * s4_t06 + s_phi2 * s6_t136;
+        let s6_t204 = c_phi3 * s6_t006 + c_phi3 * s6_t164;
+        let s6_t205 = s_phi3 * s6_t006 + s_phi3 * s6_t164;
+        let s6_t206 = s6_t123 + s6_t124;
+        let s6_t207 = s6_t143 + s6_t144;
+        let s6_t208 = s6_t141 + s6_t142;
+        let s6_t209 = s1_t02 * s6_t002 + c_phi2 * s6_t138;
+        let s6_t210 = s1_t02 * s6_t004 + s_phi2 * s6_t138;
+        let s6_t211 = 3.6e-5 * s4_t08 - 3.24e-10 * s6_t139;
+        let s6_t212 = s6_t161 + s6_t162;
         [
+            kappa3_d
+                * (dt_fk_seg2_r00 * s6_t104 + dt_fk_seg2_r02 * s6_t154
+                    + kappa3_d
+                        * (fk_seg2_r00 * s6_t180 + fk_seg2_r01 * s6_t181
+                            + fk_seg2_r02 * s6_t182) + phi3_d * s6_t184
+                    + dt_fk_seg2_r01 * s6_t171)
+                + phi3_d
+                    * (phi3_d * (fk_seg2_r00 * s6_t155 + fk_seg2_r01 * s6_t057)
+                        + s6_t057 * dt_fk_seg2_r00 + s6_t058 * dt_fk_seg2_r01
+                        + kappa3_d * s6_t184)
+                + kappa1_d
+                    * (dt_fk_seg1_r10 * (s6_t000 * fk_seg3_pz + fk_seg1_pz * s6_t013)
+                        + dt_fk_seg1_r11 * (s6_t001 * fk_seg3_pz + fk_seg1_pz * s6_t005)
+                        + dt_fk_seg1_r20 * (s6_t000 * fk_seg1_py + fk_seg3_py * s6_t013)
+                        + dt_fk_seg1_r21 * (s6_t001 * fk_seg1_py + s6_t005 * fk_seg3_py)
+                        + s6_t012 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t113
+                        + dt_fk_seg3_py * s6_t114 + s6_t011 * dt_fk_seg3_pz
+                        + kappa1_d
+                            * (c_phi1 * s3_t13 * s6_t111 + c_phi1 * s6_t110 * s6_t172)
+                        + phi1_d
+                            * (s6_t166 + s6_t000 * s6_t173 + s6_t001 * s6_t060
+                                + s6_t005 * s6_t174 + s6_t013 * s6_t059))
+                + phi1_d
+                    * (dt_fk_seg1_r10 * (fk_seg3_pz * s6_t026 + fk_seg1_pz * s6_t031)
+                        + dt_fk_seg1_r11 * (fk_seg3_pz * s6_t027 + fk_seg1_pz * s6_t032)
+                        + dt_fk_seg1_r12 * (s0_t6 * fk_seg3_pz + fk_seg1_pz * s6_t033)
+                        + dt_fk_seg1_r20 * (fk_seg1_py * s6_t026 + fk_seg3_py * s6_t031)
+                        + dt_fk_seg1_r21 * (fk_seg1_py * s6_t027 + fk_seg3_py * s6_t032)
+                        + dt_fk_seg1_r22 * (fk_seg1_py * s0_t6 + fk_seg3_py * s6_t033)
+                        + s6_t030 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t125
+                        + dt_fk_seg3_py * s6_t126 + s6_t029 * dt_fk_seg3_pz
+                        + phi1_d
+                            * (s6_t026 * s6_t173 - 0.000128 * c_phi1 * s3_t06
+                                + s6_t027 * s6_t060 + s6_t031 * s6_t059 + s6_t032 * s6_t174)
+                        + kappa1_d
+                            * (s6_t166 + fk_seg1_py * s6_t206 + fk_seg3_pz * s6_t192
+                                + s6_t014 * s6_t194 + s6_t015 * s6_t195 + s6_t016 * s6_t195
+                                + s6_t017 * s6_t194 + s6_t071 * s6_t196 + s6_t072 * s6_t196
+                                + fk_seg1_r12 * fk_seg1_pz * s6_t197
+                                + fk_seg1_r22 * fk_seg3_py * s6_t197 + s6_t108 * s6_t174
+                                + s6_t117 * s6_t174))
+                + kappa2_d
+                    * (dt_fk_seg1_r00 * s6_t101 + dt_fk_seg1_r02 * s6_t133
+                        + dt_fk_seg2_r10 * (s4_t06 * fk_seg3_pz + fk_seg2_pz * s6_t004)
+                        + dt_fk_seg2_r11 * (s6_t002 * fk_seg3_pz + fk_seg2_pz * s4_t12)
+                        + dt_fk_seg2_r20 * (s4_t06 * fk_seg2_py + s6_t004 * fk_seg3_py)
+                        + dt_fk_seg2_r21 * (s6_t002 * fk_seg2_py + fk_seg3_py * s4_t12)
+                        + s6_t036 * dt_fk_seg2_py + dt_fk_seg2_pz * s6_t134
+                        + dt_fk_seg3_py * s6_t135 + s6_t035 * dt_fk_seg3_pz
+                        + kappa2_d
+                            * (fk_seg1_r00 * s6_t175 + fk_seg1_r01 * s6_t176
+                                + fk_seg1_r02 * s6_t177) + dt_fk_seg1_r01 * s6_t170
+                        + phi2_d
+                            * (s6_t167 + s4_t06 * s6_t178 + s6_t002 * s6_t065
+                                + s6_t004 * s6_t066 + s4_t12 * s6_t179))
+                + phi2_d
+                    * (dt_fk_seg1_r00 * s4_t22 + s4_t16 * dt_fk_seg1_r01
+                        + dt_fk_seg2_r10 * (fk_seg3_pz * s4_t14 + fk_seg2_pz * s6_t049)
+                        + dt_fk_seg2_r11 * (fk_seg3_pz * s4_t15 + fk_seg2_pz * s6_t050)
+                        + dt_fk_seg2_r12 * (s1_t04 * fk_seg3_pz + fk_seg2_pz * s6_t146)
+                        + dt_fk_seg2_r20 * (fk_seg2_py * s4_t14 + fk_seg3_py * s6_t049)
+                        + dt_fk_seg2_r21 * (fk_seg2_py * s4_t15 + fk_seg3_py * s6_t050)
+                        + dt_fk_seg2_r22 * (fk_seg2_py * s1_t04 + fk_seg3_py * s6_t146)
+                        + dt_fk_seg2_py * s6_t107 + dt_fk_seg2_pz * s6_t147
+                        + dt_fk_seg3_py * s6_t148 + dt_fk_seg3_pz * s6_t106
+                        + phi2_d
+                            * (fk_seg1_r00 * s6_t145 + fk_seg1_r01 * s4_t22
+                                + s4_t14 * s6_t178 + s4_t15 * s6_t065 + s6_t049 * s6_t066
+                                + s6_t050 * s6_t179)
+                        + kappa2_d
+                            * (s6_t167 + fk_seg2_py * s6_t207 + fk_seg3_pz * s6_t208
+                                + s6_t037 * s6_t209 + s6_t038 * s6_t210 + s6_t039 * s6_t210
+                                + s6_t040 * s6_t209 + s6_t077 * s6_t203 + s6_t078 * s6_t203
+                                + fk_seg2_r12 * fk_seg2_pz * s6_t211
+                                + fk_seg2_r22 * fk_seg3_py * s6_t211 + s6_t096 * s6_t179
+                                + s6_t137 * s6_t179)),
+            kappa3_d
+                * (dt_fk_seg2_r10 * s6_t104 + dt_fk_seg2_r12 * s6_t154
+                    + kappa3_d
+                        * (fk_seg2_r10 * s6_t180 + fk_seg2_r11 * s6_t181
+                            + fk_seg2_r12 * s6_t182) + phi3_d * s6_t189
+                    + dt_fk_seg2_r11 * s6_t171)
+                + phi3_d
+                    * (phi3_d * (fk_seg2_r10 * s6_t155 + fk_seg2_r11 * s6_t057)
+                        + s6_t057 * dt_fk_seg2_r10 + s6_t058 * dt_fk_seg2_r11
+                        + kappa3_d * s6_t189)
+                + kappa2_d
+                    * (dt_fk_seg1_r10 * s6_t101 + dt_fk_seg1_r12 * s6_t133
+                        + dt_fk_seg2_r00 * (s4_t06 * fk_seg2_pz + s6_t004 * fk_seg3_pz)
+                        + dt_fk_seg2_r01 * (s6_t002 * fk_seg2_pz + fk_seg3_pz * s4_t12)
+                        + dt_fk_seg2_r20 * (s4_t06 * fk_seg3_px + fk_seg2_px * s6_t004)
+                        + dt_fk_seg2_r21 * (s6_t002 * fk_seg3_px + fk_seg2_px * s4_t12)
+                        + dt_fk_seg2_px * s6_t135 + s6_t034 * dt_fk_seg2_pz
+                        + s6_t036 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t160
+                        + kappa2_d
+                            * (fk_seg1_r10 * s6_t175 + fk_seg1_r11 * s6_t176
+                                + fk_seg1_r12 * s6_t177) + dt_fk_seg1_r11 * s6_t170
+                        + phi2_d
+                            * (s6_t168 + s4_t06 * s6_t187 + s6_t002 * s6_t067
+                                + s6_t004 * s6_t068 + s4_t12 * s6_t188))
+                + phi2_d
+                    * (dt_fk_seg1_r10 * s4_t22 + s4_t16 * dt_fk_seg1_r11
+                        + dt_fk_seg2_r00 * (fk_seg2_pz * s4_t14 + fk_seg3_pz * s6_t049)
+                        + dt_fk_seg2_r01 * (fk_seg2_pz * s4_t15 + fk_seg3_pz * s6_t050)
+                        + dt_fk_seg2_r02 * (fk_seg2_pz * s1_t04 + fk_seg3_pz * s6_t146)
+                        + dt_fk_seg2_r20 * (fk_seg3_px * s4_t14 + fk_seg2_px * s6_t049)
+                        + dt_fk_seg2_r21 * (fk_seg3_px * s4_t15 + fk_seg2_px * s6_t050)
+                        + dt_fk_seg2_r22 * (s1_t04 * fk_seg3_px + fk_seg2_px * s6_t146)
+                        + dt_fk_seg2_px * s6_t148 + dt_fk_seg2_pz * s6_t105
+                        + dt_fk_seg3_px * s6_t107 + dt_fk_seg3_pz * s6_t163
+                        + phi2_d
+                            * (fk_seg1_r10 * s6_t145 + fk_seg1_r11 * s4_t22
+                                + s4_t14 * s6_t187 + s4_t15 * s6_t067 + s6_t049 * s6_t068
+                                + s6_t050 * s6_t188)
+                        + kappa2_d
+                            * (s6_t168 + fk_seg2_pz * s6_t212 + fk_seg3_px * s6_t207
+                                + s6_t041 * s6_t209 + s6_t042 * s6_t210 + s6_t043 * s6_t210
+                                + s6_t044 * s6_t209 + s6_t079 * s6_t203 + s6_t080 * s6_t203
+                                + fk_seg2_r22 * fk_seg2_px * s6_t211
+                                + fk_seg2_r02 * fk_seg3_pz * s6_t211 + s6_t096 * s6_t188
+                                + s6_t137 * s6_t188))
+                + kappa1_d
+                    * (dt_fk_seg1_r00 * (s6_t000 * fk_seg1_pz + fk_seg3_pz * s6_t013)
+                        + dt_fk_seg1_r01 * (s6_t001 * fk_seg1_pz + s6_t005 * fk_seg3_pz)
+                        + dt_fk_seg1_r20 * (s6_t000 * fk_seg3_px + fk_seg1_px * s6_t013)
+                        + dt_fk_seg1_r21 * (s6_t001 * fk_seg3_px + fk_seg1_px * s6_t005)
+                        + dt_fk_seg1_px * s6_t114 + s6_t010 * dt_fk_seg1_pz
+                        + s6_t012 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t156
+                        + kappa1_d * (s6_t111 * s6_t112 + s_phi1 * s6_t110 * s6_t172)
+                        + phi1_d
+                            * (s6_t094 + s6_t000 * s6_t185 + s6_t001 * s6_t062
+                                + s6_t005 * s6_t186 + s6_t013 * s6_t061))
+                + phi1_d
+                    * (dt_fk_seg1_r00 * (fk_seg1_pz * s6_t026 + fk_seg3_pz * s6_t031)
+                        + dt_fk_seg1_r01 * (fk_seg1_pz * s6_t027 + fk_seg3_pz * s6_t032)
+                        + dt_fk_seg1_r02 * (fk_seg1_pz * s0_t6 + fk_seg3_pz * s6_t033)
+                        + dt_fk_seg1_r20 * (fk_seg3_px * s6_t026 + fk_seg1_px * s6_t031)
+                        + dt_fk_seg1_r21 * (fk_seg3_px * s6_t027 + fk_seg1_px * s6_t032)
+                        + dt_fk_seg1_r22 * (s0_t6 * fk_seg3_px + fk_seg1_px * s6_t033)
+                        + dt_fk_seg1_px * s6_t126 + s6_t028 * dt_fk_seg1_pz
+                        + s6_t030 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t159
+                        + phi1_d
+                            * (s3_t06 * s6_t097 + s6_t026 * s6_t185 + s6_t027 * s6_t062
+                                + s6_t031 * s6_t061 + s6_t032 * s6_t186)
+                        + kappa1_d
+                            * (s6_t094 + fk_seg1_pz * s6_t193 + fk_seg3_px * s6_t206
+                                + s6_t018 * s6_t194 + s6_t019 * s6_t195 + s6_t020 * s6_t195
+                                + s6_t021 * s6_t194 + s6_t073 * s6_t196 + s6_t074 * s6_t196
+                                + fk_seg1_r22 * fk_seg1_px * s6_t197
+                                + fk_seg1_r02 * fk_seg3_pz * s6_t197 + s6_t108 * s6_t186
+                                + s6_t117 * s6_t186)),
             kappa1_d
-                * (kappa1_d
-                    * (1.048576e-12 * c_phi1 * s3_t4 * s6_t19
-                        + 1.048576e-12 * c_phi1 * s0_t0 * s3_t4 * s6_t18
-                        - 4.9152e-8 * kappa1 * c_phi1 * s0_t0 * s3_t2)
+                * (kappa1_d * (s3_t09 + 1.048576e-9 * s3_t01 * s6_t093)
+                    + dt_fk_seg1_r00 * (s6_t000 * fk_seg3_py + fk_seg1_py * s6_t013)
+                    + dt_fk_seg1_r01 * (s6_t001 * fk_seg3_py + fk_seg1_py * s6_t005)
+                    + dt_fk_seg1_r10 * (s6_t000 * fk_seg1_px + fk_seg3_px * s6_t013)
+                    + dt_fk_seg1_r11 * (s6_t001 * fk_seg1_px + s6_t005 * fk_seg3_px)
+                    + s6_t011 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t156
+                    + dt_fk_seg3_px * s6_t113 + s6_t010 * dt_fk_seg3_py
                     + phi1_d
-                        * (s6_t20 + s6_t21 - 0.016 * c_phi1 * fk_seg1_r10 * fk_seg3_pz
-                            + 0.016 * c_phi1 * fk_seg1_r10 * fk_seg1_pz
-                            - 0.016 * s_phi1 * fk_seg1_r11 * fk_seg3_pz
-                            + 0.016 * s_phi1 * fk_seg1_r11 * fk_seg1_pz
-                            - 0.016 * s_phi1 * fk_seg1_r21 * fk_seg1_py
-                            + 0.016 * s_phi1 * fk_seg1_r21 * fk_seg3_py
-                            - 0.016 * c_phi1 * fk_seg1_r20 * fk_seg1_py
-                            + 0.016 * c_phi1 * fk_seg1_r20 * fk_seg3_py)
-                    + dt_fk_seg1_r10
-                        * (0.016 * s_phi1 * fk_seg1_pz - 0.016 * s_phi1 * fk_seg3_pz)
-                    + dt_fk_seg1_r11
-                        * (0.016 * c_phi1 * fk_seg3_pz - 0.016 * c_phi1 * fk_seg1_pz)
-                    + dt_fk_seg1_r20
-                        * (0.016 * s_phi1 * fk_seg3_py - 0.016 * s_phi1 * fk_seg1_py)
-                    + dt_fk_seg1_r21
-                        * (0.016 * c_phi1 * fk_seg1_py - 0.016 * c_phi1 * fk_seg3_py)
-                    + s6_t08 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t22
-                    + dt_fk_seg3_py * s6_t23 + s6_t07 * dt_fk_seg3_pz)
+                        * (s6_t000 * s6_t190 + s6_t001 * s6_t064 + s6_t005 * s6_t191
+                            + s6_t013 * s6_t063))
                 + phi1_d
-                    * (kappa1_d
-                        * (s6_t20 + s6_t21
-                            - 0.016 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_pz
-                            + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10
-                                * fk_seg3_pz
-                            + 0.016 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_pz
-                            - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10
-                                * fk_seg1_pz
-                            - 0.016 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_pz
-                            + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11
-                                * fk_seg3_pz
-                            + 0.016 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_pz
-                            - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11
-                                * fk_seg1_pz
-                            + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * fk_seg3_pz
-                                * s3_t4
-                            - 0.000256 * kappa1 * s0_t1 * fk_seg1_r12 * fk_seg3_pz
-                            - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * fk_seg1_pz
-                                * s3_t4
-                            + 0.000256 * kappa1 * s0_t1 * fk_seg1_r12 * fk_seg1_pz
-                            + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * fk_seg1_py
-                                * s3_t4
-                            - 0.000256 * kappa1 * s0_t1 * fk_seg1_r22 * fk_seg1_py
-                            - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * fk_seg3_py
-                                * s3_t4
-                            + 0.000256 * kappa1 * s0_t1 * fk_seg1_r22 * fk_seg3_py
-                            - 0.016 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_py
-                            + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21
-                                * fk_seg1_py
-                            + 0.016 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_py
-                            - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21
-                                * fk_seg3_py
-                            - 0.016 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_py
-                            + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20
-                                * fk_seg1_py
-                            + 0.016 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_py
-                            - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20
-                                * fk_seg3_py)
+                    * (dt_fk_seg1_r00 * (fk_seg3_py * s6_t026 + fk_seg1_py * s6_t031)
+                        + dt_fk_seg1_r01 * (fk_seg3_py * s6_t027 + fk_seg1_py * s6_t032)
+                        + dt_fk_seg1_r02 * (s0_t6 * fk_seg3_py + fk_seg1_py * s6_t033)
+                        + dt_fk_seg1_r10 * (fk_seg1_px * s6_t026 + fk_seg3_px * s6_t031)
+                        + dt_fk_seg1_r11 * (fk_seg1_px * s6_t027 + fk_seg3_px * s6_t032)
+                        + dt_fk_seg1_r12 * (fk_seg1_px * s0_t6 + fk_seg3_px * s6_t033)
+                        + s6_t029 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t159
+                        + dt_fk_seg3_px * s6_t125 + s6_t028 * dt_fk_seg3_py
+                        + kappa1_d
+                            * (fk_seg1_px * s6_t192 + fk_seg3_py * s6_t193
+                                + s6_t022 * s6_t194 + s6_t023 * s6_t195 + s6_t024 * s6_t195
+                                + s6_t025 * s6_t194 + s6_t075 * s6_t196 + s6_t076 * s6_t196
+                                + fk_seg1_r02 * fk_seg1_py * s6_t197
+                                + fk_seg1_r12 * fk_seg3_px * s6_t197 + s6_t108 * s6_t191
+                                + s6_t117 * s6_t191)
                         + phi1_d
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_pz
-                                - 0.000128 * kappa1 * c_phi1 * s0_t1
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_pz
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_pz
-                                + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_pz
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_py
-                                + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_py
-                                + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_py
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20
-                                    * fk_seg3_py)
-                        + dt_fk_seg1_r10
-                            * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_pz
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_pz)
-                        + dt_fk_seg1_r11
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_pz
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_pz)
-                        + dt_fk_seg1_r12
-                            * (0.000128 * s0_t1 * s0_t3 * fk_seg1_pz
-                                - 0.000128 * s0_t1 * s0_t3 * fk_seg3_pz)
-                        + dt_fk_seg1_r20
-                            * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_py
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_py)
-                        + dt_fk_seg1_r21
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_py
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_py)
-                        + dt_fk_seg1_r22
-                            * (0.000128 * s0_t1 * s0_t3 * fk_seg3_py
-                                - 0.000128 * s0_t1 * s0_t3 * fk_seg1_py)
-                        + s6_t11 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t24
-                        + dt_fk_seg3_py * s6_t25 + s6_t10 * dt_fk_seg3_pz)
-                + kappa2_d
-                    * (kappa2_d
-                        * (2.916e-15 * c_phi2 * fk_seg1_r00 * s4_t5 * s6_t27
-                            + 2.916e-15 * c_phi2 * s1_t0 * fk_seg1_r00 * s4_t5 * s6_t26
-                            + 2.916e-15 * s_phi2 * fk_seg1_r01 * s4_t5 * s6_t27
-                            + 2.916e-15 * s_phi2 * s1_t0 * fk_seg1_r01 * s4_t5 * s6_t26
-                            - 2.16e-7 * s4_t4 * fk_seg1_r02
-                            + 7.776e-12 * s1_t3 * fk_seg1_r02 * s6_t28
-                            - 9.72e-10 * kappa2 * c_phi2 * s1_t0 * s4_t3 * fk_seg1_r00
-                            - 9.72e-10 * kappa2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r01)
-                        + phi2_d
-                            * (0.006 * c_phi2 * fk_seg2_r10 * fk_seg2_pz
-                                - 0.006 * c_phi2 * fk_seg2_r10 * fk_seg3_pz
-                                - 0.006 * s_phi2 * fk_seg2_r11 * fk_seg3_pz
-                                + 0.006 * s_phi2 * fk_seg2_r11 * fk_seg2_pz
-                                - 0.006 * s_phi2 * fk_seg2_r21 * fk_seg2_py
-                                + 0.006 * s_phi2 * fk_seg2_r21 * fk_seg3_py
-                                - 0.006 * c_phi2 * fk_seg2_r20 * fk_seg2_py
-                                + 0.006 * c_phi2 * fk_seg2_r20 * fk_seg3_py + s6_t29
-                                + s6_t30 + s6_t31 + s6_t32) + s6_t02 * dt_fk_seg1_r00
-                        + s6_t03 * dt_fk_seg1_r01
-                        - 2.16e-7 * kappa2 * s4_t4 * dt_fk_seg1_r02
-                        + dt_fk_seg2_r10
-                            * (0.006 * s_phi2 * fk_seg2_pz - 0.006 * s_phi2 * fk_seg3_pz)
-                        + dt_fk_seg2_r11
-                            * (0.006 * c_phi2 * fk_seg3_pz - 0.006 * c_phi2 * fk_seg2_pz)
-                        + dt_fk_seg2_r20
-                            * (0.006 * s_phi2 * fk_seg3_py - 0.006 * s_phi2 * fk_seg2_py)
-                        + dt_fk_seg2_r21
-                            * (0.006 * c_phi2 * fk_seg2_py - 0.006 * c_phi2 * fk_seg3_py)
-                        + s6_t14 * dt_fk_seg2_py + dt_fk_seg2_pz * s6_t33
-                        + dt_fk_seg3_py * s6_t34 + s6_t13 * dt_fk_seg3_pz)
-                + phi2_d
-                    * (kappa2_d
-                        * (s6_t29 + s6_t30 + s6_t31 + s6_t32
-                            - 0.006 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_pz
-                            + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10 * fk_seg3_pz
-                            + 0.006 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_pz
-                            - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10 * fk_seg2_pz
-                            - 0.006 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_pz
-                            + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11 * fk_seg3_pz
-                            + 0.006 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_pz
-                            - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11 * fk_seg2_pz
-                            + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * fk_seg3_pz * s4_t5
-                            - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12 * fk_seg3_pz
-                            - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * fk_seg2_pz * s4_t5
-                            + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12 * fk_seg2_pz
-                            + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * fk_seg2_py * s4_t5
-                            - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22 * fk_seg2_py
-                            - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * fk_seg3_py * s4_t5
-                            + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22 * fk_seg3_py
-                            - 0.006 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_py
-                            + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21 * fk_seg2_py
-                            + 0.006 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_py
-                            - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21 * fk_seg3_py
-                            - 0.006 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_py
-                            + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20 * fk_seg2_py
-                            + 0.006 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_py
-                            - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20
-                                * fk_seg3_py)
-                        + phi2_d
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_pz
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_pz
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_pz
-                                + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_pz
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_py
-                                + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_py
-                                + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_py
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_py
-                                - 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r00
-                                - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r01)
-                        - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r00
-                        + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r01
-                        + dt_fk_seg2_r10
-                            * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_pz
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_pz)
-                        + dt_fk_seg2_r11
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_pz
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_pz)
-                        + dt_fk_seg2_r12
-                            * (1.8e-5 * s1_t1 * s1_t3 * fk_seg2_pz
-                                - 1.8e-5 * s1_t1 * s1_t3 * fk_seg3_pz)
-                        + dt_fk_seg2_r20
-                            * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_py
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_py)
-                        + dt_fk_seg2_r21
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_py
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_py)
-                        + dt_fk_seg2_r22
-                            * (1.8e-5 * s1_t1 * s1_t3 * fk_seg3_py
-                                - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_py)
-                        + s6_t17 * dt_fk_seg2_py + dt_fk_seg2_pz * s6_t35
-                        + dt_fk_seg3_py * s6_t36 + s6_t16 * dt_fk_seg3_pz)
+                            * (s6_t026 * s6_t190 + s6_t027 * s6_t064 + s6_t031 * s6_t063
+                                + s6_t032 * s6_t191))
                 + kappa3_d
-                    * (kappa3_d
-                        * (2.916e-9 * c_phi3 * fk_seg2_r00 * s5_t5 * s6_t38
-                            + 2.916e-9 * c_phi3 * s2_t0 * fk_seg2_r00 * s5_t5 * s6_t37
-                            + 2.916e-9 * s_phi3 * fk_seg2_r01 * s5_t5 * s6_t38
-                            + 2.916e-9 * s_phi3 * s2_t0 * fk_seg2_r01 * s5_t5 * s6_t37
-                            - 0.000216 * s5_t4 * fk_seg2_r02
-                            + 7.776e-7 * s2_t3 * fk_seg2_r02 * s6_t39
-                            - 9.72e-6 * kappa3 * c_phi3 * s2_t0 * s5_t3 * fk_seg2_r00
-                            - 9.72e-6 * kappa3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r01)
-                        + phi3_d * s6_t40 + s6_t04 * dt_fk_seg2_r00
-                        + s6_t05 * dt_fk_seg2_r01
-                        - 0.000216 * kappa3 * s5_t4 * dt_fk_seg2_r02)
+                    * (dt_fk_seg2_r20 * s6_t104 + dt_fk_seg2_r22 * s6_t154
+                        + kappa3_d
+                            * (fk_seg2_r20 * s6_t180 + fk_seg2_r21 * s6_t181
+                                + fk_seg2_r22 * s6_t182) + phi3_d * s6_t200
+                        + dt_fk_seg2_r21 * s6_t171)
                 + phi3_d
-                    * (kappa3_d * s6_t40
-                        + phi3_d
-                            * (-0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r00
-                                - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r01)
-                        - 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r00
-                        + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r01),
+                    * (phi3_d * (fk_seg2_r20 * s6_t155 + fk_seg2_r21 * s6_t057)
+                        + s6_t057 * dt_fk_seg2_r20 + s6_t058 * dt_fk_seg2_r21
+                        + kappa3_d * s6_t200)
+                + kappa2_d
+                    * (dt_fk_seg1_r20 * s6_t101 + dt_fk_seg1_r22 * s6_t133
+                        + dt_fk_seg2_r00 * (s4_t06 * fk_seg3_py + fk_seg2_py * s6_t004)
+                        + dt_fk_seg2_r01 * (s6_t002 * fk_seg3_py + fk_seg2_py * s4_t12)
+                        + dt_fk_seg2_r10 * (s4_t06 * fk_seg2_px + s6_t004 * fk_seg3_px)
+                        + dt_fk_seg2_r11 * (s6_t002 * fk_seg2_px + fk_seg3_px * s4_t12)
+                        + s6_t035 * dt_fk_seg2_px + dt_fk_seg2_py * s6_t160
+                        + dt_fk_seg3_px * s6_t134 + s6_t034 * dt_fk_seg3_py
+                        + kappa2_d
+                            * (fk_seg1_r20 * s6_t175 + fk_seg1_r21 * s6_t176
+                                + fk_seg1_r22 * s6_t177) + dt_fk_seg1_r21 * s6_t170
+                        + phi2_d
+                            * (s6_t169 + s4_t06 * s6_t198 + s6_t002 * s6_t069
+                                + s6_t004 * s6_t070 + s4_t12 * s6_t199))
+                + phi2_d
+                    * (dt_fk_seg1_r20 * s4_t22 + s4_t16 * dt_fk_seg1_r21
+                        + dt_fk_seg2_r00 * (fk_seg3_py * s4_t14 + fk_seg2_py * s6_t049)
+                        + dt_fk_seg2_r01 * (fk_seg3_py * s4_t15 + fk_seg2_py * s6_t050)
+                        + dt_fk_seg2_r02 * (s1_t04 * fk_seg3_py + fk_seg2_py * s6_t146)
+                        + dt_fk_seg2_r10 * (fk_seg2_px * s4_t14 + fk_seg3_px * s6_t049)
+                        + dt_fk_seg2_r11 * (fk_seg2_px * s4_t15 + fk_seg3_px * s6_t050)
+                        + dt_fk_seg2_r12 * (fk_seg2_px * s1_t04 + fk_seg3_px * s6_t146)
+                        + dt_fk_seg2_px * s6_t106 + dt_fk_seg2_py * s6_t163
+                        + dt_fk_seg3_px * s6_t147 + dt_fk_seg3_py * s6_t105
+                        + phi2_d
+                            * (fk_seg1_r20 * s6_t145 + fk_seg1_r21 * s4_t22
+                                + s4_t14 * s6_t198 + s4_t15 * s6_t069 + s6_t049 * s6_t070
+                                + s6_t050 * s6_t199)
+                        + kappa2_d
+                            * (s6_t169 + fk_seg2_px * s6_t208 + fk_seg3_py * s6_t212
+                                + s6_t045 * s6_t209 + s6_t046 * s6_t210 + s6_t047 * s6_t210
+                                + s6_t048 * s6_t209 + s6_t081 * s6_t203 + s6_t082 * s6_t203
+                                + fk_seg2_r02 * fk_seg2_py * s6_t211
+                                + fk_seg2_r12 * fk_seg3_px * s6_t211 + s6_t096 * s6_t199
+                                + s6_t137 * s6_t199)),
             kappa1_d
-                * (kappa1_d
-                    * (1.048576e-12 * s_phi1 * s3_t4 * s6_t19
-                        + 1.048576e-12 * s_phi1 * s0_t0 * s3_t4 * s6_t18
-                        - 4.9152e-8 * kappa1 * s_phi1 * s0_t0 * s3_t2)
-                    + phi1_d
-                        * (s6_t00 + s6_t01 - 0.016 * c_phi1 * fk_seg1_r20 * fk_seg3_px
-                            + 0.016 * c_phi1 * fk_seg1_r20 * fk_seg1_px
-                            - 0.016 * s_phi1 * fk_seg1_r21 * fk_seg3_px
-                            + 0.016 * s_phi1 * fk_seg1_r21 * fk_seg1_px
-                            - 0.016 * s_phi1 * fk_seg1_r01 * fk_seg1_pz
-                            + 0.016 * s_phi1 * fk_seg1_r01 * fk_seg3_pz
-                            - 0.016 * c_phi1 * fk_seg1_r00 * fk_seg1_pz
-                            + 0.016 * c_phi1 * fk_seg1_r00 * fk_seg3_pz)
-                    + dt_fk_seg1_r00
-                        * (0.016 * s_phi1 * fk_seg3_pz - 0.016 * s_phi1 * fk_seg1_pz)
-                    + dt_fk_seg1_r01
-                        * (0.016 * c_phi1 * fk_seg1_pz - 0.016 * c_phi1 * fk_seg3_pz)
-                    + dt_fk_seg1_r20
-                        * (0.016 * s_phi1 * fk_seg1_px - 0.016 * s_phi1 * fk_seg3_px)
-                    + dt_fk_seg1_r21
-                        * (0.016 * c_phi1 * fk_seg3_px - 0.016 * c_phi1 * fk_seg1_px)
-                    + dt_fk_seg1_px * s6_t23 + s6_t06 * dt_fk_seg1_pz
-                    + s6_t08 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t41)
-                + phi1_d
-                    * (kappa1_d
-                        * (s6_t00 + s6_t01
-                            - 0.016 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_px
-                            + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20
-                                * fk_seg3_px
-                            + 0.016 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_px
-                            - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20
-                                * fk_seg1_px
-                            - 0.016 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_px
-                            + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21
-                                * fk_seg3_px
-                            + 0.016 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_px
-                            - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21
-                                * fk_seg1_px
-                            + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * fk_seg3_px
-                                * s3_t4
-                            - 0.000256 * kappa1 * s0_t1 * fk_seg1_r22 * fk_seg3_px
-                            - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * fk_seg1_px
-                                * s3_t4
-                            + 0.000256 * kappa1 * s0_t1 * fk_seg1_r22 * fk_seg1_px
-                            + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * fk_seg1_pz
-                                * s3_t4
-                            - 0.000256 * kappa1 * s0_t1 * fk_seg1_r02 * fk_seg1_pz
-                            - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * fk_seg3_pz
-                                * s3_t4
-                            + 0.000256 * kappa1 * s0_t1 * fk_seg1_r02 * fk_seg3_pz
-                            - 0.016 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_pz
-                            + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01
-                                * fk_seg1_pz
-                            + 0.016 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_pz
-                            - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01
-                                * fk_seg3_pz
-                            - 0.016 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_pz
-                            + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00
-                                * fk_seg1_pz
-                            + 0.016 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_pz
-                            - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00
-                                * fk_seg3_pz)
-                        + phi1_d
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_px
-                                - 0.000128 * kappa1 * s_phi1 * s0_t1
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_px
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_px
-                                + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_px
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_pz
-                                + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_pz
-                                + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_pz
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00
-                                    * fk_seg3_pz)
-                        + dt_fk_seg1_r00
-                            * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_pz
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_pz)
-                        + dt_fk_seg1_r01
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_pz
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_pz)
-                        + dt_fk_seg1_r02
-                            * (0.000128 * s0_t1 * s0_t3 * fk_seg3_pz
-                                - 0.000128 * s0_t1 * s0_t3 * fk_seg1_pz)
-                        + dt_fk_seg1_r20
-                            * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_px
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_px)
-                        + dt_fk_seg1_r21
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_px
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_px)
-                        + dt_fk_seg1_r22
-                            * (0.000128 * s0_t1 * s0_t3 * fk_seg1_px
-                                - 0.000128 * s0_t1 * s0_t3 * fk_seg3_px)
-                        + dt_fk_seg1_px * s6_t25 + s6_t09 * dt_fk_seg1_pz
-                        + s6_t11 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t42)
+                * (phi1_d * (fk_seg1_r00 * s6_t005 + s6_t000 * fk_seg1_r01)
+                    + s6_t000 * dt_fk_seg1_r00 + s6_t001 * dt_fk_seg1_r01)
                 + kappa2_d
-                    * (kappa2_d
-                        * (2.916e-15 * c_phi2 * fk_seg1_r10 * s4_t5 * s6_t27
-                            + 2.916e-15 * c_phi2 * s1_t0 * fk_seg1_r10 * s4_t5 * s6_t26
-                            + 2.916e-15 * s_phi2 * fk_seg1_r11 * s4_t5 * s6_t27
-                            + 2.916e-15 * s_phi2 * s1_t0 * fk_seg1_r11 * s4_t5 * s6_t26
-                            - 2.16e-7 * s4_t4 * fk_seg1_r12
-                            + 7.776e-12 * s1_t3 * fk_seg1_r12 * s6_t28
-                            - 9.72e-10 * kappa2 * c_phi2 * s1_t0 * s4_t3 * fk_seg1_r10
-                            - 9.72e-10 * kappa2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r11)
-                        + phi2_d
-                            * (0.006 * c_phi2 * fk_seg2_r20 * fk_seg2_px
-                                - 0.006 * c_phi2 * fk_seg2_r20 * fk_seg3_px
-                                - 0.006 * s_phi2 * fk_seg2_r21 * fk_seg3_px
-                                + 0.006 * s_phi2 * fk_seg2_r21 * fk_seg2_px
-                                - 0.006 * s_phi2 * fk_seg2_r01 * fk_seg2_pz
-                                + 0.006 * s_phi2 * fk_seg2_r01 * fk_seg3_pz
-                                - 0.006 * c_phi2 * fk_seg2_r00 * fk_seg2_pz
-                                + 0.006 * c_phi2 * fk_seg2_r00 * fk_seg3_pz + s6_t43
-                                + s6_t44 + s6_t45 + s6_t46) + s6_t02 * dt_fk_seg1_r10
-                        + s6_t03 * dt_fk_seg1_r11
-                        - 2.16e-7 * kappa2 * s4_t4 * dt_fk_seg1_r12
-                        + dt_fk_seg2_r00
-                            * (0.006 * s_phi2 * fk_seg3_pz - 0.006 * s_phi2 * fk_seg2_pz)
-                        + dt_fk_seg2_r01
-                            * (0.006 * c_phi2 * fk_seg2_pz - 0.006 * c_phi2 * fk_seg3_pz)
-                        + dt_fk_seg2_r20
-                            * (0.006 * s_phi2 * fk_seg2_px - 0.006 * s_phi2 * fk_seg3_px)
-                        + dt_fk_seg2_r21
-                            * (0.006 * c_phi2 * fk_seg3_px - 0.006 * c_phi2 * fk_seg2_px)
-                        + dt_fk_seg2_px * s6_t34 + s6_t12 * dt_fk_seg2_pz
-                        + s6_t14 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t47)
-                + phi2_d
-                    * (kappa2_d
-                        * (s6_t43 + s6_t44 + s6_t45 + s6_t46
-                            - 0.006 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_px
-                            + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20 * fk_seg3_px
-                            + 0.006 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_px
-                            - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20 * fk_seg2_px
-                            - 0.006 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_px
-                            + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21 * fk_seg3_px
-                            + 0.006 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_px
-                            - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21 * fk_seg2_px
-                            + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * fk_seg3_px * s4_t5
-                            - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22 * fk_seg3_px
-                            - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * fk_seg2_px * s4_t5
-                            + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22 * fk_seg2_px
-                            + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * fk_seg2_pz * s4_t5
-                            - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02 * fk_seg2_pz
-                            - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * fk_seg3_pz * s4_t5
-                            + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02 * fk_seg3_pz
-                            - 0.006 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_pz
-                            + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01 * fk_seg2_pz
-                            + 0.006 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_pz
-                            - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01 * fk_seg3_pz
-                            - 0.006 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_pz
-                            + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00 * fk_seg2_pz
-                            + 0.006 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_pz
-                            - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00
-                                * fk_seg3_pz)
-                        + phi2_d
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_px
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_px
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_px
-                                + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_px
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_pz
-                                + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_pz
-                                + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_pz
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_pz
-                                - 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r10
-                                - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r11)
-                        - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r10
-                        + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r11
-                        + dt_fk_seg2_r00
-                            * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_pz
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_pz)
-                        + dt_fk_seg2_r01
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_pz
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_pz)
-                        + dt_fk_seg2_r02
-                            * (1.8e-5 * s1_t1 * s1_t3 * fk_seg3_pz
-                                - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_pz)
-                        + dt_fk_seg2_r20
-                            * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_px
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_px)
-                        + dt_fk_seg2_r21
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_px
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_px)
-                        + dt_fk_seg2_r22
-                            * (1.8e-5 * s1_t1 * s1_t3 * fk_seg2_px
-                                - 1.8e-5 * s1_t1 * s1_t3 * fk_seg3_px)
-                        + dt_fk_seg2_px * s6_t36 + s6_t15 * dt_fk_seg2_pz
-                        + s6_t17 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t48)
+                    * (phi2_d * (fk_seg2_r00 * s4_t12 + s4_t06 * fk_seg2_r01)
+                        + s4_t06 * dt_fk_seg2_r00 + s6_t002 * dt_fk_seg2_r01)
                 + kappa3_d
-                    * (kappa3_d
-                        * (2.916e-9 * c_phi3 * fk_seg2_r10 * s5_t5 * s6_t38
-                            + 2.916e-9 * c_phi3 * s2_t0 * fk_seg2_r10 * s5_t5 * s6_t37
-                            + 2.916e-9 * s_phi3 * fk_seg2_r11 * s5_t5 * s6_t38
-                            + 2.916e-9 * s_phi3 * s2_t0 * fk_seg2_r11 * s5_t5 * s6_t37
-                            - 0.000216 * s5_t4 * fk_seg2_r12
-                            + 7.776e-7 * s2_t3 * fk_seg2_r12 * s6_t39
-                            - 9.72e-6 * kappa3 * c_phi3 * s2_t0 * s5_t3 * fk_seg2_r10
-                            - 9.72e-6 * kappa3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r11)
-                        + phi3_d * s6_t49 + s6_t04 * dt_fk_seg2_r10
-                        + s6_t05 * dt_fk_seg2_r11
-                        - 0.000216 * kappa3 * s5_t4 * dt_fk_seg2_r12)
+                    * (phi3_d * (fk_seg3_r00 * s5_t22 + s5_t06 * fk_seg3_r01)
+                        + s5_t06 * dt_fk_seg3_r00 + s6_t003 * dt_fk_seg3_r01)
+                + phi1_d
+                    * (phi1_d * (fk_seg1_r00 * s6_t032 + fk_seg1_r01 * s6_t026)
+                        + s6_t026 * dt_fk_seg1_r00 + s6_t027 * dt_fk_seg1_r01
+                        + s0_t6 * dt_fk_seg1_r02
+                        + kappa1_d
+                            * (s6_t157 + s6_t158 + fk_seg1_r00 * s6_t201
+                                + fk_seg1_r01 * s6_t196))
+                + phi2_d
+                    * (phi2_d * (fk_seg2_r00 * s6_t050 + fk_seg2_r01 * s4_t14)
+                        + s4_t14 * dt_fk_seg2_r00 + s4_t15 * dt_fk_seg2_r01
+                        + s1_t04 * dt_fk_seg2_r02
+                        + kappa2_d
+                            * (s6_t161 + s6_t162 + fk_seg2_r00 * s6_t202
+                                + fk_seg2_r01 * s6_t203))
                 + phi3_d
-                    * (kappa3_d * s6_t49
-                        + phi3_d
-                            * (-0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r10
-                                - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r11)
-                        - 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r10
-                        + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r11),
+                    * (phi3_d * (fk_seg3_r00 * s6_t165 + fk_seg3_r01 * s6_t052)
+                        + s6_t052 * dt_fk_seg3_r00 + s6_t054 * dt_fk_seg3_r01
+                        + s6_t056 * dt_fk_seg3_r02
+                        + kappa3_d
+                            * (fk_seg3_r00 * s6_t204 + fk_seg3_r01 * s6_t205
+                                + fk_seg3_r02 * s5_t41)),
             kappa1_d
-                * (kappa1_d * (1.048576e-9 * s0_t3 * s6_t50 - 4.096e-6 * s3_t3)
-                    + phi1_d
-                        * (0.016 * c_phi1 * fk_seg1_r00 * fk_seg1_py
-                            - 0.016 * c_phi1 * fk_seg1_r00 * fk_seg3_py
-                            - 0.016 * s_phi1 * fk_seg1_r01 * fk_seg3_py
-                            + 0.016 * s_phi1 * fk_seg1_r01 * fk_seg1_py
-                            - 0.016 * s_phi1 * fk_seg1_r11 * fk_seg1_px
-                            + 0.016 * s_phi1 * fk_seg1_r11 * fk_seg3_px
-                            - 0.016 * c_phi1 * fk_seg1_r10 * fk_seg1_px
-                            + 0.016 * c_phi1 * fk_seg1_r10 * fk_seg3_px)
-                    + dt_fk_seg1_r00
-                        * (0.016 * s_phi1 * fk_seg1_py - 0.016 * s_phi1 * fk_seg3_py)
-                    + dt_fk_seg1_r01
-                        * (0.016 * c_phi1 * fk_seg3_py - 0.016 * c_phi1 * fk_seg1_py)
-                    + dt_fk_seg1_r10
-                        * (0.016 * s_phi1 * fk_seg3_px - 0.016 * s_phi1 * fk_seg1_px)
-                    + dt_fk_seg1_r11
-                        * (0.016 * c_phi1 * fk_seg1_px - 0.016 * c_phi1 * fk_seg3_px)
-                    + s6_t07 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t41
-                    + dt_fk_seg3_px * s6_t22 + s6_t06 * dt_fk_seg3_py)
-                + phi1_d
-                    * (kappa1_d
-                        * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00 * fk_seg3_py
-                            - 0.016 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_py
-                            + 0.016 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_py
-                            - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00
-                                * fk_seg1_py
-                            - 0.016 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_py
-                            + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01
-                                * fk_seg3_py
-                            + 0.016 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_py
-                            - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01
-                                * fk_seg1_py
-                            + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * fk_seg3_py
-                                * s3_t4
-                            - 0.000256 * kappa1 * s0_t1 * fk_seg1_r02 * fk_seg3_py
-                            - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * fk_seg1_py
-                                * s3_t4
-                            + 0.000256 * kappa1 * s0_t1 * fk_seg1_r02 * fk_seg1_py
-                            + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * fk_seg1_px
-                                * s3_t4
-                            - 0.000256 * kappa1 * s0_t1 * fk_seg1_r12 * fk_seg1_px
-                            - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * fk_seg3_px
-                                * s3_t4
-                            + 0.000256 * kappa1 * s0_t1 * fk_seg1_r12 * fk_seg3_px
-                            - 0.016 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_px
-                            + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11
-                                * fk_seg1_px
-                            + 0.016 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_px
-                            - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11
-                                * fk_seg3_px
-                            - 0.016 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_px
-                            + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10
-                                * fk_seg1_px
-                            + 0.016 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_px
-                            - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10
-                                * fk_seg3_px)
-                        + phi1_d
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_py
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_py
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_py
-                                + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_py
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_px
-                                + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_px
-                                + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_px
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10
-                                    * fk_seg3_px)
-                        + dt_fk_seg1_r00
-                            * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_py
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_py)
-                        + dt_fk_seg1_r01
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_py
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_py)
-                        + dt_fk_seg1_r02
-                            * (0.000128 * s0_t1 * s0_t3 * fk_seg1_py
-                                - 0.000128 * s0_t1 * s0_t3 * fk_seg3_py)
-                        + dt_fk_seg1_r10
-                            * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_px
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_px)
-                        + dt_fk_seg1_r11
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_px
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_px)
-                        + dt_fk_seg1_r12
-                            * (0.000128 * s0_t1 * s0_t3 * fk_seg3_px
-                                - 0.000128 * s0_t1 * s0_t3 * fk_seg1_px)
-                        + s6_t10 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t42
-                        + dt_fk_seg3_px * s6_t24 + s6_t09 * dt_fk_seg3_py)
+                * (phi1_d * (fk_seg1_r10 * s6_t005 + s6_t000 * fk_seg1_r11)
+                    + s6_t000 * dt_fk_seg1_r10 + s6_t001 * dt_fk_seg1_r11)
                 + kappa2_d
-                    * (kappa2_d
-                        * (2.916e-15 * c_phi2 * fk_seg1_r20 * s4_t5 * s6_t27
-                            + 2.916e-15 * c_phi2 * s1_t0 * fk_seg1_r20 * s4_t5 * s6_t26
-                            + 2.916e-15 * s_phi2 * fk_seg1_r21 * s4_t5 * s6_t27
-                            + 2.916e-15 * s_phi2 * s1_t0 * fk_seg1_r21 * s4_t5 * s6_t26
-                            - 2.16e-7 * s4_t4 * fk_seg1_r22
-                            + 7.776e-12 * s1_t3 * fk_seg1_r22 * s6_t28
-                            - 9.72e-10 * kappa2 * c_phi2 * s1_t0 * s4_t3 * fk_seg1_r20
-                            - 9.72e-10 * kappa2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r21)
-                        + phi2_d
-                            * (0.006 * c_phi2 * fk_seg2_r00 * fk_seg2_py
-                                - 0.006 * c_phi2 * fk_seg2_r00 * fk_seg3_py
-                                - 0.006 * s_phi2 * fk_seg2_r01 * fk_seg3_py
-                                + 0.006 * s_phi2 * fk_seg2_r01 * fk_seg2_py
-                                - 0.006 * s_phi2 * fk_seg2_r11 * fk_seg2_px
-                                + 0.006 * s_phi2 * fk_seg2_r11 * fk_seg3_px
-                                - 0.006 * c_phi2 * fk_seg2_r10 * fk_seg2_px
-                                + 0.006 * c_phi2 * fk_seg2_r10 * fk_seg3_px + s6_t51
-                                + s6_t52 + s6_t53 + s6_t54) + s6_t02 * dt_fk_seg1_r20
-                        + s6_t03 * dt_fk_seg1_r21
-                        - 2.16e-7 * kappa2 * s4_t4 * dt_fk_seg1_r22
-                        + dt_fk_seg2_r00
-                            * (0.006 * s_phi2 * fk_seg2_py - 0.006 * s_phi2 * fk_seg3_py)
-                        + dt_fk_seg2_r01
-                            * (0.006 * c_phi2 * fk_seg3_py - 0.006 * c_phi2 * fk_seg2_py)
-                        + dt_fk_seg2_r10
-                            * (0.006 * s_phi2 * fk_seg3_px - 0.006 * s_phi2 * fk_seg2_px)
-                        + dt_fk_seg2_r11
-                            * (0.006 * c_phi2 * fk_seg2_px - 0.006 * c_phi2 * fk_seg3_px)
-                        + s6_t13 * dt_fk_seg2_px + dt_fk_seg2_py * s6_t47
-                        + dt_fk_seg3_px * s6_t33 + s6_t12 * dt_fk_seg3_py)
-                + phi2_d
-                    * (kappa2_d
-                        * (s6_t51 + s6_t52 + s6_t53 + s6_t54
-                            - 0.006 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_py
-                            + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00 * fk_seg3_py
-                            + 0.006 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_py
-                            - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00 * fk_seg2_py
-                            - 0.006 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_py
-                            + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01 * fk_seg3_py
-                            + 0.006 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_py
-                            - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01 * fk_seg2_py
-                            + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * fk_seg3_py * s4_t5
-                            - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02 * fk_seg3_py
-                            - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * fk_seg2_py * s4_t5
-                            + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02 * fk_seg2_py
-                            + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * fk_seg2_px * s4_t5
-                            - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12 * fk_seg2_px
-                            - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * fk_seg3_px * s4_t5
-                            + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12 * fk_seg3_px
-                            - 0.006 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_px
-                            + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11 * fk_seg2_px
-                            + 0.006 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_px
-                            - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11 * fk_seg3_px
-                            - 0.006 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_px
-                            + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10 * fk_seg2_px
-                            + 0.006 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_px
-                            - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10
-                                * fk_seg3_px)
-                        + phi2_d
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_py
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_py
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_py
-                                + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_py
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_px
-                                + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_px
-                                + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_px
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_px
-                                - 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r20
-                                - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r21)
-                        - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r20
-                        + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r21
-                        + dt_fk_seg2_r00
-                            * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_py
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_py)
-                        + dt_fk_seg2_r01
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_py
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_py)
-                        + dt_fk_seg2_r02
-                            * (1.8e-5 * s1_t1 * s1_t3 * fk_seg2_py
-                                - 1.8e-5 * s1_t1 * s1_t3 * fk_seg3_py)
-                        + dt_fk_seg2_r10
-                            * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_px
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_px)
-                        + dt_fk_seg2_r11
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_px
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_px)
-                        + dt_fk_seg2_r12
-                            * (1.8e-5 * s1_t1 * s1_t3 * fk_seg3_px
-                                - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_px)
-                        + s6_t16 * dt_fk_seg2_px + dt_fk_seg2_py * s6_t48
-                        + dt_fk_seg3_px * s6_t35 + s6_t15 * dt_fk_seg3_py)
+                    * (phi2_d * (fk_seg2_r10 * s4_t12 + s4_t06 * fk_seg2_r11)
+                        + s4_t06 * dt_fk_seg2_r10 + s6_t002 * dt_fk_seg2_r11)
                 + kappa3_d
-                    * (kappa3_d
-                        * (2.916e-9 * c_phi3 * fk_seg2_r20 * s5_t5 * s6_t38
-                            + 2.916e-9 * c_phi3 * s2_t0 * fk_seg2_r20 * s5_t5 * s6_t37
-                            + 2.916e-9 * s_phi3 * fk_seg2_r21 * s5_t5 * s6_t38
-                            + 2.916e-9 * s_phi3 * s2_t0 * fk_seg2_r21 * s5_t5 * s6_t37
-                            - 0.000216 * s5_t4 * fk_seg2_r22
-                            + 7.776e-7 * s2_t3 * fk_seg2_r22 * s6_t39
-                            - 9.72e-6 * kappa3 * c_phi3 * s2_t0 * s5_t3 * fk_seg2_r20
-                            - 9.72e-6 * kappa3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r21)
-                        + phi3_d * s6_t55 + s6_t04 * dt_fk_seg2_r20
-                        + s6_t05 * dt_fk_seg2_r21
-                        - 0.000216 * kappa3 * s5_t4 * dt_fk_seg2_r22)
+                    * (phi3_d * (fk_seg3_r10 * s5_t22 + s5_t06 * fk_seg3_r11)
+                        + s5_t06 * dt_fk_seg3_r10 + s6_t003 * dt_fk_seg3_r11)
+                + phi1_d
+                    * (phi1_d * (fk_seg1_r10 * s6_t032 + fk_seg1_r11 * s6_t026)
+                        + s6_t026 * dt_fk_seg1_r10 + s6_t027 * dt_fk_seg1_r11
+                        + s0_t6 * dt_fk_seg1_r12
+                        + kappa1_d
+                            * (s6_t121 + s6_t122 + fk_seg1_r10 * s6_t201
+                                + fk_seg1_r11 * s6_t196))
+                + phi2_d
+                    * (phi2_d * (fk_seg2_r10 * s6_t050 + fk_seg2_r11 * s4_t14)
+                        + s4_t14 * dt_fk_seg2_r10 + s4_t15 * dt_fk_seg2_r11
+                        + s1_t04 * dt_fk_seg2_r12
+                        + kappa2_d
+                            * (s6_t141 + s6_t142 + fk_seg2_r10 * s6_t202
+                                + fk_seg2_r11 * s6_t203))
                 + phi3_d
-                    * (kappa3_d * s6_t55
-                        + phi3_d
-                            * (-0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r20
-                                - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r21)
-                        - 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r20
-                        + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r21),
+                    * (phi3_d * (fk_seg3_r10 * s6_t165 + fk_seg3_r11 * s6_t052)
+                        + s6_t052 * dt_fk_seg3_r10 + s6_t054 * dt_fk_seg3_r11
+                        + s6_t056 * dt_fk_seg3_r12
+                        + kappa3_d
+                            * (fk_seg3_r10 * s6_t204 + fk_seg3_r11 * s6_t205
+                                + fk_seg3_r12 * s5_t41)),
             kappa1_d
-                * (phi1_d
-                    * (-0.016 * c_phi1 * fk_seg1_r00 - 0.016 * s_phi1 * fk_seg1_r01)
-                    - 0.016 * s_phi1 * dt_fk_seg1_r00 + 0.016 * c_phi1 * dt_fk_seg1_r01)
-                + phi1_d
-                    * (kappa1_d
-                        * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00
-                            - 0.016 * c_phi1 * s0_t2 * fk_seg1_r00
-                            - 0.016 * s_phi1 * s0_t2 * fk_seg1_r01
-                            + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01
-                            + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * s3_t4
-                            - 0.000256 * kappa1 * s0_t1 * fk_seg1_r02)
-                        + phi1_d
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01)
-                        - 0.016 * kappa1 * c_phi1 * s0_t2 * dt_fk_seg1_r00
-                        - 0.016 * kappa1 * s_phi1 * s0_t2 * dt_fk_seg1_r01
-                        - 0.000128 * s0_t1 * s0_t3 * dt_fk_seg1_r02)
+                * (phi1_d * (fk_seg1_r20 * s6_t005 + s6_t000 * fk_seg1_r21)
+                    + s6_t000 * dt_fk_seg1_r20 + s6_t001 * dt_fk_seg1_r21)
                 + kappa2_d
-                    * (phi2_d
-                        * (-0.006 * c_phi2 * fk_seg2_r00 - 0.006 * s_phi2 * fk_seg2_r01)
-                        - 0.006 * s_phi2 * dt_fk_seg2_r00
-                        + 0.006 * c_phi2 * dt_fk_seg2_r01)
-                + phi2_d
-                    * (kappa2_d
-                        * (2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00
-                            - 0.006 * c_phi2 * s1_t2 * fk_seg2_r00
-                            - 0.006 * s_phi2 * s1_t2 * fk_seg2_r01
-                            + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01
-                            + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * s4_t5
-                            - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02)
-                        + phi2_d
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01)
-                        - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg2_r00
-                        - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg2_r01
-                        - 1.8e-5 * s1_t1 * s1_t3 * dt_fk_seg2_r02)
+                    * (phi2_d * (fk_seg2_r20 * s4_t12 + s4_t06 * fk_seg2_r21)
+                        + s4_t06 * dt_fk_seg2_r20 + s6_t002 * dt_fk_seg2_r21)
                 + kappa3_d
-                    * (phi3_d
-                        * (-0.06 * c_phi3 * fk_seg3_r00 - 0.06 * s_phi3 * fk_seg3_r01)
-                        - 0.06 * s_phi3 * dt_fk_seg3_r00
-                        + 0.06 * c_phi3 * dt_fk_seg3_r01)
-                + phi3_d
-                    * (kappa3_d
-                        * (0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg3_r00
-                            - 0.06 * c_phi3 * s2_t2 * fk_seg3_r00
-                            - 0.06 * s_phi3 * s2_t2 * fk_seg3_r01
-                            + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg3_r01
-                            + 3.24e-6 * s2_t0 * s5_t3 * fk_seg3_r02 * s5_t5
-                            - 0.0036 * kappa3 * s2_t1 * fk_seg3_r02)
-                        + phi3_d
-                            * (0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg3_r00
-                                - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg3_r01)
-                        - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg3_r00
-                        - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg3_r01
-                        - 0.0018 * s2_t1 * s2_t3 * dt_fk_seg3_r02),
-            kappa1_d
-                * (phi1_d
-                    * (-0.016 * c_phi1 * fk_seg1_r10 - 0.016 * s_phi1 * fk_seg1_r11)
-                    - 0.016 * s_phi1 * dt_fk_seg1_r10 + 0.016 * c_phi1 * dt_fk_seg1_r11)
+                    * (phi3_d * (fk_seg3_r20 * s5_t22 + s5_t06 * fk_seg3_r21)
+                        + s5_t06 * dt_fk_seg3_r20 + s6_t003 * dt_fk_seg3_r21)
                 + phi1_d
-                    * (kappa1_d
-                        * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10
-                            - 0.016 * c_phi1 * s0_t2 * fk_seg1_r10
-                            - 0.016 * s_phi1 * s0_t2 * fk_seg1_r11
-                            + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11
-                            + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * s3_t4
-                            - 0.000256 * kappa1 * s0_t1 * fk_seg1_r12)
-                        + phi1_d
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11)
-                        - 0.016 * kappa1 * c_phi1 * s0_t2 * dt_fk_seg1_r10
-                        - 0.016 * kappa1 * s_phi1 * s0_t2 * dt_fk_seg1_r11
-                        - 0.000128 * s0_t1 * s0_t3 * dt_fk_seg1_r12)
-                + kappa2_d
-                    * (phi2_d
-                        * (-0.006 * c_phi2 * fk_seg2_r10 - 0.006 * s_phi2 * fk_seg2_r11)
-                        - 0.006 * s_phi2 * dt_fk_seg2_r10
-                        + 0.006 * c_phi2 * dt_fk_seg2_r11)
+                    * (phi1_d * (fk_seg1_r20 * s6_t032 + fk_seg1_r21 * s6_t026)
+                        + s6_t026 * dt_fk_seg1_r20 + s6_t027 * dt_fk_seg1_r21
+                        + s0_t6 * dt_fk_seg1_r22
+                        + kappa1_d
+                            * (s6_t123 + s6_t124 + fk_seg1_r20 * s6_t201
+                                + fk_seg1_r21 * s6_t196))
                 + phi2_d
-                    * (kappa2_d
-                        * (2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10
-                            - 0.006 * c_phi2 * s1_t2 * fk_seg2_r10
-                            - 0.006 * s_phi2 * s1_t2 * fk_seg2_r11
-                            + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11
-                            + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * s4_t5
-                            - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12)
-                        + phi2_d
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11)
-                        - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg2_r10
-                        - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg2_r11
-                        - 1.8e-5 * s1_t1 * s1_t3 * dt_fk_seg2_r12)
-                + kappa3_d
-                    * (phi3_d
-                        * (-0.06 * c_phi3 * fk_seg3_r10 - 0.06 * s_phi3 * fk_seg3_r11)
-                        - 0.06 * s_phi3 * dt_fk_seg3_r10
-                        + 0.06 * c_phi3 * dt_fk_seg3_r11)
+                    * (phi2_d * (fk_seg2_r20 * s6_t050 + fk_seg2_r21 * s4_t14)
+                        + s4_t14 * dt_fk_seg2_r20 + s4_t15 * dt_fk_seg2_r21
+                        + s1_t04 * dt_fk_seg2_r22
+                        + kappa2_d
+                            * (s6_t143 + s6_t144 + fk_seg2_r20 * s6_t202
+                                + fk_seg2_r21 * s6_t203))
                 + phi3_d
-                    * (kappa3_d
-                        * (0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg3_r10
-                            - 0.06 * c_phi3 * s2_t2 * fk_seg3_r10
-                            - 0.06 * s_phi3 * s2_t2 * fk_seg3_r11
-                            + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg3_r11
-                            + 3.24e-6 * s2_t0 * s5_t3 * fk_seg3_r12 * s5_t5
-                            - 0.0036 * kappa3 * s2_t1 * fk_seg3_r12)
-                        + phi3_d
-                            * (0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg3_r10
-                                - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg3_r11)
-                        - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg3_r10
-                        - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg3_r11
-                        - 0.0018 * s2_t1 * s2_t3 * dt_fk_seg3_r12),
-            kappa1_d
-                * (phi1_d
-                    * (-0.016 * c_phi1 * fk_seg1_r20 - 0.016 * s_phi1 * fk_seg1_r21)
-                    - 0.016 * s_phi1 * dt_fk_seg1_r20 + 0.016 * c_phi1 * dt_fk_seg1_r21)
-                + phi1_d
-                    * (kappa1_d
-                        * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20
-                            - 0.016 * c_phi1 * s0_t2 * fk_seg1_r20
-                            - 0.016 * s_phi1 * s0_t2 * fk_seg1_r21
-                            + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21
-                            + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * s3_t4
-                            - 0.000256 * kappa1 * s0_t1 * fk_seg1_r22)
-                        + phi1_d
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21)
-                        - 0.016 * kappa1 * c_phi1 * s0_t2 * dt_fk_seg1_r20
-                        - 0.016 * kappa1 * s_phi1 * s0_t2 * dt_fk_seg1_r21
-                        - 0.000128 * s0_t1 * s0_t3 * dt_fk_seg1_r22)
-                + kappa2_d
-                    * (phi2_d
-                        * (-0.006 * c_phi2 * fk_seg2_r20 - 0.006 * s_phi2 * fk_seg2_r21)
-                        - 0.006 * s_phi2 * dt_fk_seg2_r20
-                        + 0.006 * c_phi2 * dt_fk_seg2_r21)
-                + phi2_d
-                    * (kappa2_d
-                        * (2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20
-                            - 0.006 * c_phi2 * s1_t2 * fk_seg2_r20
-                            - 0.006 * s_phi2 * s1_t2 * fk_seg2_r21
-                            + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21
-                            + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * s4_t5
-                            - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22)
-                        + phi2_d
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21)
-                        - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg2_r20
-                        - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg2_r21
-                        - 1.8e-5 * s1_t1 * s1_t3 * dt_fk_seg2_r22)
-                + kappa3_d
-                    * (phi3_d
-                        * (-0.06 * c_phi3 * fk_seg3_r20 - 0.06 * s_phi3 * fk_seg3_r21)
-                        - 0.06 * s_phi3 * dt_fk_seg3_r20
-                        + 0.06 * c_phi3 * dt_fk_seg3_r21)
-                + phi3_d
-                    * (kappa3_d
-                        * (0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg3_r20
-                            - 0.06 * c_phi3 * s2_t2 * fk_seg3_r20
-                            - 0.06 * s_phi3 * s2_t2 * fk_seg3_r21
-                            + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg3_r21
-                            + 3.24e-6 * s2_t0 * s5_t3 * fk_seg3_r22 * s5_t5
-                            - 0.0036 * kappa3 * s2_t1 * fk_seg3_r22)
-                        + phi3_d
-                            * (0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg3_r20
-                                - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg3_r21)
-                        - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg3_r20
-                        - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg3_r21
-                        - 0.0018 * s2_t1 * s2_t3 * dt_fk_seg3_r22),
+                    * (phi3_d * (fk_seg3_r20 * s6_t165 + fk_seg3_r21 * s6_t052)
+                        + s6_t052 * dt_fk_seg3_r20 + s6_t054 * dt_fk_seg3_r21
+                        + s6_t056 * dt_fk_seg3_r22
+                        + kappa3_d
+                            * (fk_seg3_r20 * s6_t204 + fk_seg3_r21 * s6_t205
+                                + fk_seg3_r22 * s5_t41)),
         ]
     }
     /// Backbone of soft segment `seg1`: the point at arc length `s` from its base.
@@ -3316,7 +2398,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 14 mul, 0 div, 2 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -3327,48 +2409,51 @@ pub mod f64 {
         let [kappa1, phi1, _, _, _, _] = *q;
         let [s_arc] = *arc;
         let (s_phi1, c_phi1) = libm::sincos(phi1);
-        let t0 = sphj0(0.5 * kappa1 * s_arc);
-        let t1 = t0 * t0;
-        let t2 = sphj0(kappa1 * s_arc);
-        let t3 = s_arc * s_arc;
-        [0.5 * kappa1 * c_phi1 * t1 * t3, 0.5 * kappa1 * s_phi1 * t1 * t3, s_arc * t2]
+        let t0 = sphj0(kappa1 * s_arc);
+        let t1 = 0.5 * kappa1;
+        let t2 = sphj0(s_arc * t1);
+        let t3 = t1 * s_arc * s_arc * t2 * t2;
+        [c_phi1 * t3, s_phi1 * t3, s_arc * t0]
     }
     /// The actuator-space Jacobian `J_spec` of soft segment `seg1`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg1`.
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
     ///
-    /// Operation count after CSE: 63 (24 add, 31 mul, 7 div, 0 trig, 1 sqrt).
+    /// Operation count after CSE: 58 (22 add, 28 mul, 7 div, 0 trig, 1 sqrt).
     ///
     /// # Arguments
     ///
     /// * `lengths: &[f64; 3]`: cable lengths (m)
     #[inline]
     pub fn cable_inverse_jacobian_seg1(lengths: &[f64; 3]) -> [[f64; 3]; 3] {
+        // inputs
         let [l1_cable, l2_cable, l3_cable] = *lengths;
-        let t00 = l1_cable + l2_cable + l3_cable;
-        let t01 = -l2_cable;
-        let t02 = l1_cable + t01;
-        let t03 = -l3_cable;
-        let t04 = l1_cable + t03;
-        let t05 = l2_cable + t03;
-        let t06 = t05 * t05;
-        let t07 = libm::sqrt(0.5 * (t02 * t02 + t04 * t04 + t06));
-        let t08 = l2_cable + l3_cable - 2.0 * l1_cable;
-        let t09 = -19.801980198019802 * t07 / (t00 * t00);
-        let t10 = -l1_cable;
+        // intermediates
+        let t00 = -l2_cable;
+        let t01 = l1_cable + t00;
+        let t02 = -l3_cable;
+        let t03 = l1_cable + t02;
+        let t04 = l2_cable + t02;
+        let t05 = t04 * t04;
+        let t06 = libm::sqrt(0.5 * (t01 * t01 + t03 * t03 + t05));
+        let t07 = l2_cable + l3_cable;
+        let t08 = -l1_cable;
+        let t09 = l1_cable + t07;
+        let t10 = t07 - 2.0 * l1_cable;
+        let t11 = -19.801980198019802 * t06 / (t09 * t09);
+        // outputs
         [
             [
-                9.900990099009901 * (t01 + t03 + 2.0 * l1_cable) / (t00 * t07) + t09,
-                t09 + 9.900990099009901 * (t03 + 2.0 * l2_cable + t10) / (t00 * t07),
-                t09 + 9.900990099009901 * (t01 + t10 + 2.0 * l3_cable) / (t00 * t07),
+                9.900990099009901 * (t00 + t02 + 2.0 * l1_cable) / (t06 * t09) + t11,
+                t11 + 9.900990099009901 * (t02 + 2.0 * l2_cable + t08) / (t06 * t09),
+                t11 + 9.900990099009901 * (t00 + t08 + 2.0 * l3_cable) / (t06 * t09),
             ],
             [
-                (10.392304845413264 * l3_cable - 10.392304845413264 * l2_cable)
-                    / (9.0 * t06 + 2.9999999999999996 * t08 * t08),
-                (10.392304845413264 * l1_cable - 10.392304845413264 * l3_cable)
-                    / (9.0 * t06 + 2.9999999999999996 * t08 * t08),
-                (10.392304845413264 * l2_cable - 10.392304845413264 * l1_cable)
-                    / (9.0 * t06 + 2.9999999999999996 * t08 * t08),
+                10.392304845413264 * (l3_cable + t00)
+                    / (9.0 * t05 + 2.9999999999999996 * t10 * t10),
+                10.392304845413264 * t03 / (9.0 * t05 + 2.9999999999999996 * t10 * t10),
+                10.392304845413264 * (l2_cable + t08)
+                    / (9.0 * t05 + 2.9999999999999996 * t10 * t10),
             ],
             [0.3333333333333333, 0.3333333333333333, 0.3333333333333333],
         ]
@@ -3377,7 +2462,7 @@ pub mod f64 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 726 (173 add, 525 mul, 20 div, 3 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 457 (119 add, 310 mul, 20 div, 3 trig, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -3387,219 +2472,218 @@ pub mod f64 {
         // inputs
         let [l1_cable, l2_cable, l3_cable] = *lengths;
         // segment configuration
-        let s0_t0 = l1_cable + l2_cable + l3_cable;
-        let s0_t1 = l1_cable - l2_cable;
-        let s0_t2 = -l3_cable;
-        let s0_t3 = l1_cable + s0_t2;
-        let s0_t4 = l2_cable + s0_t2;
-        let s0_t5 = libm::sqrt(0.5 * (s0_t1 * s0_t1 + s0_t3 * s0_t3 + s0_t4 * s0_t4));
-        let s0_t6 = libm::atan2(
-            1.7320508075688772 * (l2_cable + l3_cable - 2.0 * l1_cable),
-            3.0 * s0_t4,
+        let s0_t0 = l1_cable - l2_cable;
+        let s0_t1 = -l3_cable;
+        let s0_t2 = l1_cable + s0_t1;
+        let s0_t3 = l2_cable + s0_t1;
+        let s0_t4 = libm::sqrt(0.5 * (s0_t0 * s0_t0 + s0_t2 * s0_t2 + s0_t3 * s0_t3));
+        let s0_t5 = l2_cable + l3_cable;
+        let s0_t6 = l1_cable + s0_t5;
+        let s0_t7 = libm::atan2(
+            1.7320508075688772 * (s0_t5 - 2.0 * l1_cable),
+            3.0 * s0_t3,
         );
-        let kappa_seg1 = 19.801980198019802 * s0_t5 / s0_t0;
-        let phi_seg1 = s0_t6;
-        let len_seg1 = 0.3333333333333333 * s0_t0;
+        let kappa_seg1 = 19.801980198019802 * s0_t4 / s0_t6;
+        let phi_seg1 = s0_t7;
+        let len_seg1 = 0.3333333333333333 * s0_t6;
         // outputs
         let s1_t00 = -l2_cable;
-        let s1_t01 = l2_cable + l3_cable - 2.0 * l1_cable;
-        let s1_t02 = -19.801980198019802 * s0_t5 / (s0_t0 * s0_t0);
-        let s1_t03 = 9.900990099009901 * (s1_t00 + s0_t2 + 2.0 * l1_cable)
-            / (s0_t0 * s0_t5) + s1_t02;
-        let s1_t04 = -l1_cable;
-        let s1_t05 = s1_t02
-            + 9.900990099009901 * (s0_t2 + 2.0 * l2_cable + s1_t04) / (s0_t0 * s0_t5);
-        let s1_t06 = s1_t02
-            + 9.900990099009901 * (s1_t00 + s1_t04 + 2.0 * l3_cable) / (s0_t0 * s0_t5);
-        let s1_t07 = 10.392304845413264 * l3_cable - 10.392304845413264 * l2_cable;
-        let s1_t08 = 10.392304845413264 * l1_cable - 10.392304845413264 * l3_cable;
-        let s1_t09 = 10.392304845413264 * l2_cable - 10.392304845413264 * l1_cable;
-        let s1_t10 = len_seg1 * len_seg1;
+        let s1_t01 = -l1_cable;
+        let s1_t02 = len_seg1 * len_seg1;
         let (s_phi_seg1, c_phi_seg1) = libm::sincos(phi_seg1);
-        let s1_t11 = kappa_seg1 * kappa_seg1;
-        let s1_t12 = c_phi_seg1 * c_phi_seg1;
-        let s1_t13 = s_phi_seg1 * s_phi_seg1;
-        let s1_t14 = kappa_seg1 * len_seg1;
-        let s1_t15 = 0.5 * kappa_seg1 * len_seg1;
-        let s1_t16 = sphj0(s1_t15);
-        let s1_t17 = s1_t16 * s1_t16;
-        let s1_t18 = sphj0(s1_t14);
-        let s1_t19 = sphj1(s1_t15);
-        let s1_t20 = len_seg1 * len_seg1 * len_seg1 * len_seg1;
-        let s1_t21 = 0.5 * s1_t10 * c_phi_seg1 * s1_t17
-            - 0.25 * c_phi_seg1 * s1_t11 * s1_t16 * s1_t19 * s1_t20;
-        let s1_t22 = 0.5 * s1_t10 * s_phi_seg1 * s1_t17
-            - 0.25 * s_phi_seg1 * s1_t11 * s1_t16 * s1_t19 * s1_t20;
-        let s1_t23 = sphj1(s1_t14);
-        let s1_t24 = len_seg1 * len_seg1 * len_seg1;
-        let s1_t25 = kappa_seg1 * kappa_seg1 * kappa_seg1;
-        let s1_t26 = s1_t16 * s1_t16 * s1_t16 * s1_t16;
-        let s1_t27 = s1_t16 * s1_t16 * s1_t16;
-        let s1_t28 = len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1;
-        let s1_t29 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
-        let s1_t30 = s1_t18 * s1_t18;
-        let s1_t31 = c_phi_seg1 * c_phi_seg1 * c_phi_seg1;
-        let s1_t32 = s_phi_seg1 * s_phi_seg1 * s_phi_seg1;
-        let s1_t33 = 0.25 * c_phi_seg1 * s_phi_seg1 * s1_t16 * s1_t19 * s1_t20 * s1_t25
-            - kappa_seg1 * s1_t10 * c_phi_seg1 * s_phi_seg1 * s1_t17
-            + 0.5 * s_phi_seg1 * s1_t20 * s1_t25 * s1_t26 * s1_t31
-            - 0.125 * s_phi_seg1 * s1_t19 * s1_t27 * s1_t28 * s1_t29 * s1_t31
-            + 0.5 * c_phi_seg1 * s1_t20 * s1_t25 * s1_t26 * s1_t32
-            - 0.125 * c_phi_seg1 * s1_t19 * s1_t27 * s1_t28 * s1_t29 * s1_t32
-            + kappa_seg1 * s1_t10 * c_phi_seg1 * s_phi_seg1 * s1_t30
-            - c_phi_seg1 * s_phi_seg1 * s1_t18 * s1_t20 * s1_t23 * s1_t25;
-        let s1_t34 = len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1;
-        let s1_t35 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
-        let s1_t36 = len_seg1 * c_phi_seg1 * s1_t18
-            - c_phi_seg1 * s1_t11 * s1_t23 * s1_t24
-            + s1_t11 * s1_t17 * s1_t18 * s1_t24 * s1_t31
-            - 0.25 * s1_t16 * s1_t18 * s1_t19 * s1_t31 * s1_t34 * s1_t35
-            + c_phi_seg1 * s1_t11 * s1_t13 * s1_t17 * s1_t18 * s1_t24
-            - 0.25 * c_phi_seg1 * s1_t13 * s1_t16 * s1_t18 * s1_t19 * s1_t34 * s1_t35
-            - 0.5 * c_phi_seg1 * s1_t11 * s1_t17 * s1_t18 * s1_t24
-            + 0.5 * c_phi_seg1 * s1_t17 * s1_t23 * s1_t34 * s1_t35;
-        let s1_t37 = s_phi_seg1 * s1_t11 * s1_t23 * s1_t24
-            - len_seg1 * s_phi_seg1 * s1_t18
-            - 0.5 * s_phi_seg1 * s1_t12 * s1_t17 * s1_t23 * s1_t34 * s1_t35
-            + 0.5 * s_phi_seg1 * s1_t11 * s1_t12 * s1_t17 * s1_t18 * s1_t24
-            - 0.5 * s1_t17 * s1_t23 * s1_t32 * s1_t34 * s1_t35
-            + 0.5 * s1_t11 * s1_t17 * s1_t18 * s1_t24 * s1_t32
-            - s_phi_seg1 * s1_t11 * s1_t17 * s1_t18 * s1_t24
-            + 0.25 * s_phi_seg1 * s1_t16 * s1_t18 * s1_t19 * s1_t34 * s1_t35;
-        let s1_t38 = 0.5 * s_phi_seg1 * s1_t17 * s1_t18 * s1_t24 * s1_t25
-            - kappa_seg1 * len_seg1 * s_phi_seg1 * s1_t18
-            - 0.5 * s1_t17 * s1_t18 * s1_t24 * s1_t25 * s1_t32
-            - 0.5 * s_phi_seg1 * s1_t12 * s1_t17 * s1_t18 * s1_t24 * s1_t25;
-        let s1_t39 = 0.5 * s1_t10 * s1_t11 * s1_t13 * s1_t17
-            - 0.5 * s1_t10 * s1_t11 * s1_t12 * s1_t17
-            + 0.25 * s1_t12 * s1_t13 * s1_t20 * s1_t26 * s1_t35
-            + 0.25 * s1_t20 * c_phi_seg1 * c_phi_seg1 * c_phi_seg1 * c_phi_seg1 * s1_t26
-                * s1_t35 + s1_t10 * s1_t11 * s1_t12 * s1_t30;
-        let s1_t40 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1
-            * kappa_seg1;
-        let s1_t41 = -0.08333333333333333 * c_phi_seg1 * s1_t16 * s1_t19 * s1_t24
-            * s1_t25;
-        let s1_t42 = 0.3333333333333333 * kappa_seg1 * len_seg1 * c_phi_seg1 * s1_t17;
-        let s1_t43 = -0.08333333333333333 * s_phi_seg1 * s1_t16 * s1_t19 * s1_t24
-            * s1_t25;
-        let s1_t44 = 0.3333333333333333 * kappa_seg1 * len_seg1 * s_phi_seg1 * s1_t17;
-        let s1_t45 = -0.3333333333333333 * s1_t10 * s1_t11 * s1_t23;
-        let s1_t46 = 0.3333333333333333 * s1_t18;
-        let s1_t47 = 0.08333333333333333 * s_phi_seg1 * s1_t16 * s1_t18 * s1_t19 * s1_t20
-            * s1_t29;
-        let s1_t48 = -0.3333333333333333 * s1_t10 * s_phi_seg1 * s1_t17 * s1_t18
-            * s1_t25;
-        let s1_t49 = 0.16666666666666666 * s1_t10 * s1_t17 * s1_t18 * s1_t25 * s1_t32;
-        let s1_t50 = -0.16666666666666666 * s1_t17 * s1_t20 * s1_t23 * s1_t29 * s1_t32;
-        let s1_t51 = 0.16666666666666666 * s1_t10 * s_phi_seg1 * s1_t12 * s1_t17 * s1_t18
-            * s1_t25;
-        let s1_t52 = -0.16666666666666666 * s_phi_seg1 * s1_t12 * s1_t17 * s1_t20
-            * s1_t23 * s1_t29;
-        let s1_t53 = -0.3333333333333333 * kappa_seg1 * s_phi_seg1 * s1_t18;
-        let s1_t54 = 0.3333333333333333 * s1_t10 * s_phi_seg1 * s1_t23 * s1_t25;
-        let s1_t55 = 0.16666666666666666 * c_phi_seg1 * s1_t17 * s1_t20 * s1_t23
-            * s1_t29;
-        let s1_t56 = -0.16666666666666666 * s1_t10 * c_phi_seg1 * s1_t17 * s1_t18
-            * s1_t25;
-        let s1_t57 = -0.08333333333333333 * c_phi_seg1 * s1_t13 * s1_t16 * s1_t18
-            * s1_t19 * s1_t20 * s1_t29;
-        let s1_t58 = 0.3333333333333333 * s1_t10 * c_phi_seg1 * s1_t13 * s1_t17 * s1_t18
-            * s1_t25;
-        let s1_t59 = -0.08333333333333333 * s1_t16 * s1_t18 * s1_t19 * s1_t20 * s1_t29
-            * s1_t31;
-        let s1_t60 = 0.3333333333333333 * s1_t10 * s1_t17 * s1_t18 * s1_t25 * s1_t31;
-        let s1_t61 = -0.3333333333333333 * s1_t10 * c_phi_seg1 * s1_t23 * s1_t25;
-        let s1_t62 = 0.3333333333333333 * kappa_seg1 * c_phi_seg1 * s1_t18;
-        let s1_t63 = -0.3333333333333333 * c_phi_seg1 * s_phi_seg1 * s1_t18 * s1_t23
-            * s1_t24 * s1_t35;
-        let s1_t64 = 0.3333333333333333 * len_seg1 * c_phi_seg1 * s_phi_seg1 * s1_t11
-            * s1_t30;
-        let s1_t65 = -0.041666666666666664 * c_phi_seg1 * s1_t19 * s1_t27 * s1_t32
-            * s1_t34 * s1_t40;
-        let s1_t66 = 0.16666666666666666 * c_phi_seg1 * s1_t24 * s1_t26 * s1_t32
-            * s1_t35;
-        let s1_t67 = -0.041666666666666664 * s_phi_seg1 * s1_t19 * s1_t27 * s1_t31
-            * s1_t34 * s1_t40;
-        let s1_t68 = 0.16666666666666666 * s_phi_seg1 * s1_t24 * s1_t26 * s1_t31
-            * s1_t35;
-        let s1_t69 = 0.08333333333333333 * c_phi_seg1 * s_phi_seg1 * s1_t16 * s1_t19
-            * s1_t24 * s1_t35;
-        let s1_t70 = -0.3333333333333333 * len_seg1 * c_phi_seg1 * s_phi_seg1 * s1_t11
-            * s1_t17;
+        let s1_t03 = kappa_seg1 * kappa_seg1;
+        let s1_t04 = c_phi_seg1 * c_phi_seg1;
+        let s1_t05 = s_phi_seg1 * s_phi_seg1;
+        let s1_t06 = kappa_seg1 * len_seg1;
+        let s1_t07 = sphj0(s1_t06);
+        let s1_t08 = len_seg1 * len_seg1 * len_seg1 * len_seg1;
+        let s1_t09 = sphj1(s1_t06);
+        let s1_t10 = len_seg1 * len_seg1 * len_seg1;
+        let s1_t11 = kappa_seg1 * kappa_seg1 * kappa_seg1;
+        let s1_t12 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
+        let s1_t13 = s1_t07 * s1_t07;
+        let s1_t14 = c_phi_seg1 * c_phi_seg1 * c_phi_seg1;
+        let s1_t15 = s_phi_seg1 * s_phi_seg1 * s_phi_seg1;
+        let s1_t16 = len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1;
+        let s1_t17 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
+        let s1_t18 = s0_t5 - 2.0 * l1_cable;
+        let s1_t19 = -19.801980198019802 * s0_t4 / (s0_t6 * s0_t6);
+        let s1_t20 = 9.900990099009901 * (s1_t00 + s0_t1 + 2.0 * l1_cable)
+            / (s0_t4 * s0_t6) + s1_t19;
+        let s1_t21 = s1_t19
+            + 9.900990099009901 * (s0_t1 + 2.0 * l2_cable + s1_t01) / (s0_t4 * s0_t6);
+        let s1_t22 = s1_t19
+            + 9.900990099009901 * (s1_t00 + s1_t01 + 2.0 * l3_cable) / (s0_t4 * s0_t6);
+        let s1_t23 = 10.392304845413264 * (l3_cable + s1_t00);
+        let s1_t24 = 10.392304845413264 * s0_t2;
+        let s1_t25 = 10.392304845413264 * (l2_cable + s1_t01);
+        let s1_t26 = 0.5 * s1_t06;
+        let s1_t27 = sphj0(s1_t26);
+        let s1_t28 = s1_t27 * s1_t27;
+        let s1_t29 = s1_t02 * s1_t28;
+        let s1_t30 = -0.5 * s1_t04;
+        let s1_t31 = s_phi_seg1 * s1_t07;
+        let s1_t32 = sphj1(s1_t26);
+        let s1_t33 = 0.5 * c_phi_seg1;
+        let s1_t34 = c_phi_seg1 * s1_t03;
+        let s1_t35 = s1_t27 * s1_t32;
+        let s1_t36 = -0.25 * s1_t35;
+        let s1_t37 = s1_t08 * s1_t36;
+        let s1_t38 = s1_t29 * s1_t33 + s1_t34 * s1_t37;
+        let s1_t39 = 0.5 * s1_t29;
+        let s1_t40 = kappa_seg1 * s1_t29;
+        let s1_t41 = c_phi_seg1 * s_phi_seg1;
+        let s1_t42 = s1_t08 * s1_t11;
+        let s1_t43 = 0.25 * s1_t35;
+        let s1_t44 = c_phi_seg1 * s1_t07;
+        let s1_t45 = s1_t09 * s1_t10;
+        let s1_t46 = s_phi_seg1 * s1_t09;
+        let s1_t47 = s1_t27 * s1_t27 * s1_t27 * s1_t27;
+        let s1_t48 = s_phi_seg1 * s1_t14;
+        let s1_t49 = s1_t42 * s1_t47;
+        let s1_t50 = s1_t32 * s1_t27 * s1_t27 * s1_t27;
+        let s1_t51 = len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1
+            * s1_t12 * -0.125 * s1_t50;
+        let s1_t52 = c_phi_seg1 * s1_t15;
+        let s1_t53 = s1_t13 * s1_t41;
+        let s1_t54 = s1_t44 * s1_t46;
+        let s1_t55 = s1_t10 * s1_t28;
+        let s1_t56 = s1_t03 * s1_t55;
+        let s1_t57 = s1_t07 * s1_t14;
+        let s1_t58 = s1_t16 * s1_t17;
+        let s1_t59 = s1_t05 * s1_t44;
+        let s1_t60 = s1_t09 * s1_t28;
+        let s1_t61 = s1_t28 * s1_t46;
+        let s1_t62 = 0.5 * s1_t31;
+        let s1_t63 = s1_t15 * s1_t60;
+        let s1_t64 = s1_t07 * s1_t15;
+        let s1_t65 = 0.25 * s1_t08 * s1_t17 * s1_t47;
+        let s1_t66 = s1_t02 * s1_t03;
+        let s1_t67 = s1_t40 * -0.5 * s_phi_seg1;
+        let s1_t68 = -0.08333333333333333 * s1_t35;
+        let s1_t69 = s1_t33 * s1_t40;
+        let s1_t70 = kappa_seg1 * s1_t45;
+        let s1_t71 = -0.3333333333333333 * s1_t09;
+        let s1_t72 = s1_t06 * s1_t44;
+        let s1_t73 = s1_t08 * s1_t12;
+        let s1_t74 = 0.08333333333333333 * s1_t35;
+        let s1_t75 = s1_t11 * s1_t29;
+        let s1_t76 = -0.3333333333333333 * s1_t31;
+        let s1_t77 = 0.16666666666666666 * s1_t75;
+        let s1_t78 = -0.16666666666666666 * s1_t73;
+        let s1_t79 = s1_t02 * s1_t11;
+        let s1_t80 = s1_t10 * s1_t17;
+        let s1_t81 = len_seg1 * s1_t03;
+        let s1_t82 = 0.3333333333333333 * s1_t07 + s1_t66 * s1_t71;
+        let s1_t83 = s_phi_seg1 * (s1_t39 + s1_t03 * s1_t37);
+        let s1_t84 = s1_t15 * s1_t33 * s1_t49 + s1_t51 * s1_t52
+            + kappa_seg1 * s1_t02 * s1_t53 - s1_t42 * s1_t54
+            + s1_t41 * (s1_t42 * s1_t43 - s1_t40) + s1_t48 * (s1_t51 + 0.5 * s1_t49);
+        let s1_t85 = len_seg1 * s1_t44 - s1_t34 * s1_t45 + s1_t33 * s1_t58 * s1_t60
+            + s1_t56 * (s1_t57 + s1_t59 - 0.5 * s1_t44)
+            + s1_t36 * s1_t58 * (s1_t57 + s1_t59);
+        let s1_t86 = s1_t03 * s1_t10 * s1_t46 + s1_t30 * s1_t58 * s1_t61
+            + s1_t04 * s1_t56 * s1_t62 + s1_t31 * (s1_t43 * s1_t58 - len_seg1 - s1_t56)
+            + 0.5 * (s1_t56 * s1_t64 - s1_t58 * s1_t63);
+        let s1_t87 = s1_t11 * s1_t55 * (s1_t62 - 0.5 * s1_t64 + s1_t30 * s1_t31)
+            - s1_t06 * s1_t31;
+        let s1_t88 = c_phi_seg1 * c_phi_seg1 * c_phi_seg1 * c_phi_seg1 * s1_t65
+            + s1_t03 * (s1_t29 * s1_t30 + s1_t05 * s1_t39)
+            + s1_t04 * (s1_t05 * s1_t65 + s1_t13 * s1_t66);
+        let s1_t89 = s1_t68 * s1_t10 * s1_t11 + s1_t06 * 0.3333333333333333 * s1_t28;
+        let s1_t90 = c_phi_seg1 * s1_t89;
+        let s1_t91 = s_phi_seg1 * s1_t89;
+        let s1_t92 = ((s1_t31 * s1_t73 * s1_t74 + s1_t75 * s1_t76)
+            + (s1_t64 * s1_t77 + s1_t63 * s1_t78))
+            + ((kappa_seg1 * s1_t76 + 0.3333333333333333 * s1_t46 * s1_t79)
+                + s1_t04 * (s1_t31 * s1_t77 + s1_t61 * s1_t78));
+        let s1_t93 = s1_t68 * s1_t73 + 0.3333333333333333 * s1_t75;
+        let s1_t94 = (0.16666666666666666
+            * (c_phi_seg1 * s1_t60 * s1_t73 - s1_t44 * s1_t75) + s1_t59 * s1_t93)
+            + ((c_phi_seg1 * s1_t71 * s1_t79 + 0.3333333333333333 * kappa_seg1 * s1_t44)
+                + s1_t57 * s1_t93);
+        let s1_t95 = s1_t16 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1
+            * kappa_seg1 * kappa_seg1 * -0.041666666666666664 * s1_t50
+            + s1_t80 * 0.16666666666666666 * s1_t47;
+        let s1_t96 = (0.3333333333333333 * (s1_t53 * s1_t81 - s1_t54 * s1_t80)
+            + s1_t52 * s1_t95)
+            + (s1_t48 * s1_t95
+                + s1_t41 * (s1_t74 * s1_t80 - 0.3333333333333333 * s1_t28 * s1_t81));
         [
             [
-                s1_t03 * s1_t21
-                    - 0.5 * s1_t07 * kappa_seg1 * s1_t10 * s_phi_seg1 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
-                    + s1_t41 + s1_t42,
-                s1_t41 + s1_t42 + s1_t05 * s1_t21
-                    - 0.5 * s1_t08 * kappa_seg1 * s1_t10 * s_phi_seg1 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
-                s1_t41 + s1_t42 + s1_t06 * s1_t21
-                    - 0.5 * s1_t09 * kappa_seg1 * s1_t10 * s_phi_seg1 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t20 * s1_t38
+                    + s1_t23 * s1_t67
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t90,
+                s1_t21 * s1_t38
+                    + s1_t24 * s1_t67
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t90,
+                s1_t22 * s1_t38
+                    + s1_t25 * s1_t67
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t90,
             ],
             [
-                s1_t03 * s1_t22
-                    + 0.5 * s1_t07 * kappa_seg1 * s1_t10 * c_phi_seg1 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
-                    + s1_t43 + s1_t44,
-                s1_t43 + s1_t44 + s1_t05 * s1_t22
-                    + 0.5 * s1_t08 * kappa_seg1 * s1_t10 * c_phi_seg1 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
-                s1_t43 + s1_t44 + s1_t06 * s1_t22
-                    + 0.5 * s1_t09 * kappa_seg1 * s1_t10 * c_phi_seg1 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t20 * s1_t83
+                    + s1_t23 * s1_t69
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t91,
+                s1_t21 * s1_t83
+                    + s1_t24 * s1_t69
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t91,
+                s1_t22 * s1_t83
+                    + s1_t25 * s1_t69
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t91,
             ],
             [
-                s1_t45 - s1_t03 * kappa_seg1 * s1_t23 * s1_t24 + s1_t46,
-                s1_t45 + s1_t46 - s1_t05 * kappa_seg1 * s1_t23 * s1_t24,
-                s1_t45 + s1_t46 - s1_t06 * kappa_seg1 * s1_t23 * s1_t24,
+                s1_t82 - s1_t20 * s1_t70,
+                s1_t82 - s1_t21 * s1_t70,
+                s1_t82 - s1_t22 * s1_t70,
             ],
             [
-                s1_t03 * s1_t37
-                    - s1_t07 * kappa_seg1 * len_seg1 * c_phi_seg1 * s1_t18
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
-                    + s1_t47 + s1_t48 + s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53
-                    + s1_t54,
-                s1_t47 + s1_t48 + s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54
-                    + s1_t05 * s1_t37
-                    - s1_t08 * kappa_seg1 * len_seg1 * c_phi_seg1 * s1_t18
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
-                s1_t47 + s1_t48 + s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54
-                    + s1_t06 * s1_t37
-                    - s1_t09 * kappa_seg1 * len_seg1 * c_phi_seg1 * s1_t18
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t20 * s1_t86
+                    - s1_t23 * s1_t72
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t92,
+                s1_t21 * s1_t86
+                    - s1_t24 * s1_t72
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t92,
+                s1_t22 * s1_t86
+                    - s1_t25 * s1_t72
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t92,
             ],
             [
-                s1_t03 * s1_t36
-                    + s1_t07 * s1_t38
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
-                    + s1_t55 + s1_t56 + s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61
-                    + s1_t62,
-                s1_t55 + s1_t56 + s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62
-                    + s1_t05 * s1_t36
-                    + s1_t08 * s1_t38
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
-                s1_t55 + s1_t56 + s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62
-                    + s1_t06 * s1_t36
-                    + s1_t09 * s1_t38
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t20 * s1_t85
+                    + s1_t23 * s1_t87
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t94,
+                s1_t21 * s1_t85
+                    + s1_t24 * s1_t87
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t94,
+                s1_t22 * s1_t85
+                    + s1_t25 * s1_t87
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t94,
             ],
             [
-                s1_t03 * s1_t33
-                    + s1_t07 * s1_t39
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
-                    + s1_t63 + s1_t64 + s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69
-                    + s1_t70,
-                s1_t63 + s1_t64 + s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70
-                    + s1_t05 * s1_t33
-                    + s1_t08 * s1_t39
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
-                s1_t63 + s1_t64 + s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70
-                    + s1_t06 * s1_t33
-                    + s1_t09 * s1_t39
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t20 * s1_t84
+                    + s1_t23 * s1_t88
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t96,
+                s1_t21 * s1_t84
+                    + s1_t24 * s1_t88
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t96,
+                s1_t22 * s1_t84
+                    + s1_t25 * s1_t88
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t96,
             ],
         ]
     }
@@ -3609,7 +2693,7 @@ pub mod f64 {
     ///
     /// Returns `kappa >= 0` (1/m), `phi` (rad; a bend with negative kappa comes back as `(-kappa, phi + pi)`) and the arc length `l` (m). Straight (equal lengths): `kappa = 0`, `phi = beta_1 - 90 deg`.
     ///
-    /// Operation count after CSE: 21 (9 add, 9 mul, 1 div, 1 trig, 1 sqrt).
+    /// Operation count after CSE: 20 (8 add, 9 mul, 1 div, 1 trig, 1 sqrt).
     ///
     /// # Arguments
     ///
@@ -3617,17 +2701,15 @@ pub mod f64 {
     #[inline]
     pub fn cable_inverse_seg1(lengths: &[f64; 3]) -> [f64; 3] {
         let [l1_cable, l2_cable, l3_cable] = *lengths;
-        let t0 = l1_cable + l2_cable + l3_cable;
-        let t1 = l1_cable - l2_cable;
-        let t2 = -l3_cable;
-        let t3 = l1_cable + t2;
-        let t4 = l2_cable + t2;
-        let t5 = libm::sqrt(0.5 * (t1 * t1 + t3 * t3 + t4 * t4));
-        let t6 = libm::atan2(
-            1.7320508075688772 * (l2_cable + l3_cable - 2.0 * l1_cable),
-            3.0 * t4,
-        );
-        [19.801980198019802 * t5 / t0, t6, 0.3333333333333333 * t0]
+        let t0 = l1_cable - l2_cable;
+        let t1 = -l3_cable;
+        let t2 = l1_cable + t1;
+        let t3 = l2_cable + t1;
+        let t4 = libm::sqrt(0.5 * (t0 * t0 + t2 * t2 + t3 * t3));
+        let t5 = l2_cable + l3_cable;
+        let t6 = l1_cable + t5;
+        let t7 = libm::atan2(1.7320508075688772 * (t5 - 2.0 * l1_cable), 3.0 * t3);
+        [19.801980198019802 * t4 / t6, t7, 0.3333333333333333 * t6]
     }
     /// Damped-least-squares cable step for soft segment `seg1`: the cable length changes that move its frame origin by `dp`.
     ///
@@ -3637,7 +2719,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 324 (114 add, 187 mul, 18 div, 2 trig, 0 sqrt, 3 special).
+    /// Operation count after CSE: 311 (113 add, 175 mul, 18 div, 2 trig, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -3655,45 +2737,44 @@ pub mod f64 {
         let s0_t0 = 0.008 * kappa1;
         let s0_t1 = sphj0(s0_t0);
         let s0_t2 = s0_t1 * s0_t1;
-        let s0_t3 = kappa1 * kappa1;
-        let s0_t4 = sphj1(s0_t0);
-        let s0_t5 = sphj1(0.016 * kappa1);
-        let jv_0_0 = 0.000128 * c_phi1 * s0_t2
-            - 1.6384e-8 * c_phi1 * s0_t1 * s0_t3 * s0_t4;
-        let jv_0_1 = -0.000128 * kappa1 * s_phi1 * s0_t2;
+        let s0_t3 = sphj1(s0_t0);
+        let s0_t4 = sphj1(0.016 * kappa1);
+        let s0_t5 = 0.000128 * s0_t2;
+        let s0_t6 = s0_t5 + s0_t1 * kappa1 * kappa1 * -1.6384e-8 * s0_t3;
+        let s0_t7 = kappa1 * s_phi1;
+        let s0_t8 = kappa1 * c_phi1;
+        let jv_0_0 = c_phi1 * s0_t6;
+        let jv_0_1 = -0.000128 * s0_t2 * s0_t7;
         let jv_0_2 = 0.0;
         let jv_0_3 = 0.0;
         let jv_0_4 = 0.0;
         let jv_0_5 = 0.0;
-        let jv_1_0 = 0.000128 * s_phi1 * s0_t2
-            - 1.6384e-8 * s_phi1 * s0_t1 * s0_t3 * s0_t4;
-        let jv_1_1 = 0.000128 * kappa1 * c_phi1 * s0_t2;
+        let jv_1_0 = s_phi1 * s0_t6;
+        let jv_1_1 = s0_t5 * s0_t8;
         let jv_1_2 = 0.0;
         let jv_1_3 = 0.0;
         let jv_1_4 = 0.0;
         let jv_1_5 = 0.0;
-        let jv_2_0 = -4.096e-6 * kappa1 * s0_t5;
+        let jv_2_0 = -4.096e-6 * kappa1 * s0_t4;
         let jv_2_1 = 0.0;
         let jv_2_2 = 0.0;
         let jv_2_3 = 0.0;
         let jv_2_4 = 0.0;
         let jv_2_5 = 0.0;
         let lq_0_0 = -0.001616 * s_phi1;
-        let lq_0_1 = -0.001616 * kappa1 * c_phi1;
+        let lq_0_1 = -0.001616 * s0_t8;
         let lq_0_2 = 0.0;
         let lq_0_3 = 0.0;
         let lq_0_4 = 0.0;
         let lq_0_5 = 0.0;
         let lq_1_0 = 0.0008080000000000002 * s_phi1 + 0.0013994970525156528 * c_phi1;
-        let lq_1_1 = 0.0008080000000000002 * kappa1 * c_phi1
-            - 0.0013994970525156528 * kappa1 * s_phi1;
+        let lq_1_1 = 0.0008080000000000002 * s0_t8 - 0.0013994970525156528 * s0_t7;
         let lq_1_2 = 0.0;
         let lq_1_3 = 0.0;
         let lq_1_4 = 0.0;
         let lq_1_5 = 0.0;
         let lq_2_0 = 0.0008080000000000008 * s_phi1 - 0.0013994970525156524 * c_phi1;
-        let lq_2_1 = 0.0008080000000000008 * kappa1 * c_phi1
-            + 0.0013994970525156524 * kappa1 * s_phi1;
+        let lq_2_1 = 0.0008080000000000008 * s0_t8 + 0.0013994970525156524 * s0_t7;
         let lq_2_2 = 0.0;
         let lq_2_3 = 0.0;
         let lq_2_4 = 0.0;
@@ -3753,7 +2834,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 21 (4 add, 15 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 18 (4 add, 12 mul, 0 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3762,12 +2843,13 @@ pub mod f64 {
     pub fn cable_jacobian_seg1(q: &[f64; 6]) -> [[f64; 6]; 3] {
         let [kappa1, phi1, _, _, _, _] = *q;
         let (s_phi1, c_phi1) = libm::sincos(phi1);
+        let t0 = kappa1 * s_phi1;
+        let t1 = kappa1 * c_phi1;
         [
-            [-0.001616 * s_phi1, -0.001616 * kappa1 * c_phi1, 0.0, 0.0, 0.0, 0.0],
+            [-0.001616 * s_phi1, -0.001616 * t1, 0.0, 0.0, 0.0, 0.0],
             [
                 0.0008080000000000002 * s_phi1 + 0.0013994970525156528 * c_phi1,
-                0.0008080000000000002 * kappa1 * c_phi1
-                    - 0.0013994970525156528 * kappa1 * s_phi1,
+                0.0008080000000000002 * t1 - 0.0013994970525156528 * t0,
                 0.0,
                 0.0,
                 0.0,
@@ -3775,8 +2857,7 @@ pub mod f64 {
             ],
             [
                 0.0008080000000000008 * s_phi1 - 0.0013994970525156524 * c_phi1,
-                0.0008080000000000008 * kappa1 * c_phi1
-                    + 0.0013994970525156524 * kappa1 * s_phi1,
+                0.0008080000000000008 * t1 + 0.0013994970525156524 * t0,
                 0.0,
                 0.0,
                 0.0,
@@ -3790,7 +2871,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 17 (5 add, 10 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 14 (5 add, 7 mul, 0 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3799,12 +2880,12 @@ pub mod f64 {
     pub fn cable_lengths_seg1(q: &[f64; 6]) -> [f64; 3] {
         let [kappa1, phi1, _, _, _, _] = *q;
         let (s_phi1, c_phi1) = libm::sincos(phi1);
+        let t0 = kappa1 * s_phi1;
+        let t1 = kappa1 * c_phi1;
         [
-            0.016 - 0.001616 * kappa1 * s_phi1,
-            0.0008080000000000002 * kappa1 * s_phi1
-                + 0.0013994970525156528 * kappa1 * c_phi1 + 0.016,
-            0.0008080000000000008 * kappa1 * s_phi1
-                - 0.0013994970525156524 * kappa1 * c_phi1 + 0.016,
+            0.016 - 0.001616 * t0,
+            0.0008080000000000002 * t0 + 0.0013994970525156528 * t1 + 0.016,
+            0.0008080000000000008 * t0 - 0.0013994970525156524 * t1 + 0.016,
         ]
     }
     /// Backbone of soft segment `seg2`: the point at arc length `s` from its base.
@@ -3813,7 +2894,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 98 (12 add, 77 mul, 0 div, 5 trig, 0 sqrt, 4 special).
+    /// Operation count after CSE: 58 (11 add, 38 mul, 0 div, 5 trig, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -3825,67 +2906,71 @@ pub mod f64 {
         let [kappa1, phi1, kappa2, phi2, _, _] = *q;
         let [s_arc] = *arc;
         // intermediates
+        let t00 = 0.016 * kappa1;
         let (s_phi1, c_phi1) = libm::sincos(phi1);
-        let t0 = sphj0(0.008 * kappa1);
-        let t1 = t0 * t0;
-        let t2 = sphj0(0.016 * kappa1);
-        let t3 = kappa1 * kappa1;
+        let t01 = sphj0(0.008 * kappa1);
+        let t02 = t01 * t01;
+        let t03 = sphj0(t00);
+        let t04 = t02 * kappa1 * kappa1;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
-        let t4 = libm::cos(phi1 - phi2);
-        let t5 = s_arc * s_arc;
-        let t6 = sphj0(0.5 * kappa2 * s_arc);
-        let t7 = t6 * t6;
-        let t8 = sphj0(kappa2 * s_arc);
+        let t05 = libm::cos(phi1 - phi2);
+        let t06 = c_phi1 * s_phi1;
+        let t07 = kappa2 * s_arc;
+        let t08 = sphj0(t07);
+        let t09 = s_arc * t08;
+        let t10 = sphj0(0.5 * t07);
+        let t11 = t10 * t10 * kappa2 * s_arc * s_arc;
+        let t12 = 0.5 * t11;
+        let t13 = t04 * -6.4e-5 * t11;
+        let t14 = c_phi2 * t13;
+        let t15 = s_phi2 * t13;
+        let t16 = 0.000128 * kappa1 * t02 + t00 * t03 * t09;
         // outputs
         [
-            0.000128 * kappa1 * c_phi1 * t1 + 0.5 * kappa2 * c_phi2 * t5 * t7
-                - 6.4e-5 * kappa2 * t1 * t3 * c_phi1 * c_phi1 * c_phi2 * t5 * t7
-                - 6.4e-5 * kappa2 * c_phi1 * s_phi1 * t1 * t3 * s_phi2 * t5 * t7
-                + 0.016 * kappa1 * c_phi1 * t2 * s_arc * t8,
-            0.000128 * kappa1 * s_phi1 * t1 + 0.5 * kappa2 * s_phi2 * t5 * t7
-                - 6.4e-5 * kappa2 * c_phi1 * s_phi1 * t1 * t3 * c_phi2 * t5 * t7
-                - 6.4e-5 * kappa2 * t1 * t3 * s_phi1 * s_phi1 * s_phi2 * t5 * t7
-                + 0.016 * kappa1 * s_phi1 * t2 * s_arc * t8,
-            0.016 * t2 + s_arc * t8 - 0.000128 * t1 * t3 * s_arc * t8
-                - 0.008 * kappa1 * kappa2 * t2 * t4 * t5 * t7,
+            c_phi2 * t12 + c_phi1 * c_phi1 * t14 + t06 * t15 + c_phi1 * t16,
+            s_phi2 * t12 + t06 * t14 + s_phi1 * s_phi1 * t15 + s_phi1 * t16,
+            t09 - 0.000128 * t04 * t09 + t03 * (0.016 - 0.008 * kappa1 * t05 * t11),
         ]
     }
     /// The actuator-space Jacobian `J_spec` of soft segment `seg2`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg2`.
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
     ///
-    /// Operation count after CSE: 63 (24 add, 31 mul, 7 div, 0 trig, 1 sqrt).
+    /// Operation count after CSE: 58 (22 add, 28 mul, 7 div, 0 trig, 1 sqrt).
     ///
     /// # Arguments
     ///
     /// * `lengths: &[f64; 3]`: cable lengths (m)
     #[inline]
     pub fn cable_inverse_jacobian_seg2(lengths: &[f64; 3]) -> [[f64; 3]; 3] {
+        // inputs
         let [l1_cable, l2_cable, l3_cable] = *lengths;
-        let t00 = l1_cable + l2_cable + l3_cable;
-        let t01 = -l2_cable;
-        let t02 = l1_cable + t01;
-        let t03 = -l3_cable;
-        let t04 = l1_cable + t03;
-        let t05 = l2_cable + t03;
-        let t06 = t05 * t05;
-        let t07 = libm::sqrt(0.5 * (t02 * t02 + t04 * t04 + t06));
-        let t08 = l2_cable + l3_cable - 2.0 * l1_cable;
-        let t09 = -l1_cable;
-        let t10 = -23.25581395348837 * t07 / (t00 * t00);
+        // intermediates
+        let t00 = -l2_cable;
+        let t01 = l1_cable + t00;
+        let t02 = -l3_cable;
+        let t03 = l1_cable + t02;
+        let t04 = l2_cable + t02;
+        let t05 = t04 * t04;
+        let t06 = libm::sqrt(0.5 * (t01 * t01 + t03 * t03 + t05));
+        let t07 = l2_cable + l3_cable;
+        let t08 = -l1_cable;
+        let t09 = l1_cable + t07;
+        let t10 = t07 - 2.0 * l1_cable;
+        let t11 = -23.25581395348837 * t06 / (t09 * t09);
+        // outputs
         [
             [
-                11.627906976744185 * (t01 + t03 + 2.0 * l1_cable) / (t00 * t07) + t10,
-                t10 + 11.627906976744185 * (t03 + 2.0 * l2_cable + t09) / (t00 * t07),
-                t10 + 11.627906976744185 * (t01 + t09 + 2.0 * l3_cable) / (t00 * t07),
+                11.627906976744185 * (t00 + t02 + 2.0 * l1_cable) / (t06 * t09) + t11,
+                t11 + 11.627906976744185 * (t02 + 2.0 * l2_cable + t08) / (t06 * t09),
+                t11 + 11.627906976744185 * (t00 + t08 + 2.0 * l3_cable) / (t06 * t09),
             ],
             [
-                (10.392304845413264 * l3_cable - 10.392304845413264 * l2_cable)
-                    / (9.0 * t06 + 2.9999999999999996 * t08 * t08),
-                (10.392304845413264 * l1_cable - 10.392304845413264 * l3_cable)
-                    / (9.0 * t06 + 2.9999999999999996 * t08 * t08),
-                (10.392304845413264 * l2_cable - 10.392304845413264 * l1_cable)
-                    / (9.0 * t06 + 2.9999999999999996 * t08 * t08),
+                10.392304845413264 * (l3_cable + t00)
+                    / (9.0 * t05 + 2.9999999999999996 * t10 * t10),
+                10.392304845413264 * t03 / (9.0 * t05 + 2.9999999999999996 * t10 * t10),
+                10.392304845413264 * (l2_cable + t08)
+                    / (9.0 * t05 + 2.9999999999999996 * t10 * t10),
             ],
             [0.3333333333333333, 0.3333333333333333, 0.3333333333333333],
         ]
@@ -3894,7 +2979,7 @@ pub mod f64 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 726 (173 add, 525 mul, 20 div, 3 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 458 (120 add, 310 mul, 20 div, 3 trig, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -3904,219 +2989,214 @@ pub mod f64 {
         // inputs
         let [l1_cable, l2_cable, l3_cable] = *lengths;
         // segment configuration
-        let s0_t0 = l1_cable + l2_cable + l3_cable;
-        let s0_t1 = l1_cable - l2_cable;
-        let s0_t2 = -l3_cable;
-        let s0_t3 = l1_cable + s0_t2;
-        let s0_t4 = l2_cable + s0_t2;
-        let s0_t5 = libm::sqrt(0.5 * (s0_t1 * s0_t1 + s0_t3 * s0_t3 + s0_t4 * s0_t4));
-        let s0_t6 = libm::atan2(
-            1.7320508075688772 * (l2_cable + l3_cable - 2.0 * l1_cable),
-            3.0 * s0_t4,
+        let s0_t0 = l1_cable - l2_cable;
+        let s0_t1 = -l3_cable;
+        let s0_t2 = l1_cable + s0_t1;
+        let s0_t3 = l2_cable + s0_t1;
+        let s0_t4 = libm::sqrt(0.5 * (s0_t0 * s0_t0 + s0_t2 * s0_t2 + s0_t3 * s0_t3));
+        let s0_t5 = l2_cable + l3_cable;
+        let s0_t6 = l1_cable + s0_t5;
+        let s0_t7 = libm::atan2(
+            1.7320508075688772 * (s0_t5 - 2.0 * l1_cable),
+            3.0 * s0_t3,
         );
-        let kappa_seg2 = 23.25581395348837 * s0_t5 / s0_t0;
-        let phi_seg2 = s0_t6;
-        let len_seg2 = 0.3333333333333333 * s0_t0;
+        let kappa_seg2 = 23.25581395348837 * s0_t4 / s0_t6;
+        let phi_seg2 = s0_t7;
+        let len_seg2 = 0.3333333333333333 * s0_t6;
         // outputs
         let s1_t00 = -l2_cable;
-        let s1_t01 = l2_cable + l3_cable - 2.0 * l1_cable;
-        let s1_t02 = -l1_cable;
-        let s1_t03 = 10.392304845413264 * l3_cable - 10.392304845413264 * l2_cable;
-        let s1_t04 = 10.392304845413264 * l1_cable - 10.392304845413264 * l3_cable;
-        let s1_t05 = 10.392304845413264 * l2_cable - 10.392304845413264 * l1_cable;
-        let s1_t06 = -23.25581395348837 * s0_t5 / (s0_t0 * s0_t0);
-        let s1_t07 = 11.627906976744185 * (s1_t00 + s0_t2 + 2.0 * l1_cable)
-            / (s0_t0 * s0_t5) + s1_t06;
-        let s1_t08 = s1_t06
-            + 11.627906976744185 * (s0_t2 + 2.0 * l2_cable + s1_t02) / (s0_t0 * s0_t5);
-        let s1_t09 = s1_t06
-            + 11.627906976744185 * (s1_t00 + s1_t02 + 2.0 * l3_cable) / (s0_t0 * s0_t5);
-        let s1_t10 = len_seg2 * len_seg2;
+        let s1_t01 = -l1_cable;
+        let s1_t02 = len_seg2 * len_seg2;
         let (s_phi_seg2, c_phi_seg2) = libm::sincos(phi_seg2);
-        let s1_t11 = kappa_seg2 * kappa_seg2;
-        let s1_t12 = c_phi_seg2 * c_phi_seg2;
-        let s1_t13 = s_phi_seg2 * s_phi_seg2;
-        let s1_t14 = kappa_seg2 * len_seg2;
-        let s1_t15 = 0.5 * kappa_seg2 * len_seg2;
-        let s1_t16 = sphj0(s1_t15);
-        let s1_t17 = s1_t16 * s1_t16;
-        let s1_t18 = sphj0(s1_t14);
-        let s1_t19 = sphj1(s1_t15);
-        let s1_t20 = len_seg2 * len_seg2 * len_seg2 * len_seg2;
-        let s1_t21 = 0.5 * s1_t10 * c_phi_seg2 * s1_t17
-            - 0.25 * c_phi_seg2 * s1_t11 * s1_t16 * s1_t19 * s1_t20;
-        let s1_t22 = 0.5 * s1_t10 * s_phi_seg2 * s1_t17
-            - 0.25 * s_phi_seg2 * s1_t11 * s1_t16 * s1_t19 * s1_t20;
-        let s1_t23 = sphj1(s1_t14);
-        let s1_t24 = len_seg2 * len_seg2 * len_seg2;
-        let s1_t25 = kappa_seg2 * kappa_seg2 * kappa_seg2;
-        let s1_t26 = s1_t16 * s1_t16 * s1_t16 * s1_t16;
-        let s1_t27 = s1_t16 * s1_t16 * s1_t16;
-        let s1_t28 = len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2;
-        let s1_t29 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
-        let s1_t30 = s1_t18 * s1_t18;
-        let s1_t31 = c_phi_seg2 * c_phi_seg2 * c_phi_seg2;
-        let s1_t32 = s_phi_seg2 * s_phi_seg2 * s_phi_seg2;
-        let s1_t33 = 0.25 * c_phi_seg2 * s_phi_seg2 * s1_t16 * s1_t19 * s1_t20 * s1_t25
-            - kappa_seg2 * s1_t10 * c_phi_seg2 * s_phi_seg2 * s1_t17
-            + 0.5 * s_phi_seg2 * s1_t20 * s1_t25 * s1_t26 * s1_t31
-            - 0.125 * s_phi_seg2 * s1_t19 * s1_t27 * s1_t28 * s1_t29 * s1_t31
-            + 0.5 * c_phi_seg2 * s1_t20 * s1_t25 * s1_t26 * s1_t32
-            - 0.125 * c_phi_seg2 * s1_t19 * s1_t27 * s1_t28 * s1_t29 * s1_t32
-            + kappa_seg2 * s1_t10 * c_phi_seg2 * s_phi_seg2 * s1_t30
-            - c_phi_seg2 * s_phi_seg2 * s1_t18 * s1_t20 * s1_t23 * s1_t25;
-        let s1_t34 = len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2;
-        let s1_t35 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
-        let s1_t36 = len_seg2 * c_phi_seg2 * s1_t18
-            - c_phi_seg2 * s1_t11 * s1_t23 * s1_t24
-            + s1_t11 * s1_t17 * s1_t18 * s1_t24 * s1_t31
-            - 0.25 * s1_t16 * s1_t18 * s1_t19 * s1_t31 * s1_t34 * s1_t35
-            + c_phi_seg2 * s1_t11 * s1_t13 * s1_t17 * s1_t18 * s1_t24
-            - 0.25 * c_phi_seg2 * s1_t13 * s1_t16 * s1_t18 * s1_t19 * s1_t34 * s1_t35
-            - 0.5 * c_phi_seg2 * s1_t11 * s1_t17 * s1_t18 * s1_t24
-            + 0.5 * c_phi_seg2 * s1_t17 * s1_t23 * s1_t34 * s1_t35;
-        let s1_t37 = s_phi_seg2 * s1_t11 * s1_t23 * s1_t24
-            - len_seg2 * s_phi_seg2 * s1_t18
-            - 0.5 * s_phi_seg2 * s1_t12 * s1_t17 * s1_t23 * s1_t34 * s1_t35
-            + 0.5 * s_phi_seg2 * s1_t11 * s1_t12 * s1_t17 * s1_t18 * s1_t24
-            - 0.5 * s1_t17 * s1_t23 * s1_t32 * s1_t34 * s1_t35
-            + 0.5 * s1_t11 * s1_t17 * s1_t18 * s1_t24 * s1_t32
-            - s_phi_seg2 * s1_t11 * s1_t17 * s1_t18 * s1_t24
-            + 0.25 * s_phi_seg2 * s1_t16 * s1_t18 * s1_t19 * s1_t34 * s1_t35;
-        let s1_t38 = 0.5 * s_phi_seg2 * s1_t17 * s1_t18 * s1_t24 * s1_t25
-            - kappa_seg2 * len_seg2 * s_phi_seg2 * s1_t18
-            - 0.5 * s1_t17 * s1_t18 * s1_t24 * s1_t25 * s1_t32
-            - 0.5 * s_phi_seg2 * s1_t12 * s1_t17 * s1_t18 * s1_t24 * s1_t25;
-        let s1_t39 = 0.5 * s1_t10 * s1_t11 * s1_t13 * s1_t17
-            - 0.5 * s1_t10 * s1_t11 * s1_t12 * s1_t17
-            + 0.25 * s1_t12 * s1_t13 * s1_t20 * s1_t26 * s1_t35
-            + 0.25 * s1_t20 * c_phi_seg2 * c_phi_seg2 * c_phi_seg2 * c_phi_seg2 * s1_t26
-                * s1_t35 + s1_t10 * s1_t11 * s1_t12 * s1_t30;
-        let s1_t40 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2
-            * kappa_seg2;
-        let s1_t41 = -0.08333333333333333 * c_phi_seg2 * s1_t16 * s1_t19 * s1_t24
-            * s1_t25;
-        let s1_t42 = 0.3333333333333333 * kappa_seg2 * len_seg2 * c_phi_seg2 * s1_t17;
-        let s1_t43 = -0.08333333333333333 * s_phi_seg2 * s1_t16 * s1_t19 * s1_t24
-            * s1_t25;
-        let s1_t44 = 0.3333333333333333 * kappa_seg2 * len_seg2 * s_phi_seg2 * s1_t17;
-        let s1_t45 = -0.3333333333333333 * s1_t10 * s1_t11 * s1_t23;
-        let s1_t46 = 0.3333333333333333 * s1_t18;
-        let s1_t47 = 0.08333333333333333 * s_phi_seg2 * s1_t16 * s1_t18 * s1_t19 * s1_t20
-            * s1_t29;
-        let s1_t48 = -0.3333333333333333 * s1_t10 * s_phi_seg2 * s1_t17 * s1_t18
-            * s1_t25;
-        let s1_t49 = 0.16666666666666666 * s1_t10 * s1_t17 * s1_t18 * s1_t25 * s1_t32;
-        let s1_t50 = -0.16666666666666666 * s1_t17 * s1_t20 * s1_t23 * s1_t29 * s1_t32;
-        let s1_t51 = 0.16666666666666666 * s1_t10 * s_phi_seg2 * s1_t12 * s1_t17 * s1_t18
-            * s1_t25;
-        let s1_t52 = -0.16666666666666666 * s_phi_seg2 * s1_t12 * s1_t17 * s1_t20
-            * s1_t23 * s1_t29;
-        let s1_t53 = -0.3333333333333333 * kappa_seg2 * s_phi_seg2 * s1_t18;
-        let s1_t54 = 0.3333333333333333 * s1_t10 * s_phi_seg2 * s1_t23 * s1_t25;
-        let s1_t55 = 0.16666666666666666 * c_phi_seg2 * s1_t17 * s1_t20 * s1_t23
-            * s1_t29;
-        let s1_t56 = -0.16666666666666666 * s1_t10 * c_phi_seg2 * s1_t17 * s1_t18
-            * s1_t25;
-        let s1_t57 = -0.08333333333333333 * c_phi_seg2 * s1_t13 * s1_t16 * s1_t18
-            * s1_t19 * s1_t20 * s1_t29;
-        let s1_t58 = 0.3333333333333333 * s1_t10 * c_phi_seg2 * s1_t13 * s1_t17 * s1_t18
-            * s1_t25;
-        let s1_t59 = -0.08333333333333333 * s1_t16 * s1_t18 * s1_t19 * s1_t20 * s1_t29
-            * s1_t31;
-        let s1_t60 = 0.3333333333333333 * s1_t10 * s1_t17 * s1_t18 * s1_t25 * s1_t31;
-        let s1_t61 = -0.3333333333333333 * s1_t10 * c_phi_seg2 * s1_t23 * s1_t25;
-        let s1_t62 = 0.3333333333333333 * kappa_seg2 * c_phi_seg2 * s1_t18;
-        let s1_t63 = -0.3333333333333333 * c_phi_seg2 * s_phi_seg2 * s1_t18 * s1_t23
-            * s1_t24 * s1_t35;
-        let s1_t64 = 0.3333333333333333 * len_seg2 * c_phi_seg2 * s_phi_seg2 * s1_t11
-            * s1_t30;
-        let s1_t65 = -0.041666666666666664 * c_phi_seg2 * s1_t19 * s1_t27 * s1_t32
-            * s1_t34 * s1_t40;
-        let s1_t66 = 0.16666666666666666 * c_phi_seg2 * s1_t24 * s1_t26 * s1_t32
-            * s1_t35;
-        let s1_t67 = -0.041666666666666664 * s_phi_seg2 * s1_t19 * s1_t27 * s1_t31
-            * s1_t34 * s1_t40;
-        let s1_t68 = 0.16666666666666666 * s_phi_seg2 * s1_t24 * s1_t26 * s1_t31
-            * s1_t35;
-        let s1_t69 = 0.08333333333333333 * c_phi_seg2 * s_phi_seg2 * s1_t16 * s1_t19
-            * s1_t24 * s1_t35;
-        let s1_t70 = -0.3333333333333333 * len_seg2 * c_phi_seg2 * s_phi_seg2 * s1_t11
-            * s1_t17;
+        let s1_t03 = kappa_seg2 * kappa_seg2;
+        let s1_t04 = c_phi_seg2 * c_phi_seg2;
+        let s1_t05 = s_phi_seg2 * s_phi_seg2;
+        let s1_t06 = kappa_seg2 * len_seg2;
+        let s1_t07 = sphj0(s1_t06);
+        let s1_t08 = len_seg2 * len_seg2 * len_seg2 * len_seg2;
+        let s1_t09 = sphj1(s1_t06);
+        let s1_t10 = len_seg2 * len_seg2 * len_seg2;
+        let s1_t11 = kappa_seg2 * kappa_seg2 * kappa_seg2;
+        let s1_t12 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
+        let s1_t13 = s1_t07 * s1_t07;
+        let s1_t14 = c_phi_seg2 * c_phi_seg2 * c_phi_seg2;
+        let s1_t15 = s_phi_seg2 * s_phi_seg2 * s_phi_seg2;
+        let s1_t16 = len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2;
+        let s1_t17 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
+        let s1_t18 = s0_t5 - 2.0 * l1_cable;
+        let s1_t19 = 10.392304845413264 * (l3_cable + s1_t00);
+        let s1_t20 = 10.392304845413264 * s0_t2;
+        let s1_t21 = 10.392304845413264 * (l2_cable + s1_t01);
+        let s1_t22 = -23.25581395348837 * s0_t4 / (s0_t6 * s0_t6);
+        let s1_t23 = 11.627906976744185 * (s1_t00 + s0_t1 + 2.0 * l1_cable)
+            / (s0_t4 * s0_t6) + s1_t22;
+        let s1_t24 = s1_t22
+            + 11.627906976744185 * (s0_t1 + 2.0 * l2_cable + s1_t01) / (s0_t4 * s0_t6);
+        let s1_t25 = s1_t22
+            + 11.627906976744185 * (s1_t00 + s1_t01 + 2.0 * l3_cable) / (s0_t4 * s0_t6);
+        let s1_t26 = 0.5 * s1_t06;
+        let s1_t27 = sphj0(s1_t26);
+        let s1_t28 = s1_t27 * s1_t27;
+        let s1_t29 = s1_t02 * s1_t28;
+        let s1_t30 = -0.5 * s1_t04;
+        let s1_t31 = s_phi_seg2 * s1_t07;
+        let s1_t32 = sphj1(s1_t26);
+        let s1_t33 = 0.5 * c_phi_seg2;
+        let s1_t34 = c_phi_seg2 * s1_t03;
+        let s1_t35 = s1_t27 * s1_t32;
+        let s1_t36 = -0.25 * s1_t35;
+        let s1_t37 = s1_t08 * s1_t36;
+        let s1_t38 = s1_t29 * s1_t33 + s1_t34 * s1_t37;
+        let s1_t39 = 0.5 * s1_t29;
+        let s1_t40 = kappa_seg2 * s1_t29;
+        let s1_t41 = c_phi_seg2 * s_phi_seg2;
+        let s1_t42 = s1_t08 * s1_t11;
+        let s1_t43 = 0.25 * s1_t35;
+        let s1_t44 = c_phi_seg2 * s1_t07;
+        let s1_t45 = s1_t09 * s1_t10;
+        let s1_t46 = s_phi_seg2 * s1_t09;
+        let s1_t47 = s1_t27 * s1_t27 * s1_t27 * s1_t27;
+        let s1_t48 = s_phi_seg2 * s1_t14;
+        let s1_t49 = s1_t42 * s1_t47;
+        let s1_t50 = s1_t32 * s1_t27 * s1_t27 * s1_t27;
+        let s1_t51 = -0.125 * len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2
+            * len_seg2 * s1_t12 * s1_t50;
+        let s1_t52 = c_phi_seg2 * s1_t15;
+        let s1_t53 = s1_t02 * s1_t13;
+        let s1_t54 = s1_t44 * s1_t46;
+        let s1_t55 = s1_t10 * s1_t28;
+        let s1_t56 = s1_t03 * s1_t55;
+        let s1_t57 = s1_t07 * s1_t14;
+        let s1_t58 = s1_t16 * s1_t17;
+        let s1_t59 = s1_t05 * s1_t44;
+        let s1_t60 = s1_t09 * s1_t28;
+        let s1_t61 = s1_t28 * s1_t46;
+        let s1_t62 = 0.5 * s1_t31;
+        let s1_t63 = s1_t15 * s1_t60;
+        let s1_t64 = s1_t07 * s1_t15;
+        let s1_t65 = s1_t40 * -0.5 * s_phi_seg2;
+        let s1_t66 = c_phi_seg2 * s1_t11;
+        let s1_t67 = -0.08333333333333333 * s1_t35;
+        let s1_t68 = s1_t10 * s1_t67;
+        let s1_t69 = s1_t06 * 0.3333333333333333 * s1_t28;
+        let s1_t70 = s1_t33 * s1_t40;
+        let s1_t71 = kappa_seg2 * s1_t45;
+        let s1_t72 = s1_t09 * -0.3333333333333333 * s1_t02;
+        let s1_t73 = s1_t06 * s1_t44;
+        let s1_t74 = s1_t08 * s1_t12;
+        let s1_t75 = 0.08333333333333333 * s1_t35;
+        let s1_t76 = s1_t11 * s1_t29;
+        let s1_t77 = -0.3333333333333333 * s1_t31;
+        let s1_t78 = 0.16666666666666666 * s1_t76;
+        let s1_t79 = -0.16666666666666666 * s1_t74;
+        let s1_t80 = s1_t10 * s1_t17;
+        let s1_t81 = s1_t41 * len_seg2 * s1_t03;
+        let s1_t82 = s1_t66 * s1_t68 + c_phi_seg2 * s1_t69;
+        let s1_t83 = 0.3333333333333333 * s1_t07 + s1_t03 * s1_t72;
+        let s1_t84 = s_phi_seg2 * (s1_t39 + s1_t03 * s1_t37);
+        let s1_t85 = s1_t15 * s1_t33 * s1_t49 + s1_t51 * s1_t52 - s1_t42 * s1_t54
+            + s1_t41 * (s1_t42 * s1_t43 - s1_t40 + kappa_seg2 * s1_t53)
+            + s1_t48 * (s1_t51 + 0.5 * s1_t49);
+        let s1_t86 = len_seg2 * s1_t44 - s1_t34 * s1_t45 + s1_t33 * s1_t58 * s1_t60
+            + s1_t56 * (s1_t57 + s1_t59 - 0.5 * s1_t44)
+            + s1_t36 * s1_t58 * (s1_t57 + s1_t59);
+        let s1_t87 = s1_t03 * s1_t10 * s1_t46 + s1_t30 * s1_t58 * s1_t61
+            + s1_t04 * s1_t56 * s1_t62 + s1_t31 * (s1_t43 * s1_t58 - len_seg2 - s1_t56)
+            + 0.5 * (s1_t56 * s1_t64 - s1_t58 * s1_t63);
+        let s1_t88 = s1_t11 * s1_t55 * (s1_t62 - 0.5 * s1_t64 + s1_t30 * s1_t31)
+            - s1_t06 * s1_t31;
+        let s1_t89 = s1_t03 * (s1_t29 * s1_t30 + s1_t05 * s1_t39 + s1_t04 * s1_t53)
+            + 0.25 * s1_t08 * s1_t17 * s1_t47
+                * (c_phi_seg2 * c_phi_seg2 * c_phi_seg2 * c_phi_seg2 + s1_t04 * s1_t05);
+        let s1_t90 = s_phi_seg2 * (s1_t69 + s1_t11 * s1_t68);
+        let s1_t91 = ((s1_t31 * s1_t74 * s1_t75 + s1_t76 * s1_t77)
+            + (s1_t64 * s1_t78 + s1_t63 * s1_t79))
+            + ((kappa_seg2 * s1_t77 + 0.3333333333333333 * s1_t02 * s1_t11 * s1_t46)
+                + s1_t04 * (s1_t31 * s1_t78 + s1_t61 * s1_t79));
+        let s1_t92 = s1_t67 * s1_t74 + 0.3333333333333333 * s1_t76;
+        let s1_t93 = (0.16666666666666666
+            * (c_phi_seg2 * s1_t60 * s1_t74 - s1_t44 * s1_t76) + s1_t59 * s1_t92)
+            + ((s1_t66 * s1_t72 + 0.3333333333333333 * kappa_seg2 * s1_t44)
+                + s1_t57 * s1_t92);
+        let s1_t94 = -0.041666666666666664 * s1_t16 * kappa_seg2 * kappa_seg2
+            * kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2 * s1_t50
+            + s1_t80 * 0.16666666666666666 * s1_t47;
+        let s1_t95 = (0.3333333333333333 * (s1_t13 * s1_t81 - s1_t54 * s1_t80)
+            + s1_t52 * s1_t94)
+            + ((s1_t41 * s1_t75 * s1_t80 - 0.3333333333333333 * s1_t28 * s1_t81)
+                + s1_t48 * s1_t94);
         [
             [
-                s1_t07 * s1_t21
-                    - 0.5 * s1_t03 * kappa_seg2 * s1_t10 * s_phi_seg2 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
-                    + s1_t41 + s1_t42,
-                s1_t41 + s1_t42 + s1_t08 * s1_t21
-                    - 0.5 * s1_t04 * kappa_seg2 * s1_t10 * s_phi_seg2 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
-                s1_t41 + s1_t42 + s1_t09 * s1_t21
-                    - 0.5 * s1_t05 * kappa_seg2 * s1_t10 * s_phi_seg2 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t23 * s1_t38 + s1_t82
+                    + s1_t19 * s1_t65
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18),
+                s1_t24 * s1_t38 + s1_t82
+                    + s1_t20 * s1_t65
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18),
+                s1_t25 * s1_t38 + s1_t82
+                    + s1_t21 * s1_t65
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18),
             ],
             [
-                s1_t07 * s1_t22
-                    + 0.5 * s1_t03 * kappa_seg2 * s1_t10 * c_phi_seg2 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
-                    + s1_t43 + s1_t44,
-                s1_t43 + s1_t44 + s1_t08 * s1_t22
-                    + 0.5 * s1_t04 * kappa_seg2 * s1_t10 * c_phi_seg2 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
-                s1_t43 + s1_t44 + s1_t09 * s1_t22
-                    + 0.5 * s1_t05 * kappa_seg2 * s1_t10 * c_phi_seg2 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t23 * s1_t84
+                    + s1_t19 * s1_t70
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t90,
+                s1_t24 * s1_t84
+                    + s1_t20 * s1_t70
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t90,
+                s1_t25 * s1_t84
+                    + s1_t21 * s1_t70
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t90,
             ],
             [
-                s1_t45 - s1_t07 * kappa_seg2 * s1_t23 * s1_t24 + s1_t46,
-                s1_t45 + s1_t46 - s1_t08 * kappa_seg2 * s1_t23 * s1_t24,
-                s1_t45 + s1_t46 - s1_t09 * kappa_seg2 * s1_t23 * s1_t24,
+                s1_t83 - s1_t23 * s1_t71,
+                s1_t83 - s1_t24 * s1_t71,
+                s1_t83 - s1_t25 * s1_t71,
             ],
             [
-                s1_t07 * s1_t37
-                    - s1_t03 * kappa_seg2 * len_seg2 * c_phi_seg2 * s1_t18
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
-                    + s1_t47 + s1_t48 + s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53
-                    + s1_t54,
-                s1_t47 + s1_t48 + s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54
-                    + s1_t08 * s1_t37
-                    - s1_t04 * kappa_seg2 * len_seg2 * c_phi_seg2 * s1_t18
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
-                s1_t47 + s1_t48 + s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54
-                    + s1_t09 * s1_t37
-                    - s1_t05 * kappa_seg2 * len_seg2 * c_phi_seg2 * s1_t18
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t23 * s1_t87
+                    - s1_t19 * s1_t73
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t91,
+                s1_t24 * s1_t87
+                    - s1_t20 * s1_t73
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t91,
+                s1_t25 * s1_t87
+                    - s1_t21 * s1_t73
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t91,
             ],
             [
-                s1_t07 * s1_t36
-                    + s1_t03 * s1_t38
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
-                    + s1_t55 + s1_t56 + s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61
-                    + s1_t62,
-                s1_t55 + s1_t56 + s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62
-                    + s1_t08 * s1_t36
-                    + s1_t04 * s1_t38
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
-                s1_t55 + s1_t56 + s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62
-                    + s1_t09 * s1_t36
-                    + s1_t05 * s1_t38
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t23 * s1_t86
+                    + s1_t19 * s1_t88
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t93,
+                s1_t24 * s1_t86
+                    + s1_t20 * s1_t88
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t93,
+                s1_t25 * s1_t86
+                    + s1_t21 * s1_t88
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t93,
             ],
             [
-                s1_t07 * s1_t33
-                    + s1_t03 * s1_t39
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01)
-                    + s1_t63 + s1_t64 + s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69
-                    + s1_t70,
-                s1_t63 + s1_t64 + s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70
-                    + s1_t08 * s1_t33
-                    + s1_t04 * s1_t39
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
-                s1_t63 + s1_t64 + s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70
-                    + s1_t09 * s1_t33
-                    + s1_t05 * s1_t39
-                        / (9.0 * s0_t4 * s0_t4 + 2.9999999999999996 * s1_t01 * s1_t01),
+                s1_t23 * s1_t85
+                    + s1_t19 * s1_t89
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t95,
+                s1_t24 * s1_t85
+                    + s1_t20 * s1_t89
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t95,
+                s1_t25 * s1_t85
+                    + s1_t21 * s1_t89
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                    + s1_t95,
             ],
         ]
     }
@@ -4126,7 +3206,7 @@ pub mod f64 {
     ///
     /// Returns `kappa >= 0` (1/m), `phi` (rad; a bend with negative kappa comes back as `(-kappa, phi + pi)`) and the arc length `l` (m). Straight (equal lengths): `kappa = 0`, `phi = beta_1 - 90 deg`.
     ///
-    /// Operation count after CSE: 21 (9 add, 9 mul, 1 div, 1 trig, 1 sqrt).
+    /// Operation count after CSE: 20 (8 add, 9 mul, 1 div, 1 trig, 1 sqrt).
     ///
     /// # Arguments
     ///
@@ -4134,17 +3214,15 @@ pub mod f64 {
     #[inline]
     pub fn cable_inverse_seg2(lengths: &[f64; 3]) -> [f64; 3] {
         let [l1_cable, l2_cable, l3_cable] = *lengths;
-        let t0 = l1_cable + l2_cable + l3_cable;
-        let t1 = l1_cable - l2_cable;
-        let t2 = -l3_cable;
-        let t3 = l1_cable + t2;
-        let t4 = l2_cable + t2;
-        let t5 = libm::sqrt(0.5 * (t1 * t1 + t3 * t3 + t4 * t4));
-        let t6 = libm::atan2(
-            1.7320508075688772 * (l2_cable + l3_cable - 2.0 * l1_cable),
-            3.0 * t4,
-        );
-        [23.25581395348837 * t5 / t0, t6, 0.3333333333333333 * t0]
+        let t0 = l1_cable - l2_cable;
+        let t1 = -l3_cable;
+        let t2 = l1_cable + t1;
+        let t3 = l2_cable + t1;
+        let t4 = libm::sqrt(0.5 * (t0 * t0 + t2 * t2 + t3 * t3));
+        let t5 = l2_cable + l3_cable;
+        let t6 = l1_cable + t5;
+        let t7 = libm::atan2(1.7320508075688772 * (t5 - 2.0 * l1_cable), 3.0 * t3);
+        [23.25581395348837 * t4 / t6, t7, 0.3333333333333333 * t6]
     }
     /// Damped-least-squares cable step for soft segment `seg2`: the cable length changes that move its frame origin by `dp`.
     ///
@@ -4154,7 +3232,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 828 (204 add, 594 mul, 18 div, 4 trig, 0 sqrt, 8 special).
+    /// Operation count after CSE: 531 (171 add, 330 mul, 18 div, 4 trig, 0 sqrt, 8 special).
     ///
     /// # Arguments
     ///
@@ -4172,130 +3250,97 @@ pub mod f64 {
         let s0_t0 = sphj0(0.008 * kappa1);
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = kappa1 * kappa1;
-        let s0_t4 = -0.000128 * c_phi1 * s_phi1 * s0_t1 * s0_t3;
-        let fk_seg1_r00 = 1.0 - 0.000128 * s0_t1 * s0_t3 * c_phi1 * c_phi1;
-        let fk_seg1_r01 = s0_t4;
-        let fk_seg1_r02 = 0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r10 = s0_t4;
-        let fk_seg1_r11 = 1.0 - 0.000128 * s0_t1 * s0_t3 * s_phi1 * s_phi1;
-        let fk_seg1_r12 = 0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r20 = -0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r21 = -0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r22 = 1.0 - 0.000128 * s0_t1 * s0_t3;
-        let fk_seg1_px = 0.000128 * kappa1 * c_phi1 * s0_t1;
-        let fk_seg1_py = 0.000128 * kappa1 * s_phi1 * s0_t1;
+        let s0_t3 = 0.000128 * kappa1 * s0_t1;
+        let s0_t4 = kappa1 * s0_t2;
+        let s0_t5 = 0.016 * s0_t4;
+        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
+        let s0_t8 = -0.016 * s0_t4;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = s0_t7;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r10 = s0_t7;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r20 = c_phi1 * s0_t8;
+        let fk_seg1_r21 = s_phi1 * s0_t8;
+        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t3;
+        let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
         let s1_t0 = sphj0(0.003 * kappa2);
         let s1_t1 = s1_t0 * s1_t0;
         let s1_t2 = sphj0(0.006 * kappa2);
-        let fk_seg2_px = fk_seg1_px + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r00
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r01
-            + 0.006 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r10
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r11
-            + 0.006 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r20
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r21
-            + 0.006 * s1_t2 * fk_seg1_r22;
+        let s1_t3 = 0.006 * s1_t2;
+        let fk_seg2_px = fk_seg1_px + s1_t3 * fk_seg1_r02
+            + kappa2 * s1_t1 * 1.8e-5 * (c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01);
+        let fk_seg2_py = fk_seg1_py + s1_t3 * fk_seg1_r12
+            + kappa2 * s1_t1 * 1.8e-5 * (c_phi2 * fk_seg1_r10 + s_phi2 * fk_seg1_r11);
+        let fk_seg2_pz = fk_seg1_pz + s1_t3 * fk_seg1_r22
+            + kappa2 * s1_t1 * 1.8e-5 * (c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21);
         // jv_, lq_: J_v and L
-        let s2_t0 = sphj1(0.008 * kappa1);
-        let s2_t1 = sphj1(0.016 * kappa1);
-        let s2_t2 = kappa2 * kappa2;
-        let s2_t3 = sphj1(0.003 * kappa2);
-        let s2_t4 = sphj1(0.006 * kappa2);
-        let jv_0_0 = 0.000128 * c_phi1 * s0_t1
-            - 1.6384e-8 * c_phi1 * s0_t0 * s0_t3 * s2_t0
-            + 0.016 * s_phi1 * fk_seg1_r10 * fk_seg1_pz
-            - 0.016 * c_phi1 * fk_seg1_r11 * fk_seg1_pz
-            + 0.016 * c_phi1 * fk_seg1_r21 * fk_seg1_py
-            - 0.016 * s_phi1 * fk_seg1_r20 * fk_seg1_py
-            - 0.016 * s_phi1 * fk_seg1_r10 * fk_seg2_pz
-            + 0.016 * c_phi1 * fk_seg1_r11 * fk_seg2_pz
-            - 0.016 * c_phi1 * fk_seg1_r21 * fk_seg2_py
-            + 0.016 * s_phi1 * fk_seg1_r20 * fk_seg2_py;
-        let jv_0_1 = 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_pz
-            - 0.000128 * kappa1 * s_phi1 * s0_t1
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_pz
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg1_pz
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg1_py
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_py
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_py
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg2_pz
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg2_pz
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg2_pz
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg2_py
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg2_py
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg2_py;
-        let jv_0_2 = 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r00
-            - 3.24e-10 * c_phi2 * s1_t0 * s2_t2 * s2_t3 * fk_seg1_r00
-            + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r01
-            - 3.24e-10 * s_phi2 * s1_t0 * s2_t2 * s2_t3 * fk_seg1_r01
-            - 2.16e-7 * kappa2 * s2_t4 * fk_seg1_r02;
-        let jv_0_3 = 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r01
-            - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r00;
+        let s2_t00 = kappa1 * kappa1;
+        let s2_t01 = sphj1(0.008 * kappa1);
+        let s2_t02 = sphj1(0.016 * kappa1);
+        let s2_t03 = sphj1(0.003 * kappa2);
+        let s2_t04 = sphj1(0.006 * kappa2);
+        let s2_t05 = 0.000128 * s0_t1;
+        let s2_t06 = -2.16e-7 * kappa2 * s2_t04;
+        let s2_t07 = s2_t05 - 1.6384e-8 * s0_t0 * s2_t00 * s2_t01;
+        let s2_t08 = 1.8e-5 * s1_t1 - 3.24e-10 * s1_t0 * kappa2 * kappa2 * s2_t03;
+        let s2_t09 = fk_seg2_px - fk_seg1_px;
+        let s2_t10 = fk_seg2_py - fk_seg1_py;
+        let s2_t11 = fk_seg2_pz - fk_seg1_pz;
+        let s2_t12 = fk_seg1_py - fk_seg2_py;
+        let s2_t13 = fk_seg1_pz - fk_seg2_pz;
+        let s2_t14 = fk_seg1_r10 * s2_t13 + fk_seg1_r20 * s2_t10;
+        let s2_t15 = fk_seg1_px - fk_seg2_px;
+        let s2_t16 = fk_seg1_r00 * s2_t11 + fk_seg1_r20 * s2_t15;
+        let s2_t17 = fk_seg1_r00 * s2_t12 + fk_seg1_r10 * s2_t09;
+        let jv_0_0 = c_phi1 * s2_t07
+            + 0.016
+                * (c_phi1 * (fk_seg1_r11 * s2_t11 + fk_seg1_r21 * s2_t12)
+                    + s_phi1 * s2_t14);
+        let jv_0_1 = kappa1
+            * (0.016 * s0_t2
+                * (c_phi1 * s2_t14
+                    + s_phi1 * (fk_seg1_r11 * s2_t13 + fk_seg1_r21 * s2_t10))
+                - 0.000128 * s_phi1 * s0_t1)
+            + s0_t1 * 0.000128 * s2_t00 * (fk_seg1_r12 * s2_t13 + fk_seg1_r22 * s2_t10);
+        let jv_0_2 = fk_seg1_r02 * s2_t06 + c_phi2 * fk_seg1_r00 * s2_t08
+            + s_phi2 * fk_seg1_r01 * s2_t08;
+        let jv_0_3 = kappa2 * s1_t1 * 1.8e-5
+            * (c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00);
         let jv_0_4 = 0.0;
         let jv_0_5 = 0.0;
-        let jv_1_0 = 0.000128 * s_phi1 * s0_t1
-            - 1.6384e-8 * s_phi1 * s0_t0 * s0_t3 * s2_t0
-            + 0.016 * s_phi1 * fk_seg1_r20 * fk_seg1_px
-            - 0.016 * c_phi1 * fk_seg1_r21 * fk_seg1_px
-            + 0.016 * c_phi1 * fk_seg1_r01 * fk_seg1_pz
-            - 0.016 * s_phi1 * fk_seg1_r00 * fk_seg1_pz
-            - 0.016 * s_phi1 * fk_seg1_r20 * fk_seg2_px
-            + 0.016 * c_phi1 * fk_seg1_r21 * fk_seg2_px
-            - 0.016 * c_phi1 * fk_seg1_r01 * fk_seg2_pz
-            + 0.016 * s_phi1 * fk_seg1_r00 * fk_seg2_pz;
-        let jv_1_1 = 0.000128 * kappa1 * c_phi1 * s0_t1
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_px
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_px
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg1_px
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg1_pz
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_pz
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_pz
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg2_px
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg2_px
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg2_px
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg2_pz
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg2_pz
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg2_pz;
-        let jv_1_2 = 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r10
-            - 3.24e-10 * c_phi2 * s1_t0 * s2_t2 * s2_t3 * fk_seg1_r10
-            + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r11
-            - 3.24e-10 * s_phi2 * s1_t0 * s2_t2 * s2_t3 * fk_seg1_r11
-            - 2.16e-7 * kappa2 * s2_t4 * fk_seg1_r12;
-        let jv_1_3 = 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r11
-            - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r10;
+        let jv_1_0 = s_phi1 * s2_t07
+            + 0.016
+                * (c_phi1 * (fk_seg1_r01 * s2_t13 + fk_seg1_r21 * s2_t09)
+                    + s_phi1 * s2_t16);
+        let jv_1_1 = s0_t1 * 0.000128 * s2_t00
+            * (fk_seg1_r02 * s2_t11 + fk_seg1_r22 * s2_t15)
+            + kappa1
+                * (c_phi1 * s2_t05
+                    + 0.016 * s0_t2
+                        * (c_phi1 * s2_t16
+                            + s_phi1 * (fk_seg1_r01 * s2_t11 + fk_seg1_r21 * s2_t15)));
+        let jv_1_2 = fk_seg1_r12 * s2_t06 + c_phi2 * fk_seg1_r10 * s2_t08
+            + s_phi2 * fk_seg1_r11 * s2_t08;
+        let jv_1_3 = kappa2 * s1_t1 * 1.8e-5
+            * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10);
         let jv_1_4 = 0.0;
         let jv_1_5 = 0.0;
-        let jv_2_0 = 0.016 * s_phi1 * fk_seg1_r00 * fk_seg1_py
-            - 4.096e-6 * kappa1 * s2_t1 - 0.016 * c_phi1 * fk_seg1_r01 * fk_seg1_py
-            + 0.016 * c_phi1 * fk_seg1_r11 * fk_seg1_px
-            - 0.016 * s_phi1 * fk_seg1_r10 * fk_seg1_px
-            - 0.016 * s_phi1 * fk_seg1_r00 * fk_seg2_py
-            + 0.016 * c_phi1 * fk_seg1_r01 * fk_seg2_py
-            - 0.016 * c_phi1 * fk_seg1_r11 * fk_seg2_px
-            + 0.016 * s_phi1 * fk_seg1_r10 * fk_seg2_px;
-        let jv_2_1 = 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_py
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_py
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg1_py
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg1_px
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_px
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_px
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg2_py
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg2_py
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg2_py
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg2_px
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg2_px
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg2_px;
-        let jv_2_2 = 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r20
-            - 3.24e-10 * c_phi2 * s1_t0 * s2_t2 * s2_t3 * fk_seg1_r20
-            + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r21
-            - 3.24e-10 * s_phi2 * s1_t0 * s2_t2 * s2_t3 * fk_seg1_r21
-            - 2.16e-7 * kappa2 * s2_t4 * fk_seg1_r22;
-        let jv_2_3 = 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r21
-            - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r20;
+        let jv_2_0 = 0.016
+            * (c_phi1 * (fk_seg1_r01 * s2_t10 + fk_seg1_r11 * s2_t15) + s_phi1 * s2_t17)
+            - 4.096e-6 * kappa1 * s2_t02;
+        let jv_2_1 = kappa1 * 0.016 * s0_t2
+            * (c_phi1 * s2_t17 + s_phi1 * (fk_seg1_r01 * s2_t12 + fk_seg1_r11 * s2_t09))
+            + s0_t1 * 0.000128 * s2_t00 * (fk_seg1_r02 * s2_t12 + fk_seg1_r12 * s2_t09);
+        let jv_2_2 = fk_seg1_r22 * s2_t06 + c_phi2 * fk_seg1_r20 * s2_t08
+            + s_phi2 * fk_seg1_r21 * s2_t08;
+        let jv_2_3 = kappa2 * s1_t1 * 1.8e-5
+            * (c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20);
         let jv_2_4 = 0.0;
         let jv_2_5 = 0.0;
         let lq_0_0 = -0.001376 * s_phi1;
@@ -4305,19 +3350,19 @@ pub mod f64 {
         let lq_0_4 = 0.0;
         let lq_0_5 = 0.0;
         let lq_1_0 = 0.0006880000000000001 * s_phi1 + 0.0011916509556073873 * c_phi1;
-        let lq_1_1 = 0.0006880000000000001 * kappa1 * c_phi1
-            - 0.0011916509556073873 * kappa1 * s_phi1;
+        let lq_1_1 = kappa1
+            * (0.0006880000000000001 * c_phi1 - 0.0011916509556073873 * s_phi1);
         let lq_1_2 = 0.00025800000000000004 * s_phi2 + 0.0004468691083527703 * c_phi2;
-        let lq_1_3 = 0.00025800000000000004 * kappa2 * c_phi2
-            - 0.0004468691083527703 * kappa2 * s_phi2;
+        let lq_1_3 = kappa2
+            * (0.00025800000000000004 * c_phi2 - 0.0004468691083527703 * s_phi2);
         let lq_1_4 = 0.0;
         let lq_1_5 = 0.0;
         let lq_2_0 = 0.0006880000000000006 * s_phi1 - 0.001191650955607387 * c_phi1;
-        let lq_2_1 = 0.0006880000000000006 * kappa1 * c_phi1
-            + 0.001191650955607387 * kappa1 * s_phi1;
+        let lq_2_1 = kappa1
+            * (0.0006880000000000006 * c_phi1 + 0.001191650955607387 * s_phi1);
         let lq_2_2 = 0.0002580000000000002 * s_phi2 - 0.00044686910835277014 * c_phi2;
-        let lq_2_3 = 0.0002580000000000002 * kappa2 * c_phi2
-            + 0.00044686910835277014 * kappa2 * s_phi2;
+        let lq_2_3 = kappa2
+            * (0.0002580000000000002 * c_phi2 + 0.00044686910835277014 * s_phi2);
         let lq_2_4 = 0.0;
         let lq_2_5 = 0.0;
         // a_: J_v J_v^T + lambda^2 I
@@ -4375,7 +3420,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 42 (8 add, 30 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (8 add, 24 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4385,32 +3430,32 @@ pub mod f64 {
         let [kappa1, phi1, kappa2, phi2, _, _] = *q;
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let (s_phi2, c_phi2) = libm::sincos(phi2);
+        let t0 = kappa2 * s_phi2;
+        let t1 = kappa1 * s_phi1;
+        let t2 = kappa1 * c_phi1;
+        let t3 = kappa2 * c_phi2;
         [
             [
                 -0.001376 * s_phi1,
-                -0.001376 * kappa1 * c_phi1,
+                -0.001376 * t2,
                 -0.000516 * s_phi2,
-                -0.000516 * kappa2 * c_phi2,
+                -0.000516 * t3,
                 0.0,
                 0.0,
             ],
             [
                 0.0006880000000000001 * s_phi1 + 0.0011916509556073873 * c_phi1,
-                0.0006880000000000001 * kappa1 * c_phi1
-                    - 0.0011916509556073873 * kappa1 * s_phi1,
+                0.0006880000000000001 * t2 - 0.0011916509556073873 * t1,
                 0.00025800000000000004 * s_phi2 + 0.0004468691083527703 * c_phi2,
-                0.00025800000000000004 * kappa2 * c_phi2
-                    - 0.0004468691083527703 * kappa2 * s_phi2,
+                0.00025800000000000004 * t3 - 0.0004468691083527703 * t0,
                 0.0,
                 0.0,
             ],
             [
                 0.0006880000000000006 * s_phi1 - 0.001191650955607387 * c_phi1,
-                0.0006880000000000006 * kappa1 * c_phi1
-                    + 0.001191650955607387 * kappa1 * s_phi1,
+                0.0006880000000000006 * t2 + 0.001191650955607387 * t1,
                 0.0002580000000000002 * s_phi2 - 0.00044686910835277014 * c_phi2,
-                0.0002580000000000002 * kappa2 * c_phi2
-                    + 0.00044686910835277014 * kappa2 * s_phi2,
+                0.0002580000000000002 * t3 + 0.00044686910835277014 * t0,
                 0.0,
                 0.0,
             ],
@@ -4422,7 +3467,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 34 (10 add, 20 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4432,16 +3477,16 @@ pub mod f64 {
         let [kappa1, phi1, kappa2, phi2, _, _] = *q;
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let (s_phi2, c_phi2) = libm::sincos(phi2);
+        let t0 = kappa2 * s_phi2;
+        let t1 = kappa1 * s_phi1;
+        let t2 = kappa1 * c_phi1;
+        let t3 = kappa2 * c_phi2;
         [
-            0.022 - 0.001376 * kappa1 * s_phi1 - 0.000516 * kappa2 * s_phi2,
-            0.0006880000000000001 * kappa1 * s_phi1
-                + 0.0011916509556073873 * kappa1 * c_phi1
-                + 0.00025800000000000004 * kappa2 * s_phi2
-                + 0.0004468691083527703 * kappa2 * c_phi2 + 0.022,
-            0.0006880000000000006 * kappa1 * s_phi1
-                - 0.001191650955607387 * kappa1 * c_phi1
-                + 0.0002580000000000002 * kappa2 * s_phi2
-                - 0.00044686910835277014 * kappa2 * c_phi2 + 0.022,
+            0.022 - 0.001376 * t1 - 0.000516 * t0,
+            0.0006880000000000001 * t1 + 0.0011916509556073873 * t2
+                + 0.00025800000000000004 * t0 + 0.0004468691083527703 * t3 + 0.022,
+            0.0006880000000000006 * t1 - 0.001191650955607387 * t2
+                + 0.0002580000000000002 * t0 - 0.00044686910835277014 * t3 + 0.022,
         ]
     }
     /// Backbone of soft segment `seg3`: the point at arc length `s` from its base.
@@ -4450,7 +3495,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 459 (56 add, 387 mul, 0 div, 10 trig, 0 sqrt, 6 special).
+    /// Operation count after CSE: 171 (48 add, 107 mul, 0 div, 10 trig, 0 sqrt, 6 special).
     ///
     /// # Arguments
     ///
@@ -4466,89 +3511,68 @@ pub mod f64 {
         let t00 = sphj0(0.008 * kappa1);
         let t01 = t00 * t00;
         let t02 = sphj0(0.016 * kappa1);
-        let t03 = kappa1 * kappa1;
-        let t04 = c_phi1 * c_phi1;
-        let t05 = s_phi1 * s_phi1;
+        let t03 = t01 * kappa1 * kappa1;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
-        let t06 = sphj0(0.003 * kappa2);
-        let t07 = t06 * t06;
-        let t08 = sphj0(0.006 * kappa2);
-        let t09 = kappa2 * kappa2;
-        let t10 = c_phi2 * c_phi2;
-        let t11 = s_phi2 * s_phi2;
-        let t12 = libm::cos(phi1 - phi2);
+        let t04 = sphj0(0.003 * kappa2);
+        let t05 = t04 * t04;
+        let t06 = sphj0(0.006 * kappa2);
+        let t07 = t05 * kappa2 * kappa2;
+        let t08 = libm::cos(phi1 - phi2);
         let (s_phi3, c_phi3) = libm::sincos(phi3);
-        let t13 = -phi3;
-        let t14 = libm::cos(phi2 + t13);
+        let t09 = -phi3;
+        let t10 = libm::cos(phi2 + t09);
         let s_phi1_phi3 = libm::sin(phi1 + phi3);
-        let t15 = libm::cos(phi1 + t13);
-        let t16 = s_arc * s_arc;
-        let t17 = sphj0(0.5 * kappa3 * s_arc);
-        let t18 = t17 * t17;
-        let t19 = sphj0(kappa3 * s_arc);
+        let t11 = libm::cos(phi1 + t09);
+        let t12 = 0.000128 * kappa1 * t01;
+        let t13 = kappa1 * t02;
+        let t14 = c_phi2 * s_phi2;
+        let t15 = kappa2 * t06;
+        let t16 = kappa2 * t05;
+        let t17 = c_phi1 * t13;
+        let t18 = s_phi1 * t13;
+        let t19 = c_phi1 * c_phi1 * t03;
+        let t20 = s_phi1 * s_phi1 * t03;
+        let t21 = t03 * c_phi1 * s_phi1;
+        let t22 = -2.304e-9 * t16;
+        let t23 = s_phi2 * s_phi2 * s_phi3;
+        let t24 = c_phi2 * c_phi2 * c_phi3;
+        let t25 = c_phi3 * t14;
+        let t26 = s_phi3 * t14;
+        let t27 = c_phi2 * t19 + s_phi2 * t21;
+        let t28 = c_phi2 * t21 + s_phi2 * t20;
+        let t29 = kappa3 * s_arc;
+        let t30 = sphj0(t29);
+        let t31 = s_arc * t30;
+        let t32 = sphj0(0.5 * t29);
+        let t33 = t32 * t32 * kappa3 * s_arc * s_arc;
+        let t34 = 0.5 * t33;
+        let t35 = -6.4e-5 * t33;
+        let t36 = c_phi3 * t35;
+        let t37 = t07 * t33;
+        let t38 = -9e-6 * t37;
+        let t39 = 1.152e-9 * t37;
+        let t40 = t21 * t39;
+        let t41 = s_phi3 * t35;
+        let t42 = t15 * t31;
+        let t43 = -7.68e-7 * t42;
+        let t44 = t07 * t31;
+        let t45 = t15 * t10 * t33;
+        let t46 = 9.6e-5 * t06 + 0.016 * t31 - 2.88e-7 * t44 - 4.8e-5 * t45;
+        let t47 = 1.8e-5 * t16 + 0.006 * t42;
+        let t48 = t38 + t19 * t39;
+        let t49 = t38 + t20 * t39;
         // outputs
         [
-            0.000128 * kappa1 * c_phi1 * t01 + 1.8e-5 * kappa2 * c_phi2 * t07
-                - 2.304e-9 * kappa2 * t01 * t03 * t04 * c_phi2 * t07
-                - 2.304e-9 * kappa2 * c_phi1 * s_phi1 * t01 * t03 * s_phi2 * t07
-                + 9.6e-5 * kappa1 * c_phi1 * t02 * t08
-                + 0.5 * kappa3 * c_phi3 * t16 * t18
-                - 6.4e-5 * kappa3 * t01 * t03 * t04 * c_phi3 * t16 * t18
-                - 9e-6 * kappa3 * t07 * t09 * t10 * c_phi3 * t16 * t18
-                + 1.152e-9 * kappa3 * t01 * t03 * t04 * t07 * t09 * t10 * c_phi3 * t16
-                    * t18
-                + 1.152e-9 * kappa3 * c_phi1 * s_phi1 * t01 * t03 * c_phi2 * s_phi2 * t07
-                    * t09 * c_phi3 * t16 * t18
-                - 6.4e-5 * kappa3 * c_phi1 * s_phi1 * t01 * t03 * s_phi3 * t16 * t18
-                - 9e-6 * kappa3 * c_phi2 * s_phi2 * t07 * t09 * s_phi3 * t16 * t18
-                + 1.152e-9 * kappa3 * t01 * t03 * t04 * c_phi2 * s_phi2 * t07 * t09
-                    * s_phi3 * t16 * t18
-                + 1.152e-9 * kappa3 * c_phi1 * s_phi1 * t01 * t03 * t07 * t09 * t11
-                    * s_phi3 * t16 * t18 + 0.016 * kappa1 * c_phi1 * t02 * s_arc * t19
-                + 0.006 * kappa2 * c_phi2 * t08 * s_arc * t19
-                - 7.68e-7 * kappa2 * t01 * t03 * t04 * c_phi2 * t08 * s_arc * t19
-                - 7.68e-7 * kappa2 * c_phi1 * s_phi1 * t01 * t03 * s_phi2 * t08 * s_arc
-                    * t19 - 2.88e-7 * kappa1 * c_phi1 * t02 * t07 * t09 * s_arc * t19
-                - 4.8e-5 * kappa1 * kappa2 * kappa3 * c_phi1 * t02 * t08 * t14 * t16
-                    * t18,
-            0.000128 * kappa1 * s_phi1 * t01 + 1.8e-5 * kappa2 * s_phi2 * t07
-                - 2.304e-9 * kappa2 * c_phi1 * s_phi1 * t01 * t03 * c_phi2 * t07
-                - 2.304e-9 * kappa2 * t01 * t03 * t05 * s_phi2 * t07
-                + 9.6e-5 * kappa1 * s_phi1 * t02 * t08
-                + 0.5 * kappa3 * s_phi3 * t16 * t18
-                - 6.4e-5 * kappa3 * c_phi1 * s_phi1 * t01 * t03 * c_phi3 * t16 * t18
-                - 9e-6 * kappa3 * c_phi2 * s_phi2 * t07 * t09 * c_phi3 * t16 * t18
-                + 1.152e-9 * kappa3 * c_phi1 * s_phi1 * t01 * t03 * t07 * t09 * t10
-                    * c_phi3 * t16 * t18
-                + 1.152e-9 * kappa3 * t01 * t03 * t05 * c_phi2 * s_phi2 * t07 * t09
-                    * c_phi3 * t16 * t18
-                - 6.4e-5 * kappa3 * t01 * t03 * t05 * s_phi3 * t16 * t18
-                - 9e-6 * kappa3 * t07 * t09 * t11 * s_phi3 * t16 * t18
-                + 1.152e-9 * kappa3 * c_phi1 * s_phi1 * t01 * t03 * c_phi2 * s_phi2 * t07
-                    * t09 * s_phi3 * t16 * t18
-                + 1.152e-9 * kappa3 * t01 * t03 * t05 * t07 * t09 * t11 * s_phi3 * t16
-                    * t18 + 0.016 * kappa1 * s_phi1 * t02 * s_arc * t19
-                + 0.006 * kappa2 * s_phi2 * t08 * s_arc * t19
-                - 7.68e-7 * kappa2 * c_phi1 * s_phi1 * t01 * t03 * c_phi2 * t08 * s_arc
-                    * t19
-                - 7.68e-7 * kappa2 * t01 * t03 * t05 * s_phi2 * t08 * s_arc * t19
-                - 2.88e-7 * kappa1 * s_phi1 * t02 * t07 * t09 * s_arc * t19
-                - 4.8e-5 * kappa1 * kappa2 * kappa3 * s_phi1 * t02 * t08 * t14 * t16
-                    * t18,
-            0.016 * t02 + 0.006 * t08 - 7.68e-7 * t01 * t03 * t08
-                - 2.88e-7 * kappa1 * kappa2 * t02 * t07 * t12 + s_arc * t19
-                + 1.44e-7 * kappa1 * kappa3 * c_phi1 * t02 * t07 * t09 * t10 * c_phi3
-                    * t16 * t18
-                + 1.44e-7 * kappa1 * kappa3 * s_phi1 * t02 * t07 * t09 * t11 * s_phi3
-                    * t16 * t18 - 0.000128 * t01 * t03 * s_arc * t19
-                - 1.8e-5 * t07 * t09 * s_arc * t19
-                + 2.304e-9 * t01 * t03 * t07 * t09 * s_arc * t19
-                - 9.6e-5 * kappa1 * kappa2 * t02 * t08 * t12 * s_arc * t19
-                + 1.44e-7 * kappa1 * kappa3 * t02 * c_phi2 * s_phi2 * t07 * t09
-                    * s_phi1_phi3 * t16 * t18
-                - 0.008 * kappa1 * kappa3 * t02 * t15 * t16 * t18
-                - 0.003 * kappa2 * kappa3 * t08 * t14 * t16 * t18
-                + 3.84e-7 * kappa2 * kappa3 * t01 * t03 * t08 * t14 * t16 * t18,
+            c_phi1 * t12 + t22 * t27 + c_phi3 * t34 + t19 * t36 + t21 * t41 + t17 * t46
+                + c_phi2 * t47 + t24 * t48 + t26 * t48 + (t23 + t25) * t40 + t27 * t43,
+            s_phi1 * t12 + s_phi3 * t34 + t21 * t36 + t20 * t41 + t18 * t46
+                + s_phi2 * t47 + t22 * t28 + t23 * t49 + t25 * t49 + (t24 + t26) * t40
+                + t28 * t43,
+            0.016 * t02 + 0.006 * t06 + t31 - 1.8e-5 * t44 - 0.008 * t11 * t13 * t33
+                - 0.003 * t45
+                + t03 * (2.304e-9 * t44 - 7.68e-7 * t06 - 0.000128 * t31 + 3.84e-7 * t45)
+                + (t17 * t24 + t18 * t23 + s_phi1_phi3 * t13 * t14) * 1.44e-7 * t37
+                + t08 * t13 * (-2.88e-7 * t16 - 9.6e-5 * t42),
         ]
     }
     /// Damped-least-squares cable step for soft segment `seg3`: the cable length changes that move its frame origin by `dp`.
@@ -4559,7 +3583,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 1470 (327 add, 1105 mul, 18 div, 6 trig, 0 sqrt, 14 special).
+    /// Operation count after CSE: 812 (257 add, 517 mul, 18 div, 6 trig, 0 sqrt, 14 special).
     ///
     /// # Arguments
     ///
@@ -4577,293 +3601,212 @@ pub mod f64 {
         let s0_t0 = sphj0(0.008 * kappa1);
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = kappa1 * kappa1;
-        let s0_t4 = -0.000128 * c_phi1 * s_phi1 * s0_t1 * s0_t3;
-        let fk_seg1_r00 = 1.0 - 0.000128 * s0_t1 * s0_t3 * c_phi1 * c_phi1;
-        let fk_seg1_r01 = s0_t4;
-        let fk_seg1_r02 = 0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r10 = s0_t4;
-        let fk_seg1_r11 = 1.0 - 0.000128 * s0_t1 * s0_t3 * s_phi1 * s_phi1;
-        let fk_seg1_r12 = 0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r20 = -0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r21 = -0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r22 = 1.0 - 0.000128 * s0_t1 * s0_t3;
-        let fk_seg1_px = 0.000128 * kappa1 * c_phi1 * s0_t1;
-        let fk_seg1_py = 0.000128 * kappa1 * s_phi1 * s0_t1;
+        let s0_t3 = 0.000128 * kappa1 * s0_t1;
+        let s0_t4 = kappa1 * s0_t2;
+        let s0_t5 = 0.016 * s0_t4;
+        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
+        let s0_t8 = -0.016 * s0_t4;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = s0_t7;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r10 = s0_t7;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r20 = c_phi1 * s0_t8;
+        let fk_seg1_r21 = s_phi1 * s0_t8;
+        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t3;
+        let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
-        let s1_t0 = sphj0(0.003 * kappa2);
-        let s1_t1 = s1_t0 * s1_t0;
-        let s1_t2 = sphj0(0.006 * kappa2);
-        let s1_t3 = kappa2 * kappa2;
-        let s1_t4 = c_phi2 * c_phi2;
-        let s1_t5 = s_phi2 * s_phi2;
-        let fk_seg2_r00 = fk_seg1_r00 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r00
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r01
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r01 = fk_seg1_r01
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r00
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r01
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r02 = fk_seg1_r02 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r00
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r01
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r02;
-        let fk_seg2_r10 = fk_seg1_r10 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r10
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r11
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r11 = fk_seg1_r11
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r10
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r11
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r12 = fk_seg1_r12 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r11
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r12;
-        let fk_seg2_r20 = fk_seg1_r20 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r20
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r21
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r21 = fk_seg1_r21
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r20
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r21
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r22 = fk_seg1_r22 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r20
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r21
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r22;
-        let fk_seg2_px = fk_seg1_px + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r00
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r01
-            + 0.006 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r10
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r11
-            + 0.006 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r20
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r21
-            + 0.006 * s1_t2 * fk_seg1_r22;
+        let s1_t00 = sphj0(0.003 * kappa2);
+        let s1_t01 = s1_t00 * s1_t00;
+        let s1_t02 = sphj0(0.006 * kappa2);
+        let s1_t03 = 0.006 * s1_t02;
+        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
+        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
+        let s1_t06 = -0.006 * kappa2 * s1_t02;
+        let s1_t07 = s_phi2 * s_phi2 * s1_t04;
+        let s1_t08 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
+        let s1_t09 = c_phi2 * fk_seg1_r10 + s_phi2 * fk_seg1_r11;
+        let s1_t10 = c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21;
+        let s1_t11 = s_phi2 * s1_t04;
+        let s1_t12 = fk_seg1_r02 * s1_t06;
+        let s1_t13 = c_phi2 * s1_t04;
+        let s1_t14 = fk_seg1_r12 * s1_t06;
+        let s1_t15 = fk_seg1_r22 * s1_t06;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05
+            + c_phi2 * (fk_seg1_r01 * s1_t11 + s1_t12);
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r01 * s1_t07
+            + s_phi2 * (s1_t12 + fk_seg1_r00 * s1_t13);
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t04
+            + kappa2 * 0.006 * s1_t02 * s1_t08;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05
+            + c_phi2 * (fk_seg1_r11 * s1_t11 + s1_t14);
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r11 * s1_t07
+            + s_phi2 * (s1_t14 + fk_seg1_r10 * s1_t13);
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t04
+            + kappa2 * 0.006 * s1_t02 * s1_t09;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05
+            + c_phi2 * (fk_seg1_r21 * s1_t11 + s1_t15);
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r21 * s1_t07
+            + s_phi2 * (s1_t15 + fk_seg1_r20 * s1_t13);
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t04
+            + kappa2 * 0.006 * s1_t02 * s1_t10;
+        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t08;
+        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t09;
+        let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t10;
         let (s_phi3, c_phi3) = libm::sincos(phi3);
         let s2_t0 = sphj0(0.03 * kappa3);
         let s2_t1 = s2_t0 * s2_t0;
         let s2_t2 = sphj0(0.06 * kappa3);
-        let fk_seg3_px = fk_seg2_px + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r00
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r01
-            + 0.06 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_py = fk_seg2_py + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r10
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r11
-            + 0.06 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_pz = fk_seg2_pz + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r20
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r21
-            + 0.06 * s2_t2 * fk_seg2_r22;
+        let s2_t3 = 0.06 * s2_t2;
+        let fk_seg3_px = fk_seg2_px + s2_t3 * fk_seg2_r02
+            + kappa3 * s2_t1 * 0.0018 * (c_phi3 * fk_seg2_r00 + s_phi3 * fk_seg2_r01);
+        let fk_seg3_py = fk_seg2_py + s2_t3 * fk_seg2_r12
+            + kappa3 * s2_t1 * 0.0018 * (c_phi3 * fk_seg2_r10 + s_phi3 * fk_seg2_r11);
+        let fk_seg3_pz = fk_seg2_pz + s2_t3 * fk_seg2_r22
+            + kappa3 * s2_t1 * 0.0018 * (c_phi3 * fk_seg2_r20 + s_phi3 * fk_seg2_r21);
         // jv_, lq_: J_v and L
-        let s3_t00 = sphj1(0.008 * kappa1);
-        let s3_t01 = sphj1(0.016 * kappa1);
-        let s3_t02 = sphj1(0.003 * kappa2);
-        let s3_t03 = sphj1(0.006 * kappa2);
-        let s3_t04 = kappa3 * kappa3;
-        let s3_t05 = sphj1(0.03 * kappa3);
-        let s3_t06 = sphj1(0.06 * kappa3);
-        let s3_t07 = 0.003 * kappa3;
-        let s3_t08 = sphj0(s3_t07);
-        let s3_t09 = sphj1(s3_t07);
-        let jv_0_0 = 0.000128 * c_phi1 * s0_t1
-            - 1.6384e-8 * c_phi1 * s0_t0 * s0_t3 * s3_t00
-            - 0.016 * s_phi1 * fk_seg1_r10 * fk_seg3_pz
-            + 0.016 * s_phi1 * fk_seg1_r10 * fk_seg1_pz
-            + 0.016 * c_phi1 * fk_seg1_r11 * fk_seg3_pz
-            - 0.016 * c_phi1 * fk_seg1_r11 * fk_seg1_pz
-            + 0.016 * c_phi1 * fk_seg1_r21 * fk_seg1_py
-            - 0.016 * c_phi1 * fk_seg1_r21 * fk_seg3_py
-            - 0.016 * s_phi1 * fk_seg1_r20 * fk_seg1_py
-            + 0.016 * s_phi1 * fk_seg1_r20 * fk_seg3_py;
-        let jv_0_1 = 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_pz
-            - 0.000128 * kappa1 * s_phi1 * s0_t1
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_pz
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_pz
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_pz
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg3_pz
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg1_pz
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg1_py
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg3_py
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_py
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_py
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_py
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_py;
-        let jv_0_2 = 0.006 * s_phi2 * fk_seg2_r10 * fk_seg2_pz
-            - 0.006 * s_phi2 * fk_seg2_r10 * fk_seg3_pz
-            + 0.006 * c_phi2 * fk_seg2_r11 * fk_seg3_pz
-            - 0.006 * c_phi2 * fk_seg2_r11 * fk_seg2_pz
-            + 0.006 * c_phi2 * fk_seg2_r21 * fk_seg2_py
-            - 0.006 * c_phi2 * fk_seg2_r21 * fk_seg3_py
-            - 0.006 * s_phi2 * fk_seg2_r20 * fk_seg2_py
-            + 0.006 * s_phi2 * fk_seg2_r20 * fk_seg3_py
-            + 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r00
-            - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s3_t02 * fk_seg1_r00
-            + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r01
-            - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s3_t02 * fk_seg1_r01
-            - 2.16e-7 * kappa2 * s3_t03 * fk_seg1_r02;
-        let jv_0_3 = 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_pz
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_pz
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_pz
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_pz
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12 * fk_seg3_pz
-            + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12 * fk_seg2_pz
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22 * fk_seg2_py
-            + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22 * fk_seg3_py
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_py
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_py
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_py
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_py
-            - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r00
-            + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r01;
-        let jv_0_4 = 0.0018 * c_phi3 * s2_t1 * fk_seg2_r00
-            - 3.24e-6 * c_phi3 * s2_t0 * s3_t04 * s3_t05 * fk_seg2_r00
-            + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r01
-            - 3.24e-6 * s_phi3 * s2_t0 * s3_t04 * s3_t05 * fk_seg2_r01
-            - 0.000216 * kappa3 * s3_t06 * fk_seg2_r02;
-        let jv_0_5 = 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r01
-            - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r00;
-        let jv_1_0 = 0.000128 * s_phi1 * s0_t1
-            - 1.6384e-8 * s_phi1 * s0_t0 * s0_t3 * s3_t00
-            - 0.016 * s_phi1 * fk_seg1_r20 * fk_seg3_px
-            + 0.016 * s_phi1 * fk_seg1_r20 * fk_seg1_px
-            + 0.016 * c_phi1 * fk_seg1_r21 * fk_seg3_px
-            - 0.016 * c_phi1 * fk_seg1_r21 * fk_seg1_px
-            + 0.016 * c_phi1 * fk_seg1_r01 * fk_seg1_pz
-            - 0.016 * c_phi1 * fk_seg1_r01 * fk_seg3_pz
-            - 0.016 * s_phi1 * fk_seg1_r00 * fk_seg1_pz
-            + 0.016 * s_phi1 * fk_seg1_r00 * fk_seg3_pz;
-        let jv_1_1 = 0.000128 * kappa1 * c_phi1 * s0_t1
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_px
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_px
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_px
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_px
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg3_px
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg1_px
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg1_pz
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg3_pz
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_pz
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_pz
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_pz
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_pz;
-        let jv_1_2 = 0.006 * s_phi2 * fk_seg2_r20 * fk_seg2_px
-            - 0.006 * s_phi2 * fk_seg2_r20 * fk_seg3_px
-            + 0.006 * c_phi2 * fk_seg2_r21 * fk_seg3_px
-            - 0.006 * c_phi2 * fk_seg2_r21 * fk_seg2_px
-            + 0.006 * c_phi2 * fk_seg2_r01 * fk_seg2_pz
-            - 0.006 * c_phi2 * fk_seg2_r01 * fk_seg3_pz
-            - 0.006 * s_phi2 * fk_seg2_r00 * fk_seg2_pz
-            + 0.006 * s_phi2 * fk_seg2_r00 * fk_seg3_pz
-            + 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r10
-            - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s3_t02 * fk_seg1_r10
-            + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r11
-            - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s3_t02 * fk_seg1_r11
-            - 2.16e-7 * kappa2 * s3_t03 * fk_seg1_r12;
-        let jv_1_3 = 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_px
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_px
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_px
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_px
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22 * fk_seg3_px
-            + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22 * fk_seg2_px
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02 * fk_seg2_pz
-            + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02 * fk_seg3_pz
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_pz
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_pz
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_pz
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_pz
-            - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r10
-            + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r11;
-        let jv_1_4 = 0.0018 * c_phi3 * s2_t1 * fk_seg2_r10
-            - 3.24e-6 * c_phi3 * s2_t0 * s3_t04 * s3_t05 * fk_seg2_r10
-            + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r11
-            - 3.24e-6 * s_phi3 * s2_t0 * s3_t04 * s3_t05 * fk_seg2_r11
-            - 0.000216 * kappa3 * s3_t06 * fk_seg2_r12;
-        let jv_1_5 = 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r11
-            - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r10;
-        let jv_2_0 = 0.016 * s_phi1 * fk_seg1_r00 * fk_seg1_py
-            - 4.096e-6 * kappa1 * s3_t01 - 0.016 * s_phi1 * fk_seg1_r00 * fk_seg3_py
-            + 0.016 * c_phi1 * fk_seg1_r01 * fk_seg3_py
-            - 0.016 * c_phi1 * fk_seg1_r01 * fk_seg1_py
-            + 0.016 * c_phi1 * fk_seg1_r11 * fk_seg1_px
-            - 0.016 * c_phi1 * fk_seg1_r11 * fk_seg3_px
-            - 0.016 * s_phi1 * fk_seg1_r10 * fk_seg1_px
-            + 0.016 * s_phi1 * fk_seg1_r10 * fk_seg3_px;
-        let jv_2_1 = 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_py
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_py
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_py
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_py
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg3_py
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg1_py
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg1_px
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg3_px
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_px
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_px
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_px
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_px;
-        let jv_2_2 = 0.006 * s_phi2 * fk_seg2_r00 * fk_seg2_py
-            - 0.006 * s_phi2 * fk_seg2_r00 * fk_seg3_py
-            + 0.006 * c_phi2 * fk_seg2_r01 * fk_seg3_py
-            - 0.006 * c_phi2 * fk_seg2_r01 * fk_seg2_py
-            + 0.006 * c_phi2 * fk_seg2_r11 * fk_seg2_px
-            - 0.006 * c_phi2 * fk_seg2_r11 * fk_seg3_px
-            - 0.006 * s_phi2 * fk_seg2_r10 * fk_seg2_px
-            + 0.006 * s_phi2 * fk_seg2_r10 * fk_seg3_px
-            + 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r20
-            - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s3_t02 * fk_seg1_r20
-            + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r21
-            - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s3_t02 * fk_seg1_r21
-            - 2.16e-7 * kappa2 * s3_t03 * fk_seg1_r22;
-        let jv_2_3 = 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_py
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_py
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_py
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_py
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02 * fk_seg3_py
-            + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02 * fk_seg2_py
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12 * fk_seg2_px
-            + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12 * fk_seg3_px
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_px
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_px
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_px
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_px
-            - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r20
-            + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r21;
-        let jv_2_4 = 0.0018 * c_phi3 * s2_t1 * fk_seg2_r20
-            - 3.24e-6 * c_phi3 * s2_t0 * s3_t04 * s3_t05 * fk_seg2_r20
-            + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r21
-            - 3.24e-6 * s_phi3 * s2_t0 * s3_t04 * s3_t05 * fk_seg2_r21
-            - 0.000216 * kappa3 * s3_t06 * fk_seg2_r22;
-        let jv_2_5 = 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r21
-            - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r20;
+        let s3_t00 = kappa1 * kappa1;
+        let s3_t01 = sphj1(0.008 * kappa1);
+        let s3_t02 = sphj1(0.016 * kappa1);
+        let s3_t03 = kappa2 * kappa2;
+        let s3_t04 = sphj1(0.003 * kappa2);
+        let s3_t05 = sphj1(0.006 * kappa2);
+        let s3_t06 = sphj1(0.03 * kappa3);
+        let s3_t07 = sphj1(0.06 * kappa3);
+        let s3_t08 = 0.000128 * s0_t1;
+        let s3_t09 = fk_seg3_px - fk_seg1_px;
+        let s3_t10 = fk_seg3_py - fk_seg1_py;
+        let s3_t11 = fk_seg3_pz - fk_seg1_pz;
+        let s3_t12 = fk_seg3_px - fk_seg2_px;
+        let s3_t13 = fk_seg3_py - fk_seg2_py;
+        let s3_t14 = fk_seg3_pz - fk_seg2_pz;
+        let s3_t15 = -fk_seg3_px;
+        let s3_t16 = -fk_seg3_py;
+        let s3_t17 = -fk_seg3_pz;
+        let s3_t18 = -2.16e-7 * kappa2 * s3_t05;
+        let s3_t19 = -0.000216 * kappa3 * s3_t07;
+        let s3_t20 = fk_seg1_py + s3_t16;
+        let s3_t21 = fk_seg1_pz + s3_t17;
+        let s3_t22 = fk_seg1_r10 * s3_t21 + fk_seg1_r20 * s3_t10;
+        let s3_t23 = s3_t08 - 1.6384e-8 * s0_t0 * s3_t00 * s3_t01;
+        let s3_t24 = fk_seg1_px + s3_t15;
+        let s3_t25 = fk_seg1_r00 * s3_t11 + fk_seg1_r20 * s3_t24;
+        let s3_t26 = fk_seg1_r00 * s3_t20 + fk_seg1_r10 * s3_t09;
+        let s3_t27 = fk_seg2_py + s3_t16;
+        let s3_t28 = fk_seg2_pz + s3_t17;
+        let s3_t29 = fk_seg2_r10 * s3_t28 + fk_seg2_r20 * s3_t13;
+        let s3_t30 = 1.8e-5 * s1_t01 - 3.24e-10 * s1_t00 * s3_t03 * s3_t04;
+        let s3_t31 = fk_seg2_px + s3_t15;
+        let s3_t32 = fk_seg2_r00 * s3_t14 + fk_seg2_r20 * s3_t31;
+        let s3_t33 = fk_seg2_r00 * s3_t27 + fk_seg2_r10 * s3_t12;
+        let s3_t34 = 0.0018 * s2_t1 - 3.24e-6 * s2_t0 * kappa3 * kappa3 * s3_t06;
+        let s3_t35 = 0.003 * kappa3;
+        let s3_t36 = sphj0(s3_t35);
+        let s3_t37 = sphj1(s3_t35);
+        let s3_t38 = 0.0021300000000000004 * s_phi3 + 0.0036892682201217076 * c_phi3;
+        let s3_t39 = 0.0021300000000000017 * s_phi3 - 0.0036892682201217068 * c_phi3;
+        let s3_t40 = s3_t37 * -9e-6 * kappa3;
+        let s3_t41 = -0.00426 * kappa3;
+        let jv_0_0 = 0.016
+            * (c_phi1 * (fk_seg1_r11 * s3_t11 + fk_seg1_r21 * s3_t20) + s_phi1 * s3_t22)
+            + c_phi1 * s3_t23;
+        let jv_0_1 = kappa1
+            * (0.016 * s0_t2
+                * (c_phi1 * s3_t22
+                    + s_phi1 * (fk_seg1_r11 * s3_t21 + fk_seg1_r21 * s3_t10))
+                - 0.000128 * s_phi1 * s0_t1)
+            + s0_t1 * 0.000128 * s3_t00 * (fk_seg1_r12 * s3_t21 + fk_seg1_r22 * s3_t10);
+        let jv_0_2 = fk_seg1_r02 * s3_t18
+            + 0.006
+                * (c_phi2 * (fk_seg2_r11 * s3_t14 + fk_seg2_r21 * s3_t27)
+                    + s_phi2 * s3_t29) + c_phi2 * fk_seg1_r00 * s3_t30
+            + s_phi2 * fk_seg1_r01 * s3_t30;
+        let jv_0_3 = kappa2
+            * (0.006 * s1_t02
+                * (c_phi2 * s3_t29
+                    + s_phi2 * (fk_seg2_r11 * s3_t28 + fk_seg2_r21 * s3_t13))
+                + s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00))
+            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r12 * s3_t28 + fk_seg2_r22 * s3_t13);
+        let jv_0_4 = fk_seg2_r02 * s3_t19 + c_phi3 * fk_seg2_r00 * s3_t34
+            + s_phi3 * fk_seg2_r01 * s3_t34;
+        let jv_0_5 = kappa3 * s2_t1 * 0.0018
+            * (c_phi3 * fk_seg2_r01 - s_phi3 * fk_seg2_r00);
+        let jv_1_0 = 0.016
+            * (c_phi1 * (fk_seg1_r01 * s3_t21 + fk_seg1_r21 * s3_t09) + s_phi1 * s3_t25)
+            + s_phi1 * s3_t23;
+        let jv_1_1 = s0_t1 * 0.000128 * s3_t00
+            * (fk_seg1_r02 * s3_t11 + fk_seg1_r22 * s3_t24)
+            + kappa1
+                * (0.016 * s0_t2
+                    * (c_phi1 * s3_t25
+                        + s_phi1 * (fk_seg1_r01 * s3_t11 + fk_seg1_r21 * s3_t24))
+                    + c_phi1 * s3_t08);
+        let jv_1_2 = fk_seg1_r12 * s3_t18
+            + 0.006
+                * (c_phi2 * (fk_seg2_r01 * s3_t28 + fk_seg2_r21 * s3_t12)
+                    + s_phi2 * s3_t32) + c_phi2 * fk_seg1_r10 * s3_t30
+            + s_phi2 * fk_seg1_r11 * s3_t30;
+        let jv_1_3 = kappa2
+            * (0.006 * s1_t02
+                * (c_phi2 * s3_t32
+                    + s_phi2 * (fk_seg2_r01 * s3_t14 + fk_seg2_r21 * s3_t31))
+                + s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10))
+            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t14 + fk_seg2_r22 * s3_t31);
+        let jv_1_4 = fk_seg2_r12 * s3_t19 + c_phi3 * fk_seg2_r10 * s3_t34
+            + s_phi3 * fk_seg2_r11 * s3_t34;
+        let jv_1_5 = kappa3 * s2_t1 * 0.0018
+            * (c_phi3 * fk_seg2_r11 - s_phi3 * fk_seg2_r10);
+        let jv_2_0 = 0.016
+            * (c_phi1 * (fk_seg1_r01 * s3_t10 + fk_seg1_r11 * s3_t24) + s_phi1 * s3_t26)
+            - 4.096e-6 * kappa1 * s3_t02;
+        let jv_2_1 = kappa1 * 0.016 * s0_t2
+            * (c_phi1 * s3_t26 + s_phi1 * (fk_seg1_r01 * s3_t20 + fk_seg1_r11 * s3_t09))
+            + s0_t1 * 0.000128 * s3_t00 * (fk_seg1_r02 * s3_t20 + fk_seg1_r12 * s3_t09);
+        let jv_2_2 = fk_seg1_r22 * s3_t18
+            + 0.006
+                * (c_phi2 * (fk_seg2_r01 * s3_t13 + fk_seg2_r11 * s3_t31)
+                    + s_phi2 * s3_t33) + c_phi2 * fk_seg1_r20 * s3_t30
+            + s_phi2 * fk_seg1_r21 * s3_t30;
+        let jv_2_3 = kappa2
+            * (0.006 * s1_t02
+                * (c_phi2 * s3_t33
+                    + s_phi2 * (fk_seg2_r01 * s3_t27 + fk_seg2_r11 * s3_t12))
+                + s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20))
+            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t27 + fk_seg2_r12 * s3_t12);
+        let jv_2_4 = fk_seg2_r22 * s3_t19 + c_phi3 * fk_seg2_r20 * s3_t34
+            + s_phi3 * fk_seg2_r21 * s3_t34;
+        let jv_2_5 = kappa3 * s2_t1 * 0.0018
+            * (c_phi3 * fk_seg2_r21 - s_phi3 * fk_seg2_r20);
         let lq_0_0 = -0.001136 * s_phi1;
         let lq_0_1 = -0.001136 * kappa1 * c_phi1;
         let lq_0_2 = -0.000426 * s_phi2;
         let lq_0_3 = -0.000426 * kappa2 * c_phi2;
-        let lq_0_4 = -0.00426 * s_phi3 * s3_t08
-            - 9e-6 * kappa3 * (0.06 - 0.00426 * kappa3 * s_phi3) * s3_t09;
-        let lq_0_5 = -0.00426 * kappa3 * c_phi3 * s3_t08;
+        let lq_0_4 = s3_t40 * (s_phi3 * s3_t41 + 0.06) - 0.00426 * s_phi3 * s3_t36;
+        let lq_0_5 = c_phi3 * s3_t36 * s3_t41;
         let lq_1_0 = 0.000568 * s_phi1 + 0.0009838048586991222 * c_phi1;
-        let lq_1_1 = 0.000568 * kappa1 * c_phi1
-            - 0.0009838048586991222 * kappa1 * s_phi1;
+        let lq_1_1 = kappa1 * (0.000568 * c_phi1 - 0.0009838048586991222 * s_phi1);
         let lq_1_2 = 0.00021300000000000005 * s_phi2 + 0.00036892682201217084 * c_phi2;
-        let lq_1_3 = 0.00021300000000000005 * kappa2 * c_phi2
-            - 0.00036892682201217084 * kappa2 * s_phi2;
-        let lq_1_4 = s3_t08
-            * (0.0021300000000000004 * s_phi3 + 0.0036892682201217076 * c_phi3)
-            - 9e-6 * kappa3
-                * (0.0021300000000000004 * kappa3 * s_phi3
-                    + 0.0036892682201217076 * kappa3 * c_phi3 + 0.06) * s3_t09;
-        let lq_1_5 = s3_t08
-            * (0.0021300000000000004 * kappa3 * c_phi3
-                - 0.0036892682201217076 * kappa3 * s_phi3);
+        let lq_1_3 = kappa2
+            * (0.00021300000000000005 * c_phi2 - 0.00036892682201217084 * s_phi2);
+        let lq_1_4 = s3_t36 * s3_t38 + s3_t40 * (kappa3 * s3_t38 + 0.06);
+        let lq_1_5 = s3_t36 * kappa3
+            * (0.0021300000000000004 * c_phi3 - 0.0036892682201217076 * s_phi3);
         let lq_2_0 = 0.0005680000000000005 * s_phi1 - 0.0009838048586991218 * c_phi1;
-        let lq_2_1 = 0.0005680000000000005 * kappa1 * c_phi1
-            + 0.0009838048586991218 * kappa1 * s_phi1;
+        let lq_2_1 = kappa1
+            * (0.0005680000000000005 * c_phi1 + 0.0009838048586991218 * s_phi1);
         let lq_2_2 = 0.00021300000000000016 * s_phi2 - 0.0003689268220121707 * c_phi2;
-        let lq_2_3 = 0.00021300000000000016 * kappa2 * c_phi2
-            + 0.0003689268220121707 * kappa2 * s_phi2;
-        let lq_2_4 = s3_t08
-            * (0.0021300000000000017 * s_phi3 - 0.0036892682201217068 * c_phi3)
-            - 9e-6 * kappa3
-                * (0.0021300000000000017 * kappa3 * s_phi3
-                    - 0.0036892682201217068 * kappa3 * c_phi3 + 0.06) * s3_t09;
-        let lq_2_5 = s3_t08
-            * (0.0021300000000000017 * kappa3 * c_phi3
-                + 0.0036892682201217068 * kappa3 * s_phi3);
+        let lq_2_3 = kappa2
+            * (0.00021300000000000016 * c_phi2 + 0.0003689268220121707 * s_phi2);
+        let lq_2_4 = s3_t36 * s3_t39 + s3_t40 * (kappa3 * s3_t39 + 0.06);
+        let lq_2_5 = s3_t36 * kappa3
+            * (0.0021300000000000017 * c_phi3 + 0.0036892682201217068 * s_phi3);
         // a_: J_v J_v^T + lambda^2 I
         let s4_t0 = lambda_dls * lambda_dls;
         let a_00 = s4_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
@@ -4919,58 +3862,59 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 99 (20 add, 71 mul, 0 div, 6 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 80 (20 add, 52 mul, 0 div, 6 trig, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 6]`: joint positions (1/m for curvature, rad for revolute coordinates)
     #[inline]
     pub fn cable_jacobian_seg3(q: &[f64; 6]) -> [[f64; 6]; 3] {
+        // inputs
         let [kappa1, phi1, kappa2, phi2, kappa3, phi3] = *q;
+        // intermediates
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let (s_phi2, c_phi2) = libm::sincos(phi2);
         let (s_phi3, c_phi3) = libm::sincos(phi3);
-        let t0 = 0.003 * kappa3;
-        let t1 = sphj0(t0);
-        let t2 = sphj1(t0);
+        let t00 = kappa2 * s_phi2;
+        let t01 = kappa3 * c_phi3;
+        let t02 = kappa3 * s_phi3;
+        let t03 = kappa1 * s_phi1;
+        let t04 = kappa1 * c_phi1;
+        let t05 = kappa2 * c_phi2;
+        let t06 = 0.003 * kappa3;
+        let t07 = sphj0(t06);
+        let t08 = sphj1(t06);
+        let t09 = -0.00426 * t07;
+        let t10 = t08 * -9e-6 * kappa3;
+        // outputs
         [
             [
                 -0.001136 * s_phi1,
-                -0.001136 * kappa1 * c_phi1,
+                -0.001136 * t04,
                 -0.000426 * s_phi2,
-                -0.000426 * kappa2 * c_phi2,
-                -0.00426 * s_phi3 * t1
-                    - 9e-6 * kappa3 * (0.06 - 0.00426 * kappa3 * s_phi3) * t2,
-                -0.00426 * kappa3 * c_phi3 * t1,
+                -0.000426 * t05,
+                s_phi3 * t09 + (0.06 - 0.00426 * t02) * t10,
+                t01 * t09,
             ],
             [
                 0.000568 * s_phi1 + 0.0009838048586991222 * c_phi1,
-                0.000568 * kappa1 * c_phi1 - 0.0009838048586991222 * kappa1 * s_phi1,
+                0.000568 * t04 - 0.0009838048586991222 * t03,
                 0.00021300000000000005 * s_phi2 + 0.00036892682201217084 * c_phi2,
-                0.00021300000000000005 * kappa2 * c_phi2
-                    - 0.00036892682201217084 * kappa2 * s_phi2,
-                t1 * (0.0021300000000000004 * s_phi3 + 0.0036892682201217076 * c_phi3)
-                    - 9e-6 * kappa3
-                        * (0.0021300000000000004 * kappa3 * s_phi3
-                            + 0.0036892682201217076 * kappa3 * c_phi3 + 0.06) * t2,
-                t1
-                    * (0.0021300000000000004 * kappa3 * c_phi3
-                        - 0.0036892682201217076 * kappa3 * s_phi3),
+                0.00021300000000000005 * t05 - 0.00036892682201217084 * t00,
+                t07 * (0.0021300000000000004 * s_phi3 + 0.0036892682201217076 * c_phi3)
+                    + (0.0021300000000000004 * t02 + 0.0036892682201217076 * t01 + 0.06)
+                        * t10,
+                t07 * (0.0021300000000000004 * t01 - 0.0036892682201217076 * t02),
             ],
             [
                 0.0005680000000000005 * s_phi1 - 0.0009838048586991218 * c_phi1,
-                0.0005680000000000005 * kappa1 * c_phi1
-                    + 0.0009838048586991218 * kappa1 * s_phi1,
+                0.0005680000000000005 * t04 + 0.0009838048586991218 * t03,
                 0.00021300000000000016 * s_phi2 - 0.0003689268220121707 * c_phi2,
-                0.00021300000000000016 * kappa2 * c_phi2
-                    + 0.0003689268220121707 * kappa2 * s_phi2,
-                t1 * (0.0021300000000000017 * s_phi3 - 0.0036892682201217068 * c_phi3)
-                    - 9e-6 * kappa3
-                        * (0.0021300000000000017 * kappa3 * s_phi3
-                            - 0.0036892682201217068 * kappa3 * c_phi3 + 0.06) * t2,
-                t1
-                    * (0.0021300000000000017 * kappa3 * c_phi3
-                        + 0.0036892682201217068 * kappa3 * s_phi3),
+                0.00021300000000000016 * t05 + 0.0003689268220121707 * t00,
+                t07 * (0.0021300000000000017 * s_phi3 - 0.0036892682201217068 * c_phi3)
+                    + (0.0021300000000000017 * t02 - 0.0036892682201217068 * t01 + 0.06)
+                        * t10,
+                t07 * (0.0021300000000000017 * t01 + 0.0036892682201217068 * t02),
             ],
         ]
     }
@@ -4980,7 +3924,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 59 (18 add, 34 mul, 0 div, 6 trig, 0 sqrt, 1 special).
+    /// Operation count after CSE: 50 (18 add, 25 mul, 0 div, 6 trig, 0 sqrt, 1 special).
     ///
     /// # Arguments
     ///
@@ -4991,23 +3935,23 @@ pub mod f64 {
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let (s_phi2, c_phi2) = libm::sincos(phi2);
         let (s_phi3, c_phi3) = libm::sincos(phi3);
-        let t0 = sphj0(0.003 * kappa3);
+        let t0 = kappa2 * s_phi2;
+        let t1 = kappa3 * c_phi3;
+        let t2 = kappa3 * s_phi3;
+        let t3 = kappa1 * s_phi1;
+        let t4 = kappa1 * c_phi1;
+        let t5 = kappa2 * c_phi2;
+        let t6 = sphj0(0.003 * kappa3);
         [
-            (0.06 - 0.00426 * kappa3 * s_phi3) * t0 - 0.001136 * kappa1 * s_phi1
-                - 0.000426 * kappa2 * s_phi2 + 0.022,
-            0.000568 * kappa1 * s_phi1 + 0.0009838048586991222 * kappa1 * c_phi1
-                + 0.00021300000000000005 * kappa2 * s_phi2
-                + 0.00036892682201217084 * kappa2 * c_phi2
-                + t0
-                    * (0.0021300000000000004 * kappa3 * s_phi3
-                        + 0.0036892682201217076 * kappa3 * c_phi3 + 0.06) + 0.022,
-            0.0005680000000000005 * kappa1 * s_phi1
-                - 0.0009838048586991218 * kappa1 * c_phi1
-                + 0.00021300000000000016 * kappa2 * s_phi2
-                - 0.0003689268220121707 * kappa2 * c_phi2
-                + t0
-                    * (0.0021300000000000017 * kappa3 * s_phi3
-                        - 0.0036892682201217068 * kappa3 * c_phi3 + 0.06) + 0.022,
+            t6 * (0.06 - 0.00426 * t2) - 0.001136 * t3 - 0.000426 * t0 + 0.022,
+            0.000568 * t3 + 0.0009838048586991222 * t4 + 0.00021300000000000005 * t0
+                + 0.00036892682201217084 * t5
+                + t6 * (0.0021300000000000004 * t2 + 0.0036892682201217076 * t1 + 0.06)
+                + 0.022,
+            0.0005680000000000005 * t3 - 0.0009838048586991218 * t4
+                + 0.00021300000000000016 * t0 - 0.0003689268220121707 * t5
+                + t6 * (0.0021300000000000017 * t2 - 0.0036892682201217068 * t1 + 0.06)
+                + 0.022,
         ]
     }
 }
@@ -5027,11 +3971,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (44 ops for this part; link-by-link products of the frame transforms would take 44).
+    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 31).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 44 (3 add, 37 mul, 0 div, 2 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 31 (3 add, 24 mul, 0 div, 2 trig, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -5043,27 +3987,16 @@ pub mod f32 {
         let t0 = sphj0(0.008 * kappa1);
         let t1 = t0 * t0;
         let t2 = sphj0(0.016 * kappa1);
-        let t3 = kappa1 * kappa1;
-        let t4 = -0.000128 * c_phi1 * s_phi1 * t1 * t3;
+        let t3 = 0.000128 * kappa1 * t1;
+        let t4 = kappa1 * t2;
+        let t5 = 0.016 * t4;
+        let t6 = -0.000128 * t1 * kappa1 * kappa1;
+        let t7 = c_phi1 * s_phi1 * t6;
+        let t8 = -0.016 * t4;
         [
-            [
-                1.0 - 0.000128 * t1 * t3 * c_phi1 * c_phi1,
-                t4,
-                0.016 * kappa1 * c_phi1 * t2,
-                0.000128 * kappa1 * c_phi1 * t1,
-            ],
-            [
-                t4,
-                1.0 - 0.000128 * t1 * t3 * s_phi1 * s_phi1,
-                0.016 * kappa1 * s_phi1 * t2,
-                0.000128 * kappa1 * s_phi1 * t1,
-            ],
-            [
-                -0.016 * kappa1 * c_phi1 * t2,
-                -0.016 * kappa1 * s_phi1 * t2,
-                1.0 - 0.000128 * t1 * t3,
-                0.016 * t2,
-            ],
+            [c_phi1 * c_phi1 * t6 + 1.0, t7, c_phi1 * t5, c_phi1 * t3],
+            [t7, s_phi1 * s_phi1 * t6 + 1.0, s_phi1 * t5, s_phi1 * t3],
+            [c_phi1 * t8, s_phi1 * t8, t6 + 1.0, 0.016 * t2],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -5071,11 +4004,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (231 ops for this part; the expanded products would take 328).
+    /// Computed by link-by-link products of the frame transforms (131 ops for this part; the expanded products would take 158).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 231 (39 add, 184 mul, 0 div, 4 trig, 0 sqrt, 4 special).
+    /// Operation count after CSE: 131 (39 add, 84 mul, 0 div, 4 trig, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -5089,66 +4022,67 @@ pub mod f32 {
         let s0_t0 = sphj0(0.008 * kappa1);
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = kappa1 * kappa1;
-        let s0_t4 = -0.000128 * c_phi1 * s_phi1 * s0_t1 * s0_t3;
-        let fk_seg1_r00 = 1.0 - 0.000128 * s0_t1 * s0_t3 * c_phi1 * c_phi1;
-        let fk_seg1_r01 = s0_t4;
-        let fk_seg1_r02 = 0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r10 = s0_t4;
-        let fk_seg1_r11 = 1.0 - 0.000128 * s0_t1 * s0_t3 * s_phi1 * s_phi1;
-        let fk_seg1_r12 = 0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r20 = -0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r21 = -0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r22 = 1.0 - 0.000128 * s0_t1 * s0_t3;
-        let fk_seg1_px = 0.000128 * kappa1 * c_phi1 * s0_t1;
-        let fk_seg1_py = 0.000128 * kappa1 * s_phi1 * s0_t1;
+        let s0_t3 = 0.000128 * kappa1 * s0_t1;
+        let s0_t4 = kappa1 * s0_t2;
+        let s0_t5 = 0.016 * s0_t4;
+        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
+        let s0_t8 = -0.016 * s0_t4;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = s0_t7;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r10 = s0_t7;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r20 = c_phi1 * s0_t8;
+        let fk_seg1_r21 = s_phi1 * s0_t8;
+        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t3;
+        let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let s1_t0 = sphj0(0.003 * kappa2);
-        let s1_t1 = s1_t0 * s1_t0;
-        let s1_t2 = sphj0(0.006 * kappa2);
-        let s1_t3 = kappa2 * kappa2;
-        let s1_t4 = c_phi2 * c_phi2;
-        let s1_t5 = s_phi2 * s_phi2;
-        let fk_seg2_r00 = fk_seg1_r00 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r00
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r01
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r01 = fk_seg1_r01
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r00
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r01
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r02 = fk_seg1_r02 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r00
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r01
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r02;
-        let fk_seg2_r10 = fk_seg1_r10 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r10
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r11
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r11 = fk_seg1_r11
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r10
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r11
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r12 = fk_seg1_r12 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r11
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r12;
-        let fk_seg2_r20 = fk_seg1_r20 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r20
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r21
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r21 = fk_seg1_r21
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r20
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r21
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r22 = fk_seg1_r22 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r20
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r21
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r22;
-        let fk_seg2_px = fk_seg1_px + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r00
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r01
-            + 0.006 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r10
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r11
-            + 0.006 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r20
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r21
-            + 0.006 * s1_t2 * fk_seg1_r22;
+        let s1_t00 = sphj0(0.003 * kappa2);
+        let s1_t01 = s1_t00 * s1_t00;
+        let s1_t02 = sphj0(0.006 * kappa2);
+        let s1_t03 = 0.006 * s1_t02;
+        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
+        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
+        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
+        let s1_t07 = kappa2 * s1_t02;
+        let s1_t08 = -0.006 * s1_t07;
+        let s1_t09 = c_phi2 * s1_t08;
+        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
+        let s1_t11 = s_phi2 * s1_t08;
+        let s1_t12 = 0.006 * s1_t07;
+        let s1_t13 = c_phi2 * s1_t12;
+        let s1_t14 = s_phi2 * s1_t12;
+        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
+        let s1_t16 = c_phi2 * s1_t15;
+        let s1_t17 = s_phi2 * s1_t15;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
+            + fk_seg1_r02 * s1_t09;
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
+            + fk_seg1_r02 * s1_t11;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
+            + fk_seg1_r02 * s1_t04;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
+            + fk_seg1_r12 * s1_t09;
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
+            + fk_seg1_r12 * s1_t11;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
+            + fk_seg1_r12 * s1_t04;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
+            + fk_seg1_r22 * s1_t09;
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
+            + fk_seg1_r22 * s1_t11;
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
+            + fk_seg1_r22 * s1_t04;
+        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
+            + s1_t03 * fk_seg1_r02;
+        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
+            + s1_t03 * fk_seg1_r12;
+        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
+            + s1_t03 * fk_seg1_r22;
         // outputs
         [
             [fk_seg2_r00, fk_seg2_r01, fk_seg2_r02, fk_seg2_px],
@@ -5161,11 +4095,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (418 ops for this part; the expanded products would take 1799).
+    /// Computed by link-by-link products of the frame transforms (231 ops for this part; the expanded products would take 526).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 418 (75 add, 331 mul, 0 div, 6 trig, 0 sqrt, 6 special).
+    /// Operation count after CSE: 231 (75 add, 144 mul, 0 div, 6 trig, 0 sqrt, 6 special).
     ///
     /// # Arguments
     ///
@@ -5179,112 +4113,110 @@ pub mod f32 {
         let s0_t0 = sphj0(0.008 * kappa1);
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = kappa1 * kappa1;
-        let s0_t4 = -0.000128 * c_phi1 * s_phi1 * s0_t1 * s0_t3;
-        let fk_seg1_r00 = 1.0 - 0.000128 * s0_t1 * s0_t3 * c_phi1 * c_phi1;
-        let fk_seg1_r01 = s0_t4;
-        let fk_seg1_r02 = 0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r10 = s0_t4;
-        let fk_seg1_r11 = 1.0 - 0.000128 * s0_t1 * s0_t3 * s_phi1 * s_phi1;
-        let fk_seg1_r12 = 0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r20 = -0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r21 = -0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r22 = 1.0 - 0.000128 * s0_t1 * s0_t3;
-        let fk_seg1_px = 0.000128 * kappa1 * c_phi1 * s0_t1;
-        let fk_seg1_py = 0.000128 * kappa1 * s_phi1 * s0_t1;
+        let s0_t3 = 0.000128 * kappa1 * s0_t1;
+        let s0_t4 = kappa1 * s0_t2;
+        let s0_t5 = 0.016 * s0_t4;
+        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
+        let s0_t8 = -0.016 * s0_t4;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = s0_t7;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r10 = s0_t7;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r20 = c_phi1 * s0_t8;
+        let fk_seg1_r21 = s_phi1 * s0_t8;
+        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t3;
+        let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let s1_t0 = sphj0(0.003 * kappa2);
-        let s1_t1 = s1_t0 * s1_t0;
-        let s1_t2 = sphj0(0.006 * kappa2);
-        let s1_t3 = kappa2 * kappa2;
-        let s1_t4 = c_phi2 * c_phi2;
-        let s1_t5 = s_phi2 * s_phi2;
-        let fk_seg2_r00 = fk_seg1_r00 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r00
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r01
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r01 = fk_seg1_r01
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r00
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r01
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r02 = fk_seg1_r02 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r00
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r01
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r02;
-        let fk_seg2_r10 = fk_seg1_r10 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r10
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r11
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r11 = fk_seg1_r11
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r10
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r11
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r12 = fk_seg1_r12 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r11
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r12;
-        let fk_seg2_r20 = fk_seg1_r20 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r20
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r21
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r21 = fk_seg1_r21
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r20
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r21
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r22 = fk_seg1_r22 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r20
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r21
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r22;
-        let fk_seg2_px = fk_seg1_px + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r00
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r01
-            + 0.006 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r10
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r11
-            + 0.006 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r20
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r21
-            + 0.006 * s1_t2 * fk_seg1_r22;
+        let s1_t00 = sphj0(0.003 * kappa2);
+        let s1_t01 = s1_t00 * s1_t00;
+        let s1_t02 = sphj0(0.006 * kappa2);
+        let s1_t03 = 0.006 * s1_t02;
+        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
+        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
+        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
+        let s1_t07 = kappa2 * s1_t02;
+        let s1_t08 = -0.006 * s1_t07;
+        let s1_t09 = c_phi2 * s1_t08;
+        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
+        let s1_t11 = s_phi2 * s1_t08;
+        let s1_t12 = 0.006 * s1_t07;
+        let s1_t13 = c_phi2 * s1_t12;
+        let s1_t14 = s_phi2 * s1_t12;
+        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
+        let s1_t16 = c_phi2 * s1_t15;
+        let s1_t17 = s_phi2 * s1_t15;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
+            + fk_seg1_r02 * s1_t09;
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
+            + fk_seg1_r02 * s1_t11;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
+            + fk_seg1_r02 * s1_t04;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
+            + fk_seg1_r12 * s1_t09;
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
+            + fk_seg1_r12 * s1_t11;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
+            + fk_seg1_r12 * s1_t04;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
+            + fk_seg1_r22 * s1_t09;
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
+            + fk_seg1_r22 * s1_t11;
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
+            + fk_seg1_r22 * s1_t04;
+        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
+            + s1_t03 * fk_seg1_r02;
+        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
+            + s1_t03 * fk_seg1_r12;
+        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
+            + s1_t03 * fk_seg1_r22;
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
-        let s2_t0 = sphj0(0.03 * kappa3);
-        let s2_t1 = s2_t0 * s2_t0;
-        let s2_t2 = sphj0(0.06 * kappa3);
-        let s2_t3 = kappa3 * kappa3;
-        let s2_t4 = c_phi3 * c_phi3;
-        let s2_t5 = s_phi3 * s_phi3;
-        let fk_seg3_r00 = fk_seg2_r00 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r00
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r01
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_r01 = fk_seg2_r01
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r00
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r01
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_r02 = fk_seg2_r02 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r00
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r01
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r02;
-        let fk_seg3_r10 = fk_seg2_r10 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r10
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r11
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_r11 = fk_seg2_r11
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r10
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r11
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_r12 = fk_seg2_r12 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r10
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r11
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r12;
-        let fk_seg3_r20 = fk_seg2_r20 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r20
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r21
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r22;
-        let fk_seg3_r21 = fk_seg2_r21
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r20
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r21
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r22;
-        let fk_seg3_r22 = fk_seg2_r22 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r20
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r21
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r22;
-        let fk_seg3_px = fk_seg2_px + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r00
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r01
-            + 0.06 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_py = fk_seg2_py + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r10
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r11
-            + 0.06 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_pz = fk_seg2_pz + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r20
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r21
-            + 0.06 * s2_t2 * fk_seg2_r22;
+        let s2_t00 = sphj0(0.03 * kappa3);
+        let s2_t01 = s2_t00 * s2_t00;
+        let s2_t02 = sphj0(0.06 * kappa3);
+        let s2_t03 = 0.06 * s2_t02;
+        let s2_t04 = -0.0018 * s2_t01 * kappa3 * kappa3;
+        let s2_t05 = c_phi3 * c_phi3 * s2_t04;
+        let s2_t06 = s2_t04 * c_phi3 * s_phi3;
+        let s2_t07 = kappa3 * s2_t02;
+        let s2_t08 = -0.06 * s2_t07;
+        let s2_t09 = c_phi3 * s2_t08;
+        let s2_t10 = s_phi3 * s_phi3 * s2_t04;
+        let s2_t11 = s_phi3 * s2_t08;
+        let s2_t12 = 0.06 * s2_t07;
+        let s2_t13 = c_phi3 * s2_t12;
+        let s2_t14 = s_phi3 * s2_t12;
+        let s2_t15 = 0.0018 * kappa3 * s2_t01;
+        let s2_t16 = c_phi3 * s2_t15;
+        let s2_t17 = s_phi3 * s2_t15;
+        let fk_seg3_r00 = fk_seg2_r00 + fk_seg2_r00 * s2_t05 + fk_seg2_r01 * s2_t06
+            + fk_seg2_r02 * s2_t09;
+        let fk_seg3_r01 = fk_seg2_r01 + fk_seg2_r00 * s2_t06 + fk_seg2_r01 * s2_t10
+            + fk_seg2_r02 * s2_t11;
+        let fk_seg3_r02 = fk_seg2_r02 + fk_seg2_r00 * s2_t13 + fk_seg2_r01 * s2_t14
+            + fk_seg2_r02 * s2_t04;
+        let fk_seg3_r10 = fk_seg2_r10 + fk_seg2_r10 * s2_t05 + fk_seg2_r11 * s2_t06
+            + fk_seg2_r12 * s2_t09;
+        let fk_seg3_r11 = fk_seg2_r11 + fk_seg2_r10 * s2_t06 + fk_seg2_r11 * s2_t10
+            + fk_seg2_r12 * s2_t11;
+        let fk_seg3_r12 = fk_seg2_r12 + fk_seg2_r10 * s2_t13 + fk_seg2_r11 * s2_t14
+            + fk_seg2_r12 * s2_t04;
+        let fk_seg3_r20 = fk_seg2_r20 + fk_seg2_r20 * s2_t05 + fk_seg2_r21 * s2_t06
+            + fk_seg2_r22 * s2_t09;
+        let fk_seg3_r21 = fk_seg2_r21 + fk_seg2_r20 * s2_t06 + fk_seg2_r21 * s2_t10
+            + fk_seg2_r22 * s2_t11;
+        let fk_seg3_r22 = fk_seg2_r22 + fk_seg2_r20 * s2_t13 + fk_seg2_r21 * s2_t14
+            + fk_seg2_r22 * s2_t04;
+        let fk_seg3_px = fk_seg2_px + fk_seg2_r00 * s2_t16 + fk_seg2_r01 * s2_t17
+            + s2_t03 * fk_seg2_r02;
+        let fk_seg3_py = fk_seg2_py + fk_seg2_r10 * s2_t16 + fk_seg2_r11 * s2_t17
+            + s2_t03 * fk_seg2_r12;
+        let fk_seg3_pz = fk_seg2_pz + fk_seg2_r20 * s2_t16 + fk_seg2_r21 * s2_t17
+            + s2_t03 * fk_seg2_r22;
         // outputs
         [
             [fk_seg3_r00, fk_seg3_r01, fk_seg3_r02, fk_seg3_px],
@@ -5297,11 +4229,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (1405 ops for this part; the expanded products would take 3710).
+    /// Computed by link-by-link products of the frame transforms (601 ops for this part; the expanded products would take 1137).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 1405 (253 add, 1134 mul, 0 div, 6 trig, 0 sqrt, 12 special).
+    /// Operation count after CSE: 601 (197 add, 386 mul, 0 div, 6 trig, 0 sqrt, 12 special).
     ///
     /// # Arguments
     ///
@@ -5315,333 +4247,264 @@ pub mod f32 {
         let s0_t0 = sphj0(0.008 * kappa1);
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = kappa1 * kappa1;
-        let s0_t4 = -0.000128 * c_phi1 * s_phi1 * s0_t1 * s0_t3;
-        let fk_seg1_r00 = 1.0 - 0.000128 * s0_t1 * s0_t3 * c_phi1 * c_phi1;
-        let fk_seg1_r01 = s0_t4;
-        let fk_seg1_r02 = 0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r10 = s0_t4;
-        let fk_seg1_r11 = 1.0 - 0.000128 * s0_t1 * s0_t3 * s_phi1 * s_phi1;
-        let fk_seg1_r12 = 0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r20 = -0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r21 = -0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r22 = 1.0 - 0.000128 * s0_t1 * s0_t3;
-        let fk_seg1_px = 0.000128 * kappa1 * c_phi1 * s0_t1;
-        let fk_seg1_py = 0.000128 * kappa1 * s_phi1 * s0_t1;
+        let s0_t3 = 0.000128 * kappa1 * s0_t1;
+        let s0_t4 = kappa1 * s0_t2;
+        let s0_t5 = 0.016 * s0_t4;
+        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
+        let s0_t8 = -0.016 * s0_t4;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = s0_t7;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r10 = s0_t7;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r20 = c_phi1 * s0_t8;
+        let fk_seg1_r21 = s_phi1 * s0_t8;
+        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t3;
+        let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let s1_t0 = sphj0(0.003 * kappa2);
-        let s1_t1 = s1_t0 * s1_t0;
-        let s1_t2 = sphj0(0.006 * kappa2);
-        let s1_t3 = kappa2 * kappa2;
-        let s1_t4 = c_phi2 * c_phi2;
-        let s1_t5 = s_phi2 * s_phi2;
-        let fk_seg2_r00 = fk_seg1_r00 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r00
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r01
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r01 = fk_seg1_r01
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r00
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r01
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r02 = fk_seg1_r02 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r00
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r01
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r02;
-        let fk_seg2_r10 = fk_seg1_r10 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r10
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r11
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r11 = fk_seg1_r11
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r10
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r11
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r12 = fk_seg1_r12 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r11
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r12;
-        let fk_seg2_r20 = fk_seg1_r20 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r20
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r21
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r21 = fk_seg1_r21
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r20
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r21
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r22 = fk_seg1_r22 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r20
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r21
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r22;
-        let fk_seg2_px = fk_seg1_px + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r00
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r01
-            + 0.006 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r10
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r11
-            + 0.006 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r20
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r21
-            + 0.006 * s1_t2 * fk_seg1_r22;
+        let s1_t00 = sphj0(0.003 * kappa2);
+        let s1_t01 = s1_t00 * s1_t00;
+        let s1_t02 = sphj0(0.006 * kappa2);
+        let s1_t03 = 0.006 * s1_t02;
+        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
+        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
+        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
+        let s1_t07 = kappa2 * s1_t02;
+        let s1_t08 = -0.006 * s1_t07;
+        let s1_t09 = c_phi2 * s1_t08;
+        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
+        let s1_t11 = s_phi2 * s1_t08;
+        let s1_t12 = 0.006 * s1_t07;
+        let s1_t13 = c_phi2 * s1_t12;
+        let s1_t14 = s_phi2 * s1_t12;
+        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
+        let s1_t16 = c_phi2 * s1_t15;
+        let s1_t17 = s_phi2 * s1_t15;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
+            + fk_seg1_r02 * s1_t09;
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
+            + fk_seg1_r02 * s1_t11;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
+            + fk_seg1_r02 * s1_t04;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
+            + fk_seg1_r12 * s1_t09;
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
+            + fk_seg1_r12 * s1_t11;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
+            + fk_seg1_r12 * s1_t04;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
+            + fk_seg1_r22 * s1_t09;
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
+            + fk_seg1_r22 * s1_t11;
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
+            + fk_seg1_r22 * s1_t04;
+        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
+            + s1_t03 * fk_seg1_r02;
+        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
+            + s1_t03 * fk_seg1_r12;
+        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
+            + s1_t03 * fk_seg1_r22;
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
-        let s2_t0 = sphj0(0.03 * kappa3);
-        let s2_t1 = s2_t0 * s2_t0;
-        let s2_t2 = sphj0(0.06 * kappa3);
-        let s2_t3 = kappa3 * kappa3;
-        let s2_t4 = c_phi3 * c_phi3;
-        let s2_t5 = s_phi3 * s_phi3;
-        let fk_seg3_r00 = fk_seg2_r00 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r00
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r01
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_r01 = fk_seg2_r01
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r00
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r01
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_r02 = fk_seg2_r02 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r00
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r01
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r02;
-        let fk_seg3_r10 = fk_seg2_r10 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r10
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r11
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_r11 = fk_seg2_r11
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r10
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r11
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_r12 = fk_seg2_r12 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r10
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r11
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r12;
-        let fk_seg3_r20 = fk_seg2_r20 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r20
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r21
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r22;
-        let fk_seg3_r21 = fk_seg2_r21
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r20
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r21
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r22;
-        let fk_seg3_r22 = fk_seg2_r22 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r20
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r21
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r22;
-        let fk_seg3_px = fk_seg2_px + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r00
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r01
-            + 0.06 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_py = fk_seg2_py + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r10
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r11
-            + 0.06 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_pz = fk_seg2_pz + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r20
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r21
-            + 0.06 * s2_t2 * fk_seg2_r22;
+        let s2_t00 = sphj0(0.03 * kappa3);
+        let s2_t01 = s2_t00 * s2_t00;
+        let s2_t02 = sphj0(0.06 * kappa3);
+        let s2_t03 = 0.06 * s2_t02;
+        let s2_t04 = -0.0018 * s2_t01 * kappa3 * kappa3;
+        let s2_t05 = c_phi3 * c_phi3 * s2_t04;
+        let s2_t06 = s2_t04 * c_phi3 * s_phi3;
+        let s2_t07 = kappa3 * s2_t02;
+        let s2_t08 = -0.06 * s2_t07;
+        let s2_t09 = c_phi3 * s2_t08;
+        let s2_t10 = s_phi3 * s_phi3 * s2_t04;
+        let s2_t11 = s_phi3 * s2_t08;
+        let s2_t12 = 0.06 * s2_t07;
+        let s2_t13 = c_phi3 * s2_t12;
+        let s2_t14 = s_phi3 * s2_t12;
+        let s2_t15 = 0.0018 * kappa3 * s2_t01;
+        let s2_t16 = c_phi3 * s2_t15;
+        let s2_t17 = s_phi3 * s2_t15;
+        let fk_seg3_r00 = fk_seg2_r00 + fk_seg2_r00 * s2_t05 + fk_seg2_r01 * s2_t06
+            + fk_seg2_r02 * s2_t09;
+        let fk_seg3_r01 = fk_seg2_r01 + fk_seg2_r00 * s2_t06 + fk_seg2_r01 * s2_t10
+            + fk_seg2_r02 * s2_t11;
+        let fk_seg3_r02 = fk_seg2_r02 + fk_seg2_r00 * s2_t13 + fk_seg2_r01 * s2_t14
+            + fk_seg2_r02 * s2_t04;
+        let fk_seg3_r10 = fk_seg2_r10 + fk_seg2_r10 * s2_t05 + fk_seg2_r11 * s2_t06
+            + fk_seg2_r12 * s2_t09;
+        let fk_seg3_r11 = fk_seg2_r11 + fk_seg2_r10 * s2_t06 + fk_seg2_r11 * s2_t10
+            + fk_seg2_r12 * s2_t11;
+        let fk_seg3_r12 = fk_seg2_r12 + fk_seg2_r10 * s2_t13 + fk_seg2_r11 * s2_t14
+            + fk_seg2_r12 * s2_t04;
+        let fk_seg3_r20 = fk_seg2_r20 + fk_seg2_r20 * s2_t05 + fk_seg2_r21 * s2_t06
+            + fk_seg2_r22 * s2_t09;
+        let fk_seg3_r21 = fk_seg2_r21 + fk_seg2_r20 * s2_t06 + fk_seg2_r21 * s2_t10
+            + fk_seg2_r22 * s2_t11;
+        let fk_seg3_r22 = fk_seg2_r22 + fk_seg2_r20 * s2_t13 + fk_seg2_r21 * s2_t14
+            + fk_seg2_r22 * s2_t04;
+        let fk_seg3_px = fk_seg2_px + fk_seg2_r00 * s2_t16 + fk_seg2_r01 * s2_t17
+            + s2_t03 * fk_seg2_r02;
+        let fk_seg3_py = fk_seg2_py + fk_seg2_r10 * s2_t16 + fk_seg2_r11 * s2_t17
+            + s2_t03 * fk_seg2_r12;
+        let fk_seg3_pz = fk_seg2_pz + fk_seg2_r20 * s2_t16 + fk_seg2_r21 * s2_t17
+            + s2_t03 * fk_seg2_r22;
         // outputs
-        let s3_t0 = sphj1(0.008 * kappa1);
-        let s3_t1 = sphj1(0.016 * kappa1);
-        let s3_t2 = sphj1(0.003 * kappa2);
-        let s3_t3 = sphj1(0.006 * kappa2);
-        let s3_t4 = sphj1(0.03 * kappa3);
-        let s3_t5 = sphj1(0.06 * kappa3);
+        let s3_t00 = kappa1 * kappa1;
+        let s3_t01 = sphj1(0.008 * kappa1);
+        let s3_t02 = s_phi1 * s0_t1;
+        let s3_t03 = sphj1(0.016 * kappa1);
+        let s3_t04 = -0.016 * s_phi1;
+        let s3_t05 = 0.016 * c_phi1;
+        let s3_t06 = kappa2 * kappa2;
+        let s3_t07 = sphj1(0.003 * kappa2);
+        let s3_t08 = sphj1(0.006 * kappa2);
+        let s3_t09 = -0.006 * s_phi2;
+        let s3_t10 = 0.006 * c_phi2;
+        let s3_t11 = kappa3 * kappa3;
+        let s3_t12 = sphj1(0.03 * kappa3);
+        let s3_t13 = sphj1(0.06 * kappa3);
+        let s3_t14 = -0.06 * s_phi3;
+        let s3_t15 = 0.06 * c_phi3;
+        let s3_t16 = 0.006 * s_phi2;
+        let s3_t17 = -0.016 * c_phi1;
+        let s3_t18 = -0.006 * c_phi2;
+        let s3_t19 = -0.06 * s2_t02;
+        let s3_t20 = 1.8e-5 * s1_t01;
+        let s3_t21 = s0_t0 * s3_t00 * -1.6384e-8 * s3_t01;
+        let s3_t22 = c_phi2 * s3_t20;
+        let s3_t23 = 0.0018 * s2_t01;
+        let s3_t24 = s3_t04 * fk_seg1_r00 + s3_t05 * fk_seg1_r01;
+        let s3_t25 = s3_t04 * fk_seg1_r10 + s3_t05 * fk_seg1_r11;
+        let s3_t26 = s3_t04 * fk_seg1_r20 + s3_t05 * fk_seg1_r21;
+        let s3_t27 = 0.016 * s_phi1;
+        let s3_t28 = s0_t4 * s3_t17;
+        let s3_t29 = s3_t04 * s0_t4;
+        let s3_t30 = fk_seg1_r00 * s3_t28 + fk_seg1_r01 * s3_t29 + fk_seg1_r02 * s0_t6;
+        let s3_t31 = fk_seg1_r10 * s3_t28 + fk_seg1_r11 * s3_t29 + fk_seg1_r12 * s0_t6;
+        let s3_t32 = fk_seg1_r20 * s3_t28 + fk_seg1_r21 * s3_t29 + fk_seg1_r22 * s0_t6;
+        let s3_t33 = s3_t05 * s0_t4;
+        let s3_t34 = s0_t4 * s3_t27;
+        let s3_t35 = 0.000128 * s0_t1 * s3_t00;
+        let s3_t36 = fk_seg1_r12 * s3_t35;
+        let s3_t37 = fk_seg1_r22 * s3_t35;
+        let s3_t38 = fk_seg1_r02 * s3_t35;
+        let s3_t39 = s3_t09 * fk_seg2_r00 + s3_t10 * fk_seg2_r01;
+        let s3_t40 = s3_t09 * fk_seg2_r10 + s3_t10 * fk_seg2_r11;
+        let s3_t41 = s3_t09 * fk_seg2_r20 + s3_t10 * fk_seg2_r21;
+        let s3_t42 = s1_t00 * s3_t06 * -3.24e-10 * s3_t07;
+        let s3_t43 = -2.16e-7 * kappa2 * s3_t08;
+        let s3_t44 = s1_t07 * s3_t18;
+        let s3_t45 = s3_t09 * s1_t07;
+        let s3_t46 = -1.8e-5 * s1_t01;
+        let s3_t47 = s3_t06 * s3_t46;
+        let s3_t48 = fk_seg2_r00 * s3_t44 + fk_seg2_r01 * s3_t45 + fk_seg2_r02 * s3_t47;
+        let s3_t49 = fk_seg2_r10 * s3_t44 + fk_seg2_r11 * s3_t45 + fk_seg2_r12 * s3_t47;
+        let s3_t50 = fk_seg2_r20 * s3_t44 + fk_seg2_r21 * s3_t45 + fk_seg2_r22 * s3_t47;
+        let s3_t51 = s3_t10 * s1_t07;
+        let s3_t52 = s1_t07 * s3_t16;
+        let s3_t53 = s3_t06 * s3_t20;
+        let s3_t54 = fk_seg2_r12 * s3_t53;
+        let s3_t55 = fk_seg2_r22 * s3_t53;
+        let s3_t56 = fk_seg2_r02 * s3_t53;
+        let s3_t57 = s3_t46 * kappa2 * s_phi2;
+        let s3_t58 = kappa2 * s3_t22;
+        let s3_t59 = s2_t00 * s3_t11 * -3.24e-6 * s3_t12;
+        let s3_t60 = -0.000216 * kappa3 * s3_t13;
+        let s3_t61 = kappa3 * c_phi3;
+        let s3_t62 = s3_t19 * s3_t61;
+        let s3_t63 = kappa3 * s_phi3;
+        let s3_t64 = s3_t19 * s3_t63;
+        let s3_t65 = -0.0018 * s2_t01;
+        let s3_t66 = s3_t11 * s3_t65;
+        let s3_t67 = s3_t63 * s3_t65;
+        let s3_t68 = s3_t23 * s3_t61;
+        let s3_t69 = fk_seg1_r11 * fk_seg1_pz + fk_seg1_r21 * fk_seg3_py;
+        let s3_t70 = fk_seg1_r10 * fk_seg1_pz + fk_seg1_r20 * fk_seg3_py;
+        let s3_t71 = fk_seg1_r21 * fk_seg1_px + fk_seg1_r01 * fk_seg3_pz;
+        let s3_t72 = fk_seg1_r20 * fk_seg1_px + fk_seg1_r00 * fk_seg3_pz;
+        let s3_t73 = fk_seg1_r01 * fk_seg1_py + fk_seg1_r11 * fk_seg3_px;
+        let s3_t74 = fk_seg1_r00 * fk_seg1_py + fk_seg1_r10 * fk_seg3_px;
+        let s3_t75 = s3_t22 + c_phi2 * s3_t42;
+        let s3_t76 = s_phi2 * s3_t20 + s_phi2 * s3_t42;
+        let s3_t77 = fk_seg2_r10 * fk_seg2_pz + fk_seg2_r20 * fk_seg3_py;
+        let s3_t78 = fk_seg2_r11 * fk_seg2_pz + fk_seg2_r21 * fk_seg3_py;
+        let s3_t79 = fk_seg2_r20 * fk_seg2_px + fk_seg2_r00 * fk_seg3_pz;
+        let s3_t80 = fk_seg2_r21 * fk_seg2_px + fk_seg2_r01 * fk_seg3_pz;
+        let s3_t81 = fk_seg2_r00 * fk_seg2_py + fk_seg2_r10 * fk_seg3_px;
+        let s3_t82 = fk_seg2_r01 * fk_seg2_py + fk_seg2_r11 * fk_seg3_px;
+        let s3_t83 = c_phi3 * s3_t23 + c_phi3 * s3_t59;
+        let s3_t84 = s_phi3 * s3_t23 + s_phi3 * s3_t59;
         [
             [
-                0.000128 * c_phi1 * s0_t1 - 1.6384e-8 * c_phi1 * s0_t0 * s0_t3 * s3_t0
-                    - 0.016 * s_phi1 * fk_seg1_r10 * fk_seg3_pz
-                    + 0.016 * s_phi1 * fk_seg1_r10 * fk_seg1_pz
-                    + 0.016 * c_phi1 * fk_seg1_r11 * fk_seg3_pz
-                    - 0.016 * c_phi1 * fk_seg1_r11 * fk_seg1_pz
-                    + 0.016 * c_phi1 * fk_seg1_r21 * fk_seg1_py
-                    - 0.016 * c_phi1 * fk_seg1_r21 * fk_seg3_py
-                    - 0.016 * s_phi1 * fk_seg1_r20 * fk_seg1_py
-                    + 0.016 * s_phi1 * fk_seg1_r20 * fk_seg3_py,
-                0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_pz
-                    - 0.000128 * kappa1 * s_phi1 * s0_t1
-                    - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_pz
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_pz
-                    + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_pz
-                    - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg3_pz
-                    + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg1_pz
-                    - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg1_py
-                    + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg3_py
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_py
-                    + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_py
-                    - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_py
-                    + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_py,
-                0.006 * s_phi2 * fk_seg2_r10 * fk_seg2_pz
-                    - 0.006 * s_phi2 * fk_seg2_r10 * fk_seg3_pz
-                    + 0.006 * c_phi2 * fk_seg2_r11 * fk_seg3_pz
-                    - 0.006 * c_phi2 * fk_seg2_r11 * fk_seg2_pz
-                    + 0.006 * c_phi2 * fk_seg2_r21 * fk_seg2_py
-                    - 0.006 * c_phi2 * fk_seg2_r21 * fk_seg3_py
-                    - 0.006 * s_phi2 * fk_seg2_r20 * fk_seg2_py
-                    + 0.006 * s_phi2 * fk_seg2_r20 * fk_seg3_py
-                    + 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r00
-                    - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s3_t2 * fk_seg1_r00
-                    + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r01
-                    - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s3_t2 * fk_seg1_r01
-                    - 2.16e-7 * kappa2 * s3_t3 * fk_seg1_r02,
-                0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_pz
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_pz
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_pz
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_pz
-                    - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12 * fk_seg3_pz
-                    + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12 * fk_seg2_pz
-                    - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22 * fk_seg2_py
-                    + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22 * fk_seg3_py
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_py
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_py
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_py
-                    + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_py
-                    - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r00
-                    + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r01,
-                0.0018 * c_phi3 * s2_t1 * fk_seg2_r00
-                    - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s3_t4 * fk_seg2_r00
-                    + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r01
-                    - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s3_t4 * fk_seg2_r01
-                    - 0.000216 * kappa3 * s3_t5 * fk_seg2_r02,
-                0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r01
-                    - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r00,
+                c_phi1 * (0.000128 * s0_t1 + s3_t21) + fk_seg1_py * s3_t26
+                    + s3_t17 * s3_t69 + fk_seg3_pz * s3_t25 + s3_t27 * s3_t70,
+                fk_seg1_pz * s3_t36 - 0.000128 * kappa1 * s3_t02 + fk_seg3_py * s3_t37
+                    + fk_seg1_py * s3_t32 + fk_seg3_pz * s3_t31 + s3_t33 * s3_t70
+                    + s3_t34 * s3_t69,
+                fk_seg1_r02 * s3_t43 + fk_seg1_r00 * s3_t75 + fk_seg1_r01 * s3_t76
+                    + fk_seg2_py * s3_t41 + s3_t16 * s3_t77 + fk_seg3_pz * s3_t40
+                    + s3_t18 * s3_t78,
+                fk_seg2_pz * s3_t54 + fk_seg3_py * s3_t55 + fk_seg1_r00 * s3_t57
+                    + fk_seg1_r01 * s3_t58 + fk_seg2_py * s3_t50 + fk_seg3_pz * s3_t49
+                    + s3_t51 * s3_t77 + s3_t52 * s3_t78,
+                fk_seg2_r02 * s3_t60 + fk_seg2_r00 * s3_t83 + fk_seg2_r01 * s3_t84,
+                fk_seg2_r00 * s3_t67 + fk_seg2_r01 * s3_t68,
             ],
             [
-                0.000128 * s_phi1 * s0_t1 - 1.6384e-8 * s_phi1 * s0_t0 * s0_t3 * s3_t0
-                    - 0.016 * s_phi1 * fk_seg1_r20 * fk_seg3_px
-                    + 0.016 * s_phi1 * fk_seg1_r20 * fk_seg1_px
-                    + 0.016 * c_phi1 * fk_seg1_r21 * fk_seg3_px
-                    - 0.016 * c_phi1 * fk_seg1_r21 * fk_seg1_px
-                    + 0.016 * c_phi1 * fk_seg1_r01 * fk_seg1_pz
-                    - 0.016 * c_phi1 * fk_seg1_r01 * fk_seg3_pz
-                    - 0.016 * s_phi1 * fk_seg1_r00 * fk_seg1_pz
-                    + 0.016 * s_phi1 * fk_seg1_r00 * fk_seg3_pz,
-                0.000128 * kappa1 * c_phi1 * s0_t1
-                    - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_px
-                    + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_px
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_px
-                    + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_px
-                    - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg3_px
-                    + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg1_px
-                    - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg1_pz
-                    + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg3_pz
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_pz
-                    + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_pz
-                    - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_pz
-                    + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_pz,
-                0.006 * s_phi2 * fk_seg2_r20 * fk_seg2_px
-                    - 0.006 * s_phi2 * fk_seg2_r20 * fk_seg3_px
-                    + 0.006 * c_phi2 * fk_seg2_r21 * fk_seg3_px
-                    - 0.006 * c_phi2 * fk_seg2_r21 * fk_seg2_px
-                    + 0.006 * c_phi2 * fk_seg2_r01 * fk_seg2_pz
-                    - 0.006 * c_phi2 * fk_seg2_r01 * fk_seg3_pz
-                    - 0.006 * s_phi2 * fk_seg2_r00 * fk_seg2_pz
-                    + 0.006 * s_phi2 * fk_seg2_r00 * fk_seg3_pz
-                    + 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r10
-                    - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s3_t2 * fk_seg1_r10
-                    + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r11
-                    - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s3_t2 * fk_seg1_r11
-                    - 2.16e-7 * kappa2 * s3_t3 * fk_seg1_r12,
-                0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_px
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_px
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_px
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_px
-                    - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22 * fk_seg3_px
-                    + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22 * fk_seg2_px
-                    - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02 * fk_seg2_pz
-                    + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02 * fk_seg3_pz
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_pz
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_pz
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_pz
-                    + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_pz
-                    - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r10
-                    + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r11,
-                0.0018 * c_phi3 * s2_t1 * fk_seg2_r10
-                    - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s3_t4 * fk_seg2_r10
-                    + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r11
-                    - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s3_t4 * fk_seg2_r11
-                    - 0.000216 * kappa3 * s3_t5 * fk_seg2_r12,
-                0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r11
-                    - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r10,
+                0.000128 * s3_t02 + s_phi1 * s3_t21 + fk_seg1_pz * s3_t24
+                    + s3_t17 * s3_t71 + fk_seg3_px * s3_t26 + s3_t27 * s3_t72,
+                c_phi1 * s0_t3 + fk_seg1_px * s3_t37 + fk_seg3_pz * s3_t38
+                    + fk_seg1_pz * s3_t30 + fk_seg3_px * s3_t32 + s3_t33 * s3_t72
+                    + s3_t34 * s3_t71,
+                fk_seg1_r12 * s3_t43 + fk_seg1_r10 * s3_t75 + fk_seg1_r11 * s3_t76
+                    + fk_seg2_pz * s3_t39 + s3_t16 * s3_t79 + fk_seg3_px * s3_t41
+                    + s3_t18 * s3_t80,
+                fk_seg2_px * s3_t55 + fk_seg3_pz * s3_t56 + fk_seg1_r10 * s3_t57
+                    + fk_seg1_r11 * s3_t58 + fk_seg2_pz * s3_t48 + fk_seg3_px * s3_t50
+                    + s3_t51 * s3_t79 + s3_t52 * s3_t80,
+                fk_seg2_r12 * s3_t60 + fk_seg2_r10 * s3_t83 + fk_seg2_r11 * s3_t84,
+                fk_seg2_r10 * s3_t67 + fk_seg2_r11 * s3_t68,
             ],
             [
-                0.016 * s_phi1 * fk_seg1_r00 * fk_seg1_py - 4.096e-6 * kappa1 * s3_t1
-                    - 0.016 * s_phi1 * fk_seg1_r00 * fk_seg3_py
-                    + 0.016 * c_phi1 * fk_seg1_r01 * fk_seg3_py
-                    - 0.016 * c_phi1 * fk_seg1_r01 * fk_seg1_py
-                    + 0.016 * c_phi1 * fk_seg1_r11 * fk_seg1_px
-                    - 0.016 * c_phi1 * fk_seg1_r11 * fk_seg3_px
-                    - 0.016 * s_phi1 * fk_seg1_r10 * fk_seg1_px
-                    + 0.016 * s_phi1 * fk_seg1_r10 * fk_seg3_px,
-                0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_py
-                    - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_py
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_py
-                    + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_py
-                    - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg3_py
-                    + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg1_py
-                    - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg1_px
-                    + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg3_px
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_px
-                    + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_px
-                    - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_px
-                    + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_px,
-                0.006 * s_phi2 * fk_seg2_r00 * fk_seg2_py
-                    - 0.006 * s_phi2 * fk_seg2_r00 * fk_seg3_py
-                    + 0.006 * c_phi2 * fk_seg2_r01 * fk_seg3_py
-                    - 0.006 * c_phi2 * fk_seg2_r01 * fk_seg2_py
-                    + 0.006 * c_phi2 * fk_seg2_r11 * fk_seg2_px
-                    - 0.006 * c_phi2 * fk_seg2_r11 * fk_seg3_px
-                    - 0.006 * s_phi2 * fk_seg2_r10 * fk_seg2_px
-                    + 0.006 * s_phi2 * fk_seg2_r10 * fk_seg3_px
-                    + 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r20
-                    - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s3_t2 * fk_seg1_r20
-                    + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r21
-                    - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s3_t2 * fk_seg1_r21
-                    - 2.16e-7 * kappa2 * s3_t3 * fk_seg1_r22,
-                0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_py
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_py
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_py
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_py
-                    - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02 * fk_seg3_py
-                    + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02 * fk_seg2_py
-                    - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12 * fk_seg2_px
-                    + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12 * fk_seg3_px
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_px
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_px
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_px
-                    + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_px
-                    - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r20
-                    + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r21,
-                0.0018 * c_phi3 * s2_t1 * fk_seg2_r20
-                    - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s3_t4 * fk_seg2_r20
-                    + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r21
-                    - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s3_t4 * fk_seg2_r21
-                    - 0.000216 * kappa3 * s3_t5 * fk_seg2_r22,
-                0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r21
-                    - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r20,
+                fk_seg1_px * s3_t25 - 4.096e-6 * kappa1 * s3_t03 + s3_t17 * s3_t73
+                    + fk_seg3_py * s3_t24 + s3_t27 * s3_t74,
+                fk_seg1_py * s3_t38 + fk_seg3_px * s3_t36 + fk_seg1_px * s3_t31
+                    + fk_seg3_py * s3_t30 + s3_t33 * s3_t74 + s3_t34 * s3_t73,
+                fk_seg1_r22 * s3_t43 + fk_seg1_r20 * s3_t75 + fk_seg1_r21 * s3_t76
+                    + fk_seg2_px * s3_t40 + s3_t16 * s3_t81 + fk_seg3_py * s3_t39
+                    + s3_t18 * s3_t82,
+                fk_seg2_py * s3_t56 + fk_seg3_px * s3_t54 + fk_seg1_r20 * s3_t57
+                    + fk_seg1_r21 * s3_t58 + fk_seg2_px * s3_t49 + fk_seg3_py * s3_t48
+                    + s3_t51 * s3_t81 + s3_t52 * s3_t82,
+                fk_seg2_r22 * s3_t60 + fk_seg2_r20 * s3_t83 + fk_seg2_r21 * s3_t84,
+                fk_seg2_r20 * s3_t67 + fk_seg2_r21 * s3_t68,
             ],
             [
-                0.016 * c_phi1 * fk_seg1_r01 - 0.016 * s_phi1 * fk_seg1_r00,
-                -0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01
-                    - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02,
-                0.006 * c_phi2 * fk_seg2_r01 - 0.006 * s_phi2 * fk_seg2_r00,
-                -0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01
-                    - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02,
-                0.06 * c_phi3 * fk_seg3_r01 - 0.06 * s_phi3 * fk_seg3_r00,
-                -0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg3_r00
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg3_r01
-                    - 0.0018 * s2_t1 * s2_t3 * fk_seg3_r02,
+                s3_t24,
+                s3_t30,
+                s3_t39,
+                s3_t48,
+                s3_t14 * fk_seg3_r00 + s3_t15 * fk_seg3_r01,
+                fk_seg3_r00 * s3_t62 + fk_seg3_r01 * s3_t64 + fk_seg3_r02 * s3_t66,
             ],
             [
-                0.016 * c_phi1 * fk_seg1_r11 - 0.016 * s_phi1 * fk_seg1_r10,
-                -0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11
-                    - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12,
-                0.006 * c_phi2 * fk_seg2_r11 - 0.006 * s_phi2 * fk_seg2_r10,
-                -0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11
-                    - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12,
-                0.06 * c_phi3 * fk_seg3_r11 - 0.06 * s_phi3 * fk_seg3_r10,
-                -0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg3_r10
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg3_r11
-                    - 0.0018 * s2_t1 * s2_t3 * fk_seg3_r12,
+                s3_t25,
+                s3_t31,
+                s3_t40,
+                s3_t49,
+                s3_t14 * fk_seg3_r10 + s3_t15 * fk_seg3_r11,
+                fk_seg3_r10 * s3_t62 + fk_seg3_r11 * s3_t64 + fk_seg3_r12 * s3_t66,
             ],
             [
-                0.016 * c_phi1 * fk_seg1_r21 - 0.016 * s_phi1 * fk_seg1_r20,
-                -0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21
-                    - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22,
-                0.006 * c_phi2 * fk_seg2_r21 - 0.006 * s_phi2 * fk_seg2_r20,
-                -0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21
-                    - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22,
-                0.06 * c_phi3 * fk_seg3_r21 - 0.06 * s_phi3 * fk_seg3_r20,
-                -0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg3_r20
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg3_r21
-                    - 0.0018 * s2_t1 * s2_t3 * fk_seg3_r22,
+                s3_t26,
+                s3_t32,
+                s3_t41,
+                s3_t50,
+                s3_t14 * fk_seg3_r20 + s3_t15 * fk_seg3_r21,
+                fk_seg3_r20 * s3_t62 + fk_seg3_r21 * s3_t64 + fk_seg3_r22 * s3_t66,
             ],
         ]
     }
@@ -5649,11 +4512,11 @@ pub mod f32 {
     ///
     /// Returns `Jdot` (6 x 6, row-major; rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6 angular, base-frame coordinates); column `k` belongs to `q[k]`.
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (5375 ops for this part; the derivatives of the expanded Jacobian would take 27578).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (2332 ops for this part; the derivatives of the expanded Jacobian would take 7124).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 5375 (1059 add, 4292 mul, 0 div, 6 trig, 0 sqrt, 18 special).
+    /// Operation count after CSE: 2332 (864 add, 1444 mul, 0 div, 6 trig, 0 sqrt, 18 special).
     ///
     /// # Arguments
     ///
@@ -5669,1265 +4532,877 @@ pub mod f32 {
         let s0_t0 = sphj0(0.008 * kappa1);
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = kappa1 * kappa1;
-        let s0_t4 = -0.000128 * c_phi1 * s_phi1 * s0_t1 * s0_t3;
-        let fk_seg1_r00 = 1.0 - 0.000128 * s0_t1 * s0_t3 * c_phi1 * c_phi1;
-        let fk_seg1_r01 = s0_t4;
-        let fk_seg1_r02 = 0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r10 = s0_t4;
-        let fk_seg1_r11 = 1.0 - 0.000128 * s0_t1 * s0_t3 * s_phi1 * s_phi1;
-        let fk_seg1_r12 = 0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r20 = -0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r21 = -0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r22 = 1.0 - 0.000128 * s0_t1 * s0_t3;
-        let fk_seg1_px = 0.000128 * kappa1 * c_phi1 * s0_t1;
-        let fk_seg1_py = 0.000128 * kappa1 * s_phi1 * s0_t1;
+        let s0_t3 = 0.000128 * kappa1 * s0_t1;
+        let s0_t4 = kappa1 * s0_t2;
+        let s0_t5 = 0.016 * s0_t4;
+        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
+        let s0_t8 = -0.016 * s0_t4;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = s0_t7;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r10 = s0_t7;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r20 = c_phi1 * s0_t8;
+        let fk_seg1_r21 = s_phi1 * s0_t8;
+        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t3;
+        let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let s1_t0 = sphj0(0.003 * kappa2);
-        let s1_t1 = s1_t0 * s1_t0;
-        let s1_t2 = sphj0(0.006 * kappa2);
-        let s1_t3 = kappa2 * kappa2;
-        let s1_t4 = c_phi2 * c_phi2;
-        let s1_t5 = s_phi2 * s_phi2;
-        let fk_seg2_r00 = fk_seg1_r00 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r00
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r01
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r01 = fk_seg1_r01
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r00
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r01
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r02 = fk_seg1_r02 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r00
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r01
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r02;
-        let fk_seg2_r10 = fk_seg1_r10 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r10
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r11
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r11 = fk_seg1_r11
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r10
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r11
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r12 = fk_seg1_r12 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r11
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r12;
-        let fk_seg2_r20 = fk_seg1_r20 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r20
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r21
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r21 = fk_seg1_r21
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r20
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r21
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r22 = fk_seg1_r22 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r20
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r21
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r22;
-        let fk_seg2_px = fk_seg1_px + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r00
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r01
-            + 0.006 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r10
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r11
-            + 0.006 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r20
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r21
-            + 0.006 * s1_t2 * fk_seg1_r22;
+        let s1_t00 = sphj0(0.003 * kappa2);
+        let s1_t01 = s1_t00 * s1_t00;
+        let s1_t02 = sphj0(0.006 * kappa2);
+        let s1_t03 = 0.006 * s1_t02;
+        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
+        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
+        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
+        let s1_t07 = kappa2 * s1_t02;
+        let s1_t08 = -0.006 * s1_t07;
+        let s1_t09 = c_phi2 * s1_t08;
+        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
+        let s1_t11 = s_phi2 * s1_t08;
+        let s1_t12 = 0.006 * s1_t07;
+        let s1_t13 = c_phi2 * s1_t12;
+        let s1_t14 = s_phi2 * s1_t12;
+        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
+        let s1_t16 = c_phi2 * s1_t15;
+        let s1_t17 = s_phi2 * s1_t15;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
+            + fk_seg1_r02 * s1_t09;
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
+            + fk_seg1_r02 * s1_t11;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
+            + fk_seg1_r02 * s1_t04;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
+            + fk_seg1_r12 * s1_t09;
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
+            + fk_seg1_r12 * s1_t11;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
+            + fk_seg1_r12 * s1_t04;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
+            + fk_seg1_r22 * s1_t09;
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
+            + fk_seg1_r22 * s1_t11;
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
+            + fk_seg1_r22 * s1_t04;
+        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
+            + s1_t03 * fk_seg1_r02;
+        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
+            + s1_t03 * fk_seg1_r12;
+        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
+            + s1_t03 * fk_seg1_r22;
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
-        let s2_t0 = sphj0(0.03 * kappa3);
-        let s2_t1 = s2_t0 * s2_t0;
-        let s2_t2 = sphj0(0.06 * kappa3);
-        let s2_t3 = kappa3 * kappa3;
-        let s2_t4 = c_phi3 * c_phi3;
-        let s2_t5 = s_phi3 * s_phi3;
-        let fk_seg3_r00 = fk_seg2_r00 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r00
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r01
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_r01 = fk_seg2_r01
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r00
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r01
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_r02 = fk_seg2_r02 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r00
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r01
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r02;
-        let fk_seg3_r10 = fk_seg2_r10 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r10
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r11
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_r11 = fk_seg2_r11
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r10
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r11
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_r12 = fk_seg2_r12 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r10
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r11
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r12;
-        let fk_seg3_r20 = fk_seg2_r20 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r20
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r21
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r22;
-        let fk_seg3_r21 = fk_seg2_r21
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r20
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r21
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r22;
-        let fk_seg3_r22 = fk_seg2_r22 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r20
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r21
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r22;
-        let fk_seg3_px = fk_seg2_px + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r00
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r01
-            + 0.06 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_py = fk_seg2_py + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r10
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r11
-            + 0.06 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_pz = fk_seg2_pz + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r20
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r21
-            + 0.06 * s2_t2 * fk_seg2_r22;
+        let s2_t00 = sphj0(0.03 * kappa3);
+        let s2_t01 = s2_t00 * s2_t00;
+        let s2_t02 = sphj0(0.06 * kappa3);
+        let s2_t03 = 0.06 * s2_t02;
+        let s2_t04 = -0.0018 * s2_t01 * kappa3 * kappa3;
+        let s2_t05 = c_phi3 * c_phi3 * s2_t04;
+        let s2_t06 = s2_t04 * c_phi3 * s_phi3;
+        let s2_t07 = kappa3 * s2_t02;
+        let s2_t08 = -0.06 * s2_t07;
+        let s2_t09 = c_phi3 * s2_t08;
+        let s2_t10 = s_phi3 * s_phi3 * s2_t04;
+        let s2_t11 = s_phi3 * s2_t08;
+        let s2_t12 = 0.06 * s2_t07;
+        let s2_t13 = c_phi3 * s2_t12;
+        let s2_t14 = s_phi3 * s2_t12;
+        let s2_t15 = 0.0018 * kappa3 * s2_t01;
+        let s2_t16 = c_phi3 * s2_t15;
+        let s2_t17 = s_phi3 * s2_t15;
+        let fk_seg3_r00 = fk_seg2_r00 + fk_seg2_r00 * s2_t05 + fk_seg2_r01 * s2_t06
+            + fk_seg2_r02 * s2_t09;
+        let fk_seg3_r01 = fk_seg2_r01 + fk_seg2_r00 * s2_t06 + fk_seg2_r01 * s2_t10
+            + fk_seg2_r02 * s2_t11;
+        let fk_seg3_r02 = fk_seg2_r02 + fk_seg2_r00 * s2_t13 + fk_seg2_r01 * s2_t14
+            + fk_seg2_r02 * s2_t04;
+        let fk_seg3_r10 = fk_seg2_r10 + fk_seg2_r10 * s2_t05 + fk_seg2_r11 * s2_t06
+            + fk_seg2_r12 * s2_t09;
+        let fk_seg3_r11 = fk_seg2_r11 + fk_seg2_r10 * s2_t06 + fk_seg2_r11 * s2_t10
+            + fk_seg2_r12 * s2_t11;
+        let fk_seg3_r12 = fk_seg2_r12 + fk_seg2_r10 * s2_t13 + fk_seg2_r11 * s2_t14
+            + fk_seg2_r12 * s2_t04;
+        let fk_seg3_r20 = fk_seg2_r20 + fk_seg2_r20 * s2_t05 + fk_seg2_r21 * s2_t06
+            + fk_seg2_r22 * s2_t09;
+        let fk_seg3_r21 = fk_seg2_r21 + fk_seg2_r20 * s2_t06 + fk_seg2_r21 * s2_t10
+            + fk_seg2_r22 * s2_t11;
+        let fk_seg3_r22 = fk_seg2_r22 + fk_seg2_r20 * s2_t13 + fk_seg2_r21 * s2_t14
+            + fk_seg2_r22 * s2_t04;
+        let fk_seg3_px = fk_seg2_px + fk_seg2_r00 * s2_t16 + fk_seg2_r01 * s2_t17
+            + s2_t03 * fk_seg2_r02;
+        let fk_seg3_py = fk_seg2_py + fk_seg2_r10 * s2_t16 + fk_seg2_r11 * s2_t17
+            + s2_t03 * fk_seg2_r12;
+        let fk_seg3_pz = fk_seg2_pz + fk_seg2_r20 * s2_t16 + fk_seg2_r21 * s2_t17
+            + s2_t03 * fk_seg2_r22;
         // dt_: time derivatives
-        let s3_t0 = c_phi1 * c_phi1;
-        let s3_t1 = s_phi1 * s_phi1;
-        let s3_t2 = sphj1(0.008 * kappa1);
-        let s3_t3 = sphj1(0.016 * kappa1);
-        let s3_t4 = kappa1 * kappa1 * kappa1;
-        let s3_t5 = kappa1_d
-            * (1.6384e-8 * c_phi1 * s_phi1 * s0_t0 * s3_t2 * s3_t4
-                - 0.000256 * kappa1 * c_phi1 * s_phi1 * s0_t1)
-            + phi1_d
-                * (0.000128 * s0_t1 * s0_t3 * s3_t1 - 0.000128 * s0_t1 * s0_t3 * s3_t0);
-        let dt_fk_seg1_r00 = kappa1_d
-            * (1.6384e-8 * s0_t0 * s3_t0 * s3_t2 * s3_t4
-                - 0.000256 * kappa1 * s0_t1 * s3_t0)
-            + 0.000256 * c_phi1 * s_phi1 * s0_t1 * s0_t3 * phi1_d;
-        let dt_fk_seg1_r01 = s3_t5;
-        let dt_fk_seg1_r02 = kappa1_d
-            * (0.016 * c_phi1 * s0_t2 - 4.096e-6 * c_phi1 * s0_t3 * s3_t3)
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * phi1_d;
-        let dt_fk_seg1_r10 = s3_t5;
-        let dt_fk_seg1_r11 = kappa1_d
-            * (1.6384e-8 * s0_t0 * s3_t1 * s3_t2 * s3_t4
-                - 0.000256 * kappa1 * s0_t1 * s3_t1)
-            - 0.000256 * c_phi1 * s_phi1 * s0_t1 * s0_t3 * phi1_d;
-        let dt_fk_seg1_r12 = kappa1_d
-            * (0.016 * s_phi1 * s0_t2 - 4.096e-6 * s_phi1 * s0_t3 * s3_t3)
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * phi1_d;
-        let dt_fk_seg1_r20 = kappa1_d
-            * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 - 0.016 * c_phi1 * s0_t2)
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * phi1_d;
-        let dt_fk_seg1_r21 = kappa1_d
-            * (4.096e-6 * s_phi1 * s0_t3 * s3_t3 - 0.016 * s_phi1 * s0_t2)
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * phi1_d;
-        let dt_fk_seg1_r22 = kappa1_d
-            * (1.6384e-8 * s0_t0 * s3_t2 * s3_t4 - 0.000256 * kappa1 * s0_t1);
-        let dt_fk_seg1_px = (0.000128 * c_phi1 * s0_t1
-            - 1.6384e-8 * c_phi1 * s0_t0 * s0_t3 * s3_t2) * kappa1_d
-            - 0.000128 * kappa1 * s_phi1 * s0_t1 * phi1_d;
-        let dt_fk_seg1_py = (0.000128 * s_phi1 * s0_t1
-            - 1.6384e-8 * s_phi1 * s0_t0 * s0_t3 * s3_t2) * kappa1_d
-            + 0.000128 * kappa1 * c_phi1 * s0_t1 * phi1_d;
-        let dt_fk_seg1_pz = -4.096e-6 * kappa1 * s3_t3 * kappa1_d;
-        let s4_t0 = 1.0 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4;
-        let s4_t1 = 1.0 - 1.8e-5 * s1_t1 * s1_t3 * s1_t5;
-        let s4_t2 = 1.0 - 1.8e-5 * s1_t1 * s1_t3;
-        let s4_t3 = sphj1(0.003 * kappa2);
-        let s4_t4 = sphj1(0.006 * kappa2);
-        let s4_t5 = kappa2 * kappa2 * kappa2;
-        let dt_fk_seg2_r00 = kappa2_d
-            * (3.24e-10 * s1_t0 * s1_t4 * s4_t3 * fk_seg1_r00 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t4 * fk_seg1_r00
-                + 3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r01 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r01
-                - 0.006 * c_phi2 * s1_t2 * fk_seg1_r02
-                + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r02)
+        let s3_t00 = 0.016 * s0_t2;
+        let s3_t01 = kappa1 * kappa1;
+        let s3_t02 = c_phi1 * c_phi1;
+        let s3_t03 = s_phi1 * s_phi1;
+        let s3_t04 = sphj1(0.008 * kappa1);
+        let s3_t05 = sphj1(0.016 * kappa1);
+        let s3_t06 = kappa1 * s0_t1;
+        let s3_t07 = 0.000128 * s0_t1;
+        let s3_t08 = -0.016 * s0_t2;
+        let s3_t09 = -4.096e-6 * s3_t05;
+        let s3_t10 = c_phi1 * phi1_d;
+        let s3_t11 = s_phi1 * phi1_d;
+        let s3_t12 = c_phi1 * s3_t01;
+        let s3_t13 = s0_t0 * s3_t04;
+        let s3_t14 = -1.6384e-8 * s3_t13;
+        let s3_t15 = s_phi1 * s3_t01;
+        let s3_t16 = s3_t11 * s0_t1 * s3_t12;
+        let s3_t17 = 4.096e-6 * s3_t05;
+        let s3_t18 = s3_t13 * 1.6384e-8 * kappa1 * kappa1 * kappa1 - 0.000256 * s3_t06;
+        let s3_t19 = phi1_d * (s3_t02 * s0_t6 + s3_t01 * s3_t03 * s3_t07)
+            + kappa1_d * c_phi1 * s_phi1 * s3_t18;
+        let dt_fk_seg1_r00 = 0.000256 * s3_t16 + kappa1_d * s3_t02 * s3_t18;
+        let dt_fk_seg1_r01 = s3_t19;
+        let dt_fk_seg1_r02 = kappa1_d * (c_phi1 * s3_t00 + s3_t09 * s3_t12)
+            + s0_t8 * s3_t11;
+        let dt_fk_seg1_r10 = s3_t19;
+        let dt_fk_seg1_r11 = kappa1_d * s3_t03 * s3_t18 - 0.000256 * s3_t16;
+        let dt_fk_seg1_r12 = kappa1_d * (s_phi1 * s3_t00 + s3_t09 * s3_t15)
+            + s0_t5 * s3_t10;
+        let dt_fk_seg1_r20 = kappa1_d * (c_phi1 * s3_t08 + s3_t12 * s3_t17)
+            + s0_t5 * s3_t11;
+        let dt_fk_seg1_r21 = kappa1_d * (s_phi1 * s3_t08 + s3_t15 * s3_t17)
+            + s0_t8 * s3_t10;
+        let dt_fk_seg1_r22 = kappa1_d * s3_t18;
+        let dt_fk_seg1_px = kappa1_d * (c_phi1 * s3_t07 + s3_t12 * s3_t14)
+            - 0.000128 * s3_t06 * s3_t11;
+        let dt_fk_seg1_py = kappa1_d * (s_phi1 * s3_t07 + s3_t14 * s3_t15)
+            + 0.000128 * s3_t06 * s3_t10;
+        let dt_fk_seg1_pz = kappa1 * kappa1_d * s3_t09;
+        let s4_t00 = kappa2 * kappa2;
+        let s4_t01 = c_phi2 * c_phi2;
+        let s4_t02 = s_phi2 * s_phi2;
+        let s4_t03 = s1_t01 * s4_t00;
+        let s4_t04 = sphj1(0.003 * kappa2);
+        let s4_t05 = sphj1(0.006 * kappa2);
+        let s4_t06 = -0.006 * s_phi2;
+        let s4_t07 = c_phi2 * s_phi2;
+        let s4_t08 = kappa2 * s1_t01;
+        let s4_t09 = 1.8e-5 * c_phi2;
+        let s4_t10 = 1.8e-5 * s_phi2;
+        let s4_t11 = s4_t03 * s4_t07;
+        let s4_t12 = -0.006 * c_phi2;
+        let s4_t13 = -2.16e-7 * kappa2 * s4_t05;
+        let s4_t14 = s1_t07 * s4_t12;
+        let s4_t15 = s4_t06 * s1_t07;
+        let s4_t16 = s4_t08 * s4_t09;
+        let s4_t17 = s1_t05 + 1.0;
+        let s4_t18 = s1_t10 + 1.0;
+        let s4_t19 = s1_t04 + 1.0;
+        let s4_t20 = s1_t00 * s4_t04;
+        let s4_t21 = s4_t20 * -3.24e-10 * s4_t00;
+        let s4_t22 = s4_t08 * -1.8e-5 * s_phi2;
+        let s4_t23 = s4_t20 * 3.24e-10 * kappa2 * kappa2 * kappa2;
+        let s4_t24 = -3.6e-5 * s4_t08;
+        let s4_t25 = s4_t00 * s4_t05;
+        let s4_t26 = c_phi2 * s4_t25;
+        let s4_t27 = 3.6e-5 * s4_t11;
+        let s4_t28 = s_phi2 * s4_t25;
+        let s4_t29 = -3.6e-5 * s4_t11;
+        let s4_t30 = s4_t08 * s4_t10;
+        let s4_t31 = s1_t01 * s4_t09 + c_phi2 * s4_t21;
+        let s4_t32 = s1_t01 * s4_t10 + s_phi2 * s4_t21;
+        let s4_t33 = s4_t01 * s4_t23 + s4_t01 * s4_t24;
+        let s4_t34 = s4_t07 * s4_t23 + s4_t07 * s4_t24;
+        let s4_t35 = s1_t02 * s4_t12 + 2.16e-7 * s4_t26;
+        let s4_t36 = s1_t05 + s4_t03 * 1.8e-5 * s4_t02;
+        let s4_t37 = s4_t02 * s4_t23 + s4_t02 * s4_t24;
+        let s4_t38 = s1_t02 * s4_t06 + 2.16e-7 * s4_t28;
+        let s4_t39 = c_phi2 * s1_t03 - 2.16e-7 * s4_t26;
+        let s4_t40 = s_phi2 * s1_t03 - 2.16e-7 * s4_t28;
+        let s4_t41 = s4_t23 + s4_t24;
+        let dt_fk_seg2_r00 = dt_fk_seg1_r00 * s4_t17 + s1_t06 * dt_fk_seg1_r01
+            + s4_t14 * dt_fk_seg1_r02
+            + kappa2_d
+                * (fk_seg1_r00 * s4_t33 + fk_seg1_r01 * s4_t34 + fk_seg1_r02 * s4_t35)
             + phi2_d
-                * (3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r00
-                    + 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r01
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r01
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r02)
-            + s4_t0 * dt_fk_seg1_r00
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r01
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r02;
-        let dt_fk_seg2_r01 = kappa2_d
-            * (3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r00 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r00
-                + 3.24e-10 * s1_t0 * s1_t5 * s4_t3 * fk_seg1_r01 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t5 * fk_seg1_r01
-                - 0.006 * s_phi2 * s1_t2 * fk_seg1_r02
-                + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r02)
+                * (fk_seg1_r00 * s4_t27 + fk_seg1_r02 * s1_t14 + fk_seg1_r01 * s4_t36);
+        let dt_fk_seg2_r01 = s1_t06 * dt_fk_seg1_r00 + dt_fk_seg1_r01 * s4_t18
+            + s4_t15 * dt_fk_seg1_r02
+            + kappa2_d
+                * (fk_seg1_r00 * s4_t34 + fk_seg1_r01 * s4_t37 + fk_seg1_r02 * s4_t38)
             + phi2_d
-                * (1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r00
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r00
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r02
-                    - 3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r01)
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r00
-            + s4_t1 * dt_fk_seg1_r01 - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r02;
-        let dt_fk_seg2_r02 = kappa2_d
-            * (0.006 * c_phi2 * s1_t2 * fk_seg1_r00
-                - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r00
-                + 0.006 * s_phi2 * s1_t2 * fk_seg1_r01
-                - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r01
-                + 3.24e-10 * s1_t0 * s4_t3 * fk_seg1_r02 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * fk_seg1_r02)
+                * (fk_seg1_r02 * s1_t09 + fk_seg1_r01 * s4_t29 + fk_seg1_r00 * s4_t36);
+        let dt_fk_seg2_r02 = phi2_d * (fk_seg1_r00 * s4_t15 + fk_seg1_r01 * s1_t13)
+            + s1_t13 * dt_fk_seg1_r00 + s1_t14 * dt_fk_seg1_r01 + dt_fk_seg1_r02 * s4_t19
+            + kappa2_d
+                * (fk_seg1_r00 * s4_t39 + fk_seg1_r01 * s4_t40 + fk_seg1_r02 * s4_t41);
+        let dt_fk_seg2_r10 = dt_fk_seg1_r10 * s4_t17 + s1_t06 * dt_fk_seg1_r11
+            + s4_t14 * dt_fk_seg1_r12
+            + kappa2_d
+                * (fk_seg1_r10 * s4_t33 + fk_seg1_r11 * s4_t34 + fk_seg1_r12 * s4_t35)
             + phi2_d
-                * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r01
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r00)
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r00
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r01 + s4_t2 * dt_fk_seg1_r02;
-        let dt_fk_seg2_r10 = kappa2_d
-            * (3.24e-10 * s1_t0 * s1_t4 * s4_t3 * fk_seg1_r10 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t4 * fk_seg1_r10
-                + 3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r11 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r11
-                - 0.006 * c_phi2 * s1_t2 * fk_seg1_r12
-                + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r12)
+                * (fk_seg1_r10 * s4_t27 + fk_seg1_r12 * s1_t14 + fk_seg1_r11 * s4_t36);
+        let dt_fk_seg2_r11 = s1_t06 * dt_fk_seg1_r10 + dt_fk_seg1_r11 * s4_t18
+            + s4_t15 * dt_fk_seg1_r12
+            + kappa2_d
+                * (fk_seg1_r10 * s4_t34 + fk_seg1_r11 * s4_t37 + fk_seg1_r12 * s4_t38)
             + phi2_d
-                * (3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r10
-                    + 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r11
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r11
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r12)
-            + s4_t0 * dt_fk_seg1_r10
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r11
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r12;
-        let dt_fk_seg2_r11 = kappa2_d
-            * (3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r10 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r10
-                + 3.24e-10 * s1_t0 * s1_t5 * s4_t3 * fk_seg1_r11 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t5 * fk_seg1_r11
-                - 0.006 * s_phi2 * s1_t2 * fk_seg1_r12
-                + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r12)
+                * (fk_seg1_r12 * s1_t09 + fk_seg1_r11 * s4_t29 + fk_seg1_r10 * s4_t36);
+        let dt_fk_seg2_r12 = phi2_d * (fk_seg1_r10 * s4_t15 + fk_seg1_r11 * s1_t13)
+            + s1_t13 * dt_fk_seg1_r10 + s1_t14 * dt_fk_seg1_r11 + dt_fk_seg1_r12 * s4_t19
+            + kappa2_d
+                * (fk_seg1_r10 * s4_t39 + fk_seg1_r11 * s4_t40 + fk_seg1_r12 * s4_t41);
+        let dt_fk_seg2_r20 = dt_fk_seg1_r20 * s4_t17 + s1_t06 * dt_fk_seg1_r21
+            + s4_t14 * dt_fk_seg1_r22
+            + kappa2_d
+                * (fk_seg1_r20 * s4_t33 + fk_seg1_r21 * s4_t34 + fk_seg1_r22 * s4_t35)
             + phi2_d
-                * (1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r10
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r10
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r12
-                    - 3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r11)
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r10
-            + s4_t1 * dt_fk_seg1_r11 - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r12;
-        let dt_fk_seg2_r12 = kappa2_d
-            * (0.006 * c_phi2 * s1_t2 * fk_seg1_r10
-                - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r10
-                + 0.006 * s_phi2 * s1_t2 * fk_seg1_r11
-                - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r11
-                + 3.24e-10 * s1_t0 * s4_t3 * fk_seg1_r12 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * fk_seg1_r12)
+                * (fk_seg1_r20 * s4_t27 + fk_seg1_r22 * s1_t14 + fk_seg1_r21 * s4_t36);
+        let dt_fk_seg2_r21 = s1_t06 * dt_fk_seg1_r20 + dt_fk_seg1_r21 * s4_t18
+            + s4_t15 * dt_fk_seg1_r22
+            + kappa2_d
+                * (fk_seg1_r20 * s4_t34 + fk_seg1_r21 * s4_t37 + fk_seg1_r22 * s4_t38)
             + phi2_d
-                * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r11
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r10)
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r11 + s4_t2 * dt_fk_seg1_r12;
-        let dt_fk_seg2_r20 = kappa2_d
-            * (3.24e-10 * s1_t0 * s1_t4 * s4_t3 * fk_seg1_r20 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t4 * fk_seg1_r20
-                + 3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r21 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r21
-                - 0.006 * c_phi2 * s1_t2 * fk_seg1_r22
-                + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r22)
-            + phi2_d
-                * (3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r20
-                    + 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r21
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r21
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r22)
-            + s4_t0 * dt_fk_seg1_r20
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r21
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r22;
-        let dt_fk_seg2_r21 = kappa2_d
-            * (3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r20 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r20
-                + 3.24e-10 * s1_t0 * s1_t5 * s4_t3 * fk_seg1_r21 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t5 * fk_seg1_r21
-                - 0.006 * s_phi2 * s1_t2 * fk_seg1_r22
-                + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r22)
-            + phi2_d
-                * (1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r20
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r20
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r22
-                    - 3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r21)
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r20
-            + s4_t1 * dt_fk_seg1_r21 - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r22;
-        let dt_fk_seg2_r22 = kappa2_d
-            * (0.006 * c_phi2 * s1_t2 * fk_seg1_r20
-                - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r20
-                + 0.006 * s_phi2 * s1_t2 * fk_seg1_r21
-                - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r21
-                + 3.24e-10 * s1_t0 * s4_t3 * fk_seg1_r22 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * fk_seg1_r22)
-            + phi2_d
-                * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r21
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r20)
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r20
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r21 + s4_t2 * dt_fk_seg1_r22;
+                * (fk_seg1_r22 * s1_t09 + fk_seg1_r21 * s4_t29 + fk_seg1_r20 * s4_t36);
+        let dt_fk_seg2_r22 = phi2_d * (fk_seg1_r20 * s4_t15 + fk_seg1_r21 * s1_t13)
+            + s1_t13 * dt_fk_seg1_r20 + s1_t14 * dt_fk_seg1_r21 + dt_fk_seg1_r22 * s4_t19
+            + kappa2_d
+                * (fk_seg1_r20 * s4_t39 + fk_seg1_r21 * s4_t40 + fk_seg1_r22 * s4_t41);
         let dt_fk_seg2_px = dt_fk_seg1_px
-            + (1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r00
-                - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r00
-                + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r01
-                - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r01
-                - 2.16e-7 * kappa2 * s4_t4 * fk_seg1_r02) * kappa2_d
-            + (1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r01
-                - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r00) * phi2_d
-            + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r00
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r01
-            + 0.006 * s1_t2 * dt_fk_seg1_r02;
+            + phi2_d * (fk_seg1_r00 * s4_t22 + fk_seg1_r01 * s4_t16)
+            + s4_t16 * dt_fk_seg1_r00 + dt_fk_seg1_r01 * s4_t30 + s1_t03 * dt_fk_seg1_r02
+            + kappa2_d
+                * (fk_seg1_r02 * s4_t13 + fk_seg1_r00 * s4_t31 + fk_seg1_r01 * s4_t32);
         let dt_fk_seg2_py = dt_fk_seg1_py
-            + (1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r10
-                - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r10
-                + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r11
-                - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r11
-                - 2.16e-7 * kappa2 * s4_t4 * fk_seg1_r12) * kappa2_d
-            + (1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r11
-                - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r10) * phi2_d
-            + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r10
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r11
-            + 0.006 * s1_t2 * dt_fk_seg1_r12;
+            + phi2_d * (fk_seg1_r10 * s4_t22 + fk_seg1_r11 * s4_t16)
+            + s4_t16 * dt_fk_seg1_r10 + dt_fk_seg1_r11 * s4_t30 + s1_t03 * dt_fk_seg1_r12
+            + kappa2_d
+                * (fk_seg1_r12 * s4_t13 + fk_seg1_r10 * s4_t31 + fk_seg1_r11 * s4_t32);
         let dt_fk_seg2_pz = dt_fk_seg1_pz
-            + (1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r20
-                - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r20
-                + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r21
-                - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r21
-                - 2.16e-7 * kappa2 * s4_t4 * fk_seg1_r22) * kappa2_d
-            + (1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r21
-                - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r20) * phi2_d
-            + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r20
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r21
-            + 0.006 * s1_t2 * dt_fk_seg1_r22;
-        let s5_t0 = 1.0 - 0.0018 * s2_t1 * s2_t3 * s2_t4;
-        let s5_t1 = 1.0 - 0.0018 * s2_t1 * s2_t3 * s2_t5;
-        let s5_t2 = 1.0 - 0.0018 * s2_t1 * s2_t3;
-        let s5_t3 = sphj1(0.03 * kappa3);
-        let s5_t4 = sphj1(0.06 * kappa3);
-        let s5_t5 = kappa3 * kappa3 * kappa3;
-        let dt_fk_seg3_r00 = kappa3_d
-            * (3.24e-6 * s2_t0 * s2_t4 * s5_t3 * fk_seg2_r00 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r00
-                + 3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r01 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r01
-                - 0.06 * c_phi3 * s2_t2 * fk_seg2_r02
-                + 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r02)
+            + phi2_d * (fk_seg1_r20 * s4_t22 + fk_seg1_r21 * s4_t16)
+            + s4_t16 * dt_fk_seg1_r20 + dt_fk_seg1_r21 * s4_t30 + s1_t03 * dt_fk_seg1_r22
+            + kappa2_d
+                * (fk_seg1_r22 * s4_t13 + fk_seg1_r20 * s4_t31 + fk_seg1_r21 * s4_t32);
+        let s5_t00 = kappa3 * kappa3;
+        let s5_t01 = c_phi3 * c_phi3;
+        let s5_t02 = s_phi3 * s_phi3;
+        let s5_t03 = s2_t01 * s5_t00;
+        let s5_t04 = sphj1(0.03 * kappa3);
+        let s5_t05 = sphj1(0.06 * kappa3);
+        let s5_t06 = -0.06 * s_phi3;
+        let s5_t07 = c_phi3 * s_phi3;
+        let s5_t08 = kappa3 * s2_t01;
+        let s5_t09 = s5_t03 * s5_t07;
+        let s5_t10 = 0.0018 * c_phi3;
+        let s5_t11 = 0.0018 * s_phi3;
+        let s5_t12 = -0.000216 * kappa3 * s5_t05;
+        let s5_t13 = s2_t05 + 1.0;
+        let s5_t14 = s2_t10 + 1.0;
+        let s5_t15 = s2_t04 + 1.0;
+        let s5_t16 = s2_t00 * s5_t04;
+        let s5_t17 = s5_t16 * -3.24e-6 * s5_t00;
+        let s5_t18 = s5_t08 * -0.0018 * s_phi3;
+        let s5_t19 = s5_t08 * s5_t10;
+        let s5_t20 = s5_t16 * 3.24e-6 * kappa3 * kappa3 * kappa3;
+        let s5_t21 = -0.0036 * s5_t08;
+        let s5_t22 = -0.06 * c_phi3;
+        let s5_t23 = s5_t00 * s5_t05;
+        let s5_t24 = c_phi3 * s5_t23;
+        let s5_t25 = 0.0036 * s5_t09;
+        let s5_t26 = s2_t07 * s5_t22;
+        let s5_t27 = s_phi3 * s5_t23;
+        let s5_t28 = -0.0036 * s5_t09;
+        let s5_t29 = s5_t06 * s2_t07;
+        let s5_t30 = s5_t08 * s5_t11;
+        let s5_t31 = s2_t01 * s5_t10 + c_phi3 * s5_t17;
+        let s5_t32 = s2_t01 * s5_t11 + s_phi3 * s5_t17;
+        let s5_t33 = s5_t01 * s5_t20 + s5_t01 * s5_t21;
+        let s5_t34 = s5_t07 * s5_t20 + s5_t07 * s5_t21;
+        let s5_t35 = s2_t02 * s5_t22 + 0.000216 * s5_t24;
+        let s5_t36 = s2_t05 + s5_t03 * 0.0018 * s5_t02;
+        let s5_t37 = s5_t02 * s5_t20 + s5_t02 * s5_t21;
+        let s5_t38 = s2_t02 * s5_t06 + 0.000216 * s5_t27;
+        let s5_t39 = c_phi3 * s2_t03 - 0.000216 * s5_t24;
+        let s5_t40 = s_phi3 * s2_t03 - 0.000216 * s5_t27;
+        let s5_t41 = s5_t20 + s5_t21;
+        let dt_fk_seg3_r00 = dt_fk_seg2_r00 * s5_t13 + s2_t06 * dt_fk_seg2_r01
+            + dt_fk_seg2_r02 * s5_t26
+            + kappa3_d
+                * (fk_seg2_r00 * s5_t33 + fk_seg2_r01 * s5_t34 + fk_seg2_r02 * s5_t35)
             + phi3_d
-                * (0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r00
-                    + 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r01
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r01
-                    + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r02)
-            + s5_t0 * dt_fk_seg2_r00
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r01
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r02;
-        let dt_fk_seg3_r01 = kappa3_d
-            * (3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r00 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r00
-                + 3.24e-6 * s2_t0 * s2_t5 * s5_t3 * fk_seg2_r01 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t5 * fk_seg2_r01
-                - 0.06 * s_phi3 * s2_t2 * fk_seg2_r02
-                + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r02)
+                * (fk_seg2_r00 * s5_t25 + fk_seg2_r02 * s2_t14 + fk_seg2_r01 * s5_t36);
+        let dt_fk_seg3_r01 = s2_t06 * dt_fk_seg2_r00 + dt_fk_seg2_r01 * s5_t14
+            + dt_fk_seg2_r02 * s5_t29
+            + kappa3_d
+                * (fk_seg2_r00 * s5_t34 + fk_seg2_r01 * s5_t37 + fk_seg2_r02 * s5_t38)
             + phi3_d
-                * (0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r00
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r00
-                    - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r02
-                    - 0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r01)
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r00
-            + s5_t1 * dt_fk_seg2_r01 - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r02;
-        let dt_fk_seg3_r02 = kappa3_d
-            * (0.06 * c_phi3 * s2_t2 * fk_seg2_r00
-                - 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r00
-                + 0.06 * s_phi3 * s2_t2 * fk_seg2_r01
-                - 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r01
-                + 3.24e-6 * s2_t0 * s5_t3 * fk_seg2_r02 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * fk_seg2_r02)
+                * (fk_seg2_r02 * s2_t09 + fk_seg2_r01 * s5_t28 + fk_seg2_r00 * s5_t36);
+        let dt_fk_seg3_r02 = phi3_d * (fk_seg2_r00 * s5_t29 + fk_seg2_r01 * s2_t13)
+            + s2_t13 * dt_fk_seg2_r00 + s2_t14 * dt_fk_seg2_r01 + dt_fk_seg2_r02 * s5_t15
+            + kappa3_d
+                * (fk_seg2_r00 * s5_t39 + fk_seg2_r01 * s5_t40 + fk_seg2_r02 * s5_t41);
+        let dt_fk_seg3_r10 = dt_fk_seg2_r10 * s5_t13 + s2_t06 * dt_fk_seg2_r11
+            + dt_fk_seg2_r12 * s5_t26
+            + kappa3_d
+                * (fk_seg2_r10 * s5_t33 + fk_seg2_r11 * s5_t34 + fk_seg2_r12 * s5_t35)
             + phi3_d
-                * (0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r01
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r00)
-            + 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r00
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r01 + s5_t2 * dt_fk_seg2_r02;
-        let dt_fk_seg3_r10 = kappa3_d
-            * (3.24e-6 * s2_t0 * s2_t4 * s5_t3 * fk_seg2_r10 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r10
-                + 3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r11 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r11
-                - 0.06 * c_phi3 * s2_t2 * fk_seg2_r12
-                + 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r12)
+                * (fk_seg2_r10 * s5_t25 + fk_seg2_r12 * s2_t14 + fk_seg2_r11 * s5_t36);
+        let dt_fk_seg3_r11 = s2_t06 * dt_fk_seg2_r10 + dt_fk_seg2_r11 * s5_t14
+            + dt_fk_seg2_r12 * s5_t29
+            + kappa3_d
+                * (fk_seg2_r10 * s5_t34 + fk_seg2_r11 * s5_t37 + fk_seg2_r12 * s5_t38)
             + phi3_d
-                * (0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r10
-                    + 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r11
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r11
-                    + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r12)
-            + s5_t0 * dt_fk_seg2_r10
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r11
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r12;
-        let dt_fk_seg3_r11 = kappa3_d
-            * (3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r10 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r10
-                + 3.24e-6 * s2_t0 * s2_t5 * s5_t3 * fk_seg2_r11 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t5 * fk_seg2_r11
-                - 0.06 * s_phi3 * s2_t2 * fk_seg2_r12
-                + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r12)
+                * (fk_seg2_r12 * s2_t09 + fk_seg2_r11 * s5_t28 + fk_seg2_r10 * s5_t36);
+        let dt_fk_seg3_r12 = phi3_d * (fk_seg2_r10 * s5_t29 + fk_seg2_r11 * s2_t13)
+            + s2_t13 * dt_fk_seg2_r10 + s2_t14 * dt_fk_seg2_r11 + dt_fk_seg2_r12 * s5_t15
+            + kappa3_d
+                * (fk_seg2_r10 * s5_t39 + fk_seg2_r11 * s5_t40 + fk_seg2_r12 * s5_t41);
+        let dt_fk_seg3_r20 = dt_fk_seg2_r20 * s5_t13 + s2_t06 * dt_fk_seg2_r21
+            + dt_fk_seg2_r22 * s5_t26
+            + kappa3_d
+                * (fk_seg2_r20 * s5_t33 + fk_seg2_r21 * s5_t34 + fk_seg2_r22 * s5_t35)
             + phi3_d
-                * (0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r10
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r10
-                    - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r12
-                    - 0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r11)
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r10
-            + s5_t1 * dt_fk_seg2_r11 - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r12;
-        let dt_fk_seg3_r12 = kappa3_d
-            * (0.06 * c_phi3 * s2_t2 * fk_seg2_r10
-                - 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r10
-                + 0.06 * s_phi3 * s2_t2 * fk_seg2_r11
-                - 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r11
-                + 3.24e-6 * s2_t0 * s5_t3 * fk_seg2_r12 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * fk_seg2_r12)
+                * (fk_seg2_r20 * s5_t25 + fk_seg2_r22 * s2_t14 + fk_seg2_r21 * s5_t36);
+        let dt_fk_seg3_r21 = s2_t06 * dt_fk_seg2_r20 + dt_fk_seg2_r21 * s5_t14
+            + dt_fk_seg2_r22 * s5_t29
+            + kappa3_d
+                * (fk_seg2_r20 * s5_t34 + fk_seg2_r21 * s5_t37 + fk_seg2_r22 * s5_t38)
             + phi3_d
-                * (0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r11
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r10)
-            + 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r10
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r11 + s5_t2 * dt_fk_seg2_r12;
-        let dt_fk_seg3_r20 = kappa3_d
-            * (3.24e-6 * s2_t0 * s2_t4 * s5_t3 * fk_seg2_r20 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r20
-                + 3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r21 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r21
-                - 0.06 * c_phi3 * s2_t2 * fk_seg2_r22
-                + 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r22)
-            + phi3_d
-                * (0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r20
-                    + 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r21
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r21
-                    + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r22)
-            + s5_t0 * dt_fk_seg2_r20
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r21
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r22;
-        let dt_fk_seg3_r21 = kappa3_d
-            * (3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r20 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r20
-                + 3.24e-6 * s2_t0 * s2_t5 * s5_t3 * fk_seg2_r21 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t5 * fk_seg2_r21
-                - 0.06 * s_phi3 * s2_t2 * fk_seg2_r22
-                + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r22)
-            + phi3_d
-                * (0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r20
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r20
-                    - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r22
-                    - 0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r21)
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r20
-            + s5_t1 * dt_fk_seg2_r21 - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r22;
-        let dt_fk_seg3_r22 = kappa3_d
-            * (0.06 * c_phi3 * s2_t2 * fk_seg2_r20
-                - 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r20
-                + 0.06 * s_phi3 * s2_t2 * fk_seg2_r21
-                - 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r21
-                + 3.24e-6 * s2_t0 * s5_t3 * fk_seg2_r22 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * fk_seg2_r22)
-            + phi3_d
-                * (0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r21
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r20)
-            + 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r20
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r21 + s5_t2 * dt_fk_seg2_r22;
+                * (fk_seg2_r22 * s2_t09 + fk_seg2_r21 * s5_t28 + fk_seg2_r20 * s5_t36);
+        let dt_fk_seg3_r22 = phi3_d * (fk_seg2_r20 * s5_t29 + fk_seg2_r21 * s2_t13)
+            + s2_t13 * dt_fk_seg2_r20 + s2_t14 * dt_fk_seg2_r21 + dt_fk_seg2_r22 * s5_t15
+            + kappa3_d
+                * (fk_seg2_r20 * s5_t39 + fk_seg2_r21 * s5_t40 + fk_seg2_r22 * s5_t41);
         let dt_fk_seg3_px = dt_fk_seg2_px
-            + (0.0018 * c_phi3 * s2_t1 * fk_seg2_r00
-                - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r00
-                + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r01
-                - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r01
-                - 0.000216 * kappa3 * s5_t4 * fk_seg2_r02) * kappa3_d
-            + (0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r01
-                - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r00) * phi3_d
-            + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r00
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r01
-            + 0.06 * s2_t2 * dt_fk_seg2_r02;
+            + phi3_d * (fk_seg2_r00 * s5_t18 + fk_seg2_r01 * s5_t19)
+            + dt_fk_seg2_r00 * s5_t19 + dt_fk_seg2_r01 * s5_t30 + s2_t03 * dt_fk_seg2_r02
+            + kappa3_d
+                * (fk_seg2_r02 * s5_t12 + fk_seg2_r00 * s5_t31 + fk_seg2_r01 * s5_t32);
         let dt_fk_seg3_py = dt_fk_seg2_py
-            + (0.0018 * c_phi3 * s2_t1 * fk_seg2_r10
-                - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r10
-                + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r11
-                - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r11
-                - 0.000216 * kappa3 * s5_t4 * fk_seg2_r12) * kappa3_d
-            + (0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r11
-                - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r10) * phi3_d
-            + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r10
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r11
-            + 0.06 * s2_t2 * dt_fk_seg2_r12;
+            + phi3_d * (fk_seg2_r10 * s5_t18 + fk_seg2_r11 * s5_t19)
+            + dt_fk_seg2_r10 * s5_t19 + dt_fk_seg2_r11 * s5_t30 + s2_t03 * dt_fk_seg2_r12
+            + kappa3_d
+                * (fk_seg2_r12 * s5_t12 + fk_seg2_r10 * s5_t31 + fk_seg2_r11 * s5_t32);
         let dt_fk_seg3_pz = dt_fk_seg2_pz
-            + (0.0018 * c_phi3 * s2_t1 * fk_seg2_r20
-                - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r20
-                + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r21
-                - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r21
-                - 0.000216 * kappa3 * s5_t4 * fk_seg2_r22) * kappa3_d
-            + (0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r21
-                - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r20) * phi3_d
-            + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r20
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r21
-            + 0.06 * s2_t2 * dt_fk_seg2_r22;
+            + phi3_d * (fk_seg2_r20 * s5_t18 + fk_seg2_r21 * s5_t19)
+            + dt_fk_seg2_r20 * s5_t19 + dt_fk_seg2_r21 * s5_t30 + s2_t03 * dt_fk_seg2_r22
+            + kappa3_d
+                * (fk_seg2_r22 * s5_t12 + fk_seg2_r20 * s5_t31 + fk_seg2_r21 * s5_t32);
         // outputs
-        let s6_t00 = 0.000128 * c_phi1 * s0_t1;
-        let s6_t01 = -1.6384e-8 * c_phi1 * s0_t0 * s0_t3 * s3_t2;
-        let s6_t02 = 1.8e-5 * c_phi2 * s1_t1 - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3;
-        let s6_t03 = 1.8e-5 * s_phi2 * s1_t1 - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3;
-        let s6_t04 = 0.0018 * c_phi3 * s2_t1 - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3;
-        let s6_t05 = 0.0018 * s_phi3 * s2_t1 - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3;
-        let s6_t06 = 0.016 * c_phi1 * fk_seg1_r01 - 0.016 * s_phi1 * fk_seg1_r00;
-        let s6_t07 = 0.016 * c_phi1 * fk_seg1_r11 - 0.016 * s_phi1 * fk_seg1_r10;
-        let s6_t08 = 0.016 * c_phi1 * fk_seg1_r21 - 0.016 * s_phi1 * fk_seg1_r20;
-        let s6_t09 = -0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02;
-        let s6_t10 = -0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12;
-        let s6_t11 = -0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22;
-        let s6_t12 = 0.006 * c_phi2 * fk_seg2_r01 - 0.006 * s_phi2 * fk_seg2_r00;
-        let s6_t13 = 0.006 * c_phi2 * fk_seg2_r11 - 0.006 * s_phi2 * fk_seg2_r10;
-        let s6_t14 = 0.006 * c_phi2 * fk_seg2_r21 - 0.006 * s_phi2 * fk_seg2_r20;
-        let s6_t15 = -0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02;
-        let s6_t16 = -0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12;
-        let s6_t17 = -0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22;
-        let s6_t18 = sphj2(0.008 * kappa1);
-        let s6_t19 = s3_t2 * s3_t2;
-        let s6_t20 = -0.000128 * s_phi1 * s0_t1;
-        let s6_t21 = 1.6384e-8 * s_phi1 * s0_t0 * s0_t3 * s3_t2;
-        let s6_t22 = 0.016 * s_phi1 * fk_seg1_r10 - 0.016 * c_phi1 * fk_seg1_r11;
-        let s6_t23 = 0.016 * s_phi1 * fk_seg1_r20 - 0.016 * c_phi1 * fk_seg1_r21;
-        let s6_t24 = 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12;
-        let s6_t25 = 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20;
-        let s6_t26 = sphj2(0.003 * kappa2);
-        let s6_t27 = s4_t3 * s4_t3;
-        let s6_t28 = sphj2(0.006 * kappa2);
-        let s6_t29 = -1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r00;
-        let s6_t30 = 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r00;
-        let s6_t31 = 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r01;
-        let s6_t32 = -3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r01;
-        let s6_t33 = 0.006 * s_phi2 * fk_seg2_r10 - 0.006 * c_phi2 * fk_seg2_r11;
-        let s6_t34 = 0.006 * s_phi2 * fk_seg2_r20 - 0.006 * c_phi2 * fk_seg2_r21;
-        let s6_t35 = 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11
-            + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12;
-        let s6_t36 = 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20;
-        let s6_t37 = sphj2(0.03 * kappa3);
-        let s6_t38 = s5_t3 * s5_t3;
-        let s6_t39 = sphj2(0.06 * kappa3);
-        let s6_t40 = 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r00
-            - 0.0018 * s_phi3 * s2_t1 * fk_seg2_r00
-            + 0.0018 * c_phi3 * s2_t1 * fk_seg2_r01
-            - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r01;
-        let s6_t41 = 0.016 * s_phi1 * fk_seg1_r00 - 0.016 * c_phi1 * fk_seg1_r01;
-        let s6_t42 = 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00;
-        let s6_t43 = -1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r10;
-        let s6_t44 = 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r10;
-        let s6_t45 = 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r11;
-        let s6_t46 = -3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r11;
-        let s6_t47 = 0.006 * s_phi2 * fk_seg2_r00 - 0.006 * c_phi2 * fk_seg2_r01;
-        let s6_t48 = 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00;
-        let s6_t49 = 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r10
-            - 0.0018 * s_phi3 * s2_t1 * fk_seg2_r10
-            + 0.0018 * c_phi3 * s2_t1 * fk_seg2_r11
-            - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r11;
-        let s6_t50 = sphj2(0.016 * kappa1);
-        let s6_t51 = -1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r20;
-        let s6_t52 = 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r20;
-        let s6_t53 = 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r21;
-        let s6_t54 = -3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r21;
-        let s6_t55 = 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r20
-            - 0.0018 * s_phi3 * s2_t1 * fk_seg2_r20
-            + 0.0018 * c_phi3 * s2_t1 * fk_seg2_r21
-            - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r21;
+        let s6_t000 = -0.016 * s_phi1;
+        let s6_t001 = 0.016 * c_phi1;
+        let s6_t002 = 0.006 * c_phi2;
+        let s6_t003 = 0.06 * c_phi3;
+        let s6_t004 = 0.006 * s_phi2;
+        let s6_t005 = -0.016 * c_phi1;
+        let s6_t006 = -0.06 * s2_t02;
+        let s6_t007 = kappa1 * kappa1 * kappa1;
+        let s6_t008 = kappa2 * kappa2 * kappa2;
+        let s6_t009 = 0.0018 * s2_t01;
+        let s6_t010 = s6_t000 * fk_seg1_r00 + s6_t001 * fk_seg1_r01;
+        let s6_t011 = s6_t000 * fk_seg1_r10 + s6_t001 * fk_seg1_r11;
+        let s6_t012 = s6_t000 * fk_seg1_r20 + s6_t001 * fk_seg1_r21;
+        let s6_t013 = 0.016 * s_phi1;
+        let s6_t014 = fk_seg1_r10 * fk_seg1_pz;
+        let s6_t015 = fk_seg1_r11 * fk_seg1_pz;
+        let s6_t016 = fk_seg1_r21 * fk_seg3_py;
+        let s6_t017 = fk_seg1_r20 * fk_seg3_py;
+        let s6_t018 = fk_seg1_r20 * fk_seg1_px;
+        let s6_t019 = fk_seg1_r21 * fk_seg1_px;
+        let s6_t020 = fk_seg1_r01 * fk_seg3_pz;
+        let s6_t021 = fk_seg1_r00 * fk_seg3_pz;
+        let s6_t022 = fk_seg1_r00 * fk_seg1_py;
+        let s6_t023 = fk_seg1_r01 * fk_seg1_py;
+        let s6_t024 = fk_seg1_r11 * fk_seg3_px;
+        let s6_t025 = fk_seg1_r10 * fk_seg3_px;
+        let s6_t026 = s0_t4 * s6_t005;
+        let s6_t027 = s6_t000 * s0_t4;
+        let s6_t028 = fk_seg1_r00 * s6_t026 + fk_seg1_r01 * s6_t027
+            + fk_seg1_r02 * s0_t6;
+        let s6_t029 = fk_seg1_r10 * s6_t026 + fk_seg1_r11 * s6_t027
+            + fk_seg1_r12 * s0_t6;
+        let s6_t030 = fk_seg1_r20 * s6_t026 + fk_seg1_r21 * s6_t027
+            + fk_seg1_r22 * s0_t6;
+        let s6_t031 = s6_t001 * s0_t4;
+        let s6_t032 = s0_t4 * s6_t013;
+        let s6_t033 = 0.000128 * s0_t1 * s3_t01;
+        let s6_t034 = s4_t06 * fk_seg2_r00 + s6_t002 * fk_seg2_r01;
+        let s6_t035 = s4_t06 * fk_seg2_r10 + s6_t002 * fk_seg2_r11;
+        let s6_t036 = s4_t06 * fk_seg2_r20 + s6_t002 * fk_seg2_r21;
+        let s6_t037 = fk_seg2_r10 * fk_seg2_pz;
+        let s6_t038 = fk_seg2_r11 * fk_seg2_pz;
+        let s6_t039 = fk_seg2_r21 * fk_seg3_py;
+        let s6_t040 = fk_seg2_r20 * fk_seg3_py;
+        let s6_t041 = fk_seg2_r20 * fk_seg2_px;
+        let s6_t042 = fk_seg2_r21 * fk_seg2_px;
+        let s6_t043 = fk_seg2_r01 * fk_seg3_pz;
+        let s6_t044 = fk_seg2_r00 * fk_seg3_pz;
+        let s6_t045 = fk_seg2_r00 * fk_seg2_py;
+        let s6_t046 = fk_seg2_r01 * fk_seg2_py;
+        let s6_t047 = fk_seg2_r11 * fk_seg3_px;
+        let s6_t048 = fk_seg2_r10 * fk_seg3_px;
+        let s6_t049 = s6_t002 * s1_t07;
+        let s6_t050 = s1_t07 * s6_t004;
+        let s6_t051 = kappa3 * c_phi3;
+        let s6_t052 = s6_t006 * s6_t051;
+        let s6_t053 = kappa3 * s_phi3;
+        let s6_t054 = s6_t006 * s6_t053;
+        let s6_t055 = -0.0018 * s2_t01;
+        let s6_t056 = s5_t00 * s6_t055;
+        let s6_t057 = s6_t053 * s6_t055;
+        let s6_t058 = s6_t009 * s6_t051;
+        let s6_t059 = s6_t015 + s6_t016;
+        let s6_t060 = s6_t014 + s6_t017;
+        let s6_t061 = s6_t019 + s6_t020;
+        let s6_t062 = s6_t018 + s6_t021;
+        let s6_t063 = s6_t023 + s6_t024;
+        let s6_t064 = s6_t022 + s6_t025;
+        let s6_t065 = s6_t037 + s6_t040;
+        let s6_t066 = s6_t038 + s6_t039;
+        let s6_t067 = s6_t041 + s6_t044;
+        let s6_t068 = s6_t042 + s6_t043;
+        let s6_t069 = s6_t045 + s6_t048;
+        let s6_t070 = s6_t046 + s6_t047;
+        let s6_t071 = fk_seg1_r11 * fk_seg3_pz;
+        let s6_t072 = fk_seg1_r21 * fk_seg1_py;
+        let s6_t073 = fk_seg1_r21 * fk_seg3_px;
+        let s6_t074 = fk_seg1_r01 * fk_seg1_pz;
+        let s6_t075 = fk_seg1_r01 * fk_seg3_py;
+        let s6_t076 = fk_seg1_r11 * fk_seg1_px;
+        let s6_t077 = fk_seg2_r11 * fk_seg3_pz;
+        let s6_t078 = fk_seg2_r21 * fk_seg2_py;
+        let s6_t079 = fk_seg2_r21 * fk_seg3_px;
+        let s6_t080 = fk_seg2_r01 * fk_seg2_pz;
+        let s6_t081 = fk_seg2_r01 * fk_seg3_py;
+        let s6_t082 = fk_seg2_r11 * fk_seg2_px;
+        let s6_t083 = s1_t01 * s4_t09;
+        let s6_t084 = -2.16e-7 * s4_t05;
+        let s6_t085 = -0.000216 * s5_t05;
+        let s6_t086 = sphj2(0.008 * kappa1);
+        let s6_t087 = sphj2(0.003 * kappa2);
+        let s6_t088 = s4_t04 * s4_t04;
+        let s6_t089 = sphj2(0.006 * kappa2);
+        let s6_t090 = sphj2(0.03 * kappa3);
+        let s6_t091 = s5_t04 * s5_t04;
+        let s6_t092 = sphj2(0.06 * kappa3);
+        let s6_t093 = sphj2(0.016 * kappa1);
+        let s6_t094 = c_phi1 * s3_t07 + s3_t12 * s3_t14;
+        let s6_t095 = -0.000256 * s3_t06;
+        let s6_t096 = s1_t02 * s4_t12;
+        let s6_t097 = -0.000128 * s_phi1;
+        let s6_t098 = s4_t00 * s4_t20;
+        let s6_t099 = -3.24e-10 * s6_t098;
+        let s6_t100 = c_phi2 * s6_t099;
+        let s6_t101 = s6_t083 + s6_t100;
+        let s6_t102 = s5_t00 * s5_t16;
+        let s6_t103 = -3.24e-6 * s6_t102;
+        let s6_t104 = c_phi3 * s6_t009 + c_phi3 * s6_t103;
+        let s6_t105 = fk_seg2_r00 * s4_t14 + fk_seg2_r01 * s4_t15 + fk_seg2_r02 * s1_t04;
+        let s6_t106 = fk_seg2_r10 * s4_t14 + fk_seg2_r11 * s4_t15 + fk_seg2_r12 * s1_t04;
+        let s6_t107 = fk_seg2_r20 * s4_t14 + fk_seg2_r21 * s4_t15 + fk_seg2_r22 * s1_t04;
+        let s6_t108 = s0_t2 * s6_t005;
+        let s6_t109 = s1_t01 * -1.8e-5 * s_phi2;
+        let s6_t110 = 1.048576e-12 * s6_t007;
+        let s6_t111 = -4.9152e-8 * kappa1;
+        let s6_t112 = s_phi1 * s3_t13;
+        let s6_t113 = fk_seg1_r10 * s6_t013 + fk_seg1_r11 * s6_t005;
+        let s6_t114 = fk_seg1_r21 * s6_t005 + fk_seg1_r20 * s6_t013;
+        let s6_t115 = s3_t01 * s3_t05;
+        let s6_t116 = 4.096e-6 * s6_t115;
+        let s6_t117 = c_phi1 * s6_t116;
+        let s6_t118 = -4.096e-6 * s6_t115;
+        let s6_t119 = s6_t007 * s3_t13;
+        let s6_t120 = 1.6384e-8 * s6_t119;
+        let s6_t121 = fk_seg1_r12 * s6_t120;
+        let s6_t122 = fk_seg1_r12 * s6_t095;
+        let s6_t123 = fk_seg1_r22 * s6_t120;
+        let s6_t124 = fk_seg1_r22 * s6_t095;
+        let s6_t125 = fk_seg1_r12 * s6_t033 + fk_seg1_r10 * s6_t031
+            + fk_seg1_r11 * s6_t032;
+        let s6_t126 = fk_seg1_r22 * s6_t033 + fk_seg1_r21 * s6_t032
+            + fk_seg1_r20 * s6_t031;
+        let s6_t127 = 2.916e-15 * s6_t008;
+        let s6_t128 = c_phi2 * s6_t127;
+        let s6_t129 = s1_t00 * s6_t087;
+        let s6_t130 = s_phi2 * s6_t127;
+        let s6_t131 = s4_t20 * -9.72e-10 * kappa2;
+        let s6_t132 = s6_t098 * 3.24e-10 * s_phi2;
+        let s6_t133 = kappa2 * s6_t084;
+        let s6_t134 = fk_seg2_r10 * s6_t004 + fk_seg2_r11 * s4_t12;
+        let s6_t135 = fk_seg2_r21 * s4_t12 + fk_seg2_r20 * s6_t004;
+        let s6_t136 = 2.16e-7 * s4_t25;
+        let s6_t137 = c_phi2 * s6_t136;
+        let s6_t138 = -2.16e-7 * s4_t25;
+        let s6_t139 = s6_t008 * s4_t20;
+        let s6_t140 = 3.24e-10 * s6_t139;
+        let s6_t141 = fk_seg2_r12 * s6_t140;
+        let s6_t142 = fk_seg2_r12 * s4_t24;
+        let s6_t143 = fk_seg2_r22 * s6_t140;
+        let s6_t144 = fk_seg2_r22 * s4_t24;
+        let s6_t145 = s4_t08 * -1.8e-5 * c_phi2;
+        let s6_t146 = 1.8e-5 * s4_t03;
+        let s6_t147 = fk_seg2_r10 * s6_t049 + fk_seg2_r11 * s6_t050
+            + fk_seg2_r12 * s6_t146;
+        let s6_t148 = fk_seg2_r22 * s6_t146 + fk_seg2_r21 * s6_t050
+            + fk_seg2_r20 * s6_t049;
+        let s6_t149 = 2.916e-9 * kappa3 * kappa3 * kappa3;
+        let s6_t150 = c_phi3 * s6_t149;
+        let s6_t151 = s2_t00 * s6_t090;
+        let s6_t152 = s_phi3 * s6_t149;
+        let s6_t153 = -9.72e-6 * s5_t16;
+        let s6_t154 = kappa3 * s6_t085;
+        let s6_t155 = s6_t051 * s6_t055;
+        let s6_t156 = fk_seg1_r01 * s6_t005 + fk_seg1_r00 * s6_t013;
+        let s6_t157 = fk_seg1_r02 * s6_t120;
+        let s6_t158 = fk_seg1_r02 * s6_t095;
+        let s6_t159 = fk_seg1_r02 * s6_t033 + fk_seg1_r01 * s6_t032
+            + fk_seg1_r00 * s6_t031;
+        let s6_t160 = fk_seg2_r01 * s4_t12 + fk_seg2_r00 * s6_t004;
+        let s6_t161 = fk_seg2_r02 * s6_t140;
+        let s6_t162 = fk_seg2_r02 * s4_t24;
+        let s6_t163 = fk_seg2_r02 * s6_t146 + fk_seg2_r01 * s6_t050
+            + fk_seg2_r00 * s6_t049;
+        let s6_t164 = 0.000216 * s5_t23;
+        let s6_t165 = s2_t03 * s6_t053;
+        let s6_t166 = s0_t1 * s6_t097 + 1.6384e-8 * s3_t01 * s6_t112;
+        let s6_t167 = (fk_seg1_r00 * s6_t109 + fk_seg1_r01 * s6_t083)
+            + (fk_seg1_r00 * s6_t132 + fk_seg1_r01 * s6_t100);
+        let s6_t168 = (fk_seg1_r10 * s6_t109 + fk_seg1_r11 * s6_t083)
+            + (fk_seg1_r10 * s6_t132 + fk_seg1_r11 * s6_t100);
+        let s6_t169 = (fk_seg1_r20 * s6_t109 + fk_seg1_r21 * s6_t083)
+            + (fk_seg1_r20 * s6_t132 + fk_seg1_r21 * s6_t100);
+        let s6_t170 = s_phi2 * (1.8e-5 * s1_t01 + s6_t099);
+        let s6_t171 = s_phi3 * (s6_t009 + s6_t103);
+        let s6_t172 = s3_t04 * s3_t04 + s0_t0 * s6_t086;
+        let s6_t173 = s6_t071 + s6_t072;
+        let s6_t174 = fk_seg1_r10 * fk_seg3_pz + fk_seg1_r20 * fk_seg1_py;
+        let s6_t175 = s6_t088 * s6_t128 + s6_t128 * s6_t129 + c_phi2 * s6_t131;
+        let s6_t176 = s6_t088 * s6_t130 + s6_t129 * s6_t130 + s_phi2 * s6_t131;
+        let s6_t177 = s6_t084 + 7.776e-12 * s4_t00 * s6_t089;
+        let s6_t178 = s6_t077 + s6_t078;
+        let s6_t179 = fk_seg2_r10 * fk_seg3_pz + fk_seg2_r20 * fk_seg2_py;
+        let s6_t180 = s6_t091 * s6_t150 + s6_t150 * s6_t151 + s6_t051 * s6_t153;
+        let s6_t181 = s6_t091 * s6_t152 + s6_t151 * s6_t152 + s6_t053 * s6_t153;
+        let s6_t182 = s6_t085 + 7.776e-7 * s5_t00 * s6_t092;
+        let s6_t183 = s_phi3 * s6_t055 + s6_t102 * 3.24e-6 * s_phi3;
+        let s6_t184 = fk_seg2_r00 * s6_t183 + fk_seg2_r01 * s6_t104;
+        let s6_t185 = s6_t073 + s6_t074;
+        let s6_t186 = fk_seg1_r20 * fk_seg3_px + fk_seg1_r00 * fk_seg1_pz;
+        let s6_t187 = s6_t079 + s6_t080;
+        let s6_t188 = fk_seg2_r20 * fk_seg3_px + fk_seg2_r00 * fk_seg2_pz;
+        let s6_t189 = fk_seg2_r10 * s6_t183 + fk_seg2_r11 * s6_t104;
+        let s6_t190 = s6_t075 + s6_t076;
+        let s6_t191 = fk_seg1_r00 * fk_seg3_py + fk_seg1_r10 * fk_seg1_px;
+        let s6_t192 = s6_t121 + s6_t122;
+        let s6_t193 = s6_t157 + s6_t158;
+        let s6_t194 = s0_t2 * s6_t001 + c_phi1 * s6_t118;
+        let s6_t195 = s0_t2 * s6_t013 + s_phi1 * s6_t118;
+        let s6_t196 = s0_t2 * s6_t000 + s_phi1 * s6_t116;
+        let s6_t197 = 0.000256 * s3_t06 - 1.6384e-8 * s6_t119;
+        let s6_t198 = s6_t081 + s6_t082;
+        let s6_t199 = fk_seg2_r00 * fk_seg3_py + fk_seg2_r10 * fk_seg2_px;
+        let s6_t200 = fk_seg2_r20 * s6_t183 + fk_seg2_r21 * s6_t104;
+        let s6_t201 = s6_t108 + s6_t117;
+        let s6_t202 = s6_t096 + s6_t137;
+        let s6_t203 = s1_t02 * s4_t06 + s_phi2 * s6_t136;
+        let s6_t204 = c_phi3 * s6_t006 + c_phi3 * s6_t164;
+        let s6_t205 = s_phi3 * s6_t006 + s_phi3 * s6_t164;
+        let s6_t206 = s6_t123 + s6_t124;
+        let s6_t207 = s6_t143 + s6_t144;
+        let s6_t208 = s6_t141 + s6_t142;
+        let s6_t209 = s1_t02 * s6_t002 + c_phi2 * s6_t138;
+        let s6_t210 = s1_t02 * s6_t004 + s_phi2 * s6_t138;
+        let s6_t211 = 3.6e-5 * s4_t08 - 3.24e-10 * s6_t139;
+        let s6_t212 = s6_t161 + s6_t162;
         [
             [
-                kappa1_d
-                    * (1.048576e-12 * c_phi1 * s3_t4 * s6_t19
-                        + 1.048576e-12 * c_phi1 * s0_t0 * s3_t4 * s6_t18
-                        - 4.9152e-8 * kappa1 * c_phi1 * s0_t0 * s3_t2)
+                dt_fk_seg1_r10 * (s6_t000 * fk_seg3_pz + fk_seg1_pz * s6_t013)
+                    + dt_fk_seg1_r11 * (s6_t001 * fk_seg3_pz + fk_seg1_pz * s6_t005)
+                    + dt_fk_seg1_r20 * (s6_t000 * fk_seg1_py + fk_seg3_py * s6_t013)
+                    + dt_fk_seg1_r21 * (s6_t001 * fk_seg1_py + s6_t005 * fk_seg3_py)
+                    + s6_t012 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t113
+                    + dt_fk_seg3_py * s6_t114 + s6_t011 * dt_fk_seg3_pz
+                    + kappa1_d * (c_phi1 * s3_t13 * s6_t111 + c_phi1 * s6_t110 * s6_t172)
                     + phi1_d
-                        * (s6_t20 + s6_t21 - 0.016 * c_phi1 * fk_seg1_r10 * fk_seg3_pz
-                            + 0.016 * c_phi1 * fk_seg1_r10 * fk_seg1_pz
-                            - 0.016 * s_phi1 * fk_seg1_r11 * fk_seg3_pz
-                            + 0.016 * s_phi1 * fk_seg1_r11 * fk_seg1_pz
-                            - 0.016 * s_phi1 * fk_seg1_r21 * fk_seg1_py
-                            + 0.016 * s_phi1 * fk_seg1_r21 * fk_seg3_py
-                            - 0.016 * c_phi1 * fk_seg1_r20 * fk_seg1_py
-                            + 0.016 * c_phi1 * fk_seg1_r20 * fk_seg3_py)
-                    + dt_fk_seg1_r10
-                        * (0.016 * s_phi1 * fk_seg1_pz - 0.016 * s_phi1 * fk_seg3_pz)
-                    + dt_fk_seg1_r11
-                        * (0.016 * c_phi1 * fk_seg3_pz - 0.016 * c_phi1 * fk_seg1_pz)
-                    + dt_fk_seg1_r20
-                        * (0.016 * s_phi1 * fk_seg3_py - 0.016 * s_phi1 * fk_seg1_py)
-                    + dt_fk_seg1_r21
-                        * (0.016 * c_phi1 * fk_seg1_py - 0.016 * c_phi1 * fk_seg3_py)
-                    + s6_t08 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t22
-                    + dt_fk_seg3_py * s6_t23 + s6_t07 * dt_fk_seg3_pz,
-                kappa1_d
-                    * (s6_t20 + s6_t21
-                        - 0.016 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_pz
-                        + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10 * fk_seg3_pz
-                        + 0.016 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_pz
-                        - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10 * fk_seg1_pz
-                        - 0.016 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_pz
-                        + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11 * fk_seg3_pz
-                        + 0.016 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_pz
-                        - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11 * fk_seg1_pz
-                        + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * fk_seg3_pz * s3_t4
-                        - 0.000256 * kappa1 * s0_t1 * fk_seg1_r12 * fk_seg3_pz
-                        - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * fk_seg1_pz * s3_t4
-                        + 0.000256 * kappa1 * s0_t1 * fk_seg1_r12 * fk_seg1_pz
-                        + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * fk_seg1_py * s3_t4
-                        - 0.000256 * kappa1 * s0_t1 * fk_seg1_r22 * fk_seg1_py
-                        - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * fk_seg3_py * s3_t4
-                        + 0.000256 * kappa1 * s0_t1 * fk_seg1_r22 * fk_seg3_py
-                        - 0.016 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_py
-                        + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21 * fk_seg1_py
-                        + 0.016 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_py
-                        - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21 * fk_seg3_py
-                        - 0.016 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_py
-                        + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20 * fk_seg1_py
-                        + 0.016 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_py
-                        - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20 * fk_seg3_py)
+                        * (s6_t166 + s6_t000 * s6_t173 + s6_t001 * s6_t060
+                            + s6_t005 * s6_t174 + s6_t013 * s6_t059),
+                dt_fk_seg1_r10 * (fk_seg3_pz * s6_t026 + fk_seg1_pz * s6_t031)
+                    + dt_fk_seg1_r11 * (fk_seg3_pz * s6_t027 + fk_seg1_pz * s6_t032)
+                    + dt_fk_seg1_r12 * (s0_t6 * fk_seg3_pz + fk_seg1_pz * s6_t033)
+                    + dt_fk_seg1_r20 * (fk_seg1_py * s6_t026 + fk_seg3_py * s6_t031)
+                    + dt_fk_seg1_r21 * (fk_seg1_py * s6_t027 + fk_seg3_py * s6_t032)
+                    + dt_fk_seg1_r22 * (fk_seg1_py * s0_t6 + fk_seg3_py * s6_t033)
+                    + s6_t030 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t125
+                    + dt_fk_seg3_py * s6_t126 + s6_t029 * dt_fk_seg3_pz
                     + phi1_d
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_pz
-                            - 0.000128 * kappa1 * c_phi1 * s0_t1
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_pz
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_pz
-                            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_pz
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_py
-                            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_py
-                            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_py
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_py)
-                    + dt_fk_seg1_r10
-                        * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_pz
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_pz)
-                    + dt_fk_seg1_r11
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_pz
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_pz)
-                    + dt_fk_seg1_r12
-                        * (0.000128 * s0_t1 * s0_t3 * fk_seg1_pz
-                            - 0.000128 * s0_t1 * s0_t3 * fk_seg3_pz)
-                    + dt_fk_seg1_r20
-                        * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_py
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_py)
-                    + dt_fk_seg1_r21
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_py
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_py)
-                    + dt_fk_seg1_r22
-                        * (0.000128 * s0_t1 * s0_t3 * fk_seg3_py
-                            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_py)
-                    + s6_t11 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t24
-                    + dt_fk_seg3_py * s6_t25 + s6_t10 * dt_fk_seg3_pz,
-                kappa2_d
-                    * (2.916e-15 * c_phi2 * fk_seg1_r00 * s4_t5 * s6_t27
-                        + 2.916e-15 * c_phi2 * s1_t0 * fk_seg1_r00 * s4_t5 * s6_t26
-                        + 2.916e-15 * s_phi2 * fk_seg1_r01 * s4_t5 * s6_t27
-                        + 2.916e-15 * s_phi2 * s1_t0 * fk_seg1_r01 * s4_t5 * s6_t26
-                        - 2.16e-7 * s4_t4 * fk_seg1_r02
-                        + 7.776e-12 * s1_t3 * fk_seg1_r02 * s6_t28
-                        - 9.72e-10 * kappa2 * c_phi2 * s1_t0 * s4_t3 * fk_seg1_r00
-                        - 9.72e-10 * kappa2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r01)
+                        * (s6_t026 * s6_t173 - 0.000128 * c_phi1 * s3_t06
+                            + s6_t027 * s6_t060 + s6_t031 * s6_t059 + s6_t032 * s6_t174)
+                    + kappa1_d
+                        * (s6_t166 + fk_seg1_py * s6_t206 + fk_seg3_pz * s6_t192
+                            + s6_t014 * s6_t194 + s6_t015 * s6_t195 + s6_t016 * s6_t195
+                            + s6_t017 * s6_t194 + s6_t071 * s6_t196 + s6_t072 * s6_t196
+                            + fk_seg1_r12 * fk_seg1_pz * s6_t197
+                            + fk_seg1_r22 * fk_seg3_py * s6_t197 + s6_t108 * s6_t174
+                            + s6_t117 * s6_t174),
+                dt_fk_seg1_r00 * s6_t101 + dt_fk_seg1_r02 * s6_t133
+                    + dt_fk_seg2_r10 * (s4_t06 * fk_seg3_pz + fk_seg2_pz * s6_t004)
+                    + dt_fk_seg2_r11 * (s6_t002 * fk_seg3_pz + fk_seg2_pz * s4_t12)
+                    + dt_fk_seg2_r20 * (s4_t06 * fk_seg2_py + s6_t004 * fk_seg3_py)
+                    + dt_fk_seg2_r21 * (s6_t002 * fk_seg2_py + fk_seg3_py * s4_t12)
+                    + s6_t036 * dt_fk_seg2_py + dt_fk_seg2_pz * s6_t134
+                    + dt_fk_seg3_py * s6_t135 + s6_t035 * dt_fk_seg3_pz
+                    + kappa2_d
+                        * (fk_seg1_r00 * s6_t175 + fk_seg1_r01 * s6_t176
+                            + fk_seg1_r02 * s6_t177) + dt_fk_seg1_r01 * s6_t170
                     + phi2_d
-                        * (0.006 * c_phi2 * fk_seg2_r10 * fk_seg2_pz
-                            - 0.006 * c_phi2 * fk_seg2_r10 * fk_seg3_pz
-                            - 0.006 * s_phi2 * fk_seg2_r11 * fk_seg3_pz
-                            + 0.006 * s_phi2 * fk_seg2_r11 * fk_seg2_pz
-                            - 0.006 * s_phi2 * fk_seg2_r21 * fk_seg2_py
-                            + 0.006 * s_phi2 * fk_seg2_r21 * fk_seg3_py
-                            - 0.006 * c_phi2 * fk_seg2_r20 * fk_seg2_py
-                            + 0.006 * c_phi2 * fk_seg2_r20 * fk_seg3_py + s6_t29 + s6_t30
-                            + s6_t31 + s6_t32) + s6_t02 * dt_fk_seg1_r00
-                    + s6_t03 * dt_fk_seg1_r01 - 2.16e-7 * kappa2 * s4_t4 * dt_fk_seg1_r02
-                    + dt_fk_seg2_r10
-                        * (0.006 * s_phi2 * fk_seg2_pz - 0.006 * s_phi2 * fk_seg3_pz)
-                    + dt_fk_seg2_r11
-                        * (0.006 * c_phi2 * fk_seg3_pz - 0.006 * c_phi2 * fk_seg2_pz)
-                    + dt_fk_seg2_r20
-                        * (0.006 * s_phi2 * fk_seg3_py - 0.006 * s_phi2 * fk_seg2_py)
-                    + dt_fk_seg2_r21
-                        * (0.006 * c_phi2 * fk_seg2_py - 0.006 * c_phi2 * fk_seg3_py)
-                    + s6_t14 * dt_fk_seg2_py + dt_fk_seg2_pz * s6_t33
-                    + dt_fk_seg3_py * s6_t34 + s6_t13 * dt_fk_seg3_pz,
-                kappa2_d
-                    * (s6_t29 + s6_t30 + s6_t31 + s6_t32
-                        - 0.006 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_pz
-                        + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10 * fk_seg3_pz
-                        + 0.006 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_pz
-                        - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10 * fk_seg2_pz
-                        - 0.006 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_pz
-                        + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11 * fk_seg3_pz
-                        + 0.006 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_pz
-                        - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11 * fk_seg2_pz
-                        + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * fk_seg3_pz * s4_t5
-                        - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12 * fk_seg3_pz
-                        - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * fk_seg2_pz * s4_t5
-                        + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12 * fk_seg2_pz
-                        + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * fk_seg2_py * s4_t5
-                        - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22 * fk_seg2_py
-                        - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * fk_seg3_py * s4_t5
-                        + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22 * fk_seg3_py
-                        - 0.006 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_py
-                        + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21 * fk_seg2_py
-                        + 0.006 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_py
-                        - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21 * fk_seg3_py
-                        - 0.006 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_py
-                        + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20 * fk_seg2_py
-                        + 0.006 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_py
-                        - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20 * fk_seg3_py)
+                        * (s6_t167 + s4_t06 * s6_t178 + s6_t002 * s6_t065
+                            + s6_t004 * s6_t066 + s4_t12 * s6_t179),
+                dt_fk_seg1_r00 * s4_t22 + s4_t16 * dt_fk_seg1_r01
+                    + dt_fk_seg2_r10 * (fk_seg3_pz * s4_t14 + fk_seg2_pz * s6_t049)
+                    + dt_fk_seg2_r11 * (fk_seg3_pz * s4_t15 + fk_seg2_pz * s6_t050)
+                    + dt_fk_seg2_r12 * (s1_t04 * fk_seg3_pz + fk_seg2_pz * s6_t146)
+                    + dt_fk_seg2_r20 * (fk_seg2_py * s4_t14 + fk_seg3_py * s6_t049)
+                    + dt_fk_seg2_r21 * (fk_seg2_py * s4_t15 + fk_seg3_py * s6_t050)
+                    + dt_fk_seg2_r22 * (fk_seg2_py * s1_t04 + fk_seg3_py * s6_t146)
+                    + dt_fk_seg2_py * s6_t107 + dt_fk_seg2_pz * s6_t147
+                    + dt_fk_seg3_py * s6_t148 + dt_fk_seg3_pz * s6_t106
                     + phi2_d
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_pz
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_pz
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_pz
-                            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_pz
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_py
-                            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_py
-                            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_py
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_py
-                            - 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r00
-                            - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r01)
-                    - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r00
-                    + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r01
-                    + dt_fk_seg2_r10
-                        * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_pz
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_pz)
-                    + dt_fk_seg2_r11
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_pz
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_pz)
-                    + dt_fk_seg2_r12
-                        * (1.8e-5 * s1_t1 * s1_t3 * fk_seg2_pz
-                            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg3_pz)
-                    + dt_fk_seg2_r20
-                        * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_py
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_py)
-                    + dt_fk_seg2_r21
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_py
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_py)
-                    + dt_fk_seg2_r22
-                        * (1.8e-5 * s1_t1 * s1_t3 * fk_seg3_py
-                            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_py)
-                    + s6_t17 * dt_fk_seg2_py + dt_fk_seg2_pz * s6_t35
-                    + dt_fk_seg3_py * s6_t36 + s6_t16 * dt_fk_seg3_pz,
-                kappa3_d
-                    * (2.916e-9 * c_phi3 * fk_seg2_r00 * s5_t5 * s6_t38
-                        + 2.916e-9 * c_phi3 * s2_t0 * fk_seg2_r00 * s5_t5 * s6_t37
-                        + 2.916e-9 * s_phi3 * fk_seg2_r01 * s5_t5 * s6_t38
-                        + 2.916e-9 * s_phi3 * s2_t0 * fk_seg2_r01 * s5_t5 * s6_t37
-                        - 0.000216 * s5_t4 * fk_seg2_r02
-                        + 7.776e-7 * s2_t3 * fk_seg2_r02 * s6_t39
-                        - 9.72e-6 * kappa3 * c_phi3 * s2_t0 * s5_t3 * fk_seg2_r00
-                        - 9.72e-6 * kappa3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r01)
-                    + phi3_d * s6_t40 + s6_t04 * dt_fk_seg2_r00 + s6_t05 * dt_fk_seg2_r01
-                    - 0.000216 * kappa3 * s5_t4 * dt_fk_seg2_r02,
-                kappa3_d * s6_t40
-                    + phi3_d
-                        * (-0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r00
-                            - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r01)
-                    - 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r00
-                    + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r01,
+                        * (fk_seg1_r00 * s6_t145 + fk_seg1_r01 * s4_t22
+                            + s4_t14 * s6_t178 + s4_t15 * s6_t065 + s6_t049 * s6_t066
+                            + s6_t050 * s6_t179)
+                    + kappa2_d
+                        * (s6_t167 + fk_seg2_py * s6_t207 + fk_seg3_pz * s6_t208
+                            + s6_t037 * s6_t209 + s6_t038 * s6_t210 + s6_t039 * s6_t210
+                            + s6_t040 * s6_t209 + s6_t077 * s6_t203 + s6_t078 * s6_t203
+                            + fk_seg2_r12 * fk_seg2_pz * s6_t211
+                            + fk_seg2_r22 * fk_seg3_py * s6_t211 + s6_t096 * s6_t179
+                            + s6_t137 * s6_t179),
+                dt_fk_seg2_r00 * s6_t104 + dt_fk_seg2_r02 * s6_t154
+                    + kappa3_d
+                        * (fk_seg2_r00 * s6_t180 + fk_seg2_r01 * s6_t181
+                            + fk_seg2_r02 * s6_t182) + phi3_d * s6_t184
+                    + dt_fk_seg2_r01 * s6_t171,
+                phi3_d * (fk_seg2_r00 * s6_t155 + fk_seg2_r01 * s6_t057)
+                    + s6_t057 * dt_fk_seg2_r00 + s6_t058 * dt_fk_seg2_r01
+                    + kappa3_d * s6_t184,
             ],
             [
-                kappa1_d
-                    * (1.048576e-12 * s_phi1 * s3_t4 * s6_t19
-                        + 1.048576e-12 * s_phi1 * s0_t0 * s3_t4 * s6_t18
-                        - 4.9152e-8 * kappa1 * s_phi1 * s0_t0 * s3_t2)
+                dt_fk_seg1_r00 * (s6_t000 * fk_seg1_pz + fk_seg3_pz * s6_t013)
+                    + dt_fk_seg1_r01 * (s6_t001 * fk_seg1_pz + s6_t005 * fk_seg3_pz)
+                    + dt_fk_seg1_r20 * (s6_t000 * fk_seg3_px + fk_seg1_px * s6_t013)
+                    + dt_fk_seg1_r21 * (s6_t001 * fk_seg3_px + fk_seg1_px * s6_t005)
+                    + dt_fk_seg1_px * s6_t114 + s6_t010 * dt_fk_seg1_pz
+                    + s6_t012 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t156
+                    + kappa1_d * (s6_t111 * s6_t112 + s_phi1 * s6_t110 * s6_t172)
                     + phi1_d
-                        * (s6_t00 + s6_t01 - 0.016 * c_phi1 * fk_seg1_r20 * fk_seg3_px
-                            + 0.016 * c_phi1 * fk_seg1_r20 * fk_seg1_px
-                            - 0.016 * s_phi1 * fk_seg1_r21 * fk_seg3_px
-                            + 0.016 * s_phi1 * fk_seg1_r21 * fk_seg1_px
-                            - 0.016 * s_phi1 * fk_seg1_r01 * fk_seg1_pz
-                            + 0.016 * s_phi1 * fk_seg1_r01 * fk_seg3_pz
-                            - 0.016 * c_phi1 * fk_seg1_r00 * fk_seg1_pz
-                            + 0.016 * c_phi1 * fk_seg1_r00 * fk_seg3_pz)
-                    + dt_fk_seg1_r00
-                        * (0.016 * s_phi1 * fk_seg3_pz - 0.016 * s_phi1 * fk_seg1_pz)
-                    + dt_fk_seg1_r01
-                        * (0.016 * c_phi1 * fk_seg1_pz - 0.016 * c_phi1 * fk_seg3_pz)
-                    + dt_fk_seg1_r20
-                        * (0.016 * s_phi1 * fk_seg1_px - 0.016 * s_phi1 * fk_seg3_px)
-                    + dt_fk_seg1_r21
-                        * (0.016 * c_phi1 * fk_seg3_px - 0.016 * c_phi1 * fk_seg1_px)
-                    + dt_fk_seg1_px * s6_t23 + s6_t06 * dt_fk_seg1_pz
-                    + s6_t08 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t41,
-                kappa1_d
-                    * (s6_t00 + s6_t01
-                        - 0.016 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_px
-                        + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20 * fk_seg3_px
-                        + 0.016 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_px
-                        - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20 * fk_seg1_px
-                        - 0.016 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_px
-                        + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21 * fk_seg3_px
-                        + 0.016 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_px
-                        - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21 * fk_seg1_px
-                        + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * fk_seg3_px * s3_t4
-                        - 0.000256 * kappa1 * s0_t1 * fk_seg1_r22 * fk_seg3_px
-                        - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * fk_seg1_px * s3_t4
-                        + 0.000256 * kappa1 * s0_t1 * fk_seg1_r22 * fk_seg1_px
-                        + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * fk_seg1_pz * s3_t4
-                        - 0.000256 * kappa1 * s0_t1 * fk_seg1_r02 * fk_seg1_pz
-                        - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * fk_seg3_pz * s3_t4
-                        + 0.000256 * kappa1 * s0_t1 * fk_seg1_r02 * fk_seg3_pz
-                        - 0.016 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_pz
-                        + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01 * fk_seg1_pz
-                        + 0.016 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_pz
-                        - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01 * fk_seg3_pz
-                        - 0.016 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_pz
-                        + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00 * fk_seg1_pz
-                        + 0.016 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_pz
-                        - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00 * fk_seg3_pz)
+                        * (s6_t094 + s6_t000 * s6_t185 + s6_t001 * s6_t062
+                            + s6_t005 * s6_t186 + s6_t013 * s6_t061),
+                dt_fk_seg1_r00 * (fk_seg1_pz * s6_t026 + fk_seg3_pz * s6_t031)
+                    + dt_fk_seg1_r01 * (fk_seg1_pz * s6_t027 + fk_seg3_pz * s6_t032)
+                    + dt_fk_seg1_r02 * (fk_seg1_pz * s0_t6 + fk_seg3_pz * s6_t033)
+                    + dt_fk_seg1_r20 * (fk_seg3_px * s6_t026 + fk_seg1_px * s6_t031)
+                    + dt_fk_seg1_r21 * (fk_seg3_px * s6_t027 + fk_seg1_px * s6_t032)
+                    + dt_fk_seg1_r22 * (s0_t6 * fk_seg3_px + fk_seg1_px * s6_t033)
+                    + dt_fk_seg1_px * s6_t126 + s6_t028 * dt_fk_seg1_pz
+                    + s6_t030 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t159
                     + phi1_d
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_px
-                            - 0.000128 * kappa1 * s_phi1 * s0_t1
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_px
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_px
-                            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_px
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_pz
-                            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_pz
-                            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_pz
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_pz)
-                    + dt_fk_seg1_r00
-                        * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_pz
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_pz)
-                    + dt_fk_seg1_r01
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_pz
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_pz)
-                    + dt_fk_seg1_r02
-                        * (0.000128 * s0_t1 * s0_t3 * fk_seg3_pz
-                            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_pz)
-                    + dt_fk_seg1_r20
-                        * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_px
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_px)
-                    + dt_fk_seg1_r21
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_px
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_px)
-                    + dt_fk_seg1_r22
-                        * (0.000128 * s0_t1 * s0_t3 * fk_seg1_px
-                            - 0.000128 * s0_t1 * s0_t3 * fk_seg3_px)
-                    + dt_fk_seg1_px * s6_t25 + s6_t09 * dt_fk_seg1_pz
-                    + s6_t11 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t42,
-                kappa2_d
-                    * (2.916e-15 * c_phi2 * fk_seg1_r10 * s4_t5 * s6_t27
-                        + 2.916e-15 * c_phi2 * s1_t0 * fk_seg1_r10 * s4_t5 * s6_t26
-                        + 2.916e-15 * s_phi2 * fk_seg1_r11 * s4_t5 * s6_t27
-                        + 2.916e-15 * s_phi2 * s1_t0 * fk_seg1_r11 * s4_t5 * s6_t26
-                        - 2.16e-7 * s4_t4 * fk_seg1_r12
-                        + 7.776e-12 * s1_t3 * fk_seg1_r12 * s6_t28
-                        - 9.72e-10 * kappa2 * c_phi2 * s1_t0 * s4_t3 * fk_seg1_r10
-                        - 9.72e-10 * kappa2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r11)
+                        * (s3_t06 * s6_t097 + s6_t026 * s6_t185 + s6_t027 * s6_t062
+                            + s6_t031 * s6_t061 + s6_t032 * s6_t186)
+                    + kappa1_d
+                        * (s6_t094 + fk_seg1_pz * s6_t193 + fk_seg3_px * s6_t206
+                            + s6_t018 * s6_t194 + s6_t019 * s6_t195 + s6_t020 * s6_t195
+                            + s6_t021 * s6_t194 + s6_t073 * s6_t196 + s6_t074 * s6_t196
+                            + fk_seg1_r22 * fk_seg1_px * s6_t197
+                            + fk_seg1_r02 * fk_seg3_pz * s6_t197 + s6_t108 * s6_t186
+                            + s6_t117 * s6_t186),
+                dt_fk_seg1_r10 * s6_t101 + dt_fk_seg1_r12 * s6_t133
+                    + dt_fk_seg2_r00 * (s4_t06 * fk_seg2_pz + s6_t004 * fk_seg3_pz)
+                    + dt_fk_seg2_r01 * (s6_t002 * fk_seg2_pz + fk_seg3_pz * s4_t12)
+                    + dt_fk_seg2_r20 * (s4_t06 * fk_seg3_px + fk_seg2_px * s6_t004)
+                    + dt_fk_seg2_r21 * (s6_t002 * fk_seg3_px + fk_seg2_px * s4_t12)
+                    + dt_fk_seg2_px * s6_t135 + s6_t034 * dt_fk_seg2_pz
+                    + s6_t036 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t160
+                    + kappa2_d
+                        * (fk_seg1_r10 * s6_t175 + fk_seg1_r11 * s6_t176
+                            + fk_seg1_r12 * s6_t177) + dt_fk_seg1_r11 * s6_t170
                     + phi2_d
-                        * (0.006 * c_phi2 * fk_seg2_r20 * fk_seg2_px
-                            - 0.006 * c_phi2 * fk_seg2_r20 * fk_seg3_px
-                            - 0.006 * s_phi2 * fk_seg2_r21 * fk_seg3_px
-                            + 0.006 * s_phi2 * fk_seg2_r21 * fk_seg2_px
-                            - 0.006 * s_phi2 * fk_seg2_r01 * fk_seg2_pz
-                            + 0.006 * s_phi2 * fk_seg2_r01 * fk_seg3_pz
-                            - 0.006 * c_phi2 * fk_seg2_r00 * fk_seg2_pz
-                            + 0.006 * c_phi2 * fk_seg2_r00 * fk_seg3_pz + s6_t43 + s6_t44
-                            + s6_t45 + s6_t46) + s6_t02 * dt_fk_seg1_r10
-                    + s6_t03 * dt_fk_seg1_r11 - 2.16e-7 * kappa2 * s4_t4 * dt_fk_seg1_r12
-                    + dt_fk_seg2_r00
-                        * (0.006 * s_phi2 * fk_seg3_pz - 0.006 * s_phi2 * fk_seg2_pz)
-                    + dt_fk_seg2_r01
-                        * (0.006 * c_phi2 * fk_seg2_pz - 0.006 * c_phi2 * fk_seg3_pz)
-                    + dt_fk_seg2_r20
-                        * (0.006 * s_phi2 * fk_seg2_px - 0.006 * s_phi2 * fk_seg3_px)
-                    + dt_fk_seg2_r21
-                        * (0.006 * c_phi2 * fk_seg3_px - 0.006 * c_phi2 * fk_seg2_px)
-                    + dt_fk_seg2_px * s6_t34 + s6_t12 * dt_fk_seg2_pz
-                    + s6_t14 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t47,
-                kappa2_d
-                    * (s6_t43 + s6_t44 + s6_t45 + s6_t46
-                        - 0.006 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_px
-                        + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20 * fk_seg3_px
-                        + 0.006 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_px
-                        - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20 * fk_seg2_px
-                        - 0.006 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_px
-                        + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21 * fk_seg3_px
-                        + 0.006 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_px
-                        - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21 * fk_seg2_px
-                        + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * fk_seg3_px * s4_t5
-                        - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22 * fk_seg3_px
-                        - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * fk_seg2_px * s4_t5
-                        + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22 * fk_seg2_px
-                        + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * fk_seg2_pz * s4_t5
-                        - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02 * fk_seg2_pz
-                        - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * fk_seg3_pz * s4_t5
-                        + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02 * fk_seg3_pz
-                        - 0.006 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_pz
-                        + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01 * fk_seg2_pz
-                        + 0.006 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_pz
-                        - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01 * fk_seg3_pz
-                        - 0.006 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_pz
-                        + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00 * fk_seg2_pz
-                        + 0.006 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_pz
-                        - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00 * fk_seg3_pz)
+                        * (s6_t168 + s4_t06 * s6_t187 + s6_t002 * s6_t067
+                            + s6_t004 * s6_t068 + s4_t12 * s6_t188),
+                dt_fk_seg1_r10 * s4_t22 + s4_t16 * dt_fk_seg1_r11
+                    + dt_fk_seg2_r00 * (fk_seg2_pz * s4_t14 + fk_seg3_pz * s6_t049)
+                    + dt_fk_seg2_r01 * (fk_seg2_pz * s4_t15 + fk_seg3_pz * s6_t050)
+                    + dt_fk_seg2_r02 * (fk_seg2_pz * s1_t04 + fk_seg3_pz * s6_t146)
+                    + dt_fk_seg2_r20 * (fk_seg3_px * s4_t14 + fk_seg2_px * s6_t049)
+                    + dt_fk_seg2_r21 * (fk_seg3_px * s4_t15 + fk_seg2_px * s6_t050)
+                    + dt_fk_seg2_r22 * (s1_t04 * fk_seg3_px + fk_seg2_px * s6_t146)
+                    + dt_fk_seg2_px * s6_t148 + dt_fk_seg2_pz * s6_t105
+                    + dt_fk_seg3_px * s6_t107 + dt_fk_seg3_pz * s6_t163
                     + phi2_d
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_px
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_px
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_px
-                            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_px
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_pz
-                            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_pz
-                            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_pz
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_pz
-                            - 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r10
-                            - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r11)
-                    - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r10
-                    + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r11
-                    + dt_fk_seg2_r00
-                        * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_pz
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_pz)
-                    + dt_fk_seg2_r01
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_pz
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_pz)
-                    + dt_fk_seg2_r02
-                        * (1.8e-5 * s1_t1 * s1_t3 * fk_seg3_pz
-                            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_pz)
-                    + dt_fk_seg2_r20
-                        * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_px
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_px)
-                    + dt_fk_seg2_r21
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_px
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_px)
-                    + dt_fk_seg2_r22
-                        * (1.8e-5 * s1_t1 * s1_t3 * fk_seg2_px
-                            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg3_px)
-                    + dt_fk_seg2_px * s6_t36 + s6_t15 * dt_fk_seg2_pz
-                    + s6_t17 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t48,
-                kappa3_d
-                    * (2.916e-9 * c_phi3 * fk_seg2_r10 * s5_t5 * s6_t38
-                        + 2.916e-9 * c_phi3 * s2_t0 * fk_seg2_r10 * s5_t5 * s6_t37
-                        + 2.916e-9 * s_phi3 * fk_seg2_r11 * s5_t5 * s6_t38
-                        + 2.916e-9 * s_phi3 * s2_t0 * fk_seg2_r11 * s5_t5 * s6_t37
-                        - 0.000216 * s5_t4 * fk_seg2_r12
-                        + 7.776e-7 * s2_t3 * fk_seg2_r12 * s6_t39
-                        - 9.72e-6 * kappa3 * c_phi3 * s2_t0 * s5_t3 * fk_seg2_r10
-                        - 9.72e-6 * kappa3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r11)
-                    + phi3_d * s6_t49 + s6_t04 * dt_fk_seg2_r10 + s6_t05 * dt_fk_seg2_r11
-                    - 0.000216 * kappa3 * s5_t4 * dt_fk_seg2_r12,
-                kappa3_d * s6_t49
-                    + phi3_d
-                        * (-0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r10
-                            - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r11)
-                    - 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r10
-                    + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r11,
+                        * (fk_seg1_r10 * s6_t145 + fk_seg1_r11 * s4_t22
+                            + s4_t14 * s6_t187 + s4_t15 * s6_t067 + s6_t049 * s6_t068
+                            + s6_t050 * s6_t188)
+                    + kappa2_d
+                        * (s6_t168 + fk_seg2_pz * s6_t212 + fk_seg3_px * s6_t207
+                            + s6_t041 * s6_t209 + s6_t042 * s6_t210 + s6_t043 * s6_t210
+                            + s6_t044 * s6_t209 + s6_t079 * s6_t203 + s6_t080 * s6_t203
+                            + fk_seg2_r22 * fk_seg2_px * s6_t211
+                            + fk_seg2_r02 * fk_seg3_pz * s6_t211 + s6_t096 * s6_t188
+                            + s6_t137 * s6_t188),
+                dt_fk_seg2_r10 * s6_t104 + dt_fk_seg2_r12 * s6_t154
+                    + kappa3_d
+                        * (fk_seg2_r10 * s6_t180 + fk_seg2_r11 * s6_t181
+                            + fk_seg2_r12 * s6_t182) + phi3_d * s6_t189
+                    + dt_fk_seg2_r11 * s6_t171,
+                phi3_d * (fk_seg2_r10 * s6_t155 + fk_seg2_r11 * s6_t057)
+                    + s6_t057 * dt_fk_seg2_r10 + s6_t058 * dt_fk_seg2_r11
+                    + kappa3_d * s6_t189,
             ],
             [
-                kappa1_d * (1.048576e-9 * s0_t3 * s6_t50 - 4.096e-6 * s3_t3)
+                kappa1_d * (s3_t09 + 1.048576e-9 * s3_t01 * s6_t093)
+                    + dt_fk_seg1_r00 * (s6_t000 * fk_seg3_py + fk_seg1_py * s6_t013)
+                    + dt_fk_seg1_r01 * (s6_t001 * fk_seg3_py + fk_seg1_py * s6_t005)
+                    + dt_fk_seg1_r10 * (s6_t000 * fk_seg1_px + fk_seg3_px * s6_t013)
+                    + dt_fk_seg1_r11 * (s6_t001 * fk_seg1_px + s6_t005 * fk_seg3_px)
+                    + s6_t011 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t156
+                    + dt_fk_seg3_px * s6_t113 + s6_t010 * dt_fk_seg3_py
                     + phi1_d
-                        * (0.016 * c_phi1 * fk_seg1_r00 * fk_seg1_py
-                            - 0.016 * c_phi1 * fk_seg1_r00 * fk_seg3_py
-                            - 0.016 * s_phi1 * fk_seg1_r01 * fk_seg3_py
-                            + 0.016 * s_phi1 * fk_seg1_r01 * fk_seg1_py
-                            - 0.016 * s_phi1 * fk_seg1_r11 * fk_seg1_px
-                            + 0.016 * s_phi1 * fk_seg1_r11 * fk_seg3_px
-                            - 0.016 * c_phi1 * fk_seg1_r10 * fk_seg1_px
-                            + 0.016 * c_phi1 * fk_seg1_r10 * fk_seg3_px)
-                    + dt_fk_seg1_r00
-                        * (0.016 * s_phi1 * fk_seg1_py - 0.016 * s_phi1 * fk_seg3_py)
-                    + dt_fk_seg1_r01
-                        * (0.016 * c_phi1 * fk_seg3_py - 0.016 * c_phi1 * fk_seg1_py)
-                    + dt_fk_seg1_r10
-                        * (0.016 * s_phi1 * fk_seg3_px - 0.016 * s_phi1 * fk_seg1_px)
-                    + dt_fk_seg1_r11
-                        * (0.016 * c_phi1 * fk_seg1_px - 0.016 * c_phi1 * fk_seg3_px)
-                    + s6_t07 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t41
-                    + dt_fk_seg3_px * s6_t22 + s6_t06 * dt_fk_seg3_py,
-                kappa1_d
-                    * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00 * fk_seg3_py
-                        - 0.016 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_py
-                        + 0.016 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_py
-                        - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00 * fk_seg1_py
-                        - 0.016 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_py
-                        + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01 * fk_seg3_py
-                        + 0.016 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_py
-                        - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01 * fk_seg1_py
-                        + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * fk_seg3_py * s3_t4
-                        - 0.000256 * kappa1 * s0_t1 * fk_seg1_r02 * fk_seg3_py
-                        - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * fk_seg1_py * s3_t4
-                        + 0.000256 * kappa1 * s0_t1 * fk_seg1_r02 * fk_seg1_py
-                        + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * fk_seg1_px * s3_t4
-                        - 0.000256 * kappa1 * s0_t1 * fk_seg1_r12 * fk_seg1_px
-                        - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * fk_seg3_px * s3_t4
-                        + 0.000256 * kappa1 * s0_t1 * fk_seg1_r12 * fk_seg3_px
-                        - 0.016 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_px
-                        + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11 * fk_seg1_px
-                        + 0.016 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_px
-                        - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11 * fk_seg3_px
-                        - 0.016 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_px
-                        + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10 * fk_seg1_px
-                        + 0.016 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_px
-                        - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10 * fk_seg3_px)
+                        * (s6_t000 * s6_t190 + s6_t001 * s6_t064 + s6_t005 * s6_t191
+                            + s6_t013 * s6_t063),
+                dt_fk_seg1_r00 * (fk_seg3_py * s6_t026 + fk_seg1_py * s6_t031)
+                    + dt_fk_seg1_r01 * (fk_seg3_py * s6_t027 + fk_seg1_py * s6_t032)
+                    + dt_fk_seg1_r02 * (s0_t6 * fk_seg3_py + fk_seg1_py * s6_t033)
+                    + dt_fk_seg1_r10 * (fk_seg1_px * s6_t026 + fk_seg3_px * s6_t031)
+                    + dt_fk_seg1_r11 * (fk_seg1_px * s6_t027 + fk_seg3_px * s6_t032)
+                    + dt_fk_seg1_r12 * (fk_seg1_px * s0_t6 + fk_seg3_px * s6_t033)
+                    + s6_t029 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t159
+                    + dt_fk_seg3_px * s6_t125 + s6_t028 * dt_fk_seg3_py
+                    + kappa1_d
+                        * (fk_seg1_px * s6_t192 + fk_seg3_py * s6_t193
+                            + s6_t022 * s6_t194 + s6_t023 * s6_t195 + s6_t024 * s6_t195
+                            + s6_t025 * s6_t194 + s6_t075 * s6_t196 + s6_t076 * s6_t196
+                            + fk_seg1_r02 * fk_seg1_py * s6_t197
+                            + fk_seg1_r12 * fk_seg3_px * s6_t197 + s6_t108 * s6_t191
+                            + s6_t117 * s6_t191)
                     + phi1_d
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_py
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_py
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_py
-                            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_py
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_px
-                            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_px
-                            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_px
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_px)
-                    + dt_fk_seg1_r00
-                        * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_py
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_py)
-                    + dt_fk_seg1_r01
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_py
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_py)
-                    + dt_fk_seg1_r02
-                        * (0.000128 * s0_t1 * s0_t3 * fk_seg1_py
-                            - 0.000128 * s0_t1 * s0_t3 * fk_seg3_py)
-                    + dt_fk_seg1_r10
-                        * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_px
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_px)
-                    + dt_fk_seg1_r11
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_px
-                            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_px)
-                    + dt_fk_seg1_r12
-                        * (0.000128 * s0_t1 * s0_t3 * fk_seg3_px
-                            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_px)
-                    + s6_t10 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t42
-                    + dt_fk_seg3_px * s6_t24 + s6_t09 * dt_fk_seg3_py,
-                kappa2_d
-                    * (2.916e-15 * c_phi2 * fk_seg1_r20 * s4_t5 * s6_t27
-                        + 2.916e-15 * c_phi2 * s1_t0 * fk_seg1_r20 * s4_t5 * s6_t26
-                        + 2.916e-15 * s_phi2 * fk_seg1_r21 * s4_t5 * s6_t27
-                        + 2.916e-15 * s_phi2 * s1_t0 * fk_seg1_r21 * s4_t5 * s6_t26
-                        - 2.16e-7 * s4_t4 * fk_seg1_r22
-                        + 7.776e-12 * s1_t3 * fk_seg1_r22 * s6_t28
-                        - 9.72e-10 * kappa2 * c_phi2 * s1_t0 * s4_t3 * fk_seg1_r20
-                        - 9.72e-10 * kappa2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r21)
+                        * (s6_t026 * s6_t190 + s6_t027 * s6_t064 + s6_t031 * s6_t063
+                            + s6_t032 * s6_t191),
+                dt_fk_seg1_r20 * s6_t101 + dt_fk_seg1_r22 * s6_t133
+                    + dt_fk_seg2_r00 * (s4_t06 * fk_seg3_py + fk_seg2_py * s6_t004)
+                    + dt_fk_seg2_r01 * (s6_t002 * fk_seg3_py + fk_seg2_py * s4_t12)
+                    + dt_fk_seg2_r10 * (s4_t06 * fk_seg2_px + s6_t004 * fk_seg3_px)
+                    + dt_fk_seg2_r11 * (s6_t002 * fk_seg2_px + fk_seg3_px * s4_t12)
+                    + s6_t035 * dt_fk_seg2_px + dt_fk_seg2_py * s6_t160
+                    + dt_fk_seg3_px * s6_t134 + s6_t034 * dt_fk_seg3_py
+                    + kappa2_d
+                        * (fk_seg1_r20 * s6_t175 + fk_seg1_r21 * s6_t176
+                            + fk_seg1_r22 * s6_t177) + dt_fk_seg1_r21 * s6_t170
                     + phi2_d
-                        * (0.006 * c_phi2 * fk_seg2_r00 * fk_seg2_py
-                            - 0.006 * c_phi2 * fk_seg2_r00 * fk_seg3_py
-                            - 0.006 * s_phi2 * fk_seg2_r01 * fk_seg3_py
-                            + 0.006 * s_phi2 * fk_seg2_r01 * fk_seg2_py
-                            - 0.006 * s_phi2 * fk_seg2_r11 * fk_seg2_px
-                            + 0.006 * s_phi2 * fk_seg2_r11 * fk_seg3_px
-                            - 0.006 * c_phi2 * fk_seg2_r10 * fk_seg2_px
-                            + 0.006 * c_phi2 * fk_seg2_r10 * fk_seg3_px + s6_t51 + s6_t52
-                            + s6_t53 + s6_t54) + s6_t02 * dt_fk_seg1_r20
-                    + s6_t03 * dt_fk_seg1_r21 - 2.16e-7 * kappa2 * s4_t4 * dt_fk_seg1_r22
-                    + dt_fk_seg2_r00
-                        * (0.006 * s_phi2 * fk_seg2_py - 0.006 * s_phi2 * fk_seg3_py)
-                    + dt_fk_seg2_r01
-                        * (0.006 * c_phi2 * fk_seg3_py - 0.006 * c_phi2 * fk_seg2_py)
-                    + dt_fk_seg2_r10
-                        * (0.006 * s_phi2 * fk_seg3_px - 0.006 * s_phi2 * fk_seg2_px)
-                    + dt_fk_seg2_r11
-                        * (0.006 * c_phi2 * fk_seg2_px - 0.006 * c_phi2 * fk_seg3_px)
-                    + s6_t13 * dt_fk_seg2_px + dt_fk_seg2_py * s6_t47
-                    + dt_fk_seg3_px * s6_t33 + s6_t12 * dt_fk_seg3_py,
-                kappa2_d
-                    * (s6_t51 + s6_t52 + s6_t53 + s6_t54
-                        - 0.006 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_py
-                        + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00 * fk_seg3_py
-                        + 0.006 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_py
-                        - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00 * fk_seg2_py
-                        - 0.006 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_py
-                        + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01 * fk_seg3_py
-                        + 0.006 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_py
-                        - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01 * fk_seg2_py
-                        + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * fk_seg3_py * s4_t5
-                        - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02 * fk_seg3_py
-                        - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * fk_seg2_py * s4_t5
-                        + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02 * fk_seg2_py
-                        + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * fk_seg2_px * s4_t5
-                        - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12 * fk_seg2_px
-                        - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * fk_seg3_px * s4_t5
-                        + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12 * fk_seg3_px
-                        - 0.006 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_px
-                        + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11 * fk_seg2_px
-                        + 0.006 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_px
-                        - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11 * fk_seg3_px
-                        - 0.006 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_px
-                        + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10 * fk_seg2_px
-                        + 0.006 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_px
-                        - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10 * fk_seg3_px)
+                        * (s6_t169 + s4_t06 * s6_t198 + s6_t002 * s6_t069
+                            + s6_t004 * s6_t070 + s4_t12 * s6_t199),
+                dt_fk_seg1_r20 * s4_t22 + s4_t16 * dt_fk_seg1_r21
+                    + dt_fk_seg2_r00 * (fk_seg3_py * s4_t14 + fk_seg2_py * s6_t049)
+                    + dt_fk_seg2_r01 * (fk_seg3_py * s4_t15 + fk_seg2_py * s6_t050)
+                    + dt_fk_seg2_r02 * (s1_t04 * fk_seg3_py + fk_seg2_py * s6_t146)
+                    + dt_fk_seg2_r10 * (fk_seg2_px * s4_t14 + fk_seg3_px * s6_t049)
+                    + dt_fk_seg2_r11 * (fk_seg2_px * s4_t15 + fk_seg3_px * s6_t050)
+                    + dt_fk_seg2_r12 * (fk_seg2_px * s1_t04 + fk_seg3_px * s6_t146)
+                    + dt_fk_seg2_px * s6_t106 + dt_fk_seg2_py * s6_t163
+                    + dt_fk_seg3_px * s6_t147 + dt_fk_seg3_py * s6_t105
                     + phi2_d
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_py
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_py
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_py
-                            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_py
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_px
-                            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_px
-                            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_px
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_px
-                            - 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r20
-                            - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r21)
-                    - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r20
-                    + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r21
-                    + dt_fk_seg2_r00
-                        * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_py
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_py)
-                    + dt_fk_seg2_r01
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_py
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_py)
-                    + dt_fk_seg2_r02
-                        * (1.8e-5 * s1_t1 * s1_t3 * fk_seg2_py
-                            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg3_py)
-                    + dt_fk_seg2_r10
-                        * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_px
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_px)
-                    + dt_fk_seg2_r11
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_px
-                            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_px)
-                    + dt_fk_seg2_r12
-                        * (1.8e-5 * s1_t1 * s1_t3 * fk_seg3_px
-                            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_px)
-                    + s6_t16 * dt_fk_seg2_px + dt_fk_seg2_py * s6_t48
-                    + dt_fk_seg3_px * s6_t35 + s6_t15 * dt_fk_seg3_py,
-                kappa3_d
-                    * (2.916e-9 * c_phi3 * fk_seg2_r20 * s5_t5 * s6_t38
-                        + 2.916e-9 * c_phi3 * s2_t0 * fk_seg2_r20 * s5_t5 * s6_t37
-                        + 2.916e-9 * s_phi3 * fk_seg2_r21 * s5_t5 * s6_t38
-                        + 2.916e-9 * s_phi3 * s2_t0 * fk_seg2_r21 * s5_t5 * s6_t37
-                        - 0.000216 * s5_t4 * fk_seg2_r22
-                        + 7.776e-7 * s2_t3 * fk_seg2_r22 * s6_t39
-                        - 9.72e-6 * kappa3 * c_phi3 * s2_t0 * s5_t3 * fk_seg2_r20
-                        - 9.72e-6 * kappa3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r21)
-                    + phi3_d * s6_t55 + s6_t04 * dt_fk_seg2_r20 + s6_t05 * dt_fk_seg2_r21
-                    - 0.000216 * kappa3 * s5_t4 * dt_fk_seg2_r22,
-                kappa3_d * s6_t55
-                    + phi3_d
-                        * (-0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r20
-                            - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r21)
-                    - 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r20
-                    + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r21,
+                        * (fk_seg1_r20 * s6_t145 + fk_seg1_r21 * s4_t22
+                            + s4_t14 * s6_t198 + s4_t15 * s6_t069 + s6_t049 * s6_t070
+                            + s6_t050 * s6_t199)
+                    + kappa2_d
+                        * (s6_t169 + fk_seg2_px * s6_t208 + fk_seg3_py * s6_t212
+                            + s6_t045 * s6_t209 + s6_t046 * s6_t210 + s6_t047 * s6_t210
+                            + s6_t048 * s6_t209 + s6_t081 * s6_t203 + s6_t082 * s6_t203
+                            + fk_seg2_r02 * fk_seg2_py * s6_t211
+                            + fk_seg2_r12 * fk_seg3_px * s6_t211 + s6_t096 * s6_t199
+                            + s6_t137 * s6_t199),
+                dt_fk_seg2_r20 * s6_t104 + dt_fk_seg2_r22 * s6_t154
+                    + kappa3_d
+                        * (fk_seg2_r20 * s6_t180 + fk_seg2_r21 * s6_t181
+                            + fk_seg2_r22 * s6_t182) + phi3_d * s6_t200
+                    + dt_fk_seg2_r21 * s6_t171,
+                phi3_d * (fk_seg2_r20 * s6_t155 + fk_seg2_r21 * s6_t057)
+                    + s6_t057 * dt_fk_seg2_r20 + s6_t058 * dt_fk_seg2_r21
+                    + kappa3_d * s6_t200,
             ],
             [
-                phi1_d * (-0.016 * c_phi1 * fk_seg1_r00 - 0.016 * s_phi1 * fk_seg1_r01)
-                    - 0.016 * s_phi1 * dt_fk_seg1_r00 + 0.016 * c_phi1 * dt_fk_seg1_r01,
-                kappa1_d
-                    * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00
-                        - 0.016 * c_phi1 * s0_t2 * fk_seg1_r00
-                        - 0.016 * s_phi1 * s0_t2 * fk_seg1_r01
-                        + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01
-                        + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * s3_t4
-                        - 0.000256 * kappa1 * s0_t1 * fk_seg1_r02)
-                    + phi1_d
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01)
-                    - 0.016 * kappa1 * c_phi1 * s0_t2 * dt_fk_seg1_r00
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * dt_fk_seg1_r01
-                    - 0.000128 * s0_t1 * s0_t3 * dt_fk_seg1_r02,
-                phi2_d * (-0.006 * c_phi2 * fk_seg2_r00 - 0.006 * s_phi2 * fk_seg2_r01)
-                    - 0.006 * s_phi2 * dt_fk_seg2_r00 + 0.006 * c_phi2 * dt_fk_seg2_r01,
-                kappa2_d
-                    * (2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00
-                        - 0.006 * c_phi2 * s1_t2 * fk_seg2_r00
-                        - 0.006 * s_phi2 * s1_t2 * fk_seg2_r01
-                        + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01
-                        + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * s4_t5
-                        - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02)
-                    + phi2_d
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01)
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg2_r00
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg2_r01
-                    - 1.8e-5 * s1_t1 * s1_t3 * dt_fk_seg2_r02,
-                phi3_d * (-0.06 * c_phi3 * fk_seg3_r00 - 0.06 * s_phi3 * fk_seg3_r01)
-                    - 0.06 * s_phi3 * dt_fk_seg3_r00 + 0.06 * c_phi3 * dt_fk_seg3_r01,
-                kappa3_d
-                    * (0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg3_r00
-                        - 0.06 * c_phi3 * s2_t2 * fk_seg3_r00
-                        - 0.06 * s_phi3 * s2_t2 * fk_seg3_r01
-                        + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg3_r01
-                        + 3.24e-6 * s2_t0 * s5_t3 * fk_seg3_r02 * s5_t5
-                        - 0.0036 * kappa3 * s2_t1 * fk_seg3_r02)
-                    + phi3_d
-                        * (0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg3_r00
-                            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg3_r01)
-                    - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg3_r00
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg3_r01
-                    - 0.0018 * s2_t1 * s2_t3 * dt_fk_seg3_r02,
+                phi1_d * (fk_seg1_r00 * s6_t005 + s6_t000 * fk_seg1_r01)
+                    + s6_t000 * dt_fk_seg1_r00 + s6_t001 * dt_fk_seg1_r01,
+                phi1_d * (fk_seg1_r00 * s6_t032 + fk_seg1_r01 * s6_t026)
+                    + s6_t026 * dt_fk_seg1_r00 + s6_t027 * dt_fk_seg1_r01
+                    + s0_t6 * dt_fk_seg1_r02
+                    + kappa1_d
+                        * (s6_t157 + s6_t158 + fk_seg1_r00 * s6_t201
+                            + fk_seg1_r01 * s6_t196),
+                phi2_d * (fk_seg2_r00 * s4_t12 + s4_t06 * fk_seg2_r01)
+                    + s4_t06 * dt_fk_seg2_r00 + s6_t002 * dt_fk_seg2_r01,
+                phi2_d * (fk_seg2_r00 * s6_t050 + fk_seg2_r01 * s4_t14)
+                    + s4_t14 * dt_fk_seg2_r00 + s4_t15 * dt_fk_seg2_r01
+                    + s1_t04 * dt_fk_seg2_r02
+                    + kappa2_d
+                        * (s6_t161 + s6_t162 + fk_seg2_r00 * s6_t202
+                            + fk_seg2_r01 * s6_t203),
+                phi3_d * (fk_seg3_r00 * s5_t22 + s5_t06 * fk_seg3_r01)
+                    + s5_t06 * dt_fk_seg3_r00 + s6_t003 * dt_fk_seg3_r01,
+                phi3_d * (fk_seg3_r00 * s6_t165 + fk_seg3_r01 * s6_t052)
+                    + s6_t052 * dt_fk_seg3_r00 + s6_t054 * dt_fk_seg3_r01
+                    + s6_t056 * dt_fk_seg3_r02
+                    + kappa3_d
+                        * (fk_seg3_r00 * s6_t204 + fk_seg3_r01 * s6_t205
+                            + fk_seg3_r02 * s5_t41),
             ],
             [
-                phi1_d * (-0.016 * c_phi1 * fk_seg1_r10 - 0.016 * s_phi1 * fk_seg1_r11)
-                    - 0.016 * s_phi1 * dt_fk_seg1_r10 + 0.016 * c_phi1 * dt_fk_seg1_r11,
-                kappa1_d
-                    * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10
-                        - 0.016 * c_phi1 * s0_t2 * fk_seg1_r10
-                        - 0.016 * s_phi1 * s0_t2 * fk_seg1_r11
-                        + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11
-                        + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * s3_t4
-                        - 0.000256 * kappa1 * s0_t1 * fk_seg1_r12)
-                    + phi1_d
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11)
-                    - 0.016 * kappa1 * c_phi1 * s0_t2 * dt_fk_seg1_r10
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * dt_fk_seg1_r11
-                    - 0.000128 * s0_t1 * s0_t3 * dt_fk_seg1_r12,
-                phi2_d * (-0.006 * c_phi2 * fk_seg2_r10 - 0.006 * s_phi2 * fk_seg2_r11)
-                    - 0.006 * s_phi2 * dt_fk_seg2_r10 + 0.006 * c_phi2 * dt_fk_seg2_r11,
-                kappa2_d
-                    * (2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10
-                        - 0.006 * c_phi2 * s1_t2 * fk_seg2_r10
-                        - 0.006 * s_phi2 * s1_t2 * fk_seg2_r11
-                        + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11
-                        + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * s4_t5
-                        - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12)
-                    + phi2_d
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11)
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg2_r10
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg2_r11
-                    - 1.8e-5 * s1_t1 * s1_t3 * dt_fk_seg2_r12,
-                phi3_d * (-0.06 * c_phi3 * fk_seg3_r10 - 0.06 * s_phi3 * fk_seg3_r11)
-                    - 0.06 * s_phi3 * dt_fk_seg3_r10 + 0.06 * c_phi3 * dt_fk_seg3_r11,
-                kappa3_d
-                    * (0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg3_r10
-                        - 0.06 * c_phi3 * s2_t2 * fk_seg3_r10
-                        - 0.06 * s_phi3 * s2_t2 * fk_seg3_r11
-                        + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg3_r11
-                        + 3.24e-6 * s2_t0 * s5_t3 * fk_seg3_r12 * s5_t5
-                        - 0.0036 * kappa3 * s2_t1 * fk_seg3_r12)
-                    + phi3_d
-                        * (0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg3_r10
-                            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg3_r11)
-                    - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg3_r10
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg3_r11
-                    - 0.0018 * s2_t1 * s2_t3 * dt_fk_seg3_r12,
+                phi1_d * (fk_seg1_r10 * s6_t005 + s6_t000 * fk_seg1_r11)
+                    + s6_t000 * dt_fk_seg1_r10 + s6_t001 * dt_fk_seg1_r11,
+                phi1_d * (fk_seg1_r10 * s6_t032 + fk_seg1_r11 * s6_t026)
+                    + s6_t026 * dt_fk_seg1_r10 + s6_t027 * dt_fk_seg1_r11
+                    + s0_t6 * dt_fk_seg1_r12
+                    + kappa1_d
+                        * (s6_t121 + s6_t122 + fk_seg1_r10 * s6_t201
+                            + fk_seg1_r11 * s6_t196),
+                phi2_d * (fk_seg2_r10 * s4_t12 + s4_t06 * fk_seg2_r11)
+                    + s4_t06 * dt_fk_seg2_r10 + s6_t002 * dt_fk_seg2_r11,
+                phi2_d * (fk_seg2_r10 * s6_t050 + fk_seg2_r11 * s4_t14)
+                    + s4_t14 * dt_fk_seg2_r10 + s4_t15 * dt_fk_seg2_r11
+                    + s1_t04 * dt_fk_seg2_r12
+                    + kappa2_d
+                        * (s6_t141 + s6_t142 + fk_seg2_r10 * s6_t202
+                            + fk_seg2_r11 * s6_t203),
+                phi3_d * (fk_seg3_r10 * s5_t22 + s5_t06 * fk_seg3_r11)
+                    + s5_t06 * dt_fk_seg3_r10 + s6_t003 * dt_fk_seg3_r11,
+                phi3_d * (fk_seg3_r10 * s6_t165 + fk_seg3_r11 * s6_t052)
+                    + s6_t052 * dt_fk_seg3_r10 + s6_t054 * dt_fk_seg3_r11
+                    + s6_t056 * dt_fk_seg3_r12
+                    + kappa3_d
+                        * (fk_seg3_r10 * s6_t204 + fk_seg3_r11 * s6_t205
+                            + fk_seg3_r12 * s5_t41),
             ],
             [
-                phi1_d * (-0.016 * c_phi1 * fk_seg1_r20 - 0.016 * s_phi1 * fk_seg1_r21)
-                    - 0.016 * s_phi1 * dt_fk_seg1_r20 + 0.016 * c_phi1 * dt_fk_seg1_r21,
-                kappa1_d
-                    * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20
-                        - 0.016 * c_phi1 * s0_t2 * fk_seg1_r20
-                        - 0.016 * s_phi1 * s0_t2 * fk_seg1_r21
-                        + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21
-                        + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * s3_t4
-                        - 0.000256 * kappa1 * s0_t1 * fk_seg1_r22)
-                    + phi1_d
-                        * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20
-                            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21)
-                    - 0.016 * kappa1 * c_phi1 * s0_t2 * dt_fk_seg1_r20
-                    - 0.016 * kappa1 * s_phi1 * s0_t2 * dt_fk_seg1_r21
-                    - 0.000128 * s0_t1 * s0_t3 * dt_fk_seg1_r22,
-                phi2_d * (-0.006 * c_phi2 * fk_seg2_r20 - 0.006 * s_phi2 * fk_seg2_r21)
-                    - 0.006 * s_phi2 * dt_fk_seg2_r20 + 0.006 * c_phi2 * dt_fk_seg2_r21,
-                kappa2_d
-                    * (2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20
-                        - 0.006 * c_phi2 * s1_t2 * fk_seg2_r20
-                        - 0.006 * s_phi2 * s1_t2 * fk_seg2_r21
-                        + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21
-                        + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * s4_t5
-                        - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22)
-                    + phi2_d
-                        * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20
-                            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21)
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg2_r20
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg2_r21
-                    - 1.8e-5 * s1_t1 * s1_t3 * dt_fk_seg2_r22,
-                phi3_d * (-0.06 * c_phi3 * fk_seg3_r20 - 0.06 * s_phi3 * fk_seg3_r21)
-                    - 0.06 * s_phi3 * dt_fk_seg3_r20 + 0.06 * c_phi3 * dt_fk_seg3_r21,
-                kappa3_d
-                    * (0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg3_r20
-                        - 0.06 * c_phi3 * s2_t2 * fk_seg3_r20
-                        - 0.06 * s_phi3 * s2_t2 * fk_seg3_r21
-                        + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg3_r21
-                        + 3.24e-6 * s2_t0 * s5_t3 * fk_seg3_r22 * s5_t5
-                        - 0.0036 * kappa3 * s2_t1 * fk_seg3_r22)
-                    + phi3_d
-                        * (0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg3_r20
-                            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg3_r21)
-                    - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg3_r20
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg3_r21
-                    - 0.0018 * s2_t1 * s2_t3 * dt_fk_seg3_r22,
+                phi1_d * (fk_seg1_r20 * s6_t005 + s6_t000 * fk_seg1_r21)
+                    + s6_t000 * dt_fk_seg1_r20 + s6_t001 * dt_fk_seg1_r21,
+                phi1_d * (fk_seg1_r20 * s6_t032 + fk_seg1_r21 * s6_t026)
+                    + s6_t026 * dt_fk_seg1_r20 + s6_t027 * dt_fk_seg1_r21
+                    + s0_t6 * dt_fk_seg1_r22
+                    + kappa1_d
+                        * (s6_t123 + s6_t124 + fk_seg1_r20 * s6_t201
+                            + fk_seg1_r21 * s6_t196),
+                phi2_d * (fk_seg2_r20 * s4_t12 + s4_t06 * fk_seg2_r21)
+                    + s4_t06 * dt_fk_seg2_r20 + s6_t002 * dt_fk_seg2_r21,
+                phi2_d * (fk_seg2_r20 * s6_t050 + fk_seg2_r21 * s4_t14)
+                    + s4_t14 * dt_fk_seg2_r20 + s4_t15 * dt_fk_seg2_r21
+                    + s1_t04 * dt_fk_seg2_r22
+                    + kappa2_d
+                        * (s6_t143 + s6_t144 + fk_seg2_r20 * s6_t202
+                            + fk_seg2_r21 * s6_t203),
+                phi3_d * (fk_seg3_r20 * s5_t22 + s5_t06 * fk_seg3_r21)
+                    + s5_t06 * dt_fk_seg3_r20 + s6_t003 * dt_fk_seg3_r21,
+                phi3_d * (fk_seg3_r20 * s6_t165 + fk_seg3_r21 * s6_t052)
+                    + s6_t052 * dt_fk_seg3_r20 + s6_t054 * dt_fk_seg3_r21
+                    + s6_t056 * dt_fk_seg3_r22
+                    + kappa3_d
+                        * (fk_seg3_r20 * s6_t204 + fk_seg3_r21 * s6_t205
+                            + fk_seg3_r22 * s5_t41),
             ],
         ]
     }
@@ -6935,11 +5410,11 @@ pub mod f32 {
     ///
     /// Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular acceleration in rad/s^2, base-frame coordinates).
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (5441 ops for this part; the derivatives of the expanded Jacobian would take 27642).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (2398 ops for this part; the derivatives of the expanded Jacobian would take 7186).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 5441 (1089 add, 4328 mul, 0 div, 6 trig, 0 sqrt, 18 special).
+    /// Operation count after CSE: 2398 (894 add, 1480 mul, 0 div, 6 trig, 0 sqrt, 18 special).
     ///
     /// # Arguments
     ///
@@ -6955,1352 +5430,903 @@ pub mod f32 {
         let s0_t0 = sphj0(0.008 * kappa1);
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = kappa1 * kappa1;
-        let s0_t4 = -0.000128 * c_phi1 * s_phi1 * s0_t1 * s0_t3;
-        let fk_seg1_r00 = 1.0 - 0.000128 * s0_t1 * s0_t3 * c_phi1 * c_phi1;
-        let fk_seg1_r01 = s0_t4;
-        let fk_seg1_r02 = 0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r10 = s0_t4;
-        let fk_seg1_r11 = 1.0 - 0.000128 * s0_t1 * s0_t3 * s_phi1 * s_phi1;
-        let fk_seg1_r12 = 0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r20 = -0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r21 = -0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r22 = 1.0 - 0.000128 * s0_t1 * s0_t3;
-        let fk_seg1_px = 0.000128 * kappa1 * c_phi1 * s0_t1;
-        let fk_seg1_py = 0.000128 * kappa1 * s_phi1 * s0_t1;
+        let s0_t3 = 0.000128 * kappa1 * s0_t1;
+        let s0_t4 = kappa1 * s0_t2;
+        let s0_t5 = 0.016 * s0_t4;
+        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
+        let s0_t8 = -0.016 * s0_t4;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = s0_t7;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r10 = s0_t7;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r20 = c_phi1 * s0_t8;
+        let fk_seg1_r21 = s_phi1 * s0_t8;
+        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t3;
+        let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let s1_t0 = sphj0(0.003 * kappa2);
-        let s1_t1 = s1_t0 * s1_t0;
-        let s1_t2 = sphj0(0.006 * kappa2);
-        let s1_t3 = kappa2 * kappa2;
-        let s1_t4 = c_phi2 * c_phi2;
-        let s1_t5 = s_phi2 * s_phi2;
-        let fk_seg2_r00 = fk_seg1_r00 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r00
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r01
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r01 = fk_seg1_r01
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r00
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r01
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r02 = fk_seg1_r02 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r00
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r01
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r02;
-        let fk_seg2_r10 = fk_seg1_r10 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r10
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r11
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r11 = fk_seg1_r11
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r10
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r11
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r12 = fk_seg1_r12 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r11
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r12;
-        let fk_seg2_r20 = fk_seg1_r20 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r20
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r21
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r21 = fk_seg1_r21
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r20
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r21
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r22 = fk_seg1_r22 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r20
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r21
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r22;
-        let fk_seg2_px = fk_seg1_px + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r00
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r01
-            + 0.006 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r10
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r11
-            + 0.006 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r20
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r21
-            + 0.006 * s1_t2 * fk_seg1_r22;
+        let s1_t00 = sphj0(0.003 * kappa2);
+        let s1_t01 = s1_t00 * s1_t00;
+        let s1_t02 = sphj0(0.006 * kappa2);
+        let s1_t03 = 0.006 * s1_t02;
+        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
+        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
+        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
+        let s1_t07 = kappa2 * s1_t02;
+        let s1_t08 = -0.006 * s1_t07;
+        let s1_t09 = c_phi2 * s1_t08;
+        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
+        let s1_t11 = s_phi2 * s1_t08;
+        let s1_t12 = 0.006 * s1_t07;
+        let s1_t13 = c_phi2 * s1_t12;
+        let s1_t14 = s_phi2 * s1_t12;
+        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
+        let s1_t16 = c_phi2 * s1_t15;
+        let s1_t17 = s_phi2 * s1_t15;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
+            + fk_seg1_r02 * s1_t09;
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
+            + fk_seg1_r02 * s1_t11;
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
+            + fk_seg1_r02 * s1_t04;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
+            + fk_seg1_r12 * s1_t09;
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
+            + fk_seg1_r12 * s1_t11;
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
+            + fk_seg1_r12 * s1_t04;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
+            + fk_seg1_r22 * s1_t09;
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
+            + fk_seg1_r22 * s1_t11;
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
+            + fk_seg1_r22 * s1_t04;
+        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
+            + s1_t03 * fk_seg1_r02;
+        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
+            + s1_t03 * fk_seg1_r12;
+        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
+            + s1_t03 * fk_seg1_r22;
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
-        let s2_t0 = sphj0(0.03 * kappa3);
-        let s2_t1 = s2_t0 * s2_t0;
-        let s2_t2 = sphj0(0.06 * kappa3);
-        let s2_t3 = kappa3 * kappa3;
-        let s2_t4 = c_phi3 * c_phi3;
-        let s2_t5 = s_phi3 * s_phi3;
-        let fk_seg3_r00 = fk_seg2_r00 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r00
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r01
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_r01 = fk_seg2_r01
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r00
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r01
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_r02 = fk_seg2_r02 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r00
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r01
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r02;
-        let fk_seg3_r10 = fk_seg2_r10 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r10
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r11
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_r11 = fk_seg2_r11
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r10
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r11
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_r12 = fk_seg2_r12 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r10
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r11
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r12;
-        let fk_seg3_r20 = fk_seg2_r20 - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r20
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r21
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r22;
-        let fk_seg3_r21 = fk_seg2_r21
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r20
-            - 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r21
-            - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r22;
-        let fk_seg3_r22 = fk_seg2_r22 + 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r20
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r21
-            - 0.0018 * s2_t1 * s2_t3 * fk_seg2_r22;
-        let fk_seg3_px = fk_seg2_px + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r00
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r01
-            + 0.06 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_py = fk_seg2_py + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r10
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r11
-            + 0.06 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_pz = fk_seg2_pz + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r20
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r21
-            + 0.06 * s2_t2 * fk_seg2_r22;
+        let s2_t00 = sphj0(0.03 * kappa3);
+        let s2_t01 = s2_t00 * s2_t00;
+        let s2_t02 = sphj0(0.06 * kappa3);
+        let s2_t03 = 0.06 * s2_t02;
+        let s2_t04 = -0.0018 * s2_t01 * kappa3 * kappa3;
+        let s2_t05 = c_phi3 * c_phi3 * s2_t04;
+        let s2_t06 = s2_t04 * c_phi3 * s_phi3;
+        let s2_t07 = kappa3 * s2_t02;
+        let s2_t08 = -0.06 * s2_t07;
+        let s2_t09 = c_phi3 * s2_t08;
+        let s2_t10 = s_phi3 * s_phi3 * s2_t04;
+        let s2_t11 = s_phi3 * s2_t08;
+        let s2_t12 = 0.06 * s2_t07;
+        let s2_t13 = c_phi3 * s2_t12;
+        let s2_t14 = s_phi3 * s2_t12;
+        let s2_t15 = 0.0018 * kappa3 * s2_t01;
+        let s2_t16 = c_phi3 * s2_t15;
+        let s2_t17 = s_phi3 * s2_t15;
+        let fk_seg3_r00 = fk_seg2_r00 + fk_seg2_r00 * s2_t05 + fk_seg2_r01 * s2_t06
+            + fk_seg2_r02 * s2_t09;
+        let fk_seg3_r01 = fk_seg2_r01 + fk_seg2_r00 * s2_t06 + fk_seg2_r01 * s2_t10
+            + fk_seg2_r02 * s2_t11;
+        let fk_seg3_r02 = fk_seg2_r02 + fk_seg2_r00 * s2_t13 + fk_seg2_r01 * s2_t14
+            + fk_seg2_r02 * s2_t04;
+        let fk_seg3_r10 = fk_seg2_r10 + fk_seg2_r10 * s2_t05 + fk_seg2_r11 * s2_t06
+            + fk_seg2_r12 * s2_t09;
+        let fk_seg3_r11 = fk_seg2_r11 + fk_seg2_r10 * s2_t06 + fk_seg2_r11 * s2_t10
+            + fk_seg2_r12 * s2_t11;
+        let fk_seg3_r12 = fk_seg2_r12 + fk_seg2_r10 * s2_t13 + fk_seg2_r11 * s2_t14
+            + fk_seg2_r12 * s2_t04;
+        let fk_seg3_r20 = fk_seg2_r20 + fk_seg2_r20 * s2_t05 + fk_seg2_r21 * s2_t06
+            + fk_seg2_r22 * s2_t09;
+        let fk_seg3_r21 = fk_seg2_r21 + fk_seg2_r20 * s2_t06 + fk_seg2_r21 * s2_t10
+            + fk_seg2_r22 * s2_t11;
+        let fk_seg3_r22 = fk_seg2_r22 + fk_seg2_r20 * s2_t13 + fk_seg2_r21 * s2_t14
+            + fk_seg2_r22 * s2_t04;
+        let fk_seg3_px = fk_seg2_px + fk_seg2_r00 * s2_t16 + fk_seg2_r01 * s2_t17
+            + s2_t03 * fk_seg2_r02;
+        let fk_seg3_py = fk_seg2_py + fk_seg2_r10 * s2_t16 + fk_seg2_r11 * s2_t17
+            + s2_t03 * fk_seg2_r12;
+        let fk_seg3_pz = fk_seg2_pz + fk_seg2_r20 * s2_t16 + fk_seg2_r21 * s2_t17
+            + s2_t03 * fk_seg2_r22;
         // dt_: time derivatives
-        let s3_t0 = c_phi1 * c_phi1;
-        let s3_t1 = s_phi1 * s_phi1;
-        let s3_t2 = sphj1(0.008 * kappa1);
-        let s3_t3 = sphj1(0.016 * kappa1);
-        let s3_t4 = kappa1 * kappa1 * kappa1;
-        let s3_t5 = kappa1_d
-            * (1.6384e-8 * c_phi1 * s_phi1 * s0_t0 * s3_t2 * s3_t4
-                - 0.000256 * kappa1 * c_phi1 * s_phi1 * s0_t1)
-            + phi1_d
-                * (0.000128 * s0_t1 * s0_t3 * s3_t1 - 0.000128 * s0_t1 * s0_t3 * s3_t0);
-        let dt_fk_seg1_r00 = kappa1_d
-            * (1.6384e-8 * s0_t0 * s3_t0 * s3_t2 * s3_t4
-                - 0.000256 * kappa1 * s0_t1 * s3_t0)
-            + 0.000256 * c_phi1 * s_phi1 * s0_t1 * s0_t3 * phi1_d;
-        let dt_fk_seg1_r01 = s3_t5;
-        let dt_fk_seg1_r02 = kappa1_d
-            * (0.016 * c_phi1 * s0_t2 - 4.096e-6 * c_phi1 * s0_t3 * s3_t3)
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * phi1_d;
-        let dt_fk_seg1_r10 = s3_t5;
-        let dt_fk_seg1_r11 = kappa1_d
-            * (1.6384e-8 * s0_t0 * s3_t1 * s3_t2 * s3_t4
-                - 0.000256 * kappa1 * s0_t1 * s3_t1)
-            - 0.000256 * c_phi1 * s_phi1 * s0_t1 * s0_t3 * phi1_d;
-        let dt_fk_seg1_r12 = kappa1_d
-            * (0.016 * s_phi1 * s0_t2 - 4.096e-6 * s_phi1 * s0_t3 * s3_t3)
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * phi1_d;
-        let dt_fk_seg1_r20 = kappa1_d
-            * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 - 0.016 * c_phi1 * s0_t2)
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * phi1_d;
-        let dt_fk_seg1_r21 = kappa1_d
-            * (4.096e-6 * s_phi1 * s0_t3 * s3_t3 - 0.016 * s_phi1 * s0_t2)
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * phi1_d;
-        let dt_fk_seg1_r22 = kappa1_d
-            * (1.6384e-8 * s0_t0 * s3_t2 * s3_t4 - 0.000256 * kappa1 * s0_t1);
-        let dt_fk_seg1_px = (0.000128 * c_phi1 * s0_t1
-            - 1.6384e-8 * c_phi1 * s0_t0 * s0_t3 * s3_t2) * kappa1_d
-            - 0.000128 * kappa1 * s_phi1 * s0_t1 * phi1_d;
-        let dt_fk_seg1_py = (0.000128 * s_phi1 * s0_t1
-            - 1.6384e-8 * s_phi1 * s0_t0 * s0_t3 * s3_t2) * kappa1_d
-            + 0.000128 * kappa1 * c_phi1 * s0_t1 * phi1_d;
-        let dt_fk_seg1_pz = -4.096e-6 * kappa1 * s3_t3 * kappa1_d;
-        let s4_t0 = 1.0 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4;
-        let s4_t1 = 1.0 - 1.8e-5 * s1_t1 * s1_t3 * s1_t5;
-        let s4_t2 = 1.0 - 1.8e-5 * s1_t1 * s1_t3;
-        let s4_t3 = sphj1(0.003 * kappa2);
-        let s4_t4 = sphj1(0.006 * kappa2);
-        let s4_t5 = kappa2 * kappa2 * kappa2;
-        let dt_fk_seg2_r00 = kappa2_d
-            * (3.24e-10 * s1_t0 * s1_t4 * s4_t3 * fk_seg1_r00 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t4 * fk_seg1_r00
-                + 3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r01 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r01
-                - 0.006 * c_phi2 * s1_t2 * fk_seg1_r02
-                + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r02)
+        let s3_t00 = 0.016 * s0_t2;
+        let s3_t01 = kappa1 * kappa1;
+        let s3_t02 = c_phi1 * c_phi1;
+        let s3_t03 = s_phi1 * s_phi1;
+        let s3_t04 = sphj1(0.008 * kappa1);
+        let s3_t05 = sphj1(0.016 * kappa1);
+        let s3_t06 = kappa1 * s0_t1;
+        let s3_t07 = 0.000128 * s0_t1;
+        let s3_t08 = -0.016 * s0_t2;
+        let s3_t09 = -4.096e-6 * s3_t05;
+        let s3_t10 = c_phi1 * phi1_d;
+        let s3_t11 = s_phi1 * phi1_d;
+        let s3_t12 = c_phi1 * s3_t01;
+        let s3_t13 = s0_t0 * s3_t04;
+        let s3_t14 = -1.6384e-8 * s3_t13;
+        let s3_t15 = s_phi1 * s3_t01;
+        let s3_t16 = s3_t11 * s0_t1 * s3_t12;
+        let s3_t17 = 4.096e-6 * s3_t05;
+        let s3_t18 = s3_t13 * 1.6384e-8 * kappa1 * kappa1 * kappa1 - 0.000256 * s3_t06;
+        let s3_t19 = phi1_d * (s3_t02 * s0_t6 + s3_t01 * s3_t03 * s3_t07)
+            + kappa1_d * c_phi1 * s_phi1 * s3_t18;
+        let dt_fk_seg1_r00 = 0.000256 * s3_t16 + kappa1_d * s3_t02 * s3_t18;
+        let dt_fk_seg1_r01 = s3_t19;
+        let dt_fk_seg1_r02 = kappa1_d * (c_phi1 * s3_t00 + s3_t09 * s3_t12)
+            + s0_t8 * s3_t11;
+        let dt_fk_seg1_r10 = s3_t19;
+        let dt_fk_seg1_r11 = kappa1_d * s3_t03 * s3_t18 - 0.000256 * s3_t16;
+        let dt_fk_seg1_r12 = kappa1_d * (s_phi1 * s3_t00 + s3_t09 * s3_t15)
+            + s0_t5 * s3_t10;
+        let dt_fk_seg1_r20 = kappa1_d * (c_phi1 * s3_t08 + s3_t12 * s3_t17)
+            + s0_t5 * s3_t11;
+        let dt_fk_seg1_r21 = kappa1_d * (s_phi1 * s3_t08 + s3_t15 * s3_t17)
+            + s0_t8 * s3_t10;
+        let dt_fk_seg1_r22 = kappa1_d * s3_t18;
+        let dt_fk_seg1_px = kappa1_d * (c_phi1 * s3_t07 + s3_t12 * s3_t14)
+            - 0.000128 * s3_t06 * s3_t11;
+        let dt_fk_seg1_py = kappa1_d * (s_phi1 * s3_t07 + s3_t14 * s3_t15)
+            + 0.000128 * s3_t06 * s3_t10;
+        let dt_fk_seg1_pz = kappa1 * kappa1_d * s3_t09;
+        let s4_t00 = kappa2 * kappa2;
+        let s4_t01 = c_phi2 * c_phi2;
+        let s4_t02 = s_phi2 * s_phi2;
+        let s4_t03 = s1_t01 * s4_t00;
+        let s4_t04 = sphj1(0.003 * kappa2);
+        let s4_t05 = sphj1(0.006 * kappa2);
+        let s4_t06 = -0.006 * s_phi2;
+        let s4_t07 = c_phi2 * s_phi2;
+        let s4_t08 = kappa2 * s1_t01;
+        let s4_t09 = 1.8e-5 * c_phi2;
+        let s4_t10 = 1.8e-5 * s_phi2;
+        let s4_t11 = s4_t03 * s4_t07;
+        let s4_t12 = -0.006 * c_phi2;
+        let s4_t13 = -2.16e-7 * kappa2 * s4_t05;
+        let s4_t14 = s1_t07 * s4_t12;
+        let s4_t15 = s4_t06 * s1_t07;
+        let s4_t16 = s4_t08 * s4_t09;
+        let s4_t17 = s1_t05 + 1.0;
+        let s4_t18 = s1_t10 + 1.0;
+        let s4_t19 = s1_t04 + 1.0;
+        let s4_t20 = s1_t00 * s4_t04;
+        let s4_t21 = s4_t20 * -3.24e-10 * s4_t00;
+        let s4_t22 = s4_t08 * -1.8e-5 * s_phi2;
+        let s4_t23 = s4_t20 * 3.24e-10 * kappa2 * kappa2 * kappa2;
+        let s4_t24 = -3.6e-5 * s4_t08;
+        let s4_t25 = s4_t00 * s4_t05;
+        let s4_t26 = c_phi2 * s4_t25;
+        let s4_t27 = 3.6e-5 * s4_t11;
+        let s4_t28 = s_phi2 * s4_t25;
+        let s4_t29 = -3.6e-5 * s4_t11;
+        let s4_t30 = s4_t08 * s4_t10;
+        let s4_t31 = s1_t01 * s4_t09 + c_phi2 * s4_t21;
+        let s4_t32 = s1_t01 * s4_t10 + s_phi2 * s4_t21;
+        let s4_t33 = s4_t01 * s4_t23 + s4_t01 * s4_t24;
+        let s4_t34 = s4_t07 * s4_t23 + s4_t07 * s4_t24;
+        let s4_t35 = s1_t02 * s4_t12 + 2.16e-7 * s4_t26;
+        let s4_t36 = s1_t05 + s4_t03 * 1.8e-5 * s4_t02;
+        let s4_t37 = s4_t02 * s4_t23 + s4_t02 * s4_t24;
+        let s4_t38 = s1_t02 * s4_t06 + 2.16e-7 * s4_t28;
+        let s4_t39 = c_phi2 * s1_t03 - 2.16e-7 * s4_t26;
+        let s4_t40 = s_phi2 * s1_t03 - 2.16e-7 * s4_t28;
+        let s4_t41 = s4_t23 + s4_t24;
+        let dt_fk_seg2_r00 = dt_fk_seg1_r00 * s4_t17 + s1_t06 * dt_fk_seg1_r01
+            + s4_t14 * dt_fk_seg1_r02
+            + kappa2_d
+                * (fk_seg1_r00 * s4_t33 + fk_seg1_r01 * s4_t34 + fk_seg1_r02 * s4_t35)
             + phi2_d
-                * (3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r00
-                    + 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r01
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r01
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r02)
-            + s4_t0 * dt_fk_seg1_r00
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r01
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r02;
-        let dt_fk_seg2_r01 = kappa2_d
-            * (3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r00 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r00
-                + 3.24e-10 * s1_t0 * s1_t5 * s4_t3 * fk_seg1_r01 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t5 * fk_seg1_r01
-                - 0.006 * s_phi2 * s1_t2 * fk_seg1_r02
-                + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r02)
+                * (fk_seg1_r00 * s4_t27 + fk_seg1_r02 * s1_t14 + fk_seg1_r01 * s4_t36);
+        let dt_fk_seg2_r01 = s1_t06 * dt_fk_seg1_r00 + dt_fk_seg1_r01 * s4_t18
+            + s4_t15 * dt_fk_seg1_r02
+            + kappa2_d
+                * (fk_seg1_r00 * s4_t34 + fk_seg1_r01 * s4_t37 + fk_seg1_r02 * s4_t38)
             + phi2_d
-                * (1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r00
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r00
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r02
-                    - 3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r01)
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r00
-            + s4_t1 * dt_fk_seg1_r01 - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r02;
-        let dt_fk_seg2_r02 = kappa2_d
-            * (0.006 * c_phi2 * s1_t2 * fk_seg1_r00
-                - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r00
-                + 0.006 * s_phi2 * s1_t2 * fk_seg1_r01
-                - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r01
-                + 3.24e-10 * s1_t0 * s4_t3 * fk_seg1_r02 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * fk_seg1_r02)
+                * (fk_seg1_r02 * s1_t09 + fk_seg1_r01 * s4_t29 + fk_seg1_r00 * s4_t36);
+        let dt_fk_seg2_r02 = phi2_d * (fk_seg1_r00 * s4_t15 + fk_seg1_r01 * s1_t13)
+            + s1_t13 * dt_fk_seg1_r00 + s1_t14 * dt_fk_seg1_r01 + dt_fk_seg1_r02 * s4_t19
+            + kappa2_d
+                * (fk_seg1_r00 * s4_t39 + fk_seg1_r01 * s4_t40 + fk_seg1_r02 * s4_t41);
+        let dt_fk_seg2_r10 = dt_fk_seg1_r10 * s4_t17 + s1_t06 * dt_fk_seg1_r11
+            + s4_t14 * dt_fk_seg1_r12
+            + kappa2_d
+                * (fk_seg1_r10 * s4_t33 + fk_seg1_r11 * s4_t34 + fk_seg1_r12 * s4_t35)
             + phi2_d
-                * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r01
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r00)
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r00
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r01 + s4_t2 * dt_fk_seg1_r02;
-        let dt_fk_seg2_r10 = kappa2_d
-            * (3.24e-10 * s1_t0 * s1_t4 * s4_t3 * fk_seg1_r10 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t4 * fk_seg1_r10
-                + 3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r11 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r11
-                - 0.006 * c_phi2 * s1_t2 * fk_seg1_r12
-                + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r12)
+                * (fk_seg1_r10 * s4_t27 + fk_seg1_r12 * s1_t14 + fk_seg1_r11 * s4_t36);
+        let dt_fk_seg2_r11 = s1_t06 * dt_fk_seg1_r10 + dt_fk_seg1_r11 * s4_t18
+            + s4_t15 * dt_fk_seg1_r12
+            + kappa2_d
+                * (fk_seg1_r10 * s4_t34 + fk_seg1_r11 * s4_t37 + fk_seg1_r12 * s4_t38)
             + phi2_d
-                * (3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r10
-                    + 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r11
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r11
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r12)
-            + s4_t0 * dt_fk_seg1_r10
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r11
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r12;
-        let dt_fk_seg2_r11 = kappa2_d
-            * (3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r10 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r10
-                + 3.24e-10 * s1_t0 * s1_t5 * s4_t3 * fk_seg1_r11 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t5 * fk_seg1_r11
-                - 0.006 * s_phi2 * s1_t2 * fk_seg1_r12
-                + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r12)
+                * (fk_seg1_r12 * s1_t09 + fk_seg1_r11 * s4_t29 + fk_seg1_r10 * s4_t36);
+        let dt_fk_seg2_r12 = phi2_d * (fk_seg1_r10 * s4_t15 + fk_seg1_r11 * s1_t13)
+            + s1_t13 * dt_fk_seg1_r10 + s1_t14 * dt_fk_seg1_r11 + dt_fk_seg1_r12 * s4_t19
+            + kappa2_d
+                * (fk_seg1_r10 * s4_t39 + fk_seg1_r11 * s4_t40 + fk_seg1_r12 * s4_t41);
+        let dt_fk_seg2_r20 = dt_fk_seg1_r20 * s4_t17 + s1_t06 * dt_fk_seg1_r21
+            + s4_t14 * dt_fk_seg1_r22
+            + kappa2_d
+                * (fk_seg1_r20 * s4_t33 + fk_seg1_r21 * s4_t34 + fk_seg1_r22 * s4_t35)
             + phi2_d
-                * (1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r10
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r10
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r12
-                    - 3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r11)
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r10
-            + s4_t1 * dt_fk_seg1_r11 - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r12;
-        let dt_fk_seg2_r12 = kappa2_d
-            * (0.006 * c_phi2 * s1_t2 * fk_seg1_r10
-                - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r10
-                + 0.006 * s_phi2 * s1_t2 * fk_seg1_r11
-                - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r11
-                + 3.24e-10 * s1_t0 * s4_t3 * fk_seg1_r12 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * fk_seg1_r12)
+                * (fk_seg1_r20 * s4_t27 + fk_seg1_r22 * s1_t14 + fk_seg1_r21 * s4_t36);
+        let dt_fk_seg2_r21 = s1_t06 * dt_fk_seg1_r20 + dt_fk_seg1_r21 * s4_t18
+            + s4_t15 * dt_fk_seg1_r22
+            + kappa2_d
+                * (fk_seg1_r20 * s4_t34 + fk_seg1_r21 * s4_t37 + fk_seg1_r22 * s4_t38)
             + phi2_d
-                * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r11
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r10)
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r11 + s4_t2 * dt_fk_seg1_r12;
-        let dt_fk_seg2_r20 = kappa2_d
-            * (3.24e-10 * s1_t0 * s1_t4 * s4_t3 * fk_seg1_r20 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t4 * fk_seg1_r20
-                + 3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r21 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r21
-                - 0.006 * c_phi2 * s1_t2 * fk_seg1_r22
-                + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r22)
-            + phi2_d
-                * (3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r20
-                    + 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r21
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r21
-                    + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r22)
-            + s4_t0 * dt_fk_seg1_r20
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r21
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r22;
-        let dt_fk_seg2_r21 = kappa2_d
-            * (3.24e-10 * c_phi2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r20 * s4_t5
-                - 3.6e-5 * kappa2 * c_phi2 * s_phi2 * s1_t1 * fk_seg1_r20
-                + 3.24e-10 * s1_t0 * s1_t5 * s4_t3 * fk_seg1_r21 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * s1_t5 * fk_seg1_r21
-                - 0.006 * s_phi2 * s1_t2 * fk_seg1_r22
-                + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r22)
-            + phi2_d
-                * (1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r20
-                    - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r20
-                    - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r22
-                    - 3.6e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r21)
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * dt_fk_seg1_r20
-            + s4_t1 * dt_fk_seg1_r21 - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r22;
-        let dt_fk_seg2_r22 = kappa2_d
-            * (0.006 * c_phi2 * s1_t2 * fk_seg1_r20
-                - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg1_r20
-                + 0.006 * s_phi2 * s1_t2 * fk_seg1_r21
-                - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg1_r21
-                + 3.24e-10 * s1_t0 * s4_t3 * fk_seg1_r22 * s4_t5
-                - 3.6e-5 * kappa2 * s1_t1 * fk_seg1_r22)
-            + phi2_d
-                * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r21
-                    - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r20)
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg1_r20
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg1_r21 + s4_t2 * dt_fk_seg1_r22;
+                * (fk_seg1_r22 * s1_t09 + fk_seg1_r21 * s4_t29 + fk_seg1_r20 * s4_t36);
+        let dt_fk_seg2_r22 = phi2_d * (fk_seg1_r20 * s4_t15 + fk_seg1_r21 * s1_t13)
+            + s1_t13 * dt_fk_seg1_r20 + s1_t14 * dt_fk_seg1_r21 + dt_fk_seg1_r22 * s4_t19
+            + kappa2_d
+                * (fk_seg1_r20 * s4_t39 + fk_seg1_r21 * s4_t40 + fk_seg1_r22 * s4_t41);
         let dt_fk_seg2_px = dt_fk_seg1_px
-            + (1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r00
-                - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r00
-                + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r01
-                - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r01
-                - 2.16e-7 * kappa2 * s4_t4 * fk_seg1_r02) * kappa2_d
-            + (1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r01
-                - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r00) * phi2_d
-            + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r00
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r01
-            + 0.006 * s1_t2 * dt_fk_seg1_r02;
+            + phi2_d * (fk_seg1_r00 * s4_t22 + fk_seg1_r01 * s4_t16)
+            + s4_t16 * dt_fk_seg1_r00 + dt_fk_seg1_r01 * s4_t30 + s1_t03 * dt_fk_seg1_r02
+            + kappa2_d
+                * (fk_seg1_r02 * s4_t13 + fk_seg1_r00 * s4_t31 + fk_seg1_r01 * s4_t32);
         let dt_fk_seg2_py = dt_fk_seg1_py
-            + (1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r10
-                - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r10
-                + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r11
-                - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r11
-                - 2.16e-7 * kappa2 * s4_t4 * fk_seg1_r12) * kappa2_d
-            + (1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r11
-                - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r10) * phi2_d
-            + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r10
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r11
-            + 0.006 * s1_t2 * dt_fk_seg1_r12;
+            + phi2_d * (fk_seg1_r10 * s4_t22 + fk_seg1_r11 * s4_t16)
+            + s4_t16 * dt_fk_seg1_r10 + dt_fk_seg1_r11 * s4_t30 + s1_t03 * dt_fk_seg1_r12
+            + kappa2_d
+                * (fk_seg1_r12 * s4_t13 + fk_seg1_r10 * s4_t31 + fk_seg1_r11 * s4_t32);
         let dt_fk_seg2_pz = dt_fk_seg1_pz
-            + (1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r20
-                - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r20
-                + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r21
-                - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r21
-                - 2.16e-7 * kappa2 * s4_t4 * fk_seg1_r22) * kappa2_d
-            + (1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r21
-                - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r20) * phi2_d
-            + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r20
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r21
-            + 0.006 * s1_t2 * dt_fk_seg1_r22;
-        let s5_t0 = 1.0 - 0.0018 * s2_t1 * s2_t3 * s2_t4;
-        let s5_t1 = 1.0 - 0.0018 * s2_t1 * s2_t3 * s2_t5;
-        let s5_t2 = 1.0 - 0.0018 * s2_t1 * s2_t3;
-        let s5_t3 = sphj1(0.03 * kappa3);
-        let s5_t4 = sphj1(0.06 * kappa3);
-        let s5_t5 = kappa3 * kappa3 * kappa3;
-        let dt_fk_seg3_r00 = kappa3_d
-            * (3.24e-6 * s2_t0 * s2_t4 * s5_t3 * fk_seg2_r00 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r00
-                + 3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r01 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r01
-                - 0.06 * c_phi3 * s2_t2 * fk_seg2_r02
-                + 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r02)
+            + phi2_d * (fk_seg1_r20 * s4_t22 + fk_seg1_r21 * s4_t16)
+            + s4_t16 * dt_fk_seg1_r20 + dt_fk_seg1_r21 * s4_t30 + s1_t03 * dt_fk_seg1_r22
+            + kappa2_d
+                * (fk_seg1_r22 * s4_t13 + fk_seg1_r20 * s4_t31 + fk_seg1_r21 * s4_t32);
+        let s5_t00 = kappa3 * kappa3;
+        let s5_t01 = c_phi3 * c_phi3;
+        let s5_t02 = s_phi3 * s_phi3;
+        let s5_t03 = s2_t01 * s5_t00;
+        let s5_t04 = sphj1(0.03 * kappa3);
+        let s5_t05 = sphj1(0.06 * kappa3);
+        let s5_t06 = -0.06 * s_phi3;
+        let s5_t07 = c_phi3 * s_phi3;
+        let s5_t08 = kappa3 * s2_t01;
+        let s5_t09 = s5_t03 * s5_t07;
+        let s5_t10 = 0.0018 * c_phi3;
+        let s5_t11 = 0.0018 * s_phi3;
+        let s5_t12 = -0.000216 * kappa3 * s5_t05;
+        let s5_t13 = s2_t05 + 1.0;
+        let s5_t14 = s2_t10 + 1.0;
+        let s5_t15 = s2_t04 + 1.0;
+        let s5_t16 = s2_t00 * s5_t04;
+        let s5_t17 = s5_t16 * -3.24e-6 * s5_t00;
+        let s5_t18 = s5_t08 * -0.0018 * s_phi3;
+        let s5_t19 = s5_t08 * s5_t10;
+        let s5_t20 = s5_t16 * 3.24e-6 * kappa3 * kappa3 * kappa3;
+        let s5_t21 = -0.0036 * s5_t08;
+        let s5_t22 = -0.06 * c_phi3;
+        let s5_t23 = s5_t00 * s5_t05;
+        let s5_t24 = c_phi3 * s5_t23;
+        let s5_t25 = 0.0036 * s5_t09;
+        let s5_t26 = s2_t07 * s5_t22;
+        let s5_t27 = s_phi3 * s5_t23;
+        let s5_t28 = -0.0036 * s5_t09;
+        let s5_t29 = s5_t06 * s2_t07;
+        let s5_t30 = s5_t08 * s5_t11;
+        let s5_t31 = s2_t01 * s5_t10 + c_phi3 * s5_t17;
+        let s5_t32 = s2_t01 * s5_t11 + s_phi3 * s5_t17;
+        let s5_t33 = s5_t01 * s5_t20 + s5_t01 * s5_t21;
+        let s5_t34 = s5_t07 * s5_t20 + s5_t07 * s5_t21;
+        let s5_t35 = s2_t02 * s5_t22 + 0.000216 * s5_t24;
+        let s5_t36 = s2_t05 + s5_t03 * 0.0018 * s5_t02;
+        let s5_t37 = s5_t02 * s5_t20 + s5_t02 * s5_t21;
+        let s5_t38 = s2_t02 * s5_t06 + 0.000216 * s5_t27;
+        let s5_t39 = c_phi3 * s2_t03 - 0.000216 * s5_t24;
+        let s5_t40 = s_phi3 * s2_t03 - 0.000216 * s5_t27;
+        let s5_t41 = s5_t20 + s5_t21;
+        let dt_fk_seg3_r00 = dt_fk_seg2_r00 * s5_t13 + s2_t06 * dt_fk_seg2_r01
+            + dt_fk_seg2_r02 * s5_t26
+            + kappa3_d
+                * (fk_seg2_r00 * s5_t33 + fk_seg2_r01 * s5_t34 + fk_seg2_r02 * s5_t35)
             + phi3_d
-                * (0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r00
-                    + 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r01
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r01
-                    + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r02)
-            + s5_t0 * dt_fk_seg2_r00
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r01
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r02;
-        let dt_fk_seg3_r01 = kappa3_d
-            * (3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r00 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r00
-                + 3.24e-6 * s2_t0 * s2_t5 * s5_t3 * fk_seg2_r01 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t5 * fk_seg2_r01
-                - 0.06 * s_phi3 * s2_t2 * fk_seg2_r02
-                + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r02)
+                * (fk_seg2_r00 * s5_t25 + fk_seg2_r02 * s2_t14 + fk_seg2_r01 * s5_t36);
+        let dt_fk_seg3_r01 = s2_t06 * dt_fk_seg2_r00 + dt_fk_seg2_r01 * s5_t14
+            + dt_fk_seg2_r02 * s5_t29
+            + kappa3_d
+                * (fk_seg2_r00 * s5_t34 + fk_seg2_r01 * s5_t37 + fk_seg2_r02 * s5_t38)
             + phi3_d
-                * (0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r00
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r00
-                    - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r02
-                    - 0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r01)
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r00
-            + s5_t1 * dt_fk_seg2_r01 - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r02;
-        let dt_fk_seg3_r02 = kappa3_d
-            * (0.06 * c_phi3 * s2_t2 * fk_seg2_r00
-                - 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r00
-                + 0.06 * s_phi3 * s2_t2 * fk_seg2_r01
-                - 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r01
-                + 3.24e-6 * s2_t0 * s5_t3 * fk_seg2_r02 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * fk_seg2_r02)
+                * (fk_seg2_r02 * s2_t09 + fk_seg2_r01 * s5_t28 + fk_seg2_r00 * s5_t36);
+        let dt_fk_seg3_r02 = phi3_d * (fk_seg2_r00 * s5_t29 + fk_seg2_r01 * s2_t13)
+            + s2_t13 * dt_fk_seg2_r00 + s2_t14 * dt_fk_seg2_r01 + dt_fk_seg2_r02 * s5_t15
+            + kappa3_d
+                * (fk_seg2_r00 * s5_t39 + fk_seg2_r01 * s5_t40 + fk_seg2_r02 * s5_t41);
+        let dt_fk_seg3_r10 = dt_fk_seg2_r10 * s5_t13 + s2_t06 * dt_fk_seg2_r11
+            + dt_fk_seg2_r12 * s5_t26
+            + kappa3_d
+                * (fk_seg2_r10 * s5_t33 + fk_seg2_r11 * s5_t34 + fk_seg2_r12 * s5_t35)
             + phi3_d
-                * (0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r01
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r00)
-            + 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r00
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r01 + s5_t2 * dt_fk_seg2_r02;
-        let dt_fk_seg3_r10 = kappa3_d
-            * (3.24e-6 * s2_t0 * s2_t4 * s5_t3 * fk_seg2_r10 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r10
-                + 3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r11 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r11
-                - 0.06 * c_phi3 * s2_t2 * fk_seg2_r12
-                + 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r12)
+                * (fk_seg2_r10 * s5_t25 + fk_seg2_r12 * s2_t14 + fk_seg2_r11 * s5_t36);
+        let dt_fk_seg3_r11 = s2_t06 * dt_fk_seg2_r10 + dt_fk_seg2_r11 * s5_t14
+            + dt_fk_seg2_r12 * s5_t29
+            + kappa3_d
+                * (fk_seg2_r10 * s5_t34 + fk_seg2_r11 * s5_t37 + fk_seg2_r12 * s5_t38)
             + phi3_d
-                * (0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r10
-                    + 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r11
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r11
-                    + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r12)
-            + s5_t0 * dt_fk_seg2_r10
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r11
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r12;
-        let dt_fk_seg3_r11 = kappa3_d
-            * (3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r10 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r10
-                + 3.24e-6 * s2_t0 * s2_t5 * s5_t3 * fk_seg2_r11 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t5 * fk_seg2_r11
-                - 0.06 * s_phi3 * s2_t2 * fk_seg2_r12
-                + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r12)
+                * (fk_seg2_r12 * s2_t09 + fk_seg2_r11 * s5_t28 + fk_seg2_r10 * s5_t36);
+        let dt_fk_seg3_r12 = phi3_d * (fk_seg2_r10 * s5_t29 + fk_seg2_r11 * s2_t13)
+            + s2_t13 * dt_fk_seg2_r10 + s2_t14 * dt_fk_seg2_r11 + dt_fk_seg2_r12 * s5_t15
+            + kappa3_d
+                * (fk_seg2_r10 * s5_t39 + fk_seg2_r11 * s5_t40 + fk_seg2_r12 * s5_t41);
+        let dt_fk_seg3_r20 = dt_fk_seg2_r20 * s5_t13 + s2_t06 * dt_fk_seg2_r21
+            + dt_fk_seg2_r22 * s5_t26
+            + kappa3_d
+                * (fk_seg2_r20 * s5_t33 + fk_seg2_r21 * s5_t34 + fk_seg2_r22 * s5_t35)
             + phi3_d
-                * (0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r10
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r10
-                    - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r12
-                    - 0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r11)
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r10
-            + s5_t1 * dt_fk_seg2_r11 - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r12;
-        let dt_fk_seg3_r12 = kappa3_d
-            * (0.06 * c_phi3 * s2_t2 * fk_seg2_r10
-                - 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r10
-                + 0.06 * s_phi3 * s2_t2 * fk_seg2_r11
-                - 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r11
-                + 3.24e-6 * s2_t0 * s5_t3 * fk_seg2_r12 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * fk_seg2_r12)
+                * (fk_seg2_r20 * s5_t25 + fk_seg2_r22 * s2_t14 + fk_seg2_r21 * s5_t36);
+        let dt_fk_seg3_r21 = s2_t06 * dt_fk_seg2_r20 + dt_fk_seg2_r21 * s5_t14
+            + dt_fk_seg2_r22 * s5_t29
+            + kappa3_d
+                * (fk_seg2_r20 * s5_t34 + fk_seg2_r21 * s5_t37 + fk_seg2_r22 * s5_t38)
             + phi3_d
-                * (0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r11
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r10)
-            + 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r10
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r11 + s5_t2 * dt_fk_seg2_r12;
-        let dt_fk_seg3_r20 = kappa3_d
-            * (3.24e-6 * s2_t0 * s2_t4 * s5_t3 * fk_seg2_r20 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t4 * fk_seg2_r20
-                + 3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r21 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r21
-                - 0.06 * c_phi3 * s2_t2 * fk_seg2_r22
-                + 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r22)
-            + phi3_d
-                * (0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r20
-                    + 0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r21
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r21
-                    + 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r22)
-            + s5_t0 * dt_fk_seg2_r20
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r21
-            - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r22;
-        let dt_fk_seg3_r21 = kappa3_d
-            * (3.24e-6 * c_phi3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r20 * s5_t5
-                - 0.0036 * kappa3 * c_phi3 * s_phi3 * s2_t1 * fk_seg2_r20
-                + 3.24e-6 * s2_t0 * s2_t5 * s5_t3 * fk_seg2_r21 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * s2_t5 * fk_seg2_r21
-                - 0.06 * s_phi3 * s2_t2 * fk_seg2_r22
-                + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r22)
-            + phi3_d
-                * (0.0018 * s2_t1 * s2_t3 * s2_t5 * fk_seg2_r20
-                    - 0.0018 * s2_t1 * s2_t3 * s2_t4 * fk_seg2_r20
-                    - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r22
-                    - 0.0036 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * fk_seg2_r21)
-            - 0.0018 * c_phi3 * s_phi3 * s2_t1 * s2_t3 * dt_fk_seg2_r20
-            + s5_t1 * dt_fk_seg2_r21 - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r22;
-        let dt_fk_seg3_r22 = kappa3_d
-            * (0.06 * c_phi3 * s2_t2 * fk_seg2_r20
-                - 0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg2_r20
-                + 0.06 * s_phi3 * s2_t2 * fk_seg2_r21
-                - 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg2_r21
-                + 3.24e-6 * s2_t0 * s5_t3 * fk_seg2_r22 * s5_t5
-                - 0.0036 * kappa3 * s2_t1 * fk_seg2_r22)
-            + phi3_d
-                * (0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg2_r21
-                    - 0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg2_r20)
-            + 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg2_r20
-            + 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg2_r21 + s5_t2 * dt_fk_seg2_r22;
+                * (fk_seg2_r22 * s2_t09 + fk_seg2_r21 * s5_t28 + fk_seg2_r20 * s5_t36);
+        let dt_fk_seg3_r22 = phi3_d * (fk_seg2_r20 * s5_t29 + fk_seg2_r21 * s2_t13)
+            + s2_t13 * dt_fk_seg2_r20 + s2_t14 * dt_fk_seg2_r21 + dt_fk_seg2_r22 * s5_t15
+            + kappa3_d
+                * (fk_seg2_r20 * s5_t39 + fk_seg2_r21 * s5_t40 + fk_seg2_r22 * s5_t41);
         let dt_fk_seg3_px = dt_fk_seg2_px
-            + (0.0018 * c_phi3 * s2_t1 * fk_seg2_r00
-                - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r00
-                + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r01
-                - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r01
-                - 0.000216 * kappa3 * s5_t4 * fk_seg2_r02) * kappa3_d
-            + (0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r01
-                - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r00) * phi3_d
-            + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r00
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r01
-            + 0.06 * s2_t2 * dt_fk_seg2_r02;
+            + phi3_d * (fk_seg2_r00 * s5_t18 + fk_seg2_r01 * s5_t19)
+            + dt_fk_seg2_r00 * s5_t19 + dt_fk_seg2_r01 * s5_t30 + s2_t03 * dt_fk_seg2_r02
+            + kappa3_d
+                * (fk_seg2_r02 * s5_t12 + fk_seg2_r00 * s5_t31 + fk_seg2_r01 * s5_t32);
         let dt_fk_seg3_py = dt_fk_seg2_py
-            + (0.0018 * c_phi3 * s2_t1 * fk_seg2_r10
-                - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r10
-                + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r11
-                - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r11
-                - 0.000216 * kappa3 * s5_t4 * fk_seg2_r12) * kappa3_d
-            + (0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r11
-                - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r10) * phi3_d
-            + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r10
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r11
-            + 0.06 * s2_t2 * dt_fk_seg2_r12;
+            + phi3_d * (fk_seg2_r10 * s5_t18 + fk_seg2_r11 * s5_t19)
+            + dt_fk_seg2_r10 * s5_t19 + dt_fk_seg2_r11 * s5_t30 + s2_t03 * dt_fk_seg2_r12
+            + kappa3_d
+                * (fk_seg2_r12 * s5_t12 + fk_seg2_r10 * s5_t31 + fk_seg2_r11 * s5_t32);
         let dt_fk_seg3_pz = dt_fk_seg2_pz
-            + (0.0018 * c_phi3 * s2_t1 * fk_seg2_r20
-                - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r20
-                + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r21
-                - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r21
-                - 0.000216 * kappa3 * s5_t4 * fk_seg2_r22) * kappa3_d
-            + (0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r21
-                - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r20) * phi3_d
-            + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r20
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r21
-            + 0.06 * s2_t2 * dt_fk_seg2_r22;
+            + phi3_d * (fk_seg2_r20 * s5_t18 + fk_seg2_r21 * s5_t19)
+            + dt_fk_seg2_r20 * s5_t19 + dt_fk_seg2_r21 * s5_t30 + s2_t03 * dt_fk_seg2_r22
+            + kappa3_d
+                * (fk_seg2_r22 * s5_t12 + fk_seg2_r20 * s5_t31 + fk_seg2_r21 * s5_t32);
         // outputs
-        let s6_t00 = 0.000128 * c_phi1 * s0_t1;
-        let s6_t01 = -1.6384e-8 * c_phi1 * s0_t0 * s0_t3 * s3_t2;
-        let s6_t02 = 1.8e-5 * c_phi2 * s1_t1 - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3;
-        let s6_t03 = 1.8e-5 * s_phi2 * s1_t1 - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3;
-        let s6_t04 = 0.0018 * c_phi3 * s2_t1 - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3;
-        let s6_t05 = 0.0018 * s_phi3 * s2_t1 - 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3;
-        let s6_t06 = 0.016 * c_phi1 * fk_seg1_r01 - 0.016 * s_phi1 * fk_seg1_r00;
-        let s6_t07 = 0.016 * c_phi1 * fk_seg1_r11 - 0.016 * s_phi1 * fk_seg1_r10;
-        let s6_t08 = 0.016 * c_phi1 * fk_seg1_r21 - 0.016 * s_phi1 * fk_seg1_r20;
-        let s6_t09 = -0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02;
-        let s6_t10 = -0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12;
-        let s6_t11 = -0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22;
-        let s6_t12 = 0.006 * c_phi2 * fk_seg2_r01 - 0.006 * s_phi2 * fk_seg2_r00;
-        let s6_t13 = 0.006 * c_phi2 * fk_seg2_r11 - 0.006 * s_phi2 * fk_seg2_r10;
-        let s6_t14 = 0.006 * c_phi2 * fk_seg2_r21 - 0.006 * s_phi2 * fk_seg2_r20;
-        let s6_t15 = -0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02;
-        let s6_t16 = -0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12;
-        let s6_t17 = -0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22;
-        let s6_t18 = sphj2(0.008 * kappa1);
-        let s6_t19 = s3_t2 * s3_t2;
-        let s6_t20 = -0.000128 * s_phi1 * s0_t1;
-        let s6_t21 = 1.6384e-8 * s_phi1 * s0_t0 * s0_t3 * s3_t2;
-        let s6_t22 = 0.016 * s_phi1 * fk_seg1_r10 - 0.016 * c_phi1 * fk_seg1_r11;
-        let s6_t23 = 0.016 * s_phi1 * fk_seg1_r20 - 0.016 * c_phi1 * fk_seg1_r21;
-        let s6_t24 = 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12;
-        let s6_t25 = 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20;
-        let s6_t26 = sphj2(0.003 * kappa2);
-        let s6_t27 = s4_t3 * s4_t3;
-        let s6_t28 = sphj2(0.006 * kappa2);
-        let s6_t29 = -1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r00;
-        let s6_t30 = 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r00;
-        let s6_t31 = 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r01;
-        let s6_t32 = -3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r01;
-        let s6_t33 = 0.006 * s_phi2 * fk_seg2_r10 - 0.006 * c_phi2 * fk_seg2_r11;
-        let s6_t34 = 0.006 * s_phi2 * fk_seg2_r20 - 0.006 * c_phi2 * fk_seg2_r21;
-        let s6_t35 = 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11
-            + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12;
-        let s6_t36 = 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20;
-        let s6_t37 = sphj2(0.03 * kappa3);
-        let s6_t38 = s5_t3 * s5_t3;
-        let s6_t39 = sphj2(0.06 * kappa3);
-        let s6_t40 = 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r00
-            - 0.0018 * s_phi3 * s2_t1 * fk_seg2_r00
-            + 0.0018 * c_phi3 * s2_t1 * fk_seg2_r01
-            - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r01;
-        let s6_t41 = 0.016 * s_phi1 * fk_seg1_r00 - 0.016 * c_phi1 * fk_seg1_r01;
-        let s6_t42 = 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00;
-        let s6_t43 = -1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r10;
-        let s6_t44 = 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r10;
-        let s6_t45 = 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r11;
-        let s6_t46 = -3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r11;
-        let s6_t47 = 0.006 * s_phi2 * fk_seg2_r00 - 0.006 * c_phi2 * fk_seg2_r01;
-        let s6_t48 = 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00;
-        let s6_t49 = 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r10
-            - 0.0018 * s_phi3 * s2_t1 * fk_seg2_r10
-            + 0.0018 * c_phi3 * s2_t1 * fk_seg2_r11
-            - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r11;
-        let s6_t50 = sphj2(0.016 * kappa1);
-        let s6_t51 = -1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r20;
-        let s6_t52 = 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r20;
-        let s6_t53 = 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r21;
-        let s6_t54 = -3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s4_t3 * fk_seg1_r21;
-        let s6_t55 = 3.24e-6 * s_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r20
-            - 0.0018 * s_phi3 * s2_t1 * fk_seg2_r20
-            + 0.0018 * c_phi3 * s2_t1 * fk_seg2_r21
-            - 3.24e-6 * c_phi3 * s2_t0 * s2_t3 * s5_t3 * fk_seg2_r21;
+        let s6_t000 = -0.016 * s_phi1;
+        let s6_t001 = 0.016 * c_phi1;
+        let s6_t002 = 0.006 * c_phi2;
+        let s6_t003 = 0.06 * c_phi3;
+        let s6_t004 = 0.006 * s_phi2;
+        let s6_t005 = -0.016 * c_phi1;
+        let s6_t006 = -0.06 * s2_t02;
+        let s6_t007 = kappa1 * kappa1 * kappa1;
+        let s6_t008 = kappa2 * kappa2 * kappa2;
+        let s6_t009 = 0.0018 * s2_t01;
+        let s6_t010 = s6_t000 * fk_seg1_r00 + s6_t001 * fk_seg1_r01;
+        let s6_t011 = s6_t000 * fk_seg1_r10 + s6_t001 * fk_seg1_r11;
+        let s6_t012 = s6_t000 * fk_seg1_r20 + s6_t001 * fk_seg1_r21;
+        let s6_t013 = 0.016 * s_phi1;
+        let s6_t014 = fk_seg1_r10 * fk_seg1_pz;
+        let s6_t015 = fk_seg1_r11 * fk_seg1_pz;
+        let s6_t016 = fk_seg1_r21 * fk_seg3_py;
+        let s6_t017 = fk_seg1_r20 * fk_seg3_py;
+        let s6_t018 = fk_seg1_r20 * fk_seg1_px;
+        let s6_t019 = fk_seg1_r21 * fk_seg1_px;
+        let s6_t020 = fk_seg1_r01 * fk_seg3_pz;
+        let s6_t021 = fk_seg1_r00 * fk_seg3_pz;
+        let s6_t022 = fk_seg1_r00 * fk_seg1_py;
+        let s6_t023 = fk_seg1_r01 * fk_seg1_py;
+        let s6_t024 = fk_seg1_r11 * fk_seg3_px;
+        let s6_t025 = fk_seg1_r10 * fk_seg3_px;
+        let s6_t026 = s0_t4 * s6_t005;
+        let s6_t027 = s6_t000 * s0_t4;
+        let s6_t028 = fk_seg1_r00 * s6_t026 + fk_seg1_r01 * s6_t027
+            + fk_seg1_r02 * s0_t6;
+        let s6_t029 = fk_seg1_r10 * s6_t026 + fk_seg1_r11 * s6_t027
+            + fk_seg1_r12 * s0_t6;
+        let s6_t030 = fk_seg1_r20 * s6_t026 + fk_seg1_r21 * s6_t027
+            + fk_seg1_r22 * s0_t6;
+        let s6_t031 = s6_t001 * s0_t4;
+        let s6_t032 = s0_t4 * s6_t013;
+        let s6_t033 = 0.000128 * s0_t1 * s3_t01;
+        let s6_t034 = s4_t06 * fk_seg2_r00 + s6_t002 * fk_seg2_r01;
+        let s6_t035 = s4_t06 * fk_seg2_r10 + s6_t002 * fk_seg2_r11;
+        let s6_t036 = s4_t06 * fk_seg2_r20 + s6_t002 * fk_seg2_r21;
+        let s6_t037 = fk_seg2_r10 * fk_seg2_pz;
+        let s6_t038 = fk_seg2_r11 * fk_seg2_pz;
+        let s6_t039 = fk_seg2_r21 * fk_seg3_py;
+        let s6_t040 = fk_seg2_r20 * fk_seg3_py;
+        let s6_t041 = fk_seg2_r20 * fk_seg2_px;
+        let s6_t042 = fk_seg2_r21 * fk_seg2_px;
+        let s6_t043 = fk_seg2_r01 * fk_seg3_pz;
+        let s6_t044 = fk_seg2_r00 * fk_seg3_pz;
+        let s6_t045 = fk_seg2_r00 * fk_seg2_py;
+        let s6_t046 = fk_seg2_r01 * fk_seg2_py;
+        let s6_t047 = fk_seg2_r11 * fk_seg3_px;
+        let s6_t048 = fk_seg2_r10 * fk_seg3_px;
+        let s6_t049 = s6_t002 * s1_t07;
+        let s6_t050 = s1_t07 * s6_t004;
+        let s6_t051 = kappa3 * c_phi3;
+        let s6_t052 = s6_t006 * s6_t051;
+        let s6_t053 = kappa3 * s_phi3;
+        let s6_t054 = s6_t006 * s6_t053;
+        let s6_t055 = -0.0018 * s2_t01;
+        let s6_t056 = s5_t00 * s6_t055;
+        let s6_t057 = s6_t053 * s6_t055;
+        let s6_t058 = s6_t009 * s6_t051;
+        let s6_t059 = s6_t015 + s6_t016;
+        let s6_t060 = s6_t014 + s6_t017;
+        let s6_t061 = s6_t019 + s6_t020;
+        let s6_t062 = s6_t018 + s6_t021;
+        let s6_t063 = s6_t023 + s6_t024;
+        let s6_t064 = s6_t022 + s6_t025;
+        let s6_t065 = s6_t037 + s6_t040;
+        let s6_t066 = s6_t038 + s6_t039;
+        let s6_t067 = s6_t041 + s6_t044;
+        let s6_t068 = s6_t042 + s6_t043;
+        let s6_t069 = s6_t045 + s6_t048;
+        let s6_t070 = s6_t046 + s6_t047;
+        let s6_t071 = fk_seg1_r11 * fk_seg3_pz;
+        let s6_t072 = fk_seg1_r21 * fk_seg1_py;
+        let s6_t073 = fk_seg1_r21 * fk_seg3_px;
+        let s6_t074 = fk_seg1_r01 * fk_seg1_pz;
+        let s6_t075 = fk_seg1_r01 * fk_seg3_py;
+        let s6_t076 = fk_seg1_r11 * fk_seg1_px;
+        let s6_t077 = fk_seg2_r11 * fk_seg3_pz;
+        let s6_t078 = fk_seg2_r21 * fk_seg2_py;
+        let s6_t079 = fk_seg2_r21 * fk_seg3_px;
+        let s6_t080 = fk_seg2_r01 * fk_seg2_pz;
+        let s6_t081 = fk_seg2_r01 * fk_seg3_py;
+        let s6_t082 = fk_seg2_r11 * fk_seg2_px;
+        let s6_t083 = s1_t01 * s4_t09;
+        let s6_t084 = -2.16e-7 * s4_t05;
+        let s6_t085 = -0.000216 * s5_t05;
+        let s6_t086 = sphj2(0.008 * kappa1);
+        let s6_t087 = sphj2(0.003 * kappa2);
+        let s6_t088 = s4_t04 * s4_t04;
+        let s6_t089 = sphj2(0.006 * kappa2);
+        let s6_t090 = sphj2(0.03 * kappa3);
+        let s6_t091 = s5_t04 * s5_t04;
+        let s6_t092 = sphj2(0.06 * kappa3);
+        let s6_t093 = sphj2(0.016 * kappa1);
+        let s6_t094 = c_phi1 * s3_t07 + s3_t12 * s3_t14;
+        let s6_t095 = -0.000256 * s3_t06;
+        let s6_t096 = s1_t02 * s4_t12;
+        let s6_t097 = -0.000128 * s_phi1;
+        let s6_t098 = s4_t00 * s4_t20;
+        let s6_t099 = -3.24e-10 * s6_t098;
+        let s6_t100 = c_phi2 * s6_t099;
+        let s6_t101 = s6_t083 + s6_t100;
+        let s6_t102 = s5_t00 * s5_t16;
+        let s6_t103 = -3.24e-6 * s6_t102;
+        let s6_t104 = c_phi3 * s6_t009 + c_phi3 * s6_t103;
+        let s6_t105 = fk_seg2_r00 * s4_t14 + fk_seg2_r01 * s4_t15 + fk_seg2_r02 * s1_t04;
+        let s6_t106 = fk_seg2_r10 * s4_t14 + fk_seg2_r11 * s4_t15 + fk_seg2_r12 * s1_t04;
+        let s6_t107 = fk_seg2_r20 * s4_t14 + fk_seg2_r21 * s4_t15 + fk_seg2_r22 * s1_t04;
+        let s6_t108 = s0_t2 * s6_t005;
+        let s6_t109 = s1_t01 * -1.8e-5 * s_phi2;
+        let s6_t110 = 1.048576e-12 * s6_t007;
+        let s6_t111 = -4.9152e-8 * kappa1;
+        let s6_t112 = s_phi1 * s3_t13;
+        let s6_t113 = fk_seg1_r10 * s6_t013 + fk_seg1_r11 * s6_t005;
+        let s6_t114 = fk_seg1_r21 * s6_t005 + fk_seg1_r20 * s6_t013;
+        let s6_t115 = s3_t01 * s3_t05;
+        let s6_t116 = 4.096e-6 * s6_t115;
+        let s6_t117 = c_phi1 * s6_t116;
+        let s6_t118 = -4.096e-6 * s6_t115;
+        let s6_t119 = s6_t007 * s3_t13;
+        let s6_t120 = 1.6384e-8 * s6_t119;
+        let s6_t121 = fk_seg1_r12 * s6_t120;
+        let s6_t122 = fk_seg1_r12 * s6_t095;
+        let s6_t123 = fk_seg1_r22 * s6_t120;
+        let s6_t124 = fk_seg1_r22 * s6_t095;
+        let s6_t125 = fk_seg1_r12 * s6_t033 + fk_seg1_r10 * s6_t031
+            + fk_seg1_r11 * s6_t032;
+        let s6_t126 = fk_seg1_r22 * s6_t033 + fk_seg1_r21 * s6_t032
+            + fk_seg1_r20 * s6_t031;
+        let s6_t127 = 2.916e-15 * s6_t008;
+        let s6_t128 = c_phi2 * s6_t127;
+        let s6_t129 = s1_t00 * s6_t087;
+        let s6_t130 = s_phi2 * s6_t127;
+        let s6_t131 = s4_t20 * -9.72e-10 * kappa2;
+        let s6_t132 = s6_t098 * 3.24e-10 * s_phi2;
+        let s6_t133 = kappa2 * s6_t084;
+        let s6_t134 = fk_seg2_r10 * s6_t004 + fk_seg2_r11 * s4_t12;
+        let s6_t135 = fk_seg2_r21 * s4_t12 + fk_seg2_r20 * s6_t004;
+        let s6_t136 = 2.16e-7 * s4_t25;
+        let s6_t137 = c_phi2 * s6_t136;
+        let s6_t138 = -2.16e-7 * s4_t25;
+        let s6_t139 = s6_t008 * s4_t20;
+        let s6_t140 = 3.24e-10 * s6_t139;
+        let s6_t141 = fk_seg2_r12 * s6_t140;
+        let s6_t142 = fk_seg2_r12 * s4_t24;
+        let s6_t143 = fk_seg2_r22 * s6_t140;
+        let s6_t144 = fk_seg2_r22 * s4_t24;
+        let s6_t145 = s4_t08 * -1.8e-5 * c_phi2;
+        let s6_t146 = 1.8e-5 * s4_t03;
+        let s6_t147 = fk_seg2_r10 * s6_t049 + fk_seg2_r11 * s6_t050
+            + fk_seg2_r12 * s6_t146;
+        let s6_t148 = fk_seg2_r22 * s6_t146 + fk_seg2_r21 * s6_t050
+            + fk_seg2_r20 * s6_t049;
+        let s6_t149 = 2.916e-9 * kappa3 * kappa3 * kappa3;
+        let s6_t150 = c_phi3 * s6_t149;
+        let s6_t151 = s2_t00 * s6_t090;
+        let s6_t152 = s_phi3 * s6_t149;
+        let s6_t153 = -9.72e-6 * s5_t16;
+        let s6_t154 = kappa3 * s6_t085;
+        let s6_t155 = s6_t051 * s6_t055;
+        let s6_t156 = fk_seg1_r01 * s6_t005 + fk_seg1_r00 * s6_t013;
+        let s6_t157 = fk_seg1_r02 * s6_t120;
+        let s6_t158 = fk_seg1_r02 * s6_t095;
+        let s6_t159 = fk_seg1_r02 * s6_t033 + fk_seg1_r01 * s6_t032
+            + fk_seg1_r00 * s6_t031;
+        let s6_t160 = fk_seg2_r01 * s4_t12 + fk_seg2_r00 * s6_t004;
+        let s6_t161 = fk_seg2_r02 * s6_t140;
+        let s6_t162 = fk_seg2_r02 * s4_t24;
+        let s6_t163 = fk_seg2_r02 * s6_t146 + fk_seg2_r01 * s6_t050
+            + fk_seg2_r00 * s6_t049;
+        let s6_t164 = 0.000216 * s5_t23;
+        let s6_t165 = s2_t03 * s6_t053;
+        let s6_t166 = s0_t1 * s6_t097 + 1.6384e-8 * s3_t01 * s6_t112;
+        let s6_t167 = (fk_seg1_r00 * s6_t109 + fk_seg1_r01 * s6_t083)
+            + (fk_seg1_r00 * s6_t132 + fk_seg1_r01 * s6_t100);
+        let s6_t168 = (fk_seg1_r10 * s6_t109 + fk_seg1_r11 * s6_t083)
+            + (fk_seg1_r10 * s6_t132 + fk_seg1_r11 * s6_t100);
+        let s6_t169 = (fk_seg1_r20 * s6_t109 + fk_seg1_r21 * s6_t083)
+            + (fk_seg1_r20 * s6_t132 + fk_seg1_r21 * s6_t100);
+        let s6_t170 = s_phi2 * (1.8e-5 * s1_t01 + s6_t099);
+        let s6_t171 = s_phi3 * (s6_t009 + s6_t103);
+        let s6_t172 = s3_t04 * s3_t04 + s0_t0 * s6_t086;
+        let s6_t173 = s6_t071 + s6_t072;
+        let s6_t174 = fk_seg1_r10 * fk_seg3_pz + fk_seg1_r20 * fk_seg1_py;
+        let s6_t175 = s6_t088 * s6_t128 + s6_t128 * s6_t129 + c_phi2 * s6_t131;
+        let s6_t176 = s6_t088 * s6_t130 + s6_t129 * s6_t130 + s_phi2 * s6_t131;
+        let s6_t177 = s6_t084 + 7.776e-12 * s4_t00 * s6_t089;
+        let s6_t178 = s6_t077 + s6_t078;
+        let s6_t179 = fk_seg2_r10 * fk_seg3_pz + fk_seg2_r20 * fk_seg2_py;
+        let s6_t180 = s6_t091 * s6_t150 + s6_t150 * s6_t151 + s6_t051 * s6_t153;
+        let s6_t181 = s6_t091 * s6_t152 + s6_t151 * s6_t152 + s6_t053 * s6_t153;
+        let s6_t182 = s6_t085 + 7.776e-7 * s5_t00 * s6_t092;
+        let s6_t183 = s_phi3 * s6_t055 + s6_t102 * 3.24e-6 * s_phi3;
+        let s6_t184 = fk_seg2_r00 * s6_t183 + fk_seg2_r01 * s6_t104;
+        let s6_t185 = s6_t073 + s6_t074;
+        let s6_t186 = fk_seg1_r20 * fk_seg3_px + fk_seg1_r00 * fk_seg1_pz;
+        let s6_t187 = s6_t079 + s6_t080;
+        let s6_t188 = fk_seg2_r20 * fk_seg3_px + fk_seg2_r00 * fk_seg2_pz;
+        let s6_t189 = fk_seg2_r10 * s6_t183 + fk_seg2_r11 * s6_t104;
+        let s6_t190 = s6_t075 + s6_t076;
+        let s6_t191 = fk_seg1_r00 * fk_seg3_py + fk_seg1_r10 * fk_seg1_px;
+        let s6_t192 = s6_t121 + s6_t122;
+        let s6_t193 = s6_t157 + s6_t158;
+        let s6_t194 = s0_t2 * s6_t001 + c_phi1 * s6_t118;
+        let s6_t195 = s0_t2 * s6_t013 + s_phi1 * s6_t118;
+        let s6_t196 = s0_t2 * s6_t000 + s_phi1 * s6_t116;
+        let s6_t197 = 0.000256 * s3_t06 - 1.6384e-8 * s6_t119;
+        let s6_t198 = s6_t081 + s6_t082;
+        let s6_t199 = fk_seg2_r00 * fk_seg3_py + fk_seg2_r10 * fk_seg2_px;
+        let s6_t200 = fk_seg2_r20 * s6_t183 + fk_seg2_r21 * s6_t104;
+        let s6_t201 = s6_t108 + s6_t117;
+        let s6_t202 = s6_t096 + s6_t137;
+        let s6_t203 = s1_t02 * s4_t06 + s_phi2 * s6_t136;
+        let s6_t204 = c_phi3 * s6_t006 + c_phi3 * s6_t164;
+        let s6_t205 = s_phi3 * s6_t006 + s_phi3 * s6_t164;
+        let s6_t206 = s6_t123 + s6_t124;
+        let s6_t207 = s6_t143 + s6_t144;
+        let s6_t208 = s6_t141 + s6_t142;
+        let s6_t209 = s1_t02 * s6_t002 + c_phi2 * s6_t138;
+        let s6_t210 = s1_t02 * s6_t004 + s_phi2 * s6_t138;
+        let s6_t211 = 3.6e-5 * s4_t08 - 3.24e-10 * s6_t139;
+        let s6_t212 = s6_t161 + s6_t162;
         [
+            kappa3_d
+                * (dt_fk_seg2_r00 * s6_t104 + dt_fk_seg2_r02 * s6_t154
+                    + kappa3_d
+                        * (fk_seg2_r00 * s6_t180 + fk_seg2_r01 * s6_t181
+                            + fk_seg2_r02 * s6_t182) + phi3_d * s6_t184
+                    + dt_fk_seg2_r01 * s6_t171)
+                + phi3_d
+                    * (phi3_d * (fk_seg2_r00 * s6_t155 + fk_seg2_r01 * s6_t057)
+                        + s6_t057 * dt_fk_seg2_r00 + s6_t058 * dt_fk_seg2_r01
+                        + kappa3_d * s6_t184)
+                + kappa1_d
+                    * (dt_fk_seg1_r10 * (s6_t000 * fk_seg3_pz + fk_seg1_pz * s6_t013)
+                        + dt_fk_seg1_r11 * (s6_t001 * fk_seg3_pz + fk_seg1_pz * s6_t005)
+                        + dt_fk_seg1_r20 * (s6_t000 * fk_seg1_py + fk_seg3_py * s6_t013)
+                        + dt_fk_seg1_r21 * (s6_t001 * fk_seg1_py + s6_t005 * fk_seg3_py)
+                        + s6_t012 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t113
+                        + dt_fk_seg3_py * s6_t114 + s6_t011 * dt_fk_seg3_pz
+                        + kappa1_d
+                            * (c_phi1 * s3_t13 * s6_t111 + c_phi1 * s6_t110 * s6_t172)
+                        + phi1_d
+                            * (s6_t166 + s6_t000 * s6_t173 + s6_t001 * s6_t060
+                                + s6_t005 * s6_t174 + s6_t013 * s6_t059))
+                + phi1_d
+                    * (dt_fk_seg1_r10 * (fk_seg3_pz * s6_t026 + fk_seg1_pz * s6_t031)
+                        + dt_fk_seg1_r11 * (fk_seg3_pz * s6_t027 + fk_seg1_pz * s6_t032)
+                        + dt_fk_seg1_r12 * (s0_t6 * fk_seg3_pz + fk_seg1_pz * s6_t033)
+                        + dt_fk_seg1_r20 * (fk_seg1_py * s6_t026 + fk_seg3_py * s6_t031)
+                        + dt_fk_seg1_r21 * (fk_seg1_py * s6_t027 + fk_seg3_py * s6_t032)
+                        + dt_fk_seg1_r22 * (fk_seg1_py * s0_t6 + fk_seg3_py * s6_t033)
+                        + s6_t030 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t125
+                        + dt_fk_seg3_py * s6_t126 + s6_t029 * dt_fk_seg3_pz
+                        + phi1_d
+                            * (s6_t026 * s6_t173 - 0.000128 * c_phi1 * s3_t06
+                                + s6_t027 * s6_t060 + s6_t031 * s6_t059 + s6_t032 * s6_t174)
+                        + kappa1_d
+                            * (s6_t166 + fk_seg1_py * s6_t206 + fk_seg3_pz * s6_t192
+                                + s6_t014 * s6_t194 + s6_t015 * s6_t195 + s6_t016 * s6_t195
+                                + s6_t017 * s6_t194 + s6_t071 * s6_t196 + s6_t072 * s6_t196
+                                + fk_seg1_r12 * fk_seg1_pz * s6_t197
+                                + fk_seg1_r22 * fk_seg3_py * s6_t197 + s6_t108 * s6_t174
+                                + s6_t117 * s6_t174))
+                + kappa2_d
+                    * (dt_fk_seg1_r00 * s6_t101 + dt_fk_seg1_r02 * s6_t133
+                        + dt_fk_seg2_r10 * (s4_t06 * fk_seg3_pz + fk_seg2_pz * s6_t004)
+                        + dt_fk_seg2_r11 * (s6_t002 * fk_seg3_pz + fk_seg2_pz * s4_t12)
+                        + dt_fk_seg2_r20 * (s4_t06 * fk_seg2_py + s6_t004 * fk_seg3_py)
+                        + dt_fk_seg2_r21 * (s6_t002 * fk_seg2_py + fk_seg3_py * s4_t12)
+                        + s6_t036 * dt_fk_seg2_py + dt_fk_seg2_pz * s6_t134
+                        + dt_fk_seg3_py * s6_t135 + s6_t035 * dt_fk_seg3_pz
+                        + kappa2_d
+                            * (fk_seg1_r00 * s6_t175 + fk_seg1_r01 * s6_t176
+                                + fk_seg1_r02 * s6_t177) + dt_fk_seg1_r01 * s6_t170
+                        + phi2_d
+                            * (s6_t167 + s4_t06 * s6_t178 + s6_t002 * s6_t065
+                                + s6_t004 * s6_t066 + s4_t12 * s6_t179))
+                + phi2_d
+                    * (dt_fk_seg1_r00 * s4_t22 + s4_t16 * dt_fk_seg1_r01
+                        + dt_fk_seg2_r10 * (fk_seg3_pz * s4_t14 + fk_seg2_pz * s6_t049)
+                        + dt_fk_seg2_r11 * (fk_seg3_pz * s4_t15 + fk_seg2_pz * s6_t050)
+                        + dt_fk_seg2_r12 * (s1_t04 * fk_seg3_pz + fk_seg2_pz * s6_t146)
+                        + dt_fk_seg2_r20 * (fk_seg2_py * s4_t14 + fk_seg3_py * s6_t049)
+                        + dt_fk_seg2_r21 * (fk_seg2_py * s4_t15 + fk_seg3_py * s6_t050)
+                        + dt_fk_seg2_r22 * (fk_seg2_py * s1_t04 + fk_seg3_py * s6_t146)
+                        + dt_fk_seg2_py * s6_t107 + dt_fk_seg2_pz * s6_t147
+                        + dt_fk_seg3_py * s6_t148 + dt_fk_seg3_pz * s6_t106
+                        + phi2_d
+                            * (fk_seg1_r00 * s6_t145 + fk_seg1_r01 * s4_t22
+                                + s4_t14 * s6_t178 + s4_t15 * s6_t065 + s6_t049 * s6_t066
+                                + s6_t050 * s6_t179)
+                        + kappa2_d
+                            * (s6_t167 + fk_seg2_py * s6_t207 + fk_seg3_pz * s6_t208
+                                + s6_t037 * s6_t209 + s6_t038 * s6_t210 + s6_t039 * s6_t210
+                                + s6_t040 * s6_t209 + s6_t077 * s6_t203 + s6_t078 * s6_t203
+                                + fk_seg2_r12 * fk_seg2_pz * s6_t211
+                                + fk_seg2_r22 * fk_seg3_py * s6_t211 + s6_t096 * s6_t179
+                                + s6_t137 * s6_t179)),
+            kappa3_d
+                * (dt_fk_seg2_r10 * s6_t104 + dt_fk_seg2_r12 * s6_t154
+                    + kappa3_d
+                        * (fk_seg2_r10 * s6_t180 + fk_seg2_r11 * s6_t181
+                            + fk_seg2_r12 * s6_t182) + phi3_d * s6_t189
+                    + dt_fk_seg2_r11 * s6_t171)
+                + phi3_d
+                    * (phi3_d * (fk_seg2_r10 * s6_t155 + fk_seg2_r11 * s6_t057)
+                        + s6_t057 * dt_fk_seg2_r10 + s6_t058 * dt_fk_seg2_r11
+                        + kappa3_d * s6_t189)
+                + kappa2_d
+                    * (dt_fk_seg1_r10 * s6_t101 + dt_fk_seg1_r12 * s6_t133
+                        + dt_fk_seg2_r00 * (s4_t06 * fk_seg2_pz + s6_t004 * fk_seg3_pz)
+                        + dt_fk_seg2_r01 * (s6_t002 * fk_seg2_pz + fk_seg3_pz * s4_t12)
+                        + dt_fk_seg2_r20 * (s4_t06 * fk_seg3_px + fk_seg2_px * s6_t004)
+                        + dt_fk_seg2_r21 * (s6_t002 * fk_seg3_px + fk_seg2_px * s4_t12)
+                        + dt_fk_seg2_px * s6_t135 + s6_t034 * dt_fk_seg2_pz
+                        + s6_t036 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t160
+                        + kappa2_d
+                            * (fk_seg1_r10 * s6_t175 + fk_seg1_r11 * s6_t176
+                                + fk_seg1_r12 * s6_t177) + dt_fk_seg1_r11 * s6_t170
+                        + phi2_d
+                            * (s6_t168 + s4_t06 * s6_t187 + s6_t002 * s6_t067
+                                + s6_t004 * s6_t068 + s4_t12 * s6_t188))
+                + phi2_d
+                    * (dt_fk_seg1_r10 * s4_t22 + s4_t16 * dt_fk_seg1_r11
+                        + dt_fk_seg2_r00 * (fk_seg2_pz * s4_t14 + fk_seg3_pz * s6_t049)
+                        + dt_fk_seg2_r01 * (fk_seg2_pz * s4_t15 + fk_seg3_pz * s6_t050)
+                        + dt_fk_seg2_r02 * (fk_seg2_pz * s1_t04 + fk_seg3_pz * s6_t146)
+                        + dt_fk_seg2_r20 * (fk_seg3_px * s4_t14 + fk_seg2_px * s6_t049)
+                        + dt_fk_seg2_r21 * (fk_seg3_px * s4_t15 + fk_seg2_px * s6_t050)
+                        + dt_fk_seg2_r22 * (s1_t04 * fk_seg3_px + fk_seg2_px * s6_t146)
+                        + dt_fk_seg2_px * s6_t148 + dt_fk_seg2_pz * s6_t105
+                        + dt_fk_seg3_px * s6_t107 + dt_fk_seg3_pz * s6_t163
+                        + phi2_d
+                            * (fk_seg1_r10 * s6_t145 + fk_seg1_r11 * s4_t22
+                                + s4_t14 * s6_t187 + s4_t15 * s6_t067 + s6_t049 * s6_t068
+                                + s6_t050 * s6_t188)
+                        + kappa2_d
+                            * (s6_t168 + fk_seg2_pz * s6_t212 + fk_seg3_px * s6_t207
+                                + s6_t041 * s6_t209 + s6_t042 * s6_t210 + s6_t043 * s6_t210
+                                + s6_t044 * s6_t209 + s6_t079 * s6_t203 + s6_t080 * s6_t203
+                                + fk_seg2_r22 * fk_seg2_px * s6_t211
+                                + fk_seg2_r02 * fk_seg3_pz * s6_t211 + s6_t096 * s6_t188
+                                + s6_t137 * s6_t188))
+                + kappa1_d
+                    * (dt_fk_seg1_r00 * (s6_t000 * fk_seg1_pz + fk_seg3_pz * s6_t013)
+                        + dt_fk_seg1_r01 * (s6_t001 * fk_seg1_pz + s6_t005 * fk_seg3_pz)
+                        + dt_fk_seg1_r20 * (s6_t000 * fk_seg3_px + fk_seg1_px * s6_t013)
+                        + dt_fk_seg1_r21 * (s6_t001 * fk_seg3_px + fk_seg1_px * s6_t005)
+                        + dt_fk_seg1_px * s6_t114 + s6_t010 * dt_fk_seg1_pz
+                        + s6_t012 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t156
+                        + kappa1_d * (s6_t111 * s6_t112 + s_phi1 * s6_t110 * s6_t172)
+                        + phi1_d
+                            * (s6_t094 + s6_t000 * s6_t185 + s6_t001 * s6_t062
+                                + s6_t005 * s6_t186 + s6_t013 * s6_t061))
+                + phi1_d
+                    * (dt_fk_seg1_r00 * (fk_seg1_pz * s6_t026 + fk_seg3_pz * s6_t031)
+                        + dt_fk_seg1_r01 * (fk_seg1_pz * s6_t027 + fk_seg3_pz * s6_t032)
+                        + dt_fk_seg1_r02 * (fk_seg1_pz * s0_t6 + fk_seg3_pz * s6_t033)
+                        + dt_fk_seg1_r20 * (fk_seg3_px * s6_t026 + fk_seg1_px * s6_t031)
+                        + dt_fk_seg1_r21 * (fk_seg3_px * s6_t027 + fk_seg1_px * s6_t032)
+                        + dt_fk_seg1_r22 * (s0_t6 * fk_seg3_px + fk_seg1_px * s6_t033)
+                        + dt_fk_seg1_px * s6_t126 + s6_t028 * dt_fk_seg1_pz
+                        + s6_t030 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t159
+                        + phi1_d
+                            * (s3_t06 * s6_t097 + s6_t026 * s6_t185 + s6_t027 * s6_t062
+                                + s6_t031 * s6_t061 + s6_t032 * s6_t186)
+                        + kappa1_d
+                            * (s6_t094 + fk_seg1_pz * s6_t193 + fk_seg3_px * s6_t206
+                                + s6_t018 * s6_t194 + s6_t019 * s6_t195 + s6_t020 * s6_t195
+                                + s6_t021 * s6_t194 + s6_t073 * s6_t196 + s6_t074 * s6_t196
+                                + fk_seg1_r22 * fk_seg1_px * s6_t197
+                                + fk_seg1_r02 * fk_seg3_pz * s6_t197 + s6_t108 * s6_t186
+                                + s6_t117 * s6_t186)),
             kappa1_d
-                * (kappa1_d
-                    * (1.048576e-12 * c_phi1 * s3_t4 * s6_t19
-                        + 1.048576e-12 * c_phi1 * s0_t0 * s3_t4 * s6_t18
-                        - 4.9152e-8 * kappa1 * c_phi1 * s0_t0 * s3_t2)
+                * (kappa1_d * (s3_t09 + 1.048576e-9 * s3_t01 * s6_t093)
+                    + dt_fk_seg1_r00 * (s6_t000 * fk_seg3_py + fk_seg1_py * s6_t013)
+                    + dt_fk_seg1_r01 * (s6_t001 * fk_seg3_py + fk_seg1_py * s6_t005)
+                    + dt_fk_seg1_r10 * (s6_t000 * fk_seg1_px + fk_seg3_px * s6_t013)
+                    + dt_fk_seg1_r11 * (s6_t001 * fk_seg1_px + s6_t005 * fk_seg3_px)
+                    + s6_t011 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t156
+                    + dt_fk_seg3_px * s6_t113 + s6_t010 * dt_fk_seg3_py
                     + phi1_d
-                        * (s6_t20 + s6_t21 - 0.016 * c_phi1 * fk_seg1_r10 * fk_seg3_pz
-                            + 0.016 * c_phi1 * fk_seg1_r10 * fk_seg1_pz
-                            - 0.016 * s_phi1 * fk_seg1_r11 * fk_seg3_pz
-                            + 0.016 * s_phi1 * fk_seg1_r11 * fk_seg1_pz
-                            - 0.016 * s_phi1 * fk_seg1_r21 * fk_seg1_py
-                            + 0.016 * s_phi1 * fk_seg1_r21 * fk_seg3_py
-                            - 0.016 * c_phi1 * fk_seg1_r20 * fk_seg1_py
-                            + 0.016 * c_phi1 * fk_seg1_r20 * fk_seg3_py)
-                    + dt_fk_seg1_r10
-                        * (0.016 * s_phi1 * fk_seg1_pz - 0.016 * s_phi1 * fk_seg3_pz)
-                    + dt_fk_seg1_r11
-                        * (0.016 * c_phi1 * fk_seg3_pz - 0.016 * c_phi1 * fk_seg1_pz)
-                    + dt_fk_seg1_r20
-                        * (0.016 * s_phi1 * fk_seg3_py - 0.016 * s_phi1 * fk_seg1_py)
-                    + dt_fk_seg1_r21
-                        * (0.016 * c_phi1 * fk_seg1_py - 0.016 * c_phi1 * fk_seg3_py)
-                    + s6_t08 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t22
-                    + dt_fk_seg3_py * s6_t23 + s6_t07 * dt_fk_seg3_pz)
+                        * (s6_t000 * s6_t190 + s6_t001 * s6_t064 + s6_t005 * s6_t191
+                            + s6_t013 * s6_t063))
                 + phi1_d
-                    * (kappa1_d
-                        * (s6_t20 + s6_t21
-                            - 0.016 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_pz
-                            + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10
-                                * fk_seg3_pz
-                            + 0.016 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_pz
-                            - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10
-                                * fk_seg1_pz
-                            - 0.016 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_pz
-                            + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11
-                                * fk_seg3_pz
-                            + 0.016 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_pz
-                            - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11
-                                * fk_seg1_pz
-                            + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * fk_seg3_pz
-                                * s3_t4
-                            - 0.000256 * kappa1 * s0_t1 * fk_seg1_r12 * fk_seg3_pz
-                            - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * fk_seg1_pz
-                                * s3_t4
-                            + 0.000256 * kappa1 * s0_t1 * fk_seg1_r12 * fk_seg1_pz
-                            + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * fk_seg1_py
-                                * s3_t4
-                            - 0.000256 * kappa1 * s0_t1 * fk_seg1_r22 * fk_seg1_py
-                            - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * fk_seg3_py
-                                * s3_t4
-                            + 0.000256 * kappa1 * s0_t1 * fk_seg1_r22 * fk_seg3_py
-                            - 0.016 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_py
-                            + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21
-                                * fk_seg1_py
-                            + 0.016 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_py
-                            - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21
-                                * fk_seg3_py
-                            - 0.016 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_py
-                            + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20
-                                * fk_seg1_py
-                            + 0.016 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_py
-                            - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20
-                                * fk_seg3_py)
+                    * (dt_fk_seg1_r00 * (fk_seg3_py * s6_t026 + fk_seg1_py * s6_t031)
+                        + dt_fk_seg1_r01 * (fk_seg3_py * s6_t027 + fk_seg1_py * s6_t032)
+                        + dt_fk_seg1_r02 * (s0_t6 * fk_seg3_py + fk_seg1_py * s6_t033)
+                        + dt_fk_seg1_r10 * (fk_seg1_px * s6_t026 + fk_seg3_px * s6_t031)
+                        + dt_fk_seg1_r11 * (fk_seg1_px * s6_t027 + fk_seg3_px * s6_t032)
+                        + dt_fk_seg1_r12 * (fk_seg1_px * s0_t6 + fk_seg3_px * s6_t033)
+                        + s6_t029 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t159
+                        + dt_fk_seg3_px * s6_t125 + s6_t028 * dt_fk_seg3_py
+                        + kappa1_d
+                            * (fk_seg1_px * s6_t192 + fk_seg3_py * s6_t193
+                                + s6_t022 * s6_t194 + s6_t023 * s6_t195 + s6_t024 * s6_t195
+                                + s6_t025 * s6_t194 + s6_t075 * s6_t196 + s6_t076 * s6_t196
+                                + fk_seg1_r02 * fk_seg1_py * s6_t197
+                                + fk_seg1_r12 * fk_seg3_px * s6_t197 + s6_t108 * s6_t191
+                                + s6_t117 * s6_t191)
                         + phi1_d
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_pz
-                                - 0.000128 * kappa1 * c_phi1 * s0_t1
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_pz
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_pz
-                                + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_pz
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_py
-                                + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_py
-                                + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_py
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20
-                                    * fk_seg3_py)
-                        + dt_fk_seg1_r10
-                            * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_pz
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_pz)
-                        + dt_fk_seg1_r11
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_pz
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_pz)
-                        + dt_fk_seg1_r12
-                            * (0.000128 * s0_t1 * s0_t3 * fk_seg1_pz
-                                - 0.000128 * s0_t1 * s0_t3 * fk_seg3_pz)
-                        + dt_fk_seg1_r20
-                            * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_py
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_py)
-                        + dt_fk_seg1_r21
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_py
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_py)
-                        + dt_fk_seg1_r22
-                            * (0.000128 * s0_t1 * s0_t3 * fk_seg3_py
-                                - 0.000128 * s0_t1 * s0_t3 * fk_seg1_py)
-                        + s6_t11 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t24
-                        + dt_fk_seg3_py * s6_t25 + s6_t10 * dt_fk_seg3_pz)
-                + kappa2_d
-                    * (kappa2_d
-                        * (2.916e-15 * c_phi2 * fk_seg1_r00 * s4_t5 * s6_t27
-                            + 2.916e-15 * c_phi2 * s1_t0 * fk_seg1_r00 * s4_t5 * s6_t26
-                            + 2.916e-15 * s_phi2 * fk_seg1_r01 * s4_t5 * s6_t27
-                            + 2.916e-15 * s_phi2 * s1_t0 * fk_seg1_r01 * s4_t5 * s6_t26
-                            - 2.16e-7 * s4_t4 * fk_seg1_r02
-                            + 7.776e-12 * s1_t3 * fk_seg1_r02 * s6_t28
-                            - 9.72e-10 * kappa2 * c_phi2 * s1_t0 * s4_t3 * fk_seg1_r00
-                            - 9.72e-10 * kappa2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r01)
-                        + phi2_d
-                            * (0.006 * c_phi2 * fk_seg2_r10 * fk_seg2_pz
-                                - 0.006 * c_phi2 * fk_seg2_r10 * fk_seg3_pz
-                                - 0.006 * s_phi2 * fk_seg2_r11 * fk_seg3_pz
-                                + 0.006 * s_phi2 * fk_seg2_r11 * fk_seg2_pz
-                                - 0.006 * s_phi2 * fk_seg2_r21 * fk_seg2_py
-                                + 0.006 * s_phi2 * fk_seg2_r21 * fk_seg3_py
-                                - 0.006 * c_phi2 * fk_seg2_r20 * fk_seg2_py
-                                + 0.006 * c_phi2 * fk_seg2_r20 * fk_seg3_py + s6_t29
-                                + s6_t30 + s6_t31 + s6_t32) + s6_t02 * dt_fk_seg1_r00
-                        + s6_t03 * dt_fk_seg1_r01
-                        - 2.16e-7 * kappa2 * s4_t4 * dt_fk_seg1_r02
-                        + dt_fk_seg2_r10
-                            * (0.006 * s_phi2 * fk_seg2_pz - 0.006 * s_phi2 * fk_seg3_pz)
-                        + dt_fk_seg2_r11
-                            * (0.006 * c_phi2 * fk_seg3_pz - 0.006 * c_phi2 * fk_seg2_pz)
-                        + dt_fk_seg2_r20
-                            * (0.006 * s_phi2 * fk_seg3_py - 0.006 * s_phi2 * fk_seg2_py)
-                        + dt_fk_seg2_r21
-                            * (0.006 * c_phi2 * fk_seg2_py - 0.006 * c_phi2 * fk_seg3_py)
-                        + s6_t14 * dt_fk_seg2_py + dt_fk_seg2_pz * s6_t33
-                        + dt_fk_seg3_py * s6_t34 + s6_t13 * dt_fk_seg3_pz)
-                + phi2_d
-                    * (kappa2_d
-                        * (s6_t29 + s6_t30 + s6_t31 + s6_t32
-                            - 0.006 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_pz
-                            + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10 * fk_seg3_pz
-                            + 0.006 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_pz
-                            - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10 * fk_seg2_pz
-                            - 0.006 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_pz
-                            + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11 * fk_seg3_pz
-                            + 0.006 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_pz
-                            - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11 * fk_seg2_pz
-                            + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * fk_seg3_pz * s4_t5
-                            - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12 * fk_seg3_pz
-                            - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * fk_seg2_pz * s4_t5
-                            + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12 * fk_seg2_pz
-                            + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * fk_seg2_py * s4_t5
-                            - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22 * fk_seg2_py
-                            - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * fk_seg3_py * s4_t5
-                            + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22 * fk_seg3_py
-                            - 0.006 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_py
-                            + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21 * fk_seg2_py
-                            + 0.006 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_py
-                            - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21 * fk_seg3_py
-                            - 0.006 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_py
-                            + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20 * fk_seg2_py
-                            + 0.006 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_py
-                            - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20
-                                * fk_seg3_py)
-                        + phi2_d
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_pz
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_pz
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_pz
-                                + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_pz
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_py
-                                + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_py
-                                + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_py
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_py
-                                - 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r00
-                                - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r01)
-                        - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r00
-                        + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r01
-                        + dt_fk_seg2_r10
-                            * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_pz
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_pz)
-                        + dt_fk_seg2_r11
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_pz
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_pz)
-                        + dt_fk_seg2_r12
-                            * (1.8e-5 * s1_t1 * s1_t3 * fk_seg2_pz
-                                - 1.8e-5 * s1_t1 * s1_t3 * fk_seg3_pz)
-                        + dt_fk_seg2_r20
-                            * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_py
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_py)
-                        + dt_fk_seg2_r21
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_py
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_py)
-                        + dt_fk_seg2_r22
-                            * (1.8e-5 * s1_t1 * s1_t3 * fk_seg3_py
-                                - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_py)
-                        + s6_t17 * dt_fk_seg2_py + dt_fk_seg2_pz * s6_t35
-                        + dt_fk_seg3_py * s6_t36 + s6_t16 * dt_fk_seg3_pz)
+                            * (s6_t026 * s6_t190 + s6_t027 * s6_t064 + s6_t031 * s6_t063
+                                + s6_t032 * s6_t191))
                 + kappa3_d
-                    * (kappa3_d
-                        * (2.916e-9 * c_phi3 * fk_seg2_r00 * s5_t5 * s6_t38
-                            + 2.916e-9 * c_phi3 * s2_t0 * fk_seg2_r00 * s5_t5 * s6_t37
-                            + 2.916e-9 * s_phi3 * fk_seg2_r01 * s5_t5 * s6_t38
-                            + 2.916e-9 * s_phi3 * s2_t0 * fk_seg2_r01 * s5_t5 * s6_t37
-                            - 0.000216 * s5_t4 * fk_seg2_r02
-                            + 7.776e-7 * s2_t3 * fk_seg2_r02 * s6_t39
-                            - 9.72e-6 * kappa3 * c_phi3 * s2_t0 * s5_t3 * fk_seg2_r00
-                            - 9.72e-6 * kappa3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r01)
-                        + phi3_d * s6_t40 + s6_t04 * dt_fk_seg2_r00
-                        + s6_t05 * dt_fk_seg2_r01
-                        - 0.000216 * kappa3 * s5_t4 * dt_fk_seg2_r02)
+                    * (dt_fk_seg2_r20 * s6_t104 + dt_fk_seg2_r22 * s6_t154
+                        + kappa3_d
+                            * (fk_seg2_r20 * s6_t180 + fk_seg2_r21 * s6_t181
+                                + fk_seg2_r22 * s6_t182) + phi3_d * s6_t200
+                        + dt_fk_seg2_r21 * s6_t171)
                 + phi3_d
-                    * (kappa3_d * s6_t40
-                        + phi3_d
-                            * (-0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r00
-                                - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r01)
-                        - 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r00
-                        + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r01),
+                    * (phi3_d * (fk_seg2_r20 * s6_t155 + fk_seg2_r21 * s6_t057)
+                        + s6_t057 * dt_fk_seg2_r20 + s6_t058 * dt_fk_seg2_r21
+                        + kappa3_d * s6_t200)
+                + kappa2_d
+                    * (dt_fk_seg1_r20 * s6_t101 + dt_fk_seg1_r22 * s6_t133
+                        + dt_fk_seg2_r00 * (s4_t06 * fk_seg3_py + fk_seg2_py * s6_t004)
+                        + dt_fk_seg2_r01 * (s6_t002 * fk_seg3_py + fk_seg2_py * s4_t12)
+                        + dt_fk_seg2_r10 * (s4_t06 * fk_seg2_px + s6_t004 * fk_seg3_px)
+                        + dt_fk_seg2_r11 * (s6_t002 * fk_seg2_px + fk_seg3_px * s4_t12)
+                        + s6_t035 * dt_fk_seg2_px + dt_fk_seg2_py * s6_t160
+                        + dt_fk_seg3_px * s6_t134 + s6_t034 * dt_fk_seg3_py
+                        + kappa2_d
+                            * (fk_seg1_r20 * s6_t175 + fk_seg1_r21 * s6_t176
+                                + fk_seg1_r22 * s6_t177) + dt_fk_seg1_r21 * s6_t170
+                        + phi2_d
+                            * (s6_t169 + s4_t06 * s6_t198 + s6_t002 * s6_t069
+                                + s6_t004 * s6_t070 + s4_t12 * s6_t199))
+                + phi2_d
+                    * (dt_fk_seg1_r20 * s4_t22 + s4_t16 * dt_fk_seg1_r21
+                        + dt_fk_seg2_r00 * (fk_seg3_py * s4_t14 + fk_seg2_py * s6_t049)
+                        + dt_fk_seg2_r01 * (fk_seg3_py * s4_t15 + fk_seg2_py * s6_t050)
+                        + dt_fk_seg2_r02 * (s1_t04 * fk_seg3_py + fk_seg2_py * s6_t146)
+                        + dt_fk_seg2_r10 * (fk_seg2_px * s4_t14 + fk_seg3_px * s6_t049)
+                        + dt_fk_seg2_r11 * (fk_seg2_px * s4_t15 + fk_seg3_px * s6_t050)
+                        + dt_fk_seg2_r12 * (fk_seg2_px * s1_t04 + fk_seg3_px * s6_t146)
+                        + dt_fk_seg2_px * s6_t106 + dt_fk_seg2_py * s6_t163
+                        + dt_fk_seg3_px * s6_t147 + dt_fk_seg3_py * s6_t105
+                        + phi2_d
+                            * (fk_seg1_r20 * s6_t145 + fk_seg1_r21 * s4_t22
+                                + s4_t14 * s6_t198 + s4_t15 * s6_t069 + s6_t049 * s6_t070
+                                + s6_t050 * s6_t199)
+                        + kappa2_d
+                            * (s6_t169 + fk_seg2_px * s6_t208 + fk_seg3_py * s6_t212
+                                + s6_t045 * s6_t209 + s6_t046 * s6_t210 + s6_t047 * s6_t210
+                                + s6_t048 * s6_t209 + s6_t081 * s6_t203 + s6_t082 * s6_t203
+                                + fk_seg2_r02 * fk_seg2_py * s6_t211
+                                + fk_seg2_r12 * fk_seg3_px * s6_t211 + s6_t096 * s6_t199
+                                + s6_t137 * s6_t199)),
             kappa1_d
-                * (kappa1_d
-                    * (1.048576e-12 * s_phi1 * s3_t4 * s6_t19
-                        + 1.048576e-12 * s_phi1 * s0_t0 * s3_t4 * s6_t18
-                        - 4.9152e-8 * kappa1 * s_phi1 * s0_t0 * s3_t2)
-                    + phi1_d
-                        * (s6_t00 + s6_t01 - 0.016 * c_phi1 * fk_seg1_r20 * fk_seg3_px
-                            + 0.016 * c_phi1 * fk_seg1_r20 * fk_seg1_px
-                            - 0.016 * s_phi1 * fk_seg1_r21 * fk_seg3_px
-                            + 0.016 * s_phi1 * fk_seg1_r21 * fk_seg1_px
-                            - 0.016 * s_phi1 * fk_seg1_r01 * fk_seg1_pz
-                            + 0.016 * s_phi1 * fk_seg1_r01 * fk_seg3_pz
-                            - 0.016 * c_phi1 * fk_seg1_r00 * fk_seg1_pz
-                            + 0.016 * c_phi1 * fk_seg1_r00 * fk_seg3_pz)
-                    + dt_fk_seg1_r00
-                        * (0.016 * s_phi1 * fk_seg3_pz - 0.016 * s_phi1 * fk_seg1_pz)
-                    + dt_fk_seg1_r01
-                        * (0.016 * c_phi1 * fk_seg1_pz - 0.016 * c_phi1 * fk_seg3_pz)
-                    + dt_fk_seg1_r20
-                        * (0.016 * s_phi1 * fk_seg1_px - 0.016 * s_phi1 * fk_seg3_px)
-                    + dt_fk_seg1_r21
-                        * (0.016 * c_phi1 * fk_seg3_px - 0.016 * c_phi1 * fk_seg1_px)
-                    + dt_fk_seg1_px * s6_t23 + s6_t06 * dt_fk_seg1_pz
-                    + s6_t08 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t41)
-                + phi1_d
-                    * (kappa1_d
-                        * (s6_t00 + s6_t01
-                            - 0.016 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_px
-                            + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20
-                                * fk_seg3_px
-                            + 0.016 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_px
-                            - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20
-                                * fk_seg1_px
-                            - 0.016 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_px
-                            + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21
-                                * fk_seg3_px
-                            + 0.016 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_px
-                            - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21
-                                * fk_seg1_px
-                            + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * fk_seg3_px
-                                * s3_t4
-                            - 0.000256 * kappa1 * s0_t1 * fk_seg1_r22 * fk_seg3_px
-                            - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * fk_seg1_px
-                                * s3_t4
-                            + 0.000256 * kappa1 * s0_t1 * fk_seg1_r22 * fk_seg1_px
-                            + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * fk_seg1_pz
-                                * s3_t4
-                            - 0.000256 * kappa1 * s0_t1 * fk_seg1_r02 * fk_seg1_pz
-                            - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * fk_seg3_pz
-                                * s3_t4
-                            + 0.000256 * kappa1 * s0_t1 * fk_seg1_r02 * fk_seg3_pz
-                            - 0.016 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_pz
-                            + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01
-                                * fk_seg1_pz
-                            + 0.016 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_pz
-                            - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01
-                                * fk_seg3_pz
-                            - 0.016 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_pz
-                            + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00
-                                * fk_seg1_pz
-                            + 0.016 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_pz
-                            - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00
-                                * fk_seg3_pz)
-                        + phi1_d
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_px
-                                - 0.000128 * kappa1 * s_phi1 * s0_t1
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_px
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_px
-                                + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_px
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_pz
-                                + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_pz
-                                + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_pz
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00
-                                    * fk_seg3_pz)
-                        + dt_fk_seg1_r00
-                            * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_pz
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_pz)
-                        + dt_fk_seg1_r01
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_pz
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_pz)
-                        + dt_fk_seg1_r02
-                            * (0.000128 * s0_t1 * s0_t3 * fk_seg3_pz
-                                - 0.000128 * s0_t1 * s0_t3 * fk_seg1_pz)
-                        + dt_fk_seg1_r20
-                            * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_px
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_px)
-                        + dt_fk_seg1_r21
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_px
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_px)
-                        + dt_fk_seg1_r22
-                            * (0.000128 * s0_t1 * s0_t3 * fk_seg1_px
-                                - 0.000128 * s0_t1 * s0_t3 * fk_seg3_px)
-                        + dt_fk_seg1_px * s6_t25 + s6_t09 * dt_fk_seg1_pz
-                        + s6_t11 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t42)
+                * (phi1_d * (fk_seg1_r00 * s6_t005 + s6_t000 * fk_seg1_r01)
+                    + s6_t000 * dt_fk_seg1_r00 + s6_t001 * dt_fk_seg1_r01)
                 + kappa2_d
-                    * (kappa2_d
-                        * (2.916e-15 * c_phi2 * fk_seg1_r10 * s4_t5 * s6_t27
-                            + 2.916e-15 * c_phi2 * s1_t0 * fk_seg1_r10 * s4_t5 * s6_t26
-                            + 2.916e-15 * s_phi2 * fk_seg1_r11 * s4_t5 * s6_t27
-                            + 2.916e-15 * s_phi2 * s1_t0 * fk_seg1_r11 * s4_t5 * s6_t26
-                            - 2.16e-7 * s4_t4 * fk_seg1_r12
-                            + 7.776e-12 * s1_t3 * fk_seg1_r12 * s6_t28
-                            - 9.72e-10 * kappa2 * c_phi2 * s1_t0 * s4_t3 * fk_seg1_r10
-                            - 9.72e-10 * kappa2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r11)
-                        + phi2_d
-                            * (0.006 * c_phi2 * fk_seg2_r20 * fk_seg2_px
-                                - 0.006 * c_phi2 * fk_seg2_r20 * fk_seg3_px
-                                - 0.006 * s_phi2 * fk_seg2_r21 * fk_seg3_px
-                                + 0.006 * s_phi2 * fk_seg2_r21 * fk_seg2_px
-                                - 0.006 * s_phi2 * fk_seg2_r01 * fk_seg2_pz
-                                + 0.006 * s_phi2 * fk_seg2_r01 * fk_seg3_pz
-                                - 0.006 * c_phi2 * fk_seg2_r00 * fk_seg2_pz
-                                + 0.006 * c_phi2 * fk_seg2_r00 * fk_seg3_pz + s6_t43
-                                + s6_t44 + s6_t45 + s6_t46) + s6_t02 * dt_fk_seg1_r10
-                        + s6_t03 * dt_fk_seg1_r11
-                        - 2.16e-7 * kappa2 * s4_t4 * dt_fk_seg1_r12
-                        + dt_fk_seg2_r00
-                            * (0.006 * s_phi2 * fk_seg3_pz - 0.006 * s_phi2 * fk_seg2_pz)
-                        + dt_fk_seg2_r01
-                            * (0.006 * c_phi2 * fk_seg2_pz - 0.006 * c_phi2 * fk_seg3_pz)
-                        + dt_fk_seg2_r20
-                            * (0.006 * s_phi2 * fk_seg2_px - 0.006 * s_phi2 * fk_seg3_px)
-                        + dt_fk_seg2_r21
-                            * (0.006 * c_phi2 * fk_seg3_px - 0.006 * c_phi2 * fk_seg2_px)
-                        + dt_fk_seg2_px * s6_t34 + s6_t12 * dt_fk_seg2_pz
-                        + s6_t14 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t47)
-                + phi2_d
-                    * (kappa2_d
-                        * (s6_t43 + s6_t44 + s6_t45 + s6_t46
-                            - 0.006 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_px
-                            + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20 * fk_seg3_px
-                            + 0.006 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_px
-                            - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20 * fk_seg2_px
-                            - 0.006 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_px
-                            + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21 * fk_seg3_px
-                            + 0.006 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_px
-                            - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21 * fk_seg2_px
-                            + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * fk_seg3_px * s4_t5
-                            - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22 * fk_seg3_px
-                            - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * fk_seg2_px * s4_t5
-                            + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22 * fk_seg2_px
-                            + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * fk_seg2_pz * s4_t5
-                            - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02 * fk_seg2_pz
-                            - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * fk_seg3_pz * s4_t5
-                            + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02 * fk_seg3_pz
-                            - 0.006 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_pz
-                            + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01 * fk_seg2_pz
-                            + 0.006 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_pz
-                            - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01 * fk_seg3_pz
-                            - 0.006 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_pz
-                            + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00 * fk_seg2_pz
-                            + 0.006 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_pz
-                            - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00
-                                * fk_seg3_pz)
-                        + phi2_d
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_px
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_px
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_px
-                                + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_px
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_pz
-                                + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_pz
-                                + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_pz
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_pz
-                                - 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r10
-                                - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r11)
-                        - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r10
-                        + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r11
-                        + dt_fk_seg2_r00
-                            * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_pz
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_pz)
-                        + dt_fk_seg2_r01
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_pz
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_pz)
-                        + dt_fk_seg2_r02
-                            * (1.8e-5 * s1_t1 * s1_t3 * fk_seg3_pz
-                                - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_pz)
-                        + dt_fk_seg2_r20
-                            * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_px
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_px)
-                        + dt_fk_seg2_r21
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_px
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_px)
-                        + dt_fk_seg2_r22
-                            * (1.8e-5 * s1_t1 * s1_t3 * fk_seg2_px
-                                - 1.8e-5 * s1_t1 * s1_t3 * fk_seg3_px)
-                        + dt_fk_seg2_px * s6_t36 + s6_t15 * dt_fk_seg2_pz
-                        + s6_t17 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t48)
+                    * (phi2_d * (fk_seg2_r00 * s4_t12 + s4_t06 * fk_seg2_r01)
+                        + s4_t06 * dt_fk_seg2_r00 + s6_t002 * dt_fk_seg2_r01)
                 + kappa3_d
-                    * (kappa3_d
-                        * (2.916e-9 * c_phi3 * fk_seg2_r10 * s5_t5 * s6_t38
-                            + 2.916e-9 * c_phi3 * s2_t0 * fk_seg2_r10 * s5_t5 * s6_t37
-                            + 2.916e-9 * s_phi3 * fk_seg2_r11 * s5_t5 * s6_t38
-                            + 2.916e-9 * s_phi3 * s2_t0 * fk_seg2_r11 * s5_t5 * s6_t37
-                            - 0.000216 * s5_t4 * fk_seg2_r12
-                            + 7.776e-7 * s2_t3 * fk_seg2_r12 * s6_t39
-                            - 9.72e-6 * kappa3 * c_phi3 * s2_t0 * s5_t3 * fk_seg2_r10
-                            - 9.72e-6 * kappa3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r11)
-                        + phi3_d * s6_t49 + s6_t04 * dt_fk_seg2_r10
-                        + s6_t05 * dt_fk_seg2_r11
-                        - 0.000216 * kappa3 * s5_t4 * dt_fk_seg2_r12)
+                    * (phi3_d * (fk_seg3_r00 * s5_t22 + s5_t06 * fk_seg3_r01)
+                        + s5_t06 * dt_fk_seg3_r00 + s6_t003 * dt_fk_seg3_r01)
+                + phi1_d
+                    * (phi1_d * (fk_seg1_r00 * s6_t032 + fk_seg1_r01 * s6_t026)
+                        + s6_t026 * dt_fk_seg1_r00 + s6_t027 * dt_fk_seg1_r01
+                        + s0_t6 * dt_fk_seg1_r02
+                        + kappa1_d
+                            * (s6_t157 + s6_t158 + fk_seg1_r00 * s6_t201
+                                + fk_seg1_r01 * s6_t196))
+                + phi2_d
+                    * (phi2_d * (fk_seg2_r00 * s6_t050 + fk_seg2_r01 * s4_t14)
+                        + s4_t14 * dt_fk_seg2_r00 + s4_t15 * dt_fk_seg2_r01
+                        + s1_t04 * dt_fk_seg2_r02
+                        + kappa2_d
+                            * (s6_t161 + s6_t162 + fk_seg2_r00 * s6_t202
+                                + fk_seg2_r01 * s6_t203))
                 + phi3_d
-                    * (kappa3_d * s6_t49
-                        + phi3_d
-                            * (-0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r10
-                                - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r11)
-                        - 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r10
-                        + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r11),
+                    * (phi3_d * (fk_seg3_r00 * s6_t165 + fk_seg3_r01 * s6_t052)
+                        + s6_t052 * dt_fk_seg3_r00 + s6_t054 * dt_fk_seg3_r01
+                        + s6_t056 * dt_fk_seg3_r02
+                        + kappa3_d
+                            * (fk_seg3_r00 * s6_t204 + fk_seg3_r01 * s6_t205
+                                + fk_seg3_r02 * s5_t41)),
             kappa1_d
-                * (kappa1_d * (1.048576e-9 * s0_t3 * s6_t50 - 4.096e-6 * s3_t3)
-                    + phi1_d
-                        * (0.016 * c_phi1 * fk_seg1_r00 * fk_seg1_py
-                            - 0.016 * c_phi1 * fk_seg1_r00 * fk_seg3_py
-                            - 0.016 * s_phi1 * fk_seg1_r01 * fk_seg3_py
-                            + 0.016 * s_phi1 * fk_seg1_r01 * fk_seg1_py
-                            - 0.016 * s_phi1 * fk_seg1_r11 * fk_seg1_px
-                            + 0.016 * s_phi1 * fk_seg1_r11 * fk_seg3_px
-                            - 0.016 * c_phi1 * fk_seg1_r10 * fk_seg1_px
-                            + 0.016 * c_phi1 * fk_seg1_r10 * fk_seg3_px)
-                    + dt_fk_seg1_r00
-                        * (0.016 * s_phi1 * fk_seg1_py - 0.016 * s_phi1 * fk_seg3_py)
-                    + dt_fk_seg1_r01
-                        * (0.016 * c_phi1 * fk_seg3_py - 0.016 * c_phi1 * fk_seg1_py)
-                    + dt_fk_seg1_r10
-                        * (0.016 * s_phi1 * fk_seg3_px - 0.016 * s_phi1 * fk_seg1_px)
-                    + dt_fk_seg1_r11
-                        * (0.016 * c_phi1 * fk_seg1_px - 0.016 * c_phi1 * fk_seg3_px)
-                    + s6_t07 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t41
-                    + dt_fk_seg3_px * s6_t22 + s6_t06 * dt_fk_seg3_py)
-                + phi1_d
-                    * (kappa1_d
-                        * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00 * fk_seg3_py
-                            - 0.016 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_py
-                            + 0.016 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_py
-                            - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00
-                                * fk_seg1_py
-                            - 0.016 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_py
-                            + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01
-                                * fk_seg3_py
-                            + 0.016 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_py
-                            - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01
-                                * fk_seg1_py
-                            + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * fk_seg3_py
-                                * s3_t4
-                            - 0.000256 * kappa1 * s0_t1 * fk_seg1_r02 * fk_seg3_py
-                            - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * fk_seg1_py
-                                * s3_t4
-                            + 0.000256 * kappa1 * s0_t1 * fk_seg1_r02 * fk_seg1_py
-                            + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * fk_seg1_px
-                                * s3_t4
-                            - 0.000256 * kappa1 * s0_t1 * fk_seg1_r12 * fk_seg1_px
-                            - 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * fk_seg3_px
-                                * s3_t4
-                            + 0.000256 * kappa1 * s0_t1 * fk_seg1_r12 * fk_seg3_px
-                            - 0.016 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_px
-                            + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11
-                                * fk_seg1_px
-                            + 0.016 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_px
-                            - 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11
-                                * fk_seg3_px
-                            - 0.016 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_px
-                            + 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10
-                                * fk_seg1_px
-                            + 0.016 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_px
-                            - 4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10
-                                * fk_seg3_px)
-                        + phi1_d
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_py
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_py
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_py
-                                + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_py
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_px
-                                + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_px
-                                + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_px
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10
-                                    * fk_seg3_px)
-                        + dt_fk_seg1_r00
-                            * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_py
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_py)
-                        + dt_fk_seg1_r01
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_py
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_py)
-                        + dt_fk_seg1_r02
-                            * (0.000128 * s0_t1 * s0_t3 * fk_seg1_py
-                                - 0.000128 * s0_t1 * s0_t3 * fk_seg3_py)
-                        + dt_fk_seg1_r10
-                            * (0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg3_px
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_px)
-                        + dt_fk_seg1_r11
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg3_px
-                                - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_px)
-                        + dt_fk_seg1_r12
-                            * (0.000128 * s0_t1 * s0_t3 * fk_seg3_px
-                                - 0.000128 * s0_t1 * s0_t3 * fk_seg1_px)
-                        + s6_t10 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t42
-                        + dt_fk_seg3_px * s6_t24 + s6_t09 * dt_fk_seg3_py)
+                * (phi1_d * (fk_seg1_r10 * s6_t005 + s6_t000 * fk_seg1_r11)
+                    + s6_t000 * dt_fk_seg1_r10 + s6_t001 * dt_fk_seg1_r11)
                 + kappa2_d
-                    * (kappa2_d
-                        * (2.916e-15 * c_phi2 * fk_seg1_r20 * s4_t5 * s6_t27
-                            + 2.916e-15 * c_phi2 * s1_t0 * fk_seg1_r20 * s4_t5 * s6_t26
-                            + 2.916e-15 * s_phi2 * fk_seg1_r21 * s4_t5 * s6_t27
-                            + 2.916e-15 * s_phi2 * s1_t0 * fk_seg1_r21 * s4_t5 * s6_t26
-                            - 2.16e-7 * s4_t4 * fk_seg1_r22
-                            + 7.776e-12 * s1_t3 * fk_seg1_r22 * s6_t28
-                            - 9.72e-10 * kappa2 * c_phi2 * s1_t0 * s4_t3 * fk_seg1_r20
-                            - 9.72e-10 * kappa2 * s_phi2 * s1_t0 * s4_t3 * fk_seg1_r21)
-                        + phi2_d
-                            * (0.006 * c_phi2 * fk_seg2_r00 * fk_seg2_py
-                                - 0.006 * c_phi2 * fk_seg2_r00 * fk_seg3_py
-                                - 0.006 * s_phi2 * fk_seg2_r01 * fk_seg3_py
-                                + 0.006 * s_phi2 * fk_seg2_r01 * fk_seg2_py
-                                - 0.006 * s_phi2 * fk_seg2_r11 * fk_seg2_px
-                                + 0.006 * s_phi2 * fk_seg2_r11 * fk_seg3_px
-                                - 0.006 * c_phi2 * fk_seg2_r10 * fk_seg2_px
-                                + 0.006 * c_phi2 * fk_seg2_r10 * fk_seg3_px + s6_t51
-                                + s6_t52 + s6_t53 + s6_t54) + s6_t02 * dt_fk_seg1_r20
-                        + s6_t03 * dt_fk_seg1_r21
-                        - 2.16e-7 * kappa2 * s4_t4 * dt_fk_seg1_r22
-                        + dt_fk_seg2_r00
-                            * (0.006 * s_phi2 * fk_seg2_py - 0.006 * s_phi2 * fk_seg3_py)
-                        + dt_fk_seg2_r01
-                            * (0.006 * c_phi2 * fk_seg3_py - 0.006 * c_phi2 * fk_seg2_py)
-                        + dt_fk_seg2_r10
-                            * (0.006 * s_phi2 * fk_seg3_px - 0.006 * s_phi2 * fk_seg2_px)
-                        + dt_fk_seg2_r11
-                            * (0.006 * c_phi2 * fk_seg2_px - 0.006 * c_phi2 * fk_seg3_px)
-                        + s6_t13 * dt_fk_seg2_px + dt_fk_seg2_py * s6_t47
-                        + dt_fk_seg3_px * s6_t33 + s6_t12 * dt_fk_seg3_py)
-                + phi2_d
-                    * (kappa2_d
-                        * (s6_t51 + s6_t52 + s6_t53 + s6_t54
-                            - 0.006 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_py
-                            + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00 * fk_seg3_py
-                            + 0.006 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_py
-                            - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00 * fk_seg2_py
-                            - 0.006 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_py
-                            + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01 * fk_seg3_py
-                            + 0.006 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_py
-                            - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01 * fk_seg2_py
-                            + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * fk_seg3_py * s4_t5
-                            - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02 * fk_seg3_py
-                            - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * fk_seg2_py * s4_t5
-                            + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02 * fk_seg2_py
-                            + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * fk_seg2_px * s4_t5
-                            - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12 * fk_seg2_px
-                            - 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * fk_seg3_px * s4_t5
-                            + 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12 * fk_seg3_px
-                            - 0.006 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_px
-                            + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11 * fk_seg2_px
-                            + 0.006 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_px
-                            - 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11 * fk_seg3_px
-                            - 0.006 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_px
-                            + 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10 * fk_seg2_px
-                            + 0.006 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_px
-                            - 2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10
-                                * fk_seg3_px)
-                        + phi2_d
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_py
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_py
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_py
-                                + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_py
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_px
-                                + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_px
-                                + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_px
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_px
-                                - 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r20
-                                - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r21)
-                        - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * dt_fk_seg1_r20
-                        + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * dt_fk_seg1_r21
-                        + dt_fk_seg2_r00
-                            * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_py
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_py)
-                        + dt_fk_seg2_r01
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_py
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_py)
-                        + dt_fk_seg2_r02
-                            * (1.8e-5 * s1_t1 * s1_t3 * fk_seg2_py
-                                - 1.8e-5 * s1_t1 * s1_t3 * fk_seg3_py)
-                        + dt_fk_seg2_r10
-                            * (0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg3_px
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_px)
-                        + dt_fk_seg2_r11
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg3_px
-                                - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_px)
-                        + dt_fk_seg2_r12
-                            * (1.8e-5 * s1_t1 * s1_t3 * fk_seg3_px
-                                - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_px)
-                        + s6_t16 * dt_fk_seg2_px + dt_fk_seg2_py * s6_t48
-                        + dt_fk_seg3_px * s6_t35 + s6_t15 * dt_fk_seg3_py)
+                    * (phi2_d * (fk_seg2_r10 * s4_t12 + s4_t06 * fk_seg2_r11)
+                        + s4_t06 * dt_fk_seg2_r10 + s6_t002 * dt_fk_seg2_r11)
                 + kappa3_d
-                    * (kappa3_d
-                        * (2.916e-9 * c_phi3 * fk_seg2_r20 * s5_t5 * s6_t38
-                            + 2.916e-9 * c_phi3 * s2_t0 * fk_seg2_r20 * s5_t5 * s6_t37
-                            + 2.916e-9 * s_phi3 * fk_seg2_r21 * s5_t5 * s6_t38
-                            + 2.916e-9 * s_phi3 * s2_t0 * fk_seg2_r21 * s5_t5 * s6_t37
-                            - 0.000216 * s5_t4 * fk_seg2_r22
-                            + 7.776e-7 * s2_t3 * fk_seg2_r22 * s6_t39
-                            - 9.72e-6 * kappa3 * c_phi3 * s2_t0 * s5_t3 * fk_seg2_r20
-                            - 9.72e-6 * kappa3 * s_phi3 * s2_t0 * s5_t3 * fk_seg2_r21)
-                        + phi3_d * s6_t55 + s6_t04 * dt_fk_seg2_r20
-                        + s6_t05 * dt_fk_seg2_r21
-                        - 0.000216 * kappa3 * s5_t4 * dt_fk_seg2_r22)
+                    * (phi3_d * (fk_seg3_r10 * s5_t22 + s5_t06 * fk_seg3_r11)
+                        + s5_t06 * dt_fk_seg3_r10 + s6_t003 * dt_fk_seg3_r11)
+                + phi1_d
+                    * (phi1_d * (fk_seg1_r10 * s6_t032 + fk_seg1_r11 * s6_t026)
+                        + s6_t026 * dt_fk_seg1_r10 + s6_t027 * dt_fk_seg1_r11
+                        + s0_t6 * dt_fk_seg1_r12
+                        + kappa1_d
+                            * (s6_t121 + s6_t122 + fk_seg1_r10 * s6_t201
+                                + fk_seg1_r11 * s6_t196))
+                + phi2_d
+                    * (phi2_d * (fk_seg2_r10 * s6_t050 + fk_seg2_r11 * s4_t14)
+                        + s4_t14 * dt_fk_seg2_r10 + s4_t15 * dt_fk_seg2_r11
+                        + s1_t04 * dt_fk_seg2_r12
+                        + kappa2_d
+                            * (s6_t141 + s6_t142 + fk_seg2_r10 * s6_t202
+                                + fk_seg2_r11 * s6_t203))
                 + phi3_d
-                    * (kappa3_d * s6_t55
-                        + phi3_d
-                            * (-0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r20
-                                - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r21)
-                        - 0.0018 * kappa3 * s_phi3 * s2_t1 * dt_fk_seg2_r20
-                        + 0.0018 * kappa3 * c_phi3 * s2_t1 * dt_fk_seg2_r21),
+                    * (phi3_d * (fk_seg3_r10 * s6_t165 + fk_seg3_r11 * s6_t052)
+                        + s6_t052 * dt_fk_seg3_r10 + s6_t054 * dt_fk_seg3_r11
+                        + s6_t056 * dt_fk_seg3_r12
+                        + kappa3_d
+                            * (fk_seg3_r10 * s6_t204 + fk_seg3_r11 * s6_t205
+                                + fk_seg3_r12 * s5_t41)),
             kappa1_d
-                * (phi1_d
-                    * (-0.016 * c_phi1 * fk_seg1_r00 - 0.016 * s_phi1 * fk_seg1_r01)
-                    - 0.016 * s_phi1 * dt_fk_seg1_r00 + 0.016 * c_phi1 * dt_fk_seg1_r01)
-                + phi1_d
-                    * (kappa1_d
-                        * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r00
-                            - 0.016 * c_phi1 * s0_t2 * fk_seg1_r00
-                            - 0.016 * s_phi1 * s0_t2 * fk_seg1_r01
-                            + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r01
-                            + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r02 * s3_t4
-                            - 0.000256 * kappa1 * s0_t1 * fk_seg1_r02)
-                        + phi1_d
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r00
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r01)
-                        - 0.016 * kappa1 * c_phi1 * s0_t2 * dt_fk_seg1_r00
-                        - 0.016 * kappa1 * s_phi1 * s0_t2 * dt_fk_seg1_r01
-                        - 0.000128 * s0_t1 * s0_t3 * dt_fk_seg1_r02)
+                * (phi1_d * (fk_seg1_r20 * s6_t005 + s6_t000 * fk_seg1_r21)
+                    + s6_t000 * dt_fk_seg1_r20 + s6_t001 * dt_fk_seg1_r21)
                 + kappa2_d
-                    * (phi2_d
-                        * (-0.006 * c_phi2 * fk_seg2_r00 - 0.006 * s_phi2 * fk_seg2_r01)
-                        - 0.006 * s_phi2 * dt_fk_seg2_r00
-                        + 0.006 * c_phi2 * dt_fk_seg2_r01)
-                + phi2_d
-                    * (kappa2_d
-                        * (2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r00
-                            - 0.006 * c_phi2 * s1_t2 * fk_seg2_r00
-                            - 0.006 * s_phi2 * s1_t2 * fk_seg2_r01
-                            + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r01
-                            + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r02 * s4_t5
-                            - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r02)
-                        + phi2_d
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r00
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r01)
-                        - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg2_r00
-                        - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg2_r01
-                        - 1.8e-5 * s1_t1 * s1_t3 * dt_fk_seg2_r02)
+                    * (phi2_d * (fk_seg2_r20 * s4_t12 + s4_t06 * fk_seg2_r21)
+                        + s4_t06 * dt_fk_seg2_r20 + s6_t002 * dt_fk_seg2_r21)
                 + kappa3_d
-                    * (phi3_d
-                        * (-0.06 * c_phi3 * fk_seg3_r00 - 0.06 * s_phi3 * fk_seg3_r01)
-                        - 0.06 * s_phi3 * dt_fk_seg3_r00
-                        + 0.06 * c_phi3 * dt_fk_seg3_r01)
-                + phi3_d
-                    * (kappa3_d
-                        * (0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg3_r00
-                            - 0.06 * c_phi3 * s2_t2 * fk_seg3_r00
-                            - 0.06 * s_phi3 * s2_t2 * fk_seg3_r01
-                            + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg3_r01
-                            + 3.24e-6 * s2_t0 * s5_t3 * fk_seg3_r02 * s5_t5
-                            - 0.0036 * kappa3 * s2_t1 * fk_seg3_r02)
-                        + phi3_d
-                            * (0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg3_r00
-                                - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg3_r01)
-                        - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg3_r00
-                        - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg3_r01
-                        - 0.0018 * s2_t1 * s2_t3 * dt_fk_seg3_r02),
-            kappa1_d
-                * (phi1_d
-                    * (-0.016 * c_phi1 * fk_seg1_r10 - 0.016 * s_phi1 * fk_seg1_r11)
-                    - 0.016 * s_phi1 * dt_fk_seg1_r10 + 0.016 * c_phi1 * dt_fk_seg1_r11)
+                    * (phi3_d * (fk_seg3_r20 * s5_t22 + s5_t06 * fk_seg3_r21)
+                        + s5_t06 * dt_fk_seg3_r20 + s6_t003 * dt_fk_seg3_r21)
                 + phi1_d
-                    * (kappa1_d
-                        * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r10
-                            - 0.016 * c_phi1 * s0_t2 * fk_seg1_r10
-                            - 0.016 * s_phi1 * s0_t2 * fk_seg1_r11
-                            + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r11
-                            + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r12 * s3_t4
-                            - 0.000256 * kappa1 * s0_t1 * fk_seg1_r12)
-                        + phi1_d
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r10
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r11)
-                        - 0.016 * kappa1 * c_phi1 * s0_t2 * dt_fk_seg1_r10
-                        - 0.016 * kappa1 * s_phi1 * s0_t2 * dt_fk_seg1_r11
-                        - 0.000128 * s0_t1 * s0_t3 * dt_fk_seg1_r12)
-                + kappa2_d
-                    * (phi2_d
-                        * (-0.006 * c_phi2 * fk_seg2_r10 - 0.006 * s_phi2 * fk_seg2_r11)
-                        - 0.006 * s_phi2 * dt_fk_seg2_r10
-                        + 0.006 * c_phi2 * dt_fk_seg2_r11)
+                    * (phi1_d * (fk_seg1_r20 * s6_t032 + fk_seg1_r21 * s6_t026)
+                        + s6_t026 * dt_fk_seg1_r20 + s6_t027 * dt_fk_seg1_r21
+                        + s0_t6 * dt_fk_seg1_r22
+                        + kappa1_d
+                            * (s6_t123 + s6_t124 + fk_seg1_r20 * s6_t201
+                                + fk_seg1_r21 * s6_t196))
                 + phi2_d
-                    * (kappa2_d
-                        * (2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r10
-                            - 0.006 * c_phi2 * s1_t2 * fk_seg2_r10
-                            - 0.006 * s_phi2 * s1_t2 * fk_seg2_r11
-                            + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r11
-                            + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r12 * s4_t5
-                            - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r12)
-                        + phi2_d
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r10
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r11)
-                        - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg2_r10
-                        - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg2_r11
-                        - 1.8e-5 * s1_t1 * s1_t3 * dt_fk_seg2_r12)
-                + kappa3_d
-                    * (phi3_d
-                        * (-0.06 * c_phi3 * fk_seg3_r10 - 0.06 * s_phi3 * fk_seg3_r11)
-                        - 0.06 * s_phi3 * dt_fk_seg3_r10
-                        + 0.06 * c_phi3 * dt_fk_seg3_r11)
+                    * (phi2_d * (fk_seg2_r20 * s6_t050 + fk_seg2_r21 * s4_t14)
+                        + s4_t14 * dt_fk_seg2_r20 + s4_t15 * dt_fk_seg2_r21
+                        + s1_t04 * dt_fk_seg2_r22
+                        + kappa2_d
+                            * (s6_t143 + s6_t144 + fk_seg2_r20 * s6_t202
+                                + fk_seg2_r21 * s6_t203))
                 + phi3_d
-                    * (kappa3_d
-                        * (0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg3_r10
-                            - 0.06 * c_phi3 * s2_t2 * fk_seg3_r10
-                            - 0.06 * s_phi3 * s2_t2 * fk_seg3_r11
-                            + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg3_r11
-                            + 3.24e-6 * s2_t0 * s5_t3 * fk_seg3_r12 * s5_t5
-                            - 0.0036 * kappa3 * s2_t1 * fk_seg3_r12)
-                        + phi3_d
-                            * (0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg3_r10
-                                - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg3_r11)
-                        - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg3_r10
-                        - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg3_r11
-                        - 0.0018 * s2_t1 * s2_t3 * dt_fk_seg3_r12),
-            kappa1_d
-                * (phi1_d
-                    * (-0.016 * c_phi1 * fk_seg1_r20 - 0.016 * s_phi1 * fk_seg1_r21)
-                    - 0.016 * s_phi1 * dt_fk_seg1_r20 + 0.016 * c_phi1 * dt_fk_seg1_r21)
-                + phi1_d
-                    * (kappa1_d
-                        * (4.096e-6 * c_phi1 * s0_t3 * s3_t3 * fk_seg1_r20
-                            - 0.016 * c_phi1 * s0_t2 * fk_seg1_r20
-                            - 0.016 * s_phi1 * s0_t2 * fk_seg1_r21
-                            + 4.096e-6 * s_phi1 * s0_t3 * s3_t3 * fk_seg1_r21
-                            + 1.6384e-8 * s0_t0 * s3_t2 * fk_seg1_r22 * s3_t4
-                            - 0.000256 * kappa1 * s0_t1 * fk_seg1_r22)
-                        + phi1_d
-                            * (0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r20
-                                - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r21)
-                        - 0.016 * kappa1 * c_phi1 * s0_t2 * dt_fk_seg1_r20
-                        - 0.016 * kappa1 * s_phi1 * s0_t2 * dt_fk_seg1_r21
-                        - 0.000128 * s0_t1 * s0_t3 * dt_fk_seg1_r22)
-                + kappa2_d
-                    * (phi2_d
-                        * (-0.006 * c_phi2 * fk_seg2_r20 - 0.006 * s_phi2 * fk_seg2_r21)
-                        - 0.006 * s_phi2 * dt_fk_seg2_r20
-                        + 0.006 * c_phi2 * dt_fk_seg2_r21)
-                + phi2_d
-                    * (kappa2_d
-                        * (2.16e-7 * c_phi2 * s1_t3 * s4_t4 * fk_seg2_r20
-                            - 0.006 * c_phi2 * s1_t2 * fk_seg2_r20
-                            - 0.006 * s_phi2 * s1_t2 * fk_seg2_r21
-                            + 2.16e-7 * s_phi2 * s1_t3 * s4_t4 * fk_seg2_r21
-                            + 3.24e-10 * s1_t0 * s4_t3 * fk_seg2_r22 * s4_t5
-                            - 3.6e-5 * kappa2 * s1_t1 * fk_seg2_r22)
-                        + phi2_d
-                            * (0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r20
-                                - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r21)
-                        - 0.006 * kappa2 * c_phi2 * s1_t2 * dt_fk_seg2_r20
-                        - 0.006 * kappa2 * s_phi2 * s1_t2 * dt_fk_seg2_r21
-                        - 1.8e-5 * s1_t1 * s1_t3 * dt_fk_seg2_r22)
-                + kappa3_d
-                    * (phi3_d
-                        * (-0.06 * c_phi3 * fk_seg3_r20 - 0.06 * s_phi3 * fk_seg3_r21)
-                        - 0.06 * s_phi3 * dt_fk_seg3_r20
-                        + 0.06 * c_phi3 * dt_fk_seg3_r21)
-                + phi3_d
-                    * (kappa3_d
-                        * (0.000216 * c_phi3 * s2_t3 * s5_t4 * fk_seg3_r20
-                            - 0.06 * c_phi3 * s2_t2 * fk_seg3_r20
-                            - 0.06 * s_phi3 * s2_t2 * fk_seg3_r21
-                            + 0.000216 * s_phi3 * s2_t3 * s5_t4 * fk_seg3_r21
-                            + 3.24e-6 * s2_t0 * s5_t3 * fk_seg3_r22 * s5_t5
-                            - 0.0036 * kappa3 * s2_t1 * fk_seg3_r22)
-                        + phi3_d
-                            * (0.06 * kappa3 * s_phi3 * s2_t2 * fk_seg3_r20
-                                - 0.06 * kappa3 * c_phi3 * s2_t2 * fk_seg3_r21)
-                        - 0.06 * kappa3 * c_phi3 * s2_t2 * dt_fk_seg3_r20
-                        - 0.06 * kappa3 * s_phi3 * s2_t2 * dt_fk_seg3_r21
-                        - 0.0018 * s2_t1 * s2_t3 * dt_fk_seg3_r22),
+                    * (phi3_d * (fk_seg3_r20 * s6_t165 + fk_seg3_r21 * s6_t052)
+                        + s6_t052 * dt_fk_seg3_r20 + s6_t054 * dt_fk_seg3_r21
+                        + s6_t056 * dt_fk_seg3_r22
+                        + kappa3_d
+                            * (fk_seg3_r20 * s6_t204 + fk_seg3_r21 * s6_t205
+                                + fk_seg3_r22 * s5_t41)),
         ]
     }
     /// Backbone of soft segment `seg1`: the point at arc length `s` from its base.
@@ -8309,7 +6335,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 14 mul, 0 div, 2 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -8320,48 +6346,49 @@ pub mod f32 {
         let [kappa1, phi1, _, _, _, _] = *q;
         let [s_arc] = *arc;
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
-        let t0 = sphj0(0.5 * kappa1 * s_arc);
-        let t1 = t0 * t0;
-        let t2 = sphj0(kappa1 * s_arc);
-        let t3 = s_arc * s_arc;
-        [0.5 * kappa1 * c_phi1 * t1 * t3, 0.5 * kappa1 * s_phi1 * t1 * t3, s_arc * t2]
+        let t0 = sphj0(kappa1 * s_arc);
+        let t1 = 0.5 * kappa1;
+        let t2 = sphj0(s_arc * t1);
+        let t3 = t1 * s_arc * s_arc * t2 * t2;
+        [c_phi1 * t3, s_phi1 * t3, s_arc * t0]
     }
     /// The actuator-space Jacobian `J_spec` of soft segment `seg1`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg1`.
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
     ///
-    /// Operation count after CSE: 63 (24 add, 31 mul, 7 div, 0 trig, 1 sqrt).
+    /// Operation count after CSE: 58 (22 add, 28 mul, 7 div, 0 trig, 1 sqrt).
     ///
     /// # Arguments
     ///
     /// * `lengths: &[f32; 3]`: cable lengths (m)
     #[inline]
     pub fn cable_inverse_jacobian_seg1(lengths: &[f32; 3]) -> [[f32; 3]; 3] {
+        // inputs
         let [l1_cable, l2_cable, l3_cable] = *lengths;
-        let t00 = l1_cable + l2_cable + l3_cable;
-        let t01 = -l2_cable;
-        let t02 = l1_cable + t01;
-        let t03 = -l3_cable;
-        let t04 = l1_cable + t03;
-        let t05 = l2_cable + t03;
-        let t06 = t05 * t05;
-        let t07 = libm::sqrtf(0.5 * (t02 * t02 + t04 * t04 + t06));
-        let t08 = l2_cable + l3_cable - 2.0 * l1_cable;
-        let t09 = -19.801981 * t07 / (t00 * t00);
-        let t10 = -l1_cable;
+        // intermediates
+        let t00 = -l2_cable;
+        let t01 = l1_cable + t00;
+        let t02 = -l3_cable;
+        let t03 = l1_cable + t02;
+        let t04 = l2_cable + t02;
+        let t05 = t04 * t04;
+        let t06 = libm::sqrtf(0.5 * (t01 * t01 + t03 * t03 + t05));
+        let t07 = l2_cable + l3_cable;
+        let t08 = -l1_cable;
+        let t09 = l1_cable + t07;
+        let t10 = t07 - 2.0 * l1_cable;
+        let t11 = -19.801981 * t06 / (t09 * t09);
+        // outputs
         [
             [
-                9.9009905 * (t01 + t03 + 2.0 * l1_cable) / (t00 * t07) + t09,
-                t09 + 9.9009905 * (t03 + 2.0 * l2_cable + t10) / (t00 * t07),
-                t09 + 9.9009905 * (t01 + t10 + 2.0 * l3_cable) / (t00 * t07),
+                9.9009905 * (t00 + t02 + 2.0 * l1_cable) / (t06 * t09) + t11,
+                t11 + 9.9009905 * (t02 + 2.0 * l2_cable + t08) / (t06 * t09),
+                t11 + 9.9009905 * (t00 + t08 + 2.0 * l3_cable) / (t06 * t09),
             ],
             [
-                (10.392304 * l3_cable - 10.392304 * l2_cable)
-                    / (9.0 * t06 + 3.0 * t08 * t08),
-                (10.392304 * l1_cable - 10.392304 * l3_cable)
-                    / (9.0 * t06 + 3.0 * t08 * t08),
-                (10.392304 * l2_cable - 10.392304 * l1_cable)
-                    / (9.0 * t06 + 3.0 * t08 * t08),
+                10.392304 * (l3_cable + t00) / (9.0 * t05 + 3.0 * t10 * t10),
+                10.392304 * t03 / (9.0 * t05 + 3.0 * t10 * t10),
+                10.392304 * (l2_cable + t08) / (9.0 * t05 + 3.0 * t10 * t10),
             ],
             [0.33333334, 0.33333334, 0.33333334],
         ]
@@ -8370,7 +6397,7 @@ pub mod f32 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 726 (173 add, 525 mul, 20 div, 3 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 457 (119 add, 310 mul, 20 div, 3 trig, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -8380,202 +6407,199 @@ pub mod f32 {
         // inputs
         let [l1_cable, l2_cable, l3_cable] = *lengths;
         // segment configuration
-        let s0_t0 = l1_cable + l2_cable + l3_cable;
-        let s0_t1 = l1_cable - l2_cable;
-        let s0_t2 = -l3_cable;
-        let s0_t3 = l1_cable + s0_t2;
-        let s0_t4 = l2_cable + s0_t2;
-        let s0_t5 = libm::sqrtf(0.5 * (s0_t1 * s0_t1 + s0_t3 * s0_t3 + s0_t4 * s0_t4));
-        let s0_t6 = libm::atan2f(
-            1.7320508 * (l2_cable + l3_cable - 2.0 * l1_cable),
-            3.0 * s0_t4,
-        );
-        let kappa_seg1 = 19.801981 * s0_t5 / s0_t0;
-        let phi_seg1 = s0_t6;
-        let len_seg1 = 0.33333334 * s0_t0;
+        let s0_t0 = l1_cable - l2_cable;
+        let s0_t1 = -l3_cable;
+        let s0_t2 = l1_cable + s0_t1;
+        let s0_t3 = l2_cable + s0_t1;
+        let s0_t4 = libm::sqrtf(0.5 * (s0_t0 * s0_t0 + s0_t2 * s0_t2 + s0_t3 * s0_t3));
+        let s0_t5 = l2_cable + l3_cable;
+        let s0_t6 = l1_cable + s0_t5;
+        let s0_t7 = libm::atan2f(1.7320508 * (s0_t5 - 2.0 * l1_cable), 3.0 * s0_t3);
+        let kappa_seg1 = 19.801981 * s0_t4 / s0_t6;
+        let phi_seg1 = s0_t7;
+        let len_seg1 = 0.33333334 * s0_t6;
         // outputs
         let s1_t00 = -l2_cable;
-        let s1_t01 = l2_cable + l3_cable - 2.0 * l1_cable;
-        let s1_t02 = -19.801981 * s0_t5 / (s0_t0 * s0_t0);
-        let s1_t03 = 9.9009905 * (s1_t00 + s0_t2 + 2.0 * l1_cable) / (s0_t0 * s0_t5)
-            + s1_t02;
-        let s1_t04 = -l1_cable;
-        let s1_t05 = s1_t02
-            + 9.9009905 * (s0_t2 + 2.0 * l2_cable + s1_t04) / (s0_t0 * s0_t5);
-        let s1_t06 = s1_t02
-            + 9.9009905 * (s1_t00 + s1_t04 + 2.0 * l3_cable) / (s0_t0 * s0_t5);
-        let s1_t07 = 10.392304 * l3_cable - 10.392304 * l2_cable;
-        let s1_t08 = 10.392304 * l1_cable - 10.392304 * l3_cable;
-        let s1_t09 = 10.392304 * l2_cable - 10.392304 * l1_cable;
-        let s1_t10 = len_seg1 * len_seg1;
+        let s1_t01 = -l1_cable;
+        let s1_t02 = len_seg1 * len_seg1;
         let (s_phi_seg1, c_phi_seg1) = libm::sincosf(phi_seg1);
-        let s1_t11 = kappa_seg1 * kappa_seg1;
-        let s1_t12 = c_phi_seg1 * c_phi_seg1;
-        let s1_t13 = s_phi_seg1 * s_phi_seg1;
-        let s1_t14 = kappa_seg1 * len_seg1;
-        let s1_t15 = 0.5 * kappa_seg1 * len_seg1;
-        let s1_t16 = sphj0(s1_t15);
-        let s1_t17 = s1_t16 * s1_t16;
-        let s1_t18 = sphj0(s1_t14);
-        let s1_t19 = sphj1(s1_t15);
-        let s1_t20 = len_seg1 * len_seg1 * len_seg1 * len_seg1;
-        let s1_t21 = 0.5 * s1_t10 * c_phi_seg1 * s1_t17
-            - 0.25 * c_phi_seg1 * s1_t11 * s1_t16 * s1_t19 * s1_t20;
-        let s1_t22 = 0.5 * s1_t10 * s_phi_seg1 * s1_t17
-            - 0.25 * s_phi_seg1 * s1_t11 * s1_t16 * s1_t19 * s1_t20;
-        let s1_t23 = sphj1(s1_t14);
-        let s1_t24 = len_seg1 * len_seg1 * len_seg1;
-        let s1_t25 = kappa_seg1 * kappa_seg1 * kappa_seg1;
-        let s1_t26 = s1_t16 * s1_t16 * s1_t16 * s1_t16;
-        let s1_t27 = s1_t16 * s1_t16 * s1_t16;
-        let s1_t28 = len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1;
-        let s1_t29 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
-        let s1_t30 = s1_t18 * s1_t18;
-        let s1_t31 = c_phi_seg1 * c_phi_seg1 * c_phi_seg1;
-        let s1_t32 = s_phi_seg1 * s_phi_seg1 * s_phi_seg1;
-        let s1_t33 = 0.25 * c_phi_seg1 * s_phi_seg1 * s1_t16 * s1_t19 * s1_t20 * s1_t25
-            - kappa_seg1 * s1_t10 * c_phi_seg1 * s_phi_seg1 * s1_t17
-            + 0.5 * s_phi_seg1 * s1_t20 * s1_t25 * s1_t26 * s1_t31
-            - 0.125 * s_phi_seg1 * s1_t19 * s1_t27 * s1_t28 * s1_t29 * s1_t31
-            + 0.5 * c_phi_seg1 * s1_t20 * s1_t25 * s1_t26 * s1_t32
-            - 0.125 * c_phi_seg1 * s1_t19 * s1_t27 * s1_t28 * s1_t29 * s1_t32
-            + kappa_seg1 * s1_t10 * c_phi_seg1 * s_phi_seg1 * s1_t30
-            - c_phi_seg1 * s_phi_seg1 * s1_t18 * s1_t20 * s1_t23 * s1_t25;
-        let s1_t34 = len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1;
-        let s1_t35 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
-        let s1_t36 = len_seg1 * c_phi_seg1 * s1_t18
-            - c_phi_seg1 * s1_t11 * s1_t23 * s1_t24
-            + s1_t11 * s1_t17 * s1_t18 * s1_t24 * s1_t31
-            - 0.25 * s1_t16 * s1_t18 * s1_t19 * s1_t31 * s1_t34 * s1_t35
-            + c_phi_seg1 * s1_t11 * s1_t13 * s1_t17 * s1_t18 * s1_t24
-            - 0.25 * c_phi_seg1 * s1_t13 * s1_t16 * s1_t18 * s1_t19 * s1_t34 * s1_t35
-            - 0.5 * c_phi_seg1 * s1_t11 * s1_t17 * s1_t18 * s1_t24
-            + 0.5 * c_phi_seg1 * s1_t17 * s1_t23 * s1_t34 * s1_t35;
-        let s1_t37 = s_phi_seg1 * s1_t11 * s1_t23 * s1_t24
-            - len_seg1 * s_phi_seg1 * s1_t18
-            - 0.5 * s_phi_seg1 * s1_t12 * s1_t17 * s1_t23 * s1_t34 * s1_t35
-            + 0.5 * s_phi_seg1 * s1_t11 * s1_t12 * s1_t17 * s1_t18 * s1_t24
-            - 0.5 * s1_t17 * s1_t23 * s1_t32 * s1_t34 * s1_t35
-            + 0.5 * s1_t11 * s1_t17 * s1_t18 * s1_t24 * s1_t32
-            - s_phi_seg1 * s1_t11 * s1_t17 * s1_t18 * s1_t24
-            + 0.25 * s_phi_seg1 * s1_t16 * s1_t18 * s1_t19 * s1_t34 * s1_t35;
-        let s1_t38 = 0.5 * s_phi_seg1 * s1_t17 * s1_t18 * s1_t24 * s1_t25
-            - kappa_seg1 * len_seg1 * s_phi_seg1 * s1_t18
-            - 0.5 * s1_t17 * s1_t18 * s1_t24 * s1_t25 * s1_t32
-            - 0.5 * s_phi_seg1 * s1_t12 * s1_t17 * s1_t18 * s1_t24 * s1_t25;
-        let s1_t39 = 0.5 * s1_t10 * s1_t11 * s1_t13 * s1_t17
-            - 0.5 * s1_t10 * s1_t11 * s1_t12 * s1_t17
-            + 0.25 * s1_t12 * s1_t13 * s1_t20 * s1_t26 * s1_t35
-            + 0.25 * s1_t20 * c_phi_seg1 * c_phi_seg1 * c_phi_seg1 * c_phi_seg1 * s1_t26
-                * s1_t35 + s1_t10 * s1_t11 * s1_t12 * s1_t30;
-        let s1_t40 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1
-            * kappa_seg1;
-        let s1_t41 = -0.083333336 * c_phi_seg1 * s1_t16 * s1_t19 * s1_t24 * s1_t25;
-        let s1_t42 = 0.33333334 * kappa_seg1 * len_seg1 * c_phi_seg1 * s1_t17;
-        let s1_t43 = -0.083333336 * s_phi_seg1 * s1_t16 * s1_t19 * s1_t24 * s1_t25;
-        let s1_t44 = 0.33333334 * kappa_seg1 * len_seg1 * s_phi_seg1 * s1_t17;
-        let s1_t45 = -0.33333334 * s1_t10 * s1_t11 * s1_t23;
-        let s1_t46 = 0.33333334 * s1_t18;
-        let s1_t47 = 0.083333336 * s_phi_seg1 * s1_t16 * s1_t18 * s1_t19 * s1_t20
-            * s1_t29;
-        let s1_t48 = -0.33333334 * s1_t10 * s_phi_seg1 * s1_t17 * s1_t18 * s1_t25;
-        let s1_t49 = 0.16666667 * s1_t10 * s1_t17 * s1_t18 * s1_t25 * s1_t32;
-        let s1_t50 = -0.16666667 * s1_t17 * s1_t20 * s1_t23 * s1_t29 * s1_t32;
-        let s1_t51 = 0.16666667 * s1_t10 * s_phi_seg1 * s1_t12 * s1_t17 * s1_t18
-            * s1_t25;
-        let s1_t52 = -0.16666667 * s_phi_seg1 * s1_t12 * s1_t17 * s1_t20 * s1_t23
-            * s1_t29;
-        let s1_t53 = -0.33333334 * kappa_seg1 * s_phi_seg1 * s1_t18;
-        let s1_t54 = 0.33333334 * s1_t10 * s_phi_seg1 * s1_t23 * s1_t25;
-        let s1_t55 = 0.16666667 * c_phi_seg1 * s1_t17 * s1_t20 * s1_t23 * s1_t29;
-        let s1_t56 = -0.16666667 * s1_t10 * c_phi_seg1 * s1_t17 * s1_t18 * s1_t25;
-        let s1_t57 = -0.083333336 * c_phi_seg1 * s1_t13 * s1_t16 * s1_t18 * s1_t19
-            * s1_t20 * s1_t29;
-        let s1_t58 = 0.33333334 * s1_t10 * c_phi_seg1 * s1_t13 * s1_t17 * s1_t18
-            * s1_t25;
-        let s1_t59 = -0.083333336 * s1_t16 * s1_t18 * s1_t19 * s1_t20 * s1_t29 * s1_t31;
-        let s1_t60 = 0.33333334 * s1_t10 * s1_t17 * s1_t18 * s1_t25 * s1_t31;
-        let s1_t61 = -0.33333334 * s1_t10 * c_phi_seg1 * s1_t23 * s1_t25;
-        let s1_t62 = 0.33333334 * kappa_seg1 * c_phi_seg1 * s1_t18;
-        let s1_t63 = -0.33333334 * c_phi_seg1 * s_phi_seg1 * s1_t18 * s1_t23 * s1_t24
-            * s1_t35;
-        let s1_t64 = 0.33333334 * len_seg1 * c_phi_seg1 * s_phi_seg1 * s1_t11 * s1_t30;
-        let s1_t65 = -0.041666668 * c_phi_seg1 * s1_t19 * s1_t27 * s1_t32 * s1_t34
-            * s1_t40;
-        let s1_t66 = 0.16666667 * c_phi_seg1 * s1_t24 * s1_t26 * s1_t32 * s1_t35;
-        let s1_t67 = -0.041666668 * s_phi_seg1 * s1_t19 * s1_t27 * s1_t31 * s1_t34
-            * s1_t40;
-        let s1_t68 = 0.16666667 * s_phi_seg1 * s1_t24 * s1_t26 * s1_t31 * s1_t35;
-        let s1_t69 = 0.083333336 * c_phi_seg1 * s_phi_seg1 * s1_t16 * s1_t19 * s1_t24
-            * s1_t35;
-        let s1_t70 = -0.33333334 * len_seg1 * c_phi_seg1 * s_phi_seg1 * s1_t11 * s1_t17;
+        let s1_t03 = kappa_seg1 * kappa_seg1;
+        let s1_t04 = c_phi_seg1 * c_phi_seg1;
+        let s1_t05 = s_phi_seg1 * s_phi_seg1;
+        let s1_t06 = kappa_seg1 * len_seg1;
+        let s1_t07 = sphj0(s1_t06);
+        let s1_t08 = len_seg1 * len_seg1 * len_seg1 * len_seg1;
+        let s1_t09 = sphj1(s1_t06);
+        let s1_t10 = len_seg1 * len_seg1 * len_seg1;
+        let s1_t11 = kappa_seg1 * kappa_seg1 * kappa_seg1;
+        let s1_t12 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
+        let s1_t13 = s1_t07 * s1_t07;
+        let s1_t14 = c_phi_seg1 * c_phi_seg1 * c_phi_seg1;
+        let s1_t15 = s_phi_seg1 * s_phi_seg1 * s_phi_seg1;
+        let s1_t16 = len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1;
+        let s1_t17 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
+        let s1_t18 = s0_t5 - 2.0 * l1_cable;
+        let s1_t19 = -19.801981 * s0_t4 / (s0_t6 * s0_t6);
+        let s1_t20 = 9.9009905 * (s1_t00 + s0_t1 + 2.0 * l1_cable) / (s0_t4 * s0_t6)
+            + s1_t19;
+        let s1_t21 = s1_t19
+            + 9.9009905 * (s0_t1 + 2.0 * l2_cable + s1_t01) / (s0_t4 * s0_t6);
+        let s1_t22 = s1_t19
+            + 9.9009905 * (s1_t00 + s1_t01 + 2.0 * l3_cable) / (s0_t4 * s0_t6);
+        let s1_t23 = 10.392304 * (l3_cable + s1_t00);
+        let s1_t24 = 10.392304 * s0_t2;
+        let s1_t25 = 10.392304 * (l2_cable + s1_t01);
+        let s1_t26 = 0.5 * s1_t06;
+        let s1_t27 = sphj0(s1_t26);
+        let s1_t28 = s1_t27 * s1_t27;
+        let s1_t29 = s1_t02 * s1_t28;
+        let s1_t30 = -0.5 * s1_t04;
+        let s1_t31 = s_phi_seg1 * s1_t07;
+        let s1_t32 = sphj1(s1_t26);
+        let s1_t33 = 0.5 * c_phi_seg1;
+        let s1_t34 = c_phi_seg1 * s1_t03;
+        let s1_t35 = s1_t27 * s1_t32;
+        let s1_t36 = -0.25 * s1_t35;
+        let s1_t37 = s1_t08 * s1_t36;
+        let s1_t38 = s1_t29 * s1_t33 + s1_t34 * s1_t37;
+        let s1_t39 = 0.5 * s1_t29;
+        let s1_t40 = kappa_seg1 * s1_t29;
+        let s1_t41 = c_phi_seg1 * s_phi_seg1;
+        let s1_t42 = s1_t08 * s1_t11;
+        let s1_t43 = 0.25 * s1_t35;
+        let s1_t44 = c_phi_seg1 * s1_t07;
+        let s1_t45 = s1_t09 * s1_t10;
+        let s1_t46 = s_phi_seg1 * s1_t09;
+        let s1_t47 = s1_t27 * s1_t27 * s1_t27 * s1_t27;
+        let s1_t48 = s_phi_seg1 * s1_t14;
+        let s1_t49 = s1_t42 * s1_t47;
+        let s1_t50 = s1_t32 * s1_t27 * s1_t27 * s1_t27;
+        let s1_t51 = len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1
+            * s1_t12 * -0.125 * s1_t50;
+        let s1_t52 = c_phi_seg1 * s1_t15;
+        let s1_t53 = s1_t13 * s1_t41;
+        let s1_t54 = s1_t44 * s1_t46;
+        let s1_t55 = s1_t10 * s1_t28;
+        let s1_t56 = s1_t03 * s1_t55;
+        let s1_t57 = s1_t07 * s1_t14;
+        let s1_t58 = s1_t16 * s1_t17;
+        let s1_t59 = s1_t05 * s1_t44;
+        let s1_t60 = s1_t09 * s1_t28;
+        let s1_t61 = s1_t28 * s1_t46;
+        let s1_t62 = 0.5 * s1_t31;
+        let s1_t63 = s1_t15 * s1_t60;
+        let s1_t64 = s1_t07 * s1_t15;
+        let s1_t65 = 0.25 * s1_t08 * s1_t17 * s1_t47;
+        let s1_t66 = s1_t02 * s1_t03;
+        let s1_t67 = s1_t40 * -0.5 * s_phi_seg1;
+        let s1_t68 = -0.083333336 * s1_t35;
+        let s1_t69 = s1_t33 * s1_t40;
+        let s1_t70 = kappa_seg1 * s1_t45;
+        let s1_t71 = -0.33333334 * s1_t09;
+        let s1_t72 = s1_t06 * s1_t44;
+        let s1_t73 = s1_t08 * s1_t12;
+        let s1_t74 = 0.083333336 * s1_t35;
+        let s1_t75 = s1_t11 * s1_t29;
+        let s1_t76 = -0.33333334 * s1_t31;
+        let s1_t77 = 0.16666667 * s1_t75;
+        let s1_t78 = -0.16666667 * s1_t73;
+        let s1_t79 = s1_t02 * s1_t11;
+        let s1_t80 = s1_t10 * s1_t17;
+        let s1_t81 = len_seg1 * s1_t03;
+        let s1_t82 = 0.33333334 * s1_t07 + s1_t66 * s1_t71;
+        let s1_t83 = s_phi_seg1 * (s1_t39 + s1_t03 * s1_t37);
+        let s1_t84 = s1_t15 * s1_t33 * s1_t49 + s1_t51 * s1_t52
+            + kappa_seg1 * s1_t02 * s1_t53 - s1_t42 * s1_t54
+            + s1_t41 * (s1_t42 * s1_t43 - s1_t40) + s1_t48 * (s1_t51 + 0.5 * s1_t49);
+        let s1_t85 = len_seg1 * s1_t44 - s1_t34 * s1_t45 + s1_t33 * s1_t58 * s1_t60
+            + s1_t56 * (s1_t57 + s1_t59 - 0.5 * s1_t44)
+            + s1_t36 * s1_t58 * (s1_t57 + s1_t59);
+        let s1_t86 = s1_t03 * s1_t10 * s1_t46 + s1_t30 * s1_t58 * s1_t61
+            + s1_t04 * s1_t56 * s1_t62 + s1_t31 * (s1_t43 * s1_t58 - len_seg1 - s1_t56)
+            + 0.5 * (s1_t56 * s1_t64 - s1_t58 * s1_t63);
+        let s1_t87 = s1_t11 * s1_t55 * (s1_t62 - 0.5 * s1_t64 + s1_t30 * s1_t31)
+            - s1_t06 * s1_t31;
+        let s1_t88 = c_phi_seg1 * c_phi_seg1 * c_phi_seg1 * c_phi_seg1 * s1_t65
+            + s1_t03 * (s1_t29 * s1_t30 + s1_t05 * s1_t39)
+            + s1_t04 * (s1_t05 * s1_t65 + s1_t13 * s1_t66);
+        let s1_t89 = s1_t68 * s1_t10 * s1_t11 + s1_t06 * 0.33333334 * s1_t28;
+        let s1_t90 = c_phi_seg1 * s1_t89;
+        let s1_t91 = s_phi_seg1 * s1_t89;
+        let s1_t92 = ((s1_t31 * s1_t73 * s1_t74 + s1_t75 * s1_t76)
+            + (s1_t64 * s1_t77 + s1_t63 * s1_t78))
+            + ((kappa_seg1 * s1_t76 + 0.33333334 * s1_t46 * s1_t79)
+                + s1_t04 * (s1_t31 * s1_t77 + s1_t61 * s1_t78));
+        let s1_t93 = s1_t68 * s1_t73 + 0.33333334 * s1_t75;
+        let s1_t94 = (0.16666667 * (c_phi_seg1 * s1_t60 * s1_t73 - s1_t44 * s1_t75)
+            + s1_t59 * s1_t93)
+            + ((c_phi_seg1 * s1_t71 * s1_t79 + 0.33333334 * kappa_seg1 * s1_t44)
+                + s1_t57 * s1_t93);
+        let s1_t95 = s1_t16 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1
+            * kappa_seg1 * kappa_seg1 * -0.041666668 * s1_t50
+            + s1_t80 * 0.16666667 * s1_t47;
+        let s1_t96 = (0.33333334 * (s1_t53 * s1_t81 - s1_t54 * s1_t80) + s1_t52 * s1_t95)
+            + (s1_t48 * s1_t95
+                + s1_t41 * (s1_t74 * s1_t80 - 0.33333334 * s1_t28 * s1_t81));
         [
             [
-                s1_t03 * s1_t21
-                    - 0.5 * s1_t07 * kappa_seg1 * s1_t10 * s_phi_seg1 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01) + s1_t41
-                    + s1_t42,
-                s1_t41 + s1_t42 + s1_t05 * s1_t21
-                    - 0.5 * s1_t08 * kappa_seg1 * s1_t10 * s_phi_seg1 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
-                s1_t41 + s1_t42 + s1_t06 * s1_t21
-                    - 0.5 * s1_t09 * kappa_seg1 * s1_t10 * s_phi_seg1 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t20 * s1_t38
+                    + s1_t23 * s1_t67 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t90,
+                s1_t21 * s1_t38
+                    + s1_t24 * s1_t67 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t90,
+                s1_t22 * s1_t38
+                    + s1_t25 * s1_t67 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t90,
             ],
             [
-                s1_t03 * s1_t22
-                    + 0.5 * s1_t07 * kappa_seg1 * s1_t10 * c_phi_seg1 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01) + s1_t43
-                    + s1_t44,
-                s1_t43 + s1_t44 + s1_t05 * s1_t22
-                    + 0.5 * s1_t08 * kappa_seg1 * s1_t10 * c_phi_seg1 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
-                s1_t43 + s1_t44 + s1_t06 * s1_t22
-                    + 0.5 * s1_t09 * kappa_seg1 * s1_t10 * c_phi_seg1 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t20 * s1_t83
+                    + s1_t23 * s1_t69 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t91,
+                s1_t21 * s1_t83
+                    + s1_t24 * s1_t69 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t91,
+                s1_t22 * s1_t83
+                    + s1_t25 * s1_t69 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t91,
             ],
             [
-                s1_t45 - s1_t03 * kappa_seg1 * s1_t23 * s1_t24 + s1_t46,
-                s1_t45 + s1_t46 - s1_t05 * kappa_seg1 * s1_t23 * s1_t24,
-                s1_t45 + s1_t46 - s1_t06 * kappa_seg1 * s1_t23 * s1_t24,
+                s1_t82 - s1_t20 * s1_t70,
+                s1_t82 - s1_t21 * s1_t70,
+                s1_t82 - s1_t22 * s1_t70,
             ],
             [
-                s1_t03 * s1_t37
-                    - s1_t07 * kappa_seg1 * len_seg1 * c_phi_seg1 * s1_t18
-                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01) + s1_t47 + s1_t48
-                    + s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54,
-                s1_t47 + s1_t48 + s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54
-                    + s1_t05 * s1_t37
-                    - s1_t08 * kappa_seg1 * len_seg1 * c_phi_seg1 * s1_t18
-                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
-                s1_t47 + s1_t48 + s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54
-                    + s1_t06 * s1_t37
-                    - s1_t09 * kappa_seg1 * len_seg1 * c_phi_seg1 * s1_t18
-                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t20 * s1_t86
+                    - s1_t23 * s1_t72 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t92,
+                s1_t21 * s1_t86
+                    - s1_t24 * s1_t72 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t92,
+                s1_t22 * s1_t86
+                    - s1_t25 * s1_t72 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t92,
             ],
             [
-                s1_t03 * s1_t36
-                    + s1_t07 * s1_t38 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01)
-                    + s1_t55 + s1_t56 + s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61
-                    + s1_t62,
-                s1_t55 + s1_t56 + s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62
-                    + s1_t05 * s1_t36
-                    + s1_t08 * s1_t38 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
-                s1_t55 + s1_t56 + s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62
-                    + s1_t06 * s1_t36
-                    + s1_t09 * s1_t38 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t20 * s1_t85
+                    + s1_t23 * s1_t87 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t94,
+                s1_t21 * s1_t85
+                    + s1_t24 * s1_t87 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t94,
+                s1_t22 * s1_t85
+                    + s1_t25 * s1_t87 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t94,
             ],
             [
-                s1_t03 * s1_t33
-                    + s1_t07 * s1_t39 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01)
-                    + s1_t63 + s1_t64 + s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69
-                    + s1_t70,
-                s1_t63 + s1_t64 + s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70
-                    + s1_t05 * s1_t33
-                    + s1_t08 * s1_t39 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
-                s1_t63 + s1_t64 + s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70
-                    + s1_t06 * s1_t33
-                    + s1_t09 * s1_t39 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t20 * s1_t84
+                    + s1_t23 * s1_t88 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t96,
+                s1_t21 * s1_t84
+                    + s1_t24 * s1_t88 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t96,
+                s1_t22 * s1_t84
+                    + s1_t25 * s1_t88 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t96,
             ],
         ]
     }
@@ -8585,7 +6609,7 @@ pub mod f32 {
     ///
     /// Returns `kappa >= 0` (1/m), `phi` (rad; a bend with negative kappa comes back as `(-kappa, phi + pi)`) and the arc length `l` (m). Straight (equal lengths): `kappa = 0`, `phi = beta_1 - 90 deg`.
     ///
-    /// Operation count after CSE: 21 (9 add, 9 mul, 1 div, 1 trig, 1 sqrt).
+    /// Operation count after CSE: 20 (8 add, 9 mul, 1 div, 1 trig, 1 sqrt).
     ///
     /// # Arguments
     ///
@@ -8593,17 +6617,15 @@ pub mod f32 {
     #[inline]
     pub fn cable_inverse_seg1(lengths: &[f32; 3]) -> [f32; 3] {
         let [l1_cable, l2_cable, l3_cable] = *lengths;
-        let t0 = l1_cable + l2_cable + l3_cable;
-        let t1 = l1_cable - l2_cable;
-        let t2 = -l3_cable;
-        let t3 = l1_cable + t2;
-        let t4 = l2_cable + t2;
-        let t5 = libm::sqrtf(0.5 * (t1 * t1 + t3 * t3 + t4 * t4));
-        let t6 = libm::atan2f(
-            1.7320508 * (l2_cable + l3_cable - 2.0 * l1_cable),
-            3.0 * t4,
-        );
-        [19.801981 * t5 / t0, t6, 0.33333334 * t0]
+        let t0 = l1_cable - l2_cable;
+        let t1 = -l3_cable;
+        let t2 = l1_cable + t1;
+        let t3 = l2_cable + t1;
+        let t4 = libm::sqrtf(0.5 * (t0 * t0 + t2 * t2 + t3 * t3));
+        let t5 = l2_cable + l3_cable;
+        let t6 = l1_cable + t5;
+        let t7 = libm::atan2f(1.7320508 * (t5 - 2.0 * l1_cable), 3.0 * t3);
+        [19.801981 * t4 / t6, t7, 0.33333334 * t6]
     }
     /// Damped-least-squares cable step for soft segment `seg1`: the cable length changes that move its frame origin by `dp`.
     ///
@@ -8613,7 +6635,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 324 (114 add, 187 mul, 18 div, 2 trig, 0 sqrt, 3 special).
+    /// Operation count after CSE: 311 (113 add, 175 mul, 18 div, 2 trig, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -8631,43 +6653,44 @@ pub mod f32 {
         let s0_t0 = 0.008 * kappa1;
         let s0_t1 = sphj0(s0_t0);
         let s0_t2 = s0_t1 * s0_t1;
-        let s0_t3 = kappa1 * kappa1;
-        let s0_t4 = sphj1(s0_t0);
-        let s0_t5 = sphj1(0.016 * kappa1);
-        let jv_0_0 = 0.000128 * c_phi1 * s0_t2
-            - 1.6384e-8 * c_phi1 * s0_t1 * s0_t3 * s0_t4;
-        let jv_0_1 = -0.000128 * kappa1 * s_phi1 * s0_t2;
+        let s0_t3 = sphj1(s0_t0);
+        let s0_t4 = sphj1(0.016 * kappa1);
+        let s0_t5 = 0.000128 * s0_t2;
+        let s0_t6 = s0_t5 + s0_t1 * kappa1 * kappa1 * -1.6384e-8 * s0_t3;
+        let s0_t7 = kappa1 * s_phi1;
+        let s0_t8 = kappa1 * c_phi1;
+        let jv_0_0 = c_phi1 * s0_t6;
+        let jv_0_1 = -0.000128 * s0_t2 * s0_t7;
         let jv_0_2 = 0.0;
         let jv_0_3 = 0.0;
         let jv_0_4 = 0.0;
         let jv_0_5 = 0.0;
-        let jv_1_0 = 0.000128 * s_phi1 * s0_t2
-            - 1.6384e-8 * s_phi1 * s0_t1 * s0_t3 * s0_t4;
-        let jv_1_1 = 0.000128 * kappa1 * c_phi1 * s0_t2;
+        let jv_1_0 = s_phi1 * s0_t6;
+        let jv_1_1 = s0_t5 * s0_t8;
         let jv_1_2 = 0.0;
         let jv_1_3 = 0.0;
         let jv_1_4 = 0.0;
         let jv_1_5 = 0.0;
-        let jv_2_0 = -4.096e-6 * kappa1 * s0_t5;
+        let jv_2_0 = -4.096e-6 * kappa1 * s0_t4;
         let jv_2_1 = 0.0;
         let jv_2_2 = 0.0;
         let jv_2_3 = 0.0;
         let jv_2_4 = 0.0;
         let jv_2_5 = 0.0;
         let lq_0_0 = -0.001616 * s_phi1;
-        let lq_0_1 = -0.001616 * kappa1 * c_phi1;
+        let lq_0_1 = -0.001616 * s0_t8;
         let lq_0_2 = 0.0;
         let lq_0_3 = 0.0;
         let lq_0_4 = 0.0;
         let lq_0_5 = 0.0;
         let lq_1_0 = 0.000808 * s_phi1 + 0.001399497 * c_phi1;
-        let lq_1_1 = 0.000808 * kappa1 * c_phi1 - 0.001399497 * kappa1 * s_phi1;
+        let lq_1_1 = 0.000808 * s0_t8 - 0.001399497 * s0_t7;
         let lq_1_2 = 0.0;
         let lq_1_3 = 0.0;
         let lq_1_4 = 0.0;
         let lq_1_5 = 0.0;
         let lq_2_0 = 0.000808 * s_phi1 - 0.001399497 * c_phi1;
-        let lq_2_1 = 0.000808 * kappa1 * c_phi1 + 0.001399497 * kappa1 * s_phi1;
+        let lq_2_1 = 0.000808 * s0_t8 + 0.001399497 * s0_t7;
         let lq_2_2 = 0.0;
         let lq_2_3 = 0.0;
         let lq_2_4 = 0.0;
@@ -8727,7 +6750,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 21 (4 add, 15 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 18 (4 add, 12 mul, 0 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -8736,11 +6759,13 @@ pub mod f32 {
     pub fn cable_jacobian_seg1(q: &[f32; 6]) -> [[f32; 6]; 3] {
         let [kappa1, phi1, _, _, _, _] = *q;
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let t0 = kappa1 * s_phi1;
+        let t1 = kappa1 * c_phi1;
         [
-            [-0.001616 * s_phi1, -0.001616 * kappa1 * c_phi1, 0.0, 0.0, 0.0, 0.0],
+            [-0.001616 * s_phi1, -0.001616 * t1, 0.0, 0.0, 0.0, 0.0],
             [
                 0.000808 * s_phi1 + 0.001399497 * c_phi1,
-                0.000808 * kappa1 * c_phi1 - 0.001399497 * kappa1 * s_phi1,
+                0.000808 * t1 - 0.001399497 * t0,
                 0.0,
                 0.0,
                 0.0,
@@ -8748,7 +6773,7 @@ pub mod f32 {
             ],
             [
                 0.000808 * s_phi1 - 0.001399497 * c_phi1,
-                0.000808 * kappa1 * c_phi1 + 0.001399497 * kappa1 * s_phi1,
+                0.000808 * t1 + 0.001399497 * t0,
                 0.0,
                 0.0,
                 0.0,
@@ -8762,7 +6787,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 17 (5 add, 10 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 14 (5 add, 7 mul, 0 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -8771,10 +6796,12 @@ pub mod f32 {
     pub fn cable_lengths_seg1(q: &[f32; 6]) -> [f32; 3] {
         let [kappa1, phi1, _, _, _, _] = *q;
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
+        let t0 = kappa1 * s_phi1;
+        let t1 = kappa1 * c_phi1;
         [
-            0.016 - 0.001616 * kappa1 * s_phi1,
-            0.000808 * kappa1 * s_phi1 + 0.001399497 * kappa1 * c_phi1 + 0.016,
-            0.000808 * kappa1 * s_phi1 - 0.001399497 * kappa1 * c_phi1 + 0.016,
+            0.016 - 0.001616 * t0,
+            0.000808 * t0 + 0.001399497 * t1 + 0.016,
+            0.000808 * t0 - 0.001399497 * t1 + 0.016,
         ]
     }
     /// Backbone of soft segment `seg2`: the point at arc length `s` from its base.
@@ -8783,7 +6810,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 98 (12 add, 77 mul, 0 div, 5 trig, 0 sqrt, 4 special).
+    /// Operation count after CSE: 58 (11 add, 38 mul, 0 div, 5 trig, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -8795,67 +6822,69 @@ pub mod f32 {
         let [kappa1, phi1, kappa2, phi2, _, _] = *q;
         let [s_arc] = *arc;
         // intermediates
+        let t00 = 0.016 * kappa1;
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
-        let t0 = sphj0(0.008 * kappa1);
-        let t1 = t0 * t0;
-        let t2 = sphj0(0.016 * kappa1);
-        let t3 = kappa1 * kappa1;
+        let t01 = sphj0(0.008 * kappa1);
+        let t02 = t01 * t01;
+        let t03 = sphj0(t00);
+        let t04 = t02 * kappa1 * kappa1;
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let t4 = libm::cosf(phi1 - phi2);
-        let t5 = s_arc * s_arc;
-        let t6 = sphj0(0.5 * kappa2 * s_arc);
-        let t7 = t6 * t6;
-        let t8 = sphj0(kappa2 * s_arc);
+        let t05 = libm::cosf(phi1 - phi2);
+        let t06 = c_phi1 * s_phi1;
+        let t07 = kappa2 * s_arc;
+        let t08 = sphj0(t07);
+        let t09 = s_arc * t08;
+        let t10 = sphj0(0.5 * t07);
+        let t11 = t10 * t10 * kappa2 * s_arc * s_arc;
+        let t12 = 0.5 * t11;
+        let t13 = t04 * -6.4e-5 * t11;
+        let t14 = c_phi2 * t13;
+        let t15 = s_phi2 * t13;
+        let t16 = 0.000128 * kappa1 * t02 + t00 * t03 * t09;
         // outputs
         [
-            0.000128 * kappa1 * c_phi1 * t1 + 0.5 * kappa2 * c_phi2 * t5 * t7
-                - 6.4e-5 * kappa2 * t1 * t3 * c_phi1 * c_phi1 * c_phi2 * t5 * t7
-                - 6.4e-5 * kappa2 * c_phi1 * s_phi1 * t1 * t3 * s_phi2 * t5 * t7
-                + 0.016 * kappa1 * c_phi1 * t2 * s_arc * t8,
-            0.000128 * kappa1 * s_phi1 * t1 + 0.5 * kappa2 * s_phi2 * t5 * t7
-                - 6.4e-5 * kappa2 * c_phi1 * s_phi1 * t1 * t3 * c_phi2 * t5 * t7
-                - 6.4e-5 * kappa2 * t1 * t3 * s_phi1 * s_phi1 * s_phi2 * t5 * t7
-                + 0.016 * kappa1 * s_phi1 * t2 * s_arc * t8,
-            0.016 * t2 + s_arc * t8 - 0.000128 * t1 * t3 * s_arc * t8
-                - 0.008 * kappa1 * kappa2 * t2 * t4 * t5 * t7,
+            c_phi2 * t12 + c_phi1 * c_phi1 * t14 + t06 * t15 + c_phi1 * t16,
+            s_phi2 * t12 + t06 * t14 + s_phi1 * s_phi1 * t15 + s_phi1 * t16,
+            t09 - 0.000128 * t04 * t09 + t03 * (0.016 - 0.008 * kappa1 * t05 * t11),
         ]
     }
     /// The actuator-space Jacobian `J_spec` of soft segment `seg2`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg2`.
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
     ///
-    /// Operation count after CSE: 63 (24 add, 31 mul, 7 div, 0 trig, 1 sqrt).
+    /// Operation count after CSE: 58 (22 add, 28 mul, 7 div, 0 trig, 1 sqrt).
     ///
     /// # Arguments
     ///
     /// * `lengths: &[f32; 3]`: cable lengths (m)
     #[inline]
     pub fn cable_inverse_jacobian_seg2(lengths: &[f32; 3]) -> [[f32; 3]; 3] {
+        // inputs
         let [l1_cable, l2_cable, l3_cable] = *lengths;
-        let t00 = l1_cable + l2_cable + l3_cable;
-        let t01 = -l2_cable;
-        let t02 = l1_cable + t01;
-        let t03 = -l3_cable;
-        let t04 = l1_cable + t03;
-        let t05 = l2_cable + t03;
-        let t06 = t05 * t05;
-        let t07 = libm::sqrtf(0.5 * (t02 * t02 + t04 * t04 + t06));
-        let t08 = l2_cable + l3_cable - 2.0 * l1_cable;
-        let t09 = -l1_cable;
-        let t10 = -23.255814 * t07 / (t00 * t00);
+        // intermediates
+        let t00 = -l2_cable;
+        let t01 = l1_cable + t00;
+        let t02 = -l3_cable;
+        let t03 = l1_cable + t02;
+        let t04 = l2_cable + t02;
+        let t05 = t04 * t04;
+        let t06 = libm::sqrtf(0.5 * (t01 * t01 + t03 * t03 + t05));
+        let t07 = l2_cable + l3_cable;
+        let t08 = -l1_cable;
+        let t09 = l1_cable + t07;
+        let t10 = t07 - 2.0 * l1_cable;
+        let t11 = -23.255814 * t06 / (t09 * t09);
+        // outputs
         [
             [
-                11.627907 * (t01 + t03 + 2.0 * l1_cable) / (t00 * t07) + t10,
-                t10 + 11.627907 * (t03 + 2.0 * l2_cable + t09) / (t00 * t07),
-                t10 + 11.627907 * (t01 + t09 + 2.0 * l3_cable) / (t00 * t07),
+                11.627907 * (t00 + t02 + 2.0 * l1_cable) / (t06 * t09) + t11,
+                t11 + 11.627907 * (t02 + 2.0 * l2_cable + t08) / (t06 * t09),
+                t11 + 11.627907 * (t00 + t08 + 2.0 * l3_cable) / (t06 * t09),
             ],
             [
-                (10.392304 * l3_cable - 10.392304 * l2_cable)
-                    / (9.0 * t06 + 3.0 * t08 * t08),
-                (10.392304 * l1_cable - 10.392304 * l3_cable)
-                    / (9.0 * t06 + 3.0 * t08 * t08),
-                (10.392304 * l2_cable - 10.392304 * l1_cable)
-                    / (9.0 * t06 + 3.0 * t08 * t08),
+                10.392304 * (l3_cable + t00) / (9.0 * t05 + 3.0 * t10 * t10),
+                10.392304 * t03 / (9.0 * t05 + 3.0 * t10 * t10),
+                10.392304 * (l2_cable + t08) / (9.0 * t05 + 3.0 * t10 * t10),
             ],
             [0.33333334, 0.33333334, 0.33333334],
         ]
@@ -8864,7 +6893,7 @@ pub mod f32 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 726 (173 add, 525 mul, 20 div, 3 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 458 (120 add, 310 mul, 20 div, 3 trig, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -8874,202 +6903,194 @@ pub mod f32 {
         // inputs
         let [l1_cable, l2_cable, l3_cable] = *lengths;
         // segment configuration
-        let s0_t0 = l1_cable + l2_cable + l3_cable;
-        let s0_t1 = l1_cable - l2_cable;
-        let s0_t2 = -l3_cable;
-        let s0_t3 = l1_cable + s0_t2;
-        let s0_t4 = l2_cable + s0_t2;
-        let s0_t5 = libm::sqrtf(0.5 * (s0_t1 * s0_t1 + s0_t3 * s0_t3 + s0_t4 * s0_t4));
-        let s0_t6 = libm::atan2f(
-            1.7320508 * (l2_cable + l3_cable - 2.0 * l1_cable),
-            3.0 * s0_t4,
-        );
-        let kappa_seg2 = 23.255814 * s0_t5 / s0_t0;
-        let phi_seg2 = s0_t6;
-        let len_seg2 = 0.33333334 * s0_t0;
+        let s0_t0 = l1_cable - l2_cable;
+        let s0_t1 = -l3_cable;
+        let s0_t2 = l1_cable + s0_t1;
+        let s0_t3 = l2_cable + s0_t1;
+        let s0_t4 = libm::sqrtf(0.5 * (s0_t0 * s0_t0 + s0_t2 * s0_t2 + s0_t3 * s0_t3));
+        let s0_t5 = l2_cable + l3_cable;
+        let s0_t6 = l1_cable + s0_t5;
+        let s0_t7 = libm::atan2f(1.7320508 * (s0_t5 - 2.0 * l1_cable), 3.0 * s0_t3);
+        let kappa_seg2 = 23.255814 * s0_t4 / s0_t6;
+        let phi_seg2 = s0_t7;
+        let len_seg2 = 0.33333334 * s0_t6;
         // outputs
         let s1_t00 = -l2_cable;
-        let s1_t01 = l2_cable + l3_cable - 2.0 * l1_cable;
-        let s1_t02 = -l1_cable;
-        let s1_t03 = 10.392304 * l3_cable - 10.392304 * l2_cable;
-        let s1_t04 = 10.392304 * l1_cable - 10.392304 * l3_cable;
-        let s1_t05 = 10.392304 * l2_cable - 10.392304 * l1_cable;
-        let s1_t06 = -23.255814 * s0_t5 / (s0_t0 * s0_t0);
-        let s1_t07 = 11.627907 * (s1_t00 + s0_t2 + 2.0 * l1_cable) / (s0_t0 * s0_t5)
-            + s1_t06;
-        let s1_t08 = s1_t06
-            + 11.627907 * (s0_t2 + 2.0 * l2_cable + s1_t02) / (s0_t0 * s0_t5);
-        let s1_t09 = s1_t06
-            + 11.627907 * (s1_t00 + s1_t02 + 2.0 * l3_cable) / (s0_t0 * s0_t5);
-        let s1_t10 = len_seg2 * len_seg2;
+        let s1_t01 = -l1_cable;
+        let s1_t02 = len_seg2 * len_seg2;
         let (s_phi_seg2, c_phi_seg2) = libm::sincosf(phi_seg2);
-        let s1_t11 = kappa_seg2 * kappa_seg2;
-        let s1_t12 = c_phi_seg2 * c_phi_seg2;
-        let s1_t13 = s_phi_seg2 * s_phi_seg2;
-        let s1_t14 = kappa_seg2 * len_seg2;
-        let s1_t15 = 0.5 * kappa_seg2 * len_seg2;
-        let s1_t16 = sphj0(s1_t15);
-        let s1_t17 = s1_t16 * s1_t16;
-        let s1_t18 = sphj0(s1_t14);
-        let s1_t19 = sphj1(s1_t15);
-        let s1_t20 = len_seg2 * len_seg2 * len_seg2 * len_seg2;
-        let s1_t21 = 0.5 * s1_t10 * c_phi_seg2 * s1_t17
-            - 0.25 * c_phi_seg2 * s1_t11 * s1_t16 * s1_t19 * s1_t20;
-        let s1_t22 = 0.5 * s1_t10 * s_phi_seg2 * s1_t17
-            - 0.25 * s_phi_seg2 * s1_t11 * s1_t16 * s1_t19 * s1_t20;
-        let s1_t23 = sphj1(s1_t14);
-        let s1_t24 = len_seg2 * len_seg2 * len_seg2;
-        let s1_t25 = kappa_seg2 * kappa_seg2 * kappa_seg2;
-        let s1_t26 = s1_t16 * s1_t16 * s1_t16 * s1_t16;
-        let s1_t27 = s1_t16 * s1_t16 * s1_t16;
-        let s1_t28 = len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2;
-        let s1_t29 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
-        let s1_t30 = s1_t18 * s1_t18;
-        let s1_t31 = c_phi_seg2 * c_phi_seg2 * c_phi_seg2;
-        let s1_t32 = s_phi_seg2 * s_phi_seg2 * s_phi_seg2;
-        let s1_t33 = 0.25 * c_phi_seg2 * s_phi_seg2 * s1_t16 * s1_t19 * s1_t20 * s1_t25
-            - kappa_seg2 * s1_t10 * c_phi_seg2 * s_phi_seg2 * s1_t17
-            + 0.5 * s_phi_seg2 * s1_t20 * s1_t25 * s1_t26 * s1_t31
-            - 0.125 * s_phi_seg2 * s1_t19 * s1_t27 * s1_t28 * s1_t29 * s1_t31
-            + 0.5 * c_phi_seg2 * s1_t20 * s1_t25 * s1_t26 * s1_t32
-            - 0.125 * c_phi_seg2 * s1_t19 * s1_t27 * s1_t28 * s1_t29 * s1_t32
-            + kappa_seg2 * s1_t10 * c_phi_seg2 * s_phi_seg2 * s1_t30
-            - c_phi_seg2 * s_phi_seg2 * s1_t18 * s1_t20 * s1_t23 * s1_t25;
-        let s1_t34 = len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2;
-        let s1_t35 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
-        let s1_t36 = len_seg2 * c_phi_seg2 * s1_t18
-            - c_phi_seg2 * s1_t11 * s1_t23 * s1_t24
-            + s1_t11 * s1_t17 * s1_t18 * s1_t24 * s1_t31
-            - 0.25 * s1_t16 * s1_t18 * s1_t19 * s1_t31 * s1_t34 * s1_t35
-            + c_phi_seg2 * s1_t11 * s1_t13 * s1_t17 * s1_t18 * s1_t24
-            - 0.25 * c_phi_seg2 * s1_t13 * s1_t16 * s1_t18 * s1_t19 * s1_t34 * s1_t35
-            - 0.5 * c_phi_seg2 * s1_t11 * s1_t17 * s1_t18 * s1_t24
-            + 0.5 * c_phi_seg2 * s1_t17 * s1_t23 * s1_t34 * s1_t35;
-        let s1_t37 = s_phi_seg2 * s1_t11 * s1_t23 * s1_t24
-            - len_seg2 * s_phi_seg2 * s1_t18
-            - 0.5 * s_phi_seg2 * s1_t12 * s1_t17 * s1_t23 * s1_t34 * s1_t35
-            + 0.5 * s_phi_seg2 * s1_t11 * s1_t12 * s1_t17 * s1_t18 * s1_t24
-            - 0.5 * s1_t17 * s1_t23 * s1_t32 * s1_t34 * s1_t35
-            + 0.5 * s1_t11 * s1_t17 * s1_t18 * s1_t24 * s1_t32
-            - s_phi_seg2 * s1_t11 * s1_t17 * s1_t18 * s1_t24
-            + 0.25 * s_phi_seg2 * s1_t16 * s1_t18 * s1_t19 * s1_t34 * s1_t35;
-        let s1_t38 = 0.5 * s_phi_seg2 * s1_t17 * s1_t18 * s1_t24 * s1_t25
-            - kappa_seg2 * len_seg2 * s_phi_seg2 * s1_t18
-            - 0.5 * s1_t17 * s1_t18 * s1_t24 * s1_t25 * s1_t32
-            - 0.5 * s_phi_seg2 * s1_t12 * s1_t17 * s1_t18 * s1_t24 * s1_t25;
-        let s1_t39 = 0.5 * s1_t10 * s1_t11 * s1_t13 * s1_t17
-            - 0.5 * s1_t10 * s1_t11 * s1_t12 * s1_t17
-            + 0.25 * s1_t12 * s1_t13 * s1_t20 * s1_t26 * s1_t35
-            + 0.25 * s1_t20 * c_phi_seg2 * c_phi_seg2 * c_phi_seg2 * c_phi_seg2 * s1_t26
-                * s1_t35 + s1_t10 * s1_t11 * s1_t12 * s1_t30;
-        let s1_t40 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2
-            * kappa_seg2;
-        let s1_t41 = -0.083333336 * c_phi_seg2 * s1_t16 * s1_t19 * s1_t24 * s1_t25;
-        let s1_t42 = 0.33333334 * kappa_seg2 * len_seg2 * c_phi_seg2 * s1_t17;
-        let s1_t43 = -0.083333336 * s_phi_seg2 * s1_t16 * s1_t19 * s1_t24 * s1_t25;
-        let s1_t44 = 0.33333334 * kappa_seg2 * len_seg2 * s_phi_seg2 * s1_t17;
-        let s1_t45 = -0.33333334 * s1_t10 * s1_t11 * s1_t23;
-        let s1_t46 = 0.33333334 * s1_t18;
-        let s1_t47 = 0.083333336 * s_phi_seg2 * s1_t16 * s1_t18 * s1_t19 * s1_t20
-            * s1_t29;
-        let s1_t48 = -0.33333334 * s1_t10 * s_phi_seg2 * s1_t17 * s1_t18 * s1_t25;
-        let s1_t49 = 0.16666667 * s1_t10 * s1_t17 * s1_t18 * s1_t25 * s1_t32;
-        let s1_t50 = -0.16666667 * s1_t17 * s1_t20 * s1_t23 * s1_t29 * s1_t32;
-        let s1_t51 = 0.16666667 * s1_t10 * s_phi_seg2 * s1_t12 * s1_t17 * s1_t18
-            * s1_t25;
-        let s1_t52 = -0.16666667 * s_phi_seg2 * s1_t12 * s1_t17 * s1_t20 * s1_t23
-            * s1_t29;
-        let s1_t53 = -0.33333334 * kappa_seg2 * s_phi_seg2 * s1_t18;
-        let s1_t54 = 0.33333334 * s1_t10 * s_phi_seg2 * s1_t23 * s1_t25;
-        let s1_t55 = 0.16666667 * c_phi_seg2 * s1_t17 * s1_t20 * s1_t23 * s1_t29;
-        let s1_t56 = -0.16666667 * s1_t10 * c_phi_seg2 * s1_t17 * s1_t18 * s1_t25;
-        let s1_t57 = -0.083333336 * c_phi_seg2 * s1_t13 * s1_t16 * s1_t18 * s1_t19
-            * s1_t20 * s1_t29;
-        let s1_t58 = 0.33333334 * s1_t10 * c_phi_seg2 * s1_t13 * s1_t17 * s1_t18
-            * s1_t25;
-        let s1_t59 = -0.083333336 * s1_t16 * s1_t18 * s1_t19 * s1_t20 * s1_t29 * s1_t31;
-        let s1_t60 = 0.33333334 * s1_t10 * s1_t17 * s1_t18 * s1_t25 * s1_t31;
-        let s1_t61 = -0.33333334 * s1_t10 * c_phi_seg2 * s1_t23 * s1_t25;
-        let s1_t62 = 0.33333334 * kappa_seg2 * c_phi_seg2 * s1_t18;
-        let s1_t63 = -0.33333334 * c_phi_seg2 * s_phi_seg2 * s1_t18 * s1_t23 * s1_t24
-            * s1_t35;
-        let s1_t64 = 0.33333334 * len_seg2 * c_phi_seg2 * s_phi_seg2 * s1_t11 * s1_t30;
-        let s1_t65 = -0.041666668 * c_phi_seg2 * s1_t19 * s1_t27 * s1_t32 * s1_t34
-            * s1_t40;
-        let s1_t66 = 0.16666667 * c_phi_seg2 * s1_t24 * s1_t26 * s1_t32 * s1_t35;
-        let s1_t67 = -0.041666668 * s_phi_seg2 * s1_t19 * s1_t27 * s1_t31 * s1_t34
-            * s1_t40;
-        let s1_t68 = 0.16666667 * s_phi_seg2 * s1_t24 * s1_t26 * s1_t31 * s1_t35;
-        let s1_t69 = 0.083333336 * c_phi_seg2 * s_phi_seg2 * s1_t16 * s1_t19 * s1_t24
-            * s1_t35;
-        let s1_t70 = -0.33333334 * len_seg2 * c_phi_seg2 * s_phi_seg2 * s1_t11 * s1_t17;
+        let s1_t03 = kappa_seg2 * kappa_seg2;
+        let s1_t04 = c_phi_seg2 * c_phi_seg2;
+        let s1_t05 = s_phi_seg2 * s_phi_seg2;
+        let s1_t06 = kappa_seg2 * len_seg2;
+        let s1_t07 = sphj0(s1_t06);
+        let s1_t08 = len_seg2 * len_seg2 * len_seg2 * len_seg2;
+        let s1_t09 = sphj1(s1_t06);
+        let s1_t10 = len_seg2 * len_seg2 * len_seg2;
+        let s1_t11 = kappa_seg2 * kappa_seg2 * kappa_seg2;
+        let s1_t12 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
+        let s1_t13 = s1_t07 * s1_t07;
+        let s1_t14 = c_phi_seg2 * c_phi_seg2 * c_phi_seg2;
+        let s1_t15 = s_phi_seg2 * s_phi_seg2 * s_phi_seg2;
+        let s1_t16 = len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2;
+        let s1_t17 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
+        let s1_t18 = s0_t5 - 2.0 * l1_cable;
+        let s1_t19 = 10.392304 * (l3_cable + s1_t00);
+        let s1_t20 = 10.392304 * s0_t2;
+        let s1_t21 = 10.392304 * (l2_cable + s1_t01);
+        let s1_t22 = -23.255814 * s0_t4 / (s0_t6 * s0_t6);
+        let s1_t23 = 11.627907 * (s1_t00 + s0_t1 + 2.0 * l1_cable) / (s0_t4 * s0_t6)
+            + s1_t22;
+        let s1_t24 = s1_t22
+            + 11.627907 * (s0_t1 + 2.0 * l2_cable + s1_t01) / (s0_t4 * s0_t6);
+        let s1_t25 = s1_t22
+            + 11.627907 * (s1_t00 + s1_t01 + 2.0 * l3_cable) / (s0_t4 * s0_t6);
+        let s1_t26 = 0.5 * s1_t06;
+        let s1_t27 = sphj0(s1_t26);
+        let s1_t28 = s1_t27 * s1_t27;
+        let s1_t29 = s1_t02 * s1_t28;
+        let s1_t30 = -0.5 * s1_t04;
+        let s1_t31 = s_phi_seg2 * s1_t07;
+        let s1_t32 = sphj1(s1_t26);
+        let s1_t33 = 0.5 * c_phi_seg2;
+        let s1_t34 = c_phi_seg2 * s1_t03;
+        let s1_t35 = s1_t27 * s1_t32;
+        let s1_t36 = -0.25 * s1_t35;
+        let s1_t37 = s1_t08 * s1_t36;
+        let s1_t38 = s1_t29 * s1_t33 + s1_t34 * s1_t37;
+        let s1_t39 = 0.5 * s1_t29;
+        let s1_t40 = kappa_seg2 * s1_t29;
+        let s1_t41 = c_phi_seg2 * s_phi_seg2;
+        let s1_t42 = s1_t08 * s1_t11;
+        let s1_t43 = 0.25 * s1_t35;
+        let s1_t44 = c_phi_seg2 * s1_t07;
+        let s1_t45 = s1_t09 * s1_t10;
+        let s1_t46 = s_phi_seg2 * s1_t09;
+        let s1_t47 = s1_t27 * s1_t27 * s1_t27 * s1_t27;
+        let s1_t48 = s_phi_seg2 * s1_t14;
+        let s1_t49 = s1_t42 * s1_t47;
+        let s1_t50 = s1_t32 * s1_t27 * s1_t27 * s1_t27;
+        let s1_t51 = -0.125 * len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2
+            * len_seg2 * s1_t12 * s1_t50;
+        let s1_t52 = c_phi_seg2 * s1_t15;
+        let s1_t53 = s1_t02 * s1_t13;
+        let s1_t54 = s1_t44 * s1_t46;
+        let s1_t55 = s1_t10 * s1_t28;
+        let s1_t56 = s1_t03 * s1_t55;
+        let s1_t57 = s1_t07 * s1_t14;
+        let s1_t58 = s1_t16 * s1_t17;
+        let s1_t59 = s1_t05 * s1_t44;
+        let s1_t60 = s1_t09 * s1_t28;
+        let s1_t61 = s1_t28 * s1_t46;
+        let s1_t62 = 0.5 * s1_t31;
+        let s1_t63 = s1_t15 * s1_t60;
+        let s1_t64 = s1_t07 * s1_t15;
+        let s1_t65 = s1_t40 * -0.5 * s_phi_seg2;
+        let s1_t66 = c_phi_seg2 * s1_t11;
+        let s1_t67 = -0.083333336 * s1_t35;
+        let s1_t68 = s1_t10 * s1_t67;
+        let s1_t69 = s1_t06 * 0.33333334 * s1_t28;
+        let s1_t70 = s1_t33 * s1_t40;
+        let s1_t71 = kappa_seg2 * s1_t45;
+        let s1_t72 = s1_t09 * -0.33333334 * s1_t02;
+        let s1_t73 = s1_t06 * s1_t44;
+        let s1_t74 = s1_t08 * s1_t12;
+        let s1_t75 = 0.083333336 * s1_t35;
+        let s1_t76 = s1_t11 * s1_t29;
+        let s1_t77 = -0.33333334 * s1_t31;
+        let s1_t78 = 0.16666667 * s1_t76;
+        let s1_t79 = -0.16666667 * s1_t74;
+        let s1_t80 = s1_t10 * s1_t17;
+        let s1_t81 = s1_t41 * len_seg2 * s1_t03;
+        let s1_t82 = s1_t66 * s1_t68 + c_phi_seg2 * s1_t69;
+        let s1_t83 = 0.33333334 * s1_t07 + s1_t03 * s1_t72;
+        let s1_t84 = s_phi_seg2 * (s1_t39 + s1_t03 * s1_t37);
+        let s1_t85 = s1_t15 * s1_t33 * s1_t49 + s1_t51 * s1_t52 - s1_t42 * s1_t54
+            + s1_t41 * (s1_t42 * s1_t43 - s1_t40 + kappa_seg2 * s1_t53)
+            + s1_t48 * (s1_t51 + 0.5 * s1_t49);
+        let s1_t86 = len_seg2 * s1_t44 - s1_t34 * s1_t45 + s1_t33 * s1_t58 * s1_t60
+            + s1_t56 * (s1_t57 + s1_t59 - 0.5 * s1_t44)
+            + s1_t36 * s1_t58 * (s1_t57 + s1_t59);
+        let s1_t87 = s1_t03 * s1_t10 * s1_t46 + s1_t30 * s1_t58 * s1_t61
+            + s1_t04 * s1_t56 * s1_t62 + s1_t31 * (s1_t43 * s1_t58 - len_seg2 - s1_t56)
+            + 0.5 * (s1_t56 * s1_t64 - s1_t58 * s1_t63);
+        let s1_t88 = s1_t11 * s1_t55 * (s1_t62 - 0.5 * s1_t64 + s1_t30 * s1_t31)
+            - s1_t06 * s1_t31;
+        let s1_t89 = s1_t03 * (s1_t29 * s1_t30 + s1_t05 * s1_t39 + s1_t04 * s1_t53)
+            + 0.25 * s1_t08 * s1_t17 * s1_t47
+                * (c_phi_seg2 * c_phi_seg2 * c_phi_seg2 * c_phi_seg2 + s1_t04 * s1_t05);
+        let s1_t90 = s_phi_seg2 * (s1_t69 + s1_t11 * s1_t68);
+        let s1_t91 = ((s1_t31 * s1_t74 * s1_t75 + s1_t76 * s1_t77)
+            + (s1_t64 * s1_t78 + s1_t63 * s1_t79))
+            + ((kappa_seg2 * s1_t77 + 0.33333334 * s1_t02 * s1_t11 * s1_t46)
+                + s1_t04 * (s1_t31 * s1_t78 + s1_t61 * s1_t79));
+        let s1_t92 = s1_t67 * s1_t74 + 0.33333334 * s1_t76;
+        let s1_t93 = (0.16666667 * (c_phi_seg2 * s1_t60 * s1_t74 - s1_t44 * s1_t76)
+            + s1_t59 * s1_t92)
+            + ((s1_t66 * s1_t72 + 0.33333334 * kappa_seg2 * s1_t44) + s1_t57 * s1_t92);
+        let s1_t94 = -0.041666668 * s1_t16 * kappa_seg2 * kappa_seg2 * kappa_seg2
+            * kappa_seg2 * kappa_seg2 * kappa_seg2 * s1_t50
+            + s1_t80 * 0.16666667 * s1_t47;
+        let s1_t95 = (0.33333334 * (s1_t13 * s1_t81 - s1_t54 * s1_t80) + s1_t52 * s1_t94)
+            + ((s1_t41 * s1_t75 * s1_t80 - 0.33333334 * s1_t28 * s1_t81)
+                + s1_t48 * s1_t94);
         [
             [
-                s1_t07 * s1_t21
-                    - 0.5 * s1_t03 * kappa_seg2 * s1_t10 * s_phi_seg2 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01) + s1_t41
-                    + s1_t42,
-                s1_t41 + s1_t42 + s1_t08 * s1_t21
-                    - 0.5 * s1_t04 * kappa_seg2 * s1_t10 * s_phi_seg2 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
-                s1_t41 + s1_t42 + s1_t09 * s1_t21
-                    - 0.5 * s1_t05 * kappa_seg2 * s1_t10 * s_phi_seg2 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t23 * s1_t38 + s1_t82
+                    + s1_t19 * s1_t65 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18),
+                s1_t24 * s1_t38 + s1_t82
+                    + s1_t20 * s1_t65 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18),
+                s1_t25 * s1_t38 + s1_t82
+                    + s1_t21 * s1_t65 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18),
             ],
             [
-                s1_t07 * s1_t22
-                    + 0.5 * s1_t03 * kappa_seg2 * s1_t10 * c_phi_seg2 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01) + s1_t43
-                    + s1_t44,
-                s1_t43 + s1_t44 + s1_t08 * s1_t22
-                    + 0.5 * s1_t04 * kappa_seg2 * s1_t10 * c_phi_seg2 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
-                s1_t43 + s1_t44 + s1_t09 * s1_t22
-                    + 0.5 * s1_t05 * kappa_seg2 * s1_t10 * c_phi_seg2 * s1_t17
-                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t23 * s1_t84
+                    + s1_t19 * s1_t70 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t90,
+                s1_t24 * s1_t84
+                    + s1_t20 * s1_t70 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t90,
+                s1_t25 * s1_t84
+                    + s1_t21 * s1_t70 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t90,
             ],
             [
-                s1_t45 - s1_t07 * kappa_seg2 * s1_t23 * s1_t24 + s1_t46,
-                s1_t45 + s1_t46 - s1_t08 * kappa_seg2 * s1_t23 * s1_t24,
-                s1_t45 + s1_t46 - s1_t09 * kappa_seg2 * s1_t23 * s1_t24,
+                s1_t83 - s1_t23 * s1_t71,
+                s1_t83 - s1_t24 * s1_t71,
+                s1_t83 - s1_t25 * s1_t71,
             ],
             [
-                s1_t07 * s1_t37
-                    - s1_t03 * kappa_seg2 * len_seg2 * c_phi_seg2 * s1_t18
-                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01) + s1_t47 + s1_t48
-                    + s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54,
-                s1_t47 + s1_t48 + s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54
-                    + s1_t08 * s1_t37
-                    - s1_t04 * kappa_seg2 * len_seg2 * c_phi_seg2 * s1_t18
-                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
-                s1_t47 + s1_t48 + s1_t49 + s1_t50 + s1_t51 + s1_t52 + s1_t53 + s1_t54
-                    + s1_t09 * s1_t37
-                    - s1_t05 * kappa_seg2 * len_seg2 * c_phi_seg2 * s1_t18
-                        / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t23 * s1_t87
+                    - s1_t19 * s1_t73 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t91,
+                s1_t24 * s1_t87
+                    - s1_t20 * s1_t73 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t91,
+                s1_t25 * s1_t87
+                    - s1_t21 * s1_t73 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t91,
             ],
             [
-                s1_t07 * s1_t36
-                    + s1_t03 * s1_t38 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01)
-                    + s1_t55 + s1_t56 + s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61
-                    + s1_t62,
-                s1_t55 + s1_t56 + s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62
-                    + s1_t08 * s1_t36
-                    + s1_t04 * s1_t38 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
-                s1_t55 + s1_t56 + s1_t57 + s1_t58 + s1_t59 + s1_t60 + s1_t61 + s1_t62
-                    + s1_t09 * s1_t36
-                    + s1_t05 * s1_t38 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t23 * s1_t86
+                    + s1_t19 * s1_t88 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t93,
+                s1_t24 * s1_t86
+                    + s1_t20 * s1_t88 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t93,
+                s1_t25 * s1_t86
+                    + s1_t21 * s1_t88 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t93,
             ],
             [
-                s1_t07 * s1_t33
-                    + s1_t03 * s1_t39 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01)
-                    + s1_t63 + s1_t64 + s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69
-                    + s1_t70,
-                s1_t63 + s1_t64 + s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70
-                    + s1_t08 * s1_t33
-                    + s1_t04 * s1_t39 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
-                s1_t63 + s1_t64 + s1_t65 + s1_t66 + s1_t67 + s1_t68 + s1_t69 + s1_t70
-                    + s1_t09 * s1_t33
-                    + s1_t05 * s1_t39 / (9.0 * s0_t4 * s0_t4 + 3.0 * s1_t01 * s1_t01),
+                s1_t23 * s1_t85
+                    + s1_t19 * s1_t89 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t95,
+                s1_t24 * s1_t85
+                    + s1_t20 * s1_t89 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t95,
+                s1_t25 * s1_t85
+                    + s1_t21 * s1_t89 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                    + s1_t95,
             ],
         ]
     }
@@ -9079,7 +7100,7 @@ pub mod f32 {
     ///
     /// Returns `kappa >= 0` (1/m), `phi` (rad; a bend with negative kappa comes back as `(-kappa, phi + pi)`) and the arc length `l` (m). Straight (equal lengths): `kappa = 0`, `phi = beta_1 - 90 deg`.
     ///
-    /// Operation count after CSE: 21 (9 add, 9 mul, 1 div, 1 trig, 1 sqrt).
+    /// Operation count after CSE: 20 (8 add, 9 mul, 1 div, 1 trig, 1 sqrt).
     ///
     /// # Arguments
     ///
@@ -9087,17 +7108,15 @@ pub mod f32 {
     #[inline]
     pub fn cable_inverse_seg2(lengths: &[f32; 3]) -> [f32; 3] {
         let [l1_cable, l2_cable, l3_cable] = *lengths;
-        let t0 = l1_cable + l2_cable + l3_cable;
-        let t1 = l1_cable - l2_cable;
-        let t2 = -l3_cable;
-        let t3 = l1_cable + t2;
-        let t4 = l2_cable + t2;
-        let t5 = libm::sqrtf(0.5 * (t1 * t1 + t3 * t3 + t4 * t4));
-        let t6 = libm::atan2f(
-            1.7320508 * (l2_cable + l3_cable - 2.0 * l1_cable),
-            3.0 * t4,
-        );
-        [23.255814 * t5 / t0, t6, 0.33333334 * t0]
+        let t0 = l1_cable - l2_cable;
+        let t1 = -l3_cable;
+        let t2 = l1_cable + t1;
+        let t3 = l2_cable + t1;
+        let t4 = libm::sqrtf(0.5 * (t0 * t0 + t2 * t2 + t3 * t3));
+        let t5 = l2_cable + l3_cable;
+        let t6 = l1_cable + t5;
+        let t7 = libm::atan2f(1.7320508 * (t5 - 2.0 * l1_cable), 3.0 * t3);
+        [23.255814 * t4 / t6, t7, 0.33333334 * t6]
     }
     /// Damped-least-squares cable step for soft segment `seg2`: the cable length changes that move its frame origin by `dp`.
     ///
@@ -9107,7 +7126,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 828 (204 add, 594 mul, 18 div, 4 trig, 0 sqrt, 8 special).
+    /// Operation count after CSE: 531 (171 add, 330 mul, 18 div, 4 trig, 0 sqrt, 8 special).
     ///
     /// # Arguments
     ///
@@ -9125,130 +7144,97 @@ pub mod f32 {
         let s0_t0 = sphj0(0.008 * kappa1);
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = kappa1 * kappa1;
-        let s0_t4 = -0.000128 * c_phi1 * s_phi1 * s0_t1 * s0_t3;
-        let fk_seg1_r00 = 1.0 - 0.000128 * s0_t1 * s0_t3 * c_phi1 * c_phi1;
-        let fk_seg1_r01 = s0_t4;
-        let fk_seg1_r02 = 0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r10 = s0_t4;
-        let fk_seg1_r11 = 1.0 - 0.000128 * s0_t1 * s0_t3 * s_phi1 * s_phi1;
-        let fk_seg1_r12 = 0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r20 = -0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r21 = -0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r22 = 1.0 - 0.000128 * s0_t1 * s0_t3;
-        let fk_seg1_px = 0.000128 * kappa1 * c_phi1 * s0_t1;
-        let fk_seg1_py = 0.000128 * kappa1 * s_phi1 * s0_t1;
+        let s0_t3 = 0.000128 * kappa1 * s0_t1;
+        let s0_t4 = kappa1 * s0_t2;
+        let s0_t5 = 0.016 * s0_t4;
+        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
+        let s0_t8 = -0.016 * s0_t4;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = s0_t7;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r10 = s0_t7;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r20 = c_phi1 * s0_t8;
+        let fk_seg1_r21 = s_phi1 * s0_t8;
+        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t3;
+        let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
         let s1_t0 = sphj0(0.003 * kappa2);
         let s1_t1 = s1_t0 * s1_t0;
         let s1_t2 = sphj0(0.006 * kappa2);
-        let fk_seg2_px = fk_seg1_px + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r00
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r01
-            + 0.006 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r10
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r11
-            + 0.006 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r20
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r21
-            + 0.006 * s1_t2 * fk_seg1_r22;
+        let s1_t3 = 0.006 * s1_t2;
+        let fk_seg2_px = fk_seg1_px + s1_t3 * fk_seg1_r02
+            + kappa2 * s1_t1 * 1.8e-5 * (c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01);
+        let fk_seg2_py = fk_seg1_py + s1_t3 * fk_seg1_r12
+            + kappa2 * s1_t1 * 1.8e-5 * (c_phi2 * fk_seg1_r10 + s_phi2 * fk_seg1_r11);
+        let fk_seg2_pz = fk_seg1_pz + s1_t3 * fk_seg1_r22
+            + kappa2 * s1_t1 * 1.8e-5 * (c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21);
         // jv_, lq_: J_v and L
-        let s2_t0 = sphj1(0.008 * kappa1);
-        let s2_t1 = sphj1(0.016 * kappa1);
-        let s2_t2 = kappa2 * kappa2;
-        let s2_t3 = sphj1(0.003 * kappa2);
-        let s2_t4 = sphj1(0.006 * kappa2);
-        let jv_0_0 = 0.000128 * c_phi1 * s0_t1
-            - 1.6384e-8 * c_phi1 * s0_t0 * s0_t3 * s2_t0
-            + 0.016 * s_phi1 * fk_seg1_r10 * fk_seg1_pz
-            - 0.016 * c_phi1 * fk_seg1_r11 * fk_seg1_pz
-            + 0.016 * c_phi1 * fk_seg1_r21 * fk_seg1_py
-            - 0.016 * s_phi1 * fk_seg1_r20 * fk_seg1_py
-            - 0.016 * s_phi1 * fk_seg1_r10 * fk_seg2_pz
-            + 0.016 * c_phi1 * fk_seg1_r11 * fk_seg2_pz
-            - 0.016 * c_phi1 * fk_seg1_r21 * fk_seg2_py
-            + 0.016 * s_phi1 * fk_seg1_r20 * fk_seg2_py;
-        let jv_0_1 = 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_pz
-            - 0.000128 * kappa1 * s_phi1 * s0_t1
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_pz
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg1_pz
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg1_py
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_py
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_py
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg2_pz
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg2_pz
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg2_pz
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg2_py
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg2_py
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg2_py;
-        let jv_0_2 = 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r00
-            - 3.24e-10 * c_phi2 * s1_t0 * s2_t2 * s2_t3 * fk_seg1_r00
-            + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r01
-            - 3.24e-10 * s_phi2 * s1_t0 * s2_t2 * s2_t3 * fk_seg1_r01
-            - 2.16e-7 * kappa2 * s2_t4 * fk_seg1_r02;
-        let jv_0_3 = 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r01
-            - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r00;
+        let s2_t00 = kappa1 * kappa1;
+        let s2_t01 = sphj1(0.008 * kappa1);
+        let s2_t02 = sphj1(0.016 * kappa1);
+        let s2_t03 = sphj1(0.003 * kappa2);
+        let s2_t04 = sphj1(0.006 * kappa2);
+        let s2_t05 = 0.000128 * s0_t1;
+        let s2_t06 = -2.16e-7 * kappa2 * s2_t04;
+        let s2_t07 = s2_t05 - 1.6384e-8 * s0_t0 * s2_t00 * s2_t01;
+        let s2_t08 = 1.8e-5 * s1_t1 - 3.24e-10 * s1_t0 * kappa2 * kappa2 * s2_t03;
+        let s2_t09 = fk_seg2_px - fk_seg1_px;
+        let s2_t10 = fk_seg2_py - fk_seg1_py;
+        let s2_t11 = fk_seg2_pz - fk_seg1_pz;
+        let s2_t12 = fk_seg1_py - fk_seg2_py;
+        let s2_t13 = fk_seg1_pz - fk_seg2_pz;
+        let s2_t14 = fk_seg1_r10 * s2_t13 + fk_seg1_r20 * s2_t10;
+        let s2_t15 = fk_seg1_px - fk_seg2_px;
+        let s2_t16 = fk_seg1_r00 * s2_t11 + fk_seg1_r20 * s2_t15;
+        let s2_t17 = fk_seg1_r00 * s2_t12 + fk_seg1_r10 * s2_t09;
+        let jv_0_0 = c_phi1 * s2_t07
+            + 0.016
+                * (c_phi1 * (fk_seg1_r11 * s2_t11 + fk_seg1_r21 * s2_t12)
+                    + s_phi1 * s2_t14);
+        let jv_0_1 = kappa1
+            * (0.016 * s0_t2
+                * (c_phi1 * s2_t14
+                    + s_phi1 * (fk_seg1_r11 * s2_t13 + fk_seg1_r21 * s2_t10))
+                - 0.000128 * s_phi1 * s0_t1)
+            + s0_t1 * 0.000128 * s2_t00 * (fk_seg1_r12 * s2_t13 + fk_seg1_r22 * s2_t10);
+        let jv_0_2 = fk_seg1_r02 * s2_t06 + c_phi2 * fk_seg1_r00 * s2_t08
+            + s_phi2 * fk_seg1_r01 * s2_t08;
+        let jv_0_3 = kappa2 * s1_t1 * 1.8e-5
+            * (c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00);
         let jv_0_4 = 0.0;
         let jv_0_5 = 0.0;
-        let jv_1_0 = 0.000128 * s_phi1 * s0_t1
-            - 1.6384e-8 * s_phi1 * s0_t0 * s0_t3 * s2_t0
-            + 0.016 * s_phi1 * fk_seg1_r20 * fk_seg1_px
-            - 0.016 * c_phi1 * fk_seg1_r21 * fk_seg1_px
-            + 0.016 * c_phi1 * fk_seg1_r01 * fk_seg1_pz
-            - 0.016 * s_phi1 * fk_seg1_r00 * fk_seg1_pz
-            - 0.016 * s_phi1 * fk_seg1_r20 * fk_seg2_px
-            + 0.016 * c_phi1 * fk_seg1_r21 * fk_seg2_px
-            - 0.016 * c_phi1 * fk_seg1_r01 * fk_seg2_pz
-            + 0.016 * s_phi1 * fk_seg1_r00 * fk_seg2_pz;
-        let jv_1_1 = 0.000128 * kappa1 * c_phi1 * s0_t1
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_px
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_px
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg1_px
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg1_pz
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_pz
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_pz
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg2_px
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg2_px
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg2_px
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg2_pz
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg2_pz
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg2_pz;
-        let jv_1_2 = 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r10
-            - 3.24e-10 * c_phi2 * s1_t0 * s2_t2 * s2_t3 * fk_seg1_r10
-            + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r11
-            - 3.24e-10 * s_phi2 * s1_t0 * s2_t2 * s2_t3 * fk_seg1_r11
-            - 2.16e-7 * kappa2 * s2_t4 * fk_seg1_r12;
-        let jv_1_3 = 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r11
-            - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r10;
+        let jv_1_0 = s_phi1 * s2_t07
+            + 0.016
+                * (c_phi1 * (fk_seg1_r01 * s2_t13 + fk_seg1_r21 * s2_t09)
+                    + s_phi1 * s2_t16);
+        let jv_1_1 = s0_t1 * 0.000128 * s2_t00
+            * (fk_seg1_r02 * s2_t11 + fk_seg1_r22 * s2_t15)
+            + kappa1
+                * (c_phi1 * s2_t05
+                    + 0.016 * s0_t2
+                        * (c_phi1 * s2_t16
+                            + s_phi1 * (fk_seg1_r01 * s2_t11 + fk_seg1_r21 * s2_t15)));
+        let jv_1_2 = fk_seg1_r12 * s2_t06 + c_phi2 * fk_seg1_r10 * s2_t08
+            + s_phi2 * fk_seg1_r11 * s2_t08;
+        let jv_1_3 = kappa2 * s1_t1 * 1.8e-5
+            * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10);
         let jv_1_4 = 0.0;
         let jv_1_5 = 0.0;
-        let jv_2_0 = 0.016 * s_phi1 * fk_seg1_r00 * fk_seg1_py
-            - 4.096e-6 * kappa1 * s2_t1 - 0.016 * c_phi1 * fk_seg1_r01 * fk_seg1_py
-            + 0.016 * c_phi1 * fk_seg1_r11 * fk_seg1_px
-            - 0.016 * s_phi1 * fk_seg1_r10 * fk_seg1_px
-            - 0.016 * s_phi1 * fk_seg1_r00 * fk_seg2_py
-            + 0.016 * c_phi1 * fk_seg1_r01 * fk_seg2_py
-            - 0.016 * c_phi1 * fk_seg1_r11 * fk_seg2_px
-            + 0.016 * s_phi1 * fk_seg1_r10 * fk_seg2_px;
-        let jv_2_1 = 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_py
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_py
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg1_py
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg1_px
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_px
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_px
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg2_py
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg2_py
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg2_py
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg2_px
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg2_px
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg2_px;
-        let jv_2_2 = 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r20
-            - 3.24e-10 * c_phi2 * s1_t0 * s2_t2 * s2_t3 * fk_seg1_r20
-            + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r21
-            - 3.24e-10 * s_phi2 * s1_t0 * s2_t2 * s2_t3 * fk_seg1_r21
-            - 2.16e-7 * kappa2 * s2_t4 * fk_seg1_r22;
-        let jv_2_3 = 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r21
-            - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r20;
+        let jv_2_0 = 0.016
+            * (c_phi1 * (fk_seg1_r01 * s2_t10 + fk_seg1_r11 * s2_t15) + s_phi1 * s2_t17)
+            - 4.096e-6 * kappa1 * s2_t02;
+        let jv_2_1 = kappa1 * 0.016 * s0_t2
+            * (c_phi1 * s2_t17 + s_phi1 * (fk_seg1_r01 * s2_t12 + fk_seg1_r11 * s2_t09))
+            + s0_t1 * 0.000128 * s2_t00 * (fk_seg1_r02 * s2_t12 + fk_seg1_r12 * s2_t09);
+        let jv_2_2 = fk_seg1_r22 * s2_t06 + c_phi2 * fk_seg1_r20 * s2_t08
+            + s_phi2 * fk_seg1_r21 * s2_t08;
+        let jv_2_3 = kappa2 * s1_t1 * 1.8e-5
+            * (c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20);
         let jv_2_4 = 0.0;
         let jv_2_5 = 0.0;
         let lq_0_0 = -0.001376 * s_phi1;
@@ -9258,15 +7244,15 @@ pub mod f32 {
         let lq_0_4 = 0.0;
         let lq_0_5 = 0.0;
         let lq_1_0 = 0.000688 * s_phi1 + 0.001191651 * c_phi1;
-        let lq_1_1 = 0.000688 * kappa1 * c_phi1 - 0.001191651 * kappa1 * s_phi1;
+        let lq_1_1 = kappa1 * (0.000688 * c_phi1 - 0.001191651 * s_phi1);
         let lq_1_2 = 0.000258 * s_phi2 + 0.00044686912 * c_phi2;
-        let lq_1_3 = 0.000258 * kappa2 * c_phi2 - 0.00044686912 * kappa2 * s_phi2;
+        let lq_1_3 = kappa2 * (0.000258 * c_phi2 - 0.00044686912 * s_phi2);
         let lq_1_4 = 0.0;
         let lq_1_5 = 0.0;
         let lq_2_0 = 0.000688 * s_phi1 - 0.001191651 * c_phi1;
-        let lq_2_1 = 0.000688 * kappa1 * c_phi1 + 0.001191651 * kappa1 * s_phi1;
+        let lq_2_1 = kappa1 * (0.000688 * c_phi1 + 0.001191651 * s_phi1);
         let lq_2_2 = 0.000258 * s_phi2 - 0.00044686912 * c_phi2;
-        let lq_2_3 = 0.000258 * kappa2 * c_phi2 + 0.00044686912 * kappa2 * s_phi2;
+        let lq_2_3 = kappa2 * (0.000258 * c_phi2 + 0.00044686912 * s_phi2);
         let lq_2_4 = 0.0;
         let lq_2_5 = 0.0;
         // a_: J_v J_v^T + lambda^2 I
@@ -9324,7 +7310,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 42 (8 add, 30 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (8 add, 24 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -9334,28 +7320,32 @@ pub mod f32 {
         let [kappa1, phi1, kappa2, phi2, _, _] = *q;
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let t0 = kappa2 * s_phi2;
+        let t1 = kappa1 * s_phi1;
+        let t2 = kappa1 * c_phi1;
+        let t3 = kappa2 * c_phi2;
         [
             [
                 -0.001376 * s_phi1,
-                -0.001376 * kappa1 * c_phi1,
+                -0.001376 * t2,
                 -0.000516 * s_phi2,
-                -0.000516 * kappa2 * c_phi2,
+                -0.000516 * t3,
                 0.0,
                 0.0,
             ],
             [
                 0.000688 * s_phi1 + 0.001191651 * c_phi1,
-                0.000688 * kappa1 * c_phi1 - 0.001191651 * kappa1 * s_phi1,
+                0.000688 * t2 - 0.001191651 * t1,
                 0.000258 * s_phi2 + 0.00044686912 * c_phi2,
-                0.000258 * kappa2 * c_phi2 - 0.00044686912 * kappa2 * s_phi2,
+                0.000258 * t3 - 0.00044686912 * t0,
                 0.0,
                 0.0,
             ],
             [
                 0.000688 * s_phi1 - 0.001191651 * c_phi1,
-                0.000688 * kappa1 * c_phi1 + 0.001191651 * kappa1 * s_phi1,
+                0.000688 * t2 + 0.001191651 * t1,
                 0.000258 * s_phi2 - 0.00044686912 * c_phi2,
-                0.000258 * kappa2 * c_phi2 + 0.00044686912 * kappa2 * s_phi2,
+                0.000258 * t3 + 0.00044686912 * t0,
                 0.0,
                 0.0,
             ],
@@ -9367,7 +7357,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 34 (10 add, 20 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -9377,12 +7367,15 @@ pub mod f32 {
         let [kappa1, phi1, kappa2, phi2, _, _] = *q;
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let t0 = kappa2 * s_phi2;
+        let t1 = kappa1 * s_phi1;
+        let t2 = kappa1 * c_phi1;
+        let t3 = kappa2 * c_phi2;
         [
-            0.022 - 0.001376 * kappa1 * s_phi1 - 0.000516 * kappa2 * s_phi2,
-            0.000688 * kappa1 * s_phi1 + 0.001191651 * kappa1 * c_phi1
-                + 0.000258 * kappa2 * s_phi2 + 0.00044686912 * kappa2 * c_phi2 + 0.022,
-            0.000688 * kappa1 * s_phi1 - 0.001191651 * kappa1 * c_phi1
-                + 0.000258 * kappa2 * s_phi2 - 0.00044686912 * kappa2 * c_phi2 + 0.022,
+            0.022 - 0.001376 * t1 - 0.000516 * t0,
+            0.000688 * t1 + 0.001191651 * t2 + 0.000258 * t0 + 0.00044686912 * t3
+                + 0.022,
+            0.000688 * t1 - 0.001191651 * t2 + 0.000258 * t0 - 0.00044686912 * t3 + 0.022,
         ]
     }
     /// Backbone of soft segment `seg3`: the point at arc length `s` from its base.
@@ -9391,7 +7384,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 459 (56 add, 387 mul, 0 div, 10 trig, 0 sqrt, 6 special).
+    /// Operation count after CSE: 171 (48 add, 107 mul, 0 div, 10 trig, 0 sqrt, 6 special).
     ///
     /// # Arguments
     ///
@@ -9407,89 +7400,68 @@ pub mod f32 {
         let t00 = sphj0(0.008 * kappa1);
         let t01 = t00 * t00;
         let t02 = sphj0(0.016 * kappa1);
-        let t03 = kappa1 * kappa1;
-        let t04 = c_phi1 * c_phi1;
-        let t05 = s_phi1 * s_phi1;
+        let t03 = t01 * kappa1 * kappa1;
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let t06 = sphj0(0.003 * kappa2);
-        let t07 = t06 * t06;
-        let t08 = sphj0(0.006 * kappa2);
-        let t09 = kappa2 * kappa2;
-        let t10 = c_phi2 * c_phi2;
-        let t11 = s_phi2 * s_phi2;
-        let t12 = libm::cosf(phi1 - phi2);
+        let t04 = sphj0(0.003 * kappa2);
+        let t05 = t04 * t04;
+        let t06 = sphj0(0.006 * kappa2);
+        let t07 = t05 * kappa2 * kappa2;
+        let t08 = libm::cosf(phi1 - phi2);
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
-        let t13 = -phi3;
-        let t14 = libm::cosf(phi2 + t13);
+        let t09 = -phi3;
+        let t10 = libm::cosf(phi2 + t09);
         let s_phi1_phi3 = libm::sinf(phi1 + phi3);
-        let t15 = libm::cosf(phi1 + t13);
-        let t16 = s_arc * s_arc;
-        let t17 = sphj0(0.5 * kappa3 * s_arc);
-        let t18 = t17 * t17;
-        let t19 = sphj0(kappa3 * s_arc);
+        let t11 = libm::cosf(phi1 + t09);
+        let t12 = 0.000128 * kappa1 * t01;
+        let t13 = kappa1 * t02;
+        let t14 = c_phi2 * s_phi2;
+        let t15 = kappa2 * t06;
+        let t16 = kappa2 * t05;
+        let t17 = c_phi1 * t13;
+        let t18 = s_phi1 * t13;
+        let t19 = c_phi1 * c_phi1 * t03;
+        let t20 = s_phi1 * s_phi1 * t03;
+        let t21 = t03 * c_phi1 * s_phi1;
+        let t22 = -2.304e-9 * t16;
+        let t23 = s_phi2 * s_phi2 * s_phi3;
+        let t24 = c_phi2 * c_phi2 * c_phi3;
+        let t25 = c_phi3 * t14;
+        let t26 = s_phi3 * t14;
+        let t27 = c_phi2 * t19 + s_phi2 * t21;
+        let t28 = c_phi2 * t21 + s_phi2 * t20;
+        let t29 = kappa3 * s_arc;
+        let t30 = sphj0(t29);
+        let t31 = s_arc * t30;
+        let t32 = sphj0(0.5 * t29);
+        let t33 = t32 * t32 * kappa3 * s_arc * s_arc;
+        let t34 = 0.5 * t33;
+        let t35 = -6.4e-5 * t33;
+        let t36 = c_phi3 * t35;
+        let t37 = t07 * t33;
+        let t38 = -9e-6 * t37;
+        let t39 = 1.152e-9 * t37;
+        let t40 = t21 * t39;
+        let t41 = s_phi3 * t35;
+        let t42 = t15 * t31;
+        let t43 = -7.68e-7 * t42;
+        let t44 = t07 * t31;
+        let t45 = t15 * t10 * t33;
+        let t46 = 9.6e-5 * t06 + 0.016 * t31 - 2.88e-7 * t44 - 4.8e-5 * t45;
+        let t47 = 1.8e-5 * t16 + 0.006 * t42;
+        let t48 = t38 + t19 * t39;
+        let t49 = t38 + t20 * t39;
         // outputs
         [
-            0.000128 * kappa1 * c_phi1 * t01 + 1.8e-5 * kappa2 * c_phi2 * t07
-                - 2.304e-9 * kappa2 * t01 * t03 * t04 * c_phi2 * t07
-                - 2.304e-9 * kappa2 * c_phi1 * s_phi1 * t01 * t03 * s_phi2 * t07
-                + 9.6e-5 * kappa1 * c_phi1 * t02 * t08
-                + 0.5 * kappa3 * c_phi3 * t16 * t18
-                - 6.4e-5 * kappa3 * t01 * t03 * t04 * c_phi3 * t16 * t18
-                - 9e-6 * kappa3 * t07 * t09 * t10 * c_phi3 * t16 * t18
-                + 1.152e-9 * kappa3 * t01 * t03 * t04 * t07 * t09 * t10 * c_phi3 * t16
-                    * t18
-                + 1.152e-9 * kappa3 * c_phi1 * s_phi1 * t01 * t03 * c_phi2 * s_phi2 * t07
-                    * t09 * c_phi3 * t16 * t18
-                - 6.4e-5 * kappa3 * c_phi1 * s_phi1 * t01 * t03 * s_phi3 * t16 * t18
-                - 9e-6 * kappa3 * c_phi2 * s_phi2 * t07 * t09 * s_phi3 * t16 * t18
-                + 1.152e-9 * kappa3 * t01 * t03 * t04 * c_phi2 * s_phi2 * t07 * t09
-                    * s_phi3 * t16 * t18
-                + 1.152e-9 * kappa3 * c_phi1 * s_phi1 * t01 * t03 * t07 * t09 * t11
-                    * s_phi3 * t16 * t18 + 0.016 * kappa1 * c_phi1 * t02 * s_arc * t19
-                + 0.006 * kappa2 * c_phi2 * t08 * s_arc * t19
-                - 7.68e-7 * kappa2 * t01 * t03 * t04 * c_phi2 * t08 * s_arc * t19
-                - 7.68e-7 * kappa2 * c_phi1 * s_phi1 * t01 * t03 * s_phi2 * t08 * s_arc
-                    * t19 - 2.88e-7 * kappa1 * c_phi1 * t02 * t07 * t09 * s_arc * t19
-                - 4.8e-5 * kappa1 * kappa2 * kappa3 * c_phi1 * t02 * t08 * t14 * t16
-                    * t18,
-            0.000128 * kappa1 * s_phi1 * t01 + 1.8e-5 * kappa2 * s_phi2 * t07
-                - 2.304e-9 * kappa2 * c_phi1 * s_phi1 * t01 * t03 * c_phi2 * t07
-                - 2.304e-9 * kappa2 * t01 * t03 * t05 * s_phi2 * t07
-                + 9.6e-5 * kappa1 * s_phi1 * t02 * t08
-                + 0.5 * kappa3 * s_phi3 * t16 * t18
-                - 6.4e-5 * kappa3 * c_phi1 * s_phi1 * t01 * t03 * c_phi3 * t16 * t18
-                - 9e-6 * kappa3 * c_phi2 * s_phi2 * t07 * t09 * c_phi3 * t16 * t18
-                + 1.152e-9 * kappa3 * c_phi1 * s_phi1 * t01 * t03 * t07 * t09 * t10
-                    * c_phi3 * t16 * t18
-                + 1.152e-9 * kappa3 * t01 * t03 * t05 * c_phi2 * s_phi2 * t07 * t09
-                    * c_phi3 * t16 * t18
-                - 6.4e-5 * kappa3 * t01 * t03 * t05 * s_phi3 * t16 * t18
-                - 9e-6 * kappa3 * t07 * t09 * t11 * s_phi3 * t16 * t18
-                + 1.152e-9 * kappa3 * c_phi1 * s_phi1 * t01 * t03 * c_phi2 * s_phi2 * t07
-                    * t09 * s_phi3 * t16 * t18
-                + 1.152e-9 * kappa3 * t01 * t03 * t05 * t07 * t09 * t11 * s_phi3 * t16
-                    * t18 + 0.016 * kappa1 * s_phi1 * t02 * s_arc * t19
-                + 0.006 * kappa2 * s_phi2 * t08 * s_arc * t19
-                - 7.68e-7 * kappa2 * c_phi1 * s_phi1 * t01 * t03 * c_phi2 * t08 * s_arc
-                    * t19
-                - 7.68e-7 * kappa2 * t01 * t03 * t05 * s_phi2 * t08 * s_arc * t19
-                - 2.88e-7 * kappa1 * s_phi1 * t02 * t07 * t09 * s_arc * t19
-                - 4.8e-5 * kappa1 * kappa2 * kappa3 * s_phi1 * t02 * t08 * t14 * t16
-                    * t18,
-            0.016 * t02 + 0.006 * t08 - 7.68e-7 * t01 * t03 * t08
-                - 2.88e-7 * kappa1 * kappa2 * t02 * t07 * t12 + s_arc * t19
-                + 1.44e-7 * kappa1 * kappa3 * c_phi1 * t02 * t07 * t09 * t10 * c_phi3
-                    * t16 * t18
-                + 1.44e-7 * kappa1 * kappa3 * s_phi1 * t02 * t07 * t09 * t11 * s_phi3
-                    * t16 * t18 - 0.000128 * t01 * t03 * s_arc * t19
-                - 1.8e-5 * t07 * t09 * s_arc * t19
-                + 2.304e-9 * t01 * t03 * t07 * t09 * s_arc * t19
-                - 9.6e-5 * kappa1 * kappa2 * t02 * t08 * t12 * s_arc * t19
-                + 1.44e-7 * kappa1 * kappa3 * t02 * c_phi2 * s_phi2 * t07 * t09
-                    * s_phi1_phi3 * t16 * t18
-                - 0.008 * kappa1 * kappa3 * t02 * t15 * t16 * t18
-                - 0.003 * kappa2 * kappa3 * t08 * t14 * t16 * t18
-                + 3.84e-7 * kappa2 * kappa3 * t01 * t03 * t08 * t14 * t16 * t18,
+            c_phi1 * t12 + t22 * t27 + c_phi3 * t34 + t19 * t36 + t21 * t41 + t17 * t46
+                + c_phi2 * t47 + t24 * t48 + t26 * t48 + (t23 + t25) * t40 + t27 * t43,
+            s_phi1 * t12 + s_phi3 * t34 + t21 * t36 + t20 * t41 + t18 * t46
+                + s_phi2 * t47 + t22 * t28 + t23 * t49 + t25 * t49 + (t24 + t26) * t40
+                + t28 * t43,
+            0.016 * t02 + 0.006 * t06 + t31 - 1.8e-5 * t44 - 0.008 * t11 * t13 * t33
+                - 0.003 * t45
+                + t03 * (2.304e-9 * t44 - 7.68e-7 * t06 - 0.000128 * t31 + 3.84e-7 * t45)
+                + (t17 * t24 + t18 * t23 + s_phi1_phi3 * t13 * t14) * 1.44e-7 * t37
+                + t08 * t13 * (-2.88e-7 * t16 - 9.6e-5 * t42),
         ]
     }
     /// Damped-least-squares cable step for soft segment `seg3`: the cable length changes that move its frame origin by `dp`.
@@ -9500,7 +7472,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 1470 (327 add, 1105 mul, 18 div, 6 trig, 0 sqrt, 14 special).
+    /// Operation count after CSE: 812 (257 add, 517 mul, 18 div, 6 trig, 0 sqrt, 14 special).
     ///
     /// # Arguments
     ///
@@ -9518,285 +7490,207 @@ pub mod f32 {
         let s0_t0 = sphj0(0.008 * kappa1);
         let s0_t1 = s0_t0 * s0_t0;
         let s0_t2 = sphj0(0.016 * kappa1);
-        let s0_t3 = kappa1 * kappa1;
-        let s0_t4 = -0.000128 * c_phi1 * s_phi1 * s0_t1 * s0_t3;
-        let fk_seg1_r00 = 1.0 - 0.000128 * s0_t1 * s0_t3 * c_phi1 * c_phi1;
-        let fk_seg1_r01 = s0_t4;
-        let fk_seg1_r02 = 0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r10 = s0_t4;
-        let fk_seg1_r11 = 1.0 - 0.000128 * s0_t1 * s0_t3 * s_phi1 * s_phi1;
-        let fk_seg1_r12 = 0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r20 = -0.016 * kappa1 * c_phi1 * s0_t2;
-        let fk_seg1_r21 = -0.016 * kappa1 * s_phi1 * s0_t2;
-        let fk_seg1_r22 = 1.0 - 0.000128 * s0_t1 * s0_t3;
-        let fk_seg1_px = 0.000128 * kappa1 * c_phi1 * s0_t1;
-        let fk_seg1_py = 0.000128 * kappa1 * s_phi1 * s0_t1;
+        let s0_t3 = 0.000128 * kappa1 * s0_t1;
+        let s0_t4 = kappa1 * s0_t2;
+        let s0_t5 = 0.016 * s0_t4;
+        let s0_t6 = -0.000128 * s0_t1 * kappa1 * kappa1;
+        let s0_t7 = c_phi1 * s_phi1 * s0_t6;
+        let s0_t8 = -0.016 * s0_t4;
+        let fk_seg1_r00 = c_phi1 * c_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r01 = s0_t7;
+        let fk_seg1_r02 = c_phi1 * s0_t5;
+        let fk_seg1_r10 = s0_t7;
+        let fk_seg1_r11 = s_phi1 * s_phi1 * s0_t6 + 1.0;
+        let fk_seg1_r12 = s_phi1 * s0_t5;
+        let fk_seg1_r20 = c_phi1 * s0_t8;
+        let fk_seg1_r21 = s_phi1 * s0_t8;
+        let fk_seg1_r22 = s0_t6 + 1.0;
+        let fk_seg1_px = c_phi1 * s0_t3;
+        let fk_seg1_py = s_phi1 * s0_t3;
         let fk_seg1_pz = 0.016 * s0_t2;
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let s1_t0 = sphj0(0.003 * kappa2);
-        let s1_t1 = s1_t0 * s1_t0;
-        let s1_t2 = sphj0(0.006 * kappa2);
-        let s1_t3 = kappa2 * kappa2;
-        let s1_t4 = c_phi2 * c_phi2;
-        let s1_t5 = s_phi2 * s_phi2;
-        let fk_seg2_r00 = fk_seg1_r00 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r00
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r01
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r01 = fk_seg1_r01
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r00
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r01
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_r02 = fk_seg1_r02 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r00
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r01
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r02;
-        let fk_seg2_r10 = fk_seg1_r10 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r10
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r11
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r11 = fk_seg1_r11
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r10
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r11
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_r12 = fk_seg1_r12 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r10
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r11
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r12;
-        let fk_seg2_r20 = fk_seg1_r20 - 1.8e-5 * s1_t1 * s1_t3 * s1_t4 * fk_seg1_r20
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r21
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r21 = fk_seg1_r21
-            - 1.8e-5 * c_phi2 * s_phi2 * s1_t1 * s1_t3 * fk_seg1_r20
-            - 1.8e-5 * s1_t1 * s1_t3 * s1_t5 * fk_seg1_r21
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r22;
-        let fk_seg2_r22 = fk_seg1_r22 + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg1_r20
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg1_r21
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg1_r22;
-        let fk_seg2_px = fk_seg1_px + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r00
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r01
-            + 0.006 * s1_t2 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r10
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r11
-            + 0.006 * s1_t2 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r20
-            + 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r21
-            + 0.006 * s1_t2 * fk_seg1_r22;
+        let s1_t00 = sphj0(0.003 * kappa2);
+        let s1_t01 = s1_t00 * s1_t00;
+        let s1_t02 = sphj0(0.006 * kappa2);
+        let s1_t03 = 0.006 * s1_t02;
+        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
+        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
+        let s1_t06 = -0.006 * kappa2 * s1_t02;
+        let s1_t07 = s_phi2 * s_phi2 * s1_t04;
+        let s1_t08 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
+        let s1_t09 = c_phi2 * fk_seg1_r10 + s_phi2 * fk_seg1_r11;
+        let s1_t10 = c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21;
+        let s1_t11 = s_phi2 * s1_t04;
+        let s1_t12 = fk_seg1_r02 * s1_t06;
+        let s1_t13 = c_phi2 * s1_t04;
+        let s1_t14 = fk_seg1_r12 * s1_t06;
+        let s1_t15 = fk_seg1_r22 * s1_t06;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05
+            + c_phi2 * (fk_seg1_r01 * s1_t11 + s1_t12);
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r01 * s1_t07
+            + s_phi2 * (s1_t12 + fk_seg1_r00 * s1_t13);
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t04
+            + kappa2 * 0.006 * s1_t02 * s1_t08;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05
+            + c_phi2 * (fk_seg1_r11 * s1_t11 + s1_t14);
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r11 * s1_t07
+            + s_phi2 * (s1_t14 + fk_seg1_r10 * s1_t13);
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t04
+            + kappa2 * 0.006 * s1_t02 * s1_t09;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05
+            + c_phi2 * (fk_seg1_r21 * s1_t11 + s1_t15);
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r21 * s1_t07
+            + s_phi2 * (s1_t15 + fk_seg1_r20 * s1_t13);
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t04
+            + kappa2 * 0.006 * s1_t02 * s1_t10;
+        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t08;
+        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t09;
+        let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t10;
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
         let s2_t0 = sphj0(0.03 * kappa3);
         let s2_t1 = s2_t0 * s2_t0;
         let s2_t2 = sphj0(0.06 * kappa3);
-        let fk_seg3_px = fk_seg2_px + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r00
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r01
-            + 0.06 * s2_t2 * fk_seg2_r02;
-        let fk_seg3_py = fk_seg2_py + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r10
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r11
-            + 0.06 * s2_t2 * fk_seg2_r12;
-        let fk_seg3_pz = fk_seg2_pz + 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r20
-            + 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r21
-            + 0.06 * s2_t2 * fk_seg2_r22;
+        let s2_t3 = 0.06 * s2_t2;
+        let fk_seg3_px = fk_seg2_px + s2_t3 * fk_seg2_r02
+            + kappa3 * s2_t1 * 0.0018 * (c_phi3 * fk_seg2_r00 + s_phi3 * fk_seg2_r01);
+        let fk_seg3_py = fk_seg2_py + s2_t3 * fk_seg2_r12
+            + kappa3 * s2_t1 * 0.0018 * (c_phi3 * fk_seg2_r10 + s_phi3 * fk_seg2_r11);
+        let fk_seg3_pz = fk_seg2_pz + s2_t3 * fk_seg2_r22
+            + kappa3 * s2_t1 * 0.0018 * (c_phi3 * fk_seg2_r20 + s_phi3 * fk_seg2_r21);
         // jv_, lq_: J_v and L
-        let s3_t00 = sphj1(0.008 * kappa1);
-        let s3_t01 = sphj1(0.016 * kappa1);
-        let s3_t02 = sphj1(0.003 * kappa2);
-        let s3_t03 = sphj1(0.006 * kappa2);
-        let s3_t04 = kappa3 * kappa3;
-        let s3_t05 = sphj1(0.03 * kappa3);
-        let s3_t06 = sphj1(0.06 * kappa3);
-        let s3_t07 = 0.003 * kappa3;
-        let s3_t08 = sphj0(s3_t07);
-        let s3_t09 = sphj1(s3_t07);
-        let jv_0_0 = 0.000128 * c_phi1 * s0_t1
-            - 1.6384e-8 * c_phi1 * s0_t0 * s0_t3 * s3_t00
-            - 0.016 * s_phi1 * fk_seg1_r10 * fk_seg3_pz
-            + 0.016 * s_phi1 * fk_seg1_r10 * fk_seg1_pz
-            + 0.016 * c_phi1 * fk_seg1_r11 * fk_seg3_pz
-            - 0.016 * c_phi1 * fk_seg1_r11 * fk_seg1_pz
-            + 0.016 * c_phi1 * fk_seg1_r21 * fk_seg1_py
-            - 0.016 * c_phi1 * fk_seg1_r21 * fk_seg3_py
-            - 0.016 * s_phi1 * fk_seg1_r20 * fk_seg1_py
-            + 0.016 * s_phi1 * fk_seg1_r20 * fk_seg3_py;
-        let jv_0_1 = 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_pz
-            - 0.000128 * kappa1 * s_phi1 * s0_t1
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_pz
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_pz
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_pz
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg3_pz
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg1_pz
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg1_py
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg3_py
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_py
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_py
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_py
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_py;
-        let jv_0_2 = 0.006 * s_phi2 * fk_seg2_r10 * fk_seg2_pz
-            - 0.006 * s_phi2 * fk_seg2_r10 * fk_seg3_pz
-            + 0.006 * c_phi2 * fk_seg2_r11 * fk_seg3_pz
-            - 0.006 * c_phi2 * fk_seg2_r11 * fk_seg2_pz
-            + 0.006 * c_phi2 * fk_seg2_r21 * fk_seg2_py
-            - 0.006 * c_phi2 * fk_seg2_r21 * fk_seg3_py
-            - 0.006 * s_phi2 * fk_seg2_r20 * fk_seg2_py
-            + 0.006 * s_phi2 * fk_seg2_r20 * fk_seg3_py
-            + 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r00
-            - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s3_t02 * fk_seg1_r00
-            + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r01
-            - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s3_t02 * fk_seg1_r01
-            - 2.16e-7 * kappa2 * s3_t03 * fk_seg1_r02;
-        let jv_0_3 = 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_pz
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_pz
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_pz
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_pz
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12 * fk_seg3_pz
-            + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12 * fk_seg2_pz
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22 * fk_seg2_py
-            + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22 * fk_seg3_py
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_py
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_py
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_py
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_py
-            - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r00
-            + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r01;
-        let jv_0_4 = 0.0018 * c_phi3 * s2_t1 * fk_seg2_r00
-            - 3.24e-6 * c_phi3 * s2_t0 * s3_t04 * s3_t05 * fk_seg2_r00
-            + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r01
-            - 3.24e-6 * s_phi3 * s2_t0 * s3_t04 * s3_t05 * fk_seg2_r01
-            - 0.000216 * kappa3 * s3_t06 * fk_seg2_r02;
-        let jv_0_5 = 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r01
-            - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r00;
-        let jv_1_0 = 0.000128 * s_phi1 * s0_t1
-            - 1.6384e-8 * s_phi1 * s0_t0 * s0_t3 * s3_t00
-            - 0.016 * s_phi1 * fk_seg1_r20 * fk_seg3_px
-            + 0.016 * s_phi1 * fk_seg1_r20 * fk_seg1_px
-            + 0.016 * c_phi1 * fk_seg1_r21 * fk_seg3_px
-            - 0.016 * c_phi1 * fk_seg1_r21 * fk_seg1_px
-            + 0.016 * c_phi1 * fk_seg1_r01 * fk_seg1_pz
-            - 0.016 * c_phi1 * fk_seg1_r01 * fk_seg3_pz
-            - 0.016 * s_phi1 * fk_seg1_r00 * fk_seg1_pz
-            + 0.016 * s_phi1 * fk_seg1_r00 * fk_seg3_pz;
-        let jv_1_1 = 0.000128 * kappa1 * c_phi1 * s0_t1
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg3_px
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r20 * fk_seg1_px
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg3_px
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r21 * fk_seg1_px
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg3_px
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r22 * fk_seg1_px
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg1_pz
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg3_pz
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_pz
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_pz
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_pz
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_pz;
-        let jv_1_2 = 0.006 * s_phi2 * fk_seg2_r20 * fk_seg2_px
-            - 0.006 * s_phi2 * fk_seg2_r20 * fk_seg3_px
-            + 0.006 * c_phi2 * fk_seg2_r21 * fk_seg3_px
-            - 0.006 * c_phi2 * fk_seg2_r21 * fk_seg2_px
-            + 0.006 * c_phi2 * fk_seg2_r01 * fk_seg2_pz
-            - 0.006 * c_phi2 * fk_seg2_r01 * fk_seg3_pz
-            - 0.006 * s_phi2 * fk_seg2_r00 * fk_seg2_pz
-            + 0.006 * s_phi2 * fk_seg2_r00 * fk_seg3_pz
-            + 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r10
-            - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s3_t02 * fk_seg1_r10
-            + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r11
-            - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s3_t02 * fk_seg1_r11
-            - 2.16e-7 * kappa2 * s3_t03 * fk_seg1_r12;
-        let jv_1_3 = 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg2_px
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r20 * fk_seg3_px
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg3_px
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r21 * fk_seg2_px
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22 * fk_seg3_px
-            + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r22 * fk_seg2_px
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02 * fk_seg2_pz
-            + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02 * fk_seg3_pz
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_pz
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_pz
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_pz
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_pz
-            - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r10
-            + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r11;
-        let jv_1_4 = 0.0018 * c_phi3 * s2_t1 * fk_seg2_r10
-            - 3.24e-6 * c_phi3 * s2_t0 * s3_t04 * s3_t05 * fk_seg2_r10
-            + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r11
-            - 3.24e-6 * s_phi3 * s2_t0 * s3_t04 * s3_t05 * fk_seg2_r11
-            - 0.000216 * kappa3 * s3_t06 * fk_seg2_r12;
-        let jv_1_5 = 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r11
-            - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r10;
-        let jv_2_0 = 0.016 * s_phi1 * fk_seg1_r00 * fk_seg1_py
-            - 4.096e-6 * kappa1 * s3_t01 - 0.016 * s_phi1 * fk_seg1_r00 * fk_seg3_py
-            + 0.016 * c_phi1 * fk_seg1_r01 * fk_seg3_py
-            - 0.016 * c_phi1 * fk_seg1_r01 * fk_seg1_py
-            + 0.016 * c_phi1 * fk_seg1_r11 * fk_seg1_px
-            - 0.016 * c_phi1 * fk_seg1_r11 * fk_seg3_px
-            - 0.016 * s_phi1 * fk_seg1_r10 * fk_seg1_px
-            + 0.016 * s_phi1 * fk_seg1_r10 * fk_seg3_px;
-        let jv_2_1 = 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg1_py
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r00 * fk_seg3_py
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg3_py
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r01 * fk_seg1_py
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg3_py
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r02 * fk_seg1_py
-            - 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg1_px
-            + 0.000128 * s0_t1 * s0_t3 * fk_seg1_r12 * fk_seg3_px
-            - 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg1_px
-            + 0.016 * kappa1 * s_phi1 * s0_t2 * fk_seg1_r11 * fk_seg3_px
-            - 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg1_px
-            + 0.016 * kappa1 * c_phi1 * s0_t2 * fk_seg1_r10 * fk_seg3_px;
-        let jv_2_2 = 0.006 * s_phi2 * fk_seg2_r00 * fk_seg2_py
-            - 0.006 * s_phi2 * fk_seg2_r00 * fk_seg3_py
-            + 0.006 * c_phi2 * fk_seg2_r01 * fk_seg3_py
-            - 0.006 * c_phi2 * fk_seg2_r01 * fk_seg2_py
-            + 0.006 * c_phi2 * fk_seg2_r11 * fk_seg2_px
-            - 0.006 * c_phi2 * fk_seg2_r11 * fk_seg3_px
-            - 0.006 * s_phi2 * fk_seg2_r10 * fk_seg2_px
-            + 0.006 * s_phi2 * fk_seg2_r10 * fk_seg3_px
-            + 1.8e-5 * c_phi2 * s1_t1 * fk_seg1_r20
-            - 3.24e-10 * c_phi2 * s1_t0 * s1_t3 * s3_t02 * fk_seg1_r20
-            + 1.8e-5 * s_phi2 * s1_t1 * fk_seg1_r21
-            - 3.24e-10 * s_phi2 * s1_t0 * s1_t3 * s3_t02 * fk_seg1_r21
-            - 2.16e-7 * kappa2 * s3_t03 * fk_seg1_r22;
-        let jv_2_3 = 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg2_py
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r00 * fk_seg3_py
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg3_py
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r01 * fk_seg2_py
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02 * fk_seg3_py
-            + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r02 * fk_seg2_py
-            - 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12 * fk_seg2_px
-            + 1.8e-5 * s1_t1 * s1_t3 * fk_seg2_r12 * fk_seg3_px
-            - 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg2_px
-            + 0.006 * kappa2 * s_phi2 * s1_t2 * fk_seg2_r11 * fk_seg3_px
-            - 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg2_px
-            + 0.006 * kappa2 * c_phi2 * s1_t2 * fk_seg2_r10 * fk_seg3_px
-            - 1.8e-5 * kappa2 * s_phi2 * s1_t1 * fk_seg1_r20
-            + 1.8e-5 * kappa2 * c_phi2 * s1_t1 * fk_seg1_r21;
-        let jv_2_4 = 0.0018 * c_phi3 * s2_t1 * fk_seg2_r20
-            - 3.24e-6 * c_phi3 * s2_t0 * s3_t04 * s3_t05 * fk_seg2_r20
-            + 0.0018 * s_phi3 * s2_t1 * fk_seg2_r21
-            - 3.24e-6 * s_phi3 * s2_t0 * s3_t04 * s3_t05 * fk_seg2_r21
-            - 0.000216 * kappa3 * s3_t06 * fk_seg2_r22;
-        let jv_2_5 = 0.0018 * kappa3 * c_phi3 * s2_t1 * fk_seg2_r21
-            - 0.0018 * kappa3 * s_phi3 * s2_t1 * fk_seg2_r20;
+        let s3_t00 = kappa1 * kappa1;
+        let s3_t01 = sphj1(0.008 * kappa1);
+        let s3_t02 = sphj1(0.016 * kappa1);
+        let s3_t03 = kappa2 * kappa2;
+        let s3_t04 = sphj1(0.003 * kappa2);
+        let s3_t05 = sphj1(0.006 * kappa2);
+        let s3_t06 = sphj1(0.03 * kappa3);
+        let s3_t07 = sphj1(0.06 * kappa3);
+        let s3_t08 = 0.000128 * s0_t1;
+        let s3_t09 = fk_seg3_px - fk_seg1_px;
+        let s3_t10 = fk_seg3_py - fk_seg1_py;
+        let s3_t11 = fk_seg3_pz - fk_seg1_pz;
+        let s3_t12 = fk_seg3_px - fk_seg2_px;
+        let s3_t13 = fk_seg3_py - fk_seg2_py;
+        let s3_t14 = fk_seg3_pz - fk_seg2_pz;
+        let s3_t15 = -fk_seg3_px;
+        let s3_t16 = -fk_seg3_py;
+        let s3_t17 = -fk_seg3_pz;
+        let s3_t18 = -2.16e-7 * kappa2 * s3_t05;
+        let s3_t19 = -0.000216 * kappa3 * s3_t07;
+        let s3_t20 = fk_seg1_py + s3_t16;
+        let s3_t21 = fk_seg1_pz + s3_t17;
+        let s3_t22 = fk_seg1_r10 * s3_t21 + fk_seg1_r20 * s3_t10;
+        let s3_t23 = s3_t08 - 1.6384e-8 * s0_t0 * s3_t00 * s3_t01;
+        let s3_t24 = fk_seg1_px + s3_t15;
+        let s3_t25 = fk_seg1_r00 * s3_t11 + fk_seg1_r20 * s3_t24;
+        let s3_t26 = fk_seg1_r00 * s3_t20 + fk_seg1_r10 * s3_t09;
+        let s3_t27 = fk_seg2_py + s3_t16;
+        let s3_t28 = fk_seg2_pz + s3_t17;
+        let s3_t29 = fk_seg2_r10 * s3_t28 + fk_seg2_r20 * s3_t13;
+        let s3_t30 = 1.8e-5 * s1_t01 - 3.24e-10 * s1_t00 * s3_t03 * s3_t04;
+        let s3_t31 = fk_seg2_px + s3_t15;
+        let s3_t32 = fk_seg2_r00 * s3_t14 + fk_seg2_r20 * s3_t31;
+        let s3_t33 = fk_seg2_r00 * s3_t27 + fk_seg2_r10 * s3_t12;
+        let s3_t34 = 0.0018 * s2_t1 - 3.24e-6 * s2_t0 * kappa3 * kappa3 * s3_t06;
+        let s3_t35 = 0.003 * kappa3;
+        let s3_t36 = sphj0(s3_t35);
+        let s3_t37 = sphj1(s3_t35);
+        let s3_t38 = 0.00213 * s_phi3 + 0.0036892681 * c_phi3;
+        let s3_t39 = 0.00213 * s_phi3 - 0.0036892681 * c_phi3;
+        let s3_t40 = s3_t37 * -9e-6 * kappa3;
+        let s3_t41 = -0.00426 * kappa3;
+        let jv_0_0 = 0.016
+            * (c_phi1 * (fk_seg1_r11 * s3_t11 + fk_seg1_r21 * s3_t20) + s_phi1 * s3_t22)
+            + c_phi1 * s3_t23;
+        let jv_0_1 = kappa1
+            * (0.016 * s0_t2
+                * (c_phi1 * s3_t22
+                    + s_phi1 * (fk_seg1_r11 * s3_t21 + fk_seg1_r21 * s3_t10))
+                - 0.000128 * s_phi1 * s0_t1)
+            + s0_t1 * 0.000128 * s3_t00 * (fk_seg1_r12 * s3_t21 + fk_seg1_r22 * s3_t10);
+        let jv_0_2 = fk_seg1_r02 * s3_t18
+            + 0.006
+                * (c_phi2 * (fk_seg2_r11 * s3_t14 + fk_seg2_r21 * s3_t27)
+                    + s_phi2 * s3_t29) + c_phi2 * fk_seg1_r00 * s3_t30
+            + s_phi2 * fk_seg1_r01 * s3_t30;
+        let jv_0_3 = kappa2
+            * (0.006 * s1_t02
+                * (c_phi2 * s3_t29
+                    + s_phi2 * (fk_seg2_r11 * s3_t28 + fk_seg2_r21 * s3_t13))
+                + s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00))
+            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r12 * s3_t28 + fk_seg2_r22 * s3_t13);
+        let jv_0_4 = fk_seg2_r02 * s3_t19 + c_phi3 * fk_seg2_r00 * s3_t34
+            + s_phi3 * fk_seg2_r01 * s3_t34;
+        let jv_0_5 = kappa3 * s2_t1 * 0.0018
+            * (c_phi3 * fk_seg2_r01 - s_phi3 * fk_seg2_r00);
+        let jv_1_0 = 0.016
+            * (c_phi1 * (fk_seg1_r01 * s3_t21 + fk_seg1_r21 * s3_t09) + s_phi1 * s3_t25)
+            + s_phi1 * s3_t23;
+        let jv_1_1 = s0_t1 * 0.000128 * s3_t00
+            * (fk_seg1_r02 * s3_t11 + fk_seg1_r22 * s3_t24)
+            + kappa1
+                * (0.016 * s0_t2
+                    * (c_phi1 * s3_t25
+                        + s_phi1 * (fk_seg1_r01 * s3_t11 + fk_seg1_r21 * s3_t24))
+                    + c_phi1 * s3_t08);
+        let jv_1_2 = fk_seg1_r12 * s3_t18
+            + 0.006
+                * (c_phi2 * (fk_seg2_r01 * s3_t28 + fk_seg2_r21 * s3_t12)
+                    + s_phi2 * s3_t32) + c_phi2 * fk_seg1_r10 * s3_t30
+            + s_phi2 * fk_seg1_r11 * s3_t30;
+        let jv_1_3 = kappa2
+            * (0.006 * s1_t02
+                * (c_phi2 * s3_t32
+                    + s_phi2 * (fk_seg2_r01 * s3_t14 + fk_seg2_r21 * s3_t31))
+                + s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10))
+            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t14 + fk_seg2_r22 * s3_t31);
+        let jv_1_4 = fk_seg2_r12 * s3_t19 + c_phi3 * fk_seg2_r10 * s3_t34
+            + s_phi3 * fk_seg2_r11 * s3_t34;
+        let jv_1_5 = kappa3 * s2_t1 * 0.0018
+            * (c_phi3 * fk_seg2_r11 - s_phi3 * fk_seg2_r10);
+        let jv_2_0 = 0.016
+            * (c_phi1 * (fk_seg1_r01 * s3_t10 + fk_seg1_r11 * s3_t24) + s_phi1 * s3_t26)
+            - 4.096e-6 * kappa1 * s3_t02;
+        let jv_2_1 = kappa1 * 0.016 * s0_t2
+            * (c_phi1 * s3_t26 + s_phi1 * (fk_seg1_r01 * s3_t20 + fk_seg1_r11 * s3_t09))
+            + s0_t1 * 0.000128 * s3_t00 * (fk_seg1_r02 * s3_t20 + fk_seg1_r12 * s3_t09);
+        let jv_2_2 = fk_seg1_r22 * s3_t18
+            + 0.006
+                * (c_phi2 * (fk_seg2_r01 * s3_t13 + fk_seg2_r11 * s3_t31)
+                    + s_phi2 * s3_t33) + c_phi2 * fk_seg1_r20 * s3_t30
+            + s_phi2 * fk_seg1_r21 * s3_t30;
+        let jv_2_3 = kappa2
+            * (0.006 * s1_t02
+                * (c_phi2 * s3_t33
+                    + s_phi2 * (fk_seg2_r01 * s3_t27 + fk_seg2_r11 * s3_t12))
+                + s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20))
+            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t27 + fk_seg2_r12 * s3_t12);
+        let jv_2_4 = fk_seg2_r22 * s3_t19 + c_phi3 * fk_seg2_r20 * s3_t34
+            + s_phi3 * fk_seg2_r21 * s3_t34;
+        let jv_2_5 = kappa3 * s2_t1 * 0.0018
+            * (c_phi3 * fk_seg2_r21 - s_phi3 * fk_seg2_r20);
         let lq_0_0 = -0.001136 * s_phi1;
         let lq_0_1 = -0.001136 * kappa1 * c_phi1;
         let lq_0_2 = -0.000426 * s_phi2;
         let lq_0_3 = -0.000426 * kappa2 * c_phi2;
-        let lq_0_4 = -0.00426 * s_phi3 * s3_t08
-            - 9e-6 * kappa3 * (0.06 - 0.00426 * kappa3 * s_phi3) * s3_t09;
-        let lq_0_5 = -0.00426 * kappa3 * c_phi3 * s3_t08;
+        let lq_0_4 = s3_t40 * (s_phi3 * s3_t41 + 0.06) - 0.00426 * s_phi3 * s3_t36;
+        let lq_0_5 = c_phi3 * s3_t36 * s3_t41;
         let lq_1_0 = 0.000568 * s_phi1 + 0.0009838048 * c_phi1;
-        let lq_1_1 = 0.000568 * kappa1 * c_phi1 - 0.0009838048 * kappa1 * s_phi1;
+        let lq_1_1 = kappa1 * (0.000568 * c_phi1 - 0.0009838048 * s_phi1);
         let lq_1_2 = 0.000213 * s_phi2 + 0.00036892682 * c_phi2;
-        let lq_1_3 = 0.000213 * kappa2 * c_phi2 - 0.00036892682 * kappa2 * s_phi2;
-        let lq_1_4 = s3_t08 * (0.00213 * s_phi3 + 0.0036892681 * c_phi3)
-            - 9e-6 * kappa3
-                * (0.00213 * kappa3 * s_phi3 + 0.0036892681 * kappa3 * c_phi3 + 0.06)
-                * s3_t09;
-        let lq_1_5 = s3_t08
-            * (0.00213 * kappa3 * c_phi3 - 0.0036892681 * kappa3 * s_phi3);
+        let lq_1_3 = kappa2 * (0.000213 * c_phi2 - 0.00036892682 * s_phi2);
+        let lq_1_4 = s3_t36 * s3_t38 + s3_t40 * (kappa3 * s3_t38 + 0.06);
+        let lq_1_5 = s3_t36 * kappa3 * (0.00213 * c_phi3 - 0.0036892681 * s_phi3);
         let lq_2_0 = 0.000568 * s_phi1 - 0.0009838048 * c_phi1;
-        let lq_2_1 = 0.000568 * kappa1 * c_phi1 + 0.0009838048 * kappa1 * s_phi1;
+        let lq_2_1 = kappa1 * (0.000568 * c_phi1 + 0.0009838048 * s_phi1);
         let lq_2_2 = 0.000213 * s_phi2 - 0.00036892682 * c_phi2;
-        let lq_2_3 = 0.000213 * kappa2 * c_phi2 + 0.00036892682 * kappa2 * s_phi2;
-        let lq_2_4 = s3_t08 * (0.00213 * s_phi3 - 0.0036892681 * c_phi3)
-            - 9e-6 * kappa3
-                * (0.00213 * kappa3 * s_phi3 - 0.0036892681 * kappa3 * c_phi3 + 0.06)
-                * s3_t09;
-        let lq_2_5 = s3_t08
-            * (0.00213 * kappa3 * c_phi3 + 0.0036892681 * kappa3 * s_phi3);
+        let lq_2_3 = kappa2 * (0.000213 * c_phi2 + 0.00036892682 * s_phi2);
+        let lq_2_4 = s3_t36 * s3_t39 + s3_t40 * (kappa3 * s3_t39 + 0.06);
+        let lq_2_5 = s3_t36 * kappa3 * (0.00213 * c_phi3 + 0.0036892681 * s_phi3);
         // a_: J_v J_v^T + lambda^2 I
         let s4_t0 = lambda_dls * lambda_dls;
         let a_00 = s4_t0 + jv_0_0 * jv_0_0 + jv_0_1 * jv_0_1 + jv_0_2 * jv_0_2
@@ -9852,51 +7746,57 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 99 (20 add, 71 mul, 0 div, 6 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 80 (20 add, 52 mul, 0 div, 6 trig, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 6]`: joint positions (1/m for curvature, rad for revolute coordinates)
     #[inline]
     pub fn cable_jacobian_seg3(q: &[f32; 6]) -> [[f32; 6]; 3] {
+        // inputs
         let [kappa1, phi1, kappa2, phi2, kappa3, phi3] = *q;
+        // intermediates
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
-        let t0 = 0.003 * kappa3;
-        let t1 = sphj0(t0);
-        let t2 = sphj1(t0);
+        let t00 = kappa2 * s_phi2;
+        let t01 = kappa3 * c_phi3;
+        let t02 = kappa3 * s_phi3;
+        let t03 = kappa1 * s_phi1;
+        let t04 = kappa1 * c_phi1;
+        let t05 = kappa2 * c_phi2;
+        let t06 = 0.003 * kappa3;
+        let t07 = sphj0(t06);
+        let t08 = sphj1(t06);
+        let t09 = -0.00426 * t07;
+        let t10 = t08 * -9e-6 * kappa3;
+        // outputs
         [
             [
                 -0.001136 * s_phi1,
-                -0.001136 * kappa1 * c_phi1,
+                -0.001136 * t04,
                 -0.000426 * s_phi2,
-                -0.000426 * kappa2 * c_phi2,
-                -0.00426 * s_phi3 * t1
-                    - 9e-6 * kappa3 * (0.06 - 0.00426 * kappa3 * s_phi3) * t2,
-                -0.00426 * kappa3 * c_phi3 * t1,
+                -0.000426 * t05,
+                s_phi3 * t09 + (0.06 - 0.00426 * t02) * t10,
+                t01 * t09,
             ],
             [
                 0.000568 * s_phi1 + 0.0009838048 * c_phi1,
-                0.000568 * kappa1 * c_phi1 - 0.0009838048 * kappa1 * s_phi1,
+                0.000568 * t04 - 0.0009838048 * t03,
                 0.000213 * s_phi2 + 0.00036892682 * c_phi2,
-                0.000213 * kappa2 * c_phi2 - 0.00036892682 * kappa2 * s_phi2,
-                t1 * (0.00213 * s_phi3 + 0.0036892681 * c_phi3)
-                    - 9e-6 * kappa3
-                        * (0.00213 * kappa3 * s_phi3 + 0.0036892681 * kappa3 * c_phi3
-                            + 0.06) * t2,
-                t1 * (0.00213 * kappa3 * c_phi3 - 0.0036892681 * kappa3 * s_phi3),
+                0.000213 * t05 - 0.00036892682 * t00,
+                t07 * (0.00213 * s_phi3 + 0.0036892681 * c_phi3)
+                    + (0.00213 * t02 + 0.0036892681 * t01 + 0.06) * t10,
+                t07 * (0.00213 * t01 - 0.0036892681 * t02),
             ],
             [
                 0.000568 * s_phi1 - 0.0009838048 * c_phi1,
-                0.000568 * kappa1 * c_phi1 + 0.0009838048 * kappa1 * s_phi1,
+                0.000568 * t04 + 0.0009838048 * t03,
                 0.000213 * s_phi2 - 0.00036892682 * c_phi2,
-                0.000213 * kappa2 * c_phi2 + 0.00036892682 * kappa2 * s_phi2,
-                t1 * (0.00213 * s_phi3 - 0.0036892681 * c_phi3)
-                    - 9e-6 * kappa3
-                        * (0.00213 * kappa3 * s_phi3 - 0.0036892681 * kappa3 * c_phi3
-                            + 0.06) * t2,
-                t1 * (0.00213 * kappa3 * c_phi3 + 0.0036892681 * kappa3 * s_phi3),
+                0.000213 * t05 + 0.00036892682 * t00,
+                t07 * (0.00213 * s_phi3 - 0.0036892681 * c_phi3)
+                    + (0.00213 * t02 - 0.0036892681 * t01 + 0.06) * t10,
+                t07 * (0.00213 * t01 + 0.0036892681 * t02),
             ],
         ]
     }
@@ -9906,7 +7806,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 59 (18 add, 34 mul, 0 div, 6 trig, 0 sqrt, 1 special).
+    /// Operation count after CSE: 50 (18 add, 25 mul, 0 div, 6 trig, 0 sqrt, 1 special).
     ///
     /// # Arguments
     ///
@@ -9917,20 +7817,19 @@ pub mod f32 {
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
-        let t0 = sphj0(0.003 * kappa3);
+        let t0 = kappa2 * s_phi2;
+        let t1 = kappa3 * c_phi3;
+        let t2 = kappa3 * s_phi3;
+        let t3 = kappa1 * s_phi1;
+        let t4 = kappa1 * c_phi1;
+        let t5 = kappa2 * c_phi2;
+        let t6 = sphj0(0.003 * kappa3);
         [
-            (0.06 - 0.00426 * kappa3 * s_phi3) * t0 - 0.001136 * kappa1 * s_phi1
-                - 0.000426 * kappa2 * s_phi2 + 0.022,
-            0.000568 * kappa1 * s_phi1 + 0.0009838048 * kappa1 * c_phi1
-                + 0.000213 * kappa2 * s_phi2 + 0.00036892682 * kappa2 * c_phi2
-                + t0
-                    * (0.00213 * kappa3 * s_phi3 + 0.0036892681 * kappa3 * c_phi3 + 0.06)
-                + 0.022,
-            0.000568 * kappa1 * s_phi1 - 0.0009838048 * kappa1 * c_phi1
-                + 0.000213 * kappa2 * s_phi2 - 0.00036892682 * kappa2 * c_phi2
-                + t0
-                    * (0.00213 * kappa3 * s_phi3 - 0.0036892681 * kappa3 * c_phi3 + 0.06)
-                + 0.022,
+            t6 * (0.06 - 0.00426 * t2) - 0.001136 * t3 - 0.000426 * t0 + 0.022,
+            0.000568 * t3 + 0.0009838048 * t4 + 0.000213 * t0 + 0.00036892682 * t5
+                + t6 * (0.00213 * t2 + 0.0036892681 * t1 + 0.06) + 0.022,
+            0.000568 * t3 - 0.0009838048 * t4 + 0.000213 * t0 - 0.00036892682 * t5
+                + t6 * (0.00213 * t2 - 0.0036892681 * t1 + 0.06) + 0.022,
         ]
     }
 }

@@ -24,11 +24,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 20).
+    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 18).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 20 (0 add, 14 mul, 0 div, 4 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -39,13 +39,13 @@ pub mod f64 {
         let t0 = 0.08 * kappa1;
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let t1 = sphj0(0.04 * kappa1);
-        let t2 = t1 * t1;
-        let t3 = sphj0(t0);
-        let (t5, t4) = libm::sincos(t0);
+        let t2 = sphj0(t0);
+        let (t4, t3) = libm::sincos(t0);
+        let t5 = 0.0032 * kappa1 * t1 * t1;
         [
-            [c_phi1 * t4, -s_phi1, c_phi1 * t5, 0.0032 * kappa1 * c_phi1 * t2],
-            [s_phi1 * t4, c_phi1, s_phi1 * t5, 0.0032 * kappa1 * s_phi1 * t2],
-            [-t5, 0.0, t4, 0.08 * t3],
+            [c_phi1 * t3, -s_phi1, c_phi1 * t4, c_phi1 * t5],
+            [s_phi1 * t3, c_phi1, s_phi1 * t4, s_phi1 * t5],
+            [-t4, 0.0, t3, 0.08 * t2],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -53,11 +53,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (33 ops for this part; link-by-link products of the frame transforms would take 48).
+    /// Computed from the expanded products (25 ops for this part; link-by-link products of the frame transforms would take 40).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 33 (2 add, 26 mul, 0 div, 2 trig, 0 sqrt, 3 special).
+    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -70,18 +70,13 @@ pub mod f64 {
         let t1 = sphj0(t0);
         let t2 = t1 * t1;
         let t3 = sphj1(t0);
-        let t4 = kappa1 * kappa1;
-        let t5 = sphj1(0.08 * kappa1);
+        let t4 = sphj1(0.08 * kappa1);
+        let t5 = kappa1 * t2;
+        let t6 = 0.0032 * t2 - 1.024e-5 * t1 * t3 * kappa1 * kappa1;
         [
-            [
-                0.0032 * c_phi1 * t2 - 1.024e-5 * c_phi1 * t1 * t3 * t4,
-                -0.0032 * kappa1 * s_phi1 * t2,
-            ],
-            [
-                0.0032 * s_phi1 * t2 - 1.024e-5 * s_phi1 * t1 * t3 * t4,
-                0.0032 * kappa1 * c_phi1 * t2,
-            ],
-            [-0.000512 * kappa1 * t5, 0.0],
+            [c_phi1 * t6, -0.0032 * s_phi1 * t5],
+            [s_phi1 * t6, 0.0032 * c_phi1 * t5],
+            [-0.000512 * kappa1 * t4, 0.0],
             [-0.08 * s_phi1, 0.0],
             [0.08 * c_phi1, 0.0],
             [0.0, 1.0],
@@ -93,7 +88,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 14 mul, 0 div, 2 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -104,11 +99,11 @@ pub mod f64 {
         let [kappa1, phi1] = *q;
         let [s_arc] = *arc;
         let (s_phi1, c_phi1) = libm::sincos(phi1);
-        let t0 = sphj0(0.5 * kappa1 * s_arc);
-        let t1 = t0 * t0;
-        let t2 = sphj0(kappa1 * s_arc);
-        let t3 = s_arc * s_arc;
-        [0.5 * kappa1 * c_phi1 * t1 * t3, 0.5 * kappa1 * s_phi1 * t1 * t3, s_arc * t2]
+        let t0 = sphj0(kappa1 * s_arc);
+        let t1 = 0.5 * kappa1;
+        let t2 = sphj0(s_arc * t1);
+        let t3 = t1 * s_arc * s_arc * t2 * t2;
+        [c_phi1 * t3, s_phi1 * t3, s_arc * t0]
     }
 }
 /// `soft_needle_1` kernels of `soft_needle_1` in `f32`.
@@ -127,11 +122,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 20).
+    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 18).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 20 (0 add, 14 mul, 0 div, 4 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -142,13 +137,13 @@ pub mod f32 {
         let t0 = 0.08 * kappa1;
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
         let t1 = sphj0(0.04 * kappa1);
-        let t2 = t1 * t1;
-        let t3 = sphj0(t0);
-        let (t5, t4) = libm::sincosf(t0);
+        let t2 = sphj0(t0);
+        let (t4, t3) = libm::sincosf(t0);
+        let t5 = 0.0032 * kappa1 * t1 * t1;
         [
-            [c_phi1 * t4, -s_phi1, c_phi1 * t5, 0.0032 * kappa1 * c_phi1 * t2],
-            [s_phi1 * t4, c_phi1, s_phi1 * t5, 0.0032 * kappa1 * s_phi1 * t2],
-            [-t5, 0.0, t4, 0.08 * t3],
+            [c_phi1 * t3, -s_phi1, c_phi1 * t4, c_phi1 * t5],
+            [s_phi1 * t3, c_phi1, s_phi1 * t4, s_phi1 * t5],
+            [-t4, 0.0, t3, 0.08 * t2],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -156,11 +151,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 2, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (33 ops for this part; link-by-link products of the frame transforms would take 48).
+    /// Computed from the expanded products (25 ops for this part; link-by-link products of the frame transforms would take 40).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 33 (2 add, 26 mul, 0 div, 2 trig, 0 sqrt, 3 special).
+    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -173,18 +168,13 @@ pub mod f32 {
         let t1 = sphj0(t0);
         let t2 = t1 * t1;
         let t3 = sphj1(t0);
-        let t4 = kappa1 * kappa1;
-        let t5 = sphj1(0.08 * kappa1);
+        let t4 = sphj1(0.08 * kappa1);
+        let t5 = kappa1 * t2;
+        let t6 = 0.0032 * t2 - 1.024e-5 * t1 * t3 * kappa1 * kappa1;
         [
-            [
-                0.0032 * c_phi1 * t2 - 1.024e-5 * c_phi1 * t1 * t3 * t4,
-                -0.0032 * kappa1 * s_phi1 * t2,
-            ],
-            [
-                0.0032 * s_phi1 * t2 - 1.024e-5 * s_phi1 * t1 * t3 * t4,
-                0.0032 * kappa1 * c_phi1 * t2,
-            ],
-            [-0.000512 * kappa1 * t5, 0.0],
+            [c_phi1 * t6, -0.0032 * s_phi1 * t5],
+            [s_phi1 * t6, 0.0032 * c_phi1 * t5],
+            [-0.000512 * kappa1 * t4, 0.0],
             [-0.08 * s_phi1, 0.0],
             [0.08 * c_phi1, 0.0],
             [0.0, 1.0],
@@ -196,7 +186,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 14 mul, 0 div, 2 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -207,11 +197,11 @@ pub mod f32 {
         let [kappa1, phi1] = *q;
         let [s_arc] = *arc;
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
-        let t0 = sphj0(0.5 * kappa1 * s_arc);
-        let t1 = t0 * t0;
-        let t2 = sphj0(kappa1 * s_arc);
-        let t3 = s_arc * s_arc;
-        [0.5 * kappa1 * c_phi1 * t1 * t3, 0.5 * kappa1 * s_phi1 * t1 * t3, s_arc * t2]
+        let t0 = sphj0(kappa1 * s_arc);
+        let t1 = 0.5 * kappa1;
+        let t2 = sphj0(s_arc * t1);
+        let t3 = t1 * s_arc * s_arc * t2 * t2;
+        [c_phi1 * t3, s_phi1 * t3, s_arc * t0]
     }
 }
 /// `S_n(x) = j_n(x) / x^n` (`j_n`: spherical Bessel function of the first kind, Abramowitz & Stegun 10.1) for the kernels of the precision modules: finite and smooth at `x = 0`, a Taylor series below `|x| = n + 1/2` and the closed form with upward recurrence above. The crate documentation of the generated crate (`codegen::emit::rust::SPHJ_NOTES` in `modelc`) describes the method and its accuracy.

@@ -9,10 +9,8 @@
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
-/// - `s<k>_t<j>`: common subexpressions of stage `k` of a staged kernel: it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
 /// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `s_arc`: the entry of `arc`.
-/// - `fk_<frame>_r<i><j>`, `fk_<frame>_p<x|y|z>`: rotation entries and origin of `<frame>` in the base frame, composed link by link.
 #[allow(
     clippy::approx_constant,
     clippy::excessive_precision,
@@ -26,11 +24,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 20).
+    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 18).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 20 (0 add, 14 mul, 0 div, 4 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -41,13 +39,13 @@ pub mod f64 {
         let t0 = 0.08 * kappa1;
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let t1 = sphj0(0.04 * kappa1);
-        let t2 = t1 * t1;
-        let t3 = sphj0(t0);
-        let (t5, t4) = libm::sincos(t0);
+        let t2 = sphj0(t0);
+        let (t4, t3) = libm::sincos(t0);
+        let t5 = 0.0032 * kappa1 * t1 * t1;
         [
-            [c_phi1 * t4, -s_phi1, c_phi1 * t5, 0.0032 * kappa1 * c_phi1 * t2],
-            [s_phi1 * t4, c_phi1, s_phi1 * t5, 0.0032 * kappa1 * s_phi1 * t2],
-            [-t5, 0.0, t4, 0.08 * t3],
+            [c_phi1 * t3, -s_phi1, c_phi1 * t4, c_phi1 * t5],
+            [s_phi1 * t3, c_phi1, s_phi1 * t4, s_phi1 * t5],
+            [-t4, 0.0, t3, 0.08 * t2],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -55,11 +53,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (106 ops for this part; the expanded products would take 116).
+    /// Computed from the expanded products (74 ops for this part; link-by-link products of the frame transforms would take 78).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 106 (20 add, 74 mul, 0 div, 8 trig, 0 sqrt, 4 special).
+    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -68,59 +66,48 @@ pub mod f64 {
     pub fn fk_section2(q: &[f64; 4]) -> [[f64; 4]; 4] {
         // inputs
         let [kappa1, phi1, kappa2, phi2] = *q;
-        // fk_: frame poses, link by link
-        let s0_t0 = 0.08 * kappa1;
+        // intermediates
+        let t00 = 0.08 * kappa1;
         let (s_phi1, c_phi1) = libm::sincos(phi1);
-        let s0_t1 = sphj0(0.04 * kappa1);
-        let s0_t2 = s0_t1 * s0_t1;
-        let s0_t3 = sphj0(s0_t0);
-        let (s0_t5, s0_t4) = libm::sincos(s0_t0);
-        let fk_section1_r00 = c_phi1 * s0_t4;
-        let fk_section1_r01 = -s_phi1;
-        let fk_section1_r02 = c_phi1 * s0_t5;
-        let fk_section1_r10 = s_phi1 * s0_t4;
-        let fk_section1_r11 = c_phi1;
-        let fk_section1_r12 = s_phi1 * s0_t5;
-        let fk_section1_r20 = -s0_t5;
-        let fk_section1_r22 = s0_t4;
-        let fk_section1_px = 0.0032 * kappa1 * c_phi1 * s0_t2;
-        let fk_section1_py = 0.0032 * kappa1 * s_phi1 * s0_t2;
-        let fk_section1_pz = 0.08 * s0_t3;
-        let s1_t0 = 0.03 * kappa2;
+        let t01 = sphj0(0.04 * kappa1);
+        let t02 = sphj0(t00);
+        let (t04, t03) = libm::sincos(t00);
+        let t05 = 0.03 * kappa2;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
-        let s1_t1 = sphj0(0.015 * kappa2);
-        let s1_t2 = s1_t1 * s1_t1;
-        let s1_t3 = sphj0(s1_t0);
-        let (s1_t5, s1_t4) = libm::sincos(s1_t0);
-        let fk_section2_r00 = c_phi2 * s1_t4 * fk_section1_r00
-            + s_phi2 * s1_t4 * fk_section1_r01 - s1_t5 * fk_section1_r02;
-        let fk_section2_r01 = c_phi2 * fk_section1_r01 - s_phi2 * fk_section1_r00;
-        let fk_section2_r02 = c_phi2 * s1_t5 * fk_section1_r00
-            + s_phi2 * s1_t5 * fk_section1_r01 + s1_t4 * fk_section1_r02;
-        let fk_section2_r10 = c_phi2 * s1_t4 * fk_section1_r10
-            + s_phi2 * s1_t4 * fk_section1_r11 - s1_t5 * fk_section1_r12;
-        let fk_section2_r11 = c_phi2 * fk_section1_r11 - s_phi2 * fk_section1_r10;
-        let fk_section2_r12 = c_phi2 * s1_t5 * fk_section1_r10
-            + s_phi2 * s1_t5 * fk_section1_r11 + s1_t4 * fk_section1_r12;
-        let fk_section2_r20 = c_phi2 * s1_t4 * fk_section1_r20 - s1_t5 * fk_section1_r22;
-        let fk_section2_r21 = -s_phi2 * fk_section1_r20;
-        let fk_section2_r22 = c_phi2 * s1_t5 * fk_section1_r20 + s1_t4 * fk_section1_r22;
-        let fk_section2_px = fk_section1_px
-            + 0.00045 * kappa2 * c_phi2 * s1_t2 * fk_section1_r00
-            + 0.00045 * kappa2 * s_phi2 * s1_t2 * fk_section1_r01
-            + 0.03 * s1_t3 * fk_section1_r02;
-        let fk_section2_py = fk_section1_py
-            + 0.00045 * kappa2 * c_phi2 * s1_t2 * fk_section1_r10
-            + 0.00045 * kappa2 * s_phi2 * s1_t2 * fk_section1_r11
-            + 0.03 * s1_t3 * fk_section1_r12;
-        let fk_section2_pz = fk_section1_pz
-            + 0.00045 * kappa2 * c_phi2 * s1_t2 * fk_section1_r20
-            + 0.03 * s1_t3 * fk_section1_r22;
+        let t06 = sphj0(0.015 * kappa2);
+        let t07 = sphj0(t05);
+        let t08 = 0.03 * t07;
+        let (t10, t09) = libm::sincos(t05);
+        let t11 = kappa2 * t06 * t06;
+        let t12 = 0.00045 * t11;
+        let t13 = t03 * c_phi2;
+        let t14 = s_phi1 * s_phi2;
+        let t15 = c_phi1 * s_phi2;
+        let t16 = t04 * c_phi2;
+        let t17 = -0.00045 * t11;
+        let t18 = t09 * t13 - t04 * t10;
+        let t19 = t04 * t09 + t10 * t13;
+        let t20 = 0.0032 * kappa1 * t01 * t01 + t12 * t13 + t04 * t08;
         // outputs
         [
-            [fk_section2_r00, fk_section2_r01, fk_section2_r02, fk_section2_px],
-            [fk_section2_r10, fk_section2_r11, fk_section2_r12, fk_section2_py],
-            [fk_section2_r20, fk_section2_r21, fk_section2_r22, fk_section2_pz],
+            [
+                c_phi1 * t18 - t09 * t14,
+                -s_phi1 * c_phi2 - t03 * t15,
+                c_phi1 * t19 - t10 * t14,
+                t14 * t17 + c_phi1 * t20,
+            ],
+            [
+                t09 * t15 + s_phi1 * t18,
+                c_phi1 * c_phi2 - t03 * t14,
+                t10 * t15 + s_phi1 * t19,
+                t12 * t15 + s_phi1 * t20,
+            ],
+            [
+                -t03 * t10 - t09 * t16,
+                t04 * s_phi2,
+                t03 * t09 - t10 * t16,
+                0.08 * t02 + t16 * t17 + t03 * t08,
+            ],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -128,11 +115,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (33 ops for this part; link-by-link products of the frame transforms would take 48).
+    /// Computed from the expanded products (25 ops for this part; link-by-link products of the frame transforms would take 40).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 33 (2 add, 26 mul, 0 div, 2 trig, 0 sqrt, 3 special).
+    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -145,22 +132,13 @@ pub mod f64 {
         let t1 = sphj0(t0);
         let t2 = t1 * t1;
         let t3 = sphj1(t0);
-        let t4 = kappa1 * kappa1;
-        let t5 = sphj1(0.08 * kappa1);
+        let t4 = sphj1(0.08 * kappa1);
+        let t5 = kappa1 * t2;
+        let t6 = 0.0032 * t2 - 1.024e-5 * t1 * t3 * kappa1 * kappa1;
         [
-            [
-                0.0032 * c_phi1 * t2 - 1.024e-5 * c_phi1 * t1 * t3 * t4,
-                -0.0032 * kappa1 * s_phi1 * t2,
-                0.0,
-                0.0,
-            ],
-            [
-                0.0032 * s_phi1 * t2 - 1.024e-5 * s_phi1 * t1 * t3 * t4,
-                0.0032 * kappa1 * c_phi1 * t2,
-                0.0,
-                0.0,
-            ],
-            [-0.000512 * kappa1 * t5, 0.0, 0.0, 0.0],
+            [c_phi1 * t6, -0.0032 * s_phi1 * t5, 0.0, 0.0],
+            [s_phi1 * t6, 0.0032 * c_phi1 * t5, 0.0, 0.0],
+            [-0.000512 * kappa1 * t4, 0.0, 0.0, 0.0],
             [-0.08 * s_phi1, 0.0, 0.0, 0.0],
             [0.08 * c_phi1, 0.0, 0.0, 0.0],
             [0.0, 1.0, 0.0, 0.0],
@@ -170,11 +148,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (208 ops for this part; link-by-link products of the frame transforms would take 335).
+    /// Computed from the expanded products (112 ops for this part; link-by-link products of the frame transforms would take 210).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 208 (28 add, 167 mul, 0 div, 6 trig, 0 sqrt, 7 special).
+    /// Operation count after CSE: 112 (19 add, 80 mul, 0 div, 6 trig, 0 sqrt, 7 special).
     ///
     /// # Arguments
     ///
@@ -191,70 +169,54 @@ pub mod f64 {
         let t03 = t02 * t02;
         let (t05, t04) = libm::sincos(t00);
         let t06 = sphj1(t01);
-        let t07 = kappa1 * kappa1;
-        let t08 = sphj1(t00);
-        let t09 = 0.03 * kappa2;
+        let t07 = sphj1(t00);
+        let t08 = 0.03 * kappa2;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
-        let t10 = 0.015 * kappa2;
-        let t11 = sphj0(t10);
-        let t12 = t11 * t11;
-        let t13 = sphj0(t09);
-        let t14 = sphj1(t10);
-        let t15 = kappa2 * kappa2;
-        let t16 = sphj1(t09);
+        let t09 = 0.015 * kappa2;
+        let t10 = sphj0(t09);
+        let t11 = t10 * t10;
+        let t12 = sphj0(t08);
+        let t13 = sphj1(t09);
+        let t14 = sphj1(t08);
+        let t15 = kappa1 * t03;
+        let t16 = kappa2 * t11;
+        let t17 = t05 * t12;
+        let t18 = -2.7e-5 * kappa2 * t14;
+        let t19 = c_phi2 * t16;
+        let t20 = kappa2 * kappa2 * t10 * t13;
+        let t21 = 2.025e-7 * t20 - 0.00045 * t11;
+        let t22 = 0.00045 * t11 - 2.025e-7 * t20;
+        let t23 = t04 * s_phi2;
+        let t24 = -s_phi1 * c_phi2 - c_phi1 * t23;
+        let t25 = c_phi1 * c_phi2 - s_phi1 * t23;
+        let t26 = s_phi2 * t16;
+        let t27 = -0.00045 * t26;
+        let t28 = t04 * t19;
+        let t29 = 0.0032 * t03 - 1.024e-5 * t02 * t06 * kappa1 * kappa1
+            + 0.0024 * t04 * t12 - 3.6e-5 * t05 * t19;
+        let t30 = t05 * t18 + t04 * c_phi2 * t22;
         // outputs
         [
             [
-                0.0032 * c_phi1 * t03 - 1.024e-5 * c_phi1 * t02 * t06 * t07
-                    - 3.6e-5 * kappa2 * c_phi1 * t05 * c_phi2 * t12
-                    + 0.0024 * c_phi1 * t04 * t13,
-                -0.0032 * kappa1 * s_phi1 * t03 - 0.03 * s_phi1 * t05 * t13
-                    - 0.00045 * kappa2 * c_phi1 * s_phi2 * t12
-                    - 0.00045 * kappa2 * s_phi1 * t04 * c_phi2 * t12,
-                0.00045 * c_phi1 * t04 * c_phi2 * t12
-                    - 2.025e-7 * c_phi1 * t04 * c_phi2 * t11 * t14 * t15
-                    - 0.00045 * s_phi1 * s_phi2 * t12
-                    + 2.025e-7 * s_phi1 * s_phi2 * t11 * t14 * t15
-                    - 2.7e-5 * kappa2 * c_phi1 * t05 * t16,
-                -0.00045 * kappa2 * c_phi1 * t04 * s_phi2 * t12
-                    - 0.00045 * kappa2 * s_phi1 * c_phi2 * t12,
+                c_phi1 * t29,
+                c_phi1 * t27 + s_phi1 * (-0.0032 * t15 - 0.03 * t17 - 0.00045 * t28),
+                c_phi1 * t30 + s_phi1 * s_phi2 * t21,
+                kappa2 * t11 * 0.00045 * t24,
             ],
             [
-                0.0032 * s_phi1 * t03 - 1.024e-5 * s_phi1 * t02 * t06 * t07
-                    + 0.0024 * s_phi1 * t04 * t13
-                    - 3.6e-5 * kappa2 * s_phi1 * t05 * c_phi2 * t12,
-                0.0032 * kappa1 * c_phi1 * t03
-                    + 0.00045 * kappa2 * c_phi1 * t04 * c_phi2 * t12
-                    - 0.00045 * kappa2 * s_phi1 * s_phi2 * t12
-                    + 0.03 * c_phi1 * t05 * t13,
-                0.00045 * s_phi1 * t04 * c_phi2 * t12
-                    - 2.025e-7 * s_phi1 * t04 * c_phi2 * t11 * t14 * t15
-                    + 0.00045 * c_phi1 * s_phi2 * t12
-                    - 2.025e-7 * c_phi1 * s_phi2 * t11 * t14 * t15
-                    - 2.7e-5 * kappa2 * s_phi1 * t05 * t16,
-                0.00045 * kappa2 * c_phi1 * c_phi2 * t12
-                    - 0.00045 * kappa2 * s_phi1 * t04 * s_phi2 * t12,
+                s_phi1 * t29,
+                s_phi1 * t27 + c_phi1 * (0.0032 * t15 + 0.00045 * t28 + 0.03 * t17),
+                s_phi1 * t30 + c_phi1 * s_phi2 * t22,
+                kappa2 * t11 * 0.00045 * t25,
             ],
             [
-                -0.000512 * kappa1 * t08 - 3.6e-5 * kappa2 * t04 * c_phi2 * t12
-                    - 0.0024 * t05 * t13,
+                -0.000512 * kappa1 * t07 - 3.6e-5 * t28 - 0.0024 * t17,
                 0.0,
-                2.025e-7 * t05 * c_phi2 * t11 * t14 * t15 - 0.00045 * t05 * c_phi2 * t12
-                    - 2.7e-5 * kappa2 * t04 * t16,
-                0.00045 * kappa2 * t05 * s_phi2 * t12,
+                t04 * t18 + t05 * c_phi2 * t21,
+                0.00045 * t05 * t26,
             ],
-            [
-                -0.08 * s_phi1,
-                0.0,
-                -0.03 * c_phi1 * t04 * s_phi2 - 0.03 * s_phi1 * c_phi2,
-                c_phi1 * t05,
-            ],
-            [
-                0.08 * c_phi1,
-                0.0,
-                0.03 * c_phi1 * c_phi2 - 0.03 * s_phi1 * t04 * s_phi2,
-                s_phi1 * t05,
-            ],
+            [-0.08 * s_phi1, 0.0, 0.03 * t24, c_phi1 * t05],
+            [0.08 * c_phi1, 0.0, 0.03 * t25, s_phi1 * t05],
             [0.0, 1.0, 0.03 * t05 * s_phi2, t04],
         ]
     }
@@ -264,7 +226,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 14 mul, 0 div, 2 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -275,11 +237,11 @@ pub mod f64 {
         let [kappa1, phi1, _, _] = *q;
         let [s_arc] = *arc;
         let (s_phi1, c_phi1) = libm::sincos(phi1);
-        let t0 = sphj0(0.5 * kappa1 * s_arc);
-        let t1 = t0 * t0;
-        let t2 = sphj0(kappa1 * s_arc);
-        let t3 = s_arc * s_arc;
-        [0.5 * kappa1 * c_phi1 * t1 * t3, 0.5 * kappa1 * s_phi1 * t1 * t3, s_arc * t2]
+        let t0 = sphj0(kappa1 * s_arc);
+        let t1 = 0.5 * kappa1;
+        let t2 = sphj0(s_arc * t1);
+        let t3 = t1 * s_arc * s_arc * t2 * t2;
+        [c_phi1 * t3, s_phi1 * t3, s_arc * t0]
     }
     /// Backbone of soft segment `section2`: the point at arc length `s` from its base.
     ///
@@ -287,7 +249,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 68 (8 add, 50 mul, 0 div, 6 trig, 0 sqrt, 4 special).
+    /// Operation count after CSE: 43 (6 add, 27 mul, 0 div, 6 trig, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -302,25 +264,22 @@ pub mod f64 {
         let t00 = 0.08 * kappa1;
         let (s_phi1, c_phi1) = libm::sincos(phi1);
         let t01 = sphj0(0.04 * kappa1);
-        let t02 = t01 * t01;
-        let t03 = sphj0(t00);
-        let (t05, t04) = libm::sincos(t00);
+        let t02 = sphj0(t00);
+        let (t04, t03) = libm::sincos(t00);
         let (s_phi2, c_phi2) = libm::sincos(phi2);
-        let t06 = s_arc * s_arc;
-        let t07 = sphj0(0.5 * kappa2 * s_arc);
-        let t08 = t07 * t07;
-        let t09 = sphj0(kappa2 * s_arc);
+        let t05 = kappa2 * s_arc;
+        let t06 = sphj0(t05);
+        let t07 = s_arc * t06;
+        let t08 = sphj0(0.5 * t05);
+        let t09 = t08 * t08 * kappa2 * s_arc * s_arc;
+        let t10 = 0.5 * t09;
+        let t11 = -0.5 * t09;
+        let t12 = 0.0032 * kappa1 * t01 * t01 + t04 * t07 + t03 * c_phi2 * t10;
         // outputs
         [
-            0.0032 * kappa1 * c_phi1 * t02
-                + 0.5 * kappa2 * c_phi1 * t04 * c_phi2 * t06 * t08
-                - 0.5 * kappa2 * s_phi1 * s_phi2 * t06 * t08
-                + c_phi1 * t05 * s_arc * t09,
-            0.0032 * kappa1 * s_phi1 * t02
-                + 0.5 * kappa2 * s_phi1 * t04 * c_phi2 * t06 * t08
-                + 0.5 * kappa2 * c_phi1 * s_phi2 * t06 * t08
-                + s_phi1 * t05 * s_arc * t09,
-            0.08 * t03 - 0.5 * kappa2 * t05 * c_phi2 * t06 * t08 + t04 * s_arc * t09,
+            s_phi1 * s_phi2 * t11 + c_phi1 * t12,
+            c_phi1 * s_phi2 * t10 + s_phi1 * t12,
+            0.08 * t02 + t04 * c_phi2 * t11 + t03 * t07,
         ]
     }
 }
@@ -340,11 +299,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (20 ops for this part; link-by-link products of the frame transforms would take 20).
+    /// Computed from the expanded products (18 ops for this part; link-by-link products of the frame transforms would take 18).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 20 (0 add, 14 mul, 0 div, 4 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -355,13 +314,13 @@ pub mod f32 {
         let t0 = 0.08 * kappa1;
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
         let t1 = sphj0(0.04 * kappa1);
-        let t2 = t1 * t1;
-        let t3 = sphj0(t0);
-        let (t5, t4) = libm::sincosf(t0);
+        let t2 = sphj0(t0);
+        let (t4, t3) = libm::sincosf(t0);
+        let t5 = 0.0032 * kappa1 * t1 * t1;
         [
-            [c_phi1 * t4, -s_phi1, c_phi1 * t5, 0.0032 * kappa1 * c_phi1 * t2],
-            [s_phi1 * t4, c_phi1, s_phi1 * t5, 0.0032 * kappa1 * s_phi1 * t2],
-            [-t5, 0.0, t4, 0.08 * t3],
+            [c_phi1 * t3, -s_phi1, c_phi1 * t4, c_phi1 * t5],
+            [s_phi1 * t3, c_phi1, s_phi1 * t4, s_phi1 * t5],
+            [-t4, 0.0, t3, 0.08 * t2],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -369,11 +328,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (106 ops for this part; the expanded products would take 116).
+    /// Computed from the expanded products (74 ops for this part; link-by-link products of the frame transforms would take 78).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 106 (20 add, 74 mul, 0 div, 8 trig, 0 sqrt, 4 special).
+    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -382,59 +341,48 @@ pub mod f32 {
     pub fn fk_section2(q: &[f32; 4]) -> [[f32; 4]; 4] {
         // inputs
         let [kappa1, phi1, kappa2, phi2] = *q;
-        // fk_: frame poses, link by link
-        let s0_t0 = 0.08 * kappa1;
+        // intermediates
+        let t00 = 0.08 * kappa1;
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
-        let s0_t1 = sphj0(0.04 * kappa1);
-        let s0_t2 = s0_t1 * s0_t1;
-        let s0_t3 = sphj0(s0_t0);
-        let (s0_t5, s0_t4) = libm::sincosf(s0_t0);
-        let fk_section1_r00 = c_phi1 * s0_t4;
-        let fk_section1_r01 = -s_phi1;
-        let fk_section1_r02 = c_phi1 * s0_t5;
-        let fk_section1_r10 = s_phi1 * s0_t4;
-        let fk_section1_r11 = c_phi1;
-        let fk_section1_r12 = s_phi1 * s0_t5;
-        let fk_section1_r20 = -s0_t5;
-        let fk_section1_r22 = s0_t4;
-        let fk_section1_px = 0.0032 * kappa1 * c_phi1 * s0_t2;
-        let fk_section1_py = 0.0032 * kappa1 * s_phi1 * s0_t2;
-        let fk_section1_pz = 0.08 * s0_t3;
-        let s1_t0 = 0.03 * kappa2;
+        let t01 = sphj0(0.04 * kappa1);
+        let t02 = sphj0(t00);
+        let (t04, t03) = libm::sincosf(t00);
+        let t05 = 0.03 * kappa2;
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let s1_t1 = sphj0(0.015 * kappa2);
-        let s1_t2 = s1_t1 * s1_t1;
-        let s1_t3 = sphj0(s1_t0);
-        let (s1_t5, s1_t4) = libm::sincosf(s1_t0);
-        let fk_section2_r00 = c_phi2 * s1_t4 * fk_section1_r00
-            + s_phi2 * s1_t4 * fk_section1_r01 - s1_t5 * fk_section1_r02;
-        let fk_section2_r01 = c_phi2 * fk_section1_r01 - s_phi2 * fk_section1_r00;
-        let fk_section2_r02 = c_phi2 * s1_t5 * fk_section1_r00
-            + s_phi2 * s1_t5 * fk_section1_r01 + s1_t4 * fk_section1_r02;
-        let fk_section2_r10 = c_phi2 * s1_t4 * fk_section1_r10
-            + s_phi2 * s1_t4 * fk_section1_r11 - s1_t5 * fk_section1_r12;
-        let fk_section2_r11 = c_phi2 * fk_section1_r11 - s_phi2 * fk_section1_r10;
-        let fk_section2_r12 = c_phi2 * s1_t5 * fk_section1_r10
-            + s_phi2 * s1_t5 * fk_section1_r11 + s1_t4 * fk_section1_r12;
-        let fk_section2_r20 = c_phi2 * s1_t4 * fk_section1_r20 - s1_t5 * fk_section1_r22;
-        let fk_section2_r21 = -s_phi2 * fk_section1_r20;
-        let fk_section2_r22 = c_phi2 * s1_t5 * fk_section1_r20 + s1_t4 * fk_section1_r22;
-        let fk_section2_px = fk_section1_px
-            + 0.00045 * kappa2 * c_phi2 * s1_t2 * fk_section1_r00
-            + 0.00045 * kappa2 * s_phi2 * s1_t2 * fk_section1_r01
-            + 0.03 * s1_t3 * fk_section1_r02;
-        let fk_section2_py = fk_section1_py
-            + 0.00045 * kappa2 * c_phi2 * s1_t2 * fk_section1_r10
-            + 0.00045 * kappa2 * s_phi2 * s1_t2 * fk_section1_r11
-            + 0.03 * s1_t3 * fk_section1_r12;
-        let fk_section2_pz = fk_section1_pz
-            + 0.00045 * kappa2 * c_phi2 * s1_t2 * fk_section1_r20
-            + 0.03 * s1_t3 * fk_section1_r22;
+        let t06 = sphj0(0.015 * kappa2);
+        let t07 = sphj0(t05);
+        let t08 = 0.03 * t07;
+        let (t10, t09) = libm::sincosf(t05);
+        let t11 = kappa2 * t06 * t06;
+        let t12 = 0.00045 * t11;
+        let t13 = t03 * c_phi2;
+        let t14 = s_phi1 * s_phi2;
+        let t15 = c_phi1 * s_phi2;
+        let t16 = t04 * c_phi2;
+        let t17 = -0.00045 * t11;
+        let t18 = t09 * t13 - t04 * t10;
+        let t19 = t04 * t09 + t10 * t13;
+        let t20 = 0.0032 * kappa1 * t01 * t01 + t12 * t13 + t04 * t08;
         // outputs
         [
-            [fk_section2_r00, fk_section2_r01, fk_section2_r02, fk_section2_px],
-            [fk_section2_r10, fk_section2_r11, fk_section2_r12, fk_section2_py],
-            [fk_section2_r20, fk_section2_r21, fk_section2_r22, fk_section2_pz],
+            [
+                c_phi1 * t18 - t09 * t14,
+                -s_phi1 * c_phi2 - t03 * t15,
+                c_phi1 * t19 - t10 * t14,
+                t14 * t17 + c_phi1 * t20,
+            ],
+            [
+                t09 * t15 + s_phi1 * t18,
+                c_phi1 * c_phi2 - t03 * t14,
+                t10 * t15 + s_phi1 * t19,
+                t12 * t15 + s_phi1 * t20,
+            ],
+            [
+                -t03 * t10 - t09 * t16,
+                t04 * s_phi2,
+                t03 * t09 - t10 * t16,
+                0.08 * t02 + t16 * t17 + t03 * t08,
+            ],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -442,11 +390,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (33 ops for this part; link-by-link products of the frame transforms would take 48).
+    /// Computed from the expanded products (25 ops for this part; link-by-link products of the frame transforms would take 40).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 33 (2 add, 26 mul, 0 div, 2 trig, 0 sqrt, 3 special).
+    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -459,22 +407,13 @@ pub mod f32 {
         let t1 = sphj0(t0);
         let t2 = t1 * t1;
         let t3 = sphj1(t0);
-        let t4 = kappa1 * kappa1;
-        let t5 = sphj1(0.08 * kappa1);
+        let t4 = sphj1(0.08 * kappa1);
+        let t5 = kappa1 * t2;
+        let t6 = 0.0032 * t2 - 1.024e-5 * t1 * t3 * kappa1 * kappa1;
         [
-            [
-                0.0032 * c_phi1 * t2 - 1.024e-5 * c_phi1 * t1 * t3 * t4,
-                -0.0032 * kappa1 * s_phi1 * t2,
-                0.0,
-                0.0,
-            ],
-            [
-                0.0032 * s_phi1 * t2 - 1.024e-5 * s_phi1 * t1 * t3 * t4,
-                0.0032 * kappa1 * c_phi1 * t2,
-                0.0,
-                0.0,
-            ],
-            [-0.000512 * kappa1 * t5, 0.0, 0.0, 0.0],
+            [c_phi1 * t6, -0.0032 * s_phi1 * t5, 0.0, 0.0],
+            [s_phi1 * t6, 0.0032 * c_phi1 * t5, 0.0, 0.0],
+            [-0.000512 * kappa1 * t4, 0.0, 0.0, 0.0],
             [-0.08 * s_phi1, 0.0, 0.0, 0.0],
             [0.08 * c_phi1, 0.0, 0.0, 0.0],
             [0.0, 1.0, 0.0, 0.0],
@@ -484,11 +423,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (208 ops for this part; link-by-link products of the frame transforms would take 335).
+    /// Computed from the expanded products (112 ops for this part; link-by-link products of the frame transforms would take 210).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 208 (28 add, 167 mul, 0 div, 6 trig, 0 sqrt, 7 special).
+    /// Operation count after CSE: 112 (19 add, 80 mul, 0 div, 6 trig, 0 sqrt, 7 special).
     ///
     /// # Arguments
     ///
@@ -505,70 +444,54 @@ pub mod f32 {
         let t03 = t02 * t02;
         let (t05, t04) = libm::sincosf(t00);
         let t06 = sphj1(t01);
-        let t07 = kappa1 * kappa1;
-        let t08 = sphj1(t00);
-        let t09 = 0.03 * kappa2;
+        let t07 = sphj1(t00);
+        let t08 = 0.03 * kappa2;
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let t10 = 0.015 * kappa2;
-        let t11 = sphj0(t10);
-        let t12 = t11 * t11;
-        let t13 = sphj0(t09);
-        let t14 = sphj1(t10);
-        let t15 = kappa2 * kappa2;
-        let t16 = sphj1(t09);
+        let t09 = 0.015 * kappa2;
+        let t10 = sphj0(t09);
+        let t11 = t10 * t10;
+        let t12 = sphj0(t08);
+        let t13 = sphj1(t09);
+        let t14 = sphj1(t08);
+        let t15 = kappa1 * t03;
+        let t16 = kappa2 * t11;
+        let t17 = t05 * t12;
+        let t18 = -2.7e-5 * kappa2 * t14;
+        let t19 = c_phi2 * t16;
+        let t20 = kappa2 * kappa2 * t10 * t13;
+        let t21 = 2.025e-7 * t20 - 0.00045 * t11;
+        let t22 = 0.00045 * t11 - 2.025e-7 * t20;
+        let t23 = t04 * s_phi2;
+        let t24 = -s_phi1 * c_phi2 - c_phi1 * t23;
+        let t25 = c_phi1 * c_phi2 - s_phi1 * t23;
+        let t26 = s_phi2 * t16;
+        let t27 = -0.00045 * t26;
+        let t28 = t04 * t19;
+        let t29 = 0.0032 * t03 - 1.024e-5 * t02 * t06 * kappa1 * kappa1
+            + 0.0024 * t04 * t12 - 3.6e-5 * t05 * t19;
+        let t30 = t05 * t18 + t04 * c_phi2 * t22;
         // outputs
         [
             [
-                0.0032 * c_phi1 * t03 - 1.024e-5 * c_phi1 * t02 * t06 * t07
-                    - 3.6e-5 * kappa2 * c_phi1 * t05 * c_phi2 * t12
-                    + 0.0024 * c_phi1 * t04 * t13,
-                -0.0032 * kappa1 * s_phi1 * t03 - 0.03 * s_phi1 * t05 * t13
-                    - 0.00045 * kappa2 * c_phi1 * s_phi2 * t12
-                    - 0.00045 * kappa2 * s_phi1 * t04 * c_phi2 * t12,
-                0.00045 * c_phi1 * t04 * c_phi2 * t12
-                    - 2.025e-7 * c_phi1 * t04 * c_phi2 * t11 * t14 * t15
-                    - 0.00045 * s_phi1 * s_phi2 * t12
-                    + 2.025e-7 * s_phi1 * s_phi2 * t11 * t14 * t15
-                    - 2.7e-5 * kappa2 * c_phi1 * t05 * t16,
-                -0.00045 * kappa2 * c_phi1 * t04 * s_phi2 * t12
-                    - 0.00045 * kappa2 * s_phi1 * c_phi2 * t12,
+                c_phi1 * t29,
+                c_phi1 * t27 + s_phi1 * (-0.0032 * t15 - 0.03 * t17 - 0.00045 * t28),
+                c_phi1 * t30 + s_phi1 * s_phi2 * t21,
+                kappa2 * t11 * 0.00045 * t24,
             ],
             [
-                0.0032 * s_phi1 * t03 - 1.024e-5 * s_phi1 * t02 * t06 * t07
-                    + 0.0024 * s_phi1 * t04 * t13
-                    - 3.6e-5 * kappa2 * s_phi1 * t05 * c_phi2 * t12,
-                0.0032 * kappa1 * c_phi1 * t03
-                    + 0.00045 * kappa2 * c_phi1 * t04 * c_phi2 * t12
-                    - 0.00045 * kappa2 * s_phi1 * s_phi2 * t12
-                    + 0.03 * c_phi1 * t05 * t13,
-                0.00045 * s_phi1 * t04 * c_phi2 * t12
-                    - 2.025e-7 * s_phi1 * t04 * c_phi2 * t11 * t14 * t15
-                    + 0.00045 * c_phi1 * s_phi2 * t12
-                    - 2.025e-7 * c_phi1 * s_phi2 * t11 * t14 * t15
-                    - 2.7e-5 * kappa2 * s_phi1 * t05 * t16,
-                0.00045 * kappa2 * c_phi1 * c_phi2 * t12
-                    - 0.00045 * kappa2 * s_phi1 * t04 * s_phi2 * t12,
+                s_phi1 * t29,
+                s_phi1 * t27 + c_phi1 * (0.0032 * t15 + 0.00045 * t28 + 0.03 * t17),
+                s_phi1 * t30 + c_phi1 * s_phi2 * t22,
+                kappa2 * t11 * 0.00045 * t25,
             ],
             [
-                -0.000512 * kappa1 * t08 - 3.6e-5 * kappa2 * t04 * c_phi2 * t12
-                    - 0.0024 * t05 * t13,
+                -0.000512 * kappa1 * t07 - 3.6e-5 * t28 - 0.0024 * t17,
                 0.0,
-                2.025e-7 * t05 * c_phi2 * t11 * t14 * t15 - 0.00045 * t05 * c_phi2 * t12
-                    - 2.7e-5 * kappa2 * t04 * t16,
-                0.00045 * kappa2 * t05 * s_phi2 * t12,
+                t04 * t18 + t05 * c_phi2 * t21,
+                0.00045 * t05 * t26,
             ],
-            [
-                -0.08 * s_phi1,
-                0.0,
-                -0.03 * c_phi1 * t04 * s_phi2 - 0.03 * s_phi1 * c_phi2,
-                c_phi1 * t05,
-            ],
-            [
-                0.08 * c_phi1,
-                0.0,
-                0.03 * c_phi1 * c_phi2 - 0.03 * s_phi1 * t04 * s_phi2,
-                s_phi1 * t05,
-            ],
+            [-0.08 * s_phi1, 0.0, 0.03 * t24, c_phi1 * t05],
+            [0.08 * c_phi1, 0.0, 0.03 * t25, s_phi1 * t05],
             [0.0, 1.0, 0.03 * t05 * s_phi2, t04],
         ]
     }
@@ -578,7 +501,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 14 mul, 0 div, 2 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -589,11 +512,11 @@ pub mod f32 {
         let [kappa1, phi1, _, _] = *q;
         let [s_arc] = *arc;
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
-        let t0 = sphj0(0.5 * kappa1 * s_arc);
-        let t1 = t0 * t0;
-        let t2 = sphj0(kappa1 * s_arc);
-        let t3 = s_arc * s_arc;
-        [0.5 * kappa1 * c_phi1 * t1 * t3, 0.5 * kappa1 * s_phi1 * t1 * t3, s_arc * t2]
+        let t0 = sphj0(kappa1 * s_arc);
+        let t1 = 0.5 * kappa1;
+        let t2 = sphj0(s_arc * t1);
+        let t3 = t1 * s_arc * s_arc * t2 * t2;
+        [c_phi1 * t3, s_phi1 * t3, s_arc * t0]
     }
     /// Backbone of soft segment `section2`: the point at arc length `s` from its base.
     ///
@@ -601,7 +524,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 68 (8 add, 50 mul, 0 div, 6 trig, 0 sqrt, 4 special).
+    /// Operation count after CSE: 43 (6 add, 27 mul, 0 div, 6 trig, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -616,25 +539,22 @@ pub mod f32 {
         let t00 = 0.08 * kappa1;
         let (s_phi1, c_phi1) = libm::sincosf(phi1);
         let t01 = sphj0(0.04 * kappa1);
-        let t02 = t01 * t01;
-        let t03 = sphj0(t00);
-        let (t05, t04) = libm::sincosf(t00);
+        let t02 = sphj0(t00);
+        let (t04, t03) = libm::sincosf(t00);
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let t06 = s_arc * s_arc;
-        let t07 = sphj0(0.5 * kappa2 * s_arc);
-        let t08 = t07 * t07;
-        let t09 = sphj0(kappa2 * s_arc);
+        let t05 = kappa2 * s_arc;
+        let t06 = sphj0(t05);
+        let t07 = s_arc * t06;
+        let t08 = sphj0(0.5 * t05);
+        let t09 = t08 * t08 * kappa2 * s_arc * s_arc;
+        let t10 = 0.5 * t09;
+        let t11 = -0.5 * t09;
+        let t12 = 0.0032 * kappa1 * t01 * t01 + t04 * t07 + t03 * c_phi2 * t10;
         // outputs
         [
-            0.0032 * kappa1 * c_phi1 * t02
-                + 0.5 * kappa2 * c_phi1 * t04 * c_phi2 * t06 * t08
-                - 0.5 * kappa2 * s_phi1 * s_phi2 * t06 * t08
-                + c_phi1 * t05 * s_arc * t09,
-            0.0032 * kappa1 * s_phi1 * t02
-                + 0.5 * kappa2 * s_phi1 * t04 * c_phi2 * t06 * t08
-                + 0.5 * kappa2 * c_phi1 * s_phi2 * t06 * t08
-                + s_phi1 * t05 * s_arc * t09,
-            0.08 * t03 - 0.5 * kappa2 * t05 * c_phi2 * t06 * t08 + t04 * s_arc * t09,
+            s_phi1 * s_phi2 * t11 + c_phi1 * t12,
+            c_phi1 * s_phi2 * t10 + s_phi1 * t12,
+            0.08 * t02 + t04 * c_phi2 * t11 + t03 * t07,
         ]
     }
 }

@@ -38,11 +38,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 17).
+    /// Computed from the expanded products (11 ops for this part; link-by-link products of the frame transforms would take 17).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 12 (1 add, 9 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 11 (1 add, 8 mul, 0 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -53,10 +53,11 @@ pub mod f64 {
         let t0 = 0.5 * th1;
         let (t2, t1) = libm::sincos(t0);
         let t3 = t1 * t1 - t2 * t2;
+        let t4 = t1 * t2;
         [
             [1.0, 0.0, 0.0, 0.0],
-            [0.0, t3, -2.0 * t1 * t2, -0.018 * t2],
-            [0.0, 2.0 * t1 * t2, t3, 0.018 * t1],
+            [0.0, t3, -2.0 * t4, -0.018 * t2],
+            [0.0, 2.0 * t4, t3, 0.018 * t1],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -64,7 +65,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (52 ops for this part; the expanded products would take 81).
+    /// Computed by link-by-link products of the frame transforms (52 ops for this part; the expanded products would take 53).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -124,7 +125,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (87 ops for this part; the expanded products would take 352).
+    /// Computed by link-by-link products of the frame transforms (87 ops for this part; the expanded products would take 129).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -202,7 +203,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (91 ops for this part; the expanded products would take 487).
+    /// Computed by link-by-link products of the frame transforms (91 ops for this part; the expanded products would take 160).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -282,11 +283,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (105 ops for this part; the expanded products would take 477).
+    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 216).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 105 (38 add, 61 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 101 (38 add, 57 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -352,13 +353,13 @@ pub mod f64 {
             [0.0, 0.0, 0.0],
             [
                 0.5 * fk_proximal_pz + s9_t0,
-                s9_t0 + 0.5 * fk_proximal_end_pz + 0.5 * fk_middle_pz,
-                s9_t0 + 0.5 * fk_middle_end_pz + 0.5 * fk_distal_pz,
+                s9_t0 + 0.5 * (fk_proximal_end_pz + fk_middle_pz),
+                s9_t0 + 0.5 * (fk_middle_end_pz + fk_distal_pz),
             ],
             [
                 fk_fingertip_py - 0.5 * fk_proximal_py,
-                fk_fingertip_py - 0.5 * fk_proximal_end_py - 0.5 * fk_middle_py,
-                fk_fingertip_py - 0.5 * fk_middle_end_py - 0.5 * fk_distal_py,
+                fk_fingertip_py + 0.5 * (-fk_proximal_end_py - fk_middle_py),
+                fk_fingertip_py + 0.5 * (-fk_middle_end_py - fk_distal_py),
             ],
             [1.0, 1.0, 1.0],
             [0.0, 0.0, 0.0],
@@ -369,11 +370,11 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed by link-by-link products of the frame transforms (105 ops for this part; the expanded products would take 477).
+    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 216).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 117 (44 add, 67 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 113 (44 add, 63 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -440,11 +441,10 @@ pub mod f64 {
         [
             w_mx + (0.5 * fk_proximal_pz + s9_t0) * w_fy
                 + (fk_fingertip_py - 0.5 * fk_proximal_py) * w_fz,
-            w_mx + (s9_t0 + 0.5 * fk_proximal_end_pz + 0.5 * fk_middle_pz) * w_fy
-                + (fk_fingertip_py - 0.5 * fk_proximal_end_py - 0.5 * fk_middle_py)
-                    * w_fz,
-            w_mx + (s9_t0 + 0.5 * fk_middle_end_pz + 0.5 * fk_distal_pz) * w_fy
-                + (fk_fingertip_py - 0.5 * fk_middle_end_py - 0.5 * fk_distal_py) * w_fz,
+            w_mx + (s9_t0 + 0.5 * (fk_proximal_end_pz + fk_middle_pz)) * w_fy
+                + (fk_fingertip_py + 0.5 * (-fk_proximal_end_py - fk_middle_py)) * w_fz,
+            w_mx + (s9_t0 + 0.5 * (fk_middle_end_pz + fk_distal_pz)) * w_fy
+                + (fk_fingertip_py + 0.5 * (-fk_middle_end_py - fk_distal_py)) * w_fz,
         ]
     }
     /// Lengths `l(q)` of the 4 tendons, m: the sum of each tendon's routing elements.
@@ -453,7 +453,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 142 (45 add, 86 mul, 0 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -473,38 +473,37 @@ pub mod f64 {
         let t09 = t07 * t07;
         let t10 = 0.5 * th3;
         let (t12, t11) = libm::sincos(t10);
-        let t13 = t11 * t11;
-        let t14 = t12 * t12;
-        let t15 = t02 * t02 * t02;
-        let t16 = t01 * t01 * t01 * t01;
-        let t17 = t02 * t02 * t02 * t02;
-        let t18 = libm::sqrt(
-            6.25e-6 * t16 + 6.25e-6 * t17 - 9e-5 * t02 + 0.0003365 * t04 - 9e-5 * t15
-                - 9e-5 * t02 * t03 + 0.0003115 * t03 + 1.25e-5 * t03 * t04 + 6.25e-6,
+        let t13 = t12 * t12;
+        let t14 = t03 * t04;
+        let t15 = t08 * t09;
+        let t16 = -6.3e-5 * t12;
+        let t17 = t06 * t06 * t06 * t06 + t07 * t07 * t07 * t07;
+        let t18 = -t02 - t02 * t02 * t02 - t02 * t03;
+        let t19 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t20 = libm::sqrt(
+            0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t14 + 9e-5 * t18
+                + 6.25e-6 * t19 + 6.25e-6,
         );
-        let t19 = t07 * t07 * t07;
-        let t20 = t06 * t06 * t06 * t06;
-        let t21 = t07 * t07 * t07 * t07;
+        let t21 = -t07 - t07 * t07 * t07 - t07 * t08;
         let t22 = libm::sqrt(
-            9e-6 * t20 + 9e-6 * t21 - 7.2e-5 * t07 + 0.000162 * t09 - 7.2e-5 * t19
-                - 7.2e-5 * t07 * t08 + 0.000126 * t08 + 1.8e-5 * t08 * t09 + 9e-6,
+            0.000162 * t09 + 0.000126 * t08 + 1.8e-5 * t15 + 7.2e-5 * t21 + 9e-6 * t17
+                + 9e-6,
         );
         let t23 = libm::sqrt(
-            1.225e-5 * t11 * t11 * t11 * t11 + 1.225e-5 * t12 * t12 * t12 * t12
-                - 6.3e-5 * t12 + 0.0001055 * t14 - 6.3e-5 * t12 * t12 * t12
-                - 6.3e-5 * t12 * t13 + 5.65e-5 * t13 + 2.45e-5 * t13 * t14 + 1.225e-5,
+            t16 + 0.0001055 * t13 - 6.3e-5 * t12 * t12 * t12
+                + t11 * t11 * (t16 + 2.45e-5 * t13 + 5.65e-5)
+                + 1.225e-5 * (t11 * t11 * t11 * t11 + t12 * t12 * t12 * t12) + 1.225e-5,
         );
         let t24 = libm::sqrt(
-            9e-6 * t16 + 9e-6 * t17 - 0.000108 * t02 + 0.000342 * t04 - 0.000108 * t15
-                - 0.000108 * t02 * t03 + 0.000306 * t03 + 1.8e-5 * t03 * t04 + 9e-6,
+            0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t14 + 0.000108 * t18 + 9e-6 * t19
+                + 9e-6,
         );
         let t25 = libm::sqrt(
-            1.225e-5 * t20 + 1.225e-5 * t21 - 8.4e-5 * t07 + 0.0001685 * t09
-                - 8.4e-5 * t19 - 8.4e-5 * t07 * t08 + 0.0001195 * t08
-                + 2.45e-5 * t08 * t09 + 1.225e-5,
+            0.0001685 * t09 + 0.0001195 * t08 + 2.45e-5 * t15 + 8.4e-5 * t21
+                + 1.225e-5 * t17 + 1.225e-5,
         );
         // outputs
-        [t18 + t22 + t23, t24 + t25, t24, 0.006 * th1 + 0.006 * th2 + 0.006 * th3]
+        [t20 + t22 + t23, t24 + t25, t24, 0.006 * (th1 + th2 + th3)]
     }
     /// Motor angles `p(q)` of the 4 tendons' spools, rad (winding in is positive).
     ///
@@ -512,7 +511,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 147 (48 add, 88 mul, 0 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -532,41 +531,39 @@ pub mod f64 {
         let t09 = t07 * t07;
         let t10 = 0.5 * th3;
         let (t12, t11) = libm::sincos(t10);
-        let t13 = t11 * t11;
-        let t14 = t12 * t12;
-        let t15 = t02 * t02 * t02;
-        let t16 = t01 * t01 * t01 * t01;
-        let t17 = t02 * t02 * t02 * t02;
-        let t18 = libm::sqrt(
-            6.25e-6 * t16 + 6.25e-6 * t17 - 9e-5 * t02 + 0.0003365 * t04 - 9e-5 * t15
-                - 9e-5 * t02 * t03 + 0.0003115 * t03 + 1.25e-5 * t03 * t04 + 6.25e-6,
+        let t13 = t12 * t12;
+        let t14 = t03 * t04;
+        let t15 = t08 * t09;
+        let t16 = -6.3e-5 * t12;
+        let t17 = t06 * t06 * t06 * t06 + t07 * t07 * t07 * t07;
+        let t18 = -t02 - t02 * t02 * t02 - t02 * t03;
+        let t19 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t20 = libm::sqrt(
+            0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t14 + 9e-5 * t18
+                + 6.25e-6 * t19 + 6.25e-6,
         );
-        let t19 = t07 * t07 * t07;
-        let t20 = t06 * t06 * t06 * t06;
-        let t21 = t07 * t07 * t07 * t07;
+        let t21 = -t07 - t07 * t07 * t07 - t07 * t08;
         let t22 = libm::sqrt(
-            9e-6 * t20 + 9e-6 * t21 - 7.2e-5 * t07 + 0.000162 * t09 - 7.2e-5 * t19
-                - 7.2e-5 * t07 * t08 + 0.000126 * t08 + 1.8e-5 * t08 * t09 + 9e-6,
+            0.000162 * t09 + 0.000126 * t08 + 1.8e-5 * t15 + 7.2e-5 * t21 + 9e-6 * t17
+                + 9e-6,
         );
         let t23 = libm::sqrt(
-            1.225e-5 * t11 * t11 * t11 * t11 + 1.225e-5 * t12 * t12 * t12 * t12
-                - 6.3e-5 * t12 + 0.0001055 * t14 - 6.3e-5 * t12 * t12 * t12
-                - 6.3e-5 * t12 * t13 + 5.65e-5 * t13 + 2.45e-5 * t13 * t14 + 1.225e-5,
+            t16 + 0.0001055 * t13 - 6.3e-5 * t12 * t12 * t12
+                + t11 * t11 * (t16 + 2.45e-5 * t13 + 5.65e-5)
+                + 1.225e-5 * (t11 * t11 * t11 * t11 + t12 * t12 * t12 * t12) + 1.225e-5,
         );
         let t24 = libm::sqrt(
-            9e-6 * t16 + 9e-6 * t17 - 0.000108 * t02 + 0.000342 * t04 - 0.000108 * t15
-                - 0.000108 * t02 * t03 + 0.000306 * t03 + 1.8e-5 * t03 * t04 + 9e-6,
+            0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t14 + 0.000108 * t18 + 9e-6 * t19
+                + 9e-6,
         );
         let t25 = libm::sqrt(
-            1.225e-5 * t20 + 1.225e-5 * t21 - 8.4e-5 * t07 + 0.0001685 * t09
-                - 8.4e-5 * t19 - 8.4e-5 * t07 * t08 + 0.0001195 * t08
-                + 2.45e-5 * t08 * t09 + 1.225e-5,
+            0.0001685 * t09 + 0.0001195 * t08 + 2.45e-5 * t15 + 8.4e-5 * t21
+                + 1.225e-5 * t17 + 1.225e-5,
         );
         let t26 = -166.66666666666666 * t24;
         // outputs
         [
-            6.5 - 166.66666666666666 * t18 - 166.66666666666666 * t22
-                - 166.66666666666666 * t23,
+            166.66666666666666 * (-t20 - t22 - t23) + 6.5,
             t26 - 166.66666666666666 * t25 + 5.0,
             t26 + 3.0,
             -th1 - th2 - th3,
@@ -578,7 +575,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 195 (55 add, 124 mul, 5 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -592,68 +589,59 @@ pub mod f64 {
         let (t02, t01) = libm::sincos(t00);
         let t03 = t01 * t01;
         let t04 = t02 * t02;
-        let t05 = 0.5 * th2;
-        let (t07, t06) = libm::sincos(t05);
-        let t08 = t06 * t06;
-        let t09 = t07 * t07;
-        let t10 = 0.5 * th3;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = t11 * t11;
-        let t14 = t12 * t12;
-        let t15 = t02 * t02 * t02;
-        let t16 = t01 * t01 * t01 * t01;
-        let t17 = t02 * t02 * t02 * t02;
-        let t18 = libm::sqrt(
-            6.25e-6 * t16 + 6.25e-6 * t17 - 9e-5 * t02 + 0.0003365 * t04 - 9e-5 * t15
-                - 9e-5 * t02 * t03 + 0.0003115 * t03 + 1.25e-5 * t03 * t04 + 6.25e-6,
-        );
-        let t19 = t07 * t07 * t07;
-        let t20 = t06 * t06 * t06 * t06;
-        let t21 = t07 * t07 * t07 * t07;
-        let t22 = libm::sqrt(
-            9e-6 * t20 + 9e-6 * t21 - 7.2e-5 * t07 + 0.000162 * t09 - 7.2e-5 * t19
-                - 7.2e-5 * t07 * t08 + 0.000126 * t08 + 1.8e-5 * t08 * t09 + 9e-6,
-        );
-        let t23 = libm::sqrt(
-            1.225e-5 * t11 * t11 * t11 * t11 + 1.225e-5 * t12 * t12 * t12 * t12
-                - 6.3e-5 * t12 + 0.0001055 * t14 - 6.3e-5 * t12 * t12 * t12
-                - 6.3e-5 * t12 * t13 + 5.65e-5 * t13 + 2.45e-5 * t13 * t14 + 1.225e-5,
-        );
+        let t05 = t01 * t02;
+        let t06 = 0.5 * th2;
+        let (t08, t07) = libm::sincos(t06);
+        let t09 = -t07;
+        let t10 = t07 * t07;
+        let t11 = t08 * t08;
+        let t12 = 0.5 * th3;
+        let (t14, t13) = libm::sincos(t12);
+        let t15 = t14 * t14;
+        let t16 = t07 * t08;
+        let t17 = t03 * t04;
+        let t18 = t10 * t11;
+        let t19 = -6.3e-5 * t14;
+        let t20 = -3.15e-5 * t13;
+        let t21 = t07 * t07 * t07 * t07 + t08 * t08 * t08 * t08;
+        let t22 = -t02 - t02 * t02 * t02 - t02 * t03;
+        let t23 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
         let t24 = libm::sqrt(
-            9e-6 * t16 + 9e-6 * t17 - 0.000108 * t02 + 0.000342 * t04 - 0.000108 * t15
-                - 0.000108 * t02 * t03 + 0.000306 * t03 + 1.8e-5 * t03 * t04 + 9e-6,
+            0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t17 + 9e-5 * t22
+                + 6.25e-6 * t23 + 6.25e-6,
         );
-        let t25 = libm::sqrt(
-            1.225e-5 * t20 + 1.225e-5 * t21 - 8.4e-5 * t07 + 0.0001685 * t09
-                - 8.4e-5 * t19 - 8.4e-5 * t07 * t08 + 0.0001195 * t08
-                + 2.45e-5 * t08 * t09 + 1.225e-5,
+        let t25 = -t08 - t08 * t08 * t08 - t08 * t10;
+        let t26 = libm::sqrt(
+            0.000162 * t11 + 0.000126 * t10 + 1.8e-5 * t18 + 7.2e-5 * t25 + 9e-6 * t21
+                + 9e-6,
         );
-        let t26 = t01 * t01 * t01;
-        let t27 = t06 * t06 * t06;
-        let t28 = 0.5
-            * (3.6e-5 * t01 * t02 - 5.4e-5 * t01 - 5.4e-5 * t26 - 5.4e-5 * t01 * t04)
-            / t24;
+        let t27 = libm::sqrt(
+            t19 + 0.0001055 * t15 - 6.3e-5 * t14 * t14 * t14
+                + t13 * t13 * (t19 + 2.45e-5 * t15 + 5.65e-5)
+                + 1.225e-5 * (t13 * t13 * t13 * t13 + t14 * t14 * t14 * t14) + 1.225e-5,
+        );
+        let t28 = libm::sqrt(
+            0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t17 + 0.000108 * t22 + 9e-6 * t23
+                + 9e-6,
+        );
+        let t29 = libm::sqrt(
+            0.0001685 * t11 + 0.0001195 * t10 + 2.45e-5 * t18 + 8.4e-5 * t25
+                + 1.225e-5 * t21 + 1.225e-5,
+        );
+        let t30 = -t01 - t01 * t01 * t01 - t01 * t04;
+        let t31 = -t07 * t07 * t07;
+        let t32 = -t07 * t11;
+        let t33 = 0.5 * (3.6e-5 * t05 + 5.4e-5 * t30) / t28;
         // outputs
         [
             [
-                0.5
-                    * (2.5e-5 * t01 * t02 - 4.5e-5 * t01 - 4.5e-5 * t26
-                        - 4.5e-5 * t01 * t04) / t18,
-                0.5
-                    * (3.6e-5 * t06 * t07 - 3.6e-5 * t06 - 3.6e-5 * t27
-                        - 3.6e-5 * t06 * t09) / t22,
-                0.5
-                    * (4.9e-5 * t11 * t12 - 3.15e-5 * t11 - 3.15e-5 * t11 * t11 * t11
-                        - 3.15e-5 * t11 * t14) / t23,
+                0.5 * (2.5e-5 * t05 + 4.5e-5 * t30) / t24,
+                0.5 * 3.6e-5 * (t09 + t16 + t31 + t32) / t26,
+                0.5 * (t20 - 3.15e-5 * t13 * t13 * t13 + 4.9e-5 * t13 * t14 + t15 * t20)
+                    / t27,
             ],
-            [
-                t28,
-                0.5
-                    * (4.9e-5 * t06 * t07 - 4.2e-5 * t06 - 4.2e-5 * t27
-                        - 4.2e-5 * t06 * t09) / t25,
-                0.0,
-            ],
-            [t28, 0.0, 0.0],
+            [t33, 0.5 * (4.9e-5 * t16 + 4.2e-5 * (t09 + t31 + t32)) / t29, 0.0],
+            [t33, 0.0, 0.0],
             [0.006, 0.006, 0.006],
         ]
     }
@@ -663,7 +651,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 195 (55 add, 124 mul, 5 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -677,68 +665,64 @@ pub mod f64 {
         let (t02, t01) = libm::sincos(t00);
         let t03 = t01 * t01;
         let t04 = t02 * t02;
-        let t05 = 0.5 * th2;
-        let (t07, t06) = libm::sincos(t05);
-        let t08 = t06 * t06;
-        let t09 = t07 * t07;
-        let t10 = 0.5 * th3;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = t11 * t11;
-        let t14 = t12 * t12;
-        let t15 = t02 * t02 * t02;
-        let t16 = t01 * t01 * t01 * t01;
-        let t17 = t02 * t02 * t02 * t02;
-        let t18 = libm::sqrt(
-            6.25e-6 * t16 + 6.25e-6 * t17 - 9e-5 * t02 + 0.0003365 * t04 - 9e-5 * t15
-                - 9e-5 * t02 * t03 + 0.0003115 * t03 + 1.25e-5 * t03 * t04 + 6.25e-6,
-        );
-        let t19 = t07 * t07 * t07;
-        let t20 = t06 * t06 * t06 * t06;
-        let t21 = t07 * t07 * t07 * t07;
-        let t22 = libm::sqrt(
-            9e-6 * t20 + 9e-6 * t21 - 7.2e-5 * t07 + 0.000162 * t09 - 7.2e-5 * t19
-                - 7.2e-5 * t07 * t08 + 0.000126 * t08 + 1.8e-5 * t08 * t09 + 9e-6,
-        );
-        let t23 = libm::sqrt(
-            1.225e-5 * t11 * t11 * t11 * t11 + 1.225e-5 * t12 * t12 * t12 * t12
-                - 6.3e-5 * t12 + 0.0001055 * t14 - 6.3e-5 * t12 * t12 * t12
-                - 6.3e-5 * t12 * t13 + 5.65e-5 * t13 + 2.45e-5 * t13 * t14 + 1.225e-5,
-        );
+        let t05 = t01 * t02;
+        let t06 = 0.5 * th2;
+        let (t08, t07) = libm::sincos(t06);
+        let t09 = -t07;
+        let t10 = t07 * t07;
+        let t11 = t08 * t08;
+        let t12 = 0.5 * th3;
+        let (t14, t13) = libm::sincos(t12);
+        let t15 = t14 * t14;
+        let t16 = t07 * t08;
+        let t17 = t03 * t04;
+        let t18 = t10 * t11;
+        let t19 = -6.3e-5 * t14;
+        let t20 = -3.15e-5 * t13;
+        let t21 = t07 * t07 * t07 * t07 + t08 * t08 * t08 * t08;
+        let t22 = -t02 - t02 * t02 * t02 - t02 * t03;
+        let t23 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
         let t24 = libm::sqrt(
-            9e-6 * t16 + 9e-6 * t17 - 0.000108 * t02 + 0.000342 * t04 - 0.000108 * t15
-                - 0.000108 * t02 * t03 + 0.000306 * t03 + 1.8e-5 * t03 * t04 + 9e-6,
+            0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t17 + 9e-5 * t22
+                + 6.25e-6 * t23 + 6.25e-6,
         );
-        let t25 = libm::sqrt(
-            1.225e-5 * t20 + 1.225e-5 * t21 - 8.4e-5 * t07 + 0.0001685 * t09
-                - 8.4e-5 * t19 - 8.4e-5 * t07 * t08 + 0.0001195 * t08
-                + 2.45e-5 * t08 * t09 + 1.225e-5,
+        let t25 = -t08 - t08 * t08 * t08 - t08 * t10;
+        let t26 = libm::sqrt(
+            0.000162 * t11 + 0.000126 * t10 + 1.8e-5 * t18 + 7.2e-5 * t25 + 9e-6 * t21
+                + 9e-6,
         );
-        let t26 = t01 * t01 * t01;
-        let t27 = t06 * t06 * t06;
-        let t28 = -83.33333333333333
-            * (3.6e-5 * t01 * t02 - 5.4e-5 * t01 - 5.4e-5 * t26 - 5.4e-5 * t01 * t04)
-            / t24;
+        let t27 = libm::sqrt(
+            t19 + 0.0001055 * t15 - 6.3e-5 * t14 * t14 * t14
+                + t13 * t13 * (t19 + 2.45e-5 * t15 + 5.65e-5)
+                + 1.225e-5 * (t13 * t13 * t13 * t13 + t14 * t14 * t14 * t14) + 1.225e-5,
+        );
+        let t28 = libm::sqrt(
+            0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t17 + 0.000108 * t22 + 9e-6 * t23
+                + 9e-6,
+        );
+        let t29 = libm::sqrt(
+            0.0001685 * t11 + 0.0001195 * t10 + 2.45e-5 * t18 + 8.4e-5 * t25
+                + 1.225e-5 * t21 + 1.225e-5,
+        );
+        let t30 = -t01 - t01 * t01 * t01 - t01 * t04;
+        let t31 = -t07 * t07 * t07;
+        let t32 = -t07 * t11;
+        let t33 = -83.33333333333333 * (3.6e-5 * t05 + 5.4e-5 * t30) / t28;
         // outputs
         [
             [
+                -83.33333333333333 * (2.5e-5 * t05 + 4.5e-5 * t30) / t24,
+                -83.33333333333333 * 3.6e-5 * (t09 + t16 + t31 + t32) / t26,
                 -83.33333333333333
-                    * (2.5e-5 * t01 * t02 - 4.5e-5 * t01 - 4.5e-5 * t26
-                        - 4.5e-5 * t01 * t04) / t18,
-                -83.33333333333333
-                    * (3.6e-5 * t06 * t07 - 3.6e-5 * t06 - 3.6e-5 * t27
-                        - 3.6e-5 * t06 * t09) / t22,
-                -83.33333333333333
-                    * (4.9e-5 * t11 * t12 - 3.15e-5 * t11 - 3.15e-5 * t11 * t11 * t11
-                        - 3.15e-5 * t11 * t14) / t23,
+                    * (t20 - 3.15e-5 * t13 * t13 * t13 + 4.9e-5 * t13 * t14 + t15 * t20)
+                    / t27,
             ],
             [
-                t28,
-                -83.33333333333333
-                    * (4.9e-5 * t06 * t07 - 4.2e-5 * t06 - 4.2e-5 * t27
-                        - 4.2e-5 * t06 * t09) / t25,
+                t33,
+                -83.33333333333333 * (4.9e-5 * t16 + 4.2e-5 * (t09 + t31 + t32)) / t29,
                 0.0,
             ],
-            [t28, 0.0, 0.0],
+            [t33, 0.0, 0.0],
             [-1.0, -1.0, -1.0],
         ]
     }
@@ -748,7 +732,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 210 (61 add, 132 mul, 6 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -764,63 +748,60 @@ pub mod f64 {
         let (t02, t01) = libm::sincos(t00);
         let t03 = t01 * t01;
         let t04 = t02 * t02;
-        let t05 = 0.5 * th2;
-        let (t07, t06) = libm::sincos(t05);
-        let t08 = t06 * t06;
-        let t09 = t07 * t07;
-        let t10 = 0.5 * th3;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = t11 * t11;
-        let t14 = t12 * t12;
-        let t15 = t02 * t02 * t02;
-        let t16 = t01 * t01 * t01 * t01;
-        let t17 = t02 * t02 * t02 * t02;
-        let t18 = libm::sqrt(
-            6.25e-6 * t16 + 6.25e-6 * t17 - 9e-5 * t02 + 0.0003365 * t04 - 9e-5 * t15
-                - 9e-5 * t02 * t03 + 0.0003115 * t03 + 1.25e-5 * t03 * t04 + 6.25e-6,
-        );
-        let t19 = t07 * t07 * t07;
-        let t20 = t06 * t06 * t06 * t06;
-        let t21 = t07 * t07 * t07 * t07;
-        let t22 = libm::sqrt(
-            9e-6 * t20 + 9e-6 * t21 - 7.2e-5 * t07 + 0.000162 * t09 - 7.2e-5 * t19
-                - 7.2e-5 * t07 * t08 + 0.000126 * t08 + 1.8e-5 * t08 * t09 + 9e-6,
-        );
-        let t23 = libm::sqrt(
-            1.225e-5 * t11 * t11 * t11 * t11 + 1.225e-5 * t12 * t12 * t12 * t12
-                - 6.3e-5 * t12 + 0.0001055 * t14 - 6.3e-5 * t12 * t12 * t12
-                - 6.3e-5 * t12 * t13 + 5.65e-5 * t13 + 2.45e-5 * t13 * t14 + 1.225e-5,
-        );
-        let t24 = libm::sqrt(
-            9e-6 * t16 + 9e-6 * t17 - 0.000108 * t02 + 0.000342 * t04 - 0.000108 * t15
-                - 0.000108 * t02 * t03 + 0.000306 * t03 + 1.8e-5 * t03 * t04 + 9e-6,
-        );
+        let t05 = t01 * t02;
+        let t06 = 0.5 * th2;
+        let (t08, t07) = libm::sincos(t06);
+        let t09 = -t07;
+        let t10 = t07 * t07;
+        let t11 = t08 * t08;
+        let t12 = 0.5 * th3;
+        let (t14, t13) = libm::sincos(t12);
+        let t15 = t14 * t14;
+        let t16 = t07 * t08;
+        let t17 = t03 * t04;
+        let t18 = t10 * t11;
+        let t19 = -6.3e-5 * t14;
+        let t20 = -3.15e-5 * t13;
+        let t21 = 0.006 * tension_3;
+        let t22 = t07 * t07 * t07 * t07 + t08 * t08 * t08 * t08;
+        let t23 = -t02 - t02 * t02 * t02 - t02 * t03;
+        let t24 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
         let t25 = libm::sqrt(
-            1.225e-5 * t20 + 1.225e-5 * t21 - 8.4e-5 * t07 + 0.0001685 * t09
-                - 8.4e-5 * t19 - 8.4e-5 * t07 * t08 + 0.0001195 * t08
-                + 2.45e-5 * t08 * t09 + 1.225e-5,
+            0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t17 + 9e-5 * t23
+                + 6.25e-6 * t24 + 6.25e-6,
         );
-        let t26 = t01 * t01 * t01;
-        let t27 = t06 * t06 * t06;
-        let t28 = 3.6e-5 * t01 * t02 - 5.4e-5 * t01 - 5.4e-5 * t26 - 5.4e-5 * t01 * t04;
-        let t29 = 0.006 * tension_3;
+        let t26 = -t08 - t08 * t08 * t08 - t08 * t10;
+        let t27 = libm::sqrt(
+            0.000162 * t11 + 0.000126 * t10 + 1.8e-5 * t18 + 7.2e-5 * t26 + 9e-6 * t22
+                + 9e-6,
+        );
+        let t28 = libm::sqrt(
+            t19 + 0.0001055 * t15 - 6.3e-5 * t14 * t14 * t14
+                + t13 * t13 * (t19 + 2.45e-5 * t15 + 5.65e-5)
+                + 1.225e-5 * (t13 * t13 * t13 * t13 + t14 * t14 * t14 * t14) + 1.225e-5,
+        );
+        let t29 = libm::sqrt(
+            0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t17 + 0.000108 * t23 + 9e-6 * t24
+                + 9e-6,
+        );
+        let t30 = libm::sqrt(
+            0.0001685 * t11 + 0.0001195 * t10 + 2.45e-5 * t18 + 8.4e-5 * t26
+                + 1.225e-5 * t22 + 1.225e-5,
+        );
+        let t31 = -t01 - t01 * t01 * t01 - t01 * t04;
+        let t32 = -t07 * t07 * t07;
+        let t33 = -t07 * t11;
+        let t34 = 0.5 * tension_0;
+        let t35 = 0.5 * (3.6e-5 * t05 + 5.4e-5 * t31);
         // outputs
         [
-            -(0.5
-                * (2.5e-5 * t01 * t02 - 4.5e-5 * t01 - 4.5e-5 * t26 - 4.5e-5 * t01 * t04)
-                * tension_0 / t18 + 0.5 * t28 * tension_1 / t24
-                + 0.5 * t28 * tension_2 / t24 + t29),
-            -(t29
-                + 0.5
-                    * (3.6e-5 * t06 * t07 - 3.6e-5 * t06 - 3.6e-5 * t27
-                        - 3.6e-5 * t06 * t09) * tension_0 / t22
-                + 0.5
-                    * (4.9e-5 * t06 * t07 - 4.2e-5 * t06 - 4.2e-5 * t27
-                        - 4.2e-5 * t06 * t09) * tension_1 / t25),
-            -(t29
-                + 0.5
-                    * (4.9e-5 * t11 * t12 - 3.15e-5 * t11 - 3.15e-5 * t11 * t11 * t11
-                        - 3.15e-5 * t11 * t14) * tension_0 / t23),
+            -(t21 + (2.5e-5 * t05 + 4.5e-5 * t31) * t34 / t25 + tension_1 * t35 / t29
+                + tension_2 * t35 / t29),
+            -(t21 + 3.6e-5 * (t09 + t16 + t32 + t33) * t34 / t27
+                + 0.5 * tension_1 * (4.9e-5 * t16 + 4.2e-5 * (t09 + t32 + t33)) / t30),
+            -(t21
+                + (t20 - 3.15e-5 * t13 * t13 * t13 + 4.9e-5 * t13 * t14 + t15 * t20)
+                    * t34 / t28),
         ]
     }
     /// Tendon tensions that hold the force `F` at frame `fingertip`: `A T = J_v^T F` with `A = -L^T`.
@@ -829,7 +810,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 603 (225 add, 337 mul, 19 div, 6 trig, 6 sqrt, 10 special).
+    /// Operation count after CSE: 536 (209 add, 286 mul, 19 div, 6 trig, 6 sqrt, 10 special).
     ///
     /// # Arguments
     ///
@@ -894,76 +875,69 @@ pub mod f64 {
         // ten_: tension map
         let s9_t00 = s0_t1 * s0_t1;
         let s9_t01 = s0_t2 * s0_t2;
-        let s9_t02 = s3_t1 * s3_t1;
-        let s9_t03 = s3_t2 * s3_t2;
-        let s9_t04 = s6_t1 * s6_t1;
-        let s9_t05 = s6_t2 * s6_t2;
-        let s9_t06 = -fk_fingertip_pz;
-        let s9_t07 = s0_t2 * s0_t2 * s0_t2;
-        let s9_t08 = s0_t1 * s0_t1 * s0_t1 * s0_t1;
-        let s9_t09 = s0_t2 * s0_t2 * s0_t2 * s0_t2;
-        let s9_t10 = libm::sqrt(
-            6.25e-6 * s9_t08 + 6.25e-6 * s9_t09 - 9e-5 * s0_t2 + 0.0003365 * s9_t01
-                - 9e-5 * s9_t07 - 9e-5 * s0_t2 * s9_t00 + 0.0003115 * s9_t00
-                + 1.25e-5 * s9_t00 * s9_t01 + 6.25e-6,
+        let s9_t02 = s0_t1 * s0_t2;
+        let s9_t03 = -s3_t1;
+        let s9_t04 = s3_t1 * s3_t1;
+        let s9_t05 = s3_t2 * s3_t2;
+        let s9_t06 = s6_t2 * s6_t2;
+        let s9_t07 = s3_t1 * s3_t2;
+        let s9_t08 = -fk_fingertip_pz;
+        let s9_t09 = s9_t00 * s9_t01;
+        let s9_t10 = s9_t04 * s9_t05;
+        let s9_t11 = -6.3e-5 * s6_t2;
+        let s9_t12 = -3.15e-5 * s6_t1;
+        let s9_t13 = s3_t1 * s3_t1 * s3_t1 * s3_t1 + s3_t2 * s3_t2 * s3_t2 * s3_t2;
+        let s9_t14 = -s0_t2 - s0_t2 * s0_t2 * s0_t2 - s0_t2 * s9_t00;
+        let s9_t15 = s0_t1 * s0_t1 * s0_t1 * s0_t1 + s0_t2 * s0_t2 * s0_t2 * s0_t2;
+        let s9_t16 = libm::sqrt(
+            0.0003365 * s9_t01 + 0.0003115 * s9_t00 + 1.25e-5 * s9_t09 + 9e-5 * s9_t14
+                + 6.25e-6 * s9_t15 + 6.25e-6,
         );
-        let s9_t11 = s3_t2 * s3_t2 * s3_t2;
-        let s9_t12 = s3_t1 * s3_t1 * s3_t1 * s3_t1;
-        let s9_t13 = s3_t2 * s3_t2 * s3_t2 * s3_t2;
-        let s9_t14 = libm::sqrt(
-            9e-6 * s9_t12 + 9e-6 * s9_t13 - 7.2e-5 * s3_t2 + 0.000162 * s9_t03
-                - 7.2e-5 * s9_t11 - 7.2e-5 * s3_t2 * s9_t02 + 0.000126 * s9_t02
-                + 1.8e-5 * s9_t02 * s9_t03 + 9e-6,
+        let s9_t17 = -s3_t2 - s3_t2 * s3_t2 * s3_t2 - s3_t2 * s9_t04;
+        let s9_t18 = libm::sqrt(
+            0.000162 * s9_t05 + 0.000126 * s9_t04 + 1.8e-5 * s9_t10 + 7.2e-5 * s9_t17
+                + 9e-6 * s9_t13 + 9e-6,
         );
-        let s9_t15 = libm::sqrt(
-            1.225e-5 * s6_t1 * s6_t1 * s6_t1 * s6_t1
-                + 1.225e-5 * s6_t2 * s6_t2 * s6_t2 * s6_t2 - 6.3e-5 * s6_t2
-                + 0.0001055 * s9_t05 - 6.3e-5 * s6_t2 * s6_t2 * s6_t2
-                - 6.3e-5 * s6_t2 * s9_t04 + 5.65e-5 * s9_t04 + 2.45e-5 * s9_t04 * s9_t05
+        let s9_t19 = libm::sqrt(
+            s9_t11 + 0.0001055 * s9_t06 - 6.3e-5 * s6_t2 * s6_t2 * s6_t2
+                + s6_t1 * s6_t1 * (s9_t11 + 2.45e-5 * s9_t06 + 5.65e-5)
+                + 1.225e-5
+                    * (s6_t1 * s6_t1 * s6_t1 * s6_t1 + s6_t2 * s6_t2 * s6_t2 * s6_t2)
                 + 1.225e-5,
         );
-        let s9_t16 = libm::sqrt(
-            9e-6 * s9_t08 + 9e-6 * s9_t09 - 0.000108 * s0_t2 + 0.000342 * s9_t01
-                - 0.000108 * s9_t07 - 0.000108 * s0_t2 * s9_t00 + 0.000306 * s9_t00
-                + 1.8e-5 * s9_t00 * s9_t01 + 9e-6,
+        let s9_t20 = libm::sqrt(
+            0.000342 * s9_t01 + 0.000306 * s9_t00 + 1.8e-5 * s9_t09 + 0.000108 * s9_t14
+                + 9e-6 * s9_t15 + 9e-6,
         );
-        let s9_t17 = libm::sqrt(
-            1.225e-5 * s9_t12 + 1.225e-5 * s9_t13 - 8.4e-5 * s3_t2 + 0.0001685 * s9_t03
-                - 8.4e-5 * s9_t11 - 8.4e-5 * s3_t2 * s9_t02 + 0.0001195 * s9_t02
-                + 2.45e-5 * s9_t02 * s9_t03 + 1.225e-5,
+        let s9_t21 = libm::sqrt(
+            0.0001685 * s9_t05 + 0.0001195 * s9_t04 + 2.45e-5 * s9_t10 + 8.4e-5 * s9_t17
+                + 1.225e-5 * s9_t13 + 1.225e-5,
         );
-        let s9_t18 = s0_t1 * s0_t1 * s0_t1;
-        let s9_t19 = s3_t1 * s3_t1 * s3_t1;
-        let s9_t20 = -0.5
-            * (3.6e-5 * s0_t1 * s0_t2 - 5.4e-5 * s0_t1 - 5.4e-5 * s9_t18
-                - 5.4e-5 * s0_t1 * s9_t01) / s9_t16;
-        let ten_a_0_0 = -0.5
-            * (2.5e-5 * s0_t1 * s0_t2 - 4.5e-5 * s0_t1 - 4.5e-5 * s9_t18
-                - 4.5e-5 * s0_t1 * s9_t01) / s9_t10;
-        let ten_a_1_0 = -0.5
-            * (3.6e-5 * s3_t1 * s3_t2 - 3.6e-5 * s3_t1 - 3.6e-5 * s9_t19
-                - 3.6e-5 * s3_t1 * s9_t03) / s9_t14;
+        let s9_t22 = -s0_t1 - s0_t1 * s0_t1 * s0_t1 - s0_t1 * s9_t01;
+        let s9_t23 = -s3_t1 * s3_t1 * s3_t1;
+        let s9_t24 = -s3_t1 * s9_t05;
+        let s9_t25 = -0.5 * (3.6e-5 * s9_t02 + 5.4e-5 * s9_t22) / s9_t20;
+        let ten_a_0_0 = -0.5 * (2.5e-5 * s9_t02 + 4.5e-5 * s9_t22) / s9_t16;
+        let ten_a_1_0 = -0.5 * 3.6e-5 * (s9_t03 + s9_t07 + s9_t23 + s9_t24) / s9_t18;
         let ten_a_2_0 = -0.5
-            * (4.9e-5 * s6_t1 * s6_t2 - 3.15e-5 * s6_t1 - 3.15e-5 * s6_t1 * s6_t1 * s6_t1
-                - 3.15e-5 * s6_t1 * s9_t05) / s9_t15;
-        let ten_a_0_1 = s9_t20;
-        let ten_a_1_1 = -0.5
-            * (4.9e-5 * s3_t1 * s3_t2 - 4.2e-5 * s3_t1 - 4.2e-5 * s9_t19
-                - 4.2e-5 * s3_t1 * s9_t03) / s9_t17;
+            * (s9_t12 - 3.15e-5 * s6_t1 * s6_t1 * s6_t1 + 4.9e-5 * s6_t1 * s6_t2
+                + s9_t06 * s9_t12) / s9_t19;
+        let ten_a_0_1 = s9_t25;
+        let ten_a_1_1 = -0.5 * (4.9e-5 * s9_t07 + 4.2e-5 * (s9_t03 + s9_t23 + s9_t24))
+            / s9_t21;
         let ten_a_2_1 = 0.0;
-        let ten_a_0_2 = s9_t20;
+        let ten_a_0_2 = s9_t25;
         let ten_a_1_2 = 0.0;
         let ten_a_2_2 = 0.0;
         let ten_a_0_3 = -0.006;
         let ten_a_1_3 = -0.006;
         let ten_a_2_3 = -0.006;
-        let ten_b_0 = (0.5 * fk_proximal_pz + s9_t06) * force_y
+        let ten_b_0 = (0.5 * fk_proximal_pz + s9_t08) * force_y
             + (fk_fingertip_py - 0.5 * fk_proximal_py) * force_z;
-        let ten_b_1 = (s9_t06 + 0.5 * fk_proximal_end_pz + 0.5 * fk_middle_pz) * force_y
-            + (fk_fingertip_py - 0.5 * fk_proximal_end_py - 0.5 * fk_middle_py)
-                * force_z;
-        let ten_b_2 = (s9_t06 + 0.5 * fk_middle_end_pz + 0.5 * fk_distal_pz) * force_y
-            + (fk_fingertip_py - 0.5 * fk_middle_end_py - 0.5 * fk_distal_py) * force_z;
+        let ten_b_1 = (s9_t08 + 0.5 * (fk_proximal_end_pz + fk_middle_pz)) * force_y
+            + (fk_fingertip_py + 0.5 * (-fk_proximal_end_py - fk_middle_py)) * force_z;
+        let ten_b_2 = (s9_t08 + 0.5 * (fk_middle_end_pz + fk_distal_pz)) * force_y
+            + (fk_fingertip_py + 0.5 * (-fk_middle_end_py - fk_distal_py)) * force_z;
         let s10_t0 = ten_a_1_2 * ten_a_2_3 - ten_a_2_2 * ten_a_1_3;
         let s10_t1 = ten_a_1_1 * ten_a_2_3 - ten_a_2_1 * ten_a_1_3;
         let s10_t2 = ten_a_1_1 * ten_a_2_2 - ten_a_2_1 * ten_a_1_2;
@@ -1039,39 +1013,16 @@ pub mod f64 {
         let ten_nu_1 = ten_n_1 * ten_k;
         let ten_nu_2 = ten_n_2 * ten_k;
         let ten_nu_3 = ten_n_3 * ten_k;
-        let s15_t00 = ten_nu_0 - ten_nu_1;
-        let s15_t01 = if s15_t00 > 0.0 {
-            1.0
-        } else if s15_t00 < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let s15_t02 = 0.5 * ten_nu_1 - ten_nu_2 - 0.5 * s15_t00 * s15_t01
-            + 0.5 * ten_nu_0;
-        let s15_t03 = if s15_t02 > 0.0 {
-            1.0
-        } else if s15_t02 < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let s15_t04 = -0.5 * s15_t02 * s15_t03;
-        let s15_t05 = 0.25 * ten_nu_0;
-        let s15_t06 = 0.25 * ten_nu_1;
-        let s15_t07 = -0.25 * s15_t00 * s15_t01;
-        let s15_t08 = 0.5 * ten_nu_2;
-        let s15_t09 = s15_t04 - ten_nu_3 + s15_t05 + s15_t06 + s15_t07 + s15_t08;
-        let s15_t10 = if s15_t09 > 0.0 {
-            1.0
-        } else if s15_t09 < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let ten_margin = 0.5
-            * (ten_nu_3 + s15_t04 + s15_t05 + s15_t06 + s15_t07 + s15_t08
-                - s15_t09 * s15_t10);
+        let s15_t0 = ten_nu_0 - ten_nu_1;
+        let s15_t1 = if s15_t0 > 0.0 { 1.0 } else if s15_t0 < 0.0 { -1.0 } else { 0.0 };
+        let s15_t2 = -s15_t0 * s15_t1;
+        let s15_t3 = 0.5 * (ten_nu_0 + ten_nu_1 + s15_t2) - ten_nu_2;
+        let s15_t4 = if s15_t3 > 0.0 { 1.0 } else if s15_t3 < 0.0 { -1.0 } else { 0.0 };
+        let s15_t5 = 0.5 * (ten_nu_2 - s15_t3 * s15_t4)
+            + 0.25 * ((ten_nu_0 + ten_nu_1) + s15_t2);
+        let s15_t6 = s15_t5 - ten_nu_3;
+        let s15_t7 = if s15_t6 > 0.0 { 1.0 } else if s15_t6 < 0.0 { -1.0 } else { 0.0 };
+        let ten_margin = 0.5 * (ten_nu_3 + s15_t5 - s15_t6 * s15_t7);
         let s16_t0 = if ten_margin - 1e-6 > 0.0 {
             1.0
         } else if ten_margin - 1e-6 < 0.0 {
@@ -1093,39 +1044,38 @@ pub mod f64 {
         } else {
             0.0
         };
-        let s17_t04 = 1.0 - ten_t0_2;
-        let s17_t05 = 0.5 * s17_t02 * s17_t03 - s17_t04 / (ten_nu_2 + ten_open2)
-            + 0.5 * s17_t01 / (ten_nu_1 + ten_open2)
-            + 0.5 * s17_t00 / (ten_nu_0 + ten_open2);
-        let s17_t06 = if s17_t05 > 0.0 {
+        let s17_t04 = s17_t02 * s17_t03;
+        let s17_t05 = 1.0 - ten_t0_2;
+        let s17_t06 = 1.0 - ten_t0_3;
+        let s17_t07 = 0.5 * s17_t01 / (ten_nu_1 + ten_open2)
+            - s17_t05 / (ten_nu_2 + ten_open2) + 0.5 * s17_t00 / (ten_nu_0 + ten_open2)
+            + 0.5 * s17_t04;
+        let s17_t08 = if s17_t07 > 0.0 {
             1.0
-        } else if s17_t05 < 0.0 {
+        } else if s17_t07 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s17_t07 = 1.0 - ten_t0_3;
-        let s17_t08 = 0.5 * s17_t05 * s17_t06;
-        let s17_t09 = 0.25 * s17_t00 / (ten_nu_0 + ten_open2);
-        let s17_t10 = 0.25 * s17_t01 / (ten_nu_1 + ten_open2);
-        let s17_t11 = 0.25 * s17_t02 * s17_t03;
-        let s17_t12 = 0.5 * s17_t04 / (ten_nu_2 + ten_open2);
-        let s17_t13 = s17_t08 - s17_t07 / (ten_nu_3 + ten_open2) + s17_t09 + s17_t10
-            + s17_t11 + s17_t12;
-        let s17_t14 = if s17_t13 > 0.0 {
+        let s17_t09 = (0.5 * s17_t05 / (ten_nu_2 + ten_open2) + 0.5 * s17_t07 * s17_t08)
+            + (0.25 * s17_t04
+                + (0.25 * s17_t00 / (ten_nu_0 + ten_open2)
+                    + 0.25 * s17_t01 / (ten_nu_1 + ten_open2)));
+        let s17_t10 = s17_t09 - s17_t06 / (ten_nu_3 + ten_open2);
+        let s17_t11 = if s17_t10 > 0.0 {
             1.0
-        } else if s17_t13 < 0.0 {
+        } else if s17_t10 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s17_t15 = s17_t07 / (ten_nu_3 + ten_open2) + s17_t08 + s17_t09 + s17_t10
-            + s17_t11 + s17_t12 + s17_t13 * s17_t14;
+        let s17_t12 = 0.5 * ten_closed
+            * (s17_t06 / (ten_nu_3 + ten_open2) + s17_t09 + s17_t10 * s17_t11);
         [
-            ten_t0_0 + 0.5 * ten_nu_0 * ten_closed * s17_t15,
-            ten_t0_1 + 0.5 * ten_nu_1 * ten_closed * s17_t15,
-            ten_t0_2 + 0.5 * ten_nu_2 * ten_closed * s17_t15,
-            ten_t0_3 + 0.5 * ten_nu_3 * ten_closed * s17_t15,
+            ten_t0_0 + ten_nu_0 * s17_t12,
+            ten_t0_1 + ten_nu_1 * s17_t12,
+            ten_t0_2 + ten_nu_2 * s17_t12,
+            ten_t0_3 + ten_nu_3 * s17_t12,
             ten_t0_0,
             ten_t0_1,
             ten_t0_2,
@@ -1142,11 +1092,11 @@ pub mod f64 {
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (218 ops for this part; the Lagrangian terms would take 864).
+    /// Computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 409).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 218 (77 add, 135 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 188 (76 add, 106 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1169,11 +1119,10 @@ pub mod f64 {
         let cr_middle_ixx = cr_distal_rolling_ixx + 0.029 * cr_middle_end_hz + 2.715e-6;
         let s3_t0 = 0.5 * th2;
         let (s3_t2, s3_t1) = libm::sincos(s3_t0);
+        let s3_t3 = s3_t2 * cr_middle_end_hy + s3_t1 * cr_middle_hz;
         let cr_middle_rolling_hy = s3_t1 * cr_middle_end_hy - s3_t2 * cr_middle_hz;
-        let cr_middle_rolling_hz = s3_t2 * cr_middle_end_hy + s3_t1 * cr_middle_hz
-            + 0.00024;
-        let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s3_t1 * cr_middle_hz
-            + 0.024 * s3_t2 * cr_middle_end_hy + 2.88e-6;
+        let cr_middle_rolling_hz = s3_t3 + 0.00024;
+        let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s3_t3 + 2.88e-6;
         let cr_proximal_end_hy = s3_t1 * cr_middle_rolling_hy
             - s3_t2 * cr_middle_rolling_hz;
         let cr_proximal_end_hz = s3_t2 * cr_middle_rolling_hy
@@ -1183,14 +1132,14 @@ pub mod f64 {
             + 1.69866667e-5;
         let s6_t0 = 0.5 * th1;
         let (s6_t2, s6_t1) = libm::sincos(s6_t0);
-        let cr_proximal_rolling_ixx = cr_proximal_ixx + 0.036 * s6_t1 * cr_proximal_hz
-            + 0.036 * s6_t2 * cr_proximal_end_hy + 1.296e-5;
+        let cr_proximal_rolling_ixx = cr_proximal_ixx
+            + 0.036 * (s6_t2 * cr_proximal_end_hy + s6_t1 * cr_proximal_hz) + 1.296e-5;
         let cr_proximal_rolling_0_nx = 0.5 * cr_proximal_rolling_ixx;
         let cr_proximal_0_nx = 0.5 * cr_proximal_ixx;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            + 0.018 * s6_t2 * cr_proximal_0_fz - 0.018 * s6_t1 * cr_proximal_0_fy;
+            + 0.018 * (s6_t2 * cr_proximal_0_fz - s6_t1 * cr_proximal_0_fy);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
@@ -1201,15 +1150,16 @@ pub mod f64 {
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
-            + 0.018 * s6_t2 * cr_middle_rolling_0_proximal_end_fz
-            - 0.018 * s6_t1 * cr_middle_rolling_0_proximal_end_fy;
+            + 0.018
+                * (s6_t2 * cr_middle_rolling_0_proximal_end_fz
+                    - s6_t1 * cr_middle_rolling_0_proximal_end_fy);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx
-            + 0.012 * s3_t2 * cr_middle_0_fz - 0.012 * s3_t1 * cr_middle_0_fy;
-        let cr_middle_0_middle_rolling_fy = s3_t1 * cr_middle_0_fy
-            - s3_t2 * cr_middle_0_fz;
+        let s15_t0 = s3_t1 * cr_middle_0_fy;
+        let s15_t1 = s3_t2 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx + 0.012 * (s15_t1 - s15_t0);
+        let cr_middle_0_middle_rolling_fy = s15_t0 - s15_t1;
         let cr_middle_0_middle_rolling_fz = s3_t2 * cr_middle_0_fy
             + s3_t1 * cr_middle_0_fz;
         let cr_middle_0_proximal_end_fy = s3_t1 * cr_middle_0_middle_rolling_fy
@@ -1219,8 +1169,9 @@ pub mod f64 {
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
-            + 0.018 * s6_t2 * cr_middle_0_proximal_end_fz
-            - 0.018 * s6_t1 * cr_middle_0_proximal_end_fy;
+            + 0.018
+                * (s6_t2 * cr_middle_0_proximal_end_fz
+                    - s6_t1 * cr_middle_0_proximal_end_fy);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
@@ -1230,12 +1181,11 @@ pub mod f64 {
             + s0_t1 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
+        let s22_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fy;
+        let s22_t1 = s3_t2 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
-            + 0.012 * s3_t2 * cr_distal_rolling_0_middle_end_fz
-            - 0.012 * s3_t1 * cr_distal_rolling_0_middle_end_fy;
-        let cr_distal_rolling_0_middle_rolling_fy = s3_t1
-            * cr_distal_rolling_0_middle_end_fy
-            - s3_t2 * cr_distal_rolling_0_middle_end_fz;
+            + 0.012 * (s22_t1 - s22_t0);
+        let cr_distal_rolling_0_middle_rolling_fy = s22_t0 - s22_t1;
         let cr_distal_rolling_0_middle_rolling_fz = s3_t2
             * cr_distal_rolling_0_middle_end_fy
             + s3_t1 * cr_distal_rolling_0_middle_end_fz;
@@ -1248,8 +1198,9 @@ pub mod f64 {
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
-            + 0.018 * s6_t2 * cr_distal_rolling_0_proximal_end_fz
-            - 0.018 * s6_t1 * cr_distal_rolling_0_proximal_end_fy;
+            + 0.018
+                * (s6_t2 * cr_distal_rolling_0_proximal_end_fz
+                    - s6_t1 * cr_distal_rolling_0_proximal_end_fy);
         let cr_distal_0_distal_rolling_nx = 2.79e-7 * s0_t1 + 3.84333335e-7;
         let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
         let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
@@ -1259,11 +1210,11 @@ pub mod f64 {
             + s0_t1 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
+        let s29_t0 = s3_t1 * cr_distal_0_middle_end_fy;
+        let s29_t1 = s3_t2 * cr_distal_0_middle_end_fz;
         let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx
-            + 0.012 * s3_t2 * cr_distal_0_middle_end_fz
-            - 0.012 * s3_t1 * cr_distal_0_middle_end_fy;
-        let cr_distal_0_middle_rolling_fy = s3_t1 * cr_distal_0_middle_end_fy
-            - s3_t2 * cr_distal_0_middle_end_fz;
+            + 0.012 * (s29_t1 - s29_t0);
+        let cr_distal_0_middle_rolling_fy = s29_t0 - s29_t1;
         let cr_distal_0_middle_rolling_fz = s3_t2 * cr_distal_0_middle_end_fy
             + s3_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_proximal_end_fy = s3_t1 * cr_distal_0_middle_rolling_fy
@@ -1273,29 +1224,30 @@ pub mod f64 {
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
-            + 0.018 * s6_t2 * cr_distal_0_proximal_end_fz
-            - 0.018 * s6_t1 * cr_distal_0_proximal_end_fy;
+            + 0.018
+                * (s6_t2 * cr_distal_0_proximal_end_fz
+                    - s6_t1 * cr_distal_0_proximal_end_fy);
         // outputs
-        let s33_t0 = 0.5 * cr_middle_rolling_0_proximal_nx
-            + 0.5 * cr_middle_rolling_0_proximal_rolling_nx
-            + 0.5 * cr_middle_0_proximal_nx + 0.5 * cr_middle_0_proximal_rolling_nx;
-        let s33_t1 = 0.5 * cr_distal_rolling_0_proximal_nx
-            + 0.5 * cr_distal_rolling_0_proximal_rolling_nx
-            + 0.5 * cr_distal_0_proximal_nx + 0.5 * cr_distal_0_proximal_rolling_nx;
-        let s33_t2 = 0.5 * cr_distal_rolling_0_middle_nx
-            + 0.5 * cr_distal_rolling_0_middle_rolling_nx + 0.5 * cr_distal_0_middle_nx
-            + 0.5 * cr_distal_0_middle_rolling_nx;
+        let s33_t0 = 0.5
+            * (cr_middle_rolling_0_proximal_nx + cr_middle_rolling_0_proximal_rolling_nx
+                + cr_middle_0_proximal_nx + cr_middle_0_proximal_rolling_nx);
+        let s33_t1 = 0.5
+            * (cr_distal_rolling_0_proximal_nx + cr_distal_rolling_0_proximal_rolling_nx
+                + cr_distal_0_proximal_nx + cr_distal_0_proximal_rolling_nx);
+        let s33_t2 = 0.5
+            * (cr_distal_rolling_0_middle_nx + cr_distal_rolling_0_middle_rolling_nx
+                + cr_distal_0_middle_nx + cr_distal_0_middle_rolling_nx);
         [
             [
-                0.5 * cr_proximal_rolling_0_nx + 0.5 * cr_proximal_0_nx
-                    + cr_proximal_0_proximal_rolling_nx,
+                cr_proximal_0_proximal_rolling_nx
+                    + 0.5 * (cr_proximal_rolling_0_nx + cr_proximal_0_nx),
                 s33_t0,
                 s33_t1,
             ],
             [
                 s33_t0,
-                0.5 * cr_middle_rolling_0_nx + 0.5 * cr_middle_0_nx
-                    + cr_middle_0_middle_rolling_nx,
+                cr_middle_0_middle_rolling_nx
+                    + 0.5 * (cr_middle_rolling_0_nx + cr_middle_0_nx),
                 s33_t2,
             ],
             [
@@ -1310,11 +1262,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (102 ops for this part; the Lagrangian terms would take 249).
+    /// Computed by symbolic recursive Newton-Euler passes (99 ops for this part; the Lagrangian terms would take 119).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 102 (33 add, 63 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 99 (33 add, 60 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1373,20 +1325,20 @@ pub mod f64 {
         let g_proximal_rolling_nx = g_proximal_nx - 0.018 * g_proximal_rfy;
         // outputs
         [
-            0.5 * g_proximal_nx + 0.5 * g_proximal_rolling_nx,
-            0.5 * g_middle_nx + 0.5 * g_middle_rolling_nx,
-            0.5 * g_distal_nx + 0.5 * g_distal_rolling_nx,
+            0.5 * (g_proximal_nx + g_proximal_rolling_nx),
+            0.5 * (g_middle_nx + g_middle_rolling_nx),
+            0.5 * (g_distal_nx + g_distal_rolling_nx),
         ]
     }
     /// Coriolis and centrifugal torques `C(q, qd) qd`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (130 ops for this part; the Lagrangian terms would take 2696).
+    /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1253).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 130 (43 add, 81 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 127 (43 add, 78 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1458,20 +1410,20 @@ pub mod f64 {
         let cq_proximal_rolling_nx = cq_proximal_nx - 0.018 * cq_proximal_rfy;
         // outputs
         [
-            0.5 * cq_proximal_nx + 0.5 * cq_proximal_rolling_nx,
-            0.5 * cq_middle_nx + 0.5 * cq_middle_rolling_nx,
-            0.5 * cq_distal_nx + 0.5 * cq_distal_rolling_nx,
+            0.5 * (cq_proximal_nx + cq_proximal_rolling_nx),
+            0.5 * (cq_middle_nx + cq_middle_rolling_nx),
+            0.5 * (cq_distal_nx + cq_distal_rolling_nx),
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (660 ops for this part; the Lagrangian terms would take 2959).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (553 ops for this part; the Lagrangian terms would take 1323).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 660 (210 add, 444 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 553 (207 add, 340 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1555,160 +1507,173 @@ pub mod f64 {
         // dd0_: derivatives along th1
         let s20_t0 = 0.5 * th1;
         let (s20_t2, s20_t1) = libm::sincos(s20_t0);
-        let dd0_cr_proximal_rolling_ixx = 0.018 * s20_t1 * cr_proximal_end_hy
-            - 0.018 * s20_t2 * cr_proximal_hz;
+        let dd0_cr_proximal_rolling_ixx = 0.018
+            * (s20_t1 * cr_proximal_end_hy - s20_t2 * cr_proximal_hz);
         let dd0_cr_proximal_rolling_0_nx = 0.5 * dd0_cr_proximal_rolling_ixx;
-        let dd0_cr_proximal_0_proximal_rolling_nx = 0.009 * s20_t1 * cr_proximal_0_fz
-            + 0.009 * s20_t2 * cr_proximal_0_fy;
-        let dd0_cr_middle_rolling_0_proximal_rolling_nx = 0.009 * s20_t1
-            * cr_middle_rolling_0_proximal_end_fz
-            + 0.009 * s20_t2 * cr_middle_rolling_0_proximal_end_fy;
-        let dd0_cr_middle_0_proximal_rolling_nx = 0.009 * s20_t1
-            * cr_middle_0_proximal_end_fz + 0.009 * s20_t2 * cr_middle_0_proximal_end_fy;
-        let dd0_cr_distal_rolling_0_proximal_rolling_nx = 0.009 * s20_t1
-            * cr_distal_rolling_0_proximal_end_fz
-            + 0.009 * s20_t2 * cr_distal_rolling_0_proximal_end_fy;
-        let dd0_cr_distal_0_proximal_rolling_nx = 0.009 * s20_t1
-            * cr_distal_0_proximal_end_fz + 0.009 * s20_t2 * cr_distal_0_proximal_end_fy;
+        let dd0_cr_proximal_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_proximal_0_fy + s20_t1 * cr_proximal_0_fz);
+        let dd0_cr_middle_rolling_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_middle_rolling_0_proximal_end_fy
+                + s20_t1 * cr_middle_rolling_0_proximal_end_fz);
+        let dd0_cr_middle_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_middle_0_proximal_end_fy
+                + s20_t1 * cr_middle_0_proximal_end_fz);
+        let dd0_cr_distal_rolling_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_distal_rolling_0_proximal_end_fy
+                + s20_t1 * cr_distal_rolling_0_proximal_end_fz);
+        let dd0_cr_distal_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_distal_0_proximal_end_fy
+                + s20_t1 * cr_distal_0_proximal_end_fz);
         let dd0_0_0 = dd0_cr_proximal_0_proximal_rolling_nx
             + 0.5 * dd0_cr_proximal_rolling_0_nx;
-        let dd0_0_1 = 0.5 * dd0_cr_middle_rolling_0_proximal_rolling_nx
-            + 0.5 * dd0_cr_middle_0_proximal_rolling_nx;
-        let dd0_0_2 = 0.5 * dd0_cr_distal_rolling_0_proximal_rolling_nx
-            + 0.5 * dd0_cr_distal_0_proximal_rolling_nx;
+        let dd0_0_1 = 0.5
+            * (dd0_cr_middle_rolling_0_proximal_rolling_nx
+                + dd0_cr_middle_0_proximal_rolling_nx);
+        let dd0_0_2 = 0.5
+            * (dd0_cr_distal_rolling_0_proximal_rolling_nx
+                + dd0_cr_distal_0_proximal_rolling_nx);
         // dd1_: derivatives along th2
-        let dd1_cr_middle_rolling_hy = -0.5 * s3_t2 * cr_middle_end_hy
+        let s28_t0 = -0.5 * s3_t2;
+        let s28_t1 = s3_t1 * cr_middle_end_hy;
+        let dd1_cr_middle_rolling_hy = s28_t0 * cr_middle_end_hy
             - 0.5 * s3_t1 * cr_middle_hz;
-        let dd1_cr_middle_rolling_hz = 0.5 * s3_t1 * cr_middle_end_hy
-            - 0.5 * s3_t2 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = 0.012 * s3_t1 * cr_middle_end_hy
-            - 0.012 * s3_t2 * cr_middle_hz;
-        let dd1_cr_proximal_end_hy = s3_t1 * dd1_cr_middle_rolling_hy
-            - 0.5 * s3_t2 * cr_middle_rolling_hy - 0.5 * s3_t1 * cr_middle_rolling_hz
-            - s3_t2 * dd1_cr_middle_rolling_hz;
-        let dd1_cr_proximal_end_hz = 0.5 * s3_t1 * cr_middle_rolling_hy
-            - 0.5 * s3_t2 * cr_middle_rolling_hz + s3_t2 * dd1_cr_middle_rolling_hy
-            + s3_t1 * dd1_cr_middle_rolling_hz;
+        let dd1_cr_middle_rolling_hz = 0.5 * s28_t1 + s28_t0 * cr_middle_hz;
+        let dd1_cr_middle_rolling_ixx = 0.012 * (s28_t1 - s3_t2 * cr_middle_hz);
+        let dd1_cr_proximal_end_hy = s28_t0 * cr_middle_rolling_hy
+            - s3_t2 * dd1_cr_middle_rolling_hz
+            + s3_t1 * (dd1_cr_middle_rolling_hy - 0.5 * cr_middle_rolling_hz);
+        let dd1_cr_proximal_end_hz = s3_t2 * dd1_cr_middle_rolling_hy
+            + s28_t0 * cr_middle_rolling_hz
+            + s3_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
         let dd1_cr_proximal_ixx = dd1_cr_middle_rolling_ixx
             + 0.05 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_rolling_ixx = dd1_cr_proximal_ixx
-            + 0.036 * s20_t2 * dd1_cr_proximal_end_hy
-            + 0.036 * s20_t1 * dd1_cr_proximal_end_hz;
+            + 0.036
+                * (s20_t2 * dd1_cr_proximal_end_hy + s20_t1 * dd1_cr_proximal_end_hz);
         let dd1_cr_proximal_rolling_0_nx = 0.5 * dd1_cr_proximal_rolling_ixx;
         let dd1_cr_proximal_0_nx = 0.5 * dd1_cr_proximal_ixx;
         let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
         let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            - 0.018 * s20_t1 * dd1_cr_proximal_0_fy
-            + 0.018 * s20_t2 * dd1_cr_proximal_0_fz;
+            + 0.018 * (s20_t2 * dd1_cr_proximal_0_fz - s20_t1 * dd1_cr_proximal_0_fy);
         let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
         let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
         let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
-        let dd1_cr_middle_rolling_0_proximal_end_fy = s3_t1 * dd1_cr_middle_rolling_0_fy
-            - 0.5 * s3_t2 * cr_middle_rolling_0_fy - 0.5 * s3_t1 * cr_middle_rolling_0_fz
-            - s3_t2 * dd1_cr_middle_rolling_0_fz;
-        let dd1_cr_middle_rolling_0_proximal_end_fz = 0.5 * s3_t1
-            * cr_middle_rolling_0_fy - 0.5 * s3_t2 * cr_middle_rolling_0_fz
-            + s3_t2 * dd1_cr_middle_rolling_0_fy + s3_t1 * dd1_cr_middle_rolling_0_fz;
+        let dd1_cr_middle_rolling_0_proximal_end_fy = s28_t0 * cr_middle_rolling_0_fy
+            - s3_t2 * dd1_cr_middle_rolling_0_fz
+            + s3_t1 * (dd1_cr_middle_rolling_0_fy - 0.5 * cr_middle_rolling_0_fz);
+        let dd1_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd1_cr_middle_rolling_0_fy
+            + s28_t0 * cr_middle_rolling_0_fz
+            + s3_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
             - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
         let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
-            - 0.018 * s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz;
-        let dd1_cr_middle_0_middle_rolling_nx = 0.006 * s3_t1 * cr_middle_0_fz
-            + 0.006 * s3_t2 * cr_middle_0_fy;
-        let dd1_cr_middle_0_middle_rolling_fy = -0.5 * s3_t2 * cr_middle_0_fy
-            - 0.5 * s3_t1 * cr_middle_0_fz;
+            + 0.018
+                * (s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz
+                    - s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy);
+        let s39_t0 = s3_t1 * cr_middle_0_fz;
+        let dd1_cr_middle_0_middle_rolling_nx = 0.006
+            * (s3_t2 * cr_middle_0_fy + s39_t0);
+        let dd1_cr_middle_0_middle_rolling_fy = s28_t0 * cr_middle_0_fy - 0.5 * s39_t0;
         let dd1_cr_middle_0_middle_rolling_fz = 0.5 * s3_t1 * cr_middle_0_fy
-            - 0.5 * s3_t2 * cr_middle_0_fz;
-        let dd1_cr_middle_0_proximal_end_fy = s3_t1 * dd1_cr_middle_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_middle_0_middle_rolling_fy
-            - 0.5 * s3_t1 * cr_middle_0_middle_rolling_fz
-            - s3_t2 * dd1_cr_middle_0_middle_rolling_fz;
-        let dd1_cr_middle_0_proximal_end_fz = 0.5 * s3_t1 * cr_middle_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_middle_0_middle_rolling_fz
-            + s3_t2 * dd1_cr_middle_0_middle_rolling_fy
-            + s3_t1 * dd1_cr_middle_0_middle_rolling_fz;
+            + s28_t0 * cr_middle_0_fz;
+        let dd1_cr_middle_0_proximal_end_fy = s28_t0 * cr_middle_0_middle_rolling_fy
+            - s3_t2 * dd1_cr_middle_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_middle_0_middle_rolling_fy
+                    - 0.5 * cr_middle_0_middle_rolling_fz);
+        let dd1_cr_middle_0_proximal_end_fz = s3_t2 * dd1_cr_middle_0_middle_rolling_fy
+            + s28_t0 * cr_middle_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_middle_0_middle_rolling_fz
+                    + 0.5 * cr_middle_0_middle_rolling_fy);
         let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
             - 0.025 * dd1_cr_middle_0_proximal_end_fy;
         let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
-            - 0.018 * s20_t1 * dd1_cr_middle_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd1_cr_middle_0_proximal_end_fz;
-        let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006 * s3_t1
-            * cr_distal_rolling_0_middle_end_fz
-            + 0.006 * s3_t2 * cr_distal_rolling_0_middle_end_fy;
-        let dd1_cr_distal_rolling_0_middle_rolling_fy = -0.5 * s3_t2
-            * cr_distal_rolling_0_middle_end_fy
-            - 0.5 * s3_t1 * cr_distal_rolling_0_middle_end_fz;
+            + 0.018
+                * (s20_t2 * dd1_cr_middle_0_proximal_end_fz
+                    - s20_t1 * dd1_cr_middle_0_proximal_end_fy);
+        let s43_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fz;
+        let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
+            * (s3_t2 * cr_distal_rolling_0_middle_end_fy + s43_t0);
+        let dd1_cr_distal_rolling_0_middle_rolling_fy = s28_t0
+            * cr_distal_rolling_0_middle_end_fy - 0.5 * s43_t0;
         let dd1_cr_distal_rolling_0_middle_rolling_fz = 0.5 * s3_t1
             * cr_distal_rolling_0_middle_end_fy
-            - 0.5 * s3_t2 * cr_distal_rolling_0_middle_end_fz;
-        let dd1_cr_distal_rolling_0_proximal_end_fy = s3_t1
-            * dd1_cr_distal_rolling_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_distal_rolling_0_middle_rolling_fy
-            - 0.5 * s3_t1 * cr_distal_rolling_0_middle_rolling_fz
-            - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz;
-        let dd1_cr_distal_rolling_0_proximal_end_fz = 0.5 * s3_t1
+            + s28_t0 * cr_distal_rolling_0_middle_end_fz;
+        let dd1_cr_distal_rolling_0_proximal_end_fy = s28_t0
             * cr_distal_rolling_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_distal_rolling_0_middle_rolling_fz
-            + s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fy
-            + s3_t1 * dd1_cr_distal_rolling_0_middle_rolling_fz;
+            - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_distal_rolling_0_middle_rolling_fy
+                    - 0.5 * cr_distal_rolling_0_middle_rolling_fz);
+        let dd1_cr_distal_rolling_0_proximal_end_fz = s3_t2
+            * dd1_cr_distal_rolling_0_middle_rolling_fy
+            + s28_t0 * cr_distal_rolling_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_distal_rolling_0_middle_rolling_fz
+                    + 0.5 * cr_distal_rolling_0_middle_rolling_fy);
         let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
         let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
-            - 0.018 * s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz;
-        let dd1_cr_distal_0_middle_rolling_nx = 0.006 * s3_t1 * cr_distal_0_middle_end_fz
-            + 0.006 * s3_t2 * cr_distal_0_middle_end_fy;
-        let dd1_cr_distal_0_middle_rolling_fy = -0.5 * s3_t2 * cr_distal_0_middle_end_fy
-            - 0.5 * s3_t1 * cr_distal_0_middle_end_fz;
+            + 0.018
+                * (s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz
+                    - s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy);
+        let s47_t0 = s3_t1 * cr_distal_0_middle_end_fz;
+        let dd1_cr_distal_0_middle_rolling_nx = 0.006
+            * (s3_t2 * cr_distal_0_middle_end_fy + s47_t0);
+        let dd1_cr_distal_0_middle_rolling_fy = s28_t0 * cr_distal_0_middle_end_fy
+            - 0.5 * s47_t0;
         let dd1_cr_distal_0_middle_rolling_fz = 0.5 * s3_t1 * cr_distal_0_middle_end_fy
-            - 0.5 * s3_t2 * cr_distal_0_middle_end_fz;
-        let dd1_cr_distal_0_proximal_end_fy = s3_t1 * dd1_cr_distal_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_distal_0_middle_rolling_fy
-            - 0.5 * s3_t1 * cr_distal_0_middle_rolling_fz
-            - s3_t2 * dd1_cr_distal_0_middle_rolling_fz;
-        let dd1_cr_distal_0_proximal_end_fz = 0.5 * s3_t1 * cr_distal_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_distal_0_middle_rolling_fz
-            + s3_t2 * dd1_cr_distal_0_middle_rolling_fy
-            + s3_t1 * dd1_cr_distal_0_middle_rolling_fz;
+            + s28_t0 * cr_distal_0_middle_end_fz;
+        let dd1_cr_distal_0_proximal_end_fy = s28_t0 * cr_distal_0_middle_rolling_fy
+            - s3_t2 * dd1_cr_distal_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_distal_0_middle_rolling_fy
+                    - 0.5 * cr_distal_0_middle_rolling_fz);
+        let dd1_cr_distal_0_proximal_end_fz = s3_t2 * dd1_cr_distal_0_middle_rolling_fy
+            + s28_t0 * cr_distal_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_distal_0_middle_rolling_fz
+                    + 0.5 * cr_distal_0_middle_rolling_fy);
         let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_0_proximal_end_fy;
         let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
-            - 0.018 * s20_t1 * dd1_cr_distal_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd1_cr_distal_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd1_cr_distal_0_proximal_end_fz
+                    - s20_t1 * dd1_cr_distal_0_proximal_end_fy);
         let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
-            + 0.5 * dd1_cr_proximal_rolling_0_nx + 0.5 * dd1_cr_proximal_0_nx;
-        let dd1_0_1 = 0.5 * dd1_cr_middle_rolling_0_proximal_nx
-            + 0.5 * dd1_cr_middle_rolling_0_proximal_rolling_nx
-            + 0.5 * dd1_cr_middle_0_proximal_nx
-            + 0.5 * dd1_cr_middle_0_proximal_rolling_nx;
-        let dd1_0_2 = 0.5 * dd1_cr_distal_rolling_0_proximal_nx
-            + 0.5 * dd1_cr_distal_rolling_0_proximal_rolling_nx
-            + 0.5 * dd1_cr_distal_0_proximal_nx
-            + 0.5 * dd1_cr_distal_0_proximal_rolling_nx;
+            + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
+        let dd1_0_1 = 0.5
+            * (dd1_cr_middle_rolling_0_proximal_nx
+                + dd1_cr_middle_rolling_0_proximal_rolling_nx
+                + dd1_cr_middle_0_proximal_nx + dd1_cr_middle_0_proximal_rolling_nx);
+        let dd1_0_2 = 0.5
+            * (dd1_cr_distal_rolling_0_proximal_nx
+                + dd1_cr_distal_rolling_0_proximal_rolling_nx
+                + dd1_cr_distal_0_proximal_nx + dd1_cr_distal_0_proximal_rolling_nx);
         let dd1_1_1 = dd1_cr_middle_0_middle_rolling_nx
             + 0.5 * dd1_cr_middle_rolling_0_nx;
-        let dd1_1_2 = 0.5 * dd1_cr_distal_rolling_0_middle_rolling_nx
-            + 0.5 * dd1_cr_distal_0_middle_rolling_nx;
+        let dd1_1_2 = 0.5
+            * (dd1_cr_distal_rolling_0_middle_rolling_nx
+                + dd1_cr_distal_0_middle_rolling_nx);
         // dd2_: derivatives along th3
         let dd2_cr_distal_rolling_hy = -3.1e-5 * s0_t1;
         let dd2_cr_distal_rolling_hz = -3.1e-5 * s0_t2;
         let dd2_cr_distal_rolling_ixx = -5.58e-7 * s0_t2;
-        let dd2_cr_middle_end_hy = s0_t1 * dd2_cr_distal_rolling_hy
-            - 0.5 * s0_t2 * cr_distal_rolling_hy - 0.5 * s0_t1 * cr_distal_rolling_hz
-            - s0_t2 * dd2_cr_distal_rolling_hz;
-        let dd2_cr_middle_end_hz = 0.5 * s0_t1 * cr_distal_rolling_hy
-            - 0.5 * s0_t2 * cr_distal_rolling_hz + s0_t2 * dd2_cr_distal_rolling_hy
-            + s0_t1 * dd2_cr_distal_rolling_hz;
+        let s53_t0 = -0.5 * s0_t2;
+        let dd2_cr_middle_end_hy = s53_t0 * cr_distal_rolling_hy
+            - s0_t2 * dd2_cr_distal_rolling_hz
+            + s0_t1 * (dd2_cr_distal_rolling_hy - 0.5 * cr_distal_rolling_hz);
+        let dd2_cr_middle_end_hz = s0_t2 * dd2_cr_distal_rolling_hy
+            + s53_t0 * cr_distal_rolling_hz
+            + s0_t1 * (0.5 * cr_distal_rolling_hy + dd2_cr_distal_rolling_hz);
         let dd2_cr_middle_ixx = dd2_cr_distal_rolling_ixx + 0.029 * dd2_cr_middle_end_hz;
+        let s55_t0 = s3_t2 * dd2_cr_middle_end_hy + s3_t1 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_rolling_hy = s3_t1 * dd2_cr_middle_end_hy
             - s3_t2 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_hz = s3_t2 * dd2_cr_middle_end_hy
-            + s3_t1 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_ixx = dd2_cr_middle_ixx
-            + 0.024 * s3_t2 * dd2_cr_middle_end_hy
-            + 0.024 * s3_t1 * dd2_cr_middle_end_hz;
+        let dd2_cr_middle_rolling_hz = s55_t0;
+        let dd2_cr_middle_rolling_ixx = dd2_cr_middle_ixx + 0.024 * s55_t0;
         let dd2_cr_proximal_end_hy = s3_t1 * dd2_cr_middle_rolling_hy
             - s3_t2 * dd2_cr_middle_rolling_hz;
         let dd2_cr_proximal_end_hz = s3_t2 * dd2_cr_middle_rolling_hy
@@ -1716,15 +1681,14 @@ pub mod f64 {
         let dd2_cr_proximal_ixx = dd2_cr_middle_rolling_ixx
             + 0.05 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_rolling_ixx = dd2_cr_proximal_ixx
-            + 0.036 * s20_t2 * dd2_cr_proximal_end_hy
-            + 0.036 * s20_t1 * dd2_cr_proximal_end_hz;
+            + 0.036
+                * (s20_t2 * dd2_cr_proximal_end_hy + s20_t1 * dd2_cr_proximal_end_hz);
         let dd2_cr_proximal_rolling_0_nx = 0.5 * dd2_cr_proximal_rolling_ixx;
         let dd2_cr_proximal_0_nx = 0.5 * dd2_cr_proximal_ixx;
         let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
         let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            - 0.018 * s20_t1 * dd2_cr_proximal_0_fy
-            + 0.018 * s20_t2 * dd2_cr_proximal_0_fz;
+            + 0.018 * (s20_t2 * dd2_cr_proximal_0_fz - s20_t1 * dd2_cr_proximal_0_fy);
         let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
         let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
         let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
@@ -1735,15 +1699,17 @@ pub mod f64 {
         let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
             - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
         let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
-            - 0.018 * s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz
+                    - s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy);
         let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
         let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
+        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy;
+        let s67_t1 = s3_t2 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx
-            - 0.012 * s3_t1 * dd2_cr_middle_0_fy + 0.012 * s3_t2 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_middle_rolling_fy = s3_t1 * dd2_cr_middle_0_fy
-            - s3_t2 * dd2_cr_middle_0_fz;
+            + 0.012 * (s67_t1 - s67_t0);
+        let dd2_cr_middle_0_middle_rolling_fy = s67_t0 - s67_t1;
         let dd2_cr_middle_0_middle_rolling_fz = s3_t2 * dd2_cr_middle_0_fy
             + s3_t1 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_proximal_end_fy = s3_t1 * dd2_cr_middle_0_middle_rolling_fy
@@ -1753,25 +1719,25 @@ pub mod f64 {
         let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
             - 0.025 * dd2_cr_middle_0_proximal_end_fy;
         let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
-            - 0.018 * s20_t1 * dd2_cr_middle_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd2_cr_middle_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd2_cr_middle_0_proximal_end_fz
+                    - s20_t1 * dd2_cr_middle_0_proximal_end_fy);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
         let dd2_cr_distal_rolling_0_fy = -0.5 * dd2_cr_distal_rolling_hz;
         let dd2_cr_distal_rolling_0_fz = 0.5 * dd2_cr_distal_rolling_hy;
-        let dd2_cr_distal_rolling_0_middle_end_fy = s0_t1 * dd2_cr_distal_rolling_0_fy
-            - 0.5 * s0_t2 * cr_distal_rolling_0_fy - 0.5 * s0_t1 * cr_distal_rolling_0_fz
-            - s0_t2 * dd2_cr_distal_rolling_0_fz;
-        let dd2_cr_distal_rolling_0_middle_end_fz = 0.5 * s0_t1 * cr_distal_rolling_0_fy
-            - 0.5 * s0_t2 * cr_distal_rolling_0_fz + s0_t2 * dd2_cr_distal_rolling_0_fy
-            + s0_t1 * dd2_cr_distal_rolling_0_fz;
+        let dd2_cr_distal_rolling_0_middle_end_fy = s53_t0 * cr_distal_rolling_0_fy
+            - s0_t2 * dd2_cr_distal_rolling_0_fz
+            + s0_t1 * (dd2_cr_distal_rolling_0_fy - 0.5 * cr_distal_rolling_0_fz);
+        let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
+            + s53_t0 * cr_distal_rolling_0_fz
+            + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
             - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
+        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy;
+        let s74_t1 = s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
         let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
-            - 0.012 * s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy
-            + 0.012 * s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
-        let dd2_cr_distal_rolling_0_middle_rolling_fy = s3_t1
-            * dd2_cr_distal_rolling_0_middle_end_fy
-            - s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+            + 0.012 * (s74_t1 - s74_t0);
+        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0 - s74_t1;
         let dd2_cr_distal_rolling_0_middle_rolling_fz = s3_t2
             * dd2_cr_distal_rolling_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
@@ -1784,26 +1750,29 @@ pub mod f64 {
         let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
         let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
-            - 0.018 * s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz
+                    - s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy);
         let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
-        let dd2_cr_distal_0_middle_end_fy = s0_t1 * dd2_cr_distal_0_distal_rolling_fy
-            - 0.5 * s0_t2 * cr_distal_0_distal_rolling_fy
-            - 0.5 * s0_t1 * cr_distal_0_distal_rolling_fz
-            - s0_t2 * dd2_cr_distal_0_distal_rolling_fz;
-        let dd2_cr_distal_0_middle_end_fz = 0.5 * s0_t1 * cr_distal_0_distal_rolling_fy
-            - 0.5 * s0_t2 * cr_distal_0_distal_rolling_fz
-            + s0_t2 * dd2_cr_distal_0_distal_rolling_fy
-            + s0_t1 * dd2_cr_distal_0_distal_rolling_fz;
+        let dd2_cr_distal_0_middle_end_fy = s53_t0 * cr_distal_0_distal_rolling_fy
+            - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
+            + s0_t1
+                * (dd2_cr_distal_0_distal_rolling_fy
+                    - 0.5 * cr_distal_0_distal_rolling_fz);
+        let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
+            + s53_t0 * cr_distal_0_distal_rolling_fz
+            + s0_t1
+                * (dd2_cr_distal_0_distal_rolling_fz
+                    + 0.5 * cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
             - 0.0145 * dd2_cr_distal_0_middle_end_fy;
+        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy;
+        let s81_t1 = s3_t2 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
-            - 0.012 * s3_t1 * dd2_cr_distal_0_middle_end_fy
-            + 0.012 * s3_t2 * dd2_cr_distal_0_middle_end_fz;
-        let dd2_cr_distal_0_middle_rolling_fy = s3_t1 * dd2_cr_distal_0_middle_end_fy
-            - s3_t2 * dd2_cr_distal_0_middle_end_fz;
+            + 0.012 * (s81_t1 - s81_t0);
+        let dd2_cr_distal_0_middle_rolling_fy = s81_t0 - s81_t1;
         let dd2_cr_distal_0_middle_rolling_fz = s3_t2 * dd2_cr_distal_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_proximal_end_fy = s3_t1 * dd2_cr_distal_0_middle_rolling_fy
@@ -1813,53 +1782,52 @@ pub mod f64 {
         let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_0_proximal_end_fy;
         let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
-            - 0.018 * s20_t1 * dd2_cr_distal_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd2_cr_distal_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd2_cr_distal_0_proximal_end_fz
+                    - s20_t1 * dd2_cr_distal_0_proximal_end_fy);
         let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
-            + 0.5 * dd2_cr_proximal_rolling_0_nx + 0.5 * dd2_cr_proximal_0_nx;
-        let dd2_0_1 = 0.5 * dd2_cr_middle_rolling_0_proximal_nx
-            + 0.5 * dd2_cr_middle_rolling_0_proximal_rolling_nx
-            + 0.5 * dd2_cr_middle_0_proximal_nx
-            + 0.5 * dd2_cr_middle_0_proximal_rolling_nx;
-        let dd2_0_2 = 0.5 * dd2_cr_distal_rolling_0_proximal_nx
-            + 0.5 * dd2_cr_distal_rolling_0_proximal_rolling_nx
-            + 0.5 * dd2_cr_distal_0_proximal_nx
-            + 0.5 * dd2_cr_distal_0_proximal_rolling_nx;
+            + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
+        let dd2_0_1 = 0.5
+            * (dd2_cr_middle_rolling_0_proximal_nx
+                + dd2_cr_middle_rolling_0_proximal_rolling_nx
+                + dd2_cr_middle_0_proximal_nx + dd2_cr_middle_0_proximal_rolling_nx);
+        let dd2_0_2 = 0.5
+            * (dd2_cr_distal_rolling_0_proximal_nx
+                + dd2_cr_distal_rolling_0_proximal_rolling_nx
+                + dd2_cr_distal_0_proximal_nx + dd2_cr_distal_0_proximal_rolling_nx);
         let dd2_1_1 = dd2_cr_middle_0_middle_rolling_nx
-            + 0.5 * dd2_cr_middle_rolling_0_nx + 0.5 * dd2_cr_middle_0_nx;
-        let dd2_1_2 = 0.5 * dd2_cr_distal_rolling_0_middle_nx
-            + 0.5 * dd2_cr_distal_rolling_0_middle_rolling_nx
-            + 0.5 * dd2_cr_distal_0_middle_nx + 0.5 * dd2_cr_distal_0_middle_rolling_nx;
+            + 0.5 * (dd2_cr_middle_rolling_0_nx + dd2_cr_middle_0_nx);
+        let dd2_1_2 = 0.5
+            * (dd2_cr_distal_rolling_0_middle_nx
+                + dd2_cr_distal_rolling_0_middle_rolling_nx + dd2_cr_distal_0_middle_nx
+                + dd2_cr_distal_0_middle_rolling_nx);
         let dd2_2_2 = dd2_cr_distal_0_distal_rolling_nx
             + 0.5 * dd2_cr_distal_rolling_0_nx;
         // outputs
-        let s86_t0 = th1_d * dd0_0_1;
-        let s86_t1 = th3_d * dd2_0_1;
-        let s86_t2 = dd1_0_0 - dd0_0_1;
-        let s86_t3 = th1_d * dd0_0_2;
-        let s86_t4 = th2_d * dd1_0_2;
-        let s86_t5 = dd2_0_0 - dd0_0_2;
-        let s86_t6 = th2_d * dd1_1_2;
-        let s86_t7 = dd2_0_1 - dd1_0_2;
-        let s86_t8 = dd2_1_1 - dd1_1_2;
+        let s86_t00 = th1_d * (dd1_0_0 - dd0_0_1);
+        let s86_t01 = th3_d * dd1_0_2;
+        let s86_t02 = th1_d * (dd2_0_0 - dd0_0_2);
+        let s86_t03 = th2_d * dd2_0_1;
+        let s86_t04 = th2_d * dd1_1_2;
+        let s86_t05 = th1_d * (dd2_0_1 - dd1_0_2);
+        let s86_t06 = th2_d * (dd2_1_1 - dd1_1_2);
+        let s86_t07 = 2.0 * th3_d;
+        let s86_t08 = th1_d * dd0_0_1 + th3_d * dd2_0_1;
+        let s86_t09 = th1_d * dd0_0_2 + th2_d * dd1_0_2;
         [
             [
                 0.5 * (th1_d * dd0_0_0 + th2_d * dd1_0_0 + th3_d * dd2_0_0),
-                0.5
-                    * (s86_t0 + s86_t1 + th1_d * s86_t2 + th3_d * dd1_0_2
-                        + 2.0 * th2_d * dd1_0_1),
-                0.5
-                    * (s86_t3 + s86_t4 + th1_d * s86_t5 + th2_d * dd2_0_1
-                        + 2.0 * th3_d * dd2_0_2),
+                0.5 * (s86_t00 + s86_t01 + 2.0 * th2_d * dd1_0_1 + s86_t08),
+                0.5 * (s86_t02 + s86_t03 + dd2_0_2 * s86_t07 + s86_t09),
             ],
             [
-                0.5 * (s86_t0 + s86_t1 - th3_d * dd1_0_2 - th1_d * s86_t2),
+                0.5 * (s86_t08 - s86_t01 - s86_t00),
                 0.5 * (th2_d * dd1_1_1 + th3_d * dd2_1_1),
-                0.5 * (s86_t6 + th1_d * s86_t7 + th2_d * s86_t8 + 2.0 * th3_d * dd2_1_2),
+                0.5 * (s86_t04 + s86_t05 + s86_t06 + dd2_1_2 * s86_t07),
             ],
             [
-                0.5 * (s86_t3 + s86_t4 - th2_d * dd2_0_1 - th1_d * s86_t5),
-                0.5 * (s86_t6 - th2_d * s86_t8 - th1_d * s86_t7),
+                0.5 * (s86_t09 - s86_t03 - s86_t02),
+                0.5 * (s86_t04 - s86_t06 - s86_t05),
                 0.5 * th3_d * dd2_2_2,
             ],
         ]
@@ -1868,11 +1836,11 @@ pub mod f64 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (617 ops for this part; the Lagrangian terms would take 3263).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (519 ops for this part; the Lagrangian terms would take 1423).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 617 (190 add, 421 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 519 (189 add, 324 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1954,160 +1922,173 @@ pub mod f64 {
         // dd0_: derivatives along th1
         let s20_t0 = 0.5 * th1;
         let (s20_t2, s20_t1) = libm::sincos(s20_t0);
-        let dd0_cr_proximal_rolling_ixx = 0.018 * s20_t1 * cr_proximal_end_hy
-            - 0.018 * s20_t2 * cr_proximal_hz;
+        let dd0_cr_proximal_rolling_ixx = 0.018
+            * (s20_t1 * cr_proximal_end_hy - s20_t2 * cr_proximal_hz);
         let dd0_cr_proximal_rolling_0_nx = 0.5 * dd0_cr_proximal_rolling_ixx;
-        let dd0_cr_proximal_0_proximal_rolling_nx = 0.009 * s20_t1 * cr_proximal_0_fz
-            + 0.009 * s20_t2 * cr_proximal_0_fy;
-        let dd0_cr_middle_rolling_0_proximal_rolling_nx = 0.009 * s20_t1
-            * cr_middle_rolling_0_proximal_end_fz
-            + 0.009 * s20_t2 * cr_middle_rolling_0_proximal_end_fy;
-        let dd0_cr_middle_0_proximal_rolling_nx = 0.009 * s20_t1
-            * cr_middle_0_proximal_end_fz + 0.009 * s20_t2 * cr_middle_0_proximal_end_fy;
-        let dd0_cr_distal_rolling_0_proximal_rolling_nx = 0.009 * s20_t1
-            * cr_distal_rolling_0_proximal_end_fz
-            + 0.009 * s20_t2 * cr_distal_rolling_0_proximal_end_fy;
-        let dd0_cr_distal_0_proximal_rolling_nx = 0.009 * s20_t1
-            * cr_distal_0_proximal_end_fz + 0.009 * s20_t2 * cr_distal_0_proximal_end_fy;
+        let dd0_cr_proximal_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_proximal_0_fy + s20_t1 * cr_proximal_0_fz);
+        let dd0_cr_middle_rolling_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_middle_rolling_0_proximal_end_fy
+                + s20_t1 * cr_middle_rolling_0_proximal_end_fz);
+        let dd0_cr_middle_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_middle_0_proximal_end_fy
+                + s20_t1 * cr_middle_0_proximal_end_fz);
+        let dd0_cr_distal_rolling_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_distal_rolling_0_proximal_end_fy
+                + s20_t1 * cr_distal_rolling_0_proximal_end_fz);
+        let dd0_cr_distal_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_distal_0_proximal_end_fy
+                + s20_t1 * cr_distal_0_proximal_end_fz);
         let dd0_0_0 = dd0_cr_proximal_0_proximal_rolling_nx
             + 0.5 * dd0_cr_proximal_rolling_0_nx;
-        let dd0_0_1 = 0.5 * dd0_cr_middle_rolling_0_proximal_rolling_nx
-            + 0.5 * dd0_cr_middle_0_proximal_rolling_nx;
-        let dd0_0_2 = 0.5 * dd0_cr_distal_rolling_0_proximal_rolling_nx
-            + 0.5 * dd0_cr_distal_0_proximal_rolling_nx;
+        let dd0_0_1 = 0.5
+            * (dd0_cr_middle_rolling_0_proximal_rolling_nx
+                + dd0_cr_middle_0_proximal_rolling_nx);
+        let dd0_0_2 = 0.5
+            * (dd0_cr_distal_rolling_0_proximal_rolling_nx
+                + dd0_cr_distal_0_proximal_rolling_nx);
         // dd1_: derivatives along th2
-        let dd1_cr_middle_rolling_hy = -0.5 * s3_t2 * cr_middle_end_hy
+        let s28_t0 = -0.5 * s3_t2;
+        let s28_t1 = s3_t1 * cr_middle_end_hy;
+        let dd1_cr_middle_rolling_hy = s28_t0 * cr_middle_end_hy
             - 0.5 * s3_t1 * cr_middle_hz;
-        let dd1_cr_middle_rolling_hz = 0.5 * s3_t1 * cr_middle_end_hy
-            - 0.5 * s3_t2 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = 0.012 * s3_t1 * cr_middle_end_hy
-            - 0.012 * s3_t2 * cr_middle_hz;
-        let dd1_cr_proximal_end_hy = s3_t1 * dd1_cr_middle_rolling_hy
-            - 0.5 * s3_t2 * cr_middle_rolling_hy - 0.5 * s3_t1 * cr_middle_rolling_hz
-            - s3_t2 * dd1_cr_middle_rolling_hz;
-        let dd1_cr_proximal_end_hz = 0.5 * s3_t1 * cr_middle_rolling_hy
-            - 0.5 * s3_t2 * cr_middle_rolling_hz + s3_t2 * dd1_cr_middle_rolling_hy
-            + s3_t1 * dd1_cr_middle_rolling_hz;
+        let dd1_cr_middle_rolling_hz = 0.5 * s28_t1 + s28_t0 * cr_middle_hz;
+        let dd1_cr_middle_rolling_ixx = 0.012 * (s28_t1 - s3_t2 * cr_middle_hz);
+        let dd1_cr_proximal_end_hy = s28_t0 * cr_middle_rolling_hy
+            - s3_t2 * dd1_cr_middle_rolling_hz
+            + s3_t1 * (dd1_cr_middle_rolling_hy - 0.5 * cr_middle_rolling_hz);
+        let dd1_cr_proximal_end_hz = s3_t2 * dd1_cr_middle_rolling_hy
+            + s28_t0 * cr_middle_rolling_hz
+            + s3_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
         let dd1_cr_proximal_ixx = dd1_cr_middle_rolling_ixx
             + 0.05 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_rolling_ixx = dd1_cr_proximal_ixx
-            + 0.036 * s20_t2 * dd1_cr_proximal_end_hy
-            + 0.036 * s20_t1 * dd1_cr_proximal_end_hz;
+            + 0.036
+                * (s20_t2 * dd1_cr_proximal_end_hy + s20_t1 * dd1_cr_proximal_end_hz);
         let dd1_cr_proximal_rolling_0_nx = 0.5 * dd1_cr_proximal_rolling_ixx;
         let dd1_cr_proximal_0_nx = 0.5 * dd1_cr_proximal_ixx;
         let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
         let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            - 0.018 * s20_t1 * dd1_cr_proximal_0_fy
-            + 0.018 * s20_t2 * dd1_cr_proximal_0_fz;
+            + 0.018 * (s20_t2 * dd1_cr_proximal_0_fz - s20_t1 * dd1_cr_proximal_0_fy);
         let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
         let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
         let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
-        let dd1_cr_middle_rolling_0_proximal_end_fy = s3_t1 * dd1_cr_middle_rolling_0_fy
-            - 0.5 * s3_t2 * cr_middle_rolling_0_fy - 0.5 * s3_t1 * cr_middle_rolling_0_fz
-            - s3_t2 * dd1_cr_middle_rolling_0_fz;
-        let dd1_cr_middle_rolling_0_proximal_end_fz = 0.5 * s3_t1
-            * cr_middle_rolling_0_fy - 0.5 * s3_t2 * cr_middle_rolling_0_fz
-            + s3_t2 * dd1_cr_middle_rolling_0_fy + s3_t1 * dd1_cr_middle_rolling_0_fz;
+        let dd1_cr_middle_rolling_0_proximal_end_fy = s28_t0 * cr_middle_rolling_0_fy
+            - s3_t2 * dd1_cr_middle_rolling_0_fz
+            + s3_t1 * (dd1_cr_middle_rolling_0_fy - 0.5 * cr_middle_rolling_0_fz);
+        let dd1_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd1_cr_middle_rolling_0_fy
+            + s28_t0 * cr_middle_rolling_0_fz
+            + s3_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
             - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
         let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
-            - 0.018 * s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz;
-        let dd1_cr_middle_0_middle_rolling_nx = 0.006 * s3_t1 * cr_middle_0_fz
-            + 0.006 * s3_t2 * cr_middle_0_fy;
-        let dd1_cr_middle_0_middle_rolling_fy = -0.5 * s3_t2 * cr_middle_0_fy
-            - 0.5 * s3_t1 * cr_middle_0_fz;
+            + 0.018
+                * (s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz
+                    - s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy);
+        let s39_t0 = s3_t1 * cr_middle_0_fz;
+        let dd1_cr_middle_0_middle_rolling_nx = 0.006
+            * (s3_t2 * cr_middle_0_fy + s39_t0);
+        let dd1_cr_middle_0_middle_rolling_fy = s28_t0 * cr_middle_0_fy - 0.5 * s39_t0;
         let dd1_cr_middle_0_middle_rolling_fz = 0.5 * s3_t1 * cr_middle_0_fy
-            - 0.5 * s3_t2 * cr_middle_0_fz;
-        let dd1_cr_middle_0_proximal_end_fy = s3_t1 * dd1_cr_middle_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_middle_0_middle_rolling_fy
-            - 0.5 * s3_t1 * cr_middle_0_middle_rolling_fz
-            - s3_t2 * dd1_cr_middle_0_middle_rolling_fz;
-        let dd1_cr_middle_0_proximal_end_fz = 0.5 * s3_t1 * cr_middle_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_middle_0_middle_rolling_fz
-            + s3_t2 * dd1_cr_middle_0_middle_rolling_fy
-            + s3_t1 * dd1_cr_middle_0_middle_rolling_fz;
+            + s28_t0 * cr_middle_0_fz;
+        let dd1_cr_middle_0_proximal_end_fy = s28_t0 * cr_middle_0_middle_rolling_fy
+            - s3_t2 * dd1_cr_middle_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_middle_0_middle_rolling_fy
+                    - 0.5 * cr_middle_0_middle_rolling_fz);
+        let dd1_cr_middle_0_proximal_end_fz = s3_t2 * dd1_cr_middle_0_middle_rolling_fy
+            + s28_t0 * cr_middle_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_middle_0_middle_rolling_fz
+                    + 0.5 * cr_middle_0_middle_rolling_fy);
         let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
             - 0.025 * dd1_cr_middle_0_proximal_end_fy;
         let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
-            - 0.018 * s20_t1 * dd1_cr_middle_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd1_cr_middle_0_proximal_end_fz;
-        let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006 * s3_t1
-            * cr_distal_rolling_0_middle_end_fz
-            + 0.006 * s3_t2 * cr_distal_rolling_0_middle_end_fy;
-        let dd1_cr_distal_rolling_0_middle_rolling_fy = -0.5 * s3_t2
-            * cr_distal_rolling_0_middle_end_fy
-            - 0.5 * s3_t1 * cr_distal_rolling_0_middle_end_fz;
+            + 0.018
+                * (s20_t2 * dd1_cr_middle_0_proximal_end_fz
+                    - s20_t1 * dd1_cr_middle_0_proximal_end_fy);
+        let s43_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fz;
+        let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
+            * (s3_t2 * cr_distal_rolling_0_middle_end_fy + s43_t0);
+        let dd1_cr_distal_rolling_0_middle_rolling_fy = s28_t0
+            * cr_distal_rolling_0_middle_end_fy - 0.5 * s43_t0;
         let dd1_cr_distal_rolling_0_middle_rolling_fz = 0.5 * s3_t1
             * cr_distal_rolling_0_middle_end_fy
-            - 0.5 * s3_t2 * cr_distal_rolling_0_middle_end_fz;
-        let dd1_cr_distal_rolling_0_proximal_end_fy = s3_t1
-            * dd1_cr_distal_rolling_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_distal_rolling_0_middle_rolling_fy
-            - 0.5 * s3_t1 * cr_distal_rolling_0_middle_rolling_fz
-            - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz;
-        let dd1_cr_distal_rolling_0_proximal_end_fz = 0.5 * s3_t1
+            + s28_t0 * cr_distal_rolling_0_middle_end_fz;
+        let dd1_cr_distal_rolling_0_proximal_end_fy = s28_t0
             * cr_distal_rolling_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_distal_rolling_0_middle_rolling_fz
-            + s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fy
-            + s3_t1 * dd1_cr_distal_rolling_0_middle_rolling_fz;
+            - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_distal_rolling_0_middle_rolling_fy
+                    - 0.5 * cr_distal_rolling_0_middle_rolling_fz);
+        let dd1_cr_distal_rolling_0_proximal_end_fz = s3_t2
+            * dd1_cr_distal_rolling_0_middle_rolling_fy
+            + s28_t0 * cr_distal_rolling_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_distal_rolling_0_middle_rolling_fz
+                    + 0.5 * cr_distal_rolling_0_middle_rolling_fy);
         let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
         let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
-            - 0.018 * s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz;
-        let dd1_cr_distal_0_middle_rolling_nx = 0.006 * s3_t1 * cr_distal_0_middle_end_fz
-            + 0.006 * s3_t2 * cr_distal_0_middle_end_fy;
-        let dd1_cr_distal_0_middle_rolling_fy = -0.5 * s3_t2 * cr_distal_0_middle_end_fy
-            - 0.5 * s3_t1 * cr_distal_0_middle_end_fz;
+            + 0.018
+                * (s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz
+                    - s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy);
+        let s47_t0 = s3_t1 * cr_distal_0_middle_end_fz;
+        let dd1_cr_distal_0_middle_rolling_nx = 0.006
+            * (s3_t2 * cr_distal_0_middle_end_fy + s47_t0);
+        let dd1_cr_distal_0_middle_rolling_fy = s28_t0 * cr_distal_0_middle_end_fy
+            - 0.5 * s47_t0;
         let dd1_cr_distal_0_middle_rolling_fz = 0.5 * s3_t1 * cr_distal_0_middle_end_fy
-            - 0.5 * s3_t2 * cr_distal_0_middle_end_fz;
-        let dd1_cr_distal_0_proximal_end_fy = s3_t1 * dd1_cr_distal_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_distal_0_middle_rolling_fy
-            - 0.5 * s3_t1 * cr_distal_0_middle_rolling_fz
-            - s3_t2 * dd1_cr_distal_0_middle_rolling_fz;
-        let dd1_cr_distal_0_proximal_end_fz = 0.5 * s3_t1 * cr_distal_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_distal_0_middle_rolling_fz
-            + s3_t2 * dd1_cr_distal_0_middle_rolling_fy
-            + s3_t1 * dd1_cr_distal_0_middle_rolling_fz;
+            + s28_t0 * cr_distal_0_middle_end_fz;
+        let dd1_cr_distal_0_proximal_end_fy = s28_t0 * cr_distal_0_middle_rolling_fy
+            - s3_t2 * dd1_cr_distal_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_distal_0_middle_rolling_fy
+                    - 0.5 * cr_distal_0_middle_rolling_fz);
+        let dd1_cr_distal_0_proximal_end_fz = s3_t2 * dd1_cr_distal_0_middle_rolling_fy
+            + s28_t0 * cr_distal_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_distal_0_middle_rolling_fz
+                    + 0.5 * cr_distal_0_middle_rolling_fy);
         let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_0_proximal_end_fy;
         let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
-            - 0.018 * s20_t1 * dd1_cr_distal_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd1_cr_distal_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd1_cr_distal_0_proximal_end_fz
+                    - s20_t1 * dd1_cr_distal_0_proximal_end_fy);
         let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
-            + 0.5 * dd1_cr_proximal_rolling_0_nx + 0.5 * dd1_cr_proximal_0_nx;
-        let dd1_0_1 = 0.5 * dd1_cr_middle_rolling_0_proximal_nx
-            + 0.5 * dd1_cr_middle_rolling_0_proximal_rolling_nx
-            + 0.5 * dd1_cr_middle_0_proximal_nx
-            + 0.5 * dd1_cr_middle_0_proximal_rolling_nx;
-        let dd1_0_2 = 0.5 * dd1_cr_distal_rolling_0_proximal_nx
-            + 0.5 * dd1_cr_distal_rolling_0_proximal_rolling_nx
-            + 0.5 * dd1_cr_distal_0_proximal_nx
-            + 0.5 * dd1_cr_distal_0_proximal_rolling_nx;
+            + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
+        let dd1_0_1 = 0.5
+            * (dd1_cr_middle_rolling_0_proximal_nx
+                + dd1_cr_middle_rolling_0_proximal_rolling_nx
+                + dd1_cr_middle_0_proximal_nx + dd1_cr_middle_0_proximal_rolling_nx);
+        let dd1_0_2 = 0.5
+            * (dd1_cr_distal_rolling_0_proximal_nx
+                + dd1_cr_distal_rolling_0_proximal_rolling_nx
+                + dd1_cr_distal_0_proximal_nx + dd1_cr_distal_0_proximal_rolling_nx);
         let dd1_1_1 = dd1_cr_middle_0_middle_rolling_nx
             + 0.5 * dd1_cr_middle_rolling_0_nx;
-        let dd1_1_2 = 0.5 * dd1_cr_distal_rolling_0_middle_rolling_nx
-            + 0.5 * dd1_cr_distal_0_middle_rolling_nx;
+        let dd1_1_2 = 0.5
+            * (dd1_cr_distal_rolling_0_middle_rolling_nx
+                + dd1_cr_distal_0_middle_rolling_nx);
         // dd2_: derivatives along th3
         let dd2_cr_distal_rolling_hy = -3.1e-5 * s0_t1;
         let dd2_cr_distal_rolling_hz = -3.1e-5 * s0_t2;
         let dd2_cr_distal_rolling_ixx = -5.58e-7 * s0_t2;
-        let dd2_cr_middle_end_hy = s0_t1 * dd2_cr_distal_rolling_hy
-            - 0.5 * s0_t2 * cr_distal_rolling_hy - 0.5 * s0_t1 * cr_distal_rolling_hz
-            - s0_t2 * dd2_cr_distal_rolling_hz;
-        let dd2_cr_middle_end_hz = 0.5 * s0_t1 * cr_distal_rolling_hy
-            - 0.5 * s0_t2 * cr_distal_rolling_hz + s0_t2 * dd2_cr_distal_rolling_hy
-            + s0_t1 * dd2_cr_distal_rolling_hz;
+        let s53_t0 = -0.5 * s0_t2;
+        let dd2_cr_middle_end_hy = s53_t0 * cr_distal_rolling_hy
+            - s0_t2 * dd2_cr_distal_rolling_hz
+            + s0_t1 * (dd2_cr_distal_rolling_hy - 0.5 * cr_distal_rolling_hz);
+        let dd2_cr_middle_end_hz = s0_t2 * dd2_cr_distal_rolling_hy
+            + s53_t0 * cr_distal_rolling_hz
+            + s0_t1 * (0.5 * cr_distal_rolling_hy + dd2_cr_distal_rolling_hz);
         let dd2_cr_middle_ixx = dd2_cr_distal_rolling_ixx + 0.029 * dd2_cr_middle_end_hz;
+        let s55_t0 = s3_t2 * dd2_cr_middle_end_hy + s3_t1 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_rolling_hy = s3_t1 * dd2_cr_middle_end_hy
             - s3_t2 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_hz = s3_t2 * dd2_cr_middle_end_hy
-            + s3_t1 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_ixx = dd2_cr_middle_ixx
-            + 0.024 * s3_t2 * dd2_cr_middle_end_hy
-            + 0.024 * s3_t1 * dd2_cr_middle_end_hz;
+        let dd2_cr_middle_rolling_hz = s55_t0;
+        let dd2_cr_middle_rolling_ixx = dd2_cr_middle_ixx + 0.024 * s55_t0;
         let dd2_cr_proximal_end_hy = s3_t1 * dd2_cr_middle_rolling_hy
             - s3_t2 * dd2_cr_middle_rolling_hz;
         let dd2_cr_proximal_end_hz = s3_t2 * dd2_cr_middle_rolling_hy
@@ -2115,15 +2096,14 @@ pub mod f64 {
         let dd2_cr_proximal_ixx = dd2_cr_middle_rolling_ixx
             + 0.05 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_rolling_ixx = dd2_cr_proximal_ixx
-            + 0.036 * s20_t2 * dd2_cr_proximal_end_hy
-            + 0.036 * s20_t1 * dd2_cr_proximal_end_hz;
+            + 0.036
+                * (s20_t2 * dd2_cr_proximal_end_hy + s20_t1 * dd2_cr_proximal_end_hz);
         let dd2_cr_proximal_rolling_0_nx = 0.5 * dd2_cr_proximal_rolling_ixx;
         let dd2_cr_proximal_0_nx = 0.5 * dd2_cr_proximal_ixx;
         let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
         let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            - 0.018 * s20_t1 * dd2_cr_proximal_0_fy
-            + 0.018 * s20_t2 * dd2_cr_proximal_0_fz;
+            + 0.018 * (s20_t2 * dd2_cr_proximal_0_fz - s20_t1 * dd2_cr_proximal_0_fy);
         let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
         let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
         let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
@@ -2134,15 +2114,17 @@ pub mod f64 {
         let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
             - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
         let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
-            - 0.018 * s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz
+                    - s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy);
         let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
         let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
+        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy;
+        let s67_t1 = s3_t2 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx
-            - 0.012 * s3_t1 * dd2_cr_middle_0_fy + 0.012 * s3_t2 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_middle_rolling_fy = s3_t1 * dd2_cr_middle_0_fy
-            - s3_t2 * dd2_cr_middle_0_fz;
+            + 0.012 * (s67_t1 - s67_t0);
+        let dd2_cr_middle_0_middle_rolling_fy = s67_t0 - s67_t1;
         let dd2_cr_middle_0_middle_rolling_fz = s3_t2 * dd2_cr_middle_0_fy
             + s3_t1 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_proximal_end_fy = s3_t1 * dd2_cr_middle_0_middle_rolling_fy
@@ -2152,25 +2134,25 @@ pub mod f64 {
         let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
             - 0.025 * dd2_cr_middle_0_proximal_end_fy;
         let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
-            - 0.018 * s20_t1 * dd2_cr_middle_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd2_cr_middle_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd2_cr_middle_0_proximal_end_fz
+                    - s20_t1 * dd2_cr_middle_0_proximal_end_fy);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
         let dd2_cr_distal_rolling_0_fy = -0.5 * dd2_cr_distal_rolling_hz;
         let dd2_cr_distal_rolling_0_fz = 0.5 * dd2_cr_distal_rolling_hy;
-        let dd2_cr_distal_rolling_0_middle_end_fy = s0_t1 * dd2_cr_distal_rolling_0_fy
-            - 0.5 * s0_t2 * cr_distal_rolling_0_fy - 0.5 * s0_t1 * cr_distal_rolling_0_fz
-            - s0_t2 * dd2_cr_distal_rolling_0_fz;
-        let dd2_cr_distal_rolling_0_middle_end_fz = 0.5 * s0_t1 * cr_distal_rolling_0_fy
-            - 0.5 * s0_t2 * cr_distal_rolling_0_fz + s0_t2 * dd2_cr_distal_rolling_0_fy
-            + s0_t1 * dd2_cr_distal_rolling_0_fz;
+        let dd2_cr_distal_rolling_0_middle_end_fy = s53_t0 * cr_distal_rolling_0_fy
+            - s0_t2 * dd2_cr_distal_rolling_0_fz
+            + s0_t1 * (dd2_cr_distal_rolling_0_fy - 0.5 * cr_distal_rolling_0_fz);
+        let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
+            + s53_t0 * cr_distal_rolling_0_fz
+            + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
             - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
+        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy;
+        let s74_t1 = s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
         let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
-            - 0.012 * s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy
-            + 0.012 * s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
-        let dd2_cr_distal_rolling_0_middle_rolling_fy = s3_t1
-            * dd2_cr_distal_rolling_0_middle_end_fy
-            - s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+            + 0.012 * (s74_t1 - s74_t0);
+        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0 - s74_t1;
         let dd2_cr_distal_rolling_0_middle_rolling_fz = s3_t2
             * dd2_cr_distal_rolling_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
@@ -2183,26 +2165,29 @@ pub mod f64 {
         let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
         let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
-            - 0.018 * s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz
+                    - s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy);
         let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
-        let dd2_cr_distal_0_middle_end_fy = s0_t1 * dd2_cr_distal_0_distal_rolling_fy
-            - 0.5 * s0_t2 * cr_distal_0_distal_rolling_fy
-            - 0.5 * s0_t1 * cr_distal_0_distal_rolling_fz
-            - s0_t2 * dd2_cr_distal_0_distal_rolling_fz;
-        let dd2_cr_distal_0_middle_end_fz = 0.5 * s0_t1 * cr_distal_0_distal_rolling_fy
-            - 0.5 * s0_t2 * cr_distal_0_distal_rolling_fz
-            + s0_t2 * dd2_cr_distal_0_distal_rolling_fy
-            + s0_t1 * dd2_cr_distal_0_distal_rolling_fz;
+        let dd2_cr_distal_0_middle_end_fy = s53_t0 * cr_distal_0_distal_rolling_fy
+            - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
+            + s0_t1
+                * (dd2_cr_distal_0_distal_rolling_fy
+                    - 0.5 * cr_distal_0_distal_rolling_fz);
+        let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
+            + s53_t0 * cr_distal_0_distal_rolling_fz
+            + s0_t1
+                * (dd2_cr_distal_0_distal_rolling_fz
+                    + 0.5 * cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
             - 0.0145 * dd2_cr_distal_0_middle_end_fy;
+        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy;
+        let s81_t1 = s3_t2 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
-            - 0.012 * s3_t1 * dd2_cr_distal_0_middle_end_fy
-            + 0.012 * s3_t2 * dd2_cr_distal_0_middle_end_fz;
-        let dd2_cr_distal_0_middle_rolling_fy = s3_t1 * dd2_cr_distal_0_middle_end_fy
-            - s3_t2 * dd2_cr_distal_0_middle_end_fz;
+            + 0.012 * (s81_t1 - s81_t0);
+        let dd2_cr_distal_0_middle_rolling_fy = s81_t0 - s81_t1;
         let dd2_cr_distal_0_middle_rolling_fz = s3_t2 * dd2_cr_distal_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_proximal_end_fy = s3_t1 * dd2_cr_distal_0_middle_rolling_fy
@@ -2212,23 +2197,25 @@ pub mod f64 {
         let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_0_proximal_end_fy;
         let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
-            - 0.018 * s20_t1 * dd2_cr_distal_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd2_cr_distal_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd2_cr_distal_0_proximal_end_fz
+                    - s20_t1 * dd2_cr_distal_0_proximal_end_fy);
         let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
-            + 0.5 * dd2_cr_proximal_rolling_0_nx + 0.5 * dd2_cr_proximal_0_nx;
-        let dd2_0_1 = 0.5 * dd2_cr_middle_rolling_0_proximal_nx
-            + 0.5 * dd2_cr_middle_rolling_0_proximal_rolling_nx
-            + 0.5 * dd2_cr_middle_0_proximal_nx
-            + 0.5 * dd2_cr_middle_0_proximal_rolling_nx;
-        let dd2_0_2 = 0.5 * dd2_cr_distal_rolling_0_proximal_nx
-            + 0.5 * dd2_cr_distal_rolling_0_proximal_rolling_nx
-            + 0.5 * dd2_cr_distal_0_proximal_nx
-            + 0.5 * dd2_cr_distal_0_proximal_rolling_nx;
+            + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
+        let dd2_0_1 = 0.5
+            * (dd2_cr_middle_rolling_0_proximal_nx
+                + dd2_cr_middle_rolling_0_proximal_rolling_nx
+                + dd2_cr_middle_0_proximal_nx + dd2_cr_middle_0_proximal_rolling_nx);
+        let dd2_0_2 = 0.5
+            * (dd2_cr_distal_rolling_0_proximal_nx
+                + dd2_cr_distal_rolling_0_proximal_rolling_nx
+                + dd2_cr_distal_0_proximal_nx + dd2_cr_distal_0_proximal_rolling_nx);
         let dd2_1_1 = dd2_cr_middle_0_middle_rolling_nx
-            + 0.5 * dd2_cr_middle_rolling_0_nx + 0.5 * dd2_cr_middle_0_nx;
-        let dd2_1_2 = 0.5 * dd2_cr_distal_rolling_0_middle_nx
-            + 0.5 * dd2_cr_distal_rolling_0_middle_rolling_nx
-            + 0.5 * dd2_cr_distal_0_middle_nx + 0.5 * dd2_cr_distal_0_middle_rolling_nx;
+            + 0.5 * (dd2_cr_middle_rolling_0_nx + dd2_cr_middle_0_nx);
+        let dd2_1_2 = 0.5
+            * (dd2_cr_distal_rolling_0_middle_nx
+                + dd2_cr_distal_rolling_0_middle_rolling_nx + dd2_cr_distal_0_middle_nx
+                + dd2_cr_distal_0_middle_rolling_nx);
         let dd2_2_2 = dd2_cr_distal_0_distal_rolling_nx
             + 0.5 * dd2_cr_distal_rolling_0_nx;
         // outputs
@@ -2268,11 +2255,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (170 ops for this part; the Lagrangian terms would take 3115).
+    /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1451).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 170 (62 add, 102 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 167 (62 add, 99 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2362,9 +2349,9 @@ pub mod f64 {
         let id_proximal_rolling_nx = id_proximal_nx - 0.018 * id_proximal_rfy;
         // outputs
         [
-            0.5 * id_proximal_nx + 0.5 * id_proximal_rolling_nx,
-            0.5 * id_middle_nx + 0.5 * id_middle_rolling_nx,
-            0.5 * id_distal_nx + 0.5 * id_distal_rolling_nx,
+            0.5 * (id_proximal_nx + id_proximal_rolling_nx),
+            0.5 * (id_middle_nx + id_middle_rolling_nx),
+            0.5 * (id_distal_nx + id_distal_rolling_nx),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -2373,11 +2360,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (137 ops for this part; the Lagrangian terms would take 2933). `D` is computed by the symbolic composite-rigid-body algorithm (218 ops for this part; the Lagrangian terms would take 864).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1364). `D` is computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 409).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 382 (136 add, 237 mul, 3 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 349 (135 add, 205 mul, 3 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2462,11 +2449,10 @@ pub mod f64 {
             + s13_t1 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let cr_middle_ixx = cr_distal_rolling_ixx + 0.029 * cr_middle_end_hz + 2.715e-6;
+        let s34_t0 = s7_t2 * cr_middle_end_hy + s7_t1 * cr_middle_hz;
         let cr_middle_rolling_hy = s7_t1 * cr_middle_end_hy - s7_t2 * cr_middle_hz;
-        let cr_middle_rolling_hz = s7_t2 * cr_middle_end_hy + s7_t1 * cr_middle_hz
-            + 0.00024;
-        let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s7_t1 * cr_middle_hz
-            + 0.024 * s7_t2 * cr_middle_end_hy + 2.88e-6;
+        let cr_middle_rolling_hz = s34_t0 + 0.00024;
+        let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s34_t0 + 2.88e-6;
         let cr_proximal_end_hy = s7_t1 * cr_middle_rolling_hy
             - s7_t2 * cr_middle_rolling_hz;
         let cr_proximal_end_hz = s7_t2 * cr_middle_rolling_hy
@@ -2474,14 +2460,14 @@ pub mod f64 {
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_ixx = cr_middle_rolling_ixx + 0.05 * cr_proximal_end_hz
             + 1.69866667e-5;
-        let cr_proximal_rolling_ixx = cr_proximal_ixx + 0.036 * s1_t1 * cr_proximal_hz
-            + 0.036 * s1_t2 * cr_proximal_end_hy + 1.296e-5;
+        let cr_proximal_rolling_ixx = cr_proximal_ixx
+            + 0.036 * (s1_t2 * cr_proximal_end_hy + s1_t1 * cr_proximal_hz) + 1.296e-5;
         let cr_proximal_rolling_0_nx = 0.5 * cr_proximal_rolling_ixx;
         let cr_proximal_0_nx = 0.5 * cr_proximal_ixx;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            + 0.018 * s1_t2 * cr_proximal_0_fz - 0.018 * s1_t1 * cr_proximal_0_fy;
+            + 0.018 * (s1_t2 * cr_proximal_0_fz - s1_t1 * cr_proximal_0_fy);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
@@ -2492,15 +2478,16 @@ pub mod f64 {
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
-            + 0.018 * s1_t2 * cr_middle_rolling_0_proximal_end_fz
-            - 0.018 * s1_t1 * cr_middle_rolling_0_proximal_end_fy;
+            + 0.018
+                * (s1_t2 * cr_middle_rolling_0_proximal_end_fz
+                    - s1_t1 * cr_middle_rolling_0_proximal_end_fy);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx
-            + 0.012 * s7_t2 * cr_middle_0_fz - 0.012 * s7_t1 * cr_middle_0_fy;
-        let cr_middle_0_middle_rolling_fy = s7_t1 * cr_middle_0_fy
-            - s7_t2 * cr_middle_0_fz;
+        let s46_t0 = s7_t1 * cr_middle_0_fy;
+        let s46_t1 = s7_t2 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx + 0.012 * (s46_t1 - s46_t0);
+        let cr_middle_0_middle_rolling_fy = s46_t0 - s46_t1;
         let cr_middle_0_middle_rolling_fz = s7_t2 * cr_middle_0_fy
             + s7_t1 * cr_middle_0_fz;
         let cr_middle_0_proximal_end_fy = s7_t1 * cr_middle_0_middle_rolling_fy
@@ -2510,8 +2497,9 @@ pub mod f64 {
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
-            + 0.018 * s1_t2 * cr_middle_0_proximal_end_fz
-            - 0.018 * s1_t1 * cr_middle_0_proximal_end_fy;
+            + 0.018
+                * (s1_t2 * cr_middle_0_proximal_end_fz
+                    - s1_t1 * cr_middle_0_proximal_end_fy);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
@@ -2521,12 +2509,11 @@ pub mod f64 {
             + s13_t1 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
+        let s53_t0 = s7_t1 * cr_distal_rolling_0_middle_end_fy;
+        let s53_t1 = s7_t2 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
-            + 0.012 * s7_t2 * cr_distal_rolling_0_middle_end_fz
-            - 0.012 * s7_t1 * cr_distal_rolling_0_middle_end_fy;
-        let cr_distal_rolling_0_middle_rolling_fy = s7_t1
-            * cr_distal_rolling_0_middle_end_fy
-            - s7_t2 * cr_distal_rolling_0_middle_end_fz;
+            + 0.012 * (s53_t1 - s53_t0);
+        let cr_distal_rolling_0_middle_rolling_fy = s53_t0 - s53_t1;
         let cr_distal_rolling_0_middle_rolling_fz = s7_t2
             * cr_distal_rolling_0_middle_end_fy
             + s7_t1 * cr_distal_rolling_0_middle_end_fz;
@@ -2539,8 +2526,9 @@ pub mod f64 {
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
-            + 0.018 * s1_t2 * cr_distal_rolling_0_proximal_end_fz
-            - 0.018 * s1_t1 * cr_distal_rolling_0_proximal_end_fy;
+            + 0.018
+                * (s1_t2 * cr_distal_rolling_0_proximal_end_fz
+                    - s1_t1 * cr_distal_rolling_0_proximal_end_fy);
         let cr_distal_0_distal_rolling_nx = 2.79e-7 * s13_t1 + 3.84333335e-7;
         let cr_distal_0_distal_rolling_fy = -3.1e-5 * s13_t1;
         let cr_distal_0_distal_rolling_fz = -3.1e-5 * s13_t2;
@@ -2550,11 +2538,11 @@ pub mod f64 {
             + s13_t1 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
+        let s60_t0 = s7_t1 * cr_distal_0_middle_end_fy;
+        let s60_t1 = s7_t2 * cr_distal_0_middle_end_fz;
         let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx
-            + 0.012 * s7_t2 * cr_distal_0_middle_end_fz
-            - 0.012 * s7_t1 * cr_distal_0_middle_end_fy;
-        let cr_distal_0_middle_rolling_fy = s7_t1 * cr_distal_0_middle_end_fy
-            - s7_t2 * cr_distal_0_middle_end_fz;
+            + 0.012 * (s60_t1 - s60_t0);
+        let cr_distal_0_middle_rolling_fy = s60_t0 - s60_t1;
         let cr_distal_0_middle_rolling_fz = s7_t2 * cr_distal_0_middle_end_fy
             + s7_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_proximal_end_fy = s7_t1 * cr_distal_0_middle_rolling_fy
@@ -2564,27 +2552,28 @@ pub mod f64 {
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
-            + 0.018 * s1_t2 * cr_distal_0_proximal_end_fz
-            - 0.018 * s1_t1 * cr_distal_0_proximal_end_fy;
+            + 0.018
+                * (s1_t2 * cr_distal_0_proximal_end_fz
+                    - s1_t1 * cr_distal_0_proximal_end_fy);
         // D and tau - C qd - G - F for the solve
-        let d0_0 = 0.5 * cr_proximal_rolling_0_nx + 0.5 * cr_proximal_0_nx
-            + cr_proximal_0_proximal_rolling_nx;
-        let d0_1 = 0.5 * cr_middle_rolling_0_proximal_nx
-            + 0.5 * cr_middle_rolling_0_proximal_rolling_nx
-            + 0.5 * cr_middle_0_proximal_nx + 0.5 * cr_middle_0_proximal_rolling_nx;
-        let d0_2 = 0.5 * cr_distal_rolling_0_proximal_nx
-            + 0.5 * cr_distal_rolling_0_proximal_rolling_nx
-            + 0.5 * cr_distal_0_proximal_nx + 0.5 * cr_distal_0_proximal_rolling_nx;
-        let d1_1 = 0.5 * cr_middle_rolling_0_nx + 0.5 * cr_middle_0_nx
-            + cr_middle_0_middle_rolling_nx;
-        let d1_2 = 0.5 * cr_distal_rolling_0_middle_nx
-            + 0.5 * cr_distal_rolling_0_middle_rolling_nx + 0.5 * cr_distal_0_middle_nx
-            + 0.5 * cr_distal_0_middle_rolling_nx;
+        let d0_0 = cr_proximal_0_proximal_rolling_nx
+            + 0.5 * (cr_proximal_rolling_0_nx + cr_proximal_0_nx);
+        let d0_1 = 0.5
+            * (cr_middle_rolling_0_proximal_nx + cr_middle_rolling_0_proximal_rolling_nx
+                + cr_middle_0_proximal_nx + cr_middle_0_proximal_rolling_nx);
+        let d0_2 = 0.5
+            * (cr_distal_rolling_0_proximal_nx + cr_distal_rolling_0_proximal_rolling_nx
+                + cr_distal_0_proximal_nx + cr_distal_0_proximal_rolling_nx);
+        let d1_1 = cr_middle_0_middle_rolling_nx
+            + 0.5 * (cr_middle_rolling_0_nx + cr_middle_0_nx);
+        let d1_2 = 0.5
+            * (cr_distal_rolling_0_middle_nx + cr_distal_rolling_0_middle_rolling_nx
+                + cr_distal_0_middle_nx + cr_distal_0_middle_rolling_nx);
         let d2_2 = 0.5 * cr_distal_rolling_0_nx + cr_distal_0_distal_rolling_nx
             + 1.921666675e-7;
-        let b0 = th1_tau - 0.5 * bi_proximal_rolling_nx - 0.5 * bi_proximal_nx;
-        let b1 = th2_tau - 0.5 * bi_middle_rolling_nx - 0.5 * bi_middle_nx;
-        let b2 = th3_tau - 0.5 * bi_distal_rolling_nx - 0.5 * bi_distal_nx;
+        let b0 = th1_tau + 0.5 * (-bi_proximal_rolling_nx - bi_proximal_nx);
+        let b1 = th2_tau + 0.5 * (-bi_middle_rolling_nx - bi_middle_nx);
+        let b2 = th3_tau + 0.5 * (-bi_distal_rolling_nx - bi_distal_nx);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -2605,11 +2594,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (136 ops for this part; `1/2 qd^T D qd` would take 884).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 426).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 136 (48 add, 82 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2676,13 +2665,14 @@ pub mod f64 {
         let p_proximal_rfy = s3_t1 * p_proximal_fy - s3_t2 * p_proximal_fz;
         let p_proximal_rolling_nx = p_proximal_nx - 0.018 * p_proximal_rfy;
         // outputs
-        0.5 * th1_d * (0.5 * p_proximal_nx + 0.5 * p_proximal_rolling_nx)
-            + 0.5 * th2_d * (0.5 * p_middle_nx + 0.5 * p_middle_rolling_nx)
-            + 0.5 * th3_d * (0.5 * p_distal_nx + 0.5 * p_distal_rolling_nx)
+        0.5
+            * (th1_d * 0.5 * (p_proximal_nx + p_proximal_rolling_nx)
+                + th2_d * 0.5 * (p_middle_nx + p_middle_rolling_nx)
+                + th3_d * 0.5 * (p_distal_nx + p_distal_rolling_nx))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed by world poses bound link by link (56 ops for this part; expanded world positions would take 154).
+    /// Computed by world poses bound link by link (56 ops for this part; expanded world positions would take 63).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -2744,11 +2734,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (12 ops for this part; link-by-link products of the frame transforms would take 17).
+    /// Computed from the expanded products (11 ops for this part; link-by-link products of the frame transforms would take 17).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 12 (1 add, 9 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 11 (1 add, 8 mul, 0 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2759,10 +2749,11 @@ pub mod f32 {
         let t0 = 0.5 * th1;
         let (t2, t1) = libm::sincosf(t0);
         let t3 = t1 * t1 - t2 * t2;
+        let t4 = t1 * t2;
         [
             [1.0, 0.0, 0.0, 0.0],
-            [0.0, t3, -2.0 * t1 * t2, -0.018 * t2],
-            [0.0, 2.0 * t1 * t2, t3, 0.018 * t1],
+            [0.0, t3, -2.0 * t4, -0.018 * t2],
+            [0.0, 2.0 * t4, t3, 0.018 * t1],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -2770,7 +2761,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (52 ops for this part; the expanded products would take 81).
+    /// Computed by link-by-link products of the frame transforms (52 ops for this part; the expanded products would take 53).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -2830,7 +2821,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (87 ops for this part; the expanded products would take 352).
+    /// Computed by link-by-link products of the frame transforms (87 ops for this part; the expanded products would take 129).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -2908,7 +2899,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (91 ops for this part; the expanded products would take 487).
+    /// Computed by link-by-link products of the frame transforms (91 ops for this part; the expanded products would take 160).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -2988,11 +2979,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (105 ops for this part; the expanded products would take 477).
+    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 216).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 105 (38 add, 61 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 101 (38 add, 57 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3058,13 +3049,13 @@ pub mod f32 {
             [0.0, 0.0, 0.0],
             [
                 0.5 * fk_proximal_pz + s9_t0,
-                s9_t0 + 0.5 * fk_proximal_end_pz + 0.5 * fk_middle_pz,
-                s9_t0 + 0.5 * fk_middle_end_pz + 0.5 * fk_distal_pz,
+                s9_t0 + 0.5 * (fk_proximal_end_pz + fk_middle_pz),
+                s9_t0 + 0.5 * (fk_middle_end_pz + fk_distal_pz),
             ],
             [
                 fk_fingertip_py - 0.5 * fk_proximal_py,
-                fk_fingertip_py - 0.5 * fk_proximal_end_py - 0.5 * fk_middle_py,
-                fk_fingertip_py - 0.5 * fk_middle_end_py - 0.5 * fk_distal_py,
+                fk_fingertip_py + 0.5 * (-fk_proximal_end_py - fk_middle_py),
+                fk_fingertip_py + 0.5 * (-fk_middle_end_py - fk_distal_py),
             ],
             [1.0, 1.0, 1.0],
             [0.0, 0.0, 0.0],
@@ -3075,11 +3066,11 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed by link-by-link products of the frame transforms (105 ops for this part; the expanded products would take 477).
+    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 216).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 117 (44 add, 67 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 113 (44 add, 63 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3146,11 +3137,10 @@ pub mod f32 {
         [
             w_mx + (0.5 * fk_proximal_pz + s9_t0) * w_fy
                 + (fk_fingertip_py - 0.5 * fk_proximal_py) * w_fz,
-            w_mx + (s9_t0 + 0.5 * fk_proximal_end_pz + 0.5 * fk_middle_pz) * w_fy
-                + (fk_fingertip_py - 0.5 * fk_proximal_end_py - 0.5 * fk_middle_py)
-                    * w_fz,
-            w_mx + (s9_t0 + 0.5 * fk_middle_end_pz + 0.5 * fk_distal_pz) * w_fy
-                + (fk_fingertip_py - 0.5 * fk_middle_end_py - 0.5 * fk_distal_py) * w_fz,
+            w_mx + (s9_t0 + 0.5 * (fk_proximal_end_pz + fk_middle_pz)) * w_fy
+                + (fk_fingertip_py + 0.5 * (-fk_proximal_end_py - fk_middle_py)) * w_fz,
+            w_mx + (s9_t0 + 0.5 * (fk_middle_end_pz + fk_distal_pz)) * w_fy
+                + (fk_fingertip_py + 0.5 * (-fk_middle_end_py - fk_distal_py)) * w_fz,
         ]
     }
     /// Lengths `l(q)` of the 4 tendons, m: the sum of each tendon's routing elements.
@@ -3159,7 +3149,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 142 (45 add, 86 mul, 0 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -3179,38 +3169,37 @@ pub mod f32 {
         let t09 = t07 * t07;
         let t10 = 0.5 * th3;
         let (t12, t11) = libm::sincosf(t10);
-        let t13 = t11 * t11;
-        let t14 = t12 * t12;
-        let t15 = t02 * t02 * t02;
-        let t16 = t01 * t01 * t01 * t01;
-        let t17 = t02 * t02 * t02 * t02;
-        let t18 = libm::sqrtf(
-            6.25e-6 * t16 + 6.25e-6 * t17 - 9e-5 * t02 + 0.0003365 * t04 - 9e-5 * t15
-                - 9e-5 * t02 * t03 + 0.0003115 * t03 + 1.25e-5 * t03 * t04 + 6.25e-6,
+        let t13 = t12 * t12;
+        let t14 = t03 * t04;
+        let t15 = t08 * t09;
+        let t16 = -6.3e-5 * t12;
+        let t17 = t06 * t06 * t06 * t06 + t07 * t07 * t07 * t07;
+        let t18 = -t02 - t02 * t02 * t02 - t02 * t03;
+        let t19 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t20 = libm::sqrtf(
+            0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t14 + 9e-5 * t18
+                + 6.25e-6 * t19 + 6.25e-6,
         );
-        let t19 = t07 * t07 * t07;
-        let t20 = t06 * t06 * t06 * t06;
-        let t21 = t07 * t07 * t07 * t07;
+        let t21 = -t07 - t07 * t07 * t07 - t07 * t08;
         let t22 = libm::sqrtf(
-            9e-6 * t20 + 9e-6 * t21 - 7.2e-5 * t07 + 0.000162 * t09 - 7.2e-5 * t19
-                - 7.2e-5 * t07 * t08 + 0.000126 * t08 + 1.8e-5 * t08 * t09 + 9e-6,
+            0.000162 * t09 + 0.000126 * t08 + 1.8e-5 * t15 + 7.2e-5 * t21 + 9e-6 * t17
+                + 9e-6,
         );
         let t23 = libm::sqrtf(
-            1.225e-5 * t11 * t11 * t11 * t11 + 1.225e-5 * t12 * t12 * t12 * t12
-                - 6.3e-5 * t12 + 0.0001055 * t14 - 6.3e-5 * t12 * t12 * t12
-                - 6.3e-5 * t12 * t13 + 5.65e-5 * t13 + 2.45e-5 * t13 * t14 + 1.225e-5,
+            t16 + 0.0001055 * t13 - 6.3e-5 * t12 * t12 * t12
+                + t11 * t11 * (t16 + 2.45e-5 * t13 + 5.65e-5)
+                + 1.225e-5 * (t11 * t11 * t11 * t11 + t12 * t12 * t12 * t12) + 1.225e-5,
         );
         let t24 = libm::sqrtf(
-            9e-6 * t16 + 9e-6 * t17 - 0.000108 * t02 + 0.000342 * t04 - 0.000108 * t15
-                - 0.000108 * t02 * t03 + 0.000306 * t03 + 1.8e-5 * t03 * t04 + 9e-6,
+            0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t14 + 0.000108 * t18 + 9e-6 * t19
+                + 9e-6,
         );
         let t25 = libm::sqrtf(
-            1.225e-5 * t20 + 1.225e-5 * t21 - 8.4e-5 * t07 + 0.0001685 * t09
-                - 8.4e-5 * t19 - 8.4e-5 * t07 * t08 + 0.0001195 * t08
-                + 2.45e-5 * t08 * t09 + 1.225e-5,
+            0.0001685 * t09 + 0.0001195 * t08 + 2.45e-5 * t15 + 8.4e-5 * t21
+                + 1.225e-5 * t17 + 1.225e-5,
         );
         // outputs
-        [t18 + t22 + t23, t24 + t25, t24, 0.006 * th1 + 0.006 * th2 + 0.006 * th3]
+        [t20 + t22 + t23, t24 + t25, t24, 0.006 * (th1 + th2 + th3)]
     }
     /// Motor angles `p(q)` of the 4 tendons' spools, rad (winding in is positive).
     ///
@@ -3218,7 +3207,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 147 (48 add, 88 mul, 0 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -3238,40 +3227,39 @@ pub mod f32 {
         let t09 = t07 * t07;
         let t10 = 0.5 * th3;
         let (t12, t11) = libm::sincosf(t10);
-        let t13 = t11 * t11;
-        let t14 = t12 * t12;
-        let t15 = t02 * t02 * t02;
-        let t16 = t01 * t01 * t01 * t01;
-        let t17 = t02 * t02 * t02 * t02;
-        let t18 = libm::sqrtf(
-            6.25e-6 * t16 + 6.25e-6 * t17 - 9e-5 * t02 + 0.0003365 * t04 - 9e-5 * t15
-                - 9e-5 * t02 * t03 + 0.0003115 * t03 + 1.25e-5 * t03 * t04 + 6.25e-6,
+        let t13 = t12 * t12;
+        let t14 = t03 * t04;
+        let t15 = t08 * t09;
+        let t16 = -6.3e-5 * t12;
+        let t17 = t06 * t06 * t06 * t06 + t07 * t07 * t07 * t07;
+        let t18 = -t02 - t02 * t02 * t02 - t02 * t03;
+        let t19 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
+        let t20 = libm::sqrtf(
+            0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t14 + 9e-5 * t18
+                + 6.25e-6 * t19 + 6.25e-6,
         );
-        let t19 = t07 * t07 * t07;
-        let t20 = t06 * t06 * t06 * t06;
-        let t21 = t07 * t07 * t07 * t07;
+        let t21 = -t07 - t07 * t07 * t07 - t07 * t08;
         let t22 = libm::sqrtf(
-            9e-6 * t20 + 9e-6 * t21 - 7.2e-5 * t07 + 0.000162 * t09 - 7.2e-5 * t19
-                - 7.2e-5 * t07 * t08 + 0.000126 * t08 + 1.8e-5 * t08 * t09 + 9e-6,
+            0.000162 * t09 + 0.000126 * t08 + 1.8e-5 * t15 + 7.2e-5 * t21 + 9e-6 * t17
+                + 9e-6,
         );
         let t23 = libm::sqrtf(
-            1.225e-5 * t11 * t11 * t11 * t11 + 1.225e-5 * t12 * t12 * t12 * t12
-                - 6.3e-5 * t12 + 0.0001055 * t14 - 6.3e-5 * t12 * t12 * t12
-                - 6.3e-5 * t12 * t13 + 5.65e-5 * t13 + 2.45e-5 * t13 * t14 + 1.225e-5,
+            t16 + 0.0001055 * t13 - 6.3e-5 * t12 * t12 * t12
+                + t11 * t11 * (t16 + 2.45e-5 * t13 + 5.65e-5)
+                + 1.225e-5 * (t11 * t11 * t11 * t11 + t12 * t12 * t12 * t12) + 1.225e-5,
         );
         let t24 = libm::sqrtf(
-            9e-6 * t16 + 9e-6 * t17 - 0.000108 * t02 + 0.000342 * t04 - 0.000108 * t15
-                - 0.000108 * t02 * t03 + 0.000306 * t03 + 1.8e-5 * t03 * t04 + 9e-6,
+            0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t14 + 0.000108 * t18 + 9e-6 * t19
+                + 9e-6,
         );
         let t25 = libm::sqrtf(
-            1.225e-5 * t20 + 1.225e-5 * t21 - 8.4e-5 * t07 + 0.0001685 * t09
-                - 8.4e-5 * t19 - 8.4e-5 * t07 * t08 + 0.0001195 * t08
-                + 2.45e-5 * t08 * t09 + 1.225e-5,
+            0.0001685 * t09 + 0.0001195 * t08 + 2.45e-5 * t15 + 8.4e-5 * t21
+                + 1.225e-5 * t17 + 1.225e-5,
         );
         let t26 = -166.66667 * t24;
         // outputs
         [
-            6.5 - 166.66667 * t18 - 166.66667 * t22 - 166.66667 * t23,
+            166.66667 * (-t20 - t22 - t23) + 6.5,
             t26 - 166.66667 * t25 + 5.0,
             t26 + 3.0,
             -th1 - th2 - th3,
@@ -3283,7 +3271,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 195 (55 add, 124 mul, 5 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -3297,68 +3285,59 @@ pub mod f32 {
         let (t02, t01) = libm::sincosf(t00);
         let t03 = t01 * t01;
         let t04 = t02 * t02;
-        let t05 = 0.5 * th2;
-        let (t07, t06) = libm::sincosf(t05);
-        let t08 = t06 * t06;
-        let t09 = t07 * t07;
-        let t10 = 0.5 * th3;
-        let (t12, t11) = libm::sincosf(t10);
-        let t13 = t11 * t11;
-        let t14 = t12 * t12;
-        let t15 = t02 * t02 * t02;
-        let t16 = t01 * t01 * t01 * t01;
-        let t17 = t02 * t02 * t02 * t02;
-        let t18 = libm::sqrtf(
-            6.25e-6 * t16 + 6.25e-6 * t17 - 9e-5 * t02 + 0.0003365 * t04 - 9e-5 * t15
-                - 9e-5 * t02 * t03 + 0.0003115 * t03 + 1.25e-5 * t03 * t04 + 6.25e-6,
-        );
-        let t19 = t07 * t07 * t07;
-        let t20 = t06 * t06 * t06 * t06;
-        let t21 = t07 * t07 * t07 * t07;
-        let t22 = libm::sqrtf(
-            9e-6 * t20 + 9e-6 * t21 - 7.2e-5 * t07 + 0.000162 * t09 - 7.2e-5 * t19
-                - 7.2e-5 * t07 * t08 + 0.000126 * t08 + 1.8e-5 * t08 * t09 + 9e-6,
-        );
-        let t23 = libm::sqrtf(
-            1.225e-5 * t11 * t11 * t11 * t11 + 1.225e-5 * t12 * t12 * t12 * t12
-                - 6.3e-5 * t12 + 0.0001055 * t14 - 6.3e-5 * t12 * t12 * t12
-                - 6.3e-5 * t12 * t13 + 5.65e-5 * t13 + 2.45e-5 * t13 * t14 + 1.225e-5,
-        );
+        let t05 = t01 * t02;
+        let t06 = 0.5 * th2;
+        let (t08, t07) = libm::sincosf(t06);
+        let t09 = -t07;
+        let t10 = t07 * t07;
+        let t11 = t08 * t08;
+        let t12 = 0.5 * th3;
+        let (t14, t13) = libm::sincosf(t12);
+        let t15 = t14 * t14;
+        let t16 = t07 * t08;
+        let t17 = t03 * t04;
+        let t18 = t10 * t11;
+        let t19 = -6.3e-5 * t14;
+        let t20 = -3.15e-5 * t13;
+        let t21 = t07 * t07 * t07 * t07 + t08 * t08 * t08 * t08;
+        let t22 = -t02 - t02 * t02 * t02 - t02 * t03;
+        let t23 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
         let t24 = libm::sqrtf(
-            9e-6 * t16 + 9e-6 * t17 - 0.000108 * t02 + 0.000342 * t04 - 0.000108 * t15
-                - 0.000108 * t02 * t03 + 0.000306 * t03 + 1.8e-5 * t03 * t04 + 9e-6,
+            0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t17 + 9e-5 * t22
+                + 6.25e-6 * t23 + 6.25e-6,
         );
-        let t25 = libm::sqrtf(
-            1.225e-5 * t20 + 1.225e-5 * t21 - 8.4e-5 * t07 + 0.0001685 * t09
-                - 8.4e-5 * t19 - 8.4e-5 * t07 * t08 + 0.0001195 * t08
-                + 2.45e-5 * t08 * t09 + 1.225e-5,
+        let t25 = -t08 - t08 * t08 * t08 - t08 * t10;
+        let t26 = libm::sqrtf(
+            0.000162 * t11 + 0.000126 * t10 + 1.8e-5 * t18 + 7.2e-5 * t25 + 9e-6 * t21
+                + 9e-6,
         );
-        let t26 = t01 * t01 * t01;
-        let t27 = t06 * t06 * t06;
-        let t28 = 0.5
-            * (3.6e-5 * t01 * t02 - 5.4e-5 * t01 - 5.4e-5 * t26 - 5.4e-5 * t01 * t04)
-            / t24;
+        let t27 = libm::sqrtf(
+            t19 + 0.0001055 * t15 - 6.3e-5 * t14 * t14 * t14
+                + t13 * t13 * (t19 + 2.45e-5 * t15 + 5.65e-5)
+                + 1.225e-5 * (t13 * t13 * t13 * t13 + t14 * t14 * t14 * t14) + 1.225e-5,
+        );
+        let t28 = libm::sqrtf(
+            0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t17 + 0.000108 * t22 + 9e-6 * t23
+                + 9e-6,
+        );
+        let t29 = libm::sqrtf(
+            0.0001685 * t11 + 0.0001195 * t10 + 2.45e-5 * t18 + 8.4e-5 * t25
+                + 1.225e-5 * t21 + 1.225e-5,
+        );
+        let t30 = -t01 - t01 * t01 * t01 - t01 * t04;
+        let t31 = -t07 * t07 * t07;
+        let t32 = -t07 * t11;
+        let t33 = 0.5 * (3.6e-5 * t05 + 5.4e-5 * t30) / t28;
         // outputs
         [
             [
-                0.5
-                    * (2.5e-5 * t01 * t02 - 4.5e-5 * t01 - 4.5e-5 * t26
-                        - 4.5e-5 * t01 * t04) / t18,
-                0.5
-                    * (3.6e-5 * t06 * t07 - 3.6e-5 * t06 - 3.6e-5 * t27
-                        - 3.6e-5 * t06 * t09) / t22,
-                0.5
-                    * (4.9e-5 * t11 * t12 - 3.15e-5 * t11 - 3.15e-5 * t11 * t11 * t11
-                        - 3.15e-5 * t11 * t14) / t23,
+                0.5 * (2.5e-5 * t05 + 4.5e-5 * t30) / t24,
+                0.5 * 3.6e-5 * (t09 + t16 + t31 + t32) / t26,
+                0.5 * (t20 - 3.15e-5 * t13 * t13 * t13 + 4.9e-5 * t13 * t14 + t15 * t20)
+                    / t27,
             ],
-            [
-                t28,
-                0.5
-                    * (4.9e-5 * t06 * t07 - 4.2e-5 * t06 - 4.2e-5 * t27
-                        - 4.2e-5 * t06 * t09) / t25,
-                0.0,
-            ],
-            [t28, 0.0, 0.0],
+            [t33, 0.5 * (4.9e-5 * t16 + 4.2e-5 * (t09 + t31 + t32)) / t29, 0.0],
+            [t33, 0.0, 0.0],
             [0.006, 0.006, 0.006],
         ]
     }
@@ -3368,7 +3347,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 195 (55 add, 124 mul, 5 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -3382,68 +3361,60 @@ pub mod f32 {
         let (t02, t01) = libm::sincosf(t00);
         let t03 = t01 * t01;
         let t04 = t02 * t02;
-        let t05 = 0.5 * th2;
-        let (t07, t06) = libm::sincosf(t05);
-        let t08 = t06 * t06;
-        let t09 = t07 * t07;
-        let t10 = 0.5 * th3;
-        let (t12, t11) = libm::sincosf(t10);
-        let t13 = t11 * t11;
-        let t14 = t12 * t12;
-        let t15 = t02 * t02 * t02;
-        let t16 = t01 * t01 * t01 * t01;
-        let t17 = t02 * t02 * t02 * t02;
-        let t18 = libm::sqrtf(
-            6.25e-6 * t16 + 6.25e-6 * t17 - 9e-5 * t02 + 0.0003365 * t04 - 9e-5 * t15
-                - 9e-5 * t02 * t03 + 0.0003115 * t03 + 1.25e-5 * t03 * t04 + 6.25e-6,
-        );
-        let t19 = t07 * t07 * t07;
-        let t20 = t06 * t06 * t06 * t06;
-        let t21 = t07 * t07 * t07 * t07;
-        let t22 = libm::sqrtf(
-            9e-6 * t20 + 9e-6 * t21 - 7.2e-5 * t07 + 0.000162 * t09 - 7.2e-5 * t19
-                - 7.2e-5 * t07 * t08 + 0.000126 * t08 + 1.8e-5 * t08 * t09 + 9e-6,
-        );
-        let t23 = libm::sqrtf(
-            1.225e-5 * t11 * t11 * t11 * t11 + 1.225e-5 * t12 * t12 * t12 * t12
-                - 6.3e-5 * t12 + 0.0001055 * t14 - 6.3e-5 * t12 * t12 * t12
-                - 6.3e-5 * t12 * t13 + 5.65e-5 * t13 + 2.45e-5 * t13 * t14 + 1.225e-5,
-        );
+        let t05 = t01 * t02;
+        let t06 = 0.5 * th2;
+        let (t08, t07) = libm::sincosf(t06);
+        let t09 = -t07;
+        let t10 = t07 * t07;
+        let t11 = t08 * t08;
+        let t12 = 0.5 * th3;
+        let (t14, t13) = libm::sincosf(t12);
+        let t15 = t14 * t14;
+        let t16 = t07 * t08;
+        let t17 = t03 * t04;
+        let t18 = t10 * t11;
+        let t19 = -6.3e-5 * t14;
+        let t20 = -3.15e-5 * t13;
+        let t21 = t07 * t07 * t07 * t07 + t08 * t08 * t08 * t08;
+        let t22 = -t02 - t02 * t02 * t02 - t02 * t03;
+        let t23 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
         let t24 = libm::sqrtf(
-            9e-6 * t16 + 9e-6 * t17 - 0.000108 * t02 + 0.000342 * t04 - 0.000108 * t15
-                - 0.000108 * t02 * t03 + 0.000306 * t03 + 1.8e-5 * t03 * t04 + 9e-6,
+            0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t17 + 9e-5 * t22
+                + 6.25e-6 * t23 + 6.25e-6,
         );
-        let t25 = libm::sqrtf(
-            1.225e-5 * t20 + 1.225e-5 * t21 - 8.4e-5 * t07 + 0.0001685 * t09
-                - 8.4e-5 * t19 - 8.4e-5 * t07 * t08 + 0.0001195 * t08
-                + 2.45e-5 * t08 * t09 + 1.225e-5,
+        let t25 = -t08 - t08 * t08 * t08 - t08 * t10;
+        let t26 = libm::sqrtf(
+            0.000162 * t11 + 0.000126 * t10 + 1.8e-5 * t18 + 7.2e-5 * t25 + 9e-6 * t21
+                + 9e-6,
         );
-        let t26 = t01 * t01 * t01;
-        let t27 = t06 * t06 * t06;
-        let t28 = -83.333336
-            * (3.6e-5 * t01 * t02 - 5.4e-5 * t01 - 5.4e-5 * t26 - 5.4e-5 * t01 * t04)
-            / t24;
+        let t27 = libm::sqrtf(
+            t19 + 0.0001055 * t15 - 6.3e-5 * t14 * t14 * t14
+                + t13 * t13 * (t19 + 2.45e-5 * t15 + 5.65e-5)
+                + 1.225e-5 * (t13 * t13 * t13 * t13 + t14 * t14 * t14 * t14) + 1.225e-5,
+        );
+        let t28 = libm::sqrtf(
+            0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t17 + 0.000108 * t22 + 9e-6 * t23
+                + 9e-6,
+        );
+        let t29 = libm::sqrtf(
+            0.0001685 * t11 + 0.0001195 * t10 + 2.45e-5 * t18 + 8.4e-5 * t25
+                + 1.225e-5 * t21 + 1.225e-5,
+        );
+        let t30 = -t01 - t01 * t01 * t01 - t01 * t04;
+        let t31 = -t07 * t07 * t07;
+        let t32 = -t07 * t11;
+        let t33 = -83.333336 * (3.6e-5 * t05 + 5.4e-5 * t30) / t28;
         // outputs
         [
             [
+                -83.333336 * (2.5e-5 * t05 + 4.5e-5 * t30) / t24,
+                -83.333336 * 3.6e-5 * (t09 + t16 + t31 + t32) / t26,
                 -83.333336
-                    * (2.5e-5 * t01 * t02 - 4.5e-5 * t01 - 4.5e-5 * t26
-                        - 4.5e-5 * t01 * t04) / t18,
-                -83.333336
-                    * (3.6e-5 * t06 * t07 - 3.6e-5 * t06 - 3.6e-5 * t27
-                        - 3.6e-5 * t06 * t09) / t22,
-                -83.333336
-                    * (4.9e-5 * t11 * t12 - 3.15e-5 * t11 - 3.15e-5 * t11 * t11 * t11
-                        - 3.15e-5 * t11 * t14) / t23,
+                    * (t20 - 3.15e-5 * t13 * t13 * t13 + 4.9e-5 * t13 * t14 + t15 * t20)
+                    / t27,
             ],
-            [
-                t28,
-                -83.333336
-                    * (4.9e-5 * t06 * t07 - 4.2e-5 * t06 - 4.2e-5 * t27
-                        - 4.2e-5 * t06 * t09) / t25,
-                0.0,
-            ],
-            [t28, 0.0, 0.0],
+            [t33, -83.333336 * (4.9e-5 * t16 + 4.2e-5 * (t09 + t31 + t32)) / t29, 0.0],
+            [t33, 0.0, 0.0],
             [-1.0, -1.0, -1.0],
         ]
     }
@@ -3453,7 +3424,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 210 (61 add, 132 mul, 6 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -3469,63 +3440,60 @@ pub mod f32 {
         let (t02, t01) = libm::sincosf(t00);
         let t03 = t01 * t01;
         let t04 = t02 * t02;
-        let t05 = 0.5 * th2;
-        let (t07, t06) = libm::sincosf(t05);
-        let t08 = t06 * t06;
-        let t09 = t07 * t07;
-        let t10 = 0.5 * th3;
-        let (t12, t11) = libm::sincosf(t10);
-        let t13 = t11 * t11;
-        let t14 = t12 * t12;
-        let t15 = t02 * t02 * t02;
-        let t16 = t01 * t01 * t01 * t01;
-        let t17 = t02 * t02 * t02 * t02;
-        let t18 = libm::sqrtf(
-            6.25e-6 * t16 + 6.25e-6 * t17 - 9e-5 * t02 + 0.0003365 * t04 - 9e-5 * t15
-                - 9e-5 * t02 * t03 + 0.0003115 * t03 + 1.25e-5 * t03 * t04 + 6.25e-6,
-        );
-        let t19 = t07 * t07 * t07;
-        let t20 = t06 * t06 * t06 * t06;
-        let t21 = t07 * t07 * t07 * t07;
-        let t22 = libm::sqrtf(
-            9e-6 * t20 + 9e-6 * t21 - 7.2e-5 * t07 + 0.000162 * t09 - 7.2e-5 * t19
-                - 7.2e-5 * t07 * t08 + 0.000126 * t08 + 1.8e-5 * t08 * t09 + 9e-6,
-        );
-        let t23 = libm::sqrtf(
-            1.225e-5 * t11 * t11 * t11 * t11 + 1.225e-5 * t12 * t12 * t12 * t12
-                - 6.3e-5 * t12 + 0.0001055 * t14 - 6.3e-5 * t12 * t12 * t12
-                - 6.3e-5 * t12 * t13 + 5.65e-5 * t13 + 2.45e-5 * t13 * t14 + 1.225e-5,
-        );
-        let t24 = libm::sqrtf(
-            9e-6 * t16 + 9e-6 * t17 - 0.000108 * t02 + 0.000342 * t04 - 0.000108 * t15
-                - 0.000108 * t02 * t03 + 0.000306 * t03 + 1.8e-5 * t03 * t04 + 9e-6,
-        );
+        let t05 = t01 * t02;
+        let t06 = 0.5 * th2;
+        let (t08, t07) = libm::sincosf(t06);
+        let t09 = -t07;
+        let t10 = t07 * t07;
+        let t11 = t08 * t08;
+        let t12 = 0.5 * th3;
+        let (t14, t13) = libm::sincosf(t12);
+        let t15 = t14 * t14;
+        let t16 = t07 * t08;
+        let t17 = t03 * t04;
+        let t18 = t10 * t11;
+        let t19 = -6.3e-5 * t14;
+        let t20 = -3.15e-5 * t13;
+        let t21 = 0.006 * tension_3;
+        let t22 = t07 * t07 * t07 * t07 + t08 * t08 * t08 * t08;
+        let t23 = -t02 - t02 * t02 * t02 - t02 * t03;
+        let t24 = t01 * t01 * t01 * t01 + t02 * t02 * t02 * t02;
         let t25 = libm::sqrtf(
-            1.225e-5 * t20 + 1.225e-5 * t21 - 8.4e-5 * t07 + 0.0001685 * t09
-                - 8.4e-5 * t19 - 8.4e-5 * t07 * t08 + 0.0001195 * t08
-                + 2.45e-5 * t08 * t09 + 1.225e-5,
+            0.0003365 * t04 + 0.0003115 * t03 + 1.25e-5 * t17 + 9e-5 * t23
+                + 6.25e-6 * t24 + 6.25e-6,
         );
-        let t26 = t01 * t01 * t01;
-        let t27 = t06 * t06 * t06;
-        let t28 = 3.6e-5 * t01 * t02 - 5.4e-5 * t01 - 5.4e-5 * t26 - 5.4e-5 * t01 * t04;
-        let t29 = 0.006 * tension_3;
+        let t26 = -t08 - t08 * t08 * t08 - t08 * t10;
+        let t27 = libm::sqrtf(
+            0.000162 * t11 + 0.000126 * t10 + 1.8e-5 * t18 + 7.2e-5 * t26 + 9e-6 * t22
+                + 9e-6,
+        );
+        let t28 = libm::sqrtf(
+            t19 + 0.0001055 * t15 - 6.3e-5 * t14 * t14 * t14
+                + t13 * t13 * (t19 + 2.45e-5 * t15 + 5.65e-5)
+                + 1.225e-5 * (t13 * t13 * t13 * t13 + t14 * t14 * t14 * t14) + 1.225e-5,
+        );
+        let t29 = libm::sqrtf(
+            0.000342 * t04 + 0.000306 * t03 + 1.8e-5 * t17 + 0.000108 * t23 + 9e-6 * t24
+                + 9e-6,
+        );
+        let t30 = libm::sqrtf(
+            0.0001685 * t11 + 0.0001195 * t10 + 2.45e-5 * t18 + 8.4e-5 * t26
+                + 1.225e-5 * t22 + 1.225e-5,
+        );
+        let t31 = -t01 - t01 * t01 * t01 - t01 * t04;
+        let t32 = -t07 * t07 * t07;
+        let t33 = -t07 * t11;
+        let t34 = 0.5 * tension_0;
+        let t35 = 0.5 * (3.6e-5 * t05 + 5.4e-5 * t31);
         // outputs
         [
-            -(0.5
-                * (2.5e-5 * t01 * t02 - 4.5e-5 * t01 - 4.5e-5 * t26 - 4.5e-5 * t01 * t04)
-                * tension_0 / t18 + 0.5 * t28 * tension_1 / t24
-                + 0.5 * t28 * tension_2 / t24 + t29),
-            -(t29
-                + 0.5
-                    * (3.6e-5 * t06 * t07 - 3.6e-5 * t06 - 3.6e-5 * t27
-                        - 3.6e-5 * t06 * t09) * tension_0 / t22
-                + 0.5
-                    * (4.9e-5 * t06 * t07 - 4.2e-5 * t06 - 4.2e-5 * t27
-                        - 4.2e-5 * t06 * t09) * tension_1 / t25),
-            -(t29
-                + 0.5
-                    * (4.9e-5 * t11 * t12 - 3.15e-5 * t11 - 3.15e-5 * t11 * t11 * t11
-                        - 3.15e-5 * t11 * t14) * tension_0 / t23),
+            -(t21 + (2.5e-5 * t05 + 4.5e-5 * t31) * t34 / t25 + tension_1 * t35 / t29
+                + tension_2 * t35 / t29),
+            -(t21 + 3.6e-5 * (t09 + t16 + t32 + t33) * t34 / t27
+                + 0.5 * tension_1 * (4.9e-5 * t16 + 4.2e-5 * (t09 + t32 + t33)) / t30),
+            -(t21
+                + (t20 - 3.15e-5 * t13 * t13 * t13 + 4.9e-5 * t13 * t14 + t15 * t20)
+                    * t34 / t28),
         ]
     }
     /// Tendon tensions that hold the force `F` at frame `fingertip`: `A T = J_v^T F` with `A = -L^T`.
@@ -3534,7 +3502,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 603 (225 add, 337 mul, 19 div, 6 trig, 6 sqrt, 10 special).
+    /// Operation count after CSE: 536 (209 add, 286 mul, 19 div, 6 trig, 6 sqrt, 10 special).
     ///
     /// # Arguments
     ///
@@ -3599,76 +3567,69 @@ pub mod f32 {
         // ten_: tension map
         let s9_t00 = s0_t1 * s0_t1;
         let s9_t01 = s0_t2 * s0_t2;
-        let s9_t02 = s3_t1 * s3_t1;
-        let s9_t03 = s3_t2 * s3_t2;
-        let s9_t04 = s6_t1 * s6_t1;
-        let s9_t05 = s6_t2 * s6_t2;
-        let s9_t06 = -fk_fingertip_pz;
-        let s9_t07 = s0_t2 * s0_t2 * s0_t2;
-        let s9_t08 = s0_t1 * s0_t1 * s0_t1 * s0_t1;
-        let s9_t09 = s0_t2 * s0_t2 * s0_t2 * s0_t2;
-        let s9_t10 = libm::sqrtf(
-            6.25e-6 * s9_t08 + 6.25e-6 * s9_t09 - 9e-5 * s0_t2 + 0.0003365 * s9_t01
-                - 9e-5 * s9_t07 - 9e-5 * s0_t2 * s9_t00 + 0.0003115 * s9_t00
-                + 1.25e-5 * s9_t00 * s9_t01 + 6.25e-6,
+        let s9_t02 = s0_t1 * s0_t2;
+        let s9_t03 = -s3_t1;
+        let s9_t04 = s3_t1 * s3_t1;
+        let s9_t05 = s3_t2 * s3_t2;
+        let s9_t06 = s6_t2 * s6_t2;
+        let s9_t07 = s3_t1 * s3_t2;
+        let s9_t08 = -fk_fingertip_pz;
+        let s9_t09 = s9_t00 * s9_t01;
+        let s9_t10 = s9_t04 * s9_t05;
+        let s9_t11 = -6.3e-5 * s6_t2;
+        let s9_t12 = -3.15e-5 * s6_t1;
+        let s9_t13 = s3_t1 * s3_t1 * s3_t1 * s3_t1 + s3_t2 * s3_t2 * s3_t2 * s3_t2;
+        let s9_t14 = -s0_t2 - s0_t2 * s0_t2 * s0_t2 - s0_t2 * s9_t00;
+        let s9_t15 = s0_t1 * s0_t1 * s0_t1 * s0_t1 + s0_t2 * s0_t2 * s0_t2 * s0_t2;
+        let s9_t16 = libm::sqrtf(
+            0.0003365 * s9_t01 + 0.0003115 * s9_t00 + 1.25e-5 * s9_t09 + 9e-5 * s9_t14
+                + 6.25e-6 * s9_t15 + 6.25e-6,
         );
-        let s9_t11 = s3_t2 * s3_t2 * s3_t2;
-        let s9_t12 = s3_t1 * s3_t1 * s3_t1 * s3_t1;
-        let s9_t13 = s3_t2 * s3_t2 * s3_t2 * s3_t2;
-        let s9_t14 = libm::sqrtf(
-            9e-6 * s9_t12 + 9e-6 * s9_t13 - 7.2e-5 * s3_t2 + 0.000162 * s9_t03
-                - 7.2e-5 * s9_t11 - 7.2e-5 * s3_t2 * s9_t02 + 0.000126 * s9_t02
-                + 1.8e-5 * s9_t02 * s9_t03 + 9e-6,
+        let s9_t17 = -s3_t2 - s3_t2 * s3_t2 * s3_t2 - s3_t2 * s9_t04;
+        let s9_t18 = libm::sqrtf(
+            0.000162 * s9_t05 + 0.000126 * s9_t04 + 1.8e-5 * s9_t10 + 7.2e-5 * s9_t17
+                + 9e-6 * s9_t13 + 9e-6,
         );
-        let s9_t15 = libm::sqrtf(
-            1.225e-5 * s6_t1 * s6_t1 * s6_t1 * s6_t1
-                + 1.225e-5 * s6_t2 * s6_t2 * s6_t2 * s6_t2 - 6.3e-5 * s6_t2
-                + 0.0001055 * s9_t05 - 6.3e-5 * s6_t2 * s6_t2 * s6_t2
-                - 6.3e-5 * s6_t2 * s9_t04 + 5.65e-5 * s9_t04 + 2.45e-5 * s9_t04 * s9_t05
+        let s9_t19 = libm::sqrtf(
+            s9_t11 + 0.0001055 * s9_t06 - 6.3e-5 * s6_t2 * s6_t2 * s6_t2
+                + s6_t1 * s6_t1 * (s9_t11 + 2.45e-5 * s9_t06 + 5.65e-5)
+                + 1.225e-5
+                    * (s6_t1 * s6_t1 * s6_t1 * s6_t1 + s6_t2 * s6_t2 * s6_t2 * s6_t2)
                 + 1.225e-5,
         );
-        let s9_t16 = libm::sqrtf(
-            9e-6 * s9_t08 + 9e-6 * s9_t09 - 0.000108 * s0_t2 + 0.000342 * s9_t01
-                - 0.000108 * s9_t07 - 0.000108 * s0_t2 * s9_t00 + 0.000306 * s9_t00
-                + 1.8e-5 * s9_t00 * s9_t01 + 9e-6,
+        let s9_t20 = libm::sqrtf(
+            0.000342 * s9_t01 + 0.000306 * s9_t00 + 1.8e-5 * s9_t09 + 0.000108 * s9_t14
+                + 9e-6 * s9_t15 + 9e-6,
         );
-        let s9_t17 = libm::sqrtf(
-            1.225e-5 * s9_t12 + 1.225e-5 * s9_t13 - 8.4e-5 * s3_t2 + 0.0001685 * s9_t03
-                - 8.4e-5 * s9_t11 - 8.4e-5 * s3_t2 * s9_t02 + 0.0001195 * s9_t02
-                + 2.45e-5 * s9_t02 * s9_t03 + 1.225e-5,
+        let s9_t21 = libm::sqrtf(
+            0.0001685 * s9_t05 + 0.0001195 * s9_t04 + 2.45e-5 * s9_t10 + 8.4e-5 * s9_t17
+                + 1.225e-5 * s9_t13 + 1.225e-5,
         );
-        let s9_t18 = s0_t1 * s0_t1 * s0_t1;
-        let s9_t19 = s3_t1 * s3_t1 * s3_t1;
-        let s9_t20 = -0.5
-            * (3.6e-5 * s0_t1 * s0_t2 - 5.4e-5 * s0_t1 - 5.4e-5 * s9_t18
-                - 5.4e-5 * s0_t1 * s9_t01) / s9_t16;
-        let ten_a_0_0 = -0.5
-            * (2.5e-5 * s0_t1 * s0_t2 - 4.5e-5 * s0_t1 - 4.5e-5 * s9_t18
-                - 4.5e-5 * s0_t1 * s9_t01) / s9_t10;
-        let ten_a_1_0 = -0.5
-            * (3.6e-5 * s3_t1 * s3_t2 - 3.6e-5 * s3_t1 - 3.6e-5 * s9_t19
-                - 3.6e-5 * s3_t1 * s9_t03) / s9_t14;
+        let s9_t22 = -s0_t1 - s0_t1 * s0_t1 * s0_t1 - s0_t1 * s9_t01;
+        let s9_t23 = -s3_t1 * s3_t1 * s3_t1;
+        let s9_t24 = -s3_t1 * s9_t05;
+        let s9_t25 = -0.5 * (3.6e-5 * s9_t02 + 5.4e-5 * s9_t22) / s9_t20;
+        let ten_a_0_0 = -0.5 * (2.5e-5 * s9_t02 + 4.5e-5 * s9_t22) / s9_t16;
+        let ten_a_1_0 = -0.5 * 3.6e-5 * (s9_t03 + s9_t07 + s9_t23 + s9_t24) / s9_t18;
         let ten_a_2_0 = -0.5
-            * (4.9e-5 * s6_t1 * s6_t2 - 3.15e-5 * s6_t1 - 3.15e-5 * s6_t1 * s6_t1 * s6_t1
-                - 3.15e-5 * s6_t1 * s9_t05) / s9_t15;
-        let ten_a_0_1 = s9_t20;
-        let ten_a_1_1 = -0.5
-            * (4.9e-5 * s3_t1 * s3_t2 - 4.2e-5 * s3_t1 - 4.2e-5 * s9_t19
-                - 4.2e-5 * s3_t1 * s9_t03) / s9_t17;
+            * (s9_t12 - 3.15e-5 * s6_t1 * s6_t1 * s6_t1 + 4.9e-5 * s6_t1 * s6_t2
+                + s9_t06 * s9_t12) / s9_t19;
+        let ten_a_0_1 = s9_t25;
+        let ten_a_1_1 = -0.5 * (4.9e-5 * s9_t07 + 4.2e-5 * (s9_t03 + s9_t23 + s9_t24))
+            / s9_t21;
         let ten_a_2_1 = 0.0;
-        let ten_a_0_2 = s9_t20;
+        let ten_a_0_2 = s9_t25;
         let ten_a_1_2 = 0.0;
         let ten_a_2_2 = 0.0;
         let ten_a_0_3 = -0.006;
         let ten_a_1_3 = -0.006;
         let ten_a_2_3 = -0.006;
-        let ten_b_0 = (0.5 * fk_proximal_pz + s9_t06) * force_y
+        let ten_b_0 = (0.5 * fk_proximal_pz + s9_t08) * force_y
             + (fk_fingertip_py - 0.5 * fk_proximal_py) * force_z;
-        let ten_b_1 = (s9_t06 + 0.5 * fk_proximal_end_pz + 0.5 * fk_middle_pz) * force_y
-            + (fk_fingertip_py - 0.5 * fk_proximal_end_py - 0.5 * fk_middle_py)
-                * force_z;
-        let ten_b_2 = (s9_t06 + 0.5 * fk_middle_end_pz + 0.5 * fk_distal_pz) * force_y
-            + (fk_fingertip_py - 0.5 * fk_middle_end_py - 0.5 * fk_distal_py) * force_z;
+        let ten_b_1 = (s9_t08 + 0.5 * (fk_proximal_end_pz + fk_middle_pz)) * force_y
+            + (fk_fingertip_py + 0.5 * (-fk_proximal_end_py - fk_middle_py)) * force_z;
+        let ten_b_2 = (s9_t08 + 0.5 * (fk_middle_end_pz + fk_distal_pz)) * force_y
+            + (fk_fingertip_py + 0.5 * (-fk_middle_end_py - fk_distal_py)) * force_z;
         let s10_t0 = ten_a_1_2 * ten_a_2_3 - ten_a_2_2 * ten_a_1_3;
         let s10_t1 = ten_a_1_1 * ten_a_2_3 - ten_a_2_1 * ten_a_1_3;
         let s10_t2 = ten_a_1_1 * ten_a_2_2 - ten_a_2_1 * ten_a_1_2;
@@ -3744,39 +3705,16 @@ pub mod f32 {
         let ten_nu_1 = ten_n_1 * ten_k;
         let ten_nu_2 = ten_n_2 * ten_k;
         let ten_nu_3 = ten_n_3 * ten_k;
-        let s15_t00 = ten_nu_0 - ten_nu_1;
-        let s15_t01 = if s15_t00 > 0.0 {
-            1.0
-        } else if s15_t00 < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let s15_t02 = 0.5 * ten_nu_1 - ten_nu_2 - 0.5 * s15_t00 * s15_t01
-            + 0.5 * ten_nu_0;
-        let s15_t03 = if s15_t02 > 0.0 {
-            1.0
-        } else if s15_t02 < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let s15_t04 = -0.5 * s15_t02 * s15_t03;
-        let s15_t05 = 0.25 * ten_nu_0;
-        let s15_t06 = 0.25 * ten_nu_1;
-        let s15_t07 = -0.25 * s15_t00 * s15_t01;
-        let s15_t08 = 0.5 * ten_nu_2;
-        let s15_t09 = s15_t04 - ten_nu_3 + s15_t05 + s15_t06 + s15_t07 + s15_t08;
-        let s15_t10 = if s15_t09 > 0.0 {
-            1.0
-        } else if s15_t09 < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let ten_margin = 0.5
-            * (ten_nu_3 + s15_t04 + s15_t05 + s15_t06 + s15_t07 + s15_t08
-                - s15_t09 * s15_t10);
+        let s15_t0 = ten_nu_0 - ten_nu_1;
+        let s15_t1 = if s15_t0 > 0.0 { 1.0 } else if s15_t0 < 0.0 { -1.0 } else { 0.0 };
+        let s15_t2 = -s15_t0 * s15_t1;
+        let s15_t3 = 0.5 * (ten_nu_0 + ten_nu_1 + s15_t2) - ten_nu_2;
+        let s15_t4 = if s15_t3 > 0.0 { 1.0 } else if s15_t3 < 0.0 { -1.0 } else { 0.0 };
+        let s15_t5 = 0.5 * (ten_nu_2 - s15_t3 * s15_t4)
+            + 0.25 * ((ten_nu_0 + ten_nu_1) + s15_t2);
+        let s15_t6 = s15_t5 - ten_nu_3;
+        let s15_t7 = if s15_t6 > 0.0 { 1.0 } else if s15_t6 < 0.0 { -1.0 } else { 0.0 };
+        let ten_margin = 0.5 * (ten_nu_3 + s15_t5 - s15_t6 * s15_t7);
         let s16_t0 = if ten_margin - 1e-6 > 0.0 {
             1.0
         } else if ten_margin - 1e-6 < 0.0 {
@@ -3798,39 +3736,38 @@ pub mod f32 {
         } else {
             0.0
         };
-        let s17_t04 = 1.0 - ten_t0_2;
-        let s17_t05 = 0.5 * s17_t02 * s17_t03 - s17_t04 / (ten_nu_2 + ten_open2)
-            + 0.5 * s17_t01 / (ten_nu_1 + ten_open2)
-            + 0.5 * s17_t00 / (ten_nu_0 + ten_open2);
-        let s17_t06 = if s17_t05 > 0.0 {
+        let s17_t04 = s17_t02 * s17_t03;
+        let s17_t05 = 1.0 - ten_t0_2;
+        let s17_t06 = 1.0 - ten_t0_3;
+        let s17_t07 = 0.5 * s17_t01 / (ten_nu_1 + ten_open2)
+            - s17_t05 / (ten_nu_2 + ten_open2) + 0.5 * s17_t00 / (ten_nu_0 + ten_open2)
+            + 0.5 * s17_t04;
+        let s17_t08 = if s17_t07 > 0.0 {
             1.0
-        } else if s17_t05 < 0.0 {
+        } else if s17_t07 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s17_t07 = 1.0 - ten_t0_3;
-        let s17_t08 = 0.5 * s17_t05 * s17_t06;
-        let s17_t09 = 0.25 * s17_t00 / (ten_nu_0 + ten_open2);
-        let s17_t10 = 0.25 * s17_t01 / (ten_nu_1 + ten_open2);
-        let s17_t11 = 0.25 * s17_t02 * s17_t03;
-        let s17_t12 = 0.5 * s17_t04 / (ten_nu_2 + ten_open2);
-        let s17_t13 = s17_t08 - s17_t07 / (ten_nu_3 + ten_open2) + s17_t09 + s17_t10
-            + s17_t11 + s17_t12;
-        let s17_t14 = if s17_t13 > 0.0 {
+        let s17_t09 = (0.5 * s17_t05 / (ten_nu_2 + ten_open2) + 0.5 * s17_t07 * s17_t08)
+            + (0.25 * s17_t04
+                + (0.25 * s17_t00 / (ten_nu_0 + ten_open2)
+                    + 0.25 * s17_t01 / (ten_nu_1 + ten_open2)));
+        let s17_t10 = s17_t09 - s17_t06 / (ten_nu_3 + ten_open2);
+        let s17_t11 = if s17_t10 > 0.0 {
             1.0
-        } else if s17_t13 < 0.0 {
+        } else if s17_t10 < 0.0 {
             -1.0
         } else {
             0.0
         };
-        let s17_t15 = s17_t07 / (ten_nu_3 + ten_open2) + s17_t08 + s17_t09 + s17_t10
-            + s17_t11 + s17_t12 + s17_t13 * s17_t14;
+        let s17_t12 = 0.5 * ten_closed
+            * (s17_t06 / (ten_nu_3 + ten_open2) + s17_t09 + s17_t10 * s17_t11);
         [
-            ten_t0_0 + 0.5 * ten_nu_0 * ten_closed * s17_t15,
-            ten_t0_1 + 0.5 * ten_nu_1 * ten_closed * s17_t15,
-            ten_t0_2 + 0.5 * ten_nu_2 * ten_closed * s17_t15,
-            ten_t0_3 + 0.5 * ten_nu_3 * ten_closed * s17_t15,
+            ten_t0_0 + ten_nu_0 * s17_t12,
+            ten_t0_1 + ten_nu_1 * s17_t12,
+            ten_t0_2 + ten_nu_2 * s17_t12,
+            ten_t0_3 + ten_nu_3 * s17_t12,
             ten_t0_0,
             ten_t0_1,
             ten_t0_2,
@@ -3847,11 +3784,11 @@ pub mod f32 {
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (218 ops for this part; the Lagrangian terms would take 864).
+    /// Computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 409).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 218 (77 add, 135 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 188 (76 add, 106 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3874,11 +3811,10 @@ pub mod f32 {
         let cr_middle_ixx = cr_distal_rolling_ixx + 0.029 * cr_middle_end_hz + 2.715e-6;
         let s3_t0 = 0.5 * th2;
         let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
+        let s3_t3 = s3_t2 * cr_middle_end_hy + s3_t1 * cr_middle_hz;
         let cr_middle_rolling_hy = s3_t1 * cr_middle_end_hy - s3_t2 * cr_middle_hz;
-        let cr_middle_rolling_hz = s3_t2 * cr_middle_end_hy + s3_t1 * cr_middle_hz
-            + 0.00024;
-        let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s3_t1 * cr_middle_hz
-            + 0.024 * s3_t2 * cr_middle_end_hy + 2.88e-6;
+        let cr_middle_rolling_hz = s3_t3 + 0.00024;
+        let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s3_t3 + 2.88e-6;
         let cr_proximal_end_hy = s3_t1 * cr_middle_rolling_hy
             - s3_t2 * cr_middle_rolling_hz;
         let cr_proximal_end_hz = s3_t2 * cr_middle_rolling_hy
@@ -3888,14 +3824,14 @@ pub mod f32 {
             + 1.6986667e-5;
         let s6_t0 = 0.5 * th1;
         let (s6_t2, s6_t1) = libm::sincosf(s6_t0);
-        let cr_proximal_rolling_ixx = cr_proximal_ixx + 0.036 * s6_t1 * cr_proximal_hz
-            + 0.036 * s6_t2 * cr_proximal_end_hy + 1.296e-5;
+        let cr_proximal_rolling_ixx = cr_proximal_ixx
+            + 0.036 * (s6_t2 * cr_proximal_end_hy + s6_t1 * cr_proximal_hz) + 1.296e-5;
         let cr_proximal_rolling_0_nx = 0.5 * cr_proximal_rolling_ixx;
         let cr_proximal_0_nx = 0.5 * cr_proximal_ixx;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            + 0.018 * s6_t2 * cr_proximal_0_fz - 0.018 * s6_t1 * cr_proximal_0_fy;
+            + 0.018 * (s6_t2 * cr_proximal_0_fz - s6_t1 * cr_proximal_0_fy);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
@@ -3906,15 +3842,16 @@ pub mod f32 {
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
-            + 0.018 * s6_t2 * cr_middle_rolling_0_proximal_end_fz
-            - 0.018 * s6_t1 * cr_middle_rolling_0_proximal_end_fy;
+            + 0.018
+                * (s6_t2 * cr_middle_rolling_0_proximal_end_fz
+                    - s6_t1 * cr_middle_rolling_0_proximal_end_fy);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx
-            + 0.012 * s3_t2 * cr_middle_0_fz - 0.012 * s3_t1 * cr_middle_0_fy;
-        let cr_middle_0_middle_rolling_fy = s3_t1 * cr_middle_0_fy
-            - s3_t2 * cr_middle_0_fz;
+        let s15_t0 = s3_t1 * cr_middle_0_fy;
+        let s15_t1 = s3_t2 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx + 0.012 * (s15_t1 - s15_t0);
+        let cr_middle_0_middle_rolling_fy = s15_t0 - s15_t1;
         let cr_middle_0_middle_rolling_fz = s3_t2 * cr_middle_0_fy
             + s3_t1 * cr_middle_0_fz;
         let cr_middle_0_proximal_end_fy = s3_t1 * cr_middle_0_middle_rolling_fy
@@ -3924,8 +3861,9 @@ pub mod f32 {
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
-            + 0.018 * s6_t2 * cr_middle_0_proximal_end_fz
-            - 0.018 * s6_t1 * cr_middle_0_proximal_end_fy;
+            + 0.018
+                * (s6_t2 * cr_middle_0_proximal_end_fz
+                    - s6_t1 * cr_middle_0_proximal_end_fy);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
@@ -3935,12 +3873,11 @@ pub mod f32 {
             + s0_t1 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
+        let s22_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fy;
+        let s22_t1 = s3_t2 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
-            + 0.012 * s3_t2 * cr_distal_rolling_0_middle_end_fz
-            - 0.012 * s3_t1 * cr_distal_rolling_0_middle_end_fy;
-        let cr_distal_rolling_0_middle_rolling_fy = s3_t1
-            * cr_distal_rolling_0_middle_end_fy
-            - s3_t2 * cr_distal_rolling_0_middle_end_fz;
+            + 0.012 * (s22_t1 - s22_t0);
+        let cr_distal_rolling_0_middle_rolling_fy = s22_t0 - s22_t1;
         let cr_distal_rolling_0_middle_rolling_fz = s3_t2
             * cr_distal_rolling_0_middle_end_fy
             + s3_t1 * cr_distal_rolling_0_middle_end_fz;
@@ -3953,8 +3890,9 @@ pub mod f32 {
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
-            + 0.018 * s6_t2 * cr_distal_rolling_0_proximal_end_fz
-            - 0.018 * s6_t1 * cr_distal_rolling_0_proximal_end_fy;
+            + 0.018
+                * (s6_t2 * cr_distal_rolling_0_proximal_end_fz
+                    - s6_t1 * cr_distal_rolling_0_proximal_end_fy);
         let cr_distal_0_distal_rolling_nx = 2.79e-7 * s0_t1 + 3.8433333e-7;
         let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
         let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
@@ -3964,11 +3902,11 @@ pub mod f32 {
             + s0_t1 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
+        let s29_t0 = s3_t1 * cr_distal_0_middle_end_fy;
+        let s29_t1 = s3_t2 * cr_distal_0_middle_end_fz;
         let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx
-            + 0.012 * s3_t2 * cr_distal_0_middle_end_fz
-            - 0.012 * s3_t1 * cr_distal_0_middle_end_fy;
-        let cr_distal_0_middle_rolling_fy = s3_t1 * cr_distal_0_middle_end_fy
-            - s3_t2 * cr_distal_0_middle_end_fz;
+            + 0.012 * (s29_t1 - s29_t0);
+        let cr_distal_0_middle_rolling_fy = s29_t0 - s29_t1;
         let cr_distal_0_middle_rolling_fz = s3_t2 * cr_distal_0_middle_end_fy
             + s3_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_proximal_end_fy = s3_t1 * cr_distal_0_middle_rolling_fy
@@ -3978,29 +3916,30 @@ pub mod f32 {
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
-            + 0.018 * s6_t2 * cr_distal_0_proximal_end_fz
-            - 0.018 * s6_t1 * cr_distal_0_proximal_end_fy;
+            + 0.018
+                * (s6_t2 * cr_distal_0_proximal_end_fz
+                    - s6_t1 * cr_distal_0_proximal_end_fy);
         // outputs
-        let s33_t0 = 0.5 * cr_middle_rolling_0_proximal_nx
-            + 0.5 * cr_middle_rolling_0_proximal_rolling_nx
-            + 0.5 * cr_middle_0_proximal_nx + 0.5 * cr_middle_0_proximal_rolling_nx;
-        let s33_t1 = 0.5 * cr_distal_rolling_0_proximal_nx
-            + 0.5 * cr_distal_rolling_0_proximal_rolling_nx
-            + 0.5 * cr_distal_0_proximal_nx + 0.5 * cr_distal_0_proximal_rolling_nx;
-        let s33_t2 = 0.5 * cr_distal_rolling_0_middle_nx
-            + 0.5 * cr_distal_rolling_0_middle_rolling_nx + 0.5 * cr_distal_0_middle_nx
-            + 0.5 * cr_distal_0_middle_rolling_nx;
+        let s33_t0 = 0.5
+            * (cr_middle_rolling_0_proximal_nx + cr_middle_rolling_0_proximal_rolling_nx
+                + cr_middle_0_proximal_nx + cr_middle_0_proximal_rolling_nx);
+        let s33_t1 = 0.5
+            * (cr_distal_rolling_0_proximal_nx + cr_distal_rolling_0_proximal_rolling_nx
+                + cr_distal_0_proximal_nx + cr_distal_0_proximal_rolling_nx);
+        let s33_t2 = 0.5
+            * (cr_distal_rolling_0_middle_nx + cr_distal_rolling_0_middle_rolling_nx
+                + cr_distal_0_middle_nx + cr_distal_0_middle_rolling_nx);
         [
             [
-                0.5 * cr_proximal_rolling_0_nx + 0.5 * cr_proximal_0_nx
-                    + cr_proximal_0_proximal_rolling_nx,
+                cr_proximal_0_proximal_rolling_nx
+                    + 0.5 * (cr_proximal_rolling_0_nx + cr_proximal_0_nx),
                 s33_t0,
                 s33_t1,
             ],
             [
                 s33_t0,
-                0.5 * cr_middle_rolling_0_nx + 0.5 * cr_middle_0_nx
-                    + cr_middle_0_middle_rolling_nx,
+                cr_middle_0_middle_rolling_nx
+                    + 0.5 * (cr_middle_rolling_0_nx + cr_middle_0_nx),
                 s33_t2,
             ],
             [
@@ -4015,11 +3954,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (102 ops for this part; the Lagrangian terms would take 249).
+    /// Computed by symbolic recursive Newton-Euler passes (99 ops for this part; the Lagrangian terms would take 119).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 102 (33 add, 63 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 99 (33 add, 60 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4078,20 +4017,20 @@ pub mod f32 {
         let g_proximal_rolling_nx = g_proximal_nx - 0.018 * g_proximal_rfy;
         // outputs
         [
-            0.5 * g_proximal_nx + 0.5 * g_proximal_rolling_nx,
-            0.5 * g_middle_nx + 0.5 * g_middle_rolling_nx,
-            0.5 * g_distal_nx + 0.5 * g_distal_rolling_nx,
+            0.5 * (g_proximal_nx + g_proximal_rolling_nx),
+            0.5 * (g_middle_nx + g_middle_rolling_nx),
+            0.5 * (g_distal_nx + g_distal_rolling_nx),
         ]
     }
     /// Coriolis and centrifugal torques `C(q, qd) qd`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (130 ops for this part; the Lagrangian terms would take 2696).
+    /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1253).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 130 (43 add, 81 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 127 (43 add, 78 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4163,20 +4102,20 @@ pub mod f32 {
         let cq_proximal_rolling_nx = cq_proximal_nx - 0.018 * cq_proximal_rfy;
         // outputs
         [
-            0.5 * cq_proximal_nx + 0.5 * cq_proximal_rolling_nx,
-            0.5 * cq_middle_nx + 0.5 * cq_middle_rolling_nx,
-            0.5 * cq_distal_nx + 0.5 * cq_distal_rolling_nx,
+            0.5 * (cq_proximal_nx + cq_proximal_rolling_nx),
+            0.5 * (cq_middle_nx + cq_middle_rolling_nx),
+            0.5 * (cq_distal_nx + cq_distal_rolling_nx),
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (660 ops for this part; the Lagrangian terms would take 2959).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (553 ops for this part; the Lagrangian terms would take 1323).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 660 (210 add, 444 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 553 (207 add, 340 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4260,160 +4199,173 @@ pub mod f32 {
         // dd0_: derivatives along th1
         let s20_t0 = 0.5 * th1;
         let (s20_t2, s20_t1) = libm::sincosf(s20_t0);
-        let dd0_cr_proximal_rolling_ixx = 0.018 * s20_t1 * cr_proximal_end_hy
-            - 0.018 * s20_t2 * cr_proximal_hz;
+        let dd0_cr_proximal_rolling_ixx = 0.018
+            * (s20_t1 * cr_proximal_end_hy - s20_t2 * cr_proximal_hz);
         let dd0_cr_proximal_rolling_0_nx = 0.5 * dd0_cr_proximal_rolling_ixx;
-        let dd0_cr_proximal_0_proximal_rolling_nx = 0.009 * s20_t1 * cr_proximal_0_fz
-            + 0.009 * s20_t2 * cr_proximal_0_fy;
-        let dd0_cr_middle_rolling_0_proximal_rolling_nx = 0.009 * s20_t1
-            * cr_middle_rolling_0_proximal_end_fz
-            + 0.009 * s20_t2 * cr_middle_rolling_0_proximal_end_fy;
-        let dd0_cr_middle_0_proximal_rolling_nx = 0.009 * s20_t1
-            * cr_middle_0_proximal_end_fz + 0.009 * s20_t2 * cr_middle_0_proximal_end_fy;
-        let dd0_cr_distal_rolling_0_proximal_rolling_nx = 0.009 * s20_t1
-            * cr_distal_rolling_0_proximal_end_fz
-            + 0.009 * s20_t2 * cr_distal_rolling_0_proximal_end_fy;
-        let dd0_cr_distal_0_proximal_rolling_nx = 0.009 * s20_t1
-            * cr_distal_0_proximal_end_fz + 0.009 * s20_t2 * cr_distal_0_proximal_end_fy;
+        let dd0_cr_proximal_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_proximal_0_fy + s20_t1 * cr_proximal_0_fz);
+        let dd0_cr_middle_rolling_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_middle_rolling_0_proximal_end_fy
+                + s20_t1 * cr_middle_rolling_0_proximal_end_fz);
+        let dd0_cr_middle_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_middle_0_proximal_end_fy
+                + s20_t1 * cr_middle_0_proximal_end_fz);
+        let dd0_cr_distal_rolling_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_distal_rolling_0_proximal_end_fy
+                + s20_t1 * cr_distal_rolling_0_proximal_end_fz);
+        let dd0_cr_distal_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_distal_0_proximal_end_fy
+                + s20_t1 * cr_distal_0_proximal_end_fz);
         let dd0_0_0 = dd0_cr_proximal_0_proximal_rolling_nx
             + 0.5 * dd0_cr_proximal_rolling_0_nx;
-        let dd0_0_1 = 0.5 * dd0_cr_middle_rolling_0_proximal_rolling_nx
-            + 0.5 * dd0_cr_middle_0_proximal_rolling_nx;
-        let dd0_0_2 = 0.5 * dd0_cr_distal_rolling_0_proximal_rolling_nx
-            + 0.5 * dd0_cr_distal_0_proximal_rolling_nx;
+        let dd0_0_1 = 0.5
+            * (dd0_cr_middle_rolling_0_proximal_rolling_nx
+                + dd0_cr_middle_0_proximal_rolling_nx);
+        let dd0_0_2 = 0.5
+            * (dd0_cr_distal_rolling_0_proximal_rolling_nx
+                + dd0_cr_distal_0_proximal_rolling_nx);
         // dd1_: derivatives along th2
-        let dd1_cr_middle_rolling_hy = -0.5 * s3_t2 * cr_middle_end_hy
+        let s28_t0 = -0.5 * s3_t2;
+        let s28_t1 = s3_t1 * cr_middle_end_hy;
+        let dd1_cr_middle_rolling_hy = s28_t0 * cr_middle_end_hy
             - 0.5 * s3_t1 * cr_middle_hz;
-        let dd1_cr_middle_rolling_hz = 0.5 * s3_t1 * cr_middle_end_hy
-            - 0.5 * s3_t2 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = 0.012 * s3_t1 * cr_middle_end_hy
-            - 0.012 * s3_t2 * cr_middle_hz;
-        let dd1_cr_proximal_end_hy = s3_t1 * dd1_cr_middle_rolling_hy
-            - 0.5 * s3_t2 * cr_middle_rolling_hy - 0.5 * s3_t1 * cr_middle_rolling_hz
-            - s3_t2 * dd1_cr_middle_rolling_hz;
-        let dd1_cr_proximal_end_hz = 0.5 * s3_t1 * cr_middle_rolling_hy
-            - 0.5 * s3_t2 * cr_middle_rolling_hz + s3_t2 * dd1_cr_middle_rolling_hy
-            + s3_t1 * dd1_cr_middle_rolling_hz;
+        let dd1_cr_middle_rolling_hz = 0.5 * s28_t1 + s28_t0 * cr_middle_hz;
+        let dd1_cr_middle_rolling_ixx = 0.012 * (s28_t1 - s3_t2 * cr_middle_hz);
+        let dd1_cr_proximal_end_hy = s28_t0 * cr_middle_rolling_hy
+            - s3_t2 * dd1_cr_middle_rolling_hz
+            + s3_t1 * (dd1_cr_middle_rolling_hy - 0.5 * cr_middle_rolling_hz);
+        let dd1_cr_proximal_end_hz = s3_t2 * dd1_cr_middle_rolling_hy
+            + s28_t0 * cr_middle_rolling_hz
+            + s3_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
         let dd1_cr_proximal_ixx = dd1_cr_middle_rolling_ixx
             + 0.05 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_rolling_ixx = dd1_cr_proximal_ixx
-            + 0.036 * s20_t2 * dd1_cr_proximal_end_hy
-            + 0.036 * s20_t1 * dd1_cr_proximal_end_hz;
+            + 0.036
+                * (s20_t2 * dd1_cr_proximal_end_hy + s20_t1 * dd1_cr_proximal_end_hz);
         let dd1_cr_proximal_rolling_0_nx = 0.5 * dd1_cr_proximal_rolling_ixx;
         let dd1_cr_proximal_0_nx = 0.5 * dd1_cr_proximal_ixx;
         let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
         let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            - 0.018 * s20_t1 * dd1_cr_proximal_0_fy
-            + 0.018 * s20_t2 * dd1_cr_proximal_0_fz;
+            + 0.018 * (s20_t2 * dd1_cr_proximal_0_fz - s20_t1 * dd1_cr_proximal_0_fy);
         let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
         let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
         let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
-        let dd1_cr_middle_rolling_0_proximal_end_fy = s3_t1 * dd1_cr_middle_rolling_0_fy
-            - 0.5 * s3_t2 * cr_middle_rolling_0_fy - 0.5 * s3_t1 * cr_middle_rolling_0_fz
-            - s3_t2 * dd1_cr_middle_rolling_0_fz;
-        let dd1_cr_middle_rolling_0_proximal_end_fz = 0.5 * s3_t1
-            * cr_middle_rolling_0_fy - 0.5 * s3_t2 * cr_middle_rolling_0_fz
-            + s3_t2 * dd1_cr_middle_rolling_0_fy + s3_t1 * dd1_cr_middle_rolling_0_fz;
+        let dd1_cr_middle_rolling_0_proximal_end_fy = s28_t0 * cr_middle_rolling_0_fy
+            - s3_t2 * dd1_cr_middle_rolling_0_fz
+            + s3_t1 * (dd1_cr_middle_rolling_0_fy - 0.5 * cr_middle_rolling_0_fz);
+        let dd1_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd1_cr_middle_rolling_0_fy
+            + s28_t0 * cr_middle_rolling_0_fz
+            + s3_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
             - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
         let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
-            - 0.018 * s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz;
-        let dd1_cr_middle_0_middle_rolling_nx = 0.006 * s3_t1 * cr_middle_0_fz
-            + 0.006 * s3_t2 * cr_middle_0_fy;
-        let dd1_cr_middle_0_middle_rolling_fy = -0.5 * s3_t2 * cr_middle_0_fy
-            - 0.5 * s3_t1 * cr_middle_0_fz;
+            + 0.018
+                * (s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz
+                    - s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy);
+        let s39_t0 = s3_t1 * cr_middle_0_fz;
+        let dd1_cr_middle_0_middle_rolling_nx = 0.006
+            * (s3_t2 * cr_middle_0_fy + s39_t0);
+        let dd1_cr_middle_0_middle_rolling_fy = s28_t0 * cr_middle_0_fy - 0.5 * s39_t0;
         let dd1_cr_middle_0_middle_rolling_fz = 0.5 * s3_t1 * cr_middle_0_fy
-            - 0.5 * s3_t2 * cr_middle_0_fz;
-        let dd1_cr_middle_0_proximal_end_fy = s3_t1 * dd1_cr_middle_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_middle_0_middle_rolling_fy
-            - 0.5 * s3_t1 * cr_middle_0_middle_rolling_fz
-            - s3_t2 * dd1_cr_middle_0_middle_rolling_fz;
-        let dd1_cr_middle_0_proximal_end_fz = 0.5 * s3_t1 * cr_middle_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_middle_0_middle_rolling_fz
-            + s3_t2 * dd1_cr_middle_0_middle_rolling_fy
-            + s3_t1 * dd1_cr_middle_0_middle_rolling_fz;
+            + s28_t0 * cr_middle_0_fz;
+        let dd1_cr_middle_0_proximal_end_fy = s28_t0 * cr_middle_0_middle_rolling_fy
+            - s3_t2 * dd1_cr_middle_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_middle_0_middle_rolling_fy
+                    - 0.5 * cr_middle_0_middle_rolling_fz);
+        let dd1_cr_middle_0_proximal_end_fz = s3_t2 * dd1_cr_middle_0_middle_rolling_fy
+            + s28_t0 * cr_middle_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_middle_0_middle_rolling_fz
+                    + 0.5 * cr_middle_0_middle_rolling_fy);
         let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
             - 0.025 * dd1_cr_middle_0_proximal_end_fy;
         let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
-            - 0.018 * s20_t1 * dd1_cr_middle_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd1_cr_middle_0_proximal_end_fz;
-        let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006 * s3_t1
-            * cr_distal_rolling_0_middle_end_fz
-            + 0.006 * s3_t2 * cr_distal_rolling_0_middle_end_fy;
-        let dd1_cr_distal_rolling_0_middle_rolling_fy = -0.5 * s3_t2
-            * cr_distal_rolling_0_middle_end_fy
-            - 0.5 * s3_t1 * cr_distal_rolling_0_middle_end_fz;
+            + 0.018
+                * (s20_t2 * dd1_cr_middle_0_proximal_end_fz
+                    - s20_t1 * dd1_cr_middle_0_proximal_end_fy);
+        let s43_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fz;
+        let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
+            * (s3_t2 * cr_distal_rolling_0_middle_end_fy + s43_t0);
+        let dd1_cr_distal_rolling_0_middle_rolling_fy = s28_t0
+            * cr_distal_rolling_0_middle_end_fy - 0.5 * s43_t0;
         let dd1_cr_distal_rolling_0_middle_rolling_fz = 0.5 * s3_t1
             * cr_distal_rolling_0_middle_end_fy
-            - 0.5 * s3_t2 * cr_distal_rolling_0_middle_end_fz;
-        let dd1_cr_distal_rolling_0_proximal_end_fy = s3_t1
-            * dd1_cr_distal_rolling_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_distal_rolling_0_middle_rolling_fy
-            - 0.5 * s3_t1 * cr_distal_rolling_0_middle_rolling_fz
-            - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz;
-        let dd1_cr_distal_rolling_0_proximal_end_fz = 0.5 * s3_t1
+            + s28_t0 * cr_distal_rolling_0_middle_end_fz;
+        let dd1_cr_distal_rolling_0_proximal_end_fy = s28_t0
             * cr_distal_rolling_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_distal_rolling_0_middle_rolling_fz
-            + s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fy
-            + s3_t1 * dd1_cr_distal_rolling_0_middle_rolling_fz;
+            - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_distal_rolling_0_middle_rolling_fy
+                    - 0.5 * cr_distal_rolling_0_middle_rolling_fz);
+        let dd1_cr_distal_rolling_0_proximal_end_fz = s3_t2
+            * dd1_cr_distal_rolling_0_middle_rolling_fy
+            + s28_t0 * cr_distal_rolling_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_distal_rolling_0_middle_rolling_fz
+                    + 0.5 * cr_distal_rolling_0_middle_rolling_fy);
         let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
         let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
-            - 0.018 * s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz;
-        let dd1_cr_distal_0_middle_rolling_nx = 0.006 * s3_t1 * cr_distal_0_middle_end_fz
-            + 0.006 * s3_t2 * cr_distal_0_middle_end_fy;
-        let dd1_cr_distal_0_middle_rolling_fy = -0.5 * s3_t2 * cr_distal_0_middle_end_fy
-            - 0.5 * s3_t1 * cr_distal_0_middle_end_fz;
+            + 0.018
+                * (s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz
+                    - s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy);
+        let s47_t0 = s3_t1 * cr_distal_0_middle_end_fz;
+        let dd1_cr_distal_0_middle_rolling_nx = 0.006
+            * (s3_t2 * cr_distal_0_middle_end_fy + s47_t0);
+        let dd1_cr_distal_0_middle_rolling_fy = s28_t0 * cr_distal_0_middle_end_fy
+            - 0.5 * s47_t0;
         let dd1_cr_distal_0_middle_rolling_fz = 0.5 * s3_t1 * cr_distal_0_middle_end_fy
-            - 0.5 * s3_t2 * cr_distal_0_middle_end_fz;
-        let dd1_cr_distal_0_proximal_end_fy = s3_t1 * dd1_cr_distal_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_distal_0_middle_rolling_fy
-            - 0.5 * s3_t1 * cr_distal_0_middle_rolling_fz
-            - s3_t2 * dd1_cr_distal_0_middle_rolling_fz;
-        let dd1_cr_distal_0_proximal_end_fz = 0.5 * s3_t1 * cr_distal_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_distal_0_middle_rolling_fz
-            + s3_t2 * dd1_cr_distal_0_middle_rolling_fy
-            + s3_t1 * dd1_cr_distal_0_middle_rolling_fz;
+            + s28_t0 * cr_distal_0_middle_end_fz;
+        let dd1_cr_distal_0_proximal_end_fy = s28_t0 * cr_distal_0_middle_rolling_fy
+            - s3_t2 * dd1_cr_distal_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_distal_0_middle_rolling_fy
+                    - 0.5 * cr_distal_0_middle_rolling_fz);
+        let dd1_cr_distal_0_proximal_end_fz = s3_t2 * dd1_cr_distal_0_middle_rolling_fy
+            + s28_t0 * cr_distal_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_distal_0_middle_rolling_fz
+                    + 0.5 * cr_distal_0_middle_rolling_fy);
         let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_0_proximal_end_fy;
         let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
-            - 0.018 * s20_t1 * dd1_cr_distal_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd1_cr_distal_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd1_cr_distal_0_proximal_end_fz
+                    - s20_t1 * dd1_cr_distal_0_proximal_end_fy);
         let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
-            + 0.5 * dd1_cr_proximal_rolling_0_nx + 0.5 * dd1_cr_proximal_0_nx;
-        let dd1_0_1 = 0.5 * dd1_cr_middle_rolling_0_proximal_nx
-            + 0.5 * dd1_cr_middle_rolling_0_proximal_rolling_nx
-            + 0.5 * dd1_cr_middle_0_proximal_nx
-            + 0.5 * dd1_cr_middle_0_proximal_rolling_nx;
-        let dd1_0_2 = 0.5 * dd1_cr_distal_rolling_0_proximal_nx
-            + 0.5 * dd1_cr_distal_rolling_0_proximal_rolling_nx
-            + 0.5 * dd1_cr_distal_0_proximal_nx
-            + 0.5 * dd1_cr_distal_0_proximal_rolling_nx;
+            + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
+        let dd1_0_1 = 0.5
+            * (dd1_cr_middle_rolling_0_proximal_nx
+                + dd1_cr_middle_rolling_0_proximal_rolling_nx
+                + dd1_cr_middle_0_proximal_nx + dd1_cr_middle_0_proximal_rolling_nx);
+        let dd1_0_2 = 0.5
+            * (dd1_cr_distal_rolling_0_proximal_nx
+                + dd1_cr_distal_rolling_0_proximal_rolling_nx
+                + dd1_cr_distal_0_proximal_nx + dd1_cr_distal_0_proximal_rolling_nx);
         let dd1_1_1 = dd1_cr_middle_0_middle_rolling_nx
             + 0.5 * dd1_cr_middle_rolling_0_nx;
-        let dd1_1_2 = 0.5 * dd1_cr_distal_rolling_0_middle_rolling_nx
-            + 0.5 * dd1_cr_distal_0_middle_rolling_nx;
+        let dd1_1_2 = 0.5
+            * (dd1_cr_distal_rolling_0_middle_rolling_nx
+                + dd1_cr_distal_0_middle_rolling_nx);
         // dd2_: derivatives along th3
         let dd2_cr_distal_rolling_hy = -3.1e-5 * s0_t1;
         let dd2_cr_distal_rolling_hz = -3.1e-5 * s0_t2;
         let dd2_cr_distal_rolling_ixx = -5.58e-7 * s0_t2;
-        let dd2_cr_middle_end_hy = s0_t1 * dd2_cr_distal_rolling_hy
-            - 0.5 * s0_t2 * cr_distal_rolling_hy - 0.5 * s0_t1 * cr_distal_rolling_hz
-            - s0_t2 * dd2_cr_distal_rolling_hz;
-        let dd2_cr_middle_end_hz = 0.5 * s0_t1 * cr_distal_rolling_hy
-            - 0.5 * s0_t2 * cr_distal_rolling_hz + s0_t2 * dd2_cr_distal_rolling_hy
-            + s0_t1 * dd2_cr_distal_rolling_hz;
+        let s53_t0 = -0.5 * s0_t2;
+        let dd2_cr_middle_end_hy = s53_t0 * cr_distal_rolling_hy
+            - s0_t2 * dd2_cr_distal_rolling_hz
+            + s0_t1 * (dd2_cr_distal_rolling_hy - 0.5 * cr_distal_rolling_hz);
+        let dd2_cr_middle_end_hz = s0_t2 * dd2_cr_distal_rolling_hy
+            + s53_t0 * cr_distal_rolling_hz
+            + s0_t1 * (0.5 * cr_distal_rolling_hy + dd2_cr_distal_rolling_hz);
         let dd2_cr_middle_ixx = dd2_cr_distal_rolling_ixx + 0.029 * dd2_cr_middle_end_hz;
+        let s55_t0 = s3_t2 * dd2_cr_middle_end_hy + s3_t1 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_rolling_hy = s3_t1 * dd2_cr_middle_end_hy
             - s3_t2 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_hz = s3_t2 * dd2_cr_middle_end_hy
-            + s3_t1 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_ixx = dd2_cr_middle_ixx
-            + 0.024 * s3_t2 * dd2_cr_middle_end_hy
-            + 0.024 * s3_t1 * dd2_cr_middle_end_hz;
+        let dd2_cr_middle_rolling_hz = s55_t0;
+        let dd2_cr_middle_rolling_ixx = dd2_cr_middle_ixx + 0.024 * s55_t0;
         let dd2_cr_proximal_end_hy = s3_t1 * dd2_cr_middle_rolling_hy
             - s3_t2 * dd2_cr_middle_rolling_hz;
         let dd2_cr_proximal_end_hz = s3_t2 * dd2_cr_middle_rolling_hy
@@ -4421,15 +4373,14 @@ pub mod f32 {
         let dd2_cr_proximal_ixx = dd2_cr_middle_rolling_ixx
             + 0.05 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_rolling_ixx = dd2_cr_proximal_ixx
-            + 0.036 * s20_t2 * dd2_cr_proximal_end_hy
-            + 0.036 * s20_t1 * dd2_cr_proximal_end_hz;
+            + 0.036
+                * (s20_t2 * dd2_cr_proximal_end_hy + s20_t1 * dd2_cr_proximal_end_hz);
         let dd2_cr_proximal_rolling_0_nx = 0.5 * dd2_cr_proximal_rolling_ixx;
         let dd2_cr_proximal_0_nx = 0.5 * dd2_cr_proximal_ixx;
         let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
         let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            - 0.018 * s20_t1 * dd2_cr_proximal_0_fy
-            + 0.018 * s20_t2 * dd2_cr_proximal_0_fz;
+            + 0.018 * (s20_t2 * dd2_cr_proximal_0_fz - s20_t1 * dd2_cr_proximal_0_fy);
         let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
         let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
         let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
@@ -4440,15 +4391,17 @@ pub mod f32 {
         let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
             - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
         let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
-            - 0.018 * s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz
+                    - s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy);
         let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
         let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
+        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy;
+        let s67_t1 = s3_t2 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx
-            - 0.012 * s3_t1 * dd2_cr_middle_0_fy + 0.012 * s3_t2 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_middle_rolling_fy = s3_t1 * dd2_cr_middle_0_fy
-            - s3_t2 * dd2_cr_middle_0_fz;
+            + 0.012 * (s67_t1 - s67_t0);
+        let dd2_cr_middle_0_middle_rolling_fy = s67_t0 - s67_t1;
         let dd2_cr_middle_0_middle_rolling_fz = s3_t2 * dd2_cr_middle_0_fy
             + s3_t1 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_proximal_end_fy = s3_t1 * dd2_cr_middle_0_middle_rolling_fy
@@ -4458,25 +4411,25 @@ pub mod f32 {
         let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
             - 0.025 * dd2_cr_middle_0_proximal_end_fy;
         let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
-            - 0.018 * s20_t1 * dd2_cr_middle_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd2_cr_middle_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd2_cr_middle_0_proximal_end_fz
+                    - s20_t1 * dd2_cr_middle_0_proximal_end_fy);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
         let dd2_cr_distal_rolling_0_fy = -0.5 * dd2_cr_distal_rolling_hz;
         let dd2_cr_distal_rolling_0_fz = 0.5 * dd2_cr_distal_rolling_hy;
-        let dd2_cr_distal_rolling_0_middle_end_fy = s0_t1 * dd2_cr_distal_rolling_0_fy
-            - 0.5 * s0_t2 * cr_distal_rolling_0_fy - 0.5 * s0_t1 * cr_distal_rolling_0_fz
-            - s0_t2 * dd2_cr_distal_rolling_0_fz;
-        let dd2_cr_distal_rolling_0_middle_end_fz = 0.5 * s0_t1 * cr_distal_rolling_0_fy
-            - 0.5 * s0_t2 * cr_distal_rolling_0_fz + s0_t2 * dd2_cr_distal_rolling_0_fy
-            + s0_t1 * dd2_cr_distal_rolling_0_fz;
+        let dd2_cr_distal_rolling_0_middle_end_fy = s53_t0 * cr_distal_rolling_0_fy
+            - s0_t2 * dd2_cr_distal_rolling_0_fz
+            + s0_t1 * (dd2_cr_distal_rolling_0_fy - 0.5 * cr_distal_rolling_0_fz);
+        let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
+            + s53_t0 * cr_distal_rolling_0_fz
+            + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
             - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
+        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy;
+        let s74_t1 = s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
         let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
-            - 0.012 * s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy
-            + 0.012 * s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
-        let dd2_cr_distal_rolling_0_middle_rolling_fy = s3_t1
-            * dd2_cr_distal_rolling_0_middle_end_fy
-            - s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+            + 0.012 * (s74_t1 - s74_t0);
+        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0 - s74_t1;
         let dd2_cr_distal_rolling_0_middle_rolling_fz = s3_t2
             * dd2_cr_distal_rolling_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
@@ -4489,26 +4442,29 @@ pub mod f32 {
         let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
         let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
-            - 0.018 * s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz
+                    - s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy);
         let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
-        let dd2_cr_distal_0_middle_end_fy = s0_t1 * dd2_cr_distal_0_distal_rolling_fy
-            - 0.5 * s0_t2 * cr_distal_0_distal_rolling_fy
-            - 0.5 * s0_t1 * cr_distal_0_distal_rolling_fz
-            - s0_t2 * dd2_cr_distal_0_distal_rolling_fz;
-        let dd2_cr_distal_0_middle_end_fz = 0.5 * s0_t1 * cr_distal_0_distal_rolling_fy
-            - 0.5 * s0_t2 * cr_distal_0_distal_rolling_fz
-            + s0_t2 * dd2_cr_distal_0_distal_rolling_fy
-            + s0_t1 * dd2_cr_distal_0_distal_rolling_fz;
+        let dd2_cr_distal_0_middle_end_fy = s53_t0 * cr_distal_0_distal_rolling_fy
+            - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
+            + s0_t1
+                * (dd2_cr_distal_0_distal_rolling_fy
+                    - 0.5 * cr_distal_0_distal_rolling_fz);
+        let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
+            + s53_t0 * cr_distal_0_distal_rolling_fz
+            + s0_t1
+                * (dd2_cr_distal_0_distal_rolling_fz
+                    + 0.5 * cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
             - 0.0145 * dd2_cr_distal_0_middle_end_fy;
+        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy;
+        let s81_t1 = s3_t2 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
-            - 0.012 * s3_t1 * dd2_cr_distal_0_middle_end_fy
-            + 0.012 * s3_t2 * dd2_cr_distal_0_middle_end_fz;
-        let dd2_cr_distal_0_middle_rolling_fy = s3_t1 * dd2_cr_distal_0_middle_end_fy
-            - s3_t2 * dd2_cr_distal_0_middle_end_fz;
+            + 0.012 * (s81_t1 - s81_t0);
+        let dd2_cr_distal_0_middle_rolling_fy = s81_t0 - s81_t1;
         let dd2_cr_distal_0_middle_rolling_fz = s3_t2 * dd2_cr_distal_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_proximal_end_fy = s3_t1 * dd2_cr_distal_0_middle_rolling_fy
@@ -4518,53 +4474,52 @@ pub mod f32 {
         let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_0_proximal_end_fy;
         let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
-            - 0.018 * s20_t1 * dd2_cr_distal_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd2_cr_distal_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd2_cr_distal_0_proximal_end_fz
+                    - s20_t1 * dd2_cr_distal_0_proximal_end_fy);
         let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
-            + 0.5 * dd2_cr_proximal_rolling_0_nx + 0.5 * dd2_cr_proximal_0_nx;
-        let dd2_0_1 = 0.5 * dd2_cr_middle_rolling_0_proximal_nx
-            + 0.5 * dd2_cr_middle_rolling_0_proximal_rolling_nx
-            + 0.5 * dd2_cr_middle_0_proximal_nx
-            + 0.5 * dd2_cr_middle_0_proximal_rolling_nx;
-        let dd2_0_2 = 0.5 * dd2_cr_distal_rolling_0_proximal_nx
-            + 0.5 * dd2_cr_distal_rolling_0_proximal_rolling_nx
-            + 0.5 * dd2_cr_distal_0_proximal_nx
-            + 0.5 * dd2_cr_distal_0_proximal_rolling_nx;
+            + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
+        let dd2_0_1 = 0.5
+            * (dd2_cr_middle_rolling_0_proximal_nx
+                + dd2_cr_middle_rolling_0_proximal_rolling_nx
+                + dd2_cr_middle_0_proximal_nx + dd2_cr_middle_0_proximal_rolling_nx);
+        let dd2_0_2 = 0.5
+            * (dd2_cr_distal_rolling_0_proximal_nx
+                + dd2_cr_distal_rolling_0_proximal_rolling_nx
+                + dd2_cr_distal_0_proximal_nx + dd2_cr_distal_0_proximal_rolling_nx);
         let dd2_1_1 = dd2_cr_middle_0_middle_rolling_nx
-            + 0.5 * dd2_cr_middle_rolling_0_nx + 0.5 * dd2_cr_middle_0_nx;
-        let dd2_1_2 = 0.5 * dd2_cr_distal_rolling_0_middle_nx
-            + 0.5 * dd2_cr_distal_rolling_0_middle_rolling_nx
-            + 0.5 * dd2_cr_distal_0_middle_nx + 0.5 * dd2_cr_distal_0_middle_rolling_nx;
+            + 0.5 * (dd2_cr_middle_rolling_0_nx + dd2_cr_middle_0_nx);
+        let dd2_1_2 = 0.5
+            * (dd2_cr_distal_rolling_0_middle_nx
+                + dd2_cr_distal_rolling_0_middle_rolling_nx + dd2_cr_distal_0_middle_nx
+                + dd2_cr_distal_0_middle_rolling_nx);
         let dd2_2_2 = dd2_cr_distal_0_distal_rolling_nx
             + 0.5 * dd2_cr_distal_rolling_0_nx;
         // outputs
-        let s86_t0 = th1_d * dd0_0_1;
-        let s86_t1 = th3_d * dd2_0_1;
-        let s86_t2 = dd1_0_0 - dd0_0_1;
-        let s86_t3 = th1_d * dd0_0_2;
-        let s86_t4 = th2_d * dd1_0_2;
-        let s86_t5 = dd2_0_0 - dd0_0_2;
-        let s86_t6 = th2_d * dd1_1_2;
-        let s86_t7 = dd2_0_1 - dd1_0_2;
-        let s86_t8 = dd2_1_1 - dd1_1_2;
+        let s86_t00 = th1_d * (dd1_0_0 - dd0_0_1);
+        let s86_t01 = th3_d * dd1_0_2;
+        let s86_t02 = th1_d * (dd2_0_0 - dd0_0_2);
+        let s86_t03 = th2_d * dd2_0_1;
+        let s86_t04 = th2_d * dd1_1_2;
+        let s86_t05 = th1_d * (dd2_0_1 - dd1_0_2);
+        let s86_t06 = th2_d * (dd2_1_1 - dd1_1_2);
+        let s86_t07 = 2.0 * th3_d;
+        let s86_t08 = th1_d * dd0_0_1 + th3_d * dd2_0_1;
+        let s86_t09 = th1_d * dd0_0_2 + th2_d * dd1_0_2;
         [
             [
                 0.5 * (th1_d * dd0_0_0 + th2_d * dd1_0_0 + th3_d * dd2_0_0),
-                0.5
-                    * (s86_t0 + s86_t1 + th1_d * s86_t2 + th3_d * dd1_0_2
-                        + 2.0 * th2_d * dd1_0_1),
-                0.5
-                    * (s86_t3 + s86_t4 + th1_d * s86_t5 + th2_d * dd2_0_1
-                        + 2.0 * th3_d * dd2_0_2),
+                0.5 * (s86_t00 + s86_t01 + 2.0 * th2_d * dd1_0_1 + s86_t08),
+                0.5 * (s86_t02 + s86_t03 + dd2_0_2 * s86_t07 + s86_t09),
             ],
             [
-                0.5 * (s86_t0 + s86_t1 - th3_d * dd1_0_2 - th1_d * s86_t2),
+                0.5 * (s86_t08 - s86_t01 - s86_t00),
                 0.5 * (th2_d * dd1_1_1 + th3_d * dd2_1_1),
-                0.5 * (s86_t6 + th1_d * s86_t7 + th2_d * s86_t8 + 2.0 * th3_d * dd2_1_2),
+                0.5 * (s86_t04 + s86_t05 + s86_t06 + dd2_1_2 * s86_t07),
             ],
             [
-                0.5 * (s86_t3 + s86_t4 - th2_d * dd2_0_1 - th1_d * s86_t5),
-                0.5 * (s86_t6 - th2_d * s86_t8 - th1_d * s86_t7),
+                0.5 * (s86_t09 - s86_t03 - s86_t02),
+                0.5 * (s86_t04 - s86_t06 - s86_t05),
                 0.5 * th3_d * dd2_2_2,
             ],
         ]
@@ -4573,11 +4528,11 @@ pub mod f32 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (617 ops for this part; the Lagrangian terms would take 3263).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (519 ops for this part; the Lagrangian terms would take 1423).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 617 (190 add, 421 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 519 (189 add, 324 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4659,160 +4614,173 @@ pub mod f32 {
         // dd0_: derivatives along th1
         let s20_t0 = 0.5 * th1;
         let (s20_t2, s20_t1) = libm::sincosf(s20_t0);
-        let dd0_cr_proximal_rolling_ixx = 0.018 * s20_t1 * cr_proximal_end_hy
-            - 0.018 * s20_t2 * cr_proximal_hz;
+        let dd0_cr_proximal_rolling_ixx = 0.018
+            * (s20_t1 * cr_proximal_end_hy - s20_t2 * cr_proximal_hz);
         let dd0_cr_proximal_rolling_0_nx = 0.5 * dd0_cr_proximal_rolling_ixx;
-        let dd0_cr_proximal_0_proximal_rolling_nx = 0.009 * s20_t1 * cr_proximal_0_fz
-            + 0.009 * s20_t2 * cr_proximal_0_fy;
-        let dd0_cr_middle_rolling_0_proximal_rolling_nx = 0.009 * s20_t1
-            * cr_middle_rolling_0_proximal_end_fz
-            + 0.009 * s20_t2 * cr_middle_rolling_0_proximal_end_fy;
-        let dd0_cr_middle_0_proximal_rolling_nx = 0.009 * s20_t1
-            * cr_middle_0_proximal_end_fz + 0.009 * s20_t2 * cr_middle_0_proximal_end_fy;
-        let dd0_cr_distal_rolling_0_proximal_rolling_nx = 0.009 * s20_t1
-            * cr_distal_rolling_0_proximal_end_fz
-            + 0.009 * s20_t2 * cr_distal_rolling_0_proximal_end_fy;
-        let dd0_cr_distal_0_proximal_rolling_nx = 0.009 * s20_t1
-            * cr_distal_0_proximal_end_fz + 0.009 * s20_t2 * cr_distal_0_proximal_end_fy;
+        let dd0_cr_proximal_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_proximal_0_fy + s20_t1 * cr_proximal_0_fz);
+        let dd0_cr_middle_rolling_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_middle_rolling_0_proximal_end_fy
+                + s20_t1 * cr_middle_rolling_0_proximal_end_fz);
+        let dd0_cr_middle_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_middle_0_proximal_end_fy
+                + s20_t1 * cr_middle_0_proximal_end_fz);
+        let dd0_cr_distal_rolling_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_distal_rolling_0_proximal_end_fy
+                + s20_t1 * cr_distal_rolling_0_proximal_end_fz);
+        let dd0_cr_distal_0_proximal_rolling_nx = 0.009
+            * (s20_t2 * cr_distal_0_proximal_end_fy
+                + s20_t1 * cr_distal_0_proximal_end_fz);
         let dd0_0_0 = dd0_cr_proximal_0_proximal_rolling_nx
             + 0.5 * dd0_cr_proximal_rolling_0_nx;
-        let dd0_0_1 = 0.5 * dd0_cr_middle_rolling_0_proximal_rolling_nx
-            + 0.5 * dd0_cr_middle_0_proximal_rolling_nx;
-        let dd0_0_2 = 0.5 * dd0_cr_distal_rolling_0_proximal_rolling_nx
-            + 0.5 * dd0_cr_distal_0_proximal_rolling_nx;
+        let dd0_0_1 = 0.5
+            * (dd0_cr_middle_rolling_0_proximal_rolling_nx
+                + dd0_cr_middle_0_proximal_rolling_nx);
+        let dd0_0_2 = 0.5
+            * (dd0_cr_distal_rolling_0_proximal_rolling_nx
+                + dd0_cr_distal_0_proximal_rolling_nx);
         // dd1_: derivatives along th2
-        let dd1_cr_middle_rolling_hy = -0.5 * s3_t2 * cr_middle_end_hy
+        let s28_t0 = -0.5 * s3_t2;
+        let s28_t1 = s3_t1 * cr_middle_end_hy;
+        let dd1_cr_middle_rolling_hy = s28_t0 * cr_middle_end_hy
             - 0.5 * s3_t1 * cr_middle_hz;
-        let dd1_cr_middle_rolling_hz = 0.5 * s3_t1 * cr_middle_end_hy
-            - 0.5 * s3_t2 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = 0.012 * s3_t1 * cr_middle_end_hy
-            - 0.012 * s3_t2 * cr_middle_hz;
-        let dd1_cr_proximal_end_hy = s3_t1 * dd1_cr_middle_rolling_hy
-            - 0.5 * s3_t2 * cr_middle_rolling_hy - 0.5 * s3_t1 * cr_middle_rolling_hz
-            - s3_t2 * dd1_cr_middle_rolling_hz;
-        let dd1_cr_proximal_end_hz = 0.5 * s3_t1 * cr_middle_rolling_hy
-            - 0.5 * s3_t2 * cr_middle_rolling_hz + s3_t2 * dd1_cr_middle_rolling_hy
-            + s3_t1 * dd1_cr_middle_rolling_hz;
+        let dd1_cr_middle_rolling_hz = 0.5 * s28_t1 + s28_t0 * cr_middle_hz;
+        let dd1_cr_middle_rolling_ixx = 0.012 * (s28_t1 - s3_t2 * cr_middle_hz);
+        let dd1_cr_proximal_end_hy = s28_t0 * cr_middle_rolling_hy
+            - s3_t2 * dd1_cr_middle_rolling_hz
+            + s3_t1 * (dd1_cr_middle_rolling_hy - 0.5 * cr_middle_rolling_hz);
+        let dd1_cr_proximal_end_hz = s3_t2 * dd1_cr_middle_rolling_hy
+            + s28_t0 * cr_middle_rolling_hz
+            + s3_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
         let dd1_cr_proximal_ixx = dd1_cr_middle_rolling_ixx
             + 0.05 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_rolling_ixx = dd1_cr_proximal_ixx
-            + 0.036 * s20_t2 * dd1_cr_proximal_end_hy
-            + 0.036 * s20_t1 * dd1_cr_proximal_end_hz;
+            + 0.036
+                * (s20_t2 * dd1_cr_proximal_end_hy + s20_t1 * dd1_cr_proximal_end_hz);
         let dd1_cr_proximal_rolling_0_nx = 0.5 * dd1_cr_proximal_rolling_ixx;
         let dd1_cr_proximal_0_nx = 0.5 * dd1_cr_proximal_ixx;
         let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
         let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            - 0.018 * s20_t1 * dd1_cr_proximal_0_fy
-            + 0.018 * s20_t2 * dd1_cr_proximal_0_fz;
+            + 0.018 * (s20_t2 * dd1_cr_proximal_0_fz - s20_t1 * dd1_cr_proximal_0_fy);
         let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
         let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
         let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
-        let dd1_cr_middle_rolling_0_proximal_end_fy = s3_t1 * dd1_cr_middle_rolling_0_fy
-            - 0.5 * s3_t2 * cr_middle_rolling_0_fy - 0.5 * s3_t1 * cr_middle_rolling_0_fz
-            - s3_t2 * dd1_cr_middle_rolling_0_fz;
-        let dd1_cr_middle_rolling_0_proximal_end_fz = 0.5 * s3_t1
-            * cr_middle_rolling_0_fy - 0.5 * s3_t2 * cr_middle_rolling_0_fz
-            + s3_t2 * dd1_cr_middle_rolling_0_fy + s3_t1 * dd1_cr_middle_rolling_0_fz;
+        let dd1_cr_middle_rolling_0_proximal_end_fy = s28_t0 * cr_middle_rolling_0_fy
+            - s3_t2 * dd1_cr_middle_rolling_0_fz
+            + s3_t1 * (dd1_cr_middle_rolling_0_fy - 0.5 * cr_middle_rolling_0_fz);
+        let dd1_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd1_cr_middle_rolling_0_fy
+            + s28_t0 * cr_middle_rolling_0_fz
+            + s3_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
             - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
         let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
-            - 0.018 * s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz;
-        let dd1_cr_middle_0_middle_rolling_nx = 0.006 * s3_t1 * cr_middle_0_fz
-            + 0.006 * s3_t2 * cr_middle_0_fy;
-        let dd1_cr_middle_0_middle_rolling_fy = -0.5 * s3_t2 * cr_middle_0_fy
-            - 0.5 * s3_t1 * cr_middle_0_fz;
+            + 0.018
+                * (s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz
+                    - s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy);
+        let s39_t0 = s3_t1 * cr_middle_0_fz;
+        let dd1_cr_middle_0_middle_rolling_nx = 0.006
+            * (s3_t2 * cr_middle_0_fy + s39_t0);
+        let dd1_cr_middle_0_middle_rolling_fy = s28_t0 * cr_middle_0_fy - 0.5 * s39_t0;
         let dd1_cr_middle_0_middle_rolling_fz = 0.5 * s3_t1 * cr_middle_0_fy
-            - 0.5 * s3_t2 * cr_middle_0_fz;
-        let dd1_cr_middle_0_proximal_end_fy = s3_t1 * dd1_cr_middle_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_middle_0_middle_rolling_fy
-            - 0.5 * s3_t1 * cr_middle_0_middle_rolling_fz
-            - s3_t2 * dd1_cr_middle_0_middle_rolling_fz;
-        let dd1_cr_middle_0_proximal_end_fz = 0.5 * s3_t1 * cr_middle_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_middle_0_middle_rolling_fz
-            + s3_t2 * dd1_cr_middle_0_middle_rolling_fy
-            + s3_t1 * dd1_cr_middle_0_middle_rolling_fz;
+            + s28_t0 * cr_middle_0_fz;
+        let dd1_cr_middle_0_proximal_end_fy = s28_t0 * cr_middle_0_middle_rolling_fy
+            - s3_t2 * dd1_cr_middle_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_middle_0_middle_rolling_fy
+                    - 0.5 * cr_middle_0_middle_rolling_fz);
+        let dd1_cr_middle_0_proximal_end_fz = s3_t2 * dd1_cr_middle_0_middle_rolling_fy
+            + s28_t0 * cr_middle_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_middle_0_middle_rolling_fz
+                    + 0.5 * cr_middle_0_middle_rolling_fy);
         let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
             - 0.025 * dd1_cr_middle_0_proximal_end_fy;
         let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
-            - 0.018 * s20_t1 * dd1_cr_middle_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd1_cr_middle_0_proximal_end_fz;
-        let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006 * s3_t1
-            * cr_distal_rolling_0_middle_end_fz
-            + 0.006 * s3_t2 * cr_distal_rolling_0_middle_end_fy;
-        let dd1_cr_distal_rolling_0_middle_rolling_fy = -0.5 * s3_t2
-            * cr_distal_rolling_0_middle_end_fy
-            - 0.5 * s3_t1 * cr_distal_rolling_0_middle_end_fz;
+            + 0.018
+                * (s20_t2 * dd1_cr_middle_0_proximal_end_fz
+                    - s20_t1 * dd1_cr_middle_0_proximal_end_fy);
+        let s43_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fz;
+        let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
+            * (s3_t2 * cr_distal_rolling_0_middle_end_fy + s43_t0);
+        let dd1_cr_distal_rolling_0_middle_rolling_fy = s28_t0
+            * cr_distal_rolling_0_middle_end_fy - 0.5 * s43_t0;
         let dd1_cr_distal_rolling_0_middle_rolling_fz = 0.5 * s3_t1
             * cr_distal_rolling_0_middle_end_fy
-            - 0.5 * s3_t2 * cr_distal_rolling_0_middle_end_fz;
-        let dd1_cr_distal_rolling_0_proximal_end_fy = s3_t1
-            * dd1_cr_distal_rolling_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_distal_rolling_0_middle_rolling_fy
-            - 0.5 * s3_t1 * cr_distal_rolling_0_middle_rolling_fz
-            - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz;
-        let dd1_cr_distal_rolling_0_proximal_end_fz = 0.5 * s3_t1
+            + s28_t0 * cr_distal_rolling_0_middle_end_fz;
+        let dd1_cr_distal_rolling_0_proximal_end_fy = s28_t0
             * cr_distal_rolling_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_distal_rolling_0_middle_rolling_fz
-            + s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fy
-            + s3_t1 * dd1_cr_distal_rolling_0_middle_rolling_fz;
+            - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_distal_rolling_0_middle_rolling_fy
+                    - 0.5 * cr_distal_rolling_0_middle_rolling_fz);
+        let dd1_cr_distal_rolling_0_proximal_end_fz = s3_t2
+            * dd1_cr_distal_rolling_0_middle_rolling_fy
+            + s28_t0 * cr_distal_rolling_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_distal_rolling_0_middle_rolling_fz
+                    + 0.5 * cr_distal_rolling_0_middle_rolling_fy);
         let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
         let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
-            - 0.018 * s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz;
-        let dd1_cr_distal_0_middle_rolling_nx = 0.006 * s3_t1 * cr_distal_0_middle_end_fz
-            + 0.006 * s3_t2 * cr_distal_0_middle_end_fy;
-        let dd1_cr_distal_0_middle_rolling_fy = -0.5 * s3_t2 * cr_distal_0_middle_end_fy
-            - 0.5 * s3_t1 * cr_distal_0_middle_end_fz;
+            + 0.018
+                * (s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz
+                    - s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy);
+        let s47_t0 = s3_t1 * cr_distal_0_middle_end_fz;
+        let dd1_cr_distal_0_middle_rolling_nx = 0.006
+            * (s3_t2 * cr_distal_0_middle_end_fy + s47_t0);
+        let dd1_cr_distal_0_middle_rolling_fy = s28_t0 * cr_distal_0_middle_end_fy
+            - 0.5 * s47_t0;
         let dd1_cr_distal_0_middle_rolling_fz = 0.5 * s3_t1 * cr_distal_0_middle_end_fy
-            - 0.5 * s3_t2 * cr_distal_0_middle_end_fz;
-        let dd1_cr_distal_0_proximal_end_fy = s3_t1 * dd1_cr_distal_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_distal_0_middle_rolling_fy
-            - 0.5 * s3_t1 * cr_distal_0_middle_rolling_fz
-            - s3_t2 * dd1_cr_distal_0_middle_rolling_fz;
-        let dd1_cr_distal_0_proximal_end_fz = 0.5 * s3_t1 * cr_distal_0_middle_rolling_fy
-            - 0.5 * s3_t2 * cr_distal_0_middle_rolling_fz
-            + s3_t2 * dd1_cr_distal_0_middle_rolling_fy
-            + s3_t1 * dd1_cr_distal_0_middle_rolling_fz;
+            + s28_t0 * cr_distal_0_middle_end_fz;
+        let dd1_cr_distal_0_proximal_end_fy = s28_t0 * cr_distal_0_middle_rolling_fy
+            - s3_t2 * dd1_cr_distal_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_distal_0_middle_rolling_fy
+                    - 0.5 * cr_distal_0_middle_rolling_fz);
+        let dd1_cr_distal_0_proximal_end_fz = s3_t2 * dd1_cr_distal_0_middle_rolling_fy
+            + s28_t0 * cr_distal_0_middle_rolling_fz
+            + s3_t1
+                * (dd1_cr_distal_0_middle_rolling_fz
+                    + 0.5 * cr_distal_0_middle_rolling_fy);
         let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_0_proximal_end_fy;
         let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
-            - 0.018 * s20_t1 * dd1_cr_distal_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd1_cr_distal_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd1_cr_distal_0_proximal_end_fz
+                    - s20_t1 * dd1_cr_distal_0_proximal_end_fy);
         let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
-            + 0.5 * dd1_cr_proximal_rolling_0_nx + 0.5 * dd1_cr_proximal_0_nx;
-        let dd1_0_1 = 0.5 * dd1_cr_middle_rolling_0_proximal_nx
-            + 0.5 * dd1_cr_middle_rolling_0_proximal_rolling_nx
-            + 0.5 * dd1_cr_middle_0_proximal_nx
-            + 0.5 * dd1_cr_middle_0_proximal_rolling_nx;
-        let dd1_0_2 = 0.5 * dd1_cr_distal_rolling_0_proximal_nx
-            + 0.5 * dd1_cr_distal_rolling_0_proximal_rolling_nx
-            + 0.5 * dd1_cr_distal_0_proximal_nx
-            + 0.5 * dd1_cr_distal_0_proximal_rolling_nx;
+            + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
+        let dd1_0_1 = 0.5
+            * (dd1_cr_middle_rolling_0_proximal_nx
+                + dd1_cr_middle_rolling_0_proximal_rolling_nx
+                + dd1_cr_middle_0_proximal_nx + dd1_cr_middle_0_proximal_rolling_nx);
+        let dd1_0_2 = 0.5
+            * (dd1_cr_distal_rolling_0_proximal_nx
+                + dd1_cr_distal_rolling_0_proximal_rolling_nx
+                + dd1_cr_distal_0_proximal_nx + dd1_cr_distal_0_proximal_rolling_nx);
         let dd1_1_1 = dd1_cr_middle_0_middle_rolling_nx
             + 0.5 * dd1_cr_middle_rolling_0_nx;
-        let dd1_1_2 = 0.5 * dd1_cr_distal_rolling_0_middle_rolling_nx
-            + 0.5 * dd1_cr_distal_0_middle_rolling_nx;
+        let dd1_1_2 = 0.5
+            * (dd1_cr_distal_rolling_0_middle_rolling_nx
+                + dd1_cr_distal_0_middle_rolling_nx);
         // dd2_: derivatives along th3
         let dd2_cr_distal_rolling_hy = -3.1e-5 * s0_t1;
         let dd2_cr_distal_rolling_hz = -3.1e-5 * s0_t2;
         let dd2_cr_distal_rolling_ixx = -5.58e-7 * s0_t2;
-        let dd2_cr_middle_end_hy = s0_t1 * dd2_cr_distal_rolling_hy
-            - 0.5 * s0_t2 * cr_distal_rolling_hy - 0.5 * s0_t1 * cr_distal_rolling_hz
-            - s0_t2 * dd2_cr_distal_rolling_hz;
-        let dd2_cr_middle_end_hz = 0.5 * s0_t1 * cr_distal_rolling_hy
-            - 0.5 * s0_t2 * cr_distal_rolling_hz + s0_t2 * dd2_cr_distal_rolling_hy
-            + s0_t1 * dd2_cr_distal_rolling_hz;
+        let s53_t0 = -0.5 * s0_t2;
+        let dd2_cr_middle_end_hy = s53_t0 * cr_distal_rolling_hy
+            - s0_t2 * dd2_cr_distal_rolling_hz
+            + s0_t1 * (dd2_cr_distal_rolling_hy - 0.5 * cr_distal_rolling_hz);
+        let dd2_cr_middle_end_hz = s0_t2 * dd2_cr_distal_rolling_hy
+            + s53_t0 * cr_distal_rolling_hz
+            + s0_t1 * (0.5 * cr_distal_rolling_hy + dd2_cr_distal_rolling_hz);
         let dd2_cr_middle_ixx = dd2_cr_distal_rolling_ixx + 0.029 * dd2_cr_middle_end_hz;
+        let s55_t0 = s3_t2 * dd2_cr_middle_end_hy + s3_t1 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_rolling_hy = s3_t1 * dd2_cr_middle_end_hy
             - s3_t2 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_hz = s3_t2 * dd2_cr_middle_end_hy
-            + s3_t1 * dd2_cr_middle_end_hz;
-        let dd2_cr_middle_rolling_ixx = dd2_cr_middle_ixx
-            + 0.024 * s3_t2 * dd2_cr_middle_end_hy
-            + 0.024 * s3_t1 * dd2_cr_middle_end_hz;
+        let dd2_cr_middle_rolling_hz = s55_t0;
+        let dd2_cr_middle_rolling_ixx = dd2_cr_middle_ixx + 0.024 * s55_t0;
         let dd2_cr_proximal_end_hy = s3_t1 * dd2_cr_middle_rolling_hy
             - s3_t2 * dd2_cr_middle_rolling_hz;
         let dd2_cr_proximal_end_hz = s3_t2 * dd2_cr_middle_rolling_hy
@@ -4820,15 +4788,14 @@ pub mod f32 {
         let dd2_cr_proximal_ixx = dd2_cr_middle_rolling_ixx
             + 0.05 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_rolling_ixx = dd2_cr_proximal_ixx
-            + 0.036 * s20_t2 * dd2_cr_proximal_end_hy
-            + 0.036 * s20_t1 * dd2_cr_proximal_end_hz;
+            + 0.036
+                * (s20_t2 * dd2_cr_proximal_end_hy + s20_t1 * dd2_cr_proximal_end_hz);
         let dd2_cr_proximal_rolling_0_nx = 0.5 * dd2_cr_proximal_rolling_ixx;
         let dd2_cr_proximal_0_nx = 0.5 * dd2_cr_proximal_ixx;
         let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
         let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            - 0.018 * s20_t1 * dd2_cr_proximal_0_fy
-            + 0.018 * s20_t2 * dd2_cr_proximal_0_fz;
+            + 0.018 * (s20_t2 * dd2_cr_proximal_0_fz - s20_t1 * dd2_cr_proximal_0_fy);
         let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
         let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
         let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
@@ -4839,15 +4806,17 @@ pub mod f32 {
         let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
             - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
         let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
-            - 0.018 * s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz
+                    - s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy);
         let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
         let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
+        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy;
+        let s67_t1 = s3_t2 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx
-            - 0.012 * s3_t1 * dd2_cr_middle_0_fy + 0.012 * s3_t2 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_middle_rolling_fy = s3_t1 * dd2_cr_middle_0_fy
-            - s3_t2 * dd2_cr_middle_0_fz;
+            + 0.012 * (s67_t1 - s67_t0);
+        let dd2_cr_middle_0_middle_rolling_fy = s67_t0 - s67_t1;
         let dd2_cr_middle_0_middle_rolling_fz = s3_t2 * dd2_cr_middle_0_fy
             + s3_t1 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_proximal_end_fy = s3_t1 * dd2_cr_middle_0_middle_rolling_fy
@@ -4857,25 +4826,25 @@ pub mod f32 {
         let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
             - 0.025 * dd2_cr_middle_0_proximal_end_fy;
         let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
-            - 0.018 * s20_t1 * dd2_cr_middle_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd2_cr_middle_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd2_cr_middle_0_proximal_end_fz
+                    - s20_t1 * dd2_cr_middle_0_proximal_end_fy);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
         let dd2_cr_distal_rolling_0_fy = -0.5 * dd2_cr_distal_rolling_hz;
         let dd2_cr_distal_rolling_0_fz = 0.5 * dd2_cr_distal_rolling_hy;
-        let dd2_cr_distal_rolling_0_middle_end_fy = s0_t1 * dd2_cr_distal_rolling_0_fy
-            - 0.5 * s0_t2 * cr_distal_rolling_0_fy - 0.5 * s0_t1 * cr_distal_rolling_0_fz
-            - s0_t2 * dd2_cr_distal_rolling_0_fz;
-        let dd2_cr_distal_rolling_0_middle_end_fz = 0.5 * s0_t1 * cr_distal_rolling_0_fy
-            - 0.5 * s0_t2 * cr_distal_rolling_0_fz + s0_t2 * dd2_cr_distal_rolling_0_fy
-            + s0_t1 * dd2_cr_distal_rolling_0_fz;
+        let dd2_cr_distal_rolling_0_middle_end_fy = s53_t0 * cr_distal_rolling_0_fy
+            - s0_t2 * dd2_cr_distal_rolling_0_fz
+            + s0_t1 * (dd2_cr_distal_rolling_0_fy - 0.5 * cr_distal_rolling_0_fz);
+        let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
+            + s53_t0 * cr_distal_rolling_0_fz
+            + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
             - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
+        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy;
+        let s74_t1 = s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
         let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
-            - 0.012 * s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy
-            + 0.012 * s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
-        let dd2_cr_distal_rolling_0_middle_rolling_fy = s3_t1
-            * dd2_cr_distal_rolling_0_middle_end_fy
-            - s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+            + 0.012 * (s74_t1 - s74_t0);
+        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0 - s74_t1;
         let dd2_cr_distal_rolling_0_middle_rolling_fz = s3_t2
             * dd2_cr_distal_rolling_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
@@ -4888,26 +4857,29 @@ pub mod f32 {
         let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
         let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
-            - 0.018 * s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz
+                    - s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy);
         let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
-        let dd2_cr_distal_0_middle_end_fy = s0_t1 * dd2_cr_distal_0_distal_rolling_fy
-            - 0.5 * s0_t2 * cr_distal_0_distal_rolling_fy
-            - 0.5 * s0_t1 * cr_distal_0_distal_rolling_fz
-            - s0_t2 * dd2_cr_distal_0_distal_rolling_fz;
-        let dd2_cr_distal_0_middle_end_fz = 0.5 * s0_t1 * cr_distal_0_distal_rolling_fy
-            - 0.5 * s0_t2 * cr_distal_0_distal_rolling_fz
-            + s0_t2 * dd2_cr_distal_0_distal_rolling_fy
-            + s0_t1 * dd2_cr_distal_0_distal_rolling_fz;
+        let dd2_cr_distal_0_middle_end_fy = s53_t0 * cr_distal_0_distal_rolling_fy
+            - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
+            + s0_t1
+                * (dd2_cr_distal_0_distal_rolling_fy
+                    - 0.5 * cr_distal_0_distal_rolling_fz);
+        let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
+            + s53_t0 * cr_distal_0_distal_rolling_fz
+            + s0_t1
+                * (dd2_cr_distal_0_distal_rolling_fz
+                    + 0.5 * cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
             - 0.0145 * dd2_cr_distal_0_middle_end_fy;
+        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy;
+        let s81_t1 = s3_t2 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
-            - 0.012 * s3_t1 * dd2_cr_distal_0_middle_end_fy
-            + 0.012 * s3_t2 * dd2_cr_distal_0_middle_end_fz;
-        let dd2_cr_distal_0_middle_rolling_fy = s3_t1 * dd2_cr_distal_0_middle_end_fy
-            - s3_t2 * dd2_cr_distal_0_middle_end_fz;
+            + 0.012 * (s81_t1 - s81_t0);
+        let dd2_cr_distal_0_middle_rolling_fy = s81_t0 - s81_t1;
         let dd2_cr_distal_0_middle_rolling_fz = s3_t2 * dd2_cr_distal_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_proximal_end_fy = s3_t1 * dd2_cr_distal_0_middle_rolling_fy
@@ -4917,23 +4889,25 @@ pub mod f32 {
         let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_0_proximal_end_fy;
         let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
-            - 0.018 * s20_t1 * dd2_cr_distal_0_proximal_end_fy
-            + 0.018 * s20_t2 * dd2_cr_distal_0_proximal_end_fz;
+            + 0.018
+                * (s20_t2 * dd2_cr_distal_0_proximal_end_fz
+                    - s20_t1 * dd2_cr_distal_0_proximal_end_fy);
         let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
-            + 0.5 * dd2_cr_proximal_rolling_0_nx + 0.5 * dd2_cr_proximal_0_nx;
-        let dd2_0_1 = 0.5 * dd2_cr_middle_rolling_0_proximal_nx
-            + 0.5 * dd2_cr_middle_rolling_0_proximal_rolling_nx
-            + 0.5 * dd2_cr_middle_0_proximal_nx
-            + 0.5 * dd2_cr_middle_0_proximal_rolling_nx;
-        let dd2_0_2 = 0.5 * dd2_cr_distal_rolling_0_proximal_nx
-            + 0.5 * dd2_cr_distal_rolling_0_proximal_rolling_nx
-            + 0.5 * dd2_cr_distal_0_proximal_nx
-            + 0.5 * dd2_cr_distal_0_proximal_rolling_nx;
+            + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
+        let dd2_0_1 = 0.5
+            * (dd2_cr_middle_rolling_0_proximal_nx
+                + dd2_cr_middle_rolling_0_proximal_rolling_nx
+                + dd2_cr_middle_0_proximal_nx + dd2_cr_middle_0_proximal_rolling_nx);
+        let dd2_0_2 = 0.5
+            * (dd2_cr_distal_rolling_0_proximal_nx
+                + dd2_cr_distal_rolling_0_proximal_rolling_nx
+                + dd2_cr_distal_0_proximal_nx + dd2_cr_distal_0_proximal_rolling_nx);
         let dd2_1_1 = dd2_cr_middle_0_middle_rolling_nx
-            + 0.5 * dd2_cr_middle_rolling_0_nx + 0.5 * dd2_cr_middle_0_nx;
-        let dd2_1_2 = 0.5 * dd2_cr_distal_rolling_0_middle_nx
-            + 0.5 * dd2_cr_distal_rolling_0_middle_rolling_nx
-            + 0.5 * dd2_cr_distal_0_middle_nx + 0.5 * dd2_cr_distal_0_middle_rolling_nx;
+            + 0.5 * (dd2_cr_middle_rolling_0_nx + dd2_cr_middle_0_nx);
+        let dd2_1_2 = 0.5
+            * (dd2_cr_distal_rolling_0_middle_nx
+                + dd2_cr_distal_rolling_0_middle_rolling_nx + dd2_cr_distal_0_middle_nx
+                + dd2_cr_distal_0_middle_rolling_nx);
         let dd2_2_2 = dd2_cr_distal_0_distal_rolling_nx
             + 0.5 * dd2_cr_distal_rolling_0_nx;
         // outputs
@@ -4973,11 +4947,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (170 ops for this part; the Lagrangian terms would take 3115).
+    /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1451).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 170 (62 add, 102 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 167 (62 add, 99 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -5067,9 +5041,9 @@ pub mod f32 {
         let id_proximal_rolling_nx = id_proximal_nx - 0.018 * id_proximal_rfy;
         // outputs
         [
-            0.5 * id_proximal_nx + 0.5 * id_proximal_rolling_nx,
-            0.5 * id_middle_nx + 0.5 * id_middle_rolling_nx,
-            0.5 * id_distal_nx + 0.5 * id_distal_rolling_nx,
+            0.5 * (id_proximal_nx + id_proximal_rolling_nx),
+            0.5 * (id_middle_nx + id_middle_rolling_nx),
+            0.5 * (id_distal_nx + id_distal_rolling_nx),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -5078,11 +5052,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (137 ops for this part; the Lagrangian terms would take 2933). `D` is computed by the symbolic composite-rigid-body algorithm (218 ops for this part; the Lagrangian terms would take 864).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1364). `D` is computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 409).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 382 (136 add, 237 mul, 3 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 349 (135 add, 205 mul, 3 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -5167,11 +5141,10 @@ pub mod f32 {
             + s13_t1 * cr_distal_rolling_hz;
         let cr_middle_hz = cr_middle_end_hz + 0.000203;
         let cr_middle_ixx = cr_distal_rolling_ixx + 0.029 * cr_middle_end_hz + 2.715e-6;
+        let s34_t0 = s7_t2 * cr_middle_end_hy + s7_t1 * cr_middle_hz;
         let cr_middle_rolling_hy = s7_t1 * cr_middle_end_hy - s7_t2 * cr_middle_hz;
-        let cr_middle_rolling_hz = s7_t2 * cr_middle_end_hy + s7_t1 * cr_middle_hz
-            + 0.00024;
-        let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s7_t1 * cr_middle_hz
-            + 0.024 * s7_t2 * cr_middle_end_hy + 2.88e-6;
+        let cr_middle_rolling_hz = s34_t0 + 0.00024;
+        let cr_middle_rolling_ixx = cr_middle_ixx + 0.024 * s34_t0 + 2.88e-6;
         let cr_proximal_end_hy = s7_t1 * cr_middle_rolling_hy
             - s7_t2 * cr_middle_rolling_hz;
         let cr_proximal_end_hz = s7_t2 * cr_middle_rolling_hy
@@ -5179,14 +5152,14 @@ pub mod f32 {
         let cr_proximal_hz = cr_proximal_end_hz + 0.00075;
         let cr_proximal_ixx = cr_middle_rolling_ixx + 0.05 * cr_proximal_end_hz
             + 1.6986667e-5;
-        let cr_proximal_rolling_ixx = cr_proximal_ixx + 0.036 * s1_t1 * cr_proximal_hz
-            + 0.036 * s1_t2 * cr_proximal_end_hy + 1.296e-5;
+        let cr_proximal_rolling_ixx = cr_proximal_ixx
+            + 0.036 * (s1_t2 * cr_proximal_end_hy + s1_t1 * cr_proximal_hz) + 1.296e-5;
         let cr_proximal_rolling_0_nx = 0.5 * cr_proximal_rolling_ixx;
         let cr_proximal_0_nx = 0.5 * cr_proximal_ixx;
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            + 0.018 * s1_t2 * cr_proximal_0_fz - 0.018 * s1_t1 * cr_proximal_0_fy;
+            + 0.018 * (s1_t2 * cr_proximal_0_fz - s1_t1 * cr_proximal_0_fy);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
@@ -5197,15 +5170,16 @@ pub mod f32 {
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
-            + 0.018 * s1_t2 * cr_middle_rolling_0_proximal_end_fz
-            - 0.018 * s1_t1 * cr_middle_rolling_0_proximal_end_fy;
+            + 0.018
+                * (s1_t2 * cr_middle_rolling_0_proximal_end_fz
+                    - s1_t1 * cr_middle_rolling_0_proximal_end_fy);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx
-            + 0.012 * s7_t2 * cr_middle_0_fz - 0.012 * s7_t1 * cr_middle_0_fy;
-        let cr_middle_0_middle_rolling_fy = s7_t1 * cr_middle_0_fy
-            - s7_t2 * cr_middle_0_fz;
+        let s46_t0 = s7_t1 * cr_middle_0_fy;
+        let s46_t1 = s7_t2 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx + 0.012 * (s46_t1 - s46_t0);
+        let cr_middle_0_middle_rolling_fy = s46_t0 - s46_t1;
         let cr_middle_0_middle_rolling_fz = s7_t2 * cr_middle_0_fy
             + s7_t1 * cr_middle_0_fz;
         let cr_middle_0_proximal_end_fy = s7_t1 * cr_middle_0_middle_rolling_fy
@@ -5215,8 +5189,9 @@ pub mod f32 {
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
-            + 0.018 * s1_t2 * cr_middle_0_proximal_end_fz
-            - 0.018 * s1_t1 * cr_middle_0_proximal_end_fy;
+            + 0.018
+                * (s1_t2 * cr_middle_0_proximal_end_fz
+                    - s1_t1 * cr_middle_0_proximal_end_fy);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
@@ -5226,12 +5201,11 @@ pub mod f32 {
             + s13_t1 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
+        let s53_t0 = s7_t1 * cr_distal_rolling_0_middle_end_fy;
+        let s53_t1 = s7_t2 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
-            + 0.012 * s7_t2 * cr_distal_rolling_0_middle_end_fz
-            - 0.012 * s7_t1 * cr_distal_rolling_0_middle_end_fy;
-        let cr_distal_rolling_0_middle_rolling_fy = s7_t1
-            * cr_distal_rolling_0_middle_end_fy
-            - s7_t2 * cr_distal_rolling_0_middle_end_fz;
+            + 0.012 * (s53_t1 - s53_t0);
+        let cr_distal_rolling_0_middle_rolling_fy = s53_t0 - s53_t1;
         let cr_distal_rolling_0_middle_rolling_fz = s7_t2
             * cr_distal_rolling_0_middle_end_fy
             + s7_t1 * cr_distal_rolling_0_middle_end_fz;
@@ -5244,8 +5218,9 @@ pub mod f32 {
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
-            + 0.018 * s1_t2 * cr_distal_rolling_0_proximal_end_fz
-            - 0.018 * s1_t1 * cr_distal_rolling_0_proximal_end_fy;
+            + 0.018
+                * (s1_t2 * cr_distal_rolling_0_proximal_end_fz
+                    - s1_t1 * cr_distal_rolling_0_proximal_end_fy);
         let cr_distal_0_distal_rolling_nx = 2.79e-7 * s13_t1 + 3.8433333e-7;
         let cr_distal_0_distal_rolling_fy = -3.1e-5 * s13_t1;
         let cr_distal_0_distal_rolling_fz = -3.1e-5 * s13_t2;
@@ -5255,11 +5230,11 @@ pub mod f32 {
             + s13_t1 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
+        let s60_t0 = s7_t1 * cr_distal_0_middle_end_fy;
+        let s60_t1 = s7_t2 * cr_distal_0_middle_end_fz;
         let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx
-            + 0.012 * s7_t2 * cr_distal_0_middle_end_fz
-            - 0.012 * s7_t1 * cr_distal_0_middle_end_fy;
-        let cr_distal_0_middle_rolling_fy = s7_t1 * cr_distal_0_middle_end_fy
-            - s7_t2 * cr_distal_0_middle_end_fz;
+            + 0.012 * (s60_t1 - s60_t0);
+        let cr_distal_0_middle_rolling_fy = s60_t0 - s60_t1;
         let cr_distal_0_middle_rolling_fz = s7_t2 * cr_distal_0_middle_end_fy
             + s7_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_proximal_end_fy = s7_t1 * cr_distal_0_middle_rolling_fy
@@ -5269,27 +5244,28 @@ pub mod f32 {
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
-            + 0.018 * s1_t2 * cr_distal_0_proximal_end_fz
-            - 0.018 * s1_t1 * cr_distal_0_proximal_end_fy;
+            + 0.018
+                * (s1_t2 * cr_distal_0_proximal_end_fz
+                    - s1_t1 * cr_distal_0_proximal_end_fy);
         // D and tau - C qd - G - F for the solve
-        let d0_0 = 0.5 * cr_proximal_rolling_0_nx + 0.5 * cr_proximal_0_nx
-            + cr_proximal_0_proximal_rolling_nx;
-        let d0_1 = 0.5 * cr_middle_rolling_0_proximal_nx
-            + 0.5 * cr_middle_rolling_0_proximal_rolling_nx
-            + 0.5 * cr_middle_0_proximal_nx + 0.5 * cr_middle_0_proximal_rolling_nx;
-        let d0_2 = 0.5 * cr_distal_rolling_0_proximal_nx
-            + 0.5 * cr_distal_rolling_0_proximal_rolling_nx
-            + 0.5 * cr_distal_0_proximal_nx + 0.5 * cr_distal_0_proximal_rolling_nx;
-        let d1_1 = 0.5 * cr_middle_rolling_0_nx + 0.5 * cr_middle_0_nx
-            + cr_middle_0_middle_rolling_nx;
-        let d1_2 = 0.5 * cr_distal_rolling_0_middle_nx
-            + 0.5 * cr_distal_rolling_0_middle_rolling_nx + 0.5 * cr_distal_0_middle_nx
-            + 0.5 * cr_distal_0_middle_rolling_nx;
+        let d0_0 = cr_proximal_0_proximal_rolling_nx
+            + 0.5 * (cr_proximal_rolling_0_nx + cr_proximal_0_nx);
+        let d0_1 = 0.5
+            * (cr_middle_rolling_0_proximal_nx + cr_middle_rolling_0_proximal_rolling_nx
+                + cr_middle_0_proximal_nx + cr_middle_0_proximal_rolling_nx);
+        let d0_2 = 0.5
+            * (cr_distal_rolling_0_proximal_nx + cr_distal_rolling_0_proximal_rolling_nx
+                + cr_distal_0_proximal_nx + cr_distal_0_proximal_rolling_nx);
+        let d1_1 = cr_middle_0_middle_rolling_nx
+            + 0.5 * (cr_middle_rolling_0_nx + cr_middle_0_nx);
+        let d1_2 = 0.5
+            * (cr_distal_rolling_0_middle_nx + cr_distal_rolling_0_middle_rolling_nx
+                + cr_distal_0_middle_nx + cr_distal_0_middle_rolling_nx);
         let d2_2 = 0.5 * cr_distal_rolling_0_nx + cr_distal_0_distal_rolling_nx
             + 1.9216667e-7;
-        let b0 = th1_tau - 0.5 * bi_proximal_rolling_nx - 0.5 * bi_proximal_nx;
-        let b1 = th2_tau - 0.5 * bi_middle_rolling_nx - 0.5 * bi_middle_nx;
-        let b2 = th3_tau - 0.5 * bi_distal_rolling_nx - 0.5 * bi_distal_nx;
+        let b0 = th1_tau + 0.5 * (-bi_proximal_rolling_nx - bi_proximal_nx);
+        let b1 = th2_tau + 0.5 * (-bi_middle_rolling_nx - bi_middle_nx);
+        let b2 = th3_tau + 0.5 * (-bi_distal_rolling_nx - bi_distal_nx);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -5310,11 +5286,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (136 ops for this part; `1/2 qd^T D qd` would take 884).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 426).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 136 (48 add, 82 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -5381,13 +5357,14 @@ pub mod f32 {
         let p_proximal_rfy = s3_t1 * p_proximal_fy - s3_t2 * p_proximal_fz;
         let p_proximal_rolling_nx = p_proximal_nx - 0.018 * p_proximal_rfy;
         // outputs
-        0.5 * th1_d * (0.5 * p_proximal_nx + 0.5 * p_proximal_rolling_nx)
-            + 0.5 * th2_d * (0.5 * p_middle_nx + 0.5 * p_middle_rolling_nx)
-            + 0.5 * th3_d * (0.5 * p_distal_nx + 0.5 * p_distal_rolling_nx)
+        0.5
+            * (th1_d * 0.5 * (p_proximal_nx + p_proximal_rolling_nx)
+                + th2_d * 0.5 * (p_middle_nx + p_middle_rolling_nx)
+                + th3_d * 0.5 * (p_distal_nx + p_distal_rolling_nx))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed by world poses bound link by link (56 ops for this part; expanded world positions would take 154).
+    /// Computed by world poses bound link by link (56 ops for this part; expanded world positions would take 63).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///

@@ -137,7 +137,7 @@ fn jacobian_rate_kernels(
 /// Expanded products let trigonometric pairs cancel (axis-aligned twists);
 /// for general twists and soft segments they swell with every link, the
 /// link-by-link staged forms do not: each kernel takes the cheaper.
-fn cheaper(cx: &Ctx, exprs: Vec<Id>, staged: Staged) -> (Report, Staged) {
+fn cheaper(cx: &mut Ctx, exprs: Vec<Id>, staged: Staged) -> (Report, Staged) {
     let c = Choice::cheaper(cx, staged, Staged::plain(exprs))
         .named("link-by-link products of the frame transforms", "the expanded products");
     (c.report("Computed"), c.value)

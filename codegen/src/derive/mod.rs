@@ -200,6 +200,10 @@ pub fn derive_with<'m>(
             }));
         }
     }
+    // the factor and term pairs a kernel's products and sums share, once
+    for k in &mut kernels {
+        k.share_pairs(&mut cx);
+    }
     let owners = owners(&cx, &low)?;
     validate(&cx, &kernels, &owners)?;
     Ok(Derived { cx, low, kernels })

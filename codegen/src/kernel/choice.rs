@@ -5,6 +5,10 @@
 //! algorithm, link-by-link products, forward-mode tangents of staged code)
 //! and a *symbolic* one (Lagrangian terms, expanded products).
 //!
+//! Both forms are counted as they are emitted, after CSE and with the
+//! factor and term pairs their products and sums share computed once
+//! ([`crate::sym::pairs`]).
+//!
 //! A [`Choice`] holds the winner and both counts; its [`Report`] is the
 //! structured record kernels carry (and `modelc stats` prints), whose
 //! [`Display`](std::fmt::Display) is the sentence in the kernel's docs.
@@ -44,9 +48,9 @@ pub(crate) struct Choice {
 
 impl Choice {
     /// Only the staged form exists, the symbolic one not formed because of `why`.
-    pub(crate) fn staged_only_because(cx: &Ctx, staged: Staged, why: &'static str) -> Choice {
+    pub(crate) fn staged_only_because(cx: &mut Ctx, staged: Staged, why: &'static str) -> Choice {
         Choice {
-            staged_ops: staged.op_count(cx).total() as usize,
+            staged_ops: staged.shared_op_count(cx),
             symbolic_ops: None,
             value: staged,
             names: DYNAMICS_FORMS,
@@ -54,12 +58,11 @@ impl Choice {
         }
     }
 
-    /// The cheaper of the two forms (the symbolic one on a tie).
-    pub(crate) fn cheaper(cx: &Ctx, staged: Staged, symbolic: Staged) -> Choice {
-        let (a, b) = (
-            staged.op_count(cx).total() as usize,
-            symbolic.op_count(cx).total() as usize,
-        );
+    /// The cheaper of the two forms (the symbolic one on a tie), each
+    /// counted as it is emitted: after CSE with the shared factor and term
+    /// pairs computed once ([`Staged::shared_op_count`]).
+    pub(crate) fn cheaper(cx: &mut Ctx, staged: Staged, symbolic: Staged) -> Choice {
+        let (a, b) = (staged.shared_op_count(cx), symbolic.shared_op_count(cx));
         Choice {
             value: if a < b { staged } else { symbolic },
             staged_ops: a,

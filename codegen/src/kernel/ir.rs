@@ -115,7 +115,15 @@ impl Kernel {
 
     /// Operation counts after CSE, all stages included.
     pub fn op_count(&self, cx: &Ctx) -> OpCount {
-        self.lower(cx).op_count(cx)
+        count(cx, &self.stages, &self.exprs)
+    }
+
+    /// Compute the factor and term pairs that the kernel's products and
+    /// sums share once (see [`share_pairs`]).
+    pub(crate) fn share_pairs(&mut self, cx: &mut Ctx) {
+        let (stages, exprs) = share_pairs(cx, &self.stages, &self.exprs);
+        self.stages = stages;
+        self.exprs = exprs;
     }
 
     /// Operation counts with no sharing at all (every output written out).
@@ -146,18 +154,7 @@ impl Kernel {
 /// are dropped (walking the stages backwards), and temporaries of earlier
 /// stages stay in scope, so later stages reuse them (cross-stage CSE).
 pub(crate) fn lower(cx: &Ctx, stages: &[Stage], exprs: &[Id]) -> Lowered {
-    // bindings nothing uses are dropped (walking the stages backwards)
-    let mut live: HashSet<SymId> = cx.free_symbols(exprs).into_iter().collect();
-    let mut kept: Vec<Vec<(SymId, Id)>> = vec![Vec::new(); stages.len()];
-    for (si, s) in stages.iter().enumerate().rev() {
-        for &(sym, e) in &s.bindings {
-            if live.contains(&sym) {
-                kept[si].push((sym, e));
-            }
-        }
-        let ids: Vec<Id> = kept[si].iter().map(|b| b.1).collect();
-        live.extend(cx.free_symbols(&ids));
-    }
+    let kept = live_bindings(cx, stages, exprs);
     // temporaries of earlier stages stay in scope: later stages reuse them
     let mut known: HashSet<Id> = HashSet::new();
     let mut programs = Vec::with_capacity(stages.len());
@@ -174,6 +171,57 @@ pub(crate) fn lower(cx: &Ctx, stages: &[Stage], exprs: &[Id]) -> Lowered {
         stages: programs,
         outputs: Program::build_after(cx, exprs, &known),
     }
+}
+
+/// The operations after CSE of [`lower`]'s programs, without building them.
+pub(crate) fn count(cx: &Ctx, stages: &[Stage], exprs: &[Id]) -> OpCount {
+    let mut known: HashSet<Id> = HashSet::new();
+    let mut total = OpCount::default();
+    for s in live_bindings(cx, stages, exprs).iter().filter(|s| !s.is_empty()) {
+        let ids: Vec<Id> = s.iter().map(|b| b.1).collect();
+        total += Program::count_after(cx, &ids, &mut known);
+    }
+    total += Program::count_after(cx, exprs, &mut known);
+    total
+}
+
+/// The stages' bindings something uses, per stage (bindings nothing uses
+/// are dropped, walking the stages backwards).
+fn live_bindings(cx: &Ctx, stages: &[Stage], exprs: &[Id]) -> Vec<Vec<(SymId, Id)>> {
+    let mut live: HashSet<SymId> = cx.free_symbols(exprs).into_iter().collect();
+    let mut kept: Vec<Vec<(SymId, Id)>> = vec![Vec::new(); stages.len()];
+    for (si, s) in stages.iter().enumerate().rev() {
+        for &(sym, e) in &s.bindings {
+            if live.contains(&sym) {
+                kept[si].push((sym, e));
+            }
+        }
+        let ids: Vec<Id> = kept[si].iter().map(|b| b.1).collect();
+        live.extend(cx.free_symbols(&ids));
+    }
+    kept
+}
+
+/// Stages and outputs with the factor and term pairs their products and
+/// sums share computed once ([`Ctx::share_pairs`], kept only when it
+/// lowers the count after CSE); the bindings nothing uses are dropped.
+pub(crate) fn share_pairs(cx: &mut Ctx, stages: &[Stage], exprs: &[Id]) -> (Vec<Stage>, Vec<Id>) {
+    let kept: Vec<Vec<(SymId, Id)>> = live_bindings(cx, stages, exprs)
+        .into_iter()
+        .filter(|s| !s.is_empty())
+        .collect();
+    let mut groups: Vec<Vec<Id>> = kept.iter().map(|s| s.iter().map(|b| b.1).collect()).collect();
+    groups.push(exprs.to_vec());
+    let mut shared = cx.share_pairs(&groups);
+    let exprs = shared.pop().unwrap_or_default();
+    let stages = kept
+        .iter()
+        .zip(shared)
+        .map(|(s, ids)| Stage {
+            bindings: s.iter().map(|b| b.0).zip(ids).collect(),
+        })
+        .collect();
+    (stages, exprs)
 }
 
 /// A stage-bound value, else the caller's environment.

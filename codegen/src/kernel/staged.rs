@@ -3,7 +3,7 @@
 //! variables. Derivations build them (Newton-Euler passes, link-by-link
 //! products, factorisations); kernels carry their stages.
 
-use super::ir::{lower, Stage};
+use super::ir::{count, share_pairs, Stage};
 use crate::sym::{Ctx, Id, Node, OpCount, SymId};
 use std::collections::HashMap;
 
@@ -46,7 +46,15 @@ impl Staged {
     /// Operations after CSE, all stages included (bindings nothing uses are
     /// not counted: they are not emitted).
     pub(crate) fn op_count(&self, cx: &Ctx) -> OpCount {
-        lower(cx, &self.stages, &self.values).op_count(cx)
+        count(cx, &self.stages, &self.values)
+    }
+
+    /// Operations after CSE once the factor and term pairs the products
+    /// and sums share are computed once, as the kernel is emitted (see
+    /// [`super::ir::share_pairs`]).
+    pub(crate) fn shared_op_count(&self, cx: &mut Ctx) -> usize {
+        let (stages, values) = share_pairs(cx, &self.stages, &self.values);
+        count(cx, &stages, &values).total() as usize
     }
 }
 

@@ -21,7 +21,24 @@ use crate::sym::{Ctx, Id};
 /// `F = I^c_i S` (`n = I_o w + h x v`, `f = m v - h x w`) gives `D` entries
 /// `S_b . F` with the columns of frame `i`, and then, carried to the root by
 /// `X^* (n, f) = (R n + r x R f, R f)`, with the columns of every ancestor.
+///
+/// The congruence `R I_o R^T` is formed in two ways, and the form with
+/// fewer operations after CSE is returned: expanded (the entries become
+/// sums of `cos^2`, `cos sin`, `sin^2` terms, which is cheap when the
+/// twist angles are multiples of 90 degrees and the rotation entries are
+/// single terms), or with `R I_o` bound first (two plain 3x3 products,
+/// cheaper for general twist angles).
 pub(crate) fn crba(cx: &mut Ctx, low: &Lowering, tree: &Tree, rotor: &[Id]) -> Staged {
+    let expanded = crba_with(cx, low, tree, rotor, false);
+    let bound = crba_with(cx, low, tree, rotor, true);
+    if bound.op_count(cx).total() < expanded.op_count(cx).total() {
+        bound
+    } else {
+        expanded
+    }
+}
+
+fn crba_with(cx: &mut Ctx, low: &Lowering, tree: &Tree, rotor: &[Id], bind_ri: bool) -> Staged {
     let n = low.n();
     let nf = tree.len();
     let mut bx = Binder {
@@ -74,7 +91,15 @@ pub(crate) fn crba(cx: &mut Ctx, low: &Lowering, tree: &Tree, rotor: &[Id]) -> S
             let mr = linalg::scale3(cx, m, &x.p);
             let h_up = linalg::add3(cx, &rh, &mr);
             let rt = linalg::transpose(&x.r);
-            let ri = linalg::mat_mul(cx, &x.r, &ib);
+            let mut ri = linalg::mat_mul(cx, &x.r, &ib);
+            if bind_ri {
+                for (r, row) in ri.iter_mut().enumerate() {
+                    for (c, e) in row.iter_mut().enumerate() {
+                        *e = bx.bind(cx, &format!("{name}_ri{r}{c}"), *e);
+                    }
+                }
+                bx.close_stage();
+            }
             let rir = linalg::mat_mul(cx, &ri, &rt);
             let rrh = linalg::dot(cx, &x.p, &rh);
             let two = cx.int(2);

@@ -88,7 +88,7 @@ pub(crate) fn inverse_dynamics(
     with_gravity: bool,
     prefix: &str,
 ) -> Staged {
-    pass(cx, low, tree, None, qd, qdd, with_gravity, prefix)
+    cheaper_pass(cx, low, tree, None, qd, qdd, with_gravity, prefix)
 }
 
 /// A body's inertial parameters in the form `tau` is linear in: mass `m`,
@@ -117,7 +117,31 @@ pub(crate) fn inverse_dynamics_linear(
     with_gravity: bool,
     prefix: &str,
 ) -> Staged {
-    pass(cx, low, tree, Some(bodies), qd, qdd, with_gravity, prefix)
+    cheaper_pass(cx, low, tree, Some(bodies), qd, qdd, with_gravity, prefix)
+}
+
+/// The pass with `I w` bound (a numeric code's form; cheaper for full
+/// inertia tensors) or not (then `w x (I w)` is a quadratic form in `w`
+/// whose like terms collect: Euler's `(I_zz - I_yy) w_y w_z` for a
+/// diagonal tensor), whichever has fewer operations after CSE.
+#[allow(clippy::too_many_arguments)]
+fn cheaper_pass(
+    cx: &mut Ctx,
+    low: &Lowering,
+    tree: &Tree,
+    origin: Option<&[Option<OriginInertia>]>,
+    qd: &[Id],
+    qdd: &[Id],
+    with_gravity: bool,
+    prefix: &str,
+) -> Staged {
+    let bound = pass(cx, low, tree, origin, qd, qdd, with_gravity, prefix, true);
+    let euler = pass(cx, low, tree, origin, qd, qdd, with_gravity, prefix, false);
+    if euler.op_count(cx).total() < bound.op_count(cx).total() {
+        euler
+    } else {
+        bound
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -130,6 +154,7 @@ fn pass(
     qdd: &[Id],
     with_gravity: bool,
     prefix: &str,
+    bind_iw: bool,
 ) -> Staged {
     let has_body = |f: usize| match origin {
         Some(b) => b[f].is_some(),
@@ -278,7 +303,11 @@ fn pass(
             let fb = linalg::add3(cx, &fb, &wwh);
             let idw = linalg::mat_vec(cx, &b.io, &dw[f]);
             let iw = linalg::mat_vec(cx, &b.io, &w[f]);
-            let iw = bind3(&mut bx, cx, &names[f], "iw", &iw);
+            let iw = if bind_iw {
+                bind3(&mut bx, cx, &names[f], "iw", &iw)
+            } else {
+                iw
+            };
             bx.close_stage();
             let gyro = linalg::cross(cx, &w[f], &iw);
             let ha = linalg::cross(cx, &b.h, &acc[f]);
@@ -293,7 +322,11 @@ fn pass(
             let fb = bind3(&mut bx, cx, &names[f], "fb", &fb);
             let idw = linalg::mat_vec(cx, &body.inertia, &dw[f]);
             let iw = linalg::mat_vec(cx, &body.inertia, &w[f]);
-            let iw = bind3(&mut bx, cx, &names[f], "iw", &iw);
+            let iw = if bind_iw {
+                bind3(&mut bx, cx, &names[f], "iw", &iw)
+            } else {
+                iw
+            };
             bx.close_stage();
             let gyro = linalg::cross(cx, &w[f], &iw);
             let cf = linalg::cross(cx, &body.com, &fb);

@@ -105,6 +105,8 @@ pub struct Ctx {
     /// `mul_expand` distributes only while the result has at most this many
     /// terms (`None`: [`super::build::EXPAND_MAX_TERMS`]).
     pub(super) expand_limit: Option<usize>,
+    /// [`Ctx::share_pairs`] results by their input programs.
+    pub(super) share_memo: HashMap<Vec<Vec<Id>>, Vec<Vec<Id>>>,
 }
 
 impl Ctx {

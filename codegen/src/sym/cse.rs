@@ -46,36 +46,7 @@ impl Program {
     /// A program that may use the nodes in `known` (computed before it, e.g.
     /// temporaries of an earlier stage) as inputs.
     pub fn build_after(ctx: &Ctx, outputs: &[Id], known: &HashSet<Id>) -> Program {
-        let order = ctx.reachable_until(outputs, known);
-        let mut uses: HashMap<Id, u32> = HashMap::with_capacity(order.len());
-        let mut pow_base: HashMap<Id, bool> = HashMap::new();
-        for &id in &order {
-            let node = ctx.node(id);
-            node.for_each_child(|c| *uses.entry(c).or_insert(0) += 1);
-            if let Node::Pow(b, e) = node {
-                if e.abs() >= 2 {
-                    pow_base.insert(*b, true);
-                }
-            }
-        }
-        for &o in outputs {
-            *uses.entry(o).or_insert(0) += 1;
-        }
-        let mut temps = Vec::new();
-        for &id in &order {
-            let node = ctx.node(id);
-            if node.is_leaf() {
-                continue;
-            }
-            // reciprocals fold into a division wherever they are used
-            if matches!(node, Node::Pow(_, e) if *e < 0) {
-                continue;
-            }
-            let u = uses.get(&id).copied().unwrap_or(0);
-            if u >= 2 || is_costly(node) || pow_base.contains_key(&id) {
-                temps.push(id);
-            }
-        }
+        let temps = select_temps(ctx, outputs, known);
         let index: HashMap<Id, usize> = temps.iter().enumerate().map(|(i, &t)| (t, i)).collect();
         let mut sincos = HashMap::new();
         for (i, &t) in temps.iter().enumerate() {
@@ -94,6 +65,24 @@ impl Program {
             sincos,
             known: known.clone(),
         }
+    }
+
+    /// The operations after CSE of the program [`Program::build_after`]
+    /// would build, without building it; its temporaries are added to
+    /// `known` (so successive calls count successive stages).
+    pub fn count_after(ctx: &Ctx, outputs: &[Id], known: &mut HashSet<Id>) -> OpCount {
+        let temps = select_temps(ctx, outputs, known);
+        known.extend(temps.iter().copied());
+        let mut total = OpCount::default();
+        for &t in &temps {
+            total += OpCount::inline(ctx, t, &|id| id != t && known.contains(&id));
+        }
+        for &o in outputs {
+            if !known.contains(&o) {
+                total += OpCount::inline(ctx, o, &|id| known.contains(&id));
+            }
+        }
+        total
     }
 
     /// Whether `id` has a name here: a temporary or an inherited node.
@@ -183,6 +172,42 @@ impl Program {
         }
         total
     }
+}
+
+/// The nodes that get a temporary in the program computing `outputs`
+/// after the nodes in `known` (see [`Program::build_after`]), in order.
+fn select_temps(ctx: &Ctx, outputs: &[Id], known: &HashSet<Id>) -> Vec<Id> {
+    let order = ctx.reachable_until(outputs, known);
+    let mut uses: HashMap<Id, u32> = HashMap::with_capacity(order.len());
+    let mut pow_base: HashMap<Id, bool> = HashMap::new();
+    for &id in &order {
+        let node = ctx.node(id);
+        node.for_each_child(|c| *uses.entry(c).or_insert(0) += 1);
+        if let Node::Pow(b, e) = node {
+            if e.abs() >= 2 {
+                pow_base.insert(*b, true);
+            }
+        }
+    }
+    for &o in outputs {
+        *uses.entry(o).or_insert(0) += 1;
+    }
+    let mut temps = Vec::new();
+    for &id in &order {
+        let node = ctx.node(id);
+        if node.is_leaf() {
+            continue;
+        }
+        // reciprocals fold into a division wherever they are used
+        if matches!(node, Node::Pow(_, e) if *e < 0) {
+            continue;
+        }
+        let u = uses.get(&id).copied().unwrap_or(0);
+        if u >= 2 || is_costly(node) || pow_base.contains_key(&id) {
+            temps.push(id);
+        }
+    }
+    temps
 }
 
 impl Ctx {

@@ -16,6 +16,8 @@
 //! | [`special`] | numeric values of the removable-singularity functions |
 //! | [`cse`] | temporaries and the straight-line [`Program`] |
 //! | [`count`] | [`OpCount`]s before and after CSE |
+//! | [`factor`] | common factors of a sum's terms taken out |
+//! | [`pairs`] | binary sharing of the factor and term pairs n-ary products and sums have in common |
 //! | [`print`](mod@print) | s-expression and infix printers |
 //! | [`parse`] | an s-expression reader for tests |
 //!
@@ -41,7 +43,9 @@ pub mod cse;
 pub mod diff;
 pub mod elementary;
 pub mod eval;
+pub mod factor;
 pub mod num;
+pub mod pairs;
 pub mod parse;
 pub mod print;
 pub mod special;
