@@ -133,7 +133,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 16 (4 add, 10 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 15 (4 add, 9 mul, 0 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -146,9 +146,10 @@ pub mod f64 {
         let [_, th_d] = *qd;
         let [x_dd, th_dd] = *qdd;
         let (s_th, c_th) = libm::sincos(th);
+        let t0 = 0.05 * c_th;
         [
-            1.1 * x_dd - 0.05 * th_d * th_d * s_th + 0.05 * c_th * th_dd,
-            0.4905 * s_th + 0.05 * c_th * x_dd + 0.025 * th_dd,
+            1.1 * x_dd - 0.05 * th_d * th_d * s_th + t0 * th_dd,
+            0.4905 * s_th + 0.025 * th_dd + t0 * x_dd,
         ]
     }
     /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
@@ -161,7 +162,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 17 (5 add, 10 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 16 (5 add, 9 mul, 0 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -181,9 +182,10 @@ pub mod f64 {
         let [x_dd, th_dd] = *qdd;
         let [u_0] = *u;
         let (s_th, c_th) = libm::sincos(th);
+        let t0 = 0.05 * c_th;
         [
-            1.1 * x_dd - 0.05 * th_d * th_d * s_th + 0.05 * c_th * th_dd - u_0,
-            0.4905 * s_th + 0.05 * c_th * x_dd + 0.025 * th_dd,
+            1.1 * x_dd - 0.05 * th_d * th_d * s_th - u_0 + t0 * th_dd,
+            0.4905 * s_th + 0.025 * th_dd + t0 * x_dd,
         ]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
@@ -291,7 +293,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 12 (2 add, 8 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 11 (2 add, 7 mul, 0 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -308,10 +310,8 @@ pub mod f64 {
         let [_, th_d] = *qd;
         let [x_dd, th_dd] = *qdd;
         let (s_th, c_th) = libm::sincos(th);
-        [
-            [0.0, -0.05 * c_th * th_d * th_d - 0.05 * s_th * th_dd],
-            [0.0, 0.4905 * c_th - 0.05 * s_th * x_dd],
-        ]
+        let t0 = -0.05 * s_th;
+        [[0.0, t0 * th_dd - 0.05 * c_th * th_d * th_d], [0.0, 0.4905 * c_th + t0 * x_dd]]
     }
     /// `d Q / dqd` of inverse dynamics (it does not depend on `qdd`; `d Q / dqdd` is `mass_matrix`).
     ///
@@ -348,7 +348,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 36 (8 add, 24 mul, 2 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (8 add, 23 mul, 2 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -381,7 +381,7 @@ pub mod f64 {
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
-        let ldl_yq1_0 = 0.05 * s_th * ldl_x1 + 0.05 * c_th * th_d * th_d;
+        let ldl_yq1_0 = 0.05 * (c_th * th_d * th_d + s_th * ldl_x1);
         let ldl_yq1_1 = 0.05 * s_th * fd_qdd0 - 0.4905 * c_th - ldl_l1_0 * ldl_yq1_0;
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
         // outputs
@@ -612,7 +612,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 16 (4 add, 10 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 15 (4 add, 9 mul, 0 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -625,9 +625,10 @@ pub mod f32 {
         let [_, th_d] = *qd;
         let [x_dd, th_dd] = *qdd;
         let (s_th, c_th) = libm::sincosf(th);
+        let t0 = 0.05 * c_th;
         [
-            1.1 * x_dd - 0.05 * th_d * th_d * s_th + 0.05 * c_th * th_dd,
-            0.4905 * s_th + 0.05 * c_th * x_dd + 0.025 * th_dd,
+            1.1 * x_dd - 0.05 * th_d * th_d * s_th + t0 * th_dd,
+            0.4905 * s_th + 0.025 * th_dd + t0 * x_dd,
         ]
     }
     /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
@@ -640,7 +641,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 17 (5 add, 10 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 16 (5 add, 9 mul, 0 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -660,9 +661,10 @@ pub mod f32 {
         let [x_dd, th_dd] = *qdd;
         let [u_0] = *u;
         let (s_th, c_th) = libm::sincosf(th);
+        let t0 = 0.05 * c_th;
         [
-            1.1 * x_dd - 0.05 * th_d * th_d * s_th + 0.05 * c_th * th_dd - u_0,
-            0.4905 * s_th + 0.05 * c_th * x_dd + 0.025 * th_dd,
+            1.1 * x_dd - 0.05 * th_d * th_d * s_th - u_0 + t0 * th_dd,
+            0.4905 * s_th + 0.025 * th_dd + t0 * x_dd,
         ]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
@@ -770,7 +772,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 12 (2 add, 8 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 11 (2 add, 7 mul, 0 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -787,10 +789,8 @@ pub mod f32 {
         let [_, th_d] = *qd;
         let [x_dd, th_dd] = *qdd;
         let (s_th, c_th) = libm::sincosf(th);
-        [
-            [0.0, -0.05 * c_th * th_d * th_d - 0.05 * s_th * th_dd],
-            [0.0, 0.4905 * c_th - 0.05 * s_th * x_dd],
-        ]
+        let t0 = -0.05 * s_th;
+        [[0.0, t0 * th_dd - 0.05 * c_th * th_d * th_d], [0.0, 0.4905 * c_th + t0 * x_dd]]
     }
     /// `d Q / dqd` of inverse dynamics (it does not depend on `qdd`; `d Q / dqdd` is `mass_matrix`).
     ///
@@ -827,7 +827,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 36 (8 add, 24 mul, 2 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (8 add, 23 mul, 2 div, 2 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -860,7 +860,7 @@ pub mod f32 {
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
-        let ldl_yq1_0 = 0.05 * s_th * ldl_x1 + 0.05 * c_th * th_d * th_d;
+        let ldl_yq1_0 = 0.05 * (c_th * th_d * th_d + s_th * ldl_x1);
         let ldl_yq1_1 = 0.05 * s_th * fd_qdd0 - 0.4905 * c_th - ldl_l1_0 * ldl_yq1_0;
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
         // outputs

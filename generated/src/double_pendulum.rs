@@ -71,7 +71,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 17 (4 add, 12 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 13 (4 add, 8 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -82,8 +82,11 @@ pub mod f64 {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
         let t0 = libm::sin(th1 - th2);
-        let t1 = 0.14 * th2_d * t0 - 0.14 * th1_d * t0;
-        [th2_d * t1 + 0.14 * th1_d * th2_d * t0, th1_d * t1 - 0.14 * th1_d * th2_d * t0]
+        let t1 = th1_d * t0;
+        let t2 = -0.14 * t1;
+        let t3 = 0.14 * th2_d;
+        let t4 = t2 + t0 * t3;
+        [th2_d * t4 + t1 * t3, th1_d * t4 + th2_d * t2]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
     ///
@@ -135,7 +138,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 34 (10 add, 20 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 29 (10 add, 15 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -148,15 +151,17 @@ pub mod f64 {
         let [th1_d, th2_d] = *qd;
         let [th1_dd, th2_dd] = *qdd;
         let t0 = th1 - th2;
-        let (t2, t1) = libm::sincos(t0);
+        let (t3, t1) = libm::sincos(t0);
+        let t2 = 0.14 * t1;
         let s_th1 = libm::sin(th1);
         let s_th2 = libm::sin(th2);
-        let t3 = 0.14 * th2_d * t2 - 0.14 * th1_d * t2;
+        let t4 = th1_d * t3;
+        let t5 = -0.14 * t4;
+        let t6 = 0.14 * th2_d;
+        let t7 = t5 + t3 * t6;
         [
-            8.3385 * s_th1 + th2_d * t3 + 0.14 * th1_d * th2_d * t2 + 0.425 * th1_dd
-                + 0.14 * t1 * th2_dd,
-            2.7468 * s_th2 + th1_d * t3 - 0.14 * th1_d * th2_d * t2 + 0.14 * t1 * th1_dd
-                + 0.112 * th2_dd,
+            8.3385 * s_th1 + 0.425 * th1_dd + th2_d * t7 + t4 * t6 + t2 * th2_dd,
+            2.7468 * s_th2 + 0.112 * th2_dd + th1_d * t7 + th2_d * t5 + t2 * th1_dd,
         ]
     }
     /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
@@ -169,7 +174,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 27 (9 add, 14 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 25 (9 add, 12 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -193,10 +198,10 @@ pub mod f64 {
         let s_th1 = libm::sin(th1);
         let s_th2 = libm::sin(th2);
         [
-            8.3385 * s_th1 + 0.425 * th1_dd + 0.14 * t1 * th2_dd
-                + 0.14 * th2_d * th2_d * t2 - th1_tau,
-            2.7468 * s_th2 + 0.14 * t1 * th1_dd + 0.112 * th2_dd
-                - 0.14 * th1_d * th1_d * t2 - th2_tau,
+            8.3385 * s_th1 + 0.425 * th1_dd - th1_tau
+                + 0.14 * (t1 * th2_dd + th2_d * th2_d * t2),
+            2.7468 * s_th2 + 0.112 * th2_dd - th2_tau
+                + 0.14 * (t1 * th1_dd - th1_d * th1_d * t2),
         ]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
@@ -209,7 +214,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 39 (11 add, 22 mul, 2 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (11 add, 17 mul, 2 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -227,12 +232,15 @@ pub mod f64 {
         let (s0_t2, s0_t1) = libm::sincos(s0_t0);
         let s_th1 = libm::sin(th1);
         let s_th2 = libm::sin(th2);
-        let s0_t3 = 0.14 * th2_d * s0_t2 - 0.14 * th1_d * s0_t2;
+        let s0_t3 = th1_d * s0_t2;
+        let s0_t4 = -0.14 * s0_t3;
+        let s0_t5 = 0.14 * th2_d;
+        let s0_t6 = s0_t4 + s0_t2 * s0_t5;
         let d0_0 = 0.425;
         let d0_1 = 0.14 * s0_t1;
         let d1_1 = 0.112;
-        let b0 = th1_tau - 0.14 * th1_d * th2_d * s0_t2 - th2_d * s0_t3 - 8.3385 * s_th1;
-        let b1 = th2_tau + 0.14 * th1_d * th2_d * s0_t2 - th1_d * s0_t3 - 2.7468 * s_th2;
+        let b0 = th1_tau - 8.3385 * s_th1 + th2_d * (s0_t4 - s0_t6);
+        let b1 = th2_tau - 2.7468 * s_th2 + s0_t3 * s0_t5 - th1_d * s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -292,7 +300,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 45 (13 add, 28 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (13 add, 20 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -305,25 +313,31 @@ pub mod f64 {
         qd: &[f64; 2],
         qdd: &[f64; 2],
     ) -> [[f64; 2]; 2] {
+        // inputs
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
         let [th1_dd, th2_dd] = *qdd;
-        let t0 = th1 - th2;
-        let (t3, t1) = libm::sincos(t0);
-        let t2 = 0.14 * th1_d * t1 * th2_d;
+        // intermediates
+        let t00 = th1 - th2;
+        let (t02, t01) = libm::sincos(t00);
         let c_th1 = libm::cos(th1);
         let c_th2 = libm::cos(th2);
-        let t4 = 0.14 * t1 * th2_d - 0.14 * th1_d * t1;
-        let t5 = 0.14 * th1_d * t1 - 0.14 * t1 * th2_d;
-        let t6 = -0.14 * th1_d * t1 * th2_d;
+        let t03 = -0.14 * t02;
+        let t04 = 0.14 * t02;
+        let t05 = 0.14 * t01 * (th2_d - th1_d);
+        let t06 = 0.14 * t01 * (th1_d - th2_d);
+        let t07 = th2_d * th1_d * t01;
+        let t08 = 0.14 * t07;
+        let t09 = -0.14 * t07;
+        // outputs
         [
             [
-                t2 + 8.3385 * c_th1 + th2_d * t4 - 0.14 * t3 * th2_dd,
-                th2_d * t5 + t6 + 0.14 * t3 * th2_dd,
+                8.3385 * c_th1 + t03 * th2_dd + th2_d * t05 + t08,
+                t04 * th2_dd + th2_d * t06 + t09,
             ],
             [
-                t6 + th1_d * t4 - 0.14 * t3 * th1_dd,
-                t2 + 2.7468 * c_th2 + th1_d * t5 + 0.14 * t3 * th1_dd,
+                t03 * th1_dd + th1_d * t05 + t09,
+                2.7468 * c_th2 + t04 * th1_dd + th1_d * t06 + t08,
             ],
         ]
     }
@@ -362,7 +376,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 115 (31 add, 76 mul, 2 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 91 (31 add, 52 mul, 2 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -390,31 +404,30 @@ pub mod f64 {
         let ldl_r1 = 1.0 / ldl_d1;
         let s_th1 = libm::sin(th1);
         let s6_t0 = libm::sin(th1 - th2);
-        let ldl_y0 = th1_tau - 0.14 * th1_d * th2_d * s6_t0
-            - th2_d * (0.14 * th2_d * s6_t0 - 0.14 * th1_d * s6_t0) - 8.3385 * s_th1;
+        let s6_t1 = -0.14 * th1_d * s6_t0;
+        let ldl_y0 = th1_tau - 8.3385 * s_th1
+            + th2_d * (s6_t1 - (0.14 * th2_d * s6_t0 + s6_t1));
         let s_th2 = libm::sin(th2);
-        let ldl_y1 = th2_tau + 0.14 * th1_d * th2_d * s6_t0
-            - th1_d * (0.14 * th2_d * s6_t0 - 0.14 * th1_d * s6_t0) - 2.7468 * s_th2
-            - ldl_l1_0 * ldl_y0;
+        let s7_t0 = s6_t0 * 0.14 * th2_d;
+        let ldl_y1 = th2_tau - 2.7468 * s_th2 - ldl_l1_0 * ldl_y0
+            + th1_d * (s7_t0 - (s6_t1 + s7_t0));
         let ldl_x1 = ldl_r1 * ldl_y1;
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
         let c_th1 = libm::cos(th1);
+        let s10_t0 = -0.14 * th1_d * s0_t0;
         let ldl_yq0_0 = 0.14 * s6_t0 * ldl_x1 - 8.3385 * c_th1
-            - 0.14 * th1_d * s0_t0 * th2_d
-            - th2_d * (0.14 * s0_t0 * th2_d - 0.14 * th1_d * s0_t0);
-        let ldl_yq0_1 = 0.14 * th1_d * s0_t0 * th2_d + 0.14 * s6_t0 * fd_qdd0
-            - th1_d * (0.14 * s0_t0 * th2_d - 0.14 * th1_d * s0_t0)
-            - ldl_l1_0 * ldl_yq0_0;
+            + th2_d * (s10_t0 - (0.14 * s0_t0 * th2_d + s10_t0));
+        let s11_t0 = 0.14 * s0_t0 * th2_d;
+        let ldl_yq0_1 = 0.14 * s6_t0 * fd_qdd0 - ldl_l1_0 * ldl_yq0_0
+            + th1_d * (s11_t0 - (s10_t0 + s11_t0));
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
-        let ldl_yq1_0 = 0.14 * th1_d * s0_t0 * th2_d - 0.14 * s6_t0 * ldl_x1
-            - th2_d * (0.14 * th1_d * s0_t0 - 0.14 * s0_t0 * th2_d);
+        let ldl_yq1_0 = th1_d * s11_t0 - 0.14 * s6_t0 * ldl_x1
+            - th2_d * 0.14 * s0_t0 * (th1_d - th2_d);
         let c_th2 = libm::cos(th2);
-        let ldl_yq1_1 = -2.7468 * c_th2 - 0.14 * th1_d * s0_t0 * th2_d
-            - 0.14 * s6_t0 * fd_qdd0
-            - th1_d * (0.14 * th1_d * s0_t0 - 0.14 * s0_t0 * th2_d)
-            - ldl_l1_0 * ldl_yq1_0;
+        let ldl_yq1_1 = th2_d * s10_t0 - 2.7468 * c_th2 - 0.14 * s6_t0 * fd_qdd0
+            - ldl_l1_0 * ldl_yq1_0 - th1_d * 0.14 * s0_t0 * (th1_d - th2_d);
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
         // outputs
         [
@@ -519,7 +532,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 7 (2 add, 4 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 5 (2 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -530,7 +543,7 @@ pub mod f64 {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
         let t0 = libm::sin(th1 - th2);
-        let t1 = 0.14 * th2_d * t0 - 0.14 * th1_d * t0;
+        let t1 = 0.14 * t0 * (th2_d - th1_d);
         [[0.0, t1], [t1, 0.0]]
     }
 }
@@ -593,7 +606,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 17 (4 add, 12 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 13 (4 add, 8 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -604,8 +617,11 @@ pub mod f32 {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
         let t0 = libm::sinf(th1 - th2);
-        let t1 = 0.14 * th2_d * t0 - 0.14 * th1_d * t0;
-        [th2_d * t1 + 0.14 * th1_d * th2_d * t0, th1_d * t1 - 0.14 * th1_d * th2_d * t0]
+        let t1 = th1_d * t0;
+        let t2 = -0.14 * t1;
+        let t3 = 0.14 * th2_d;
+        let t4 = t2 + t0 * t3;
+        [th2_d * t4 + t1 * t3, th1_d * t4 + th2_d * t2]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
     ///
@@ -657,7 +673,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 34 (10 add, 20 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 29 (10 add, 15 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -670,15 +686,17 @@ pub mod f32 {
         let [th1_d, th2_d] = *qd;
         let [th1_dd, th2_dd] = *qdd;
         let t0 = th1 - th2;
-        let (t2, t1) = libm::sincosf(t0);
+        let (t3, t1) = libm::sincosf(t0);
+        let t2 = 0.14 * t1;
         let s_th1 = libm::sinf(th1);
         let s_th2 = libm::sinf(th2);
-        let t3 = 0.14 * th2_d * t2 - 0.14 * th1_d * t2;
+        let t4 = th1_d * t3;
+        let t5 = -0.14 * t4;
+        let t6 = 0.14 * th2_d;
+        let t7 = t5 + t3 * t6;
         [
-            8.3385 * s_th1 + th2_d * t3 + 0.14 * th1_d * th2_d * t2 + 0.425 * th1_dd
-                + 0.14 * t1 * th2_dd,
-            2.7468 * s_th2 + th1_d * t3 - 0.14 * th1_d * th2_d * t2 + 0.14 * t1 * th1_dd
-                + 0.112 * th2_dd,
+            8.3385 * s_th1 + 0.425 * th1_dd + th2_d * t7 + t4 * t6 + t2 * th2_dd,
+            2.7468 * s_th2 + 0.112 * th2_dd + th1_d * t7 + th2_d * t5 + t2 * th1_dd,
         ]
     }
     /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
@@ -691,7 +709,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 27 (9 add, 14 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 25 (9 add, 12 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -715,10 +733,10 @@ pub mod f32 {
         let s_th1 = libm::sinf(th1);
         let s_th2 = libm::sinf(th2);
         [
-            8.3385 * s_th1 + 0.425 * th1_dd + 0.14 * t1 * th2_dd
-                + 0.14 * th2_d * th2_d * t2 - th1_tau,
-            2.7468 * s_th2 + 0.14 * t1 * th1_dd + 0.112 * th2_dd
-                - 0.14 * th1_d * th1_d * t2 - th2_tau,
+            8.3385 * s_th1 + 0.425 * th1_dd - th1_tau
+                + 0.14 * (t1 * th2_dd + th2_d * th2_d * t2),
+            2.7468 * s_th2 + 0.112 * th2_dd - th2_tau
+                + 0.14 * (t1 * th1_dd - th1_d * th1_d * t2),
         ]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
@@ -731,7 +749,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 39 (11 add, 22 mul, 2 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (11 add, 17 mul, 2 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -749,12 +767,15 @@ pub mod f32 {
         let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
         let s_th1 = libm::sinf(th1);
         let s_th2 = libm::sinf(th2);
-        let s0_t3 = 0.14 * th2_d * s0_t2 - 0.14 * th1_d * s0_t2;
+        let s0_t3 = th1_d * s0_t2;
+        let s0_t4 = -0.14 * s0_t3;
+        let s0_t5 = 0.14 * th2_d;
+        let s0_t6 = s0_t4 + s0_t2 * s0_t5;
         let d0_0 = 0.425;
         let d0_1 = 0.14 * s0_t1;
         let d1_1 = 0.112;
-        let b0 = th1_tau - 0.14 * th1_d * th2_d * s0_t2 - th2_d * s0_t3 - 8.3385 * s_th1;
-        let b1 = th2_tau + 0.14 * th1_d * th2_d * s0_t2 - th1_d * s0_t3 - 2.7468 * s_th2;
+        let b0 = th1_tau - 8.3385 * s_th1 + th2_d * (s0_t4 - s0_t6);
+        let b1 = th2_tau - 2.7468 * s_th2 + s0_t3 * s0_t5 - th1_d * s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -814,7 +835,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 45 (13 add, 28 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (13 add, 20 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -827,25 +848,31 @@ pub mod f32 {
         qd: &[f32; 2],
         qdd: &[f32; 2],
     ) -> [[f32; 2]; 2] {
+        // inputs
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
         let [th1_dd, th2_dd] = *qdd;
-        let t0 = th1 - th2;
-        let (t3, t1) = libm::sincosf(t0);
-        let t2 = 0.14 * th1_d * t1 * th2_d;
+        // intermediates
+        let t00 = th1 - th2;
+        let (t02, t01) = libm::sincosf(t00);
         let c_th1 = libm::cosf(th1);
         let c_th2 = libm::cosf(th2);
-        let t4 = 0.14 * t1 * th2_d - 0.14 * th1_d * t1;
-        let t5 = 0.14 * th1_d * t1 - 0.14 * t1 * th2_d;
-        let t6 = -0.14 * th1_d * t1 * th2_d;
+        let t03 = -0.14 * t02;
+        let t04 = 0.14 * t02;
+        let t05 = 0.14 * t01 * (th2_d - th1_d);
+        let t06 = 0.14 * t01 * (th1_d - th2_d);
+        let t07 = th2_d * th1_d * t01;
+        let t08 = 0.14 * t07;
+        let t09 = -0.14 * t07;
+        // outputs
         [
             [
-                t2 + 8.3385 * c_th1 + th2_d * t4 - 0.14 * t3 * th2_dd,
-                th2_d * t5 + t6 + 0.14 * t3 * th2_dd,
+                8.3385 * c_th1 + t03 * th2_dd + th2_d * t05 + t08,
+                t04 * th2_dd + th2_d * t06 + t09,
             ],
             [
-                t6 + th1_d * t4 - 0.14 * t3 * th1_dd,
-                t2 + 2.7468 * c_th2 + th1_d * t5 + 0.14 * t3 * th1_dd,
+                t03 * th1_dd + th1_d * t05 + t09,
+                2.7468 * c_th2 + t04 * th1_dd + th1_d * t06 + t08,
             ],
         ]
     }
@@ -884,7 +911,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 115 (31 add, 76 mul, 2 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 91 (31 add, 52 mul, 2 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -912,31 +939,30 @@ pub mod f32 {
         let ldl_r1 = 1.0 / ldl_d1;
         let s_th1 = libm::sinf(th1);
         let s6_t0 = libm::sinf(th1 - th2);
-        let ldl_y0 = th1_tau - 0.14 * th1_d * th2_d * s6_t0
-            - th2_d * (0.14 * th2_d * s6_t0 - 0.14 * th1_d * s6_t0) - 8.3385 * s_th1;
+        let s6_t1 = -0.14 * th1_d * s6_t0;
+        let ldl_y0 = th1_tau - 8.3385 * s_th1
+            + th2_d * (s6_t1 - (0.14 * th2_d * s6_t0 + s6_t1));
         let s_th2 = libm::sinf(th2);
-        let ldl_y1 = th2_tau + 0.14 * th1_d * th2_d * s6_t0
-            - th1_d * (0.14 * th2_d * s6_t0 - 0.14 * th1_d * s6_t0) - 2.7468 * s_th2
-            - ldl_l1_0 * ldl_y0;
+        let s7_t0 = s6_t0 * 0.14 * th2_d;
+        let ldl_y1 = th2_tau - 2.7468 * s_th2 - ldl_l1_0 * ldl_y0
+            + th1_d * (s7_t0 - (s6_t1 + s7_t0));
         let ldl_x1 = ldl_r1 * ldl_y1;
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
         let c_th1 = libm::cosf(th1);
+        let s10_t0 = -0.14 * th1_d * s0_t0;
         let ldl_yq0_0 = 0.14 * s6_t0 * ldl_x1 - 8.3385 * c_th1
-            - 0.14 * th1_d * s0_t0 * th2_d
-            - th2_d * (0.14 * s0_t0 * th2_d - 0.14 * th1_d * s0_t0);
-        let ldl_yq0_1 = 0.14 * th1_d * s0_t0 * th2_d + 0.14 * s6_t0 * fd_qdd0
-            - th1_d * (0.14 * s0_t0 * th2_d - 0.14 * th1_d * s0_t0)
-            - ldl_l1_0 * ldl_yq0_0;
+            + th2_d * (s10_t0 - (0.14 * s0_t0 * th2_d + s10_t0));
+        let s11_t0 = 0.14 * s0_t0 * th2_d;
+        let ldl_yq0_1 = 0.14 * s6_t0 * fd_qdd0 - ldl_l1_0 * ldl_yq0_0
+            + th1_d * (s11_t0 - (s10_t0 + s11_t0));
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
-        let ldl_yq1_0 = 0.14 * th1_d * s0_t0 * th2_d - 0.14 * s6_t0 * ldl_x1
-            - th2_d * (0.14 * th1_d * s0_t0 - 0.14 * s0_t0 * th2_d);
+        let ldl_yq1_0 = th1_d * s11_t0 - 0.14 * s6_t0 * ldl_x1
+            - th2_d * 0.14 * s0_t0 * (th1_d - th2_d);
         let c_th2 = libm::cosf(th2);
-        let ldl_yq1_1 = -2.7468 * c_th2 - 0.14 * th1_d * s0_t0 * th2_d
-            - 0.14 * s6_t0 * fd_qdd0
-            - th1_d * (0.14 * th1_d * s0_t0 - 0.14 * s0_t0 * th2_d)
-            - ldl_l1_0 * ldl_yq1_0;
+        let ldl_yq1_1 = th2_d * s10_t0 - 2.7468 * c_th2 - 0.14 * s6_t0 * fd_qdd0
+            - ldl_l1_0 * ldl_yq1_0 - th1_d * 0.14 * s0_t0 * (th1_d - th2_d);
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
         // outputs
         [
@@ -1041,7 +1067,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 7 (2 add, 4 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 5 (2 add, 2 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1052,7 +1078,7 @@ pub mod f32 {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
         let t0 = libm::sinf(th1 - th2);
-        let t1 = 0.14 * th2_d * t0 - 0.14 * th1_d * t0;
+        let t1 = 0.14 * t0 * (th2_d - th1_d);
         [[0.0, t1], [t1, 0.0]]
     }
 }
