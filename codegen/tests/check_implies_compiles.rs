@@ -55,10 +55,15 @@ fn accepted_models_generate_code_that_compiles_and_agrees() {
         std::fs::create_dir_all(p.parent().unwrap()).unwrap();
         std::fs::write(&p, &f.contents).unwrap();
     }
+    // the generated numeric IK (`ik_numeric`) calls modelc-runtime's solver
+    let runtime = root().join("runtime");
     std::fs::write(
         dir.join("Cargo.toml"),
-        "[package]\nname = \"corpus\"\nversion = \"0.1.0\"\nedition = \"2021\"\n\n[workspace]\n\n\
-         [dependencies]\nlibm = \"0.2\"\n",
+        format!(
+            "[package]\nname = \"corpus\"\nversion = \"0.1.0\"\nedition = \"2021\"\n\n[workspace]\n\n\
+             [dependencies]\nlibm = \"0.2\"\nmodelc-runtime = {{ path = {:?} }}\n",
+            runtime.display().to_string()
+        ),
     )
     .unwrap();
     std::fs::copy(root().join("Cargo.lock"), dir.join("Cargo.lock")).unwrap();

@@ -116,10 +116,11 @@ fn mass_matrix_has_the_textbook_form() {
     let d = derive(&model).unwrap();
     let k = d.kernels.iter().find(|k| k.name == "mass_matrix").unwrap();
     let e: Vec<String> = k.exprs.iter().map(|&e| d.cx.infix(e)).collect();
+    // `i2 + m2 lc2^2`, in all four entries, is computed once
     insta::assert_snapshot!(e.join("\n"), @r"
-    i1 + i2 + m1*lc1^2 + m2*l1^2 + m2*lc2^2 + 2*l1*cos(q2)*m2*lc2
-    i2 + m2*lc2^2 + l1*cos(q2)*m2*lc2
-    i2 + m2*lc2^2 + l1*cos(q2)*m2*lc2
+    i1 + m1*lc1^2 + m2*l1^2 + (i2 + m2*lc2^2) + 2*l1*cos(q2)*m2*lc2
+    (i2 + m2*lc2^2) + l1*cos(q2)*m2*lc2
+    (i2 + m2*lc2^2) + l1*cos(q2)*m2*lc2
     i2 + m2*lc2^2
     ");
     for s in &e {

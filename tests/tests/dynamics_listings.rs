@@ -122,6 +122,36 @@ fn planar_2link_mass_matrix_has_the_textbook_form() {
     eprintln!("planar_2link D_11 = {d11} (textbook: {a_book} cos(q2) + {b_book})");
 }
 
+/// `e` printed in the engine's canonical form: a kernel's sums and
+/// products are regrouped for emission (factor and term pairs they share
+/// computed once: `(i2 + m2*lc2^2)` inside `D_11`, `D_12` and `D_22`), and
+/// rebuilding through the simplifying constructors flattens them again and
+/// [`expand`] distributes the factors taken out, so the comparison with the
+/// book is term by term.
+fn canonical(cx: &mut codegen::sym::Ctx, e: codegen::sym::Id) -> String {
+    let flat = cx.subst(e, &std::collections::HashMap::new());
+    let expanded = expand(cx, flat);
+    cx.infix(expanded)
+}
+
+/// Products distributed over sums (common factors taken out for emission,
+/// `(m1*lc1 + l1*m2)*g*cos(q1)`, put back), through the engine's
+/// expanding product.
+fn expand(cx: &mut codegen::sym::Ctx, e: codegen::sym::Id) -> codegen::sym::Id {
+    use codegen::sym::Node;
+    match cx.node(e).clone() {
+        Node::Add(ch) => {
+            let t: Vec<_> = ch.iter().map(|&c| expand(cx, c)).collect();
+            cx.sum(&t)
+        }
+        Node::Mul(ch) => ch.iter().fold(cx.one(), |acc, &c| {
+            let c = expand(cx, c);
+            cx.mul_expand(acc, c)
+        }),
+        _ => e,
+    }
+}
+
 /// `s` split at the top-level (outside parentheses) occurrences of `sep`.
 fn split_top<'a>(s: &'a str, sep: &str) -> Vec<&'a str> {
     let (mut out, mut depth, mut start, mut i) = (Vec::new(), 0i32, 0, 0);
@@ -180,10 +210,10 @@ fn planar_2link_dynamics_are_textbook_with_symbolic_parameters() {
     for p in &mut m.params {
         p.runtime = true;
     }
-    let d = generate::derive_model(&m, "models/planar_2link.toml").unwrap();
-    let entries = |name: &str| -> Vec<Vec<String>> {
-        let k = kernel(&d, name);
-        k.exprs.iter().map(|&e| terms(&d.cx.infix(e))).collect()
+    let mut d = generate::derive_model(&m, "models/planar_2link.toml").unwrap();
+    let mut entries = |name: &str| -> Vec<Vec<String>> {
+        let exprs = kernel(&d, name).exprs.clone();
+        exprs.iter().map(|&e| terms(&canonical(&mut d.cx, e))).collect()
     };
     let want = |ts: &[&str]| -> Vec<String> { terms(&ts.join(" + ")) };
 

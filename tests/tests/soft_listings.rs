@@ -152,14 +152,24 @@ fn soft_kinematics_listings_are_exact_and_division_free() {
 fn needle_tip_and_shape_are_the_textbook_arc() {
     let path = Path::new("models/soft_needle_1.toml");
     let m = model_dsl::load_file(&root().join(path)).unwrap_or_else(|e| panic!("{e}"));
-    let d = generate::derive_model(&m, &path.display().to_string()).unwrap();
-    let exprs = |name: &str| -> Vec<String> {
+    let mut d = generate::derive_model(&m, &path.display().to_string()).unwrap();
+    let mut exprs = |name: &str| -> Vec<String> {
         let k = d
             .kernels
             .iter()
             .find(|k| k.name == name)
             .unwrap_or_else(|| panic!("no kernel `{name}`"));
-        k.exprs.iter().map(|&e| factors(&d.cx.infix(e))).collect()
+        let roots = k.exprs.clone();
+        // the kernels' products are regrouped for emission (shared factor
+        // pairs); rebuilding through the simplifying constructors gives the
+        // canonical flat form compared here
+        roots
+            .iter()
+            .map(|&e| {
+                let flat = d.cx.subst(e, &std::collections::HashMap::new());
+                factors(&d.cx.infix(flat))
+            })
+            .collect()
     };
     let fk = exprs("fk_needle");
     let translation = [&fk[3], &fk[7], &fk[11]];

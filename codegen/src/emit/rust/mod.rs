@@ -6,6 +6,26 @@
 //! one `libm::sincos`), outputs returned as array literals. Maths goes
 //! through `libm` (`sin`/`sinf`, ...), so nothing needs `std`.
 //!
+//! Statements come in CSE order. Two reorderings were measured with
+//! callgrind instruction counts on the Barrett hand, the PUMA 560 and a
+//! 7-DoF chain (M, C qd, G, ID, FD, FK, J, C; f32 and f64): all `sin`/`cos`
+//! of the inputs first (a `libm` call in the middle of the arithmetic
+//! spills every live value), and each value just before its first use.
+//! Both moved most kernels by less than 3 % either way (the chain's
+//! forward dynamics got 5 % slower): the compiler already schedules the
+//! arithmetic, so neither is done.
+//!
+//! No fused multiply-add is emitted. Rust never contracts `a * b + c` on
+//! its own, and a `no_std` crate with `libm` as its only maths has no
+//! fast, safe way to ask for one (Rust 1.95, libm 0.2.16): `f64::mul_add`
+//! is in `std` only; `core::arch::x86_64::_mm_fmadd_sd` is a
+//! `#[target_feature]` function, which safe code may call only from a
+//! function that itself enables `fma` (a global `-C target-feature=+fma`
+//! does not count), so it needs `unsafe`; and `libm::fma` picks its
+//! implementation at run time on x86-64 even when `fma` is enabled at
+//! compile time, so every call is an indirect call (12 instructions per
+//! fused operation against 2.3 for `a * b + c`).
+//!
 //! Presentation, for the engineer who reviews a diff of the output:
 //!
 //! - Constants are the shortest decimals that read back as the value in the
