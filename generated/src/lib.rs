@@ -52,6 +52,9 @@ pub mod barrett_bh282_motors;
 #[doc = "Barrett BH8-282 hand in motor coordinates (m1, m2, m3 flexion, m4 spread), every TorqueSwitch broken away: inner joints held at their breakaway angles, outer joints driven by the motors"]
 #[rustfmt::skip]
 pub mod barrett_bh282_motors_broken;
+#[doc = "Barrett BH8-282 hand in motor coordinates (m1, m2, m3 flexion, m4 spread), each TorqueSwitch engaged or broken away as set by a runtime parameter"]
+#[rustfmt::skip]
+pub mod barrett_bh282_motors_mixed;
 #[doc = "Cart-pole with a force on the cart, from its energies"]
 #[rustfmt::skip]
 pub mod cart_pole;

@@ -6,6 +6,10 @@
 //! out here from the drive's definition, and against each other at the
 //! breakaway instant.
 //!
+//! The mixed file (`models/barrett_bh282_motors_mixed.toml`, each finger's
+//! regime a runtime parameter `e_i`) is checked the same way for all eight
+//! mixes, with `S` built per finger here.
+//!
 //! Motor coordinates `m = (m1, m2, m3, m4)` (flexion of fingers 1, 2, 3,
 //! spread), joints `q = (J41, J11, J12, J21, J22, J31, J32)`:
 //!
@@ -34,6 +38,7 @@
 use generated::barrett_bh282::f64 as joint;
 use generated::barrett_bh282_motors::f64 as coupled;
 use generated::barrett_bh282_motors_broken::f64 as broken;
+use generated::barrett_bh282_motors_mixed::f64 as mixed;
 use nalgebra::{DMatrix, DVector};
 use tests::sampling::Rng;
 
@@ -418,4 +423,98 @@ fn after_breakaway_a_motor_moves_only_its_outer_joint() {
         }
     }
     println!("worst relative error of the broken-away fingertips: {worst:e} (bound {BOUND:e})");
+}
+
+/// `dq/dm` with finger `f` engaged when `engaged[f]`.
+fn s_mixed(engaged: [bool; 3]) -> DMatrix<f64> {
+    let mut s = s_matrix(false);
+    for f in 0..3 {
+        if engaged[f] {
+            s[(1 + 2 * f, f)] = 1.0 / G;
+        }
+    }
+    s
+}
+
+fn mixed_kernels(m: &[f64; 4], md: &[f64; 4], mdd: &[f64; 4], brk: &[f64; 3], engaged: [bool; 3]) -> Kernels {
+    let e = engaged.map(|x| if x { 1.0 } else { 0.0 });
+    let p = mixed::Params {
+        j11_break: brk[0],
+        j21_break: brk[1],
+        j31_break: brk[2],
+        e1: e[0],
+        e2: e[1],
+        e3: e[2],
+    };
+    Kernels {
+        m: mat(mixed::mass_matrix(m, &p)),
+        c: vec(mixed::coriolis_vector(m, md, &p)),
+        g: vec(mixed::gravity(m, &p)),
+        tau: vec(mixed::inverse_dynamics(m, md, mdd, &p)),
+        fk: [
+            mat(mixed::fk_f1_tip(m, &p)),
+            mat(mixed::fk_f2_tip(m, &p)),
+            mat(mixed::fk_f3_tip(m, &p)),
+        ],
+        jac: [
+            mat(mixed::jacobian_f1_tip(m, &p)),
+            mat(mixed::jacobian_f2_tip(m, &p)),
+            mat(mixed::jacobian_f3_tip(m, &p)),
+        ],
+        v: mixed::potential_energy(m, &p),
+    }
+}
+
+/// (d) Every mix of engaged and broken-away fingers: the mixed file's
+/// kernels are the 7-joint model reflected through that mix's `S` (finger
+/// `i`'s inner joint at `mi/G` when engaged, at its breakaway angle
+/// otherwise); with every finger engaged, or every finger broken away, they
+/// equal the single-regime files' kernels (to the same bound: the same
+/// quantities through differently built expression trees).
+#[test]
+fn each_mix_of_regimes_reflects_the_joint_space_model() {
+    let mut rng = Rng::new(0x6d6f_746f_7273_0004);
+    let mut worst = 0.0f64;
+    for mix in 0..8u32 {
+        let engaged = [mix & 1 != 0, mix & 2 != 0, mix & 4 != 0];
+        let s = s_mixed(engaged);
+        for _ in 0..SAMPLES / 8 {
+            let (m, md, mdd) = sample(&mut rng);
+            let brk = [
+                rng.range(0.0, 140f64.to_radians()),
+                rng.range(0.0, 140f64.to_radians()),
+                rng.range(0.0, 140f64.to_radians()),
+            ];
+            let mut q = q_broken(&m, &brk);
+            for f in 0..3 {
+                if engaged[f] {
+                    q[1 + 2 * f] = m[f] / G;
+                }
+            }
+            let k = mixed_kernels(&m, &md, &mdd, &brk, engaged);
+            worst = worst.max(check_against_joint_space(&k, &q, &s, &md, &mdd));
+            let single = match mix {
+                7 => Some(coupled_kernels(&m, &md, &mdd)),
+                0 => Some(broken_kernels(&m, &md, &mdd, &brk)),
+                _ => None,
+            };
+            if let Some(o) = single {
+                for (what, e) in [
+                    ("M", rel(&k.m, &o.m)),
+                    ("c", relv(&k.c, &o.c)),
+                    ("g", relv(&k.g, &o.g)),
+                    ("tau", relv(&k.tau, &o.tau)),
+                ] {
+                    assert!(
+                        e <= BOUND,
+                        "mix {engaged:?}, {what} against the single-regime file: {e:e}"
+                    );
+                }
+                assert!((k.v - o.v).abs() <= BOUND * o.v.abs().max(1.0), "potential energy");
+            }
+        }
+    }
+    println!(
+        "worst relative error of the mixed file vs the 7-joint model over the 8 mixes: {worst:e} (bound {BOUND:e})"
+    );
 }
