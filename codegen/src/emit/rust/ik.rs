@@ -161,10 +161,9 @@ fn ik_function(model: &Model, ik: &FingerIk, float: Precision) -> Result<TokenSt
     };
     let ty = float_type(float);
     let name = format_ident!("ik_{}", ident);
-    let (sqrt, atan2, round, fabs, sincos) = (
+    let (sqrt, atan2, fabs, sincos) = (
         libm_fn(float, "sqrt"),
         libm_fn(float, "atan2"),
-        libm_fn(float, "round"),
         libm_fn(float, "fabs"),
         libm_fn(float, "sincos"),
     );
@@ -201,47 +200,12 @@ fn ik_function(model: &Model, ik: &FingerIk, float: Precision) -> Result<TokenSt
     let inv2l = lit("1 / (2 L2 L3)", 1.0 / (2.0 * l2sq.sqrt() * l3sq.sqrt()))?;
     let eps_t = lit("tolerance", eps)?;
     let eps_len = lit("length tolerance", eps * scale)?;
-    let two_pi = lit("2 pi", 2.0 * core::f64::consts::PI)?;
-    let mut wraps = Vec::new();
-    let mut inside = Vec::new();
-    for (k, (&sign, lim)) in ik.signs.iter().zip(&ik.limits).enumerate() {
-        let raw = format_ident!("a{}", k + 1);
-        let q = format_ident!("q{}", k + 1);
-        let v = lin("joint sign", &[(sign, quote!(#raw))], 0.0)?;
-        let turns = lin(
-            "limits' middle",
-            &[(1.0, quote!(v))],
-            -lim.map(|(lo, hi)| 0.5 * (lo + hi)).unwrap_or(0.0),
-        )?;
-        // the representative nearest the middle of the joint's range
-        wraps.push(quote! {
-            let #q = {
-                let v = #v;
-                v - #two_pi * #round((#turns) / #two_pi)
-            };
-        });
-        if let Some((lo, hi)) = lim {
-            let lo = lit("lower limit", lo - eps)?;
-            let hi = lit("upper limit", hi + eps)?;
-            inside.push(quote!((#lo..=#hi).contains(&#q)));
-        }
-    }
-    let singular = quote! {
-        if straight || on_axis {
-            IkStatus::Singular
-        } else {
-            IkStatus::Ok
-        }
+    let err = |what: &str, value: f64| EmitError {
+        what: format!("closed-form IK of `{ident}`, {what}"),
+        float,
+        value,
     };
-    let status = if inside.is_empty() {
-        singular
-    } else {
-        quote! {
-            if !(#(#inside)&&*) {
-                IkStatus::OutsideLimits
-            } else #singular
-        }
-    };
+    let (wraps, status) = wraps_and_status(float, &ik.signs, &ik.limits, eps, &err)?;
     let zero = lit("0", 0.0)?;
     let rho2_e = lin("c^2", &[(1.0, quote!(wx * wx)), (1.0, quote!(wy * wy))], -ik.c * ik.c)?;
     let one = lit("1", 1.0)?;
@@ -308,4 +272,63 @@ fn ik_function(model: &Model, ik: &FingerIk, float: Precision) -> Result<TokenSt
             [solve(#one, #one), solve(#one, -#one), solve(-#one, #one), solve(-#one, -#one)]
         }
     })
+}
+
+/// The wrap of each joint angle `a<k>` (times its sign) to `q<k>`, the
+/// representative nearest the middle of its range, and the status of a
+/// reachable solution: `OutsideLimits` when an angle is outside its range
+/// (widened by `eps`), else `Singular` when `straight || on_axis`, else
+/// `Ok`. Shared by the three-joint and the planar closed forms.
+pub(super) fn wraps_and_status(
+    float: Precision,
+    signs: &[f64],
+    limits: &[Option<(f64, f64)>],
+    eps: f64,
+    err: &dyn Fn(&str, f64) -> EmitError,
+) -> Result<(Vec<TokenStream>, TokenStream), EmitError> {
+    let lit = |what: &str, v: f64| float_literal(float, v).map_err(|value| err(what, value));
+    let round = libm_fn(float, "round");
+    let two_pi = lit("2 pi", 2.0 * core::f64::consts::PI)?;
+    let mut wraps = Vec::new();
+    let mut inside = Vec::new();
+    for (k, (&sign, lim)) in signs.iter().zip(limits).enumerate() {
+        let raw = format_ident!("a{}", k + 1);
+        let q = format_ident!("q{}", k + 1);
+        let v = lincomb(float, &[(sign, quote!(#raw))], 0.0).map_err(|value| err("joint sign", value))?;
+        let turns = lincomb(
+            float,
+            &[(1.0, quote!(v))],
+            -lim.map(|(lo, hi)| 0.5 * (lo + hi)).unwrap_or(0.0),
+        )
+        .map_err(|value| err("limits' middle", value))?;
+        // the representative nearest the middle of the joint's range
+        wraps.push(quote! {
+            let #q = {
+                let v = #v;
+                v - #two_pi * #round((#turns) / #two_pi)
+            };
+        });
+        if let Some((lo, hi)) = lim {
+            let lo = lit("lower limit", lo - eps)?;
+            let hi = lit("upper limit", hi + eps)?;
+            inside.push(quote!((#lo..=#hi).contains(&#q)));
+        }
+    }
+    let singular = quote! {
+        if straight || on_axis {
+            IkStatus::Singular
+        } else {
+            IkStatus::Ok
+        }
+    };
+    let status = if inside.is_empty() {
+        singular
+    } else {
+        quote! {
+            if !(#(#inside)&&*) {
+                IkStatus::OutsideLimits
+            } else #singular
+        }
+    };
+    Ok((wraps, status))
 }

@@ -8,7 +8,7 @@
 //! that can be zero or passes `sqrt` a negative argument: every output is
 //! finite for every input.
 
-use super::ik::{ik_eps, lincomb};
+use super::ik::{ik_eps, lincomb, wraps_and_status};
 use super::literal::{float_literal, float_name, float_type, libm_fn, EmitError};
 use super::text::doc_attrs;
 use model_dsl::planar_ik::PlanarIk;
@@ -91,10 +91,9 @@ pub(super) fn planar_function(model: &Model, ik: &PlanarIk, float: Precision) ->
         |what: &str, terms: &[(f64, TokenStream)], k: f64| lincomb(float, terms, k).map_err(|value| err(what, value));
     let ty = float_type(float);
     let name = format_ident!("ik_{}", ident);
-    let (sqrt, atan2, round, fabs, sincos) = (
+    let (sqrt, atan2, fabs, sincos) = (
         libm_fn(float, "sqrt"),
         libm_fn(float, "atan2"),
-        libm_fn(float, "round"),
         libm_fn(float, "fabs"),
         libm_fn(float, "sincos"),
     );
@@ -121,48 +120,8 @@ pub(super) fn planar_function(model: &Model, ik: &PlanarIk, float: Precision) ->
     let inv2l = lit("1 / (2 L1 L2)", 1.0 / (2.0 * l1 * l2))?;
     let eps_t = lit("tolerance", eps)?;
     let eps_len2 = lit("length tolerance", (eps * scale) * (eps * scale))?;
-    let two_pi = lit("2 pi", 2.0 * core::f64::consts::PI)?;
     let (zero, one) = (lit("0", 0.0)?, lit("1", 1.0)?);
-    let mut wraps = Vec::new();
-    let mut inside = Vec::new();
-    for (k, (&sign, lim)) in ik.signs.iter().zip(&ik.limits).enumerate() {
-        let raw = format_ident!("a{}", k + 1);
-        let q = format_ident!("q{}", k + 1);
-        let v = lin("joint sign", &[(sign, quote!(#raw))], 0.0)?;
-        let turns = lin(
-            "limits' middle",
-            &[(1.0, quote!(v))],
-            -lim.map(|(lo, hi)| 0.5 * (lo + hi)).unwrap_or(0.0),
-        )?;
-        // the representative nearest the middle of the joint's range
-        wraps.push(quote! {
-            let #q = {
-                let v = #v;
-                v - #two_pi * #round((#turns) / #two_pi)
-            };
-        });
-        if let Some((lo, hi)) = lim {
-            let lo = lit("lower limit", lo - eps)?;
-            let hi = lit("upper limit", hi + eps)?;
-            inside.push(quote!((#lo..=#hi).contains(&#q)));
-        }
-    }
-    let singular = quote! {
-        if straight || on_axis {
-            IkStatus::Singular
-        } else {
-            IkStatus::Ok
-        }
-    };
-    let limited = if inside.is_empty() {
-        singular
-    } else {
-        quote! {
-            if !(#(#inside)&&*) {
-                IkStatus::OutsideLimits
-            } else #singular
-        }
-    };
+    let (wraps, limited) = wraps_and_status(float, &ik.signs, &ik.limits, eps, &err)?;
     let a1_mid = lit(
         "first joint's middle",
         ik.signs[0] * ik.limits[0].map(|(lo, hi)| 0.5 * (lo + hi)).unwrap_or(0.0),
