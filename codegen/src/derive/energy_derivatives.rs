@@ -117,17 +117,10 @@ pub(super) fn kernels(
         budget.check(cx, "inverse_dynamics_dqd")?;
     }
     // M, bound and factored once per kernel
+    let flat: Vec<Id> = m.iter().flatten().copied().collect();
     let factored = |cx: &mut Ctx| {
-        let mut bindings = Vec::new();
-        let mut msym = vec![vec![cx.zero(); n]; n];
-        for i in 0..n {
-            for j in i..n {
-                msym[i][j] = bind_named(cx, &mut bindings, &format!("d{i}_{j}"), m[i][j]);
-                msym[j][i] = msym[i][j];
-            }
-        }
-        let mut stages = vec![Stage { bindings }];
-        let factor = ldlt::factor(cx, &mut stages, &msym);
+        let mut stages = Vec::new();
+        let factor = ldlt::bind_and_factor(cx, &mut stages, &flat, n);
         (stages, factor)
     };
     if o.forward_dynamics_derivatives {
@@ -163,14 +156,9 @@ pub(super) fn kernels(
             let dtau = jacobian(cx, tau, xs);
             let dtau = cx.subst_many(&dtau, &at, &mut HashMap::new());
             let dforce = jacobian(cx, force.value, xs);
-            let mut values = vec![cx.zero(); n * n];
-            for k in 0..n {
-                let col: Vec<Id> = (0..n).map(|i| cx.sub(dforce[i * n + k], dtau[i * n + k])).collect();
-                let x = factor.solve(cx, &mut stages, &col, &format!("{tag}{k}_"));
-                for i in 0..n {
-                    values[i * n + k] = x[i];
-                }
-            }
+            let values = factor.solve_columns(cx, &mut stages, tag, |cx, i, k| {
+                cx.sub(dforce[i * n + k], dtau[i * n + k])
+            });
             push(
                 name,
                 format!("{what}, with {}.", force.doc),
@@ -190,14 +178,7 @@ pub(super) fn kernels(
     if o.mass_matrix_inverse {
         progress("mass_matrix_inverse");
         let (mut stages, factor) = factored(cx);
-        let mut values = vec![cx.zero(); n * n];
-        for k in 0..n {
-            let e: Vec<Id> = (0..n).map(|i| if i == k { cx.one() } else { cx.zero() }).collect();
-            let x = factor.solve(cx, &mut stages, &e, &format!("e{k}_"));
-            for i in 0..n {
-                values[i * n + k] = x[i];
-            }
-        }
+        let values = factor.inverse(cx, &mut stages);
         push(
             "mass_matrix_inverse",
             "Inverse mass matrix `M(q)^-1` (`d qdd / dF` of forward dynamics).".into(),

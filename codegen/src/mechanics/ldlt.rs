@@ -4,7 +4,7 @@
 //! pivot, and every quantity of the solve one small stage of its own over
 //! opaque symbols, so nothing is re-expanded.
 
-use crate::kernel::Stage;
+use crate::kernel::{bind_named, Stage};
 use crate::sym::{Ctx, Id};
 
 /// The factors of `D = L D L^T`: unit lower `L` (entries bound or zero)
@@ -95,4 +95,46 @@ impl Factor {
         }
         x
     }
+
+    /// `D^-1` (row-major `n x n`), one solve per column of the identity
+    /// (tags `e<k>_`).
+    pub(crate) fn inverse(&self, cx: &mut Ctx, stages: &mut Vec<Stage>) -> Vec<Id> {
+        self.solve_columns(cx, stages, "e", |cx, i, k| if i == k { cx.one() } else { cx.zero() })
+    }
+
+    /// `D^-1 B` (row-major `n x n`) for the columns `B[.][k]` given by
+    /// `b(cx, i, k)`, one solve per column (tags `<tag><k>_`).
+    pub(crate) fn solve_columns(
+        &self,
+        cx: &mut Ctx,
+        stages: &mut Vec<Stage>,
+        tag: &str,
+        mut b: impl FnMut(&mut Ctx, usize, usize) -> Id,
+    ) -> Vec<Id> {
+        let n = self.rdg.len();
+        let mut out = vec![cx.zero(); n * n];
+        for k in 0..n {
+            let col: Vec<Id> = (0..n).map(|i| b(cx, i, k)).collect();
+            let x = self.solve(cx, stages, &col, &format!("{tag}{k}_"));
+            for i in 0..n {
+                out[i * n + k] = x[i];
+            }
+        }
+        out
+    }
+}
+
+/// Bind the upper triangle of the symmetric `D` (row-major `n x n`) as
+/// `d<i>_<j>` in one stage, then factor it ([`factor`]).
+pub(crate) fn bind_and_factor(cx: &mut Ctx, stages: &mut Vec<Stage>, d: &[Id], n: usize) -> Factor {
+    let mut bindings = Vec::new();
+    let mut dsym = vec![vec![cx.zero(); n]; n];
+    for i in 0..n {
+        for j in i..n {
+            dsym[i][j] = bind_named(cx, &mut bindings, &format!("d{i}_{j}"), d[i * n + j]);
+            dsym[j][i] = dsym[i][j];
+        }
+    }
+    stages.push(Stage { bindings });
+    factor(cx, stages, &dsym)
 }

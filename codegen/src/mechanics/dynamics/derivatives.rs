@@ -165,14 +165,7 @@ impl DynamicsTerms {
         }));
         let st = substituted(cx, &partial.value, &map);
         stages.extend(st.stages);
-        let mut out = vec![cx.zero(); n * n];
-        for k in 0..n {
-            let rhs: Vec<Id> = (0..n).map(|i| cx.neg(st.values[i * n + k])).collect();
-            let col = factor.solve(cx, &mut stages, &rhs, &format!("{}{k}_", wrt.tag()));
-            for i in 0..n {
-                out[i * n + k] = col[i];
-            }
-        }
+        let out = factor.solve_columns(cx, &mut stages, wrt.tag(), |cx, i, k| cx.neg(st.values[i * n + k]));
         (stages, out, how)
     }
 
@@ -183,24 +176,8 @@ impl DynamicsTerms {
         let chosen = self.mass_matrix_chosen(cx);
         let report = chosen.report("`D` is computed");
         let Staged { mut stages, values: d } = chosen.value;
-        let mut bindings = Vec::new();
-        let mut dsym = vec![vec![cx.zero(); n]; n];
-        for i in 0..n {
-            for j in i..n {
-                dsym[i][j] = bind_named(cx, &mut bindings, &format!("d{i}_{j}"), d[i * n + j]);
-                dsym[j][i] = dsym[i][j];
-            }
-        }
-        stages.push(Stage { bindings });
-        let factor = crate::mechanics::ldlt::factor(cx, &mut stages, &dsym);
-        let mut out = vec![cx.zero(); n * n];
-        for k in 0..n {
-            let e: Vec<Id> = (0..n).map(|i| if i == k { cx.one() } else { cx.zero() }).collect();
-            let col = factor.solve(cx, &mut stages, &e, &format!("e{k}_"));
-            for i in 0..n {
-                out[i * n + k] = col[i];
-            }
-        }
+        let factor = crate::mechanics::ldlt::bind_and_factor(cx, &mut stages, &d, n);
+        let out = factor.inverse(cx, &mut stages);
         (stages, out, report)
     }
 
