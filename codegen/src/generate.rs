@@ -198,8 +198,15 @@ fn op_doc(k: &Kernel, d: &Derived) -> rust::Docs {
     } else {
         String::new()
     };
+    // a sin/cos pair of one argument is one `sincos` call
+    let calls = if c.sincos > 0 {
+        let n = c.calls();
+        format!(" in {n} `libm` call{}", if n == 1 { "" } else { "s" })
+    } else {
+        String::new()
+    };
     let extra = vec![format!(
-        "Operation count after CSE: {} ({} add, {} mul, {} div, {} trig, {} sqrt{special}).",
+        "Operation count after CSE: {} ({} add, {} mul, {} div, {} trig{calls}, {} sqrt{special}).",
         c.total(),
         c.add,
         c.mul,

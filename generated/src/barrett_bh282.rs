@@ -37,7 +37,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 35 (12 add, 17 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (12 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -75,7 +75,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -104,7 +104,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -131,7 +131,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -167,7 +167,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 38 (13 add, 19 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (13 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -216,7 +216,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -247,7 +247,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 59 (21 add, 32 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 59 (21 add, 32 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -286,7 +286,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 57 (22 add, 29 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 57 (22 add, 29 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -331,7 +331,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 27 (11 add, 12 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 27 (11 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -361,11 +361,11 @@ pub mod f64 {
     ///
     /// Returns `D` (7 x 7); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (66 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
+    /// Computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 66 (29 add, 26 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 71 (29 add, 33 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -379,27 +379,28 @@ pub mod f64 {
         let t01 = j11 + t00;
         let (t03, t02) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
-        let t05 = libm::cos(j12 + t04);
-        let t06 = 0.29144444444444445 * core::f64::consts::PI;
-        let t07 = j11 + j12 + t06;
-        let (t09, t08) = libm::sincos(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = libm::cos(j22 + t04);
-        let t14 = j21 + j22 + t06;
-        let (t16, t15) = libm::sincos(t14);
-        let t17 = libm::cos(j32 + t04);
-        let t18 = 5.985e-5 * t05 + 2.964e-5;
-        let t19 = 5.985e-5 * t13 + 2.964e-5;
-        let t20 = 5.985e-5 * t17 + 2.964e-5;
+        let t05 = j12 + t04;
+        let (t07, t06) = libm::sincos(t05);
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincos(t08);
+        let t11 = j22 + t04;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = libm::cos(j32 + t04);
+        let t15 = 5.985e-5 * t06 + 2.964e-5;
+        let t16 = 5.985e-5 * t12 + 2.964e-5;
+        let t17 = 5.985e-5 * t14 + 2.964e-5;
+        let t18 = t03 * t06 + t02 * t07;
+        let t19 = t02 * t06 - t03 * t07;
+        let t20 = t10 * t12 + t09 * t13;
+        let t21 = t09 * t12 - t10 * t13;
         // outputs
         [
             [
-                t02 * (0.0001197 * t08 + 0.0004424) + t11 * (0.0001197 * t15 + 0.0004424)
-                    + 3.86667e-6 * (t03 * t03 + t12 * t12)
-                    + 2.28e-6 * (t09 * t09 + t16 * t16) + 8.55e-5 * (t08 + t15)
-                    + 0.0002642467 * (t02 * t02 + t11 * t11)
-                    + 2.964e-5 * (t08 * t08 + t15 * t15) + 0.0007426666,
+                t02 * (0.0001197 * t19 + 0.0004424) + t09 * (0.0001197 * t21 + 0.0004424)
+                    + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                    + 2.28e-6 * (t18 * t18 + t20 * t20) + 8.55e-5 * (t19 + t21)
+                    + 0.0002642467 * (t02 * t02 + t09 * t09)
+                    + 2.964e-5 * (t19 * t19 + t21 * t21) + 0.0007426666,
                 0.0,
                 0.0,
                 0.0,
@@ -407,12 +408,12 @@ pub mod f64 {
                 0.0,
                 0.0,
             ],
-            [0.0, 0.0001197 * t05 + 0.0002938867, t18, 0.0, 0.0, 0.0, 0.0],
-            [0.0, t18, 2.964e-5, 0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0, 0.0001197 * t13 + 0.0002938867, t19, 0.0, 0.0],
-            [0.0, 0.0, 0.0, t19, 2.964e-5, 0.0, 0.0],
-            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0001197 * t17 + 0.0002938867, t20],
-            [0.0, 0.0, 0.0, 0.0, 0.0, t20, 2.964e-5],
+            [0.0, 0.0001197 * t06 + 0.0002938867, t15, 0.0, 0.0, 0.0, 0.0],
+            [0.0, t15, 2.964e-5, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0001197 * t12 + 0.0002938867, t16, 0.0, 0.0],
+            [0.0, 0.0, 0.0, t16, 2.964e-5, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0001197 * t14 + 0.0002938867, t17],
+            [0.0, 0.0, 0.0, 0.0, 0.0, t17, 2.964e-5],
         ]
     }
     /// Gravity vector `G(q) = dV/dq`.
@@ -460,7 +461,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 101 (33 add, 55 mul, 0 div, 13 trig, 0 sqrt).
+    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -476,35 +477,37 @@ pub mod f64 {
         let t01 = j11 + t00;
         let (t03, t02) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
-        let t05 = libm::sin(j12 + t04);
-        let t06 = 0.29144444444444445 * core::f64::consts::PI;
-        let t07 = j11 + j12 + t06;
-        let (t09, t08) = libm::sincos(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = libm::sin(j22 + t04);
-        let t14 = j21 + j22 + t06;
-        let (t16, t15) = libm::sincos(t14);
-        let t17 = libm::sin(j32 + t04);
-        let t18 = 0.3051111111111111 * core::f64::consts::PI;
-        let t19 = libm::sin(j12 + 2.0 * j11 + t18);
-        let t20 = libm::sin(j22 + t18 + 2.0 * j21);
+        let t05 = j12 + t04;
+        let (t07, t06) = libm::sincos(t05);
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincos(t08);
+        let t11 = j22 + t04;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = libm::sin(j32 + t04);
+        let t15 = t03 * t06 + t02 * t07;
+        let t16 = t02 * t06 - t03 * t07;
+        let t17 = t10 * t12 + t09 * t13;
+        let t18 = t09 * t12 - t10 * t13;
+        let t19 = t02 * t15;
+        let t20 = t09 * t17;
         let t21 = -0.5 * j41_d * j41_d;
-        let t22 = t09 * (-5.472e-5 * t08 - 8.55e-5);
-        let t23 = t22 - 0.0001197 * t19 + t03 * (-0.00052076006 * t02 - 0.0004424);
-        let t24 = t22 - 0.0001197 * t02 * t09;
-        let t25 = t16 * (-5.472e-5 * t15 - 8.55e-5);
-        let t26 = t25 - 0.0001197 * t20 + t12 * (-0.00052076006 * t11 - 0.0004424);
-        let t27 = t25 - 0.0001197 * t11 * t16;
+        let t22 = t15 * (-5.472e-5 * t16 - 8.55e-5);
+        let t23 = t22 - 0.0001197 * (t03 * t16 + t19)
+            + t03 * (-0.00052076006 * t02 - 0.0004424);
+        let t24 = t17 * (-5.472e-5 * t18 - 8.55e-5);
+        let t25 = t24 - 0.0001197 * (t10 * t18 + t20)
+            + t10 * (-0.00052076006 * t09 - 0.0004424);
+        let t26 = t22 - 0.0001197 * t19;
+        let t27 = t24 - 0.0001197 * t20;
         // outputs
         [
-            j41_d * (j11_d * t23 + j12_d * t24 + j21_d * t26 + j22_d * t27),
-            t21 * t23 + t05 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d),
-            5.985e-5 * t05 * j11_d * j11_d + t21 * t24,
-            t21 * t26 + t13 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d),
+            j41_d * (j11_d * t23 + j21_d * t25 + j12_d * t26 + j22_d * t27),
+            t21 * t23 + t07 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d),
+            5.985e-5 * t07 * j11_d * j11_d + t21 * t26,
+            t21 * t25 + t13 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d),
             5.985e-5 * t13 * j21_d * j21_d + t21 * t27,
-            t17 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
-            5.985e-5 * t17 * j31_d * j31_d,
+            t14 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
+            5.985e-5 * t14 * j31_d * j31_d,
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
@@ -515,7 +518,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 95 (29 add, 53 mul, 0 div, 13 trig, 0 sqrt).
+    /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -531,65 +534,67 @@ pub mod f64 {
         let t01 = j11 + t00;
         let (t03, t02) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
-        let t05 = libm::sin(j12 + t04);
-        let t06 = 0.29144444444444445 * core::f64::consts::PI;
-        let t07 = j11 + j12 + t06;
-        let (t09, t08) = libm::sincos(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = libm::sin(j22 + t04);
-        let t14 = j21 + j22 + t06;
-        let (t16, t15) = libm::sincos(t14);
-        let t17 = libm::sin(j32 + t04);
-        let t18 = 0.3051111111111111 * core::f64::consts::PI;
-        let t19 = libm::sin(j12 + 2.0 * j11 + t18);
-        let t20 = libm::sin(j22 + t18 + 2.0 * j21);
-        let t21 = t05 * j12_d;
-        let t22 = t13 * j22_d;
-        let t23 = t17 * j32_d;
-        let t24 = t09 * (-5.472e-5 * t08 - 8.55e-5);
-        let t25 = t24 - 0.0001197 * t19 + t03 * (-0.00052076006 * t02 - 0.0004424);
-        let t26 = t24 - 0.0001197 * t02 * t09;
-        let t27 = t16 * (-5.472e-5 * t15 - 8.55e-5);
-        let t28 = t27 - 0.0001197 * t20 + t12 * (-0.00052076006 * t11 - 0.0004424);
-        let t29 = t27 - 0.0001197 * t11 * t16;
-        let t30 = t05 * j11_d;
+        let t05 = j12 + t04;
+        let (t07, t06) = libm::sincos(t05);
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincos(t08);
+        let t11 = j22 + t04;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = libm::sin(j32 + t04);
+        let t15 = t03 * t06 + t02 * t07;
+        let t16 = t02 * t06 - t03 * t07;
+        let t17 = t10 * t12 + t09 * t13;
+        let t18 = t09 * t12 - t10 * t13;
+        let t19 = t07 * j12_d;
+        let t20 = t13 * j22_d;
+        let t21 = t14 * j32_d;
+        let t22 = t02 * t15;
+        let t23 = t09 * t17;
+        let t24 = t15 * (-5.472e-5 * t16 - 8.55e-5);
+        let t25 = t24 - 0.0001197 * (t03 * t16 + t22)
+            + t03 * (-0.00052076006 * t02 - 0.0004424);
+        let t26 = t17 * (-5.472e-5 * t18 - 8.55e-5);
+        let t27 = t26 - 0.0001197 * (t10 * t18 + t23)
+            + t10 * (-0.00052076006 * t09 - 0.0004424);
+        let t28 = t24 - 0.0001197 * t22;
+        let t29 = t26 - 0.0001197 * t23;
+        let t30 = t07 * j11_d;
         let t31 = t13 * j21_d;
-        let t32 = t17 * j31_d;
+        let t32 = t14 * j31_d;
         let t33 = 0.5 * j41_d;
         let t34 = -0.5 * j41_d;
         // outputs
         [
             [
-                0.5 * (j11_d * t25 + j12_d * t26 + j21_d * t28 + j22_d * t29),
+                0.5 * (j11_d * t25 + j21_d * t27 + j12_d * t28 + j22_d * t29),
                 t25 * t33,
-                t26 * t33,
                 t28 * t33,
+                t27 * t33,
                 t29 * t33,
                 0.0,
                 0.0,
             ],
             [
                 t25 * t34,
-                -5.985e-5 * t21,
-                0.5 * 0.0001197 * (-t21 - t30),
+                -5.985e-5 * t19,
+                0.5 * 0.0001197 * (-t19 - t30),
                 0.0,
                 0.0,
                 0.0,
                 0.0,
             ],
-            [t26 * t34, 5.985e-5 * t30, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [t28 * t34, 5.985e-5 * t30, 0.0, 0.0, 0.0, 0.0, 0.0],
             [
-                t28 * t34,
+                t27 * t34,
                 0.0,
                 0.0,
-                -5.985e-5 * t22,
-                0.5 * 0.0001197 * (-t22 - t31),
+                -5.985e-5 * t20,
+                0.5 * 0.0001197 * (-t20 - t31),
                 0.0,
                 0.0,
             ],
             [t29 * t34, 0.0, 0.0, 5.985e-5 * t31, 0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0, 0.0, 0.0, -5.985e-5 * t23, 0.5 * 0.0001197 * (-t23 - t32)],
+            [0.0, 0.0, 0.0, 0.0, 0.0, -5.985e-5 * t21, 0.5 * 0.0001197 * (-t21 - t32)],
             [0.0, 0.0, 0.0, 0.0, 0.0, 5.985e-5 * t32, 0.0],
         ]
     }
@@ -601,7 +606,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 85 (25 add, 47 mul, 0 div, 13 trig, 0 sqrt).
+    /// Operation count after CSE: 85 (23 add, 53 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -613,33 +618,31 @@ pub mod f64 {
         // dd1_: derivatives along j11
         let s0_t0 = j11 + 0.013666666666666667 * core::f64::consts::PI;
         let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let s0_t3 = j11 + j12 + 0.29144444444444445 * core::f64::consts::PI;
+        let s0_t3 = j12 + 0.2777777777777778 * core::f64::consts::PI;
         let (s0_t5, s0_t4) = libm::sincos(s0_t3);
-        let s0_t6 = libm::sin(
-            j12 + 2.0 * j11 + 0.3051111111111111 * core::f64::consts::PI,
-        );
-        let dd1_0_0 = s0_t5 * (-5.472e-5 * s0_t4 - 8.55e-5) - 0.0001197 * s0_t6
+        let s0_t6 = s0_t2 * s0_t4 + s0_t1 * s0_t5;
+        let s0_t7 = s0_t1 * s0_t4 - s0_t2 * s0_t5;
+        let dd1_0_0 = s0_t6 * (-5.472e-5 * s0_t7 - 8.55e-5)
+            - 0.0001197 * (s0_t2 * s0_t7 + s0_t1 * s0_t6)
             + s0_t2 * (-0.00052076006 * s0_t1 - 0.0004424);
         // dd2_: derivatives along j12
-        let s1_t0 = libm::sin(j12 + 0.2777777777777778 * core::f64::consts::PI);
-        let dd2_0_0 = s0_t5 * (-5.472e-5 * s0_t4 - 0.0001197 * s0_t1 - 8.55e-5);
-        let dd2_1_1 = -0.0001197 * s1_t0;
-        let dd2_1_2 = -5.985e-5 * s1_t0;
+        let dd2_0_0 = s0_t6 * (-5.472e-5 * s0_t7 - 0.0001197 * s0_t1 - 8.55e-5);
+        let dd2_1_1 = -0.0001197 * s0_t5;
+        let dd2_1_2 = -5.985e-5 * s0_t5;
         // dd3_: derivatives along j21
         let s2_t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
         let (s2_t2, s2_t1) = libm::sincos(s2_t0);
-        let s2_t3 = j21 + j22 + 0.29144444444444445 * core::f64::consts::PI;
+        let s2_t3 = j22 + 0.2777777777777778 * core::f64::consts::PI;
         let (s2_t5, s2_t4) = libm::sincos(s2_t3);
-        let s2_t6 = libm::sin(
-            j22 + 0.3051111111111111 * core::f64::consts::PI + 2.0 * j21,
-        );
-        let dd3_0_0 = s2_t5 * (-5.472e-5 * s2_t4 - 8.55e-5) - 0.0001197 * s2_t6
+        let s2_t6 = s2_t2 * s2_t4 + s2_t1 * s2_t5;
+        let s2_t7 = s2_t1 * s2_t4 - s2_t2 * s2_t5;
+        let dd3_0_0 = s2_t6 * (-5.472e-5 * s2_t7 - 8.55e-5)
+            - 0.0001197 * (s2_t2 * s2_t7 + s2_t1 * s2_t6)
             + s2_t2 * (-0.00052076006 * s2_t1 - 0.0004424);
         // dd4_: derivatives along j22
-        let s3_t0 = libm::sin(j22 + 0.2777777777777778 * core::f64::consts::PI);
-        let dd4_0_0 = s2_t5 * (-5.472e-5 * s2_t4 - 0.0001197 * s2_t1 - 8.55e-5);
-        let dd4_3_3 = -0.0001197 * s3_t0;
-        let dd4_3_4 = -5.985e-5 * s3_t0;
+        let dd4_0_0 = s2_t6 * (-5.472e-5 * s2_t7 - 0.0001197 * s2_t1 - 8.55e-5);
+        let dd4_3_3 = -0.0001197 * s2_t5;
+        let dd4_3_4 = -5.985e-5 * s2_t5;
         // dd6_: derivatives along j32
         let s4_t0 = libm::sin(j32 + 0.2777777777777778 * core::f64::consts::PI);
         let dd6_5_5 = -0.0001197 * s4_t0;
@@ -1016,11 +1019,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (193 ops for this part; symbolic recursive Newton-Euler passes would take 328).
+    /// Computed from the Lagrangian terms (192 ops for this part; symbolic recursive Newton-Euler passes would take 328).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 193 (78 add, 97 mul, 0 div, 18 trig, 0 sqrt).
+    /// Operation count after CSE: 192 (75 add, 105 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1040,59 +1043,59 @@ pub mod f64 {
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = j12 + t04;
         let (t07, t06) = libm::sincos(t05);
-        let t08 = 0.29144444444444445 * core::f64::consts::PI;
-        let t09 = j11 + j12 + t08;
-        let (t11, t10) = libm::sincos(t09);
-        let t12 = j21 + t00;
-        let (t14, t13) = libm::sincos(t12);
-        let t15 = j22 + t04;
-        let (t17, t16) = libm::sincos(t15);
-        let t18 = j21 + j22 + t08;
-        let (t20, t19) = libm::sincos(t18);
-        let t21 = libm::cos(j31 + t00);
-        let t22 = j32 + t04;
-        let (t24, t23) = libm::sincos(t22);
-        let t25 = libm::cos(j31 + j32 + t08);
-        let t26 = 5.985e-5 * t06 + 2.964e-5;
-        let t27 = 5.985e-5 * t16 + 2.964e-5;
-        let t28 = 5.985e-5 * t23 + 2.964e-5;
-        let t29 = 0.00838755 * t10;
-        let t30 = 0.00838755 * t19;
-        let t31 = 0.00838755 * t25;
-        let t32 = 0.3051111111111111 * core::f64::consts::PI;
-        let t33 = libm::sin(j12 + 2.0 * j11 + t32);
-        let t34 = libm::sin(j22 + t32 + 2.0 * j21);
-        let t35 = -0.5 * j41_d * j41_d;
-        let t36 = t11 * (-5.472e-5 * t10 - 8.55e-5);
-        let t37 = t36 - 0.0001197 * t33 + t03 * (-0.00052076006 * t02 - 0.0004424);
-        let t38 = t36 - 0.0001197 * t02 * t11;
-        let t39 = t20 * (-5.472e-5 * t19 - 8.55e-5);
-        let t40 = t39 - 0.0001197 * t34 + t14 * (-0.00052076006 * t13 - 0.0004424);
-        let t41 = t39 - 0.0001197 * t13 * t20;
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincos(t08);
+        let t11 = j22 + t04;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = j31 + t00;
+        let (t16, t15) = libm::sincos(t14);
+        let t17 = j32 + t04;
+        let (t19, t18) = libm::sincos(t17);
+        let t20 = 5.985e-5 * t06 + 2.964e-5;
+        let t21 = 5.985e-5 * t12 + 2.964e-5;
+        let t22 = 5.985e-5 * t18 + 2.964e-5;
+        let t23 = t03 * t06 + t02 * t07;
+        let t24 = t02 * t06 - t03 * t07;
+        let t25 = t10 * t12 + t09 * t13;
+        let t26 = t09 * t12 - t10 * t13;
+        let t27 = t02 * t23;
+        let t28 = t09 * t25;
+        let t29 = -0.5 * j41_d * j41_d;
+        let t30 = t23 * (-5.472e-5 * t24 - 8.55e-5);
+        let t31 = t30 - 0.0001197 * (t03 * t24 + t27)
+            + t03 * (-0.00052076006 * t02 - 0.0004424);
+        let t32 = t25 * (-5.472e-5 * t26 - 8.55e-5);
+        let t33 = t32 - 0.0001197 * (t10 * t26 + t28)
+            + t10 * (-0.00052076006 * t09 - 0.0004424);
+        let t34 = t30 - 0.0001197 * t27;
+        let t35 = t32 - 0.0001197 * t28;
+        let t36 = 0.00838755 * t24;
+        let t37 = 0.00838755 * t26;
+        let t38 = 0.00838755 * (t15 * t18 - t16 * t19);
         // outputs
         [
-            j41_d * (j11_d * t37 + j12_d * t38 + j21_d * t40 + j22_d * t41)
+            j41_d * (j11_d * t31 + j21_d * t33 + j12_d * t34 + j22_d * t35)
                 + j41_dd
-                    * (t02 * (0.0001197 * t10 + 0.0004424)
-                        + t13 * (0.0001197 * t19 + 0.0004424)
-                        + 3.86667e-6 * (t03 * t03 + t14 * t14)
-                        + 2.28e-6 * (t11 * t11 + t20 * t20) + 8.55e-5 * (t10 + t19)
-                        + 0.0002642467 * (t02 * t02 + t13 * t13)
-                        + 2.964e-5 * (t10 * t10 + t19 * t19) + 0.0007426666),
-            t29 + 0.04339944 * t02 + t35 * t37
+                    * (t02 * (0.0001197 * t24 + 0.0004424)
+                        + t09 * (0.0001197 * t26 + 0.0004424)
+                        + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                        + 2.28e-6 * (t23 * t23 + t25 * t25) + 8.55e-5 * (t24 + t26)
+                        + 0.0002642467 * (t02 * t02 + t09 * t09)
+                        + 2.964e-5 * (t24 * t24 + t26 * t26) + 0.0007426666),
+            0.04339944 * t02 + t29 * t31
                 + t07 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d)
-                + (0.0001197 * t06 + 0.0002938867) * j11_dd + t26 * j12_dd,
-            t29 + 5.985e-5 * t07 * j11_d * j11_d + t35 * t38 + t26 * j11_dd
-                + 2.964e-5 * j12_dd,
-            t30 + 0.04339944 * t13 + t35 * t40
-                + t17 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d)
-                + (0.0001197 * t16 + 0.0002938867) * j21_dd + t27 * j22_dd,
-            t30 + 5.985e-5 * t17 * j21_d * j21_d + t35 * t41 + t27 * j21_dd
-                + 2.964e-5 * j22_dd,
-            t31 + 0.04339944 * t21
-                + t24 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d)
-                + (0.0001197 * t23 + 0.0002938867) * j31_dd + t28 * j32_dd,
-            t31 + 5.985e-5 * t24 * j31_d * j31_d + t28 * j31_dd + 2.964e-5 * j32_dd,
+                + (0.0001197 * t06 + 0.0002938867) * j11_dd + t20 * j12_dd + t36,
+            5.985e-5 * t07 * j11_d * j11_d + t29 * t34 + t20 * j11_dd + 2.964e-5 * j12_dd
+                + t36,
+            0.04339944 * t09 + t29 * t33
+                + t13 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d)
+                + (0.0001197 * t12 + 0.0002938867) * j21_dd + t21 * j22_dd + t37,
+            5.985e-5 * t13 * j21_d * j21_d + t29 * t35 + t21 * j21_dd + 2.964e-5 * j22_dd
+                + t37,
+            0.04339944 * t15
+                + t19 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d)
+                + (0.0001197 * t18 + 0.0002938867) * j31_dd + t22 * j32_dd + t38,
+            5.985e-5 * t19 * j31_d * j31_d + t22 * j31_dd + 2.964e-5 * j32_dd + t38,
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -1101,11 +1104,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (121 ops for this part; symbolic recursive Newton-Euler passes would take 275). `D` is computed from the Lagrangian terms (66 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic recursive Newton-Euler passes would take 275). `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 461 (170 add, 266 mul, 7 div, 18 trig, 0 sqrt).
+    /// Operation count after CSE: 460 (167 add, 274 mul, 7 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1125,40 +1128,38 @@ pub mod f64 {
         let s0_t04 = 0.2777777777777778 * core::f64::consts::PI;
         let s0_t05 = j12 + s0_t04;
         let (s0_t07, s0_t06) = libm::sincos(s0_t05);
-        let s0_t08 = 0.29144444444444445 * core::f64::consts::PI;
-        let s0_t09 = j11 + j12 + s0_t08;
-        let (s0_t11, s0_t10) = libm::sincos(s0_t09);
-        let s0_t12 = j21 + s0_t00;
-        let (s0_t14, s0_t13) = libm::sincos(s0_t12);
-        let s0_t15 = j22 + s0_t04;
-        let (s0_t17, s0_t16) = libm::sincos(s0_t15);
-        let s0_t18 = j21 + j22 + s0_t08;
-        let (s0_t20, s0_t19) = libm::sincos(s0_t18);
-        let s0_t21 = libm::cos(j31 + s0_t00);
-        let s0_t22 = j32 + s0_t04;
-        let (s0_t24, s0_t23) = libm::sincos(s0_t22);
-        let s0_t25 = libm::cos(j31 + j32 + s0_t08);
-        let s0_t26 = 0.3051111111111111 * core::f64::consts::PI;
-        let s0_t27 = libm::sin(j12 + 2.0 * j11 + s0_t26);
-        let s0_t28 = libm::sin(j22 + s0_t26 + 2.0 * j21);
-        let s0_t29 = s0_t11 * (-5.472e-5 * s0_t10 - 8.55e-5);
-        let s0_t30 = s0_t29 - 0.0001197 * s0_t27
+        let s0_t08 = j21 + s0_t00;
+        let (s0_t10, s0_t09) = libm::sincos(s0_t08);
+        let s0_t11 = j22 + s0_t04;
+        let (s0_t13, s0_t12) = libm::sincos(s0_t11);
+        let s0_t14 = j31 + s0_t00;
+        let (s0_t16, s0_t15) = libm::sincos(s0_t14);
+        let s0_t17 = j32 + s0_t04;
+        let (s0_t19, s0_t18) = libm::sincos(s0_t17);
+        let s0_t20 = s0_t03 * s0_t06 + s0_t02 * s0_t07;
+        let s0_t21 = s0_t02 * s0_t06 - s0_t03 * s0_t07;
+        let s0_t22 = s0_t10 * s0_t12 + s0_t09 * s0_t13;
+        let s0_t23 = s0_t09 * s0_t12 - s0_t10 * s0_t13;
+        let s0_t24 = s0_t02 * s0_t20;
+        let s0_t25 = s0_t09 * s0_t22;
+        let s0_t26 = s0_t20 * (-5.472e-5 * s0_t21 - 8.55e-5);
+        let s0_t27 = s0_t26 - 0.0001197 * (s0_t03 * s0_t21 + s0_t24)
             + s0_t03 * (-0.00052076006 * s0_t02 - 0.0004424);
-        let s0_t31 = s0_t29 - 0.0001197 * s0_t02 * s0_t11;
-        let s0_t32 = s0_t20 * (-5.472e-5 * s0_t19 - 8.55e-5);
-        let s0_t33 = s0_t32 - 0.0001197 * s0_t28
-            + s0_t14 * (-0.00052076006 * s0_t13 - 0.0004424);
-        let s0_t34 = s0_t32 - 0.0001197 * s0_t13 * s0_t20;
-        let s0_t35 = -0.00838755 * s0_t10;
-        let s0_t36 = -0.00838755 * s0_t19;
-        let s0_t37 = -0.00838755 * s0_t25;
-        let s0_t38 = 0.5 * j41_d * j41_d;
-        let d0_0 = s0_t02 * (0.0001197 * s0_t10 + 0.0004424)
-            + s0_t13 * (0.0001197 * s0_t19 + 0.0004424)
-            + 3.86667e-6 * (s0_t03 * s0_t03 + s0_t14 * s0_t14)
-            + 2.28e-6 * (s0_t11 * s0_t11 + s0_t20 * s0_t20) + 8.55e-5 * (s0_t10 + s0_t19)
-            + 0.0002642467 * (s0_t02 * s0_t02 + s0_t13 * s0_t13)
-            + 2.964e-5 * (s0_t10 * s0_t10 + s0_t19 * s0_t19) + 0.0007426666;
+        let s0_t28 = s0_t22 * (-5.472e-5 * s0_t23 - 8.55e-5);
+        let s0_t29 = s0_t28 - 0.0001197 * (s0_t10 * s0_t23 + s0_t25)
+            + s0_t10 * (-0.00052076006 * s0_t09 - 0.0004424);
+        let s0_t30 = s0_t26 - 0.0001197 * s0_t24;
+        let s0_t31 = s0_t28 - 0.0001197 * s0_t25;
+        let s0_t32 = 0.5 * j41_d * j41_d;
+        let s0_t33 = -0.00838755 * s0_t21;
+        let s0_t34 = -0.00838755 * s0_t23;
+        let s0_t35 = -0.00838755 * (s0_t15 * s0_t18 - s0_t16 * s0_t19);
+        let d0_0 = s0_t02 * (0.0001197 * s0_t21 + 0.0004424)
+            + s0_t09 * (0.0001197 * s0_t23 + 0.0004424)
+            + 3.86667e-6 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
+            + 2.28e-6 * (s0_t20 * s0_t20 + s0_t22 * s0_t22) + 8.55e-5 * (s0_t21 + s0_t23)
+            + 0.0002642467 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
+            + 2.964e-5 * (s0_t21 * s0_t21 + s0_t23 * s0_t23) + 0.0007426666;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
@@ -1176,28 +1177,28 @@ pub mod f64 {
         let d2_4 = 0.0;
         let d2_5 = 0.0;
         let d2_6 = 0.0;
-        let d3_3 = 0.0001197 * s0_t16 + 0.0002938867;
-        let d3_4 = 5.985e-5 * s0_t16 + 2.964e-5;
+        let d3_3 = 0.0001197 * s0_t12 + 0.0002938867;
+        let d3_4 = 5.985e-5 * s0_t12 + 2.964e-5;
         let d3_5 = 0.0;
         let d3_6 = 0.0;
         let d4_4 = 2.964e-5;
         let d4_5 = 0.0;
         let d4_6 = 0.0;
-        let d5_5 = 0.0001197 * s0_t23 + 0.0002938867;
-        let d5_6 = 5.985e-5 * s0_t23 + 2.964e-5;
+        let d5_5 = 0.0001197 * s0_t18 + 0.0002938867;
+        let d5_6 = 5.985e-5 * s0_t18 + 2.964e-5;
         let d6_6 = 2.964e-5;
         let b0 = j41_tau
             - j41_d
-                * (j11_d * s0_t30 + j12_d * s0_t31 + j21_d * s0_t33 + j22_d * s0_t34);
-        let b1 = j11_tau - 0.04339944 * s0_t02 + s0_t35 + s0_t30 * s0_t38
+                * (j11_d * s0_t27 + j21_d * s0_t29 + j12_d * s0_t30 + j22_d * s0_t31);
+        let b1 = j11_tau - 0.04339944 * s0_t02 + s0_t33 + s0_t27 * s0_t32
             + s0_t07 * (5.985e-5 * j12_d * j12_d + 0.0001197 * j11_d * j12_d);
-        let b2 = s0_t35 + j12_tau - 5.985e-5 * s0_t07 * j11_d * j11_d + s0_t31 * s0_t38;
-        let b3 = j21_tau - 0.04339944 * s0_t13 + s0_t36 + s0_t33 * s0_t38
-            + s0_t17 * (5.985e-5 * j22_d * j22_d + 0.0001197 * j21_d * j22_d);
-        let b4 = s0_t36 + j22_tau - 5.985e-5 * s0_t17 * j21_d * j21_d + s0_t34 * s0_t38;
-        let b5 = j31_tau - 0.04339944 * s0_t21 + s0_t37
-            + s0_t24 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
-        let b6 = s0_t37 + j32_tau - 5.985e-5 * s0_t24 * j31_d * j31_d;
+        let b2 = j12_tau - 5.985e-5 * s0_t07 * j11_d * j11_d + s0_t33 + s0_t30 * s0_t32;
+        let b3 = j21_tau - 0.04339944 * s0_t09 + s0_t34 + s0_t29 * s0_t32
+            + s0_t13 * (5.985e-5 * j22_d * j22_d + 0.0001197 * j21_d * j22_d);
+        let b4 = j22_tau - 5.985e-5 * s0_t13 * j21_d * j21_d + s0_t34 + s0_t31 * s0_t32;
+        let b5 = j31_tau - 0.04339944 * s0_t15 + s0_t35
+            + s0_t19 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
+        let b6 = j32_tau - 5.985e-5 * s0_t19 * j31_d * j31_d + s0_t35;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -1290,11 +1291,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (94 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 190).
+    /// Computed from `1/2 qd^T D qd` (99 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 190).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 94 (38 add, 45 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 99 (38 add, 52 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1310,31 +1311,32 @@ pub mod f64 {
         let t01 = j11 + t00;
         let (t03, t02) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
-        let t05 = libm::cos(j12 + t04);
-        let t06 = 0.29144444444444445 * core::f64::consts::PI;
-        let t07 = j11 + j12 + t06;
-        let (t09, t08) = libm::sincos(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = libm::cos(j22 + t04);
-        let t14 = j21 + j22 + t06;
-        let (t16, t15) = libm::sincos(t14);
-        let t17 = libm::cos(j32 + t04);
+        let t05 = j12 + t04;
+        let (t07, t06) = libm::sincos(t05);
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincos(t08);
+        let t11 = j22 + t04;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = libm::cos(j32 + t04);
+        let t15 = t03 * t06 + t02 * t07;
+        let t16 = t02 * t06 - t03 * t07;
+        let t17 = t10 * t12 + t09 * t13;
+        let t18 = t09 * t12 - t10 * t13;
         // outputs
-        (5.985e-5 * t05 + 2.964e-5) * j11_d * j12_d
-            + (5.985e-5 * t13 + 2.964e-5) * j21_d * j22_d
-            + (5.985e-5 * t17 + 2.964e-5) * j31_d * j32_d
+        (5.985e-5 * t06 + 2.964e-5) * j11_d * j12_d
+            + (5.985e-5 * t12 + 2.964e-5) * j21_d * j22_d
+            + (5.985e-5 * t14 + 2.964e-5) * j31_d * j32_d
             + 0.5
-                * ((0.0001197 * t05 + 0.0002938867) * j11_d * j11_d
-                    + (0.0001197 * t13 + 0.0002938867) * j21_d * j21_d
-                    + (0.0001197 * t17 + 0.0002938867) * j31_d * j31_d
+                * ((0.0001197 * t06 + 0.0002938867) * j11_d * j11_d
+                    + (0.0001197 * t12 + 0.0002938867) * j21_d * j21_d
+                    + (0.0001197 * t14 + 0.0002938867) * j31_d * j31_d
                     + j41_d * j41_d
-                        * (t02 * (0.0001197 * t08 + 0.0004424)
-                            + t11 * (0.0001197 * t15 + 0.0004424)
-                            + 3.86667e-6 * (t03 * t03 + t12 * t12)
-                            + 2.28e-6 * (t09 * t09 + t16 * t16) + 8.55e-5 * (t08 + t15)
-                            + 0.0002642467 * (t02 * t02 + t11 * t11)
-                            + 2.964e-5 * (t08 * t08 + t15 * t15) + 0.0007426666))
+                        * (t02 * (0.0001197 * t16 + 0.0004424)
+                            + t09 * (0.0001197 * t18 + 0.0004424)
+                            + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                            + 2.28e-6 * (t15 * t15 + t17 * t17) + 8.55e-5 * (t16 + t18)
+                            + 0.0002642467 * (t02 * t02 + t09 * t09)
+                            + 2.964e-5 * (t16 * t16 + t18 * t18) + 0.0007426666))
             + 1.482e-5 * (j12_d * j12_d + j22_d * j22_d + j32_d * j32_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
@@ -1371,7 +1373,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 601 (209 add, 380 mul, 0 div, 12 trig, 0 sqrt).
+    /// Operation count after CSE: 601 (209 add, 380 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2514,7 +2516,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 483 (172 add, 299 mul, 0 div, 12 trig, 0 sqrt).
+    /// Operation count after CSE: 483 (172 add, 299 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3161,7 +3163,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 193 (45 add, 136 mul, 0 div, 12 trig, 0 sqrt).
+    /// Operation count after CSE: 193 (45 add, 136 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3341,7 +3343,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 150 (35 add, 103 mul, 0 div, 12 trig, 0 sqrt).
+    /// Operation count after CSE: 150 (35 add, 103 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3741,7 +3743,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 35 (12 add, 17 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (12 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3779,7 +3781,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3808,7 +3810,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3835,7 +3837,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3871,7 +3873,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 38 (13 add, 19 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (13 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3920,7 +3922,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3951,7 +3953,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 59 (21 add, 32 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 59 (21 add, 32 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3990,7 +3992,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 57 (22 add, 29 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 57 (22 add, 29 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4035,7 +4037,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 27 (11 add, 12 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 27 (11 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4065,11 +4067,11 @@ pub mod f32 {
     ///
     /// Returns `D` (7 x 7); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (66 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
+    /// Computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 66 (29 add, 26 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 71 (29 add, 33 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4083,27 +4085,28 @@ pub mod f32 {
         let t01 = j11 + t00;
         let (t03, t02) = libm::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
-        let t05 = libm::cosf(j12 + t04);
-        let t06 = 0.29144445 * core::f32::consts::PI;
-        let t07 = j11 + j12 + t06;
-        let (t09, t08) = libm::sincosf(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincosf(t10);
-        let t13 = libm::cosf(j22 + t04);
-        let t14 = j21 + j22 + t06;
-        let (t16, t15) = libm::sincosf(t14);
-        let t17 = libm::cosf(j32 + t04);
-        let t18 = 5.985e-5 * t05 + 2.964e-5;
-        let t19 = 5.985e-5 * t13 + 2.964e-5;
-        let t20 = 5.985e-5 * t17 + 2.964e-5;
+        let t05 = j12 + t04;
+        let (t07, t06) = libm::sincosf(t05);
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincosf(t08);
+        let t11 = j22 + t04;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = libm::cosf(j32 + t04);
+        let t15 = 5.985e-5 * t06 + 2.964e-5;
+        let t16 = 5.985e-5 * t12 + 2.964e-5;
+        let t17 = 5.985e-5 * t14 + 2.964e-5;
+        let t18 = t03 * t06 + t02 * t07;
+        let t19 = t02 * t06 - t03 * t07;
+        let t20 = t10 * t12 + t09 * t13;
+        let t21 = t09 * t12 - t10 * t13;
         // outputs
         [
             [
-                t02 * (0.0001197 * t08 + 0.0004424) + t11 * (0.0001197 * t15 + 0.0004424)
-                    + 3.86667e-6 * (t03 * t03 + t12 * t12)
-                    + 2.28e-6 * (t09 * t09 + t16 * t16) + 8.55e-5 * (t08 + t15)
-                    + 0.0002642467 * (t02 * t02 + t11 * t11)
-                    + 2.964e-5 * (t08 * t08 + t15 * t15) + 0.0007426666,
+                t02 * (0.0001197 * t19 + 0.0004424) + t09 * (0.0001197 * t21 + 0.0004424)
+                    + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                    + 2.28e-6 * (t18 * t18 + t20 * t20) + 8.55e-5 * (t19 + t21)
+                    + 0.0002642467 * (t02 * t02 + t09 * t09)
+                    + 2.964e-5 * (t19 * t19 + t21 * t21) + 0.0007426666,
                 0.0,
                 0.0,
                 0.0,
@@ -4111,12 +4114,12 @@ pub mod f32 {
                 0.0,
                 0.0,
             ],
-            [0.0, 0.0001197 * t05 + 0.0002938867, t18, 0.0, 0.0, 0.0, 0.0],
-            [0.0, t18, 2.964e-5, 0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0, 0.0001197 * t13 + 0.0002938867, t19, 0.0, 0.0],
-            [0.0, 0.0, 0.0, t19, 2.964e-5, 0.0, 0.0],
-            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0001197 * t17 + 0.0002938867, t20],
-            [0.0, 0.0, 0.0, 0.0, 0.0, t20, 2.964e-5],
+            [0.0, 0.0001197 * t06 + 0.0002938867, t15, 0.0, 0.0, 0.0, 0.0],
+            [0.0, t15, 2.964e-5, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0001197 * t12 + 0.0002938867, t16, 0.0, 0.0],
+            [0.0, 0.0, 0.0, t16, 2.964e-5, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0001197 * t14 + 0.0002938867, t17],
+            [0.0, 0.0, 0.0, 0.0, 0.0, t17, 2.964e-5],
         ]
     }
     /// Gravity vector `G(q) = dV/dq`.
@@ -4164,7 +4167,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 101 (33 add, 55 mul, 0 div, 13 trig, 0 sqrt).
+    /// Operation count after CSE: 101 (31 add, 61 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4180,35 +4183,37 @@ pub mod f32 {
         let t01 = j11 + t00;
         let (t03, t02) = libm::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
-        let t05 = libm::sinf(j12 + t04);
-        let t06 = 0.29144445 * core::f32::consts::PI;
-        let t07 = j11 + j12 + t06;
-        let (t09, t08) = libm::sincosf(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincosf(t10);
-        let t13 = libm::sinf(j22 + t04);
-        let t14 = j21 + j22 + t06;
-        let (t16, t15) = libm::sincosf(t14);
-        let t17 = libm::sinf(j32 + t04);
-        let t18 = 0.3051111 * core::f32::consts::PI;
-        let t19 = libm::sinf(j12 + 2.0 * j11 + t18);
-        let t20 = libm::sinf(j22 + t18 + 2.0 * j21);
+        let t05 = j12 + t04;
+        let (t07, t06) = libm::sincosf(t05);
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincosf(t08);
+        let t11 = j22 + t04;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = libm::sinf(j32 + t04);
+        let t15 = t03 * t06 + t02 * t07;
+        let t16 = t02 * t06 - t03 * t07;
+        let t17 = t10 * t12 + t09 * t13;
+        let t18 = t09 * t12 - t10 * t13;
+        let t19 = t02 * t15;
+        let t20 = t09 * t17;
         let t21 = -0.5 * j41_d * j41_d;
-        let t22 = t09 * (-5.472e-5 * t08 - 8.55e-5);
-        let t23 = t22 - 0.0001197 * t19 + t03 * (-0.0005207601 * t02 - 0.0004424);
-        let t24 = t22 - 0.0001197 * t02 * t09;
-        let t25 = t16 * (-5.472e-5 * t15 - 8.55e-5);
-        let t26 = t25 - 0.0001197 * t20 + t12 * (-0.0005207601 * t11 - 0.0004424);
-        let t27 = t25 - 0.0001197 * t11 * t16;
+        let t22 = t15 * (-5.472e-5 * t16 - 8.55e-5);
+        let t23 = t22 - 0.0001197 * (t03 * t16 + t19)
+            + t03 * (-0.0005207601 * t02 - 0.0004424);
+        let t24 = t17 * (-5.472e-5 * t18 - 8.55e-5);
+        let t25 = t24 - 0.0001197 * (t10 * t18 + t20)
+            + t10 * (-0.0005207601 * t09 - 0.0004424);
+        let t26 = t22 - 0.0001197 * t19;
+        let t27 = t24 - 0.0001197 * t20;
         // outputs
         [
-            j41_d * (j11_d * t23 + j12_d * t24 + j21_d * t26 + j22_d * t27),
-            t21 * t23 + t05 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d),
-            5.985e-5 * t05 * j11_d * j11_d + t21 * t24,
-            t21 * t26 + t13 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d),
+            j41_d * (j11_d * t23 + j21_d * t25 + j12_d * t26 + j22_d * t27),
+            t21 * t23 + t07 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d),
+            5.985e-5 * t07 * j11_d * j11_d + t21 * t26,
+            t21 * t25 + t13 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d),
             5.985e-5 * t13 * j21_d * j21_d + t21 * t27,
-            t17 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
-            5.985e-5 * t17 * j31_d * j31_d,
+            t14 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
+            5.985e-5 * t14 * j31_d * j31_d,
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
@@ -4219,7 +4224,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 95 (29 add, 53 mul, 0 div, 13 trig, 0 sqrt).
+    /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4235,65 +4240,67 @@ pub mod f32 {
         let t01 = j11 + t00;
         let (t03, t02) = libm::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
-        let t05 = libm::sinf(j12 + t04);
-        let t06 = 0.29144445 * core::f32::consts::PI;
-        let t07 = j11 + j12 + t06;
-        let (t09, t08) = libm::sincosf(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincosf(t10);
-        let t13 = libm::sinf(j22 + t04);
-        let t14 = j21 + j22 + t06;
-        let (t16, t15) = libm::sincosf(t14);
-        let t17 = libm::sinf(j32 + t04);
-        let t18 = 0.3051111 * core::f32::consts::PI;
-        let t19 = libm::sinf(j12 + 2.0 * j11 + t18);
-        let t20 = libm::sinf(j22 + t18 + 2.0 * j21);
-        let t21 = t05 * j12_d;
-        let t22 = t13 * j22_d;
-        let t23 = t17 * j32_d;
-        let t24 = t09 * (-5.472e-5 * t08 - 8.55e-5);
-        let t25 = t24 - 0.0001197 * t19 + t03 * (-0.0005207601 * t02 - 0.0004424);
-        let t26 = t24 - 0.0001197 * t02 * t09;
-        let t27 = t16 * (-5.472e-5 * t15 - 8.55e-5);
-        let t28 = t27 - 0.0001197 * t20 + t12 * (-0.0005207601 * t11 - 0.0004424);
-        let t29 = t27 - 0.0001197 * t11 * t16;
-        let t30 = t05 * j11_d;
+        let t05 = j12 + t04;
+        let (t07, t06) = libm::sincosf(t05);
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincosf(t08);
+        let t11 = j22 + t04;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = libm::sinf(j32 + t04);
+        let t15 = t03 * t06 + t02 * t07;
+        let t16 = t02 * t06 - t03 * t07;
+        let t17 = t10 * t12 + t09 * t13;
+        let t18 = t09 * t12 - t10 * t13;
+        let t19 = t07 * j12_d;
+        let t20 = t13 * j22_d;
+        let t21 = t14 * j32_d;
+        let t22 = t02 * t15;
+        let t23 = t09 * t17;
+        let t24 = t15 * (-5.472e-5 * t16 - 8.55e-5);
+        let t25 = t24 - 0.0001197 * (t03 * t16 + t22)
+            + t03 * (-0.0005207601 * t02 - 0.0004424);
+        let t26 = t17 * (-5.472e-5 * t18 - 8.55e-5);
+        let t27 = t26 - 0.0001197 * (t10 * t18 + t23)
+            + t10 * (-0.0005207601 * t09 - 0.0004424);
+        let t28 = t24 - 0.0001197 * t22;
+        let t29 = t26 - 0.0001197 * t23;
+        let t30 = t07 * j11_d;
         let t31 = t13 * j21_d;
-        let t32 = t17 * j31_d;
+        let t32 = t14 * j31_d;
         let t33 = 0.5 * j41_d;
         let t34 = -0.5 * j41_d;
         // outputs
         [
             [
-                0.5 * (j11_d * t25 + j12_d * t26 + j21_d * t28 + j22_d * t29),
+                0.5 * (j11_d * t25 + j21_d * t27 + j12_d * t28 + j22_d * t29),
                 t25 * t33,
-                t26 * t33,
                 t28 * t33,
+                t27 * t33,
                 t29 * t33,
                 0.0,
                 0.0,
             ],
             [
                 t25 * t34,
-                -5.985e-5 * t21,
-                0.5 * 0.0001197 * (-t21 - t30),
+                -5.985e-5 * t19,
+                0.5 * 0.0001197 * (-t19 - t30),
                 0.0,
                 0.0,
                 0.0,
                 0.0,
             ],
-            [t26 * t34, 5.985e-5 * t30, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [t28 * t34, 5.985e-5 * t30, 0.0, 0.0, 0.0, 0.0, 0.0],
             [
-                t28 * t34,
+                t27 * t34,
                 0.0,
                 0.0,
-                -5.985e-5 * t22,
-                0.5 * 0.0001197 * (-t22 - t31),
+                -5.985e-5 * t20,
+                0.5 * 0.0001197 * (-t20 - t31),
                 0.0,
                 0.0,
             ],
             [t29 * t34, 0.0, 0.0, 5.985e-5 * t31, 0.0, 0.0, 0.0],
-            [0.0, 0.0, 0.0, 0.0, 0.0, -5.985e-5 * t23, 0.5 * 0.0001197 * (-t23 - t32)],
+            [0.0, 0.0, 0.0, 0.0, 0.0, -5.985e-5 * t21, 0.5 * 0.0001197 * (-t21 - t32)],
             [0.0, 0.0, 0.0, 0.0, 0.0, 5.985e-5 * t32, 0.0],
         ]
     }
@@ -4305,7 +4312,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 85 (25 add, 47 mul, 0 div, 13 trig, 0 sqrt).
+    /// Operation count after CSE: 85 (23 add, 53 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4317,29 +4324,31 @@ pub mod f32 {
         // dd1_: derivatives along j11
         let s0_t0 = j11 + 0.013666667 * core::f32::consts::PI;
         let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
-        let s0_t3 = j11 + j12 + 0.29144445 * core::f32::consts::PI;
+        let s0_t3 = j12 + 0.2777778 * core::f32::consts::PI;
         let (s0_t5, s0_t4) = libm::sincosf(s0_t3);
-        let s0_t6 = libm::sinf(j12 + 2.0 * j11 + 0.3051111 * core::f32::consts::PI);
-        let dd1_0_0 = s0_t5 * (-5.472e-5 * s0_t4 - 8.55e-5) - 0.0001197 * s0_t6
+        let s0_t6 = s0_t2 * s0_t4 + s0_t1 * s0_t5;
+        let s0_t7 = s0_t1 * s0_t4 - s0_t2 * s0_t5;
+        let dd1_0_0 = s0_t6 * (-5.472e-5 * s0_t7 - 8.55e-5)
+            - 0.0001197 * (s0_t2 * s0_t7 + s0_t1 * s0_t6)
             + s0_t2 * (-0.0005207601 * s0_t1 - 0.0004424);
         // dd2_: derivatives along j12
-        let s1_t0 = libm::sinf(j12 + 0.2777778 * core::f32::consts::PI);
-        let dd2_0_0 = s0_t5 * (-5.472e-5 * s0_t4 - 0.0001197 * s0_t1 - 8.55e-5);
-        let dd2_1_1 = -0.0001197 * s1_t0;
-        let dd2_1_2 = -5.985e-5 * s1_t0;
+        let dd2_0_0 = s0_t6 * (-5.472e-5 * s0_t7 - 0.0001197 * s0_t1 - 8.55e-5);
+        let dd2_1_1 = -0.0001197 * s0_t5;
+        let dd2_1_2 = -5.985e-5 * s0_t5;
         // dd3_: derivatives along j21
         let s2_t0 = j21 + 0.013666667 * core::f32::consts::PI;
         let (s2_t2, s2_t1) = libm::sincosf(s2_t0);
-        let s2_t3 = j21 + j22 + 0.29144445 * core::f32::consts::PI;
+        let s2_t3 = j22 + 0.2777778 * core::f32::consts::PI;
         let (s2_t5, s2_t4) = libm::sincosf(s2_t3);
-        let s2_t6 = libm::sinf(j22 + 0.3051111 * core::f32::consts::PI + 2.0 * j21);
-        let dd3_0_0 = s2_t5 * (-5.472e-5 * s2_t4 - 8.55e-5) - 0.0001197 * s2_t6
+        let s2_t6 = s2_t2 * s2_t4 + s2_t1 * s2_t5;
+        let s2_t7 = s2_t1 * s2_t4 - s2_t2 * s2_t5;
+        let dd3_0_0 = s2_t6 * (-5.472e-5 * s2_t7 - 8.55e-5)
+            - 0.0001197 * (s2_t2 * s2_t7 + s2_t1 * s2_t6)
             + s2_t2 * (-0.0005207601 * s2_t1 - 0.0004424);
         // dd4_: derivatives along j22
-        let s3_t0 = libm::sinf(j22 + 0.2777778 * core::f32::consts::PI);
-        let dd4_0_0 = s2_t5 * (-5.472e-5 * s2_t4 - 0.0001197 * s2_t1 - 8.55e-5);
-        let dd4_3_3 = -0.0001197 * s3_t0;
-        let dd4_3_4 = -5.985e-5 * s3_t0;
+        let dd4_0_0 = s2_t6 * (-5.472e-5 * s2_t7 - 0.0001197 * s2_t1 - 8.55e-5);
+        let dd4_3_3 = -0.0001197 * s2_t5;
+        let dd4_3_4 = -5.985e-5 * s2_t5;
         // dd6_: derivatives along j32
         let s4_t0 = libm::sinf(j32 + 0.2777778 * core::f32::consts::PI);
         let dd6_5_5 = -0.0001197 * s4_t0;
@@ -4716,11 +4725,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (193 ops for this part; symbolic recursive Newton-Euler passes would take 328).
+    /// Computed from the Lagrangian terms (192 ops for this part; symbolic recursive Newton-Euler passes would take 328).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 193 (78 add, 97 mul, 0 div, 18 trig, 0 sqrt).
+    /// Operation count after CSE: 192 (75 add, 105 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4740,59 +4749,59 @@ pub mod f32 {
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = j12 + t04;
         let (t07, t06) = libm::sincosf(t05);
-        let t08 = 0.29144445 * core::f32::consts::PI;
-        let t09 = j11 + j12 + t08;
-        let (t11, t10) = libm::sincosf(t09);
-        let t12 = j21 + t00;
-        let (t14, t13) = libm::sincosf(t12);
-        let t15 = j22 + t04;
-        let (t17, t16) = libm::sincosf(t15);
-        let t18 = j21 + j22 + t08;
-        let (t20, t19) = libm::sincosf(t18);
-        let t21 = libm::cosf(j31 + t00);
-        let t22 = j32 + t04;
-        let (t24, t23) = libm::sincosf(t22);
-        let t25 = libm::cosf(j31 + j32 + t08);
-        let t26 = 5.985e-5 * t06 + 2.964e-5;
-        let t27 = 5.985e-5 * t16 + 2.964e-5;
-        let t28 = 5.985e-5 * t23 + 2.964e-5;
-        let t29 = 0.00838755 * t10;
-        let t30 = 0.00838755 * t19;
-        let t31 = 0.00838755 * t25;
-        let t32 = 0.3051111 * core::f32::consts::PI;
-        let t33 = libm::sinf(j12 + 2.0 * j11 + t32);
-        let t34 = libm::sinf(j22 + t32 + 2.0 * j21);
-        let t35 = -0.5 * j41_d * j41_d;
-        let t36 = t11 * (-5.472e-5 * t10 - 8.55e-5);
-        let t37 = t36 - 0.0001197 * t33 + t03 * (-0.0005207601 * t02 - 0.0004424);
-        let t38 = t36 - 0.0001197 * t02 * t11;
-        let t39 = t20 * (-5.472e-5 * t19 - 8.55e-5);
-        let t40 = t39 - 0.0001197 * t34 + t14 * (-0.0005207601 * t13 - 0.0004424);
-        let t41 = t39 - 0.0001197 * t13 * t20;
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincosf(t08);
+        let t11 = j22 + t04;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = j31 + t00;
+        let (t16, t15) = libm::sincosf(t14);
+        let t17 = j32 + t04;
+        let (t19, t18) = libm::sincosf(t17);
+        let t20 = 5.985e-5 * t06 + 2.964e-5;
+        let t21 = 5.985e-5 * t12 + 2.964e-5;
+        let t22 = 5.985e-5 * t18 + 2.964e-5;
+        let t23 = t03 * t06 + t02 * t07;
+        let t24 = t02 * t06 - t03 * t07;
+        let t25 = t10 * t12 + t09 * t13;
+        let t26 = t09 * t12 - t10 * t13;
+        let t27 = t02 * t23;
+        let t28 = t09 * t25;
+        let t29 = -0.5 * j41_d * j41_d;
+        let t30 = t23 * (-5.472e-5 * t24 - 8.55e-5);
+        let t31 = t30 - 0.0001197 * (t03 * t24 + t27)
+            + t03 * (-0.0005207601 * t02 - 0.0004424);
+        let t32 = t25 * (-5.472e-5 * t26 - 8.55e-5);
+        let t33 = t32 - 0.0001197 * (t10 * t26 + t28)
+            + t10 * (-0.0005207601 * t09 - 0.0004424);
+        let t34 = t30 - 0.0001197 * t27;
+        let t35 = t32 - 0.0001197 * t28;
+        let t36 = 0.00838755 * t24;
+        let t37 = 0.00838755 * t26;
+        let t38 = 0.00838755 * (t15 * t18 - t16 * t19);
         // outputs
         [
-            j41_d * (j11_d * t37 + j12_d * t38 + j21_d * t40 + j22_d * t41)
+            j41_d * (j11_d * t31 + j21_d * t33 + j12_d * t34 + j22_d * t35)
                 + j41_dd
-                    * (t02 * (0.0001197 * t10 + 0.0004424)
-                        + t13 * (0.0001197 * t19 + 0.0004424)
-                        + 3.86667e-6 * (t03 * t03 + t14 * t14)
-                        + 2.28e-6 * (t11 * t11 + t20 * t20) + 8.55e-5 * (t10 + t19)
-                        + 0.0002642467 * (t02 * t02 + t13 * t13)
-                        + 2.964e-5 * (t10 * t10 + t19 * t19) + 0.0007426666),
-            t29 + 0.04339944 * t02 + t35 * t37
+                    * (t02 * (0.0001197 * t24 + 0.0004424)
+                        + t09 * (0.0001197 * t26 + 0.0004424)
+                        + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                        + 2.28e-6 * (t23 * t23 + t25 * t25) + 8.55e-5 * (t24 + t26)
+                        + 0.0002642467 * (t02 * t02 + t09 * t09)
+                        + 2.964e-5 * (t24 * t24 + t26 * t26) + 0.0007426666),
+            0.04339944 * t02 + t29 * t31
                 + t07 * (-0.0001197 * j11_d * j12_d - 5.985e-5 * j12_d * j12_d)
-                + (0.0001197 * t06 + 0.0002938867) * j11_dd + t26 * j12_dd,
-            t29 + 5.985e-5 * t07 * j11_d * j11_d + t35 * t38 + t26 * j11_dd
-                + 2.964e-5 * j12_dd,
-            t30 + 0.04339944 * t13 + t35 * t40
-                + t17 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d)
-                + (0.0001197 * t16 + 0.0002938867) * j21_dd + t27 * j22_dd,
-            t30 + 5.985e-5 * t17 * j21_d * j21_d + t35 * t41 + t27 * j21_dd
-                + 2.964e-5 * j22_dd,
-            t31 + 0.04339944 * t21
-                + t24 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d)
-                + (0.0001197 * t23 + 0.0002938867) * j31_dd + t28 * j32_dd,
-            t31 + 5.985e-5 * t24 * j31_d * j31_d + t28 * j31_dd + 2.964e-5 * j32_dd,
+                + (0.0001197 * t06 + 0.0002938867) * j11_dd + t20 * j12_dd + t36,
+            5.985e-5 * t07 * j11_d * j11_d + t29 * t34 + t20 * j11_dd + 2.964e-5 * j12_dd
+                + t36,
+            0.04339944 * t09 + t29 * t33
+                + t13 * (-0.0001197 * j21_d * j22_d - 5.985e-5 * j22_d * j22_d)
+                + (0.0001197 * t12 + 0.0002938867) * j21_dd + t21 * j22_dd + t37,
+            5.985e-5 * t13 * j21_d * j21_d + t29 * t35 + t21 * j21_dd + 2.964e-5 * j22_dd
+                + t37,
+            0.04339944 * t15
+                + t19 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d)
+                + (0.0001197 * t18 + 0.0002938867) * j31_dd + t22 * j32_dd + t38,
+            5.985e-5 * t19 * j31_d * j31_d + t22 * j31_dd + 2.964e-5 * j32_dd + t38,
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -4801,11 +4810,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (121 ops for this part; symbolic recursive Newton-Euler passes would take 275). `D` is computed from the Lagrangian terms (66 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (123 ops for this part; symbolic recursive Newton-Euler passes would take 275). `D` is computed from the Lagrangian terms (71 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 461 (170 add, 266 mul, 7 div, 18 trig, 0 sqrt).
+    /// Operation count after CSE: 460 (167 add, 274 mul, 7 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4825,40 +4834,38 @@ pub mod f32 {
         let s0_t04 = 0.2777778 * core::f32::consts::PI;
         let s0_t05 = j12 + s0_t04;
         let (s0_t07, s0_t06) = libm::sincosf(s0_t05);
-        let s0_t08 = 0.29144445 * core::f32::consts::PI;
-        let s0_t09 = j11 + j12 + s0_t08;
-        let (s0_t11, s0_t10) = libm::sincosf(s0_t09);
-        let s0_t12 = j21 + s0_t00;
-        let (s0_t14, s0_t13) = libm::sincosf(s0_t12);
-        let s0_t15 = j22 + s0_t04;
-        let (s0_t17, s0_t16) = libm::sincosf(s0_t15);
-        let s0_t18 = j21 + j22 + s0_t08;
-        let (s0_t20, s0_t19) = libm::sincosf(s0_t18);
-        let s0_t21 = libm::cosf(j31 + s0_t00);
-        let s0_t22 = j32 + s0_t04;
-        let (s0_t24, s0_t23) = libm::sincosf(s0_t22);
-        let s0_t25 = libm::cosf(j31 + j32 + s0_t08);
-        let s0_t26 = 0.3051111 * core::f32::consts::PI;
-        let s0_t27 = libm::sinf(j12 + 2.0 * j11 + s0_t26);
-        let s0_t28 = libm::sinf(j22 + s0_t26 + 2.0 * j21);
-        let s0_t29 = s0_t11 * (-5.472e-5 * s0_t10 - 8.55e-5);
-        let s0_t30 = s0_t29 - 0.0001197 * s0_t27
+        let s0_t08 = j21 + s0_t00;
+        let (s0_t10, s0_t09) = libm::sincosf(s0_t08);
+        let s0_t11 = j22 + s0_t04;
+        let (s0_t13, s0_t12) = libm::sincosf(s0_t11);
+        let s0_t14 = j31 + s0_t00;
+        let (s0_t16, s0_t15) = libm::sincosf(s0_t14);
+        let s0_t17 = j32 + s0_t04;
+        let (s0_t19, s0_t18) = libm::sincosf(s0_t17);
+        let s0_t20 = s0_t03 * s0_t06 + s0_t02 * s0_t07;
+        let s0_t21 = s0_t02 * s0_t06 - s0_t03 * s0_t07;
+        let s0_t22 = s0_t10 * s0_t12 + s0_t09 * s0_t13;
+        let s0_t23 = s0_t09 * s0_t12 - s0_t10 * s0_t13;
+        let s0_t24 = s0_t02 * s0_t20;
+        let s0_t25 = s0_t09 * s0_t22;
+        let s0_t26 = s0_t20 * (-5.472e-5 * s0_t21 - 8.55e-5);
+        let s0_t27 = s0_t26 - 0.0001197 * (s0_t03 * s0_t21 + s0_t24)
             + s0_t03 * (-0.0005207601 * s0_t02 - 0.0004424);
-        let s0_t31 = s0_t29 - 0.0001197 * s0_t02 * s0_t11;
-        let s0_t32 = s0_t20 * (-5.472e-5 * s0_t19 - 8.55e-5);
-        let s0_t33 = s0_t32 - 0.0001197 * s0_t28
-            + s0_t14 * (-0.0005207601 * s0_t13 - 0.0004424);
-        let s0_t34 = s0_t32 - 0.0001197 * s0_t13 * s0_t20;
-        let s0_t35 = -0.00838755 * s0_t10;
-        let s0_t36 = -0.00838755 * s0_t19;
-        let s0_t37 = -0.00838755 * s0_t25;
-        let s0_t38 = 0.5 * j41_d * j41_d;
-        let d0_0 = s0_t02 * (0.0001197 * s0_t10 + 0.0004424)
-            + s0_t13 * (0.0001197 * s0_t19 + 0.0004424)
-            + 3.86667e-6 * (s0_t03 * s0_t03 + s0_t14 * s0_t14)
-            + 2.28e-6 * (s0_t11 * s0_t11 + s0_t20 * s0_t20) + 8.55e-5 * (s0_t10 + s0_t19)
-            + 0.0002642467 * (s0_t02 * s0_t02 + s0_t13 * s0_t13)
-            + 2.964e-5 * (s0_t10 * s0_t10 + s0_t19 * s0_t19) + 0.0007426666;
+        let s0_t28 = s0_t22 * (-5.472e-5 * s0_t23 - 8.55e-5);
+        let s0_t29 = s0_t28 - 0.0001197 * (s0_t10 * s0_t23 + s0_t25)
+            + s0_t10 * (-0.0005207601 * s0_t09 - 0.0004424);
+        let s0_t30 = s0_t26 - 0.0001197 * s0_t24;
+        let s0_t31 = s0_t28 - 0.0001197 * s0_t25;
+        let s0_t32 = 0.5 * j41_d * j41_d;
+        let s0_t33 = -0.00838755 * s0_t21;
+        let s0_t34 = -0.00838755 * s0_t23;
+        let s0_t35 = -0.00838755 * (s0_t15 * s0_t18 - s0_t16 * s0_t19);
+        let d0_0 = s0_t02 * (0.0001197 * s0_t21 + 0.0004424)
+            + s0_t09 * (0.0001197 * s0_t23 + 0.0004424)
+            + 3.86667e-6 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
+            + 2.28e-6 * (s0_t20 * s0_t20 + s0_t22 * s0_t22) + 8.55e-5 * (s0_t21 + s0_t23)
+            + 0.0002642467 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
+            + 2.964e-5 * (s0_t21 * s0_t21 + s0_t23 * s0_t23) + 0.0007426666;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
@@ -4876,28 +4883,28 @@ pub mod f32 {
         let d2_4 = 0.0;
         let d2_5 = 0.0;
         let d2_6 = 0.0;
-        let d3_3 = 0.0001197 * s0_t16 + 0.0002938867;
-        let d3_4 = 5.985e-5 * s0_t16 + 2.964e-5;
+        let d3_3 = 0.0001197 * s0_t12 + 0.0002938867;
+        let d3_4 = 5.985e-5 * s0_t12 + 2.964e-5;
         let d3_5 = 0.0;
         let d3_6 = 0.0;
         let d4_4 = 2.964e-5;
         let d4_5 = 0.0;
         let d4_6 = 0.0;
-        let d5_5 = 0.0001197 * s0_t23 + 0.0002938867;
-        let d5_6 = 5.985e-5 * s0_t23 + 2.964e-5;
+        let d5_5 = 0.0001197 * s0_t18 + 0.0002938867;
+        let d5_6 = 5.985e-5 * s0_t18 + 2.964e-5;
         let d6_6 = 2.964e-5;
         let b0 = j41_tau
             - j41_d
-                * (j11_d * s0_t30 + j12_d * s0_t31 + j21_d * s0_t33 + j22_d * s0_t34);
-        let b1 = j11_tau - 0.04339944 * s0_t02 + s0_t35 + s0_t30 * s0_t38
+                * (j11_d * s0_t27 + j21_d * s0_t29 + j12_d * s0_t30 + j22_d * s0_t31);
+        let b1 = j11_tau - 0.04339944 * s0_t02 + s0_t33 + s0_t27 * s0_t32
             + s0_t07 * (5.985e-5 * j12_d * j12_d + 0.0001197 * j11_d * j12_d);
-        let b2 = s0_t35 + j12_tau - 5.985e-5 * s0_t07 * j11_d * j11_d + s0_t31 * s0_t38;
-        let b3 = j21_tau - 0.04339944 * s0_t13 + s0_t36 + s0_t33 * s0_t38
-            + s0_t17 * (5.985e-5 * j22_d * j22_d + 0.0001197 * j21_d * j22_d);
-        let b4 = s0_t36 + j22_tau - 5.985e-5 * s0_t17 * j21_d * j21_d + s0_t34 * s0_t38;
-        let b5 = j31_tau - 0.04339944 * s0_t21 + s0_t37
-            + s0_t24 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
-        let b6 = s0_t37 + j32_tau - 5.985e-5 * s0_t24 * j31_d * j31_d;
+        let b2 = j12_tau - 5.985e-5 * s0_t07 * j11_d * j11_d + s0_t33 + s0_t30 * s0_t32;
+        let b3 = j21_tau - 0.04339944 * s0_t09 + s0_t34 + s0_t29 * s0_t32
+            + s0_t13 * (5.985e-5 * j22_d * j22_d + 0.0001197 * j21_d * j22_d);
+        let b4 = j22_tau - 5.985e-5 * s0_t13 * j21_d * j21_d + s0_t34 + s0_t31 * s0_t32;
+        let b5 = j31_tau - 0.04339944 * s0_t15 + s0_t35
+            + s0_t19 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
+        let b6 = j32_tau - 5.985e-5 * s0_t19 * j31_d * j31_d + s0_t35;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -4990,11 +4997,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (94 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 190).
+    /// Computed from `1/2 qd^T D qd` (99 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 190).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 94 (38 add, 45 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 99 (38 add, 52 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -5010,31 +5017,32 @@ pub mod f32 {
         let t01 = j11 + t00;
         let (t03, t02) = libm::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
-        let t05 = libm::cosf(j12 + t04);
-        let t06 = 0.29144445 * core::f32::consts::PI;
-        let t07 = j11 + j12 + t06;
-        let (t09, t08) = libm::sincosf(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincosf(t10);
-        let t13 = libm::cosf(j22 + t04);
-        let t14 = j21 + j22 + t06;
-        let (t16, t15) = libm::sincosf(t14);
-        let t17 = libm::cosf(j32 + t04);
+        let t05 = j12 + t04;
+        let (t07, t06) = libm::sincosf(t05);
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincosf(t08);
+        let t11 = j22 + t04;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = libm::cosf(j32 + t04);
+        let t15 = t03 * t06 + t02 * t07;
+        let t16 = t02 * t06 - t03 * t07;
+        let t17 = t10 * t12 + t09 * t13;
+        let t18 = t09 * t12 - t10 * t13;
         // outputs
-        (5.985e-5 * t05 + 2.964e-5) * j11_d * j12_d
-            + (5.985e-5 * t13 + 2.964e-5) * j21_d * j22_d
-            + (5.985e-5 * t17 + 2.964e-5) * j31_d * j32_d
+        (5.985e-5 * t06 + 2.964e-5) * j11_d * j12_d
+            + (5.985e-5 * t12 + 2.964e-5) * j21_d * j22_d
+            + (5.985e-5 * t14 + 2.964e-5) * j31_d * j32_d
             + 0.5
-                * ((0.0001197 * t05 + 0.0002938867) * j11_d * j11_d
-                    + (0.0001197 * t13 + 0.0002938867) * j21_d * j21_d
-                    + (0.0001197 * t17 + 0.0002938867) * j31_d * j31_d
+                * ((0.0001197 * t06 + 0.0002938867) * j11_d * j11_d
+                    + (0.0001197 * t12 + 0.0002938867) * j21_d * j21_d
+                    + (0.0001197 * t14 + 0.0002938867) * j31_d * j31_d
                     + j41_d * j41_d
-                        * (t02 * (0.0001197 * t08 + 0.0004424)
-                            + t11 * (0.0001197 * t15 + 0.0004424)
-                            + 3.86667e-6 * (t03 * t03 + t12 * t12)
-                            + 2.28e-6 * (t09 * t09 + t16 * t16) + 8.55e-5 * (t08 + t15)
-                            + 0.0002642467 * (t02 * t02 + t11 * t11)
-                            + 2.964e-5 * (t08 * t08 + t15 * t15) + 0.0007426666))
+                        * (t02 * (0.0001197 * t16 + 0.0004424)
+                            + t09 * (0.0001197 * t18 + 0.0004424)
+                            + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                            + 2.28e-6 * (t15 * t15 + t17 * t17) + 8.55e-5 * (t16 + t18)
+                            + 0.0002642467 * (t02 * t02 + t09 * t09)
+                            + 2.964e-5 * (t16 * t16 + t18 * t18) + 0.0007426666))
             + 1.482e-5 * (j12_d * j12_d + j22_d * j22_d + j32_d * j32_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
@@ -5071,7 +5079,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 601 (209 add, 380 mul, 0 div, 12 trig, 0 sqrt).
+    /// Operation count after CSE: 601 (209 add, 380 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -6214,7 +6222,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 483 (172 add, 299 mul, 0 div, 12 trig, 0 sqrt).
+    /// Operation count after CSE: 483 (172 add, 299 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -6860,7 +6868,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 193 (45 add, 136 mul, 0 div, 12 trig, 0 sqrt).
+    /// Operation count after CSE: 193 (45 add, 136 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -7040,7 +7048,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 150 (35 add, 103 mul, 0 div, 12 trig, 0 sqrt).
+    /// Operation count after CSE: 150 (35 add, 103 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///

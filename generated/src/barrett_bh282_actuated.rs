@@ -32,7 +32,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -70,7 +70,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -99,7 +99,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -126,7 +126,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 38 (11 add, 21 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (11 add, 21 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -175,7 +175,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 38 (12 add, 20 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (12 add, 20 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -207,7 +207,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 19 (6 add, 9 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 19 (6 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -246,7 +246,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 50 (17 add, 27 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 50 (17 add, 27 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -284,7 +284,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 50 (18 add, 26 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 50 (18 add, 26 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -319,7 +319,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 24 (8 add, 12 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 24 (8 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -346,11 +346,11 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (63 ops for this part; the symbolic composite-rigid-body algorithm would take 108).
+    /// Computed from the Lagrangian terms (68 ops for this part; the symbolic composite-rigid-body algorithm would take 108).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 63 (24 add, 28 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 68 (26 add, 33 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -364,31 +364,32 @@ pub mod f64 {
         let t01 = j11 + t00;
         let (t03, t02) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
-        let t05 = libm::cos(0.3333333333333333 * j11 + t04);
-        let t06 = 0.29144444444444445 * core::f64::consts::PI;
-        let t07 = 1.3333333333333333 * j11 + t06;
-        let (t09, t08) = libm::sincos(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = libm::cos(0.3333333333333333 * j21 + t04);
-        let t14 = t06 + 1.3333333333333333 * j21;
-        let (t16, t15) = libm::sincos(t14);
-        let t17 = libm::cos(0.3333333333333333 * j31 + t04);
+        let t05 = 0.3333333333333333 * j11 + t04;
+        let (t07, t06) = libm::sincos(t05);
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincos(t08);
+        let t11 = 0.3333333333333333 * j21 + t04;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = libm::cos(0.3333333333333333 * j31 + t04);
+        let t15 = t03 * t06 + t02 * t07;
+        let t16 = t02 * t06 - t03 * t07;
+        let t17 = t10 * t12 + t09 * t13;
+        let t18 = t09 * t12 - t10 * t13;
         // outputs
         [
             [
-                t02 * (0.0001197 * t08 + 0.0004424) + t11 * (0.0001197 * t15 + 0.0004424)
-                    + 3.86667e-6 * (t03 * t03 + t12 * t12)
-                    + 2.28e-6 * (t09 * t09 + t16 * t16) + 8.55e-5 * (t08 + t15)
-                    + 0.0002642467 * (t02 * t02 + t11 * t11)
-                    + 2.964e-5 * (t08 * t08 + t15 * t15) + 0.0007426666,
+                t02 * (0.0001197 * t16 + 0.0004424) + t09 * (0.0001197 * t18 + 0.0004424)
+                    + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                    + 2.28e-6 * (t15 * t15 + t17 * t17) + 8.55e-5 * (t16 + t18)
+                    + 0.0002642467 * (t02 * t02 + t09 * t09)
+                    + 2.964e-5 * (t16 * t16 + t18 * t18) + 0.0007426666,
                 0.0,
                 0.0,
                 0.0,
             ],
-            [0.0, 0.0001596 * t05 + 0.0003169400333333333, 0.0, 0.0],
-            [0.0, 0.0, 0.0001596 * t13 + 0.0003169400333333333, 0.0],
-            [0.0, 0.0, 0.0, 0.0001596 * t17 + 0.0003169400333333333],
+            [0.0, 0.0001596 * t06 + 0.0003169400333333333, 0.0, 0.0],
+            [0.0, 0.0, 0.0001596 * t12 + 0.0003169400333333333, 0.0],
+            [0.0, 0.0, 0.0, 0.0001596 * t14 + 0.0003169400333333333],
         ]
     }
     /// Gravity vector `G(q) = dV/dq`.
@@ -426,11 +427,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (67 ops for this part; symbolic recursive Newton-Euler passes would take 266).
+    /// Computed from the Lagrangian terms (72 ops for this part; symbolic recursive Newton-Euler passes would take 266).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 67 (20 add, 36 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -446,38 +447,37 @@ pub mod f64 {
         let t01 = j11 + t00;
         let (t03, t02) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
-        let t05 = libm::sin(0.3333333333333333 * j11 + t04);
-        let t06 = 0.29144444444444445 * core::f64::consts::PI;
-        let t07 = 1.3333333333333333 * j11 + t06;
-        let (t09, t08) = libm::sincos(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = libm::sin(0.3333333333333333 * j21 + t04);
-        let t14 = t06 + 1.3333333333333333 * j21;
-        let (t16, t15) = libm::sincos(t14);
-        let t17 = libm::sin(0.3333333333333333 * j31 + t04);
-        let t18 = -0.5 * j41_d * j41_d;
-        let t19 = t03 * (-0.0001197 * t08 - 0.00052076006 * t02 - 0.0004424)
-            + t09 * (-0.0001596 * t02 - 7.296e-5 * t08 - 0.000114);
-        let t20 = t12 * (-0.0001197 * t15 - 0.00052076006 * t11 - 0.0004424)
-            + t16 * (-0.0001596 * t11 - 7.296e-5 * t15 - 0.000114);
+        let t05 = 0.3333333333333333 * j11 + t04;
+        let (t07, t06) = libm::sincos(t05);
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincos(t08);
+        let t11 = 0.3333333333333333 * j21 + t04;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = libm::sin(0.3333333333333333 * j31 + t04);
+        let t15 = t02 * t06 - t03 * t07;
+        let t16 = t09 * t12 - t10 * t13;
+        let t17 = -0.5 * j41_d * j41_d;
+        let t18 = t03 * (-0.00052076006 * t02 - 0.0001197 * t15 - 0.0004424)
+            + (t03 * t06 + t02 * t07) * (-0.0001596 * t02 - 7.296e-5 * t15 - 0.000114);
+        let t19 = t10 * (-0.00052076006 * t09 - 0.0001197 * t16 - 0.0004424)
+            + (t10 * t12 + t09 * t13) * (-0.0001596 * t09 - 7.296e-5 * t16 - 0.000114);
         // outputs
         [
-            j41_d * (j11_d * t19 + j21_d * t20),
-            t18 * t19 - 2.66e-5 * t05 * j11_d * j11_d,
-            t18 * t20 - 2.66e-5 * t13 * j21_d * j21_d,
-            -2.66e-5 * t17 * j31_d * j31_d,
+            j41_d * (j11_d * t18 + j21_d * t19),
+            t17 * t18 - 2.66e-5 * t07 * j11_d * j11_d,
+            t17 * t19 - 2.66e-5 * t13 * j21_d * j21_d,
+            -2.66e-5 * t14 * j31_d * j31_d,
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (64 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 71).
+    /// Computed from the Lagrangian terms (69 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 75).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 64 (18 add, 35 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 69 (20 add, 40 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -493,39 +493,38 @@ pub mod f64 {
         let t01 = j11 + t00;
         let (t03, t02) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
-        let t05 = libm::sin(0.3333333333333333 * j11 + t04);
-        let t06 = 0.29144444444444445 * core::f64::consts::PI;
-        let t07 = 1.3333333333333333 * j11 + t06;
-        let (t09, t08) = libm::sincos(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = libm::sin(0.3333333333333333 * j21 + t04);
-        let t14 = t06 + 1.3333333333333333 * j21;
-        let (t16, t15) = libm::sincos(t14);
-        let t17 = libm::sin(0.3333333333333333 * j31 + t04);
-        let t18 = t03 * (-0.0001197 * t08 - 0.00052076006 * t02 - 0.0004424)
-            + t09 * (-0.0001596 * t02 - 7.296e-5 * t08 - 0.000114);
-        let t19 = t12 * (-0.0001197 * t15 - 0.00052076006 * t11 - 0.0004424)
-            + t16 * (-0.0001596 * t11 - 7.296e-5 * t15 - 0.000114);
-        let t20 = 0.5 * j41_d;
-        let t21 = -0.5 * j41_d;
+        let t05 = 0.3333333333333333 * j11 + t04;
+        let (t07, t06) = libm::sincos(t05);
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincos(t08);
+        let t11 = 0.3333333333333333 * j21 + t04;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = libm::sin(0.3333333333333333 * j31 + t04);
+        let t15 = t02 * t06 - t03 * t07;
+        let t16 = t09 * t12 - t10 * t13;
+        let t17 = t03 * (-0.00052076006 * t02 - 0.0001197 * t15 - 0.0004424)
+            + (t03 * t06 + t02 * t07) * (-0.0001596 * t02 - 7.296e-5 * t15 - 0.000114);
+        let t18 = t10 * (-0.00052076006 * t09 - 0.0001197 * t16 - 0.0004424)
+            + (t10 * t12 + t09 * t13) * (-0.0001596 * t09 - 7.296e-5 * t16 - 0.000114);
+        let t19 = 0.5 * j41_d;
+        let t20 = -0.5 * j41_d;
         // outputs
         [
-            [0.5 * (j11_d * t18 + j21_d * t19), t18 * t20, t19 * t20, 0.0],
-            [t18 * t21, -2.66e-5 * t05 * j11_d, 0.0, 0.0],
-            [t19 * t21, 0.0, -2.66e-5 * t13 * j21_d, 0.0],
-            [0.0, 0.0, 0.0, -2.66e-5 * t17 * j31_d],
+            [0.5 * (j11_d * t17 + j21_d * t18), t17 * t19, t18 * t19, 0.0],
+            [t17 * t20, -2.66e-5 * t07 * j11_d, 0.0, 0.0],
+            [t18 * t20, 0.0, -2.66e-5 * t13 * j21_d, 0.0],
+            [0.0, 0.0, 0.0, -2.66e-5 * t14 * j31_d],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (62 ops for this part; the Lagrangian terms would take 77).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (66 ops for this part; the Lagrangian terms would take 82).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 62 (17 add, 34 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 66 (19 add, 38 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -537,27 +536,25 @@ pub mod f64 {
         // dd1_: derivatives along j11
         let s0_t0 = j11 + 0.013666666666666667 * core::f64::consts::PI;
         let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let s0_t3 = libm::sin(
-            0.3333333333333333 * j11 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let s0_t4 = 1.3333333333333333 * j11
-            + 0.29144444444444445 * core::f64::consts::PI;
-        let (s0_t6, s0_t5) = libm::sincos(s0_t4);
-        let dd1_0_0 = s0_t2 * (-0.0001197 * s0_t5 - 0.00052076006 * s0_t1 - 0.0004424)
-            + s0_t6 * (-0.0001596 * s0_t1 - 7.296e-5 * s0_t5 - 0.000114);
-        let dd1_1_1 = -5.32e-5 * s0_t3;
+        let s0_t3 = 0.3333333333333333 * j11
+            + 0.2777777777777778 * core::f64::consts::PI;
+        let (s0_t5, s0_t4) = libm::sincos(s0_t3);
+        let s0_t6 = s0_t1 * s0_t4 - s0_t2 * s0_t5;
+        let dd1_0_0 = s0_t2 * (-0.00052076006 * s0_t1 - 0.0001197 * s0_t6 - 0.0004424)
+            + (s0_t2 * s0_t4 + s0_t1 * s0_t5)
+                * (-0.0001596 * s0_t1 - 7.296e-5 * s0_t6 - 0.000114);
+        let dd1_1_1 = -5.32e-5 * s0_t5;
         // dd2_: derivatives along j21
         let s1_t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
         let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let s1_t3 = libm::sin(
-            0.3333333333333333 * j21 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let s1_t4 = 0.29144444444444445 * core::f64::consts::PI
-            + 1.3333333333333333 * j21;
-        let (s1_t6, s1_t5) = libm::sincos(s1_t4);
-        let dd2_0_0 = s1_t2 * (-0.0001197 * s1_t5 - 0.00052076006 * s1_t1 - 0.0004424)
-            + s1_t6 * (-0.0001596 * s1_t1 - 7.296e-5 * s1_t5 - 0.000114);
-        let dd2_2_2 = -5.32e-5 * s1_t3;
+        let s1_t3 = 0.3333333333333333 * j21
+            + 0.2777777777777778 * core::f64::consts::PI;
+        let (s1_t5, s1_t4) = libm::sincos(s1_t3);
+        let s1_t6 = s1_t1 * s1_t4 - s1_t2 * s1_t5;
+        let dd2_0_0 = s1_t2 * (-0.00052076006 * s1_t1 - 0.0001197 * s1_t6 - 0.0004424)
+            + (s1_t2 * s1_t4 + s1_t1 * s1_t5)
+                * (-0.0001596 * s1_t1 - 7.296e-5 * s1_t6 - 0.000114);
+        let dd2_2_2 = -5.32e-5 * s1_t5;
         // dd3_: derivatives along j31
         let s2_t0 = libm::sin(
             0.3333333333333333 * j31 + 0.2777777777777778 * core::f64::consts::PI,
@@ -645,11 +642,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (132 ops for this part; symbolic recursive Newton-Euler passes would take 341).
+    /// Computed from the Lagrangian terms (136 ops for this part; symbolic recursive Newton-Euler passes would take 341).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 132 (49 add, 67 mul, 0 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 136 (51 add, 73 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -669,40 +666,40 @@ pub mod f64 {
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = 0.3333333333333333 * j11 + t04;
         let (t07, t06) = libm::sincos(t05);
-        let t08 = 0.29144444444444445 * core::f64::consts::PI;
-        let t09 = 1.3333333333333333 * j11 + t08;
-        let (t11, t10) = libm::sincos(t09);
-        let t12 = j21 + t00;
-        let (t14, t13) = libm::sincos(t12);
-        let t15 = 0.3333333333333333 * j21 + t04;
-        let (t17, t16) = libm::sincos(t15);
-        let t18 = t08 + 1.3333333333333333 * j21;
-        let (t20, t19) = libm::sincos(t18);
-        let t21 = libm::cos(j31 + t00);
-        let t22 = 0.3333333333333333 * j31 + t04;
-        let (t24, t23) = libm::sincos(t22);
-        let t25 = libm::cos(t08 + 1.3333333333333333 * j31);
-        let t26 = -0.5 * j41_d * j41_d;
-        let t27 = t03 * (-0.0001197 * t10 - 0.00052076006 * t02 - 0.0004424)
-            + t11 * (-0.0001596 * t02 - 7.296e-5 * t10 - 0.000114);
-        let t28 = t14 * (-0.0001197 * t19 - 0.00052076006 * t13 - 0.0004424)
-            + t20 * (-0.0001596 * t13 - 7.296e-5 * t19 - 0.000114);
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincos(t08);
+        let t11 = 0.3333333333333333 * j21 + t04;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = j31 + t00;
+        let (t16, t15) = libm::sincos(t14);
+        let t17 = 0.3333333333333333 * j31 + t04;
+        let (t19, t18) = libm::sincos(t17);
+        let t20 = t03 * t06 + t02 * t07;
+        let t21 = t02 * t06 - t03 * t07;
+        let t22 = t10 * t12 + t09 * t13;
+        let t23 = t09 * t12 - t10 * t13;
+        let t24 = -0.5 * j41_d * j41_d;
+        let t25 = t03 * (-0.00052076006 * t02 - 0.0001197 * t21 - 0.0004424)
+            + t20 * (-0.0001596 * t02 - 7.296e-5 * t21 - 0.000114);
+        let t26 = t10 * (-0.00052076006 * t09 - 0.0001197 * t23 - 0.0004424)
+            + t22 * (-0.0001596 * t09 - 7.296e-5 * t23 - 0.000114);
         // outputs
         [
-            j41_d * (j11_d * t27 + j21_d * t28)
+            j41_d * (j11_d * t25 + j21_d * t26)
                 + j41_dd
-                    * (t02 * (0.0001197 * t10 + 0.0004424)
-                        + t13 * (0.0001197 * t19 + 0.0004424)
-                        + 3.86667e-6 * (t03 * t03 + t14 * t14)
-                        + 2.28e-6 * (t11 * t11 + t20 * t20) + 8.55e-5 * (t10 + t19)
-                        + 0.0002642467 * (t02 * t02 + t13 * t13)
-                        + 2.964e-5 * (t10 * t10 + t19 * t19) + 0.0007426666),
-            0.0111834 * t10 + 0.04339944 * t02 - 2.66e-5 * t07 * j11_d * j11_d
-                + t26 * t27 + (0.0001596 * t06 + 0.0003169400333333333) * j11_dd,
-            0.0111834 * t19 + 0.04339944 * t13 - 2.66e-5 * t17 * j21_d * j21_d
-                + t26 * t28 + (0.0001596 * t16 + 0.0003169400333333333) * j21_dd,
-            0.0111834 * t25 + 0.04339944 * t21 - 2.66e-5 * t24 * j31_d * j31_d
-                + (0.0001596 * t23 + 0.0003169400333333333) * j31_dd,
+                    * (t02 * (0.0001197 * t21 + 0.0004424)
+                        + t09 * (0.0001197 * t23 + 0.0004424)
+                        + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                        + 2.28e-6 * (t20 * t20 + t22 * t22) + 8.55e-5 * (t21 + t23)
+                        + 0.0002642467 * (t02 * t02 + t09 * t09)
+                        + 2.964e-5 * (t21 * t21 + t23 * t23) + 0.0007426666),
+            0.04339944 * t02 - 2.66e-5 * t07 * j11_d * j11_d + t24 * t25
+                + (0.0001596 * t06 + 0.0003169400333333333) * j11_dd + 0.0111834 * t21,
+            0.04339944 * t09 - 2.66e-5 * t13 * j21_d * j21_d + t24 * t26
+                + (0.0001596 * t12 + 0.0003169400333333333) * j21_dd + 0.0111834 * t23,
+            0.04339944 * t15 - 2.66e-5 * t19 * j31_d * j31_d
+                + (0.0001596 * t18 + 0.0003169400333333333) * j31_dd
+                + 0.0111834 * (t15 * t18 - t16 * t19),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -711,11 +708,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (84 ops for this part; symbolic recursive Newton-Euler passes would take 288). `D` is computed from the Lagrangian terms (63 ops for this part; the symbolic composite-rigid-body algorithm would take 108).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 288). `D` is computed from the Lagrangian terms (68 ops for this part; the symbolic composite-rigid-body algorithm would take 108).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 196 (71 add, 105 mul, 4 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 200 (73 add, 111 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -735,46 +732,45 @@ pub mod f64 {
         let s0_t04 = 0.2777777777777778 * core::f64::consts::PI;
         let s0_t05 = 0.3333333333333333 * j11 + s0_t04;
         let (s0_t07, s0_t06) = libm::sincos(s0_t05);
-        let s0_t08 = 0.29144444444444445 * core::f64::consts::PI;
-        let s0_t09 = 1.3333333333333333 * j11 + s0_t08;
-        let (s0_t11, s0_t10) = libm::sincos(s0_t09);
-        let s0_t12 = j21 + s0_t00;
-        let (s0_t14, s0_t13) = libm::sincos(s0_t12);
-        let s0_t15 = 0.3333333333333333 * j21 + s0_t04;
-        let (s0_t17, s0_t16) = libm::sincos(s0_t15);
-        let s0_t18 = s0_t08 + 1.3333333333333333 * j21;
-        let (s0_t20, s0_t19) = libm::sincos(s0_t18);
-        let s0_t21 = libm::cos(j31 + s0_t00);
-        let s0_t22 = 0.3333333333333333 * j31 + s0_t04;
-        let (s0_t24, s0_t23) = libm::sincos(s0_t22);
-        let s0_t25 = libm::cos(s0_t08 + 1.3333333333333333 * j31);
-        let s0_t26 = s0_t03 * (-0.0001197 * s0_t10 - 0.00052076006 * s0_t02 - 0.0004424)
-            + s0_t11 * (-0.0001596 * s0_t02 - 7.296e-5 * s0_t10 - 0.000114);
-        let s0_t27 = s0_t14 * (-0.0001197 * s0_t19 - 0.00052076006 * s0_t13 - 0.0004424)
-            + s0_t20 * (-0.0001596 * s0_t13 - 7.296e-5 * s0_t19 - 0.000114);
-        let s0_t28 = 0.5 * j41_d * j41_d;
-        let d0_0 = s0_t02 * (0.0001197 * s0_t10 + 0.0004424)
-            + s0_t13 * (0.0001197 * s0_t19 + 0.0004424)
-            + 3.86667e-6 * (s0_t03 * s0_t03 + s0_t14 * s0_t14)
-            + 2.28e-6 * (s0_t11 * s0_t11 + s0_t20 * s0_t20) + 8.55e-5 * (s0_t10 + s0_t19)
-            + 0.0002642467 * (s0_t02 * s0_t02 + s0_t13 * s0_t13)
-            + 2.964e-5 * (s0_t10 * s0_t10 + s0_t19 * s0_t19) + 0.0007426666;
+        let s0_t08 = j21 + s0_t00;
+        let (s0_t10, s0_t09) = libm::sincos(s0_t08);
+        let s0_t11 = 0.3333333333333333 * j21 + s0_t04;
+        let (s0_t13, s0_t12) = libm::sincos(s0_t11);
+        let s0_t14 = j31 + s0_t00;
+        let (s0_t16, s0_t15) = libm::sincos(s0_t14);
+        let s0_t17 = 0.3333333333333333 * j31 + s0_t04;
+        let (s0_t19, s0_t18) = libm::sincos(s0_t17);
+        let s0_t20 = s0_t03 * s0_t06 + s0_t02 * s0_t07;
+        let s0_t21 = s0_t02 * s0_t06 - s0_t03 * s0_t07;
+        let s0_t22 = s0_t10 * s0_t12 + s0_t09 * s0_t13;
+        let s0_t23 = s0_t09 * s0_t12 - s0_t10 * s0_t13;
+        let s0_t24 = s0_t03 * (-0.00052076006 * s0_t02 - 0.0001197 * s0_t21 - 0.0004424)
+            + s0_t20 * (-0.0001596 * s0_t02 - 7.296e-5 * s0_t21 - 0.000114);
+        let s0_t25 = s0_t10 * (-0.00052076006 * s0_t09 - 0.0001197 * s0_t23 - 0.0004424)
+            + s0_t22 * (-0.0001596 * s0_t09 - 7.296e-5 * s0_t23 - 0.000114);
+        let s0_t26 = 0.5 * j41_d * j41_d;
+        let d0_0 = s0_t02 * (0.0001197 * s0_t21 + 0.0004424)
+            + s0_t09 * (0.0001197 * s0_t23 + 0.0004424)
+            + 3.86667e-6 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
+            + 2.28e-6 * (s0_t20 * s0_t20 + s0_t22 * s0_t22) + 8.55e-5 * (s0_t21 + s0_t23)
+            + 0.0002642467 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
+            + 2.964e-5 * (s0_t21 * s0_t21 + s0_t23 * s0_t23) + 0.0007426666;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
         let d1_1 = 0.0001596 * s0_t06 + 0.0003169400333333333;
         let d1_2 = 0.0;
         let d1_3 = 0.0;
-        let d2_2 = 0.0001596 * s0_t16 + 0.0003169400333333333;
+        let d2_2 = 0.0001596 * s0_t12 + 0.0003169400333333333;
         let d2_3 = 0.0;
-        let d3_3 = 0.0001596 * s0_t23 + 0.0003169400333333333;
-        let b0 = j41_tau - j41_d * (j11_d * s0_t26 + j21_d * s0_t27);
+        let d3_3 = 0.0001596 * s0_t18 + 0.0003169400333333333;
+        let b0 = j41_tau - j41_d * (j11_d * s0_t24 + j21_d * s0_t25);
         let b1 = 2.66e-5 * s0_t07 * j11_d * j11_d + j11_tau - 0.04339944 * s0_t02
-            - 0.0111834 * s0_t10 + s0_t26 * s0_t28;
-        let b2 = 2.66e-5 * s0_t17 * j21_d * j21_d + j21_tau - 0.04339944 * s0_t13
-            - 0.0111834 * s0_t19 + s0_t27 * s0_t28;
-        let b3 = 2.66e-5 * s0_t24 * j31_d * j31_d + j31_tau - 0.04339944 * s0_t21
-            - 0.0111834 * s0_t25;
+            - 0.0111834 * s0_t21 + s0_t24 * s0_t26;
+        let b2 = 2.66e-5 * s0_t13 * j21_d * j21_d + j21_tau - 0.04339944 * s0_t09
+            - 0.0111834 * s0_t23 + s0_t25 * s0_t26;
+        let b3 = 2.66e-5 * s0_t19 * j31_d * j31_d + j31_tau - 0.04339944 * s0_t15
+            - 0.0111834 * (s0_t15 * s0_t18 - s0_t16 * s0_t19);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -809,11 +805,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (75 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 193).
+    /// Computed from `1/2 qd^T D qd` (80 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 193).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 75 (27 add, 37 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 80 (29 add, 42 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -829,28 +825,29 @@ pub mod f64 {
         let t01 = j11 + t00;
         let (t03, t02) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
-        let t05 = libm::cos(0.3333333333333333 * j11 + t04);
-        let t06 = 0.29144444444444445 * core::f64::consts::PI;
-        let t07 = 1.3333333333333333 * j11 + t06;
-        let (t09, t08) = libm::sincos(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = libm::cos(0.3333333333333333 * j21 + t04);
-        let t14 = t06 + 1.3333333333333333 * j21;
-        let (t16, t15) = libm::sincos(t14);
-        let t17 = libm::cos(0.3333333333333333 * j31 + t04);
+        let t05 = 0.3333333333333333 * j11 + t04;
+        let (t07, t06) = libm::sincos(t05);
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincos(t08);
+        let t11 = 0.3333333333333333 * j21 + t04;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = libm::cos(0.3333333333333333 * j31 + t04);
+        let t15 = t03 * t06 + t02 * t07;
+        let t16 = t02 * t06 - t03 * t07;
+        let t17 = t10 * t12 + t09 * t13;
+        let t18 = t09 * t12 - t10 * t13;
         // outputs
         0.5
-            * ((0.0001596 * t05 + 0.0003169400333333333) * j11_d * j11_d
-                + (0.0001596 * t13 + 0.0003169400333333333) * j21_d * j21_d
-                + (0.0001596 * t17 + 0.0003169400333333333) * j31_d * j31_d
+            * ((0.0001596 * t06 + 0.0003169400333333333) * j11_d * j11_d
+                + (0.0001596 * t12 + 0.0003169400333333333) * j21_d * j21_d
+                + (0.0001596 * t14 + 0.0003169400333333333) * j31_d * j31_d
                 + j41_d * j41_d
-                    * (t02 * (0.0001197 * t08 + 0.0004424)
-                        + t11 * (0.0001197 * t15 + 0.0004424)
-                        + 3.86667e-6 * (t03 * t03 + t12 * t12)
-                        + 2.28e-6 * (t09 * t09 + t16 * t16) + 8.55e-5 * (t08 + t15)
-                        + 0.0002642467 * (t02 * t02 + t11 * t11)
-                        + 2.964e-5 * (t08 * t08 + t15 * t15) + 0.0007426666))
+                    * (t02 * (0.0001197 * t16 + 0.0004424)
+                        + t09 * (0.0001197 * t18 + 0.0004424)
+                        + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                        + 2.28e-6 * (t15 * t15 + t17 * t17) + 8.55e-5 * (t16 + t18)
+                        + 0.0002642467 * (t02 * t02 + t09 * t09)
+                        + 2.964e-5 * (t16 * t16 + t18 * t18) + 0.0007426666))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
@@ -928,7 +925,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -966,7 +963,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -995,7 +992,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1022,7 +1019,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 38 (11 add, 21 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (11 add, 21 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1063,7 +1060,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 38 (12 add, 20 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (12 add, 20 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1095,7 +1092,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 19 (6 add, 9 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 19 (6 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1124,7 +1121,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 50 (17 add, 27 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 50 (17 add, 27 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1158,7 +1155,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 50 (18 add, 26 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 50 (18 add, 26 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1193,7 +1190,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 24 (8 add, 12 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 24 (8 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1220,11 +1217,11 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (63 ops for this part; the symbolic composite-rigid-body algorithm would take 108).
+    /// Computed from the Lagrangian terms (68 ops for this part; the symbolic composite-rigid-body algorithm would take 108).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 63 (24 add, 28 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 68 (26 add, 33 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1238,31 +1235,32 @@ pub mod f32 {
         let t01 = j11 + t00;
         let (t03, t02) = libm::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
-        let t05 = libm::cosf(0.33333334 * j11 + t04);
-        let t06 = 0.29144445 * core::f32::consts::PI;
-        let t07 = 1.3333334 * j11 + t06;
-        let (t09, t08) = libm::sincosf(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincosf(t10);
-        let t13 = libm::cosf(0.33333334 * j21 + t04);
-        let t14 = t06 + 1.3333334 * j21;
-        let (t16, t15) = libm::sincosf(t14);
-        let t17 = libm::cosf(0.33333334 * j31 + t04);
+        let t05 = 0.33333334 * j11 + t04;
+        let (t07, t06) = libm::sincosf(t05);
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincosf(t08);
+        let t11 = 0.33333334 * j21 + t04;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = libm::cosf(0.33333334 * j31 + t04);
+        let t15 = t03 * t06 + t02 * t07;
+        let t16 = t02 * t06 - t03 * t07;
+        let t17 = t10 * t12 + t09 * t13;
+        let t18 = t09 * t12 - t10 * t13;
         // outputs
         [
             [
-                t02 * (0.0001197 * t08 + 0.0004424) + t11 * (0.0001197 * t15 + 0.0004424)
-                    + 3.86667e-6 * (t03 * t03 + t12 * t12)
-                    + 2.28e-6 * (t09 * t09 + t16 * t16) + 8.55e-5 * (t08 + t15)
-                    + 0.0002642467 * (t02 * t02 + t11 * t11)
-                    + 2.964e-5 * (t08 * t08 + t15 * t15) + 0.0007426666,
+                t02 * (0.0001197 * t16 + 0.0004424) + t09 * (0.0001197 * t18 + 0.0004424)
+                    + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                    + 2.28e-6 * (t15 * t15 + t17 * t17) + 8.55e-5 * (t16 + t18)
+                    + 0.0002642467 * (t02 * t02 + t09 * t09)
+                    + 2.964e-5 * (t16 * t16 + t18 * t18) + 0.0007426666,
                 0.0,
                 0.0,
                 0.0,
             ],
-            [0.0, 0.0001596 * t05 + 0.00031694004, 0.0, 0.0],
-            [0.0, 0.0, 0.0001596 * t13 + 0.00031694004, 0.0],
-            [0.0, 0.0, 0.0, 0.0001596 * t17 + 0.00031694004],
+            [0.0, 0.0001596 * t06 + 0.00031694004, 0.0, 0.0],
+            [0.0, 0.0, 0.0001596 * t12 + 0.00031694004, 0.0],
+            [0.0, 0.0, 0.0, 0.0001596 * t14 + 0.00031694004],
         ]
     }
     /// Gravity vector `G(q) = dV/dq`.
@@ -1300,11 +1298,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (67 ops for this part; symbolic recursive Newton-Euler passes would take 266).
+    /// Computed from the Lagrangian terms (72 ops for this part; symbolic recursive Newton-Euler passes would take 266).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 67 (20 add, 36 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 72 (22 add, 41 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1320,38 +1318,37 @@ pub mod f32 {
         let t01 = j11 + t00;
         let (t03, t02) = libm::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
-        let t05 = libm::sinf(0.33333334 * j11 + t04);
-        let t06 = 0.29144445 * core::f32::consts::PI;
-        let t07 = 1.3333334 * j11 + t06;
-        let (t09, t08) = libm::sincosf(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincosf(t10);
-        let t13 = libm::sinf(0.33333334 * j21 + t04);
-        let t14 = t06 + 1.3333334 * j21;
-        let (t16, t15) = libm::sincosf(t14);
-        let t17 = libm::sinf(0.33333334 * j31 + t04);
-        let t18 = -0.5 * j41_d * j41_d;
-        let t19 = t03 * (-0.0001197 * t08 - 0.0005207601 * t02 - 0.0004424)
-            + t09 * (-0.0001596 * t02 - 7.296e-5 * t08 - 0.000114);
-        let t20 = t12 * (-0.0001197 * t15 - 0.0005207601 * t11 - 0.0004424)
-            + t16 * (-0.0001596 * t11 - 7.296e-5 * t15 - 0.000114);
+        let t05 = 0.33333334 * j11 + t04;
+        let (t07, t06) = libm::sincosf(t05);
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincosf(t08);
+        let t11 = 0.33333334 * j21 + t04;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = libm::sinf(0.33333334 * j31 + t04);
+        let t15 = t02 * t06 - t03 * t07;
+        let t16 = t09 * t12 - t10 * t13;
+        let t17 = -0.5 * j41_d * j41_d;
+        let t18 = t03 * (-0.0005207601 * t02 - 0.0001197 * t15 - 0.0004424)
+            + (t03 * t06 + t02 * t07) * (-0.0001596 * t02 - 7.296e-5 * t15 - 0.000114);
+        let t19 = t10 * (-0.0005207601 * t09 - 0.0001197 * t16 - 0.0004424)
+            + (t10 * t12 + t09 * t13) * (-0.0001596 * t09 - 7.296e-5 * t16 - 0.000114);
         // outputs
         [
-            j41_d * (j11_d * t19 + j21_d * t20),
-            t18 * t19 - 2.66e-5 * t05 * j11_d * j11_d,
-            t18 * t20 - 2.66e-5 * t13 * j21_d * j21_d,
-            -2.66e-5 * t17 * j31_d * j31_d,
+            j41_d * (j11_d * t18 + j21_d * t19),
+            t17 * t18 - 2.66e-5 * t07 * j11_d * j11_d,
+            t17 * t19 - 2.66e-5 * t13 * j21_d * j21_d,
+            -2.66e-5 * t14 * j31_d * j31_d,
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (64 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 71).
+    /// Computed from the Lagrangian terms (69 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 75).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 64 (18 add, 35 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 69 (20 add, 40 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1367,39 +1364,38 @@ pub mod f32 {
         let t01 = j11 + t00;
         let (t03, t02) = libm::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
-        let t05 = libm::sinf(0.33333334 * j11 + t04);
-        let t06 = 0.29144445 * core::f32::consts::PI;
-        let t07 = 1.3333334 * j11 + t06;
-        let (t09, t08) = libm::sincosf(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincosf(t10);
-        let t13 = libm::sinf(0.33333334 * j21 + t04);
-        let t14 = t06 + 1.3333334 * j21;
-        let (t16, t15) = libm::sincosf(t14);
-        let t17 = libm::sinf(0.33333334 * j31 + t04);
-        let t18 = t03 * (-0.0001197 * t08 - 0.0005207601 * t02 - 0.0004424)
-            + t09 * (-0.0001596 * t02 - 7.296e-5 * t08 - 0.000114);
-        let t19 = t12 * (-0.0001197 * t15 - 0.0005207601 * t11 - 0.0004424)
-            + t16 * (-0.0001596 * t11 - 7.296e-5 * t15 - 0.000114);
-        let t20 = 0.5 * j41_d;
-        let t21 = -0.5 * j41_d;
+        let t05 = 0.33333334 * j11 + t04;
+        let (t07, t06) = libm::sincosf(t05);
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincosf(t08);
+        let t11 = 0.33333334 * j21 + t04;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = libm::sinf(0.33333334 * j31 + t04);
+        let t15 = t02 * t06 - t03 * t07;
+        let t16 = t09 * t12 - t10 * t13;
+        let t17 = t03 * (-0.0005207601 * t02 - 0.0001197 * t15 - 0.0004424)
+            + (t03 * t06 + t02 * t07) * (-0.0001596 * t02 - 7.296e-5 * t15 - 0.000114);
+        let t18 = t10 * (-0.0005207601 * t09 - 0.0001197 * t16 - 0.0004424)
+            + (t10 * t12 + t09 * t13) * (-0.0001596 * t09 - 7.296e-5 * t16 - 0.000114);
+        let t19 = 0.5 * j41_d;
+        let t20 = -0.5 * j41_d;
         // outputs
         [
-            [0.5 * (j11_d * t18 + j21_d * t19), t18 * t20, t19 * t20, 0.0],
-            [t18 * t21, -2.66e-5 * t05 * j11_d, 0.0, 0.0],
-            [t19 * t21, 0.0, -2.66e-5 * t13 * j21_d, 0.0],
-            [0.0, 0.0, 0.0, -2.66e-5 * t17 * j31_d],
+            [0.5 * (j11_d * t17 + j21_d * t18), t17 * t19, t18 * t19, 0.0],
+            [t17 * t20, -2.66e-5 * t07 * j11_d, 0.0, 0.0],
+            [t18 * t20, 0.0, -2.66e-5 * t13 * j21_d, 0.0],
+            [0.0, 0.0, 0.0, -2.66e-5 * t14 * j31_d],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (62 ops for this part; the Lagrangian terms would take 77).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (66 ops for this part; the Lagrangian terms would take 82).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 62 (17 add, 34 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 66 (19 add, 38 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1411,21 +1407,23 @@ pub mod f32 {
         // dd1_: derivatives along j11
         let s0_t0 = j11 + 0.013666667 * core::f32::consts::PI;
         let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
-        let s0_t3 = libm::sinf(0.33333334 * j11 + 0.2777778 * core::f32::consts::PI);
-        let s0_t4 = 1.3333334 * j11 + 0.29144445 * core::f32::consts::PI;
-        let (s0_t6, s0_t5) = libm::sincosf(s0_t4);
-        let dd1_0_0 = s0_t2 * (-0.0001197 * s0_t5 - 0.0005207601 * s0_t1 - 0.0004424)
-            + s0_t6 * (-0.0001596 * s0_t1 - 7.296e-5 * s0_t5 - 0.000114);
-        let dd1_1_1 = -5.32e-5 * s0_t3;
+        let s0_t3 = 0.33333334 * j11 + 0.2777778 * core::f32::consts::PI;
+        let (s0_t5, s0_t4) = libm::sincosf(s0_t3);
+        let s0_t6 = s0_t1 * s0_t4 - s0_t2 * s0_t5;
+        let dd1_0_0 = s0_t2 * (-0.0005207601 * s0_t1 - 0.0001197 * s0_t6 - 0.0004424)
+            + (s0_t2 * s0_t4 + s0_t1 * s0_t5)
+                * (-0.0001596 * s0_t1 - 7.296e-5 * s0_t6 - 0.000114);
+        let dd1_1_1 = -5.32e-5 * s0_t5;
         // dd2_: derivatives along j21
         let s1_t0 = j21 + 0.013666667 * core::f32::consts::PI;
         let (s1_t2, s1_t1) = libm::sincosf(s1_t0);
-        let s1_t3 = libm::sinf(0.33333334 * j21 + 0.2777778 * core::f32::consts::PI);
-        let s1_t4 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j21;
-        let (s1_t6, s1_t5) = libm::sincosf(s1_t4);
-        let dd2_0_0 = s1_t2 * (-0.0001197 * s1_t5 - 0.0005207601 * s1_t1 - 0.0004424)
-            + s1_t6 * (-0.0001596 * s1_t1 - 7.296e-5 * s1_t5 - 0.000114);
-        let dd2_2_2 = -5.32e-5 * s1_t3;
+        let s1_t3 = 0.33333334 * j21 + 0.2777778 * core::f32::consts::PI;
+        let (s1_t5, s1_t4) = libm::sincosf(s1_t3);
+        let s1_t6 = s1_t1 * s1_t4 - s1_t2 * s1_t5;
+        let dd2_0_0 = s1_t2 * (-0.0005207601 * s1_t1 - 0.0001197 * s1_t6 - 0.0004424)
+            + (s1_t2 * s1_t4 + s1_t1 * s1_t5)
+                * (-0.0001596 * s1_t1 - 7.296e-5 * s1_t6 - 0.000114);
+        let dd2_2_2 = -5.32e-5 * s1_t5;
         // dd3_: derivatives along j31
         let s2_t0 = libm::sinf(0.33333334 * j31 + 0.2777778 * core::f32::consts::PI);
         let dd3_3_3 = -5.32e-5 * s2_t0;
@@ -1511,11 +1509,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (132 ops for this part; symbolic recursive Newton-Euler passes would take 341).
+    /// Computed from the Lagrangian terms (136 ops for this part; symbolic recursive Newton-Euler passes would take 341).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 132 (49 add, 67 mul, 0 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 136 (51 add, 73 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1535,40 +1533,40 @@ pub mod f32 {
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.33333334 * j11 + t04;
         let (t07, t06) = libm::sincosf(t05);
-        let t08 = 0.29144445 * core::f32::consts::PI;
-        let t09 = 1.3333334 * j11 + t08;
-        let (t11, t10) = libm::sincosf(t09);
-        let t12 = j21 + t00;
-        let (t14, t13) = libm::sincosf(t12);
-        let t15 = 0.33333334 * j21 + t04;
-        let (t17, t16) = libm::sincosf(t15);
-        let t18 = t08 + 1.3333334 * j21;
-        let (t20, t19) = libm::sincosf(t18);
-        let t21 = libm::cosf(j31 + t00);
-        let t22 = 0.33333334 * j31 + t04;
-        let (t24, t23) = libm::sincosf(t22);
-        let t25 = libm::cosf(t08 + 1.3333334 * j31);
-        let t26 = -0.5 * j41_d * j41_d;
-        let t27 = t03 * (-0.0001197 * t10 - 0.0005207601 * t02 - 0.0004424)
-            + t11 * (-0.0001596 * t02 - 7.296e-5 * t10 - 0.000114);
-        let t28 = t14 * (-0.0001197 * t19 - 0.0005207601 * t13 - 0.0004424)
-            + t20 * (-0.0001596 * t13 - 7.296e-5 * t19 - 0.000114);
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincosf(t08);
+        let t11 = 0.33333334 * j21 + t04;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = j31 + t00;
+        let (t16, t15) = libm::sincosf(t14);
+        let t17 = 0.33333334 * j31 + t04;
+        let (t19, t18) = libm::sincosf(t17);
+        let t20 = t03 * t06 + t02 * t07;
+        let t21 = t02 * t06 - t03 * t07;
+        let t22 = t10 * t12 + t09 * t13;
+        let t23 = t09 * t12 - t10 * t13;
+        let t24 = -0.5 * j41_d * j41_d;
+        let t25 = t03 * (-0.0005207601 * t02 - 0.0001197 * t21 - 0.0004424)
+            + t20 * (-0.0001596 * t02 - 7.296e-5 * t21 - 0.000114);
+        let t26 = t10 * (-0.0005207601 * t09 - 0.0001197 * t23 - 0.0004424)
+            + t22 * (-0.0001596 * t09 - 7.296e-5 * t23 - 0.000114);
         // outputs
         [
-            j41_d * (j11_d * t27 + j21_d * t28)
+            j41_d * (j11_d * t25 + j21_d * t26)
                 + j41_dd
-                    * (t02 * (0.0001197 * t10 + 0.0004424)
-                        + t13 * (0.0001197 * t19 + 0.0004424)
-                        + 3.86667e-6 * (t03 * t03 + t14 * t14)
-                        + 2.28e-6 * (t11 * t11 + t20 * t20) + 8.55e-5 * (t10 + t19)
-                        + 0.0002642467 * (t02 * t02 + t13 * t13)
-                        + 2.964e-5 * (t10 * t10 + t19 * t19) + 0.0007426666),
-            0.0111834 * t10 + 0.04339944 * t02 - 2.66e-5 * t07 * j11_d * j11_d
-                + t26 * t27 + (0.0001596 * t06 + 0.00031694004) * j11_dd,
-            0.0111834 * t19 + 0.04339944 * t13 - 2.66e-5 * t17 * j21_d * j21_d
-                + t26 * t28 + (0.0001596 * t16 + 0.00031694004) * j21_dd,
-            0.0111834 * t25 + 0.04339944 * t21 - 2.66e-5 * t24 * j31_d * j31_d
-                + (0.0001596 * t23 + 0.00031694004) * j31_dd,
+                    * (t02 * (0.0001197 * t21 + 0.0004424)
+                        + t09 * (0.0001197 * t23 + 0.0004424)
+                        + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                        + 2.28e-6 * (t20 * t20 + t22 * t22) + 8.55e-5 * (t21 + t23)
+                        + 0.0002642467 * (t02 * t02 + t09 * t09)
+                        + 2.964e-5 * (t21 * t21 + t23 * t23) + 0.0007426666),
+            0.04339944 * t02 - 2.66e-5 * t07 * j11_d * j11_d + t24 * t25
+                + (0.0001596 * t06 + 0.00031694004) * j11_dd + 0.0111834 * t21,
+            0.04339944 * t09 - 2.66e-5 * t13 * j21_d * j21_d + t24 * t26
+                + (0.0001596 * t12 + 0.00031694004) * j21_dd + 0.0111834 * t23,
+            0.04339944 * t15 - 2.66e-5 * t19 * j31_d * j31_d
+                + (0.0001596 * t18 + 0.00031694004) * j31_dd
+                + 0.0111834 * (t15 * t18 - t16 * t19),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -1577,11 +1575,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (84 ops for this part; symbolic recursive Newton-Euler passes would take 288). `D` is computed from the Lagrangian terms (63 ops for this part; the symbolic composite-rigid-body algorithm would take 108).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 288). `D` is computed from the Lagrangian terms (68 ops for this part; the symbolic composite-rigid-body algorithm would take 108).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 196 (71 add, 105 mul, 4 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 200 (73 add, 111 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1601,46 +1599,45 @@ pub mod f32 {
         let s0_t04 = 0.2777778 * core::f32::consts::PI;
         let s0_t05 = 0.33333334 * j11 + s0_t04;
         let (s0_t07, s0_t06) = libm::sincosf(s0_t05);
-        let s0_t08 = 0.29144445 * core::f32::consts::PI;
-        let s0_t09 = 1.3333334 * j11 + s0_t08;
-        let (s0_t11, s0_t10) = libm::sincosf(s0_t09);
-        let s0_t12 = j21 + s0_t00;
-        let (s0_t14, s0_t13) = libm::sincosf(s0_t12);
-        let s0_t15 = 0.33333334 * j21 + s0_t04;
-        let (s0_t17, s0_t16) = libm::sincosf(s0_t15);
-        let s0_t18 = s0_t08 + 1.3333334 * j21;
-        let (s0_t20, s0_t19) = libm::sincosf(s0_t18);
-        let s0_t21 = libm::cosf(j31 + s0_t00);
-        let s0_t22 = 0.33333334 * j31 + s0_t04;
-        let (s0_t24, s0_t23) = libm::sincosf(s0_t22);
-        let s0_t25 = libm::cosf(s0_t08 + 1.3333334 * j31);
-        let s0_t26 = s0_t03 * (-0.0001197 * s0_t10 - 0.0005207601 * s0_t02 - 0.0004424)
-            + s0_t11 * (-0.0001596 * s0_t02 - 7.296e-5 * s0_t10 - 0.000114);
-        let s0_t27 = s0_t14 * (-0.0001197 * s0_t19 - 0.0005207601 * s0_t13 - 0.0004424)
-            + s0_t20 * (-0.0001596 * s0_t13 - 7.296e-5 * s0_t19 - 0.000114);
-        let s0_t28 = 0.5 * j41_d * j41_d;
-        let d0_0 = s0_t02 * (0.0001197 * s0_t10 + 0.0004424)
-            + s0_t13 * (0.0001197 * s0_t19 + 0.0004424)
-            + 3.86667e-6 * (s0_t03 * s0_t03 + s0_t14 * s0_t14)
-            + 2.28e-6 * (s0_t11 * s0_t11 + s0_t20 * s0_t20) + 8.55e-5 * (s0_t10 + s0_t19)
-            + 0.0002642467 * (s0_t02 * s0_t02 + s0_t13 * s0_t13)
-            + 2.964e-5 * (s0_t10 * s0_t10 + s0_t19 * s0_t19) + 0.0007426666;
+        let s0_t08 = j21 + s0_t00;
+        let (s0_t10, s0_t09) = libm::sincosf(s0_t08);
+        let s0_t11 = 0.33333334 * j21 + s0_t04;
+        let (s0_t13, s0_t12) = libm::sincosf(s0_t11);
+        let s0_t14 = j31 + s0_t00;
+        let (s0_t16, s0_t15) = libm::sincosf(s0_t14);
+        let s0_t17 = 0.33333334 * j31 + s0_t04;
+        let (s0_t19, s0_t18) = libm::sincosf(s0_t17);
+        let s0_t20 = s0_t03 * s0_t06 + s0_t02 * s0_t07;
+        let s0_t21 = s0_t02 * s0_t06 - s0_t03 * s0_t07;
+        let s0_t22 = s0_t10 * s0_t12 + s0_t09 * s0_t13;
+        let s0_t23 = s0_t09 * s0_t12 - s0_t10 * s0_t13;
+        let s0_t24 = s0_t03 * (-0.0005207601 * s0_t02 - 0.0001197 * s0_t21 - 0.0004424)
+            + s0_t20 * (-0.0001596 * s0_t02 - 7.296e-5 * s0_t21 - 0.000114);
+        let s0_t25 = s0_t10 * (-0.0005207601 * s0_t09 - 0.0001197 * s0_t23 - 0.0004424)
+            + s0_t22 * (-0.0001596 * s0_t09 - 7.296e-5 * s0_t23 - 0.000114);
+        let s0_t26 = 0.5 * j41_d * j41_d;
+        let d0_0 = s0_t02 * (0.0001197 * s0_t21 + 0.0004424)
+            + s0_t09 * (0.0001197 * s0_t23 + 0.0004424)
+            + 3.86667e-6 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
+            + 2.28e-6 * (s0_t20 * s0_t20 + s0_t22 * s0_t22) + 8.55e-5 * (s0_t21 + s0_t23)
+            + 0.0002642467 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
+            + 2.964e-5 * (s0_t21 * s0_t21 + s0_t23 * s0_t23) + 0.0007426666;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
         let d1_1 = 0.0001596 * s0_t06 + 0.00031694004;
         let d1_2 = 0.0;
         let d1_3 = 0.0;
-        let d2_2 = 0.0001596 * s0_t16 + 0.00031694004;
+        let d2_2 = 0.0001596 * s0_t12 + 0.00031694004;
         let d2_3 = 0.0;
-        let d3_3 = 0.0001596 * s0_t23 + 0.00031694004;
-        let b0 = j41_tau - j41_d * (j11_d * s0_t26 + j21_d * s0_t27);
+        let d3_3 = 0.0001596 * s0_t18 + 0.00031694004;
+        let b0 = j41_tau - j41_d * (j11_d * s0_t24 + j21_d * s0_t25);
         let b1 = 2.66e-5 * s0_t07 * j11_d * j11_d + j11_tau - 0.04339944 * s0_t02
-            - 0.0111834 * s0_t10 + s0_t26 * s0_t28;
-        let b2 = 2.66e-5 * s0_t17 * j21_d * j21_d + j21_tau - 0.04339944 * s0_t13
-            - 0.0111834 * s0_t19 + s0_t27 * s0_t28;
-        let b3 = 2.66e-5 * s0_t24 * j31_d * j31_d + j31_tau - 0.04339944 * s0_t21
-            - 0.0111834 * s0_t25;
+            - 0.0111834 * s0_t21 + s0_t24 * s0_t26;
+        let b2 = 2.66e-5 * s0_t13 * j21_d * j21_d + j21_tau - 0.04339944 * s0_t09
+            - 0.0111834 * s0_t23 + s0_t25 * s0_t26;
+        let b3 = 2.66e-5 * s0_t19 * j31_d * j31_d + j31_tau - 0.04339944 * s0_t15
+            - 0.0111834 * (s0_t15 * s0_t18 - s0_t16 * s0_t19);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -1675,11 +1672,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (75 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 193).
+    /// Computed from `1/2 qd^T D qd` (80 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 193).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 75 (27 add, 37 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 80 (29 add, 42 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1695,28 +1692,29 @@ pub mod f32 {
         let t01 = j11 + t00;
         let (t03, t02) = libm::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
-        let t05 = libm::cosf(0.33333334 * j11 + t04);
-        let t06 = 0.29144445 * core::f32::consts::PI;
-        let t07 = 1.3333334 * j11 + t06;
-        let (t09, t08) = libm::sincosf(t07);
-        let t10 = j21 + t00;
-        let (t12, t11) = libm::sincosf(t10);
-        let t13 = libm::cosf(0.33333334 * j21 + t04);
-        let t14 = t06 + 1.3333334 * j21;
-        let (t16, t15) = libm::sincosf(t14);
-        let t17 = libm::cosf(0.33333334 * j31 + t04);
+        let t05 = 0.33333334 * j11 + t04;
+        let (t07, t06) = libm::sincosf(t05);
+        let t08 = j21 + t00;
+        let (t10, t09) = libm::sincosf(t08);
+        let t11 = 0.33333334 * j21 + t04;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = libm::cosf(0.33333334 * j31 + t04);
+        let t15 = t03 * t06 + t02 * t07;
+        let t16 = t02 * t06 - t03 * t07;
+        let t17 = t10 * t12 + t09 * t13;
+        let t18 = t09 * t12 - t10 * t13;
         // outputs
         0.5
-            * ((0.0001596 * t05 + 0.00031694004) * j11_d * j11_d
-                + (0.0001596 * t13 + 0.00031694004) * j21_d * j21_d
-                + (0.0001596 * t17 + 0.00031694004) * j31_d * j31_d
+            * ((0.0001596 * t06 + 0.00031694004) * j11_d * j11_d
+                + (0.0001596 * t12 + 0.00031694004) * j21_d * j21_d
+                + (0.0001596 * t14 + 0.00031694004) * j31_d * j31_d
                 + j41_d * j41_d
-                    * (t02 * (0.0001197 * t08 + 0.0004424)
-                        + t11 * (0.0001197 * t15 + 0.0004424)
-                        + 3.86667e-6 * (t03 * t03 + t12 * t12)
-                        + 2.28e-6 * (t09 * t09 + t16 * t16) + 8.55e-5 * (t08 + t15)
-                        + 0.0002642467 * (t02 * t02 + t11 * t11)
-                        + 2.964e-5 * (t08 * t08 + t15 * t15) + 0.0007426666))
+                    * (t02 * (0.0001197 * t16 + 0.0004424)
+                        + t09 * (0.0001197 * t18 + 0.0004424)
+                        + 3.86667e-6 * (t03 * t03 + t10 * t10)
+                        + 2.28e-6 * (t15 * t15 + t17 * t17) + 8.55e-5 * (t16 + t18)
+                        + 0.0002642467 * (t02 * t02 + t09 * t09)
+                        + 2.964e-5 * (t16 * t16 + t18 * t18) + 0.0007426666))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///

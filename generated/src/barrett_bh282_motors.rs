@@ -30,7 +30,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 37 (11 add, 20 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (11 add, 20 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -64,7 +64,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -95,7 +95,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 21 (7 add, 10 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 21 (7 add, 10 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -122,7 +122,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 40 (11 add, 23 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 40 (11 add, 23 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -175,7 +175,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -220,7 +220,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -255,11 +255,11 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (65 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
+    /// Computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 65 (24 add, 30 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 70 (26 add, 35 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -273,31 +273,32 @@ pub mod f64 {
         let t01 = 0.008 * m1 + t00;
         let (t03, t02) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
-        let t05 = libm::cos(0.0026666666666666666 * m1 + t04);
-        let t06 = 0.29144444444444445 * core::f64::consts::PI;
-        let t07 = 0.010666666666666666 * m1 + t06;
-        let (t09, t08) = libm::sincos(t07);
-        let t10 = 0.008 * m2 + t00;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = libm::cos(0.0026666666666666666 * m2 + t04);
-        let t14 = t06 + 0.010666666666666666 * m2;
-        let (t16, t15) = libm::sincos(t14);
-        let t17 = libm::cos(0.0026666666666666666 * m3 + t04);
+        let t05 = 0.0026666666666666666 * m1 + t04;
+        let (t07, t06) = libm::sincos(t05);
+        let t08 = 0.008 * m2 + t00;
+        let (t10, t09) = libm::sincos(t08);
+        let t11 = 0.0026666666666666666 * m2 + t04;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = libm::cos(0.0026666666666666666 * m3 + t04);
+        let t15 = t03 * t06 + t02 * t07;
+        let t16 = t02 * t06 - t03 * t07;
+        let t17 = t10 * t12 + t09 * t13;
+        let t18 = t09 * t12 - t10 * t13;
         // outputs
         [
-            [1.02144e-8 * t05 + 2.0202841621333335e-6, 0.0, 0.0, 0.0],
-            [0.0, 1.02144e-8 * t13 + 2.0202841621333335e-6, 0.0, 0.0],
-            [0.0, 0.0, 1.02144e-8 * t17 + 2.0202841621333335e-6, 0.0],
+            [1.02144e-8 * t06 + 2.0202841621333335e-6, 0.0, 0.0, 0.0],
+            [0.0, 1.02144e-8 * t12 + 2.0202841621333335e-6, 0.0, 0.0],
+            [0.0, 0.0, 1.02144e-8 * t14 + 2.0202841621333335e-6, 0.0],
             [
                 0.0,
                 0.0,
                 0.0,
-                t02 * (7.6608e-9 * t08 + 2.83136e-8)
-                    + t11 * (7.6608e-9 * t15 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t12 * t12) + 5.472e-9 * (t08 + t15)
-                    + 1.4592e-10 * (t09 * t09 + t16 * t16)
-                    + 1.69117888e-8 * (t02 * t02 + t11 * t11)
-                    + 1.89696e-9 * (t08 * t08 + t15 * t15) + 2.0475306624e-6,
+                t02 * (7.6608e-9 * t16 + 2.83136e-8)
+                    + t09 * (7.6608e-9 * t18 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t16 + t18)
+                    + 1.4592e-10 * (t15 * t15 + t17 * t17)
+                    + 1.69117888e-8 * (t02 * t02 + t09 * t09)
+                    + 1.89696e-9 * (t16 * t16 + t18 * t18) + 2.0475306624e-6,
             ],
         ]
     }
@@ -336,11 +337,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (69 ops for this part; symbolic recursive Newton-Euler passes would take 284).
+    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 284).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 69 (20 add, 38 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 74 (22 add, 43 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -356,38 +357,39 @@ pub mod f64 {
         let t01 = 0.008 * m1 + t00;
         let (t03, t02) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
-        let t05 = libm::sin(0.0026666666666666666 * m1 + t04);
-        let t06 = 0.29144444444444445 * core::f64::consts::PI;
-        let t07 = 0.010666666666666666 * m1 + t06;
-        let (t09, t08) = libm::sincos(t07);
-        let t10 = 0.008 * m2 + t00;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = libm::sin(0.0026666666666666666 * m2 + t04);
-        let t14 = t06 + 0.010666666666666666 * m2;
-        let (t16, t15) = libm::sincos(t14);
-        let t17 = libm::sin(0.0026666666666666666 * m3 + t04);
-        let t18 = -0.5 * m4_d * m4_d;
-        let t19 = t03 * (-6.12864e-11 * t08 - 2.6662915072e-10 * t02 - 2.265088e-10)
-            + t09 * (-8.17152e-11 * t02 - 3.735552e-11 * t08 - 5.8368e-11);
-        let t20 = t12 * (-6.12864e-11 * t15 - 2.6662915072e-10 * t11 - 2.265088e-10)
-            + t16 * (-8.17152e-11 * t11 - 3.735552e-11 * t15 - 5.8368e-11);
+        let t05 = 0.0026666666666666666 * m1 + t04;
+        let (t07, t06) = libm::sincos(t05);
+        let t08 = 0.008 * m2 + t00;
+        let (t10, t09) = libm::sincos(t08);
+        let t11 = 0.0026666666666666666 * m2 + t04;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = libm::sin(0.0026666666666666666 * m3 + t04);
+        let t15 = t02 * t06 - t03 * t07;
+        let t16 = t09 * t12 - t10 * t13;
+        let t17 = -0.5 * m4_d * m4_d;
+        let t18 = t03 * (-2.6662915072e-10 * t02 - 6.12864e-11 * t15 - 2.265088e-10)
+            + (t03 * t06 + t02 * t07)
+                * (-8.17152e-11 * t02 - 3.735552e-11 * t15 - 5.8368e-11);
+        let t19 = t10 * (-2.6662915072e-10 * t09 - 6.12864e-11 * t16 - 2.265088e-10)
+            + (t10 * t12 + t09 * t13)
+                * (-8.17152e-11 * t09 - 3.735552e-11 * t16 - 5.8368e-11);
         // outputs
         [
-            t18 * t19 - 1.36192e-11 * t05 * m1_d * m1_d,
-            t18 * t20 - 1.36192e-11 * t13 * m2_d * m2_d,
-            -1.36192e-11 * t17 * m3_d * m3_d,
-            m4_d * (m1_d * t19 + m2_d * t20),
+            t17 * t18 - 1.36192e-11 * t07 * m1_d * m1_d,
+            t17 * t19 - 1.36192e-11 * t13 * m2_d * m2_d,
+            -1.36192e-11 * t14 * m3_d * m3_d,
+            m4_d * (m1_d * t18 + m2_d * t19),
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (73 ops for this part; the Lagrangian terms would take 88).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (77 ops for this part; the Lagrangian terms would take 93).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 73 (18 add, 44 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 77 (20 add, 48 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -401,29 +403,27 @@ pub mod f64 {
         // dd0_: derivatives along m1
         let s0_t0 = 0.008 * m1 + 0.013666666666666667 * core::f64::consts::PI;
         let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let s0_t3 = libm::sin(
-            0.0026666666666666666 * m1 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let s0_t4 = 0.010666666666666666 * m1
-            + 0.29144444444444445 * core::f64::consts::PI;
-        let (s0_t6, s0_t5) = libm::sincos(s0_t4);
-        let dd0_0_0 = -2.72384e-11 * s0_t3;
+        let s0_t3 = 0.0026666666666666666 * m1
+            + 0.2777777777777778 * core::f64::consts::PI;
+        let (s0_t5, s0_t4) = libm::sincos(s0_t3);
+        let s0_t6 = s0_t1 * s0_t4 - s0_t2 * s0_t5;
+        let dd0_0_0 = -2.72384e-11 * s0_t5;
         let dd0_3_3 = s0_t2
-            * (-6.12864e-11 * s0_t5 - 2.6662915072e-10 * s0_t1 - 2.265088e-10)
-            + s0_t6 * (-8.17152e-11 * s0_t1 - 3.735552e-11 * s0_t5 - 5.8368e-11);
+            * (-2.6662915072e-10 * s0_t1 - 6.12864e-11 * s0_t6 - 2.265088e-10)
+            + (s0_t2 * s0_t4 + s0_t1 * s0_t5)
+                * (-8.17152e-11 * s0_t1 - 3.735552e-11 * s0_t6 - 5.8368e-11);
         // dd1_: derivatives along m2
         let s1_t0 = 0.008 * m2 + 0.013666666666666667 * core::f64::consts::PI;
         let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let s1_t3 = libm::sin(
-            0.0026666666666666666 * m2 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let s1_t4 = 0.29144444444444445 * core::f64::consts::PI
-            + 0.010666666666666666 * m2;
-        let (s1_t6, s1_t5) = libm::sincos(s1_t4);
-        let dd1_1_1 = -2.72384e-11 * s1_t3;
+        let s1_t3 = 0.0026666666666666666 * m2
+            + 0.2777777777777778 * core::f64::consts::PI;
+        let (s1_t5, s1_t4) = libm::sincos(s1_t3);
+        let s1_t6 = s1_t1 * s1_t4 - s1_t2 * s1_t5;
+        let dd1_1_1 = -2.72384e-11 * s1_t5;
         let dd1_3_3 = s1_t2
-            * (-6.12864e-11 * s1_t5 - 2.6662915072e-10 * s1_t1 - 2.265088e-10)
-            + s1_t6 * (-8.17152e-11 * s1_t1 - 3.735552e-11 * s1_t5 - 5.8368e-11);
+            * (-2.6662915072e-10 * s1_t1 - 6.12864e-11 * s1_t6 - 2.265088e-10)
+            + (s1_t2 * s1_t4 + s1_t1 * s1_t5)
+                * (-8.17152e-11 * s1_t1 - 3.735552e-11 * s1_t6 - 5.8368e-11);
         // dd2_: derivatives along m3
         let s2_t0 = libm::sin(
             0.0026666666666666666 * m3 + 0.2777777777777778 * core::f64::consts::PI,
@@ -448,11 +448,11 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (64 ops for this part; the Lagrangian terms would take 79).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (68 ops for this part; the Lagrangian terms would take 84).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 64 (17 add, 36 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 68 (19 add, 40 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -464,29 +464,27 @@ pub mod f64 {
         // dd0_: derivatives along m1
         let s0_t0 = 0.008 * m1 + 0.013666666666666667 * core::f64::consts::PI;
         let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let s0_t3 = libm::sin(
-            0.0026666666666666666 * m1 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let s0_t4 = 0.010666666666666666 * m1
-            + 0.29144444444444445 * core::f64::consts::PI;
-        let (s0_t6, s0_t5) = libm::sincos(s0_t4);
-        let dd0_0_0 = -2.72384e-11 * s0_t3;
+        let s0_t3 = 0.0026666666666666666 * m1
+            + 0.2777777777777778 * core::f64::consts::PI;
+        let (s0_t5, s0_t4) = libm::sincos(s0_t3);
+        let s0_t6 = s0_t1 * s0_t4 - s0_t2 * s0_t5;
+        let dd0_0_0 = -2.72384e-11 * s0_t5;
         let dd0_3_3 = s0_t2
-            * (-6.12864e-11 * s0_t5 - 2.6662915072e-10 * s0_t1 - 2.265088e-10)
-            + s0_t6 * (-8.17152e-11 * s0_t1 - 3.735552e-11 * s0_t5 - 5.8368e-11);
+            * (-2.6662915072e-10 * s0_t1 - 6.12864e-11 * s0_t6 - 2.265088e-10)
+            + (s0_t2 * s0_t4 + s0_t1 * s0_t5)
+                * (-8.17152e-11 * s0_t1 - 3.735552e-11 * s0_t6 - 5.8368e-11);
         // dd1_: derivatives along m2
         let s1_t0 = 0.008 * m2 + 0.013666666666666667 * core::f64::consts::PI;
         let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let s1_t3 = libm::sin(
-            0.0026666666666666666 * m2 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let s1_t4 = 0.29144444444444445 * core::f64::consts::PI
-            + 0.010666666666666666 * m2;
-        let (s1_t6, s1_t5) = libm::sincos(s1_t4);
-        let dd1_1_1 = -2.72384e-11 * s1_t3;
+        let s1_t3 = 0.0026666666666666666 * m2
+            + 0.2777777777777778 * core::f64::consts::PI;
+        let (s1_t5, s1_t4) = libm::sincos(s1_t3);
+        let s1_t6 = s1_t1 * s1_t4 - s1_t2 * s1_t5;
+        let dd1_1_1 = -2.72384e-11 * s1_t5;
         let dd1_3_3 = s1_t2
-            * (-6.12864e-11 * s1_t5 - 2.6662915072e-10 * s1_t1 - 2.265088e-10)
-            + s1_t6 * (-8.17152e-11 * s1_t1 - 3.735552e-11 * s1_t5 - 5.8368e-11);
+            * (-2.6662915072e-10 * s1_t1 - 6.12864e-11 * s1_t6 - 2.265088e-10)
+            + (s1_t2 * s1_t4 + s1_t1 * s1_t5)
+                * (-8.17152e-11 * s1_t1 - 3.735552e-11 * s1_t6 - 5.8368e-11);
         // dd2_: derivatives along m3
         let s2_t0 = libm::sin(
             0.0026666666666666666 * m3 + 0.2777777777777778 * core::f64::consts::PI,
@@ -574,11 +572,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (142 ops for this part; symbolic recursive Newton-Euler passes would take 384).
+    /// Computed from the Lagrangian terms (146 ops for this part; symbolic recursive Newton-Euler passes would take 384).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 142 (53 add, 73 mul, 0 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 146 (55 add, 79 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -598,42 +596,42 @@ pub mod f64 {
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
         let t05 = 0.0026666666666666666 * m1 + t04;
         let (t07, t06) = libm::sincos(t05);
-        let t08 = 0.29144444444444445 * core::f64::consts::PI;
-        let t09 = 0.010666666666666666 * m1 + t08;
-        let (t11, t10) = libm::sincos(t09);
-        let t12 = 0.008 * m2 + t00;
-        let (t14, t13) = libm::sincos(t12);
-        let t15 = 0.0026666666666666666 * m2 + t04;
-        let (t17, t16) = libm::sincos(t15);
-        let t18 = t08 + 0.010666666666666666 * m2;
-        let (t20, t19) = libm::sincos(t18);
-        let t21 = libm::cos(0.008 * m3 + t00);
-        let t22 = 0.0026666666666666666 * m3 + t04;
-        let (t24, t23) = libm::sincos(t22);
-        let t25 = libm::cos(t08 + 0.010666666666666666 * m3);
-        let t26 = -0.5 * m4_d * m4_d;
-        let t27 = t03 * (-6.12864e-11 * t10 - 2.6662915072e-10 * t02 - 2.265088e-10)
-            + t11 * (-8.17152e-11 * t02 - 3.735552e-11 * t10 - 5.8368e-11);
-        let t28 = t14 * (-6.12864e-11 * t19 - 2.6662915072e-10 * t13 - 2.265088e-10)
-            + t20 * (-8.17152e-11 * t13 - 3.735552e-11 * t19 - 5.8368e-11);
+        let t08 = 0.008 * m2 + t00;
+        let (t10, t09) = libm::sincos(t08);
+        let t11 = 0.0026666666666666666 * m2 + t04;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = 0.008 * m3 + t00;
+        let (t16, t15) = libm::sincos(t14);
+        let t17 = 0.0026666666666666666 * m3 + t04;
+        let (t19, t18) = libm::sincos(t17);
+        let t20 = t03 * t06 + t02 * t07;
+        let t21 = t02 * t06 - t03 * t07;
+        let t22 = t10 * t12 + t09 * t13;
+        let t23 = t09 * t12 - t10 * t13;
+        let t24 = -0.5 * m4_d * m4_d;
+        let t25 = t03 * (-2.6662915072e-10 * t02 - 6.12864e-11 * t21 - 2.265088e-10)
+            + t20 * (-8.17152e-11 * t02 - 3.735552e-11 * t21 - 5.8368e-11);
+        let t26 = t10 * (-2.6662915072e-10 * t09 - 6.12864e-11 * t23 - 2.265088e-10)
+            + t22 * (-8.17152e-11 * t09 - 3.735552e-11 * t23 - 5.8368e-11);
         // outputs
         [
-            8.94672e-5 * t10 + 0.00034719552 * t02 - 1.36192e-11 * t07 * m1_d * m1_d
-                + t26 * t27 + 1e-5 * m1_d
-                + (1.02144e-8 * t06 + 2.0202841621333335e-6) * m1_dd,
-            8.94672e-5 * t19 + 0.00034719552 * t13 - 1.36192e-11 * t17 * m2_d * m2_d
-                + t26 * t28 + 1e-5 * m2_d
-                + (1.02144e-8 * t16 + 2.0202841621333335e-6) * m2_dd,
-            8.94672e-5 * t25 + 0.00034719552 * t21 - 1.36192e-11 * t24 * m3_d * m3_d
-                + 1e-5 * m3_d + (1.02144e-8 * t23 + 2.0202841621333335e-6) * m3_dd,
+            0.00034719552 * t02 - 1.36192e-11 * t07 * m1_d * m1_d + t24 * t25
+                + 1e-5 * m1_d + (1.02144e-8 * t06 + 2.0202841621333335e-6) * m1_dd
+                + 8.94672e-5 * t21,
+            0.00034719552 * t09 - 1.36192e-11 * t13 * m2_d * m2_d + t24 * t26
+                + 1e-5 * m2_d + (1.02144e-8 * t12 + 2.0202841621333335e-6) * m2_dd
+                + 8.94672e-5 * t23,
+            0.00034719552 * t15 - 1.36192e-11 * t19 * m3_d * m3_d + 1e-5 * m3_d
+                + (1.02144e-8 * t18 + 2.0202841621333335e-6) * m3_dd
+                + 8.94672e-5 * (t15 * t18 - t16 * t19),
             m4_dd
-                * (t02 * (7.6608e-9 * t10 + 2.83136e-8)
-                    + t13 * (7.6608e-9 * t19 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t14 * t14) + 5.472e-9 * (t10 + t19)
-                    + 1.4592e-10 * (t11 * t11 + t20 * t20)
-                    + 1.69117888e-8 * (t02 * t02 + t13 * t13)
-                    + 1.89696e-9 * (t10 * t10 + t19 * t19) + 2.0475306624e-6)
-                + m4_d * ((m1_d * t27 + m2_d * t28) + 1e-5),
+                * (t02 * (7.6608e-9 * t21 + 2.83136e-8)
+                    + t09 * (7.6608e-9 * t23 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t21 + t23)
+                    + 1.4592e-10 * (t20 * t20 + t22 * t22)
+                    + 1.69117888e-8 * (t02 * t02 + t09 * t09)
+                    + 1.89696e-9 * (t21 * t21 + t23 * t23) + 2.0475306624e-6)
+                + m4_d * ((m1_d * t25 + m2_d * t26) + 1e-5),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -642,11 +640,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (87 ops for this part; symbolic recursive Newton-Euler passes would take 307). `D` is computed from the Lagrangian terms (65 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic recursive Newton-Euler passes would take 307). `D` is computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 206 (75 add, 111 mul, 4 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 210 (77 add, 117 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -666,49 +664,48 @@ pub mod f64 {
         let s0_t04 = 0.2777777777777778 * core::f64::consts::PI;
         let s0_t05 = 0.0026666666666666666 * m1 + s0_t04;
         let (s0_t07, s0_t06) = libm::sincos(s0_t05);
-        let s0_t08 = 0.29144444444444445 * core::f64::consts::PI;
-        let s0_t09 = 0.010666666666666666 * m1 + s0_t08;
-        let (s0_t11, s0_t10) = libm::sincos(s0_t09);
-        let s0_t12 = 0.008 * m2 + s0_t00;
-        let (s0_t14, s0_t13) = libm::sincos(s0_t12);
-        let s0_t15 = 0.0026666666666666666 * m2 + s0_t04;
-        let (s0_t17, s0_t16) = libm::sincos(s0_t15);
-        let s0_t18 = s0_t08 + 0.010666666666666666 * m2;
-        let (s0_t20, s0_t19) = libm::sincos(s0_t18);
-        let s0_t21 = libm::cos(0.008 * m3 + s0_t00);
-        let s0_t22 = 0.0026666666666666666 * m3 + s0_t04;
-        let (s0_t24, s0_t23) = libm::sincos(s0_t22);
-        let s0_t25 = libm::cos(s0_t08 + 0.010666666666666666 * m3);
-        let s0_t26 = s0_t03
-            * (-6.12864e-11 * s0_t10 - 2.6662915072e-10 * s0_t02 - 2.265088e-10)
-            + s0_t11 * (-8.17152e-11 * s0_t02 - 3.735552e-11 * s0_t10 - 5.8368e-11);
-        let s0_t27 = s0_t14
-            * (-6.12864e-11 * s0_t19 - 2.6662915072e-10 * s0_t13 - 2.265088e-10)
-            + s0_t20 * (-8.17152e-11 * s0_t13 - 3.735552e-11 * s0_t19 - 5.8368e-11);
-        let s0_t28 = 0.5 * m4_d * m4_d;
+        let s0_t08 = 0.008 * m2 + s0_t00;
+        let (s0_t10, s0_t09) = libm::sincos(s0_t08);
+        let s0_t11 = 0.0026666666666666666 * m2 + s0_t04;
+        let (s0_t13, s0_t12) = libm::sincos(s0_t11);
+        let s0_t14 = 0.008 * m3 + s0_t00;
+        let (s0_t16, s0_t15) = libm::sincos(s0_t14);
+        let s0_t17 = 0.0026666666666666666 * m3 + s0_t04;
+        let (s0_t19, s0_t18) = libm::sincos(s0_t17);
+        let s0_t20 = s0_t03 * s0_t06 + s0_t02 * s0_t07;
+        let s0_t21 = s0_t02 * s0_t06 - s0_t03 * s0_t07;
+        let s0_t22 = s0_t10 * s0_t12 + s0_t09 * s0_t13;
+        let s0_t23 = s0_t09 * s0_t12 - s0_t10 * s0_t13;
+        let s0_t24 = s0_t03
+            * (-2.6662915072e-10 * s0_t02 - 6.12864e-11 * s0_t21 - 2.265088e-10)
+            + s0_t20 * (-8.17152e-11 * s0_t02 - 3.735552e-11 * s0_t21 - 5.8368e-11);
+        let s0_t25 = s0_t10
+            * (-2.6662915072e-10 * s0_t09 - 6.12864e-11 * s0_t23 - 2.265088e-10)
+            + s0_t22 * (-8.17152e-11 * s0_t09 - 3.735552e-11 * s0_t23 - 5.8368e-11);
+        let s0_t26 = 0.5 * m4_d * m4_d;
         let d0_0 = 1.02144e-8 * s0_t06 + 2.0202841621333335e-6;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
-        let d1_1 = 1.02144e-8 * s0_t16 + 2.0202841621333335e-6;
+        let d1_1 = 1.02144e-8 * s0_t12 + 2.0202841621333335e-6;
         let d1_2 = 0.0;
         let d1_3 = 0.0;
-        let d2_2 = 1.02144e-8 * s0_t23 + 2.0202841621333335e-6;
+        let d2_2 = 1.02144e-8 * s0_t18 + 2.0202841621333335e-6;
         let d2_3 = 0.0;
-        let d3_3 = s0_t02 * (7.6608e-9 * s0_t10 + 2.83136e-8)
-            + s0_t13 * (7.6608e-9 * s0_t19 + 2.83136e-8)
-            + 2.4746688e-10 * (s0_t03 * s0_t03 + s0_t14 * s0_t14)
-            + 5.472e-9 * (s0_t10 + s0_t19)
-            + 1.4592e-10 * (s0_t11 * s0_t11 + s0_t20 * s0_t20)
-            + 1.69117888e-8 * (s0_t02 * s0_t02 + s0_t13 * s0_t13)
-            + 1.89696e-9 * (s0_t10 * s0_t10 + s0_t19 * s0_t19) + 2.0475306624e-6;
+        let d3_3 = s0_t02 * (7.6608e-9 * s0_t21 + 2.83136e-8)
+            + s0_t09 * (7.6608e-9 * s0_t23 + 2.83136e-8)
+            + 2.4746688e-10 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
+            + 5.472e-9 * (s0_t21 + s0_t23)
+            + 1.4592e-10 * (s0_t20 * s0_t20 + s0_t22 * s0_t22)
+            + 1.69117888e-8 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
+            + 1.89696e-9 * (s0_t21 * s0_t21 + s0_t23 * s0_t23) + 2.0475306624e-6;
         let b0 = 1.36192e-11 * s0_t07 * m1_d * m1_d + m1_tau - 1e-5 * m1_d
-            - 0.00034719552 * s0_t02 - 8.94672e-5 * s0_t10 + s0_t26 * s0_t28;
-        let b1 = 1.36192e-11 * s0_t17 * m2_d * m2_d + m2_tau - 1e-5 * m2_d
-            - 0.00034719552 * s0_t13 - 8.94672e-5 * s0_t19 + s0_t27 * s0_t28;
-        let b2 = 1.36192e-11 * s0_t24 * m3_d * m3_d + m3_tau - 1e-5 * m3_d
-            - 0.00034719552 * s0_t21 - 8.94672e-5 * s0_t25;
-        let b3 = m4_tau + m4_d * (-(m1_d * s0_t26 + m2_d * s0_t27) - 1e-5);
+            - 0.00034719552 * s0_t02 - 8.94672e-5 * s0_t21 + s0_t24 * s0_t26;
+        let b1 = 1.36192e-11 * s0_t13 * m2_d * m2_d + m2_tau - 1e-5 * m2_d
+            - 0.00034719552 * s0_t09 - 8.94672e-5 * s0_t23 + s0_t25 * s0_t26;
+        let b2 = 1.36192e-11 * s0_t19 * m3_d * m3_d + m3_tau - 1e-5 * m3_d
+            - 0.00034719552 * s0_t15 - 8.94672e-5 * (s0_t15 * s0_t18 - s0_t16 * s0_t19);
+        let b3 = m4_tau + m4_d * (-(m1_d * s0_t24 + m2_d * s0_t25) - 1e-5);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -743,11 +740,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (77 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 215).
+    /// Computed from `1/2 qd^T D qd` (82 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 215).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 77 (27 add, 39 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 82 (29 add, 44 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -763,27 +760,28 @@ pub mod f64 {
         let t01 = 0.008 * m1 + t00;
         let (t03, t02) = libm::sincos(t01);
         let t04 = 0.2777777777777778 * core::f64::consts::PI;
-        let t05 = libm::cos(0.0026666666666666666 * m1 + t04);
-        let t06 = 0.29144444444444445 * core::f64::consts::PI;
-        let t07 = 0.010666666666666666 * m1 + t06;
-        let (t09, t08) = libm::sincos(t07);
-        let t10 = 0.008 * m2 + t00;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = libm::cos(0.0026666666666666666 * m2 + t04);
-        let t14 = t06 + 0.010666666666666666 * m2;
-        let (t16, t15) = libm::sincos(t14);
-        let t17 = libm::cos(0.0026666666666666666 * m3 + t04);
+        let t05 = 0.0026666666666666666 * m1 + t04;
+        let (t07, t06) = libm::sincos(t05);
+        let t08 = 0.008 * m2 + t00;
+        let (t10, t09) = libm::sincos(t08);
+        let t11 = 0.0026666666666666666 * m2 + t04;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = libm::cos(0.0026666666666666666 * m3 + t04);
+        let t15 = t03 * t06 + t02 * t07;
+        let t16 = t02 * t06 - t03 * t07;
+        let t17 = t10 * t12 + t09 * t13;
+        let t18 = t09 * t12 - t10 * t13;
         // outputs
         0.5
-            * ((1.02144e-8 * t05 + 2.0202841621333335e-6) * m1_d * m1_d
-                + (1.02144e-8 * t13 + 2.0202841621333335e-6) * m2_d * m2_d
-                + (1.02144e-8 * t17 + 2.0202841621333335e-6) * m3_d * m3_d
-                + (t02 * (7.6608e-9 * t08 + 2.83136e-8)
-                    + t11 * (7.6608e-9 * t15 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t12 * t12) + 5.472e-9 * (t08 + t15)
-                    + 1.4592e-10 * (t09 * t09 + t16 * t16)
-                    + 1.69117888e-8 * (t02 * t02 + t11 * t11)
-                    + 1.89696e-9 * (t08 * t08 + t15 * t15) + 2.0475306624e-6) * m4_d
+            * ((1.02144e-8 * t06 + 2.0202841621333335e-6) * m1_d * m1_d
+                + (1.02144e-8 * t12 + 2.0202841621333335e-6) * m2_d * m2_d
+                + (1.02144e-8 * t14 + 2.0202841621333335e-6) * m3_d * m3_d
+                + (t02 * (7.6608e-9 * t16 + 2.83136e-8)
+                    + t09 * (7.6608e-9 * t18 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t16 + t18)
+                    + 1.4592e-10 * (t15 * t15 + t17 * t17)
+                    + 1.69117888e-8 * (t02 * t02 + t09 * t09)
+                    + 1.89696e-9 * (t16 * t16 + t18 * t18) + 2.0475306624e-6) * m4_d
                     * m4_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
@@ -830,7 +828,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 37 (11 add, 20 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (11 add, 20 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -864,7 +862,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -894,7 +892,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 21 (7 add, 10 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 21 (7 add, 10 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -921,7 +919,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 40 (11 add, 23 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 40 (11 add, 23 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -963,7 +961,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1001,7 +999,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1026,11 +1024,11 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (65 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
+    /// Computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 65 (24 add, 30 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 70 (26 add, 35 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1044,31 +1042,32 @@ pub mod f32 {
         let t01 = 0.008 * m1 + t00;
         let (t03, t02) = libm::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
-        let t05 = libm::cosf(0.0026666666 * m1 + t04);
-        let t06 = 0.29144445 * core::f32::consts::PI;
-        let t07 = 0.010666667 * m1 + t06;
-        let (t09, t08) = libm::sincosf(t07);
-        let t10 = 0.008 * m2 + t00;
-        let (t12, t11) = libm::sincosf(t10);
-        let t13 = libm::cosf(0.0026666666 * m2 + t04);
-        let t14 = t06 + 0.010666667 * m2;
-        let (t16, t15) = libm::sincosf(t14);
-        let t17 = libm::cosf(0.0026666666 * m3 + t04);
+        let t05 = 0.0026666666 * m1 + t04;
+        let (t07, t06) = libm::sincosf(t05);
+        let t08 = 0.008 * m2 + t00;
+        let (t10, t09) = libm::sincosf(t08);
+        let t11 = 0.0026666666 * m2 + t04;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = libm::cosf(0.0026666666 * m3 + t04);
+        let t15 = t03 * t06 + t02 * t07;
+        let t16 = t02 * t06 - t03 * t07;
+        let t17 = t10 * t12 + t09 * t13;
+        let t18 = t09 * t12 - t10 * t13;
         // outputs
         [
-            [1.02144e-8 * t05 + 2.0202842e-6, 0.0, 0.0, 0.0],
-            [0.0, 1.02144e-8 * t13 + 2.0202842e-6, 0.0, 0.0],
-            [0.0, 0.0, 1.02144e-8 * t17 + 2.0202842e-6, 0.0],
+            [1.02144e-8 * t06 + 2.0202842e-6, 0.0, 0.0, 0.0],
+            [0.0, 1.02144e-8 * t12 + 2.0202842e-6, 0.0, 0.0],
+            [0.0, 0.0, 1.02144e-8 * t14 + 2.0202842e-6, 0.0],
             [
                 0.0,
                 0.0,
                 0.0,
-                t02 * (7.6608e-9 * t08 + 2.83136e-8)
-                    + t11 * (7.6608e-9 * t15 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t12 * t12) + 5.472e-9 * (t08 + t15)
-                    + 1.4592e-10 * (t09 * t09 + t16 * t16)
-                    + 1.691179e-8 * (t02 * t02 + t11 * t11)
-                    + 1.89696e-9 * (t08 * t08 + t15 * t15) + 2.0475306e-6,
+                t02 * (7.6608e-9 * t16 + 2.83136e-8)
+                    + t09 * (7.6608e-9 * t18 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t16 + t18)
+                    + 1.4592e-10 * (t15 * t15 + t17 * t17)
+                    + 1.691179e-8 * (t02 * t02 + t09 * t09)
+                    + 1.89696e-9 * (t16 * t16 + t18 * t18) + 2.0475306e-6,
             ],
         ]
     }
@@ -1107,11 +1106,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (69 ops for this part; symbolic recursive Newton-Euler passes would take 284).
+    /// Computed from the Lagrangian terms (74 ops for this part; symbolic recursive Newton-Euler passes would take 284).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 69 (20 add, 38 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 74 (22 add, 43 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1127,38 +1126,39 @@ pub mod f32 {
         let t01 = 0.008 * m1 + t00;
         let (t03, t02) = libm::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
-        let t05 = libm::sinf(0.0026666666 * m1 + t04);
-        let t06 = 0.29144445 * core::f32::consts::PI;
-        let t07 = 0.010666667 * m1 + t06;
-        let (t09, t08) = libm::sincosf(t07);
-        let t10 = 0.008 * m2 + t00;
-        let (t12, t11) = libm::sincosf(t10);
-        let t13 = libm::sinf(0.0026666666 * m2 + t04);
-        let t14 = t06 + 0.010666667 * m2;
-        let (t16, t15) = libm::sincosf(t14);
-        let t17 = libm::sinf(0.0026666666 * m3 + t04);
-        let t18 = -0.5 * m4_d * m4_d;
-        let t19 = t03 * (-6.12864e-11 * t08 - 2.6662916e-10 * t02 - 2.265088e-10)
-            + t09 * (-8.17152e-11 * t02 - 3.735552e-11 * t08 - 5.8368e-11);
-        let t20 = t12 * (-6.12864e-11 * t15 - 2.6662916e-10 * t11 - 2.265088e-10)
-            + t16 * (-8.17152e-11 * t11 - 3.735552e-11 * t15 - 5.8368e-11);
+        let t05 = 0.0026666666 * m1 + t04;
+        let (t07, t06) = libm::sincosf(t05);
+        let t08 = 0.008 * m2 + t00;
+        let (t10, t09) = libm::sincosf(t08);
+        let t11 = 0.0026666666 * m2 + t04;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = libm::sinf(0.0026666666 * m3 + t04);
+        let t15 = t02 * t06 - t03 * t07;
+        let t16 = t09 * t12 - t10 * t13;
+        let t17 = -0.5 * m4_d * m4_d;
+        let t18 = t03 * (-2.6662916e-10 * t02 - 6.12864e-11 * t15 - 2.265088e-10)
+            + (t03 * t06 + t02 * t07)
+                * (-8.17152e-11 * t02 - 3.735552e-11 * t15 - 5.8368e-11);
+        let t19 = t10 * (-2.6662916e-10 * t09 - 6.12864e-11 * t16 - 2.265088e-10)
+            + (t10 * t12 + t09 * t13)
+                * (-8.17152e-11 * t09 - 3.735552e-11 * t16 - 5.8368e-11);
         // outputs
         [
-            t18 * t19 - 1.36192e-11 * t05 * m1_d * m1_d,
-            t18 * t20 - 1.36192e-11 * t13 * m2_d * m2_d,
-            -1.36192e-11 * t17 * m3_d * m3_d,
-            m4_d * (m1_d * t19 + m2_d * t20),
+            t17 * t18 - 1.36192e-11 * t07 * m1_d * m1_d,
+            t17 * t19 - 1.36192e-11 * t13 * m2_d * m2_d,
+            -1.36192e-11 * t14 * m3_d * m3_d,
+            m4_d * (m1_d * t18 + m2_d * t19),
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (73 ops for this part; the Lagrangian terms would take 88).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (77 ops for this part; the Lagrangian terms would take 93).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 73 (18 add, 44 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 77 (20 add, 48 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1172,23 +1172,25 @@ pub mod f32 {
         // dd0_: derivatives along m1
         let s0_t0 = 0.008 * m1 + 0.013666667 * core::f32::consts::PI;
         let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
-        let s0_t3 = libm::sinf(0.0026666666 * m1 + 0.2777778 * core::f32::consts::PI);
-        let s0_t4 = 0.010666667 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (s0_t6, s0_t5) = libm::sincosf(s0_t4);
-        let dd0_0_0 = -2.72384e-11 * s0_t3;
+        let s0_t3 = 0.0026666666 * m1 + 0.2777778 * core::f32::consts::PI;
+        let (s0_t5, s0_t4) = libm::sincosf(s0_t3);
+        let s0_t6 = s0_t1 * s0_t4 - s0_t2 * s0_t5;
+        let dd0_0_0 = -2.72384e-11 * s0_t5;
         let dd0_3_3 = s0_t2
-            * (-6.12864e-11 * s0_t5 - 2.6662916e-10 * s0_t1 - 2.265088e-10)
-            + s0_t6 * (-8.17152e-11 * s0_t1 - 3.735552e-11 * s0_t5 - 5.8368e-11);
+            * (-2.6662916e-10 * s0_t1 - 6.12864e-11 * s0_t6 - 2.265088e-10)
+            + (s0_t2 * s0_t4 + s0_t1 * s0_t5)
+                * (-8.17152e-11 * s0_t1 - 3.735552e-11 * s0_t6 - 5.8368e-11);
         // dd1_: derivatives along m2
         let s1_t0 = 0.008 * m2 + 0.013666667 * core::f32::consts::PI;
         let (s1_t2, s1_t1) = libm::sincosf(s1_t0);
-        let s1_t3 = libm::sinf(0.0026666666 * m2 + 0.2777778 * core::f32::consts::PI);
-        let s1_t4 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m2;
-        let (s1_t6, s1_t5) = libm::sincosf(s1_t4);
-        let dd1_1_1 = -2.72384e-11 * s1_t3;
+        let s1_t3 = 0.0026666666 * m2 + 0.2777778 * core::f32::consts::PI;
+        let (s1_t5, s1_t4) = libm::sincosf(s1_t3);
+        let s1_t6 = s1_t1 * s1_t4 - s1_t2 * s1_t5;
+        let dd1_1_1 = -2.72384e-11 * s1_t5;
         let dd1_3_3 = s1_t2
-            * (-6.12864e-11 * s1_t5 - 2.6662916e-10 * s1_t1 - 2.265088e-10)
-            + s1_t6 * (-8.17152e-11 * s1_t1 - 3.735552e-11 * s1_t5 - 5.8368e-11);
+            * (-2.6662916e-10 * s1_t1 - 6.12864e-11 * s1_t6 - 2.265088e-10)
+            + (s1_t2 * s1_t4 + s1_t1 * s1_t5)
+                * (-8.17152e-11 * s1_t1 - 3.735552e-11 * s1_t6 - 5.8368e-11);
         // dd2_: derivatives along m3
         let s2_t0 = libm::sinf(0.0026666666 * m3 + 0.2777778 * core::f32::consts::PI);
         let dd2_2_2 = -2.72384e-11 * s2_t0;
@@ -1211,11 +1213,11 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (64 ops for this part; the Lagrangian terms would take 79).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (68 ops for this part; the Lagrangian terms would take 84).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 64 (17 add, 36 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 68 (19 add, 40 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1227,23 +1229,25 @@ pub mod f32 {
         // dd0_: derivatives along m1
         let s0_t0 = 0.008 * m1 + 0.013666667 * core::f32::consts::PI;
         let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
-        let s0_t3 = libm::sinf(0.0026666666 * m1 + 0.2777778 * core::f32::consts::PI);
-        let s0_t4 = 0.010666667 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (s0_t6, s0_t5) = libm::sincosf(s0_t4);
-        let dd0_0_0 = -2.72384e-11 * s0_t3;
+        let s0_t3 = 0.0026666666 * m1 + 0.2777778 * core::f32::consts::PI;
+        let (s0_t5, s0_t4) = libm::sincosf(s0_t3);
+        let s0_t6 = s0_t1 * s0_t4 - s0_t2 * s0_t5;
+        let dd0_0_0 = -2.72384e-11 * s0_t5;
         let dd0_3_3 = s0_t2
-            * (-6.12864e-11 * s0_t5 - 2.6662916e-10 * s0_t1 - 2.265088e-10)
-            + s0_t6 * (-8.17152e-11 * s0_t1 - 3.735552e-11 * s0_t5 - 5.8368e-11);
+            * (-2.6662916e-10 * s0_t1 - 6.12864e-11 * s0_t6 - 2.265088e-10)
+            + (s0_t2 * s0_t4 + s0_t1 * s0_t5)
+                * (-8.17152e-11 * s0_t1 - 3.735552e-11 * s0_t6 - 5.8368e-11);
         // dd1_: derivatives along m2
         let s1_t0 = 0.008 * m2 + 0.013666667 * core::f32::consts::PI;
         let (s1_t2, s1_t1) = libm::sincosf(s1_t0);
-        let s1_t3 = libm::sinf(0.0026666666 * m2 + 0.2777778 * core::f32::consts::PI);
-        let s1_t4 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m2;
-        let (s1_t6, s1_t5) = libm::sincosf(s1_t4);
-        let dd1_1_1 = -2.72384e-11 * s1_t3;
+        let s1_t3 = 0.0026666666 * m2 + 0.2777778 * core::f32::consts::PI;
+        let (s1_t5, s1_t4) = libm::sincosf(s1_t3);
+        let s1_t6 = s1_t1 * s1_t4 - s1_t2 * s1_t5;
+        let dd1_1_1 = -2.72384e-11 * s1_t5;
         let dd1_3_3 = s1_t2
-            * (-6.12864e-11 * s1_t5 - 2.6662916e-10 * s1_t1 - 2.265088e-10)
-            + s1_t6 * (-8.17152e-11 * s1_t1 - 3.735552e-11 * s1_t5 - 5.8368e-11);
+            * (-2.6662916e-10 * s1_t1 - 6.12864e-11 * s1_t6 - 2.265088e-10)
+            + (s1_t2 * s1_t4 + s1_t1 * s1_t5)
+                * (-8.17152e-11 * s1_t1 - 3.735552e-11 * s1_t6 - 5.8368e-11);
         // dd2_: derivatives along m3
         let s2_t0 = libm::sinf(0.0026666666 * m3 + 0.2777778 * core::f32::consts::PI);
         let dd2_2_2 = -2.72384e-11 * s2_t0;
@@ -1329,11 +1333,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (142 ops for this part; symbolic recursive Newton-Euler passes would take 384).
+    /// Computed from the Lagrangian terms (146 ops for this part; symbolic recursive Newton-Euler passes would take 384).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 142 (53 add, 73 mul, 0 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 146 (55 add, 79 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1353,40 +1357,42 @@ pub mod f32 {
         let t04 = 0.2777778 * core::f32::consts::PI;
         let t05 = 0.0026666666 * m1 + t04;
         let (t07, t06) = libm::sincosf(t05);
-        let t08 = 0.29144445 * core::f32::consts::PI;
-        let t09 = 0.010666667 * m1 + t08;
-        let (t11, t10) = libm::sincosf(t09);
-        let t12 = 0.008 * m2 + t00;
-        let (t14, t13) = libm::sincosf(t12);
-        let t15 = 0.0026666666 * m2 + t04;
-        let (t17, t16) = libm::sincosf(t15);
-        let t18 = t08 + 0.010666667 * m2;
-        let (t20, t19) = libm::sincosf(t18);
-        let t21 = libm::cosf(0.008 * m3 + t00);
-        let t22 = 0.0026666666 * m3 + t04;
-        let (t24, t23) = libm::sincosf(t22);
-        let t25 = libm::cosf(t08 + 0.010666667 * m3);
-        let t26 = -0.5 * m4_d * m4_d;
-        let t27 = t03 * (-6.12864e-11 * t10 - 2.6662916e-10 * t02 - 2.265088e-10)
-            + t11 * (-8.17152e-11 * t02 - 3.735552e-11 * t10 - 5.8368e-11);
-        let t28 = t14 * (-6.12864e-11 * t19 - 2.6662916e-10 * t13 - 2.265088e-10)
-            + t20 * (-8.17152e-11 * t13 - 3.735552e-11 * t19 - 5.8368e-11);
+        let t08 = 0.008 * m2 + t00;
+        let (t10, t09) = libm::sincosf(t08);
+        let t11 = 0.0026666666 * m2 + t04;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = 0.008 * m3 + t00;
+        let (t16, t15) = libm::sincosf(t14);
+        let t17 = 0.0026666666 * m3 + t04;
+        let (t19, t18) = libm::sincosf(t17);
+        let t20 = t03 * t06 + t02 * t07;
+        let t21 = t02 * t06 - t03 * t07;
+        let t22 = t10 * t12 + t09 * t13;
+        let t23 = t09 * t12 - t10 * t13;
+        let t24 = -0.5 * m4_d * m4_d;
+        let t25 = t03 * (-2.6662916e-10 * t02 - 6.12864e-11 * t21 - 2.265088e-10)
+            + t20 * (-8.17152e-11 * t02 - 3.735552e-11 * t21 - 5.8368e-11);
+        let t26 = t10 * (-2.6662916e-10 * t09 - 6.12864e-11 * t23 - 2.265088e-10)
+            + t22 * (-8.17152e-11 * t09 - 3.735552e-11 * t23 - 5.8368e-11);
         // outputs
         [
-            8.94672e-5 * t10 + 0.0003471955 * t02 - 1.36192e-11 * t07 * m1_d * m1_d
-                + t26 * t27 + 1e-5 * m1_d + (1.02144e-8 * t06 + 2.0202842e-6) * m1_dd,
-            8.94672e-5 * t19 + 0.0003471955 * t13 - 1.36192e-11 * t17 * m2_d * m2_d
-                + t26 * t28 + 1e-5 * m2_d + (1.02144e-8 * t16 + 2.0202842e-6) * m2_dd,
-            8.94672e-5 * t25 + 0.0003471955 * t21 - 1.36192e-11 * t24 * m3_d * m3_d
-                + 1e-5 * m3_d + (1.02144e-8 * t23 + 2.0202842e-6) * m3_dd,
+            0.0003471955 * t02 - 1.36192e-11 * t07 * m1_d * m1_d + t24 * t25
+                + 1e-5 * m1_d + (1.02144e-8 * t06 + 2.0202842e-6) * m1_dd
+                + 8.94672e-5 * t21,
+            0.0003471955 * t09 - 1.36192e-11 * t13 * m2_d * m2_d + t24 * t26
+                + 1e-5 * m2_d + (1.02144e-8 * t12 + 2.0202842e-6) * m2_dd
+                + 8.94672e-5 * t23,
+            0.0003471955 * t15 - 1.36192e-11 * t19 * m3_d * m3_d + 1e-5 * m3_d
+                + (1.02144e-8 * t18 + 2.0202842e-6) * m3_dd
+                + 8.94672e-5 * (t15 * t18 - t16 * t19),
             m4_dd
-                * (t02 * (7.6608e-9 * t10 + 2.83136e-8)
-                    + t13 * (7.6608e-9 * t19 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t14 * t14) + 5.472e-9 * (t10 + t19)
-                    + 1.4592e-10 * (t11 * t11 + t20 * t20)
-                    + 1.691179e-8 * (t02 * t02 + t13 * t13)
-                    + 1.89696e-9 * (t10 * t10 + t19 * t19) + 2.0475306e-6)
-                + m4_d * ((m1_d * t27 + m2_d * t28) + 1e-5),
+                * (t02 * (7.6608e-9 * t21 + 2.83136e-8)
+                    + t09 * (7.6608e-9 * t23 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t21 + t23)
+                    + 1.4592e-10 * (t20 * t20 + t22 * t22)
+                    + 1.691179e-8 * (t02 * t02 + t09 * t09)
+                    + 1.89696e-9 * (t21 * t21 + t23 * t23) + 2.0475306e-6)
+                + m4_d * ((m1_d * t25 + m2_d * t26) + 1e-5),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -1395,11 +1401,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (87 ops for this part; symbolic recursive Newton-Euler passes would take 307). `D` is computed from the Lagrangian terms (65 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (94 ops for this part; symbolic recursive Newton-Euler passes would take 307). `D` is computed from the Lagrangian terms (70 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 206 (75 add, 111 mul, 4 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 210 (77 add, 117 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1419,49 +1425,48 @@ pub mod f32 {
         let s0_t04 = 0.2777778 * core::f32::consts::PI;
         let s0_t05 = 0.0026666666 * m1 + s0_t04;
         let (s0_t07, s0_t06) = libm::sincosf(s0_t05);
-        let s0_t08 = 0.29144445 * core::f32::consts::PI;
-        let s0_t09 = 0.010666667 * m1 + s0_t08;
-        let (s0_t11, s0_t10) = libm::sincosf(s0_t09);
-        let s0_t12 = 0.008 * m2 + s0_t00;
-        let (s0_t14, s0_t13) = libm::sincosf(s0_t12);
-        let s0_t15 = 0.0026666666 * m2 + s0_t04;
-        let (s0_t17, s0_t16) = libm::sincosf(s0_t15);
-        let s0_t18 = s0_t08 + 0.010666667 * m2;
-        let (s0_t20, s0_t19) = libm::sincosf(s0_t18);
-        let s0_t21 = libm::cosf(0.008 * m3 + s0_t00);
-        let s0_t22 = 0.0026666666 * m3 + s0_t04;
-        let (s0_t24, s0_t23) = libm::sincosf(s0_t22);
-        let s0_t25 = libm::cosf(s0_t08 + 0.010666667 * m3);
-        let s0_t26 = s0_t03
-            * (-6.12864e-11 * s0_t10 - 2.6662916e-10 * s0_t02 - 2.265088e-10)
-            + s0_t11 * (-8.17152e-11 * s0_t02 - 3.735552e-11 * s0_t10 - 5.8368e-11);
-        let s0_t27 = s0_t14
-            * (-6.12864e-11 * s0_t19 - 2.6662916e-10 * s0_t13 - 2.265088e-10)
-            + s0_t20 * (-8.17152e-11 * s0_t13 - 3.735552e-11 * s0_t19 - 5.8368e-11);
-        let s0_t28 = 0.5 * m4_d * m4_d;
+        let s0_t08 = 0.008 * m2 + s0_t00;
+        let (s0_t10, s0_t09) = libm::sincosf(s0_t08);
+        let s0_t11 = 0.0026666666 * m2 + s0_t04;
+        let (s0_t13, s0_t12) = libm::sincosf(s0_t11);
+        let s0_t14 = 0.008 * m3 + s0_t00;
+        let (s0_t16, s0_t15) = libm::sincosf(s0_t14);
+        let s0_t17 = 0.0026666666 * m3 + s0_t04;
+        let (s0_t19, s0_t18) = libm::sincosf(s0_t17);
+        let s0_t20 = s0_t03 * s0_t06 + s0_t02 * s0_t07;
+        let s0_t21 = s0_t02 * s0_t06 - s0_t03 * s0_t07;
+        let s0_t22 = s0_t10 * s0_t12 + s0_t09 * s0_t13;
+        let s0_t23 = s0_t09 * s0_t12 - s0_t10 * s0_t13;
+        let s0_t24 = s0_t03
+            * (-2.6662916e-10 * s0_t02 - 6.12864e-11 * s0_t21 - 2.265088e-10)
+            + s0_t20 * (-8.17152e-11 * s0_t02 - 3.735552e-11 * s0_t21 - 5.8368e-11);
+        let s0_t25 = s0_t10
+            * (-2.6662916e-10 * s0_t09 - 6.12864e-11 * s0_t23 - 2.265088e-10)
+            + s0_t22 * (-8.17152e-11 * s0_t09 - 3.735552e-11 * s0_t23 - 5.8368e-11);
+        let s0_t26 = 0.5 * m4_d * m4_d;
         let d0_0 = 1.02144e-8 * s0_t06 + 2.0202842e-6;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
-        let d1_1 = 1.02144e-8 * s0_t16 + 2.0202842e-6;
+        let d1_1 = 1.02144e-8 * s0_t12 + 2.0202842e-6;
         let d1_2 = 0.0;
         let d1_3 = 0.0;
-        let d2_2 = 1.02144e-8 * s0_t23 + 2.0202842e-6;
+        let d2_2 = 1.02144e-8 * s0_t18 + 2.0202842e-6;
         let d2_3 = 0.0;
-        let d3_3 = s0_t02 * (7.6608e-9 * s0_t10 + 2.83136e-8)
-            + s0_t13 * (7.6608e-9 * s0_t19 + 2.83136e-8)
-            + 2.4746688e-10 * (s0_t03 * s0_t03 + s0_t14 * s0_t14)
-            + 5.472e-9 * (s0_t10 + s0_t19)
-            + 1.4592e-10 * (s0_t11 * s0_t11 + s0_t20 * s0_t20)
-            + 1.691179e-8 * (s0_t02 * s0_t02 + s0_t13 * s0_t13)
-            + 1.89696e-9 * (s0_t10 * s0_t10 + s0_t19 * s0_t19) + 2.0475306e-6;
+        let d3_3 = s0_t02 * (7.6608e-9 * s0_t21 + 2.83136e-8)
+            + s0_t09 * (7.6608e-9 * s0_t23 + 2.83136e-8)
+            + 2.4746688e-10 * (s0_t03 * s0_t03 + s0_t10 * s0_t10)
+            + 5.472e-9 * (s0_t21 + s0_t23)
+            + 1.4592e-10 * (s0_t20 * s0_t20 + s0_t22 * s0_t22)
+            + 1.691179e-8 * (s0_t02 * s0_t02 + s0_t09 * s0_t09)
+            + 1.89696e-9 * (s0_t21 * s0_t21 + s0_t23 * s0_t23) + 2.0475306e-6;
         let b0 = 1.36192e-11 * s0_t07 * m1_d * m1_d + m1_tau - 1e-5 * m1_d
-            - 0.0003471955 * s0_t02 - 8.94672e-5 * s0_t10 + s0_t26 * s0_t28;
-        let b1 = 1.36192e-11 * s0_t17 * m2_d * m2_d + m2_tau - 1e-5 * m2_d
-            - 0.0003471955 * s0_t13 - 8.94672e-5 * s0_t19 + s0_t27 * s0_t28;
-        let b2 = 1.36192e-11 * s0_t24 * m3_d * m3_d + m3_tau - 1e-5 * m3_d
-            - 0.0003471955 * s0_t21 - 8.94672e-5 * s0_t25;
-        let b3 = m4_tau + m4_d * (-(m1_d * s0_t26 + m2_d * s0_t27) - 1e-5);
+            - 0.0003471955 * s0_t02 - 8.94672e-5 * s0_t21 + s0_t24 * s0_t26;
+        let b1 = 1.36192e-11 * s0_t13 * m2_d * m2_d + m2_tau - 1e-5 * m2_d
+            - 0.0003471955 * s0_t09 - 8.94672e-5 * s0_t23 + s0_t25 * s0_t26;
+        let b2 = 1.36192e-11 * s0_t19 * m3_d * m3_d + m3_tau - 1e-5 * m3_d
+            - 0.0003471955 * s0_t15 - 8.94672e-5 * (s0_t15 * s0_t18 - s0_t16 * s0_t19);
+        let b3 = m4_tau + m4_d * (-(m1_d * s0_t24 + m2_d * s0_t25) - 1e-5);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -1496,11 +1501,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (77 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 215).
+    /// Computed from `1/2 qd^T D qd` (82 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 215).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 77 (27 add, 39 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 82 (29 add, 44 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1516,27 +1521,28 @@ pub mod f32 {
         let t01 = 0.008 * m1 + t00;
         let (t03, t02) = libm::sincosf(t01);
         let t04 = 0.2777778 * core::f32::consts::PI;
-        let t05 = libm::cosf(0.0026666666 * m1 + t04);
-        let t06 = 0.29144445 * core::f32::consts::PI;
-        let t07 = 0.010666667 * m1 + t06;
-        let (t09, t08) = libm::sincosf(t07);
-        let t10 = 0.008 * m2 + t00;
-        let (t12, t11) = libm::sincosf(t10);
-        let t13 = libm::cosf(0.0026666666 * m2 + t04);
-        let t14 = t06 + 0.010666667 * m2;
-        let (t16, t15) = libm::sincosf(t14);
-        let t17 = libm::cosf(0.0026666666 * m3 + t04);
+        let t05 = 0.0026666666 * m1 + t04;
+        let (t07, t06) = libm::sincosf(t05);
+        let t08 = 0.008 * m2 + t00;
+        let (t10, t09) = libm::sincosf(t08);
+        let t11 = 0.0026666666 * m2 + t04;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = libm::cosf(0.0026666666 * m3 + t04);
+        let t15 = t03 * t06 + t02 * t07;
+        let t16 = t02 * t06 - t03 * t07;
+        let t17 = t10 * t12 + t09 * t13;
+        let t18 = t09 * t12 - t10 * t13;
         // outputs
         0.5
-            * ((1.02144e-8 * t05 + 2.0202842e-6) * m1_d * m1_d
-                + (1.02144e-8 * t13 + 2.0202842e-6) * m2_d * m2_d
-                + (1.02144e-8 * t17 + 2.0202842e-6) * m3_d * m3_d
-                + (t02 * (7.6608e-9 * t08 + 2.83136e-8)
-                    + t11 * (7.6608e-9 * t15 + 2.83136e-8)
-                    + 2.4746688e-10 * (t03 * t03 + t12 * t12) + 5.472e-9 * (t08 + t15)
-                    + 1.4592e-10 * (t09 * t09 + t16 * t16)
-                    + 1.691179e-8 * (t02 * t02 + t11 * t11)
-                    + 1.89696e-9 * (t08 * t08 + t15 * t15) + 2.0475306e-6) * m4_d * m4_d)
+            * ((1.02144e-8 * t06 + 2.0202842e-6) * m1_d * m1_d
+                + (1.02144e-8 * t12 + 2.0202842e-6) * m2_d * m2_d
+                + (1.02144e-8 * t14 + 2.0202842e-6) * m3_d * m3_d
+                + (t02 * (7.6608e-9 * t16 + 2.83136e-8)
+                    + t09 * (7.6608e-9 * t18 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t16 + t18)
+                    + 1.4592e-10 * (t15 * t15 + t17 * t17)
+                    + 1.691179e-8 * (t02 * t02 + t09 * t09)
+                    + 1.89696e-9 * (t16 * t16 + t18 * t18) + 2.0475306e-6) * m4_d * m4_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///

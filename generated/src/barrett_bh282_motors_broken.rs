@@ -49,7 +49,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 37 (12 add, 19 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (12 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -86,7 +86,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -119,7 +119,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -149,7 +149,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 33 (9 add, 19 mul, 0 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 33 (9 add, 19 mul, 0 div, 5 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -193,7 +193,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 20 mul, 0 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (11 add, 20 mul, 0 div, 5 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -237,7 +237,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 12 (4 add, 6 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 12 (4 add, 6 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -267,7 +267,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 49 (20 add, 21 mul, 0 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 49 (20 add, 21 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -342,7 +342,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 34 (11 add, 17 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (11 add, 17 mul, 0 div, 6 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -379,7 +379,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 38 (11 add, 21 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (11 add, 21 mul, 0 div, 6 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -428,7 +428,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -538,7 +538,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 91 (37 add, 45 mul, 0 div, 9 trig, 0 sqrt).
+    /// Operation count after CSE: 91 (37 add, 45 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -600,7 +600,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 155 (59 add, 83 mul, 4 div, 9 trig, 0 sqrt).
+    /// Operation count after CSE: 155 (59 add, 83 mul, 4 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -697,7 +697,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 59 (23 add, 28 mul, 0 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 59 (23 add, 28 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -799,7 +799,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 37 (12 add, 19 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (12 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -835,7 +835,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -867,7 +867,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -896,7 +896,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 33 (9 add, 19 mul, 0 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 33 (9 add, 19 mul, 0 div, 5 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -929,7 +929,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 20 mul, 0 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (11 add, 20 mul, 0 div, 5 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -972,7 +972,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 12 (4 add, 6 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 12 (4 add, 6 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1001,7 +1001,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 49 (20 add, 21 mul, 0 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 49 (20 add, 21 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1076,7 +1076,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 34 (11 add, 17 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (11 add, 17 mul, 0 div, 6 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1113,7 +1113,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 38 (11 add, 21 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (11 add, 21 mul, 0 div, 6 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1160,7 +1160,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1268,7 +1268,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 91 (37 add, 45 mul, 0 div, 9 trig, 0 sqrt).
+    /// Operation count after CSE: 91 (37 add, 45 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1330,7 +1330,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 155 (59 add, 83 mul, 4 div, 9 trig, 0 sqrt).
+    /// Operation count after CSE: 155 (59 add, 83 mul, 4 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1427,7 +1427,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 59 (23 add, 28 mul, 0 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 59 (23 add, 28 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///

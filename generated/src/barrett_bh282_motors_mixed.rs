@@ -58,7 +58,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 42 (14 add, 22 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 42 (14 add, 22 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -102,7 +102,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -137,7 +137,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 26 (10 add, 12 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 26 (10 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -169,7 +169,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 62 (21 add, 35 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 62 (21 add, 35 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -227,7 +227,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -280,7 +280,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 36 (14 add, 18 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (14 add, 18 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -323,11 +323,11 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (94 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
+    /// Computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 94 (39 add, 44 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 99 (39 add, 51 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -343,24 +343,21 @@ pub mod f64 {
         let e2 = p.e2;
         let e3 = p.e3;
         // intermediates
-        let t00 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break;
-        let t01 = 0.0026666666666666666 * m1;
-        let t02 = 0.008 * m2 * e2 + (1.0 - e2) * j21_break;
-        let t03 = 0.0026666666666666666 * m2;
-        let t04 = 0.013666666666666667 * core::f64::consts::PI;
-        let t05 = 0.2777777777777778 * core::f64::consts::PI;
-        let t06 = libm::cos(t01 + t05);
-        let t07 = 0.29144444444444445 * core::f64::consts::PI;
-        let t08 = libm::cos(t03 + t05);
-        let t09 = libm::cos(0.0026666666666666666 * m3 + t05);
-        let t10 = t00 + t04;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = t00 + t01 + t07;
-        let (t15, t14) = libm::sincos(t13);
-        let t16 = t02 + t04;
-        let (t18, t17) = libm::sincos(t16);
-        let t19 = t02 + t03 + t07;
-        let (t21, t20) = libm::sincos(t19);
+        let t00 = 0.013666666666666667 * core::f64::consts::PI;
+        let t01 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break + t00;
+        let (t03, t02) = libm::sincos(t01);
+        let t04 = 0.2777777777777778 * core::f64::consts::PI;
+        let t05 = 0.0026666666666666666 * m1 + t04;
+        let (t07, t06) = libm::sincos(t05);
+        let t08 = 0.008 * m2 * e2 + (1.0 - e2) * j21_break + t00;
+        let (t10, t09) = libm::sincos(t08);
+        let t11 = 0.0026666666666666666 * m2 + t04;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = libm::cos(0.0026666666666666666 * m3 + t04);
+        let t15 = t03 * t06 + t02 * t07;
+        let t16 = t02 * t06 - t03 * t07;
+        let t17 = t10 * t12 + t09 * t13;
+        let t18 = t09 * t12 - t10 * t13;
         // outputs
         [
             [
@@ -373,8 +370,8 @@ pub mod f64 {
             ],
             [
                 0.0,
-                e2 * (2.5536e-9 * t08 + 1.26464e-9)
-                    + e2 * e2 * (7.6608e-9 * t08 + 1.88087488e-8)
+                e2 * (2.5536e-9 * t12 + 1.26464e-9)
+                    + e2 * e2 * (7.6608e-9 * t12 + 1.88087488e-8)
                     + 2.0002107733333332e-6,
                 0.0,
                 0.0,
@@ -382,8 +379,8 @@ pub mod f64 {
             [
                 0.0,
                 0.0,
-                e3 * (2.5536e-9 * t09 + 1.26464e-9)
-                    + e3 * e3 * (7.6608e-9 * t09 + 1.88087488e-8)
+                e3 * (2.5536e-9 * t14 + 1.26464e-9)
+                    + e3 * e3 * (7.6608e-9 * t14 + 1.88087488e-8)
                     + 2.0002107733333332e-6,
                 0.0,
             ],
@@ -391,12 +388,12 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                t11 * (7.6608e-9 * t14 + 2.83136e-8)
-                    + t17 * (7.6608e-9 * t20 + 2.83136e-8)
-                    + 2.4746688e-10 * (t12 * t12 + t18 * t18) + 5.472e-9 * (t14 + t20)
-                    + 1.4592e-10 * (t15 * t15 + t21 * t21)
-                    + 1.69117888e-8 * (t11 * t11 + t17 * t17)
-                    + 1.89696e-9 * (t14 * t14 + t20 * t20) + 2.0475306624e-6,
+                t02 * (7.6608e-9 * t16 + 2.83136e-8)
+                    + t09 * (7.6608e-9 * t18 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t16 + t18)
+                    + 1.4592e-10 * (t15 * t15 + t17 * t17)
+                    + 1.69117888e-8 * (t02 * t02 + t09 * t09)
+                    + 1.89696e-9 * (t16 * t16 + t18 * t18) + 2.0475306624e-6,
             ],
         ]
     }
@@ -451,11 +448,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (97 ops for this part; symbolic recursive Newton-Euler passes would take 298).
+    /// Computed from the Lagrangian terms (102 ops for this part; symbolic recursive Newton-Euler passes would take 298).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 97 (31 add, 55 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 102 (31 add, 62 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -473,54 +470,49 @@ pub mod f64 {
         let e2 = p.e2;
         let e3 = p.e3;
         // intermediates
-        let t00 = 0.0026666666666666666 * m1;
-        let t01 = 0.0026666666666666666 * m2;
-        let t02 = 0.013666666666666667 * core::f64::consts::PI;
-        let t03 = 0.008 * e1;
-        let t04 = 0.2777777777777778 * core::f64::consts::PI;
-        let t05 = libm::sin(t00 + t04);
-        let t06 = 0.29144444444444445 * core::f64::consts::PI;
-        let t07 = 0.008 * e2;
-        let t08 = libm::sin(t01 + t04);
-        let t09 = libm::sin(0.0026666666666666666 * m3 + t04);
-        let t10 = (1.0 - e2) * j21_break + m2 * t07;
-        let t11 = t02 + t10;
+        let t00 = 0.013666666666666667 * core::f64::consts::PI;
+        let t01 = 0.008 * e1;
+        let t02 = 0.2777777777777778 * core::f64::consts::PI;
+        let t03 = 0.0026666666666666666 * m1 + t02;
+        let (t05, t04) = libm::sincos(t03);
+        let t06 = 0.008 * e2;
+        let t07 = 0.0026666666666666666 * m2 + t02;
+        let (t09, t08) = libm::sincos(t07);
+        let t10 = libm::sin(0.0026666666666666666 * m3 + t02);
+        let t11 = (1.0 - e2) * j21_break + t00 + m2 * t06;
         let (t13, t12) = libm::sincos(t11);
-        let t14 = t01 + t06 + t10;
-        let (t16, t15) = libm::sincos(t14);
-        let t17 = (1.0 - e1) * j11_break + m1 * t03;
-        let t18 = t02 + t17;
-        let (t23, t19) = libm::sincos(t18);
-        let t20 = t00 + t06 + t17;
-        let (t24, t21) = libm::sincos(t20);
-        let t22 = m4_d * m4_d;
-        let t25 = e1 * t23 * (-6.12864e-11 * t21 - 2.6662915072e-10 * t19 - 2.265088e-10)
-            + t24 * (t03 + 0.0026666666666666666)
-                * (-7.6608e-9 * t19 - 3.50208e-9 * t21 - 5.472e-9);
-        let t26 = e2 * t13 * (-6.12864e-11 * t15 - 2.6662915072e-10 * t12 - 2.265088e-10)
-            + t16 * (t07 + 0.0026666666666666666)
-                * (-7.6608e-9 * t12 - 3.50208e-9 * t15 - 5.472e-9);
+        let t14 = (1.0 - e1) * j11_break + t00 + m1 * t01;
+        let (t17, t15) = libm::sincos(t14);
+        let t16 = m4_d * m4_d;
+        let t18 = t04 * t15 - t05 * t17;
+        let t19 = t08 * t12 - t09 * t13;
+        let t20 = e1 * t17 * (-2.6662915072e-10 * t15 - 6.12864e-11 * t18 - 2.265088e-10)
+            + (t01 + 0.0026666666666666666) * (t04 * t17 + t05 * t15)
+                * (-7.6608e-9 * t15 - 3.50208e-9 * t18 - 5.472e-9);
+        let t21 = e2 * t13 * (-2.6662915072e-10 * t12 - 6.12864e-11 * t19 - 2.265088e-10)
+            + (t06 + 0.0026666666666666666) * (t08 * t13 + t09 * t12)
+                * (-7.6608e-9 * t12 - 3.50208e-9 * t19 - 5.472e-9);
         // outputs
         [
             0.5
                 * (m1_d * m1_d * t05 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1)
-                    - t22 * t25),
+                    - t16 * t20),
             0.5
-                * (m2_d * m2_d * t08 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2)
-                    - t22 * t26),
-            0.5 * m3_d * m3_d * t09 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3),
-            m4_d * (m1_d * t25 + m2_d * t26),
+                * (m2_d * m2_d * t09 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2)
+                    - t16 * t21),
+            0.5 * m3_d * m3_d * t10 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3),
+            m4_d * (m1_d * t20 + m2_d * t21),
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (99 ops for this part; the Lagrangian terms would take 121).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (103 ops for this part; the Lagrangian terms would take 126).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 99 (29 add, 59 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 103 (29 add, 65 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -538,33 +530,33 @@ pub mod f64 {
         let e2 = p.e2;
         let e3 = p.e3;
         // dd0_: derivatives along m1
-        let s0_t00 = 0.0026666666666666666 * m1;
-        let s0_t01 = 0.008 * e1;
-        let s0_t02 = libm::sin(s0_t00 + 0.2777777777777778 * core::f64::consts::PI);
-        let s0_t03 = (1.0 - e1) * j11_break + m1 * s0_t01;
-        let s0_t04 = 0.013666666666666667 * core::f64::consts::PI + s0_t03;
-        let (s0_t08, s0_t05) = libm::sincos(s0_t04);
-        let s0_t06 = s0_t00 + 0.29144444444444445 * core::f64::consts::PI + s0_t03;
-        let (s0_t09, s0_t07) = libm::sincos(s0_t06);
-        let dd0_0_0 = s0_t02 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1);
-        let dd0_3_3 = (s0_t01 + 0.0026666666666666666) * s0_t09
-            * (-7.6608e-9 * s0_t05 - 3.50208e-9 * s0_t07 - 5.472e-9)
-            + e1 * s0_t08
-                * (-6.12864e-11 * s0_t07 - 2.6662915072e-10 * s0_t05 - 2.265088e-10);
+        let s0_t0 = 0.008 * e1;
+        let s0_t1 = 0.0026666666666666666 * m1
+            + 0.2777777777777778 * core::f64::consts::PI;
+        let (s0_t3, s0_t2) = libm::sincos(s0_t1);
+        let s0_t4 = (1.0 - e1) * j11_break + 0.013666666666666667 * core::f64::consts::PI
+            + m1 * s0_t0;
+        let (s0_t6, s0_t5) = libm::sincos(s0_t4);
+        let s0_t7 = s0_t2 * s0_t5 - s0_t3 * s0_t6;
+        let dd0_0_0 = s0_t3 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1);
+        let dd0_3_3 = e1 * s0_t6
+            * (-2.6662915072e-10 * s0_t5 - 6.12864e-11 * s0_t7 - 2.265088e-10)
+            + (s0_t0 + 0.0026666666666666666) * (s0_t2 * s0_t6 + s0_t3 * s0_t5)
+                * (-7.6608e-9 * s0_t5 - 3.50208e-9 * s0_t7 - 5.472e-9);
         // dd1_: derivatives along m2
-        let s1_t00 = 0.0026666666666666666 * m2;
-        let s1_t01 = 0.008 * e2;
-        let s1_t02 = libm::sin(s1_t00 + 0.2777777777777778 * core::f64::consts::PI);
-        let s1_t03 = (1.0 - e2) * j21_break + m2 * s1_t01;
-        let s1_t04 = 0.013666666666666667 * core::f64::consts::PI + s1_t03;
-        let (s1_t06, s1_t05) = libm::sincos(s1_t04);
-        let s1_t07 = s1_t00 + 0.29144444444444445 * core::f64::consts::PI + s1_t03;
-        let (s1_t09, s1_t08) = libm::sincos(s1_t07);
-        let dd1_1_1 = s1_t02 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2);
-        let dd1_3_3 = (s1_t01 + 0.0026666666666666666) * s1_t09
-            * (-7.6608e-9 * s1_t05 - 3.50208e-9 * s1_t08 - 5.472e-9)
-            + e2 * s1_t06
-                * (-6.12864e-11 * s1_t08 - 2.6662915072e-10 * s1_t05 - 2.265088e-10);
+        let s1_t0 = 0.008 * e2;
+        let s1_t1 = 0.0026666666666666666 * m2
+            + 0.2777777777777778 * core::f64::consts::PI;
+        let (s1_t3, s1_t2) = libm::sincos(s1_t1);
+        let s1_t4 = (1.0 - e2) * j21_break + 0.013666666666666667 * core::f64::consts::PI
+            + m2 * s1_t0;
+        let (s1_t6, s1_t5) = libm::sincos(s1_t4);
+        let s1_t7 = s1_t2 * s1_t5 - s1_t3 * s1_t6;
+        let dd1_1_1 = s1_t3 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2);
+        let dd1_3_3 = e2 * s1_t6
+            * (-2.6662915072e-10 * s1_t5 - 6.12864e-11 * s1_t7 - 2.265088e-10)
+            + (s1_t0 + 0.0026666666666666666) * (s1_t2 * s1_t6 + s1_t3 * s1_t5)
+                * (-7.6608e-9 * s1_t5 - 3.50208e-9 * s1_t7 - 5.472e-9);
         // dd2_: derivatives along m3
         let s2_t0 = libm::sin(
             0.0026666666666666666 * m3 + 0.2777777777777778 * core::f64::consts::PI,
@@ -589,11 +581,11 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (90 ops for this part; the Lagrangian terms would take 112).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (94 ops for this part; the Lagrangian terms would take 117).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 90 (28 add, 51 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 94 (28 add, 57 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -609,33 +601,33 @@ pub mod f64 {
         let e2 = p.e2;
         let e3 = p.e3;
         // dd0_: derivatives along m1
-        let s0_t00 = 0.0026666666666666666 * m1;
-        let s0_t01 = 0.008 * e1;
-        let s0_t02 = libm::sin(s0_t00 + 0.2777777777777778 * core::f64::consts::PI);
-        let s0_t03 = (1.0 - e1) * j11_break + m1 * s0_t01;
-        let s0_t04 = 0.013666666666666667 * core::f64::consts::PI + s0_t03;
-        let (s0_t08, s0_t05) = libm::sincos(s0_t04);
-        let s0_t06 = s0_t00 + 0.29144444444444445 * core::f64::consts::PI + s0_t03;
-        let (s0_t09, s0_t07) = libm::sincos(s0_t06);
-        let dd0_0_0 = s0_t02 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1);
-        let dd0_3_3 = (s0_t01 + 0.0026666666666666666) * s0_t09
-            * (-7.6608e-9 * s0_t05 - 3.50208e-9 * s0_t07 - 5.472e-9)
-            + e1 * s0_t08
-                * (-6.12864e-11 * s0_t07 - 2.6662915072e-10 * s0_t05 - 2.265088e-10);
+        let s0_t0 = 0.008 * e1;
+        let s0_t1 = 0.0026666666666666666 * m1
+            + 0.2777777777777778 * core::f64::consts::PI;
+        let (s0_t3, s0_t2) = libm::sincos(s0_t1);
+        let s0_t4 = (1.0 - e1) * j11_break + 0.013666666666666667 * core::f64::consts::PI
+            + m1 * s0_t0;
+        let (s0_t6, s0_t5) = libm::sincos(s0_t4);
+        let s0_t7 = s0_t2 * s0_t5 - s0_t3 * s0_t6;
+        let dd0_0_0 = s0_t3 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1);
+        let dd0_3_3 = e1 * s0_t6
+            * (-2.6662915072e-10 * s0_t5 - 6.12864e-11 * s0_t7 - 2.265088e-10)
+            + (s0_t0 + 0.0026666666666666666) * (s0_t2 * s0_t6 + s0_t3 * s0_t5)
+                * (-7.6608e-9 * s0_t5 - 3.50208e-9 * s0_t7 - 5.472e-9);
         // dd1_: derivatives along m2
-        let s1_t00 = 0.0026666666666666666 * m2;
-        let s1_t01 = 0.008 * e2;
-        let s1_t02 = libm::sin(s1_t00 + 0.2777777777777778 * core::f64::consts::PI);
-        let s1_t03 = (1.0 - e2) * j21_break + m2 * s1_t01;
-        let s1_t04 = 0.013666666666666667 * core::f64::consts::PI + s1_t03;
-        let (s1_t06, s1_t05) = libm::sincos(s1_t04);
-        let s1_t07 = s1_t00 + 0.29144444444444445 * core::f64::consts::PI + s1_t03;
-        let (s1_t09, s1_t08) = libm::sincos(s1_t07);
-        let dd1_1_1 = s1_t02 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2);
-        let dd1_3_3 = (s1_t01 + 0.0026666666666666666) * s1_t09
-            * (-7.6608e-9 * s1_t05 - 3.50208e-9 * s1_t08 - 5.472e-9)
-            + e2 * s1_t06
-                * (-6.12864e-11 * s1_t08 - 2.6662915072e-10 * s1_t05 - 2.265088e-10);
+        let s1_t0 = 0.008 * e2;
+        let s1_t1 = 0.0026666666666666666 * m2
+            + 0.2777777777777778 * core::f64::consts::PI;
+        let (s1_t3, s1_t2) = libm::sincos(s1_t1);
+        let s1_t4 = (1.0 - e2) * j21_break + 0.013666666666666667 * core::f64::consts::PI
+            + m2 * s1_t0;
+        let (s1_t6, s1_t5) = libm::sincos(s1_t4);
+        let s1_t7 = s1_t2 * s1_t5 - s1_t3 * s1_t6;
+        let dd1_1_1 = s1_t3 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2);
+        let dd1_3_3 = e2 * s1_t6
+            * (-2.6662915072e-10 * s1_t5 - 6.12864e-11 * s1_t7 - 2.265088e-10)
+            + (s1_t0 + 0.0026666666666666666) * (s1_t2 * s1_t6 + s1_t3 * s1_t5)
+                * (-7.6608e-9 * s1_t5 - 3.50208e-9 * s1_t7 - 5.472e-9);
         // dd2_: derivatives along m3
         let s2_t0 = libm::sin(
             0.0026666666666666666 * m3 + 0.2777777777777778 * core::f64::consts::PI,
@@ -723,11 +715,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (199 ops for this part; symbolic recursive Newton-Euler passes would take 403).
+    /// Computed from the Lagrangian terms (203 ops for this part; symbolic recursive Newton-Euler passes would take 403).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 199 (77 add, 106 mul, 0 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 203 (76 add, 115 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -753,77 +745,71 @@ pub mod f64 {
         let e2 = p.e2;
         let e3 = p.e3;
         // intermediates
-        let t00 = 0.0026666666666666666 * m1;
-        let t01 = 0.0026666666666666666 * m2;
-        let t02 = 0.0026666666666666666 * m3;
-        let t03 = 0.013666666666666667 * core::f64::consts::PI;
-        let t04 = 0.008 * e1;
-        let t05 = 0.2777777777777778 * core::f64::consts::PI;
-        let t06 = t00 + t05;
-        let (t08, t07) = libm::sincos(t06);
-        let t09 = 0.29144444444444445 * core::f64::consts::PI;
-        let t10 = 0.008 * e2;
-        let t11 = t01 + t05;
+        let t00 = 0.013666666666666667 * core::f64::consts::PI;
+        let t01 = 0.008 * e1;
+        let t02 = 0.2777777777777778 * core::f64::consts::PI;
+        let t03 = 0.0026666666666666666 * m1 + t02;
+        let (t05, t04) = libm::sincos(t03);
+        let t06 = 0.008 * e2;
+        let t07 = 0.0026666666666666666 * m2 + t02;
+        let (t09, t08) = libm::sincos(t07);
+        let t10 = 0.008 * e3;
+        let t11 = 0.0026666666666666666 * m3 + t02;
         let (t13, t12) = libm::sincos(t11);
-        let t14 = 0.008 * e3;
-        let t15 = t02 + t05;
-        let (t17, t16) = libm::sincos(t15);
-        let t18 = t04 + 0.0026666666666666666;
-        let t19 = t10 + 0.0026666666666666666;
-        let t20 = (1.0 - e2) * j21_break + m2 * t10;
-        let t21 = t03 + t20;
-        let (t23, t22) = libm::sincos(t21);
-        let t24 = t01 + t09 + t20;
-        let (t26, t25) = libm::sincos(t24);
-        let t27 = (1.0 - e3) * j31_break + m3 * t14;
-        let t28 = libm::cos(t03 + t27);
-        let t29 = libm::cos(t02 + t09 + t27);
-        let t30 = e1 * e1;
-        let t31 = e2 * e2;
-        let t32 = e3 * e3;
-        let t33 = (1.0 - e1) * j11_break + m1 * t04;
-        let t34 = t03 + t33;
-        let (t39, t35) = libm::sincos(t34);
-        let t36 = t00 + t09 + t33;
-        let (t40, t37) = libm::sincos(t36);
-        let t38 = m4_d * m4_d;
-        let t41 = e1 * t39 * (-6.12864e-11 * t37 - 2.6662915072e-10 * t35 - 2.265088e-10)
-            + t40 * t18 * (-7.6608e-9 * t35 - 3.50208e-9 * t37 - 5.472e-9);
-        let t42 = e2 * t23 * (-6.12864e-11 * t25 - 2.6662915072e-10 * t22 - 2.265088e-10)
-            + t26 * t19 * (-7.6608e-9 * t22 - 3.50208e-9 * t25 - 5.472e-9);
+        let t14 = t01 + 0.0026666666666666666;
+        let t15 = t06 + 0.0026666666666666666;
+        let t16 = (1.0 - e2) * j21_break + t00 + m2 * t06;
+        let (t18, t17) = libm::sincos(t16);
+        let t19 = (1.0 - e3) * j31_break + t00 + m3 * t10;
+        let (t21, t20) = libm::sincos(t19);
+        let t22 = e1 * e1;
+        let t23 = e2 * e2;
+        let t24 = e3 * e3;
+        let t25 = (1.0 - e1) * j11_break + t00 + m1 * t01;
+        let (t28, t26) = libm::sincos(t25);
+        let t27 = m4_d * m4_d;
+        let t29 = t04 * t28 + t05 * t26;
+        let t30 = t04 * t26 - t05 * t28;
+        let t31 = t08 * t18 + t09 * t17;
+        let t32 = t08 * t17 - t09 * t18;
+        let t33 = e1 * t28 * (-2.6662915072e-10 * t26 - 6.12864e-11 * t30 - 2.265088e-10)
+            + t14 * t29 * (-7.6608e-9 * t26 - 3.50208e-9 * t30 - 5.472e-9);
+        let t34 = e2 * t18 * (-2.6662915072e-10 * t17 - 6.12864e-11 * t32 - 2.265088e-10)
+            + t15 * t31 * (-7.6608e-9 * t17 - 3.50208e-9 * t32 - 5.472e-9);
         // outputs
         [
-            0.00838755 * t18 * t37 + 0.00034719552 * e1 * t35
+            0.00034719552 * e1 * t26
                 + 0.5
-                    * (m1_d * m1_d * t08 * (-6.8096e-12 * e1 - 2.04288e-11 * t30)
-                        - t38 * t41) + 1e-5 * m1_d
+                    * (m1_d * m1_d * t05 * (-6.8096e-12 * e1 - 2.04288e-11 * t22)
+                        - t27 * t33) + 1e-5 * m1_d + 0.00838755 * t14 * t30
                 + m1_dd
-                    * (e1 * (2.5536e-9 * t07 + 1.26464e-9)
-                        + t30 * (7.6608e-9 * t07 + 1.88087488e-8)
+                    * (e1 * (2.5536e-9 * t04 + 1.26464e-9)
+                        + t22 * (7.6608e-9 * t04 + 1.88087488e-8)
                         + 2.0002107733333332e-6),
-            0.00838755 * t19 * t25 + 0.00034719552 * e2 * t22
+            0.00034719552 * e2 * t17
                 + 0.5
-                    * (m2_d * m2_d * t13 * (-6.8096e-12 * e2 - 2.04288e-11 * t31)
-                        - t38 * t42) + 1e-5 * m2_d
+                    * (m2_d * m2_d * t09 * (-6.8096e-12 * e2 - 2.04288e-11 * t23)
+                        - t27 * t34) + 1e-5 * m2_d + 0.00838755 * t15 * t32
                 + m2_dd
-                    * (e2 * (2.5536e-9 * t12 + 1.26464e-9)
-                        + t31 * (7.6608e-9 * t12 + 1.88087488e-8)
+                    * (e2 * (2.5536e-9 * t08 + 1.26464e-9)
+                        + t23 * (7.6608e-9 * t08 + 1.88087488e-8)
                         + 2.0002107733333332e-6),
-            0.00838755 * (t14 + 0.0026666666666666666) * t29 + 0.00034719552 * e3 * t28
-                + 0.5 * m3_d * m3_d * t17 * (-6.8096e-12 * e3 - 2.04288e-11 * t32)
+            0.00034719552 * e3 * t20
+                + 0.5 * m3_d * m3_d * t13 * (-6.8096e-12 * e3 - 2.04288e-11 * t24)
                 + 1e-5 * m3_d
+                + 0.00838755 * (t10 + 0.0026666666666666666) * (t12 * t20 - t13 * t21)
                 + m3_dd
-                    * (e3 * (2.5536e-9 * t16 + 1.26464e-9)
-                        + t32 * (7.6608e-9 * t16 + 1.88087488e-8)
+                    * (e3 * (2.5536e-9 * t12 + 1.26464e-9)
+                        + t24 * (7.6608e-9 * t12 + 1.88087488e-8)
                         + 2.0002107733333332e-6),
             m4_dd
-                * (t22 * (7.6608e-9 * t25 + 2.83136e-8)
-                    + 2.4746688e-10 * (t39 * t39 + t23 * t23) + 5.472e-9 * (t25 + t37)
-                    + 1.4592e-10 * (t40 * t40 + t26 * t26)
-                    + 1.69117888e-8 * (t35 * t35 + t22 * t22)
-                    + 1.89696e-9 * (t37 * t37 + t25 * t25)
-                    + t35 * (7.6608e-9 * t37 + 2.83136e-8) + 2.0475306624e-6)
-                + m4_d * ((m1_d * t41 + m2_d * t42) + 1e-5),
+                * (t17 * (7.6608e-9 * t32 + 2.83136e-8)
+                    + 2.4746688e-10 * (t28 * t28 + t18 * t18) + 5.472e-9 * (t30 + t32)
+                    + 1.4592e-10 * (t29 * t29 + t31 * t31)
+                    + 1.69117888e-8 * (t26 * t26 + t17 * t17)
+                    + 1.89696e-9 * (t30 * t30 + t32 * t32)
+                    + t26 * (7.6608e-9 * t30 + 2.83136e-8) + 2.0475306624e-6)
+                + m4_d * ((m1_d * t33 + m2_d * t34) + 1e-5),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -832,11 +818,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (126 ops for this part; symbolic recursive Newton-Euler passes would take 325). `D` is computed from the Lagrangian terms (94 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 325). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 263 (99 add, 144 mul, 4 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 267 (98 add, 153 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -862,79 +848,73 @@ pub mod f64 {
         let e2 = p.e2;
         let e3 = p.e3;
         // D and tau - C qd - G - F for the solve
-        let s0_t00 = 0.0026666666666666666 * m1;
-        let s0_t01 = 0.0026666666666666666 * m2;
-        let s0_t02 = 0.0026666666666666666 * m3;
-        let s0_t03 = 0.013666666666666667 * core::f64::consts::PI;
-        let s0_t04 = 0.008 * e1;
-        let s0_t05 = 0.2777777777777778 * core::f64::consts::PI;
-        let s0_t06 = s0_t00 + s0_t05;
-        let (s0_t08, s0_t07) = libm::sincos(s0_t06);
-        let s0_t09 = 0.29144444444444445 * core::f64::consts::PI;
-        let s0_t10 = 0.008 * e2;
-        let s0_t11 = s0_t01 + s0_t05;
+        let s0_t00 = 0.013666666666666667 * core::f64::consts::PI;
+        let s0_t01 = 0.008 * e1;
+        let s0_t02 = 0.2777777777777778 * core::f64::consts::PI;
+        let s0_t03 = 0.0026666666666666666 * m1 + s0_t02;
+        let (s0_t05, s0_t04) = libm::sincos(s0_t03);
+        let s0_t06 = 0.008 * e2;
+        let s0_t07 = 0.0026666666666666666 * m2 + s0_t02;
+        let (s0_t09, s0_t08) = libm::sincos(s0_t07);
+        let s0_t10 = 0.008 * e3;
+        let s0_t11 = 0.0026666666666666666 * m3 + s0_t02;
         let (s0_t13, s0_t12) = libm::sincos(s0_t11);
-        let s0_t14 = 0.008 * e3;
-        let s0_t15 = s0_t02 + s0_t05;
-        let (s0_t17, s0_t16) = libm::sincos(s0_t15);
-        let s0_t18 = s0_t04 + 0.0026666666666666666;
-        let s0_t19 = s0_t10 + 0.0026666666666666666;
-        let s0_t20 = (1.0 - e2) * j21_break + m2 * s0_t10;
-        let s0_t21 = s0_t03 + s0_t20;
-        let (s0_t23, s0_t22) = libm::sincos(s0_t21);
-        let s0_t24 = s0_t01 + s0_t09 + s0_t20;
-        let (s0_t26, s0_t25) = libm::sincos(s0_t24);
-        let s0_t27 = (1.0 - e3) * j31_break + m3 * s0_t14;
-        let s0_t28 = libm::cos(s0_t03 + s0_t27);
-        let s0_t29 = libm::cos(s0_t02 + s0_t09 + s0_t27);
-        let s0_t30 = e1 * e1;
-        let s0_t31 = e2 * e2;
-        let s0_t32 = e3 * e3;
-        let s0_t33 = (1.0 - e1) * j11_break + m1 * s0_t04;
-        let s0_t34 = s0_t03 + s0_t33;
-        let (s0_t39, s0_t35) = libm::sincos(s0_t34);
-        let s0_t36 = s0_t00 + s0_t09 + s0_t33;
-        let (s0_t40, s0_t37) = libm::sincos(s0_t36);
-        let s0_t38 = m4_d * m4_d;
-        let s0_t41 = e1 * s0_t39
-            * (-6.12864e-11 * s0_t37 - 2.6662915072e-10 * s0_t35 - 2.265088e-10)
-            + s0_t40 * s0_t18 * (-7.6608e-9 * s0_t35 - 3.50208e-9 * s0_t37 - 5.472e-9);
-        let s0_t42 = e2 * s0_t23
-            * (-6.12864e-11 * s0_t25 - 2.6662915072e-10 * s0_t22 - 2.265088e-10)
-            + s0_t26 * s0_t19 * (-7.6608e-9 * s0_t22 - 3.50208e-9 * s0_t25 - 5.472e-9);
-        let d0_0 = e1 * (2.5536e-9 * s0_t07 + 1.26464e-9)
-            + s0_t30 * (7.6608e-9 * s0_t07 + 1.88087488e-8) + 2.0002107733333332e-6;
+        let s0_t14 = s0_t01 + 0.0026666666666666666;
+        let s0_t15 = s0_t06 + 0.0026666666666666666;
+        let s0_t16 = (1.0 - e2) * j21_break + s0_t00 + m2 * s0_t06;
+        let (s0_t18, s0_t17) = libm::sincos(s0_t16);
+        let s0_t19 = (1.0 - e3) * j31_break + s0_t00 + m3 * s0_t10;
+        let (s0_t21, s0_t20) = libm::sincos(s0_t19);
+        let s0_t22 = e1 * e1;
+        let s0_t23 = e2 * e2;
+        let s0_t24 = e3 * e3;
+        let s0_t25 = (1.0 - e1) * j11_break + s0_t00 + m1 * s0_t01;
+        let (s0_t28, s0_t26) = libm::sincos(s0_t25);
+        let s0_t27 = m4_d * m4_d;
+        let s0_t29 = s0_t04 * s0_t28 + s0_t05 * s0_t26;
+        let s0_t30 = s0_t04 * s0_t26 - s0_t05 * s0_t28;
+        let s0_t31 = s0_t08 * s0_t18 + s0_t09 * s0_t17;
+        let s0_t32 = s0_t08 * s0_t17 - s0_t09 * s0_t18;
+        let s0_t33 = e1 * s0_t28
+            * (-2.6662915072e-10 * s0_t26 - 6.12864e-11 * s0_t30 - 2.265088e-10)
+            + s0_t14 * s0_t29 * (-7.6608e-9 * s0_t26 - 3.50208e-9 * s0_t30 - 5.472e-9);
+        let s0_t34 = e2 * s0_t18
+            * (-2.6662915072e-10 * s0_t17 - 6.12864e-11 * s0_t32 - 2.265088e-10)
+            + s0_t15 * s0_t31 * (-7.6608e-9 * s0_t17 - 3.50208e-9 * s0_t32 - 5.472e-9);
+        let d0_0 = e1 * (2.5536e-9 * s0_t04 + 1.26464e-9)
+            + s0_t22 * (7.6608e-9 * s0_t04 + 1.88087488e-8) + 2.0002107733333332e-6;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
-        let d1_1 = e2 * (2.5536e-9 * s0_t12 + 1.26464e-9)
-            + s0_t31 * (7.6608e-9 * s0_t12 + 1.88087488e-8) + 2.0002107733333332e-6;
+        let d1_1 = e2 * (2.5536e-9 * s0_t08 + 1.26464e-9)
+            + s0_t23 * (7.6608e-9 * s0_t08 + 1.88087488e-8) + 2.0002107733333332e-6;
         let d1_2 = 0.0;
         let d1_3 = 0.0;
-        let d2_2 = e3 * (2.5536e-9 * s0_t16 + 1.26464e-9)
-            + s0_t32 * (7.6608e-9 * s0_t16 + 1.88087488e-8) + 2.0002107733333332e-6;
+        let d2_2 = e3 * (2.5536e-9 * s0_t12 + 1.26464e-9)
+            + s0_t24 * (7.6608e-9 * s0_t12 + 1.88087488e-8) + 2.0002107733333332e-6;
         let d2_3 = 0.0;
-        let d3_3 = s0_t22 * (7.6608e-9 * s0_t25 + 2.83136e-8)
-            + 2.4746688e-10 * (s0_t39 * s0_t39 + s0_t23 * s0_t23)
-            + 5.472e-9 * (s0_t25 + s0_t37)
-            + 1.4592e-10 * (s0_t40 * s0_t40 + s0_t26 * s0_t26)
-            + 1.69117888e-8 * (s0_t35 * s0_t35 + s0_t22 * s0_t22)
-            + 1.89696e-9 * (s0_t37 * s0_t37 + s0_t25 * s0_t25)
-            + s0_t35 * (7.6608e-9 * s0_t37 + 2.83136e-8) + 2.0475306624e-6;
-        let b0 = m1_tau - 1e-5 * m1_d - 0.00034719552 * e1 * s0_t35
-            - 0.00838755 * s0_t18 * s0_t37
+        let d3_3 = s0_t17 * (7.6608e-9 * s0_t32 + 2.83136e-8)
+            + 2.4746688e-10 * (s0_t28 * s0_t28 + s0_t18 * s0_t18)
+            + 5.472e-9 * (s0_t30 + s0_t32)
+            + 1.4592e-10 * (s0_t29 * s0_t29 + s0_t31 * s0_t31)
+            + 1.69117888e-8 * (s0_t26 * s0_t26 + s0_t17 * s0_t17)
+            + 1.89696e-9 * (s0_t30 * s0_t30 + s0_t32 * s0_t32)
+            + s0_t26 * (7.6608e-9 * s0_t30 + 2.83136e-8) + 2.0475306624e-6;
+        let b0 = m1_tau - 1e-5 * m1_d - 0.00034719552 * e1 * s0_t26
+            - 0.00838755 * s0_t14 * s0_t30
             + 0.5
-                * (s0_t38 * s0_t41
-                    - m1_d * m1_d * s0_t08 * (-6.8096e-12 * e1 - 2.04288e-11 * s0_t30));
-        let b1 = m2_tau - 1e-5 * m2_d - 0.00034719552 * e2 * s0_t22
-            - 0.00838755 * s0_t19 * s0_t25
+                * (s0_t27 * s0_t33
+                    - m1_d * m1_d * s0_t05 * (-6.8096e-12 * e1 - 2.04288e-11 * s0_t22));
+        let b1 = m2_tau - 1e-5 * m2_d - 0.00034719552 * e2 * s0_t17
+            - 0.00838755 * s0_t15 * s0_t32
             + 0.5
-                * (s0_t38 * s0_t42
-                    - m2_d * m2_d * s0_t13 * (-6.8096e-12 * e2 - 2.04288e-11 * s0_t31));
-        let b2 = m3_tau - 1e-5 * m3_d - 0.00034719552 * e3 * s0_t28
-            - 0.00838755 * (s0_t14 + 0.0026666666666666666) * s0_t29
-            - 0.5 * m3_d * m3_d * s0_t17 * (-6.8096e-12 * e3 - 2.04288e-11 * s0_t32);
-        let b3 = m4_tau + m4_d * (-(m1_d * s0_t41 + m2_d * s0_t42) - 1e-5);
+                * (s0_t27 * s0_t34
+                    - m2_d * m2_d * s0_t09 * (-6.8096e-12 * e2 - 2.04288e-11 * s0_t23));
+        let b2 = m3_tau - 1e-5 * m3_d - 0.00034719552 * e3 * s0_t20
+            - 0.00838755 * (s0_t10 + 0.0026666666666666666)
+                * (s0_t12 * s0_t20 - s0_t13 * s0_t21)
+            - 0.5 * m3_d * m3_d * s0_t13 * (-6.8096e-12 * e3 - 2.04288e-11 * s0_t24);
+        let b3 = m4_tau + m4_d * (-(m1_d * s0_t33 + m2_d * s0_t34) - 1e-5);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -969,11 +949,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (106 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 227).
+    /// Computed from `1/2 qd^T D qd` (111 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 227).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 106 (42 add, 53 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 111 (42 add, 60 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -991,41 +971,38 @@ pub mod f64 {
         let e2 = p.e2;
         let e3 = p.e3;
         // intermediates
-        let t00 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break;
-        let t01 = 0.0026666666666666666 * m1;
-        let t02 = 0.008 * m2 * e2 + (1.0 - e2) * j21_break;
-        let t03 = 0.0026666666666666666 * m2;
-        let t04 = 0.013666666666666667 * core::f64::consts::PI;
-        let t05 = 0.2777777777777778 * core::f64::consts::PI;
-        let t06 = libm::cos(t01 + t05);
-        let t07 = 0.29144444444444445 * core::f64::consts::PI;
-        let t08 = libm::cos(t03 + t05);
-        let t09 = libm::cos(0.0026666666666666666 * m3 + t05);
-        let t10 = t00 + t04;
-        let (t12, t11) = libm::sincos(t10);
-        let t13 = t00 + t01 + t07;
-        let (t15, t14) = libm::sincos(t13);
-        let t16 = t02 + t04;
-        let (t18, t17) = libm::sincos(t16);
-        let t19 = t02 + t03 + t07;
-        let (t21, t20) = libm::sincos(t19);
+        let t00 = 0.013666666666666667 * core::f64::consts::PI;
+        let t01 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break + t00;
+        let (t03, t02) = libm::sincos(t01);
+        let t04 = 0.2777777777777778 * core::f64::consts::PI;
+        let t05 = 0.0026666666666666666 * m1 + t04;
+        let (t07, t06) = libm::sincos(t05);
+        let t08 = 0.008 * m2 * e2 + (1.0 - e2) * j21_break + t00;
+        let (t10, t09) = libm::sincos(t08);
+        let t11 = 0.0026666666666666666 * m2 + t04;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = libm::cos(0.0026666666666666666 * m3 + t04);
+        let t15 = t03 * t06 + t02 * t07;
+        let t16 = t02 * t06 - t03 * t07;
+        let t17 = t10 * t12 + t09 * t13;
+        let t18 = t09 * t12 - t10 * t13;
         // outputs
         0.5
             * ((e1 * (2.5536e-9 * t06 + 1.26464e-9)
                 + e1 * e1 * (7.6608e-9 * t06 + 1.88087488e-8) + 2.0002107733333332e-6)
                 * m1_d * m1_d
-                + (e2 * (2.5536e-9 * t08 + 1.26464e-9)
-                    + e2 * e2 * (7.6608e-9 * t08 + 1.88087488e-8)
+                + (e2 * (2.5536e-9 * t12 + 1.26464e-9)
+                    + e2 * e2 * (7.6608e-9 * t12 + 1.88087488e-8)
                     + 2.0002107733333332e-6) * m2_d * m2_d
-                + (e3 * (2.5536e-9 * t09 + 1.26464e-9)
-                    + e3 * e3 * (7.6608e-9 * t09 + 1.88087488e-8)
+                + (e3 * (2.5536e-9 * t14 + 1.26464e-9)
+                    + e3 * e3 * (7.6608e-9 * t14 + 1.88087488e-8)
                     + 2.0002107733333332e-6) * m3_d * m3_d
-                + (t11 * (7.6608e-9 * t14 + 2.83136e-8)
-                    + t17 * (7.6608e-9 * t20 + 2.83136e-8)
-                    + 2.4746688e-10 * (t12 * t12 + t18 * t18) + 5.472e-9 * (t14 + t20)
-                    + 1.4592e-10 * (t15 * t15 + t21 * t21)
-                    + 1.69117888e-8 * (t11 * t11 + t17 * t17)
-                    + 1.89696e-9 * (t14 * t14 + t20 * t20) + 2.0475306624e-6) * m4_d
+                + (t02 * (7.6608e-9 * t16 + 2.83136e-8)
+                    + t09 * (7.6608e-9 * t18 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t16 + t18)
+                    + 1.4592e-10 * (t15 * t15 + t17 * t17)
+                    + 1.69117888e-8 * (t02 * t02 + t09 * t09)
+                    + 1.89696e-9 * (t16 * t16 + t18 * t18) + 2.0475306624e-6) * m4_d
                     * m4_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
@@ -1113,7 +1090,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 42 (14 add, 22 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 42 (14 add, 22 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1156,7 +1133,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1190,7 +1167,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 26 (10 add, 12 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 26 (10 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1221,7 +1198,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 62 (21 add, 35 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 62 (21 add, 35 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1278,7 +1255,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1325,7 +1302,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 36 (14 add, 18 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (14 add, 18 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1367,11 +1344,11 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (94 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
+    /// Computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 94 (39 add, 44 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 99 (39 add, 51 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1387,24 +1364,21 @@ pub mod f32 {
         let e2 = p.e2;
         let e3 = p.e3;
         // intermediates
-        let t00 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break;
-        let t01 = 0.0026666666 * m1;
-        let t02 = 0.008 * m2 * e2 + (1.0 - e2) * j21_break;
-        let t03 = 0.0026666666 * m2;
-        let t04 = 0.013666667 * core::f32::consts::PI;
-        let t05 = 0.2777778 * core::f32::consts::PI;
-        let t06 = libm::cosf(t01 + t05);
-        let t07 = 0.29144445 * core::f32::consts::PI;
-        let t08 = libm::cosf(t03 + t05);
-        let t09 = libm::cosf(0.0026666666 * m3 + t05);
-        let t10 = t00 + t04;
-        let (t12, t11) = libm::sincosf(t10);
-        let t13 = t00 + t01 + t07;
-        let (t15, t14) = libm::sincosf(t13);
-        let t16 = t02 + t04;
-        let (t18, t17) = libm::sincosf(t16);
-        let t19 = t02 + t03 + t07;
-        let (t21, t20) = libm::sincosf(t19);
+        let t00 = 0.013666667 * core::f32::consts::PI;
+        let t01 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break + t00;
+        let (t03, t02) = libm::sincosf(t01);
+        let t04 = 0.2777778 * core::f32::consts::PI;
+        let t05 = 0.0026666666 * m1 + t04;
+        let (t07, t06) = libm::sincosf(t05);
+        let t08 = 0.008 * m2 * e2 + (1.0 - e2) * j21_break + t00;
+        let (t10, t09) = libm::sincosf(t08);
+        let t11 = 0.0026666666 * m2 + t04;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = libm::cosf(0.0026666666 * m3 + t04);
+        let t15 = t03 * t06 + t02 * t07;
+        let t16 = t02 * t06 - t03 * t07;
+        let t17 = t10 * t12 + t09 * t13;
+        let t18 = t09 * t12 - t10 * t13;
         // outputs
         [
             [
@@ -1416,28 +1390,28 @@ pub mod f32 {
             ],
             [
                 0.0,
-                e2 * (2.5536e-9 * t08 + 1.26464e-9)
-                    + e2 * e2 * (7.6608e-9 * t08 + 1.8808748e-8) + 2.0002108e-6,
+                e2 * (2.5536e-9 * t12 + 1.26464e-9)
+                    + e2 * e2 * (7.6608e-9 * t12 + 1.8808748e-8) + 2.0002108e-6,
                 0.0,
                 0.0,
             ],
             [
                 0.0,
                 0.0,
-                e3 * (2.5536e-9 * t09 + 1.26464e-9)
-                    + e3 * e3 * (7.6608e-9 * t09 + 1.8808748e-8) + 2.0002108e-6,
+                e3 * (2.5536e-9 * t14 + 1.26464e-9)
+                    + e3 * e3 * (7.6608e-9 * t14 + 1.8808748e-8) + 2.0002108e-6,
                 0.0,
             ],
             [
                 0.0,
                 0.0,
                 0.0,
-                t11 * (7.6608e-9 * t14 + 2.83136e-8)
-                    + t17 * (7.6608e-9 * t20 + 2.83136e-8)
-                    + 2.4746688e-10 * (t12 * t12 + t18 * t18) + 5.472e-9 * (t14 + t20)
-                    + 1.4592e-10 * (t15 * t15 + t21 * t21)
-                    + 1.691179e-8 * (t11 * t11 + t17 * t17)
-                    + 1.89696e-9 * (t14 * t14 + t20 * t20) + 2.0475306e-6,
+                t02 * (7.6608e-9 * t16 + 2.83136e-8)
+                    + t09 * (7.6608e-9 * t18 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t16 + t18)
+                    + 1.4592e-10 * (t15 * t15 + t17 * t17)
+                    + 1.691179e-8 * (t02 * t02 + t09 * t09)
+                    + 1.89696e-9 * (t16 * t16 + t18 * t18) + 2.0475306e-6,
             ],
         ]
     }
@@ -1492,11 +1466,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (97 ops for this part; symbolic recursive Newton-Euler passes would take 298).
+    /// Computed from the Lagrangian terms (102 ops for this part; symbolic recursive Newton-Euler passes would take 298).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 97 (31 add, 55 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 102 (31 add, 62 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1514,54 +1488,49 @@ pub mod f32 {
         let e2 = p.e2;
         let e3 = p.e3;
         // intermediates
-        let t00 = 0.0026666666 * m1;
-        let t01 = 0.0026666666 * m2;
-        let t02 = 0.013666667 * core::f32::consts::PI;
-        let t03 = 0.008 * e1;
-        let t04 = 0.2777778 * core::f32::consts::PI;
-        let t05 = libm::sinf(t00 + t04);
-        let t06 = 0.29144445 * core::f32::consts::PI;
-        let t07 = 0.008 * e2;
-        let t08 = libm::sinf(t01 + t04);
-        let t09 = libm::sinf(0.0026666666 * m3 + t04);
-        let t10 = (1.0 - e2) * j21_break + m2 * t07;
-        let t11 = t02 + t10;
+        let t00 = 0.013666667 * core::f32::consts::PI;
+        let t01 = 0.008 * e1;
+        let t02 = 0.2777778 * core::f32::consts::PI;
+        let t03 = 0.0026666666 * m1 + t02;
+        let (t05, t04) = libm::sincosf(t03);
+        let t06 = 0.008 * e2;
+        let t07 = 0.0026666666 * m2 + t02;
+        let (t09, t08) = libm::sincosf(t07);
+        let t10 = libm::sinf(0.0026666666 * m3 + t02);
+        let t11 = (1.0 - e2) * j21_break + t00 + m2 * t06;
         let (t13, t12) = libm::sincosf(t11);
-        let t14 = t01 + t06 + t10;
-        let (t16, t15) = libm::sincosf(t14);
-        let t17 = (1.0 - e1) * j11_break + m1 * t03;
-        let t18 = t02 + t17;
-        let (t23, t19) = libm::sincosf(t18);
-        let t20 = t00 + t06 + t17;
-        let (t24, t21) = libm::sincosf(t20);
-        let t22 = m4_d * m4_d;
-        let t25 = e1 * t23 * (-6.12864e-11 * t21 - 2.6662916e-10 * t19 - 2.265088e-10)
-            + t24 * (t03 + 0.0026666666)
-                * (-7.6608e-9 * t19 - 3.50208e-9 * t21 - 5.472e-9);
-        let t26 = e2 * t13 * (-6.12864e-11 * t15 - 2.6662916e-10 * t12 - 2.265088e-10)
-            + t16 * (t07 + 0.0026666666)
-                * (-7.6608e-9 * t12 - 3.50208e-9 * t15 - 5.472e-9);
+        let t14 = (1.0 - e1) * j11_break + t00 + m1 * t01;
+        let (t17, t15) = libm::sincosf(t14);
+        let t16 = m4_d * m4_d;
+        let t18 = t04 * t15 - t05 * t17;
+        let t19 = t08 * t12 - t09 * t13;
+        let t20 = e1 * t17 * (-2.6662916e-10 * t15 - 6.12864e-11 * t18 - 2.265088e-10)
+            + (t01 + 0.0026666666) * (t04 * t17 + t05 * t15)
+                * (-7.6608e-9 * t15 - 3.50208e-9 * t18 - 5.472e-9);
+        let t21 = e2 * t13 * (-2.6662916e-10 * t12 - 6.12864e-11 * t19 - 2.265088e-10)
+            + (t06 + 0.0026666666) * (t08 * t13 + t09 * t12)
+                * (-7.6608e-9 * t12 - 3.50208e-9 * t19 - 5.472e-9);
         // outputs
         [
             0.5
                 * (m1_d * m1_d * t05 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1)
-                    - t22 * t25),
+                    - t16 * t20),
             0.5
-                * (m2_d * m2_d * t08 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2)
-                    - t22 * t26),
-            0.5 * m3_d * m3_d * t09 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3),
-            m4_d * (m1_d * t25 + m2_d * t26),
+                * (m2_d * m2_d * t09 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2)
+                    - t16 * t21),
+            0.5 * m3_d * m3_d * t10 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3),
+            m4_d * (m1_d * t20 + m2_d * t21),
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (99 ops for this part; the Lagrangian terms would take 121).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (103 ops for this part; the Lagrangian terms would take 126).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 99 (29 add, 59 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 103 (29 add, 65 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1579,33 +1548,31 @@ pub mod f32 {
         let e2 = p.e2;
         let e3 = p.e3;
         // dd0_: derivatives along m1
-        let s0_t00 = 0.0026666666 * m1;
-        let s0_t01 = 0.008 * e1;
-        let s0_t02 = libm::sinf(s0_t00 + 0.2777778 * core::f32::consts::PI);
-        let s0_t03 = (1.0 - e1) * j11_break + m1 * s0_t01;
-        let s0_t04 = 0.013666667 * core::f32::consts::PI + s0_t03;
-        let (s0_t08, s0_t05) = libm::sincosf(s0_t04);
-        let s0_t06 = s0_t00 + 0.29144445 * core::f32::consts::PI + s0_t03;
-        let (s0_t09, s0_t07) = libm::sincosf(s0_t06);
-        let dd0_0_0 = s0_t02 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1);
-        let dd0_3_3 = (s0_t01 + 0.0026666666) * s0_t09
-            * (-7.6608e-9 * s0_t05 - 3.50208e-9 * s0_t07 - 5.472e-9)
-            + e1 * s0_t08
-                * (-6.12864e-11 * s0_t07 - 2.6662916e-10 * s0_t05 - 2.265088e-10);
+        let s0_t0 = 0.008 * e1;
+        let s0_t1 = 0.0026666666 * m1 + 0.2777778 * core::f32::consts::PI;
+        let (s0_t3, s0_t2) = libm::sincosf(s0_t1);
+        let s0_t4 = (1.0 - e1) * j11_break + 0.013666667 * core::f32::consts::PI
+            + m1 * s0_t0;
+        let (s0_t6, s0_t5) = libm::sincosf(s0_t4);
+        let s0_t7 = s0_t2 * s0_t5 - s0_t3 * s0_t6;
+        let dd0_0_0 = s0_t3 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1);
+        let dd0_3_3 = e1 * s0_t6
+            * (-2.6662916e-10 * s0_t5 - 6.12864e-11 * s0_t7 - 2.265088e-10)
+            + (s0_t0 + 0.0026666666) * (s0_t2 * s0_t6 + s0_t3 * s0_t5)
+                * (-7.6608e-9 * s0_t5 - 3.50208e-9 * s0_t7 - 5.472e-9);
         // dd1_: derivatives along m2
-        let s1_t00 = 0.0026666666 * m2;
-        let s1_t01 = 0.008 * e2;
-        let s1_t02 = libm::sinf(s1_t00 + 0.2777778 * core::f32::consts::PI);
-        let s1_t03 = (1.0 - e2) * j21_break + m2 * s1_t01;
-        let s1_t04 = 0.013666667 * core::f32::consts::PI + s1_t03;
-        let (s1_t06, s1_t05) = libm::sincosf(s1_t04);
-        let s1_t07 = s1_t00 + 0.29144445 * core::f32::consts::PI + s1_t03;
-        let (s1_t09, s1_t08) = libm::sincosf(s1_t07);
-        let dd1_1_1 = s1_t02 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2);
-        let dd1_3_3 = (s1_t01 + 0.0026666666) * s1_t09
-            * (-7.6608e-9 * s1_t05 - 3.50208e-9 * s1_t08 - 5.472e-9)
-            + e2 * s1_t06
-                * (-6.12864e-11 * s1_t08 - 2.6662916e-10 * s1_t05 - 2.265088e-10);
+        let s1_t0 = 0.008 * e2;
+        let s1_t1 = 0.0026666666 * m2 + 0.2777778 * core::f32::consts::PI;
+        let (s1_t3, s1_t2) = libm::sincosf(s1_t1);
+        let s1_t4 = (1.0 - e2) * j21_break + 0.013666667 * core::f32::consts::PI
+            + m2 * s1_t0;
+        let (s1_t6, s1_t5) = libm::sincosf(s1_t4);
+        let s1_t7 = s1_t2 * s1_t5 - s1_t3 * s1_t6;
+        let dd1_1_1 = s1_t3 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2);
+        let dd1_3_3 = e2 * s1_t6
+            * (-2.6662916e-10 * s1_t5 - 6.12864e-11 * s1_t7 - 2.265088e-10)
+            + (s1_t0 + 0.0026666666) * (s1_t2 * s1_t6 + s1_t3 * s1_t5)
+                * (-7.6608e-9 * s1_t5 - 3.50208e-9 * s1_t7 - 5.472e-9);
         // dd2_: derivatives along m3
         let s2_t0 = libm::sinf(0.0026666666 * m3 + 0.2777778 * core::f32::consts::PI);
         let dd2_2_2 = s2_t0 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3);
@@ -1628,11 +1595,11 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (90 ops for this part; the Lagrangian terms would take 112).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (94 ops for this part; the Lagrangian terms would take 117).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 90 (28 add, 51 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 94 (28 add, 57 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1648,33 +1615,31 @@ pub mod f32 {
         let e2 = p.e2;
         let e3 = p.e3;
         // dd0_: derivatives along m1
-        let s0_t00 = 0.0026666666 * m1;
-        let s0_t01 = 0.008 * e1;
-        let s0_t02 = libm::sinf(s0_t00 + 0.2777778 * core::f32::consts::PI);
-        let s0_t03 = (1.0 - e1) * j11_break + m1 * s0_t01;
-        let s0_t04 = 0.013666667 * core::f32::consts::PI + s0_t03;
-        let (s0_t08, s0_t05) = libm::sincosf(s0_t04);
-        let s0_t06 = s0_t00 + 0.29144445 * core::f32::consts::PI + s0_t03;
-        let (s0_t09, s0_t07) = libm::sincosf(s0_t06);
-        let dd0_0_0 = s0_t02 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1);
-        let dd0_3_3 = (s0_t01 + 0.0026666666) * s0_t09
-            * (-7.6608e-9 * s0_t05 - 3.50208e-9 * s0_t07 - 5.472e-9)
-            + e1 * s0_t08
-                * (-6.12864e-11 * s0_t07 - 2.6662916e-10 * s0_t05 - 2.265088e-10);
+        let s0_t0 = 0.008 * e1;
+        let s0_t1 = 0.0026666666 * m1 + 0.2777778 * core::f32::consts::PI;
+        let (s0_t3, s0_t2) = libm::sincosf(s0_t1);
+        let s0_t4 = (1.0 - e1) * j11_break + 0.013666667 * core::f32::consts::PI
+            + m1 * s0_t0;
+        let (s0_t6, s0_t5) = libm::sincosf(s0_t4);
+        let s0_t7 = s0_t2 * s0_t5 - s0_t3 * s0_t6;
+        let dd0_0_0 = s0_t3 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1);
+        let dd0_3_3 = e1 * s0_t6
+            * (-2.6662916e-10 * s0_t5 - 6.12864e-11 * s0_t7 - 2.265088e-10)
+            + (s0_t0 + 0.0026666666) * (s0_t2 * s0_t6 + s0_t3 * s0_t5)
+                * (-7.6608e-9 * s0_t5 - 3.50208e-9 * s0_t7 - 5.472e-9);
         // dd1_: derivatives along m2
-        let s1_t00 = 0.0026666666 * m2;
-        let s1_t01 = 0.008 * e2;
-        let s1_t02 = libm::sinf(s1_t00 + 0.2777778 * core::f32::consts::PI);
-        let s1_t03 = (1.0 - e2) * j21_break + m2 * s1_t01;
-        let s1_t04 = 0.013666667 * core::f32::consts::PI + s1_t03;
-        let (s1_t06, s1_t05) = libm::sincosf(s1_t04);
-        let s1_t07 = s1_t00 + 0.29144445 * core::f32::consts::PI + s1_t03;
-        let (s1_t09, s1_t08) = libm::sincosf(s1_t07);
-        let dd1_1_1 = s1_t02 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2);
-        let dd1_3_3 = (s1_t01 + 0.0026666666) * s1_t09
-            * (-7.6608e-9 * s1_t05 - 3.50208e-9 * s1_t08 - 5.472e-9)
-            + e2 * s1_t06
-                * (-6.12864e-11 * s1_t08 - 2.6662916e-10 * s1_t05 - 2.265088e-10);
+        let s1_t0 = 0.008 * e2;
+        let s1_t1 = 0.0026666666 * m2 + 0.2777778 * core::f32::consts::PI;
+        let (s1_t3, s1_t2) = libm::sincosf(s1_t1);
+        let s1_t4 = (1.0 - e2) * j21_break + 0.013666667 * core::f32::consts::PI
+            + m2 * s1_t0;
+        let (s1_t6, s1_t5) = libm::sincosf(s1_t4);
+        let s1_t7 = s1_t2 * s1_t5 - s1_t3 * s1_t6;
+        let dd1_1_1 = s1_t3 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2);
+        let dd1_3_3 = e2 * s1_t6
+            * (-2.6662916e-10 * s1_t5 - 6.12864e-11 * s1_t7 - 2.265088e-10)
+            + (s1_t0 + 0.0026666666) * (s1_t2 * s1_t6 + s1_t3 * s1_t5)
+                * (-7.6608e-9 * s1_t5 - 3.50208e-9 * s1_t7 - 5.472e-9);
         // dd2_: derivatives along m3
         let s2_t0 = libm::sinf(0.0026666666 * m3 + 0.2777778 * core::f32::consts::PI);
         let dd2_2_2 = s2_t0 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3);
@@ -1760,11 +1725,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (199 ops for this part; symbolic recursive Newton-Euler passes would take 403).
+    /// Computed from the Lagrangian terms (203 ops for this part; symbolic recursive Newton-Euler passes would take 403).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 199 (77 add, 106 mul, 0 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 203 (76 add, 115 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1790,74 +1755,68 @@ pub mod f32 {
         let e2 = p.e2;
         let e3 = p.e3;
         // intermediates
-        let t00 = 0.0026666666 * m1;
-        let t01 = 0.0026666666 * m2;
-        let t02 = 0.0026666666 * m3;
-        let t03 = 0.013666667 * core::f32::consts::PI;
-        let t04 = 0.008 * e1;
-        let t05 = 0.2777778 * core::f32::consts::PI;
-        let t06 = t00 + t05;
-        let (t08, t07) = libm::sincosf(t06);
-        let t09 = 0.29144445 * core::f32::consts::PI;
-        let t10 = 0.008 * e2;
-        let t11 = t01 + t05;
+        let t00 = 0.013666667 * core::f32::consts::PI;
+        let t01 = 0.008 * e1;
+        let t02 = 0.2777778 * core::f32::consts::PI;
+        let t03 = 0.0026666666 * m1 + t02;
+        let (t05, t04) = libm::sincosf(t03);
+        let t06 = 0.008 * e2;
+        let t07 = 0.0026666666 * m2 + t02;
+        let (t09, t08) = libm::sincosf(t07);
+        let t10 = 0.008 * e3;
+        let t11 = 0.0026666666 * m3 + t02;
         let (t13, t12) = libm::sincosf(t11);
-        let t14 = 0.008 * e3;
-        let t15 = t02 + t05;
-        let (t17, t16) = libm::sincosf(t15);
-        let t18 = t04 + 0.0026666666;
-        let t19 = t10 + 0.0026666666;
-        let t20 = (1.0 - e2) * j21_break + m2 * t10;
-        let t21 = t03 + t20;
-        let (t23, t22) = libm::sincosf(t21);
-        let t24 = t01 + t09 + t20;
-        let (t26, t25) = libm::sincosf(t24);
-        let t27 = (1.0 - e3) * j31_break + m3 * t14;
-        let t28 = libm::cosf(t03 + t27);
-        let t29 = libm::cosf(t02 + t09 + t27);
-        let t30 = e1 * e1;
-        let t31 = e2 * e2;
-        let t32 = e3 * e3;
-        let t33 = (1.0 - e1) * j11_break + m1 * t04;
-        let t34 = t03 + t33;
-        let (t39, t35) = libm::sincosf(t34);
-        let t36 = t00 + t09 + t33;
-        let (t40, t37) = libm::sincosf(t36);
-        let t38 = m4_d * m4_d;
-        let t41 = e1 * t39 * (-6.12864e-11 * t37 - 2.6662916e-10 * t35 - 2.265088e-10)
-            + t40 * t18 * (-7.6608e-9 * t35 - 3.50208e-9 * t37 - 5.472e-9);
-        let t42 = e2 * t23 * (-6.12864e-11 * t25 - 2.6662916e-10 * t22 - 2.265088e-10)
-            + t26 * t19 * (-7.6608e-9 * t22 - 3.50208e-9 * t25 - 5.472e-9);
+        let t14 = t01 + 0.0026666666;
+        let t15 = t06 + 0.0026666666;
+        let t16 = (1.0 - e2) * j21_break + t00 + m2 * t06;
+        let (t18, t17) = libm::sincosf(t16);
+        let t19 = (1.0 - e3) * j31_break + t00 + m3 * t10;
+        let (t21, t20) = libm::sincosf(t19);
+        let t22 = e1 * e1;
+        let t23 = e2 * e2;
+        let t24 = e3 * e3;
+        let t25 = (1.0 - e1) * j11_break + t00 + m1 * t01;
+        let (t28, t26) = libm::sincosf(t25);
+        let t27 = m4_d * m4_d;
+        let t29 = t04 * t28 + t05 * t26;
+        let t30 = t04 * t26 - t05 * t28;
+        let t31 = t08 * t18 + t09 * t17;
+        let t32 = t08 * t17 - t09 * t18;
+        let t33 = e1 * t28 * (-2.6662916e-10 * t26 - 6.12864e-11 * t30 - 2.265088e-10)
+            + t14 * t29 * (-7.6608e-9 * t26 - 3.50208e-9 * t30 - 5.472e-9);
+        let t34 = e2 * t18 * (-2.6662916e-10 * t17 - 6.12864e-11 * t32 - 2.265088e-10)
+            + t15 * t31 * (-7.6608e-9 * t17 - 3.50208e-9 * t32 - 5.472e-9);
         // outputs
         [
-            0.00838755 * t18 * t37 + 0.0003471955 * e1 * t35
+            0.0003471955 * e1 * t26
                 + 0.5
-                    * (m1_d * m1_d * t08 * (-6.8096e-12 * e1 - 2.04288e-11 * t30)
-                        - t38 * t41) + 1e-5 * m1_d
+                    * (m1_d * m1_d * t05 * (-6.8096e-12 * e1 - 2.04288e-11 * t22)
+                        - t27 * t33) + 1e-5 * m1_d + 0.00838755 * t14 * t30
                 + m1_dd
-                    * (e1 * (2.5536e-9 * t07 + 1.26464e-9)
-                        + t30 * (7.6608e-9 * t07 + 1.8808748e-8) + 2.0002108e-6),
-            0.00838755 * t19 * t25 + 0.0003471955 * e2 * t22
+                    * (e1 * (2.5536e-9 * t04 + 1.26464e-9)
+                        + t22 * (7.6608e-9 * t04 + 1.8808748e-8) + 2.0002108e-6),
+            0.0003471955 * e2 * t17
                 + 0.5
-                    * (m2_d * m2_d * t13 * (-6.8096e-12 * e2 - 2.04288e-11 * t31)
-                        - t38 * t42) + 1e-5 * m2_d
+                    * (m2_d * m2_d * t09 * (-6.8096e-12 * e2 - 2.04288e-11 * t23)
+                        - t27 * t34) + 1e-5 * m2_d + 0.00838755 * t15 * t32
                 + m2_dd
-                    * (e2 * (2.5536e-9 * t12 + 1.26464e-9)
-                        + t31 * (7.6608e-9 * t12 + 1.8808748e-8) + 2.0002108e-6),
-            0.00838755 * (t14 + 0.0026666666) * t29 + 0.0003471955 * e3 * t28
-                + 0.5 * m3_d * m3_d * t17 * (-6.8096e-12 * e3 - 2.04288e-11 * t32)
+                    * (e2 * (2.5536e-9 * t08 + 1.26464e-9)
+                        + t23 * (7.6608e-9 * t08 + 1.8808748e-8) + 2.0002108e-6),
+            0.0003471955 * e3 * t20
+                + 0.5 * m3_d * m3_d * t13 * (-6.8096e-12 * e3 - 2.04288e-11 * t24)
                 + 1e-5 * m3_d
+                + 0.00838755 * (t10 + 0.0026666666) * (t12 * t20 - t13 * t21)
                 + m3_dd
-                    * (e3 * (2.5536e-9 * t16 + 1.26464e-9)
-                        + t32 * (7.6608e-9 * t16 + 1.8808748e-8) + 2.0002108e-6),
+                    * (e3 * (2.5536e-9 * t12 + 1.26464e-9)
+                        + t24 * (7.6608e-9 * t12 + 1.8808748e-8) + 2.0002108e-6),
             m4_dd
-                * (t22 * (7.6608e-9 * t25 + 2.83136e-8)
-                    + 2.4746688e-10 * (t39 * t39 + t23 * t23) + 5.472e-9 * (t25 + t37)
-                    + 1.4592e-10 * (t40 * t40 + t26 * t26)
-                    + 1.691179e-8 * (t35 * t35 + t22 * t22)
-                    + 1.89696e-9 * (t37 * t37 + t25 * t25)
-                    + t35 * (7.6608e-9 * t37 + 2.83136e-8) + 2.0475306e-6)
-                + m4_d * ((m1_d * t41 + m2_d * t42) + 1e-5),
+                * (t17 * (7.6608e-9 * t32 + 2.83136e-8)
+                    + 2.4746688e-10 * (t28 * t28 + t18 * t18) + 5.472e-9 * (t30 + t32)
+                    + 1.4592e-10 * (t29 * t29 + t31 * t31)
+                    + 1.691179e-8 * (t26 * t26 + t17 * t17)
+                    + 1.89696e-9 * (t30 * t30 + t32 * t32)
+                    + t26 * (7.6608e-9 * t30 + 2.83136e-8) + 2.0475306e-6)
+                + m4_d * ((m1_d * t33 + m2_d * t34) + 1e-5),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -1866,11 +1825,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (126 ops for this part; symbolic recursive Newton-Euler passes would take 325). `D` is computed from the Lagrangian terms (94 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 325). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 263 (99 add, 144 mul, 4 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 267 (98 add, 153 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1896,79 +1855,72 @@ pub mod f32 {
         let e2 = p.e2;
         let e3 = p.e3;
         // D and tau - C qd - G - F for the solve
-        let s0_t00 = 0.0026666666 * m1;
-        let s0_t01 = 0.0026666666 * m2;
-        let s0_t02 = 0.0026666666 * m3;
-        let s0_t03 = 0.013666667 * core::f32::consts::PI;
-        let s0_t04 = 0.008 * e1;
-        let s0_t05 = 0.2777778 * core::f32::consts::PI;
-        let s0_t06 = s0_t00 + s0_t05;
-        let (s0_t08, s0_t07) = libm::sincosf(s0_t06);
-        let s0_t09 = 0.29144445 * core::f32::consts::PI;
-        let s0_t10 = 0.008 * e2;
-        let s0_t11 = s0_t01 + s0_t05;
+        let s0_t00 = 0.013666667 * core::f32::consts::PI;
+        let s0_t01 = 0.008 * e1;
+        let s0_t02 = 0.2777778 * core::f32::consts::PI;
+        let s0_t03 = 0.0026666666 * m1 + s0_t02;
+        let (s0_t05, s0_t04) = libm::sincosf(s0_t03);
+        let s0_t06 = 0.008 * e2;
+        let s0_t07 = 0.0026666666 * m2 + s0_t02;
+        let (s0_t09, s0_t08) = libm::sincosf(s0_t07);
+        let s0_t10 = 0.008 * e3;
+        let s0_t11 = 0.0026666666 * m3 + s0_t02;
         let (s0_t13, s0_t12) = libm::sincosf(s0_t11);
-        let s0_t14 = 0.008 * e3;
-        let s0_t15 = s0_t02 + s0_t05;
-        let (s0_t17, s0_t16) = libm::sincosf(s0_t15);
-        let s0_t18 = s0_t04 + 0.0026666666;
-        let s0_t19 = s0_t10 + 0.0026666666;
-        let s0_t20 = (1.0 - e2) * j21_break + m2 * s0_t10;
-        let s0_t21 = s0_t03 + s0_t20;
-        let (s0_t23, s0_t22) = libm::sincosf(s0_t21);
-        let s0_t24 = s0_t01 + s0_t09 + s0_t20;
-        let (s0_t26, s0_t25) = libm::sincosf(s0_t24);
-        let s0_t27 = (1.0 - e3) * j31_break + m3 * s0_t14;
-        let s0_t28 = libm::cosf(s0_t03 + s0_t27);
-        let s0_t29 = libm::cosf(s0_t02 + s0_t09 + s0_t27);
-        let s0_t30 = e1 * e1;
-        let s0_t31 = e2 * e2;
-        let s0_t32 = e3 * e3;
-        let s0_t33 = (1.0 - e1) * j11_break + m1 * s0_t04;
-        let s0_t34 = s0_t03 + s0_t33;
-        let (s0_t39, s0_t35) = libm::sincosf(s0_t34);
-        let s0_t36 = s0_t00 + s0_t09 + s0_t33;
-        let (s0_t40, s0_t37) = libm::sincosf(s0_t36);
-        let s0_t38 = m4_d * m4_d;
-        let s0_t41 = e1 * s0_t39
-            * (-6.12864e-11 * s0_t37 - 2.6662916e-10 * s0_t35 - 2.265088e-10)
-            + s0_t40 * s0_t18 * (-7.6608e-9 * s0_t35 - 3.50208e-9 * s0_t37 - 5.472e-9);
-        let s0_t42 = e2 * s0_t23
-            * (-6.12864e-11 * s0_t25 - 2.6662916e-10 * s0_t22 - 2.265088e-10)
-            + s0_t26 * s0_t19 * (-7.6608e-9 * s0_t22 - 3.50208e-9 * s0_t25 - 5.472e-9);
-        let d0_0 = e1 * (2.5536e-9 * s0_t07 + 1.26464e-9)
-            + s0_t30 * (7.6608e-9 * s0_t07 + 1.8808748e-8) + 2.0002108e-6;
+        let s0_t14 = s0_t01 + 0.0026666666;
+        let s0_t15 = s0_t06 + 0.0026666666;
+        let s0_t16 = (1.0 - e2) * j21_break + s0_t00 + m2 * s0_t06;
+        let (s0_t18, s0_t17) = libm::sincosf(s0_t16);
+        let s0_t19 = (1.0 - e3) * j31_break + s0_t00 + m3 * s0_t10;
+        let (s0_t21, s0_t20) = libm::sincosf(s0_t19);
+        let s0_t22 = e1 * e1;
+        let s0_t23 = e2 * e2;
+        let s0_t24 = e3 * e3;
+        let s0_t25 = (1.0 - e1) * j11_break + s0_t00 + m1 * s0_t01;
+        let (s0_t28, s0_t26) = libm::sincosf(s0_t25);
+        let s0_t27 = m4_d * m4_d;
+        let s0_t29 = s0_t04 * s0_t28 + s0_t05 * s0_t26;
+        let s0_t30 = s0_t04 * s0_t26 - s0_t05 * s0_t28;
+        let s0_t31 = s0_t08 * s0_t18 + s0_t09 * s0_t17;
+        let s0_t32 = s0_t08 * s0_t17 - s0_t09 * s0_t18;
+        let s0_t33 = e1 * s0_t28
+            * (-2.6662916e-10 * s0_t26 - 6.12864e-11 * s0_t30 - 2.265088e-10)
+            + s0_t14 * s0_t29 * (-7.6608e-9 * s0_t26 - 3.50208e-9 * s0_t30 - 5.472e-9);
+        let s0_t34 = e2 * s0_t18
+            * (-2.6662916e-10 * s0_t17 - 6.12864e-11 * s0_t32 - 2.265088e-10)
+            + s0_t15 * s0_t31 * (-7.6608e-9 * s0_t17 - 3.50208e-9 * s0_t32 - 5.472e-9);
+        let d0_0 = e1 * (2.5536e-9 * s0_t04 + 1.26464e-9)
+            + s0_t22 * (7.6608e-9 * s0_t04 + 1.8808748e-8) + 2.0002108e-6;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
-        let d1_1 = e2 * (2.5536e-9 * s0_t12 + 1.26464e-9)
-            + s0_t31 * (7.6608e-9 * s0_t12 + 1.8808748e-8) + 2.0002108e-6;
+        let d1_1 = e2 * (2.5536e-9 * s0_t08 + 1.26464e-9)
+            + s0_t23 * (7.6608e-9 * s0_t08 + 1.8808748e-8) + 2.0002108e-6;
         let d1_2 = 0.0;
         let d1_3 = 0.0;
-        let d2_2 = e3 * (2.5536e-9 * s0_t16 + 1.26464e-9)
-            + s0_t32 * (7.6608e-9 * s0_t16 + 1.8808748e-8) + 2.0002108e-6;
+        let d2_2 = e3 * (2.5536e-9 * s0_t12 + 1.26464e-9)
+            + s0_t24 * (7.6608e-9 * s0_t12 + 1.8808748e-8) + 2.0002108e-6;
         let d2_3 = 0.0;
-        let d3_3 = s0_t22 * (7.6608e-9 * s0_t25 + 2.83136e-8)
-            + 2.4746688e-10 * (s0_t39 * s0_t39 + s0_t23 * s0_t23)
-            + 5.472e-9 * (s0_t25 + s0_t37)
-            + 1.4592e-10 * (s0_t40 * s0_t40 + s0_t26 * s0_t26)
-            + 1.691179e-8 * (s0_t35 * s0_t35 + s0_t22 * s0_t22)
-            + 1.89696e-9 * (s0_t37 * s0_t37 + s0_t25 * s0_t25)
-            + s0_t35 * (7.6608e-9 * s0_t37 + 2.83136e-8) + 2.0475306e-6;
-        let b0 = m1_tau - 1e-5 * m1_d - 0.0003471955 * e1 * s0_t35
-            - 0.00838755 * s0_t18 * s0_t37
+        let d3_3 = s0_t17 * (7.6608e-9 * s0_t32 + 2.83136e-8)
+            + 2.4746688e-10 * (s0_t28 * s0_t28 + s0_t18 * s0_t18)
+            + 5.472e-9 * (s0_t30 + s0_t32)
+            + 1.4592e-10 * (s0_t29 * s0_t29 + s0_t31 * s0_t31)
+            + 1.691179e-8 * (s0_t26 * s0_t26 + s0_t17 * s0_t17)
+            + 1.89696e-9 * (s0_t30 * s0_t30 + s0_t32 * s0_t32)
+            + s0_t26 * (7.6608e-9 * s0_t30 + 2.83136e-8) + 2.0475306e-6;
+        let b0 = m1_tau - 1e-5 * m1_d - 0.0003471955 * e1 * s0_t26
+            - 0.00838755 * s0_t14 * s0_t30
             + 0.5
-                * (s0_t38 * s0_t41
-                    - m1_d * m1_d * s0_t08 * (-6.8096e-12 * e1 - 2.04288e-11 * s0_t30));
-        let b1 = m2_tau - 1e-5 * m2_d - 0.0003471955 * e2 * s0_t22
-            - 0.00838755 * s0_t19 * s0_t25
+                * (s0_t27 * s0_t33
+                    - m1_d * m1_d * s0_t05 * (-6.8096e-12 * e1 - 2.04288e-11 * s0_t22));
+        let b1 = m2_tau - 1e-5 * m2_d - 0.0003471955 * e2 * s0_t17
+            - 0.00838755 * s0_t15 * s0_t32
             + 0.5
-                * (s0_t38 * s0_t42
-                    - m2_d * m2_d * s0_t13 * (-6.8096e-12 * e2 - 2.04288e-11 * s0_t31));
-        let b2 = m3_tau - 1e-5 * m3_d - 0.0003471955 * e3 * s0_t28
-            - 0.00838755 * (s0_t14 + 0.0026666666) * s0_t29
-            - 0.5 * m3_d * m3_d * s0_t17 * (-6.8096e-12 * e3 - 2.04288e-11 * s0_t32);
-        let b3 = m4_tau + m4_d * (-(m1_d * s0_t41 + m2_d * s0_t42) - 1e-5);
+                * (s0_t27 * s0_t34
+                    - m2_d * m2_d * s0_t09 * (-6.8096e-12 * e2 - 2.04288e-11 * s0_t23));
+        let b2 = m3_tau - 1e-5 * m3_d - 0.0003471955 * e3 * s0_t20
+            - 0.00838755 * (s0_t10 + 0.0026666666) * (s0_t12 * s0_t20 - s0_t13 * s0_t21)
+            - 0.5 * m3_d * m3_d * s0_t13 * (-6.8096e-12 * e3 - 2.04288e-11 * s0_t24);
+        let b3 = m4_tau + m4_d * (-(m1_d * s0_t33 + m2_d * s0_t34) - 1e-5);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -2003,11 +1955,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (106 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 227).
+    /// Computed from `1/2 qd^T D qd` (111 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 227).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 106 (42 add, 53 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 111 (42 add, 60 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2025,41 +1977,38 @@ pub mod f32 {
         let e2 = p.e2;
         let e3 = p.e3;
         // intermediates
-        let t00 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break;
-        let t01 = 0.0026666666 * m1;
-        let t02 = 0.008 * m2 * e2 + (1.0 - e2) * j21_break;
-        let t03 = 0.0026666666 * m2;
-        let t04 = 0.013666667 * core::f32::consts::PI;
-        let t05 = 0.2777778 * core::f32::consts::PI;
-        let t06 = libm::cosf(t01 + t05);
-        let t07 = 0.29144445 * core::f32::consts::PI;
-        let t08 = libm::cosf(t03 + t05);
-        let t09 = libm::cosf(0.0026666666 * m3 + t05);
-        let t10 = t00 + t04;
-        let (t12, t11) = libm::sincosf(t10);
-        let t13 = t00 + t01 + t07;
-        let (t15, t14) = libm::sincosf(t13);
-        let t16 = t02 + t04;
-        let (t18, t17) = libm::sincosf(t16);
-        let t19 = t02 + t03 + t07;
-        let (t21, t20) = libm::sincosf(t19);
+        let t00 = 0.013666667 * core::f32::consts::PI;
+        let t01 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break + t00;
+        let (t03, t02) = libm::sincosf(t01);
+        let t04 = 0.2777778 * core::f32::consts::PI;
+        let t05 = 0.0026666666 * m1 + t04;
+        let (t07, t06) = libm::sincosf(t05);
+        let t08 = 0.008 * m2 * e2 + (1.0 - e2) * j21_break + t00;
+        let (t10, t09) = libm::sincosf(t08);
+        let t11 = 0.0026666666 * m2 + t04;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = libm::cosf(0.0026666666 * m3 + t04);
+        let t15 = t03 * t06 + t02 * t07;
+        let t16 = t02 * t06 - t03 * t07;
+        let t17 = t10 * t12 + t09 * t13;
+        let t18 = t09 * t12 - t10 * t13;
         // outputs
         0.5
             * ((e1 * (2.5536e-9 * t06 + 1.26464e-9)
                 + e1 * e1 * (7.6608e-9 * t06 + 1.8808748e-8) + 2.0002108e-6) * m1_d
                 * m1_d
-                + (e2 * (2.5536e-9 * t08 + 1.26464e-9)
-                    + e2 * e2 * (7.6608e-9 * t08 + 1.8808748e-8) + 2.0002108e-6) * m2_d
+                + (e2 * (2.5536e-9 * t12 + 1.26464e-9)
+                    + e2 * e2 * (7.6608e-9 * t12 + 1.8808748e-8) + 2.0002108e-6) * m2_d
                     * m2_d
-                + (e3 * (2.5536e-9 * t09 + 1.26464e-9)
-                    + e3 * e3 * (7.6608e-9 * t09 + 1.8808748e-8) + 2.0002108e-6) * m3_d
+                + (e3 * (2.5536e-9 * t14 + 1.26464e-9)
+                    + e3 * e3 * (7.6608e-9 * t14 + 1.8808748e-8) + 2.0002108e-6) * m3_d
                     * m3_d
-                + (t11 * (7.6608e-9 * t14 + 2.83136e-8)
-                    + t17 * (7.6608e-9 * t20 + 2.83136e-8)
-                    + 2.4746688e-10 * (t12 * t12 + t18 * t18) + 5.472e-9 * (t14 + t20)
-                    + 1.4592e-10 * (t15 * t15 + t21 * t21)
-                    + 1.691179e-8 * (t11 * t11 + t17 * t17)
-                    + 1.89696e-9 * (t14 * t14 + t20 * t20) + 2.0475306e-6) * m4_d * m4_d)
+                + (t02 * (7.6608e-9 * t16 + 2.83136e-8)
+                    + t09 * (7.6608e-9 * t18 + 2.83136e-8)
+                    + 2.4746688e-10 * (t03 * t03 + t10 * t10) + 5.472e-9 * (t16 + t18)
+                    + 1.4592e-10 * (t15 * t15 + t17 * t17)
+                    + 1.691179e-8 * (t02 * t02 + t09 * t09)
+                    + 1.89696e-9 * (t16 * t16 + t18 * t18) + 2.0475306e-6) * m4_d * m4_d)
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///

@@ -133,7 +133,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 15 (4 add, 9 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 15 (4 add, 9 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -162,7 +162,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 16 (5 add, 9 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 16 (5 add, 9 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -198,7 +198,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 20 (4 add, 12 mul, 2 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 20 (4 add, 12 mul, 2 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -293,7 +293,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 11 (2 add, 7 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 11 (2 add, 7 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -612,7 +612,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 15 (4 add, 9 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 15 (4 add, 9 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -641,7 +641,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 16 (5 add, 9 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 16 (5 add, 9 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -677,7 +677,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 20 (4 add, 12 mul, 2 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 20 (4 add, 12 mul, 2 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -772,7 +772,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 11 (2 add, 7 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 11 (2 add, 7 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///

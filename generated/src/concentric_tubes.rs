@@ -30,7 +30,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 36 (6 add, 23 mul, 0 div, 4 trig, 1 sqrt, 2 special).
+    /// Operation count after CSE: 36 (6 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -73,7 +73,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 155 (42 add, 104 mul, 0 div, 4 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 155 (42 add, 104 mul, 0 div, 4 trig in 2 `libm` calls, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -171,7 +171,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 25 (3 add, 15 mul, 0 div, 4 trig, 1 sqrt, 2 special).
+    /// Operation count after CSE: 25 (3 add, 15 mul, 0 div, 4 trig in 2 `libm` calls, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -200,7 +200,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 15 (3 add, 6 mul, 0 div, 5 trig, 1 sqrt).
+    /// Operation count after CSE: 15 (3 add, 6 mul, 0 div, 5 trig in 3 `libm` calls, 1 sqrt).
     ///
     /// # Arguments
     ///
@@ -224,7 +224,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -264,7 +264,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 36 (6 add, 23 mul, 0 div, 4 trig, 1 sqrt, 2 special).
+    /// Operation count after CSE: 36 (6 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -307,7 +307,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 155 (42 add, 104 mul, 0 div, 4 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 155 (42 add, 104 mul, 0 div, 4 trig in 2 `libm` calls, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -405,7 +405,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 25 (3 add, 15 mul, 0 div, 4 trig, 1 sqrt, 2 special).
+    /// Operation count after CSE: 25 (3 add, 15 mul, 0 div, 4 trig in 2 `libm` calls, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -434,7 +434,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 15 (3 add, 6 mul, 0 div, 5 trig, 1 sqrt).
+    /// Operation count after CSE: 15 (3 add, 6 mul, 0 div, 5 trig in 3 `libm` calls, 1 sqrt).
     ///
     /// # Arguments
     ///
@@ -458,7 +458,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///

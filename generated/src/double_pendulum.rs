@@ -138,7 +138,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 29 (10 add, 15 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (11 add, 19 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -150,18 +150,17 @@ pub mod f64 {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
         let [th1_dd, th2_dd] = *qdd;
-        let t0 = th1 - th2;
-        let (t3, t1) = libm::sincos(t0);
-        let t2 = 0.14 * t1;
-        let s_th1 = libm::sin(th1);
-        let s_th2 = libm::sin(th2);
-        let t4 = th1_d * t3;
-        let t5 = -0.14 * t4;
-        let t6 = 0.14 * th2_d;
-        let t7 = t5 + t3 * t6;
+        let (s_th1, c_th1) = libm::sincos(th1);
+        let (s_th2, c_th2) = libm::sincos(th2);
+        let t0 = 0.14 * th2_d;
+        let t1 = c_th2 * s_th1 - c_th1 * s_th2;
+        let t2 = th1_d * t1;
+        let t3 = -0.14 * t2;
+        let t4 = t3 + t0 * t1;
+        let t5 = 0.14 * (c_th1 * c_th2 + s_th1 * s_th2);
         [
-            8.3385 * s_th1 + 0.425 * th1_dd + th2_d * t7 + t4 * t6 + t2 * th2_dd,
-            2.7468 * s_th2 + 0.112 * th2_dd + th1_d * t7 + th2_d * t5 + t2 * th1_dd,
+            8.3385 * s_th1 + 0.425 * th1_dd + th2_d * t4 + t0 * t2 + th2_dd * t5,
+            2.7468 * s_th2 + 0.112 * th2_dd + th1_d * t4 + th2_d * t3 + th1_dd * t5,
         ]
     }
     /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
@@ -174,7 +173,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 25 (9 add, 12 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 30 (10 add, 16 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -193,15 +192,15 @@ pub mod f64 {
         let [th1_d, th2_d] = *qd;
         let [th1_dd, th2_dd] = *qdd;
         let [th1_tau, th2_tau] = *tau;
-        let t0 = th1 - th2;
-        let (t2, t1) = libm::sincos(t0);
-        let s_th1 = libm::sin(th1);
-        let s_th2 = libm::sin(th2);
+        let (s_th1, c_th1) = libm::sincos(th1);
+        let (s_th2, c_th2) = libm::sincos(th2);
+        let t0 = c_th2 * s_th1 - c_th1 * s_th2;
+        let t1 = c_th1 * c_th2 + s_th1 * s_th2;
         [
             8.3385 * s_th1 + 0.425 * th1_dd - th1_tau
-                + 0.14 * (t1 * th2_dd + th2_d * th2_d * t2),
+                + 0.14 * (th2_dd * t1 + th2_d * th2_d * t0),
             2.7468 * s_th2 + 0.112 * th2_dd - th2_tau
-                + 0.14 * (t1 * th1_dd - th1_d * th1_d * t2),
+                + 0.14 * (th1_dd * t1 - th1_d * th1_d * t0),
         ]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
@@ -214,7 +213,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 34 (11 add, 17 mul, 2 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 39 (12 add, 21 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -228,19 +227,18 @@ pub mod f64 {
         let [th1_d, th2_d] = *qd;
         let [th1_tau, th2_tau] = *tau;
         // D and tau - C qd - G - F for the solve
-        let s0_t0 = th1 - th2;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let s_th1 = libm::sin(th1);
-        let s_th2 = libm::sin(th2);
-        let s0_t3 = th1_d * s0_t2;
-        let s0_t4 = -0.14 * s0_t3;
-        let s0_t5 = 0.14 * th2_d;
-        let s0_t6 = s0_t4 + s0_t2 * s0_t5;
+        let (s_th1, c_th1) = libm::sincos(th1);
+        let (s_th2, c_th2) = libm::sincos(th2);
+        let s0_t0 = 0.14 * th2_d;
+        let s0_t1 = c_th2 * s_th1 - c_th1 * s_th2;
+        let s0_t2 = th1_d * s0_t1;
+        let s0_t3 = -0.14 * s0_t2;
+        let s0_t4 = s0_t3 + s0_t0 * s0_t1;
         let d0_0 = 0.425;
-        let d0_1 = 0.14 * s0_t1;
+        let d0_1 = 0.14 * (c_th1 * c_th2 + s_th1 * s_th2);
         let d1_1 = 0.112;
-        let b0 = th1_tau - 8.3385 * s_th1 + th2_d * (s0_t4 - s0_t6);
-        let b1 = th2_tau - 2.7468 * s_th2 + s0_t3 * s0_t5 - th1_d * s0_t6;
+        let b0 = th1_tau - 8.3385 * s_th1 + th2_d * (s0_t3 - s0_t4);
+        let b1 = th2_tau - 2.7468 * s_th2 + s0_t0 * s0_t2 - th1_d * s0_t4;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -300,7 +298,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 37 (13 add, 20 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 42 (14 add, 24 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -318,26 +316,26 @@ pub mod f64 {
         let [th1_d, th2_d] = *qd;
         let [th1_dd, th2_dd] = *qdd;
         // intermediates
-        let t00 = th1 - th2;
-        let (t02, t01) = libm::sincos(t00);
-        let c_th1 = libm::cos(th1);
-        let c_th2 = libm::cos(th2);
-        let t03 = -0.14 * t02;
-        let t04 = 0.14 * t02;
-        let t05 = 0.14 * t01 * (th2_d - th1_d);
-        let t06 = 0.14 * t01 * (th1_d - th2_d);
-        let t07 = th2_d * th1_d * t01;
-        let t08 = 0.14 * t07;
-        let t09 = -0.14 * t07;
+        let (s_th1, c_th1) = libm::sincos(th1);
+        let (s_th2, c_th2) = libm::sincos(th2);
+        let t0 = c_th2 * s_th1 - c_th1 * s_th2;
+        let t1 = c_th1 * c_th2 + s_th1 * s_th2;
+        let t2 = -0.14 * t0;
+        let t3 = 0.14 * t0;
+        let t4 = 0.14 * (th2_d - th1_d) * t1;
+        let t5 = 0.14 * t1 * (th1_d - th2_d);
+        let t6 = t1 * th1_d * th2_d;
+        let t7 = 0.14 * t6;
+        let t8 = -0.14 * t6;
         // outputs
         [
             [
-                8.3385 * c_th1 + t03 * th2_dd + th2_d * t05 + t08,
-                t04 * th2_dd + th2_d * t06 + t09,
+                8.3385 * c_th1 + th2_dd * t2 + th2_d * t4 + t7,
+                th2_dd * t3 + th2_d * t5 + t8,
             ],
             [
-                t03 * th1_dd + th1_d * t05 + t09,
-                2.7468 * c_th2 + t04 * th1_dd + th1_d * t06 + t08,
+                th1_dd * t2 + th1_d * t4 + t8,
+                2.7468 * c_th2 + th1_dd * t3 + th1_d * t5 + t7,
             ],
         ]
     }
@@ -376,7 +374,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 91 (31 add, 52 mul, 2 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 102 (32 add, 64 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -394,40 +392,38 @@ pub mod f64 {
         let [th1_d, th2_d] = *qd;
         let [th1_tau, th2_tau] = *tau;
         // D and tau - C qd - G - F for the solve
-        let s0_t0 = libm::cos(th1 - th2);
-        let d0_1 = 0.14 * s0_t0;
+        let (s_th1, c_th1) = libm::sincos(th1);
+        let (s_th2, c_th2) = libm::sincos(th2);
+        let d0_1 = 0.14 * (c_th1 * c_th2 + s_th1 * s_th2);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = 0.425;
         let ldl_r0 = 1.0 / ldl_d0;
         let ldl_l1_0 = d0_1 * ldl_r0;
         let ldl_d1 = 0.112 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let s_th1 = libm::sin(th1);
-        let s6_t0 = libm::sin(th1 - th2);
-        let s6_t1 = -0.14 * th1_d * s6_t0;
-        let ldl_y0 = th1_tau - 8.3385 * s_th1
-            + th2_d * (s6_t1 - (0.14 * th2_d * s6_t0 + s6_t1));
-        let s_th2 = libm::sin(th2);
-        let s7_t0 = s6_t0 * 0.14 * th2_d;
+        let s6_t0 = c_th2 * s_th1 - c_th1 * s_th2;
+        let s6_t1 = th2_d * s6_t0;
+        let s6_t2 = -0.14 * th1_d;
+        let ldl_y0 = th1_tau - 8.3385 * s_th1 + s6_t1 * s6_t2
+            - th2_d * (s6_t0 * s6_t2 + 0.14 * s6_t1);
         let ldl_y1 = th2_tau - 2.7468 * s_th2 - ldl_l1_0 * ldl_y0
-            + th1_d * (s7_t0 - (s6_t1 + s7_t0));
+            + th1_d * (0.14 * th2_d * s6_t0 - (s6_t0 * s6_t2 + 0.14 * s6_t1));
         let ldl_x1 = ldl_r1 * ldl_y1;
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
-        let c_th1 = libm::cos(th1);
-        let s10_t0 = -0.14 * th1_d * s0_t0;
-        let ldl_yq0_0 = 0.14 * s6_t0 * ldl_x1 - 8.3385 * c_th1
-            + th2_d * (s10_t0 - (0.14 * s0_t0 * th2_d + s10_t0));
-        let s11_t0 = 0.14 * s0_t0 * th2_d;
-        let ldl_yq0_1 = 0.14 * s6_t0 * fd_qdd0 - ldl_l1_0 * ldl_yq0_0
-            + th1_d * (s11_t0 - (s10_t0 + s11_t0));
+        let s10_t0 = c_th1 * c_th2 + s_th1 * s_th2;
+        let s10_t1 = th2_d * s10_t0;
+        let ldl_yq0_0 = 0.14 * ldl_x1 * s6_t0 - 8.3385 * c_th1 + s10_t1 * s6_t2
+            - th2_d * (0.14 * s10_t1 + s10_t0 * s6_t2);
+        let ldl_yq0_1 = 0.14 * fd_qdd0 * s6_t0 - ldl_l1_0 * ldl_yq0_0
+            + th1_d * (0.14 * th2_d * s10_t0 - (0.14 * s10_t1 + s10_t0 * s6_t2));
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
-        let ldl_yq1_0 = th1_d * s11_t0 - 0.14 * s6_t0 * ldl_x1
-            - th2_d * 0.14 * s0_t0 * (th1_d - th2_d);
-        let c_th2 = libm::cos(th2);
-        let ldl_yq1_1 = th2_d * s10_t0 - 2.7468 * c_th2 - 0.14 * s6_t0 * fd_qdd0
-            - ldl_l1_0 * ldl_yq1_0 - th1_d * 0.14 * s0_t0 * (th1_d - th2_d);
+        let s13_t0 = 0.14 * th1_d;
+        let ldl_yq1_0 = s10_t1 * s13_t0 - 0.14 * ldl_x1 * s6_t0
+            - th2_d * (s10_t0 * s13_t0 - 0.14 * s10_t1);
+        let ldl_yq1_1 = s10_t1 * s6_t2 - 2.7468 * c_th2 - ldl_l1_0 * ldl_yq1_0
+            - 0.14 * fd_qdd0 * s6_t0 - th1_d * (s10_t0 * s13_t0 - 0.14 * s10_t1);
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
         // outputs
         [
@@ -673,7 +669,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 29 (10 add, 15 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (11 add, 19 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -685,18 +681,17 @@ pub mod f32 {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
         let [th1_dd, th2_dd] = *qdd;
-        let t0 = th1 - th2;
-        let (t3, t1) = libm::sincosf(t0);
-        let t2 = 0.14 * t1;
-        let s_th1 = libm::sinf(th1);
-        let s_th2 = libm::sinf(th2);
-        let t4 = th1_d * t3;
-        let t5 = -0.14 * t4;
-        let t6 = 0.14 * th2_d;
-        let t7 = t5 + t3 * t6;
+        let (s_th1, c_th1) = libm::sincosf(th1);
+        let (s_th2, c_th2) = libm::sincosf(th2);
+        let t0 = 0.14 * th2_d;
+        let t1 = c_th2 * s_th1 - c_th1 * s_th2;
+        let t2 = th1_d * t1;
+        let t3 = -0.14 * t2;
+        let t4 = t3 + t0 * t1;
+        let t5 = 0.14 * (c_th1 * c_th2 + s_th1 * s_th2);
         [
-            8.3385 * s_th1 + 0.425 * th1_dd + th2_d * t7 + t4 * t6 + t2 * th2_dd,
-            2.7468 * s_th2 + 0.112 * th2_dd + th1_d * t7 + th2_d * t5 + t2 * th1_dd,
+            8.3385 * s_th1 + 0.425 * th1_dd + th2_d * t4 + t0 * t2 + th2_dd * t5,
+            2.7468 * s_th2 + 0.112 * th2_dd + th1_d * t4 + th2_d * t3 + th1_dd * t5,
         ]
     }
     /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
@@ -709,7 +704,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 25 (9 add, 12 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 30 (10 add, 16 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -728,15 +723,15 @@ pub mod f32 {
         let [th1_d, th2_d] = *qd;
         let [th1_dd, th2_dd] = *qdd;
         let [th1_tau, th2_tau] = *tau;
-        let t0 = th1 - th2;
-        let (t2, t1) = libm::sincosf(t0);
-        let s_th1 = libm::sinf(th1);
-        let s_th2 = libm::sinf(th2);
+        let (s_th1, c_th1) = libm::sincosf(th1);
+        let (s_th2, c_th2) = libm::sincosf(th2);
+        let t0 = c_th2 * s_th1 - c_th1 * s_th2;
+        let t1 = c_th1 * c_th2 + s_th1 * s_th2;
         [
             8.3385 * s_th1 + 0.425 * th1_dd - th1_tau
-                + 0.14 * (t1 * th2_dd + th2_d * th2_d * t2),
+                + 0.14 * (th2_dd * t1 + th2_d * th2_d * t0),
             2.7468 * s_th2 + 0.112 * th2_dd - th2_tau
-                + 0.14 * (t1 * th1_dd - th1_d * th1_d * t2),
+                + 0.14 * (th1_dd * t1 - th1_d * th1_d * t0),
         ]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
@@ -749,7 +744,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 34 (11 add, 17 mul, 2 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 39 (12 add, 21 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -763,19 +758,18 @@ pub mod f32 {
         let [th1_d, th2_d] = *qd;
         let [th1_tau, th2_tau] = *tau;
         // D and tau - C qd - G - F for the solve
-        let s0_t0 = th1 - th2;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
-        let s_th1 = libm::sinf(th1);
-        let s_th2 = libm::sinf(th2);
-        let s0_t3 = th1_d * s0_t2;
-        let s0_t4 = -0.14 * s0_t3;
-        let s0_t5 = 0.14 * th2_d;
-        let s0_t6 = s0_t4 + s0_t2 * s0_t5;
+        let (s_th1, c_th1) = libm::sincosf(th1);
+        let (s_th2, c_th2) = libm::sincosf(th2);
+        let s0_t0 = 0.14 * th2_d;
+        let s0_t1 = c_th2 * s_th1 - c_th1 * s_th2;
+        let s0_t2 = th1_d * s0_t1;
+        let s0_t3 = -0.14 * s0_t2;
+        let s0_t4 = s0_t3 + s0_t0 * s0_t1;
         let d0_0 = 0.425;
-        let d0_1 = 0.14 * s0_t1;
+        let d0_1 = 0.14 * (c_th1 * c_th2 + s_th1 * s_th2);
         let d1_1 = 0.112;
-        let b0 = th1_tau - 8.3385 * s_th1 + th2_d * (s0_t4 - s0_t6);
-        let b1 = th2_tau - 2.7468 * s_th2 + s0_t3 * s0_t5 - th1_d * s0_t6;
+        let b0 = th1_tau - 8.3385 * s_th1 + th2_d * (s0_t3 - s0_t4);
+        let b1 = th2_tau - 2.7468 * s_th2 + s0_t0 * s0_t2 - th1_d * s0_t4;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -835,7 +829,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 37 (13 add, 20 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 42 (14 add, 24 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -853,26 +847,26 @@ pub mod f32 {
         let [th1_d, th2_d] = *qd;
         let [th1_dd, th2_dd] = *qdd;
         // intermediates
-        let t00 = th1 - th2;
-        let (t02, t01) = libm::sincosf(t00);
-        let c_th1 = libm::cosf(th1);
-        let c_th2 = libm::cosf(th2);
-        let t03 = -0.14 * t02;
-        let t04 = 0.14 * t02;
-        let t05 = 0.14 * t01 * (th2_d - th1_d);
-        let t06 = 0.14 * t01 * (th1_d - th2_d);
-        let t07 = th2_d * th1_d * t01;
-        let t08 = 0.14 * t07;
-        let t09 = -0.14 * t07;
+        let (s_th1, c_th1) = libm::sincosf(th1);
+        let (s_th2, c_th2) = libm::sincosf(th2);
+        let t0 = c_th2 * s_th1 - c_th1 * s_th2;
+        let t1 = c_th1 * c_th2 + s_th1 * s_th2;
+        let t2 = -0.14 * t0;
+        let t3 = 0.14 * t0;
+        let t4 = 0.14 * (th2_d - th1_d) * t1;
+        let t5 = 0.14 * t1 * (th1_d - th2_d);
+        let t6 = t1 * th1_d * th2_d;
+        let t7 = 0.14 * t6;
+        let t8 = -0.14 * t6;
         // outputs
         [
             [
-                8.3385 * c_th1 + t03 * th2_dd + th2_d * t05 + t08,
-                t04 * th2_dd + th2_d * t06 + t09,
+                8.3385 * c_th1 + th2_dd * t2 + th2_d * t4 + t7,
+                th2_dd * t3 + th2_d * t5 + t8,
             ],
             [
-                t03 * th1_dd + th1_d * t05 + t09,
-                2.7468 * c_th2 + t04 * th1_dd + th1_d * t06 + t08,
+                th1_dd * t2 + th1_d * t4 + t8,
+                2.7468 * c_th2 + th1_dd * t3 + th1_d * t5 + t7,
             ],
         ]
     }
@@ -911,7 +905,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 91 (31 add, 52 mul, 2 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 102 (32 add, 64 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -929,40 +923,38 @@ pub mod f32 {
         let [th1_d, th2_d] = *qd;
         let [th1_tau, th2_tau] = *tau;
         // D and tau - C qd - G - F for the solve
-        let s0_t0 = libm::cosf(th1 - th2);
-        let d0_1 = 0.14 * s0_t0;
+        let (s_th1, c_th1) = libm::sincosf(th1);
+        let (s_th2, c_th2) = libm::sincosf(th2);
+        let d0_1 = 0.14 * (c_th1 * c_th2 + s_th1 * s_th2);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = 0.425;
         let ldl_r0 = 1.0 / ldl_d0;
         let ldl_l1_0 = d0_1 * ldl_r0;
         let ldl_d1 = 0.112 - ldl_d0 * ldl_l1_0 * ldl_l1_0;
         let ldl_r1 = 1.0 / ldl_d1;
-        let s_th1 = libm::sinf(th1);
-        let s6_t0 = libm::sinf(th1 - th2);
-        let s6_t1 = -0.14 * th1_d * s6_t0;
-        let ldl_y0 = th1_tau - 8.3385 * s_th1
-            + th2_d * (s6_t1 - (0.14 * th2_d * s6_t0 + s6_t1));
-        let s_th2 = libm::sinf(th2);
-        let s7_t0 = s6_t0 * 0.14 * th2_d;
+        let s6_t0 = c_th2 * s_th1 - c_th1 * s_th2;
+        let s6_t1 = th2_d * s6_t0;
+        let s6_t2 = -0.14 * th1_d;
+        let ldl_y0 = th1_tau - 8.3385 * s_th1 + s6_t1 * s6_t2
+            - th2_d * (s6_t0 * s6_t2 + 0.14 * s6_t1);
         let ldl_y1 = th2_tau - 2.7468 * s_th2 - ldl_l1_0 * ldl_y0
-            + th1_d * (s7_t0 - (s6_t1 + s7_t0));
+            + th1_d * (0.14 * th2_d * s6_t0 - (s6_t0 * s6_t2 + 0.14 * s6_t1));
         let ldl_x1 = ldl_r1 * ldl_y1;
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
-        let c_th1 = libm::cosf(th1);
-        let s10_t0 = -0.14 * th1_d * s0_t0;
-        let ldl_yq0_0 = 0.14 * s6_t0 * ldl_x1 - 8.3385 * c_th1
-            + th2_d * (s10_t0 - (0.14 * s0_t0 * th2_d + s10_t0));
-        let s11_t0 = 0.14 * s0_t0 * th2_d;
-        let ldl_yq0_1 = 0.14 * s6_t0 * fd_qdd0 - ldl_l1_0 * ldl_yq0_0
-            + th1_d * (s11_t0 - (s10_t0 + s11_t0));
+        let s10_t0 = c_th1 * c_th2 + s_th1 * s_th2;
+        let s10_t1 = th2_d * s10_t0;
+        let ldl_yq0_0 = 0.14 * ldl_x1 * s6_t0 - 8.3385 * c_th1 + s10_t1 * s6_t2
+            - th2_d * (0.14 * s10_t1 + s10_t0 * s6_t2);
+        let ldl_yq0_1 = 0.14 * fd_qdd0 * s6_t0 - ldl_l1_0 * ldl_yq0_0
+            + th1_d * (0.14 * th2_d * s10_t0 - (0.14 * s10_t1 + s10_t0 * s6_t2));
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
-        let ldl_yq1_0 = th1_d * s11_t0 - 0.14 * s6_t0 * ldl_x1
-            - th2_d * 0.14 * s0_t0 * (th1_d - th2_d);
-        let c_th2 = libm::cosf(th2);
-        let ldl_yq1_1 = th2_d * s10_t0 - 2.7468 * c_th2 - 0.14 * s6_t0 * fd_qdd0
-            - ldl_l1_0 * ldl_yq1_0 - th1_d * 0.14 * s0_t0 * (th1_d - th2_d);
+        let s13_t0 = 0.14 * th1_d;
+        let ldl_yq1_0 = s10_t1 * s13_t0 - 0.14 * ldl_x1 * s6_t0
+            - th2_d * (s10_t0 * s13_t0 - 0.14 * s10_t1);
+        let ldl_yq1_1 = s10_t1 * s6_t2 - 2.7468 * c_th2 - ldl_l1_0 * ldl_yq1_0
+            - 0.14 * fd_qdd0 * s6_t0 - th1_d * (s10_t0 * s13_t0 - 0.14 * s10_t1);
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
         // outputs
         [

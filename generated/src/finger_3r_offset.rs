@@ -26,7 +26,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `spread` (spread, rad), `inner` (inner, rad), `outer` (outer, rad).
     ///
-    /// Operation count after CSE: 92 (36 add, 50 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 92 (36 add, 50 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -204,7 +204,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `spread` (spread, rad), `inner` (inner, rad), `outer` (outer, rad).
     ///
-    /// Operation count after CSE: 92 (36 add, 50 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 92 (36 add, 50 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///

@@ -32,7 +32,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -60,7 +60,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -90,7 +90,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -123,7 +123,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 5 (0 add, 3 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 5 (0 add, 3 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -142,7 +142,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -176,7 +176,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 36 (5 add, 27 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (5 add, 27 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -220,7 +220,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 26 (3 add, 19 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 26 (3 add, 19 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -329,7 +329,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 62 (20 add, 38 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 62 (20 add, 38 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -378,7 +378,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 125 (40 add, 77 mul, 4 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 125 (40 add, 77 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -456,7 +456,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 35 (10 add, 21 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (10 add, 21 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -504,7 +504,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 72 (20 add, 48 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 72 (20 add, 48 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -571,7 +571,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -615,7 +615,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 289 (95 add, 186 mul, 4 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 289 (95 add, 186 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -749,7 +749,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 218 (66 add, 144 mul, 4 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 218 (66 add, 144 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -863,7 +863,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 37 (8 add, 21 mul, 4 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (8 add, 21 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -916,7 +916,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 21 (5 add, 12 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 21 (5 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -964,7 +964,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -992,7 +992,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1022,7 +1022,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 20 (6 add, 10 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1055,7 +1055,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 5 (0 add, 3 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 5 (0 add, 3 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1074,7 +1074,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1108,7 +1108,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 36 (5 add, 27 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (5 add, 27 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1152,7 +1152,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 26 (3 add, 19 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 26 (3 add, 19 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1261,7 +1261,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 62 (20 add, 38 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 62 (20 add, 38 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1310,7 +1310,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 125 (40 add, 77 mul, 4 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 125 (40 add, 77 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1388,7 +1388,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 35 (10 add, 21 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (10 add, 21 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1436,7 +1436,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 72 (20 add, 48 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 72 (20 add, 48 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1503,7 +1503,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1547,7 +1547,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 289 (95 add, 186 mul, 4 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 289 (95 add, 186 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1681,7 +1681,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 218 (66 add, 144 mul, 4 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 218 (66 add, 144 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1795,7 +1795,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 37 (8 add, 21 mul, 4 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (8 add, 21 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1848,7 +1848,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 21 (5 add, 12 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 21 (5 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///

@@ -31,7 +31,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -55,7 +55,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -81,7 +81,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -111,7 +111,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 17 (7 add, 6 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 17 (7 add, 6 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -237,11 +237,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (31 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// Computed from the Lagrangian terms (33 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 31 (11 add, 16 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 33 (11 add, 18 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -253,15 +253,14 @@ pub mod f64 {
         let [q1, q2] = *q;
         let [q1_d, q2_d] = *qd;
         let [q1_dd, q2_dd] = *qdd;
-        let c_q1 = libm::cos(q1);
+        let (s_q1, c_q1) = libm::sincos(q1);
         let (s_q2, c_q2) = libm::sincos(q2);
-        let c_q1_q2 = libm::cos(q1 + q2);
         let t0 = 0.36 * c_q2 + 0.19209;
-        let t1 = 3.5316 * c_q1_q2;
+        let t1 = 3.5316 * (c_q1 * c_q2 - s_q1 * s_q2);
         [
-            t1 + 14.715 * c_q1 + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d)
-                + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd,
-            t1 + 0.36 * s_q2 * q1_d * q1_d + t0 * q1_dd + 0.19209 * q2_dd,
+            14.715 * c_q1 + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d)
+                + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd + t1,
+            0.36 * s_q2 * q1_d * q1_d + t0 * q1_dd + 0.19209 * q2_dd + t1,
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -270,11 +269,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (18 ops for this part; symbolic recursive Newton-Euler passes would take 36). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (21 ops for this part; symbolic recursive Newton-Euler passes would take 36). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 37 (12 add, 19 mul, 2 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 39 (12 add, 21 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -288,16 +287,15 @@ pub mod f64 {
         let [q1_d, q2_d] = *qd;
         let [q1_tau, q2_tau] = *tau;
         // D and tau - C qd - G - F for the solve
-        let c_q1 = libm::cos(q1);
+        let (s_q1, c_q1) = libm::sincos(q1);
         let (s_q2, c_q2) = libm::sincos(q2);
-        let c_q1_q2 = libm::cos(q1 + q2);
-        let s0_t0 = -3.5316 * c_q1_q2;
+        let s0_t0 = -3.5316 * (c_q1 * c_q2 - s_q1 * s_q2);
         let d0_0 = 0.72 * c_q2 + 1.49221;
         let d0_1 = 0.36 * c_q2 + 0.19209;
         let d1_1 = 0.19209;
         let b0 = q1_tau - 14.715 * c_q1 + s0_t0
             + s_q2 * (0.36 * q2_d * q2_d + 0.72 * q1_d * q2_d);
-        let b1 = s0_t0 + q2_tau - 0.36 * s_q2 * q1_d * q1_d;
+        let b1 = q2_tau - 0.36 * s_q2 * q1_d * q1_d + s0_t0;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -368,7 +366,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -392,7 +390,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -418,7 +416,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -448,7 +446,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 17 (7 add, 6 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 17 (7 add, 6 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -574,11 +572,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (31 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// Computed from the Lagrangian terms (33 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 31 (11 add, 16 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 33 (11 add, 18 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -590,15 +588,14 @@ pub mod f32 {
         let [q1, q2] = *q;
         let [q1_d, q2_d] = *qd;
         let [q1_dd, q2_dd] = *qdd;
-        let c_q1 = libm::cosf(q1);
+        let (s_q1, c_q1) = libm::sincosf(q1);
         let (s_q2, c_q2) = libm::sincosf(q2);
-        let c_q1_q2 = libm::cosf(q1 + q2);
         let t0 = 0.36 * c_q2 + 0.19209;
-        let t1 = 3.5316 * c_q1_q2;
+        let t1 = 3.5316 * (c_q1 * c_q2 - s_q1 * s_q2);
         [
-            t1 + 14.715 * c_q1 + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d)
-                + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd,
-            t1 + 0.36 * s_q2 * q1_d * q1_d + t0 * q1_dd + 0.19209 * q2_dd,
+            14.715 * c_q1 + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d)
+                + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd + t1,
+            0.36 * s_q2 * q1_d * q1_d + t0 * q1_dd + 0.19209 * q2_dd + t1,
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -607,11 +604,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (18 ops for this part; symbolic recursive Newton-Euler passes would take 36). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (21 ops for this part; symbolic recursive Newton-Euler passes would take 36). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 37 (12 add, 19 mul, 2 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 39 (12 add, 21 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -625,16 +622,15 @@ pub mod f32 {
         let [q1_d, q2_d] = *qd;
         let [q1_tau, q2_tau] = *tau;
         // D and tau - C qd - G - F for the solve
-        let c_q1 = libm::cosf(q1);
+        let (s_q1, c_q1) = libm::sincosf(q1);
         let (s_q2, c_q2) = libm::sincosf(q2);
-        let c_q1_q2 = libm::cosf(q1 + q2);
-        let s0_t0 = -3.5316 * c_q1_q2;
+        let s0_t0 = -3.5316 * (c_q1 * c_q2 - s_q1 * s_q2);
         let d0_0 = 0.72 * c_q2 + 1.49221;
         let d0_1 = 0.36 * c_q2 + 0.19209;
         let d1_1 = 0.19209;
         let b0 = q1_tau - 14.715 * c_q1 + s0_t0
             + s_q2 * (0.36 * q2_d * q2_d + 0.72 * q1_d * q2_d);
-        let b1 = s0_t0 + q2_tau - 0.36 * s_q2 * q1_d * q1_d;
+        let b1 = q2_tau - 0.36 * s_q2 * q1_d * q1_d + s0_t0;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;

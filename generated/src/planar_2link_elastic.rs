@@ -30,7 +30,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -76,7 +76,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 12 (5 add, 4 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 12 (5 add, 4 mul, 0 div, 3 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -157,11 +157,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s. `G` and `V` include the potential energy written in the model file's `[lagrangian]`. `F` includes `dR/dqd` of the Rayleigh dissipation function written there.
     ///
-    /// Computed from the Lagrangian terms (41 ops for this part; symbolic recursive Newton-Euler passes would take 57).
+    /// Computed from the Lagrangian terms (42 ops for this part; symbolic recursive Newton-Euler passes would take 57).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 41 (16 add, 20 mul, 0 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 42 (16 add, 22 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -175,15 +175,14 @@ pub mod f64 {
         let [q1_dd, q2_dd] = *qdd;
         let (s_q1, c_q1) = libm::sincos(q1);
         let (s_q2, c_q2) = libm::sincos(q2);
-        let c_q1_q2 = libm::cos(q1 + q2);
         let t0 = 0.36 * c_q2 + 0.19209;
-        let t1 = 3.5316 * c_q1_q2;
+        let t1 = 3.5316 * (c_q1 * c_q2 - s_q1 * s_q2);
         [
-            0.2 * q1_d + 4.0 * s_q1 + t1 + 14.715 * c_q1
+            0.2 * q1_d + 4.0 * s_q1 + 14.715 * c_q1
                 + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d)
-                + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd,
-            0.1 * q2_d + t1 - core::f64::consts::PI + 6.0 * q2
-                + 0.36 * s_q2 * q1_d * q1_d + t0 * q1_dd + 0.19209 * q2_dd,
+                + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd + t1,
+            0.1 * q2_d - core::f64::consts::PI + 6.0 * q2 + 0.36 * s_q2 * q1_d * q1_d
+                + t0 * q1_dd + 0.19209 * q2_dd + t1,
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -192,11 +191,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (24 ops for this part; symbolic recursive Newton-Euler passes would take 41). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 41). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 47 (17 add, 23 mul, 2 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 48 (17 add, 25 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -212,15 +211,14 @@ pub mod f64 {
         // D and tau - C qd - G - F for the solve
         let (s_q1, c_q1) = libm::sincos(q1);
         let (s_q2, c_q2) = libm::sincos(q2);
-        let c_q1_q2 = libm::cos(q1 + q2);
-        let s0_t0 = -3.5316 * c_q1_q2;
+        let s0_t0 = -3.5316 * (c_q1 * c_q2 - s_q1 * s_q2);
         let d0_0 = 0.72 * c_q2 + 1.49221;
         let d0_1 = 0.36 * c_q2 + 0.19209;
         let d1_1 = 0.19209;
-        let b0 = q1_tau - 14.715 * c_q1 + s0_t0 - 4.0 * s_q1 - 0.2 * q1_d
+        let b0 = q1_tau - 14.715 * c_q1 - 4.0 * s_q1 - 0.2 * q1_d + s0_t0
             + s_q2 * (0.36 * q2_d * q2_d + 0.72 * q1_d * q2_d);
-        let b1 = core::f64::consts::PI + s0_t0 + q2_tau - 0.36 * s_q2 * q1_d * q1_d
-            - 6.0 * q2 - 0.1 * q2_d;
+        let b1 = core::f64::consts::PI + q2_tau - 0.36 * s_q2 * q1_d * q1_d - 6.0 * q2
+            - 0.1 * q2_d + s0_t0;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -259,7 +257,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 15 (6 add, 6 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 15 (6 add, 6 mul, 0 div, 3 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -292,7 +290,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -338,7 +336,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 12 (5 add, 4 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 12 (5 add, 4 mul, 0 div, 3 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -419,11 +417,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s. `G` and `V` include the potential energy written in the model file's `[lagrangian]`. `F` includes `dR/dqd` of the Rayleigh dissipation function written there.
     ///
-    /// Computed from the Lagrangian terms (41 ops for this part; symbolic recursive Newton-Euler passes would take 57).
+    /// Computed from the Lagrangian terms (42 ops for this part; symbolic recursive Newton-Euler passes would take 57).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 41 (16 add, 20 mul, 0 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 42 (16 add, 22 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -437,15 +435,14 @@ pub mod f32 {
         let [q1_dd, q2_dd] = *qdd;
         let (s_q1, c_q1) = libm::sincosf(q1);
         let (s_q2, c_q2) = libm::sincosf(q2);
-        let c_q1_q2 = libm::cosf(q1 + q2);
         let t0 = 0.36 * c_q2 + 0.19209;
-        let t1 = 3.5316 * c_q1_q2;
+        let t1 = 3.5316 * (c_q1 * c_q2 - s_q1 * s_q2);
         [
-            0.2 * q1_d + 4.0 * s_q1 + t1 + 14.715 * c_q1
+            0.2 * q1_d + 4.0 * s_q1 + 14.715 * c_q1
                 + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d)
-                + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd,
-            0.1 * q2_d + t1 - core::f32::consts::PI + 6.0 * q2
-                + 0.36 * s_q2 * q1_d * q1_d + t0 * q1_dd + 0.19209 * q2_dd,
+                + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd + t1,
+            0.1 * q2_d - core::f32::consts::PI + 6.0 * q2 + 0.36 * s_q2 * q1_d * q1_d
+                + t0 * q1_dd + 0.19209 * q2_dd + t1,
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -454,11 +451,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (24 ops for this part; symbolic recursive Newton-Euler passes would take 41). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 41). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 47 (17 add, 23 mul, 2 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 48 (17 add, 25 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -474,15 +471,14 @@ pub mod f32 {
         // D and tau - C qd - G - F for the solve
         let (s_q1, c_q1) = libm::sincosf(q1);
         let (s_q2, c_q2) = libm::sincosf(q2);
-        let c_q1_q2 = libm::cosf(q1 + q2);
-        let s0_t0 = -3.5316 * c_q1_q2;
+        let s0_t0 = -3.5316 * (c_q1 * c_q2 - s_q1 * s_q2);
         let d0_0 = 0.72 * c_q2 + 1.49221;
         let d0_1 = 0.36 * c_q2 + 0.19209;
         let d1_1 = 0.19209;
-        let b0 = q1_tau - 14.715 * c_q1 + s0_t0 - 4.0 * s_q1 - 0.2 * q1_d
+        let b0 = q1_tau - 14.715 * c_q1 - 4.0 * s_q1 - 0.2 * q1_d + s0_t0
             + s_q2 * (0.36 * q2_d * q2_d + 0.72 * q1_d * q2_d);
-        let b1 = core::f32::consts::PI + s0_t0 + q2_tau - 0.36 * s_q2 * q1_d * q1_d
-            - 6.0 * q2 - 0.1 * q2_d;
+        let b1 = core::f32::consts::PI + q2_tau - 0.36 * s_q2 * q1_d * q1_d - 6.0 * q2
+            - 0.1 * q2_d + s0_t0;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -521,7 +517,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 15 (6 add, 6 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 15 (6 add, 6 mul, 0 div, 3 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///

@@ -137,7 +137,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 31 (11 add, 16 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 33 (11 add, 18 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -150,14 +150,13 @@ pub mod f64 {
         let [q1_d, q2_d] = *qd;
         let [q1_dd, q2_dd] = *qdd;
         let (s_q2, c_q2) = libm::sincos(q2);
+        let (s_q1, c_q1) = libm::sincos(q1);
         let t0 = 0.36 * c_q2 + 0.19209;
-        let c_q1_q2 = libm::cos(q1 + q2);
-        let c_q1 = libm::cos(q1);
-        let t1 = 3.5316 * c_q1_q2;
+        let t1 = 3.5316 * (c_q2 * c_q1 - s_q1 * s_q2);
         [
-            14.715 * c_q1 + t1 + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd
-                + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d),
-            t1 + 0.36 * q1_d * q1_d * s_q2 + t0 * q1_dd + 0.19209 * q2_dd,
+            14.715 * c_q1 + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd
+                + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d) + t1,
+            0.36 * q1_d * q1_d * s_q2 + t0 * q1_dd + 0.19209 * q2_dd + t1,
         ]
     }
     /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
@@ -170,7 +169,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 33 (15 add, 14 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (15 add, 16 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -191,14 +190,13 @@ pub mod f64 {
         let [q1_tau, q2_tau] = *tau;
         let t0 = q1_d + q2_d;
         let (s_q2, c_q2) = libm::sincos(q2);
+        let (s_q1, c_q1) = libm::sincos(q1);
         let t1 = 0.36 * c_q2 + 0.19209;
-        let c_q1_q2 = libm::cos(q1 + q2);
-        let c_q1 = libm::cos(q1);
-        let t2 = 3.5316 * c_q1_q2;
+        let t2 = 3.5316 * (c_q2 * c_q1 - s_q1 * s_q2);
         [
-            14.715 * c_q1 + t2 + (0.72 * c_q2 + 1.49221) * q1_dd + t1 * q2_dd - q1_tau
+            14.715 * c_q1 + (0.72 * c_q2 + 1.49221) * q1_dd + t1 * q2_dd - q1_tau + t2
                 + q2_d * 0.36 * s_q2 * (-q1_d - t0),
-            t2 + t1 * q1_dd + 0.19209 * q2_dd - q2_tau + q1_d * 0.36 * s_q2 * (t0 - q2_d),
+            t1 * q1_dd + 0.19209 * q2_dd - q2_tau + t2 + q1_d * 0.36 * s_q2 * (t0 - q2_d),
         ]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
@@ -211,7 +209,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 37 (12 add, 19 mul, 2 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 39 (12 add, 21 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -226,15 +224,14 @@ pub mod f64 {
         let [q1_tau, q2_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let (s_q2, c_q2) = libm::sincos(q2);
-        let c_q1_q2 = libm::cos(q1 + q2);
-        let c_q1 = libm::cos(q1);
-        let s0_t0 = -3.5316 * c_q1_q2;
+        let (s_q1, c_q1) = libm::sincos(q1);
+        let s0_t0 = -3.5316 * (c_q2 * c_q1 - s_q1 * s_q2);
         let d0_0 = 0.72 * c_q2 + 1.49221;
         let d0_1 = 0.36 * c_q2 + 0.19209;
         let d1_1 = 0.19209;
-        let b0 = q1_tau + s0_t0 - 14.715 * c_q1
+        let b0 = q1_tau - 14.715 * c_q1 + s0_t0
             + s_q2 * (0.36 * q2_d * q2_d + 0.72 * q1_d * q2_d);
-        let b1 = q2_tau + s0_t0 - 0.36 * q1_d * q1_d * s_q2;
+        let b1 = q2_tau - 0.36 * q1_d * q1_d * s_q2 + s0_t0;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -412,7 +409,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 31 (11 add, 16 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 33 (11 add, 18 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -425,14 +422,13 @@ pub mod f32 {
         let [q1_d, q2_d] = *qd;
         let [q1_dd, q2_dd] = *qdd;
         let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q1, c_q1) = libm::sincosf(q1);
         let t0 = 0.36 * c_q2 + 0.19209;
-        let c_q1_q2 = libm::cosf(q1 + q2);
-        let c_q1 = libm::cosf(q1);
-        let t1 = 3.5316 * c_q1_q2;
+        let t1 = 3.5316 * (c_q2 * c_q1 - s_q1 * s_q2);
         [
-            14.715 * c_q1 + t1 + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd
-                + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d),
-            t1 + 0.36 * q1_d * q1_d * s_q2 + t0 * q1_dd + 0.19209 * q2_dd,
+            14.715 * c_q1 + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd
+                + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d) + t1,
+            0.36 * q1_d * q1_d * s_q2 + t0 * q1_dd + 0.19209 * q2_dd + t1,
         ]
     }
     /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = tau`, formed from `T` directly.
@@ -445,7 +441,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 33 (15 add, 14 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (15 add, 16 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -466,14 +462,13 @@ pub mod f32 {
         let [q1_tau, q2_tau] = *tau;
         let t0 = q1_d + q2_d;
         let (s_q2, c_q2) = libm::sincosf(q2);
+        let (s_q1, c_q1) = libm::sincosf(q1);
         let t1 = 0.36 * c_q2 + 0.19209;
-        let c_q1_q2 = libm::cosf(q1 + q2);
-        let c_q1 = libm::cosf(q1);
-        let t2 = 3.5316 * c_q1_q2;
+        let t2 = 3.5316 * (c_q2 * c_q1 - s_q1 * s_q2);
         [
-            14.715 * c_q1 + t2 + (0.72 * c_q2 + 1.49221) * q1_dd + t1 * q2_dd - q1_tau
+            14.715 * c_q1 + (0.72 * c_q2 + 1.49221) * q1_dd + t1 * q2_dd - q1_tau + t2
                 + q2_d * 0.36 * s_q2 * (-q1_d - t0),
-            t2 + t1 * q1_dd + 0.19209 * q2_dd - q2_tau + q1_d * 0.36 * s_q2 * (t0 - q2_d),
+            t1 * q1_dd + 0.19209 * q2_dd - q2_tau + t2 + q1_d * 0.36 * s_q2 * (t0 - q2_d),
         ]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = tau`, by an unrolled LDL^T solve.
@@ -486,7 +481,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 37 (12 add, 19 mul, 2 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 39 (12 add, 21 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -501,15 +496,14 @@ pub mod f32 {
         let [q1_tau, q2_tau] = *tau;
         // D and tau - C qd - G - F for the solve
         let (s_q2, c_q2) = libm::sincosf(q2);
-        let c_q1_q2 = libm::cosf(q1 + q2);
-        let c_q1 = libm::cosf(q1);
-        let s0_t0 = -3.5316 * c_q1_q2;
+        let (s_q1, c_q1) = libm::sincosf(q1);
+        let s0_t0 = -3.5316 * (c_q2 * c_q1 - s_q1 * s_q2);
         let d0_0 = 0.72 * c_q2 + 1.49221;
         let d0_1 = 0.36 * c_q2 + 0.19209;
         let d1_1 = 0.19209;
-        let b0 = q1_tau + s0_t0 - 14.715 * c_q1
+        let b0 = q1_tau - 14.715 * c_q1 + s0_t0
             + s_q2 * (0.36 * q2_d * q2_d + 0.72 * q1_d * q2_d);
-        let b1 = q2_tau + s0_t0 - 0.36 * q1_d * q1_d * s_q2;
+        let b1 = q2_tau - 0.36 * q1_d * q1_d * s_q2 + s0_t0;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;

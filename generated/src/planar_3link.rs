@@ -35,7 +35,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -59,7 +59,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 8 (2 add, 2 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 8 (2 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -85,7 +85,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 15 (5 add, 4 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 15 (5 add, 4 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -113,7 +113,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 19 (7 add, 6 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 19 (7 add, 6 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -141,7 +141,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 18 (6 add, 6 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 18 (6 add, 6 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -175,7 +175,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 30 (12 add, 12 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 30 (12 add, 12 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -204,11 +204,11 @@ pub mod f64 {
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (18 ops for this part; the symbolic composite-rigid-body algorithm would take 29).
+    /// Computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 29).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 18 (9 add, 6 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 21 (9 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -216,19 +216,19 @@ pub mod f64 {
     #[inline]
     pub fn mass_matrix(q: &[f64; 3]) -> [[f64; 3]; 3] {
         let [_, phi2, phi3] = *q;
-        let c_phi2 = libm::cos(phi2);
-        let c_phi3 = libm::cos(phi3);
-        let c_phi2_phi3 = libm::cos(phi2 + phi3);
+        let (s_phi2, c_phi2) = libm::sincos(phi2);
+        let (s_phi3, c_phi3) = libm::sincos(phi3);
         let t0 = 0.0125 * c_phi3;
-        let t1 = 0.0075 * c_phi2_phi3;
-        let t2 = t0 + 0.064366667;
-        let t3 = 0.00625 * c_phi3 + 0.001716667;
-        let t4 = t1 + 0.09375 * c_phi2 + t2;
-        let t5 = t1 + t3;
+        let t1 = t0 + 0.064366667;
+        let t2 = 0.00625 * c_phi3 + 0.001716667;
+        let t3 = c_phi2 * c_phi3 - s_phi2 * s_phi3;
+        let t4 = 0.0075 * t3;
+        let t5 = 0.09375 * c_phi2 + t1 + t4;
+        let t6 = t2 + t4;
         [
-            [t0 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.304566667, t4, t5],
-            [t4, t2, t3],
-            [t5, t3, 0.001716667],
+            [t0 + 0.1875 * c_phi2 + 0.015 * t3 + 0.304566667, t5, t6],
+            [t5, t1, t2],
+            [t6, t2, 0.001716667],
         ]
     }
     /// Gravity vector `G(q) = dV/dq`.
@@ -259,11 +259,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (47 ops for this part; the Lagrangian terms would take 55).
+    /// Computed by symbolic recursive Newton-Euler passes (47 ops for this part; the Lagrangian terms would take 58).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 47 (15 add, 28 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 47 (15 add, 28 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -304,11 +304,11 @@ pub mod f64 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (38 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 55).
+    /// Computed from the Lagrangian terms (41 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 58).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 38 (14 add, 21 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 41 (14 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -320,37 +320,37 @@ pub mod f64 {
         let [_, phi2, phi3] = *q;
         let [phi1_d, phi2_d, phi3_d] = *qd;
         // intermediates
-        let s_phi2 = libm::sin(phi2);
-        let s_phi3 = libm::sin(phi3);
-        let s_phi2_phi3 = libm::sin(phi2 + phi3);
+        let (s_phi2, c_phi2) = libm::sincos(phi2);
+        let (s_phi3, c_phi3) = libm::sincos(phi3);
         let t00 = 0.00625 * s_phi3;
         let t01 = -0.00625 * s_phi3;
-        let t02 = -0.015 * s_phi2_phi3;
-        let t03 = t02 - 0.1875 * s_phi2;
-        let t04 = t02 - 0.0125 * s_phi3;
-        let t05 = 0.015 * s_phi2_phi3;
-        let t06 = 0.5 * phi3_d * t04;
-        let t07 = phi3_d * t01;
-        let t08 = 0.5 * phi2_d;
-        let t09 = t06 + t03 * t08;
-        let t10 = 0.5 * phi1_d;
-        let t11 = phi2_d * t00;
+        let t02 = c_phi2 * s_phi3 + s_phi2 * c_phi3;
+        let t03 = -0.015 * t02;
+        let t04 = t03 - 0.1875 * s_phi2;
+        let t05 = t03 - 0.0125 * s_phi3;
+        let t06 = 0.015 * t02;
+        let t07 = 0.5 * phi3_d * t05;
+        let t08 = phi3_d * t01;
+        let t09 = phi2_d * t00;
+        let t10 = 0.5 * phi2_d;
+        let t11 = t07 + t04 * t10;
+        let t12 = 0.5 * phi1_d;
         // outputs
         [
-            [t09, t09 + t03 * t10, t06 + t04 * (t08 + t10)],
-            [t07 + (0.1875 * s_phi2 + t05) * t10, t07, t07 + (phi1_d + phi2_d) * t01],
-            [(t05 + 0.0125 * s_phi3) * t10 + t11, t11 + phi1_d * t00, 0.0],
+            [t11, t11 + t04 * t12, t07 + t05 * (t10 + t12)],
+            [t08 + (0.1875 * s_phi2 + t06) * t12, t08, t08 + (phi1_d + phi2_d) * t01],
+            [t09 + (0.0125 * s_phi3 + t06) * t12, t09 + phi1_d * t00, 0.0],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (20 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 28).
+    /// Computed from the Lagrangian terms (23 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 31).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 20 (5 add, 12 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 23 (5 add, 14 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -358,40 +358,40 @@ pub mod f64 {
     #[inline]
     pub fn christoffel(q: &[f64; 3]) -> [[f64; 9]; 3] {
         let [_, phi2, phi3] = *q;
-        let s_phi2 = libm::sin(phi2);
-        let s_phi3 = libm::sin(phi3);
-        let s_phi2_phi3 = libm::sin(phi2 + phi3);
+        let (s_phi2, c_phi2) = libm::sincos(phi2);
+        let (s_phi3, c_phi3) = libm::sincos(phi3);
         let t0 = 0.00625 * s_phi3;
         let t1 = -0.00625 * s_phi3;
-        let t2 = -0.015 * s_phi2_phi3;
-        let t3 = 0.015 * s_phi2_phi3;
-        let t4 = 0.5 * (t2 - 0.1875 * s_phi2);
-        let t5 = 0.5 * (t2 - 0.0125 * s_phi3);
+        let t2 = c_phi2 * s_phi3 + s_phi2 * c_phi3;
+        let t3 = -0.015 * t2;
+        let t4 = 0.015 * t2;
+        let t5 = 0.5 * (t3 - 0.1875 * s_phi2);
+        let t6 = 0.5 * (t3 - 0.0125 * s_phi3);
         [
             [
                 0.0,
-                0.5 * (0.1875 * s_phi2 + t3),
-                0.5 * (t3 + 0.0125 * s_phi3),
-                t4,
+                0.5 * (0.1875 * s_phi2 + t4),
+                0.5 * (0.0125 * s_phi3 + t4),
+                t5,
                 0.0,
                 t0,
-                t5,
+                t6,
                 t1,
                 0.0,
             ],
-            [t4, 0.0, t0, t4, 0.0, t0, t5, t1, 0.0],
-            [t5, t1, 0.0, t5, t1, 0.0, t5, t1, 0.0],
+            [t5, 0.0, t0, t5, 0.0, t0, t6, t1, 0.0],
+            [t6, t1, 0.0, t6, t1, 0.0, t6, t1, 0.0],
         ]
     }
     /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (77 ops for this part; the Lagrangian terms would take 103).
+    /// Computed by symbolic recursive Newton-Euler passes (77 ops for this part; the Lagrangian terms would take 109).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 77 (29 add, 42 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 77 (29 add, 42 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -446,11 +446,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 68). `D` is computed from the Lagrangian terms (18 ops for this part; the symbolic composite-rigid-body algorithm would take 29).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 77). `D` is computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 29).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 111 (41 add, 60 mul, 3 div, 7 trig, 0 sqrt).
+    /// Operation count after CSE: 112 (41 add, 62 mul, 3 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -491,16 +491,16 @@ pub mod f64 {
         let bi_link1_fbx = 2.0 * bi_link1_ax;
         let bi_link1_ny = bi_link2_ny + 0.3 * bi_link2_rfx + 0.15 * bi_link1_fbx;
         // D and tau - C qd - G - F for the solve
-        let c_phi2_phi3 = libm::cos(phi2 + phi3);
         let s15_t0 = 0.0125 * c_phi3;
-        let s15_t1 = 0.0075 * c_phi2_phi3;
-        let s15_t2 = s15_t0 + 0.064366667;
-        let s15_t3 = 0.00625 * c_phi3 + 0.001716667;
-        let d0_0 = s15_t0 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.304566667;
-        let d0_1 = s15_t1 + 0.09375 * c_phi2 + s15_t2;
-        let d0_2 = s15_t1 + s15_t3;
-        let d1_1 = s15_t2;
-        let d1_2 = s15_t3;
+        let s15_t1 = s15_t0 + 0.064366667;
+        let s15_t2 = 0.00625 * c_phi3 + 0.001716667;
+        let s15_t3 = c_phi2 * c_phi3 - s_phi2 * s_phi3;
+        let s15_t4 = 0.0075 * s15_t3;
+        let d0_0 = s15_t0 + 0.1875 * c_phi2 + 0.015 * s15_t3 + 0.304566667;
+        let d0_1 = 0.09375 * c_phi2 + s15_t1 + s15_t4;
+        let d0_2 = s15_t2 + s15_t4;
+        let d1_1 = s15_t1;
+        let d1_2 = s15_t2;
         let d2_2 = 0.001716667;
         let b0 = phi1_tau - bi_link1_ny;
         let b1 = phi2_tau - bi_link2_ny;
@@ -525,11 +525,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (35 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 58).
+    /// Computed from `1/2 qd^T D qd` (38 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 58).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 35 (14 add, 18 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (14 add, 20 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -539,18 +539,19 @@ pub mod f64 {
     pub fn kinetic_energy(q: &[f64; 3], qd: &[f64; 3]) -> f64 {
         let [_, phi2, phi3] = *q;
         let [phi1_d, phi2_d, phi3_d] = *qd;
-        let c_phi2 = libm::cos(phi2);
-        let c_phi3 = libm::cos(phi3);
-        let c_phi2_phi3 = libm::cos(phi2 + phi3);
+        let (s_phi2, c_phi2) = libm::sincos(phi2);
+        let (s_phi3, c_phi3) = libm::sincos(phi3);
         let t0 = 0.0125 * c_phi3;
-        let t1 = 0.0075 * c_phi2_phi3;
-        let t2 = t0 + 0.064366667;
-        let t3 = 0.00625 * c_phi3 + 0.001716667;
-        t3 * phi2_d * phi3_d + 0.0008583335 * phi3_d * phi3_d
+        let t1 = t0 + 0.064366667;
+        let t2 = 0.00625 * c_phi3 + 0.001716667;
+        let t3 = c_phi2 * c_phi3 - s_phi2 * s_phi3;
+        let t4 = 0.0075 * t3;
+        t2 * phi2_d * phi3_d + 0.0008583335 * phi3_d * phi3_d
             + 0.5
-                * ((t0 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.304566667) * phi1_d
-                    * phi1_d + t2 * phi2_d * phi2_d)
-            + phi1_d * (phi2_d * (t1 + 0.09375 * c_phi2 + t2) + phi3_d * (t1 + t3))
+                * (t1 * phi2_d * phi2_d
+                    + phi1_d * phi1_d
+                        * (t0 + 0.1875 * c_phi2 + 0.015 * t3 + 0.304566667))
+            + phi1_d * (phi2_d * (0.09375 * c_phi2 + t1 + t4) + phi3_d * (t2 + t4))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
@@ -592,7 +593,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -616,7 +617,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 8 (2 add, 2 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 8 (2 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -642,7 +643,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 15 (5 add, 4 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 15 (5 add, 4 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -670,7 +671,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 19 (7 add, 6 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 19 (7 add, 6 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -698,7 +699,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 18 (6 add, 6 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 18 (6 add, 6 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -732,7 +733,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 30 (12 add, 12 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 30 (12 add, 12 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -761,11 +762,11 @@ pub mod f32 {
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (18 ops for this part; the symbolic composite-rigid-body algorithm would take 29).
+    /// Computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 29).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 18 (9 add, 6 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 21 (9 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -773,19 +774,19 @@ pub mod f32 {
     #[inline]
     pub fn mass_matrix(q: &[f32; 3]) -> [[f32; 3]; 3] {
         let [_, phi2, phi3] = *q;
-        let c_phi2 = libm::cosf(phi2);
-        let c_phi3 = libm::cosf(phi3);
-        let c_phi2_phi3 = libm::cosf(phi2 + phi3);
+        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi3, c_phi3) = libm::sincosf(phi3);
         let t0 = 0.0125 * c_phi3;
-        let t1 = 0.0075 * c_phi2_phi3;
-        let t2 = t0 + 0.06436667;
-        let t3 = 0.00625 * c_phi3 + 0.001716667;
-        let t4 = t1 + 0.09375 * c_phi2 + t2;
-        let t5 = t1 + t3;
+        let t1 = t0 + 0.06436667;
+        let t2 = 0.00625 * c_phi3 + 0.001716667;
+        let t3 = c_phi2 * c_phi3 - s_phi2 * s_phi3;
+        let t4 = 0.0075 * t3;
+        let t5 = 0.09375 * c_phi2 + t1 + t4;
+        let t6 = t2 + t4;
         [
-            [t0 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.30456668, t4, t5],
-            [t4, t2, t3],
-            [t5, t3, 0.001716667],
+            [t0 + 0.1875 * c_phi2 + 0.015 * t3 + 0.30456668, t5, t6],
+            [t5, t1, t2],
+            [t6, t2, 0.001716667],
         ]
     }
     /// Gravity vector `G(q) = dV/dq`.
@@ -816,11 +817,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (47 ops for this part; the Lagrangian terms would take 55).
+    /// Computed by symbolic recursive Newton-Euler passes (47 ops for this part; the Lagrangian terms would take 58).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 47 (15 add, 28 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 47 (15 add, 28 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -861,11 +862,11 @@ pub mod f32 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed from the Lagrangian terms (38 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 55).
+    /// Computed from the Lagrangian terms (41 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 58).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 38 (14 add, 21 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 41 (14 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -877,37 +878,37 @@ pub mod f32 {
         let [_, phi2, phi3] = *q;
         let [phi1_d, phi2_d, phi3_d] = *qd;
         // intermediates
-        let s_phi2 = libm::sinf(phi2);
-        let s_phi3 = libm::sinf(phi3);
-        let s_phi2_phi3 = libm::sinf(phi2 + phi3);
+        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi3, c_phi3) = libm::sincosf(phi3);
         let t00 = 0.00625 * s_phi3;
         let t01 = -0.00625 * s_phi3;
-        let t02 = -0.015 * s_phi2_phi3;
-        let t03 = t02 - 0.1875 * s_phi2;
-        let t04 = t02 - 0.0125 * s_phi3;
-        let t05 = 0.015 * s_phi2_phi3;
-        let t06 = 0.5 * phi3_d * t04;
-        let t07 = phi3_d * t01;
-        let t08 = 0.5 * phi2_d;
-        let t09 = t06 + t03 * t08;
-        let t10 = 0.5 * phi1_d;
-        let t11 = phi2_d * t00;
+        let t02 = c_phi2 * s_phi3 + s_phi2 * c_phi3;
+        let t03 = -0.015 * t02;
+        let t04 = t03 - 0.1875 * s_phi2;
+        let t05 = t03 - 0.0125 * s_phi3;
+        let t06 = 0.015 * t02;
+        let t07 = 0.5 * phi3_d * t05;
+        let t08 = phi3_d * t01;
+        let t09 = phi2_d * t00;
+        let t10 = 0.5 * phi2_d;
+        let t11 = t07 + t04 * t10;
+        let t12 = 0.5 * phi1_d;
         // outputs
         [
-            [t09, t09 + t03 * t10, t06 + t04 * (t08 + t10)],
-            [t07 + (0.1875 * s_phi2 + t05) * t10, t07, t07 + (phi1_d + phi2_d) * t01],
-            [(t05 + 0.0125 * s_phi3) * t10 + t11, t11 + phi1_d * t00, 0.0],
+            [t11, t11 + t04 * t12, t07 + t05 * (t10 + t12)],
+            [t08 + (0.1875 * s_phi2 + t06) * t12, t08, t08 + (phi1_d + phi2_d) * t01],
+            [t09 + (0.0125 * s_phi3 + t06) * t12, t09 + phi1_d * t00, 0.0],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed from the Lagrangian terms (20 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 28).
+    /// Computed from the Lagrangian terms (23 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 31).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 20 (5 add, 12 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 23 (5 add, 14 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -915,40 +916,40 @@ pub mod f32 {
     #[inline]
     pub fn christoffel(q: &[f32; 3]) -> [[f32; 9]; 3] {
         let [_, phi2, phi3] = *q;
-        let s_phi2 = libm::sinf(phi2);
-        let s_phi3 = libm::sinf(phi3);
-        let s_phi2_phi3 = libm::sinf(phi2 + phi3);
+        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi3, c_phi3) = libm::sincosf(phi3);
         let t0 = 0.00625 * s_phi3;
         let t1 = -0.00625 * s_phi3;
-        let t2 = -0.015 * s_phi2_phi3;
-        let t3 = 0.015 * s_phi2_phi3;
-        let t4 = 0.5 * (t2 - 0.1875 * s_phi2);
-        let t5 = 0.5 * (t2 - 0.0125 * s_phi3);
+        let t2 = c_phi2 * s_phi3 + s_phi2 * c_phi3;
+        let t3 = -0.015 * t2;
+        let t4 = 0.015 * t2;
+        let t5 = 0.5 * (t3 - 0.1875 * s_phi2);
+        let t6 = 0.5 * (t3 - 0.0125 * s_phi3);
         [
             [
                 0.0,
-                0.5 * (0.1875 * s_phi2 + t3),
-                0.5 * (t3 + 0.0125 * s_phi3),
-                t4,
+                0.5 * (0.1875 * s_phi2 + t4),
+                0.5 * (0.0125 * s_phi3 + t4),
+                t5,
                 0.0,
                 t0,
-                t5,
+                t6,
                 t1,
                 0.0,
             ],
-            [t4, 0.0, t0, t4, 0.0, t0, t5, t1, 0.0],
-            [t5, t1, 0.0, t5, t1, 0.0, t5, t1, 0.0],
+            [t5, 0.0, t0, t5, 0.0, t0, t6, t1, 0.0],
+            [t6, t1, 0.0, t6, t1, 0.0, t6, t1, 0.0],
         ]
     }
     /// Inverse dynamics `tau = D(q) qdd + C(q, qd) qd + G(q) + F(qd)`, with joint friction `F = viscous qd + coulomb sign(qd)`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (77 ops for this part; the Lagrangian terms would take 103).
+    /// Computed by symbolic recursive Newton-Euler passes (77 ops for this part; the Lagrangian terms would take 109).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 77 (29 add, 42 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 77 (29 add, 42 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1003,11 +1004,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 68). `D` is computed from the Lagrangian terms (18 ops for this part; the symbolic composite-rigid-body algorithm would take 29).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (59 ops for this part; the Lagrangian terms would take 77). `D` is computed from the Lagrangian terms (21 ops for this part; the symbolic composite-rigid-body algorithm would take 29).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 111 (41 add, 60 mul, 3 div, 7 trig, 0 sqrt).
+    /// Operation count after CSE: 112 (41 add, 62 mul, 3 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1048,16 +1049,16 @@ pub mod f32 {
         let bi_link1_fbx = 2.0 * bi_link1_ax;
         let bi_link1_ny = bi_link2_ny + 0.3 * bi_link2_rfx + 0.15 * bi_link1_fbx;
         // D and tau - C qd - G - F for the solve
-        let c_phi2_phi3 = libm::cosf(phi2 + phi3);
         let s15_t0 = 0.0125 * c_phi3;
-        let s15_t1 = 0.0075 * c_phi2_phi3;
-        let s15_t2 = s15_t0 + 0.06436667;
-        let s15_t3 = 0.00625 * c_phi3 + 0.001716667;
-        let d0_0 = s15_t0 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.30456668;
-        let d0_1 = s15_t1 + 0.09375 * c_phi2 + s15_t2;
-        let d0_2 = s15_t1 + s15_t3;
-        let d1_1 = s15_t2;
-        let d1_2 = s15_t3;
+        let s15_t1 = s15_t0 + 0.06436667;
+        let s15_t2 = 0.00625 * c_phi3 + 0.001716667;
+        let s15_t3 = c_phi2 * c_phi3 - s_phi2 * s_phi3;
+        let s15_t4 = 0.0075 * s15_t3;
+        let d0_0 = s15_t0 + 0.1875 * c_phi2 + 0.015 * s15_t3 + 0.30456668;
+        let d0_1 = 0.09375 * c_phi2 + s15_t1 + s15_t4;
+        let d0_2 = s15_t2 + s15_t4;
+        let d1_1 = s15_t1;
+        let d1_2 = s15_t2;
         let d2_2 = 0.001716667;
         let b0 = phi1_tau - bi_link1_ny;
         let b1 = phi2_tau - bi_link2_ny;
@@ -1082,11 +1083,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (35 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 58).
+    /// Computed from `1/2 qd^T D qd` (38 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 58).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 35 (14 add, 18 mul, 0 div, 3 trig, 0 sqrt).
+    /// Operation count after CSE: 38 (14 add, 20 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1096,18 +1097,18 @@ pub mod f32 {
     pub fn kinetic_energy(q: &[f32; 3], qd: &[f32; 3]) -> f32 {
         let [_, phi2, phi3] = *q;
         let [phi1_d, phi2_d, phi3_d] = *qd;
-        let c_phi2 = libm::cosf(phi2);
-        let c_phi3 = libm::cosf(phi3);
-        let c_phi2_phi3 = libm::cosf(phi2 + phi3);
+        let (s_phi2, c_phi2) = libm::sincosf(phi2);
+        let (s_phi3, c_phi3) = libm::sincosf(phi3);
         let t0 = 0.0125 * c_phi3;
-        let t1 = 0.0075 * c_phi2_phi3;
-        let t2 = t0 + 0.06436667;
-        let t3 = 0.00625 * c_phi3 + 0.001716667;
-        t3 * phi2_d * phi3_d + 0.0008583335 * phi3_d * phi3_d
+        let t1 = t0 + 0.06436667;
+        let t2 = 0.00625 * c_phi3 + 0.001716667;
+        let t3 = c_phi2 * c_phi3 - s_phi2 * s_phi3;
+        let t4 = 0.0075 * t3;
+        t2 * phi2_d * phi3_d + 0.0008583335 * phi3_d * phi3_d
             + 0.5
-                * ((t0 + 0.015 * c_phi2_phi3 + 0.1875 * c_phi2 + 0.30456668) * phi1_d
-                    * phi1_d + t2 * phi2_d * phi2_d)
-            + phi1_d * (phi2_d * (t1 + 0.09375 * c_phi2 + t2) + phi3_d * (t1 + t3))
+                * (t1 * phi2_d * phi2_d
+                    + phi1_d * phi1_d * (t0 + 0.1875 * c_phi2 + 0.015 * t3 + 0.30456668))
+            + phi1_d * (phi2_d * (0.09375 * c_phi2 + t1 + t4) + phi3_d * (t2 + t4))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///

@@ -45,7 +45,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 81 (25 add, 44 mul, 0 div, 12 trig, 0 sqrt).
+    /// Operation count after CSE: 81 (25 add, 44 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -107,7 +107,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 65 (19 add, 36 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 65 (19 add, 36 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -168,7 +168,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 99 (34 add, 55 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 99 (34 add, 55 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -222,7 +222,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 172 (58 add, 104 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 172 (58 add, 104 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -331,7 +331,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 203 (71 add, 122 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 203 (71 add, 122 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -413,11 +413,11 @@ pub mod f64 {
     ///
     /// Returns `D` (6 x 6); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 391).
+    /// Computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 388).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 268 (113 add, 147 mul, 0 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 268 (113 add, 147 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -607,7 +607,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 29 (7 add, 14 mul, 0 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 29 (7 add, 14 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -638,11 +638,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (417 ops for this part; the Lagrangian terms would take 1315).
+    /// Computed by symbolic recursive Newton-Euler passes (417 ops for this part; the Lagrangian terms would take 1326).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 417 (170 add, 237 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 417 (170 add, 237 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -824,11 +824,11 @@ pub mod f64 {
     ///
     /// Returns `C` (6 x 6), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (1063 ops for this part; the Lagrangian terms would take 1518).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (1063 ops for this part; the Lagrangian terms would take 1523).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1063 (440 add, 615 mul, 0 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 1063 (440 add, 615 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1365,11 +1365,11 @@ pub mod f64 {
     ///
     /// Returns `c` (6 x 36) with `c[i][j * 6 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (865 ops for this part; the Lagrangian terms would take 1752).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (865 ops for this part; the Lagrangian terms would take 1748).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 865 (317 add, 540 mul, 0 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 865 (317 add, 540 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2042,11 +2042,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (475 ops for this part; the Lagrangian terms would take 1628).
+    /// Computed by symbolic recursive Newton-Euler passes (475 ops for this part; the Lagrangian terms would take 1629).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 475 (202 add, 263 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 475 (202 add, 263 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2245,11 +2245,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (421 ops for this part; the Lagrangian terms would take 1330). `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 391).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (421 ops for this part; the Lagrangian terms would take 1346). `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 388).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 891 (362 add, 513 mul, 6 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 891 (362 add, 513 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2635,11 +2635,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (281 ops for this part; `1/2 qd^T D qd` would take 437).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (281 ops for this part; `1/2 qd^T D qd` would take 434).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 281 (115 add, 156 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 281 (115 add, 156 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2764,7 +2764,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 20 (6 add, 7 mul, 0 div, 7 trig, 0 sqrt).
+    /// Operation count after CSE: 20 (6 add, 7 mul, 0 div, 7 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2786,11 +2786,11 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1699 ops for this part; the derivatives of the Lagrangian terms would take 3899).
+    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1699 ops for this part; the derivatives of the Lagrangian terms would take 3888).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1699 (697 add, 992 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 1699 (697 add, 992 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3543,11 +3543,11 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1351 ops for this part; the derivatives of the Lagrangian terms would take 1401).
+    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1351 ops for this part; the derivatives of the Lagrangian terms would take 1412).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1351 (546 add, 795 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 1351 (546 add, 795 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4195,11 +4195,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (421 ops for this part; the Lagrangian terms would take 1330). `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 391). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1699 ops for this part; the derivatives of the Lagrangian terms would take 3899).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (421 ops for this part; the Lagrangian terms would take 1346). `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 388). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1699 ops for this part; the derivatives of the Lagrangian terms would take 3888).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 2907 (1208 add, 1683 mul, 6 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 2907 (1208 add, 1683 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -5373,11 +5373,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (421 ops for this part; the Lagrangian terms would take 1330). `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 391). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1351 ops for this part; the derivatives of the Lagrangian terms would take 1401).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (421 ops for this part; the Lagrangian terms would take 1346). `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 388). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1351 ops for this part; the derivatives of the Lagrangian terms would take 1412).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 2133 (874 add, 1243 mul, 6 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 2133 (874 add, 1243 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -6288,11 +6288,11 @@ pub mod f64 {
     ///
     /// Returns `D^-1` (6 x 6) by an unrolled `L D L^T` factorisation and one solve per column of the identity. Defined where `D` is positive definite (not finite where a pivot is zero; no panic).
     ///
-    /// `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 391).
+    /// `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 388).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 633 (241 add, 378 mul, 6 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 633 (241 add, 378 mul, 6 div, 8 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -6572,11 +6572,11 @@ pub mod f64 {
     ///
     /// Returns `dD/dt` (6 x 6, symmetric). Units kg m^2/s (or kg m/s, kg/s).
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (679 ops for this part; the Lagrangian terms would take 1154).
+    /// Computed by forward-mode tangents of the staged mass matrix (679 ops for this part; the Lagrangian terms would take 1164).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 679 (266 add, 405 mul, 0 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 679 (266 add, 405 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -6923,7 +6923,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1524 (558 add, 956 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 1524 (558 add, 956 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -8204,7 +8204,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1124 (415 add, 699 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 1124 (415 add, 699 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -9153,7 +9153,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 257 (74 add, 173 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 257 (74 add, 173 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -9326,7 +9326,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 190 (52 add, 128 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 190 (52 add, 128 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -9511,7 +9511,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 81 (25 add, 44 mul, 0 div, 12 trig, 0 sqrt).
+    /// Operation count after CSE: 81 (25 add, 44 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -9573,7 +9573,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 65 (19 add, 36 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 65 (19 add, 36 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -9634,7 +9634,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 99 (34 add, 55 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 99 (34 add, 55 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -9688,7 +9688,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 172 (58 add, 104 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 172 (58 add, 104 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -9797,7 +9797,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 203 (71 add, 122 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 203 (71 add, 122 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -9879,11 +9879,11 @@ pub mod f32 {
     ///
     /// Returns `D` (6 x 6); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 391).
+    /// Computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 388).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 268 (113 add, 147 mul, 0 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 268 (113 add, 147 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -10073,7 +10073,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 29 (7 add, 14 mul, 0 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 29 (7 add, 14 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -10104,11 +10104,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (417 ops for this part; the Lagrangian terms would take 1315).
+    /// Computed by symbolic recursive Newton-Euler passes (417 ops for this part; the Lagrangian terms would take 1326).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 417 (170 add, 237 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 417 (170 add, 237 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -10290,11 +10290,11 @@ pub mod f32 {
     ///
     /// Returns `C` (6 x 6), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (1063 ops for this part; the Lagrangian terms would take 1518).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (1063 ops for this part; the Lagrangian terms would take 1523).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1063 (440 add, 615 mul, 0 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 1063 (440 add, 615 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -10831,11 +10831,11 @@ pub mod f32 {
     ///
     /// Returns `c` (6 x 36) with `c[i][j * 6 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (865 ops for this part; the Lagrangian terms would take 1752).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (865 ops for this part; the Lagrangian terms would take 1748).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 865 (317 add, 540 mul, 0 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 865 (317 add, 540 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -11508,11 +11508,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (475 ops for this part; the Lagrangian terms would take 1628).
+    /// Computed by symbolic recursive Newton-Euler passes (475 ops for this part; the Lagrangian terms would take 1629).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 475 (202 add, 263 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 475 (202 add, 263 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -11709,11 +11709,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (421 ops for this part; the Lagrangian terms would take 1330). `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 391).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (421 ops for this part; the Lagrangian terms would take 1346). `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 388).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 891 (362 add, 513 mul, 6 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 891 (362 add, 513 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -12099,11 +12099,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (281 ops for this part; `1/2 qd^T D qd` would take 437).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (281 ops for this part; `1/2 qd^T D qd` would take 434).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 281 (115 add, 156 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 281 (115 add, 156 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -12228,7 +12228,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 20 (6 add, 7 mul, 0 div, 7 trig, 0 sqrt).
+    /// Operation count after CSE: 20 (6 add, 7 mul, 0 div, 7 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -12250,11 +12250,11 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1699 ops for this part; the derivatives of the Lagrangian terms would take 3899).
+    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1699 ops for this part; the derivatives of the Lagrangian terms would take 3888).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1699 (697 add, 992 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 1699 (697 add, 992 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -13007,11 +13007,11 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1351 ops for this part; the derivatives of the Lagrangian terms would take 1401).
+    /// Computed by forward-mode tangents of the staged Newton-Euler pass (1351 ops for this part; the derivatives of the Lagrangian terms would take 1412).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1351 (546 add, 795 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 1351 (546 add, 795 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -13659,11 +13659,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (421 ops for this part; the Lagrangian terms would take 1330). `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 391). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1699 ops for this part; the derivatives of the Lagrangian terms would take 3899).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (421 ops for this part; the Lagrangian terms would take 1346). `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 388). `d tau / dq` is computed by forward-mode tangents of the staged Newton-Euler pass (1699 ops for this part; the derivatives of the Lagrangian terms would take 3888).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 2907 (1208 add, 1683 mul, 6 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 2907 (1208 add, 1683 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -14837,11 +14837,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (421 ops for this part; the Lagrangian terms would take 1330). `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 391). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1351 ops for this part; the derivatives of the Lagrangian terms would take 1401).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (421 ops for this part; the Lagrangian terms would take 1346). `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 388). `d tau / dqd` is computed by forward-mode tangents of the staged Newton-Euler pass (1351 ops for this part; the derivatives of the Lagrangian terms would take 1412).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 2133 (874 add, 1243 mul, 6 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 2133 (874 add, 1243 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -15752,11 +15752,11 @@ pub mod f32 {
     ///
     /// Returns `D^-1` (6 x 6) by an unrolled `L D L^T` factorisation and one solve per column of the identity. Defined where `D` is positive definite (not finite where a pivot is zero; no panic).
     ///
-    /// `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 391).
+    /// `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 388).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 633 (241 add, 378 mul, 6 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 633 (241 add, 378 mul, 6 div, 8 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -16036,11 +16036,11 @@ pub mod f32 {
     ///
     /// Returns `dD/dt` (6 x 6, symmetric). Units kg m^2/s (or kg m/s, kg/s).
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (679 ops for this part; the Lagrangian terms would take 1154).
+    /// Computed by forward-mode tangents of the staged mass matrix (679 ops for this part; the Lagrangian terms would take 1164).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 679 (266 add, 405 mul, 0 div, 8 trig, 0 sqrt).
+    /// Operation count after CSE: 679 (266 add, 405 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -16387,7 +16387,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1524 (558 add, 956 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 1524 (558 add, 956 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -17668,7 +17668,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1124 (415 add, 699 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 1124 (415 add, 699 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -18611,7 +18611,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 257 (74 add, 173 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 257 (74 add, 173 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -18784,7 +18784,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 190 (52 add, 128 mul, 0 div, 10 trig, 0 sqrt).
+    /// Operation count after CSE: 190 (52 add, 128 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///

@@ -38,7 +38,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 31 (3 add, 24 mul, 0 div, 2 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 31 (3 add, 24 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -67,11 +67,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (131 ops for this part; the expanded products would take 158).
+    /// Computed by link-by-link products of the frame transforms (131 ops for this part; the expanded products would take 159).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 131 (39 add, 84 mul, 0 div, 4 trig, 0 sqrt, 4 special).
+    /// Operation count after CSE: 131 (39 add, 84 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -158,11 +158,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (231 ops for this part; the expanded products would take 526).
+    /// Computed by link-by-link products of the frame transforms (231 ops for this part; the expanded products would take 530).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 231 (75 add, 144 mul, 0 div, 6 trig, 0 sqrt, 6 special).
+    /// Operation count after CSE: 231 (75 add, 144 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 6 special).
     ///
     /// # Arguments
     ///
@@ -292,11 +292,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (601 ops for this part; the expanded products would take 1137).
+    /// Computed by link-by-link products of the frame transforms (601 ops for this part; the expanded products would take 1145).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 601 (197 add, 386 mul, 0 div, 6 trig, 0 sqrt, 12 special).
+    /// Operation count after CSE: 601 (197 add, 386 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 12 special).
     ///
     /// # Arguments
     ///
@@ -575,11 +575,11 @@ pub mod f64 {
     ///
     /// Returns `Jdot` (6 x 6, row-major; rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6 angular, base-frame coordinates); column `k` belongs to `q[k]`.
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (2332 ops for this part; the derivatives of the expanded Jacobian would take 7124).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (2332 ops for this part; the derivatives of the expanded Jacobian would take 7149).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 2332 (864 add, 1444 mul, 0 div, 6 trig, 0 sqrt, 18 special).
+    /// Operation count after CSE: 2332 (864 add, 1444 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 18 special).
     ///
     /// # Arguments
     ///
@@ -1473,11 +1473,11 @@ pub mod f64 {
     ///
     /// Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular acceleration in rad/s^2, base-frame coordinates).
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (2398 ops for this part; the derivatives of the expanded Jacobian would take 7186).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (2398 ops for this part; the derivatives of the expanded Jacobian would take 7211).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 2398 (894 add, 1480 mul, 0 div, 6 trig, 0 sqrt, 18 special).
+    /// Operation count after CSE: 2398 (894 add, 1480 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 18 special).
     ///
     /// # Arguments
     ///
@@ -2398,7 +2398,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -2462,7 +2462,7 @@ pub mod f64 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 457 (119 add, 310 mul, 20 div, 3 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 457 (119 add, 310 mul, 20 div, 3 trig in 2 `libm` calls, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -2719,7 +2719,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 311 (113 add, 175 mul, 18 div, 2 trig, 0 sqrt, 3 special).
+    /// Operation count after CSE: 311 (113 add, 175 mul, 18 div, 2 trig in 1 `libm` call, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -2834,7 +2834,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 18 (4 add, 12 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 18 (4 add, 12 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2871,7 +2871,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 14 (5 add, 7 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 14 (5 add, 7 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2894,7 +2894,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 58 (11 add, 38 mul, 0 div, 5 trig, 0 sqrt, 4 special).
+    /// Operation count after CSE: 59 (11 add, 40 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -2913,23 +2913,25 @@ pub mod f64 {
         let t03 = sphj0(t00);
         let t04 = t02 * kappa1 * kappa1;
         let (s_phi2, c_phi2) = libm::sincos(phi2);
-        let t05 = libm::cos(phi1 - phi2);
-        let t06 = c_phi1 * s_phi1;
-        let t07 = kappa2 * s_arc;
-        let t08 = sphj0(t07);
-        let t09 = s_arc * t08;
-        let t10 = sphj0(0.5 * t07);
-        let t11 = t10 * t10 * kappa2 * s_arc * s_arc;
-        let t12 = 0.5 * t11;
-        let t13 = t04 * -6.4e-5 * t11;
-        let t14 = c_phi2 * t13;
-        let t15 = s_phi2 * t13;
-        let t16 = 0.000128 * kappa1 * t02 + t00 * t03 * t09;
+        let t05 = c_phi1 * s_phi1;
+        let t06 = kappa2 * s_arc;
+        let t07 = sphj0(t06);
+        let t08 = s_arc * t07;
+        let t09 = sphj0(0.5 * t06);
+        let t10 = t09 * t09 * kappa2 * s_arc * s_arc;
+        let t11 = 0.5 * t10;
+        let t12 = t04 * -6.4e-5 * t10;
+        let t13 = c_phi2 * t12;
+        let t14 = s_phi2 * t12;
+        let t15 = 0.000128 * kappa1 * t02 + t00 * t03 * t08;
         // outputs
         [
-            c_phi2 * t12 + c_phi1 * c_phi1 * t14 + t06 * t15 + c_phi1 * t16,
-            s_phi2 * t12 + t06 * t14 + s_phi1 * s_phi1 * t15 + s_phi1 * t16,
-            t09 - 0.000128 * t04 * t09 + t03 * (0.016 - 0.008 * kappa1 * t05 * t11),
+            c_phi2 * t11 + c_phi1 * c_phi1 * t13 + t05 * t14 + c_phi1 * t15,
+            s_phi2 * t11 + t05 * t13 + s_phi1 * s_phi1 * t14 + s_phi1 * t15,
+            t08 - 0.000128 * t04 * t08
+                + t03
+                    * (0.016
+                        - 0.008 * kappa1 * (c_phi1 * c_phi2 + s_phi1 * s_phi2) * t10),
         ]
     }
     /// The actuator-space Jacobian `J_spec` of soft segment `seg2`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg2`.
@@ -2979,7 +2981,7 @@ pub mod f64 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 458 (120 add, 310 mul, 20 div, 3 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 458 (120 add, 310 mul, 20 div, 3 trig in 2 `libm` calls, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -3232,7 +3234,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 531 (171 add, 330 mul, 18 div, 4 trig, 0 sqrt, 8 special).
+    /// Operation count after CSE: 531 (171 add, 330 mul, 18 div, 4 trig in 2 `libm` calls, 0 sqrt, 8 special).
     ///
     /// # Arguments
     ///
@@ -3420,7 +3422,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 36 (8 add, 24 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (8 add, 24 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3467,7 +3469,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3495,7 +3497,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 171 (48 add, 107 mul, 0 div, 10 trig, 0 sqrt, 6 special).
+    /// Operation count after CSE: 175 (48 add, 115 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 6 special).
     ///
     /// # Arguments
     ///
@@ -3517,62 +3519,59 @@ pub mod f64 {
         let t05 = t04 * t04;
         let t06 = sphj0(0.006 * kappa2);
         let t07 = t05 * kappa2 * kappa2;
-        let t08 = libm::cos(phi1 - phi2);
         let (s_phi3, c_phi3) = libm::sincos(phi3);
-        let t09 = -phi3;
-        let t10 = libm::cos(phi2 + t09);
-        let s_phi1_phi3 = libm::sin(phi1 + phi3);
-        let t11 = libm::cos(phi1 + t09);
-        let t12 = 0.000128 * kappa1 * t01;
-        let t13 = kappa1 * t02;
-        let t14 = c_phi2 * s_phi2;
-        let t15 = kappa2 * t06;
-        let t16 = kappa2 * t05;
-        let t17 = c_phi1 * t13;
-        let t18 = s_phi1 * t13;
-        let t19 = c_phi1 * c_phi1 * t03;
-        let t20 = s_phi1 * s_phi1 * t03;
-        let t21 = t03 * c_phi1 * s_phi1;
-        let t22 = -2.304e-9 * t16;
-        let t23 = s_phi2 * s_phi2 * s_phi3;
-        let t24 = c_phi2 * c_phi2 * c_phi3;
-        let t25 = c_phi3 * t14;
-        let t26 = s_phi3 * t14;
-        let t27 = c_phi2 * t19 + s_phi2 * t21;
-        let t28 = c_phi2 * t21 + s_phi2 * t20;
-        let t29 = kappa3 * s_arc;
-        let t30 = sphj0(t29);
-        let t31 = s_arc * t30;
-        let t32 = sphj0(0.5 * t29);
-        let t33 = t32 * t32 * kappa3 * s_arc * s_arc;
-        let t34 = 0.5 * t33;
-        let t35 = -6.4e-5 * t33;
-        let t36 = c_phi3 * t35;
-        let t37 = t07 * t33;
-        let t38 = -9e-6 * t37;
-        let t39 = 1.152e-9 * t37;
-        let t40 = t21 * t39;
-        let t41 = s_phi3 * t35;
-        let t42 = t15 * t31;
-        let t43 = -7.68e-7 * t42;
-        let t44 = t07 * t31;
-        let t45 = t15 * t10 * t33;
-        let t46 = 9.6e-5 * t06 + 0.016 * t31 - 2.88e-7 * t44 - 4.8e-5 * t45;
-        let t47 = 1.8e-5 * t16 + 0.006 * t42;
-        let t48 = t38 + t19 * t39;
-        let t49 = t38 + t20 * t39;
+        let t08 = 0.000128 * kappa1 * t01;
+        let t09 = kappa1 * t02;
+        let t10 = c_phi2 * s_phi2;
+        let t11 = kappa2 * t06;
+        let t12 = kappa2 * t05;
+        let t13 = c_phi1 * t09;
+        let t14 = s_phi1 * t09;
+        let t15 = c_phi1 * c_phi1 * t03;
+        let t16 = s_phi1 * s_phi1 * t03;
+        let t17 = t03 * c_phi1 * s_phi1;
+        let t18 = -2.304e-9 * t12;
+        let t19 = s_phi2 * s_phi2 * s_phi3;
+        let t20 = c_phi2 * c_phi2 * c_phi3;
+        let t21 = c_phi3 * t10;
+        let t22 = s_phi3 * t10;
+        let t23 = c_phi2 * t15 + s_phi2 * t17;
+        let t24 = c_phi2 * t17 + s_phi2 * t16;
+        let t25 = kappa3 * s_arc;
+        let t26 = sphj0(t25);
+        let t27 = s_arc * t26;
+        let t28 = sphj0(0.5 * t25);
+        let t29 = t28 * t28 * kappa3 * s_arc * s_arc;
+        let t30 = 0.5 * t29;
+        let t31 = -6.4e-5 * t29;
+        let t32 = c_phi3 * t31;
+        let t33 = t07 * t29;
+        let t34 = -9e-6 * t33;
+        let t35 = 1.152e-9 * t33;
+        let t36 = t17 * t35;
+        let t37 = s_phi3 * t31;
+        let t38 = t11 * t27;
+        let t39 = -7.68e-7 * t38;
+        let t40 = t07 * t27;
+        let t41 = t11 * (c_phi2 * c_phi3 + s_phi2 * s_phi3) * t29;
+        let t42 = 9.6e-5 * t06 + 0.016 * t27 - 2.88e-7 * t40 - 4.8e-5 * t41;
+        let t43 = 1.8e-5 * t12 + 0.006 * t38;
+        let t44 = t34 + t15 * t35;
+        let t45 = t34 + t16 * t35;
         // outputs
         [
-            c_phi1 * t12 + t22 * t27 + c_phi3 * t34 + t19 * t36 + t21 * t41 + t17 * t46
-                + c_phi2 * t47 + t24 * t48 + t26 * t48 + (t23 + t25) * t40 + t27 * t43,
-            s_phi1 * t12 + s_phi3 * t34 + t21 * t36 + t20 * t41 + t18 * t46
-                + s_phi2 * t47 + t22 * t28 + t23 * t49 + t25 * t49 + (t24 + t26) * t40
-                + t28 * t43,
-            0.016 * t02 + 0.006 * t06 + t31 - 1.8e-5 * t44 - 0.008 * t11 * t13 * t33
-                - 0.003 * t45
-                + t03 * (2.304e-9 * t44 - 7.68e-7 * t06 - 0.000128 * t31 + 3.84e-7 * t45)
-                + (t17 * t24 + t18 * t23 + s_phi1_phi3 * t13 * t14) * 1.44e-7 * t37
-                + t08 * t13 * (-2.88e-7 * t16 - 9.6e-5 * t42),
+            c_phi1 * t08 + t18 * t23 + c_phi3 * t30 + t15 * t32 + t17 * t37 + t13 * t42
+                + c_phi2 * t43 + t20 * t44 + t22 * t44 + (t19 + t21) * t36 + t23 * t39,
+            s_phi1 * t08 + s_phi3 * t30 + t17 * t32 + t16 * t37 + t14 * t42
+                + s_phi2 * t43 + t18 * t24 + t19 * t45 + t21 * t45 + (t20 + t22) * t36
+                + t24 * t39,
+            0.016 * t02 + 0.006 * t06 + t27 - 1.8e-5 * t40
+                - 0.008 * t09 * (c_phi1 * c_phi3 + s_phi1 * s_phi3) * t29 - 0.003 * t41
+                + t03 * (2.304e-9 * t40 - 7.68e-7 * t06 - 0.000128 * t27 + 3.84e-7 * t41)
+                + (t13 * t20 + t14 * t19
+                    + t09 * t10 * (s_phi1 * c_phi3 + c_phi1 * s_phi3)) * 1.44e-7 * t33
+                + t09 * (c_phi1 * c_phi2 + s_phi1 * s_phi2)
+                    * (-2.88e-7 * t12 - 9.6e-5 * t38),
         ]
     }
     /// Damped-least-squares cable step for soft segment `seg3`: the cable length changes that move its frame origin by `dp`.
@@ -3583,7 +3582,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 812 (257 add, 517 mul, 18 div, 6 trig, 0 sqrt, 14 special).
+    /// Operation count after CSE: 812 (257 add, 517 mul, 18 div, 6 trig in 3 `libm` calls, 0 sqrt, 14 special).
     ///
     /// # Arguments
     ///
@@ -3862,7 +3861,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 80 (20 add, 52 mul, 0 div, 6 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 80 (20 add, 52 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -3924,7 +3923,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 50 (18 add, 25 mul, 0 div, 6 trig, 0 sqrt, 1 special).
+    /// Operation count after CSE: 50 (18 add, 25 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 1 special).
     ///
     /// # Arguments
     ///
@@ -3975,7 +3974,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 31 (3 add, 24 mul, 0 div, 2 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 31 (3 add, 24 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -4004,11 +4003,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (131 ops for this part; the expanded products would take 158).
+    /// Computed by link-by-link products of the frame transforms (131 ops for this part; the expanded products would take 159).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 131 (39 add, 84 mul, 0 div, 4 trig, 0 sqrt, 4 special).
+    /// Operation count after CSE: 131 (39 add, 84 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -4095,11 +4094,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (231 ops for this part; the expanded products would take 526).
+    /// Computed by link-by-link products of the frame transforms (231 ops for this part; the expanded products would take 530).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 231 (75 add, 144 mul, 0 div, 6 trig, 0 sqrt, 6 special).
+    /// Operation count after CSE: 231 (75 add, 144 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 6 special).
     ///
     /// # Arguments
     ///
@@ -4229,11 +4228,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (601 ops for this part; the expanded products would take 1137).
+    /// Computed by link-by-link products of the frame transforms (601 ops for this part; the expanded products would take 1145).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 601 (197 add, 386 mul, 0 div, 6 trig, 0 sqrt, 12 special).
+    /// Operation count after CSE: 601 (197 add, 386 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 12 special).
     ///
     /// # Arguments
     ///
@@ -4512,11 +4511,11 @@ pub mod f32 {
     ///
     /// Returns `Jdot` (6 x 6, row-major; rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6 angular, base-frame coordinates); column `k` belongs to `q[k]`.
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (2332 ops for this part; the derivatives of the expanded Jacobian would take 7124).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (2332 ops for this part; the derivatives of the expanded Jacobian would take 7149).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 2332 (864 add, 1444 mul, 0 div, 6 trig, 0 sqrt, 18 special).
+    /// Operation count after CSE: 2332 (864 add, 1444 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 18 special).
     ///
     /// # Arguments
     ///
@@ -5410,11 +5409,11 @@ pub mod f32 {
     ///
     /// Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular acceleration in rad/s^2, base-frame coordinates).
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (2398 ops for this part; the derivatives of the expanded Jacobian would take 7186).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (2398 ops for this part; the derivatives of the expanded Jacobian would take 7211).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 2398 (894 add, 1480 mul, 0 div, 6 trig, 0 sqrt, 18 special).
+    /// Operation count after CSE: 2398 (894 add, 1480 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 18 special).
     ///
     /// # Arguments
     ///
@@ -6335,7 +6334,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -6397,7 +6396,7 @@ pub mod f32 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 457 (119 add, 310 mul, 20 div, 3 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 457 (119 add, 310 mul, 20 div, 3 trig in 2 `libm` calls, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -6635,7 +6634,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 311 (113 add, 175 mul, 18 div, 2 trig, 0 sqrt, 3 special).
+    /// Operation count after CSE: 311 (113 add, 175 mul, 18 div, 2 trig in 1 `libm` call, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -6750,7 +6749,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 18 (4 add, 12 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 18 (4 add, 12 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -6787,7 +6786,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 14 (5 add, 7 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 14 (5 add, 7 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -6810,7 +6809,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 58 (11 add, 38 mul, 0 div, 5 trig, 0 sqrt, 4 special).
+    /// Operation count after CSE: 59 (11 add, 40 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -6829,23 +6828,25 @@ pub mod f32 {
         let t03 = sphj0(t00);
         let t04 = t02 * kappa1 * kappa1;
         let (s_phi2, c_phi2) = libm::sincosf(phi2);
-        let t05 = libm::cosf(phi1 - phi2);
-        let t06 = c_phi1 * s_phi1;
-        let t07 = kappa2 * s_arc;
-        let t08 = sphj0(t07);
-        let t09 = s_arc * t08;
-        let t10 = sphj0(0.5 * t07);
-        let t11 = t10 * t10 * kappa2 * s_arc * s_arc;
-        let t12 = 0.5 * t11;
-        let t13 = t04 * -6.4e-5 * t11;
-        let t14 = c_phi2 * t13;
-        let t15 = s_phi2 * t13;
-        let t16 = 0.000128 * kappa1 * t02 + t00 * t03 * t09;
+        let t05 = c_phi1 * s_phi1;
+        let t06 = kappa2 * s_arc;
+        let t07 = sphj0(t06);
+        let t08 = s_arc * t07;
+        let t09 = sphj0(0.5 * t06);
+        let t10 = t09 * t09 * kappa2 * s_arc * s_arc;
+        let t11 = 0.5 * t10;
+        let t12 = t04 * -6.4e-5 * t10;
+        let t13 = c_phi2 * t12;
+        let t14 = s_phi2 * t12;
+        let t15 = 0.000128 * kappa1 * t02 + t00 * t03 * t08;
         // outputs
         [
-            c_phi2 * t12 + c_phi1 * c_phi1 * t14 + t06 * t15 + c_phi1 * t16,
-            s_phi2 * t12 + t06 * t14 + s_phi1 * s_phi1 * t15 + s_phi1 * t16,
-            t09 - 0.000128 * t04 * t09 + t03 * (0.016 - 0.008 * kappa1 * t05 * t11),
+            c_phi2 * t11 + c_phi1 * c_phi1 * t13 + t05 * t14 + c_phi1 * t15,
+            s_phi2 * t11 + t05 * t13 + s_phi1 * s_phi1 * t14 + s_phi1 * t15,
+            t08 - 0.000128 * t04 * t08
+                + t03
+                    * (0.016
+                        - 0.008 * kappa1 * (c_phi1 * c_phi2 + s_phi1 * s_phi2) * t10),
         ]
     }
     /// The actuator-space Jacobian `J_spec` of soft segment `seg2`: `d(kappa, phi, l)/d(l1, l2, l3)`, the derivative of `cable_inverse_seg2`.
@@ -6893,7 +6894,7 @@ pub mod f32 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 458 (120 add, 310 mul, 20 div, 3 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 458 (120 add, 310 mul, 20 div, 3 trig in 2 `libm` calls, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -7126,7 +7127,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 531 (171 add, 330 mul, 18 div, 4 trig, 0 sqrt, 8 special).
+    /// Operation count after CSE: 531 (171 add, 330 mul, 18 div, 4 trig in 2 `libm` calls, 0 sqrt, 8 special).
     ///
     /// # Arguments
     ///
@@ -7310,7 +7311,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 36 (8 add, 24 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (8 add, 24 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -7357,7 +7358,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -7384,7 +7385,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 171 (48 add, 107 mul, 0 div, 10 trig, 0 sqrt, 6 special).
+    /// Operation count after CSE: 175 (48 add, 115 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 6 special).
     ///
     /// # Arguments
     ///
@@ -7406,62 +7407,59 @@ pub mod f32 {
         let t05 = t04 * t04;
         let t06 = sphj0(0.006 * kappa2);
         let t07 = t05 * kappa2 * kappa2;
-        let t08 = libm::cosf(phi1 - phi2);
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
-        let t09 = -phi3;
-        let t10 = libm::cosf(phi2 + t09);
-        let s_phi1_phi3 = libm::sinf(phi1 + phi3);
-        let t11 = libm::cosf(phi1 + t09);
-        let t12 = 0.000128 * kappa1 * t01;
-        let t13 = kappa1 * t02;
-        let t14 = c_phi2 * s_phi2;
-        let t15 = kappa2 * t06;
-        let t16 = kappa2 * t05;
-        let t17 = c_phi1 * t13;
-        let t18 = s_phi1 * t13;
-        let t19 = c_phi1 * c_phi1 * t03;
-        let t20 = s_phi1 * s_phi1 * t03;
-        let t21 = t03 * c_phi1 * s_phi1;
-        let t22 = -2.304e-9 * t16;
-        let t23 = s_phi2 * s_phi2 * s_phi3;
-        let t24 = c_phi2 * c_phi2 * c_phi3;
-        let t25 = c_phi3 * t14;
-        let t26 = s_phi3 * t14;
-        let t27 = c_phi2 * t19 + s_phi2 * t21;
-        let t28 = c_phi2 * t21 + s_phi2 * t20;
-        let t29 = kappa3 * s_arc;
-        let t30 = sphj0(t29);
-        let t31 = s_arc * t30;
-        let t32 = sphj0(0.5 * t29);
-        let t33 = t32 * t32 * kappa3 * s_arc * s_arc;
-        let t34 = 0.5 * t33;
-        let t35 = -6.4e-5 * t33;
-        let t36 = c_phi3 * t35;
-        let t37 = t07 * t33;
-        let t38 = -9e-6 * t37;
-        let t39 = 1.152e-9 * t37;
-        let t40 = t21 * t39;
-        let t41 = s_phi3 * t35;
-        let t42 = t15 * t31;
-        let t43 = -7.68e-7 * t42;
-        let t44 = t07 * t31;
-        let t45 = t15 * t10 * t33;
-        let t46 = 9.6e-5 * t06 + 0.016 * t31 - 2.88e-7 * t44 - 4.8e-5 * t45;
-        let t47 = 1.8e-5 * t16 + 0.006 * t42;
-        let t48 = t38 + t19 * t39;
-        let t49 = t38 + t20 * t39;
+        let t08 = 0.000128 * kappa1 * t01;
+        let t09 = kappa1 * t02;
+        let t10 = c_phi2 * s_phi2;
+        let t11 = kappa2 * t06;
+        let t12 = kappa2 * t05;
+        let t13 = c_phi1 * t09;
+        let t14 = s_phi1 * t09;
+        let t15 = c_phi1 * c_phi1 * t03;
+        let t16 = s_phi1 * s_phi1 * t03;
+        let t17 = t03 * c_phi1 * s_phi1;
+        let t18 = -2.304e-9 * t12;
+        let t19 = s_phi2 * s_phi2 * s_phi3;
+        let t20 = c_phi2 * c_phi2 * c_phi3;
+        let t21 = c_phi3 * t10;
+        let t22 = s_phi3 * t10;
+        let t23 = c_phi2 * t15 + s_phi2 * t17;
+        let t24 = c_phi2 * t17 + s_phi2 * t16;
+        let t25 = kappa3 * s_arc;
+        let t26 = sphj0(t25);
+        let t27 = s_arc * t26;
+        let t28 = sphj0(0.5 * t25);
+        let t29 = t28 * t28 * kappa3 * s_arc * s_arc;
+        let t30 = 0.5 * t29;
+        let t31 = -6.4e-5 * t29;
+        let t32 = c_phi3 * t31;
+        let t33 = t07 * t29;
+        let t34 = -9e-6 * t33;
+        let t35 = 1.152e-9 * t33;
+        let t36 = t17 * t35;
+        let t37 = s_phi3 * t31;
+        let t38 = t11 * t27;
+        let t39 = -7.68e-7 * t38;
+        let t40 = t07 * t27;
+        let t41 = t11 * (c_phi2 * c_phi3 + s_phi2 * s_phi3) * t29;
+        let t42 = 9.6e-5 * t06 + 0.016 * t27 - 2.88e-7 * t40 - 4.8e-5 * t41;
+        let t43 = 1.8e-5 * t12 + 0.006 * t38;
+        let t44 = t34 + t15 * t35;
+        let t45 = t34 + t16 * t35;
         // outputs
         [
-            c_phi1 * t12 + t22 * t27 + c_phi3 * t34 + t19 * t36 + t21 * t41 + t17 * t46
-                + c_phi2 * t47 + t24 * t48 + t26 * t48 + (t23 + t25) * t40 + t27 * t43,
-            s_phi1 * t12 + s_phi3 * t34 + t21 * t36 + t20 * t41 + t18 * t46
-                + s_phi2 * t47 + t22 * t28 + t23 * t49 + t25 * t49 + (t24 + t26) * t40
-                + t28 * t43,
-            0.016 * t02 + 0.006 * t06 + t31 - 1.8e-5 * t44 - 0.008 * t11 * t13 * t33
-                - 0.003 * t45
-                + t03 * (2.304e-9 * t44 - 7.68e-7 * t06 - 0.000128 * t31 + 3.84e-7 * t45)
-                + (t17 * t24 + t18 * t23 + s_phi1_phi3 * t13 * t14) * 1.44e-7 * t37
-                + t08 * t13 * (-2.88e-7 * t16 - 9.6e-5 * t42),
+            c_phi1 * t08 + t18 * t23 + c_phi3 * t30 + t15 * t32 + t17 * t37 + t13 * t42
+                + c_phi2 * t43 + t20 * t44 + t22 * t44 + (t19 + t21) * t36 + t23 * t39,
+            s_phi1 * t08 + s_phi3 * t30 + t17 * t32 + t16 * t37 + t14 * t42
+                + s_phi2 * t43 + t18 * t24 + t19 * t45 + t21 * t45 + (t20 + t22) * t36
+                + t24 * t39,
+            0.016 * t02 + 0.006 * t06 + t27 - 1.8e-5 * t40
+                - 0.008 * t09 * (c_phi1 * c_phi3 + s_phi1 * s_phi3) * t29 - 0.003 * t41
+                + t03 * (2.304e-9 * t40 - 7.68e-7 * t06 - 0.000128 * t27 + 3.84e-7 * t41)
+                + (t13 * t20 + t14 * t19
+                    + t09 * t10 * (s_phi1 * c_phi3 + c_phi1 * s_phi3)) * 1.44e-7 * t33
+                + t09 * (c_phi1 * c_phi2 + s_phi1 * s_phi2)
+                    * (-2.88e-7 * t12 - 9.6e-5 * t38),
         ]
     }
     /// Damped-least-squares cable step for soft segment `seg3`: the cable length changes that move its frame origin by `dp`.
@@ -7472,7 +7470,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 812 (257 add, 517 mul, 18 div, 6 trig, 0 sqrt, 14 special).
+    /// Operation count after CSE: 812 (257 add, 517 mul, 18 div, 6 trig in 3 `libm` calls, 0 sqrt, 14 special).
     ///
     /// # Arguments
     ///
@@ -7746,7 +7744,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 80 (20 add, 52 mul, 0 div, 6 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 80 (20 add, 52 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -7806,7 +7804,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 50 (18 add, 25 mul, 0 div, 6 trig, 0 sqrt, 1 special).
+    /// Operation count after CSE: 50 (18 add, 25 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 1 special).
     ///
     /// # Arguments
     ///

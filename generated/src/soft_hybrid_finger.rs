@@ -43,7 +43,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 59 (15 add, 39 mul, 0 div, 2 trig, 1 sqrt, 2 special).
+    /// Operation count after CSE: 59 (15 add, 39 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -98,7 +98,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 68 (21 add, 42 mul, 0 div, 2 trig, 1 sqrt, 2 special).
+    /// Operation count after CSE: 68 (21 add, 42 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -170,7 +170,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 158 (48 add, 103 mul, 0 div, 2 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 158 (48 add, 103 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -286,7 +286,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 324 (106 add, 211 mul, 0 div, 2 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 324 (106 add, 211 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -417,7 +417,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 38 (10 add, 18 mul, 5 div, 2 trig, 1 sqrt, 2 special).
+    /// Operation count after CSE: 38 (10 add, 18 mul, 5 div, 2 trig in 1 `libm` call, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -449,7 +449,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 266 (92 add, 155 mul, 12 div, 2 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 266 (92 add, 155 mul, 12 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -4609,7 +4609,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 59 (15 add, 39 mul, 0 div, 2 trig, 1 sqrt, 2 special).
+    /// Operation count after CSE: 59 (15 add, 39 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -4664,7 +4664,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 68 (21 add, 42 mul, 0 div, 2 trig, 1 sqrt, 2 special).
+    /// Operation count after CSE: 68 (21 add, 42 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -4736,7 +4736,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 158 (48 add, 103 mul, 0 div, 2 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 158 (48 add, 103 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -4852,7 +4852,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 324 (106 add, 211 mul, 0 div, 2 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 324 (106 add, 211 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -4979,7 +4979,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 38 (10 add, 18 mul, 5 div, 2 trig, 1 sqrt, 2 special).
+    /// Operation count after CSE: 38 (10 add, 18 mul, 5 div, 2 trig in 1 `libm` call, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -5011,7 +5011,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 266 (92 add, 155 mul, 12 div, 2 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 266 (92 add, 155 mul, 12 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///

@@ -28,7 +28,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -57,7 +57,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig, 0 sqrt, 3 special).
+    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -88,7 +88,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -153,7 +153,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -182,7 +182,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig, 0 sqrt, 3 special).
+    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -213,7 +213,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///

@@ -28,7 +28,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -57,7 +57,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig, 0 sqrt, 4 special).
+    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -119,7 +119,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig, 0 sqrt, 3 special).
+    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -152,7 +152,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 112 (19 add, 80 mul, 0 div, 6 trig, 0 sqrt, 7 special).
+    /// Operation count after CSE: 112 (19 add, 80 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 7 special).
     ///
     /// # Arguments
     ///
@@ -226,7 +226,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -249,7 +249,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 43 (6 add, 27 mul, 0 div, 6 trig, 0 sqrt, 4 special).
+    /// Operation count after CSE: 43 (6 add, 27 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -303,7 +303,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -332,7 +332,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig, 0 sqrt, 4 special).
+    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -394,7 +394,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig, 0 sqrt, 3 special).
+    /// Operation count after CSE: 25 (1 add, 19 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 3 special).
     ///
     /// # Arguments
     ///
@@ -427,7 +427,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 112 (19 add, 80 mul, 0 div, 6 trig, 0 sqrt, 7 special).
+    /// Operation count after CSE: 112 (19 add, 80 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 7 special).
     ///
     /// # Arguments
     ///
@@ -501,7 +501,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig, 0 sqrt, 2 special).
+    /// Operation count after CSE: 14 (0 add, 10 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -524,7 +524,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 43 (6 add, 27 mul, 0 div, 6 trig, 0 sqrt, 4 special).
+    /// Operation count after CSE: 43 (6 add, 27 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 4 special).
     ///
     /// # Arguments
     ///

@@ -42,7 +42,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 11 (1 add, 8 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 11 (1 add, 8 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -69,7 +69,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 52 (16 add, 32 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 52 (16 add, 32 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -129,7 +129,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 87 (28 add, 53 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 87 (28 add, 53 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -207,7 +207,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 91 (30 add, 55 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 91 (30 add, 55 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -287,7 +287,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 101 (38 add, 57 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 101 (38 add, 57 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -374,7 +374,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 113 (44 add, 63 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 113 (44 add, 63 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -453,7 +453,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 `libm` calls, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -511,7 +511,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 `libm` calls, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -575,7 +575,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 `libm` calls, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -651,7 +651,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 `libm` calls, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -732,7 +732,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 `libm` calls, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -810,7 +810,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 536 (209 add, 286 mul, 19 div, 6 trig, 6 sqrt, 10 special).
+    /// Operation count after CSE: 536 (209 add, 286 mul, 19 div, 6 trig in 3 `libm` calls, 6 sqrt, 10 special).
     ///
     /// # Arguments
     ///
@@ -1092,11 +1092,11 @@ pub mod f64 {
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 409).
+    /// Computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 420).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 188 (76 add, 106 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 188 (76 add, 106 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1266,7 +1266,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 99 (33 add, 60 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 99 (33 add, 60 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1334,11 +1334,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1253).
+    /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1261).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 127 (43 add, 78 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 127 (43 add, 78 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1419,11 +1419,11 @@ pub mod f64 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (553 ops for this part; the Lagrangian terms would take 1323).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (553 ops for this part; the Lagrangian terms would take 1331).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 553 (207 add, 340 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 553 (207 add, 340 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1836,11 +1836,11 @@ pub mod f64 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (519 ops for this part; the Lagrangian terms would take 1423).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (519 ops for this part; the Lagrangian terms would take 1438).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 519 (189 add, 324 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 519 (189 add, 324 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2255,11 +2255,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1451).
+    /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1458).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 167 (62 add, 99 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 167 (62 add, 99 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2360,11 +2360,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1364). `D` is computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 409).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1373). `D` is computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 420).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 349 (135 add, 205 mul, 3 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 349 (135 add, 205 mul, 3 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2594,11 +2594,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 426).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 437).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2676,7 +2676,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 56 (18 add, 32 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 56 (18 add, 32 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2738,7 +2738,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 11 (1 add, 8 mul, 0 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 11 (1 add, 8 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2765,7 +2765,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 52 (16 add, 32 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 52 (16 add, 32 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2825,7 +2825,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 87 (28 add, 53 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 87 (28 add, 53 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2903,7 +2903,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 91 (30 add, 55 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 91 (30 add, 55 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2983,7 +2983,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 101 (38 add, 57 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 101 (38 add, 57 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3070,7 +3070,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 113 (44 add, 63 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 113 (44 add, 63 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3149,7 +3149,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 `libm` calls, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -3207,7 +3207,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 `libm` calls, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -3271,7 +3271,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 `libm` calls, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -3347,7 +3347,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 `libm` calls, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -3424,7 +3424,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig, 5 sqrt).
+    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 `libm` calls, 5 sqrt).
     ///
     /// # Arguments
     ///
@@ -3502,7 +3502,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 536 (209 add, 286 mul, 19 div, 6 trig, 6 sqrt, 10 special).
+    /// Operation count after CSE: 536 (209 add, 286 mul, 19 div, 6 trig in 3 `libm` calls, 6 sqrt, 10 special).
     ///
     /// # Arguments
     ///
@@ -3784,11 +3784,11 @@ pub mod f32 {
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 409).
+    /// Computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 420).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 188 (76 add, 106 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 188 (76 add, 106 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3958,7 +3958,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 99 (33 add, 60 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 99 (33 add, 60 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4026,11 +4026,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1253).
+    /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1261).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 127 (43 add, 78 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 127 (43 add, 78 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4111,11 +4111,11 @@ pub mod f32 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (553 ops for this part; the Lagrangian terms would take 1323).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (553 ops for this part; the Lagrangian terms would take 1331).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 553 (207 add, 340 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 553 (207 add, 340 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4528,11 +4528,11 @@ pub mod f32 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (519 ops for this part; the Lagrangian terms would take 1423).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (519 ops for this part; the Lagrangian terms would take 1438).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 519 (189 add, 324 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 519 (189 add, 324 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4947,11 +4947,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1451).
+    /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1458).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 167 (62 add, 99 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 167 (62 add, 99 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -5052,11 +5052,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1364). `D` is computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 409).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1373). `D` is computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 420).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 349 (135 add, 205 mul, 3 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 349 (135 add, 205 mul, 3 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -5286,11 +5286,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 426).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 437).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -5368,7 +5368,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 56 (18 add, 32 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 56 (18 add, 32 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///

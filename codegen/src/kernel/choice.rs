@@ -1,6 +1,9 @@
 //! Formulation choice: every quantity that can be derived in two equal
-//! forms is built in both, and the one with fewer operations after CSE is
+//! forms is built in both, and the one that costs less after CSE is
 //! emitted — decided per kernel by counting, never per model by hand. The
+//! cost weighs each operation by its price ([`crate::sym::CostModel`]: a
+//! call into `libm` for a sine or cosine is worth 30–40 additions), so a form
+//! with a few more multiplications but fewer trigonometric calls wins. The
 //! forms are a *staged* one (Newton-Euler passes, the composite-rigid-body
 //! algorithm, link-by-link products, forward-mode tangents of staged code)
 //! and a *symbolic* one (Lagrangian terms, expanded products).
@@ -14,7 +17,7 @@
 //! [`Display`](std::fmt::Display) is the sentence in the kernel's docs.
 
 use super::staged::Staged;
-use crate::sym::Ctx;
+use crate::sym::{CostModel, Ctx, OpCount};
 use std::fmt;
 
 /// How the two forms are named in docs and reports: (staged, symbolic).
@@ -31,15 +34,15 @@ pub(crate) const NOT_FORMED: &str = "the symbolic mass matrix being too large to
 /// itself was over its node budget.
 pub(crate) const D_NOT_FORMED: &str = "the symbolic mass matrix being over its node budget";
 
-/// A quantity computed in whichever of its two forms costs fewer operations.
+/// A quantity computed in whichever of its two forms costs less.
 #[derive(Clone, Debug)]
 pub(crate) struct Choice {
     /// The emitted form.
     pub value: Staged,
     /// Operations of the staged form.
-    pub staged_ops: usize,
+    pub staged_ops: OpCount,
     /// Operations of the symbolic form; `None` when it was not formed.
-    pub symbolic_ops: Option<usize>,
+    pub symbolic_ops: Option<OpCount>,
     /// How the forms are named.
     pub names: FormNames,
     /// Why the symbolic form was not formed (when it was not).
@@ -58,13 +61,14 @@ impl Choice {
         }
     }
 
-    /// The cheaper of the two forms (the symbolic one on a tie), each
-    /// counted as it is emitted: after CSE with the shared factor and term
-    /// pairs computed once ([`Staged::shared_op_count`]).
+    /// The cheaper of the two forms by weighted cost (the symbolic one on a
+    /// tie), each counted as it is emitted: after CSE with the angle sums
+    /// split and the shared factor and term pairs computed once
+    /// ([`Staged::shared_op_count`]).
     pub(crate) fn cheaper(cx: &mut Ctx, staged: Staged, symbolic: Staged) -> Choice {
         let (a, b) = (staged.shared_op_count(cx), symbolic.shared_op_count(cx));
         Choice {
-            value: if a < b { staged } else { symbolic },
+            value: if a.cost() < b.cost() { staged } else { symbolic },
             staged_ops: a,
             symbolic_ops: Some(b),
             names: DYNAMICS_FORMS,
@@ -80,7 +84,7 @@ impl Choice {
 
     /// Whether the staged form is the emitted one.
     pub(crate) fn staged_won(&self) -> bool {
-        !matches!(self.symbolic_ops, Some(b) if self.staged_ops >= b)
+        !matches!(self.symbolic_ops, Some(b) if self.staged_ops.cost() >= b.cost())
     }
 
     /// The record of this choice for the part of a kernel called `part`
@@ -127,7 +131,7 @@ pub struct Form {
     /// What the form is, in words.
     pub name: &'static str,
     /// Its operation count.
-    pub ops: Option<usize>,
+    pub ops: Option<OpCount>,
 }
 
 /// The record of one formulation choice in a kernel.
@@ -148,17 +152,34 @@ pub struct Report {
 impl fmt::Display for Report {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let (what, used, other) = (&self.part, self.used.name, self.other.name);
-        let ops = self.used.ops.unwrap_or(0);
+        let ops = self.used.ops.unwrap_or_default();
         let by = if self.staged_won { "by" } else { "from" };
         match self.other.ops {
             None => write!(
                 f,
-                "{what} {by} {used} ({ops} ops for this part; {other} were not formed, {}).",
+                "{what} {by} {used} ({} ops for this part; {other} were not formed, {}).",
+                ops.total(),
                 self.why_not
+            ),
+            // the emitted form has more operations but fewer calls: say
+            // so, the counts alone would not explain the choice
+            Some(b) if b.total() < ops.total() => write!(
+                f,
+                "{what} {by} {used} ({} ops and {} `libm` call{} for this part; {other} would take {} ops and {} calls, \
+                 a call weighing {}–{} ops).",
+                ops.total(),
+                ops.calls(),
+                if ops.calls() == 1 { "" } else { "s" },
+                b.total(),
+                b.calls(),
+                CostModel::default().call,
+                CostModel::default().sincos
             ),
             Some(b) => write!(
                 f,
-                "{what} {by} {used} ({ops} ops for this part; {other} would take {b})."
+                "{what} {by} {used} ({} ops for this part; {other} would take {}).",
+                ops.total(),
+                b.total()
             ),
         }
     }

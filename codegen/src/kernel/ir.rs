@@ -202,7 +202,9 @@ fn live_bindings(cx: &Ctx, stages: &[Stage], exprs: &[Id]) -> Vec<Vec<(SymId, Id
     kept
 }
 
-/// Stages and outputs with the factor and term pairs their products and
+/// Stages and outputs with the sines and cosines of angle sums taken from
+/// those of their parts where that is cheaper ([`Ctx::split_angle_sums`]),
+/// then the factor and term pairs their products and
 /// sums share computed once ([`Ctx::share_pairs`], kept only when it
 /// lowers the count after CSE); the bindings nothing uses are dropped.
 pub(crate) fn share_pairs(cx: &mut Ctx, stages: &[Stage], exprs: &[Id]) -> (Vec<Stage>, Vec<Id>) {
@@ -212,6 +214,7 @@ pub(crate) fn share_pairs(cx: &mut Ctx, stages: &[Stage], exprs: &[Id]) -> (Vec<
         .collect();
     let mut groups: Vec<Vec<Id>> = kept.iter().map(|s| s.iter().map(|b| b.1).collect()).collect();
     groups.push(exprs.to_vec());
+    let groups = cx.split_angle_sums(&groups);
     let mut shared = cx.share_pairs(&groups);
     let exprs = shared.pop().unwrap_or_default();
     let stages = kept

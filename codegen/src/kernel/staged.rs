@@ -52,9 +52,9 @@ impl Staged {
     /// Operations after CSE once the factor and term pairs the products
     /// and sums share are computed once, as the kernel is emitted (see
     /// [`super::ir::share_pairs`]).
-    pub(crate) fn shared_op_count(&self, cx: &mut Ctx) -> usize {
+    pub(crate) fn shared_op_count(&self, cx: &mut Ctx) -> OpCount {
         let (stages, values) = share_pairs(cx, &self.stages, &self.values);
-        count(cx, &stages, &values).total() as usize
+        count(cx, &stages, &values)
     }
 }
 

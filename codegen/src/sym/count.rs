@@ -5,6 +5,12 @@
 //! numerator factors (a coefficient other than +-1 counts as one) costs
 //! k-1 multiplications, plus one division when there are denominator
 //! factors (multiplied together first); `x^n` costs n-1 multiplications.
+//!
+//! Operations are not equally expensive, so formulation choices compare a
+//! weighted [`OpCount::cost`] ([`CostModel`]), not the plain count: a
+//! call into `libm` for a sine, cosine or both at once (`sincos`) runs
+//! about 70–100 instructions, a division or a square root one instruction
+//! of 13–20 cycles' latency, an addition or multiplication one of 3–4.
 
 use super::arena::{Ctx, Id, Node};
 use std::collections::HashMap;
@@ -25,6 +31,52 @@ pub struct OpCount {
     pub sqrt: u64,
     /// Guarded special functions (removable-singularity family).
     pub special: u64,
+    /// `sin x`, `cos x` pairs of one argument that one `sincos` call
+    /// computes (both are also in `trig`).
+    pub sincos: u64,
+}
+
+/// The price of each kind of operation, in additions: what formulation
+/// choices minimise ([`OpCount::cost`]).
+///
+/// The default weights come from instruction counts of the `libm` crate
+/// (callgrind, x86-64, arguments in [-3, 3]): `sin` 72 instructions per
+/// call, `cos` 75, `atan2` 104, `sincos` 97 (`sincosf` 53); an addition or
+/// a multiplication of the generated code is one instruction plus its share
+/// of loads and stores, and every call spills the live floating-point
+/// registers (all are caller-saved). A lone `sin`, `cos` or `atan2` is
+/// priced at 30 additions, a `sincos` at 40, a division or square root
+/// (one instruction of 13–20 cycles' latency against 3–4) at 4.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct CostModel {
+    /// An addition or subtraction.
+    pub add: u64,
+    /// A multiplication.
+    pub mul: u64,
+    /// A division.
+    pub div: u64,
+    /// A square root.
+    pub sqrt: u64,
+    /// A call for one sine, cosine or `atan2`.
+    pub call: u64,
+    /// A call for the sine and cosine of one argument (`sincos`).
+    pub sincos: u64,
+    /// A guarded special function (a call with a branch).
+    pub special: u64,
+}
+
+impl Default for CostModel {
+    fn default() -> CostModel {
+        CostModel {
+            add: 1,
+            mul: 1,
+            div: 4,
+            sqrt: 4,
+            call: 30,
+            sincos: 40,
+            special: 50,
+        }
+    }
 }
 
 impl AddAssign for OpCount {
@@ -35,6 +87,7 @@ impl AddAssign for OpCount {
         self.trig = self.trig.saturating_add(o.trig);
         self.sqrt = self.sqrt.saturating_add(o.sqrt);
         self.special = self.special.saturating_add(o.special);
+        self.sincos = self.sincos.saturating_add(o.sincos);
     }
 }
 
@@ -61,6 +114,29 @@ impl OpCount {
     /// All operations (special functions included).
     pub fn total(&self) -> u64 {
         self.add + self.mul + self.div + self.trig + self.sqrt + self.special
+    }
+
+    /// Calls into `libm` for trigonometric functions: one per `sin`,
+    /// `cos` or `atan2`, one per `sin`/`cos` pair of one argument.
+    pub fn calls(&self) -> u64 {
+        self.trig.saturating_sub(self.sincos)
+    }
+
+    /// The weighted cost under the default [`CostModel`].
+    pub fn cost(&self) -> u64 {
+        self.cost_with(&CostModel::default())
+    }
+
+    /// The weighted cost under `m`.
+    pub fn cost_with(&self, m: &CostModel) -> u64 {
+        let lone = self.trig.saturating_sub(2 * self.sincos);
+        self.add * m.add
+            + self.mul * m.mul
+            + self.div * m.div
+            + self.sqrt * m.sqrt
+            + lone * m.call
+            + self.sincos * m.sincos
+            + self.special * m.special
     }
 
     /// The cost of computing one node's own operation, its children given.

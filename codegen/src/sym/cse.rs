@@ -72,8 +72,15 @@ impl Program {
     /// `known` (so successive calls count successive stages).
     pub fn count_after(ctx: &Ctx, outputs: &[Id], known: &mut HashSet<Id>) -> OpCount {
         let temps = select_temps(ctx, outputs, known);
-        known.extend(temps.iter().copied());
         let mut total = OpCount::default();
+        for &t in &temps {
+            if let Node::Sin(x) = ctx.node(t) {
+                if ctx.lookup_cos(*x).is_some_and(|c| temps.binary_search(&c).is_ok()) {
+                    total.sincos += 1;
+                }
+            }
+        }
+        known.extend(temps.iter().copied());
         for &t in &temps {
             total += OpCount::inline(ctx, t, &|id| id != t && known.contains(&id));
         }
@@ -161,7 +168,10 @@ impl Program {
 
     /// Operation counts after CSE (each temporary computed once).
     pub fn op_count(&self, ctx: &Ctx) -> OpCount {
-        let mut total = OpCount::default();
+        let mut total = OpCount {
+            sincos: self.sincos.len() as u64,
+            ..OpCount::default()
+        };
         for &t in &self.temps {
             total += OpCount::inline(ctx, t, &|id| id != t && self.is_named(id));
         }

@@ -17,6 +17,7 @@
 //! | [`cse`] | temporaries and the straight-line [`Program`] |
 //! | [`count`] | [`OpCount`]s before and after CSE |
 //! | [`factor`] | common factors of a sum's terms taken out |
+//! | [`angles`] | sines and cosines of angle sums from those of their parts (addition theorems) |
 //! | [`pairs`] | binary sharing of the factor and term pairs n-ary products and sums have in common |
 //! | [`print`](mod@print) | s-expression and infix printers |
 //! | [`parse`] | an s-expression reader for tests |
@@ -36,6 +37,7 @@
 //! used for lookup, so the same sequence of constructor calls gives the same
 //! handles and the same printed output on every run.
 
+pub mod angles;
 pub mod arena;
 pub mod build;
 pub mod count;
@@ -52,6 +54,6 @@ pub mod special;
 pub mod trig;
 
 pub use arena::{Ctx, Id, Node, Special, SymId};
-pub use count::OpCount;
+pub use count::{CostModel, OpCount};
 pub use cse::Program;
 pub use num::Num;
