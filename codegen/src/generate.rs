@@ -205,8 +205,14 @@ fn op_doc(k: &Kernel, d: &Derived) -> rust::Docs {
     } else {
         String::new()
     };
+    // beside the count, as CasADi's generated C counts them
+    let neg = match c.neg {
+        0 => String::new(),
+        1 => ", and 1 negation".to_string(),
+        n => format!(", and {n} negations"),
+    };
     let extra = vec![format!(
-        "Operation count after CSE: {} ({} add, {} mul, {} div, {} trig{calls}, {} sqrt{special}).",
+        "Operation count after CSE: {} ({} add, {} mul, {} div, {} trig{calls}, {} sqrt{special}){neg}.",
         c.total(),
         c.add,
         c.mul,

@@ -37,7 +37,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 35 (12 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 35 (12 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -75,7 +75,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -104,7 +104,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -131,7 +131,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -167,7 +167,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 38 (13 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 38 (13 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -247,7 +247,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 59 (21 add, 32 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 59 (21 add, 32 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -518,7 +518,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -1373,7 +1373,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 601 (209 add, 380 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 601 (209 add, 380 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 65 negations.
     ///
     /// # Arguments
     ///
@@ -2516,7 +2516,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 483 (172 add, 299 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 483 (172 add, 299 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 47 negations.
     ///
     /// # Arguments
     ///
@@ -3163,7 +3163,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 193 (45 add, 136 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 193 (45 add, 136 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -3343,7 +3343,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 150 (35 add, 103 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 150 (35 add, 103 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -3743,7 +3743,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 35 (12 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 35 (12 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -3781,7 +3781,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -3810,7 +3810,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -3837,7 +3837,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -3873,7 +3873,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 38 (13 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 38 (13 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -3953,7 +3953,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 59 (21 add, 32 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 59 (21 add, 32 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -4224,7 +4224,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 95 (27 add, 59 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -5079,7 +5079,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 601 (209 add, 380 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 601 (209 add, 380 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 65 negations.
     ///
     /// # Arguments
     ///
@@ -6222,7 +6222,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 483 (172 add, 299 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 483 (172 add, 299 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 47 negations.
     ///
     /// # Arguments
     ///
@@ -6868,7 +6868,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 193 (45 add, 136 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 193 (45 add, 136 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -7048,7 +7048,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 150 (35 add, 103 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 150 (35 add, 103 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///

@@ -32,7 +32,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -70,7 +70,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -99,7 +99,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -246,7 +246,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 50 (17 add, 27 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 50 (17 add, 27 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -925,7 +925,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -963,7 +963,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -992,7 +992,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 20 (7 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1121,7 +1121,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 50 (17 add, 27 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 50 (17 add, 27 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///

@@ -30,7 +30,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 37 (11 add, 20 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 37 (11 add, 20 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -64,7 +64,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -95,7 +95,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 21 (7 add, 10 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 21 (7 add, 10 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -644,7 +644,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 210 (77 add, 117 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 210 (77 add, 117 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -828,7 +828,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 37 (11 add, 20 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 37 (11 add, 20 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -862,7 +862,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -892,7 +892,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 21 (7 add, 10 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 21 (7 add, 10 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1405,7 +1405,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 210 (77 add, 117 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 210 (77 add, 117 mul, 4 div, 12 trig in 6 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///

@@ -49,7 +49,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 37 (12 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 37 (12 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -86,7 +86,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -119,7 +119,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -600,7 +600,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 155 (59 add, 83 mul, 4 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 155 (59 add, 83 mul, 4 div, 9 trig in 5 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -799,7 +799,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 37 (12 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 37 (12 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -835,7 +835,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -867,7 +867,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 21 (8 add, 9 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1330,7 +1330,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 155 (59 add, 83 mul, 4 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 155 (59 add, 83 mul, 4 div, 9 trig in 5 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///

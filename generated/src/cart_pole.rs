@@ -399,7 +399,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 16 (2 add, 10 mul, 2 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 16 (2 add, 10 mul, 2 div, 2 trig, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -439,7 +439,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 15 (2 add, 10 mul, 2 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 15 (2 add, 10 mul, 2 div, 1 trig, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -878,7 +878,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 16 (2 add, 10 mul, 2 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 16 (2 add, 10 mul, 2 div, 2 trig, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -918,7 +918,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `x` (x, m), `th` (th, rad).
     ///
-    /// Operation count after CSE: 15 (2 add, 10 mul, 2 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 15 (2 add, 10 mul, 2 div, 1 trig, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///

@@ -446,7 +446,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 22 (4 add, 14 mul, 2 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 22 (4 add, 14 mul, 2 div, 2 trig, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -491,7 +491,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 16 (3 add, 10 mul, 2 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 16 (3 add, 10 mul, 2 div, 1 trig, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -977,7 +977,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 22 (4 add, 14 mul, 2 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 22 (4 add, 14 mul, 2 div, 2 trig, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -1022,7 +1022,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 16 (3 add, 10 mul, 2 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 16 (3 add, 10 mul, 2 div, 1 trig, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///

@@ -32,7 +32,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -60,7 +60,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -142,7 +142,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -504,7 +504,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 72 (20 add, 48 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 72 (20 add, 48 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -571,7 +571,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -615,7 +615,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 289 (95 add, 186 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 289 (95 add, 186 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -749,7 +749,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 218 (66 add, 144 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 218 (66 add, 144 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt), and 7 negations.
     ///
     /// # Arguments
     ///
@@ -863,7 +863,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 37 (8 add, 21 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 37 (8 add, 21 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -964,7 +964,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 15 (1 add, 8 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -992,7 +992,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 12 (0 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -1074,7 +1074,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 34 (7 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1436,7 +1436,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 72 (20 add, 48 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 72 (20 add, 48 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1503,7 +1503,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 31 (5 add, 22 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -1547,7 +1547,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 289 (95 add, 186 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 289 (95 add, 186 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -1681,7 +1681,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 218 (66 add, 144 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 218 (66 add, 144 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt), and 7 negations.
     ///
     /// # Arguments
     ///
@@ -1795,7 +1795,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 37 (8 add, 21 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 37 (8 add, 21 mul, 4 div, 4 trig in 2 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///

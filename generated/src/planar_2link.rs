@@ -31,7 +31,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -55,7 +55,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -366,7 +366,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -390,7 +390,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///

@@ -30,7 +30,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -290,7 +290,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 9 (3 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///

@@ -35,7 +35,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -59,7 +59,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 8 (2 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 8 (2 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -85,7 +85,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 15 (5 add, 4 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 15 (5 add, 4 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -113,7 +113,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 19 (7 add, 6 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 19 (7 add, 6 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -263,7 +263,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 47 (15 add, 28 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 47 (15 add, 28 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -593,7 +593,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt).
+    /// Operation count after CSE: 2 (0 add, 0 mul, 0 div, 2 trig in 1 `libm` call, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -617,7 +617,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 8 (2 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 8 (2 add, 2 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -643,7 +643,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 15 (5 add, 4 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 15 (5 add, 4 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -671,7 +671,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 19 (7 add, 6 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 19 (7 add, 6 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -821,7 +821,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `phi1` (phi1, rad), `phi2` (phi2, rad), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 47 (15 add, 28 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 47 (15 add, 28 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///

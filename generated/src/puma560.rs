@@ -45,7 +45,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 81 (25 add, 44 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 81 (25 add, 44 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -107,7 +107,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 65 (19 add, 36 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 65 (19 add, 36 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -168,7 +168,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 99 (34 add, 55 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 99 (34 add, 55 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -222,7 +222,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 172 (58 add, 104 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 172 (58 add, 104 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -331,7 +331,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 203 (71 add, 122 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 203 (71 add, 122 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -417,7 +417,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 268 (113 add, 147 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 268 (113 add, 147 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 15 negations.
     ///
     /// # Arguments
     ///
@@ -642,7 +642,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 417 (170 add, 237 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 417 (170 add, 237 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 18 negations.
     ///
     /// # Arguments
     ///
@@ -828,7 +828,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1063 (440 add, 615 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 1063 (440 add, 615 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 47 negations.
     ///
     /// # Arguments
     ///
@@ -1369,7 +1369,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 865 (317 add, 540 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 865 (317 add, 540 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 45 negations.
     ///
     /// # Arguments
     ///
@@ -2046,7 +2046,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 475 (202 add, 263 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 475 (202 add, 263 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 17 negations.
     ///
     /// # Arguments
     ///
@@ -2249,7 +2249,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 891 (362 add, 513 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 891 (362 add, 513 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 32 negations.
     ///
     /// # Arguments
     ///
@@ -2639,7 +2639,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 281 (115 add, 156 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 281 (115 add, 156 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -2790,7 +2790,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1699 (697 add, 992 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 1699 (697 add, 992 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 83 negations.
     ///
     /// # Arguments
     ///
@@ -3547,7 +3547,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1351 (546 add, 795 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 1351 (546 add, 795 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 69 negations.
     ///
     /// # Arguments
     ///
@@ -4199,7 +4199,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 2907 (1208 add, 1683 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 2907 (1208 add, 1683 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 130 negations.
     ///
     /// # Arguments
     ///
@@ -5377,7 +5377,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 2133 (874 add, 1243 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 2133 (874 add, 1243 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 103 negations.
     ///
     /// # Arguments
     ///
@@ -6292,7 +6292,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 633 (241 add, 378 mul, 6 div, 8 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 633 (241 add, 378 mul, 6 div, 8 trig in 4 `libm` calls, 0 sqrt), and 47 negations.
     ///
     /// # Arguments
     ///
@@ -6576,7 +6576,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 679 (266 add, 405 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 679 (266 add, 405 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 31 negations.
     ///
     /// # Arguments
     ///
@@ -6923,7 +6923,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1524 (558 add, 956 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 1524 (558 add, 956 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 177 negations.
     ///
     /// # Arguments
     ///
@@ -8204,7 +8204,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1124 (415 add, 699 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 1124 (415 add, 699 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 131 negations.
     ///
     /// # Arguments
     ///
@@ -9050,7 +9050,7 @@ pub mod f64 {
     ///
     /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12 (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2 I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz), 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38 (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44 (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5 I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6 I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction), 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6 viscous friction) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
     ///
-    /// Operation count after CSE: 118 (74 add, 44 mul, 0 div, 0 trig, 0 sqrt).
+    /// Operation count after CSE: 118 (74 add, 44 mul, 0 div, 0 trig, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -9153,7 +9153,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 257 (74 add, 173 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 257 (74 add, 173 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 6 negations.
     ///
     /// # Arguments
     ///
@@ -9326,7 +9326,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 190 (52 add, 128 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 190 (52 add, 128 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -9511,7 +9511,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 81 (25 add, 44 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 81 (25 add, 44 mul, 0 div, 12 trig in 6 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -9573,7 +9573,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 65 (19 add, 36 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 65 (19 add, 36 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -9634,7 +9634,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 99 (34 add, 55 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 99 (34 add, 55 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -9688,7 +9688,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 172 (58 add, 104 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 172 (58 add, 104 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -9797,7 +9797,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 203 (71 add, 122 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 203 (71 add, 122 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -9883,7 +9883,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 268 (113 add, 147 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 268 (113 add, 147 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 15 negations.
     ///
     /// # Arguments
     ///
@@ -10108,7 +10108,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 417 (170 add, 237 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 417 (170 add, 237 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 18 negations.
     ///
     /// # Arguments
     ///
@@ -10294,7 +10294,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1063 (440 add, 615 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 1063 (440 add, 615 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 47 negations.
     ///
     /// # Arguments
     ///
@@ -10835,7 +10835,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 865 (317 add, 540 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 865 (317 add, 540 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 45 negations.
     ///
     /// # Arguments
     ///
@@ -11512,7 +11512,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 475 (202 add, 263 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 475 (202 add, 263 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 17 negations.
     ///
     /// # Arguments
     ///
@@ -11713,7 +11713,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 891 (362 add, 513 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 891 (362 add, 513 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 32 negations.
     ///
     /// # Arguments
     ///
@@ -12103,7 +12103,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 281 (115 add, 156 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 281 (115 add, 156 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -12254,7 +12254,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1699 (697 add, 992 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 1699 (697 add, 992 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 83 negations.
     ///
     /// # Arguments
     ///
@@ -13011,7 +13011,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1351 (546 add, 795 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 1351 (546 add, 795 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 69 negations.
     ///
     /// # Arguments
     ///
@@ -13663,7 +13663,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 2907 (1208 add, 1683 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 2907 (1208 add, 1683 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 130 negations.
     ///
     /// # Arguments
     ///
@@ -14841,7 +14841,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 2133 (874 add, 1243 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 2133 (874 add, 1243 mul, 6 div, 10 trig in 5 `libm` calls, 0 sqrt), and 103 negations.
     ///
     /// # Arguments
     ///
@@ -15756,7 +15756,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 633 (241 add, 378 mul, 6 div, 8 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 633 (241 add, 378 mul, 6 div, 8 trig in 4 `libm` calls, 0 sqrt), and 47 negations.
     ///
     /// # Arguments
     ///
@@ -16040,7 +16040,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 679 (266 add, 405 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 679 (266 add, 405 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt), and 31 negations.
     ///
     /// # Arguments
     ///
@@ -16387,7 +16387,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1524 (558 add, 956 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 1524 (558 add, 956 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 177 negations.
     ///
     /// # Arguments
     ///
@@ -17668,7 +17668,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 1124 (415 add, 699 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 1124 (415 add, 699 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 131 negations.
     ///
     /// # Arguments
     ///
@@ -18514,7 +18514,7 @@ pub mod f32 {
     ///
     /// The 46 base parameters are the standard parameters 7 (link1 I_yy), 11 (link2 m c_x), 12 (link2 m c_y), 15 (link2 I_xy), 16 (link2 I_xz), 17 (link2 I_yy), 18 (link2 I_yz), 19 (link2 I_zz), 21 (link3 m c_x), 25 (link3 I_xy), 26 (link3 I_xz), 27 (link3 I_yy), 28 (link3 I_yz), 31 (link4 m c_x), 32 (link4 m c_y), 35 (link4 I_xy), 36 (link4 I_xz), 37 (link4 I_yy), 38 (link4 I_yz), 39 (link4 I_zz), 41 (link5 m c_x), 42 (link5 m c_y), 43 (link5 m c_z), 44 (link5 I_xx), 45 (link5 I_xy), 46 (link5 I_xz), 47 (link5 I_yy), 48 (link5 I_yz), 49 (link5 I_zz), 51 (link6 m c_x), 52 (link6 m c_y), 54 (link6 I_xx), 55 (link6 I_xy), 56 (link6 I_xz), 58 (link6 I_yz), 59 (link6 I_zz), 61 (q1 viscous friction), 63 (q2 viscous friction), 64 (q3 rotor inertia), 65 (q3 viscous friction), 66 (q4 rotor inertia), 67 (q4 viscous friction), 68 (q5 rotor inertia), 69 (q5 viscous friction), 70 (q6 rotor inertia), 71 (q6 viscous friction) each plus the combination of the others that the regressor cannot tell apart from it (see `base_parameters`). Found by a QR decomposition with column pivoting of the regressor stacked at random states (Gautier 1991).
     ///
-    /// Operation count after CSE: 118 (74 add, 44 mul, 0 div, 0 trig, 0 sqrt).
+    /// Operation count after CSE: 118 (74 add, 44 mul, 0 div, 0 trig, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -18611,7 +18611,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 257 (74 add, 173 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 257 (74 add, 173 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 6 negations.
     ///
     /// # Arguments
     ///
@@ -18784,7 +18784,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
-    /// Operation count after CSE: 190 (52 add, 128 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 190 (52 add, 128 mul, 0 div, 10 trig in 5 `libm` calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///

@@ -2419,7 +2419,7 @@ pub mod f64 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
     ///
-    /// Operation count after CSE: 58 (22 add, 28 mul, 7 div, 0 trig, 1 sqrt).
+    /// Operation count after CSE: 58 (22 add, 28 mul, 7 div, 0 trig, 1 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -2462,7 +2462,7 @@ pub mod f64 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 457 (119 add, 310 mul, 20 div, 3 trig in 2 `libm` calls, 1 sqrt, 4 special).
+    /// Operation count after CSE: 457 (119 add, 310 mul, 20 div, 3 trig in 2 `libm` calls, 1 sqrt, 4 special), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -2693,7 +2693,7 @@ pub mod f64 {
     ///
     /// Returns `kappa >= 0` (1/m), `phi` (rad; a bend with negative kappa comes back as `(-kappa, phi + pi)`) and the arc length `l` (m). Straight (equal lengths): `kappa = 0`, `phi = beta_1 - 90 deg`.
     ///
-    /// Operation count after CSE: 20 (8 add, 9 mul, 1 div, 1 trig, 1 sqrt).
+    /// Operation count after CSE: 20 (8 add, 9 mul, 1 div, 1 trig, 1 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -2938,7 +2938,7 @@ pub mod f64 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
     ///
-    /// Operation count after CSE: 58 (22 add, 28 mul, 7 div, 0 trig, 1 sqrt).
+    /// Operation count after CSE: 58 (22 add, 28 mul, 7 div, 0 trig, 1 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -2981,7 +2981,7 @@ pub mod f64 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 458 (120 add, 310 mul, 20 div, 3 trig in 2 `libm` calls, 1 sqrt, 4 special).
+    /// Operation count after CSE: 458 (120 add, 310 mul, 20 div, 3 trig in 2 `libm` calls, 1 sqrt, 4 special), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -3208,7 +3208,7 @@ pub mod f64 {
     ///
     /// Returns `kappa >= 0` (1/m), `phi` (rad; a bend with negative kappa comes back as `(-kappa, phi + pi)`) and the arc length `l` (m). Straight (equal lengths): `kappa = 0`, `phi = beta_1 - 90 deg`.
     ///
-    /// Operation count after CSE: 20 (8 add, 9 mul, 1 div, 1 trig, 1 sqrt).
+    /// Operation count after CSE: 20 (8 add, 9 mul, 1 div, 1 trig, 1 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -3582,7 +3582,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 812 (257 add, 517 mul, 18 div, 6 trig in 3 `libm` calls, 0 sqrt, 14 special).
+    /// Operation count after CSE: 812 (257 add, 517 mul, 18 div, 6 trig in 3 `libm` calls, 0 sqrt, 14 special), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -6355,7 +6355,7 @@ pub mod f32 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
     ///
-    /// Operation count after CSE: 58 (22 add, 28 mul, 7 div, 0 trig, 1 sqrt).
+    /// Operation count after CSE: 58 (22 add, 28 mul, 7 div, 0 trig, 1 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -6396,7 +6396,7 @@ pub mod f32 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 457 (119 add, 310 mul, 20 div, 3 trig in 2 `libm` calls, 1 sqrt, 4 special).
+    /// Operation count after CSE: 457 (119 add, 310 mul, 20 div, 3 trig in 2 `libm` calls, 1 sqrt, 4 special), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -6608,7 +6608,7 @@ pub mod f32 {
     ///
     /// Returns `kappa >= 0` (1/m), `phi` (rad; a bend with negative kappa comes back as `(-kappa, phi + pi)`) and the arc length `l` (m). Straight (equal lengths): `kappa = 0`, `phi = beta_1 - 90 deg`.
     ///
-    /// Operation count after CSE: 20 (8 add, 9 mul, 1 div, 1 trig, 1 sqrt).
+    /// Operation count after CSE: 20 (8 add, 9 mul, 1 div, 1 trig, 1 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -6853,7 +6853,7 @@ pub mod f32 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
     ///
-    /// Operation count after CSE: 58 (22 add, 28 mul, 7 div, 0 trig, 1 sqrt).
+    /// Operation count after CSE: 58 (22 add, 28 mul, 7 div, 0 trig, 1 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -6894,7 +6894,7 @@ pub mod f32 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 458 (120 add, 310 mul, 20 div, 3 trig in 2 `libm` calls, 1 sqrt, 4 special).
+    /// Operation count after CSE: 458 (120 add, 310 mul, 20 div, 3 trig in 2 `libm` calls, 1 sqrt, 4 special), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -7101,7 +7101,7 @@ pub mod f32 {
     ///
     /// Returns `kappa >= 0` (1/m), `phi` (rad; a bend with negative kappa comes back as `(-kappa, phi + pi)`) and the arc length `l` (m). Straight (equal lengths): `kappa = 0`, `phi = beta_1 - 90 deg`.
     ///
-    /// Operation count after CSE: 20 (8 add, 9 mul, 1 div, 1 trig, 1 sqrt).
+    /// Operation count after CSE: 20 (8 add, 9 mul, 1 div, 1 trig, 1 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -7470,7 +7470,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 812 (257 add, 517 mul, 18 div, 6 trig in 3 `libm` calls, 0 sqrt, 14 special).
+    /// Operation count after CSE: 812 (257 add, 517 mul, 18 div, 6 trig in 3 `libm` calls, 0 sqrt, 14 special), and 3 negations.
     ///
     /// # Arguments
     ///

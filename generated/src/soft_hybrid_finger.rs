@@ -98,7 +98,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 68 (21 add, 42 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 2 special).
+    /// Operation count after CSE: 68 (21 add, 42 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 2 special), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -170,7 +170,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 158 (48 add, 103 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special).
+    /// Operation count after CSE: 158 (48 add, 103 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -286,7 +286,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 324 (106 add, 211 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special).
+    /// Operation count after CSE: 324 (106 add, 211 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -449,7 +449,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 266 (92 add, 155 mul, 12 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special).
+    /// Operation count after CSE: 266 (92 add, 155 mul, 12 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -599,7 +599,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 565 (178 add, 370 mul, 0 div, 0 trig, 1 sqrt, 16 special).
+    /// Operation count after CSE: 565 (178 add, 370 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -867,7 +867,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 993 (293 add, 675 mul, 0 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 993 (293 add, 675 mul, 0 div, 0 trig, 1 sqrt, 24 special), and 15 negations.
     ///
     /// # Arguments
     ///
@@ -1307,7 +1307,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 2407 (910 add, 1472 mul, 0 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 2407 (910 add, 1472 mul, 0 div, 0 trig, 1 sqrt, 24 special), and 8 negations.
     ///
     /// # Arguments
     ///
@@ -2230,7 +2230,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 2324 (858 add, 1441 mul, 0 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 2324 (858 add, 1441 mul, 0 div, 0 trig, 1 sqrt, 24 special), and 7 negations.
     ///
     /// # Arguments
     ///
@@ -3192,7 +3192,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 1174 (371 add, 775 mul, 3 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 1174 (371 add, 775 mul, 3 div, 0 trig, 1 sqrt, 24 special), and 15 negations.
     ///
     /// # Arguments
     ///
@@ -3678,7 +3678,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 1589 (505 add, 1052 mul, 7 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 1589 (505 add, 1052 mul, 7 div, 0 trig, 1 sqrt, 24 special), and 15 negations.
     ///
     /// # Arguments
     ///
@@ -4310,7 +4310,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 533 (159 add, 357 mul, 0 div, 0 trig, 1 sqrt, 16 special).
+    /// Operation count after CSE: 533 (159 add, 357 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 10 negations.
     ///
     /// # Arguments
     ///
@@ -4664,7 +4664,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 68 (21 add, 42 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 2 special).
+    /// Operation count after CSE: 68 (21 add, 42 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 2 special), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -4736,7 +4736,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 158 (48 add, 103 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special).
+    /// Operation count after CSE: 158 (48 add, 103 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -4852,7 +4852,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 324 (106 add, 211 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special).
+    /// Operation count after CSE: 324 (106 add, 211 mul, 0 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -5011,7 +5011,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 266 (92 add, 155 mul, 12 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special).
+    /// Operation count after CSE: 266 (92 add, 155 mul, 12 div, 2 trig in 1 `libm` call, 1 sqrt, 4 special), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -5153,7 +5153,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 565 (178 add, 370 mul, 0 div, 0 trig, 1 sqrt, 16 special).
+    /// Operation count after CSE: 565 (178 add, 370 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -5412,7 +5412,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 993 (293 add, 675 mul, 0 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 993 (293 add, 675 mul, 0 div, 0 trig, 1 sqrt, 24 special), and 15 negations.
     ///
     /// # Arguments
     ///
@@ -5835,7 +5835,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 2407 (910 add, 1472 mul, 0 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 2407 (910 add, 1472 mul, 0 div, 0 trig, 1 sqrt, 24 special), and 8 negations.
     ///
     /// # Arguments
     ///
@@ -6697,7 +6697,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 2324 (858 add, 1441 mul, 0 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 2324 (858 add, 1441 mul, 0 div, 0 trig, 1 sqrt, 24 special), and 7 negations.
     ///
     /// # Arguments
     ///
@@ -7598,7 +7598,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 1174 (371 add, 775 mul, 3 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 1174 (371 add, 775 mul, 3 div, 0 trig, 1 sqrt, 24 special), and 15 negations.
     ///
     /// # Arguments
     ///
@@ -8068,7 +8068,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 1589 (505 add, 1052 mul, 7 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 1589 (505 add, 1052 mul, 7 div, 0 trig, 1 sqrt, 24 special), and 15 negations.
     ///
     /// # Arguments
     ///
@@ -8672,7 +8672,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 533 (159 add, 357 mul, 0 div, 0 trig, 1 sqrt, 16 special).
+    /// Operation count after CSE: 533 (159 add, 357 mul, 0 div, 0 trig, 1 sqrt, 16 special), and 10 negations.
     ///
     /// # Arguments
     ///

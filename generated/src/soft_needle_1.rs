@@ -28,7 +28,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 2 special).
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -153,7 +153,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 2 special).
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///

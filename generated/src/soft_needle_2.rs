@@ -28,7 +28,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 2 special).
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -57,7 +57,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt, 4 special).
+    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt, 4 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -152,7 +152,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 112 (19 add, 80 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 7 special).
+    /// Operation count after CSE: 112 (19 add, 80 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 7 special), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -303,7 +303,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 2 special).
+    /// Operation count after CSE: 18 (0 add, 12 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -332,7 +332,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt, 4 special).
+    /// Operation count after CSE: 74 (16 add, 46 mul, 0 div, 8 trig in 4 `libm` calls, 0 sqrt, 4 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -427,7 +427,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 112 (19 add, 80 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 7 special).
+    /// Operation count after CSE: 112 (19 add, 80 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt, 7 special), and 1 negation.
     ///
     /// # Arguments
     ///

@@ -41,7 +41,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 22 (4 add, 15 mul, 0 div, 0 trig, 1 sqrt, 2 special).
+    /// Operation count after CSE: 22 (4 add, 15 mul, 0 div, 0 trig, 1 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -80,7 +80,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 114 (42 add, 66 mul, 0 div, 0 trig, 2 sqrt, 4 special).
+    /// Operation count after CSE: 114 (42 add, 66 mul, 0 div, 0 trig, 2 sqrt, 4 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -172,7 +172,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 454 (155 add, 289 mul, 0 div, 0 trig, 2 sqrt, 8 special).
+    /// Operation count after CSE: 454 (155 add, 289 mul, 0 div, 0 trig, 2 sqrt, 8 special), and 6 negations.
     ///
     /// # Arguments
     ///
@@ -414,7 +414,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 59 (14 add, 39 mul, 0 div, 0 trig, 2 sqrt, 4 special).
+    /// Operation count after CSE: 59 (14 add, 39 mul, 0 div, 0 trig, 2 sqrt, 4 special), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -848,7 +848,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 908 (288 add, 590 mul, 0 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 908 (288 add, 590 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -1223,7 +1223,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 4199 (1475 add, 2694 mul, 0 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 4199 (1475 add, 2694 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 9 negations.
     ///
     /// # Arguments
     ///
@@ -2953,7 +2953,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 4113 (1421 add, 2662 mul, 0 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 4113 (1421 add, 2662 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 7 negations.
     ///
     /// # Arguments
     ///
@@ -4714,7 +4714,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 1010 (333 add, 647 mul, 0 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 1010 (333 add, 647 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 18 negations.
     ///
     /// # Arguments
     ///
@@ -5165,7 +5165,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 1626 (561 add, 1031 mul, 4 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 1626 (561 add, 1031 mul, 4 div, 0 trig, 2 sqrt, 28 special), and 6 negations.
     ///
     /// # Arguments
     ///
@@ -5818,7 +5818,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 455 (141 add, 294 mul, 0 div, 0 trig, 2 sqrt, 18 special).
+    /// Operation count after CSE: 455 (141 add, 294 mul, 0 div, 0 trig, 2 sqrt, 18 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -6104,7 +6104,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 22 (4 add, 15 mul, 0 div, 0 trig, 1 sqrt, 2 special).
+    /// Operation count after CSE: 22 (4 add, 15 mul, 0 div, 0 trig, 1 sqrt, 2 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -6143,7 +6143,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 114 (42 add, 66 mul, 0 div, 0 trig, 2 sqrt, 4 special).
+    /// Operation count after CSE: 114 (42 add, 66 mul, 0 div, 0 trig, 2 sqrt, 4 special), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -6235,7 +6235,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 454 (155 add, 289 mul, 0 div, 0 trig, 2 sqrt, 8 special).
+    /// Operation count after CSE: 454 (155 add, 289 mul, 0 div, 0 trig, 2 sqrt, 8 special), and 6 negations.
     ///
     /// # Arguments
     ///
@@ -6477,7 +6477,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 59 (14 add, 39 mul, 0 div, 0 trig, 2 sqrt, 4 special).
+    /// Operation count after CSE: 59 (14 add, 39 mul, 0 div, 0 trig, 2 sqrt, 4 special), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -6894,7 +6894,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 908 (288 add, 590 mul, 0 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 908 (288 add, 590 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -7265,7 +7265,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 4199 (1475 add, 2694 mul, 0 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 4199 (1475 add, 2694 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 9 negations.
     ///
     /// # Arguments
     ///
@@ -8780,7 +8780,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 4113 (1421 add, 2662 mul, 0 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 4113 (1421 add, 2662 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 7 negations.
     ///
     /// # Arguments
     ///
@@ -10326,7 +10326,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 1010 (333 add, 647 mul, 0 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 1010 (333 add, 647 mul, 0 div, 0 trig, 2 sqrt, 28 special), and 18 negations.
     ///
     /// # Arguments
     ///
@@ -10760,7 +10760,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 1626 (561 add, 1031 mul, 4 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 1626 (561 add, 1031 mul, 4 div, 0 trig, 2 sqrt, 28 special), and 6 negations.
     ///
     /// # Arguments
     ///
@@ -11399,7 +11399,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 455 (141 add, 294 mul, 0 div, 0 trig, 2 sqrt, 18 special).
+    /// Operation count after CSE: 455 (141 add, 294 mul, 0 div, 0 trig, 2 sqrt, 18 special), and 2 negations.
     ///
     /// # Arguments
     ///

@@ -69,7 +69,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 52 (16 add, 32 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 52 (16 add, 32 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -129,7 +129,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 87 (28 add, 53 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 87 (28 add, 53 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -207,7 +207,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 91 (30 add, 55 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 91 (30 add, 55 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -287,7 +287,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 101 (38 add, 57 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 101 (38 add, 57 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -374,7 +374,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 113 (44 add, 63 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 113 (44 add, 63 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -453,7 +453,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 `libm` calls, 5 sqrt).
+    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 `libm` calls, 5 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -511,7 +511,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 `libm` calls, 5 sqrt).
+    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 `libm` calls, 5 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -575,7 +575,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 `libm` calls, 5 sqrt).
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 `libm` calls, 5 sqrt), and 6 negations.
     ///
     /// # Arguments
     ///
@@ -651,7 +651,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 `libm` calls, 5 sqrt).
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 `libm` calls, 5 sqrt), and 6 negations.
     ///
     /// # Arguments
     ///
@@ -732,7 +732,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 `libm` calls, 5 sqrt).
+    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 `libm` calls, 5 sqrt), and 9 negations.
     ///
     /// # Arguments
     ///
@@ -810,7 +810,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 536 (209 add, 286 mul, 19 div, 6 trig in 3 `libm` calls, 6 sqrt, 10 special).
+    /// Operation count after CSE: 536 (209 add, 286 mul, 19 div, 6 trig in 3 `libm` calls, 6 sqrt, 10 special), and 13 negations.
     ///
     /// # Arguments
     ///
@@ -967,33 +967,18 @@ pub mod f64 {
             + ten_a_1_1 * ten_a_1_1 + ten_a_1_2 * ten_a_1_2 + ten_a_1_3 * ten_a_1_3
             + ten_a_2_0 * ten_a_2_0 + ten_a_2_1 * ten_a_2_1 + ten_a_2_2 * ten_a_2_2
             + ten_a_2_3 * ten_a_2_3;
-        let s12_t1 = if 1e-9 * s12_t0 * s12_t0 * s12_t0 - ten_d > 0.0 {
-            1.0
-        } else if 1e-9 * s12_t0 * s12_t0 * s12_t0 - ten_d < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let ten_regular = 0.5 * (1.0 - s12_t1);
-        let ten_singular = 0.5 * (s12_t1 + 1.0);
+        let s12_t1 = 1e-9 * s12_t0 * s12_t0 * s12_t0 - ten_d;
+        let s12_t2 = if s12_t1 > 0.0 { 1.0 } else if s12_t1 < 0.0 { -1.0 } else { 0.0 };
+        let ten_regular = 0.5 * (1.0 - s12_t2);
+        let ten_singular = 0.5 * (s12_t2 + 1.0);
         let s13_t0 = ten_m_01 * ten_m_22 - ten_m_02 * ten_m_12;
         let s13_t1 = ten_m_01 * ten_m_12 - ten_m_02 * ten_m_11;
         let s13_t2 = ten_m_00 * ten_m_12 - ten_m_01 * ten_m_02;
-        let s13_t3 = if ten_n_0 + ten_n_1 + ten_n_2 + ten_n_3 > 0.0 {
-            1.0
-        } else if ten_n_0 + ten_n_1 + ten_n_2 + ten_n_3 < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let s13_t4 = if s13_t3 + 1.0 > 0.0 {
-            1.0
-        } else if s13_t3 + 1.0 < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let s13_t5 = libm::sqrt(ten_d);
+        let s13_t3 = ten_n_0 + ten_n_1 + ten_n_2 + ten_n_3;
+        let s13_t4 = if s13_t3 > 0.0 { 1.0 } else if s13_t3 < 0.0 { -1.0 } else { 0.0 };
+        let s13_t5 = s13_t4 + 1.0;
+        let s13_t6 = if s13_t5 > 0.0 { 1.0 } else if s13_t5 < 0.0 { -1.0 } else { 0.0 };
+        let s13_t7 = libm::sqrt(ten_d);
         let ten_y_0 = ten_regular
             * (ten_b_0 * (ten_m_11 * ten_m_22 - ten_m_12 * ten_m_12) - ten_b_1 * s13_t0
                 + ten_b_2 * s13_t1) / (ten_d + ten_singular);
@@ -1004,7 +989,7 @@ pub mod f64 {
             * (ten_b_0 * s13_t1 - ten_b_1 * s13_t2
                 + ten_b_2 * (ten_m_00 * ten_m_11 - ten_m_01 * ten_m_01))
             / (ten_d + ten_singular);
-        let ten_k = ten_regular * (2.0 * s13_t4 - 1.0) / (ten_singular + s13_t5);
+        let ten_k = ten_regular * (2.0 * s13_t6 - 1.0) / (ten_singular + s13_t7);
         let ten_t0_0 = ten_a_0_0 * ten_y_0 + ten_a_1_0 * ten_y_1 + ten_a_2_0 * ten_y_2;
         let ten_t0_1 = ten_a_0_1 * ten_y_0 + ten_a_1_1 * ten_y_1 + ten_a_2_1 * ten_y_2;
         let ten_t0_2 = ten_a_0_2 * ten_y_0 + ten_a_1_2 * ten_y_1 + ten_a_2_2 * ten_y_2;
@@ -1023,15 +1008,10 @@ pub mod f64 {
         let s15_t6 = s15_t5 - ten_nu_3;
         let s15_t7 = if s15_t6 > 0.0 { 1.0 } else if s15_t6 < 0.0 { -1.0 } else { 0.0 };
         let ten_margin = 0.5 * (ten_nu_3 + s15_t5 - s15_t6 * s15_t7);
-        let s16_t0 = if ten_margin - 1e-6 > 0.0 {
-            1.0
-        } else if ten_margin - 1e-6 < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let ten_closed = 0.5 * (s16_t0 + 1.0);
-        let ten_open2 = 1.0 - s16_t0;
+        let s16_t0 = ten_margin - 1e-6;
+        let s16_t1 = if s16_t0 > 0.0 { 1.0 } else if s16_t0 < 0.0 { -1.0 } else { 0.0 };
+        let ten_closed = 0.5 * (s16_t1 + 1.0);
+        let ten_open2 = 1.0 - s16_t1;
         // outputs
         let s17_t00 = 1.0 - ten_t0_0;
         let s17_t01 = 1.0 - ten_t0_1;
@@ -2364,7 +2344,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 349 (135 add, 205 mul, 3 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 349 (135 add, 205 mul, 3 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -2598,7 +2578,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -2676,7 +2656,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 56 (18 add, 32 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 56 (18 add, 32 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -2765,7 +2745,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 52 (16 add, 32 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 52 (16 add, 32 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -2825,7 +2805,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 87 (28 add, 53 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 87 (28 add, 53 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -2903,7 +2883,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 91 (30 add, 55 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 91 (30 add, 55 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -2983,7 +2963,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 101 (38 add, 57 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 101 (38 add, 57 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -3070,7 +3050,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 113 (44 add, 63 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 113 (44 add, 63 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -3149,7 +3129,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 `libm` calls, 5 sqrt).
+    /// Operation count after CSE: 114 (39 add, 64 mul, 0 div, 6 trig in 3 `libm` calls, 5 sqrt), and 2 negations.
     ///
     /// # Arguments
     ///
@@ -3207,7 +3187,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 `libm` calls, 5 sqrt).
+    /// Operation count after CSE: 119 (42 add, 66 mul, 0 div, 6 trig in 3 `libm` calls, 5 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -3271,7 +3251,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 `libm` calls, 5 sqrt).
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 `libm` calls, 5 sqrt), and 6 negations.
     ///
     /// # Arguments
     ///
@@ -3347,7 +3327,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 `libm` calls, 5 sqrt).
+    /// Operation count after CSE: 153 (47 add, 90 mul, 5 div, 6 trig in 3 `libm` calls, 5 sqrt), and 6 negations.
     ///
     /// # Arguments
     ///
@@ -3424,7 +3404,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 `libm` calls, 5 sqrt).
+    /// Operation count after CSE: 165 (53 add, 95 mul, 6 div, 6 trig in 3 `libm` calls, 5 sqrt), and 9 negations.
     ///
     /// # Arguments
     ///
@@ -3502,7 +3482,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 536 (209 add, 286 mul, 19 div, 6 trig in 3 `libm` calls, 6 sqrt, 10 special).
+    /// Operation count after CSE: 536 (209 add, 286 mul, 19 div, 6 trig in 3 `libm` calls, 6 sqrt, 10 special), and 13 negations.
     ///
     /// # Arguments
     ///
@@ -3659,33 +3639,18 @@ pub mod f32 {
             + ten_a_1_1 * ten_a_1_1 + ten_a_1_2 * ten_a_1_2 + ten_a_1_3 * ten_a_1_3
             + ten_a_2_0 * ten_a_2_0 + ten_a_2_1 * ten_a_2_1 + ten_a_2_2 * ten_a_2_2
             + ten_a_2_3 * ten_a_2_3;
-        let s12_t1 = if 1e-9 * s12_t0 * s12_t0 * s12_t0 - ten_d > 0.0 {
-            1.0
-        } else if 1e-9 * s12_t0 * s12_t0 * s12_t0 - ten_d < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let ten_regular = 0.5 * (1.0 - s12_t1);
-        let ten_singular = 0.5 * (s12_t1 + 1.0);
+        let s12_t1 = 1e-9 * s12_t0 * s12_t0 * s12_t0 - ten_d;
+        let s12_t2 = if s12_t1 > 0.0 { 1.0 } else if s12_t1 < 0.0 { -1.0 } else { 0.0 };
+        let ten_regular = 0.5 * (1.0 - s12_t2);
+        let ten_singular = 0.5 * (s12_t2 + 1.0);
         let s13_t0 = ten_m_01 * ten_m_22 - ten_m_02 * ten_m_12;
         let s13_t1 = ten_m_01 * ten_m_12 - ten_m_02 * ten_m_11;
         let s13_t2 = ten_m_00 * ten_m_12 - ten_m_01 * ten_m_02;
-        let s13_t3 = if ten_n_0 + ten_n_1 + ten_n_2 + ten_n_3 > 0.0 {
-            1.0
-        } else if ten_n_0 + ten_n_1 + ten_n_2 + ten_n_3 < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let s13_t4 = if s13_t3 + 1.0 > 0.0 {
-            1.0
-        } else if s13_t3 + 1.0 < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let s13_t5 = libm::sqrtf(ten_d);
+        let s13_t3 = ten_n_0 + ten_n_1 + ten_n_2 + ten_n_3;
+        let s13_t4 = if s13_t3 > 0.0 { 1.0 } else if s13_t3 < 0.0 { -1.0 } else { 0.0 };
+        let s13_t5 = s13_t4 + 1.0;
+        let s13_t6 = if s13_t5 > 0.0 { 1.0 } else if s13_t5 < 0.0 { -1.0 } else { 0.0 };
+        let s13_t7 = libm::sqrtf(ten_d);
         let ten_y_0 = ten_regular
             * (ten_b_0 * (ten_m_11 * ten_m_22 - ten_m_12 * ten_m_12) - ten_b_1 * s13_t0
                 + ten_b_2 * s13_t1) / (ten_d + ten_singular);
@@ -3696,7 +3661,7 @@ pub mod f32 {
             * (ten_b_0 * s13_t1 - ten_b_1 * s13_t2
                 + ten_b_2 * (ten_m_00 * ten_m_11 - ten_m_01 * ten_m_01))
             / (ten_d + ten_singular);
-        let ten_k = ten_regular * (2.0 * s13_t4 - 1.0) / (ten_singular + s13_t5);
+        let ten_k = ten_regular * (2.0 * s13_t6 - 1.0) / (ten_singular + s13_t7);
         let ten_t0_0 = ten_a_0_0 * ten_y_0 + ten_a_1_0 * ten_y_1 + ten_a_2_0 * ten_y_2;
         let ten_t0_1 = ten_a_0_1 * ten_y_0 + ten_a_1_1 * ten_y_1 + ten_a_2_1 * ten_y_2;
         let ten_t0_2 = ten_a_0_2 * ten_y_0 + ten_a_1_2 * ten_y_1 + ten_a_2_2 * ten_y_2;
@@ -3715,15 +3680,10 @@ pub mod f32 {
         let s15_t6 = s15_t5 - ten_nu_3;
         let s15_t7 = if s15_t6 > 0.0 { 1.0 } else if s15_t6 < 0.0 { -1.0 } else { 0.0 };
         let ten_margin = 0.5 * (ten_nu_3 + s15_t5 - s15_t6 * s15_t7);
-        let s16_t0 = if ten_margin - 1e-6 > 0.0 {
-            1.0
-        } else if ten_margin - 1e-6 < 0.0 {
-            -1.0
-        } else {
-            0.0
-        };
-        let ten_closed = 0.5 * (s16_t0 + 1.0);
-        let ten_open2 = 1.0 - s16_t0;
+        let s16_t0 = ten_margin - 1e-6;
+        let s16_t1 = if s16_t0 > 0.0 { 1.0 } else if s16_t0 < 0.0 { -1.0 } else { 0.0 };
+        let ten_closed = 0.5 * (s16_t1 + 1.0);
+        let ten_open2 = 1.0 - s16_t1;
         // outputs
         let s17_t00 = 1.0 - ten_t0_0;
         let s17_t01 = 1.0 - ten_t0_1;
@@ -5056,7 +5016,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 349 (135 add, 205 mul, 3 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 349 (135 add, 205 mul, 3 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -5290,7 +5250,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 131 (48 add, 77 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -5368,7 +5328,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 56 (18 add, 32 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 56 (18 add, 32 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///

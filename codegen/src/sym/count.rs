@@ -34,6 +34,11 @@ pub struct OpCount {
     /// `sin x`, `cos x` pairs of one argument that one `sincos` call
     /// computes (both are also in `trig`).
     pub sincos: u64,
+    /// Unary negations the emitted code evaluates (`-a * b` where no
+    /// subtraction absorbs the sign; a negative constant is a literal, not
+    /// a negation). Reported beside the count, not in
+    /// [`OpCount::total`]: CasADi's generated C counts them as operations.
+    pub neg: u64,
 }
 
 /// The price of each kind of operation, in additions: what formulation
@@ -88,6 +93,7 @@ impl AddAssign for OpCount {
         self.sqrt = self.sqrt.saturating_add(o.sqrt);
         self.special = self.special.saturating_add(o.special);
         self.sincos = self.sincos.saturating_add(o.sincos);
+        self.neg = self.neg.saturating_add(o.neg);
     }
 }
 
@@ -108,6 +114,20 @@ impl std::fmt::Display for OpCount {
         }
         Ok(())
     }
+}
+
+/// The numeric coefficient of a term (1 for a term without one).
+fn coefficient(ctx: &Ctx, t: Id) -> super::num::Num {
+    match ctx.node(t) {
+        Node::Mul(ch) => ctx.as_num(ch[0]).unwrap_or(super::num::Num::ONE),
+        Node::Num(n) => *n,
+        _ => super::num::Num::ONE,
+    }
+}
+
+/// Whether `t` is a product with coefficient exactly -1, printed `-a * b`.
+fn unit_negative(ctx: &Ctx, t: Id) -> bool {
+    matches!(ctx.node(t), Node::Mul(_)) && coefficient(ctx, t).is_minus_one()
 }
 
 impl OpCount {
@@ -176,11 +196,38 @@ impl OpCount {
         c
     }
 
+    /// Cost of evaluating `id` as a statement of a program (a temporary's
+    /// definition or an output), treating nodes for which `is_leaf` holds
+    /// as already computed: [`OpCount::inline`] and the negation of a
+    /// product that is the whole statement.
+    pub fn statement(ctx: &Ctx, id: Id, is_leaf: &dyn Fn(Id) -> bool) -> OpCount {
+        let mut c = OpCount::inline(ctx, id, is_leaf);
+        if unit_negative(ctx, id) {
+            c.neg += 1;
+        }
+        c
+    }
+
     /// Cost of evaluating `id` as an inlined tree, treating nodes for which
     /// `is_leaf` holds as already computed.
     pub fn inline(ctx: &Ctx, id: Id, is_leaf: &dyn Fn(Id) -> bool) -> OpCount {
         let mut c = OpCount::own(ctx, id);
+        let parent_is_sum = matches!(ctx.node(id), Node::Add(_));
+        if let Node::Add(terms) = ctx.node(id) {
+            // a sum starts with a positive term where it has one (`b - a`);
+            // with none, its first term's sign is a negation unless the
+            // term's coefficient is a literal other than -1
+            let negative = |t: Id| !is_leaf(t) && coefficient(ctx, t).is_negative();
+            let first = terms.iter().copied().find(|&t| ctx.as_num(t).is_none());
+            if terms.iter().all(|&t| negative(t)) && first.is_some_and(|t| !is_leaf(t) && unit_negative(ctx, t)) {
+                c.neg += 1;
+            }
+        }
         ctx.node(id).for_each_child(|ch| {
+            // a product with coefficient -1 anywhere but in a sum is `-a * b`
+            if !parent_is_sum && !is_leaf(ch) && unit_negative(ctx, ch) {
+                c.neg += 1;
+            }
             // a negative-exponent factor inside a product is a denominator:
             // its reciprocal is not a separate division
             let sub = if is_leaf(ch) {

@@ -3,8 +3,9 @@
 //! Because the DAG is hash-consed, every repeated subexpression already is
 //! one node; CSE is deciding which nodes get a named temporary. A node gets
 //! one when it is used more than once, when it is costly (`sin`, `cos`,
-//! `sqrt`, `atan2`, special functions), or when it is the base of a power
-//! (so `x^3` can be emitted as `x*x*x`). Reciprocals `x^-k` never get
+//! `sqrt`, `atan2`, special functions), when it is the base of a power
+//! (so `x^3` can be emitted as `x*x*x`) or the argument of `sign` (emitted
+//! as two comparisons). Reciprocals `x^-k` never get
 //! one: they fold into the division of the product that uses them. Temporaries are in ascending `Id`
 //! order, which is a topological order, so the program is straight-line.
 //! `sin x` and `cos x` of the same `x` are flagged as a pair so emitters
@@ -82,11 +83,11 @@ impl Program {
         }
         known.extend(temps.iter().copied());
         for &t in &temps {
-            total += OpCount::inline(ctx, t, &|id| id != t && known.contains(&id));
+            total += OpCount::statement(ctx, t, &|id| id != t && known.contains(&id));
         }
         for &o in outputs {
             if !known.contains(&o) {
-                total += OpCount::inline(ctx, o, &|id| known.contains(&id));
+                total += OpCount::statement(ctx, o, &|id| known.contains(&id));
             }
         }
         total
@@ -173,11 +174,11 @@ impl Program {
             ..OpCount::default()
         };
         for &t in &self.temps {
-            total += OpCount::inline(ctx, t, &|id| id != t && self.is_named(id));
+            total += OpCount::statement(ctx, t, &|id| id != t && self.is_named(id));
         }
         for &o in &self.outputs {
             if !self.is_named(o) {
-                total += OpCount::inline(ctx, o, &|id| self.is_named(id));
+                total += OpCount::statement(ctx, o, &|id| self.is_named(id));
             }
         }
         total
@@ -197,6 +198,10 @@ fn select_temps(ctx: &Ctx, outputs: &[Id], known: &HashSet<Id>) -> Vec<Id> {
             if e.abs() >= 2 {
                 pow_base.insert(*b, true);
             }
+        }
+        // `sign x` is emitted as two comparisons of `x`: evaluate it once
+        if let Node::Fn(super::arena::Special::Sign, x) = node {
+            pow_base.insert(*x, true);
         }
     }
     for &o in outputs {
