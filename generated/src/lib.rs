@@ -55,6 +55,9 @@ pub mod barrett_bh282_motors_broken;
 #[doc = "Barrett BH8-282 hand in motor coordinates (m1, m2, m3 flexion, m4 spread), each TorqueSwitch engaged or broken away as set by a runtime parameter"]
 #[rustfmt::skip]
 pub mod barrett_bh282_motors_mixed;
+#[doc = "Finger 3 of the Barrett BH8-282 hand, 2 joints (modified DH, Barrett's published BH8-series kinematics)"]
+#[rustfmt::skip]
+pub mod barrett_finger;
 #[doc = "Cart-pole with a force on the cart, from its energies"]
 #[rustfmt::skip]
 pub mod cart_pole;

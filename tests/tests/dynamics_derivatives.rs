@@ -1,9 +1,10 @@
 //! The generated derivative kernels of the dynamics (`inverse_dynamics_dq`,
 //! `inverse_dynamics_dqd`, `forward_dynamics_dq`, `forward_dynamics_dqd`,
 //! `mass_matrix_inverse`, `mass_matrix_dot`) of the PUMA 560 (standard DH,
-//! rotor inertia, viscous and Coulomb friction) and of a PCC segment with
-//! rigid links (a soft model), each checked at seeded random states
-//! against two things:
+//! rotor inertia, viscous and Coulomb friction), of a PCC segment with
+//! rigid links (a soft model), and the first four of them of the
+//! synthetic 7-DoF chain (full inertia tensors) and of one Barrett finger,
+//! each checked at seeded random states against two things:
 //!
 //! * central differences of the generated kernel it differentiates;
 //! * central differences of the independent nalgebra references in
@@ -43,12 +44,34 @@ struct Kernels {
     id_dqd: fn(&[f64], &[f64]) -> DMatrix<f64>,
     fd_dq: Mat3Fn,
     fd_dqd: Mat3Fn,
-    mass_inverse: fn(&[f64]) -> DMatrix<f64>,
-    mass_dot: fn(&[f64], &[f64]) -> DMatrix<f64>,
+    /// `None` for the models asking only for the four derivative kernels.
+    mass_inverse: Option<fn(&[f64]) -> DMatrix<f64>>,
+    mass_dot: Option<fn(&[f64], &[f64]) -> DMatrix<f64>>,
 }
 
 macro_rules! kernels {
     ($m:ident) => {{
+        use generated::$m::f64 as k;
+        const N: usize = k::N;
+        fn a(x: &[f64]) -> [f64; N] {
+            x.try_into().expect("argument length")
+        }
+        fn mat(m: [[f64; N]; N]) -> DMatrix<f64> {
+            DMatrix::from_fn(N, N, |r, c| m[r][c])
+        }
+        fn inverse(q: &[f64]) -> DMatrix<f64> {
+            mat(k::mass_matrix_inverse(&a(q)))
+        }
+        fn dot(q: &[f64], qd: &[f64]) -> DMatrix<f64> {
+            mat(k::mass_matrix_dot(&a(q), &a(qd)))
+        }
+        Kernels {
+            mass_inverse: Some(inverse),
+            mass_dot: Some(dot),
+            ..kernels!($m, derivatives_only)
+        }
+    }};
+    ($m:ident, derivatives_only) => {{
         use generated::$m::f64 as k;
         const N: usize = k::N;
         fn a(x: &[f64]) -> [f64; N] {
@@ -70,14 +93,19 @@ macro_rules! kernels {
             id_dqd: |q, qd| mat(k::inverse_dynamics_dqd(&a(q), &a(qd))),
             fd_dq: |q, qd, tau| mat(k::forward_dynamics_dq(&a(q), &a(qd), &a(tau))),
             fd_dqd: |q, qd, tau| mat(k::forward_dynamics_dqd(&a(q), &a(qd), &a(tau))),
-            mass_inverse: |q| mat(k::mass_matrix_inverse(&a(q))),
-            mass_dot: |q, qd| mat(k::mass_matrix_dot(&a(q), &a(qd))),
+            mass_inverse: None,
+            mass_dot: None,
         }
     }};
 }
 
 fn models() -> Vec<Kernels> {
-    vec![kernels!(puma560), kernels!(pcc_rigid_links)]
+    vec![
+        kernels!(puma560),
+        kernels!(pcc_rigid_links),
+        kernels!(chain7, derivatives_only),
+        kernels!(barrett_finger, derivatives_only),
+    ]
 }
 
 /// Central differences of `f` along each coordinate `k`, step `h[k]`.
@@ -215,9 +243,10 @@ fn forward_dynamics_derivatives_match_central_differences_of_the_kernel_and_of_t
 #[test]
 fn mass_matrix_inverse_inverts_the_reference_mass_matrix() {
     for k in models() {
+        let Some(mass_inverse) = k.mass_inverse else { continue };
         let m = model(k.module);
         for s in states(&k, 0x1AB) {
-            let got = (k.mass_inverse)(s.q.as_slice());
+            let got = mass_inverse(s.q.as_slice());
             let d = crba(&m, &s.q, Drive::Included).unwrap();
             let n = d.nrows();
             // |D^-1 D - I| <= cond(D) * n * eps for a backward-stable solve
@@ -240,9 +269,10 @@ fn mass_matrix_inverse_inverts_the_reference_mass_matrix() {
 #[test]
 fn mass_matrix_dot_is_the_rate_of_the_mass_matrix_and_ddot_minus_2c_is_skew() {
     for k in models() {
+        let Some(mass_dot) = k.mass_dot else { continue };
         let m = model(k.module);
         for s in states(&k, 0xDD07) {
-            let got = (k.mass_dot)(s.q.as_slice(), s.qd.as_slice());
+            let got = mass_dot(s.q.as_slice(), s.qd.as_slice());
             // d/dt D(q + t qd) at t = 0, central differences in t
             let h = 1e-5;
             let along = |t: f64| -> DVector<f64> { &s.q + &s.qd * t };

@@ -98,6 +98,7 @@ pub fn all() -> Vec<Dyn> {
         kernels!(barrett_bh282_motors),
         kernels_with_params!(barrett_bh282_motors_broken),
         kernels_with_params!(barrett_bh282_motors_mixed),
+        kernels!(barrett_finger),
         kernels!(chain7),
         kernels!(double_pendulum),
         kernels!(pcc_rigid_links),
