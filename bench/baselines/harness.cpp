@@ -54,11 +54,13 @@ using PModel = pinocchio::ModelTpl<T, 0, rev::RevoluteCollectionTpl>;
 template <class T>
 using PData = pinocchio::DataTpl<T, 0, rev::RevoluteCollectionTpl>;
 
+#include <pinocchio/algorithm/aba-derivatives.hpp>
 #include <pinocchio/algorithm/aba.hpp>
 #include <pinocchio/algorithm/crba.hpp>
 #include <pinocchio/algorithm/frames.hpp>
 #include <pinocchio/algorithm/jacobian.hpp>
 #include <pinocchio/algorithm/kinematics.hpp>
+#include <pinocchio/algorithm/rnea-derivatives.hpp>
 #include <pinocchio/algorithm/rnea.hpp>
 
 #include <algorithm>
@@ -419,9 +421,44 @@ void run_model(const char *name, bool f32) {
         pinocchio::computeFrameJacobian(model, data, qv(s), fid, pinocchio::LOCAL_WORLD_ALIGNED, jac);
         return rows(jac);
       });
-  // Pinocchio's computeRNEADerivatives / computeABADerivatives are left out:
-  // with the joint collection above the first of them crashed (segfault) in
-  // this harness, and there was no time to find out why.
+  // Pinocchio's analytical derivatives (Carpentier & Mansard, RSS 2018): one
+  // call gives all partials (RNEA: d/dq, d/dv and the upper triangle of M;
+  // ABA: d/dq, d/dv and M^-1), so they stand against our two derivative
+  // kernels together. Output matrices preallocated (n x n, zeroed once; the
+  // value checks below run state after state and would see any
+  // accumulation). Viscous friction as in ID and FD: + B on d/dqd of ID;
+  // FD runs on tau - B qd, so its d/dqd gets - M^-1 B.
+  if constexpr (derivatives) {
+    auto rdq = std::make_shared<MatT>(MatT::Zero(n, n)), rdv = std::make_shared<MatT>(MatT::Zero(n, n)),
+         rda = std::make_shared<MatT>(MatT::Zero(n, n));
+    auto pin_did = [&, rdq, rdv, rda](int s) {
+      pinocchio::computeRNEADerivatives(model, data, qv(s), qdv(s), qddv(s), *rdq, *rdv, *rda);
+      rdv->diagonal() += visc;
+    };
+    add("ID d/dq+d/dqd", "Pinocchio", [=](int s) { pin_did(s); clobber(); },
+        [=](int s) {
+          pin_did(s);
+          auto v = rows(*rdq);
+          auto w = rows(*rdv);
+          v.insert(v.end(), w.begin(), w.end());
+          return v;
+        });
+    auto adq = std::make_shared<MatT>(MatT::Zero(n, n)), adv = std::make_shared<MatT>(MatT::Zero(n, n)),
+         adt = std::make_shared<MatT>(MatT::Zero(n, n));
+    auto pin_dfd = [&, adq, adv, adt](int s) {
+      tmp = tauv(s) - (visc.array() * qdv(s).array()).matrix();
+      pinocchio::computeABADerivatives(model, data, qv(s), qdv(s), tmp, *adq, *adv, *adt);
+      adv->noalias() -= *adt * visc.asDiagonal();
+    };
+    add("FD d/dq+d/dqd", "Pinocchio", [=](int s) { pin_dfd(s); clobber(); },
+        [=](int s) {
+          pin_dfd(s);
+          auto v = rows(*adq);
+          auto w = rows(*adv);
+          v.insert(v.end(), w.begin(), w.end());
+          return v;
+        });
+  }
   // --- CasADi
   auto cas = [&](const std::string &k, const std::string &who, Casadi<T> c, int r, int cols, bool fd_input) {
     auto cp = std::make_shared<Casadi<T>>(c);
@@ -576,10 +613,7 @@ int main(int argc, char **argv) {
   printf("| model | precision | kernel | generated (ns) | Pinocchio (ns) | Pinocchio / generated | CasADi (ns) | CasADi / generated | CasADi form |\n");
   printf("|---|---|---|---:|---:|---:|---:|---:|---|\n");
   run_f64(rounds);
-#ifdef WITH_F32
-  // the f32 unit (-DPRECISION=32) has not been built and run yet
   run_f32(rounds);
-#endif
   return 0;
 }
 #endif

@@ -46,6 +46,50 @@ def ours_counts(root, model):
     return counts
 
 
+# (kernel, column of the competitor, its name, goal): ratio competitor /
+# generated at least `goal`; column 5 is Pinocchio / generated, 7 CasADi / generated
+GOALS = [
+    ("ID", 5, "Pinocchio", 4.0),
+    ("M+C+G", 5, "Pinocchio", 4.0),
+    ("M", 7, "CasADi NE", 1.5),
+    ("C qd", 7, "CasADi NE", 1.5),
+    ("G", 7, "CasADi NE", 1.5),
+    ("ID", 7, "CasADi NE", 1.5),
+    ("FD", 7, "CasADi ABA", 1.5),
+    ("ID d/dq", 7, "CasADi NE", 1.5),
+    ("ID d/dqd", 7, "CasADi NE", 1.5),
+    ("FD d/dq", 7, "CasADi ABA", 1.5),
+    ("FD d/dqd", 7, "CasADi ABA", 1.5),
+    ("M+C+G", 7, "CasADi Lagrangian", 2.0),
+    ("ID d/dq+d/dqd", 5, "Pinocchio", 3.0),
+    ("FD d/dq+d/dqd", 5, "Pinocchio", 3.0),
+]
+
+
+def goals(table, tag):
+    """The goals (ratios competitor / generated) met and missed in one timing table."""
+    cells = {}
+    for line in table.splitlines()[2:]:
+        c = [x.strip() for x in line.strip().strip("|").split("|")]
+        cells[(c[0], c[1], c[2])] = c
+    models = list(dict.fromkeys(m for m, _, _ in cells))
+    runs = sorted({(m, p) for m, p, _ in cells}, key=lambda mp: (models.index(mp[0]), mp[1] == "f32"))
+    out = [f"Goals ({tag} flags; ratio competitor / generated, the goal in brackets; **bold**: missed):", "",
+           "| kernel | versus | goal | " + " | ".join(f"{m} {p}" for m, p in runs) + " |",
+           "|---|---|---:|" + "---:|" * len(runs)]
+    for kern, col, who, goal in GOALS:
+        row = []
+        for m, p in runs:
+            c = cells.get((m, p, kern))
+            v = c[col] if c else "—"
+            if v.endswith("x") and float(v[:-1]) < goal:
+                v = f"**{v}**"
+            row.append(v)
+        out.append(f"| {kern} | {who} | {goal:g}x | " + " | ".join(row) + " |")
+    out.append("")
+    return out
+
+
 def main():
     build, dest, specs = sys.argv[1], sys.argv[2], sys.argv[3:]
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(dest))))
@@ -91,10 +135,12 @@ def main():
         "- *Pinocchio*: `crba` (+ copying the upper triangle down), `computeCoriolisMatrix`, `C qd` = `rnea` with "
         "gravity zero and `qdd = 0`, `computeGeneralizedGravity`, `M+C+G` = the three, `rnea` (+ viscous `B qd`), "
         "`aba` (on `tau - B qd`), FK = `forwardKinematics` + `updateFramePlacement`, J = `computeFrameJacobian` "
-        "(`LOCAL_WORLD_ALIGNED`). Rotor inertia is `model.armature`. Pinocchio's derivative algorithms are not in "
-        "the table: `computeRNEADerivatives` crashed (segfault) in the harness with its reduced joint collection "
-        "(revolute z, revolute unaligned, mimic: the default 25-type collection does not compile header-only within "
-        "the VM's memory), not investigated.",
+        "(`LOCAL_WORLD_ALIGNED`), `ID d/dq+d/dqd` = `computeRNEADerivatives` (+ `B` on d/dqd), `FD d/dq+d/dqd` = "
+        "`computeABADerivatives` on `tau - B qd` (- `M^-1 B` on d/dqd), both into preallocated matrices: one call "
+        "gives all partials (also `M`, resp. `M^-1`), so Pinocchio has no row for a single derivative. Rotor "
+        "inertia is `model.armature`. The joint collection is reduced to revolute z, revolute unaligned and mimic "
+        "(Pinocchio 4 requires mimic in every collection): the default 25-type collection does not compile "
+        "header-only within the VM's memory, and the reduced one shortens Pinocchio's joint dispatch.",
         "- *CasADi*: SX traces in Python, `cse` on, dense outputs, generated C compiled with the flags above: "
         "*NE* = recursive Newton-Euler (Luh-Walker-Paul 3-vector form; `M` by its columns), *ABA* = articulated-body "
         "algorithm, *Lagrangian* = `M` as the Hessian of the kinetic energy, `C` from its Christoffel symbols, `G` as the "
@@ -103,20 +149,29 @@ def main():
         "",
     ]
     lines += [
-        "Not in this run: f32 (the f32 harness unit is written but was not built and run), `chain7` "
-        "(exports; not yet run through the harness), the Barrett hand (no one-finger model with dynamics "
-        "exists; the whole hand's spread joint `J41` drives two bodies, which the exported tree has as two "
-        "joints on one coordinate and the harness refuses), Pinocchio's derivative algorithms (above), "
-        "the `-march=native` run.",
+        "Models: `puma560` (6 DoF), `chain7` (the synthetic 7-DoF chain with full inertias), `barrett_finger` "
+        "(finger 3 of the Barrett BH8-282, 2 DoF: the whole hand, `barrett_bh282`, is not run, as its spread joint "
+        "`J41` drives the knuckles of fingers 1 and 2 at once, a coordinate shared by two joints, for which "
+        "Pinocchio has no joint type).",
         "",
     ]
+    if not os.path.exists(os.path.join(build, "table-native.md")):
+        lines += ["Not in this run: the `-march=native` build (`run.sh --native`).", ""]
+    wall = os.environ.get("WALL_SECONDS")
+    if wall:
+        lines += [f"Wall time of this run of `run.sh` up to the tables: {int(wall) // 60} min {int(wall) % 60} s, with the "
+                  "object files of the CasADi C and of the Pinocchio units cached from an earlier run (built from "
+                  "nothing on the loaded VM they took about 35 minutes: the 7-DoF CasADi Lagrangian, 78,000 "
+                  "statements in one function, and the three header-only Pinocchio units at `-O3`).", ""]
     for tag in ["default", "native"]:
         f = os.path.join(build, f"table-{tag}.md")
         if os.path.exists(f):
             lines.append(f"### Timings ({tag} flags)")
             lines.append("")
-            lines.append(open(f).read().strip())
+            table = open(f).read().strip()
+            lines.append(table)
             lines.append("")
+            lines += goals(table, tag)
     lines.append("### Operation counts")
     lines.append("")
     lines.append("Arithmetic operations after CSE. CasADi: the instructions of the SX function (each one statement of its "

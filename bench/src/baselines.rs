@@ -1,7 +1,9 @@
 //! The section of `BENCHMARKS.md` on the optional Pinocchio and CasADi
 //! baselines (`bench/baselines/`): the one command, what it installs, and
 //! the results of its last run, copied from `bench/baselines/RESULTS.md`
-//! (which `bench/baselines/run.sh` writes; nothing here runs it).
+//! (which `bench/baselines/run.sh` writes; nothing here runs it), and
+//! [`splice`], with which `run.sh` refreshes that section of `BENCHMARKS.md`
+//! alone (the `baselines_section` binary) without rewriting the others.
 
 use std::path::Path;
 
@@ -33,6 +35,19 @@ pub fn section(root: &Path) -> String {
     s
 }
 
+/// The heading that opens the section in `BENCHMARKS.md`.
+const HEADING: &str = "## 4. Baselines: Pinocchio and CasADi";
+
+/// `md` with its baselines section (from its heading to the next `## `
+/// heading, or the end) replaced by `section`; `None` when `md` has no
+/// such heading.
+pub fn splice(md: &str, section: &str) -> Option<String> {
+    let start = md.find(HEADING)?;
+    let after = start + HEADING.len();
+    let end = md[after..].find("\n## ").map_or(md.len(), |i| after + i + 1);
+    Some(format!("{}{section}{}", &md[..start], &md[end..]))
+}
+
 #[cfg(test)]
 mod tests {
     /// The committed `BENCHMARKS.md` carries the section as `report` would
@@ -47,5 +62,20 @@ mod tests {
             "BENCHMARKS.md lacks the baselines section of {} (regenerate with `cargo run -p bench --release --bin report`)",
             super::RESULTS
         );
+    }
+
+    /// Splicing replaces exactly the section, up to the next heading.
+    #[test]
+    fn splice_replaces_only_the_section() {
+        let md = format!(
+            "# T\n\n## 3. X\n\nx\n\n{} (old)\n\nold\n\n## Goals\n\ng\n",
+            super::HEADING
+        );
+        let new = format!("{} (new)\n\nnew\n\n", super::HEADING);
+        let got = super::splice(&md, &new).unwrap();
+        assert_eq!(got, format!("# T\n\n## 3. X\n\nx\n\n{new}## Goals\n\ng\n"));
+        assert_eq!(super::splice("# T\n", &new), None);
+        let last = format!("# T\n\n{} (old)\n\nold\n", super::HEADING);
+        assert_eq!(super::splice(&last, &new).unwrap(), format!("# T\n\n{new}"));
     }
 }

@@ -98,7 +98,6 @@ pub fn all() -> Vec<Dyn> {
         kernels!(barrett_bh282_motors),
         kernels_with_params!(barrett_bh282_motors_broken),
         kernels_with_params!(barrett_bh282_motors_mixed),
-        kernels!(barrett_finger),
         kernels!(chain7),
         kernels!(double_pendulum),
         kernels!(pcc_rigid_links),
@@ -109,6 +108,10 @@ pub fn all() -> Vec<Dyn> {
         kernels!(soft_hybrid_finger),
         kernels!(soft_pneumatic_finger),
         kernels!(tendon_finger),
+        // added after the others: several tests draw the states of all
+        // models from one RNG in this order, so a model appended here
+        // leaves the states of the others as they were
+        kernels!(barrett_finger),
     ]
 }
 

@@ -1,5 +1,5 @@
 //! `extern "C"` wrappers of the committed generated kernels of `puma560`,
-//! `chain7` and `barrett_bh282` (the modules are included from
+//! `chain7` and `barrett_finger` (the modules are included from
 //! `generated/src/` as they are, so this library times exactly the shipped
 //! code), for the C++ harness of `bench/baselines/`.
 //!
@@ -27,9 +27,9 @@ mod puma560;
 #[allow(missing_docs, dead_code, clippy::all)]
 mod chain7;
 
-#[path = "../../../../generated/src/barrett_bh282.rs"]
+#[path = "../../../../generated/src/barrett_finger.rs"]
 #[allow(missing_docs, dead_code, clippy::all)]
-mod barrett_bh282;
+mod barrett_finger;
 
 /// `M`, `C`, `G` laid out one after the other, as the C side reads them.
 #[repr(C)]
@@ -130,10 +130,20 @@ pub mod puma560_ffi {
 pub mod chain7_ffi {
     basic!(chain7, f64, 7, fk_tool, jacobian_tool);
     basic!(chain7, f32, 7, fk_tool, jacobian_tool);
+    /// Derivative kernels of `chain7`.
+    pub mod derivatives {
+        derivatives!(chain7, f64, 7);
+        derivatives!(chain7, f32, 7);
+    }
 }
 
-/// `barrett_bh282` (the whole hand, 7 coordinates; frame `f1_tip`).
-pub mod barrett_bh282_ffi {
-    basic!(barrett_bh282, f64, 7, fk_f1_tip, jacobian_f1_tip);
-    basic!(barrett_bh282, f32, 7, fk_f1_tip, jacobian_f1_tip);
+/// `barrett_finger` (finger 3 of the Barrett hand, 2 coordinates; frame `f3_tip`).
+pub mod barrett_finger_ffi {
+    basic!(barrett_finger, f64, 2, fk_f3_tip, jacobian_f3_tip);
+    basic!(barrett_finger, f32, 2, fk_f3_tip, jacobian_f3_tip);
+    /// Derivative kernels of `barrett_finger`.
+    pub mod derivatives {
+        derivatives!(barrett_finger, f64, 2);
+        derivatives!(barrett_finger, f32, 2);
+    }
 }
