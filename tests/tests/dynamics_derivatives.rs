@@ -32,6 +32,10 @@ const REL: f64 = 1e-7;
 type Vec3Fn = fn(&[f64], &[f64], &[f64]) -> DVector<f64>;
 /// `(q, qd, qdd or tau) -> matrix`.
 type Mat3Fn = fn(&[f64], &[f64], &[f64]) -> DMatrix<f64>;
+/// `q -> matrix`.
+type Mat1Fn = fn(&[f64]) -> DMatrix<f64>;
+/// `(q, qd) -> matrix`.
+type Mat2Fn = fn(&[f64], &[f64]) -> DMatrix<f64>;
 
 /// The compiled f64 derivative kernels of one model, on nalgebra values.
 struct Kernels {
@@ -45,8 +49,8 @@ struct Kernels {
     fd_dq: Mat3Fn,
     fd_dqd: Mat3Fn,
     /// `None` for the models asking only for the four derivative kernels.
-    mass_inverse: Option<fn(&[f64]) -> DMatrix<f64>>,
-    mass_dot: Option<fn(&[f64], &[f64]) -> DMatrix<f64>>,
+    mass_inverse: Option<Mat1Fn>,
+    mass_dot: Option<Mat2Fn>,
 }
 
 macro_rules! kernels {
