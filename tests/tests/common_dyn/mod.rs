@@ -108,6 +108,10 @@ pub fn all() -> Vec<Dyn> {
         kernels!(soft_hybrid_finger),
         kernels!(soft_pneumatic_finger),
         kernels!(tendon_finger),
+        // added after the others: several tests draw the states of all
+        // models from one RNG in this order, so a model appended here
+        // leaves the states of the others as they were
+        kernels!(barrett_finger),
     ]
 }
 
