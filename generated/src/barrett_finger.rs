@@ -30,7 +30,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -57,7 +57,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -196,7 +196,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 37 (14 add, 19 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (13 add, 20 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -208,17 +208,17 @@ pub mod f64 {
         let [j31, j32] = *q;
         let [j31_d, j32_d] = *qd;
         let [j31_dd, j32_dd] = *qdd;
-        let t0 = libm::cos(j31 + 0.013666666666666667 * core::f64::consts::PI);
-        let t1 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (t3, t2) = libm::sincos(t1);
-        let t4 = libm::cos(j31 + j32 + 0.29144444444444445 * core::f64::consts::PI);
-        let t5 = 5.985e-5 * t2 + 2.964e-5;
-        let t6 = 0.00838755 * t4;
+        let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
+        let (t2, t1) = libm::sincos(t0);
+        let t3 = j32 + 0.2777777777777778 * core::f64::consts::PI;
+        let (t5, t4) = libm::sincos(t3);
+        let t6 = 5.985e-5 * t4 + 2.964e-5;
+        let t7 = 0.00838755 * (t1 * t4 - t2 * t5);
         [
-            t6 + 0.04339944 * t0
-                + t3 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d)
-                + (0.0001197 * t2 + 0.0002938867) * j31_dd + t5 * j32_dd,
-            t6 + 5.985e-5 * t3 * j31_d * j31_d + t5 * j31_dd + 2.964e-5 * j32_dd,
+            0.04339944 * t1
+                + t5 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d)
+                + (0.0001197 * t4 + 0.0002938867) * j31_dd + t6 * j32_dd + t7,
+            5.985e-5 * t5 * j31_d * j31_d + t6 * j31_dd + 2.964e-5 * j32_dd + t7,
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -227,11 +227,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (24 ops for this part; symbolic recursive Newton-Euler passes would take 34). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 34). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 43 (15 add, 22 mul, 2 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 43 (14 add, 23 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -245,17 +245,17 @@ pub mod f64 {
         let [j31_d, j32_d] = *qd;
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
-        let s0_t0 = libm::cos(j31 + 0.013666666666666667 * core::f64::consts::PI);
-        let s0_t1 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s0_t3, s0_t2) = libm::sincos(s0_t1);
-        let s0_t4 = libm::cos(j31 + j32 + 0.29144444444444445 * core::f64::consts::PI);
-        let s0_t5 = -0.00838755 * s0_t4;
-        let d0_0 = 0.0001197 * s0_t2 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t2 + 2.964e-5;
+        let s0_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
+        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let s0_t3 = j32 + 0.2777777777777778 * core::f64::consts::PI;
+        let (s0_t5, s0_t4) = libm::sincos(s0_t3);
+        let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
+        let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
         let d1_1 = 2.964e-5;
-        let b0 = j31_tau - 0.04339944 * s0_t0 + s0_t5
-            + s0_t3 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
-        let b1 = s0_t5 + j32_tau - 5.985e-5 * s0_t3 * j31_d * j31_d;
+        let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
+            + s0_t5 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
+        let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -316,7 +316,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 32 (11 add, 17 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 32 (10 add, 18 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -332,19 +332,19 @@ pub mod f64 {
         let [j31, j32] = *q;
         let [j31_d, j32_d] = *qd;
         let [j31_dd, j32_dd] = *qdd;
-        let t0 = libm::sin(j31 + 0.013666666666666667 * core::f64::consts::PI);
-        let t1 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (t3, t2) = libm::sincos(t1);
-        let t4 = libm::sin(j31 + j32 + 0.29144444444444445 * core::f64::consts::PI);
-        let t5 = -0.00838755 * t4;
-        let t6 = t3 * j31_dd;
+        let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
+        let (t2, t1) = libm::sincos(t0);
+        let t3 = j32 + 0.2777777777777778 * core::f64::consts::PI;
+        let (t5, t4) = libm::sincos(t3);
+        let t6 = t5 * j31_dd;
+        let t7 = -0.00838755 * (t1 * t5 + t2 * t4);
         [
             [
-                t5 - 0.04339944 * t0,
-                t5 - 5.985e-5 * t3 * j32_dd - 0.0001197 * t6
-                    + t2 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
+                t7 - 0.04339944 * t2,
+                t7 - 5.985e-5 * t5 * j32_dd - 0.0001197 * t6
+                    + t4 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
             ],
-            [t5, t5 + 5.985e-5 * (t2 * j31_d * j31_d - t6)],
+            [t7, t7 + 5.985e-5 * (t4 * j31_d * j31_d - t6)],
         ]
     }
     /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
@@ -380,11 +380,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (24 ops for this part; symbolic recursive Newton-Euler passes would take 34). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 65).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 34). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 65).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 86 (29 add, 49 mul, 2 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 91 (29 add, 56 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -402,17 +402,17 @@ pub mod f64 {
         let [j31_d, j32_d] = *qd;
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
-        let s0_t0 = libm::cos(j31 + 0.013666666666666667 * core::f64::consts::PI);
-        let s0_t1 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (s0_t3, s0_t2) = libm::sincos(s0_t1);
-        let s0_t4 = libm::cos(j31 + j32 + 0.29144444444444445 * core::f64::consts::PI);
-        let s0_t5 = -0.00838755 * s0_t4;
-        let d0_0 = 0.0001197 * s0_t2 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t2 + 2.964e-5;
+        let s0_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
+        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let s0_t3 = j32 + 0.2777777777777778 * core::f64::consts::PI;
+        let (s0_t5, s0_t4) = libm::sincos(s0_t3);
+        let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
+        let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
         let d1_1 = 2.964e-5;
-        let b0 = j31_tau - 0.04339944 * s0_t0 + s0_t5
-            + s0_t3 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
-        let b1 = s0_t5 + j32_tau - 5.985e-5 * s0_t3 * j31_d * j31_d;
+        let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
+            + s0_t5 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
+        let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -425,16 +425,17 @@ pub mod f64 {
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
-        let s10_t0 = libm::sin(j31 + 0.013666666666666667 * core::f64::consts::PI);
-        let s10_t1 = libm::sin(j31 + j32 + 0.29144444444444445 * core::f64::consts::PI);
-        let ldl_yq0_0 = 0.00838755 * s10_t1 + 0.04339944 * s10_t0;
-        let ldl_yq0_1 = 0.00838755 * s10_t1 - ldl_l1_0 * ldl_yq0_0;
+        let ldl_yq0_0 = 0.04339944 * s0_t2
+            + 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4);
+        let ldl_yq0_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+            - ldl_l1_0 * ldl_yq0_0;
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
-        let ldl_yq1_0 = 0.00838755 * s10_t1
-            + s0_t2 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d)
-            + s0_t3 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
-        let ldl_yq1_1 = 0.00838755 * s10_t1 - ldl_l1_0 * ldl_yq1_0
-            + 5.985e-5 * (s0_t3 * fd_qdd0 - s0_t2 * j31_d * j31_d);
+        let ldl_yq1_0 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+            + s0_t4 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d)
+            + s0_t5 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
+        let ldl_yq1_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+            - ldl_l1_0 * ldl_yq1_0
+            + 5.985e-5 * (s0_t5 * fd_qdd0 - s0_t4 * j31_d * j31_d);
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
         // outputs
         [
@@ -453,11 +454,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (24 ops for this part; symbolic recursive Newton-Euler passes would take 34). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 21).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 34). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 21).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 34 (9 add, 21 mul, 2 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (9 add, 21 mul, 2 div, 2 trig, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -520,7 +521,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 20 (8 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -547,7 +548,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 19 (7 add, 8 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -686,7 +687,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 37 (14 add, 19 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (13 add, 20 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -698,17 +699,17 @@ pub mod f32 {
         let [j31, j32] = *q;
         let [j31_d, j32_d] = *qd;
         let [j31_dd, j32_dd] = *qdd;
-        let t0 = libm::cosf(j31 + 0.013666667 * core::f32::consts::PI);
-        let t1 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (t3, t2) = libm::sincosf(t1);
-        let t4 = libm::cosf(j31 + j32 + 0.29144445 * core::f32::consts::PI);
-        let t5 = 5.985e-5 * t2 + 2.964e-5;
-        let t6 = 0.00838755 * t4;
+        let t0 = j31 + 0.013666667 * core::f32::consts::PI;
+        let (t2, t1) = libm::sincosf(t0);
+        let t3 = j32 + 0.2777778 * core::f32::consts::PI;
+        let (t5, t4) = libm::sincosf(t3);
+        let t6 = 5.985e-5 * t4 + 2.964e-5;
+        let t7 = 0.00838755 * (t1 * t4 - t2 * t5);
         [
-            t6 + 0.04339944 * t0
-                + t3 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d)
-                + (0.0001197 * t2 + 0.0002938867) * j31_dd + t5 * j32_dd,
-            t6 + 5.985e-5 * t3 * j31_d * j31_d + t5 * j31_dd + 2.964e-5 * j32_dd,
+            0.04339944 * t1
+                + t5 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d)
+                + (0.0001197 * t4 + 0.0002938867) * j31_dd + t6 * j32_dd + t7,
+            5.985e-5 * t5 * j31_d * j31_d + t6 * j31_dd + 2.964e-5 * j32_dd + t7,
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -717,11 +718,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (24 ops for this part; symbolic recursive Newton-Euler passes would take 34). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 34). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 43 (15 add, 22 mul, 2 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 43 (14 add, 23 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -735,17 +736,17 @@ pub mod f32 {
         let [j31_d, j32_d] = *qd;
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
-        let s0_t0 = libm::cosf(j31 + 0.013666667 * core::f32::consts::PI);
-        let s0_t1 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s0_t3, s0_t2) = libm::sincosf(s0_t1);
-        let s0_t4 = libm::cosf(j31 + j32 + 0.29144445 * core::f32::consts::PI);
-        let s0_t5 = -0.00838755 * s0_t4;
-        let d0_0 = 0.0001197 * s0_t2 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t2 + 2.964e-5;
+        let s0_t0 = j31 + 0.013666667 * core::f32::consts::PI;
+        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let s0_t3 = j32 + 0.2777778 * core::f32::consts::PI;
+        let (s0_t5, s0_t4) = libm::sincosf(s0_t3);
+        let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
+        let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
         let d1_1 = 2.964e-5;
-        let b0 = j31_tau - 0.04339944 * s0_t0 + s0_t5
-            + s0_t3 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
-        let b1 = s0_t5 + j32_tau - 5.985e-5 * s0_t3 * j31_d * j31_d;
+        let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
+            + s0_t5 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
+        let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -806,7 +807,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 32 (11 add, 17 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 32 (10 add, 18 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -822,19 +823,19 @@ pub mod f32 {
         let [j31, j32] = *q;
         let [j31_d, j32_d] = *qd;
         let [j31_dd, j32_dd] = *qdd;
-        let t0 = libm::sinf(j31 + 0.013666667 * core::f32::consts::PI);
-        let t1 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (t3, t2) = libm::sincosf(t1);
-        let t4 = libm::sinf(j31 + j32 + 0.29144445 * core::f32::consts::PI);
-        let t5 = -0.00838755 * t4;
-        let t6 = t3 * j31_dd;
+        let t0 = j31 + 0.013666667 * core::f32::consts::PI;
+        let (t2, t1) = libm::sincosf(t0);
+        let t3 = j32 + 0.2777778 * core::f32::consts::PI;
+        let (t5, t4) = libm::sincosf(t3);
+        let t6 = t5 * j31_dd;
+        let t7 = -0.00838755 * (t1 * t5 + t2 * t4);
         [
             [
-                t5 - 0.04339944 * t0,
-                t5 - 5.985e-5 * t3 * j32_dd - 0.0001197 * t6
-                    + t2 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
+                t7 - 0.04339944 * t2,
+                t7 - 5.985e-5 * t5 * j32_dd - 0.0001197 * t6
+                    + t4 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d),
             ],
-            [t5, t5 + 5.985e-5 * (t2 * j31_d * j31_d - t6)],
+            [t7, t7 + 5.985e-5 * (t4 * j31_d * j31_d - t6)],
         ]
     }
     /// `d tau / dqd` of inverse dynamics (it does not depend on `qdd`; `d tau / dqdd` is `mass_matrix`).
@@ -870,11 +871,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (24 ops for this part; symbolic recursive Newton-Euler passes would take 34). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 65).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 34). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 65).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 86 (29 add, 49 mul, 2 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 91 (29 add, 56 mul, 2 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -892,17 +893,17 @@ pub mod f32 {
         let [j31_d, j32_d] = *qd;
         let [j31_tau, j32_tau] = *tau;
         // D and tau - C qd - G - F for the solve
-        let s0_t0 = libm::cosf(j31 + 0.013666667 * core::f32::consts::PI);
-        let s0_t1 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (s0_t3, s0_t2) = libm::sincosf(s0_t1);
-        let s0_t4 = libm::cosf(j31 + j32 + 0.29144445 * core::f32::consts::PI);
-        let s0_t5 = -0.00838755 * s0_t4;
-        let d0_0 = 0.0001197 * s0_t2 + 0.0002938867;
-        let d0_1 = 5.985e-5 * s0_t2 + 2.964e-5;
+        let s0_t0 = j31 + 0.013666667 * core::f32::consts::PI;
+        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let s0_t3 = j32 + 0.2777778 * core::f32::consts::PI;
+        let (s0_t5, s0_t4) = libm::sincosf(s0_t3);
+        let s0_t6 = -0.00838755 * (s0_t1 * s0_t4 - s0_t2 * s0_t5);
+        let d0_0 = 0.0001197 * s0_t4 + 0.0002938867;
+        let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
         let d1_1 = 2.964e-5;
-        let b0 = j31_tau - 0.04339944 * s0_t0 + s0_t5
-            + s0_t3 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
-        let b1 = s0_t5 + j32_tau - 5.985e-5 * s0_t3 * j31_d * j31_d;
+        let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
+            + s0_t5 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
+        let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -915,16 +916,17 @@ pub mod f32 {
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1;
         // ldl_: LDL^T factorisation and solve
-        let s10_t0 = libm::sinf(j31 + 0.013666667 * core::f32::consts::PI);
-        let s10_t1 = libm::sinf(j31 + j32 + 0.29144445 * core::f32::consts::PI);
-        let ldl_yq0_0 = 0.00838755 * s10_t1 + 0.04339944 * s10_t0;
-        let ldl_yq0_1 = 0.00838755 * s10_t1 - ldl_l1_0 * ldl_yq0_0;
+        let ldl_yq0_0 = 0.04339944 * s0_t2
+            + 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4);
+        let ldl_yq0_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+            - ldl_l1_0 * ldl_yq0_0;
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
-        let ldl_yq1_0 = 0.00838755 * s10_t1
-            + s0_t2 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d)
-            + s0_t3 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
-        let ldl_yq1_1 = 0.00838755 * s10_t1 - ldl_l1_0 * ldl_yq1_0
-            + 5.985e-5 * (s0_t3 * fd_qdd0 - s0_t2 * j31_d * j31_d);
+        let ldl_yq1_0 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+            + s0_t4 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d)
+            + s0_t5 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
+        let ldl_yq1_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
+            - ldl_l1_0 * ldl_yq1_0
+            + 5.985e-5 * (s0_t5 * fd_qdd0 - s0_t4 * j31_d * j31_d);
         let ldl_xq1_1 = ldl_r1 * ldl_yq1_1;
         // outputs
         [
@@ -943,11 +945,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (24 ops for this part; symbolic recursive Newton-Euler passes would take 34). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 21).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 34). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 21).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 34 (9 add, 21 mul, 2 div, 2 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (9 add, 21 mul, 2 div, 2 trig, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
