@@ -33,11 +33,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 52).
+    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 52).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 35 (12 add, 17 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -50,19 +50,10 @@ pub mod f64 {
         let (t2, t1) = libm::sincos(t0);
         let t3 = j11 + j12 + 0.29144444444444445 * core::f64::consts::PI;
         let (t5, t4) = libm::sincos(t3);
+        let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
         [
-            [
-                c_j41 * t4,
-                s_j41,
-                -c_j41 * t5,
-                c_j41 * (0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05),
-            ],
-            [
-                -s_j41 * t4,
-                c_j41,
-                s_j41 * t5,
-                s_j41 * (0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05) - 0.025,
-            ],
+            [c_j41 * t4, s_j41, -c_j41 * t5, c_j41 * t6],
+            [-s_j41 * t4, c_j41, s_j41 * t5, -s_j41 * t6 - 0.025],
             [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
             [0.0, 0.0, 0.0, 1.0],
         ]
@@ -127,18 +118,20 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (40 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (10 add, 19 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 7]`: joint positions (rad)
     #[inline]
     pub fn jacobian_f1_tip(q: &[f64; 7]) -> [[f64; 7]; 6] {
+        // inputs
         let [j41, j11, j12, _, _, _, _] = *q;
+        // intermediates
         let (s_j41, c_j41) = libm::sincos(j41);
         let t00 = -s_j41;
         let t01 = -c_j41;
@@ -146,14 +139,16 @@ pub mod f64 {
         let (t04, t03) = libm::sincos(t02);
         let t05 = j11 + j12 + 0.29144444444444445 * core::f64::consts::PI;
         let (t07, t06) = libm::sincos(t05);
-        let t08 = 0.0095 * t07 - 0.07 * t03 - 0.05 * t06 - 0.05;
-        let t09 = -0.05 * c_j41 * t07 - 0.0095 * c_j41 * t06;
-        let t10 = 0.0095 * s_j41 * t06 + 0.05 * s_j41 * t07;
-        let t11 = 0.05 * t06 - 0.0095 * t07;
+        let t08 = -0.05 * c_j41 * t07 - 0.0095 * c_j41 * t06;
+        let t09 = 0.0095 * s_j41 * t06 + 0.05 * s_j41 * t07;
+        let t10 = 0.05 * t06 - 0.0095 * t07;
+        let t11 = 0.07 * t03 + t10;
+        let t12 = t11 + 0.05;
+        // outputs
         [
-            [s_j41 * t08, t09 - 0.07 * c_j41 * t04, t09, 0.0, 0.0, 0.0, 0.0],
-            [c_j41 * t08, 0.07 * s_j41 * t04 + t10, t10, 0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.07 * t03 + t11, t11, 0.0, 0.0, 0.0, 0.0],
+            [-s_j41 * t12, t08 - 0.07 * c_j41 * t04, t08, 0.0, 0.0, 0.0, 0.0],
+            [-c_j41 * t12, 0.07 * s_j41 * t04 + t09, t09, 0.0, 0.0, 0.0, 0.0],
+            [0.0, t11, t10, 0.0, 0.0, 0.0, 0.0],
             [0.0, t00, t00, 0.0, 0.0, 0.0, 0.0],
             [0.0, t01, t01, 0.0, 0.0, 0.0, 0.0],
             [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -163,11 +158,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 38 (13 add, 19 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -190,18 +185,11 @@ pub mod f64 {
         let t11 = -0.0095 * t05;
         let t12 = c_j41 * t10 + c_j41 * t11;
         let t13 = s_j41 * t11 + s_j41 * t10;
+        let t14 = t09 + 0.05;
         // outputs
         [
-            [
-                s_j41 * (0.0095 * t06 - 0.05 * t05 - 0.07 * t02 - 0.05),
-                0.0,
-                0.0,
-                c_j41 * t07 + t12,
-                t12,
-                0.0,
-                0.0,
-            ],
-            [c_j41 * (t09 + 0.05), 0.0, 0.0, s_j41 * t07 + t13, t13, 0.0, 0.0],
+            [-s_j41 * t14, 0.0, 0.0, c_j41 * t07 + t12, t12, 0.0, 0.0],
+            [c_j41 * t14, 0.0, 0.0, s_j41 * t07 + t13, t13, 0.0, 0.0],
             [0.0, 0.0, 0.0, t09, t08, 0.0, 0.0],
             [0.0, 0.0, 0.0, s_j41, s_j41, 0.0, 0.0],
             [0.0, 0.0, 0.0, t00, t00, 0.0, 0.0],
@@ -243,11 +231,11 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (40 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 59 (21 add, 32 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -255,23 +243,27 @@ pub mod f64 {
     /// * `wrench: &[f64; 6]`: wrench (N and N m)
     #[inline]
     pub fn static_force_f1_tip(q: &[f64; 7], wrench: &[f64; 6]) -> [f64; 7] {
+        // inputs
         let [j41, j11, j12, _, _, _, _] = *q;
         let [w_fx, w_fy, w_fz, w_mx, w_my, w_mz] = *wrench;
+        // intermediates
         let (s_j41, c_j41) = libm::sincos(j41);
         let t00 = j11 + 0.013666666666666667 * core::f64::consts::PI;
         let (t02, t01) = libm::sincos(t00);
         let t03 = j11 + j12 + 0.29144444444444445 * core::f64::consts::PI;
         let (t05, t04) = libm::sincos(t03);
-        let t06 = 0.0095 * t05 - 0.07 * t01 - 0.05 * t04 - 0.05;
-        let t07 = -0.05 * c_j41 * t05 - 0.0095 * c_j41 * t04;
-        let t08 = 0.0095 * s_j41 * t04 + 0.05 * s_j41 * t05;
-        let t09 = 0.05 * t04 - 0.0095 * t05;
-        let t10 = -s_j41 * w_mx - c_j41 * w_my;
+        let t06 = -0.05 * c_j41 * t05 - 0.0095 * c_j41 * t04;
+        let t07 = 0.0095 * s_j41 * t04 + 0.05 * s_j41 * t05;
+        let t08 = 0.05 * t04 - 0.0095 * t05;
+        let t09 = 0.07 * t01 + t08;
+        let t10 = t09 + 0.05;
+        let t11 = -s_j41 * w_mx - c_j41 * w_my;
+        // outputs
         [
-            s_j41 * t06 * w_fx - w_mz + c_j41 * t06 * w_fy,
-            (0.07 * t01 + t09) * w_fz + t10 + (t07 - 0.07 * c_j41 * t02) * w_fx
-                + (0.07 * s_j41 * t02 + t08) * w_fy,
-            t07 * w_fx + t08 * w_fy + t09 * w_fz + t10,
+            -s_j41 * t10 * w_fx - w_mz + -c_j41 * t10 * w_fy,
+            t09 * w_fz + t11 + (t06 - 0.07 * c_j41 * t02) * w_fx
+                + (0.07 * s_j41 * t02 + t07) * w_fy,
+            t06 * w_fx + t07 * w_fy + t08 * w_fz + t11,
             0.0,
             0.0,
             0.0,
@@ -282,11 +274,11 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 57 (22 add, 29 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 51 (19 add, 26 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -310,15 +302,15 @@ pub mod f64 {
         let t10 = -0.0095 * t04;
         let t11 = c_j41 * t09 + c_j41 * t10;
         let t12 = s_j41 * t10 + s_j41 * t09;
-        let t13 = s_j41 * w_mx - c_j41 * w_my;
+        let t13 = t08 + 0.05;
+        let t14 = s_j41 * w_mx - c_j41 * w_my;
         // outputs
         [
-            w_mz + s_j41 * (0.0095 * t05 - 0.05 * t04 - 0.07 * t01 - 0.05) * w_fx
-                + c_j41 * (t08 + 0.05) * w_fy,
+            w_mz + c_j41 * t13 * w_fy + -s_j41 * t13 * w_fx,
             0.0,
             0.0,
-            t08 * w_fz + t13 + (c_j41 * t06 + t11) * w_fx + (s_j41 * t06 + t12) * w_fy,
-            t07 * w_fz + t13 + t11 * w_fx + t12 * w_fy,
+            t08 * w_fz + t14 + (c_j41 * t06 + t11) * w_fx + (s_j41 * t06 + t12) * w_fy,
+            t07 * w_fz + t14 + t11 * w_fx + t12 * w_fy,
             0.0,
             0.0,
         ]
@@ -419,7 +411,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 81).
+    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -456,7 +448,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 253).
+    /// Computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 214).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -597,7 +589,7 @@ pub mod f64 {
     ///
     /// Returns `c` (7 x 49) with `c[i][j * 7 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (85 ops for this part; the Lagrangian terms would take 94).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (85 ops for this part; the Lagrangian terms would take 88).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -1016,7 +1008,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (193 ops for this part; symbolic recursive Newton-Euler passes would take 328).
+    /// Computed from the Lagrangian terms (193 ops for this part; symbolic recursive Newton-Euler passes would take 278).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -1101,7 +1093,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (121 ops for this part; symbolic recursive Newton-Euler passes would take 275). `D` is computed from the Lagrangian terms (66 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (121 ops for this part; symbolic recursive Newton-Euler passes would take 234). `D` is computed from the Lagrangian terms (66 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -1190,13 +1182,13 @@ pub mod f64 {
             - j41_d
                 * (j11_d * s0_t30 + j12_d * s0_t31 + j21_d * s0_t33 + j22_d * s0_t34);
         let b1 = j11_tau - 0.04339944 * s0_t02 + s0_t35 + s0_t30 * s0_t38
-            + s0_t07 * (5.985e-5 * j12_d * j12_d + 0.0001197 * j11_d * j12_d);
+            + s0_t07 * (0.0001197 * j11_d * j12_d + 5.985e-5 * j12_d * j12_d);
         let b2 = s0_t35 + j12_tau - 5.985e-5 * s0_t07 * j11_d * j11_d + s0_t31 * s0_t38;
         let b3 = j21_tau - 0.04339944 * s0_t13 + s0_t36 + s0_t33 * s0_t38
-            + s0_t17 * (5.985e-5 * j22_d * j22_d + 0.0001197 * j21_d * j22_d);
+            + s0_t17 * (0.0001197 * j21_d * j22_d + 5.985e-5 * j22_d * j22_d);
         let b4 = s0_t36 + j22_tau - 5.985e-5 * s0_t17 * j21_d * j21_d + s0_t34 * s0_t38;
         let b5 = j31_tau - 0.04339944 * s0_t21 + s0_t37
-            + s0_t24 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
+            + s0_t24 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
         let b6 = s0_t37 + j32_tau - 5.985e-5 * s0_t24 * j31_d * j31_d;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -1290,7 +1282,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (94 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 190).
+    /// Computed from `1/2 qd^T D qd` (94 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 140).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -3737,11 +3729,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 52).
+    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 52).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 35 (12 add, 17 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 29 (9 add, 14 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3754,19 +3746,10 @@ pub mod f32 {
         let (t2, t1) = libm::sincosf(t0);
         let t3 = j11 + j12 + 0.29144445 * core::f32::consts::PI;
         let (t5, t4) = libm::sincosf(t3);
+        let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
         [
-            [
-                c_j41 * t4,
-                s_j41,
-                -c_j41 * t5,
-                c_j41 * (0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05),
-            ],
-            [
-                -s_j41 * t4,
-                c_j41,
-                s_j41 * t5,
-                s_j41 * (0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05) - 0.025,
-            ],
+            [c_j41 * t4, s_j41, -c_j41 * t5, c_j41 * t6],
+            [-s_j41 * t4, c_j41, s_j41 * t5, -s_j41 * t6 - 0.025],
             [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
             [0.0, 0.0, 0.0, 1.0],
         ]
@@ -3831,18 +3814,20 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (40 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (10 add, 19 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 7]`: joint positions (rad)
     #[inline]
     pub fn jacobian_f1_tip(q: &[f32; 7]) -> [[f32; 7]; 6] {
+        // inputs
         let [j41, j11, j12, _, _, _, _] = *q;
+        // intermediates
         let (s_j41, c_j41) = libm::sincosf(j41);
         let t00 = -s_j41;
         let t01 = -c_j41;
@@ -3850,14 +3835,16 @@ pub mod f32 {
         let (t04, t03) = libm::sincosf(t02);
         let t05 = j11 + j12 + 0.29144445 * core::f32::consts::PI;
         let (t07, t06) = libm::sincosf(t05);
-        let t08 = 0.0095 * t07 - 0.07 * t03 - 0.05 * t06 - 0.05;
-        let t09 = -0.05 * c_j41 * t07 - 0.0095 * c_j41 * t06;
-        let t10 = 0.0095 * s_j41 * t06 + 0.05 * s_j41 * t07;
-        let t11 = 0.05 * t06 - 0.0095 * t07;
+        let t08 = -0.05 * c_j41 * t07 - 0.0095 * c_j41 * t06;
+        let t09 = 0.0095 * s_j41 * t06 + 0.05 * s_j41 * t07;
+        let t10 = 0.05 * t06 - 0.0095 * t07;
+        let t11 = 0.07 * t03 + t10;
+        let t12 = t11 + 0.05;
+        // outputs
         [
-            [s_j41 * t08, t09 - 0.07 * c_j41 * t04, t09, 0.0, 0.0, 0.0, 0.0],
-            [c_j41 * t08, 0.07 * s_j41 * t04 + t10, t10, 0.0, 0.0, 0.0, 0.0],
-            [0.0, 0.07 * t03 + t11, t11, 0.0, 0.0, 0.0, 0.0],
+            [-s_j41 * t12, t08 - 0.07 * c_j41 * t04, t08, 0.0, 0.0, 0.0, 0.0],
+            [-c_j41 * t12, 0.07 * s_j41 * t04 + t09, t09, 0.0, 0.0, 0.0, 0.0],
+            [0.0, t11, t10, 0.0, 0.0, 0.0, 0.0],
             [0.0, t00, t00, 0.0, 0.0, 0.0, 0.0],
             [0.0, t01, t01, 0.0, 0.0, 0.0, 0.0],
             [-1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -3867,11 +3854,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 7, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 38 (13 add, 19 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3894,18 +3881,11 @@ pub mod f32 {
         let t11 = -0.0095 * t05;
         let t12 = c_j41 * t10 + c_j41 * t11;
         let t13 = s_j41 * t11 + s_j41 * t10;
+        let t14 = t09 + 0.05;
         // outputs
         [
-            [
-                s_j41 * (0.0095 * t06 - 0.05 * t05 - 0.07 * t02 - 0.05),
-                0.0,
-                0.0,
-                c_j41 * t07 + t12,
-                t12,
-                0.0,
-                0.0,
-            ],
-            [c_j41 * (t09 + 0.05), 0.0, 0.0, s_j41 * t07 + t13, t13, 0.0, 0.0],
+            [-s_j41 * t14, 0.0, 0.0, c_j41 * t07 + t12, t12, 0.0, 0.0],
+            [c_j41 * t14, 0.0, 0.0, s_j41 * t07 + t13, t13, 0.0, 0.0],
             [0.0, 0.0, 0.0, t09, t08, 0.0, 0.0],
             [0.0, 0.0, 0.0, s_j41, s_j41, 0.0, 0.0],
             [0.0, 0.0, 0.0, t00, t00, 0.0, 0.0],
@@ -3947,11 +3927,11 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (40 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 59 (21 add, 32 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3959,23 +3939,27 @@ pub mod f32 {
     /// * `wrench: &[f32; 6]`: wrench (N and N m)
     #[inline]
     pub fn static_force_f1_tip(q: &[f32; 7], wrench: &[f32; 6]) -> [f32; 7] {
+        // inputs
         let [j41, j11, j12, _, _, _, _] = *q;
         let [w_fx, w_fy, w_fz, w_mx, w_my, w_mz] = *wrench;
+        // intermediates
         let (s_j41, c_j41) = libm::sincosf(j41);
         let t00 = j11 + 0.013666667 * core::f32::consts::PI;
         let (t02, t01) = libm::sincosf(t00);
         let t03 = j11 + j12 + 0.29144445 * core::f32::consts::PI;
         let (t05, t04) = libm::sincosf(t03);
-        let t06 = 0.0095 * t05 - 0.07 * t01 - 0.05 * t04 - 0.05;
-        let t07 = -0.05 * c_j41 * t05 - 0.0095 * c_j41 * t04;
-        let t08 = 0.0095 * s_j41 * t04 + 0.05 * s_j41 * t05;
-        let t09 = 0.05 * t04 - 0.0095 * t05;
-        let t10 = -s_j41 * w_mx - c_j41 * w_my;
+        let t06 = -0.05 * c_j41 * t05 - 0.0095 * c_j41 * t04;
+        let t07 = 0.0095 * s_j41 * t04 + 0.05 * s_j41 * t05;
+        let t08 = 0.05 * t04 - 0.0095 * t05;
+        let t09 = 0.07 * t01 + t08;
+        let t10 = t09 + 0.05;
+        let t11 = -s_j41 * w_mx - c_j41 * w_my;
+        // outputs
         [
-            s_j41 * t06 * w_fx - w_mz + c_j41 * t06 * w_fy,
-            (0.07 * t01 + t09) * w_fz + t10 + (t07 - 0.07 * c_j41 * t02) * w_fx
-                + (0.07 * s_j41 * t02 + t08) * w_fy,
-            t07 * w_fx + t08 * w_fy + t09 * w_fz + t10,
+            -s_j41 * t10 * w_fx - w_mz + -c_j41 * t10 * w_fy,
+            t09 * w_fz + t11 + (t06 - 0.07 * c_j41 * t02) * w_fx
+                + (0.07 * s_j41 * t02 + t07) * w_fy,
+            t06 * w_fx + t07 * w_fy + t08 * w_fz + t11,
             0.0,
             0.0,
             0.0,
@@ -3986,11 +3970,11 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 70).
+    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 57 (22 add, 29 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 51 (19 add, 26 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4014,15 +3998,15 @@ pub mod f32 {
         let t10 = -0.0095 * t04;
         let t11 = c_j41 * t09 + c_j41 * t10;
         let t12 = s_j41 * t10 + s_j41 * t09;
-        let t13 = s_j41 * w_mx - c_j41 * w_my;
+        let t13 = t08 + 0.05;
+        let t14 = s_j41 * w_mx - c_j41 * w_my;
         // outputs
         [
-            w_mz + s_j41 * (0.0095 * t05 - 0.05 * t04 - 0.07 * t01 - 0.05) * w_fx
-                + c_j41 * (t08 + 0.05) * w_fy,
+            w_mz + c_j41 * t13 * w_fy + -s_j41 * t13 * w_fx,
             0.0,
             0.0,
-            t08 * w_fz + t13 + (c_j41 * t06 + t11) * w_fx + (s_j41 * t06 + t12) * w_fy,
-            t07 * w_fz + t13 + t11 * w_fx + t12 * w_fy,
+            t08 * w_fz + t14 + (c_j41 * t06 + t11) * w_fx + (s_j41 * t06 + t12) * w_fy,
+            t07 * w_fz + t14 + t11 * w_fx + t12 * w_fy,
             0.0,
             0.0,
         ]
@@ -4123,7 +4107,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 81).
+    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -4160,7 +4144,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 253).
+    /// Computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 214).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -4301,7 +4285,7 @@ pub mod f32 {
     ///
     /// Returns `c` (7 x 49) with `c[i][j * 7 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (85 ops for this part; the Lagrangian terms would take 94).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (85 ops for this part; the Lagrangian terms would take 88).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -4716,7 +4700,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (193 ops for this part; symbolic recursive Newton-Euler passes would take 328).
+    /// Computed from the Lagrangian terms (193 ops for this part; symbolic recursive Newton-Euler passes would take 278).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -4801,7 +4785,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (121 ops for this part; symbolic recursive Newton-Euler passes would take 275). `D` is computed from the Lagrangian terms (66 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (121 ops for this part; symbolic recursive Newton-Euler passes would take 234). `D` is computed from the Lagrangian terms (66 ops for this part; the symbolic composite-rigid-body algorithm would take 96).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -4890,13 +4874,13 @@ pub mod f32 {
             - j41_d
                 * (j11_d * s0_t30 + j12_d * s0_t31 + j21_d * s0_t33 + j22_d * s0_t34);
         let b1 = j11_tau - 0.04339944 * s0_t02 + s0_t35 + s0_t30 * s0_t38
-            + s0_t07 * (5.985e-5 * j12_d * j12_d + 0.0001197 * j11_d * j12_d);
+            + s0_t07 * (0.0001197 * j11_d * j12_d + 5.985e-5 * j12_d * j12_d);
         let b2 = s0_t35 + j12_tau - 5.985e-5 * s0_t07 * j11_d * j11_d + s0_t31 * s0_t38;
         let b3 = j21_tau - 0.04339944 * s0_t13 + s0_t36 + s0_t33 * s0_t38
-            + s0_t17 * (5.985e-5 * j22_d * j22_d + 0.0001197 * j21_d * j22_d);
+            + s0_t17 * (0.0001197 * j21_d * j22_d + 5.985e-5 * j22_d * j22_d);
         let b4 = s0_t36 + j22_tau - 5.985e-5 * s0_t17 * j21_d * j21_d + s0_t34 * s0_t38;
         let b5 = j31_tau - 0.04339944 * s0_t21 + s0_t37
-            + s0_t24 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
+            + s0_t24 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
         let b6 = s0_t37 + j32_tau - 5.985e-5 * s0_t24 * j31_d * j31_d;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -4990,7 +4974,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (94 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 190).
+    /// Computed from `1/2 qd^T D qd` (94 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 140).
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///

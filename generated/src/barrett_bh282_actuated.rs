@@ -13,7 +13,6 @@
 /// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `w_fx`, `w_fy`, `w_fz`, `w_mx`, `w_my`, `w_mz`: the entries of `wrench`.
-/// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
 /// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
 #[allow(
@@ -28,11 +27,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 53).
+    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 53).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -45,19 +44,10 @@ pub mod f64 {
         let (t2, t1) = libm::sincos(t0);
         let t3 = 1.3333333333333333 * j11 + 0.29144444444444445 * core::f64::consts::PI;
         let (t5, t4) = libm::sincos(t3);
+        let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
         [
-            [
-                c_j41 * t4,
-                s_j41,
-                -c_j41 * t5,
-                c_j41 * (0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05),
-            ],
-            [
-                -s_j41 * t4,
-                c_j41,
-                s_j41 * t5,
-                s_j41 * (0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05) - 0.025,
-            ],
+            [c_j41 * t4, s_j41, -c_j41 * t5, c_j41 * t6],
+            [-s_j41 * t4, c_j41, s_j41 * t5, -s_j41 * t6 - 0.025],
             [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
             [0.0, 0.0, 0.0, 1.0],
         ]
@@ -122,11 +112,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 75).
+    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 38 (11 add, 21 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -139,29 +129,13 @@ pub mod f64 {
         let (t2, t1) = libm::sincos(t0);
         let t3 = 1.3333333333333333 * j11 + 0.29144444444444445 * core::f64::consts::PI;
         let (t5, t4) = libm::sincos(t3);
-        let t6 = 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05;
+        let t6 = 0.07 * t1;
+        let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
+        let t8 = 0.07 * t2 + 0.012666666666666666 * t4 + 0.06666666666666667 * t5;
         [
-            [
-                s_j41 * t6,
-                c_j41
-                    * (-0.07 * t2 - 0.06666666666666667 * t5
-                        - 0.012666666666666666 * t4),
-                0.0,
-                0.0,
-            ],
-            [
-                c_j41 * t6,
-                s_j41
-                    * (0.07 * t2 + 0.012666666666666666 * t4 + 0.06666666666666667 * t5),
-                0.0,
-                0.0,
-            ],
-            [
-                0.0,
-                0.07 * t1 + 0.06666666666666667 * t4 - 0.012666666666666666 * t5,
-                0.0,
-                0.0,
-            ],
+            [-s_j41 * t7, -c_j41 * t8, 0.0, 0.0],
+            [-c_j41 * t7, s_j41 * t8, 0.0, 0.0],
+            [0.0, t6 + 0.06666666666666667 * t4 - 0.012666666666666666 * t5, 0.0, 0.0],
             [0.0, -1.3333333333333333 * s_j41, 0.0, 0.0],
             [0.0, -1.3333333333333333 * c_j41, 0.0, 0.0],
             [-1.0, 0.0, 0.0, 0.0],
@@ -171,11 +145,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 75).
+    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 38 (12 add, 20 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -189,10 +163,11 @@ pub mod f64 {
         let t3 = 0.29144444444444445 * core::f64::consts::PI + 1.3333333333333333 * j21;
         let (t5, t4) = libm::sincos(t3);
         let t6 = 0.07 * t1;
-        let t7 = -0.07 * t2 - 0.012666666666666666 * t4 - 0.06666666666666667 * t5;
+        let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
+        let t8 = 0.07 * t2 + 0.06666666666666667 * t5 + 0.012666666666666666 * t4;
         [
-            [s_j41 * (0.0095 * t5 - 0.05 * t4 - 0.07 * t1 - 0.05), 0.0, c_j41 * t7, 0.0],
-            [c_j41 * (t6 + 0.05 * t4 - 0.0095 * t5 + 0.05), 0.0, s_j41 * t7, 0.0],
+            [-s_j41 * t7, 0.0, -c_j41 * t8, 0.0],
+            [c_j41 * t7, 0.0, -s_j41 * t8, 0.0],
             [0.0, 0.0, t6 + 0.06666666666666667 * t4 - 0.012666666666666666 * t5, 0.0],
             [0.0, 0.0, 1.3333333333333333 * s_j41, 0.0],
             [0.0, 0.0, -1.3333333333333333 * c_j41, 0.0],
@@ -242,11 +217,11 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 75).
+    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 50 (17 add, 27 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -261,17 +236,14 @@ pub mod f64 {
         let (t2, t1) = libm::sincos(t0);
         let t3 = 1.3333333333333333 * j11 + 0.29144444444444445 * core::f64::consts::PI;
         let (t5, t4) = libm::sincos(t3);
-        let t6 = 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05;
+        let t6 = 0.07 * t1;
+        let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
+        let t8 = 0.07 * t2 + 0.012666666666666666 * t4 + 0.06666666666666667 * t5;
         [
-            s_j41 * t6 * w_fx - w_mz + c_j41 * t6 * w_fy,
-            (0.07 * t1 + 0.06666666666666667 * t4 - 0.012666666666666666 * t5) * w_fz
-                + 1.3333333333333333 * (-s_j41 * w_mx - c_j41 * w_my)
-                + c_j41
-                    * (-0.07 * t2 - 0.06666666666666667 * t5 - 0.012666666666666666 * t4)
-                    * w_fx
-                + s_j41
-                    * (0.07 * t2 + 0.012666666666666666 * t4 + 0.06666666666666667 * t5)
-                    * w_fy,
+            -s_j41 * t7 * w_fx - w_mz + -c_j41 * t7 * w_fy,
+            (t6 + 0.06666666666666667 * t4 - 0.012666666666666666 * t5) * w_fz
+                + s_j41 * t8 * w_fy - 1.3333333333333333 * (s_j41 * w_mx + c_j41 * w_my)
+                + -c_j41 * t8 * w_fx,
             0.0,
             0.0,
         ]
@@ -280,11 +252,11 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 75).
+    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 50 (18 add, 26 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -300,14 +272,14 @@ pub mod f64 {
         let t3 = 0.29144444444444445 * core::f64::consts::PI + 1.3333333333333333 * j21;
         let (t5, t4) = libm::sincos(t3);
         let t6 = 0.07 * t1;
-        let t7 = -0.07 * t2 - 0.012666666666666666 * t4 - 0.06666666666666667 * t5;
+        let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
+        let t8 = 0.07 * t2 + 0.06666666666666667 * t5 + 0.012666666666666666 * t4;
         [
-            w_mz + s_j41 * (0.0095 * t5 - 0.05 * t4 - 0.07 * t1 - 0.05) * w_fx
-                + c_j41 * (t6 + 0.05 * t4 - 0.0095 * t5 + 0.05) * w_fy,
+            w_mz + c_j41 * t7 * w_fy + -s_j41 * t7 * w_fx,
             0.0,
             (t6 + 0.06666666666666667 * t4 - 0.012666666666666666 * t5) * w_fz
-                + 1.3333333333333333 * (s_j41 * w_mx - c_j41 * w_my) + c_j41 * t7 * w_fx
-                + s_j41 * t7 * w_fy,
+                - 1.3333333333333333 * (c_j41 * w_my - s_j41 * w_mx) + -c_j41 * t8 * w_fx
+                + -s_j41 * t8 * w_fy,
             0.0,
         ]
     }
@@ -346,7 +318,7 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (63 ops for this part; the symbolic composite-rigid-body algorithm would take 108).
+    /// Computed from the Lagrangian terms (63 ops for this part; symbolic recursive Newton-Euler passes would take 110).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -395,7 +367,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 90).
+    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 57).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -426,7 +398,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (67 ops for this part; symbolic recursive Newton-Euler passes would take 266).
+    /// Computed from the Lagrangian terms (67 ops for this part; symbolic recursive Newton-Euler passes would take 227).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -521,11 +493,11 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (62 ops for this part; the Lagrangian terms would take 77).
+    /// Computed from the Lagrangian terms (57 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 62).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 62 (17 add, 34 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 57 (19 add, 27 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -534,67 +506,39 @@ pub mod f64 {
     pub fn christoffel(q: &[f64; 4]) -> [[f64; 16]; 4] {
         // inputs
         let [_, j11, j21, j31] = *q;
-        // dd1_: derivatives along j11
-        let s0_t0 = j11 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let s0_t3 = libm::sin(
-            0.3333333333333333 * j11 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let s0_t4 = 1.3333333333333333 * j11
-            + 0.29144444444444445 * core::f64::consts::PI;
-        let (s0_t6, s0_t5) = libm::sincos(s0_t4);
-        let dd1_0_0 = s0_t2 * (-0.0001197 * s0_t5 - 0.00052076006 * s0_t1 - 0.0004424)
-            + s0_t6 * (-0.0001596 * s0_t1 - 7.296e-5 * s0_t5 - 0.000114);
-        let dd1_1_1 = -5.32e-5 * s0_t3;
-        // dd2_: derivatives along j21
-        let s1_t0 = j21 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let s1_t3 = libm::sin(
-            0.3333333333333333 * j21 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let s1_t4 = 0.29144444444444445 * core::f64::consts::PI
-            + 1.3333333333333333 * j21;
-        let (s1_t6, s1_t5) = libm::sincos(s1_t4);
-        let dd2_0_0 = s1_t2 * (-0.0001197 * s1_t5 - 0.00052076006 * s1_t1 - 0.0004424)
-            + s1_t6 * (-0.0001596 * s1_t1 - 7.296e-5 * s1_t5 - 0.000114);
-        let dd2_2_2 = -5.32e-5 * s1_t3;
-        // dd3_: derivatives along j31
-        let s2_t0 = libm::sin(
-            0.3333333333333333 * j31 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let dd3_3_3 = -5.32e-5 * s2_t0;
+        // intermediates
+        let t00 = 0.013666666666666667 * core::f64::consts::PI;
+        let t01 = j11 + t00;
+        let (t03, t02) = libm::sincos(t01);
+        let t04 = 0.2777777777777778 * core::f64::consts::PI;
+        let t05 = libm::sin(0.3333333333333333 * j11 + t04);
+        let t06 = 0.29144444444444445 * core::f64::consts::PI;
+        let t07 = 1.3333333333333333 * j11 + t06;
+        let (t09, t08) = libm::sincos(t07);
+        let t10 = j21 + t00;
+        let (t12, t11) = libm::sincos(t10);
+        let t13 = libm::sin(0.3333333333333333 * j21 + t04);
+        let t14 = t06 + 1.3333333333333333 * j21;
+        let (t16, t15) = libm::sincos(t14);
+        let t17 = libm::sin(0.3333333333333333 * j31 + t04);
+        let t18 = t03 * (0.0001197 * t08 + 0.00052076006 * t02 + 0.0004424);
+        let t19 = t09 * (0.0001596 * t02 + 7.296e-5 * t08 + 0.000114);
+        let t20 = t12 * (0.0001197 * t15 + 0.00052076006 * t11 + 0.0004424);
+        let t21 = t16 * (0.0001596 * t11 + 7.296e-5 * t15 + 0.000114);
+        let t22 = 0.5 * (-t18 - t19);
+        let t23 = 0.5 * (-t20 - t21);
         // outputs
-        let s3_t0 = 0.5 * dd1_0_0;
-        let s3_t1 = 0.5 * dd2_0_0;
         [
             [
                 0.0,
-                -0.5 * dd1_0_0,
-                -0.5 * dd2_0_0,
+                0.5 * (t18 + t19),
+                0.5 * (t20 + t21),
                 0.0,
-                s3_t0,
-                0.0,
-                0.0,
-                0.0,
-                s3_t1,
+                t22,
                 0.0,
                 0.0,
                 0.0,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-            ],
-            [
-                s3_t0,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                0.5 * dd1_1_1,
-                0.0,
-                0.0,
-                0.0,
+                t23,
                 0.0,
                 0.0,
                 0.0,
@@ -604,7 +548,12 @@ pub mod f64 {
                 0.0,
             ],
             [
-                s3_t1,
+                t22,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                -2.66e-5 * t05,
                 0.0,
                 0.0,
                 0.0,
@@ -614,7 +563,20 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                0.5 * dd2_2_2,
+                0.0,
+            ],
+            [
+                t23,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                -2.66e-5 * t13,
                 0.0,
                 0.0,
                 0.0,
@@ -637,7 +599,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                0.5 * dd3_3_3,
+                -2.66e-5 * t17,
             ],
         ]
     }
@@ -645,11 +607,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (132 ops for this part; symbolic recursive Newton-Euler passes would take 341).
+    /// Computed from the Lagrangian terms (128 ops for this part; symbolic recursive Newton-Euler passes would take 291).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 132 (49 add, 67 mul, 0 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 128 (47 add, 65 mul, 0 div, 16 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -682,25 +644,25 @@ pub mod f64 {
         let t22 = 0.3333333333333333 * j31 + t04;
         let (t24, t23) = libm::sincos(t22);
         let t25 = libm::cos(t08 + 1.3333333333333333 * j31);
-        let t26 = -0.5 * j41_d * j41_d;
-        let t27 = t03 * (-0.0001197 * t10 - 0.00052076006 * t02 - 0.0004424)
-            + t11 * (-0.0001596 * t02 - 7.296e-5 * t10 - 0.000114);
-        let t28 = t14 * (-0.0001197 * t19 - 0.00052076006 * t13 - 0.0004424)
-            + t20 * (-0.0001596 * t13 - 7.296e-5 * t19 - 0.000114);
+        let t26 = 0.0001197 * t10 + 0.0004424;
+        let t27 = 0.0001197 * t19 + 0.0004424;
+        let t28 = -0.5 * j41_d * j41_d;
+        let t29 = -t11 * (0.0001596 * t02 + 7.296e-5 * t10 + 0.000114)
+            - t03 * (t26 + 0.00052076006 * t02);
+        let t30 = -t20 * (0.0001596 * t13 + 7.296e-5 * t19 + 0.000114)
+            - t14 * (t27 + 0.00052076006 * t13);
         // outputs
         [
-            j41_d * (j11_d * t27 + j21_d * t28)
-                + j41_dd
-                    * (t02 * (0.0001197 * t10 + 0.0004424)
-                        + t13 * (0.0001197 * t19 + 0.0004424)
-                        + 3.86667e-6 * (t03 * t03 + t14 * t14)
-                        + 2.28e-6 * (t11 * t11 + t20 * t20) + 8.55e-5 * (t10 + t19)
-                        + 0.0002642467 * (t02 * t02 + t13 * t13)
-                        + 2.964e-5 * (t10 * t10 + t19 * t19) + 0.0007426666),
+            j41_dd
+                * (t02 * t26 + t13 * t27 + 3.86667e-6 * (t03 * t03 + t14 * t14)
+                    + 2.28e-6 * (t11 * t11 + t20 * t20) + 8.55e-5 * (t10 + t19)
+                    + 0.0002642467 * (t02 * t02 + t13 * t13)
+                    + 2.964e-5 * (t10 * t10 + t19 * t19) + 0.0007426666)
+                + j41_d * (j11_d * t29 + j21_d * t30),
             0.0111834 * t10 + 0.04339944 * t02 - 2.66e-5 * t07 * j11_d * j11_d
-                + t26 * t27 + (0.0001596 * t06 + 0.0003169400333333333) * j11_dd,
+                + (0.0001596 * t06 + 0.0003169400333333333) * j11_dd + t28 * t29,
             0.0111834 * t19 + 0.04339944 * t13 - 2.66e-5 * t17 * j21_d * j21_d
-                + t26 * t28 + (0.0001596 * t16 + 0.0003169400333333333) * j21_dd,
+                + (0.0001596 * t16 + 0.0003169400333333333) * j21_dd + t28 * t30,
             0.0111834 * t25 + 0.04339944 * t21 - 2.66e-5 * t24 * j31_d * j31_d
                 + (0.0001596 * t23 + 0.0003169400333333333) * j31_dd,
         ]
@@ -711,11 +673,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (84 ops for this part; symbolic recursive Newton-Euler passes would take 288). `D` is computed from the Lagrangian terms (63 ops for this part; the symbolic composite-rigid-body algorithm would take 108).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (84 ops for this part; symbolic recursive Newton-Euler passes would take 247). `D` is computed from the Lagrangian terms (63 ops for this part; symbolic recursive Newton-Euler passes would take 110).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 196 (71 add, 105 mul, 4 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 192 (69 add, 103 mul, 4 div, 16 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -748,13 +710,14 @@ pub mod f64 {
         let s0_t22 = 0.3333333333333333 * j31 + s0_t04;
         let (s0_t24, s0_t23) = libm::sincos(s0_t22);
         let s0_t25 = libm::cos(s0_t08 + 1.3333333333333333 * j31);
-        let s0_t26 = s0_t03 * (-0.0001197 * s0_t10 - 0.00052076006 * s0_t02 - 0.0004424)
-            + s0_t11 * (-0.0001596 * s0_t02 - 7.296e-5 * s0_t10 - 0.000114);
-        let s0_t27 = s0_t14 * (-0.0001197 * s0_t19 - 0.00052076006 * s0_t13 - 0.0004424)
-            + s0_t20 * (-0.0001596 * s0_t13 - 7.296e-5 * s0_t19 - 0.000114);
-        let s0_t28 = 0.5 * j41_d * j41_d;
-        let d0_0 = s0_t02 * (0.0001197 * s0_t10 + 0.0004424)
-            + s0_t13 * (0.0001197 * s0_t19 + 0.0004424)
+        let s0_t26 = 0.0001197 * s0_t10 + 0.0004424;
+        let s0_t27 = 0.0001197 * s0_t19 + 0.0004424;
+        let s0_t28 = -s0_t11 * (0.0001596 * s0_t02 + 7.296e-5 * s0_t10 + 0.000114)
+            - s0_t03 * (s0_t26 + 0.00052076006 * s0_t02);
+        let s0_t29 = -s0_t20 * (0.0001596 * s0_t13 + 7.296e-5 * s0_t19 + 0.000114)
+            - s0_t14 * (s0_t27 + 0.00052076006 * s0_t13);
+        let s0_t30 = 0.5 * j41_d * j41_d;
+        let d0_0 = s0_t02 * s0_t26 + s0_t13 * s0_t27
             + 3.86667e-6 * (s0_t03 * s0_t03 + s0_t14 * s0_t14)
             + 2.28e-6 * (s0_t11 * s0_t11 + s0_t20 * s0_t20) + 8.55e-5 * (s0_t10 + s0_t19)
             + 0.0002642467 * (s0_t02 * s0_t02 + s0_t13 * s0_t13)
@@ -768,11 +731,11 @@ pub mod f64 {
         let d2_2 = 0.0001596 * s0_t16 + 0.0003169400333333333;
         let d2_3 = 0.0;
         let d3_3 = 0.0001596 * s0_t23 + 0.0003169400333333333;
-        let b0 = j41_tau - j41_d * (j11_d * s0_t26 + j21_d * s0_t27);
+        let b0 = j41_tau - j41_d * (j11_d * s0_t28 + j21_d * s0_t29);
         let b1 = 2.66e-5 * s0_t07 * j11_d * j11_d + j11_tau - 0.04339944 * s0_t02
-            - 0.0111834 * s0_t10 + s0_t26 * s0_t28;
+            - 0.0111834 * s0_t10 + s0_t28 * s0_t30;
         let b2 = 2.66e-5 * s0_t17 * j21_d * j21_d + j21_tau - 0.04339944 * s0_t13
-            - 0.0111834 * s0_t19 + s0_t27 * s0_t28;
+            - 0.0111834 * s0_t19 + s0_t29 * s0_t30;
         let b3 = 2.66e-5 * s0_t24 * j31_d * j31_d + j31_tau - 0.04339944 * s0_t21
             - 0.0111834 * s0_t25;
         // ldl_: LDL^T factorisation and solve
@@ -809,7 +772,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (75 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 193).
+    /// Computed from `1/2 qd^T D qd` (75 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 143).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -924,11 +887,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (35 ops for this part; link-by-link products of the frame transforms would take 53).
+    /// Computed from the expanded products (29 ops for this part; link-by-link products of the frame transforms would take 53).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 35 (11 add, 18 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 29 (8 add, 15 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -941,19 +904,10 @@ pub mod f32 {
         let (t2, t1) = libm::sincosf(t0);
         let t3 = 1.3333334 * j11 + 0.29144445 * core::f32::consts::PI;
         let (t5, t4) = libm::sincosf(t3);
+        let t6 = 0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05;
         [
-            [
-                c_j41 * t4,
-                s_j41,
-                -c_j41 * t5,
-                c_j41 * (0.07 * t1 + 0.05 * t4 - 0.0095 * t5 + 0.05),
-            ],
-            [
-                -s_j41 * t4,
-                c_j41,
-                s_j41 * t5,
-                s_j41 * (0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05) - 0.025,
-            ],
+            [c_j41 * t4, s_j41, -c_j41 * t5, c_j41 * t6],
+            [-s_j41 * t4, c_j41, s_j41 * t5, -s_j41 * t6 - 0.025],
             [t5, 0.0, t4, 0.07 * t2 + 0.05 * t5 + 0.0095 * t4],
             [0.0, 0.0, 0.0, 1.0],
         ]
@@ -1018,11 +972,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 75).
+    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 38 (11 add, 21 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1035,21 +989,13 @@ pub mod f32 {
         let (t2, t1) = libm::sincosf(t0);
         let t3 = 1.3333334 * j11 + 0.29144445 * core::f32::consts::PI;
         let (t5, t4) = libm::sincosf(t3);
-        let t6 = 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05;
+        let t6 = 0.07 * t1;
+        let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
+        let t8 = 0.07 * t2 + 0.012666667 * t4 + 0.06666667 * t5;
         [
-            [
-                s_j41 * t6,
-                c_j41 * (-0.07 * t2 - 0.06666667 * t5 - 0.012666667 * t4),
-                0.0,
-                0.0,
-            ],
-            [
-                c_j41 * t6,
-                s_j41 * (0.07 * t2 + 0.012666667 * t4 + 0.06666667 * t5),
-                0.0,
-                0.0,
-            ],
-            [0.0, 0.07 * t1 + 0.06666667 * t4 - 0.012666667 * t5, 0.0, 0.0],
+            [-s_j41 * t7, -c_j41 * t8, 0.0, 0.0],
+            [-c_j41 * t7, s_j41 * t8, 0.0, 0.0],
+            [0.0, t6 + 0.06666667 * t4 - 0.012666667 * t5, 0.0, 0.0],
             [0.0, -1.3333334 * s_j41, 0.0, 0.0],
             [0.0, -1.3333334 * c_j41, 0.0, 0.0],
             [-1.0, 0.0, 0.0, 0.0],
@@ -1059,11 +1005,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 75).
+    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 38 (12 add, 20 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 32 (9 add, 17 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1077,10 +1023,11 @@ pub mod f32 {
         let t3 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j21;
         let (t5, t4) = libm::sincosf(t3);
         let t6 = 0.07 * t1;
-        let t7 = -0.07 * t2 - 0.012666667 * t4 - 0.06666667 * t5;
+        let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
+        let t8 = 0.07 * t2 + 0.06666667 * t5 + 0.012666667 * t4;
         [
-            [s_j41 * (0.0095 * t5 - 0.05 * t4 - 0.07 * t1 - 0.05), 0.0, c_j41 * t7, 0.0],
-            [c_j41 * (t6 + 0.05 * t4 - 0.0095 * t5 + 0.05), 0.0, s_j41 * t7, 0.0],
+            [-s_j41 * t7, 0.0, -c_j41 * t8, 0.0],
+            [c_j41 * t7, 0.0, -s_j41 * t8, 0.0],
             [0.0, 0.0, t6 + 0.06666667 * t4 - 0.012666667 * t5, 0.0],
             [0.0, 0.0, 1.3333334 * s_j41, 0.0],
             [0.0, 0.0, -1.3333334 * c_j41, 0.0],
@@ -1120,11 +1067,11 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 75).
+    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 50 (17 add, 27 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1139,13 +1086,13 @@ pub mod f32 {
         let (t2, t1) = libm::sincosf(t0);
         let t3 = 1.3333334 * j11 + 0.29144445 * core::f32::consts::PI;
         let (t5, t4) = libm::sincosf(t3);
-        let t6 = 0.0095 * t5 - 0.07 * t1 - 0.05 * t4 - 0.05;
+        let t6 = 0.07 * t1;
+        let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
+        let t8 = 0.07 * t2 + 0.012666667 * t4 + 0.06666667 * t5;
         [
-            s_j41 * t6 * w_fx - w_mz + c_j41 * t6 * w_fy,
-            (0.07 * t1 + 0.06666667 * t4 - 0.012666667 * t5) * w_fz
-                + 1.3333334 * (-s_j41 * w_mx - c_j41 * w_my)
-                + c_j41 * (-0.07 * t2 - 0.06666667 * t5 - 0.012666667 * t4) * w_fx
-                + s_j41 * (0.07 * t2 + 0.012666667 * t4 + 0.06666667 * t5) * w_fy,
+            -s_j41 * t7 * w_fx - w_mz + -c_j41 * t7 * w_fy,
+            (t6 + 0.06666667 * t4 - 0.012666667 * t5) * w_fz + s_j41 * t8 * w_fy
+                - 1.3333334 * (s_j41 * w_mx + c_j41 * w_my) + -c_j41 * t8 * w_fx,
             0.0,
             0.0,
         ]
@@ -1154,11 +1101,11 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed from the expanded products (38 ops for this part; link-by-link products of the frame transforms would take 75).
+    /// Computed from the expanded products (32 ops for this part; link-by-link products of the frame transforms would take 72).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 50 (18 add, 26 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 44 (15 add, 23 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1174,14 +1121,14 @@ pub mod f32 {
         let t3 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j21;
         let (t5, t4) = libm::sincosf(t3);
         let t6 = 0.07 * t1;
-        let t7 = -0.07 * t2 - 0.012666667 * t4 - 0.06666667 * t5;
+        let t7 = t6 + 0.05 * t4 - 0.0095 * t5 + 0.05;
+        let t8 = 0.07 * t2 + 0.06666667 * t5 + 0.012666667 * t4;
         [
-            w_mz + s_j41 * (0.0095 * t5 - 0.05 * t4 - 0.07 * t1 - 0.05) * w_fx
-                + c_j41 * (t6 + 0.05 * t4 - 0.0095 * t5 + 0.05) * w_fy,
+            w_mz + c_j41 * t7 * w_fy + -s_j41 * t7 * w_fx,
             0.0,
             (t6 + 0.06666667 * t4 - 0.012666667 * t5) * w_fz
-                + 1.3333334 * (s_j41 * w_mx - c_j41 * w_my) + c_j41 * t7 * w_fx
-                + s_j41 * t7 * w_fy,
+                - 1.3333334 * (c_j41 * w_my - s_j41 * w_mx) + -c_j41 * t8 * w_fx
+                + -s_j41 * t8 * w_fy,
             0.0,
         ]
     }
@@ -1220,7 +1167,7 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (63 ops for this part; the symbolic composite-rigid-body algorithm would take 108).
+    /// Computed from the Lagrangian terms (63 ops for this part; symbolic recursive Newton-Euler passes would take 110).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -1269,7 +1216,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 90).
+    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 57).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -1300,7 +1247,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (67 ops for this part; symbolic recursive Newton-Euler passes would take 266).
+    /// Computed from the Lagrangian terms (67 ops for this part; symbolic recursive Newton-Euler passes would take 227).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
@@ -1395,11 +1342,11 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (62 ops for this part; the Lagrangian terms would take 77).
+    /// Computed from the Lagrangian terms (57 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 62).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 62 (17 add, 34 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 57 (19 add, 27 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1408,59 +1355,39 @@ pub mod f32 {
     pub fn christoffel(q: &[f32; 4]) -> [[f32; 16]; 4] {
         // inputs
         let [_, j11, j21, j31] = *q;
-        // dd1_: derivatives along j11
-        let s0_t0 = j11 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
-        let s0_t3 = libm::sinf(0.33333334 * j11 + 0.2777778 * core::f32::consts::PI);
-        let s0_t4 = 1.3333334 * j11 + 0.29144445 * core::f32::consts::PI;
-        let (s0_t6, s0_t5) = libm::sincosf(s0_t4);
-        let dd1_0_0 = s0_t2 * (-0.0001197 * s0_t5 - 0.0005207601 * s0_t1 - 0.0004424)
-            + s0_t6 * (-0.0001596 * s0_t1 - 7.296e-5 * s0_t5 - 0.000114);
-        let dd1_1_1 = -5.32e-5 * s0_t3;
-        // dd2_: derivatives along j21
-        let s1_t0 = j21 + 0.013666667 * core::f32::consts::PI;
-        let (s1_t2, s1_t1) = libm::sincosf(s1_t0);
-        let s1_t3 = libm::sinf(0.33333334 * j21 + 0.2777778 * core::f32::consts::PI);
-        let s1_t4 = 0.29144445 * core::f32::consts::PI + 1.3333334 * j21;
-        let (s1_t6, s1_t5) = libm::sincosf(s1_t4);
-        let dd2_0_0 = s1_t2 * (-0.0001197 * s1_t5 - 0.0005207601 * s1_t1 - 0.0004424)
-            + s1_t6 * (-0.0001596 * s1_t1 - 7.296e-5 * s1_t5 - 0.000114);
-        let dd2_2_2 = -5.32e-5 * s1_t3;
-        // dd3_: derivatives along j31
-        let s2_t0 = libm::sinf(0.33333334 * j31 + 0.2777778 * core::f32::consts::PI);
-        let dd3_3_3 = -5.32e-5 * s2_t0;
+        // intermediates
+        let t00 = 0.013666667 * core::f32::consts::PI;
+        let t01 = j11 + t00;
+        let (t03, t02) = libm::sincosf(t01);
+        let t04 = 0.2777778 * core::f32::consts::PI;
+        let t05 = libm::sinf(0.33333334 * j11 + t04);
+        let t06 = 0.29144445 * core::f32::consts::PI;
+        let t07 = 1.3333334 * j11 + t06;
+        let (t09, t08) = libm::sincosf(t07);
+        let t10 = j21 + t00;
+        let (t12, t11) = libm::sincosf(t10);
+        let t13 = libm::sinf(0.33333334 * j21 + t04);
+        let t14 = t06 + 1.3333334 * j21;
+        let (t16, t15) = libm::sincosf(t14);
+        let t17 = libm::sinf(0.33333334 * j31 + t04);
+        let t18 = t03 * (0.0001197 * t08 + 0.0005207601 * t02 + 0.0004424);
+        let t19 = t09 * (0.0001596 * t02 + 7.296e-5 * t08 + 0.000114);
+        let t20 = t12 * (0.0001197 * t15 + 0.0005207601 * t11 + 0.0004424);
+        let t21 = t16 * (0.0001596 * t11 + 7.296e-5 * t15 + 0.000114);
+        let t22 = 0.5 * (-t18 - t19);
+        let t23 = 0.5 * (-t20 - t21);
         // outputs
-        let s3_t0 = 0.5 * dd1_0_0;
-        let s3_t1 = 0.5 * dd2_0_0;
         [
             [
                 0.0,
-                -0.5 * dd1_0_0,
-                -0.5 * dd2_0_0,
+                0.5 * (t18 + t19),
+                0.5 * (t20 + t21),
                 0.0,
-                s3_t0,
-                0.0,
-                0.0,
-                0.0,
-                s3_t1,
+                t22,
                 0.0,
                 0.0,
                 0.0,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-            ],
-            [
-                s3_t0,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                0.5 * dd1_1_1,
-                0.0,
-                0.0,
-                0.0,
+                t23,
                 0.0,
                 0.0,
                 0.0,
@@ -1470,7 +1397,12 @@ pub mod f32 {
                 0.0,
             ],
             [
-                s3_t1,
+                t22,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                -2.66e-5 * t05,
                 0.0,
                 0.0,
                 0.0,
@@ -1480,7 +1412,20 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                0.5 * dd2_2_2,
+                0.0,
+            ],
+            [
+                t23,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                -2.66e-5 * t13,
                 0.0,
                 0.0,
                 0.0,
@@ -1503,7 +1448,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                0.5 * dd3_3_3,
+                -2.66e-5 * t17,
             ],
         ]
     }
@@ -1511,11 +1456,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (132 ops for this part; symbolic recursive Newton-Euler passes would take 341).
+    /// Computed from the Lagrangian terms (128 ops for this part; symbolic recursive Newton-Euler passes would take 291).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 132 (49 add, 67 mul, 0 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 128 (47 add, 65 mul, 0 div, 16 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1548,25 +1493,25 @@ pub mod f32 {
         let t22 = 0.33333334 * j31 + t04;
         let (t24, t23) = libm::sincosf(t22);
         let t25 = libm::cosf(t08 + 1.3333334 * j31);
-        let t26 = -0.5 * j41_d * j41_d;
-        let t27 = t03 * (-0.0001197 * t10 - 0.0005207601 * t02 - 0.0004424)
-            + t11 * (-0.0001596 * t02 - 7.296e-5 * t10 - 0.000114);
-        let t28 = t14 * (-0.0001197 * t19 - 0.0005207601 * t13 - 0.0004424)
-            + t20 * (-0.0001596 * t13 - 7.296e-5 * t19 - 0.000114);
+        let t26 = 0.0001197 * t10 + 0.0004424;
+        let t27 = 0.0001197 * t19 + 0.0004424;
+        let t28 = -0.5 * j41_d * j41_d;
+        let t29 = -t11 * (0.0001596 * t02 + 7.296e-5 * t10 + 0.000114)
+            - t03 * (t26 + 0.0005207601 * t02);
+        let t30 = -t20 * (0.0001596 * t13 + 7.296e-5 * t19 + 0.000114)
+            - t14 * (t27 + 0.0005207601 * t13);
         // outputs
         [
-            j41_d * (j11_d * t27 + j21_d * t28)
-                + j41_dd
-                    * (t02 * (0.0001197 * t10 + 0.0004424)
-                        + t13 * (0.0001197 * t19 + 0.0004424)
-                        + 3.86667e-6 * (t03 * t03 + t14 * t14)
-                        + 2.28e-6 * (t11 * t11 + t20 * t20) + 8.55e-5 * (t10 + t19)
-                        + 0.0002642467 * (t02 * t02 + t13 * t13)
-                        + 2.964e-5 * (t10 * t10 + t19 * t19) + 0.0007426666),
+            j41_dd
+                * (t02 * t26 + t13 * t27 + 3.86667e-6 * (t03 * t03 + t14 * t14)
+                    + 2.28e-6 * (t11 * t11 + t20 * t20) + 8.55e-5 * (t10 + t19)
+                    + 0.0002642467 * (t02 * t02 + t13 * t13)
+                    + 2.964e-5 * (t10 * t10 + t19 * t19) + 0.0007426666)
+                + j41_d * (j11_d * t29 + j21_d * t30),
             0.0111834 * t10 + 0.04339944 * t02 - 2.66e-5 * t07 * j11_d * j11_d
-                + t26 * t27 + (0.0001596 * t06 + 0.00031694004) * j11_dd,
+                + (0.0001596 * t06 + 0.00031694004) * j11_dd + t28 * t29,
             0.0111834 * t19 + 0.04339944 * t13 - 2.66e-5 * t17 * j21_d * j21_d
-                + t26 * t28 + (0.0001596 * t16 + 0.00031694004) * j21_dd,
+                + (0.0001596 * t16 + 0.00031694004) * j21_dd + t28 * t30,
             0.0111834 * t25 + 0.04339944 * t21 - 2.66e-5 * t24 * j31_d * j31_d
                 + (0.0001596 * t23 + 0.00031694004) * j31_dd,
         ]
@@ -1577,11 +1522,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (84 ops for this part; symbolic recursive Newton-Euler passes would take 288). `D` is computed from the Lagrangian terms (63 ops for this part; the symbolic composite-rigid-body algorithm would take 108).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (84 ops for this part; symbolic recursive Newton-Euler passes would take 247). `D` is computed from the Lagrangian terms (63 ops for this part; symbolic recursive Newton-Euler passes would take 110).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///
-    /// Operation count after CSE: 196 (71 add, 105 mul, 4 div, 16 trig, 0 sqrt).
+    /// Operation count after CSE: 192 (69 add, 103 mul, 4 div, 16 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1614,13 +1559,14 @@ pub mod f32 {
         let s0_t22 = 0.33333334 * j31 + s0_t04;
         let (s0_t24, s0_t23) = libm::sincosf(s0_t22);
         let s0_t25 = libm::cosf(s0_t08 + 1.3333334 * j31);
-        let s0_t26 = s0_t03 * (-0.0001197 * s0_t10 - 0.0005207601 * s0_t02 - 0.0004424)
-            + s0_t11 * (-0.0001596 * s0_t02 - 7.296e-5 * s0_t10 - 0.000114);
-        let s0_t27 = s0_t14 * (-0.0001197 * s0_t19 - 0.0005207601 * s0_t13 - 0.0004424)
-            + s0_t20 * (-0.0001596 * s0_t13 - 7.296e-5 * s0_t19 - 0.000114);
-        let s0_t28 = 0.5 * j41_d * j41_d;
-        let d0_0 = s0_t02 * (0.0001197 * s0_t10 + 0.0004424)
-            + s0_t13 * (0.0001197 * s0_t19 + 0.0004424)
+        let s0_t26 = 0.0001197 * s0_t10 + 0.0004424;
+        let s0_t27 = 0.0001197 * s0_t19 + 0.0004424;
+        let s0_t28 = -s0_t11 * (0.0001596 * s0_t02 + 7.296e-5 * s0_t10 + 0.000114)
+            - s0_t03 * (s0_t26 + 0.0005207601 * s0_t02);
+        let s0_t29 = -s0_t20 * (0.0001596 * s0_t13 + 7.296e-5 * s0_t19 + 0.000114)
+            - s0_t14 * (s0_t27 + 0.0005207601 * s0_t13);
+        let s0_t30 = 0.5 * j41_d * j41_d;
+        let d0_0 = s0_t02 * s0_t26 + s0_t13 * s0_t27
             + 3.86667e-6 * (s0_t03 * s0_t03 + s0_t14 * s0_t14)
             + 2.28e-6 * (s0_t11 * s0_t11 + s0_t20 * s0_t20) + 8.55e-5 * (s0_t10 + s0_t19)
             + 0.0002642467 * (s0_t02 * s0_t02 + s0_t13 * s0_t13)
@@ -1634,11 +1580,11 @@ pub mod f32 {
         let d2_2 = 0.0001596 * s0_t16 + 0.00031694004;
         let d2_3 = 0.0;
         let d3_3 = 0.0001596 * s0_t23 + 0.00031694004;
-        let b0 = j41_tau - j41_d * (j11_d * s0_t26 + j21_d * s0_t27);
+        let b0 = j41_tau - j41_d * (j11_d * s0_t28 + j21_d * s0_t29);
         let b1 = 2.66e-5 * s0_t07 * j11_d * j11_d + j11_tau - 0.04339944 * s0_t02
-            - 0.0111834 * s0_t10 + s0_t26 * s0_t28;
+            - 0.0111834 * s0_t10 + s0_t28 * s0_t30;
         let b2 = 2.66e-5 * s0_t17 * j21_d * j21_d + j21_tau - 0.04339944 * s0_t13
-            - 0.0111834 * s0_t19 + s0_t27 * s0_t28;
+            - 0.0111834 * s0_t19 + s0_t29 * s0_t30;
         let b3 = 2.66e-5 * s0_t24 * j31_d * j31_d + j31_tau - 0.04339944 * s0_t21
             - 0.0111834 * s0_t25;
         // ldl_: LDL^T factorisation and solve
@@ -1675,7 +1621,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (75 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 193).
+    /// Computed from `1/2 qd^T D qd` (75 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 143).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `j41` (J41, rad), `j11` (J11, rad), `j21` (J21, rad), `j31` (J31, rad).
     ///

@@ -11,7 +11,6 @@
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
 /// - `s<k>_t<j>`: common subexpressions of stage `k` of a staged kernel: it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
-/// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
 /// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
 #[allow(
@@ -26,11 +25,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (37 ops for this part; link-by-link products of the frame transforms would take 55).
+    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 55).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 37 (11 add, 20 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -38,21 +37,18 @@ pub mod f64 {
     #[inline]
     pub fn fk_f1_tip(q: &[f64; 4]) -> [[f64; 4]; 4] {
         let [m1, _, _, m4] = *q;
-        let t0 = 0.008 * m4;
-        let (t2, t1) = libm::sincos(t0);
-        let t3 = 0.008 * m1 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 0.010666666666666666 * m1 + 0.29144444444444445 * core::f64::consts::PI;
-        let (t8, t7) = libm::sincos(t6);
+        let t00 = 0.008 * m4;
+        let (t02, t01) = libm::sincos(t00);
+        let t03 = 0.008 * m1 + 0.013666666666666667 * core::f64::consts::PI;
+        let (t05, t04) = libm::sincos(t03);
+        let t06 = 0.010666666666666666 * m1
+            + 0.29144444444444445 * core::f64::consts::PI;
+        let (t08, t07) = libm::sincos(t06);
+        let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
         [
-            [t1 * t7, t2, -t1 * t8, t1 * (0.07 * t4 + 0.05 * t7 - 0.0095 * t8 + 0.05)],
-            [
-                -t2 * t7,
-                t1,
-                t2 * t8,
-                t2 * (0.0095 * t8 - 0.07 * t4 - 0.05 * t7 - 0.05) - 0.025,
-            ],
-            [t8, 0.0, t7, 0.07 * t5 + 0.05 * t8 + 0.0095 * t7],
+            [t01 * t07, t02, -t01 * t08, t01 * t09],
+            [-t02 * t07, t01, t02 * t08, -t02 * t09 - 0.025],
+            [t08, 0.0, t07, 0.07 * t05 + 0.05 * t08 + 0.0095 * t07],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -118,11 +114,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (40 ops for this part; link-by-link products of the frame transforms would take 81).
+    /// Computed from the expanded products (34 ops for this part; link-by-link products of the frame transforms would take 78).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 40 (11 add, 23 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -137,27 +133,15 @@ pub mod f64 {
         let t06 = 0.010666666666666666 * m1
             + 0.29144444444444445 * core::f64::consts::PI;
         let (t08, t07) = libm::sincos(t06);
-        let t09 = 7.6e-5 * t08 - 0.00056 * t04 - 0.0004 * t07 - 0.0004;
+        let t09 = 0.00056 * t04;
+        let t10 = 0.00056 * t05 + 0.00010133333333333333 * t07
+            + 0.0005333333333333334 * t08;
+        let t11 = t09 + 0.0004 * t07 - 7.6e-5 * t08 + 0.0004;
         [
+            [-t01 * t10, 0.0, 0.0, -t02 * t11],
+            [t02 * t10, 0.0, 0.0, -t01 * t11],
             [
-                t01
-                    * (-0.00056 * t05 - 0.0005333333333333334 * t08
-                        - 0.00010133333333333333 * t07),
-                0.0,
-                0.0,
-                t02 * t09,
-            ],
-            [
-                t02
-                    * (0.00056 * t05 + 0.00010133333333333333 * t07
-                        + 0.0005333333333333334 * t08),
-                0.0,
-                0.0,
-                t01 * t09,
-            ],
-            [
-                0.00056 * t04 + 0.0005333333333333334 * t07
-                    - 0.00010133333333333333 * t08,
+                t09 + 0.0005333333333333334 * t07 - 0.00010133333333333333 * t08,
                 0.0,
                 0.0,
                 0.0,
@@ -171,11 +155,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (40 ops for this part; link-by-link products of the frame transforms would take 81).
+    /// Computed from the expanded products (34 ops for this part; link-by-link products of the frame transforms would take 78).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -191,16 +175,12 @@ pub mod f64 {
             + 0.010666666666666666 * m2;
         let (t08, t07) = libm::sincos(t06);
         let t09 = 0.00056 * t04;
-        let t10 = -0.00056 * t05 - 0.0005333333333333334 * t08
-            - 0.00010133333333333333 * t07;
+        let t10 = t09 + 0.0004 * t07 - 7.6e-5 * t08 + 0.0004;
+        let t11 = 0.00056 * t05 + 0.0005333333333333334 * t08
+            + 0.00010133333333333333 * t07;
         [
-            [
-                0.0,
-                t01 * t10,
-                0.0,
-                t02 * (7.6e-5 * t08 - 0.0004 * t07 - 0.00056 * t04 - 0.0004),
-            ],
-            [0.0, t02 * t10, 0.0, t01 * (t09 + 0.0004 * t07 - 7.6e-5 * t08 + 0.0004)],
+            [0.0, -t01 * t11, 0.0, -t02 * t10],
+            [0.0, -t02 * t11, 0.0, t01 * t10],
             [
                 0.0,
                 t09 + 0.0005333333333333334 * t07 - 0.00010133333333333333 * t08,
@@ -305,7 +285,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 96).
+    /// Computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 63).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -336,7 +316,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (69 ops for this part; symbolic recursive Newton-Euler passes would take 284).
+    /// Computed from the Lagrangian terms (69 ops for this part; symbolic recursive Newton-Euler passes would take 245).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -383,11 +363,11 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (73 ops for this part; the Lagrangian terms would take 88).
+    /// Computed from the Lagrangian terms (68 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 73).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 73 (18 add, 44 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 68 (20 add, 37 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -398,49 +378,39 @@ pub mod f64 {
         // inputs
         let [m1, m2, m3, _] = *q;
         let [m1_d, m2_d, m3_d, m4_d] = *qd;
-        // dd0_: derivatives along m1
-        let s0_t0 = 0.008 * m1 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let s0_t3 = libm::sin(
-            0.0026666666666666666 * m1 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let s0_t4 = 0.010666666666666666 * m1
-            + 0.29144444444444445 * core::f64::consts::PI;
-        let (s0_t6, s0_t5) = libm::sincos(s0_t4);
-        let dd0_0_0 = -2.72384e-11 * s0_t3;
-        let dd0_3_3 = s0_t2
-            * (-6.12864e-11 * s0_t5 - 2.6662915072e-10 * s0_t1 - 2.265088e-10)
-            + s0_t6 * (-8.17152e-11 * s0_t1 - 3.735552e-11 * s0_t5 - 5.8368e-11);
-        // dd1_: derivatives along m2
-        let s1_t0 = 0.008 * m2 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let s1_t3 = libm::sin(
-            0.0026666666666666666 * m2 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let s1_t4 = 0.29144444444444445 * core::f64::consts::PI
-            + 0.010666666666666666 * m2;
-        let (s1_t6, s1_t5) = libm::sincos(s1_t4);
-        let dd1_1_1 = -2.72384e-11 * s1_t3;
-        let dd1_3_3 = s1_t2
-            * (-6.12864e-11 * s1_t5 - 2.6662915072e-10 * s1_t1 - 2.265088e-10)
-            + s1_t6 * (-8.17152e-11 * s1_t1 - 3.735552e-11 * s1_t5 - 5.8368e-11);
-        // dd2_: derivatives along m3
-        let s2_t0 = libm::sin(
-            0.0026666666666666666 * m3 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let dd2_2_2 = -2.72384e-11 * s2_t0;
+        // intermediates
+        let t00 = 0.013666666666666667 * core::f64::consts::PI;
+        let t01 = 0.008 * m1 + t00;
+        let (t03, t02) = libm::sincos(t01);
+        let t04 = 0.2777777777777778 * core::f64::consts::PI;
+        let t05 = libm::sin(0.0026666666666666666 * m1 + t04);
+        let t06 = 0.29144444444444445 * core::f64::consts::PI;
+        let t07 = 0.010666666666666666 * m1 + t06;
+        let (t09, t08) = libm::sincos(t07);
+        let t10 = 0.008 * m2 + t00;
+        let (t12, t11) = libm::sincos(t10);
+        let t13 = libm::sin(0.0026666666666666666 * m2 + t04);
+        let t14 = t06 + 0.010666666666666666 * m2;
+        let (t16, t15) = libm::sincos(t14);
+        let t17 = libm::sin(0.0026666666666666666 * m3 + t04);
+        let t18 = -0.5 * m4_d;
+        let t19 = 0.5 * m4_d;
+        let t20 = t03 * (6.12864e-11 * t08 + 2.6662915072e-10 * t02 + 2.265088e-10);
+        let t21 = t09 * (8.17152e-11 * t02 + 3.735552e-11 * t08 + 5.8368e-11);
+        let t22 = t20 + t21;
+        let t23 = t12 * (6.12864e-11 * t15 + 2.6662915072e-10 * t11 + 2.265088e-10);
+        let t24 = t16 * (8.17152e-11 * t11 + 3.735552e-11 * t15 + 5.8368e-11);
+        let t25 = t23 + t24;
         // outputs
-        let s3_t0 = -0.5 * m4_d;
-        let s3_t1 = 0.5 * m4_d;
         [
-            [0.5 * m1_d * dd0_0_0, 0.0, 0.0, dd0_3_3 * s3_t0],
-            [0.0, 0.5 * m2_d * dd1_1_1, 0.0, dd1_3_3 * s3_t0],
-            [0.0, 0.0, 0.5 * m3_d * dd2_2_2, 0.0],
+            [-1.36192e-11 * t05 * m1_d, 0.0, 0.0, t19 * t22],
+            [0.0, -1.36192e-11 * t13 * m2_d, 0.0, t19 * t25],
+            [0.0, 0.0, -1.36192e-11 * t17 * m3_d, 0.0],
             [
-                dd0_3_3 * s3_t1,
-                dd1_3_3 * s3_t1,
+                t18 * t22,
+                t18 * t25,
                 0.0,
-                0.5 * (m1_d * dd0_3_3 + m2_d * dd1_3_3),
+                0.5 * (m1_d * (-t20 - t21) + m2_d * (-t23 - t24)),
             ],
         ]
     }
@@ -448,11 +418,11 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (64 ops for this part; the Lagrangian terms would take 79).
+    /// Computed from the Lagrangian terms (59 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 64).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 64 (17 add, 36 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 59 (19 add, 29 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -461,43 +431,31 @@ pub mod f64 {
     pub fn christoffel(q: &[f64; 4]) -> [[f64; 16]; 4] {
         // inputs
         let [m1, m2, m3, _] = *q;
-        // dd0_: derivatives along m1
-        let s0_t0 = 0.008 * m1 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let s0_t3 = libm::sin(
-            0.0026666666666666666 * m1 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let s0_t4 = 0.010666666666666666 * m1
-            + 0.29144444444444445 * core::f64::consts::PI;
-        let (s0_t6, s0_t5) = libm::sincos(s0_t4);
-        let dd0_0_0 = -2.72384e-11 * s0_t3;
-        let dd0_3_3 = s0_t2
-            * (-6.12864e-11 * s0_t5 - 2.6662915072e-10 * s0_t1 - 2.265088e-10)
-            + s0_t6 * (-8.17152e-11 * s0_t1 - 3.735552e-11 * s0_t5 - 5.8368e-11);
-        // dd1_: derivatives along m2
-        let s1_t0 = 0.008 * m2 + 0.013666666666666667 * core::f64::consts::PI;
-        let (s1_t2, s1_t1) = libm::sincos(s1_t0);
-        let s1_t3 = libm::sin(
-            0.0026666666666666666 * m2 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let s1_t4 = 0.29144444444444445 * core::f64::consts::PI
-            + 0.010666666666666666 * m2;
-        let (s1_t6, s1_t5) = libm::sincos(s1_t4);
-        let dd1_1_1 = -2.72384e-11 * s1_t3;
-        let dd1_3_3 = s1_t2
-            * (-6.12864e-11 * s1_t5 - 2.6662915072e-10 * s1_t1 - 2.265088e-10)
-            + s1_t6 * (-8.17152e-11 * s1_t1 - 3.735552e-11 * s1_t5 - 5.8368e-11);
-        // dd2_: derivatives along m3
-        let s2_t0 = libm::sin(
-            0.0026666666666666666 * m3 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let dd2_2_2 = -2.72384e-11 * s2_t0;
+        // intermediates
+        let t00 = 0.013666666666666667 * core::f64::consts::PI;
+        let t01 = 0.008 * m1 + t00;
+        let (t03, t02) = libm::sincos(t01);
+        let t04 = 0.2777777777777778 * core::f64::consts::PI;
+        let t05 = libm::sin(0.0026666666666666666 * m1 + t04);
+        let t06 = 0.29144444444444445 * core::f64::consts::PI;
+        let t07 = 0.010666666666666666 * m1 + t06;
+        let (t09, t08) = libm::sincos(t07);
+        let t10 = 0.008 * m2 + t00;
+        let (t12, t11) = libm::sincos(t10);
+        let t13 = libm::sin(0.0026666666666666666 * m2 + t04);
+        let t14 = t06 + 0.010666666666666666 * m2;
+        let (t16, t15) = libm::sincos(t14);
+        let t17 = libm::sin(0.0026666666666666666 * m3 + t04);
+        let t18 = t03 * (6.12864e-11 * t08 + 2.6662915072e-10 * t02 + 2.265088e-10);
+        let t19 = t09 * (8.17152e-11 * t02 + 3.735552e-11 * t08 + 5.8368e-11);
+        let t20 = t12 * (6.12864e-11 * t15 + 2.6662915072e-10 * t11 + 2.265088e-10);
+        let t21 = t16 * (8.17152e-11 * t11 + 3.735552e-11 * t15 + 5.8368e-11);
+        let t22 = 0.5 * (-t18 - t19);
+        let t23 = 0.5 * (-t20 - t21);
         // outputs
-        let s3_t0 = 0.5 * dd0_3_3;
-        let s3_t1 = 0.5 * dd1_3_3;
         [
             [
-                0.5 * dd0_0_0,
+                -1.36192e-11 * t05,
                 0.0,
                 0.0,
                 0.0,
@@ -512,7 +470,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s3_t0,
+                t22,
             ],
             [
                 0.0,
@@ -520,7 +478,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                0.5 * dd1_1_1,
+                -1.36192e-11 * t13,
                 0.0,
                 0.0,
                 0.0,
@@ -530,7 +488,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s3_t1,
+                t23,
             ],
             [
                 0.0,
@@ -543,7 +501,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                0.5 * dd2_2_2,
+                -1.36192e-11 * t17,
                 0.0,
                 0.0,
                 0.0,
@@ -554,17 +512,17 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s3_t0,
+                t22,
                 0.0,
                 0.0,
                 0.0,
-                s3_t1,
+                t23,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                -0.5 * dd0_3_3,
-                -0.5 * dd1_3_3,
+                0.5 * (t18 + t19),
+                0.5 * (t20 + t21),
                 0.0,
                 0.0,
             ],
@@ -574,7 +532,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (142 ops for this part; symbolic recursive Newton-Euler passes would take 384).
+    /// Computed from the Lagrangian terms (142 ops for this part; symbolic recursive Newton-Euler passes would take 334).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -642,7 +600,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (87 ops for this part; symbolic recursive Newton-Euler passes would take 307). `D` is computed from the Lagrangian terms (65 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (87 ops for this part; symbolic recursive Newton-Euler passes would take 266). `D` is computed from the Lagrangian terms (65 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -743,7 +701,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (77 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 215).
+    /// Computed from `1/2 qd^T D qd` (77 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 165).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -826,11 +784,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (37 ops for this part; link-by-link products of the frame transforms would take 55).
+    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 55).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 37 (11 add, 20 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (8 add, 17 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -838,21 +796,17 @@ pub mod f32 {
     #[inline]
     pub fn fk_f1_tip(q: &[f32; 4]) -> [[f32; 4]; 4] {
         let [m1, _, _, m4] = *q;
-        let t0 = 0.008 * m4;
-        let (t2, t1) = libm::sincosf(t0);
-        let t3 = 0.008 * m1 + 0.013666667 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
-        let t6 = 0.010666667 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (t8, t7) = libm::sincosf(t6);
+        let t00 = 0.008 * m4;
+        let (t02, t01) = libm::sincosf(t00);
+        let t03 = 0.008 * m1 + 0.013666667 * core::f32::consts::PI;
+        let (t05, t04) = libm::sincosf(t03);
+        let t06 = 0.010666667 * m1 + 0.29144445 * core::f32::consts::PI;
+        let (t08, t07) = libm::sincosf(t06);
+        let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
         [
-            [t1 * t7, t2, -t1 * t8, t1 * (0.07 * t4 + 0.05 * t7 - 0.0095 * t8 + 0.05)],
-            [
-                -t2 * t7,
-                t1,
-                t2 * t8,
-                t2 * (0.0095 * t8 - 0.07 * t4 - 0.05 * t7 - 0.05) - 0.025,
-            ],
-            [t8, 0.0, t7, 0.07 * t5 + 0.05 * t8 + 0.0095 * t7],
+            [t01 * t07, t02, -t01 * t08, t01 * t09],
+            [-t02 * t07, t01, t02 * t08, -t02 * t09 - 0.025],
+            [t08, 0.0, t07, 0.07 * t05 + 0.05 * t08 + 0.0095 * t07],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -917,11 +871,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (40 ops for this part; link-by-link products of the frame transforms would take 81).
+    /// Computed from the expanded products (34 ops for this part; link-by-link products of the frame transforms would take 78).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 40 (11 add, 23 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -935,21 +889,13 @@ pub mod f32 {
         let (t05, t04) = libm::sincosf(t03);
         let t06 = 0.010666667 * m1 + 0.29144445 * core::f32::consts::PI;
         let (t08, t07) = libm::sincosf(t06);
-        let t09 = 7.6e-5 * t08 - 0.00056 * t04 - 0.0004 * t07 - 0.0004;
+        let t09 = 0.00056 * t04;
+        let t10 = 0.00056 * t05 + 0.00010133333 * t07 + 0.00053333334 * t08;
+        let t11 = t09 + 0.0004 * t07 - 7.6e-5 * t08 + 0.0004;
         [
-            [
-                t01 * (-0.00056 * t05 - 0.00053333334 * t08 - 0.00010133333 * t07),
-                0.0,
-                0.0,
-                t02 * t09,
-            ],
-            [
-                t02 * (0.00056 * t05 + 0.00010133333 * t07 + 0.00053333334 * t08),
-                0.0,
-                0.0,
-                t01 * t09,
-            ],
-            [0.00056 * t04 + 0.00053333334 * t07 - 0.00010133333 * t08, 0.0, 0.0, 0.0],
+            [-t01 * t10, 0.0, 0.0, -t02 * t11],
+            [t02 * t10, 0.0, 0.0, -t01 * t11],
+            [t09 + 0.00053333334 * t07 - 0.00010133333 * t08, 0.0, 0.0, 0.0],
             [-0.010666667 * t02, 0.0, 0.0, 0.0],
             [-0.010666667 * t01, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, -0.008],
@@ -959,11 +905,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (40 ops for this part; link-by-link products of the frame transforms would take 81).
+    /// Computed from the expanded products (34 ops for this part; link-by-link products of the frame transforms would take 78).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 40 (12 add, 22 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 34 (9 add, 19 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -978,15 +924,11 @@ pub mod f32 {
         let t06 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m2;
         let (t08, t07) = libm::sincosf(t06);
         let t09 = 0.00056 * t04;
-        let t10 = -0.00056 * t05 - 0.00053333334 * t08 - 0.00010133333 * t07;
+        let t10 = t09 + 0.0004 * t07 - 7.6e-5 * t08 + 0.0004;
+        let t11 = 0.00056 * t05 + 0.00053333334 * t08 + 0.00010133333 * t07;
         [
-            [
-                0.0,
-                t01 * t10,
-                0.0,
-                t02 * (7.6e-5 * t08 - 0.0004 * t07 - 0.00056 * t04 - 0.0004),
-            ],
-            [0.0, t02 * t10, 0.0, t01 * (t09 + 0.0004 * t07 - 7.6e-5 * t08 + 0.0004)],
+            [0.0, -t01 * t11, 0.0, -t02 * t10],
+            [0.0, -t02 * t11, 0.0, t01 * t10],
             [0.0, t09 + 0.00053333334 * t07 - 0.00010133333 * t08, 0.0, 0.0],
             [0.0, 0.010666667 * t02, 0.0, 0.0],
             [0.0, -0.010666667 * t01, 0.0, 0.0],
@@ -1076,7 +1018,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 96).
+    /// Computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 63).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1107,7 +1049,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (69 ops for this part; symbolic recursive Newton-Euler passes would take 284).
+    /// Computed from the Lagrangian terms (69 ops for this part; symbolic recursive Newton-Euler passes would take 245).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1154,11 +1096,11 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (73 ops for this part; the Lagrangian terms would take 88).
+    /// Computed from the Lagrangian terms (68 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 73).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 73 (18 add, 44 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 68 (20 add, 37 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1169,41 +1111,39 @@ pub mod f32 {
         // inputs
         let [m1, m2, m3, _] = *q;
         let [m1_d, m2_d, m3_d, m4_d] = *qd;
-        // dd0_: derivatives along m1
-        let s0_t0 = 0.008 * m1 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
-        let s0_t3 = libm::sinf(0.0026666666 * m1 + 0.2777778 * core::f32::consts::PI);
-        let s0_t4 = 0.010666667 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (s0_t6, s0_t5) = libm::sincosf(s0_t4);
-        let dd0_0_0 = -2.72384e-11 * s0_t3;
-        let dd0_3_3 = s0_t2
-            * (-6.12864e-11 * s0_t5 - 2.6662916e-10 * s0_t1 - 2.265088e-10)
-            + s0_t6 * (-8.17152e-11 * s0_t1 - 3.735552e-11 * s0_t5 - 5.8368e-11);
-        // dd1_: derivatives along m2
-        let s1_t0 = 0.008 * m2 + 0.013666667 * core::f32::consts::PI;
-        let (s1_t2, s1_t1) = libm::sincosf(s1_t0);
-        let s1_t3 = libm::sinf(0.0026666666 * m2 + 0.2777778 * core::f32::consts::PI);
-        let s1_t4 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m2;
-        let (s1_t6, s1_t5) = libm::sincosf(s1_t4);
-        let dd1_1_1 = -2.72384e-11 * s1_t3;
-        let dd1_3_3 = s1_t2
-            * (-6.12864e-11 * s1_t5 - 2.6662916e-10 * s1_t1 - 2.265088e-10)
-            + s1_t6 * (-8.17152e-11 * s1_t1 - 3.735552e-11 * s1_t5 - 5.8368e-11);
-        // dd2_: derivatives along m3
-        let s2_t0 = libm::sinf(0.0026666666 * m3 + 0.2777778 * core::f32::consts::PI);
-        let dd2_2_2 = -2.72384e-11 * s2_t0;
+        // intermediates
+        let t00 = 0.013666667 * core::f32::consts::PI;
+        let t01 = 0.008 * m1 + t00;
+        let (t03, t02) = libm::sincosf(t01);
+        let t04 = 0.2777778 * core::f32::consts::PI;
+        let t05 = libm::sinf(0.0026666666 * m1 + t04);
+        let t06 = 0.29144445 * core::f32::consts::PI;
+        let t07 = 0.010666667 * m1 + t06;
+        let (t09, t08) = libm::sincosf(t07);
+        let t10 = 0.008 * m2 + t00;
+        let (t12, t11) = libm::sincosf(t10);
+        let t13 = libm::sinf(0.0026666666 * m2 + t04);
+        let t14 = t06 + 0.010666667 * m2;
+        let (t16, t15) = libm::sincosf(t14);
+        let t17 = libm::sinf(0.0026666666 * m3 + t04);
+        let t18 = -0.5 * m4_d;
+        let t19 = 0.5 * m4_d;
+        let t20 = t03 * (6.12864e-11 * t08 + 2.6662916e-10 * t02 + 2.265088e-10);
+        let t21 = t09 * (8.17152e-11 * t02 + 3.735552e-11 * t08 + 5.8368e-11);
+        let t22 = t20 + t21;
+        let t23 = t12 * (6.12864e-11 * t15 + 2.6662916e-10 * t11 + 2.265088e-10);
+        let t24 = t16 * (8.17152e-11 * t11 + 3.735552e-11 * t15 + 5.8368e-11);
+        let t25 = t23 + t24;
         // outputs
-        let s3_t0 = -0.5 * m4_d;
-        let s3_t1 = 0.5 * m4_d;
         [
-            [0.5 * m1_d * dd0_0_0, 0.0, 0.0, dd0_3_3 * s3_t0],
-            [0.0, 0.5 * m2_d * dd1_1_1, 0.0, dd1_3_3 * s3_t0],
-            [0.0, 0.0, 0.5 * m3_d * dd2_2_2, 0.0],
+            [-1.36192e-11 * t05 * m1_d, 0.0, 0.0, t19 * t22],
+            [0.0, -1.36192e-11 * t13 * m2_d, 0.0, t19 * t25],
+            [0.0, 0.0, -1.36192e-11 * t17 * m3_d, 0.0],
             [
-                dd0_3_3 * s3_t1,
-                dd1_3_3 * s3_t1,
+                t18 * t22,
+                t18 * t25,
                 0.0,
-                0.5 * (m1_d * dd0_3_3 + m2_d * dd1_3_3),
+                0.5 * (m1_d * (-t20 - t21) + m2_d * (-t23 - t24)),
             ],
         ]
     }
@@ -1211,11 +1151,11 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (64 ops for this part; the Lagrangian terms would take 79).
+    /// Computed from the Lagrangian terms (59 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 64).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 64 (17 add, 36 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 59 (19 add, 29 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1224,35 +1164,31 @@ pub mod f32 {
     pub fn christoffel(q: &[f32; 4]) -> [[f32; 16]; 4] {
         // inputs
         let [m1, m2, m3, _] = *q;
-        // dd0_: derivatives along m1
-        let s0_t0 = 0.008 * m1 + 0.013666667 * core::f32::consts::PI;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
-        let s0_t3 = libm::sinf(0.0026666666 * m1 + 0.2777778 * core::f32::consts::PI);
-        let s0_t4 = 0.010666667 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (s0_t6, s0_t5) = libm::sincosf(s0_t4);
-        let dd0_0_0 = -2.72384e-11 * s0_t3;
-        let dd0_3_3 = s0_t2
-            * (-6.12864e-11 * s0_t5 - 2.6662916e-10 * s0_t1 - 2.265088e-10)
-            + s0_t6 * (-8.17152e-11 * s0_t1 - 3.735552e-11 * s0_t5 - 5.8368e-11);
-        // dd1_: derivatives along m2
-        let s1_t0 = 0.008 * m2 + 0.013666667 * core::f32::consts::PI;
-        let (s1_t2, s1_t1) = libm::sincosf(s1_t0);
-        let s1_t3 = libm::sinf(0.0026666666 * m2 + 0.2777778 * core::f32::consts::PI);
-        let s1_t4 = 0.29144445 * core::f32::consts::PI + 0.010666667 * m2;
-        let (s1_t6, s1_t5) = libm::sincosf(s1_t4);
-        let dd1_1_1 = -2.72384e-11 * s1_t3;
-        let dd1_3_3 = s1_t2
-            * (-6.12864e-11 * s1_t5 - 2.6662916e-10 * s1_t1 - 2.265088e-10)
-            + s1_t6 * (-8.17152e-11 * s1_t1 - 3.735552e-11 * s1_t5 - 5.8368e-11);
-        // dd2_: derivatives along m3
-        let s2_t0 = libm::sinf(0.0026666666 * m3 + 0.2777778 * core::f32::consts::PI);
-        let dd2_2_2 = -2.72384e-11 * s2_t0;
+        // intermediates
+        let t00 = 0.013666667 * core::f32::consts::PI;
+        let t01 = 0.008 * m1 + t00;
+        let (t03, t02) = libm::sincosf(t01);
+        let t04 = 0.2777778 * core::f32::consts::PI;
+        let t05 = libm::sinf(0.0026666666 * m1 + t04);
+        let t06 = 0.29144445 * core::f32::consts::PI;
+        let t07 = 0.010666667 * m1 + t06;
+        let (t09, t08) = libm::sincosf(t07);
+        let t10 = 0.008 * m2 + t00;
+        let (t12, t11) = libm::sincosf(t10);
+        let t13 = libm::sinf(0.0026666666 * m2 + t04);
+        let t14 = t06 + 0.010666667 * m2;
+        let (t16, t15) = libm::sincosf(t14);
+        let t17 = libm::sinf(0.0026666666 * m3 + t04);
+        let t18 = t03 * (6.12864e-11 * t08 + 2.6662916e-10 * t02 + 2.265088e-10);
+        let t19 = t09 * (8.17152e-11 * t02 + 3.735552e-11 * t08 + 5.8368e-11);
+        let t20 = t12 * (6.12864e-11 * t15 + 2.6662916e-10 * t11 + 2.265088e-10);
+        let t21 = t16 * (8.17152e-11 * t11 + 3.735552e-11 * t15 + 5.8368e-11);
+        let t22 = 0.5 * (-t18 - t19);
+        let t23 = 0.5 * (-t20 - t21);
         // outputs
-        let s3_t0 = 0.5 * dd0_3_3;
-        let s3_t1 = 0.5 * dd1_3_3;
         [
             [
-                0.5 * dd0_0_0,
+                -1.36192e-11 * t05,
                 0.0,
                 0.0,
                 0.0,
@@ -1267,7 +1203,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s3_t0,
+                t22,
             ],
             [
                 0.0,
@@ -1275,7 +1211,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                0.5 * dd1_1_1,
+                -1.36192e-11 * t13,
                 0.0,
                 0.0,
                 0.0,
@@ -1285,7 +1221,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s3_t1,
+                t23,
             ],
             [
                 0.0,
@@ -1298,7 +1234,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                0.5 * dd2_2_2,
+                -1.36192e-11 * t17,
                 0.0,
                 0.0,
                 0.0,
@@ -1309,17 +1245,17 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s3_t0,
+                t22,
                 0.0,
                 0.0,
                 0.0,
-                s3_t1,
+                t23,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                -0.5 * dd0_3_3,
-                -0.5 * dd1_3_3,
+                0.5 * (t18 + t19),
+                0.5 * (t20 + t21),
                 0.0,
                 0.0,
             ],
@@ -1329,7 +1265,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (142 ops for this part; symbolic recursive Newton-Euler passes would take 384).
+    /// Computed from the Lagrangian terms (142 ops for this part; symbolic recursive Newton-Euler passes would take 334).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1395,7 +1331,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (87 ops for this part; symbolic recursive Newton-Euler passes would take 307). `D` is computed from the Lagrangian terms (65 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (87 ops for this part; symbolic recursive Newton-Euler passes would take 266). `D` is computed from the Lagrangian terms (65 ops for this part; the symbolic composite-rigid-body algorithm would take 120).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1496,7 +1432,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (77 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 215).
+    /// Computed from `1/2 qd^T D qd` (77 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 165).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///

@@ -11,7 +11,6 @@
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
 /// - `s<k>_t<j>`: common subexpressions of stage `k` of a staged kernel: it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
-/// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
 /// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
 #[allow(
@@ -45,11 +44,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (37 ops for this part; link-by-link products of the frame transforms would take 54).
+    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 54).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 37 (12 add, 19 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -59,22 +58,18 @@ pub mod f64 {
     pub fn fk_f1_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 4] {
         let [m1, _, _, m4] = *q;
         let j11_break = p.j11_break;
-        let t0 = 0.008 * m4;
-        let (t2, t1) = libm::sincos(t0);
-        let t3 = j11_break + 0.013666666666666667 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = j11_break + 0.0026666666666666666 * m1
+        let t00 = 0.008 * m4;
+        let (t02, t01) = libm::sincos(t00);
+        let t03 = j11_break + 0.013666666666666667 * core::f64::consts::PI;
+        let (t05, t04) = libm::sincos(t03);
+        let t06 = j11_break + 0.0026666666666666666 * m1
             + 0.29144444444444445 * core::f64::consts::PI;
-        let (t8, t7) = libm::sincos(t6);
+        let (t08, t07) = libm::sincos(t06);
+        let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
         [
-            [t1 * t7, t2, -t1 * t8, t1 * (0.07 * t4 + 0.05 * t7 - 0.0095 * t8 + 0.05)],
-            [
-                -t2 * t7,
-                t1,
-                t2 * t8,
-                t2 * (0.0095 * t8 - 0.07 * t4 - 0.05 * t7 - 0.05) - 0.025,
-            ],
-            [t8, 0.0, t7, 0.07 * t5 + 0.05 * t8 + 0.0095 * t7],
+            [t01 * t07, t02, -t01 * t08, t01 * t09],
+            [-t02 * t07, t01, t02 * t08, -t02 * t09 - 0.025],
+            [t08, 0.0, t07, 0.07 * t05 + 0.05 * t08 + 0.0095 * t07],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -145,11 +140,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (33 ops for this part; link-by-link products of the frame transforms would take 71).
+    /// Computed from the expanded products (30 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 33 (9 add, 19 mul, 0 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -165,20 +160,11 @@ pub mod f64 {
         let t4 = j11_break + 0.0026666666666666666 * m1
             + 0.29144444444444445 * core::f64::consts::PI;
         let (t6, t5) = libm::sincos(t4);
-        let t7 = 7.6e-5 * t6 - 0.00056 * t3 - 0.0004 * t5 - 0.0004;
+        let t7 = 2.5333333333333334e-5 * t5 + 0.00013333333333333334 * t6;
+        let t8 = 0.0004 * t5 - 7.6e-5 * t6 + 0.00056 * t3 + 0.0004;
         [
-            [
-                t1 * (-0.00013333333333333334 * t6 - 2.5333333333333334e-5 * t5),
-                0.0,
-                0.0,
-                t2 * t7,
-            ],
-            [
-                t2 * (2.5333333333333334e-5 * t5 + 0.00013333333333333334 * t6),
-                0.0,
-                0.0,
-                t1 * t7,
-            ],
+            [-t1 * t7, 0.0, 0.0, -t2 * t8],
+            [t2 * t7, 0.0, 0.0, -t1 * t8],
             [0.00013333333333333334 * t5 - 2.5333333333333334e-5 * t6, 0.0, 0.0, 0.0],
             [-0.0026666666666666666 * t2, 0.0, 0.0, 0.0],
             [-0.0026666666666666666 * t1, 0.0, 0.0, 0.0],
@@ -189,11 +175,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 71).
+    /// Computed from the expanded products (30 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 20 mul, 0 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -209,20 +195,11 @@ pub mod f64 {
         let t4 = j21_break + 0.0026666666666666666 * m2
             + 0.29144444444444445 * core::f64::consts::PI;
         let (t6, t5) = libm::sincos(t4);
-        let t7 = -0.00013333333333333334 * t6 - 2.5333333333333334e-5 * t5;
+        let t7 = 0.00056 * t3 + 0.0004 * t5 - 7.6e-5 * t6 + 0.0004;
+        let t8 = 0.00013333333333333334 * t6 + 2.5333333333333334e-5 * t5;
         [
-            [
-                0.0,
-                t1 * t7,
-                0.0,
-                t2 * (7.6e-5 * t6 - 0.00056 * t3 - 0.0004 * t5 - 0.0004),
-            ],
-            [
-                0.0,
-                t2 * t7,
-                0.0,
-                t1 * (0.00056 * t3 + 0.0004 * t5 - 7.6e-5 * t6 + 0.0004),
-            ],
+            [0.0, -t1 * t8, 0.0, -t2 * t7],
+            [0.0, -t2 * t8, 0.0, t1 * t7],
             [0.0, 0.00013333333333333334 * t5 - 2.5333333333333334e-5 * t6, 0.0, 0.0],
             [0.0, 0.0026666666666666666 * t2, 0.0, 0.0],
             [0.0, -0.0026666666666666666 * t1, 0.0, 0.0],
@@ -263,7 +240,7 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (49 ops for this part; the symbolic composite-rigid-body algorithm would take 89).
+    /// Computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -312,7 +289,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (16 ops for this part; symbolic recursive Newton-Euler passes would take 51).
+    /// Computed from the Lagrangian terms (16 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -338,7 +315,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 138).
+    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 126).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -375,11 +352,11 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (38 ops for this part; the Lagrangian terms would take 46).
+    /// Computed from the Lagrangian terms (36 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 38).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 38 (11 add, 21 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -393,42 +370,36 @@ pub mod f64 {
         let [m1_d, m2_d, _, m4_d] = *qd;
         let j11_break = p.j11_break;
         let j21_break = p.j21_break;
-        // dd0_: derivatives along m1
-        let s0_t0 = libm::cos(j11_break + 0.013666666666666667 * core::f64::consts::PI);
-        let s0_t1 = j11_break + 0.0026666666666666666 * m1
-            + 0.29144444444444445 * core::f64::consts::PI;
-        let (s0_t3, s0_t2) = libm::sincos(s0_t1);
-        let dd0_3_3 = s0_t3 * (-2.04288e-11 * s0_t0 - 9.33888e-12 * s0_t2 - 1.4592e-11);
-        // dd1_: derivatives along m2
-        let s1_t0 = libm::cos(j21_break + 0.013666666666666667 * core::f64::consts::PI);
-        let s1_t1 = j21_break + 0.0026666666666666666 * m2
-            + 0.29144444444444445 * core::f64::consts::PI;
-        let (s1_t3, s1_t2) = libm::sincos(s1_t1);
-        let dd1_3_3 = s1_t3 * (-2.04288e-11 * s1_t0 - 9.33888e-12 * s1_t2 - 1.4592e-11);
+        // intermediates
+        let t00 = 0.013666666666666667 * core::f64::consts::PI;
+        let t01 = libm::cos(j11_break + t00);
+        let t02 = 0.29144444444444445 * core::f64::consts::PI;
+        let t03 = j11_break + 0.0026666666666666666 * m1 + t02;
+        let (t05, t04) = libm::sincos(t03);
+        let t06 = libm::cos(j21_break + t00);
+        let t07 = j21_break + 0.0026666666666666666 * m2 + t02;
+        let (t09, t08) = libm::sincos(t07);
+        let t10 = -0.5 * m4_d;
+        let t11 = 0.5 * m4_d;
+        let t12 = t05 * (2.04288e-11 * t01 + 9.33888e-12 * t04 + 1.4592e-11);
+        let t13 = t09 * (2.04288e-11 * t06 + 9.33888e-12 * t08 + 1.4592e-11);
         // outputs
-        let s2_t0 = -0.5 * m4_d;
-        let s2_t1 = 0.5 * m4_d;
         [
-            [0.0, 0.0, 0.0, dd0_3_3 * s2_t0],
-            [0.0, 0.0, 0.0, dd1_3_3 * s2_t0],
+            [0.0, 0.0, 0.0, t11 * t12],
+            [0.0, 0.0, 0.0, t11 * t13],
             [0.0, 0.0, 0.0, 0.0],
-            [
-                dd0_3_3 * s2_t1,
-                dd1_3_3 * s2_t1,
-                0.0,
-                0.5 * (m1_d * dd0_3_3 + m2_d * dd1_3_3),
-            ],
+            [t10 * t12, t10 * t13, 0.0, 0.5 * (m1_d * -t12 + m2_d * -t13)],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (32 ops for this part; the Lagrangian terms would take 40).
+    /// Computed from the Lagrangian terms (30 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 32).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 30 (10 add, 14 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -440,21 +411,20 @@ pub mod f64 {
         let [m1, m2, _, _] = *q;
         let j11_break = p.j11_break;
         let j21_break = p.j21_break;
-        // dd0_: derivatives along m1
-        let s0_t0 = libm::cos(j11_break + 0.013666666666666667 * core::f64::consts::PI);
-        let s0_t1 = j11_break + 0.0026666666666666666 * m1
-            + 0.29144444444444445 * core::f64::consts::PI;
-        let (s0_t3, s0_t2) = libm::sincos(s0_t1);
-        let dd0_3_3 = s0_t3 * (-2.04288e-11 * s0_t0 - 9.33888e-12 * s0_t2 - 1.4592e-11);
-        // dd1_: derivatives along m2
-        let s1_t0 = libm::cos(j21_break + 0.013666666666666667 * core::f64::consts::PI);
-        let s1_t1 = j21_break + 0.0026666666666666666 * m2
-            + 0.29144444444444445 * core::f64::consts::PI;
-        let (s1_t3, s1_t2) = libm::sincos(s1_t1);
-        let dd1_3_3 = s1_t3 * (-2.04288e-11 * s1_t0 - 9.33888e-12 * s1_t2 - 1.4592e-11);
+        // intermediates
+        let t00 = 0.013666666666666667 * core::f64::consts::PI;
+        let t01 = libm::cos(j11_break + t00);
+        let t02 = 0.29144444444444445 * core::f64::consts::PI;
+        let t03 = j11_break + 0.0026666666666666666 * m1 + t02;
+        let (t05, t04) = libm::sincos(t03);
+        let t06 = libm::cos(j21_break + t00);
+        let t07 = j21_break + 0.0026666666666666666 * m2 + t02;
+        let (t09, t08) = libm::sincos(t07);
+        let t10 = t05 * (2.04288e-11 * t01 + 9.33888e-12 * t04 + 1.4592e-11);
+        let t11 = t09 * (2.04288e-11 * t06 + 9.33888e-12 * t08 + 1.4592e-11);
+        let t12 = 0.5 * -t10;
+        let t13 = 0.5 * -t11;
         // outputs
-        let s2_t0 = 0.5 * dd0_3_3;
-        let s2_t1 = 0.5 * dd1_3_3;
         [
             [
                 0.0,
@@ -472,7 +442,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s2_t0,
+                t12,
             ],
             [
                 0.0,
@@ -490,7 +460,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s2_t1,
+                t13,
             ],
             [
                 0.0,
@@ -514,17 +484,17 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s2_t0,
+                t12,
                 0.0,
                 0.0,
                 0.0,
-                s2_t1,
+                t13,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                -0.5 * dd0_3_3,
-                -0.5 * dd1_3_3,
+                0.5 * t10,
+                0.5 * t11,
                 0.0,
                 0.0,
             ],
@@ -534,7 +504,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 254).
+    /// Computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 231).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -596,7 +566,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 163). `D` is computed from the Lagrangian terms (49 ops for this part; the symbolic composite-rigid-body algorithm would take 89).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 150). `D` is computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -693,7 +663,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (59 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 148).
+    /// Computed from `1/2 qd^T D qd` (59 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 125).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -795,11 +765,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (37 ops for this part; link-by-link products of the frame transforms would take 54).
+    /// Computed from the expanded products (31 ops for this part; link-by-link products of the frame transforms would take 54).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 37 (12 add, 19 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 31 (9 add, 16 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -809,21 +779,17 @@ pub mod f32 {
     pub fn fk_f1_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 4] {
         let [m1, _, _, m4] = *q;
         let j11_break = p.j11_break;
-        let t0 = 0.008 * m4;
-        let (t2, t1) = libm::sincosf(t0);
-        let t3 = j11_break + 0.013666667 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
-        let t6 = j11_break + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (t8, t7) = libm::sincosf(t6);
+        let t00 = 0.008 * m4;
+        let (t02, t01) = libm::sincosf(t00);
+        let t03 = j11_break + 0.013666667 * core::f32::consts::PI;
+        let (t05, t04) = libm::sincosf(t03);
+        let t06 = j11_break + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
+        let (t08, t07) = libm::sincosf(t06);
+        let t09 = 0.07 * t04 + 0.05 * t07 - 0.0095 * t08 + 0.05;
         [
-            [t1 * t7, t2, -t1 * t8, t1 * (0.07 * t4 + 0.05 * t7 - 0.0095 * t8 + 0.05)],
-            [
-                -t2 * t7,
-                t1,
-                t2 * t8,
-                t2 * (0.0095 * t8 - 0.07 * t4 - 0.05 * t7 - 0.05) - 0.025,
-            ],
-            [t8, 0.0, t7, 0.07 * t5 + 0.05 * t8 + 0.0095 * t7],
+            [t01 * t07, t02, -t01 * t08, t01 * t09],
+            [-t02 * t07, t01, t02 * t08, -t02 * t09 - 0.025],
+            [t08, 0.0, t07, 0.07 * t05 + 0.05 * t08 + 0.0095 * t07],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -892,11 +858,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (33 ops for this part; link-by-link products of the frame transforms would take 71).
+    /// Computed from the expanded products (30 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 33 (9 add, 19 mul, 0 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -911,10 +877,11 @@ pub mod f32 {
         let t3 = libm::cosf(j11_break + 0.013666667 * core::f32::consts::PI);
         let t4 = j11_break + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
         let (t6, t5) = libm::sincosf(t4);
-        let t7 = 7.6e-5 * t6 - 0.00056 * t3 - 0.0004 * t5 - 0.0004;
+        let t7 = 2.5333333e-5 * t5 + 0.00013333333 * t6;
+        let t8 = 0.0004 * t5 - 7.6e-5 * t6 + 0.00056 * t3 + 0.0004;
         [
-            [t1 * (-0.00013333333 * t6 - 2.5333333e-5 * t5), 0.0, 0.0, t2 * t7],
-            [t2 * (2.5333333e-5 * t5 + 0.00013333333 * t6), 0.0, 0.0, t1 * t7],
+            [-t1 * t7, 0.0, 0.0, -t2 * t8],
+            [t2 * t7, 0.0, 0.0, -t1 * t8],
             [0.00013333333 * t5 - 2.5333333e-5 * t6, 0.0, 0.0, 0.0],
             [-0.0026666666 * t2, 0.0, 0.0, 0.0],
             [-0.0026666666 * t1, 0.0, 0.0, 0.0],
@@ -925,11 +892,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 71).
+    /// Computed from the expanded products (30 ops for this part; link-by-link products of the frame transforms would take 70).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 36 (11 add, 20 mul, 0 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 30 (8 add, 17 mul, 0 div, 5 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -944,20 +911,11 @@ pub mod f32 {
         let t3 = libm::cosf(j21_break + 0.013666667 * core::f32::consts::PI);
         let t4 = j21_break + 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI;
         let (t6, t5) = libm::sincosf(t4);
-        let t7 = -0.00013333333 * t6 - 2.5333333e-5 * t5;
+        let t7 = 0.00056 * t3 + 0.0004 * t5 - 7.6e-5 * t6 + 0.0004;
+        let t8 = 0.00013333333 * t6 + 2.5333333e-5 * t5;
         [
-            [
-                0.0,
-                t1 * t7,
-                0.0,
-                t2 * (7.6e-5 * t6 - 0.00056 * t3 - 0.0004 * t5 - 0.0004),
-            ],
-            [
-                0.0,
-                t2 * t7,
-                0.0,
-                t1 * (0.00056 * t3 + 0.0004 * t5 - 7.6e-5 * t6 + 0.0004),
-            ],
+            [0.0, -t1 * t8, 0.0, -t2 * t7],
+            [0.0, -t2 * t8, 0.0, t1 * t7],
             [0.0, 0.00013333333 * t5 - 2.5333333e-5 * t6, 0.0, 0.0],
             [0.0, 0.0026666666 * t2, 0.0, 0.0],
             [0.0, -0.0026666666 * t1, 0.0, 0.0],
@@ -997,7 +955,7 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (49 ops for this part; the symbolic composite-rigid-body algorithm would take 89).
+    /// Computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1046,7 +1004,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (16 ops for this part; symbolic recursive Newton-Euler passes would take 51).
+    /// Computed from the Lagrangian terms (16 ops for this part; symbolic recursive Newton-Euler passes would take 48).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1072,7 +1030,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 138).
+    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 126).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1109,11 +1067,11 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (38 ops for this part; the Lagrangian terms would take 46).
+    /// Computed from the Lagrangian terms (36 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 38).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 38 (11 add, 21 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1127,40 +1085,36 @@ pub mod f32 {
         let [m1_d, m2_d, _, m4_d] = *qd;
         let j11_break = p.j11_break;
         let j21_break = p.j21_break;
-        // dd0_: derivatives along m1
-        let s0_t0 = libm::cosf(j11_break + 0.013666667 * core::f32::consts::PI);
-        let s0_t1 = j11_break + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (s0_t3, s0_t2) = libm::sincosf(s0_t1);
-        let dd0_3_3 = s0_t3 * (-2.04288e-11 * s0_t0 - 9.33888e-12 * s0_t2 - 1.4592e-11);
-        // dd1_: derivatives along m2
-        let s1_t0 = libm::cosf(j21_break + 0.013666667 * core::f32::consts::PI);
-        let s1_t1 = j21_break + 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI;
-        let (s1_t3, s1_t2) = libm::sincosf(s1_t1);
-        let dd1_3_3 = s1_t3 * (-2.04288e-11 * s1_t0 - 9.33888e-12 * s1_t2 - 1.4592e-11);
+        // intermediates
+        let t00 = 0.013666667 * core::f32::consts::PI;
+        let t01 = libm::cosf(j11_break + t00);
+        let t02 = 0.29144445 * core::f32::consts::PI;
+        let t03 = j11_break + 0.0026666666 * m1 + t02;
+        let (t05, t04) = libm::sincosf(t03);
+        let t06 = libm::cosf(j21_break + t00);
+        let t07 = j21_break + 0.0026666666 * m2 + t02;
+        let (t09, t08) = libm::sincosf(t07);
+        let t10 = -0.5 * m4_d;
+        let t11 = 0.5 * m4_d;
+        let t12 = t05 * (2.04288e-11 * t01 + 9.33888e-12 * t04 + 1.4592e-11);
+        let t13 = t09 * (2.04288e-11 * t06 + 9.33888e-12 * t08 + 1.4592e-11);
         // outputs
-        let s2_t0 = -0.5 * m4_d;
-        let s2_t1 = 0.5 * m4_d;
         [
-            [0.0, 0.0, 0.0, dd0_3_3 * s2_t0],
-            [0.0, 0.0, 0.0, dd1_3_3 * s2_t0],
+            [0.0, 0.0, 0.0, t11 * t12],
+            [0.0, 0.0, 0.0, t11 * t13],
             [0.0, 0.0, 0.0, 0.0],
-            [
-                dd0_3_3 * s2_t1,
-                dd1_3_3 * s2_t1,
-                0.0,
-                0.5 * (m1_d * dd0_3_3 + m2_d * dd1_3_3),
-            ],
+            [t10 * t12, t10 * t13, 0.0, 0.5 * (m1_d * -t12 + m2_d * -t13)],
         ]
     }
     /// Christoffel symbols of the first kind `c_ijk`.
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (32 ops for this part; the Lagrangian terms would take 40).
+    /// Computed from the Lagrangian terms (30 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 32).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 32 (10 add, 16 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 30 (10 add, 14 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1172,19 +1126,20 @@ pub mod f32 {
         let [m1, m2, _, _] = *q;
         let j11_break = p.j11_break;
         let j21_break = p.j21_break;
-        // dd0_: derivatives along m1
-        let s0_t0 = libm::cosf(j11_break + 0.013666667 * core::f32::consts::PI);
-        let s0_t1 = j11_break + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (s0_t3, s0_t2) = libm::sincosf(s0_t1);
-        let dd0_3_3 = s0_t3 * (-2.04288e-11 * s0_t0 - 9.33888e-12 * s0_t2 - 1.4592e-11);
-        // dd1_: derivatives along m2
-        let s1_t0 = libm::cosf(j21_break + 0.013666667 * core::f32::consts::PI);
-        let s1_t1 = j21_break + 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI;
-        let (s1_t3, s1_t2) = libm::sincosf(s1_t1);
-        let dd1_3_3 = s1_t3 * (-2.04288e-11 * s1_t0 - 9.33888e-12 * s1_t2 - 1.4592e-11);
+        // intermediates
+        let t00 = 0.013666667 * core::f32::consts::PI;
+        let t01 = libm::cosf(j11_break + t00);
+        let t02 = 0.29144445 * core::f32::consts::PI;
+        let t03 = j11_break + 0.0026666666 * m1 + t02;
+        let (t05, t04) = libm::sincosf(t03);
+        let t06 = libm::cosf(j21_break + t00);
+        let t07 = j21_break + 0.0026666666 * m2 + t02;
+        let (t09, t08) = libm::sincosf(t07);
+        let t10 = t05 * (2.04288e-11 * t01 + 9.33888e-12 * t04 + 1.4592e-11);
+        let t11 = t09 * (2.04288e-11 * t06 + 9.33888e-12 * t08 + 1.4592e-11);
+        let t12 = 0.5 * -t10;
+        let t13 = 0.5 * -t11;
         // outputs
-        let s2_t0 = 0.5 * dd0_3_3;
-        let s2_t1 = 0.5 * dd1_3_3;
         [
             [
                 0.0,
@@ -1202,7 +1157,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s2_t0,
+                t12,
             ],
             [
                 0.0,
@@ -1220,7 +1175,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s2_t1,
+                t13,
             ],
             [
                 0.0,
@@ -1244,17 +1199,17 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s2_t0,
+                t12,
                 0.0,
                 0.0,
                 0.0,
-                s2_t1,
+                t13,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                -0.5 * dd0_3_3,
-                -0.5 * dd1_3_3,
+                0.5 * t10,
+                0.5 * t11,
                 0.0,
                 0.0,
             ],
@@ -1264,7 +1219,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 254).
+    /// Computed from the Lagrangian terms (91 ops for this part; symbolic recursive Newton-Euler passes would take 231).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1326,7 +1281,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 163). `D` is computed from the Lagrangian terms (49 ops for this part; the symbolic composite-rigid-body algorithm would take 89).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (43 ops for this part; symbolic recursive Newton-Euler passes would take 150). `D` is computed from the Lagrangian terms (49 ops for this part; symbolic recursive Newton-Euler passes would take 91).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1423,7 +1378,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (59 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 148).
+    /// Computed from `1/2 qd^T D qd` (59 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 125).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///

@@ -11,7 +11,6 @@
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
 /// - `s<k>_t<j>`: common subexpressions of stage `k` of a staged kernel: it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
-/// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
 /// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
 #[allow(
@@ -54,11 +53,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (42 ops for this part; link-by-link products of the frame transforms would take 59).
+    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 59).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 42 (14 add, 22 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -77,19 +76,10 @@ pub mod f64 {
         let t07 = t01 + 0.0026666666666666666 * m1
             + 0.29144444444444445 * core::f64::consts::PI;
         let (t09, t08) = libm::sincos(t07);
+        let t10 = 0.07 * t05 + 0.05 * t08 - 0.0095 * t09 + 0.05;
         [
-            [
-                t02 * t08,
-                t03,
-                -t02 * t09,
-                t02 * (0.07 * t05 + 0.05 * t08 - 0.0095 * t09 + 0.05),
-            ],
-            [
-                -t03 * t08,
-                t02,
-                t03 * t09,
-                t03 * (0.0095 * t09 - 0.07 * t05 - 0.05 * t08 - 0.05) - 0.025,
-            ],
+            [t02 * t08, t03, -t02 * t09, t02 * t10],
+            [-t03 * t08, t02, t03 * t09, -t03 * t10 - 0.025],
             [t09, 0.0, t08, 0.07 * t06 + 0.05 * t09 + 0.0095 * t08],
             [0.0, 0.0, 0.0, 1.0],
         ]
@@ -165,11 +155,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (62 ops for this part; link-by-link products of the frame transforms would take 91).
+    /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 62 (21 add, 35 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -177,45 +167,37 @@ pub mod f64 {
     /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
     #[inline]
     pub fn jacobian_f1_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 6] {
+        // inputs
         let [m1, _, _, m4] = *q;
         let j11_break = p.j11_break;
         let e1 = p.e1;
+        // intermediates
         let t00 = 0.008 * m4;
-        let t01 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break;
-        let (t03, t02) = libm::sincos(t00);
-        let t04 = t01 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t06, t05) = libm::sincos(t04);
-        let t07 = t01 + 0.0026666666666666666 * m1
-            + 0.29144444444444445 * core::f64::consts::PI;
-        let (t09, t08) = libm::sincos(t07);
-        let t10 = -0.008 * e1 - 0.0026666666666666666;
-        let t11 = 7.6e-5 * t09 - 0.00056 * t05 - 0.0004 * t08 - 0.0004;
+        let (t02, t01) = libm::sincos(t00);
+        let t03 = 0.008 * e1;
+        let t04 = t03 + 0.0026666666666666666;
+        let t05 = (1.0 - e1) * j11_break + m1 * t03;
+        let t06 = 0.013666666666666667 * core::f64::consts::PI + t05;
+        let (t08, t07) = libm::sincos(t06);
+        let t09 = 0.0026666666666666666 * m1
+            + 0.29144444444444445 * core::f64::consts::PI + t05;
+        let (t11, t10) = libm::sincos(t09);
+        let t12 = 2.5333333333333334e-5 * t10 + 0.00013333333333333334 * t11
+            + e1 * (7.6e-5 * t10 + 0.0004 * t11 + 0.00056 * t08);
+        let t13 = (0.00056 * t07 + 0.0004 * t10) - 7.6e-5 * t11;
+        let t14 = t13 + 0.0004;
+        // outputs
         [
+            [-t01 * t12, 0.0, 0.0, -t02 * t14],
+            [t02 * t12, 0.0, 0.0, -t01 * t14],
             [
-                t02
-                    * (e1 * (-0.00056 * t06 - 0.0004 * t09 - 7.6e-5 * t08)
-                        - 0.00013333333333333334 * t09 - 2.5333333333333334e-5 * t08),
-                0.0,
-                0.0,
-                t03 * t11,
-            ],
-            [
-                t03
-                    * (2.5333333333333334e-5 * t08 + 0.00013333333333333334 * t09
-                        + e1 * (7.6e-5 * t08 + 0.0004 * t09 + 0.00056 * t06)),
-                0.0,
-                0.0,
-                t02 * t11,
-            ],
-            [
-                0.00013333333333333334 * t08 - 2.5333333333333334e-5 * t09
-                    + e1 * (0.00056 * t05 + 0.0004 * t08 - 7.6e-5 * t09),
+                0.00013333333333333334 * t10 - 2.5333333333333334e-5 * t11 + e1 * t13,
                 0.0,
                 0.0,
                 0.0,
             ],
-            [t03 * t10, 0.0, 0.0, 0.0],
-            [t02 * t10, 0.0, 0.0, 0.0],
+            [-t02 * t04, 0.0, 0.0, 0.0],
+            [-t01 * t04, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, -0.008],
         ]
     }
@@ -223,11 +205,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 91).
+    /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -243,32 +225,29 @@ pub mod f64 {
         let t00 = 0.008 * m4;
         let (t02, t01) = libm::sincos(t00);
         let t03 = 0.008 * e2;
-        let t04 = (1.0 - e2) * j21_break + m2 * t03;
-        let t05 = 0.013666666666666667 * core::f64::consts::PI + t04;
-        let (t07, t06) = libm::sincos(t05);
-        let t08 = 0.0026666666666666666 * m2
-            + 0.29144444444444445 * core::f64::consts::PI + t04;
-        let (t10, t09) = libm::sincos(t08);
-        let t11 = (0.00056 * t06 + 0.0004 * t09) - 7.6e-5 * t10;
-        let t12 = e2 * (-0.00056 * t07 - 0.0004 * t10 - 7.6e-5 * t09)
-            - 0.00013333333333333334 * t10 - 2.5333333333333334e-5 * t09;
+        let t04 = t03 + 0.0026666666666666666;
+        let t05 = (1.0 - e2) * j21_break + m2 * t03;
+        let t06 = 0.013666666666666667 * core::f64::consts::PI + t05;
+        let (t08, t07) = libm::sincos(t06);
+        let t09 = 0.0026666666666666666 * m2
+            + 0.29144444444444445 * core::f64::consts::PI + t05;
+        let (t11, t10) = libm::sincos(t09);
+        let t12 = (0.00056 * t07 + 0.0004 * t10) - 7.6e-5 * t11;
+        let t13 = t12 + 0.0004;
+        let t14 = 0.00013333333333333334 * t11 + 2.5333333333333334e-5 * t10
+            + e2 * (0.00056 * t08 + 0.0004 * t11 + 7.6e-5 * t10);
         // outputs
         [
+            [0.0, -t01 * t14, 0.0, -t02 * t13],
+            [0.0, -t02 * t14, 0.0, t01 * t13],
             [
                 0.0,
-                t01 * t12,
-                0.0,
-                t02 * (7.6e-5 * t10 - 0.0004 * t09 - 0.00056 * t06 - 0.0004),
-            ],
-            [0.0, t02 * t12, 0.0, t01 * (t11 + 0.0004)],
-            [
-                0.0,
-                0.00013333333333333334 * t09 - 2.5333333333333334e-5 * t10 + e2 * t11,
+                0.00013333333333333334 * t10 - 2.5333333333333334e-5 * t11 + e2 * t12,
                 0.0,
                 0.0,
             ],
-            [0.0, t02 * (t03 + 0.0026666666666666666), 0.0, 0.0],
-            [0.0, t01 * (-0.008 * e2 - 0.0026666666666666666), 0.0, 0.0],
+            [0.0, t02 * t04, 0.0, 0.0],
+            [0.0, -t01 * t04, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.008],
         ]
     }
@@ -404,7 +383,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (53 ops for this part; symbolic recursive Newton-Euler passes would take 111).
+    /// Computed from the Lagrangian terms (53 ops for this part; symbolic recursive Newton-Euler passes would take 78).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -430,20 +409,20 @@ pub mod f64 {
         let t02 = 0.29144444444444445 * core::f64::consts::PI;
         let t03 = 0.008 * e2;
         let t04 = 0.008 * e3;
-        let t05 = (1.0 - e2) * j21_break + m2 * t03;
+        let t05 = (1.0 - e1) * j11_break + m1 * t01;
         let t06 = libm::cos(t00 + t05);
-        let t07 = libm::cos(0.0026666666666666666 * m2 + t02 + t05);
-        let t08 = (1.0 - e3) * j31_break + m3 * t04;
+        let t07 = libm::cos(0.0026666666666666666 * m1 + t02 + t05);
+        let t08 = (1.0 - e2) * j21_break + m2 * t03;
         let t09 = libm::cos(t00 + t08);
-        let t10 = libm::cos(0.0026666666666666666 * m3 + t02 + t08);
-        let t11 = (1.0 - e1) * j11_break + m1 * t01;
+        let t10 = libm::cos(0.0026666666666666666 * m2 + t02 + t08);
+        let t11 = (1.0 - e3) * j31_break + m3 * t04;
         let t12 = libm::cos(t00 + t11);
-        let t13 = libm::cos(0.0026666666666666666 * m1 + t02 + t11);
+        let t13 = libm::cos(0.0026666666666666666 * m3 + t02 + t11);
         // outputs
         [
-            0.00838755 * (t01 + 0.0026666666666666666) * t13 + 0.00034719552 * e1 * t12,
-            0.00838755 * (t03 + 0.0026666666666666666) * t07 + 0.00034719552 * e2 * t06,
-            0.00838755 * (t04 + 0.0026666666666666666) * t10 + 0.00034719552 * e3 * t09,
+            0.00838755 * (t01 + 0.0026666666666666666) * t07 + 0.00034719552 * e1 * t06,
+            0.00838755 * (t03 + 0.0026666666666666666) * t10 + 0.00034719552 * e2 * t09,
+            0.00838755 * (t04 + 0.0026666666666666666) * t13 + 0.00034719552 * e3 * t12,
             0.0,
         ]
     }
@@ -451,7 +430,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (97 ops for this part; symbolic recursive Newton-Euler passes would take 298).
+    /// Computed from the Lagrangian terms (97 ops for this part; symbolic recursive Newton-Euler passes would take 259).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -483,31 +462,31 @@ pub mod f64 {
         let t07 = 0.008 * e2;
         let t08 = libm::sin(t01 + t04);
         let t09 = libm::sin(0.0026666666666666666 * m3 + t04);
-        let t10 = (1.0 - e2) * j21_break + m2 * t07;
+        let t10 = (1.0 - e1) * j11_break + m1 * t03;
         let t11 = t02 + t10;
         let (t13, t12) = libm::sincos(t11);
-        let t14 = t01 + t06 + t10;
+        let t14 = t00 + t06 + t10;
         let (t16, t15) = libm::sincos(t14);
-        let t17 = (1.0 - e1) * j11_break + m1 * t03;
+        let t17 = (1.0 - e2) * j21_break + m2 * t07;
         let t18 = t02 + t17;
-        let (t23, t19) = libm::sincos(t18);
-        let t20 = t00 + t06 + t17;
-        let (t24, t21) = libm::sincos(t20);
-        let t22 = m4_d * m4_d;
-        let t25 = e1 * t23 * (-6.12864e-11 * t21 - 2.6662915072e-10 * t19 - 2.265088e-10)
-            + t24 * (t03 + 0.0026666666666666666)
-                * (-7.6608e-9 * t19 - 3.50208e-9 * t21 - 5.472e-9);
-        let t26 = e2 * t13 * (-6.12864e-11 * t15 - 2.6662915072e-10 * t12 - 2.265088e-10)
-            + t16 * (t07 + 0.0026666666666666666)
+        let (t20, t19) = libm::sincos(t18);
+        let t21 = t01 + t06 + t17;
+        let (t23, t22) = libm::sincos(t21);
+        let t24 = m4_d * m4_d;
+        let t25 = e1 * t13 * (-6.12864e-11 * t15 - 2.6662915072e-10 * t12 - 2.265088e-10)
+            + t16 * (t03 + 0.0026666666666666666)
                 * (-7.6608e-9 * t12 - 3.50208e-9 * t15 - 5.472e-9);
+        let t26 = e2 * t20 * (-6.12864e-11 * t22 - 2.6662915072e-10 * t19 - 2.265088e-10)
+            + t23 * (t07 + 0.0026666666666666666)
+                * (-7.6608e-9 * t19 - 3.50208e-9 * t22 - 5.472e-9);
         // outputs
         [
             0.5
                 * (m1_d * m1_d * t05 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1)
-                    - t22 * t25),
+                    - t24 * t25),
             0.5
                 * (m2_d * m2_d * t08 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2)
-                    - t22 * t26),
+                    - t24 * t26),
             0.5 * m3_d * m3_d * t09 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3),
             m4_d * (m1_d * t25 + m2_d * t26),
         ]
@@ -516,11 +495,11 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (99 ops for this part; the Lagrangian terms would take 121).
+    /// Computed from the Lagrangian terms (97 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 99).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 99 (29 add, 59 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 97 (31 add, 55 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -537,51 +516,62 @@ pub mod f64 {
         let e1 = p.e1;
         let e2 = p.e2;
         let e3 = p.e3;
-        // dd0_: derivatives along m1
-        let s0_t00 = 0.0026666666666666666 * m1;
-        let s0_t01 = 0.008 * e1;
-        let s0_t02 = libm::sin(s0_t00 + 0.2777777777777778 * core::f64::consts::PI);
-        let s0_t03 = (1.0 - e1) * j11_break + m1 * s0_t01;
-        let s0_t04 = 0.013666666666666667 * core::f64::consts::PI + s0_t03;
-        let (s0_t08, s0_t05) = libm::sincos(s0_t04);
-        let s0_t06 = s0_t00 + 0.29144444444444445 * core::f64::consts::PI + s0_t03;
-        let (s0_t09, s0_t07) = libm::sincos(s0_t06);
-        let dd0_0_0 = s0_t02 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1);
-        let dd0_3_3 = (s0_t01 + 0.0026666666666666666) * s0_t09
-            * (-7.6608e-9 * s0_t05 - 3.50208e-9 * s0_t07 - 5.472e-9)
-            + e1 * s0_t08
-                * (-6.12864e-11 * s0_t07 - 2.6662915072e-10 * s0_t05 - 2.265088e-10);
-        // dd1_: derivatives along m2
-        let s1_t00 = 0.0026666666666666666 * m2;
-        let s1_t01 = 0.008 * e2;
-        let s1_t02 = libm::sin(s1_t00 + 0.2777777777777778 * core::f64::consts::PI);
-        let s1_t03 = (1.0 - e2) * j21_break + m2 * s1_t01;
-        let s1_t04 = 0.013666666666666667 * core::f64::consts::PI + s1_t03;
-        let (s1_t06, s1_t05) = libm::sincos(s1_t04);
-        let s1_t07 = s1_t00 + 0.29144444444444445 * core::f64::consts::PI + s1_t03;
-        let (s1_t09, s1_t08) = libm::sincos(s1_t07);
-        let dd1_1_1 = s1_t02 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2);
-        let dd1_3_3 = (s1_t01 + 0.0026666666666666666) * s1_t09
-            * (-7.6608e-9 * s1_t05 - 3.50208e-9 * s1_t08 - 5.472e-9)
-            + e2 * s1_t06
-                * (-6.12864e-11 * s1_t08 - 2.6662915072e-10 * s1_t05 - 2.265088e-10);
-        // dd2_: derivatives along m3
-        let s2_t0 = libm::sin(
-            0.0026666666666666666 * m3 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let dd2_2_2 = s2_t0 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3);
+        // intermediates
+        let t00 = 0.0026666666666666666 * m1;
+        let t01 = 0.0026666666666666666 * m2;
+        let t02 = 0.013666666666666667 * core::f64::consts::PI;
+        let t03 = 0.008 * e1;
+        let t04 = 0.2777777777777778 * core::f64::consts::PI;
+        let t05 = libm::sin(t00 + t04);
+        let t06 = 0.29144444444444445 * core::f64::consts::PI;
+        let t07 = 0.008 * e2;
+        let t08 = libm::sin(t01 + t04);
+        let t09 = libm::sin(0.0026666666666666666 * m3 + t04);
+        let t10 = (1.0 - e1) * j11_break + m1 * t03;
+        let t11 = t02 + t10;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = t00 + t06 + t10;
+        let (t16, t15) = libm::sincos(t14);
+        let t17 = (1.0 - e2) * j21_break + m2 * t07;
+        let t18 = t02 + t17;
+        let (t20, t19) = libm::sincos(t18);
+        let t21 = t01 + t06 + t17;
+        let (t23, t22) = libm::sincos(t21);
+        let t24 = -0.5 * m4_d;
+        let t25 = 0.5 * m4_d;
+        let t26 = e1 * t13 * (6.12864e-11 * t15 + 2.6662915072e-10 * t12 + 2.265088e-10);
+        let t27 = t16 * (t03 + 0.0026666666666666666)
+            * (7.6608e-9 * t12 + 3.50208e-9 * t15 + 5.472e-9);
+        let t28 = t26 + t27;
+        let t29 = e2 * t20 * (6.12864e-11 * t22 + 2.6662915072e-10 * t19 + 2.265088e-10);
+        let t30 = t23 * (t07 + 0.0026666666666666666)
+            * (7.6608e-9 * t19 + 3.50208e-9 * t22 + 5.472e-9);
+        let t31 = t29 + t30;
         // outputs
-        let s3_t0 = -0.5 * m4_d;
-        let s3_t1 = 0.5 * m4_d;
         [
-            [0.5 * m1_d * dd0_0_0, 0.0, 0.0, dd0_3_3 * s3_t0],
-            [0.0, 0.5 * m2_d * dd1_1_1, 0.0, dd1_3_3 * s3_t0],
-            [0.0, 0.0, 0.5 * m3_d * dd2_2_2, 0.0],
             [
-                dd0_3_3 * s3_t1,
-                dd1_3_3 * s3_t1,
+                0.5 * m1_d * -t05 * (6.8096e-12 * e1 + 2.04288e-11 * e1 * e1),
                 0.0,
-                0.5 * (m1_d * dd0_3_3 + m2_d * dd1_3_3),
+                0.0,
+                t25 * t28,
+            ],
+            [
+                0.0,
+                0.5 * m2_d * -t08 * (6.8096e-12 * e2 + 2.04288e-11 * e2 * e2),
+                0.0,
+                t25 * t31,
+            ],
+            [
+                0.0,
+                0.0,
+                0.5 * m3_d * -t09 * (6.8096e-12 * e3 + 2.04288e-11 * e3 * e3),
+                0.0,
+            ],
+            [
+                t24 * t28,
+                t24 * t31,
+                0.0,
+                0.5 * (m1_d * (-t26 - t27) + m2_d * (-t29 - t30)),
             ],
         ]
     }
@@ -589,11 +579,11 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (90 ops for this part; the Lagrangian terms would take 112).
+    /// Computed from the Lagrangian terms (88 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 90).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 90 (28 add, 51 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 88 (30 add, 47 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -608,45 +598,39 @@ pub mod f64 {
         let e1 = p.e1;
         let e2 = p.e2;
         let e3 = p.e3;
-        // dd0_: derivatives along m1
-        let s0_t00 = 0.0026666666666666666 * m1;
-        let s0_t01 = 0.008 * e1;
-        let s0_t02 = libm::sin(s0_t00 + 0.2777777777777778 * core::f64::consts::PI);
-        let s0_t03 = (1.0 - e1) * j11_break + m1 * s0_t01;
-        let s0_t04 = 0.013666666666666667 * core::f64::consts::PI + s0_t03;
-        let (s0_t08, s0_t05) = libm::sincos(s0_t04);
-        let s0_t06 = s0_t00 + 0.29144444444444445 * core::f64::consts::PI + s0_t03;
-        let (s0_t09, s0_t07) = libm::sincos(s0_t06);
-        let dd0_0_0 = s0_t02 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1);
-        let dd0_3_3 = (s0_t01 + 0.0026666666666666666) * s0_t09
-            * (-7.6608e-9 * s0_t05 - 3.50208e-9 * s0_t07 - 5.472e-9)
-            + e1 * s0_t08
-                * (-6.12864e-11 * s0_t07 - 2.6662915072e-10 * s0_t05 - 2.265088e-10);
-        // dd1_: derivatives along m2
-        let s1_t00 = 0.0026666666666666666 * m2;
-        let s1_t01 = 0.008 * e2;
-        let s1_t02 = libm::sin(s1_t00 + 0.2777777777777778 * core::f64::consts::PI);
-        let s1_t03 = (1.0 - e2) * j21_break + m2 * s1_t01;
-        let s1_t04 = 0.013666666666666667 * core::f64::consts::PI + s1_t03;
-        let (s1_t06, s1_t05) = libm::sincos(s1_t04);
-        let s1_t07 = s1_t00 + 0.29144444444444445 * core::f64::consts::PI + s1_t03;
-        let (s1_t09, s1_t08) = libm::sincos(s1_t07);
-        let dd1_1_1 = s1_t02 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2);
-        let dd1_3_3 = (s1_t01 + 0.0026666666666666666) * s1_t09
-            * (-7.6608e-9 * s1_t05 - 3.50208e-9 * s1_t08 - 5.472e-9)
-            + e2 * s1_t06
-                * (-6.12864e-11 * s1_t08 - 2.6662915072e-10 * s1_t05 - 2.265088e-10);
-        // dd2_: derivatives along m3
-        let s2_t0 = libm::sin(
-            0.0026666666666666666 * m3 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let dd2_2_2 = s2_t0 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3);
+        // intermediates
+        let t00 = 0.0026666666666666666 * m1;
+        let t01 = 0.0026666666666666666 * m2;
+        let t02 = 0.013666666666666667 * core::f64::consts::PI;
+        let t03 = 0.008 * e1;
+        let t04 = 0.2777777777777778 * core::f64::consts::PI;
+        let t05 = libm::sin(t00 + t04);
+        let t06 = 0.29144444444444445 * core::f64::consts::PI;
+        let t07 = 0.008 * e2;
+        let t08 = libm::sin(t01 + t04);
+        let t09 = libm::sin(0.0026666666666666666 * m3 + t04);
+        let t10 = (1.0 - e1) * j11_break + m1 * t03;
+        let t11 = t02 + t10;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = t00 + t06 + t10;
+        let (t16, t15) = libm::sincos(t14);
+        let t17 = (1.0 - e2) * j21_break + m2 * t07;
+        let t18 = t02 + t17;
+        let (t20, t19) = libm::sincos(t18);
+        let t21 = t01 + t06 + t17;
+        let (t23, t22) = libm::sincos(t21);
+        let t24 = e1 * t13 * (6.12864e-11 * t15 + 2.6662915072e-10 * t12 + 2.265088e-10);
+        let t25 = t16 * (t03 + 0.0026666666666666666)
+            * (7.6608e-9 * t12 + 3.50208e-9 * t15 + 5.472e-9);
+        let t26 = e2 * t20 * (6.12864e-11 * t22 + 2.6662915072e-10 * t19 + 2.265088e-10);
+        let t27 = t23 * (t07 + 0.0026666666666666666)
+            * (7.6608e-9 * t19 + 3.50208e-9 * t22 + 5.472e-9);
+        let t28 = 0.5 * (-t24 - t25);
+        let t29 = 0.5 * (-t26 - t27);
         // outputs
-        let s3_t0 = 0.5 * dd0_3_3;
-        let s3_t1 = 0.5 * dd1_3_3;
         [
             [
-                0.5 * dd0_0_0,
+                0.5 * -t05 * (6.8096e-12 * e1 + 2.04288e-11 * e1 * e1),
                 0.0,
                 0.0,
                 0.0,
@@ -661,7 +645,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s3_t0,
+                t28,
             ],
             [
                 0.0,
@@ -669,7 +653,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                0.5 * dd1_1_1,
+                0.5 * -t08 * (6.8096e-12 * e2 + 2.04288e-11 * e2 * e2),
                 0.0,
                 0.0,
                 0.0,
@@ -679,7 +663,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s3_t1,
+                t29,
             ],
             [
                 0.0,
@@ -692,7 +676,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                0.5 * dd2_2_2,
+                0.5 * -t09 * (6.8096e-12 * e3 + 2.04288e-11 * e3 * e3),
                 0.0,
                 0.0,
                 0.0,
@@ -703,17 +687,17 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s3_t0,
+                t28,
                 0.0,
                 0.0,
                 0.0,
-                s3_t1,
+                t29,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                -0.5 * dd0_3_3,
-                -0.5 * dd1_3_3,
+                0.5 * (t24 + t25),
+                0.5 * (t26 + t27),
                 0.0,
                 0.0,
             ],
@@ -723,7 +707,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (199 ops for this part; symbolic recursive Newton-Euler passes would take 403).
+    /// Computed from the Lagrangian terms (199 ops for this part; symbolic recursive Newton-Euler passes would take 353).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -769,60 +753,60 @@ pub mod f64 {
         let t15 = t02 + t05;
         let (t17, t16) = libm::sincos(t15);
         let t18 = t04 + 0.0026666666666666666;
-        let t19 = t10 + 0.0026666666666666666;
-        let t20 = (1.0 - e2) * j21_break + m2 * t10;
-        let t21 = t03 + t20;
-        let (t23, t22) = libm::sincos(t21);
-        let t24 = t01 + t09 + t20;
-        let (t26, t25) = libm::sincos(t24);
-        let t27 = (1.0 - e3) * j31_break + m3 * t14;
-        let t28 = libm::cos(t03 + t27);
-        let t29 = libm::cos(t02 + t09 + t27);
-        let t30 = e1 * e1;
-        let t31 = e2 * e2;
-        let t32 = e3 * e3;
-        let t33 = (1.0 - e1) * j11_break + m1 * t04;
-        let t34 = t03 + t33;
-        let (t39, t35) = libm::sincos(t34);
-        let t36 = t00 + t09 + t33;
-        let (t40, t37) = libm::sincos(t36);
-        let t38 = m4_d * m4_d;
-        let t41 = e1 * t39 * (-6.12864e-11 * t37 - 2.6662915072e-10 * t35 - 2.265088e-10)
-            + t40 * t18 * (-7.6608e-9 * t35 - 3.50208e-9 * t37 - 5.472e-9);
-        let t42 = e2 * t23 * (-6.12864e-11 * t25 - 2.6662915072e-10 * t22 - 2.265088e-10)
-            + t26 * t19 * (-7.6608e-9 * t22 - 3.50208e-9 * t25 - 5.472e-9);
+        let t19 = (1.0 - e1) * j11_break + m1 * t04;
+        let t20 = t03 + t19;
+        let (t22, t21) = libm::sincos(t20);
+        let t23 = t00 + t09 + t19;
+        let (t25, t24) = libm::sincos(t23);
+        let t26 = t10 + 0.0026666666666666666;
+        let t27 = (1.0 - e2) * j21_break + m2 * t10;
+        let t28 = t03 + t27;
+        let (t30, t29) = libm::sincos(t28);
+        let t31 = t01 + t09 + t27;
+        let (t33, t32) = libm::sincos(t31);
+        let t34 = (1.0 - e3) * j31_break + m3 * t14;
+        let t35 = libm::cos(t03 + t34);
+        let t36 = libm::cos(t02 + t09 + t34);
+        let t37 = e1 * e1;
+        let t38 = e2 * e2;
+        let t39 = e3 * e3;
+        let t40 = m4_d * m4_d;
+        let t41 = e1 * t22 * (-6.12864e-11 * t24 - 2.6662915072e-10 * t21 - 2.265088e-10)
+            + t25 * t18 * (-7.6608e-9 * t21 - 3.50208e-9 * t24 - 5.472e-9);
+        let t42 = e2 * t30 * (-6.12864e-11 * t32 - 2.6662915072e-10 * t29 - 2.265088e-10)
+            + t33 * t26 * (-7.6608e-9 * t29 - 3.50208e-9 * t32 - 5.472e-9);
         // outputs
         [
-            0.00838755 * t18 * t37 + 0.00034719552 * e1 * t35
+            0.00838755 * t18 * t24 + 0.00034719552 * e1 * t21
                 + 0.5
-                    * (m1_d * m1_d * t08 * (-6.8096e-12 * e1 - 2.04288e-11 * t30)
-                        - t38 * t41) + 1e-5 * m1_d
+                    * (m1_d * m1_d * t08 * (-6.8096e-12 * e1 - 2.04288e-11 * t37)
+                        - t40 * t41) + 1e-5 * m1_d
                 + m1_dd
                     * (e1 * (2.5536e-9 * t07 + 1.26464e-9)
-                        + t30 * (7.6608e-9 * t07 + 1.88087488e-8)
+                        + t37 * (7.6608e-9 * t07 + 1.88087488e-8)
                         + 2.0002107733333332e-6),
-            0.00838755 * t19 * t25 + 0.00034719552 * e2 * t22
+            0.00838755 * t26 * t32 + 0.00034719552 * e2 * t29
                 + 0.5
-                    * (m2_d * m2_d * t13 * (-6.8096e-12 * e2 - 2.04288e-11 * t31)
-                        - t38 * t42) + 1e-5 * m2_d
+                    * (m2_d * m2_d * t13 * (-6.8096e-12 * e2 - 2.04288e-11 * t38)
+                        - t40 * t42) + 1e-5 * m2_d
                 + m2_dd
                     * (e2 * (2.5536e-9 * t12 + 1.26464e-9)
-                        + t31 * (7.6608e-9 * t12 + 1.88087488e-8)
+                        + t38 * (7.6608e-9 * t12 + 1.88087488e-8)
                         + 2.0002107733333332e-6),
-            0.00838755 * (t14 + 0.0026666666666666666) * t29 + 0.00034719552 * e3 * t28
-                + 0.5 * m3_d * m3_d * t17 * (-6.8096e-12 * e3 - 2.04288e-11 * t32)
+            0.00838755 * (t14 + 0.0026666666666666666) * t36 + 0.00034719552 * e3 * t35
+                + 0.5 * m3_d * m3_d * t17 * (-6.8096e-12 * e3 - 2.04288e-11 * t39)
                 + 1e-5 * m3_d
                 + m3_dd
                     * (e3 * (2.5536e-9 * t16 + 1.26464e-9)
-                        + t32 * (7.6608e-9 * t16 + 1.88087488e-8)
+                        + t39 * (7.6608e-9 * t16 + 1.88087488e-8)
                         + 2.0002107733333332e-6),
             m4_dd
-                * (t22 * (7.6608e-9 * t25 + 2.83136e-8)
-                    + 2.4746688e-10 * (t39 * t39 + t23 * t23) + 5.472e-9 * (t25 + t37)
-                    + 1.4592e-10 * (t40 * t40 + t26 * t26)
-                    + 1.69117888e-8 * (t35 * t35 + t22 * t22)
-                    + 1.89696e-9 * (t37 * t37 + t25 * t25)
-                    + t35 * (7.6608e-9 * t37 + 2.83136e-8) + 2.0475306624e-6)
+                * (t21 * (7.6608e-9 * t24 + 2.83136e-8)
+                    + t29 * (7.6608e-9 * t32 + 2.83136e-8)
+                    + 2.4746688e-10 * (t22 * t22 + t30 * t30) + 5.472e-9 * (t24 + t32)
+                    + 1.4592e-10 * (t25 * t25 + t33 * t33)
+                    + 1.69117888e-8 * (t21 * t21 + t29 * t29)
+                    + 1.89696e-9 * (t24 * t24 + t32 * t32) + 2.0475306624e-6)
                 + m4_d * ((m1_d * t41 + m2_d * t42) + 1e-5),
         ]
     }
@@ -832,7 +816,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (126 ops for this part; symbolic recursive Newton-Euler passes would take 325). `D` is computed from the Lagrangian terms (94 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (126 ops for this part; symbolic recursive Newton-Euler passes would take 284). `D` is computed from the Lagrangian terms (94 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -878,62 +862,62 @@ pub mod f64 {
         let s0_t15 = s0_t02 + s0_t05;
         let (s0_t17, s0_t16) = libm::sincos(s0_t15);
         let s0_t18 = s0_t04 + 0.0026666666666666666;
-        let s0_t19 = s0_t10 + 0.0026666666666666666;
-        let s0_t20 = (1.0 - e2) * j21_break + m2 * s0_t10;
-        let s0_t21 = s0_t03 + s0_t20;
-        let (s0_t23, s0_t22) = libm::sincos(s0_t21);
-        let s0_t24 = s0_t01 + s0_t09 + s0_t20;
-        let (s0_t26, s0_t25) = libm::sincos(s0_t24);
-        let s0_t27 = (1.0 - e3) * j31_break + m3 * s0_t14;
-        let s0_t28 = libm::cos(s0_t03 + s0_t27);
-        let s0_t29 = libm::cos(s0_t02 + s0_t09 + s0_t27);
-        let s0_t30 = e1 * e1;
-        let s0_t31 = e2 * e2;
-        let s0_t32 = e3 * e3;
-        let s0_t33 = (1.0 - e1) * j11_break + m1 * s0_t04;
-        let s0_t34 = s0_t03 + s0_t33;
-        let (s0_t39, s0_t35) = libm::sincos(s0_t34);
-        let s0_t36 = s0_t00 + s0_t09 + s0_t33;
-        let (s0_t40, s0_t37) = libm::sincos(s0_t36);
-        let s0_t38 = m4_d * m4_d;
-        let s0_t41 = e1 * s0_t39
-            * (-6.12864e-11 * s0_t37 - 2.6662915072e-10 * s0_t35 - 2.265088e-10)
-            + s0_t40 * s0_t18 * (-7.6608e-9 * s0_t35 - 3.50208e-9 * s0_t37 - 5.472e-9);
-        let s0_t42 = e2 * s0_t23
-            * (-6.12864e-11 * s0_t25 - 2.6662915072e-10 * s0_t22 - 2.265088e-10)
-            + s0_t26 * s0_t19 * (-7.6608e-9 * s0_t22 - 3.50208e-9 * s0_t25 - 5.472e-9);
+        let s0_t19 = (1.0 - e1) * j11_break + m1 * s0_t04;
+        let s0_t20 = s0_t03 + s0_t19;
+        let (s0_t22, s0_t21) = libm::sincos(s0_t20);
+        let s0_t23 = s0_t00 + s0_t09 + s0_t19;
+        let (s0_t25, s0_t24) = libm::sincos(s0_t23);
+        let s0_t26 = s0_t10 + 0.0026666666666666666;
+        let s0_t27 = (1.0 - e2) * j21_break + m2 * s0_t10;
+        let s0_t28 = s0_t03 + s0_t27;
+        let (s0_t30, s0_t29) = libm::sincos(s0_t28);
+        let s0_t31 = s0_t01 + s0_t09 + s0_t27;
+        let (s0_t33, s0_t32) = libm::sincos(s0_t31);
+        let s0_t34 = (1.0 - e3) * j31_break + m3 * s0_t14;
+        let s0_t35 = libm::cos(s0_t03 + s0_t34);
+        let s0_t36 = libm::cos(s0_t02 + s0_t09 + s0_t34);
+        let s0_t37 = e1 * e1;
+        let s0_t38 = e2 * e2;
+        let s0_t39 = e3 * e3;
+        let s0_t40 = m4_d * m4_d;
+        let s0_t41 = e1 * s0_t22
+            * (-6.12864e-11 * s0_t24 - 2.6662915072e-10 * s0_t21 - 2.265088e-10)
+            + s0_t25 * s0_t18 * (-7.6608e-9 * s0_t21 - 3.50208e-9 * s0_t24 - 5.472e-9);
+        let s0_t42 = e2 * s0_t30
+            * (-6.12864e-11 * s0_t32 - 2.6662915072e-10 * s0_t29 - 2.265088e-10)
+            + s0_t33 * s0_t26 * (-7.6608e-9 * s0_t29 - 3.50208e-9 * s0_t32 - 5.472e-9);
         let d0_0 = e1 * (2.5536e-9 * s0_t07 + 1.26464e-9)
-            + s0_t30 * (7.6608e-9 * s0_t07 + 1.88087488e-8) + 2.0002107733333332e-6;
+            + s0_t37 * (7.6608e-9 * s0_t07 + 1.88087488e-8) + 2.0002107733333332e-6;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
         let d1_1 = e2 * (2.5536e-9 * s0_t12 + 1.26464e-9)
-            + s0_t31 * (7.6608e-9 * s0_t12 + 1.88087488e-8) + 2.0002107733333332e-6;
+            + s0_t38 * (7.6608e-9 * s0_t12 + 1.88087488e-8) + 2.0002107733333332e-6;
         let d1_2 = 0.0;
         let d1_3 = 0.0;
         let d2_2 = e3 * (2.5536e-9 * s0_t16 + 1.26464e-9)
-            + s0_t32 * (7.6608e-9 * s0_t16 + 1.88087488e-8) + 2.0002107733333332e-6;
+            + s0_t39 * (7.6608e-9 * s0_t16 + 1.88087488e-8) + 2.0002107733333332e-6;
         let d2_3 = 0.0;
-        let d3_3 = s0_t22 * (7.6608e-9 * s0_t25 + 2.83136e-8)
-            + 2.4746688e-10 * (s0_t39 * s0_t39 + s0_t23 * s0_t23)
-            + 5.472e-9 * (s0_t25 + s0_t37)
-            + 1.4592e-10 * (s0_t40 * s0_t40 + s0_t26 * s0_t26)
-            + 1.69117888e-8 * (s0_t35 * s0_t35 + s0_t22 * s0_t22)
-            + 1.89696e-9 * (s0_t37 * s0_t37 + s0_t25 * s0_t25)
-            + s0_t35 * (7.6608e-9 * s0_t37 + 2.83136e-8) + 2.0475306624e-6;
-        let b0 = m1_tau - 1e-5 * m1_d - 0.00034719552 * e1 * s0_t35
-            - 0.00838755 * s0_t18 * s0_t37
+        let d3_3 = s0_t21 * (7.6608e-9 * s0_t24 + 2.83136e-8)
+            + s0_t29 * (7.6608e-9 * s0_t32 + 2.83136e-8)
+            + 2.4746688e-10 * (s0_t22 * s0_t22 + s0_t30 * s0_t30)
+            + 5.472e-9 * (s0_t24 + s0_t32)
+            + 1.4592e-10 * (s0_t25 * s0_t25 + s0_t33 * s0_t33)
+            + 1.69117888e-8 * (s0_t21 * s0_t21 + s0_t29 * s0_t29)
+            + 1.89696e-9 * (s0_t24 * s0_t24 + s0_t32 * s0_t32) + 2.0475306624e-6;
+        let b0 = m1_tau - 1e-5 * m1_d - 0.00034719552 * e1 * s0_t21
+            - 0.00838755 * s0_t18 * s0_t24
             + 0.5
-                * (s0_t38 * s0_t41
-                    - m1_d * m1_d * s0_t08 * (-6.8096e-12 * e1 - 2.04288e-11 * s0_t30));
-        let b1 = m2_tau - 1e-5 * m2_d - 0.00034719552 * e2 * s0_t22
-            - 0.00838755 * s0_t19 * s0_t25
+                * (s0_t40 * s0_t41
+                    - m1_d * m1_d * s0_t08 * (-6.8096e-12 * e1 - 2.04288e-11 * s0_t37));
+        let b1 = m2_tau - 1e-5 * m2_d - 0.00034719552 * e2 * s0_t29
+            - 0.00838755 * s0_t26 * s0_t32
             + 0.5
-                * (s0_t38 * s0_t42
-                    - m2_d * m2_d * s0_t13 * (-6.8096e-12 * e2 - 2.04288e-11 * s0_t31));
-        let b2 = m3_tau - 1e-5 * m3_d - 0.00034719552 * e3 * s0_t28
-            - 0.00838755 * (s0_t14 + 0.0026666666666666666) * s0_t29
-            - 0.5 * m3_d * m3_d * s0_t17 * (-6.8096e-12 * e3 - 2.04288e-11 * s0_t32);
+                * (s0_t40 * s0_t42
+                    - m2_d * m2_d * s0_t13 * (-6.8096e-12 * e2 - 2.04288e-11 * s0_t38));
+        let b2 = m3_tau - 1e-5 * m3_d - 0.00034719552 * e3 * s0_t35
+            - 0.00838755 * (s0_t14 + 0.0026666666666666666) * s0_t36
+            - 0.5 * m3_d * m3_d * s0_t17 * (-6.8096e-12 * e3 - 2.04288e-11 * s0_t39);
         let b3 = m4_tau + m4_d * (-(m1_d * s0_t41 + m2_d * s0_t42) - 1e-5);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -969,7 +953,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (106 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 227).
+    /// Computed from `1/2 qd^T D qd` (106 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 177).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1109,11 +1093,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (42 ops for this part; link-by-link products of the frame transforms would take 59).
+    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 59).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 42 (14 add, 22 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1131,19 +1115,10 @@ pub mod f32 {
         let (t06, t05) = libm::sincosf(t04);
         let t07 = t01 + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
         let (t09, t08) = libm::sincosf(t07);
+        let t10 = 0.07 * t05 + 0.05 * t08 - 0.0095 * t09 + 0.05;
         [
-            [
-                t02 * t08,
-                t03,
-                -t02 * t09,
-                t02 * (0.07 * t05 + 0.05 * t08 - 0.0095 * t09 + 0.05),
-            ],
-            [
-                -t03 * t08,
-                t02,
-                t03 * t09,
-                t03 * (0.0095 * t09 - 0.07 * t05 - 0.05 * t08 - 0.05) - 0.025,
-            ],
+            [t02 * t08, t03, -t02 * t09, t02 * t10],
+            [-t03 * t08, t02, t03 * t09, -t03 * t10 - 0.025],
             [t09, 0.0, t08, 0.07 * t06 + 0.05 * t09 + 0.0095 * t08],
             [0.0, 0.0, 0.0, 1.0],
         ]
@@ -1217,11 +1192,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (62 ops for this part; link-by-link products of the frame transforms would take 91).
+    /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 62 (21 add, 35 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1229,44 +1204,31 @@ pub mod f32 {
     /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
     #[inline]
     pub fn jacobian_f1_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 6] {
+        // inputs
         let [m1, _, _, m4] = *q;
         let j11_break = p.j11_break;
         let e1 = p.e1;
+        // intermediates
         let t00 = 0.008 * m4;
-        let t01 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break;
-        let (t03, t02) = libm::sincosf(t00);
-        let t04 = t01 + 0.013666667 * core::f32::consts::PI;
-        let (t06, t05) = libm::sincosf(t04);
-        let t07 = t01 + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (t09, t08) = libm::sincosf(t07);
-        let t10 = -0.008 * e1 - 0.0026666666;
-        let t11 = 7.6e-5 * t09 - 0.00056 * t05 - 0.0004 * t08 - 0.0004;
+        let (t02, t01) = libm::sincosf(t00);
+        let t03 = 0.008 * e1;
+        let t04 = t03 + 0.0026666666;
+        let t05 = (1.0 - e1) * j11_break + m1 * t03;
+        let t06 = 0.013666667 * core::f32::consts::PI + t05;
+        let (t08, t07) = libm::sincosf(t06);
+        let t09 = 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI + t05;
+        let (t11, t10) = libm::sincosf(t09);
+        let t12 = 2.5333333e-5 * t10 + 0.00013333333 * t11
+            + e1 * (7.6e-5 * t10 + 0.0004 * t11 + 0.00056 * t08);
+        let t13 = (0.00056 * t07 + 0.0004 * t10) - 7.6e-5 * t11;
+        let t14 = t13 + 0.0004;
+        // outputs
         [
-            [
-                t02
-                    * (e1 * (-0.00056 * t06 - 0.0004 * t09 - 7.6e-5 * t08)
-                        - 0.00013333333 * t09 - 2.5333333e-5 * t08),
-                0.0,
-                0.0,
-                t03 * t11,
-            ],
-            [
-                t03
-                    * (2.5333333e-5 * t08 + 0.00013333333 * t09
-                        + e1 * (7.6e-5 * t08 + 0.0004 * t09 + 0.00056 * t06)),
-                0.0,
-                0.0,
-                t02 * t11,
-            ],
-            [
-                0.00013333333 * t08 - 2.5333333e-5 * t09
-                    + e1 * (0.00056 * t05 + 0.0004 * t08 - 7.6e-5 * t09),
-                0.0,
-                0.0,
-                0.0,
-            ],
-            [t03 * t10, 0.0, 0.0, 0.0],
-            [t02 * t10, 0.0, 0.0, 0.0],
+            [-t01 * t12, 0.0, 0.0, -t02 * t14],
+            [t02 * t12, 0.0, 0.0, -t01 * t14],
+            [0.00013333333 * t10 - 2.5333333e-5 * t11 + e1 * t13, 0.0, 0.0, 0.0],
+            [-t02 * t04, 0.0, 0.0, 0.0],
+            [-t01 * t04, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, -0.008],
         ]
     }
@@ -1274,11 +1236,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 91).
+    /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1294,26 +1256,23 @@ pub mod f32 {
         let t00 = 0.008 * m4;
         let (t02, t01) = libm::sincosf(t00);
         let t03 = 0.008 * e2;
-        let t04 = (1.0 - e2) * j21_break + m2 * t03;
-        let t05 = 0.013666667 * core::f32::consts::PI + t04;
-        let (t07, t06) = libm::sincosf(t05);
-        let t08 = 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI + t04;
-        let (t10, t09) = libm::sincosf(t08);
-        let t11 = (0.00056 * t06 + 0.0004 * t09) - 7.6e-5 * t10;
-        let t12 = e2 * (-0.00056 * t07 - 0.0004 * t10 - 7.6e-5 * t09)
-            - 0.00013333333 * t10 - 2.5333333e-5 * t09;
+        let t04 = t03 + 0.0026666666;
+        let t05 = (1.0 - e2) * j21_break + m2 * t03;
+        let t06 = 0.013666667 * core::f32::consts::PI + t05;
+        let (t08, t07) = libm::sincosf(t06);
+        let t09 = 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI + t05;
+        let (t11, t10) = libm::sincosf(t09);
+        let t12 = (0.00056 * t07 + 0.0004 * t10) - 7.6e-5 * t11;
+        let t13 = t12 + 0.0004;
+        let t14 = 0.00013333333 * t11 + 2.5333333e-5 * t10
+            + e2 * (0.00056 * t08 + 0.0004 * t11 + 7.6e-5 * t10);
         // outputs
         [
-            [
-                0.0,
-                t01 * t12,
-                0.0,
-                t02 * (7.6e-5 * t10 - 0.0004 * t09 - 0.00056 * t06 - 0.0004),
-            ],
-            [0.0, t02 * t12, 0.0, t01 * (t11 + 0.0004)],
-            [0.0, 0.00013333333 * t09 - 2.5333333e-5 * t10 + e2 * t11, 0.0, 0.0],
-            [0.0, t02 * (t03 + 0.0026666666), 0.0, 0.0],
-            [0.0, t01 * (-0.008 * e2 - 0.0026666666), 0.0, 0.0],
+            [0.0, -t01 * t14, 0.0, -t02 * t13],
+            [0.0, -t02 * t14, 0.0, t01 * t13],
+            [0.0, 0.00013333333 * t10 - 2.5333333e-5 * t11 + e2 * t12, 0.0, 0.0],
+            [0.0, t02 * t04, 0.0, 0.0],
+            [0.0, -t01 * t04, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.008],
         ]
     }
@@ -1445,7 +1404,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (53 ops for this part; symbolic recursive Newton-Euler passes would take 111).
+    /// Computed from the Lagrangian terms (53 ops for this part; symbolic recursive Newton-Euler passes would take 78).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1471,20 +1430,20 @@ pub mod f32 {
         let t02 = 0.29144445 * core::f32::consts::PI;
         let t03 = 0.008 * e2;
         let t04 = 0.008 * e3;
-        let t05 = (1.0 - e2) * j21_break + m2 * t03;
+        let t05 = (1.0 - e1) * j11_break + m1 * t01;
         let t06 = libm::cosf(t00 + t05);
-        let t07 = libm::cosf(0.0026666666 * m2 + t02 + t05);
-        let t08 = (1.0 - e3) * j31_break + m3 * t04;
+        let t07 = libm::cosf(0.0026666666 * m1 + t02 + t05);
+        let t08 = (1.0 - e2) * j21_break + m2 * t03;
         let t09 = libm::cosf(t00 + t08);
-        let t10 = libm::cosf(0.0026666666 * m3 + t02 + t08);
-        let t11 = (1.0 - e1) * j11_break + m1 * t01;
+        let t10 = libm::cosf(0.0026666666 * m2 + t02 + t08);
+        let t11 = (1.0 - e3) * j31_break + m3 * t04;
         let t12 = libm::cosf(t00 + t11);
-        let t13 = libm::cosf(0.0026666666 * m1 + t02 + t11);
+        let t13 = libm::cosf(0.0026666666 * m3 + t02 + t11);
         // outputs
         [
-            0.00838755 * (t01 + 0.0026666666) * t13 + 0.0003471955 * e1 * t12,
-            0.00838755 * (t03 + 0.0026666666) * t07 + 0.0003471955 * e2 * t06,
-            0.00838755 * (t04 + 0.0026666666) * t10 + 0.0003471955 * e3 * t09,
+            0.00838755 * (t01 + 0.0026666666) * t07 + 0.0003471955 * e1 * t06,
+            0.00838755 * (t03 + 0.0026666666) * t10 + 0.0003471955 * e2 * t09,
+            0.00838755 * (t04 + 0.0026666666) * t13 + 0.0003471955 * e3 * t12,
             0.0,
         ]
     }
@@ -1492,7 +1451,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (97 ops for this part; symbolic recursive Newton-Euler passes would take 298).
+    /// Computed from the Lagrangian terms (97 ops for this part; symbolic recursive Newton-Euler passes would take 259).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1524,31 +1483,31 @@ pub mod f32 {
         let t07 = 0.008 * e2;
         let t08 = libm::sinf(t01 + t04);
         let t09 = libm::sinf(0.0026666666 * m3 + t04);
-        let t10 = (1.0 - e2) * j21_break + m2 * t07;
+        let t10 = (1.0 - e1) * j11_break + m1 * t03;
         let t11 = t02 + t10;
         let (t13, t12) = libm::sincosf(t11);
-        let t14 = t01 + t06 + t10;
+        let t14 = t00 + t06 + t10;
         let (t16, t15) = libm::sincosf(t14);
-        let t17 = (1.0 - e1) * j11_break + m1 * t03;
+        let t17 = (1.0 - e2) * j21_break + m2 * t07;
         let t18 = t02 + t17;
-        let (t23, t19) = libm::sincosf(t18);
-        let t20 = t00 + t06 + t17;
-        let (t24, t21) = libm::sincosf(t20);
-        let t22 = m4_d * m4_d;
-        let t25 = e1 * t23 * (-6.12864e-11 * t21 - 2.6662916e-10 * t19 - 2.265088e-10)
-            + t24 * (t03 + 0.0026666666)
-                * (-7.6608e-9 * t19 - 3.50208e-9 * t21 - 5.472e-9);
-        let t26 = e2 * t13 * (-6.12864e-11 * t15 - 2.6662916e-10 * t12 - 2.265088e-10)
-            + t16 * (t07 + 0.0026666666)
+        let (t20, t19) = libm::sincosf(t18);
+        let t21 = t01 + t06 + t17;
+        let (t23, t22) = libm::sincosf(t21);
+        let t24 = m4_d * m4_d;
+        let t25 = e1 * t13 * (-6.12864e-11 * t15 - 2.6662916e-10 * t12 - 2.265088e-10)
+            + t16 * (t03 + 0.0026666666)
                 * (-7.6608e-9 * t12 - 3.50208e-9 * t15 - 5.472e-9);
+        let t26 = e2 * t20 * (-6.12864e-11 * t22 - 2.6662916e-10 * t19 - 2.265088e-10)
+            + t23 * (t07 + 0.0026666666)
+                * (-7.6608e-9 * t19 - 3.50208e-9 * t22 - 5.472e-9);
         // outputs
         [
             0.5
                 * (m1_d * m1_d * t05 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1)
-                    - t22 * t25),
+                    - t24 * t25),
             0.5
                 * (m2_d * m2_d * t08 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2)
-                    - t22 * t26),
+                    - t24 * t26),
             0.5 * m3_d * m3_d * t09 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3),
             m4_d * (m1_d * t25 + m2_d * t26),
         ]
@@ -1557,11 +1516,11 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (99 ops for this part; the Lagrangian terms would take 121).
+    /// Computed from the Lagrangian terms (97 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 99).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 99 (29 add, 59 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 97 (31 add, 55 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1578,49 +1537,62 @@ pub mod f32 {
         let e1 = p.e1;
         let e2 = p.e2;
         let e3 = p.e3;
-        // dd0_: derivatives along m1
-        let s0_t00 = 0.0026666666 * m1;
-        let s0_t01 = 0.008 * e1;
-        let s0_t02 = libm::sinf(s0_t00 + 0.2777778 * core::f32::consts::PI);
-        let s0_t03 = (1.0 - e1) * j11_break + m1 * s0_t01;
-        let s0_t04 = 0.013666667 * core::f32::consts::PI + s0_t03;
-        let (s0_t08, s0_t05) = libm::sincosf(s0_t04);
-        let s0_t06 = s0_t00 + 0.29144445 * core::f32::consts::PI + s0_t03;
-        let (s0_t09, s0_t07) = libm::sincosf(s0_t06);
-        let dd0_0_0 = s0_t02 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1);
-        let dd0_3_3 = (s0_t01 + 0.0026666666) * s0_t09
-            * (-7.6608e-9 * s0_t05 - 3.50208e-9 * s0_t07 - 5.472e-9)
-            + e1 * s0_t08
-                * (-6.12864e-11 * s0_t07 - 2.6662916e-10 * s0_t05 - 2.265088e-10);
-        // dd1_: derivatives along m2
-        let s1_t00 = 0.0026666666 * m2;
-        let s1_t01 = 0.008 * e2;
-        let s1_t02 = libm::sinf(s1_t00 + 0.2777778 * core::f32::consts::PI);
-        let s1_t03 = (1.0 - e2) * j21_break + m2 * s1_t01;
-        let s1_t04 = 0.013666667 * core::f32::consts::PI + s1_t03;
-        let (s1_t06, s1_t05) = libm::sincosf(s1_t04);
-        let s1_t07 = s1_t00 + 0.29144445 * core::f32::consts::PI + s1_t03;
-        let (s1_t09, s1_t08) = libm::sincosf(s1_t07);
-        let dd1_1_1 = s1_t02 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2);
-        let dd1_3_3 = (s1_t01 + 0.0026666666) * s1_t09
-            * (-7.6608e-9 * s1_t05 - 3.50208e-9 * s1_t08 - 5.472e-9)
-            + e2 * s1_t06
-                * (-6.12864e-11 * s1_t08 - 2.6662916e-10 * s1_t05 - 2.265088e-10);
-        // dd2_: derivatives along m3
-        let s2_t0 = libm::sinf(0.0026666666 * m3 + 0.2777778 * core::f32::consts::PI);
-        let dd2_2_2 = s2_t0 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3);
+        // intermediates
+        let t00 = 0.0026666666 * m1;
+        let t01 = 0.0026666666 * m2;
+        let t02 = 0.013666667 * core::f32::consts::PI;
+        let t03 = 0.008 * e1;
+        let t04 = 0.2777778 * core::f32::consts::PI;
+        let t05 = libm::sinf(t00 + t04);
+        let t06 = 0.29144445 * core::f32::consts::PI;
+        let t07 = 0.008 * e2;
+        let t08 = libm::sinf(t01 + t04);
+        let t09 = libm::sinf(0.0026666666 * m3 + t04);
+        let t10 = (1.0 - e1) * j11_break + m1 * t03;
+        let t11 = t02 + t10;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = t00 + t06 + t10;
+        let (t16, t15) = libm::sincosf(t14);
+        let t17 = (1.0 - e2) * j21_break + m2 * t07;
+        let t18 = t02 + t17;
+        let (t20, t19) = libm::sincosf(t18);
+        let t21 = t01 + t06 + t17;
+        let (t23, t22) = libm::sincosf(t21);
+        let t24 = -0.5 * m4_d;
+        let t25 = 0.5 * m4_d;
+        let t26 = e1 * t13 * (6.12864e-11 * t15 + 2.6662916e-10 * t12 + 2.265088e-10);
+        let t27 = t16 * (t03 + 0.0026666666)
+            * (7.6608e-9 * t12 + 3.50208e-9 * t15 + 5.472e-9);
+        let t28 = t26 + t27;
+        let t29 = e2 * t20 * (6.12864e-11 * t22 + 2.6662916e-10 * t19 + 2.265088e-10);
+        let t30 = t23 * (t07 + 0.0026666666)
+            * (7.6608e-9 * t19 + 3.50208e-9 * t22 + 5.472e-9);
+        let t31 = t29 + t30;
         // outputs
-        let s3_t0 = -0.5 * m4_d;
-        let s3_t1 = 0.5 * m4_d;
         [
-            [0.5 * m1_d * dd0_0_0, 0.0, 0.0, dd0_3_3 * s3_t0],
-            [0.0, 0.5 * m2_d * dd1_1_1, 0.0, dd1_3_3 * s3_t0],
-            [0.0, 0.0, 0.5 * m3_d * dd2_2_2, 0.0],
             [
-                dd0_3_3 * s3_t1,
-                dd1_3_3 * s3_t1,
+                0.5 * m1_d * -t05 * (6.8096e-12 * e1 + 2.04288e-11 * e1 * e1),
                 0.0,
-                0.5 * (m1_d * dd0_3_3 + m2_d * dd1_3_3),
+                0.0,
+                t25 * t28,
+            ],
+            [
+                0.0,
+                0.5 * m2_d * -t08 * (6.8096e-12 * e2 + 2.04288e-11 * e2 * e2),
+                0.0,
+                t25 * t31,
+            ],
+            [
+                0.0,
+                0.0,
+                0.5 * m3_d * -t09 * (6.8096e-12 * e3 + 2.04288e-11 * e3 * e3),
+                0.0,
+            ],
+            [
+                t24 * t28,
+                t24 * t31,
+                0.0,
+                0.5 * (m1_d * (-t26 - t27) + m2_d * (-t29 - t30)),
             ],
         ]
     }
@@ -1628,11 +1600,11 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (90 ops for this part; the Lagrangian terms would take 112).
+    /// Computed from the Lagrangian terms (88 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 90).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 90 (28 add, 51 mul, 0 div, 11 trig, 0 sqrt).
+    /// Operation count after CSE: 88 (30 add, 47 mul, 0 div, 11 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1647,43 +1619,39 @@ pub mod f32 {
         let e1 = p.e1;
         let e2 = p.e2;
         let e3 = p.e3;
-        // dd0_: derivatives along m1
-        let s0_t00 = 0.0026666666 * m1;
-        let s0_t01 = 0.008 * e1;
-        let s0_t02 = libm::sinf(s0_t00 + 0.2777778 * core::f32::consts::PI);
-        let s0_t03 = (1.0 - e1) * j11_break + m1 * s0_t01;
-        let s0_t04 = 0.013666667 * core::f32::consts::PI + s0_t03;
-        let (s0_t08, s0_t05) = libm::sincosf(s0_t04);
-        let s0_t06 = s0_t00 + 0.29144445 * core::f32::consts::PI + s0_t03;
-        let (s0_t09, s0_t07) = libm::sincosf(s0_t06);
-        let dd0_0_0 = s0_t02 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1);
-        let dd0_3_3 = (s0_t01 + 0.0026666666) * s0_t09
-            * (-7.6608e-9 * s0_t05 - 3.50208e-9 * s0_t07 - 5.472e-9)
-            + e1 * s0_t08
-                * (-6.12864e-11 * s0_t07 - 2.6662916e-10 * s0_t05 - 2.265088e-10);
-        // dd1_: derivatives along m2
-        let s1_t00 = 0.0026666666 * m2;
-        let s1_t01 = 0.008 * e2;
-        let s1_t02 = libm::sinf(s1_t00 + 0.2777778 * core::f32::consts::PI);
-        let s1_t03 = (1.0 - e2) * j21_break + m2 * s1_t01;
-        let s1_t04 = 0.013666667 * core::f32::consts::PI + s1_t03;
-        let (s1_t06, s1_t05) = libm::sincosf(s1_t04);
-        let s1_t07 = s1_t00 + 0.29144445 * core::f32::consts::PI + s1_t03;
-        let (s1_t09, s1_t08) = libm::sincosf(s1_t07);
-        let dd1_1_1 = s1_t02 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2);
-        let dd1_3_3 = (s1_t01 + 0.0026666666) * s1_t09
-            * (-7.6608e-9 * s1_t05 - 3.50208e-9 * s1_t08 - 5.472e-9)
-            + e2 * s1_t06
-                * (-6.12864e-11 * s1_t08 - 2.6662916e-10 * s1_t05 - 2.265088e-10);
-        // dd2_: derivatives along m3
-        let s2_t0 = libm::sinf(0.0026666666 * m3 + 0.2777778 * core::f32::consts::PI);
-        let dd2_2_2 = s2_t0 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3);
+        // intermediates
+        let t00 = 0.0026666666 * m1;
+        let t01 = 0.0026666666 * m2;
+        let t02 = 0.013666667 * core::f32::consts::PI;
+        let t03 = 0.008 * e1;
+        let t04 = 0.2777778 * core::f32::consts::PI;
+        let t05 = libm::sinf(t00 + t04);
+        let t06 = 0.29144445 * core::f32::consts::PI;
+        let t07 = 0.008 * e2;
+        let t08 = libm::sinf(t01 + t04);
+        let t09 = libm::sinf(0.0026666666 * m3 + t04);
+        let t10 = (1.0 - e1) * j11_break + m1 * t03;
+        let t11 = t02 + t10;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = t00 + t06 + t10;
+        let (t16, t15) = libm::sincosf(t14);
+        let t17 = (1.0 - e2) * j21_break + m2 * t07;
+        let t18 = t02 + t17;
+        let (t20, t19) = libm::sincosf(t18);
+        let t21 = t01 + t06 + t17;
+        let (t23, t22) = libm::sincosf(t21);
+        let t24 = e1 * t13 * (6.12864e-11 * t15 + 2.6662916e-10 * t12 + 2.265088e-10);
+        let t25 = t16 * (t03 + 0.0026666666)
+            * (7.6608e-9 * t12 + 3.50208e-9 * t15 + 5.472e-9);
+        let t26 = e2 * t20 * (6.12864e-11 * t22 + 2.6662916e-10 * t19 + 2.265088e-10);
+        let t27 = t23 * (t07 + 0.0026666666)
+            * (7.6608e-9 * t19 + 3.50208e-9 * t22 + 5.472e-9);
+        let t28 = 0.5 * (-t24 - t25);
+        let t29 = 0.5 * (-t26 - t27);
         // outputs
-        let s3_t0 = 0.5 * dd0_3_3;
-        let s3_t1 = 0.5 * dd1_3_3;
         [
             [
-                0.5 * dd0_0_0,
+                0.5 * -t05 * (6.8096e-12 * e1 + 2.04288e-11 * e1 * e1),
                 0.0,
                 0.0,
                 0.0,
@@ -1698,7 +1666,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s3_t0,
+                t28,
             ],
             [
                 0.0,
@@ -1706,7 +1674,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                0.5 * dd1_1_1,
+                0.5 * -t08 * (6.8096e-12 * e2 + 2.04288e-11 * e2 * e2),
                 0.0,
                 0.0,
                 0.0,
@@ -1716,7 +1684,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s3_t1,
+                t29,
             ],
             [
                 0.0,
@@ -1729,7 +1697,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                0.5 * dd2_2_2,
+                0.5 * -t09 * (6.8096e-12 * e3 + 2.04288e-11 * e3 * e3),
                 0.0,
                 0.0,
                 0.0,
@@ -1740,17 +1708,17 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s3_t0,
+                t28,
                 0.0,
                 0.0,
                 0.0,
-                s3_t1,
+                t29,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                -0.5 * dd0_3_3,
-                -0.5 * dd1_3_3,
+                0.5 * (t24 + t25),
+                0.5 * (t26 + t27),
                 0.0,
                 0.0,
             ],
@@ -1760,7 +1728,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (199 ops for this part; symbolic recursive Newton-Euler passes would take 403).
+    /// Computed from the Lagrangian terms (199 ops for this part; symbolic recursive Newton-Euler passes would take 353).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1806,57 +1774,57 @@ pub mod f32 {
         let t15 = t02 + t05;
         let (t17, t16) = libm::sincosf(t15);
         let t18 = t04 + 0.0026666666;
-        let t19 = t10 + 0.0026666666;
-        let t20 = (1.0 - e2) * j21_break + m2 * t10;
-        let t21 = t03 + t20;
-        let (t23, t22) = libm::sincosf(t21);
-        let t24 = t01 + t09 + t20;
-        let (t26, t25) = libm::sincosf(t24);
-        let t27 = (1.0 - e3) * j31_break + m3 * t14;
-        let t28 = libm::cosf(t03 + t27);
-        let t29 = libm::cosf(t02 + t09 + t27);
-        let t30 = e1 * e1;
-        let t31 = e2 * e2;
-        let t32 = e3 * e3;
-        let t33 = (1.0 - e1) * j11_break + m1 * t04;
-        let t34 = t03 + t33;
-        let (t39, t35) = libm::sincosf(t34);
-        let t36 = t00 + t09 + t33;
-        let (t40, t37) = libm::sincosf(t36);
-        let t38 = m4_d * m4_d;
-        let t41 = e1 * t39 * (-6.12864e-11 * t37 - 2.6662916e-10 * t35 - 2.265088e-10)
-            + t40 * t18 * (-7.6608e-9 * t35 - 3.50208e-9 * t37 - 5.472e-9);
-        let t42 = e2 * t23 * (-6.12864e-11 * t25 - 2.6662916e-10 * t22 - 2.265088e-10)
-            + t26 * t19 * (-7.6608e-9 * t22 - 3.50208e-9 * t25 - 5.472e-9);
+        let t19 = (1.0 - e1) * j11_break + m1 * t04;
+        let t20 = t03 + t19;
+        let (t22, t21) = libm::sincosf(t20);
+        let t23 = t00 + t09 + t19;
+        let (t25, t24) = libm::sincosf(t23);
+        let t26 = t10 + 0.0026666666;
+        let t27 = (1.0 - e2) * j21_break + m2 * t10;
+        let t28 = t03 + t27;
+        let (t30, t29) = libm::sincosf(t28);
+        let t31 = t01 + t09 + t27;
+        let (t33, t32) = libm::sincosf(t31);
+        let t34 = (1.0 - e3) * j31_break + m3 * t14;
+        let t35 = libm::cosf(t03 + t34);
+        let t36 = libm::cosf(t02 + t09 + t34);
+        let t37 = e1 * e1;
+        let t38 = e2 * e2;
+        let t39 = e3 * e3;
+        let t40 = m4_d * m4_d;
+        let t41 = e1 * t22 * (-6.12864e-11 * t24 - 2.6662916e-10 * t21 - 2.265088e-10)
+            + t25 * t18 * (-7.6608e-9 * t21 - 3.50208e-9 * t24 - 5.472e-9);
+        let t42 = e2 * t30 * (-6.12864e-11 * t32 - 2.6662916e-10 * t29 - 2.265088e-10)
+            + t33 * t26 * (-7.6608e-9 * t29 - 3.50208e-9 * t32 - 5.472e-9);
         // outputs
         [
-            0.00838755 * t18 * t37 + 0.0003471955 * e1 * t35
+            0.00838755 * t18 * t24 + 0.0003471955 * e1 * t21
                 + 0.5
-                    * (m1_d * m1_d * t08 * (-6.8096e-12 * e1 - 2.04288e-11 * t30)
-                        - t38 * t41) + 1e-5 * m1_d
+                    * (m1_d * m1_d * t08 * (-6.8096e-12 * e1 - 2.04288e-11 * t37)
+                        - t40 * t41) + 1e-5 * m1_d
                 + m1_dd
                     * (e1 * (2.5536e-9 * t07 + 1.26464e-9)
-                        + t30 * (7.6608e-9 * t07 + 1.8808748e-8) + 2.0002108e-6),
-            0.00838755 * t19 * t25 + 0.0003471955 * e2 * t22
+                        + t37 * (7.6608e-9 * t07 + 1.8808748e-8) + 2.0002108e-6),
+            0.00838755 * t26 * t32 + 0.0003471955 * e2 * t29
                 + 0.5
-                    * (m2_d * m2_d * t13 * (-6.8096e-12 * e2 - 2.04288e-11 * t31)
-                        - t38 * t42) + 1e-5 * m2_d
+                    * (m2_d * m2_d * t13 * (-6.8096e-12 * e2 - 2.04288e-11 * t38)
+                        - t40 * t42) + 1e-5 * m2_d
                 + m2_dd
                     * (e2 * (2.5536e-9 * t12 + 1.26464e-9)
-                        + t31 * (7.6608e-9 * t12 + 1.8808748e-8) + 2.0002108e-6),
-            0.00838755 * (t14 + 0.0026666666) * t29 + 0.0003471955 * e3 * t28
-                + 0.5 * m3_d * m3_d * t17 * (-6.8096e-12 * e3 - 2.04288e-11 * t32)
+                        + t38 * (7.6608e-9 * t12 + 1.8808748e-8) + 2.0002108e-6),
+            0.00838755 * (t14 + 0.0026666666) * t36 + 0.0003471955 * e3 * t35
+                + 0.5 * m3_d * m3_d * t17 * (-6.8096e-12 * e3 - 2.04288e-11 * t39)
                 + 1e-5 * m3_d
                 + m3_dd
                     * (e3 * (2.5536e-9 * t16 + 1.26464e-9)
-                        + t32 * (7.6608e-9 * t16 + 1.8808748e-8) + 2.0002108e-6),
+                        + t39 * (7.6608e-9 * t16 + 1.8808748e-8) + 2.0002108e-6),
             m4_dd
-                * (t22 * (7.6608e-9 * t25 + 2.83136e-8)
-                    + 2.4746688e-10 * (t39 * t39 + t23 * t23) + 5.472e-9 * (t25 + t37)
-                    + 1.4592e-10 * (t40 * t40 + t26 * t26)
-                    + 1.691179e-8 * (t35 * t35 + t22 * t22)
-                    + 1.89696e-9 * (t37 * t37 + t25 * t25)
-                    + t35 * (7.6608e-9 * t37 + 2.83136e-8) + 2.0475306e-6)
+                * (t21 * (7.6608e-9 * t24 + 2.83136e-8)
+                    + t29 * (7.6608e-9 * t32 + 2.83136e-8)
+                    + 2.4746688e-10 * (t22 * t22 + t30 * t30) + 5.472e-9 * (t24 + t32)
+                    + 1.4592e-10 * (t25 * t25 + t33 * t33)
+                    + 1.691179e-8 * (t21 * t21 + t29 * t29)
+                    + 1.89696e-9 * (t24 * t24 + t32 * t32) + 2.0475306e-6)
                 + m4_d * ((m1_d * t41 + m2_d * t42) + 1e-5),
         ]
     }
@@ -1866,7 +1834,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (126 ops for this part; symbolic recursive Newton-Euler passes would take 325). `D` is computed from the Lagrangian terms (94 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (126 ops for this part; symbolic recursive Newton-Euler passes would take 284). `D` is computed from the Lagrangian terms (94 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1912,62 +1880,62 @@ pub mod f32 {
         let s0_t15 = s0_t02 + s0_t05;
         let (s0_t17, s0_t16) = libm::sincosf(s0_t15);
         let s0_t18 = s0_t04 + 0.0026666666;
-        let s0_t19 = s0_t10 + 0.0026666666;
-        let s0_t20 = (1.0 - e2) * j21_break + m2 * s0_t10;
-        let s0_t21 = s0_t03 + s0_t20;
-        let (s0_t23, s0_t22) = libm::sincosf(s0_t21);
-        let s0_t24 = s0_t01 + s0_t09 + s0_t20;
-        let (s0_t26, s0_t25) = libm::sincosf(s0_t24);
-        let s0_t27 = (1.0 - e3) * j31_break + m3 * s0_t14;
-        let s0_t28 = libm::cosf(s0_t03 + s0_t27);
-        let s0_t29 = libm::cosf(s0_t02 + s0_t09 + s0_t27);
-        let s0_t30 = e1 * e1;
-        let s0_t31 = e2 * e2;
-        let s0_t32 = e3 * e3;
-        let s0_t33 = (1.0 - e1) * j11_break + m1 * s0_t04;
-        let s0_t34 = s0_t03 + s0_t33;
-        let (s0_t39, s0_t35) = libm::sincosf(s0_t34);
-        let s0_t36 = s0_t00 + s0_t09 + s0_t33;
-        let (s0_t40, s0_t37) = libm::sincosf(s0_t36);
-        let s0_t38 = m4_d * m4_d;
-        let s0_t41 = e1 * s0_t39
-            * (-6.12864e-11 * s0_t37 - 2.6662916e-10 * s0_t35 - 2.265088e-10)
-            + s0_t40 * s0_t18 * (-7.6608e-9 * s0_t35 - 3.50208e-9 * s0_t37 - 5.472e-9);
-        let s0_t42 = e2 * s0_t23
-            * (-6.12864e-11 * s0_t25 - 2.6662916e-10 * s0_t22 - 2.265088e-10)
-            + s0_t26 * s0_t19 * (-7.6608e-9 * s0_t22 - 3.50208e-9 * s0_t25 - 5.472e-9);
+        let s0_t19 = (1.0 - e1) * j11_break + m1 * s0_t04;
+        let s0_t20 = s0_t03 + s0_t19;
+        let (s0_t22, s0_t21) = libm::sincosf(s0_t20);
+        let s0_t23 = s0_t00 + s0_t09 + s0_t19;
+        let (s0_t25, s0_t24) = libm::sincosf(s0_t23);
+        let s0_t26 = s0_t10 + 0.0026666666;
+        let s0_t27 = (1.0 - e2) * j21_break + m2 * s0_t10;
+        let s0_t28 = s0_t03 + s0_t27;
+        let (s0_t30, s0_t29) = libm::sincosf(s0_t28);
+        let s0_t31 = s0_t01 + s0_t09 + s0_t27;
+        let (s0_t33, s0_t32) = libm::sincosf(s0_t31);
+        let s0_t34 = (1.0 - e3) * j31_break + m3 * s0_t14;
+        let s0_t35 = libm::cosf(s0_t03 + s0_t34);
+        let s0_t36 = libm::cosf(s0_t02 + s0_t09 + s0_t34);
+        let s0_t37 = e1 * e1;
+        let s0_t38 = e2 * e2;
+        let s0_t39 = e3 * e3;
+        let s0_t40 = m4_d * m4_d;
+        let s0_t41 = e1 * s0_t22
+            * (-6.12864e-11 * s0_t24 - 2.6662916e-10 * s0_t21 - 2.265088e-10)
+            + s0_t25 * s0_t18 * (-7.6608e-9 * s0_t21 - 3.50208e-9 * s0_t24 - 5.472e-9);
+        let s0_t42 = e2 * s0_t30
+            * (-6.12864e-11 * s0_t32 - 2.6662916e-10 * s0_t29 - 2.265088e-10)
+            + s0_t33 * s0_t26 * (-7.6608e-9 * s0_t29 - 3.50208e-9 * s0_t32 - 5.472e-9);
         let d0_0 = e1 * (2.5536e-9 * s0_t07 + 1.26464e-9)
-            + s0_t30 * (7.6608e-9 * s0_t07 + 1.8808748e-8) + 2.0002108e-6;
+            + s0_t37 * (7.6608e-9 * s0_t07 + 1.8808748e-8) + 2.0002108e-6;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
         let d1_1 = e2 * (2.5536e-9 * s0_t12 + 1.26464e-9)
-            + s0_t31 * (7.6608e-9 * s0_t12 + 1.8808748e-8) + 2.0002108e-6;
+            + s0_t38 * (7.6608e-9 * s0_t12 + 1.8808748e-8) + 2.0002108e-6;
         let d1_2 = 0.0;
         let d1_3 = 0.0;
         let d2_2 = e3 * (2.5536e-9 * s0_t16 + 1.26464e-9)
-            + s0_t32 * (7.6608e-9 * s0_t16 + 1.8808748e-8) + 2.0002108e-6;
+            + s0_t39 * (7.6608e-9 * s0_t16 + 1.8808748e-8) + 2.0002108e-6;
         let d2_3 = 0.0;
-        let d3_3 = s0_t22 * (7.6608e-9 * s0_t25 + 2.83136e-8)
-            + 2.4746688e-10 * (s0_t39 * s0_t39 + s0_t23 * s0_t23)
-            + 5.472e-9 * (s0_t25 + s0_t37)
-            + 1.4592e-10 * (s0_t40 * s0_t40 + s0_t26 * s0_t26)
-            + 1.691179e-8 * (s0_t35 * s0_t35 + s0_t22 * s0_t22)
-            + 1.89696e-9 * (s0_t37 * s0_t37 + s0_t25 * s0_t25)
-            + s0_t35 * (7.6608e-9 * s0_t37 + 2.83136e-8) + 2.0475306e-6;
-        let b0 = m1_tau - 1e-5 * m1_d - 0.0003471955 * e1 * s0_t35
-            - 0.00838755 * s0_t18 * s0_t37
+        let d3_3 = s0_t21 * (7.6608e-9 * s0_t24 + 2.83136e-8)
+            + s0_t29 * (7.6608e-9 * s0_t32 + 2.83136e-8)
+            + 2.4746688e-10 * (s0_t22 * s0_t22 + s0_t30 * s0_t30)
+            + 5.472e-9 * (s0_t24 + s0_t32)
+            + 1.4592e-10 * (s0_t25 * s0_t25 + s0_t33 * s0_t33)
+            + 1.691179e-8 * (s0_t21 * s0_t21 + s0_t29 * s0_t29)
+            + 1.89696e-9 * (s0_t24 * s0_t24 + s0_t32 * s0_t32) + 2.0475306e-6;
+        let b0 = m1_tau - 1e-5 * m1_d - 0.0003471955 * e1 * s0_t21
+            - 0.00838755 * s0_t18 * s0_t24
             + 0.5
-                * (s0_t38 * s0_t41
-                    - m1_d * m1_d * s0_t08 * (-6.8096e-12 * e1 - 2.04288e-11 * s0_t30));
-        let b1 = m2_tau - 1e-5 * m2_d - 0.0003471955 * e2 * s0_t22
-            - 0.00838755 * s0_t19 * s0_t25
+                * (s0_t40 * s0_t41
+                    - m1_d * m1_d * s0_t08 * (-6.8096e-12 * e1 - 2.04288e-11 * s0_t37));
+        let b1 = m2_tau - 1e-5 * m2_d - 0.0003471955 * e2 * s0_t29
+            - 0.00838755 * s0_t26 * s0_t32
             + 0.5
-                * (s0_t38 * s0_t42
-                    - m2_d * m2_d * s0_t13 * (-6.8096e-12 * e2 - 2.04288e-11 * s0_t31));
-        let b2 = m3_tau - 1e-5 * m3_d - 0.0003471955 * e3 * s0_t28
-            - 0.00838755 * (s0_t14 + 0.0026666666) * s0_t29
-            - 0.5 * m3_d * m3_d * s0_t17 * (-6.8096e-12 * e3 - 2.04288e-11 * s0_t32);
+                * (s0_t40 * s0_t42
+                    - m2_d * m2_d * s0_t13 * (-6.8096e-12 * e2 - 2.04288e-11 * s0_t38));
+        let b2 = m3_tau - 1e-5 * m3_d - 0.0003471955 * e3 * s0_t35
+            - 0.00838755 * (s0_t14 + 0.0026666666) * s0_t36
+            - 0.5 * m3_d * m3_d * s0_t17 * (-6.8096e-12 * e3 - 2.04288e-11 * s0_t39);
         let b3 = m4_tau + m4_d * (-(m1_d * s0_t41 + m2_d * s0_t42) - 1e-5);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -2003,7 +1971,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (106 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 227).
+    /// Computed from `1/2 qd^T D qd` (106 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 177).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///

@@ -220,11 +220,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (28 ops for this part; symbolic recursive Newton-Euler passes would take 28).
+    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 26).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 26 (8 add, 14 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -234,13 +234,13 @@ pub mod f64 {
         let [th_inner, th_outer] = *q;
         let (s_th_inner, c_th_inner) = libm::sincos(th_inner);
         let (s_th_outer, c_th_outer) = libm::sincos(th_outer);
-        let t0 = 6.159303203416377 * c_th_outer - 12.318606406832753 * c_th_inner;
-        let t1 = 6.159303203416377 * s_th_outer - 12.318606406832753 * s_th_inner;
-        let t2 = 3.681393593167247 * c_th_inner - 1.8406967965836234 * c_th_outer;
-        let t3 = 3.681393593167247 * s_th_inner - 1.8406967965836234 * s_th_outer;
+        let t0 = (6.159303203416377 * c_th_outer - 12.318606406832753 * c_th_inner)
+            - (3.681393593167247 * c_th_inner - 1.8406967965836234 * c_th_outer);
+        let t1 = (6.159303203416377 * s_th_outer - 12.318606406832753 * s_th_inner)
+            - (3.681393593167247 * s_th_inner - 1.8406967965836234 * s_th_outer);
         [
-            0.0007546378284825745 * (c_th_inner * (t3 - t1) + s_th_inner * (t0 - t2)),
-            0.00037731891424128724 * (c_th_outer * (t1 - t3) + s_th_outer * (t2 - t0)),
+            -0.0007546378284825745 * (c_th_inner * t1 - s_th_inner * t0),
+            0.00037731891424128724 * (c_th_outer * t1 - s_th_outer * t0),
         ]
     }
 }
@@ -454,11 +454,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (28 ops for this part; symbolic recursive Newton-Euler passes would take 28).
+    /// Computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 26).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th_inner` (th_inner, rad), `th_outer` (th_outer, rad).
     ///
-    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 26 (8 add, 14 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -468,13 +468,13 @@ pub mod f32 {
         let [th_inner, th_outer] = *q;
         let (s_th_inner, c_th_inner) = libm::sincosf(th_inner);
         let (s_th_outer, c_th_outer) = libm::sincosf(th_outer);
-        let t0 = 6.159303 * c_th_outer - 12.318606 * c_th_inner;
-        let t1 = 6.159303 * s_th_outer - 12.318606 * s_th_inner;
-        let t2 = 3.6813936 * c_th_inner - 1.8406968 * c_th_outer;
-        let t3 = 3.6813936 * s_th_inner - 1.8406968 * s_th_outer;
+        let t0 = (6.159303 * c_th_outer - 12.318606 * c_th_inner)
+            - (3.6813936 * c_th_inner - 1.8406968 * c_th_outer);
+        let t1 = (6.159303 * s_th_outer - 12.318606 * s_th_inner)
+            - (3.6813936 * s_th_inner - 1.8406968 * s_th_outer);
         [
-            0.0007546378 * (c_th_inner * (t3 - t1) + s_th_inner * (t0 - t2)),
-            0.0003773189 * (c_th_outer * (t1 - t3) + s_th_outer * (t2 - t0)),
+            -0.0007546378 * (c_th_inner * t1 - s_th_inner * t0),
+            0.0003773189 * (c_th_outer * t1 - s_th_outer * t0),
         ]
     }
 }

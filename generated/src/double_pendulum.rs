@@ -71,7 +71,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 13 (4 add, 8 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 12 (4 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -82,11 +82,9 @@ pub mod f64 {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
         let t0 = libm::sin(th1 - th2);
-        let t1 = th1_d * t0;
-        let t2 = -0.14 * t1;
-        let t3 = 0.14 * th2_d;
-        let t4 = t2 + t0 * t3;
-        [th2_d * t4 + t1 * t3, th1_d * t4 + th2_d * t2]
+        let t1 = 0.14 * t0;
+        let t2 = -0.14 * t0 * (th1_d - th2_d);
+        [th2_d * (t2 + th1_d * t1), -th1_d * (th2_d * t1 - t2)]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
     ///
@@ -300,7 +298,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 37 (13 add, 20 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (12 add, 19 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -324,19 +322,20 @@ pub mod f64 {
         let c_th2 = libm::cos(th2);
         let t03 = -0.14 * t02;
         let t04 = 0.14 * t02;
-        let t05 = 0.14 * t01 * (th2_d - th1_d);
-        let t06 = 0.14 * t01 * (th1_d - th2_d);
+        let t05 = t01 * (th1_d - th2_d);
+        let t06 = 0.14 * t05;
         let t07 = th2_d * th1_d * t01;
         let t08 = 0.14 * t07;
         let t09 = -0.14 * t07;
+        let t10 = -0.14 * t05;
         // outputs
         [
             [
-                8.3385 * c_th1 + t03 * th2_dd + th2_d * t05 + t08,
+                8.3385 * c_th1 + t03 * th2_dd + t08 + th2_d * t10,
                 t04 * th2_dd + th2_d * t06 + t09,
             ],
             [
-                t03 * th1_dd + th1_d * t05 + t09,
+                t03 * th1_dd + t09 + th1_d * t10,
                 2.7468 * c_th2 + t04 * th1_dd + th1_d * t06 + t08,
             ],
         ]
@@ -606,7 +605,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 13 (4 add, 8 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 12 (4 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -617,11 +616,9 @@ pub mod f32 {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
         let t0 = libm::sinf(th1 - th2);
-        let t1 = th1_d * t0;
-        let t2 = -0.14 * t1;
-        let t3 = 0.14 * th2_d;
-        let t4 = t2 + t0 * t3;
-        [th2_d * t4 + t1 * t3, th1_d * t4 + th2_d * t2]
+        let t1 = 0.14 * t0;
+        let t2 = -0.14 * t0 * (th1_d - th2_d);
+        [th2_d * (t2 + th1_d * t1), -th1_d * (th2_d * t1 - t2)]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
     ///
@@ -835,7 +832,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 37 (13 add, 20 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 35 (12 add, 19 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -859,19 +856,20 @@ pub mod f32 {
         let c_th2 = libm::cosf(th2);
         let t03 = -0.14 * t02;
         let t04 = 0.14 * t02;
-        let t05 = 0.14 * t01 * (th2_d - th1_d);
-        let t06 = 0.14 * t01 * (th1_d - th2_d);
+        let t05 = t01 * (th1_d - th2_d);
+        let t06 = 0.14 * t05;
         let t07 = th2_d * th1_d * t01;
         let t08 = 0.14 * t07;
         let t09 = -0.14 * t07;
+        let t10 = -0.14 * t05;
         // outputs
         [
             [
-                8.3385 * c_th1 + t03 * th2_dd + th2_d * t05 + t08,
+                8.3385 * c_th1 + t03 * th2_dd + t08 + th2_d * t10,
                 t04 * th2_dd + th2_d * t06 + t09,
             ],
             [
-                t03 * th1_dd + th1_d * t05 + t09,
+                t03 * th1_dd + t09 + th1_d * t10,
                 2.7468 * c_th2 + t04 * th1_dd + th1_d * t06 + t08,
             ],
         ]

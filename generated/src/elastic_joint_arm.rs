@@ -9,6 +9,7 @@
 /// Names in the kernel bodies:
 ///
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
+/// - `s<k>_t<j>`: common subexpressions of stage `k` of a staged kernel: it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
 /// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`: the entries of `qd`, `qdd` for coordinate `<q>`.
 /// - `u_0`: the entry of `u`.
@@ -47,7 +48,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
     ///
-    /// Operation count after CSE: 7 (3 add, 3 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 6 (2 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -55,8 +56,9 @@ pub mod f64 {
     #[inline]
     pub fn gravity(q: &[f64; 2]) -> [f64; 2] {
         let [ql, qm] = *q;
+        let t0 = ql - qm;
         let s_ql = libm::sin(ql);
-        [30.0 * (ql - qm) + 1.962 * s_ql, 30.0 * (qm - ql)]
+        [30.0 * t0 + 1.962 * s_ql, -30.0 * t0]
     }
     /// Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
     ///
@@ -121,7 +123,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
     ///
-    /// Operation count after CSE: 17 (9 add, 7 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 16 (8 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -133,10 +135,11 @@ pub mod f64 {
         let [ql, qm] = *q;
         let [ql_d, qm_d] = *qd;
         let [ql_dd, qm_dd] = *qdd;
+        let t0 = ql - qm;
         let s_ql = libm::sin(ql);
         [
-            30.0 * (ql - qm) + 1.962 * s_ql + 0.05 * (ql_d - qm_d + ql_dd),
-            0.06 * qm_d - 0.05 * ql_d + 0.02 * qm_dd + 30.0 * (qm - ql),
+            30.0 * t0 + 1.962 * s_ql + 0.05 * (ql_d - qm_d + ql_dd),
+            0.06 * qm_d - 30.0 * t0 - 0.05 * ql_d + 0.02 * qm_dd,
         ]
     }
     /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
@@ -149,7 +152,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
     ///
-    /// Operation count after CSE: 18 (10 add, 7 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 17 (9 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -168,10 +171,11 @@ pub mod f64 {
         let [ql_d, qm_d] = *qd;
         let [ql_dd, qm_dd] = *qdd;
         let [u_0] = *u;
+        let t0 = ql - qm;
         let s_ql = libm::sin(ql);
         [
-            30.0 * (ql - qm) + 1.962 * s_ql + 0.05 * (ql_d - qm_d + ql_dd),
-            0.06 * qm_d - 0.05 * ql_d + 0.02 * qm_dd - u_0 + 30.0 * (qm - ql),
+            30.0 * t0 + 1.962 * s_ql + 0.05 * (ql_d - qm_d + ql_dd),
+            0.06 * qm_d - 30.0 * t0 - 0.05 * ql_d + 0.02 * qm_dd - u_0,
         ]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
@@ -184,7 +188,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
     ///
-    /// Operation count after CSE: 27 (11 add, 13 mul, 2 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 26 (10 add, 13 mul, 2 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -198,12 +202,13 @@ pub mod f64 {
         let [ql_d, qm_d] = *qd;
         let [u_0] = *u;
         // D and tau - C qd - G - F for the solve
+        let s0_t0 = ql - qm;
         let s_ql = libm::sin(ql);
         let d0_0 = 0.05;
         let d0_1 = 0.0;
         let d1_1 = 0.02;
-        let b0 = 30.0 * (qm - ql) - 1.962 * s_ql + 0.05 * (qm_d - ql_d);
-        let b1 = 0.05 * ql_d + 30.0 * (ql - qm) + u_0 - 0.06 * qm_d;
+        let b0 = -30.0 * s0_t0 - 0.05 * (ql_d - qm_d) - 1.962 * s_ql;
+        let b1 = 0.05 * ql_d + 30.0 * s0_t0 + u_0 - 0.06 * qm_d;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -325,7 +330,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
     ///
-    /// Operation count after CSE: 7 (3 add, 3 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 6 (2 add, 3 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -333,8 +338,9 @@ pub mod f32 {
     #[inline]
     pub fn gravity(q: &[f32; 2]) -> [f32; 2] {
         let [ql, qm] = *q;
+        let t0 = ql - qm;
         let s_ql = libm::sinf(ql);
-        [30.0 * (ql - qm) + 1.962 * s_ql, 30.0 * (qm - ql)]
+        [30.0 * t0 + 1.962 * s_ql, -30.0 * t0]
     }
     /// Coriolis and centrifugal forces `C(q, qd) qd = Mdot qd - 1/2 [qd^T (dM/dq_k) qd]_k`.
     ///
@@ -399,7 +405,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
     ///
-    /// Operation count after CSE: 17 (9 add, 7 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 16 (8 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -411,10 +417,11 @@ pub mod f32 {
         let [ql, qm] = *q;
         let [ql_d, qm_d] = *qd;
         let [ql_dd, qm_dd] = *qdd;
+        let t0 = ql - qm;
         let s_ql = libm::sinf(ql);
         [
-            30.0 * (ql - qm) + 1.962 * s_ql + 0.05 * (ql_d - qm_d + ql_dd),
-            0.06 * qm_d - 0.05 * ql_d + 0.02 * qm_dd + 30.0 * (qm - ql),
+            30.0 * t0 + 1.962 * s_ql + 0.05 * (ql_d - qm_d + ql_dd),
+            0.06 * qm_d - 30.0 * t0 - 0.05 * ql_d + 0.02 * qm_dd,
         ]
     }
     /// Euler-Lagrange residual `d/dt dT/dqd - dT/dq + dV/dq + dR/dqd - Q` with `Q = B(q) u`, formed from `T` directly.
@@ -427,7 +434,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
     ///
-    /// Operation count after CSE: 18 (10 add, 7 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 17 (9 add, 7 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -446,10 +453,11 @@ pub mod f32 {
         let [ql_d, qm_d] = *qd;
         let [ql_dd, qm_dd] = *qdd;
         let [u_0] = *u;
+        let t0 = ql - qm;
         let s_ql = libm::sinf(ql);
         [
-            30.0 * (ql - qm) + 1.962 * s_ql + 0.05 * (ql_d - qm_d + ql_dd),
-            0.06 * qm_d - 0.05 * ql_d + 0.02 * qm_dd - u_0 + 30.0 * (qm - ql),
+            30.0 * t0 + 1.962 * s_ql + 0.05 * (ql_d - qm_d + ql_dd),
+            0.06 * qm_d - 30.0 * t0 - 0.05 * ql_d + 0.02 * qm_dd - u_0,
         ]
     }
     /// Forward dynamics `qdd = M^-1 (Q - C qd - G - dR/dqd)` with `Q = B(q) u`, by an unrolled LDL^T solve.
@@ -462,7 +470,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `ql` (ql, rad), `qm` (qm, rad).
     ///
-    /// Operation count after CSE: 27 (11 add, 13 mul, 2 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 26 (10 add, 13 mul, 2 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -476,12 +484,13 @@ pub mod f32 {
         let [ql_d, qm_d] = *qd;
         let [u_0] = *u;
         // D and tau - C qd - G - F for the solve
+        let s0_t0 = ql - qm;
         let s_ql = libm::sinf(ql);
         let d0_0 = 0.05;
         let d0_1 = 0.0;
         let d1_1 = 0.02;
-        let b0 = 30.0 * (qm - ql) - 1.962 * s_ql + 0.05 * (qm_d - ql_d);
-        let b1 = 0.05 * ql_d + 30.0 * (ql - qm) + u_0 - 0.06 * qm_d;
+        let b0 = -30.0 * s0_t0 - 0.05 * (ql_d - qm_d) - 1.962 * s_ql;
+        let b1 = 0.05 * ql_d + 30.0 * s0_t0 + u_0 - 0.06 * qm_d;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;

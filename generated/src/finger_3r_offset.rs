@@ -22,11 +22,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (92 ops for this part; link-by-link products of the frame transforms would take 93).
+    /// Computed from the expanded products (86 ops for this part; link-by-link products of the frame transforms would take 93).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `spread` (spread, rad), `inner` (inner, rad), `outer` (outer, rad).
     ///
-    /// Operation count after CSE: 92 (36 add, 50 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 86 (34 add, 46 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -35,49 +35,46 @@ pub mod f64 {
     pub fn fk_distal(q: &[f64; 3]) -> [[f64; 4]; 4] {
         let [spread, inner, outer] = *q;
         let (s_spread, c_spread) = libm::sincos(spread);
-        let t00 = inner + 0.08333333333333333 * core::f64::consts::PI;
-        let (t02, t01) = libm::sincos(t00);
-        let t03 = c_spread * t01;
-        let t04 = s_spread * t01;
-        let t05 = outer + t00;
-        let (t06, t07) = libm::sincos(t05);
-        let t08 = c_spread * t07;
-        let t09 = s_spread * t07;
-        let t10 = c_spread * t06;
-        let t11 = s_spread * t06;
+        let t0 = 0.9396926207859084 * c_spread + 0.33682408883346515 * s_spread;
+        let t1 = 0.3420201433256687 * c_spread - 0.9254165783983234 * s_spread;
+        let t2 = inner + 0.08333333333333333 * core::f64::consts::PI;
+        let (t4, t3) = libm::sincos(t2);
+        let t5 = outer + t2;
+        let (t6, t7) = libm::sincos(t5);
         [
             [
-                0.0593911746138847 * t06 + 0.9396926207859084 * t08
-                    + 0.33682408883346515 * t09,
-                0.0593911746138847 * t07 - 0.9396926207859084 * t10
-                    - 0.33682408883346515 * t11,
+                0.0593911746138847 * t6 + t0 * t7,
+                0.0593911746138847 * t7 - t0 * t6,
                 0.33682408883346515 * c_spread - 0.9396926207859084 * s_spread,
-                0.0035634704768330817 * t02 + 0.03859817709793673 * c_spread
-                    + 0.010653885690980882 * s_spread + 0.056381557247154504 * t03
-                    + 0.02020944533000791 * t04 + 0.0026726028576248115 * t06
-                    + 0.042286167935365875 * t08 + 0.015157083997505932 * t09
-                    + 0.010296955873069424,
+                0.0035634704768330817 * t4 + 0.0026726028576248115 * t6
+                    + c_spread
+                        * (0.056381557247154504 * t3 + 0.042286167935365875 * t7
+                            + 0.03859817709793673)
+                    + s_spread
+                        * (0.02020944533000791 * t3 + 0.015157083997505932 * t7
+                            + 0.010653885690980882) + 0.010296955873069424,
             ],
             [
-                0.3420201433256687 * t08 - 0.16317591116653482 * t06
-                    - 0.9254165783983234 * t09,
-                0.9254165783983234 * t11 - 0.16317591116653482 * t07
-                    - 0.3420201433256687 * t10,
+                t1 * t7 - 0.16317591116653482 * t6,
+                -0.16317591116653482 * t7 - t1 * t6,
                 -0.3420201433256687 * s_spread - 0.9254165783983234 * c_spread,
-                0.010904555997831779 * c_spread - 0.00979055466999209 * t02
-                    - 0.038042723565909944 * s_spread + 0.02052120859954012 * t03
-                    - 0.0555249947038994 * t04 - 0.007342916002494066 * t06
-                    + 0.015390906449655092 * t08 - 0.04164374602792455 * t09
-                    + 0.019184120444167327,
+                c_spread
+                    * (0.02052120859954012 * t3 + 0.015390906449655092 * t7
+                        + 0.010904555997831779) - 0.00979055466999209 * t4
+                    - 0.007342916002494066 * t6
+                    - s_spread
+                        * (0.0555249947038994 * t3 + 0.04164374602792455 * t7
+                            + 0.038042723565909944) + 0.019184120444167327,
             ],
             [
-                0.984807753012208 * t06 - 0.17364817766693033 * t09,
-                0.984807753012208 * t07 + 0.17364817766693033 * t11,
+                0.984807753012208 * t6 - 0.17364817766693033 * s_spread * t7,
+                0.984807753012208 * t7 + 0.17364817766693033 * s_spread * t6,
                 -0.17364817766693033 * c_spread,
-                0.05908846518073248 * t02 - 0.006945927106677213 * s_spread
-                    - 0.000520944533000791 * c_spread - 0.01041889066001582 * t04
-                    + 0.04431634888554936 * t06 - 0.007814167995011865 * t09
-                    + 0.03492403876506104,
+                0.05908846518073248 * t4 - 0.000520944533000791 * c_spread
+                    + 0.04431634888554936 * t6
+                    - s_spread
+                        * (0.01041889066001582 * t3 + 0.007814167995011865 * t7
+                            + 0.006945927106677213) + 0.03492403876506104,
             ],
             [0.0, 0.0, 0.0, 1.0],
         ]
@@ -200,11 +197,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (92 ops for this part; link-by-link products of the frame transforms would take 93).
+    /// Computed from the expanded products (86 ops for this part; link-by-link products of the frame transforms would take 93).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `spread` (spread, rad), `inner` (inner, rad), `outer` (outer, rad).
     ///
-    /// Operation count after CSE: 92 (36 add, 50 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 86 (34 add, 46 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -213,39 +210,37 @@ pub mod f32 {
     pub fn fk_distal(q: &[f32; 3]) -> [[f32; 4]; 4] {
         let [spread, inner, outer] = *q;
         let (s_spread, c_spread) = libm::sincosf(spread);
-        let t00 = inner + 0.083333336 * core::f32::consts::PI;
-        let (t02, t01) = libm::sincosf(t00);
-        let t03 = c_spread * t01;
-        let t04 = s_spread * t01;
-        let t05 = outer + t00;
-        let (t06, t07) = libm::sincosf(t05);
-        let t08 = c_spread * t07;
-        let t09 = s_spread * t07;
-        let t10 = c_spread * t06;
-        let t11 = s_spread * t06;
+        let t0 = 0.9396926 * c_spread + 0.3368241 * s_spread;
+        let t1 = 0.34202015 * c_spread - 0.9254166 * s_spread;
+        let t2 = inner + 0.083333336 * core::f32::consts::PI;
+        let (t4, t3) = libm::sincosf(t2);
+        let t5 = outer + t2;
+        let (t6, t7) = libm::sincosf(t5);
         [
             [
-                0.059391174 * t06 + 0.9396926 * t08 + 0.3368241 * t09,
-                0.059391174 * t07 - 0.9396926 * t10 - 0.3368241 * t11,
+                0.059391174 * t6 + t0 * t7,
+                0.059391174 * t7 - t0 * t6,
                 0.3368241 * c_spread - 0.9396926 * s_spread,
-                0.0035634704 * t02 + 0.038598176 * c_spread + 0.010653886 * s_spread
-                    + 0.056381557 * t03 + 0.020209445 * t04 + 0.002672603 * t06
-                    + 0.04228617 * t08 + 0.015157084 * t09 + 0.010296956,
+                0.0035634704 * t4 + 0.002672603 * t6
+                    + c_spread * (0.056381557 * t3 + 0.04228617 * t7 + 0.038598176)
+                    + s_spread * (0.020209445 * t3 + 0.015157084 * t7 + 0.010653886)
+                    + 0.010296956,
             ],
             [
-                0.34202015 * t08 - 0.16317591 * t06 - 0.9254166 * t09,
-                0.9254166 * t11 - 0.16317591 * t07 - 0.34202015 * t10,
+                t1 * t7 - 0.16317591 * t6,
+                -0.16317591 * t7 - t1 * t6,
                 -0.34202015 * s_spread - 0.9254166 * c_spread,
-                0.010904556 * c_spread - 0.009790555 * t02 - 0.038042724 * s_spread
-                    + 0.020521209 * t03 - 0.055524994 * t04 - 0.007342916 * t06
-                    + 0.0153909065 * t08 - 0.041643746 * t09 + 0.01918412,
+                c_spread * (0.020521209 * t3 + 0.0153909065 * t7 + 0.010904556)
+                    - 0.009790555 * t4 - 0.007342916 * t6
+                    - s_spread * (0.055524994 * t3 + 0.041643746 * t7 + 0.038042724)
+                    + 0.01918412,
             ],
             [
-                0.9848077 * t06 - 0.17364818 * t09,
-                0.9848077 * t07 + 0.17364818 * t11,
+                0.9848077 * t6 - 0.17364818 * s_spread * t7,
+                0.9848077 * t7 + 0.17364818 * s_spread * t6,
                 -0.17364818 * c_spread,
-                0.059088465 * t02 - 0.006945927 * s_spread - 0.00052094454 * c_spread
-                    - 0.010418891 * t04 + 0.044316348 * t06 - 0.007814168 * t09
+                0.059088465 * t4 - 0.00052094454 * c_spread + 0.044316348 * t6
+                    - s_spread * (0.010418891 * t3 + 0.007814168 * t7 + 0.006945927)
                     + 0.034924038,
             ],
             [0.0, 0.0, 0.0, 1.0],

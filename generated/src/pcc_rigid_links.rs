@@ -12,7 +12,6 @@
 /// - `s<k>_t<j>`: common subexpressions of stage `k` of a staged kernel: it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
 /// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
-/// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
 /// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
 /// - `fd_qdd<i>`: the forward dynamics' `qdd`, at which `d tau / d(q, qd)` is taken.
@@ -119,7 +118,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 31).
+    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 17).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -138,7 +137,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 116).
+    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 108).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -216,84 +215,58 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (26 ops for this part; the Lagrangian terms would take 29).
+    /// Computed from the Lagrangian terms (25 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 26).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 26 (3 add, 19 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 25 (4 add, 17 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f64; 4]`: joint positions (rad for revolute, m for prismatic coordinates)
     #[inline]
     pub fn christoffel(q: &[f64; 4]) -> [[f64; 16]; 4] {
-        // inputs
         let [_, q2, d3, q4] = *q;
-        // dd1_: derivatives along q2
         let (s_q2, c_q2) = libm::sincos(q2);
-        let s0_t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincos(s0_t0);
-        let dd1_0_0 = c_q2 * s_q2 * (0.3 * d3 * d3 + 0.00032334)
-            - 1.8334e-5 * c_q2_q4 * s_q2_q4;
-        // dd2_: derivatives along d3
-        let s1_t0 = 0.3 * d3;
-        let dd2_0_0 = s_q2 * s_q2 * s1_t0;
-        let dd2_1_1 = s1_t0;
-        // dd3_: derivatives along q4
-        let dd3_0_0 = -1.8334e-5 * c_q2_q4 * s_q2_q4;
-        // outputs
-        let s3_t0 = 0.5 * dd2_1_1;
-        let s3_t1 = 0.5 * dd1_0_0;
-        let s3_t2 = 0.5 * dd2_0_0;
-        let s3_t3 = 0.5 * dd3_0_0;
+        let t0 = q2 + q4;
+        let (s_q2_q4, c_q2_q4) = libm::sincos(t0);
+        let t1 = 0.15 * d3;
+        let t2 = c_q2_q4 * s_q2_q4;
+        let t3 = d3 * s_q2 * s_q2;
+        let t4 = c_q2 * s_q2 * (0.3 * d3 * d3 + 0.00032334);
+        let t5 = 0.15 * t3;
+        let t6 = -9.167e-6 * t2;
+        let t7 = 0.5 * (t4 - 1.8334e-5 * t2);
         [
             [
                 0.0,
-                -0.5 * dd1_0_0,
-                -0.5 * dd2_0_0,
-                -0.5 * dd3_0_0,
-                s3_t1,
+                0.5 * (1.8334e-5 * t2 - t4),
+                -0.15 * t3,
+                9.167e-6 * t2,
+                t7,
                 0.0,
                 0.0,
                 0.0,
-                s3_t2,
+                t5,
                 0.0,
                 0.0,
                 0.0,
-                s3_t3,
-                0.0,
-                0.0,
-                0.0,
-            ],
-            [
-                s3_t1,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                -0.5 * dd2_1_1,
-                0.0,
-                0.0,
-                s3_t0,
-                0.0,
-                0.0,
-                0.0,
+                t6,
                 0.0,
                 0.0,
                 0.0,
             ],
             [
-                s3_t2,
+                t7,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                s3_t0,
+                0.0,
+                -0.15 * d3,
                 0.0,
                 0.0,
-                0.0,
-                0.0,
+                t1,
                 0.0,
                 0.0,
                 0.0,
@@ -302,7 +275,25 @@ pub mod f64 {
                 0.0,
             ],
             [
-                s3_t3,
+                t5,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                t1,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [
+                t6,
                 0.0,
                 0.0,
                 0.0,
@@ -325,7 +316,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (62 ops for this part; symbolic recursive Newton-Euler passes would take 137).
+    /// Computed from the Lagrangian terms (62 ops for this part; symbolic recursive Newton-Euler passes would take 129).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -374,7 +365,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 120). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -452,7 +443,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (35 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 87).
+    /// Computed from `1/2 qd^T D qd` (35 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 71).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -500,11 +491,11 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (72 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 358).
+    /// Computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 288).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 72 (20 add, 48 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 70 (19 add, 47 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -525,39 +516,38 @@ pub mod f64 {
         let (s_q2, c_q2) = libm::sincos(q2);
         let t00 = q2 + q4;
         let (s_q2_q4, c_q2_q4) = libm::sincos(t00);
-        let t01 = d3 * d3;
-        let t02 = s_q2 * s_q2;
-        let t03 = s_q2_q4 * s_q2_q4;
-        let t04 = c_q2_q4 * c_q2_q4;
-        let t05 = c_q2 * s_q2;
-        let t06 = 0.3 * d3;
-        let t07 = q1_d * q1_d;
-        let t08 = -1.8334e-5 * c_q2_q4 * s_q2_q4;
-        let t09 = 0.3 * d3_d;
-        let t10 = 0.3 * t01 + 0.00032334;
-        let t11 = 1.8334e-5 * t03 - 1.8334e-5 * t04;
-        let t12 = d3 * t05;
-        let t13 = 0.6 * t12;
-        let t14 = -0.5 * t07;
-        let t15 = -1.962 * s_q2 - 0.3 * t07 * t12;
-        let t16 = 9.167e-6 * t07 * (t04 - t03);
-        let t17 = t11 + t02 * (-0.3 * t01 - 0.00032334) + c_q2 * c_q2 * t10;
-        let t18 = q4_d * t11;
+        let t01 = s_q2 * s_q2;
+        let t02 = s_q2_q4 * s_q2_q4;
+        let t03 = c_q2_q4 * c_q2_q4;
+        let t04 = c_q2 * s_q2;
+        let t05 = 0.3 * d3;
+        let t06 = q1_d * q1_d;
+        let t07 = -1.8334e-5 * c_q2_q4 * s_q2_q4;
+        let t08 = 0.3 * d3_d;
+        let t09 = 0.3 * d3 * d3 + 0.00032334;
+        let t10 = 1.8334e-5 * t02 - 1.8334e-5 * t03;
+        let t11 = d3 * t04;
+        let t12 = 0.6 * t11;
+        let t13 = -0.5 * t06;
+        let t14 = -1.962 * s_q2 - 0.3 * t06 * t11;
+        let t15 = q4_d * t10;
+        let t16 = -9.167e-6 * t06 * (t02 - t03);
+        let t17 = t10 + c_q2 * c_q2 * t09 - t01 * t09;
         // outputs
         [
             [
                 0.0,
-                q1_dd * (t08 + t05 * t10) + q1_d * (d3_d * t13 + q2_d * t17 + t18),
-                q1_d * (q2_d * t13 + t02 * t09) + t02 * q1_dd * t06,
-                q1_dd * t08 + q1_d * (q2_d * t11 + t18),
+                q1_dd * (t07 + t04 * t09) + q1_d * (d3_d * t12 + t15 + q2_d * t17),
+                q1_d * (q2_d * t12 + t01 * t08) + t01 * q1_dd * t05,
+                q1_dd * t07 + q1_d * (q2_d * t10 + t15),
             ],
             [
                 0.0,
-                t14 * t17 - 1.962 * d3 * c_q2,
-                q2_d * t09 + q2_dd * t06 + t15,
-                t11 * t14,
+                t13 * t17 - 1.962 * d3 * c_q2,
+                q2_d * t08 + q2_dd * t05 + t14,
+                t10 * t13,
             ],
-            [0.0, t15, 0.15 * (-q2_d * q2_d - t02 * t07), 0.0],
+            [0.0, t14, -0.15 * (q2_d * q2_d + t01 * t06), 0.0],
             [0.0, t16, 0.0, t16],
         ]
     }
@@ -567,7 +557,7 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 238).
+    /// Computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 210).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -611,7 +601,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 120). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dq` is computed from the derivatives of the Lagrangian terms (72 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 358).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dq` is computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 288).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -745,7 +735,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 120). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 238).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 210).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -1051,7 +1041,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 31).
+    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 17).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -1070,7 +1060,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 116).
+    /// Computed from the Lagrangian terms (34 ops for this part; symbolic recursive Newton-Euler passes would take 108).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -1148,84 +1138,58 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (26 ops for this part; the Lagrangian terms would take 29).
+    /// Computed from the Lagrangian terms (25 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 26).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 26 (3 add, 19 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 25 (4 add, 17 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
     /// * `q: &[f32; 4]`: joint positions (rad for revolute, m for prismatic coordinates)
     #[inline]
     pub fn christoffel(q: &[f32; 4]) -> [[f32; 16]; 4] {
-        // inputs
         let [_, q2, d3, q4] = *q;
-        // dd1_: derivatives along q2
         let (s_q2, c_q2) = libm::sincosf(q2);
-        let s0_t0 = q2 + q4;
-        let (s_q2_q4, c_q2_q4) = libm::sincosf(s0_t0);
-        let dd1_0_0 = c_q2 * s_q2 * (0.3 * d3 * d3 + 0.00032334)
-            - 1.8334e-5 * c_q2_q4 * s_q2_q4;
-        // dd2_: derivatives along d3
-        let s1_t0 = 0.3 * d3;
-        let dd2_0_0 = s_q2 * s_q2 * s1_t0;
-        let dd2_1_1 = s1_t0;
-        // dd3_: derivatives along q4
-        let dd3_0_0 = -1.8334e-5 * c_q2_q4 * s_q2_q4;
-        // outputs
-        let s3_t0 = 0.5 * dd2_1_1;
-        let s3_t1 = 0.5 * dd1_0_0;
-        let s3_t2 = 0.5 * dd2_0_0;
-        let s3_t3 = 0.5 * dd3_0_0;
+        let t0 = q2 + q4;
+        let (s_q2_q4, c_q2_q4) = libm::sincosf(t0);
+        let t1 = 0.15 * d3;
+        let t2 = c_q2_q4 * s_q2_q4;
+        let t3 = d3 * s_q2 * s_q2;
+        let t4 = c_q2 * s_q2 * (0.3 * d3 * d3 + 0.00032334);
+        let t5 = 0.15 * t3;
+        let t6 = -9.167e-6 * t2;
+        let t7 = 0.5 * (t4 - 1.8334e-5 * t2);
         [
             [
                 0.0,
-                -0.5 * dd1_0_0,
-                -0.5 * dd2_0_0,
-                -0.5 * dd3_0_0,
-                s3_t1,
+                0.5 * (1.8334e-5 * t2 - t4),
+                -0.15 * t3,
+                9.167e-6 * t2,
+                t7,
                 0.0,
                 0.0,
                 0.0,
-                s3_t2,
+                t5,
                 0.0,
                 0.0,
                 0.0,
-                s3_t3,
-                0.0,
-                0.0,
-                0.0,
-            ],
-            [
-                s3_t1,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                0.0,
-                -0.5 * dd2_1_1,
-                0.0,
-                0.0,
-                s3_t0,
-                0.0,
-                0.0,
-                0.0,
+                t6,
                 0.0,
                 0.0,
                 0.0,
             ],
             [
-                s3_t2,
+                t7,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                s3_t0,
+                0.0,
+                -0.15 * d3,
                 0.0,
                 0.0,
-                0.0,
-                0.0,
+                t1,
                 0.0,
                 0.0,
                 0.0,
@@ -1234,7 +1198,25 @@ pub mod f32 {
                 0.0,
             ],
             [
-                s3_t3,
+                t5,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                t1,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+            ],
+            [
+                t6,
                 0.0,
                 0.0,
                 0.0,
@@ -1257,7 +1239,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (62 ops for this part; symbolic recursive Newton-Euler passes would take 137).
+    /// Computed from the Lagrangian terms (62 ops for this part; symbolic recursive Newton-Euler passes would take 129).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -1306,7 +1288,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 120). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -1384,7 +1366,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (35 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 87).
+    /// Computed from `1/2 qd^T D qd` (35 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 71).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -1432,11 +1414,11 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (72 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 358).
+    /// Computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 288).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
-    /// Operation count after CSE: 72 (20 add, 48 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 70 (19 add, 47 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1457,39 +1439,38 @@ pub mod f32 {
         let (s_q2, c_q2) = libm::sincosf(q2);
         let t00 = q2 + q4;
         let (s_q2_q4, c_q2_q4) = libm::sincosf(t00);
-        let t01 = d3 * d3;
-        let t02 = s_q2 * s_q2;
-        let t03 = s_q2_q4 * s_q2_q4;
-        let t04 = c_q2_q4 * c_q2_q4;
-        let t05 = c_q2 * s_q2;
-        let t06 = 0.3 * d3;
-        let t07 = q1_d * q1_d;
-        let t08 = -1.8334e-5 * c_q2_q4 * s_q2_q4;
-        let t09 = 0.3 * d3_d;
-        let t10 = 0.3 * t01 + 0.00032334;
-        let t11 = 1.8334e-5 * t03 - 1.8334e-5 * t04;
-        let t12 = d3 * t05;
-        let t13 = 0.6 * t12;
-        let t14 = -0.5 * t07;
-        let t15 = -1.962 * s_q2 - 0.3 * t07 * t12;
-        let t16 = 9.167e-6 * t07 * (t04 - t03);
-        let t17 = t11 + t02 * (-0.3 * t01 - 0.00032334) + c_q2 * c_q2 * t10;
-        let t18 = q4_d * t11;
+        let t01 = s_q2 * s_q2;
+        let t02 = s_q2_q4 * s_q2_q4;
+        let t03 = c_q2_q4 * c_q2_q4;
+        let t04 = c_q2 * s_q2;
+        let t05 = 0.3 * d3;
+        let t06 = q1_d * q1_d;
+        let t07 = -1.8334e-5 * c_q2_q4 * s_q2_q4;
+        let t08 = 0.3 * d3_d;
+        let t09 = 0.3 * d3 * d3 + 0.00032334;
+        let t10 = 1.8334e-5 * t02 - 1.8334e-5 * t03;
+        let t11 = d3 * t04;
+        let t12 = 0.6 * t11;
+        let t13 = -0.5 * t06;
+        let t14 = -1.962 * s_q2 - 0.3 * t06 * t11;
+        let t15 = q4_d * t10;
+        let t16 = -9.167e-6 * t06 * (t02 - t03);
+        let t17 = t10 + c_q2 * c_q2 * t09 - t01 * t09;
         // outputs
         [
             [
                 0.0,
-                q1_dd * (t08 + t05 * t10) + q1_d * (d3_d * t13 + q2_d * t17 + t18),
-                q1_d * (q2_d * t13 + t02 * t09) + t02 * q1_dd * t06,
-                q1_dd * t08 + q1_d * (q2_d * t11 + t18),
+                q1_dd * (t07 + t04 * t09) + q1_d * (d3_d * t12 + t15 + q2_d * t17),
+                q1_d * (q2_d * t12 + t01 * t08) + t01 * q1_dd * t05,
+                q1_dd * t07 + q1_d * (q2_d * t10 + t15),
             ],
             [
                 0.0,
-                t14 * t17 - 1.962 * d3 * c_q2,
-                q2_d * t09 + q2_dd * t06 + t15,
-                t11 * t14,
+                t13 * t17 - 1.962 * d3 * c_q2,
+                q2_d * t08 + q2_dd * t05 + t14,
+                t10 * t13,
             ],
-            [0.0, t15, 0.15 * (-q2_d * q2_d - t02 * t07), 0.0],
+            [0.0, t14, -0.15 * (q2_d * q2_d + t01 * t06), 0.0],
             [0.0, t16, 0.0, t16],
         ]
     }
@@ -1499,7 +1480,7 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 238).
+    /// Computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 210).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -1543,7 +1524,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 120). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dq` is computed from the derivatives of the Lagrangian terms (72 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 358).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dq` is computed from the derivatives of the Lagrangian terms (70 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 288).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///
@@ -1677,7 +1658,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 120). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 238).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (39 ops for this part; symbolic recursive Newton-Euler passes would take 112). `D` is computed from the Lagrangian terms (20 ops for this part; the symbolic composite-rigid-body algorithm would take 36). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (31 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 210).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `q2` (q2, rad), `d3` (d3, m), `q4` (q4, rad).
     ///

@@ -13,6 +13,9 @@
 /// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
 /// - `w_fx`, `w_fy`, `w_fz`, `w_mx`, `w_my`, `w_mz`: the entries of `wrench`.
+/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>` entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes and `_m*` the moment plus `p* x f`.
+/// - `id_`: Newton-Euler pass for `D qdd + C qd + G`.
+/// - `cq_`: Newton-Euler pass for `C qd` (`qdd = 0`, no gravity).
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
 /// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
 #[allow(
@@ -132,7 +135,7 @@ pub mod f64 {
     ///
     /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
+    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 8).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -152,7 +155,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (6 ops for this part; symbolic recursive Newton-Euler passes would take 27).
+    /// Computed from the Lagrangian terms (6 ops for this part; symbolic recursive Newton-Euler passes would take 12).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -173,11 +176,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 23).
+    /// Computed by symbolic recursive Newton-Euler passes (9 ops for this part; the Lagrangian terms would take 10).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 10 (1 add, 8 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 9 (2 add, 6 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -187,8 +190,14 @@ pub mod f64 {
     pub fn coriolis_vector(q: &[f64; 2], qd: &[f64; 2]) -> [f64; 2] {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
+        let cq_link1_ax = -q1_d * q1_d;
+        let cq_link2_wz = q1_d + q2_d;
         let s_q2 = libm::sin(q2);
-        [s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d), 0.36 * s_q2 * q1_d * q1_d]
+        let cq_link2_ay = -s_q2 * cq_link1_ax;
+        let cq_link2_fx = -0.36 * cq_link2_wz * cq_link2_wz;
+        let cq_link2_nz = 0.36 * cq_link2_ay;
+        let cq_link2_rfy = s_q2 * cq_link2_fx;
+        [cq_link2_nz + cq_link2_rfy, cq_link2_nz]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
@@ -237,11 +246,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (31 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// Computed by symbolic recursive Newton-Euler passes (28 ops for this part; the Lagrangian terms would take 31).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 31 (11 add, 16 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -250,19 +259,28 @@ pub mod f64 {
     /// * `qdd: &[f64; 2]`: joint accelerations (rad/s^2)
     #[inline]
     pub fn inverse_dynamics(q: &[f64; 2], qd: &[f64; 2], qdd: &[f64; 2]) -> [f64; 2] {
+        // inputs
         let [q1, q2] = *q;
         let [q1_d, q2_d] = *qd;
         let [q1_dd, q2_dd] = *qdd;
-        let c_q1 = libm::cos(q1);
+        // id_: Newton-Euler pass, D qdd + C qd + G
+        let (s_q1, c_q1) = libm::sincos(q1);
+        let id_link1_ax = 9.81 * s_q1;
+        let id_link1_ay = 9.81 * c_q1;
+        let id_link2_wz = q1_d + q2_d;
+        let id_link2_dwz = q1_dd + q2_dd;
+        let id_link2_ux = id_link1_ax - q1_d * q1_d;
+        let id_link2_uy = q1_dd + id_link1_ay;
         let (s_q2, c_q2) = libm::sincos(q2);
-        let c_q1_q2 = libm::cos(q1 + q2);
-        let t0 = 0.36 * c_q2 + 0.19209;
-        let t1 = 3.5316 * c_q1_q2;
-        [
-            t1 + 14.715 * c_q1 + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d)
-                + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd,
-            t1 + 0.36 * s_q2 * q1_d * q1_d + t0 * q1_dd + 0.19209 * q2_dd,
-        ]
+        let id_link2_ay = c_q2 * id_link2_uy - s_q2 * id_link2_ux;
+        let id_link2_fx = -0.36 * id_link2_wz * id_link2_wz;
+        let id_link2_fy = 0.36 * id_link2_dwz;
+        let id_link2_nz = 0.36 * id_link2_ay + 0.19209 * id_link2_dwz;
+        let id_link2_rfy = s_q2 * id_link2_fx + c_q2 * id_link2_fy;
+        let id_link1_nz = id_link2_nz + id_link2_rfy + 1.5 * id_link1_ay
+            + 1.30012 * q1_dd;
+        // outputs
+        [id_link1_nz, id_link2_nz]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
@@ -270,7 +288,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (18 ops for this part; symbolic recursive Newton-Euler passes would take 36). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (18 ops for this part; symbolic recursive Newton-Euler passes would take 19). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 8).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -296,7 +314,7 @@ pub mod f64 {
         let d0_1 = 0.36 * c_q2 + 0.19209;
         let d1_1 = 0.19209;
         let b0 = q1_tau - 14.715 * c_q1 + s0_t0
-            + s_q2 * (0.36 * q2_d * q2_d + 0.72 * q1_d * q2_d);
+            + s_q2 * (0.72 * q1_d * q2_d + 0.36 * q2_d * q2_d);
         let b1 = s0_t0 + q2_tau - 0.36 * s_q2 * q1_d * q1_d;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -312,7 +330,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 32).
+    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 15).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -469,7 +487,7 @@ pub mod f32 {
     ///
     /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
+    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 8).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -489,7 +507,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (6 ops for this part; symbolic recursive Newton-Euler passes would take 27).
+    /// Computed from the Lagrangian terms (6 ops for this part; symbolic recursive Newton-Euler passes would take 12).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -510,11 +528,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 23).
+    /// Computed by symbolic recursive Newton-Euler passes (9 ops for this part; the Lagrangian terms would take 10).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 10 (1 add, 8 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 9 (2 add, 6 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -524,8 +542,14 @@ pub mod f32 {
     pub fn coriolis_vector(q: &[f32; 2], qd: &[f32; 2]) -> [f32; 2] {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
+        let cq_link1_ax = -q1_d * q1_d;
+        let cq_link2_wz = q1_d + q2_d;
         let s_q2 = libm::sinf(q2);
-        [s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d), 0.36 * s_q2 * q1_d * q1_d]
+        let cq_link2_ay = -s_q2 * cq_link1_ax;
+        let cq_link2_fx = -0.36 * cq_link2_wz * cq_link2_wz;
+        let cq_link2_nz = 0.36 * cq_link2_ay;
+        let cq_link2_rfy = s_q2 * cq_link2_fx;
+        [cq_link2_nz + cq_link2_rfy, cq_link2_nz]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
@@ -574,11 +598,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (31 ops for this part; symbolic recursive Newton-Euler passes would take 48).
+    /// Computed by symbolic recursive Newton-Euler passes (28 ops for this part; the Lagrangian terms would take 31).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 31 (11 add, 16 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 28 (10 add, 14 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -587,19 +611,28 @@ pub mod f32 {
     /// * `qdd: &[f32; 2]`: joint accelerations (rad/s^2)
     #[inline]
     pub fn inverse_dynamics(q: &[f32; 2], qd: &[f32; 2], qdd: &[f32; 2]) -> [f32; 2] {
+        // inputs
         let [q1, q2] = *q;
         let [q1_d, q2_d] = *qd;
         let [q1_dd, q2_dd] = *qdd;
-        let c_q1 = libm::cosf(q1);
+        // id_: Newton-Euler pass, D qdd + C qd + G
+        let (s_q1, c_q1) = libm::sincosf(q1);
+        let id_link1_ax = 9.81 * s_q1;
+        let id_link1_ay = 9.81 * c_q1;
+        let id_link2_wz = q1_d + q2_d;
+        let id_link2_dwz = q1_dd + q2_dd;
+        let id_link2_ux = id_link1_ax - q1_d * q1_d;
+        let id_link2_uy = q1_dd + id_link1_ay;
         let (s_q2, c_q2) = libm::sincosf(q2);
-        let c_q1_q2 = libm::cosf(q1 + q2);
-        let t0 = 0.36 * c_q2 + 0.19209;
-        let t1 = 3.5316 * c_q1_q2;
-        [
-            t1 + 14.715 * c_q1 + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d)
-                + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd,
-            t1 + 0.36 * s_q2 * q1_d * q1_d + t0 * q1_dd + 0.19209 * q2_dd,
-        ]
+        let id_link2_ay = c_q2 * id_link2_uy - s_q2 * id_link2_ux;
+        let id_link2_fx = -0.36 * id_link2_wz * id_link2_wz;
+        let id_link2_fy = 0.36 * id_link2_dwz;
+        let id_link2_nz = 0.36 * id_link2_ay + 0.19209 * id_link2_dwz;
+        let id_link2_rfy = s_q2 * id_link2_fx + c_q2 * id_link2_fy;
+        let id_link1_nz = id_link2_nz + id_link2_rfy + 1.5 * id_link1_ay
+            + 1.30012 * q1_dd;
+        // outputs
+        [id_link1_nz, id_link2_nz]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
@@ -607,7 +640,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (18 ops for this part; symbolic recursive Newton-Euler passes would take 36). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (18 ops for this part; symbolic recursive Newton-Euler passes would take 19). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 8).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -633,7 +666,7 @@ pub mod f32 {
         let d0_1 = 0.36 * c_q2 + 0.19209;
         let d1_1 = 0.19209;
         let b0 = q1_tau - 14.715 * c_q1 + s0_t0
-            + s_q2 * (0.36 * q2_d * q2_d + 0.72 * q1_d * q2_d);
+            + s_q2 * (0.72 * q1_d * q2_d + 0.36 * q2_d * q2_d);
         let b1 = s0_t0 + q2_tau - 0.36 * s_q2 * q1_d * q1_d;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -649,7 +682,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 32).
+    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 15).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///

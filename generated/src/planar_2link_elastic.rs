@@ -12,6 +12,9 @@
 /// - `s<k>_t<j>`: common subexpressions of stage `k` of a staged kernel: it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
 /// - `s_<x>`, `c_<x>`: `sin` and `cos` of `<x>`, a coordinate or other symbol (`s_q1 = sin(q1)`) or a sum of symbols (`c_q2_q3 = cos(q2 + q3)`).
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
+/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>` entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes and `_m*` the moment plus `p* x f`.
+/// - `id_`: Newton-Euler pass for `D qdd + C qd + G`.
+/// - `cq_`: Newton-Euler pass for `C qd` (`qdd = 0`, no gravity).
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
 /// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
 #[allow(
@@ -52,7 +55,7 @@ pub mod f64 {
     ///
     /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
+    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 8).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -72,7 +75,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s. `G` and `V` include the potential energy written in the model file's `[lagrangian]`. `F` includes `dR/dqd` of the Rayleigh dissipation function written there.
     ///
-    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 32).
+    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 17).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -93,11 +96,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s. `G` and `V` include the potential energy written in the model file's `[lagrangian]`. `F` includes `dR/dqd` of the Rayleigh dissipation function written there.
     ///
-    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 23).
+    /// Computed by symbolic recursive Newton-Euler passes (9 ops for this part; the Lagrangian terms would take 10).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 10 (1 add, 8 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 9 (2 add, 6 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -107,8 +110,14 @@ pub mod f64 {
     pub fn coriolis_vector(q: &[f64; 2], qd: &[f64; 2]) -> [f64; 2] {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
+        let cq_link1_ax = -q1_d * q1_d;
+        let cq_link2_wz = q1_d + q2_d;
         let s_q2 = libm::sin(q2);
-        [s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d), 0.36 * s_q2 * q1_d * q1_d]
+        let cq_link2_ay = -s_q2 * cq_link1_ax;
+        let cq_link2_fx = -0.36 * cq_link2_wz * cq_link2_wz;
+        let cq_link2_nz = 0.36 * cq_link2_ay;
+        let cq_link2_rfy = s_q2 * cq_link2_fx;
+        [cq_link2_nz + cq_link2_rfy, cq_link2_nz]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
@@ -157,11 +166,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s. `G` and `V` include the potential energy written in the model file's `[lagrangian]`. `F` includes `dR/dqd` of the Rayleigh dissipation function written there.
     ///
-    /// Computed from the Lagrangian terms (41 ops for this part; symbolic recursive Newton-Euler passes would take 57).
+    /// Computed by symbolic recursive Newton-Euler passes (37 ops for this part; the Lagrangian terms would take 41).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 41 (16 add, 20 mul, 0 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (15 add, 18 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -170,20 +179,30 @@ pub mod f64 {
     /// * `qdd: &[f64; 2]`: joint accelerations (rad/s^2)
     #[inline]
     pub fn inverse_dynamics(q: &[f64; 2], qd: &[f64; 2], qdd: &[f64; 2]) -> [f64; 2] {
+        // inputs
         let [q1, q2] = *q;
         let [q1_d, q2_d] = *qd;
         let [q1_dd, q2_dd] = *qdd;
+        // id_: Newton-Euler pass, D qdd + C qd + G
         let (s_q1, c_q1) = libm::sincos(q1);
+        let id_link1_ax = 9.81 * s_q1;
+        let id_link1_ay = 9.81 * c_q1;
+        let id_link2_wz = q1_d + q2_d;
+        let id_link2_dwz = q1_dd + q2_dd;
+        let id_link2_ux = id_link1_ax - q1_d * q1_d;
+        let id_link2_uy = q1_dd + id_link1_ay;
         let (s_q2, c_q2) = libm::sincos(q2);
-        let c_q1_q2 = libm::cos(q1 + q2);
-        let t0 = 0.36 * c_q2 + 0.19209;
-        let t1 = 3.5316 * c_q1_q2;
+        let id_link2_ay = c_q2 * id_link2_uy - s_q2 * id_link2_ux;
+        let id_link2_fx = -0.36 * id_link2_wz * id_link2_wz;
+        let id_link2_fy = 0.36 * id_link2_dwz;
+        let id_link2_nz = 0.36 * id_link2_ay + 0.19209 * id_link2_dwz;
+        let id_link2_rfy = s_q2 * id_link2_fx + c_q2 * id_link2_fy;
+        let id_link1_nz = id_link2_nz + id_link2_rfy + 1.5 * id_link1_ay
+            + 1.30012 * q1_dd;
+        // outputs
         [
-            0.2 * q1_d + 4.0 * s_q1 + t1 + 14.715 * c_q1
-                + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d)
-                + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd,
-            0.1 * q2_d + t1 - core::f64::consts::PI + 6.0 * q2
-                + 0.36 * s_q2 * q1_d * q1_d + t0 * q1_dd + 0.19209 * q2_dd,
+            0.2 * q1_d + 4.0 * s_q1 + id_link1_nz,
+            0.1 * q2_d - core::f64::consts::PI + 6.0 * q2 + id_link2_nz,
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -192,7 +211,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (24 ops for this part; symbolic recursive Newton-Euler passes would take 41). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (24 ops for this part; symbolic recursive Newton-Euler passes would take 24). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 8).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -218,7 +237,7 @@ pub mod f64 {
         let d0_1 = 0.36 * c_q2 + 0.19209;
         let d1_1 = 0.19209;
         let b0 = q1_tau - 14.715 * c_q1 + s0_t0 - 4.0 * s_q1 - 0.2 * q1_d
-            + s_q2 * (0.36 * q2_d * q2_d + 0.72 * q1_d * q2_d);
+            + s_q2 * (0.72 * q1_d * q2_d + 0.36 * q2_d * q2_d);
         let b1 = core::f64::consts::PI + s0_t0 + q2_tau - 0.36 * s_q2 * q1_d * q1_d
             - 6.0 * q2 - 0.1 * q2_d;
         // ldl_: LDL^T factorisation and solve
@@ -235,7 +254,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 32).
+    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 15).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -314,7 +333,7 @@ pub mod f32 {
     ///
     /// Returns `D` (2 x 2); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
+    /// Computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 8).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -334,7 +353,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s. `G` and `V` include the potential energy written in the model file's `[lagrangian]`. `F` includes `dR/dqd` of the Rayleigh dissipation function written there.
     ///
-    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 32).
+    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 17).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -355,11 +374,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s. `G` and `V` include the potential energy written in the model file's `[lagrangian]`. `F` includes `dR/dqd` of the Rayleigh dissipation function written there.
     ///
-    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 23).
+    /// Computed by symbolic recursive Newton-Euler passes (9 ops for this part; the Lagrangian terms would take 10).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 10 (1 add, 8 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 9 (2 add, 6 mul, 0 div, 1 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -369,8 +388,14 @@ pub mod f32 {
     pub fn coriolis_vector(q: &[f32; 2], qd: &[f32; 2]) -> [f32; 2] {
         let [_, q2] = *q;
         let [q1_d, q2_d] = *qd;
+        let cq_link1_ax = -q1_d * q1_d;
+        let cq_link2_wz = q1_d + q2_d;
         let s_q2 = libm::sinf(q2);
-        [s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d), 0.36 * s_q2 * q1_d * q1_d]
+        let cq_link2_ay = -s_q2 * cq_link1_ax;
+        let cq_link2_fx = -0.36 * cq_link2_wz * cq_link2_wz;
+        let cq_link2_nz = 0.36 * cq_link2_ay;
+        let cq_link2_rfy = s_q2 * cq_link2_fx;
+        [cq_link2_nz + cq_link2_rfy, cq_link2_nz]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
@@ -419,11 +444,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s. `G` and `V` include the potential energy written in the model file's `[lagrangian]`. `F` includes `dR/dqd` of the Rayleigh dissipation function written there.
     ///
-    /// Computed from the Lagrangian terms (41 ops for this part; symbolic recursive Newton-Euler passes would take 57).
+    /// Computed by symbolic recursive Newton-Euler passes (37 ops for this part; the Lagrangian terms would take 41).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
-    /// Operation count after CSE: 41 (16 add, 20 mul, 0 div, 5 trig, 0 sqrt).
+    /// Operation count after CSE: 37 (15 add, 18 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -432,20 +457,30 @@ pub mod f32 {
     /// * `qdd: &[f32; 2]`: joint accelerations (rad/s^2)
     #[inline]
     pub fn inverse_dynamics(q: &[f32; 2], qd: &[f32; 2], qdd: &[f32; 2]) -> [f32; 2] {
+        // inputs
         let [q1, q2] = *q;
         let [q1_d, q2_d] = *qd;
         let [q1_dd, q2_dd] = *qdd;
+        // id_: Newton-Euler pass, D qdd + C qd + G
         let (s_q1, c_q1) = libm::sincosf(q1);
+        let id_link1_ax = 9.81 * s_q1;
+        let id_link1_ay = 9.81 * c_q1;
+        let id_link2_wz = q1_d + q2_d;
+        let id_link2_dwz = q1_dd + q2_dd;
+        let id_link2_ux = id_link1_ax - q1_d * q1_d;
+        let id_link2_uy = q1_dd + id_link1_ay;
         let (s_q2, c_q2) = libm::sincosf(q2);
-        let c_q1_q2 = libm::cosf(q1 + q2);
-        let t0 = 0.36 * c_q2 + 0.19209;
-        let t1 = 3.5316 * c_q1_q2;
+        let id_link2_ay = c_q2 * id_link2_uy - s_q2 * id_link2_ux;
+        let id_link2_fx = -0.36 * id_link2_wz * id_link2_wz;
+        let id_link2_fy = 0.36 * id_link2_dwz;
+        let id_link2_nz = 0.36 * id_link2_ay + 0.19209 * id_link2_dwz;
+        let id_link2_rfy = s_q2 * id_link2_fx + c_q2 * id_link2_fy;
+        let id_link1_nz = id_link2_nz + id_link2_rfy + 1.5 * id_link1_ay
+            + 1.30012 * q1_dd;
+        // outputs
         [
-            0.2 * q1_d + 4.0 * s_q1 + t1 + 14.715 * c_q1
-                + s_q2 * (-0.72 * q1_d * q2_d - 0.36 * q2_d * q2_d)
-                + (0.72 * c_q2 + 1.49221) * q1_dd + t0 * q2_dd,
-            0.1 * q2_d + t1 - core::f32::consts::PI + 6.0 * q2
-                + 0.36 * s_q2 * q1_d * q1_d + t0 * q1_dd + 0.19209 * q2_dd,
+            0.2 * q1_d + 4.0 * s_q1 + id_link1_nz,
+            0.1 * q2_d - core::f32::consts::PI + 6.0 * q2 + id_link2_nz,
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -454,7 +489,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (24 ops for this part; symbolic recursive Newton-Euler passes would take 41). `D` is computed from the Lagrangian terms (5 ops for this part; the symbolic composite-rigid-body algorithm would take 8).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (24 ops for this part; symbolic recursive Newton-Euler passes would take 24). `D` is computed from the Lagrangian terms (5 ops for this part; symbolic recursive Newton-Euler passes would take 8).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///
@@ -480,7 +515,7 @@ pub mod f32 {
         let d0_1 = 0.36 * c_q2 + 0.19209;
         let d1_1 = 0.19209;
         let b0 = q1_tau - 14.715 * c_q1 + s0_t0 - 4.0 * s_q1 - 0.2 * q1_d
-            + s_q2 * (0.36 * q2_d * q2_d + 0.72 * q1_d * q2_d);
+            + s_q2 * (0.72 * q1_d * q2_d + 0.36 * q2_d * q2_d);
         let b1 = core::f32::consts::PI + s0_t0 + q2_tau - 0.36 * s_q2 * q1_d * q1_d
             - 6.0 * q2 - 0.1 * q2_d;
         // ldl_: LDL^T factorisation and solve
@@ -497,7 +532,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 32).
+    /// Computed from `1/2 qd^T D qd` (14 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 15).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `q1` (q1, rad), `q2` (q2, rad).
     ///

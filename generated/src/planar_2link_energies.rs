@@ -233,7 +233,7 @@ pub mod f64 {
         let d0_1 = 0.36 * c_q2 + 0.19209;
         let d1_1 = 0.19209;
         let b0 = q1_tau + s0_t0 - 14.715 * c_q1
-            + s_q2 * (0.36 * q2_d * q2_d + 0.72 * q1_d * q2_d);
+            + s_q2 * (0.72 * q1_d * q2_d + 0.36 * q2_d * q2_d);
         let b1 = q2_tau + s0_t0 - 0.36 * q1_d * q1_d * s_q2;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -508,7 +508,7 @@ pub mod f32 {
         let d0_1 = 0.36 * c_q2 + 0.19209;
         let d1_1 = 0.19209;
         let b0 = q1_tau + s0_t0 - 14.715 * c_q1
-            + s_q2 * (0.36 * q2_d * q2_d + 0.72 * q1_d * q2_d);
+            + s_q2 * (0.72 * q1_d * q2_d + 0.36 * q2_d * q2_d);
         let b1 = q2_tau + s0_t0 - 0.36 * q1_d * q1_d * s_q2;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;

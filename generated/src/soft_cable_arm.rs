@@ -67,7 +67,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (131 ops for this part; the expanded products would take 158).
+    /// Computed by link-by-link products of the frame transforms (131 ops for this part; the expanded products would take 156).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
@@ -158,7 +158,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (231 ops for this part; the expanded products would take 526).
+    /// Computed by link-by-link products of the frame transforms (231 ops for this part; the expanded products would take 520).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
@@ -292,7 +292,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (601 ops for this part; the expanded products would take 1137).
+    /// Computed by link-by-link products of the frame transforms (601 ops for this part; the expanded products would take 1131).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
@@ -434,22 +434,22 @@ pub mod f64 {
         let s3_t16 = 0.006 * s_phi2;
         let s3_t17 = -0.016 * c_phi1;
         let s3_t18 = -0.006 * c_phi2;
-        let s3_t19 = -0.06 * s2_t02;
-        let s3_t20 = 1.8e-5 * s1_t01;
-        let s3_t21 = s0_t0 * s3_t00 * -1.6384e-8 * s3_t01;
-        let s3_t22 = c_phi2 * s3_t20;
-        let s3_t23 = 0.0018 * s2_t01;
-        let s3_t24 = s3_t04 * fk_seg1_r00 + s3_t05 * fk_seg1_r01;
-        let s3_t25 = s3_t04 * fk_seg1_r10 + s3_t05 * fk_seg1_r11;
-        let s3_t26 = s3_t04 * fk_seg1_r20 + s3_t05 * fk_seg1_r21;
-        let s3_t27 = 0.016 * s_phi1;
+        let s3_t19 = 0.016 * s_phi1;
+        let s3_t20 = -0.06 * s2_t02;
+        let s3_t21 = 1.8e-5 * s1_t01;
+        let s3_t22 = s0_t0 * s3_t00 * -1.6384e-8 * s3_t01;
+        let s3_t23 = c_phi2 * s3_t21;
+        let s3_t24 = 0.0018 * s2_t01;
+        let s3_t25 = s3_t04 * fk_seg1_r00 + s3_t05 * fk_seg1_r01;
+        let s3_t26 = s3_t04 * fk_seg1_r10 + s3_t05 * fk_seg1_r11;
+        let s3_t27 = s3_t04 * fk_seg1_r20 + s3_t05 * fk_seg1_r21;
         let s3_t28 = s0_t4 * s3_t17;
         let s3_t29 = s3_t04 * s0_t4;
         let s3_t30 = fk_seg1_r00 * s3_t28 + fk_seg1_r01 * s3_t29 + fk_seg1_r02 * s0_t6;
         let s3_t31 = fk_seg1_r10 * s3_t28 + fk_seg1_r11 * s3_t29 + fk_seg1_r12 * s0_t6;
         let s3_t32 = fk_seg1_r20 * s3_t28 + fk_seg1_r21 * s3_t29 + fk_seg1_r22 * s0_t6;
         let s3_t33 = s3_t05 * s0_t4;
-        let s3_t34 = s0_t4 * s3_t27;
+        let s3_t34 = s0_t4 * s3_t19;
         let s3_t35 = 0.000128 * s0_t1 * s3_t00;
         let s3_t36 = fk_seg1_r12 * s3_t35;
         let s3_t37 = fk_seg1_r22 * s3_t35;
@@ -468,48 +468,48 @@ pub mod f64 {
         let s3_t50 = fk_seg2_r20 * s3_t44 + fk_seg2_r21 * s3_t45 + fk_seg2_r22 * s3_t47;
         let s3_t51 = s3_t10 * s1_t07;
         let s3_t52 = s1_t07 * s3_t16;
-        let s3_t53 = s3_t06 * s3_t20;
+        let s3_t53 = s3_t06 * s3_t21;
         let s3_t54 = fk_seg2_r12 * s3_t53;
         let s3_t55 = fk_seg2_r22 * s3_t53;
         let s3_t56 = fk_seg2_r02 * s3_t53;
         let s3_t57 = s3_t46 * kappa2 * s_phi2;
-        let s3_t58 = kappa2 * s3_t22;
+        let s3_t58 = kappa2 * s3_t23;
         let s3_t59 = s2_t00 * s3_t11 * -3.24e-6 * s3_t12;
         let s3_t60 = -0.000216 * kappa3 * s3_t13;
         let s3_t61 = kappa3 * c_phi3;
-        let s3_t62 = s3_t19 * s3_t61;
+        let s3_t62 = s3_t20 * s3_t61;
         let s3_t63 = kappa3 * s_phi3;
-        let s3_t64 = s3_t19 * s3_t63;
+        let s3_t64 = s3_t20 * s3_t63;
         let s3_t65 = -0.0018 * s2_t01;
         let s3_t66 = s3_t11 * s3_t65;
         let s3_t67 = s3_t63 * s3_t65;
-        let s3_t68 = s3_t23 * s3_t61;
+        let s3_t68 = s3_t24 * s3_t61;
         let s3_t69 = fk_seg1_r11 * fk_seg1_pz + fk_seg1_r21 * fk_seg3_py;
         let s3_t70 = fk_seg1_r10 * fk_seg1_pz + fk_seg1_r20 * fk_seg3_py;
         let s3_t71 = fk_seg1_r21 * fk_seg1_px + fk_seg1_r01 * fk_seg3_pz;
         let s3_t72 = fk_seg1_r20 * fk_seg1_px + fk_seg1_r00 * fk_seg3_pz;
         let s3_t73 = fk_seg1_r01 * fk_seg1_py + fk_seg1_r11 * fk_seg3_px;
         let s3_t74 = fk_seg1_r00 * fk_seg1_py + fk_seg1_r10 * fk_seg3_px;
-        let s3_t75 = s3_t22 + c_phi2 * s3_t42;
-        let s3_t76 = s_phi2 * s3_t20 + s_phi2 * s3_t42;
+        let s3_t75 = s3_t23 + c_phi2 * s3_t42;
+        let s3_t76 = s_phi2 * s3_t21 + s_phi2 * s3_t42;
         let s3_t77 = fk_seg2_r10 * fk_seg2_pz + fk_seg2_r20 * fk_seg3_py;
         let s3_t78 = fk_seg2_r11 * fk_seg2_pz + fk_seg2_r21 * fk_seg3_py;
         let s3_t79 = fk_seg2_r20 * fk_seg2_px + fk_seg2_r00 * fk_seg3_pz;
         let s3_t80 = fk_seg2_r21 * fk_seg2_px + fk_seg2_r01 * fk_seg3_pz;
         let s3_t81 = fk_seg2_r00 * fk_seg2_py + fk_seg2_r10 * fk_seg3_px;
         let s3_t82 = fk_seg2_r01 * fk_seg2_py + fk_seg2_r11 * fk_seg3_px;
-        let s3_t83 = c_phi3 * s3_t23 + c_phi3 * s3_t59;
-        let s3_t84 = s_phi3 * s3_t23 + s_phi3 * s3_t59;
+        let s3_t83 = c_phi3 * s3_t24 + c_phi3 * s3_t59;
+        let s3_t84 = s_phi3 * s3_t24 + s_phi3 * s3_t59;
         [
             [
-                c_phi1 * (0.000128 * s0_t1 + s3_t21) + fk_seg1_py * s3_t26
-                    + s3_t17 * s3_t69 + fk_seg3_pz * s3_t25 + s3_t27 * s3_t70,
+                c_phi1 * (0.000128 * s0_t1 + s3_t22) + fk_seg1_py * s3_t27
+                    + s3_t17 * s3_t69 + s3_t19 * s3_t70 + fk_seg3_pz * s3_t26,
                 fk_seg1_pz * s3_t36 - 0.000128 * kappa1 * s3_t02 + fk_seg3_py * s3_t37
                     + fk_seg1_py * s3_t32 + fk_seg3_pz * s3_t31 + s3_t33 * s3_t70
                     + s3_t34 * s3_t69,
                 fk_seg1_r02 * s3_t43 + fk_seg1_r00 * s3_t75 + fk_seg1_r01 * s3_t76
-                    + fk_seg2_py * s3_t41 + s3_t16 * s3_t77 + fk_seg3_pz * s3_t40
-                    + s3_t18 * s3_t78,
+                    + fk_seg2_py * s3_t41 + s3_t16 * s3_t77 + s3_t18 * s3_t78
+                    + fk_seg3_pz * s3_t40,
                 fk_seg2_pz * s3_t54 + fk_seg3_py * s3_t55 + fk_seg1_r00 * s3_t57
                     + fk_seg1_r01 * s3_t58 + fk_seg2_py * s3_t50 + fk_seg3_pz * s3_t49
                     + s3_t51 * s3_t77 + s3_t52 * s3_t78,
@@ -517,14 +517,14 @@ pub mod f64 {
                 fk_seg2_r00 * s3_t67 + fk_seg2_r01 * s3_t68,
             ],
             [
-                0.000128 * s3_t02 + s_phi1 * s3_t21 + fk_seg1_pz * s3_t24
-                    + s3_t17 * s3_t71 + fk_seg3_px * s3_t26 + s3_t27 * s3_t72,
+                0.000128 * s3_t02 + s_phi1 * s3_t22 + fk_seg1_pz * s3_t25
+                    + s3_t17 * s3_t71 + s3_t19 * s3_t72 + fk_seg3_px * s3_t27,
                 c_phi1 * s0_t3 + fk_seg1_px * s3_t37 + fk_seg3_pz * s3_t38
                     + fk_seg1_pz * s3_t30 + fk_seg3_px * s3_t32 + s3_t33 * s3_t72
                     + s3_t34 * s3_t71,
                 fk_seg1_r12 * s3_t43 + fk_seg1_r10 * s3_t75 + fk_seg1_r11 * s3_t76
-                    + fk_seg2_pz * s3_t39 + s3_t16 * s3_t79 + fk_seg3_px * s3_t41
-                    + s3_t18 * s3_t80,
+                    + fk_seg2_pz * s3_t39 + s3_t16 * s3_t79 + s3_t18 * s3_t80
+                    + fk_seg3_px * s3_t41,
                 fk_seg2_px * s3_t55 + fk_seg3_pz * s3_t56 + fk_seg1_r10 * s3_t57
                     + fk_seg1_r11 * s3_t58 + fk_seg2_pz * s3_t48 + fk_seg3_px * s3_t50
                     + s3_t51 * s3_t79 + s3_t52 * s3_t80,
@@ -532,13 +532,13 @@ pub mod f64 {
                 fk_seg2_r10 * s3_t67 + fk_seg2_r11 * s3_t68,
             ],
             [
-                fk_seg1_px * s3_t25 - 4.096e-6 * kappa1 * s3_t03 + s3_t17 * s3_t73
-                    + fk_seg3_py * s3_t24 + s3_t27 * s3_t74,
+                fk_seg1_px * s3_t26 - 4.096e-6 * kappa1 * s3_t03 + s3_t17 * s3_t73
+                    + s3_t19 * s3_t74 + fk_seg3_py * s3_t25,
                 fk_seg1_py * s3_t38 + fk_seg3_px * s3_t36 + fk_seg1_px * s3_t31
                     + fk_seg3_py * s3_t30 + s3_t33 * s3_t74 + s3_t34 * s3_t73,
                 fk_seg1_r22 * s3_t43 + fk_seg1_r20 * s3_t75 + fk_seg1_r21 * s3_t76
-                    + fk_seg2_px * s3_t40 + s3_t16 * s3_t81 + fk_seg3_py * s3_t39
-                    + s3_t18 * s3_t82,
+                    + fk_seg2_px * s3_t40 + s3_t16 * s3_t81 + s3_t18 * s3_t82
+                    + fk_seg3_py * s3_t39,
                 fk_seg2_py * s3_t56 + fk_seg3_px * s3_t54 + fk_seg1_r20 * s3_t57
                     + fk_seg1_r21 * s3_t58 + fk_seg2_px * s3_t49 + fk_seg3_py * s3_t48
                     + s3_t51 * s3_t81 + s3_t52 * s3_t82,
@@ -546,7 +546,7 @@ pub mod f64 {
                 fk_seg2_r20 * s3_t67 + fk_seg2_r21 * s3_t68,
             ],
             [
-                s3_t24,
+                s3_t25,
                 s3_t30,
                 s3_t39,
                 s3_t48,
@@ -554,7 +554,7 @@ pub mod f64 {
                 fk_seg3_r00 * s3_t62 + fk_seg3_r01 * s3_t64 + fk_seg3_r02 * s3_t66,
             ],
             [
-                s3_t25,
+                s3_t26,
                 s3_t31,
                 s3_t40,
                 s3_t49,
@@ -562,7 +562,7 @@ pub mod f64 {
                 fk_seg3_r10 * s3_t62 + fk_seg3_r11 * s3_t64 + fk_seg3_r12 * s3_t66,
             ],
             [
-                s3_t26,
+                s3_t27,
                 s3_t32,
                 s3_t41,
                 s3_t50,
@@ -575,11 +575,11 @@ pub mod f64 {
     ///
     /// Returns `Jdot` (6 x 6, row-major; rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6 angular, base-frame coordinates); column `k` belongs to `q[k]`.
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (2332 ops for this part; the derivatives of the expanded Jacobian would take 7124).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (2190 ops for this part; the derivatives of the expanded Jacobian would take 7064).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 2332 (864 add, 1444 mul, 0 div, 6 trig, 0 sqrt, 18 special).
+    /// Operation count after CSE: 2190 (635 add, 1531 mul, 0 div, 6 trig, 0 sqrt, 18 special).
     ///
     /// # Arguments
     ///
@@ -618,854 +618,777 @@ pub mod f64 {
         let s1_t01 = s1_t00 * s1_t00;
         let s1_t02 = sphj0(0.006 * kappa2);
         let s1_t03 = 0.006 * s1_t02;
-        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
-        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
-        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
-        let s1_t07 = kappa2 * s1_t02;
-        let s1_t08 = -0.006 * s1_t07;
-        let s1_t09 = c_phi2 * s1_t08;
-        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
-        let s1_t11 = s_phi2 * s1_t08;
-        let s1_t12 = 0.006 * s1_t07;
-        let s1_t13 = c_phi2 * s1_t12;
-        let s1_t14 = s_phi2 * s1_t12;
-        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
-        let s1_t16 = c_phi2 * s1_t15;
-        let s1_t17 = s_phi2 * s1_t15;
-        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
-            + fk_seg1_r02 * s1_t09;
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
-            + fk_seg1_r02 * s1_t11;
-        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
-            + fk_seg1_r02 * s1_t04;
-        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
-            + fk_seg1_r12 * s1_t09;
-        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
-            + fk_seg1_r12 * s1_t11;
-        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
-            + fk_seg1_r12 * s1_t04;
-        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
-            + fk_seg1_r22 * s1_t09;
-        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
-            + fk_seg1_r22 * s1_t11;
-        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
-            + fk_seg1_r22 * s1_t04;
-        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
-            + s1_t03 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
-            + s1_t03 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
-            + s1_t03 * fk_seg1_r22;
+        let s1_t04 = s1_t01 * kappa2 * kappa2;
+        let s1_t05 = -1.8e-5 * s1_t04;
+        let s1_t06 = c_phi2 * c_phi2 * s1_t05;
+        let s1_t07 = s_phi2 * s_phi2 * s1_t05;
+        let s1_t08 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
+        let s1_t09 = c_phi2 * fk_seg1_r10 + s_phi2 * fk_seg1_r11;
+        let s1_t10 = c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21;
+        let s1_t11 = 1.8e-5 * s1_t04;
+        let s1_t12 = s_phi2 * s1_t11;
+        let s1_t13 = kappa2 * s1_t03;
+        let s1_t14 = fk_seg1_r02 * s1_t13;
+        let s1_t15 = c_phi2 * s1_t11;
+        let s1_t16 = fk_seg1_r12 * s1_t13;
+        let s1_t17 = fk_seg1_r22 * s1_t13;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t06
+            - c_phi2 * (fk_seg1_r01 * s1_t12 + s1_t14);
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r01 * s1_t07
+            - s_phi2 * (s1_t14 + fk_seg1_r00 * s1_t15);
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t05
+            + kappa2 * 0.006 * s1_t02 * s1_t08;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t06
+            - c_phi2 * (fk_seg1_r11 * s1_t12 + s1_t16);
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r11 * s1_t07
+            - s_phi2 * (s1_t16 + fk_seg1_r10 * s1_t15);
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t05
+            + kappa2 * 0.006 * s1_t02 * s1_t09;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t06
+            - c_phi2 * (fk_seg1_r21 * s1_t12 + s1_t17);
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r21 * s1_t07
+            - s_phi2 * (s1_t17 + fk_seg1_r20 * s1_t15);
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t05
+            + kappa2 * 0.006 * s1_t02 * s1_t10;
+        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t08;
+        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t09;
+        let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t10;
         let (s_phi3, c_phi3) = libm::sincos(phi3);
         let s2_t00 = sphj0(0.03 * kappa3);
         let s2_t01 = s2_t00 * s2_t00;
         let s2_t02 = sphj0(0.06 * kappa3);
         let s2_t03 = 0.06 * s2_t02;
-        let s2_t04 = -0.0018 * s2_t01 * kappa3 * kappa3;
-        let s2_t05 = c_phi3 * c_phi3 * s2_t04;
-        let s2_t06 = s2_t04 * c_phi3 * s_phi3;
-        let s2_t07 = kappa3 * s2_t02;
-        let s2_t08 = -0.06 * s2_t07;
-        let s2_t09 = c_phi3 * s2_t08;
-        let s2_t10 = s_phi3 * s_phi3 * s2_t04;
-        let s2_t11 = s_phi3 * s2_t08;
-        let s2_t12 = 0.06 * s2_t07;
-        let s2_t13 = c_phi3 * s2_t12;
-        let s2_t14 = s_phi3 * s2_t12;
-        let s2_t15 = 0.0018 * kappa3 * s2_t01;
-        let s2_t16 = c_phi3 * s2_t15;
-        let s2_t17 = s_phi3 * s2_t15;
-        let fk_seg3_r00 = fk_seg2_r00 + fk_seg2_r00 * s2_t05 + fk_seg2_r01 * s2_t06
-            + fk_seg2_r02 * s2_t09;
-        let fk_seg3_r01 = fk_seg2_r01 + fk_seg2_r00 * s2_t06 + fk_seg2_r01 * s2_t10
-            + fk_seg2_r02 * s2_t11;
-        let fk_seg3_r02 = fk_seg2_r02 + fk_seg2_r00 * s2_t13 + fk_seg2_r01 * s2_t14
-            + fk_seg2_r02 * s2_t04;
-        let fk_seg3_r10 = fk_seg2_r10 + fk_seg2_r10 * s2_t05 + fk_seg2_r11 * s2_t06
-            + fk_seg2_r12 * s2_t09;
-        let fk_seg3_r11 = fk_seg2_r11 + fk_seg2_r10 * s2_t06 + fk_seg2_r11 * s2_t10
-            + fk_seg2_r12 * s2_t11;
-        let fk_seg3_r12 = fk_seg2_r12 + fk_seg2_r10 * s2_t13 + fk_seg2_r11 * s2_t14
-            + fk_seg2_r12 * s2_t04;
-        let fk_seg3_r20 = fk_seg2_r20 + fk_seg2_r20 * s2_t05 + fk_seg2_r21 * s2_t06
-            + fk_seg2_r22 * s2_t09;
-        let fk_seg3_r21 = fk_seg2_r21 + fk_seg2_r20 * s2_t06 + fk_seg2_r21 * s2_t10
-            + fk_seg2_r22 * s2_t11;
-        let fk_seg3_r22 = fk_seg2_r22 + fk_seg2_r20 * s2_t13 + fk_seg2_r21 * s2_t14
-            + fk_seg2_r22 * s2_t04;
-        let fk_seg3_px = fk_seg2_px + fk_seg2_r00 * s2_t16 + fk_seg2_r01 * s2_t17
-            + s2_t03 * fk_seg2_r02;
-        let fk_seg3_py = fk_seg2_py + fk_seg2_r10 * s2_t16 + fk_seg2_r11 * s2_t17
-            + s2_t03 * fk_seg2_r12;
-        let fk_seg3_pz = fk_seg2_pz + fk_seg2_r20 * s2_t16 + fk_seg2_r21 * s2_t17
-            + s2_t03 * fk_seg2_r22;
+        let s2_t04 = s2_t01 * kappa3 * kappa3;
+        let s2_t05 = -0.0018 * s2_t04;
+        let s2_t06 = c_phi3 * c_phi3 * s2_t05;
+        let s2_t07 = s_phi3 * s_phi3 * s2_t05;
+        let s2_t08 = c_phi3 * fk_seg2_r00 + s_phi3 * fk_seg2_r01;
+        let s2_t09 = c_phi3 * fk_seg2_r10 + s_phi3 * fk_seg2_r11;
+        let s2_t10 = c_phi3 * fk_seg2_r20 + s_phi3 * fk_seg2_r21;
+        let s2_t11 = 0.0018 * s2_t04;
+        let s2_t12 = s_phi3 * s2_t11;
+        let s2_t13 = kappa3 * s2_t03;
+        let s2_t14 = fk_seg2_r02 * s2_t13;
+        let s2_t15 = c_phi3 * s2_t11;
+        let s2_t16 = fk_seg2_r12 * s2_t13;
+        let s2_t17 = fk_seg2_r22 * s2_t13;
+        let fk_seg3_r00 = fk_seg2_r00 + fk_seg2_r00 * s2_t06
+            - c_phi3 * (fk_seg2_r01 * s2_t12 + s2_t14);
+        let fk_seg3_r01 = fk_seg2_r01 + fk_seg2_r01 * s2_t07
+            - s_phi3 * (s2_t14 + fk_seg2_r00 * s2_t15);
+        let fk_seg3_r02 = fk_seg2_r02 + fk_seg2_r02 * s2_t05
+            + kappa3 * 0.06 * s2_t02 * s2_t08;
+        let fk_seg3_r10 = fk_seg2_r10 + fk_seg2_r10 * s2_t06
+            - c_phi3 * (fk_seg2_r11 * s2_t12 + s2_t16);
+        let fk_seg3_r11 = fk_seg2_r11 + fk_seg2_r11 * s2_t07
+            - s_phi3 * (s2_t16 + fk_seg2_r10 * s2_t15);
+        let fk_seg3_r12 = fk_seg2_r12 + fk_seg2_r12 * s2_t05
+            + kappa3 * 0.06 * s2_t02 * s2_t09;
+        let fk_seg3_r20 = fk_seg2_r20 + fk_seg2_r20 * s2_t06
+            - c_phi3 * (fk_seg2_r21 * s2_t12 + s2_t17);
+        let fk_seg3_r21 = fk_seg2_r21 + fk_seg2_r21 * s2_t07
+            - s_phi3 * (s2_t17 + fk_seg2_r20 * s2_t15);
+        let fk_seg3_r22 = fk_seg2_r22 + fk_seg2_r22 * s2_t05
+            + kappa3 * 0.06 * s2_t02 * s2_t10;
+        let fk_seg3_px = fk_seg2_px + s2_t03 * fk_seg2_r02
+            + kappa3 * s2_t01 * 0.0018 * s2_t08;
+        let fk_seg3_py = fk_seg2_py + s2_t03 * fk_seg2_r12
+            + kappa3 * s2_t01 * 0.0018 * s2_t09;
+        let fk_seg3_pz = fk_seg2_pz + s2_t03 * fk_seg2_r22
+            + kappa3 * s2_t01 * 0.0018 * s2_t10;
         // dt_: time derivatives
-        let s3_t00 = 0.016 * s0_t2;
-        let s3_t01 = kappa1 * kappa1;
-        let s3_t02 = c_phi1 * c_phi1;
-        let s3_t03 = s_phi1 * s_phi1;
-        let s3_t04 = sphj1(0.008 * kappa1);
+        let s3_t00 = kappa1 * kappa1;
+        let s3_t01 = c_phi1 * c_phi1;
+        let s3_t02 = s_phi1 * s_phi1;
+        let s3_t03 = sphj1(0.008 * kappa1);
+        let s3_t04 = c_phi1 * s0_t1;
         let s3_t05 = sphj1(0.016 * kappa1);
         let s3_t06 = kappa1 * s0_t1;
-        let s3_t07 = 0.000128 * s0_t1;
-        let s3_t08 = -0.016 * s0_t2;
-        let s3_t09 = -4.096e-6 * s3_t05;
-        let s3_t10 = c_phi1 * phi1_d;
-        let s3_t11 = s_phi1 * phi1_d;
-        let s3_t12 = c_phi1 * s3_t01;
-        let s3_t13 = s0_t0 * s3_t04;
-        let s3_t14 = -1.6384e-8 * s3_t13;
-        let s3_t15 = s_phi1 * s3_t01;
-        let s3_t16 = s3_t11 * s0_t1 * s3_t12;
-        let s3_t17 = 4.096e-6 * s3_t05;
-        let s3_t18 = s3_t13 * 1.6384e-8 * kappa1 * kappa1 * kappa1 - 0.000256 * s3_t06;
-        let s3_t19 = phi1_d * (s3_t02 * s0_t6 + s3_t01 * s3_t03 * s3_t07)
-            + kappa1_d * c_phi1 * s_phi1 * s3_t18;
-        let dt_fk_seg1_r00 = 0.000256 * s3_t16 + kappa1_d * s3_t02 * s3_t18;
-        let dt_fk_seg1_r01 = s3_t19;
-        let dt_fk_seg1_r02 = kappa1_d * (c_phi1 * s3_t00 + s3_t09 * s3_t12)
-            + s0_t8 * s3_t11;
-        let dt_fk_seg1_r10 = s3_t19;
-        let dt_fk_seg1_r11 = kappa1_d * s3_t03 * s3_t18 - 0.000256 * s3_t16;
-        let dt_fk_seg1_r12 = kappa1_d * (s_phi1 * s3_t00 + s3_t09 * s3_t15)
-            + s0_t5 * s3_t10;
-        let dt_fk_seg1_r20 = kappa1_d * (c_phi1 * s3_t08 + s3_t12 * s3_t17)
-            + s0_t5 * s3_t11;
-        let dt_fk_seg1_r21 = kappa1_d * (s_phi1 * s3_t08 + s3_t15 * s3_t17)
-            + s0_t8 * s3_t10;
-        let dt_fk_seg1_r22 = kappa1_d * s3_t18;
-        let dt_fk_seg1_px = kappa1_d * (c_phi1 * s3_t07 + s3_t12 * s3_t14)
-            - 0.000128 * s3_t06 * s3_t11;
-        let dt_fk_seg1_py = kappa1_d * (s_phi1 * s3_t07 + s3_t14 * s3_t15)
-            + 0.000128 * s3_t06 * s3_t10;
-        let dt_fk_seg1_pz = kappa1 * kappa1_d * s3_t09;
+        let s3_t07 = -0.000128 * s0_t1;
+        let s3_t08 = -4.096e-6 * s3_t05;
+        let s3_t09 = s0_t0 * s3_t03;
+        let s3_t10 = kappa1 * kappa1 * kappa1 * s3_t09;
+        let s3_t11 = 0.000256 * s3_t06 - 1.6384e-8 * s3_t10;
+        let s3_t12 = s_phi1 * s3_t00 * s3_t04 * phi1_d;
+        let s3_t13 = kappa1 * phi1_d;
+        let s3_t14 = s0_t2 * s3_t13;
+        let s3_t15 = -0.016 * s3_t14;
+        let s3_t16 = 0.016 * s3_t14;
+        let s3_t17 = s3_t07 + 1.6384e-8 * s3_t00 * s3_t09;
+        let s3_t18 = 0.016 * s0_t2 + s3_t00 * s3_t08;
+        let s3_t19 = c_phi1 * s3_t18;
+        let s3_t20 = s_phi1 * s3_t18;
+        let s3_t21 = phi1_d * -s0_t1 * 0.000128 * s3_t00 * (s3_t01 - s3_t02)
+            + kappa1_d * -c_phi1 * s_phi1 * s3_t11;
+        let dt_fk_seg1_r00 = 0.000256 * s3_t12 + kappa1_d * -s3_t01 * s3_t11;
+        let dt_fk_seg1_r01 = s3_t21;
+        let dt_fk_seg1_r02 = s_phi1 * s3_t15 + kappa1_d * s3_t19;
+        let dt_fk_seg1_r10 = s3_t21;
+        let dt_fk_seg1_r11 = kappa1_d * -s3_t02 * s3_t11 - 0.000256 * s3_t12;
+        let dt_fk_seg1_r12 = c_phi1 * s3_t16 + kappa1_d * s3_t20;
+        let dt_fk_seg1_r20 = s_phi1 * s3_t16 + kappa1_d * -s3_t19;
+        let dt_fk_seg1_r21 = c_phi1 * s3_t15 + kappa1_d * -s3_t20;
+        let dt_fk_seg1_r22 = kappa1_d * (1.6384e-8 * s3_t10 - 0.000256 * s3_t06);
+        let dt_fk_seg1_px = s_phi1 * s3_t07 * s3_t13 + kappa1_d * -c_phi1 * s3_t17;
+        let dt_fk_seg1_py = 0.000128 * s3_t04 * s3_t13 + kappa1_d * -s_phi1 * s3_t17;
+        let dt_fk_seg1_pz = kappa1 * kappa1_d * s3_t08;
         let s4_t00 = kappa2 * kappa2;
         let s4_t01 = c_phi2 * c_phi2;
         let s4_t02 = s_phi2 * s_phi2;
-        let s4_t03 = s1_t01 * s4_t00;
-        let s4_t04 = sphj1(0.003 * kappa2);
-        let s4_t05 = sphj1(0.006 * kappa2);
-        let s4_t06 = -0.006 * s_phi2;
-        let s4_t07 = c_phi2 * s_phi2;
-        let s4_t08 = kappa2 * s1_t01;
-        let s4_t09 = 1.8e-5 * c_phi2;
-        let s4_t10 = 1.8e-5 * s_phi2;
-        let s4_t11 = s4_t03 * s4_t07;
-        let s4_t12 = -0.006 * c_phi2;
-        let s4_t13 = -2.16e-7 * kappa2 * s4_t05;
-        let s4_t14 = s1_t07 * s4_t12;
-        let s4_t15 = s4_t06 * s1_t07;
-        let s4_t16 = s4_t08 * s4_t09;
-        let s4_t17 = s1_t05 + 1.0;
-        let s4_t18 = s1_t10 + 1.0;
-        let s4_t19 = s1_t04 + 1.0;
-        let s4_t20 = s1_t00 * s4_t04;
-        let s4_t21 = s4_t20 * -3.24e-10 * s4_t00;
-        let s4_t22 = s4_t08 * -1.8e-5 * s_phi2;
-        let s4_t23 = s4_t20 * 3.24e-10 * kappa2 * kappa2 * kappa2;
-        let s4_t24 = -3.6e-5 * s4_t08;
-        let s4_t25 = s4_t00 * s4_t05;
-        let s4_t26 = c_phi2 * s4_t25;
-        let s4_t27 = 3.6e-5 * s4_t11;
-        let s4_t28 = s_phi2 * s4_t25;
-        let s4_t29 = -3.6e-5 * s4_t11;
-        let s4_t30 = s4_t08 * s4_t10;
-        let s4_t31 = s1_t01 * s4_t09 + c_phi2 * s4_t21;
-        let s4_t32 = s1_t01 * s4_t10 + s_phi2 * s4_t21;
-        let s4_t33 = s4_t01 * s4_t23 + s4_t01 * s4_t24;
-        let s4_t34 = s4_t07 * s4_t23 + s4_t07 * s4_t24;
-        let s4_t35 = s1_t02 * s4_t12 + 2.16e-7 * s4_t26;
-        let s4_t36 = s1_t05 + s4_t03 * 1.8e-5 * s4_t02;
-        let s4_t37 = s4_t02 * s4_t23 + s4_t02 * s4_t24;
-        let s4_t38 = s1_t02 * s4_t06 + 2.16e-7 * s4_t28;
-        let s4_t39 = c_phi2 * s1_t03 - 2.16e-7 * s4_t26;
-        let s4_t40 = s_phi2 * s1_t03 - 2.16e-7 * s4_t28;
-        let s4_t41 = s4_t23 + s4_t24;
-        let dt_fk_seg2_r00 = dt_fk_seg1_r00 * s4_t17 + s1_t06 * dt_fk_seg1_r01
-            + s4_t14 * dt_fk_seg1_r02
-            + kappa2_d
-                * (fk_seg1_r00 * s4_t33 + fk_seg1_r01 * s4_t34 + fk_seg1_r02 * s4_t35)
+        let s4_t03 = sphj1(0.003 * kappa2);
+        let s4_t04 = sphj1(0.006 * kappa2);
+        let s4_t05 = kappa2 * s1_t02;
+        let s4_t06 = 0.006 * s4_t05;
+        let s4_t07 = s_phi2 * s4_t06;
+        let s4_t08 = s4_t05 * -0.006 * c_phi2;
+        let s4_t09 = c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00;
+        let s4_t10 = c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10;
+        let s4_t11 = c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20;
+        let s4_t12 = -2.16e-7 * s4_t04;
+        let s4_t13 = s1_t06 + 1.0;
+        let s4_t14 = s1_t07 + 1.0;
+        let s4_t15 = s1_t05 + 1.0;
+        let s4_t16 = s1_t00 * s4_t03;
+        let s4_t17 = kappa2 * s4_t12;
+        let s4_t18 = c_phi2 * dt_fk_seg1_r00 + s_phi2 * dt_fk_seg1_r01;
+        let s4_t19 = c_phi2 * dt_fk_seg1_r10 + s_phi2 * dt_fk_seg1_r11;
+        let s4_t20 = c_phi2 * dt_fk_seg1_r20 + s_phi2 * dt_fk_seg1_r21;
+        let s4_t21 = 3.6e-5 * c_phi2 * s_phi2;
+        let s4_t22 = s4_t01 - s4_t02;
+        let s4_t23 = 3.24e-10 * s4_t00 * s4_t16 - 1.8e-5 * s1_t01;
+        let s4_t24 = 3.6e-5 * kappa2 * s1_t01
+            - 3.24e-10 * kappa2 * kappa2 * kappa2 * s4_t16;
+        let s4_t25 = fk_seg1_r01 * s4_t24;
+        let s4_t26 = s1_t03 + s4_t00 * s4_t12;
+        let s4_t27 = fk_seg1_r02 * s4_t26;
+        let s4_t28 = fk_seg1_r00 * s4_t24;
+        let s4_t29 = s4_t06 * dt_fk_seg1_r02;
+        let s4_t30 = fk_seg1_r11 * s4_t24;
+        let s4_t31 = fk_seg1_r12 * s4_t26;
+        let s4_t32 = fk_seg1_r10 * s4_t24;
+        let s4_t33 = s4_t06 * dt_fk_seg1_r12;
+        let s4_t34 = fk_seg1_r21 * s4_t24;
+        let s4_t35 = fk_seg1_r22 * s4_t26;
+        let s4_t36 = fk_seg1_r20 * s4_t24;
+        let s4_t37 = s4_t06 * dt_fk_seg1_r22;
+        let dt_fk_seg2_r00 = dt_fk_seg1_r00 * s4_t13
+            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t25 + s4_t27) - s4_t01 * s4_t28)
             + phi2_d
-                * (fk_seg1_r00 * s4_t27 + fk_seg1_r02 * s1_t14 + fk_seg1_r01 * s4_t36);
-        let dt_fk_seg2_r01 = s1_t06 * dt_fk_seg1_r00 + dt_fk_seg1_r01 * s4_t18
-            + s4_t15 * dt_fk_seg1_r02
-            + kappa2_d
-                * (fk_seg1_r00 * s4_t34 + fk_seg1_r01 * s4_t37 + fk_seg1_r02 * s4_t38)
+                * (fk_seg1_r02 * s4_t07
+                    + s1_t01 * s4_t00
+                        * (fk_seg1_r00 * s4_t21 - 1.8e-5 * fk_seg1_r01 * s4_t22))
+            - c_phi2 * (s1_t12 * dt_fk_seg1_r01 + s4_t29);
+        let dt_fk_seg2_r01 = dt_fk_seg1_r01 * s4_t14
+            + kappa2_d * (-s_phi2 * (s4_t27 + c_phi2 * s4_t28) - s4_t02 * s4_t25)
             + phi2_d
-                * (fk_seg1_r02 * s1_t09 + fk_seg1_r01 * s4_t29 + fk_seg1_r00 * s4_t36);
-        let dt_fk_seg2_r02 = phi2_d * (fk_seg1_r00 * s4_t15 + fk_seg1_r01 * s1_t13)
-            + s1_t13 * dt_fk_seg1_r00 + s1_t14 * dt_fk_seg1_r01 + dt_fk_seg1_r02 * s4_t19
+                * (fk_seg1_r02 * s4_t08
+                    - s1_t01 * s4_t00
+                        * (1.8e-5 * fk_seg1_r00 * s4_t22 + fk_seg1_r01 * s4_t21))
+            - s_phi2 * (s4_t29 + s1_t15 * dt_fk_seg1_r00);
+        let dt_fk_seg2_r02 = dt_fk_seg1_r02 * s4_t15
+            + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t09
+            + kappa2 * 0.006 * s1_t02 * s4_t18
             + kappa2_d
-                * (fk_seg1_r00 * s4_t39 + fk_seg1_r01 * s4_t40 + fk_seg1_r02 * s4_t41);
-        let dt_fk_seg2_r10 = dt_fk_seg1_r10 * s4_t17 + s1_t06 * dt_fk_seg1_r11
-            + s4_t14 * dt_fk_seg1_r12
-            + kappa2_d
-                * (fk_seg1_r10 * s4_t33 + fk_seg1_r11 * s4_t34 + fk_seg1_r12 * s4_t35)
+                * (0.006 * s1_t02 * s1_t08 - s4_t00 * s4_t04 * 2.16e-7 * s1_t08
+                    - fk_seg1_r02 * s4_t24);
+        let dt_fk_seg2_r10 = dt_fk_seg1_r10 * s4_t13
+            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t30 + s4_t31) - s4_t01 * s4_t32)
             + phi2_d
-                * (fk_seg1_r10 * s4_t27 + fk_seg1_r12 * s1_t14 + fk_seg1_r11 * s4_t36);
-        let dt_fk_seg2_r11 = s1_t06 * dt_fk_seg1_r10 + dt_fk_seg1_r11 * s4_t18
-            + s4_t15 * dt_fk_seg1_r12
-            + kappa2_d
-                * (fk_seg1_r10 * s4_t34 + fk_seg1_r11 * s4_t37 + fk_seg1_r12 * s4_t38)
+                * (fk_seg1_r12 * s4_t07
+                    + s1_t01 * s4_t00
+                        * (fk_seg1_r10 * s4_t21 - 1.8e-5 * fk_seg1_r11 * s4_t22))
+            - c_phi2 * (s1_t12 * dt_fk_seg1_r11 + s4_t33);
+        let dt_fk_seg2_r11 = dt_fk_seg1_r11 * s4_t14
+            + kappa2_d * (-s_phi2 * (s4_t31 + c_phi2 * s4_t32) - s4_t02 * s4_t30)
             + phi2_d
-                * (fk_seg1_r12 * s1_t09 + fk_seg1_r11 * s4_t29 + fk_seg1_r10 * s4_t36);
-        let dt_fk_seg2_r12 = phi2_d * (fk_seg1_r10 * s4_t15 + fk_seg1_r11 * s1_t13)
-            + s1_t13 * dt_fk_seg1_r10 + s1_t14 * dt_fk_seg1_r11 + dt_fk_seg1_r12 * s4_t19
+                * (fk_seg1_r12 * s4_t08
+                    - s1_t01 * s4_t00
+                        * (1.8e-5 * fk_seg1_r10 * s4_t22 + fk_seg1_r11 * s4_t21))
+            - s_phi2 * (s4_t33 + s1_t15 * dt_fk_seg1_r10);
+        let dt_fk_seg2_r12 = dt_fk_seg1_r12 * s4_t15
+            + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t10
+            + kappa2 * 0.006 * s1_t02 * s4_t19
             + kappa2_d
-                * (fk_seg1_r10 * s4_t39 + fk_seg1_r11 * s4_t40 + fk_seg1_r12 * s4_t41);
-        let dt_fk_seg2_r20 = dt_fk_seg1_r20 * s4_t17 + s1_t06 * dt_fk_seg1_r21
-            + s4_t14 * dt_fk_seg1_r22
-            + kappa2_d
-                * (fk_seg1_r20 * s4_t33 + fk_seg1_r21 * s4_t34 + fk_seg1_r22 * s4_t35)
+                * (0.006 * s1_t02 * s1_t09 - s4_t00 * s4_t04 * 2.16e-7 * s1_t09
+                    - fk_seg1_r12 * s4_t24);
+        let dt_fk_seg2_r20 = dt_fk_seg1_r20 * s4_t13
+            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t34 + s4_t35) - s4_t01 * s4_t36)
             + phi2_d
-                * (fk_seg1_r20 * s4_t27 + fk_seg1_r22 * s1_t14 + fk_seg1_r21 * s4_t36);
-        let dt_fk_seg2_r21 = s1_t06 * dt_fk_seg1_r20 + dt_fk_seg1_r21 * s4_t18
-            + s4_t15 * dt_fk_seg1_r22
-            + kappa2_d
-                * (fk_seg1_r20 * s4_t34 + fk_seg1_r21 * s4_t37 + fk_seg1_r22 * s4_t38)
+                * (fk_seg1_r22 * s4_t07
+                    + s1_t01 * s4_t00
+                        * (fk_seg1_r20 * s4_t21 - 1.8e-5 * fk_seg1_r21 * s4_t22))
+            - c_phi2 * (s1_t12 * dt_fk_seg1_r21 + s4_t37);
+        let dt_fk_seg2_r21 = dt_fk_seg1_r21 * s4_t14
+            + kappa2_d * (-s_phi2 * (s4_t35 + c_phi2 * s4_t36) - s4_t02 * s4_t34)
             + phi2_d
-                * (fk_seg1_r22 * s1_t09 + fk_seg1_r21 * s4_t29 + fk_seg1_r20 * s4_t36);
-        let dt_fk_seg2_r22 = phi2_d * (fk_seg1_r20 * s4_t15 + fk_seg1_r21 * s1_t13)
-            + s1_t13 * dt_fk_seg1_r20 + s1_t14 * dt_fk_seg1_r21 + dt_fk_seg1_r22 * s4_t19
+                * (fk_seg1_r22 * s4_t08
+                    - s1_t01 * s4_t00
+                        * (1.8e-5 * fk_seg1_r20 * s4_t22 + fk_seg1_r21 * s4_t21))
+            - s_phi2 * (s4_t37 + s1_t15 * dt_fk_seg1_r20);
+        let dt_fk_seg2_r22 = dt_fk_seg1_r22 * s4_t15
+            + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t11
+            + kappa2 * 0.006 * s1_t02 * s4_t20
             + kappa2_d
-                * (fk_seg1_r20 * s4_t39 + fk_seg1_r21 * s4_t40 + fk_seg1_r22 * s4_t41);
-        let dt_fk_seg2_px = dt_fk_seg1_px
-            + phi2_d * (fk_seg1_r00 * s4_t22 + fk_seg1_r01 * s4_t16)
-            + s4_t16 * dt_fk_seg1_r00 + dt_fk_seg1_r01 * s4_t30 + s1_t03 * dt_fk_seg1_r02
+                * (0.006 * s1_t02 * s1_t10 - s4_t00 * s4_t04 * 2.16e-7 * s1_t10
+                    - fk_seg1_r22 * s4_t24);
+        let dt_fk_seg2_px = dt_fk_seg1_px + s1_t03 * dt_fk_seg1_r02
+            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t09
+            + kappa2 * s1_t01 * 1.8e-5 * s4_t18
             + kappa2_d
-                * (fk_seg1_r02 * s4_t13 + fk_seg1_r00 * s4_t31 + fk_seg1_r01 * s4_t32);
-        let dt_fk_seg2_py = dt_fk_seg1_py
-            + phi2_d * (fk_seg1_r10 * s4_t22 + fk_seg1_r11 * s4_t16)
-            + s4_t16 * dt_fk_seg1_r10 + dt_fk_seg1_r11 * s4_t30 + s1_t03 * dt_fk_seg1_r12
+                * (fk_seg1_r02 * s4_t17 - c_phi2 * fk_seg1_r00 * s4_t23
+                    - s_phi2 * fk_seg1_r01 * s4_t23);
+        let dt_fk_seg2_py = dt_fk_seg1_py + s1_t03 * dt_fk_seg1_r12
+            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t10
+            + kappa2 * s1_t01 * 1.8e-5 * s4_t19
             + kappa2_d
-                * (fk_seg1_r12 * s4_t13 + fk_seg1_r10 * s4_t31 + fk_seg1_r11 * s4_t32);
-        let dt_fk_seg2_pz = dt_fk_seg1_pz
-            + phi2_d * (fk_seg1_r20 * s4_t22 + fk_seg1_r21 * s4_t16)
-            + s4_t16 * dt_fk_seg1_r20 + dt_fk_seg1_r21 * s4_t30 + s1_t03 * dt_fk_seg1_r22
+                * (fk_seg1_r12 * s4_t17 - c_phi2 * fk_seg1_r10 * s4_t23
+                    - s_phi2 * fk_seg1_r11 * s4_t23);
+        let dt_fk_seg2_pz = dt_fk_seg1_pz + s1_t03 * dt_fk_seg1_r22
+            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t11
+            + kappa2 * s1_t01 * 1.8e-5 * s4_t20
             + kappa2_d
-                * (fk_seg1_r22 * s4_t13 + fk_seg1_r20 * s4_t31 + fk_seg1_r21 * s4_t32);
+                * (fk_seg1_r22 * s4_t17 - c_phi2 * fk_seg1_r20 * s4_t23
+                    - s_phi2 * fk_seg1_r21 * s4_t23);
         let s5_t00 = kappa3 * kappa3;
         let s5_t01 = c_phi3 * c_phi3;
         let s5_t02 = s_phi3 * s_phi3;
-        let s5_t03 = s2_t01 * s5_t00;
-        let s5_t04 = sphj1(0.03 * kappa3);
-        let s5_t05 = sphj1(0.06 * kappa3);
-        let s5_t06 = -0.06 * s_phi3;
-        let s5_t07 = c_phi3 * s_phi3;
-        let s5_t08 = kappa3 * s2_t01;
-        let s5_t09 = s5_t03 * s5_t07;
-        let s5_t10 = 0.0018 * c_phi3;
-        let s5_t11 = 0.0018 * s_phi3;
-        let s5_t12 = -0.000216 * kappa3 * s5_t05;
-        let s5_t13 = s2_t05 + 1.0;
-        let s5_t14 = s2_t10 + 1.0;
-        let s5_t15 = s2_t04 + 1.0;
-        let s5_t16 = s2_t00 * s5_t04;
-        let s5_t17 = s5_t16 * -3.24e-6 * s5_t00;
-        let s5_t18 = s5_t08 * -0.0018 * s_phi3;
-        let s5_t19 = s5_t08 * s5_t10;
-        let s5_t20 = s5_t16 * 3.24e-6 * kappa3 * kappa3 * kappa3;
-        let s5_t21 = -0.0036 * s5_t08;
-        let s5_t22 = -0.06 * c_phi3;
-        let s5_t23 = s5_t00 * s5_t05;
-        let s5_t24 = c_phi3 * s5_t23;
-        let s5_t25 = 0.0036 * s5_t09;
-        let s5_t26 = s2_t07 * s5_t22;
-        let s5_t27 = s_phi3 * s5_t23;
-        let s5_t28 = -0.0036 * s5_t09;
-        let s5_t29 = s5_t06 * s2_t07;
-        let s5_t30 = s5_t08 * s5_t11;
-        let s5_t31 = s2_t01 * s5_t10 + c_phi3 * s5_t17;
-        let s5_t32 = s2_t01 * s5_t11 + s_phi3 * s5_t17;
-        let s5_t33 = s5_t01 * s5_t20 + s5_t01 * s5_t21;
-        let s5_t34 = s5_t07 * s5_t20 + s5_t07 * s5_t21;
-        let s5_t35 = s2_t02 * s5_t22 + 0.000216 * s5_t24;
-        let s5_t36 = s2_t05 + s5_t03 * 0.0018 * s5_t02;
-        let s5_t37 = s5_t02 * s5_t20 + s5_t02 * s5_t21;
-        let s5_t38 = s2_t02 * s5_t06 + 0.000216 * s5_t27;
-        let s5_t39 = c_phi3 * s2_t03 - 0.000216 * s5_t24;
-        let s5_t40 = s_phi3 * s2_t03 - 0.000216 * s5_t27;
-        let s5_t41 = s5_t20 + s5_t21;
-        let dt_fk_seg3_r00 = dt_fk_seg2_r00 * s5_t13 + s2_t06 * dt_fk_seg2_r01
-            + dt_fk_seg2_r02 * s5_t26
-            + kappa3_d
-                * (fk_seg2_r00 * s5_t33 + fk_seg2_r01 * s5_t34 + fk_seg2_r02 * s5_t35)
+        let s5_t03 = sphj1(0.03 * kappa3);
+        let s5_t04 = sphj1(0.06 * kappa3);
+        let s5_t05 = kappa3 * s2_t02;
+        let s5_t06 = 0.06 * s5_t05;
+        let s5_t07 = s_phi3 * s5_t06;
+        let s5_t08 = c_phi3 * fk_seg2_r01 - s_phi3 * fk_seg2_r00;
+        let s5_t09 = c_phi3 * fk_seg2_r11 - s_phi3 * fk_seg2_r10;
+        let s5_t10 = c_phi3 * fk_seg2_r21 - s_phi3 * fk_seg2_r20;
+        let s5_t11 = -0.000216 * s5_t04;
+        let s5_t12 = s2_t06 + 1.0;
+        let s5_t13 = s2_t07 + 1.0;
+        let s5_t14 = s2_t05 + 1.0;
+        let s5_t15 = s2_t00 * s5_t03;
+        let s5_t16 = s5_t05 * -0.06 * c_phi3;
+        let s5_t17 = kappa3 * s5_t11;
+        let s5_t18 = c_phi3 * dt_fk_seg2_r00 + s_phi3 * dt_fk_seg2_r01;
+        let s5_t19 = c_phi3 * dt_fk_seg2_r10 + s_phi3 * dt_fk_seg2_r11;
+        let s5_t20 = c_phi3 * dt_fk_seg2_r20 + s_phi3 * dt_fk_seg2_r21;
+        let s5_t21 = 0.0036 * c_phi3 * s_phi3;
+        let s5_t22 = s5_t01 - s5_t02;
+        let s5_t23 = 3.24e-6 * s5_t00 * s5_t15 - 0.0018 * s2_t01;
+        let s5_t24 = 0.0036 * kappa3 * s2_t01
+            - 3.24e-6 * kappa3 * kappa3 * kappa3 * s5_t15;
+        let s5_t25 = fk_seg2_r01 * s5_t24;
+        let s5_t26 = s2_t03 + s5_t00 * s5_t11;
+        let s5_t27 = fk_seg2_r02 * s5_t26;
+        let s5_t28 = fk_seg2_r00 * s5_t24;
+        let s5_t29 = s5_t06 * dt_fk_seg2_r02;
+        let s5_t30 = fk_seg2_r11 * s5_t24;
+        let s5_t31 = fk_seg2_r12 * s5_t26;
+        let s5_t32 = fk_seg2_r10 * s5_t24;
+        let s5_t33 = s5_t06 * dt_fk_seg2_r12;
+        let s5_t34 = fk_seg2_r21 * s5_t24;
+        let s5_t35 = fk_seg2_r22 * s5_t26;
+        let s5_t36 = fk_seg2_r20 * s5_t24;
+        let s5_t37 = s5_t06 * dt_fk_seg2_r22;
+        let dt_fk_seg3_r00 = dt_fk_seg2_r00 * s5_t12
+            + kappa3_d * (-c_phi3 * (s_phi3 * s5_t25 + s5_t27) - s5_t01 * s5_t28)
             + phi3_d
-                * (fk_seg2_r00 * s5_t25 + fk_seg2_r02 * s2_t14 + fk_seg2_r01 * s5_t36);
-        let dt_fk_seg3_r01 = s2_t06 * dt_fk_seg2_r00 + dt_fk_seg2_r01 * s5_t14
-            + dt_fk_seg2_r02 * s5_t29
-            + kappa3_d
-                * (fk_seg2_r00 * s5_t34 + fk_seg2_r01 * s5_t37 + fk_seg2_r02 * s5_t38)
+                * (fk_seg2_r02 * s5_t07
+                    + s2_t01 * s5_t00
+                        * (fk_seg2_r00 * s5_t21 - 0.0018 * fk_seg2_r01 * s5_t22))
+            - c_phi3 * (s2_t12 * dt_fk_seg2_r01 + s5_t29);
+        let dt_fk_seg3_r01 = dt_fk_seg2_r01 * s5_t13
+            + kappa3_d * (-s_phi3 * (s5_t27 + c_phi3 * s5_t28) - s5_t02 * s5_t25)
             + phi3_d
-                * (fk_seg2_r02 * s2_t09 + fk_seg2_r01 * s5_t28 + fk_seg2_r00 * s5_t36);
-        let dt_fk_seg3_r02 = phi3_d * (fk_seg2_r00 * s5_t29 + fk_seg2_r01 * s2_t13)
-            + s2_t13 * dt_fk_seg2_r00 + s2_t14 * dt_fk_seg2_r01 + dt_fk_seg2_r02 * s5_t15
+                * (fk_seg2_r02 * s5_t16
+                    - s2_t01 * s5_t00
+                        * (0.0018 * fk_seg2_r00 * s5_t22 + fk_seg2_r01 * s5_t21))
+            - s_phi3 * (s5_t29 + s2_t15 * dt_fk_seg2_r00);
+        let dt_fk_seg3_r02 = dt_fk_seg2_r02 * s5_t14
+            + phi3_d * kappa3 * 0.06 * s2_t02 * s5_t08 + kappa3 * 0.06 * s2_t02 * s5_t18
             + kappa3_d
-                * (fk_seg2_r00 * s5_t39 + fk_seg2_r01 * s5_t40 + fk_seg2_r02 * s5_t41);
-        let dt_fk_seg3_r10 = dt_fk_seg2_r10 * s5_t13 + s2_t06 * dt_fk_seg2_r11
-            + dt_fk_seg2_r12 * s5_t26
-            + kappa3_d
-                * (fk_seg2_r10 * s5_t33 + fk_seg2_r11 * s5_t34 + fk_seg2_r12 * s5_t35)
+                * (0.06 * s2_t02 * s2_t08 - s5_t00 * s5_t04 * 0.000216 * s2_t08
+                    - fk_seg2_r02 * s5_t24);
+        let dt_fk_seg3_r10 = dt_fk_seg2_r10 * s5_t12
+            + kappa3_d * (-c_phi3 * (s_phi3 * s5_t30 + s5_t31) - s5_t01 * s5_t32)
             + phi3_d
-                * (fk_seg2_r10 * s5_t25 + fk_seg2_r12 * s2_t14 + fk_seg2_r11 * s5_t36);
-        let dt_fk_seg3_r11 = s2_t06 * dt_fk_seg2_r10 + dt_fk_seg2_r11 * s5_t14
-            + dt_fk_seg2_r12 * s5_t29
-            + kappa3_d
-                * (fk_seg2_r10 * s5_t34 + fk_seg2_r11 * s5_t37 + fk_seg2_r12 * s5_t38)
+                * (fk_seg2_r12 * s5_t07
+                    + s2_t01 * s5_t00
+                        * (fk_seg2_r10 * s5_t21 - 0.0018 * fk_seg2_r11 * s5_t22))
+            - c_phi3 * (s2_t12 * dt_fk_seg2_r11 + s5_t33);
+        let dt_fk_seg3_r11 = dt_fk_seg2_r11 * s5_t13
+            + kappa3_d * (-s_phi3 * (s5_t31 + c_phi3 * s5_t32) - s5_t02 * s5_t30)
             + phi3_d
-                * (fk_seg2_r12 * s2_t09 + fk_seg2_r11 * s5_t28 + fk_seg2_r10 * s5_t36);
-        let dt_fk_seg3_r12 = phi3_d * (fk_seg2_r10 * s5_t29 + fk_seg2_r11 * s2_t13)
-            + s2_t13 * dt_fk_seg2_r10 + s2_t14 * dt_fk_seg2_r11 + dt_fk_seg2_r12 * s5_t15
+                * (fk_seg2_r12 * s5_t16
+                    - s2_t01 * s5_t00
+                        * (0.0018 * fk_seg2_r10 * s5_t22 + fk_seg2_r11 * s5_t21))
+            - s_phi3 * (s5_t33 + s2_t15 * dt_fk_seg2_r10);
+        let dt_fk_seg3_r12 = dt_fk_seg2_r12 * s5_t14
+            + phi3_d * kappa3 * 0.06 * s2_t02 * s5_t09 + kappa3 * 0.06 * s2_t02 * s5_t19
             + kappa3_d
-                * (fk_seg2_r10 * s5_t39 + fk_seg2_r11 * s5_t40 + fk_seg2_r12 * s5_t41);
-        let dt_fk_seg3_r20 = dt_fk_seg2_r20 * s5_t13 + s2_t06 * dt_fk_seg2_r21
-            + dt_fk_seg2_r22 * s5_t26
-            + kappa3_d
-                * (fk_seg2_r20 * s5_t33 + fk_seg2_r21 * s5_t34 + fk_seg2_r22 * s5_t35)
+                * (0.06 * s2_t02 * s2_t09 - s5_t00 * s5_t04 * 0.000216 * s2_t09
+                    - fk_seg2_r12 * s5_t24);
+        let dt_fk_seg3_r20 = dt_fk_seg2_r20 * s5_t12
+            + kappa3_d * (-c_phi3 * (s_phi3 * s5_t34 + s5_t35) - s5_t01 * s5_t36)
             + phi3_d
-                * (fk_seg2_r20 * s5_t25 + fk_seg2_r22 * s2_t14 + fk_seg2_r21 * s5_t36);
-        let dt_fk_seg3_r21 = s2_t06 * dt_fk_seg2_r20 + dt_fk_seg2_r21 * s5_t14
-            + dt_fk_seg2_r22 * s5_t29
-            + kappa3_d
-                * (fk_seg2_r20 * s5_t34 + fk_seg2_r21 * s5_t37 + fk_seg2_r22 * s5_t38)
+                * (fk_seg2_r22 * s5_t07
+                    + s2_t01 * s5_t00
+                        * (fk_seg2_r20 * s5_t21 - 0.0018 * fk_seg2_r21 * s5_t22))
+            - c_phi3 * (s2_t12 * dt_fk_seg2_r21 + s5_t37);
+        let dt_fk_seg3_r21 = dt_fk_seg2_r21 * s5_t13
+            + kappa3_d * (-s_phi3 * (s5_t35 + c_phi3 * s5_t36) - s5_t02 * s5_t34)
             + phi3_d
-                * (fk_seg2_r22 * s2_t09 + fk_seg2_r21 * s5_t28 + fk_seg2_r20 * s5_t36);
-        let dt_fk_seg3_r22 = phi3_d * (fk_seg2_r20 * s5_t29 + fk_seg2_r21 * s2_t13)
-            + s2_t13 * dt_fk_seg2_r20 + s2_t14 * dt_fk_seg2_r21 + dt_fk_seg2_r22 * s5_t15
+                * (fk_seg2_r22 * s5_t16
+                    - s2_t01 * s5_t00
+                        * (0.0018 * fk_seg2_r20 * s5_t22 + fk_seg2_r21 * s5_t21))
+            - s_phi3 * (s5_t37 + s2_t15 * dt_fk_seg2_r20);
+        let dt_fk_seg3_r22 = dt_fk_seg2_r22 * s5_t14
+            + phi3_d * kappa3 * 0.06 * s2_t02 * s5_t10 + kappa3 * 0.06 * s2_t02 * s5_t20
             + kappa3_d
-                * (fk_seg2_r20 * s5_t39 + fk_seg2_r21 * s5_t40 + fk_seg2_r22 * s5_t41);
-        let dt_fk_seg3_px = dt_fk_seg2_px
-            + phi3_d * (fk_seg2_r00 * s5_t18 + fk_seg2_r01 * s5_t19)
-            + dt_fk_seg2_r00 * s5_t19 + dt_fk_seg2_r01 * s5_t30 + s2_t03 * dt_fk_seg2_r02
+                * (0.06 * s2_t02 * s2_t10 - s5_t00 * s5_t04 * 0.000216 * s2_t10
+                    - fk_seg2_r22 * s5_t24);
+        let dt_fk_seg3_px = dt_fk_seg2_px + s2_t03 * dt_fk_seg2_r02
+            + kappa3 * s2_t01 * 0.0018 * s5_t08 * phi3_d
+            + kappa3 * s2_t01 * 0.0018 * s5_t18
             + kappa3_d
-                * (fk_seg2_r02 * s5_t12 + fk_seg2_r00 * s5_t31 + fk_seg2_r01 * s5_t32);
-        let dt_fk_seg3_py = dt_fk_seg2_py
-            + phi3_d * (fk_seg2_r10 * s5_t18 + fk_seg2_r11 * s5_t19)
-            + dt_fk_seg2_r10 * s5_t19 + dt_fk_seg2_r11 * s5_t30 + s2_t03 * dt_fk_seg2_r12
+                * (fk_seg2_r02 * s5_t17 - c_phi3 * fk_seg2_r00 * s5_t23
+                    - s_phi3 * fk_seg2_r01 * s5_t23);
+        let dt_fk_seg3_py = dt_fk_seg2_py + s2_t03 * dt_fk_seg2_r12
+            + kappa3 * s2_t01 * 0.0018 * s5_t09 * phi3_d
+            + kappa3 * s2_t01 * 0.0018 * s5_t19
             + kappa3_d
-                * (fk_seg2_r12 * s5_t12 + fk_seg2_r10 * s5_t31 + fk_seg2_r11 * s5_t32);
-        let dt_fk_seg3_pz = dt_fk_seg2_pz
-            + phi3_d * (fk_seg2_r20 * s5_t18 + fk_seg2_r21 * s5_t19)
-            + dt_fk_seg2_r20 * s5_t19 + dt_fk_seg2_r21 * s5_t30 + s2_t03 * dt_fk_seg2_r22
+                * (fk_seg2_r12 * s5_t17 - c_phi3 * fk_seg2_r10 * s5_t23
+                    - s_phi3 * fk_seg2_r11 * s5_t23);
+        let dt_fk_seg3_pz = dt_fk_seg2_pz + s2_t03 * dt_fk_seg2_r22
+            + kappa3 * s2_t01 * 0.0018 * s5_t10 * phi3_d
+            + kappa3 * s2_t01 * 0.0018 * s5_t20
             + kappa3_d
-                * (fk_seg2_r22 * s5_t12 + fk_seg2_r20 * s5_t31 + fk_seg2_r21 * s5_t32);
+                * (fk_seg2_r22 * s5_t17 - c_phi3 * fk_seg2_r20 * s5_t23
+                    - s_phi3 * fk_seg2_r21 * s5_t23);
         // outputs
-        let s6_t000 = -0.016 * s_phi1;
-        let s6_t001 = 0.016 * c_phi1;
-        let s6_t002 = 0.006 * c_phi2;
-        let s6_t003 = 0.06 * c_phi3;
-        let s6_t004 = 0.006 * s_phi2;
-        let s6_t005 = -0.016 * c_phi1;
-        let s6_t006 = -0.06 * s2_t02;
-        let s6_t007 = kappa1 * kappa1 * kappa1;
-        let s6_t008 = kappa2 * kappa2 * kappa2;
-        let s6_t009 = 0.0018 * s2_t01;
-        let s6_t010 = s6_t000 * fk_seg1_r00 + s6_t001 * fk_seg1_r01;
-        let s6_t011 = s6_t000 * fk_seg1_r10 + s6_t001 * fk_seg1_r11;
-        let s6_t012 = s6_t000 * fk_seg1_r20 + s6_t001 * fk_seg1_r21;
-        let s6_t013 = 0.016 * s_phi1;
-        let s6_t014 = fk_seg1_r10 * fk_seg1_pz;
-        let s6_t015 = fk_seg1_r11 * fk_seg1_pz;
-        let s6_t016 = fk_seg1_r21 * fk_seg3_py;
-        let s6_t017 = fk_seg1_r20 * fk_seg3_py;
-        let s6_t018 = fk_seg1_r20 * fk_seg1_px;
-        let s6_t019 = fk_seg1_r21 * fk_seg1_px;
-        let s6_t020 = fk_seg1_r01 * fk_seg3_pz;
-        let s6_t021 = fk_seg1_r00 * fk_seg3_pz;
-        let s6_t022 = fk_seg1_r00 * fk_seg1_py;
-        let s6_t023 = fk_seg1_r01 * fk_seg1_py;
-        let s6_t024 = fk_seg1_r11 * fk_seg3_px;
-        let s6_t025 = fk_seg1_r10 * fk_seg3_px;
-        let s6_t026 = s0_t4 * s6_t005;
-        let s6_t027 = s6_t000 * s0_t4;
-        let s6_t028 = fk_seg1_r00 * s6_t026 + fk_seg1_r01 * s6_t027
-            + fk_seg1_r02 * s0_t6;
-        let s6_t029 = fk_seg1_r10 * s6_t026 + fk_seg1_r11 * s6_t027
-            + fk_seg1_r12 * s0_t6;
-        let s6_t030 = fk_seg1_r20 * s6_t026 + fk_seg1_r21 * s6_t027
-            + fk_seg1_r22 * s0_t6;
-        let s6_t031 = s6_t001 * s0_t4;
-        let s6_t032 = s0_t4 * s6_t013;
-        let s6_t033 = 0.000128 * s0_t1 * s3_t01;
-        let s6_t034 = s4_t06 * fk_seg2_r00 + s6_t002 * fk_seg2_r01;
-        let s6_t035 = s4_t06 * fk_seg2_r10 + s6_t002 * fk_seg2_r11;
-        let s6_t036 = s4_t06 * fk_seg2_r20 + s6_t002 * fk_seg2_r21;
-        let s6_t037 = fk_seg2_r10 * fk_seg2_pz;
-        let s6_t038 = fk_seg2_r11 * fk_seg2_pz;
-        let s6_t039 = fk_seg2_r21 * fk_seg3_py;
-        let s6_t040 = fk_seg2_r20 * fk_seg3_py;
-        let s6_t041 = fk_seg2_r20 * fk_seg2_px;
-        let s6_t042 = fk_seg2_r21 * fk_seg2_px;
-        let s6_t043 = fk_seg2_r01 * fk_seg3_pz;
-        let s6_t044 = fk_seg2_r00 * fk_seg3_pz;
-        let s6_t045 = fk_seg2_r00 * fk_seg2_py;
-        let s6_t046 = fk_seg2_r01 * fk_seg2_py;
-        let s6_t047 = fk_seg2_r11 * fk_seg3_px;
-        let s6_t048 = fk_seg2_r10 * fk_seg3_px;
-        let s6_t049 = s6_t002 * s1_t07;
-        let s6_t050 = s1_t07 * s6_t004;
-        let s6_t051 = kappa3 * c_phi3;
-        let s6_t052 = s6_t006 * s6_t051;
-        let s6_t053 = kappa3 * s_phi3;
-        let s6_t054 = s6_t006 * s6_t053;
-        let s6_t055 = -0.0018 * s2_t01;
-        let s6_t056 = s5_t00 * s6_t055;
-        let s6_t057 = s6_t053 * s6_t055;
-        let s6_t058 = s6_t009 * s6_t051;
-        let s6_t059 = s6_t015 + s6_t016;
-        let s6_t060 = s6_t014 + s6_t017;
-        let s6_t061 = s6_t019 + s6_t020;
-        let s6_t062 = s6_t018 + s6_t021;
-        let s6_t063 = s6_t023 + s6_t024;
-        let s6_t064 = s6_t022 + s6_t025;
-        let s6_t065 = s6_t037 + s6_t040;
-        let s6_t066 = s6_t038 + s6_t039;
-        let s6_t067 = s6_t041 + s6_t044;
-        let s6_t068 = s6_t042 + s6_t043;
-        let s6_t069 = s6_t045 + s6_t048;
-        let s6_t070 = s6_t046 + s6_t047;
-        let s6_t071 = fk_seg1_r11 * fk_seg3_pz;
-        let s6_t072 = fk_seg1_r21 * fk_seg1_py;
-        let s6_t073 = fk_seg1_r21 * fk_seg3_px;
-        let s6_t074 = fk_seg1_r01 * fk_seg1_pz;
-        let s6_t075 = fk_seg1_r01 * fk_seg3_py;
-        let s6_t076 = fk_seg1_r11 * fk_seg1_px;
-        let s6_t077 = fk_seg2_r11 * fk_seg3_pz;
-        let s6_t078 = fk_seg2_r21 * fk_seg2_py;
-        let s6_t079 = fk_seg2_r21 * fk_seg3_px;
-        let s6_t080 = fk_seg2_r01 * fk_seg2_pz;
-        let s6_t081 = fk_seg2_r01 * fk_seg3_py;
-        let s6_t082 = fk_seg2_r11 * fk_seg2_px;
-        let s6_t083 = s1_t01 * s4_t09;
-        let s6_t084 = -2.16e-7 * s4_t05;
-        let s6_t085 = -0.000216 * s5_t05;
-        let s6_t086 = sphj2(0.008 * kappa1);
-        let s6_t087 = sphj2(0.003 * kappa2);
-        let s6_t088 = s4_t04 * s4_t04;
-        let s6_t089 = sphj2(0.006 * kappa2);
-        let s6_t090 = sphj2(0.03 * kappa3);
-        let s6_t091 = s5_t04 * s5_t04;
-        let s6_t092 = sphj2(0.06 * kappa3);
-        let s6_t093 = sphj2(0.016 * kappa1);
-        let s6_t094 = c_phi1 * s3_t07 + s3_t12 * s3_t14;
-        let s6_t095 = -0.000256 * s3_t06;
-        let s6_t096 = s1_t02 * s4_t12;
-        let s6_t097 = -0.000128 * s_phi1;
-        let s6_t098 = s4_t00 * s4_t20;
-        let s6_t099 = -3.24e-10 * s6_t098;
-        let s6_t100 = c_phi2 * s6_t099;
-        let s6_t101 = s6_t083 + s6_t100;
-        let s6_t102 = s5_t00 * s5_t16;
-        let s6_t103 = -3.24e-6 * s6_t102;
-        let s6_t104 = c_phi3 * s6_t009 + c_phi3 * s6_t103;
-        let s6_t105 = fk_seg2_r00 * s4_t14 + fk_seg2_r01 * s4_t15 + fk_seg2_r02 * s1_t04;
-        let s6_t106 = fk_seg2_r10 * s4_t14 + fk_seg2_r11 * s4_t15 + fk_seg2_r12 * s1_t04;
-        let s6_t107 = fk_seg2_r20 * s4_t14 + fk_seg2_r21 * s4_t15 + fk_seg2_r22 * s1_t04;
-        let s6_t108 = s0_t2 * s6_t005;
-        let s6_t109 = s1_t01 * -1.8e-5 * s_phi2;
-        let s6_t110 = 1.048576e-12 * s6_t007;
-        let s6_t111 = -4.9152e-8 * kappa1;
-        let s6_t112 = s_phi1 * s3_t13;
-        let s6_t113 = fk_seg1_r10 * s6_t013 + fk_seg1_r11 * s6_t005;
-        let s6_t114 = fk_seg1_r21 * s6_t005 + fk_seg1_r20 * s6_t013;
-        let s6_t115 = s3_t01 * s3_t05;
-        let s6_t116 = 4.096e-6 * s6_t115;
-        let s6_t117 = c_phi1 * s6_t116;
-        let s6_t118 = -4.096e-6 * s6_t115;
-        let s6_t119 = s6_t007 * s3_t13;
-        let s6_t120 = 1.6384e-8 * s6_t119;
-        let s6_t121 = fk_seg1_r12 * s6_t120;
-        let s6_t122 = fk_seg1_r12 * s6_t095;
-        let s6_t123 = fk_seg1_r22 * s6_t120;
-        let s6_t124 = fk_seg1_r22 * s6_t095;
-        let s6_t125 = fk_seg1_r12 * s6_t033 + fk_seg1_r10 * s6_t031
-            + fk_seg1_r11 * s6_t032;
-        let s6_t126 = fk_seg1_r22 * s6_t033 + fk_seg1_r21 * s6_t032
-            + fk_seg1_r20 * s6_t031;
-        let s6_t127 = 2.916e-15 * s6_t008;
-        let s6_t128 = c_phi2 * s6_t127;
-        let s6_t129 = s1_t00 * s6_t087;
-        let s6_t130 = s_phi2 * s6_t127;
-        let s6_t131 = s4_t20 * -9.72e-10 * kappa2;
-        let s6_t132 = s6_t098 * 3.24e-10 * s_phi2;
-        let s6_t133 = kappa2 * s6_t084;
-        let s6_t134 = fk_seg2_r10 * s6_t004 + fk_seg2_r11 * s4_t12;
-        let s6_t135 = fk_seg2_r21 * s4_t12 + fk_seg2_r20 * s6_t004;
-        let s6_t136 = 2.16e-7 * s4_t25;
-        let s6_t137 = c_phi2 * s6_t136;
-        let s6_t138 = -2.16e-7 * s4_t25;
-        let s6_t139 = s6_t008 * s4_t20;
-        let s6_t140 = 3.24e-10 * s6_t139;
-        let s6_t141 = fk_seg2_r12 * s6_t140;
-        let s6_t142 = fk_seg2_r12 * s4_t24;
-        let s6_t143 = fk_seg2_r22 * s6_t140;
-        let s6_t144 = fk_seg2_r22 * s4_t24;
-        let s6_t145 = s4_t08 * -1.8e-5 * c_phi2;
-        let s6_t146 = 1.8e-5 * s4_t03;
-        let s6_t147 = fk_seg2_r10 * s6_t049 + fk_seg2_r11 * s6_t050
-            + fk_seg2_r12 * s6_t146;
-        let s6_t148 = fk_seg2_r22 * s6_t146 + fk_seg2_r21 * s6_t050
-            + fk_seg2_r20 * s6_t049;
-        let s6_t149 = 2.916e-9 * kappa3 * kappa3 * kappa3;
-        let s6_t150 = c_phi3 * s6_t149;
-        let s6_t151 = s2_t00 * s6_t090;
-        let s6_t152 = s_phi3 * s6_t149;
-        let s6_t153 = -9.72e-6 * s5_t16;
-        let s6_t154 = kappa3 * s6_t085;
-        let s6_t155 = s6_t051 * s6_t055;
-        let s6_t156 = fk_seg1_r01 * s6_t005 + fk_seg1_r00 * s6_t013;
-        let s6_t157 = fk_seg1_r02 * s6_t120;
-        let s6_t158 = fk_seg1_r02 * s6_t095;
-        let s6_t159 = fk_seg1_r02 * s6_t033 + fk_seg1_r01 * s6_t032
-            + fk_seg1_r00 * s6_t031;
-        let s6_t160 = fk_seg2_r01 * s4_t12 + fk_seg2_r00 * s6_t004;
-        let s6_t161 = fk_seg2_r02 * s6_t140;
-        let s6_t162 = fk_seg2_r02 * s4_t24;
-        let s6_t163 = fk_seg2_r02 * s6_t146 + fk_seg2_r01 * s6_t050
-            + fk_seg2_r00 * s6_t049;
-        let s6_t164 = 0.000216 * s5_t23;
-        let s6_t165 = s2_t03 * s6_t053;
-        let s6_t166 = s0_t1 * s6_t097 + 1.6384e-8 * s3_t01 * s6_t112;
-        let s6_t167 = (fk_seg1_r00 * s6_t109 + fk_seg1_r01 * s6_t083)
-            + (fk_seg1_r00 * s6_t132 + fk_seg1_r01 * s6_t100);
-        let s6_t168 = (fk_seg1_r10 * s6_t109 + fk_seg1_r11 * s6_t083)
-            + (fk_seg1_r10 * s6_t132 + fk_seg1_r11 * s6_t100);
-        let s6_t169 = (fk_seg1_r20 * s6_t109 + fk_seg1_r21 * s6_t083)
-            + (fk_seg1_r20 * s6_t132 + fk_seg1_r21 * s6_t100);
-        let s6_t170 = s_phi2 * (1.8e-5 * s1_t01 + s6_t099);
-        let s6_t171 = s_phi3 * (s6_t009 + s6_t103);
-        let s6_t172 = s3_t04 * s3_t04 + s0_t0 * s6_t086;
-        let s6_t173 = s6_t071 + s6_t072;
-        let s6_t174 = fk_seg1_r10 * fk_seg3_pz + fk_seg1_r20 * fk_seg1_py;
-        let s6_t175 = s6_t088 * s6_t128 + s6_t128 * s6_t129 + c_phi2 * s6_t131;
-        let s6_t176 = s6_t088 * s6_t130 + s6_t129 * s6_t130 + s_phi2 * s6_t131;
-        let s6_t177 = s6_t084 + 7.776e-12 * s4_t00 * s6_t089;
-        let s6_t178 = s6_t077 + s6_t078;
-        let s6_t179 = fk_seg2_r10 * fk_seg3_pz + fk_seg2_r20 * fk_seg2_py;
-        let s6_t180 = s6_t091 * s6_t150 + s6_t150 * s6_t151 + s6_t051 * s6_t153;
-        let s6_t181 = s6_t091 * s6_t152 + s6_t151 * s6_t152 + s6_t053 * s6_t153;
-        let s6_t182 = s6_t085 + 7.776e-7 * s5_t00 * s6_t092;
-        let s6_t183 = s_phi3 * s6_t055 + s6_t102 * 3.24e-6 * s_phi3;
-        let s6_t184 = fk_seg2_r00 * s6_t183 + fk_seg2_r01 * s6_t104;
-        let s6_t185 = s6_t073 + s6_t074;
-        let s6_t186 = fk_seg1_r20 * fk_seg3_px + fk_seg1_r00 * fk_seg1_pz;
-        let s6_t187 = s6_t079 + s6_t080;
-        let s6_t188 = fk_seg2_r20 * fk_seg3_px + fk_seg2_r00 * fk_seg2_pz;
-        let s6_t189 = fk_seg2_r10 * s6_t183 + fk_seg2_r11 * s6_t104;
-        let s6_t190 = s6_t075 + s6_t076;
-        let s6_t191 = fk_seg1_r00 * fk_seg3_py + fk_seg1_r10 * fk_seg1_px;
-        let s6_t192 = s6_t121 + s6_t122;
-        let s6_t193 = s6_t157 + s6_t158;
-        let s6_t194 = s0_t2 * s6_t001 + c_phi1 * s6_t118;
-        let s6_t195 = s0_t2 * s6_t013 + s_phi1 * s6_t118;
-        let s6_t196 = s0_t2 * s6_t000 + s_phi1 * s6_t116;
-        let s6_t197 = 0.000256 * s3_t06 - 1.6384e-8 * s6_t119;
-        let s6_t198 = s6_t081 + s6_t082;
-        let s6_t199 = fk_seg2_r00 * fk_seg3_py + fk_seg2_r10 * fk_seg2_px;
-        let s6_t200 = fk_seg2_r20 * s6_t183 + fk_seg2_r21 * s6_t104;
-        let s6_t201 = s6_t108 + s6_t117;
-        let s6_t202 = s6_t096 + s6_t137;
-        let s6_t203 = s1_t02 * s4_t06 + s_phi2 * s6_t136;
-        let s6_t204 = c_phi3 * s6_t006 + c_phi3 * s6_t164;
-        let s6_t205 = s_phi3 * s6_t006 + s_phi3 * s6_t164;
-        let s6_t206 = s6_t123 + s6_t124;
-        let s6_t207 = s6_t143 + s6_t144;
-        let s6_t208 = s6_t141 + s6_t142;
-        let s6_t209 = s1_t02 * s6_t002 + c_phi2 * s6_t138;
-        let s6_t210 = s1_t02 * s6_t004 + s_phi2 * s6_t138;
-        let s6_t211 = 3.6e-5 * s4_t08 - 3.24e-10 * s6_t139;
-        let s6_t212 = s6_t161 + s6_t162;
+        let s6_t000 = s_phi1 * s0_t1;
+        let s6_t001 = kappa1 * kappa1 * kappa1;
+        let s6_t002 = kappa2 * kappa2 * kappa2;
+        let s6_t003 = kappa3 * kappa3 * kappa3;
+        let s6_t004 = -fk_seg3_px;
+        let s6_t005 = -fk_seg3_py;
+        let s6_t006 = -fk_seg3_pz;
+        let s6_t007 = 0.000128 * s0_t1 * s3_t00;
+        let s6_t008 = -2.16e-7 * kappa2 * s4_t04;
+        let s6_t009 = -0.000216 * kappa3 * s5_t04;
+        let s6_t010 = c_phi1 * fk_seg1_r01 - s_phi1 * fk_seg1_r00;
+        let s6_t011 = 0.016 * s6_t010;
+        let s6_t012 = c_phi1 * fk_seg1_r11 - s_phi1 * fk_seg1_r10;
+        let s6_t013 = 0.016 * s6_t012;
+        let s6_t014 = c_phi1 * fk_seg1_r21 - s_phi1 * fk_seg1_r20;
+        let s6_t015 = 0.016 * s6_t014;
+        let s6_t016 = fk_seg1_py + s6_t005;
+        let s6_t017 = fk_seg1_pz + s6_t006;
+        let s6_t018 = fk_seg1_px + s6_t004;
+        let s6_t019 = c_phi2 * fk_seg2_r01 - s_phi2 * fk_seg2_r00;
+        let s6_t020 = 0.006 * s6_t019;
+        let s6_t021 = c_phi2 * fk_seg2_r11 - s_phi2 * fk_seg2_r10;
+        let s6_t022 = 0.006 * s6_t021;
+        let s6_t023 = c_phi2 * fk_seg2_r21 - s_phi2 * fk_seg2_r20;
+        let s6_t024 = 0.006 * s6_t023;
+        let s6_t025 = fk_seg2_py + s6_t005;
+        let s6_t026 = fk_seg2_pz + s6_t006;
+        let s6_t027 = fk_seg2_px + s6_t004;
+        let s6_t028 = fk_seg1_r11 * s6_t017 - fk_seg1_r21 * s6_t016;
+        let s6_t029 = fk_seg1_r10 * s6_t017 - fk_seg1_r20 * s6_t016;
+        let s6_t030 = fk_seg1_r01 * s6_t017 - fk_seg1_r21 * s6_t018;
+        let s6_t031 = fk_seg1_r00 * s6_t017 - fk_seg1_r20 * s6_t018;
+        let s6_t032 = fk_seg1_r01 * s6_t016 - fk_seg1_r11 * s6_t018;
+        let s6_t033 = fk_seg1_r00 * s6_t016 - fk_seg1_r10 * s6_t018;
+        let s6_t034 = c_phi1 * fk_seg1_r00 + s_phi1 * fk_seg1_r01;
+        let s6_t035 = s0_t2 * s6_t034;
+        let s6_t036 = c_phi1 * fk_seg1_r10 + s_phi1 * fk_seg1_r11;
+        let s6_t037 = s0_t2 * s6_t036;
+        let s6_t038 = c_phi1 * fk_seg1_r20 + s_phi1 * fk_seg1_r21;
+        let s6_t039 = s0_t2 * s6_t038;
+        let s6_t040 = c_phi1 * s6_t033 + s_phi1 * s6_t032;
+        let s6_t041 = fk_seg1_r02 * s6_t016 - fk_seg1_r12 * s6_t018;
+        let s6_t042 = c_phi1 * s6_t029 + s_phi1 * s6_t028;
+        let s6_t043 = fk_seg1_r12 * s6_t017 - fk_seg1_r22 * s6_t016;
+        let s6_t044 = c_phi1 * s6_t031 + s_phi1 * s6_t030;
+        let s6_t045 = fk_seg1_r02 * s6_t017 - fk_seg1_r22 * s6_t018;
+        let s6_t046 = fk_seg2_r11 * s6_t026 - fk_seg2_r21 * s6_t025;
+        let s6_t047 = fk_seg2_r10 * s6_t026 - fk_seg2_r20 * s6_t025;
+        let s6_t048 = fk_seg2_r01 * s6_t026 - fk_seg2_r21 * s6_t027;
+        let s6_t049 = fk_seg2_r00 * s6_t026 - fk_seg2_r20 * s6_t027;
+        let s6_t050 = fk_seg2_r01 * s6_t025 - fk_seg2_r11 * s6_t027;
+        let s6_t051 = fk_seg2_r00 * s6_t025 - fk_seg2_r10 * s6_t027;
+        let s6_t052 = c_phi2 * fk_seg2_r00 + s_phi2 * fk_seg2_r01;
+        let s6_t053 = s1_t02 * s6_t052;
+        let s6_t054 = c_phi2 * fk_seg2_r10 + s_phi2 * fk_seg2_r11;
+        let s6_t055 = s1_t02 * s6_t054;
+        let s6_t056 = c_phi2 * fk_seg2_r20 + s_phi2 * fk_seg2_r21;
+        let s6_t057 = s1_t02 * s6_t056;
+        let s6_t058 = c_phi2 * s6_t047 + s_phi2 * s6_t046;
+        let s6_t059 = fk_seg2_r12 * s6_t026 - fk_seg2_r22 * s6_t025;
+        let s6_t060 = c_phi2 * s6_t049 + s_phi2 * s6_t048;
+        let s6_t061 = fk_seg2_r02 * s6_t026 - fk_seg2_r22 * s6_t027;
+        let s6_t062 = c_phi2 * s6_t051 + s_phi2 * s6_t050;
+        let s6_t063 = fk_seg2_r02 * s6_t025 - fk_seg2_r12 * s6_t027;
+        let s6_t064 = c_phi3 * fk_seg3_r00 + s_phi3 * fk_seg3_r01;
+        let s6_t065 = c_phi3 * fk_seg3_r10 + s_phi3 * fk_seg3_r11;
+        let s6_t066 = c_phi3 * fk_seg3_r20 + s_phi3 * fk_seg3_r21;
+        let s6_t067 = s4_t03 * s1_t00 * s4_t00;
+        let s6_t068 = sphj2(0.008 * kappa1);
+        let s6_t069 = sphj2(0.003 * kappa2);
+        let s6_t070 = s4_t03 * s4_t03;
+        let s6_t071 = sphj2(0.006 * kappa2);
+        let s6_t072 = sphj2(0.03 * kappa3);
+        let s6_t073 = s5_t03 * s5_t03;
+        let s6_t074 = sphj2(0.06 * kappa3);
+        let s6_t075 = sphj2(0.016 * kappa1);
+        let s6_t076 = s4_t12 + 7.776e-12 * s4_t00 * s6_t071;
+        let s6_t077 = s5_t11 + 7.776e-7 * s5_t00 * s6_t074;
+        let s6_t078 = s_phi1 * s6_t017;
+        let s6_t079 = c_phi1 * s6_t016;
+        let s6_t080 = s0_t2 * s6_t017;
+        let s6_t081 = kappa1 * 0.016 * c_phi1 * s6_t080;
+        let s6_t082 = kappa1 * 0.016 * s_phi1 * s6_t080;
+        let s6_t083 = s0_t1 * 0.000128 * s3_t00 * s6_t017;
+        let s6_t084 = kappa1 * 0.016 * s6_t037;
+        let s6_t085 = kappa1 * 0.016 * s6_t039;
+        let s6_t086 = 2.916e-15 * s1_t08;
+        let s6_t087 = s_phi2 * s6_t026;
+        let s6_t088 = c_phi2 * s6_t025;
+        let s6_t089 = s1_t02 * s6_t026;
+        let s6_t090 = kappa2 * 0.006 * c_phi2 * s6_t089;
+        let s6_t091 = kappa2 * 0.006 * s_phi2 * s6_t089;
+        let s6_t092 = s1_t01 * 1.8e-5 * s4_t00 * s6_t026;
+        let s6_t093 = kappa2 * 0.006 * s6_t055;
+        let s6_t094 = kappa2 * 0.006 * s6_t057;
+        let s6_t095 = 2.916e-9 * s2_t08;
+        let s6_t096 = c_phi1 * s6_t017;
+        let s6_t097 = s_phi1 * s6_t018;
+        let s6_t098 = s0_t2 * s6_t018;
+        let s6_t099 = kappa1 * 0.016 * c_phi1 * s6_t098;
+        let s6_t100 = kappa1 * 0.016 * s_phi1 * s6_t098;
+        let s6_t101 = s0_t1 * 0.000128 * s3_t00 * s6_t018;
+        let s6_t102 = kappa1 * 0.016 * s6_t035;
+        let s6_t103 = 2.916e-15 * s1_t09;
+        let s6_t104 = c_phi2 * s6_t026;
+        let s6_t105 = s_phi2 * s6_t027;
+        let s6_t106 = s1_t02 * s6_t027;
+        let s6_t107 = kappa2 * 0.006 * c_phi2 * s6_t106;
+        let s6_t108 = kappa2 * 0.006 * s_phi2 * s6_t106;
+        let s6_t109 = s1_t01 * 1.8e-5 * s4_t00 * s6_t027;
+        let s6_t110 = kappa2 * 0.006 * s6_t053;
+        let s6_t111 = 2.916e-9 * s2_t09;
+        let s6_t112 = s_phi1 * s6_t016;
+        let s6_t113 = c_phi1 * s6_t018;
+        let s6_t114 = s0_t2 * s6_t016;
+        let s6_t115 = kappa1 * 0.016 * c_phi1 * s6_t114;
+        let s6_t116 = kappa1 * 0.016 * s_phi1 * s6_t114;
+        let s6_t117 = s0_t1 * 0.000128 * s3_t00 * s6_t016;
+        let s6_t118 = 2.916e-15 * s1_t10;
+        let s6_t119 = s_phi2 * s6_t025;
+        let s6_t120 = c_phi2 * s6_t027;
+        let s6_t121 = s1_t02 * s6_t025;
+        let s6_t122 = kappa2 * 0.006 * c_phi2 * s6_t121;
+        let s6_t123 = kappa2 * 0.006 * s_phi2 * s6_t121;
+        let s6_t124 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
+        let s6_t125 = 2.916e-9 * s2_t10;
+        let s6_t126 = s3_t03 * s0_t0 * s3_t00;
+        let s6_t127 = -1.8e-5 * s_phi2 * s1_t01;
+        let s6_t128 = 1.8e-5 * c_phi2 * s1_t01;
+        let s6_t129 = s6_t067 * 3.24e-10 * s_phi2;
+        let s6_t130 = s6_t067 * -3.24e-10 * c_phi2;
+        let s6_t131 = fk_seg1_r12 * s6_t007 + s6_t084;
+        let s6_t132 = fk_seg1_r22 * s6_t007 + s6_t085;
+        let s6_t133 = fk_seg2_r12 * s1_t11 + s6_t093;
+        let s6_t134 = fk_seg2_r22 * s1_t11 + s6_t094;
+        let s6_t135 = fk_seg1_r02 * s6_t007 + s6_t102;
+        let s6_t136 = fk_seg2_r02 * s1_t11 + s6_t110;
+        let s6_t137 = (fk_seg1_r00 * s6_t127 + fk_seg1_r01 * s6_t128)
+            + (fk_seg1_r00 * s6_t129 + fk_seg1_r01 * s6_t130);
+        let s6_t138 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t126;
+        let s6_t139 = (fk_seg1_r10 * s6_t127 + fk_seg1_r11 * s6_t128)
+            + (fk_seg1_r10 * s6_t129 + fk_seg1_r11 * s6_t130);
+        let s6_t140 = (fk_seg1_r20 * s6_t127 + fk_seg1_r21 * s6_t128)
+            + (fk_seg1_r20 * s6_t129 + fk_seg1_r21 * s6_t130);
+        let s6_t141 = -0.016 * s6_t012;
+        let s6_t142 = -0.016 * s6_t014;
+        let s6_t143 = -0.006 * s6_t021;
+        let s6_t144 = -0.006 * s6_t023;
+        let s6_t145 = -0.016 * s6_t010;
+        let s6_t146 = -0.006 * s6_t019;
+        let s6_t147 = -c_phi2 * s4_t23;
+        let s6_t148 = -s_phi2 * s4_t23;
+        let s6_t149 = -c_phi3 * s5_t23;
+        let s6_t150 = -s_phi3 * s5_t23;
+        let s6_t151 = s_phi3 * fk_seg2_r00 * s5_t23 - c_phi3 * fk_seg2_r01 * s5_t23;
+        let s6_t152 = s_phi3 * fk_seg2_r10 * s5_t23 - c_phi3 * fk_seg2_r11 * s5_t23;
+        let s6_t153 = s_phi3 * fk_seg2_r20 * s5_t23 - c_phi3 * fk_seg2_r21 * s5_t23;
+        let s6_t154 = fk_seg1_r02 * s0_t6 - s6_t102;
+        let s6_t155 = fk_seg1_r12 * s0_t6 - s6_t084;
+        let s6_t156 = fk_seg1_r22 * s0_t6 - s6_t085;
+        let s6_t157 = fk_seg2_r02 * s1_t05 - s6_t110;
+        let s6_t158 = fk_seg2_r12 * s1_t05 - s6_t093;
+        let s6_t159 = fk_seg2_r22 * s1_t05 - s6_t094;
+        let s6_t160 = -1.048576e-12 * s6_t001;
+        let s6_t161 = s3_t03 * s3_t03 * s6_t160
+            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t068 * s6_t160);
+        let s6_t162 = 1.6384e-8 * s_phi1 * s6_t126 - 0.000128 * s6_t000;
         [
             [
-                dt_fk_seg1_r10 * (s6_t000 * fk_seg3_pz + fk_seg1_pz * s6_t013)
-                    + dt_fk_seg1_r11 * (s6_t001 * fk_seg3_pz + fk_seg1_pz * s6_t005)
-                    + dt_fk_seg1_r20 * (s6_t000 * fk_seg1_py + fk_seg3_py * s6_t013)
-                    + dt_fk_seg1_r21 * (s6_t001 * fk_seg1_py + s6_t005 * fk_seg3_py)
-                    + s6_t012 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t113
-                    + dt_fk_seg3_py * s6_t114 + s6_t011 * dt_fk_seg3_pz
-                    + kappa1_d * (c_phi1 * s3_t13 * s6_t111 + c_phi1 * s6_t110 * s6_t172)
-                    + phi1_d
-                        * (s6_t166 + s6_t000 * s6_t173 + s6_t001 * s6_t060
-                            + s6_t005 * s6_t174 + s6_t013 * s6_t059),
-                dt_fk_seg1_r10 * (fk_seg3_pz * s6_t026 + fk_seg1_pz * s6_t031)
-                    + dt_fk_seg1_r11 * (fk_seg3_pz * s6_t027 + fk_seg1_pz * s6_t032)
-                    + dt_fk_seg1_r12 * (s0_t6 * fk_seg3_pz + fk_seg1_pz * s6_t033)
-                    + dt_fk_seg1_r20 * (fk_seg1_py * s6_t026 + fk_seg3_py * s6_t031)
-                    + dt_fk_seg1_r21 * (fk_seg1_py * s6_t027 + fk_seg3_py * s6_t032)
-                    + dt_fk_seg1_r22 * (fk_seg1_py * s0_t6 + fk_seg3_py * s6_t033)
-                    + s6_t030 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t125
-                    + dt_fk_seg3_py * s6_t126 + s6_t029 * dt_fk_seg3_pz
-                    + phi1_d
-                        * (s6_t026 * s6_t173 - 0.000128 * c_phi1 * s3_t06
-                            + s6_t027 * s6_t060 + s6_t031 * s6_t059 + s6_t032 * s6_t174)
+                dt_fk_seg1_r10 * 0.016 * s6_t078 + dt_fk_seg1_r21 * 0.016 * s6_t079
+                    + s6_t015 * dt_fk_seg1_py + s6_t013 * dt_fk_seg3_pz
+                    + dt_fk_seg1_r11 * -0.016 * s6_t096
+                    + dt_fk_seg1_r20 * -0.016 * s6_t112 + dt_fk_seg1_pz * s6_t141
+                    + dt_fk_seg3_py * s6_t142 + kappa1_d * -c_phi1 * s6_t161
+                    + phi1_d * (0.016 * s6_t042 + s6_t162),
+                dt_fk_seg1_r10 * s6_t081 + dt_fk_seg1_r11 * s6_t082
+                    + dt_fk_seg1_r12 * s6_t083 + dt_fk_seg1_pz * s6_t131
+                    + dt_fk_seg3_py * s6_t132
+                    + phi1_d * kappa1
+                        * (0.016 * s0_t2 * (c_phi1 * s6_t028 - s_phi1 * s6_t029)
+                            - 0.000128 * s3_t04) + dt_fk_seg1_r20 * -s6_t115
+                    + dt_fk_seg1_r21 * -s6_t116 + dt_fk_seg1_r22 * -s6_t117
+                    + dt_fk_seg1_py * s6_t156 + dt_fk_seg3_pz * s6_t155
                     + kappa1_d
-                        * (s6_t166 + fk_seg1_py * s6_t206 + fk_seg3_pz * s6_t192
-                            + s6_t014 * s6_t194 + s6_t015 * s6_t195 + s6_t016 * s6_t195
-                            + s6_t017 * s6_t194 + s6_t071 * s6_t196 + s6_t072 * s6_t196
-                            + fk_seg1_r12 * fk_seg1_pz * s6_t197
-                            + fk_seg1_r22 * fk_seg3_py * s6_t197 + s6_t108 * s6_t174
-                            + s6_t117 * s6_t174),
-                dt_fk_seg1_r00 * s6_t101 + dt_fk_seg1_r02 * s6_t133
-                    + dt_fk_seg2_r10 * (s4_t06 * fk_seg3_pz + fk_seg2_pz * s6_t004)
-                    + dt_fk_seg2_r11 * (s6_t002 * fk_seg3_pz + fk_seg2_pz * s4_t12)
-                    + dt_fk_seg2_r20 * (s4_t06 * fk_seg2_py + s6_t004 * fk_seg3_py)
-                    + dt_fk_seg2_r21 * (s6_t002 * fk_seg2_py + fk_seg3_py * s4_t12)
-                    + s6_t036 * dt_fk_seg2_py + dt_fk_seg2_pz * s6_t134
-                    + dt_fk_seg3_py * s6_t135 + s6_t035 * dt_fk_seg3_pz
+                        * (0.016 * s0_t2 * s6_t042 - s3_t00 * s3_t05 * 4.096e-6 * s6_t042
+                            + kappa1 * s0_t1 * 0.000256 * s6_t043
+                            - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t043 + s6_t162),
+                dt_fk_seg2_r10 * 0.006 * s6_t087 + dt_fk_seg2_r21 * 0.006 * s6_t088
+                    + s6_t024 * dt_fk_seg2_py + s6_t022 * dt_fk_seg3_pz
                     + kappa2_d
-                        * (fk_seg1_r00 * s6_t175 + fk_seg1_r01 * s6_t176
-                            + fk_seg1_r02 * s6_t177) + dt_fk_seg1_r01 * s6_t170
-                    + phi2_d
-                        * (s6_t167 + s4_t06 * s6_t178 + s6_t002 * s6_t065
-                            + s6_t004 * s6_t066 + s4_t12 * s6_t179),
-                dt_fk_seg1_r00 * s4_t22 + s4_t16 * dt_fk_seg1_r01
-                    + dt_fk_seg2_r10 * (fk_seg3_pz * s4_t14 + fk_seg2_pz * s6_t049)
-                    + dt_fk_seg2_r11 * (fk_seg3_pz * s4_t15 + fk_seg2_pz * s6_t050)
-                    + dt_fk_seg2_r12 * (s1_t04 * fk_seg3_pz + fk_seg2_pz * s6_t146)
-                    + dt_fk_seg2_r20 * (fk_seg2_py * s4_t14 + fk_seg3_py * s6_t049)
-                    + dt_fk_seg2_r21 * (fk_seg2_py * s4_t15 + fk_seg3_py * s6_t050)
-                    + dt_fk_seg2_r22 * (fk_seg2_py * s1_t04 + fk_seg3_py * s6_t146)
-                    + dt_fk_seg2_py * s6_t107 + dt_fk_seg2_pz * s6_t147
-                    + dt_fk_seg3_py * s6_t148 + dt_fk_seg3_pz * s6_t106
-                    + phi2_d
-                        * (fk_seg1_r00 * s6_t145 + fk_seg1_r01 * s4_t22
-                            + s4_t14 * s6_t178 + s4_t15 * s6_t065 + s6_t049 * s6_t066
-                            + s6_t050 * s6_t179)
+                        * (fk_seg1_r02 * s6_t076 + s6_t002 * s6_t070 * s6_t086
+                            - s1_t00
+                                * (kappa2 * s4_t03 * 9.72e-10 * s1_t08
+                                    - s6_t002 * s6_t069 * s6_t086))
+                    + dt_fk_seg2_r11 * -0.006 * s6_t104
+                    + dt_fk_seg2_r20 * -0.006 * s6_t119 + dt_fk_seg2_pz * s6_t143
+                    + dt_fk_seg3_py * s6_t144 + dt_fk_seg1_r00 * s6_t147
+                    + dt_fk_seg1_r01 * s6_t148 + s6_t008 * dt_fk_seg1_r02
+                    + phi2_d * (s6_t137 + 0.006 * s6_t058),
+                dt_fk_seg2_r10 * s6_t090 + dt_fk_seg2_r11 * s6_t091
+                    + dt_fk_seg2_r12 * s6_t092
+                    + kappa2 * s1_t01 * 1.8e-5
+                        * (c_phi2 * dt_fk_seg1_r01 - s_phi2 * dt_fk_seg1_r00)
+                    + dt_fk_seg2_pz * s6_t133 + dt_fk_seg3_py * s6_t134
+                    + phi2_d * kappa2
+                        * (0.006 * s1_t02 * (c_phi2 * s6_t046 - s_phi2 * s6_t047)
+                            - s1_t01 * 1.8e-5 * s1_t08) + dt_fk_seg2_r20 * -s6_t122
+                    + dt_fk_seg2_r21 * -s6_t123 + dt_fk_seg2_r22 * -s6_t124
+                    + dt_fk_seg2_py * s6_t159 + dt_fk_seg3_pz * s6_t158
                     + kappa2_d
-                        * (s6_t167 + fk_seg2_py * s6_t207 + fk_seg3_pz * s6_t208
-                            + s6_t037 * s6_t209 + s6_t038 * s6_t210 + s6_t039 * s6_t210
-                            + s6_t040 * s6_t209 + s6_t077 * s6_t203 + s6_t078 * s6_t203
-                            + fk_seg2_r12 * fk_seg2_pz * s6_t211
-                            + fk_seg2_r22 * fk_seg3_py * s6_t211 + s6_t096 * s6_t179
-                            + s6_t137 * s6_t179),
-                dt_fk_seg2_r00 * s6_t104 + dt_fk_seg2_r02 * s6_t154
-                    + kappa3_d
-                        * (fk_seg2_r00 * s6_t180 + fk_seg2_r01 * s6_t181
-                            + fk_seg2_r02 * s6_t182) + phi3_d * s6_t184
-                    + dt_fk_seg2_r01 * s6_t171,
-                phi3_d * (fk_seg2_r00 * s6_t155 + fk_seg2_r01 * s6_t057)
-                    + s6_t057 * dt_fk_seg2_r00 + s6_t058 * dt_fk_seg2_r01
-                    + kappa3_d * s6_t184,
+                        * (0.006 * s1_t02 * s6_t058 + s6_t137
+                            - s4_t00 * s4_t04 * 2.16e-7 * s6_t058
+                            + kappa2 * s1_t01 * 3.6e-5 * s6_t059
+                            - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t059),
+                kappa3_d
+                    * (fk_seg2_r02 * s6_t077 + s6_t003 * s6_t073 * s6_t095
+                        - s2_t00
+                            * (kappa3 * s5_t03 * 9.72e-6 * s2_t08
+                                - s6_t003 * s6_t072 * s6_t095)) + phi3_d * s6_t151
+                    + dt_fk_seg2_r00 * s6_t149 + dt_fk_seg2_r01 * s6_t150
+                    + s6_t009 * dt_fk_seg2_r02,
+                kappa3 * s2_t01 * 0.0018
+                    * (c_phi3 * dt_fk_seg2_r01 - s_phi3 * dt_fk_seg2_r00)
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t08 + kappa3_d * s6_t151,
             ],
             [
-                dt_fk_seg1_r00 * (s6_t000 * fk_seg1_pz + fk_seg3_pz * s6_t013)
-                    + dt_fk_seg1_r01 * (s6_t001 * fk_seg1_pz + s6_t005 * fk_seg3_pz)
-                    + dt_fk_seg1_r20 * (s6_t000 * fk_seg3_px + fk_seg1_px * s6_t013)
-                    + dt_fk_seg1_r21 * (s6_t001 * fk_seg3_px + fk_seg1_px * s6_t005)
-                    + dt_fk_seg1_px * s6_t114 + s6_t010 * dt_fk_seg1_pz
-                    + s6_t012 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t156
-                    + kappa1_d * (s6_t111 * s6_t112 + s_phi1 * s6_t110 * s6_t172)
-                    + phi1_d
-                        * (s6_t094 + s6_t000 * s6_t185 + s6_t001 * s6_t062
-                            + s6_t005 * s6_t186 + s6_t013 * s6_t061),
-                dt_fk_seg1_r00 * (fk_seg1_pz * s6_t026 + fk_seg3_pz * s6_t031)
-                    + dt_fk_seg1_r01 * (fk_seg1_pz * s6_t027 + fk_seg3_pz * s6_t032)
-                    + dt_fk_seg1_r02 * (fk_seg1_pz * s0_t6 + fk_seg3_pz * s6_t033)
-                    + dt_fk_seg1_r20 * (fk_seg3_px * s6_t026 + fk_seg1_px * s6_t031)
-                    + dt_fk_seg1_r21 * (fk_seg3_px * s6_t027 + fk_seg1_px * s6_t032)
-                    + dt_fk_seg1_r22 * (s0_t6 * fk_seg3_px + fk_seg1_px * s6_t033)
-                    + dt_fk_seg1_px * s6_t126 + s6_t028 * dt_fk_seg1_pz
-                    + s6_t030 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t159
-                    + phi1_d
-                        * (s3_t06 * s6_t097 + s6_t026 * s6_t185 + s6_t027 * s6_t062
-                            + s6_t031 * s6_t061 + s6_t032 * s6_t186)
+                dt_fk_seg1_r01 * 0.016 * s6_t096 + dt_fk_seg1_r20 * 0.016 * s6_t097
+                    + s6_t011 * dt_fk_seg1_pz + s6_t015 * dt_fk_seg3_px
+                    + dt_fk_seg1_r00 * -0.016 * s6_t078
+                    + dt_fk_seg1_r21 * -0.016 * s6_t113 + dt_fk_seg1_px * s6_t142
+                    + dt_fk_seg3_pz * s6_t145 + kappa1_d * -s_phi1 * s6_t161
+                    + phi1_d * (s6_t138 - 0.016 * s6_t044),
+                dt_fk_seg1_r20 * s6_t099 + dt_fk_seg1_r21 * s6_t100
+                    + dt_fk_seg1_r22 * s6_t101 + dt_fk_seg1_px * s6_t132
+                    + dt_fk_seg3_pz * s6_t135
+                    + phi1_d * -kappa1
+                        * (0.000128 * s6_t000
+                            + 0.016 * s0_t2 * (c_phi1 * s6_t030 - s_phi1 * s6_t031))
+                    + dt_fk_seg1_r00 * -s6_t081 + dt_fk_seg1_r01 * -s6_t082
+                    + dt_fk_seg1_r02 * -s6_t083 + dt_fk_seg1_pz * s6_t154
+                    + dt_fk_seg3_px * s6_t156
                     + kappa1_d
-                        * (s6_t094 + fk_seg1_pz * s6_t193 + fk_seg3_px * s6_t206
-                            + s6_t018 * s6_t194 + s6_t019 * s6_t195 + s6_t020 * s6_t195
-                            + s6_t021 * s6_t194 + s6_t073 * s6_t196 + s6_t074 * s6_t196
-                            + fk_seg1_r22 * fk_seg1_px * s6_t197
-                            + fk_seg1_r02 * fk_seg3_pz * s6_t197 + s6_t108 * s6_t186
-                            + s6_t117 * s6_t186),
-                dt_fk_seg1_r10 * s6_t101 + dt_fk_seg1_r12 * s6_t133
-                    + dt_fk_seg2_r00 * (s4_t06 * fk_seg2_pz + s6_t004 * fk_seg3_pz)
-                    + dt_fk_seg2_r01 * (s6_t002 * fk_seg2_pz + fk_seg3_pz * s4_t12)
-                    + dt_fk_seg2_r20 * (s4_t06 * fk_seg3_px + fk_seg2_px * s6_t004)
-                    + dt_fk_seg2_r21 * (s6_t002 * fk_seg3_px + fk_seg2_px * s4_t12)
-                    + dt_fk_seg2_px * s6_t135 + s6_t034 * dt_fk_seg2_pz
-                    + s6_t036 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t160
+                        * (s6_t138 - 0.016 * s0_t2 * s6_t044
+                            + s3_t00 * s3_t05 * 4.096e-6 * s6_t044
+                            - kappa1 * s0_t1 * 0.000256 * s6_t045
+                            + s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t045),
+                dt_fk_seg2_r01 * 0.006 * s6_t104 + dt_fk_seg2_r20 * 0.006 * s6_t105
+                    + s6_t020 * dt_fk_seg2_pz + s6_t024 * dt_fk_seg3_px
                     + kappa2_d
-                        * (fk_seg1_r10 * s6_t175 + fk_seg1_r11 * s6_t176
-                            + fk_seg1_r12 * s6_t177) + dt_fk_seg1_r11 * s6_t170
-                    + phi2_d
-                        * (s6_t168 + s4_t06 * s6_t187 + s6_t002 * s6_t067
-                            + s6_t004 * s6_t068 + s4_t12 * s6_t188),
-                dt_fk_seg1_r10 * s4_t22 + s4_t16 * dt_fk_seg1_r11
-                    + dt_fk_seg2_r00 * (fk_seg2_pz * s4_t14 + fk_seg3_pz * s6_t049)
-                    + dt_fk_seg2_r01 * (fk_seg2_pz * s4_t15 + fk_seg3_pz * s6_t050)
-                    + dt_fk_seg2_r02 * (fk_seg2_pz * s1_t04 + fk_seg3_pz * s6_t146)
-                    + dt_fk_seg2_r20 * (fk_seg3_px * s4_t14 + fk_seg2_px * s6_t049)
-                    + dt_fk_seg2_r21 * (fk_seg3_px * s4_t15 + fk_seg2_px * s6_t050)
-                    + dt_fk_seg2_r22 * (s1_t04 * fk_seg3_px + fk_seg2_px * s6_t146)
-                    + dt_fk_seg2_px * s6_t148 + dt_fk_seg2_pz * s6_t105
-                    + dt_fk_seg3_px * s6_t107 + dt_fk_seg3_pz * s6_t163
-                    + phi2_d
-                        * (fk_seg1_r10 * s6_t145 + fk_seg1_r11 * s4_t22
-                            + s4_t14 * s6_t187 + s4_t15 * s6_t067 + s6_t049 * s6_t068
-                            + s6_t050 * s6_t188)
+                        * (fk_seg1_r12 * s6_t076 + s6_t002 * s6_t070 * s6_t103
+                            - s1_t00
+                                * (kappa2 * s4_t03 * 9.72e-10 * s1_t09
+                                    - s6_t002 * s6_t069 * s6_t103))
+                    + dt_fk_seg2_r00 * -0.006 * s6_t087
+                    + dt_fk_seg2_r21 * -0.006 * s6_t120 + dt_fk_seg2_px * s6_t144
+                    + dt_fk_seg3_pz * s6_t146 + dt_fk_seg1_r10 * s6_t147
+                    + dt_fk_seg1_r11 * s6_t148 + s6_t008 * dt_fk_seg1_r12
+                    + phi2_d * (s6_t139 - 0.006 * s6_t060),
+                dt_fk_seg2_r20 * s6_t107 + dt_fk_seg2_r21 * s6_t108
+                    + dt_fk_seg2_r22 * s6_t109
+                    + kappa2 * s1_t01 * 1.8e-5
+                        * (c_phi2 * dt_fk_seg1_r11 - s_phi2 * dt_fk_seg1_r10)
+                    + dt_fk_seg2_px * s6_t134 + dt_fk_seg3_pz * s6_t136
+                    + phi2_d * -kappa2
+                        * (s1_t01 * 1.8e-5 * s1_t09
+                            + 0.006 * s1_t02 * (c_phi2 * s6_t048 - s_phi2 * s6_t049))
+                    + dt_fk_seg2_r00 * -s6_t090 + dt_fk_seg2_r01 * -s6_t091
+                    + dt_fk_seg2_r02 * -s6_t092 + dt_fk_seg2_pz * s6_t157
+                    + dt_fk_seg3_px * s6_t159
                     + kappa2_d
-                        * (s6_t168 + fk_seg2_pz * s6_t212 + fk_seg3_px * s6_t207
-                            + s6_t041 * s6_t209 + s6_t042 * s6_t210 + s6_t043 * s6_t210
-                            + s6_t044 * s6_t209 + s6_t079 * s6_t203 + s6_t080 * s6_t203
-                            + fk_seg2_r22 * fk_seg2_px * s6_t211
-                            + fk_seg2_r02 * fk_seg3_pz * s6_t211 + s6_t096 * s6_t188
-                            + s6_t137 * s6_t188),
-                dt_fk_seg2_r10 * s6_t104 + dt_fk_seg2_r12 * s6_t154
-                    + kappa3_d
-                        * (fk_seg2_r10 * s6_t180 + fk_seg2_r11 * s6_t181
-                            + fk_seg2_r12 * s6_t182) + phi3_d * s6_t189
-                    + dt_fk_seg2_r11 * s6_t171,
-                phi3_d * (fk_seg2_r10 * s6_t155 + fk_seg2_r11 * s6_t057)
-                    + s6_t057 * dt_fk_seg2_r10 + s6_t058 * dt_fk_seg2_r11
-                    + kappa3_d * s6_t189,
+                        * (s6_t139 - 0.006 * s1_t02 * s6_t060
+                            + s4_t00 * s4_t04 * 2.16e-7 * s6_t060
+                            - kappa2 * s1_t01 * 3.6e-5 * s6_t061
+                            + s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t061),
+                kappa3_d
+                    * (fk_seg2_r12 * s6_t077 + s6_t003 * s6_t073 * s6_t111
+                        - s2_t00
+                            * (kappa3 * s5_t03 * 9.72e-6 * s2_t09
+                                - s6_t003 * s6_t072 * s6_t111)) + phi3_d * s6_t152
+                    + dt_fk_seg2_r10 * s6_t149 + dt_fk_seg2_r11 * s6_t150
+                    + s6_t009 * dt_fk_seg2_r12,
+                kappa3 * s2_t01 * 0.0018
+                    * (c_phi3 * dt_fk_seg2_r11 - s_phi3 * dt_fk_seg2_r10)
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t09 + kappa3_d * s6_t152,
             ],
             [
-                kappa1_d * (s3_t09 + 1.048576e-9 * s3_t01 * s6_t093)
-                    + dt_fk_seg1_r00 * (s6_t000 * fk_seg3_py + fk_seg1_py * s6_t013)
-                    + dt_fk_seg1_r01 * (s6_t001 * fk_seg3_py + fk_seg1_py * s6_t005)
-                    + dt_fk_seg1_r10 * (s6_t000 * fk_seg1_px + fk_seg3_px * s6_t013)
-                    + dt_fk_seg1_r11 * (s6_t001 * fk_seg1_px + s6_t005 * fk_seg3_px)
-                    + s6_t011 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t156
-                    + dt_fk_seg3_px * s6_t113 + s6_t010 * dt_fk_seg3_py
-                    + phi1_d
-                        * (s6_t000 * s6_t190 + s6_t001 * s6_t064 + s6_t005 * s6_t191
-                            + s6_t013 * s6_t063),
-                dt_fk_seg1_r00 * (fk_seg3_py * s6_t026 + fk_seg1_py * s6_t031)
-                    + dt_fk_seg1_r01 * (fk_seg3_py * s6_t027 + fk_seg1_py * s6_t032)
-                    + dt_fk_seg1_r02 * (s0_t6 * fk_seg3_py + fk_seg1_py * s6_t033)
-                    + dt_fk_seg1_r10 * (fk_seg1_px * s6_t026 + fk_seg3_px * s6_t031)
-                    + dt_fk_seg1_r11 * (fk_seg1_px * s6_t027 + fk_seg3_px * s6_t032)
-                    + dt_fk_seg1_r12 * (fk_seg1_px * s0_t6 + fk_seg3_px * s6_t033)
-                    + s6_t029 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t159
-                    + dt_fk_seg3_px * s6_t125 + s6_t028 * dt_fk_seg3_py
+                kappa1_d * (s3_t08 + 1.048576e-9 * s3_t00 * s6_t075)
+                    + dt_fk_seg1_r00 * 0.016 * s6_t112 + dt_fk_seg1_r11 * 0.016 * s6_t113
+                    + s6_t013 * dt_fk_seg1_px + s6_t011 * dt_fk_seg3_py
+                    + phi1_d * 0.016 * s6_t040 + dt_fk_seg1_r01 * -0.016 * s6_t079
+                    + dt_fk_seg1_r10 * -0.016 * s6_t097 + dt_fk_seg1_py * s6_t145
+                    + dt_fk_seg3_px * s6_t141,
+                dt_fk_seg1_r00 * s6_t115 + dt_fk_seg1_r01 * s6_t116
+                    + dt_fk_seg1_r02 * s6_t117 + dt_fk_seg1_py * s6_t135
+                    + dt_fk_seg3_px * s6_t131
                     + kappa1_d
-                        * (fk_seg1_px * s6_t192 + fk_seg3_py * s6_t193
-                            + s6_t022 * s6_t194 + s6_t023 * s6_t195 + s6_t024 * s6_t195
-                            + s6_t025 * s6_t194 + s6_t075 * s6_t196 + s6_t076 * s6_t196
-                            + fk_seg1_r02 * fk_seg1_py * s6_t197
-                            + fk_seg1_r12 * fk_seg3_px * s6_t197 + s6_t108 * s6_t191
-                            + s6_t117 * s6_t191)
-                    + phi1_d
-                        * (s6_t026 * s6_t190 + s6_t027 * s6_t064 + s6_t031 * s6_t063
-                            + s6_t032 * s6_t191),
-                dt_fk_seg1_r20 * s6_t101 + dt_fk_seg1_r22 * s6_t133
-                    + dt_fk_seg2_r00 * (s4_t06 * fk_seg3_py + fk_seg2_py * s6_t004)
-                    + dt_fk_seg2_r01 * (s6_t002 * fk_seg3_py + fk_seg2_py * s4_t12)
-                    + dt_fk_seg2_r10 * (s4_t06 * fk_seg2_px + s6_t004 * fk_seg3_px)
-                    + dt_fk_seg2_r11 * (s6_t002 * fk_seg2_px + fk_seg3_px * s4_t12)
-                    + s6_t035 * dt_fk_seg2_px + dt_fk_seg2_py * s6_t160
-                    + dt_fk_seg3_px * s6_t134 + s6_t034 * dt_fk_seg3_py
+                        * (0.016 * s0_t2 * s6_t040 - s3_t00 * s3_t05 * 4.096e-6 * s6_t040
+                            + kappa1 * s0_t1 * 0.000256 * s6_t041
+                            - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t041)
+                    + phi1_d * kappa1 * 0.016 * s0_t2
+                        * (c_phi1 * s6_t032 - s_phi1 * s6_t033)
+                    + dt_fk_seg1_r10 * -s6_t099 + dt_fk_seg1_r11 * -s6_t100
+                    + dt_fk_seg1_r12 * -s6_t101 + dt_fk_seg1_px * s6_t155
+                    + dt_fk_seg3_py * s6_t154,
+                dt_fk_seg2_r00 * 0.006 * s6_t119 + dt_fk_seg2_r11 * 0.006 * s6_t120
+                    + s6_t022 * dt_fk_seg2_px + s6_t020 * dt_fk_seg3_py
                     + kappa2_d
-                        * (fk_seg1_r20 * s6_t175 + fk_seg1_r21 * s6_t176
-                            + fk_seg1_r22 * s6_t177) + dt_fk_seg1_r21 * s6_t170
-                    + phi2_d
-                        * (s6_t169 + s4_t06 * s6_t198 + s6_t002 * s6_t069
-                            + s6_t004 * s6_t070 + s4_t12 * s6_t199),
-                dt_fk_seg1_r20 * s4_t22 + s4_t16 * dt_fk_seg1_r21
-                    + dt_fk_seg2_r00 * (fk_seg3_py * s4_t14 + fk_seg2_py * s6_t049)
-                    + dt_fk_seg2_r01 * (fk_seg3_py * s4_t15 + fk_seg2_py * s6_t050)
-                    + dt_fk_seg2_r02 * (s1_t04 * fk_seg3_py + fk_seg2_py * s6_t146)
-                    + dt_fk_seg2_r10 * (fk_seg2_px * s4_t14 + fk_seg3_px * s6_t049)
-                    + dt_fk_seg2_r11 * (fk_seg2_px * s4_t15 + fk_seg3_px * s6_t050)
-                    + dt_fk_seg2_r12 * (fk_seg2_px * s1_t04 + fk_seg3_px * s6_t146)
-                    + dt_fk_seg2_px * s6_t106 + dt_fk_seg2_py * s6_t163
-                    + dt_fk_seg3_px * s6_t147 + dt_fk_seg3_py * s6_t105
-                    + phi2_d
-                        * (fk_seg1_r20 * s6_t145 + fk_seg1_r21 * s4_t22
-                            + s4_t14 * s6_t198 + s4_t15 * s6_t069 + s6_t049 * s6_t070
-                            + s6_t050 * s6_t199)
+                        * (fk_seg1_r22 * s6_t076 + s6_t002 * s6_t070 * s6_t118
+                            - s1_t00
+                                * (kappa2 * s4_t03 * 9.72e-10 * s1_t10
+                                    - s6_t002 * s6_t069 * s6_t118))
+                    + dt_fk_seg2_r01 * -0.006 * s6_t088
+                    + dt_fk_seg2_r10 * -0.006 * s6_t105 + dt_fk_seg2_py * s6_t146
+                    + dt_fk_seg3_px * s6_t143 + dt_fk_seg1_r20 * s6_t147
+                    + dt_fk_seg1_r21 * s6_t148 + s6_t008 * dt_fk_seg1_r22
+                    + phi2_d * (s6_t140 + 0.006 * s6_t062),
+                dt_fk_seg2_r00 * s6_t122 + dt_fk_seg2_r01 * s6_t123
+                    + dt_fk_seg2_r02 * s6_t124
+                    + kappa2 * s1_t01 * 1.8e-5
+                        * (c_phi2 * dt_fk_seg1_r21 - s_phi2 * dt_fk_seg1_r20)
+                    + dt_fk_seg2_py * s6_t136 + dt_fk_seg3_px * s6_t133
+                    + phi2_d * kappa2
+                        * (0.006 * s1_t02 * (c_phi2 * s6_t050 - s_phi2 * s6_t051)
+                            - s1_t01 * 1.8e-5 * s1_t10) + dt_fk_seg2_r10 * -s6_t107
+                    + dt_fk_seg2_r11 * -s6_t108 + dt_fk_seg2_r12 * -s6_t109
+                    + dt_fk_seg2_px * s6_t158 + dt_fk_seg3_py * s6_t157
                     + kappa2_d
-                        * (s6_t169 + fk_seg2_px * s6_t208 + fk_seg3_py * s6_t212
-                            + s6_t045 * s6_t209 + s6_t046 * s6_t210 + s6_t047 * s6_t210
-                            + s6_t048 * s6_t209 + s6_t081 * s6_t203 + s6_t082 * s6_t203
-                            + fk_seg2_r02 * fk_seg2_py * s6_t211
-                            + fk_seg2_r12 * fk_seg3_px * s6_t211 + s6_t096 * s6_t199
-                            + s6_t137 * s6_t199),
-                dt_fk_seg2_r20 * s6_t104 + dt_fk_seg2_r22 * s6_t154
-                    + kappa3_d
-                        * (fk_seg2_r20 * s6_t180 + fk_seg2_r21 * s6_t181
-                            + fk_seg2_r22 * s6_t182) + phi3_d * s6_t200
-                    + dt_fk_seg2_r21 * s6_t171,
-                phi3_d * (fk_seg2_r20 * s6_t155 + fk_seg2_r21 * s6_t057)
-                    + s6_t057 * dt_fk_seg2_r20 + s6_t058 * dt_fk_seg2_r21
-                    + kappa3_d * s6_t200,
+                        * (0.006 * s1_t02 * s6_t062 + s6_t140
+                            - s4_t00 * s4_t04 * 2.16e-7 * s6_t062
+                            + kappa2 * s1_t01 * 3.6e-5 * s6_t063
+                            - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t063),
+                kappa3_d
+                    * (fk_seg2_r22 * s6_t077 + s6_t003 * s6_t073 * s6_t125
+                        - s2_t00
+                            * (kappa3 * s5_t03 * 9.72e-6 * s2_t10
+                                - s6_t003 * s6_t072 * s6_t125)) + phi3_d * s6_t153
+                    + dt_fk_seg2_r20 * s6_t149 + dt_fk_seg2_r21 * s6_t150
+                    + s6_t009 * dt_fk_seg2_r22,
+                kappa3 * s2_t01 * 0.0018
+                    * (c_phi3 * dt_fk_seg2_r21 - s_phi3 * dt_fk_seg2_r20)
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t10 + kappa3_d * s6_t153,
             ],
             [
-                phi1_d * (fk_seg1_r00 * s6_t005 + s6_t000 * fk_seg1_r01)
-                    + s6_t000 * dt_fk_seg1_r00 + s6_t001 * dt_fk_seg1_r01,
-                phi1_d * (fk_seg1_r00 * s6_t032 + fk_seg1_r01 * s6_t026)
-                    + s6_t026 * dt_fk_seg1_r00 + s6_t027 * dt_fk_seg1_r01
-                    + s0_t6 * dt_fk_seg1_r02
+                0.016 * (c_phi1 * dt_fk_seg1_r01 - s_phi1 * dt_fk_seg1_r00)
+                    + phi1_d * -0.016 * s6_t034,
+                s0_t6 * dt_fk_seg1_r02 + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t010
+                    - kappa1 * 0.016 * s0_t2
+                        * (c_phi1 * dt_fk_seg1_r00 + s_phi1 * dt_fk_seg1_r01)
                     + kappa1_d
-                        * (s6_t157 + s6_t158 + fk_seg1_r00 * s6_t201
-                            + fk_seg1_r01 * s6_t196),
-                phi2_d * (fk_seg2_r00 * s4_t12 + s4_t06 * fk_seg2_r01)
-                    + s4_t06 * dt_fk_seg2_r00 + s6_t002 * dt_fk_seg2_r01,
-                phi2_d * (fk_seg2_r00 * s6_t050 + fk_seg2_r01 * s4_t14)
-                    + s4_t14 * dt_fk_seg2_r00 + s4_t15 * dt_fk_seg2_r01
-                    + s1_t04 * dt_fk_seg2_r02
+                        * (s3_t00 * s3_t05 * 4.096e-6 * s6_t034 - 0.016 * s6_t035
+                            - fk_seg1_r02 * s3_t11),
+                0.006 * (c_phi2 * dt_fk_seg2_r01 - s_phi2 * dt_fk_seg2_r00)
+                    + phi2_d * -0.006 * s6_t052,
+                s1_t05 * dt_fk_seg2_r02 + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t019
+                    - kappa2 * 0.006 * s1_t02
+                        * (c_phi2 * dt_fk_seg2_r00 + s_phi2 * dt_fk_seg2_r01)
                     + kappa2_d
-                        * (s6_t161 + s6_t162 + fk_seg2_r00 * s6_t202
-                            + fk_seg2_r01 * s6_t203),
-                phi3_d * (fk_seg3_r00 * s5_t22 + s5_t06 * fk_seg3_r01)
-                    + s5_t06 * dt_fk_seg3_r00 + s6_t003 * dt_fk_seg3_r01,
-                phi3_d * (fk_seg3_r00 * s6_t165 + fk_seg3_r01 * s6_t052)
-                    + s6_t052 * dt_fk_seg3_r00 + s6_t054 * dt_fk_seg3_r01
-                    + s6_t056 * dt_fk_seg3_r02
+                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t052 - 0.006 * s6_t053
+                            - fk_seg2_r02 * s4_t24),
+                0.06 * (c_phi3 * dt_fk_seg3_r01 - s_phi3 * dt_fk_seg3_r00)
+                    + phi3_d * -0.06 * s6_t064,
+                phi3_d * -kappa3 * 0.06 * s2_t02
+                    * (c_phi3 * fk_seg3_r01 - s_phi3 * fk_seg3_r00)
+                    - kappa3 * 0.06 * s2_t02
+                        * (c_phi3 * dt_fk_seg3_r00 + s_phi3 * dt_fk_seg3_r01)
                     + kappa3_d
-                        * (fk_seg3_r00 * s6_t204 + fk_seg3_r01 * s6_t205
-                            + fk_seg3_r02 * s5_t41),
+                        * (s5_t00 * s5_t04 * 0.000216 * s6_t064 - 0.06 * s2_t02 * s6_t064
+                            - fk_seg3_r02 * s5_t24) + s2_t05 * dt_fk_seg3_r02,
             ],
             [
-                phi1_d * (fk_seg1_r10 * s6_t005 + s6_t000 * fk_seg1_r11)
-                    + s6_t000 * dt_fk_seg1_r10 + s6_t001 * dt_fk_seg1_r11,
-                phi1_d * (fk_seg1_r10 * s6_t032 + fk_seg1_r11 * s6_t026)
-                    + s6_t026 * dt_fk_seg1_r10 + s6_t027 * dt_fk_seg1_r11
-                    + s0_t6 * dt_fk_seg1_r12
+                0.016 * (c_phi1 * dt_fk_seg1_r11 - s_phi1 * dt_fk_seg1_r10)
+                    + phi1_d * -0.016 * s6_t036,
+                s0_t6 * dt_fk_seg1_r12 + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t012
+                    - kappa1 * 0.016 * s0_t2
+                        * (c_phi1 * dt_fk_seg1_r10 + s_phi1 * dt_fk_seg1_r11)
                     + kappa1_d
-                        * (s6_t121 + s6_t122 + fk_seg1_r10 * s6_t201
-                            + fk_seg1_r11 * s6_t196),
-                phi2_d * (fk_seg2_r10 * s4_t12 + s4_t06 * fk_seg2_r11)
-                    + s4_t06 * dt_fk_seg2_r10 + s6_t002 * dt_fk_seg2_r11,
-                phi2_d * (fk_seg2_r10 * s6_t050 + fk_seg2_r11 * s4_t14)
-                    + s4_t14 * dt_fk_seg2_r10 + s4_t15 * dt_fk_seg2_r11
-                    + s1_t04 * dt_fk_seg2_r12
+                        * (s3_t00 * s3_t05 * 4.096e-6 * s6_t036 - 0.016 * s6_t037
+                            - fk_seg1_r12 * s3_t11),
+                0.006 * (c_phi2 * dt_fk_seg2_r11 - s_phi2 * dt_fk_seg2_r10)
+                    + phi2_d * -0.006 * s6_t054,
+                s1_t05 * dt_fk_seg2_r12 + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t021
+                    - kappa2 * 0.006 * s1_t02
+                        * (c_phi2 * dt_fk_seg2_r10 + s_phi2 * dt_fk_seg2_r11)
                     + kappa2_d
-                        * (s6_t141 + s6_t142 + fk_seg2_r10 * s6_t202
-                            + fk_seg2_r11 * s6_t203),
-                phi3_d * (fk_seg3_r10 * s5_t22 + s5_t06 * fk_seg3_r11)
-                    + s5_t06 * dt_fk_seg3_r10 + s6_t003 * dt_fk_seg3_r11,
-                phi3_d * (fk_seg3_r10 * s6_t165 + fk_seg3_r11 * s6_t052)
-                    + s6_t052 * dt_fk_seg3_r10 + s6_t054 * dt_fk_seg3_r11
-                    + s6_t056 * dt_fk_seg3_r12
+                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t054 - 0.006 * s6_t055
+                            - fk_seg2_r12 * s4_t24),
+                0.06 * (c_phi3 * dt_fk_seg3_r11 - s_phi3 * dt_fk_seg3_r10)
+                    + phi3_d * -0.06 * s6_t065,
+                phi3_d * -kappa3 * 0.06 * s2_t02
+                    * (c_phi3 * fk_seg3_r11 - s_phi3 * fk_seg3_r10)
+                    - kappa3 * 0.06 * s2_t02
+                        * (c_phi3 * dt_fk_seg3_r10 + s_phi3 * dt_fk_seg3_r11)
                     + kappa3_d
-                        * (fk_seg3_r10 * s6_t204 + fk_seg3_r11 * s6_t205
-                            + fk_seg3_r12 * s5_t41),
+                        * (s5_t00 * s5_t04 * 0.000216 * s6_t065 - 0.06 * s2_t02 * s6_t065
+                            - fk_seg3_r12 * s5_t24) + s2_t05 * dt_fk_seg3_r12,
             ],
             [
-                phi1_d * (fk_seg1_r20 * s6_t005 + s6_t000 * fk_seg1_r21)
-                    + s6_t000 * dt_fk_seg1_r20 + s6_t001 * dt_fk_seg1_r21,
-                phi1_d * (fk_seg1_r20 * s6_t032 + fk_seg1_r21 * s6_t026)
-                    + s6_t026 * dt_fk_seg1_r20 + s6_t027 * dt_fk_seg1_r21
-                    + s0_t6 * dt_fk_seg1_r22
+                0.016 * (c_phi1 * dt_fk_seg1_r21 - s_phi1 * dt_fk_seg1_r20)
+                    + phi1_d * -0.016 * s6_t038,
+                s0_t6 * dt_fk_seg1_r22 + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t014
+                    - kappa1 * 0.016 * s0_t2
+                        * (c_phi1 * dt_fk_seg1_r20 + s_phi1 * dt_fk_seg1_r21)
                     + kappa1_d
-                        * (s6_t123 + s6_t124 + fk_seg1_r20 * s6_t201
-                            + fk_seg1_r21 * s6_t196),
-                phi2_d * (fk_seg2_r20 * s4_t12 + s4_t06 * fk_seg2_r21)
-                    + s4_t06 * dt_fk_seg2_r20 + s6_t002 * dt_fk_seg2_r21,
-                phi2_d * (fk_seg2_r20 * s6_t050 + fk_seg2_r21 * s4_t14)
-                    + s4_t14 * dt_fk_seg2_r20 + s4_t15 * dt_fk_seg2_r21
-                    + s1_t04 * dt_fk_seg2_r22
+                        * (s3_t00 * s3_t05 * 4.096e-6 * s6_t038 - 0.016 * s6_t039
+                            - fk_seg1_r22 * s3_t11),
+                0.006 * (c_phi2 * dt_fk_seg2_r21 - s_phi2 * dt_fk_seg2_r20)
+                    + phi2_d * -0.006 * s6_t056,
+                s1_t05 * dt_fk_seg2_r22 + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t023
+                    - kappa2 * 0.006 * s1_t02
+                        * (c_phi2 * dt_fk_seg2_r20 + s_phi2 * dt_fk_seg2_r21)
                     + kappa2_d
-                        * (s6_t143 + s6_t144 + fk_seg2_r20 * s6_t202
-                            + fk_seg2_r21 * s6_t203),
-                phi3_d * (fk_seg3_r20 * s5_t22 + s5_t06 * fk_seg3_r21)
-                    + s5_t06 * dt_fk_seg3_r20 + s6_t003 * dt_fk_seg3_r21,
-                phi3_d * (fk_seg3_r20 * s6_t165 + fk_seg3_r21 * s6_t052)
-                    + s6_t052 * dt_fk_seg3_r20 + s6_t054 * dt_fk_seg3_r21
-                    + s6_t056 * dt_fk_seg3_r22
+                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t056 - 0.006 * s6_t057
+                            - fk_seg2_r22 * s4_t24),
+                0.06 * (c_phi3 * dt_fk_seg3_r21 - s_phi3 * dt_fk_seg3_r20)
+                    + phi3_d * -0.06 * s6_t066,
+                phi3_d * -kappa3 * 0.06 * s2_t02
+                    * (c_phi3 * fk_seg3_r21 - s_phi3 * fk_seg3_r20)
+                    - kappa3 * 0.06 * s2_t02
+                        * (c_phi3 * dt_fk_seg3_r20 + s_phi3 * dt_fk_seg3_r21)
                     + kappa3_d
-                        * (fk_seg3_r20 * s6_t204 + fk_seg3_r21 * s6_t205
-                            + fk_seg3_r22 * s5_t41),
+                        * (s5_t00 * s5_t04 * 0.000216 * s6_t066 - 0.06 * s2_t02 * s6_t066
+                            - fk_seg3_r22 * s5_t24) + s2_t05 * dt_fk_seg3_r22,
             ],
         ]
     }
@@ -1473,11 +1396,11 @@ pub mod f64 {
     ///
     /// Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular acceleration in rad/s^2, base-frame coordinates).
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (2398 ops for this part; the derivatives of the expanded Jacobian would take 7186).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (2256 ops for this part; the derivatives of the expanded Jacobian would take 7126).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 2398 (894 add, 1480 mul, 0 div, 6 trig, 0 sqrt, 18 special).
+    /// Operation count after CSE: 2256 (665 add, 1567 mul, 0 div, 6 trig, 0 sqrt, 18 special).
     ///
     /// # Arguments
     ///
@@ -1516,880 +1439,817 @@ pub mod f64 {
         let s1_t01 = s1_t00 * s1_t00;
         let s1_t02 = sphj0(0.006 * kappa2);
         let s1_t03 = 0.006 * s1_t02;
-        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
-        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
-        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
-        let s1_t07 = kappa2 * s1_t02;
-        let s1_t08 = -0.006 * s1_t07;
-        let s1_t09 = c_phi2 * s1_t08;
-        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
-        let s1_t11 = s_phi2 * s1_t08;
-        let s1_t12 = 0.006 * s1_t07;
-        let s1_t13 = c_phi2 * s1_t12;
-        let s1_t14 = s_phi2 * s1_t12;
-        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
-        let s1_t16 = c_phi2 * s1_t15;
-        let s1_t17 = s_phi2 * s1_t15;
-        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
-            + fk_seg1_r02 * s1_t09;
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
-            + fk_seg1_r02 * s1_t11;
-        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
-            + fk_seg1_r02 * s1_t04;
-        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
-            + fk_seg1_r12 * s1_t09;
-        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
-            + fk_seg1_r12 * s1_t11;
-        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
-            + fk_seg1_r12 * s1_t04;
-        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
-            + fk_seg1_r22 * s1_t09;
-        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
-            + fk_seg1_r22 * s1_t11;
-        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
-            + fk_seg1_r22 * s1_t04;
-        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
-            + s1_t03 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
-            + s1_t03 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
-            + s1_t03 * fk_seg1_r22;
+        let s1_t04 = s1_t01 * kappa2 * kappa2;
+        let s1_t05 = -1.8e-5 * s1_t04;
+        let s1_t06 = c_phi2 * c_phi2 * s1_t05;
+        let s1_t07 = s_phi2 * s_phi2 * s1_t05;
+        let s1_t08 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
+        let s1_t09 = c_phi2 * fk_seg1_r10 + s_phi2 * fk_seg1_r11;
+        let s1_t10 = c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21;
+        let s1_t11 = 1.8e-5 * s1_t04;
+        let s1_t12 = s_phi2 * s1_t11;
+        let s1_t13 = kappa2 * s1_t03;
+        let s1_t14 = fk_seg1_r02 * s1_t13;
+        let s1_t15 = c_phi2 * s1_t11;
+        let s1_t16 = fk_seg1_r12 * s1_t13;
+        let s1_t17 = fk_seg1_r22 * s1_t13;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t06
+            - c_phi2 * (fk_seg1_r01 * s1_t12 + s1_t14);
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r01 * s1_t07
+            - s_phi2 * (s1_t14 + fk_seg1_r00 * s1_t15);
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t05
+            + kappa2 * 0.006 * s1_t02 * s1_t08;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t06
+            - c_phi2 * (fk_seg1_r11 * s1_t12 + s1_t16);
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r11 * s1_t07
+            - s_phi2 * (s1_t16 + fk_seg1_r10 * s1_t15);
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t05
+            + kappa2 * 0.006 * s1_t02 * s1_t09;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t06
+            - c_phi2 * (fk_seg1_r21 * s1_t12 + s1_t17);
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r21 * s1_t07
+            - s_phi2 * (s1_t17 + fk_seg1_r20 * s1_t15);
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t05
+            + kappa2 * 0.006 * s1_t02 * s1_t10;
+        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t08;
+        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t09;
+        let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t10;
         let (s_phi3, c_phi3) = libm::sincos(phi3);
         let s2_t00 = sphj0(0.03 * kappa3);
         let s2_t01 = s2_t00 * s2_t00;
         let s2_t02 = sphj0(0.06 * kappa3);
         let s2_t03 = 0.06 * s2_t02;
-        let s2_t04 = -0.0018 * s2_t01 * kappa3 * kappa3;
-        let s2_t05 = c_phi3 * c_phi3 * s2_t04;
-        let s2_t06 = s2_t04 * c_phi3 * s_phi3;
-        let s2_t07 = kappa3 * s2_t02;
-        let s2_t08 = -0.06 * s2_t07;
-        let s2_t09 = c_phi3 * s2_t08;
-        let s2_t10 = s_phi3 * s_phi3 * s2_t04;
-        let s2_t11 = s_phi3 * s2_t08;
-        let s2_t12 = 0.06 * s2_t07;
-        let s2_t13 = c_phi3 * s2_t12;
-        let s2_t14 = s_phi3 * s2_t12;
-        let s2_t15 = 0.0018 * kappa3 * s2_t01;
-        let s2_t16 = c_phi3 * s2_t15;
-        let s2_t17 = s_phi3 * s2_t15;
-        let fk_seg3_r00 = fk_seg2_r00 + fk_seg2_r00 * s2_t05 + fk_seg2_r01 * s2_t06
-            + fk_seg2_r02 * s2_t09;
-        let fk_seg3_r01 = fk_seg2_r01 + fk_seg2_r00 * s2_t06 + fk_seg2_r01 * s2_t10
-            + fk_seg2_r02 * s2_t11;
-        let fk_seg3_r02 = fk_seg2_r02 + fk_seg2_r00 * s2_t13 + fk_seg2_r01 * s2_t14
-            + fk_seg2_r02 * s2_t04;
-        let fk_seg3_r10 = fk_seg2_r10 + fk_seg2_r10 * s2_t05 + fk_seg2_r11 * s2_t06
-            + fk_seg2_r12 * s2_t09;
-        let fk_seg3_r11 = fk_seg2_r11 + fk_seg2_r10 * s2_t06 + fk_seg2_r11 * s2_t10
-            + fk_seg2_r12 * s2_t11;
-        let fk_seg3_r12 = fk_seg2_r12 + fk_seg2_r10 * s2_t13 + fk_seg2_r11 * s2_t14
-            + fk_seg2_r12 * s2_t04;
-        let fk_seg3_r20 = fk_seg2_r20 + fk_seg2_r20 * s2_t05 + fk_seg2_r21 * s2_t06
-            + fk_seg2_r22 * s2_t09;
-        let fk_seg3_r21 = fk_seg2_r21 + fk_seg2_r20 * s2_t06 + fk_seg2_r21 * s2_t10
-            + fk_seg2_r22 * s2_t11;
-        let fk_seg3_r22 = fk_seg2_r22 + fk_seg2_r20 * s2_t13 + fk_seg2_r21 * s2_t14
-            + fk_seg2_r22 * s2_t04;
-        let fk_seg3_px = fk_seg2_px + fk_seg2_r00 * s2_t16 + fk_seg2_r01 * s2_t17
-            + s2_t03 * fk_seg2_r02;
-        let fk_seg3_py = fk_seg2_py + fk_seg2_r10 * s2_t16 + fk_seg2_r11 * s2_t17
-            + s2_t03 * fk_seg2_r12;
-        let fk_seg3_pz = fk_seg2_pz + fk_seg2_r20 * s2_t16 + fk_seg2_r21 * s2_t17
-            + s2_t03 * fk_seg2_r22;
+        let s2_t04 = s2_t01 * kappa3 * kappa3;
+        let s2_t05 = -0.0018 * s2_t04;
+        let s2_t06 = c_phi3 * c_phi3 * s2_t05;
+        let s2_t07 = s_phi3 * s_phi3 * s2_t05;
+        let s2_t08 = c_phi3 * fk_seg2_r00 + s_phi3 * fk_seg2_r01;
+        let s2_t09 = c_phi3 * fk_seg2_r10 + s_phi3 * fk_seg2_r11;
+        let s2_t10 = c_phi3 * fk_seg2_r20 + s_phi3 * fk_seg2_r21;
+        let s2_t11 = 0.0018 * s2_t04;
+        let s2_t12 = s_phi3 * s2_t11;
+        let s2_t13 = kappa3 * s2_t03;
+        let s2_t14 = fk_seg2_r02 * s2_t13;
+        let s2_t15 = c_phi3 * s2_t11;
+        let s2_t16 = fk_seg2_r12 * s2_t13;
+        let s2_t17 = fk_seg2_r22 * s2_t13;
+        let fk_seg3_r00 = fk_seg2_r00 + fk_seg2_r00 * s2_t06
+            - c_phi3 * (fk_seg2_r01 * s2_t12 + s2_t14);
+        let fk_seg3_r01 = fk_seg2_r01 + fk_seg2_r01 * s2_t07
+            - s_phi3 * (s2_t14 + fk_seg2_r00 * s2_t15);
+        let fk_seg3_r02 = fk_seg2_r02 + fk_seg2_r02 * s2_t05
+            + kappa3 * 0.06 * s2_t02 * s2_t08;
+        let fk_seg3_r10 = fk_seg2_r10 + fk_seg2_r10 * s2_t06
+            - c_phi3 * (fk_seg2_r11 * s2_t12 + s2_t16);
+        let fk_seg3_r11 = fk_seg2_r11 + fk_seg2_r11 * s2_t07
+            - s_phi3 * (s2_t16 + fk_seg2_r10 * s2_t15);
+        let fk_seg3_r12 = fk_seg2_r12 + fk_seg2_r12 * s2_t05
+            + kappa3 * 0.06 * s2_t02 * s2_t09;
+        let fk_seg3_r20 = fk_seg2_r20 + fk_seg2_r20 * s2_t06
+            - c_phi3 * (fk_seg2_r21 * s2_t12 + s2_t17);
+        let fk_seg3_r21 = fk_seg2_r21 + fk_seg2_r21 * s2_t07
+            - s_phi3 * (s2_t17 + fk_seg2_r20 * s2_t15);
+        let fk_seg3_r22 = fk_seg2_r22 + fk_seg2_r22 * s2_t05
+            + kappa3 * 0.06 * s2_t02 * s2_t10;
+        let fk_seg3_px = fk_seg2_px + s2_t03 * fk_seg2_r02
+            + kappa3 * s2_t01 * 0.0018 * s2_t08;
+        let fk_seg3_py = fk_seg2_py + s2_t03 * fk_seg2_r12
+            + kappa3 * s2_t01 * 0.0018 * s2_t09;
+        let fk_seg3_pz = fk_seg2_pz + s2_t03 * fk_seg2_r22
+            + kappa3 * s2_t01 * 0.0018 * s2_t10;
         // dt_: time derivatives
-        let s3_t00 = 0.016 * s0_t2;
-        let s3_t01 = kappa1 * kappa1;
-        let s3_t02 = c_phi1 * c_phi1;
-        let s3_t03 = s_phi1 * s_phi1;
-        let s3_t04 = sphj1(0.008 * kappa1);
+        let s3_t00 = kappa1 * kappa1;
+        let s3_t01 = c_phi1 * c_phi1;
+        let s3_t02 = s_phi1 * s_phi1;
+        let s3_t03 = sphj1(0.008 * kappa1);
+        let s3_t04 = c_phi1 * s0_t1;
         let s3_t05 = sphj1(0.016 * kappa1);
         let s3_t06 = kappa1 * s0_t1;
-        let s3_t07 = 0.000128 * s0_t1;
-        let s3_t08 = -0.016 * s0_t2;
-        let s3_t09 = -4.096e-6 * s3_t05;
-        let s3_t10 = c_phi1 * phi1_d;
-        let s3_t11 = s_phi1 * phi1_d;
-        let s3_t12 = c_phi1 * s3_t01;
-        let s3_t13 = s0_t0 * s3_t04;
-        let s3_t14 = -1.6384e-8 * s3_t13;
-        let s3_t15 = s_phi1 * s3_t01;
-        let s3_t16 = s3_t11 * s0_t1 * s3_t12;
-        let s3_t17 = 4.096e-6 * s3_t05;
-        let s3_t18 = s3_t13 * 1.6384e-8 * kappa1 * kappa1 * kappa1 - 0.000256 * s3_t06;
-        let s3_t19 = phi1_d * (s3_t02 * s0_t6 + s3_t01 * s3_t03 * s3_t07)
-            + kappa1_d * c_phi1 * s_phi1 * s3_t18;
-        let dt_fk_seg1_r00 = 0.000256 * s3_t16 + kappa1_d * s3_t02 * s3_t18;
-        let dt_fk_seg1_r01 = s3_t19;
-        let dt_fk_seg1_r02 = kappa1_d * (c_phi1 * s3_t00 + s3_t09 * s3_t12)
-            + s0_t8 * s3_t11;
-        let dt_fk_seg1_r10 = s3_t19;
-        let dt_fk_seg1_r11 = kappa1_d * s3_t03 * s3_t18 - 0.000256 * s3_t16;
-        let dt_fk_seg1_r12 = kappa1_d * (s_phi1 * s3_t00 + s3_t09 * s3_t15)
-            + s0_t5 * s3_t10;
-        let dt_fk_seg1_r20 = kappa1_d * (c_phi1 * s3_t08 + s3_t12 * s3_t17)
-            + s0_t5 * s3_t11;
-        let dt_fk_seg1_r21 = kappa1_d * (s_phi1 * s3_t08 + s3_t15 * s3_t17)
-            + s0_t8 * s3_t10;
-        let dt_fk_seg1_r22 = kappa1_d * s3_t18;
-        let dt_fk_seg1_px = kappa1_d * (c_phi1 * s3_t07 + s3_t12 * s3_t14)
-            - 0.000128 * s3_t06 * s3_t11;
-        let dt_fk_seg1_py = kappa1_d * (s_phi1 * s3_t07 + s3_t14 * s3_t15)
-            + 0.000128 * s3_t06 * s3_t10;
-        let dt_fk_seg1_pz = kappa1 * kappa1_d * s3_t09;
+        let s3_t07 = -0.000128 * s0_t1;
+        let s3_t08 = -4.096e-6 * s3_t05;
+        let s3_t09 = s0_t0 * s3_t03;
+        let s3_t10 = kappa1 * kappa1 * kappa1 * s3_t09;
+        let s3_t11 = 0.000256 * s3_t06 - 1.6384e-8 * s3_t10;
+        let s3_t12 = s_phi1 * s3_t00 * s3_t04 * phi1_d;
+        let s3_t13 = kappa1 * phi1_d;
+        let s3_t14 = s0_t2 * s3_t13;
+        let s3_t15 = -0.016 * s3_t14;
+        let s3_t16 = 0.016 * s3_t14;
+        let s3_t17 = s3_t07 + 1.6384e-8 * s3_t00 * s3_t09;
+        let s3_t18 = 0.016 * s0_t2 + s3_t00 * s3_t08;
+        let s3_t19 = c_phi1 * s3_t18;
+        let s3_t20 = s_phi1 * s3_t18;
+        let s3_t21 = phi1_d * -s0_t1 * 0.000128 * s3_t00 * (s3_t01 - s3_t02)
+            + kappa1_d * -c_phi1 * s_phi1 * s3_t11;
+        let dt_fk_seg1_r00 = 0.000256 * s3_t12 + kappa1_d * -s3_t01 * s3_t11;
+        let dt_fk_seg1_r01 = s3_t21;
+        let dt_fk_seg1_r02 = s_phi1 * s3_t15 + kappa1_d * s3_t19;
+        let dt_fk_seg1_r10 = s3_t21;
+        let dt_fk_seg1_r11 = kappa1_d * -s3_t02 * s3_t11 - 0.000256 * s3_t12;
+        let dt_fk_seg1_r12 = c_phi1 * s3_t16 + kappa1_d * s3_t20;
+        let dt_fk_seg1_r20 = s_phi1 * s3_t16 + kappa1_d * -s3_t19;
+        let dt_fk_seg1_r21 = c_phi1 * s3_t15 + kappa1_d * -s3_t20;
+        let dt_fk_seg1_r22 = kappa1_d * (1.6384e-8 * s3_t10 - 0.000256 * s3_t06);
+        let dt_fk_seg1_px = s_phi1 * s3_t07 * s3_t13 + kappa1_d * -c_phi1 * s3_t17;
+        let dt_fk_seg1_py = 0.000128 * s3_t04 * s3_t13 + kappa1_d * -s_phi1 * s3_t17;
+        let dt_fk_seg1_pz = kappa1 * kappa1_d * s3_t08;
         let s4_t00 = kappa2 * kappa2;
         let s4_t01 = c_phi2 * c_phi2;
         let s4_t02 = s_phi2 * s_phi2;
-        let s4_t03 = s1_t01 * s4_t00;
-        let s4_t04 = sphj1(0.003 * kappa2);
-        let s4_t05 = sphj1(0.006 * kappa2);
-        let s4_t06 = -0.006 * s_phi2;
-        let s4_t07 = c_phi2 * s_phi2;
-        let s4_t08 = kappa2 * s1_t01;
-        let s4_t09 = 1.8e-5 * c_phi2;
-        let s4_t10 = 1.8e-5 * s_phi2;
-        let s4_t11 = s4_t03 * s4_t07;
-        let s4_t12 = -0.006 * c_phi2;
-        let s4_t13 = -2.16e-7 * kappa2 * s4_t05;
-        let s4_t14 = s1_t07 * s4_t12;
-        let s4_t15 = s4_t06 * s1_t07;
-        let s4_t16 = s4_t08 * s4_t09;
-        let s4_t17 = s1_t05 + 1.0;
-        let s4_t18 = s1_t10 + 1.0;
-        let s4_t19 = s1_t04 + 1.0;
-        let s4_t20 = s1_t00 * s4_t04;
-        let s4_t21 = s4_t20 * -3.24e-10 * s4_t00;
-        let s4_t22 = s4_t08 * -1.8e-5 * s_phi2;
-        let s4_t23 = s4_t20 * 3.24e-10 * kappa2 * kappa2 * kappa2;
-        let s4_t24 = -3.6e-5 * s4_t08;
-        let s4_t25 = s4_t00 * s4_t05;
-        let s4_t26 = c_phi2 * s4_t25;
-        let s4_t27 = 3.6e-5 * s4_t11;
-        let s4_t28 = s_phi2 * s4_t25;
-        let s4_t29 = -3.6e-5 * s4_t11;
-        let s4_t30 = s4_t08 * s4_t10;
-        let s4_t31 = s1_t01 * s4_t09 + c_phi2 * s4_t21;
-        let s4_t32 = s1_t01 * s4_t10 + s_phi2 * s4_t21;
-        let s4_t33 = s4_t01 * s4_t23 + s4_t01 * s4_t24;
-        let s4_t34 = s4_t07 * s4_t23 + s4_t07 * s4_t24;
-        let s4_t35 = s1_t02 * s4_t12 + 2.16e-7 * s4_t26;
-        let s4_t36 = s1_t05 + s4_t03 * 1.8e-5 * s4_t02;
-        let s4_t37 = s4_t02 * s4_t23 + s4_t02 * s4_t24;
-        let s4_t38 = s1_t02 * s4_t06 + 2.16e-7 * s4_t28;
-        let s4_t39 = c_phi2 * s1_t03 - 2.16e-7 * s4_t26;
-        let s4_t40 = s_phi2 * s1_t03 - 2.16e-7 * s4_t28;
-        let s4_t41 = s4_t23 + s4_t24;
-        let dt_fk_seg2_r00 = dt_fk_seg1_r00 * s4_t17 + s1_t06 * dt_fk_seg1_r01
-            + s4_t14 * dt_fk_seg1_r02
-            + kappa2_d
-                * (fk_seg1_r00 * s4_t33 + fk_seg1_r01 * s4_t34 + fk_seg1_r02 * s4_t35)
+        let s4_t03 = sphj1(0.003 * kappa2);
+        let s4_t04 = sphj1(0.006 * kappa2);
+        let s4_t05 = kappa2 * s1_t02;
+        let s4_t06 = 0.006 * s4_t05;
+        let s4_t07 = s_phi2 * s4_t06;
+        let s4_t08 = s4_t05 * -0.006 * c_phi2;
+        let s4_t09 = c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00;
+        let s4_t10 = c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10;
+        let s4_t11 = c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20;
+        let s4_t12 = -2.16e-7 * s4_t04;
+        let s4_t13 = s1_t06 + 1.0;
+        let s4_t14 = s1_t07 + 1.0;
+        let s4_t15 = s1_t05 + 1.0;
+        let s4_t16 = s1_t00 * s4_t03;
+        let s4_t17 = kappa2 * s4_t12;
+        let s4_t18 = c_phi2 * dt_fk_seg1_r00 + s_phi2 * dt_fk_seg1_r01;
+        let s4_t19 = c_phi2 * dt_fk_seg1_r10 + s_phi2 * dt_fk_seg1_r11;
+        let s4_t20 = c_phi2 * dt_fk_seg1_r20 + s_phi2 * dt_fk_seg1_r21;
+        let s4_t21 = 3.6e-5 * c_phi2 * s_phi2;
+        let s4_t22 = s4_t01 - s4_t02;
+        let s4_t23 = 3.24e-10 * s4_t00 * s4_t16 - 1.8e-5 * s1_t01;
+        let s4_t24 = 3.6e-5 * kappa2 * s1_t01
+            - 3.24e-10 * kappa2 * kappa2 * kappa2 * s4_t16;
+        let s4_t25 = fk_seg1_r01 * s4_t24;
+        let s4_t26 = s1_t03 + s4_t00 * s4_t12;
+        let s4_t27 = fk_seg1_r02 * s4_t26;
+        let s4_t28 = fk_seg1_r00 * s4_t24;
+        let s4_t29 = s4_t06 * dt_fk_seg1_r02;
+        let s4_t30 = fk_seg1_r11 * s4_t24;
+        let s4_t31 = fk_seg1_r12 * s4_t26;
+        let s4_t32 = fk_seg1_r10 * s4_t24;
+        let s4_t33 = s4_t06 * dt_fk_seg1_r12;
+        let s4_t34 = fk_seg1_r21 * s4_t24;
+        let s4_t35 = fk_seg1_r22 * s4_t26;
+        let s4_t36 = fk_seg1_r20 * s4_t24;
+        let s4_t37 = s4_t06 * dt_fk_seg1_r22;
+        let dt_fk_seg2_r00 = dt_fk_seg1_r00 * s4_t13
+            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t25 + s4_t27) - s4_t01 * s4_t28)
             + phi2_d
-                * (fk_seg1_r00 * s4_t27 + fk_seg1_r02 * s1_t14 + fk_seg1_r01 * s4_t36);
-        let dt_fk_seg2_r01 = s1_t06 * dt_fk_seg1_r00 + dt_fk_seg1_r01 * s4_t18
-            + s4_t15 * dt_fk_seg1_r02
-            + kappa2_d
-                * (fk_seg1_r00 * s4_t34 + fk_seg1_r01 * s4_t37 + fk_seg1_r02 * s4_t38)
+                * (fk_seg1_r02 * s4_t07
+                    + s1_t01 * s4_t00
+                        * (fk_seg1_r00 * s4_t21 - 1.8e-5 * fk_seg1_r01 * s4_t22))
+            - c_phi2 * (s1_t12 * dt_fk_seg1_r01 + s4_t29);
+        let dt_fk_seg2_r01 = dt_fk_seg1_r01 * s4_t14
+            + kappa2_d * (-s_phi2 * (s4_t27 + c_phi2 * s4_t28) - s4_t02 * s4_t25)
             + phi2_d
-                * (fk_seg1_r02 * s1_t09 + fk_seg1_r01 * s4_t29 + fk_seg1_r00 * s4_t36);
-        let dt_fk_seg2_r02 = phi2_d * (fk_seg1_r00 * s4_t15 + fk_seg1_r01 * s1_t13)
-            + s1_t13 * dt_fk_seg1_r00 + s1_t14 * dt_fk_seg1_r01 + dt_fk_seg1_r02 * s4_t19
+                * (fk_seg1_r02 * s4_t08
+                    - s1_t01 * s4_t00
+                        * (1.8e-5 * fk_seg1_r00 * s4_t22 + fk_seg1_r01 * s4_t21))
+            - s_phi2 * (s4_t29 + s1_t15 * dt_fk_seg1_r00);
+        let dt_fk_seg2_r02 = dt_fk_seg1_r02 * s4_t15
+            + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t09
+            + kappa2 * 0.006 * s1_t02 * s4_t18
             + kappa2_d
-                * (fk_seg1_r00 * s4_t39 + fk_seg1_r01 * s4_t40 + fk_seg1_r02 * s4_t41);
-        let dt_fk_seg2_r10 = dt_fk_seg1_r10 * s4_t17 + s1_t06 * dt_fk_seg1_r11
-            + s4_t14 * dt_fk_seg1_r12
-            + kappa2_d
-                * (fk_seg1_r10 * s4_t33 + fk_seg1_r11 * s4_t34 + fk_seg1_r12 * s4_t35)
+                * (0.006 * s1_t02 * s1_t08 - s4_t00 * s4_t04 * 2.16e-7 * s1_t08
+                    - fk_seg1_r02 * s4_t24);
+        let dt_fk_seg2_r10 = dt_fk_seg1_r10 * s4_t13
+            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t30 + s4_t31) - s4_t01 * s4_t32)
             + phi2_d
-                * (fk_seg1_r10 * s4_t27 + fk_seg1_r12 * s1_t14 + fk_seg1_r11 * s4_t36);
-        let dt_fk_seg2_r11 = s1_t06 * dt_fk_seg1_r10 + dt_fk_seg1_r11 * s4_t18
-            + s4_t15 * dt_fk_seg1_r12
-            + kappa2_d
-                * (fk_seg1_r10 * s4_t34 + fk_seg1_r11 * s4_t37 + fk_seg1_r12 * s4_t38)
+                * (fk_seg1_r12 * s4_t07
+                    + s1_t01 * s4_t00
+                        * (fk_seg1_r10 * s4_t21 - 1.8e-5 * fk_seg1_r11 * s4_t22))
+            - c_phi2 * (s1_t12 * dt_fk_seg1_r11 + s4_t33);
+        let dt_fk_seg2_r11 = dt_fk_seg1_r11 * s4_t14
+            + kappa2_d * (-s_phi2 * (s4_t31 + c_phi2 * s4_t32) - s4_t02 * s4_t30)
             + phi2_d
-                * (fk_seg1_r12 * s1_t09 + fk_seg1_r11 * s4_t29 + fk_seg1_r10 * s4_t36);
-        let dt_fk_seg2_r12 = phi2_d * (fk_seg1_r10 * s4_t15 + fk_seg1_r11 * s1_t13)
-            + s1_t13 * dt_fk_seg1_r10 + s1_t14 * dt_fk_seg1_r11 + dt_fk_seg1_r12 * s4_t19
+                * (fk_seg1_r12 * s4_t08
+                    - s1_t01 * s4_t00
+                        * (1.8e-5 * fk_seg1_r10 * s4_t22 + fk_seg1_r11 * s4_t21))
+            - s_phi2 * (s4_t33 + s1_t15 * dt_fk_seg1_r10);
+        let dt_fk_seg2_r12 = dt_fk_seg1_r12 * s4_t15
+            + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t10
+            + kappa2 * 0.006 * s1_t02 * s4_t19
             + kappa2_d
-                * (fk_seg1_r10 * s4_t39 + fk_seg1_r11 * s4_t40 + fk_seg1_r12 * s4_t41);
-        let dt_fk_seg2_r20 = dt_fk_seg1_r20 * s4_t17 + s1_t06 * dt_fk_seg1_r21
-            + s4_t14 * dt_fk_seg1_r22
-            + kappa2_d
-                * (fk_seg1_r20 * s4_t33 + fk_seg1_r21 * s4_t34 + fk_seg1_r22 * s4_t35)
+                * (0.006 * s1_t02 * s1_t09 - s4_t00 * s4_t04 * 2.16e-7 * s1_t09
+                    - fk_seg1_r12 * s4_t24);
+        let dt_fk_seg2_r20 = dt_fk_seg1_r20 * s4_t13
+            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t34 + s4_t35) - s4_t01 * s4_t36)
             + phi2_d
-                * (fk_seg1_r20 * s4_t27 + fk_seg1_r22 * s1_t14 + fk_seg1_r21 * s4_t36);
-        let dt_fk_seg2_r21 = s1_t06 * dt_fk_seg1_r20 + dt_fk_seg1_r21 * s4_t18
-            + s4_t15 * dt_fk_seg1_r22
-            + kappa2_d
-                * (fk_seg1_r20 * s4_t34 + fk_seg1_r21 * s4_t37 + fk_seg1_r22 * s4_t38)
+                * (fk_seg1_r22 * s4_t07
+                    + s1_t01 * s4_t00
+                        * (fk_seg1_r20 * s4_t21 - 1.8e-5 * fk_seg1_r21 * s4_t22))
+            - c_phi2 * (s1_t12 * dt_fk_seg1_r21 + s4_t37);
+        let dt_fk_seg2_r21 = dt_fk_seg1_r21 * s4_t14
+            + kappa2_d * (-s_phi2 * (s4_t35 + c_phi2 * s4_t36) - s4_t02 * s4_t34)
             + phi2_d
-                * (fk_seg1_r22 * s1_t09 + fk_seg1_r21 * s4_t29 + fk_seg1_r20 * s4_t36);
-        let dt_fk_seg2_r22 = phi2_d * (fk_seg1_r20 * s4_t15 + fk_seg1_r21 * s1_t13)
-            + s1_t13 * dt_fk_seg1_r20 + s1_t14 * dt_fk_seg1_r21 + dt_fk_seg1_r22 * s4_t19
+                * (fk_seg1_r22 * s4_t08
+                    - s1_t01 * s4_t00
+                        * (1.8e-5 * fk_seg1_r20 * s4_t22 + fk_seg1_r21 * s4_t21))
+            - s_phi2 * (s4_t37 + s1_t15 * dt_fk_seg1_r20);
+        let dt_fk_seg2_r22 = dt_fk_seg1_r22 * s4_t15
+            + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t11
+            + kappa2 * 0.006 * s1_t02 * s4_t20
             + kappa2_d
-                * (fk_seg1_r20 * s4_t39 + fk_seg1_r21 * s4_t40 + fk_seg1_r22 * s4_t41);
-        let dt_fk_seg2_px = dt_fk_seg1_px
-            + phi2_d * (fk_seg1_r00 * s4_t22 + fk_seg1_r01 * s4_t16)
-            + s4_t16 * dt_fk_seg1_r00 + dt_fk_seg1_r01 * s4_t30 + s1_t03 * dt_fk_seg1_r02
+                * (0.006 * s1_t02 * s1_t10 - s4_t00 * s4_t04 * 2.16e-7 * s1_t10
+                    - fk_seg1_r22 * s4_t24);
+        let dt_fk_seg2_px = dt_fk_seg1_px + s1_t03 * dt_fk_seg1_r02
+            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t09
+            + kappa2 * s1_t01 * 1.8e-5 * s4_t18
             + kappa2_d
-                * (fk_seg1_r02 * s4_t13 + fk_seg1_r00 * s4_t31 + fk_seg1_r01 * s4_t32);
-        let dt_fk_seg2_py = dt_fk_seg1_py
-            + phi2_d * (fk_seg1_r10 * s4_t22 + fk_seg1_r11 * s4_t16)
-            + s4_t16 * dt_fk_seg1_r10 + dt_fk_seg1_r11 * s4_t30 + s1_t03 * dt_fk_seg1_r12
+                * (fk_seg1_r02 * s4_t17 - c_phi2 * fk_seg1_r00 * s4_t23
+                    - s_phi2 * fk_seg1_r01 * s4_t23);
+        let dt_fk_seg2_py = dt_fk_seg1_py + s1_t03 * dt_fk_seg1_r12
+            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t10
+            + kappa2 * s1_t01 * 1.8e-5 * s4_t19
             + kappa2_d
-                * (fk_seg1_r12 * s4_t13 + fk_seg1_r10 * s4_t31 + fk_seg1_r11 * s4_t32);
-        let dt_fk_seg2_pz = dt_fk_seg1_pz
-            + phi2_d * (fk_seg1_r20 * s4_t22 + fk_seg1_r21 * s4_t16)
-            + s4_t16 * dt_fk_seg1_r20 + dt_fk_seg1_r21 * s4_t30 + s1_t03 * dt_fk_seg1_r22
+                * (fk_seg1_r12 * s4_t17 - c_phi2 * fk_seg1_r10 * s4_t23
+                    - s_phi2 * fk_seg1_r11 * s4_t23);
+        let dt_fk_seg2_pz = dt_fk_seg1_pz + s1_t03 * dt_fk_seg1_r22
+            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t11
+            + kappa2 * s1_t01 * 1.8e-5 * s4_t20
             + kappa2_d
-                * (fk_seg1_r22 * s4_t13 + fk_seg1_r20 * s4_t31 + fk_seg1_r21 * s4_t32);
+                * (fk_seg1_r22 * s4_t17 - c_phi2 * fk_seg1_r20 * s4_t23
+                    - s_phi2 * fk_seg1_r21 * s4_t23);
         let s5_t00 = kappa3 * kappa3;
         let s5_t01 = c_phi3 * c_phi3;
         let s5_t02 = s_phi3 * s_phi3;
-        let s5_t03 = s2_t01 * s5_t00;
-        let s5_t04 = sphj1(0.03 * kappa3);
-        let s5_t05 = sphj1(0.06 * kappa3);
-        let s5_t06 = -0.06 * s_phi3;
-        let s5_t07 = c_phi3 * s_phi3;
-        let s5_t08 = kappa3 * s2_t01;
-        let s5_t09 = s5_t03 * s5_t07;
-        let s5_t10 = 0.0018 * c_phi3;
-        let s5_t11 = 0.0018 * s_phi3;
-        let s5_t12 = -0.000216 * kappa3 * s5_t05;
-        let s5_t13 = s2_t05 + 1.0;
-        let s5_t14 = s2_t10 + 1.0;
-        let s5_t15 = s2_t04 + 1.0;
-        let s5_t16 = s2_t00 * s5_t04;
-        let s5_t17 = s5_t16 * -3.24e-6 * s5_t00;
-        let s5_t18 = s5_t08 * -0.0018 * s_phi3;
-        let s5_t19 = s5_t08 * s5_t10;
-        let s5_t20 = s5_t16 * 3.24e-6 * kappa3 * kappa3 * kappa3;
-        let s5_t21 = -0.0036 * s5_t08;
-        let s5_t22 = -0.06 * c_phi3;
-        let s5_t23 = s5_t00 * s5_t05;
-        let s5_t24 = c_phi3 * s5_t23;
-        let s5_t25 = 0.0036 * s5_t09;
-        let s5_t26 = s2_t07 * s5_t22;
-        let s5_t27 = s_phi3 * s5_t23;
-        let s5_t28 = -0.0036 * s5_t09;
-        let s5_t29 = s5_t06 * s2_t07;
-        let s5_t30 = s5_t08 * s5_t11;
-        let s5_t31 = s2_t01 * s5_t10 + c_phi3 * s5_t17;
-        let s5_t32 = s2_t01 * s5_t11 + s_phi3 * s5_t17;
-        let s5_t33 = s5_t01 * s5_t20 + s5_t01 * s5_t21;
-        let s5_t34 = s5_t07 * s5_t20 + s5_t07 * s5_t21;
-        let s5_t35 = s2_t02 * s5_t22 + 0.000216 * s5_t24;
-        let s5_t36 = s2_t05 + s5_t03 * 0.0018 * s5_t02;
-        let s5_t37 = s5_t02 * s5_t20 + s5_t02 * s5_t21;
-        let s5_t38 = s2_t02 * s5_t06 + 0.000216 * s5_t27;
-        let s5_t39 = c_phi3 * s2_t03 - 0.000216 * s5_t24;
-        let s5_t40 = s_phi3 * s2_t03 - 0.000216 * s5_t27;
-        let s5_t41 = s5_t20 + s5_t21;
-        let dt_fk_seg3_r00 = dt_fk_seg2_r00 * s5_t13 + s2_t06 * dt_fk_seg2_r01
-            + dt_fk_seg2_r02 * s5_t26
-            + kappa3_d
-                * (fk_seg2_r00 * s5_t33 + fk_seg2_r01 * s5_t34 + fk_seg2_r02 * s5_t35)
+        let s5_t03 = sphj1(0.03 * kappa3);
+        let s5_t04 = sphj1(0.06 * kappa3);
+        let s5_t05 = kappa3 * s2_t02;
+        let s5_t06 = 0.06 * s5_t05;
+        let s5_t07 = s_phi3 * s5_t06;
+        let s5_t08 = c_phi3 * fk_seg2_r01 - s_phi3 * fk_seg2_r00;
+        let s5_t09 = c_phi3 * fk_seg2_r11 - s_phi3 * fk_seg2_r10;
+        let s5_t10 = c_phi3 * fk_seg2_r21 - s_phi3 * fk_seg2_r20;
+        let s5_t11 = -0.000216 * s5_t04;
+        let s5_t12 = s2_t06 + 1.0;
+        let s5_t13 = s2_t07 + 1.0;
+        let s5_t14 = s2_t05 + 1.0;
+        let s5_t15 = s2_t00 * s5_t03;
+        let s5_t16 = s5_t05 * -0.06 * c_phi3;
+        let s5_t17 = kappa3 * s5_t11;
+        let s5_t18 = c_phi3 * dt_fk_seg2_r00 + s_phi3 * dt_fk_seg2_r01;
+        let s5_t19 = c_phi3 * dt_fk_seg2_r10 + s_phi3 * dt_fk_seg2_r11;
+        let s5_t20 = c_phi3 * dt_fk_seg2_r20 + s_phi3 * dt_fk_seg2_r21;
+        let s5_t21 = 0.0036 * c_phi3 * s_phi3;
+        let s5_t22 = s5_t01 - s5_t02;
+        let s5_t23 = 3.24e-6 * s5_t00 * s5_t15 - 0.0018 * s2_t01;
+        let s5_t24 = 0.0036 * kappa3 * s2_t01
+            - 3.24e-6 * kappa3 * kappa3 * kappa3 * s5_t15;
+        let s5_t25 = fk_seg2_r01 * s5_t24;
+        let s5_t26 = s2_t03 + s5_t00 * s5_t11;
+        let s5_t27 = fk_seg2_r02 * s5_t26;
+        let s5_t28 = fk_seg2_r00 * s5_t24;
+        let s5_t29 = s5_t06 * dt_fk_seg2_r02;
+        let s5_t30 = fk_seg2_r11 * s5_t24;
+        let s5_t31 = fk_seg2_r12 * s5_t26;
+        let s5_t32 = fk_seg2_r10 * s5_t24;
+        let s5_t33 = s5_t06 * dt_fk_seg2_r12;
+        let s5_t34 = fk_seg2_r21 * s5_t24;
+        let s5_t35 = fk_seg2_r22 * s5_t26;
+        let s5_t36 = fk_seg2_r20 * s5_t24;
+        let s5_t37 = s5_t06 * dt_fk_seg2_r22;
+        let dt_fk_seg3_r00 = dt_fk_seg2_r00 * s5_t12
+            + kappa3_d * (-c_phi3 * (s_phi3 * s5_t25 + s5_t27) - s5_t01 * s5_t28)
             + phi3_d
-                * (fk_seg2_r00 * s5_t25 + fk_seg2_r02 * s2_t14 + fk_seg2_r01 * s5_t36);
-        let dt_fk_seg3_r01 = s2_t06 * dt_fk_seg2_r00 + dt_fk_seg2_r01 * s5_t14
-            + dt_fk_seg2_r02 * s5_t29
-            + kappa3_d
-                * (fk_seg2_r00 * s5_t34 + fk_seg2_r01 * s5_t37 + fk_seg2_r02 * s5_t38)
+                * (fk_seg2_r02 * s5_t07
+                    + s2_t01 * s5_t00
+                        * (fk_seg2_r00 * s5_t21 - 0.0018 * fk_seg2_r01 * s5_t22))
+            - c_phi3 * (s2_t12 * dt_fk_seg2_r01 + s5_t29);
+        let dt_fk_seg3_r01 = dt_fk_seg2_r01 * s5_t13
+            + kappa3_d * (-s_phi3 * (s5_t27 + c_phi3 * s5_t28) - s5_t02 * s5_t25)
             + phi3_d
-                * (fk_seg2_r02 * s2_t09 + fk_seg2_r01 * s5_t28 + fk_seg2_r00 * s5_t36);
-        let dt_fk_seg3_r02 = phi3_d * (fk_seg2_r00 * s5_t29 + fk_seg2_r01 * s2_t13)
-            + s2_t13 * dt_fk_seg2_r00 + s2_t14 * dt_fk_seg2_r01 + dt_fk_seg2_r02 * s5_t15
+                * (fk_seg2_r02 * s5_t16
+                    - s2_t01 * s5_t00
+                        * (0.0018 * fk_seg2_r00 * s5_t22 + fk_seg2_r01 * s5_t21))
+            - s_phi3 * (s5_t29 + s2_t15 * dt_fk_seg2_r00);
+        let dt_fk_seg3_r02 = dt_fk_seg2_r02 * s5_t14
+            + phi3_d * kappa3 * 0.06 * s2_t02 * s5_t08 + kappa3 * 0.06 * s2_t02 * s5_t18
             + kappa3_d
-                * (fk_seg2_r00 * s5_t39 + fk_seg2_r01 * s5_t40 + fk_seg2_r02 * s5_t41);
-        let dt_fk_seg3_r10 = dt_fk_seg2_r10 * s5_t13 + s2_t06 * dt_fk_seg2_r11
-            + dt_fk_seg2_r12 * s5_t26
-            + kappa3_d
-                * (fk_seg2_r10 * s5_t33 + fk_seg2_r11 * s5_t34 + fk_seg2_r12 * s5_t35)
+                * (0.06 * s2_t02 * s2_t08 - s5_t00 * s5_t04 * 0.000216 * s2_t08
+                    - fk_seg2_r02 * s5_t24);
+        let dt_fk_seg3_r10 = dt_fk_seg2_r10 * s5_t12
+            + kappa3_d * (-c_phi3 * (s_phi3 * s5_t30 + s5_t31) - s5_t01 * s5_t32)
             + phi3_d
-                * (fk_seg2_r10 * s5_t25 + fk_seg2_r12 * s2_t14 + fk_seg2_r11 * s5_t36);
-        let dt_fk_seg3_r11 = s2_t06 * dt_fk_seg2_r10 + dt_fk_seg2_r11 * s5_t14
-            + dt_fk_seg2_r12 * s5_t29
-            + kappa3_d
-                * (fk_seg2_r10 * s5_t34 + fk_seg2_r11 * s5_t37 + fk_seg2_r12 * s5_t38)
+                * (fk_seg2_r12 * s5_t07
+                    + s2_t01 * s5_t00
+                        * (fk_seg2_r10 * s5_t21 - 0.0018 * fk_seg2_r11 * s5_t22))
+            - c_phi3 * (s2_t12 * dt_fk_seg2_r11 + s5_t33);
+        let dt_fk_seg3_r11 = dt_fk_seg2_r11 * s5_t13
+            + kappa3_d * (-s_phi3 * (s5_t31 + c_phi3 * s5_t32) - s5_t02 * s5_t30)
             + phi3_d
-                * (fk_seg2_r12 * s2_t09 + fk_seg2_r11 * s5_t28 + fk_seg2_r10 * s5_t36);
-        let dt_fk_seg3_r12 = phi3_d * (fk_seg2_r10 * s5_t29 + fk_seg2_r11 * s2_t13)
-            + s2_t13 * dt_fk_seg2_r10 + s2_t14 * dt_fk_seg2_r11 + dt_fk_seg2_r12 * s5_t15
+                * (fk_seg2_r12 * s5_t16
+                    - s2_t01 * s5_t00
+                        * (0.0018 * fk_seg2_r10 * s5_t22 + fk_seg2_r11 * s5_t21))
+            - s_phi3 * (s5_t33 + s2_t15 * dt_fk_seg2_r10);
+        let dt_fk_seg3_r12 = dt_fk_seg2_r12 * s5_t14
+            + phi3_d * kappa3 * 0.06 * s2_t02 * s5_t09 + kappa3 * 0.06 * s2_t02 * s5_t19
             + kappa3_d
-                * (fk_seg2_r10 * s5_t39 + fk_seg2_r11 * s5_t40 + fk_seg2_r12 * s5_t41);
-        let dt_fk_seg3_r20 = dt_fk_seg2_r20 * s5_t13 + s2_t06 * dt_fk_seg2_r21
-            + dt_fk_seg2_r22 * s5_t26
-            + kappa3_d
-                * (fk_seg2_r20 * s5_t33 + fk_seg2_r21 * s5_t34 + fk_seg2_r22 * s5_t35)
+                * (0.06 * s2_t02 * s2_t09 - s5_t00 * s5_t04 * 0.000216 * s2_t09
+                    - fk_seg2_r12 * s5_t24);
+        let dt_fk_seg3_r20 = dt_fk_seg2_r20 * s5_t12
+            + kappa3_d * (-c_phi3 * (s_phi3 * s5_t34 + s5_t35) - s5_t01 * s5_t36)
             + phi3_d
-                * (fk_seg2_r20 * s5_t25 + fk_seg2_r22 * s2_t14 + fk_seg2_r21 * s5_t36);
-        let dt_fk_seg3_r21 = s2_t06 * dt_fk_seg2_r20 + dt_fk_seg2_r21 * s5_t14
-            + dt_fk_seg2_r22 * s5_t29
-            + kappa3_d
-                * (fk_seg2_r20 * s5_t34 + fk_seg2_r21 * s5_t37 + fk_seg2_r22 * s5_t38)
+                * (fk_seg2_r22 * s5_t07
+                    + s2_t01 * s5_t00
+                        * (fk_seg2_r20 * s5_t21 - 0.0018 * fk_seg2_r21 * s5_t22))
+            - c_phi3 * (s2_t12 * dt_fk_seg2_r21 + s5_t37);
+        let dt_fk_seg3_r21 = dt_fk_seg2_r21 * s5_t13
+            + kappa3_d * (-s_phi3 * (s5_t35 + c_phi3 * s5_t36) - s5_t02 * s5_t34)
             + phi3_d
-                * (fk_seg2_r22 * s2_t09 + fk_seg2_r21 * s5_t28 + fk_seg2_r20 * s5_t36);
-        let dt_fk_seg3_r22 = phi3_d * (fk_seg2_r20 * s5_t29 + fk_seg2_r21 * s2_t13)
-            + s2_t13 * dt_fk_seg2_r20 + s2_t14 * dt_fk_seg2_r21 + dt_fk_seg2_r22 * s5_t15
+                * (fk_seg2_r22 * s5_t16
+                    - s2_t01 * s5_t00
+                        * (0.0018 * fk_seg2_r20 * s5_t22 + fk_seg2_r21 * s5_t21))
+            - s_phi3 * (s5_t37 + s2_t15 * dt_fk_seg2_r20);
+        let dt_fk_seg3_r22 = dt_fk_seg2_r22 * s5_t14
+            + phi3_d * kappa3 * 0.06 * s2_t02 * s5_t10 + kappa3 * 0.06 * s2_t02 * s5_t20
             + kappa3_d
-                * (fk_seg2_r20 * s5_t39 + fk_seg2_r21 * s5_t40 + fk_seg2_r22 * s5_t41);
-        let dt_fk_seg3_px = dt_fk_seg2_px
-            + phi3_d * (fk_seg2_r00 * s5_t18 + fk_seg2_r01 * s5_t19)
-            + dt_fk_seg2_r00 * s5_t19 + dt_fk_seg2_r01 * s5_t30 + s2_t03 * dt_fk_seg2_r02
+                * (0.06 * s2_t02 * s2_t10 - s5_t00 * s5_t04 * 0.000216 * s2_t10
+                    - fk_seg2_r22 * s5_t24);
+        let dt_fk_seg3_px = dt_fk_seg2_px + s2_t03 * dt_fk_seg2_r02
+            + kappa3 * s2_t01 * 0.0018 * s5_t08 * phi3_d
+            + kappa3 * s2_t01 * 0.0018 * s5_t18
             + kappa3_d
-                * (fk_seg2_r02 * s5_t12 + fk_seg2_r00 * s5_t31 + fk_seg2_r01 * s5_t32);
-        let dt_fk_seg3_py = dt_fk_seg2_py
-            + phi3_d * (fk_seg2_r10 * s5_t18 + fk_seg2_r11 * s5_t19)
-            + dt_fk_seg2_r10 * s5_t19 + dt_fk_seg2_r11 * s5_t30 + s2_t03 * dt_fk_seg2_r12
+                * (fk_seg2_r02 * s5_t17 - c_phi3 * fk_seg2_r00 * s5_t23
+                    - s_phi3 * fk_seg2_r01 * s5_t23);
+        let dt_fk_seg3_py = dt_fk_seg2_py + s2_t03 * dt_fk_seg2_r12
+            + kappa3 * s2_t01 * 0.0018 * s5_t09 * phi3_d
+            + kappa3 * s2_t01 * 0.0018 * s5_t19
             + kappa3_d
-                * (fk_seg2_r12 * s5_t12 + fk_seg2_r10 * s5_t31 + fk_seg2_r11 * s5_t32);
-        let dt_fk_seg3_pz = dt_fk_seg2_pz
-            + phi3_d * (fk_seg2_r20 * s5_t18 + fk_seg2_r21 * s5_t19)
-            + dt_fk_seg2_r20 * s5_t19 + dt_fk_seg2_r21 * s5_t30 + s2_t03 * dt_fk_seg2_r22
+                * (fk_seg2_r12 * s5_t17 - c_phi3 * fk_seg2_r10 * s5_t23
+                    - s_phi3 * fk_seg2_r11 * s5_t23);
+        let dt_fk_seg3_pz = dt_fk_seg2_pz + s2_t03 * dt_fk_seg2_r22
+            + kappa3 * s2_t01 * 0.0018 * s5_t10 * phi3_d
+            + kappa3 * s2_t01 * 0.0018 * s5_t20
             + kappa3_d
-                * (fk_seg2_r22 * s5_t12 + fk_seg2_r20 * s5_t31 + fk_seg2_r21 * s5_t32);
+                * (fk_seg2_r22 * s5_t17 - c_phi3 * fk_seg2_r20 * s5_t23
+                    - s_phi3 * fk_seg2_r21 * s5_t23);
         // outputs
-        let s6_t000 = -0.016 * s_phi1;
-        let s6_t001 = 0.016 * c_phi1;
-        let s6_t002 = 0.006 * c_phi2;
-        let s6_t003 = 0.06 * c_phi3;
-        let s6_t004 = 0.006 * s_phi2;
-        let s6_t005 = -0.016 * c_phi1;
-        let s6_t006 = -0.06 * s2_t02;
-        let s6_t007 = kappa1 * kappa1 * kappa1;
-        let s6_t008 = kappa2 * kappa2 * kappa2;
-        let s6_t009 = 0.0018 * s2_t01;
-        let s6_t010 = s6_t000 * fk_seg1_r00 + s6_t001 * fk_seg1_r01;
-        let s6_t011 = s6_t000 * fk_seg1_r10 + s6_t001 * fk_seg1_r11;
-        let s6_t012 = s6_t000 * fk_seg1_r20 + s6_t001 * fk_seg1_r21;
-        let s6_t013 = 0.016 * s_phi1;
-        let s6_t014 = fk_seg1_r10 * fk_seg1_pz;
-        let s6_t015 = fk_seg1_r11 * fk_seg1_pz;
-        let s6_t016 = fk_seg1_r21 * fk_seg3_py;
-        let s6_t017 = fk_seg1_r20 * fk_seg3_py;
-        let s6_t018 = fk_seg1_r20 * fk_seg1_px;
-        let s6_t019 = fk_seg1_r21 * fk_seg1_px;
-        let s6_t020 = fk_seg1_r01 * fk_seg3_pz;
-        let s6_t021 = fk_seg1_r00 * fk_seg3_pz;
-        let s6_t022 = fk_seg1_r00 * fk_seg1_py;
-        let s6_t023 = fk_seg1_r01 * fk_seg1_py;
-        let s6_t024 = fk_seg1_r11 * fk_seg3_px;
-        let s6_t025 = fk_seg1_r10 * fk_seg3_px;
-        let s6_t026 = s0_t4 * s6_t005;
-        let s6_t027 = s6_t000 * s0_t4;
-        let s6_t028 = fk_seg1_r00 * s6_t026 + fk_seg1_r01 * s6_t027
-            + fk_seg1_r02 * s0_t6;
-        let s6_t029 = fk_seg1_r10 * s6_t026 + fk_seg1_r11 * s6_t027
-            + fk_seg1_r12 * s0_t6;
-        let s6_t030 = fk_seg1_r20 * s6_t026 + fk_seg1_r21 * s6_t027
-            + fk_seg1_r22 * s0_t6;
-        let s6_t031 = s6_t001 * s0_t4;
-        let s6_t032 = s0_t4 * s6_t013;
-        let s6_t033 = 0.000128 * s0_t1 * s3_t01;
-        let s6_t034 = s4_t06 * fk_seg2_r00 + s6_t002 * fk_seg2_r01;
-        let s6_t035 = s4_t06 * fk_seg2_r10 + s6_t002 * fk_seg2_r11;
-        let s6_t036 = s4_t06 * fk_seg2_r20 + s6_t002 * fk_seg2_r21;
-        let s6_t037 = fk_seg2_r10 * fk_seg2_pz;
-        let s6_t038 = fk_seg2_r11 * fk_seg2_pz;
-        let s6_t039 = fk_seg2_r21 * fk_seg3_py;
-        let s6_t040 = fk_seg2_r20 * fk_seg3_py;
-        let s6_t041 = fk_seg2_r20 * fk_seg2_px;
-        let s6_t042 = fk_seg2_r21 * fk_seg2_px;
-        let s6_t043 = fk_seg2_r01 * fk_seg3_pz;
-        let s6_t044 = fk_seg2_r00 * fk_seg3_pz;
-        let s6_t045 = fk_seg2_r00 * fk_seg2_py;
-        let s6_t046 = fk_seg2_r01 * fk_seg2_py;
-        let s6_t047 = fk_seg2_r11 * fk_seg3_px;
-        let s6_t048 = fk_seg2_r10 * fk_seg3_px;
-        let s6_t049 = s6_t002 * s1_t07;
-        let s6_t050 = s1_t07 * s6_t004;
-        let s6_t051 = kappa3 * c_phi3;
-        let s6_t052 = s6_t006 * s6_t051;
-        let s6_t053 = kappa3 * s_phi3;
-        let s6_t054 = s6_t006 * s6_t053;
-        let s6_t055 = -0.0018 * s2_t01;
-        let s6_t056 = s5_t00 * s6_t055;
-        let s6_t057 = s6_t053 * s6_t055;
-        let s6_t058 = s6_t009 * s6_t051;
-        let s6_t059 = s6_t015 + s6_t016;
-        let s6_t060 = s6_t014 + s6_t017;
-        let s6_t061 = s6_t019 + s6_t020;
-        let s6_t062 = s6_t018 + s6_t021;
-        let s6_t063 = s6_t023 + s6_t024;
-        let s6_t064 = s6_t022 + s6_t025;
-        let s6_t065 = s6_t037 + s6_t040;
-        let s6_t066 = s6_t038 + s6_t039;
-        let s6_t067 = s6_t041 + s6_t044;
-        let s6_t068 = s6_t042 + s6_t043;
-        let s6_t069 = s6_t045 + s6_t048;
-        let s6_t070 = s6_t046 + s6_t047;
-        let s6_t071 = fk_seg1_r11 * fk_seg3_pz;
-        let s6_t072 = fk_seg1_r21 * fk_seg1_py;
-        let s6_t073 = fk_seg1_r21 * fk_seg3_px;
-        let s6_t074 = fk_seg1_r01 * fk_seg1_pz;
-        let s6_t075 = fk_seg1_r01 * fk_seg3_py;
-        let s6_t076 = fk_seg1_r11 * fk_seg1_px;
-        let s6_t077 = fk_seg2_r11 * fk_seg3_pz;
-        let s6_t078 = fk_seg2_r21 * fk_seg2_py;
-        let s6_t079 = fk_seg2_r21 * fk_seg3_px;
-        let s6_t080 = fk_seg2_r01 * fk_seg2_pz;
-        let s6_t081 = fk_seg2_r01 * fk_seg3_py;
-        let s6_t082 = fk_seg2_r11 * fk_seg2_px;
-        let s6_t083 = s1_t01 * s4_t09;
-        let s6_t084 = -2.16e-7 * s4_t05;
-        let s6_t085 = -0.000216 * s5_t05;
-        let s6_t086 = sphj2(0.008 * kappa1);
-        let s6_t087 = sphj2(0.003 * kappa2);
-        let s6_t088 = s4_t04 * s4_t04;
-        let s6_t089 = sphj2(0.006 * kappa2);
-        let s6_t090 = sphj2(0.03 * kappa3);
-        let s6_t091 = s5_t04 * s5_t04;
-        let s6_t092 = sphj2(0.06 * kappa3);
-        let s6_t093 = sphj2(0.016 * kappa1);
-        let s6_t094 = c_phi1 * s3_t07 + s3_t12 * s3_t14;
-        let s6_t095 = -0.000256 * s3_t06;
-        let s6_t096 = s1_t02 * s4_t12;
-        let s6_t097 = -0.000128 * s_phi1;
-        let s6_t098 = s4_t00 * s4_t20;
-        let s6_t099 = -3.24e-10 * s6_t098;
-        let s6_t100 = c_phi2 * s6_t099;
-        let s6_t101 = s6_t083 + s6_t100;
-        let s6_t102 = s5_t00 * s5_t16;
-        let s6_t103 = -3.24e-6 * s6_t102;
-        let s6_t104 = c_phi3 * s6_t009 + c_phi3 * s6_t103;
-        let s6_t105 = fk_seg2_r00 * s4_t14 + fk_seg2_r01 * s4_t15 + fk_seg2_r02 * s1_t04;
-        let s6_t106 = fk_seg2_r10 * s4_t14 + fk_seg2_r11 * s4_t15 + fk_seg2_r12 * s1_t04;
-        let s6_t107 = fk_seg2_r20 * s4_t14 + fk_seg2_r21 * s4_t15 + fk_seg2_r22 * s1_t04;
-        let s6_t108 = s0_t2 * s6_t005;
-        let s6_t109 = s1_t01 * -1.8e-5 * s_phi2;
-        let s6_t110 = 1.048576e-12 * s6_t007;
-        let s6_t111 = -4.9152e-8 * kappa1;
-        let s6_t112 = s_phi1 * s3_t13;
-        let s6_t113 = fk_seg1_r10 * s6_t013 + fk_seg1_r11 * s6_t005;
-        let s6_t114 = fk_seg1_r21 * s6_t005 + fk_seg1_r20 * s6_t013;
-        let s6_t115 = s3_t01 * s3_t05;
-        let s6_t116 = 4.096e-6 * s6_t115;
-        let s6_t117 = c_phi1 * s6_t116;
-        let s6_t118 = -4.096e-6 * s6_t115;
-        let s6_t119 = s6_t007 * s3_t13;
-        let s6_t120 = 1.6384e-8 * s6_t119;
-        let s6_t121 = fk_seg1_r12 * s6_t120;
-        let s6_t122 = fk_seg1_r12 * s6_t095;
-        let s6_t123 = fk_seg1_r22 * s6_t120;
-        let s6_t124 = fk_seg1_r22 * s6_t095;
-        let s6_t125 = fk_seg1_r12 * s6_t033 + fk_seg1_r10 * s6_t031
-            + fk_seg1_r11 * s6_t032;
-        let s6_t126 = fk_seg1_r22 * s6_t033 + fk_seg1_r21 * s6_t032
-            + fk_seg1_r20 * s6_t031;
-        let s6_t127 = 2.916e-15 * s6_t008;
-        let s6_t128 = c_phi2 * s6_t127;
-        let s6_t129 = s1_t00 * s6_t087;
-        let s6_t130 = s_phi2 * s6_t127;
-        let s6_t131 = s4_t20 * -9.72e-10 * kappa2;
-        let s6_t132 = s6_t098 * 3.24e-10 * s_phi2;
-        let s6_t133 = kappa2 * s6_t084;
-        let s6_t134 = fk_seg2_r10 * s6_t004 + fk_seg2_r11 * s4_t12;
-        let s6_t135 = fk_seg2_r21 * s4_t12 + fk_seg2_r20 * s6_t004;
-        let s6_t136 = 2.16e-7 * s4_t25;
-        let s6_t137 = c_phi2 * s6_t136;
-        let s6_t138 = -2.16e-7 * s4_t25;
-        let s6_t139 = s6_t008 * s4_t20;
-        let s6_t140 = 3.24e-10 * s6_t139;
-        let s6_t141 = fk_seg2_r12 * s6_t140;
-        let s6_t142 = fk_seg2_r12 * s4_t24;
-        let s6_t143 = fk_seg2_r22 * s6_t140;
-        let s6_t144 = fk_seg2_r22 * s4_t24;
-        let s6_t145 = s4_t08 * -1.8e-5 * c_phi2;
-        let s6_t146 = 1.8e-5 * s4_t03;
-        let s6_t147 = fk_seg2_r10 * s6_t049 + fk_seg2_r11 * s6_t050
-            + fk_seg2_r12 * s6_t146;
-        let s6_t148 = fk_seg2_r22 * s6_t146 + fk_seg2_r21 * s6_t050
-            + fk_seg2_r20 * s6_t049;
-        let s6_t149 = 2.916e-9 * kappa3 * kappa3 * kappa3;
-        let s6_t150 = c_phi3 * s6_t149;
-        let s6_t151 = s2_t00 * s6_t090;
-        let s6_t152 = s_phi3 * s6_t149;
-        let s6_t153 = -9.72e-6 * s5_t16;
-        let s6_t154 = kappa3 * s6_t085;
-        let s6_t155 = s6_t051 * s6_t055;
-        let s6_t156 = fk_seg1_r01 * s6_t005 + fk_seg1_r00 * s6_t013;
-        let s6_t157 = fk_seg1_r02 * s6_t120;
-        let s6_t158 = fk_seg1_r02 * s6_t095;
-        let s6_t159 = fk_seg1_r02 * s6_t033 + fk_seg1_r01 * s6_t032
-            + fk_seg1_r00 * s6_t031;
-        let s6_t160 = fk_seg2_r01 * s4_t12 + fk_seg2_r00 * s6_t004;
-        let s6_t161 = fk_seg2_r02 * s6_t140;
-        let s6_t162 = fk_seg2_r02 * s4_t24;
-        let s6_t163 = fk_seg2_r02 * s6_t146 + fk_seg2_r01 * s6_t050
-            + fk_seg2_r00 * s6_t049;
-        let s6_t164 = 0.000216 * s5_t23;
-        let s6_t165 = s2_t03 * s6_t053;
-        let s6_t166 = s0_t1 * s6_t097 + 1.6384e-8 * s3_t01 * s6_t112;
-        let s6_t167 = (fk_seg1_r00 * s6_t109 + fk_seg1_r01 * s6_t083)
-            + (fk_seg1_r00 * s6_t132 + fk_seg1_r01 * s6_t100);
-        let s6_t168 = (fk_seg1_r10 * s6_t109 + fk_seg1_r11 * s6_t083)
-            + (fk_seg1_r10 * s6_t132 + fk_seg1_r11 * s6_t100);
-        let s6_t169 = (fk_seg1_r20 * s6_t109 + fk_seg1_r21 * s6_t083)
-            + (fk_seg1_r20 * s6_t132 + fk_seg1_r21 * s6_t100);
-        let s6_t170 = s_phi2 * (1.8e-5 * s1_t01 + s6_t099);
-        let s6_t171 = s_phi3 * (s6_t009 + s6_t103);
-        let s6_t172 = s3_t04 * s3_t04 + s0_t0 * s6_t086;
-        let s6_t173 = s6_t071 + s6_t072;
-        let s6_t174 = fk_seg1_r10 * fk_seg3_pz + fk_seg1_r20 * fk_seg1_py;
-        let s6_t175 = s6_t088 * s6_t128 + s6_t128 * s6_t129 + c_phi2 * s6_t131;
-        let s6_t176 = s6_t088 * s6_t130 + s6_t129 * s6_t130 + s_phi2 * s6_t131;
-        let s6_t177 = s6_t084 + 7.776e-12 * s4_t00 * s6_t089;
-        let s6_t178 = s6_t077 + s6_t078;
-        let s6_t179 = fk_seg2_r10 * fk_seg3_pz + fk_seg2_r20 * fk_seg2_py;
-        let s6_t180 = s6_t091 * s6_t150 + s6_t150 * s6_t151 + s6_t051 * s6_t153;
-        let s6_t181 = s6_t091 * s6_t152 + s6_t151 * s6_t152 + s6_t053 * s6_t153;
-        let s6_t182 = s6_t085 + 7.776e-7 * s5_t00 * s6_t092;
-        let s6_t183 = s_phi3 * s6_t055 + s6_t102 * 3.24e-6 * s_phi3;
-        let s6_t184 = fk_seg2_r00 * s6_t183 + fk_seg2_r01 * s6_t104;
-        let s6_t185 = s6_t073 + s6_t074;
-        let s6_t186 = fk_seg1_r20 * fk_seg3_px + fk_seg1_r00 * fk_seg1_pz;
-        let s6_t187 = s6_t079 + s6_t080;
-        let s6_t188 = fk_seg2_r20 * fk_seg3_px + fk_seg2_r00 * fk_seg2_pz;
-        let s6_t189 = fk_seg2_r10 * s6_t183 + fk_seg2_r11 * s6_t104;
-        let s6_t190 = s6_t075 + s6_t076;
-        let s6_t191 = fk_seg1_r00 * fk_seg3_py + fk_seg1_r10 * fk_seg1_px;
-        let s6_t192 = s6_t121 + s6_t122;
-        let s6_t193 = s6_t157 + s6_t158;
-        let s6_t194 = s0_t2 * s6_t001 + c_phi1 * s6_t118;
-        let s6_t195 = s0_t2 * s6_t013 + s_phi1 * s6_t118;
-        let s6_t196 = s0_t2 * s6_t000 + s_phi1 * s6_t116;
-        let s6_t197 = 0.000256 * s3_t06 - 1.6384e-8 * s6_t119;
-        let s6_t198 = s6_t081 + s6_t082;
-        let s6_t199 = fk_seg2_r00 * fk_seg3_py + fk_seg2_r10 * fk_seg2_px;
-        let s6_t200 = fk_seg2_r20 * s6_t183 + fk_seg2_r21 * s6_t104;
-        let s6_t201 = s6_t108 + s6_t117;
-        let s6_t202 = s6_t096 + s6_t137;
-        let s6_t203 = s1_t02 * s4_t06 + s_phi2 * s6_t136;
-        let s6_t204 = c_phi3 * s6_t006 + c_phi3 * s6_t164;
-        let s6_t205 = s_phi3 * s6_t006 + s_phi3 * s6_t164;
-        let s6_t206 = s6_t123 + s6_t124;
-        let s6_t207 = s6_t143 + s6_t144;
-        let s6_t208 = s6_t141 + s6_t142;
-        let s6_t209 = s1_t02 * s6_t002 + c_phi2 * s6_t138;
-        let s6_t210 = s1_t02 * s6_t004 + s_phi2 * s6_t138;
-        let s6_t211 = 3.6e-5 * s4_t08 - 3.24e-10 * s6_t139;
-        let s6_t212 = s6_t161 + s6_t162;
+        let s6_t000 = s_phi1 * s0_t1;
+        let s6_t001 = kappa1 * kappa1 * kappa1;
+        let s6_t002 = kappa2 * kappa2 * kappa2;
+        let s6_t003 = kappa3 * kappa3 * kappa3;
+        let s6_t004 = -fk_seg3_px;
+        let s6_t005 = -fk_seg3_py;
+        let s6_t006 = -fk_seg3_pz;
+        let s6_t007 = 0.000128 * s0_t1 * s3_t00;
+        let s6_t008 = -2.16e-7 * kappa2 * s4_t04;
+        let s6_t009 = -0.000216 * kappa3 * s5_t04;
+        let s6_t010 = c_phi1 * fk_seg1_r01 - s_phi1 * fk_seg1_r00;
+        let s6_t011 = 0.016 * s6_t010;
+        let s6_t012 = c_phi1 * fk_seg1_r11 - s_phi1 * fk_seg1_r10;
+        let s6_t013 = 0.016 * s6_t012;
+        let s6_t014 = c_phi1 * fk_seg1_r21 - s_phi1 * fk_seg1_r20;
+        let s6_t015 = 0.016 * s6_t014;
+        let s6_t016 = fk_seg1_py + s6_t005;
+        let s6_t017 = fk_seg1_pz + s6_t006;
+        let s6_t018 = fk_seg1_px + s6_t004;
+        let s6_t019 = c_phi2 * fk_seg2_r01 - s_phi2 * fk_seg2_r00;
+        let s6_t020 = 0.006 * s6_t019;
+        let s6_t021 = c_phi2 * fk_seg2_r11 - s_phi2 * fk_seg2_r10;
+        let s6_t022 = 0.006 * s6_t021;
+        let s6_t023 = c_phi2 * fk_seg2_r21 - s_phi2 * fk_seg2_r20;
+        let s6_t024 = 0.006 * s6_t023;
+        let s6_t025 = fk_seg2_py + s6_t005;
+        let s6_t026 = fk_seg2_pz + s6_t006;
+        let s6_t027 = fk_seg2_px + s6_t004;
+        let s6_t028 = fk_seg1_r11 * s6_t017 - fk_seg1_r21 * s6_t016;
+        let s6_t029 = fk_seg1_r10 * s6_t017 - fk_seg1_r20 * s6_t016;
+        let s6_t030 = fk_seg1_r01 * s6_t017 - fk_seg1_r21 * s6_t018;
+        let s6_t031 = fk_seg1_r00 * s6_t017 - fk_seg1_r20 * s6_t018;
+        let s6_t032 = fk_seg1_r01 * s6_t016 - fk_seg1_r11 * s6_t018;
+        let s6_t033 = fk_seg1_r00 * s6_t016 - fk_seg1_r10 * s6_t018;
+        let s6_t034 = c_phi1 * fk_seg1_r00 + s_phi1 * fk_seg1_r01;
+        let s6_t035 = s0_t2 * s6_t034;
+        let s6_t036 = c_phi1 * fk_seg1_r10 + s_phi1 * fk_seg1_r11;
+        let s6_t037 = s0_t2 * s6_t036;
+        let s6_t038 = c_phi1 * fk_seg1_r20 + s_phi1 * fk_seg1_r21;
+        let s6_t039 = s0_t2 * s6_t038;
+        let s6_t040 = c_phi1 * s6_t033 + s_phi1 * s6_t032;
+        let s6_t041 = fk_seg1_r02 * s6_t016 - fk_seg1_r12 * s6_t018;
+        let s6_t042 = c_phi1 * s6_t029 + s_phi1 * s6_t028;
+        let s6_t043 = fk_seg1_r12 * s6_t017 - fk_seg1_r22 * s6_t016;
+        let s6_t044 = c_phi1 * s6_t031 + s_phi1 * s6_t030;
+        let s6_t045 = fk_seg1_r02 * s6_t017 - fk_seg1_r22 * s6_t018;
+        let s6_t046 = fk_seg2_r11 * s6_t026 - fk_seg2_r21 * s6_t025;
+        let s6_t047 = fk_seg2_r10 * s6_t026 - fk_seg2_r20 * s6_t025;
+        let s6_t048 = fk_seg2_r01 * s6_t026 - fk_seg2_r21 * s6_t027;
+        let s6_t049 = fk_seg2_r00 * s6_t026 - fk_seg2_r20 * s6_t027;
+        let s6_t050 = fk_seg2_r01 * s6_t025 - fk_seg2_r11 * s6_t027;
+        let s6_t051 = fk_seg2_r00 * s6_t025 - fk_seg2_r10 * s6_t027;
+        let s6_t052 = c_phi2 * fk_seg2_r00 + s_phi2 * fk_seg2_r01;
+        let s6_t053 = s1_t02 * s6_t052;
+        let s6_t054 = c_phi2 * fk_seg2_r10 + s_phi2 * fk_seg2_r11;
+        let s6_t055 = s1_t02 * s6_t054;
+        let s6_t056 = c_phi2 * fk_seg2_r20 + s_phi2 * fk_seg2_r21;
+        let s6_t057 = s1_t02 * s6_t056;
+        let s6_t058 = c_phi2 * s6_t047 + s_phi2 * s6_t046;
+        let s6_t059 = fk_seg2_r12 * s6_t026 - fk_seg2_r22 * s6_t025;
+        let s6_t060 = c_phi2 * s6_t049 + s_phi2 * s6_t048;
+        let s6_t061 = fk_seg2_r02 * s6_t026 - fk_seg2_r22 * s6_t027;
+        let s6_t062 = c_phi2 * s6_t051 + s_phi2 * s6_t050;
+        let s6_t063 = fk_seg2_r02 * s6_t025 - fk_seg2_r12 * s6_t027;
+        let s6_t064 = c_phi3 * fk_seg3_r00 + s_phi3 * fk_seg3_r01;
+        let s6_t065 = c_phi3 * fk_seg3_r10 + s_phi3 * fk_seg3_r11;
+        let s6_t066 = c_phi3 * fk_seg3_r20 + s_phi3 * fk_seg3_r21;
+        let s6_t067 = s4_t03 * s1_t00 * s4_t00;
+        let s6_t068 = sphj2(0.008 * kappa1);
+        let s6_t069 = sphj2(0.003 * kappa2);
+        let s6_t070 = s4_t03 * s4_t03;
+        let s6_t071 = sphj2(0.006 * kappa2);
+        let s6_t072 = sphj2(0.03 * kappa3);
+        let s6_t073 = s5_t03 * s5_t03;
+        let s6_t074 = sphj2(0.06 * kappa3);
+        let s6_t075 = sphj2(0.016 * kappa1);
+        let s6_t076 = s4_t12 + 7.776e-12 * s4_t00 * s6_t071;
+        let s6_t077 = s5_t11 + 7.776e-7 * s5_t00 * s6_t074;
+        let s6_t078 = s_phi1 * s6_t017;
+        let s6_t079 = c_phi1 * s6_t016;
+        let s6_t080 = s0_t2 * s6_t017;
+        let s6_t081 = kappa1 * 0.016 * c_phi1 * s6_t080;
+        let s6_t082 = kappa1 * 0.016 * s_phi1 * s6_t080;
+        let s6_t083 = s0_t1 * 0.000128 * s3_t00 * s6_t017;
+        let s6_t084 = kappa1 * 0.016 * s6_t037;
+        let s6_t085 = kappa1 * 0.016 * s6_t039;
+        let s6_t086 = 2.916e-15 * s1_t08;
+        let s6_t087 = s_phi2 * s6_t026;
+        let s6_t088 = c_phi2 * s6_t025;
+        let s6_t089 = s1_t02 * s6_t026;
+        let s6_t090 = kappa2 * 0.006 * c_phi2 * s6_t089;
+        let s6_t091 = kappa2 * 0.006 * s_phi2 * s6_t089;
+        let s6_t092 = s1_t01 * 1.8e-5 * s4_t00 * s6_t026;
+        let s6_t093 = kappa2 * 0.006 * s6_t055;
+        let s6_t094 = kappa2 * 0.006 * s6_t057;
+        let s6_t095 = 2.916e-9 * s2_t08;
+        let s6_t096 = c_phi1 * s6_t017;
+        let s6_t097 = s_phi1 * s6_t018;
+        let s6_t098 = s0_t2 * s6_t018;
+        let s6_t099 = kappa1 * 0.016 * c_phi1 * s6_t098;
+        let s6_t100 = kappa1 * 0.016 * s_phi1 * s6_t098;
+        let s6_t101 = s0_t1 * 0.000128 * s3_t00 * s6_t018;
+        let s6_t102 = kappa1 * 0.016 * s6_t035;
+        let s6_t103 = 2.916e-15 * s1_t09;
+        let s6_t104 = c_phi2 * s6_t026;
+        let s6_t105 = s_phi2 * s6_t027;
+        let s6_t106 = s1_t02 * s6_t027;
+        let s6_t107 = kappa2 * 0.006 * c_phi2 * s6_t106;
+        let s6_t108 = kappa2 * 0.006 * s_phi2 * s6_t106;
+        let s6_t109 = s1_t01 * 1.8e-5 * s4_t00 * s6_t027;
+        let s6_t110 = kappa2 * 0.006 * s6_t053;
+        let s6_t111 = 2.916e-9 * s2_t09;
+        let s6_t112 = s_phi1 * s6_t016;
+        let s6_t113 = c_phi1 * s6_t018;
+        let s6_t114 = s0_t2 * s6_t016;
+        let s6_t115 = kappa1 * 0.016 * c_phi1 * s6_t114;
+        let s6_t116 = kappa1 * 0.016 * s_phi1 * s6_t114;
+        let s6_t117 = s0_t1 * 0.000128 * s3_t00 * s6_t016;
+        let s6_t118 = 2.916e-15 * s1_t10;
+        let s6_t119 = s_phi2 * s6_t025;
+        let s6_t120 = c_phi2 * s6_t027;
+        let s6_t121 = s1_t02 * s6_t025;
+        let s6_t122 = kappa2 * 0.006 * c_phi2 * s6_t121;
+        let s6_t123 = kappa2 * 0.006 * s_phi2 * s6_t121;
+        let s6_t124 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
+        let s6_t125 = 2.916e-9 * s2_t10;
+        let s6_t126 = s3_t03 * s0_t0 * s3_t00;
+        let s6_t127 = -1.8e-5 * s_phi2 * s1_t01;
+        let s6_t128 = 1.8e-5 * c_phi2 * s1_t01;
+        let s6_t129 = s6_t067 * 3.24e-10 * s_phi2;
+        let s6_t130 = s6_t067 * -3.24e-10 * c_phi2;
+        let s6_t131 = fk_seg1_r12 * s6_t007 + s6_t084;
+        let s6_t132 = fk_seg1_r22 * s6_t007 + s6_t085;
+        let s6_t133 = fk_seg2_r12 * s1_t11 + s6_t093;
+        let s6_t134 = fk_seg2_r22 * s1_t11 + s6_t094;
+        let s6_t135 = fk_seg1_r02 * s6_t007 + s6_t102;
+        let s6_t136 = fk_seg2_r02 * s1_t11 + s6_t110;
+        let s6_t137 = (fk_seg1_r00 * s6_t127 + fk_seg1_r01 * s6_t128)
+            + (fk_seg1_r00 * s6_t129 + fk_seg1_r01 * s6_t130);
+        let s6_t138 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t126;
+        let s6_t139 = (fk_seg1_r10 * s6_t127 + fk_seg1_r11 * s6_t128)
+            + (fk_seg1_r10 * s6_t129 + fk_seg1_r11 * s6_t130);
+        let s6_t140 = (fk_seg1_r20 * s6_t127 + fk_seg1_r21 * s6_t128)
+            + (fk_seg1_r20 * s6_t129 + fk_seg1_r21 * s6_t130);
+        let s6_t141 = -0.016 * s6_t012;
+        let s6_t142 = -0.016 * s6_t014;
+        let s6_t143 = -0.006 * s6_t021;
+        let s6_t144 = -0.006 * s6_t023;
+        let s6_t145 = -0.016 * s6_t010;
+        let s6_t146 = -0.006 * s6_t019;
+        let s6_t147 = -c_phi2 * s4_t23;
+        let s6_t148 = -s_phi2 * s4_t23;
+        let s6_t149 = -c_phi3 * s5_t23;
+        let s6_t150 = -s_phi3 * s5_t23;
+        let s6_t151 = s_phi3 * fk_seg2_r00 * s5_t23 - c_phi3 * fk_seg2_r01 * s5_t23;
+        let s6_t152 = s_phi3 * fk_seg2_r10 * s5_t23 - c_phi3 * fk_seg2_r11 * s5_t23;
+        let s6_t153 = s_phi3 * fk_seg2_r20 * s5_t23 - c_phi3 * fk_seg2_r21 * s5_t23;
+        let s6_t154 = fk_seg1_r02 * s0_t6 - s6_t102;
+        let s6_t155 = fk_seg1_r12 * s0_t6 - s6_t084;
+        let s6_t156 = fk_seg1_r22 * s0_t6 - s6_t085;
+        let s6_t157 = fk_seg2_r02 * s1_t05 - s6_t110;
+        let s6_t158 = fk_seg2_r12 * s1_t05 - s6_t093;
+        let s6_t159 = fk_seg2_r22 * s1_t05 - s6_t094;
+        let s6_t160 = -1.048576e-12 * s6_t001;
+        let s6_t161 = s3_t03 * s3_t03 * s6_t160
+            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t068 * s6_t160);
+        let s6_t162 = 1.6384e-8 * s_phi1 * s6_t126 - 0.000128 * s6_t000;
         [
-            kappa3_d
-                * (dt_fk_seg2_r00 * s6_t104 + dt_fk_seg2_r02 * s6_t154
-                    + kappa3_d
-                        * (fk_seg2_r00 * s6_t180 + fk_seg2_r01 * s6_t181
-                            + fk_seg2_r02 * s6_t182) + phi3_d * s6_t184
-                    + dt_fk_seg2_r01 * s6_t171)
-                + phi3_d
-                    * (phi3_d * (fk_seg2_r00 * s6_t155 + fk_seg2_r01 * s6_t057)
-                        + s6_t057 * dt_fk_seg2_r00 + s6_t058 * dt_fk_seg2_r01
-                        + kappa3_d * s6_t184)
+            phi3_d
+                * (kappa3 * s2_t01 * 0.0018
+                    * (c_phi3 * dt_fk_seg2_r01 - s_phi3 * dt_fk_seg2_r00)
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t08 + kappa3_d * s6_t151)
+                + kappa3_d
+                    * (kappa3_d
+                        * (fk_seg2_r02 * s6_t077 + s6_t003 * s6_t073 * s6_t095
+                            - s2_t00
+                                * (kappa3 * s5_t03 * 9.72e-6 * s2_t08
+                                    - s6_t003 * s6_t072 * s6_t095)) + phi3_d * s6_t151
+                        + dt_fk_seg2_r00 * s6_t149 + dt_fk_seg2_r01 * s6_t150
+                        + s6_t009 * dt_fk_seg2_r02)
                 + kappa1_d
-                    * (dt_fk_seg1_r10 * (s6_t000 * fk_seg3_pz + fk_seg1_pz * s6_t013)
-                        + dt_fk_seg1_r11 * (s6_t001 * fk_seg3_pz + fk_seg1_pz * s6_t005)
-                        + dt_fk_seg1_r20 * (s6_t000 * fk_seg1_py + fk_seg3_py * s6_t013)
-                        + dt_fk_seg1_r21 * (s6_t001 * fk_seg1_py + s6_t005 * fk_seg3_py)
-                        + s6_t012 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t113
-                        + dt_fk_seg3_py * s6_t114 + s6_t011 * dt_fk_seg3_pz
-                        + kappa1_d
-                            * (c_phi1 * s3_t13 * s6_t111 + c_phi1 * s6_t110 * s6_t172)
-                        + phi1_d
-                            * (s6_t166 + s6_t000 * s6_t173 + s6_t001 * s6_t060
-                                + s6_t005 * s6_t174 + s6_t013 * s6_t059))
+                    * (dt_fk_seg1_r10 * 0.016 * s6_t078
+                        + dt_fk_seg1_r21 * 0.016 * s6_t079 + s6_t015 * dt_fk_seg1_py
+                        + s6_t013 * dt_fk_seg3_pz + dt_fk_seg1_r11 * -0.016 * s6_t096
+                        + dt_fk_seg1_r20 * -0.016 * s6_t112 + dt_fk_seg1_pz * s6_t141
+                        + dt_fk_seg3_py * s6_t142 + kappa1_d * -c_phi1 * s6_t161
+                        + phi1_d * (0.016 * s6_t042 + s6_t162))
                 + phi1_d
-                    * (dt_fk_seg1_r10 * (fk_seg3_pz * s6_t026 + fk_seg1_pz * s6_t031)
-                        + dt_fk_seg1_r11 * (fk_seg3_pz * s6_t027 + fk_seg1_pz * s6_t032)
-                        + dt_fk_seg1_r12 * (s0_t6 * fk_seg3_pz + fk_seg1_pz * s6_t033)
-                        + dt_fk_seg1_r20 * (fk_seg1_py * s6_t026 + fk_seg3_py * s6_t031)
-                        + dt_fk_seg1_r21 * (fk_seg1_py * s6_t027 + fk_seg3_py * s6_t032)
-                        + dt_fk_seg1_r22 * (fk_seg1_py * s0_t6 + fk_seg3_py * s6_t033)
-                        + s6_t030 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t125
-                        + dt_fk_seg3_py * s6_t126 + s6_t029 * dt_fk_seg3_pz
-                        + phi1_d
-                            * (s6_t026 * s6_t173 - 0.000128 * c_phi1 * s3_t06
-                                + s6_t027 * s6_t060 + s6_t031 * s6_t059 + s6_t032 * s6_t174)
+                    * (dt_fk_seg1_r10 * s6_t081 + dt_fk_seg1_r11 * s6_t082
+                        + dt_fk_seg1_r12 * s6_t083 + dt_fk_seg1_pz * s6_t131
+                        + dt_fk_seg3_py * s6_t132
+                        + phi1_d * kappa1
+                            * (0.016 * s0_t2 * (c_phi1 * s6_t028 - s_phi1 * s6_t029)
+                                - 0.000128 * s3_t04) + dt_fk_seg1_r20 * -s6_t115
+                        + dt_fk_seg1_r21 * -s6_t116 + dt_fk_seg1_r22 * -s6_t117
+                        + dt_fk_seg1_py * s6_t156 + dt_fk_seg3_pz * s6_t155
                         + kappa1_d
-                            * (s6_t166 + fk_seg1_py * s6_t206 + fk_seg3_pz * s6_t192
-                                + s6_t014 * s6_t194 + s6_t015 * s6_t195 + s6_t016 * s6_t195
-                                + s6_t017 * s6_t194 + s6_t071 * s6_t196 + s6_t072 * s6_t196
-                                + fk_seg1_r12 * fk_seg1_pz * s6_t197
-                                + fk_seg1_r22 * fk_seg3_py * s6_t197 + s6_t108 * s6_t174
-                                + s6_t117 * s6_t174))
-                + kappa2_d
-                    * (dt_fk_seg1_r00 * s6_t101 + dt_fk_seg1_r02 * s6_t133
-                        + dt_fk_seg2_r10 * (s4_t06 * fk_seg3_pz + fk_seg2_pz * s6_t004)
-                        + dt_fk_seg2_r11 * (s6_t002 * fk_seg3_pz + fk_seg2_pz * s4_t12)
-                        + dt_fk_seg2_r20 * (s4_t06 * fk_seg2_py + s6_t004 * fk_seg3_py)
-                        + dt_fk_seg2_r21 * (s6_t002 * fk_seg2_py + fk_seg3_py * s4_t12)
-                        + s6_t036 * dt_fk_seg2_py + dt_fk_seg2_pz * s6_t134
-                        + dt_fk_seg3_py * s6_t135 + s6_t035 * dt_fk_seg3_pz
-                        + kappa2_d
-                            * (fk_seg1_r00 * s6_t175 + fk_seg1_r01 * s6_t176
-                                + fk_seg1_r02 * s6_t177) + dt_fk_seg1_r01 * s6_t170
-                        + phi2_d
-                            * (s6_t167 + s4_t06 * s6_t178 + s6_t002 * s6_t065
-                                + s6_t004 * s6_t066 + s4_t12 * s6_t179))
+                            * (0.016 * s0_t2 * s6_t042
+                                - s3_t00 * s3_t05 * 4.096e-6 * s6_t042
+                                + kappa1 * s0_t1 * 0.000256 * s6_t043
+                                - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t043 + s6_t162))
                 + phi2_d
-                    * (dt_fk_seg1_r00 * s4_t22 + s4_t16 * dt_fk_seg1_r01
-                        + dt_fk_seg2_r10 * (fk_seg3_pz * s4_t14 + fk_seg2_pz * s6_t049)
-                        + dt_fk_seg2_r11 * (fk_seg3_pz * s4_t15 + fk_seg2_pz * s6_t050)
-                        + dt_fk_seg2_r12 * (s1_t04 * fk_seg3_pz + fk_seg2_pz * s6_t146)
-                        + dt_fk_seg2_r20 * (fk_seg2_py * s4_t14 + fk_seg3_py * s6_t049)
-                        + dt_fk_seg2_r21 * (fk_seg2_py * s4_t15 + fk_seg3_py * s6_t050)
-                        + dt_fk_seg2_r22 * (fk_seg2_py * s1_t04 + fk_seg3_py * s6_t146)
-                        + dt_fk_seg2_py * s6_t107 + dt_fk_seg2_pz * s6_t147
-                        + dt_fk_seg3_py * s6_t148 + dt_fk_seg3_pz * s6_t106
-                        + phi2_d
-                            * (fk_seg1_r00 * s6_t145 + fk_seg1_r01 * s4_t22
-                                + s4_t14 * s6_t178 + s4_t15 * s6_t065 + s6_t049 * s6_t066
-                                + s6_t050 * s6_t179)
+                    * (dt_fk_seg2_r10 * s6_t090 + dt_fk_seg2_r11 * s6_t091
+                        + dt_fk_seg2_r12 * s6_t092
+                        + kappa2 * s1_t01 * 1.8e-5
+                            * (c_phi2 * dt_fk_seg1_r01 - s_phi2 * dt_fk_seg1_r00)
+                        + dt_fk_seg2_pz * s6_t133 + dt_fk_seg3_py * s6_t134
+                        + phi2_d * kappa2
+                            * (0.006 * s1_t02 * (c_phi2 * s6_t046 - s_phi2 * s6_t047)
+                                - s1_t01 * 1.8e-5 * s1_t08) + dt_fk_seg2_r20 * -s6_t122
+                        + dt_fk_seg2_r21 * -s6_t123 + dt_fk_seg2_r22 * -s6_t124
+                        + dt_fk_seg2_py * s6_t159 + dt_fk_seg3_pz * s6_t158
                         + kappa2_d
-                            * (s6_t167 + fk_seg2_py * s6_t207 + fk_seg3_pz * s6_t208
-                                + s6_t037 * s6_t209 + s6_t038 * s6_t210 + s6_t039 * s6_t210
-                                + s6_t040 * s6_t209 + s6_t077 * s6_t203 + s6_t078 * s6_t203
-                                + fk_seg2_r12 * fk_seg2_pz * s6_t211
-                                + fk_seg2_r22 * fk_seg3_py * s6_t211 + s6_t096 * s6_t179
-                                + s6_t137 * s6_t179)),
-            kappa3_d
-                * (dt_fk_seg2_r10 * s6_t104 + dt_fk_seg2_r12 * s6_t154
-                    + kappa3_d
-                        * (fk_seg2_r10 * s6_t180 + fk_seg2_r11 * s6_t181
-                            + fk_seg2_r12 * s6_t182) + phi3_d * s6_t189
-                    + dt_fk_seg2_r11 * s6_t171)
-                + phi3_d
-                    * (phi3_d * (fk_seg2_r10 * s6_t155 + fk_seg2_r11 * s6_t057)
-                        + s6_t057 * dt_fk_seg2_r10 + s6_t058 * dt_fk_seg2_r11
-                        + kappa3_d * s6_t189)
+                            * (0.006 * s1_t02 * s6_t058 + s6_t137
+                                - s4_t00 * s4_t04 * 2.16e-7 * s6_t058
+                                + kappa2 * s1_t01 * 3.6e-5 * s6_t059
+                                - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t059))
                 + kappa2_d
-                    * (dt_fk_seg1_r10 * s6_t101 + dt_fk_seg1_r12 * s6_t133
-                        + dt_fk_seg2_r00 * (s4_t06 * fk_seg2_pz + s6_t004 * fk_seg3_pz)
-                        + dt_fk_seg2_r01 * (s6_t002 * fk_seg2_pz + fk_seg3_pz * s4_t12)
-                        + dt_fk_seg2_r20 * (s4_t06 * fk_seg3_px + fk_seg2_px * s6_t004)
-                        + dt_fk_seg2_r21 * (s6_t002 * fk_seg3_px + fk_seg2_px * s4_t12)
-                        + dt_fk_seg2_px * s6_t135 + s6_t034 * dt_fk_seg2_pz
-                        + s6_t036 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t160
+                    * (dt_fk_seg2_r10 * 0.006 * s6_t087
+                        + dt_fk_seg2_r21 * 0.006 * s6_t088 + s6_t024 * dt_fk_seg2_py
+                        + s6_t022 * dt_fk_seg3_pz
                         + kappa2_d
-                            * (fk_seg1_r10 * s6_t175 + fk_seg1_r11 * s6_t176
-                                + fk_seg1_r12 * s6_t177) + dt_fk_seg1_r11 * s6_t170
-                        + phi2_d
-                            * (s6_t168 + s4_t06 * s6_t187 + s6_t002 * s6_t067
-                                + s6_t004 * s6_t068 + s4_t12 * s6_t188))
-                + phi2_d
-                    * (dt_fk_seg1_r10 * s4_t22 + s4_t16 * dt_fk_seg1_r11
-                        + dt_fk_seg2_r00 * (fk_seg2_pz * s4_t14 + fk_seg3_pz * s6_t049)
-                        + dt_fk_seg2_r01 * (fk_seg2_pz * s4_t15 + fk_seg3_pz * s6_t050)
-                        + dt_fk_seg2_r02 * (fk_seg2_pz * s1_t04 + fk_seg3_pz * s6_t146)
-                        + dt_fk_seg2_r20 * (fk_seg3_px * s4_t14 + fk_seg2_px * s6_t049)
-                        + dt_fk_seg2_r21 * (fk_seg3_px * s4_t15 + fk_seg2_px * s6_t050)
-                        + dt_fk_seg2_r22 * (s1_t04 * fk_seg3_px + fk_seg2_px * s6_t146)
-                        + dt_fk_seg2_px * s6_t148 + dt_fk_seg2_pz * s6_t105
-                        + dt_fk_seg3_px * s6_t107 + dt_fk_seg3_pz * s6_t163
-                        + phi2_d
-                            * (fk_seg1_r10 * s6_t145 + fk_seg1_r11 * s4_t22
-                                + s4_t14 * s6_t187 + s4_t15 * s6_t067 + s6_t049 * s6_t068
-                                + s6_t050 * s6_t188)
-                        + kappa2_d
-                            * (s6_t168 + fk_seg2_pz * s6_t212 + fk_seg3_px * s6_t207
-                                + s6_t041 * s6_t209 + s6_t042 * s6_t210 + s6_t043 * s6_t210
-                                + s6_t044 * s6_t209 + s6_t079 * s6_t203 + s6_t080 * s6_t203
-                                + fk_seg2_r22 * fk_seg2_px * s6_t211
-                                + fk_seg2_r02 * fk_seg3_pz * s6_t211 + s6_t096 * s6_t188
-                                + s6_t137 * s6_t188))
+                            * (fk_seg1_r02 * s6_t076 + s6_t002 * s6_t070 * s6_t086
+                                - s1_t00
+                                    * (kappa2 * s4_t03 * 9.72e-10 * s1_t08
+                                        - s6_t002 * s6_t069 * s6_t086))
+                        + dt_fk_seg2_r11 * -0.006 * s6_t104
+                        + dt_fk_seg2_r20 * -0.006 * s6_t119 + dt_fk_seg2_pz * s6_t143
+                        + dt_fk_seg3_py * s6_t144 + dt_fk_seg1_r00 * s6_t147
+                        + dt_fk_seg1_r01 * s6_t148 + s6_t008 * dt_fk_seg1_r02
+                        + phi2_d * (s6_t137 + 0.006 * s6_t058)),
+            phi3_d
+                * (kappa3 * s2_t01 * 0.0018
+                    * (c_phi3 * dt_fk_seg2_r11 - s_phi3 * dt_fk_seg2_r10)
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t09 + kappa3_d * s6_t152)
+                + kappa3_d
+                    * (kappa3_d
+                        * (fk_seg2_r12 * s6_t077 + s6_t003 * s6_t073 * s6_t111
+                            - s2_t00
+                                * (kappa3 * s5_t03 * 9.72e-6 * s2_t09
+                                    - s6_t003 * s6_t072 * s6_t111)) + phi3_d * s6_t152
+                        + dt_fk_seg2_r10 * s6_t149 + dt_fk_seg2_r11 * s6_t150
+                        + s6_t009 * dt_fk_seg2_r12)
                 + kappa1_d
-                    * (dt_fk_seg1_r00 * (s6_t000 * fk_seg1_pz + fk_seg3_pz * s6_t013)
-                        + dt_fk_seg1_r01 * (s6_t001 * fk_seg1_pz + s6_t005 * fk_seg3_pz)
-                        + dt_fk_seg1_r20 * (s6_t000 * fk_seg3_px + fk_seg1_px * s6_t013)
-                        + dt_fk_seg1_r21 * (s6_t001 * fk_seg3_px + fk_seg1_px * s6_t005)
-                        + dt_fk_seg1_px * s6_t114 + s6_t010 * dt_fk_seg1_pz
-                        + s6_t012 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t156
-                        + kappa1_d * (s6_t111 * s6_t112 + s_phi1 * s6_t110 * s6_t172)
-                        + phi1_d
-                            * (s6_t094 + s6_t000 * s6_t185 + s6_t001 * s6_t062
-                                + s6_t005 * s6_t186 + s6_t013 * s6_t061))
+                    * (dt_fk_seg1_r01 * 0.016 * s6_t096
+                        + dt_fk_seg1_r20 * 0.016 * s6_t097 + s6_t011 * dt_fk_seg1_pz
+                        + s6_t015 * dt_fk_seg3_px + dt_fk_seg1_r00 * -0.016 * s6_t078
+                        + dt_fk_seg1_r21 * -0.016 * s6_t113 + dt_fk_seg1_px * s6_t142
+                        + dt_fk_seg3_pz * s6_t145 + kappa1_d * -s_phi1 * s6_t161
+                        + phi1_d * (s6_t138 - 0.016 * s6_t044))
                 + phi1_d
-                    * (dt_fk_seg1_r00 * (fk_seg1_pz * s6_t026 + fk_seg3_pz * s6_t031)
-                        + dt_fk_seg1_r01 * (fk_seg1_pz * s6_t027 + fk_seg3_pz * s6_t032)
-                        + dt_fk_seg1_r02 * (fk_seg1_pz * s0_t6 + fk_seg3_pz * s6_t033)
-                        + dt_fk_seg1_r20 * (fk_seg3_px * s6_t026 + fk_seg1_px * s6_t031)
-                        + dt_fk_seg1_r21 * (fk_seg3_px * s6_t027 + fk_seg1_px * s6_t032)
-                        + dt_fk_seg1_r22 * (s0_t6 * fk_seg3_px + fk_seg1_px * s6_t033)
-                        + dt_fk_seg1_px * s6_t126 + s6_t028 * dt_fk_seg1_pz
-                        + s6_t030 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t159
-                        + phi1_d
-                            * (s3_t06 * s6_t097 + s6_t026 * s6_t185 + s6_t027 * s6_t062
-                                + s6_t031 * s6_t061 + s6_t032 * s6_t186)
+                    * (dt_fk_seg1_r20 * s6_t099 + dt_fk_seg1_r21 * s6_t100
+                        + dt_fk_seg1_r22 * s6_t101 + dt_fk_seg1_px * s6_t132
+                        + dt_fk_seg3_pz * s6_t135
+                        + phi1_d * -kappa1
+                            * (0.000128 * s6_t000
+                                + 0.016 * s0_t2 * (c_phi1 * s6_t030 - s_phi1 * s6_t031))
+                        + dt_fk_seg1_r00 * -s6_t081 + dt_fk_seg1_r01 * -s6_t082
+                        + dt_fk_seg1_r02 * -s6_t083 + dt_fk_seg1_pz * s6_t154
+                        + dt_fk_seg3_px * s6_t156
                         + kappa1_d
-                            * (s6_t094 + fk_seg1_pz * s6_t193 + fk_seg3_px * s6_t206
-                                + s6_t018 * s6_t194 + s6_t019 * s6_t195 + s6_t020 * s6_t195
-                                + s6_t021 * s6_t194 + s6_t073 * s6_t196 + s6_t074 * s6_t196
-                                + fk_seg1_r22 * fk_seg1_px * s6_t197
-                                + fk_seg1_r02 * fk_seg3_pz * s6_t197 + s6_t108 * s6_t186
-                                + s6_t117 * s6_t186)),
-            kappa1_d
-                * (kappa1_d * (s3_t09 + 1.048576e-9 * s3_t01 * s6_t093)
-                    + dt_fk_seg1_r00 * (s6_t000 * fk_seg3_py + fk_seg1_py * s6_t013)
-                    + dt_fk_seg1_r01 * (s6_t001 * fk_seg3_py + fk_seg1_py * s6_t005)
-                    + dt_fk_seg1_r10 * (s6_t000 * fk_seg1_px + fk_seg3_px * s6_t013)
-                    + dt_fk_seg1_r11 * (s6_t001 * fk_seg1_px + s6_t005 * fk_seg3_px)
-                    + s6_t011 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t156
-                    + dt_fk_seg3_px * s6_t113 + s6_t010 * dt_fk_seg3_py
-                    + phi1_d
-                        * (s6_t000 * s6_t190 + s6_t001 * s6_t064 + s6_t005 * s6_t191
-                            + s6_t013 * s6_t063))
-                + phi1_d
-                    * (dt_fk_seg1_r00 * (fk_seg3_py * s6_t026 + fk_seg1_py * s6_t031)
-                        + dt_fk_seg1_r01 * (fk_seg3_py * s6_t027 + fk_seg1_py * s6_t032)
-                        + dt_fk_seg1_r02 * (s0_t6 * fk_seg3_py + fk_seg1_py * s6_t033)
-                        + dt_fk_seg1_r10 * (fk_seg1_px * s6_t026 + fk_seg3_px * s6_t031)
-                        + dt_fk_seg1_r11 * (fk_seg1_px * s6_t027 + fk_seg3_px * s6_t032)
-                        + dt_fk_seg1_r12 * (fk_seg1_px * s0_t6 + fk_seg3_px * s6_t033)
-                        + s6_t029 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t159
-                        + dt_fk_seg3_px * s6_t125 + s6_t028 * dt_fk_seg3_py
-                        + kappa1_d
-                            * (fk_seg1_px * s6_t192 + fk_seg3_py * s6_t193
-                                + s6_t022 * s6_t194 + s6_t023 * s6_t195 + s6_t024 * s6_t195
-                                + s6_t025 * s6_t194 + s6_t075 * s6_t196 + s6_t076 * s6_t196
-                                + fk_seg1_r02 * fk_seg1_py * s6_t197
-                                + fk_seg1_r12 * fk_seg3_px * s6_t197 + s6_t108 * s6_t191
-                                + s6_t117 * s6_t191)
-                        + phi1_d
-                            * (s6_t026 * s6_t190 + s6_t027 * s6_t064 + s6_t031 * s6_t063
-                                + s6_t032 * s6_t191))
-                + kappa3_d
-                    * (dt_fk_seg2_r20 * s6_t104 + dt_fk_seg2_r22 * s6_t154
-                        + kappa3_d
-                            * (fk_seg2_r20 * s6_t180 + fk_seg2_r21 * s6_t181
-                                + fk_seg2_r22 * s6_t182) + phi3_d * s6_t200
-                        + dt_fk_seg2_r21 * s6_t171)
-                + phi3_d
-                    * (phi3_d * (fk_seg2_r20 * s6_t155 + fk_seg2_r21 * s6_t057)
-                        + s6_t057 * dt_fk_seg2_r20 + s6_t058 * dt_fk_seg2_r21
-                        + kappa3_d * s6_t200)
-                + kappa2_d
-                    * (dt_fk_seg1_r20 * s6_t101 + dt_fk_seg1_r22 * s6_t133
-                        + dt_fk_seg2_r00 * (s4_t06 * fk_seg3_py + fk_seg2_py * s6_t004)
-                        + dt_fk_seg2_r01 * (s6_t002 * fk_seg3_py + fk_seg2_py * s4_t12)
-                        + dt_fk_seg2_r10 * (s4_t06 * fk_seg2_px + s6_t004 * fk_seg3_px)
-                        + dt_fk_seg2_r11 * (s6_t002 * fk_seg2_px + fk_seg3_px * s4_t12)
-                        + s6_t035 * dt_fk_seg2_px + dt_fk_seg2_py * s6_t160
-                        + dt_fk_seg3_px * s6_t134 + s6_t034 * dt_fk_seg3_py
-                        + kappa2_d
-                            * (fk_seg1_r20 * s6_t175 + fk_seg1_r21 * s6_t176
-                                + fk_seg1_r22 * s6_t177) + dt_fk_seg1_r21 * s6_t170
-                        + phi2_d
-                            * (s6_t169 + s4_t06 * s6_t198 + s6_t002 * s6_t069
-                                + s6_t004 * s6_t070 + s4_t12 * s6_t199))
+                            * (s6_t138 - 0.016 * s0_t2 * s6_t044
+                                + s3_t00 * s3_t05 * 4.096e-6 * s6_t044
+                                - kappa1 * s0_t1 * 0.000256 * s6_t045
+                                + s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t045))
                 + phi2_d
-                    * (dt_fk_seg1_r20 * s4_t22 + s4_t16 * dt_fk_seg1_r21
-                        + dt_fk_seg2_r00 * (fk_seg3_py * s4_t14 + fk_seg2_py * s6_t049)
-                        + dt_fk_seg2_r01 * (fk_seg3_py * s4_t15 + fk_seg2_py * s6_t050)
-                        + dt_fk_seg2_r02 * (s1_t04 * fk_seg3_py + fk_seg2_py * s6_t146)
-                        + dt_fk_seg2_r10 * (fk_seg2_px * s4_t14 + fk_seg3_px * s6_t049)
-                        + dt_fk_seg2_r11 * (fk_seg2_px * s4_t15 + fk_seg3_px * s6_t050)
-                        + dt_fk_seg2_r12 * (fk_seg2_px * s1_t04 + fk_seg3_px * s6_t146)
-                        + dt_fk_seg2_px * s6_t106 + dt_fk_seg2_py * s6_t163
-                        + dt_fk_seg3_px * s6_t147 + dt_fk_seg3_py * s6_t105
-                        + phi2_d
-                            * (fk_seg1_r20 * s6_t145 + fk_seg1_r21 * s4_t22
-                                + s4_t14 * s6_t198 + s4_t15 * s6_t069 + s6_t049 * s6_t070
-                                + s6_t050 * s6_t199)
+                    * (dt_fk_seg2_r20 * s6_t107 + dt_fk_seg2_r21 * s6_t108
+                        + dt_fk_seg2_r22 * s6_t109
+                        + kappa2 * s1_t01 * 1.8e-5
+                            * (c_phi2 * dt_fk_seg1_r11 - s_phi2 * dt_fk_seg1_r10)
+                        + dt_fk_seg2_px * s6_t134 + dt_fk_seg3_pz * s6_t136
+                        + phi2_d * -kappa2
+                            * (s1_t01 * 1.8e-5 * s1_t09
+                                + 0.006 * s1_t02 * (c_phi2 * s6_t048 - s_phi2 * s6_t049))
+                        + dt_fk_seg2_r00 * -s6_t090 + dt_fk_seg2_r01 * -s6_t091
+                        + dt_fk_seg2_r02 * -s6_t092 + dt_fk_seg2_pz * s6_t157
+                        + dt_fk_seg3_px * s6_t159
                         + kappa2_d
-                            * (s6_t169 + fk_seg2_px * s6_t208 + fk_seg3_py * s6_t212
-                                + s6_t045 * s6_t209 + s6_t046 * s6_t210 + s6_t047 * s6_t210
-                                + s6_t048 * s6_t209 + s6_t081 * s6_t203 + s6_t082 * s6_t203
-                                + fk_seg2_r02 * fk_seg2_py * s6_t211
-                                + fk_seg2_r12 * fk_seg3_px * s6_t211 + s6_t096 * s6_t199
-                                + s6_t137 * s6_t199)),
-            kappa1_d
-                * (phi1_d * (fk_seg1_r00 * s6_t005 + s6_t000 * fk_seg1_r01)
-                    + s6_t000 * dt_fk_seg1_r00 + s6_t001 * dt_fk_seg1_r01)
+                            * (s6_t139 - 0.006 * s1_t02 * s6_t060
+                                + s4_t00 * s4_t04 * 2.16e-7 * s6_t060
+                                - kappa2 * s1_t01 * 3.6e-5 * s6_t061
+                                + s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t061))
                 + kappa2_d
-                    * (phi2_d * (fk_seg2_r00 * s4_t12 + s4_t06 * fk_seg2_r01)
-                        + s4_t06 * dt_fk_seg2_r00 + s6_t002 * dt_fk_seg2_r01)
-                + kappa3_d
-                    * (phi3_d * (fk_seg3_r00 * s5_t22 + s5_t06 * fk_seg3_r01)
-                        + s5_t06 * dt_fk_seg3_r00 + s6_t003 * dt_fk_seg3_r01)
-                + phi1_d
-                    * (phi1_d * (fk_seg1_r00 * s6_t032 + fk_seg1_r01 * s6_t026)
-                        + s6_t026 * dt_fk_seg1_r00 + s6_t027 * dt_fk_seg1_r01
-                        + s0_t6 * dt_fk_seg1_r02
-                        + kappa1_d
-                            * (s6_t157 + s6_t158 + fk_seg1_r00 * s6_t201
-                                + fk_seg1_r01 * s6_t196))
-                + phi2_d
-                    * (phi2_d * (fk_seg2_r00 * s6_t050 + fk_seg2_r01 * s4_t14)
-                        + s4_t14 * dt_fk_seg2_r00 + s4_t15 * dt_fk_seg2_r01
-                        + s1_t04 * dt_fk_seg2_r02
+                    * (dt_fk_seg2_r01 * 0.006 * s6_t104
+                        + dt_fk_seg2_r20 * 0.006 * s6_t105 + s6_t020 * dt_fk_seg2_pz
+                        + s6_t024 * dt_fk_seg3_px
                         + kappa2_d
-                            * (s6_t161 + s6_t162 + fk_seg2_r00 * s6_t202
-                                + fk_seg2_r01 * s6_t203))
-                + phi3_d
-                    * (phi3_d * (fk_seg3_r00 * s6_t165 + fk_seg3_r01 * s6_t052)
-                        + s6_t052 * dt_fk_seg3_r00 + s6_t054 * dt_fk_seg3_r01
-                        + s6_t056 * dt_fk_seg3_r02
-                        + kappa3_d
-                            * (fk_seg3_r00 * s6_t204 + fk_seg3_r01 * s6_t205
-                                + fk_seg3_r02 * s5_t41)),
+                            * (fk_seg1_r12 * s6_t076 + s6_t002 * s6_t070 * s6_t103
+                                - s1_t00
+                                    * (kappa2 * s4_t03 * 9.72e-10 * s1_t09
+                                        - s6_t002 * s6_t069 * s6_t103))
+                        + dt_fk_seg2_r00 * -0.006 * s6_t087
+                        + dt_fk_seg2_r21 * -0.006 * s6_t120 + dt_fk_seg2_px * s6_t144
+                        + dt_fk_seg3_pz * s6_t146 + dt_fk_seg1_r10 * s6_t147
+                        + dt_fk_seg1_r11 * s6_t148 + s6_t008 * dt_fk_seg1_r12
+                        + phi2_d * (s6_t139 - 0.006 * s6_t060)),
             kappa1_d
-                * (phi1_d * (fk_seg1_r10 * s6_t005 + s6_t000 * fk_seg1_r11)
-                    + s6_t000 * dt_fk_seg1_r10 + s6_t001 * dt_fk_seg1_r11)
-                + kappa2_d
-                    * (phi2_d * (fk_seg2_r10 * s4_t12 + s4_t06 * fk_seg2_r11)
-                        + s4_t06 * dt_fk_seg2_r10 + s6_t002 * dt_fk_seg2_r11)
-                + kappa3_d
-                    * (phi3_d * (fk_seg3_r10 * s5_t22 + s5_t06 * fk_seg3_r11)
-                        + s5_t06 * dt_fk_seg3_r10 + s6_t003 * dt_fk_seg3_r11)
-                + phi1_d
-                    * (phi1_d * (fk_seg1_r10 * s6_t032 + fk_seg1_r11 * s6_t026)
-                        + s6_t026 * dt_fk_seg1_r10 + s6_t027 * dt_fk_seg1_r11
-                        + s0_t6 * dt_fk_seg1_r12
-                        + kappa1_d
-                            * (s6_t121 + s6_t122 + fk_seg1_r10 * s6_t201
-                                + fk_seg1_r11 * s6_t196))
-                + phi2_d
-                    * (phi2_d * (fk_seg2_r10 * s6_t050 + fk_seg2_r11 * s4_t14)
-                        + s4_t14 * dt_fk_seg2_r10 + s4_t15 * dt_fk_seg2_r11
-                        + s1_t04 * dt_fk_seg2_r12
-                        + kappa2_d
-                            * (s6_t141 + s6_t142 + fk_seg2_r10 * s6_t202
-                                + fk_seg2_r11 * s6_t203))
+                * (kappa1_d * (s3_t08 + 1.048576e-9 * s3_t00 * s6_t075)
+                    + dt_fk_seg1_r00 * 0.016 * s6_t112 + dt_fk_seg1_r11 * 0.016 * s6_t113
+                    + s6_t013 * dt_fk_seg1_px + s6_t011 * dt_fk_seg3_py
+                    + phi1_d * 0.016 * s6_t040 + dt_fk_seg1_r01 * -0.016 * s6_t079
+                    + dt_fk_seg1_r10 * -0.016 * s6_t097 + dt_fk_seg1_py * s6_t145
+                    + dt_fk_seg3_px * s6_t141)
                 + phi3_d
-                    * (phi3_d * (fk_seg3_r10 * s6_t165 + fk_seg3_r11 * s6_t052)
-                        + s6_t052 * dt_fk_seg3_r10 + s6_t054 * dt_fk_seg3_r11
-                        + s6_t056 * dt_fk_seg3_r12
-                        + kappa3_d
-                            * (fk_seg3_r10 * s6_t204 + fk_seg3_r11 * s6_t205
-                                + fk_seg3_r12 * s5_t41)),
+                    * (kappa3 * s2_t01 * 0.0018
+                        * (c_phi3 * dt_fk_seg2_r21 - s_phi3 * dt_fk_seg2_r20)
+                        + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t10
+                        + kappa3_d * s6_t153)
+                + phi1_d
+                    * (dt_fk_seg1_r00 * s6_t115 + dt_fk_seg1_r01 * s6_t116
+                        + dt_fk_seg1_r02 * s6_t117 + dt_fk_seg1_py * s6_t135
+                        + dt_fk_seg3_px * s6_t131
+                        + kappa1_d
+                            * (0.016 * s0_t2 * s6_t040
+                                - s3_t00 * s3_t05 * 4.096e-6 * s6_t040
+                                + kappa1 * s0_t1 * 0.000256 * s6_t041
+                                - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t041)
+                        + phi1_d * kappa1 * 0.016 * s0_t2
+                            * (c_phi1 * s6_t032 - s_phi1 * s6_t033)
+                        + dt_fk_seg1_r10 * -s6_t099 + dt_fk_seg1_r11 * -s6_t100
+                        + dt_fk_seg1_r12 * -s6_t101 + dt_fk_seg1_px * s6_t155
+                        + dt_fk_seg3_py * s6_t154)
+                + kappa3_d
+                    * (kappa3_d
+                        * (fk_seg2_r22 * s6_t077 + s6_t003 * s6_t073 * s6_t125
+                            - s2_t00
+                                * (kappa3 * s5_t03 * 9.72e-6 * s2_t10
+                                    - s6_t003 * s6_t072 * s6_t125)) + phi3_d * s6_t153
+                        + dt_fk_seg2_r20 * s6_t149 + dt_fk_seg2_r21 * s6_t150
+                        + s6_t009 * dt_fk_seg2_r22)
+                + phi2_d
+                    * (dt_fk_seg2_r00 * s6_t122 + dt_fk_seg2_r01 * s6_t123
+                        + dt_fk_seg2_r02 * s6_t124
+                        + kappa2 * s1_t01 * 1.8e-5
+                            * (c_phi2 * dt_fk_seg1_r21 - s_phi2 * dt_fk_seg1_r20)
+                        + dt_fk_seg2_py * s6_t136 + dt_fk_seg3_px * s6_t133
+                        + phi2_d * kappa2
+                            * (0.006 * s1_t02 * (c_phi2 * s6_t050 - s_phi2 * s6_t051)
+                                - s1_t01 * 1.8e-5 * s1_t10) + dt_fk_seg2_r10 * -s6_t107
+                        + dt_fk_seg2_r11 * -s6_t108 + dt_fk_seg2_r12 * -s6_t109
+                        + dt_fk_seg2_px * s6_t158 + dt_fk_seg3_py * s6_t157
+                        + kappa2_d
+                            * (0.006 * s1_t02 * s6_t062 + s6_t140
+                                - s4_t00 * s4_t04 * 2.16e-7 * s6_t062
+                                + kappa2 * s1_t01 * 3.6e-5 * s6_t063
+                                - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t063))
+                + kappa2_d
+                    * (dt_fk_seg2_r00 * 0.006 * s6_t119
+                        + dt_fk_seg2_r11 * 0.006 * s6_t120 + s6_t022 * dt_fk_seg2_px
+                        + s6_t020 * dt_fk_seg3_py
+                        + kappa2_d
+                            * (fk_seg1_r22 * s6_t076 + s6_t002 * s6_t070 * s6_t118
+                                - s1_t00
+                                    * (kappa2 * s4_t03 * 9.72e-10 * s1_t10
+                                        - s6_t002 * s6_t069 * s6_t118))
+                        + dt_fk_seg2_r01 * -0.006 * s6_t088
+                        + dt_fk_seg2_r10 * -0.006 * s6_t105 + dt_fk_seg2_py * s6_t146
+                        + dt_fk_seg3_px * s6_t143 + dt_fk_seg1_r20 * s6_t147
+                        + dt_fk_seg1_r21 * s6_t148 + s6_t008 * dt_fk_seg1_r22
+                        + phi2_d * (s6_t140 + 0.006 * s6_t062)),
             kappa1_d
-                * (phi1_d * (fk_seg1_r20 * s6_t005 + s6_t000 * fk_seg1_r21)
-                    + s6_t000 * dt_fk_seg1_r20 + s6_t001 * dt_fk_seg1_r21)
+                * (0.016 * (c_phi1 * dt_fk_seg1_r01 - s_phi1 * dt_fk_seg1_r00)
+                    + phi1_d * -0.016 * s6_t034)
                 + kappa2_d
-                    * (phi2_d * (fk_seg2_r20 * s4_t12 + s4_t06 * fk_seg2_r21)
-                        + s4_t06 * dt_fk_seg2_r20 + s6_t002 * dt_fk_seg2_r21)
+                    * (0.006 * (c_phi2 * dt_fk_seg2_r01 - s_phi2 * dt_fk_seg2_r00)
+                        + phi2_d * -0.006 * s6_t052)
                 + kappa3_d
-                    * (phi3_d * (fk_seg3_r20 * s5_t22 + s5_t06 * fk_seg3_r21)
-                        + s5_t06 * dt_fk_seg3_r20 + s6_t003 * dt_fk_seg3_r21)
+                    * (0.06 * (c_phi3 * dt_fk_seg3_r01 - s_phi3 * dt_fk_seg3_r00)
+                        + phi3_d * -0.06 * s6_t064)
                 + phi1_d
-                    * (phi1_d * (fk_seg1_r20 * s6_t032 + fk_seg1_r21 * s6_t026)
-                        + s6_t026 * dt_fk_seg1_r20 + s6_t027 * dt_fk_seg1_r21
-                        + s0_t6 * dt_fk_seg1_r22
+                    * (s0_t6 * dt_fk_seg1_r02
+                        + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t010
+                        - kappa1 * 0.016 * s0_t2
+                            * (c_phi1 * dt_fk_seg1_r00 + s_phi1 * dt_fk_seg1_r01)
                         + kappa1_d
-                            * (s6_t123 + s6_t124 + fk_seg1_r20 * s6_t201
-                                + fk_seg1_r21 * s6_t196))
+                            * (s3_t00 * s3_t05 * 4.096e-6 * s6_t034 - 0.016 * s6_t035
+                                - fk_seg1_r02 * s3_t11))
                 + phi2_d
-                    * (phi2_d * (fk_seg2_r20 * s6_t050 + fk_seg2_r21 * s4_t14)
-                        + s4_t14 * dt_fk_seg2_r20 + s4_t15 * dt_fk_seg2_r21
-                        + s1_t04 * dt_fk_seg2_r22
+                    * (s1_t05 * dt_fk_seg2_r02
+                        + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t019
+                        - kappa2 * 0.006 * s1_t02
+                            * (c_phi2 * dt_fk_seg2_r00 + s_phi2 * dt_fk_seg2_r01)
                         + kappa2_d
-                            * (s6_t143 + s6_t144 + fk_seg2_r20 * s6_t202
-                                + fk_seg2_r21 * s6_t203))
+                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t052 - 0.006 * s6_t053
+                                - fk_seg2_r02 * s4_t24))
                 + phi3_d
-                    * (phi3_d * (fk_seg3_r20 * s6_t165 + fk_seg3_r21 * s6_t052)
-                        + s6_t052 * dt_fk_seg3_r20 + s6_t054 * dt_fk_seg3_r21
-                        + s6_t056 * dt_fk_seg3_r22
+                    * (phi3_d * -kappa3 * 0.06 * s2_t02
+                        * (c_phi3 * fk_seg3_r01 - s_phi3 * fk_seg3_r00)
+                        - kappa3 * 0.06 * s2_t02
+                            * (c_phi3 * dt_fk_seg3_r00 + s_phi3 * dt_fk_seg3_r01)
                         + kappa3_d
-                            * (fk_seg3_r20 * s6_t204 + fk_seg3_r21 * s6_t205
-                                + fk_seg3_r22 * s5_t41)),
+                            * (s5_t00 * s5_t04 * 0.000216 * s6_t064
+                                - 0.06 * s2_t02 * s6_t064 - fk_seg3_r02 * s5_t24)
+                        + s2_t05 * dt_fk_seg3_r02),
+            kappa1_d
+                * (0.016 * (c_phi1 * dt_fk_seg1_r11 - s_phi1 * dt_fk_seg1_r10)
+                    + phi1_d * -0.016 * s6_t036)
+                + kappa2_d
+                    * (0.006 * (c_phi2 * dt_fk_seg2_r11 - s_phi2 * dt_fk_seg2_r10)
+                        + phi2_d * -0.006 * s6_t054)
+                + kappa3_d
+                    * (0.06 * (c_phi3 * dt_fk_seg3_r11 - s_phi3 * dt_fk_seg3_r10)
+                        + phi3_d * -0.06 * s6_t065)
+                + phi1_d
+                    * (s0_t6 * dt_fk_seg1_r12
+                        + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t012
+                        - kappa1 * 0.016 * s0_t2
+                            * (c_phi1 * dt_fk_seg1_r10 + s_phi1 * dt_fk_seg1_r11)
+                        + kappa1_d
+                            * (s3_t00 * s3_t05 * 4.096e-6 * s6_t036 - 0.016 * s6_t037
+                                - fk_seg1_r12 * s3_t11))
+                + phi2_d
+                    * (s1_t05 * dt_fk_seg2_r12
+                        + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t021
+                        - kappa2 * 0.006 * s1_t02
+                            * (c_phi2 * dt_fk_seg2_r10 + s_phi2 * dt_fk_seg2_r11)
+                        + kappa2_d
+                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t054 - 0.006 * s6_t055
+                                - fk_seg2_r12 * s4_t24))
+                + phi3_d
+                    * (phi3_d * -kappa3 * 0.06 * s2_t02
+                        * (c_phi3 * fk_seg3_r11 - s_phi3 * fk_seg3_r10)
+                        - kappa3 * 0.06 * s2_t02
+                            * (c_phi3 * dt_fk_seg3_r10 + s_phi3 * dt_fk_seg3_r11)
+                        + kappa3_d
+                            * (s5_t00 * s5_t04 * 0.000216 * s6_t065
+                                - 0.06 * s2_t02 * s6_t065 - fk_seg3_r12 * s5_t24)
+                        + s2_t05 * dt_fk_seg3_r12),
+            kappa1_d
+                * (0.016 * (c_phi1 * dt_fk_seg1_r21 - s_phi1 * dt_fk_seg1_r20)
+                    + phi1_d * -0.016 * s6_t038)
+                + kappa2_d
+                    * (0.006 * (c_phi2 * dt_fk_seg2_r21 - s_phi2 * dt_fk_seg2_r20)
+                        + phi2_d * -0.006 * s6_t056)
+                + kappa3_d
+                    * (0.06 * (c_phi3 * dt_fk_seg3_r21 - s_phi3 * dt_fk_seg3_r20)
+                        + phi3_d * -0.06 * s6_t066)
+                + phi1_d
+                    * (s0_t6 * dt_fk_seg1_r22
+                        + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t014
+                        - kappa1 * 0.016 * s0_t2
+                            * (c_phi1 * dt_fk_seg1_r20 + s_phi1 * dt_fk_seg1_r21)
+                        + kappa1_d
+                            * (s3_t00 * s3_t05 * 4.096e-6 * s6_t038 - 0.016 * s6_t039
+                                - fk_seg1_r22 * s3_t11))
+                + phi2_d
+                    * (s1_t05 * dt_fk_seg2_r22
+                        + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t023
+                        - kappa2 * 0.006 * s1_t02
+                            * (c_phi2 * dt_fk_seg2_r20 + s_phi2 * dt_fk_seg2_r21)
+                        + kappa2_d
+                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t056 - 0.006 * s6_t057
+                                - fk_seg2_r22 * s4_t24))
+                + phi3_d
+                    * (phi3_d * -kappa3 * 0.06 * s2_t02
+                        * (c_phi3 * fk_seg3_r21 - s_phi3 * fk_seg3_r20)
+                        - kappa3 * 0.06 * s2_t02
+                            * (c_phi3 * dt_fk_seg3_r20 + s_phi3 * dt_fk_seg3_r21)
+                        + kappa3_d
+                            * (s5_t00 * s5_t04 * 0.000216 * s6_t066
+                                - 0.06 * s2_t02 * s6_t066 - fk_seg3_r22 * s5_t24)
+                        + s2_t05 * dt_fk_seg3_r22),
         ]
     }
     /// Backbone of soft segment `seg1`: the point at arc length `s` from its base.
@@ -2419,7 +2279,7 @@ pub mod f64 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
     ///
-    /// Operation count after CSE: 58 (22 add, 28 mul, 7 div, 0 trig, 1 sqrt).
+    /// Operation count after CSE: 56 (20 add, 28 mul, 7 div, 0 trig, 1 sqrt).
     ///
     /// # Arguments
     ///
@@ -2449,11 +2309,9 @@ pub mod f64 {
                 t11 + 9.900990099009901 * (t00 + t08 + 2.0 * l3_cable) / (t06 * t09),
             ],
             [
-                10.392304845413264 * (l3_cable + t00)
-                    / (9.0 * t05 + 2.9999999999999996 * t10 * t10),
+                -10.392304845413264 * t04 / (9.0 * t05 + 2.9999999999999996 * t10 * t10),
                 10.392304845413264 * t03 / (9.0 * t05 + 2.9999999999999996 * t10 * t10),
-                10.392304845413264 * (l2_cable + t08)
-                    / (9.0 * t05 + 2.9999999999999996 * t10 * t10),
+                -10.392304845413264 * t01 / (9.0 * t05 + 2.9999999999999996 * t10 * t10),
             ],
             [0.3333333333333333, 0.3333333333333333, 0.3333333333333333],
         ]
@@ -2462,7 +2320,7 @@ pub mod f64 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 457 (119 add, 310 mul, 20 div, 3 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 455 (117 add, 310 mul, 20 div, 3 trig, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -2489,200 +2347,190 @@ pub mod f64 {
         // outputs
         let s1_t00 = -l2_cable;
         let s1_t01 = -l1_cable;
-        let s1_t02 = len_seg1 * len_seg1;
+        let s1_t02 = -10.392304845413264 * s0_t3;
+        let s1_t03 = len_seg1 * len_seg1;
         let (s_phi_seg1, c_phi_seg1) = libm::sincos(phi_seg1);
-        let s1_t03 = kappa_seg1 * kappa_seg1;
-        let s1_t04 = c_phi_seg1 * c_phi_seg1;
-        let s1_t05 = s_phi_seg1 * s_phi_seg1;
-        let s1_t06 = kappa_seg1 * len_seg1;
-        let s1_t07 = sphj0(s1_t06);
-        let s1_t08 = len_seg1 * len_seg1 * len_seg1 * len_seg1;
-        let s1_t09 = sphj1(s1_t06);
-        let s1_t10 = len_seg1 * len_seg1 * len_seg1;
-        let s1_t11 = kappa_seg1 * kappa_seg1 * kappa_seg1;
-        let s1_t12 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
-        let s1_t13 = s1_t07 * s1_t07;
-        let s1_t14 = c_phi_seg1 * c_phi_seg1 * c_phi_seg1;
-        let s1_t15 = s_phi_seg1 * s_phi_seg1 * s_phi_seg1;
-        let s1_t16 = len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1;
-        let s1_t17 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
-        let s1_t18 = s0_t5 - 2.0 * l1_cable;
-        let s1_t19 = -19.801980198019802 * s0_t4 / (s0_t6 * s0_t6);
-        let s1_t20 = 9.900990099009901 * (s1_t00 + s0_t1 + 2.0 * l1_cable)
-            / (s0_t4 * s0_t6) + s1_t19;
-        let s1_t21 = s1_t19
+        let s1_t04 = kappa_seg1 * kappa_seg1;
+        let s1_t05 = c_phi_seg1 * c_phi_seg1;
+        let s1_t06 = s_phi_seg1 * s_phi_seg1;
+        let s1_t07 = kappa_seg1 * len_seg1;
+        let s1_t08 = sphj0(s1_t07);
+        let s1_t09 = len_seg1 * len_seg1 * len_seg1 * len_seg1;
+        let s1_t10 = sphj1(s1_t07);
+        let s1_t11 = len_seg1 * len_seg1 * len_seg1;
+        let s1_t12 = kappa_seg1 * kappa_seg1 * kappa_seg1;
+        let s1_t13 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
+        let s1_t14 = s1_t08 * s1_t08;
+        let s1_t15 = c_phi_seg1 * c_phi_seg1 * c_phi_seg1;
+        let s1_t16 = s_phi_seg1 * s_phi_seg1 * s_phi_seg1;
+        let s1_t17 = len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1;
+        let s1_t18 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
+        let s1_t19 = s0_t5 - 2.0 * l1_cable;
+        let s1_t20 = -19.801980198019802 * s0_t4 / (s0_t6 * s0_t6);
+        let s1_t21 = 9.900990099009901 * (s1_t00 + s0_t1 + 2.0 * l1_cable)
+            / (s0_t4 * s0_t6) + s1_t20;
+        let s1_t22 = s1_t20
             + 9.900990099009901 * (s0_t1 + 2.0 * l2_cable + s1_t01) / (s0_t4 * s0_t6);
-        let s1_t22 = s1_t19
+        let s1_t23 = s1_t20
             + 9.900990099009901 * (s1_t00 + s1_t01 + 2.0 * l3_cable) / (s0_t4 * s0_t6);
-        let s1_t23 = 10.392304845413264 * (l3_cable + s1_t00);
         let s1_t24 = 10.392304845413264 * s0_t2;
-        let s1_t25 = 10.392304845413264 * (l2_cable + s1_t01);
-        let s1_t26 = 0.5 * s1_t06;
+        let s1_t25 = -10.392304845413264 * s0_t0;
+        let s1_t26 = 0.5 * s1_t07;
         let s1_t27 = sphj0(s1_t26);
         let s1_t28 = s1_t27 * s1_t27;
-        let s1_t29 = s1_t02 * s1_t28;
-        let s1_t30 = -0.5 * s1_t04;
-        let s1_t31 = s_phi_seg1 * s1_t07;
+        let s1_t29 = s1_t03 * s1_t28;
+        let s1_t30 = -0.5 * s1_t05;
+        let s1_t31 = s_phi_seg1 * s1_t08;
         let s1_t32 = sphj1(s1_t26);
         let s1_t33 = 0.5 * c_phi_seg1;
-        let s1_t34 = c_phi_seg1 * s1_t03;
+        let s1_t34 = c_phi_seg1 * s1_t04;
         let s1_t35 = s1_t27 * s1_t32;
         let s1_t36 = -0.25 * s1_t35;
-        let s1_t37 = s1_t08 * s1_t36;
+        let s1_t37 = s1_t09 * s1_t36;
         let s1_t38 = s1_t29 * s1_t33 + s1_t34 * s1_t37;
         let s1_t39 = 0.5 * s1_t29;
         let s1_t40 = kappa_seg1 * s1_t29;
         let s1_t41 = c_phi_seg1 * s_phi_seg1;
-        let s1_t42 = s1_t08 * s1_t11;
+        let s1_t42 = s1_t09 * s1_t12;
         let s1_t43 = 0.25 * s1_t35;
-        let s1_t44 = c_phi_seg1 * s1_t07;
-        let s1_t45 = s1_t09 * s1_t10;
-        let s1_t46 = s_phi_seg1 * s1_t09;
+        let s1_t44 = c_phi_seg1 * s1_t08;
+        let s1_t45 = s1_t10 * s1_t11;
+        let s1_t46 = s_phi_seg1 * s1_t10;
         let s1_t47 = s1_t27 * s1_t27 * s1_t27 * s1_t27;
-        let s1_t48 = s_phi_seg1 * s1_t14;
+        let s1_t48 = s_phi_seg1 * s1_t15;
         let s1_t49 = s1_t42 * s1_t47;
         let s1_t50 = s1_t32 * s1_t27 * s1_t27 * s1_t27;
         let s1_t51 = len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1
-            * s1_t12 * -0.125 * s1_t50;
-        let s1_t52 = c_phi_seg1 * s1_t15;
-        let s1_t53 = s1_t13 * s1_t41;
+            * s1_t13 * -0.125 * s1_t50;
+        let s1_t52 = c_phi_seg1 * s1_t16;
+        let s1_t53 = s1_t14 * s1_t41;
         let s1_t54 = s1_t44 * s1_t46;
-        let s1_t55 = s1_t10 * s1_t28;
-        let s1_t56 = s1_t03 * s1_t55;
-        let s1_t57 = s1_t07 * s1_t14;
-        let s1_t58 = s1_t16 * s1_t17;
-        let s1_t59 = s1_t05 * s1_t44;
-        let s1_t60 = s1_t09 * s1_t28;
+        let s1_t55 = s1_t11 * s1_t28;
+        let s1_t56 = s1_t04 * s1_t55;
+        let s1_t57 = s1_t08 * s1_t15;
+        let s1_t58 = s1_t17 * s1_t18;
+        let s1_t59 = s1_t06 * s1_t44;
+        let s1_t60 = s1_t10 * s1_t28;
         let s1_t61 = s1_t28 * s1_t46;
         let s1_t62 = 0.5 * s1_t31;
-        let s1_t63 = s1_t15 * s1_t60;
-        let s1_t64 = s1_t07 * s1_t15;
-        let s1_t65 = 0.25 * s1_t08 * s1_t17 * s1_t47;
-        let s1_t66 = s1_t02 * s1_t03;
+        let s1_t63 = s1_t16 * s1_t60;
+        let s1_t64 = s1_t08 * s1_t16;
+        let s1_t65 = 0.25 * s1_t09 * s1_t18 * s1_t47;
+        let s1_t66 = s1_t03 * s1_t04;
         let s1_t67 = s1_t40 * -0.5 * s_phi_seg1;
         let s1_t68 = -0.08333333333333333 * s1_t35;
         let s1_t69 = s1_t33 * s1_t40;
         let s1_t70 = kappa_seg1 * s1_t45;
-        let s1_t71 = -0.3333333333333333 * s1_t09;
-        let s1_t72 = s1_t06 * s1_t44;
-        let s1_t73 = s1_t08 * s1_t12;
+        let s1_t71 = -0.3333333333333333 * s1_t10;
+        let s1_t72 = s1_t07 * s1_t44;
+        let s1_t73 = s1_t09 * s1_t13;
         let s1_t74 = 0.08333333333333333 * s1_t35;
-        let s1_t75 = s1_t11 * s1_t29;
+        let s1_t75 = s1_t12 * s1_t29;
         let s1_t76 = -0.3333333333333333 * s1_t31;
         let s1_t77 = 0.16666666666666666 * s1_t75;
         let s1_t78 = -0.16666666666666666 * s1_t73;
-        let s1_t79 = s1_t02 * s1_t11;
-        let s1_t80 = s1_t10 * s1_t17;
-        let s1_t81 = len_seg1 * s1_t03;
-        let s1_t82 = 0.3333333333333333 * s1_t07 + s1_t66 * s1_t71;
-        let s1_t83 = s_phi_seg1 * (s1_t39 + s1_t03 * s1_t37);
-        let s1_t84 = s1_t15 * s1_t33 * s1_t49 + s1_t51 * s1_t52
-            + kappa_seg1 * s1_t02 * s1_t53 - s1_t42 * s1_t54
-            + s1_t41 * (s1_t42 * s1_t43 - s1_t40) + s1_t48 * (s1_t51 + 0.5 * s1_t49);
-        let s1_t85 = len_seg1 * s1_t44 - s1_t34 * s1_t45 + s1_t33 * s1_t58 * s1_t60
-            + s1_t56 * (s1_t57 + s1_t59 - 0.5 * s1_t44)
-            + s1_t36 * s1_t58 * (s1_t57 + s1_t59);
-        let s1_t86 = s1_t03 * s1_t10 * s1_t46 + s1_t30 * s1_t58 * s1_t61
-            + s1_t04 * s1_t56 * s1_t62 + s1_t31 * (s1_t43 * s1_t58 - len_seg1 - s1_t56)
-            + 0.5 * (s1_t56 * s1_t64 - s1_t58 * s1_t63);
-        let s1_t87 = s1_t11 * s1_t55 * (s1_t62 - 0.5 * s1_t64 + s1_t30 * s1_t31)
-            - s1_t06 * s1_t31;
-        let s1_t88 = c_phi_seg1 * c_phi_seg1 * c_phi_seg1 * c_phi_seg1 * s1_t65
-            + s1_t03 * (s1_t29 * s1_t30 + s1_t05 * s1_t39)
-            + s1_t04 * (s1_t05 * s1_t65 + s1_t13 * s1_t66);
-        let s1_t89 = s1_t68 * s1_t10 * s1_t11 + s1_t06 * 0.3333333333333333 * s1_t28;
-        let s1_t90 = c_phi_seg1 * s1_t89;
-        let s1_t91 = s_phi_seg1 * s1_t89;
-        let s1_t92 = ((s1_t31 * s1_t73 * s1_t74 + s1_t75 * s1_t76)
+        let s1_t79 = s1_t03 * s1_t12;
+        let s1_t80 = s1_t11 * s1_t18;
+        let s1_t81 = len_seg1 * s1_t04;
+        let s1_t82 = 0.3333333333333333 * s1_t08 + s1_t66 * s1_t71;
+        let s1_t83 = s_phi_seg1 * (s1_t39 + s1_t04 * s1_t37);
+        let s1_t84 = c_phi_seg1 * c_phi_seg1 * c_phi_seg1 * c_phi_seg1 * s1_t65
+            + s1_t04 * (s1_t29 * s1_t30 + s1_t06 * s1_t39)
+            + s1_t05 * (s1_t06 * s1_t65 + s1_t14 * s1_t66);
+        let s1_t85 = s1_t68 * s1_t11 * s1_t12 + s1_t07 * 0.3333333333333333 * s1_t28;
+        let s1_t86 = c_phi_seg1 * s1_t85;
+        let s1_t87 = s_phi_seg1 * s1_t85;
+        let s1_t88 = ((s1_t31 * s1_t73 * s1_t74 + s1_t75 * s1_t76)
             + (s1_t64 * s1_t77 + s1_t63 * s1_t78))
             + ((kappa_seg1 * s1_t76 + 0.3333333333333333 * s1_t46 * s1_t79)
-                + s1_t04 * (s1_t31 * s1_t77 + s1_t61 * s1_t78));
-        let s1_t93 = s1_t68 * s1_t73 + 0.3333333333333333 * s1_t75;
-        let s1_t94 = (0.16666666666666666
-            * (c_phi_seg1 * s1_t60 * s1_t73 - s1_t44 * s1_t75) + s1_t59 * s1_t93)
+                + s1_t05 * (s1_t31 * s1_t77 + s1_t61 * s1_t78));
+        let s1_t89 = s1_t68 * s1_t73 + 0.3333333333333333 * s1_t75;
+        let s1_t90 = (0.16666666666666666
+            * (c_phi_seg1 * s1_t60 * s1_t73 - s1_t44 * s1_t75) + s1_t59 * s1_t89)
             + ((c_phi_seg1 * s1_t71 * s1_t79 + 0.3333333333333333 * kappa_seg1 * s1_t44)
-                + s1_t57 * s1_t93);
-        let s1_t95 = s1_t16 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1
+                + s1_t57 * s1_t89);
+        let s1_t91 = s1_t17 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1
             * kappa_seg1 * kappa_seg1 * -0.041666666666666664 * s1_t50
             + s1_t80 * 0.16666666666666666 * s1_t47;
+        let s1_t92 = s1_t16 * s1_t33 * s1_t49 + s1_t51 * s1_t52
+            + kappa_seg1 * s1_t03 * s1_t53 - s1_t42 * s1_t54
+            + s1_t48 * (s1_t51 + 0.5 * s1_t49) - s1_t41 * (s1_t40 - s1_t42 * s1_t43);
+        let s1_t93 = len_seg1 * s1_t44 - s1_t34 * s1_t45 + s1_t33 * s1_t58 * s1_t60
+            + s1_t36 * s1_t58 * (s1_t57 + s1_t59)
+            - s1_t56 * (0.5 * s1_t44 - s1_t57 - s1_t59);
+        let s1_t94 = s1_t04 * s1_t11 * s1_t46 + s1_t30 * s1_t58 * s1_t61
+            + s1_t05 * s1_t56 * s1_t62 + 0.5 * (s1_t56 * s1_t64 - s1_t58 * s1_t63)
+            - s1_t31 * (len_seg1 + s1_t56 - s1_t43 * s1_t58);
+        let s1_t95 = -s1_t07 * s1_t31
+            - s1_t12 * s1_t55 * (0.5 * s1_t64 - s1_t62 - s1_t30 * s1_t31);
         let s1_t96 = (0.3333333333333333 * (s1_t53 * s1_t81 - s1_t54 * s1_t80)
-            + s1_t52 * s1_t95)
-            + (s1_t48 * s1_t95
-                + s1_t41 * (s1_t74 * s1_t80 - 0.3333333333333333 * s1_t28 * s1_t81));
+            + s1_t52 * s1_t91)
+            + (s1_t48 * s1_t91
+                - s1_t41 * (0.3333333333333333 * s1_t28 * s1_t81 - s1_t74 * s1_t80));
         [
             [
-                s1_t20 * s1_t38
-                    + s1_t23 * s1_t67
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t90,
-                s1_t21 * s1_t38
-                    + s1_t24 * s1_t67
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t90,
+                s1_t21 * s1_t38 + s1_t86
+                    + s1_t02 * s1_t67
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
                 s1_t22 * s1_t38
+                    + s1_t24 * s1_t67
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19)
+                    + s1_t86,
+                s1_t23 * s1_t38 + s1_t86
                     + s1_t25 * s1_t67
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t90,
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
             ],
             [
-                s1_t20 * s1_t83
-                    + s1_t23 * s1_t69
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t91,
-                s1_t21 * s1_t83
-                    + s1_t24 * s1_t69
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t91,
+                s1_t21 * s1_t83 + s1_t87
+                    + s1_t02 * s1_t69
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
                 s1_t22 * s1_t83
+                    + s1_t24 * s1_t69
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19)
+                    + s1_t87,
+                s1_t23 * s1_t83 + s1_t87
                     + s1_t25 * s1_t69
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t91,
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
             ],
             [
-                s1_t82 - s1_t20 * s1_t70,
                 s1_t82 - s1_t21 * s1_t70,
                 s1_t82 - s1_t22 * s1_t70,
+                s1_t82 - s1_t23 * s1_t70,
             ],
             [
-                s1_t20 * s1_t86
-                    - s1_t23 * s1_t72
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t92,
-                s1_t21 * s1_t86
+                s1_t88 + s1_t21 * s1_t94
+                    - s1_t02 * s1_t72
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
+                s1_t88
                     - s1_t24 * s1_t72
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t92,
-                s1_t22 * s1_t86
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19)
+                    + s1_t22 * s1_t94,
+                s1_t88 + s1_t23 * s1_t94
                     - s1_t25 * s1_t72
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t92,
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
             ],
             [
-                s1_t20 * s1_t85
-                    + s1_t23 * s1_t87
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t94,
-                s1_t21 * s1_t85
-                    + s1_t24 * s1_t87
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t94,
-                s1_t22 * s1_t85
-                    + s1_t25 * s1_t87
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t94,
+                s1_t90 + s1_t21 * s1_t93
+                    + s1_t02 * s1_t95
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
+                s1_t90 + s1_t22 * s1_t93
+                    + s1_t24 * s1_t95
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
+                s1_t90 + s1_t23 * s1_t93
+                    + s1_t25 * s1_t95
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
             ],
             [
-                s1_t20 * s1_t84
-                    + s1_t23 * s1_t88
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                s1_t21 * s1_t92
+                    + s1_t02 * s1_t84
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19)
                     + s1_t96,
-                s1_t21 * s1_t84
-                    + s1_t24 * s1_t88
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t96,
-                s1_t22 * s1_t84
-                    + s1_t25 * s1_t88
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
+                s1_t24 * s1_t84
+                    / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19)
+                    + s1_t22 * s1_t92 + s1_t96,
+                s1_t23 * s1_t92
+                    + s1_t25 * s1_t84
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19)
                     + s1_t96,
             ],
         ]
@@ -2936,7 +2784,7 @@ pub mod f64 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
     ///
-    /// Operation count after CSE: 58 (22 add, 28 mul, 7 div, 0 trig, 1 sqrt).
+    /// Operation count after CSE: 56 (20 add, 28 mul, 7 div, 0 trig, 1 sqrt).
     ///
     /// # Arguments
     ///
@@ -2966,11 +2814,9 @@ pub mod f64 {
                 t11 + 11.627906976744185 * (t00 + t08 + 2.0 * l3_cable) / (t06 * t09),
             ],
             [
-                10.392304845413264 * (l3_cable + t00)
-                    / (9.0 * t05 + 2.9999999999999996 * t10 * t10),
+                -10.392304845413264 * t04 / (9.0 * t05 + 2.9999999999999996 * t10 * t10),
                 10.392304845413264 * t03 / (9.0 * t05 + 2.9999999999999996 * t10 * t10),
-                10.392304845413264 * (l2_cable + t08)
-                    / (9.0 * t05 + 2.9999999999999996 * t10 * t10),
+                -10.392304845413264 * t01 / (9.0 * t05 + 2.9999999999999996 * t10 * t10),
             ],
             [0.3333333333333333, 0.3333333333333333, 0.3333333333333333],
         ]
@@ -2979,7 +2825,7 @@ pub mod f64 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 458 (120 add, 310 mul, 20 div, 3 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 456 (118 add, 310 mul, 20 div, 3 trig, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -3006,27 +2852,27 @@ pub mod f64 {
         // outputs
         let s1_t00 = -l2_cable;
         let s1_t01 = -l1_cable;
-        let s1_t02 = len_seg2 * len_seg2;
+        let s1_t02 = -10.392304845413264 * s0_t3;
+        let s1_t03 = len_seg2 * len_seg2;
         let (s_phi_seg2, c_phi_seg2) = libm::sincos(phi_seg2);
-        let s1_t03 = kappa_seg2 * kappa_seg2;
-        let s1_t04 = c_phi_seg2 * c_phi_seg2;
-        let s1_t05 = s_phi_seg2 * s_phi_seg2;
-        let s1_t06 = kappa_seg2 * len_seg2;
-        let s1_t07 = sphj0(s1_t06);
-        let s1_t08 = len_seg2 * len_seg2 * len_seg2 * len_seg2;
-        let s1_t09 = sphj1(s1_t06);
-        let s1_t10 = len_seg2 * len_seg2 * len_seg2;
-        let s1_t11 = kappa_seg2 * kappa_seg2 * kappa_seg2;
-        let s1_t12 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
-        let s1_t13 = s1_t07 * s1_t07;
-        let s1_t14 = c_phi_seg2 * c_phi_seg2 * c_phi_seg2;
-        let s1_t15 = s_phi_seg2 * s_phi_seg2 * s_phi_seg2;
-        let s1_t16 = len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2;
-        let s1_t17 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
-        let s1_t18 = s0_t5 - 2.0 * l1_cable;
-        let s1_t19 = 10.392304845413264 * (l3_cable + s1_t00);
+        let s1_t04 = kappa_seg2 * kappa_seg2;
+        let s1_t05 = c_phi_seg2 * c_phi_seg2;
+        let s1_t06 = s_phi_seg2 * s_phi_seg2;
+        let s1_t07 = kappa_seg2 * len_seg2;
+        let s1_t08 = sphj0(s1_t07);
+        let s1_t09 = len_seg2 * len_seg2 * len_seg2 * len_seg2;
+        let s1_t10 = sphj1(s1_t07);
+        let s1_t11 = len_seg2 * len_seg2 * len_seg2;
+        let s1_t12 = kappa_seg2 * kappa_seg2 * kappa_seg2;
+        let s1_t13 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
+        let s1_t14 = s1_t08 * s1_t08;
+        let s1_t15 = c_phi_seg2 * c_phi_seg2 * c_phi_seg2;
+        let s1_t16 = s_phi_seg2 * s_phi_seg2 * s_phi_seg2;
+        let s1_t17 = len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2;
+        let s1_t18 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
+        let s1_t19 = s0_t5 - 2.0 * l1_cable;
         let s1_t20 = 10.392304845413264 * s0_t2;
-        let s1_t21 = 10.392304845413264 * (l2_cable + s1_t01);
+        let s1_t21 = -10.392304845413264 * s0_t0;
         let s1_t22 = -23.25581395348837 * s0_t4 / (s0_t6 * s0_t6);
         let s1_t23 = 11.627906976744185 * (s1_t00 + s0_t1 + 2.0 * l1_cable)
             / (s0_t4 * s0_t6) + s1_t22;
@@ -3034,122 +2880,120 @@ pub mod f64 {
             + 11.627906976744185 * (s0_t1 + 2.0 * l2_cable + s1_t01) / (s0_t4 * s0_t6);
         let s1_t25 = s1_t22
             + 11.627906976744185 * (s1_t00 + s1_t01 + 2.0 * l3_cable) / (s0_t4 * s0_t6);
-        let s1_t26 = 0.5 * s1_t06;
+        let s1_t26 = 0.5 * s1_t07;
         let s1_t27 = sphj0(s1_t26);
         let s1_t28 = s1_t27 * s1_t27;
-        let s1_t29 = s1_t02 * s1_t28;
-        let s1_t30 = -0.5 * s1_t04;
-        let s1_t31 = s_phi_seg2 * s1_t07;
+        let s1_t29 = s1_t03 * s1_t28;
+        let s1_t30 = -0.5 * s1_t05;
+        let s1_t31 = s_phi_seg2 * s1_t08;
         let s1_t32 = sphj1(s1_t26);
         let s1_t33 = 0.5 * c_phi_seg2;
-        let s1_t34 = c_phi_seg2 * s1_t03;
+        let s1_t34 = c_phi_seg2 * s1_t04;
         let s1_t35 = s1_t27 * s1_t32;
         let s1_t36 = -0.25 * s1_t35;
-        let s1_t37 = s1_t08 * s1_t36;
+        let s1_t37 = s1_t09 * s1_t36;
         let s1_t38 = s1_t29 * s1_t33 + s1_t34 * s1_t37;
         let s1_t39 = 0.5 * s1_t29;
         let s1_t40 = kappa_seg2 * s1_t29;
         let s1_t41 = c_phi_seg2 * s_phi_seg2;
-        let s1_t42 = s1_t08 * s1_t11;
+        let s1_t42 = s1_t09 * s1_t12;
         let s1_t43 = 0.25 * s1_t35;
-        let s1_t44 = c_phi_seg2 * s1_t07;
-        let s1_t45 = s1_t09 * s1_t10;
-        let s1_t46 = s_phi_seg2 * s1_t09;
+        let s1_t44 = c_phi_seg2 * s1_t08;
+        let s1_t45 = s1_t10 * s1_t11;
+        let s1_t46 = s_phi_seg2 * s1_t10;
         let s1_t47 = s1_t27 * s1_t27 * s1_t27 * s1_t27;
-        let s1_t48 = s_phi_seg2 * s1_t14;
+        let s1_t48 = s_phi_seg2 * s1_t15;
         let s1_t49 = s1_t42 * s1_t47;
         let s1_t50 = s1_t32 * s1_t27 * s1_t27 * s1_t27;
         let s1_t51 = -0.125 * len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2
-            * len_seg2 * s1_t12 * s1_t50;
-        let s1_t52 = c_phi_seg2 * s1_t15;
-        let s1_t53 = s1_t02 * s1_t13;
+            * len_seg2 * s1_t13 * s1_t50;
+        let s1_t52 = c_phi_seg2 * s1_t16;
+        let s1_t53 = s1_t03 * s1_t14;
         let s1_t54 = s1_t44 * s1_t46;
-        let s1_t55 = s1_t10 * s1_t28;
-        let s1_t56 = s1_t03 * s1_t55;
-        let s1_t57 = s1_t07 * s1_t14;
-        let s1_t58 = s1_t16 * s1_t17;
-        let s1_t59 = s1_t05 * s1_t44;
-        let s1_t60 = s1_t09 * s1_t28;
+        let s1_t55 = s1_t11 * s1_t28;
+        let s1_t56 = s1_t04 * s1_t55;
+        let s1_t57 = s1_t08 * s1_t15;
+        let s1_t58 = s1_t17 * s1_t18;
+        let s1_t59 = s1_t06 * s1_t44;
+        let s1_t60 = s1_t10 * s1_t28;
         let s1_t61 = s1_t28 * s1_t46;
         let s1_t62 = 0.5 * s1_t31;
-        let s1_t63 = s1_t15 * s1_t60;
-        let s1_t64 = s1_t07 * s1_t15;
+        let s1_t63 = s1_t16 * s1_t60;
+        let s1_t64 = s1_t08 * s1_t16;
         let s1_t65 = s1_t40 * -0.5 * s_phi_seg2;
-        let s1_t66 = c_phi_seg2 * s1_t11;
+        let s1_t66 = c_phi_seg2 * s1_t12;
         let s1_t67 = -0.08333333333333333 * s1_t35;
-        let s1_t68 = s1_t10 * s1_t67;
-        let s1_t69 = s1_t06 * 0.3333333333333333 * s1_t28;
+        let s1_t68 = s1_t11 * s1_t67;
+        let s1_t69 = s1_t07 * 0.3333333333333333 * s1_t28;
         let s1_t70 = s1_t33 * s1_t40;
         let s1_t71 = kappa_seg2 * s1_t45;
-        let s1_t72 = s1_t09 * -0.3333333333333333 * s1_t02;
-        let s1_t73 = s1_t06 * s1_t44;
-        let s1_t74 = s1_t08 * s1_t12;
+        let s1_t72 = s1_t10 * -0.3333333333333333 * s1_t03;
+        let s1_t73 = s1_t07 * s1_t44;
+        let s1_t74 = s1_t09 * s1_t13;
         let s1_t75 = 0.08333333333333333 * s1_t35;
-        let s1_t76 = s1_t11 * s1_t29;
+        let s1_t76 = s1_t12 * s1_t29;
         let s1_t77 = -0.3333333333333333 * s1_t31;
         let s1_t78 = 0.16666666666666666 * s1_t76;
         let s1_t79 = -0.16666666666666666 * s1_t74;
-        let s1_t80 = s1_t10 * s1_t17;
-        let s1_t81 = s1_t41 * len_seg2 * s1_t03;
+        let s1_t80 = s1_t11 * s1_t18;
+        let s1_t81 = s1_t41 * len_seg2 * s1_t04;
         let s1_t82 = s1_t66 * s1_t68 + c_phi_seg2 * s1_t69;
-        let s1_t83 = 0.3333333333333333 * s1_t07 + s1_t03 * s1_t72;
-        let s1_t84 = s_phi_seg2 * (s1_t39 + s1_t03 * s1_t37);
-        let s1_t85 = s1_t15 * s1_t33 * s1_t49 + s1_t51 * s1_t52 - s1_t42 * s1_t54
+        let s1_t83 = 0.3333333333333333 * s1_t08 + s1_t04 * s1_t72;
+        let s1_t84 = s_phi_seg2 * (s1_t39 + s1_t04 * s1_t37);
+        let s1_t85 = s1_t16 * s1_t33 * s1_t49 + s1_t51 * s1_t52 - s1_t42 * s1_t54
             + s1_t41 * (s1_t42 * s1_t43 - s1_t40 + kappa_seg2 * s1_t53)
             + s1_t48 * (s1_t51 + 0.5 * s1_t49);
-        let s1_t86 = len_seg2 * s1_t44 - s1_t34 * s1_t45 + s1_t33 * s1_t58 * s1_t60
-            + s1_t56 * (s1_t57 + s1_t59 - 0.5 * s1_t44)
-            + s1_t36 * s1_t58 * (s1_t57 + s1_t59);
-        let s1_t87 = s1_t03 * s1_t10 * s1_t46 + s1_t30 * s1_t58 * s1_t61
-            + s1_t04 * s1_t56 * s1_t62 + s1_t31 * (s1_t43 * s1_t58 - len_seg2 - s1_t56)
-            + 0.5 * (s1_t56 * s1_t64 - s1_t58 * s1_t63);
-        let s1_t88 = s1_t11 * s1_t55 * (s1_t62 - 0.5 * s1_t64 + s1_t30 * s1_t31)
-            - s1_t06 * s1_t31;
-        let s1_t89 = s1_t03 * (s1_t29 * s1_t30 + s1_t05 * s1_t39 + s1_t04 * s1_t53)
-            + 0.25 * s1_t08 * s1_t17 * s1_t47
-                * (c_phi_seg2 * c_phi_seg2 * c_phi_seg2 * c_phi_seg2 + s1_t04 * s1_t05);
-        let s1_t90 = s_phi_seg2 * (s1_t69 + s1_t11 * s1_t68);
-        let s1_t91 = ((s1_t31 * s1_t74 * s1_t75 + s1_t76 * s1_t77)
+        let s1_t86 = s1_t04 * (s1_t29 * s1_t30 + s1_t06 * s1_t39 + s1_t05 * s1_t53)
+            + 0.25 * s1_t09 * s1_t18 * s1_t47
+                * (c_phi_seg2 * c_phi_seg2 * c_phi_seg2 * c_phi_seg2 + s1_t05 * s1_t06);
+        let s1_t87 = s_phi_seg2 * (s1_t69 + s1_t12 * s1_t68);
+        let s1_t88 = ((s1_t31 * s1_t74 * s1_t75 + s1_t76 * s1_t77)
             + (s1_t64 * s1_t78 + s1_t63 * s1_t79))
-            + ((kappa_seg2 * s1_t77 + 0.3333333333333333 * s1_t02 * s1_t11 * s1_t46)
-                + s1_t04 * (s1_t31 * s1_t78 + s1_t61 * s1_t79));
-        let s1_t92 = s1_t67 * s1_t74 + 0.3333333333333333 * s1_t76;
-        let s1_t93 = (0.16666666666666666
-            * (c_phi_seg2 * s1_t60 * s1_t74 - s1_t44 * s1_t76) + s1_t59 * s1_t92)
+            + ((kappa_seg2 * s1_t77 + 0.3333333333333333 * s1_t03 * s1_t12 * s1_t46)
+                + s1_t05 * (s1_t31 * s1_t78 + s1_t61 * s1_t79));
+        let s1_t89 = s1_t67 * s1_t74 + 0.3333333333333333 * s1_t76;
+        let s1_t90 = (0.16666666666666666
+            * (c_phi_seg2 * s1_t60 * s1_t74 - s1_t44 * s1_t76) + s1_t59 * s1_t89)
             + ((s1_t66 * s1_t72 + 0.3333333333333333 * kappa_seg2 * s1_t44)
-                + s1_t57 * s1_t92);
-        let s1_t94 = -0.041666666666666664 * s1_t16 * kappa_seg2 * kappa_seg2
+                + s1_t57 * s1_t89);
+        let s1_t91 = -0.041666666666666664 * s1_t17 * kappa_seg2 * kappa_seg2
             * kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2 * s1_t50
             + s1_t80 * 0.16666666666666666 * s1_t47;
-        let s1_t95 = (0.3333333333333333 * (s1_t13 * s1_t81 - s1_t54 * s1_t80)
-            + s1_t52 * s1_t94)
+        let s1_t92 = (0.3333333333333333 * (s1_t14 * s1_t81 - s1_t54 * s1_t80)
+            + s1_t52 * s1_t91)
             + ((s1_t41 * s1_t75 * s1_t80 - 0.3333333333333333 * s1_t28 * s1_t81)
-                + s1_t48 * s1_t94);
+                + s1_t48 * s1_t91);
+        let s1_t93 = len_seg2 * s1_t44 - s1_t34 * s1_t45 + s1_t33 * s1_t58 * s1_t60
+            + s1_t36 * s1_t58 * (s1_t57 + s1_t59)
+            - s1_t56 * (0.5 * s1_t44 - s1_t57 - s1_t59);
+        let s1_t94 = s1_t04 * s1_t11 * s1_t46 + s1_t30 * s1_t58 * s1_t61
+            + s1_t05 * s1_t56 * s1_t62 + 0.5 * (s1_t56 * s1_t64 - s1_t58 * s1_t63)
+            - s1_t31 * (len_seg2 + s1_t56 - s1_t43 * s1_t58);
+        let s1_t95 = -s1_t07 * s1_t31
+            - s1_t12 * s1_t55 * (0.5 * s1_t64 - s1_t62 - s1_t30 * s1_t31);
         [
             [
                 s1_t23 * s1_t38 + s1_t82
-                    + s1_t19 * s1_t65
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18),
+                    + s1_t02 * s1_t65
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
                 s1_t24 * s1_t38 + s1_t82
                     + s1_t20 * s1_t65
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18),
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
                 s1_t25 * s1_t38 + s1_t82
                     + s1_t21 * s1_t65
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18),
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
             ],
             [
-                s1_t23 * s1_t84
-                    + s1_t19 * s1_t70
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t90,
+                s1_t23 * s1_t84 + s1_t87
+                    + s1_t02 * s1_t70
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
                 s1_t24 * s1_t84
                     + s1_t20 * s1_t70
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t90,
-                s1_t25 * s1_t84
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19)
+                    + s1_t87,
+                s1_t25 * s1_t84 + s1_t87
                     + s1_t21 * s1_t70
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t90,
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
             ],
             [
                 s1_t83 - s1_t23 * s1_t71,
@@ -3157,46 +3001,39 @@ pub mod f64 {
                 s1_t83 - s1_t25 * s1_t71,
             ],
             [
-                s1_t23 * s1_t87
-                    - s1_t19 * s1_t73
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t91,
-                s1_t24 * s1_t87
+                s1_t88 + s1_t23 * s1_t94
+                    - s1_t02 * s1_t73
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
+                s1_t88
                     - s1_t20 * s1_t73
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t91,
-                s1_t25 * s1_t87
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19)
+                    + s1_t24 * s1_t94,
+                s1_t88 + s1_t25 * s1_t94
                     - s1_t21 * s1_t73
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t91,
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
             ],
             [
-                s1_t23 * s1_t86
-                    + s1_t19 * s1_t88
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t93,
-                s1_t24 * s1_t86
-                    + s1_t20 * s1_t88
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t93,
-                s1_t25 * s1_t86
-                    + s1_t21 * s1_t88
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t93,
+                s1_t90 + s1_t23 * s1_t93
+                    + s1_t02 * s1_t95
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
+                s1_t90 + s1_t24 * s1_t93
+                    + s1_t20 * s1_t95
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
+                s1_t90 + s1_t25 * s1_t93
+                    + s1_t21 * s1_t95
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
             ],
             [
-                s1_t23 * s1_t85
-                    + s1_t19 * s1_t89
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t95,
+                s1_t23 * s1_t85 + s1_t92
+                    + s1_t02 * s1_t86
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
                 s1_t24 * s1_t85
-                    + s1_t20 * s1_t89
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t95,
-                s1_t25 * s1_t85
-                    + s1_t21 * s1_t89
-                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t18 * s1_t18)
-                    + s1_t95,
+                    + s1_t20 * s1_t86
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19)
+                    + s1_t92,
+                s1_t25 * s1_t85 + s1_t92
+                    + s1_t21 * s1_t86
+                        / (9.0 * s0_t3 * s0_t3 + 2.9999999999999996 * s1_t19 * s1_t19),
             ],
         ]
     }
@@ -3232,7 +3069,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 531 (171 add, 330 mul, 18 div, 4 trig, 0 sqrt, 8 special).
+    /// Operation count after CSE: 518 (165 add, 323 mul, 18 div, 4 trig, 0 sqrt, 8 special).
     ///
     /// # Arguments
     ///
@@ -3285,60 +3122,49 @@ pub mod f64 {
         let s2_t02 = sphj1(0.016 * kappa1);
         let s2_t03 = sphj1(0.003 * kappa2);
         let s2_t04 = sphj1(0.006 * kappa2);
-        let s2_t05 = 0.000128 * s0_t1;
-        let s2_t06 = -2.16e-7 * kappa2 * s2_t04;
-        let s2_t07 = s2_t05 - 1.6384e-8 * s0_t0 * s2_t00 * s2_t01;
-        let s2_t08 = 1.8e-5 * s1_t1 - 3.24e-10 * s1_t0 * kappa2 * kappa2 * s2_t03;
-        let s2_t09 = fk_seg2_px - fk_seg1_px;
-        let s2_t10 = fk_seg2_py - fk_seg1_py;
-        let s2_t11 = fk_seg2_pz - fk_seg1_pz;
-        let s2_t12 = fk_seg1_py - fk_seg2_py;
-        let s2_t13 = fk_seg1_pz - fk_seg2_pz;
-        let s2_t14 = fk_seg1_r10 * s2_t13 + fk_seg1_r20 * s2_t10;
-        let s2_t15 = fk_seg1_px - fk_seg2_px;
-        let s2_t16 = fk_seg1_r00 * s2_t11 + fk_seg1_r20 * s2_t15;
-        let s2_t17 = fk_seg1_r00 * s2_t12 + fk_seg1_r10 * s2_t09;
-        let jv_0_0 = c_phi1 * s2_t07
-            + 0.016
-                * (c_phi1 * (fk_seg1_r11 * s2_t11 + fk_seg1_r21 * s2_t12)
-                    + s_phi1 * s2_t14);
-        let jv_0_1 = kappa1
-            * (0.016 * s0_t2
-                * (c_phi1 * s2_t14
-                    + s_phi1 * (fk_seg1_r11 * s2_t13 + fk_seg1_r21 * s2_t10))
-                - 0.000128 * s_phi1 * s0_t1)
-            + s0_t1 * 0.000128 * s2_t00 * (fk_seg1_r12 * s2_t13 + fk_seg1_r22 * s2_t10);
-        let jv_0_2 = fk_seg1_r02 * s2_t06 + c_phi2 * fk_seg1_r00 * s2_t08
-            + s_phi2 * fk_seg1_r01 * s2_t08;
+        let s2_t05 = -2.16e-7 * kappa2 * s2_t04;
+        let s2_t06 = -0.000128 * s0_t1;
+        let s2_t07 = s2_t06 + 1.6384e-8 * s0_t0 * s2_t00 * s2_t01;
+        let s2_t08 = 3.24e-10 * s1_t0 * kappa2 * kappa2 * s2_t03 - 1.8e-5 * s1_t1;
+        let s2_t09 = fk_seg1_py - fk_seg2_py;
+        let s2_t10 = fk_seg1_pz - fk_seg2_pz;
+        let s2_t11 = fk_seg1_px - fk_seg2_px;
+        let s2_t12 = fk_seg1_r11 * s2_t10 - fk_seg1_r21 * s2_t09;
+        let s2_t13 = fk_seg1_r10 * s2_t10 - fk_seg1_r20 * s2_t09;
+        let s2_t14 = fk_seg1_r01 * s2_t10 - fk_seg1_r21 * s2_t11;
+        let s2_t15 = fk_seg1_r00 * s2_t10 - fk_seg1_r20 * s2_t11;
+        let s2_t16 = fk_seg1_r01 * s2_t09 - fk_seg1_r11 * s2_t11;
+        let s2_t17 = fk_seg1_r00 * s2_t09 - fk_seg1_r10 * s2_t11;
+        let jv_0_0 = -c_phi1 * s2_t07 - 0.016 * (c_phi1 * s2_t12 - s_phi1 * s2_t13);
+        let jv_0_1 = s0_t1 * 0.000128 * s2_t00
+            * (fk_seg1_r12 * s2_t10 - fk_seg1_r22 * s2_t09)
+            + kappa1
+                * (s_phi1 * s2_t06
+                    + 0.016 * s0_t2 * (c_phi1 * s2_t13 + s_phi1 * s2_t12));
+        let jv_0_2 = fk_seg1_r02 * s2_t05 - c_phi2 * fk_seg1_r00 * s2_t08
+            - s_phi2 * fk_seg1_r01 * s2_t08;
         let jv_0_3 = kappa2 * s1_t1 * 1.8e-5
             * (c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00);
         let jv_0_4 = 0.0;
         let jv_0_5 = 0.0;
-        let jv_1_0 = s_phi1 * s2_t07
-            + 0.016
-                * (c_phi1 * (fk_seg1_r01 * s2_t13 + fk_seg1_r21 * s2_t09)
-                    + s_phi1 * s2_t16);
-        let jv_1_1 = s0_t1 * 0.000128 * s2_t00
-            * (fk_seg1_r02 * s2_t11 + fk_seg1_r22 * s2_t15)
-            + kappa1
-                * (c_phi1 * s2_t05
-                    + 0.016 * s0_t2
-                        * (c_phi1 * s2_t16
-                            + s_phi1 * (fk_seg1_r01 * s2_t11 + fk_seg1_r21 * s2_t15)));
-        let jv_1_2 = fk_seg1_r12 * s2_t06 + c_phi2 * fk_seg1_r10 * s2_t08
-            + s_phi2 * fk_seg1_r11 * s2_t08;
+        let jv_1_0 = 0.016 * (c_phi1 * s2_t14 - s_phi1 * s2_t15) - s_phi1 * s2_t07;
+        let jv_1_1 = -s0_t1 * 0.000128 * s2_t00
+            * (fk_seg1_r02 * s2_t10 - fk_seg1_r22 * s2_t11)
+            - kappa1
+                * (c_phi1 * s2_t06
+                    + 0.016 * s0_t2 * (c_phi1 * s2_t15 + s_phi1 * s2_t14));
+        let jv_1_2 = fk_seg1_r12 * s2_t05 - c_phi2 * fk_seg1_r10 * s2_t08
+            - s_phi2 * fk_seg1_r11 * s2_t08;
         let jv_1_3 = kappa2 * s1_t1 * 1.8e-5
             * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10);
         let jv_1_4 = 0.0;
         let jv_1_5 = 0.0;
-        let jv_2_0 = 0.016
-            * (c_phi1 * (fk_seg1_r01 * s2_t10 + fk_seg1_r11 * s2_t15) + s_phi1 * s2_t17)
-            - 4.096e-6 * kappa1 * s2_t02;
-        let jv_2_1 = kappa1 * 0.016 * s0_t2
-            * (c_phi1 * s2_t17 + s_phi1 * (fk_seg1_r01 * s2_t12 + fk_seg1_r11 * s2_t09))
-            + s0_t1 * 0.000128 * s2_t00 * (fk_seg1_r02 * s2_t12 + fk_seg1_r12 * s2_t09);
-        let jv_2_2 = fk_seg1_r22 * s2_t06 + c_phi2 * fk_seg1_r20 * s2_t08
-            + s_phi2 * fk_seg1_r21 * s2_t08;
+        let jv_2_0 = -4.096e-6 * kappa1 * s2_t02
+            - 0.016 * (c_phi1 * s2_t16 - s_phi1 * s2_t17);
+        let jv_2_1 = kappa1 * 0.016 * s0_t2 * (c_phi1 * s2_t17 + s_phi1 * s2_t16)
+            + s0_t1 * 0.000128 * s2_t00 * (fk_seg1_r02 * s2_t09 - fk_seg1_r12 * s2_t11);
+        let jv_2_2 = fk_seg1_r22 * s2_t05 - c_phi2 * fk_seg1_r20 * s2_t08
+            - s_phi2 * fk_seg1_r21 * s2_t08;
         let jv_2_3 = kappa2 * s1_t1 * 1.8e-5
             * (c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20);
         let jv_2_4 = 0.0;
@@ -3583,7 +3409,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 812 (257 add, 517 mul, 18 div, 6 trig, 0 sqrt, 14 special).
+    /// Operation count after CSE: 790 (246 add, 506 mul, 18 div, 6 trig, 0 sqrt, 14 special).
     ///
     /// # Arguments
     ///
@@ -3624,35 +3450,37 @@ pub mod f64 {
         let s1_t01 = s1_t00 * s1_t00;
         let s1_t02 = sphj0(0.006 * kappa2);
         let s1_t03 = 0.006 * s1_t02;
-        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
-        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
-        let s1_t06 = -0.006 * kappa2 * s1_t02;
-        let s1_t07 = s_phi2 * s_phi2 * s1_t04;
+        let s1_t04 = s1_t01 * kappa2 * kappa2;
+        let s1_t05 = -1.8e-5 * s1_t04;
+        let s1_t06 = c_phi2 * c_phi2 * s1_t05;
+        let s1_t07 = s_phi2 * s_phi2 * s1_t05;
         let s1_t08 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
         let s1_t09 = c_phi2 * fk_seg1_r10 + s_phi2 * fk_seg1_r11;
         let s1_t10 = c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21;
-        let s1_t11 = s_phi2 * s1_t04;
-        let s1_t12 = fk_seg1_r02 * s1_t06;
-        let s1_t13 = c_phi2 * s1_t04;
-        let s1_t14 = fk_seg1_r12 * s1_t06;
-        let s1_t15 = fk_seg1_r22 * s1_t06;
-        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05
-            + c_phi2 * (fk_seg1_r01 * s1_t11 + s1_t12);
+        let s1_t11 = 1.8e-5 * s1_t04;
+        let s1_t12 = s_phi2 * s1_t11;
+        let s1_t13 = kappa2 * s1_t03;
+        let s1_t14 = fk_seg1_r02 * s1_t13;
+        let s1_t15 = c_phi2 * s1_t11;
+        let s1_t16 = fk_seg1_r12 * s1_t13;
+        let s1_t17 = fk_seg1_r22 * s1_t13;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t06
+            - c_phi2 * (fk_seg1_r01 * s1_t12 + s1_t14);
         let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r01 * s1_t07
-            + s_phi2 * (s1_t12 + fk_seg1_r00 * s1_t13);
-        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t04
+            - s_phi2 * (s1_t14 + fk_seg1_r00 * s1_t15);
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t05
             + kappa2 * 0.006 * s1_t02 * s1_t08;
-        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05
-            + c_phi2 * (fk_seg1_r11 * s1_t11 + s1_t14);
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t06
+            - c_phi2 * (fk_seg1_r11 * s1_t12 + s1_t16);
         let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r11 * s1_t07
-            + s_phi2 * (s1_t14 + fk_seg1_r10 * s1_t13);
-        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t04
+            - s_phi2 * (s1_t16 + fk_seg1_r10 * s1_t15);
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t05
             + kappa2 * 0.006 * s1_t02 * s1_t09;
-        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05
-            + c_phi2 * (fk_seg1_r21 * s1_t11 + s1_t15);
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t06
+            - c_phi2 * (fk_seg1_r21 * s1_t12 + s1_t17);
         let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r21 * s1_t07
-            + s_phi2 * (s1_t15 + fk_seg1_r20 * s1_t13);
-        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t04
+            - s_phi2 * (s1_t17 + fk_seg1_r20 * s1_t15);
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t05
             + kappa2 * 0.006 * s1_t02 * s1_t10;
         let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02
             + kappa2 * s1_t01 * 1.8e-5 * s1_t08;
@@ -3680,122 +3508,97 @@ pub mod f64 {
         let s3_t05 = sphj1(0.006 * kappa2);
         let s3_t06 = sphj1(0.03 * kappa3);
         let s3_t07 = sphj1(0.06 * kappa3);
-        let s3_t08 = 0.000128 * s0_t1;
-        let s3_t09 = fk_seg3_px - fk_seg1_px;
-        let s3_t10 = fk_seg3_py - fk_seg1_py;
-        let s3_t11 = fk_seg3_pz - fk_seg1_pz;
-        let s3_t12 = fk_seg3_px - fk_seg2_px;
-        let s3_t13 = fk_seg3_py - fk_seg2_py;
-        let s3_t14 = fk_seg3_pz - fk_seg2_pz;
-        let s3_t15 = -fk_seg3_px;
-        let s3_t16 = -fk_seg3_py;
-        let s3_t17 = -fk_seg3_pz;
-        let s3_t18 = -2.16e-7 * kappa2 * s3_t05;
-        let s3_t19 = -0.000216 * kappa3 * s3_t07;
-        let s3_t20 = fk_seg1_py + s3_t16;
-        let s3_t21 = fk_seg1_pz + s3_t17;
-        let s3_t22 = fk_seg1_r10 * s3_t21 + fk_seg1_r20 * s3_t10;
-        let s3_t23 = s3_t08 - 1.6384e-8 * s0_t0 * s3_t00 * s3_t01;
-        let s3_t24 = fk_seg1_px + s3_t15;
-        let s3_t25 = fk_seg1_r00 * s3_t11 + fk_seg1_r20 * s3_t24;
-        let s3_t26 = fk_seg1_r00 * s3_t20 + fk_seg1_r10 * s3_t09;
-        let s3_t27 = fk_seg2_py + s3_t16;
-        let s3_t28 = fk_seg2_pz + s3_t17;
-        let s3_t29 = fk_seg2_r10 * s3_t28 + fk_seg2_r20 * s3_t13;
-        let s3_t30 = 1.8e-5 * s1_t01 - 3.24e-10 * s1_t00 * s3_t03 * s3_t04;
-        let s3_t31 = fk_seg2_px + s3_t15;
-        let s3_t32 = fk_seg2_r00 * s3_t14 + fk_seg2_r20 * s3_t31;
-        let s3_t33 = fk_seg2_r00 * s3_t27 + fk_seg2_r10 * s3_t12;
-        let s3_t34 = 0.0018 * s2_t1 - 3.24e-6 * s2_t0 * kappa3 * kappa3 * s3_t06;
+        let s3_t08 = -fk_seg3_px;
+        let s3_t09 = -fk_seg3_py;
+        let s3_t10 = -fk_seg3_pz;
+        let s3_t11 = -2.16e-7 * kappa2 * s3_t05;
+        let s3_t12 = -0.000216 * kappa3 * s3_t07;
+        let s3_t13 = fk_seg1_py + s3_t09;
+        let s3_t14 = fk_seg1_pz + s3_t10;
+        let s3_t15 = fk_seg1_px + s3_t08;
+        let s3_t16 = fk_seg2_py + s3_t09;
+        let s3_t17 = fk_seg2_pz + s3_t10;
+        let s3_t18 = fk_seg2_px + s3_t08;
+        let s3_t19 = -0.000128 * s0_t1;
+        let s3_t20 = fk_seg1_r11 * s3_t14 - fk_seg1_r21 * s3_t13;
+        let s3_t21 = fk_seg1_r10 * s3_t14 - fk_seg1_r20 * s3_t13;
+        let s3_t22 = s3_t19 + 1.6384e-8 * s0_t0 * s3_t00 * s3_t01;
+        let s3_t23 = fk_seg1_r01 * s3_t14 - fk_seg1_r21 * s3_t15;
+        let s3_t24 = fk_seg1_r00 * s3_t14 - fk_seg1_r20 * s3_t15;
+        let s3_t25 = fk_seg1_r01 * s3_t13 - fk_seg1_r11 * s3_t15;
+        let s3_t26 = fk_seg1_r00 * s3_t13 - fk_seg1_r10 * s3_t15;
+        let s3_t27 = fk_seg2_r11 * s3_t17 - fk_seg2_r21 * s3_t16;
+        let s3_t28 = fk_seg2_r10 * s3_t17 - fk_seg2_r20 * s3_t16;
+        let s3_t29 = 3.24e-10 * s1_t00 * s3_t03 * s3_t04 - 1.8e-5 * s1_t01;
+        let s3_t30 = fk_seg2_r01 * s3_t17 - fk_seg2_r21 * s3_t18;
+        let s3_t31 = fk_seg2_r00 * s3_t17 - fk_seg2_r20 * s3_t18;
+        let s3_t32 = fk_seg2_r01 * s3_t16 - fk_seg2_r11 * s3_t18;
+        let s3_t33 = fk_seg2_r00 * s3_t16 - fk_seg2_r10 * s3_t18;
+        let s3_t34 = 3.24e-6 * s2_t0 * kappa3 * kappa3 * s3_t06 - 0.0018 * s2_t1;
         let s3_t35 = 0.003 * kappa3;
         let s3_t36 = sphj0(s3_t35);
         let s3_t37 = sphj1(s3_t35);
         let s3_t38 = 0.0021300000000000004 * s_phi3 + 0.0036892682201217076 * c_phi3;
-        let s3_t39 = 0.0021300000000000017 * s_phi3 - 0.0036892682201217068 * c_phi3;
-        let s3_t40 = s3_t37 * -9e-6 * kappa3;
-        let s3_t41 = -0.00426 * kappa3;
-        let jv_0_0 = 0.016
-            * (c_phi1 * (fk_seg1_r11 * s3_t11 + fk_seg1_r21 * s3_t20) + s_phi1 * s3_t22)
-            + c_phi1 * s3_t23;
-        let jv_0_1 = kappa1
-            * (0.016 * s0_t2
-                * (c_phi1 * s3_t22
-                    + s_phi1 * (fk_seg1_r11 * s3_t21 + fk_seg1_r21 * s3_t10))
-                - 0.000128 * s_phi1 * s0_t1)
-            + s0_t1 * 0.000128 * s3_t00 * (fk_seg1_r12 * s3_t21 + fk_seg1_r22 * s3_t10);
-        let jv_0_2 = fk_seg1_r02 * s3_t18
-            + 0.006
-                * (c_phi2 * (fk_seg2_r11 * s3_t14 + fk_seg2_r21 * s3_t27)
-                    + s_phi2 * s3_t29) + c_phi2 * fk_seg1_r00 * s3_t30
-            + s_phi2 * fk_seg1_r01 * s3_t30;
+        let s3_t39 = s3_t37 * -9e-6 * kappa3;
+        let s3_t40 = -0.00426 * kappa3;
+        let jv_0_0 = -0.016 * (c_phi1 * s3_t20 - s_phi1 * s3_t21) - c_phi1 * s3_t22;
+        let jv_0_1 = s0_t1 * 0.000128 * s3_t00
+            * (fk_seg1_r12 * s3_t14 - fk_seg1_r22 * s3_t13)
+            + kappa1
+                * (s_phi1 * s3_t19
+                    + 0.016 * s0_t2 * (c_phi1 * s3_t21 + s_phi1 * s3_t20));
+        let jv_0_2 = fk_seg1_r02 * s3_t11 - 0.006 * (c_phi2 * s3_t27 - s_phi2 * s3_t28)
+            - c_phi2 * fk_seg1_r00 * s3_t29 - s_phi2 * fk_seg1_r01 * s3_t29;
         let jv_0_3 = kappa2
-            * (0.006 * s1_t02
-                * (c_phi2 * s3_t29
-                    + s_phi2 * (fk_seg2_r11 * s3_t28 + fk_seg2_r21 * s3_t13))
-                + s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00))
-            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r12 * s3_t28 + fk_seg2_r22 * s3_t13);
-        let jv_0_4 = fk_seg2_r02 * s3_t19 + c_phi3 * fk_seg2_r00 * s3_t34
-            + s_phi3 * fk_seg2_r01 * s3_t34;
+            * (s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00)
+                + 0.006 * s1_t02 * (c_phi2 * s3_t28 + s_phi2 * s3_t27))
+            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r12 * s3_t17 - fk_seg2_r22 * s3_t16);
+        let jv_0_4 = fk_seg2_r02 * s3_t12 - c_phi3 * fk_seg2_r00 * s3_t34
+            - s_phi3 * fk_seg2_r01 * s3_t34;
         let jv_0_5 = kappa3 * s2_t1 * 0.0018
             * (c_phi3 * fk_seg2_r01 - s_phi3 * fk_seg2_r00);
-        let jv_1_0 = 0.016
-            * (c_phi1 * (fk_seg1_r01 * s3_t21 + fk_seg1_r21 * s3_t09) + s_phi1 * s3_t25)
-            + s_phi1 * s3_t23;
-        let jv_1_1 = s0_t1 * 0.000128 * s3_t00
-            * (fk_seg1_r02 * s3_t11 + fk_seg1_r22 * s3_t24)
-            + kappa1
-                * (0.016 * s0_t2
-                    * (c_phi1 * s3_t25
-                        + s_phi1 * (fk_seg1_r01 * s3_t11 + fk_seg1_r21 * s3_t24))
-                    + c_phi1 * s3_t08);
-        let jv_1_2 = fk_seg1_r12 * s3_t18
-            + 0.006
-                * (c_phi2 * (fk_seg2_r01 * s3_t28 + fk_seg2_r21 * s3_t12)
-                    + s_phi2 * s3_t32) + c_phi2 * fk_seg1_r10 * s3_t30
-            + s_phi2 * fk_seg1_r11 * s3_t30;
-        let jv_1_3 = kappa2
-            * (0.006 * s1_t02
-                * (c_phi2 * s3_t32
-                    + s_phi2 * (fk_seg2_r01 * s3_t14 + fk_seg2_r21 * s3_t31))
-                + s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10))
-            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t14 + fk_seg2_r22 * s3_t31);
-        let jv_1_4 = fk_seg2_r12 * s3_t19 + c_phi3 * fk_seg2_r10 * s3_t34
-            + s_phi3 * fk_seg2_r11 * s3_t34;
+        let jv_1_0 = 0.016 * (c_phi1 * s3_t23 - s_phi1 * s3_t24) - s_phi1 * s3_t22;
+        let jv_1_1 = -s0_t1 * 0.000128 * s3_t00
+            * (fk_seg1_r02 * s3_t14 - fk_seg1_r22 * s3_t15)
+            - kappa1
+                * (0.016 * s0_t2 * (c_phi1 * s3_t24 + s_phi1 * s3_t23)
+                    + c_phi1 * s3_t19);
+        let jv_1_2 = fk_seg1_r12 * s3_t11 + 0.006 * (c_phi2 * s3_t30 - s_phi2 * s3_t31)
+            - c_phi2 * fk_seg1_r10 * s3_t29 - s_phi2 * fk_seg1_r11 * s3_t29;
+        let jv_1_3 = -kappa2
+            * (0.006 * s1_t02 * (c_phi2 * s3_t31 + s_phi2 * s3_t30)
+                - s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10))
+            - s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t17 - fk_seg2_r22 * s3_t18);
+        let jv_1_4 = fk_seg2_r12 * s3_t12 - c_phi3 * fk_seg2_r10 * s3_t34
+            - s_phi3 * fk_seg2_r11 * s3_t34;
         let jv_1_5 = kappa3 * s2_t1 * 0.0018
             * (c_phi3 * fk_seg2_r11 - s_phi3 * fk_seg2_r10);
-        let jv_2_0 = 0.016
-            * (c_phi1 * (fk_seg1_r01 * s3_t10 + fk_seg1_r11 * s3_t24) + s_phi1 * s3_t26)
-            - 4.096e-6 * kappa1 * s3_t02;
-        let jv_2_1 = kappa1 * 0.016 * s0_t2
-            * (c_phi1 * s3_t26 + s_phi1 * (fk_seg1_r01 * s3_t20 + fk_seg1_r11 * s3_t09))
-            + s0_t1 * 0.000128 * s3_t00 * (fk_seg1_r02 * s3_t20 + fk_seg1_r12 * s3_t09);
-        let jv_2_2 = fk_seg1_r22 * s3_t18
-            + 0.006
-                * (c_phi2 * (fk_seg2_r01 * s3_t13 + fk_seg2_r11 * s3_t31)
-                    + s_phi2 * s3_t33) + c_phi2 * fk_seg1_r20 * s3_t30
-            + s_phi2 * fk_seg1_r21 * s3_t30;
+        let jv_2_0 = -4.096e-6 * kappa1 * s3_t02
+            - 0.016 * (c_phi1 * s3_t25 - s_phi1 * s3_t26);
+        let jv_2_1 = kappa1 * 0.016 * s0_t2 * (c_phi1 * s3_t26 + s_phi1 * s3_t25)
+            + s0_t1 * 0.000128 * s3_t00 * (fk_seg1_r02 * s3_t13 - fk_seg1_r12 * s3_t15);
+        let jv_2_2 = fk_seg1_r22 * s3_t11 - 0.006 * (c_phi2 * s3_t32 - s_phi2 * s3_t33)
+            - c_phi2 * fk_seg1_r20 * s3_t29 - s_phi2 * fk_seg1_r21 * s3_t29;
         let jv_2_3 = kappa2
-            * (0.006 * s1_t02
-                * (c_phi2 * s3_t33
-                    + s_phi2 * (fk_seg2_r01 * s3_t27 + fk_seg2_r11 * s3_t12))
-                + s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20))
-            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t27 + fk_seg2_r12 * s3_t12);
-        let jv_2_4 = fk_seg2_r22 * s3_t19 + c_phi3 * fk_seg2_r20 * s3_t34
-            + s_phi3 * fk_seg2_r21 * s3_t34;
+            * (s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20)
+                + 0.006 * s1_t02 * (c_phi2 * s3_t33 + s_phi2 * s3_t32))
+            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t16 - fk_seg2_r12 * s3_t18);
+        let jv_2_4 = fk_seg2_r22 * s3_t12 - c_phi3 * fk_seg2_r20 * s3_t34
+            - s_phi3 * fk_seg2_r21 * s3_t34;
         let jv_2_5 = kappa3 * s2_t1 * 0.0018
             * (c_phi3 * fk_seg2_r21 - s_phi3 * fk_seg2_r20);
         let lq_0_0 = -0.001136 * s_phi1;
         let lq_0_1 = -0.001136 * kappa1 * c_phi1;
         let lq_0_2 = -0.000426 * s_phi2;
         let lq_0_3 = -0.000426 * kappa2 * c_phi2;
-        let lq_0_4 = s3_t40 * (s_phi3 * s3_t41 + 0.06) - 0.00426 * s_phi3 * s3_t36;
-        let lq_0_5 = c_phi3 * s3_t36 * s3_t41;
+        let lq_0_4 = s3_t39 * (s_phi3 * s3_t40 + 0.06) - 0.00426 * s_phi3 * s3_t36;
+        let lq_0_5 = c_phi3 * s3_t36 * s3_t40;
         let lq_1_0 = 0.000568 * s_phi1 + 0.0009838048586991222 * c_phi1;
         let lq_1_1 = kappa1 * (0.000568 * c_phi1 - 0.0009838048586991222 * s_phi1);
         let lq_1_2 = 0.00021300000000000005 * s_phi2 + 0.00036892682201217084 * c_phi2;
         let lq_1_3 = kappa2
             * (0.00021300000000000005 * c_phi2 - 0.00036892682201217084 * s_phi2);
-        let lq_1_4 = s3_t36 * s3_t38 + s3_t40 * (kappa3 * s3_t38 + 0.06);
+        let lq_1_4 = s3_t36 * s3_t38 + s3_t39 * (kappa3 * s3_t38 + 0.06);
         let lq_1_5 = s3_t36 * kappa3
             * (0.0021300000000000004 * c_phi3 - 0.0036892682201217076 * s_phi3);
         let lq_2_0 = 0.0005680000000000005 * s_phi1 - 0.0009838048586991218 * c_phi1;
@@ -3804,7 +3607,13 @@ pub mod f64 {
         let lq_2_2 = 0.00021300000000000016 * s_phi2 - 0.0003689268220121707 * c_phi2;
         let lq_2_3 = kappa2
             * (0.00021300000000000016 * c_phi2 + 0.0003689268220121707 * s_phi2);
-        let lq_2_4 = s3_t36 * s3_t39 + s3_t40 * (kappa3 * s3_t39 + 0.06);
+        let lq_2_4 = s3_t36
+            * (0.0021300000000000017 * s_phi3 - 0.0036892682201217068 * c_phi3)
+            + s3_t39
+                * (0.06
+                    - kappa3
+                        * (0.0036892682201217068 * c_phi3
+                            - 0.0021300000000000017 * s_phi3));
         let lq_2_5 = s3_t36 * kappa3
             * (0.0021300000000000017 * c_phi3 + 0.0036892682201217068 * s_phi3);
         // a_: J_v J_v^T + lambda^2 I
@@ -4004,7 +3813,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (131 ops for this part; the expanded products would take 158).
+    /// Computed by link-by-link products of the frame transforms (131 ops for this part; the expanded products would take 156).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
@@ -4095,7 +3904,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (231 ops for this part; the expanded products would take 526).
+    /// Computed by link-by-link products of the frame transforms (231 ops for this part; the expanded products would take 520).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
@@ -4229,7 +4038,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 6, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (601 ops for this part; the expanded products would take 1137).
+    /// Computed by link-by-link products of the frame transforms (601 ops for this part; the expanded products would take 1131).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
@@ -4371,22 +4180,22 @@ pub mod f32 {
         let s3_t16 = 0.006 * s_phi2;
         let s3_t17 = -0.016 * c_phi1;
         let s3_t18 = -0.006 * c_phi2;
-        let s3_t19 = -0.06 * s2_t02;
-        let s3_t20 = 1.8e-5 * s1_t01;
-        let s3_t21 = s0_t0 * s3_t00 * -1.6384e-8 * s3_t01;
-        let s3_t22 = c_phi2 * s3_t20;
-        let s3_t23 = 0.0018 * s2_t01;
-        let s3_t24 = s3_t04 * fk_seg1_r00 + s3_t05 * fk_seg1_r01;
-        let s3_t25 = s3_t04 * fk_seg1_r10 + s3_t05 * fk_seg1_r11;
-        let s3_t26 = s3_t04 * fk_seg1_r20 + s3_t05 * fk_seg1_r21;
-        let s3_t27 = 0.016 * s_phi1;
+        let s3_t19 = 0.016 * s_phi1;
+        let s3_t20 = -0.06 * s2_t02;
+        let s3_t21 = 1.8e-5 * s1_t01;
+        let s3_t22 = s0_t0 * s3_t00 * -1.6384e-8 * s3_t01;
+        let s3_t23 = c_phi2 * s3_t21;
+        let s3_t24 = 0.0018 * s2_t01;
+        let s3_t25 = s3_t04 * fk_seg1_r00 + s3_t05 * fk_seg1_r01;
+        let s3_t26 = s3_t04 * fk_seg1_r10 + s3_t05 * fk_seg1_r11;
+        let s3_t27 = s3_t04 * fk_seg1_r20 + s3_t05 * fk_seg1_r21;
         let s3_t28 = s0_t4 * s3_t17;
         let s3_t29 = s3_t04 * s0_t4;
         let s3_t30 = fk_seg1_r00 * s3_t28 + fk_seg1_r01 * s3_t29 + fk_seg1_r02 * s0_t6;
         let s3_t31 = fk_seg1_r10 * s3_t28 + fk_seg1_r11 * s3_t29 + fk_seg1_r12 * s0_t6;
         let s3_t32 = fk_seg1_r20 * s3_t28 + fk_seg1_r21 * s3_t29 + fk_seg1_r22 * s0_t6;
         let s3_t33 = s3_t05 * s0_t4;
-        let s3_t34 = s0_t4 * s3_t27;
+        let s3_t34 = s0_t4 * s3_t19;
         let s3_t35 = 0.000128 * s0_t1 * s3_t00;
         let s3_t36 = fk_seg1_r12 * s3_t35;
         let s3_t37 = fk_seg1_r22 * s3_t35;
@@ -4405,48 +4214,48 @@ pub mod f32 {
         let s3_t50 = fk_seg2_r20 * s3_t44 + fk_seg2_r21 * s3_t45 + fk_seg2_r22 * s3_t47;
         let s3_t51 = s3_t10 * s1_t07;
         let s3_t52 = s1_t07 * s3_t16;
-        let s3_t53 = s3_t06 * s3_t20;
+        let s3_t53 = s3_t06 * s3_t21;
         let s3_t54 = fk_seg2_r12 * s3_t53;
         let s3_t55 = fk_seg2_r22 * s3_t53;
         let s3_t56 = fk_seg2_r02 * s3_t53;
         let s3_t57 = s3_t46 * kappa2 * s_phi2;
-        let s3_t58 = kappa2 * s3_t22;
+        let s3_t58 = kappa2 * s3_t23;
         let s3_t59 = s2_t00 * s3_t11 * -3.24e-6 * s3_t12;
         let s3_t60 = -0.000216 * kappa3 * s3_t13;
         let s3_t61 = kappa3 * c_phi3;
-        let s3_t62 = s3_t19 * s3_t61;
+        let s3_t62 = s3_t20 * s3_t61;
         let s3_t63 = kappa3 * s_phi3;
-        let s3_t64 = s3_t19 * s3_t63;
+        let s3_t64 = s3_t20 * s3_t63;
         let s3_t65 = -0.0018 * s2_t01;
         let s3_t66 = s3_t11 * s3_t65;
         let s3_t67 = s3_t63 * s3_t65;
-        let s3_t68 = s3_t23 * s3_t61;
+        let s3_t68 = s3_t24 * s3_t61;
         let s3_t69 = fk_seg1_r11 * fk_seg1_pz + fk_seg1_r21 * fk_seg3_py;
         let s3_t70 = fk_seg1_r10 * fk_seg1_pz + fk_seg1_r20 * fk_seg3_py;
         let s3_t71 = fk_seg1_r21 * fk_seg1_px + fk_seg1_r01 * fk_seg3_pz;
         let s3_t72 = fk_seg1_r20 * fk_seg1_px + fk_seg1_r00 * fk_seg3_pz;
         let s3_t73 = fk_seg1_r01 * fk_seg1_py + fk_seg1_r11 * fk_seg3_px;
         let s3_t74 = fk_seg1_r00 * fk_seg1_py + fk_seg1_r10 * fk_seg3_px;
-        let s3_t75 = s3_t22 + c_phi2 * s3_t42;
-        let s3_t76 = s_phi2 * s3_t20 + s_phi2 * s3_t42;
+        let s3_t75 = s3_t23 + c_phi2 * s3_t42;
+        let s3_t76 = s_phi2 * s3_t21 + s_phi2 * s3_t42;
         let s3_t77 = fk_seg2_r10 * fk_seg2_pz + fk_seg2_r20 * fk_seg3_py;
         let s3_t78 = fk_seg2_r11 * fk_seg2_pz + fk_seg2_r21 * fk_seg3_py;
         let s3_t79 = fk_seg2_r20 * fk_seg2_px + fk_seg2_r00 * fk_seg3_pz;
         let s3_t80 = fk_seg2_r21 * fk_seg2_px + fk_seg2_r01 * fk_seg3_pz;
         let s3_t81 = fk_seg2_r00 * fk_seg2_py + fk_seg2_r10 * fk_seg3_px;
         let s3_t82 = fk_seg2_r01 * fk_seg2_py + fk_seg2_r11 * fk_seg3_px;
-        let s3_t83 = c_phi3 * s3_t23 + c_phi3 * s3_t59;
-        let s3_t84 = s_phi3 * s3_t23 + s_phi3 * s3_t59;
+        let s3_t83 = c_phi3 * s3_t24 + c_phi3 * s3_t59;
+        let s3_t84 = s_phi3 * s3_t24 + s_phi3 * s3_t59;
         [
             [
-                c_phi1 * (0.000128 * s0_t1 + s3_t21) + fk_seg1_py * s3_t26
-                    + s3_t17 * s3_t69 + fk_seg3_pz * s3_t25 + s3_t27 * s3_t70,
+                c_phi1 * (0.000128 * s0_t1 + s3_t22) + fk_seg1_py * s3_t27
+                    + s3_t17 * s3_t69 + s3_t19 * s3_t70 + fk_seg3_pz * s3_t26,
                 fk_seg1_pz * s3_t36 - 0.000128 * kappa1 * s3_t02 + fk_seg3_py * s3_t37
                     + fk_seg1_py * s3_t32 + fk_seg3_pz * s3_t31 + s3_t33 * s3_t70
                     + s3_t34 * s3_t69,
                 fk_seg1_r02 * s3_t43 + fk_seg1_r00 * s3_t75 + fk_seg1_r01 * s3_t76
-                    + fk_seg2_py * s3_t41 + s3_t16 * s3_t77 + fk_seg3_pz * s3_t40
-                    + s3_t18 * s3_t78,
+                    + fk_seg2_py * s3_t41 + s3_t16 * s3_t77 + s3_t18 * s3_t78
+                    + fk_seg3_pz * s3_t40,
                 fk_seg2_pz * s3_t54 + fk_seg3_py * s3_t55 + fk_seg1_r00 * s3_t57
                     + fk_seg1_r01 * s3_t58 + fk_seg2_py * s3_t50 + fk_seg3_pz * s3_t49
                     + s3_t51 * s3_t77 + s3_t52 * s3_t78,
@@ -4454,14 +4263,14 @@ pub mod f32 {
                 fk_seg2_r00 * s3_t67 + fk_seg2_r01 * s3_t68,
             ],
             [
-                0.000128 * s3_t02 + s_phi1 * s3_t21 + fk_seg1_pz * s3_t24
-                    + s3_t17 * s3_t71 + fk_seg3_px * s3_t26 + s3_t27 * s3_t72,
+                0.000128 * s3_t02 + s_phi1 * s3_t22 + fk_seg1_pz * s3_t25
+                    + s3_t17 * s3_t71 + s3_t19 * s3_t72 + fk_seg3_px * s3_t27,
                 c_phi1 * s0_t3 + fk_seg1_px * s3_t37 + fk_seg3_pz * s3_t38
                     + fk_seg1_pz * s3_t30 + fk_seg3_px * s3_t32 + s3_t33 * s3_t72
                     + s3_t34 * s3_t71,
                 fk_seg1_r12 * s3_t43 + fk_seg1_r10 * s3_t75 + fk_seg1_r11 * s3_t76
-                    + fk_seg2_pz * s3_t39 + s3_t16 * s3_t79 + fk_seg3_px * s3_t41
-                    + s3_t18 * s3_t80,
+                    + fk_seg2_pz * s3_t39 + s3_t16 * s3_t79 + s3_t18 * s3_t80
+                    + fk_seg3_px * s3_t41,
                 fk_seg2_px * s3_t55 + fk_seg3_pz * s3_t56 + fk_seg1_r10 * s3_t57
                     + fk_seg1_r11 * s3_t58 + fk_seg2_pz * s3_t48 + fk_seg3_px * s3_t50
                     + s3_t51 * s3_t79 + s3_t52 * s3_t80,
@@ -4469,13 +4278,13 @@ pub mod f32 {
                 fk_seg2_r10 * s3_t67 + fk_seg2_r11 * s3_t68,
             ],
             [
-                fk_seg1_px * s3_t25 - 4.096e-6 * kappa1 * s3_t03 + s3_t17 * s3_t73
-                    + fk_seg3_py * s3_t24 + s3_t27 * s3_t74,
+                fk_seg1_px * s3_t26 - 4.096e-6 * kappa1 * s3_t03 + s3_t17 * s3_t73
+                    + s3_t19 * s3_t74 + fk_seg3_py * s3_t25,
                 fk_seg1_py * s3_t38 + fk_seg3_px * s3_t36 + fk_seg1_px * s3_t31
                     + fk_seg3_py * s3_t30 + s3_t33 * s3_t74 + s3_t34 * s3_t73,
                 fk_seg1_r22 * s3_t43 + fk_seg1_r20 * s3_t75 + fk_seg1_r21 * s3_t76
-                    + fk_seg2_px * s3_t40 + s3_t16 * s3_t81 + fk_seg3_py * s3_t39
-                    + s3_t18 * s3_t82,
+                    + fk_seg2_px * s3_t40 + s3_t16 * s3_t81 + s3_t18 * s3_t82
+                    + fk_seg3_py * s3_t39,
                 fk_seg2_py * s3_t56 + fk_seg3_px * s3_t54 + fk_seg1_r20 * s3_t57
                     + fk_seg1_r21 * s3_t58 + fk_seg2_px * s3_t49 + fk_seg3_py * s3_t48
                     + s3_t51 * s3_t81 + s3_t52 * s3_t82,
@@ -4483,7 +4292,7 @@ pub mod f32 {
                 fk_seg2_r20 * s3_t67 + fk_seg2_r21 * s3_t68,
             ],
             [
-                s3_t24,
+                s3_t25,
                 s3_t30,
                 s3_t39,
                 s3_t48,
@@ -4491,7 +4300,7 @@ pub mod f32 {
                 fk_seg3_r00 * s3_t62 + fk_seg3_r01 * s3_t64 + fk_seg3_r02 * s3_t66,
             ],
             [
-                s3_t25,
+                s3_t26,
                 s3_t31,
                 s3_t40,
                 s3_t49,
@@ -4499,7 +4308,7 @@ pub mod f32 {
                 fk_seg3_r10 * s3_t62 + fk_seg3_r11 * s3_t64 + fk_seg3_r12 * s3_t66,
             ],
             [
-                s3_t26,
+                s3_t27,
                 s3_t32,
                 s3_t41,
                 s3_t50,
@@ -4512,11 +4321,11 @@ pub mod f32 {
     ///
     /// Returns `Jdot` (6 x 6, row-major; rows 0..3 linear (m/s^2 per unit joint rate), rows 3..6 angular, base-frame coordinates); column `k` belongs to `q[k]`.
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (2332 ops for this part; the derivatives of the expanded Jacobian would take 7124).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (2190 ops for this part; the derivatives of the expanded Jacobian would take 7064).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 2332 (864 add, 1444 mul, 0 div, 6 trig, 0 sqrt, 18 special).
+    /// Operation count after CSE: 2190 (635 add, 1531 mul, 0 div, 6 trig, 0 sqrt, 18 special).
     ///
     /// # Arguments
     ///
@@ -4555,854 +4364,777 @@ pub mod f32 {
         let s1_t01 = s1_t00 * s1_t00;
         let s1_t02 = sphj0(0.006 * kappa2);
         let s1_t03 = 0.006 * s1_t02;
-        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
-        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
-        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
-        let s1_t07 = kappa2 * s1_t02;
-        let s1_t08 = -0.006 * s1_t07;
-        let s1_t09 = c_phi2 * s1_t08;
-        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
-        let s1_t11 = s_phi2 * s1_t08;
-        let s1_t12 = 0.006 * s1_t07;
-        let s1_t13 = c_phi2 * s1_t12;
-        let s1_t14 = s_phi2 * s1_t12;
-        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
-        let s1_t16 = c_phi2 * s1_t15;
-        let s1_t17 = s_phi2 * s1_t15;
-        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
-            + fk_seg1_r02 * s1_t09;
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
-            + fk_seg1_r02 * s1_t11;
-        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
-            + fk_seg1_r02 * s1_t04;
-        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
-            + fk_seg1_r12 * s1_t09;
-        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
-            + fk_seg1_r12 * s1_t11;
-        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
-            + fk_seg1_r12 * s1_t04;
-        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
-            + fk_seg1_r22 * s1_t09;
-        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
-            + fk_seg1_r22 * s1_t11;
-        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
-            + fk_seg1_r22 * s1_t04;
-        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
-            + s1_t03 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
-            + s1_t03 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
-            + s1_t03 * fk_seg1_r22;
+        let s1_t04 = s1_t01 * kappa2 * kappa2;
+        let s1_t05 = -1.8e-5 * s1_t04;
+        let s1_t06 = c_phi2 * c_phi2 * s1_t05;
+        let s1_t07 = s_phi2 * s_phi2 * s1_t05;
+        let s1_t08 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
+        let s1_t09 = c_phi2 * fk_seg1_r10 + s_phi2 * fk_seg1_r11;
+        let s1_t10 = c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21;
+        let s1_t11 = 1.8e-5 * s1_t04;
+        let s1_t12 = s_phi2 * s1_t11;
+        let s1_t13 = kappa2 * s1_t03;
+        let s1_t14 = fk_seg1_r02 * s1_t13;
+        let s1_t15 = c_phi2 * s1_t11;
+        let s1_t16 = fk_seg1_r12 * s1_t13;
+        let s1_t17 = fk_seg1_r22 * s1_t13;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t06
+            - c_phi2 * (fk_seg1_r01 * s1_t12 + s1_t14);
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r01 * s1_t07
+            - s_phi2 * (s1_t14 + fk_seg1_r00 * s1_t15);
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t05
+            + kappa2 * 0.006 * s1_t02 * s1_t08;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t06
+            - c_phi2 * (fk_seg1_r11 * s1_t12 + s1_t16);
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r11 * s1_t07
+            - s_phi2 * (s1_t16 + fk_seg1_r10 * s1_t15);
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t05
+            + kappa2 * 0.006 * s1_t02 * s1_t09;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t06
+            - c_phi2 * (fk_seg1_r21 * s1_t12 + s1_t17);
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r21 * s1_t07
+            - s_phi2 * (s1_t17 + fk_seg1_r20 * s1_t15);
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t05
+            + kappa2 * 0.006 * s1_t02 * s1_t10;
+        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t08;
+        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t09;
+        let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t10;
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
         let s2_t00 = sphj0(0.03 * kappa3);
         let s2_t01 = s2_t00 * s2_t00;
         let s2_t02 = sphj0(0.06 * kappa3);
         let s2_t03 = 0.06 * s2_t02;
-        let s2_t04 = -0.0018 * s2_t01 * kappa3 * kappa3;
-        let s2_t05 = c_phi3 * c_phi3 * s2_t04;
-        let s2_t06 = s2_t04 * c_phi3 * s_phi3;
-        let s2_t07 = kappa3 * s2_t02;
-        let s2_t08 = -0.06 * s2_t07;
-        let s2_t09 = c_phi3 * s2_t08;
-        let s2_t10 = s_phi3 * s_phi3 * s2_t04;
-        let s2_t11 = s_phi3 * s2_t08;
-        let s2_t12 = 0.06 * s2_t07;
-        let s2_t13 = c_phi3 * s2_t12;
-        let s2_t14 = s_phi3 * s2_t12;
-        let s2_t15 = 0.0018 * kappa3 * s2_t01;
-        let s2_t16 = c_phi3 * s2_t15;
-        let s2_t17 = s_phi3 * s2_t15;
-        let fk_seg3_r00 = fk_seg2_r00 + fk_seg2_r00 * s2_t05 + fk_seg2_r01 * s2_t06
-            + fk_seg2_r02 * s2_t09;
-        let fk_seg3_r01 = fk_seg2_r01 + fk_seg2_r00 * s2_t06 + fk_seg2_r01 * s2_t10
-            + fk_seg2_r02 * s2_t11;
-        let fk_seg3_r02 = fk_seg2_r02 + fk_seg2_r00 * s2_t13 + fk_seg2_r01 * s2_t14
-            + fk_seg2_r02 * s2_t04;
-        let fk_seg3_r10 = fk_seg2_r10 + fk_seg2_r10 * s2_t05 + fk_seg2_r11 * s2_t06
-            + fk_seg2_r12 * s2_t09;
-        let fk_seg3_r11 = fk_seg2_r11 + fk_seg2_r10 * s2_t06 + fk_seg2_r11 * s2_t10
-            + fk_seg2_r12 * s2_t11;
-        let fk_seg3_r12 = fk_seg2_r12 + fk_seg2_r10 * s2_t13 + fk_seg2_r11 * s2_t14
-            + fk_seg2_r12 * s2_t04;
-        let fk_seg3_r20 = fk_seg2_r20 + fk_seg2_r20 * s2_t05 + fk_seg2_r21 * s2_t06
-            + fk_seg2_r22 * s2_t09;
-        let fk_seg3_r21 = fk_seg2_r21 + fk_seg2_r20 * s2_t06 + fk_seg2_r21 * s2_t10
-            + fk_seg2_r22 * s2_t11;
-        let fk_seg3_r22 = fk_seg2_r22 + fk_seg2_r20 * s2_t13 + fk_seg2_r21 * s2_t14
-            + fk_seg2_r22 * s2_t04;
-        let fk_seg3_px = fk_seg2_px + fk_seg2_r00 * s2_t16 + fk_seg2_r01 * s2_t17
-            + s2_t03 * fk_seg2_r02;
-        let fk_seg3_py = fk_seg2_py + fk_seg2_r10 * s2_t16 + fk_seg2_r11 * s2_t17
-            + s2_t03 * fk_seg2_r12;
-        let fk_seg3_pz = fk_seg2_pz + fk_seg2_r20 * s2_t16 + fk_seg2_r21 * s2_t17
-            + s2_t03 * fk_seg2_r22;
+        let s2_t04 = s2_t01 * kappa3 * kappa3;
+        let s2_t05 = -0.0018 * s2_t04;
+        let s2_t06 = c_phi3 * c_phi3 * s2_t05;
+        let s2_t07 = s_phi3 * s_phi3 * s2_t05;
+        let s2_t08 = c_phi3 * fk_seg2_r00 + s_phi3 * fk_seg2_r01;
+        let s2_t09 = c_phi3 * fk_seg2_r10 + s_phi3 * fk_seg2_r11;
+        let s2_t10 = c_phi3 * fk_seg2_r20 + s_phi3 * fk_seg2_r21;
+        let s2_t11 = 0.0018 * s2_t04;
+        let s2_t12 = s_phi3 * s2_t11;
+        let s2_t13 = kappa3 * s2_t03;
+        let s2_t14 = fk_seg2_r02 * s2_t13;
+        let s2_t15 = c_phi3 * s2_t11;
+        let s2_t16 = fk_seg2_r12 * s2_t13;
+        let s2_t17 = fk_seg2_r22 * s2_t13;
+        let fk_seg3_r00 = fk_seg2_r00 + fk_seg2_r00 * s2_t06
+            - c_phi3 * (fk_seg2_r01 * s2_t12 + s2_t14);
+        let fk_seg3_r01 = fk_seg2_r01 + fk_seg2_r01 * s2_t07
+            - s_phi3 * (s2_t14 + fk_seg2_r00 * s2_t15);
+        let fk_seg3_r02 = fk_seg2_r02 + fk_seg2_r02 * s2_t05
+            + kappa3 * 0.06 * s2_t02 * s2_t08;
+        let fk_seg3_r10 = fk_seg2_r10 + fk_seg2_r10 * s2_t06
+            - c_phi3 * (fk_seg2_r11 * s2_t12 + s2_t16);
+        let fk_seg3_r11 = fk_seg2_r11 + fk_seg2_r11 * s2_t07
+            - s_phi3 * (s2_t16 + fk_seg2_r10 * s2_t15);
+        let fk_seg3_r12 = fk_seg2_r12 + fk_seg2_r12 * s2_t05
+            + kappa3 * 0.06 * s2_t02 * s2_t09;
+        let fk_seg3_r20 = fk_seg2_r20 + fk_seg2_r20 * s2_t06
+            - c_phi3 * (fk_seg2_r21 * s2_t12 + s2_t17);
+        let fk_seg3_r21 = fk_seg2_r21 + fk_seg2_r21 * s2_t07
+            - s_phi3 * (s2_t17 + fk_seg2_r20 * s2_t15);
+        let fk_seg3_r22 = fk_seg2_r22 + fk_seg2_r22 * s2_t05
+            + kappa3 * 0.06 * s2_t02 * s2_t10;
+        let fk_seg3_px = fk_seg2_px + s2_t03 * fk_seg2_r02
+            + kappa3 * s2_t01 * 0.0018 * s2_t08;
+        let fk_seg3_py = fk_seg2_py + s2_t03 * fk_seg2_r12
+            + kappa3 * s2_t01 * 0.0018 * s2_t09;
+        let fk_seg3_pz = fk_seg2_pz + s2_t03 * fk_seg2_r22
+            + kappa3 * s2_t01 * 0.0018 * s2_t10;
         // dt_: time derivatives
-        let s3_t00 = 0.016 * s0_t2;
-        let s3_t01 = kappa1 * kappa1;
-        let s3_t02 = c_phi1 * c_phi1;
-        let s3_t03 = s_phi1 * s_phi1;
-        let s3_t04 = sphj1(0.008 * kappa1);
+        let s3_t00 = kappa1 * kappa1;
+        let s3_t01 = c_phi1 * c_phi1;
+        let s3_t02 = s_phi1 * s_phi1;
+        let s3_t03 = sphj1(0.008 * kappa1);
+        let s3_t04 = c_phi1 * s0_t1;
         let s3_t05 = sphj1(0.016 * kappa1);
         let s3_t06 = kappa1 * s0_t1;
-        let s3_t07 = 0.000128 * s0_t1;
-        let s3_t08 = -0.016 * s0_t2;
-        let s3_t09 = -4.096e-6 * s3_t05;
-        let s3_t10 = c_phi1 * phi1_d;
-        let s3_t11 = s_phi1 * phi1_d;
-        let s3_t12 = c_phi1 * s3_t01;
-        let s3_t13 = s0_t0 * s3_t04;
-        let s3_t14 = -1.6384e-8 * s3_t13;
-        let s3_t15 = s_phi1 * s3_t01;
-        let s3_t16 = s3_t11 * s0_t1 * s3_t12;
-        let s3_t17 = 4.096e-6 * s3_t05;
-        let s3_t18 = s3_t13 * 1.6384e-8 * kappa1 * kappa1 * kappa1 - 0.000256 * s3_t06;
-        let s3_t19 = phi1_d * (s3_t02 * s0_t6 + s3_t01 * s3_t03 * s3_t07)
-            + kappa1_d * c_phi1 * s_phi1 * s3_t18;
-        let dt_fk_seg1_r00 = 0.000256 * s3_t16 + kappa1_d * s3_t02 * s3_t18;
-        let dt_fk_seg1_r01 = s3_t19;
-        let dt_fk_seg1_r02 = kappa1_d * (c_phi1 * s3_t00 + s3_t09 * s3_t12)
-            + s0_t8 * s3_t11;
-        let dt_fk_seg1_r10 = s3_t19;
-        let dt_fk_seg1_r11 = kappa1_d * s3_t03 * s3_t18 - 0.000256 * s3_t16;
-        let dt_fk_seg1_r12 = kappa1_d * (s_phi1 * s3_t00 + s3_t09 * s3_t15)
-            + s0_t5 * s3_t10;
-        let dt_fk_seg1_r20 = kappa1_d * (c_phi1 * s3_t08 + s3_t12 * s3_t17)
-            + s0_t5 * s3_t11;
-        let dt_fk_seg1_r21 = kappa1_d * (s_phi1 * s3_t08 + s3_t15 * s3_t17)
-            + s0_t8 * s3_t10;
-        let dt_fk_seg1_r22 = kappa1_d * s3_t18;
-        let dt_fk_seg1_px = kappa1_d * (c_phi1 * s3_t07 + s3_t12 * s3_t14)
-            - 0.000128 * s3_t06 * s3_t11;
-        let dt_fk_seg1_py = kappa1_d * (s_phi1 * s3_t07 + s3_t14 * s3_t15)
-            + 0.000128 * s3_t06 * s3_t10;
-        let dt_fk_seg1_pz = kappa1 * kappa1_d * s3_t09;
+        let s3_t07 = -0.000128 * s0_t1;
+        let s3_t08 = -4.096e-6 * s3_t05;
+        let s3_t09 = s0_t0 * s3_t03;
+        let s3_t10 = kappa1 * kappa1 * kappa1 * s3_t09;
+        let s3_t11 = 0.000256 * s3_t06 - 1.6384e-8 * s3_t10;
+        let s3_t12 = s_phi1 * s3_t00 * s3_t04 * phi1_d;
+        let s3_t13 = kappa1 * phi1_d;
+        let s3_t14 = s0_t2 * s3_t13;
+        let s3_t15 = -0.016 * s3_t14;
+        let s3_t16 = 0.016 * s3_t14;
+        let s3_t17 = s3_t07 + 1.6384e-8 * s3_t00 * s3_t09;
+        let s3_t18 = 0.016 * s0_t2 + s3_t00 * s3_t08;
+        let s3_t19 = c_phi1 * s3_t18;
+        let s3_t20 = s_phi1 * s3_t18;
+        let s3_t21 = phi1_d * -s0_t1 * 0.000128 * s3_t00 * (s3_t01 - s3_t02)
+            + kappa1_d * -c_phi1 * s_phi1 * s3_t11;
+        let dt_fk_seg1_r00 = 0.000256 * s3_t12 + kappa1_d * -s3_t01 * s3_t11;
+        let dt_fk_seg1_r01 = s3_t21;
+        let dt_fk_seg1_r02 = s_phi1 * s3_t15 + kappa1_d * s3_t19;
+        let dt_fk_seg1_r10 = s3_t21;
+        let dt_fk_seg1_r11 = kappa1_d * -s3_t02 * s3_t11 - 0.000256 * s3_t12;
+        let dt_fk_seg1_r12 = c_phi1 * s3_t16 + kappa1_d * s3_t20;
+        let dt_fk_seg1_r20 = s_phi1 * s3_t16 + kappa1_d * -s3_t19;
+        let dt_fk_seg1_r21 = c_phi1 * s3_t15 + kappa1_d * -s3_t20;
+        let dt_fk_seg1_r22 = kappa1_d * (1.6384e-8 * s3_t10 - 0.000256 * s3_t06);
+        let dt_fk_seg1_px = s_phi1 * s3_t07 * s3_t13 + kappa1_d * -c_phi1 * s3_t17;
+        let dt_fk_seg1_py = 0.000128 * s3_t04 * s3_t13 + kappa1_d * -s_phi1 * s3_t17;
+        let dt_fk_seg1_pz = kappa1 * kappa1_d * s3_t08;
         let s4_t00 = kappa2 * kappa2;
         let s4_t01 = c_phi2 * c_phi2;
         let s4_t02 = s_phi2 * s_phi2;
-        let s4_t03 = s1_t01 * s4_t00;
-        let s4_t04 = sphj1(0.003 * kappa2);
-        let s4_t05 = sphj1(0.006 * kappa2);
-        let s4_t06 = -0.006 * s_phi2;
-        let s4_t07 = c_phi2 * s_phi2;
-        let s4_t08 = kappa2 * s1_t01;
-        let s4_t09 = 1.8e-5 * c_phi2;
-        let s4_t10 = 1.8e-5 * s_phi2;
-        let s4_t11 = s4_t03 * s4_t07;
-        let s4_t12 = -0.006 * c_phi2;
-        let s4_t13 = -2.16e-7 * kappa2 * s4_t05;
-        let s4_t14 = s1_t07 * s4_t12;
-        let s4_t15 = s4_t06 * s1_t07;
-        let s4_t16 = s4_t08 * s4_t09;
-        let s4_t17 = s1_t05 + 1.0;
-        let s4_t18 = s1_t10 + 1.0;
-        let s4_t19 = s1_t04 + 1.0;
-        let s4_t20 = s1_t00 * s4_t04;
-        let s4_t21 = s4_t20 * -3.24e-10 * s4_t00;
-        let s4_t22 = s4_t08 * -1.8e-5 * s_phi2;
-        let s4_t23 = s4_t20 * 3.24e-10 * kappa2 * kappa2 * kappa2;
-        let s4_t24 = -3.6e-5 * s4_t08;
-        let s4_t25 = s4_t00 * s4_t05;
-        let s4_t26 = c_phi2 * s4_t25;
-        let s4_t27 = 3.6e-5 * s4_t11;
-        let s4_t28 = s_phi2 * s4_t25;
-        let s4_t29 = -3.6e-5 * s4_t11;
-        let s4_t30 = s4_t08 * s4_t10;
-        let s4_t31 = s1_t01 * s4_t09 + c_phi2 * s4_t21;
-        let s4_t32 = s1_t01 * s4_t10 + s_phi2 * s4_t21;
-        let s4_t33 = s4_t01 * s4_t23 + s4_t01 * s4_t24;
-        let s4_t34 = s4_t07 * s4_t23 + s4_t07 * s4_t24;
-        let s4_t35 = s1_t02 * s4_t12 + 2.16e-7 * s4_t26;
-        let s4_t36 = s1_t05 + s4_t03 * 1.8e-5 * s4_t02;
-        let s4_t37 = s4_t02 * s4_t23 + s4_t02 * s4_t24;
-        let s4_t38 = s1_t02 * s4_t06 + 2.16e-7 * s4_t28;
-        let s4_t39 = c_phi2 * s1_t03 - 2.16e-7 * s4_t26;
-        let s4_t40 = s_phi2 * s1_t03 - 2.16e-7 * s4_t28;
-        let s4_t41 = s4_t23 + s4_t24;
-        let dt_fk_seg2_r00 = dt_fk_seg1_r00 * s4_t17 + s1_t06 * dt_fk_seg1_r01
-            + s4_t14 * dt_fk_seg1_r02
-            + kappa2_d
-                * (fk_seg1_r00 * s4_t33 + fk_seg1_r01 * s4_t34 + fk_seg1_r02 * s4_t35)
+        let s4_t03 = sphj1(0.003 * kappa2);
+        let s4_t04 = sphj1(0.006 * kappa2);
+        let s4_t05 = kappa2 * s1_t02;
+        let s4_t06 = 0.006 * s4_t05;
+        let s4_t07 = s_phi2 * s4_t06;
+        let s4_t08 = s4_t05 * -0.006 * c_phi2;
+        let s4_t09 = c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00;
+        let s4_t10 = c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10;
+        let s4_t11 = c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20;
+        let s4_t12 = -2.16e-7 * s4_t04;
+        let s4_t13 = s1_t06 + 1.0;
+        let s4_t14 = s1_t07 + 1.0;
+        let s4_t15 = s1_t05 + 1.0;
+        let s4_t16 = s1_t00 * s4_t03;
+        let s4_t17 = kappa2 * s4_t12;
+        let s4_t18 = c_phi2 * dt_fk_seg1_r00 + s_phi2 * dt_fk_seg1_r01;
+        let s4_t19 = c_phi2 * dt_fk_seg1_r10 + s_phi2 * dt_fk_seg1_r11;
+        let s4_t20 = c_phi2 * dt_fk_seg1_r20 + s_phi2 * dt_fk_seg1_r21;
+        let s4_t21 = 3.6e-5 * c_phi2 * s_phi2;
+        let s4_t22 = s4_t01 - s4_t02;
+        let s4_t23 = 3.24e-10 * s4_t00 * s4_t16 - 1.8e-5 * s1_t01;
+        let s4_t24 = 3.6e-5 * kappa2 * s1_t01
+            - 3.24e-10 * kappa2 * kappa2 * kappa2 * s4_t16;
+        let s4_t25 = fk_seg1_r01 * s4_t24;
+        let s4_t26 = s1_t03 + s4_t00 * s4_t12;
+        let s4_t27 = fk_seg1_r02 * s4_t26;
+        let s4_t28 = fk_seg1_r00 * s4_t24;
+        let s4_t29 = s4_t06 * dt_fk_seg1_r02;
+        let s4_t30 = fk_seg1_r11 * s4_t24;
+        let s4_t31 = fk_seg1_r12 * s4_t26;
+        let s4_t32 = fk_seg1_r10 * s4_t24;
+        let s4_t33 = s4_t06 * dt_fk_seg1_r12;
+        let s4_t34 = fk_seg1_r21 * s4_t24;
+        let s4_t35 = fk_seg1_r22 * s4_t26;
+        let s4_t36 = fk_seg1_r20 * s4_t24;
+        let s4_t37 = s4_t06 * dt_fk_seg1_r22;
+        let dt_fk_seg2_r00 = dt_fk_seg1_r00 * s4_t13
+            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t25 + s4_t27) - s4_t01 * s4_t28)
             + phi2_d
-                * (fk_seg1_r00 * s4_t27 + fk_seg1_r02 * s1_t14 + fk_seg1_r01 * s4_t36);
-        let dt_fk_seg2_r01 = s1_t06 * dt_fk_seg1_r00 + dt_fk_seg1_r01 * s4_t18
-            + s4_t15 * dt_fk_seg1_r02
-            + kappa2_d
-                * (fk_seg1_r00 * s4_t34 + fk_seg1_r01 * s4_t37 + fk_seg1_r02 * s4_t38)
+                * (fk_seg1_r02 * s4_t07
+                    + s1_t01 * s4_t00
+                        * (fk_seg1_r00 * s4_t21 - 1.8e-5 * fk_seg1_r01 * s4_t22))
+            - c_phi2 * (s1_t12 * dt_fk_seg1_r01 + s4_t29);
+        let dt_fk_seg2_r01 = dt_fk_seg1_r01 * s4_t14
+            + kappa2_d * (-s_phi2 * (s4_t27 + c_phi2 * s4_t28) - s4_t02 * s4_t25)
             + phi2_d
-                * (fk_seg1_r02 * s1_t09 + fk_seg1_r01 * s4_t29 + fk_seg1_r00 * s4_t36);
-        let dt_fk_seg2_r02 = phi2_d * (fk_seg1_r00 * s4_t15 + fk_seg1_r01 * s1_t13)
-            + s1_t13 * dt_fk_seg1_r00 + s1_t14 * dt_fk_seg1_r01 + dt_fk_seg1_r02 * s4_t19
+                * (fk_seg1_r02 * s4_t08
+                    - s1_t01 * s4_t00
+                        * (1.8e-5 * fk_seg1_r00 * s4_t22 + fk_seg1_r01 * s4_t21))
+            - s_phi2 * (s4_t29 + s1_t15 * dt_fk_seg1_r00);
+        let dt_fk_seg2_r02 = dt_fk_seg1_r02 * s4_t15
+            + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t09
+            + kappa2 * 0.006 * s1_t02 * s4_t18
             + kappa2_d
-                * (fk_seg1_r00 * s4_t39 + fk_seg1_r01 * s4_t40 + fk_seg1_r02 * s4_t41);
-        let dt_fk_seg2_r10 = dt_fk_seg1_r10 * s4_t17 + s1_t06 * dt_fk_seg1_r11
-            + s4_t14 * dt_fk_seg1_r12
-            + kappa2_d
-                * (fk_seg1_r10 * s4_t33 + fk_seg1_r11 * s4_t34 + fk_seg1_r12 * s4_t35)
+                * (0.006 * s1_t02 * s1_t08 - s4_t00 * s4_t04 * 2.16e-7 * s1_t08
+                    - fk_seg1_r02 * s4_t24);
+        let dt_fk_seg2_r10 = dt_fk_seg1_r10 * s4_t13
+            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t30 + s4_t31) - s4_t01 * s4_t32)
             + phi2_d
-                * (fk_seg1_r10 * s4_t27 + fk_seg1_r12 * s1_t14 + fk_seg1_r11 * s4_t36);
-        let dt_fk_seg2_r11 = s1_t06 * dt_fk_seg1_r10 + dt_fk_seg1_r11 * s4_t18
-            + s4_t15 * dt_fk_seg1_r12
-            + kappa2_d
-                * (fk_seg1_r10 * s4_t34 + fk_seg1_r11 * s4_t37 + fk_seg1_r12 * s4_t38)
+                * (fk_seg1_r12 * s4_t07
+                    + s1_t01 * s4_t00
+                        * (fk_seg1_r10 * s4_t21 - 1.8e-5 * fk_seg1_r11 * s4_t22))
+            - c_phi2 * (s1_t12 * dt_fk_seg1_r11 + s4_t33);
+        let dt_fk_seg2_r11 = dt_fk_seg1_r11 * s4_t14
+            + kappa2_d * (-s_phi2 * (s4_t31 + c_phi2 * s4_t32) - s4_t02 * s4_t30)
             + phi2_d
-                * (fk_seg1_r12 * s1_t09 + fk_seg1_r11 * s4_t29 + fk_seg1_r10 * s4_t36);
-        let dt_fk_seg2_r12 = phi2_d * (fk_seg1_r10 * s4_t15 + fk_seg1_r11 * s1_t13)
-            + s1_t13 * dt_fk_seg1_r10 + s1_t14 * dt_fk_seg1_r11 + dt_fk_seg1_r12 * s4_t19
+                * (fk_seg1_r12 * s4_t08
+                    - s1_t01 * s4_t00
+                        * (1.8e-5 * fk_seg1_r10 * s4_t22 + fk_seg1_r11 * s4_t21))
+            - s_phi2 * (s4_t33 + s1_t15 * dt_fk_seg1_r10);
+        let dt_fk_seg2_r12 = dt_fk_seg1_r12 * s4_t15
+            + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t10
+            + kappa2 * 0.006 * s1_t02 * s4_t19
             + kappa2_d
-                * (fk_seg1_r10 * s4_t39 + fk_seg1_r11 * s4_t40 + fk_seg1_r12 * s4_t41);
-        let dt_fk_seg2_r20 = dt_fk_seg1_r20 * s4_t17 + s1_t06 * dt_fk_seg1_r21
-            + s4_t14 * dt_fk_seg1_r22
-            + kappa2_d
-                * (fk_seg1_r20 * s4_t33 + fk_seg1_r21 * s4_t34 + fk_seg1_r22 * s4_t35)
+                * (0.006 * s1_t02 * s1_t09 - s4_t00 * s4_t04 * 2.16e-7 * s1_t09
+                    - fk_seg1_r12 * s4_t24);
+        let dt_fk_seg2_r20 = dt_fk_seg1_r20 * s4_t13
+            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t34 + s4_t35) - s4_t01 * s4_t36)
             + phi2_d
-                * (fk_seg1_r20 * s4_t27 + fk_seg1_r22 * s1_t14 + fk_seg1_r21 * s4_t36);
-        let dt_fk_seg2_r21 = s1_t06 * dt_fk_seg1_r20 + dt_fk_seg1_r21 * s4_t18
-            + s4_t15 * dt_fk_seg1_r22
-            + kappa2_d
-                * (fk_seg1_r20 * s4_t34 + fk_seg1_r21 * s4_t37 + fk_seg1_r22 * s4_t38)
+                * (fk_seg1_r22 * s4_t07
+                    + s1_t01 * s4_t00
+                        * (fk_seg1_r20 * s4_t21 - 1.8e-5 * fk_seg1_r21 * s4_t22))
+            - c_phi2 * (s1_t12 * dt_fk_seg1_r21 + s4_t37);
+        let dt_fk_seg2_r21 = dt_fk_seg1_r21 * s4_t14
+            + kappa2_d * (-s_phi2 * (s4_t35 + c_phi2 * s4_t36) - s4_t02 * s4_t34)
             + phi2_d
-                * (fk_seg1_r22 * s1_t09 + fk_seg1_r21 * s4_t29 + fk_seg1_r20 * s4_t36);
-        let dt_fk_seg2_r22 = phi2_d * (fk_seg1_r20 * s4_t15 + fk_seg1_r21 * s1_t13)
-            + s1_t13 * dt_fk_seg1_r20 + s1_t14 * dt_fk_seg1_r21 + dt_fk_seg1_r22 * s4_t19
+                * (fk_seg1_r22 * s4_t08
+                    - s1_t01 * s4_t00
+                        * (1.8e-5 * fk_seg1_r20 * s4_t22 + fk_seg1_r21 * s4_t21))
+            - s_phi2 * (s4_t37 + s1_t15 * dt_fk_seg1_r20);
+        let dt_fk_seg2_r22 = dt_fk_seg1_r22 * s4_t15
+            + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t11
+            + kappa2 * 0.006 * s1_t02 * s4_t20
             + kappa2_d
-                * (fk_seg1_r20 * s4_t39 + fk_seg1_r21 * s4_t40 + fk_seg1_r22 * s4_t41);
-        let dt_fk_seg2_px = dt_fk_seg1_px
-            + phi2_d * (fk_seg1_r00 * s4_t22 + fk_seg1_r01 * s4_t16)
-            + s4_t16 * dt_fk_seg1_r00 + dt_fk_seg1_r01 * s4_t30 + s1_t03 * dt_fk_seg1_r02
+                * (0.006 * s1_t02 * s1_t10 - s4_t00 * s4_t04 * 2.16e-7 * s1_t10
+                    - fk_seg1_r22 * s4_t24);
+        let dt_fk_seg2_px = dt_fk_seg1_px + s1_t03 * dt_fk_seg1_r02
+            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t09
+            + kappa2 * s1_t01 * 1.8e-5 * s4_t18
             + kappa2_d
-                * (fk_seg1_r02 * s4_t13 + fk_seg1_r00 * s4_t31 + fk_seg1_r01 * s4_t32);
-        let dt_fk_seg2_py = dt_fk_seg1_py
-            + phi2_d * (fk_seg1_r10 * s4_t22 + fk_seg1_r11 * s4_t16)
-            + s4_t16 * dt_fk_seg1_r10 + dt_fk_seg1_r11 * s4_t30 + s1_t03 * dt_fk_seg1_r12
+                * (fk_seg1_r02 * s4_t17 - c_phi2 * fk_seg1_r00 * s4_t23
+                    - s_phi2 * fk_seg1_r01 * s4_t23);
+        let dt_fk_seg2_py = dt_fk_seg1_py + s1_t03 * dt_fk_seg1_r12
+            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t10
+            + kappa2 * s1_t01 * 1.8e-5 * s4_t19
             + kappa2_d
-                * (fk_seg1_r12 * s4_t13 + fk_seg1_r10 * s4_t31 + fk_seg1_r11 * s4_t32);
-        let dt_fk_seg2_pz = dt_fk_seg1_pz
-            + phi2_d * (fk_seg1_r20 * s4_t22 + fk_seg1_r21 * s4_t16)
-            + s4_t16 * dt_fk_seg1_r20 + dt_fk_seg1_r21 * s4_t30 + s1_t03 * dt_fk_seg1_r22
+                * (fk_seg1_r12 * s4_t17 - c_phi2 * fk_seg1_r10 * s4_t23
+                    - s_phi2 * fk_seg1_r11 * s4_t23);
+        let dt_fk_seg2_pz = dt_fk_seg1_pz + s1_t03 * dt_fk_seg1_r22
+            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t11
+            + kappa2 * s1_t01 * 1.8e-5 * s4_t20
             + kappa2_d
-                * (fk_seg1_r22 * s4_t13 + fk_seg1_r20 * s4_t31 + fk_seg1_r21 * s4_t32);
+                * (fk_seg1_r22 * s4_t17 - c_phi2 * fk_seg1_r20 * s4_t23
+                    - s_phi2 * fk_seg1_r21 * s4_t23);
         let s5_t00 = kappa3 * kappa3;
         let s5_t01 = c_phi3 * c_phi3;
         let s5_t02 = s_phi3 * s_phi3;
-        let s5_t03 = s2_t01 * s5_t00;
-        let s5_t04 = sphj1(0.03 * kappa3);
-        let s5_t05 = sphj1(0.06 * kappa3);
-        let s5_t06 = -0.06 * s_phi3;
-        let s5_t07 = c_phi3 * s_phi3;
-        let s5_t08 = kappa3 * s2_t01;
-        let s5_t09 = s5_t03 * s5_t07;
-        let s5_t10 = 0.0018 * c_phi3;
-        let s5_t11 = 0.0018 * s_phi3;
-        let s5_t12 = -0.000216 * kappa3 * s5_t05;
-        let s5_t13 = s2_t05 + 1.0;
-        let s5_t14 = s2_t10 + 1.0;
-        let s5_t15 = s2_t04 + 1.0;
-        let s5_t16 = s2_t00 * s5_t04;
-        let s5_t17 = s5_t16 * -3.24e-6 * s5_t00;
-        let s5_t18 = s5_t08 * -0.0018 * s_phi3;
-        let s5_t19 = s5_t08 * s5_t10;
-        let s5_t20 = s5_t16 * 3.24e-6 * kappa3 * kappa3 * kappa3;
-        let s5_t21 = -0.0036 * s5_t08;
-        let s5_t22 = -0.06 * c_phi3;
-        let s5_t23 = s5_t00 * s5_t05;
-        let s5_t24 = c_phi3 * s5_t23;
-        let s5_t25 = 0.0036 * s5_t09;
-        let s5_t26 = s2_t07 * s5_t22;
-        let s5_t27 = s_phi3 * s5_t23;
-        let s5_t28 = -0.0036 * s5_t09;
-        let s5_t29 = s5_t06 * s2_t07;
-        let s5_t30 = s5_t08 * s5_t11;
-        let s5_t31 = s2_t01 * s5_t10 + c_phi3 * s5_t17;
-        let s5_t32 = s2_t01 * s5_t11 + s_phi3 * s5_t17;
-        let s5_t33 = s5_t01 * s5_t20 + s5_t01 * s5_t21;
-        let s5_t34 = s5_t07 * s5_t20 + s5_t07 * s5_t21;
-        let s5_t35 = s2_t02 * s5_t22 + 0.000216 * s5_t24;
-        let s5_t36 = s2_t05 + s5_t03 * 0.0018 * s5_t02;
-        let s5_t37 = s5_t02 * s5_t20 + s5_t02 * s5_t21;
-        let s5_t38 = s2_t02 * s5_t06 + 0.000216 * s5_t27;
-        let s5_t39 = c_phi3 * s2_t03 - 0.000216 * s5_t24;
-        let s5_t40 = s_phi3 * s2_t03 - 0.000216 * s5_t27;
-        let s5_t41 = s5_t20 + s5_t21;
-        let dt_fk_seg3_r00 = dt_fk_seg2_r00 * s5_t13 + s2_t06 * dt_fk_seg2_r01
-            + dt_fk_seg2_r02 * s5_t26
-            + kappa3_d
-                * (fk_seg2_r00 * s5_t33 + fk_seg2_r01 * s5_t34 + fk_seg2_r02 * s5_t35)
+        let s5_t03 = sphj1(0.03 * kappa3);
+        let s5_t04 = sphj1(0.06 * kappa3);
+        let s5_t05 = kappa3 * s2_t02;
+        let s5_t06 = 0.06 * s5_t05;
+        let s5_t07 = s_phi3 * s5_t06;
+        let s5_t08 = c_phi3 * fk_seg2_r01 - s_phi3 * fk_seg2_r00;
+        let s5_t09 = c_phi3 * fk_seg2_r11 - s_phi3 * fk_seg2_r10;
+        let s5_t10 = c_phi3 * fk_seg2_r21 - s_phi3 * fk_seg2_r20;
+        let s5_t11 = -0.000216 * s5_t04;
+        let s5_t12 = s2_t06 + 1.0;
+        let s5_t13 = s2_t07 + 1.0;
+        let s5_t14 = s2_t05 + 1.0;
+        let s5_t15 = s2_t00 * s5_t03;
+        let s5_t16 = s5_t05 * -0.06 * c_phi3;
+        let s5_t17 = kappa3 * s5_t11;
+        let s5_t18 = c_phi3 * dt_fk_seg2_r00 + s_phi3 * dt_fk_seg2_r01;
+        let s5_t19 = c_phi3 * dt_fk_seg2_r10 + s_phi3 * dt_fk_seg2_r11;
+        let s5_t20 = c_phi3 * dt_fk_seg2_r20 + s_phi3 * dt_fk_seg2_r21;
+        let s5_t21 = 0.0036 * c_phi3 * s_phi3;
+        let s5_t22 = s5_t01 - s5_t02;
+        let s5_t23 = 3.24e-6 * s5_t00 * s5_t15 - 0.0018 * s2_t01;
+        let s5_t24 = 0.0036 * kappa3 * s2_t01
+            - 3.24e-6 * kappa3 * kappa3 * kappa3 * s5_t15;
+        let s5_t25 = fk_seg2_r01 * s5_t24;
+        let s5_t26 = s2_t03 + s5_t00 * s5_t11;
+        let s5_t27 = fk_seg2_r02 * s5_t26;
+        let s5_t28 = fk_seg2_r00 * s5_t24;
+        let s5_t29 = s5_t06 * dt_fk_seg2_r02;
+        let s5_t30 = fk_seg2_r11 * s5_t24;
+        let s5_t31 = fk_seg2_r12 * s5_t26;
+        let s5_t32 = fk_seg2_r10 * s5_t24;
+        let s5_t33 = s5_t06 * dt_fk_seg2_r12;
+        let s5_t34 = fk_seg2_r21 * s5_t24;
+        let s5_t35 = fk_seg2_r22 * s5_t26;
+        let s5_t36 = fk_seg2_r20 * s5_t24;
+        let s5_t37 = s5_t06 * dt_fk_seg2_r22;
+        let dt_fk_seg3_r00 = dt_fk_seg2_r00 * s5_t12
+            + kappa3_d * (-c_phi3 * (s_phi3 * s5_t25 + s5_t27) - s5_t01 * s5_t28)
             + phi3_d
-                * (fk_seg2_r00 * s5_t25 + fk_seg2_r02 * s2_t14 + fk_seg2_r01 * s5_t36);
-        let dt_fk_seg3_r01 = s2_t06 * dt_fk_seg2_r00 + dt_fk_seg2_r01 * s5_t14
-            + dt_fk_seg2_r02 * s5_t29
-            + kappa3_d
-                * (fk_seg2_r00 * s5_t34 + fk_seg2_r01 * s5_t37 + fk_seg2_r02 * s5_t38)
+                * (fk_seg2_r02 * s5_t07
+                    + s2_t01 * s5_t00
+                        * (fk_seg2_r00 * s5_t21 - 0.0018 * fk_seg2_r01 * s5_t22))
+            - c_phi3 * (s2_t12 * dt_fk_seg2_r01 + s5_t29);
+        let dt_fk_seg3_r01 = dt_fk_seg2_r01 * s5_t13
+            + kappa3_d * (-s_phi3 * (s5_t27 + c_phi3 * s5_t28) - s5_t02 * s5_t25)
             + phi3_d
-                * (fk_seg2_r02 * s2_t09 + fk_seg2_r01 * s5_t28 + fk_seg2_r00 * s5_t36);
-        let dt_fk_seg3_r02 = phi3_d * (fk_seg2_r00 * s5_t29 + fk_seg2_r01 * s2_t13)
-            + s2_t13 * dt_fk_seg2_r00 + s2_t14 * dt_fk_seg2_r01 + dt_fk_seg2_r02 * s5_t15
+                * (fk_seg2_r02 * s5_t16
+                    - s2_t01 * s5_t00
+                        * (0.0018 * fk_seg2_r00 * s5_t22 + fk_seg2_r01 * s5_t21))
+            - s_phi3 * (s5_t29 + s2_t15 * dt_fk_seg2_r00);
+        let dt_fk_seg3_r02 = dt_fk_seg2_r02 * s5_t14
+            + phi3_d * kappa3 * 0.06 * s2_t02 * s5_t08 + kappa3 * 0.06 * s2_t02 * s5_t18
             + kappa3_d
-                * (fk_seg2_r00 * s5_t39 + fk_seg2_r01 * s5_t40 + fk_seg2_r02 * s5_t41);
-        let dt_fk_seg3_r10 = dt_fk_seg2_r10 * s5_t13 + s2_t06 * dt_fk_seg2_r11
-            + dt_fk_seg2_r12 * s5_t26
-            + kappa3_d
-                * (fk_seg2_r10 * s5_t33 + fk_seg2_r11 * s5_t34 + fk_seg2_r12 * s5_t35)
+                * (0.06 * s2_t02 * s2_t08 - s5_t00 * s5_t04 * 0.000216 * s2_t08
+                    - fk_seg2_r02 * s5_t24);
+        let dt_fk_seg3_r10 = dt_fk_seg2_r10 * s5_t12
+            + kappa3_d * (-c_phi3 * (s_phi3 * s5_t30 + s5_t31) - s5_t01 * s5_t32)
             + phi3_d
-                * (fk_seg2_r10 * s5_t25 + fk_seg2_r12 * s2_t14 + fk_seg2_r11 * s5_t36);
-        let dt_fk_seg3_r11 = s2_t06 * dt_fk_seg2_r10 + dt_fk_seg2_r11 * s5_t14
-            + dt_fk_seg2_r12 * s5_t29
-            + kappa3_d
-                * (fk_seg2_r10 * s5_t34 + fk_seg2_r11 * s5_t37 + fk_seg2_r12 * s5_t38)
+                * (fk_seg2_r12 * s5_t07
+                    + s2_t01 * s5_t00
+                        * (fk_seg2_r10 * s5_t21 - 0.0018 * fk_seg2_r11 * s5_t22))
+            - c_phi3 * (s2_t12 * dt_fk_seg2_r11 + s5_t33);
+        let dt_fk_seg3_r11 = dt_fk_seg2_r11 * s5_t13
+            + kappa3_d * (-s_phi3 * (s5_t31 + c_phi3 * s5_t32) - s5_t02 * s5_t30)
             + phi3_d
-                * (fk_seg2_r12 * s2_t09 + fk_seg2_r11 * s5_t28 + fk_seg2_r10 * s5_t36);
-        let dt_fk_seg3_r12 = phi3_d * (fk_seg2_r10 * s5_t29 + fk_seg2_r11 * s2_t13)
-            + s2_t13 * dt_fk_seg2_r10 + s2_t14 * dt_fk_seg2_r11 + dt_fk_seg2_r12 * s5_t15
+                * (fk_seg2_r12 * s5_t16
+                    - s2_t01 * s5_t00
+                        * (0.0018 * fk_seg2_r10 * s5_t22 + fk_seg2_r11 * s5_t21))
+            - s_phi3 * (s5_t33 + s2_t15 * dt_fk_seg2_r10);
+        let dt_fk_seg3_r12 = dt_fk_seg2_r12 * s5_t14
+            + phi3_d * kappa3 * 0.06 * s2_t02 * s5_t09 + kappa3 * 0.06 * s2_t02 * s5_t19
             + kappa3_d
-                * (fk_seg2_r10 * s5_t39 + fk_seg2_r11 * s5_t40 + fk_seg2_r12 * s5_t41);
-        let dt_fk_seg3_r20 = dt_fk_seg2_r20 * s5_t13 + s2_t06 * dt_fk_seg2_r21
-            + dt_fk_seg2_r22 * s5_t26
-            + kappa3_d
-                * (fk_seg2_r20 * s5_t33 + fk_seg2_r21 * s5_t34 + fk_seg2_r22 * s5_t35)
+                * (0.06 * s2_t02 * s2_t09 - s5_t00 * s5_t04 * 0.000216 * s2_t09
+                    - fk_seg2_r12 * s5_t24);
+        let dt_fk_seg3_r20 = dt_fk_seg2_r20 * s5_t12
+            + kappa3_d * (-c_phi3 * (s_phi3 * s5_t34 + s5_t35) - s5_t01 * s5_t36)
             + phi3_d
-                * (fk_seg2_r20 * s5_t25 + fk_seg2_r22 * s2_t14 + fk_seg2_r21 * s5_t36);
-        let dt_fk_seg3_r21 = s2_t06 * dt_fk_seg2_r20 + dt_fk_seg2_r21 * s5_t14
-            + dt_fk_seg2_r22 * s5_t29
-            + kappa3_d
-                * (fk_seg2_r20 * s5_t34 + fk_seg2_r21 * s5_t37 + fk_seg2_r22 * s5_t38)
+                * (fk_seg2_r22 * s5_t07
+                    + s2_t01 * s5_t00
+                        * (fk_seg2_r20 * s5_t21 - 0.0018 * fk_seg2_r21 * s5_t22))
+            - c_phi3 * (s2_t12 * dt_fk_seg2_r21 + s5_t37);
+        let dt_fk_seg3_r21 = dt_fk_seg2_r21 * s5_t13
+            + kappa3_d * (-s_phi3 * (s5_t35 + c_phi3 * s5_t36) - s5_t02 * s5_t34)
             + phi3_d
-                * (fk_seg2_r22 * s2_t09 + fk_seg2_r21 * s5_t28 + fk_seg2_r20 * s5_t36);
-        let dt_fk_seg3_r22 = phi3_d * (fk_seg2_r20 * s5_t29 + fk_seg2_r21 * s2_t13)
-            + s2_t13 * dt_fk_seg2_r20 + s2_t14 * dt_fk_seg2_r21 + dt_fk_seg2_r22 * s5_t15
+                * (fk_seg2_r22 * s5_t16
+                    - s2_t01 * s5_t00
+                        * (0.0018 * fk_seg2_r20 * s5_t22 + fk_seg2_r21 * s5_t21))
+            - s_phi3 * (s5_t37 + s2_t15 * dt_fk_seg2_r20);
+        let dt_fk_seg3_r22 = dt_fk_seg2_r22 * s5_t14
+            + phi3_d * kappa3 * 0.06 * s2_t02 * s5_t10 + kappa3 * 0.06 * s2_t02 * s5_t20
             + kappa3_d
-                * (fk_seg2_r20 * s5_t39 + fk_seg2_r21 * s5_t40 + fk_seg2_r22 * s5_t41);
-        let dt_fk_seg3_px = dt_fk_seg2_px
-            + phi3_d * (fk_seg2_r00 * s5_t18 + fk_seg2_r01 * s5_t19)
-            + dt_fk_seg2_r00 * s5_t19 + dt_fk_seg2_r01 * s5_t30 + s2_t03 * dt_fk_seg2_r02
+                * (0.06 * s2_t02 * s2_t10 - s5_t00 * s5_t04 * 0.000216 * s2_t10
+                    - fk_seg2_r22 * s5_t24);
+        let dt_fk_seg3_px = dt_fk_seg2_px + s2_t03 * dt_fk_seg2_r02
+            + kappa3 * s2_t01 * 0.0018 * s5_t08 * phi3_d
+            + kappa3 * s2_t01 * 0.0018 * s5_t18
             + kappa3_d
-                * (fk_seg2_r02 * s5_t12 + fk_seg2_r00 * s5_t31 + fk_seg2_r01 * s5_t32);
-        let dt_fk_seg3_py = dt_fk_seg2_py
-            + phi3_d * (fk_seg2_r10 * s5_t18 + fk_seg2_r11 * s5_t19)
-            + dt_fk_seg2_r10 * s5_t19 + dt_fk_seg2_r11 * s5_t30 + s2_t03 * dt_fk_seg2_r12
+                * (fk_seg2_r02 * s5_t17 - c_phi3 * fk_seg2_r00 * s5_t23
+                    - s_phi3 * fk_seg2_r01 * s5_t23);
+        let dt_fk_seg3_py = dt_fk_seg2_py + s2_t03 * dt_fk_seg2_r12
+            + kappa3 * s2_t01 * 0.0018 * s5_t09 * phi3_d
+            + kappa3 * s2_t01 * 0.0018 * s5_t19
             + kappa3_d
-                * (fk_seg2_r12 * s5_t12 + fk_seg2_r10 * s5_t31 + fk_seg2_r11 * s5_t32);
-        let dt_fk_seg3_pz = dt_fk_seg2_pz
-            + phi3_d * (fk_seg2_r20 * s5_t18 + fk_seg2_r21 * s5_t19)
-            + dt_fk_seg2_r20 * s5_t19 + dt_fk_seg2_r21 * s5_t30 + s2_t03 * dt_fk_seg2_r22
+                * (fk_seg2_r12 * s5_t17 - c_phi3 * fk_seg2_r10 * s5_t23
+                    - s_phi3 * fk_seg2_r11 * s5_t23);
+        let dt_fk_seg3_pz = dt_fk_seg2_pz + s2_t03 * dt_fk_seg2_r22
+            + kappa3 * s2_t01 * 0.0018 * s5_t10 * phi3_d
+            + kappa3 * s2_t01 * 0.0018 * s5_t20
             + kappa3_d
-                * (fk_seg2_r22 * s5_t12 + fk_seg2_r20 * s5_t31 + fk_seg2_r21 * s5_t32);
+                * (fk_seg2_r22 * s5_t17 - c_phi3 * fk_seg2_r20 * s5_t23
+                    - s_phi3 * fk_seg2_r21 * s5_t23);
         // outputs
-        let s6_t000 = -0.016 * s_phi1;
-        let s6_t001 = 0.016 * c_phi1;
-        let s6_t002 = 0.006 * c_phi2;
-        let s6_t003 = 0.06 * c_phi3;
-        let s6_t004 = 0.006 * s_phi2;
-        let s6_t005 = -0.016 * c_phi1;
-        let s6_t006 = -0.06 * s2_t02;
-        let s6_t007 = kappa1 * kappa1 * kappa1;
-        let s6_t008 = kappa2 * kappa2 * kappa2;
-        let s6_t009 = 0.0018 * s2_t01;
-        let s6_t010 = s6_t000 * fk_seg1_r00 + s6_t001 * fk_seg1_r01;
-        let s6_t011 = s6_t000 * fk_seg1_r10 + s6_t001 * fk_seg1_r11;
-        let s6_t012 = s6_t000 * fk_seg1_r20 + s6_t001 * fk_seg1_r21;
-        let s6_t013 = 0.016 * s_phi1;
-        let s6_t014 = fk_seg1_r10 * fk_seg1_pz;
-        let s6_t015 = fk_seg1_r11 * fk_seg1_pz;
-        let s6_t016 = fk_seg1_r21 * fk_seg3_py;
-        let s6_t017 = fk_seg1_r20 * fk_seg3_py;
-        let s6_t018 = fk_seg1_r20 * fk_seg1_px;
-        let s6_t019 = fk_seg1_r21 * fk_seg1_px;
-        let s6_t020 = fk_seg1_r01 * fk_seg3_pz;
-        let s6_t021 = fk_seg1_r00 * fk_seg3_pz;
-        let s6_t022 = fk_seg1_r00 * fk_seg1_py;
-        let s6_t023 = fk_seg1_r01 * fk_seg1_py;
-        let s6_t024 = fk_seg1_r11 * fk_seg3_px;
-        let s6_t025 = fk_seg1_r10 * fk_seg3_px;
-        let s6_t026 = s0_t4 * s6_t005;
-        let s6_t027 = s6_t000 * s0_t4;
-        let s6_t028 = fk_seg1_r00 * s6_t026 + fk_seg1_r01 * s6_t027
-            + fk_seg1_r02 * s0_t6;
-        let s6_t029 = fk_seg1_r10 * s6_t026 + fk_seg1_r11 * s6_t027
-            + fk_seg1_r12 * s0_t6;
-        let s6_t030 = fk_seg1_r20 * s6_t026 + fk_seg1_r21 * s6_t027
-            + fk_seg1_r22 * s0_t6;
-        let s6_t031 = s6_t001 * s0_t4;
-        let s6_t032 = s0_t4 * s6_t013;
-        let s6_t033 = 0.000128 * s0_t1 * s3_t01;
-        let s6_t034 = s4_t06 * fk_seg2_r00 + s6_t002 * fk_seg2_r01;
-        let s6_t035 = s4_t06 * fk_seg2_r10 + s6_t002 * fk_seg2_r11;
-        let s6_t036 = s4_t06 * fk_seg2_r20 + s6_t002 * fk_seg2_r21;
-        let s6_t037 = fk_seg2_r10 * fk_seg2_pz;
-        let s6_t038 = fk_seg2_r11 * fk_seg2_pz;
-        let s6_t039 = fk_seg2_r21 * fk_seg3_py;
-        let s6_t040 = fk_seg2_r20 * fk_seg3_py;
-        let s6_t041 = fk_seg2_r20 * fk_seg2_px;
-        let s6_t042 = fk_seg2_r21 * fk_seg2_px;
-        let s6_t043 = fk_seg2_r01 * fk_seg3_pz;
-        let s6_t044 = fk_seg2_r00 * fk_seg3_pz;
-        let s6_t045 = fk_seg2_r00 * fk_seg2_py;
-        let s6_t046 = fk_seg2_r01 * fk_seg2_py;
-        let s6_t047 = fk_seg2_r11 * fk_seg3_px;
-        let s6_t048 = fk_seg2_r10 * fk_seg3_px;
-        let s6_t049 = s6_t002 * s1_t07;
-        let s6_t050 = s1_t07 * s6_t004;
-        let s6_t051 = kappa3 * c_phi3;
-        let s6_t052 = s6_t006 * s6_t051;
-        let s6_t053 = kappa3 * s_phi3;
-        let s6_t054 = s6_t006 * s6_t053;
-        let s6_t055 = -0.0018 * s2_t01;
-        let s6_t056 = s5_t00 * s6_t055;
-        let s6_t057 = s6_t053 * s6_t055;
-        let s6_t058 = s6_t009 * s6_t051;
-        let s6_t059 = s6_t015 + s6_t016;
-        let s6_t060 = s6_t014 + s6_t017;
-        let s6_t061 = s6_t019 + s6_t020;
-        let s6_t062 = s6_t018 + s6_t021;
-        let s6_t063 = s6_t023 + s6_t024;
-        let s6_t064 = s6_t022 + s6_t025;
-        let s6_t065 = s6_t037 + s6_t040;
-        let s6_t066 = s6_t038 + s6_t039;
-        let s6_t067 = s6_t041 + s6_t044;
-        let s6_t068 = s6_t042 + s6_t043;
-        let s6_t069 = s6_t045 + s6_t048;
-        let s6_t070 = s6_t046 + s6_t047;
-        let s6_t071 = fk_seg1_r11 * fk_seg3_pz;
-        let s6_t072 = fk_seg1_r21 * fk_seg1_py;
-        let s6_t073 = fk_seg1_r21 * fk_seg3_px;
-        let s6_t074 = fk_seg1_r01 * fk_seg1_pz;
-        let s6_t075 = fk_seg1_r01 * fk_seg3_py;
-        let s6_t076 = fk_seg1_r11 * fk_seg1_px;
-        let s6_t077 = fk_seg2_r11 * fk_seg3_pz;
-        let s6_t078 = fk_seg2_r21 * fk_seg2_py;
-        let s6_t079 = fk_seg2_r21 * fk_seg3_px;
-        let s6_t080 = fk_seg2_r01 * fk_seg2_pz;
-        let s6_t081 = fk_seg2_r01 * fk_seg3_py;
-        let s6_t082 = fk_seg2_r11 * fk_seg2_px;
-        let s6_t083 = s1_t01 * s4_t09;
-        let s6_t084 = -2.16e-7 * s4_t05;
-        let s6_t085 = -0.000216 * s5_t05;
-        let s6_t086 = sphj2(0.008 * kappa1);
-        let s6_t087 = sphj2(0.003 * kappa2);
-        let s6_t088 = s4_t04 * s4_t04;
-        let s6_t089 = sphj2(0.006 * kappa2);
-        let s6_t090 = sphj2(0.03 * kappa3);
-        let s6_t091 = s5_t04 * s5_t04;
-        let s6_t092 = sphj2(0.06 * kappa3);
-        let s6_t093 = sphj2(0.016 * kappa1);
-        let s6_t094 = c_phi1 * s3_t07 + s3_t12 * s3_t14;
-        let s6_t095 = -0.000256 * s3_t06;
-        let s6_t096 = s1_t02 * s4_t12;
-        let s6_t097 = -0.000128 * s_phi1;
-        let s6_t098 = s4_t00 * s4_t20;
-        let s6_t099 = -3.24e-10 * s6_t098;
-        let s6_t100 = c_phi2 * s6_t099;
-        let s6_t101 = s6_t083 + s6_t100;
-        let s6_t102 = s5_t00 * s5_t16;
-        let s6_t103 = -3.24e-6 * s6_t102;
-        let s6_t104 = c_phi3 * s6_t009 + c_phi3 * s6_t103;
-        let s6_t105 = fk_seg2_r00 * s4_t14 + fk_seg2_r01 * s4_t15 + fk_seg2_r02 * s1_t04;
-        let s6_t106 = fk_seg2_r10 * s4_t14 + fk_seg2_r11 * s4_t15 + fk_seg2_r12 * s1_t04;
-        let s6_t107 = fk_seg2_r20 * s4_t14 + fk_seg2_r21 * s4_t15 + fk_seg2_r22 * s1_t04;
-        let s6_t108 = s0_t2 * s6_t005;
-        let s6_t109 = s1_t01 * -1.8e-5 * s_phi2;
-        let s6_t110 = 1.048576e-12 * s6_t007;
-        let s6_t111 = -4.9152e-8 * kappa1;
-        let s6_t112 = s_phi1 * s3_t13;
-        let s6_t113 = fk_seg1_r10 * s6_t013 + fk_seg1_r11 * s6_t005;
-        let s6_t114 = fk_seg1_r21 * s6_t005 + fk_seg1_r20 * s6_t013;
-        let s6_t115 = s3_t01 * s3_t05;
-        let s6_t116 = 4.096e-6 * s6_t115;
-        let s6_t117 = c_phi1 * s6_t116;
-        let s6_t118 = -4.096e-6 * s6_t115;
-        let s6_t119 = s6_t007 * s3_t13;
-        let s6_t120 = 1.6384e-8 * s6_t119;
-        let s6_t121 = fk_seg1_r12 * s6_t120;
-        let s6_t122 = fk_seg1_r12 * s6_t095;
-        let s6_t123 = fk_seg1_r22 * s6_t120;
-        let s6_t124 = fk_seg1_r22 * s6_t095;
-        let s6_t125 = fk_seg1_r12 * s6_t033 + fk_seg1_r10 * s6_t031
-            + fk_seg1_r11 * s6_t032;
-        let s6_t126 = fk_seg1_r22 * s6_t033 + fk_seg1_r21 * s6_t032
-            + fk_seg1_r20 * s6_t031;
-        let s6_t127 = 2.916e-15 * s6_t008;
-        let s6_t128 = c_phi2 * s6_t127;
-        let s6_t129 = s1_t00 * s6_t087;
-        let s6_t130 = s_phi2 * s6_t127;
-        let s6_t131 = s4_t20 * -9.72e-10 * kappa2;
-        let s6_t132 = s6_t098 * 3.24e-10 * s_phi2;
-        let s6_t133 = kappa2 * s6_t084;
-        let s6_t134 = fk_seg2_r10 * s6_t004 + fk_seg2_r11 * s4_t12;
-        let s6_t135 = fk_seg2_r21 * s4_t12 + fk_seg2_r20 * s6_t004;
-        let s6_t136 = 2.16e-7 * s4_t25;
-        let s6_t137 = c_phi2 * s6_t136;
-        let s6_t138 = -2.16e-7 * s4_t25;
-        let s6_t139 = s6_t008 * s4_t20;
-        let s6_t140 = 3.24e-10 * s6_t139;
-        let s6_t141 = fk_seg2_r12 * s6_t140;
-        let s6_t142 = fk_seg2_r12 * s4_t24;
-        let s6_t143 = fk_seg2_r22 * s6_t140;
-        let s6_t144 = fk_seg2_r22 * s4_t24;
-        let s6_t145 = s4_t08 * -1.8e-5 * c_phi2;
-        let s6_t146 = 1.8e-5 * s4_t03;
-        let s6_t147 = fk_seg2_r10 * s6_t049 + fk_seg2_r11 * s6_t050
-            + fk_seg2_r12 * s6_t146;
-        let s6_t148 = fk_seg2_r22 * s6_t146 + fk_seg2_r21 * s6_t050
-            + fk_seg2_r20 * s6_t049;
-        let s6_t149 = 2.916e-9 * kappa3 * kappa3 * kappa3;
-        let s6_t150 = c_phi3 * s6_t149;
-        let s6_t151 = s2_t00 * s6_t090;
-        let s6_t152 = s_phi3 * s6_t149;
-        let s6_t153 = -9.72e-6 * s5_t16;
-        let s6_t154 = kappa3 * s6_t085;
-        let s6_t155 = s6_t051 * s6_t055;
-        let s6_t156 = fk_seg1_r01 * s6_t005 + fk_seg1_r00 * s6_t013;
-        let s6_t157 = fk_seg1_r02 * s6_t120;
-        let s6_t158 = fk_seg1_r02 * s6_t095;
-        let s6_t159 = fk_seg1_r02 * s6_t033 + fk_seg1_r01 * s6_t032
-            + fk_seg1_r00 * s6_t031;
-        let s6_t160 = fk_seg2_r01 * s4_t12 + fk_seg2_r00 * s6_t004;
-        let s6_t161 = fk_seg2_r02 * s6_t140;
-        let s6_t162 = fk_seg2_r02 * s4_t24;
-        let s6_t163 = fk_seg2_r02 * s6_t146 + fk_seg2_r01 * s6_t050
-            + fk_seg2_r00 * s6_t049;
-        let s6_t164 = 0.000216 * s5_t23;
-        let s6_t165 = s2_t03 * s6_t053;
-        let s6_t166 = s0_t1 * s6_t097 + 1.6384e-8 * s3_t01 * s6_t112;
-        let s6_t167 = (fk_seg1_r00 * s6_t109 + fk_seg1_r01 * s6_t083)
-            + (fk_seg1_r00 * s6_t132 + fk_seg1_r01 * s6_t100);
-        let s6_t168 = (fk_seg1_r10 * s6_t109 + fk_seg1_r11 * s6_t083)
-            + (fk_seg1_r10 * s6_t132 + fk_seg1_r11 * s6_t100);
-        let s6_t169 = (fk_seg1_r20 * s6_t109 + fk_seg1_r21 * s6_t083)
-            + (fk_seg1_r20 * s6_t132 + fk_seg1_r21 * s6_t100);
-        let s6_t170 = s_phi2 * (1.8e-5 * s1_t01 + s6_t099);
-        let s6_t171 = s_phi3 * (s6_t009 + s6_t103);
-        let s6_t172 = s3_t04 * s3_t04 + s0_t0 * s6_t086;
-        let s6_t173 = s6_t071 + s6_t072;
-        let s6_t174 = fk_seg1_r10 * fk_seg3_pz + fk_seg1_r20 * fk_seg1_py;
-        let s6_t175 = s6_t088 * s6_t128 + s6_t128 * s6_t129 + c_phi2 * s6_t131;
-        let s6_t176 = s6_t088 * s6_t130 + s6_t129 * s6_t130 + s_phi2 * s6_t131;
-        let s6_t177 = s6_t084 + 7.776e-12 * s4_t00 * s6_t089;
-        let s6_t178 = s6_t077 + s6_t078;
-        let s6_t179 = fk_seg2_r10 * fk_seg3_pz + fk_seg2_r20 * fk_seg2_py;
-        let s6_t180 = s6_t091 * s6_t150 + s6_t150 * s6_t151 + s6_t051 * s6_t153;
-        let s6_t181 = s6_t091 * s6_t152 + s6_t151 * s6_t152 + s6_t053 * s6_t153;
-        let s6_t182 = s6_t085 + 7.776e-7 * s5_t00 * s6_t092;
-        let s6_t183 = s_phi3 * s6_t055 + s6_t102 * 3.24e-6 * s_phi3;
-        let s6_t184 = fk_seg2_r00 * s6_t183 + fk_seg2_r01 * s6_t104;
-        let s6_t185 = s6_t073 + s6_t074;
-        let s6_t186 = fk_seg1_r20 * fk_seg3_px + fk_seg1_r00 * fk_seg1_pz;
-        let s6_t187 = s6_t079 + s6_t080;
-        let s6_t188 = fk_seg2_r20 * fk_seg3_px + fk_seg2_r00 * fk_seg2_pz;
-        let s6_t189 = fk_seg2_r10 * s6_t183 + fk_seg2_r11 * s6_t104;
-        let s6_t190 = s6_t075 + s6_t076;
-        let s6_t191 = fk_seg1_r00 * fk_seg3_py + fk_seg1_r10 * fk_seg1_px;
-        let s6_t192 = s6_t121 + s6_t122;
-        let s6_t193 = s6_t157 + s6_t158;
-        let s6_t194 = s0_t2 * s6_t001 + c_phi1 * s6_t118;
-        let s6_t195 = s0_t2 * s6_t013 + s_phi1 * s6_t118;
-        let s6_t196 = s0_t2 * s6_t000 + s_phi1 * s6_t116;
-        let s6_t197 = 0.000256 * s3_t06 - 1.6384e-8 * s6_t119;
-        let s6_t198 = s6_t081 + s6_t082;
-        let s6_t199 = fk_seg2_r00 * fk_seg3_py + fk_seg2_r10 * fk_seg2_px;
-        let s6_t200 = fk_seg2_r20 * s6_t183 + fk_seg2_r21 * s6_t104;
-        let s6_t201 = s6_t108 + s6_t117;
-        let s6_t202 = s6_t096 + s6_t137;
-        let s6_t203 = s1_t02 * s4_t06 + s_phi2 * s6_t136;
-        let s6_t204 = c_phi3 * s6_t006 + c_phi3 * s6_t164;
-        let s6_t205 = s_phi3 * s6_t006 + s_phi3 * s6_t164;
-        let s6_t206 = s6_t123 + s6_t124;
-        let s6_t207 = s6_t143 + s6_t144;
-        let s6_t208 = s6_t141 + s6_t142;
-        let s6_t209 = s1_t02 * s6_t002 + c_phi2 * s6_t138;
-        let s6_t210 = s1_t02 * s6_t004 + s_phi2 * s6_t138;
-        let s6_t211 = 3.6e-5 * s4_t08 - 3.24e-10 * s6_t139;
-        let s6_t212 = s6_t161 + s6_t162;
+        let s6_t000 = s_phi1 * s0_t1;
+        let s6_t001 = kappa1 * kappa1 * kappa1;
+        let s6_t002 = kappa2 * kappa2 * kappa2;
+        let s6_t003 = kappa3 * kappa3 * kappa3;
+        let s6_t004 = -fk_seg3_px;
+        let s6_t005 = -fk_seg3_py;
+        let s6_t006 = -fk_seg3_pz;
+        let s6_t007 = 0.000128 * s0_t1 * s3_t00;
+        let s6_t008 = -2.16e-7 * kappa2 * s4_t04;
+        let s6_t009 = -0.000216 * kappa3 * s5_t04;
+        let s6_t010 = c_phi1 * fk_seg1_r01 - s_phi1 * fk_seg1_r00;
+        let s6_t011 = 0.016 * s6_t010;
+        let s6_t012 = c_phi1 * fk_seg1_r11 - s_phi1 * fk_seg1_r10;
+        let s6_t013 = 0.016 * s6_t012;
+        let s6_t014 = c_phi1 * fk_seg1_r21 - s_phi1 * fk_seg1_r20;
+        let s6_t015 = 0.016 * s6_t014;
+        let s6_t016 = fk_seg1_py + s6_t005;
+        let s6_t017 = fk_seg1_pz + s6_t006;
+        let s6_t018 = fk_seg1_px + s6_t004;
+        let s6_t019 = c_phi2 * fk_seg2_r01 - s_phi2 * fk_seg2_r00;
+        let s6_t020 = 0.006 * s6_t019;
+        let s6_t021 = c_phi2 * fk_seg2_r11 - s_phi2 * fk_seg2_r10;
+        let s6_t022 = 0.006 * s6_t021;
+        let s6_t023 = c_phi2 * fk_seg2_r21 - s_phi2 * fk_seg2_r20;
+        let s6_t024 = 0.006 * s6_t023;
+        let s6_t025 = fk_seg2_py + s6_t005;
+        let s6_t026 = fk_seg2_pz + s6_t006;
+        let s6_t027 = fk_seg2_px + s6_t004;
+        let s6_t028 = fk_seg1_r11 * s6_t017 - fk_seg1_r21 * s6_t016;
+        let s6_t029 = fk_seg1_r10 * s6_t017 - fk_seg1_r20 * s6_t016;
+        let s6_t030 = fk_seg1_r01 * s6_t017 - fk_seg1_r21 * s6_t018;
+        let s6_t031 = fk_seg1_r00 * s6_t017 - fk_seg1_r20 * s6_t018;
+        let s6_t032 = fk_seg1_r01 * s6_t016 - fk_seg1_r11 * s6_t018;
+        let s6_t033 = fk_seg1_r00 * s6_t016 - fk_seg1_r10 * s6_t018;
+        let s6_t034 = c_phi1 * fk_seg1_r00 + s_phi1 * fk_seg1_r01;
+        let s6_t035 = s0_t2 * s6_t034;
+        let s6_t036 = c_phi1 * fk_seg1_r10 + s_phi1 * fk_seg1_r11;
+        let s6_t037 = s0_t2 * s6_t036;
+        let s6_t038 = c_phi1 * fk_seg1_r20 + s_phi1 * fk_seg1_r21;
+        let s6_t039 = s0_t2 * s6_t038;
+        let s6_t040 = c_phi1 * s6_t033 + s_phi1 * s6_t032;
+        let s6_t041 = fk_seg1_r02 * s6_t016 - fk_seg1_r12 * s6_t018;
+        let s6_t042 = c_phi1 * s6_t029 + s_phi1 * s6_t028;
+        let s6_t043 = fk_seg1_r12 * s6_t017 - fk_seg1_r22 * s6_t016;
+        let s6_t044 = c_phi1 * s6_t031 + s_phi1 * s6_t030;
+        let s6_t045 = fk_seg1_r02 * s6_t017 - fk_seg1_r22 * s6_t018;
+        let s6_t046 = fk_seg2_r11 * s6_t026 - fk_seg2_r21 * s6_t025;
+        let s6_t047 = fk_seg2_r10 * s6_t026 - fk_seg2_r20 * s6_t025;
+        let s6_t048 = fk_seg2_r01 * s6_t026 - fk_seg2_r21 * s6_t027;
+        let s6_t049 = fk_seg2_r00 * s6_t026 - fk_seg2_r20 * s6_t027;
+        let s6_t050 = fk_seg2_r01 * s6_t025 - fk_seg2_r11 * s6_t027;
+        let s6_t051 = fk_seg2_r00 * s6_t025 - fk_seg2_r10 * s6_t027;
+        let s6_t052 = c_phi2 * fk_seg2_r00 + s_phi2 * fk_seg2_r01;
+        let s6_t053 = s1_t02 * s6_t052;
+        let s6_t054 = c_phi2 * fk_seg2_r10 + s_phi2 * fk_seg2_r11;
+        let s6_t055 = s1_t02 * s6_t054;
+        let s6_t056 = c_phi2 * fk_seg2_r20 + s_phi2 * fk_seg2_r21;
+        let s6_t057 = s1_t02 * s6_t056;
+        let s6_t058 = c_phi2 * s6_t047 + s_phi2 * s6_t046;
+        let s6_t059 = fk_seg2_r12 * s6_t026 - fk_seg2_r22 * s6_t025;
+        let s6_t060 = c_phi2 * s6_t049 + s_phi2 * s6_t048;
+        let s6_t061 = fk_seg2_r02 * s6_t026 - fk_seg2_r22 * s6_t027;
+        let s6_t062 = c_phi2 * s6_t051 + s_phi2 * s6_t050;
+        let s6_t063 = fk_seg2_r02 * s6_t025 - fk_seg2_r12 * s6_t027;
+        let s6_t064 = c_phi3 * fk_seg3_r00 + s_phi3 * fk_seg3_r01;
+        let s6_t065 = c_phi3 * fk_seg3_r10 + s_phi3 * fk_seg3_r11;
+        let s6_t066 = c_phi3 * fk_seg3_r20 + s_phi3 * fk_seg3_r21;
+        let s6_t067 = s4_t03 * s1_t00 * s4_t00;
+        let s6_t068 = sphj2(0.008 * kappa1);
+        let s6_t069 = sphj2(0.003 * kappa2);
+        let s6_t070 = s4_t03 * s4_t03;
+        let s6_t071 = sphj2(0.006 * kappa2);
+        let s6_t072 = sphj2(0.03 * kappa3);
+        let s6_t073 = s5_t03 * s5_t03;
+        let s6_t074 = sphj2(0.06 * kappa3);
+        let s6_t075 = sphj2(0.016 * kappa1);
+        let s6_t076 = s4_t12 + 7.776e-12 * s4_t00 * s6_t071;
+        let s6_t077 = s5_t11 + 7.776e-7 * s5_t00 * s6_t074;
+        let s6_t078 = s_phi1 * s6_t017;
+        let s6_t079 = c_phi1 * s6_t016;
+        let s6_t080 = s0_t2 * s6_t017;
+        let s6_t081 = kappa1 * 0.016 * c_phi1 * s6_t080;
+        let s6_t082 = kappa1 * 0.016 * s_phi1 * s6_t080;
+        let s6_t083 = s0_t1 * 0.000128 * s3_t00 * s6_t017;
+        let s6_t084 = kappa1 * 0.016 * s6_t037;
+        let s6_t085 = kappa1 * 0.016 * s6_t039;
+        let s6_t086 = 2.916e-15 * s1_t08;
+        let s6_t087 = s_phi2 * s6_t026;
+        let s6_t088 = c_phi2 * s6_t025;
+        let s6_t089 = s1_t02 * s6_t026;
+        let s6_t090 = kappa2 * 0.006 * c_phi2 * s6_t089;
+        let s6_t091 = kappa2 * 0.006 * s_phi2 * s6_t089;
+        let s6_t092 = s1_t01 * 1.8e-5 * s4_t00 * s6_t026;
+        let s6_t093 = kappa2 * 0.006 * s6_t055;
+        let s6_t094 = kappa2 * 0.006 * s6_t057;
+        let s6_t095 = 2.916e-9 * s2_t08;
+        let s6_t096 = c_phi1 * s6_t017;
+        let s6_t097 = s_phi1 * s6_t018;
+        let s6_t098 = s0_t2 * s6_t018;
+        let s6_t099 = kappa1 * 0.016 * c_phi1 * s6_t098;
+        let s6_t100 = kappa1 * 0.016 * s_phi1 * s6_t098;
+        let s6_t101 = s0_t1 * 0.000128 * s3_t00 * s6_t018;
+        let s6_t102 = kappa1 * 0.016 * s6_t035;
+        let s6_t103 = 2.916e-15 * s1_t09;
+        let s6_t104 = c_phi2 * s6_t026;
+        let s6_t105 = s_phi2 * s6_t027;
+        let s6_t106 = s1_t02 * s6_t027;
+        let s6_t107 = kappa2 * 0.006 * c_phi2 * s6_t106;
+        let s6_t108 = kappa2 * 0.006 * s_phi2 * s6_t106;
+        let s6_t109 = s1_t01 * 1.8e-5 * s4_t00 * s6_t027;
+        let s6_t110 = kappa2 * 0.006 * s6_t053;
+        let s6_t111 = 2.916e-9 * s2_t09;
+        let s6_t112 = s_phi1 * s6_t016;
+        let s6_t113 = c_phi1 * s6_t018;
+        let s6_t114 = s0_t2 * s6_t016;
+        let s6_t115 = kappa1 * 0.016 * c_phi1 * s6_t114;
+        let s6_t116 = kappa1 * 0.016 * s_phi1 * s6_t114;
+        let s6_t117 = s0_t1 * 0.000128 * s3_t00 * s6_t016;
+        let s6_t118 = 2.916e-15 * s1_t10;
+        let s6_t119 = s_phi2 * s6_t025;
+        let s6_t120 = c_phi2 * s6_t027;
+        let s6_t121 = s1_t02 * s6_t025;
+        let s6_t122 = kappa2 * 0.006 * c_phi2 * s6_t121;
+        let s6_t123 = kappa2 * 0.006 * s_phi2 * s6_t121;
+        let s6_t124 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
+        let s6_t125 = 2.916e-9 * s2_t10;
+        let s6_t126 = s3_t03 * s0_t0 * s3_t00;
+        let s6_t127 = -1.8e-5 * s_phi2 * s1_t01;
+        let s6_t128 = 1.8e-5 * c_phi2 * s1_t01;
+        let s6_t129 = s6_t067 * 3.24e-10 * s_phi2;
+        let s6_t130 = s6_t067 * -3.24e-10 * c_phi2;
+        let s6_t131 = fk_seg1_r12 * s6_t007 + s6_t084;
+        let s6_t132 = fk_seg1_r22 * s6_t007 + s6_t085;
+        let s6_t133 = fk_seg2_r12 * s1_t11 + s6_t093;
+        let s6_t134 = fk_seg2_r22 * s1_t11 + s6_t094;
+        let s6_t135 = fk_seg1_r02 * s6_t007 + s6_t102;
+        let s6_t136 = fk_seg2_r02 * s1_t11 + s6_t110;
+        let s6_t137 = (fk_seg1_r00 * s6_t127 + fk_seg1_r01 * s6_t128)
+            + (fk_seg1_r00 * s6_t129 + fk_seg1_r01 * s6_t130);
+        let s6_t138 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t126;
+        let s6_t139 = (fk_seg1_r10 * s6_t127 + fk_seg1_r11 * s6_t128)
+            + (fk_seg1_r10 * s6_t129 + fk_seg1_r11 * s6_t130);
+        let s6_t140 = (fk_seg1_r20 * s6_t127 + fk_seg1_r21 * s6_t128)
+            + (fk_seg1_r20 * s6_t129 + fk_seg1_r21 * s6_t130);
+        let s6_t141 = -0.016 * s6_t012;
+        let s6_t142 = -0.016 * s6_t014;
+        let s6_t143 = -0.006 * s6_t021;
+        let s6_t144 = -0.006 * s6_t023;
+        let s6_t145 = -0.016 * s6_t010;
+        let s6_t146 = -0.006 * s6_t019;
+        let s6_t147 = -c_phi2 * s4_t23;
+        let s6_t148 = -s_phi2 * s4_t23;
+        let s6_t149 = -c_phi3 * s5_t23;
+        let s6_t150 = -s_phi3 * s5_t23;
+        let s6_t151 = s_phi3 * fk_seg2_r00 * s5_t23 - c_phi3 * fk_seg2_r01 * s5_t23;
+        let s6_t152 = s_phi3 * fk_seg2_r10 * s5_t23 - c_phi3 * fk_seg2_r11 * s5_t23;
+        let s6_t153 = s_phi3 * fk_seg2_r20 * s5_t23 - c_phi3 * fk_seg2_r21 * s5_t23;
+        let s6_t154 = fk_seg1_r02 * s0_t6 - s6_t102;
+        let s6_t155 = fk_seg1_r12 * s0_t6 - s6_t084;
+        let s6_t156 = fk_seg1_r22 * s0_t6 - s6_t085;
+        let s6_t157 = fk_seg2_r02 * s1_t05 - s6_t110;
+        let s6_t158 = fk_seg2_r12 * s1_t05 - s6_t093;
+        let s6_t159 = fk_seg2_r22 * s1_t05 - s6_t094;
+        let s6_t160 = -1.048576e-12 * s6_t001;
+        let s6_t161 = s3_t03 * s3_t03 * s6_t160
+            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t068 * s6_t160);
+        let s6_t162 = 1.6384e-8 * s_phi1 * s6_t126 - 0.000128 * s6_t000;
         [
             [
-                dt_fk_seg1_r10 * (s6_t000 * fk_seg3_pz + fk_seg1_pz * s6_t013)
-                    + dt_fk_seg1_r11 * (s6_t001 * fk_seg3_pz + fk_seg1_pz * s6_t005)
-                    + dt_fk_seg1_r20 * (s6_t000 * fk_seg1_py + fk_seg3_py * s6_t013)
-                    + dt_fk_seg1_r21 * (s6_t001 * fk_seg1_py + s6_t005 * fk_seg3_py)
-                    + s6_t012 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t113
-                    + dt_fk_seg3_py * s6_t114 + s6_t011 * dt_fk_seg3_pz
-                    + kappa1_d * (c_phi1 * s3_t13 * s6_t111 + c_phi1 * s6_t110 * s6_t172)
-                    + phi1_d
-                        * (s6_t166 + s6_t000 * s6_t173 + s6_t001 * s6_t060
-                            + s6_t005 * s6_t174 + s6_t013 * s6_t059),
-                dt_fk_seg1_r10 * (fk_seg3_pz * s6_t026 + fk_seg1_pz * s6_t031)
-                    + dt_fk_seg1_r11 * (fk_seg3_pz * s6_t027 + fk_seg1_pz * s6_t032)
-                    + dt_fk_seg1_r12 * (s0_t6 * fk_seg3_pz + fk_seg1_pz * s6_t033)
-                    + dt_fk_seg1_r20 * (fk_seg1_py * s6_t026 + fk_seg3_py * s6_t031)
-                    + dt_fk_seg1_r21 * (fk_seg1_py * s6_t027 + fk_seg3_py * s6_t032)
-                    + dt_fk_seg1_r22 * (fk_seg1_py * s0_t6 + fk_seg3_py * s6_t033)
-                    + s6_t030 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t125
-                    + dt_fk_seg3_py * s6_t126 + s6_t029 * dt_fk_seg3_pz
-                    + phi1_d
-                        * (s6_t026 * s6_t173 - 0.000128 * c_phi1 * s3_t06
-                            + s6_t027 * s6_t060 + s6_t031 * s6_t059 + s6_t032 * s6_t174)
+                dt_fk_seg1_r10 * 0.016 * s6_t078 + dt_fk_seg1_r21 * 0.016 * s6_t079
+                    + s6_t015 * dt_fk_seg1_py + s6_t013 * dt_fk_seg3_pz
+                    + dt_fk_seg1_r11 * -0.016 * s6_t096
+                    + dt_fk_seg1_r20 * -0.016 * s6_t112 + dt_fk_seg1_pz * s6_t141
+                    + dt_fk_seg3_py * s6_t142 + kappa1_d * -c_phi1 * s6_t161
+                    + phi1_d * (0.016 * s6_t042 + s6_t162),
+                dt_fk_seg1_r10 * s6_t081 + dt_fk_seg1_r11 * s6_t082
+                    + dt_fk_seg1_r12 * s6_t083 + dt_fk_seg1_pz * s6_t131
+                    + dt_fk_seg3_py * s6_t132
+                    + phi1_d * kappa1
+                        * (0.016 * s0_t2 * (c_phi1 * s6_t028 - s_phi1 * s6_t029)
+                            - 0.000128 * s3_t04) + dt_fk_seg1_r20 * -s6_t115
+                    + dt_fk_seg1_r21 * -s6_t116 + dt_fk_seg1_r22 * -s6_t117
+                    + dt_fk_seg1_py * s6_t156 + dt_fk_seg3_pz * s6_t155
                     + kappa1_d
-                        * (s6_t166 + fk_seg1_py * s6_t206 + fk_seg3_pz * s6_t192
-                            + s6_t014 * s6_t194 + s6_t015 * s6_t195 + s6_t016 * s6_t195
-                            + s6_t017 * s6_t194 + s6_t071 * s6_t196 + s6_t072 * s6_t196
-                            + fk_seg1_r12 * fk_seg1_pz * s6_t197
-                            + fk_seg1_r22 * fk_seg3_py * s6_t197 + s6_t108 * s6_t174
-                            + s6_t117 * s6_t174),
-                dt_fk_seg1_r00 * s6_t101 + dt_fk_seg1_r02 * s6_t133
-                    + dt_fk_seg2_r10 * (s4_t06 * fk_seg3_pz + fk_seg2_pz * s6_t004)
-                    + dt_fk_seg2_r11 * (s6_t002 * fk_seg3_pz + fk_seg2_pz * s4_t12)
-                    + dt_fk_seg2_r20 * (s4_t06 * fk_seg2_py + s6_t004 * fk_seg3_py)
-                    + dt_fk_seg2_r21 * (s6_t002 * fk_seg2_py + fk_seg3_py * s4_t12)
-                    + s6_t036 * dt_fk_seg2_py + dt_fk_seg2_pz * s6_t134
-                    + dt_fk_seg3_py * s6_t135 + s6_t035 * dt_fk_seg3_pz
+                        * (0.016 * s0_t2 * s6_t042 - s3_t00 * s3_t05 * 4.096e-6 * s6_t042
+                            + kappa1 * s0_t1 * 0.000256 * s6_t043
+                            - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t043 + s6_t162),
+                dt_fk_seg2_r10 * 0.006 * s6_t087 + dt_fk_seg2_r21 * 0.006 * s6_t088
+                    + s6_t024 * dt_fk_seg2_py + s6_t022 * dt_fk_seg3_pz
                     + kappa2_d
-                        * (fk_seg1_r00 * s6_t175 + fk_seg1_r01 * s6_t176
-                            + fk_seg1_r02 * s6_t177) + dt_fk_seg1_r01 * s6_t170
-                    + phi2_d
-                        * (s6_t167 + s4_t06 * s6_t178 + s6_t002 * s6_t065
-                            + s6_t004 * s6_t066 + s4_t12 * s6_t179),
-                dt_fk_seg1_r00 * s4_t22 + s4_t16 * dt_fk_seg1_r01
-                    + dt_fk_seg2_r10 * (fk_seg3_pz * s4_t14 + fk_seg2_pz * s6_t049)
-                    + dt_fk_seg2_r11 * (fk_seg3_pz * s4_t15 + fk_seg2_pz * s6_t050)
-                    + dt_fk_seg2_r12 * (s1_t04 * fk_seg3_pz + fk_seg2_pz * s6_t146)
-                    + dt_fk_seg2_r20 * (fk_seg2_py * s4_t14 + fk_seg3_py * s6_t049)
-                    + dt_fk_seg2_r21 * (fk_seg2_py * s4_t15 + fk_seg3_py * s6_t050)
-                    + dt_fk_seg2_r22 * (fk_seg2_py * s1_t04 + fk_seg3_py * s6_t146)
-                    + dt_fk_seg2_py * s6_t107 + dt_fk_seg2_pz * s6_t147
-                    + dt_fk_seg3_py * s6_t148 + dt_fk_seg3_pz * s6_t106
-                    + phi2_d
-                        * (fk_seg1_r00 * s6_t145 + fk_seg1_r01 * s4_t22
-                            + s4_t14 * s6_t178 + s4_t15 * s6_t065 + s6_t049 * s6_t066
-                            + s6_t050 * s6_t179)
+                        * (fk_seg1_r02 * s6_t076 + s6_t002 * s6_t070 * s6_t086
+                            - s1_t00
+                                * (kappa2 * s4_t03 * 9.72e-10 * s1_t08
+                                    - s6_t002 * s6_t069 * s6_t086))
+                    + dt_fk_seg2_r11 * -0.006 * s6_t104
+                    + dt_fk_seg2_r20 * -0.006 * s6_t119 + dt_fk_seg2_pz * s6_t143
+                    + dt_fk_seg3_py * s6_t144 + dt_fk_seg1_r00 * s6_t147
+                    + dt_fk_seg1_r01 * s6_t148 + s6_t008 * dt_fk_seg1_r02
+                    + phi2_d * (s6_t137 + 0.006 * s6_t058),
+                dt_fk_seg2_r10 * s6_t090 + dt_fk_seg2_r11 * s6_t091
+                    + dt_fk_seg2_r12 * s6_t092
+                    + kappa2 * s1_t01 * 1.8e-5
+                        * (c_phi2 * dt_fk_seg1_r01 - s_phi2 * dt_fk_seg1_r00)
+                    + dt_fk_seg2_pz * s6_t133 + dt_fk_seg3_py * s6_t134
+                    + phi2_d * kappa2
+                        * (0.006 * s1_t02 * (c_phi2 * s6_t046 - s_phi2 * s6_t047)
+                            - s1_t01 * 1.8e-5 * s1_t08) + dt_fk_seg2_r20 * -s6_t122
+                    + dt_fk_seg2_r21 * -s6_t123 + dt_fk_seg2_r22 * -s6_t124
+                    + dt_fk_seg2_py * s6_t159 + dt_fk_seg3_pz * s6_t158
                     + kappa2_d
-                        * (s6_t167 + fk_seg2_py * s6_t207 + fk_seg3_pz * s6_t208
-                            + s6_t037 * s6_t209 + s6_t038 * s6_t210 + s6_t039 * s6_t210
-                            + s6_t040 * s6_t209 + s6_t077 * s6_t203 + s6_t078 * s6_t203
-                            + fk_seg2_r12 * fk_seg2_pz * s6_t211
-                            + fk_seg2_r22 * fk_seg3_py * s6_t211 + s6_t096 * s6_t179
-                            + s6_t137 * s6_t179),
-                dt_fk_seg2_r00 * s6_t104 + dt_fk_seg2_r02 * s6_t154
-                    + kappa3_d
-                        * (fk_seg2_r00 * s6_t180 + fk_seg2_r01 * s6_t181
-                            + fk_seg2_r02 * s6_t182) + phi3_d * s6_t184
-                    + dt_fk_seg2_r01 * s6_t171,
-                phi3_d * (fk_seg2_r00 * s6_t155 + fk_seg2_r01 * s6_t057)
-                    + s6_t057 * dt_fk_seg2_r00 + s6_t058 * dt_fk_seg2_r01
-                    + kappa3_d * s6_t184,
+                        * (0.006 * s1_t02 * s6_t058 + s6_t137
+                            - s4_t00 * s4_t04 * 2.16e-7 * s6_t058
+                            + kappa2 * s1_t01 * 3.6e-5 * s6_t059
+                            - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t059),
+                kappa3_d
+                    * (fk_seg2_r02 * s6_t077 + s6_t003 * s6_t073 * s6_t095
+                        - s2_t00
+                            * (kappa3 * s5_t03 * 9.72e-6 * s2_t08
+                                - s6_t003 * s6_t072 * s6_t095)) + phi3_d * s6_t151
+                    + dt_fk_seg2_r00 * s6_t149 + dt_fk_seg2_r01 * s6_t150
+                    + s6_t009 * dt_fk_seg2_r02,
+                kappa3 * s2_t01 * 0.0018
+                    * (c_phi3 * dt_fk_seg2_r01 - s_phi3 * dt_fk_seg2_r00)
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t08 + kappa3_d * s6_t151,
             ],
             [
-                dt_fk_seg1_r00 * (s6_t000 * fk_seg1_pz + fk_seg3_pz * s6_t013)
-                    + dt_fk_seg1_r01 * (s6_t001 * fk_seg1_pz + s6_t005 * fk_seg3_pz)
-                    + dt_fk_seg1_r20 * (s6_t000 * fk_seg3_px + fk_seg1_px * s6_t013)
-                    + dt_fk_seg1_r21 * (s6_t001 * fk_seg3_px + fk_seg1_px * s6_t005)
-                    + dt_fk_seg1_px * s6_t114 + s6_t010 * dt_fk_seg1_pz
-                    + s6_t012 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t156
-                    + kappa1_d * (s6_t111 * s6_t112 + s_phi1 * s6_t110 * s6_t172)
-                    + phi1_d
-                        * (s6_t094 + s6_t000 * s6_t185 + s6_t001 * s6_t062
-                            + s6_t005 * s6_t186 + s6_t013 * s6_t061),
-                dt_fk_seg1_r00 * (fk_seg1_pz * s6_t026 + fk_seg3_pz * s6_t031)
-                    + dt_fk_seg1_r01 * (fk_seg1_pz * s6_t027 + fk_seg3_pz * s6_t032)
-                    + dt_fk_seg1_r02 * (fk_seg1_pz * s0_t6 + fk_seg3_pz * s6_t033)
-                    + dt_fk_seg1_r20 * (fk_seg3_px * s6_t026 + fk_seg1_px * s6_t031)
-                    + dt_fk_seg1_r21 * (fk_seg3_px * s6_t027 + fk_seg1_px * s6_t032)
-                    + dt_fk_seg1_r22 * (s0_t6 * fk_seg3_px + fk_seg1_px * s6_t033)
-                    + dt_fk_seg1_px * s6_t126 + s6_t028 * dt_fk_seg1_pz
-                    + s6_t030 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t159
-                    + phi1_d
-                        * (s3_t06 * s6_t097 + s6_t026 * s6_t185 + s6_t027 * s6_t062
-                            + s6_t031 * s6_t061 + s6_t032 * s6_t186)
+                dt_fk_seg1_r01 * 0.016 * s6_t096 + dt_fk_seg1_r20 * 0.016 * s6_t097
+                    + s6_t011 * dt_fk_seg1_pz + s6_t015 * dt_fk_seg3_px
+                    + dt_fk_seg1_r00 * -0.016 * s6_t078
+                    + dt_fk_seg1_r21 * -0.016 * s6_t113 + dt_fk_seg1_px * s6_t142
+                    + dt_fk_seg3_pz * s6_t145 + kappa1_d * -s_phi1 * s6_t161
+                    + phi1_d * (s6_t138 - 0.016 * s6_t044),
+                dt_fk_seg1_r20 * s6_t099 + dt_fk_seg1_r21 * s6_t100
+                    + dt_fk_seg1_r22 * s6_t101 + dt_fk_seg1_px * s6_t132
+                    + dt_fk_seg3_pz * s6_t135
+                    + phi1_d * -kappa1
+                        * (0.000128 * s6_t000
+                            + 0.016 * s0_t2 * (c_phi1 * s6_t030 - s_phi1 * s6_t031))
+                    + dt_fk_seg1_r00 * -s6_t081 + dt_fk_seg1_r01 * -s6_t082
+                    + dt_fk_seg1_r02 * -s6_t083 + dt_fk_seg1_pz * s6_t154
+                    + dt_fk_seg3_px * s6_t156
                     + kappa1_d
-                        * (s6_t094 + fk_seg1_pz * s6_t193 + fk_seg3_px * s6_t206
-                            + s6_t018 * s6_t194 + s6_t019 * s6_t195 + s6_t020 * s6_t195
-                            + s6_t021 * s6_t194 + s6_t073 * s6_t196 + s6_t074 * s6_t196
-                            + fk_seg1_r22 * fk_seg1_px * s6_t197
-                            + fk_seg1_r02 * fk_seg3_pz * s6_t197 + s6_t108 * s6_t186
-                            + s6_t117 * s6_t186),
-                dt_fk_seg1_r10 * s6_t101 + dt_fk_seg1_r12 * s6_t133
-                    + dt_fk_seg2_r00 * (s4_t06 * fk_seg2_pz + s6_t004 * fk_seg3_pz)
-                    + dt_fk_seg2_r01 * (s6_t002 * fk_seg2_pz + fk_seg3_pz * s4_t12)
-                    + dt_fk_seg2_r20 * (s4_t06 * fk_seg3_px + fk_seg2_px * s6_t004)
-                    + dt_fk_seg2_r21 * (s6_t002 * fk_seg3_px + fk_seg2_px * s4_t12)
-                    + dt_fk_seg2_px * s6_t135 + s6_t034 * dt_fk_seg2_pz
-                    + s6_t036 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t160
+                        * (s6_t138 - 0.016 * s0_t2 * s6_t044
+                            + s3_t00 * s3_t05 * 4.096e-6 * s6_t044
+                            - kappa1 * s0_t1 * 0.000256 * s6_t045
+                            + s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t045),
+                dt_fk_seg2_r01 * 0.006 * s6_t104 + dt_fk_seg2_r20 * 0.006 * s6_t105
+                    + s6_t020 * dt_fk_seg2_pz + s6_t024 * dt_fk_seg3_px
                     + kappa2_d
-                        * (fk_seg1_r10 * s6_t175 + fk_seg1_r11 * s6_t176
-                            + fk_seg1_r12 * s6_t177) + dt_fk_seg1_r11 * s6_t170
-                    + phi2_d
-                        * (s6_t168 + s4_t06 * s6_t187 + s6_t002 * s6_t067
-                            + s6_t004 * s6_t068 + s4_t12 * s6_t188),
-                dt_fk_seg1_r10 * s4_t22 + s4_t16 * dt_fk_seg1_r11
-                    + dt_fk_seg2_r00 * (fk_seg2_pz * s4_t14 + fk_seg3_pz * s6_t049)
-                    + dt_fk_seg2_r01 * (fk_seg2_pz * s4_t15 + fk_seg3_pz * s6_t050)
-                    + dt_fk_seg2_r02 * (fk_seg2_pz * s1_t04 + fk_seg3_pz * s6_t146)
-                    + dt_fk_seg2_r20 * (fk_seg3_px * s4_t14 + fk_seg2_px * s6_t049)
-                    + dt_fk_seg2_r21 * (fk_seg3_px * s4_t15 + fk_seg2_px * s6_t050)
-                    + dt_fk_seg2_r22 * (s1_t04 * fk_seg3_px + fk_seg2_px * s6_t146)
-                    + dt_fk_seg2_px * s6_t148 + dt_fk_seg2_pz * s6_t105
-                    + dt_fk_seg3_px * s6_t107 + dt_fk_seg3_pz * s6_t163
-                    + phi2_d
-                        * (fk_seg1_r10 * s6_t145 + fk_seg1_r11 * s4_t22
-                            + s4_t14 * s6_t187 + s4_t15 * s6_t067 + s6_t049 * s6_t068
-                            + s6_t050 * s6_t188)
+                        * (fk_seg1_r12 * s6_t076 + s6_t002 * s6_t070 * s6_t103
+                            - s1_t00
+                                * (kappa2 * s4_t03 * 9.72e-10 * s1_t09
+                                    - s6_t002 * s6_t069 * s6_t103))
+                    + dt_fk_seg2_r00 * -0.006 * s6_t087
+                    + dt_fk_seg2_r21 * -0.006 * s6_t120 + dt_fk_seg2_px * s6_t144
+                    + dt_fk_seg3_pz * s6_t146 + dt_fk_seg1_r10 * s6_t147
+                    + dt_fk_seg1_r11 * s6_t148 + s6_t008 * dt_fk_seg1_r12
+                    + phi2_d * (s6_t139 - 0.006 * s6_t060),
+                dt_fk_seg2_r20 * s6_t107 + dt_fk_seg2_r21 * s6_t108
+                    + dt_fk_seg2_r22 * s6_t109
+                    + kappa2 * s1_t01 * 1.8e-5
+                        * (c_phi2 * dt_fk_seg1_r11 - s_phi2 * dt_fk_seg1_r10)
+                    + dt_fk_seg2_px * s6_t134 + dt_fk_seg3_pz * s6_t136
+                    + phi2_d * -kappa2
+                        * (s1_t01 * 1.8e-5 * s1_t09
+                            + 0.006 * s1_t02 * (c_phi2 * s6_t048 - s_phi2 * s6_t049))
+                    + dt_fk_seg2_r00 * -s6_t090 + dt_fk_seg2_r01 * -s6_t091
+                    + dt_fk_seg2_r02 * -s6_t092 + dt_fk_seg2_pz * s6_t157
+                    + dt_fk_seg3_px * s6_t159
                     + kappa2_d
-                        * (s6_t168 + fk_seg2_pz * s6_t212 + fk_seg3_px * s6_t207
-                            + s6_t041 * s6_t209 + s6_t042 * s6_t210 + s6_t043 * s6_t210
-                            + s6_t044 * s6_t209 + s6_t079 * s6_t203 + s6_t080 * s6_t203
-                            + fk_seg2_r22 * fk_seg2_px * s6_t211
-                            + fk_seg2_r02 * fk_seg3_pz * s6_t211 + s6_t096 * s6_t188
-                            + s6_t137 * s6_t188),
-                dt_fk_seg2_r10 * s6_t104 + dt_fk_seg2_r12 * s6_t154
-                    + kappa3_d
-                        * (fk_seg2_r10 * s6_t180 + fk_seg2_r11 * s6_t181
-                            + fk_seg2_r12 * s6_t182) + phi3_d * s6_t189
-                    + dt_fk_seg2_r11 * s6_t171,
-                phi3_d * (fk_seg2_r10 * s6_t155 + fk_seg2_r11 * s6_t057)
-                    + s6_t057 * dt_fk_seg2_r10 + s6_t058 * dt_fk_seg2_r11
-                    + kappa3_d * s6_t189,
+                        * (s6_t139 - 0.006 * s1_t02 * s6_t060
+                            + s4_t00 * s4_t04 * 2.16e-7 * s6_t060
+                            - kappa2 * s1_t01 * 3.6e-5 * s6_t061
+                            + s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t061),
+                kappa3_d
+                    * (fk_seg2_r12 * s6_t077 + s6_t003 * s6_t073 * s6_t111
+                        - s2_t00
+                            * (kappa3 * s5_t03 * 9.72e-6 * s2_t09
+                                - s6_t003 * s6_t072 * s6_t111)) + phi3_d * s6_t152
+                    + dt_fk_seg2_r10 * s6_t149 + dt_fk_seg2_r11 * s6_t150
+                    + s6_t009 * dt_fk_seg2_r12,
+                kappa3 * s2_t01 * 0.0018
+                    * (c_phi3 * dt_fk_seg2_r11 - s_phi3 * dt_fk_seg2_r10)
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t09 + kappa3_d * s6_t152,
             ],
             [
-                kappa1_d * (s3_t09 + 1.048576e-9 * s3_t01 * s6_t093)
-                    + dt_fk_seg1_r00 * (s6_t000 * fk_seg3_py + fk_seg1_py * s6_t013)
-                    + dt_fk_seg1_r01 * (s6_t001 * fk_seg3_py + fk_seg1_py * s6_t005)
-                    + dt_fk_seg1_r10 * (s6_t000 * fk_seg1_px + fk_seg3_px * s6_t013)
-                    + dt_fk_seg1_r11 * (s6_t001 * fk_seg1_px + s6_t005 * fk_seg3_px)
-                    + s6_t011 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t156
-                    + dt_fk_seg3_px * s6_t113 + s6_t010 * dt_fk_seg3_py
-                    + phi1_d
-                        * (s6_t000 * s6_t190 + s6_t001 * s6_t064 + s6_t005 * s6_t191
-                            + s6_t013 * s6_t063),
-                dt_fk_seg1_r00 * (fk_seg3_py * s6_t026 + fk_seg1_py * s6_t031)
-                    + dt_fk_seg1_r01 * (fk_seg3_py * s6_t027 + fk_seg1_py * s6_t032)
-                    + dt_fk_seg1_r02 * (s0_t6 * fk_seg3_py + fk_seg1_py * s6_t033)
-                    + dt_fk_seg1_r10 * (fk_seg1_px * s6_t026 + fk_seg3_px * s6_t031)
-                    + dt_fk_seg1_r11 * (fk_seg1_px * s6_t027 + fk_seg3_px * s6_t032)
-                    + dt_fk_seg1_r12 * (fk_seg1_px * s0_t6 + fk_seg3_px * s6_t033)
-                    + s6_t029 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t159
-                    + dt_fk_seg3_px * s6_t125 + s6_t028 * dt_fk_seg3_py
+                kappa1_d * (s3_t08 + 1.048576e-9 * s3_t00 * s6_t075)
+                    + dt_fk_seg1_r00 * 0.016 * s6_t112 + dt_fk_seg1_r11 * 0.016 * s6_t113
+                    + s6_t013 * dt_fk_seg1_px + s6_t011 * dt_fk_seg3_py
+                    + phi1_d * 0.016 * s6_t040 + dt_fk_seg1_r01 * -0.016 * s6_t079
+                    + dt_fk_seg1_r10 * -0.016 * s6_t097 + dt_fk_seg1_py * s6_t145
+                    + dt_fk_seg3_px * s6_t141,
+                dt_fk_seg1_r00 * s6_t115 + dt_fk_seg1_r01 * s6_t116
+                    + dt_fk_seg1_r02 * s6_t117 + dt_fk_seg1_py * s6_t135
+                    + dt_fk_seg3_px * s6_t131
                     + kappa1_d
-                        * (fk_seg1_px * s6_t192 + fk_seg3_py * s6_t193
-                            + s6_t022 * s6_t194 + s6_t023 * s6_t195 + s6_t024 * s6_t195
-                            + s6_t025 * s6_t194 + s6_t075 * s6_t196 + s6_t076 * s6_t196
-                            + fk_seg1_r02 * fk_seg1_py * s6_t197
-                            + fk_seg1_r12 * fk_seg3_px * s6_t197 + s6_t108 * s6_t191
-                            + s6_t117 * s6_t191)
-                    + phi1_d
-                        * (s6_t026 * s6_t190 + s6_t027 * s6_t064 + s6_t031 * s6_t063
-                            + s6_t032 * s6_t191),
-                dt_fk_seg1_r20 * s6_t101 + dt_fk_seg1_r22 * s6_t133
-                    + dt_fk_seg2_r00 * (s4_t06 * fk_seg3_py + fk_seg2_py * s6_t004)
-                    + dt_fk_seg2_r01 * (s6_t002 * fk_seg3_py + fk_seg2_py * s4_t12)
-                    + dt_fk_seg2_r10 * (s4_t06 * fk_seg2_px + s6_t004 * fk_seg3_px)
-                    + dt_fk_seg2_r11 * (s6_t002 * fk_seg2_px + fk_seg3_px * s4_t12)
-                    + s6_t035 * dt_fk_seg2_px + dt_fk_seg2_py * s6_t160
-                    + dt_fk_seg3_px * s6_t134 + s6_t034 * dt_fk_seg3_py
+                        * (0.016 * s0_t2 * s6_t040 - s3_t00 * s3_t05 * 4.096e-6 * s6_t040
+                            + kappa1 * s0_t1 * 0.000256 * s6_t041
+                            - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t041)
+                    + phi1_d * kappa1 * 0.016 * s0_t2
+                        * (c_phi1 * s6_t032 - s_phi1 * s6_t033)
+                    + dt_fk_seg1_r10 * -s6_t099 + dt_fk_seg1_r11 * -s6_t100
+                    + dt_fk_seg1_r12 * -s6_t101 + dt_fk_seg1_px * s6_t155
+                    + dt_fk_seg3_py * s6_t154,
+                dt_fk_seg2_r00 * 0.006 * s6_t119 + dt_fk_seg2_r11 * 0.006 * s6_t120
+                    + s6_t022 * dt_fk_seg2_px + s6_t020 * dt_fk_seg3_py
                     + kappa2_d
-                        * (fk_seg1_r20 * s6_t175 + fk_seg1_r21 * s6_t176
-                            + fk_seg1_r22 * s6_t177) + dt_fk_seg1_r21 * s6_t170
-                    + phi2_d
-                        * (s6_t169 + s4_t06 * s6_t198 + s6_t002 * s6_t069
-                            + s6_t004 * s6_t070 + s4_t12 * s6_t199),
-                dt_fk_seg1_r20 * s4_t22 + s4_t16 * dt_fk_seg1_r21
-                    + dt_fk_seg2_r00 * (fk_seg3_py * s4_t14 + fk_seg2_py * s6_t049)
-                    + dt_fk_seg2_r01 * (fk_seg3_py * s4_t15 + fk_seg2_py * s6_t050)
-                    + dt_fk_seg2_r02 * (s1_t04 * fk_seg3_py + fk_seg2_py * s6_t146)
-                    + dt_fk_seg2_r10 * (fk_seg2_px * s4_t14 + fk_seg3_px * s6_t049)
-                    + dt_fk_seg2_r11 * (fk_seg2_px * s4_t15 + fk_seg3_px * s6_t050)
-                    + dt_fk_seg2_r12 * (fk_seg2_px * s1_t04 + fk_seg3_px * s6_t146)
-                    + dt_fk_seg2_px * s6_t106 + dt_fk_seg2_py * s6_t163
-                    + dt_fk_seg3_px * s6_t147 + dt_fk_seg3_py * s6_t105
-                    + phi2_d
-                        * (fk_seg1_r20 * s6_t145 + fk_seg1_r21 * s4_t22
-                            + s4_t14 * s6_t198 + s4_t15 * s6_t069 + s6_t049 * s6_t070
-                            + s6_t050 * s6_t199)
+                        * (fk_seg1_r22 * s6_t076 + s6_t002 * s6_t070 * s6_t118
+                            - s1_t00
+                                * (kappa2 * s4_t03 * 9.72e-10 * s1_t10
+                                    - s6_t002 * s6_t069 * s6_t118))
+                    + dt_fk_seg2_r01 * -0.006 * s6_t088
+                    + dt_fk_seg2_r10 * -0.006 * s6_t105 + dt_fk_seg2_py * s6_t146
+                    + dt_fk_seg3_px * s6_t143 + dt_fk_seg1_r20 * s6_t147
+                    + dt_fk_seg1_r21 * s6_t148 + s6_t008 * dt_fk_seg1_r22
+                    + phi2_d * (s6_t140 + 0.006 * s6_t062),
+                dt_fk_seg2_r00 * s6_t122 + dt_fk_seg2_r01 * s6_t123
+                    + dt_fk_seg2_r02 * s6_t124
+                    + kappa2 * s1_t01 * 1.8e-5
+                        * (c_phi2 * dt_fk_seg1_r21 - s_phi2 * dt_fk_seg1_r20)
+                    + dt_fk_seg2_py * s6_t136 + dt_fk_seg3_px * s6_t133
+                    + phi2_d * kappa2
+                        * (0.006 * s1_t02 * (c_phi2 * s6_t050 - s_phi2 * s6_t051)
+                            - s1_t01 * 1.8e-5 * s1_t10) + dt_fk_seg2_r10 * -s6_t107
+                    + dt_fk_seg2_r11 * -s6_t108 + dt_fk_seg2_r12 * -s6_t109
+                    + dt_fk_seg2_px * s6_t158 + dt_fk_seg3_py * s6_t157
                     + kappa2_d
-                        * (s6_t169 + fk_seg2_px * s6_t208 + fk_seg3_py * s6_t212
-                            + s6_t045 * s6_t209 + s6_t046 * s6_t210 + s6_t047 * s6_t210
-                            + s6_t048 * s6_t209 + s6_t081 * s6_t203 + s6_t082 * s6_t203
-                            + fk_seg2_r02 * fk_seg2_py * s6_t211
-                            + fk_seg2_r12 * fk_seg3_px * s6_t211 + s6_t096 * s6_t199
-                            + s6_t137 * s6_t199),
-                dt_fk_seg2_r20 * s6_t104 + dt_fk_seg2_r22 * s6_t154
-                    + kappa3_d
-                        * (fk_seg2_r20 * s6_t180 + fk_seg2_r21 * s6_t181
-                            + fk_seg2_r22 * s6_t182) + phi3_d * s6_t200
-                    + dt_fk_seg2_r21 * s6_t171,
-                phi3_d * (fk_seg2_r20 * s6_t155 + fk_seg2_r21 * s6_t057)
-                    + s6_t057 * dt_fk_seg2_r20 + s6_t058 * dt_fk_seg2_r21
-                    + kappa3_d * s6_t200,
+                        * (0.006 * s1_t02 * s6_t062 + s6_t140
+                            - s4_t00 * s4_t04 * 2.16e-7 * s6_t062
+                            + kappa2 * s1_t01 * 3.6e-5 * s6_t063
+                            - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t063),
+                kappa3_d
+                    * (fk_seg2_r22 * s6_t077 + s6_t003 * s6_t073 * s6_t125
+                        - s2_t00
+                            * (kappa3 * s5_t03 * 9.72e-6 * s2_t10
+                                - s6_t003 * s6_t072 * s6_t125)) + phi3_d * s6_t153
+                    + dt_fk_seg2_r20 * s6_t149 + dt_fk_seg2_r21 * s6_t150
+                    + s6_t009 * dt_fk_seg2_r22,
+                kappa3 * s2_t01 * 0.0018
+                    * (c_phi3 * dt_fk_seg2_r21 - s_phi3 * dt_fk_seg2_r20)
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t10 + kappa3_d * s6_t153,
             ],
             [
-                phi1_d * (fk_seg1_r00 * s6_t005 + s6_t000 * fk_seg1_r01)
-                    + s6_t000 * dt_fk_seg1_r00 + s6_t001 * dt_fk_seg1_r01,
-                phi1_d * (fk_seg1_r00 * s6_t032 + fk_seg1_r01 * s6_t026)
-                    + s6_t026 * dt_fk_seg1_r00 + s6_t027 * dt_fk_seg1_r01
-                    + s0_t6 * dt_fk_seg1_r02
+                0.016 * (c_phi1 * dt_fk_seg1_r01 - s_phi1 * dt_fk_seg1_r00)
+                    + phi1_d * -0.016 * s6_t034,
+                s0_t6 * dt_fk_seg1_r02 + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t010
+                    - kappa1 * 0.016 * s0_t2
+                        * (c_phi1 * dt_fk_seg1_r00 + s_phi1 * dt_fk_seg1_r01)
                     + kappa1_d
-                        * (s6_t157 + s6_t158 + fk_seg1_r00 * s6_t201
-                            + fk_seg1_r01 * s6_t196),
-                phi2_d * (fk_seg2_r00 * s4_t12 + s4_t06 * fk_seg2_r01)
-                    + s4_t06 * dt_fk_seg2_r00 + s6_t002 * dt_fk_seg2_r01,
-                phi2_d * (fk_seg2_r00 * s6_t050 + fk_seg2_r01 * s4_t14)
-                    + s4_t14 * dt_fk_seg2_r00 + s4_t15 * dt_fk_seg2_r01
-                    + s1_t04 * dt_fk_seg2_r02
+                        * (s3_t00 * s3_t05 * 4.096e-6 * s6_t034 - 0.016 * s6_t035
+                            - fk_seg1_r02 * s3_t11),
+                0.006 * (c_phi2 * dt_fk_seg2_r01 - s_phi2 * dt_fk_seg2_r00)
+                    + phi2_d * -0.006 * s6_t052,
+                s1_t05 * dt_fk_seg2_r02 + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t019
+                    - kappa2 * 0.006 * s1_t02
+                        * (c_phi2 * dt_fk_seg2_r00 + s_phi2 * dt_fk_seg2_r01)
                     + kappa2_d
-                        * (s6_t161 + s6_t162 + fk_seg2_r00 * s6_t202
-                            + fk_seg2_r01 * s6_t203),
-                phi3_d * (fk_seg3_r00 * s5_t22 + s5_t06 * fk_seg3_r01)
-                    + s5_t06 * dt_fk_seg3_r00 + s6_t003 * dt_fk_seg3_r01,
-                phi3_d * (fk_seg3_r00 * s6_t165 + fk_seg3_r01 * s6_t052)
-                    + s6_t052 * dt_fk_seg3_r00 + s6_t054 * dt_fk_seg3_r01
-                    + s6_t056 * dt_fk_seg3_r02
+                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t052 - 0.006 * s6_t053
+                            - fk_seg2_r02 * s4_t24),
+                0.06 * (c_phi3 * dt_fk_seg3_r01 - s_phi3 * dt_fk_seg3_r00)
+                    + phi3_d * -0.06 * s6_t064,
+                phi3_d * -kappa3 * 0.06 * s2_t02
+                    * (c_phi3 * fk_seg3_r01 - s_phi3 * fk_seg3_r00)
+                    - kappa3 * 0.06 * s2_t02
+                        * (c_phi3 * dt_fk_seg3_r00 + s_phi3 * dt_fk_seg3_r01)
                     + kappa3_d
-                        * (fk_seg3_r00 * s6_t204 + fk_seg3_r01 * s6_t205
-                            + fk_seg3_r02 * s5_t41),
+                        * (s5_t00 * s5_t04 * 0.000216 * s6_t064 - 0.06 * s2_t02 * s6_t064
+                            - fk_seg3_r02 * s5_t24) + s2_t05 * dt_fk_seg3_r02,
             ],
             [
-                phi1_d * (fk_seg1_r10 * s6_t005 + s6_t000 * fk_seg1_r11)
-                    + s6_t000 * dt_fk_seg1_r10 + s6_t001 * dt_fk_seg1_r11,
-                phi1_d * (fk_seg1_r10 * s6_t032 + fk_seg1_r11 * s6_t026)
-                    + s6_t026 * dt_fk_seg1_r10 + s6_t027 * dt_fk_seg1_r11
-                    + s0_t6 * dt_fk_seg1_r12
+                0.016 * (c_phi1 * dt_fk_seg1_r11 - s_phi1 * dt_fk_seg1_r10)
+                    + phi1_d * -0.016 * s6_t036,
+                s0_t6 * dt_fk_seg1_r12 + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t012
+                    - kappa1 * 0.016 * s0_t2
+                        * (c_phi1 * dt_fk_seg1_r10 + s_phi1 * dt_fk_seg1_r11)
                     + kappa1_d
-                        * (s6_t121 + s6_t122 + fk_seg1_r10 * s6_t201
-                            + fk_seg1_r11 * s6_t196),
-                phi2_d * (fk_seg2_r10 * s4_t12 + s4_t06 * fk_seg2_r11)
-                    + s4_t06 * dt_fk_seg2_r10 + s6_t002 * dt_fk_seg2_r11,
-                phi2_d * (fk_seg2_r10 * s6_t050 + fk_seg2_r11 * s4_t14)
-                    + s4_t14 * dt_fk_seg2_r10 + s4_t15 * dt_fk_seg2_r11
-                    + s1_t04 * dt_fk_seg2_r12
+                        * (s3_t00 * s3_t05 * 4.096e-6 * s6_t036 - 0.016 * s6_t037
+                            - fk_seg1_r12 * s3_t11),
+                0.006 * (c_phi2 * dt_fk_seg2_r11 - s_phi2 * dt_fk_seg2_r10)
+                    + phi2_d * -0.006 * s6_t054,
+                s1_t05 * dt_fk_seg2_r12 + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t021
+                    - kappa2 * 0.006 * s1_t02
+                        * (c_phi2 * dt_fk_seg2_r10 + s_phi2 * dt_fk_seg2_r11)
                     + kappa2_d
-                        * (s6_t141 + s6_t142 + fk_seg2_r10 * s6_t202
-                            + fk_seg2_r11 * s6_t203),
-                phi3_d * (fk_seg3_r10 * s5_t22 + s5_t06 * fk_seg3_r11)
-                    + s5_t06 * dt_fk_seg3_r10 + s6_t003 * dt_fk_seg3_r11,
-                phi3_d * (fk_seg3_r10 * s6_t165 + fk_seg3_r11 * s6_t052)
-                    + s6_t052 * dt_fk_seg3_r10 + s6_t054 * dt_fk_seg3_r11
-                    + s6_t056 * dt_fk_seg3_r12
+                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t054 - 0.006 * s6_t055
+                            - fk_seg2_r12 * s4_t24),
+                0.06 * (c_phi3 * dt_fk_seg3_r11 - s_phi3 * dt_fk_seg3_r10)
+                    + phi3_d * -0.06 * s6_t065,
+                phi3_d * -kappa3 * 0.06 * s2_t02
+                    * (c_phi3 * fk_seg3_r11 - s_phi3 * fk_seg3_r10)
+                    - kappa3 * 0.06 * s2_t02
+                        * (c_phi3 * dt_fk_seg3_r10 + s_phi3 * dt_fk_seg3_r11)
                     + kappa3_d
-                        * (fk_seg3_r10 * s6_t204 + fk_seg3_r11 * s6_t205
-                            + fk_seg3_r12 * s5_t41),
+                        * (s5_t00 * s5_t04 * 0.000216 * s6_t065 - 0.06 * s2_t02 * s6_t065
+                            - fk_seg3_r12 * s5_t24) + s2_t05 * dt_fk_seg3_r12,
             ],
             [
-                phi1_d * (fk_seg1_r20 * s6_t005 + s6_t000 * fk_seg1_r21)
-                    + s6_t000 * dt_fk_seg1_r20 + s6_t001 * dt_fk_seg1_r21,
-                phi1_d * (fk_seg1_r20 * s6_t032 + fk_seg1_r21 * s6_t026)
-                    + s6_t026 * dt_fk_seg1_r20 + s6_t027 * dt_fk_seg1_r21
-                    + s0_t6 * dt_fk_seg1_r22
+                0.016 * (c_phi1 * dt_fk_seg1_r21 - s_phi1 * dt_fk_seg1_r20)
+                    + phi1_d * -0.016 * s6_t038,
+                s0_t6 * dt_fk_seg1_r22 + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t014
+                    - kappa1 * 0.016 * s0_t2
+                        * (c_phi1 * dt_fk_seg1_r20 + s_phi1 * dt_fk_seg1_r21)
                     + kappa1_d
-                        * (s6_t123 + s6_t124 + fk_seg1_r20 * s6_t201
-                            + fk_seg1_r21 * s6_t196),
-                phi2_d * (fk_seg2_r20 * s4_t12 + s4_t06 * fk_seg2_r21)
-                    + s4_t06 * dt_fk_seg2_r20 + s6_t002 * dt_fk_seg2_r21,
-                phi2_d * (fk_seg2_r20 * s6_t050 + fk_seg2_r21 * s4_t14)
-                    + s4_t14 * dt_fk_seg2_r20 + s4_t15 * dt_fk_seg2_r21
-                    + s1_t04 * dt_fk_seg2_r22
+                        * (s3_t00 * s3_t05 * 4.096e-6 * s6_t038 - 0.016 * s6_t039
+                            - fk_seg1_r22 * s3_t11),
+                0.006 * (c_phi2 * dt_fk_seg2_r21 - s_phi2 * dt_fk_seg2_r20)
+                    + phi2_d * -0.006 * s6_t056,
+                s1_t05 * dt_fk_seg2_r22 + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t023
+                    - kappa2 * 0.006 * s1_t02
+                        * (c_phi2 * dt_fk_seg2_r20 + s_phi2 * dt_fk_seg2_r21)
                     + kappa2_d
-                        * (s6_t143 + s6_t144 + fk_seg2_r20 * s6_t202
-                            + fk_seg2_r21 * s6_t203),
-                phi3_d * (fk_seg3_r20 * s5_t22 + s5_t06 * fk_seg3_r21)
-                    + s5_t06 * dt_fk_seg3_r20 + s6_t003 * dt_fk_seg3_r21,
-                phi3_d * (fk_seg3_r20 * s6_t165 + fk_seg3_r21 * s6_t052)
-                    + s6_t052 * dt_fk_seg3_r20 + s6_t054 * dt_fk_seg3_r21
-                    + s6_t056 * dt_fk_seg3_r22
+                        * (s4_t00 * s4_t04 * 2.16e-7 * s6_t056 - 0.006 * s6_t057
+                            - fk_seg2_r22 * s4_t24),
+                0.06 * (c_phi3 * dt_fk_seg3_r21 - s_phi3 * dt_fk_seg3_r20)
+                    + phi3_d * -0.06 * s6_t066,
+                phi3_d * -kappa3 * 0.06 * s2_t02
+                    * (c_phi3 * fk_seg3_r21 - s_phi3 * fk_seg3_r20)
+                    - kappa3 * 0.06 * s2_t02
+                        * (c_phi3 * dt_fk_seg3_r20 + s_phi3 * dt_fk_seg3_r21)
                     + kappa3_d
-                        * (fk_seg3_r20 * s6_t204 + fk_seg3_r21 * s6_t205
-                            + fk_seg3_r22 * s5_t41),
+                        * (s5_t00 * s5_t04 * 0.000216 * s6_t066 - 0.06 * s2_t02 * s6_t066
+                            - fk_seg3_r22 * s5_t24) + s2_t05 * dt_fk_seg3_r22,
             ],
         ]
     }
@@ -5410,11 +5142,11 @@ pub mod f32 {
     ///
     /// Returns `Jdot qd` (6: linear acceleration of the frame origin in m/s^2, then angular acceleration in rad/s^2, base-frame coordinates).
     ///
-    /// Computed by forward-mode tangents of the link-by-link Jacobian (2398 ops for this part; the derivatives of the expanded Jacobian would take 7186).
+    /// Computed by forward-mode tangents of the link-by-link Jacobian (2256 ops for this part; the derivatives of the expanded Jacobian would take 7126).
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 2398 (894 add, 1480 mul, 0 div, 6 trig, 0 sqrt, 18 special).
+    /// Operation count after CSE: 2256 (665 add, 1567 mul, 0 div, 6 trig, 0 sqrt, 18 special).
     ///
     /// # Arguments
     ///
@@ -5453,880 +5185,817 @@ pub mod f32 {
         let s1_t01 = s1_t00 * s1_t00;
         let s1_t02 = sphj0(0.006 * kappa2);
         let s1_t03 = 0.006 * s1_t02;
-        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
-        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
-        let s1_t06 = s1_t04 * c_phi2 * s_phi2;
-        let s1_t07 = kappa2 * s1_t02;
-        let s1_t08 = -0.006 * s1_t07;
-        let s1_t09 = c_phi2 * s1_t08;
-        let s1_t10 = s_phi2 * s_phi2 * s1_t04;
-        let s1_t11 = s_phi2 * s1_t08;
-        let s1_t12 = 0.006 * s1_t07;
-        let s1_t13 = c_phi2 * s1_t12;
-        let s1_t14 = s_phi2 * s1_t12;
-        let s1_t15 = 1.8e-5 * kappa2 * s1_t01;
-        let s1_t16 = c_phi2 * s1_t15;
-        let s1_t17 = s_phi2 * s1_t15;
-        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05 + fk_seg1_r01 * s1_t06
-            + fk_seg1_r02 * s1_t09;
-        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r00 * s1_t06 + fk_seg1_r01 * s1_t10
-            + fk_seg1_r02 * s1_t11;
-        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r00 * s1_t13 + fk_seg1_r01 * s1_t14
-            + fk_seg1_r02 * s1_t04;
-        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05 + fk_seg1_r11 * s1_t06
-            + fk_seg1_r12 * s1_t09;
-        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r10 * s1_t06 + fk_seg1_r11 * s1_t10
-            + fk_seg1_r12 * s1_t11;
-        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r10 * s1_t13 + fk_seg1_r11 * s1_t14
-            + fk_seg1_r12 * s1_t04;
-        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05 + fk_seg1_r21 * s1_t06
-            + fk_seg1_r22 * s1_t09;
-        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r20 * s1_t06 + fk_seg1_r21 * s1_t10
-            + fk_seg1_r22 * s1_t11;
-        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r20 * s1_t13 + fk_seg1_r21 * s1_t14
-            + fk_seg1_r22 * s1_t04;
-        let fk_seg2_px = fk_seg1_px + fk_seg1_r00 * s1_t16 + fk_seg1_r01 * s1_t17
-            + s1_t03 * fk_seg1_r02;
-        let fk_seg2_py = fk_seg1_py + fk_seg1_r10 * s1_t16 + fk_seg1_r11 * s1_t17
-            + s1_t03 * fk_seg1_r12;
-        let fk_seg2_pz = fk_seg1_pz + fk_seg1_r20 * s1_t16 + fk_seg1_r21 * s1_t17
-            + s1_t03 * fk_seg1_r22;
+        let s1_t04 = s1_t01 * kappa2 * kappa2;
+        let s1_t05 = -1.8e-5 * s1_t04;
+        let s1_t06 = c_phi2 * c_phi2 * s1_t05;
+        let s1_t07 = s_phi2 * s_phi2 * s1_t05;
+        let s1_t08 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
+        let s1_t09 = c_phi2 * fk_seg1_r10 + s_phi2 * fk_seg1_r11;
+        let s1_t10 = c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21;
+        let s1_t11 = 1.8e-5 * s1_t04;
+        let s1_t12 = s_phi2 * s1_t11;
+        let s1_t13 = kappa2 * s1_t03;
+        let s1_t14 = fk_seg1_r02 * s1_t13;
+        let s1_t15 = c_phi2 * s1_t11;
+        let s1_t16 = fk_seg1_r12 * s1_t13;
+        let s1_t17 = fk_seg1_r22 * s1_t13;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t06
+            - c_phi2 * (fk_seg1_r01 * s1_t12 + s1_t14);
+        let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r01 * s1_t07
+            - s_phi2 * (s1_t14 + fk_seg1_r00 * s1_t15);
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t05
+            + kappa2 * 0.006 * s1_t02 * s1_t08;
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t06
+            - c_phi2 * (fk_seg1_r11 * s1_t12 + s1_t16);
+        let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r11 * s1_t07
+            - s_phi2 * (s1_t16 + fk_seg1_r10 * s1_t15);
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t05
+            + kappa2 * 0.006 * s1_t02 * s1_t09;
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t06
+            - c_phi2 * (fk_seg1_r21 * s1_t12 + s1_t17);
+        let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r21 * s1_t07
+            - s_phi2 * (s1_t17 + fk_seg1_r20 * s1_t15);
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t05
+            + kappa2 * 0.006 * s1_t02 * s1_t10;
+        let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t08;
+        let fk_seg2_py = fk_seg1_py + s1_t03 * fk_seg1_r12
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t09;
+        let fk_seg2_pz = fk_seg1_pz + s1_t03 * fk_seg1_r22
+            + kappa2 * s1_t01 * 1.8e-5 * s1_t10;
         let (s_phi3, c_phi3) = libm::sincosf(phi3);
         let s2_t00 = sphj0(0.03 * kappa3);
         let s2_t01 = s2_t00 * s2_t00;
         let s2_t02 = sphj0(0.06 * kappa3);
         let s2_t03 = 0.06 * s2_t02;
-        let s2_t04 = -0.0018 * s2_t01 * kappa3 * kappa3;
-        let s2_t05 = c_phi3 * c_phi3 * s2_t04;
-        let s2_t06 = s2_t04 * c_phi3 * s_phi3;
-        let s2_t07 = kappa3 * s2_t02;
-        let s2_t08 = -0.06 * s2_t07;
-        let s2_t09 = c_phi3 * s2_t08;
-        let s2_t10 = s_phi3 * s_phi3 * s2_t04;
-        let s2_t11 = s_phi3 * s2_t08;
-        let s2_t12 = 0.06 * s2_t07;
-        let s2_t13 = c_phi3 * s2_t12;
-        let s2_t14 = s_phi3 * s2_t12;
-        let s2_t15 = 0.0018 * kappa3 * s2_t01;
-        let s2_t16 = c_phi3 * s2_t15;
-        let s2_t17 = s_phi3 * s2_t15;
-        let fk_seg3_r00 = fk_seg2_r00 + fk_seg2_r00 * s2_t05 + fk_seg2_r01 * s2_t06
-            + fk_seg2_r02 * s2_t09;
-        let fk_seg3_r01 = fk_seg2_r01 + fk_seg2_r00 * s2_t06 + fk_seg2_r01 * s2_t10
-            + fk_seg2_r02 * s2_t11;
-        let fk_seg3_r02 = fk_seg2_r02 + fk_seg2_r00 * s2_t13 + fk_seg2_r01 * s2_t14
-            + fk_seg2_r02 * s2_t04;
-        let fk_seg3_r10 = fk_seg2_r10 + fk_seg2_r10 * s2_t05 + fk_seg2_r11 * s2_t06
-            + fk_seg2_r12 * s2_t09;
-        let fk_seg3_r11 = fk_seg2_r11 + fk_seg2_r10 * s2_t06 + fk_seg2_r11 * s2_t10
-            + fk_seg2_r12 * s2_t11;
-        let fk_seg3_r12 = fk_seg2_r12 + fk_seg2_r10 * s2_t13 + fk_seg2_r11 * s2_t14
-            + fk_seg2_r12 * s2_t04;
-        let fk_seg3_r20 = fk_seg2_r20 + fk_seg2_r20 * s2_t05 + fk_seg2_r21 * s2_t06
-            + fk_seg2_r22 * s2_t09;
-        let fk_seg3_r21 = fk_seg2_r21 + fk_seg2_r20 * s2_t06 + fk_seg2_r21 * s2_t10
-            + fk_seg2_r22 * s2_t11;
-        let fk_seg3_r22 = fk_seg2_r22 + fk_seg2_r20 * s2_t13 + fk_seg2_r21 * s2_t14
-            + fk_seg2_r22 * s2_t04;
-        let fk_seg3_px = fk_seg2_px + fk_seg2_r00 * s2_t16 + fk_seg2_r01 * s2_t17
-            + s2_t03 * fk_seg2_r02;
-        let fk_seg3_py = fk_seg2_py + fk_seg2_r10 * s2_t16 + fk_seg2_r11 * s2_t17
-            + s2_t03 * fk_seg2_r12;
-        let fk_seg3_pz = fk_seg2_pz + fk_seg2_r20 * s2_t16 + fk_seg2_r21 * s2_t17
-            + s2_t03 * fk_seg2_r22;
+        let s2_t04 = s2_t01 * kappa3 * kappa3;
+        let s2_t05 = -0.0018 * s2_t04;
+        let s2_t06 = c_phi3 * c_phi3 * s2_t05;
+        let s2_t07 = s_phi3 * s_phi3 * s2_t05;
+        let s2_t08 = c_phi3 * fk_seg2_r00 + s_phi3 * fk_seg2_r01;
+        let s2_t09 = c_phi3 * fk_seg2_r10 + s_phi3 * fk_seg2_r11;
+        let s2_t10 = c_phi3 * fk_seg2_r20 + s_phi3 * fk_seg2_r21;
+        let s2_t11 = 0.0018 * s2_t04;
+        let s2_t12 = s_phi3 * s2_t11;
+        let s2_t13 = kappa3 * s2_t03;
+        let s2_t14 = fk_seg2_r02 * s2_t13;
+        let s2_t15 = c_phi3 * s2_t11;
+        let s2_t16 = fk_seg2_r12 * s2_t13;
+        let s2_t17 = fk_seg2_r22 * s2_t13;
+        let fk_seg3_r00 = fk_seg2_r00 + fk_seg2_r00 * s2_t06
+            - c_phi3 * (fk_seg2_r01 * s2_t12 + s2_t14);
+        let fk_seg3_r01 = fk_seg2_r01 + fk_seg2_r01 * s2_t07
+            - s_phi3 * (s2_t14 + fk_seg2_r00 * s2_t15);
+        let fk_seg3_r02 = fk_seg2_r02 + fk_seg2_r02 * s2_t05
+            + kappa3 * 0.06 * s2_t02 * s2_t08;
+        let fk_seg3_r10 = fk_seg2_r10 + fk_seg2_r10 * s2_t06
+            - c_phi3 * (fk_seg2_r11 * s2_t12 + s2_t16);
+        let fk_seg3_r11 = fk_seg2_r11 + fk_seg2_r11 * s2_t07
+            - s_phi3 * (s2_t16 + fk_seg2_r10 * s2_t15);
+        let fk_seg3_r12 = fk_seg2_r12 + fk_seg2_r12 * s2_t05
+            + kappa3 * 0.06 * s2_t02 * s2_t09;
+        let fk_seg3_r20 = fk_seg2_r20 + fk_seg2_r20 * s2_t06
+            - c_phi3 * (fk_seg2_r21 * s2_t12 + s2_t17);
+        let fk_seg3_r21 = fk_seg2_r21 + fk_seg2_r21 * s2_t07
+            - s_phi3 * (s2_t17 + fk_seg2_r20 * s2_t15);
+        let fk_seg3_r22 = fk_seg2_r22 + fk_seg2_r22 * s2_t05
+            + kappa3 * 0.06 * s2_t02 * s2_t10;
+        let fk_seg3_px = fk_seg2_px + s2_t03 * fk_seg2_r02
+            + kappa3 * s2_t01 * 0.0018 * s2_t08;
+        let fk_seg3_py = fk_seg2_py + s2_t03 * fk_seg2_r12
+            + kappa3 * s2_t01 * 0.0018 * s2_t09;
+        let fk_seg3_pz = fk_seg2_pz + s2_t03 * fk_seg2_r22
+            + kappa3 * s2_t01 * 0.0018 * s2_t10;
         // dt_: time derivatives
-        let s3_t00 = 0.016 * s0_t2;
-        let s3_t01 = kappa1 * kappa1;
-        let s3_t02 = c_phi1 * c_phi1;
-        let s3_t03 = s_phi1 * s_phi1;
-        let s3_t04 = sphj1(0.008 * kappa1);
+        let s3_t00 = kappa1 * kappa1;
+        let s3_t01 = c_phi1 * c_phi1;
+        let s3_t02 = s_phi1 * s_phi1;
+        let s3_t03 = sphj1(0.008 * kappa1);
+        let s3_t04 = c_phi1 * s0_t1;
         let s3_t05 = sphj1(0.016 * kappa1);
         let s3_t06 = kappa1 * s0_t1;
-        let s3_t07 = 0.000128 * s0_t1;
-        let s3_t08 = -0.016 * s0_t2;
-        let s3_t09 = -4.096e-6 * s3_t05;
-        let s3_t10 = c_phi1 * phi1_d;
-        let s3_t11 = s_phi1 * phi1_d;
-        let s3_t12 = c_phi1 * s3_t01;
-        let s3_t13 = s0_t0 * s3_t04;
-        let s3_t14 = -1.6384e-8 * s3_t13;
-        let s3_t15 = s_phi1 * s3_t01;
-        let s3_t16 = s3_t11 * s0_t1 * s3_t12;
-        let s3_t17 = 4.096e-6 * s3_t05;
-        let s3_t18 = s3_t13 * 1.6384e-8 * kappa1 * kappa1 * kappa1 - 0.000256 * s3_t06;
-        let s3_t19 = phi1_d * (s3_t02 * s0_t6 + s3_t01 * s3_t03 * s3_t07)
-            + kappa1_d * c_phi1 * s_phi1 * s3_t18;
-        let dt_fk_seg1_r00 = 0.000256 * s3_t16 + kappa1_d * s3_t02 * s3_t18;
-        let dt_fk_seg1_r01 = s3_t19;
-        let dt_fk_seg1_r02 = kappa1_d * (c_phi1 * s3_t00 + s3_t09 * s3_t12)
-            + s0_t8 * s3_t11;
-        let dt_fk_seg1_r10 = s3_t19;
-        let dt_fk_seg1_r11 = kappa1_d * s3_t03 * s3_t18 - 0.000256 * s3_t16;
-        let dt_fk_seg1_r12 = kappa1_d * (s_phi1 * s3_t00 + s3_t09 * s3_t15)
-            + s0_t5 * s3_t10;
-        let dt_fk_seg1_r20 = kappa1_d * (c_phi1 * s3_t08 + s3_t12 * s3_t17)
-            + s0_t5 * s3_t11;
-        let dt_fk_seg1_r21 = kappa1_d * (s_phi1 * s3_t08 + s3_t15 * s3_t17)
-            + s0_t8 * s3_t10;
-        let dt_fk_seg1_r22 = kappa1_d * s3_t18;
-        let dt_fk_seg1_px = kappa1_d * (c_phi1 * s3_t07 + s3_t12 * s3_t14)
-            - 0.000128 * s3_t06 * s3_t11;
-        let dt_fk_seg1_py = kappa1_d * (s_phi1 * s3_t07 + s3_t14 * s3_t15)
-            + 0.000128 * s3_t06 * s3_t10;
-        let dt_fk_seg1_pz = kappa1 * kappa1_d * s3_t09;
+        let s3_t07 = -0.000128 * s0_t1;
+        let s3_t08 = -4.096e-6 * s3_t05;
+        let s3_t09 = s0_t0 * s3_t03;
+        let s3_t10 = kappa1 * kappa1 * kappa1 * s3_t09;
+        let s3_t11 = 0.000256 * s3_t06 - 1.6384e-8 * s3_t10;
+        let s3_t12 = s_phi1 * s3_t00 * s3_t04 * phi1_d;
+        let s3_t13 = kappa1 * phi1_d;
+        let s3_t14 = s0_t2 * s3_t13;
+        let s3_t15 = -0.016 * s3_t14;
+        let s3_t16 = 0.016 * s3_t14;
+        let s3_t17 = s3_t07 + 1.6384e-8 * s3_t00 * s3_t09;
+        let s3_t18 = 0.016 * s0_t2 + s3_t00 * s3_t08;
+        let s3_t19 = c_phi1 * s3_t18;
+        let s3_t20 = s_phi1 * s3_t18;
+        let s3_t21 = phi1_d * -s0_t1 * 0.000128 * s3_t00 * (s3_t01 - s3_t02)
+            + kappa1_d * -c_phi1 * s_phi1 * s3_t11;
+        let dt_fk_seg1_r00 = 0.000256 * s3_t12 + kappa1_d * -s3_t01 * s3_t11;
+        let dt_fk_seg1_r01 = s3_t21;
+        let dt_fk_seg1_r02 = s_phi1 * s3_t15 + kappa1_d * s3_t19;
+        let dt_fk_seg1_r10 = s3_t21;
+        let dt_fk_seg1_r11 = kappa1_d * -s3_t02 * s3_t11 - 0.000256 * s3_t12;
+        let dt_fk_seg1_r12 = c_phi1 * s3_t16 + kappa1_d * s3_t20;
+        let dt_fk_seg1_r20 = s_phi1 * s3_t16 + kappa1_d * -s3_t19;
+        let dt_fk_seg1_r21 = c_phi1 * s3_t15 + kappa1_d * -s3_t20;
+        let dt_fk_seg1_r22 = kappa1_d * (1.6384e-8 * s3_t10 - 0.000256 * s3_t06);
+        let dt_fk_seg1_px = s_phi1 * s3_t07 * s3_t13 + kappa1_d * -c_phi1 * s3_t17;
+        let dt_fk_seg1_py = 0.000128 * s3_t04 * s3_t13 + kappa1_d * -s_phi1 * s3_t17;
+        let dt_fk_seg1_pz = kappa1 * kappa1_d * s3_t08;
         let s4_t00 = kappa2 * kappa2;
         let s4_t01 = c_phi2 * c_phi2;
         let s4_t02 = s_phi2 * s_phi2;
-        let s4_t03 = s1_t01 * s4_t00;
-        let s4_t04 = sphj1(0.003 * kappa2);
-        let s4_t05 = sphj1(0.006 * kappa2);
-        let s4_t06 = -0.006 * s_phi2;
-        let s4_t07 = c_phi2 * s_phi2;
-        let s4_t08 = kappa2 * s1_t01;
-        let s4_t09 = 1.8e-5 * c_phi2;
-        let s4_t10 = 1.8e-5 * s_phi2;
-        let s4_t11 = s4_t03 * s4_t07;
-        let s4_t12 = -0.006 * c_phi2;
-        let s4_t13 = -2.16e-7 * kappa2 * s4_t05;
-        let s4_t14 = s1_t07 * s4_t12;
-        let s4_t15 = s4_t06 * s1_t07;
-        let s4_t16 = s4_t08 * s4_t09;
-        let s4_t17 = s1_t05 + 1.0;
-        let s4_t18 = s1_t10 + 1.0;
-        let s4_t19 = s1_t04 + 1.0;
-        let s4_t20 = s1_t00 * s4_t04;
-        let s4_t21 = s4_t20 * -3.24e-10 * s4_t00;
-        let s4_t22 = s4_t08 * -1.8e-5 * s_phi2;
-        let s4_t23 = s4_t20 * 3.24e-10 * kappa2 * kappa2 * kappa2;
-        let s4_t24 = -3.6e-5 * s4_t08;
-        let s4_t25 = s4_t00 * s4_t05;
-        let s4_t26 = c_phi2 * s4_t25;
-        let s4_t27 = 3.6e-5 * s4_t11;
-        let s4_t28 = s_phi2 * s4_t25;
-        let s4_t29 = -3.6e-5 * s4_t11;
-        let s4_t30 = s4_t08 * s4_t10;
-        let s4_t31 = s1_t01 * s4_t09 + c_phi2 * s4_t21;
-        let s4_t32 = s1_t01 * s4_t10 + s_phi2 * s4_t21;
-        let s4_t33 = s4_t01 * s4_t23 + s4_t01 * s4_t24;
-        let s4_t34 = s4_t07 * s4_t23 + s4_t07 * s4_t24;
-        let s4_t35 = s1_t02 * s4_t12 + 2.16e-7 * s4_t26;
-        let s4_t36 = s1_t05 + s4_t03 * 1.8e-5 * s4_t02;
-        let s4_t37 = s4_t02 * s4_t23 + s4_t02 * s4_t24;
-        let s4_t38 = s1_t02 * s4_t06 + 2.16e-7 * s4_t28;
-        let s4_t39 = c_phi2 * s1_t03 - 2.16e-7 * s4_t26;
-        let s4_t40 = s_phi2 * s1_t03 - 2.16e-7 * s4_t28;
-        let s4_t41 = s4_t23 + s4_t24;
-        let dt_fk_seg2_r00 = dt_fk_seg1_r00 * s4_t17 + s1_t06 * dt_fk_seg1_r01
-            + s4_t14 * dt_fk_seg1_r02
-            + kappa2_d
-                * (fk_seg1_r00 * s4_t33 + fk_seg1_r01 * s4_t34 + fk_seg1_r02 * s4_t35)
+        let s4_t03 = sphj1(0.003 * kappa2);
+        let s4_t04 = sphj1(0.006 * kappa2);
+        let s4_t05 = kappa2 * s1_t02;
+        let s4_t06 = 0.006 * s4_t05;
+        let s4_t07 = s_phi2 * s4_t06;
+        let s4_t08 = s4_t05 * -0.006 * c_phi2;
+        let s4_t09 = c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00;
+        let s4_t10 = c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10;
+        let s4_t11 = c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20;
+        let s4_t12 = -2.16e-7 * s4_t04;
+        let s4_t13 = s1_t06 + 1.0;
+        let s4_t14 = s1_t07 + 1.0;
+        let s4_t15 = s1_t05 + 1.0;
+        let s4_t16 = s1_t00 * s4_t03;
+        let s4_t17 = kappa2 * s4_t12;
+        let s4_t18 = c_phi2 * dt_fk_seg1_r00 + s_phi2 * dt_fk_seg1_r01;
+        let s4_t19 = c_phi2 * dt_fk_seg1_r10 + s_phi2 * dt_fk_seg1_r11;
+        let s4_t20 = c_phi2 * dt_fk_seg1_r20 + s_phi2 * dt_fk_seg1_r21;
+        let s4_t21 = 3.6e-5 * c_phi2 * s_phi2;
+        let s4_t22 = s4_t01 - s4_t02;
+        let s4_t23 = 3.24e-10 * s4_t00 * s4_t16 - 1.8e-5 * s1_t01;
+        let s4_t24 = 3.6e-5 * kappa2 * s1_t01
+            - 3.24e-10 * kappa2 * kappa2 * kappa2 * s4_t16;
+        let s4_t25 = fk_seg1_r01 * s4_t24;
+        let s4_t26 = s1_t03 + s4_t00 * s4_t12;
+        let s4_t27 = fk_seg1_r02 * s4_t26;
+        let s4_t28 = fk_seg1_r00 * s4_t24;
+        let s4_t29 = s4_t06 * dt_fk_seg1_r02;
+        let s4_t30 = fk_seg1_r11 * s4_t24;
+        let s4_t31 = fk_seg1_r12 * s4_t26;
+        let s4_t32 = fk_seg1_r10 * s4_t24;
+        let s4_t33 = s4_t06 * dt_fk_seg1_r12;
+        let s4_t34 = fk_seg1_r21 * s4_t24;
+        let s4_t35 = fk_seg1_r22 * s4_t26;
+        let s4_t36 = fk_seg1_r20 * s4_t24;
+        let s4_t37 = s4_t06 * dt_fk_seg1_r22;
+        let dt_fk_seg2_r00 = dt_fk_seg1_r00 * s4_t13
+            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t25 + s4_t27) - s4_t01 * s4_t28)
             + phi2_d
-                * (fk_seg1_r00 * s4_t27 + fk_seg1_r02 * s1_t14 + fk_seg1_r01 * s4_t36);
-        let dt_fk_seg2_r01 = s1_t06 * dt_fk_seg1_r00 + dt_fk_seg1_r01 * s4_t18
-            + s4_t15 * dt_fk_seg1_r02
-            + kappa2_d
-                * (fk_seg1_r00 * s4_t34 + fk_seg1_r01 * s4_t37 + fk_seg1_r02 * s4_t38)
+                * (fk_seg1_r02 * s4_t07
+                    + s1_t01 * s4_t00
+                        * (fk_seg1_r00 * s4_t21 - 1.8e-5 * fk_seg1_r01 * s4_t22))
+            - c_phi2 * (s1_t12 * dt_fk_seg1_r01 + s4_t29);
+        let dt_fk_seg2_r01 = dt_fk_seg1_r01 * s4_t14
+            + kappa2_d * (-s_phi2 * (s4_t27 + c_phi2 * s4_t28) - s4_t02 * s4_t25)
             + phi2_d
-                * (fk_seg1_r02 * s1_t09 + fk_seg1_r01 * s4_t29 + fk_seg1_r00 * s4_t36);
-        let dt_fk_seg2_r02 = phi2_d * (fk_seg1_r00 * s4_t15 + fk_seg1_r01 * s1_t13)
-            + s1_t13 * dt_fk_seg1_r00 + s1_t14 * dt_fk_seg1_r01 + dt_fk_seg1_r02 * s4_t19
+                * (fk_seg1_r02 * s4_t08
+                    - s1_t01 * s4_t00
+                        * (1.8e-5 * fk_seg1_r00 * s4_t22 + fk_seg1_r01 * s4_t21))
+            - s_phi2 * (s4_t29 + s1_t15 * dt_fk_seg1_r00);
+        let dt_fk_seg2_r02 = dt_fk_seg1_r02 * s4_t15
+            + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t09
+            + kappa2 * 0.006 * s1_t02 * s4_t18
             + kappa2_d
-                * (fk_seg1_r00 * s4_t39 + fk_seg1_r01 * s4_t40 + fk_seg1_r02 * s4_t41);
-        let dt_fk_seg2_r10 = dt_fk_seg1_r10 * s4_t17 + s1_t06 * dt_fk_seg1_r11
-            + s4_t14 * dt_fk_seg1_r12
-            + kappa2_d
-                * (fk_seg1_r10 * s4_t33 + fk_seg1_r11 * s4_t34 + fk_seg1_r12 * s4_t35)
+                * (0.006 * s1_t02 * s1_t08 - s4_t00 * s4_t04 * 2.16e-7 * s1_t08
+                    - fk_seg1_r02 * s4_t24);
+        let dt_fk_seg2_r10 = dt_fk_seg1_r10 * s4_t13
+            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t30 + s4_t31) - s4_t01 * s4_t32)
             + phi2_d
-                * (fk_seg1_r10 * s4_t27 + fk_seg1_r12 * s1_t14 + fk_seg1_r11 * s4_t36);
-        let dt_fk_seg2_r11 = s1_t06 * dt_fk_seg1_r10 + dt_fk_seg1_r11 * s4_t18
-            + s4_t15 * dt_fk_seg1_r12
-            + kappa2_d
-                * (fk_seg1_r10 * s4_t34 + fk_seg1_r11 * s4_t37 + fk_seg1_r12 * s4_t38)
+                * (fk_seg1_r12 * s4_t07
+                    + s1_t01 * s4_t00
+                        * (fk_seg1_r10 * s4_t21 - 1.8e-5 * fk_seg1_r11 * s4_t22))
+            - c_phi2 * (s1_t12 * dt_fk_seg1_r11 + s4_t33);
+        let dt_fk_seg2_r11 = dt_fk_seg1_r11 * s4_t14
+            + kappa2_d * (-s_phi2 * (s4_t31 + c_phi2 * s4_t32) - s4_t02 * s4_t30)
             + phi2_d
-                * (fk_seg1_r12 * s1_t09 + fk_seg1_r11 * s4_t29 + fk_seg1_r10 * s4_t36);
-        let dt_fk_seg2_r12 = phi2_d * (fk_seg1_r10 * s4_t15 + fk_seg1_r11 * s1_t13)
-            + s1_t13 * dt_fk_seg1_r10 + s1_t14 * dt_fk_seg1_r11 + dt_fk_seg1_r12 * s4_t19
+                * (fk_seg1_r12 * s4_t08
+                    - s1_t01 * s4_t00
+                        * (1.8e-5 * fk_seg1_r10 * s4_t22 + fk_seg1_r11 * s4_t21))
+            - s_phi2 * (s4_t33 + s1_t15 * dt_fk_seg1_r10);
+        let dt_fk_seg2_r12 = dt_fk_seg1_r12 * s4_t15
+            + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t10
+            + kappa2 * 0.006 * s1_t02 * s4_t19
             + kappa2_d
-                * (fk_seg1_r10 * s4_t39 + fk_seg1_r11 * s4_t40 + fk_seg1_r12 * s4_t41);
-        let dt_fk_seg2_r20 = dt_fk_seg1_r20 * s4_t17 + s1_t06 * dt_fk_seg1_r21
-            + s4_t14 * dt_fk_seg1_r22
-            + kappa2_d
-                * (fk_seg1_r20 * s4_t33 + fk_seg1_r21 * s4_t34 + fk_seg1_r22 * s4_t35)
+                * (0.006 * s1_t02 * s1_t09 - s4_t00 * s4_t04 * 2.16e-7 * s1_t09
+                    - fk_seg1_r12 * s4_t24);
+        let dt_fk_seg2_r20 = dt_fk_seg1_r20 * s4_t13
+            + kappa2_d * (-c_phi2 * (s_phi2 * s4_t34 + s4_t35) - s4_t01 * s4_t36)
             + phi2_d
-                * (fk_seg1_r20 * s4_t27 + fk_seg1_r22 * s1_t14 + fk_seg1_r21 * s4_t36);
-        let dt_fk_seg2_r21 = s1_t06 * dt_fk_seg1_r20 + dt_fk_seg1_r21 * s4_t18
-            + s4_t15 * dt_fk_seg1_r22
-            + kappa2_d
-                * (fk_seg1_r20 * s4_t34 + fk_seg1_r21 * s4_t37 + fk_seg1_r22 * s4_t38)
+                * (fk_seg1_r22 * s4_t07
+                    + s1_t01 * s4_t00
+                        * (fk_seg1_r20 * s4_t21 - 1.8e-5 * fk_seg1_r21 * s4_t22))
+            - c_phi2 * (s1_t12 * dt_fk_seg1_r21 + s4_t37);
+        let dt_fk_seg2_r21 = dt_fk_seg1_r21 * s4_t14
+            + kappa2_d * (-s_phi2 * (s4_t35 + c_phi2 * s4_t36) - s4_t02 * s4_t34)
             + phi2_d
-                * (fk_seg1_r22 * s1_t09 + fk_seg1_r21 * s4_t29 + fk_seg1_r20 * s4_t36);
-        let dt_fk_seg2_r22 = phi2_d * (fk_seg1_r20 * s4_t15 + fk_seg1_r21 * s1_t13)
-            + s1_t13 * dt_fk_seg1_r20 + s1_t14 * dt_fk_seg1_r21 + dt_fk_seg1_r22 * s4_t19
+                * (fk_seg1_r22 * s4_t08
+                    - s1_t01 * s4_t00
+                        * (1.8e-5 * fk_seg1_r20 * s4_t22 + fk_seg1_r21 * s4_t21))
+            - s_phi2 * (s4_t37 + s1_t15 * dt_fk_seg1_r20);
+        let dt_fk_seg2_r22 = dt_fk_seg1_r22 * s4_t15
+            + phi2_d * kappa2 * 0.006 * s1_t02 * s4_t11
+            + kappa2 * 0.006 * s1_t02 * s4_t20
             + kappa2_d
-                * (fk_seg1_r20 * s4_t39 + fk_seg1_r21 * s4_t40 + fk_seg1_r22 * s4_t41);
-        let dt_fk_seg2_px = dt_fk_seg1_px
-            + phi2_d * (fk_seg1_r00 * s4_t22 + fk_seg1_r01 * s4_t16)
-            + s4_t16 * dt_fk_seg1_r00 + dt_fk_seg1_r01 * s4_t30 + s1_t03 * dt_fk_seg1_r02
+                * (0.006 * s1_t02 * s1_t10 - s4_t00 * s4_t04 * 2.16e-7 * s1_t10
+                    - fk_seg1_r22 * s4_t24);
+        let dt_fk_seg2_px = dt_fk_seg1_px + s1_t03 * dt_fk_seg1_r02
+            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t09
+            + kappa2 * s1_t01 * 1.8e-5 * s4_t18
             + kappa2_d
-                * (fk_seg1_r02 * s4_t13 + fk_seg1_r00 * s4_t31 + fk_seg1_r01 * s4_t32);
-        let dt_fk_seg2_py = dt_fk_seg1_py
-            + phi2_d * (fk_seg1_r10 * s4_t22 + fk_seg1_r11 * s4_t16)
-            + s4_t16 * dt_fk_seg1_r10 + dt_fk_seg1_r11 * s4_t30 + s1_t03 * dt_fk_seg1_r12
+                * (fk_seg1_r02 * s4_t17 - c_phi2 * fk_seg1_r00 * s4_t23
+                    - s_phi2 * fk_seg1_r01 * s4_t23);
+        let dt_fk_seg2_py = dt_fk_seg1_py + s1_t03 * dt_fk_seg1_r12
+            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t10
+            + kappa2 * s1_t01 * 1.8e-5 * s4_t19
             + kappa2_d
-                * (fk_seg1_r12 * s4_t13 + fk_seg1_r10 * s4_t31 + fk_seg1_r11 * s4_t32);
-        let dt_fk_seg2_pz = dt_fk_seg1_pz
-            + phi2_d * (fk_seg1_r20 * s4_t22 + fk_seg1_r21 * s4_t16)
-            + s4_t16 * dt_fk_seg1_r20 + dt_fk_seg1_r21 * s4_t30 + s1_t03 * dt_fk_seg1_r22
+                * (fk_seg1_r12 * s4_t17 - c_phi2 * fk_seg1_r10 * s4_t23
+                    - s_phi2 * fk_seg1_r11 * s4_t23);
+        let dt_fk_seg2_pz = dt_fk_seg1_pz + s1_t03 * dt_fk_seg1_r22
+            + phi2_d * kappa2 * s1_t01 * 1.8e-5 * s4_t11
+            + kappa2 * s1_t01 * 1.8e-5 * s4_t20
             + kappa2_d
-                * (fk_seg1_r22 * s4_t13 + fk_seg1_r20 * s4_t31 + fk_seg1_r21 * s4_t32);
+                * (fk_seg1_r22 * s4_t17 - c_phi2 * fk_seg1_r20 * s4_t23
+                    - s_phi2 * fk_seg1_r21 * s4_t23);
         let s5_t00 = kappa3 * kappa3;
         let s5_t01 = c_phi3 * c_phi3;
         let s5_t02 = s_phi3 * s_phi3;
-        let s5_t03 = s2_t01 * s5_t00;
-        let s5_t04 = sphj1(0.03 * kappa3);
-        let s5_t05 = sphj1(0.06 * kappa3);
-        let s5_t06 = -0.06 * s_phi3;
-        let s5_t07 = c_phi3 * s_phi3;
-        let s5_t08 = kappa3 * s2_t01;
-        let s5_t09 = s5_t03 * s5_t07;
-        let s5_t10 = 0.0018 * c_phi3;
-        let s5_t11 = 0.0018 * s_phi3;
-        let s5_t12 = -0.000216 * kappa3 * s5_t05;
-        let s5_t13 = s2_t05 + 1.0;
-        let s5_t14 = s2_t10 + 1.0;
-        let s5_t15 = s2_t04 + 1.0;
-        let s5_t16 = s2_t00 * s5_t04;
-        let s5_t17 = s5_t16 * -3.24e-6 * s5_t00;
-        let s5_t18 = s5_t08 * -0.0018 * s_phi3;
-        let s5_t19 = s5_t08 * s5_t10;
-        let s5_t20 = s5_t16 * 3.24e-6 * kappa3 * kappa3 * kappa3;
-        let s5_t21 = -0.0036 * s5_t08;
-        let s5_t22 = -0.06 * c_phi3;
-        let s5_t23 = s5_t00 * s5_t05;
-        let s5_t24 = c_phi3 * s5_t23;
-        let s5_t25 = 0.0036 * s5_t09;
-        let s5_t26 = s2_t07 * s5_t22;
-        let s5_t27 = s_phi3 * s5_t23;
-        let s5_t28 = -0.0036 * s5_t09;
-        let s5_t29 = s5_t06 * s2_t07;
-        let s5_t30 = s5_t08 * s5_t11;
-        let s5_t31 = s2_t01 * s5_t10 + c_phi3 * s5_t17;
-        let s5_t32 = s2_t01 * s5_t11 + s_phi3 * s5_t17;
-        let s5_t33 = s5_t01 * s5_t20 + s5_t01 * s5_t21;
-        let s5_t34 = s5_t07 * s5_t20 + s5_t07 * s5_t21;
-        let s5_t35 = s2_t02 * s5_t22 + 0.000216 * s5_t24;
-        let s5_t36 = s2_t05 + s5_t03 * 0.0018 * s5_t02;
-        let s5_t37 = s5_t02 * s5_t20 + s5_t02 * s5_t21;
-        let s5_t38 = s2_t02 * s5_t06 + 0.000216 * s5_t27;
-        let s5_t39 = c_phi3 * s2_t03 - 0.000216 * s5_t24;
-        let s5_t40 = s_phi3 * s2_t03 - 0.000216 * s5_t27;
-        let s5_t41 = s5_t20 + s5_t21;
-        let dt_fk_seg3_r00 = dt_fk_seg2_r00 * s5_t13 + s2_t06 * dt_fk_seg2_r01
-            + dt_fk_seg2_r02 * s5_t26
-            + kappa3_d
-                * (fk_seg2_r00 * s5_t33 + fk_seg2_r01 * s5_t34 + fk_seg2_r02 * s5_t35)
+        let s5_t03 = sphj1(0.03 * kappa3);
+        let s5_t04 = sphj1(0.06 * kappa3);
+        let s5_t05 = kappa3 * s2_t02;
+        let s5_t06 = 0.06 * s5_t05;
+        let s5_t07 = s_phi3 * s5_t06;
+        let s5_t08 = c_phi3 * fk_seg2_r01 - s_phi3 * fk_seg2_r00;
+        let s5_t09 = c_phi3 * fk_seg2_r11 - s_phi3 * fk_seg2_r10;
+        let s5_t10 = c_phi3 * fk_seg2_r21 - s_phi3 * fk_seg2_r20;
+        let s5_t11 = -0.000216 * s5_t04;
+        let s5_t12 = s2_t06 + 1.0;
+        let s5_t13 = s2_t07 + 1.0;
+        let s5_t14 = s2_t05 + 1.0;
+        let s5_t15 = s2_t00 * s5_t03;
+        let s5_t16 = s5_t05 * -0.06 * c_phi3;
+        let s5_t17 = kappa3 * s5_t11;
+        let s5_t18 = c_phi3 * dt_fk_seg2_r00 + s_phi3 * dt_fk_seg2_r01;
+        let s5_t19 = c_phi3 * dt_fk_seg2_r10 + s_phi3 * dt_fk_seg2_r11;
+        let s5_t20 = c_phi3 * dt_fk_seg2_r20 + s_phi3 * dt_fk_seg2_r21;
+        let s5_t21 = 0.0036 * c_phi3 * s_phi3;
+        let s5_t22 = s5_t01 - s5_t02;
+        let s5_t23 = 3.24e-6 * s5_t00 * s5_t15 - 0.0018 * s2_t01;
+        let s5_t24 = 0.0036 * kappa3 * s2_t01
+            - 3.24e-6 * kappa3 * kappa3 * kappa3 * s5_t15;
+        let s5_t25 = fk_seg2_r01 * s5_t24;
+        let s5_t26 = s2_t03 + s5_t00 * s5_t11;
+        let s5_t27 = fk_seg2_r02 * s5_t26;
+        let s5_t28 = fk_seg2_r00 * s5_t24;
+        let s5_t29 = s5_t06 * dt_fk_seg2_r02;
+        let s5_t30 = fk_seg2_r11 * s5_t24;
+        let s5_t31 = fk_seg2_r12 * s5_t26;
+        let s5_t32 = fk_seg2_r10 * s5_t24;
+        let s5_t33 = s5_t06 * dt_fk_seg2_r12;
+        let s5_t34 = fk_seg2_r21 * s5_t24;
+        let s5_t35 = fk_seg2_r22 * s5_t26;
+        let s5_t36 = fk_seg2_r20 * s5_t24;
+        let s5_t37 = s5_t06 * dt_fk_seg2_r22;
+        let dt_fk_seg3_r00 = dt_fk_seg2_r00 * s5_t12
+            + kappa3_d * (-c_phi3 * (s_phi3 * s5_t25 + s5_t27) - s5_t01 * s5_t28)
             + phi3_d
-                * (fk_seg2_r00 * s5_t25 + fk_seg2_r02 * s2_t14 + fk_seg2_r01 * s5_t36);
-        let dt_fk_seg3_r01 = s2_t06 * dt_fk_seg2_r00 + dt_fk_seg2_r01 * s5_t14
-            + dt_fk_seg2_r02 * s5_t29
-            + kappa3_d
-                * (fk_seg2_r00 * s5_t34 + fk_seg2_r01 * s5_t37 + fk_seg2_r02 * s5_t38)
+                * (fk_seg2_r02 * s5_t07
+                    + s2_t01 * s5_t00
+                        * (fk_seg2_r00 * s5_t21 - 0.0018 * fk_seg2_r01 * s5_t22))
+            - c_phi3 * (s2_t12 * dt_fk_seg2_r01 + s5_t29);
+        let dt_fk_seg3_r01 = dt_fk_seg2_r01 * s5_t13
+            + kappa3_d * (-s_phi3 * (s5_t27 + c_phi3 * s5_t28) - s5_t02 * s5_t25)
             + phi3_d
-                * (fk_seg2_r02 * s2_t09 + fk_seg2_r01 * s5_t28 + fk_seg2_r00 * s5_t36);
-        let dt_fk_seg3_r02 = phi3_d * (fk_seg2_r00 * s5_t29 + fk_seg2_r01 * s2_t13)
-            + s2_t13 * dt_fk_seg2_r00 + s2_t14 * dt_fk_seg2_r01 + dt_fk_seg2_r02 * s5_t15
+                * (fk_seg2_r02 * s5_t16
+                    - s2_t01 * s5_t00
+                        * (0.0018 * fk_seg2_r00 * s5_t22 + fk_seg2_r01 * s5_t21))
+            - s_phi3 * (s5_t29 + s2_t15 * dt_fk_seg2_r00);
+        let dt_fk_seg3_r02 = dt_fk_seg2_r02 * s5_t14
+            + phi3_d * kappa3 * 0.06 * s2_t02 * s5_t08 + kappa3 * 0.06 * s2_t02 * s5_t18
             + kappa3_d
-                * (fk_seg2_r00 * s5_t39 + fk_seg2_r01 * s5_t40 + fk_seg2_r02 * s5_t41);
-        let dt_fk_seg3_r10 = dt_fk_seg2_r10 * s5_t13 + s2_t06 * dt_fk_seg2_r11
-            + dt_fk_seg2_r12 * s5_t26
-            + kappa3_d
-                * (fk_seg2_r10 * s5_t33 + fk_seg2_r11 * s5_t34 + fk_seg2_r12 * s5_t35)
+                * (0.06 * s2_t02 * s2_t08 - s5_t00 * s5_t04 * 0.000216 * s2_t08
+                    - fk_seg2_r02 * s5_t24);
+        let dt_fk_seg3_r10 = dt_fk_seg2_r10 * s5_t12
+            + kappa3_d * (-c_phi3 * (s_phi3 * s5_t30 + s5_t31) - s5_t01 * s5_t32)
             + phi3_d
-                * (fk_seg2_r10 * s5_t25 + fk_seg2_r12 * s2_t14 + fk_seg2_r11 * s5_t36);
-        let dt_fk_seg3_r11 = s2_t06 * dt_fk_seg2_r10 + dt_fk_seg2_r11 * s5_t14
-            + dt_fk_seg2_r12 * s5_t29
-            + kappa3_d
-                * (fk_seg2_r10 * s5_t34 + fk_seg2_r11 * s5_t37 + fk_seg2_r12 * s5_t38)
+                * (fk_seg2_r12 * s5_t07
+                    + s2_t01 * s5_t00
+                        * (fk_seg2_r10 * s5_t21 - 0.0018 * fk_seg2_r11 * s5_t22))
+            - c_phi3 * (s2_t12 * dt_fk_seg2_r11 + s5_t33);
+        let dt_fk_seg3_r11 = dt_fk_seg2_r11 * s5_t13
+            + kappa3_d * (-s_phi3 * (s5_t31 + c_phi3 * s5_t32) - s5_t02 * s5_t30)
             + phi3_d
-                * (fk_seg2_r12 * s2_t09 + fk_seg2_r11 * s5_t28 + fk_seg2_r10 * s5_t36);
-        let dt_fk_seg3_r12 = phi3_d * (fk_seg2_r10 * s5_t29 + fk_seg2_r11 * s2_t13)
-            + s2_t13 * dt_fk_seg2_r10 + s2_t14 * dt_fk_seg2_r11 + dt_fk_seg2_r12 * s5_t15
+                * (fk_seg2_r12 * s5_t16
+                    - s2_t01 * s5_t00
+                        * (0.0018 * fk_seg2_r10 * s5_t22 + fk_seg2_r11 * s5_t21))
+            - s_phi3 * (s5_t33 + s2_t15 * dt_fk_seg2_r10);
+        let dt_fk_seg3_r12 = dt_fk_seg2_r12 * s5_t14
+            + phi3_d * kappa3 * 0.06 * s2_t02 * s5_t09 + kappa3 * 0.06 * s2_t02 * s5_t19
             + kappa3_d
-                * (fk_seg2_r10 * s5_t39 + fk_seg2_r11 * s5_t40 + fk_seg2_r12 * s5_t41);
-        let dt_fk_seg3_r20 = dt_fk_seg2_r20 * s5_t13 + s2_t06 * dt_fk_seg2_r21
-            + dt_fk_seg2_r22 * s5_t26
-            + kappa3_d
-                * (fk_seg2_r20 * s5_t33 + fk_seg2_r21 * s5_t34 + fk_seg2_r22 * s5_t35)
+                * (0.06 * s2_t02 * s2_t09 - s5_t00 * s5_t04 * 0.000216 * s2_t09
+                    - fk_seg2_r12 * s5_t24);
+        let dt_fk_seg3_r20 = dt_fk_seg2_r20 * s5_t12
+            + kappa3_d * (-c_phi3 * (s_phi3 * s5_t34 + s5_t35) - s5_t01 * s5_t36)
             + phi3_d
-                * (fk_seg2_r20 * s5_t25 + fk_seg2_r22 * s2_t14 + fk_seg2_r21 * s5_t36);
-        let dt_fk_seg3_r21 = s2_t06 * dt_fk_seg2_r20 + dt_fk_seg2_r21 * s5_t14
-            + dt_fk_seg2_r22 * s5_t29
-            + kappa3_d
-                * (fk_seg2_r20 * s5_t34 + fk_seg2_r21 * s5_t37 + fk_seg2_r22 * s5_t38)
+                * (fk_seg2_r22 * s5_t07
+                    + s2_t01 * s5_t00
+                        * (fk_seg2_r20 * s5_t21 - 0.0018 * fk_seg2_r21 * s5_t22))
+            - c_phi3 * (s2_t12 * dt_fk_seg2_r21 + s5_t37);
+        let dt_fk_seg3_r21 = dt_fk_seg2_r21 * s5_t13
+            + kappa3_d * (-s_phi3 * (s5_t35 + c_phi3 * s5_t36) - s5_t02 * s5_t34)
             + phi3_d
-                * (fk_seg2_r22 * s2_t09 + fk_seg2_r21 * s5_t28 + fk_seg2_r20 * s5_t36);
-        let dt_fk_seg3_r22 = phi3_d * (fk_seg2_r20 * s5_t29 + fk_seg2_r21 * s2_t13)
-            + s2_t13 * dt_fk_seg2_r20 + s2_t14 * dt_fk_seg2_r21 + dt_fk_seg2_r22 * s5_t15
+                * (fk_seg2_r22 * s5_t16
+                    - s2_t01 * s5_t00
+                        * (0.0018 * fk_seg2_r20 * s5_t22 + fk_seg2_r21 * s5_t21))
+            - s_phi3 * (s5_t37 + s2_t15 * dt_fk_seg2_r20);
+        let dt_fk_seg3_r22 = dt_fk_seg2_r22 * s5_t14
+            + phi3_d * kappa3 * 0.06 * s2_t02 * s5_t10 + kappa3 * 0.06 * s2_t02 * s5_t20
             + kappa3_d
-                * (fk_seg2_r20 * s5_t39 + fk_seg2_r21 * s5_t40 + fk_seg2_r22 * s5_t41);
-        let dt_fk_seg3_px = dt_fk_seg2_px
-            + phi3_d * (fk_seg2_r00 * s5_t18 + fk_seg2_r01 * s5_t19)
-            + dt_fk_seg2_r00 * s5_t19 + dt_fk_seg2_r01 * s5_t30 + s2_t03 * dt_fk_seg2_r02
+                * (0.06 * s2_t02 * s2_t10 - s5_t00 * s5_t04 * 0.000216 * s2_t10
+                    - fk_seg2_r22 * s5_t24);
+        let dt_fk_seg3_px = dt_fk_seg2_px + s2_t03 * dt_fk_seg2_r02
+            + kappa3 * s2_t01 * 0.0018 * s5_t08 * phi3_d
+            + kappa3 * s2_t01 * 0.0018 * s5_t18
             + kappa3_d
-                * (fk_seg2_r02 * s5_t12 + fk_seg2_r00 * s5_t31 + fk_seg2_r01 * s5_t32);
-        let dt_fk_seg3_py = dt_fk_seg2_py
-            + phi3_d * (fk_seg2_r10 * s5_t18 + fk_seg2_r11 * s5_t19)
-            + dt_fk_seg2_r10 * s5_t19 + dt_fk_seg2_r11 * s5_t30 + s2_t03 * dt_fk_seg2_r12
+                * (fk_seg2_r02 * s5_t17 - c_phi3 * fk_seg2_r00 * s5_t23
+                    - s_phi3 * fk_seg2_r01 * s5_t23);
+        let dt_fk_seg3_py = dt_fk_seg2_py + s2_t03 * dt_fk_seg2_r12
+            + kappa3 * s2_t01 * 0.0018 * s5_t09 * phi3_d
+            + kappa3 * s2_t01 * 0.0018 * s5_t19
             + kappa3_d
-                * (fk_seg2_r12 * s5_t12 + fk_seg2_r10 * s5_t31 + fk_seg2_r11 * s5_t32);
-        let dt_fk_seg3_pz = dt_fk_seg2_pz
-            + phi3_d * (fk_seg2_r20 * s5_t18 + fk_seg2_r21 * s5_t19)
-            + dt_fk_seg2_r20 * s5_t19 + dt_fk_seg2_r21 * s5_t30 + s2_t03 * dt_fk_seg2_r22
+                * (fk_seg2_r12 * s5_t17 - c_phi3 * fk_seg2_r10 * s5_t23
+                    - s_phi3 * fk_seg2_r11 * s5_t23);
+        let dt_fk_seg3_pz = dt_fk_seg2_pz + s2_t03 * dt_fk_seg2_r22
+            + kappa3 * s2_t01 * 0.0018 * s5_t10 * phi3_d
+            + kappa3 * s2_t01 * 0.0018 * s5_t20
             + kappa3_d
-                * (fk_seg2_r22 * s5_t12 + fk_seg2_r20 * s5_t31 + fk_seg2_r21 * s5_t32);
+                * (fk_seg2_r22 * s5_t17 - c_phi3 * fk_seg2_r20 * s5_t23
+                    - s_phi3 * fk_seg2_r21 * s5_t23);
         // outputs
-        let s6_t000 = -0.016 * s_phi1;
-        let s6_t001 = 0.016 * c_phi1;
-        let s6_t002 = 0.006 * c_phi2;
-        let s6_t003 = 0.06 * c_phi3;
-        let s6_t004 = 0.006 * s_phi2;
-        let s6_t005 = -0.016 * c_phi1;
-        let s6_t006 = -0.06 * s2_t02;
-        let s6_t007 = kappa1 * kappa1 * kappa1;
-        let s6_t008 = kappa2 * kappa2 * kappa2;
-        let s6_t009 = 0.0018 * s2_t01;
-        let s6_t010 = s6_t000 * fk_seg1_r00 + s6_t001 * fk_seg1_r01;
-        let s6_t011 = s6_t000 * fk_seg1_r10 + s6_t001 * fk_seg1_r11;
-        let s6_t012 = s6_t000 * fk_seg1_r20 + s6_t001 * fk_seg1_r21;
-        let s6_t013 = 0.016 * s_phi1;
-        let s6_t014 = fk_seg1_r10 * fk_seg1_pz;
-        let s6_t015 = fk_seg1_r11 * fk_seg1_pz;
-        let s6_t016 = fk_seg1_r21 * fk_seg3_py;
-        let s6_t017 = fk_seg1_r20 * fk_seg3_py;
-        let s6_t018 = fk_seg1_r20 * fk_seg1_px;
-        let s6_t019 = fk_seg1_r21 * fk_seg1_px;
-        let s6_t020 = fk_seg1_r01 * fk_seg3_pz;
-        let s6_t021 = fk_seg1_r00 * fk_seg3_pz;
-        let s6_t022 = fk_seg1_r00 * fk_seg1_py;
-        let s6_t023 = fk_seg1_r01 * fk_seg1_py;
-        let s6_t024 = fk_seg1_r11 * fk_seg3_px;
-        let s6_t025 = fk_seg1_r10 * fk_seg3_px;
-        let s6_t026 = s0_t4 * s6_t005;
-        let s6_t027 = s6_t000 * s0_t4;
-        let s6_t028 = fk_seg1_r00 * s6_t026 + fk_seg1_r01 * s6_t027
-            + fk_seg1_r02 * s0_t6;
-        let s6_t029 = fk_seg1_r10 * s6_t026 + fk_seg1_r11 * s6_t027
-            + fk_seg1_r12 * s0_t6;
-        let s6_t030 = fk_seg1_r20 * s6_t026 + fk_seg1_r21 * s6_t027
-            + fk_seg1_r22 * s0_t6;
-        let s6_t031 = s6_t001 * s0_t4;
-        let s6_t032 = s0_t4 * s6_t013;
-        let s6_t033 = 0.000128 * s0_t1 * s3_t01;
-        let s6_t034 = s4_t06 * fk_seg2_r00 + s6_t002 * fk_seg2_r01;
-        let s6_t035 = s4_t06 * fk_seg2_r10 + s6_t002 * fk_seg2_r11;
-        let s6_t036 = s4_t06 * fk_seg2_r20 + s6_t002 * fk_seg2_r21;
-        let s6_t037 = fk_seg2_r10 * fk_seg2_pz;
-        let s6_t038 = fk_seg2_r11 * fk_seg2_pz;
-        let s6_t039 = fk_seg2_r21 * fk_seg3_py;
-        let s6_t040 = fk_seg2_r20 * fk_seg3_py;
-        let s6_t041 = fk_seg2_r20 * fk_seg2_px;
-        let s6_t042 = fk_seg2_r21 * fk_seg2_px;
-        let s6_t043 = fk_seg2_r01 * fk_seg3_pz;
-        let s6_t044 = fk_seg2_r00 * fk_seg3_pz;
-        let s6_t045 = fk_seg2_r00 * fk_seg2_py;
-        let s6_t046 = fk_seg2_r01 * fk_seg2_py;
-        let s6_t047 = fk_seg2_r11 * fk_seg3_px;
-        let s6_t048 = fk_seg2_r10 * fk_seg3_px;
-        let s6_t049 = s6_t002 * s1_t07;
-        let s6_t050 = s1_t07 * s6_t004;
-        let s6_t051 = kappa3 * c_phi3;
-        let s6_t052 = s6_t006 * s6_t051;
-        let s6_t053 = kappa3 * s_phi3;
-        let s6_t054 = s6_t006 * s6_t053;
-        let s6_t055 = -0.0018 * s2_t01;
-        let s6_t056 = s5_t00 * s6_t055;
-        let s6_t057 = s6_t053 * s6_t055;
-        let s6_t058 = s6_t009 * s6_t051;
-        let s6_t059 = s6_t015 + s6_t016;
-        let s6_t060 = s6_t014 + s6_t017;
-        let s6_t061 = s6_t019 + s6_t020;
-        let s6_t062 = s6_t018 + s6_t021;
-        let s6_t063 = s6_t023 + s6_t024;
-        let s6_t064 = s6_t022 + s6_t025;
-        let s6_t065 = s6_t037 + s6_t040;
-        let s6_t066 = s6_t038 + s6_t039;
-        let s6_t067 = s6_t041 + s6_t044;
-        let s6_t068 = s6_t042 + s6_t043;
-        let s6_t069 = s6_t045 + s6_t048;
-        let s6_t070 = s6_t046 + s6_t047;
-        let s6_t071 = fk_seg1_r11 * fk_seg3_pz;
-        let s6_t072 = fk_seg1_r21 * fk_seg1_py;
-        let s6_t073 = fk_seg1_r21 * fk_seg3_px;
-        let s6_t074 = fk_seg1_r01 * fk_seg1_pz;
-        let s6_t075 = fk_seg1_r01 * fk_seg3_py;
-        let s6_t076 = fk_seg1_r11 * fk_seg1_px;
-        let s6_t077 = fk_seg2_r11 * fk_seg3_pz;
-        let s6_t078 = fk_seg2_r21 * fk_seg2_py;
-        let s6_t079 = fk_seg2_r21 * fk_seg3_px;
-        let s6_t080 = fk_seg2_r01 * fk_seg2_pz;
-        let s6_t081 = fk_seg2_r01 * fk_seg3_py;
-        let s6_t082 = fk_seg2_r11 * fk_seg2_px;
-        let s6_t083 = s1_t01 * s4_t09;
-        let s6_t084 = -2.16e-7 * s4_t05;
-        let s6_t085 = -0.000216 * s5_t05;
-        let s6_t086 = sphj2(0.008 * kappa1);
-        let s6_t087 = sphj2(0.003 * kappa2);
-        let s6_t088 = s4_t04 * s4_t04;
-        let s6_t089 = sphj2(0.006 * kappa2);
-        let s6_t090 = sphj2(0.03 * kappa3);
-        let s6_t091 = s5_t04 * s5_t04;
-        let s6_t092 = sphj2(0.06 * kappa3);
-        let s6_t093 = sphj2(0.016 * kappa1);
-        let s6_t094 = c_phi1 * s3_t07 + s3_t12 * s3_t14;
-        let s6_t095 = -0.000256 * s3_t06;
-        let s6_t096 = s1_t02 * s4_t12;
-        let s6_t097 = -0.000128 * s_phi1;
-        let s6_t098 = s4_t00 * s4_t20;
-        let s6_t099 = -3.24e-10 * s6_t098;
-        let s6_t100 = c_phi2 * s6_t099;
-        let s6_t101 = s6_t083 + s6_t100;
-        let s6_t102 = s5_t00 * s5_t16;
-        let s6_t103 = -3.24e-6 * s6_t102;
-        let s6_t104 = c_phi3 * s6_t009 + c_phi3 * s6_t103;
-        let s6_t105 = fk_seg2_r00 * s4_t14 + fk_seg2_r01 * s4_t15 + fk_seg2_r02 * s1_t04;
-        let s6_t106 = fk_seg2_r10 * s4_t14 + fk_seg2_r11 * s4_t15 + fk_seg2_r12 * s1_t04;
-        let s6_t107 = fk_seg2_r20 * s4_t14 + fk_seg2_r21 * s4_t15 + fk_seg2_r22 * s1_t04;
-        let s6_t108 = s0_t2 * s6_t005;
-        let s6_t109 = s1_t01 * -1.8e-5 * s_phi2;
-        let s6_t110 = 1.048576e-12 * s6_t007;
-        let s6_t111 = -4.9152e-8 * kappa1;
-        let s6_t112 = s_phi1 * s3_t13;
-        let s6_t113 = fk_seg1_r10 * s6_t013 + fk_seg1_r11 * s6_t005;
-        let s6_t114 = fk_seg1_r21 * s6_t005 + fk_seg1_r20 * s6_t013;
-        let s6_t115 = s3_t01 * s3_t05;
-        let s6_t116 = 4.096e-6 * s6_t115;
-        let s6_t117 = c_phi1 * s6_t116;
-        let s6_t118 = -4.096e-6 * s6_t115;
-        let s6_t119 = s6_t007 * s3_t13;
-        let s6_t120 = 1.6384e-8 * s6_t119;
-        let s6_t121 = fk_seg1_r12 * s6_t120;
-        let s6_t122 = fk_seg1_r12 * s6_t095;
-        let s6_t123 = fk_seg1_r22 * s6_t120;
-        let s6_t124 = fk_seg1_r22 * s6_t095;
-        let s6_t125 = fk_seg1_r12 * s6_t033 + fk_seg1_r10 * s6_t031
-            + fk_seg1_r11 * s6_t032;
-        let s6_t126 = fk_seg1_r22 * s6_t033 + fk_seg1_r21 * s6_t032
-            + fk_seg1_r20 * s6_t031;
-        let s6_t127 = 2.916e-15 * s6_t008;
-        let s6_t128 = c_phi2 * s6_t127;
-        let s6_t129 = s1_t00 * s6_t087;
-        let s6_t130 = s_phi2 * s6_t127;
-        let s6_t131 = s4_t20 * -9.72e-10 * kappa2;
-        let s6_t132 = s6_t098 * 3.24e-10 * s_phi2;
-        let s6_t133 = kappa2 * s6_t084;
-        let s6_t134 = fk_seg2_r10 * s6_t004 + fk_seg2_r11 * s4_t12;
-        let s6_t135 = fk_seg2_r21 * s4_t12 + fk_seg2_r20 * s6_t004;
-        let s6_t136 = 2.16e-7 * s4_t25;
-        let s6_t137 = c_phi2 * s6_t136;
-        let s6_t138 = -2.16e-7 * s4_t25;
-        let s6_t139 = s6_t008 * s4_t20;
-        let s6_t140 = 3.24e-10 * s6_t139;
-        let s6_t141 = fk_seg2_r12 * s6_t140;
-        let s6_t142 = fk_seg2_r12 * s4_t24;
-        let s6_t143 = fk_seg2_r22 * s6_t140;
-        let s6_t144 = fk_seg2_r22 * s4_t24;
-        let s6_t145 = s4_t08 * -1.8e-5 * c_phi2;
-        let s6_t146 = 1.8e-5 * s4_t03;
-        let s6_t147 = fk_seg2_r10 * s6_t049 + fk_seg2_r11 * s6_t050
-            + fk_seg2_r12 * s6_t146;
-        let s6_t148 = fk_seg2_r22 * s6_t146 + fk_seg2_r21 * s6_t050
-            + fk_seg2_r20 * s6_t049;
-        let s6_t149 = 2.916e-9 * kappa3 * kappa3 * kappa3;
-        let s6_t150 = c_phi3 * s6_t149;
-        let s6_t151 = s2_t00 * s6_t090;
-        let s6_t152 = s_phi3 * s6_t149;
-        let s6_t153 = -9.72e-6 * s5_t16;
-        let s6_t154 = kappa3 * s6_t085;
-        let s6_t155 = s6_t051 * s6_t055;
-        let s6_t156 = fk_seg1_r01 * s6_t005 + fk_seg1_r00 * s6_t013;
-        let s6_t157 = fk_seg1_r02 * s6_t120;
-        let s6_t158 = fk_seg1_r02 * s6_t095;
-        let s6_t159 = fk_seg1_r02 * s6_t033 + fk_seg1_r01 * s6_t032
-            + fk_seg1_r00 * s6_t031;
-        let s6_t160 = fk_seg2_r01 * s4_t12 + fk_seg2_r00 * s6_t004;
-        let s6_t161 = fk_seg2_r02 * s6_t140;
-        let s6_t162 = fk_seg2_r02 * s4_t24;
-        let s6_t163 = fk_seg2_r02 * s6_t146 + fk_seg2_r01 * s6_t050
-            + fk_seg2_r00 * s6_t049;
-        let s6_t164 = 0.000216 * s5_t23;
-        let s6_t165 = s2_t03 * s6_t053;
-        let s6_t166 = s0_t1 * s6_t097 + 1.6384e-8 * s3_t01 * s6_t112;
-        let s6_t167 = (fk_seg1_r00 * s6_t109 + fk_seg1_r01 * s6_t083)
-            + (fk_seg1_r00 * s6_t132 + fk_seg1_r01 * s6_t100);
-        let s6_t168 = (fk_seg1_r10 * s6_t109 + fk_seg1_r11 * s6_t083)
-            + (fk_seg1_r10 * s6_t132 + fk_seg1_r11 * s6_t100);
-        let s6_t169 = (fk_seg1_r20 * s6_t109 + fk_seg1_r21 * s6_t083)
-            + (fk_seg1_r20 * s6_t132 + fk_seg1_r21 * s6_t100);
-        let s6_t170 = s_phi2 * (1.8e-5 * s1_t01 + s6_t099);
-        let s6_t171 = s_phi3 * (s6_t009 + s6_t103);
-        let s6_t172 = s3_t04 * s3_t04 + s0_t0 * s6_t086;
-        let s6_t173 = s6_t071 + s6_t072;
-        let s6_t174 = fk_seg1_r10 * fk_seg3_pz + fk_seg1_r20 * fk_seg1_py;
-        let s6_t175 = s6_t088 * s6_t128 + s6_t128 * s6_t129 + c_phi2 * s6_t131;
-        let s6_t176 = s6_t088 * s6_t130 + s6_t129 * s6_t130 + s_phi2 * s6_t131;
-        let s6_t177 = s6_t084 + 7.776e-12 * s4_t00 * s6_t089;
-        let s6_t178 = s6_t077 + s6_t078;
-        let s6_t179 = fk_seg2_r10 * fk_seg3_pz + fk_seg2_r20 * fk_seg2_py;
-        let s6_t180 = s6_t091 * s6_t150 + s6_t150 * s6_t151 + s6_t051 * s6_t153;
-        let s6_t181 = s6_t091 * s6_t152 + s6_t151 * s6_t152 + s6_t053 * s6_t153;
-        let s6_t182 = s6_t085 + 7.776e-7 * s5_t00 * s6_t092;
-        let s6_t183 = s_phi3 * s6_t055 + s6_t102 * 3.24e-6 * s_phi3;
-        let s6_t184 = fk_seg2_r00 * s6_t183 + fk_seg2_r01 * s6_t104;
-        let s6_t185 = s6_t073 + s6_t074;
-        let s6_t186 = fk_seg1_r20 * fk_seg3_px + fk_seg1_r00 * fk_seg1_pz;
-        let s6_t187 = s6_t079 + s6_t080;
-        let s6_t188 = fk_seg2_r20 * fk_seg3_px + fk_seg2_r00 * fk_seg2_pz;
-        let s6_t189 = fk_seg2_r10 * s6_t183 + fk_seg2_r11 * s6_t104;
-        let s6_t190 = s6_t075 + s6_t076;
-        let s6_t191 = fk_seg1_r00 * fk_seg3_py + fk_seg1_r10 * fk_seg1_px;
-        let s6_t192 = s6_t121 + s6_t122;
-        let s6_t193 = s6_t157 + s6_t158;
-        let s6_t194 = s0_t2 * s6_t001 + c_phi1 * s6_t118;
-        let s6_t195 = s0_t2 * s6_t013 + s_phi1 * s6_t118;
-        let s6_t196 = s0_t2 * s6_t000 + s_phi1 * s6_t116;
-        let s6_t197 = 0.000256 * s3_t06 - 1.6384e-8 * s6_t119;
-        let s6_t198 = s6_t081 + s6_t082;
-        let s6_t199 = fk_seg2_r00 * fk_seg3_py + fk_seg2_r10 * fk_seg2_px;
-        let s6_t200 = fk_seg2_r20 * s6_t183 + fk_seg2_r21 * s6_t104;
-        let s6_t201 = s6_t108 + s6_t117;
-        let s6_t202 = s6_t096 + s6_t137;
-        let s6_t203 = s1_t02 * s4_t06 + s_phi2 * s6_t136;
-        let s6_t204 = c_phi3 * s6_t006 + c_phi3 * s6_t164;
-        let s6_t205 = s_phi3 * s6_t006 + s_phi3 * s6_t164;
-        let s6_t206 = s6_t123 + s6_t124;
-        let s6_t207 = s6_t143 + s6_t144;
-        let s6_t208 = s6_t141 + s6_t142;
-        let s6_t209 = s1_t02 * s6_t002 + c_phi2 * s6_t138;
-        let s6_t210 = s1_t02 * s6_t004 + s_phi2 * s6_t138;
-        let s6_t211 = 3.6e-5 * s4_t08 - 3.24e-10 * s6_t139;
-        let s6_t212 = s6_t161 + s6_t162;
+        let s6_t000 = s_phi1 * s0_t1;
+        let s6_t001 = kappa1 * kappa1 * kappa1;
+        let s6_t002 = kappa2 * kappa2 * kappa2;
+        let s6_t003 = kappa3 * kappa3 * kappa3;
+        let s6_t004 = -fk_seg3_px;
+        let s6_t005 = -fk_seg3_py;
+        let s6_t006 = -fk_seg3_pz;
+        let s6_t007 = 0.000128 * s0_t1 * s3_t00;
+        let s6_t008 = -2.16e-7 * kappa2 * s4_t04;
+        let s6_t009 = -0.000216 * kappa3 * s5_t04;
+        let s6_t010 = c_phi1 * fk_seg1_r01 - s_phi1 * fk_seg1_r00;
+        let s6_t011 = 0.016 * s6_t010;
+        let s6_t012 = c_phi1 * fk_seg1_r11 - s_phi1 * fk_seg1_r10;
+        let s6_t013 = 0.016 * s6_t012;
+        let s6_t014 = c_phi1 * fk_seg1_r21 - s_phi1 * fk_seg1_r20;
+        let s6_t015 = 0.016 * s6_t014;
+        let s6_t016 = fk_seg1_py + s6_t005;
+        let s6_t017 = fk_seg1_pz + s6_t006;
+        let s6_t018 = fk_seg1_px + s6_t004;
+        let s6_t019 = c_phi2 * fk_seg2_r01 - s_phi2 * fk_seg2_r00;
+        let s6_t020 = 0.006 * s6_t019;
+        let s6_t021 = c_phi2 * fk_seg2_r11 - s_phi2 * fk_seg2_r10;
+        let s6_t022 = 0.006 * s6_t021;
+        let s6_t023 = c_phi2 * fk_seg2_r21 - s_phi2 * fk_seg2_r20;
+        let s6_t024 = 0.006 * s6_t023;
+        let s6_t025 = fk_seg2_py + s6_t005;
+        let s6_t026 = fk_seg2_pz + s6_t006;
+        let s6_t027 = fk_seg2_px + s6_t004;
+        let s6_t028 = fk_seg1_r11 * s6_t017 - fk_seg1_r21 * s6_t016;
+        let s6_t029 = fk_seg1_r10 * s6_t017 - fk_seg1_r20 * s6_t016;
+        let s6_t030 = fk_seg1_r01 * s6_t017 - fk_seg1_r21 * s6_t018;
+        let s6_t031 = fk_seg1_r00 * s6_t017 - fk_seg1_r20 * s6_t018;
+        let s6_t032 = fk_seg1_r01 * s6_t016 - fk_seg1_r11 * s6_t018;
+        let s6_t033 = fk_seg1_r00 * s6_t016 - fk_seg1_r10 * s6_t018;
+        let s6_t034 = c_phi1 * fk_seg1_r00 + s_phi1 * fk_seg1_r01;
+        let s6_t035 = s0_t2 * s6_t034;
+        let s6_t036 = c_phi1 * fk_seg1_r10 + s_phi1 * fk_seg1_r11;
+        let s6_t037 = s0_t2 * s6_t036;
+        let s6_t038 = c_phi1 * fk_seg1_r20 + s_phi1 * fk_seg1_r21;
+        let s6_t039 = s0_t2 * s6_t038;
+        let s6_t040 = c_phi1 * s6_t033 + s_phi1 * s6_t032;
+        let s6_t041 = fk_seg1_r02 * s6_t016 - fk_seg1_r12 * s6_t018;
+        let s6_t042 = c_phi1 * s6_t029 + s_phi1 * s6_t028;
+        let s6_t043 = fk_seg1_r12 * s6_t017 - fk_seg1_r22 * s6_t016;
+        let s6_t044 = c_phi1 * s6_t031 + s_phi1 * s6_t030;
+        let s6_t045 = fk_seg1_r02 * s6_t017 - fk_seg1_r22 * s6_t018;
+        let s6_t046 = fk_seg2_r11 * s6_t026 - fk_seg2_r21 * s6_t025;
+        let s6_t047 = fk_seg2_r10 * s6_t026 - fk_seg2_r20 * s6_t025;
+        let s6_t048 = fk_seg2_r01 * s6_t026 - fk_seg2_r21 * s6_t027;
+        let s6_t049 = fk_seg2_r00 * s6_t026 - fk_seg2_r20 * s6_t027;
+        let s6_t050 = fk_seg2_r01 * s6_t025 - fk_seg2_r11 * s6_t027;
+        let s6_t051 = fk_seg2_r00 * s6_t025 - fk_seg2_r10 * s6_t027;
+        let s6_t052 = c_phi2 * fk_seg2_r00 + s_phi2 * fk_seg2_r01;
+        let s6_t053 = s1_t02 * s6_t052;
+        let s6_t054 = c_phi2 * fk_seg2_r10 + s_phi2 * fk_seg2_r11;
+        let s6_t055 = s1_t02 * s6_t054;
+        let s6_t056 = c_phi2 * fk_seg2_r20 + s_phi2 * fk_seg2_r21;
+        let s6_t057 = s1_t02 * s6_t056;
+        let s6_t058 = c_phi2 * s6_t047 + s_phi2 * s6_t046;
+        let s6_t059 = fk_seg2_r12 * s6_t026 - fk_seg2_r22 * s6_t025;
+        let s6_t060 = c_phi2 * s6_t049 + s_phi2 * s6_t048;
+        let s6_t061 = fk_seg2_r02 * s6_t026 - fk_seg2_r22 * s6_t027;
+        let s6_t062 = c_phi2 * s6_t051 + s_phi2 * s6_t050;
+        let s6_t063 = fk_seg2_r02 * s6_t025 - fk_seg2_r12 * s6_t027;
+        let s6_t064 = c_phi3 * fk_seg3_r00 + s_phi3 * fk_seg3_r01;
+        let s6_t065 = c_phi3 * fk_seg3_r10 + s_phi3 * fk_seg3_r11;
+        let s6_t066 = c_phi3 * fk_seg3_r20 + s_phi3 * fk_seg3_r21;
+        let s6_t067 = s4_t03 * s1_t00 * s4_t00;
+        let s6_t068 = sphj2(0.008 * kappa1);
+        let s6_t069 = sphj2(0.003 * kappa2);
+        let s6_t070 = s4_t03 * s4_t03;
+        let s6_t071 = sphj2(0.006 * kappa2);
+        let s6_t072 = sphj2(0.03 * kappa3);
+        let s6_t073 = s5_t03 * s5_t03;
+        let s6_t074 = sphj2(0.06 * kappa3);
+        let s6_t075 = sphj2(0.016 * kappa1);
+        let s6_t076 = s4_t12 + 7.776e-12 * s4_t00 * s6_t071;
+        let s6_t077 = s5_t11 + 7.776e-7 * s5_t00 * s6_t074;
+        let s6_t078 = s_phi1 * s6_t017;
+        let s6_t079 = c_phi1 * s6_t016;
+        let s6_t080 = s0_t2 * s6_t017;
+        let s6_t081 = kappa1 * 0.016 * c_phi1 * s6_t080;
+        let s6_t082 = kappa1 * 0.016 * s_phi1 * s6_t080;
+        let s6_t083 = s0_t1 * 0.000128 * s3_t00 * s6_t017;
+        let s6_t084 = kappa1 * 0.016 * s6_t037;
+        let s6_t085 = kappa1 * 0.016 * s6_t039;
+        let s6_t086 = 2.916e-15 * s1_t08;
+        let s6_t087 = s_phi2 * s6_t026;
+        let s6_t088 = c_phi2 * s6_t025;
+        let s6_t089 = s1_t02 * s6_t026;
+        let s6_t090 = kappa2 * 0.006 * c_phi2 * s6_t089;
+        let s6_t091 = kappa2 * 0.006 * s_phi2 * s6_t089;
+        let s6_t092 = s1_t01 * 1.8e-5 * s4_t00 * s6_t026;
+        let s6_t093 = kappa2 * 0.006 * s6_t055;
+        let s6_t094 = kappa2 * 0.006 * s6_t057;
+        let s6_t095 = 2.916e-9 * s2_t08;
+        let s6_t096 = c_phi1 * s6_t017;
+        let s6_t097 = s_phi1 * s6_t018;
+        let s6_t098 = s0_t2 * s6_t018;
+        let s6_t099 = kappa1 * 0.016 * c_phi1 * s6_t098;
+        let s6_t100 = kappa1 * 0.016 * s_phi1 * s6_t098;
+        let s6_t101 = s0_t1 * 0.000128 * s3_t00 * s6_t018;
+        let s6_t102 = kappa1 * 0.016 * s6_t035;
+        let s6_t103 = 2.916e-15 * s1_t09;
+        let s6_t104 = c_phi2 * s6_t026;
+        let s6_t105 = s_phi2 * s6_t027;
+        let s6_t106 = s1_t02 * s6_t027;
+        let s6_t107 = kappa2 * 0.006 * c_phi2 * s6_t106;
+        let s6_t108 = kappa2 * 0.006 * s_phi2 * s6_t106;
+        let s6_t109 = s1_t01 * 1.8e-5 * s4_t00 * s6_t027;
+        let s6_t110 = kappa2 * 0.006 * s6_t053;
+        let s6_t111 = 2.916e-9 * s2_t09;
+        let s6_t112 = s_phi1 * s6_t016;
+        let s6_t113 = c_phi1 * s6_t018;
+        let s6_t114 = s0_t2 * s6_t016;
+        let s6_t115 = kappa1 * 0.016 * c_phi1 * s6_t114;
+        let s6_t116 = kappa1 * 0.016 * s_phi1 * s6_t114;
+        let s6_t117 = s0_t1 * 0.000128 * s3_t00 * s6_t016;
+        let s6_t118 = 2.916e-15 * s1_t10;
+        let s6_t119 = s_phi2 * s6_t025;
+        let s6_t120 = c_phi2 * s6_t027;
+        let s6_t121 = s1_t02 * s6_t025;
+        let s6_t122 = kappa2 * 0.006 * c_phi2 * s6_t121;
+        let s6_t123 = kappa2 * 0.006 * s_phi2 * s6_t121;
+        let s6_t124 = s1_t01 * 1.8e-5 * s4_t00 * s6_t025;
+        let s6_t125 = 2.916e-9 * s2_t10;
+        let s6_t126 = s3_t03 * s0_t0 * s3_t00;
+        let s6_t127 = -1.8e-5 * s_phi2 * s1_t01;
+        let s6_t128 = 1.8e-5 * c_phi2 * s1_t01;
+        let s6_t129 = s6_t067 * 3.24e-10 * s_phi2;
+        let s6_t130 = s6_t067 * -3.24e-10 * c_phi2;
+        let s6_t131 = fk_seg1_r12 * s6_t007 + s6_t084;
+        let s6_t132 = fk_seg1_r22 * s6_t007 + s6_t085;
+        let s6_t133 = fk_seg2_r12 * s1_t11 + s6_t093;
+        let s6_t134 = fk_seg2_r22 * s1_t11 + s6_t094;
+        let s6_t135 = fk_seg1_r02 * s6_t007 + s6_t102;
+        let s6_t136 = fk_seg2_r02 * s1_t11 + s6_t110;
+        let s6_t137 = (fk_seg1_r00 * s6_t127 + fk_seg1_r01 * s6_t128)
+            + (fk_seg1_r00 * s6_t129 + fk_seg1_r01 * s6_t130);
+        let s6_t138 = 0.000128 * s3_t04 - 1.6384e-8 * c_phi1 * s6_t126;
+        let s6_t139 = (fk_seg1_r10 * s6_t127 + fk_seg1_r11 * s6_t128)
+            + (fk_seg1_r10 * s6_t129 + fk_seg1_r11 * s6_t130);
+        let s6_t140 = (fk_seg1_r20 * s6_t127 + fk_seg1_r21 * s6_t128)
+            + (fk_seg1_r20 * s6_t129 + fk_seg1_r21 * s6_t130);
+        let s6_t141 = -0.016 * s6_t012;
+        let s6_t142 = -0.016 * s6_t014;
+        let s6_t143 = -0.006 * s6_t021;
+        let s6_t144 = -0.006 * s6_t023;
+        let s6_t145 = -0.016 * s6_t010;
+        let s6_t146 = -0.006 * s6_t019;
+        let s6_t147 = -c_phi2 * s4_t23;
+        let s6_t148 = -s_phi2 * s4_t23;
+        let s6_t149 = -c_phi3 * s5_t23;
+        let s6_t150 = -s_phi3 * s5_t23;
+        let s6_t151 = s_phi3 * fk_seg2_r00 * s5_t23 - c_phi3 * fk_seg2_r01 * s5_t23;
+        let s6_t152 = s_phi3 * fk_seg2_r10 * s5_t23 - c_phi3 * fk_seg2_r11 * s5_t23;
+        let s6_t153 = s_phi3 * fk_seg2_r20 * s5_t23 - c_phi3 * fk_seg2_r21 * s5_t23;
+        let s6_t154 = fk_seg1_r02 * s0_t6 - s6_t102;
+        let s6_t155 = fk_seg1_r12 * s0_t6 - s6_t084;
+        let s6_t156 = fk_seg1_r22 * s0_t6 - s6_t085;
+        let s6_t157 = fk_seg2_r02 * s1_t05 - s6_t110;
+        let s6_t158 = fk_seg2_r12 * s1_t05 - s6_t093;
+        let s6_t159 = fk_seg2_r22 * s1_t05 - s6_t094;
+        let s6_t160 = -1.048576e-12 * s6_t001;
+        let s6_t161 = s3_t03 * s3_t03 * s6_t160
+            + s0_t0 * (4.9152e-8 * kappa1 * s3_t03 + s6_t068 * s6_t160);
+        let s6_t162 = 1.6384e-8 * s_phi1 * s6_t126 - 0.000128 * s6_t000;
         [
-            kappa3_d
-                * (dt_fk_seg2_r00 * s6_t104 + dt_fk_seg2_r02 * s6_t154
-                    + kappa3_d
-                        * (fk_seg2_r00 * s6_t180 + fk_seg2_r01 * s6_t181
-                            + fk_seg2_r02 * s6_t182) + phi3_d * s6_t184
-                    + dt_fk_seg2_r01 * s6_t171)
-                + phi3_d
-                    * (phi3_d * (fk_seg2_r00 * s6_t155 + fk_seg2_r01 * s6_t057)
-                        + s6_t057 * dt_fk_seg2_r00 + s6_t058 * dt_fk_seg2_r01
-                        + kappa3_d * s6_t184)
+            phi3_d
+                * (kappa3 * s2_t01 * 0.0018
+                    * (c_phi3 * dt_fk_seg2_r01 - s_phi3 * dt_fk_seg2_r00)
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t08 + kappa3_d * s6_t151)
+                + kappa3_d
+                    * (kappa3_d
+                        * (fk_seg2_r02 * s6_t077 + s6_t003 * s6_t073 * s6_t095
+                            - s2_t00
+                                * (kappa3 * s5_t03 * 9.72e-6 * s2_t08
+                                    - s6_t003 * s6_t072 * s6_t095)) + phi3_d * s6_t151
+                        + dt_fk_seg2_r00 * s6_t149 + dt_fk_seg2_r01 * s6_t150
+                        + s6_t009 * dt_fk_seg2_r02)
                 + kappa1_d
-                    * (dt_fk_seg1_r10 * (s6_t000 * fk_seg3_pz + fk_seg1_pz * s6_t013)
-                        + dt_fk_seg1_r11 * (s6_t001 * fk_seg3_pz + fk_seg1_pz * s6_t005)
-                        + dt_fk_seg1_r20 * (s6_t000 * fk_seg1_py + fk_seg3_py * s6_t013)
-                        + dt_fk_seg1_r21 * (s6_t001 * fk_seg1_py + s6_t005 * fk_seg3_py)
-                        + s6_t012 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t113
-                        + dt_fk_seg3_py * s6_t114 + s6_t011 * dt_fk_seg3_pz
-                        + kappa1_d
-                            * (c_phi1 * s3_t13 * s6_t111 + c_phi1 * s6_t110 * s6_t172)
-                        + phi1_d
-                            * (s6_t166 + s6_t000 * s6_t173 + s6_t001 * s6_t060
-                                + s6_t005 * s6_t174 + s6_t013 * s6_t059))
+                    * (dt_fk_seg1_r10 * 0.016 * s6_t078
+                        + dt_fk_seg1_r21 * 0.016 * s6_t079 + s6_t015 * dt_fk_seg1_py
+                        + s6_t013 * dt_fk_seg3_pz + dt_fk_seg1_r11 * -0.016 * s6_t096
+                        + dt_fk_seg1_r20 * -0.016 * s6_t112 + dt_fk_seg1_pz * s6_t141
+                        + dt_fk_seg3_py * s6_t142 + kappa1_d * -c_phi1 * s6_t161
+                        + phi1_d * (0.016 * s6_t042 + s6_t162))
                 + phi1_d
-                    * (dt_fk_seg1_r10 * (fk_seg3_pz * s6_t026 + fk_seg1_pz * s6_t031)
-                        + dt_fk_seg1_r11 * (fk_seg3_pz * s6_t027 + fk_seg1_pz * s6_t032)
-                        + dt_fk_seg1_r12 * (s0_t6 * fk_seg3_pz + fk_seg1_pz * s6_t033)
-                        + dt_fk_seg1_r20 * (fk_seg1_py * s6_t026 + fk_seg3_py * s6_t031)
-                        + dt_fk_seg1_r21 * (fk_seg1_py * s6_t027 + fk_seg3_py * s6_t032)
-                        + dt_fk_seg1_r22 * (fk_seg1_py * s0_t6 + fk_seg3_py * s6_t033)
-                        + s6_t030 * dt_fk_seg1_py + dt_fk_seg1_pz * s6_t125
-                        + dt_fk_seg3_py * s6_t126 + s6_t029 * dt_fk_seg3_pz
-                        + phi1_d
-                            * (s6_t026 * s6_t173 - 0.000128 * c_phi1 * s3_t06
-                                + s6_t027 * s6_t060 + s6_t031 * s6_t059 + s6_t032 * s6_t174)
+                    * (dt_fk_seg1_r10 * s6_t081 + dt_fk_seg1_r11 * s6_t082
+                        + dt_fk_seg1_r12 * s6_t083 + dt_fk_seg1_pz * s6_t131
+                        + dt_fk_seg3_py * s6_t132
+                        + phi1_d * kappa1
+                            * (0.016 * s0_t2 * (c_phi1 * s6_t028 - s_phi1 * s6_t029)
+                                - 0.000128 * s3_t04) + dt_fk_seg1_r20 * -s6_t115
+                        + dt_fk_seg1_r21 * -s6_t116 + dt_fk_seg1_r22 * -s6_t117
+                        + dt_fk_seg1_py * s6_t156 + dt_fk_seg3_pz * s6_t155
                         + kappa1_d
-                            * (s6_t166 + fk_seg1_py * s6_t206 + fk_seg3_pz * s6_t192
-                                + s6_t014 * s6_t194 + s6_t015 * s6_t195 + s6_t016 * s6_t195
-                                + s6_t017 * s6_t194 + s6_t071 * s6_t196 + s6_t072 * s6_t196
-                                + fk_seg1_r12 * fk_seg1_pz * s6_t197
-                                + fk_seg1_r22 * fk_seg3_py * s6_t197 + s6_t108 * s6_t174
-                                + s6_t117 * s6_t174))
-                + kappa2_d
-                    * (dt_fk_seg1_r00 * s6_t101 + dt_fk_seg1_r02 * s6_t133
-                        + dt_fk_seg2_r10 * (s4_t06 * fk_seg3_pz + fk_seg2_pz * s6_t004)
-                        + dt_fk_seg2_r11 * (s6_t002 * fk_seg3_pz + fk_seg2_pz * s4_t12)
-                        + dt_fk_seg2_r20 * (s4_t06 * fk_seg2_py + s6_t004 * fk_seg3_py)
-                        + dt_fk_seg2_r21 * (s6_t002 * fk_seg2_py + fk_seg3_py * s4_t12)
-                        + s6_t036 * dt_fk_seg2_py + dt_fk_seg2_pz * s6_t134
-                        + dt_fk_seg3_py * s6_t135 + s6_t035 * dt_fk_seg3_pz
-                        + kappa2_d
-                            * (fk_seg1_r00 * s6_t175 + fk_seg1_r01 * s6_t176
-                                + fk_seg1_r02 * s6_t177) + dt_fk_seg1_r01 * s6_t170
-                        + phi2_d
-                            * (s6_t167 + s4_t06 * s6_t178 + s6_t002 * s6_t065
-                                + s6_t004 * s6_t066 + s4_t12 * s6_t179))
+                            * (0.016 * s0_t2 * s6_t042
+                                - s3_t00 * s3_t05 * 4.096e-6 * s6_t042
+                                + kappa1 * s0_t1 * 0.000256 * s6_t043
+                                - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t043 + s6_t162))
                 + phi2_d
-                    * (dt_fk_seg1_r00 * s4_t22 + s4_t16 * dt_fk_seg1_r01
-                        + dt_fk_seg2_r10 * (fk_seg3_pz * s4_t14 + fk_seg2_pz * s6_t049)
-                        + dt_fk_seg2_r11 * (fk_seg3_pz * s4_t15 + fk_seg2_pz * s6_t050)
-                        + dt_fk_seg2_r12 * (s1_t04 * fk_seg3_pz + fk_seg2_pz * s6_t146)
-                        + dt_fk_seg2_r20 * (fk_seg2_py * s4_t14 + fk_seg3_py * s6_t049)
-                        + dt_fk_seg2_r21 * (fk_seg2_py * s4_t15 + fk_seg3_py * s6_t050)
-                        + dt_fk_seg2_r22 * (fk_seg2_py * s1_t04 + fk_seg3_py * s6_t146)
-                        + dt_fk_seg2_py * s6_t107 + dt_fk_seg2_pz * s6_t147
-                        + dt_fk_seg3_py * s6_t148 + dt_fk_seg3_pz * s6_t106
-                        + phi2_d
-                            * (fk_seg1_r00 * s6_t145 + fk_seg1_r01 * s4_t22
-                                + s4_t14 * s6_t178 + s4_t15 * s6_t065 + s6_t049 * s6_t066
-                                + s6_t050 * s6_t179)
+                    * (dt_fk_seg2_r10 * s6_t090 + dt_fk_seg2_r11 * s6_t091
+                        + dt_fk_seg2_r12 * s6_t092
+                        + kappa2 * s1_t01 * 1.8e-5
+                            * (c_phi2 * dt_fk_seg1_r01 - s_phi2 * dt_fk_seg1_r00)
+                        + dt_fk_seg2_pz * s6_t133 + dt_fk_seg3_py * s6_t134
+                        + phi2_d * kappa2
+                            * (0.006 * s1_t02 * (c_phi2 * s6_t046 - s_phi2 * s6_t047)
+                                - s1_t01 * 1.8e-5 * s1_t08) + dt_fk_seg2_r20 * -s6_t122
+                        + dt_fk_seg2_r21 * -s6_t123 + dt_fk_seg2_r22 * -s6_t124
+                        + dt_fk_seg2_py * s6_t159 + dt_fk_seg3_pz * s6_t158
                         + kappa2_d
-                            * (s6_t167 + fk_seg2_py * s6_t207 + fk_seg3_pz * s6_t208
-                                + s6_t037 * s6_t209 + s6_t038 * s6_t210 + s6_t039 * s6_t210
-                                + s6_t040 * s6_t209 + s6_t077 * s6_t203 + s6_t078 * s6_t203
-                                + fk_seg2_r12 * fk_seg2_pz * s6_t211
-                                + fk_seg2_r22 * fk_seg3_py * s6_t211 + s6_t096 * s6_t179
-                                + s6_t137 * s6_t179)),
-            kappa3_d
-                * (dt_fk_seg2_r10 * s6_t104 + dt_fk_seg2_r12 * s6_t154
-                    + kappa3_d
-                        * (fk_seg2_r10 * s6_t180 + fk_seg2_r11 * s6_t181
-                            + fk_seg2_r12 * s6_t182) + phi3_d * s6_t189
-                    + dt_fk_seg2_r11 * s6_t171)
-                + phi3_d
-                    * (phi3_d * (fk_seg2_r10 * s6_t155 + fk_seg2_r11 * s6_t057)
-                        + s6_t057 * dt_fk_seg2_r10 + s6_t058 * dt_fk_seg2_r11
-                        + kappa3_d * s6_t189)
+                            * (0.006 * s1_t02 * s6_t058 + s6_t137
+                                - s4_t00 * s4_t04 * 2.16e-7 * s6_t058
+                                + kappa2 * s1_t01 * 3.6e-5 * s6_t059
+                                - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t059))
                 + kappa2_d
-                    * (dt_fk_seg1_r10 * s6_t101 + dt_fk_seg1_r12 * s6_t133
-                        + dt_fk_seg2_r00 * (s4_t06 * fk_seg2_pz + s6_t004 * fk_seg3_pz)
-                        + dt_fk_seg2_r01 * (s6_t002 * fk_seg2_pz + fk_seg3_pz * s4_t12)
-                        + dt_fk_seg2_r20 * (s4_t06 * fk_seg3_px + fk_seg2_px * s6_t004)
-                        + dt_fk_seg2_r21 * (s6_t002 * fk_seg3_px + fk_seg2_px * s4_t12)
-                        + dt_fk_seg2_px * s6_t135 + s6_t034 * dt_fk_seg2_pz
-                        + s6_t036 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t160
+                    * (dt_fk_seg2_r10 * 0.006 * s6_t087
+                        + dt_fk_seg2_r21 * 0.006 * s6_t088 + s6_t024 * dt_fk_seg2_py
+                        + s6_t022 * dt_fk_seg3_pz
                         + kappa2_d
-                            * (fk_seg1_r10 * s6_t175 + fk_seg1_r11 * s6_t176
-                                + fk_seg1_r12 * s6_t177) + dt_fk_seg1_r11 * s6_t170
-                        + phi2_d
-                            * (s6_t168 + s4_t06 * s6_t187 + s6_t002 * s6_t067
-                                + s6_t004 * s6_t068 + s4_t12 * s6_t188))
-                + phi2_d
-                    * (dt_fk_seg1_r10 * s4_t22 + s4_t16 * dt_fk_seg1_r11
-                        + dt_fk_seg2_r00 * (fk_seg2_pz * s4_t14 + fk_seg3_pz * s6_t049)
-                        + dt_fk_seg2_r01 * (fk_seg2_pz * s4_t15 + fk_seg3_pz * s6_t050)
-                        + dt_fk_seg2_r02 * (fk_seg2_pz * s1_t04 + fk_seg3_pz * s6_t146)
-                        + dt_fk_seg2_r20 * (fk_seg3_px * s4_t14 + fk_seg2_px * s6_t049)
-                        + dt_fk_seg2_r21 * (fk_seg3_px * s4_t15 + fk_seg2_px * s6_t050)
-                        + dt_fk_seg2_r22 * (s1_t04 * fk_seg3_px + fk_seg2_px * s6_t146)
-                        + dt_fk_seg2_px * s6_t148 + dt_fk_seg2_pz * s6_t105
-                        + dt_fk_seg3_px * s6_t107 + dt_fk_seg3_pz * s6_t163
-                        + phi2_d
-                            * (fk_seg1_r10 * s6_t145 + fk_seg1_r11 * s4_t22
-                                + s4_t14 * s6_t187 + s4_t15 * s6_t067 + s6_t049 * s6_t068
-                                + s6_t050 * s6_t188)
-                        + kappa2_d
-                            * (s6_t168 + fk_seg2_pz * s6_t212 + fk_seg3_px * s6_t207
-                                + s6_t041 * s6_t209 + s6_t042 * s6_t210 + s6_t043 * s6_t210
-                                + s6_t044 * s6_t209 + s6_t079 * s6_t203 + s6_t080 * s6_t203
-                                + fk_seg2_r22 * fk_seg2_px * s6_t211
-                                + fk_seg2_r02 * fk_seg3_pz * s6_t211 + s6_t096 * s6_t188
-                                + s6_t137 * s6_t188))
+                            * (fk_seg1_r02 * s6_t076 + s6_t002 * s6_t070 * s6_t086
+                                - s1_t00
+                                    * (kappa2 * s4_t03 * 9.72e-10 * s1_t08
+                                        - s6_t002 * s6_t069 * s6_t086))
+                        + dt_fk_seg2_r11 * -0.006 * s6_t104
+                        + dt_fk_seg2_r20 * -0.006 * s6_t119 + dt_fk_seg2_pz * s6_t143
+                        + dt_fk_seg3_py * s6_t144 + dt_fk_seg1_r00 * s6_t147
+                        + dt_fk_seg1_r01 * s6_t148 + s6_t008 * dt_fk_seg1_r02
+                        + phi2_d * (s6_t137 + 0.006 * s6_t058)),
+            phi3_d
+                * (kappa3 * s2_t01 * 0.0018
+                    * (c_phi3 * dt_fk_seg2_r11 - s_phi3 * dt_fk_seg2_r10)
+                    + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t09 + kappa3_d * s6_t152)
+                + kappa3_d
+                    * (kappa3_d
+                        * (fk_seg2_r12 * s6_t077 + s6_t003 * s6_t073 * s6_t111
+                            - s2_t00
+                                * (kappa3 * s5_t03 * 9.72e-6 * s2_t09
+                                    - s6_t003 * s6_t072 * s6_t111)) + phi3_d * s6_t152
+                        + dt_fk_seg2_r10 * s6_t149 + dt_fk_seg2_r11 * s6_t150
+                        + s6_t009 * dt_fk_seg2_r12)
                 + kappa1_d
-                    * (dt_fk_seg1_r00 * (s6_t000 * fk_seg1_pz + fk_seg3_pz * s6_t013)
-                        + dt_fk_seg1_r01 * (s6_t001 * fk_seg1_pz + s6_t005 * fk_seg3_pz)
-                        + dt_fk_seg1_r20 * (s6_t000 * fk_seg3_px + fk_seg1_px * s6_t013)
-                        + dt_fk_seg1_r21 * (s6_t001 * fk_seg3_px + fk_seg1_px * s6_t005)
-                        + dt_fk_seg1_px * s6_t114 + s6_t010 * dt_fk_seg1_pz
-                        + s6_t012 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t156
-                        + kappa1_d * (s6_t111 * s6_t112 + s_phi1 * s6_t110 * s6_t172)
-                        + phi1_d
-                            * (s6_t094 + s6_t000 * s6_t185 + s6_t001 * s6_t062
-                                + s6_t005 * s6_t186 + s6_t013 * s6_t061))
+                    * (dt_fk_seg1_r01 * 0.016 * s6_t096
+                        + dt_fk_seg1_r20 * 0.016 * s6_t097 + s6_t011 * dt_fk_seg1_pz
+                        + s6_t015 * dt_fk_seg3_px + dt_fk_seg1_r00 * -0.016 * s6_t078
+                        + dt_fk_seg1_r21 * -0.016 * s6_t113 + dt_fk_seg1_px * s6_t142
+                        + dt_fk_seg3_pz * s6_t145 + kappa1_d * -s_phi1 * s6_t161
+                        + phi1_d * (s6_t138 - 0.016 * s6_t044))
                 + phi1_d
-                    * (dt_fk_seg1_r00 * (fk_seg1_pz * s6_t026 + fk_seg3_pz * s6_t031)
-                        + dt_fk_seg1_r01 * (fk_seg1_pz * s6_t027 + fk_seg3_pz * s6_t032)
-                        + dt_fk_seg1_r02 * (fk_seg1_pz * s0_t6 + fk_seg3_pz * s6_t033)
-                        + dt_fk_seg1_r20 * (fk_seg3_px * s6_t026 + fk_seg1_px * s6_t031)
-                        + dt_fk_seg1_r21 * (fk_seg3_px * s6_t027 + fk_seg1_px * s6_t032)
-                        + dt_fk_seg1_r22 * (s0_t6 * fk_seg3_px + fk_seg1_px * s6_t033)
-                        + dt_fk_seg1_px * s6_t126 + s6_t028 * dt_fk_seg1_pz
-                        + s6_t030 * dt_fk_seg3_px + dt_fk_seg3_pz * s6_t159
-                        + phi1_d
-                            * (s3_t06 * s6_t097 + s6_t026 * s6_t185 + s6_t027 * s6_t062
-                                + s6_t031 * s6_t061 + s6_t032 * s6_t186)
+                    * (dt_fk_seg1_r20 * s6_t099 + dt_fk_seg1_r21 * s6_t100
+                        + dt_fk_seg1_r22 * s6_t101 + dt_fk_seg1_px * s6_t132
+                        + dt_fk_seg3_pz * s6_t135
+                        + phi1_d * -kappa1
+                            * (0.000128 * s6_t000
+                                + 0.016 * s0_t2 * (c_phi1 * s6_t030 - s_phi1 * s6_t031))
+                        + dt_fk_seg1_r00 * -s6_t081 + dt_fk_seg1_r01 * -s6_t082
+                        + dt_fk_seg1_r02 * -s6_t083 + dt_fk_seg1_pz * s6_t154
+                        + dt_fk_seg3_px * s6_t156
                         + kappa1_d
-                            * (s6_t094 + fk_seg1_pz * s6_t193 + fk_seg3_px * s6_t206
-                                + s6_t018 * s6_t194 + s6_t019 * s6_t195 + s6_t020 * s6_t195
-                                + s6_t021 * s6_t194 + s6_t073 * s6_t196 + s6_t074 * s6_t196
-                                + fk_seg1_r22 * fk_seg1_px * s6_t197
-                                + fk_seg1_r02 * fk_seg3_pz * s6_t197 + s6_t108 * s6_t186
-                                + s6_t117 * s6_t186)),
-            kappa1_d
-                * (kappa1_d * (s3_t09 + 1.048576e-9 * s3_t01 * s6_t093)
-                    + dt_fk_seg1_r00 * (s6_t000 * fk_seg3_py + fk_seg1_py * s6_t013)
-                    + dt_fk_seg1_r01 * (s6_t001 * fk_seg3_py + fk_seg1_py * s6_t005)
-                    + dt_fk_seg1_r10 * (s6_t000 * fk_seg1_px + fk_seg3_px * s6_t013)
-                    + dt_fk_seg1_r11 * (s6_t001 * fk_seg1_px + s6_t005 * fk_seg3_px)
-                    + s6_t011 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t156
-                    + dt_fk_seg3_px * s6_t113 + s6_t010 * dt_fk_seg3_py
-                    + phi1_d
-                        * (s6_t000 * s6_t190 + s6_t001 * s6_t064 + s6_t005 * s6_t191
-                            + s6_t013 * s6_t063))
-                + phi1_d
-                    * (dt_fk_seg1_r00 * (fk_seg3_py * s6_t026 + fk_seg1_py * s6_t031)
-                        + dt_fk_seg1_r01 * (fk_seg3_py * s6_t027 + fk_seg1_py * s6_t032)
-                        + dt_fk_seg1_r02 * (s0_t6 * fk_seg3_py + fk_seg1_py * s6_t033)
-                        + dt_fk_seg1_r10 * (fk_seg1_px * s6_t026 + fk_seg3_px * s6_t031)
-                        + dt_fk_seg1_r11 * (fk_seg1_px * s6_t027 + fk_seg3_px * s6_t032)
-                        + dt_fk_seg1_r12 * (fk_seg1_px * s0_t6 + fk_seg3_px * s6_t033)
-                        + s6_t029 * dt_fk_seg1_px + dt_fk_seg1_py * s6_t159
-                        + dt_fk_seg3_px * s6_t125 + s6_t028 * dt_fk_seg3_py
-                        + kappa1_d
-                            * (fk_seg1_px * s6_t192 + fk_seg3_py * s6_t193
-                                + s6_t022 * s6_t194 + s6_t023 * s6_t195 + s6_t024 * s6_t195
-                                + s6_t025 * s6_t194 + s6_t075 * s6_t196 + s6_t076 * s6_t196
-                                + fk_seg1_r02 * fk_seg1_py * s6_t197
-                                + fk_seg1_r12 * fk_seg3_px * s6_t197 + s6_t108 * s6_t191
-                                + s6_t117 * s6_t191)
-                        + phi1_d
-                            * (s6_t026 * s6_t190 + s6_t027 * s6_t064 + s6_t031 * s6_t063
-                                + s6_t032 * s6_t191))
-                + kappa3_d
-                    * (dt_fk_seg2_r20 * s6_t104 + dt_fk_seg2_r22 * s6_t154
-                        + kappa3_d
-                            * (fk_seg2_r20 * s6_t180 + fk_seg2_r21 * s6_t181
-                                + fk_seg2_r22 * s6_t182) + phi3_d * s6_t200
-                        + dt_fk_seg2_r21 * s6_t171)
-                + phi3_d
-                    * (phi3_d * (fk_seg2_r20 * s6_t155 + fk_seg2_r21 * s6_t057)
-                        + s6_t057 * dt_fk_seg2_r20 + s6_t058 * dt_fk_seg2_r21
-                        + kappa3_d * s6_t200)
-                + kappa2_d
-                    * (dt_fk_seg1_r20 * s6_t101 + dt_fk_seg1_r22 * s6_t133
-                        + dt_fk_seg2_r00 * (s4_t06 * fk_seg3_py + fk_seg2_py * s6_t004)
-                        + dt_fk_seg2_r01 * (s6_t002 * fk_seg3_py + fk_seg2_py * s4_t12)
-                        + dt_fk_seg2_r10 * (s4_t06 * fk_seg2_px + s6_t004 * fk_seg3_px)
-                        + dt_fk_seg2_r11 * (s6_t002 * fk_seg2_px + fk_seg3_px * s4_t12)
-                        + s6_t035 * dt_fk_seg2_px + dt_fk_seg2_py * s6_t160
-                        + dt_fk_seg3_px * s6_t134 + s6_t034 * dt_fk_seg3_py
-                        + kappa2_d
-                            * (fk_seg1_r20 * s6_t175 + fk_seg1_r21 * s6_t176
-                                + fk_seg1_r22 * s6_t177) + dt_fk_seg1_r21 * s6_t170
-                        + phi2_d
-                            * (s6_t169 + s4_t06 * s6_t198 + s6_t002 * s6_t069
-                                + s6_t004 * s6_t070 + s4_t12 * s6_t199))
+                            * (s6_t138 - 0.016 * s0_t2 * s6_t044
+                                + s3_t00 * s3_t05 * 4.096e-6 * s6_t044
+                                - kappa1 * s0_t1 * 0.000256 * s6_t045
+                                + s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t045))
                 + phi2_d
-                    * (dt_fk_seg1_r20 * s4_t22 + s4_t16 * dt_fk_seg1_r21
-                        + dt_fk_seg2_r00 * (fk_seg3_py * s4_t14 + fk_seg2_py * s6_t049)
-                        + dt_fk_seg2_r01 * (fk_seg3_py * s4_t15 + fk_seg2_py * s6_t050)
-                        + dt_fk_seg2_r02 * (s1_t04 * fk_seg3_py + fk_seg2_py * s6_t146)
-                        + dt_fk_seg2_r10 * (fk_seg2_px * s4_t14 + fk_seg3_px * s6_t049)
-                        + dt_fk_seg2_r11 * (fk_seg2_px * s4_t15 + fk_seg3_px * s6_t050)
-                        + dt_fk_seg2_r12 * (fk_seg2_px * s1_t04 + fk_seg3_px * s6_t146)
-                        + dt_fk_seg2_px * s6_t106 + dt_fk_seg2_py * s6_t163
-                        + dt_fk_seg3_px * s6_t147 + dt_fk_seg3_py * s6_t105
-                        + phi2_d
-                            * (fk_seg1_r20 * s6_t145 + fk_seg1_r21 * s4_t22
-                                + s4_t14 * s6_t198 + s4_t15 * s6_t069 + s6_t049 * s6_t070
-                                + s6_t050 * s6_t199)
+                    * (dt_fk_seg2_r20 * s6_t107 + dt_fk_seg2_r21 * s6_t108
+                        + dt_fk_seg2_r22 * s6_t109
+                        + kappa2 * s1_t01 * 1.8e-5
+                            * (c_phi2 * dt_fk_seg1_r11 - s_phi2 * dt_fk_seg1_r10)
+                        + dt_fk_seg2_px * s6_t134 + dt_fk_seg3_pz * s6_t136
+                        + phi2_d * -kappa2
+                            * (s1_t01 * 1.8e-5 * s1_t09
+                                + 0.006 * s1_t02 * (c_phi2 * s6_t048 - s_phi2 * s6_t049))
+                        + dt_fk_seg2_r00 * -s6_t090 + dt_fk_seg2_r01 * -s6_t091
+                        + dt_fk_seg2_r02 * -s6_t092 + dt_fk_seg2_pz * s6_t157
+                        + dt_fk_seg3_px * s6_t159
                         + kappa2_d
-                            * (s6_t169 + fk_seg2_px * s6_t208 + fk_seg3_py * s6_t212
-                                + s6_t045 * s6_t209 + s6_t046 * s6_t210 + s6_t047 * s6_t210
-                                + s6_t048 * s6_t209 + s6_t081 * s6_t203 + s6_t082 * s6_t203
-                                + fk_seg2_r02 * fk_seg2_py * s6_t211
-                                + fk_seg2_r12 * fk_seg3_px * s6_t211 + s6_t096 * s6_t199
-                                + s6_t137 * s6_t199)),
-            kappa1_d
-                * (phi1_d * (fk_seg1_r00 * s6_t005 + s6_t000 * fk_seg1_r01)
-                    + s6_t000 * dt_fk_seg1_r00 + s6_t001 * dt_fk_seg1_r01)
+                            * (s6_t139 - 0.006 * s1_t02 * s6_t060
+                                + s4_t00 * s4_t04 * 2.16e-7 * s6_t060
+                                - kappa2 * s1_t01 * 3.6e-5 * s6_t061
+                                + s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t061))
                 + kappa2_d
-                    * (phi2_d * (fk_seg2_r00 * s4_t12 + s4_t06 * fk_seg2_r01)
-                        + s4_t06 * dt_fk_seg2_r00 + s6_t002 * dt_fk_seg2_r01)
-                + kappa3_d
-                    * (phi3_d * (fk_seg3_r00 * s5_t22 + s5_t06 * fk_seg3_r01)
-                        + s5_t06 * dt_fk_seg3_r00 + s6_t003 * dt_fk_seg3_r01)
-                + phi1_d
-                    * (phi1_d * (fk_seg1_r00 * s6_t032 + fk_seg1_r01 * s6_t026)
-                        + s6_t026 * dt_fk_seg1_r00 + s6_t027 * dt_fk_seg1_r01
-                        + s0_t6 * dt_fk_seg1_r02
-                        + kappa1_d
-                            * (s6_t157 + s6_t158 + fk_seg1_r00 * s6_t201
-                                + fk_seg1_r01 * s6_t196))
-                + phi2_d
-                    * (phi2_d * (fk_seg2_r00 * s6_t050 + fk_seg2_r01 * s4_t14)
-                        + s4_t14 * dt_fk_seg2_r00 + s4_t15 * dt_fk_seg2_r01
-                        + s1_t04 * dt_fk_seg2_r02
+                    * (dt_fk_seg2_r01 * 0.006 * s6_t104
+                        + dt_fk_seg2_r20 * 0.006 * s6_t105 + s6_t020 * dt_fk_seg2_pz
+                        + s6_t024 * dt_fk_seg3_px
                         + kappa2_d
-                            * (s6_t161 + s6_t162 + fk_seg2_r00 * s6_t202
-                                + fk_seg2_r01 * s6_t203))
-                + phi3_d
-                    * (phi3_d * (fk_seg3_r00 * s6_t165 + fk_seg3_r01 * s6_t052)
-                        + s6_t052 * dt_fk_seg3_r00 + s6_t054 * dt_fk_seg3_r01
-                        + s6_t056 * dt_fk_seg3_r02
-                        + kappa3_d
-                            * (fk_seg3_r00 * s6_t204 + fk_seg3_r01 * s6_t205
-                                + fk_seg3_r02 * s5_t41)),
+                            * (fk_seg1_r12 * s6_t076 + s6_t002 * s6_t070 * s6_t103
+                                - s1_t00
+                                    * (kappa2 * s4_t03 * 9.72e-10 * s1_t09
+                                        - s6_t002 * s6_t069 * s6_t103))
+                        + dt_fk_seg2_r00 * -0.006 * s6_t087
+                        + dt_fk_seg2_r21 * -0.006 * s6_t120 + dt_fk_seg2_px * s6_t144
+                        + dt_fk_seg3_pz * s6_t146 + dt_fk_seg1_r10 * s6_t147
+                        + dt_fk_seg1_r11 * s6_t148 + s6_t008 * dt_fk_seg1_r12
+                        + phi2_d * (s6_t139 - 0.006 * s6_t060)),
             kappa1_d
-                * (phi1_d * (fk_seg1_r10 * s6_t005 + s6_t000 * fk_seg1_r11)
-                    + s6_t000 * dt_fk_seg1_r10 + s6_t001 * dt_fk_seg1_r11)
-                + kappa2_d
-                    * (phi2_d * (fk_seg2_r10 * s4_t12 + s4_t06 * fk_seg2_r11)
-                        + s4_t06 * dt_fk_seg2_r10 + s6_t002 * dt_fk_seg2_r11)
-                + kappa3_d
-                    * (phi3_d * (fk_seg3_r10 * s5_t22 + s5_t06 * fk_seg3_r11)
-                        + s5_t06 * dt_fk_seg3_r10 + s6_t003 * dt_fk_seg3_r11)
-                + phi1_d
-                    * (phi1_d * (fk_seg1_r10 * s6_t032 + fk_seg1_r11 * s6_t026)
-                        + s6_t026 * dt_fk_seg1_r10 + s6_t027 * dt_fk_seg1_r11
-                        + s0_t6 * dt_fk_seg1_r12
-                        + kappa1_d
-                            * (s6_t121 + s6_t122 + fk_seg1_r10 * s6_t201
-                                + fk_seg1_r11 * s6_t196))
-                + phi2_d
-                    * (phi2_d * (fk_seg2_r10 * s6_t050 + fk_seg2_r11 * s4_t14)
-                        + s4_t14 * dt_fk_seg2_r10 + s4_t15 * dt_fk_seg2_r11
-                        + s1_t04 * dt_fk_seg2_r12
-                        + kappa2_d
-                            * (s6_t141 + s6_t142 + fk_seg2_r10 * s6_t202
-                                + fk_seg2_r11 * s6_t203))
+                * (kappa1_d * (s3_t08 + 1.048576e-9 * s3_t00 * s6_t075)
+                    + dt_fk_seg1_r00 * 0.016 * s6_t112 + dt_fk_seg1_r11 * 0.016 * s6_t113
+                    + s6_t013 * dt_fk_seg1_px + s6_t011 * dt_fk_seg3_py
+                    + phi1_d * 0.016 * s6_t040 + dt_fk_seg1_r01 * -0.016 * s6_t079
+                    + dt_fk_seg1_r10 * -0.016 * s6_t097 + dt_fk_seg1_py * s6_t145
+                    + dt_fk_seg3_px * s6_t141)
                 + phi3_d
-                    * (phi3_d * (fk_seg3_r10 * s6_t165 + fk_seg3_r11 * s6_t052)
-                        + s6_t052 * dt_fk_seg3_r10 + s6_t054 * dt_fk_seg3_r11
-                        + s6_t056 * dt_fk_seg3_r12
-                        + kappa3_d
-                            * (fk_seg3_r10 * s6_t204 + fk_seg3_r11 * s6_t205
-                                + fk_seg3_r12 * s5_t41)),
+                    * (kappa3 * s2_t01 * 0.0018
+                        * (c_phi3 * dt_fk_seg2_r21 - s_phi3 * dt_fk_seg2_r20)
+                        + phi3_d * -kappa3 * s2_t01 * 0.0018 * s2_t10
+                        + kappa3_d * s6_t153)
+                + phi1_d
+                    * (dt_fk_seg1_r00 * s6_t115 + dt_fk_seg1_r01 * s6_t116
+                        + dt_fk_seg1_r02 * s6_t117 + dt_fk_seg1_py * s6_t135
+                        + dt_fk_seg3_px * s6_t131
+                        + kappa1_d
+                            * (0.016 * s0_t2 * s6_t040
+                                - s3_t00 * s3_t05 * 4.096e-6 * s6_t040
+                                + kappa1 * s0_t1 * 0.000256 * s6_t041
+                                - s0_t0 * s3_t03 * s6_t001 * 1.6384e-8 * s6_t041)
+                        + phi1_d * kappa1 * 0.016 * s0_t2
+                            * (c_phi1 * s6_t032 - s_phi1 * s6_t033)
+                        + dt_fk_seg1_r10 * -s6_t099 + dt_fk_seg1_r11 * -s6_t100
+                        + dt_fk_seg1_r12 * -s6_t101 + dt_fk_seg1_px * s6_t155
+                        + dt_fk_seg3_py * s6_t154)
+                + kappa3_d
+                    * (kappa3_d
+                        * (fk_seg2_r22 * s6_t077 + s6_t003 * s6_t073 * s6_t125
+                            - s2_t00
+                                * (kappa3 * s5_t03 * 9.72e-6 * s2_t10
+                                    - s6_t003 * s6_t072 * s6_t125)) + phi3_d * s6_t153
+                        + dt_fk_seg2_r20 * s6_t149 + dt_fk_seg2_r21 * s6_t150
+                        + s6_t009 * dt_fk_seg2_r22)
+                + phi2_d
+                    * (dt_fk_seg2_r00 * s6_t122 + dt_fk_seg2_r01 * s6_t123
+                        + dt_fk_seg2_r02 * s6_t124
+                        + kappa2 * s1_t01 * 1.8e-5
+                            * (c_phi2 * dt_fk_seg1_r21 - s_phi2 * dt_fk_seg1_r20)
+                        + dt_fk_seg2_py * s6_t136 + dt_fk_seg3_px * s6_t133
+                        + phi2_d * kappa2
+                            * (0.006 * s1_t02 * (c_phi2 * s6_t050 - s_phi2 * s6_t051)
+                                - s1_t01 * 1.8e-5 * s1_t10) + dt_fk_seg2_r10 * -s6_t107
+                        + dt_fk_seg2_r11 * -s6_t108 + dt_fk_seg2_r12 * -s6_t109
+                        + dt_fk_seg2_px * s6_t158 + dt_fk_seg3_py * s6_t157
+                        + kappa2_d
+                            * (0.006 * s1_t02 * s6_t062 + s6_t140
+                                - s4_t00 * s4_t04 * 2.16e-7 * s6_t062
+                                + kappa2 * s1_t01 * 3.6e-5 * s6_t063
+                                - s1_t00 * s4_t03 * s6_t002 * 3.24e-10 * s6_t063))
+                + kappa2_d
+                    * (dt_fk_seg2_r00 * 0.006 * s6_t119
+                        + dt_fk_seg2_r11 * 0.006 * s6_t120 + s6_t022 * dt_fk_seg2_px
+                        + s6_t020 * dt_fk_seg3_py
+                        + kappa2_d
+                            * (fk_seg1_r22 * s6_t076 + s6_t002 * s6_t070 * s6_t118
+                                - s1_t00
+                                    * (kappa2 * s4_t03 * 9.72e-10 * s1_t10
+                                        - s6_t002 * s6_t069 * s6_t118))
+                        + dt_fk_seg2_r01 * -0.006 * s6_t088
+                        + dt_fk_seg2_r10 * -0.006 * s6_t105 + dt_fk_seg2_py * s6_t146
+                        + dt_fk_seg3_px * s6_t143 + dt_fk_seg1_r20 * s6_t147
+                        + dt_fk_seg1_r21 * s6_t148 + s6_t008 * dt_fk_seg1_r22
+                        + phi2_d * (s6_t140 + 0.006 * s6_t062)),
             kappa1_d
-                * (phi1_d * (fk_seg1_r20 * s6_t005 + s6_t000 * fk_seg1_r21)
-                    + s6_t000 * dt_fk_seg1_r20 + s6_t001 * dt_fk_seg1_r21)
+                * (0.016 * (c_phi1 * dt_fk_seg1_r01 - s_phi1 * dt_fk_seg1_r00)
+                    + phi1_d * -0.016 * s6_t034)
                 + kappa2_d
-                    * (phi2_d * (fk_seg2_r20 * s4_t12 + s4_t06 * fk_seg2_r21)
-                        + s4_t06 * dt_fk_seg2_r20 + s6_t002 * dt_fk_seg2_r21)
+                    * (0.006 * (c_phi2 * dt_fk_seg2_r01 - s_phi2 * dt_fk_seg2_r00)
+                        + phi2_d * -0.006 * s6_t052)
                 + kappa3_d
-                    * (phi3_d * (fk_seg3_r20 * s5_t22 + s5_t06 * fk_seg3_r21)
-                        + s5_t06 * dt_fk_seg3_r20 + s6_t003 * dt_fk_seg3_r21)
+                    * (0.06 * (c_phi3 * dt_fk_seg3_r01 - s_phi3 * dt_fk_seg3_r00)
+                        + phi3_d * -0.06 * s6_t064)
                 + phi1_d
-                    * (phi1_d * (fk_seg1_r20 * s6_t032 + fk_seg1_r21 * s6_t026)
-                        + s6_t026 * dt_fk_seg1_r20 + s6_t027 * dt_fk_seg1_r21
-                        + s0_t6 * dt_fk_seg1_r22
+                    * (s0_t6 * dt_fk_seg1_r02
+                        + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t010
+                        - kappa1 * 0.016 * s0_t2
+                            * (c_phi1 * dt_fk_seg1_r00 + s_phi1 * dt_fk_seg1_r01)
                         + kappa1_d
-                            * (s6_t123 + s6_t124 + fk_seg1_r20 * s6_t201
-                                + fk_seg1_r21 * s6_t196))
+                            * (s3_t00 * s3_t05 * 4.096e-6 * s6_t034 - 0.016 * s6_t035
+                                - fk_seg1_r02 * s3_t11))
                 + phi2_d
-                    * (phi2_d * (fk_seg2_r20 * s6_t050 + fk_seg2_r21 * s4_t14)
-                        + s4_t14 * dt_fk_seg2_r20 + s4_t15 * dt_fk_seg2_r21
-                        + s1_t04 * dt_fk_seg2_r22
+                    * (s1_t05 * dt_fk_seg2_r02
+                        + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t019
+                        - kappa2 * 0.006 * s1_t02
+                            * (c_phi2 * dt_fk_seg2_r00 + s_phi2 * dt_fk_seg2_r01)
                         + kappa2_d
-                            * (s6_t143 + s6_t144 + fk_seg2_r20 * s6_t202
-                                + fk_seg2_r21 * s6_t203))
+                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t052 - 0.006 * s6_t053
+                                - fk_seg2_r02 * s4_t24))
                 + phi3_d
-                    * (phi3_d * (fk_seg3_r20 * s6_t165 + fk_seg3_r21 * s6_t052)
-                        + s6_t052 * dt_fk_seg3_r20 + s6_t054 * dt_fk_seg3_r21
-                        + s6_t056 * dt_fk_seg3_r22
+                    * (phi3_d * -kappa3 * 0.06 * s2_t02
+                        * (c_phi3 * fk_seg3_r01 - s_phi3 * fk_seg3_r00)
+                        - kappa3 * 0.06 * s2_t02
+                            * (c_phi3 * dt_fk_seg3_r00 + s_phi3 * dt_fk_seg3_r01)
                         + kappa3_d
-                            * (fk_seg3_r20 * s6_t204 + fk_seg3_r21 * s6_t205
-                                + fk_seg3_r22 * s5_t41)),
+                            * (s5_t00 * s5_t04 * 0.000216 * s6_t064
+                                - 0.06 * s2_t02 * s6_t064 - fk_seg3_r02 * s5_t24)
+                        + s2_t05 * dt_fk_seg3_r02),
+            kappa1_d
+                * (0.016 * (c_phi1 * dt_fk_seg1_r11 - s_phi1 * dt_fk_seg1_r10)
+                    + phi1_d * -0.016 * s6_t036)
+                + kappa2_d
+                    * (0.006 * (c_phi2 * dt_fk_seg2_r11 - s_phi2 * dt_fk_seg2_r10)
+                        + phi2_d * -0.006 * s6_t054)
+                + kappa3_d
+                    * (0.06 * (c_phi3 * dt_fk_seg3_r11 - s_phi3 * dt_fk_seg3_r10)
+                        + phi3_d * -0.06 * s6_t065)
+                + phi1_d
+                    * (s0_t6 * dt_fk_seg1_r12
+                        + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t012
+                        - kappa1 * 0.016 * s0_t2
+                            * (c_phi1 * dt_fk_seg1_r10 + s_phi1 * dt_fk_seg1_r11)
+                        + kappa1_d
+                            * (s3_t00 * s3_t05 * 4.096e-6 * s6_t036 - 0.016 * s6_t037
+                                - fk_seg1_r12 * s3_t11))
+                + phi2_d
+                    * (s1_t05 * dt_fk_seg2_r12
+                        + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t021
+                        - kappa2 * 0.006 * s1_t02
+                            * (c_phi2 * dt_fk_seg2_r10 + s_phi2 * dt_fk_seg2_r11)
+                        + kappa2_d
+                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t054 - 0.006 * s6_t055
+                                - fk_seg2_r12 * s4_t24))
+                + phi3_d
+                    * (phi3_d * -kappa3 * 0.06 * s2_t02
+                        * (c_phi3 * fk_seg3_r11 - s_phi3 * fk_seg3_r10)
+                        - kappa3 * 0.06 * s2_t02
+                            * (c_phi3 * dt_fk_seg3_r10 + s_phi3 * dt_fk_seg3_r11)
+                        + kappa3_d
+                            * (s5_t00 * s5_t04 * 0.000216 * s6_t065
+                                - 0.06 * s2_t02 * s6_t065 - fk_seg3_r12 * s5_t24)
+                        + s2_t05 * dt_fk_seg3_r12),
+            kappa1_d
+                * (0.016 * (c_phi1 * dt_fk_seg1_r21 - s_phi1 * dt_fk_seg1_r20)
+                    + phi1_d * -0.016 * s6_t038)
+                + kappa2_d
+                    * (0.006 * (c_phi2 * dt_fk_seg2_r21 - s_phi2 * dt_fk_seg2_r20)
+                        + phi2_d * -0.006 * s6_t056)
+                + kappa3_d
+                    * (0.06 * (c_phi3 * dt_fk_seg3_r21 - s_phi3 * dt_fk_seg3_r20)
+                        + phi3_d * -0.06 * s6_t066)
+                + phi1_d
+                    * (s0_t6 * dt_fk_seg1_r22
+                        + phi1_d * -kappa1 * 0.016 * s0_t2 * s6_t014
+                        - kappa1 * 0.016 * s0_t2
+                            * (c_phi1 * dt_fk_seg1_r20 + s_phi1 * dt_fk_seg1_r21)
+                        + kappa1_d
+                            * (s3_t00 * s3_t05 * 4.096e-6 * s6_t038 - 0.016 * s6_t039
+                                - fk_seg1_r22 * s3_t11))
+                + phi2_d
+                    * (s1_t05 * dt_fk_seg2_r22
+                        + phi2_d * -kappa2 * 0.006 * s1_t02 * s6_t023
+                        - kappa2 * 0.006 * s1_t02
+                            * (c_phi2 * dt_fk_seg2_r20 + s_phi2 * dt_fk_seg2_r21)
+                        + kappa2_d
+                            * (s4_t00 * s4_t04 * 2.16e-7 * s6_t056 - 0.006 * s6_t057
+                                - fk_seg2_r22 * s4_t24))
+                + phi3_d
+                    * (phi3_d * -kappa3 * 0.06 * s2_t02
+                        * (c_phi3 * fk_seg3_r21 - s_phi3 * fk_seg3_r20)
+                        - kappa3 * 0.06 * s2_t02
+                            * (c_phi3 * dt_fk_seg3_r20 + s_phi3 * dt_fk_seg3_r21)
+                        + kappa3_d
+                            * (s5_t00 * s5_t04 * 0.000216 * s6_t066
+                                - 0.06 * s2_t02 * s6_t066 - fk_seg3_r22 * s5_t24)
+                        + s2_t05 * dt_fk_seg3_r22),
         ]
     }
     /// Backbone of soft segment `seg1`: the point at arc length `s` from its base.
@@ -6356,7 +6025,7 @@ pub mod f32 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
     ///
-    /// Operation count after CSE: 58 (22 add, 28 mul, 7 div, 0 trig, 1 sqrt).
+    /// Operation count after CSE: 56 (20 add, 28 mul, 7 div, 0 trig, 1 sqrt).
     ///
     /// # Arguments
     ///
@@ -6386,9 +6055,9 @@ pub mod f32 {
                 t11 + 9.9009905 * (t00 + t08 + 2.0 * l3_cable) / (t06 * t09),
             ],
             [
-                10.392304 * (l3_cable + t00) / (9.0 * t05 + 3.0 * t10 * t10),
+                -10.392304 * t04 / (9.0 * t05 + 3.0 * t10 * t10),
                 10.392304 * t03 / (9.0 * t05 + 3.0 * t10 * t10),
-                10.392304 * (l2_cable + t08) / (9.0 * t05 + 3.0 * t10 * t10),
+                -10.392304 * t01 / (9.0 * t05 + 3.0 * t10 * t10),
             ],
             [0.33333334, 0.33333334, 0.33333334],
         ]
@@ -6397,7 +6066,7 @@ pub mod f32 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 457 (119 add, 310 mul, 20 div, 3 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 455 (117 add, 310 mul, 20 div, 3 trig, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -6421,184 +6090,173 @@ pub mod f32 {
         // outputs
         let s1_t00 = -l2_cable;
         let s1_t01 = -l1_cable;
-        let s1_t02 = len_seg1 * len_seg1;
+        let s1_t02 = -10.392304 * s0_t3;
+        let s1_t03 = len_seg1 * len_seg1;
         let (s_phi_seg1, c_phi_seg1) = libm::sincosf(phi_seg1);
-        let s1_t03 = kappa_seg1 * kappa_seg1;
-        let s1_t04 = c_phi_seg1 * c_phi_seg1;
-        let s1_t05 = s_phi_seg1 * s_phi_seg1;
-        let s1_t06 = kappa_seg1 * len_seg1;
-        let s1_t07 = sphj0(s1_t06);
-        let s1_t08 = len_seg1 * len_seg1 * len_seg1 * len_seg1;
-        let s1_t09 = sphj1(s1_t06);
-        let s1_t10 = len_seg1 * len_seg1 * len_seg1;
-        let s1_t11 = kappa_seg1 * kappa_seg1 * kappa_seg1;
-        let s1_t12 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
-        let s1_t13 = s1_t07 * s1_t07;
-        let s1_t14 = c_phi_seg1 * c_phi_seg1 * c_phi_seg1;
-        let s1_t15 = s_phi_seg1 * s_phi_seg1 * s_phi_seg1;
-        let s1_t16 = len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1;
-        let s1_t17 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
-        let s1_t18 = s0_t5 - 2.0 * l1_cable;
-        let s1_t19 = -19.801981 * s0_t4 / (s0_t6 * s0_t6);
-        let s1_t20 = 9.9009905 * (s1_t00 + s0_t1 + 2.0 * l1_cable) / (s0_t4 * s0_t6)
-            + s1_t19;
-        let s1_t21 = s1_t19
+        let s1_t04 = kappa_seg1 * kappa_seg1;
+        let s1_t05 = c_phi_seg1 * c_phi_seg1;
+        let s1_t06 = s_phi_seg1 * s_phi_seg1;
+        let s1_t07 = kappa_seg1 * len_seg1;
+        let s1_t08 = sphj0(s1_t07);
+        let s1_t09 = len_seg1 * len_seg1 * len_seg1 * len_seg1;
+        let s1_t10 = sphj1(s1_t07);
+        let s1_t11 = len_seg1 * len_seg1 * len_seg1;
+        let s1_t12 = kappa_seg1 * kappa_seg1 * kappa_seg1;
+        let s1_t13 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
+        let s1_t14 = s1_t08 * s1_t08;
+        let s1_t15 = c_phi_seg1 * c_phi_seg1 * c_phi_seg1;
+        let s1_t16 = s_phi_seg1 * s_phi_seg1 * s_phi_seg1;
+        let s1_t17 = len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1;
+        let s1_t18 = kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1;
+        let s1_t19 = s0_t5 - 2.0 * l1_cable;
+        let s1_t20 = -19.801981 * s0_t4 / (s0_t6 * s0_t6);
+        let s1_t21 = 9.9009905 * (s1_t00 + s0_t1 + 2.0 * l1_cable) / (s0_t4 * s0_t6)
+            + s1_t20;
+        let s1_t22 = s1_t20
             + 9.9009905 * (s0_t1 + 2.0 * l2_cable + s1_t01) / (s0_t4 * s0_t6);
-        let s1_t22 = s1_t19
+        let s1_t23 = s1_t20
             + 9.9009905 * (s1_t00 + s1_t01 + 2.0 * l3_cable) / (s0_t4 * s0_t6);
-        let s1_t23 = 10.392304 * (l3_cable + s1_t00);
         let s1_t24 = 10.392304 * s0_t2;
-        let s1_t25 = 10.392304 * (l2_cable + s1_t01);
-        let s1_t26 = 0.5 * s1_t06;
+        let s1_t25 = -10.392304 * s0_t0;
+        let s1_t26 = 0.5 * s1_t07;
         let s1_t27 = sphj0(s1_t26);
         let s1_t28 = s1_t27 * s1_t27;
-        let s1_t29 = s1_t02 * s1_t28;
-        let s1_t30 = -0.5 * s1_t04;
-        let s1_t31 = s_phi_seg1 * s1_t07;
+        let s1_t29 = s1_t03 * s1_t28;
+        let s1_t30 = -0.5 * s1_t05;
+        let s1_t31 = s_phi_seg1 * s1_t08;
         let s1_t32 = sphj1(s1_t26);
         let s1_t33 = 0.5 * c_phi_seg1;
-        let s1_t34 = c_phi_seg1 * s1_t03;
+        let s1_t34 = c_phi_seg1 * s1_t04;
         let s1_t35 = s1_t27 * s1_t32;
         let s1_t36 = -0.25 * s1_t35;
-        let s1_t37 = s1_t08 * s1_t36;
+        let s1_t37 = s1_t09 * s1_t36;
         let s1_t38 = s1_t29 * s1_t33 + s1_t34 * s1_t37;
         let s1_t39 = 0.5 * s1_t29;
         let s1_t40 = kappa_seg1 * s1_t29;
         let s1_t41 = c_phi_seg1 * s_phi_seg1;
-        let s1_t42 = s1_t08 * s1_t11;
+        let s1_t42 = s1_t09 * s1_t12;
         let s1_t43 = 0.25 * s1_t35;
-        let s1_t44 = c_phi_seg1 * s1_t07;
-        let s1_t45 = s1_t09 * s1_t10;
-        let s1_t46 = s_phi_seg1 * s1_t09;
+        let s1_t44 = c_phi_seg1 * s1_t08;
+        let s1_t45 = s1_t10 * s1_t11;
+        let s1_t46 = s_phi_seg1 * s1_t10;
         let s1_t47 = s1_t27 * s1_t27 * s1_t27 * s1_t27;
-        let s1_t48 = s_phi_seg1 * s1_t14;
+        let s1_t48 = s_phi_seg1 * s1_t15;
         let s1_t49 = s1_t42 * s1_t47;
         let s1_t50 = s1_t32 * s1_t27 * s1_t27 * s1_t27;
         let s1_t51 = len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1 * len_seg1
-            * s1_t12 * -0.125 * s1_t50;
-        let s1_t52 = c_phi_seg1 * s1_t15;
-        let s1_t53 = s1_t13 * s1_t41;
+            * s1_t13 * -0.125 * s1_t50;
+        let s1_t52 = c_phi_seg1 * s1_t16;
+        let s1_t53 = s1_t14 * s1_t41;
         let s1_t54 = s1_t44 * s1_t46;
-        let s1_t55 = s1_t10 * s1_t28;
-        let s1_t56 = s1_t03 * s1_t55;
-        let s1_t57 = s1_t07 * s1_t14;
-        let s1_t58 = s1_t16 * s1_t17;
-        let s1_t59 = s1_t05 * s1_t44;
-        let s1_t60 = s1_t09 * s1_t28;
+        let s1_t55 = s1_t11 * s1_t28;
+        let s1_t56 = s1_t04 * s1_t55;
+        let s1_t57 = s1_t08 * s1_t15;
+        let s1_t58 = s1_t17 * s1_t18;
+        let s1_t59 = s1_t06 * s1_t44;
+        let s1_t60 = s1_t10 * s1_t28;
         let s1_t61 = s1_t28 * s1_t46;
         let s1_t62 = 0.5 * s1_t31;
-        let s1_t63 = s1_t15 * s1_t60;
-        let s1_t64 = s1_t07 * s1_t15;
-        let s1_t65 = 0.25 * s1_t08 * s1_t17 * s1_t47;
-        let s1_t66 = s1_t02 * s1_t03;
+        let s1_t63 = s1_t16 * s1_t60;
+        let s1_t64 = s1_t08 * s1_t16;
+        let s1_t65 = 0.25 * s1_t09 * s1_t18 * s1_t47;
+        let s1_t66 = s1_t03 * s1_t04;
         let s1_t67 = s1_t40 * -0.5 * s_phi_seg1;
         let s1_t68 = -0.083333336 * s1_t35;
         let s1_t69 = s1_t33 * s1_t40;
         let s1_t70 = kappa_seg1 * s1_t45;
-        let s1_t71 = -0.33333334 * s1_t09;
-        let s1_t72 = s1_t06 * s1_t44;
-        let s1_t73 = s1_t08 * s1_t12;
+        let s1_t71 = -0.33333334 * s1_t10;
+        let s1_t72 = s1_t07 * s1_t44;
+        let s1_t73 = s1_t09 * s1_t13;
         let s1_t74 = 0.083333336 * s1_t35;
-        let s1_t75 = s1_t11 * s1_t29;
+        let s1_t75 = s1_t12 * s1_t29;
         let s1_t76 = -0.33333334 * s1_t31;
         let s1_t77 = 0.16666667 * s1_t75;
         let s1_t78 = -0.16666667 * s1_t73;
-        let s1_t79 = s1_t02 * s1_t11;
-        let s1_t80 = s1_t10 * s1_t17;
-        let s1_t81 = len_seg1 * s1_t03;
-        let s1_t82 = 0.33333334 * s1_t07 + s1_t66 * s1_t71;
-        let s1_t83 = s_phi_seg1 * (s1_t39 + s1_t03 * s1_t37);
-        let s1_t84 = s1_t15 * s1_t33 * s1_t49 + s1_t51 * s1_t52
-            + kappa_seg1 * s1_t02 * s1_t53 - s1_t42 * s1_t54
-            + s1_t41 * (s1_t42 * s1_t43 - s1_t40) + s1_t48 * (s1_t51 + 0.5 * s1_t49);
-        let s1_t85 = len_seg1 * s1_t44 - s1_t34 * s1_t45 + s1_t33 * s1_t58 * s1_t60
-            + s1_t56 * (s1_t57 + s1_t59 - 0.5 * s1_t44)
-            + s1_t36 * s1_t58 * (s1_t57 + s1_t59);
-        let s1_t86 = s1_t03 * s1_t10 * s1_t46 + s1_t30 * s1_t58 * s1_t61
-            + s1_t04 * s1_t56 * s1_t62 + s1_t31 * (s1_t43 * s1_t58 - len_seg1 - s1_t56)
-            + 0.5 * (s1_t56 * s1_t64 - s1_t58 * s1_t63);
-        let s1_t87 = s1_t11 * s1_t55 * (s1_t62 - 0.5 * s1_t64 + s1_t30 * s1_t31)
-            - s1_t06 * s1_t31;
-        let s1_t88 = c_phi_seg1 * c_phi_seg1 * c_phi_seg1 * c_phi_seg1 * s1_t65
-            + s1_t03 * (s1_t29 * s1_t30 + s1_t05 * s1_t39)
-            + s1_t04 * (s1_t05 * s1_t65 + s1_t13 * s1_t66);
-        let s1_t89 = s1_t68 * s1_t10 * s1_t11 + s1_t06 * 0.33333334 * s1_t28;
-        let s1_t90 = c_phi_seg1 * s1_t89;
-        let s1_t91 = s_phi_seg1 * s1_t89;
-        let s1_t92 = ((s1_t31 * s1_t73 * s1_t74 + s1_t75 * s1_t76)
+        let s1_t79 = s1_t03 * s1_t12;
+        let s1_t80 = s1_t11 * s1_t18;
+        let s1_t81 = len_seg1 * s1_t04;
+        let s1_t82 = 0.33333334 * s1_t08 + s1_t66 * s1_t71;
+        let s1_t83 = s_phi_seg1 * (s1_t39 + s1_t04 * s1_t37);
+        let s1_t84 = c_phi_seg1 * c_phi_seg1 * c_phi_seg1 * c_phi_seg1 * s1_t65
+            + s1_t04 * (s1_t29 * s1_t30 + s1_t06 * s1_t39)
+            + s1_t05 * (s1_t06 * s1_t65 + s1_t14 * s1_t66);
+        let s1_t85 = s1_t68 * s1_t11 * s1_t12 + s1_t07 * 0.33333334 * s1_t28;
+        let s1_t86 = c_phi_seg1 * s1_t85;
+        let s1_t87 = s_phi_seg1 * s1_t85;
+        let s1_t88 = ((s1_t31 * s1_t73 * s1_t74 + s1_t75 * s1_t76)
             + (s1_t64 * s1_t77 + s1_t63 * s1_t78))
             + ((kappa_seg1 * s1_t76 + 0.33333334 * s1_t46 * s1_t79)
-                + s1_t04 * (s1_t31 * s1_t77 + s1_t61 * s1_t78));
-        let s1_t93 = s1_t68 * s1_t73 + 0.33333334 * s1_t75;
-        let s1_t94 = (0.16666667 * (c_phi_seg1 * s1_t60 * s1_t73 - s1_t44 * s1_t75)
-            + s1_t59 * s1_t93)
+                + s1_t05 * (s1_t31 * s1_t77 + s1_t61 * s1_t78));
+        let s1_t89 = s1_t68 * s1_t73 + 0.33333334 * s1_t75;
+        let s1_t90 = (0.16666667 * (c_phi_seg1 * s1_t60 * s1_t73 - s1_t44 * s1_t75)
+            + s1_t59 * s1_t89)
             + ((c_phi_seg1 * s1_t71 * s1_t79 + 0.33333334 * kappa_seg1 * s1_t44)
-                + s1_t57 * s1_t93);
-        let s1_t95 = s1_t16 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1
+                + s1_t57 * s1_t89);
+        let s1_t91 = s1_t17 * kappa_seg1 * kappa_seg1 * kappa_seg1 * kappa_seg1
             * kappa_seg1 * kappa_seg1 * -0.041666668 * s1_t50
             + s1_t80 * 0.16666667 * s1_t47;
-        let s1_t96 = (0.33333334 * (s1_t53 * s1_t81 - s1_t54 * s1_t80) + s1_t52 * s1_t95)
-            + (s1_t48 * s1_t95
-                + s1_t41 * (s1_t74 * s1_t80 - 0.33333334 * s1_t28 * s1_t81));
+        let s1_t92 = s1_t16 * s1_t33 * s1_t49 + s1_t51 * s1_t52
+            + kappa_seg1 * s1_t03 * s1_t53 - s1_t42 * s1_t54
+            + s1_t48 * (s1_t51 + 0.5 * s1_t49) - s1_t41 * (s1_t40 - s1_t42 * s1_t43);
+        let s1_t93 = len_seg1 * s1_t44 - s1_t34 * s1_t45 + s1_t33 * s1_t58 * s1_t60
+            + s1_t36 * s1_t58 * (s1_t57 + s1_t59)
+            - s1_t56 * (0.5 * s1_t44 - s1_t57 - s1_t59);
+        let s1_t94 = s1_t04 * s1_t11 * s1_t46 + s1_t30 * s1_t58 * s1_t61
+            + s1_t05 * s1_t56 * s1_t62 + 0.5 * (s1_t56 * s1_t64 - s1_t58 * s1_t63)
+            - s1_t31 * (len_seg1 + s1_t56 - s1_t43 * s1_t58);
+        let s1_t95 = -s1_t07 * s1_t31
+            - s1_t12 * s1_t55 * (0.5 * s1_t64 - s1_t62 - s1_t30 * s1_t31);
+        let s1_t96 = (0.33333334 * (s1_t53 * s1_t81 - s1_t54 * s1_t80) + s1_t52 * s1_t91)
+            + (s1_t48 * s1_t91
+                - s1_t41 * (0.33333334 * s1_t28 * s1_t81 - s1_t74 * s1_t80));
         [
             [
-                s1_t20 * s1_t38
-                    + s1_t23 * s1_t67 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t90,
-                s1_t21 * s1_t38
-                    + s1_t24 * s1_t67 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t90,
+                s1_t21 * s1_t38 + s1_t86
+                    + s1_t02 * s1_t67 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
                 s1_t22 * s1_t38
-                    + s1_t25 * s1_t67 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t90,
+                    + s1_t24 * s1_t67 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19)
+                    + s1_t86,
+                s1_t23 * s1_t38 + s1_t86
+                    + s1_t25 * s1_t67 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
             ],
             [
-                s1_t20 * s1_t83
-                    + s1_t23 * s1_t69 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t91,
-                s1_t21 * s1_t83
-                    + s1_t24 * s1_t69 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t91,
+                s1_t21 * s1_t83 + s1_t87
+                    + s1_t02 * s1_t69 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
                 s1_t22 * s1_t83
-                    + s1_t25 * s1_t69 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t91,
+                    + s1_t24 * s1_t69 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19)
+                    + s1_t87,
+                s1_t23 * s1_t83 + s1_t87
+                    + s1_t25 * s1_t69 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
             ],
             [
-                s1_t82 - s1_t20 * s1_t70,
                 s1_t82 - s1_t21 * s1_t70,
                 s1_t82 - s1_t22 * s1_t70,
+                s1_t82 - s1_t23 * s1_t70,
             ],
             [
-                s1_t20 * s1_t86
-                    - s1_t23 * s1_t72 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t92,
-                s1_t21 * s1_t86
-                    - s1_t24 * s1_t72 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t92,
-                s1_t22 * s1_t86
-                    - s1_t25 * s1_t72 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t92,
+                s1_t88 + s1_t21 * s1_t94
+                    - s1_t02 * s1_t72 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
+                s1_t88 - s1_t24 * s1_t72 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19)
+                    + s1_t22 * s1_t94,
+                s1_t88 + s1_t23 * s1_t94
+                    - s1_t25 * s1_t72 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
             ],
             [
-                s1_t20 * s1_t85
-                    + s1_t23 * s1_t87 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t94,
-                s1_t21 * s1_t85
-                    + s1_t24 * s1_t87 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t94,
-                s1_t22 * s1_t85
-                    + s1_t25 * s1_t87 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t94,
+                s1_t90 + s1_t21 * s1_t93
+                    + s1_t02 * s1_t95 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
+                s1_t90 + s1_t22 * s1_t93
+                    + s1_t24 * s1_t95 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
+                s1_t90 + s1_t23 * s1_t93
+                    + s1_t25 * s1_t95 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
             ],
             [
-                s1_t20 * s1_t84
-                    + s1_t23 * s1_t88 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                s1_t21 * s1_t92
+                    + s1_t02 * s1_t84 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19)
                     + s1_t96,
-                s1_t21 * s1_t84
-                    + s1_t24 * s1_t88 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t96,
-                s1_t22 * s1_t84
-                    + s1_t25 * s1_t88 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
+                s1_t24 * s1_t84 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19)
+                    + s1_t22 * s1_t92 + s1_t96,
+                s1_t23 * s1_t92
+                    + s1_t25 * s1_t84 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19)
                     + s1_t96,
             ],
         ]
@@ -6852,7 +6510,7 @@ pub mod f32 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 3 x 3 matrix (row-major; rows `kappa` (1/m), `phi` (rad), `l` (m); columns the cables) with `q_c_dot = J_spec l_dot`. Undefined where the three lengths are equal (`kappa = 0`: the inverse map has a branch point there, `kappa = |...|`); near it the entries grow like `1/kappa`, as the map's do.
     ///
-    /// Operation count after CSE: 58 (22 add, 28 mul, 7 div, 0 trig, 1 sqrt).
+    /// Operation count after CSE: 56 (20 add, 28 mul, 7 div, 0 trig, 1 sqrt).
     ///
     /// # Arguments
     ///
@@ -6882,9 +6540,9 @@ pub mod f32 {
                 t11 + 11.627907 * (t00 + t08 + 2.0 * l3_cable) / (t06 * t09),
             ],
             [
-                10.392304 * (l3_cable + t00) / (9.0 * t05 + 3.0 * t10 * t10),
+                -10.392304 * t04 / (9.0 * t05 + 3.0 * t10 * t10),
                 10.392304 * t03 / (9.0 * t05 + 3.0 * t10 * t10),
-                10.392304 * (l2_cable + t08) / (9.0 * t05 + 3.0 * t10 * t10),
+                -10.392304 * t01 / (9.0 * t05 + 3.0 * t10 * t10),
             ],
             [0.33333334, 0.33333334, 0.33333334],
         ]
@@ -6893,7 +6551,7 @@ pub mod f32 {
     ///
     /// `lengths`: this segment's own share of its three cable lengths (m), in file order. Returns the 6 x 3 matrix (row-major; rows: linear velocity (m/s), then angular velocity (rad/s), in the segment's base axes; columns: the cables) of `[v; w] = J l_dot`, with `J_ind` the arc's Jacobian with respect to `(kappa, phi, l)` taken at the configuration of `cable_inverse`. Undefined where the three lengths are equal (`kappa = 0`), like `J_spec`; use `cable_step_<frame>` for control through straight configurations.
     ///
-    /// Operation count after CSE: 458 (120 add, 310 mul, 20 div, 3 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 456 (118 add, 310 mul, 20 div, 3 trig, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -6917,27 +6575,27 @@ pub mod f32 {
         // outputs
         let s1_t00 = -l2_cable;
         let s1_t01 = -l1_cable;
-        let s1_t02 = len_seg2 * len_seg2;
+        let s1_t02 = -10.392304 * s0_t3;
+        let s1_t03 = len_seg2 * len_seg2;
         let (s_phi_seg2, c_phi_seg2) = libm::sincosf(phi_seg2);
-        let s1_t03 = kappa_seg2 * kappa_seg2;
-        let s1_t04 = c_phi_seg2 * c_phi_seg2;
-        let s1_t05 = s_phi_seg2 * s_phi_seg2;
-        let s1_t06 = kappa_seg2 * len_seg2;
-        let s1_t07 = sphj0(s1_t06);
-        let s1_t08 = len_seg2 * len_seg2 * len_seg2 * len_seg2;
-        let s1_t09 = sphj1(s1_t06);
-        let s1_t10 = len_seg2 * len_seg2 * len_seg2;
-        let s1_t11 = kappa_seg2 * kappa_seg2 * kappa_seg2;
-        let s1_t12 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
-        let s1_t13 = s1_t07 * s1_t07;
-        let s1_t14 = c_phi_seg2 * c_phi_seg2 * c_phi_seg2;
-        let s1_t15 = s_phi_seg2 * s_phi_seg2 * s_phi_seg2;
-        let s1_t16 = len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2;
-        let s1_t17 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
-        let s1_t18 = s0_t5 - 2.0 * l1_cable;
-        let s1_t19 = 10.392304 * (l3_cable + s1_t00);
+        let s1_t04 = kappa_seg2 * kappa_seg2;
+        let s1_t05 = c_phi_seg2 * c_phi_seg2;
+        let s1_t06 = s_phi_seg2 * s_phi_seg2;
+        let s1_t07 = kappa_seg2 * len_seg2;
+        let s1_t08 = sphj0(s1_t07);
+        let s1_t09 = len_seg2 * len_seg2 * len_seg2 * len_seg2;
+        let s1_t10 = sphj1(s1_t07);
+        let s1_t11 = len_seg2 * len_seg2 * len_seg2;
+        let s1_t12 = kappa_seg2 * kappa_seg2 * kappa_seg2;
+        let s1_t13 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
+        let s1_t14 = s1_t08 * s1_t08;
+        let s1_t15 = c_phi_seg2 * c_phi_seg2 * c_phi_seg2;
+        let s1_t16 = s_phi_seg2 * s_phi_seg2 * s_phi_seg2;
+        let s1_t17 = len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2;
+        let s1_t18 = kappa_seg2 * kappa_seg2 * kappa_seg2 * kappa_seg2;
+        let s1_t19 = s0_t5 - 2.0 * l1_cable;
         let s1_t20 = 10.392304 * s0_t2;
-        let s1_t21 = 10.392304 * (l2_cable + s1_t01);
+        let s1_t21 = -10.392304 * s0_t0;
         let s1_t22 = -23.255814 * s0_t4 / (s0_t6 * s0_t6);
         let s1_t23 = 11.627907 * (s1_t00 + s0_t1 + 2.0 * l1_cable) / (s0_t4 * s0_t6)
             + s1_t22;
@@ -6945,114 +6603,112 @@ pub mod f32 {
             + 11.627907 * (s0_t1 + 2.0 * l2_cable + s1_t01) / (s0_t4 * s0_t6);
         let s1_t25 = s1_t22
             + 11.627907 * (s1_t00 + s1_t01 + 2.0 * l3_cable) / (s0_t4 * s0_t6);
-        let s1_t26 = 0.5 * s1_t06;
+        let s1_t26 = 0.5 * s1_t07;
         let s1_t27 = sphj0(s1_t26);
         let s1_t28 = s1_t27 * s1_t27;
-        let s1_t29 = s1_t02 * s1_t28;
-        let s1_t30 = -0.5 * s1_t04;
-        let s1_t31 = s_phi_seg2 * s1_t07;
+        let s1_t29 = s1_t03 * s1_t28;
+        let s1_t30 = -0.5 * s1_t05;
+        let s1_t31 = s_phi_seg2 * s1_t08;
         let s1_t32 = sphj1(s1_t26);
         let s1_t33 = 0.5 * c_phi_seg2;
-        let s1_t34 = c_phi_seg2 * s1_t03;
+        let s1_t34 = c_phi_seg2 * s1_t04;
         let s1_t35 = s1_t27 * s1_t32;
         let s1_t36 = -0.25 * s1_t35;
-        let s1_t37 = s1_t08 * s1_t36;
+        let s1_t37 = s1_t09 * s1_t36;
         let s1_t38 = s1_t29 * s1_t33 + s1_t34 * s1_t37;
         let s1_t39 = 0.5 * s1_t29;
         let s1_t40 = kappa_seg2 * s1_t29;
         let s1_t41 = c_phi_seg2 * s_phi_seg2;
-        let s1_t42 = s1_t08 * s1_t11;
+        let s1_t42 = s1_t09 * s1_t12;
         let s1_t43 = 0.25 * s1_t35;
-        let s1_t44 = c_phi_seg2 * s1_t07;
-        let s1_t45 = s1_t09 * s1_t10;
-        let s1_t46 = s_phi_seg2 * s1_t09;
+        let s1_t44 = c_phi_seg2 * s1_t08;
+        let s1_t45 = s1_t10 * s1_t11;
+        let s1_t46 = s_phi_seg2 * s1_t10;
         let s1_t47 = s1_t27 * s1_t27 * s1_t27 * s1_t27;
-        let s1_t48 = s_phi_seg2 * s1_t14;
+        let s1_t48 = s_phi_seg2 * s1_t15;
         let s1_t49 = s1_t42 * s1_t47;
         let s1_t50 = s1_t32 * s1_t27 * s1_t27 * s1_t27;
         let s1_t51 = -0.125 * len_seg2 * len_seg2 * len_seg2 * len_seg2 * len_seg2
-            * len_seg2 * s1_t12 * s1_t50;
-        let s1_t52 = c_phi_seg2 * s1_t15;
-        let s1_t53 = s1_t02 * s1_t13;
+            * len_seg2 * s1_t13 * s1_t50;
+        let s1_t52 = c_phi_seg2 * s1_t16;
+        let s1_t53 = s1_t03 * s1_t14;
         let s1_t54 = s1_t44 * s1_t46;
-        let s1_t55 = s1_t10 * s1_t28;
-        let s1_t56 = s1_t03 * s1_t55;
-        let s1_t57 = s1_t07 * s1_t14;
-        let s1_t58 = s1_t16 * s1_t17;
-        let s1_t59 = s1_t05 * s1_t44;
-        let s1_t60 = s1_t09 * s1_t28;
+        let s1_t55 = s1_t11 * s1_t28;
+        let s1_t56 = s1_t04 * s1_t55;
+        let s1_t57 = s1_t08 * s1_t15;
+        let s1_t58 = s1_t17 * s1_t18;
+        let s1_t59 = s1_t06 * s1_t44;
+        let s1_t60 = s1_t10 * s1_t28;
         let s1_t61 = s1_t28 * s1_t46;
         let s1_t62 = 0.5 * s1_t31;
-        let s1_t63 = s1_t15 * s1_t60;
-        let s1_t64 = s1_t07 * s1_t15;
+        let s1_t63 = s1_t16 * s1_t60;
+        let s1_t64 = s1_t08 * s1_t16;
         let s1_t65 = s1_t40 * -0.5 * s_phi_seg2;
-        let s1_t66 = c_phi_seg2 * s1_t11;
+        let s1_t66 = c_phi_seg2 * s1_t12;
         let s1_t67 = -0.083333336 * s1_t35;
-        let s1_t68 = s1_t10 * s1_t67;
-        let s1_t69 = s1_t06 * 0.33333334 * s1_t28;
+        let s1_t68 = s1_t11 * s1_t67;
+        let s1_t69 = s1_t07 * 0.33333334 * s1_t28;
         let s1_t70 = s1_t33 * s1_t40;
         let s1_t71 = kappa_seg2 * s1_t45;
-        let s1_t72 = s1_t09 * -0.33333334 * s1_t02;
-        let s1_t73 = s1_t06 * s1_t44;
-        let s1_t74 = s1_t08 * s1_t12;
+        let s1_t72 = s1_t10 * -0.33333334 * s1_t03;
+        let s1_t73 = s1_t07 * s1_t44;
+        let s1_t74 = s1_t09 * s1_t13;
         let s1_t75 = 0.083333336 * s1_t35;
-        let s1_t76 = s1_t11 * s1_t29;
+        let s1_t76 = s1_t12 * s1_t29;
         let s1_t77 = -0.33333334 * s1_t31;
         let s1_t78 = 0.16666667 * s1_t76;
         let s1_t79 = -0.16666667 * s1_t74;
-        let s1_t80 = s1_t10 * s1_t17;
-        let s1_t81 = s1_t41 * len_seg2 * s1_t03;
+        let s1_t80 = s1_t11 * s1_t18;
+        let s1_t81 = s1_t41 * len_seg2 * s1_t04;
         let s1_t82 = s1_t66 * s1_t68 + c_phi_seg2 * s1_t69;
-        let s1_t83 = 0.33333334 * s1_t07 + s1_t03 * s1_t72;
-        let s1_t84 = s_phi_seg2 * (s1_t39 + s1_t03 * s1_t37);
-        let s1_t85 = s1_t15 * s1_t33 * s1_t49 + s1_t51 * s1_t52 - s1_t42 * s1_t54
+        let s1_t83 = 0.33333334 * s1_t08 + s1_t04 * s1_t72;
+        let s1_t84 = s_phi_seg2 * (s1_t39 + s1_t04 * s1_t37);
+        let s1_t85 = s1_t16 * s1_t33 * s1_t49 + s1_t51 * s1_t52 - s1_t42 * s1_t54
             + s1_t41 * (s1_t42 * s1_t43 - s1_t40 + kappa_seg2 * s1_t53)
             + s1_t48 * (s1_t51 + 0.5 * s1_t49);
-        let s1_t86 = len_seg2 * s1_t44 - s1_t34 * s1_t45 + s1_t33 * s1_t58 * s1_t60
-            + s1_t56 * (s1_t57 + s1_t59 - 0.5 * s1_t44)
-            + s1_t36 * s1_t58 * (s1_t57 + s1_t59);
-        let s1_t87 = s1_t03 * s1_t10 * s1_t46 + s1_t30 * s1_t58 * s1_t61
-            + s1_t04 * s1_t56 * s1_t62 + s1_t31 * (s1_t43 * s1_t58 - len_seg2 - s1_t56)
-            + 0.5 * (s1_t56 * s1_t64 - s1_t58 * s1_t63);
-        let s1_t88 = s1_t11 * s1_t55 * (s1_t62 - 0.5 * s1_t64 + s1_t30 * s1_t31)
-            - s1_t06 * s1_t31;
-        let s1_t89 = s1_t03 * (s1_t29 * s1_t30 + s1_t05 * s1_t39 + s1_t04 * s1_t53)
-            + 0.25 * s1_t08 * s1_t17 * s1_t47
-                * (c_phi_seg2 * c_phi_seg2 * c_phi_seg2 * c_phi_seg2 + s1_t04 * s1_t05);
-        let s1_t90 = s_phi_seg2 * (s1_t69 + s1_t11 * s1_t68);
-        let s1_t91 = ((s1_t31 * s1_t74 * s1_t75 + s1_t76 * s1_t77)
+        let s1_t86 = s1_t04 * (s1_t29 * s1_t30 + s1_t06 * s1_t39 + s1_t05 * s1_t53)
+            + 0.25 * s1_t09 * s1_t18 * s1_t47
+                * (c_phi_seg2 * c_phi_seg2 * c_phi_seg2 * c_phi_seg2 + s1_t05 * s1_t06);
+        let s1_t87 = s_phi_seg2 * (s1_t69 + s1_t12 * s1_t68);
+        let s1_t88 = ((s1_t31 * s1_t74 * s1_t75 + s1_t76 * s1_t77)
             + (s1_t64 * s1_t78 + s1_t63 * s1_t79))
-            + ((kappa_seg2 * s1_t77 + 0.33333334 * s1_t02 * s1_t11 * s1_t46)
-                + s1_t04 * (s1_t31 * s1_t78 + s1_t61 * s1_t79));
-        let s1_t92 = s1_t67 * s1_t74 + 0.33333334 * s1_t76;
-        let s1_t93 = (0.16666667 * (c_phi_seg2 * s1_t60 * s1_t74 - s1_t44 * s1_t76)
-            + s1_t59 * s1_t92)
-            + ((s1_t66 * s1_t72 + 0.33333334 * kappa_seg2 * s1_t44) + s1_t57 * s1_t92);
-        let s1_t94 = -0.041666668 * s1_t16 * kappa_seg2 * kappa_seg2 * kappa_seg2
+            + ((kappa_seg2 * s1_t77 + 0.33333334 * s1_t03 * s1_t12 * s1_t46)
+                + s1_t05 * (s1_t31 * s1_t78 + s1_t61 * s1_t79));
+        let s1_t89 = s1_t67 * s1_t74 + 0.33333334 * s1_t76;
+        let s1_t90 = (0.16666667 * (c_phi_seg2 * s1_t60 * s1_t74 - s1_t44 * s1_t76)
+            + s1_t59 * s1_t89)
+            + ((s1_t66 * s1_t72 + 0.33333334 * kappa_seg2 * s1_t44) + s1_t57 * s1_t89);
+        let s1_t91 = -0.041666668 * s1_t17 * kappa_seg2 * kappa_seg2 * kappa_seg2
             * kappa_seg2 * kappa_seg2 * kappa_seg2 * s1_t50
             + s1_t80 * 0.16666667 * s1_t47;
-        let s1_t95 = (0.33333334 * (s1_t13 * s1_t81 - s1_t54 * s1_t80) + s1_t52 * s1_t94)
+        let s1_t92 = (0.33333334 * (s1_t14 * s1_t81 - s1_t54 * s1_t80) + s1_t52 * s1_t91)
             + ((s1_t41 * s1_t75 * s1_t80 - 0.33333334 * s1_t28 * s1_t81)
-                + s1_t48 * s1_t94);
+                + s1_t48 * s1_t91);
+        let s1_t93 = len_seg2 * s1_t44 - s1_t34 * s1_t45 + s1_t33 * s1_t58 * s1_t60
+            + s1_t36 * s1_t58 * (s1_t57 + s1_t59)
+            - s1_t56 * (0.5 * s1_t44 - s1_t57 - s1_t59);
+        let s1_t94 = s1_t04 * s1_t11 * s1_t46 + s1_t30 * s1_t58 * s1_t61
+            + s1_t05 * s1_t56 * s1_t62 + 0.5 * (s1_t56 * s1_t64 - s1_t58 * s1_t63)
+            - s1_t31 * (len_seg2 + s1_t56 - s1_t43 * s1_t58);
+        let s1_t95 = -s1_t07 * s1_t31
+            - s1_t12 * s1_t55 * (0.5 * s1_t64 - s1_t62 - s1_t30 * s1_t31);
         [
             [
                 s1_t23 * s1_t38 + s1_t82
-                    + s1_t19 * s1_t65 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18),
+                    + s1_t02 * s1_t65 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
                 s1_t24 * s1_t38 + s1_t82
-                    + s1_t20 * s1_t65 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18),
+                    + s1_t20 * s1_t65 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
                 s1_t25 * s1_t38 + s1_t82
-                    + s1_t21 * s1_t65 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18),
+                    + s1_t21 * s1_t65 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
             ],
             [
-                s1_t23 * s1_t84
-                    + s1_t19 * s1_t70 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t90,
+                s1_t23 * s1_t84 + s1_t87
+                    + s1_t02 * s1_t70 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
                 s1_t24 * s1_t84
-                    + s1_t20 * s1_t70 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t90,
-                s1_t25 * s1_t84
-                    + s1_t21 * s1_t70 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t90,
+                    + s1_t20 * s1_t70 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19)
+                    + s1_t87,
+                s1_t25 * s1_t84 + s1_t87
+                    + s1_t21 * s1_t70 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
             ],
             [
                 s1_t83 - s1_t23 * s1_t71,
@@ -7060,37 +6716,29 @@ pub mod f32 {
                 s1_t83 - s1_t25 * s1_t71,
             ],
             [
-                s1_t23 * s1_t87
-                    - s1_t19 * s1_t73 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t91,
-                s1_t24 * s1_t87
-                    - s1_t20 * s1_t73 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t91,
-                s1_t25 * s1_t87
-                    - s1_t21 * s1_t73 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t91,
+                s1_t88 + s1_t23 * s1_t94
+                    - s1_t02 * s1_t73 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
+                s1_t88 - s1_t20 * s1_t73 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19)
+                    + s1_t24 * s1_t94,
+                s1_t88 + s1_t25 * s1_t94
+                    - s1_t21 * s1_t73 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
             ],
             [
-                s1_t23 * s1_t86
-                    + s1_t19 * s1_t88 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t93,
-                s1_t24 * s1_t86
-                    + s1_t20 * s1_t88 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t93,
-                s1_t25 * s1_t86
-                    + s1_t21 * s1_t88 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t93,
+                s1_t90 + s1_t23 * s1_t93
+                    + s1_t02 * s1_t95 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
+                s1_t90 + s1_t24 * s1_t93
+                    + s1_t20 * s1_t95 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
+                s1_t90 + s1_t25 * s1_t93
+                    + s1_t21 * s1_t95 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
             ],
             [
-                s1_t23 * s1_t85
-                    + s1_t19 * s1_t89 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t95,
+                s1_t23 * s1_t85 + s1_t92
+                    + s1_t02 * s1_t86 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
                 s1_t24 * s1_t85
-                    + s1_t20 * s1_t89 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t95,
-                s1_t25 * s1_t85
-                    + s1_t21 * s1_t89 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t18 * s1_t18)
-                    + s1_t95,
+                    + s1_t20 * s1_t86 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19)
+                    + s1_t92,
+                s1_t25 * s1_t85 + s1_t92
+                    + s1_t21 * s1_t86 / (9.0 * s0_t3 * s0_t3 + 3.0 * s1_t19 * s1_t19),
             ],
         ]
     }
@@ -7126,7 +6774,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 531 (171 add, 330 mul, 18 div, 4 trig, 0 sqrt, 8 special).
+    /// Operation count after CSE: 518 (165 add, 323 mul, 18 div, 4 trig, 0 sqrt, 8 special).
     ///
     /// # Arguments
     ///
@@ -7179,60 +6827,49 @@ pub mod f32 {
         let s2_t02 = sphj1(0.016 * kappa1);
         let s2_t03 = sphj1(0.003 * kappa2);
         let s2_t04 = sphj1(0.006 * kappa2);
-        let s2_t05 = 0.000128 * s0_t1;
-        let s2_t06 = -2.16e-7 * kappa2 * s2_t04;
-        let s2_t07 = s2_t05 - 1.6384e-8 * s0_t0 * s2_t00 * s2_t01;
-        let s2_t08 = 1.8e-5 * s1_t1 - 3.24e-10 * s1_t0 * kappa2 * kappa2 * s2_t03;
-        let s2_t09 = fk_seg2_px - fk_seg1_px;
-        let s2_t10 = fk_seg2_py - fk_seg1_py;
-        let s2_t11 = fk_seg2_pz - fk_seg1_pz;
-        let s2_t12 = fk_seg1_py - fk_seg2_py;
-        let s2_t13 = fk_seg1_pz - fk_seg2_pz;
-        let s2_t14 = fk_seg1_r10 * s2_t13 + fk_seg1_r20 * s2_t10;
-        let s2_t15 = fk_seg1_px - fk_seg2_px;
-        let s2_t16 = fk_seg1_r00 * s2_t11 + fk_seg1_r20 * s2_t15;
-        let s2_t17 = fk_seg1_r00 * s2_t12 + fk_seg1_r10 * s2_t09;
-        let jv_0_0 = c_phi1 * s2_t07
-            + 0.016
-                * (c_phi1 * (fk_seg1_r11 * s2_t11 + fk_seg1_r21 * s2_t12)
-                    + s_phi1 * s2_t14);
-        let jv_0_1 = kappa1
-            * (0.016 * s0_t2
-                * (c_phi1 * s2_t14
-                    + s_phi1 * (fk_seg1_r11 * s2_t13 + fk_seg1_r21 * s2_t10))
-                - 0.000128 * s_phi1 * s0_t1)
-            + s0_t1 * 0.000128 * s2_t00 * (fk_seg1_r12 * s2_t13 + fk_seg1_r22 * s2_t10);
-        let jv_0_2 = fk_seg1_r02 * s2_t06 + c_phi2 * fk_seg1_r00 * s2_t08
-            + s_phi2 * fk_seg1_r01 * s2_t08;
+        let s2_t05 = -2.16e-7 * kappa2 * s2_t04;
+        let s2_t06 = -0.000128 * s0_t1;
+        let s2_t07 = s2_t06 + 1.6384e-8 * s0_t0 * s2_t00 * s2_t01;
+        let s2_t08 = 3.24e-10 * s1_t0 * kappa2 * kappa2 * s2_t03 - 1.8e-5 * s1_t1;
+        let s2_t09 = fk_seg1_py - fk_seg2_py;
+        let s2_t10 = fk_seg1_pz - fk_seg2_pz;
+        let s2_t11 = fk_seg1_px - fk_seg2_px;
+        let s2_t12 = fk_seg1_r11 * s2_t10 - fk_seg1_r21 * s2_t09;
+        let s2_t13 = fk_seg1_r10 * s2_t10 - fk_seg1_r20 * s2_t09;
+        let s2_t14 = fk_seg1_r01 * s2_t10 - fk_seg1_r21 * s2_t11;
+        let s2_t15 = fk_seg1_r00 * s2_t10 - fk_seg1_r20 * s2_t11;
+        let s2_t16 = fk_seg1_r01 * s2_t09 - fk_seg1_r11 * s2_t11;
+        let s2_t17 = fk_seg1_r00 * s2_t09 - fk_seg1_r10 * s2_t11;
+        let jv_0_0 = -c_phi1 * s2_t07 - 0.016 * (c_phi1 * s2_t12 - s_phi1 * s2_t13);
+        let jv_0_1 = s0_t1 * 0.000128 * s2_t00
+            * (fk_seg1_r12 * s2_t10 - fk_seg1_r22 * s2_t09)
+            + kappa1
+                * (s_phi1 * s2_t06
+                    + 0.016 * s0_t2 * (c_phi1 * s2_t13 + s_phi1 * s2_t12));
+        let jv_0_2 = fk_seg1_r02 * s2_t05 - c_phi2 * fk_seg1_r00 * s2_t08
+            - s_phi2 * fk_seg1_r01 * s2_t08;
         let jv_0_3 = kappa2 * s1_t1 * 1.8e-5
             * (c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00);
         let jv_0_4 = 0.0;
         let jv_0_5 = 0.0;
-        let jv_1_0 = s_phi1 * s2_t07
-            + 0.016
-                * (c_phi1 * (fk_seg1_r01 * s2_t13 + fk_seg1_r21 * s2_t09)
-                    + s_phi1 * s2_t16);
-        let jv_1_1 = s0_t1 * 0.000128 * s2_t00
-            * (fk_seg1_r02 * s2_t11 + fk_seg1_r22 * s2_t15)
-            + kappa1
-                * (c_phi1 * s2_t05
-                    + 0.016 * s0_t2
-                        * (c_phi1 * s2_t16
-                            + s_phi1 * (fk_seg1_r01 * s2_t11 + fk_seg1_r21 * s2_t15)));
-        let jv_1_2 = fk_seg1_r12 * s2_t06 + c_phi2 * fk_seg1_r10 * s2_t08
-            + s_phi2 * fk_seg1_r11 * s2_t08;
+        let jv_1_0 = 0.016 * (c_phi1 * s2_t14 - s_phi1 * s2_t15) - s_phi1 * s2_t07;
+        let jv_1_1 = -s0_t1 * 0.000128 * s2_t00
+            * (fk_seg1_r02 * s2_t10 - fk_seg1_r22 * s2_t11)
+            - kappa1
+                * (c_phi1 * s2_t06
+                    + 0.016 * s0_t2 * (c_phi1 * s2_t15 + s_phi1 * s2_t14));
+        let jv_1_2 = fk_seg1_r12 * s2_t05 - c_phi2 * fk_seg1_r10 * s2_t08
+            - s_phi2 * fk_seg1_r11 * s2_t08;
         let jv_1_3 = kappa2 * s1_t1 * 1.8e-5
             * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10);
         let jv_1_4 = 0.0;
         let jv_1_5 = 0.0;
-        let jv_2_0 = 0.016
-            * (c_phi1 * (fk_seg1_r01 * s2_t10 + fk_seg1_r11 * s2_t15) + s_phi1 * s2_t17)
-            - 4.096e-6 * kappa1 * s2_t02;
-        let jv_2_1 = kappa1 * 0.016 * s0_t2
-            * (c_phi1 * s2_t17 + s_phi1 * (fk_seg1_r01 * s2_t12 + fk_seg1_r11 * s2_t09))
-            + s0_t1 * 0.000128 * s2_t00 * (fk_seg1_r02 * s2_t12 + fk_seg1_r12 * s2_t09);
-        let jv_2_2 = fk_seg1_r22 * s2_t06 + c_phi2 * fk_seg1_r20 * s2_t08
-            + s_phi2 * fk_seg1_r21 * s2_t08;
+        let jv_2_0 = -4.096e-6 * kappa1 * s2_t02
+            - 0.016 * (c_phi1 * s2_t16 - s_phi1 * s2_t17);
+        let jv_2_1 = kappa1 * 0.016 * s0_t2 * (c_phi1 * s2_t17 + s_phi1 * s2_t16)
+            + s0_t1 * 0.000128 * s2_t00 * (fk_seg1_r02 * s2_t09 - fk_seg1_r12 * s2_t11);
+        let jv_2_2 = fk_seg1_r22 * s2_t05 - c_phi2 * fk_seg1_r20 * s2_t08
+            - s_phi2 * fk_seg1_r21 * s2_t08;
         let jv_2_3 = kappa2 * s1_t1 * 1.8e-5
             * (c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20);
         let jv_2_4 = 0.0;
@@ -7472,7 +7109,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad), `kappa3` (kappa3, 1/m), `phi3` (phi3, rad).
     ///
-    /// Operation count after CSE: 812 (257 add, 517 mul, 18 div, 6 trig, 0 sqrt, 14 special).
+    /// Operation count after CSE: 790 (246 add, 506 mul, 18 div, 6 trig, 0 sqrt, 14 special).
     ///
     /// # Arguments
     ///
@@ -7513,35 +7150,37 @@ pub mod f32 {
         let s1_t01 = s1_t00 * s1_t00;
         let s1_t02 = sphj0(0.006 * kappa2);
         let s1_t03 = 0.006 * s1_t02;
-        let s1_t04 = -1.8e-5 * s1_t01 * kappa2 * kappa2;
-        let s1_t05 = c_phi2 * c_phi2 * s1_t04;
-        let s1_t06 = -0.006 * kappa2 * s1_t02;
-        let s1_t07 = s_phi2 * s_phi2 * s1_t04;
+        let s1_t04 = s1_t01 * kappa2 * kappa2;
+        let s1_t05 = -1.8e-5 * s1_t04;
+        let s1_t06 = c_phi2 * c_phi2 * s1_t05;
+        let s1_t07 = s_phi2 * s_phi2 * s1_t05;
         let s1_t08 = c_phi2 * fk_seg1_r00 + s_phi2 * fk_seg1_r01;
         let s1_t09 = c_phi2 * fk_seg1_r10 + s_phi2 * fk_seg1_r11;
         let s1_t10 = c_phi2 * fk_seg1_r20 + s_phi2 * fk_seg1_r21;
-        let s1_t11 = s_phi2 * s1_t04;
-        let s1_t12 = fk_seg1_r02 * s1_t06;
-        let s1_t13 = c_phi2 * s1_t04;
-        let s1_t14 = fk_seg1_r12 * s1_t06;
-        let s1_t15 = fk_seg1_r22 * s1_t06;
-        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t05
-            + c_phi2 * (fk_seg1_r01 * s1_t11 + s1_t12);
+        let s1_t11 = 1.8e-5 * s1_t04;
+        let s1_t12 = s_phi2 * s1_t11;
+        let s1_t13 = kappa2 * s1_t03;
+        let s1_t14 = fk_seg1_r02 * s1_t13;
+        let s1_t15 = c_phi2 * s1_t11;
+        let s1_t16 = fk_seg1_r12 * s1_t13;
+        let s1_t17 = fk_seg1_r22 * s1_t13;
+        let fk_seg2_r00 = fk_seg1_r00 + fk_seg1_r00 * s1_t06
+            - c_phi2 * (fk_seg1_r01 * s1_t12 + s1_t14);
         let fk_seg2_r01 = fk_seg1_r01 + fk_seg1_r01 * s1_t07
-            + s_phi2 * (s1_t12 + fk_seg1_r00 * s1_t13);
-        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t04
+            - s_phi2 * (s1_t14 + fk_seg1_r00 * s1_t15);
+        let fk_seg2_r02 = fk_seg1_r02 + fk_seg1_r02 * s1_t05
             + kappa2 * 0.006 * s1_t02 * s1_t08;
-        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t05
-            + c_phi2 * (fk_seg1_r11 * s1_t11 + s1_t14);
+        let fk_seg2_r10 = fk_seg1_r10 + fk_seg1_r10 * s1_t06
+            - c_phi2 * (fk_seg1_r11 * s1_t12 + s1_t16);
         let fk_seg2_r11 = fk_seg1_r11 + fk_seg1_r11 * s1_t07
-            + s_phi2 * (s1_t14 + fk_seg1_r10 * s1_t13);
-        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t04
+            - s_phi2 * (s1_t16 + fk_seg1_r10 * s1_t15);
+        let fk_seg2_r12 = fk_seg1_r12 + fk_seg1_r12 * s1_t05
             + kappa2 * 0.006 * s1_t02 * s1_t09;
-        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t05
-            + c_phi2 * (fk_seg1_r21 * s1_t11 + s1_t15);
+        let fk_seg2_r20 = fk_seg1_r20 + fk_seg1_r20 * s1_t06
+            - c_phi2 * (fk_seg1_r21 * s1_t12 + s1_t17);
         let fk_seg2_r21 = fk_seg1_r21 + fk_seg1_r21 * s1_t07
-            + s_phi2 * (s1_t15 + fk_seg1_r20 * s1_t13);
-        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t04
+            - s_phi2 * (s1_t17 + fk_seg1_r20 * s1_t15);
+        let fk_seg2_r22 = fk_seg1_r22 + fk_seg1_r22 * s1_t05
             + kappa2 * 0.006 * s1_t02 * s1_t10;
         let fk_seg2_px = fk_seg1_px + s1_t03 * fk_seg1_r02
             + kappa2 * s1_t01 * 1.8e-5 * s1_t08;
@@ -7569,127 +7208,103 @@ pub mod f32 {
         let s3_t05 = sphj1(0.006 * kappa2);
         let s3_t06 = sphj1(0.03 * kappa3);
         let s3_t07 = sphj1(0.06 * kappa3);
-        let s3_t08 = 0.000128 * s0_t1;
-        let s3_t09 = fk_seg3_px - fk_seg1_px;
-        let s3_t10 = fk_seg3_py - fk_seg1_py;
-        let s3_t11 = fk_seg3_pz - fk_seg1_pz;
-        let s3_t12 = fk_seg3_px - fk_seg2_px;
-        let s3_t13 = fk_seg3_py - fk_seg2_py;
-        let s3_t14 = fk_seg3_pz - fk_seg2_pz;
-        let s3_t15 = -fk_seg3_px;
-        let s3_t16 = -fk_seg3_py;
-        let s3_t17 = -fk_seg3_pz;
-        let s3_t18 = -2.16e-7 * kappa2 * s3_t05;
-        let s3_t19 = -0.000216 * kappa3 * s3_t07;
-        let s3_t20 = fk_seg1_py + s3_t16;
-        let s3_t21 = fk_seg1_pz + s3_t17;
-        let s3_t22 = fk_seg1_r10 * s3_t21 + fk_seg1_r20 * s3_t10;
-        let s3_t23 = s3_t08 - 1.6384e-8 * s0_t0 * s3_t00 * s3_t01;
-        let s3_t24 = fk_seg1_px + s3_t15;
-        let s3_t25 = fk_seg1_r00 * s3_t11 + fk_seg1_r20 * s3_t24;
-        let s3_t26 = fk_seg1_r00 * s3_t20 + fk_seg1_r10 * s3_t09;
-        let s3_t27 = fk_seg2_py + s3_t16;
-        let s3_t28 = fk_seg2_pz + s3_t17;
-        let s3_t29 = fk_seg2_r10 * s3_t28 + fk_seg2_r20 * s3_t13;
-        let s3_t30 = 1.8e-5 * s1_t01 - 3.24e-10 * s1_t00 * s3_t03 * s3_t04;
-        let s3_t31 = fk_seg2_px + s3_t15;
-        let s3_t32 = fk_seg2_r00 * s3_t14 + fk_seg2_r20 * s3_t31;
-        let s3_t33 = fk_seg2_r00 * s3_t27 + fk_seg2_r10 * s3_t12;
-        let s3_t34 = 0.0018 * s2_t1 - 3.24e-6 * s2_t0 * kappa3 * kappa3 * s3_t06;
+        let s3_t08 = -fk_seg3_px;
+        let s3_t09 = -fk_seg3_py;
+        let s3_t10 = -fk_seg3_pz;
+        let s3_t11 = -2.16e-7 * kappa2 * s3_t05;
+        let s3_t12 = -0.000216 * kappa3 * s3_t07;
+        let s3_t13 = fk_seg1_py + s3_t09;
+        let s3_t14 = fk_seg1_pz + s3_t10;
+        let s3_t15 = fk_seg1_px + s3_t08;
+        let s3_t16 = fk_seg2_py + s3_t09;
+        let s3_t17 = fk_seg2_pz + s3_t10;
+        let s3_t18 = fk_seg2_px + s3_t08;
+        let s3_t19 = -0.000128 * s0_t1;
+        let s3_t20 = fk_seg1_r11 * s3_t14 - fk_seg1_r21 * s3_t13;
+        let s3_t21 = fk_seg1_r10 * s3_t14 - fk_seg1_r20 * s3_t13;
+        let s3_t22 = s3_t19 + 1.6384e-8 * s0_t0 * s3_t00 * s3_t01;
+        let s3_t23 = fk_seg1_r01 * s3_t14 - fk_seg1_r21 * s3_t15;
+        let s3_t24 = fk_seg1_r00 * s3_t14 - fk_seg1_r20 * s3_t15;
+        let s3_t25 = fk_seg1_r01 * s3_t13 - fk_seg1_r11 * s3_t15;
+        let s3_t26 = fk_seg1_r00 * s3_t13 - fk_seg1_r10 * s3_t15;
+        let s3_t27 = fk_seg2_r11 * s3_t17 - fk_seg2_r21 * s3_t16;
+        let s3_t28 = fk_seg2_r10 * s3_t17 - fk_seg2_r20 * s3_t16;
+        let s3_t29 = 3.24e-10 * s1_t00 * s3_t03 * s3_t04 - 1.8e-5 * s1_t01;
+        let s3_t30 = fk_seg2_r01 * s3_t17 - fk_seg2_r21 * s3_t18;
+        let s3_t31 = fk_seg2_r00 * s3_t17 - fk_seg2_r20 * s3_t18;
+        let s3_t32 = fk_seg2_r01 * s3_t16 - fk_seg2_r11 * s3_t18;
+        let s3_t33 = fk_seg2_r00 * s3_t16 - fk_seg2_r10 * s3_t18;
+        let s3_t34 = 3.24e-6 * s2_t0 * kappa3 * kappa3 * s3_t06 - 0.0018 * s2_t1;
         let s3_t35 = 0.003 * kappa3;
         let s3_t36 = sphj0(s3_t35);
         let s3_t37 = sphj1(s3_t35);
         let s3_t38 = 0.00213 * s_phi3 + 0.0036892681 * c_phi3;
-        let s3_t39 = 0.00213 * s_phi3 - 0.0036892681 * c_phi3;
-        let s3_t40 = s3_t37 * -9e-6 * kappa3;
-        let s3_t41 = -0.00426 * kappa3;
-        let jv_0_0 = 0.016
-            * (c_phi1 * (fk_seg1_r11 * s3_t11 + fk_seg1_r21 * s3_t20) + s_phi1 * s3_t22)
-            + c_phi1 * s3_t23;
-        let jv_0_1 = kappa1
-            * (0.016 * s0_t2
-                * (c_phi1 * s3_t22
-                    + s_phi1 * (fk_seg1_r11 * s3_t21 + fk_seg1_r21 * s3_t10))
-                - 0.000128 * s_phi1 * s0_t1)
-            + s0_t1 * 0.000128 * s3_t00 * (fk_seg1_r12 * s3_t21 + fk_seg1_r22 * s3_t10);
-        let jv_0_2 = fk_seg1_r02 * s3_t18
-            + 0.006
-                * (c_phi2 * (fk_seg2_r11 * s3_t14 + fk_seg2_r21 * s3_t27)
-                    + s_phi2 * s3_t29) + c_phi2 * fk_seg1_r00 * s3_t30
-            + s_phi2 * fk_seg1_r01 * s3_t30;
+        let s3_t39 = s3_t37 * -9e-6 * kappa3;
+        let s3_t40 = -0.00426 * kappa3;
+        let jv_0_0 = -0.016 * (c_phi1 * s3_t20 - s_phi1 * s3_t21) - c_phi1 * s3_t22;
+        let jv_0_1 = s0_t1 * 0.000128 * s3_t00
+            * (fk_seg1_r12 * s3_t14 - fk_seg1_r22 * s3_t13)
+            + kappa1
+                * (s_phi1 * s3_t19
+                    + 0.016 * s0_t2 * (c_phi1 * s3_t21 + s_phi1 * s3_t20));
+        let jv_0_2 = fk_seg1_r02 * s3_t11 - 0.006 * (c_phi2 * s3_t27 - s_phi2 * s3_t28)
+            - c_phi2 * fk_seg1_r00 * s3_t29 - s_phi2 * fk_seg1_r01 * s3_t29;
         let jv_0_3 = kappa2
-            * (0.006 * s1_t02
-                * (c_phi2 * s3_t29
-                    + s_phi2 * (fk_seg2_r11 * s3_t28 + fk_seg2_r21 * s3_t13))
-                + s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00))
-            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r12 * s3_t28 + fk_seg2_r22 * s3_t13);
-        let jv_0_4 = fk_seg2_r02 * s3_t19 + c_phi3 * fk_seg2_r00 * s3_t34
-            + s_phi3 * fk_seg2_r01 * s3_t34;
+            * (s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r01 - s_phi2 * fk_seg1_r00)
+                + 0.006 * s1_t02 * (c_phi2 * s3_t28 + s_phi2 * s3_t27))
+            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r12 * s3_t17 - fk_seg2_r22 * s3_t16);
+        let jv_0_4 = fk_seg2_r02 * s3_t12 - c_phi3 * fk_seg2_r00 * s3_t34
+            - s_phi3 * fk_seg2_r01 * s3_t34;
         let jv_0_5 = kappa3 * s2_t1 * 0.0018
             * (c_phi3 * fk_seg2_r01 - s_phi3 * fk_seg2_r00);
-        let jv_1_0 = 0.016
-            * (c_phi1 * (fk_seg1_r01 * s3_t21 + fk_seg1_r21 * s3_t09) + s_phi1 * s3_t25)
-            + s_phi1 * s3_t23;
-        let jv_1_1 = s0_t1 * 0.000128 * s3_t00
-            * (fk_seg1_r02 * s3_t11 + fk_seg1_r22 * s3_t24)
-            + kappa1
-                * (0.016 * s0_t2
-                    * (c_phi1 * s3_t25
-                        + s_phi1 * (fk_seg1_r01 * s3_t11 + fk_seg1_r21 * s3_t24))
-                    + c_phi1 * s3_t08);
-        let jv_1_2 = fk_seg1_r12 * s3_t18
-            + 0.006
-                * (c_phi2 * (fk_seg2_r01 * s3_t28 + fk_seg2_r21 * s3_t12)
-                    + s_phi2 * s3_t32) + c_phi2 * fk_seg1_r10 * s3_t30
-            + s_phi2 * fk_seg1_r11 * s3_t30;
-        let jv_1_3 = kappa2
-            * (0.006 * s1_t02
-                * (c_phi2 * s3_t32
-                    + s_phi2 * (fk_seg2_r01 * s3_t14 + fk_seg2_r21 * s3_t31))
-                + s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10))
-            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t14 + fk_seg2_r22 * s3_t31);
-        let jv_1_4 = fk_seg2_r12 * s3_t19 + c_phi3 * fk_seg2_r10 * s3_t34
-            + s_phi3 * fk_seg2_r11 * s3_t34;
+        let jv_1_0 = 0.016 * (c_phi1 * s3_t23 - s_phi1 * s3_t24) - s_phi1 * s3_t22;
+        let jv_1_1 = -s0_t1 * 0.000128 * s3_t00
+            * (fk_seg1_r02 * s3_t14 - fk_seg1_r22 * s3_t15)
+            - kappa1
+                * (0.016 * s0_t2 * (c_phi1 * s3_t24 + s_phi1 * s3_t23)
+                    + c_phi1 * s3_t19);
+        let jv_1_2 = fk_seg1_r12 * s3_t11 + 0.006 * (c_phi2 * s3_t30 - s_phi2 * s3_t31)
+            - c_phi2 * fk_seg1_r10 * s3_t29 - s_phi2 * fk_seg1_r11 * s3_t29;
+        let jv_1_3 = -kappa2
+            * (0.006 * s1_t02 * (c_phi2 * s3_t31 + s_phi2 * s3_t30)
+                - s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r11 - s_phi2 * fk_seg1_r10))
+            - s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t17 - fk_seg2_r22 * s3_t18);
+        let jv_1_4 = fk_seg2_r12 * s3_t12 - c_phi3 * fk_seg2_r10 * s3_t34
+            - s_phi3 * fk_seg2_r11 * s3_t34;
         let jv_1_5 = kappa3 * s2_t1 * 0.0018
             * (c_phi3 * fk_seg2_r11 - s_phi3 * fk_seg2_r10);
-        let jv_2_0 = 0.016
-            * (c_phi1 * (fk_seg1_r01 * s3_t10 + fk_seg1_r11 * s3_t24) + s_phi1 * s3_t26)
-            - 4.096e-6 * kappa1 * s3_t02;
-        let jv_2_1 = kappa1 * 0.016 * s0_t2
-            * (c_phi1 * s3_t26 + s_phi1 * (fk_seg1_r01 * s3_t20 + fk_seg1_r11 * s3_t09))
-            + s0_t1 * 0.000128 * s3_t00 * (fk_seg1_r02 * s3_t20 + fk_seg1_r12 * s3_t09);
-        let jv_2_2 = fk_seg1_r22 * s3_t18
-            + 0.006
-                * (c_phi2 * (fk_seg2_r01 * s3_t13 + fk_seg2_r11 * s3_t31)
-                    + s_phi2 * s3_t33) + c_phi2 * fk_seg1_r20 * s3_t30
-            + s_phi2 * fk_seg1_r21 * s3_t30;
+        let jv_2_0 = -4.096e-6 * kappa1 * s3_t02
+            - 0.016 * (c_phi1 * s3_t25 - s_phi1 * s3_t26);
+        let jv_2_1 = kappa1 * 0.016 * s0_t2 * (c_phi1 * s3_t26 + s_phi1 * s3_t25)
+            + s0_t1 * 0.000128 * s3_t00 * (fk_seg1_r02 * s3_t13 - fk_seg1_r12 * s3_t15);
+        let jv_2_2 = fk_seg1_r22 * s3_t11 - 0.006 * (c_phi2 * s3_t32 - s_phi2 * s3_t33)
+            - c_phi2 * fk_seg1_r20 * s3_t29 - s_phi2 * fk_seg1_r21 * s3_t29;
         let jv_2_3 = kappa2
-            * (0.006 * s1_t02
-                * (c_phi2 * s3_t33
-                    + s_phi2 * (fk_seg2_r01 * s3_t27 + fk_seg2_r11 * s3_t12))
-                + s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20))
-            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t27 + fk_seg2_r12 * s3_t12);
-        let jv_2_4 = fk_seg2_r22 * s3_t19 + c_phi3 * fk_seg2_r20 * s3_t34
-            + s_phi3 * fk_seg2_r21 * s3_t34;
+            * (s1_t01 * 1.8e-5 * (c_phi2 * fk_seg1_r21 - s_phi2 * fk_seg1_r20)
+                + 0.006 * s1_t02 * (c_phi2 * s3_t33 + s_phi2 * s3_t32))
+            + s1_t01 * 1.8e-5 * s3_t03 * (fk_seg2_r02 * s3_t16 - fk_seg2_r12 * s3_t18);
+        let jv_2_4 = fk_seg2_r22 * s3_t12 - c_phi3 * fk_seg2_r20 * s3_t34
+            - s_phi3 * fk_seg2_r21 * s3_t34;
         let jv_2_5 = kappa3 * s2_t1 * 0.0018
             * (c_phi3 * fk_seg2_r21 - s_phi3 * fk_seg2_r20);
         let lq_0_0 = -0.001136 * s_phi1;
         let lq_0_1 = -0.001136 * kappa1 * c_phi1;
         let lq_0_2 = -0.000426 * s_phi2;
         let lq_0_3 = -0.000426 * kappa2 * c_phi2;
-        let lq_0_4 = s3_t40 * (s_phi3 * s3_t41 + 0.06) - 0.00426 * s_phi3 * s3_t36;
-        let lq_0_5 = c_phi3 * s3_t36 * s3_t41;
+        let lq_0_4 = s3_t39 * (s_phi3 * s3_t40 + 0.06) - 0.00426 * s_phi3 * s3_t36;
+        let lq_0_5 = c_phi3 * s3_t36 * s3_t40;
         let lq_1_0 = 0.000568 * s_phi1 + 0.0009838048 * c_phi1;
         let lq_1_1 = kappa1 * (0.000568 * c_phi1 - 0.0009838048 * s_phi1);
         let lq_1_2 = 0.000213 * s_phi2 + 0.00036892682 * c_phi2;
         let lq_1_3 = kappa2 * (0.000213 * c_phi2 - 0.00036892682 * s_phi2);
-        let lq_1_4 = s3_t36 * s3_t38 + s3_t40 * (kappa3 * s3_t38 + 0.06);
+        let lq_1_4 = s3_t36 * s3_t38 + s3_t39 * (kappa3 * s3_t38 + 0.06);
         let lq_1_5 = s3_t36 * kappa3 * (0.00213 * c_phi3 - 0.0036892681 * s_phi3);
         let lq_2_0 = 0.000568 * s_phi1 - 0.0009838048 * c_phi1;
         let lq_2_1 = kappa1 * (0.000568 * c_phi1 + 0.0009838048 * s_phi1);
         let lq_2_2 = 0.000213 * s_phi2 - 0.00036892682 * c_phi2;
         let lq_2_3 = kappa2 * (0.000213 * c_phi2 + 0.00036892682 * s_phi2);
-        let lq_2_4 = s3_t36 * s3_t39 + s3_t40 * (kappa3 * s3_t39 + 0.06);
+        let lq_2_4 = s3_t36 * (0.00213 * s_phi3 - 0.0036892681 * c_phi3)
+            + s3_t39 * (0.06 - kappa3 * (0.0036892681 * c_phi3 - 0.00213 * s_phi3));
         let lq_2_5 = s3_t36 * kappa3 * (0.00213 * c_phi3 + 0.0036892681 * s_phi3);
         // a_: J_v J_v^T + lambda^2 I
         let s4_t0 = lambda_dls * lambda_dls;

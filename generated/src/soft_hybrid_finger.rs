@@ -94,11 +94,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (68 ops for this part; the expanded products would take 71).
+    /// Computed from the expanded products (67 ops for this part; link-by-link products of the frame transforms would take 68).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 68 (21 add, 42 mul, 0 div, 2 trig, 1 sqrt, 2 special).
+    /// Operation count after CSE: 67 (18 add, 44 mul, 0 div, 2 trig, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -107,58 +107,42 @@ pub mod f64 {
     pub fn fk_tip(q: &[f64; 4]) -> [[f64; 4]; 4] {
         // inputs
         let [q1, dx, dy, dl] = *q;
-        // fk_: frame poses, link by link
+        // intermediates
         let (s_q1, c_q1) = libm::sincos(q1);
-        let fk_knuckle_r00 = c_q1;
-        let fk_knuckle_r02 = s_q1;
-        let fk_knuckle_r10 = s_q1;
-        let fk_knuckle_r12 = -c_q1;
-        let fk_knuckle_px = 0.03 * c_q1;
-        let fk_knuckle_py = 0.03 * s_q1;
-        let s1_t00 = dl + 0.06;
-        let s1_t01 = dx * dx;
-        let s1_t02 = dy * dy;
-        let s1_t03 = libm::sqrt(s1_t01 + s1_t02);
-        let s1_t04 = sphj0(62.5 * s1_t03);
-        let s1_t05 = s1_t04 * s1_t04;
-        let s1_t06 = sphj0(125.0 * s1_t03);
-        let s1_t07 = s1_t00 * s1_t06;
-        let s1_t08 = dy * s1_t06;
-        let s1_t09 = s1_t05 * 62.5 * s1_t00;
-        let s1_t10 = -7812.5 * s1_t05;
-        let s1_t11 = s1_t02 * s1_t10;
-        let s1_t12 = dx * dy * s1_t10;
-        let s1_t13 = s1_t01 * s1_t10;
-        let s1_t14 = dx * s1_t06;
-        let s1_t15 = -125.0 * fk_knuckle_r02;
-        let s1_t16 = 125.0 * s1_t14;
-        let s1_t17 = -125.0 * fk_knuckle_r12;
-        let s1_t18 = dx * s1_t09;
-        let s1_t19 = s1_t11 + s1_t13;
-        let fk_soft_r00 = fk_knuckle_r00 + fk_knuckle_r00 * s1_t13 + s1_t14 * s1_t15;
-        let fk_soft_r01 = fk_knuckle_r00 * s1_t12 + s1_t08 * s1_t15;
-        let fk_soft_r02 = fk_knuckle_r02 + fk_knuckle_r00 * s1_t16
-            + fk_knuckle_r02 * s1_t19;
-        let fk_soft_r10 = fk_knuckle_r10 + fk_knuckle_r10 * s1_t13 + s1_t14 * s1_t17;
-        let fk_soft_r11 = fk_knuckle_r10 * s1_t12 + s1_t08 * s1_t17;
-        let fk_soft_r12 = fk_knuckle_r12 + fk_knuckle_r10 * s1_t16
-            + fk_knuckle_r12 * s1_t19;
-        let fk_soft_r20 = s1_t12;
-        let fk_soft_r21 = s1_t11 + 1.0;
-        let fk_soft_r22 = 125.0 * s1_t08;
-        let fk_soft_px = fk_knuckle_px + fk_knuckle_r00 * s1_t18
-            + s1_t07 * fk_knuckle_r02;
-        let fk_soft_py = fk_knuckle_py + fk_knuckle_r10 * s1_t18
-            + s1_t07 * fk_knuckle_r12;
-        let fk_soft_pz = dy * s1_t09;
-        let fk_tip_px = fk_soft_px + 0.015 * fk_soft_r02;
-        let fk_tip_py = fk_soft_py + 0.015 * fk_soft_r12;
-        let fk_tip_pz = fk_soft_pz + 0.015 * fk_soft_r22;
+        let t00 = dl + 0.06;
+        let t01 = dx * dx;
+        let t02 = dy * dy;
+        let t03 = t01 + t02;
+        let t04 = libm::sqrt(t03);
+        let t05 = sphj0(62.5 * t04);
+        let t06 = t05 * t05;
+        let t07 = sphj0(125.0 * t04);
+        let t08 = -7812.5 * t06;
+        let t09 = -125.0 * t07;
+        let t10 = 125.0 * t07;
+        let t11 = dx * s_q1;
+        let t12 = dx * c_q1;
+        let t13 = s_q1 * t08;
+        let t14 = 7812.5 * t06;
+        let t15 = t01 * t13 + (s_q1 + t10 * t12);
+        let t16 = 62.5 * t00 * t06 + 1.875 * t07;
+        let t17 = dx * t16 + 0.03;
+        let t18 = t00 * t07 - t06 * 117.1875 * t03 + 0.015;
         // outputs
         [
-            [fk_soft_r00, fk_soft_r01, fk_soft_r02, fk_tip_px],
-            [fk_soft_r10, fk_soft_r11, fk_soft_r12, fk_tip_py],
-            [fk_soft_r20, fk_soft_r21, fk_soft_r22, fk_tip_pz],
+            [
+                c_q1 + c_q1 * t01 * t08 + t09 * t11,
+                -dy * (t12 * t14 + s_q1 * t10),
+                t02 * t13 + t15,
+                c_q1 * t17 + s_q1 * t18,
+            ],
+            [
+                t15,
+                -dy * (t11 * t14 + c_q1 * t09),
+                t10 * t11 - c_q1 + c_q1 * t06 * 7812.5 * t03,
+                s_q1 * t17 - c_q1 * t18,
+            ],
+            [dx * dy * t08, t02 * t08 + 1.0, dy * t10, dy * t16],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -166,7 +150,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (158 ops for this part; the expanded products would take 185).
+    /// Computed by link-by-link products of the frame transforms (158 ops for this part; the expanded products would take 160).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -282,11 +266,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (324 ops for this part; link-by-link products of the frame transforms would take 341).
+    /// Computed from the expanded products (266 ops for this part; link-by-link products of the frame transforms would take 311).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 324 (106 add, 211 mul, 0 div, 2 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 266 (85 add, 174 mul, 0 div, 2 trig, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -314,101 +298,79 @@ pub mod f64 {
         let t14 = s_q1 * t09;
         let t15 = c_q1 * t09;
         let t16 = -117.1875 * s_q1 * t08;
-        let t17 = dx * dx * dx;
-        let t18 = t07 * t07 * t07 * t07;
-        let t19 = dy * dy * dy;
-        let t20 = dy * dy * dy * dy;
-        let t21 = dx * dx * dx * dx;
-        let t22 = 1953125.0 * t10;
-        let t23 = t00 * t10;
-        let t24 = -15625.0 * t23;
-        let t25 = -1953125.0 * t10;
-        let t26 = -488281.25 * t07 * t11;
-        let t27 = 7629394531.25 * t18;
-        let t28 = t08 * t10;
-        let t29 = -7629394531.25 * t18;
-        let t30 = 976562.5 * t09 - 1953125.0;
-        let t31 = t27 - 15258789062.5 * t28;
-        let t32 = t09 * (122070312.5 * t08 - 244140625.0 * t10) - 61035156.25 * t18;
-        let t33 = 61035156.25 * t18 + t09 * (244140625.0 * t10 - 122070312.5 * t08);
-        let t34 = 1953125.0 - 976562.5 * t09;
-        let t35 = dx * (t22 + t08 * t30) + t17 * t31;
-        let t36 = t29 + 15258789062.5 * t28;
-        let t37 = dx * (dy * (t25 + t08 * t34) + t19 * t36) + dy * t17 * t36;
-        let t38 = 7812.5 * t08 - 15625.0 * t09;
-        let t39 = 15625.0 * t09 - 7812.5 * t08;
-        let t40 = t19 * (s_q1 * t32 + dx * c_q1 * t31)
-            + dy * (c_q1 * t35 + s_q1 * (t01 * t32 + t38));
-        let t41 = t19 * (c_q1 * t33 + dx * s_q1 * t31)
-            + dy * (s_q1 * t35 + c_q1 * (t01 * t33 + t39));
-        let t42 = t20 * t31
-            + t02 * (t22 + t01 * t27 + t08 * (t30 - 15258789062.5 * t01 * t10)) + 125.0;
-        let t43 = t21 * t36
-            + t01 * (t25 + t02 * t29 + t08 * (15258789062.5 * t02 * t10 + t34)) - 125.0;
-        let t44 = s_q1 * (t17 * t33 + dx * (t02 * t33 + t39)) + c_q1 * t43;
-        let t45 = c_q1 * (t17 * t32 + dx * (t02 * t32 + t38)) + s_q1 * t43;
-        let t46 = t09 * t09;
-        let t47 = 3662109.375 * (t10 - t08);
-        let t48 = 3662109.375 * (t08 - t10);
-        let t49 = t00 * t26;
-        let t50 = 1.875 * dx;
-        let t51 = c_q1 * (t08 * 117.1875 * t03 - 0.015) + t14 * t50;
-        let t52 = t08 * t09;
-        let t53 = t09 * t18;
-        let t54 = t46 * (457763671.875 * t10 - 228881835.9375 * t08)
-            + 114440917.96875 * t53;
-        let t55 = t02 * (29296.875 * t46 - 14648.4375 * t52 + t01 * t54) + t20 * t54
-            + t00 * (t12 + t01 * t26);
-        let t56 = t08 * t46;
-        let t57 = t02 * t56;
-        let t58 = 14305114746.09375 * t18 - 28610229492.1875 * t28;
-        let t59 = 15625.0 * t23;
-        let t60 = 28610229492.1875 * t28 - 14305114746.09375 * t18;
-        let t61 = t01 * t56;
-        let t62 = t46 * (228881835.9375 * t08 - 457763671.875 * t10)
-            - 114440917.96875 * t53;
-        let t63 = dx * (t49 - 29296.875 * t46 + 14648.4375 * t52) + t17 * t62;
-        let t64 = (0.015 * s_q1 + t01 * t16) + (t02 * t16 + t15 * t50);
+        let t17 = t08 * 117.1875 * t03;
+        let t18 = dx * dx * dx;
+        let t19 = t07 * t07 * t07 * t07;
+        let t20 = dy * dy * dy;
+        let t21 = dy * dy * dy * dy;
+        let t22 = dx * dx * dx * dx;
+        let t23 = -1953125.0 * t10;
+        let t24 = t07 * t11;
+        let t25 = -62.5 * t08;
+        let t26 = 488281.25 * t24;
+        let t27 = -7629394531.25 * t19;
+        let t28 = 1953125.0 * t10 + t08 * (976562.5 * t09 - 1953125.0);
+        let t29 = t09 * (122070312.5 * t08 - 244140625.0 * t10) - 61035156.25 * t19;
+        let t30 = 1953125.0 - 976562.5 * t09;
+        let t31 = 7812.5 * t08 - 15625.0 * t09;
+        let t32 = t01 * t29 + t31;
+        let t33 = t18 * t29 + dx * (t02 * t29 + t31);
+        let t34 = 15258789062.5 * t10;
+        let t35 = t27 + t08 * t34;
+        let t36 = t18 * t35;
+        let t37 = dx * t28 - t36;
+        let t38 = dy * t36 - dx * (dy * t28 - t20 * t35);
+        let t39 = dy * (s_q1 * t32 + c_q1 * t37) - t20 * (dx * c_q1 * t35 - s_q1 * t29);
+        let t40 = dy * (s_q1 * t37 - c_q1 * t32) - t20 * (c_q1 * t29 + dx * s_q1 * t35);
+        let t41 = 125.0 - t21 * t35 - t02 * (t23 + t01 * t27 + t08 * (t30 + t01 * t34));
+        let t42 = 125.0 - t22 * t35 - t01 * (t23 + t02 * t27 + t08 * (t30 + t02 * t34));
+        let t43 = -s_q1 * t33 - c_q1 * t42;
+        let t44 = c_q1 * t33 - s_q1 * t42;
+        let t45 = t09 * t09;
+        let t46 = 15625.0 * t00 * t10;
+        let t47 = 3662109.375 * (t08 - t10);
+        let t48 = 28610229492.1875 * t08 * t10 - 14305114746.09375 * t19;
+        let t49 = t45 * (228881835.9375 * t08 - 457763671.875 * t10)
+            - 114440917.96875 * t09 * t19;
+        let t50 = t01 * t09 * t48;
+        let t51 = 1.875 * dx;
+        let t52 = c_q1 * (t17 - 0.015) + t14 * t51;
+        let t53 = t08 * t09;
+        let t54 = t08 * t45;
+        let t55 = (0.015 * s_q1 + t01 * t16) + (t02 * t16 + t15 * t51);
+        let t56 = t02 * t09 * t18 * t48
+            + dx * (t46 + t09 * (t02 * t47 + t21 * t48) - 1831054.6875 * t02 * t54);
+        let t57 = t21 * t49 + t02 * (14648.4375 * t53 - 29296.875 * t45 + t01 * t49)
+            + t00 * (t25 + t01 * t26);
+        let t58 = t46 - t09 * (t01 * t47 + t22 * t48 - 234.375)
+            + 1831054.6875 * t01 * t54;
+        let t59 = dx * (29296.875 * t45 - 14648.4375 * t53 + t00 * t26) - t18 * t49;
         // outputs
         [
             [
-                c_q1 * (t00 * t09 + t08 * 117.1875 * (-t01 - t02) + 0.015)
-                    + s_q1 * (dx * (-62.5 * t00 * t08 - 1.875 * t09) - 0.03),
-                c_q1 * t55
-                    + s_q1
-                        * (dx
-                            * (t24 + 1831054.6875 * t57 + t09 * (t02 * t47 + t20 * t58))
-                            + t02 * t09 * t17 * t58) - t42 * t51,
-                dy
-                    * (s_q1
-                        * (t24 - 1831054.6875 * t61
-                            + t09 * (t01 * t48 + t21 * t60 - 234.375)) + c_q1 * t63)
-                    - t37 * t51 + t19 * (dx * c_q1 * t62 + s_q1 * t01 * t09 * t60),
+                c_q1 * (t00 * t09 - t17 + 0.015)
+                    - s_q1 * (dx * (1.875 * t09 + t00 * t12) + 0.03),
+                -c_q1 * t57 - s_q1 * t56 - t41 * t52,
+                t20 * (dx * c_q1 * t49 + s_q1 * t50) - t38 * t52
+                    - dy * (s_q1 * t58 + c_q1 * t59),
                 t14 + c_q1 * t13,
             ],
             [
-                t00 * t14 + c_q1 * (t00 * t13 + 0.03) + t64,
-                s_q1 * t55
-                    + c_q1
-                        * (dx
-                            * (t59 - 1831054.6875 * t57 + t09 * (t02 * t48 + t20 * t60))
-                            + t02 * t09 * t17 * t60) + t42 * t64,
-                dy
-                    * (c_q1
-                        * (t59 + 1831054.6875 * t61
-                            + t09 * (t01 * t47 + t21 * t58 + 234.375)) + s_q1 * t63)
-                    + t19 * (dx * s_q1 * t62 + c_q1 * t01 * t09 * t58) + t37 * t64,
+                t00 * t14 + c_q1 * (t00 * t13 + 0.03) + t55,
+                c_q1 * t56 - s_q1 * t57 + t41 * t55,
+                t20 * (dx * s_q1 * t49 - c_q1 * t50) - dy * (s_q1 * t59 - c_q1 * t58)
+                    + t38 * t55,
                 s_q1 * t13 - t15,
             ],
             [
                 0.0,
-                dx * dy * t49 + t40 * t51 - t41 * t64,
-                t00 * (t12 + t02 * t26) + t44 * t51 - t45 * t64,
+                t39 * t52 - 488281.25 * dx * dy * t00 * t24 - t40 * t55,
+                t43 * t52 - t00 * (t25 + t02 * t26) - t44 * t55,
                 dy * t12,
             ],
+            [0.0, t39, t43, 0.0],
             [0.0, t40, t44, 0.0],
-            [0.0, t41, t45, 0.0],
-            [1.0, t42, t37, 0.0],
+            [1.0, t41, t38, 0.0],
         ]
     }
     /// Backbone of soft segment `soft`: the point at arc length `s` from its base.
@@ -595,11 +557,11 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (565 ops for this part; symbolic recursive Newton-Euler passes would take 891).
+    /// Computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 891).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 565 (178 add, 370 mul, 0 div, 0 trig, 1 sqrt, 16 special).
+    /// Operation count after CSE: 562 (174 add, 371 mul, 0 div, 0 trig, 1 sqrt, 16 special).
     ///
     /// # Arguments
     ///
@@ -621,191 +583,193 @@ pub mod f64 {
         let t009 = sphj0(t005);
         let t010 = sphj1(t005);
         let t011 = sphj1(t006);
-        let t012 = 62.5 * t008;
-        let t013 = dx * dx * dx;
-        let t014 = t007 * t007 * t007 * t007;
-        let t015 = dy * dy * dy;
-        let t016 = dy * dy * dy * dy;
-        let t017 = dx * dx * dx * dx;
-        let t018 = t007 * t011;
-        let t019 = t001 * t002;
-        let t020 = t008 * t010;
-        let t021 = t009 * t009;
-        let t022 = t014 * t015;
-        let t023 = t008 * t021;
-        let t024 = 14.087708172407288 * t004;
-        let t025 = 7.043854086203644 * t004;
-        let t026 = sphj0(t025);
-        let t027 = t026 * t026;
-        let t028 = sphj0(t024);
-        let t029 = 62.5 * t004;
-        let t030 = 31.25 * t004;
-        let t031 = sphj0(t030);
-        let t032 = t031 * t031;
-        let t033 = sphj0(t029);
-        let t034 = 110.91229182759271 * t004;
-        let t035 = 55.456145913796355 * t004;
-        let t036 = sphj0(t035);
-        let t037 = t036 * t036;
-        let t038 = sphj0(t034);
-        let t039 = t013 * t014;
-        let t040 = t010 * t010;
-        let t041 = t002 * t014;
-        let t042 = t001 * t014;
-        let t043 = t007 * t007 * t007 * t007 * t007 * t007;
-        let t044 = t007 * t007 * t007 * t007 * t007 * t007 * t007 * t007;
-        let t045 = sphj1(t025);
-        let t046 = sphj1(t024);
-        let t047 = t000 * t000;
-        let t048 = sphj1(t030);
-        let t049 = sphj1(t029);
-        let t050 = sphj1(t035);
+        let t012 = dx * dx * dx;
+        let t013 = t007 * t007 * t007 * t007;
+        let t014 = dy * dy * dy;
+        let t015 = dy * dy * dy * dy;
+        let t016 = dx * dx * dx * dx;
+        let t017 = t007 * t011;
+        let t018 = t001 * t002;
+        let t019 = t008 * t010;
+        let t020 = t009 * t009;
+        let t021 = t013 * t014;
+        let t022 = t008 * t020;
+        let t023 = 14.087708172407288 * t004;
+        let t024 = 7.043854086203644 * t004;
+        let t025 = sphj0(t024);
+        let t026 = t025 * t025;
+        let t027 = sphj0(t023);
+        let t028 = 62.5 * t004;
+        let t029 = 31.25 * t004;
+        let t030 = sphj0(t029);
+        let t031 = t030 * t030;
+        let t032 = sphj0(t028);
+        let t033 = 110.91229182759271 * t004;
+        let t034 = 55.456145913796355 * t004;
+        let t035 = sphj0(t034);
+        let t036 = t035 * t035;
+        let t037 = sphj0(t033);
+        let t038 = t012 * t013;
+        let t039 = t010 * t010;
+        let t040 = t002 * t013;
+        let t041 = t001 * t013;
+        let t042 = t007 * t007 * t007 * t007 * t007 * t007;
+        let t043 = t007 * t007 * t007 * t007 * t007 * t007 * t007 * t007;
+        let t044 = sphj1(t024);
+        let t045 = sphj1(t023);
+        let t046 = t000 * t000;
+        let t047 = t025 * t025 * t025 * t025;
+        let t048 = sphj1(t029);
+        let t049 = sphj1(t028);
+        let t050 = t030 * t030 * t030 * t030;
         let t051 = sphj1(t034);
-        let t052 = 3814697265.625 * t011 * t007 * t007 * t007;
-        let t053 = t000 * t052;
-        let t054 = t012 - 125.0 * t021;
+        let t052 = sphj1(t033);
+        let t053 = t035 * t035 * t035 * t035;
+        let t054 = t011 * t007 * t007 * t007;
         let t055 = t009 * t010;
-        let t056 = 3576278686.5234375 * t044;
-        let t057 = 0.0035011350565679043 * t026 * t026 * t026 * t026;
-        let t058 = t045 * t026 * t026 * t026;
-        let t059 = 2.170138888888889 * t031 * t031 * t031 * t031;
-        let t060 = t048 * t031 * t031 * t031;
-        let t061 = 13.451359976054535 * t036 * t036 * t036 * t036;
-        let t062 = t050 * t036 * t036 * t036;
-        let t063 = t019 * t053 + (t000 * t012 + 1.875);
-        let t064 = 2.7793903710072585 * t046 * t046 - 0.6948475927518145 * t058
-            - 8477.105034722223 * t060 + 33908.42013888889 * t049 * t049
-            - 165472.3954301849 * t062 + 661889.5817207396 * t051 * t051;
-        let t065 = 29296.875 * t010 - 14648.4375 * t008;
-        let t066 = t021 - t008;
-        let t067 = -117.1875 * t008;
-        let t068 = 0.09864593789822663 * t027 * t046
-            - 0.04932296894911332 * t026 * t028 * t045
-            - 135.63368055555554 * t031 * t033 * t048 + 271.2673611111111 * t032 * t049
-            - 1491.9211631421608 * t036 * t038 * t050 + 2983.8423262843226 * t037 * t051;
-        let t069 = t000
-            * (0.0037278615659699973 * t046 + 0.5208333333333334 * t049
-                + 1.8191888051006957 * t051);
-        let t070 = 0.6103515625 * t014;
-        let t071 = 4.8828125 * t010 - 2.44140625 * t008 + t070;
-        let t072 = 9536.7431640625 * t014;
-        let t073 = t019 * t047;
-        let t074 = 34.47547504967461 * t027 * t045 * t045;
-        let t075 = 8278422.88547092 * t032 * t048 * t048;
-        let t076 = 508891177.140193 * t037 * t050 * t050;
-        let t077 = 1953125.0 * t055 + 488281.25 * (-t014 - t018);
-        let t078 = 122070312.5 * t020 - 61035156.25 * t009 * t018;
-        let t079 = dy * t013 * t053
-            + dx
-                * (t015 * t053
-                    + dy * (14648.4375 * t008 - 29296.875 * t010 + t000 * t077));
-        let t080 = 915527.34375 * t014 * t017 + t009 * (t000 + 3.75 * dx) + t002 * t067
-            + t001 * (234.375 * t066 + 915527.34375 * t041) + 0.015;
-        let t081 = 915527.34375 * dx * t022
-            + dy * (3.75 * t009 + dx * (234.375 * t021 + t067) + 915527.34375 * t039);
-        let t082 = t008 * 234.375 * t003
-            + t000
-                * (488281.25 * t039
-                    + dx * (125.0 * t021 - 62.5 * t008 + 488281.25 * t041)) - 0.03;
-        let t083 = 152.587890625 * t020 - 76.2939453125 * t014;
-        let t084 = t074 + t075 + t076;
-        let t085 = t072 + 38146.97265625 * (t040 - t020);
-        let t086 = 38146.97265625 * (t020 - t040) - 9536.7431640625 * t014 + t047 * t084;
-        let t087 = 610351.5625 * t009 * t020 - 0.34742379637590726 * t058
-            - 4238.552517361111 * t060 - 82736.19771509245 * t062
-            - 305175.78125 * t018 * t021;
-        let t088 = t061 + (t057 + t059);
-        let t089 = 0.004373879636781896 * t038 * t038
-            + (7.056480766254612e-5 * t028 * t028 + 0.0022222222222222222 * t033 * t033);
-        let t090 = 7812.5 * t008 * t009 - 15625.0 * t010;
-        let t091 = t000 * (t013 * t078 + dx * (t002 * t078 + t090));
-        let t092 = t063 + t002 * t065 + t000 * (t017 * t052 + t001 * t077);
-        let t093 = t000 * (t015 * t078 + dy * (t001 * t078 + t090));
-        let t094 = t063 + t001 * t065 + t000 * (t016 * t052 + t002 * t077);
-        let t095 = dx * (t054 - 488281.25 * t041) - 488281.25 * t039;
-        let t096 = dy * (t054 - 488281.25 * t042) - 488281.25 * t022;
-        let t097 = t047
-            * (0.0004970482087959996 * t027 * t028 + 0.06944444444444445 * t032 * t033
-                + 0.24255850734675943 * t037 * t038 + t001 * t068) + dx * t069
-            + t002
-                * (0.01953125 * t010
-                    + t008
-                        * (0.009765625 * t009 - 152.587890625 * t001 * t010 - 0.01953125)
-                    + 76.2939453125 * t042)
-            + t016 * (76.2939453125 * t014 - 152.587890625 * t020)
-            + 0.005 * (t079 * t081 + t080 * t092 + t082 * t091) + 1.25e-6;
-        let t098 = dy
-            * (t069
-                + dx
-                    * (t047 * t068 - 0.01953125 * t010
-                        + t008 * (0.01953125 - 0.009765625 * t009)) + t013 * t083)
-            + dx * t015 * t083 + 0.005 * (t079 * t080 + t081 * t094 + t082 * t093);
-        let t099 = 0.625 * dx * t000 * t009 * t009 * t009 - 1.8783610896543038e-5 * t028
-            - 0.00013333333333333334 * t033 - 0.0001478830557701235 * t038
+        let t056 = -3814697265.625 * t054;
+        let t057 = 488281.25 * (t013 + t017) - 1953125.0 * t055;
+        let t058 = 125.0 * t020 - 62.5 * t008;
+        let t059 = 0.0035011350565679043 * t047;
+        let t060 = t044 * t025 * t025 * t025;
+        let t061 = 2.170138888888889 * t050;
+        let t062 = t048 * t030 * t030 * t030;
+        let t063 = 13.451359976054535 * t053;
+        let t064 = t051 * t035 * t035 * t035;
+        let t065 = t015 + t016;
+        let t066 = t000
+            * (0.0037278615659699973 * t045 + 0.5208333333333334 * t049
+                + 1.8191888051006957 * t052);
+        let t067 = t018 * t046;
+        let t068 = 34.47547504967461 * t026 * t044 * t044;
+        let t069 = 8278422.88547092 * t031 * t048 * t048;
+        let t070 = 508891177.140193 * t036 * t051 * t051;
+        let t071 = 152.587890625 * t019 - 76.2939453125 * t013;
+        let t072 = t068 + t069 + t070;
+        let t073 = t063 + (t059 + t061);
+        let t074 = 0.004373879636781896 * t037 * t037
+            + (7.056480766254612e-5 * t027 * t027 + 0.0022222222222222222 * t032 * t032);
+        let t075 = 14648.4375 * t008 - 29296.875 * t010;
+        let t076 = t008 - t020;
+        let t077 = 0.04932296894911332 * t025 * t027 * t044
+            - 0.09864593789822663 * t026 * t045 + 135.63368055555554 * t030 * t032 * t048
+            - 271.2673611111111 * t031 * t049 + 1491.9211631421608 * t035 * t037 * t051
+            - 2983.8423262843226 * t036 * t052;
+        let t078 = 38146.97265625 * (t019 - t039) - 9536.7431640625 * t013;
+        let t079 = t022 - t009 * t009 * t009 * t009;
+        let t080 = t000 * t054;
+        let t081 = 3814697265.625 * t080;
+        let t082 = 61035156.25 * t009 * t017 - 122070312.5 * t019;
+        let t083 = dy * t012 * t081
+            - dx
+                * (dy * (29296.875 * t010 - 14648.4375 * t008 + t000 * t057)
+                    - 3814697265.625 * t014 * t080);
+        let t084 = 915527.34375 * t013 * t016 - 117.1875 * t002 * t008
+            + t009 * (t000 + 3.75 * dx) + t001 * (915527.34375 * t040 - 234.375 * t076)
+            + 0.015;
+        let t085 = 915527.34375 * dx * t021
+            - dy
+                * (dx * (117.1875 * t008 - 234.375 * t020) - 3.75 * t009
+                    - 915527.34375 * t038);
+        let t086 = 0.6948475927518145 * t060 - 2.7793903710072585 * t045 * t045
+            - 33908.42013888889 * t049 * t049 - 661889.5817207396 * t052 * t052
+            + 8477.105034722223 * t062 + 165472.3954301849 * t064;
+        let t087 = 305175.78125 * t017 * t020 - 610351.5625 * t009 * t019
+            + 0.34742379637590726 * t060 + 4238.552517361111 * t062
+            + 82736.19771509245 * t064;
+        let t088 = dx * (t058 + 488281.25 * t040);
+        let t089 = t008 * 234.375 * t003 + t000 * (488281.25 * t038 + t088) - 0.03;
+        let t090 = t046 * t072 + t078;
+        let t091 = (2.44140625 * t008 - 0.6103515625 * t013) - 4.8828125 * t010;
+        let t092 = (-0.0035011350565679043 * t047 - 2.170138888888889 * t050)
+            - 13.451359976054535 * t053;
+        let t093 = 15625.0 * t010 - 7812.5 * t008 * t009;
+        let t094 = -t000 * (t012 * t082 + dx * (t002 * t082 + t093));
+        let t095 = t018 * t081 + (62.5 * t000 * t008 + 1.875);
+        let t096 = t095 - t002 * t075 - t000 * (t016 * t056 + t001 * t057);
+        let t097 = -t000 * (t014 * t082 + dy * (t001 * t082 + t093));
+        let t098 = t095 - t001 * t075 - t000 * (t015 * t056 + t002 * t057);
+        let t099 = -488281.25 * t038 - t088;
+        let t100 = -488281.25 * t021 - dy * (t058 + 488281.25 * t041);
+        let t101 = dx * t066
+            - t046
+                * (t001 * t077 - 0.0004970482087959996 * t026 * t027
+                    - 0.06944444444444445 * t031 * t032
+                    - 0.24255850734675943 * t036 * t037)
+            - t002
+                * (t008 * (152.587890625 * t001 * t010 - 0.009765625 * t009 + 0.01953125)
+                    - 0.01953125 * t010 - 76.2939453125 * t041) - t015 * t071
+            + 0.005 * (t083 * t085 + t084 * t096 + t089 * t094) + 1.25e-6;
+        let t102 = dx * t014 * t071
+            - dy
+                * (dx
+                    * (0.01953125 * t010 + t046 * t077
+                        + t008 * (0.009765625 * t009 - 0.01953125)) - t066 - t012 * t071)
+            + 0.005 * (t083 * t084 + t085 * t098 + t089 * t097);
+        let t103 = 0.625 * dx * t000 * t009 * t009 * t009 - 1.8783610896543038e-5 * t027
+            - 0.00013333333333333334 * t032 - 0.0001478830557701235 * t037
             + t009
                 * (t008 * 1.171875 * t003
                     + t000
-                        * (2441.40625 * t039 + dx * (2441.40625 * t041 - 0.3125 * t008))
-                    - 0.00015) + 0.005 * (t080 * t095 + t081 * t096);
-        let t100 = ((t073 * t074 - 38146.97265625 * t019 * t020)
-            + (t073 * t075 + t073 * t076))
-            + ((0.005 * t079 * t079 + (t047 * t057 + 0.00015625))
-                + ((t047 * t059 + t047 * t061)
-                    + (t019 * t072 + 38146.97265625 * t019 * t040)));
-        let t101 = dx
-            * (dy
-                * (2.44140625 * t008 - 0.6103515625 * t014 - 4.8828125 * t010
-                    + t047 * t064) + t015 * t086) + dy * t013 * t086
-            + 0.005 * (t091 * t093 + t079 * (t092 + t094));
-        let t102 = (39.0625 * t023 + t088)
-            + ((-78.125 * t055 - 0.014004540226271617 * t028 * t046)
-                + (-8.680555555555555 * t033 * t049 - 53.80543990421814 * t038 * t051));
-        let t103 = t000 * (t013 * t087 + dx * (t002 * t087 + t102))
-            + 0.005 * (t092 * t095 + t079 * t096);
-        let t104 = t000 * (t015 * t087 + dy * (t001 * t087 + t102))
-            + 0.005 * (t079 * t095 + t094 * t096);
-        let t105 = t088
-            + (19.53125 * t014 + 78.125 * (t009 * t009 * t009 * t009 - t023));
+                        * (2441.40625 * t038 + dx * (2441.40625 * t040 - 0.3125 * t008))
+                    - 0.00015) + 0.005 * (t084 * t099 + t085 * t100);
+        let t104 = ((t067 * t068 + t067 * t069)
+            + (t067 * t070 + 9536.7431640625 * t013 * t018))
+            + (((t046 * t059 + 0.00015625) + 0.005 * t083 * t083)
+                + ((t046 * t061 + t046 * t063)
+                    + (38146.97265625 * t018 * t039 - 38146.97265625 * t018 * t019)));
+        let t105 = dy * t012 * t090 + dx * (t014 * t090 + dy * (t091 - t046 * t086))
+            + 0.005 * (t094 * t097 + t083 * (t096 + t098));
+        let t106 = (t092 - 39.0625 * t022)
+            + ((0.014004540226271617 * t027 * t045 + 8.680555555555555 * t032 * t049)
+                + (53.80543990421814 * t037 * t052 + 78.125 * t055));
+        let t107 = 0.005 * (t096 * t099 + t083 * t100)
+            - t000 * (t012 * t087 + dx * (t002 * t087 + t106));
+        let t108 = 0.005 * (t083 * t099 + t098 * t100)
+            - t000 * (t014 * t087 + dy * (t001 * t087 + t106));
         // outputs
         [
             [
-                dx * t000
-                    * (0.00026461802873454794 * t027 + 0.008333333333333333 * t032
-                        + 0.01640204863793211 * t037) + t016 * t070
-                    + t002 * (0.6103515625 * t042 + 0.00015625 * t066)
-                    + 0.005 * (t080 * t080 + t081 * t081 + t082 * t082)
-                    + t047 * (t001 * t088 + t089) + 2.1009999999999994e-5,
-                t097,
-                t098,
-                t099,
-            ],
-            [
-                t097,
-                t002 * t071 + t047 * (t001 * t064 + t017 * t084) + t016 * t085
-                    + 0.005 * (t092 * t092 + t091 * t091) + t100,
+                0.6103515625 * t013 * t015
+                    + dx * t000
+                        * (0.00026461802873454794 * t026 + 0.008333333333333333 * t031
+                            + 0.01640204863793211 * t036) + t046 * (t001 * t073 + t074)
+                    + t002 * (0.6103515625 * t041 - 0.00015625 * t076)
+                    + 0.005 * (t084 * t084 + t085 * t085 + t089 * t089)
+                    + 2.1009999999999994e-5,
                 t101,
+                t102,
                 t103,
             ],
             [
-                t098,
                 t101,
-                t001 * t071 + t047 * (t002 * t064 + t016 * t084) + t017 * t085 + t100
-                    + 0.005 * (t094 * t094 + t093 * t093),
-                t104,
+                0.005 * (t096 * t096 + t094 * t094) - t015 * t078
+                    - t046 * (t001 * t086 - t016 * t072) - t002 * t091 + t104,
+                t105,
+                t107,
             ],
             [
-                t099,
+                t102,
+                t105,
+                t104 - t016 * t078 - t046 * (t002 * t086 - t015 * t072) - t001 * t091
+                    + 0.005 * (t098 * t098 + t097 * t097),
+                t108,
+            ],
+            [
                 t103,
-                t104,
-                t021 * (t014 * 610351.5625 * (t016 + t017) + 0.005)
-                    + t043 * 305175.78125 * (-t016 - t017)
-                    + t044 * 1192092895.5078125
+                t107,
+                t108,
+                t020 * (t013 * 610351.5625 * t065 + 0.005)
+                    + t043 * 1192092895.5078125
                         * (dx * dx * dx * dx * dx * dx + dy * dy * dy * dy * dy * dy)
-                    + t089
+                    + t074 - t042 * 305175.78125 * t065
                     + t001
-                        * (t016 * t056
-                            + t002 * (1220703.125 * t014 * t021 - 610351.5625 * t043)
-                            + t105) + t002 * (t017 * t056 + t105),
+                        * (3576278686.5234375 * t015 * t043 + 19.53125 * t013
+                            + t002 * (1220703.125 * t013 * t020 - 610351.5625 * t042)
+                            + t073 - 78.125 * t079)
+                    - t002
+                        * (78.125 * t079 - 3576278686.5234375 * t016 * t043
+                            - 19.53125 * t013 + t092),
             ],
         ]
     }
@@ -863,11 +827,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (993 ops for this part; the Lagrangian terms would take 2077).
+    /// Computed by symbolic recursive Newton-Euler passes (971 ops for this part; the Lagrangian terms would take 2073).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 993 (293 add, 675 mul, 0 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 971 (282 add, 664 mul, 0 div, 0 trig, 1 sqrt, 24 special).
     ///
     /// # Arguments
     ///
@@ -902,101 +866,88 @@ pub mod f64 {
         let cq_soft_r22 = s1_t07 + s1_t08;
         let s2_t0 = s1_t03 * s1_t03;
         let s2_t1 = sphj1(125.0 * s1_t02);
-        let s2_t2 = 1953125.0 * s2_t1 - 976562.5 * s2_t0;
-        let s2_t3 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let cq_soft_wx = q1_d * cq_soft_r10 + (s1_t00 * s2_t3 - 125.0) * dy_d
-            + dx * dy * s2_t2 * dx_d;
-        let cq_soft_wy = q1_d * cq_soft_r11 + (s1_t01 * s2_t2 + 125.0) * dx_d
-            + dx * dy * s2_t3 * dy_d;
-        let cq_soft_wz = q1_d * cq_soft_r12 + s2_t0 * 7812.5 * (dy * dx_d - dx * dy_d);
+        let s2_t2 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
+        let cq_soft_wx = q1_d * cq_soft_r10 - (125.0 - s1_t00 * s2_t2) * dy_d
+            - dx * dy * s2_t2 * dx_d;
+        let cq_soft_wy = q1_d * cq_soft_r11 + dx * dy * s2_t2 * dy_d
+            + (125.0 - s1_t01 * s2_t2) * dx_d;
+        let cq_soft_wz = q1_d * cq_soft_r12 - s2_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
         let s3_t00 = sphj1(62.5 * s1_t02);
         let s3_t01 = dy * s2_t0;
         let s3_t02 = dx * s2_t0;
         let s3_t03 = s1_t03 * s3_t00;
-        let s3_t04 = sphj2(125.0 * s1_t02);
-        let s3_t05 = dx_d * dx_d;
-        let s3_t06 = dy_d * dy_d;
-        let s3_t07 = s3_t06 - s3_t05;
-        let s3_t08 = s1_t03 * s3_t00 * 7629394531.25 * (s3_t05 - s3_t06)
-            + s3_t04 * 30517578125.0 * s3_t07;
-        let s3_t09 = s2_t2 * cq_soft_wz;
-        let s3_t10 = 7629394531.25 * s3_t03 - 30517578125.0 * s3_t04;
-        let s3_t11 = 30517578125.0 * s3_t04 - 7629394531.25 * s3_t03;
-        let s3_t12 = s3_t03 * dy_d;
-        let cq_soft_dwx = dy * (s1_t00 * s3_t08 + dx * dy_d * s3_t09 + s2_t2 * s3_t05)
+        let s3_t04 = 125.0 - s1_t00 * s2_t2;
+        let s3_t05 = sphj2(125.0 * s1_t02);
+        let s3_t06 = dx_d * dx_d;
+        let s3_t07 = dy_d * dy_d;
+        let s3_t08 = s3_t06 - s3_t07;
+        let s3_t09 = s2_t2 * cq_soft_wx;
+        let s3_t10 = 7629394531.25 * s3_t03 - 30517578125.0 * s3_t05;
+        let s3_t11 = s1_t03 * s3_t00 * 7629394531.25 * s3_t08
+            - s3_t05 * 30517578125.0 * s3_t08;
+        let s3_t12 = s2_t2 * cq_soft_wz;
+        let s3_t13 = s3_t03 * 61035156.25 * dy_d;
+        let cq_soft_dwx = dx_d
+            * (7812.5 * s3_t01 * cq_soft_wy - (125.0 - s1_t01 * s2_t2) * cq_soft_wz
+                + dy_d * (dx * (s2_t2 + s1_t01 * s3_t10) - dx * dx * dx * s3_t10))
             - 7812.5 * s3_t02 * dy_d * cq_soft_wy
-            + dx_d
-                * (cq_soft_wz * (s1_t01 * s2_t3 - 125.0) + 7812.5 * s3_t01 * cq_soft_wy
-                    + dy_d
-                        * (dx * (976562.5 * s2_t0 - 1953125.0 * s2_t1 + s1_t01 * s3_t10)
-                            + dx * dx * dx * s3_t11));
-        let cq_soft_dwy = dx * (s1_t01 * s3_t08 + dy * dx_d * s3_t09 + s2_t3 * s3_t06)
+            - dy * (dx * dy_d * s3_t12 - s1_t00 * s3_t11 + s2_t2 * s3_t06);
+        let cq_soft_dwy = dy_d
+            * (7812.5 * s3_t02 * cq_soft_wx - s3_t04 * cq_soft_wz
+                - dx_d * (dy * (s2_t2 + s1_t00 * s3_t10) - dy * dy * dy * s3_t10))
             - 7812.5 * s3_t01 * dx_d * cq_soft_wx
-            + dy_d
-                * ((s1_t00 * s2_t3 - 125.0) * cq_soft_wz + 7812.5 * s3_t02 * cq_soft_wx
-                    + dx_d
-                        * (dy * (1953125.0 * s2_t1 - 976562.5 * s2_t0 + s1_t00 * s3_t11)
-                            + dy * dy * dy * s3_t10));
-        let cq_soft_dwz = dy_d
-            * (cq_soft_wy * (s1_t00 * s2_t2 + 125.0) + dx * dy * s2_t3 * cq_soft_wx)
-            + dx * dy * s1_t03 * s3_t00 * 61035156.25 * s3_t07
+            - dx * (dy * dx_d * s3_t12 - s1_t01 * s3_t11 - s2_t2 * s3_t07);
+        let cq_soft_dwz = dy_d * (dx * dy * s3_t09 + s3_t04 * cq_soft_wy)
+            - dx * dy * s1_t03 * s3_t00 * 61035156.25 * s3_t08
             + dx_d
-                * (125.0 * cq_soft_wx + dx * dy * s2_t3 * cq_soft_wy
-                    + 61035156.25 * s1_t00 * s3_t12
-                    + s1_t01 * (s2_t2 * cq_soft_wx - 61035156.25 * s3_t12));
+                * (125.0 * cq_soft_wx + dx * dy * s2_t2 * cq_soft_wy + s1_t00 * s3_t13
+                    - s1_t01 * (s3_t09 + s3_t13));
         let s4_t00 = dl + 0.06;
         let s4_t01 = dx * dy;
         let s4_t02 = sphj2(62.5 * s1_t02);
         let s4_t03 = s3_t00 * s3_t00;
         let s4_t04 = q1_d * q1_d;
-        let s4_t05 = s1_t00 * dx_d;
-        let s4_t06 = s1_t00 * s3_t05;
-        let s4_t07 = s1_t01 * s3_t06;
+        let s4_t05 = dx_d * dy_d;
+        let s4_t06 = s1_t00 * s3_t06;
+        let s4_t07 = s1_t01 * s3_t07;
         let s4_t08 = -976562.5 * s3_t00;
-        let s4_t09 = dy * dy * dy * s3_t06;
+        let s4_t09 = dy * dy * dy * s3_t07;
         let s4_t10 = s4_t03 + s1_t03 * s4_t02;
         let s4_t11 = 1907348632.8125 * s4_t02;
         let s4_t12 = 3814697265.625 * s1_t01;
-        let s4_t13 = 125.0 * s2_t0;
-        let s4_t14 = -125.0 * s2_t0;
-        let s4_t15 = s4_t01 * dy_d;
-        let s4_t16 = -31250.0 * s2_t1;
-        let s4_t17 = q1_d * s4_t16;
+        let s4_t13 = -125.0 * s2_t0;
+        let s4_t14 = dx_d * s4_t13
+            + s1_t03 * s3_t00 * 976562.5 * (s1_t00 * dx_d + s4_t01 * dy_d);
+        let s4_t15 = -31250.0 * s2_t1 * q1_d;
+        let s4_t16 = 31250.0 * s2_t1;
         let cq_soft_ux = cq_knuckle_ax
             + s4_t00
-                * (dx * dx * dx * 1907348632.8125 * s3_t05 * s4_t10
+                * (dx * dx * dx * 1907348632.8125 * s3_t06 * s4_t10
+                    + dy * dy_d
+                        * (dx_d * (s1_t00 * 3814697265.625 * s4_t10 + s1_t03 * s4_t08)
+                            + s4_t15)
                     + dx
                         * (1907348632.8125 * s4_t03 * s4_t07 - 62.5 * s2_t0 * s4_t04
-                            + dx_d * s4_t17
+                            + dx_d * s4_t15
                             + s1_t03
-                                * (s3_t00 * (-1464843.75 * s3_t05 - 488281.25 * s3_t06)
-                                    + s4_t07 * s4_t11))
-                    + dy * dy_d
-                        * (s4_t17
-                            + dx_d
-                                * (s1_t00 * 3814697265.625 * s4_t10 + s1_t03 * s4_t08)))
-            + dl_d
-                * (2.0 * s1_t04 * q1_d + dx_d * s4_t13
-                    + s1_t03 * s3_t00 * 976562.5 * (-s4_t05 - s4_t15));
+                                * (s4_t07 * s4_t11
+                                    - s3_t00 * (1464843.75 * s3_t06 + 488281.25 * s3_t07))))
+            - dl_d * (s4_t14 - 2.0 * s1_t04 * q1_d);
         let cq_soft_uy = s4_t00
-            * (s1_t03
-                * (s4_t09 * s4_t11
-                    + dy
-                        * (s3_t00 * (-488281.25 * s3_t05 - 1464843.75 * s3_t06)
-                            + s4_t06 * s4_t11)
-                    + dx * dx_d * dy_d * (s4_t08 + s4_t02 * s4_t12))
-                + s4_t03
-                    * (dx * dx_d * dy_d * s4_t12
-                        + 1907348632.8125 * (s4_t09 + dy * s4_t06)))
-            + dl_d
+            * (s4_t03 * (1907348632.8125 * (s4_t09 + dy * s4_t06) + dx * s4_t05 * s4_t12)
+                + s1_t03
+                    * (s4_t09 * s4_t11 + dx * dx_d * dy_d * (s4_t08 + s4_t02 * s4_t12)
+                        + dy
+                            * (s4_t06 * s4_t11
+                                - s3_t00 * (488281.25 * s3_t06 + 1464843.75 * s3_t07))))
+            - dl_d
                 * (dy_d * s4_t13
-                    + s1_t03 * s3_t00 * 976562.5 * (-s1_t01 * dy_d - s4_t01 * dx_d));
+                    + s1_t03 * s3_t00 * 976562.5 * (s1_t01 * dy_d + s4_t01 * dx_d));
         let cq_soft_uz = s4_t00
-            * (s2_t1 * 15625.0 * (-s3_t06 - s3_t05) - s1_t04 * s4_t04
-                + q1_d * (dx_d * s4_t14 + s1_t03 * s3_t00 * 976562.5 * (s4_t05 + s4_t15))
-                + s3_t04
-                    * (244140625.0 * (s4_t06 + s4_t07) + 488281250.0 * dx_d * s4_t15))
-            + dl_d * (dy * dy_d * s4_t16 + dx * (dx_d * s4_t16 + q1_d * s4_t14));
+            * (q1_d * s4_t14 - s1_t04 * s4_t04 - s2_t1 * 15625.0 * (s3_t06 + s3_t07)
+                + s3_t05
+                    * (244140625.0 * (s4_t06 + s4_t07) + 488281250.0 * s4_t01 * s4_t05))
+            - dl_d * (dy * dy_d * s4_t16 + dx * (125.0 * s2_t0 * q1_d + dx_d * s4_t16));
         let cq_soft_ax = cq_soft_r00 * cq_soft_ux + cq_soft_r10 * cq_soft_uy
             + cq_soft_r20 * cq_soft_uz;
         let cq_soft_ay = cq_soft_r01 * cq_soft_ux + cq_soft_r11 * cq_soft_uy
@@ -1006,7 +957,7 @@ pub mod f64 {
         let cq_tip_ux = cq_soft_ax + 0.015 * (cq_soft_dwy + cq_soft_wx * cq_soft_wz);
         let cq_tip_uy = cq_soft_ay + 0.015 * (cq_soft_wy * cq_soft_wz - cq_soft_dwx);
         let cq_tip_uz = cq_soft_az
-            + 0.015 * (-cq_soft_wx * cq_soft_wx - cq_soft_wy * cq_soft_wy);
+            - 0.015 * (cq_soft_wx * cq_soft_wx + cq_soft_wy * cq_soft_wy);
         let s7_t00 = 14.087708172407288 * s1_t02;
         let s7_t01 = 7.043854086203644 * s1_t02;
         let s7_t02 = sphj0(s7_t01);
@@ -1017,59 +968,56 @@ pub mod f64 {
         let s7_t07 = s7_t05 * s7_t05;
         let s7_t08 = sphj2(s7_t01);
         let s7_t09 = sphj2(s7_t00);
-        let s7_t10 = s7_t03 * dx_d;
-        let s7_t11 = dy * dy_d;
-        let s7_t12 = dx * dx_d;
-        let s7_t13 = s1_t01 * dy_d;
-        let s7_t14 = -157.55107754555578 * s7_t05;
-        let s7_t15 = s7_t07 + s7_t02 * s7_t08;
-        let s7_t16 = 3908.517709228959 * s7_t08;
-        let s7_t17 = -44.73433879164 * s7_t06;
-        let s7_t18 = q1_d * s7_t17;
+        let s7_t10 = dy * dy_d;
+        let s7_t11 = dx * dx_d;
+        let s7_t12 = s1_t01 * dy_d;
+        let s7_t13 = -157.55107754555578 * s7_t05;
+        let s7_t14 = s7_t07 + s7_t02 * s7_t08;
+        let s7_t15 = 3908.517709228959 * s7_t08;
+        let s7_t16 = -1.5877081724072886 * s7_t03;
+        let s7_t17 = -44.73433879164 * s7_t06 * q1_d;
+        let s7_t18 = s7_t02 * s7_t05 * 157.55107754555578
+            * (s1_t00 * dx_d + s4_t01 * dy_d) + dx_d * s7_t16;
+        let s7_t19 = 44.73433879164 * s7_t06;
         let cq_knuckle_m1_ux = cq_knuckle_ax
             + s4_t00
-                * (dx * dx * dx * 3908.517709228959 * s3_t05 * s7_t15
+                * (dx * dx * dx * 3908.517709228959 * s3_t06 * s7_t14
+                    + dy * dy_d
+                        * (dx_d * (s1_t00 * 7817.035418457918 * s7_t14 + s7_t02 * s7_t13)
+                            + s7_t17)
                     + dx
                         * (3908.517709228959 * s7_t07 * s4_t07
-                            - 0.7938540862036443 * s7_t03 * s4_t04 + dx_d * s7_t18
+                            - 0.7938540862036443 * s7_t03 * s4_t04 + dx_d * s7_t17
                             + s7_t02
-                                * (s7_t05
-                                    * (-236.32661631833366 * s3_t05
-                                        - 78.77553877277789 * s3_t06) + s4_t07 * s7_t16))
-                    + dy * dy_d
-                        * (s7_t18
-                            + dx_d
-                                * (s1_t00 * 7817.035418457918 * s7_t15 + s7_t02 * s7_t14)))
-            + dl_d
-                * (0.2254033307585166 * s7_t04 * q1_d
-                    + s7_t02 * s7_t05 * 157.55107754555578 * (-s4_t05 - s4_t15)
-                    + 1.5877081724072886 * s7_t10);
+                                * (s4_t07 * s7_t15
+                                    - s7_t05
+                                        * (236.32661631833366 * s3_t06
+                                            + 78.77553877277789 * s3_t07))))
+            - dl_d * (s7_t18 - 0.2254033307585166 * s7_t04 * q1_d);
         let cq_knuckle_m1_uy = s4_t00
-            * (s7_t02
-                * (dx * dx_d * dy_d * (s7_t14 + 7817.035418457918 * s1_t01 * s7_t08)
-                    + dy * dy * dy * s3_t06 * s7_t16
-                    + dy
-                        * (s7_t05
-                            * (-78.77553877277789 * s3_t05 - 236.32661631833366 * s3_t06)
-                            + s1_t00 * s3_t05 * s7_t16))
-                + s7_t07
-                    * (3908.517709228959 * (s4_t09 + dy * s4_t06)
-                        + 7817.035418457918 * s7_t12 * s7_t13))
-            + dl_d
-                * (1.5877081724072886 * s7_t03 * dy_d
-                    + s7_t02 * s7_t05 * 157.55107754555578 * (-s4_t01 * dx_d - s7_t13));
-        let cq_knuckle_m1_uz = dl_d
-            * (s7_t11 * s7_t17
-                + dx * (dx_d * s7_t17 - 1.5877081724072886 * s7_t03 * q1_d))
-            + s4_t00
-                * (s7_t06 * 22.36716939582 * (-s3_t06 - s3_t05)
-                    - 0.1127016653792583 * s7_t04 * s4_t04
-                    + s7_t09
-                        * (4439.067205420201 * (s4_t06 + s4_t07)
-                            + 8878.134410840403 * s7_t11 * s7_t12)
-                    + q1_d
-                        * (s7_t02 * s7_t05 * 157.55107754555578 * (s4_t05 + s4_t15)
-                            - 1.5877081724072886 * s7_t10));
+            * (s7_t07
+                * (3908.517709228959 * (s4_t09 + dy * s4_t06)
+                    + 7817.035418457918 * s7_t11 * s7_t12)
+                + s7_t02
+                    * (dx * dx_d * dy_d * (s7_t13 + 7817.035418457918 * s1_t01 * s7_t08)
+                        + dy * dy * dy * s3_t07 * s7_t15
+                        + dy
+                            * (s1_t00 * s3_t06 * s7_t15
+                                - s7_t05
+                                    * (78.77553877277789 * s3_t06
+                                        + 236.32661631833366 * s3_t07))))
+            - dl_d
+                * (s7_t02 * s7_t05 * 157.55107754555578 * (s7_t12 + s4_t01 * dx_d)
+                    + dy_d * s7_t16);
+        let cq_knuckle_m1_uz = s4_t00
+            * (s7_t09
+                * (4439.067205420201 * (s4_t06 + s4_t07)
+                    + 8878.134410840403 * s7_t10 * s7_t11)
+                - 0.1127016653792583 * s7_t04 * s4_t04
+                - s7_t06 * 22.36716939582 * (s3_t06 + s3_t07) + q1_d * s7_t18)
+            - dl_d
+                * (s7_t10 * s7_t19
+                    + dx * (1.5877081724072886 * s7_t03 * q1_d + dx_d * s7_t19));
         let s8_t00 = 62.5 * s1_t02;
         let s8_t01 = 31.25 * s1_t02;
         let s8_t02 = sphj0(s8_t01);
@@ -1080,52 +1028,49 @@ pub mod f64 {
         let s8_t07 = s8_t05 * s8_t05;
         let s8_t08 = sphj2(s8_t01);
         let s8_t09 = sphj2(s8_t00);
-        let s8_t10 = -3906.25 * s8_t06;
-        let s8_t11 = -61035.15625 * s8_t05;
-        let s8_t12 = s8_t07 + s8_t02 * s8_t08;
-        let s8_t13 = 29802322.387695313 * s8_t08;
-        let s8_t14 = 31.25 * s8_t03;
-        let s8_t15 = -31.25 * s8_t03;
-        let s8_t16 = q1_d * s8_t10;
+        let s8_t10 = -61035.15625 * s8_t05;
+        let s8_t11 = s8_t07 + s8_t02 * s8_t08;
+        let s8_t12 = 29802322.387695313 * s8_t08;
+        let s8_t13 = -31.25 * s8_t03;
+        let s8_t14 = q1_d * -3906.25 * s8_t06;
+        let s8_t15 = s8_t02 * s8_t05 * 61035.15625 * (s1_t00 * dx_d + s4_t01 * dy_d)
+            + dx_d * s8_t13;
+        let s8_t16 = 59604644.775390625 * s1_t01;
+        let s8_t17 = 3906.25 * s8_t06;
         let cq_knuckle_m2_ux = cq_knuckle_ax
             + s4_t00
-                * (dx * dx * dx * 29802322.387695313 * s3_t05 * s8_t12
+                * (dx * dx * dx * 29802322.387695313 * s3_t06 * s8_t11
+                    + dy * dy_d
+                        * (s8_t14
+                            + dx_d
+                                * (s1_t00 * 59604644.775390625 * s8_t11 + s8_t02 * s8_t10))
                     + dx
                         * (29802322.387695313 * s8_t07 * s4_t07
-                            - 15.625 * s8_t03 * s4_t04 + dx_d * s8_t16
+                            - 15.625 * s8_t03 * s4_t04 + dx_d * s8_t14
                             + s8_t02
-                                * (s8_t05 * (-91552.734375 * s3_t05 - 30517.578125 * s3_t06)
-                                    + s4_t07 * s8_t13))
-                    + dy * dy_d
-                        * (s8_t16
-                            + dx_d
-                                * (s1_t00 * 59604644.775390625 * s8_t12 + s8_t02 * s8_t11)))
-            + dl_d
-                * (s8_t04 * q1_d + s8_t02 * s8_t05 * 61035.15625 * (-s4_t05 - s4_t15)
-                    + dx_d * s8_t14);
+                                * (s4_t07 * s8_t12
+                                    - s8_t05
+                                        * (91552.734375 * s3_t06 + 30517.578125 * s3_t07))))
+            - dl_d * (s8_t15 - s8_t04 * q1_d);
         let cq_knuckle_m2_uy = s4_t00
-            * (s8_t02
-                * (dx * dx_d * dy_d * (s8_t11 + 59604644.775390625 * s1_t01 * s8_t08)
-                    + dy * dy * dy * s3_t06 * s8_t13
-                    + dy
-                        * (s8_t05 * (-30517.578125 * s3_t05 - 91552.734375 * s3_t06)
-                            + s1_t00 * s3_t05 * s8_t13))
-                + s8_t07
-                    * (29802322.387695313 * (s4_t09 + dy * s4_t06)
-                        + 59604644.775390625 * s7_t12 * s7_t13))
-            + dl_d
-                * (dy_d * s8_t14
-                    + s8_t02 * s8_t05 * 61035.15625 * (-s4_t01 * dx_d - s7_t13));
-        let cq_knuckle_m2_uz = dl_d
-            * (s7_t11 * s8_t10 + dx * (dx_d * s8_t10 + q1_d * s8_t15))
-            + s4_t00
-                * (1953.125 * s8_t06 * (-s3_t06 - s3_t05) - 0.5 * s8_t04 * s4_t04
-                    + s8_t09
-                        * (7629394.53125 * (s4_t06 + s4_t07)
-                            + 15258789.0625 * s7_t11 * s7_t12)
-                    + q1_d
-                        * (s8_t02 * s8_t05 * 61035.15625 * (s4_t05 + s4_t15)
-                            + dx_d * s8_t15));
+            * (s8_t07
+                * (29802322.387695313 * (s4_t09 + dy * s4_t06) + dy_d * s7_t11 * s8_t16)
+                + s8_t02
+                    * (dy * dy * dy * s3_t07 * s8_t12
+                        + dx * dx_d * dy_d * (s8_t10 + s8_t08 * s8_t16)
+                        + dy
+                            * (s1_t00 * s3_t06 * s8_t12
+                                - s8_t05
+                                    * (30517.578125 * s3_t06 + 91552.734375 * s3_t07))))
+            - dl_d
+                * (s8_t02 * s8_t05 * 61035.15625 * (s7_t12 + s4_t01 * dx_d)
+                    + dy_d * s8_t13);
+        let cq_knuckle_m2_uz = s4_t00
+            * (s8_t09
+                * (7629394.53125 * (s4_t06 + s4_t07) + 15258789.0625 * s7_t10 * s7_t11)
+                - 0.5 * s8_t04 * s4_t04 + q1_d * s8_t15
+                - 1953.125 * s8_t06 * (s3_t06 + s3_t07))
+            - dl_d * (s7_t10 * s8_t17 + dx * (31.25 * s8_t03 * q1_d + dx_d * s8_t17));
         let s9_t00 = 110.91229182759271 * s1_t02;
         let s9_t01 = 55.456145913796355 * s1_t02;
         let s9_t02 = sphj0(s9_t01);
@@ -1136,56 +1081,54 @@ pub mod f64 {
         let s9_t07 = s9_t05 * s9_t05;
         let s9_t08 = sphj2(s9_t01);
         let s9_t09 = sphj2(s9_t00);
-        let s9_t10 = s9_t03 * dx_d;
-        let s9_t11 = -605311.1989224544 * s9_t05;
-        let s9_t12 = s9_t07 + s9_t02 * s9_t08;
-        let s9_t13 = 930782224.2947906 * s9_t08;
-        let s9_t14 = -21830.26566120836 * s9_t06;
-        let s9_t15 = q1_d * s9_t14;
+        let s9_t10 = -605311.1989224544 * s9_t05;
+        let s9_t11 = s9_t07 + s9_t02 * s9_t08;
+        let s9_t12 = 930782224.2947906 * s9_t08;
+        let s9_t13 = 1861564448.5895813 * s1_t01;
+        let s9_t14 = -98.41229182759271 * s9_t03;
+        let s9_t15 = -21830.26566120836 * s9_t06 * q1_d;
+        let s9_t16 = s9_t02 * s9_t05 * 605311.1989224544
+            * (s1_t00 * dx_d + s4_t01 * dy_d) + dx_d * s9_t14;
+        let s9_t17 = 21830.26566120836 * s9_t06;
         let cq_knuckle_m3_ux = cq_knuckle_ax
             + s4_t00
-                * (dx * dx * dx * 930782224.2947906 * s3_t05 * s9_t12
+                * (dx * dx * dx * 930782224.2947906 * s3_t06 * s9_t11
+                    + dy * dy_d
+                        * (dx_d
+                            * (s1_t00 * 1861564448.5895813 * s9_t11 + s9_t02 * s9_t10)
+                            + s9_t15)
                     + dx
                         * (930782224.2947906 * s9_t07 * s4_t07
                             - 49.206145913796355 * s9_t03 * s4_t04 + dx_d * s9_t15
                             + s9_t02
-                                * (s9_t05
-                                    * (-907966.7983836816 * s3_t05 - 302655.5994612272 * s3_t06)
-                                    + s4_t07 * s9_t13))
-                    + dy * dy_d
-                        * (s9_t15
-                            + dx_d
-                                * (s1_t00 * 1861564448.5895813 * s9_t12 + s9_t02 * s9_t11)))
-            + dl_d
-                * (1.7745966692414834 * s9_t04 * q1_d
-                    + s9_t02 * s9_t05 * 605311.1989224544 * (-s4_t05 - s4_t15)
-                    + 98.41229182759271 * s9_t10);
+                                * (s4_t07 * s9_t12
+                                    - s9_t05
+                                        * (907966.7983836816 * s3_t06
+                                            + 302655.5994612272 * s3_t07))))
+            - dl_d * (s9_t16 - 1.7745966692414834 * s9_t04 * q1_d);
         let cq_knuckle_m3_uy = s4_t00
-            * (s9_t02
-                * (dx * dx_d * dy_d * (s9_t11 + 1861564448.5895813 * s1_t01 * s9_t08)
-                    + dy * dy * dy * s3_t06 * s9_t13
-                    + dy
-                        * (s9_t05
-                            * (-302655.5994612272 * s3_t05 - 907966.7983836816 * s3_t06)
-                            + s1_t00 * s3_t05 * s9_t13))
-                + s9_t07
-                    * (930782224.2947906 * (s4_t09 + dy * s4_t06)
-                        + 1861564448.5895813 * s7_t12 * s7_t13))
-            + dl_d
-                * (98.41229182759271 * s9_t03 * dy_d
-                    + s9_t02 * s9_t05 * 605311.1989224544 * (-s4_t01 * dx_d - s7_t13));
-        let cq_knuckle_m3_uz = dl_d
-            * (s7_t11 * s9_t14
-                + dx * (dx_d * s9_t14 - 98.41229182759271 * s9_t03 * q1_d))
-            + s4_t00
-                * (s9_t06 * 10915.13283060418 * (-s3_t06 - s3_t05)
-                    - 0.8872983346207417 * s9_t04 * s4_t04
-                    + s9_t09
-                        * (134272904.68279457 * (s4_t06 + s4_t07)
-                            + 268545809.36558914 * s7_t11 * s7_t12)
-                    + q1_d
-                        * (s9_t02 * s9_t05 * 605311.1989224544 * (s4_t05 + s4_t15)
-                            - 98.41229182759271 * s9_t10));
+            * (s9_t07
+                * (930782224.2947906 * (s4_t09 + dy * s4_t06) + dy_d * s7_t11 * s9_t13)
+                + s9_t02
+                    * (dy * dy * dy * s3_t07 * s9_t12
+                        + dx * dx_d * dy_d * (s9_t10 + s9_t08 * s9_t13)
+                        + dy
+                            * (s1_t00 * s3_t06 * s9_t12
+                                - s9_t05
+                                    * (302655.5994612272 * s3_t06
+                                        + 907966.7983836816 * s3_t07))))
+            - dl_d
+                * (s9_t02 * s9_t05 * 605311.1989224544 * (s7_t12 + s4_t01 * dx_d)
+                    + dy_d * s9_t14);
+        let cq_knuckle_m3_uz = s4_t00
+            * (s9_t09
+                * (134272904.68279457 * (s4_t06 + s4_t07)
+                    + 268545809.36558914 * s7_t10 * s7_t11)
+                - 0.8872983346207417 * s9_t04 * s4_t04
+                - s9_t06 * 10915.13283060418 * (s3_t06 + s3_t07) + q1_d * s9_t16)
+            - dl_d
+                * (s7_t10 * s9_t17
+                    + dx * (98.41229182759271 * s9_t03 * q1_d + dx_d * s9_t17));
         let cq_knuckle_m3_fbx = 0.005555555555555552 * cq_knuckle_m3_ux;
         let cq_knuckle_m3_fby = 0.005555555555555552 * cq_knuckle_m3_uy;
         let cq_knuckle_m3_fbz = 0.005555555555555552 * cq_knuckle_m3_uz;
@@ -1211,99 +1154,110 @@ pub mod f64 {
             + cq_soft_rfz;
         let cq_knuckle_ny = cq_soft_r10 * cq_soft_nx + cq_soft_r11 * cq_soft_ny
             + cq_soft_r12 * cq_tip_nz
-            + s4_t00
-                * (0.8872983346207417 * s9_t04 * cq_knuckle_m3_fbx
-                    + 0.5 * s8_t04 * cq_knuckle_m2_fbx
-                    + 0.1127016653792583 * s7_t04 * cq_knuckle_m1_fbx
-                    + s1_t04 * cq_soft_rfx
-                    + dx
-                        * (-49.206145913796355 * s9_t03 * cq_knuckle_m3_fbz
-                            - 15.625 * s8_t03 * cq_knuckle_m2_fbz
-                            - 0.7938540862036443 * s7_t03 * cq_knuckle_m1_fbz
-                            - 62.5 * s2_t0 * cq_soft_rfz));
+            - s4_t00
+                * (dx
+                    * (49.206145913796355 * s9_t03 * cq_knuckle_m3_fbz
+                        + 15.625 * s8_t03 * cq_knuckle_m2_fbz
+                        + 0.7938540862036443 * s7_t03 * cq_knuckle_m1_fbz
+                        + 62.5 * s2_t0 * cq_soft_rfz)
+                    - 0.8872983346207417 * s9_t04 * cq_knuckle_m3_fbx
+                    - 0.5 * s8_t04 * cq_knuckle_m2_fbx
+                    - 0.1127016653792583 * s7_t04 * cq_knuckle_m1_fbx
+                    - s1_t04 * cq_soft_rfx);
         // outputs
-        let s18_t00 = 7812.5 * s2_t0;
-        let s18_t01 = dx * dx * dx;
-        let s18_t02 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
-        let s18_t03 = dy * dy * dy;
-        let s18_t04 = 0.7938540862036443 * s7_t03;
-        let s18_t05 = 15.625 * s8_t03;
-        let s18_t06 = 49.206145913796355 * s9_t03;
-        let s18_t07 = -78.77553877277789 * s7_t02 * s7_t05;
-        let s18_t08 = -30517.578125 * s8_t02 * s8_t05;
-        let s18_t09 = -302655.5994612272 * s9_t02 * s9_t05;
-        let s18_t10 = -488281.25 * s18_t02;
-        let s18_t11 = 122070312.5 * s2_t1;
-        let s18_t12 = s1_t04 * s18_t00 - 15625.0 * s2_t1;
-        let s18_t13 = 1953125.0 * s1_t04 * s2_t1;
-        let s18_t14 = s18_t13 + 488281.25 * (-s1_t03 * s3_t00 - s18_t02);
-        let s18_t15 = -488281.25 * s1_t03;
-        let s18_t16 = 3814697265.625 * s1_t03 * s1_t03 * s1_t03;
-        let s18_t17 = -61035156.25 * s1_t03 * s1_t04;
-        let s18_t18 = s2_t0 * s18_t11 + s3_t00 * s18_t17;
-        let s18_t19 = s18_t10 + s18_t13;
-        let s18_t20 = 62.5 * s2_t0 - 125.0 * s1_t04 * s1_t04;
-        let s18_t21 = cq_tip_fby * s18_t16;
-        let s18_t22 = cq_tip_fbx * s18_t16;
-        let s18_t23 = cq_tip_fbz * s18_t17;
-        let s18_t24 = cq_tip_fbz * s18_t11;
-        let s18_t25 = cq_knuckle_m1_fby * s18_t07
-            + (cq_knuckle_m3_fby * s18_t09 + cq_knuckle_m2_fby * s18_t08);
-        let s18_t26 = (-10915.13283060418 * s9_t06 * cq_knuckle_m3_fbz
-            - 1953.125 * s8_t06 * cq_knuckle_m2_fbz)
-            - 22.36716939582 * s7_t06 * cq_knuckle_m1_fbz;
-        let s18_t27 = cq_knuckle_m1_fbx * s18_t07
-            + (cq_knuckle_m3_fbx * s18_t09 + cq_knuckle_m2_fbx * s18_t08);
-        let s18_t28 = s18_t04 * cq_knuckle_m1_fbx
-            + (s18_t06 * cq_knuckle_m3_fbx + s18_t05 * cq_knuckle_m2_fbx);
-        let s18_t29 = s18_t04 * cq_knuckle_m1_fby
-            + (s18_t06 * cq_knuckle_m3_fby + s18_t05 * cq_knuckle_m2_fby);
+        let s18_t00 = dx * dx * dx;
+        let s18_t01 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
+        let s18_t02 = dy * dy * dy;
+        let s18_t03 = s1_t03 * s1_t03 * s1_t03;
+        let s18_t04 = s7_t02 * s7_t05;
+        let s18_t05 = -78.77553877277789 * s18_t04;
+        let s18_t06 = s8_t02 * s8_t05;
+        let s18_t07 = -30517.578125 * s18_t06;
+        let s18_t08 = s9_t02 * s9_t05;
+        let s18_t09 = -302655.5994612272 * s18_t08;
+        let s18_t10 = -488281.25 * s1_t03;
+        let s18_t11 = 3814697265.625 * s18_t03;
+        let s18_t12 = s1_t03 * s1_t04;
+        let s18_t13 = -0.7938540862036443 * s7_t03;
+        let s18_t14 = -15.625 * s8_t03;
+        let s18_t15 = -49.206145913796355 * s9_t03;
+        let s18_t16 = 488281.25 * s18_t01;
+        let s18_t17 = s1_t04 * s2_t1;
+        let s18_t18 = -3814697265.625 * s3_t00 * s18_t03;
+        let s18_t19 = 302655.5994612272 * s18_t08;
+        let s18_t20 = 30517.578125 * s18_t06;
+        let s18_t21 = 78.77553877277789 * s18_t04;
+        let s18_t22 = 488281.25 * (s18_t01 + s3_t03) - 1953125.0 * s18_t17;
+        let s18_t23 = 61035156.25 * s3_t00 * s18_t12 - 122070312.5 * s2_t0 * s2_t1;
+        let s18_t24 = 1953125.0 * s18_t17 - 488281.25 * s18_t01;
+        let s18_t25 = 15625.0 * s2_t1 + s1_t04 * s1_t06;
+        let s18_t26 = 125.0 * s1_t04 * s1_t04 - 62.5 * s2_t0;
+        let s18_t27 = cq_tip_fby * s18_t11;
+        let s18_t28 = cq_tip_fbx * s18_t11;
+        let s18_t29 = cq_tip_fbz * 122070312.5 * s2_t1;
+        let s18_t30 = s18_t00 * cq_tip_fbx;
+        let s18_t31 = s18_t02 * cq_tip_fby;
+        let s18_t32 = -61035156.25 * cq_tip_fbz * s18_t12;
+        let s18_t33 = s1_t06 * cq_tip_nz;
+        let s18_t34 = 22.36716939582 * s7_t06 * cq_knuckle_m1_fbz
+            + (10915.13283060418 * s9_t06 * cq_knuckle_m3_fbz
+                + 1953.125 * s8_t06 * cq_knuckle_m2_fbz);
+        let s18_t35 = cq_knuckle_m1_fbx * s18_t13
+            + (cq_knuckle_m3_fbx * s18_t15 + cq_knuckle_m2_fbx * s18_t14);
+        let s18_t36 = cq_knuckle_m1_fby * s18_t13
+            + (cq_knuckle_m3_fby * s18_t15 + cq_knuckle_m2_fby * s18_t14);
         [
             cq_knuckle_ny - 0.03 * cq_knuckle_fz,
-            (s1_t01 * s2_t2 + 125.0) * cq_soft_ny
-                + dy * (dx * s2_t2 * cq_soft_nx + s18_t00 * cq_tip_nz)
-                + s4_t00
-                    * (s3_t00
-                        * (dx * dx * dx * dx * s18_t22
-                            + s18_t01 * (dy * s18_t21 + s18_t23))
-                        + s2_t0 * (62.5 * cq_tip_fbx + s18_t01 * s18_t24)
-                        + dx
-                            * (s3_t00 * s18_t03 * s18_t21
-                                + dy * (cq_tip_fby * s18_t14 + s18_t25)
-                                + cq_tip_fbz * (s18_t12 + s1_t01 * s18_t18) + s18_t26)
-                        + s1_t00
-                            * (cq_tip_fbx
-                                * (s3_t00 * (s18_t15 + s1_t01 * s18_t16) + s18_t19)
-                                + s18_t27) + s18_t28),
-            dx * (dy * s2_t3 * cq_soft_ny - 7812.5 * s2_t0 * cq_tip_nz)
-                + (s1_t00 * s2_t3 - 125.0) * cq_soft_nx
-                + s4_t00
-                    * (s3_t00
-                        * (dy * dy * dy * dy * s18_t21
-                            + s18_t03 * (s18_t23 + dx * s18_t22))
-                        + s2_t0 * (62.5 * cq_tip_fby + s18_t03 * s18_t24)
-                        + dy
-                            * (s3_t00 * s18_t01 * s18_t22 + s18_t26
-                                + dx * (cq_tip_fbx * s18_t14 + s18_t27)
-                                + cq_tip_fbz * (s18_t12 + s1_t00 * s18_t18))
-                        + s1_t01
-                            * (s18_t25
+            (125.0 - s1_t01 * s2_t2) * cq_soft_ny
+                - dy * (dx * s2_t2 * cq_soft_nx + s18_t33)
+                - s4_t00
+                    * (dx
+                        * (s18_t18 * s18_t31
+                            + dy
+                                * (cq_knuckle_m3_fby * s18_t19 + cq_knuckle_m2_fby * s18_t20
+                                    + cq_knuckle_m1_fby * s18_t21 + cq_tip_fby * s18_t22)
+                            + cq_tip_fbz * (s1_t01 * s18_t23 + s18_t25) + s18_t34)
+                        - s3_t00
+                            * (dx * dx * dx * dx * s18_t28
+                                + s18_t00 * (dy * s18_t27 + s18_t32))
+                        - s2_t0 * (62.5 * cq_tip_fbx + s18_t00 * s18_t29)
+                        - s1_t00
+                            * (cq_knuckle_m3_fbx * s18_t09 + cq_knuckle_m2_fbx * s18_t07
+                                + cq_knuckle_m1_fbx * s18_t05
+                                + cq_tip_fbx
+                                    * (s3_t00 * (s18_t10 + s1_t01 * s18_t11) + s18_t24))
+                        + s18_t35),
+            dx * (dy * s2_t2 * cq_soft_ny + s18_t33) - s3_t04 * cq_soft_nx
+                - s4_t00
+                    * (dy
+                        * (s18_t18 * s18_t30
+                            + dx
+                                * (cq_knuckle_m3_fbx * s18_t19 + cq_knuckle_m2_fbx * s18_t20
+                                    + cq_knuckle_m1_fbx * s18_t21 + cq_tip_fbx * s18_t22)
+                            + s18_t34 + cq_tip_fbz * (s1_t00 * s18_t23 + s18_t25))
+                        - s3_t00
+                            * (dy * dy * dy * dy * s18_t27
+                                + s18_t02 * (dx * s18_t28 + s18_t32))
+                        - s2_t0 * (62.5 * cq_tip_fby + s18_t02 * s18_t29)
+                        - s1_t01
+                            * (cq_knuckle_m3_fby * s18_t09 + cq_knuckle_m2_fby * s18_t07
+                                + cq_knuckle_m1_fby * s18_t05
                                 + cq_tip_fby
-                                    * (s3_t00 * (s18_t15 + s1_t00 * s18_t16) + s18_t19))
-                        + s18_t29),
+                                    * (s3_t00 * (s18_t10 + s1_t00 * s18_t11) + s18_t24))
+                        + s18_t36),
             0.8872983346207417 * s9_t04 * cq_knuckle_m3_fbz
                 + 0.5 * s8_t04 * cq_knuckle_m2_fbz
                 + 0.1127016653792583 * s7_t04 * cq_knuckle_m1_fbz + s1_t04 * cq_tip_fbz
-                + s18_t02 * 488281.25 * (-s18_t01 * cq_tip_fbx - s18_t03 * cq_tip_fby)
-                + dx * (s18_t28 + cq_tip_fbx * (s1_t01 * s18_t10 + s18_t20))
-                + dy * (s18_t29 + cq_tip_fby * (s1_t00 * s18_t10 + s18_t20)),
+                - s18_t01 * 488281.25 * (s18_t30 + s18_t31)
+                - dx * (s18_t35 + cq_tip_fbx * (s1_t01 * s18_t16 + s18_t26))
+                - dy * (s18_t36 + cq_tip_fby * (s1_t00 * s18_t16 + s18_t26)),
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (2407 ops for this part; the Lagrangian terms would take 2432).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (2407 ops for this part; the Lagrangian terms would take 2423).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -1430,196 +1384,197 @@ pub mod f64 {
         let s0_t107 = s0_t043 * s0_t067;
         let s0_t108 = 1953125.0 * s0_t087 + 488281.25 * (-s0_t014 - s0_t018);
         let s0_t109 = s0_t086 - 488281.25 * s0_t048;
-        let s0_t110 = s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007
+        let s0_t110 = 14648.4375 * s0_t008 - 29296.875 * s0_t010;
+        let s0_t111 = (125.0 * s0_t026 - 62.5 * s0_t008) + 488281.25 * s0_t048;
+        let s0_t112 = s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007
             * s0_t007;
-        let s0_t111 = s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007;
-        let s0_t112 = s0_t071 + s0_t007 * s0_t070;
-        let s0_t113 = s0_t009 * s0_t018;
-        let s0_t114 = 915527.34375 * s0_t014;
-        let s0_t115 = -14901161193847.656 * s0_t045 * s0_t070;
-        let s0_t116 = -44703483581542.97 * s0_t071;
-        let s0_t117 = 7629394531.25 * s0_t083;
-        let s0_t118 = 3906250.0 * s0_t087;
-        let s0_t119 = s0_t009 * s0_t069;
-        let s0_t120 = 244140625.0 * s0_t069;
-        let s0_t121 = s0_t008 * s0_t069;
-        let s0_t122 = s0_t044 * s0_t081;
-        let s0_t123 = s0_t018 * s0_t026;
-        let s0_t124 = -14305114746.09375 * s0_t083;
-        let s0_t125 = -7324218.75 * s0_t087;
-        let s0_t126 = -9536.7431640625 * s0_t083;
-        let s0_t127 = 4588230.652840871 * s0_t044;
-        let s0_t128 = -149011611.93847656 * s0_t083;
-        let s0_t129 = 596046447.7539063 * s0_t121;
-        let s0_t130 = s0_t032 * s0_t050 * s0_t050 * s0_t050;
-        let s0_t131 = s0_t054 * s0_t073;
-        let s0_t132 = s0_t037 * s0_t057 * s0_t057 * s0_t057;
-        let s0_t133 = s0_t060 * s0_t075;
-        let s0_t134 = s0_t042 * s0_t063 * s0_t063 * s0_t063;
-        let s0_t135 = s0_t066 * s0_t077;
-        let s0_t136 = 1192092895.5078125 * s0_t026;
-        let s0_t137 = -37252902984619.14 * s0_t011 * s0_t110;
-        let s0_t138 = s0_t088 - 61035156.25 * s0_t113;
-        let s0_t139 = s0_t118 - 976562.5 * s0_t014;
-        let s0_t140 = s0_t115 + s0_t008 * s0_t116;
-        let s0_t141 = 0.0037278615659699973 * s0_t051 + 0.5208333333333334 * s0_t058;
-        let s0_t142 = -0.7398445342366997 * s0_t074 - 2034.5052083333335 * s0_t076
+        let s0_t113 = s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007;
+        let s0_t114 = s0_t071 + s0_t007 * s0_t070;
+        let s0_t115 = s0_t009 * s0_t018;
+        let s0_t116 = 915527.34375 * s0_t014;
+        let s0_t117 = -14901161193847.656 * s0_t045 * s0_t070;
+        let s0_t118 = -44703483581542.97 * s0_t071;
+        let s0_t119 = 7629394531.25 * s0_t083;
+        let s0_t120 = 3906250.0 * s0_t087;
+        let s0_t121 = s0_t009 * s0_t069;
+        let s0_t122 = 244140625.0 * s0_t069;
+        let s0_t123 = s0_t008 * s0_t069;
+        let s0_t124 = s0_t044 * s0_t081;
+        let s0_t125 = s0_t018 * s0_t026;
+        let s0_t126 = -14305114746.09375 * s0_t083;
+        let s0_t127 = -7324218.75 * s0_t087;
+        let s0_t128 = -9536.7431640625 * s0_t083;
+        let s0_t129 = 4588230.652840871 * s0_t044;
+        let s0_t130 = -149011611.93847656 * s0_t083;
+        let s0_t131 = 596046447.7539063 * s0_t123;
+        let s0_t132 = s0_t032 * s0_t050 * s0_t050 * s0_t050;
+        let s0_t133 = s0_t054 * s0_t073;
+        let s0_t134 = s0_t037 * s0_t057 * s0_t057 * s0_t057;
+        let s0_t135 = s0_t060 * s0_t075;
+        let s0_t136 = s0_t042 * s0_t063 * s0_t063 * s0_t063;
+        let s0_t137 = s0_t066 * s0_t077;
+        let s0_t138 = 1192092895.5078125 * s0_t026;
+        let s0_t139 = -37252902984619.14 * s0_t011 * s0_t112;
+        let s0_t140 = s0_t088 - 61035156.25 * s0_t115;
+        let s0_t141 = s0_t120 - 976562.5 * s0_t014;
+        let s0_t142 = s0_t117 + s0_t008 * s0_t118;
+        let s0_t143 = 0.0037278615659699973 * s0_t051 + 0.5208333333333334 * s0_t058;
+        let s0_t144 = -0.7398445342366997 * s0_t074 - 2034.5052083333335 * s0_t076
             - 22378.817447132416 * s0_t078;
-        let s0_t143 = -0.6948475927518145 * s0_t091 - 8477.105034722223 * s0_t094;
-        let s0_t144 = s0_t007 * s0_t010;
-        let s0_t145 = 19073.486328125 * s0_t007 - 9536.7431640625 * s0_t045;
-        let s0_t146 = -1192092895.5078125 * s0_t010;
-        let s0_t147 = -4882812.5 * s0_t046;
-        let s0_t148 = 610351.5625 * s0_t007 * s0_t026 - 305175.78125 * s0_t045;
-        let s0_t149 = 7812.5 * s0_t028;
-        let s0_t150 = 915527.34375 * s0_t018;
-        let s0_t151 = -1831054.6875 * s0_t018;
-        let s0_t152 = 298023223.8769531 * s0_t018;
-        let s0_t153 = s0_t027 * s0_t052;
-        let s0_t154 = s0_t073 * s0_t033 * s0_t050;
-        let s0_t155 = s0_t075 * s0_t038 * s0_t057;
-        let s0_t156 = s0_t077 * s0_t043 * s0_t063;
-        let s0_t157 = 238418579101.5625 * s0_t070;
-        let s0_t158 = s0_t017 * s0_t069;
-        let s0_t159 = s0_t009 * 238418579101.5625 * s0_t112 - 1907348632812.5 * s0_t121;
-        let s0_t160 = s0_t000
+        let s0_t145 = -0.6948475927518145 * s0_t091 - 8477.105034722223 * s0_t094;
+        let s0_t146 = s0_t007 * s0_t010;
+        let s0_t147 = 19073.486328125 * s0_t007 - 9536.7431640625 * s0_t045;
+        let s0_t148 = -1192092895.5078125 * s0_t010;
+        let s0_t149 = -4882812.5 * s0_t046;
+        let s0_t150 = 610351.5625 * s0_t007 * s0_t026 - 305175.78125 * s0_t045;
+        let s0_t151 = 7812.5 * s0_t028;
+        let s0_t152 = 915527.34375 * s0_t018;
+        let s0_t153 = -1831054.6875 * s0_t018;
+        let s0_t154 = 298023223.8769531 * s0_t018;
+        let s0_t155 = s0_t027 * s0_t052;
+        let s0_t156 = s0_t073 * s0_t033 * s0_t050;
+        let s0_t157 = s0_t075 * s0_t038 * s0_t057;
+        let s0_t158 = s0_t077 * s0_t043 * s0_t063;
+        let s0_t159 = 238418579101.5625 * s0_t070;
+        let s0_t160 = s0_t017 * s0_t069;
+        let s0_t161 = s0_t009 * 238418579101.5625 * s0_t114 - 1907348632812.5 * s0_t123;
+        let s0_t162 = s0_t000
             * (dx
-                * (dy * (s0_t088 + s0_t120 - 183105468.75 * s0_t113) + s0_t015 * s0_t159)
-                + dy * s0_t013 * s0_t159);
-        let s0_t161 = s0_t017 * s0_t083;
-        let s0_t162 = s0_t002 * s0_t045;
-        let s0_t163 = s0_t103 - s0_t119;
-        let s0_t164 = 7629394531.25 * s0_t162;
-        let s0_t165 = 114440917.96875 * s0_t018 - 457763671.875 * s0_t069;
-        let s0_t166 = 2384185.791015625 * s0_t121
-            + s0_t011 * 1192092.8955078125 * (s0_t144 - s0_t045);
-        let s0_t167 = -9155.2734375 * s0_t113 - 18310.546875 * s0_t023;
-        let s0_t168 = 3421.062092749497 * (-s0_t130 - s0_t154)
-            + 16168794698.18539 * (-s0_t132 - s0_t155)
-            + 3130071689575.49 * (-s0_t134 - s0_t156);
-        let s0_t169 = s0_t026 * s0_t045;
-        let s0_t170 = 7152557373.046875 * s0_t111 - 9536743164.0625 * s0_t169;
-        let s0_t171 = -111758708953857.42 * s0_t110;
-        let s0_t172 = 14648.4375 * s0_t008 - 29296.875 * s0_t010;
-        let s0_t173 = 488281.25 * s0_t048 + (125.0 * s0_t026 - 62.5 * s0_t008);
-        let s0_t174 = s0_t143 - 165472.39543018493 * s0_t096;
-        let s0_t175 = s0_t013 * s0_t151 + dx * (468.75 * s0_t008 + s0_t002 * s0_t151)
+                * (dy * (s0_t088 + s0_t122 - 183105468.75 * s0_t115) + s0_t015 * s0_t161)
+                + dy * s0_t013 * s0_t161);
+        let s0_t163 = s0_t017 * s0_t083;
+        let s0_t164 = s0_t002 * s0_t045;
+        let s0_t165 = s0_t103 - s0_t121;
+        let s0_t166 = 7629394531.25 * s0_t164;
+        let s0_t167 = 114440917.96875 * s0_t018 - 457763671.875 * s0_t069;
+        let s0_t168 = 2384185.791015625 * s0_t123
+            + s0_t011 * 1192092.8955078125 * (s0_t146 - s0_t045);
+        let s0_t169 = -9155.2734375 * s0_t115 - 18310.546875 * s0_t023;
+        let s0_t170 = 3421.062092749497 * (-s0_t132 - s0_t156)
+            + 16168794698.18539 * (-s0_t134 - s0_t157)
+            + 3130071689575.49 * (-s0_t136 - s0_t158);
+        let s0_t171 = s0_t026 * s0_t045;
+        let s0_t172 = 7152557373.046875 * s0_t113 - 9536743164.0625 * s0_t171;
+        let s0_t173 = -111758708953857.42 * s0_t112;
+        let s0_t174 = s0_t145 - 165472.39543018493 * s0_t096;
+        let s0_t175 = s0_t013 * s0_t153 + dx * (468.75 * s0_t008 + s0_t002 * s0_t153)
             + s0_t000
-                * (s0_t001
-                    * (1464843.75 * s0_t014 - 3906250.0 * s0_t087
-                        + s0_t011 * (488281.25 * s0_t007 - 7629394531.25 * s0_t162))
-                    - 7629394531.25 * s0_t161 + s0_t173);
-        let s0_t176 = s0_t000 * s0_t027 * s0_t115 + s0_t012 * s0_t027 * s0_t116;
+                * (s0_t111 - 7629394531.25 * s0_t163
+                    + s0_t001
+                        * (1464843.75 * s0_t014 - 3906250.0 * s0_t087
+                            + s0_t011
+                                * (488281.25 * s0_t007 - 7629394531.25 * s0_t164)));
+        let s0_t176 = s0_t000 * s0_t027 * s0_t117 + s0_t012 * s0_t027 * s0_t118;
         let s0_t177 = s0_t174
             + (2441406.25 * s0_t014 * s0_t026
                 - 1220703.125 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007
                     * s0_t007);
         let s0_t178 = 7152557373.046875 * s0_t049 - 19073486328.125 * s0_t014 * s0_t087;
-        let s0_t179 = s0_t047 + s0_t119;
+        let s0_t179 = s0_t047 + s0_t121;
         let s0_t180 = -15625.0 * s0_t000 * s0_t024;
         let s0_t181 = s0_t000
-            * (s0_t015 * s0_t138 + dy * (s0_t020 + s0_t149 + s0_t001 * s0_t138));
+            * (s0_t015 * s0_t140 + dy * (s0_t020 + s0_t151 + s0_t001 * s0_t140));
         let s0_t182 = s0_t009 * (s0_t000 + 3.75 * dx) + s0_t002 * s0_t100
-            + s0_t001 * (234.375 * s0_t099 + 915527.34375 * s0_t048) + s0_t017 * s0_t114
+            + s0_t001 * (234.375 * s0_t099 + 915527.34375 * s0_t048) + s0_t017 * s0_t116
             + 0.015;
-        let s0_t183 = dx * s0_t015 * s0_t114
-            + dy * (s0_t089 + dx * s0_t101 + s0_t013 * s0_t114);
+        let s0_t183 = dx * s0_t015 * s0_t116
+            + dy * (s0_t089 + dx * s0_t101 + s0_t013 * s0_t116);
         let s0_t184 = s0_t034 * s0_t079;
         let s0_t185 = s0_t039 * s0_t080;
         let s0_t186 = 610351.5625 * s0_t008 * s0_t087;
-        let s0_t187 = -3421.062092749497 * s0_t153;
-        let s0_t188 = -16168794698.18539 * s0_t153;
-        let s0_t189 = -3130071689575.49 * s0_t153;
-        let s0_t190 = s0_t000 * (s0_t013 * s0_t138 + dx * (s0_t149 + s0_t002 * s0_t138))
+        let s0_t187 = -3421.062092749497 * s0_t155;
+        let s0_t188 = -16168794698.18539 * s0_t155;
+        let s0_t189 = -3130071689575.49 * s0_t155;
+        let s0_t190 = s0_t000 * (s0_t013 * s0_t140 + dx * (s0_t151 + s0_t002 * s0_t140))
             + s0_t180;
-        let s0_t191 = s0_t067 * s0_t127 - 19.577620221974538 * s0_t033 * s0_t074
+        let s0_t191 = s0_t067 * s0_t129 - 19.577620221974538 * s0_t033 * s0_t074
             - 1059638.1293402778 * s0_t038 * s0_t076
             - 36705845.22272698 * s0_t043 * s0_t078
             + s0_t034 * 2.4472025277468172 * (s0_t055 + s0_t032 * s0_t073)
             + s0_t039 * 132454.76616753472 * (s0_t061 + s0_t037 * s0_t075)
-            + s0_t042 * (s0_t077 * s0_t127 - 3.725290298461914e-9 * s0_t063 * s0_t064);
-        let s0_t192 = s0_t071 * s0_t136 + 17.237737524837303 * s0_t131
-            + 51.71321257451191 * s0_t105 + 4139211.44273546 * s0_t133
-            + 12417634.32820638 * s0_t106 + 254445588.57009646 * s0_t135
-            + 763336765.7102895 * s0_t107 + s0_t008 * 9536743164.0625 * s0_t163
-            + s0_t007 * (s0_t070 * s0_t136 + 4768371582.03125 * s0_t011 * s0_t087);
+            + s0_t042 * (s0_t077 * s0_t129 - 3.725290298461914e-9 * s0_t063 * s0_t064);
+        let s0_t192 = s0_t071 * s0_t138 + 17.237737524837303 * s0_t133
+            + 51.71321257451191 * s0_t105 + 4139211.44273546 * s0_t135
+            + 12417634.32820638 * s0_t106 + 254445588.57009646 * s0_t137
+            + 763336765.7102895 * s0_t107 + s0_t008 * 9536743164.0625 * s0_t165
+            + s0_t007 * (s0_t070 * s0_t138 + 4768371582.03125 * s0_t011 * s0_t087);
         let s0_t193 = s0_t000
-            * (s0_t020 + s0_t001 * s0_t120
+            * (s0_t020 + s0_t001 * s0_t122
                 + s0_t009
                     * (7812.5 * s0_t008
                         + 238418579101.5625 * s0_t071 * (s0_t017 + s0_t022)
                         + s0_t007
-                            * (s0_t017 * s0_t157 - 61035156.25 * s0_t002 * s0_t011
-                                + s0_t001 * (s0_t002 * s0_t157 - 244140625.0 * s0_t011)))
+                            * (s0_t017 * s0_t159 - 61035156.25 * s0_t002 * s0_t011
+                                + s0_t001 * (s0_t002 * s0_t159 - 244140625.0 * s0_t011)))
                 + s0_t008
-                    * (122070312.5 * s0_t002 * s0_t010 - 1907348632812.5 * s0_t158
+                    * (122070312.5 * s0_t002 * s0_t010 - 1907348632812.5 * s0_t160
                         + s0_t001
                             * (244140625.0 * s0_t010
                                 - 1907348632812.5 * s0_t002 * s0_t069)));
-        let s0_t194 = s0_t089 - 58593.75 * s0_t001 * s0_t010 + s0_t072 * s0_t124
+        let s0_t194 = s0_t089 - 58593.75 * s0_t001 * s0_t010 + s0_t072 * s0_t126
             + s0_t180
-            + dx * (468.75 * s0_t099 + s0_t002 * (1831054.6875 * s0_t014 + s0_t150))
+            + dx * (468.75 * s0_t099 + s0_t002 * (1831054.6875 * s0_t014 + s0_t152))
             + s0_t013
-                * (s0_t125 + 3662109.375 * s0_t014
-                    + s0_t011 * (1831054.6875 * s0_t007 - 14305114746.09375 * s0_t162));
+                * (s0_t127 + 3662109.375 * s0_t014
+                    + s0_t011 * (1831054.6875 * s0_t007 - 14305114746.09375 * s0_t164));
         let s0_t195 = s0_t013 * s0_t082 + dx * s0_t109;
         let s0_t196 = s0_t015 * s0_t082 + dy * (s0_t001 * s0_t082 + s0_t086);
         let s0_t197 = (26.90271995210907 * s0_t065 - 107.6108798084363 * s0_t097)
             + ((0.0070022701131358086 * s0_t053 - 0.028009080452543234 * s0_t092)
                 + (4.340277777777778 * s0_t059 - 17.36111111111111 * s0_t095));
-        let s0_t198 = 1907348632.8125 * s0_t112 + 30517578125.0 * s0_t163;
-        let s0_t199 = dx * s0_t002 * s0_t165 + s0_t176
+        let s0_t198 = 1907348632.8125 * s0_t114 + 30517578125.0 * s0_t165;
+        let s0_t199 = dx * s0_t002 * s0_t167 + s0_t176
             + s0_t000
-                * (s0_t072 * s0_t140
-                    + dx * (s0_t139 + s0_t011 * (s0_t164 - 1464843.75 * s0_t007))
+                * (s0_t072 * s0_t142
+                    + dx * (s0_t141 + s0_t011 * (s0_t166 - 1464843.75 * s0_t007))
                     + s0_t013 * (22888183593.75 * s0_t083 + s0_t198));
         let s0_t200 = s0_t010
             * (1192092895.5078125 * s0_t069 - 298023223.8769531 * s0_t018)
-            + (149011611.93847656 * s0_t083 - 596046447.7539063 * s0_t121);
+            + (149011611.93847656 * s0_t083 - 596046447.7539063 * s0_t123);
         let s0_t201 = (-264909532.33506945 * s0_t058 * s0_t076
             - 16284517668.486174 * s0_t064 * s0_t078)
-            + ((34.47547504967461 * s0_t131 + 8278422.88547092 * s0_t133)
-                + (508891177.1401929 * s0_t135
+            + ((34.47547504967461 * s0_t133 + 8278422.88547092 * s0_t135)
+                + (508891177.1401929 * s0_t137
                     - 1103.2152015895877 * s0_t051 * s0_t074));
         let s0_t202 = s0_t022 * s0_t085 + (62.5 * s0_t012 + 1.875);
         let s0_t203 = s0_t002 * s0_t098
-            + s0_t000 * (s0_t001 * s0_t108 + 3814697265.625 * s0_t161) + s0_t202;
-        let s0_t204 = dx * (s0_t015 * s0_t085 + dy * (s0_t000 * s0_t108 + s0_t172))
+            + s0_t000 * (s0_t001 * s0_t108 + 3814697265.625 * s0_t163) + s0_t202;
+        let s0_t204 = dx * (s0_t015 * s0_t085 + dy * (s0_t000 * s0_t108 + s0_t110))
             + s0_t021 * s0_t085;
         let s0_t205 = s0_t001 * s0_t098
             + s0_t000 * (s0_t016 * s0_t084 + s0_t002 * s0_t108) + s0_t202;
         let s0_t206 = s0_t008 * 234.375 * s0_t003
-            + s0_t000 * (488281.25 * s0_t013 * s0_t014 + dx * s0_t173) - 0.03;
-        let s0_t207 = s0_t109 + 7629394531.25 * s0_t161
+            + s0_t000 * (488281.25 * s0_t013 * s0_t014 + dx * s0_t111) - 0.03;
+        let s0_t207 = s0_t109 + 7629394531.25 * s0_t163
             + s0_t001
-                * (s0_t118 - 1464843.75 * s0_t014
-                    + s0_t011 * (s0_t164 - 488281.25 * s0_t007));
-        let s0_t208 = s0_t021 * s0_t117
-            + dx * (s0_t015 * s0_t117 + dy * (s0_t019 + s0_t139));
-        let s0_t209 = s0_t015 * (s0_t114 + s0_t001 * s0_t124)
+                * (s0_t120 - 1464843.75 * s0_t014
+                    + s0_t011 * (s0_t166 - 488281.25 * s0_t007));
+        let s0_t208 = s0_t021 * s0_t119
+            + dx * (s0_t015 * s0_t119 + dy * (s0_t019 + s0_t141));
+        let s0_t209 = s0_t015 * (s0_t116 + s0_t001 * s0_t126)
             + dy
-                * (s0_t101 - 14305114746.09375 * s0_t161 - 58593.75 * s0_t024
-                    + s0_t001 * (s0_t125 + 2746582.03125 * s0_t014 + s0_t150));
-        let s0_t210 = s0_t000 * s0_t015 * (s0_t084 + s0_t001 * s0_t140)
+                * (s0_t101 - 14305114746.09375 * s0_t163 - 58593.75 * s0_t024
+                    + s0_t001 * (s0_t127 + 2746582.03125 * s0_t014 + s0_t152));
+        let s0_t210 = s0_t000 * s0_t015 * (s0_t084 + s0_t001 * s0_t142)
             + dy
-                * (s0_t001 * (457763671.875 * s0_t069 - 114440917.96875 * s0_t018)
-                    + s0_t172
+                * (s0_t110
+                    + s0_t001 * (457763671.875 * s0_t069 - 114440917.96875 * s0_t018)
                     + s0_t000
-                        * (s0_t108 + s0_t017 * s0_t140
+                        * (s0_t108 + s0_t017 * s0_t142
                             + s0_t001 * (19073486328.125 * s0_t083 + s0_t198)));
-        let s0_t211 = s0_t013 * s0_t165 + s0_t176
+        let s0_t211 = s0_t013 * s0_t167 + s0_t176
             + dx
                 * (58593.75 * s0_t010 - 29296.875 * s0_t008
                     + s0_t000
-                        * (s0_t019 + s0_t016 * s0_t140
+                        * (s0_t019 + s0_t016 * s0_t142
                             + s0_t002 * (15258789062.5 * s0_t083 + s0_t198)));
-        let s0_t212 = ((s0_t156 * s0_t189 + 0.01 * s0_t204 * s0_t210)
-            + ((s0_t027 * s0_t128 + s0_t027 * s0_t129)
+        let s0_t212 = ((s0_t158 * s0_t189 + 0.01 * s0_t204 * s0_t210)
+            + ((s0_t027 * s0_t130 + s0_t027 * s0_t131)
                 + (19073.486328125 * dx * s0_t048 + 76293.9453125 * s0_t025 * s0_t047)))
-            + (((s0_t027 * s0_t069 * s0_t146 - 76293.9453125 * s0_t023 * s0_t025)
-                + (s0_t010 * s0_t027 * s0_t152 + s0_t130 * s0_t187))
-                + ((s0_t154 * s0_t187 + s0_t132 * s0_t188)
-                    + (s0_t155 * s0_t188 + s0_t134 * s0_t189)));
+            + (((s0_t027 * s0_t069 * s0_t148 - 76293.9453125 * s0_t023 * s0_t025)
+                + (s0_t010 * s0_t027 * s0_t154 + s0_t132 * s0_t187))
+                + ((s0_t156 * s0_t187 + s0_t134 * s0_t188)
+                    + (s0_t157 * s0_t188 + s0_t136 * s0_t189)));
         let s0_t213 = 661889.5817207397 * (s0_t068 + s0_t044 * s0_t078)
             + (33908.42013888889 * (s0_t062 + s0_t039 * s0_t076)
                 + 2.779390371007258 * (s0_t056 + s0_t034 * s0_t074));
@@ -1631,33 +1586,33 @@ pub mod f64 {
                         - 100.88519982040901 * s0_t081))
             + dx
                 * (s0_t002 * (1.220703125 * (s0_t014 + s0_t018) - 4.8828125 * s0_t087)
-                    + s0_t016 * s0_t126 + s0_t052 * s0_t197)
-            + s0_t013 * (s0_t052 * s0_t174 + s0_t002 * s0_t126)
+                    + s0_t016 * s0_t128 + s0_t052 * s0_t197)
+            + s0_t013 * (s0_t052 * s0_t174 + s0_t002 * s0_t128)
             + 0.01 * (s0_t182 * s0_t194 + s0_t175 * s0_t206 + s0_t183 * s0_t209);
         let dd1_0_1 = dx
             * (s0_t002
                 * (152.587890625 * s0_t014 - 305.17578125 * s0_t069
                     + s0_t007 * s0_t011 * (152.587890625 - 76.2939453125 * s0_t009)
-                    - 457.763671875 * s0_t023) + s0_t016 * s0_t166)
-            + s0_t002 * s0_t013 * s0_t166
+                    - 457.763671875 * s0_t023) + s0_t016 * s0_t168)
+            + s0_t002 * s0_t013 * s0_t168
             + s0_t052
                 * (s0_t013 * s0_t191
                     + dx
                         * (s0_t102 + 0.09864593789822665 * s0_t090
-                            + 271.26736111111103 * s0_t093 - 4475.763489426483 * s0_t122
+                            + 271.26736111111103 * s0_t093 - 4475.763489426483 * s0_t124
                             - 0.14796890684733993 * s0_t184
                             - 406.90104166666663 * s0_t185))
-            + s0_t000 * (1.8191888051006957 * s0_t064 + s0_t141 + s0_t001 * s0_t142)
+            + s0_t000 * (1.8191888051006957 * s0_t064 + s0_t143 + s0_t001 * s0_t144)
             + 0.005
                 * (s0_t182 * s0_t199 + s0_t175 * s0_t190 + s0_t194 * s0_t203
                     + s0_t183 * s0_t210 + s0_t204 * s0_t209 + s0_t193 * s0_t206);
         let dd1_0_2 = s0_t015
             * (152.587890625 * s0_t023 - 76.2939453125 * s0_t014
                 + s0_t001
-                    * (s0_t011 * 1192092.8955078125 * (s0_t045 - s0_t144)
-                        - 2384185.791015625 * s0_t121))
+                    * (s0_t011 * 1192092.8955078125 * (s0_t045 - s0_t146)
+                        - 2384185.791015625 * s0_t123))
             + dy
-                * (1192092.8955078125 * s0_t161
+                * (1192092.8955078125 * s0_t163
                     + s0_t001
                         * (305.17578125 * s0_t069 - 228.8818359375 * s0_t014
                             + s0_t007 * s0_t011
@@ -1665,44 +1620,44 @@ pub mod f64 {
                             + 610.3515625 * s0_t023)
                     + s0_t008
                         * (0.01953125 - 0.009765625 * s0_t009
-                            - 2384185.791015625 * s0_t158) + dx * s0_t000 * s0_t142
+                            - 2384185.791015625 * s0_t160) + dx * s0_t000 * s0_t144
                     + s0_t010 * (-1192092.8955078125 * s0_t017 * s0_t018 - 0.01953125)
                     + s0_t052
                         * (0.09864593789822663 * s0_t090 + 271.2673611111111 * s0_t093
-                            + s0_t102 - 1491.9211631421608 * s0_t122
+                            + s0_t102 - 1491.9211631421608 * s0_t124
                             - 0.04932296894911332 * s0_t184
                             - 135.63368055555554 * s0_t185 + s0_t001 * s0_t191))
             + 0.005
                 * (s0_t182 * s0_t210 + s0_t194 * s0_t204 + s0_t183 * s0_t211
-                    + s0_t205 * s0_t209 + s0_t160 * s0_t206 + s0_t175 * s0_t181);
-        let dd1_0_3 = s0_t013 * s0_t167
+                    + s0_t205 * s0_t209 + s0_t162 * s0_t206 + s0_t175 * s0_t181);
+        let dd1_0_3 = s0_t013 * s0_t169
             + s0_t000
                 * (0.625 * s0_t046 - 38146972.65625 * s0_t010 * s0_t014 * s0_t017
                     + s0_t001
                         * (s0_t009
                             * (7324.21875 * s0_t014
                                 + s0_t011
-                                    * (2441.40625 * s0_t007 - 38146972.65625 * s0_t162))
+                                    * (2441.40625 * s0_t007 - 38146972.65625 * s0_t164))
                             + s0_t010
                                 * (4882.8125 * s0_t008 - 29296.875 * s0_t026
                                     - 38146972.65625 * s0_t048))
                     + s0_t009
                         * (2441.40625 * s0_t048 - 0.3125 * s0_t008
-                            - 38146972.65625 * s0_t161))
+                            - 38146972.65625 * s0_t163))
             + dx
-                * (1.8191888051006952 * s0_t064 + s0_t141 + 2.34375 * (s0_t010 + s0_t028)
-                    + s0_t002 * s0_t167)
+                * (1.8191888051006952 * s0_t064 + s0_t143 + 2.34375 * (s0_t010 + s0_t028)
+                    + s0_t002 * s0_t169)
             + 0.005
                 * (s0_t182 * s0_t207 + s0_t194 * s0_t195 + s0_t183 * s0_t208
                     + s0_t196 * s0_t209);
         let dd1_1_1 = dx
             * (s0_t069
-                * (s0_t016 * (s0_t146 + 596046447.7539063 * s0_t008)
+                * (s0_t016 * (s0_t148 + 596046447.7539063 * s0_t008)
                     - 76293.9453125 * s0_t002)
                 + s0_t011
-                    * (s0_t002 * s0_t145
+                    * (s0_t002 * s0_t147
                         + s0_t016
-                            * (298023223.8769531 * s0_t144
+                            * (298023223.8769531 * s0_t146
                                 - 149011611.93847656 * s0_t045)))
             + s0_t052
                 * (dx
@@ -1711,7 +1666,7 @@ pub mod f64 {
                         - 25431.315104166668 * s0_t094 - 496417.1862905547 * s0_t096
                         + s0_t002
                             * (68.95095009934921 * s0_t105 + 16556845.77094184 * s0_t106
-                                + 1017782354.280386 * s0_t107)) + s0_t072 * s0_t168
+                                + 1017782354.280386 * s0_t107)) + s0_t072 * s0_t170
                     + s0_t013
                         * (241.32832534772223 * s0_t105 + 57948960.19829644 * s0_t106
                             + 3562238239.981351 * s0_t107 + s0_t201))
@@ -1726,7 +1681,7 @@ pub mod f64 {
                 + s0_t052
                     * (2.7793903710072585 * s0_t056 + 33908.42013888889 * s0_t062
                         - 165472.3954301849 * s0_t096 + 661889.5817207396 * s0_t068
-                        + s0_t143 + s0_t017 * s0_t168
+                        + s0_t145 + s0_t017 * s0_t170
                         + s0_t001
                             * (206.85285029804766 * s0_t105 + 49670537.31282552 * s0_t106
                                 + 3053347062.841158 * s0_t107 + s0_t201)))
@@ -1735,9 +1690,9 @@ pub mod f64 {
                     + s0_t052
                         * (34.47547504967461 * s0_t105 + 8278422.88547092 * s0_t106
                             + 508891177.140193 * s0_t107)
-                    + s0_t001 * (s0_t052 * s0_t168 + s0_t200))
+                    + s0_t001 * (s0_t052 * s0_t170 + s0_t200))
             + 0.005
-                * (s0_t160 * s0_t190 + s0_t181 * s0_t193 + s0_t204 * (s0_t199 + s0_t211)
+                * (s0_t162 * s0_t190 + s0_t181 * s0_t193 + s0_t204 * (s0_t199 + s0_t211)
                     + (s0_t203 + s0_t205) * s0_t210);
         let dd1_1_3 = s0_t000
             * (0.0035011350565679043 * s0_t053 - 78.125 * s0_t087
@@ -1747,30 +1702,30 @@ pub mod f64 {
                 + s0_t002
                     * (s0_t186 - 0.34742379637590726 * s0_t091
                         - 4238.552517361111 * s0_t094 - 82736.19771509245 * s0_t096
-                        - 305175.78125 * s0_t123) + s0_t017 * s0_t192
+                        - 305175.78125 * s0_t125) + s0_t017 * s0_t192
                 + s0_t001
                     * (s0_t186 - 1.7371189818795363 * s0_t091
                         - 21192.762586805555 * s0_t094 - 413680.98857546225 * s0_t096
-                        + s0_t002 * s0_t192 + 1220703.125 * (s0_t179 - s0_t123)
+                        + s0_t002 * s0_t192 + 1220703.125 * (s0_t179 - s0_t125)
                         + s0_t213))
             + 0.005
                 * (s0_t195 * s0_t199 + s0_t203 * s0_t207 + s0_t196 * s0_t210
                     + s0_t204 * s0_t208);
         let dd1_2_2 = s0_t013
-            * (38146.97265625 * s0_t014 - 76293.9453125 * s0_t069 + s0_t011 * s0_t145
+            * (38146.97265625 * s0_t014 - 76293.9453125 * s0_t069 + s0_t011 * s0_t147
                 + 152587.890625 * (s0_t047 - s0_t023))
             + s0_t072
-                * (s0_t128 + s0_t129
-                    + s0_t010 * (s0_t152 - 1192092895.5078125 * s0_t069)) + s0_t212
+                * (s0_t130 + s0_t131
+                    + s0_t010 * (s0_t154 - 1192092895.5078125 * s0_t069)) + s0_t212
             + dx
                 * (1.220703125 * s0_t014 - 4.8828125 * s0_t008 + 9.765625 * s0_t010
                     + s0_t052
-                        * (s0_t174 + s0_t016 * s0_t168
+                        * (s0_t174 + s0_t016 * s0_t170
                             + s0_t002
                                 * (172.37737524837303 * s0_t105
                                     + 41392114.427354604 * s0_t106 + 2544455885.700965 * s0_t107
                                     + s0_t201)))
-            + 0.01 * (s0_t160 * s0_t181 + s0_t205 * s0_t211);
+            + 0.01 * (s0_t162 * s0_t181 + s0_t205 * s0_t211);
         let dd1_2_3 = s0_t000
             * (dy * s0_t013 * s0_t192
                 + dx
@@ -1778,32 +1733,32 @@ pub mod f64 {
                         + dy
                             * (1220703.125 * s0_t179 - 1.389695185503629 * s0_t091
                                 - 16954.210069444445 * s0_t094 - 330944.7908603698 * s0_t096
-                                - 915527.34375 * s0_t123 + s0_t213)))
+                                - 915527.34375 * s0_t125 + s0_t213)))
             + 0.005
                 * (s0_t195 * s0_t210 + s0_t204 * s0_t207 + s0_t196 * s0_t211
                     + s0_t205 * s0_t208);
-        let dd1_3_3 = dx * dx * dx * dx * dx * dx * dx * s0_t137
-            + s0_t072 * (s0_t178 + s0_t011 * (s0_t170 + s0_t002 * s0_t171))
+        let dd1_3_3 = dx * dx * dx * dx * dx * dx * dx * s0_t139
+            + s0_t072 * (s0_t178 + s0_t011 * (s0_t172 + s0_t002 * s0_t173))
             + dx
-                * (dy * dy * dy * dy * dy * dy * s0_t137 + 39.0625 * s0_t014
+                * (dy * dy * dy * dy * dy * dy * s0_t139 + 39.0625 * s0_t014
                     + 156.25
                         * (s0_t009 * s0_t009 * s0_t009 * s0_t009 - s0_t029 - s0_t087)
                     + s0_t002
-                        * (s0_t011 * s0_t148 + s0_t010 * (s0_t147 + 2441406.25 * s0_t028)
-                            + s0_t177) + s0_t016 * (s0_t011 * s0_t170 + s0_t178)
+                        * (s0_t011 * s0_t150 + s0_t010 * (s0_t149 + 2441406.25 * s0_t028)
+                            + s0_t177) + s0_t016 * (s0_t011 * s0_t172 + s0_t178)
                     + s0_t197)
             + s0_t013
                 * (14305114746.09375 * s0_t002 * s0_t049
                     + s0_t010
-                        * (s0_t147
+                        * (s0_t149
                             + s0_t009
                                 * (2441406.25 * s0_t008 - 38146972656.25 * s0_t048))
                     + s0_t177
                     + s0_t011
-                        * (s0_t148 + s0_t016 * s0_t171
+                        * (s0_t150 + s0_t016 * s0_t173
                             + s0_t002
-                                * (14305114746.09375 * s0_t111
-                                    - 19073486328.125 * s0_t169)));
+                                * (14305114746.09375 * s0_t113
+                                    - 19073486328.125 * s0_t171)));
         // dd2_: derivatives along dy
         let s1_t00 = s0_t001 * s0_t010;
         let s1_t01 = s0_t001 * s0_t014;
@@ -1842,7 +1797,7 @@ pub mod f64 {
                         + s0_t007
                             * (238418579101.5625 * s0_t016 * s0_t070
                                 - 244140625.0 * s0_t002 * s0_t011
-                                + s0_t001 * (s0_t002 * s0_t157 - 61035156.25 * s0_t011)))
+                                + s0_t001 * (s0_t002 * s0_t159 - 61035156.25 * s0_t011)))
                 + s0_t069 * s1_t05
                 + s0_t008
                     * (s0_t001
@@ -1851,41 +1806,41 @@ pub mod f64 {
         let s1_t22 = 62.5 * s0_t008 - 125.0 * s0_t026 + s0_t001 * s0_t082
             + 7629394531.25 * s1_t09
             + s0_t002
-                * (s0_t118 - 1464843.75 * s0_t014
+                * (s0_t120 - 1464843.75 * s0_t014
                     + s0_t011 * (s1_t11 - 488281.25 * s0_t007));
         let s1_t23 = dy
             * (s0_t010 * (-15625.0 * s0_t000 - 58593.75 * dx) - 234.375 * s0_t008
-                - 14305114746.09375 * s0_t161
-                + s0_t001 * (s0_t125 + 1831054.6875 * (s0_t014 + s0_t018)))
+                - 14305114746.09375 * s0_t163
+                + s0_t001 * (s0_t127 + 1831054.6875 * (s0_t014 + s0_t018)))
             + s0_t011 * s0_t015 * (915527.34375 * s0_t007 - 14305114746.09375 * s1_t10);
-        let s1_t24 = s0_t089 + s0_t013 * s0_t114
+        let s1_t24 = s0_t089 + s0_t013 * s0_t116
             + s0_t002 * (-58593.75 * s0_t010 - 14305114746.09375 * s1_t13)
             + dx
                 * (234.375 * s0_t026 + s0_t100
-                    + s0_t002 * (s0_t125 + 2746582.03125 * s0_t014 + s0_t150)
+                    + s0_t002 * (s0_t127 + 2746582.03125 * s0_t014 + s0_t152)
                     - 14305114746.09375 * s1_t09);
-        let s1_t25 = s0_t000 * s0_t027 * s0_t115 + s0_t012 * s0_t027 * s0_t116
+        let s1_t25 = s0_t000 * s0_t027 * s0_t117 + s0_t012 * s0_t027 * s0_t118
             + 3814697265.625 * s0_t000 * s1_t13
             + dx
                 * (14648.4375 * s0_t008 - 29296.875 * s0_t010
                     + s0_t002 * (457763671.875 * s0_t069 - 114440917.96875 * s0_t018)
                     + s0_t000
                         * (1953125.0 * s0_t087 + 488281.25 * (-s0_t014 - s0_t018)
-                            + s0_t016 * s0_t140
+                            + s0_t016 * s0_t142
                             + s0_t002 * (19073486328.125 * s0_t083 + s0_t198)));
         let s1_t26 = -14901161193847.656 * s0_t070 * s1_t03 * s1_t14
             - 44703483581542.97 * s0_t000 * s0_t008 * s0_t071 * s1_t03;
-        let s1_t27 = dy * s0_t001 * s0_t165
+        let s1_t27 = dy * s0_t001 * s0_t167
             + s0_t000
                 * (dy
-                    * (s0_t118 - 976562.5 * s0_t014
-                        + s0_t011 * (s1_t11 - 1464843.75 * s0_t007)) + s1_t02 * s0_t140
+                    * (s0_t120 - 976562.5 * s0_t014
+                        + s0_t011 * (s1_t11 - 1464843.75 * s0_t007)) + s1_t02 * s0_t142
                     + s0_t015 * (22888183593.75 * s0_t083 + s0_t198)) + s1_t26;
-        let s1_t28 = s0_t015 * s0_t165
+        let s1_t28 = s0_t015 * s0_t167
             + dy
                 * (58593.75 * s0_t010 - 29296.875 * s0_t008
                     + s0_t000
-                        * (s0_t019 + s0_t017 * s0_t140
+                        * (s0_t019 + s0_t017 * s0_t142
                             + s0_t001 * (15258789062.5 * s0_t083 + s0_t198))) + s1_t26;
         let s1_t29 = ((s0_t069 * s1_t03 * s1_t06 + 0.01 * s0_t204 * s1_t25)
             + ((76293.9453125 * dy * s0_t001 * s0_t047 + 19073.486328125 * dy * s1_t01)
@@ -1917,28 +1872,27 @@ pub mod f64 {
                     * (s0_t007
                         * (1192092.8955078125 * s1_t00 - 76.2939453125 * s0_t009
                             + 152.587890625) - 1192092.8955078125 * s1_t10))
-            + s1_t02 * s0_t166
+            + s1_t02 * s0_t168
             + dy
                 * (0.0390625 * s0_t010 + 152.587890625 * s1_t01
                     + s0_t008
                         * (0.01953125 * s0_t009 - 305.17578125 * s1_t00 - 0.0390625)
-                    + dx * s0_t000 * s0_t142
+                    + dx * s0_t000 * s0_t144
                     + s0_t052
-                        * (s0_t001 * s0_t191
+                        * (s0_t001 * s0_t191 - 2983.8423262843226 * s0_t043 * s0_t064
                             - 0.04932296894911331 * s0_t032 * s0_t034 * s0_t050
                             - 0.09864593789822662 * s0_t033 * s0_t051
                             - 135.63368055555557 * s0_t037 * s0_t039 * s0_t057
                             - 271.26736111111114 * s0_t038 * s0_t058
-                            - 1491.9211631421613 * s0_t042 * s0_t044 * s0_t063
-                            - 2983.8423262843226 * s0_t043 * s0_t064))
+                            - 1491.9211631421613 * s0_t042 * s0_t044 * s0_t063))
             + 0.005
-                * (s0_t190 * s1_t20 + s0_t160 * s0_t206 + s1_t23 * s0_t203
+                * (s0_t190 * s1_t20 + s0_t162 * s0_t206 + s1_t23 * s0_t203
                     + s0_t183 * s1_t25 + s1_t24 * s0_t204 + s0_t182 * s1_t28);
         let dd2_0_2 = s0_t013
             * (152.587890625 * s0_t023 - 76.2939453125 * s0_t014
                 + s0_t002
-                    * (s0_t011 * 1192092.8955078125 * (s0_t045 - s0_t144)
-                        - 2384185.791015625 * s0_t121))
+                    * (s0_t011 * 1192092.8955078125 * (s0_t045 - s0_t146)
+                        - 2384185.791015625 * s0_t123))
             + dx
                 * (1192092.8955078125 * s1_t09
                     + s0_t008
@@ -1946,7 +1900,7 @@ pub mod f64 {
                             - 2384185.791015625 * s1_t08)
                     + s0_t052
                         * (0.09864593789822663 * s0_t090 + 271.2673611111111 * s0_t093
-                            + s0_t102 - 1491.9211631421608 * s0_t122
+                            + s0_t102 - 1491.9211631421608 * s0_t124
                             - 0.04932296894911332 * s0_t184
                             - 135.63368055555554 * s0_t185 + s0_t002 * s0_t191)
                     + s0_t002
@@ -1955,38 +1909,38 @@ pub mod f64 {
                                 * (76.2939453125 * s0_t009 - 152.587890625)
                             + 610.3515625 * s0_t023)
                     + s0_t010 * (-1192092.8955078125 * s0_t016 * s0_t018 - 0.01953125))
-            + s0_t000 * (1.8191888051006957 * s0_t064 + s0_t141 + s0_t002 * s0_t142)
+            + s0_t000 * (1.8191888051006957 * s0_t064 + s0_t143 + s0_t002 * s0_t144)
             + 0.005
                 * (s0_t181 * s1_t20 + s0_t182 * s1_t25 + s1_t23 * s0_t204
                     + s1_t24 * s0_t205 + s1_t21 * s0_t206 + s0_t183 * s1_t27);
         let dd2_0_3 = s0_t015
-            * (dx * s0_t000 * s1_t19 - 9155.2734375 * s0_t113 - 18310.546875 * s0_t023)
+            * (dx * s0_t000 * s1_t19 - 9155.2734375 * s0_t115 - 18310.546875 * s0_t023)
             + 0.005
                 * (s0_t183 * s1_t22 + s0_t182 * s0_t208 + s1_t23 * s0_t195
                     + s1_t24 * s0_t196)
             + dy
-                * (1.8191888051006952 * s0_t064 + s0_t141 + 2.34375 * (s0_t010 + s0_t028)
-                    + s0_t001 * s0_t167
+                * (1.8191888051006952 * s0_t064 + s0_t143 + 2.34375 * (s0_t010 + s0_t028)
+                    + s0_t001 * s0_t169
                     + s0_t000
                         * (dx
                             * (s0_t010 * (4882.8125 * s0_t008 - 29296.875 * s0_t026)
                                 + s0_t009 * (4882.8125 * s0_t014 + 2441.40625 * s0_t018))
                             + s0_t013 * s1_t19));
         let dd2_1_1 = s0_t015
-            * (38146.97265625 * s0_t014 - 76293.9453125 * s0_t069 + s0_t011 * s0_t145
+            * (38146.97265625 * s0_t014 - 76293.9453125 * s0_t069 + s0_t011 * s0_t147
                 + 152587.890625 * (s0_t047 - s0_t023))
-            + s1_t02 * (s0_t128 + s0_t129 + s0_t010 * (s1_t07 + s0_t152))
+            + s1_t02 * (s0_t130 + s0_t131 + s0_t010 * (s1_t07 + s0_t154))
             + dy
                 * (1.220703125 * s0_t014 - 4.8828125 * s0_t008 + 9.765625 * s0_t010
                     + s0_t052
-                        * (s0_t174 + s0_t017 * s0_t168
+                        * (s0_t174 + s0_t017 * s0_t170
                             + s0_t001
                                 * (172.37737524837303 * s0_t105
                                     + 41392114.427354604 * s0_t106 + 2544455885.700965 * s0_t107
-                                    + s0_t201))) + 0.01 * (s0_t160 * s0_t190 + s0_t203 * s1_t28)
+                                    + s0_t201))) + 0.01 * (s0_t162 * s0_t190 + s0_t203 * s1_t28)
             + s1_t29;
-        let dd2_1_2 = s0_t130 * s0_t187 + s0_t154 * s0_t187 + s0_t132 * s0_t188
-            + s0_t155 * s0_t188 + s0_t134 * s0_t189 + s0_t156 * s0_t189
+        let dd2_1_2 = s0_t132 * s0_t187 + s0_t156 * s0_t187 + s0_t134 * s0_t188
+            + s0_t157 * s0_t188 + s0_t136 * s0_t189 + s0_t158 * s0_t189
             + s0_t013
                 * (38146.97265625 * s0_t104 - 9536.7431640625 * s0_t014
                     + s0_t052
@@ -2002,13 +1956,13 @@ pub mod f64 {
                     + s0_t052
                         * (2.7793903710072585 * s0_t056 + 33908.42013888889 * s0_t062
                             - 165472.3954301849 * s0_t096 + 661889.5817207396 * s0_t068
-                            + s0_t143 + s0_t016 * s0_t168
+                            + s0_t145 + s0_t016 * s0_t170
                             + s0_t002
                                 * (206.85285029804766 * s0_t105
                                     + 49670537.31282552 * s0_t106 + 3053347062.841158 * s0_t107
                                     + s0_t201)))
             + 0.005
-                * (s0_t160 * s0_t181 + s0_t190 * s1_t21 + (s0_t203 + s0_t205) * s1_t25
+                * (s0_t162 * s0_t181 + s0_t190 * s1_t21 + (s0_t203 + s0_t205) * s1_t25
                     + s0_t204 * (s1_t27 + s1_t28));
         let dd2_1_3 = s0_t000
             * (dy * s0_t013 * s0_t192
@@ -2017,16 +1971,16 @@ pub mod f64 {
                         + dy
                             * (1220703.125 * s0_t179 - 1.389695185503629 * s0_t091
                                 - 16954.210069444445 * s0_t094 - 330944.7908603698 * s0_t096
-                                - 915527.34375 * s0_t123 + s0_t213)))
+                                - 915527.34375 * s0_t125 + s0_t213)))
             + 0.005
                 * (s0_t203 * s0_t208 + s0_t196 * s1_t25 + s1_t22 * s0_t204
                     + s0_t195 * s1_t28);
         let dd2_2_2 = dy
-            * (s0_t069 * (s0_t017 * (s0_t146 + s1_t06) - 76293.9453125 * s0_t001)
+            * (s0_t069 * (s0_t017 * (s0_t148 + s1_t06) - 76293.9453125 * s0_t001)
                 + s0_t011
-                    * (s0_t001 * s0_t145
+                    * (s0_t001 * s0_t147
                         + s0_t017
-                            * (298023223.8769531 * s0_t144
+                            * (298023223.8769531 * s0_t146
                                 - 149011611.93847656 * s0_t045)))
             + s0_t052
                 * (dy
@@ -2035,7 +1989,7 @@ pub mod f64 {
                         - 25431.315104166668 * s0_t094 - 496417.1862905547 * s0_t096
                         + s0_t001
                             * (68.95095009934921 * s0_t105 + 16556845.77094184 * s0_t106
-                                + 1017782354.280386 * s0_t107)) + s1_t02 * s0_t168
+                                + 1017782354.280386 * s0_t107)) + s1_t02 * s0_t170
                     + s0_t015
                         * (241.32832534772223 * s0_t105 + 57948960.19829644 * s0_t106
                             + 3562238239.981351 * s0_t107 + s0_t201)) + s1_t29
@@ -2048,75 +2002,75 @@ pub mod f64 {
                 + s0_t001
                     * (s0_t186 - 0.34742379637590726 * s0_t091
                         - 4238.552517361111 * s0_t094 - 82736.19771509245 * s0_t096
-                        - 305175.78125 * s0_t123) + s0_t016 * s0_t192
+                        - 305175.78125 * s0_t125) + s0_t016 * s0_t192
                 + s0_t002
                     * (33908.42013888889 * (s0_t062 + s0_t039 * s0_t076)
                         - 1.7371189818795363 * s0_t091 - 21192.762586805555 * s0_t094
                         - 413680.98857546225 * s0_t096
                         + 2.779390371007258 * (s0_t056 + s0_t034 * s0_t074)
                         + 661889.5817207397 * (s0_t068 + s0_t044 * s0_t078) + s0_t186
-                        + s0_t001 * s0_t192 + 1220703.125 * (s0_t179 - s0_t123)))
+                        + s0_t001 * s0_t192 + 1220703.125 * (s0_t179 - s0_t125)))
             + 0.005
                 * (s0_t204 * s0_t208 + s0_t195 * s1_t25 + s1_t22 * s0_t205
                     + s0_t196 * s1_t27);
-        let dd2_3_3 = dy * dy * dy * dy * dy * dy * dy * s0_t137
+        let dd2_3_3 = dy * dy * dy * dy * dy * dy * dy * s0_t139
             + s1_t02
                 * (7152557373.046875 * s0_t049 - 19073486328.125 * s0_t014 * s0_t087
                     + s0_t011
-                        * (7152557373.046875 * s0_t111 - 9536743164.0625 * s0_t169
-                            + s0_t001 * s0_t171))
+                        * (7152557373.046875 * s0_t113 - 9536743164.0625 * s0_t171
+                            + s0_t001 * s0_t173))
             + s0_t015
                 * (2441406.25 * s0_t014 * s0_t026
                     - 1220703.125 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007
                         * s0_t007 + 14305114746.09375 * s0_t001 * s0_t049
                     + s0_t011
                         * (610351.5625 * s0_t007 * s0_t026 - 305175.78125 * s0_t045
-                            + s0_t017 * s0_t171
+                            + s0_t017 * s0_t173
                             + s0_t001
-                                * (14305114746.09375 * s0_t111 - 19073486328.125 * s0_t169))
+                                * (14305114746.09375 * s0_t113 - 19073486328.125 * s0_t171))
                     + s0_t010
-                        * (s0_t147
+                        * (s0_t149
                             + s0_t009 * (2441406.25 * s0_t008 - 38146972656.25 * s1_t01))
                     + s0_t174)
             + dy
                 * (0.0070022701131358086 * s0_t053 + 4.340277777777778 * s0_t059
-                    + 26.90271995210907 * s0_t065 + dx * dx * dx * dx * dx * dx * s0_t137
+                    + 26.90271995210907 * s0_t065 + dx * dx * dx * dx * dx * dx * s0_t139
                     + 39.0625 * s0_t014
                     + 156.25
                         * (s0_t009 * s0_t009 * s0_t009 * s0_t009 - s0_t029 - s0_t087)
                     + s1_t12
                     + s0_t001
-                        * (s0_t011 * s0_t148 + s0_t010 * (s0_t147 + 2441406.25 * s0_t028)
-                            + s0_t177) + s0_t017 * (s0_t011 * s0_t170 + s0_t178));
+                        * (s0_t011 * s0_t150 + s0_t010 * (s0_t149 + 2441406.25 * s0_t028)
+                            + s0_t177) + s0_t017 * (s0_t011 * s0_t172 + s0_t178));
         // dd3_: derivatives along dl
         let s2_t00 = s0_t013 * s0_t014;
-        let s2_t01 = 68.95095009934921 * s0_t105 + 16556845.77094184 * s0_t106
+        let s2_t01 = 488281.25 * s2_t00 + dx * s0_t111;
+        let s2_t02 = 68.95095009934921 * s0_t105 + 16556845.77094184 * s0_t106
             + 1017782354.280386 * s0_t107;
-        let s2_t02 = 5.558780742014517 * s0_t056 + 67816.84027777778 * s0_t062
+        let s2_t03 = 5.558780742014517 * s0_t056 + 67816.84027777778 * s0_t062
             + 1323779.1634414792 * s0_t068 - 1.389695185503629 * s0_t091
             - 16954.210069444445 * s0_t094 - 330944.7908603698 * s0_t096;
-        let s2_t03 = 0.19729187579645327 * s0_t033 * s0_t051
+        let s2_t04 = 0.19729187579645327 * s0_t033 * s0_t051
             - 0.09864593789822663 * s0_t032 * s0_t034 * s0_t050
             - 271.2673611111111 * s0_t037 * s0_t039 * s0_t057
             + 542.5347222222222 * s0_t038 * s0_t058
             - 2983.8423262843216 * s0_t042 * s0_t044 * s0_t063
             + 5967.684652568645 * s0_t043 * s0_t064;
-        let s2_t04 = 488281.25 * s2_t00 + dx * s0_t173;
         let s2_t05 = 62.5 * s0_t008 + s0_t022 * s0_t084;
-        let s2_t06 = s0_t020 + s0_t149;
-        let s2_t07 = s0_t013 * s0_t138 + dx * (s0_t002 * s0_t138 + s2_t06);
-        let s2_t08 = s0_t015 * s0_t138 + dy * (s0_t001 * s0_t138 + s2_t06);
+        let s2_t06 = s0_t020 + s0_t151;
+        let s2_t07 = s0_t013 * s0_t140 + dx * (s0_t002 * s0_t140 + s2_t06);
+        let s2_t08 = s0_t015 * s0_t140 + dy * (s0_t001 * s0_t140 + s2_t06);
         let s2_t09 = ((0.0035011350565679043 * s0_t053 - 78.125 * s0_t087)
             + (2.170138888888889 * s0_t059 - 0.014004540226271617 * s0_t092))
             + ((13.451359976054535 * s0_t065 - 8.680555555555555 * s0_t095)
                 + (39.0625 * s0_t029 - 53.80543990421814 * s0_t097));
         let s2_t10 = s0_t186 - 0.34742379637590726 * s0_t091
             - 4238.552517361111 * s0_t094 - 82736.19771509245 * s0_t096
-            - 305175.78125 * s0_t123;
+            - 305175.78125 * s0_t125;
         let s2_t11 = s0_t000 * s0_t022;
         let s2_t12 = dy * s0_t013 * s0_t084 + dx * (s0_t015 * s0_t084 + dy * s0_t108);
-        let s2_t13 = 1.8191888051006957 * s0_t064 + s0_t141;
-        let s2_t14 = s0_t001 * s0_t108 + s2_t05 + 3814697265.625 * s0_t161;
+        let s2_t13 = 1.8191888051006957 * s0_t064 + s0_t143;
+        let s2_t14 = s0_t001 * s0_t108 + s2_t05 + 3814697265.625 * s0_t163;
         let s2_t15 = s0_t016 * s0_t084 - 488281.25 * s0_t048 + s2_t05
             + s0_t002 * (s0_t019 + 1953125.0 * s0_t087);
         let s2_t16 = (0.01 * s2_t12 * s0_t204
@@ -2136,33 +2090,33 @@ pub mod f64 {
                     + s0_t001
                         * (0.0070022701131358086 * s0_t053 + 4.340277777777778 * s0_t059
                             + 26.90271995210907 * s0_t065))
-            + 0.01 * (s0_t009 * s0_t182 + s2_t04 * s0_t206);
+            + 0.01 * (s0_t009 * s0_t182 + s2_t01 * s0_t206);
         let dd3_0_1 = s0_t000
             * (0.0009940964175919993 * s0_t033 * s0_t034
                 + 0.1388888888888889 * s0_t038 * s0_t039
-                + 0.48511701469351887 * s0_t043 * s0_t044 + s0_t001 * s2_t03)
+                + 0.48511701469351887 * s0_t043 * s0_t044 + s0_t001 * s2_t04)
             + dx * s2_t13
             + 0.005
-                * (s0_t183 * s2_t12 + s0_t009 * s0_t203 + s2_t04 * s0_t190
+                * (s0_t183 * s2_t12 + s0_t009 * s0_t203 + s2_t01 * s0_t190
                     + s0_t182 * s2_t14 + s2_t07 * s0_t206);
-        let dd3_0_2 = dy * (dx * s0_t000 * s2_t03 + s2_t13)
+        let dd3_0_2 = dy * (dx * s0_t000 * s2_t04 + s2_t13)
             + 0.005
-                * (s0_t182 * s2_t12 + s0_t009 * s0_t204 + s2_t04 * s0_t181
+                * (s0_t182 * s2_t12 + s0_t009 * s0_t204 + s2_t01 * s0_t181
                     + s0_t183 * s2_t15 + s2_t08 * s0_t206);
         let dd3_0_3 = 0.625 * dx * s0_t046
             + s0_t009
                 * (2441.40625 * s2_t00 + dx * (2441.40625 * s0_t048 - 0.3125 * s0_t008)
                     + 0.005 * s0_t195);
-        let dd3_1_1 = s0_t000 * (s0_t001 * s2_t02 + s0_t017 * s2_t01)
+        let dd3_1_1 = s0_t000 * (s0_t001 * s2_t03 + s0_t017 * s2_t02)
             + 0.01 * (s2_t07 * s0_t190 + s0_t203 * s2_t14) + s2_t16;
         let dd3_1_2 = s0_t000
-            * (dy * s0_t013 * s2_t01 + dx * (s0_t015 * s2_t01 + dy * s2_t02))
+            * (dy * s0_t013 * s2_t02 + dx * (s0_t015 * s2_t02 + dy * s2_t03))
             + 0.005
                 * (s2_t12 * (s0_t203 + s0_t205) + s2_t08 * s0_t190 + s2_t07 * s0_t181
                     + s0_t204 * (s2_t14 + s2_t15));
         let dd3_1_3 = s0_t013 * s2_t10 + dx * (s2_t09 + s0_t002 * s2_t10)
             + 0.005 * (s2_t12 * s0_t196 + s0_t195 * s2_t14);
-        let dd3_2_2 = s0_t000 * (s0_t002 * s2_t02 + s0_t016 * s2_t01) + s2_t16
+        let dd3_2_2 = s0_t000 * (s0_t002 * s2_t03 + s0_t016 * s2_t02) + s2_t16
             + 0.01 * (s2_t08 * s0_t181 + s0_t205 * s2_t15);
         let dd3_2_3 = s0_t015 * s2_t10 + dy * (s2_t09 + s0_t001 * s2_t10)
             + 0.005 * (s2_t12 * s0_t195 + s0_t196 * s2_t15);
@@ -2226,7 +2180,7 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (2324 ops for this part; the Lagrangian terms would take 2367).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (2324 ops for this part; the Lagrangian terms would take 2358).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -2351,196 +2305,197 @@ pub mod f64 {
         let s0_t107 = s0_t043 * s0_t067;
         let s0_t108 = 1953125.0 * s0_t087 + 488281.25 * (-s0_t014 - s0_t018);
         let s0_t109 = s0_t086 - 488281.25 * s0_t048;
-        let s0_t110 = s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007
+        let s0_t110 = 14648.4375 * s0_t008 - 29296.875 * s0_t010;
+        let s0_t111 = (125.0 * s0_t026 - 62.5 * s0_t008) + 488281.25 * s0_t048;
+        let s0_t112 = s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007
             * s0_t007;
-        let s0_t111 = s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007;
-        let s0_t112 = s0_t071 + s0_t007 * s0_t070;
-        let s0_t113 = s0_t009 * s0_t018;
-        let s0_t114 = 915527.34375 * s0_t014;
-        let s0_t115 = -14901161193847.656 * s0_t045 * s0_t070;
-        let s0_t116 = -44703483581542.97 * s0_t071;
-        let s0_t117 = 7629394531.25 * s0_t083;
-        let s0_t118 = 3906250.0 * s0_t087;
-        let s0_t119 = s0_t009 * s0_t069;
-        let s0_t120 = 244140625.0 * s0_t069;
-        let s0_t121 = s0_t008 * s0_t069;
-        let s0_t122 = s0_t044 * s0_t081;
-        let s0_t123 = s0_t018 * s0_t026;
-        let s0_t124 = -14305114746.09375 * s0_t083;
-        let s0_t125 = -7324218.75 * s0_t087;
-        let s0_t126 = -9536.7431640625 * s0_t083;
-        let s0_t127 = 4588230.652840871 * s0_t044;
-        let s0_t128 = -149011611.93847656 * s0_t083;
-        let s0_t129 = 596046447.7539063 * s0_t121;
-        let s0_t130 = s0_t032 * s0_t050 * s0_t050 * s0_t050;
-        let s0_t131 = s0_t054 * s0_t073;
-        let s0_t132 = s0_t037 * s0_t057 * s0_t057 * s0_t057;
-        let s0_t133 = s0_t060 * s0_t075;
-        let s0_t134 = s0_t042 * s0_t063 * s0_t063 * s0_t063;
-        let s0_t135 = s0_t066 * s0_t077;
-        let s0_t136 = 1192092895.5078125 * s0_t026;
-        let s0_t137 = -37252902984619.14 * s0_t011 * s0_t110;
-        let s0_t138 = s0_t088 - 61035156.25 * s0_t113;
-        let s0_t139 = s0_t118 - 976562.5 * s0_t014;
-        let s0_t140 = s0_t115 + s0_t008 * s0_t116;
-        let s0_t141 = 0.0037278615659699973 * s0_t051 + 0.5208333333333334 * s0_t058;
-        let s0_t142 = -0.7398445342366997 * s0_t074 - 2034.5052083333335 * s0_t076
+        let s0_t113 = s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007;
+        let s0_t114 = s0_t071 + s0_t007 * s0_t070;
+        let s0_t115 = s0_t009 * s0_t018;
+        let s0_t116 = 915527.34375 * s0_t014;
+        let s0_t117 = -14901161193847.656 * s0_t045 * s0_t070;
+        let s0_t118 = -44703483581542.97 * s0_t071;
+        let s0_t119 = 7629394531.25 * s0_t083;
+        let s0_t120 = 3906250.0 * s0_t087;
+        let s0_t121 = s0_t009 * s0_t069;
+        let s0_t122 = 244140625.0 * s0_t069;
+        let s0_t123 = s0_t008 * s0_t069;
+        let s0_t124 = s0_t044 * s0_t081;
+        let s0_t125 = s0_t018 * s0_t026;
+        let s0_t126 = -14305114746.09375 * s0_t083;
+        let s0_t127 = -7324218.75 * s0_t087;
+        let s0_t128 = -9536.7431640625 * s0_t083;
+        let s0_t129 = 4588230.652840871 * s0_t044;
+        let s0_t130 = -149011611.93847656 * s0_t083;
+        let s0_t131 = 596046447.7539063 * s0_t123;
+        let s0_t132 = s0_t032 * s0_t050 * s0_t050 * s0_t050;
+        let s0_t133 = s0_t054 * s0_t073;
+        let s0_t134 = s0_t037 * s0_t057 * s0_t057 * s0_t057;
+        let s0_t135 = s0_t060 * s0_t075;
+        let s0_t136 = s0_t042 * s0_t063 * s0_t063 * s0_t063;
+        let s0_t137 = s0_t066 * s0_t077;
+        let s0_t138 = 1192092895.5078125 * s0_t026;
+        let s0_t139 = -37252902984619.14 * s0_t011 * s0_t112;
+        let s0_t140 = s0_t088 - 61035156.25 * s0_t115;
+        let s0_t141 = s0_t120 - 976562.5 * s0_t014;
+        let s0_t142 = s0_t117 + s0_t008 * s0_t118;
+        let s0_t143 = 0.0037278615659699973 * s0_t051 + 0.5208333333333334 * s0_t058;
+        let s0_t144 = -0.7398445342366997 * s0_t074 - 2034.5052083333335 * s0_t076
             - 22378.817447132416 * s0_t078;
-        let s0_t143 = -0.6948475927518145 * s0_t091 - 8477.105034722223 * s0_t094;
-        let s0_t144 = s0_t007 * s0_t010;
-        let s0_t145 = 19073.486328125 * s0_t007 - 9536.7431640625 * s0_t045;
-        let s0_t146 = -1192092895.5078125 * s0_t010;
-        let s0_t147 = -4882812.5 * s0_t046;
-        let s0_t148 = 610351.5625 * s0_t007 * s0_t026 - 305175.78125 * s0_t045;
-        let s0_t149 = 7812.5 * s0_t028;
-        let s0_t150 = 915527.34375 * s0_t018;
-        let s0_t151 = -1831054.6875 * s0_t018;
-        let s0_t152 = 298023223.8769531 * s0_t018;
-        let s0_t153 = s0_t027 * s0_t052;
-        let s0_t154 = s0_t073 * s0_t033 * s0_t050;
-        let s0_t155 = s0_t075 * s0_t038 * s0_t057;
-        let s0_t156 = s0_t077 * s0_t043 * s0_t063;
-        let s0_t157 = 238418579101.5625 * s0_t070;
-        let s0_t158 = s0_t017 * s0_t069;
-        let s0_t159 = s0_t009 * 238418579101.5625 * s0_t112 - 1907348632812.5 * s0_t121;
-        let s0_t160 = s0_t000
+        let s0_t145 = -0.6948475927518145 * s0_t091 - 8477.105034722223 * s0_t094;
+        let s0_t146 = s0_t007 * s0_t010;
+        let s0_t147 = 19073.486328125 * s0_t007 - 9536.7431640625 * s0_t045;
+        let s0_t148 = -1192092895.5078125 * s0_t010;
+        let s0_t149 = -4882812.5 * s0_t046;
+        let s0_t150 = 610351.5625 * s0_t007 * s0_t026 - 305175.78125 * s0_t045;
+        let s0_t151 = 7812.5 * s0_t028;
+        let s0_t152 = 915527.34375 * s0_t018;
+        let s0_t153 = -1831054.6875 * s0_t018;
+        let s0_t154 = 298023223.8769531 * s0_t018;
+        let s0_t155 = s0_t027 * s0_t052;
+        let s0_t156 = s0_t073 * s0_t033 * s0_t050;
+        let s0_t157 = s0_t075 * s0_t038 * s0_t057;
+        let s0_t158 = s0_t077 * s0_t043 * s0_t063;
+        let s0_t159 = 238418579101.5625 * s0_t070;
+        let s0_t160 = s0_t017 * s0_t069;
+        let s0_t161 = s0_t009 * 238418579101.5625 * s0_t114 - 1907348632812.5 * s0_t123;
+        let s0_t162 = s0_t000
             * (dx
-                * (dy * (s0_t088 + s0_t120 - 183105468.75 * s0_t113) + s0_t015 * s0_t159)
-                + dy * s0_t013 * s0_t159);
-        let s0_t161 = s0_t017 * s0_t083;
-        let s0_t162 = s0_t002 * s0_t045;
-        let s0_t163 = s0_t103 - s0_t119;
-        let s0_t164 = 7629394531.25 * s0_t162;
-        let s0_t165 = 114440917.96875 * s0_t018 - 457763671.875 * s0_t069;
-        let s0_t166 = 2384185.791015625 * s0_t121
-            + s0_t011 * 1192092.8955078125 * (s0_t144 - s0_t045);
-        let s0_t167 = -9155.2734375 * s0_t113 - 18310.546875 * s0_t023;
-        let s0_t168 = 3421.062092749497 * (-s0_t130 - s0_t154)
-            + 16168794698.18539 * (-s0_t132 - s0_t155)
-            + 3130071689575.49 * (-s0_t134 - s0_t156);
-        let s0_t169 = s0_t026 * s0_t045;
-        let s0_t170 = 7152557373.046875 * s0_t111 - 9536743164.0625 * s0_t169;
-        let s0_t171 = -111758708953857.42 * s0_t110;
-        let s0_t172 = 14648.4375 * s0_t008 - 29296.875 * s0_t010;
-        let s0_t173 = 488281.25 * s0_t048 + (125.0 * s0_t026 - 62.5 * s0_t008);
-        let s0_t174 = s0_t143 - 165472.39543018493 * s0_t096;
-        let s0_t175 = s0_t013 * s0_t151 + dx * (468.75 * s0_t008 + s0_t002 * s0_t151)
+                * (dy * (s0_t088 + s0_t122 - 183105468.75 * s0_t115) + s0_t015 * s0_t161)
+                + dy * s0_t013 * s0_t161);
+        let s0_t163 = s0_t017 * s0_t083;
+        let s0_t164 = s0_t002 * s0_t045;
+        let s0_t165 = s0_t103 - s0_t121;
+        let s0_t166 = 7629394531.25 * s0_t164;
+        let s0_t167 = 114440917.96875 * s0_t018 - 457763671.875 * s0_t069;
+        let s0_t168 = 2384185.791015625 * s0_t123
+            + s0_t011 * 1192092.8955078125 * (s0_t146 - s0_t045);
+        let s0_t169 = -9155.2734375 * s0_t115 - 18310.546875 * s0_t023;
+        let s0_t170 = 3421.062092749497 * (-s0_t132 - s0_t156)
+            + 16168794698.18539 * (-s0_t134 - s0_t157)
+            + 3130071689575.49 * (-s0_t136 - s0_t158);
+        let s0_t171 = s0_t026 * s0_t045;
+        let s0_t172 = 7152557373.046875 * s0_t113 - 9536743164.0625 * s0_t171;
+        let s0_t173 = -111758708953857.42 * s0_t112;
+        let s0_t174 = s0_t145 - 165472.39543018493 * s0_t096;
+        let s0_t175 = s0_t013 * s0_t153 + dx * (468.75 * s0_t008 + s0_t002 * s0_t153)
             + s0_t000
-                * (s0_t001
-                    * (1464843.75 * s0_t014 - 3906250.0 * s0_t087
-                        + s0_t011 * (488281.25 * s0_t007 - 7629394531.25 * s0_t162))
-                    - 7629394531.25 * s0_t161 + s0_t173);
-        let s0_t176 = s0_t000 * s0_t027 * s0_t115 + s0_t012 * s0_t027 * s0_t116;
+                * (s0_t111 - 7629394531.25 * s0_t163
+                    + s0_t001
+                        * (1464843.75 * s0_t014 - 3906250.0 * s0_t087
+                            + s0_t011
+                                * (488281.25 * s0_t007 - 7629394531.25 * s0_t164)));
+        let s0_t176 = s0_t000 * s0_t027 * s0_t117 + s0_t012 * s0_t027 * s0_t118;
         let s0_t177 = s0_t174
             + (2441406.25 * s0_t014 * s0_t026
                 - 1220703.125 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007
                     * s0_t007);
         let s0_t178 = 7152557373.046875 * s0_t049 - 19073486328.125 * s0_t014 * s0_t087;
-        let s0_t179 = s0_t047 + s0_t119;
+        let s0_t179 = s0_t047 + s0_t121;
         let s0_t180 = -15625.0 * s0_t000 * s0_t024;
         let s0_t181 = s0_t000
-            * (s0_t015 * s0_t138 + dy * (s0_t020 + s0_t149 + s0_t001 * s0_t138));
+            * (s0_t015 * s0_t140 + dy * (s0_t020 + s0_t151 + s0_t001 * s0_t140));
         let s0_t182 = s0_t009 * (s0_t000 + 3.75 * dx) + s0_t002 * s0_t100
-            + s0_t001 * (234.375 * s0_t099 + 915527.34375 * s0_t048) + s0_t017 * s0_t114
+            + s0_t001 * (234.375 * s0_t099 + 915527.34375 * s0_t048) + s0_t017 * s0_t116
             + 0.015;
-        let s0_t183 = dx * s0_t015 * s0_t114
-            + dy * (s0_t089 + dx * s0_t101 + s0_t013 * s0_t114);
+        let s0_t183 = dx * s0_t015 * s0_t116
+            + dy * (s0_t089 + dx * s0_t101 + s0_t013 * s0_t116);
         let s0_t184 = s0_t034 * s0_t079;
         let s0_t185 = s0_t039 * s0_t080;
         let s0_t186 = 610351.5625 * s0_t008 * s0_t087;
-        let s0_t187 = -3421.062092749497 * s0_t153;
-        let s0_t188 = -16168794698.18539 * s0_t153;
-        let s0_t189 = -3130071689575.49 * s0_t153;
-        let s0_t190 = s0_t000 * (s0_t013 * s0_t138 + dx * (s0_t149 + s0_t002 * s0_t138))
+        let s0_t187 = -3421.062092749497 * s0_t155;
+        let s0_t188 = -16168794698.18539 * s0_t155;
+        let s0_t189 = -3130071689575.49 * s0_t155;
+        let s0_t190 = s0_t000 * (s0_t013 * s0_t140 + dx * (s0_t151 + s0_t002 * s0_t140))
             + s0_t180;
-        let s0_t191 = s0_t067 * s0_t127 - 19.577620221974538 * s0_t033 * s0_t074
+        let s0_t191 = s0_t067 * s0_t129 - 19.577620221974538 * s0_t033 * s0_t074
             - 1059638.1293402778 * s0_t038 * s0_t076
             - 36705845.22272698 * s0_t043 * s0_t078
             + s0_t034 * 2.4472025277468172 * (s0_t055 + s0_t032 * s0_t073)
             + s0_t039 * 132454.76616753472 * (s0_t061 + s0_t037 * s0_t075)
-            + s0_t042 * (s0_t077 * s0_t127 - 3.725290298461914e-9 * s0_t063 * s0_t064);
-        let s0_t192 = s0_t071 * s0_t136 + 17.237737524837303 * s0_t131
-            + 51.71321257451191 * s0_t105 + 4139211.44273546 * s0_t133
-            + 12417634.32820638 * s0_t106 + 254445588.57009646 * s0_t135
-            + 763336765.7102895 * s0_t107 + s0_t008 * 9536743164.0625 * s0_t163
-            + s0_t007 * (s0_t070 * s0_t136 + 4768371582.03125 * s0_t011 * s0_t087);
+            + s0_t042 * (s0_t077 * s0_t129 - 3.725290298461914e-9 * s0_t063 * s0_t064);
+        let s0_t192 = s0_t071 * s0_t138 + 17.237737524837303 * s0_t133
+            + 51.71321257451191 * s0_t105 + 4139211.44273546 * s0_t135
+            + 12417634.32820638 * s0_t106 + 254445588.57009646 * s0_t137
+            + 763336765.7102895 * s0_t107 + s0_t008 * 9536743164.0625 * s0_t165
+            + s0_t007 * (s0_t070 * s0_t138 + 4768371582.03125 * s0_t011 * s0_t087);
         let s0_t193 = s0_t000
-            * (s0_t020 + s0_t001 * s0_t120
+            * (s0_t020 + s0_t001 * s0_t122
                 + s0_t009
                     * (7812.5 * s0_t008
                         + 238418579101.5625 * s0_t071 * (s0_t017 + s0_t022)
                         + s0_t007
-                            * (s0_t017 * s0_t157 - 61035156.25 * s0_t002 * s0_t011
-                                + s0_t001 * (s0_t002 * s0_t157 - 244140625.0 * s0_t011)))
+                            * (s0_t017 * s0_t159 - 61035156.25 * s0_t002 * s0_t011
+                                + s0_t001 * (s0_t002 * s0_t159 - 244140625.0 * s0_t011)))
                 + s0_t008
-                    * (122070312.5 * s0_t002 * s0_t010 - 1907348632812.5 * s0_t158
+                    * (122070312.5 * s0_t002 * s0_t010 - 1907348632812.5 * s0_t160
                         + s0_t001
                             * (244140625.0 * s0_t010
                                 - 1907348632812.5 * s0_t002 * s0_t069)));
-        let s0_t194 = s0_t089 - 58593.75 * s0_t001 * s0_t010 + s0_t072 * s0_t124
+        let s0_t194 = s0_t089 - 58593.75 * s0_t001 * s0_t010 + s0_t072 * s0_t126
             + s0_t180
-            + dx * (468.75 * s0_t099 + s0_t002 * (1831054.6875 * s0_t014 + s0_t150))
+            + dx * (468.75 * s0_t099 + s0_t002 * (1831054.6875 * s0_t014 + s0_t152))
             + s0_t013
-                * (s0_t125 + 3662109.375 * s0_t014
-                    + s0_t011 * (1831054.6875 * s0_t007 - 14305114746.09375 * s0_t162));
+                * (s0_t127 + 3662109.375 * s0_t014
+                    + s0_t011 * (1831054.6875 * s0_t007 - 14305114746.09375 * s0_t164));
         let s0_t195 = s0_t013 * s0_t082 + dx * s0_t109;
         let s0_t196 = s0_t015 * s0_t082 + dy * (s0_t001 * s0_t082 + s0_t086);
         let s0_t197 = (26.90271995210907 * s0_t065 - 107.6108798084363 * s0_t097)
             + ((0.0070022701131358086 * s0_t053 - 0.028009080452543234 * s0_t092)
                 + (4.340277777777778 * s0_t059 - 17.36111111111111 * s0_t095));
-        let s0_t198 = 1907348632.8125 * s0_t112 + 30517578125.0 * s0_t163;
-        let s0_t199 = dx * s0_t002 * s0_t165 + s0_t176
+        let s0_t198 = 1907348632.8125 * s0_t114 + 30517578125.0 * s0_t165;
+        let s0_t199 = dx * s0_t002 * s0_t167 + s0_t176
             + s0_t000
-                * (s0_t072 * s0_t140
-                    + dx * (s0_t139 + s0_t011 * (s0_t164 - 1464843.75 * s0_t007))
+                * (s0_t072 * s0_t142
+                    + dx * (s0_t141 + s0_t011 * (s0_t166 - 1464843.75 * s0_t007))
                     + s0_t013 * (22888183593.75 * s0_t083 + s0_t198));
         let s0_t200 = s0_t010
             * (1192092895.5078125 * s0_t069 - 298023223.8769531 * s0_t018)
-            + (149011611.93847656 * s0_t083 - 596046447.7539063 * s0_t121);
+            + (149011611.93847656 * s0_t083 - 596046447.7539063 * s0_t123);
         let s0_t201 = (-264909532.33506945 * s0_t058 * s0_t076
             - 16284517668.486174 * s0_t064 * s0_t078)
-            + ((34.47547504967461 * s0_t131 + 8278422.88547092 * s0_t133)
-                + (508891177.1401929 * s0_t135
+            + ((34.47547504967461 * s0_t133 + 8278422.88547092 * s0_t135)
+                + (508891177.1401929 * s0_t137
                     - 1103.2152015895877 * s0_t051 * s0_t074));
         let s0_t202 = s0_t022 * s0_t085 + (62.5 * s0_t012 + 1.875);
         let s0_t203 = s0_t002 * s0_t098
-            + s0_t000 * (s0_t001 * s0_t108 + 3814697265.625 * s0_t161) + s0_t202;
-        let s0_t204 = dx * (s0_t015 * s0_t085 + dy * (s0_t000 * s0_t108 + s0_t172))
+            + s0_t000 * (s0_t001 * s0_t108 + 3814697265.625 * s0_t163) + s0_t202;
+        let s0_t204 = dx * (s0_t015 * s0_t085 + dy * (s0_t000 * s0_t108 + s0_t110))
             + s0_t021 * s0_t085;
         let s0_t205 = s0_t001 * s0_t098
             + s0_t000 * (s0_t016 * s0_t084 + s0_t002 * s0_t108) + s0_t202;
         let s0_t206 = s0_t008 * 234.375 * s0_t003
-            + s0_t000 * (488281.25 * s0_t013 * s0_t014 + dx * s0_t173) - 0.03;
-        let s0_t207 = s0_t109 + 7629394531.25 * s0_t161
+            + s0_t000 * (488281.25 * s0_t013 * s0_t014 + dx * s0_t111) - 0.03;
+        let s0_t207 = s0_t109 + 7629394531.25 * s0_t163
             + s0_t001
-                * (s0_t118 - 1464843.75 * s0_t014
-                    + s0_t011 * (s0_t164 - 488281.25 * s0_t007));
-        let s0_t208 = s0_t021 * s0_t117
-            + dx * (s0_t015 * s0_t117 + dy * (s0_t019 + s0_t139));
-        let s0_t209 = s0_t015 * (s0_t114 + s0_t001 * s0_t124)
+                * (s0_t120 - 1464843.75 * s0_t014
+                    + s0_t011 * (s0_t166 - 488281.25 * s0_t007));
+        let s0_t208 = s0_t021 * s0_t119
+            + dx * (s0_t015 * s0_t119 + dy * (s0_t019 + s0_t141));
+        let s0_t209 = s0_t015 * (s0_t116 + s0_t001 * s0_t126)
             + dy
-                * (s0_t101 - 14305114746.09375 * s0_t161 - 58593.75 * s0_t024
-                    + s0_t001 * (s0_t125 + 2746582.03125 * s0_t014 + s0_t150));
-        let s0_t210 = s0_t000 * s0_t015 * (s0_t084 + s0_t001 * s0_t140)
+                * (s0_t101 - 14305114746.09375 * s0_t163 - 58593.75 * s0_t024
+                    + s0_t001 * (s0_t127 + 2746582.03125 * s0_t014 + s0_t152));
+        let s0_t210 = s0_t000 * s0_t015 * (s0_t084 + s0_t001 * s0_t142)
             + dy
-                * (s0_t001 * (457763671.875 * s0_t069 - 114440917.96875 * s0_t018)
-                    + s0_t172
+                * (s0_t110
+                    + s0_t001 * (457763671.875 * s0_t069 - 114440917.96875 * s0_t018)
                     + s0_t000
-                        * (s0_t108 + s0_t017 * s0_t140
+                        * (s0_t108 + s0_t017 * s0_t142
                             + s0_t001 * (19073486328.125 * s0_t083 + s0_t198)));
-        let s0_t211 = s0_t013 * s0_t165 + s0_t176
+        let s0_t211 = s0_t013 * s0_t167 + s0_t176
             + dx
                 * (58593.75 * s0_t010 - 29296.875 * s0_t008
                     + s0_t000
-                        * (s0_t019 + s0_t016 * s0_t140
+                        * (s0_t019 + s0_t016 * s0_t142
                             + s0_t002 * (15258789062.5 * s0_t083 + s0_t198)));
-        let s0_t212 = ((s0_t156 * s0_t189 + 0.01 * s0_t204 * s0_t210)
-            + ((s0_t027 * s0_t128 + s0_t027 * s0_t129)
+        let s0_t212 = ((s0_t158 * s0_t189 + 0.01 * s0_t204 * s0_t210)
+            + ((s0_t027 * s0_t130 + s0_t027 * s0_t131)
                 + (19073.486328125 * dx * s0_t048 + 76293.9453125 * s0_t025 * s0_t047)))
-            + (((s0_t027 * s0_t069 * s0_t146 - 76293.9453125 * s0_t023 * s0_t025)
-                + (s0_t010 * s0_t027 * s0_t152 + s0_t130 * s0_t187))
-                + ((s0_t154 * s0_t187 + s0_t132 * s0_t188)
-                    + (s0_t155 * s0_t188 + s0_t134 * s0_t189)));
+            + (((s0_t027 * s0_t069 * s0_t148 - 76293.9453125 * s0_t023 * s0_t025)
+                + (s0_t010 * s0_t027 * s0_t154 + s0_t132 * s0_t187))
+                + ((s0_t156 * s0_t187 + s0_t134 * s0_t188)
+                    + (s0_t157 * s0_t188 + s0_t136 * s0_t189)));
         let s0_t213 = 661889.5817207397 * (s0_t068 + s0_t044 * s0_t078)
             + (33908.42013888889 * (s0_t062 + s0_t039 * s0_t076)
                 + 2.779390371007258 * (s0_t056 + s0_t034 * s0_t074));
@@ -2552,33 +2507,33 @@ pub mod f64 {
                         - 100.88519982040901 * s0_t081))
             + dx
                 * (s0_t002 * (1.220703125 * (s0_t014 + s0_t018) - 4.8828125 * s0_t087)
-                    + s0_t016 * s0_t126 + s0_t052 * s0_t197)
-            + s0_t013 * (s0_t052 * s0_t174 + s0_t002 * s0_t126)
+                    + s0_t016 * s0_t128 + s0_t052 * s0_t197)
+            + s0_t013 * (s0_t052 * s0_t174 + s0_t002 * s0_t128)
             + 0.01 * (s0_t182 * s0_t194 + s0_t175 * s0_t206 + s0_t183 * s0_t209);
         let dd1_0_1 = dx
             * (s0_t002
                 * (152.587890625 * s0_t014 - 305.17578125 * s0_t069
                     + s0_t007 * s0_t011 * (152.587890625 - 76.2939453125 * s0_t009)
-                    - 457.763671875 * s0_t023) + s0_t016 * s0_t166)
-            + s0_t002 * s0_t013 * s0_t166
+                    - 457.763671875 * s0_t023) + s0_t016 * s0_t168)
+            + s0_t002 * s0_t013 * s0_t168
             + s0_t052
                 * (s0_t013 * s0_t191
                     + dx
                         * (s0_t102 + 0.09864593789822665 * s0_t090
-                            + 271.26736111111103 * s0_t093 - 4475.763489426483 * s0_t122
+                            + 271.26736111111103 * s0_t093 - 4475.763489426483 * s0_t124
                             - 0.14796890684733993 * s0_t184
                             - 406.90104166666663 * s0_t185))
-            + s0_t000 * (1.8191888051006957 * s0_t064 + s0_t141 + s0_t001 * s0_t142)
+            + s0_t000 * (1.8191888051006957 * s0_t064 + s0_t143 + s0_t001 * s0_t144)
             + 0.005
                 * (s0_t182 * s0_t199 + s0_t175 * s0_t190 + s0_t194 * s0_t203
                     + s0_t183 * s0_t210 + s0_t204 * s0_t209 + s0_t193 * s0_t206);
         let dd1_0_2 = s0_t015
             * (152.587890625 * s0_t023 - 76.2939453125 * s0_t014
                 + s0_t001
-                    * (s0_t011 * 1192092.8955078125 * (s0_t045 - s0_t144)
-                        - 2384185.791015625 * s0_t121))
+                    * (s0_t011 * 1192092.8955078125 * (s0_t045 - s0_t146)
+                        - 2384185.791015625 * s0_t123))
             + dy
-                * (1192092.8955078125 * s0_t161
+                * (1192092.8955078125 * s0_t163
                     + s0_t001
                         * (305.17578125 * s0_t069 - 228.8818359375 * s0_t014
                             + s0_t007 * s0_t011
@@ -2586,44 +2541,44 @@ pub mod f64 {
                             + 610.3515625 * s0_t023)
                     + s0_t008
                         * (0.01953125 - 0.009765625 * s0_t009
-                            - 2384185.791015625 * s0_t158) + dx * s0_t000 * s0_t142
+                            - 2384185.791015625 * s0_t160) + dx * s0_t000 * s0_t144
                     + s0_t010 * (-1192092.8955078125 * s0_t017 * s0_t018 - 0.01953125)
                     + s0_t052
                         * (0.09864593789822663 * s0_t090 + 271.2673611111111 * s0_t093
-                            + s0_t102 - 1491.9211631421608 * s0_t122
+                            + s0_t102 - 1491.9211631421608 * s0_t124
                             - 0.04932296894911332 * s0_t184
                             - 135.63368055555554 * s0_t185 + s0_t001 * s0_t191))
             + 0.005
                 * (s0_t182 * s0_t210 + s0_t194 * s0_t204 + s0_t183 * s0_t211
-                    + s0_t205 * s0_t209 + s0_t160 * s0_t206 + s0_t175 * s0_t181);
-        let dd1_0_3 = s0_t013 * s0_t167
+                    + s0_t205 * s0_t209 + s0_t162 * s0_t206 + s0_t175 * s0_t181);
+        let dd1_0_3 = s0_t013 * s0_t169
             + s0_t000
                 * (0.625 * s0_t046 - 38146972.65625 * s0_t010 * s0_t014 * s0_t017
                     + s0_t001
                         * (s0_t009
                             * (7324.21875 * s0_t014
                                 + s0_t011
-                                    * (2441.40625 * s0_t007 - 38146972.65625 * s0_t162))
+                                    * (2441.40625 * s0_t007 - 38146972.65625 * s0_t164))
                             + s0_t010
                                 * (4882.8125 * s0_t008 - 29296.875 * s0_t026
                                     - 38146972.65625 * s0_t048))
                     + s0_t009
                         * (2441.40625 * s0_t048 - 0.3125 * s0_t008
-                            - 38146972.65625 * s0_t161))
+                            - 38146972.65625 * s0_t163))
             + dx
-                * (1.8191888051006952 * s0_t064 + s0_t141 + 2.34375 * (s0_t010 + s0_t028)
-                    + s0_t002 * s0_t167)
+                * (1.8191888051006952 * s0_t064 + s0_t143 + 2.34375 * (s0_t010 + s0_t028)
+                    + s0_t002 * s0_t169)
             + 0.005
                 * (s0_t182 * s0_t207 + s0_t194 * s0_t195 + s0_t183 * s0_t208
                     + s0_t196 * s0_t209);
         let dd1_1_1 = dx
             * (s0_t069
-                * (s0_t016 * (s0_t146 + 596046447.7539063 * s0_t008)
+                * (s0_t016 * (s0_t148 + 596046447.7539063 * s0_t008)
                     - 76293.9453125 * s0_t002)
                 + s0_t011
-                    * (s0_t002 * s0_t145
+                    * (s0_t002 * s0_t147
                         + s0_t016
-                            * (298023223.8769531 * s0_t144
+                            * (298023223.8769531 * s0_t146
                                 - 149011611.93847656 * s0_t045)))
             + s0_t052
                 * (dx
@@ -2632,7 +2587,7 @@ pub mod f64 {
                         - 25431.315104166668 * s0_t094 - 496417.1862905547 * s0_t096
                         + s0_t002
                             * (68.95095009934921 * s0_t105 + 16556845.77094184 * s0_t106
-                                + 1017782354.280386 * s0_t107)) + s0_t072 * s0_t168
+                                + 1017782354.280386 * s0_t107)) + s0_t072 * s0_t170
                     + s0_t013
                         * (241.32832534772223 * s0_t105 + 57948960.19829644 * s0_t106
                             + 3562238239.981351 * s0_t107 + s0_t201))
@@ -2647,7 +2602,7 @@ pub mod f64 {
                 + s0_t052
                     * (2.7793903710072585 * s0_t056 + 33908.42013888889 * s0_t062
                         - 165472.3954301849 * s0_t096 + 661889.5817207396 * s0_t068
-                        + s0_t143 + s0_t017 * s0_t168
+                        + s0_t145 + s0_t017 * s0_t170
                         + s0_t001
                             * (206.85285029804766 * s0_t105 + 49670537.31282552 * s0_t106
                                 + 3053347062.841158 * s0_t107 + s0_t201)))
@@ -2656,9 +2611,9 @@ pub mod f64 {
                     + s0_t052
                         * (34.47547504967461 * s0_t105 + 8278422.88547092 * s0_t106
                             + 508891177.140193 * s0_t107)
-                    + s0_t001 * (s0_t052 * s0_t168 + s0_t200))
+                    + s0_t001 * (s0_t052 * s0_t170 + s0_t200))
             + 0.005
-                * (s0_t160 * s0_t190 + s0_t181 * s0_t193 + s0_t204 * (s0_t199 + s0_t211)
+                * (s0_t162 * s0_t190 + s0_t181 * s0_t193 + s0_t204 * (s0_t199 + s0_t211)
                     + (s0_t203 + s0_t205) * s0_t210);
         let dd1_1_3 = s0_t000
             * (0.0035011350565679043 * s0_t053 - 78.125 * s0_t087
@@ -2668,30 +2623,30 @@ pub mod f64 {
                 + s0_t002
                     * (s0_t186 - 0.34742379637590726 * s0_t091
                         - 4238.552517361111 * s0_t094 - 82736.19771509245 * s0_t096
-                        - 305175.78125 * s0_t123) + s0_t017 * s0_t192
+                        - 305175.78125 * s0_t125) + s0_t017 * s0_t192
                 + s0_t001
                     * (s0_t186 - 1.7371189818795363 * s0_t091
                         - 21192.762586805555 * s0_t094 - 413680.98857546225 * s0_t096
-                        + s0_t002 * s0_t192 + 1220703.125 * (s0_t179 - s0_t123)
+                        + s0_t002 * s0_t192 + 1220703.125 * (s0_t179 - s0_t125)
                         + s0_t213))
             + 0.005
                 * (s0_t195 * s0_t199 + s0_t203 * s0_t207 + s0_t196 * s0_t210
                     + s0_t204 * s0_t208);
         let dd1_2_2 = s0_t013
-            * (38146.97265625 * s0_t014 - 76293.9453125 * s0_t069 + s0_t011 * s0_t145
+            * (38146.97265625 * s0_t014 - 76293.9453125 * s0_t069 + s0_t011 * s0_t147
                 + 152587.890625 * (s0_t047 - s0_t023))
             + s0_t072
-                * (s0_t128 + s0_t129
-                    + s0_t010 * (s0_t152 - 1192092895.5078125 * s0_t069)) + s0_t212
+                * (s0_t130 + s0_t131
+                    + s0_t010 * (s0_t154 - 1192092895.5078125 * s0_t069)) + s0_t212
             + dx
                 * (1.220703125 * s0_t014 - 4.8828125 * s0_t008 + 9.765625 * s0_t010
                     + s0_t052
-                        * (s0_t174 + s0_t016 * s0_t168
+                        * (s0_t174 + s0_t016 * s0_t170
                             + s0_t002
                                 * (172.37737524837303 * s0_t105
                                     + 41392114.427354604 * s0_t106 + 2544455885.700965 * s0_t107
                                     + s0_t201)))
-            + 0.01 * (s0_t160 * s0_t181 + s0_t205 * s0_t211);
+            + 0.01 * (s0_t162 * s0_t181 + s0_t205 * s0_t211);
         let dd1_2_3 = s0_t000
             * (dy * s0_t013 * s0_t192
                 + dx
@@ -2699,32 +2654,32 @@ pub mod f64 {
                         + dy
                             * (1220703.125 * s0_t179 - 1.389695185503629 * s0_t091
                                 - 16954.210069444445 * s0_t094 - 330944.7908603698 * s0_t096
-                                - 915527.34375 * s0_t123 + s0_t213)))
+                                - 915527.34375 * s0_t125 + s0_t213)))
             + 0.005
                 * (s0_t195 * s0_t210 + s0_t204 * s0_t207 + s0_t196 * s0_t211
                     + s0_t205 * s0_t208);
-        let dd1_3_3 = dx * dx * dx * dx * dx * dx * dx * s0_t137
-            + s0_t072 * (s0_t178 + s0_t011 * (s0_t170 + s0_t002 * s0_t171))
+        let dd1_3_3 = dx * dx * dx * dx * dx * dx * dx * s0_t139
+            + s0_t072 * (s0_t178 + s0_t011 * (s0_t172 + s0_t002 * s0_t173))
             + dx
-                * (dy * dy * dy * dy * dy * dy * s0_t137 + 39.0625 * s0_t014
+                * (dy * dy * dy * dy * dy * dy * s0_t139 + 39.0625 * s0_t014
                     + 156.25
                         * (s0_t009 * s0_t009 * s0_t009 * s0_t009 - s0_t029 - s0_t087)
                     + s0_t002
-                        * (s0_t011 * s0_t148 + s0_t010 * (s0_t147 + 2441406.25 * s0_t028)
-                            + s0_t177) + s0_t016 * (s0_t011 * s0_t170 + s0_t178)
+                        * (s0_t011 * s0_t150 + s0_t010 * (s0_t149 + 2441406.25 * s0_t028)
+                            + s0_t177) + s0_t016 * (s0_t011 * s0_t172 + s0_t178)
                     + s0_t197)
             + s0_t013
                 * (14305114746.09375 * s0_t002 * s0_t049
                     + s0_t010
-                        * (s0_t147
+                        * (s0_t149
                             + s0_t009
                                 * (2441406.25 * s0_t008 - 38146972656.25 * s0_t048))
                     + s0_t177
                     + s0_t011
-                        * (s0_t148 + s0_t016 * s0_t171
+                        * (s0_t150 + s0_t016 * s0_t173
                             + s0_t002
-                                * (14305114746.09375 * s0_t111
-                                    - 19073486328.125 * s0_t169)));
+                                * (14305114746.09375 * s0_t113
+                                    - 19073486328.125 * s0_t171)));
         // dd2_: derivatives along dy
         let s1_t00 = s0_t001 * s0_t010;
         let s1_t01 = s0_t001 * s0_t014;
@@ -2763,7 +2718,7 @@ pub mod f64 {
                         + s0_t007
                             * (238418579101.5625 * s0_t016 * s0_t070
                                 - 244140625.0 * s0_t002 * s0_t011
-                                + s0_t001 * (s0_t002 * s0_t157 - 61035156.25 * s0_t011)))
+                                + s0_t001 * (s0_t002 * s0_t159 - 61035156.25 * s0_t011)))
                 + s0_t069 * s1_t05
                 + s0_t008
                     * (s0_t001
@@ -2772,41 +2727,41 @@ pub mod f64 {
         let s1_t22 = 62.5 * s0_t008 - 125.0 * s0_t026 + s0_t001 * s0_t082
             + 7629394531.25 * s1_t09
             + s0_t002
-                * (s0_t118 - 1464843.75 * s0_t014
+                * (s0_t120 - 1464843.75 * s0_t014
                     + s0_t011 * (s1_t11 - 488281.25 * s0_t007));
         let s1_t23 = dy
             * (s0_t010 * (-15625.0 * s0_t000 - 58593.75 * dx) - 234.375 * s0_t008
-                - 14305114746.09375 * s0_t161
-                + s0_t001 * (s0_t125 + 1831054.6875 * (s0_t014 + s0_t018)))
+                - 14305114746.09375 * s0_t163
+                + s0_t001 * (s0_t127 + 1831054.6875 * (s0_t014 + s0_t018)))
             + s0_t011 * s0_t015 * (915527.34375 * s0_t007 - 14305114746.09375 * s1_t10);
-        let s1_t24 = s0_t089 + s0_t013 * s0_t114
+        let s1_t24 = s0_t089 + s0_t013 * s0_t116
             + s0_t002 * (-58593.75 * s0_t010 - 14305114746.09375 * s1_t13)
             + dx
                 * (234.375 * s0_t026 + s0_t100
-                    + s0_t002 * (s0_t125 + 2746582.03125 * s0_t014 + s0_t150)
+                    + s0_t002 * (s0_t127 + 2746582.03125 * s0_t014 + s0_t152)
                     - 14305114746.09375 * s1_t09);
-        let s1_t25 = s0_t000 * s0_t027 * s0_t115 + s0_t012 * s0_t027 * s0_t116
+        let s1_t25 = s0_t000 * s0_t027 * s0_t117 + s0_t012 * s0_t027 * s0_t118
             + 3814697265.625 * s0_t000 * s1_t13
             + dx
                 * (14648.4375 * s0_t008 - 29296.875 * s0_t010
                     + s0_t002 * (457763671.875 * s0_t069 - 114440917.96875 * s0_t018)
                     + s0_t000
                         * (1953125.0 * s0_t087 + 488281.25 * (-s0_t014 - s0_t018)
-                            + s0_t016 * s0_t140
+                            + s0_t016 * s0_t142
                             + s0_t002 * (19073486328.125 * s0_t083 + s0_t198)));
         let s1_t26 = -14901161193847.656 * s0_t070 * s1_t03 * s1_t14
             - 44703483581542.97 * s0_t000 * s0_t008 * s0_t071 * s1_t03;
-        let s1_t27 = dy * s0_t001 * s0_t165
+        let s1_t27 = dy * s0_t001 * s0_t167
             + s0_t000
                 * (dy
-                    * (s0_t118 - 976562.5 * s0_t014
-                        + s0_t011 * (s1_t11 - 1464843.75 * s0_t007)) + s1_t02 * s0_t140
+                    * (s0_t120 - 976562.5 * s0_t014
+                        + s0_t011 * (s1_t11 - 1464843.75 * s0_t007)) + s1_t02 * s0_t142
                     + s0_t015 * (22888183593.75 * s0_t083 + s0_t198)) + s1_t26;
-        let s1_t28 = s0_t015 * s0_t165
+        let s1_t28 = s0_t015 * s0_t167
             + dy
                 * (58593.75 * s0_t010 - 29296.875 * s0_t008
                     + s0_t000
-                        * (s0_t019 + s0_t017 * s0_t140
+                        * (s0_t019 + s0_t017 * s0_t142
                             + s0_t001 * (15258789062.5 * s0_t083 + s0_t198))) + s1_t26;
         let s1_t29 = ((s0_t069 * s1_t03 * s1_t06 + 0.01 * s0_t204 * s1_t25)
             + ((76293.9453125 * dy * s0_t001 * s0_t047 + 19073.486328125 * dy * s1_t01)
@@ -2838,28 +2793,27 @@ pub mod f64 {
                     * (s0_t007
                         * (1192092.8955078125 * s1_t00 - 76.2939453125 * s0_t009
                             + 152.587890625) - 1192092.8955078125 * s1_t10))
-            + s1_t02 * s0_t166
+            + s1_t02 * s0_t168
             + dy
                 * (0.0390625 * s0_t010 + 152.587890625 * s1_t01
                     + s0_t008
                         * (0.01953125 * s0_t009 - 305.17578125 * s1_t00 - 0.0390625)
-                    + dx * s0_t000 * s0_t142
+                    + dx * s0_t000 * s0_t144
                     + s0_t052
-                        * (s0_t001 * s0_t191
+                        * (s0_t001 * s0_t191 - 2983.8423262843226 * s0_t043 * s0_t064
                             - 0.04932296894911331 * s0_t032 * s0_t034 * s0_t050
                             - 0.09864593789822662 * s0_t033 * s0_t051
                             - 135.63368055555557 * s0_t037 * s0_t039 * s0_t057
                             - 271.26736111111114 * s0_t038 * s0_t058
-                            - 1491.9211631421613 * s0_t042 * s0_t044 * s0_t063
-                            - 2983.8423262843226 * s0_t043 * s0_t064))
+                            - 1491.9211631421613 * s0_t042 * s0_t044 * s0_t063))
             + 0.005
-                * (s0_t190 * s1_t20 + s0_t160 * s0_t206 + s1_t23 * s0_t203
+                * (s0_t190 * s1_t20 + s0_t162 * s0_t206 + s1_t23 * s0_t203
                     + s0_t183 * s1_t25 + s1_t24 * s0_t204 + s0_t182 * s1_t28);
         let dd2_0_2 = s0_t013
             * (152.587890625 * s0_t023 - 76.2939453125 * s0_t014
                 + s0_t002
-                    * (s0_t011 * 1192092.8955078125 * (s0_t045 - s0_t144)
-                        - 2384185.791015625 * s0_t121))
+                    * (s0_t011 * 1192092.8955078125 * (s0_t045 - s0_t146)
+                        - 2384185.791015625 * s0_t123))
             + dx
                 * (1192092.8955078125 * s1_t09
                     + s0_t008
@@ -2867,7 +2821,7 @@ pub mod f64 {
                             - 2384185.791015625 * s1_t08)
                     + s0_t052
                         * (0.09864593789822663 * s0_t090 + 271.2673611111111 * s0_t093
-                            + s0_t102 - 1491.9211631421608 * s0_t122
+                            + s0_t102 - 1491.9211631421608 * s0_t124
                             - 0.04932296894911332 * s0_t184
                             - 135.63368055555554 * s0_t185 + s0_t002 * s0_t191)
                     + s0_t002
@@ -2876,38 +2830,38 @@ pub mod f64 {
                                 * (76.2939453125 * s0_t009 - 152.587890625)
                             + 610.3515625 * s0_t023)
                     + s0_t010 * (-1192092.8955078125 * s0_t016 * s0_t018 - 0.01953125))
-            + s0_t000 * (1.8191888051006957 * s0_t064 + s0_t141 + s0_t002 * s0_t142)
+            + s0_t000 * (1.8191888051006957 * s0_t064 + s0_t143 + s0_t002 * s0_t144)
             + 0.005
                 * (s0_t181 * s1_t20 + s0_t182 * s1_t25 + s1_t23 * s0_t204
                     + s1_t24 * s0_t205 + s1_t21 * s0_t206 + s0_t183 * s1_t27);
         let dd2_0_3 = s0_t015
-            * (dx * s0_t000 * s1_t19 - 9155.2734375 * s0_t113 - 18310.546875 * s0_t023)
+            * (dx * s0_t000 * s1_t19 - 9155.2734375 * s0_t115 - 18310.546875 * s0_t023)
             + 0.005
                 * (s0_t183 * s1_t22 + s0_t182 * s0_t208 + s1_t23 * s0_t195
                     + s1_t24 * s0_t196)
             + dy
-                * (1.8191888051006952 * s0_t064 + s0_t141 + 2.34375 * (s0_t010 + s0_t028)
-                    + s0_t001 * s0_t167
+                * (1.8191888051006952 * s0_t064 + s0_t143 + 2.34375 * (s0_t010 + s0_t028)
+                    + s0_t001 * s0_t169
                     + s0_t000
                         * (dx
                             * (s0_t010 * (4882.8125 * s0_t008 - 29296.875 * s0_t026)
                                 + s0_t009 * (4882.8125 * s0_t014 + 2441.40625 * s0_t018))
                             + s0_t013 * s1_t19));
         let dd2_1_1 = s0_t015
-            * (38146.97265625 * s0_t014 - 76293.9453125 * s0_t069 + s0_t011 * s0_t145
+            * (38146.97265625 * s0_t014 - 76293.9453125 * s0_t069 + s0_t011 * s0_t147
                 + 152587.890625 * (s0_t047 - s0_t023))
-            + s1_t02 * (s0_t128 + s0_t129 + s0_t010 * (s1_t07 + s0_t152))
+            + s1_t02 * (s0_t130 + s0_t131 + s0_t010 * (s1_t07 + s0_t154))
             + dy
                 * (1.220703125 * s0_t014 - 4.8828125 * s0_t008 + 9.765625 * s0_t010
                     + s0_t052
-                        * (s0_t174 + s0_t017 * s0_t168
+                        * (s0_t174 + s0_t017 * s0_t170
                             + s0_t001
                                 * (172.37737524837303 * s0_t105
                                     + 41392114.427354604 * s0_t106 + 2544455885.700965 * s0_t107
-                                    + s0_t201))) + 0.01 * (s0_t160 * s0_t190 + s0_t203 * s1_t28)
+                                    + s0_t201))) + 0.01 * (s0_t162 * s0_t190 + s0_t203 * s1_t28)
             + s1_t29;
-        let dd2_1_2 = s0_t130 * s0_t187 + s0_t154 * s0_t187 + s0_t132 * s0_t188
-            + s0_t155 * s0_t188 + s0_t134 * s0_t189 + s0_t156 * s0_t189
+        let dd2_1_2 = s0_t132 * s0_t187 + s0_t156 * s0_t187 + s0_t134 * s0_t188
+            + s0_t157 * s0_t188 + s0_t136 * s0_t189 + s0_t158 * s0_t189
             + s0_t013
                 * (38146.97265625 * s0_t104 - 9536.7431640625 * s0_t014
                     + s0_t052
@@ -2923,13 +2877,13 @@ pub mod f64 {
                     + s0_t052
                         * (2.7793903710072585 * s0_t056 + 33908.42013888889 * s0_t062
                             - 165472.3954301849 * s0_t096 + 661889.5817207396 * s0_t068
-                            + s0_t143 + s0_t016 * s0_t168
+                            + s0_t145 + s0_t016 * s0_t170
                             + s0_t002
                                 * (206.85285029804766 * s0_t105
                                     + 49670537.31282552 * s0_t106 + 3053347062.841158 * s0_t107
                                     + s0_t201)))
             + 0.005
-                * (s0_t160 * s0_t181 + s0_t190 * s1_t21 + (s0_t203 + s0_t205) * s1_t25
+                * (s0_t162 * s0_t181 + s0_t190 * s1_t21 + (s0_t203 + s0_t205) * s1_t25
                     + s0_t204 * (s1_t27 + s1_t28));
         let dd2_1_3 = s0_t000
             * (dy * s0_t013 * s0_t192
@@ -2938,16 +2892,16 @@ pub mod f64 {
                         + dy
                             * (1220703.125 * s0_t179 - 1.389695185503629 * s0_t091
                                 - 16954.210069444445 * s0_t094 - 330944.7908603698 * s0_t096
-                                - 915527.34375 * s0_t123 + s0_t213)))
+                                - 915527.34375 * s0_t125 + s0_t213)))
             + 0.005
                 * (s0_t203 * s0_t208 + s0_t196 * s1_t25 + s1_t22 * s0_t204
                     + s0_t195 * s1_t28);
         let dd2_2_2 = dy
-            * (s0_t069 * (s0_t017 * (s0_t146 + s1_t06) - 76293.9453125 * s0_t001)
+            * (s0_t069 * (s0_t017 * (s0_t148 + s1_t06) - 76293.9453125 * s0_t001)
                 + s0_t011
-                    * (s0_t001 * s0_t145
+                    * (s0_t001 * s0_t147
                         + s0_t017
-                            * (298023223.8769531 * s0_t144
+                            * (298023223.8769531 * s0_t146
                                 - 149011611.93847656 * s0_t045)))
             + s0_t052
                 * (dy
@@ -2956,7 +2910,7 @@ pub mod f64 {
                         - 25431.315104166668 * s0_t094 - 496417.1862905547 * s0_t096
                         + s0_t001
                             * (68.95095009934921 * s0_t105 + 16556845.77094184 * s0_t106
-                                + 1017782354.280386 * s0_t107)) + s1_t02 * s0_t168
+                                + 1017782354.280386 * s0_t107)) + s1_t02 * s0_t170
                     + s0_t015
                         * (241.32832534772223 * s0_t105 + 57948960.19829644 * s0_t106
                             + 3562238239.981351 * s0_t107 + s0_t201)) + s1_t29
@@ -2969,75 +2923,75 @@ pub mod f64 {
                 + s0_t001
                     * (s0_t186 - 0.34742379637590726 * s0_t091
                         - 4238.552517361111 * s0_t094 - 82736.19771509245 * s0_t096
-                        - 305175.78125 * s0_t123) + s0_t016 * s0_t192
+                        - 305175.78125 * s0_t125) + s0_t016 * s0_t192
                 + s0_t002
                     * (33908.42013888889 * (s0_t062 + s0_t039 * s0_t076)
                         - 1.7371189818795363 * s0_t091 - 21192.762586805555 * s0_t094
                         - 413680.98857546225 * s0_t096
                         + 2.779390371007258 * (s0_t056 + s0_t034 * s0_t074)
                         + 661889.5817207397 * (s0_t068 + s0_t044 * s0_t078) + s0_t186
-                        + s0_t001 * s0_t192 + 1220703.125 * (s0_t179 - s0_t123)))
+                        + s0_t001 * s0_t192 + 1220703.125 * (s0_t179 - s0_t125)))
             + 0.005
                 * (s0_t204 * s0_t208 + s0_t195 * s1_t25 + s1_t22 * s0_t205
                     + s0_t196 * s1_t27);
-        let dd2_3_3 = dy * dy * dy * dy * dy * dy * dy * s0_t137
+        let dd2_3_3 = dy * dy * dy * dy * dy * dy * dy * s0_t139
             + s1_t02
                 * (7152557373.046875 * s0_t049 - 19073486328.125 * s0_t014 * s0_t087
                     + s0_t011
-                        * (7152557373.046875 * s0_t111 - 9536743164.0625 * s0_t169
-                            + s0_t001 * s0_t171))
+                        * (7152557373.046875 * s0_t113 - 9536743164.0625 * s0_t171
+                            + s0_t001 * s0_t173))
             + s0_t015
                 * (2441406.25 * s0_t014 * s0_t026
                     - 1220703.125 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007
                         * s0_t007 + 14305114746.09375 * s0_t001 * s0_t049
                     + s0_t011
                         * (610351.5625 * s0_t007 * s0_t026 - 305175.78125 * s0_t045
-                            + s0_t017 * s0_t171
+                            + s0_t017 * s0_t173
                             + s0_t001
-                                * (14305114746.09375 * s0_t111 - 19073486328.125 * s0_t169))
+                                * (14305114746.09375 * s0_t113 - 19073486328.125 * s0_t171))
                     + s0_t010
-                        * (s0_t147
+                        * (s0_t149
                             + s0_t009 * (2441406.25 * s0_t008 - 38146972656.25 * s1_t01))
                     + s0_t174)
             + dy
                 * (0.0070022701131358086 * s0_t053 + 4.340277777777778 * s0_t059
-                    + 26.90271995210907 * s0_t065 + dx * dx * dx * dx * dx * dx * s0_t137
+                    + 26.90271995210907 * s0_t065 + dx * dx * dx * dx * dx * dx * s0_t139
                     + 39.0625 * s0_t014
                     + 156.25
                         * (s0_t009 * s0_t009 * s0_t009 * s0_t009 - s0_t029 - s0_t087)
                     + s1_t12
                     + s0_t001
-                        * (s0_t011 * s0_t148 + s0_t010 * (s0_t147 + 2441406.25 * s0_t028)
-                            + s0_t177) + s0_t017 * (s0_t011 * s0_t170 + s0_t178));
+                        * (s0_t011 * s0_t150 + s0_t010 * (s0_t149 + 2441406.25 * s0_t028)
+                            + s0_t177) + s0_t017 * (s0_t011 * s0_t172 + s0_t178));
         // dd3_: derivatives along dl
         let s2_t00 = s0_t013 * s0_t014;
-        let s2_t01 = 68.95095009934921 * s0_t105 + 16556845.77094184 * s0_t106
+        let s2_t01 = 488281.25 * s2_t00 + dx * s0_t111;
+        let s2_t02 = 68.95095009934921 * s0_t105 + 16556845.77094184 * s0_t106
             + 1017782354.280386 * s0_t107;
-        let s2_t02 = 5.558780742014517 * s0_t056 + 67816.84027777778 * s0_t062
+        let s2_t03 = 5.558780742014517 * s0_t056 + 67816.84027777778 * s0_t062
             + 1323779.1634414792 * s0_t068 - 1.389695185503629 * s0_t091
             - 16954.210069444445 * s0_t094 - 330944.7908603698 * s0_t096;
-        let s2_t03 = 0.19729187579645327 * s0_t033 * s0_t051
+        let s2_t04 = 0.19729187579645327 * s0_t033 * s0_t051
             - 0.09864593789822663 * s0_t032 * s0_t034 * s0_t050
             - 271.2673611111111 * s0_t037 * s0_t039 * s0_t057
             + 542.5347222222222 * s0_t038 * s0_t058
             - 2983.8423262843216 * s0_t042 * s0_t044 * s0_t063
             + 5967.684652568645 * s0_t043 * s0_t064;
-        let s2_t04 = 488281.25 * s2_t00 + dx * s0_t173;
         let s2_t05 = 62.5 * s0_t008 + s0_t022 * s0_t084;
-        let s2_t06 = s0_t020 + s0_t149;
-        let s2_t07 = s0_t013 * s0_t138 + dx * (s0_t002 * s0_t138 + s2_t06);
-        let s2_t08 = s0_t015 * s0_t138 + dy * (s0_t001 * s0_t138 + s2_t06);
+        let s2_t06 = s0_t020 + s0_t151;
+        let s2_t07 = s0_t013 * s0_t140 + dx * (s0_t002 * s0_t140 + s2_t06);
+        let s2_t08 = s0_t015 * s0_t140 + dy * (s0_t001 * s0_t140 + s2_t06);
         let s2_t09 = ((0.0035011350565679043 * s0_t053 - 78.125 * s0_t087)
             + (2.170138888888889 * s0_t059 - 0.014004540226271617 * s0_t092))
             + ((13.451359976054535 * s0_t065 - 8.680555555555555 * s0_t095)
                 + (39.0625 * s0_t029 - 53.80543990421814 * s0_t097));
         let s2_t10 = s0_t186 - 0.34742379637590726 * s0_t091
             - 4238.552517361111 * s0_t094 - 82736.19771509245 * s0_t096
-            - 305175.78125 * s0_t123;
+            - 305175.78125 * s0_t125;
         let s2_t11 = s0_t000 * s0_t022;
         let s2_t12 = dy * s0_t013 * s0_t084 + dx * (s0_t015 * s0_t084 + dy * s0_t108);
-        let s2_t13 = 1.8191888051006957 * s0_t064 + s0_t141;
-        let s2_t14 = s0_t001 * s0_t108 + s2_t05 + 3814697265.625 * s0_t161;
+        let s2_t13 = 1.8191888051006957 * s0_t064 + s0_t143;
+        let s2_t14 = s0_t001 * s0_t108 + s2_t05 + 3814697265.625 * s0_t163;
         let s2_t15 = s0_t016 * s0_t084 - 488281.25 * s0_t048 + s2_t05
             + s0_t002 * (s0_t019 + 1953125.0 * s0_t087);
         let s2_t16 = (0.01 * s2_t12 * s0_t204
@@ -3057,33 +3011,33 @@ pub mod f64 {
                     + s0_t001
                         * (0.0070022701131358086 * s0_t053 + 4.340277777777778 * s0_t059
                             + 26.90271995210907 * s0_t065))
-            + 0.01 * (s0_t009 * s0_t182 + s2_t04 * s0_t206);
+            + 0.01 * (s0_t009 * s0_t182 + s2_t01 * s0_t206);
         let dd3_0_1 = s0_t000
             * (0.0009940964175919993 * s0_t033 * s0_t034
                 + 0.1388888888888889 * s0_t038 * s0_t039
-                + 0.48511701469351887 * s0_t043 * s0_t044 + s0_t001 * s2_t03)
+                + 0.48511701469351887 * s0_t043 * s0_t044 + s0_t001 * s2_t04)
             + dx * s2_t13
             + 0.005
-                * (s0_t183 * s2_t12 + s0_t009 * s0_t203 + s2_t04 * s0_t190
+                * (s0_t183 * s2_t12 + s0_t009 * s0_t203 + s2_t01 * s0_t190
                     + s0_t182 * s2_t14 + s2_t07 * s0_t206);
-        let dd3_0_2 = dy * (dx * s0_t000 * s2_t03 + s2_t13)
+        let dd3_0_2 = dy * (dx * s0_t000 * s2_t04 + s2_t13)
             + 0.005
-                * (s0_t182 * s2_t12 + s0_t009 * s0_t204 + s2_t04 * s0_t181
+                * (s0_t182 * s2_t12 + s0_t009 * s0_t204 + s2_t01 * s0_t181
                     + s0_t183 * s2_t15 + s2_t08 * s0_t206);
         let dd3_0_3 = 0.625 * dx * s0_t046
             + s0_t009
                 * (2441.40625 * s2_t00 + dx * (2441.40625 * s0_t048 - 0.3125 * s0_t008)
                     + 0.005 * s0_t195);
-        let dd3_1_1 = s0_t000 * (s0_t001 * s2_t02 + s0_t017 * s2_t01)
+        let dd3_1_1 = s0_t000 * (s0_t001 * s2_t03 + s0_t017 * s2_t02)
             + 0.01 * (s2_t07 * s0_t190 + s0_t203 * s2_t14) + s2_t16;
         let dd3_1_2 = s0_t000
-            * (dy * s0_t013 * s2_t01 + dx * (s0_t015 * s2_t01 + dy * s2_t02))
+            * (dy * s0_t013 * s2_t02 + dx * (s0_t015 * s2_t02 + dy * s2_t03))
             + 0.005
                 * (s2_t12 * (s0_t203 + s0_t205) + s2_t08 * s0_t190 + s2_t07 * s0_t181
                     + s0_t204 * (s2_t14 + s2_t15));
         let dd3_1_3 = s0_t013 * s2_t10 + dx * (s2_t09 + s0_t002 * s2_t10)
             + 0.005 * (s2_t12 * s0_t196 + s0_t195 * s2_t14);
-        let dd3_2_2 = s0_t000 * (s0_t002 * s2_t02 + s0_t016 * s2_t01) + s2_t16
+        let dd3_2_2 = s0_t000 * (s0_t002 * s2_t03 + s0_t016 * s2_t02) + s2_t16
             + 0.01 * (s2_t08 * s0_t181 + s0_t205 * s2_t15);
         let dd3_2_3 = s0_t015 * s2_t10 + dy * (s2_t09 + s0_t001 * s2_t10)
             + 0.005 * (s2_t12 * s0_t195 + s0_t196 * s2_t15);
@@ -3188,11 +3142,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (1174 ops for this part; the Lagrangian terms would take 2440).
+    /// Computed by symbolic recursive Newton-Euler passes (1172 ops for this part; the Lagrangian terms would take 2438).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 1174 (371 add, 775 mul, 3 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 1172 (370 add, 774 mul, 3 div, 0 trig, 1 sqrt, 24 special).
     ///
     /// # Arguments
     ///
@@ -3293,10 +3247,10 @@ pub mod f64 {
                     + s1_t01 * (s2_t2 * id_soft_wx - 61035156.25 * s3_t14));
         let s4_t00 = dl + 0.06;
         let s4_t01 = 62.5 * s2_t0;
-        let s4_t02 = sphj2(62.5 * s1_t02);
-        let s4_t03 = s3_t00 * s3_t00;
-        let s4_t04 = q1_d * q1_d;
-        let s4_t05 = -62.5 * s2_t0;
+        let s4_t02 = -62.5 * s2_t0;
+        let s4_t03 = sphj2(62.5 * s1_t02);
+        let s4_t04 = s3_t00 * s3_t00;
+        let s4_t05 = q1_d * q1_d;
         let s4_t06 = dy * dy_d;
         let s4_t07 = s1_t00 * dx_d;
         let s4_t08 = dx * dx_d;
@@ -3306,7 +3260,7 @@ pub mod f64 {
         let s4_t12 = 125.0 * s2_t0;
         let s4_t13 = -125.0 * s2_t0;
         let s4_t14 = -31250.0 * s2_t1;
-        let s4_t15 = 1907348632.8125 * s4_t03;
+        let s4_t15 = 1907348632.8125 * s4_t04;
         let s4_t16 = 244140625.0 * s3_t05;
         let s4_t17 = q1_d * dx_d;
         let s4_t18 = s4_t01 * dl_dd;
@@ -3326,28 +3280,28 @@ pub mod f64 {
                         * (s3_t00
                             * (dx * (488281.25 * s4_t19 - 1464843.75 * s3_t06)
                                 - 488281.25 * s1_t00 * dx_dd - 976562.5 * dx_d * s4_t06)
-                            + s4_t02
+                            + s4_t03
                                 * (s4_t06 * s4_t22
                                     + 1907348632.8125 * (s4_t20 + dx * s4_t10)))
-                    + dx * (s4_t10 * s4_t15 + s4_t04 * s4_t05 + s4_t14 * s4_t17)
-                    + dy * dy_d * (q1_d * s4_t14 + s4_t03 * s4_t22));
+                    + dx * (s4_t10 * s4_t15 + s4_t02 * s4_t05 + s4_t14 * s4_t17)
+                    + dy * dy_d * (q1_d * s4_t14 + s4_t04 * s4_t22));
         let id_soft_uy = dy * s4_t18
             + dl_d
                 * (dy_d * s4_t12 + s1_t03 * s3_t00 * 976562.5 * (-s4_t09 - dy * s4_t08))
             + s4_t00
-                * (s4_t03 * s4_t21 + s4_t01 * dy_dd
+                * (s4_t04 * s4_t21 + s4_t01 * dy_dd
                     + s1_t03
                         * (s3_t00
                             * (dy
                                 * (488281.25 * (s4_t11 - dx * dx_dd) - 1464843.75 * s3_t07)
                                 - 488281.25 * s1_t01 * dy_dd - 976562.5 * dy_d * s4_t08)
-                            + s4_t02 * s4_t21)) + 9.81;
+                            + s4_t03 * s4_t21)) + 9.81;
         let id_soft_uz = id_knuckle_az + s1_t04 * dl_dd
             + dl_d * (dx * (dx_d * s4_t14 + q1_d * s4_t13) + s4_t06 * s4_t14)
             + s4_t00
-                * (s4_t10 * s4_t16 - s1_t04 * s4_t04 + s4_t13 * s4_t17
+                * (s4_t10 * s4_t16 - s1_t04 * s4_t05 + s4_t13 * s4_t17
                     + dx
-                        * (q1_dd * s4_t05 - 15625.0 * s2_t1 * dx_dd
+                        * (s4_t02 * q1_dd - 15625.0 * s2_t1 * dx_dd
                             + dy * dy_d * (488281250.0 * dx_d * s3_t05 + q1_d * s4_t23))
                     + s1_t00 * (s3_t06 * s4_t16 + s4_t17 * s4_t23)
                     + s2_t1 * 15625.0 * (s4_t11 + s4_t19));
@@ -3375,27 +3329,27 @@ pub mod f64 {
         let s7_t11 = sphj2(s7_t01);
         let s7_t12 = 0.7938540862036443 * s7_t04;
         let s7_t13 = dx_d * dy_d;
-        let s7_t14 = dx * s7_t13;
-        let s7_t15 = -44.73433879164 * s7_t07;
-        let s7_t16 = dl_dd * s7_t12;
-        let s7_t17 = -0.7938540862036443 * s7_t04;
-        let s7_t18 = 7817.035418457918 * s1_t01 * s7_t14
+        let s7_t14 = -0.7938540862036443 * s7_t04;
+        let s7_t15 = dx * s7_t13;
+        let s7_t16 = -44.73433879164 * s7_t07;
+        let s7_t17 = -1.5877081724072886 * s7_t04;
+        let s7_t18 = dl_dd * s7_t12;
+        let s7_t19 = 7817.035418457918 * s1_t01 * s7_t15
             + 3908.517709228959 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
-        let s7_t19 = 1.5877081724072886 * s7_t04;
-        let s7_t20 = 4439.067205420201 * s7_t11;
-        let s7_t21 = -1.5877081724072886 * s7_t04;
+        let s7_t20 = 1.5877081724072886 * s7_t04;
+        let s7_t21 = 4439.067205420201 * s7_t11;
         let s7_t22 = 3908.517709228959 * s7_t09;
         let s7_t23 = 157.55107754555578 * s7_t03 * s7_t06;
-        let id_knuckle_m1_ux = id_knuckle_ax + dx * s7_t16
+        let id_knuckle_m1_ux = id_knuckle_ax + dx * s7_t18
             + dl_d
                 * (0.2254033307585166 * s7_t05 * q1_d
                     + s7_t03 * s7_t06 * 157.55107754555578 * (-s4_t07 - dx * s4_t06)
-                    + dx_d * s7_t19)
+                    + dx_d * s7_t20)
             + s4_t00
                 * (dx * dx * dx * s3_t06 * s7_t22 + dx_dd * s7_t12 + s7_t08 * q1_dd
-                    + dx * (s4_t10 * s7_t22 + s4_t04 * s7_t17 + s7_t15 * s4_t17)
+                    + dx * (s4_t10 * s7_t22 + s4_t05 * s7_t14 + s7_t16 * s4_t17)
                     + dy * dy_d
-                        * (7817.035418457918 * s1_t00 * s7_t09 * dx_d + q1_d * s7_t15)
+                        * (7817.035418457918 * s1_t00 * s7_t09 * dx_d + q1_d * s7_t16)
                     + s7_t03
                         * (s7_t06
                             * (dx
@@ -3405,29 +3359,29 @@ pub mod f64 {
                             + s7_t10
                                 * (3908.517709228959 * (s4_t20 + dx * s4_t10)
                                     + 7817.035418457918 * s7_t00 * s7_t13)));
-        let id_knuckle_m1_uy = dy * s7_t16
+        let id_knuckle_m1_uy = dy * s7_t18
             + s4_t00
-                * (s7_t09 * s7_t18 + dy_dd * s7_t12
+                * (s7_t09 * s7_t19 + dy_dd * s7_t12
                     + s7_t03
                         * (s7_t06
                             * (dy
                                 * (78.77553877277789 * (s4_t11 - dx * dx_dd)
                                     - 236.32661631833366 * s3_t07)
                                 - 78.77553877277789 * s1_t01 * dy_dd
-                                - 157.55107754555578 * s7_t14) + s7_t10 * s7_t18))
+                                - 157.55107754555578 * s7_t15) + s7_t10 * s7_t19))
             + dl_d
                 * (s7_t03 * s7_t06 * 157.55107754555578 * (-s4_t09 - dy * s4_t08)
-                    + dy_d * s7_t19) + 9.81;
+                    + dy_d * s7_t20) + 9.81;
         let id_knuckle_m1_uz = id_knuckle_az + s7_t08 * dl_dd
-            + dl_d * (dy * dy_d * s7_t15 + dx * (dx_d * s7_t15 + q1_d * s7_t21))
+            + dl_d * (dy * dy_d * s7_t16 + dx * (dx_d * s7_t16 + q1_d * s7_t17))
             + s4_t00
-                * (s4_t10 * s7_t20 - 0.1127016653792583 * s7_t05 * s4_t04
-                    + s4_t17 * s7_t21
+                * (s4_t10 * s7_t21 - 0.1127016653792583 * s7_t05 * s4_t05
+                    + s7_t17 * s4_t17
                     + dx
-                        * (q1_dd * s7_t17 - 22.36716939582 * s7_t07 * dx_dd
+                        * (q1_dd * s7_t14 - 22.36716939582 * s7_t07 * dx_dd
                             + dy * dy_d
                                 * (8878.134410840403 * dx_d * s7_t11 + q1_d * s7_t23))
-                    + s1_t00 * (s3_t06 * s7_t20 + s4_t17 * s7_t23)
+                    + s1_t00 * (s3_t06 * s7_t21 + s4_t17 * s7_t23)
                     + s7_t07 * 22.36716939582 * (s4_t11 + s4_t19));
         let s8_t00 = 62.5 * s1_t02;
         let s8_t01 = 31.25 * s1_t02;
@@ -3441,25 +3395,25 @@ pub mod f64 {
         let s8_t09 = sphj2(s8_t01);
         let s8_t10 = sphj2(s8_t00);
         let s8_t11 = 15.625 * s8_t03;
-        let s8_t12 = -3906.25 * s8_t06;
-        let s8_t13 = 31.25 * s8_t03;
-        let s8_t14 = -31.25 * s8_t03;
-        let s8_t15 = dl_dd * s8_t11;
-        let s8_t16 = -15.625 * s8_t03;
-        let s8_t17 = 59604644.775390625 * s1_t01 * s7_t14
+        let s8_t12 = -15.625 * s8_t03;
+        let s8_t13 = -3906.25 * s8_t06;
+        let s8_t14 = 31.25 * s8_t03;
+        let s8_t15 = -31.25 * s8_t03;
+        let s8_t16 = dl_dd * s8_t11;
+        let s8_t17 = 59604644.775390625 * s1_t01 * s7_t15
             + 29802322.387695313 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
         let s8_t18 = 7629394.53125 * s8_t10;
         let s8_t19 = 29802322.387695313 * s8_t08;
         let s8_t20 = 61035.15625 * s8_t02 * s8_t05;
-        let id_knuckle_m2_ux = id_knuckle_ax + dx * s8_t15
+        let id_knuckle_m2_ux = id_knuckle_ax + dx * s8_t16
             + dl_d
-                * (s8_t04 * q1_d + dx_d * s8_t13
+                * (s8_t04 * q1_d + dx_d * s8_t14
                     + s8_t02 * s8_t05 * 61035.15625 * (-s4_t07 - dx * s4_t06))
             + s4_t00
                 * (dx * dx * dx * s3_t06 * s8_t19 + dx_dd * s8_t11 + s8_t07 * q1_dd
-                    + dx * (s4_t10 * s8_t19 + s4_t04 * s8_t16 + s8_t12 * s4_t17)
+                    + dx * (s4_t10 * s8_t19 + s4_t05 * s8_t12 + s8_t13 * s4_t17)
                     + dy * dy_d
-                        * (59604644.775390625 * s1_t00 * s8_t08 * dx_d + q1_d * s8_t12)
+                        * (59604644.775390625 * s1_t00 * s8_t08 * dx_d + q1_d * s8_t13)
                     + s8_t02
                         * (s8_t05
                             * (dx * (30517.578125 * s4_t19 - 91552.734375 * s3_t06)
@@ -3467,7 +3421,7 @@ pub mod f64 {
                             + s8_t09
                                 * (29802322.387695313 * (s4_t20 + dx * s4_t10)
                                     + 59604644.775390625 * s7_t00 * s7_t13)));
-        let id_knuckle_m2_uy = dy * s8_t15
+        let id_knuckle_m2_uy = dy * s8_t16
             + s4_t00
                 * (s8_t08 * s8_t17 + dy_dd * s8_t11
                     + s8_t02
@@ -3475,16 +3429,16 @@ pub mod f64 {
                             * (dy
                                 * (30517.578125 * (s4_t11 - dx * dx_dd)
                                     - 91552.734375 * s3_t07) - 30517.578125 * s1_t01 * dy_dd
-                                - 61035.15625 * s7_t14) + s8_t09 * s8_t17))
+                                - 61035.15625 * s7_t15) + s8_t09 * s8_t17))
             + dl_d
-                * (dy_d * s8_t13
+                * (dy_d * s8_t14
                     + s8_t02 * s8_t05 * 61035.15625 * (-s4_t09 - dy * s4_t08)) + 9.81;
         let id_knuckle_m2_uz = id_knuckle_az + s8_t07 * dl_dd
-            + dl_d * (dx * (dx_d * s8_t12 + q1_d * s8_t14) + dy * dy_d * s8_t12)
+            + dl_d * (dx * (dx_d * s8_t13 + q1_d * s8_t15) + dy * dy_d * s8_t13)
             + s4_t00
-                * (s4_t10 * s8_t18 - 0.5 * s8_t04 * s4_t04 + s8_t14 * s4_t17
+                * (s4_t10 * s8_t18 - 0.5 * s8_t04 * s4_t05 + s8_t15 * s4_t17
                     + dx
-                        * (q1_dd * s8_t16 - 1953.125 * s8_t06 * dx_dd
+                        * (q1_dd * s8_t12 - 1953.125 * s8_t06 * dx_dd
                             + dy * dy_d
                                 * (15258789.0625 * dx_d * s8_t10 + q1_d * s8_t20))
                     + s1_t00 * (s3_t06 * s8_t18 + s4_t17 * s8_t20)
@@ -3501,26 +3455,26 @@ pub mod f64 {
         let s9_t09 = sphj2(s9_t01);
         let s9_t10 = sphj2(s9_t00);
         let s9_t11 = 49.206145913796355 * s9_t03;
-        let s9_t12 = -21830.26566120836 * s9_t06;
-        let s9_t13 = dl_dd * s9_t11;
-        let s9_t14 = -49.206145913796355 * s9_t03;
-        let s9_t15 = 1861564448.5895813 * s1_t01 * s7_t14
+        let s9_t12 = -49.206145913796355 * s9_t03;
+        let s9_t13 = -21830.26566120836 * s9_t06;
+        let s9_t14 = -98.41229182759271 * s9_t03;
+        let s9_t15 = dl_dd * s9_t11;
+        let s9_t16 = 1861564448.5895813 * s1_t01 * s7_t15
             + 930782224.2947906 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
-        let s9_t16 = 98.41229182759271 * s9_t03;
-        let s9_t17 = 134272904.68279457 * s9_t10;
-        let s9_t18 = -98.41229182759271 * s9_t03;
+        let s9_t17 = 98.41229182759271 * s9_t03;
+        let s9_t18 = 134272904.68279457 * s9_t10;
         let s9_t19 = 930782224.2947906 * s9_t08;
         let s9_t20 = 605311.1989224544 * s9_t02 * s9_t05;
-        let id_knuckle_m3_ux = id_knuckle_ax + dx * s9_t13
+        let id_knuckle_m3_ux = id_knuckle_ax + dx * s9_t15
             + dl_d
                 * (1.7745966692414834 * s9_t04 * q1_d
                     + s9_t02 * s9_t05 * 605311.1989224544 * (-s4_t07 - dx * s4_t06)
-                    + dx_d * s9_t16)
+                    + dx_d * s9_t17)
             + s4_t00
                 * (dx * dx * dx * s3_t06 * s9_t19 + dx_dd * s9_t11 + s9_t07 * q1_dd
-                    + dx * (s4_t10 * s9_t19 + s4_t04 * s9_t14 + s9_t12 * s4_t17)
+                    + dx * (s4_t10 * s9_t19 + s4_t05 * s9_t12 + s9_t13 * s4_t17)
                     + dy * dy_d
-                        * (1861564448.5895813 * s1_t00 * s9_t08 * dx_d + q1_d * s9_t12)
+                        * (1861564448.5895813 * s1_t00 * s9_t08 * dx_d + q1_d * s9_t13)
                     + s9_t02
                         * (s9_t05
                             * (dx
@@ -3530,142 +3484,140 @@ pub mod f64 {
                             + s9_t09
                                 * (930782224.2947906 * (s4_t20 + dx * s4_t10)
                                     + 1861564448.5895813 * s7_t00 * s7_t13)));
-        let id_knuckle_m3_uy = dy * s9_t13
+        let id_knuckle_m3_uy = dy * s9_t15
             + s4_t00
-                * (s9_t08 * s9_t15 + dy_dd * s9_t11
+                * (s9_t08 * s9_t16 + dy_dd * s9_t11
                     + s9_t02
                         * (s9_t05
                             * (dy
                                 * (302655.5994612272 * (s4_t11 - dx * dx_dd)
                                     - 907966.7983836816 * s3_t07)
                                 - 302655.5994612272 * s1_t01 * dy_dd
-                                - 605311.1989224544 * s7_t14) + s9_t09 * s9_t15))
+                                - 605311.1989224544 * s7_t15) + s9_t09 * s9_t16))
             + dl_d
                 * (s9_t02 * s9_t05 * 605311.1989224544 * (-s4_t09 - dy * s4_t08)
-                    + dy_d * s9_t16) + 9.81;
+                    + dy_d * s9_t17) + 9.81;
         let id_knuckle_m3_uz = id_knuckle_az + s9_t07 * dl_dd
-            + dl_d * (dy * dy_d * s9_t12 + dx * (dx_d * s9_t12 + q1_d * s9_t18))
+            + dl_d * (dy * dy_d * s9_t13 + dx * (dx_d * s9_t13 + q1_d * s9_t14))
             + s4_t00
-                * (s4_t10 * s9_t17 - 0.8872983346207417 * s9_t04 * s4_t04
-                    + s4_t17 * s9_t18
+                * (s4_t10 * s9_t18 - 0.8872983346207417 * s9_t04 * s4_t05
+                    + s9_t14 * s4_t17
                     + dx
-                        * (q1_dd * s9_t14 - 10915.13283060418 * s9_t06 * dx_dd
+                        * (q1_dd * s9_t12 - 10915.13283060418 * s9_t06 * dx_dd
                             + dy * dy_d
                                 * (268545809.36558914 * dx_d * s9_t10 + q1_d * s9_t20))
-                    + s1_t00 * (s3_t06 * s9_t17 + s4_t17 * s9_t20)
+                    + s1_t00 * (s3_t06 * s9_t18 + s4_t17 * s9_t20)
                     + s9_t06 * 10915.13283060418 * (s4_t11 + s4_t19));
-        let id_knuckle_m3_fbx = 0.005555555555555552 * id_knuckle_m3_ux;
-        let id_knuckle_m3_fby = 0.005555555555555552 * id_knuckle_m3_uy;
-        let id_knuckle_m3_fbz = 0.005555555555555552 * id_knuckle_m3_uz;
-        let id_knuckle_m2_fbx = 0.008888888888888889 * id_knuckle_m2_ux;
-        let id_knuckle_m2_fby = 0.008888888888888889 * id_knuckle_m2_uy;
-        let id_knuckle_m2_fbz = 0.008888888888888889 * id_knuckle_m2_uz;
-        let id_knuckle_m1_fbx = 0.005555555555555552 * id_knuckle_m1_ux;
-        let id_knuckle_m1_fby = 0.005555555555555552 * id_knuckle_m1_uy;
-        let id_knuckle_m1_fbz = 0.005555555555555552 * id_knuckle_m1_uz;
-        let id_tip_fbx = 0.005 * id_tip_ux;
-        let id_tip_fby = 0.005 * id_tip_uy;
-        let id_tip_fbz = 0.005 * id_tip_uz;
+        let id_knuckle_m3_fx = 0.005555555555555552 * id_knuckle_m3_ux;
+        let id_knuckle_m3_fy = 0.005555555555555552 * id_knuckle_m3_uy;
+        let id_knuckle_m3_fz = 0.005555555555555552 * id_knuckle_m3_uz;
+        let id_knuckle_m2_fx = 0.008888888888888889 * id_knuckle_m2_ux;
+        let id_knuckle_m2_fy = 0.008888888888888889 * id_knuckle_m2_uy;
+        let id_knuckle_m2_fz = 0.008888888888888889 * id_knuckle_m2_uz;
+        let id_knuckle_m1_fx = 0.005555555555555552 * id_knuckle_m1_ux;
+        let id_knuckle_m1_fy = 0.005555555555555552 * id_knuckle_m1_uy;
+        let id_knuckle_m1_fz = 0.005555555555555552 * id_knuckle_m1_uz;
+        let id_tip_fx = 0.005 * id_tip_ux;
+        let id_tip_fy = 0.005 * id_tip_uy;
+        let id_tip_fz = 0.005 * id_tip_uz;
         let id_tip_nx = 1e-8 * id_soft_dwx;
         let id_tip_ny = 1e-8 * id_soft_dwy;
         let id_tip_nz = 1e-8 * id_soft_dwz;
-        let id_soft_nx = id_tip_nx - 0.015 * id_tip_fby;
-        let id_soft_ny = id_tip_ny + 0.015 * id_tip_fbx;
-        let id_soft_rfx = id_soft_r00 * id_tip_fbx + id_soft_r01 * id_tip_fby
-            + id_soft_r02 * id_tip_fbz;
-        let id_soft_rfz = id_soft_r20 * id_tip_fbx + id_soft_r21 * id_tip_fby
-            + id_soft_r22 * id_tip_fbz;
-        let id_knuckle_fbz = 0.01 * id_knuckle_az + 0.00015 * q1_dd;
-        let id_knuckle_fz = id_knuckle_m3_fbz + id_knuckle_m2_fbz + id_knuckle_m1_fbz
-            + id_soft_rfz + id_knuckle_fbz;
+        let id_soft_nx = id_tip_nx - 0.015 * id_tip_fy;
+        let id_soft_ny = id_tip_ny + 0.015 * id_tip_fx;
+        let id_soft_rfx = id_soft_r00 * id_tip_fx + id_soft_r01 * id_tip_fy
+            + id_soft_r02 * id_tip_fz;
+        let id_soft_rfz = id_soft_r20 * id_tip_fx + id_soft_r21 * id_tip_fy
+            + id_soft_r22 * id_tip_fz;
+        let id_knuckle_fz = id_soft_rfz + id_knuckle_m3_fz + id_knuckle_m2_fz
+            + id_knuckle_m1_fz - 0.00015 * q1_dd;
         let id_knuckle_ny = id_soft_r10 * id_soft_nx + id_soft_r11 * id_soft_ny
-            + id_soft_r12 * id_tip_nz + 7.5e-7 * q1_dd + 0.015 * id_knuckle_fbz
+            + id_soft_r12 * id_tip_nz - 6e-6 * q1_dd - 0.00015 * id_knuckle_az
             + s4_t00
-                * (0.8872983346207417 * s9_t04 * id_knuckle_m3_fbx
-                    + 0.5 * s8_t04 * id_knuckle_m2_fbx
-                    + 0.1127016653792583 * s7_t05 * id_knuckle_m1_fbx
-                    + s1_t04 * id_soft_rfx
+                * (s1_t04 * id_soft_rfx + 0.8872983346207417 * s9_t04 * id_knuckle_m3_fx
+                    + 0.5 * s8_t04 * id_knuckle_m2_fx
+                    + 0.1127016653792583 * s7_t05 * id_knuckle_m1_fx
                     + dx
-                        * (-49.206145913796355 * s9_t03 * id_knuckle_m3_fbz
-                            - 15.625 * s8_t03 * id_knuckle_m2_fbz
-                            - 0.7938540862036443 * s7_t04 * id_knuckle_m1_fbz
-                            - 62.5 * s2_t0 * id_soft_rfz));
+                        * (-62.5 * s2_t0 * id_soft_rfz
+                            - 49.206145913796355 * s9_t03 * id_knuckle_m3_fz
+                            - 15.625 * s8_t03 * id_knuckle_m2_fz
+                            - 0.7938540862036443 * s7_t04 * id_knuckle_m1_fz));
         // outputs
-        let s19_t00 = 7812.5 * s2_t0;
-        let s19_t01 = dx * dx * dx;
-        let s19_t02 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
-        let s19_t03 = dy * dy * dy;
-        let s19_t04 = -78.77553877277789 * s7_t03 * s7_t06;
-        let s19_t05 = -30517.578125 * s8_t02 * s8_t05;
-        let s19_t06 = -302655.5994612272 * s9_t02 * s9_t05;
-        let s19_t07 = -488281.25 * s19_t02;
-        let s19_t08 = 122070312.5 * s2_t1;
-        let s19_t09 = s1_t04 * s19_t00 - 15625.0 * s2_t1;
-        let s19_t10 = 1953125.0 * s1_t04 * s2_t1;
-        let s19_t11 = s19_t10 + 488281.25 * (-s1_t03 * s3_t00 - s19_t02);
-        let s19_t12 = -488281.25 * s1_t03;
-        let s19_t13 = 3814697265.625 * s1_t03 * s1_t03 * s1_t03;
-        let s19_t14 = -61035156.25 * s1_t03 * s1_t04;
-        let s19_t15 = s2_t0 * s19_t08 + s3_t00 * s19_t14;
-        let s19_t16 = s19_t07 + s19_t10;
-        let s19_t17 = s4_t01 - 125.0 * s1_t04 * s1_t04;
-        let s19_t18 = id_tip_fby * s19_t13;
-        let s19_t19 = id_tip_fbx * s19_t13;
-        let s19_t20 = id_tip_fbz * s19_t14;
-        let s19_t21 = id_tip_fbz * s19_t08;
-        let s19_t22 = id_knuckle_m1_fby * s19_t04
-            + (id_knuckle_m3_fby * s19_t06 + id_knuckle_m2_fby * s19_t05);
-        let s19_t23 = (-10915.13283060418 * s9_t06 * id_knuckle_m3_fbz
-            - 1953.125 * s8_t06 * id_knuckle_m2_fbz)
-            - 22.36716939582 * s7_t07 * id_knuckle_m1_fbz;
-        let s19_t24 = id_knuckle_m1_fbx * s19_t04
-            + (id_knuckle_m3_fbx * s19_t06 + id_knuckle_m2_fbx * s19_t05);
-        let s19_t25 = s7_t12 * id_knuckle_m1_fbx
-            + (s9_t11 * id_knuckle_m3_fbx + s8_t11 * id_knuckle_m2_fbx);
-        let s19_t26 = s7_t12 * id_knuckle_m1_fby
-            + (s9_t11 * id_knuckle_m3_fby + s8_t11 * id_knuckle_m2_fby);
+        let s17_t00 = 7812.5 * s2_t0;
+        let s17_t01 = dx * dx * dx;
+        let s17_t02 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
+        let s17_t03 = dy * dy * dy;
+        let s17_t04 = -78.77553877277789 * s7_t03 * s7_t06;
+        let s17_t05 = -30517.578125 * s8_t02 * s8_t05;
+        let s17_t06 = -302655.5994612272 * s9_t02 * s9_t05;
+        let s17_t07 = -488281.25 * s17_t02;
+        let s17_t08 = 122070312.5 * s2_t1;
+        let s17_t09 = s1_t04 * s17_t00 - 15625.0 * s2_t1;
+        let s17_t10 = 1953125.0 * s1_t04 * s2_t1;
+        let s17_t11 = s17_t10 + 488281.25 * (-s1_t03 * s3_t00 - s17_t02);
+        let s17_t12 = -488281.25 * s1_t03;
+        let s17_t13 = 3814697265.625 * s1_t03 * s1_t03 * s1_t03;
+        let s17_t14 = -61035156.25 * s1_t03 * s1_t04;
+        let s17_t15 = s2_t0 * s17_t08 + s3_t00 * s17_t14;
+        let s17_t16 = s17_t07 + s17_t10;
+        let s17_t17 = s4_t01 - 125.0 * s1_t04 * s1_t04;
+        let s17_t18 = id_tip_fy * s17_t13;
+        let s17_t19 = id_tip_fx * s17_t13;
+        let s17_t20 = id_tip_fz * s17_t14;
+        let s17_t21 = id_tip_fz * s17_t08;
+        let s17_t22 = id_knuckle_m1_fy * s17_t04
+            + (id_knuckle_m3_fy * s17_t06 + id_knuckle_m2_fy * s17_t05);
+        let s17_t23 = (-10915.13283060418 * s9_t06 * id_knuckle_m3_fz
+            - 1953.125 * s8_t06 * id_knuckle_m2_fz)
+            - 22.36716939582 * s7_t07 * id_knuckle_m1_fz;
+        let s17_t24 = id_knuckle_m1_fx * s17_t04
+            + (id_knuckle_m3_fx * s17_t06 + id_knuckle_m2_fx * s17_t05);
+        let s17_t25 = s7_t12 * id_knuckle_m1_fx
+            + (s9_t11 * id_knuckle_m3_fx + s8_t11 * id_knuckle_m2_fx);
+        let s17_t26 = s7_t12 * id_knuckle_m1_fy
+            + (s9_t11 * id_knuckle_m3_fy + s8_t11 * id_knuckle_m2_fy);
         [
             id_knuckle_ny - 0.03 * id_knuckle_fz,
             50.0 * dx / s4_t00 + 0.0001 * dx_d + (s1_t01 * s2_t2 + 125.0) * id_soft_ny
-                + dy * (dx * s2_t2 * id_soft_nx + s19_t00 * id_tip_nz)
+                + dy * (dx * s2_t2 * id_soft_nx + s17_t00 * id_tip_nz)
                 + s4_t00
                     * (s3_t00
-                        * (dx * dx * dx * dx * s19_t19
-                            + s19_t01 * (dy * s19_t18 + s19_t20))
-                        + s2_t0 * (62.5 * id_tip_fbx + s19_t01 * s19_t21)
+                        * (dx * dx * dx * dx * s17_t19
+                            + s17_t01 * (dy * s17_t18 + s17_t20))
+                        + s2_t0 * (62.5 * id_tip_fx + s17_t01 * s17_t21)
                         + dx
-                            * (s3_t00 * s19_t03 * s19_t18
-                                + dy * (id_tip_fby * s19_t11 + s19_t22)
-                                + id_tip_fbz * (s19_t09 + s1_t01 * s19_t15) + s19_t23)
+                            * (s3_t00 * s17_t03 * s17_t18
+                                + dy * (id_tip_fy * s17_t11 + s17_t22)
+                                + id_tip_fz * (s17_t09 + s1_t01 * s17_t15) + s17_t23)
                         + s1_t00
-                            * (id_tip_fbx
-                                * (s3_t00 * (s19_t12 + s1_t01 * s19_t13) + s19_t16)
-                                + s19_t24) + s19_t25),
+                            * (id_tip_fx
+                                * (s3_t00 * (s17_t12 + s1_t01 * s17_t13) + s17_t16)
+                                + s17_t24) + s17_t25),
             50.0 * dy / s4_t00 + 0.0001 * dy_d
                 + dx * (dy * s2_t3 * id_soft_ny - 7812.5 * s2_t0 * id_tip_nz)
                 + s3_t03 * id_soft_nx
                 + s4_t00
                     * (s3_t00
-                        * (dy * dy * dy * dy * s19_t18
-                            + s19_t03 * (s19_t20 + dx * s19_t19))
-                        + s2_t0 * (62.5 * id_tip_fby + s19_t03 * s19_t21)
+                        * (dy * dy * dy * dy * s17_t18
+                            + s17_t03 * (s17_t20 + dx * s17_t19))
+                        + s2_t0 * (62.5 * id_tip_fy + s17_t03 * s17_t21)
                         + dy
-                            * (s3_t00 * s19_t01 * s19_t19 + s19_t23
-                                + dx * (id_tip_fbx * s19_t11 + s19_t24)
-                                + id_tip_fbz * (s19_t09 + s1_t00 * s19_t15))
+                            * (s3_t00 * s17_t01 * s17_t19 + s17_t23
+                                + dx * (id_tip_fx * s17_t11 + s17_t24)
+                                + id_tip_fz * (s17_t09 + s1_t00 * s17_t15))
                         + s1_t01
-                            * (s19_t22
-                                + id_tip_fby
-                                    * (s3_t00 * (s19_t12 + s1_t00 * s19_t13) + s19_t16))
-                        + s19_t26),
+                            * (s17_t22
+                                + id_tip_fy
+                                    * (s3_t00 * (s17_t12 + s1_t00 * s17_t13) + s17_t16))
+                        + s17_t26),
             200.0 * dl - 25.0 * (s1_t00 + s1_t01) / (s4_t00 * s4_t00)
-                + 0.8872983346207417 * s9_t04 * id_knuckle_m3_fbz
-                + 0.5 * s8_t04 * id_knuckle_m2_fbz
-                + 0.1127016653792583 * s7_t05 * id_knuckle_m1_fbz + s1_t04 * id_tip_fbz
+                + 0.8872983346207417 * s9_t04 * id_knuckle_m3_fz
+                + 0.5 * s8_t04 * id_knuckle_m2_fz
+                + 0.1127016653792583 * s7_t05 * id_knuckle_m1_fz + s1_t04 * id_tip_fz
                 + 0.0001 * dl_d
-                + s19_t02 * 488281.25 * (-s19_t01 * id_tip_fbx - s19_t03 * id_tip_fby)
-                + dx * (s19_t25 + id_tip_fbx * (s1_t01 * s19_t07 + s19_t17))
-                + dy * (s19_t26 + id_tip_fby * (s1_t00 * s19_t07 + s19_t17)),
+                + s17_t02 * 488281.25 * (-s17_t01 * id_tip_fx - s17_t03 * id_tip_fy)
+                + dx * (s17_t25 + id_tip_fx * (s1_t01 * s17_t07 + s17_t17))
+                + dy * (s17_t26 + id_tip_fy * (s1_t00 * s17_t07 + s17_t17)),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -3674,11 +3626,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (1010 ops for this part; the Lagrangian terms would take 2119). `D` is computed from the Lagrangian terms (565 ops for this part; symbolic recursive Newton-Euler passes would take 891).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (988 ops for this part; the Lagrangian terms would take 2115). `D` is computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 891).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 1589 (505 add, 1052 mul, 7 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 1545 (483 add, 1030 mul, 7 div, 0 trig, 1 sqrt, 24 special).
     ///
     /// # Arguments
     ///
@@ -3715,102 +3667,89 @@ pub mod f64 {
         let bi_soft_r22 = s1_t07 + s1_t08;
         let s2_t0 = s1_t03 * s1_t03;
         let s2_t1 = sphj1(125.0 * s1_t02);
-        let s2_t2 = 1953125.0 * s2_t1 - 976562.5 * s2_t0;
-        let s2_t3 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let bi_soft_wx = q1_d * bi_soft_r10 + (s1_t00 * s2_t3 - 125.0) * dy_d
-            + dx * dy * s2_t2 * dx_d;
-        let bi_soft_wy = q1_d * bi_soft_r11 + (s1_t01 * s2_t2 + 125.0) * dx_d
-            + dx * dy * s2_t3 * dy_d;
-        let bi_soft_wz = q1_d * bi_soft_r12 + s2_t0 * 7812.5 * (dy * dx_d - dx * dy_d);
+        let s2_t2 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
+        let bi_soft_wx = q1_d * bi_soft_r10 - (125.0 - s1_t00 * s2_t2) * dy_d
+            - dx * dy * s2_t2 * dx_d;
+        let bi_soft_wy = q1_d * bi_soft_r11 + dx * dy * s2_t2 * dy_d
+            + (125.0 - s1_t01 * s2_t2) * dx_d;
+        let bi_soft_wz = q1_d * bi_soft_r12 - s2_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
         let s3_t00 = sphj1(62.5 * s1_t02);
         let s3_t01 = dy * s2_t0;
         let s3_t02 = dx * s2_t0;
         let s3_t03 = s1_t03 * s3_t00;
-        let s3_t04 = sphj2(125.0 * s1_t02);
-        let s3_t05 = dx_d * dx_d;
-        let s3_t06 = dy_d * dy_d;
-        let s3_t07 = s3_t06 - s3_t05;
-        let s3_t08 = s1_t03 * s3_t00 * 7629394531.25 * (s3_t05 - s3_t06)
-            + s3_t04 * 30517578125.0 * s3_t07;
-        let s3_t09 = 7629394531.25 * s3_t03 - 30517578125.0 * s3_t04;
-        let s3_t10 = 30517578125.0 * s3_t04 - 7629394531.25 * s3_t03;
-        let s3_t11 = s3_t03 * dy_d;
-        let s3_t12 = s2_t2 * bi_soft_wz;
-        let bi_soft_dwx = dy * (s1_t00 * s3_t08 + s2_t2 * s3_t05 + dx * dy_d * s3_t12)
+        let s3_t04 = 125.0 - s1_t00 * s2_t2;
+        let s3_t05 = sphj2(125.0 * s1_t02);
+        let s3_t06 = dx_d * dx_d;
+        let s3_t07 = dy_d * dy_d;
+        let s3_t08 = s3_t06 - s3_t07;
+        let s3_t09 = 7629394531.25 * s3_t03 - 30517578125.0 * s3_t05;
+        let s3_t10 = s1_t03 * s3_t00 * 7629394531.25 * s3_t08
+            - s3_t05 * 30517578125.0 * s3_t08;
+        let s3_t11 = s3_t03 * 61035156.25 * dy_d;
+        let s3_t12 = s2_t2 * bi_soft_wx;
+        let s3_t13 = s2_t2 * bi_soft_wz;
+        let bi_soft_dwx = dx_d
+            * (dy_d * (dx * (s2_t2 + s1_t01 * s3_t09) - dx * dx * dx * s3_t09)
+                + 7812.5 * s3_t01 * bi_soft_wy - (125.0 - s1_t01 * s2_t2) * bi_soft_wz)
             - 7812.5 * s3_t02 * dy_d * bi_soft_wy
+            - dy * (s2_t2 * s3_t06 - s1_t00 * s3_t10 + dx * dy_d * s3_t13);
+        let bi_soft_dwy = dy_d
+            * (7812.5 * s3_t02 * bi_soft_wx
+                - dx_d * (dy * (s2_t2 + s1_t00 * s3_t09) - dy * dy * dy * s3_t09)
+                - s3_t04 * bi_soft_wz) - 7812.5 * s3_t01 * dx_d * bi_soft_wx
+            - dx * (dy * dx_d * s3_t13 - s1_t01 * s3_t10 - s2_t2 * s3_t07);
+        let bi_soft_dwz = dy_d * (dx * dy * s3_t12 + s3_t04 * bi_soft_wy)
+            - dx * dy * s1_t03 * s3_t00 * 61035156.25 * s3_t08
             + dx_d
-                * (dy_d
-                    * (dx * (976562.5 * s2_t0 - 1953125.0 * s2_t1 + s1_t01 * s3_t09)
-                        + dx * dx * dx * s3_t10) + bi_soft_wz * (s1_t01 * s2_t3 - 125.0)
-                    + 7812.5 * s3_t01 * bi_soft_wy);
-        let bi_soft_dwy = dx * (s1_t01 * s3_t08 + s2_t3 * s3_t06 + dy * dx_d * s3_t12)
-            - 7812.5 * s3_t01 * dx_d * bi_soft_wx
-            + dy_d
-                * (dx_d
-                    * (dy * (1953125.0 * s2_t1 - 976562.5 * s2_t0 + s1_t00 * s3_t10)
-                        + dy * dy * dy * s3_t09) + (s1_t00 * s2_t3 - 125.0) * bi_soft_wz
-                    + 7812.5 * s3_t02 * bi_soft_wx);
-        let bi_soft_dwz = dx * dy * s1_t03 * s3_t00 * 61035156.25 * s3_t07
-            + dy_d
-                * (bi_soft_wy * (s1_t00 * s2_t2 + 125.0) + dx * dy * s2_t3 * bi_soft_wx)
-            + dx_d
-                * (61035156.25 * s1_t00 * s3_t11 + 125.0 * bi_soft_wx
-                    + dx * dy * s2_t3 * bi_soft_wy
-                    + s1_t01 * (s2_t2 * bi_soft_wx - 61035156.25 * s3_t11));
+                * (s1_t00 * s3_t11 + 125.0 * bi_soft_wx + dx * dy * s2_t2 * bi_soft_wy
+                    - s1_t01 * (s3_t11 + s3_t12));
         let s4_t00 = dl + 0.06;
         let s4_t01 = dx * dy;
         let s4_t02 = sphj2(62.5 * s1_t02);
         let s4_t03 = s3_t00 * s3_t00;
         let s4_t04 = q1_d * q1_d;
-        let s4_t05 = s1_t00 * dx_d;
-        let s4_t06 = s1_t00 * s3_t05;
-        let s4_t07 = s1_t01 * s3_t06;
+        let s4_t05 = dx_d * dy_d;
+        let s4_t06 = s1_t00 * s3_t06;
+        let s4_t07 = s1_t01 * s3_t07;
         let s4_t08 = -976562.5 * s3_t00;
-        let s4_t09 = dy * dy * dy * s3_t06;
+        let s4_t09 = dy * dy * dy * s3_t07;
         let s4_t10 = s4_t03 + s1_t03 * s4_t02;
         let s4_t11 = 1907348632.8125 * s4_t02;
         let s4_t12 = 3814697265.625 * s1_t01;
-        let s4_t13 = 125.0 * s2_t0;
-        let s4_t14 = -125.0 * s2_t0;
-        let s4_t15 = s4_t01 * dy_d;
-        let s4_t16 = -31250.0 * s2_t1;
-        let s4_t17 = q1_d * s4_t16;
+        let s4_t13 = -125.0 * s2_t0;
+        let s4_t14 = dx_d * s4_t13
+            + s1_t03 * s3_t00 * 976562.5 * (s1_t00 * dx_d + s4_t01 * dy_d);
+        let s4_t15 = -31250.0 * s2_t1 * q1_d;
+        let s4_t16 = 31250.0 * s2_t1;
         let bi_soft_ux = bi_knuckle_ax
             + s4_t00
-                * (dx * dx * dx * 1907348632.8125 * s3_t05 * s4_t10
+                * (dx * dx * dx * 1907348632.8125 * s3_t06 * s4_t10
+                    + dy * dy_d
+                        * (dx_d * (s1_t00 * 3814697265.625 * s4_t10 + s1_t03 * s4_t08)
+                            + s4_t15)
                     + dx
                         * (1907348632.8125 * s4_t03 * s4_t07 - 62.5 * s2_t0 * s4_t04
-                            + dx_d * s4_t17
+                            + dx_d * s4_t15
                             + s1_t03
-                                * (s3_t00 * (-1464843.75 * s3_t05 - 488281.25 * s3_t06)
-                                    + s4_t07 * s4_t11))
-                    + dy * dy_d
-                        * (s4_t17
-                            + dx_d
-                                * (s1_t00 * 3814697265.625 * s4_t10 + s1_t03 * s4_t08)))
-            + dl_d
-                * (2.0 * s1_t04 * q1_d + dx_d * s4_t13
-                    + s1_t03 * s3_t00 * 976562.5 * (-s4_t05 - s4_t15));
+                                * (s4_t07 * s4_t11
+                                    - s3_t00 * (1464843.75 * s3_t06 + 488281.25 * s3_t07))))
+            - dl_d * (s4_t14 - 2.0 * s1_t04 * q1_d);
         let bi_soft_uy = s4_t00
-            * (s1_t03
-                * (s4_t09 * s4_t11
-                    + dy
-                        * (s3_t00 * (-488281.25 * s3_t05 - 1464843.75 * s3_t06)
-                            + s4_t06 * s4_t11)
-                    + dx * dx_d * dy_d * (s4_t08 + s4_t02 * s4_t12))
-                + s4_t03
-                    * (dx * dx_d * dy_d * s4_t12
-                        + 1907348632.8125 * (s4_t09 + dy * s4_t06)))
-            + dl_d
+            * (s4_t03 * (1907348632.8125 * (s4_t09 + dy * s4_t06) + dx * s4_t05 * s4_t12)
+                + s1_t03
+                    * (s4_t09 * s4_t11 + dx * dx_d * dy_d * (s4_t08 + s4_t02 * s4_t12)
+                        + dy
+                            * (s4_t06 * s4_t11
+                                - s3_t00 * (488281.25 * s3_t06 + 1464843.75 * s3_t07))))
+            - dl_d
                 * (dy_d * s4_t13
-                    + s1_t03 * s3_t00 * 976562.5 * (-s1_t01 * dy_d - s4_t01 * dx_d))
+                    + s1_t03 * s3_t00 * 976562.5 * (s1_t01 * dy_d + s4_t01 * dx_d))
             + 9.81;
         let bi_soft_uz = s4_t00
-            * (s2_t1 * 15625.0 * (-s3_t06 - s3_t05) - s1_t04 * s4_t04
-                + q1_d * (dx_d * s4_t14 + s1_t03 * s3_t00 * 976562.5 * (s4_t05 + s4_t15))
-                + s3_t04
-                    * (244140625.0 * (s4_t06 + s4_t07) + 488281250.0 * dx_d * s4_t15))
-            + dl_d * (dy * dy_d * s4_t16 + dx * (dx_d * s4_t16 + q1_d * s4_t14));
+            * (q1_d * s4_t14 - s1_t04 * s4_t04 - s2_t1 * 15625.0 * (s3_t06 + s3_t07)
+                + s3_t05
+                    * (244140625.0 * (s4_t06 + s4_t07) + 488281250.0 * s4_t01 * s4_t05))
+            - dl_d * (dy * dy_d * s4_t16 + dx * (125.0 * s2_t0 * q1_d + dx_d * s4_t16));
         let bi_soft_ax = bi_soft_r00 * bi_soft_ux + bi_soft_r10 * bi_soft_uy
             + bi_soft_r20 * bi_soft_uz;
         let bi_soft_ay = bi_soft_r01 * bi_soft_ux + bi_soft_r11 * bi_soft_uy
@@ -3820,7 +3759,7 @@ pub mod f64 {
         let bi_tip_ux = bi_soft_ax + 0.015 * (bi_soft_dwy + bi_soft_wx * bi_soft_wz);
         let bi_tip_uy = bi_soft_ay + 0.015 * (bi_soft_wy * bi_soft_wz - bi_soft_dwx);
         let bi_tip_uz = bi_soft_az
-            + 0.015 * (-bi_soft_wx * bi_soft_wx - bi_soft_wy * bi_soft_wy);
+            - 0.015 * (bi_soft_wx * bi_soft_wx + bi_soft_wy * bi_soft_wy);
         let s7_t00 = 14.087708172407288 * s1_t02;
         let s7_t01 = 7.043854086203644 * s1_t02;
         let s7_t02 = sphj0(s7_t01);
@@ -3831,60 +3770,56 @@ pub mod f64 {
         let s7_t07 = s7_t05 * s7_t05;
         let s7_t08 = sphj2(s7_t01);
         let s7_t09 = sphj2(s7_t00);
-        let s7_t10 = s7_t03 * dx_d;
-        let s7_t11 = dy * dy_d;
-        let s7_t12 = dx * dx_d;
-        let s7_t13 = s1_t01 * dy_d;
-        let s7_t14 = -157.55107754555578 * s7_t05;
-        let s7_t15 = s7_t07 + s7_t02 * s7_t08;
-        let s7_t16 = 3908.517709228959 * s7_t08;
-        let s7_t17 = -44.73433879164 * s7_t06;
-        let s7_t18 = q1_d * s7_t17;
+        let s7_t10 = dy * dy_d;
+        let s7_t11 = dx * dx_d;
+        let s7_t12 = s1_t01 * dy_d;
+        let s7_t13 = -157.55107754555578 * s7_t05;
+        let s7_t14 = s7_t07 + s7_t02 * s7_t08;
+        let s7_t15 = 3908.517709228959 * s7_t08;
+        let s7_t16 = -1.5877081724072886 * s7_t03;
+        let s7_t17 = -44.73433879164 * s7_t06 * q1_d;
+        let s7_t18 = s7_t02 * s7_t05 * 157.55107754555578
+            * (s1_t00 * dx_d + s4_t01 * dy_d) + dx_d * s7_t16;
+        let s7_t19 = 44.73433879164 * s7_t06;
         let bi_knuckle_m1_ux = bi_knuckle_ax
             + s4_t00
-                * (dx * dx * dx * 3908.517709228959 * s3_t05 * s7_t15
+                * (dx * dx * dx * 3908.517709228959 * s3_t06 * s7_t14
+                    + dy * dy_d
+                        * (dx_d * (s1_t00 * 7817.035418457918 * s7_t14 + s7_t02 * s7_t13)
+                            + s7_t17)
                     + dx
                         * (3908.517709228959 * s7_t07 * s4_t07
-                            - 0.7938540862036443 * s7_t03 * s4_t04 + dx_d * s7_t18
+                            - 0.7938540862036443 * s7_t03 * s4_t04 + dx_d * s7_t17
                             + s7_t02
-                                * (s7_t05
-                                    * (-236.32661631833366 * s3_t05
-                                        - 78.77553877277789 * s3_t06) + s4_t07 * s7_t16))
-                    + dy * dy_d
-                        * (s7_t18
-                            + dx_d
-                                * (s1_t00 * 7817.035418457918 * s7_t15 + s7_t02 * s7_t14)))
-            + dl_d
-                * (0.2254033307585166 * s7_t04 * q1_d
-                    + s7_t02 * s7_t05 * 157.55107754555578 * (-s4_t05 - s4_t15)
-                    + 1.5877081724072886 * s7_t10);
+                                * (s4_t07 * s7_t15
+                                    - s7_t05
+                                        * (236.32661631833366 * s3_t06
+                                            + 78.77553877277789 * s3_t07))))
+            - dl_d * (s7_t18 - 0.2254033307585166 * s7_t04 * q1_d);
         let bi_knuckle_m1_uy = s4_t00
-            * (s7_t02
-                * (dx * dx_d * dy_d * (s7_t14 + 7817.035418457918 * s1_t01 * s7_t08)
-                    + dy * dy * dy * s3_t06 * s7_t16
-                    + dy
-                        * (s7_t05
-                            * (-78.77553877277789 * s3_t05 - 236.32661631833366 * s3_t06)
-                            + s1_t00 * s3_t05 * s7_t16))
-                + s7_t07
-                    * (3908.517709228959 * (s4_t09 + dy * s4_t06)
-                        + 7817.035418457918 * s7_t12 * s7_t13))
-            + dl_d
-                * (1.5877081724072886 * s7_t03 * dy_d
-                    + s7_t02 * s7_t05 * 157.55107754555578 * (-s4_t01 * dx_d - s7_t13))
-            + 9.81;
-        let bi_knuckle_m1_uz = dl_d
-            * (s7_t11 * s7_t17
-                + dx * (dx_d * s7_t17 - 1.5877081724072886 * s7_t03 * q1_d))
-            + s4_t00
-                * (s7_t06 * 22.36716939582 * (-s3_t06 - s3_t05)
-                    - 0.1127016653792583 * s7_t04 * s4_t04
-                    + s7_t09
-                        * (4439.067205420201 * (s4_t06 + s4_t07)
-                            + 8878.134410840403 * s7_t11 * s7_t12)
-                    + q1_d
-                        * (s7_t02 * s7_t05 * 157.55107754555578 * (s4_t05 + s4_t15)
-                            - 1.5877081724072886 * s7_t10));
+            * (s7_t07
+                * (3908.517709228959 * (s4_t09 + dy * s4_t06)
+                    + 7817.035418457918 * s7_t11 * s7_t12)
+                + s7_t02
+                    * (dx * dx_d * dy_d * (s7_t13 + 7817.035418457918 * s1_t01 * s7_t08)
+                        + dy * dy * dy * s3_t07 * s7_t15
+                        + dy
+                            * (s1_t00 * s3_t06 * s7_t15
+                                - s7_t05
+                                    * (78.77553877277789 * s3_t06
+                                        + 236.32661631833366 * s3_t07))))
+            - dl_d
+                * (s7_t02 * s7_t05 * 157.55107754555578 * (s7_t12 + s4_t01 * dx_d)
+                    + dy_d * s7_t16) + 9.81;
+        let bi_knuckle_m1_uz = s4_t00
+            * (s7_t09
+                * (4439.067205420201 * (s4_t06 + s4_t07)
+                    + 8878.134410840403 * s7_t10 * s7_t11)
+                - 0.1127016653792583 * s7_t04 * s4_t04
+                - s7_t06 * 22.36716939582 * (s3_t06 + s3_t07) + q1_d * s7_t18)
+            - dl_d
+                * (s7_t10 * s7_t19
+                    + dx * (1.5877081724072886 * s7_t03 * q1_d + dx_d * s7_t19));
         let s8_t00 = 62.5 * s1_t02;
         let s8_t01 = 31.25 * s1_t02;
         let s8_t02 = sphj0(s8_t01);
@@ -3895,52 +3830,49 @@ pub mod f64 {
         let s8_t07 = s8_t05 * s8_t05;
         let s8_t08 = sphj2(s8_t01);
         let s8_t09 = sphj2(s8_t00);
-        let s8_t10 = -3906.25 * s8_t06;
-        let s8_t11 = -61035.15625 * s8_t05;
-        let s8_t12 = s8_t07 + s8_t02 * s8_t08;
-        let s8_t13 = 29802322.387695313 * s8_t08;
-        let s8_t14 = 31.25 * s8_t03;
-        let s8_t15 = -31.25 * s8_t03;
-        let s8_t16 = q1_d * s8_t10;
+        let s8_t10 = -61035.15625 * s8_t05;
+        let s8_t11 = s8_t07 + s8_t02 * s8_t08;
+        let s8_t12 = 29802322.387695313 * s8_t08;
+        let s8_t13 = -31.25 * s8_t03;
+        let s8_t14 = q1_d * -3906.25 * s8_t06;
+        let s8_t15 = s8_t02 * s8_t05 * 61035.15625 * (s1_t00 * dx_d + s4_t01 * dy_d)
+            + dx_d * s8_t13;
+        let s8_t16 = 59604644.775390625 * s1_t01;
+        let s8_t17 = 3906.25 * s8_t06;
         let bi_knuckle_m2_ux = bi_knuckle_ax
             + s4_t00
-                * (dx * dx * dx * 29802322.387695313 * s3_t05 * s8_t12
+                * (dx * dx * dx * 29802322.387695313 * s3_t06 * s8_t11
+                    + dy * dy_d
+                        * (s8_t14
+                            + dx_d
+                                * (s1_t00 * 59604644.775390625 * s8_t11 + s8_t02 * s8_t10))
                     + dx
                         * (29802322.387695313 * s8_t07 * s4_t07
-                            - 15.625 * s8_t03 * s4_t04 + dx_d * s8_t16
+                            - 15.625 * s8_t03 * s4_t04 + dx_d * s8_t14
                             + s8_t02
-                                * (s8_t05 * (-91552.734375 * s3_t05 - 30517.578125 * s3_t06)
-                                    + s4_t07 * s8_t13))
-                    + dy * dy_d
-                        * (s8_t16
-                            + dx_d
-                                * (s1_t00 * 59604644.775390625 * s8_t12 + s8_t02 * s8_t11)))
-            + dl_d
-                * (s8_t04 * q1_d + s8_t02 * s8_t05 * 61035.15625 * (-s4_t05 - s4_t15)
-                    + dx_d * s8_t14);
+                                * (s4_t07 * s8_t12
+                                    - s8_t05
+                                        * (91552.734375 * s3_t06 + 30517.578125 * s3_t07))))
+            - dl_d * (s8_t15 - s8_t04 * q1_d);
         let bi_knuckle_m2_uy = s4_t00
-            * (s8_t02
-                * (dx * dx_d * dy_d * (s8_t11 + 59604644.775390625 * s1_t01 * s8_t08)
-                    + dy * dy * dy * s3_t06 * s8_t13
-                    + dy
-                        * (s8_t05 * (-30517.578125 * s3_t05 - 91552.734375 * s3_t06)
-                            + s1_t00 * s3_t05 * s8_t13))
-                + s8_t07
-                    * (29802322.387695313 * (s4_t09 + dy * s4_t06)
-                        + 59604644.775390625 * s7_t12 * s7_t13))
-            + dl_d
-                * (dy_d * s8_t14
-                    + s8_t02 * s8_t05 * 61035.15625 * (-s4_t01 * dx_d - s7_t13)) + 9.81;
-        let bi_knuckle_m2_uz = dl_d
-            * (s7_t11 * s8_t10 + dx * (dx_d * s8_t10 + q1_d * s8_t15))
-            + s4_t00
-                * (1953.125 * s8_t06 * (-s3_t06 - s3_t05) - 0.5 * s8_t04 * s4_t04
-                    + s8_t09
-                        * (7629394.53125 * (s4_t06 + s4_t07)
-                            + 15258789.0625 * s7_t11 * s7_t12)
-                    + q1_d
-                        * (s8_t02 * s8_t05 * 61035.15625 * (s4_t05 + s4_t15)
-                            + dx_d * s8_t15));
+            * (s8_t07
+                * (29802322.387695313 * (s4_t09 + dy * s4_t06) + dy_d * s7_t11 * s8_t16)
+                + s8_t02
+                    * (dy * dy * dy * s3_t07 * s8_t12
+                        + dx * dx_d * dy_d * (s8_t10 + s8_t08 * s8_t16)
+                        + dy
+                            * (s1_t00 * s3_t06 * s8_t12
+                                - s8_t05
+                                    * (30517.578125 * s3_t06 + 91552.734375 * s3_t07))))
+            - dl_d
+                * (s8_t02 * s8_t05 * 61035.15625 * (s7_t12 + s4_t01 * dx_d)
+                    + dy_d * s8_t13) + 9.81;
+        let bi_knuckle_m2_uz = s4_t00
+            * (s8_t09
+                * (7629394.53125 * (s4_t06 + s4_t07) + 15258789.0625 * s7_t10 * s7_t11)
+                - 0.5 * s8_t04 * s4_t04 + q1_d * s8_t15
+                - 1953.125 * s8_t06 * (s3_t06 + s3_t07))
+            - dl_d * (s7_t10 * s8_t17 + dx * (31.25 * s8_t03 * q1_d + dx_d * s8_t17));
         let s9_t00 = 110.91229182759271 * s1_t02;
         let s9_t01 = 55.456145913796355 * s1_t02;
         let s9_t02 = sphj0(s9_t01);
@@ -3951,57 +3883,54 @@ pub mod f64 {
         let s9_t07 = s9_t05 * s9_t05;
         let s9_t08 = sphj2(s9_t01);
         let s9_t09 = sphj2(s9_t00);
-        let s9_t10 = s9_t03 * dx_d;
-        let s9_t11 = -605311.1989224544 * s9_t05;
-        let s9_t12 = s9_t07 + s9_t02 * s9_t08;
-        let s9_t13 = 930782224.2947906 * s9_t08;
-        let s9_t14 = -21830.26566120836 * s9_t06;
-        let s9_t15 = q1_d * s9_t14;
+        let s9_t10 = -605311.1989224544 * s9_t05;
+        let s9_t11 = s9_t07 + s9_t02 * s9_t08;
+        let s9_t12 = 930782224.2947906 * s9_t08;
+        let s9_t13 = 1861564448.5895813 * s1_t01;
+        let s9_t14 = -98.41229182759271 * s9_t03;
+        let s9_t15 = -21830.26566120836 * s9_t06 * q1_d;
+        let s9_t16 = s9_t02 * s9_t05 * 605311.1989224544
+            * (s1_t00 * dx_d + s4_t01 * dy_d) + dx_d * s9_t14;
+        let s9_t17 = 21830.26566120836 * s9_t06;
         let bi_knuckle_m3_ux = bi_knuckle_ax
             + s4_t00
-                * (dx * dx * dx * 930782224.2947906 * s3_t05 * s9_t12
+                * (dx * dx * dx * 930782224.2947906 * s3_t06 * s9_t11
+                    + dy * dy_d
+                        * (dx_d
+                            * (s1_t00 * 1861564448.5895813 * s9_t11 + s9_t02 * s9_t10)
+                            + s9_t15)
                     + dx
                         * (930782224.2947906 * s9_t07 * s4_t07
                             - 49.206145913796355 * s9_t03 * s4_t04 + dx_d * s9_t15
                             + s9_t02
-                                * (s9_t05
-                                    * (-907966.7983836816 * s3_t05 - 302655.5994612272 * s3_t06)
-                                    + s4_t07 * s9_t13))
-                    + dy * dy_d
-                        * (s9_t15
-                            + dx_d
-                                * (s1_t00 * 1861564448.5895813 * s9_t12 + s9_t02 * s9_t11)))
-            + dl_d
-                * (1.7745966692414834 * s9_t04 * q1_d
-                    + s9_t02 * s9_t05 * 605311.1989224544 * (-s4_t05 - s4_t15)
-                    + 98.41229182759271 * s9_t10);
+                                * (s4_t07 * s9_t12
+                                    - s9_t05
+                                        * (907966.7983836816 * s3_t06
+                                            + 302655.5994612272 * s3_t07))))
+            - dl_d * (s9_t16 - 1.7745966692414834 * s9_t04 * q1_d);
         let bi_knuckle_m3_uy = s4_t00
-            * (s9_t02
-                * (dx * dx_d * dy_d * (s9_t11 + 1861564448.5895813 * s1_t01 * s9_t08)
-                    + dy * dy * dy * s3_t06 * s9_t13
-                    + dy
-                        * (s9_t05
-                            * (-302655.5994612272 * s3_t05 - 907966.7983836816 * s3_t06)
-                            + s1_t00 * s3_t05 * s9_t13))
-                + s9_t07
-                    * (930782224.2947906 * (s4_t09 + dy * s4_t06)
-                        + 1861564448.5895813 * s7_t12 * s7_t13))
-            + dl_d
-                * (98.41229182759271 * s9_t03 * dy_d
-                    + s9_t02 * s9_t05 * 605311.1989224544 * (-s4_t01 * dx_d - s7_t13))
-            + 9.81;
-        let bi_knuckle_m3_uz = dl_d
-            * (s7_t11 * s9_t14
-                + dx * (dx_d * s9_t14 - 98.41229182759271 * s9_t03 * q1_d))
-            + s4_t00
-                * (s9_t06 * 10915.13283060418 * (-s3_t06 - s3_t05)
-                    - 0.8872983346207417 * s9_t04 * s4_t04
-                    + s9_t09
-                        * (134272904.68279457 * (s4_t06 + s4_t07)
-                            + 268545809.36558914 * s7_t11 * s7_t12)
-                    + q1_d
-                        * (s9_t02 * s9_t05 * 605311.1989224544 * (s4_t05 + s4_t15)
-                            - 98.41229182759271 * s9_t10));
+            * (s9_t07
+                * (930782224.2947906 * (s4_t09 + dy * s4_t06) + dy_d * s7_t11 * s9_t13)
+                + s9_t02
+                    * (dy * dy * dy * s3_t07 * s9_t12
+                        + dx * dx_d * dy_d * (s9_t10 + s9_t08 * s9_t13)
+                        + dy
+                            * (s1_t00 * s3_t06 * s9_t12
+                                - s9_t05
+                                    * (302655.5994612272 * s3_t06
+                                        + 907966.7983836816 * s3_t07))))
+            - dl_d
+                * (s9_t02 * s9_t05 * 605311.1989224544 * (s7_t12 + s4_t01 * dx_d)
+                    + dy_d * s9_t14) + 9.81;
+        let bi_knuckle_m3_uz = s4_t00
+            * (s9_t09
+                * (134272904.68279457 * (s4_t06 + s4_t07)
+                    + 268545809.36558914 * s7_t10 * s7_t11)
+                - 0.8872983346207417 * s9_t04 * s4_t04
+                - s9_t06 * 10915.13283060418 * (s3_t06 + s3_t07) + q1_d * s9_t16)
+            - dl_d
+                * (s7_t10 * s9_t17
+                    + dx * (98.41229182759271 * s9_t03 * q1_d + dx_d * s9_t17));
         let bi_knuckle_m3_fbx = 0.005555555555555552 * bi_knuckle_m3_ux;
         let bi_knuckle_m3_fby = 0.005555555555555552 * bi_knuckle_m3_uy;
         let bi_knuckle_m3_fbz = 0.005555555555555552 * bi_knuckle_m3_uz;
@@ -4027,251 +3956,265 @@ pub mod f64 {
             + bi_soft_rfz;
         let bi_knuckle_ny = bi_soft_r10 * bi_soft_nx + bi_soft_r11 * bi_soft_ny
             + bi_soft_r12 * bi_tip_nz
-            + s4_t00
-                * (0.8872983346207417 * s9_t04 * bi_knuckle_m3_fbx
-                    + 0.5 * s8_t04 * bi_knuckle_m2_fbx
-                    + 0.1127016653792583 * s7_t04 * bi_knuckle_m1_fbx
-                    + s1_t04 * bi_soft_rfx
-                    + dx
-                        * (-49.206145913796355 * s9_t03 * bi_knuckle_m3_fbz
-                            - 15.625 * s8_t03 * bi_knuckle_m2_fbz
-                            - 0.7938540862036443 * s7_t03 * bi_knuckle_m1_fbz
-                            - 62.5 * s2_t0 * bi_soft_rfz));
+            - s4_t00
+                * (dx
+                    * (49.206145913796355 * s9_t03 * bi_knuckle_m3_fbz
+                        + 15.625 * s8_t03 * bi_knuckle_m2_fbz
+                        + 0.7938540862036443 * s7_t03 * bi_knuckle_m1_fbz
+                        + 62.5 * s2_t0 * bi_soft_rfz)
+                    - 0.8872983346207417 * s9_t04 * bi_knuckle_m3_fbx
+                    - 0.5 * s8_t04 * bi_knuckle_m2_fbx
+                    - 0.1127016653792583 * s7_t04 * bi_knuckle_m1_fbx
+                    - s1_t04 * bi_soft_rfx);
         // D and tau - C qd - G - F for the solve
-        let s18_t00 = s1_t00 + s1_t01;
-        let s18_t01 = 62.5 * s2_t0;
-        let s18_t02 = dx * dx * dx;
-        let s18_t03 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
-        let s18_t04 = dy * dy * dy;
-        let s18_t05 = dy * dy * dy * dy;
-        let s18_t06 = dx * dx * dx * dx;
-        let s18_t07 = s1_t00 * s1_t01;
-        let s18_t08 = s2_t0 * s2_t1;
-        let s18_t09 = s1_t04 * s1_t04;
-        let s18_t10 = s18_t03 * s18_t04;
-        let s18_t11 = s2_t0 * s1_t04;
-        let s18_t12 = s2_t0 * s18_t09;
-        let s18_t13 = s1_t03 * s1_t03 * s1_t03;
-        let s18_t14 = s18_t02 * s18_t03;
-        let s18_t15 = s2_t1 * s2_t1;
-        let s18_t16 = s1_t01 * s18_t03;
-        let s18_t17 = s1_t00 * s18_t03;
-        let s18_t18 = s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03;
-        let s18_t19 = s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03
+        let s18_t000 = s1_t00 + s1_t01;
+        let s18_t001 = dx * dx * dx;
+        let s18_t002 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
+        let s18_t003 = dy * dy * dy;
+        let s18_t004 = dy * dy * dy * dy;
+        let s18_t005 = dx * dx * dx * dx;
+        let s18_t006 = s1_t00 * s1_t01;
+        let s18_t007 = s2_t0 * s2_t1;
+        let s18_t008 = s1_t04 * s1_t04;
+        let s18_t009 = s2_t0 * s18_t008;
+        let s18_t010 = s1_t03 * s1_t03 * s1_t03;
+        let s18_t011 = s18_t001 * s18_t002;
+        let s18_t012 = s2_t1 * s2_t1;
+        let s18_t013 = s1_t01 * s18_t002;
+        let s18_t014 = s1_t00 * s18_t002;
+        let s18_t015 = s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03;
+        let s18_t016 = s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03
             * s1_t03;
-        let s18_t20 = s4_t00 * s4_t00;
-        let s18_t21 = s7_t02 * s7_t05;
-        let s18_t22 = s8_t02 * s8_t05;
-        let s18_t23 = s9_t02 * s9_t05;
-        let s18_t24 = 3814697265.625 * s3_t00 * s18_t13;
-        let s18_t25 = s4_t00 * s18_t24;
-        let s18_t26 = s18_t01 - 125.0 * s18_t09;
-        let s18_t27 = s1_t04 * s2_t1;
-        let s18_t28 = 3576278686.5234375 * s18_t19;
-        let s18_t29 = 0.0035011350565679043 * s7_t02 * s7_t02 * s7_t02 * s7_t02;
-        let s18_t30 = s7_t05 * s7_t02 * s7_t02 * s7_t02;
-        let s18_t31 = 2.170138888888889 * s8_t02 * s8_t02 * s8_t02 * s8_t02;
-        let s18_t32 = s8_t05 * s8_t02 * s8_t02 * s8_t02;
-        let s18_t33 = 13.451359976054535 * s9_t02 * s9_t02 * s9_t02 * s9_t02;
-        let s18_t34 = s9_t05 * s9_t02 * s9_t02 * s9_t02;
-        let s18_t35 = s18_t07 * s18_t25 + (s4_t00 * s18_t01 + 1.875);
-        let s18_t36 = 2.7793903710072585 * s7_t06 * s7_t06 - 0.6948475927518145 * s18_t30
-            - 8477.105034722223 * s18_t32 + 33908.42013888889 * s8_t06 * s8_t06
-            - 165472.3954301849 * s18_t34 + 661889.5817207396 * s9_t06 * s9_t06;
-        let s18_t37 = 29296.875 * s2_t1 - 14648.4375 * s2_t0;
-        let s18_t38 = s18_t09 - s2_t0;
-        let s18_t39 = -117.1875 * s2_t0;
-        let s18_t40 = s4_t00
+        let s18_t017 = s4_t00 * s4_t00;
+        let s18_t018 = s7_t02 * s7_t02 * s7_t02 * s7_t02;
+        let s18_t019 = s8_t02 * s8_t02 * s8_t02 * s8_t02;
+        let s18_t020 = s9_t02 * s9_t02 * s9_t02 * s9_t02;
+        let s18_t021 = s7_t02 * s7_t05;
+        let s18_t022 = -78.77553877277789 * s18_t021;
+        let s18_t023 = s8_t02 * s8_t05;
+        let s18_t024 = -30517.578125 * s18_t023;
+        let s18_t025 = s9_t02 * s9_t05;
+        let s18_t026 = -302655.5994612272 * s18_t025;
+        let s18_t027 = -488281.25 * s18_t002;
+        let s18_t028 = -488281.25 * s1_t03;
+        let s18_t029 = 3814697265.625 * s18_t010;
+        let s18_t030 = s1_t03 * s1_t04;
+        let s18_t031 = dy * s18_t029;
+        let s18_t032 = -0.7938540862036443 * s7_t03;
+        let s18_t033 = -15.625 * s8_t03;
+        let s18_t034 = -49.206145913796355 * s9_t03;
+        let s18_t035 = s1_t04 * s2_t1;
+        let s18_t036 = -3814697265.625 * s3_t00 * s18_t010;
+        let s18_t037 = 302655.5994612272 * s18_t025;
+        let s18_t038 = 30517.578125 * s18_t023;
+        let s18_t039 = 78.77553877277789 * s18_t021;
+        let s18_t040 = 488281.25 * (s18_t002 + s3_t03) - 1953125.0 * s18_t035;
+        let s18_t041 = s18_t027 + 1953125.0 * s18_t035;
+        let s18_t042 = 15625.0 * s2_t1 + s1_t04 * s1_t06;
+        let s18_t043 = 125.0 * s18_t008 - 62.5 * s2_t0;
+        let s18_t044 = 0.0035011350565679043 * s18_t018;
+        let s18_t045 = s7_t05 * s7_t02 * s7_t02 * s7_t02;
+        let s18_t046 = 2.170138888888889 * s18_t019;
+        let s18_t047 = s8_t05 * s8_t02 * s8_t02 * s8_t02;
+        let s18_t048 = 13.451359976054535 * s18_t020;
+        let s18_t049 = s9_t05 * s9_t02 * s9_t02 * s9_t02;
+        let s18_t050 = s18_t004 + s18_t005;
+        let s18_t051 = s4_t00
             * (0.0037278615659699973 * s7_t06 + 0.5208333333333334 * s8_t06
                 + 1.8191888051006957 * s9_t06);
-        let s18_t41 = 0.6103515625 * s18_t03;
-        let s18_t42 = 4.8828125 * s2_t1 - 2.44140625 * s2_t0 + s18_t41;
-        let s18_t43 = 9536.7431640625 * s18_t03;
-        let s18_t44 = s18_t07 * s18_t20;
-        let s18_t45 = 34.47547504967461 * s7_t03 * s7_t07;
-        let s18_t46 = 8278422.88547092 * s8_t03 * s8_t07;
-        let s18_t47 = 508891177.140193 * s9_t03 * s9_t07;
-        let s18_t48 = 1953125.0 * s18_t27 + 488281.25 * (-s18_t03 - s3_t03);
-        let s18_t49 = 122070312.5 * s18_t08 - 61035156.25 * s1_t04 * s3_t03;
-        let s18_t50 = dy * s18_t02 * s18_t25
-            + dx
-                * (s18_t04 * s18_t25
-                    + dy * (14648.4375 * s2_t0 - 29296.875 * s2_t1 + s4_t00 * s18_t48));
-        let s18_t51 = 915527.34375 * s18_t03 * s18_t06 + s1_t04 * (s4_t00 + 3.75 * dx)
-            + s1_t01 * s18_t39 + s1_t00 * (234.375 * s18_t38 + 915527.34375 * s18_t16)
-            + 0.015;
-        let s18_t52 = 915527.34375 * dx * s18_t10
-            + dy
-                * (3.75 * s1_t04 + dx * (234.375 * s18_t09 + s18_t39)
-                    + 915527.34375 * s18_t14);
-        let s18_t53 = 152.587890625 * s18_t08 - 76.2939453125 * s18_t03;
-        let s18_t54 = s18_t45 + s18_t46 + s18_t47;
-        let s18_t55 = s18_t43 + 38146.97265625 * (s18_t15 - s18_t08);
-        let s18_t56 = 38146.97265625 * (s18_t08 - s18_t15) - 9536.7431640625 * s18_t03
-            + s18_t20 * s18_t54;
-        let s18_t57 = 610351.5625 * s1_t04 * s18_t08 - 0.34742379637590726 * s18_t30
-            - 4238.552517361111 * s18_t32 - 82736.19771509245 * s18_t34
-            - 305175.78125 * s3_t03 * s18_t09;
-        let s18_t58 = s18_t33 + (s18_t29 + s18_t31);
-        let s18_t59 = 0.004373879636781896 * s9_t04 * s9_t04
+        let s18_t052 = s18_t006 * s18_t017;
+        let s18_t053 = 34.47547504967461 * s7_t03 * s7_t07;
+        let s18_t054 = 8278422.88547092 * s8_t03 * s8_t07;
+        let s18_t055 = 508891177.140193 * s9_t03 * s9_t07;
+        let s18_t056 = 152.587890625 * s18_t007 - 76.2939453125 * s18_t002;
+        let s18_t057 = s18_t053 + s18_t054 + s18_t055;
+        let s18_t058 = s18_t048 + (s18_t044 + s18_t046);
+        let s18_t059 = 0.004373879636781896 * s9_t04 * s9_t04
             + (7.056480766254612e-5 * s7_t04 * s7_t04
                 + 0.0022222222222222222 * s8_t04 * s8_t04);
-        let s18_t60 = s18_t35 + s1_t01 * s18_t37
-            + s4_t00 * (s18_t06 * s18_t24 + s1_t00 * s18_t48);
-        let s18_t61 = s18_t35 + s1_t00 * s18_t37
-            + s4_t00 * (s18_t05 * s18_t24 + s1_t01 * s18_t48);
-        let s18_t62 = dx * (s18_t26 - 488281.25 * s18_t16) - 488281.25 * s18_t14;
-        let s18_t63 = dy * (s18_t26 - 488281.25 * s18_t17) - 488281.25 * s18_t10;
-        let s18_t64 = ((s18_t44 * s18_t45 - 38146.97265625 * s18_t07 * s18_t08)
-            + (s18_t44 * s18_t46 + s18_t44 * s18_t47))
-            + ((0.005 * s18_t50 * s18_t50 + (s18_t20 * s18_t29 + 0.00015625))
-                + ((s18_t20 * s18_t31 + s18_t20 * s18_t33)
-                    + (s18_t07 * s18_t43 + 38146.97265625 * s18_t07 * s18_t15)));
-        let s18_t65 = (39.0625 * s18_t12 + s18_t58)
-            + ((-78.125 * s18_t27 - 0.014004540226271617 * s7_t04 * s7_t06)
-                + (-8.680555555555555 * s8_t04 * s8_t06
-                    - 53.80543990421814 * s9_t04 * s9_t06));
-        let s18_t66 = s18_t58
-            + (19.53125 * s18_t03
-                + 78.125 * (s1_t04 * s1_t04 * s1_t04 * s1_t04 - s18_t12));
-        let s18_t67 = 488281.25 * s1_t03;
-        let s18_t68 = 125.0 * s18_t09 - 62.5 * s2_t0;
-        let s18_t69 = 488281.25 * s18_t16 + s18_t68;
-        let s18_t70 = s2_t0 * 234.375 * s18_t00
-            + s4_t00 * (488281.25 * s18_t14 + dx * s18_t69) - 0.03;
-        let s18_t71 = 7812.5 * s18_t11 - 15625.0 * s2_t1;
-        let s18_t72 = -0.7938540862036443 * s7_t03;
-        let s18_t73 = -15.625 * s8_t03;
-        let s18_t74 = -49.206145913796355 * s9_t03;
-        let s18_t75 = -1953125.0 * s18_t27;
-        let s18_t76 = s2_t0 * bi_tip_nz;
-        let s18_t77 = 78.77553877277789 * s18_t21;
-        let s18_t78 = 30517.578125 * s18_t22;
-        let s18_t79 = 302655.5994612272 * s18_t23;
-        let s18_t80 = 0.09864593789822663 * s7_t03 * s7_t06
-            + 271.2673611111111 * s8_t03 * s8_t06 + 2983.8423262843226 * s9_t03 * s9_t06
-            - 0.04932296894911332 * s7_t04 * s18_t21
-            - 135.63368055555554 * s8_t04 * s18_t22
-            - 1491.9211631421608 * s9_t04 * s18_t23;
-        let s18_t81 = -3814697265.625 * s18_t13;
-        let s18_t82 = bi_tip_fby * s18_t81;
-        let s18_t83 = s18_t75 + 488281.25 * (s18_t03 + s3_t03);
-        let s18_t84 = 61035156.25 * s1_t04;
-        let s18_t85 = s3_t03 * s18_t84 - 122070312.5 * s18_t08;
-        let s18_t86 = bi_tip_fbx * s18_t81;
-        let s18_t87 = s1_t03 * bi_tip_fbz * s18_t84;
-        let s18_t88 = bi_tip_fbz * -122070312.5 * s2_t1;
-        let s18_t89 = s4_t00 * (s18_t02 * s18_t49 + dx * (s1_t01 * s18_t49 + s18_t71));
-        let s18_t90 = s4_t00 * (s18_t04 * s18_t49 + dy * (s1_t00 * s18_t49 + s18_t71));
-        let s18_t91 = bi_knuckle_m3_fby * s18_t79
-            + (bi_knuckle_m1_fby * s18_t77 + bi_knuckle_m2_fby * s18_t78);
-        let s18_t92 = 15625.0 * s2_t1 - 7812.5 * s18_t11;
-        let s18_t93 = 10915.13283060418 * s9_t06 * bi_knuckle_m3_fbz
-            + (22.36716939582 * s7_t06 * bi_knuckle_m1_fbz
+        let s18_t060 = 14648.4375 * s2_t0 - 29296.875 * s2_t1;
+        let s18_t061 = s2_t0 - s18_t008;
+        let s18_t062 = 38146.97265625 * (s18_t007 - s18_t012)
+            - 9536.7431640625 * s18_t002;
+        let s18_t063 = s18_t009 - s1_t04 * s1_t04 * s1_t04 * s1_t04;
+        let s18_t064 = 0.6948475927518145 * s18_t045
+            - 2.7793903710072585 * s7_t06 * s7_t06 - 33908.42013888889 * s8_t06 * s8_t06
+            - 661889.5817207396 * s9_t06 * s9_t06 + 8477.105034722223 * s18_t047
+            + 165472.3954301849 * s18_t049;
+        let s18_t065 = s18_t043 + 488281.25 * s18_t013;
+        let s18_t066 = dx * s18_t065;
+        let s18_t067 = s2_t0 * 234.375 * s18_t000
+            + s4_t00 * (488281.25 * s18_t011 + s18_t066) - 0.03;
+        let s18_t068 = s18_t017 * s18_t057 + s18_t062;
+        let s18_t069 = (2.44140625 * s2_t0 - 0.6103515625 * s18_t002)
+            - 4.8828125 * s2_t1;
+        let s18_t070 = (-0.0035011350565679043 * s18_t018 - 2.170138888888889 * s18_t019)
+            - 13.451359976054535 * s18_t020;
+        let s18_t071 = s18_t043 + 488281.25 * s18_t014;
+        let s18_t072 = -488281.25 * s18_t011 - s18_t066;
+        let s18_t073 = (s18_t070 - 39.0625 * s18_t009)
+            + ((0.014004540226271617 * s7_t04 * s7_t06
+                + 8.680555555555555 * s8_t04 * s8_t06)
+                + (53.80543990421814 * s9_t04 * s9_t06 + 78.125 * s18_t035));
+        let s18_t074 = s4_t00 * s3_t00;
+        let s18_t075 = 61035156.25 * s3_t00 * s18_t030 - 122070312.5 * s18_t007;
+        let s18_t076 = 915527.34375 * s18_t002;
+        let s18_t077 = bi_tip_fbx * s18_t029;
+        let s18_t078 = bi_tip_fbz * 122070312.5 * s2_t1;
+        let s18_t079 = s18_t001 * bi_tip_fbx;
+        let s18_t080 = s18_t003 * bi_tip_fby;
+        let s18_t081 = -61035156.25 * bi_tip_fbz * s18_t030;
+        let s18_t082 = s1_t06 * bi_tip_nz;
+        let s18_t083 = 22.36716939582 * s7_t06 * bi_knuckle_m1_fbz
+            + (10915.13283060418 * s9_t06 * bi_knuckle_m3_fbz
                 + 1953.125 * s8_t06 * bi_knuckle_m2_fbz);
-        let s18_t94 = 488281.25 * s18_t03 + s18_t75;
-        let s18_t95 = bi_knuckle_m3_fbx * s18_t79
-            + (bi_knuckle_m1_fbx * s18_t77 + bi_knuckle_m2_fbx * s18_t78);
-        let s18_t96 = bi_knuckle_m3_fbx * s18_t74
-            + (bi_knuckle_m1_fbx * s18_t72 + bi_knuckle_m2_fbx * s18_t73);
-        let s18_t97 = bi_knuckle_m3_fby * s18_t74
-            + (bi_knuckle_m1_fby * s18_t72 + bi_knuckle_m2_fby * s18_t73);
-        let d0_0 = dx * s4_t00
-            * (0.00026461802873454794 * s7_t03 + 0.008333333333333333 * s8_t03
-                + 0.01640204863793211 * s9_t03) + s18_t05 * s18_t41
-            + s1_t01 * (0.6103515625 * s18_t17 + 0.00015625 * s18_t38)
-            + s18_t20 * (s1_t00 * s18_t58 + s18_t59)
-            + 0.005 * (s18_t51 * s18_t51 + s18_t52 * s18_t52 + s18_t70 * s18_t70)
+        let s18_t084 = bi_knuckle_m1_fbx * s18_t032
+            + (bi_knuckle_m3_fbx * s18_t034 + bi_knuckle_m2_fbx * s18_t033);
+        let s18_t085 = bi_knuckle_m1_fby * s18_t032
+            + (bi_knuckle_m3_fby * s18_t034 + bi_knuckle_m2_fby * s18_t033);
+        let s18_t086 = s18_t001 * s18_t031 * s18_t074
+            - dx
+                * (dy * (29296.875 * s2_t1 - 14648.4375 * s2_t0 + s4_t00 * s18_t040)
+                    + s4_t00 * s18_t003 * s18_t036);
+        let s18_t087 = s1_t04 * (s4_t00 + 3.75 * dx) - 117.1875 * s1_t01 * s2_t0
+            + s1_t00 * (915527.34375 * s18_t013 - 234.375 * s18_t061)
+            + s18_t005 * s18_t076 + 0.015;
+        let s18_t088 = dx * s18_t003 * s18_t076
+            - dy
+                * (dx * (117.1875 * s2_t0 - 234.375 * s18_t008) - 3.75 * s1_t04
+                    - 915527.34375 * s18_t011);
+        let s18_t089 = 0.04932296894911332 * s7_t04 * s18_t021
+            - 0.09864593789822663 * s7_t03 * s7_t06 - 271.2673611111111 * s8_t03 * s8_t06
+            - 2983.8423262843226 * s9_t03 * s9_t06
+            + 135.63368055555554 * s8_t04 * s18_t023
+            + 1491.9211631421608 * s9_t04 * s18_t025;
+        let s18_t090 = 305175.78125 * s1_t03 * s3_t00 * s18_t008
+            - 610351.5625 * s1_t04 * s18_t007 + 0.34742379637590726 * s18_t045
+            + 4238.552517361111 * s18_t047 + 82736.19771509245 * s18_t049;
+        let s18_t091 = s18_t042 + s1_t01 * s18_t075;
+        let s18_t092 = s18_t042 + s1_t00 * s18_t075;
+        let s18_t093 = -s4_t00 * (s18_t001 * s18_t075 + dx * s18_t091);
+        let s18_t094 = (62.5 * s4_t00 * s2_t0 + 1.875) + s18_t006 * s18_t029 * s18_t074;
+        let s18_t095 = s18_t094 - s1_t01 * s18_t060
+            - s4_t00 * (s18_t005 * s18_t036 + s1_t00 * s18_t040);
+        let s18_t096 = -s4_t00 * (s18_t003 * s18_t075 + dy * s18_t092);
+        let s18_t097 = s18_t094 - s1_t00 * s18_t060
+            - s4_t00 * (s18_t004 * s18_t036 + s1_t01 * s18_t040);
+        let s18_t098 = s18_t003 * s18_t027 - dy * s18_t071;
+        let s18_t099 = ((s18_t052 * s18_t053 + s18_t052 * s18_t054)
+            + (s18_t052 * s18_t055 + 9536.7431640625 * s18_t002 * s18_t006))
+            + (((s18_t017 * s18_t046 + s18_t017 * s18_t048)
+                + (38146.97265625 * s18_t006 * s18_t012
+                    - 38146.97265625 * s18_t006 * s18_t007))
+                + ((s18_t017 * s18_t044 + 0.00015625) + 0.005 * s18_t086 * s18_t086));
+        let d0_0 = 0.6103515625 * s18_t002 * s18_t004
+            + dx * s4_t00
+                * (0.00026461802873454794 * s7_t03 + 0.008333333333333333 * s8_t03
+                    + 0.01640204863793211 * s9_t03)
+            + s18_t017 * (s1_t00 * s18_t058 + s18_t059)
+            + s1_t01 * (0.6103515625 * s18_t014 - 0.00015625 * s18_t061)
+            + 0.005 * (s18_t067 * s18_t067 + s18_t087 * s18_t087 + s18_t088 * s18_t088)
             + 2.1009999999999994e-5;
-        let d0_1 = dx * s18_t40
-            + s1_t01
-                * (0.01953125 * s2_t1
-                    + s2_t0
-                        * (0.009765625 * s1_t04 - 152.587890625 * s1_t00 * s2_t1
-                            - 0.01953125) + 76.2939453125 * s18_t17)
-            + s18_t05 * (76.2939453125 * s18_t03 - 152.587890625 * s18_t08)
-            + s18_t20
-                * (0.0004970482087959996 * s7_t03 * s7_t04
-                    + 0.06944444444444445 * s8_t03 * s8_t04
-                    + 0.24255850734675943 * s9_t03 * s9_t04 + s1_t00 * s18_t80)
-            + 0.005 * (s18_t50 * s18_t52 + s18_t51 * s18_t60 + s18_t70 * s18_t89)
+        let d0_1 = dx * s18_t051
+            - s1_t01
+                * (s2_t0
+                    * (152.587890625 * s1_t00 * s2_t1 - 0.009765625 * s1_t04
+                        + 0.01953125) - 0.01953125 * s2_t1 - 76.2939453125 * s18_t014)
+            - s18_t004 * s18_t056
+            - s18_t017
+                * (s1_t00 * s18_t089 - 0.0004970482087959996 * s7_t03 * s7_t04
+                    - 0.06944444444444445 * s8_t03 * s8_t04
+                    - 0.24255850734675943 * s9_t03 * s9_t04)
+            + 0.005 * (s18_t086 * s18_t088 + s18_t087 * s18_t095 + s18_t067 * s18_t093)
             + 1.25e-6;
-        let d0_2 = dx * s18_t04 * s18_t53
-            + dy
-                * (s18_t40 + s18_t02 * s18_t53
-                    + dx
-                        * (s2_t0 * (0.01953125 - 0.009765625 * s1_t04)
-                            - 0.01953125 * s2_t1 + s18_t20 * s18_t80))
-            + 0.005 * (s18_t50 * s18_t51 + s18_t52 * s18_t61 + s18_t70 * s18_t90);
+        let d0_2 = dx * s18_t003 * s18_t056
+            - dy
+                * (dx
+                    * (0.01953125 * s2_t1 + s2_t0 * (0.009765625 * s1_t04 - 0.01953125)
+                        + s18_t017 * s18_t089) - s18_t051 - s18_t001 * s18_t056)
+            + 0.005 * (s18_t086 * s18_t087 + s18_t088 * s18_t097 + s18_t067 * s18_t096);
         let d0_3 = 0.625 * dx * s4_t00 * s1_t04 * s1_t04 * s1_t04
             - 1.8783610896543038e-5 * s7_t04 - 0.00013333333333333334 * s8_t04
             - 0.0001478830557701235 * s9_t04
             + s1_t04
-                * (s2_t0 * 1.171875 * s18_t00
+                * (s2_t0 * 1.171875 * s18_t000
                     + s4_t00
-                        * (2441.40625 * s18_t14
-                            + dx * (2441.40625 * s18_t16 - 0.3125 * s2_t0)) - 0.00015)
-            + 0.005 * (s18_t51 * s18_t62 + s18_t52 * s18_t63);
-        let d1_1 = s1_t01 * s18_t42 + s18_t20 * (s1_t00 * s18_t36 + s18_t06 * s18_t54)
-            + s18_t05 * s18_t55 + s18_t64
-            + 0.005 * (s18_t60 * s18_t60 + s18_t89 * s18_t89);
-        let d1_2 = dx
-            * (dy
-                * (2.44140625 * s2_t0 - 0.6103515625 * s18_t03 - 4.8828125 * s2_t1
-                    + s18_t20 * s18_t36) + s18_t04 * s18_t56) + dy * s18_t02 * s18_t56
-            + 0.005 * (s18_t50 * (s18_t60 + s18_t61) + s18_t89 * s18_t90);
-        let d1_3 = s4_t00 * (s18_t02 * s18_t57 + dx * (s1_t01 * s18_t57 + s18_t65))
-            + 0.005 * (s18_t60 * s18_t62 + s18_t50 * s18_t63);
-        let d2_2 = s1_t00 * s18_t42 + s18_t20 * (s1_t01 * s18_t36 + s18_t05 * s18_t54)
-            + s18_t06 * s18_t55 + s18_t64
-            + 0.005 * (s18_t61 * s18_t61 + s18_t90 * s18_t90);
-        let d2_3 = s4_t00 * (s18_t04 * s18_t57 + dy * (s1_t00 * s18_t57 + s18_t65))
-            + 0.005 * (s18_t50 * s18_t62 + s18_t61 * s18_t63);
-        let d3_3 = s18_t09 * (s18_t03 * 610351.5625 * (s18_t05 + s18_t06) + 0.005)
-            + s18_t18 * 305175.78125 * (-s18_t05 - s18_t06)
-            + s18_t19 * 1192092895.5078125
-                * (dx * dx * dx * dx * dx * dx + dy * dy * dy * dy * dy * dy) + s18_t59
+                        * (2441.40625 * s18_t011
+                            + dx * (2441.40625 * s18_t013 - 0.3125 * s2_t0)) - 0.00015)
+            + 0.005 * (s18_t072 * s18_t087 + s18_t088 * s18_t098);
+        let d1_1 = 0.005 * (s18_t095 * s18_t095 + s18_t093 * s18_t093)
+            - s18_t004 * s18_t062 - s18_t017 * (s1_t00 * s18_t064 - s18_t005 * s18_t057)
+            - s1_t01 * s18_t069 + s18_t099;
+        let d1_2 = dy * s18_t001 * s18_t068
+            + dx * (s18_t003 * s18_t068 + dy * (s18_t069 - s18_t017 * s18_t064))
+            + 0.005 * (s18_t093 * s18_t096 + s18_t086 * (s18_t095 + s18_t097));
+        let d1_3 = 0.005 * (s18_t072 * s18_t095 + s18_t086 * s18_t098)
+            - s4_t00 * (s18_t001 * s18_t090 + dx * (s18_t073 + s1_t01 * s18_t090));
+        let d2_2 = s18_t099 - s18_t005 * s18_t062
+            - s18_t017 * (s1_t01 * s18_t064 - s18_t004 * s18_t057) - s1_t00 * s18_t069
+            + 0.005 * (s18_t097 * s18_t097 + s18_t096 * s18_t096);
+        let d2_3 = 0.005 * (s18_t072 * s18_t086 + s18_t097 * s18_t098)
+            - s4_t00 * (s18_t003 * s18_t090 + dy * (s18_t073 + s1_t00 * s18_t090));
+        let d3_3 = s18_t008 * (s18_t002 * 610351.5625 * s18_t050 + 0.005)
+            + s18_t016 * 1192092895.5078125
+                * (dx * dx * dx * dx * dx * dx + dy * dy * dy * dy * dy * dy) + s18_t059
+            - s18_t015 * 305175.78125 * s18_t050
             + s1_t00
-                * (s18_t05 * s18_t28
-                    + s1_t01 * (1220703.125 * s18_t03 * s18_t09 - 610351.5625 * s18_t18)
-                    + s18_t66) + s1_t01 * (s18_t06 * s18_t28 + s18_t66);
+                * (3576278686.5234375 * s18_t004 * s18_t016 + 19.53125 * s18_t002
+                    + s1_t01
+                        * (1220703.125 * s18_t002 * s18_t008 - 610351.5625 * s18_t015)
+                    + s18_t058 - 78.125 * s18_t063)
+            - s1_t01
+                * (78.125 * s18_t063 - 3576278686.5234375 * s18_t005 * s18_t016
+                    - 19.53125 * s18_t002 + s18_t070);
         let b0 = q1_tau + 0.03 * bi_knuckle_fz - bi_knuckle_ny;
         let b1 = dx_tau - 0.0001 * dx_d - 50.0 * dx / s4_t00
-            + bi_soft_ny * (s1_t01 * s2_t3 - 125.0)
-            + dy * (dx * s2_t3 * bi_soft_nx - 7812.5 * s18_t76)
+            - (125.0 - s1_t01 * s2_t2) * bi_soft_ny
+            + dy * (dx * s2_t2 * bi_soft_nx + s18_t082)
             + s4_t00
-                * (s3_t00 * (s18_t06 * s18_t86 + s18_t02 * (s18_t87 + dy * s18_t82))
-                    + s2_t0 * (s18_t02 * s18_t88 - 62.5 * bi_tip_fbx)
+                * (s18_t084 - s2_t0 * (62.5 * bi_tip_fbx + s18_t001 * s18_t078)
+                    - s1_t00
+                        * (bi_knuckle_m3_fbx * s18_t026 + bi_knuckle_m2_fbx * s18_t024
+                            + bi_knuckle_m1_fbx * s18_t022
+                            + bi_tip_fbx
+                                * (s3_t00 * (s18_t028 + s1_t01 * s18_t029) + s18_t041))
+                    - s3_t00
+                        * (s18_t005 * s18_t077
+                            + s18_t001 * (s18_t081 + bi_tip_fby * s18_t031))
                     + dx
-                        * (s3_t00 * s18_t04 * s18_t82
-                            + dy * (bi_tip_fby * s18_t83 + s18_t91)
-                            + bi_tip_fbz * (s1_t01 * s18_t85 + s18_t92) + s18_t93)
-                    + s1_t00
-                        * (bi_tip_fbx * (s3_t00 * (s18_t67 + s1_t01 * s18_t81) + s18_t94)
-                            + s18_t95) + s18_t96);
-        let b2 = dy_tau - 0.0001 * dy_d - 50.0 * dy / s4_t00
-            + bi_soft_nx * (s1_t00 * s2_t2 + 125.0)
-            + dx * (dy * s2_t2 * bi_soft_ny + 7812.5 * s18_t76)
+                        * (s18_t036 * s18_t080
+                            + dy
+                                * (bi_knuckle_m3_fby * s18_t037
+                                    + bi_knuckle_m2_fby * s18_t038
+                                    + bi_knuckle_m1_fby * s18_t039 + bi_tip_fby * s18_t040)
+                            + s18_t083 + bi_tip_fbz * s18_t091));
+        let b2 = dy_tau - 0.0001 * dy_d - 50.0 * dy / s4_t00 + s3_t04 * bi_soft_nx
+            - dx * (dy * s2_t2 * bi_soft_ny + s18_t082)
             + s4_t00
-                * (s3_t00 * (s18_t05 * s18_t82 + s18_t04 * (s18_t87 + dx * s18_t86))
-                    + s2_t0 * (s18_t04 * s18_t88 - 62.5 * bi_tip_fby)
-                    + dy
-                        * (s3_t00 * s18_t02 * s18_t86 + s18_t93
-                            + dx * (bi_tip_fbx * s18_t83 + s18_t95)
-                            + bi_tip_fbz * (s1_t00 * s18_t85 + s18_t92))
-                    + s1_t01
-                        * (s18_t91
+                * (s18_t085 - s2_t0 * (62.5 * bi_tip_fby + s18_t003 * s18_t078)
+                    - s1_t01
+                        * (bi_knuckle_m3_fby * s18_t026 + bi_knuckle_m2_fby * s18_t024
+                            + bi_knuckle_m1_fby * s18_t022
                             + bi_tip_fby
-                                * (s3_t00 * (s18_t67 + s1_t00 * s18_t81) + s18_t94))
-                    + s18_t97);
+                                * (s3_t00 * (s18_t028 + s1_t00 * s18_t029) + s18_t041))
+                    - s3_t00
+                        * (s18_t003 * (dx * s18_t077 + s18_t081)
+                            + s18_t004 * bi_tip_fby * s18_t029)
+                    + dy
+                        * (s18_t036 * s18_t079
+                            + dx
+                                * (bi_knuckle_m3_fbx * s18_t037
+                                    + bi_knuckle_m2_fbx * s18_t038
+                                    + bi_knuckle_m1_fbx * s18_t039 + bi_tip_fbx * s18_t040)
+                            + s18_t083 + bi_tip_fbz * s18_t092));
         let b3 = dl_tau - 0.0001 * dl_d - s1_t04 * bi_tip_fbz
             - 0.1127016653792583 * s7_t04 * bi_knuckle_m1_fbz
             - 0.5 * s8_t04 * bi_knuckle_m2_fbz
             - 0.8872983346207417 * s9_t04 * bi_knuckle_m3_fbz - 200.0 * dl
-            + 25.0 * s18_t00 / (s4_t00 * s4_t00)
-            + s18_t03 * 488281.25 * (s18_t04 * bi_tip_fby + s18_t02 * bi_tip_fbx)
-            + dx * (s18_t96 + bi_tip_fbx * s18_t69)
-            + dy * (s18_t97 + bi_tip_fby * (s18_t68 + 488281.25 * s18_t17));
+            + 25.0 * s18_t000 / (s4_t00 * s4_t00)
+            + s18_t002 * 488281.25 * (s18_t079 + s18_t080)
+            + dx * (s18_t084 + bi_tip_fbx * s18_t065)
+            + dy * (s18_t085 + bi_tip_fby * s18_t071);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -4306,11 +4249,11 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (533 ops for this part; `1/2 qd^T D qd` would take 592).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (531 ops for this part; `1/2 qd^T D qd` would take 589).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 533 (159 add, 357 mul, 0 div, 0 trig, 1 sqrt, 16 special).
+    /// Operation count after CSE: 531 (158 add, 356 mul, 0 div, 0 trig, 1 sqrt, 16 special).
     ///
     /// # Arguments
     ///
@@ -4444,120 +4387,118 @@ pub mod f64 {
             + s3_t0
                 * (dy * dy_d * s8_t09
                     + dx * (dx_d * s8_t09 - 49.206145913796355 * s8_t03 * q1_d));
-        let p_knuckle_m3_fbx = 0.005555555555555552 * p_knuckle_m3_ux;
-        let p_knuckle_m3_fby = 0.005555555555555552 * p_knuckle_m3_uy;
-        let p_knuckle_m3_fbz = 0.005555555555555552 * p_knuckle_m3_uz;
-        let p_knuckle_m2_fbx = 0.008888888888888889 * p_knuckle_m2_ux;
-        let p_knuckle_m2_fby = 0.008888888888888889 * p_knuckle_m2_uy;
-        let p_knuckle_m2_fbz = 0.008888888888888889 * p_knuckle_m2_uz;
-        let p_knuckle_m1_fbx = 0.005555555555555552 * p_knuckle_m1_ux;
-        let p_knuckle_m1_fby = 0.005555555555555552 * p_knuckle_m1_uy;
-        let p_knuckle_m1_fbz = 0.005555555555555552 * p_knuckle_m1_uz;
-        let p_tip_fbx = 0.005 * p_tip_ux;
-        let p_tip_fby = 0.005 * p_tip_uy;
-        let p_tip_fbz = 0.005 * p_soft_az;
+        let p_knuckle_m3_fx = 0.005555555555555552 * p_knuckle_m3_ux;
+        let p_knuckle_m3_fy = 0.005555555555555552 * p_knuckle_m3_uy;
+        let p_knuckle_m3_fz = 0.005555555555555552 * p_knuckle_m3_uz;
+        let p_knuckle_m2_fx = 0.008888888888888889 * p_knuckle_m2_ux;
+        let p_knuckle_m2_fy = 0.008888888888888889 * p_knuckle_m2_uy;
+        let p_knuckle_m2_fz = 0.008888888888888889 * p_knuckle_m2_uz;
+        let p_knuckle_m1_fx = 0.005555555555555552 * p_knuckle_m1_ux;
+        let p_knuckle_m1_fy = 0.005555555555555552 * p_knuckle_m1_uy;
+        let p_knuckle_m1_fz = 0.005555555555555552 * p_knuckle_m1_uz;
+        let p_tip_fx = 0.005 * p_tip_ux;
+        let p_tip_fy = 0.005 * p_tip_uy;
+        let p_tip_fz = 0.005 * p_soft_az;
         let p_tip_nx = 1e-8 * p_soft_dwx;
         let p_tip_ny = 1e-8 * p_soft_dwy;
         let p_tip_nz = 1e-8 * p_soft_dwz;
-        let p_soft_nx = p_tip_nx - 0.015 * p_tip_fby;
-        let p_soft_ny = p_tip_ny + 0.015 * p_tip_fbx;
-        let p_soft_rfx = p_soft_r00 * p_tip_fbx + p_soft_r01 * p_tip_fby
-            + p_soft_r02 * p_tip_fbz;
-        let p_soft_rfz = p_soft_r20 * p_tip_fbx + p_soft_r21 * p_tip_fby
-            + p_soft_r22 * p_tip_fbz;
-        let p_knuckle_fbz = 0.00015 * q1_d + 0.01 * p_knuckle_az;
-        let p_knuckle_fz = p_knuckle_m3_fbz + p_knuckle_m2_fbz + p_knuckle_m1_fbz
-            + p_soft_rfz + p_knuckle_fbz;
-        let p_knuckle_ny = 7.5e-7 * q1_d + p_soft_r10 * p_soft_nx
-            + p_soft_r11 * p_soft_ny + p_soft_r12 * p_tip_nz + 0.015 * p_knuckle_fbz
+        let p_soft_nx = p_tip_nx - 0.015 * p_tip_fy;
+        let p_soft_ny = p_tip_ny + 0.015 * p_tip_fx;
+        let p_soft_rfx = p_soft_r00 * p_tip_fx + p_soft_r01 * p_tip_fy
+            + p_soft_r02 * p_tip_fz;
+        let p_soft_rfz = p_soft_r20 * p_tip_fx + p_soft_r21 * p_tip_fy
+            + p_soft_r22 * p_tip_fz;
+        let p_knuckle_fz = p_soft_rfz - 0.00015 * q1_d + p_knuckle_m3_fz
+            + p_knuckle_m2_fz + p_knuckle_m1_fz;
+        let p_knuckle_ny = p_soft_r10 * p_soft_nx - 6e-6 * q1_d + p_soft_r11 * p_soft_ny
+            + p_soft_r12 * p_tip_nz - 0.00015 * p_knuckle_az
             + s3_t0
-                * (0.8872983346207417 * s8_t04 * p_knuckle_m3_fbx
-                    + 0.5 * s7_t04 * p_knuckle_m2_fbx
-                    + 0.1127016653792583 * s6_t04 * p_knuckle_m1_fbx
-                    + s1_t04 * p_soft_rfx
+                * (s1_t04 * p_soft_rfx + 0.8872983346207417 * s8_t04 * p_knuckle_m3_fx
+                    + 0.5 * s7_t04 * p_knuckle_m2_fx
+                    + 0.1127016653792583 * s6_t04 * p_knuckle_m1_fx
                     + dx
-                        * (-49.206145913796355 * s8_t03 * p_knuckle_m3_fbz
-                            - 15.625 * s7_t03 * p_knuckle_m2_fbz
-                            - 0.7938540862036443 * s6_t03 * p_knuckle_m1_fbz
-                            - 62.5 * s2_t0 * p_soft_rfz));
+                        * (-62.5 * s2_t0 * p_soft_rfz
+                            - 49.206145913796355 * s8_t03 * p_knuckle_m3_fz
+                            - 15.625 * s7_t03 * p_knuckle_m2_fz
+                            - 0.7938540862036443 * s6_t03 * p_knuckle_m1_fz));
         // outputs
-        let s18_t00 = 7812.5 * s2_t0;
-        let s18_t01 = dx * dx * dx;
-        let s18_t02 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
-        let s18_t03 = dy * dy * dy;
-        let s18_t04 = -78.77553877277789 * s6_t02 * s6_t05;
-        let s18_t05 = -30517.578125 * s7_t02 * s7_t05;
-        let s18_t06 = -302655.5994612272 * s8_t02 * s8_t05;
-        let s18_t07 = -488281.25 * s18_t02;
-        let s18_t08 = 122070312.5 * s2_t1;
-        let s18_t09 = s3_t4 + s1_t04 * s18_t00;
-        let s18_t10 = 1953125.0 * s1_t04 * s2_t1;
-        let s18_t11 = s18_t10 + 488281.25 * (-s1_t03 * s3_t1 - s18_t02);
-        let s18_t12 = -488281.25 * s1_t03;
-        let s18_t13 = 3814697265.625 * s1_t03 * s1_t03 * s1_t03;
-        let s18_t14 = -61035156.25 * s1_t03 * s1_t04;
-        let s18_t15 = s2_t0 * s18_t08 + s3_t1 * s18_t14;
-        let s18_t16 = s18_t07 + s18_t10;
-        let s18_t17 = s3_t3 - 125.0 * s1_t04 * s1_t04;
-        let s18_t18 = p_tip_fby * s18_t13;
-        let s18_t19 = p_tip_fbx * s18_t13;
-        let s18_t20 = p_tip_fbz * s18_t14;
-        let s18_t21 = p_tip_fbz * s18_t08;
-        let s18_t22 = p_knuckle_m1_fby * s18_t04
-            + (p_knuckle_m3_fby * s18_t06 + p_knuckle_m2_fby * s18_t05);
-        let s18_t23 = (-10915.13283060418 * s8_t06 * p_knuckle_m3_fbz
-            - 1953.125 * s7_t06 * p_knuckle_m2_fbz)
-            - 22.36716939582 * s6_t06 * p_knuckle_m1_fbz;
-        let s18_t24 = p_knuckle_m1_fbx * s18_t04
-            + (p_knuckle_m3_fbx * s18_t06 + p_knuckle_m2_fbx * s18_t05);
-        let s18_t25 = s6_t08 * p_knuckle_m1_fbx
-            + (s8_t08 * p_knuckle_m3_fbx + s7_t08 * p_knuckle_m2_fbx);
-        let s18_t26 = s6_t08 * p_knuckle_m1_fby
-            + (s8_t08 * p_knuckle_m3_fby + s7_t08 * p_knuckle_m2_fby);
+        let s16_t00 = 7812.5 * s2_t0;
+        let s16_t01 = dx * dx * dx;
+        let s16_t02 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
+        let s16_t03 = dy * dy * dy;
+        let s16_t04 = -78.77553877277789 * s6_t02 * s6_t05;
+        let s16_t05 = -30517.578125 * s7_t02 * s7_t05;
+        let s16_t06 = -302655.5994612272 * s8_t02 * s8_t05;
+        let s16_t07 = -488281.25 * s16_t02;
+        let s16_t08 = 122070312.5 * s2_t1;
+        let s16_t09 = s3_t4 + s1_t04 * s16_t00;
+        let s16_t10 = 1953125.0 * s1_t04 * s2_t1;
+        let s16_t11 = s16_t10 + 488281.25 * (-s1_t03 * s3_t1 - s16_t02);
+        let s16_t12 = -488281.25 * s1_t03;
+        let s16_t13 = 3814697265.625 * s1_t03 * s1_t03 * s1_t03;
+        let s16_t14 = -61035156.25 * s1_t03 * s1_t04;
+        let s16_t15 = s2_t0 * s16_t08 + s3_t1 * s16_t14;
+        let s16_t16 = s16_t07 + s16_t10;
+        let s16_t17 = s3_t3 - 125.0 * s1_t04 * s1_t04;
+        let s16_t18 = p_tip_fy * s16_t13;
+        let s16_t19 = p_tip_fx * s16_t13;
+        let s16_t20 = p_tip_fz * s16_t14;
+        let s16_t21 = p_tip_fz * s16_t08;
+        let s16_t22 = p_knuckle_m1_fy * s16_t04
+            + (p_knuckle_m3_fy * s16_t06 + p_knuckle_m2_fy * s16_t05);
+        let s16_t23 = (-10915.13283060418 * s8_t06 * p_knuckle_m3_fz
+            - 1953.125 * s7_t06 * p_knuckle_m2_fz)
+            - 22.36716939582 * s6_t06 * p_knuckle_m1_fz;
+        let s16_t24 = p_knuckle_m1_fx * s16_t04
+            + (p_knuckle_m3_fx * s16_t06 + p_knuckle_m2_fx * s16_t05);
+        let s16_t25 = s6_t08 * p_knuckle_m1_fx
+            + (s8_t08 * p_knuckle_m3_fx + s7_t08 * p_knuckle_m2_fx);
+        let s16_t26 = s6_t08 * p_knuckle_m1_fy
+            + (s8_t08 * p_knuckle_m3_fy + s7_t08 * p_knuckle_m2_fy);
         0.5
             * (q1_d * (p_knuckle_ny - 0.03 * p_knuckle_fz)
                 + dx_d
                     * ((s1_t01 * s2_t2 + 125.0) * p_soft_ny
-                        + dy * (dx * s2_t2 * p_soft_nx + s18_t00 * p_tip_nz)
+                        + dy * (dx * s2_t2 * p_soft_nx + s16_t00 * p_tip_nz)
                         + s3_t0
                             * (s3_t1
-                                * (dx * dx * dx * dx * s18_t19
-                                    + s18_t01 * (dy * s18_t18 + s18_t20))
-                                + s2_t0 * (62.5 * p_tip_fbx + s18_t01 * s18_t21)
+                                * (dx * dx * dx * dx * s16_t19
+                                    + s16_t01 * (dy * s16_t18 + s16_t20))
+                                + s2_t0 * (62.5 * p_tip_fx + s16_t01 * s16_t21)
                                 + dx
-                                    * (s3_t1 * s18_t03 * s18_t18
-                                        + dy * (p_tip_fby * s18_t11 + s18_t22)
-                                        + p_tip_fbz * (s18_t09 + s1_t01 * s18_t15) + s18_t23)
+                                    * (s3_t1 * s16_t03 * s16_t18
+                                        + dy * (p_tip_fy * s16_t11 + s16_t22)
+                                        + p_tip_fz * (s16_t09 + s1_t01 * s16_t15) + s16_t23)
                                 + s1_t00
-                                    * (p_tip_fbx
-                                        * (s3_t1 * (s18_t12 + s1_t01 * s18_t13) + s18_t16)
-                                        + s18_t24) + s18_t25))
+                                    * (p_tip_fx
+                                        * (s3_t1 * (s16_t12 + s1_t01 * s16_t13) + s16_t16)
+                                        + s16_t24) + s16_t25))
                 + dy_d
                     * (dx * (dy * s2_t3 * p_soft_ny - 7812.5 * s2_t0 * p_tip_nz)
                         + (s1_t00 * s2_t3 - 125.0) * p_soft_nx
                         + s3_t0
                             * (s3_t1
-                                * (dy * dy * dy * dy * s18_t18
-                                    + s18_t03 * (s18_t20 + dx * s18_t19))
-                                + s2_t0 * (62.5 * p_tip_fby + s18_t03 * s18_t21)
+                                * (dy * dy * dy * dy * s16_t18
+                                    + s16_t03 * (s16_t20 + dx * s16_t19))
+                                + s2_t0 * (62.5 * p_tip_fy + s16_t03 * s16_t21)
                                 + dy
-                                    * (s3_t1 * s18_t01 * s18_t19 + s18_t23
-                                        + dx * (p_tip_fbx * s18_t11 + s18_t24)
-                                        + p_tip_fbz * (s18_t09 + s1_t00 * s18_t15))
+                                    * (s3_t1 * s16_t01 * s16_t19 + s16_t23
+                                        + dx * (p_tip_fx * s16_t11 + s16_t24)
+                                        + p_tip_fz * (s16_t09 + s1_t00 * s16_t15))
                                 + s1_t01
-                                    * (s18_t22
-                                        + p_tip_fby
-                                            * (s3_t1 * (s18_t12 + s1_t00 * s18_t13) + s18_t16))
-                                + s18_t26))
+                                    * (s16_t22
+                                        + p_tip_fy
+                                            * (s3_t1 * (s16_t12 + s1_t00 * s16_t13) + s16_t16))
+                                + s16_t26))
                 + dl_d
-                    * (0.8872983346207417 * s8_t04 * p_knuckle_m3_fbz
-                        + 0.5 * s7_t04 * p_knuckle_m2_fbz
-                        + 0.1127016653792583 * s6_t04 * p_knuckle_m1_fbz
-                        + s1_t04 * p_tip_fbz
-                        + s18_t02 * 488281.25
-                            * (-s18_t01 * p_tip_fbx - s18_t03 * p_tip_fby)
-                        + dx * (s18_t25 + p_tip_fbx * (s1_t01 * s18_t07 + s18_t17))
-                        + dy * (s18_t26 + p_tip_fby * (s1_t00 * s18_t07 + s18_t17))))
+                    * (0.8872983346207417 * s8_t04 * p_knuckle_m3_fz
+                        + 0.5 * s7_t04 * p_knuckle_m2_fz
+                        + 0.1127016653792583 * s6_t04 * p_knuckle_m1_fz
+                        + s1_t04 * p_tip_fz
+                        + s16_t02 * 488281.25
+                            * (-s16_t01 * p_tip_fx - s16_t03 * p_tip_fy)
+                        + dx * (s16_t25 + p_tip_fx * (s1_t01 * s16_t07 + s16_t17))
+                        + dy * (s16_t26 + p_tip_fy * (s1_t00 * s16_t07 + s16_t17))))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
@@ -4660,11 +4601,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (68 ops for this part; the expanded products would take 71).
+    /// Computed from the expanded products (67 ops for this part; link-by-link products of the frame transforms would take 68).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 68 (21 add, 42 mul, 0 div, 2 trig, 1 sqrt, 2 special).
+    /// Operation count after CSE: 67 (18 add, 44 mul, 0 div, 2 trig, 1 sqrt, 2 special).
     ///
     /// # Arguments
     ///
@@ -4673,58 +4614,42 @@ pub mod f32 {
     pub fn fk_tip(q: &[f32; 4]) -> [[f32; 4]; 4] {
         // inputs
         let [q1, dx, dy, dl] = *q;
-        // fk_: frame poses, link by link
+        // intermediates
         let (s_q1, c_q1) = libm::sincosf(q1);
-        let fk_knuckle_r00 = c_q1;
-        let fk_knuckle_r02 = s_q1;
-        let fk_knuckle_r10 = s_q1;
-        let fk_knuckle_r12 = -c_q1;
-        let fk_knuckle_px = 0.03 * c_q1;
-        let fk_knuckle_py = 0.03 * s_q1;
-        let s1_t00 = dl + 0.06;
-        let s1_t01 = dx * dx;
-        let s1_t02 = dy * dy;
-        let s1_t03 = libm::sqrtf(s1_t01 + s1_t02);
-        let s1_t04 = sphj0(62.5 * s1_t03);
-        let s1_t05 = s1_t04 * s1_t04;
-        let s1_t06 = sphj0(125.0 * s1_t03);
-        let s1_t07 = s1_t00 * s1_t06;
-        let s1_t08 = dy * s1_t06;
-        let s1_t09 = s1_t05 * 62.5 * s1_t00;
-        let s1_t10 = -7812.5 * s1_t05;
-        let s1_t11 = s1_t02 * s1_t10;
-        let s1_t12 = dx * dy * s1_t10;
-        let s1_t13 = s1_t01 * s1_t10;
-        let s1_t14 = dx * s1_t06;
-        let s1_t15 = -125.0 * fk_knuckle_r02;
-        let s1_t16 = 125.0 * s1_t14;
-        let s1_t17 = -125.0 * fk_knuckle_r12;
-        let s1_t18 = dx * s1_t09;
-        let s1_t19 = s1_t11 + s1_t13;
-        let fk_soft_r00 = fk_knuckle_r00 + fk_knuckle_r00 * s1_t13 + s1_t14 * s1_t15;
-        let fk_soft_r01 = fk_knuckle_r00 * s1_t12 + s1_t08 * s1_t15;
-        let fk_soft_r02 = fk_knuckle_r02 + fk_knuckle_r00 * s1_t16
-            + fk_knuckle_r02 * s1_t19;
-        let fk_soft_r10 = fk_knuckle_r10 + fk_knuckle_r10 * s1_t13 + s1_t14 * s1_t17;
-        let fk_soft_r11 = fk_knuckle_r10 * s1_t12 + s1_t08 * s1_t17;
-        let fk_soft_r12 = fk_knuckle_r12 + fk_knuckle_r10 * s1_t16
-            + fk_knuckle_r12 * s1_t19;
-        let fk_soft_r20 = s1_t12;
-        let fk_soft_r21 = s1_t11 + 1.0;
-        let fk_soft_r22 = 125.0 * s1_t08;
-        let fk_soft_px = fk_knuckle_px + fk_knuckle_r00 * s1_t18
-            + s1_t07 * fk_knuckle_r02;
-        let fk_soft_py = fk_knuckle_py + fk_knuckle_r10 * s1_t18
-            + s1_t07 * fk_knuckle_r12;
-        let fk_soft_pz = dy * s1_t09;
-        let fk_tip_px = fk_soft_px + 0.015 * fk_soft_r02;
-        let fk_tip_py = fk_soft_py + 0.015 * fk_soft_r12;
-        let fk_tip_pz = fk_soft_pz + 0.015 * fk_soft_r22;
+        let t00 = dl + 0.06;
+        let t01 = dx * dx;
+        let t02 = dy * dy;
+        let t03 = t01 + t02;
+        let t04 = libm::sqrtf(t03);
+        let t05 = sphj0(62.5 * t04);
+        let t06 = t05 * t05;
+        let t07 = sphj0(125.0 * t04);
+        let t08 = -7812.5 * t06;
+        let t09 = -125.0 * t07;
+        let t10 = 125.0 * t07;
+        let t11 = dx * s_q1;
+        let t12 = dx * c_q1;
+        let t13 = s_q1 * t08;
+        let t14 = 7812.5 * t06;
+        let t15 = t01 * t13 + (s_q1 + t10 * t12);
+        let t16 = 62.5 * t00 * t06 + 1.875 * t07;
+        let t17 = dx * t16 + 0.03;
+        let t18 = t00 * t07 - t06 * 117.1875 * t03 + 0.015;
         // outputs
         [
-            [fk_soft_r00, fk_soft_r01, fk_soft_r02, fk_tip_px],
-            [fk_soft_r10, fk_soft_r11, fk_soft_r12, fk_tip_py],
-            [fk_soft_r20, fk_soft_r21, fk_soft_r22, fk_tip_pz],
+            [
+                c_q1 + c_q1 * t01 * t08 + t09 * t11,
+                -dy * (t12 * t14 + s_q1 * t10),
+                t02 * t13 + t15,
+                c_q1 * t17 + s_q1 * t18,
+            ],
+            [
+                t15,
+                -dy * (t11 * t14 + c_q1 * t09),
+                t10 * t11 - c_q1 + c_q1 * t06 * 7812.5 * t03,
+                s_q1 * t17 - c_q1 * t18,
+            ],
+            [dx * dy * t08, t02 * t08 + 1.0, dy * t10, dy * t16],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -4732,7 +4657,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (158 ops for this part; the expanded products would take 185).
+    /// Computed by link-by-link products of the frame transforms (158 ops for this part; the expanded products would take 160).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -4848,11 +4773,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (324 ops for this part; link-by-link products of the frame transforms would take 341).
+    /// Computed from the expanded products (266 ops for this part; link-by-link products of the frame transforms would take 311).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 324 (106 add, 211 mul, 0 div, 2 trig, 1 sqrt, 4 special).
+    /// Operation count after CSE: 266 (85 add, 174 mul, 0 div, 2 trig, 1 sqrt, 4 special).
     ///
     /// # Arguments
     ///
@@ -4880,97 +4805,78 @@ pub mod f32 {
         let t14 = s_q1 * t09;
         let t15 = c_q1 * t09;
         let t16 = -117.1875 * s_q1 * t08;
-        let t17 = dx * dx * dx;
-        let t18 = t07 * t07 * t07 * t07;
-        let t19 = dy * dy * dy;
-        let t20 = dy * dy * dy * dy;
-        let t21 = dx * dx * dx * dx;
-        let t22 = 1953125.0 * t10;
-        let t23 = t00 * t10;
-        let t24 = -15625.0 * t23;
-        let t25 = -1953125.0 * t10;
-        let t26 = -488281.25 * t07 * t11;
-        let t27 = 7629394400.0 * t18;
-        let t28 = t08 * t10;
-        let t29 = -7629394400.0 * t18;
-        let t30 = 976562.5 * t09 - 1953125.0;
-        let t31 = t27 - 15258789000.0 * t28;
-        let t32 = t09 * (122070310.0 * t08 - 244140620.0 * t10) - 61035156.0 * t18;
-        let t33 = 61035156.0 * t18 + t09 * (244140620.0 * t10 - 122070310.0 * t08);
-        let t34 = 1953125.0 - 976562.5 * t09;
-        let t35 = dx * (t22 + t08 * t30) + t17 * t31;
-        let t36 = t29 + 15258789000.0 * t28;
-        let t37 = dx * (dy * (t25 + t08 * t34) + t19 * t36) + dy * t17 * t36;
-        let t38 = 7812.5 * t08 - 15625.0 * t09;
-        let t39 = 15625.0 * t09 - 7812.5 * t08;
-        let t40 = t19 * (s_q1 * t32 + dx * c_q1 * t31)
-            + dy * (c_q1 * t35 + s_q1 * (t01 * t32 + t38));
-        let t41 = t19 * (c_q1 * t33 + dx * s_q1 * t31)
-            + dy * (s_q1 * t35 + c_q1 * (t01 * t33 + t39));
-        let t42 = t20 * t31
-            + t02 * (t22 + t01 * t27 + t08 * (t30 - 15258789000.0 * t01 * t10)) + 125.0;
-        let t43 = t21 * t36
-            + t01 * (t25 + t02 * t29 + t08 * (15258789000.0 * t02 * t10 + t34)) - 125.0;
-        let t44 = s_q1 * (t17 * t33 + dx * (t02 * t33 + t39)) + c_q1 * t43;
-        let t45 = c_q1 * (t17 * t32 + dx * (t02 * t32 + t38)) + s_q1 * t43;
-        let t46 = t09 * t09;
-        let t47 = 3662109.5 * (t10 - t08);
-        let t48 = 3662109.5 * (t08 - t10);
-        let t49 = t00 * t26;
-        let t50 = 1.875 * dx;
-        let t51 = c_q1 * (t08 * 117.1875 * t03 - 0.015) + t14 * t50;
-        let t52 = t08 * t09;
-        let t53 = t09 * t18;
-        let t54 = t46 * (457763680.0 * t10 - 228881840.0 * t08) + 114440920.0 * t53;
-        let t55 = t02 * (29296.875 * t46 - 14648.4375 * t52 + t01 * t54) + t20 * t54
-            + t00 * (t12 + t01 * t26);
-        let t56 = t08 * t46;
-        let t57 = t02 * t56;
-        let t58 = 14305115000.0 * t18 - 28610230000.0 * t28;
-        let t59 = 15625.0 * t23;
-        let t60 = 28610230000.0 * t28 - 14305115000.0 * t18;
-        let t61 = t01 * t56;
-        let t62 = t46 * (228881840.0 * t08 - 457763680.0 * t10) - 114440920.0 * t53;
-        let t63 = dx * (t49 - 29296.875 * t46 + 14648.4375 * t52) + t17 * t62;
-        let t64 = (0.015 * s_q1 + t01 * t16) + (t02 * t16 + t15 * t50);
+        let t17 = t08 * 117.1875 * t03;
+        let t18 = dx * dx * dx;
+        let t19 = t07 * t07 * t07 * t07;
+        let t20 = dy * dy * dy;
+        let t21 = dy * dy * dy * dy;
+        let t22 = dx * dx * dx * dx;
+        let t23 = -1953125.0 * t10;
+        let t24 = t07 * t11;
+        let t25 = -62.5 * t08;
+        let t26 = 488281.25 * t24;
+        let t27 = -7629394400.0 * t19;
+        let t28 = 1953125.0 * t10 + t08 * (976562.5 * t09 - 1953125.0);
+        let t29 = t09 * (122070310.0 * t08 - 244140620.0 * t10) - 61035156.0 * t19;
+        let t30 = 1953125.0 - 976562.5 * t09;
+        let t31 = 7812.5 * t08 - 15625.0 * t09;
+        let t32 = t01 * t29 + t31;
+        let t33 = t18 * t29 + dx * (t02 * t29 + t31);
+        let t34 = 15258789000.0 * t10;
+        let t35 = t27 + t08 * t34;
+        let t36 = t18 * t35;
+        let t37 = dx * t28 - t36;
+        let t38 = dy * t36 - dx * (dy * t28 - t20 * t35);
+        let t39 = dy * (s_q1 * t32 + c_q1 * t37) - t20 * (dx * c_q1 * t35 - s_q1 * t29);
+        let t40 = dy * (s_q1 * t37 - c_q1 * t32) - t20 * (c_q1 * t29 + dx * s_q1 * t35);
+        let t41 = 125.0 - t21 * t35 - t02 * (t23 + t01 * t27 + t08 * (t30 + t01 * t34));
+        let t42 = 125.0 - t22 * t35 - t01 * (t23 + t02 * t27 + t08 * (t30 + t02 * t34));
+        let t43 = -s_q1 * t33 - c_q1 * t42;
+        let t44 = c_q1 * t33 - s_q1 * t42;
+        let t45 = t09 * t09;
+        let t46 = 15625.0 * t00 * t10;
+        let t47 = 3662109.5 * (t08 - t10);
+        let t48 = 28610230000.0 * t08 * t10 - 14305115000.0 * t19;
+        let t49 = t45 * (228881840.0 * t08 - 457763680.0 * t10)
+            - 114440920.0 * t09 * t19;
+        let t50 = t01 * t09 * t48;
+        let t51 = 1.875 * dx;
+        let t52 = c_q1 * (t17 - 0.015) + t14 * t51;
+        let t53 = t08 * t09;
+        let t54 = t08 * t45;
+        let t55 = (0.015 * s_q1 + t01 * t16) + (t02 * t16 + t15 * t51);
+        let t56 = t02 * t09 * t18 * t48
+            + dx * (t46 + t09 * (t02 * t47 + t21 * t48) - 1831054.8 * t02 * t54);
+        let t57 = t21 * t49 + t02 * (14648.4375 * t53 - 29296.875 * t45 + t01 * t49)
+            + t00 * (t25 + t01 * t26);
+        let t58 = t46 - t09 * (t01 * t47 + t22 * t48 - 234.375) + 1831054.8 * t01 * t54;
+        let t59 = dx * (29296.875 * t45 - 14648.4375 * t53 + t00 * t26) - t18 * t49;
         // outputs
         [
             [
-                c_q1 * (t00 * t09 + t08 * 117.1875 * (-t01 - t02) + 0.015)
-                    + s_q1 * (dx * (-62.5 * t00 * t08 - 1.875 * t09) - 0.03),
-                c_q1 * t55
-                    + s_q1
-                        * (dx * (t24 + 1831054.8 * t57 + t09 * (t02 * t47 + t20 * t58))
-                            + t02 * t09 * t17 * t58) - t42 * t51,
-                dy
-                    * (s_q1
-                        * (t24 - 1831054.8 * t61
-                            + t09 * (t01 * t48 + t21 * t60 - 234.375)) + c_q1 * t63)
-                    - t37 * t51 + t19 * (dx * c_q1 * t62 + s_q1 * t01 * t09 * t60),
+                c_q1 * (t00 * t09 - t17 + 0.015)
+                    - s_q1 * (dx * (1.875 * t09 + t00 * t12) + 0.03),
+                -c_q1 * t57 - s_q1 * t56 - t41 * t52,
+                t20 * (dx * c_q1 * t49 + s_q1 * t50) - t38 * t52
+                    - dy * (s_q1 * t58 + c_q1 * t59),
                 t14 + c_q1 * t13,
             ],
             [
-                t00 * t14 + c_q1 * (t00 * t13 + 0.03) + t64,
-                s_q1 * t55
-                    + c_q1
-                        * (dx * (t59 - 1831054.8 * t57 + t09 * (t02 * t48 + t20 * t60))
-                            + t02 * t09 * t17 * t60) + t42 * t64,
-                dy
-                    * (c_q1
-                        * (t59 + 1831054.8 * t61
-                            + t09 * (t01 * t47 + t21 * t58 + 234.375)) + s_q1 * t63)
-                    + t19 * (dx * s_q1 * t62 + c_q1 * t01 * t09 * t58) + t37 * t64,
+                t00 * t14 + c_q1 * (t00 * t13 + 0.03) + t55,
+                c_q1 * t56 - s_q1 * t57 + t41 * t55,
+                t20 * (dx * s_q1 * t49 - c_q1 * t50) - dy * (s_q1 * t59 - c_q1 * t58)
+                    + t38 * t55,
                 s_q1 * t13 - t15,
             ],
             [
                 0.0,
-                dx * dy * t49 + t40 * t51 - t41 * t64,
-                t00 * (t12 + t02 * t26) + t44 * t51 - t45 * t64,
+                t39 * t52 - 488281.25 * dx * dy * t00 * t24 - t40 * t55,
+                t43 * t52 - t00 * (t25 + t02 * t26) - t44 * t55,
                 dy * t12,
             ],
+            [0.0, t39, t43, 0.0],
             [0.0, t40, t44, 0.0],
-            [0.0, t41, t45, 0.0],
-            [1.0, t42, t37, 0.0],
+            [1.0, t41, t38, 0.0],
         ]
     }
     /// Backbone of soft segment `soft`: the point at arc length `s` from its base.
@@ -5149,11 +5055,11 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (565 ops for this part; symbolic recursive Newton-Euler passes would take 891).
+    /// Computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 891).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 565 (178 add, 370 mul, 0 div, 0 trig, 1 sqrt, 16 special).
+    /// Operation count after CSE: 562 (174 add, 371 mul, 0 div, 0 trig, 1 sqrt, 16 special).
     ///
     /// # Arguments
     ///
@@ -5175,182 +5081,183 @@ pub mod f32 {
         let t009 = sphj0(t005);
         let t010 = sphj1(t005);
         let t011 = sphj1(t006);
-        let t012 = 62.5 * t008;
-        let t013 = dx * dx * dx;
-        let t014 = t007 * t007 * t007 * t007;
-        let t015 = dy * dy * dy;
-        let t016 = dy * dy * dy * dy;
-        let t017 = dx * dx * dx * dx;
-        let t018 = t007 * t011;
-        let t019 = t001 * t002;
-        let t020 = t008 * t010;
-        let t021 = t009 * t009;
-        let t022 = t014 * t015;
-        let t023 = t008 * t021;
-        let t024 = 14.087708 * t004;
-        let t025 = 7.043854 * t004;
-        let t026 = sphj0(t025);
-        let t027 = t026 * t026;
-        let t028 = sphj0(t024);
-        let t029 = 62.5 * t004;
-        let t030 = 31.25 * t004;
-        let t031 = sphj0(t030);
-        let t032 = t031 * t031;
-        let t033 = sphj0(t029);
-        let t034 = 110.91229 * t004;
-        let t035 = 55.456146 * t004;
-        let t036 = sphj0(t035);
-        let t037 = t036 * t036;
-        let t038 = sphj0(t034);
-        let t039 = t013 * t014;
-        let t040 = t010 * t010;
-        let t041 = t002 * t014;
-        let t042 = t001 * t014;
-        let t043 = t007 * t007 * t007 * t007 * t007 * t007;
-        let t044 = t007 * t007 * t007 * t007 * t007 * t007 * t007 * t007;
-        let t045 = sphj1(t025);
-        let t046 = sphj1(t024);
-        let t047 = t000 * t000;
-        let t048 = sphj1(t030);
-        let t049 = sphj1(t029);
-        let t050 = sphj1(t035);
+        let t012 = dx * dx * dx;
+        let t013 = t007 * t007 * t007 * t007;
+        let t014 = dy * dy * dy;
+        let t015 = dy * dy * dy * dy;
+        let t016 = dx * dx * dx * dx;
+        let t017 = t007 * t011;
+        let t018 = t001 * t002;
+        let t019 = t008 * t010;
+        let t020 = t009 * t009;
+        let t021 = t013 * t014;
+        let t022 = t008 * t020;
+        let t023 = 14.087708 * t004;
+        let t024 = 7.043854 * t004;
+        let t025 = sphj0(t024);
+        let t026 = t025 * t025;
+        let t027 = sphj0(t023);
+        let t028 = 62.5 * t004;
+        let t029 = 31.25 * t004;
+        let t030 = sphj0(t029);
+        let t031 = t030 * t030;
+        let t032 = sphj0(t028);
+        let t033 = 110.91229 * t004;
+        let t034 = 55.456146 * t004;
+        let t035 = sphj0(t034);
+        let t036 = t035 * t035;
+        let t037 = sphj0(t033);
+        let t038 = t012 * t013;
+        let t039 = t010 * t010;
+        let t040 = t002 * t013;
+        let t041 = t001 * t013;
+        let t042 = t007 * t007 * t007 * t007 * t007 * t007;
+        let t043 = t007 * t007 * t007 * t007 * t007 * t007 * t007 * t007;
+        let t044 = sphj1(t024);
+        let t045 = sphj1(t023);
+        let t046 = t000 * t000;
+        let t047 = t025 * t025 * t025 * t025;
+        let t048 = sphj1(t029);
+        let t049 = sphj1(t028);
+        let t050 = t030 * t030 * t030 * t030;
         let t051 = sphj1(t034);
-        let t052 = 3814697200.0 * t011 * t007 * t007 * t007;
-        let t053 = t000 * t052;
-        let t054 = t012 - 125.0 * t021;
+        let t052 = sphj1(t033);
+        let t053 = t035 * t035 * t035 * t035;
+        let t054 = t011 * t007 * t007 * t007;
         let t055 = t009 * t010;
-        let t056 = 3576278800.0 * t044;
-        let t057 = 0.0035011352 * t026 * t026 * t026 * t026;
-        let t058 = t045 * t026 * t026 * t026;
-        let t059 = 2.1701388 * t031 * t031 * t031 * t031;
-        let t060 = t048 * t031 * t031 * t031;
-        let t061 = 13.45136 * t036 * t036 * t036 * t036;
-        let t062 = t050 * t036 * t036 * t036;
-        let t063 = t019 * t053 + (t000 * t012 + 1.875);
-        let t064 = 2.7793903 * t046 * t046 - 0.6948476 * t058 - 8477.105 * t060
-            + 33908.42 * t049 * t049 - 165472.39 * t062 + 661889.56 * t051 * t051;
-        let t065 = 29296.875 * t010 - 14648.4375 * t008;
-        let t066 = t021 - t008;
-        let t067 = -117.1875 * t008;
-        let t068 = 0.09864594 * t027 * t046 - 0.04932297 * t026 * t028 * t045
-            - 135.63368 * t031 * t033 * t048 + 271.26736 * t032 * t049
-            - 1491.9211 * t036 * t038 * t050 + 2983.8423 * t037 * t051;
-        let t069 = t000 * (0.0037278617 * t046 + 0.5208333 * t049 + 1.8191888 * t051);
-        let t070 = 0.61035156 * t014;
-        let t071 = 4.8828125 * t010 - 2.4414063 * t008 + t070;
-        let t072 = 9536.743 * t014;
-        let t073 = t019 * t047;
-        let t074 = 34.475475 * t027 * t045 * t045;
-        let t075 = 8278423.0 * t032 * t048 * t048;
-        let t076 = 508891170.0 * t037 * t050 * t050;
-        let t077 = 1953125.0 * t055 + 488281.25 * (-t014 - t018);
-        let t078 = 122070310.0 * t020 - 61035156.0 * t009 * t018;
-        let t079 = dy * t013 * t053
-            + dx
-                * (t015 * t053
-                    + dy * (14648.4375 * t008 - 29296.875 * t010 + t000 * t077));
-        let t080 = 915527.4 * t014 * t017 + t009 * (t000 + 3.75 * dx) + t002 * t067
-            + t001 * (234.375 * t066 + 915527.4 * t041) + 0.015;
-        let t081 = 915527.4 * dx * t022
-            + dy * (3.75 * t009 + dx * (234.375 * t021 + t067) + 915527.4 * t039);
-        let t082 = t008 * 234.375 * t003
-            + t000
-                * (488281.25 * t039
-                    + dx * (125.0 * t021 - 62.5 * t008 + 488281.25 * t041)) - 0.03;
-        let t083 = 152.58789 * t020 - 76.293945 * t014;
-        let t084 = t074 + t075 + t076;
-        let t085 = t072 + 38146.973 * (t040 - t020);
-        let t086 = 38146.973 * (t020 - t040) - 9536.743 * t014 + t047 * t084;
-        let t087 = 610351.56 * t009 * t020 - 0.3474238 * t058 - 4238.5527 * t060
-            - 82736.195 * t062 - 305175.78 * t018 * t021;
-        let t088 = t061 + (t057 + t059);
-        let t089 = 0.0043738796 * t038 * t038
-            + (7.0564805e-5 * t028 * t028 + 0.0022222223 * t033 * t033);
-        let t090 = 7812.5 * t008 * t009 - 15625.0 * t010;
-        let t091 = t000 * (t013 * t078 + dx * (t002 * t078 + t090));
-        let t092 = t063 + t002 * t065 + t000 * (t017 * t052 + t001 * t077);
-        let t093 = t000 * (t015 * t078 + dy * (t001 * t078 + t090));
-        let t094 = t063 + t001 * t065 + t000 * (t016 * t052 + t002 * t077);
-        let t095 = dx * (t054 - 488281.25 * t041) - 488281.25 * t039;
-        let t096 = dy * (t054 - 488281.25 * t042) - 488281.25 * t022;
-        let t097 = t047
-            * (0.0004970482 * t027 * t028 + 0.06944445 * t032 * t033
-                + 0.24255851 * t037 * t038 + t001 * t068) + dx * t069
-            + t002
-                * (0.01953125 * t010
-                    + t008 * (0.009765625 * t009 - 152.58789 * t001 * t010 - 0.01953125)
-                    + 76.293945 * t042) + t016 * (76.293945 * t014 - 152.58789 * t020)
-            + 0.005 * (t079 * t081 + t080 * t092 + t082 * t091) + 1.25e-6;
-        let t098 = dy
-            * (t069
-                + dx
-                    * (t047 * t068 - 0.01953125 * t010
-                        + t008 * (0.01953125 - 0.009765625 * t009)) + t013 * t083)
-            + dx * t015 * t083 + 0.005 * (t079 * t080 + t081 * t094 + t082 * t093);
-        let t099 = 0.625 * dx * t000 * t009 * t009 * t009 - 1.878361e-5 * t028
-            - 0.00013333333 * t033 - 0.00014788305 * t038
+        let t056 = -3814697200.0 * t054;
+        let t057 = 488281.25 * (t013 + t017) - 1953125.0 * t055;
+        let t058 = 125.0 * t020 - 62.5 * t008;
+        let t059 = 0.0035011352 * t047;
+        let t060 = t044 * t025 * t025 * t025;
+        let t061 = 2.1701388 * t050;
+        let t062 = t048 * t030 * t030 * t030;
+        let t063 = 13.45136 * t053;
+        let t064 = t051 * t035 * t035 * t035;
+        let t065 = t015 + t016;
+        let t066 = t000 * (0.0037278617 * t045 + 0.5208333 * t049 + 1.8191888 * t052);
+        let t067 = t018 * t046;
+        let t068 = 34.475475 * t026 * t044 * t044;
+        let t069 = 8278423.0 * t031 * t048 * t048;
+        let t070 = 508891170.0 * t036 * t051 * t051;
+        let t071 = 152.58789 * t019 - 76.293945 * t013;
+        let t072 = t068 + t069 + t070;
+        let t073 = t063 + (t059 + t061);
+        let t074 = 0.0043738796 * t037 * t037
+            + (7.0564805e-5 * t027 * t027 + 0.0022222223 * t032 * t032);
+        let t075 = 14648.4375 * t008 - 29296.875 * t010;
+        let t076 = t008 - t020;
+        let t077 = 0.04932297 * t025 * t027 * t044 - 0.09864594 * t026 * t045
+            + 135.63368 * t030 * t032 * t048 - 271.26736 * t031 * t049
+            + 1491.9211 * t035 * t037 * t051 - 2983.8423 * t036 * t052;
+        let t078 = 38146.973 * (t019 - t039) - 9536.743 * t013;
+        let t079 = t022 - t009 * t009 * t009 * t009;
+        let t080 = t000 * t054;
+        let t081 = 3814697200.0 * t080;
+        let t082 = 61035156.0 * t009 * t017 - 122070310.0 * t019;
+        let t083 = dy * t012 * t081
+            - dx
+                * (dy * (29296.875 * t010 - 14648.4375 * t008 + t000 * t057)
+                    - 3814697200.0 * t014 * t080);
+        let t084 = 915527.4 * t013 * t016 - 117.1875 * t002 * t008
+            + t009 * (t000 + 3.75 * dx) + t001 * (915527.4 * t040 - 234.375 * t076)
+            + 0.015;
+        let t085 = 915527.4 * dx * t021
+            - dy
+                * (dx * (117.1875 * t008 - 234.375 * t020) - 3.75 * t009
+                    - 915527.4 * t038);
+        let t086 = 0.6948476 * t060 - 2.7793903 * t045 * t045 - 33908.42 * t049 * t049
+            - 661889.56 * t052 * t052 + 8477.105 * t062 + 165472.39 * t064;
+        let t087 = 305175.78 * t017 * t020 - 610351.56 * t009 * t019 + 0.3474238 * t060
+            + 4238.5527 * t062 + 82736.195 * t064;
+        let t088 = dx * (t058 + 488281.25 * t040);
+        let t089 = t008 * 234.375 * t003 + t000 * (488281.25 * t038 + t088) - 0.03;
+        let t090 = t046 * t072 + t078;
+        let t091 = (2.4414063 * t008 - 0.61035156 * t013) - 4.8828125 * t010;
+        let t092 = (-0.0035011352 * t047 - 2.1701388 * t050) - 13.45136 * t053;
+        let t093 = 15625.0 * t010 - 7812.5 * t008 * t009;
+        let t094 = -t000 * (t012 * t082 + dx * (t002 * t082 + t093));
+        let t095 = t018 * t081 + (62.5 * t000 * t008 + 1.875);
+        let t096 = t095 - t002 * t075 - t000 * (t016 * t056 + t001 * t057);
+        let t097 = -t000 * (t014 * t082 + dy * (t001 * t082 + t093));
+        let t098 = t095 - t001 * t075 - t000 * (t015 * t056 + t002 * t057);
+        let t099 = -488281.25 * t038 - t088;
+        let t100 = -488281.25 * t021 - dy * (t058 + 488281.25 * t041);
+        let t101 = dx * t066
+            - t046
+                * (t001 * t077 - 0.0004970482 * t026 * t027 - 0.06944445 * t031 * t032
+                    - 0.24255851 * t036 * t037)
+            - t002
+                * (t008 * (152.58789 * t001 * t010 - 0.009765625 * t009 + 0.01953125)
+                    - 0.01953125 * t010 - 76.293945 * t041) - t015 * t071
+            + 0.005 * (t083 * t085 + t084 * t096 + t089 * t094) + 1.25e-6;
+        let t102 = dx * t014 * t071
+            - dy
+                * (dx
+                    * (0.01953125 * t010 + t046 * t077
+                        + t008 * (0.009765625 * t009 - 0.01953125)) - t066 - t012 * t071)
+            + 0.005 * (t083 * t084 + t085 * t098 + t089 * t097);
+        let t103 = 0.625 * dx * t000 * t009 * t009 * t009 - 1.878361e-5 * t027
+            - 0.00013333333 * t032 - 0.00014788305 * t037
             + t009
                 * (t008 * 1.171875 * t003
-                    + t000 * (2441.4063 * t039 + dx * (2441.4063 * t041 - 0.3125 * t008))
-                    - 0.00015) + 0.005 * (t080 * t095 + t081 * t096);
-        let t100 = ((t073 * t074 - 38146.973 * t019 * t020)
-            + (t073 * t075 + t073 * t076))
-            + ((0.005 * t079 * t079 + (t047 * t057 + 0.00015625))
-                + ((t047 * t059 + t047 * t061)
-                    + (t019 * t072 + 38146.973 * t019 * t040)));
-        let t101 = dx
-            * (dy
-                * (2.4414063 * t008 - 0.61035156 * t014 - 4.8828125 * t010 + t047 * t064)
-                + t015 * t086) + dy * t013 * t086
-            + 0.005 * (t091 * t093 + t079 * (t092 + t094));
-        let t102 = (39.0625 * t023 + t088)
-            + ((-78.125 * t055 - 0.014004541 * t028 * t046)
-                + (-8.680555 * t033 * t049 - 53.80544 * t038 * t051));
-        let t103 = t000 * (t013 * t087 + dx * (t002 * t087 + t102))
-            + 0.005 * (t092 * t095 + t079 * t096);
-        let t104 = t000 * (t015 * t087 + dy * (t001 * t087 + t102))
-            + 0.005 * (t079 * t095 + t094 * t096);
-        let t105 = t088
-            + (19.53125 * t014 + 78.125 * (t009 * t009 * t009 * t009 - t023));
+                    + t000 * (2441.4063 * t038 + dx * (2441.4063 * t040 - 0.3125 * t008))
+                    - 0.00015) + 0.005 * (t084 * t099 + t085 * t100);
+        let t104 = ((t067 * t068 + t067 * t069) + (t067 * t070 + 9536.743 * t013 * t018))
+            + (((t046 * t059 + 0.00015625) + 0.005 * t083 * t083)
+                + ((t046 * t061 + t046 * t063)
+                    + (38146.973 * t018 * t039 - 38146.973 * t018 * t019)));
+        let t105 = dy * t012 * t090 + dx * (t014 * t090 + dy * (t091 - t046 * t086))
+            + 0.005 * (t094 * t097 + t083 * (t096 + t098));
+        let t106 = (t092 - 39.0625 * t022)
+            + ((0.014004541 * t027 * t045 + 8.680555 * t032 * t049)
+                + (53.80544 * t037 * t052 + 78.125 * t055));
+        let t107 = 0.005 * (t096 * t099 + t083 * t100)
+            - t000 * (t012 * t087 + dx * (t002 * t087 + t106));
+        let t108 = 0.005 * (t083 * t099 + t098 * t100)
+            - t000 * (t014 * t087 + dy * (t001 * t087 + t106));
         // outputs
         [
             [
-                dx * t000
-                    * (0.00026461802 * t027 + 0.008333334 * t032 + 0.016402049 * t037)
-                    + t016 * t070 + t002 * (0.61035156 * t042 + 0.00015625 * t066)
-                    + 0.005 * (t080 * t080 + t081 * t081 + t082 * t082)
-                    + t047 * (t001 * t088 + t089) + 2.101e-5,
-                t097,
-                t098,
-                t099,
-            ],
-            [
-                t097,
-                t002 * t071 + t047 * (t001 * t064 + t017 * t084) + t016 * t085
-                    + 0.005 * (t092 * t092 + t091 * t091) + t100,
+                0.61035156 * t013 * t015
+                    + dx * t000
+                        * (0.00026461802 * t026 + 0.008333334 * t031
+                            + 0.016402049 * t036) + t046 * (t001 * t073 + t074)
+                    + t002 * (0.61035156 * t041 - 0.00015625 * t076)
+                    + 0.005 * (t084 * t084 + t085 * t085 + t089 * t089) + 2.101e-5,
                 t101,
+                t102,
                 t103,
             ],
             [
-                t098,
                 t101,
-                t001 * t071 + t047 * (t002 * t064 + t016 * t084) + t017 * t085 + t100
-                    + 0.005 * (t094 * t094 + t093 * t093),
-                t104,
+                0.005 * (t096 * t096 + t094 * t094) - t015 * t078
+                    - t046 * (t001 * t086 - t016 * t072) - t002 * t091 + t104,
+                t105,
+                t107,
             ],
             [
-                t099,
+                t102,
+                t105,
+                t104 - t016 * t078 - t046 * (t002 * t086 - t015 * t072) - t001 * t091
+                    + 0.005 * (t098 * t098 + t097 * t097),
+                t108,
+            ],
+            [
                 t103,
-                t104,
-                t021 * (t014 * 610351.56 * (t016 + t017) + 0.005)
-                    + t043 * 305175.78 * (-t016 - t017)
-                    + t044 * 1192092900.0
+                t107,
+                t108,
+                t020 * (t013 * 610351.56 * t065 + 0.005)
+                    + t043 * 1192092900.0
                         * (dx * dx * dx * dx * dx * dx + dy * dy * dy * dy * dy * dy)
-                    + t089
+                    + t074 - t042 * 305175.78 * t065
                     + t001
-                        * (t016 * t056
-                            + t002 * (1220703.1 * t014 * t021 - 610351.56 * t043) + t105)
-                    + t002 * (t017 * t056 + t105),
+                        * (3576278800.0 * t015 * t043 + 19.53125 * t013
+                            + t002 * (1220703.1 * t013 * t020 - 610351.56 * t042) + t073
+                            - 78.125 * t079)
+                    - t002
+                        * (78.125 * t079 - 3576278800.0 * t016 * t043 - 19.53125 * t013
+                            + t092),
             ],
         ]
     }
@@ -5408,11 +5315,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (993 ops for this part; the Lagrangian terms would take 2077).
+    /// Computed by symbolic recursive Newton-Euler passes (971 ops for this part; the Lagrangian terms would take 2073).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 993 (293 add, 675 mul, 0 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 971 (282 add, 664 mul, 0 div, 0 trig, 1 sqrt, 24 special).
     ///
     /// # Arguments
     ///
@@ -5447,100 +5354,88 @@ pub mod f32 {
         let cq_soft_r22 = s1_t07 + s1_t08;
         let s2_t0 = s1_t03 * s1_t03;
         let s2_t1 = sphj1(125.0 * s1_t02);
-        let s2_t2 = 1953125.0 * s2_t1 - 976562.5 * s2_t0;
-        let s2_t3 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let cq_soft_wx = q1_d * cq_soft_r10 + (s1_t00 * s2_t3 - 125.0) * dy_d
-            + dx * dy * s2_t2 * dx_d;
-        let cq_soft_wy = q1_d * cq_soft_r11 + (s1_t01 * s2_t2 + 125.0) * dx_d
-            + dx * dy * s2_t3 * dy_d;
-        let cq_soft_wz = q1_d * cq_soft_r12 + s2_t0 * 7812.5 * (dy * dx_d - dx * dy_d);
+        let s2_t2 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
+        let cq_soft_wx = q1_d * cq_soft_r10 - (125.0 - s1_t00 * s2_t2) * dy_d
+            - dx * dy * s2_t2 * dx_d;
+        let cq_soft_wy = q1_d * cq_soft_r11 + dx * dy * s2_t2 * dy_d
+            + (125.0 - s1_t01 * s2_t2) * dx_d;
+        let cq_soft_wz = q1_d * cq_soft_r12 - s2_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
         let s3_t00 = sphj1(62.5 * s1_t02);
         let s3_t01 = dy * s2_t0;
         let s3_t02 = dx * s2_t0;
         let s3_t03 = s1_t03 * s3_t00;
-        let s3_t04 = sphj2(125.0 * s1_t02);
-        let s3_t05 = dx_d * dx_d;
-        let s3_t06 = dy_d * dy_d;
-        let s3_t07 = s3_t06 - s3_t05;
-        let s3_t08 = s1_t03 * s3_t00 * 7629394400.0 * (s3_t05 - s3_t06)
-            + s3_t04 * 30517578000.0 * s3_t07;
-        let s3_t09 = s2_t2 * cq_soft_wz;
-        let s3_t10 = 7629394400.0 * s3_t03 - 30517578000.0 * s3_t04;
-        let s3_t11 = 30517578000.0 * s3_t04 - 7629394400.0 * s3_t03;
-        let s3_t12 = s3_t03 * dy_d;
-        let cq_soft_dwx = dy * (s1_t00 * s3_t08 + dx * dy_d * s3_t09 + s2_t2 * s3_t05)
+        let s3_t04 = 125.0 - s1_t00 * s2_t2;
+        let s3_t05 = sphj2(125.0 * s1_t02);
+        let s3_t06 = dx_d * dx_d;
+        let s3_t07 = dy_d * dy_d;
+        let s3_t08 = s3_t06 - s3_t07;
+        let s3_t09 = s2_t2 * cq_soft_wx;
+        let s3_t10 = 7629394400.0 * s3_t03 - 30517578000.0 * s3_t05;
+        let s3_t11 = s1_t03 * s3_t00 * 7629394400.0 * s3_t08
+            - s3_t05 * 30517578000.0 * s3_t08;
+        let s3_t12 = s2_t2 * cq_soft_wz;
+        let s3_t13 = s3_t03 * 61035156.0 * dy_d;
+        let cq_soft_dwx = dx_d
+            * (7812.5 * s3_t01 * cq_soft_wy - (125.0 - s1_t01 * s2_t2) * cq_soft_wz
+                + dy_d * (dx * (s2_t2 + s1_t01 * s3_t10) - dx * dx * dx * s3_t10))
             - 7812.5 * s3_t02 * dy_d * cq_soft_wy
-            + dx_d
-                * (cq_soft_wz * (s1_t01 * s2_t3 - 125.0) + 7812.5 * s3_t01 * cq_soft_wy
-                    + dy_d
-                        * (dx * (976562.5 * s2_t0 - 1953125.0 * s2_t1 + s1_t01 * s3_t10)
-                            + dx * dx * dx * s3_t11));
-        let cq_soft_dwy = dx * (s1_t01 * s3_t08 + dy * dx_d * s3_t09 + s2_t3 * s3_t06)
+            - dy * (dx * dy_d * s3_t12 - s1_t00 * s3_t11 + s2_t2 * s3_t06);
+        let cq_soft_dwy = dy_d
+            * (7812.5 * s3_t02 * cq_soft_wx - s3_t04 * cq_soft_wz
+                - dx_d * (dy * (s2_t2 + s1_t00 * s3_t10) - dy * dy * dy * s3_t10))
             - 7812.5 * s3_t01 * dx_d * cq_soft_wx
-            + dy_d
-                * ((s1_t00 * s2_t3 - 125.0) * cq_soft_wz + 7812.5 * s3_t02 * cq_soft_wx
-                    + dx_d
-                        * (dy * (1953125.0 * s2_t1 - 976562.5 * s2_t0 + s1_t00 * s3_t11)
-                            + dy * dy * dy * s3_t10));
-        let cq_soft_dwz = dy_d
-            * (cq_soft_wy * (s1_t00 * s2_t2 + 125.0) + dx * dy * s2_t3 * cq_soft_wx)
-            + dx * dy * s1_t03 * s3_t00 * 61035156.0 * s3_t07
+            - dx * (dy * dx_d * s3_t12 - s1_t01 * s3_t11 - s2_t2 * s3_t07);
+        let cq_soft_dwz = dy_d * (dx * dy * s3_t09 + s3_t04 * cq_soft_wy)
+            - dx * dy * s1_t03 * s3_t00 * 61035156.0 * s3_t08
             + dx_d
-                * (125.0 * cq_soft_wx + dx * dy * s2_t3 * cq_soft_wy
-                    + 61035156.0 * s1_t00 * s3_t12
-                    + s1_t01 * (s2_t2 * cq_soft_wx - 61035156.0 * s3_t12));
+                * (125.0 * cq_soft_wx + dx * dy * s2_t2 * cq_soft_wy + s1_t00 * s3_t13
+                    - s1_t01 * (s3_t09 + s3_t13));
         let s4_t00 = dl + 0.06;
         let s4_t01 = dx * dy;
         let s4_t02 = sphj2(62.5 * s1_t02);
         let s4_t03 = s3_t00 * s3_t00;
         let s4_t04 = q1_d * q1_d;
-        let s4_t05 = s1_t00 * dx_d;
-        let s4_t06 = s1_t00 * s3_t05;
-        let s4_t07 = s1_t01 * s3_t06;
+        let s4_t05 = dx_d * dy_d;
+        let s4_t06 = s1_t00 * s3_t06;
+        let s4_t07 = s1_t01 * s3_t07;
         let s4_t08 = -976562.5 * s3_t00;
-        let s4_t09 = dy * dy * dy * s3_t06;
+        let s4_t09 = dy * dy * dy * s3_t07;
         let s4_t10 = s4_t03 + s1_t03 * s4_t02;
         let s4_t11 = 1907348600.0 * s4_t02;
         let s4_t12 = 3814697200.0 * s1_t01;
-        let s4_t13 = 125.0 * s2_t0;
-        let s4_t14 = -125.0 * s2_t0;
-        let s4_t15 = s4_t01 * dy_d;
-        let s4_t16 = -31250.0 * s2_t1;
-        let s4_t17 = q1_d * s4_t16;
+        let s4_t13 = -125.0 * s2_t0;
+        let s4_t14 = dx_d * s4_t13
+            + s1_t03 * s3_t00 * 976562.5 * (s1_t00 * dx_d + s4_t01 * dy_d);
+        let s4_t15 = -31250.0 * s2_t1 * q1_d;
+        let s4_t16 = 31250.0 * s2_t1;
         let cq_soft_ux = cq_knuckle_ax
             + s4_t00
-                * (dx * dx * dx * 1907348600.0 * s3_t05 * s4_t10
+                * (dx * dx * dx * 1907348600.0 * s3_t06 * s4_t10
+                    + dy * dy_d
+                        * (dx_d * (s1_t00 * 3814697200.0 * s4_t10 + s1_t03 * s4_t08)
+                            + s4_t15)
                     + dx
                         * (1907348600.0 * s4_t03 * s4_t07 - 62.5 * s2_t0 * s4_t04
-                            + dx_d * s4_t17
+                            + dx_d * s4_t15
                             + s1_t03
-                                * (s3_t00 * (-1464843.8 * s3_t05 - 488281.25 * s3_t06)
-                                    + s4_t07 * s4_t11))
-                    + dy * dy_d
-                        * (s4_t17
-                            + dx_d * (s1_t00 * 3814697200.0 * s4_t10 + s1_t03 * s4_t08)))
-            + dl_d
-                * (2.0 * s1_t04 * q1_d + dx_d * s4_t13
-                    + s1_t03 * s3_t00 * 976562.5 * (-s4_t05 - s4_t15));
+                                * (s4_t07 * s4_t11
+                                    - s3_t00 * (1464843.8 * s3_t06 + 488281.25 * s3_t07))))
+            - dl_d * (s4_t14 - 2.0 * s1_t04 * q1_d);
         let cq_soft_uy = s4_t00
-            * (s1_t03
-                * (s4_t09 * s4_t11
-                    + dy
-                        * (s3_t00 * (-488281.25 * s3_t05 - 1464843.8 * s3_t06)
-                            + s4_t06 * s4_t11)
-                    + dx * dx_d * dy_d * (s4_t08 + s4_t02 * s4_t12))
-                + s4_t03
-                    * (dx * dx_d * dy_d * s4_t12
-                        + 1907348600.0 * (s4_t09 + dy * s4_t06)))
-            + dl_d
+            * (s4_t03 * (1907348600.0 * (s4_t09 + dy * s4_t06) + dx * s4_t05 * s4_t12)
+                + s1_t03
+                    * (s4_t09 * s4_t11 + dx * dx_d * dy_d * (s4_t08 + s4_t02 * s4_t12)
+                        + dy
+                            * (s4_t06 * s4_t11
+                                - s3_t00 * (488281.25 * s3_t06 + 1464843.8 * s3_t07))))
+            - dl_d
                 * (dy_d * s4_t13
-                    + s1_t03 * s3_t00 * 976562.5 * (-s1_t01 * dy_d - s4_t01 * dx_d));
+                    + s1_t03 * s3_t00 * 976562.5 * (s1_t01 * dy_d + s4_t01 * dx_d));
         let cq_soft_uz = s4_t00
-            * (s2_t1 * 15625.0 * (-s3_t06 - s3_t05) - s1_t04 * s4_t04
-                + q1_d * (dx_d * s4_t14 + s1_t03 * s3_t00 * 976562.5 * (s4_t05 + s4_t15))
-                + s3_t04
-                    * (244140620.0 * (s4_t06 + s4_t07) + 488281250.0 * dx_d * s4_t15))
-            + dl_d * (dy * dy_d * s4_t16 + dx * (dx_d * s4_t16 + q1_d * s4_t14));
+            * (q1_d * s4_t14 - s1_t04 * s4_t04 - s2_t1 * 15625.0 * (s3_t06 + s3_t07)
+                + s3_t05
+                    * (244140620.0 * (s4_t06 + s4_t07) + 488281250.0 * s4_t01 * s4_t05))
+            - dl_d * (dy * dy_d * s4_t16 + dx * (125.0 * s2_t0 * q1_d + dx_d * s4_t16));
         let cq_soft_ax = cq_soft_r00 * cq_soft_ux + cq_soft_r10 * cq_soft_uy
             + cq_soft_r20 * cq_soft_uz;
         let cq_soft_ay = cq_soft_r01 * cq_soft_ux + cq_soft_r11 * cq_soft_uy
@@ -5550,7 +5445,7 @@ pub mod f32 {
         let cq_tip_ux = cq_soft_ax + 0.015 * (cq_soft_dwy + cq_soft_wx * cq_soft_wz);
         let cq_tip_uy = cq_soft_ay + 0.015 * (cq_soft_wy * cq_soft_wz - cq_soft_dwx);
         let cq_tip_uz = cq_soft_az
-            + 0.015 * (-cq_soft_wx * cq_soft_wx - cq_soft_wy * cq_soft_wy);
+            - 0.015 * (cq_soft_wx * cq_soft_wx + cq_soft_wy * cq_soft_wy);
         let s7_t00 = 14.087708 * s1_t02;
         let s7_t01 = 7.043854 * s1_t02;
         let s7_t02 = sphj0(s7_t01);
@@ -5561,52 +5456,48 @@ pub mod f32 {
         let s7_t07 = s7_t05 * s7_t05;
         let s7_t08 = sphj2(s7_t01);
         let s7_t09 = sphj2(s7_t00);
-        let s7_t10 = s7_t03 * dx_d;
-        let s7_t11 = dy * dy_d;
-        let s7_t12 = dx * dx_d;
-        let s7_t13 = s1_t01 * dy_d;
-        let s7_t14 = -157.55107 * s7_t05;
-        let s7_t15 = s7_t07 + s7_t02 * s7_t08;
-        let s7_t16 = 3908.5178 * s7_t08;
-        let s7_t17 = -44.73434 * s7_t06;
-        let s7_t18 = q1_d * s7_t17;
+        let s7_t10 = dy * dy_d;
+        let s7_t11 = dx * dx_d;
+        let s7_t12 = s1_t01 * dy_d;
+        let s7_t13 = -157.55107 * s7_t05;
+        let s7_t14 = s7_t07 + s7_t02 * s7_t08;
+        let s7_t15 = 3908.5178 * s7_t08;
+        let s7_t16 = -1.5877081 * s7_t03;
+        let s7_t17 = -44.73434 * s7_t06 * q1_d;
+        let s7_t18 = s7_t02 * s7_t05 * 157.55107 * (s1_t00 * dx_d + s4_t01 * dy_d)
+            + dx_d * s7_t16;
+        let s7_t19 = 44.73434 * s7_t06;
         let cq_knuckle_m1_ux = cq_knuckle_ax
             + s4_t00
-                * (dx * dx * dx * 3908.5178 * s3_t05 * s7_t15
+                * (dx * dx * dx * 3908.5178 * s3_t06 * s7_t14
+                    + dy * dy_d
+                        * (dx_d * (s1_t00 * 7817.0356 * s7_t14 + s7_t02 * s7_t13)
+                            + s7_t17)
                     + dx
                         * (3908.5178 * s7_t07 * s4_t07 - 0.79385406 * s7_t03 * s4_t04
-                            + dx_d * s7_t18
+                            + dx_d * s7_t17
                             + s7_t02
-                                * (s7_t05 * (-236.32661 * s3_t05 - 78.775536 * s3_t06)
-                                    + s4_t07 * s7_t16))
-                    + dy * dy_d
-                        * (s7_t18
-                            + dx_d * (s1_t00 * 7817.0356 * s7_t15 + s7_t02 * s7_t14)))
-            + dl_d
-                * (0.22540332 * s7_t04 * q1_d
-                    + s7_t02 * s7_t05 * 157.55107 * (-s4_t05 - s4_t15)
-                    + 1.5877081 * s7_t10);
+                                * (s4_t07 * s7_t15
+                                    - s7_t05 * (236.32661 * s3_t06 + 78.775536 * s3_t07))))
+            - dl_d * (s7_t18 - 0.22540332 * s7_t04 * q1_d);
         let cq_knuckle_m1_uy = s4_t00
-            * (s7_t02
-                * (dx * dx_d * dy_d * (s7_t14 + 7817.0356 * s1_t01 * s7_t08)
-                    + dy * dy * dy * s3_t06 * s7_t16
-                    + dy
-                        * (s7_t05 * (-78.775536 * s3_t05 - 236.32661 * s3_t06)
-                            + s1_t00 * s3_t05 * s7_t16))
-                + s7_t07
-                    * (3908.5178 * (s4_t09 + dy * s4_t06) + 7817.0356 * s7_t12 * s7_t13))
-            + dl_d
-                * (1.5877081 * s7_t03 * dy_d
-                    + s7_t02 * s7_t05 * 157.55107 * (-s4_t01 * dx_d - s7_t13));
-        let cq_knuckle_m1_uz = dl_d
-            * (s7_t11 * s7_t17 + dx * (dx_d * s7_t17 - 1.5877081 * s7_t03 * q1_d))
-            + s4_t00
-                * (s7_t06 * 22.36717 * (-s3_t06 - s3_t05) - 0.11270166 * s7_t04 * s4_t04
-                    + s7_t09
-                        * (4439.0674 * (s4_t06 + s4_t07) + 8878.135 * s7_t11 * s7_t12)
-                    + q1_d
-                        * (s7_t02 * s7_t05 * 157.55107 * (s4_t05 + s4_t15)
-                            - 1.5877081 * s7_t10));
+            * (s7_t07
+                * (3908.5178 * (s4_t09 + dy * s4_t06) + 7817.0356 * s7_t11 * s7_t12)
+                + s7_t02
+                    * (dx * dx_d * dy_d * (s7_t13 + 7817.0356 * s1_t01 * s7_t08)
+                        + dy * dy * dy * s3_t07 * s7_t15
+                        + dy
+                            * (s1_t00 * s3_t06 * s7_t15
+                                - s7_t05 * (78.775536 * s3_t06 + 236.32661 * s3_t07))))
+            - dl_d
+                * (s7_t02 * s7_t05 * 157.55107 * (s7_t12 + s4_t01 * dx_d)
+                    + dy_d * s7_t16);
+        let cq_knuckle_m1_uz = s4_t00
+            * (s7_t09 * (4439.0674 * (s4_t06 + s4_t07) + 8878.135 * s7_t10 * s7_t11)
+                - 0.11270166 * s7_t04 * s4_t04 - s7_t06 * 22.36717 * (s3_t06 + s3_t07)
+                + q1_d * s7_t18)
+            - dl_d
+                * (s7_t10 * s7_t19 + dx * (1.5877081 * s7_t03 * q1_d + dx_d * s7_t19));
         let s8_t00 = 62.5 * s1_t02;
         let s8_t01 = 31.25 * s1_t02;
         let s8_t02 = sphj0(s8_t01);
@@ -5617,50 +5508,44 @@ pub mod f32 {
         let s8_t07 = s8_t05 * s8_t05;
         let s8_t08 = sphj2(s8_t01);
         let s8_t09 = sphj2(s8_t00);
-        let s8_t10 = -3906.25 * s8_t06;
-        let s8_t11 = -61035.156 * s8_t05;
-        let s8_t12 = s8_t07 + s8_t02 * s8_t08;
-        let s8_t13 = 29802322.0 * s8_t08;
-        let s8_t14 = 31.25 * s8_t03;
-        let s8_t15 = -31.25 * s8_t03;
-        let s8_t16 = q1_d * s8_t10;
+        let s8_t10 = -61035.156 * s8_t05;
+        let s8_t11 = s8_t07 + s8_t02 * s8_t08;
+        let s8_t12 = 29802322.0 * s8_t08;
+        let s8_t13 = -31.25 * s8_t03;
+        let s8_t14 = q1_d * -3906.25 * s8_t06;
+        let s8_t15 = s8_t02 * s8_t05 * 61035.156 * (s1_t00 * dx_d + s4_t01 * dy_d)
+            + dx_d * s8_t13;
+        let s8_t16 = 59604644.0 * s1_t01;
+        let s8_t17 = 3906.25 * s8_t06;
         let cq_knuckle_m2_ux = cq_knuckle_ax
             + s4_t00
-                * (dx * dx * dx * 29802322.0 * s3_t05 * s8_t12
+                * (dx * dx * dx * 29802322.0 * s3_t06 * s8_t11
+                    + dy * dy_d
+                        * (s8_t14
+                            + dx_d * (s1_t00 * 59604644.0 * s8_t11 + s8_t02 * s8_t10))
                     + dx
                         * (29802322.0 * s8_t07 * s4_t07 - 15.625 * s8_t03 * s4_t04
-                            + dx_d * s8_t16
+                            + dx_d * s8_t14
                             + s8_t02
-                                * (s8_t05 * (-91552.734 * s3_t05 - 30517.578 * s3_t06)
-                                    + s4_t07 * s8_t13))
-                    + dy * dy_d
-                        * (s8_t16
-                            + dx_d * (s1_t00 * 59604644.0 * s8_t12 + s8_t02 * s8_t11)))
-            + dl_d
-                * (s8_t04 * q1_d + s8_t02 * s8_t05 * 61035.156 * (-s4_t05 - s4_t15)
-                    + dx_d * s8_t14);
+                                * (s4_t07 * s8_t12
+                                    - s8_t05 * (91552.734 * s3_t06 + 30517.578 * s3_t07))))
+            - dl_d * (s8_t15 - s8_t04 * q1_d);
         let cq_knuckle_m2_uy = s4_t00
-            * (s8_t02
-                * (dx * dx_d * dy_d * (s8_t11 + 59604644.0 * s1_t01 * s8_t08)
-                    + dy * dy * dy * s3_t06 * s8_t13
-                    + dy
-                        * (s8_t05 * (-30517.578 * s3_t05 - 91552.734 * s3_t06)
-                            + s1_t00 * s3_t05 * s8_t13))
-                + s8_t07
-                    * (29802322.0 * (s4_t09 + dy * s4_t06)
-                        + 59604644.0 * s7_t12 * s7_t13))
-            + dl_d
-                * (dy_d * s8_t14
-                    + s8_t02 * s8_t05 * 61035.156 * (-s4_t01 * dx_d - s7_t13));
-        let cq_knuckle_m2_uz = dl_d
-            * (s7_t11 * s8_t10 + dx * (dx_d * s8_t10 + q1_d * s8_t15))
-            + s4_t00
-                * (1953.125 * s8_t06 * (-s3_t06 - s3_t05) - 0.5 * s8_t04 * s4_t04
-                    + s8_t09
-                        * (7629394.5 * (s4_t06 + s4_t07) + 15258789.0 * s7_t11 * s7_t12)
-                    + q1_d
-                        * (s8_t02 * s8_t05 * 61035.156 * (s4_t05 + s4_t15)
-                            + dx_d * s8_t15));
+            * (s8_t07 * (29802322.0 * (s4_t09 + dy * s4_t06) + dy_d * s7_t11 * s8_t16)
+                + s8_t02
+                    * (dy * dy * dy * s3_t07 * s8_t12
+                        + dx * dx_d * dy_d * (s8_t10 + s8_t08 * s8_t16)
+                        + dy
+                            * (s1_t00 * s3_t06 * s8_t12
+                                - s8_t05 * (30517.578 * s3_t06 + 91552.734 * s3_t07))))
+            - dl_d
+                * (s8_t02 * s8_t05 * 61035.156 * (s7_t12 + s4_t01 * dx_d)
+                    + dy_d * s8_t13);
+        let cq_knuckle_m2_uz = s4_t00
+            * (s8_t09 * (7629394.5 * (s4_t06 + s4_t07) + 15258789.0 * s7_t10 * s7_t11)
+                - 0.5 * s8_t04 * s4_t04 + q1_d * s8_t15
+                - 1953.125 * s8_t06 * (s3_t06 + s3_t07))
+            - dl_d * (s7_t10 * s8_t17 + dx * (31.25 * s8_t03 * q1_d + dx_d * s8_t17));
         let s9_t00 = 110.91229 * s1_t02;
         let s9_t01 = 55.456146 * s1_t02;
         let s9_t02 = sphj0(s9_t01);
@@ -5671,51 +5556,44 @@ pub mod f32 {
         let s9_t07 = s9_t05 * s9_t05;
         let s9_t08 = sphj2(s9_t01);
         let s9_t09 = sphj2(s9_t00);
-        let s9_t10 = s9_t03 * dx_d;
-        let s9_t11 = -605311.2 * s9_t05;
-        let s9_t12 = s9_t07 + s9_t02 * s9_t08;
-        let s9_t13 = 930782200.0 * s9_t08;
-        let s9_t14 = -21830.266 * s9_t06;
-        let s9_t15 = q1_d * s9_t14;
+        let s9_t10 = -605311.2 * s9_t05;
+        let s9_t11 = s9_t07 + s9_t02 * s9_t08;
+        let s9_t12 = 930782200.0 * s9_t08;
+        let s9_t13 = 1861564400.0 * s1_t01;
+        let s9_t14 = -98.41229 * s9_t03;
+        let s9_t15 = -21830.266 * s9_t06 * q1_d;
+        let s9_t16 = s9_t02 * s9_t05 * 605311.2 * (s1_t00 * dx_d + s4_t01 * dy_d)
+            + dx_d * s9_t14;
+        let s9_t17 = 21830.266 * s9_t06;
         let cq_knuckle_m3_ux = cq_knuckle_ax
             + s4_t00
-                * (dx * dx * dx * 930782200.0 * s3_t05 * s9_t12
+                * (dx * dx * dx * 930782200.0 * s3_t06 * s9_t11
+                    + dy * dy_d
+                        * (dx_d * (s1_t00 * 1861564400.0 * s9_t11 + s9_t02 * s9_t10)
+                            + s9_t15)
                     + dx
                         * (930782200.0 * s9_t07 * s4_t07 - 49.206146 * s9_t03 * s4_t04
                             + dx_d * s9_t15
                             + s9_t02
-                                * (s9_t05 * (-907966.8 * s3_t05 - 302655.6 * s3_t06)
-                                    + s4_t07 * s9_t13))
-                    + dy * dy_d
-                        * (s9_t15
-                            + dx_d * (s1_t00 * 1861564400.0 * s9_t12 + s9_t02 * s9_t11)))
-            + dl_d
-                * (1.7745967 * s9_t04 * q1_d
-                    + s9_t02 * s9_t05 * 605311.2 * (-s4_t05 - s4_t15)
-                    + 98.41229 * s9_t10);
+                                * (s4_t07 * s9_t12
+                                    - s9_t05 * (907966.8 * s3_t06 + 302655.6 * s3_t07))))
+            - dl_d * (s9_t16 - 1.7745967 * s9_t04 * q1_d);
         let cq_knuckle_m3_uy = s4_t00
-            * (s9_t02
-                * (dx * dx_d * dy_d * (s9_t11 + 1861564400.0 * s1_t01 * s9_t08)
-                    + dy * dy * dy * s3_t06 * s9_t13
-                    + dy
-                        * (s9_t05 * (-302655.6 * s3_t05 - 907966.8 * s3_t06)
-                            + s1_t00 * s3_t05 * s9_t13))
-                + s9_t07
-                    * (930782200.0 * (s4_t09 + dy * s4_t06)
-                        + 1861564400.0 * s7_t12 * s7_t13))
-            + dl_d
-                * (98.41229 * s9_t03 * dy_d
-                    + s9_t02 * s9_t05 * 605311.2 * (-s4_t01 * dx_d - s7_t13));
-        let cq_knuckle_m3_uz = dl_d
-            * (s7_t11 * s9_t14 + dx * (dx_d * s9_t14 - 98.41229 * s9_t03 * q1_d))
-            + s4_t00
-                * (s9_t06 * 10915.133 * (-s3_t06 - s3_t05) - 0.88729835 * s9_t04 * s4_t04
-                    + s9_t09
-                        * (134272910.0 * (s4_t06 + s4_t07)
-                            + 268545820.0 * s7_t11 * s7_t12)
-                    + q1_d
-                        * (s9_t02 * s9_t05 * 605311.2 * (s4_t05 + s4_t15)
-                            - 98.41229 * s9_t10));
+            * (s9_t07 * (930782200.0 * (s4_t09 + dy * s4_t06) + dy_d * s7_t11 * s9_t13)
+                + s9_t02
+                    * (dy * dy * dy * s3_t07 * s9_t12
+                        + dx * dx_d * dy_d * (s9_t10 + s9_t08 * s9_t13)
+                        + dy
+                            * (s1_t00 * s3_t06 * s9_t12
+                                - s9_t05 * (302655.6 * s3_t06 + 907966.8 * s3_t07))))
+            - dl_d
+                * (s9_t02 * s9_t05 * 605311.2 * (s7_t12 + s4_t01 * dx_d)
+                    + dy_d * s9_t14);
+        let cq_knuckle_m3_uz = s4_t00
+            * (s9_t09 * (134272910.0 * (s4_t06 + s4_t07) + 268545820.0 * s7_t10 * s7_t11)
+                - 0.88729835 * s9_t04 * s4_t04 - s9_t06 * 10915.133 * (s3_t06 + s3_t07)
+                + q1_d * s9_t16)
+            - dl_d * (s7_t10 * s9_t17 + dx * (98.41229 * s9_t03 * q1_d + dx_d * s9_t17));
         let cq_knuckle_m3_fbx = 0.0055555557 * cq_knuckle_m3_ux;
         let cq_knuckle_m3_fby = 0.0055555557 * cq_knuckle_m3_uy;
         let cq_knuckle_m3_fbz = 0.0055555557 * cq_knuckle_m3_uz;
@@ -5741,97 +5619,108 @@ pub mod f32 {
             + cq_soft_rfz;
         let cq_knuckle_ny = cq_soft_r10 * cq_soft_nx + cq_soft_r11 * cq_soft_ny
             + cq_soft_r12 * cq_tip_nz
-            + s4_t00
-                * (0.88729835 * s9_t04 * cq_knuckle_m3_fbx
-                    + 0.5 * s8_t04 * cq_knuckle_m2_fbx
-                    + 0.11270166 * s7_t04 * cq_knuckle_m1_fbx + s1_t04 * cq_soft_rfx
-                    + dx
-                        * (-49.206146 * s9_t03 * cq_knuckle_m3_fbz
-                            - 15.625 * s8_t03 * cq_knuckle_m2_fbz
-                            - 0.79385406 * s7_t03 * cq_knuckle_m1_fbz
-                            - 62.5 * s2_t0 * cq_soft_rfz));
+            - s4_t00
+                * (dx
+                    * (49.206146 * s9_t03 * cq_knuckle_m3_fbz
+                        + 15.625 * s8_t03 * cq_knuckle_m2_fbz
+                        + 0.79385406 * s7_t03 * cq_knuckle_m1_fbz
+                        + 62.5 * s2_t0 * cq_soft_rfz)
+                    - 0.88729835 * s9_t04 * cq_knuckle_m3_fbx
+                    - 0.5 * s8_t04 * cq_knuckle_m2_fbx
+                    - 0.11270166 * s7_t04 * cq_knuckle_m1_fbx - s1_t04 * cq_soft_rfx);
         // outputs
-        let s18_t00 = 7812.5 * s2_t0;
-        let s18_t01 = dx * dx * dx;
-        let s18_t02 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
-        let s18_t03 = dy * dy * dy;
-        let s18_t04 = 0.79385406 * s7_t03;
-        let s18_t05 = 15.625 * s8_t03;
-        let s18_t06 = 49.206146 * s9_t03;
-        let s18_t07 = -78.775536 * s7_t02 * s7_t05;
-        let s18_t08 = -30517.578 * s8_t02 * s8_t05;
-        let s18_t09 = -302655.6 * s9_t02 * s9_t05;
-        let s18_t10 = -488281.25 * s18_t02;
-        let s18_t11 = 122070310.0 * s2_t1;
-        let s18_t12 = s1_t04 * s18_t00 - 15625.0 * s2_t1;
-        let s18_t13 = 1953125.0 * s1_t04 * s2_t1;
-        let s18_t14 = s18_t13 + 488281.25 * (-s1_t03 * s3_t00 - s18_t02);
-        let s18_t15 = -488281.25 * s1_t03;
-        let s18_t16 = 3814697200.0 * s1_t03 * s1_t03 * s1_t03;
-        let s18_t17 = -61035156.0 * s1_t03 * s1_t04;
-        let s18_t18 = s2_t0 * s18_t11 + s3_t00 * s18_t17;
-        let s18_t19 = s18_t10 + s18_t13;
-        let s18_t20 = 62.5 * s2_t0 - 125.0 * s1_t04 * s1_t04;
-        let s18_t21 = cq_tip_fby * s18_t16;
-        let s18_t22 = cq_tip_fbx * s18_t16;
-        let s18_t23 = cq_tip_fbz * s18_t17;
-        let s18_t24 = cq_tip_fbz * s18_t11;
-        let s18_t25 = cq_knuckle_m1_fby * s18_t07
-            + (cq_knuckle_m3_fby * s18_t09 + cq_knuckle_m2_fby * s18_t08);
-        let s18_t26 = (-10915.133 * s9_t06 * cq_knuckle_m3_fbz
-            - 1953.125 * s8_t06 * cq_knuckle_m2_fbz)
-            - 22.36717 * s7_t06 * cq_knuckle_m1_fbz;
-        let s18_t27 = cq_knuckle_m1_fbx * s18_t07
-            + (cq_knuckle_m3_fbx * s18_t09 + cq_knuckle_m2_fbx * s18_t08);
-        let s18_t28 = s18_t04 * cq_knuckle_m1_fbx
-            + (s18_t06 * cq_knuckle_m3_fbx + s18_t05 * cq_knuckle_m2_fbx);
-        let s18_t29 = s18_t04 * cq_knuckle_m1_fby
-            + (s18_t06 * cq_knuckle_m3_fby + s18_t05 * cq_knuckle_m2_fby);
+        let s18_t00 = dx * dx * dx;
+        let s18_t01 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
+        let s18_t02 = dy * dy * dy;
+        let s18_t03 = s1_t03 * s1_t03 * s1_t03;
+        let s18_t04 = s7_t02 * s7_t05;
+        let s18_t05 = -78.775536 * s18_t04;
+        let s18_t06 = s8_t02 * s8_t05;
+        let s18_t07 = -30517.578 * s18_t06;
+        let s18_t08 = s9_t02 * s9_t05;
+        let s18_t09 = -302655.6 * s18_t08;
+        let s18_t10 = -488281.25 * s1_t03;
+        let s18_t11 = 3814697200.0 * s18_t03;
+        let s18_t12 = s1_t03 * s1_t04;
+        let s18_t13 = -0.79385406 * s7_t03;
+        let s18_t14 = -15.625 * s8_t03;
+        let s18_t15 = -49.206146 * s9_t03;
+        let s18_t16 = 488281.25 * s18_t01;
+        let s18_t17 = s1_t04 * s2_t1;
+        let s18_t18 = -3814697200.0 * s3_t00 * s18_t03;
+        let s18_t19 = 302655.6 * s18_t08;
+        let s18_t20 = 30517.578 * s18_t06;
+        let s18_t21 = 78.775536 * s18_t04;
+        let s18_t22 = 488281.25 * (s18_t01 + s3_t03) - 1953125.0 * s18_t17;
+        let s18_t23 = 61035156.0 * s3_t00 * s18_t12 - 122070310.0 * s2_t0 * s2_t1;
+        let s18_t24 = 1953125.0 * s18_t17 - 488281.25 * s18_t01;
+        let s18_t25 = 15625.0 * s2_t1 + s1_t04 * s1_t06;
+        let s18_t26 = 125.0 * s1_t04 * s1_t04 - 62.5 * s2_t0;
+        let s18_t27 = cq_tip_fby * s18_t11;
+        let s18_t28 = cq_tip_fbx * s18_t11;
+        let s18_t29 = cq_tip_fbz * 122070310.0 * s2_t1;
+        let s18_t30 = s18_t00 * cq_tip_fbx;
+        let s18_t31 = s18_t02 * cq_tip_fby;
+        let s18_t32 = -61035156.0 * cq_tip_fbz * s18_t12;
+        let s18_t33 = s1_t06 * cq_tip_nz;
+        let s18_t34 = 22.36717 * s7_t06 * cq_knuckle_m1_fbz
+            + (10915.133 * s9_t06 * cq_knuckle_m3_fbz
+                + 1953.125 * s8_t06 * cq_knuckle_m2_fbz);
+        let s18_t35 = cq_knuckle_m1_fbx * s18_t13
+            + (cq_knuckle_m3_fbx * s18_t15 + cq_knuckle_m2_fbx * s18_t14);
+        let s18_t36 = cq_knuckle_m1_fby * s18_t13
+            + (cq_knuckle_m3_fby * s18_t15 + cq_knuckle_m2_fby * s18_t14);
         [
             cq_knuckle_ny - 0.03 * cq_knuckle_fz,
-            (s1_t01 * s2_t2 + 125.0) * cq_soft_ny
-                + dy * (dx * s2_t2 * cq_soft_nx + s18_t00 * cq_tip_nz)
-                + s4_t00
-                    * (s3_t00
-                        * (dx * dx * dx * dx * s18_t22
-                            + s18_t01 * (dy * s18_t21 + s18_t23))
-                        + s2_t0 * (62.5 * cq_tip_fbx + s18_t01 * s18_t24)
-                        + dx
-                            * (s3_t00 * s18_t03 * s18_t21
-                                + dy * (cq_tip_fby * s18_t14 + s18_t25)
-                                + cq_tip_fbz * (s18_t12 + s1_t01 * s18_t18) + s18_t26)
-                        + s1_t00
-                            * (cq_tip_fbx
-                                * (s3_t00 * (s18_t15 + s1_t01 * s18_t16) + s18_t19)
-                                + s18_t27) + s18_t28),
-            dx * (dy * s2_t3 * cq_soft_ny - 7812.5 * s2_t0 * cq_tip_nz)
-                + (s1_t00 * s2_t3 - 125.0) * cq_soft_nx
-                + s4_t00
-                    * (s3_t00
-                        * (dy * dy * dy * dy * s18_t21
-                            + s18_t03 * (s18_t23 + dx * s18_t22))
-                        + s2_t0 * (62.5 * cq_tip_fby + s18_t03 * s18_t24)
-                        + dy
-                            * (s3_t00 * s18_t01 * s18_t22 + s18_t26
-                                + dx * (cq_tip_fbx * s18_t14 + s18_t27)
-                                + cq_tip_fbz * (s18_t12 + s1_t00 * s18_t18))
-                        + s1_t01
-                            * (s18_t25
+            (125.0 - s1_t01 * s2_t2) * cq_soft_ny
+                - dy * (dx * s2_t2 * cq_soft_nx + s18_t33)
+                - s4_t00
+                    * (dx
+                        * (s18_t18 * s18_t31
+                            + dy
+                                * (cq_knuckle_m3_fby * s18_t19 + cq_knuckle_m2_fby * s18_t20
+                                    + cq_knuckle_m1_fby * s18_t21 + cq_tip_fby * s18_t22)
+                            + cq_tip_fbz * (s1_t01 * s18_t23 + s18_t25) + s18_t34)
+                        - s3_t00
+                            * (dx * dx * dx * dx * s18_t28
+                                + s18_t00 * (dy * s18_t27 + s18_t32))
+                        - s2_t0 * (62.5 * cq_tip_fbx + s18_t00 * s18_t29)
+                        - s1_t00
+                            * (cq_knuckle_m3_fbx * s18_t09 + cq_knuckle_m2_fbx * s18_t07
+                                + cq_knuckle_m1_fbx * s18_t05
+                                + cq_tip_fbx
+                                    * (s3_t00 * (s18_t10 + s1_t01 * s18_t11) + s18_t24))
+                        + s18_t35),
+            dx * (dy * s2_t2 * cq_soft_ny + s18_t33) - s3_t04 * cq_soft_nx
+                - s4_t00
+                    * (dy
+                        * (s18_t18 * s18_t30
+                            + dx
+                                * (cq_knuckle_m3_fbx * s18_t19 + cq_knuckle_m2_fbx * s18_t20
+                                    + cq_knuckle_m1_fbx * s18_t21 + cq_tip_fbx * s18_t22)
+                            + s18_t34 + cq_tip_fbz * (s1_t00 * s18_t23 + s18_t25))
+                        - s3_t00
+                            * (dy * dy * dy * dy * s18_t27
+                                + s18_t02 * (dx * s18_t28 + s18_t32))
+                        - s2_t0 * (62.5 * cq_tip_fby + s18_t02 * s18_t29)
+                        - s1_t01
+                            * (cq_knuckle_m3_fby * s18_t09 + cq_knuckle_m2_fby * s18_t07
+                                + cq_knuckle_m1_fby * s18_t05
                                 + cq_tip_fby
-                                    * (s3_t00 * (s18_t15 + s1_t00 * s18_t16) + s18_t19))
-                        + s18_t29),
+                                    * (s3_t00 * (s18_t10 + s1_t00 * s18_t11) + s18_t24))
+                        + s18_t36),
             0.88729835 * s9_t04 * cq_knuckle_m3_fbz + 0.5 * s8_t04 * cq_knuckle_m2_fbz
                 + 0.11270166 * s7_t04 * cq_knuckle_m1_fbz + s1_t04 * cq_tip_fbz
-                + s18_t02 * 488281.25 * (-s18_t01 * cq_tip_fbx - s18_t03 * cq_tip_fby)
-                + dx * (s18_t28 + cq_tip_fbx * (s1_t01 * s18_t10 + s18_t20))
-                + dy * (s18_t29 + cq_tip_fby * (s1_t00 * s18_t10 + s18_t20)),
+                - s18_t01 * 488281.25 * (s18_t30 + s18_t31)
+                - dx * (s18_t35 + cq_tip_fbx * (s1_t01 * s18_t16 + s18_t26))
+                - dy * (s18_t36 + cq_tip_fby * (s1_t00 * s18_t16 + s18_t26)),
         ]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols (`Ddot - 2C` is skew-symmetric).
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (2407 ops for this part; the Lagrangian terms would take 2432).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (2407 ops for this part; the Lagrangian terms would take 2423).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -5958,187 +5847,187 @@ pub mod f32 {
         let s0_t107 = s0_t043 * s0_t067;
         let s0_t108 = 1953125.0 * s0_t087 + 488281.25 * (-s0_t014 - s0_t018);
         let s0_t109 = s0_t086 - 488281.25 * s0_t048;
-        let s0_t110 = s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007
+        let s0_t110 = 14648.4375 * s0_t008 - 29296.875 * s0_t010;
+        let s0_t111 = (125.0 * s0_t026 - 62.5 * s0_t008) + 488281.25 * s0_t048;
+        let s0_t112 = s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007
             * s0_t007;
-        let s0_t111 = s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007;
-        let s0_t112 = s0_t071 + s0_t007 * s0_t070;
-        let s0_t113 = s0_t009 * s0_t018;
-        let s0_t114 = 915527.4 * s0_t014;
-        let s0_t115 = -14901161000000.0 * s0_t045 * s0_t070;
-        let s0_t116 = -44703483000000.0 * s0_t071;
-        let s0_t117 = 7629394400.0 * s0_t083;
-        let s0_t118 = 3906250.0 * s0_t087;
-        let s0_t119 = s0_t009 * s0_t069;
-        let s0_t120 = 244140620.0 * s0_t069;
-        let s0_t121 = s0_t008 * s0_t069;
-        let s0_t122 = s0_t044 * s0_t081;
-        let s0_t123 = s0_t018 * s0_t026;
-        let s0_t124 = -14305115000.0 * s0_t083;
-        let s0_t125 = -7324219.0 * s0_t087;
-        let s0_t126 = -9536.743 * s0_t083;
-        let s0_t127 = 4588230.5 * s0_t044;
-        let s0_t128 = -149011620.0 * s0_t083;
-        let s0_t129 = 596046460.0 * s0_t121;
-        let s0_t130 = s0_t032 * s0_t050 * s0_t050 * s0_t050;
-        let s0_t131 = s0_t054 * s0_t073;
-        let s0_t132 = s0_t037 * s0_t057 * s0_t057 * s0_t057;
-        let s0_t133 = s0_t060 * s0_t075;
-        let s0_t134 = s0_t042 * s0_t063 * s0_t063 * s0_t063;
-        let s0_t135 = s0_t066 * s0_t077;
-        let s0_t136 = 1192092900.0 * s0_t026;
-        let s0_t137 = -37252902000000.0 * s0_t011 * s0_t110;
-        let s0_t138 = s0_t088 - 61035156.0 * s0_t113;
-        let s0_t139 = s0_t118 - 976562.5 * s0_t014;
-        let s0_t140 = s0_t115 + s0_t008 * s0_t116;
-        let s0_t141 = 0.0037278617 * s0_t051 + 0.5208333 * s0_t058;
-        let s0_t142 = -0.73984456 * s0_t074 - 2034.5052 * s0_t076 - 22378.818 * s0_t078;
-        let s0_t143 = -0.6948476 * s0_t091 - 8477.105 * s0_t094;
-        let s0_t144 = s0_t007 * s0_t010;
-        let s0_t145 = 19073.486 * s0_t007 - 9536.743 * s0_t045;
-        let s0_t146 = -1192092900.0 * s0_t010;
-        let s0_t147 = -4882812.5 * s0_t046;
-        let s0_t148 = 610351.56 * s0_t007 * s0_t026 - 305175.78 * s0_t045;
-        let s0_t149 = 7812.5 * s0_t028;
-        let s0_t150 = 915527.4 * s0_t018;
-        let s0_t151 = -1831054.8 * s0_t018;
-        let s0_t152 = 298023230.0 * s0_t018;
-        let s0_t153 = s0_t027 * s0_t052;
-        let s0_t154 = s0_t073 * s0_t033 * s0_t050;
-        let s0_t155 = s0_t075 * s0_t038 * s0_t057;
-        let s0_t156 = s0_t077 * s0_t043 * s0_t063;
-        let s0_t157 = 238418580000.0 * s0_t070;
-        let s0_t158 = s0_t017 * s0_t069;
-        let s0_t159 = s0_t009 * 238418580000.0 * s0_t112 - 1907348600000.0 * s0_t121;
-        let s0_t160 = s0_t000
+        let s0_t113 = s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007;
+        let s0_t114 = s0_t071 + s0_t007 * s0_t070;
+        let s0_t115 = s0_t009 * s0_t018;
+        let s0_t116 = 915527.4 * s0_t014;
+        let s0_t117 = -14901161000000.0 * s0_t045 * s0_t070;
+        let s0_t118 = -44703483000000.0 * s0_t071;
+        let s0_t119 = 7629394400.0 * s0_t083;
+        let s0_t120 = 3906250.0 * s0_t087;
+        let s0_t121 = s0_t009 * s0_t069;
+        let s0_t122 = 244140620.0 * s0_t069;
+        let s0_t123 = s0_t008 * s0_t069;
+        let s0_t124 = s0_t044 * s0_t081;
+        let s0_t125 = s0_t018 * s0_t026;
+        let s0_t126 = -14305115000.0 * s0_t083;
+        let s0_t127 = -7324219.0 * s0_t087;
+        let s0_t128 = -9536.743 * s0_t083;
+        let s0_t129 = 4588230.5 * s0_t044;
+        let s0_t130 = -149011620.0 * s0_t083;
+        let s0_t131 = 596046460.0 * s0_t123;
+        let s0_t132 = s0_t032 * s0_t050 * s0_t050 * s0_t050;
+        let s0_t133 = s0_t054 * s0_t073;
+        let s0_t134 = s0_t037 * s0_t057 * s0_t057 * s0_t057;
+        let s0_t135 = s0_t060 * s0_t075;
+        let s0_t136 = s0_t042 * s0_t063 * s0_t063 * s0_t063;
+        let s0_t137 = s0_t066 * s0_t077;
+        let s0_t138 = 1192092900.0 * s0_t026;
+        let s0_t139 = -37252902000000.0 * s0_t011 * s0_t112;
+        let s0_t140 = s0_t088 - 61035156.0 * s0_t115;
+        let s0_t141 = s0_t120 - 976562.5 * s0_t014;
+        let s0_t142 = s0_t117 + s0_t008 * s0_t118;
+        let s0_t143 = 0.0037278617 * s0_t051 + 0.5208333 * s0_t058;
+        let s0_t144 = -0.73984456 * s0_t074 - 2034.5052 * s0_t076 - 22378.818 * s0_t078;
+        let s0_t145 = -0.6948476 * s0_t091 - 8477.105 * s0_t094;
+        let s0_t146 = s0_t007 * s0_t010;
+        let s0_t147 = 19073.486 * s0_t007 - 9536.743 * s0_t045;
+        let s0_t148 = -1192092900.0 * s0_t010;
+        let s0_t149 = -4882812.5 * s0_t046;
+        let s0_t150 = 610351.56 * s0_t007 * s0_t026 - 305175.78 * s0_t045;
+        let s0_t151 = 7812.5 * s0_t028;
+        let s0_t152 = 915527.4 * s0_t018;
+        let s0_t153 = -1831054.8 * s0_t018;
+        let s0_t154 = 298023230.0 * s0_t018;
+        let s0_t155 = s0_t027 * s0_t052;
+        let s0_t156 = s0_t073 * s0_t033 * s0_t050;
+        let s0_t157 = s0_t075 * s0_t038 * s0_t057;
+        let s0_t158 = s0_t077 * s0_t043 * s0_t063;
+        let s0_t159 = 238418580000.0 * s0_t070;
+        let s0_t160 = s0_t017 * s0_t069;
+        let s0_t161 = s0_t009 * 238418580000.0 * s0_t114 - 1907348600000.0 * s0_t123;
+        let s0_t162 = s0_t000
             * (dx
-                * (dy * (s0_t088 + s0_t120 - 183105470.0 * s0_t113) + s0_t015 * s0_t159)
-                + dy * s0_t013 * s0_t159);
-        let s0_t161 = s0_t017 * s0_t083;
-        let s0_t162 = s0_t002 * s0_t045;
-        let s0_t163 = s0_t103 - s0_t119;
-        let s0_t164 = 7629394400.0 * s0_t162;
-        let s0_t165 = 114440920.0 * s0_t018 - 457763680.0 * s0_t069;
-        let s0_t166 = 2384185.8 * s0_t121 + s0_t011 * 1192092.9 * (s0_t144 - s0_t045);
-        let s0_t167 = -9155.273 * s0_t113 - 18310.547 * s0_t023;
-        let s0_t168 = 3421.062 * (-s0_t130 - s0_t154)
-            + 16168795000.0 * (-s0_t132 - s0_t155)
-            + 3130071700000.0 * (-s0_t134 - s0_t156);
-        let s0_t169 = s0_t026 * s0_t045;
-        let s0_t170 = 7152557600.0 * s0_t111 - 9536743000.0 * s0_t169;
-        let s0_t171 = -111758710000000.0 * s0_t110;
-        let s0_t172 = 14648.4375 * s0_t008 - 29296.875 * s0_t010;
-        let s0_t173 = 488281.25 * s0_t048 + (125.0 * s0_t026 - 62.5 * s0_t008);
-        let s0_t174 = s0_t143 - 165472.39 * s0_t096;
-        let s0_t175 = s0_t013 * s0_t151 + dx * (468.75 * s0_t008 + s0_t002 * s0_t151)
+                * (dy * (s0_t088 + s0_t122 - 183105470.0 * s0_t115) + s0_t015 * s0_t161)
+                + dy * s0_t013 * s0_t161);
+        let s0_t163 = s0_t017 * s0_t083;
+        let s0_t164 = s0_t002 * s0_t045;
+        let s0_t165 = s0_t103 - s0_t121;
+        let s0_t166 = 7629394400.0 * s0_t164;
+        let s0_t167 = 114440920.0 * s0_t018 - 457763680.0 * s0_t069;
+        let s0_t168 = 2384185.8 * s0_t123 + s0_t011 * 1192092.9 * (s0_t146 - s0_t045);
+        let s0_t169 = -9155.273 * s0_t115 - 18310.547 * s0_t023;
+        let s0_t170 = 3421.062 * (-s0_t132 - s0_t156)
+            + 16168795000.0 * (-s0_t134 - s0_t157)
+            + 3130071700000.0 * (-s0_t136 - s0_t158);
+        let s0_t171 = s0_t026 * s0_t045;
+        let s0_t172 = 7152557600.0 * s0_t113 - 9536743000.0 * s0_t171;
+        let s0_t173 = -111758710000000.0 * s0_t112;
+        let s0_t174 = s0_t145 - 165472.39 * s0_t096;
+        let s0_t175 = s0_t013 * s0_t153 + dx * (468.75 * s0_t008 + s0_t002 * s0_t153)
             + s0_t000
-                * (s0_t001
-                    * (1464843.8 * s0_t014 - 3906250.0 * s0_t087
-                        + s0_t011 * (488281.25 * s0_t007 - 7629394400.0 * s0_t162))
-                    - 7629394400.0 * s0_t161 + s0_t173);
-        let s0_t176 = s0_t000 * s0_t027 * s0_t115 + s0_t012 * s0_t027 * s0_t116;
+                * (s0_t111 - 7629394400.0 * s0_t163
+                    + s0_t001
+                        * (1464843.8 * s0_t014 - 3906250.0 * s0_t087
+                            + s0_t011 * (488281.25 * s0_t007 - 7629394400.0 * s0_t164)));
+        let s0_t176 = s0_t000 * s0_t027 * s0_t117 + s0_t012 * s0_t027 * s0_t118;
         let s0_t177 = s0_t174
             + (2441406.3 * s0_t014 * s0_t026
                 - 1220703.1 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007);
         let s0_t178 = 7152557600.0 * s0_t049 - 19073487000.0 * s0_t014 * s0_t087;
-        let s0_t179 = s0_t047 + s0_t119;
+        let s0_t179 = s0_t047 + s0_t121;
         let s0_t180 = -15625.0 * s0_t000 * s0_t024;
         let s0_t181 = s0_t000
-            * (s0_t015 * s0_t138 + dy * (s0_t020 + s0_t149 + s0_t001 * s0_t138));
+            * (s0_t015 * s0_t140 + dy * (s0_t020 + s0_t151 + s0_t001 * s0_t140));
         let s0_t182 = s0_t009 * (s0_t000 + 3.75 * dx) + s0_t002 * s0_t100
-            + s0_t001 * (234.375 * s0_t099 + 915527.4 * s0_t048) + s0_t017 * s0_t114
+            + s0_t001 * (234.375 * s0_t099 + 915527.4 * s0_t048) + s0_t017 * s0_t116
             + 0.015;
-        let s0_t183 = dx * s0_t015 * s0_t114
-            + dy * (s0_t089 + dx * s0_t101 + s0_t013 * s0_t114);
+        let s0_t183 = dx * s0_t015 * s0_t116
+            + dy * (s0_t089 + dx * s0_t101 + s0_t013 * s0_t116);
         let s0_t184 = s0_t034 * s0_t079;
         let s0_t185 = s0_t039 * s0_t080;
         let s0_t186 = 610351.56 * s0_t008 * s0_t087;
-        let s0_t187 = -3421.062 * s0_t153;
-        let s0_t188 = -16168795000.0 * s0_t153;
-        let s0_t189 = -3130071700000.0 * s0_t153;
-        let s0_t190 = s0_t000 * (s0_t013 * s0_t138 + dx * (s0_t149 + s0_t002 * s0_t138))
+        let s0_t187 = -3421.062 * s0_t155;
+        let s0_t188 = -16168795000.0 * s0_t155;
+        let s0_t189 = -3130071700000.0 * s0_t155;
+        let s0_t190 = s0_t000 * (s0_t013 * s0_t140 + dx * (s0_t151 + s0_t002 * s0_t140))
             + s0_t180;
-        let s0_t191 = s0_t067 * s0_t127 - 19.57762 * s0_t033 * s0_t074
+        let s0_t191 = s0_t067 * s0_t129 - 19.57762 * s0_t033 * s0_t074
             - 1059638.1 * s0_t038 * s0_t076 - 36705844.0 * s0_t043 * s0_t078
             + s0_t034 * 2.4472024 * (s0_t055 + s0_t032 * s0_t073)
             + s0_t039 * 132454.77 * (s0_t061 + s0_t037 * s0_t075)
-            + s0_t042 * (s0_t077 * s0_t127 - 3.7252903e-9 * s0_t063 * s0_t064);
-        let s0_t192 = s0_t071 * s0_t136 + 17.237738 * s0_t131 + 51.71321 * s0_t105
-            + 4139211.5 * s0_t133 + 12417634.0 * s0_t106 + 254445580.0 * s0_t135
-            + 763336770.0 * s0_t107 + s0_t008 * 9536743000.0 * s0_t163
-            + s0_t007 * (s0_t070 * s0_t136 + 4768371700.0 * s0_t011 * s0_t087);
+            + s0_t042 * (s0_t077 * s0_t129 - 3.7252903e-9 * s0_t063 * s0_t064);
+        let s0_t192 = s0_t071 * s0_t138 + 17.237738 * s0_t133 + 51.71321 * s0_t105
+            + 4139211.5 * s0_t135 + 12417634.0 * s0_t106 + 254445580.0 * s0_t137
+            + 763336770.0 * s0_t107 + s0_t008 * 9536743000.0 * s0_t165
+            + s0_t007 * (s0_t070 * s0_t138 + 4768371700.0 * s0_t011 * s0_t087);
         let s0_t193 = s0_t000
-            * (s0_t020 + s0_t001 * s0_t120
+            * (s0_t020 + s0_t001 * s0_t122
                 + s0_t009
                     * (7812.5 * s0_t008 + 238418580000.0 * s0_t071 * (s0_t017 + s0_t022)
                         + s0_t007
-                            * (s0_t017 * s0_t157 - 61035156.0 * s0_t002 * s0_t011
-                                + s0_t001 * (s0_t002 * s0_t157 - 244140620.0 * s0_t011)))
+                            * (s0_t017 * s0_t159 - 61035156.0 * s0_t002 * s0_t011
+                                + s0_t001 * (s0_t002 * s0_t159 - 244140620.0 * s0_t011)))
                 + s0_t008
-                    * (122070310.0 * s0_t002 * s0_t010 - 1907348600000.0 * s0_t158
+                    * (122070310.0 * s0_t002 * s0_t010 - 1907348600000.0 * s0_t160
                         + s0_t001
                             * (244140620.0 * s0_t010
                                 - 1907348600000.0 * s0_t002 * s0_t069)));
-        let s0_t194 = s0_t089 - 58593.75 * s0_t001 * s0_t010 + s0_t072 * s0_t124
+        let s0_t194 = s0_t089 - 58593.75 * s0_t001 * s0_t010 + s0_t072 * s0_t126
             + s0_t180
-            + dx * (468.75 * s0_t099 + s0_t002 * (1831054.8 * s0_t014 + s0_t150))
+            + dx * (468.75 * s0_t099 + s0_t002 * (1831054.8 * s0_t014 + s0_t152))
             + s0_t013
-                * (s0_t125 + 3662109.5 * s0_t014
-                    + s0_t011 * (1831054.8 * s0_t007 - 14305115000.0 * s0_t162));
+                * (s0_t127 + 3662109.5 * s0_t014
+                    + s0_t011 * (1831054.8 * s0_t007 - 14305115000.0 * s0_t164));
         let s0_t195 = s0_t013 * s0_t082 + dx * s0_t109;
         let s0_t196 = s0_t015 * s0_t082 + dy * (s0_t001 * s0_t082 + s0_t086);
         let s0_t197 = (26.90272 * s0_t065 - 107.61088 * s0_t097)
             + ((0.0070022703 * s0_t053 - 0.028009081 * s0_t092)
                 + (4.3402777 * s0_t059 - 17.36111 * s0_t095));
-        let s0_t198 = 1907348600.0 * s0_t112 + 30517578000.0 * s0_t163;
-        let s0_t199 = dx * s0_t002 * s0_t165 + s0_t176
+        let s0_t198 = 1907348600.0 * s0_t114 + 30517578000.0 * s0_t165;
+        let s0_t199 = dx * s0_t002 * s0_t167 + s0_t176
             + s0_t000
-                * (s0_t072 * s0_t140
-                    + dx * (s0_t139 + s0_t011 * (s0_t164 - 1464843.8 * s0_t007))
+                * (s0_t072 * s0_t142
+                    + dx * (s0_t141 + s0_t011 * (s0_t166 - 1464843.8 * s0_t007))
                     + s0_t013 * (22888184000.0 * s0_t083 + s0_t198));
         let s0_t200 = s0_t010 * (1192092900.0 * s0_t069 - 298023230.0 * s0_t018)
-            + (149011620.0 * s0_t083 - 596046460.0 * s0_t121);
+            + (149011620.0 * s0_t083 - 596046460.0 * s0_t123);
         let s0_t201 = (-264909540.0 * s0_t058 * s0_t076
             - 16284517000.0 * s0_t064 * s0_t078)
-            + ((34.475475 * s0_t131 + 8278423.0 * s0_t133)
-                + (508891170.0 * s0_t135 - 1103.2152 * s0_t051 * s0_t074));
+            + ((34.475475 * s0_t133 + 8278423.0 * s0_t135)
+                + (508891170.0 * s0_t137 - 1103.2152 * s0_t051 * s0_t074));
         let s0_t202 = s0_t022 * s0_t085 + (62.5 * s0_t012 + 1.875);
         let s0_t203 = s0_t002 * s0_t098
-            + s0_t000 * (s0_t001 * s0_t108 + 3814697200.0 * s0_t161) + s0_t202;
-        let s0_t204 = dx * (s0_t015 * s0_t085 + dy * (s0_t000 * s0_t108 + s0_t172))
+            + s0_t000 * (s0_t001 * s0_t108 + 3814697200.0 * s0_t163) + s0_t202;
+        let s0_t204 = dx * (s0_t015 * s0_t085 + dy * (s0_t000 * s0_t108 + s0_t110))
             + s0_t021 * s0_t085;
         let s0_t205 = s0_t001 * s0_t098
             + s0_t000 * (s0_t016 * s0_t084 + s0_t002 * s0_t108) + s0_t202;
         let s0_t206 = s0_t008 * 234.375 * s0_t003
-            + s0_t000 * (488281.25 * s0_t013 * s0_t014 + dx * s0_t173) - 0.03;
-        let s0_t207 = s0_t109 + 7629394400.0 * s0_t161
+            + s0_t000 * (488281.25 * s0_t013 * s0_t014 + dx * s0_t111) - 0.03;
+        let s0_t207 = s0_t109 + 7629394400.0 * s0_t163
             + s0_t001
-                * (s0_t118 - 1464843.8 * s0_t014
-                    + s0_t011 * (s0_t164 - 488281.25 * s0_t007));
-        let s0_t208 = s0_t021 * s0_t117
-            + dx * (s0_t015 * s0_t117 + dy * (s0_t019 + s0_t139));
-        let s0_t209 = s0_t015 * (s0_t114 + s0_t001 * s0_t124)
+                * (s0_t120 - 1464843.8 * s0_t014
+                    + s0_t011 * (s0_t166 - 488281.25 * s0_t007));
+        let s0_t208 = s0_t021 * s0_t119
+            + dx * (s0_t015 * s0_t119 + dy * (s0_t019 + s0_t141));
+        let s0_t209 = s0_t015 * (s0_t116 + s0_t001 * s0_t126)
             + dy
-                * (s0_t101 - 14305115000.0 * s0_t161 - 58593.75 * s0_t024
-                    + s0_t001 * (s0_t125 + 2746582.0 * s0_t014 + s0_t150));
-        let s0_t210 = s0_t000 * s0_t015 * (s0_t084 + s0_t001 * s0_t140)
+                * (s0_t101 - 14305115000.0 * s0_t163 - 58593.75 * s0_t024
+                    + s0_t001 * (s0_t127 + 2746582.0 * s0_t014 + s0_t152));
+        let s0_t210 = s0_t000 * s0_t015 * (s0_t084 + s0_t001 * s0_t142)
             + dy
-                * (s0_t001 * (457763680.0 * s0_t069 - 114440920.0 * s0_t018) + s0_t172
+                * (s0_t110 + s0_t001 * (457763680.0 * s0_t069 - 114440920.0 * s0_t018)
                     + s0_t000
-                        * (s0_t108 + s0_t017 * s0_t140
+                        * (s0_t108 + s0_t017 * s0_t142
                             + s0_t001 * (19073487000.0 * s0_t083 + s0_t198)));
-        let s0_t211 = s0_t013 * s0_t165 + s0_t176
+        let s0_t211 = s0_t013 * s0_t167 + s0_t176
             + dx
                 * (58593.75 * s0_t010 - 29296.875 * s0_t008
                     + s0_t000
-                        * (s0_t019 + s0_t016 * s0_t140
+                        * (s0_t019 + s0_t016 * s0_t142
                             + s0_t002 * (15258789000.0 * s0_t083 + s0_t198)));
-        let s0_t212 = ((s0_t156 * s0_t189 + 0.01 * s0_t204 * s0_t210)
-            + ((s0_t027 * s0_t128 + s0_t027 * s0_t129)
+        let s0_t212 = ((s0_t158 * s0_t189 + 0.01 * s0_t204 * s0_t210)
+            + ((s0_t027 * s0_t130 + s0_t027 * s0_t131)
                 + (19073.486 * dx * s0_t048 + 76293.945 * s0_t025 * s0_t047)))
-            + (((s0_t027 * s0_t069 * s0_t146 - 76293.945 * s0_t023 * s0_t025)
-                + (s0_t010 * s0_t027 * s0_t152 + s0_t130 * s0_t187))
-                + ((s0_t154 * s0_t187 + s0_t132 * s0_t188)
-                    + (s0_t155 * s0_t188 + s0_t134 * s0_t189)));
+            + (((s0_t027 * s0_t069 * s0_t148 - 76293.945 * s0_t023 * s0_t025)
+                + (s0_t010 * s0_t027 * s0_t154 + s0_t132 * s0_t187))
+                + ((s0_t156 * s0_t187 + s0_t134 * s0_t188)
+                    + (s0_t157 * s0_t188 + s0_t136 * s0_t189)));
         let s0_t213 = 661889.56 * (s0_t068 + s0_t044 * s0_t078)
             + (33908.42 * (s0_t062 + s0_t039 * s0_t076)
                 + 2.7793903 * (s0_t056 + s0_t034 * s0_t074));
@@ -6149,78 +6038,78 @@ pub mod f32 {
                         - 100.8852 * s0_t081))
             + dx
                 * (s0_t002 * (1.2207031 * (s0_t014 + s0_t018) - 4.8828125 * s0_t087)
-                    + s0_t016 * s0_t126 + s0_t052 * s0_t197)
-            + s0_t013 * (s0_t052 * s0_t174 + s0_t002 * s0_t126)
+                    + s0_t016 * s0_t128 + s0_t052 * s0_t197)
+            + s0_t013 * (s0_t052 * s0_t174 + s0_t002 * s0_t128)
             + 0.01 * (s0_t182 * s0_t194 + s0_t175 * s0_t206 + s0_t183 * s0_t209);
         let dd1_0_1 = dx
             * (s0_t002
                 * (152.58789 * s0_t014 - 305.17578 * s0_t069
                     + s0_t007 * s0_t011 * (152.58789 - 76.293945 * s0_t009)
-                    - 457.76367 * s0_t023) + s0_t016 * s0_t166)
-            + s0_t002 * s0_t013 * s0_t166
+                    - 457.76367 * s0_t023) + s0_t016 * s0_t168)
+            + s0_t002 * s0_t013 * s0_t168
             + s0_t052
                 * (s0_t013 * s0_t191
                     + dx
                         * (s0_t102 + 0.09864594 * s0_t090 + 271.26736 * s0_t093
-                            - 4475.7637 * s0_t122 - 0.1479689 * s0_t184
+                            - 4475.7637 * s0_t124 - 0.1479689 * s0_t184
                             - 406.90103 * s0_t185))
-            + s0_t000 * (1.8191888 * s0_t064 + s0_t141 + s0_t001 * s0_t142)
+            + s0_t000 * (1.8191888 * s0_t064 + s0_t143 + s0_t001 * s0_t144)
             + 0.005
                 * (s0_t182 * s0_t199 + s0_t175 * s0_t190 + s0_t194 * s0_t203
                     + s0_t183 * s0_t210 + s0_t204 * s0_t209 + s0_t193 * s0_t206);
         let dd1_0_2 = s0_t015
             * (152.58789 * s0_t023 - 76.293945 * s0_t014
                 + s0_t001
-                    * (s0_t011 * 1192092.9 * (s0_t045 - s0_t144) - 2384185.8 * s0_t121))
+                    * (s0_t011 * 1192092.9 * (s0_t045 - s0_t146) - 2384185.8 * s0_t123))
             + dy
-                * (1192092.9 * s0_t161
+                * (1192092.9 * s0_t163
                     + s0_t001
                         * (305.17578 * s0_t069 - 228.88184 * s0_t014
                             + s0_t007 * s0_t011 * (76.293945 * s0_t009 - 152.58789)
                             + 610.35156 * s0_t023)
                     + s0_t008
-                        * (0.01953125 - 0.009765625 * s0_t009 - 2384185.8 * s0_t158)
-                    + dx * s0_t000 * s0_t142
+                        * (0.01953125 - 0.009765625 * s0_t009 - 2384185.8 * s0_t160)
+                    + dx * s0_t000 * s0_t144
                     + s0_t010 * (-1192092.9 * s0_t017 * s0_t018 - 0.01953125)
                     + s0_t052
                         * (0.09864594 * s0_t090 + 271.26736 * s0_t093 + s0_t102
-                            - 1491.9211 * s0_t122 - 0.04932297 * s0_t184
+                            - 1491.9211 * s0_t124 - 0.04932297 * s0_t184
                             - 135.63368 * s0_t185 + s0_t001 * s0_t191))
             + 0.005
                 * (s0_t182 * s0_t210 + s0_t194 * s0_t204 + s0_t183 * s0_t211
-                    + s0_t205 * s0_t209 + s0_t160 * s0_t206 + s0_t175 * s0_t181);
-        let dd1_0_3 = s0_t013 * s0_t167
+                    + s0_t205 * s0_t209 + s0_t162 * s0_t206 + s0_t175 * s0_t181);
+        let dd1_0_3 = s0_t013 * s0_t169
             + s0_t000
                 * (0.625 * s0_t046 - 38146972.0 * s0_t010 * s0_t014 * s0_t017
                     + s0_t001
                         * (s0_t009
                             * (7324.2188 * s0_t014
-                                + s0_t011 * (2441.4063 * s0_t007 - 38146972.0 * s0_t162))
+                                + s0_t011 * (2441.4063 * s0_t007 - 38146972.0 * s0_t164))
                             + s0_t010
                                 * (4882.8125 * s0_t008 - 29296.875 * s0_t026
                                     - 38146972.0 * s0_t048))
                     + s0_t009
                         * (2441.4063 * s0_t048 - 0.3125 * s0_t008
-                            - 38146972.0 * s0_t161))
+                            - 38146972.0 * s0_t163))
             + dx
-                * (1.8191888 * s0_t064 + s0_t141 + 2.34375 * (s0_t010 + s0_t028)
-                    + s0_t002 * s0_t167)
+                * (1.8191888 * s0_t064 + s0_t143 + 2.34375 * (s0_t010 + s0_t028)
+                    + s0_t002 * s0_t169)
             + 0.005
                 * (s0_t182 * s0_t207 + s0_t194 * s0_t195 + s0_t183 * s0_t208
                     + s0_t196 * s0_t209);
         let dd1_1_1 = dx
             * (s0_t069
-                * (s0_t016 * (s0_t146 + 596046460.0 * s0_t008) - 76293.945 * s0_t002)
+                * (s0_t016 * (s0_t148 + 596046460.0 * s0_t008) - 76293.945 * s0_t002)
                 + s0_t011
-                    * (s0_t002 * s0_t145
-                        + s0_t016 * (298023230.0 * s0_t144 - 149011620.0 * s0_t045)))
+                    * (s0_t002 * s0_t147
+                        + s0_t016 * (298023230.0 * s0_t146 - 149011620.0 * s0_t045)))
             + s0_t052
                 * (dx
                     * (5.5587807 * s0_t056 + 67816.84 * s0_t062 + 1323779.1 * s0_t068
                         - 2.0845428 * s0_t091 - 25431.314 * s0_t094 - 496417.2 * s0_t096
                         + s0_t002
                             * (68.95095 * s0_t105 + 16556846.0 * s0_t106
-                                + 1017782340.0 * s0_t107)) + s0_t072 * s0_t168
+                                + 1017782340.0 * s0_t107)) + s0_t072 * s0_t170
                     + s0_t013
                         * (241.32832 * s0_t105 + 57948960.0 * s0_t106
                             + 3562238200.0 * s0_t107 + s0_t201))
@@ -6233,7 +6122,7 @@ pub mod f32 {
                         + 114440.92 * s0_t104) + s0_t017 * s0_t200
                 + s0_t052
                     * (2.7793903 * s0_t056 + 33908.42 * s0_t062 - 165472.39 * s0_t096
-                        + 661889.56 * s0_t068 + s0_t143 + s0_t017 * s0_t168
+                        + 661889.56 * s0_t068 + s0_t145 + s0_t017 * s0_t170
                         + s0_t001
                             * (206.85284 * s0_t105 + 49670536.0 * s0_t106
                                 + 3053347000.0 * s0_t107 + s0_t201)))
@@ -6242,9 +6131,9 @@ pub mod f32 {
                     + s0_t052
                         * (34.475475 * s0_t105 + 8278423.0 * s0_t106
                             + 508891170.0 * s0_t107)
-                    + s0_t001 * (s0_t052 * s0_t168 + s0_t200))
+                    + s0_t001 * (s0_t052 * s0_t170 + s0_t200))
             + 0.005
-                * (s0_t160 * s0_t190 + s0_t181 * s0_t193 + s0_t204 * (s0_t199 + s0_t211)
+                * (s0_t162 * s0_t190 + s0_t181 * s0_t193 + s0_t204 * (s0_t199 + s0_t211)
                     + (s0_t203 + s0_t205) * s0_t210);
         let dd1_1_3 = s0_t000
             * (0.0035011352 * s0_t053 - 78.125 * s0_t087 - 0.014004541 * s0_t092
@@ -6252,28 +6141,28 @@ pub mod f32 {
                 - 53.80544 * s0_t097 + 39.0625 * s0_t029
                 + s0_t002
                     * (s0_t186 - 0.3474238 * s0_t091 - 4238.5527 * s0_t094
-                        - 82736.195 * s0_t096 - 305175.78 * s0_t123) + s0_t017 * s0_t192
+                        - 82736.195 * s0_t096 - 305175.78 * s0_t125) + s0_t017 * s0_t192
                 + s0_t001
                     * (s0_t186 - 1.737119 * s0_t091 - 21192.762 * s0_t094
                         - 413681.0 * s0_t096 + s0_t002 * s0_t192
-                        + 1220703.1 * (s0_t179 - s0_t123) + s0_t213))
+                        + 1220703.1 * (s0_t179 - s0_t125) + s0_t213))
             + 0.005
                 * (s0_t195 * s0_t199 + s0_t203 * s0_t207 + s0_t196 * s0_t210
                     + s0_t204 * s0_t208);
         let dd1_2_2 = s0_t013
-            * (38146.973 * s0_t014 - 76293.945 * s0_t069 + s0_t011 * s0_t145
+            * (38146.973 * s0_t014 - 76293.945 * s0_t069 + s0_t011 * s0_t147
                 + 152587.89 * (s0_t047 - s0_t023))
             + s0_t072
-                * (s0_t128 + s0_t129 + s0_t010 * (s0_t152 - 1192092900.0 * s0_t069))
+                * (s0_t130 + s0_t131 + s0_t010 * (s0_t154 - 1192092900.0 * s0_t069))
             + s0_t212
             + dx
                 * (1.2207031 * s0_t014 - 4.8828125 * s0_t008 + 9.765625 * s0_t010
                     + s0_t052
-                        * (s0_t174 + s0_t016 * s0_t168
+                        * (s0_t174 + s0_t016 * s0_t170
                             + s0_t002
                                 * (172.37738 * s0_t105 + 41392116.0 * s0_t106
                                     + 2544456000.0 * s0_t107 + s0_t201)))
-            + 0.01 * (s0_t160 * s0_t181 + s0_t205 * s0_t211);
+            + 0.01 * (s0_t162 * s0_t181 + s0_t205 * s0_t211);
         let dd1_2_3 = s0_t000
             * (dy * s0_t013 * s0_t192
                 + dx
@@ -6281,30 +6170,30 @@ pub mod f32 {
                         + dy
                             * (1220703.1 * s0_t179 - 1.3896952 * s0_t091
                                 - 16954.21 * s0_t094 - 330944.78 * s0_t096
-                                - 915527.4 * s0_t123 + s0_t213)))
+                                - 915527.4 * s0_t125 + s0_t213)))
             + 0.005
                 * (s0_t195 * s0_t210 + s0_t204 * s0_t207 + s0_t196 * s0_t211
                     + s0_t205 * s0_t208);
-        let dd1_3_3 = dx * dx * dx * dx * dx * dx * dx * s0_t137
-            + s0_t072 * (s0_t178 + s0_t011 * (s0_t170 + s0_t002 * s0_t171))
+        let dd1_3_3 = dx * dx * dx * dx * dx * dx * dx * s0_t139
+            + s0_t072 * (s0_t178 + s0_t011 * (s0_t172 + s0_t002 * s0_t173))
             + dx
-                * (dy * dy * dy * dy * dy * dy * s0_t137 + 39.0625 * s0_t014
+                * (dy * dy * dy * dy * dy * dy * s0_t139 + 39.0625 * s0_t014
                     + 156.25
                         * (s0_t009 * s0_t009 * s0_t009 * s0_t009 - s0_t029 - s0_t087)
                     + s0_t002
-                        * (s0_t011 * s0_t148 + s0_t010 * (s0_t147 + 2441406.3 * s0_t028)
-                            + s0_t177) + s0_t016 * (s0_t011 * s0_t170 + s0_t178)
+                        * (s0_t011 * s0_t150 + s0_t010 * (s0_t149 + 2441406.3 * s0_t028)
+                            + s0_t177) + s0_t016 * (s0_t011 * s0_t172 + s0_t178)
                     + s0_t197)
             + s0_t013
                 * (14305115000.0 * s0_t002 * s0_t049
                     + s0_t010
-                        * (s0_t147
+                        * (s0_t149
                             + s0_t009 * (2441406.3 * s0_t008 - 38146974000.0 * s0_t048))
                     + s0_t177
                     + s0_t011
-                        * (s0_t148 + s0_t016 * s0_t171
+                        * (s0_t150 + s0_t016 * s0_t173
                             + s0_t002
-                                * (14305115000.0 * s0_t111 - 19073487000.0 * s0_t169)));
+                                * (14305115000.0 * s0_t113 - 19073487000.0 * s0_t171)));
         // dd2_: derivatives along dy
         let s1_t00 = s0_t001 * s0_t010;
         let s1_t01 = s0_t001 * s0_t014;
@@ -6341,7 +6230,7 @@ pub mod f32 {
                         + s0_t007
                             * (238418580000.0 * s0_t016 * s0_t070
                                 - 244140620.0 * s0_t002 * s0_t011
-                                + s0_t001 * (s0_t002 * s0_t157 - 61035156.0 * s0_t011)))
+                                + s0_t001 * (s0_t002 * s0_t159 - 61035156.0 * s0_t011)))
                 + s0_t069 * s1_t05
                 + s0_t008
                     * (s0_t001
@@ -6350,41 +6239,41 @@ pub mod f32 {
         let s1_t22 = 62.5 * s0_t008 - 125.0 * s0_t026 + s0_t001 * s0_t082
             + 7629394400.0 * s1_t09
             + s0_t002
-                * (s0_t118 - 1464843.8 * s0_t014
+                * (s0_t120 - 1464843.8 * s0_t014
                     + s0_t011 * (s1_t11 - 488281.25 * s0_t007));
         let s1_t23 = dy
             * (s0_t010 * (-15625.0 * s0_t000 - 58593.75 * dx) - 234.375 * s0_t008
-                - 14305115000.0 * s0_t161
-                + s0_t001 * (s0_t125 + 1831054.8 * (s0_t014 + s0_t018)))
+                - 14305115000.0 * s0_t163
+                + s0_t001 * (s0_t127 + 1831054.8 * (s0_t014 + s0_t018)))
             + s0_t011 * s0_t015 * (915527.4 * s0_t007 - 14305115000.0 * s1_t10);
-        let s1_t24 = s0_t089 + s0_t013 * s0_t114
+        let s1_t24 = s0_t089 + s0_t013 * s0_t116
             + s0_t002 * (-58593.75 * s0_t010 - 14305115000.0 * s1_t13)
             + dx
                 * (234.375 * s0_t026 + s0_t100
-                    + s0_t002 * (s0_t125 + 2746582.0 * s0_t014 + s0_t150)
+                    + s0_t002 * (s0_t127 + 2746582.0 * s0_t014 + s0_t152)
                     - 14305115000.0 * s1_t09);
-        let s1_t25 = s0_t000 * s0_t027 * s0_t115 + s0_t012 * s0_t027 * s0_t116
+        let s1_t25 = s0_t000 * s0_t027 * s0_t117 + s0_t012 * s0_t027 * s0_t118
             + 3814697200.0 * s0_t000 * s1_t13
             + dx
                 * (14648.4375 * s0_t008 - 29296.875 * s0_t010
                     + s0_t002 * (457763680.0 * s0_t069 - 114440920.0 * s0_t018)
                     + s0_t000
                         * (1953125.0 * s0_t087 + 488281.25 * (-s0_t014 - s0_t018)
-                            + s0_t016 * s0_t140
+                            + s0_t016 * s0_t142
                             + s0_t002 * (19073487000.0 * s0_t083 + s0_t198)));
         let s1_t26 = -14901161000000.0 * s0_t070 * s1_t03 * s1_t14
             - 44703483000000.0 * s0_t000 * s0_t008 * s0_t071 * s1_t03;
-        let s1_t27 = dy * s0_t001 * s0_t165
+        let s1_t27 = dy * s0_t001 * s0_t167
             + s0_t000
                 * (dy
-                    * (s0_t118 - 976562.5 * s0_t014
-                        + s0_t011 * (s1_t11 - 1464843.8 * s0_t007)) + s1_t02 * s0_t140
+                    * (s0_t120 - 976562.5 * s0_t014
+                        + s0_t011 * (s1_t11 - 1464843.8 * s0_t007)) + s1_t02 * s0_t142
                     + s0_t015 * (22888184000.0 * s0_t083 + s0_t198)) + s1_t26;
-        let s1_t28 = s0_t015 * s0_t165
+        let s1_t28 = s0_t015 * s0_t167
             + dy
                 * (58593.75 * s0_t010 - 29296.875 * s0_t008
                     + s0_t000
-                        * (s0_t019 + s0_t017 * s0_t140
+                        * (s0_t019 + s0_t017 * s0_t142
                             + s0_t001 * (15258789000.0 * s0_t083 + s0_t198))) + s1_t26;
         let s1_t29 = ((s0_t069 * s1_t03 * s1_t06 + 0.01 * s0_t204 * s1_t25)
             + ((76293.945 * dy * s0_t001 * s0_t047 + 19073.486 * dy * s1_t01)
@@ -6413,68 +6302,68 @@ pub mod f32 {
                 + 305.17578 * (s0_t014 - s0_t069)
                 + s0_t011
                     * (s0_t007 * (1192092.9 * s1_t00 - 76.293945 * s0_t009 + 152.58789)
-                        - 1192092.9 * s1_t10)) + s1_t02 * s0_t166
+                        - 1192092.9 * s1_t10)) + s1_t02 * s0_t168
             + dy
                 * (0.0390625 * s0_t010 + 152.58789 * s1_t01
                     + s0_t008 * (0.01953125 * s0_t009 - 305.17578 * s1_t00 - 0.0390625)
-                    + dx * s0_t000 * s0_t142
+                    + dx * s0_t000 * s0_t144
                     + s0_t052
-                        * (s0_t001 * s0_t191 - 0.04932297 * s0_t032 * s0_t034 * s0_t050
+                        * (s0_t001 * s0_t191 - 2983.8423 * s0_t043 * s0_t064
+                            - 0.04932297 * s0_t032 * s0_t034 * s0_t050
                             - 0.09864594 * s0_t033 * s0_t051
                             - 135.63368 * s0_t037 * s0_t039 * s0_t057
                             - 271.26736 * s0_t038 * s0_t058
-                            - 1491.9211 * s0_t042 * s0_t044 * s0_t063
-                            - 2983.8423 * s0_t043 * s0_t064))
+                            - 1491.9211 * s0_t042 * s0_t044 * s0_t063))
             + 0.005
-                * (s0_t190 * s1_t20 + s0_t160 * s0_t206 + s1_t23 * s0_t203
+                * (s0_t190 * s1_t20 + s0_t162 * s0_t206 + s1_t23 * s0_t203
                     + s0_t183 * s1_t25 + s1_t24 * s0_t204 + s0_t182 * s1_t28);
         let dd2_0_2 = s0_t013
             * (152.58789 * s0_t023 - 76.293945 * s0_t014
                 + s0_t002
-                    * (s0_t011 * 1192092.9 * (s0_t045 - s0_t144) - 2384185.8 * s0_t121))
+                    * (s0_t011 * 1192092.9 * (s0_t045 - s0_t146) - 2384185.8 * s0_t123))
             + dx
                 * (1192092.9 * s1_t09
                     + s0_t008 * (0.01953125 - 0.009765625 * s0_t009 - 2384185.8 * s1_t08)
                     + s0_t052
                         * (0.09864594 * s0_t090 + 271.26736 * s0_t093 + s0_t102
-                            - 1491.9211 * s0_t122 - 0.04932297 * s0_t184
+                            - 1491.9211 * s0_t124 - 0.04932297 * s0_t184
                             - 135.63368 * s0_t185 + s0_t002 * s0_t191)
                     + s0_t002
                         * (305.17578 * s0_t069 - 228.88184 * s0_t014
                             + s0_t007 * s0_t011 * (76.293945 * s0_t009 - 152.58789)
                             + 610.35156 * s0_t023)
                     + s0_t010 * (-1192092.9 * s0_t016 * s0_t018 - 0.01953125))
-            + s0_t000 * (1.8191888 * s0_t064 + s0_t141 + s0_t002 * s0_t142)
+            + s0_t000 * (1.8191888 * s0_t064 + s0_t143 + s0_t002 * s0_t144)
             + 0.005
                 * (s0_t181 * s1_t20 + s0_t182 * s1_t25 + s1_t23 * s0_t204
                     + s1_t24 * s0_t205 + s1_t21 * s0_t206 + s0_t183 * s1_t27);
         let dd2_0_3 = s0_t015
-            * (dx * s0_t000 * s1_t19 - 9155.273 * s0_t113 - 18310.547 * s0_t023)
+            * (dx * s0_t000 * s1_t19 - 9155.273 * s0_t115 - 18310.547 * s0_t023)
             + 0.005
                 * (s0_t183 * s1_t22 + s0_t182 * s0_t208 + s1_t23 * s0_t195
                     + s1_t24 * s0_t196)
             + dy
-                * (1.8191888 * s0_t064 + s0_t141 + 2.34375 * (s0_t010 + s0_t028)
-                    + s0_t001 * s0_t167
+                * (1.8191888 * s0_t064 + s0_t143 + 2.34375 * (s0_t010 + s0_t028)
+                    + s0_t001 * s0_t169
                     + s0_t000
                         * (dx
                             * (s0_t010 * (4882.8125 * s0_t008 - 29296.875 * s0_t026)
                                 + s0_t009 * (4882.8125 * s0_t014 + 2441.4063 * s0_t018))
                             + s0_t013 * s1_t19));
         let dd2_1_1 = s0_t015
-            * (38146.973 * s0_t014 - 76293.945 * s0_t069 + s0_t011 * s0_t145
+            * (38146.973 * s0_t014 - 76293.945 * s0_t069 + s0_t011 * s0_t147
                 + 152587.89 * (s0_t047 - s0_t023))
-            + s1_t02 * (s0_t128 + s0_t129 + s0_t010 * (s1_t07 + s0_t152))
+            + s1_t02 * (s0_t130 + s0_t131 + s0_t010 * (s1_t07 + s0_t154))
             + dy
                 * (1.2207031 * s0_t014 - 4.8828125 * s0_t008 + 9.765625 * s0_t010
                     + s0_t052
-                        * (s0_t174 + s0_t017 * s0_t168
+                        * (s0_t174 + s0_t017 * s0_t170
                             + s0_t001
                                 * (172.37738 * s0_t105 + 41392116.0 * s0_t106
                                     + 2544456000.0 * s0_t107 + s0_t201)))
-            + 0.01 * (s0_t160 * s0_t190 + s0_t203 * s1_t28) + s1_t29;
-        let dd2_1_2 = s0_t130 * s0_t187 + s0_t154 * s0_t187 + s0_t132 * s0_t188
-            + s0_t155 * s0_t188 + s0_t134 * s0_t189 + s0_t156 * s0_t189
+            + 0.01 * (s0_t162 * s0_t190 + s0_t203 * s1_t28) + s1_t29;
+        let dd2_1_2 = s0_t132 * s0_t187 + s0_t156 * s0_t187 + s0_t134 * s0_t188
+            + s0_t157 * s0_t188 + s0_t136 * s0_t189 + s0_t158 * s0_t189
             + s0_t013
                 * (38146.973 * s0_t104 - 9536.743 * s0_t014
                     + s0_t052
@@ -6488,12 +6377,12 @@ pub mod f32 {
                             + 114440.92 * s0_t104) + s0_t016 * s0_t200
                     + s0_t052
                         * (2.7793903 * s0_t056 + 33908.42 * s0_t062 - 165472.39 * s0_t096
-                            + 661889.56 * s0_t068 + s0_t143 + s0_t016 * s0_t168
+                            + 661889.56 * s0_t068 + s0_t145 + s0_t016 * s0_t170
                             + s0_t002
                                 * (206.85284 * s0_t105 + 49670536.0 * s0_t106
                                     + 3053347000.0 * s0_t107 + s0_t201)))
             + 0.005
-                * (s0_t160 * s0_t181 + s0_t190 * s1_t21 + (s0_t203 + s0_t205) * s1_t25
+                * (s0_t162 * s0_t181 + s0_t190 * s1_t21 + (s0_t203 + s0_t205) * s1_t25
                     + s0_t204 * (s1_t27 + s1_t28));
         let dd2_1_3 = s0_t000
             * (dy * s0_t013 * s0_t192
@@ -6502,22 +6391,22 @@ pub mod f32 {
                         + dy
                             * (1220703.1 * s0_t179 - 1.3896952 * s0_t091
                                 - 16954.21 * s0_t094 - 330944.78 * s0_t096
-                                - 915527.4 * s0_t123 + s0_t213)))
+                                - 915527.4 * s0_t125 + s0_t213)))
             + 0.005
                 * (s0_t203 * s0_t208 + s0_t196 * s1_t25 + s1_t22 * s0_t204
                     + s0_t195 * s1_t28);
         let dd2_2_2 = dy
-            * (s0_t069 * (s0_t017 * (s0_t146 + s1_t06) - 76293.945 * s0_t001)
+            * (s0_t069 * (s0_t017 * (s0_t148 + s1_t06) - 76293.945 * s0_t001)
                 + s0_t011
-                    * (s0_t001 * s0_t145
-                        + s0_t017 * (298023230.0 * s0_t144 - 149011620.0 * s0_t045)))
+                    * (s0_t001 * s0_t147
+                        + s0_t017 * (298023230.0 * s0_t146 - 149011620.0 * s0_t045)))
             + s0_t052
                 * (dy
                     * (5.5587807 * s0_t056 + 67816.84 * s0_t062 + 1323779.1 * s0_t068
                         - 2.0845428 * s0_t091 - 25431.314 * s0_t094 - 496417.2 * s0_t096
                         + s0_t001
                             * (68.95095 * s0_t105 + 16556846.0 * s0_t106
-                                + 1017782340.0 * s0_t107)) + s1_t02 * s0_t168
+                                + 1017782340.0 * s0_t107)) + s1_t02 * s0_t170
                     + s0_t015
                         * (241.32832 * s0_t105 + 57948960.0 * s0_t106
                             + 3562238200.0 * s0_t107 + s0_t201)) + s1_t29
@@ -6528,68 +6417,68 @@ pub mod f32 {
                 - 53.80544 * s0_t097 + 39.0625 * s0_t029
                 + s0_t001
                     * (s0_t186 - 0.3474238 * s0_t091 - 4238.5527 * s0_t094
-                        - 82736.195 * s0_t096 - 305175.78 * s0_t123) + s0_t016 * s0_t192
+                        - 82736.195 * s0_t096 - 305175.78 * s0_t125) + s0_t016 * s0_t192
                 + s0_t002
                     * (33908.42 * (s0_t062 + s0_t039 * s0_t076) - 1.737119 * s0_t091
                         - 21192.762 * s0_t094 - 413681.0 * s0_t096
                         + 2.7793903 * (s0_t056 + s0_t034 * s0_t074)
                         + 661889.56 * (s0_t068 + s0_t044 * s0_t078) + s0_t186
-                        + s0_t001 * s0_t192 + 1220703.1 * (s0_t179 - s0_t123)))
+                        + s0_t001 * s0_t192 + 1220703.1 * (s0_t179 - s0_t125)))
             + 0.005
                 * (s0_t204 * s0_t208 + s0_t195 * s1_t25 + s1_t22 * s0_t205
                     + s0_t196 * s1_t27);
-        let dd2_3_3 = dy * dy * dy * dy * dy * dy * dy * s0_t137
+        let dd2_3_3 = dy * dy * dy * dy * dy * dy * dy * s0_t139
             + s1_t02
                 * (7152557600.0 * s0_t049 - 19073487000.0 * s0_t014 * s0_t087
                     + s0_t011
-                        * (7152557600.0 * s0_t111 - 9536743000.0 * s0_t169
-                            + s0_t001 * s0_t171))
+                        * (7152557600.0 * s0_t113 - 9536743000.0 * s0_t171
+                            + s0_t001 * s0_t173))
             + s0_t015
                 * (2441406.3 * s0_t014 * s0_t026
                     - 1220703.1 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007
                         * s0_t007 + 14305115000.0 * s0_t001 * s0_t049
                     + s0_t011
                         * (610351.56 * s0_t007 * s0_t026 - 305175.78 * s0_t045
-                            + s0_t017 * s0_t171
+                            + s0_t017 * s0_t173
                             + s0_t001
-                                * (14305115000.0 * s0_t111 - 19073487000.0 * s0_t169))
+                                * (14305115000.0 * s0_t113 - 19073487000.0 * s0_t171))
                     + s0_t010
-                        * (s0_t147
+                        * (s0_t149
                             + s0_t009 * (2441406.3 * s0_t008 - 38146974000.0 * s1_t01))
                     + s0_t174)
             + dy
                 * (0.0070022703 * s0_t053 + 4.3402777 * s0_t059 + 26.90272 * s0_t065
-                    + dx * dx * dx * dx * dx * dx * s0_t137 + 39.0625 * s0_t014
+                    + dx * dx * dx * dx * dx * dx * s0_t139 + 39.0625 * s0_t014
                     + 156.25
                         * (s0_t009 * s0_t009 * s0_t009 * s0_t009 - s0_t029 - s0_t087)
                     + s1_t12
                     + s0_t001
-                        * (s0_t011 * s0_t148 + s0_t010 * (s0_t147 + 2441406.3 * s0_t028)
-                            + s0_t177) + s0_t017 * (s0_t011 * s0_t170 + s0_t178));
+                        * (s0_t011 * s0_t150 + s0_t010 * (s0_t149 + 2441406.3 * s0_t028)
+                            + s0_t177) + s0_t017 * (s0_t011 * s0_t172 + s0_t178));
         // dd3_: derivatives along dl
         let s2_t00 = s0_t013 * s0_t014;
-        let s2_t01 = 68.95095 * s0_t105 + 16556846.0 * s0_t106 + 1017782340.0 * s0_t107;
-        let s2_t02 = 5.5587807 * s0_t056 + 67816.84 * s0_t062 + 1323779.1 * s0_t068
+        let s2_t01 = 488281.25 * s2_t00 + dx * s0_t111;
+        let s2_t02 = 68.95095 * s0_t105 + 16556846.0 * s0_t106 + 1017782340.0 * s0_t107;
+        let s2_t03 = 5.5587807 * s0_t056 + 67816.84 * s0_t062 + 1323779.1 * s0_t068
             - 1.3896952 * s0_t091 - 16954.21 * s0_t094 - 330944.78 * s0_t096;
-        let s2_t03 = 0.19729188 * s0_t033 * s0_t051
+        let s2_t04 = 0.19729188 * s0_t033 * s0_t051
             - 0.09864594 * s0_t032 * s0_t034 * s0_t050
             - 271.26736 * s0_t037 * s0_t039 * s0_t057 + 542.5347 * s0_t038 * s0_t058
             - 2983.8423 * s0_t042 * s0_t044 * s0_t063 + 5967.6846 * s0_t043 * s0_t064;
-        let s2_t04 = 488281.25 * s2_t00 + dx * s0_t173;
         let s2_t05 = 62.5 * s0_t008 + s0_t022 * s0_t084;
-        let s2_t06 = s0_t020 + s0_t149;
-        let s2_t07 = s0_t013 * s0_t138 + dx * (s0_t002 * s0_t138 + s2_t06);
-        let s2_t08 = s0_t015 * s0_t138 + dy * (s0_t001 * s0_t138 + s2_t06);
+        let s2_t06 = s0_t020 + s0_t151;
+        let s2_t07 = s0_t013 * s0_t140 + dx * (s0_t002 * s0_t140 + s2_t06);
+        let s2_t08 = s0_t015 * s0_t140 + dy * (s0_t001 * s0_t140 + s2_t06);
         let s2_t09 = ((0.0035011352 * s0_t053 - 78.125 * s0_t087)
             + (2.1701388 * s0_t059 - 0.014004541 * s0_t092))
             + ((13.45136 * s0_t065 - 8.680555 * s0_t095)
                 + (39.0625 * s0_t029 - 53.80544 * s0_t097));
         let s2_t10 = s0_t186 - 0.3474238 * s0_t091 - 4238.5527 * s0_t094
-            - 82736.195 * s0_t096 - 305175.78 * s0_t123;
+            - 82736.195 * s0_t096 - 305175.78 * s0_t125;
         let s2_t11 = s0_t000 * s0_t022;
         let s2_t12 = dy * s0_t013 * s0_t084 + dx * (s0_t015 * s0_t084 + dy * s0_t108);
-        let s2_t13 = 1.8191888 * s0_t064 + s0_t141;
-        let s2_t14 = s0_t001 * s0_t108 + s2_t05 + 3814697200.0 * s0_t161;
+        let s2_t13 = 1.8191888 * s0_t064 + s0_t143;
+        let s2_t14 = s0_t001 * s0_t108 + s2_t05 + 3814697200.0 * s0_t163;
         let s2_t15 = s0_t016 * s0_t084 - 488281.25 * s0_t048 + s2_t05
             + s0_t002 * (s0_t019 + 1953125.0 * s0_t087);
         let s2_t16 = (0.01 * s2_t12 * s0_t204
@@ -6605,31 +6494,31 @@ pub mod f32 {
                     + s0_t001
                         * (0.0070022703 * s0_t053 + 4.3402777 * s0_t059
                             + 26.90272 * s0_t065))
-            + 0.01 * (s0_t009 * s0_t182 + s2_t04 * s0_t206);
+            + 0.01 * (s0_t009 * s0_t182 + s2_t01 * s0_t206);
         let dd3_0_1 = s0_t000
             * (0.0009940964 * s0_t033 * s0_t034 + 0.1388889 * s0_t038 * s0_t039
-                + 0.48511702 * s0_t043 * s0_t044 + s0_t001 * s2_t03) + dx * s2_t13
+                + 0.48511702 * s0_t043 * s0_t044 + s0_t001 * s2_t04) + dx * s2_t13
             + 0.005
-                * (s0_t183 * s2_t12 + s0_t009 * s0_t203 + s2_t04 * s0_t190
+                * (s0_t183 * s2_t12 + s0_t009 * s0_t203 + s2_t01 * s0_t190
                     + s0_t182 * s2_t14 + s2_t07 * s0_t206);
-        let dd3_0_2 = dy * (dx * s0_t000 * s2_t03 + s2_t13)
+        let dd3_0_2 = dy * (dx * s0_t000 * s2_t04 + s2_t13)
             + 0.005
-                * (s0_t182 * s2_t12 + s0_t009 * s0_t204 + s2_t04 * s0_t181
+                * (s0_t182 * s2_t12 + s0_t009 * s0_t204 + s2_t01 * s0_t181
                     + s0_t183 * s2_t15 + s2_t08 * s0_t206);
         let dd3_0_3 = 0.625 * dx * s0_t046
             + s0_t009
                 * (2441.4063 * s2_t00 + dx * (2441.4063 * s0_t048 - 0.3125 * s0_t008)
                     + 0.005 * s0_t195);
-        let dd3_1_1 = s0_t000 * (s0_t001 * s2_t02 + s0_t017 * s2_t01)
+        let dd3_1_1 = s0_t000 * (s0_t001 * s2_t03 + s0_t017 * s2_t02)
             + 0.01 * (s2_t07 * s0_t190 + s0_t203 * s2_t14) + s2_t16;
         let dd3_1_2 = s0_t000
-            * (dy * s0_t013 * s2_t01 + dx * (s0_t015 * s2_t01 + dy * s2_t02))
+            * (dy * s0_t013 * s2_t02 + dx * (s0_t015 * s2_t02 + dy * s2_t03))
             + 0.005
                 * (s2_t12 * (s0_t203 + s0_t205) + s2_t08 * s0_t190 + s2_t07 * s0_t181
                     + s0_t204 * (s2_t14 + s2_t15));
         let dd3_1_3 = s0_t013 * s2_t10 + dx * (s2_t09 + s0_t002 * s2_t10)
             + 0.005 * (s2_t12 * s0_t196 + s0_t195 * s2_t14);
-        let dd3_2_2 = s0_t000 * (s0_t002 * s2_t02 + s0_t016 * s2_t01) + s2_t16
+        let dd3_2_2 = s0_t000 * (s0_t002 * s2_t03 + s0_t016 * s2_t02) + s2_t16
             + 0.01 * (s2_t08 * s0_t181 + s0_t205 * s2_t15);
         let dd3_2_3 = s0_t015 * s2_t10 + dy * (s2_t09 + s0_t001 * s2_t10)
             + 0.005 * (s2_t12 * s0_t195 + s0_t196 * s2_t15);
@@ -6693,7 +6582,7 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (2324 ops for this part; the Lagrangian terms would take 2367).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (2324 ops for this part; the Lagrangian terms would take 2358).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
@@ -6818,187 +6707,187 @@ pub mod f32 {
         let s0_t107 = s0_t043 * s0_t067;
         let s0_t108 = 1953125.0 * s0_t087 + 488281.25 * (-s0_t014 - s0_t018);
         let s0_t109 = s0_t086 - 488281.25 * s0_t048;
-        let s0_t110 = s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007
+        let s0_t110 = 14648.4375 * s0_t008 - 29296.875 * s0_t010;
+        let s0_t111 = (125.0 * s0_t026 - 62.5 * s0_t008) + 488281.25 * s0_t048;
+        let s0_t112 = s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007
             * s0_t007;
-        let s0_t111 = s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007;
-        let s0_t112 = s0_t071 + s0_t007 * s0_t070;
-        let s0_t113 = s0_t009 * s0_t018;
-        let s0_t114 = 915527.4 * s0_t014;
-        let s0_t115 = -14901161000000.0 * s0_t045 * s0_t070;
-        let s0_t116 = -44703483000000.0 * s0_t071;
-        let s0_t117 = 7629394400.0 * s0_t083;
-        let s0_t118 = 3906250.0 * s0_t087;
-        let s0_t119 = s0_t009 * s0_t069;
-        let s0_t120 = 244140620.0 * s0_t069;
-        let s0_t121 = s0_t008 * s0_t069;
-        let s0_t122 = s0_t044 * s0_t081;
-        let s0_t123 = s0_t018 * s0_t026;
-        let s0_t124 = -14305115000.0 * s0_t083;
-        let s0_t125 = -7324219.0 * s0_t087;
-        let s0_t126 = -9536.743 * s0_t083;
-        let s0_t127 = 4588230.5 * s0_t044;
-        let s0_t128 = -149011620.0 * s0_t083;
-        let s0_t129 = 596046460.0 * s0_t121;
-        let s0_t130 = s0_t032 * s0_t050 * s0_t050 * s0_t050;
-        let s0_t131 = s0_t054 * s0_t073;
-        let s0_t132 = s0_t037 * s0_t057 * s0_t057 * s0_t057;
-        let s0_t133 = s0_t060 * s0_t075;
-        let s0_t134 = s0_t042 * s0_t063 * s0_t063 * s0_t063;
-        let s0_t135 = s0_t066 * s0_t077;
-        let s0_t136 = 1192092900.0 * s0_t026;
-        let s0_t137 = -37252902000000.0 * s0_t011 * s0_t110;
-        let s0_t138 = s0_t088 - 61035156.0 * s0_t113;
-        let s0_t139 = s0_t118 - 976562.5 * s0_t014;
-        let s0_t140 = s0_t115 + s0_t008 * s0_t116;
-        let s0_t141 = 0.0037278617 * s0_t051 + 0.5208333 * s0_t058;
-        let s0_t142 = -0.73984456 * s0_t074 - 2034.5052 * s0_t076 - 22378.818 * s0_t078;
-        let s0_t143 = -0.6948476 * s0_t091 - 8477.105 * s0_t094;
-        let s0_t144 = s0_t007 * s0_t010;
-        let s0_t145 = 19073.486 * s0_t007 - 9536.743 * s0_t045;
-        let s0_t146 = -1192092900.0 * s0_t010;
-        let s0_t147 = -4882812.5 * s0_t046;
-        let s0_t148 = 610351.56 * s0_t007 * s0_t026 - 305175.78 * s0_t045;
-        let s0_t149 = 7812.5 * s0_t028;
-        let s0_t150 = 915527.4 * s0_t018;
-        let s0_t151 = -1831054.8 * s0_t018;
-        let s0_t152 = 298023230.0 * s0_t018;
-        let s0_t153 = s0_t027 * s0_t052;
-        let s0_t154 = s0_t073 * s0_t033 * s0_t050;
-        let s0_t155 = s0_t075 * s0_t038 * s0_t057;
-        let s0_t156 = s0_t077 * s0_t043 * s0_t063;
-        let s0_t157 = 238418580000.0 * s0_t070;
-        let s0_t158 = s0_t017 * s0_t069;
-        let s0_t159 = s0_t009 * 238418580000.0 * s0_t112 - 1907348600000.0 * s0_t121;
-        let s0_t160 = s0_t000
+        let s0_t113 = s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007;
+        let s0_t114 = s0_t071 + s0_t007 * s0_t070;
+        let s0_t115 = s0_t009 * s0_t018;
+        let s0_t116 = 915527.4 * s0_t014;
+        let s0_t117 = -14901161000000.0 * s0_t045 * s0_t070;
+        let s0_t118 = -44703483000000.0 * s0_t071;
+        let s0_t119 = 7629394400.0 * s0_t083;
+        let s0_t120 = 3906250.0 * s0_t087;
+        let s0_t121 = s0_t009 * s0_t069;
+        let s0_t122 = 244140620.0 * s0_t069;
+        let s0_t123 = s0_t008 * s0_t069;
+        let s0_t124 = s0_t044 * s0_t081;
+        let s0_t125 = s0_t018 * s0_t026;
+        let s0_t126 = -14305115000.0 * s0_t083;
+        let s0_t127 = -7324219.0 * s0_t087;
+        let s0_t128 = -9536.743 * s0_t083;
+        let s0_t129 = 4588230.5 * s0_t044;
+        let s0_t130 = -149011620.0 * s0_t083;
+        let s0_t131 = 596046460.0 * s0_t123;
+        let s0_t132 = s0_t032 * s0_t050 * s0_t050 * s0_t050;
+        let s0_t133 = s0_t054 * s0_t073;
+        let s0_t134 = s0_t037 * s0_t057 * s0_t057 * s0_t057;
+        let s0_t135 = s0_t060 * s0_t075;
+        let s0_t136 = s0_t042 * s0_t063 * s0_t063 * s0_t063;
+        let s0_t137 = s0_t066 * s0_t077;
+        let s0_t138 = 1192092900.0 * s0_t026;
+        let s0_t139 = -37252902000000.0 * s0_t011 * s0_t112;
+        let s0_t140 = s0_t088 - 61035156.0 * s0_t115;
+        let s0_t141 = s0_t120 - 976562.5 * s0_t014;
+        let s0_t142 = s0_t117 + s0_t008 * s0_t118;
+        let s0_t143 = 0.0037278617 * s0_t051 + 0.5208333 * s0_t058;
+        let s0_t144 = -0.73984456 * s0_t074 - 2034.5052 * s0_t076 - 22378.818 * s0_t078;
+        let s0_t145 = -0.6948476 * s0_t091 - 8477.105 * s0_t094;
+        let s0_t146 = s0_t007 * s0_t010;
+        let s0_t147 = 19073.486 * s0_t007 - 9536.743 * s0_t045;
+        let s0_t148 = -1192092900.0 * s0_t010;
+        let s0_t149 = -4882812.5 * s0_t046;
+        let s0_t150 = 610351.56 * s0_t007 * s0_t026 - 305175.78 * s0_t045;
+        let s0_t151 = 7812.5 * s0_t028;
+        let s0_t152 = 915527.4 * s0_t018;
+        let s0_t153 = -1831054.8 * s0_t018;
+        let s0_t154 = 298023230.0 * s0_t018;
+        let s0_t155 = s0_t027 * s0_t052;
+        let s0_t156 = s0_t073 * s0_t033 * s0_t050;
+        let s0_t157 = s0_t075 * s0_t038 * s0_t057;
+        let s0_t158 = s0_t077 * s0_t043 * s0_t063;
+        let s0_t159 = 238418580000.0 * s0_t070;
+        let s0_t160 = s0_t017 * s0_t069;
+        let s0_t161 = s0_t009 * 238418580000.0 * s0_t114 - 1907348600000.0 * s0_t123;
+        let s0_t162 = s0_t000
             * (dx
-                * (dy * (s0_t088 + s0_t120 - 183105470.0 * s0_t113) + s0_t015 * s0_t159)
-                + dy * s0_t013 * s0_t159);
-        let s0_t161 = s0_t017 * s0_t083;
-        let s0_t162 = s0_t002 * s0_t045;
-        let s0_t163 = s0_t103 - s0_t119;
-        let s0_t164 = 7629394400.0 * s0_t162;
-        let s0_t165 = 114440920.0 * s0_t018 - 457763680.0 * s0_t069;
-        let s0_t166 = 2384185.8 * s0_t121 + s0_t011 * 1192092.9 * (s0_t144 - s0_t045);
-        let s0_t167 = -9155.273 * s0_t113 - 18310.547 * s0_t023;
-        let s0_t168 = 3421.062 * (-s0_t130 - s0_t154)
-            + 16168795000.0 * (-s0_t132 - s0_t155)
-            + 3130071700000.0 * (-s0_t134 - s0_t156);
-        let s0_t169 = s0_t026 * s0_t045;
-        let s0_t170 = 7152557600.0 * s0_t111 - 9536743000.0 * s0_t169;
-        let s0_t171 = -111758710000000.0 * s0_t110;
-        let s0_t172 = 14648.4375 * s0_t008 - 29296.875 * s0_t010;
-        let s0_t173 = 488281.25 * s0_t048 + (125.0 * s0_t026 - 62.5 * s0_t008);
-        let s0_t174 = s0_t143 - 165472.39 * s0_t096;
-        let s0_t175 = s0_t013 * s0_t151 + dx * (468.75 * s0_t008 + s0_t002 * s0_t151)
+                * (dy * (s0_t088 + s0_t122 - 183105470.0 * s0_t115) + s0_t015 * s0_t161)
+                + dy * s0_t013 * s0_t161);
+        let s0_t163 = s0_t017 * s0_t083;
+        let s0_t164 = s0_t002 * s0_t045;
+        let s0_t165 = s0_t103 - s0_t121;
+        let s0_t166 = 7629394400.0 * s0_t164;
+        let s0_t167 = 114440920.0 * s0_t018 - 457763680.0 * s0_t069;
+        let s0_t168 = 2384185.8 * s0_t123 + s0_t011 * 1192092.9 * (s0_t146 - s0_t045);
+        let s0_t169 = -9155.273 * s0_t115 - 18310.547 * s0_t023;
+        let s0_t170 = 3421.062 * (-s0_t132 - s0_t156)
+            + 16168795000.0 * (-s0_t134 - s0_t157)
+            + 3130071700000.0 * (-s0_t136 - s0_t158);
+        let s0_t171 = s0_t026 * s0_t045;
+        let s0_t172 = 7152557600.0 * s0_t113 - 9536743000.0 * s0_t171;
+        let s0_t173 = -111758710000000.0 * s0_t112;
+        let s0_t174 = s0_t145 - 165472.39 * s0_t096;
+        let s0_t175 = s0_t013 * s0_t153 + dx * (468.75 * s0_t008 + s0_t002 * s0_t153)
             + s0_t000
-                * (s0_t001
-                    * (1464843.8 * s0_t014 - 3906250.0 * s0_t087
-                        + s0_t011 * (488281.25 * s0_t007 - 7629394400.0 * s0_t162))
-                    - 7629394400.0 * s0_t161 + s0_t173);
-        let s0_t176 = s0_t000 * s0_t027 * s0_t115 + s0_t012 * s0_t027 * s0_t116;
+                * (s0_t111 - 7629394400.0 * s0_t163
+                    + s0_t001
+                        * (1464843.8 * s0_t014 - 3906250.0 * s0_t087
+                            + s0_t011 * (488281.25 * s0_t007 - 7629394400.0 * s0_t164)));
+        let s0_t176 = s0_t000 * s0_t027 * s0_t117 + s0_t012 * s0_t027 * s0_t118;
         let s0_t177 = s0_t174
             + (2441406.3 * s0_t014 * s0_t026
                 - 1220703.1 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007);
         let s0_t178 = 7152557600.0 * s0_t049 - 19073487000.0 * s0_t014 * s0_t087;
-        let s0_t179 = s0_t047 + s0_t119;
+        let s0_t179 = s0_t047 + s0_t121;
         let s0_t180 = -15625.0 * s0_t000 * s0_t024;
         let s0_t181 = s0_t000
-            * (s0_t015 * s0_t138 + dy * (s0_t020 + s0_t149 + s0_t001 * s0_t138));
+            * (s0_t015 * s0_t140 + dy * (s0_t020 + s0_t151 + s0_t001 * s0_t140));
         let s0_t182 = s0_t009 * (s0_t000 + 3.75 * dx) + s0_t002 * s0_t100
-            + s0_t001 * (234.375 * s0_t099 + 915527.4 * s0_t048) + s0_t017 * s0_t114
+            + s0_t001 * (234.375 * s0_t099 + 915527.4 * s0_t048) + s0_t017 * s0_t116
             + 0.015;
-        let s0_t183 = dx * s0_t015 * s0_t114
-            + dy * (s0_t089 + dx * s0_t101 + s0_t013 * s0_t114);
+        let s0_t183 = dx * s0_t015 * s0_t116
+            + dy * (s0_t089 + dx * s0_t101 + s0_t013 * s0_t116);
         let s0_t184 = s0_t034 * s0_t079;
         let s0_t185 = s0_t039 * s0_t080;
         let s0_t186 = 610351.56 * s0_t008 * s0_t087;
-        let s0_t187 = -3421.062 * s0_t153;
-        let s0_t188 = -16168795000.0 * s0_t153;
-        let s0_t189 = -3130071700000.0 * s0_t153;
-        let s0_t190 = s0_t000 * (s0_t013 * s0_t138 + dx * (s0_t149 + s0_t002 * s0_t138))
+        let s0_t187 = -3421.062 * s0_t155;
+        let s0_t188 = -16168795000.0 * s0_t155;
+        let s0_t189 = -3130071700000.0 * s0_t155;
+        let s0_t190 = s0_t000 * (s0_t013 * s0_t140 + dx * (s0_t151 + s0_t002 * s0_t140))
             + s0_t180;
-        let s0_t191 = s0_t067 * s0_t127 - 19.57762 * s0_t033 * s0_t074
+        let s0_t191 = s0_t067 * s0_t129 - 19.57762 * s0_t033 * s0_t074
             - 1059638.1 * s0_t038 * s0_t076 - 36705844.0 * s0_t043 * s0_t078
             + s0_t034 * 2.4472024 * (s0_t055 + s0_t032 * s0_t073)
             + s0_t039 * 132454.77 * (s0_t061 + s0_t037 * s0_t075)
-            + s0_t042 * (s0_t077 * s0_t127 - 3.7252903e-9 * s0_t063 * s0_t064);
-        let s0_t192 = s0_t071 * s0_t136 + 17.237738 * s0_t131 + 51.71321 * s0_t105
-            + 4139211.5 * s0_t133 + 12417634.0 * s0_t106 + 254445580.0 * s0_t135
-            + 763336770.0 * s0_t107 + s0_t008 * 9536743000.0 * s0_t163
-            + s0_t007 * (s0_t070 * s0_t136 + 4768371700.0 * s0_t011 * s0_t087);
+            + s0_t042 * (s0_t077 * s0_t129 - 3.7252903e-9 * s0_t063 * s0_t064);
+        let s0_t192 = s0_t071 * s0_t138 + 17.237738 * s0_t133 + 51.71321 * s0_t105
+            + 4139211.5 * s0_t135 + 12417634.0 * s0_t106 + 254445580.0 * s0_t137
+            + 763336770.0 * s0_t107 + s0_t008 * 9536743000.0 * s0_t165
+            + s0_t007 * (s0_t070 * s0_t138 + 4768371700.0 * s0_t011 * s0_t087);
         let s0_t193 = s0_t000
-            * (s0_t020 + s0_t001 * s0_t120
+            * (s0_t020 + s0_t001 * s0_t122
                 + s0_t009
                     * (7812.5 * s0_t008 + 238418580000.0 * s0_t071 * (s0_t017 + s0_t022)
                         + s0_t007
-                            * (s0_t017 * s0_t157 - 61035156.0 * s0_t002 * s0_t011
-                                + s0_t001 * (s0_t002 * s0_t157 - 244140620.0 * s0_t011)))
+                            * (s0_t017 * s0_t159 - 61035156.0 * s0_t002 * s0_t011
+                                + s0_t001 * (s0_t002 * s0_t159 - 244140620.0 * s0_t011)))
                 + s0_t008
-                    * (122070310.0 * s0_t002 * s0_t010 - 1907348600000.0 * s0_t158
+                    * (122070310.0 * s0_t002 * s0_t010 - 1907348600000.0 * s0_t160
                         + s0_t001
                             * (244140620.0 * s0_t010
                                 - 1907348600000.0 * s0_t002 * s0_t069)));
-        let s0_t194 = s0_t089 - 58593.75 * s0_t001 * s0_t010 + s0_t072 * s0_t124
+        let s0_t194 = s0_t089 - 58593.75 * s0_t001 * s0_t010 + s0_t072 * s0_t126
             + s0_t180
-            + dx * (468.75 * s0_t099 + s0_t002 * (1831054.8 * s0_t014 + s0_t150))
+            + dx * (468.75 * s0_t099 + s0_t002 * (1831054.8 * s0_t014 + s0_t152))
             + s0_t013
-                * (s0_t125 + 3662109.5 * s0_t014
-                    + s0_t011 * (1831054.8 * s0_t007 - 14305115000.0 * s0_t162));
+                * (s0_t127 + 3662109.5 * s0_t014
+                    + s0_t011 * (1831054.8 * s0_t007 - 14305115000.0 * s0_t164));
         let s0_t195 = s0_t013 * s0_t082 + dx * s0_t109;
         let s0_t196 = s0_t015 * s0_t082 + dy * (s0_t001 * s0_t082 + s0_t086);
         let s0_t197 = (26.90272 * s0_t065 - 107.61088 * s0_t097)
             + ((0.0070022703 * s0_t053 - 0.028009081 * s0_t092)
                 + (4.3402777 * s0_t059 - 17.36111 * s0_t095));
-        let s0_t198 = 1907348600.0 * s0_t112 + 30517578000.0 * s0_t163;
-        let s0_t199 = dx * s0_t002 * s0_t165 + s0_t176
+        let s0_t198 = 1907348600.0 * s0_t114 + 30517578000.0 * s0_t165;
+        let s0_t199 = dx * s0_t002 * s0_t167 + s0_t176
             + s0_t000
-                * (s0_t072 * s0_t140
-                    + dx * (s0_t139 + s0_t011 * (s0_t164 - 1464843.8 * s0_t007))
+                * (s0_t072 * s0_t142
+                    + dx * (s0_t141 + s0_t011 * (s0_t166 - 1464843.8 * s0_t007))
                     + s0_t013 * (22888184000.0 * s0_t083 + s0_t198));
         let s0_t200 = s0_t010 * (1192092900.0 * s0_t069 - 298023230.0 * s0_t018)
-            + (149011620.0 * s0_t083 - 596046460.0 * s0_t121);
+            + (149011620.0 * s0_t083 - 596046460.0 * s0_t123);
         let s0_t201 = (-264909540.0 * s0_t058 * s0_t076
             - 16284517000.0 * s0_t064 * s0_t078)
-            + ((34.475475 * s0_t131 + 8278423.0 * s0_t133)
-                + (508891170.0 * s0_t135 - 1103.2152 * s0_t051 * s0_t074));
+            + ((34.475475 * s0_t133 + 8278423.0 * s0_t135)
+                + (508891170.0 * s0_t137 - 1103.2152 * s0_t051 * s0_t074));
         let s0_t202 = s0_t022 * s0_t085 + (62.5 * s0_t012 + 1.875);
         let s0_t203 = s0_t002 * s0_t098
-            + s0_t000 * (s0_t001 * s0_t108 + 3814697200.0 * s0_t161) + s0_t202;
-        let s0_t204 = dx * (s0_t015 * s0_t085 + dy * (s0_t000 * s0_t108 + s0_t172))
+            + s0_t000 * (s0_t001 * s0_t108 + 3814697200.0 * s0_t163) + s0_t202;
+        let s0_t204 = dx * (s0_t015 * s0_t085 + dy * (s0_t000 * s0_t108 + s0_t110))
             + s0_t021 * s0_t085;
         let s0_t205 = s0_t001 * s0_t098
             + s0_t000 * (s0_t016 * s0_t084 + s0_t002 * s0_t108) + s0_t202;
         let s0_t206 = s0_t008 * 234.375 * s0_t003
-            + s0_t000 * (488281.25 * s0_t013 * s0_t014 + dx * s0_t173) - 0.03;
-        let s0_t207 = s0_t109 + 7629394400.0 * s0_t161
+            + s0_t000 * (488281.25 * s0_t013 * s0_t014 + dx * s0_t111) - 0.03;
+        let s0_t207 = s0_t109 + 7629394400.0 * s0_t163
             + s0_t001
-                * (s0_t118 - 1464843.8 * s0_t014
-                    + s0_t011 * (s0_t164 - 488281.25 * s0_t007));
-        let s0_t208 = s0_t021 * s0_t117
-            + dx * (s0_t015 * s0_t117 + dy * (s0_t019 + s0_t139));
-        let s0_t209 = s0_t015 * (s0_t114 + s0_t001 * s0_t124)
+                * (s0_t120 - 1464843.8 * s0_t014
+                    + s0_t011 * (s0_t166 - 488281.25 * s0_t007));
+        let s0_t208 = s0_t021 * s0_t119
+            + dx * (s0_t015 * s0_t119 + dy * (s0_t019 + s0_t141));
+        let s0_t209 = s0_t015 * (s0_t116 + s0_t001 * s0_t126)
             + dy
-                * (s0_t101 - 14305115000.0 * s0_t161 - 58593.75 * s0_t024
-                    + s0_t001 * (s0_t125 + 2746582.0 * s0_t014 + s0_t150));
-        let s0_t210 = s0_t000 * s0_t015 * (s0_t084 + s0_t001 * s0_t140)
+                * (s0_t101 - 14305115000.0 * s0_t163 - 58593.75 * s0_t024
+                    + s0_t001 * (s0_t127 + 2746582.0 * s0_t014 + s0_t152));
+        let s0_t210 = s0_t000 * s0_t015 * (s0_t084 + s0_t001 * s0_t142)
             + dy
-                * (s0_t001 * (457763680.0 * s0_t069 - 114440920.0 * s0_t018) + s0_t172
+                * (s0_t110 + s0_t001 * (457763680.0 * s0_t069 - 114440920.0 * s0_t018)
                     + s0_t000
-                        * (s0_t108 + s0_t017 * s0_t140
+                        * (s0_t108 + s0_t017 * s0_t142
                             + s0_t001 * (19073487000.0 * s0_t083 + s0_t198)));
-        let s0_t211 = s0_t013 * s0_t165 + s0_t176
+        let s0_t211 = s0_t013 * s0_t167 + s0_t176
             + dx
                 * (58593.75 * s0_t010 - 29296.875 * s0_t008
                     + s0_t000
-                        * (s0_t019 + s0_t016 * s0_t140
+                        * (s0_t019 + s0_t016 * s0_t142
                             + s0_t002 * (15258789000.0 * s0_t083 + s0_t198)));
-        let s0_t212 = ((s0_t156 * s0_t189 + 0.01 * s0_t204 * s0_t210)
-            + ((s0_t027 * s0_t128 + s0_t027 * s0_t129)
+        let s0_t212 = ((s0_t158 * s0_t189 + 0.01 * s0_t204 * s0_t210)
+            + ((s0_t027 * s0_t130 + s0_t027 * s0_t131)
                 + (19073.486 * dx * s0_t048 + 76293.945 * s0_t025 * s0_t047)))
-            + (((s0_t027 * s0_t069 * s0_t146 - 76293.945 * s0_t023 * s0_t025)
-                + (s0_t010 * s0_t027 * s0_t152 + s0_t130 * s0_t187))
-                + ((s0_t154 * s0_t187 + s0_t132 * s0_t188)
-                    + (s0_t155 * s0_t188 + s0_t134 * s0_t189)));
+            + (((s0_t027 * s0_t069 * s0_t148 - 76293.945 * s0_t023 * s0_t025)
+                + (s0_t010 * s0_t027 * s0_t154 + s0_t132 * s0_t187))
+                + ((s0_t156 * s0_t187 + s0_t134 * s0_t188)
+                    + (s0_t157 * s0_t188 + s0_t136 * s0_t189)));
         let s0_t213 = 661889.56 * (s0_t068 + s0_t044 * s0_t078)
             + (33908.42 * (s0_t062 + s0_t039 * s0_t076)
                 + 2.7793903 * (s0_t056 + s0_t034 * s0_t074));
@@ -7009,78 +6898,78 @@ pub mod f32 {
                         - 100.8852 * s0_t081))
             + dx
                 * (s0_t002 * (1.2207031 * (s0_t014 + s0_t018) - 4.8828125 * s0_t087)
-                    + s0_t016 * s0_t126 + s0_t052 * s0_t197)
-            + s0_t013 * (s0_t052 * s0_t174 + s0_t002 * s0_t126)
+                    + s0_t016 * s0_t128 + s0_t052 * s0_t197)
+            + s0_t013 * (s0_t052 * s0_t174 + s0_t002 * s0_t128)
             + 0.01 * (s0_t182 * s0_t194 + s0_t175 * s0_t206 + s0_t183 * s0_t209);
         let dd1_0_1 = dx
             * (s0_t002
                 * (152.58789 * s0_t014 - 305.17578 * s0_t069
                     + s0_t007 * s0_t011 * (152.58789 - 76.293945 * s0_t009)
-                    - 457.76367 * s0_t023) + s0_t016 * s0_t166)
-            + s0_t002 * s0_t013 * s0_t166
+                    - 457.76367 * s0_t023) + s0_t016 * s0_t168)
+            + s0_t002 * s0_t013 * s0_t168
             + s0_t052
                 * (s0_t013 * s0_t191
                     + dx
                         * (s0_t102 + 0.09864594 * s0_t090 + 271.26736 * s0_t093
-                            - 4475.7637 * s0_t122 - 0.1479689 * s0_t184
+                            - 4475.7637 * s0_t124 - 0.1479689 * s0_t184
                             - 406.90103 * s0_t185))
-            + s0_t000 * (1.8191888 * s0_t064 + s0_t141 + s0_t001 * s0_t142)
+            + s0_t000 * (1.8191888 * s0_t064 + s0_t143 + s0_t001 * s0_t144)
             + 0.005
                 * (s0_t182 * s0_t199 + s0_t175 * s0_t190 + s0_t194 * s0_t203
                     + s0_t183 * s0_t210 + s0_t204 * s0_t209 + s0_t193 * s0_t206);
         let dd1_0_2 = s0_t015
             * (152.58789 * s0_t023 - 76.293945 * s0_t014
                 + s0_t001
-                    * (s0_t011 * 1192092.9 * (s0_t045 - s0_t144) - 2384185.8 * s0_t121))
+                    * (s0_t011 * 1192092.9 * (s0_t045 - s0_t146) - 2384185.8 * s0_t123))
             + dy
-                * (1192092.9 * s0_t161
+                * (1192092.9 * s0_t163
                     + s0_t001
                         * (305.17578 * s0_t069 - 228.88184 * s0_t014
                             + s0_t007 * s0_t011 * (76.293945 * s0_t009 - 152.58789)
                             + 610.35156 * s0_t023)
                     + s0_t008
-                        * (0.01953125 - 0.009765625 * s0_t009 - 2384185.8 * s0_t158)
-                    + dx * s0_t000 * s0_t142
+                        * (0.01953125 - 0.009765625 * s0_t009 - 2384185.8 * s0_t160)
+                    + dx * s0_t000 * s0_t144
                     + s0_t010 * (-1192092.9 * s0_t017 * s0_t018 - 0.01953125)
                     + s0_t052
                         * (0.09864594 * s0_t090 + 271.26736 * s0_t093 + s0_t102
-                            - 1491.9211 * s0_t122 - 0.04932297 * s0_t184
+                            - 1491.9211 * s0_t124 - 0.04932297 * s0_t184
                             - 135.63368 * s0_t185 + s0_t001 * s0_t191))
             + 0.005
                 * (s0_t182 * s0_t210 + s0_t194 * s0_t204 + s0_t183 * s0_t211
-                    + s0_t205 * s0_t209 + s0_t160 * s0_t206 + s0_t175 * s0_t181);
-        let dd1_0_3 = s0_t013 * s0_t167
+                    + s0_t205 * s0_t209 + s0_t162 * s0_t206 + s0_t175 * s0_t181);
+        let dd1_0_3 = s0_t013 * s0_t169
             + s0_t000
                 * (0.625 * s0_t046 - 38146972.0 * s0_t010 * s0_t014 * s0_t017
                     + s0_t001
                         * (s0_t009
                             * (7324.2188 * s0_t014
-                                + s0_t011 * (2441.4063 * s0_t007 - 38146972.0 * s0_t162))
+                                + s0_t011 * (2441.4063 * s0_t007 - 38146972.0 * s0_t164))
                             + s0_t010
                                 * (4882.8125 * s0_t008 - 29296.875 * s0_t026
                                     - 38146972.0 * s0_t048))
                     + s0_t009
                         * (2441.4063 * s0_t048 - 0.3125 * s0_t008
-                            - 38146972.0 * s0_t161))
+                            - 38146972.0 * s0_t163))
             + dx
-                * (1.8191888 * s0_t064 + s0_t141 + 2.34375 * (s0_t010 + s0_t028)
-                    + s0_t002 * s0_t167)
+                * (1.8191888 * s0_t064 + s0_t143 + 2.34375 * (s0_t010 + s0_t028)
+                    + s0_t002 * s0_t169)
             + 0.005
                 * (s0_t182 * s0_t207 + s0_t194 * s0_t195 + s0_t183 * s0_t208
                     + s0_t196 * s0_t209);
         let dd1_1_1 = dx
             * (s0_t069
-                * (s0_t016 * (s0_t146 + 596046460.0 * s0_t008) - 76293.945 * s0_t002)
+                * (s0_t016 * (s0_t148 + 596046460.0 * s0_t008) - 76293.945 * s0_t002)
                 + s0_t011
-                    * (s0_t002 * s0_t145
-                        + s0_t016 * (298023230.0 * s0_t144 - 149011620.0 * s0_t045)))
+                    * (s0_t002 * s0_t147
+                        + s0_t016 * (298023230.0 * s0_t146 - 149011620.0 * s0_t045)))
             + s0_t052
                 * (dx
                     * (5.5587807 * s0_t056 + 67816.84 * s0_t062 + 1323779.1 * s0_t068
                         - 2.0845428 * s0_t091 - 25431.314 * s0_t094 - 496417.2 * s0_t096
                         + s0_t002
                             * (68.95095 * s0_t105 + 16556846.0 * s0_t106
-                                + 1017782340.0 * s0_t107)) + s0_t072 * s0_t168
+                                + 1017782340.0 * s0_t107)) + s0_t072 * s0_t170
                     + s0_t013
                         * (241.32832 * s0_t105 + 57948960.0 * s0_t106
                             + 3562238200.0 * s0_t107 + s0_t201))
@@ -7093,7 +6982,7 @@ pub mod f32 {
                         + 114440.92 * s0_t104) + s0_t017 * s0_t200
                 + s0_t052
                     * (2.7793903 * s0_t056 + 33908.42 * s0_t062 - 165472.39 * s0_t096
-                        + 661889.56 * s0_t068 + s0_t143 + s0_t017 * s0_t168
+                        + 661889.56 * s0_t068 + s0_t145 + s0_t017 * s0_t170
                         + s0_t001
                             * (206.85284 * s0_t105 + 49670536.0 * s0_t106
                                 + 3053347000.0 * s0_t107 + s0_t201)))
@@ -7102,9 +6991,9 @@ pub mod f32 {
                     + s0_t052
                         * (34.475475 * s0_t105 + 8278423.0 * s0_t106
                             + 508891170.0 * s0_t107)
-                    + s0_t001 * (s0_t052 * s0_t168 + s0_t200))
+                    + s0_t001 * (s0_t052 * s0_t170 + s0_t200))
             + 0.005
-                * (s0_t160 * s0_t190 + s0_t181 * s0_t193 + s0_t204 * (s0_t199 + s0_t211)
+                * (s0_t162 * s0_t190 + s0_t181 * s0_t193 + s0_t204 * (s0_t199 + s0_t211)
                     + (s0_t203 + s0_t205) * s0_t210);
         let dd1_1_3 = s0_t000
             * (0.0035011352 * s0_t053 - 78.125 * s0_t087 - 0.014004541 * s0_t092
@@ -7112,28 +7001,28 @@ pub mod f32 {
                 - 53.80544 * s0_t097 + 39.0625 * s0_t029
                 + s0_t002
                     * (s0_t186 - 0.3474238 * s0_t091 - 4238.5527 * s0_t094
-                        - 82736.195 * s0_t096 - 305175.78 * s0_t123) + s0_t017 * s0_t192
+                        - 82736.195 * s0_t096 - 305175.78 * s0_t125) + s0_t017 * s0_t192
                 + s0_t001
                     * (s0_t186 - 1.737119 * s0_t091 - 21192.762 * s0_t094
                         - 413681.0 * s0_t096 + s0_t002 * s0_t192
-                        + 1220703.1 * (s0_t179 - s0_t123) + s0_t213))
+                        + 1220703.1 * (s0_t179 - s0_t125) + s0_t213))
             + 0.005
                 * (s0_t195 * s0_t199 + s0_t203 * s0_t207 + s0_t196 * s0_t210
                     + s0_t204 * s0_t208);
         let dd1_2_2 = s0_t013
-            * (38146.973 * s0_t014 - 76293.945 * s0_t069 + s0_t011 * s0_t145
+            * (38146.973 * s0_t014 - 76293.945 * s0_t069 + s0_t011 * s0_t147
                 + 152587.89 * (s0_t047 - s0_t023))
             + s0_t072
-                * (s0_t128 + s0_t129 + s0_t010 * (s0_t152 - 1192092900.0 * s0_t069))
+                * (s0_t130 + s0_t131 + s0_t010 * (s0_t154 - 1192092900.0 * s0_t069))
             + s0_t212
             + dx
                 * (1.2207031 * s0_t014 - 4.8828125 * s0_t008 + 9.765625 * s0_t010
                     + s0_t052
-                        * (s0_t174 + s0_t016 * s0_t168
+                        * (s0_t174 + s0_t016 * s0_t170
                             + s0_t002
                                 * (172.37738 * s0_t105 + 41392116.0 * s0_t106
                                     + 2544456000.0 * s0_t107 + s0_t201)))
-            + 0.01 * (s0_t160 * s0_t181 + s0_t205 * s0_t211);
+            + 0.01 * (s0_t162 * s0_t181 + s0_t205 * s0_t211);
         let dd1_2_3 = s0_t000
             * (dy * s0_t013 * s0_t192
                 + dx
@@ -7141,30 +7030,30 @@ pub mod f32 {
                         + dy
                             * (1220703.1 * s0_t179 - 1.3896952 * s0_t091
                                 - 16954.21 * s0_t094 - 330944.78 * s0_t096
-                                - 915527.4 * s0_t123 + s0_t213)))
+                                - 915527.4 * s0_t125 + s0_t213)))
             + 0.005
                 * (s0_t195 * s0_t210 + s0_t204 * s0_t207 + s0_t196 * s0_t211
                     + s0_t205 * s0_t208);
-        let dd1_3_3 = dx * dx * dx * dx * dx * dx * dx * s0_t137
-            + s0_t072 * (s0_t178 + s0_t011 * (s0_t170 + s0_t002 * s0_t171))
+        let dd1_3_3 = dx * dx * dx * dx * dx * dx * dx * s0_t139
+            + s0_t072 * (s0_t178 + s0_t011 * (s0_t172 + s0_t002 * s0_t173))
             + dx
-                * (dy * dy * dy * dy * dy * dy * s0_t137 + 39.0625 * s0_t014
+                * (dy * dy * dy * dy * dy * dy * s0_t139 + 39.0625 * s0_t014
                     + 156.25
                         * (s0_t009 * s0_t009 * s0_t009 * s0_t009 - s0_t029 - s0_t087)
                     + s0_t002
-                        * (s0_t011 * s0_t148 + s0_t010 * (s0_t147 + 2441406.3 * s0_t028)
-                            + s0_t177) + s0_t016 * (s0_t011 * s0_t170 + s0_t178)
+                        * (s0_t011 * s0_t150 + s0_t010 * (s0_t149 + 2441406.3 * s0_t028)
+                            + s0_t177) + s0_t016 * (s0_t011 * s0_t172 + s0_t178)
                     + s0_t197)
             + s0_t013
                 * (14305115000.0 * s0_t002 * s0_t049
                     + s0_t010
-                        * (s0_t147
+                        * (s0_t149
                             + s0_t009 * (2441406.3 * s0_t008 - 38146974000.0 * s0_t048))
                     + s0_t177
                     + s0_t011
-                        * (s0_t148 + s0_t016 * s0_t171
+                        * (s0_t150 + s0_t016 * s0_t173
                             + s0_t002
-                                * (14305115000.0 * s0_t111 - 19073487000.0 * s0_t169)));
+                                * (14305115000.0 * s0_t113 - 19073487000.0 * s0_t171)));
         // dd2_: derivatives along dy
         let s1_t00 = s0_t001 * s0_t010;
         let s1_t01 = s0_t001 * s0_t014;
@@ -7201,7 +7090,7 @@ pub mod f32 {
                         + s0_t007
                             * (238418580000.0 * s0_t016 * s0_t070
                                 - 244140620.0 * s0_t002 * s0_t011
-                                + s0_t001 * (s0_t002 * s0_t157 - 61035156.0 * s0_t011)))
+                                + s0_t001 * (s0_t002 * s0_t159 - 61035156.0 * s0_t011)))
                 + s0_t069 * s1_t05
                 + s0_t008
                     * (s0_t001
@@ -7210,41 +7099,41 @@ pub mod f32 {
         let s1_t22 = 62.5 * s0_t008 - 125.0 * s0_t026 + s0_t001 * s0_t082
             + 7629394400.0 * s1_t09
             + s0_t002
-                * (s0_t118 - 1464843.8 * s0_t014
+                * (s0_t120 - 1464843.8 * s0_t014
                     + s0_t011 * (s1_t11 - 488281.25 * s0_t007));
         let s1_t23 = dy
             * (s0_t010 * (-15625.0 * s0_t000 - 58593.75 * dx) - 234.375 * s0_t008
-                - 14305115000.0 * s0_t161
-                + s0_t001 * (s0_t125 + 1831054.8 * (s0_t014 + s0_t018)))
+                - 14305115000.0 * s0_t163
+                + s0_t001 * (s0_t127 + 1831054.8 * (s0_t014 + s0_t018)))
             + s0_t011 * s0_t015 * (915527.4 * s0_t007 - 14305115000.0 * s1_t10);
-        let s1_t24 = s0_t089 + s0_t013 * s0_t114
+        let s1_t24 = s0_t089 + s0_t013 * s0_t116
             + s0_t002 * (-58593.75 * s0_t010 - 14305115000.0 * s1_t13)
             + dx
                 * (234.375 * s0_t026 + s0_t100
-                    + s0_t002 * (s0_t125 + 2746582.0 * s0_t014 + s0_t150)
+                    + s0_t002 * (s0_t127 + 2746582.0 * s0_t014 + s0_t152)
                     - 14305115000.0 * s1_t09);
-        let s1_t25 = s0_t000 * s0_t027 * s0_t115 + s0_t012 * s0_t027 * s0_t116
+        let s1_t25 = s0_t000 * s0_t027 * s0_t117 + s0_t012 * s0_t027 * s0_t118
             + 3814697200.0 * s0_t000 * s1_t13
             + dx
                 * (14648.4375 * s0_t008 - 29296.875 * s0_t010
                     + s0_t002 * (457763680.0 * s0_t069 - 114440920.0 * s0_t018)
                     + s0_t000
                         * (1953125.0 * s0_t087 + 488281.25 * (-s0_t014 - s0_t018)
-                            + s0_t016 * s0_t140
+                            + s0_t016 * s0_t142
                             + s0_t002 * (19073487000.0 * s0_t083 + s0_t198)));
         let s1_t26 = -14901161000000.0 * s0_t070 * s1_t03 * s1_t14
             - 44703483000000.0 * s0_t000 * s0_t008 * s0_t071 * s1_t03;
-        let s1_t27 = dy * s0_t001 * s0_t165
+        let s1_t27 = dy * s0_t001 * s0_t167
             + s0_t000
                 * (dy
-                    * (s0_t118 - 976562.5 * s0_t014
-                        + s0_t011 * (s1_t11 - 1464843.8 * s0_t007)) + s1_t02 * s0_t140
+                    * (s0_t120 - 976562.5 * s0_t014
+                        + s0_t011 * (s1_t11 - 1464843.8 * s0_t007)) + s1_t02 * s0_t142
                     + s0_t015 * (22888184000.0 * s0_t083 + s0_t198)) + s1_t26;
-        let s1_t28 = s0_t015 * s0_t165
+        let s1_t28 = s0_t015 * s0_t167
             + dy
                 * (58593.75 * s0_t010 - 29296.875 * s0_t008
                     + s0_t000
-                        * (s0_t019 + s0_t017 * s0_t140
+                        * (s0_t019 + s0_t017 * s0_t142
                             + s0_t001 * (15258789000.0 * s0_t083 + s0_t198))) + s1_t26;
         let s1_t29 = ((s0_t069 * s1_t03 * s1_t06 + 0.01 * s0_t204 * s1_t25)
             + ((76293.945 * dy * s0_t001 * s0_t047 + 19073.486 * dy * s1_t01)
@@ -7273,68 +7162,68 @@ pub mod f32 {
                 + 305.17578 * (s0_t014 - s0_t069)
                 + s0_t011
                     * (s0_t007 * (1192092.9 * s1_t00 - 76.293945 * s0_t009 + 152.58789)
-                        - 1192092.9 * s1_t10)) + s1_t02 * s0_t166
+                        - 1192092.9 * s1_t10)) + s1_t02 * s0_t168
             + dy
                 * (0.0390625 * s0_t010 + 152.58789 * s1_t01
                     + s0_t008 * (0.01953125 * s0_t009 - 305.17578 * s1_t00 - 0.0390625)
-                    + dx * s0_t000 * s0_t142
+                    + dx * s0_t000 * s0_t144
                     + s0_t052
-                        * (s0_t001 * s0_t191 - 0.04932297 * s0_t032 * s0_t034 * s0_t050
+                        * (s0_t001 * s0_t191 - 2983.8423 * s0_t043 * s0_t064
+                            - 0.04932297 * s0_t032 * s0_t034 * s0_t050
                             - 0.09864594 * s0_t033 * s0_t051
                             - 135.63368 * s0_t037 * s0_t039 * s0_t057
                             - 271.26736 * s0_t038 * s0_t058
-                            - 1491.9211 * s0_t042 * s0_t044 * s0_t063
-                            - 2983.8423 * s0_t043 * s0_t064))
+                            - 1491.9211 * s0_t042 * s0_t044 * s0_t063))
             + 0.005
-                * (s0_t190 * s1_t20 + s0_t160 * s0_t206 + s1_t23 * s0_t203
+                * (s0_t190 * s1_t20 + s0_t162 * s0_t206 + s1_t23 * s0_t203
                     + s0_t183 * s1_t25 + s1_t24 * s0_t204 + s0_t182 * s1_t28);
         let dd2_0_2 = s0_t013
             * (152.58789 * s0_t023 - 76.293945 * s0_t014
                 + s0_t002
-                    * (s0_t011 * 1192092.9 * (s0_t045 - s0_t144) - 2384185.8 * s0_t121))
+                    * (s0_t011 * 1192092.9 * (s0_t045 - s0_t146) - 2384185.8 * s0_t123))
             + dx
                 * (1192092.9 * s1_t09
                     + s0_t008 * (0.01953125 - 0.009765625 * s0_t009 - 2384185.8 * s1_t08)
                     + s0_t052
                         * (0.09864594 * s0_t090 + 271.26736 * s0_t093 + s0_t102
-                            - 1491.9211 * s0_t122 - 0.04932297 * s0_t184
+                            - 1491.9211 * s0_t124 - 0.04932297 * s0_t184
                             - 135.63368 * s0_t185 + s0_t002 * s0_t191)
                     + s0_t002
                         * (305.17578 * s0_t069 - 228.88184 * s0_t014
                             + s0_t007 * s0_t011 * (76.293945 * s0_t009 - 152.58789)
                             + 610.35156 * s0_t023)
                     + s0_t010 * (-1192092.9 * s0_t016 * s0_t018 - 0.01953125))
-            + s0_t000 * (1.8191888 * s0_t064 + s0_t141 + s0_t002 * s0_t142)
+            + s0_t000 * (1.8191888 * s0_t064 + s0_t143 + s0_t002 * s0_t144)
             + 0.005
                 * (s0_t181 * s1_t20 + s0_t182 * s1_t25 + s1_t23 * s0_t204
                     + s1_t24 * s0_t205 + s1_t21 * s0_t206 + s0_t183 * s1_t27);
         let dd2_0_3 = s0_t015
-            * (dx * s0_t000 * s1_t19 - 9155.273 * s0_t113 - 18310.547 * s0_t023)
+            * (dx * s0_t000 * s1_t19 - 9155.273 * s0_t115 - 18310.547 * s0_t023)
             + 0.005
                 * (s0_t183 * s1_t22 + s0_t182 * s0_t208 + s1_t23 * s0_t195
                     + s1_t24 * s0_t196)
             + dy
-                * (1.8191888 * s0_t064 + s0_t141 + 2.34375 * (s0_t010 + s0_t028)
-                    + s0_t001 * s0_t167
+                * (1.8191888 * s0_t064 + s0_t143 + 2.34375 * (s0_t010 + s0_t028)
+                    + s0_t001 * s0_t169
                     + s0_t000
                         * (dx
                             * (s0_t010 * (4882.8125 * s0_t008 - 29296.875 * s0_t026)
                                 + s0_t009 * (4882.8125 * s0_t014 + 2441.4063 * s0_t018))
                             + s0_t013 * s1_t19));
         let dd2_1_1 = s0_t015
-            * (38146.973 * s0_t014 - 76293.945 * s0_t069 + s0_t011 * s0_t145
+            * (38146.973 * s0_t014 - 76293.945 * s0_t069 + s0_t011 * s0_t147
                 + 152587.89 * (s0_t047 - s0_t023))
-            + s1_t02 * (s0_t128 + s0_t129 + s0_t010 * (s1_t07 + s0_t152))
+            + s1_t02 * (s0_t130 + s0_t131 + s0_t010 * (s1_t07 + s0_t154))
             + dy
                 * (1.2207031 * s0_t014 - 4.8828125 * s0_t008 + 9.765625 * s0_t010
                     + s0_t052
-                        * (s0_t174 + s0_t017 * s0_t168
+                        * (s0_t174 + s0_t017 * s0_t170
                             + s0_t001
                                 * (172.37738 * s0_t105 + 41392116.0 * s0_t106
                                     + 2544456000.0 * s0_t107 + s0_t201)))
-            + 0.01 * (s0_t160 * s0_t190 + s0_t203 * s1_t28) + s1_t29;
-        let dd2_1_2 = s0_t130 * s0_t187 + s0_t154 * s0_t187 + s0_t132 * s0_t188
-            + s0_t155 * s0_t188 + s0_t134 * s0_t189 + s0_t156 * s0_t189
+            + 0.01 * (s0_t162 * s0_t190 + s0_t203 * s1_t28) + s1_t29;
+        let dd2_1_2 = s0_t132 * s0_t187 + s0_t156 * s0_t187 + s0_t134 * s0_t188
+            + s0_t157 * s0_t188 + s0_t136 * s0_t189 + s0_t158 * s0_t189
             + s0_t013
                 * (38146.973 * s0_t104 - 9536.743 * s0_t014
                     + s0_t052
@@ -7348,12 +7237,12 @@ pub mod f32 {
                             + 114440.92 * s0_t104) + s0_t016 * s0_t200
                     + s0_t052
                         * (2.7793903 * s0_t056 + 33908.42 * s0_t062 - 165472.39 * s0_t096
-                            + 661889.56 * s0_t068 + s0_t143 + s0_t016 * s0_t168
+                            + 661889.56 * s0_t068 + s0_t145 + s0_t016 * s0_t170
                             + s0_t002
                                 * (206.85284 * s0_t105 + 49670536.0 * s0_t106
                                     + 3053347000.0 * s0_t107 + s0_t201)))
             + 0.005
-                * (s0_t160 * s0_t181 + s0_t190 * s1_t21 + (s0_t203 + s0_t205) * s1_t25
+                * (s0_t162 * s0_t181 + s0_t190 * s1_t21 + (s0_t203 + s0_t205) * s1_t25
                     + s0_t204 * (s1_t27 + s1_t28));
         let dd2_1_3 = s0_t000
             * (dy * s0_t013 * s0_t192
@@ -7362,22 +7251,22 @@ pub mod f32 {
                         + dy
                             * (1220703.1 * s0_t179 - 1.3896952 * s0_t091
                                 - 16954.21 * s0_t094 - 330944.78 * s0_t096
-                                - 915527.4 * s0_t123 + s0_t213)))
+                                - 915527.4 * s0_t125 + s0_t213)))
             + 0.005
                 * (s0_t203 * s0_t208 + s0_t196 * s1_t25 + s1_t22 * s0_t204
                     + s0_t195 * s1_t28);
         let dd2_2_2 = dy
-            * (s0_t069 * (s0_t017 * (s0_t146 + s1_t06) - 76293.945 * s0_t001)
+            * (s0_t069 * (s0_t017 * (s0_t148 + s1_t06) - 76293.945 * s0_t001)
                 + s0_t011
-                    * (s0_t001 * s0_t145
-                        + s0_t017 * (298023230.0 * s0_t144 - 149011620.0 * s0_t045)))
+                    * (s0_t001 * s0_t147
+                        + s0_t017 * (298023230.0 * s0_t146 - 149011620.0 * s0_t045)))
             + s0_t052
                 * (dy
                     * (5.5587807 * s0_t056 + 67816.84 * s0_t062 + 1323779.1 * s0_t068
                         - 2.0845428 * s0_t091 - 25431.314 * s0_t094 - 496417.2 * s0_t096
                         + s0_t001
                             * (68.95095 * s0_t105 + 16556846.0 * s0_t106
-                                + 1017782340.0 * s0_t107)) + s1_t02 * s0_t168
+                                + 1017782340.0 * s0_t107)) + s1_t02 * s0_t170
                     + s0_t015
                         * (241.32832 * s0_t105 + 57948960.0 * s0_t106
                             + 3562238200.0 * s0_t107 + s0_t201)) + s1_t29
@@ -7388,68 +7277,68 @@ pub mod f32 {
                 - 53.80544 * s0_t097 + 39.0625 * s0_t029
                 + s0_t001
                     * (s0_t186 - 0.3474238 * s0_t091 - 4238.5527 * s0_t094
-                        - 82736.195 * s0_t096 - 305175.78 * s0_t123) + s0_t016 * s0_t192
+                        - 82736.195 * s0_t096 - 305175.78 * s0_t125) + s0_t016 * s0_t192
                 + s0_t002
                     * (33908.42 * (s0_t062 + s0_t039 * s0_t076) - 1.737119 * s0_t091
                         - 21192.762 * s0_t094 - 413681.0 * s0_t096
                         + 2.7793903 * (s0_t056 + s0_t034 * s0_t074)
                         + 661889.56 * (s0_t068 + s0_t044 * s0_t078) + s0_t186
-                        + s0_t001 * s0_t192 + 1220703.1 * (s0_t179 - s0_t123)))
+                        + s0_t001 * s0_t192 + 1220703.1 * (s0_t179 - s0_t125)))
             + 0.005
                 * (s0_t204 * s0_t208 + s0_t195 * s1_t25 + s1_t22 * s0_t205
                     + s0_t196 * s1_t27);
-        let dd2_3_3 = dy * dy * dy * dy * dy * dy * dy * s0_t137
+        let dd2_3_3 = dy * dy * dy * dy * dy * dy * dy * s0_t139
             + s1_t02
                 * (7152557600.0 * s0_t049 - 19073487000.0 * s0_t014 * s0_t087
                     + s0_t011
-                        * (7152557600.0 * s0_t111 - 9536743000.0 * s0_t169
-                            + s0_t001 * s0_t171))
+                        * (7152557600.0 * s0_t113 - 9536743000.0 * s0_t171
+                            + s0_t001 * s0_t173))
             + s0_t015
                 * (2441406.3 * s0_t014 * s0_t026
                     - 1220703.1 * s0_t007 * s0_t007 * s0_t007 * s0_t007 * s0_t007
                         * s0_t007 + 14305115000.0 * s0_t001 * s0_t049
                     + s0_t011
                         * (610351.56 * s0_t007 * s0_t026 - 305175.78 * s0_t045
-                            + s0_t017 * s0_t171
+                            + s0_t017 * s0_t173
                             + s0_t001
-                                * (14305115000.0 * s0_t111 - 19073487000.0 * s0_t169))
+                                * (14305115000.0 * s0_t113 - 19073487000.0 * s0_t171))
                     + s0_t010
-                        * (s0_t147
+                        * (s0_t149
                             + s0_t009 * (2441406.3 * s0_t008 - 38146974000.0 * s1_t01))
                     + s0_t174)
             + dy
                 * (0.0070022703 * s0_t053 + 4.3402777 * s0_t059 + 26.90272 * s0_t065
-                    + dx * dx * dx * dx * dx * dx * s0_t137 + 39.0625 * s0_t014
+                    + dx * dx * dx * dx * dx * dx * s0_t139 + 39.0625 * s0_t014
                     + 156.25
                         * (s0_t009 * s0_t009 * s0_t009 * s0_t009 - s0_t029 - s0_t087)
                     + s1_t12
                     + s0_t001
-                        * (s0_t011 * s0_t148 + s0_t010 * (s0_t147 + 2441406.3 * s0_t028)
-                            + s0_t177) + s0_t017 * (s0_t011 * s0_t170 + s0_t178));
+                        * (s0_t011 * s0_t150 + s0_t010 * (s0_t149 + 2441406.3 * s0_t028)
+                            + s0_t177) + s0_t017 * (s0_t011 * s0_t172 + s0_t178));
         // dd3_: derivatives along dl
         let s2_t00 = s0_t013 * s0_t014;
-        let s2_t01 = 68.95095 * s0_t105 + 16556846.0 * s0_t106 + 1017782340.0 * s0_t107;
-        let s2_t02 = 5.5587807 * s0_t056 + 67816.84 * s0_t062 + 1323779.1 * s0_t068
+        let s2_t01 = 488281.25 * s2_t00 + dx * s0_t111;
+        let s2_t02 = 68.95095 * s0_t105 + 16556846.0 * s0_t106 + 1017782340.0 * s0_t107;
+        let s2_t03 = 5.5587807 * s0_t056 + 67816.84 * s0_t062 + 1323779.1 * s0_t068
             - 1.3896952 * s0_t091 - 16954.21 * s0_t094 - 330944.78 * s0_t096;
-        let s2_t03 = 0.19729188 * s0_t033 * s0_t051
+        let s2_t04 = 0.19729188 * s0_t033 * s0_t051
             - 0.09864594 * s0_t032 * s0_t034 * s0_t050
             - 271.26736 * s0_t037 * s0_t039 * s0_t057 + 542.5347 * s0_t038 * s0_t058
             - 2983.8423 * s0_t042 * s0_t044 * s0_t063 + 5967.6846 * s0_t043 * s0_t064;
-        let s2_t04 = 488281.25 * s2_t00 + dx * s0_t173;
         let s2_t05 = 62.5 * s0_t008 + s0_t022 * s0_t084;
-        let s2_t06 = s0_t020 + s0_t149;
-        let s2_t07 = s0_t013 * s0_t138 + dx * (s0_t002 * s0_t138 + s2_t06);
-        let s2_t08 = s0_t015 * s0_t138 + dy * (s0_t001 * s0_t138 + s2_t06);
+        let s2_t06 = s0_t020 + s0_t151;
+        let s2_t07 = s0_t013 * s0_t140 + dx * (s0_t002 * s0_t140 + s2_t06);
+        let s2_t08 = s0_t015 * s0_t140 + dy * (s0_t001 * s0_t140 + s2_t06);
         let s2_t09 = ((0.0035011352 * s0_t053 - 78.125 * s0_t087)
             + (2.1701388 * s0_t059 - 0.014004541 * s0_t092))
             + ((13.45136 * s0_t065 - 8.680555 * s0_t095)
                 + (39.0625 * s0_t029 - 53.80544 * s0_t097));
         let s2_t10 = s0_t186 - 0.3474238 * s0_t091 - 4238.5527 * s0_t094
-            - 82736.195 * s0_t096 - 305175.78 * s0_t123;
+            - 82736.195 * s0_t096 - 305175.78 * s0_t125;
         let s2_t11 = s0_t000 * s0_t022;
         let s2_t12 = dy * s0_t013 * s0_t084 + dx * (s0_t015 * s0_t084 + dy * s0_t108);
-        let s2_t13 = 1.8191888 * s0_t064 + s0_t141;
-        let s2_t14 = s0_t001 * s0_t108 + s2_t05 + 3814697200.0 * s0_t161;
+        let s2_t13 = 1.8191888 * s0_t064 + s0_t143;
+        let s2_t14 = s0_t001 * s0_t108 + s2_t05 + 3814697200.0 * s0_t163;
         let s2_t15 = s0_t016 * s0_t084 - 488281.25 * s0_t048 + s2_t05
             + s0_t002 * (s0_t019 + 1953125.0 * s0_t087);
         let s2_t16 = (0.01 * s2_t12 * s0_t204
@@ -7465,31 +7354,31 @@ pub mod f32 {
                     + s0_t001
                         * (0.0070022703 * s0_t053 + 4.3402777 * s0_t059
                             + 26.90272 * s0_t065))
-            + 0.01 * (s0_t009 * s0_t182 + s2_t04 * s0_t206);
+            + 0.01 * (s0_t009 * s0_t182 + s2_t01 * s0_t206);
         let dd3_0_1 = s0_t000
             * (0.0009940964 * s0_t033 * s0_t034 + 0.1388889 * s0_t038 * s0_t039
-                + 0.48511702 * s0_t043 * s0_t044 + s0_t001 * s2_t03) + dx * s2_t13
+                + 0.48511702 * s0_t043 * s0_t044 + s0_t001 * s2_t04) + dx * s2_t13
             + 0.005
-                * (s0_t183 * s2_t12 + s0_t009 * s0_t203 + s2_t04 * s0_t190
+                * (s0_t183 * s2_t12 + s0_t009 * s0_t203 + s2_t01 * s0_t190
                     + s0_t182 * s2_t14 + s2_t07 * s0_t206);
-        let dd3_0_2 = dy * (dx * s0_t000 * s2_t03 + s2_t13)
+        let dd3_0_2 = dy * (dx * s0_t000 * s2_t04 + s2_t13)
             + 0.005
-                * (s0_t182 * s2_t12 + s0_t009 * s0_t204 + s2_t04 * s0_t181
+                * (s0_t182 * s2_t12 + s0_t009 * s0_t204 + s2_t01 * s0_t181
                     + s0_t183 * s2_t15 + s2_t08 * s0_t206);
         let dd3_0_3 = 0.625 * dx * s0_t046
             + s0_t009
                 * (2441.4063 * s2_t00 + dx * (2441.4063 * s0_t048 - 0.3125 * s0_t008)
                     + 0.005 * s0_t195);
-        let dd3_1_1 = s0_t000 * (s0_t001 * s2_t02 + s0_t017 * s2_t01)
+        let dd3_1_1 = s0_t000 * (s0_t001 * s2_t03 + s0_t017 * s2_t02)
             + 0.01 * (s2_t07 * s0_t190 + s0_t203 * s2_t14) + s2_t16;
         let dd3_1_2 = s0_t000
-            * (dy * s0_t013 * s2_t01 + dx * (s0_t015 * s2_t01 + dy * s2_t02))
+            * (dy * s0_t013 * s2_t02 + dx * (s0_t015 * s2_t02 + dy * s2_t03))
             + 0.005
                 * (s2_t12 * (s0_t203 + s0_t205) + s2_t08 * s0_t190 + s2_t07 * s0_t181
                     + s0_t204 * (s2_t14 + s2_t15));
         let dd3_1_3 = s0_t013 * s2_t10 + dx * (s2_t09 + s0_t002 * s2_t10)
             + 0.005 * (s2_t12 * s0_t196 + s0_t195 * s2_t14);
-        let dd3_2_2 = s0_t000 * (s0_t002 * s2_t02 + s0_t016 * s2_t01) + s2_t16
+        let dd3_2_2 = s0_t000 * (s0_t002 * s2_t03 + s0_t016 * s2_t02) + s2_t16
             + 0.01 * (s2_t08 * s0_t181 + s0_t205 * s2_t15);
         let dd3_2_3 = s0_t015 * s2_t10 + dy * (s2_t09 + s0_t001 * s2_t10)
             + 0.005 * (s2_t12 * s0_t195 + s0_t196 * s2_t15);
@@ -7594,11 +7483,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (1174 ops for this part; the Lagrangian terms would take 2440).
+    /// Computed by symbolic recursive Newton-Euler passes (1172 ops for this part; the Lagrangian terms would take 2438).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 1174 (371 add, 775 mul, 3 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 1172 (370 add, 774 mul, 3 div, 0 trig, 1 sqrt, 24 special).
     ///
     /// # Arguments
     ///
@@ -7699,10 +7588,10 @@ pub mod f32 {
                     + s1_t01 * (s2_t2 * id_soft_wx - 61035156.0 * s3_t14));
         let s4_t00 = dl + 0.06;
         let s4_t01 = 62.5 * s2_t0;
-        let s4_t02 = sphj2(62.5 * s1_t02);
-        let s4_t03 = s3_t00 * s3_t00;
-        let s4_t04 = q1_d * q1_d;
-        let s4_t05 = -62.5 * s2_t0;
+        let s4_t02 = -62.5 * s2_t0;
+        let s4_t03 = sphj2(62.5 * s1_t02);
+        let s4_t04 = s3_t00 * s3_t00;
+        let s4_t05 = q1_d * q1_d;
         let s4_t06 = dy * dy_d;
         let s4_t07 = s1_t00 * dx_d;
         let s4_t08 = dx * dx_d;
@@ -7712,7 +7601,7 @@ pub mod f32 {
         let s4_t12 = 125.0 * s2_t0;
         let s4_t13 = -125.0 * s2_t0;
         let s4_t14 = -31250.0 * s2_t1;
-        let s4_t15 = 1907348600.0 * s4_t03;
+        let s4_t15 = 1907348600.0 * s4_t04;
         let s4_t16 = 244140620.0 * s3_t05;
         let s4_t17 = q1_d * dx_d;
         let s4_t18 = s4_t01 * dl_dd;
@@ -7732,27 +7621,27 @@ pub mod f32 {
                         * (s3_t00
                             * (dx * (488281.25 * s4_t19 - 1464843.8 * s3_t06)
                                 - 488281.25 * s1_t00 * dx_dd - 976562.5 * dx_d * s4_t06)
-                            + s4_t02
+                            + s4_t03
                                 * (s4_t06 * s4_t22 + 1907348600.0 * (s4_t20 + dx * s4_t10)))
-                    + dx * (s4_t10 * s4_t15 + s4_t04 * s4_t05 + s4_t14 * s4_t17)
-                    + dy * dy_d * (q1_d * s4_t14 + s4_t03 * s4_t22));
+                    + dx * (s4_t10 * s4_t15 + s4_t02 * s4_t05 + s4_t14 * s4_t17)
+                    + dy * dy_d * (q1_d * s4_t14 + s4_t04 * s4_t22));
         let id_soft_uy = dy * s4_t18
             + dl_d
                 * (dy_d * s4_t12 + s1_t03 * s3_t00 * 976562.5 * (-s4_t09 - dy * s4_t08))
             + s4_t00
-                * (s4_t03 * s4_t21 + s4_t01 * dy_dd
+                * (s4_t04 * s4_t21 + s4_t01 * dy_dd
                     + s1_t03
                         * (s3_t00
                             * (dy
                                 * (488281.25 * (s4_t11 - dx * dx_dd) - 1464843.8 * s3_t07)
                                 - 488281.25 * s1_t01 * dy_dd - 976562.5 * dy_d * s4_t08)
-                            + s4_t02 * s4_t21)) + 9.81;
+                            + s4_t03 * s4_t21)) + 9.81;
         let id_soft_uz = id_knuckle_az + s1_t04 * dl_dd
             + dl_d * (dx * (dx_d * s4_t14 + q1_d * s4_t13) + s4_t06 * s4_t14)
             + s4_t00
-                * (s4_t10 * s4_t16 - s1_t04 * s4_t04 + s4_t13 * s4_t17
+                * (s4_t10 * s4_t16 - s1_t04 * s4_t05 + s4_t13 * s4_t17
                     + dx
-                        * (q1_dd * s4_t05 - 15625.0 * s2_t1 * dx_dd
+                        * (s4_t02 * q1_dd - 15625.0 * s2_t1 * dx_dd
                             + dy * dy_d * (488281250.0 * dx_d * s3_t05 + q1_d * s4_t23))
                     + s1_t00 * (s3_t06 * s4_t16 + s4_t17 * s4_t23)
                     + s2_t1 * 15625.0 * (s4_t11 + s4_t19));
@@ -7780,26 +7669,26 @@ pub mod f32 {
         let s7_t11 = sphj2(s7_t01);
         let s7_t12 = 0.79385406 * s7_t04;
         let s7_t13 = dx_d * dy_d;
-        let s7_t14 = dx * s7_t13;
-        let s7_t15 = -44.73434 * s7_t07;
-        let s7_t16 = dl_dd * s7_t12;
-        let s7_t17 = -0.79385406 * s7_t04;
-        let s7_t18 = 7817.0356 * s1_t01 * s7_t14
+        let s7_t14 = -0.79385406 * s7_t04;
+        let s7_t15 = dx * s7_t13;
+        let s7_t16 = -44.73434 * s7_t07;
+        let s7_t17 = -1.5877081 * s7_t04;
+        let s7_t18 = dl_dd * s7_t12;
+        let s7_t19 = 7817.0356 * s1_t01 * s7_t15
             + 3908.5178 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
-        let s7_t19 = 1.5877081 * s7_t04;
-        let s7_t20 = 4439.0674 * s7_t11;
-        let s7_t21 = -1.5877081 * s7_t04;
+        let s7_t20 = 1.5877081 * s7_t04;
+        let s7_t21 = 4439.0674 * s7_t11;
         let s7_t22 = 3908.5178 * s7_t09;
         let s7_t23 = 157.55107 * s7_t03 * s7_t06;
-        let id_knuckle_m1_ux = id_knuckle_ax + dx * s7_t16
+        let id_knuckle_m1_ux = id_knuckle_ax + dx * s7_t18
             + dl_d
                 * (0.22540332 * s7_t05 * q1_d
                     + s7_t03 * s7_t06 * 157.55107 * (-s4_t07 - dx * s4_t06)
-                    + dx_d * s7_t19)
+                    + dx_d * s7_t20)
             + s4_t00
                 * (dx * dx * dx * s3_t06 * s7_t22 + dx_dd * s7_t12 + s7_t08 * q1_dd
-                    + dx * (s4_t10 * s7_t22 + s4_t04 * s7_t17 + s7_t15 * s4_t17)
-                    + dy * dy_d * (7817.0356 * s1_t00 * s7_t09 * dx_d + q1_d * s7_t15)
+                    + dx * (s4_t10 * s7_t22 + s4_t05 * s7_t14 + s7_t16 * s4_t17)
+                    + dy * dy_d * (7817.0356 * s1_t00 * s7_t09 * dx_d + q1_d * s7_t16)
                     + s7_t03
                         * (s7_t06
                             * (dx * (78.775536 * s4_t19 - 236.32661 * s3_t06)
@@ -7807,26 +7696,26 @@ pub mod f32 {
                             + s7_t10
                                 * (3908.5178 * (s4_t20 + dx * s4_t10)
                                     + 7817.0356 * s7_t00 * s7_t13)));
-        let id_knuckle_m1_uy = dy * s7_t16
+        let id_knuckle_m1_uy = dy * s7_t18
             + s4_t00
-                * (s7_t09 * s7_t18 + dy_dd * s7_t12
+                * (s7_t09 * s7_t19 + dy_dd * s7_t12
                     + s7_t03
                         * (s7_t06
                             * (dy
                                 * (78.775536 * (s4_t11 - dx * dx_dd) - 236.32661 * s3_t07)
-                                - 78.775536 * s1_t01 * dy_dd - 157.55107 * s7_t14)
-                            + s7_t10 * s7_t18))
+                                - 78.775536 * s1_t01 * dy_dd - 157.55107 * s7_t15)
+                            + s7_t10 * s7_t19))
             + dl_d
-                * (s7_t03 * s7_t06 * 157.55107 * (-s4_t09 - dy * s4_t08) + dy_d * s7_t19)
+                * (s7_t03 * s7_t06 * 157.55107 * (-s4_t09 - dy * s4_t08) + dy_d * s7_t20)
             + 9.81;
         let id_knuckle_m1_uz = id_knuckle_az + s7_t08 * dl_dd
-            + dl_d * (dy * dy_d * s7_t15 + dx * (dx_d * s7_t15 + q1_d * s7_t21))
+            + dl_d * (dy * dy_d * s7_t16 + dx * (dx_d * s7_t16 + q1_d * s7_t17))
             + s4_t00
-                * (s4_t10 * s7_t20 - 0.11270166 * s7_t05 * s4_t04 + s4_t17 * s7_t21
+                * (s4_t10 * s7_t21 - 0.11270166 * s7_t05 * s4_t05 + s7_t17 * s4_t17
                     + dx
-                        * (q1_dd * s7_t17 - 22.36717 * s7_t07 * dx_dd
+                        * (q1_dd * s7_t14 - 22.36717 * s7_t07 * dx_dd
                             + dy * dy_d * (8878.135 * dx_d * s7_t11 + q1_d * s7_t23))
-                    + s1_t00 * (s3_t06 * s7_t20 + s4_t17 * s7_t23)
+                    + s1_t00 * (s3_t06 * s7_t21 + s4_t17 * s7_t23)
                     + s7_t07 * 22.36717 * (s4_t11 + s4_t19));
         let s8_t00 = 62.5 * s1_t02;
         let s8_t01 = 31.25 * s1_t02;
@@ -7840,24 +7729,24 @@ pub mod f32 {
         let s8_t09 = sphj2(s8_t01);
         let s8_t10 = sphj2(s8_t00);
         let s8_t11 = 15.625 * s8_t03;
-        let s8_t12 = -3906.25 * s8_t06;
-        let s8_t13 = 31.25 * s8_t03;
-        let s8_t14 = -31.25 * s8_t03;
-        let s8_t15 = dl_dd * s8_t11;
-        let s8_t16 = -15.625 * s8_t03;
-        let s8_t17 = 59604644.0 * s1_t01 * s7_t14
+        let s8_t12 = -15.625 * s8_t03;
+        let s8_t13 = -3906.25 * s8_t06;
+        let s8_t14 = 31.25 * s8_t03;
+        let s8_t15 = -31.25 * s8_t03;
+        let s8_t16 = dl_dd * s8_t11;
+        let s8_t17 = 59604644.0 * s1_t01 * s7_t15
             + 29802322.0 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
         let s8_t18 = 7629394.5 * s8_t10;
         let s8_t19 = 29802322.0 * s8_t08;
         let s8_t20 = 61035.156 * s8_t02 * s8_t05;
-        let id_knuckle_m2_ux = id_knuckle_ax + dx * s8_t15
+        let id_knuckle_m2_ux = id_knuckle_ax + dx * s8_t16
             + dl_d
-                * (s8_t04 * q1_d + dx_d * s8_t13
+                * (s8_t04 * q1_d + dx_d * s8_t14
                     + s8_t02 * s8_t05 * 61035.156 * (-s4_t07 - dx * s4_t06))
             + s4_t00
                 * (dx * dx * dx * s3_t06 * s8_t19 + dx_dd * s8_t11 + s8_t07 * q1_dd
-                    + dx * (s4_t10 * s8_t19 + s4_t04 * s8_t16 + s8_t12 * s4_t17)
-                    + dy * dy_d * (59604644.0 * s1_t00 * s8_t08 * dx_d + q1_d * s8_t12)
+                    + dx * (s4_t10 * s8_t19 + s4_t05 * s8_t12 + s8_t13 * s4_t17)
+                    + dy * dy_d * (59604644.0 * s1_t00 * s8_t08 * dx_d + q1_d * s8_t13)
                     + s8_t02
                         * (s8_t05
                             * (dx * (30517.578 * s4_t19 - 91552.734 * s3_t06)
@@ -7865,24 +7754,24 @@ pub mod f32 {
                             + s8_t09
                                 * (29802322.0 * (s4_t20 + dx * s4_t10)
                                     + 59604644.0 * s7_t00 * s7_t13)));
-        let id_knuckle_m2_uy = dy * s8_t15
+        let id_knuckle_m2_uy = dy * s8_t16
             + s4_t00
                 * (s8_t08 * s8_t17 + dy_dd * s8_t11
                     + s8_t02
                         * (s8_t05
                             * (dy
                                 * (30517.578 * (s4_t11 - dx * dx_dd) - 91552.734 * s3_t07)
-                                - 30517.578 * s1_t01 * dy_dd - 61035.156 * s7_t14)
+                                - 30517.578 * s1_t01 * dy_dd - 61035.156 * s7_t15)
                             + s8_t09 * s8_t17))
             + dl_d
-                * (dy_d * s8_t13 + s8_t02 * s8_t05 * 61035.156 * (-s4_t09 - dy * s4_t08))
+                * (dy_d * s8_t14 + s8_t02 * s8_t05 * 61035.156 * (-s4_t09 - dy * s4_t08))
             + 9.81;
         let id_knuckle_m2_uz = id_knuckle_az + s8_t07 * dl_dd
-            + dl_d * (dx * (dx_d * s8_t12 + q1_d * s8_t14) + dy * dy_d * s8_t12)
+            + dl_d * (dx * (dx_d * s8_t13 + q1_d * s8_t15) + dy * dy_d * s8_t13)
             + s4_t00
-                * (s4_t10 * s8_t18 - 0.5 * s8_t04 * s4_t04 + s8_t14 * s4_t17
+                * (s4_t10 * s8_t18 - 0.5 * s8_t04 * s4_t05 + s8_t15 * s4_t17
                     + dx
-                        * (q1_dd * s8_t16 - 1953.125 * s8_t06 * dx_dd
+                        * (q1_dd * s8_t12 - 1953.125 * s8_t06 * dx_dd
                             + dy * dy_d * (15258789.0 * dx_d * s8_t10 + q1_d * s8_t20))
                     + s1_t00 * (s3_t06 * s8_t18 + s4_t17 * s8_t20)
                     + 1953.125 * s8_t06 * (s4_t11 + s4_t19));
@@ -7898,25 +7787,25 @@ pub mod f32 {
         let s9_t09 = sphj2(s9_t01);
         let s9_t10 = sphj2(s9_t00);
         let s9_t11 = 49.206146 * s9_t03;
-        let s9_t12 = -21830.266 * s9_t06;
-        let s9_t13 = dl_dd * s9_t11;
-        let s9_t14 = -49.206146 * s9_t03;
-        let s9_t15 = 1861564400.0 * s1_t01 * s7_t14
+        let s9_t12 = -49.206146 * s9_t03;
+        let s9_t13 = -21830.266 * s9_t06;
+        let s9_t14 = -98.41229 * s9_t03;
+        let s9_t15 = dl_dd * s9_t11;
+        let s9_t16 = 1861564400.0 * s1_t01 * s7_t15
             + 930782200.0 * (dy * dy * dy * s3_t07 + s7_t00 * s3_t06);
-        let s9_t16 = 98.41229 * s9_t03;
-        let s9_t17 = 134272910.0 * s9_t10;
-        let s9_t18 = -98.41229 * s9_t03;
+        let s9_t17 = 98.41229 * s9_t03;
+        let s9_t18 = 134272910.0 * s9_t10;
         let s9_t19 = 930782200.0 * s9_t08;
         let s9_t20 = 605311.2 * s9_t02 * s9_t05;
-        let id_knuckle_m3_ux = id_knuckle_ax + dx * s9_t13
+        let id_knuckle_m3_ux = id_knuckle_ax + dx * s9_t15
             + dl_d
                 * (1.7745967 * s9_t04 * q1_d
                     + s9_t02 * s9_t05 * 605311.2 * (-s4_t07 - dx * s4_t06)
-                    + dx_d * s9_t16)
+                    + dx_d * s9_t17)
             + s4_t00
                 * (dx * dx * dx * s3_t06 * s9_t19 + dx_dd * s9_t11 + s9_t07 * q1_dd
-                    + dx * (s4_t10 * s9_t19 + s4_t04 * s9_t14 + s9_t12 * s4_t17)
-                    + dy * dy_d * (1861564400.0 * s1_t00 * s9_t08 * dx_d + q1_d * s9_t12)
+                    + dx * (s4_t10 * s9_t19 + s4_t05 * s9_t12 + s9_t13 * s4_t17)
+                    + dy * dy_d * (1861564400.0 * s1_t00 * s9_t08 * dx_d + q1_d * s9_t13)
                     + s9_t02
                         * (s9_t05
                             * (dx * (302655.6 * s4_t19 - 907966.8 * s3_t06)
@@ -7924,138 +7813,137 @@ pub mod f32 {
                             + s9_t09
                                 * (930782200.0 * (s4_t20 + dx * s4_t10)
                                     + 1861564400.0 * s7_t00 * s7_t13)));
-        let id_knuckle_m3_uy = dy * s9_t13
+        let id_knuckle_m3_uy = dy * s9_t15
             + s4_t00
-                * (s9_t08 * s9_t15 + dy_dd * s9_t11
+                * (s9_t08 * s9_t16 + dy_dd * s9_t11
                     + s9_t02
                         * (s9_t05
                             * (dy
                                 * (302655.6 * (s4_t11 - dx * dx_dd) - 907966.8 * s3_t07)
-                                - 302655.6 * s1_t01 * dy_dd - 605311.2 * s7_t14)
-                            + s9_t09 * s9_t15))
+                                - 302655.6 * s1_t01 * dy_dd - 605311.2 * s7_t15)
+                            + s9_t09 * s9_t16))
             + dl_d
-                * (s9_t02 * s9_t05 * 605311.2 * (-s4_t09 - dy * s4_t08) + dy_d * s9_t16)
+                * (s9_t02 * s9_t05 * 605311.2 * (-s4_t09 - dy * s4_t08) + dy_d * s9_t17)
             + 9.81;
         let id_knuckle_m3_uz = id_knuckle_az + s9_t07 * dl_dd
-            + dl_d * (dy * dy_d * s9_t12 + dx * (dx_d * s9_t12 + q1_d * s9_t18))
+            + dl_d * (dy * dy_d * s9_t13 + dx * (dx_d * s9_t13 + q1_d * s9_t14))
             + s4_t00
-                * (s4_t10 * s9_t17 - 0.88729835 * s9_t04 * s4_t04 + s4_t17 * s9_t18
+                * (s4_t10 * s9_t18 - 0.88729835 * s9_t04 * s4_t05 + s9_t14 * s4_t17
                     + dx
-                        * (q1_dd * s9_t14 - 10915.133 * s9_t06 * dx_dd
+                        * (q1_dd * s9_t12 - 10915.133 * s9_t06 * dx_dd
                             + dy * dy_d * (268545820.0 * dx_d * s9_t10 + q1_d * s9_t20))
-                    + s1_t00 * (s3_t06 * s9_t17 + s4_t17 * s9_t20)
+                    + s1_t00 * (s3_t06 * s9_t18 + s4_t17 * s9_t20)
                     + s9_t06 * 10915.133 * (s4_t11 + s4_t19));
-        let id_knuckle_m3_fbx = 0.0055555557 * id_knuckle_m3_ux;
-        let id_knuckle_m3_fby = 0.0055555557 * id_knuckle_m3_uy;
-        let id_knuckle_m3_fbz = 0.0055555557 * id_knuckle_m3_uz;
-        let id_knuckle_m2_fbx = 0.008888889 * id_knuckle_m2_ux;
-        let id_knuckle_m2_fby = 0.008888889 * id_knuckle_m2_uy;
-        let id_knuckle_m2_fbz = 0.008888889 * id_knuckle_m2_uz;
-        let id_knuckle_m1_fbx = 0.0055555557 * id_knuckle_m1_ux;
-        let id_knuckle_m1_fby = 0.0055555557 * id_knuckle_m1_uy;
-        let id_knuckle_m1_fbz = 0.0055555557 * id_knuckle_m1_uz;
-        let id_tip_fbx = 0.005 * id_tip_ux;
-        let id_tip_fby = 0.005 * id_tip_uy;
-        let id_tip_fbz = 0.005 * id_tip_uz;
+        let id_knuckle_m3_fx = 0.0055555557 * id_knuckle_m3_ux;
+        let id_knuckle_m3_fy = 0.0055555557 * id_knuckle_m3_uy;
+        let id_knuckle_m3_fz = 0.0055555557 * id_knuckle_m3_uz;
+        let id_knuckle_m2_fx = 0.008888889 * id_knuckle_m2_ux;
+        let id_knuckle_m2_fy = 0.008888889 * id_knuckle_m2_uy;
+        let id_knuckle_m2_fz = 0.008888889 * id_knuckle_m2_uz;
+        let id_knuckle_m1_fx = 0.0055555557 * id_knuckle_m1_ux;
+        let id_knuckle_m1_fy = 0.0055555557 * id_knuckle_m1_uy;
+        let id_knuckle_m1_fz = 0.0055555557 * id_knuckle_m1_uz;
+        let id_tip_fx = 0.005 * id_tip_ux;
+        let id_tip_fy = 0.005 * id_tip_uy;
+        let id_tip_fz = 0.005 * id_tip_uz;
         let id_tip_nx = 1e-8 * id_soft_dwx;
         let id_tip_ny = 1e-8 * id_soft_dwy;
         let id_tip_nz = 1e-8 * id_soft_dwz;
-        let id_soft_nx = id_tip_nx - 0.015 * id_tip_fby;
-        let id_soft_ny = id_tip_ny + 0.015 * id_tip_fbx;
-        let id_soft_rfx = id_soft_r00 * id_tip_fbx + id_soft_r01 * id_tip_fby
-            + id_soft_r02 * id_tip_fbz;
-        let id_soft_rfz = id_soft_r20 * id_tip_fbx + id_soft_r21 * id_tip_fby
-            + id_soft_r22 * id_tip_fbz;
-        let id_knuckle_fbz = 0.01 * id_knuckle_az + 0.00015 * q1_dd;
-        let id_knuckle_fz = id_knuckle_m3_fbz + id_knuckle_m2_fbz + id_knuckle_m1_fbz
-            + id_soft_rfz + id_knuckle_fbz;
+        let id_soft_nx = id_tip_nx - 0.015 * id_tip_fy;
+        let id_soft_ny = id_tip_ny + 0.015 * id_tip_fx;
+        let id_soft_rfx = id_soft_r00 * id_tip_fx + id_soft_r01 * id_tip_fy
+            + id_soft_r02 * id_tip_fz;
+        let id_soft_rfz = id_soft_r20 * id_tip_fx + id_soft_r21 * id_tip_fy
+            + id_soft_r22 * id_tip_fz;
+        let id_knuckle_fz = id_soft_rfz + id_knuckle_m3_fz + id_knuckle_m2_fz
+            + id_knuckle_m1_fz - 0.00015 * q1_dd;
         let id_knuckle_ny = id_soft_r10 * id_soft_nx + id_soft_r11 * id_soft_ny
-            + id_soft_r12 * id_tip_nz + 7.5e-7 * q1_dd + 0.015 * id_knuckle_fbz
+            + id_soft_r12 * id_tip_nz - 6e-6 * q1_dd - 0.00015 * id_knuckle_az
             + s4_t00
-                * (0.88729835 * s9_t04 * id_knuckle_m3_fbx
-                    + 0.5 * s8_t04 * id_knuckle_m2_fbx
-                    + 0.11270166 * s7_t05 * id_knuckle_m1_fbx + s1_t04 * id_soft_rfx
+                * (s1_t04 * id_soft_rfx + 0.88729835 * s9_t04 * id_knuckle_m3_fx
+                    + 0.5 * s8_t04 * id_knuckle_m2_fx
+                    + 0.11270166 * s7_t05 * id_knuckle_m1_fx
                     + dx
-                        * (-49.206146 * s9_t03 * id_knuckle_m3_fbz
-                            - 15.625 * s8_t03 * id_knuckle_m2_fbz
-                            - 0.79385406 * s7_t04 * id_knuckle_m1_fbz
-                            - 62.5 * s2_t0 * id_soft_rfz));
+                        * (-62.5 * s2_t0 * id_soft_rfz
+                            - 49.206146 * s9_t03 * id_knuckle_m3_fz
+                            - 15.625 * s8_t03 * id_knuckle_m2_fz
+                            - 0.79385406 * s7_t04 * id_knuckle_m1_fz));
         // outputs
-        let s19_t00 = 7812.5 * s2_t0;
-        let s19_t01 = dx * dx * dx;
-        let s19_t02 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
-        let s19_t03 = dy * dy * dy;
-        let s19_t04 = -78.775536 * s7_t03 * s7_t06;
-        let s19_t05 = -30517.578 * s8_t02 * s8_t05;
-        let s19_t06 = -302655.6 * s9_t02 * s9_t05;
-        let s19_t07 = -488281.25 * s19_t02;
-        let s19_t08 = 122070310.0 * s2_t1;
-        let s19_t09 = s1_t04 * s19_t00 - 15625.0 * s2_t1;
-        let s19_t10 = 1953125.0 * s1_t04 * s2_t1;
-        let s19_t11 = s19_t10 + 488281.25 * (-s1_t03 * s3_t00 - s19_t02);
-        let s19_t12 = -488281.25 * s1_t03;
-        let s19_t13 = 3814697200.0 * s1_t03 * s1_t03 * s1_t03;
-        let s19_t14 = -61035156.0 * s1_t03 * s1_t04;
-        let s19_t15 = s2_t0 * s19_t08 + s3_t00 * s19_t14;
-        let s19_t16 = s19_t07 + s19_t10;
-        let s19_t17 = s4_t01 - 125.0 * s1_t04 * s1_t04;
-        let s19_t18 = id_tip_fby * s19_t13;
-        let s19_t19 = id_tip_fbx * s19_t13;
-        let s19_t20 = id_tip_fbz * s19_t14;
-        let s19_t21 = id_tip_fbz * s19_t08;
-        let s19_t22 = id_knuckle_m1_fby * s19_t04
-            + (id_knuckle_m3_fby * s19_t06 + id_knuckle_m2_fby * s19_t05);
-        let s19_t23 = (-10915.133 * s9_t06 * id_knuckle_m3_fbz
-            - 1953.125 * s8_t06 * id_knuckle_m2_fbz)
-            - 22.36717 * s7_t07 * id_knuckle_m1_fbz;
-        let s19_t24 = id_knuckle_m1_fbx * s19_t04
-            + (id_knuckle_m3_fbx * s19_t06 + id_knuckle_m2_fbx * s19_t05);
-        let s19_t25 = s7_t12 * id_knuckle_m1_fbx
-            + (s9_t11 * id_knuckle_m3_fbx + s8_t11 * id_knuckle_m2_fbx);
-        let s19_t26 = s7_t12 * id_knuckle_m1_fby
-            + (s9_t11 * id_knuckle_m3_fby + s8_t11 * id_knuckle_m2_fby);
+        let s17_t00 = 7812.5 * s2_t0;
+        let s17_t01 = dx * dx * dx;
+        let s17_t02 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
+        let s17_t03 = dy * dy * dy;
+        let s17_t04 = -78.775536 * s7_t03 * s7_t06;
+        let s17_t05 = -30517.578 * s8_t02 * s8_t05;
+        let s17_t06 = -302655.6 * s9_t02 * s9_t05;
+        let s17_t07 = -488281.25 * s17_t02;
+        let s17_t08 = 122070310.0 * s2_t1;
+        let s17_t09 = s1_t04 * s17_t00 - 15625.0 * s2_t1;
+        let s17_t10 = 1953125.0 * s1_t04 * s2_t1;
+        let s17_t11 = s17_t10 + 488281.25 * (-s1_t03 * s3_t00 - s17_t02);
+        let s17_t12 = -488281.25 * s1_t03;
+        let s17_t13 = 3814697200.0 * s1_t03 * s1_t03 * s1_t03;
+        let s17_t14 = -61035156.0 * s1_t03 * s1_t04;
+        let s17_t15 = s2_t0 * s17_t08 + s3_t00 * s17_t14;
+        let s17_t16 = s17_t07 + s17_t10;
+        let s17_t17 = s4_t01 - 125.0 * s1_t04 * s1_t04;
+        let s17_t18 = id_tip_fy * s17_t13;
+        let s17_t19 = id_tip_fx * s17_t13;
+        let s17_t20 = id_tip_fz * s17_t14;
+        let s17_t21 = id_tip_fz * s17_t08;
+        let s17_t22 = id_knuckle_m1_fy * s17_t04
+            + (id_knuckle_m3_fy * s17_t06 + id_knuckle_m2_fy * s17_t05);
+        let s17_t23 = (-10915.133 * s9_t06 * id_knuckle_m3_fz
+            - 1953.125 * s8_t06 * id_knuckle_m2_fz)
+            - 22.36717 * s7_t07 * id_knuckle_m1_fz;
+        let s17_t24 = id_knuckle_m1_fx * s17_t04
+            + (id_knuckle_m3_fx * s17_t06 + id_knuckle_m2_fx * s17_t05);
+        let s17_t25 = s7_t12 * id_knuckle_m1_fx
+            + (s9_t11 * id_knuckle_m3_fx + s8_t11 * id_knuckle_m2_fx);
+        let s17_t26 = s7_t12 * id_knuckle_m1_fy
+            + (s9_t11 * id_knuckle_m3_fy + s8_t11 * id_knuckle_m2_fy);
         [
             id_knuckle_ny - 0.03 * id_knuckle_fz,
             50.0 * dx / s4_t00 + 1e-4 * dx_d + (s1_t01 * s2_t2 + 125.0) * id_soft_ny
-                + dy * (dx * s2_t2 * id_soft_nx + s19_t00 * id_tip_nz)
+                + dy * (dx * s2_t2 * id_soft_nx + s17_t00 * id_tip_nz)
                 + s4_t00
                     * (s3_t00
-                        * (dx * dx * dx * dx * s19_t19
-                            + s19_t01 * (dy * s19_t18 + s19_t20))
-                        + s2_t0 * (62.5 * id_tip_fbx + s19_t01 * s19_t21)
+                        * (dx * dx * dx * dx * s17_t19
+                            + s17_t01 * (dy * s17_t18 + s17_t20))
+                        + s2_t0 * (62.5 * id_tip_fx + s17_t01 * s17_t21)
                         + dx
-                            * (s3_t00 * s19_t03 * s19_t18
-                                + dy * (id_tip_fby * s19_t11 + s19_t22)
-                                + id_tip_fbz * (s19_t09 + s1_t01 * s19_t15) + s19_t23)
+                            * (s3_t00 * s17_t03 * s17_t18
+                                + dy * (id_tip_fy * s17_t11 + s17_t22)
+                                + id_tip_fz * (s17_t09 + s1_t01 * s17_t15) + s17_t23)
                         + s1_t00
-                            * (id_tip_fbx
-                                * (s3_t00 * (s19_t12 + s1_t01 * s19_t13) + s19_t16)
-                                + s19_t24) + s19_t25),
+                            * (id_tip_fx
+                                * (s3_t00 * (s17_t12 + s1_t01 * s17_t13) + s17_t16)
+                                + s17_t24) + s17_t25),
             50.0 * dy / s4_t00 + 1e-4 * dy_d
                 + dx * (dy * s2_t3 * id_soft_ny - 7812.5 * s2_t0 * id_tip_nz)
                 + s3_t03 * id_soft_nx
                 + s4_t00
                     * (s3_t00
-                        * (dy * dy * dy * dy * s19_t18
-                            + s19_t03 * (s19_t20 + dx * s19_t19))
-                        + s2_t0 * (62.5 * id_tip_fby + s19_t03 * s19_t21)
+                        * (dy * dy * dy * dy * s17_t18
+                            + s17_t03 * (s17_t20 + dx * s17_t19))
+                        + s2_t0 * (62.5 * id_tip_fy + s17_t03 * s17_t21)
                         + dy
-                            * (s3_t00 * s19_t01 * s19_t19 + s19_t23
-                                + dx * (id_tip_fbx * s19_t11 + s19_t24)
-                                + id_tip_fbz * (s19_t09 + s1_t00 * s19_t15))
+                            * (s3_t00 * s17_t01 * s17_t19 + s17_t23
+                                + dx * (id_tip_fx * s17_t11 + s17_t24)
+                                + id_tip_fz * (s17_t09 + s1_t00 * s17_t15))
                         + s1_t01
-                            * (s19_t22
-                                + id_tip_fby
-                                    * (s3_t00 * (s19_t12 + s1_t00 * s19_t13) + s19_t16))
-                        + s19_t26),
+                            * (s17_t22
+                                + id_tip_fy
+                                    * (s3_t00 * (s17_t12 + s1_t00 * s17_t13) + s17_t16))
+                        + s17_t26),
             200.0 * dl - 25.0 * (s1_t00 + s1_t01) / (s4_t00 * s4_t00)
-                + 0.88729835 * s9_t04 * id_knuckle_m3_fbz
-                + 0.5 * s8_t04 * id_knuckle_m2_fbz
-                + 0.11270166 * s7_t05 * id_knuckle_m1_fbz + s1_t04 * id_tip_fbz
+                + 0.88729835 * s9_t04 * id_knuckle_m3_fz
+                + 0.5 * s8_t04 * id_knuckle_m2_fz
+                + 0.11270166 * s7_t05 * id_knuckle_m1_fz + s1_t04 * id_tip_fz
                 + 1e-4 * dl_d
-                + s19_t02 * 488281.25 * (-s19_t01 * id_tip_fbx - s19_t03 * id_tip_fby)
-                + dx * (s19_t25 + id_tip_fbx * (s1_t01 * s19_t07 + s19_t17))
-                + dy * (s19_t26 + id_tip_fby * (s1_t00 * s19_t07 + s19_t17)),
+                + s17_t02 * 488281.25 * (-s17_t01 * id_tip_fx - s17_t03 * id_tip_fy)
+                + dx * (s17_t25 + id_tip_fx * (s1_t01 * s17_t07 + s17_t17))
+                + dy * (s17_t26 + id_tip_fy * (s1_t00 * s17_t07 + s17_t17)),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -8064,11 +7952,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (1010 ops for this part; the Lagrangian terms would take 2119). `D` is computed from the Lagrangian terms (565 ops for this part; symbolic recursive Newton-Euler passes would take 891).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (988 ops for this part; the Lagrangian terms would take 2115). `D` is computed from the Lagrangian terms (562 ops for this part; symbolic recursive Newton-Euler passes would take 891).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 1589 (505 add, 1052 mul, 7 div, 0 trig, 1 sqrt, 24 special).
+    /// Operation count after CSE: 1545 (483 add, 1030 mul, 7 div, 0 trig, 1 sqrt, 24 special).
     ///
     /// # Arguments
     ///
@@ -8105,101 +7993,89 @@ pub mod f32 {
         let bi_soft_r22 = s1_t07 + s1_t08;
         let s2_t0 = s1_t03 * s1_t03;
         let s2_t1 = sphj1(125.0 * s1_t02);
-        let s2_t2 = 1953125.0 * s2_t1 - 976562.5 * s2_t0;
-        let s2_t3 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
-        let bi_soft_wx = q1_d * bi_soft_r10 + (s1_t00 * s2_t3 - 125.0) * dy_d
-            + dx * dy * s2_t2 * dx_d;
-        let bi_soft_wy = q1_d * bi_soft_r11 + (s1_t01 * s2_t2 + 125.0) * dx_d
-            + dx * dy * s2_t3 * dy_d;
-        let bi_soft_wz = q1_d * bi_soft_r12 + s2_t0 * 7812.5 * (dy * dx_d - dx * dy_d);
+        let s2_t2 = 976562.5 * s2_t0 - 1953125.0 * s2_t1;
+        let bi_soft_wx = q1_d * bi_soft_r10 - (125.0 - s1_t00 * s2_t2) * dy_d
+            - dx * dy * s2_t2 * dx_d;
+        let bi_soft_wy = q1_d * bi_soft_r11 + dx * dy * s2_t2 * dy_d
+            + (125.0 - s1_t01 * s2_t2) * dx_d;
+        let bi_soft_wz = q1_d * bi_soft_r12 - s2_t0 * 7812.5 * (dx * dy_d - dy * dx_d);
         let s3_t00 = sphj1(62.5 * s1_t02);
         let s3_t01 = dy * s2_t0;
         let s3_t02 = dx * s2_t0;
         let s3_t03 = s1_t03 * s3_t00;
-        let s3_t04 = sphj2(125.0 * s1_t02);
-        let s3_t05 = dx_d * dx_d;
-        let s3_t06 = dy_d * dy_d;
-        let s3_t07 = s3_t06 - s3_t05;
-        let s3_t08 = s1_t03 * s3_t00 * 7629394400.0 * (s3_t05 - s3_t06)
-            + s3_t04 * 30517578000.0 * s3_t07;
-        let s3_t09 = 7629394400.0 * s3_t03 - 30517578000.0 * s3_t04;
-        let s3_t10 = 30517578000.0 * s3_t04 - 7629394400.0 * s3_t03;
-        let s3_t11 = s3_t03 * dy_d;
-        let s3_t12 = s2_t2 * bi_soft_wz;
-        let bi_soft_dwx = dy * (s1_t00 * s3_t08 + s2_t2 * s3_t05 + dx * dy_d * s3_t12)
+        let s3_t04 = 125.0 - s1_t00 * s2_t2;
+        let s3_t05 = sphj2(125.0 * s1_t02);
+        let s3_t06 = dx_d * dx_d;
+        let s3_t07 = dy_d * dy_d;
+        let s3_t08 = s3_t06 - s3_t07;
+        let s3_t09 = 7629394400.0 * s3_t03 - 30517578000.0 * s3_t05;
+        let s3_t10 = s1_t03 * s3_t00 * 7629394400.0 * s3_t08
+            - s3_t05 * 30517578000.0 * s3_t08;
+        let s3_t11 = s3_t03 * 61035156.0 * dy_d;
+        let s3_t12 = s2_t2 * bi_soft_wx;
+        let s3_t13 = s2_t2 * bi_soft_wz;
+        let bi_soft_dwx = dx_d
+            * (dy_d * (dx * (s2_t2 + s1_t01 * s3_t09) - dx * dx * dx * s3_t09)
+                + 7812.5 * s3_t01 * bi_soft_wy - (125.0 - s1_t01 * s2_t2) * bi_soft_wz)
             - 7812.5 * s3_t02 * dy_d * bi_soft_wy
+            - dy * (s2_t2 * s3_t06 - s1_t00 * s3_t10 + dx * dy_d * s3_t13);
+        let bi_soft_dwy = dy_d
+            * (7812.5 * s3_t02 * bi_soft_wx
+                - dx_d * (dy * (s2_t2 + s1_t00 * s3_t09) - dy * dy * dy * s3_t09)
+                - s3_t04 * bi_soft_wz) - 7812.5 * s3_t01 * dx_d * bi_soft_wx
+            - dx * (dy * dx_d * s3_t13 - s1_t01 * s3_t10 - s2_t2 * s3_t07);
+        let bi_soft_dwz = dy_d * (dx * dy * s3_t12 + s3_t04 * bi_soft_wy)
+            - dx * dy * s1_t03 * s3_t00 * 61035156.0 * s3_t08
             + dx_d
-                * (dy_d
-                    * (dx * (976562.5 * s2_t0 - 1953125.0 * s2_t1 + s1_t01 * s3_t09)
-                        + dx * dx * dx * s3_t10) + bi_soft_wz * (s1_t01 * s2_t3 - 125.0)
-                    + 7812.5 * s3_t01 * bi_soft_wy);
-        let bi_soft_dwy = dx * (s1_t01 * s3_t08 + s2_t3 * s3_t06 + dy * dx_d * s3_t12)
-            - 7812.5 * s3_t01 * dx_d * bi_soft_wx
-            + dy_d
-                * (dx_d
-                    * (dy * (1953125.0 * s2_t1 - 976562.5 * s2_t0 + s1_t00 * s3_t10)
-                        + dy * dy * dy * s3_t09) + (s1_t00 * s2_t3 - 125.0) * bi_soft_wz
-                    + 7812.5 * s3_t02 * bi_soft_wx);
-        let bi_soft_dwz = dx * dy * s1_t03 * s3_t00 * 61035156.0 * s3_t07
-            + dy_d
-                * (bi_soft_wy * (s1_t00 * s2_t2 + 125.0) + dx * dy * s2_t3 * bi_soft_wx)
-            + dx_d
-                * (61035156.0 * s1_t00 * s3_t11 + 125.0 * bi_soft_wx
-                    + dx * dy * s2_t3 * bi_soft_wy
-                    + s1_t01 * (s2_t2 * bi_soft_wx - 61035156.0 * s3_t11));
+                * (s1_t00 * s3_t11 + 125.0 * bi_soft_wx + dx * dy * s2_t2 * bi_soft_wy
+                    - s1_t01 * (s3_t11 + s3_t12));
         let s4_t00 = dl + 0.06;
         let s4_t01 = dx * dy;
         let s4_t02 = sphj2(62.5 * s1_t02);
         let s4_t03 = s3_t00 * s3_t00;
         let s4_t04 = q1_d * q1_d;
-        let s4_t05 = s1_t00 * dx_d;
-        let s4_t06 = s1_t00 * s3_t05;
-        let s4_t07 = s1_t01 * s3_t06;
+        let s4_t05 = dx_d * dy_d;
+        let s4_t06 = s1_t00 * s3_t06;
+        let s4_t07 = s1_t01 * s3_t07;
         let s4_t08 = -976562.5 * s3_t00;
-        let s4_t09 = dy * dy * dy * s3_t06;
+        let s4_t09 = dy * dy * dy * s3_t07;
         let s4_t10 = s4_t03 + s1_t03 * s4_t02;
         let s4_t11 = 1907348600.0 * s4_t02;
         let s4_t12 = 3814697200.0 * s1_t01;
-        let s4_t13 = 125.0 * s2_t0;
-        let s4_t14 = -125.0 * s2_t0;
-        let s4_t15 = s4_t01 * dy_d;
-        let s4_t16 = -31250.0 * s2_t1;
-        let s4_t17 = q1_d * s4_t16;
+        let s4_t13 = -125.0 * s2_t0;
+        let s4_t14 = dx_d * s4_t13
+            + s1_t03 * s3_t00 * 976562.5 * (s1_t00 * dx_d + s4_t01 * dy_d);
+        let s4_t15 = -31250.0 * s2_t1 * q1_d;
+        let s4_t16 = 31250.0 * s2_t1;
         let bi_soft_ux = bi_knuckle_ax
             + s4_t00
-                * (dx * dx * dx * 1907348600.0 * s3_t05 * s4_t10
+                * (dx * dx * dx * 1907348600.0 * s3_t06 * s4_t10
+                    + dy * dy_d
+                        * (dx_d * (s1_t00 * 3814697200.0 * s4_t10 + s1_t03 * s4_t08)
+                            + s4_t15)
                     + dx
                         * (1907348600.0 * s4_t03 * s4_t07 - 62.5 * s2_t0 * s4_t04
-                            + dx_d * s4_t17
+                            + dx_d * s4_t15
                             + s1_t03
-                                * (s3_t00 * (-1464843.8 * s3_t05 - 488281.25 * s3_t06)
-                                    + s4_t07 * s4_t11))
-                    + dy * dy_d
-                        * (s4_t17
-                            + dx_d * (s1_t00 * 3814697200.0 * s4_t10 + s1_t03 * s4_t08)))
-            + dl_d
-                * (2.0 * s1_t04 * q1_d + dx_d * s4_t13
-                    + s1_t03 * s3_t00 * 976562.5 * (-s4_t05 - s4_t15));
+                                * (s4_t07 * s4_t11
+                                    - s3_t00 * (1464843.8 * s3_t06 + 488281.25 * s3_t07))))
+            - dl_d * (s4_t14 - 2.0 * s1_t04 * q1_d);
         let bi_soft_uy = s4_t00
-            * (s1_t03
-                * (s4_t09 * s4_t11
-                    + dy
-                        * (s3_t00 * (-488281.25 * s3_t05 - 1464843.8 * s3_t06)
-                            + s4_t06 * s4_t11)
-                    + dx * dx_d * dy_d * (s4_t08 + s4_t02 * s4_t12))
-                + s4_t03
-                    * (dx * dx_d * dy_d * s4_t12
-                        + 1907348600.0 * (s4_t09 + dy * s4_t06)))
-            + dl_d
+            * (s4_t03 * (1907348600.0 * (s4_t09 + dy * s4_t06) + dx * s4_t05 * s4_t12)
+                + s1_t03
+                    * (s4_t09 * s4_t11 + dx * dx_d * dy_d * (s4_t08 + s4_t02 * s4_t12)
+                        + dy
+                            * (s4_t06 * s4_t11
+                                - s3_t00 * (488281.25 * s3_t06 + 1464843.8 * s3_t07))))
+            - dl_d
                 * (dy_d * s4_t13
-                    + s1_t03 * s3_t00 * 976562.5 * (-s1_t01 * dy_d - s4_t01 * dx_d))
+                    + s1_t03 * s3_t00 * 976562.5 * (s1_t01 * dy_d + s4_t01 * dx_d))
             + 9.81;
         let bi_soft_uz = s4_t00
-            * (s2_t1 * 15625.0 * (-s3_t06 - s3_t05) - s1_t04 * s4_t04
-                + q1_d * (dx_d * s4_t14 + s1_t03 * s3_t00 * 976562.5 * (s4_t05 + s4_t15))
-                + s3_t04
-                    * (244140620.0 * (s4_t06 + s4_t07) + 488281250.0 * dx_d * s4_t15))
-            + dl_d * (dy * dy_d * s4_t16 + dx * (dx_d * s4_t16 + q1_d * s4_t14));
+            * (q1_d * s4_t14 - s1_t04 * s4_t04 - s2_t1 * 15625.0 * (s3_t06 + s3_t07)
+                + s3_t05
+                    * (244140620.0 * (s4_t06 + s4_t07) + 488281250.0 * s4_t01 * s4_t05))
+            - dl_d * (dy * dy_d * s4_t16 + dx * (125.0 * s2_t0 * q1_d + dx_d * s4_t16));
         let bi_soft_ax = bi_soft_r00 * bi_soft_ux + bi_soft_r10 * bi_soft_uy
             + bi_soft_r20 * bi_soft_uz;
         let bi_soft_ay = bi_soft_r01 * bi_soft_ux + bi_soft_r11 * bi_soft_uy
@@ -8209,7 +8085,7 @@ pub mod f32 {
         let bi_tip_ux = bi_soft_ax + 0.015 * (bi_soft_dwy + bi_soft_wx * bi_soft_wz);
         let bi_tip_uy = bi_soft_ay + 0.015 * (bi_soft_wy * bi_soft_wz - bi_soft_dwx);
         let bi_tip_uz = bi_soft_az
-            + 0.015 * (-bi_soft_wx * bi_soft_wx - bi_soft_wy * bi_soft_wy);
+            - 0.015 * (bi_soft_wx * bi_soft_wx + bi_soft_wy * bi_soft_wy);
         let s7_t00 = 14.087708 * s1_t02;
         let s7_t01 = 7.043854 * s1_t02;
         let s7_t02 = sphj0(s7_t01);
@@ -8220,52 +8096,48 @@ pub mod f32 {
         let s7_t07 = s7_t05 * s7_t05;
         let s7_t08 = sphj2(s7_t01);
         let s7_t09 = sphj2(s7_t00);
-        let s7_t10 = s7_t03 * dx_d;
-        let s7_t11 = dy * dy_d;
-        let s7_t12 = dx * dx_d;
-        let s7_t13 = s1_t01 * dy_d;
-        let s7_t14 = -157.55107 * s7_t05;
-        let s7_t15 = s7_t07 + s7_t02 * s7_t08;
-        let s7_t16 = 3908.5178 * s7_t08;
-        let s7_t17 = -44.73434 * s7_t06;
-        let s7_t18 = q1_d * s7_t17;
+        let s7_t10 = dy * dy_d;
+        let s7_t11 = dx * dx_d;
+        let s7_t12 = s1_t01 * dy_d;
+        let s7_t13 = -157.55107 * s7_t05;
+        let s7_t14 = s7_t07 + s7_t02 * s7_t08;
+        let s7_t15 = 3908.5178 * s7_t08;
+        let s7_t16 = -1.5877081 * s7_t03;
+        let s7_t17 = -44.73434 * s7_t06 * q1_d;
+        let s7_t18 = s7_t02 * s7_t05 * 157.55107 * (s1_t00 * dx_d + s4_t01 * dy_d)
+            + dx_d * s7_t16;
+        let s7_t19 = 44.73434 * s7_t06;
         let bi_knuckle_m1_ux = bi_knuckle_ax
             + s4_t00
-                * (dx * dx * dx * 3908.5178 * s3_t05 * s7_t15
+                * (dx * dx * dx * 3908.5178 * s3_t06 * s7_t14
+                    + dy * dy_d
+                        * (dx_d * (s1_t00 * 7817.0356 * s7_t14 + s7_t02 * s7_t13)
+                            + s7_t17)
                     + dx
                         * (3908.5178 * s7_t07 * s4_t07 - 0.79385406 * s7_t03 * s4_t04
-                            + dx_d * s7_t18
+                            + dx_d * s7_t17
                             + s7_t02
-                                * (s7_t05 * (-236.32661 * s3_t05 - 78.775536 * s3_t06)
-                                    + s4_t07 * s7_t16))
-                    + dy * dy_d
-                        * (s7_t18
-                            + dx_d * (s1_t00 * 7817.0356 * s7_t15 + s7_t02 * s7_t14)))
-            + dl_d
-                * (0.22540332 * s7_t04 * q1_d
-                    + s7_t02 * s7_t05 * 157.55107 * (-s4_t05 - s4_t15)
-                    + 1.5877081 * s7_t10);
+                                * (s4_t07 * s7_t15
+                                    - s7_t05 * (236.32661 * s3_t06 + 78.775536 * s3_t07))))
+            - dl_d * (s7_t18 - 0.22540332 * s7_t04 * q1_d);
         let bi_knuckle_m1_uy = s4_t00
-            * (s7_t02
-                * (dx * dx_d * dy_d * (s7_t14 + 7817.0356 * s1_t01 * s7_t08)
-                    + dy * dy * dy * s3_t06 * s7_t16
-                    + dy
-                        * (s7_t05 * (-78.775536 * s3_t05 - 236.32661 * s3_t06)
-                            + s1_t00 * s3_t05 * s7_t16))
-                + s7_t07
-                    * (3908.5178 * (s4_t09 + dy * s4_t06) + 7817.0356 * s7_t12 * s7_t13))
-            + dl_d
-                * (1.5877081 * s7_t03 * dy_d
-                    + s7_t02 * s7_t05 * 157.55107 * (-s4_t01 * dx_d - s7_t13)) + 9.81;
-        let bi_knuckle_m1_uz = dl_d
-            * (s7_t11 * s7_t17 + dx * (dx_d * s7_t17 - 1.5877081 * s7_t03 * q1_d))
-            + s4_t00
-                * (s7_t06 * 22.36717 * (-s3_t06 - s3_t05) - 0.11270166 * s7_t04 * s4_t04
-                    + s7_t09
-                        * (4439.0674 * (s4_t06 + s4_t07) + 8878.135 * s7_t11 * s7_t12)
-                    + q1_d
-                        * (s7_t02 * s7_t05 * 157.55107 * (s4_t05 + s4_t15)
-                            - 1.5877081 * s7_t10));
+            * (s7_t07
+                * (3908.5178 * (s4_t09 + dy * s4_t06) + 7817.0356 * s7_t11 * s7_t12)
+                + s7_t02
+                    * (dx * dx_d * dy_d * (s7_t13 + 7817.0356 * s1_t01 * s7_t08)
+                        + dy * dy * dy * s3_t07 * s7_t15
+                        + dy
+                            * (s1_t00 * s3_t06 * s7_t15
+                                - s7_t05 * (78.775536 * s3_t06 + 236.32661 * s3_t07))))
+            - dl_d
+                * (s7_t02 * s7_t05 * 157.55107 * (s7_t12 + s4_t01 * dx_d)
+                    + dy_d * s7_t16) + 9.81;
+        let bi_knuckle_m1_uz = s4_t00
+            * (s7_t09 * (4439.0674 * (s4_t06 + s4_t07) + 8878.135 * s7_t10 * s7_t11)
+                - 0.11270166 * s7_t04 * s4_t04 - s7_t06 * 22.36717 * (s3_t06 + s3_t07)
+                + q1_d * s7_t18)
+            - dl_d
+                * (s7_t10 * s7_t19 + dx * (1.5877081 * s7_t03 * q1_d + dx_d * s7_t19));
         let s8_t00 = 62.5 * s1_t02;
         let s8_t01 = 31.25 * s1_t02;
         let s8_t02 = sphj0(s8_t01);
@@ -8276,50 +8148,44 @@ pub mod f32 {
         let s8_t07 = s8_t05 * s8_t05;
         let s8_t08 = sphj2(s8_t01);
         let s8_t09 = sphj2(s8_t00);
-        let s8_t10 = -3906.25 * s8_t06;
-        let s8_t11 = -61035.156 * s8_t05;
-        let s8_t12 = s8_t07 + s8_t02 * s8_t08;
-        let s8_t13 = 29802322.0 * s8_t08;
-        let s8_t14 = 31.25 * s8_t03;
-        let s8_t15 = -31.25 * s8_t03;
-        let s8_t16 = q1_d * s8_t10;
+        let s8_t10 = -61035.156 * s8_t05;
+        let s8_t11 = s8_t07 + s8_t02 * s8_t08;
+        let s8_t12 = 29802322.0 * s8_t08;
+        let s8_t13 = -31.25 * s8_t03;
+        let s8_t14 = q1_d * -3906.25 * s8_t06;
+        let s8_t15 = s8_t02 * s8_t05 * 61035.156 * (s1_t00 * dx_d + s4_t01 * dy_d)
+            + dx_d * s8_t13;
+        let s8_t16 = 59604644.0 * s1_t01;
+        let s8_t17 = 3906.25 * s8_t06;
         let bi_knuckle_m2_ux = bi_knuckle_ax
             + s4_t00
-                * (dx * dx * dx * 29802322.0 * s3_t05 * s8_t12
+                * (dx * dx * dx * 29802322.0 * s3_t06 * s8_t11
+                    + dy * dy_d
+                        * (s8_t14
+                            + dx_d * (s1_t00 * 59604644.0 * s8_t11 + s8_t02 * s8_t10))
                     + dx
                         * (29802322.0 * s8_t07 * s4_t07 - 15.625 * s8_t03 * s4_t04
-                            + dx_d * s8_t16
+                            + dx_d * s8_t14
                             + s8_t02
-                                * (s8_t05 * (-91552.734 * s3_t05 - 30517.578 * s3_t06)
-                                    + s4_t07 * s8_t13))
-                    + dy * dy_d
-                        * (s8_t16
-                            + dx_d * (s1_t00 * 59604644.0 * s8_t12 + s8_t02 * s8_t11)))
-            + dl_d
-                * (s8_t04 * q1_d + s8_t02 * s8_t05 * 61035.156 * (-s4_t05 - s4_t15)
-                    + dx_d * s8_t14);
+                                * (s4_t07 * s8_t12
+                                    - s8_t05 * (91552.734 * s3_t06 + 30517.578 * s3_t07))))
+            - dl_d * (s8_t15 - s8_t04 * q1_d);
         let bi_knuckle_m2_uy = s4_t00
-            * (s8_t02
-                * (dx * dx_d * dy_d * (s8_t11 + 59604644.0 * s1_t01 * s8_t08)
-                    + dy * dy * dy * s3_t06 * s8_t13
-                    + dy
-                        * (s8_t05 * (-30517.578 * s3_t05 - 91552.734 * s3_t06)
-                            + s1_t00 * s3_t05 * s8_t13))
-                + s8_t07
-                    * (29802322.0 * (s4_t09 + dy * s4_t06)
-                        + 59604644.0 * s7_t12 * s7_t13))
-            + dl_d
-                * (dy_d * s8_t14
-                    + s8_t02 * s8_t05 * 61035.156 * (-s4_t01 * dx_d - s7_t13)) + 9.81;
-        let bi_knuckle_m2_uz = dl_d
-            * (s7_t11 * s8_t10 + dx * (dx_d * s8_t10 + q1_d * s8_t15))
-            + s4_t00
-                * (1953.125 * s8_t06 * (-s3_t06 - s3_t05) - 0.5 * s8_t04 * s4_t04
-                    + s8_t09
-                        * (7629394.5 * (s4_t06 + s4_t07) + 15258789.0 * s7_t11 * s7_t12)
-                    + q1_d
-                        * (s8_t02 * s8_t05 * 61035.156 * (s4_t05 + s4_t15)
-                            + dx_d * s8_t15));
+            * (s8_t07 * (29802322.0 * (s4_t09 + dy * s4_t06) + dy_d * s7_t11 * s8_t16)
+                + s8_t02
+                    * (dy * dy * dy * s3_t07 * s8_t12
+                        + dx * dx_d * dy_d * (s8_t10 + s8_t08 * s8_t16)
+                        + dy
+                            * (s1_t00 * s3_t06 * s8_t12
+                                - s8_t05 * (30517.578 * s3_t06 + 91552.734 * s3_t07))))
+            - dl_d
+                * (s8_t02 * s8_t05 * 61035.156 * (s7_t12 + s4_t01 * dx_d)
+                    + dy_d * s8_t13) + 9.81;
+        let bi_knuckle_m2_uz = s4_t00
+            * (s8_t09 * (7629394.5 * (s4_t06 + s4_t07) + 15258789.0 * s7_t10 * s7_t11)
+                - 0.5 * s8_t04 * s4_t04 + q1_d * s8_t15
+                - 1953.125 * s8_t06 * (s3_t06 + s3_t07))
+            - dl_d * (s7_t10 * s8_t17 + dx * (31.25 * s8_t03 * q1_d + dx_d * s8_t17));
         let s9_t00 = 110.91229 * s1_t02;
         let s9_t01 = 55.456146 * s1_t02;
         let s9_t02 = sphj0(s9_t01);
@@ -8330,51 +8196,44 @@ pub mod f32 {
         let s9_t07 = s9_t05 * s9_t05;
         let s9_t08 = sphj2(s9_t01);
         let s9_t09 = sphj2(s9_t00);
-        let s9_t10 = s9_t03 * dx_d;
-        let s9_t11 = -605311.2 * s9_t05;
-        let s9_t12 = s9_t07 + s9_t02 * s9_t08;
-        let s9_t13 = 930782200.0 * s9_t08;
-        let s9_t14 = -21830.266 * s9_t06;
-        let s9_t15 = q1_d * s9_t14;
+        let s9_t10 = -605311.2 * s9_t05;
+        let s9_t11 = s9_t07 + s9_t02 * s9_t08;
+        let s9_t12 = 930782200.0 * s9_t08;
+        let s9_t13 = 1861564400.0 * s1_t01;
+        let s9_t14 = -98.41229 * s9_t03;
+        let s9_t15 = -21830.266 * s9_t06 * q1_d;
+        let s9_t16 = s9_t02 * s9_t05 * 605311.2 * (s1_t00 * dx_d + s4_t01 * dy_d)
+            + dx_d * s9_t14;
+        let s9_t17 = 21830.266 * s9_t06;
         let bi_knuckle_m3_ux = bi_knuckle_ax
             + s4_t00
-                * (dx * dx * dx * 930782200.0 * s3_t05 * s9_t12
+                * (dx * dx * dx * 930782200.0 * s3_t06 * s9_t11
+                    + dy * dy_d
+                        * (dx_d * (s1_t00 * 1861564400.0 * s9_t11 + s9_t02 * s9_t10)
+                            + s9_t15)
                     + dx
                         * (930782200.0 * s9_t07 * s4_t07 - 49.206146 * s9_t03 * s4_t04
                             + dx_d * s9_t15
                             + s9_t02
-                                * (s9_t05 * (-907966.8 * s3_t05 - 302655.6 * s3_t06)
-                                    + s4_t07 * s9_t13))
-                    + dy * dy_d
-                        * (s9_t15
-                            + dx_d * (s1_t00 * 1861564400.0 * s9_t12 + s9_t02 * s9_t11)))
-            + dl_d
-                * (1.7745967 * s9_t04 * q1_d
-                    + s9_t02 * s9_t05 * 605311.2 * (-s4_t05 - s4_t15)
-                    + 98.41229 * s9_t10);
+                                * (s4_t07 * s9_t12
+                                    - s9_t05 * (907966.8 * s3_t06 + 302655.6 * s3_t07))))
+            - dl_d * (s9_t16 - 1.7745967 * s9_t04 * q1_d);
         let bi_knuckle_m3_uy = s4_t00
-            * (s9_t02
-                * (dx * dx_d * dy_d * (s9_t11 + 1861564400.0 * s1_t01 * s9_t08)
-                    + dy * dy * dy * s3_t06 * s9_t13
-                    + dy
-                        * (s9_t05 * (-302655.6 * s3_t05 - 907966.8 * s3_t06)
-                            + s1_t00 * s3_t05 * s9_t13))
-                + s9_t07
-                    * (930782200.0 * (s4_t09 + dy * s4_t06)
-                        + 1861564400.0 * s7_t12 * s7_t13))
-            + dl_d
-                * (98.41229 * s9_t03 * dy_d
-                    + s9_t02 * s9_t05 * 605311.2 * (-s4_t01 * dx_d - s7_t13)) + 9.81;
-        let bi_knuckle_m3_uz = dl_d
-            * (s7_t11 * s9_t14 + dx * (dx_d * s9_t14 - 98.41229 * s9_t03 * q1_d))
-            + s4_t00
-                * (s9_t06 * 10915.133 * (-s3_t06 - s3_t05) - 0.88729835 * s9_t04 * s4_t04
-                    + s9_t09
-                        * (134272910.0 * (s4_t06 + s4_t07)
-                            + 268545820.0 * s7_t11 * s7_t12)
-                    + q1_d
-                        * (s9_t02 * s9_t05 * 605311.2 * (s4_t05 + s4_t15)
-                            - 98.41229 * s9_t10));
+            * (s9_t07 * (930782200.0 * (s4_t09 + dy * s4_t06) + dy_d * s7_t11 * s9_t13)
+                + s9_t02
+                    * (dy * dy * dy * s3_t07 * s9_t12
+                        + dx * dx_d * dy_d * (s9_t10 + s9_t08 * s9_t13)
+                        + dy
+                            * (s1_t00 * s3_t06 * s9_t12
+                                - s9_t05 * (302655.6 * s3_t06 + 907966.8 * s3_t07))))
+            - dl_d
+                * (s9_t02 * s9_t05 * 605311.2 * (s7_t12 + s4_t01 * dx_d) + dy_d * s9_t14)
+            + 9.81;
+        let bi_knuckle_m3_uz = s4_t00
+            * (s9_t09 * (134272910.0 * (s4_t06 + s4_t07) + 268545820.0 * s7_t10 * s7_t11)
+                - 0.88729835 * s9_t04 * s4_t04 - s9_t06 * 10915.133 * (s3_t06 + s3_t07)
+                + q1_d * s9_t16)
+            - dl_d * (s7_t10 * s9_t17 + dx * (98.41229 * s9_t03 * q1_d + dx_d * s9_t17));
         let bi_knuckle_m3_fbx = 0.0055555557 * bi_knuckle_m3_ux;
         let bi_knuckle_m3_fby = 0.0055555557 * bi_knuckle_m3_uy;
         let bi_knuckle_m3_fbz = 0.0055555557 * bi_knuckle_m3_uz;
@@ -8400,240 +8259,249 @@ pub mod f32 {
             + bi_soft_rfz;
         let bi_knuckle_ny = bi_soft_r10 * bi_soft_nx + bi_soft_r11 * bi_soft_ny
             + bi_soft_r12 * bi_tip_nz
-            + s4_t00
-                * (0.88729835 * s9_t04 * bi_knuckle_m3_fbx
-                    + 0.5 * s8_t04 * bi_knuckle_m2_fbx
-                    + 0.11270166 * s7_t04 * bi_knuckle_m1_fbx + s1_t04 * bi_soft_rfx
-                    + dx
-                        * (-49.206146 * s9_t03 * bi_knuckle_m3_fbz
-                            - 15.625 * s8_t03 * bi_knuckle_m2_fbz
-                            - 0.79385406 * s7_t03 * bi_knuckle_m1_fbz
-                            - 62.5 * s2_t0 * bi_soft_rfz));
+            - s4_t00
+                * (dx
+                    * (49.206146 * s9_t03 * bi_knuckle_m3_fbz
+                        + 15.625 * s8_t03 * bi_knuckle_m2_fbz
+                        + 0.79385406 * s7_t03 * bi_knuckle_m1_fbz
+                        + 62.5 * s2_t0 * bi_soft_rfz)
+                    - 0.88729835 * s9_t04 * bi_knuckle_m3_fbx
+                    - 0.5 * s8_t04 * bi_knuckle_m2_fbx
+                    - 0.11270166 * s7_t04 * bi_knuckle_m1_fbx - s1_t04 * bi_soft_rfx);
         // D and tau - C qd - G - F for the solve
-        let s18_t00 = s1_t00 + s1_t01;
-        let s18_t01 = 62.5 * s2_t0;
-        let s18_t02 = dx * dx * dx;
-        let s18_t03 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
-        let s18_t04 = dy * dy * dy;
-        let s18_t05 = dy * dy * dy * dy;
-        let s18_t06 = dx * dx * dx * dx;
-        let s18_t07 = s1_t00 * s1_t01;
-        let s18_t08 = s2_t0 * s2_t1;
-        let s18_t09 = s1_t04 * s1_t04;
-        let s18_t10 = s18_t03 * s18_t04;
-        let s18_t11 = s2_t0 * s1_t04;
-        let s18_t12 = s2_t0 * s18_t09;
-        let s18_t13 = s1_t03 * s1_t03 * s1_t03;
-        let s18_t14 = s18_t02 * s18_t03;
-        let s18_t15 = s2_t1 * s2_t1;
-        let s18_t16 = s1_t01 * s18_t03;
-        let s18_t17 = s1_t00 * s18_t03;
-        let s18_t18 = s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03;
-        let s18_t19 = s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03
+        let s18_t000 = s1_t00 + s1_t01;
+        let s18_t001 = dx * dx * dx;
+        let s18_t002 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
+        let s18_t003 = dy * dy * dy;
+        let s18_t004 = dy * dy * dy * dy;
+        let s18_t005 = dx * dx * dx * dx;
+        let s18_t006 = s1_t00 * s1_t01;
+        let s18_t007 = s2_t0 * s2_t1;
+        let s18_t008 = s1_t04 * s1_t04;
+        let s18_t009 = s2_t0 * s18_t008;
+        let s18_t010 = s1_t03 * s1_t03 * s1_t03;
+        let s18_t011 = s18_t001 * s18_t002;
+        let s18_t012 = s2_t1 * s2_t1;
+        let s18_t013 = s1_t01 * s18_t002;
+        let s18_t014 = s1_t00 * s18_t002;
+        let s18_t015 = s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03;
+        let s18_t016 = s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03 * s1_t03
             * s1_t03;
-        let s18_t20 = s4_t00 * s4_t00;
-        let s18_t21 = s7_t02 * s7_t05;
-        let s18_t22 = s8_t02 * s8_t05;
-        let s18_t23 = s9_t02 * s9_t05;
-        let s18_t24 = 3814697200.0 * s3_t00 * s18_t13;
-        let s18_t25 = s4_t00 * s18_t24;
-        let s18_t26 = s18_t01 - 125.0 * s18_t09;
-        let s18_t27 = s1_t04 * s2_t1;
-        let s18_t28 = 3576278800.0 * s18_t19;
-        let s18_t29 = 0.0035011352 * s7_t02 * s7_t02 * s7_t02 * s7_t02;
-        let s18_t30 = s7_t05 * s7_t02 * s7_t02 * s7_t02;
-        let s18_t31 = 2.1701388 * s8_t02 * s8_t02 * s8_t02 * s8_t02;
-        let s18_t32 = s8_t05 * s8_t02 * s8_t02 * s8_t02;
-        let s18_t33 = 13.45136 * s9_t02 * s9_t02 * s9_t02 * s9_t02;
-        let s18_t34 = s9_t05 * s9_t02 * s9_t02 * s9_t02;
-        let s18_t35 = s18_t07 * s18_t25 + (s4_t00 * s18_t01 + 1.875);
-        let s18_t36 = 2.7793903 * s7_t06 * s7_t06 - 0.6948476 * s18_t30
-            - 8477.105 * s18_t32 + 33908.42 * s8_t06 * s8_t06 - 165472.39 * s18_t34
-            + 661889.56 * s9_t06 * s9_t06;
-        let s18_t37 = 29296.875 * s2_t1 - 14648.4375 * s2_t0;
-        let s18_t38 = s18_t09 - s2_t0;
-        let s18_t39 = -117.1875 * s2_t0;
-        let s18_t40 = s4_t00
+        let s18_t017 = s4_t00 * s4_t00;
+        let s18_t018 = s7_t02 * s7_t02 * s7_t02 * s7_t02;
+        let s18_t019 = s8_t02 * s8_t02 * s8_t02 * s8_t02;
+        let s18_t020 = s9_t02 * s9_t02 * s9_t02 * s9_t02;
+        let s18_t021 = s7_t02 * s7_t05;
+        let s18_t022 = -78.775536 * s18_t021;
+        let s18_t023 = s8_t02 * s8_t05;
+        let s18_t024 = -30517.578 * s18_t023;
+        let s18_t025 = s9_t02 * s9_t05;
+        let s18_t026 = -302655.6 * s18_t025;
+        let s18_t027 = -488281.25 * s18_t002;
+        let s18_t028 = -488281.25 * s1_t03;
+        let s18_t029 = 3814697200.0 * s18_t010;
+        let s18_t030 = s1_t03 * s1_t04;
+        let s18_t031 = dy * s18_t029;
+        let s18_t032 = -0.79385406 * s7_t03;
+        let s18_t033 = -15.625 * s8_t03;
+        let s18_t034 = -49.206146 * s9_t03;
+        let s18_t035 = s1_t04 * s2_t1;
+        let s18_t036 = -3814697200.0 * s3_t00 * s18_t010;
+        let s18_t037 = 302655.6 * s18_t025;
+        let s18_t038 = 30517.578 * s18_t023;
+        let s18_t039 = 78.775536 * s18_t021;
+        let s18_t040 = 488281.25 * (s18_t002 + s3_t03) - 1953125.0 * s18_t035;
+        let s18_t041 = s18_t027 + 1953125.0 * s18_t035;
+        let s18_t042 = 15625.0 * s2_t1 + s1_t04 * s1_t06;
+        let s18_t043 = 125.0 * s18_t008 - 62.5 * s2_t0;
+        let s18_t044 = 0.0035011352 * s18_t018;
+        let s18_t045 = s7_t05 * s7_t02 * s7_t02 * s7_t02;
+        let s18_t046 = 2.1701388 * s18_t019;
+        let s18_t047 = s8_t05 * s8_t02 * s8_t02 * s8_t02;
+        let s18_t048 = 13.45136 * s18_t020;
+        let s18_t049 = s9_t05 * s9_t02 * s9_t02 * s9_t02;
+        let s18_t050 = s18_t004 + s18_t005;
+        let s18_t051 = s4_t00
             * (0.0037278617 * s7_t06 + 0.5208333 * s8_t06 + 1.8191888 * s9_t06);
-        let s18_t41 = 0.61035156 * s18_t03;
-        let s18_t42 = 4.8828125 * s2_t1 - 2.4414063 * s2_t0 + s18_t41;
-        let s18_t43 = 9536.743 * s18_t03;
-        let s18_t44 = s18_t07 * s18_t20;
-        let s18_t45 = 34.475475 * s7_t03 * s7_t07;
-        let s18_t46 = 8278423.0 * s8_t03 * s8_t07;
-        let s18_t47 = 508891170.0 * s9_t03 * s9_t07;
-        let s18_t48 = 1953125.0 * s18_t27 + 488281.25 * (-s18_t03 - s3_t03);
-        let s18_t49 = 122070310.0 * s18_t08 - 61035156.0 * s1_t04 * s3_t03;
-        let s18_t50 = dy * s18_t02 * s18_t25
-            + dx
-                * (s18_t04 * s18_t25
-                    + dy * (14648.4375 * s2_t0 - 29296.875 * s2_t1 + s4_t00 * s18_t48));
-        let s18_t51 = 915527.4 * s18_t03 * s18_t06 + s1_t04 * (s4_t00 + 3.75 * dx)
-            + s1_t01 * s18_t39 + s1_t00 * (234.375 * s18_t38 + 915527.4 * s18_t16)
-            + 0.015;
-        let s18_t52 = 915527.4 * dx * s18_t10
-            + dy
-                * (3.75 * s1_t04 + dx * (234.375 * s18_t09 + s18_t39)
-                    + 915527.4 * s18_t14);
-        let s18_t53 = 152.58789 * s18_t08 - 76.293945 * s18_t03;
-        let s18_t54 = s18_t45 + s18_t46 + s18_t47;
-        let s18_t55 = s18_t43 + 38146.973 * (s18_t15 - s18_t08);
-        let s18_t56 = 38146.973 * (s18_t08 - s18_t15) - 9536.743 * s18_t03
-            + s18_t20 * s18_t54;
-        let s18_t57 = 610351.56 * s1_t04 * s18_t08 - 0.3474238 * s18_t30
-            - 4238.5527 * s18_t32 - 82736.195 * s18_t34 - 305175.78 * s3_t03 * s18_t09;
-        let s18_t58 = s18_t33 + (s18_t29 + s18_t31);
-        let s18_t59 = 0.0043738796 * s9_t04 * s9_t04
+        let s18_t052 = s18_t006 * s18_t017;
+        let s18_t053 = 34.475475 * s7_t03 * s7_t07;
+        let s18_t054 = 8278423.0 * s8_t03 * s8_t07;
+        let s18_t055 = 508891170.0 * s9_t03 * s9_t07;
+        let s18_t056 = 152.58789 * s18_t007 - 76.293945 * s18_t002;
+        let s18_t057 = s18_t053 + s18_t054 + s18_t055;
+        let s18_t058 = s18_t048 + (s18_t044 + s18_t046);
+        let s18_t059 = 0.0043738796 * s9_t04 * s9_t04
             + (7.0564805e-5 * s7_t04 * s7_t04 + 0.0022222223 * s8_t04 * s8_t04);
-        let s18_t60 = s18_t35 + s1_t01 * s18_t37
-            + s4_t00 * (s18_t06 * s18_t24 + s1_t00 * s18_t48);
-        let s18_t61 = s18_t35 + s1_t00 * s18_t37
-            + s4_t00 * (s18_t05 * s18_t24 + s1_t01 * s18_t48);
-        let s18_t62 = dx * (s18_t26 - 488281.25 * s18_t16) - 488281.25 * s18_t14;
-        let s18_t63 = dy * (s18_t26 - 488281.25 * s18_t17) - 488281.25 * s18_t10;
-        let s18_t64 = ((s18_t44 * s18_t45 - 38146.973 * s18_t07 * s18_t08)
-            + (s18_t44 * s18_t46 + s18_t44 * s18_t47))
-            + ((0.005 * s18_t50 * s18_t50 + (s18_t20 * s18_t29 + 0.00015625))
-                + ((s18_t20 * s18_t31 + s18_t20 * s18_t33)
-                    + (s18_t07 * s18_t43 + 38146.973 * s18_t07 * s18_t15)));
-        let s18_t65 = (39.0625 * s18_t12 + s18_t58)
-            + ((-78.125 * s18_t27 - 0.014004541 * s7_t04 * s7_t06)
-                + (-8.680555 * s8_t04 * s8_t06 - 53.80544 * s9_t04 * s9_t06));
-        let s18_t66 = s18_t58
-            + (19.53125 * s18_t03
-                + 78.125 * (s1_t04 * s1_t04 * s1_t04 * s1_t04 - s18_t12));
-        let s18_t67 = 488281.25 * s1_t03;
-        let s18_t68 = 125.0 * s18_t09 - 62.5 * s2_t0;
-        let s18_t69 = 488281.25 * s18_t16 + s18_t68;
-        let s18_t70 = s2_t0 * 234.375 * s18_t00
-            + s4_t00 * (488281.25 * s18_t14 + dx * s18_t69) - 0.03;
-        let s18_t71 = 7812.5 * s18_t11 - 15625.0 * s2_t1;
-        let s18_t72 = -0.79385406 * s7_t03;
-        let s18_t73 = -15.625 * s8_t03;
-        let s18_t74 = -49.206146 * s9_t03;
-        let s18_t75 = -1953125.0 * s18_t27;
-        let s18_t76 = s2_t0 * bi_tip_nz;
-        let s18_t77 = 78.775536 * s18_t21;
-        let s18_t78 = 30517.578 * s18_t22;
-        let s18_t79 = 302655.6 * s18_t23;
-        let s18_t80 = 0.09864594 * s7_t03 * s7_t06 + 271.26736 * s8_t03 * s8_t06
-            + 2983.8423 * s9_t03 * s9_t06 - 0.04932297 * s7_t04 * s18_t21
-            - 135.63368 * s8_t04 * s18_t22 - 1491.9211 * s9_t04 * s18_t23;
-        let s18_t81 = -3814697200.0 * s18_t13;
-        let s18_t82 = bi_tip_fby * s18_t81;
-        let s18_t83 = s18_t75 + 488281.25 * (s18_t03 + s3_t03);
-        let s18_t84 = 61035156.0 * s1_t04;
-        let s18_t85 = s3_t03 * s18_t84 - 122070310.0 * s18_t08;
-        let s18_t86 = bi_tip_fbx * s18_t81;
-        let s18_t87 = s1_t03 * bi_tip_fbz * s18_t84;
-        let s18_t88 = bi_tip_fbz * -122070310.0 * s2_t1;
-        let s18_t89 = s4_t00 * (s18_t02 * s18_t49 + dx * (s1_t01 * s18_t49 + s18_t71));
-        let s18_t90 = s4_t00 * (s18_t04 * s18_t49 + dy * (s1_t00 * s18_t49 + s18_t71));
-        let s18_t91 = bi_knuckle_m3_fby * s18_t79
-            + (bi_knuckle_m1_fby * s18_t77 + bi_knuckle_m2_fby * s18_t78);
-        let s18_t92 = 15625.0 * s2_t1 - 7812.5 * s18_t11;
-        let s18_t93 = 10915.133 * s9_t06 * bi_knuckle_m3_fbz
-            + (22.36717 * s7_t06 * bi_knuckle_m1_fbz
+        let s18_t060 = 14648.4375 * s2_t0 - 29296.875 * s2_t1;
+        let s18_t061 = s2_t0 - s18_t008;
+        let s18_t062 = 38146.973 * (s18_t007 - s18_t012) - 9536.743 * s18_t002;
+        let s18_t063 = s18_t009 - s1_t04 * s1_t04 * s1_t04 * s1_t04;
+        let s18_t064 = 0.6948476 * s18_t045 - 2.7793903 * s7_t06 * s7_t06
+            - 33908.42 * s8_t06 * s8_t06 - 661889.56 * s9_t06 * s9_t06
+            + 8477.105 * s18_t047 + 165472.39 * s18_t049;
+        let s18_t065 = s18_t043 + 488281.25 * s18_t013;
+        let s18_t066 = dx * s18_t065;
+        let s18_t067 = s2_t0 * 234.375 * s18_t000
+            + s4_t00 * (488281.25 * s18_t011 + s18_t066) - 0.03;
+        let s18_t068 = s18_t017 * s18_t057 + s18_t062;
+        let s18_t069 = (2.4414063 * s2_t0 - 0.61035156 * s18_t002) - 4.8828125 * s2_t1;
+        let s18_t070 = (-0.0035011352 * s18_t018 - 2.1701388 * s18_t019)
+            - 13.45136 * s18_t020;
+        let s18_t071 = s18_t043 + 488281.25 * s18_t014;
+        let s18_t072 = -488281.25 * s18_t011 - s18_t066;
+        let s18_t073 = (s18_t070 - 39.0625 * s18_t009)
+            + ((0.014004541 * s7_t04 * s7_t06 + 8.680555 * s8_t04 * s8_t06)
+                + (53.80544 * s9_t04 * s9_t06 + 78.125 * s18_t035));
+        let s18_t074 = s4_t00 * s3_t00;
+        let s18_t075 = 61035156.0 * s3_t00 * s18_t030 - 122070310.0 * s18_t007;
+        let s18_t076 = 915527.4 * s18_t002;
+        let s18_t077 = bi_tip_fbx * s18_t029;
+        let s18_t078 = bi_tip_fbz * 122070310.0 * s2_t1;
+        let s18_t079 = s18_t001 * bi_tip_fbx;
+        let s18_t080 = s18_t003 * bi_tip_fby;
+        let s18_t081 = -61035156.0 * bi_tip_fbz * s18_t030;
+        let s18_t082 = s1_t06 * bi_tip_nz;
+        let s18_t083 = 22.36717 * s7_t06 * bi_knuckle_m1_fbz
+            + (10915.133 * s9_t06 * bi_knuckle_m3_fbz
                 + 1953.125 * s8_t06 * bi_knuckle_m2_fbz);
-        let s18_t94 = 488281.25 * s18_t03 + s18_t75;
-        let s18_t95 = bi_knuckle_m3_fbx * s18_t79
-            + (bi_knuckle_m1_fbx * s18_t77 + bi_knuckle_m2_fbx * s18_t78);
-        let s18_t96 = bi_knuckle_m3_fbx * s18_t74
-            + (bi_knuckle_m1_fbx * s18_t72 + bi_knuckle_m2_fbx * s18_t73);
-        let s18_t97 = bi_knuckle_m3_fby * s18_t74
-            + (bi_knuckle_m1_fby * s18_t72 + bi_knuckle_m2_fby * s18_t73);
-        let d0_0 = dx * s4_t00
-            * (0.00026461802 * s7_t03 + 0.008333334 * s8_t03 + 0.016402049 * s9_t03)
-            + s18_t05 * s18_t41 + s1_t01 * (0.61035156 * s18_t17 + 0.00015625 * s18_t38)
-            + s18_t20 * (s1_t00 * s18_t58 + s18_t59)
-            + 0.005 * (s18_t51 * s18_t51 + s18_t52 * s18_t52 + s18_t70 * s18_t70)
+        let s18_t084 = bi_knuckle_m1_fbx * s18_t032
+            + (bi_knuckle_m3_fbx * s18_t034 + bi_knuckle_m2_fbx * s18_t033);
+        let s18_t085 = bi_knuckle_m1_fby * s18_t032
+            + (bi_knuckle_m3_fby * s18_t034 + bi_knuckle_m2_fby * s18_t033);
+        let s18_t086 = s18_t001 * s18_t031 * s18_t074
+            - dx
+                * (dy * (29296.875 * s2_t1 - 14648.4375 * s2_t0 + s4_t00 * s18_t040)
+                    + s4_t00 * s18_t003 * s18_t036);
+        let s18_t087 = s1_t04 * (s4_t00 + 3.75 * dx) - 117.1875 * s1_t01 * s2_t0
+            + s1_t00 * (915527.4 * s18_t013 - 234.375 * s18_t061) + s18_t005 * s18_t076
+            + 0.015;
+        let s18_t088 = dx * s18_t003 * s18_t076
+            - dy
+                * (dx * (117.1875 * s2_t0 - 234.375 * s18_t008) - 3.75 * s1_t04
+                    - 915527.4 * s18_t011);
+        let s18_t089 = 0.04932297 * s7_t04 * s18_t021 - 0.09864594 * s7_t03 * s7_t06
+            - 271.26736 * s8_t03 * s8_t06 - 2983.8423 * s9_t03 * s9_t06
+            + 135.63368 * s8_t04 * s18_t023 + 1491.9211 * s9_t04 * s18_t025;
+        let s18_t090 = 305175.78 * s1_t03 * s3_t00 * s18_t008
+            - 610351.56 * s1_t04 * s18_t007 + 0.3474238 * s18_t045 + 4238.5527 * s18_t047
+            + 82736.195 * s18_t049;
+        let s18_t091 = s18_t042 + s1_t01 * s18_t075;
+        let s18_t092 = s18_t042 + s1_t00 * s18_t075;
+        let s18_t093 = -s4_t00 * (s18_t001 * s18_t075 + dx * s18_t091);
+        let s18_t094 = (62.5 * s4_t00 * s2_t0 + 1.875) + s18_t006 * s18_t029 * s18_t074;
+        let s18_t095 = s18_t094 - s1_t01 * s18_t060
+            - s4_t00 * (s18_t005 * s18_t036 + s1_t00 * s18_t040);
+        let s18_t096 = -s4_t00 * (s18_t003 * s18_t075 + dy * s18_t092);
+        let s18_t097 = s18_t094 - s1_t00 * s18_t060
+            - s4_t00 * (s18_t004 * s18_t036 + s1_t01 * s18_t040);
+        let s18_t098 = s18_t003 * s18_t027 - dy * s18_t071;
+        let s18_t099 = ((s18_t052 * s18_t053 + s18_t052 * s18_t054)
+            + (s18_t052 * s18_t055 + 9536.743 * s18_t002 * s18_t006))
+            + (((s18_t017 * s18_t046 + s18_t017 * s18_t048)
+                + (38146.973 * s18_t006 * s18_t012 - 38146.973 * s18_t006 * s18_t007))
+                + ((s18_t017 * s18_t044 + 0.00015625) + 0.005 * s18_t086 * s18_t086));
+        let d0_0 = 0.61035156 * s18_t002 * s18_t004
+            + dx * s4_t00
+                * (0.00026461802 * s7_t03 + 0.008333334 * s8_t03 + 0.016402049 * s9_t03)
+            + s18_t017 * (s1_t00 * s18_t058 + s18_t059)
+            + s1_t01 * (0.61035156 * s18_t014 - 0.00015625 * s18_t061)
+            + 0.005 * (s18_t067 * s18_t067 + s18_t087 * s18_t087 + s18_t088 * s18_t088)
             + 2.101e-5;
-        let d0_1 = dx * s18_t40
-            + s1_t01
-                * (0.01953125 * s2_t1
-                    + s2_t0
-                        * (0.009765625 * s1_t04 - 152.58789 * s1_t00 * s2_t1
-                            - 0.01953125) + 76.293945 * s18_t17)
-            + s18_t05 * (76.293945 * s18_t03 - 152.58789 * s18_t08)
-            + s18_t20
-                * (0.0004970482 * s7_t03 * s7_t04 + 0.06944445 * s8_t03 * s8_t04
-                    + 0.24255851 * s9_t03 * s9_t04 + s1_t00 * s18_t80)
-            + 0.005 * (s18_t50 * s18_t52 + s18_t51 * s18_t60 + s18_t70 * s18_t89)
+        let d0_1 = dx * s18_t051
+            - s1_t01
+                * (s2_t0
+                    * (152.58789 * s1_t00 * s2_t1 - 0.009765625 * s1_t04 + 0.01953125)
+                    - 0.01953125 * s2_t1 - 76.293945 * s18_t014) - s18_t004 * s18_t056
+            - s18_t017
+                * (s1_t00 * s18_t089 - 0.0004970482 * s7_t03 * s7_t04
+                    - 0.06944445 * s8_t03 * s8_t04 - 0.24255851 * s9_t03 * s9_t04)
+            + 0.005 * (s18_t086 * s18_t088 + s18_t087 * s18_t095 + s18_t067 * s18_t093)
             + 1.25e-6;
-        let d0_2 = dx * s18_t04 * s18_t53
-            + dy
-                * (s18_t40 + s18_t02 * s18_t53
-                    + dx
-                        * (s2_t0 * (0.01953125 - 0.009765625 * s1_t04)
-                            - 0.01953125 * s2_t1 + s18_t20 * s18_t80))
-            + 0.005 * (s18_t50 * s18_t51 + s18_t52 * s18_t61 + s18_t70 * s18_t90);
+        let d0_2 = dx * s18_t003 * s18_t056
+            - dy
+                * (dx
+                    * (0.01953125 * s2_t1 + s2_t0 * (0.009765625 * s1_t04 - 0.01953125)
+                        + s18_t017 * s18_t089) - s18_t051 - s18_t001 * s18_t056)
+            + 0.005 * (s18_t086 * s18_t087 + s18_t088 * s18_t097 + s18_t067 * s18_t096);
         let d0_3 = 0.625 * dx * s4_t00 * s1_t04 * s1_t04 * s1_t04 - 1.878361e-5 * s7_t04
             - 0.00013333333 * s8_t04 - 0.00014788305 * s9_t04
             + s1_t04
-                * (s2_t0 * 1.171875 * s18_t00
+                * (s2_t0 * 1.171875 * s18_t000
                     + s4_t00
-                        * (2441.4063 * s18_t14
-                            + dx * (2441.4063 * s18_t16 - 0.3125 * s2_t0)) - 0.00015)
-            + 0.005 * (s18_t51 * s18_t62 + s18_t52 * s18_t63);
-        let d1_1 = s1_t01 * s18_t42 + s18_t20 * (s1_t00 * s18_t36 + s18_t06 * s18_t54)
-            + s18_t05 * s18_t55 + s18_t64
-            + 0.005 * (s18_t60 * s18_t60 + s18_t89 * s18_t89);
-        let d1_2 = dx
-            * (dy
-                * (2.4414063 * s2_t0 - 0.61035156 * s18_t03 - 4.8828125 * s2_t1
-                    + s18_t20 * s18_t36) + s18_t04 * s18_t56) + dy * s18_t02 * s18_t56
-            + 0.005 * (s18_t50 * (s18_t60 + s18_t61) + s18_t89 * s18_t90);
-        let d1_3 = s4_t00 * (s18_t02 * s18_t57 + dx * (s1_t01 * s18_t57 + s18_t65))
-            + 0.005 * (s18_t60 * s18_t62 + s18_t50 * s18_t63);
-        let d2_2 = s1_t00 * s18_t42 + s18_t20 * (s1_t01 * s18_t36 + s18_t05 * s18_t54)
-            + s18_t06 * s18_t55 + s18_t64
-            + 0.005 * (s18_t61 * s18_t61 + s18_t90 * s18_t90);
-        let d2_3 = s4_t00 * (s18_t04 * s18_t57 + dy * (s1_t00 * s18_t57 + s18_t65))
-            + 0.005 * (s18_t50 * s18_t62 + s18_t61 * s18_t63);
-        let d3_3 = s18_t09 * (s18_t03 * 610351.56 * (s18_t05 + s18_t06) + 0.005)
-            + s18_t18 * 305175.78 * (-s18_t05 - s18_t06)
-            + s18_t19 * 1192092900.0
-                * (dx * dx * dx * dx * dx * dx + dy * dy * dy * dy * dy * dy) + s18_t59
+                        * (2441.4063 * s18_t011
+                            + dx * (2441.4063 * s18_t013 - 0.3125 * s2_t0)) - 0.00015)
+            + 0.005 * (s18_t072 * s18_t087 + s18_t088 * s18_t098);
+        let d1_1 = 0.005 * (s18_t095 * s18_t095 + s18_t093 * s18_t093)
+            - s18_t004 * s18_t062 - s18_t017 * (s1_t00 * s18_t064 - s18_t005 * s18_t057)
+            - s1_t01 * s18_t069 + s18_t099;
+        let d1_2 = dy * s18_t001 * s18_t068
+            + dx * (s18_t003 * s18_t068 + dy * (s18_t069 - s18_t017 * s18_t064))
+            + 0.005 * (s18_t093 * s18_t096 + s18_t086 * (s18_t095 + s18_t097));
+        let d1_3 = 0.005 * (s18_t072 * s18_t095 + s18_t086 * s18_t098)
+            - s4_t00 * (s18_t001 * s18_t090 + dx * (s18_t073 + s1_t01 * s18_t090));
+        let d2_2 = s18_t099 - s18_t005 * s18_t062
+            - s18_t017 * (s1_t01 * s18_t064 - s18_t004 * s18_t057) - s1_t00 * s18_t069
+            + 0.005 * (s18_t097 * s18_t097 + s18_t096 * s18_t096);
+        let d2_3 = 0.005 * (s18_t072 * s18_t086 + s18_t097 * s18_t098)
+            - s4_t00 * (s18_t003 * s18_t090 + dy * (s18_t073 + s1_t00 * s18_t090));
+        let d3_3 = s18_t008 * (s18_t002 * 610351.56 * s18_t050 + 0.005)
+            + s18_t016 * 1192092900.0
+                * (dx * dx * dx * dx * dx * dx + dy * dy * dy * dy * dy * dy) + s18_t059
+            - s18_t015 * 305175.78 * s18_t050
             + s1_t00
-                * (s18_t05 * s18_t28
-                    + s1_t01 * (1220703.1 * s18_t03 * s18_t09 - 610351.56 * s18_t18)
-                    + s18_t66) + s1_t01 * (s18_t06 * s18_t28 + s18_t66);
+                * (3576278800.0 * s18_t004 * s18_t016 + 19.53125 * s18_t002
+                    + s1_t01 * (1220703.1 * s18_t002 * s18_t008 - 610351.56 * s18_t015)
+                    + s18_t058 - 78.125 * s18_t063)
+            - s1_t01
+                * (78.125 * s18_t063 - 3576278800.0 * s18_t005 * s18_t016
+                    - 19.53125 * s18_t002 + s18_t070);
         let b0 = q1_tau + 0.03 * bi_knuckle_fz - bi_knuckle_ny;
         let b1 = dx_tau - 1e-4 * dx_d - 50.0 * dx / s4_t00
-            + bi_soft_ny * (s1_t01 * s2_t3 - 125.0)
-            + dy * (dx * s2_t3 * bi_soft_nx - 7812.5 * s18_t76)
+            - (125.0 - s1_t01 * s2_t2) * bi_soft_ny
+            + dy * (dx * s2_t2 * bi_soft_nx + s18_t082)
             + s4_t00
-                * (s3_t00 * (s18_t06 * s18_t86 + s18_t02 * (s18_t87 + dy * s18_t82))
-                    + s2_t0 * (s18_t02 * s18_t88 - 62.5 * bi_tip_fbx)
+                * (s18_t084 - s2_t0 * (62.5 * bi_tip_fbx + s18_t001 * s18_t078)
+                    - s1_t00
+                        * (bi_knuckle_m3_fbx * s18_t026 + bi_knuckle_m2_fbx * s18_t024
+                            + bi_knuckle_m1_fbx * s18_t022
+                            + bi_tip_fbx
+                                * (s3_t00 * (s18_t028 + s1_t01 * s18_t029) + s18_t041))
+                    - s3_t00
+                        * (s18_t005 * s18_t077
+                            + s18_t001 * (s18_t081 + bi_tip_fby * s18_t031))
                     + dx
-                        * (s3_t00 * s18_t04 * s18_t82
-                            + dy * (bi_tip_fby * s18_t83 + s18_t91)
-                            + bi_tip_fbz * (s1_t01 * s18_t85 + s18_t92) + s18_t93)
-                    + s1_t00
-                        * (bi_tip_fbx * (s3_t00 * (s18_t67 + s1_t01 * s18_t81) + s18_t94)
-                            + s18_t95) + s18_t96);
-        let b2 = dy_tau - 1e-4 * dy_d - 50.0 * dy / s4_t00
-            + bi_soft_nx * (s1_t00 * s2_t2 + 125.0)
-            + dx * (dy * s2_t2 * bi_soft_ny + 7812.5 * s18_t76)
+                        * (s18_t036 * s18_t080
+                            + dy
+                                * (bi_knuckle_m3_fby * s18_t037
+                                    + bi_knuckle_m2_fby * s18_t038
+                                    + bi_knuckle_m1_fby * s18_t039 + bi_tip_fby * s18_t040)
+                            + s18_t083 + bi_tip_fbz * s18_t091));
+        let b2 = dy_tau - 1e-4 * dy_d - 50.0 * dy / s4_t00 + s3_t04 * bi_soft_nx
+            - dx * (dy * s2_t2 * bi_soft_ny + s18_t082)
             + s4_t00
-                * (s3_t00 * (s18_t05 * s18_t82 + s18_t04 * (s18_t87 + dx * s18_t86))
-                    + s2_t0 * (s18_t04 * s18_t88 - 62.5 * bi_tip_fby)
-                    + dy
-                        * (s3_t00 * s18_t02 * s18_t86 + s18_t93
-                            + dx * (bi_tip_fbx * s18_t83 + s18_t95)
-                            + bi_tip_fbz * (s1_t00 * s18_t85 + s18_t92))
-                    + s1_t01
-                        * (s18_t91
+                * (s18_t085 - s2_t0 * (62.5 * bi_tip_fby + s18_t003 * s18_t078)
+                    - s1_t01
+                        * (bi_knuckle_m3_fby * s18_t026 + bi_knuckle_m2_fby * s18_t024
+                            + bi_knuckle_m1_fby * s18_t022
                             + bi_tip_fby
-                                * (s3_t00 * (s18_t67 + s1_t00 * s18_t81) + s18_t94))
-                    + s18_t97);
+                                * (s3_t00 * (s18_t028 + s1_t00 * s18_t029) + s18_t041))
+                    - s3_t00
+                        * (s18_t003 * (dx * s18_t077 + s18_t081)
+                            + s18_t004 * bi_tip_fby * s18_t029)
+                    + dy
+                        * (s18_t036 * s18_t079
+                            + dx
+                                * (bi_knuckle_m3_fbx * s18_t037
+                                    + bi_knuckle_m2_fbx * s18_t038
+                                    + bi_knuckle_m1_fbx * s18_t039 + bi_tip_fbx * s18_t040)
+                            + s18_t083 + bi_tip_fbz * s18_t092));
         let b3 = dl_tau - 1e-4 * dl_d - s1_t04 * bi_tip_fbz
             - 0.11270166 * s7_t04 * bi_knuckle_m1_fbz - 0.5 * s8_t04 * bi_knuckle_m2_fbz
             - 0.88729835 * s9_t04 * bi_knuckle_m3_fbz - 200.0 * dl
-            + 25.0 * s18_t00 / (s4_t00 * s4_t00)
-            + s18_t03 * 488281.25 * (s18_t04 * bi_tip_fby + s18_t02 * bi_tip_fbx)
-            + dx * (s18_t96 + bi_tip_fbx * s18_t69)
-            + dy * (s18_t97 + bi_tip_fby * (s18_t68 + 488281.25 * s18_t17));
+            + 25.0 * s18_t000 / (s4_t00 * s4_t00)
+            + s18_t002 * 488281.25 * (s18_t079 + s18_t080)
+            + dx * (s18_t084 + bi_tip_fbx * s18_t065)
+            + dy * (s18_t085 + bi_tip_fby * s18_t071);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -8668,11 +8536,11 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (533 ops for this part; `1/2 qd^T D qd` would take 592).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (531 ops for this part; `1/2 qd^T D qd` would take 589).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `q1` (q1, rad), `dx` (dx, SI), `dy` (dy, SI), `dl` (dl, m).
     ///
-    /// Operation count after CSE: 533 (159 add, 357 mul, 0 div, 0 trig, 1 sqrt, 16 special).
+    /// Operation count after CSE: 531 (158 add, 356 mul, 0 div, 0 trig, 1 sqrt, 16 special).
     ///
     /// # Arguments
     ///
@@ -8806,118 +8674,116 @@ pub mod f32 {
             + s3_t0
                 * (dy * dy_d * s8_t09
                     + dx * (dx_d * s8_t09 - 49.206146 * s8_t03 * q1_d));
-        let p_knuckle_m3_fbx = 0.0055555557 * p_knuckle_m3_ux;
-        let p_knuckle_m3_fby = 0.0055555557 * p_knuckle_m3_uy;
-        let p_knuckle_m3_fbz = 0.0055555557 * p_knuckle_m3_uz;
-        let p_knuckle_m2_fbx = 0.008888889 * p_knuckle_m2_ux;
-        let p_knuckle_m2_fby = 0.008888889 * p_knuckle_m2_uy;
-        let p_knuckle_m2_fbz = 0.008888889 * p_knuckle_m2_uz;
-        let p_knuckle_m1_fbx = 0.0055555557 * p_knuckle_m1_ux;
-        let p_knuckle_m1_fby = 0.0055555557 * p_knuckle_m1_uy;
-        let p_knuckle_m1_fbz = 0.0055555557 * p_knuckle_m1_uz;
-        let p_tip_fbx = 0.005 * p_tip_ux;
-        let p_tip_fby = 0.005 * p_tip_uy;
-        let p_tip_fbz = 0.005 * p_soft_az;
+        let p_knuckle_m3_fx = 0.0055555557 * p_knuckle_m3_ux;
+        let p_knuckle_m3_fy = 0.0055555557 * p_knuckle_m3_uy;
+        let p_knuckle_m3_fz = 0.0055555557 * p_knuckle_m3_uz;
+        let p_knuckle_m2_fx = 0.008888889 * p_knuckle_m2_ux;
+        let p_knuckle_m2_fy = 0.008888889 * p_knuckle_m2_uy;
+        let p_knuckle_m2_fz = 0.008888889 * p_knuckle_m2_uz;
+        let p_knuckle_m1_fx = 0.0055555557 * p_knuckle_m1_ux;
+        let p_knuckle_m1_fy = 0.0055555557 * p_knuckle_m1_uy;
+        let p_knuckle_m1_fz = 0.0055555557 * p_knuckle_m1_uz;
+        let p_tip_fx = 0.005 * p_tip_ux;
+        let p_tip_fy = 0.005 * p_tip_uy;
+        let p_tip_fz = 0.005 * p_soft_az;
         let p_tip_nx = 1e-8 * p_soft_dwx;
         let p_tip_ny = 1e-8 * p_soft_dwy;
         let p_tip_nz = 1e-8 * p_soft_dwz;
-        let p_soft_nx = p_tip_nx - 0.015 * p_tip_fby;
-        let p_soft_ny = p_tip_ny + 0.015 * p_tip_fbx;
-        let p_soft_rfx = p_soft_r00 * p_tip_fbx + p_soft_r01 * p_tip_fby
-            + p_soft_r02 * p_tip_fbz;
-        let p_soft_rfz = p_soft_r20 * p_tip_fbx + p_soft_r21 * p_tip_fby
-            + p_soft_r22 * p_tip_fbz;
-        let p_knuckle_fbz = 0.00015 * q1_d + 0.01 * p_knuckle_az;
-        let p_knuckle_fz = p_knuckle_m3_fbz + p_knuckle_m2_fbz + p_knuckle_m1_fbz
-            + p_soft_rfz + p_knuckle_fbz;
-        let p_knuckle_ny = 7.5e-7 * q1_d + p_soft_r10 * p_soft_nx
-            + p_soft_r11 * p_soft_ny + p_soft_r12 * p_tip_nz + 0.015 * p_knuckle_fbz
+        let p_soft_nx = p_tip_nx - 0.015 * p_tip_fy;
+        let p_soft_ny = p_tip_ny + 0.015 * p_tip_fx;
+        let p_soft_rfx = p_soft_r00 * p_tip_fx + p_soft_r01 * p_tip_fy
+            + p_soft_r02 * p_tip_fz;
+        let p_soft_rfz = p_soft_r20 * p_tip_fx + p_soft_r21 * p_tip_fy
+            + p_soft_r22 * p_tip_fz;
+        let p_knuckle_fz = p_soft_rfz - 0.00015 * q1_d + p_knuckle_m3_fz
+            + p_knuckle_m2_fz + p_knuckle_m1_fz;
+        let p_knuckle_ny = p_soft_r10 * p_soft_nx - 6e-6 * q1_d + p_soft_r11 * p_soft_ny
+            + p_soft_r12 * p_tip_nz - 0.00015 * p_knuckle_az
             + s3_t0
-                * (0.88729835 * s8_t04 * p_knuckle_m3_fbx
-                    + 0.5 * s7_t04 * p_knuckle_m2_fbx
-                    + 0.11270166 * s6_t04 * p_knuckle_m1_fbx + s1_t04 * p_soft_rfx
+                * (s1_t04 * p_soft_rfx + 0.88729835 * s8_t04 * p_knuckle_m3_fx
+                    + 0.5 * s7_t04 * p_knuckle_m2_fx
+                    + 0.11270166 * s6_t04 * p_knuckle_m1_fx
                     + dx
-                        * (-49.206146 * s8_t03 * p_knuckle_m3_fbz
-                            - 15.625 * s7_t03 * p_knuckle_m2_fbz
-                            - 0.79385406 * s6_t03 * p_knuckle_m1_fbz
-                            - 62.5 * s2_t0 * p_soft_rfz));
+                        * (-62.5 * s2_t0 * p_soft_rfz
+                            - 49.206146 * s8_t03 * p_knuckle_m3_fz
+                            - 15.625 * s7_t03 * p_knuckle_m2_fz
+                            - 0.79385406 * s6_t03 * p_knuckle_m1_fz));
         // outputs
-        let s18_t00 = 7812.5 * s2_t0;
-        let s18_t01 = dx * dx * dx;
-        let s18_t02 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
-        let s18_t03 = dy * dy * dy;
-        let s18_t04 = -78.775536 * s6_t02 * s6_t05;
-        let s18_t05 = -30517.578 * s7_t02 * s7_t05;
-        let s18_t06 = -302655.6 * s8_t02 * s8_t05;
-        let s18_t07 = -488281.25 * s18_t02;
-        let s18_t08 = 122070310.0 * s2_t1;
-        let s18_t09 = s3_t4 + s1_t04 * s18_t00;
-        let s18_t10 = 1953125.0 * s1_t04 * s2_t1;
-        let s18_t11 = s18_t10 + 488281.25 * (-s1_t03 * s3_t1 - s18_t02);
-        let s18_t12 = -488281.25 * s1_t03;
-        let s18_t13 = 3814697200.0 * s1_t03 * s1_t03 * s1_t03;
-        let s18_t14 = -61035156.0 * s1_t03 * s1_t04;
-        let s18_t15 = s2_t0 * s18_t08 + s3_t1 * s18_t14;
-        let s18_t16 = s18_t07 + s18_t10;
-        let s18_t17 = s3_t3 - 125.0 * s1_t04 * s1_t04;
-        let s18_t18 = p_tip_fby * s18_t13;
-        let s18_t19 = p_tip_fbx * s18_t13;
-        let s18_t20 = p_tip_fbz * s18_t14;
-        let s18_t21 = p_tip_fbz * s18_t08;
-        let s18_t22 = p_knuckle_m1_fby * s18_t04
-            + (p_knuckle_m3_fby * s18_t06 + p_knuckle_m2_fby * s18_t05);
-        let s18_t23 = (-10915.133 * s8_t06 * p_knuckle_m3_fbz
-            - 1953.125 * s7_t06 * p_knuckle_m2_fbz)
-            - 22.36717 * s6_t06 * p_knuckle_m1_fbz;
-        let s18_t24 = p_knuckle_m1_fbx * s18_t04
-            + (p_knuckle_m3_fbx * s18_t06 + p_knuckle_m2_fbx * s18_t05);
-        let s18_t25 = s6_t08 * p_knuckle_m1_fbx
-            + (s8_t08 * p_knuckle_m3_fbx + s7_t08 * p_knuckle_m2_fbx);
-        let s18_t26 = s6_t08 * p_knuckle_m1_fby
-            + (s8_t08 * p_knuckle_m3_fby + s7_t08 * p_knuckle_m2_fby);
+        let s16_t00 = 7812.5 * s2_t0;
+        let s16_t01 = dx * dx * dx;
+        let s16_t02 = s1_t03 * s1_t03 * s1_t03 * s1_t03;
+        let s16_t03 = dy * dy * dy;
+        let s16_t04 = -78.775536 * s6_t02 * s6_t05;
+        let s16_t05 = -30517.578 * s7_t02 * s7_t05;
+        let s16_t06 = -302655.6 * s8_t02 * s8_t05;
+        let s16_t07 = -488281.25 * s16_t02;
+        let s16_t08 = 122070310.0 * s2_t1;
+        let s16_t09 = s3_t4 + s1_t04 * s16_t00;
+        let s16_t10 = 1953125.0 * s1_t04 * s2_t1;
+        let s16_t11 = s16_t10 + 488281.25 * (-s1_t03 * s3_t1 - s16_t02);
+        let s16_t12 = -488281.25 * s1_t03;
+        let s16_t13 = 3814697200.0 * s1_t03 * s1_t03 * s1_t03;
+        let s16_t14 = -61035156.0 * s1_t03 * s1_t04;
+        let s16_t15 = s2_t0 * s16_t08 + s3_t1 * s16_t14;
+        let s16_t16 = s16_t07 + s16_t10;
+        let s16_t17 = s3_t3 - 125.0 * s1_t04 * s1_t04;
+        let s16_t18 = p_tip_fy * s16_t13;
+        let s16_t19 = p_tip_fx * s16_t13;
+        let s16_t20 = p_tip_fz * s16_t14;
+        let s16_t21 = p_tip_fz * s16_t08;
+        let s16_t22 = p_knuckle_m1_fy * s16_t04
+            + (p_knuckle_m3_fy * s16_t06 + p_knuckle_m2_fy * s16_t05);
+        let s16_t23 = (-10915.133 * s8_t06 * p_knuckle_m3_fz
+            - 1953.125 * s7_t06 * p_knuckle_m2_fz) - 22.36717 * s6_t06 * p_knuckle_m1_fz;
+        let s16_t24 = p_knuckle_m1_fx * s16_t04
+            + (p_knuckle_m3_fx * s16_t06 + p_knuckle_m2_fx * s16_t05);
+        let s16_t25 = s6_t08 * p_knuckle_m1_fx
+            + (s8_t08 * p_knuckle_m3_fx + s7_t08 * p_knuckle_m2_fx);
+        let s16_t26 = s6_t08 * p_knuckle_m1_fy
+            + (s8_t08 * p_knuckle_m3_fy + s7_t08 * p_knuckle_m2_fy);
         0.5
             * (q1_d * (p_knuckle_ny - 0.03 * p_knuckle_fz)
                 + dx_d
                     * ((s1_t01 * s2_t2 + 125.0) * p_soft_ny
-                        + dy * (dx * s2_t2 * p_soft_nx + s18_t00 * p_tip_nz)
+                        + dy * (dx * s2_t2 * p_soft_nx + s16_t00 * p_tip_nz)
                         + s3_t0
                             * (s3_t1
-                                * (dx * dx * dx * dx * s18_t19
-                                    + s18_t01 * (dy * s18_t18 + s18_t20))
-                                + s2_t0 * (62.5 * p_tip_fbx + s18_t01 * s18_t21)
+                                * (dx * dx * dx * dx * s16_t19
+                                    + s16_t01 * (dy * s16_t18 + s16_t20))
+                                + s2_t0 * (62.5 * p_tip_fx + s16_t01 * s16_t21)
                                 + dx
-                                    * (s3_t1 * s18_t03 * s18_t18
-                                        + dy * (p_tip_fby * s18_t11 + s18_t22)
-                                        + p_tip_fbz * (s18_t09 + s1_t01 * s18_t15) + s18_t23)
+                                    * (s3_t1 * s16_t03 * s16_t18
+                                        + dy * (p_tip_fy * s16_t11 + s16_t22)
+                                        + p_tip_fz * (s16_t09 + s1_t01 * s16_t15) + s16_t23)
                                 + s1_t00
-                                    * (p_tip_fbx
-                                        * (s3_t1 * (s18_t12 + s1_t01 * s18_t13) + s18_t16)
-                                        + s18_t24) + s18_t25))
+                                    * (p_tip_fx
+                                        * (s3_t1 * (s16_t12 + s1_t01 * s16_t13) + s16_t16)
+                                        + s16_t24) + s16_t25))
                 + dy_d
                     * (dx * (dy * s2_t3 * p_soft_ny - 7812.5 * s2_t0 * p_tip_nz)
                         + (s1_t00 * s2_t3 - 125.0) * p_soft_nx
                         + s3_t0
                             * (s3_t1
-                                * (dy * dy * dy * dy * s18_t18
-                                    + s18_t03 * (s18_t20 + dx * s18_t19))
-                                + s2_t0 * (62.5 * p_tip_fby + s18_t03 * s18_t21)
+                                * (dy * dy * dy * dy * s16_t18
+                                    + s16_t03 * (s16_t20 + dx * s16_t19))
+                                + s2_t0 * (62.5 * p_tip_fy + s16_t03 * s16_t21)
                                 + dy
-                                    * (s3_t1 * s18_t01 * s18_t19 + s18_t23
-                                        + dx * (p_tip_fbx * s18_t11 + s18_t24)
-                                        + p_tip_fbz * (s18_t09 + s1_t00 * s18_t15))
+                                    * (s3_t1 * s16_t01 * s16_t19 + s16_t23
+                                        + dx * (p_tip_fx * s16_t11 + s16_t24)
+                                        + p_tip_fz * (s16_t09 + s1_t00 * s16_t15))
                                 + s1_t01
-                                    * (s18_t22
-                                        + p_tip_fby
-                                            * (s3_t1 * (s18_t12 + s1_t00 * s18_t13) + s18_t16))
-                                + s18_t26))
+                                    * (s16_t22
+                                        + p_tip_fy
+                                            * (s3_t1 * (s16_t12 + s1_t00 * s16_t13) + s16_t16))
+                                + s16_t26))
                 + dl_d
-                    * (0.88729835 * s8_t04 * p_knuckle_m3_fbz
-                        + 0.5 * s7_t04 * p_knuckle_m2_fbz
-                        + 0.11270166 * s6_t04 * p_knuckle_m1_fbz + s1_t04 * p_tip_fbz
-                        + s18_t02 * 488281.25
-                            * (-s18_t01 * p_tip_fbx - s18_t03 * p_tip_fby)
-                        + dx * (s18_t25 + p_tip_fbx * (s1_t01 * s18_t07 + s18_t17))
-                        + dy * (s18_t26 + p_tip_fby * (s1_t00 * s18_t07 + s18_t17))))
+                    * (0.88729835 * s8_t04 * p_knuckle_m3_fz
+                        + 0.5 * s7_t04 * p_knuckle_m2_fz
+                        + 0.11270166 * s6_t04 * p_knuckle_m1_fz + s1_t04 * p_tip_fz
+                        + s16_t02 * 488281.25
+                            * (-s16_t01 * p_tip_fx - s16_t03 * p_tip_fy)
+                        + dx * (s16_t25 + p_tip_fx * (s1_t01 * s16_t07 + s16_t17))
+                        + dy * (s16_t26 + p_tip_fy * (s1_t00 * s16_t07 + s16_t17))))
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///

@@ -148,11 +148,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (112 ops for this part; link-by-link products of the frame transforms would take 210).
+    /// Computed from the expanded products (102 ops for this part; link-by-link products of the frame transforms would take 205).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 112 (19 add, 80 mul, 0 div, 6 trig, 0 sqrt, 7 special).
+    /// Operation count after CSE: 102 (16 add, 73 mul, 0 div, 6 trig, 0 sqrt, 7 special).
     ///
     /// # Arguments
     ///
@@ -178,46 +178,47 @@ pub mod f64 {
         let t12 = sphj0(t08);
         let t13 = sphj1(t09);
         let t14 = sphj1(t08);
-        let t15 = kappa1 * t03;
+        let t15 = kappa2 * t14;
         let t16 = kappa2 * t11;
-        let t17 = t05 * t12;
-        let t18 = -2.7e-5 * kappa2 * t14;
-        let t19 = c_phi2 * t16;
-        let t20 = kappa2 * kappa2 * t10 * t13;
-        let t21 = 2.025e-7 * t20 - 0.00045 * t11;
-        let t22 = 0.00045 * t11 - 2.025e-7 * t20;
-        let t23 = t04 * s_phi2;
-        let t24 = -s_phi1 * c_phi2 - c_phi1 * t23;
-        let t25 = c_phi1 * c_phi2 - s_phi1 * t23;
-        let t26 = s_phi2 * t16;
-        let t27 = -0.00045 * t26;
-        let t28 = t04 * t19;
-        let t29 = 0.0032 * t03 - 1.024e-5 * t02 * t06 * kappa1 * kappa1
-            + 0.0024 * t04 * t12 - 3.6e-5 * t05 * t19;
-        let t30 = t05 * t18 + t04 * c_phi2 * t22;
+        let t17 = 2.025e-7 * t10 * t13 * kappa2 * kappa2 - 0.00045 * t11;
+        let t18 = c_phi2 * t16;
+        let t19 = s_phi2 * t17;
+        let t20 = c_phi2 * t17;
+        let t21 = t04 * s_phi2;
+        let t22 = c_phi1 * c_phi2 - s_phi1 * t21;
+        let t23 = s_phi2 * t16;
+        let t24 = -0.00045 * t23;
+        let t25 = t04 * t18;
+        let t26 = 0.03 * t05;
+        let t27 = 0.0032 * kappa1 * t03 + 0.00045 * t25 + t12 * t26;
+        let t28 = -0.0024 * t12;
+        let t29 = 1.024e-5 * t02 * t06 * kappa1 * kappa1 - 0.0032 * t03
+            + 3.6e-5 * t05 * t18 + t04 * t28;
+        let t30 = s_phi1 * c_phi2 + c_phi1 * t21;
+        let t31 = t04 * t20 + 2.7e-5 * t05 * t15;
         // outputs
         [
             [
-                c_phi1 * t29,
-                c_phi1 * t27 + s_phi1 * (-0.0032 * t15 - 0.03 * t17 - 0.00045 * t28),
-                c_phi1 * t30 + s_phi1 * s_phi2 * t21,
-                kappa2 * t11 * 0.00045 * t24,
+                -c_phi1 * t29,
+                c_phi1 * t24 - s_phi1 * t27,
+                s_phi1 * t19 - c_phi1 * t31,
+                -kappa2 * t11 * 0.00045 * t30,
             ],
             [
-                s_phi1 * t29,
-                s_phi1 * t27 + c_phi1 * (0.0032 * t15 + 0.00045 * t28 + 0.03 * t17),
-                s_phi1 * t30 + c_phi1 * s_phi2 * t22,
-                kappa2 * t11 * 0.00045 * t25,
+                -s_phi1 * t29,
+                s_phi1 * t24 + c_phi1 * t27,
+                -c_phi1 * t19 - s_phi1 * t31,
+                kappa2 * t11 * 0.00045 * t22,
             ],
             [
-                -0.000512 * kappa1 * t07 - 3.6e-5 * t28 - 0.0024 * t17,
+                t05 * t28 - 0.000512 * kappa1 * t07 - 3.6e-5 * t25,
                 0.0,
-                t04 * t18 + t05 * c_phi2 * t21,
-                0.00045 * t05 * t26,
+                t05 * t20 - 2.7e-5 * t04 * t15,
+                0.00045 * t05 * t23,
             ],
-            [-0.08 * s_phi1, 0.0, 0.03 * t24, c_phi1 * t05],
-            [0.08 * c_phi1, 0.0, 0.03 * t25, s_phi1 * t05],
-            [0.0, 1.0, 0.03 * t05 * s_phi2, t04],
+            [-0.08 * s_phi1, 0.0, -0.03 * t30, c_phi1 * t05],
+            [0.08 * c_phi1, 0.0, 0.03 * t22, s_phi1 * t05],
+            [0.0, 1.0, s_phi2 * t26, t04],
         ]
     }
     /// Backbone of soft segment `section1`: the point at arc length `s` from its base.
@@ -423,11 +424,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (112 ops for this part; link-by-link products of the frame transforms would take 210).
+    /// Computed from the expanded products (102 ops for this part; link-by-link products of the frame transforms would take 205).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `kappa1` (kappa1, 1/m), `phi1` (phi1, rad), `kappa2` (kappa2, 1/m), `phi2` (phi2, rad).
     ///
-    /// Operation count after CSE: 112 (19 add, 80 mul, 0 div, 6 trig, 0 sqrt, 7 special).
+    /// Operation count after CSE: 102 (16 add, 73 mul, 0 div, 6 trig, 0 sqrt, 7 special).
     ///
     /// # Arguments
     ///
@@ -453,46 +454,47 @@ pub mod f32 {
         let t12 = sphj0(t08);
         let t13 = sphj1(t09);
         let t14 = sphj1(t08);
-        let t15 = kappa1 * t03;
+        let t15 = kappa2 * t14;
         let t16 = kappa2 * t11;
-        let t17 = t05 * t12;
-        let t18 = -2.7e-5 * kappa2 * t14;
-        let t19 = c_phi2 * t16;
-        let t20 = kappa2 * kappa2 * t10 * t13;
-        let t21 = 2.025e-7 * t20 - 0.00045 * t11;
-        let t22 = 0.00045 * t11 - 2.025e-7 * t20;
-        let t23 = t04 * s_phi2;
-        let t24 = -s_phi1 * c_phi2 - c_phi1 * t23;
-        let t25 = c_phi1 * c_phi2 - s_phi1 * t23;
-        let t26 = s_phi2 * t16;
-        let t27 = -0.00045 * t26;
-        let t28 = t04 * t19;
-        let t29 = 0.0032 * t03 - 1.024e-5 * t02 * t06 * kappa1 * kappa1
-            + 0.0024 * t04 * t12 - 3.6e-5 * t05 * t19;
-        let t30 = t05 * t18 + t04 * c_phi2 * t22;
+        let t17 = 2.025e-7 * t10 * t13 * kappa2 * kappa2 - 0.00045 * t11;
+        let t18 = c_phi2 * t16;
+        let t19 = s_phi2 * t17;
+        let t20 = c_phi2 * t17;
+        let t21 = t04 * s_phi2;
+        let t22 = c_phi1 * c_phi2 - s_phi1 * t21;
+        let t23 = s_phi2 * t16;
+        let t24 = -0.00045 * t23;
+        let t25 = t04 * t18;
+        let t26 = 0.03 * t05;
+        let t27 = 0.0032 * kappa1 * t03 + 0.00045 * t25 + t12 * t26;
+        let t28 = -0.0024 * t12;
+        let t29 = 1.024e-5 * t02 * t06 * kappa1 * kappa1 - 0.0032 * t03
+            + 3.6e-5 * t05 * t18 + t04 * t28;
+        let t30 = s_phi1 * c_phi2 + c_phi1 * t21;
+        let t31 = t04 * t20 + 2.7e-5 * t05 * t15;
         // outputs
         [
             [
-                c_phi1 * t29,
-                c_phi1 * t27 + s_phi1 * (-0.0032 * t15 - 0.03 * t17 - 0.00045 * t28),
-                c_phi1 * t30 + s_phi1 * s_phi2 * t21,
-                kappa2 * t11 * 0.00045 * t24,
+                -c_phi1 * t29,
+                c_phi1 * t24 - s_phi1 * t27,
+                s_phi1 * t19 - c_phi1 * t31,
+                -kappa2 * t11 * 0.00045 * t30,
             ],
             [
-                s_phi1 * t29,
-                s_phi1 * t27 + c_phi1 * (0.0032 * t15 + 0.00045 * t28 + 0.03 * t17),
-                s_phi1 * t30 + c_phi1 * s_phi2 * t22,
-                kappa2 * t11 * 0.00045 * t25,
+                -s_phi1 * t29,
+                s_phi1 * t24 + c_phi1 * t27,
+                -c_phi1 * t19 - s_phi1 * t31,
+                kappa2 * t11 * 0.00045 * t22,
             ],
             [
-                -0.000512 * kappa1 * t07 - 3.6e-5 * t28 - 0.0024 * t17,
+                t05 * t28 - 0.000512 * kappa1 * t07 - 3.6e-5 * t25,
                 0.0,
-                t04 * t18 + t05 * c_phi2 * t21,
-                0.00045 * t05 * t26,
+                t05 * t20 - 2.7e-5 * t04 * t15,
+                0.00045 * t05 * t23,
             ],
-            [-0.08 * s_phi1, 0.0, 0.03 * t24, c_phi1 * t05],
-            [0.08 * c_phi1, 0.0, 0.03 * t25, s_phi1 * t05],
-            [0.0, 1.0, 0.03 * t05 * s_phi2, t04],
+            [-0.08 * s_phi1, 0.0, -0.03 * t30, c_phi1 * t05],
+            [0.08 * c_phi1, 0.0, 0.03 * t22, s_phi1 * t05],
+            [0.0, 1.0, s_phi2 * t26, t04],
         ]
     }
     /// Backbone of soft segment `section1`: the point at arc length `s` from its base.

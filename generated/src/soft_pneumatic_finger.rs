@@ -168,11 +168,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (454 ops for this part; the expanded products would take 554).
+    /// Computed by link-by-link products of the frame transforms (376 ops for this part; the expanded products would take 509).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 454 (155 add, 289 mul, 0 div, 0 trig, 2 sqrt, 8 special).
+    /// Operation count after CSE: 376 (137 add, 229 mul, 0 div, 0 trig, 2 sqrt, 8 special).
     ///
     /// # Arguments
     ///
@@ -209,163 +209,146 @@ pub mod f64 {
         let fk_sec1_pz = 0.063 * s0_t05;
         let s1_t00 = dx2 * dx2;
         let s1_t01 = dy2 * dy2;
-        let s1_t02 = libm::sqrt(s1_t00 + s1_t01);
-        let s1_t03 = sphj0(0.5 * s1_t02);
-        let s1_t04 = s1_t03 * s1_t03;
-        let s1_t05 = sphj0(s1_t02);
-        let s1_t06 = 0.056 * s1_t05;
-        let s1_t07 = -0.5 * s1_t04;
-        let s1_t08 = s1_t00 * s1_t07;
-        let s1_t09 = s1_t01 * s1_t07;
-        let s1_t10 = -s1_t05 * fk_sec1_r02;
-        let s1_t11 = -s1_t01 - s1_t00;
-        let s1_t12 = dx2 * fk_sec1_r00 + dy2 * fk_sec1_r01;
-        let s1_t13 = -s1_t05 * fk_sec1_r12;
-        let s1_t14 = dx2 * fk_sec1_r10 + dy2 * fk_sec1_r11;
-        let s1_t15 = -s1_t05 * fk_sec1_r22;
-        let s1_t16 = dx2 * fk_sec1_r20 + dy2 * fk_sec1_r21;
-        let s1_t17 = dy2 * s1_t07;
-        let s1_t18 = dx2 * s1_t07;
-        let fk_sec2_r00 = fk_sec1_r00 + fk_sec1_r00 * s1_t08
-            + dx2 * (s1_t10 + fk_sec1_r01 * s1_t17);
-        let fk_sec2_r01 = fk_sec1_r01 + fk_sec1_r01 * s1_t09
-            + dy2 * (s1_t10 + fk_sec1_r00 * s1_t18);
-        let fk_sec2_r02 = fk_sec1_r02 + 0.5 * s1_t04 * fk_sec1_r02 * s1_t11
-            + s1_t05 * s1_t12;
-        let fk_sec2_r10 = fk_sec1_r10 + fk_sec1_r10 * s1_t08
-            + dx2 * (s1_t13 + fk_sec1_r11 * s1_t17);
-        let fk_sec2_r11 = fk_sec1_r11 + fk_sec1_r11 * s1_t09
-            + dy2 * (s1_t13 + fk_sec1_r10 * s1_t18);
-        let fk_sec2_r12 = fk_sec1_r12 + 0.5 * s1_t04 * fk_sec1_r12 * s1_t11
-            + s1_t05 * s1_t14;
-        let fk_sec2_r20 = fk_sec1_r20 + fk_sec1_r20 * s1_t08
-            + dx2 * (s1_t15 + fk_sec1_r21 * s1_t17);
-        let fk_sec2_r21 = fk_sec1_r21 + fk_sec1_r21 * s1_t09
-            + dy2 * (s1_t15 + fk_sec1_r20 * s1_t18);
-        let fk_sec2_r22 = fk_sec1_r22 + 0.5 * s1_t04 * fk_sec1_r22 * s1_t11
-            + s1_t05 * s1_t16;
-        let fk_sec2_px = fk_sec1_px + s1_t06 * fk_sec1_r02 + s1_t04 * 0.028 * s1_t12;
-        let fk_sec2_py = fk_sec1_py + s1_t06 * fk_sec1_r12 + s1_t04 * 0.028 * s1_t14;
-        let fk_sec2_pz = fk_sec1_pz + s1_t06 * fk_sec1_r22 + s1_t04 * 0.028 * s1_t16;
+        let s1_t02 = s1_t00 + s1_t01;
+        let s1_t03 = libm::sqrt(s1_t02);
+        let s1_t04 = sphj0(0.5 * s1_t03);
+        let s1_t05 = s1_t04 * s1_t04;
+        let s1_t06 = 0.5 * s1_t05;
+        let s1_t07 = sphj0(s1_t03);
+        let s1_t08 = 0.056 * s1_t07;
+        let s1_t09 = s1_t07 * fk_sec1_r02;
+        let s1_t10 = s1_t07 * fk_sec1_r12;
+        let s1_t11 = s1_t07 * fk_sec1_r22;
+        let s1_t12 = -0.5 * s1_t05;
+        let s1_t13 = s1_t00 * s1_t12;
+        let s1_t14 = s1_t01 * s1_t12;
+        let s1_t15 = dx2 * fk_sec1_r00 + dy2 * fk_sec1_r01;
+        let s1_t16 = dx2 * fk_sec1_r10 + dy2 * fk_sec1_r11;
+        let s1_t17 = dx2 * fk_sec1_r20 + dy2 * fk_sec1_r21;
+        let s1_t18 = dy2 * s1_t06;
+        let s1_t19 = dx2 * s1_t06;
+        let fk_sec2_r00 = fk_sec1_r00 + fk_sec1_r00 * s1_t13
+            - dx2 * (s1_t09 + fk_sec1_r01 * s1_t18);
+        let fk_sec2_r01 = fk_sec1_r01 + fk_sec1_r01 * s1_t14
+            - dy2 * (s1_t09 + fk_sec1_r00 * s1_t19);
+        let fk_sec2_r02 = fk_sec1_r02 + s1_t07 * s1_t15
+            - 0.5 * s1_t05 * s1_t02 * fk_sec1_r02;
+        let fk_sec2_r10 = fk_sec1_r10 + fk_sec1_r10 * s1_t13
+            - dx2 * (s1_t10 + fk_sec1_r11 * s1_t18);
+        let fk_sec2_r11 = fk_sec1_r11 + fk_sec1_r11 * s1_t14
+            - dy2 * (s1_t10 + fk_sec1_r10 * s1_t19);
+        let fk_sec2_r12 = fk_sec1_r12 + s1_t07 * s1_t16
+            - 0.5 * s1_t05 * s1_t02 * fk_sec1_r12;
+        let fk_sec2_r20 = fk_sec1_r20 + fk_sec1_r20 * s1_t13
+            - dx2 * (s1_t11 + fk_sec1_r21 * s1_t18);
+        let fk_sec2_r21 = fk_sec1_r21 + fk_sec1_r21 * s1_t14
+            - dy2 * (s1_t11 + fk_sec1_r20 * s1_t19);
+        let fk_sec2_r22 = fk_sec1_r22 + s1_t07 * s1_t17
+            - 0.5 * s1_t05 * s1_t02 * fk_sec1_r22;
+        let fk_sec2_px = fk_sec1_px + s1_t08 * fk_sec1_r02 + s1_t05 * 0.028 * s1_t15;
+        let fk_sec2_py = fk_sec1_py + s1_t08 * fk_sec1_r12 + s1_t05 * 0.028 * s1_t16;
+        let fk_sec2_pz = fk_sec1_pz + s1_t08 * fk_sec1_r22 + s1_t05 * 0.028 * s1_t17;
         // outputs
-        let s2_t00 = 0.5 * s0_t04;
-        let s2_t01 = sphj1(0.5 * s0_t02);
-        let s2_t02 = sphj1(s0_t02);
-        let s2_t03 = s2_t00 - s2_t02;
-        let s2_t04 = 0.5 * s1_t04;
-        let s2_t05 = sphj1(s1_t02);
-        let s2_t06 = s2_t04 - s2_t05;
-        let s2_t07 = sphj1(0.5 * s1_t02);
-        let s2_t08 = 0.028 * s1_t04;
-        let s2_t09 = fk_sec2_px - fk_sec1_px;
-        let s2_t10 = fk_sec2_py - fk_sec1_py;
-        let s2_t11 = fk_sec2_pz - fk_sec1_pz;
-        let s2_t12 = -0.01575 * s0_t03 * s2_t01;
-        let s2_t13 = -0.063 * s2_t02;
-        let s2_t14 = s2_t07 * -0.014 * s1_t03;
-        let s2_t15 = -0.056 * s2_t05;
-        let s2_t16 = s2_t08 + s1_t00 * s2_t14;
-        let s2_t17 = s2_t08 + s1_t01 * s2_t14;
-        let s2_t18 = s2_t02 + s0_t09;
-        let s2_t19 = fk_sec1_pz - fk_sec2_pz;
-        let s2_t20 = fk_sec1_r10 * s2_t19 + fk_sec1_r20 * s2_t10;
-        let s2_t21 = fk_sec1_py - fk_sec2_py;
-        let s2_t22 = fk_sec1_r10 * s2_t11 + fk_sec1_r20 * s2_t21;
-        let s2_t23 = fk_sec1_r11 * s2_t19 + fk_sec1_r21 * s2_t10;
-        let s2_t24 = fk_sec1_r11 * s2_t11 + fk_sec1_r21 * s2_t21;
-        let s2_t25 = fk_sec1_px - fk_sec2_px;
-        let s2_t26 = fk_sec1_r00 * s2_t11 + fk_sec1_r20 * s2_t25;
-        let s2_t27 = fk_sec1_r00 * s2_t19 + fk_sec1_r20 * s2_t09;
-        let s2_t28 = fk_sec1_r01 * s2_t11 + fk_sec1_r21 * s2_t25;
-        let s2_t29 = fk_sec1_r01 * s2_t19 + fk_sec1_r21 * s2_t09;
-        let s2_t30 = fk_sec1_r00 * s2_t21 + fk_sec1_r10 * s2_t09;
-        let s2_t31 = fk_sec1_r00 * s2_t10 + fk_sec1_r10 * s2_t25;
-        let s2_t32 = fk_sec1_r01 * s2_t21 + fk_sec1_r11 * s2_t09;
-        let s2_t33 = fk_sec1_r01 * s2_t10 + fk_sec1_r11 * s2_t25;
-        let s2_t34 = s2_t05 + s1_t07;
-        let s2_t35 = dx1 * dy1 * s2_t12;
-        let s2_t36 = dy2 * s2_t14;
-        let s2_t37 = fk_sec1_r02 * s2_t15;
-        let s2_t38 = fk_sec1_r12 * s2_t15;
-        let s2_t39 = fk_sec1_r22 * s2_t15;
-        let s2_t40 = dx2 * s2_t14;
+        let s2_t00 = sphj1(0.5 * s0_t02);
+        let s2_t01 = sphj1(s0_t02);
+        let s2_t02 = 0.5 * s0_t04 - s2_t01;
+        let s2_t03 = sphj1(s1_t03);
+        let s2_t04 = s1_t06 - s2_t03;
+        let s2_t05 = sphj1(0.5 * s1_t03);
+        let s2_t06 = -0.028 * s1_t05;
+        let s2_t07 = -0.01575 * s0_t03 * s2_t00;
+        let s2_t08 = -0.063 * s2_t01;
+        let s2_t09 = fk_sec1_pz - fk_sec2_pz;
+        let s2_t10 = fk_sec1_py - fk_sec2_py;
+        let s2_t11 = fk_sec1_r11 * s2_t09;
+        let s2_t12 = fk_sec1_r21 * s2_t10;
+        let s2_t13 = fk_sec1_px - fk_sec2_px;
+        let s2_t14 = fk_sec1_r20 * s2_t13;
+        let s2_t15 = fk_sec1_r00 * s2_t09;
+        let s2_t16 = fk_sec1_r01 * s2_t10;
+        let s2_t17 = fk_sec1_r11 * s2_t13;
+        let s2_t18 = s2_t02 * fk_sec1_r01;
+        let s2_t19 = s2_t02 * fk_sec1_r00;
+        let s2_t20 = s2_t02 * fk_sec1_r11;
+        let s2_t21 = s2_t02 * fk_sec1_r10;
+        let s2_t22 = s2_t02 * fk_sec1_r21;
+        let s2_t23 = s2_t02 * fk_sec1_r20;
+        let s2_t24 = s2_t04 * fk_sec2_r01;
+        let s2_t25 = s2_t04 * fk_sec2_r00;
+        let s2_t26 = s2_t04 * fk_sec2_r11;
+        let s2_t27 = s2_t04 * fk_sec2_r10;
+        let s2_t28 = s2_t04 * fk_sec2_r21;
+        let s2_t29 = s2_t04 * fk_sec2_r20;
+        let s2_t30 = dx1 * dy1 * s2_t07;
+        let s2_t31 = fk_sec1_r02 * s0_t09;
+        let s2_t32 = fk_sec1_r12 * s0_t09;
+        let s2_t33 = fk_sec1_r22 * s0_t09;
+        let s2_t34 = fk_sec2_r02 * s1_t12;
+        let s2_t35 = fk_sec2_r12 * s1_t12;
+        let s2_t36 = fk_sec2_r22 * s1_t12;
+        let s2_t37 = fk_sec1_r10 * s2_t09 - fk_sec1_r20 * s2_t10;
+        let s2_t38 = 0.5 * s0_t04 * s2_t37 - s2_t01 * s2_t37;
+        let s2_t39 = -0.5 * s0_t04 * (fk_sec1_r12 * s2_t09 - fk_sec1_r22 * s2_t10);
+        let s2_t40 = -0.5 * s0_t04 * (fk_sec1_r02 * s2_t09 - fk_sec1_r22 * s2_t13);
+        let s2_t41 = fk_sec1_r01 * s2_t09 - fk_sec1_r21 * s2_t13;
+        let s2_t42 = 0.5 * s0_t04 * s2_t41 - s2_t01 * s2_t41;
+        let s2_t43 = fk_sec1_r00 * s2_t10 - fk_sec1_r10 * s2_t13;
+        let s2_t44 = 0.5 * s0_t04 * s2_t43 - s2_t01 * s2_t43;
+        let s2_t45 = -0.5 * s0_t04 * (fk_sec1_r02 * s2_t10 - fk_sec1_r12 * s2_t13);
+        let s2_t46 = s2_t11 - s2_t12;
+        let s2_t47 = 0.5 * s0_t04 * s2_t46 - s2_t01 * s2_t46;
+        let s2_t48 = s2_t15 - s2_t14;
+        let s2_t49 = 0.5 * s0_t04 * s2_t48 - s2_t01 * s2_t48;
+        let s2_t50 = s2_t16 - s2_t17;
+        let s2_t51 = 0.5 * s0_t04 * s2_t50 - s2_t01 * s2_t50;
+        let s2_t52 = 0.014 * s1_t04 * s2_t05;
+        let s2_t53 = dy2 * s2_t52;
+        let s2_t54 = 0.056 * s2_t03;
+        let s2_t55 = fk_sec1_r02 * s2_t54;
+        let s2_t56 = s2_t06 + s1_t00 * s2_t52;
+        let s2_t57 = fk_sec1_r12 * s2_t54;
+        let s2_t58 = fk_sec1_r22 * s2_t54;
+        let s2_t59 = dx2 * s2_t52;
+        let s2_t60 = s2_t06 + s1_t01 * s2_t52;
         [
             [
-                s0_t08 + s0_t00 * s2_t12
-                    + dy1
-                        * (dx1 * (0.5 * s0_t04 * s2_t20 + s2_t02 * s2_t22)
-                            + 0.5 * s0_t04
-                                * (fk_sec1_r12 * s2_t11 + fk_sec1_r22 * s2_t21)) + s2_t24
-                    + s0_t01 * (0.5 * s0_t04 * s2_t23 + s2_t02 * s2_t24),
-                s2_t20
-                    + dx1
-                        * (dy1 * (0.5 * s0_t04 * s2_t24 + s2_t02 * s2_t23)
-                            + 0.5 * s0_t04
-                                * (fk_sec1_r12 * s2_t19 + fk_sec1_r22 * s2_t10))
-                    + s0_t00 * (0.5 * s0_t04 * s2_t22 + s2_t02 * s2_t20) + s2_t35,
-                fk_sec1_r00 * s2_t16 + dx2 * (fk_sec1_r01 * s2_t36 + s2_t37),
-                fk_sec1_r01 * s2_t17 + dy2 * (s2_t37 + fk_sec1_r00 * s2_t40),
+                s0_t08 + s0_t00 * s2_t07 + s2_t12 + dy1 * (dx1 * s2_t38 + s2_t39)
+                    + s0_t01 * s2_t47 - s2_t11,
+                s2_t30 + s2_t37 - s0_t00 * s2_t38 - dx1 * (s2_t39 + dy1 * s2_t47),
+                -dx2 * (fk_sec1_r01 * s2_t53 + s2_t55) - fk_sec1_r00 * s2_t56,
+                -dy2 * (s2_t55 + fk_sec1_r00 * s2_t59) - fk_sec1_r01 * s2_t60,
             ],
             [
-                dy1
-                    * (dx1 * (0.5 * s0_t04 * s2_t26 + s2_t02 * s2_t27)
-                        + 0.5 * s0_t04 * (fk_sec1_r02 * s2_t19 + fk_sec1_r22 * s2_t09))
-                    + s2_t29 + s0_t01 * (0.5 * s0_t04 * s2_t28 + s2_t02 * s2_t29)
-                    + s2_t35,
-                s0_t08 + s0_t01 * s2_t12 + s2_t26
-                    + dx1
-                        * (dy1 * (0.5 * s0_t04 * s2_t29 + s2_t02 * s2_t28)
-                            + 0.5 * s0_t04
-                                * (fk_sec1_r02 * s2_t11 + fk_sec1_r22 * s2_t25))
-                    + s0_t00 * (0.5 * s0_t04 * s2_t27 + s2_t02 * s2_t26),
-                fk_sec1_r10 * s2_t16 + dx2 * (fk_sec1_r11 * s2_t36 + s2_t38),
-                fk_sec1_r11 * s2_t17 + dy2 * (s2_t38 + fk_sec1_r10 * s2_t40),
+                s2_t30 + s2_t41 - s0_t01 * s2_t42 - dy1 * (s2_t40 + dx1 * s2_t49),
+                s0_t08 + s0_t01 * s2_t07 + s2_t14 + dx1 * (s2_t40 + dy1 * s2_t42)
+                    + s0_t00 * s2_t49 - s2_t15,
+                -dx2 * (fk_sec1_r11 * s2_t53 + s2_t57) - fk_sec1_r10 * s2_t56,
+                -dy2 * (s2_t57 + fk_sec1_r10 * s2_t59) - fk_sec1_r11 * s2_t60,
             ],
             [
-                dx1 * s2_t13
-                    + dy1
-                        * (dx1 * (0.5 * s0_t04 * s2_t30 + s2_t02 * s2_t31)
-                            + 0.5 * s0_t04
-                                * (fk_sec1_r02 * s2_t10 + fk_sec1_r12 * s2_t25)) + s2_t33
-                    + s0_t01 * (0.5 * s0_t04 * s2_t32 + s2_t02 * s2_t33),
-                dy1 * s2_t13 + s2_t30
-                    + dx1
-                        * (dy1 * (0.5 * s0_t04 * s2_t33 + s2_t02 * s2_t32)
-                            + 0.5 * s0_t04
-                                * (fk_sec1_r02 * s2_t21 + fk_sec1_r12 * s2_t09))
-                    + s0_t00 * (0.5 * s0_t04 * s2_t31 + s2_t02 * s2_t30),
-                fk_sec1_r20 * s2_t16 + dx2 * (fk_sec1_r21 * s2_t36 + s2_t39),
-                fk_sec1_r21 * s2_t17 + dy2 * (s2_t39 + fk_sec1_r20 * s2_t40),
+                dx1 * s2_t08 + s2_t17 + dy1 * (dx1 * s2_t44 + s2_t45) + s0_t01 * s2_t51
+                    - s2_t16,
+                dy1 * s2_t08 + s2_t43 - s0_t00 * s2_t44 - dx1 * (s2_t45 + dy1 * s2_t51),
+                -dx2 * (fk_sec1_r21 * s2_t53 + s2_t58) - fk_sec1_r20 * s2_t56,
+                -dy2 * (s2_t58 + fk_sec1_r20 * s2_t59) - fk_sec1_r21 * s2_t60,
             ],
             [
-                fk_sec1_r01 + s0_t01 * fk_sec1_r01 * s2_t18
-                    + dy1 * (dx1 * fk_sec1_r00 * s2_t18 + s2_t00 * fk_sec1_r02),
-                s0_t00 * s2_t03 * fk_sec1_r00 - fk_sec1_r00
-                    + dx1 * (dy1 * s2_t03 * fk_sec1_r01 + fk_sec1_r02 * s0_t09),
-                fk_sec2_r01 + s1_t01 * fk_sec2_r01 * s2_t34
-                    + dy2 * (dx2 * fk_sec2_r00 * s2_t34 + s2_t04 * fk_sec2_r02),
-                s1_t00 * s2_t06 * fk_sec2_r00 - fk_sec2_r00
-                    + dx2 * (dy2 * s2_t06 * fk_sec2_r01 + fk_sec2_r02 * s1_t07),
+                fk_sec1_r01 - s0_t01 * s2_t18 - dy1 * (s2_t31 + dx1 * s2_t19),
+                s0_t00 * s2_t19 - fk_sec1_r00 + dx1 * (dy1 * s2_t18 + s2_t31),
+                fk_sec2_r01 - s1_t01 * s2_t24 - dy2 * (s2_t34 + dx2 * s2_t25),
+                s1_t00 * s2_t25 - fk_sec2_r00 + dx2 * (dy2 * s2_t24 + s2_t34),
             ],
             [
-                fk_sec1_r11 + s0_t01 * fk_sec1_r11 * s2_t18
-                    + dy1 * (dx1 * fk_sec1_r10 * s2_t18 + s2_t00 * fk_sec1_r12),
-                s0_t00 * s2_t03 * fk_sec1_r10 - fk_sec1_r10
-                    + dx1 * (dy1 * s2_t03 * fk_sec1_r11 + fk_sec1_r12 * s0_t09),
-                fk_sec2_r11 + s1_t01 * fk_sec2_r11 * s2_t34
-                    + dy2 * (dx2 * fk_sec2_r10 * s2_t34 + s2_t04 * fk_sec2_r12),
-                s1_t00 * s2_t06 * fk_sec2_r10 - fk_sec2_r10
-                    + dx2 * (dy2 * s2_t06 * fk_sec2_r11 + fk_sec2_r12 * s1_t07),
+                fk_sec1_r11 - s0_t01 * s2_t20 - dy1 * (s2_t32 + dx1 * s2_t21),
+                s0_t00 * s2_t21 - fk_sec1_r10 + dx1 * (dy1 * s2_t20 + s2_t32),
+                fk_sec2_r11 - s1_t01 * s2_t26 - dy2 * (s2_t35 + dx2 * s2_t27),
+                s1_t00 * s2_t27 - fk_sec2_r10 + dx2 * (dy2 * s2_t26 + s2_t35),
             ],
             [
-                fk_sec1_r21 + s0_t01 * fk_sec1_r21 * s2_t18
-                    + dy1 * (dx1 * fk_sec1_r20 * s2_t18 + s2_t00 * fk_sec1_r22),
-                s0_t00 * s2_t03 * fk_sec1_r20 - fk_sec1_r20
-                    + dx1 * (dy1 * s2_t03 * fk_sec1_r21 + fk_sec1_r22 * s0_t09),
-                fk_sec2_r21 + s1_t01 * fk_sec2_r21 * s2_t34
-                    + dy2 * (dx2 * fk_sec2_r20 * s2_t34 + s2_t04 * fk_sec2_r22),
-                s1_t00 * s2_t06 * fk_sec2_r20 - fk_sec2_r20
-                    + dx2 * (dy2 * s2_t06 * fk_sec2_r21 + fk_sec2_r22 * s1_t07),
+                fk_sec1_r21 - s0_t01 * s2_t22 - dy1 * (s2_t33 + dx1 * s2_t23),
+                s0_t00 * s2_t23 - fk_sec1_r20 + dx1 * (dy1 * s2_t22 + s2_t33),
+                fk_sec2_r21 - s1_t01 * s2_t28 - dy2 * (s2_t36 + dx2 * s2_t29),
+                s1_t00 * s2_t29 - fk_sec2_r20 + dx2 * (dy2 * s2_t28 + s2_t36),
             ],
         ]
     }
@@ -476,11 +459,11 @@ pub mod f64 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (684 ops for this part; symbolic recursive Newton-Euler passes would take 733).
+    /// Computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 733).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 684 (213 add, 451 mul, 0 div, 0 trig, 2 sqrt, 18 special).
+    /// Operation count after CSE: 675 (209 add, 446 mul, 0 div, 0 trig, 2 sqrt, 18 special).
     ///
     /// # Arguments
     ///
@@ -516,252 +499,250 @@ pub mod f64 {
         let t023 = -0.01575 * t022;
         let t024 = -0.063 * t009;
         let t025 = t009 * t010;
-        let t026 = t005 * t010;
-        let t027 = dy1 * t017;
-        let t028 = dx1 * t019;
-        let t029 = t000 * t001;
-        let t030 = t006 * t009;
-        let t031 = t011 * t012;
-        let t032 = 0.10566243270259357 * t002;
-        let t033 = sphj0(t032);
-        let t034 = 0.39433756729740643 * t002;
-        let t035 = sphj0(t034);
-        let t036 = 0.21132486540518716 * t013;
-        let t037 = 0.10566243270259358 * t013;
-        let t038 = sphj0(t037);
-        let t039 = t038 * t038;
-        let t040 = sphj0(t036);
-        let t041 = 0.788675134594813 * t013;
-        let t042 = 0.3943375672974065 * t013;
-        let t043 = sphj0(t042);
-        let t044 = t043 * t043;
-        let t045 = sphj0(t041);
-        let t046 = sphj1(t032);
-        let t047 = sphj1(0.21132486540518713 * t002);
-        let t048 = sphj1(t034);
-        let t049 = sphj1(0.7886751345948129 * t002);
-        let t050 = sphj1(t037);
-        let t051 = 0.001250429564678573 * t039;
-        let t052 = sphj1(t036);
-        let t053 = t004 * t004 * t004;
-        let t054 = t038 * t038 * t038 * t038;
-        let t055 = sphj1(t042);
-        let t056 = 0.017416237101988096 * t044;
-        let t057 = sphj1(t041);
-        let t058 = t043 * t043 * t043 * t043;
-        let t059 = t038 * t050;
-        let t060 = -2.7920966003968674e-5 * t059;
-        let t061 = t043 * t055;
-        let t062 = -0.005416523478440478 * t061;
-        let t063 = -0.01575 * t018;
-        let t064 = t007 * t053;
-        let t065 = 0.007875 * t064;
-        let t066 = t006 * t008;
-        let t067 = t006 * t023;
-        let t068 = dx1 * t001;
-        let t069 = t008 * t009;
-        let t070 = dy1 * t000;
-        let t071 = 2.2036970048440567e-11 * t033 * t033 * t046 * t046;
-        let t072 = 8.293393302174516e-7 * t035 * t035 * t048 * t048;
-        let t073 = t025 * t040;
-        let t074 = t039 * t052;
+        let t026 = dy1 * t017;
+        let t027 = dx1 * t019;
+        let t028 = t000 * t001;
+        let t029 = t006 * t009;
+        let t030 = t011 * t012;
+        let t031 = 0.10566243270259357 * t002;
+        let t032 = sphj0(t031);
+        let t033 = 0.39433756729740643 * t002;
+        let t034 = sphj0(t033);
+        let t035 = 0.21132486540518716 * t013;
+        let t036 = 0.10566243270259358 * t013;
+        let t037 = sphj0(t036);
+        let t038 = t037 * t037;
+        let t039 = sphj0(t035);
+        let t040 = 0.788675134594813 * t013;
+        let t041 = 0.3943375672974065 * t013;
+        let t042 = sphj0(t041);
+        let t043 = t042 * t042;
+        let t044 = sphj0(t040);
+        let t045 = sphj1(t031);
+        let t046 = sphj1(0.21132486540518713 * t002);
+        let t047 = sphj1(t033);
+        let t048 = sphj1(0.7886751345948129 * t002);
+        let t049 = sphj1(t036);
+        let t050 = 0.001250429564678573 * t038;
+        let t051 = sphj1(t035);
+        let t052 = t004 * t004 * t004;
+        let t053 = t037 * t037 * t037 * t037;
+        let t054 = sphj1(t041);
+        let t055 = 0.017416237101988096 * t043;
+        let t056 = sphj1(t040);
+        let t057 = t042 * t042 * t042 * t042;
+        let t058 = t037 * t049;
+        let t059 = -2.7920966003968674e-5 * t058;
+        let t060 = t042 * t054;
+        let t061 = -0.005416523478440478 * t060;
+        let t062 = -0.01575 * t018;
+        let t063 = t007 * t052;
+        let t064 = 0.007875 * t063;
+        let t065 = t006 * t008;
+        let t066 = t006 * t023;
+        let t067 = dx1 * t001;
+        let t068 = t008 * t009;
+        let t069 = dy1 * t000;
+        let t070 = t018 + t022;
+        let t071 = 2.2036970048440567e-11 * t032 * t032 * t045 * t045;
+        let t072 = 8.293393302174516e-7 * t034 * t034 * t047 * t047;
+        let t073 = t025 * t039;
+        let t074 = t038 * t051;
         let t075 = 5.16780141620658e-9 * t074;
         let t076 = 2.58390070810329e-9 * t074;
-        let t077 = t050 * t038 * t038 * t038;
-        let t078 = 7.700457866681824e-8 * t039;
-        let t079 = t028 * t064;
-        let t080 = t027 * t064;
-        let t081 = 6.096318279091138e-12 * t039 * t050 * t050;
-        let t082 = t025 * t045;
-        let t083 = t044 * t057;
+        let t077 = t049 * t037 * t037 * t037;
+        let t078 = 7.700457866681824e-8 * t038;
+        let t079 = t027 * t063;
+        let t080 = t026 * t063;
+        let t081 = 6.096318279091138e-12 * t038 * t049 * t049;
+        let t082 = t025 * t044;
+        let t083 = t043 * t056;
         let t084 = 3.741481087472685e-6 * t083;
         let t085 = 1.8707405437363424e-6 * t083;
-        let t086 = t055 * t043 * t043 * t043;
-        let t087 = 1.072535421333182e-6 * t044;
-        let t088 = 2.294288419533261e-7 * t044 * t055 * t055;
-        let t089 = t008 + t029 * t065;
-        let t090 = 0.01183419246269048 * t040 + t089;
-        let t091 = 0.044165807537309525 * t045 + t089;
-        let t092 = (4.419869722764113e-8 * t033 * t033 * t033 * t033
-            + 8.574319427772357e-6 * t035 * t035 * t035 * t035)
-            + (t029 * t071 + t029 * t072);
-        let t093 = (1.2227149432457962e-8 * t054 + 2.3720039616786544e-6 * t058)
-            + (t031 * t081 + t031 * t088);
-        let t094 = 2.1841698774411823e-9 * t052 * t052 - 5.460424693602955e-10 * t077
-            - 1.4754065501232333e-6 * t086 + 5.901626200492934e-6 * t057 * t057;
-        let t095 = t071 + t072;
-        let t096 = t075 + t084;
-        let t097 = -2.58390070810329e-9 * t074 - 1.8707405437363424e-6 * t083;
-        let t098 = t081 + t088;
-        let t099 = t040 * (0.01183419246269048 * t009 - 0.00591709623134524 * t005);
-        let t100 = 0.0006252147823392865 * t005 - 0.001250429564678573 * t009;
-        let t101 = 0.001250429564678573 * t009 - 0.0006252147823392865 * t005;
-        let t102 = t045 * (0.044165807537309525 * t009 - 0.022082903768654762 * t005);
-        let t103 = 0.008708118550994048 * t005 - 0.017416237101988096 * t009;
-        let t104 = 0.017416237101988096 * t009 - 0.008708118550994048 * t005;
-        let t105 = 7.895336819102762e-9 * t047 * t047 + 2.13331971631809e-5 * t049 * t049
-            - 1.9738342047756906e-9 * t046 * t033 * t033 * t033
-            - 5.333299290795223e-6 * t048 * t035 * t035 * t035;
-        let t106 = -1.3018385777878812e-7 * t052 - 6.767056142221216e-6 * t057;
-        let t107 = t004 * t006 * t007
-            * (6.509192888939406e-8 * t052 + 3.383528071110608e-6 * t057)
-            + t005 * t009 * t106;
-        let t108 = t018 + t022;
-        let t109 = t005 * (6.113574716228981e-9 * t054 + 1.1860019808393272e-6 * t058);
-        let t110 = t005 * t039;
-        let t111 = -0.0006252147823392865 * t110;
-        let t112 = dy1 * dx2;
-        let t113 = 0.0006252147823392865 * t110;
-        let t114 = 0.063 * t030;
-        let t115 = dx1 * dy2;
-        let t116 = t010 * t014;
-        let t117 = t009 * t116;
-        let t118 = -5.16780141620658e-9 * t074;
-        let t119 = t005 * t116;
-        let t120 = -1.375554311151521e-8 * t059;
-        let t121 = t030 * t116;
-        let t122 = t014 * t064;
-        let t123 = -1.7194428889394013e-9 * t059;
-        let t124 = t122 * t123;
-        let t125 = 3.4388857778788026e-9 * t059;
-        let t126 = t018 * t116;
-        let t127 = t040 * t059;
-        let t128 = -1.291950354051645e-9 * t127;
-        let t129 = 2.58390070810329e-9 * t127;
-        let t130 = t022 * t116;
-        let t131 = t010 * t039;
-        let t132 = -1.5400915733363648e-7 * t131;
-        let t133 = -2.58390070810329e-9 * t127;
-        let t134 = t005 * t014;
-        let t135 = t005 * t044;
-        let t136 = -0.008708118550994048 * t135;
-        let t137 = 0.008708118550994048 * t135;
-        let t138 = -3.741481087472685e-6 * t083;
-        let t139 = t045 * t061;
-        let t140 = -9.353702718681712e-7 * t139;
-        let t141 = 1.8707405437363424e-6 * t139;
-        let t142 = -2.6685044568884863e-6 * t061;
-        let t143 = -3.335630571110608e-7 * t061;
-        let t144 = t122 * t143;
-        let t145 = 6.671261142221216e-7 * t061;
-        let t146 = t010 * t044;
-        let t147 = -2.145070842666364e-6 * t146;
-        let t148 = -1.8707405437363424e-6 * t139;
-        let t149 = t005 * t097 + t009 * t096;
-        let t150 = t005 * (-1.3651061734007387e-10 * t077 - 3.688516375308083e-7 * t086);
-        let t151 = t038 * t050
-            * (3.4388857778788026e-9 * t108 - 1.375554311151521e-8 * t030)
-            + t043 * t055 * (6.671261142221216e-7 * t108 - 2.6685044568884863e-6 * t030);
-        let t152 = t053 * (t123 + t143);
-        let t153 = t125 + t145;
-        let t154 = t009 * (t118 + t129 + t138 + t141 + t006 * (t120 + t142))
-            + t005 * (t076 + t085 + t128 + t140) + t004 * t007 * t153 + t018 * t153;
-        let t155 = t017 * t152;
-        let t156 = t019 * t152;
-        let t157 = dx2 * (dy2 * t094 + dy2 * dy2 * dy2 * t098)
-            + dy2 * dx2 * dx2 * dx2 * t098;
-        let t158 = t005 * t006 * t106
-            + t009 * (2.6036771555757624e-7 * t052 + 1.3534112284442431e-5 * t057);
-        let t159 = t017 * t107 + dx1 * (t001 * t107 + t158);
-        let t160 = t019 * t107 + dy1 * (t000 * t107 + t158);
-        let t161 = (t027 * t065 + t028 * t065)
-            + (t010 * t114 + (t010 * t023 + t010 * t063));
-        let t162 = t161
-            + (0.00591709623134524 * t026 * t040 - 0.01183419246269048 * t073);
-        let t163 = t112 * t113 + t162;
-        let t164 = t113 * t115 + t162;
-        let t165 = t161
-            + (0.022082903768654762 * t026 * t045 - 0.044165807537309525 * t082);
-        let t166 = t112 * t137 + t165;
-        let t167 = t115 * t137 + t165;
-        let t168 = (t000 * t023 + t000 * t063) + (t021 * t065 + t000 * t114);
-        let t169 = t090 + t001 * t099 + t016 * t111 + t168;
-        let t170 = (t017 * t069 + t068 * t069)
-            + ((dx1 * t024 + dx1 * t066) + (t017 * t067 + t067 * t068));
-        let t171 = t039
-            * (dx2 * (t001 * t100 - 0.001250429564678573) + dx1 * dy1 * dy2 * t101)
-            + t170;
-        let t172 = (t001 * t023 + t001 * t063) + (t020 * t065 + t001 * t114);
-        let t173 = t090 + t000 * t099 + t015 * t111 + t172;
-        let t174 = (t069 * t070 + t019 * t069)
-            + ((dy1 * t024 + t067 * t070) + (dy1 * t066 + t019 * t067));
-        let t175 = t039
-            * (dy2 * (t000 * t100 - 0.001250429564678573) + dx1 * dy1 * dx2 * t101)
-            + t174;
-        let t176 = t091 + t001 * t102 + t016 * t136 + t168;
-        let t177 = t044
-            * (dx2 * (t001 * t103 - 0.017416237101988096) + dx1 * dy1 * dy2 * t104)
-            + t170;
-        let t178 = t091 + t000 * t102 + t015 * t136 + t172;
-        let t179 = t044
-            * (dy2 * (t000 * t103 - 0.017416237101988096) + dx1 * dy1 * dx2 * t104)
-            + t174;
-        let t180 = dx1 * (dy1 * t105 + t019 * t095) + dy1 * t017 * t095
+        let t086 = t054 * t042 * t042 * t042;
+        let t087 = 1.072535421333182e-6 * t043;
+        let t088 = 2.294288419533261e-7 * t043 * t054 * t054;
+        let t089 = t008 + t028 * t064;
+        let t090 = 0.01183419246269048 * t039 + t089;
+        let t091 = 0.044165807537309525 * t044 + t089;
+        let t092 = (4.419869722764113e-8 * t032 * t032 * t032 * t032
+            + 8.574319427772357e-6 * t034 * t034 * t034 * t034)
+            + (t028 * t071 + t028 * t072);
+        let t093 = (1.2227149432457962e-8 * t053 + 2.3720039616786544e-6 * t057)
+            + (t030 * t081 + t030 * t088);
+        let t094 = t071 + t072;
+        let t095 = t075 + t084;
+        let t096 = t081 + t088;
+        let t097 = 0.0006252147823392865 * t005 - 0.001250429564678573 * t009;
+        let t098 = 0.008708118550994048 * t005 - 0.017416237101988096 * t009;
+        let t099 = t005 * (6.113574716228981e-9 * t053 + 1.1860019808393272e-6 * t057);
+        let t100 = t005 * t038;
+        let t101 = -0.0006252147823392865 * t100;
+        let t102 = dy1 * dx2;
+        let t103 = 0.0006252147823392865 * t100;
+        let t104 = 0.063 * t029;
+        let t105 = dx1 * dy2;
+        let t106 = t010 * t014;
+        let t107 = t009 * t106;
+        let t108 = -5.16780141620658e-9 * t074;
+        let t109 = t005 * t106;
+        let t110 = t014 * t063;
+        let t111 = t110 * -1.7194428889394013e-9 * t058;
+        let t112 = 3.4388857778788026e-9 * t058;
+        let t113 = t018 * t106;
+        let t114 = t039 * t058;
+        let t115 = 2.58390070810329e-9 * t114;
+        let t116 = t022 * t106;
+        let t117 = t010 * t038;
+        let t118 = -1.5400915733363648e-7 * t117;
+        let t119 = -2.58390070810329e-9 * t114;
+        let t120 = t005 * t014;
+        let t121 = t005 * t043;
+        let t122 = -0.008708118550994048 * t121;
+        let t123 = 0.008708118550994048 * t121;
+        let t124 = -3.741481087472685e-6 * t083;
+        let t125 = t044 * t060;
+        let t126 = 1.8707405437363424e-6 * t125;
+        let t127 = t110 * -3.335630571110608e-7 * t060;
+        let t128 = 6.671261142221216e-7 * t060;
+        let t129 = t010 * t043;
+        let t130 = -2.145070842666364e-6 * t129;
+        let t131 = -1.8707405437363424e-6 * t125;
+        let t132 = t005
+            * (1.291950354051645e-9 * t114 - 2.58390070810329e-9 * t074
+                - 1.8707405437363424e-6 * t083 + 9.353702718681712e-7 * t125);
+        let t133 = -1.375554311151521e-8 * t029;
+        let t134 = -2.6685044568884863e-6 * t029;
+        let t135 = t037 * t049 * (3.4388857778788026e-9 * t070 + t133)
+            + t042 * t054 * (6.671261142221216e-7 * t070 + t134);
+        let t136 = t112 + t128;
+        let t137 = (t026 * t064 + t027 * t064)
+            + (t010 * t104 + (t010 * t023 + t010 * t062));
+        let t138 = (t000 * t023 + t000 * t062) + (t021 * t064 + t000 * t104);
+        let t139 = (t017 * t068 + t067 * t068)
+            + ((dx1 * t024 + dx1 * t065) + (t017 * t066 + t066 * t067));
+        let t140 = (t001 * t023 + t001 * t062) + (t020 * t064 + t001 * t104);
+        let t141 = (t068 * t069 + t019 * t068)
+            + ((dy1 * t024 + t066 * t069) + (dy1 * t065 + t019 * t066));
+        let t142 = 0.00591709623134524 * t005;
+        let t143 = t039 * (t142 - 0.01183419246269048 * t009);
+        let t144 = 0.022082903768654762 * t005;
+        let t145 = t044 * (t144 - 0.044165807537309525 * t009);
+        let t146 = 1.9738342047756906e-9 * t045 * t032 * t032 * t032
+            - 7.895336819102762e-9 * t046 * t046
+            + 5.333299290795223e-6 * t047 * t034 * t034 * t034
+            - 2.13331971631809e-5 * t048 * t048;
+        let t147 = 1.3018385777878812e-7 * t051 + 6.767056142221216e-6 * t056;
+        let t148 = t004 * t006 * t007
+            * (6.509192888939406e-8 * t051 + 3.383528071110608e-6 * t056)
+            - t005 * t009 * t147;
+        let t149 = t010 * t039;
+        let t150 = t010 * t044;
+        let t151 = t005 * (t076 + t085) - t009 * t095;
+        let t152 = t005 * (1.3651061734007387e-10 * t077 + 3.688516375308083e-7 * t086);
+        let t153 = t052 * (1.7194428889394013e-9 * t058 + 3.335630571110608e-7 * t060);
+        let t154 = t017 * t153;
+        let t155 = t019 * t153;
+        let t156 = 5.460424693602955e-10 * t077 - 2.1841698774411823e-9 * t051 * t051
+            - 5.901626200492934e-6 * t056 * t056 + 1.4754065501232333e-6 * t086;
+        let t157 = dy2 * dx2 * dx2 * dx2 * t096
+            - dx2 * (dy2 * t156 - dy2 * dy2 * dy2 * t096);
+        let t158 = t009 * (2.6036771555757624e-7 * t051 + 1.3534112284442431e-5 * t056)
+            - t005 * t006 * t147;
+        let t159 = t017 * t148 + dx1 * (t001 * t148 + t158);
+        let t160 = t019 * t148 + dy1 * (t000 * t148 + t158);
+        let t161 = t137 + (t142 * t149 - 0.01183419246269048 * t073);
+        let t162 = t102 * t103 + t161;
+        let t163 = t103 * t105 + t161;
+        let t164 = t137 + (t144 * t150 - 0.044165807537309525 * t082);
+        let t165 = t102 * t123 + t164;
+        let t166 = t105 * t123 + t164;
+        let t167 = t090 + t016 * t101 + t138 - t001 * t143;
+        let t168 = t139
+            - t038
+                * (dx1 * dy1 * dy2 * t097 - dx2 * (t001 * t097 - 0.001250429564678573));
+        let t169 = t090 + t015 * t101 + t140 - t000 * t143;
+        let t170 = t141
+            - t038
+                * (dx1 * dy1 * dx2 * t097 - dy2 * (t000 * t097 - 0.001250429564678573));
+        let t171 = t091 + t016 * t122 + t138 - t001 * t145;
+        let t172 = t139
+            - t043
+                * (dx1 * dy1 * dy2 * t098 - dx2 * (t001 * t098 - 0.017416237101988096));
+        let t173 = t091 + t015 * t122 + t140 - t000 * t145;
+        let t174 = t141
+            - t043
+                * (dx1 * dy1 * dx2 * t098 - dy2 * (t000 * t098 - 0.017416237101988096));
+        let t175 = dy1 * t017 * t094 - dx1 * (dy1 * t146 - t019 * t094)
             + 0.007820000000000002
-                * (t164 * t169 + t163 * t173 + t171 * t175 + t167 * t176 + t166 * t178
-                    + t177 * t179);
-        let t181 = (((t027 * t124 + t125 * t126) + (t119 * t128 + t117 * t129))
-            + ((t125 * t130 + t117 * t138) + (t085 * t119 + t119 * t140)))
-            + (((t117 * t141 + t121 * t142) + (t028 * t144 + t027 * t144))
-                + ((t126 * t145 + t130 * t145)
-                    + ((t117 * t118 + t076 * t119) + (t120 * t121 + t028 * t124))));
-        let t182 = dx2 * t159 + t011 * (t096 + t001 * t149 + dy1 * dy2 * t150)
+                * (t163 * t167 + t162 * t169 + t168 * t170 + t166 * t171 + t165 * t173
+                    + t172 * t174);
+        let t176 = t108 + t124;
+        let t177 = (((t112 * t116 + t107 * t124) + (t112 * t113 + t107 * t115))
+            + ((t027 * t127 + t026 * t127) + (t085 * t109 + t107 * t126)))
+            + (((t113 * t128 + t116 * t128)
+                + (t058 * t106 * t133 - 1.291950354051645e-9 * t109 * t114))
+                + ((t060 * t106 * t134 - 9.353702718681712e-7 * t109 * t125)
+                    + ((t107 * t108 + t076 * t109) + (t027 * t111 + t026 * t111))));
+        let t178 = dx2 * t159 - t011 * (t001 * t151 + dy1 * dy2 * t152 + t176)
             + 0.007820000000000002
-                * ((t051 + t011 * t060) * t169 + (t056 + t011 * t062) * t176) + t181;
-        let t183 = t005
-            * (t097 + 1.291950354051645e-9 * t127 + 9.353702718681712e-7 * t139)
-            + t009 * (t096 + t133 + t148);
-        let t184 = (((t029 * t124 + t014 * t133)
-            + (3.0075805076538734e-6 * t010 * t045 * t135
-                - 6.877771555757605e-9 * t059 * t134))
-            + ((8.580283370665456e-6 * t030 * t146 + t018 * t147)
-                + (t022 * t147 + t029 * t144)))
-            + (((t014 * t148 - 1.3342522284442432e-6 * t061 * t134)
-                + ((t014 * t075 + t078 * t079)
-                    + (t078 * t080 - 1.1571898469225607e-7 * t039 * t073)))
-                + (((t014 * t084 - 6.015161015307747e-6 * t044 * t082)
+                * ((t050 + t011 * t059) * t167 + (t055 + t011 * t061) * t171) + t177;
+        let t179 = t132 - t009 * (t115 + t126 + t176);
+        let t180 = t004 * t007 * t136 + t018 * t136 - t132
+            - t009
+                * (t095 + t119 + t131
+                    + t006
+                        * (1.375554311151521e-8 * t058 + 2.6685044568884863e-6 * t060));
+        let t181 = (((8.580283370665456e-6 * t029 * t129 + t018 * t130)
+            + (t014 * t119 - 6.877771555757605e-9 * t058 * t120))
+            + ((t022 * t130 + t028 * t127)
+                + (t014 * t131 - 1.3342522284442432e-6 * t060 * t120)))
+            + ((((t014 * t075 + t078 * t079)
+                + (t078 * t080 - 1.1571898469225607e-7 * t038 * t073))
+                + (5.7859492346128036e-8 * t100 * t149
+                    + 3.0075805076538734e-6 * t121 * t150))
+                + (((t014 * t084 - 6.015161015307747e-6 * t043 * t082)
                     + (t079 * t087 + t080 * t087))
-                    + ((6.160366293345459e-7 * t030 * t131 + t018 * t132)
-                        + (5.7859492346128036e-8 * t010 * t040 * t110 + t022 * t132))));
-        let t185 = dy1 * (dx2 * t109 + t012 * (dx1 * t154 + t007 * t155))
-            + dx1 * t007 * t012 * t156
-            + dy2 * (t159 + dx2 * (t000 * t151 + t007 * t021 * t152 + t001 * t183))
-            + t184;
-        let t186 = dx1 * (dy2 * t109 + t011 * (dy1 * t154 + t007 * t156))
-            + dy1 * t007 * t011 * t155 + t184
-            + dx2 * (t160 + dy2 * (t001 * t151 + t007 * t020 * t152 + t000 * t183));
-        let t187 = dy2 * t160 + t181 + t012 * (t096 + t000 * t149 + dx1 * dx2 * t150)
+                    + ((6.160366293345459e-7 * t029 * t117 + t018 * t118)
+                        + (t022 * t118 + t028 * t111))));
+        let t182 = dy2 * (t159 + dx2 * (t000 * t135 - t007 * t021 * t153 + t001 * t179))
+            - dx1 * t007 * t012 * t155
+            + dy1 * (dx2 * t099 + t012 * (dx1 * t180 - t007 * t154)) + t181;
+        let t183 = t181 - dy1 * t007 * t011 * t154
+            + dx2 * (t160 + dy2 * (t001 * t135 - t007 * t020 * t153 + t000 * t179))
+            + dx1 * (dy2 * t099 + t011 * (dy1 * t180 - t007 * t155));
+        let t184 = dy2 * t160 + t177 - t012 * (t000 * t151 + dx1 * dx2 * t152 + t176)
             + 0.007820000000000002
-                * ((t051 + t012 * t060) * t173 + (t056 + t012 * t062) * t178);
+                * ((t050 + t012 * t059) * t169 + (t055 + t012 * t061) * t173);
         // outputs
         [
             [
-                t092 + t021 * t095 + t000 * t105
+                t092 + t021 * t094 - t000 * t146
                     + 0.007820000000000002
-                        * (t163 * t163 + t166 * t166 + t169 * t169 + t171 * t171
-                            + t176 * t176 + t177 * t177),
-                t180,
+                        * (t162 * t162 + t165 * t165 + t167 * t167 + t168 * t168
+                            + t171 * t171 + t172 * t172),
+                t175,
+                t178,
                 t182,
-                t185,
             ],
             [
-                t180,
-                t092 + t020 * t095 + t001 * t105
+                t175,
+                t092 + t020 * t094 - t001 * t146
                     + 0.007820000000000002
-                        * (t164 * t164 + t167 * t167 + t173 * t173 + t175 * t175
-                            + t178 * t178 + t179 * t179),
-                t186,
-                t187,
+                        * (t163 * t163 + t166 * t166 + t169 * t169 + t170 * t170
+                            + t173 * t173 + t174 * t174),
+                t183,
+                t184,
             ],
-            [t182, t186, t093 + t011 * t094 + dx2 * dx2 * dx2 * dx2 * t098, t157],
-            [t185, t187, t157, t093 + t012 * t094 + dy2 * dy2 * dy2 * dy2 * t098],
+            [t178, t183, t093 + dx2 * dx2 * dx2 * dx2 * t096 - t011 * t156, t157],
+            [t182, t184, t157, t093 + dy2 * dy2 * dy2 * dy2 * t096 - t012 * t156],
         ]
     }
     /// Gravity vector `G(q) = dV/dq`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 264).
+    /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 258).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
@@ -844,11 +825,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (908 ops for this part; the Lagrangian terms would take 3559).
+    /// Computed by symbolic recursive Newton-Euler passes (907 ops for this part; the Lagrangian terms would take 3512).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 908 (288 add, 590 mul, 0 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 907 (287 add, 590 mul, 0 div, 0 trig, 2 sqrt, 28 special).
     ///
     /// # Arguments
     ///
@@ -920,18 +901,19 @@ pub mod f64 {
             - s2_t09 * s2_t10;
         let s2_t28 = s2_t21 + s2_t23;
         let s2_t29 = s2_t20 - s2_t21;
+        let s2_t30 = s2_t25 + s2_t26;
         let cq_sec1_dwx = dx1 * s2_t24 - s2_t02 * s2_t13 - s2_t13 + s2_t18 * s2_t27
             + s1_t0 * (dy1 * s2_t25 + s0_t01 * s2_t13) + dx1 * dx1 * dx1 * s2_t28
-            + s2_t10 * (s2_t03 + s2_t06) + s2_t12 * (s2_t07 - s2_t01) + s2_t08 * s2_t14
-            + s2_t17 * s2_t29;
+            + s2_t10 * (s2_t03 + s2_t06) + s2_t08 * s2_t14 + s2_t17 * s2_t29
+            - s2_t12 * (s2_t01 - s2_t07);
         let cq_sec1_dwy = s2_t03 * s2_t12 - s2_t01 * s2_t11 - s2_t14 + s2_t17 * s2_t27
             + dy1 * dy1 * dy1 * s2_t29 + s2_t06 * (s2_t12 + s2_t15)
             + s2_t07 * (s2_t11 + s2_t26) + s2_t08 * s2_t13
             + (s0_t00 * s1_t0 - s2_t04) * s2_t14 + s2_t18 * s2_t28;
         let cq_sec1_dwz = s2_t15 + s2_t16 + s2_t02 * s2_t15 + s2_t04 * s2_t16
             + s0_t00 * (s2_t20 + s2_t24) + s0_t01 * (s2_t23 + s0_t07 * s2_t15)
-            + s1_t2 * (s2_t10 * s2_t22 + s2_t11 * s2_t19) + s1_t3 * (-s2_t26 - s2_t25)
-            + s1_t0 * s1_t2 * (s2_t25 + s2_t26);
+            + s1_t2 * (s2_t10 * s2_t22 + s2_t11 * s2_t19) + s1_t0 * s1_t2 * s2_t30
+            - s1_t3 * s2_t30;
         let s3_t00 = sphj2(0.5 * s0_t02);
         let s3_t01 = s2_t00 * s2_t00;
         let s3_t02 = 0.0039375 * s3_t01;
@@ -945,9 +927,9 @@ pub mod f64 {
         let s3_t10 = dx1 * dx1 * dx1 * s2_t10 + s2_t11 * s2_t17;
         let s3_t11 = s2_t10 * s2_t18 + dy1 * dy1 * dy1 * s2_t11;
         let cq_sec1_ux = s3_t06 * s3_t07 + s2_t18 * s3_t09 + s3_t02 * s3_t10
-            + s3_t04 * s3_t10 + s3_t05 * (-0.04725 * s2_t10 - 0.01575 * s2_t11);
+            + s3_t04 * s3_t10 - s3_t05 * (0.04725 * s2_t10 + 0.01575 * s2_t11);
         let cq_sec1_uy = s3_t05 * s3_t07 + s2_t17 * s3_t09 + s3_t02 * s3_t11
-            + s3_t04 * s3_t11 + s3_t06 * (-0.01575 * s2_t10 - 0.04725 * s2_t11);
+            + s3_t04 * s3_t11 - s3_t06 * (0.01575 * s2_t10 + 0.04725 * s2_t11);
         let cq_sec1_uz = 0.126 * dx1 * dy1 * s2_t09 * s2_t12
             + -0.063 * s1_t1 * (s2_t10 + s2_t11)
             + 0.063 * s2_t09 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
@@ -975,10 +957,10 @@ pub mod f64 {
         let s5_t15 = 3.5069063871844854e-7 * s5_t05 + 3.5069063871844854e-7 * s5_t09;
         let cq_base_m1_ux = s5_t11 * s5_t12 + s2_t18 * s5_t14
             + dx1 * dx1 * dx1 * s2_t10 * s5_t15 + s2_t11 * s2_t17 * s5_t15
-            + s5_t10 * (-9.423326026339424e-5 * s2_t10 - 3.1411086754464745e-5 * s2_t11);
+            - s5_t10 * (9.423326026339424e-5 * s2_t10 + 3.1411086754464745e-5 * s2_t11);
         let cq_base_m1_uy = s5_t10 * s5_t12 + s2_t17 * s5_t14 + s2_t10 * s2_t18 * s5_t15
             + dy1 * dy1 * dy1 * s2_t11 * s5_t15
-            + s5_t11 * (-3.1411086754464745e-5 * s2_t10 - 9.423326026339424e-5 * s2_t11);
+            - s5_t11 * (3.1411086754464745e-5 * s2_t10 + 9.423326026339424e-5 * s2_t11);
         let cq_base_m1_uz = 5.310354944494335e-5 * dx1 * dy1 * s5_t07 * s2_t12
             + -0.0005945554337723238 * s5_t04 * (s2_t10 + s2_t11)
             + 2.6551774722471675e-5 * s5_t07 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
@@ -1000,10 +982,10 @@ pub mod f64 {
         let s6_t15 = 0.0009475659760279481 * s6_t05 + 0.0009475659760279481 * s6_t09;
         let cq_base_m2_ux = s6_t11 * s6_t12 + s2_t18 * s6_t14
             + dx1 * dx1 * dx1 * s2_t10 * s6_t15 + s2_t11 * s2_t17 * s6_t15
-            + s6_t10 * (-0.018280766739736602 * s2_t10 - 0.006093588913245534 * s2_t11);
+            - s6_t10 * (0.018280766739736602 * s2_t10 + 0.006093588913245534 * s2_t11);
         let cq_base_m2_uy = s6_t10 * s6_t12 + s2_t17 * s6_t14 + s2_t10 * s2_t18 * s6_t15
             + dy1 * dy1 * dy1 * s2_t11 * s6_t15
-            + s6_t11 * (-0.006093588913245534 * s2_t10 - 0.018280766739736602 * s2_t11);
+            - s6_t11 * (0.006093588913245534 * s2_t10 + 0.018280766739736602 * s2_t11);
         let cq_base_m2_uz = 0.03844689645055506 * dx1 * dy1 * s6_t07 * s2_t12
             + -0.030905444566227677 * s6_t04 * (s2_t10 + s2_t11)
             + 0.01922344822527753 * s6_t07 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
@@ -1075,10 +1057,10 @@ pub mod f64 {
             + cq_sec1_dwy * s7_t38 + s7_t11 * cq_sec1_wz * s7_t39
             + s7_t13 * (s7_t21 + s7_t23)
             + -0.0005284937189087325 * s7_t10 * (s7_t18 + s7_t20)
-            + 0.002500859129357146 * (s7_t19 * cq_sec1_wx - s7_t17 * cq_sec1_wy)
             + 2.3601577531085946e-5 * s7_t16 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
             + 0.001250429564678573 * s7_t12 * (cq_sec1_dwx + s7_t41)
-            + cq_sec1_wx * s7_t32 * s7_t47 + cq_sec1_wy * s7_t43 * s7_t49;
+            + cq_sec1_wx * s7_t32 * s7_t47 + cq_sec1_wy * s7_t43 * s7_t49
+            - 0.002500859129357146 * (s7_t17 * cq_sec1_wy - s7_t19 * cq_sec1_wx);
         let s8_t00 = 0.788675134594813 * s7_t02;
         let s8_t01 = 0.3943375672974065 * s7_t02;
         let s8_t02 = sphj0(s8_t01);
@@ -1127,10 +1109,10 @@ pub mod f64 {
             + cq_sec1_dwy * s8_t22 + s8_t08 * cq_sec1_wz * s8_t23
             + s8_t10 * (s7_t21 + s7_t23)
             + -0.027471506281091275 * s8_t07 * (s7_t18 + s7_t20)
-            + 0.03483247420397619 * (s8_t15 * cq_sec1_wx - s8_t14 * cq_sec1_wy)
             + 0.01708750953358003 * s8_t13 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
             + 0.017416237101988096 * s8_t09 * (cq_sec1_dwx + s7_t41)
-            + cq_sec1_wx * s8_t20 * s7_t47 + cq_sec1_wy * s8_t26 * s7_t49;
+            + cq_sec1_wx * s8_t20 * s7_t47 + cq_sec1_wy * s8_t26 * s7_t49
+            - 0.03483247420397619 * (s8_t14 * cq_sec1_wy - s8_t15 * cq_sec1_wx);
         let cq_sec1_m2_fbx = 0.007820000000000002 * cq_sec1_m2_ux;
         let cq_sec1_m2_fby = 0.007820000000000002 * cq_sec1_m2_uy;
         let cq_sec1_m2_fbz = 0.007820000000000002 * cq_sec1_m2_uz;
@@ -1219,11 +1201,11 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (4199 ops for this part; the Lagrangian terms would take 4757).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (4121 ops for this part; the Lagrangian terms would take 4631).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 4199 (1475 add, 2694 mul, 0 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 4121 (1447 add, 2644 mul, 0 div, 0 trig, 2 sqrt, 28 special).
     ///
     /// # Arguments
     ///
@@ -1327,512 +1309,494 @@ pub mod f64 {
         let s0_t089 = dx1 * s0_t001;
         let s0_t090 = s0_t010 * s0_t011;
         let s0_t091 = dy1 * s0_t000;
-        let s0_t092 = s0_t000 * s0_t022;
-        let s0_t093 = s0_t032 * s0_t049 * s0_t049;
-        let s0_t094 = s0_t049 * s0_t051;
-        let s0_t095 = s0_t036 * s0_t053 * s0_t053;
-        let s0_t096 = s0_t053 * s0_t055;
-        let s0_t097 = s0_t006 * s0_t022;
-        let s0_t098 = -0.01575 * s0_t097;
-        let s0_t099 = s0_t040 * s0_t059;
-        let s0_t100 = s0_t016 * s0_t082;
-        let s0_t101 = 3.4388857778788026e-9 * s0_t100;
-        let s0_t102 = s0_t041 * s0_t100;
-        let s0_t103 = s0_t057 * s0_t039 * s0_t039 * s0_t039;
-        let s0_t104 = -1.5400915733363648e-7 * s0_t040;
-        let s0_t105 = s0_t046 * s0_t067;
-        let s0_t106 = s0_t016 * s0_t084;
-        let s0_t107 = s0_t047 * s0_t106;
-        let s0_t108 = s0_t065 * s0_t045 * s0_t045 * s0_t045;
-        let s0_t109 = 6.671261142221216e-7 * s0_t106;
-        let s0_t110 = -2.145070842666364e-6 * s0_t046;
-        let s0_t111 = s0_t010 + s0_t027 * s0_t087;
-        let s0_t112 = s0_t042 + s0_t111;
-        let s0_t113 = s0_t048 + s0_t111;
-        let s0_t114 = 2.6036771555757624e-7 * s0_t059 + 1.3534112284442431e-5 * s0_t067;
-        let s0_t115 = s0_t041
-            * (0.01183419246269048 * s0_t011 - 0.00591709623134524 * s0_t005);
-        let s0_t116 = 0.0006252147823392865 * s0_t005;
-        let s0_t117 = s0_t116 - 0.001250429564678573 * s0_t011;
-        let s0_t118 = -0.0006252147823392865 * s0_t005;
-        let s0_t119 = 0.001250429564678573 * s0_t011;
-        let s0_t120 = s0_t118 + s0_t119;
-        let s0_t121 = s0_t047
-            * (0.044165807537309525 * s0_t011 - 0.022082903768654762 * s0_t005);
-        let s0_t122 = 0.008708118550994048 * s0_t005;
-        let s0_t123 = s0_t122 - 0.017416237101988096 * s0_t011;
-        let s0_t124 = -0.008708118550994048 * s0_t005;
-        let s0_t125 = 0.017416237101988096 * s0_t011;
-        let s0_t126 = s0_t124 + s0_t125;
-        let s0_t127 = -1.3018385777878812e-7 * s0_t059 - 6.767056142221216e-6 * s0_t067;
-        let s0_t128 = s0_t018 + s0_t022;
-        let s0_t129 = s0_t041 * s0_t082;
-        let s0_t130 = s0_t047 * s0_t084;
-        let s0_t131 = s0_t004 * s0_t073;
-        let s0_t132 = dy1 * s0_t022;
-        let s0_t133 = s0_t019 * s0_t086;
-        let s0_t134 = s0_t062 * s0_t073;
-        let s0_t135 = -0.00196875 * s0_t134;
-        let s0_t136 = s0_t086 * s0_t089;
-        let s0_t137 = s0_t001 * s0_t017;
-        let s0_t138 = s0_t074 * s0_t091;
-        let s0_t139 = s0_t091 * s0_t131;
-        let s0_t140 = s0_t086 * s0_t091;
-        let s0_t141 = 0.007875 * s0_t133;
-        let s0_t142 = s0_t000 * s0_t019;
-        let s0_t143 = s0_t006 * s0_t012;
-        let s0_t144 = s0_t076 * s0_t091;
-        let s0_t145 = s0_t072 * s0_t091;
-        let s0_t146 = s0_t006 * s0_t145;
-        let s0_t147 = dx1 * s0_t020;
-        let s0_t148 = s0_t031 * s0_t049 * s0_t049 * s0_t049;
-        let s0_t149 = s0_t035 * s0_t053 * s0_t053 * s0_t053;
-        let s0_t150 = 0.00591709623134524 * s0_t041;
-        let s0_t151 = s0_t022 * s0_t091;
-        let s0_t152 = 0.022082903768654762 * s0_t047;
-        let s0_t153 = s0_t016 * s0_t099;
-        let s0_t154 = 1.375554311151521e-8 * s0_t100;
-        let s0_t155 = -8.597214444697006e-10 * s0_t100;
-        let s0_t156 = s0_t016 * s0_t105;
-        let s0_t157 = 2.6685044568884863e-6 * s0_t106;
-        let s0_t158 = -1.667815285555304e-7 * s0_t106;
-        let s0_t159 = -6.160366293345459e-7 * s0_t040;
-        let s0_t160 = -1.925114466670456e-8 * s0_t040;
-        let s0_t161 = s0_t040 * s0_t041;
-        let s0_t162 = 3.850228933340912e-8 * s0_t040;
-        let s0_t163 = s0_t046 * s0_t047;
-        let s0_t164 = -8.580283370665456e-6 * s0_t046;
-        let s0_t165 = -2.681338553332955e-7 * s0_t046;
-        let s0_t166 = 5.36267710666591e-7 * s0_t046;
-        let s0_t167 = -5.16780141620658e-9 * s0_t099 - 3.741481087472685e-6 * s0_t105;
-        let s0_t168 = -1.6272982222348515e-8 * s0_t059 - 8.45882017777652e-7 * s0_t067;
-        let s0_t169 = s0_t073 * s0_t168;
-        let s0_t170 = -2.6036771555757624e-7 * s0_t059;
-        let s0_t171 = s0_t072
-            * (1.3018385777878812e-7 * s0_t059 + 6.767056142221216e-6 * s0_t067);
-        let s0_t172 = s0_t006 * s0_t072;
-        let s0_t173 = s0_t076 + s0_t172;
-        let s0_t174 = s0_t004 * s0_t009
-            * (-3.0567873581144906e-9 * s0_t064 - 5.930009904196636e-7 * s0_t071);
-        let s0_t175 = s0_t005 * s0_t074;
-        let s0_t176 = -0.00590625 * s0_t175;
-        let s0_t177 = s0_t078 * s0_t032 * s0_t049;
-        let s0_t178 = s0_t080 * s0_t036 * s0_t053;
-        let s0_t179 = -5.775343400011368e-8 * s0_t040;
-        let s0_t180 = -8.044015659998865e-7 * s0_t046;
-        let s0_t181 = 0.00295854811567262 * s0_t022 - 0.01183419246269048 * s0_t072;
-        let s0_t182 = s0_t000
-            * (0.00031260739116964324 * s0_t022 - 0.001250429564678573 * s0_t072);
-        let s0_t183 = 0.001250429564678573 * s0_t072 - 0.00031260739116964324 * s0_t022;
-        let s0_t184 = 0.011041451884327381 * s0_t022 - 0.044165807537309525 * s0_t072;
-        let s0_t185 = s0_t000
-            * (0.004354059275497024 * s0_t022 - 0.017416237101988096 * s0_t072);
-        let s0_t186 = 0.017416237101988096 * s0_t072 - 0.004354059275497024 * s0_t022;
-        let s0_t187 = 4.920656940090408e-13 * (-s0_t148 - s0_t177)
-            + 2.57928043090556e-7 * (-s0_t149 - s0_t178);
-        let s0_t188 = 1.291950354051645e-9 * s0_t099 + 9.353702718681712e-7 * s0_t105;
-        let s0_t189 = s0_t004 * s0_t009 * s0_t188 + s0_t072 * s0_t167;
-        let s0_t190 = s0_t004 * s0_t009
-            * (6.825530867003693e-11 * s0_t103 + 1.8442581876540416e-7 * s0_t108);
-        let s0_t191 = -s0_t074 - s0_t131;
-        let s0_t192 = s0_t074
+        let s0_t092 = s0_t018 + s0_t022;
+        let s0_t093 = s0_t000 * s0_t022;
+        let s0_t094 = s0_t032 * s0_t049 * s0_t049;
+        let s0_t095 = s0_t049 * s0_t051;
+        let s0_t096 = s0_t036 * s0_t053 * s0_t053;
+        let s0_t097 = s0_t053 * s0_t055;
+        let s0_t098 = s0_t006 * s0_t022;
+        let s0_t099 = -0.01575 * s0_t098;
+        let s0_t100 = s0_t040 * s0_t059;
+        let s0_t101 = 2.6036771555757624e-7 * s0_t059;
+        let s0_t102 = s0_t016 * s0_t082;
+        let s0_t103 = 3.4388857778788026e-9 * s0_t102;
+        let s0_t104 = s0_t041 * s0_t102;
+        let s0_t105 = s0_t057 * s0_t039 * s0_t039 * s0_t039;
+        let s0_t106 = -1.5400915733363648e-7 * s0_t040;
+        let s0_t107 = s0_t046 * s0_t067;
+        let s0_t108 = s0_t016 * s0_t084;
+        let s0_t109 = s0_t047 * s0_t108;
+        let s0_t110 = s0_t065 * s0_t045 * s0_t045 * s0_t045;
+        let s0_t111 = 6.671261142221216e-7 * s0_t108;
+        let s0_t112 = -2.145070842666364e-6 * s0_t046;
+        let s0_t113 = s0_t010 + s0_t027 * s0_t087;
+        let s0_t114 = s0_t042 + s0_t113;
+        let s0_t115 = s0_t048 + s0_t113;
+        let s0_t116 = 5.16780141620658e-9 * s0_t100 + 3.741481087472685e-6 * s0_t107;
+        let s0_t117 = s0_t101 + 1.3534112284442431e-5 * s0_t067;
+        let s0_t118 = 0.0006252147823392865 * s0_t005 - 0.001250429564678573 * s0_t011;
+        let s0_t119 = -0.0006252147823392865 * s0_t005;
+        let s0_t120 = 0.008708118550994048 * s0_t005 - 0.017416237101988096 * s0_t011;
+        let s0_t121 = -0.008708118550994048 * s0_t005;
+        let s0_t122 = s0_t041 * s0_t082;
+        let s0_t123 = s0_t047 * s0_t084;
+        let s0_t124 = 3.4388857778788026e-9 * s0_t082 + 6.671261142221216e-7 * s0_t084;
+        let s0_t125 = s0_t041
+            * (0.00591709623134524 * s0_t005 - 0.01183419246269048 * s0_t011);
+        let s0_t126 = s0_t047
+            * (0.022082903768654762 * s0_t005 - 0.044165807537309525 * s0_t011);
+        let s0_t127 = 1.3018385777878812e-7 * s0_t059 + 6.767056142221216e-6 * s0_t067;
+        let s0_t128 = s0_t004 * s0_t073;
+        let s0_t129 = dy1 * s0_t022;
+        let s0_t130 = s0_t019 * s0_t086;
+        let s0_t131 = s0_t062 * s0_t073;
+        let s0_t132 = -0.00196875 * s0_t131;
+        let s0_t133 = s0_t086 * s0_t089;
+        let s0_t134 = s0_t001 * s0_t017;
+        let s0_t135 = s0_t074 * s0_t091;
+        let s0_t136 = s0_t091 * s0_t128;
+        let s0_t137 = s0_t086 * s0_t091;
+        let s0_t138 = 0.007875 * s0_t130;
+        let s0_t139 = s0_t000 * s0_t019;
+        let s0_t140 = s0_t006 * s0_t012;
+        let s0_t141 = s0_t076 * s0_t091;
+        let s0_t142 = s0_t072 * s0_t091;
+        let s0_t143 = s0_t006 * s0_t142;
+        let s0_t144 = dx1 * s0_t020;
+        let s0_t145 = s0_t031 * s0_t049 * s0_t049 * s0_t049;
+        let s0_t146 = s0_t035 * s0_t053 * s0_t053 * s0_t053;
+        let s0_t147 = 0.00591709623134524 * s0_t041;
+        let s0_t148 = s0_t022 * s0_t091;
+        let s0_t149 = 0.022082903768654762 * s0_t047;
+        let s0_t150 = s0_t016 * s0_t100;
+        let s0_t151 = 1.375554311151521e-8 * s0_t102;
+        let s0_t152 = -8.597214444697006e-10 * s0_t102;
+        let s0_t153 = s0_t016 * s0_t107;
+        let s0_t154 = 2.6685044568884863e-6 * s0_t108;
+        let s0_t155 = -1.667815285555304e-7 * s0_t108;
+        let s0_t156 = -6.160366293345459e-7 * s0_t040;
+        let s0_t157 = -1.925114466670456e-8 * s0_t040;
+        let s0_t158 = s0_t040 * s0_t041;
+        let s0_t159 = 3.850228933340912e-8 * s0_t040;
+        let s0_t160 = s0_t046 * s0_t047;
+        let s0_t161 = -8.580283370665456e-6 * s0_t046;
+        let s0_t162 = -2.681338553332955e-7 * s0_t046;
+        let s0_t163 = 5.36267710666591e-7 * s0_t046;
+        let s0_t164 = s0_t072 * s0_t127;
+        let s0_t165 = s0_t006 * s0_t072;
+        let s0_t166 = s0_t076 + s0_t165;
+        let s0_t167 = 1.375554311151521e-8 * s0_t006 - 2.58390070810329e-9 * s0_t041;
+        let s0_t168 = 2.6685044568884863e-6 * s0_t006 - 1.8707405437363424e-6 * s0_t047;
+        let s0_t169 = s0_t005 * s0_t074;
+        let s0_t170 = -0.00590625 * s0_t169;
+        let s0_t171 = s0_t078 * s0_t032 * s0_t049;
+        let s0_t172 = s0_t080 * s0_t036 * s0_t053;
+        let s0_t173 = -5.775343400011368e-8 * s0_t040;
+        let s0_t174 = -8.044015659998865e-7 * s0_t046;
+        let s0_t175 = 0.00295854811567262 * s0_t022 - 0.01183419246269048 * s0_t072;
+        let s0_t176 = 0.00031260739116964324 * s0_t022 - 0.001250429564678573 * s0_t072;
+        let s0_t177 = 0.001250429564678573 * s0_t011 + s0_t000 * s0_t176;
+        let s0_t178 = 0.011041451884327381 * s0_t022 - 0.044165807537309525 * s0_t072;
+        let s0_t179 = 0.004354059275497024 * s0_t022 - 0.017416237101988096 * s0_t072;
+        let s0_t180 = 0.017416237101988096 * s0_t011 + s0_t000 * s0_t179;
+        let s0_t181 = s0_t040 * (s0_t119 + 0.00031260739116964324 * s0_t093);
+        let s0_t182 = s0_t046 * (s0_t121 + 0.004354059275497024 * s0_t093);
+        let s0_t183 = s0_t004 * s0_t009
+            * (1.291950354051645e-9 * s0_t100 + 9.353702718681712e-7 * s0_t107);
+        let s0_t184 = s0_t004 * s0_t009
+            * (6.825530867003693e-11 * s0_t105 + 1.8442581876540416e-7 * s0_t110);
+        let s0_t185 = s0_t074
             * (1.2895821667045509e-9 * s0_t082 + 2.501722928332956e-7 * s0_t084);
-        let s0_t193 = s0_t062 * s0_t073
+        let s0_t186 = s0_t062 * s0_t073
             * (4.298607222348503e-10 * s0_t082 + 8.33907642777652e-8 * s0_t084);
-        let s0_t194 = s0_t005 * s0_t192 + s0_t193;
-        let s0_t195 = s0_t021 * s0_t074;
-        let s0_t196 = 1.033560283241316e-8 * s0_t099 + 7.48296217494537e-6 * s0_t105;
-        let s0_t197 = s0_t135 * s0_t137 + s0_t137 * s0_t176;
-        let s0_t198 = s0_t188 - 6.459751770258225e-10 * s0_t129
-            - 4.676851359340856e-7 * s0_t130;
-        let s0_t199 = dx1 * s0_t132;
-        let s0_t200 = dx1 * s0_t012;
-        let s0_t201 = s0_t008 * s0_t195;
-        let s0_t202 = 0.0039375 * s0_t006;
-        let s0_t203 = s0_t131 * s0_t202;
-        let s0_t204 = 1.2895821667045509e-9 * s0_t100;
-        let s0_t205 = 2.501722928332956e-7 * s0_t106;
-        let s0_t206 = s0_t134 * s0_t142;
-        let s0_t207 = s0_t134 * s0_t137;
-        let s0_t208 = s0_t137 * s0_t175;
-        let s0_t209 = -1.9738342047756906e-9 * s0_t094 - 5.333299290795223e-6 * s0_t096;
-        let s0_t210 = s0_t006 * (s0_t074 * s0_t168 + s0_t004 * s0_t169)
-            + s0_t005 * s0_t171;
-        let s0_t211 = -0.01575 * s0_t001;
-        let s0_t212 = -0.0006252147823392865 * s0_t008 * s0_t061;
-        let s0_t213 = dx1 * s0_t008;
-        let s0_t214 = 0.063 * s0_t000;
-        let s0_t215 = -0.01575 * dx1;
-        let s0_t216 = 0.063 * dx1;
-        let s0_t217 = -0.008708118550994048 * s0_t008 * s0_t069;
-        let s0_t218 = 0.0039375 * s0_t017;
-        let s0_t219 = -0.063 * s0_t017;
-        let s0_t220 = s0_t021 * s0_t134;
-        let s0_t221 = dy1 * s0_t220;
-        let s0_t222 = s0_t142 * s0_t175;
-        let s0_t223 = s0_t074 * s0_t202;
-        let s0_t224 = -0.0315 * s0_t072;
-        let s0_t225 = s0_t005 * s0_t224;
-        let s0_t226 = 0.0039375 * s0_t089;
-        let s0_t227 = -0.063 * s0_t089;
-        let s0_t228 = -4.920656940090408e-13 * s0_t137;
-        let s0_t229 = -2.57928043090556e-7 * s0_t137;
-        let s0_t230 = 4.298607222348503e-10 * s0_t100;
-        let s0_t231 = 8.33907642777652e-8 * s0_t106;
-        let s0_t232 = s0_t019
-            * (s0_t000 * s0_t194
-                + s0_t009 * s0_t062
-                    * (-1.7194428889394013e-9 * s0_t082
-                        - 3.335630571110608e-7 * s0_t084))
-            + dy1
-                * (s0_t000
-                    * (s0_t039 * s0_t057
-                        * (1.375554311151521e-8 * s0_t076
-                            - 8.597214444697006e-10 * s0_t074
-                            + s0_t004
-                                * (6.459751770258225e-10 * s0_t009 * s0_t041
-                                    - 8.597214444697006e-10 * s0_t073)
-                            + s0_t072
-                                * (1.375554311151521e-8 * s0_t006
-                                    - 2.58390070810329e-9 * s0_t041)
-                            - 8.597214444697005e-9 * s0_t086)
-                        + s0_t045 * s0_t065
-                            * (2.6685044568884863e-6 * s0_t076
-                                - 1.667815285555304e-7 * s0_t074
-                                + s0_t004
-                                    * (4.676851359340856e-7 * s0_t009 * s0_t047
-                                        - 1.667815285555304e-7 * s0_t073)
-                                + s0_t072
-                                    * (2.6685044568884863e-6 * s0_t006
-                                        - 1.8707405437363424e-6 * s0_t047)
-                                - 1.667815285555304e-6 * s0_t086)
-                        + s0_t004 * s0_t009
-                            * (-1.291950354051645e-9 * s0_t099
-                                - 9.353702718681712e-7 * s0_t105)
-                        + s0_t072
-                            * (5.16780141620658e-9 * s0_t099
-                                + 3.741481087472685e-6 * s0_t105))
-                    + s0_t005
-                        * (2.58390070810329e-9 * s0_t099
-                            + 1.8707405437363424e-6 * s0_t105) + s0_t011 * s0_t167
-                    + s0_t039 * s0_t057
-                        * (3.4388857778788026e-9 * s0_t128
-                            + s0_t011
-                                * (2.58390070810329e-9 * s0_t041
-                                    - 1.375554311151521e-8 * s0_t006)
-                            + s0_t005
-                                * (1.2895821667045509e-9 * s0_t195
-                                    - 1.291950354051645e-9 * s0_t041)
-                            + 4.298607222348503e-10 * s0_t220)
-                    + s0_t045 * s0_t065
-                        * (6.671261142221216e-7 * s0_t128
-                            + s0_t011
-                                * (1.8707405437363424e-6 * s0_t047
-                                    - 2.6685044568884863e-6 * s0_t006)
-                            + s0_t005
-                                * (2.501722928332956e-7 * s0_t195
-                                    - 9.353702718681712e-7 * s0_t047)
-                            + 8.33907642777652e-8 * s0_t220));
-        let s0_t233 = s0_t019 * s0_t210
-            + dy1
-                * (s0_t059
-                    * (1.9527578666818218e-7 * s0_t097 - 2.6036771555757624e-7 * s0_t072
-                        - 1.3018385777878812e-7 * s0_t025)
-                    + s0_t067
-                        * (1.0150584213331824e-5 * s0_t097
-                            - 1.3534112284442431e-5 * s0_t072
-                            - 6.767056142221216e-6 * s0_t025));
-        let s0_t234 = s0_t167
-            + (2.58390070810329e-9 * s0_t129 + 1.8707405437363424e-6 * s0_t130);
-        let s0_t235 = s0_t072 * s0_t234;
-        let s0_t236 = 1.375554311151521e-8 * s0_t173 + 8.597214444697006e-10 * s0_t191;
-        let s0_t237 = 2.6685044568884863e-6 * s0_t173 + 1.667815285555304e-7 * s0_t191;
-        let s0_t238 = (2.2036970048440567e-11 * s0_t051 * s0_t078
+        let s0_t187 = s0_t005 * s0_t185 + s0_t186;
+        let s0_t188 = s0_t072 * s0_t116;
+        let s0_t189 = s0_t021 * s0_t074;
+        let s0_t190 = s0_t132 * s0_t134 + s0_t134 * s0_t170;
+        let s0_t191 = 1.6272982222348515e-8 * s0_t059 + 8.45882017777652e-7 * s0_t067;
+        let s0_t192 = s0_t073 * s0_t191;
+        let s0_t193 = s0_t074 + s0_t128;
+        let s0_t194 = s0_t004 * s0_t009
+            * (3.0567873581144906e-9 * s0_t064 + 5.930009904196636e-7 * s0_t071);
+        let s0_t195 = 4.920656940090408e-13 * (s0_t145 + s0_t171)
+            + 2.57928043090556e-7 * (s0_t146 + s0_t172);
+        let s0_t196 = s0_t183 - s0_t188;
+        let s0_t197 = 6.459751770258225e-10 * s0_t122 - 1.291950354051645e-9 * s0_t100
+            - 9.353702718681712e-7 * s0_t107 + 4.676851359340856e-7 * s0_t123;
+        let s0_t198 = dx1 * s0_t129;
+        let s0_t199 = dx1 * s0_t012;
+        let s0_t200 = s0_t008 * s0_t189;
+        let s0_t201 = 0.0039375 * s0_t006;
+        let s0_t202 = s0_t128 * s0_t201;
+        let s0_t203 = 1.2895821667045509e-9 * s0_t102;
+        let s0_t204 = 2.501722928332956e-7 * s0_t108;
+        let s0_t205 = s0_t131 * s0_t139;
+        let s0_t206 = s0_t131 * s0_t134;
+        let s0_t207 = s0_t134 * s0_t169;
+        let s0_t208 = -1.9738342047756906e-9 * s0_t095 - 5.333299290795223e-6 * s0_t097;
+        let s0_t209 = -0.01575 * s0_t001;
+        let s0_t210 = -0.0006252147823392865 * s0_t008 * s0_t061;
+        let s0_t211 = dx1 * s0_t008;
+        let s0_t212 = 0.063 * s0_t000;
+        let s0_t213 = -0.01575 * dx1;
+        let s0_t214 = 0.063 * dx1;
+        let s0_t215 = -0.008708118550994048 * s0_t008 * s0_t069;
+        let s0_t216 = 0.0039375 * s0_t017;
+        let s0_t217 = -0.063 * s0_t017;
+        let s0_t218 = s0_t021 * s0_t131;
+        let s0_t219 = dy1 * s0_t218;
+        let s0_t220 = s0_t139 * s0_t169;
+        let s0_t221 = s0_t074 * s0_t201;
+        let s0_t222 = -0.0315 * s0_t072;
+        let s0_t223 = s0_t005 * s0_t222;
+        let s0_t224 = 0.0039375 * s0_t089;
+        let s0_t225 = -0.063 * s0_t089;
+        let s0_t226 = -4.920656940090408e-13 * s0_t134;
+        let s0_t227 = -2.57928043090556e-7 * s0_t134;
+        let s0_t228 = 4.298607222348503e-10 * s0_t102;
+        let s0_t229 = 8.33907642777652e-8 * s0_t108;
+        let s0_t230 = (2.2036970048440567e-11 * s0_t051 * s0_t078
             - 7.051830415500981e-10 * s0_t050 * s0_t079)
             + (8.293393302174515e-7 * s0_t055 * s0_t080
                 - 2.6538858566958453e-5 * s0_t054 * s0_t081);
-        let s0_t239 = (s0_t011 * s0_t114
-            + s0_t000 * s0_t072 * (s0_t170 - 1.3534112284442431e-5 * s0_t067))
-            + (s0_t006
-                * (s0_t004
-                    * (s0_t021 * s0_t169
-                        + s0_t000 * (s0_t001 * s0_t169 + s0_t009 * s0_t114)
-                        + s0_t001 * s0_t009
-                            * (6.509192888939406e-8 * s0_t059
-                                + 3.383528071110608e-6 * s0_t067))
-                    + s0_t074 * (s0_t000 * s0_t001 * s0_t168 + s0_t021 * s0_t168)
-                    + s0_t005 * s0_t127)
-                + s0_t005
-                    * (s0_t021 * s0_t171
-                        + s0_t000
-                            * (s0_t001 * s0_t171
-                                + s0_t011 * (s0_t170 - 1.3534112284442433e-5 * s0_t067))
-                        + s0_t001 * s0_t011 * s0_t127));
-        let s0_t240 = (dx1 * s0_t141 + s0_t077 * s0_t215)
-            + ((s0_t024 * s0_t087 - 0.01575 * s0_t199) + s0_t143 * s0_t216);
-        let s0_t241 = s0_t240 + (s0_t063 * s0_t200 + s0_t150 * s0_t213);
-        let s0_t242 = 0.0006252147823392865 * s0_t008 * s0_t060 + s0_t241;
-        let s0_t243 = 0.0006252147823392865 * s0_t007 * s0_t061 + s0_t241;
-        let s0_t244 = s0_t240 + (s0_t070 * s0_t200 + s0_t152 * s0_t213);
-        let s0_t245 = 0.008708118550994048 * s0_t008 * s0_t068 + s0_t244;
-        let s0_t246 = 0.008708118550994048 * s0_t007 * s0_t069 + s0_t244;
-        let s0_t247 = (s0_t021 * s0_t087 - 0.01575 * s0_t000 * s0_t018)
-            + (s0_t028 * s0_t214 - 0.01575 * s0_t092);
-        let s0_t248 = s0_t112 + s0_t001 * s0_t115 + s0_t212 + s0_t247;
-        let s0_t249 = (s0_t017 * s0_t098 + s0_t089 * s0_t098)
+        let s0_t231 = (dx1 * s0_t138 + s0_t077 * s0_t213)
+            + ((s0_t024 * s0_t087 - 0.01575 * s0_t198) + s0_t140 * s0_t214);
+        let s0_t232 = s0_t231 + (s0_t063 * s0_t199 + s0_t147 * s0_t211);
+        let s0_t233 = 0.0006252147823392865 * s0_t008 * s0_t060 + s0_t232;
+        let s0_t234 = 0.0006252147823392865 * s0_t007 * s0_t061 + s0_t232;
+        let s0_t235 = s0_t231 + (s0_t070 * s0_t199 + s0_t149 * s0_t211);
+        let s0_t236 = 0.008708118550994048 * s0_t008 * s0_t068 + s0_t235;
+        let s0_t237 = 0.008708118550994048 * s0_t007 * s0_t069 + s0_t235;
+        let s0_t238 = (s0_t021 * s0_t087 - 0.01575 * s0_t000 * s0_t018)
+            + (s0_t028 * s0_t212 - 0.01575 * s0_t093);
+        let s0_t239 = (s0_t017 * s0_t099 + s0_t089 * s0_t099)
             + ((s0_t017 * s0_t090 + s0_t089 * s0_t090)
                 + (dx1 * s0_t023 + dx1 * s0_t088));
-        let s0_t250 = s0_t040
-            * (dx2 * (s0_t001 * s0_t117 - 0.001250429564678573)
-                + dx1 * dy1 * dy2 * s0_t120) + s0_t249;
-        let s0_t251 = (s0_t020 * s0_t087 + s0_t022 * s0_t211)
-            + (s0_t018 * s0_t211 + 0.063 * s0_t001 * s0_t028);
-        let s0_t252 = s0_t112 + s0_t000 * s0_t115
-            - 0.0006252147823392865 * s0_t007 * s0_t060 + s0_t251;
-        let s0_t253 = (0.0315 * s0_t006 * s0_t008 - 0.01575 * s0_t006 * s0_t151)
+        let s0_t240 = (s0_t020 * s0_t087 + s0_t022 * s0_t209)
+            + (s0_t018 * s0_t209 + 0.063 * s0_t001 * s0_t028);
+        let s0_t241 = (0.0315 * s0_t006 * s0_t008 - 0.01575 * s0_t006 * s0_t148)
             + ((s0_t090 * s0_t091 + s0_t019 * s0_t090)
-                + (s0_t019 * s0_t098 - 0.063 * s0_t012));
-        let s0_t254 = s0_t040
-            * (dy2 * (s0_t000 * s0_t117 - 0.001250429564678573)
-                + dx1 * dy1 * dx2 * s0_t120) + s0_t253;
-        let s0_t255 = s0_t113 + s0_t001 * s0_t121 + s0_t217 + s0_t247;
-        let s0_t256 = s0_t046
-            * (dx2 * (s0_t001 * s0_t123 - 0.017416237101988096)
-                + dx1 * dy1 * dy2 * s0_t126) + s0_t249;
-        let s0_t257 = s0_t113 + s0_t000 * s0_t121
-            - 0.008708118550994048 * s0_t007 * s0_t068 + s0_t251;
-        let s0_t258 = s0_t046
-            * (dy2 * (s0_t000 * s0_t123 - 0.017416237101988096)
-                + dx1 * dy1 * dx2 * s0_t126) + s0_t253;
-        let s0_t259 = ((-0.00196875 * s0_t221 - 0.00196875 * s0_t206)
-            + ((0.0039375 * s0_t138 - 0.01575 * s0_t132) - 0.00590625 * s0_t222))
-            + (((0.0039375 * s0_t139 - 0.01575 * s0_t077) + (s0_t141 + 0.063 * s0_t143))
-                + ((0.039375 * s0_t140 - 0.00590625 * s0_t201)
-                    + (-0.063 * s0_t144 - 0.063 * s0_t146)));
-        let s0_t260 = (s0_t008 * s0_t150 - 0.00295854811567262 * s0_t041 * s0_t151)
-            + ((s0_t012 * s0_t063 + s0_t042 * s0_t145) + s0_t259);
-        let s0_t261 = s0_t260 - 0.00031260739116964324 * s0_t060 * s0_t199;
-        let s0_t262 = (s0_t008 * s0_t152 - 0.011041451884327381 * s0_t047 * s0_t151)
-            + ((s0_t012 * s0_t070 + s0_t048 * s0_t145) + s0_t259);
-        let s0_t263 = s0_t262 - 0.004354059275497024 * s0_t068 * s0_t199;
-        let s0_t264 = ((s0_t172 * s0_t219 - 0.04725 * dx1 * s0_t022)
-            + (s0_t197 + 0.04725 * s0_t017 * s0_t086))
-            + (((s0_t075 * s0_t135 - 0.0315 * dx1 * s0_t018)
-                + (0.01575 * s0_t136 + s0_t075 * s0_t176))
-                + ((s0_t074 * s0_t218 + s0_t131 * s0_t218)
-                    + (0.126 * dx1 * s0_t028 + s0_t076 * s0_t219)));
-        let s0_t265 = dx1
-            * (s0_t001 * s0_t041 * s0_t181 + 0.00031260739116964324 * s0_t061 * s0_t132)
-            + s0_t264;
-        let s0_t266 = ((s0_t027 * s0_t225 - 0.063 * s0_t000 * s0_t097)
-            + ((s0_t023 + s0_t088) + s0_t025 * s0_t214))
-            + (((s0_t001 * s0_t098 + s0_t195 * s0_t202)
-                + (s0_t021 * s0_t203 + s0_t027 * s0_t203))
-                + ((s0_t072 * s0_t214 + s0_t027 * s0_t223)
-                    + (s0_t021 * s0_t225 + s0_t001 * s0_t090)));
-        let s0_t267 = s0_t040
-            * (dy1 * dy2 * (s0_t119 + s0_t182) + dx1 * dx2 * s0_t001 * s0_t183) + s0_t212
-            + s0_t266;
-        let s0_t268 = dx1
-            * (s0_t001 * s0_t047 * s0_t184 + 0.004354059275497024 * s0_t069 * s0_t132)
-            + s0_t264;
-        let s0_t269 = s0_t046
-            * (dy1 * dy2 * (s0_t125 + s0_t185) + dx1 * dx2 * s0_t001 * s0_t186) + s0_t217
-            + s0_t266;
-        let s0_t270 = (s0_t148 * s0_t228 + s0_t177 * s0_t228)
-            + (s0_t149 * s0_t229 + s0_t178 * s0_t229);
-        let s0_t271 = dy2 * s0_t040 * (s0_t116 - 0.00031260739116964324 * s0_t092)
-            + s0_t260;
-        let s0_t272 = ((s0_t147 * s0_t176 + s0_t022 * s0_t215)
-            + (s0_t074 * s0_t226 + s0_t131 * s0_t226))
-            + ((s0_t076 * s0_t227 + s0_t172 * s0_t227)
-                + (s0_t197 + (s0_t135 * s0_t147 + 0.0315 * s0_t136)));
-        let s0_t273 = s0_t041
-            * (dx1 * (0.02366838492538096 * s0_t011 - 0.01183419246269048 * s0_t005)
-                + s0_t017 * s0_t181)
-            + dx2 * s0_t040 * (s0_t118 + 0.00031260739116964324 * s0_t092) + s0_t272;
-        let s0_t274 = ((dy1 * s0_t072 * s0_t216 - 0.04725 * s0_t006 * s0_t199)
-            + (s0_t024 * s0_t223 + s0_t026 * s0_t223))
-            + ((s0_t008 * s0_t017 * s0_t224 + s0_t007 * s0_t019 * s0_t224)
-                + (0.0315 * s0_t011 * s0_t213
-                    + (s0_t024 * s0_t203 + s0_t026 * s0_t203)));
-        let s0_t275 = s0_t040
-            * (dy2
-                * (dx1
-                    * (0.001250429564678573 * s0_t005 - 0.002500859129357146 * s0_t011)
-                    + s0_t017 * s0_t183) + dy1 * dx2 * (s0_t120 + s0_t182)) + s0_t274;
-        let s0_t276 = dy2 * s0_t046 * (s0_t122 - 0.004354059275497024 * s0_t092)
-            + s0_t262;
-        let s0_t277 = s0_t047
-            * (dx1 * (0.08833161507461905 * s0_t011 - 0.044165807537309525 * s0_t005)
-                + s0_t017 * s0_t184)
-            + dx2 * s0_t046 * (s0_t124 + 0.004354059275497024 * s0_t092) + s0_t272;
-        let s0_t278 = s0_t046
-            * (dy2
-                * (dx1 * (0.017416237101988096 * s0_t005 - 0.03483247420397619 * s0_t011)
-                    + s0_t017 * s0_t186) + dy1 * dx2 * (s0_t126 + s0_t185)) + s0_t274;
-        let s0_t279 = ((((5.16780141620658e-9 * s0_t145 * s0_t153
-            - 5.16780141620658e-9 * s0_t012 * s0_t153)
-            + (2.58390070810329e-9 * s0_t008 * s0_t153
-                - 1.291950354051645e-9 * s0_t151 * s0_t153))
-            + ((-1.375554311151521e-8 * s0_t100 * s0_t143
-                - 1.7194428889394013e-9 * s0_t100 * s0_t133)
-                + (s0_t206 * s0_t230 + s0_t204 * s0_t222)))
-            + (((s0_t221 * s0_t230 + 2.58390070810329e-9 * s0_t012 * s0_t102)
-                + (3.741481087472685e-6 * s0_t145 * s0_t156
-                    - 3.741481087472685e-6 * s0_t012 * s0_t156))
-                + ((1.8707405437363424e-6 * s0_t008 * s0_t156
-                    - 9.353702718681712e-7 * s0_t151 * s0_t156)
-                    + (1.8707405437363424e-6 * s0_t012 * s0_t107
-                        - 2.6685044568884863e-6 * s0_t106 * s0_t143))))
-            + ((((s0_t206 * s0_t231 - 3.335630571110608e-7 * s0_t106 * s0_t133)
-                + (s0_t205 * s0_t222 + s0_t221 * s0_t231))
-                + ((-8.597214444697005e-9 * s0_t100 * s0_t140
-                    - 1.667815285555304e-6 * s0_t106 * s0_t140)
-                    + ((s0_t144 * s0_t154 + s0_t146 * s0_t154)
-                        + (s0_t077 * s0_t101 + s0_t101 * s0_t132))))
-                + ((((s0_t138 * s0_t155 + s0_t139 * s0_t155)
-                    + (s0_t144 * s0_t157 + s0_t146 * s0_t157))
-                    + ((s0_t138 * s0_t158 + s0_t139 * s0_t158)
-                        + (s0_t077 * s0_t109 + s0_t109 * s0_t132)))
-                    + (((s0_t201 * s0_t204 - 1.291950354051645e-9 * s0_t008 * s0_t102)
-                        + (6.459751770258225e-10 * s0_t102 * s0_t151
-                            - 2.58390070810329e-9 * s0_t102 * s0_t145))
-                        + ((4.676851359340856e-7 * s0_t107 * s0_t151
-                            - 9.353702718681712e-7 * s0_t008 * s0_t107)
-                            + (s0_t201 * s0_t205
-                                - 1.8707405437363424e-6 * s0_t107 * s0_t145)))));
-        let s0_t280 = ((((6.160366293345459e-7 * s0_t040 * s0_t143
-            + 7.700457866681824e-8 * s0_t040 * s0_t133)
-            + (s0_t160 * s0_t206 + s0_t179 * s0_t201))
-            + ((8.580283370665456e-6 * s0_t046 * s0_t143
-                + 1.072535421333182e-6 * s0_t046 * s0_t133)
-                + (s0_t165 * s0_t206 + s0_t180 * s0_t201)))
-            + (((3.8502289333409124e-7 * s0_t040 * s0_t140
-                + 5.36267710666591e-6 * s0_t046 * s0_t140)
-                + (s0_t179 * s0_t222 + s0_t160 * s0_t221))
-                + ((5.7859492346128036e-8 * s0_t008 * s0_t161
-                    - 2.8929746173064018e-8 * s0_t151 * s0_t161)
-                    + (1.1571898469225607e-7 * s0_t145 * s0_t161
-                        - 1.1571898469225607e-7 * s0_t012 * s0_t161))))
-            + ((((s0_t207 * s0_t230 + s0_t204 * s0_t208)
-                + (3.0075805076538734e-6 * s0_t008 * s0_t163
-                    - 1.5037902538269367e-6 * s0_t151 * s0_t163))
-                + ((6.015161015307747e-6 * s0_t145 * s0_t163
-                    - 6.015161015307747e-6 * s0_t012 * s0_t163)
-                    + (s0_t180 * s0_t222 + s0_t165 * s0_t221)))
-                + ((((s0_t144 * s0_t159 + s0_t146 * s0_t159)
-                    + (s0_t077 * s0_t104 + s0_t104 * s0_t132))
-                    + (s0_t207 * s0_t231 + s0_t205 * s0_t208))
-                    + (((s0_t077 * s0_t110 + s0_t110 * s0_t132)
-                        + (s0_t138 * s0_t166 + s0_t139 * s0_t166))
-                        + ((s0_t138 * s0_t162 + s0_t139 * s0_t162)
-                            + (s0_t144 * s0_t164 + s0_t146 * s0_t164)))));
+                + (s0_t019 * s0_t099 - 0.063 * s0_t012));
+        let s0_t242 = ((-0.00196875 * s0_t219 - 0.00196875 * s0_t205)
+            + ((0.0039375 * s0_t135 - 0.01575 * s0_t129) - 0.00590625 * s0_t220))
+            + (((0.0039375 * s0_t136 - 0.01575 * s0_t077) + (s0_t138 + 0.063 * s0_t140))
+                + ((0.039375 * s0_t137 - 0.00590625 * s0_t200)
+                    + (-0.063 * s0_t141 - 0.063 * s0_t143)));
+        let s0_t243 = (s0_t008 * s0_t147 - 0.00295854811567262 * s0_t041 * s0_t148)
+            + ((s0_t012 * s0_t063 + s0_t042 * s0_t142) + s0_t242);
+        let s0_t244 = s0_t243 - 0.00031260739116964324 * s0_t060 * s0_t198;
+        let s0_t245 = (s0_t008 * s0_t149 - 0.011041451884327381 * s0_t047 * s0_t148)
+            + ((s0_t012 * s0_t070 + s0_t048 * s0_t142) + s0_t242);
+        let s0_t246 = s0_t245 - 0.004354059275497024 * s0_t068 * s0_t198;
+        let s0_t247 = ((s0_t165 * s0_t217 - 0.04725 * dx1 * s0_t022)
+            + (s0_t190 + 0.04725 * s0_t017 * s0_t086))
+            + (((s0_t075 * s0_t132 - 0.0315 * dx1 * s0_t018)
+                + (0.01575 * s0_t133 + s0_t075 * s0_t170))
+                + ((s0_t074 * s0_t216 + s0_t128 * s0_t216)
+                    + (0.126 * dx1 * s0_t028 + s0_t076 * s0_t217)));
+        let s0_t248 = dx1
+            * (s0_t001 * s0_t041 * s0_t175 + 0.00031260739116964324 * s0_t061 * s0_t129)
+            + s0_t247;
+        let s0_t249 = ((s0_t027 * s0_t223 - 0.063 * s0_t000 * s0_t098)
+            + ((s0_t023 + s0_t088) + s0_t025 * s0_t212))
+            + (((s0_t001 * s0_t099 + s0_t189 * s0_t201)
+                + (s0_t021 * s0_t202 + s0_t027 * s0_t202))
+                + ((s0_t072 * s0_t212 + s0_t027 * s0_t221)
+                    + (s0_t021 * s0_t223 + s0_t001 * s0_t090)));
+        let s0_t250 = dx1
+            * (s0_t001 * s0_t047 * s0_t178 + 0.004354059275497024 * s0_t069 * s0_t129)
+            + s0_t247;
+        let s0_t251 = (s0_t145 * s0_t226 + s0_t171 * s0_t226)
+            + (s0_t146 * s0_t227 + s0_t172 * s0_t227);
+        let s0_t252 = ((s0_t144 * s0_t170 + s0_t022 * s0_t213)
+            + (s0_t074 * s0_t224 + s0_t128 * s0_t224))
+            + ((s0_t076 * s0_t225 + s0_t165 * s0_t225)
+                + (s0_t190 + (s0_t132 * s0_t144 + 0.0315 * s0_t133)));
+        let s0_t253 = ((dy1 * s0_t072 * s0_t214 - 0.04725 * s0_t006 * s0_t198)
+            + (s0_t024 * s0_t221 + s0_t026 * s0_t221))
+            + ((s0_t008 * s0_t017 * s0_t222 + s0_t007 * s0_t019 * s0_t222)
+                + (0.0315 * s0_t011 * s0_t211
+                    + (s0_t024 * s0_t202 + s0_t026 * s0_t202)));
+        let s0_t254 = ((((5.16780141620658e-9 * s0_t142 * s0_t150
+            - 5.16780141620658e-9 * s0_t012 * s0_t150)
+            + (2.58390070810329e-9 * s0_t008 * s0_t150
+                - 1.291950354051645e-9 * s0_t148 * s0_t150))
+            + ((-1.375554311151521e-8 * s0_t102 * s0_t140
+                - 1.7194428889394013e-9 * s0_t102 * s0_t130)
+                + (s0_t205 * s0_t228 + s0_t203 * s0_t220)))
+            + (((s0_t219 * s0_t228 + 2.58390070810329e-9 * s0_t012 * s0_t104)
+                + (3.741481087472685e-6 * s0_t142 * s0_t153
+                    - 3.741481087472685e-6 * s0_t012 * s0_t153))
+                + ((1.8707405437363424e-6 * s0_t008 * s0_t153
+                    - 9.353702718681712e-7 * s0_t148 * s0_t153)
+                    + (1.8707405437363424e-6 * s0_t012 * s0_t109
+                        - 2.6685044568884863e-6 * s0_t108 * s0_t140))))
+            + ((((s0_t205 * s0_t229 - 3.335630571110608e-7 * s0_t108 * s0_t130)
+                + (s0_t204 * s0_t220 + s0_t219 * s0_t229))
+                + ((-8.597214444697005e-9 * s0_t102 * s0_t137
+                    - 1.667815285555304e-6 * s0_t108 * s0_t137)
+                    + ((s0_t141 * s0_t151 + s0_t143 * s0_t151)
+                        + (s0_t077 * s0_t103 + s0_t103 * s0_t129))))
+                + ((((s0_t135 * s0_t152 + s0_t136 * s0_t152)
+                    + (s0_t141 * s0_t154 + s0_t143 * s0_t154))
+                    + ((s0_t135 * s0_t155 + s0_t136 * s0_t155)
+                        + (s0_t077 * s0_t111 + s0_t111 * s0_t129)))
+                    + (((s0_t200 * s0_t203 - 1.291950354051645e-9 * s0_t008 * s0_t104)
+                        + (6.459751770258225e-10 * s0_t104 * s0_t148
+                            - 2.58390070810329e-9 * s0_t104 * s0_t142))
+                        + ((4.676851359340856e-7 * s0_t109 * s0_t148
+                            - 9.353702718681712e-7 * s0_t008 * s0_t109)
+                            + (s0_t200 * s0_t204
+                                - 1.8707405437363424e-6 * s0_t109 * s0_t142)))));
+        let s0_t255 = ((((6.160366293345459e-7 * s0_t040 * s0_t140
+            + 7.700457866681824e-8 * s0_t040 * s0_t130)
+            + (s0_t157 * s0_t205 + s0_t173 * s0_t200))
+            + ((8.580283370665456e-6 * s0_t046 * s0_t140
+                + 1.072535421333182e-6 * s0_t046 * s0_t130)
+                + (s0_t162 * s0_t205 + s0_t174 * s0_t200)))
+            + (((3.8502289333409124e-7 * s0_t040 * s0_t137
+                + 5.36267710666591e-6 * s0_t046 * s0_t137)
+                + (s0_t173 * s0_t220 + s0_t157 * s0_t219))
+                + ((5.7859492346128036e-8 * s0_t008 * s0_t158
+                    - 2.8929746173064018e-8 * s0_t148 * s0_t158)
+                    + (1.1571898469225607e-7 * s0_t142 * s0_t158
+                        - 1.1571898469225607e-7 * s0_t012 * s0_t158))))
+            + ((((s0_t206 * s0_t228 + s0_t203 * s0_t207)
+                + (3.0075805076538734e-6 * s0_t008 * s0_t160
+                    - 1.5037902538269367e-6 * s0_t148 * s0_t160))
+                + ((6.015161015307747e-6 * s0_t142 * s0_t160
+                    - 6.015161015307747e-6 * s0_t012 * s0_t160)
+                    + (s0_t174 * s0_t220 + s0_t162 * s0_t219)))
+                + ((((s0_t141 * s0_t156 + s0_t143 * s0_t156)
+                    + (s0_t077 * s0_t106 + s0_t106 * s0_t129))
+                    + (s0_t206 * s0_t229 + s0_t204 * s0_t207))
+                    + (((s0_t077 * s0_t112 + s0_t112 * s0_t129)
+                        + (s0_t135 * s0_t163 + s0_t136 * s0_t163))
+                        + ((s0_t135 * s0_t159 + s0_t136 * s0_t159)
+                            + (s0_t141 * s0_t161 + s0_t143 * s0_t161)))));
+        let s0_t256 = s0_t006 * (s0_t074 * s0_t191 + s0_t004 * s0_t192)
+            - s0_t005 * s0_t164;
+        let s0_t257 = s0_t019
+            * (s0_t000 * s0_t187
+                - s0_t009 * s0_t062
+                    * (1.7194428889394013e-9 * s0_t082 + 3.335630571110608e-7 * s0_t084))
+            + dy1
+                * (s0_t005
+                    * (2.58390070810329e-9 * s0_t100 + 1.8707405437363424e-6 * s0_t107)
+                    - s0_t011 * s0_t116
+                    + s0_t000
+                        * (s0_t039 * s0_t057
+                            * (1.375554311151521e-8 * s0_t076
+                                - 8.597214444697006e-10 * s0_t074
+                                + s0_t004
+                                    * (6.459751770258225e-10 * s0_t009 * s0_t041
+                                        - 8.597214444697006e-10 * s0_t073) + s0_t072 * s0_t167
+                                - 8.597214444697005e-9 * s0_t086)
+                            + s0_t045 * s0_t065
+                                * (2.6685044568884863e-6 * s0_t076
+                                    - 1.667815285555304e-7 * s0_t074
+                                    + s0_t004
+                                        * (4.676851359340856e-7 * s0_t009 * s0_t047
+                                            - 1.667815285555304e-7 * s0_t073) + s0_t072 * s0_t168
+                                    - 1.667815285555304e-6 * s0_t086) + s0_t188 - s0_t183)
+                    + s0_t039 * s0_t057
+                        * (3.4388857778788026e-9 * s0_t092
+                            + s0_t005
+                                * (1.2895821667045509e-9 * s0_t189
+                                    - 1.291950354051645e-9 * s0_t041) - s0_t011 * s0_t167
+                            + 4.298607222348503e-10 * s0_t218)
+                    + s0_t045 * s0_t065
+                        * (6.671261142221216e-7 * s0_t092
+                            + s0_t005
+                                * (2.501722928332956e-7 * s0_t189
+                                    - 9.353702718681712e-7 * s0_t047) - s0_t011 * s0_t168
+                            + 8.33907642777652e-8 * s0_t218));
+        let s0_t258 = dy1
+            * (s0_t059
+                * (1.9527578666818218e-7 * s0_t098 - 2.6036771555757624e-7 * s0_t072
+                    - 1.3018385777878812e-7 * s0_t025)
+                + s0_t067
+                    * (1.0150584213331824e-5 * s0_t098 - 1.3534112284442431e-5 * s0_t072
+                        - 6.767056142221216e-6 * s0_t025)) - s0_t019 * s0_t256;
+        let s0_t259 = (2.58390070810329e-9 * s0_t122 - 5.16780141620658e-9 * s0_t100)
+            + (1.8707405437363424e-6 * s0_t123 - 3.741481087472685e-6 * s0_t107);
+        let s0_t260 = -s0_t072 * s0_t259;
+        let s0_t261 = 8.597214444697006e-10 * s0_t193 - 1.375554311151521e-8 * s0_t166;
+        let s0_t262 = 1.667815285555304e-7 * s0_t193 - 2.6685044568884863e-6 * s0_t166;
+        let s0_t263 = (s0_t000 * s0_t072 * s0_t117
+            + s0_t006
+                * (s0_t004
+                    * (s0_t000 * (s0_t001 * s0_t192 - s0_t009 * s0_t117)
+                        - s0_t001 * s0_t009
+                            * (6.509192888939406e-8 * s0_t059
+                                + 3.383528071110608e-6 * s0_t067) + s0_t021 * s0_t192)
+                    + s0_t074 * (s0_t000 * s0_t001 * s0_t191 + s0_t021 * s0_t191)
+                    + s0_t005 * s0_t127))
+            + (-s0_t005
+                * (s0_t021 * s0_t164
+                    + s0_t000
+                        * (s0_t001 * s0_t164
+                            - s0_t011 * (s0_t101 + 1.3534112284442433e-5 * s0_t067))
+                    - s0_t001 * s0_t011 * s0_t127) - s0_t011 * s0_t117);
+        let s0_t264 = s0_t114 - s0_t001 * s0_t125 + s0_t210 + s0_t238;
+        let s0_t265 = s0_t239
+            - s0_t040
+                * (dx1 * dy1 * dy2 * s0_t118
+                    - dx2 * (s0_t001 * s0_t118 - 0.001250429564678573));
+        let s0_t266 = s0_t114 - s0_t000 * s0_t125
+            - 0.0006252147823392865 * s0_t007 * s0_t060 + s0_t240;
+        let s0_t267 = s0_t241
+            - s0_t040
+                * (dx1 * dy1 * dx2 * s0_t118
+                    - dy2 * (s0_t000 * s0_t118 - 0.001250429564678573));
+        let s0_t268 = s0_t115 - s0_t001 * s0_t126 + s0_t215 + s0_t238;
+        let s0_t269 = s0_t239
+            - s0_t046
+                * (dx1 * dy1 * dy2 * s0_t120
+                    - dx2 * (s0_t001 * s0_t120 - 0.017416237101988096));
+        let s0_t270 = s0_t115 - s0_t000 * s0_t126
+            - 0.008708118550994048 * s0_t007 * s0_t068 + s0_t240;
+        let s0_t271 = s0_t241
+            - s0_t046
+                * (dx1 * dy1 * dx2 * s0_t120
+                    - dy2 * (s0_t000 * s0_t120 - 0.017416237101988096));
+        let s0_t272 = s0_t210
+            - s0_t040 * (dx1 * dx2 * s0_t001 * s0_t176 - dy1 * dy2 * s0_t177) + s0_t249;
+        let s0_t273 = s0_t215
+            - s0_t046 * (dx1 * dx2 * s0_t001 * s0_t179 - dy1 * dy2 * s0_t180) + s0_t249;
+        let s0_t274 = s0_t243 - dy2 * s0_t181;
+        let s0_t275 = dx2 * s0_t181
+            - s0_t041
+                * (dx1 * (0.01183419246269048 * s0_t005 - 0.02366838492538096 * s0_t011)
+                    - s0_t017 * s0_t175) + s0_t252;
+        let s0_t276 = s0_t253
+            + s0_t040
+                * (dy2
+                    * (dx1
+                        * (0.001250429564678573 * s0_t005
+                            - 0.002500859129357146 * s0_t011) - s0_t017 * s0_t176)
+                    + dy1 * dx2 * (s0_t119 + s0_t177));
+        let s0_t277 = s0_t245 - dy2 * s0_t182;
+        let s0_t278 = dx2 * s0_t182
+            - s0_t047
+                * (dx1 * (0.044165807537309525 * s0_t005 - 0.08833161507461905 * s0_t011)
+                    - s0_t017 * s0_t178) + s0_t252;
+        let s0_t279 = s0_t253
+            + s0_t046
+                * (dy2
+                    * (dx1
+                        * (0.017416237101988096 * s0_t005
+                            - 0.03483247420397619 * s0_t011) - s0_t017 * s0_t179)
+                    + dy1 * dx2 * (s0_t121 + s0_t180));
         let dd0_0_0 = dx1
             * (1.5790673638205524e-8 * s0_t052 + 4.26663943263618e-5 * s0_t056
-                - 5.921502614327071e-9 * s0_t094 - 1.599989787238567e-5 * s0_t096
+                - 5.921502614327071e-9 * s0_t095 - 1.599989787238567e-5 * s0_t097
                 + s0_t001
-                    * (4.4073940096881134e-11 * s0_t093
-                        + 1.6586786604349031e-6 * s0_t095)) + s0_t075 * s0_t187
+                    * (4.4073940096881134e-11 * s0_t094
+                        + 1.6586786604349031e-6 * s0_t096)) - s0_t075 * s0_t195
             + s0_t017
-                * (1.5425879033908396e-10 * s0_t093 + 5.8053753115221605e-6 * s0_t095
-                    + s0_t238)
+                * (1.5425879033908396e-10 * s0_t094 + 5.8053753115221605e-6 * s0_t096
+                    + s0_t230) + s0_t251
             + 0.015640000000000005
-                * (s0_t242 * s0_t261 + s0_t245 * s0_t263 + s0_t248 * s0_t265
-                    + s0_t250 * s0_t267 + s0_t255 * s0_t268 + s0_t256 * s0_t269)
-            + s0_t270;
-        let dd0_0_1 = s0_t019
-            * (2.2036970048440567e-11 * s0_t093 + 8.293393302174516e-7 * s0_t095
-                + s0_t000 * s0_t187)
-            + 0.007820000000000002
-                * (s0_t243 * s0_t265 + s0_t248 * s0_t271 + s0_t252 * s0_t261
-                    + s0_t242 * s0_t273 + s0_t254 * s0_t267 + s0_t250 * s0_t275
-                    + s0_t246 * s0_t268 + s0_t255 * s0_t276 + s0_t257 * s0_t263
-                    + s0_t245 * s0_t277 + s0_t258 * s0_t269 + s0_t256 * s0_t278)
+                * (s0_t233 * s0_t244 + s0_t236 * s0_t246 + s0_t248 * s0_t264
+                    + s0_t265 * s0_t272 + s0_t250 * s0_t268 + s0_t269 * s0_t273);
+        let dd0_0_1 = 0.007820000000000002
+            * (s0_t234 * s0_t248 + s0_t237 * s0_t250 + s0_t264 * s0_t274
+                + s0_t244 * s0_t266 + s0_t233 * s0_t275 + s0_t267 * s0_t272
+                + s0_t265 * s0_t276 + s0_t268 * s0_t277 + s0_t246 * s0_t270
+                + s0_t236 * s0_t278 + s0_t271 * s0_t273 + s0_t269 * s0_t279)
+            - s0_t019
+                * (s0_t000 * s0_t195 - 2.2036970048440567e-11 * s0_t094
+                    - 8.293393302174516e-7 * s0_t096)
             + dy1
                 * (7.895336819102762e-9 * s0_t052 + 2.13331971631809e-5 * s0_t056
-                    + s0_t209 + s0_t021 * s0_t187
+                    + s0_t208
                     + s0_t000
-                        * (1.322218202906434e-10 * s0_t093
-                            + 4.9760359813047085e-6 * s0_t095 + s0_t238));
-        let dd0_0_2 = dx1 * s0_t013 * (s0_t001 * s0_t189 + dy1 * dy2 * s0_t190)
-            + dx2 * s0_t239
+                        * (1.322218202906434e-10 * s0_t094
+                            + 4.9760359813047085e-6 * s0_t096 + s0_t230)
+                    - s0_t021 * s0_t195);
+        let dd0_0_2 = dx1 * s0_t013 * (dy1 * dy2 * s0_t184 + s0_t001 * s0_t196)
             + 0.007820000000000002
-                * ((s0_t058 + s0_t013 * s0_t083) * s0_t265
-                    + (s0_t066 + s0_t013 * s0_t085) * s0_t268) + s0_t279;
-        let dd0_0_3 = dx1 * dy1 * dx2 * s0_t174 + s0_t014 * s0_t232
-            + dy2
+                * ((s0_t058 + s0_t013 * s0_t083) * s0_t248
+                    + (s0_t066 + s0_t013 * s0_t085) * s0_t250) + s0_t254 - dx2 * s0_t263;
+        let dd0_0_3 = s0_t255 - dx1 * dy1 * dx2 * s0_t194 + s0_t014 * s0_t257
+            - dy2
                 * (dx2
-                    * (s0_t075 * s0_t194
-                        + dx1
-                            * (s0_t039 * s0_t057
+                    * (dx1
+                        * (s0_t001
+                            * (s0_t009 * (s0_t004 * s0_t197 + s0_t062 * s0_t124)
+                                + s0_t260)
+                            - s0_t039 * s0_t057
                                 * (6.877771555757605e-9 * s0_t018
                                     - 2.751108622303042e-8 * s0_t028
                                     + 1.0316657333636407e-8 * s0_t022)
-                                + s0_t045 * s0_t065
-                                    * (1.3342522284442432e-6 * s0_t018
-                                        - 5.337008913776973e-6 * s0_t028
-                                        + 2.0013783426663646e-6 * s0_t022)
-                                + s0_t001
-                                    * (s0_t009
-                                        * (s0_t062
-                                            * (-3.4388857778788026e-9 * s0_t082
-                                                - 6.671261142221216e-7 * s0_t084) + s0_t004 * s0_t198)
-                                        + s0_t235))
+                            - s0_t045 * s0_t065
+                                * (1.3342522284442432e-6 * s0_t018
+                                    - 5.337008913776973e-6 * s0_t028
+                                    + 2.0013783426663646e-6 * s0_t022)) - s0_t075 * s0_t187
                         + s0_t017
                             * (s0_t039 * s0_t057
-                                * (s0_t236 - 1.0316657333636407e-8 * s0_t086)
+                                * (1.0316657333636407e-8 * s0_t086 + s0_t261)
                                 + s0_t045 * s0_t065
-                                    * (s0_t237 - 2.0013783426663646e-6 * s0_t086))) + s0_t239)
-            + s0_t280;
-        let dd0_1_1 = s0_t270
+                                    * (2.0013783426663646e-6 * s0_t086 + s0_t262))) + s0_t263);
+        let dd0_1_1 = s0_t251
             + 0.015640000000000005
-                * (s0_t243 * s0_t271 + s0_t252 * s0_t273 + s0_t254 * s0_t275
-                    + s0_t246 * s0_t276 + s0_t257 * s0_t277 + s0_t258 * s0_t278)
+                * (s0_t234 * s0_t274 + s0_t266 * s0_t275 + s0_t267 * s0_t276
+                    + s0_t237 * s0_t277 + s0_t270 * s0_t278 + s0_t271 * s0_t279)
             + dx1
-                * (s0_t209 + s0_t020 * s0_t187
+                * (s0_t208
                     + s0_t001
-                        * (1.1018485024220284e-10 * s0_t093
-                            + 4.146696651087257e-6 * s0_t095 + s0_t238));
-        let dd0_1_2 = dy2
-            * (s0_t005
-                * (6.113574716228981e-9 * s0_t064 + 1.1860019808393272e-6 * s0_t071)
-                + s0_t000 * s0_t174) + s0_t013 * s0_t232 + s0_t280
+                        * (1.1018485024220284e-10 * s0_t094
+                            + 4.146696651087257e-6 * s0_t096 + s0_t230)
+                    - s0_t020 * s0_t195);
+        let dd0_1_2 = s0_t255
+            - dy2
+                * (s0_t000 * s0_t194
+                    - s0_t005
+                        * (6.113574716228981e-9 * s0_t064
+                            + 1.1860019808393272e-6 * s0_t071)) + s0_t013 * s0_t257
             + dx2
                 * (dx1
-                    * (s0_t233
-                        + dy2
-                            * (s0_t004 * s0_t009
-                                * (3.4388857778788026e-9 * s0_t082
-                                    + 6.671261142221216e-7 * s0_t084)
-                                + s0_t011
-                                    * (s0_t196 - 5.16780141620658e-9 * s0_t129
-                                        - 3.741481087472685e-6 * s0_t130) + s0_t020 * s0_t193
+                    * (s0_t258
+                        - dy2
+                            * (s0_t011
+                                * (5.16780141620658e-9 * s0_t122
+                                    - 1.033560283241316e-8 * s0_t100
+                                    - 7.48296217494537e-6 * s0_t107
+                                    + 3.741481087472685e-6 * s0_t123)
+                                - s0_t004 * s0_t009 * s0_t124 - s0_t020 * s0_t186
                                 + s0_t001
                                     * (s0_t039 * s0_t057
-                                        * (s0_t236 - 6.877771555757605e-9 * s0_t086)
+                                        * (6.877771555757605e-9 * s0_t086 + s0_t261)
                                         + s0_t045 * s0_t065
-                                            * (s0_t237 - 1.3342522284442432e-6 * s0_t086))
-                                + s0_t005 * (s0_t020 * s0_t192 + s0_t234)))
-                    + s0_t017
-                        * (dy1 * s0_t210
-                            + dy2 * (s0_t004 * s0_t009 * s0_t198 + s0_t235)));
-        let dd0_1_3 = s0_t014
-            * (dx1 * (s0_t005 * s0_t167 + s0_t011 * s0_t196)
-                + dx2
-                    * (s0_t005
-                        * (-1.3651061734007387e-10 * s0_t103
-                            - 3.688516375308083e-7 * s0_t108) + s0_t000 * s0_t190)
-                + s0_t017 * s0_t189) + dy2 * (dy1 * s0_t017 * s0_t210 + dx1 * s0_t233)
+                                            * (1.3342522284442432e-6 * s0_t086 + s0_t262))
+                                - s0_t005 * (s0_t020 * s0_t185 + s0_t259)))
+                    - s0_t017
+                        * (dy1 * s0_t256
+                            + dy2 * (s0_t004 * s0_t009 * s0_t197 + s0_t260)));
+        let dd0_1_3 = s0_t254
+            - s0_t014
+                * (dx1
+                    * (s0_t005 * s0_t116
+                        - s0_t011
+                            * (1.033560283241316e-8 * s0_t100
+                                + 7.48296217494537e-6 * s0_t107))
+                    - dx2
+                        * (s0_t000 * s0_t184
+                            - s0_t005
+                                * (1.3651061734007387e-10 * s0_t105
+                                    + 3.688516375308083e-7 * s0_t110)) - s0_t017 * s0_t196)
+            + dy2 * (dx1 * s0_t258 - dy1 * s0_t017 * s0_t256)
             + 0.007820000000000002
-                * ((s0_t058 + s0_t014 * s0_t083) * s0_t273
-                    + (s0_t066 + s0_t014 * s0_t085) * s0_t277) + s0_t279;
+                * ((s0_t058 + s0_t014 * s0_t083) * s0_t275
+                    + (s0_t066 + s0_t014 * s0_t085) * s0_t278);
         // dd1_: derivatives along dy1
         let s1_t00 = dx1 * dx2;
         let s1_t01 = dy1 * dy1 * dy1 * dy1 * dy1;
         let s1_t02 = s0_t001 * s0_t022;
         let s1_t03 = s0_t062
-            * (-1.7194428889394013e-9 * s0_t082 - 3.335630571110608e-7 * s0_t084);
+            * (1.7194428889394013e-9 * s0_t082 + 3.335630571110608e-7 * s0_t084);
         let s1_t04 = s0_t017 * s0_t086;
         let s1_t05 = 1.375554311151521e-8 * s0_t076;
         let s1_t06 = -8.597214444697006e-10 * s0_t074;
@@ -1857,334 +1821,318 @@ pub mod f64 {
         let s1_t25 = s0_t040 * s0_t089;
         let s1_t26 = dx1 * s0_t046;
         let s1_t27 = s0_t046 * s0_t089;
-        let s1_t28 = s0_t118 + s0_t119
-            + s0_t001
-                * (0.00031260739116964324 * s0_t022 - 0.001250429564678573 * s0_t072);
-        let s1_t29 = s0_t124 + s0_t125
-            + s0_t001
-                * (0.004354059275497024 * s0_t022 - 0.017416237101988096 * s0_t072);
-        let s1_t30 = s0_t020 * s0_t074;
-        let s1_t31 = 0.0039375 * s0_t019;
-        let s1_t32 = dy1 * s0_t017 * s0_t210;
-        let s1_t33 = -0.063 * s0_t019;
-        let s1_t34 = 0.063 * s0_t001;
-        let s1_t35 = -4.920656940090408e-13 * s0_t142;
-        let s1_t36 = -2.57928043090556e-7 * s0_t142;
-        let s1_t37 = s0_t082 * s1_t15;
-        let s1_t38 = 3.4388857778788026e-9 * s1_t37;
-        let s1_t39 = s0_t084 * s1_t15;
-        let s1_t40 = 6.671261142221216e-7 * s1_t39;
-        let s1_t41 = s0_t020 * s0_t134;
-        let s1_t42 = 4.298607222348503e-10 * s1_t41;
-        let s1_t43 = s0_t020 * s0_t175;
-        let s1_t44 = 8.33907642777652e-8 * s1_t41;
-        let s1_t45 = s0_t022 * s0_t041;
-        let s1_t46 = s0_t022 * s0_t047;
-        let s1_t47 = dy2 * s0_t132;
-        let s1_t48 = -6.160366293345459e-7 * s1_t25;
-        let s1_t49 = s0_t040 * s0_t137;
-        let s1_t50 = -1.5400915733363648e-7 * s1_t24;
-        let s1_t51 = 3.850228933340912e-8 * s1_t25;
-        let s1_t52 = -8.580283370665456e-6 * s1_t27;
-        let s1_t53 = s0_t046 * s0_t137;
-        let s1_t54 = -2.145070842666364e-6 * s1_t26;
-        let s1_t55 = 5.36267710666591e-7 * s1_t27;
-        let s1_t56 = s1_t00 * s0_t022;
-        let s1_t57 = s0_t005
-            * (2.58390070810329e-9 * s0_t099 + 1.8707405437363424e-6 * s0_t105)
-            + s0_t011 * s0_t167
+        let s1_t28 = s0_t040 * (s0_t119 + 0.00031260739116964324 * s1_t02);
+        let s1_t29 = s0_t119 + 0.001250429564678573 * s0_t011 + s0_t001 * s0_t176;
+        let s1_t30 = s0_t046 * (s0_t121 + 0.004354059275497024 * s1_t02);
+        let s1_t31 = s0_t121 + 0.017416237101988096 * s0_t011 + s0_t001 * s0_t179;
+        let s1_t32 = s0_t020 * s0_t074;
+        let s1_t33 = 0.0039375 * s0_t019;
+        let s1_t34 = -0.063 * s0_t019;
+        let s1_t35 = 0.063 * s0_t001;
+        let s1_t36 = -4.920656940090408e-13 * s0_t139;
+        let s1_t37 = -2.57928043090556e-7 * s0_t139;
+        let s1_t38 = s0_t082 * s1_t15;
+        let s1_t39 = 3.4388857778788026e-9 * s1_t38;
+        let s1_t40 = s0_t084 * s1_t15;
+        let s1_t41 = 6.671261142221216e-7 * s1_t40;
+        let s1_t42 = s0_t020 * s0_t131;
+        let s1_t43 = 4.298607222348503e-10 * s1_t42;
+        let s1_t44 = s0_t020 * s0_t169;
+        let s1_t45 = 8.33907642777652e-8 * s1_t42;
+        let s1_t46 = s0_t022 * s0_t041;
+        let s1_t47 = s0_t022 * s0_t047;
+        let s1_t48 = dy2 * s0_t129;
+        let s1_t49 = -6.160366293345459e-7 * s1_t25;
+        let s1_t50 = s0_t040 * s0_t134;
+        let s1_t51 = -1.5400915733363648e-7 * s1_t24;
+        let s1_t52 = 3.850228933340912e-8 * s1_t25;
+        let s1_t53 = -8.580283370665456e-6 * s1_t27;
+        let s1_t54 = s0_t046 * s0_t134;
+        let s1_t55 = -2.145070842666364e-6 * s1_t26;
+        let s1_t56 = 5.36267710666591e-7 * s1_t27;
+        let s1_t57 = s1_t00 * s0_t022;
+        let s1_t58 = ((s0_t165 * s0_t225 + 0.063 * dx1 * s0_t028)
+            + (0.039375 * s0_t086 * s0_t089
+                + (s0_t132 * s0_t134 - 0.01575 * dx1 * s0_t018)))
+            + (((0.007875 * s1_t04 + s0_t132 * s0_t144)
+                + (s0_t134 * s0_t170 + s0_t144 * s0_t170))
+                + ((s0_t022 * s0_t213 + s0_t074 * s0_t224)
+                    + (s0_t128 * s0_t224 + s0_t076 * s0_t225)));
+        let s1_t59 = (0.00591709623134524 * dx1 * s1_t10
+            - 0.00295854811567262 * s0_t089 * s1_t46)
+            + (s1_t58
+                + (0.01183419246269048 * s0_t089 * s1_t13
+                    - 0.01183419246269048 * dx1 * s1_t09));
+        let s1_t60 = s1_t59 - 0.00031260739116964324 * s1_t24 * s1_t48;
+        let s1_t61 = (0.022082903768654762 * dx1 * s1_t12
+            - 0.011041451884327381 * s0_t089 * s1_t47)
+            + (s1_t58
+                + (0.044165807537309525 * s0_t089 * s1_t14
+                    - 0.044165807537309525 * dx1 * s1_t11));
+        let s1_t62 = s1_t61 - 0.004354059275497024 * s1_t26 * s1_t48;
+        let s1_t63 = -0.00196875 * s0_t205 - 0.00590625 * s0_t220;
+        let s1_t64 = ((0.0039375 * s0_t136 - 0.063 * s0_t141)
+            + (0.0315 * s0_t137 - 0.063 * s0_t143))
+            + ((-0.00590625 * s0_t200 - 0.00196875 * s0_t219)
+                + ((0.0039375 * s0_t135 - 0.01575 * s0_t129) + s1_t63));
+        let s1_t65 = ((0.126 * dy1 * s0_t028 + s0_t076 * s1_t34)
+            + (s0_t165 * s1_t34 + s1_t63))
+            + (((0.01575 * s0_t137 - 0.0315 * dy1 * s0_t018)
+                + (s0_t074 * s1_t33 - 0.04725 * s0_t129))
+                + ((s0_t128 * s1_t33 + 0.04725 * s0_t019 * s0_t086)
+                    + (-0.00196875 * s1_t01 * s0_t131 - 0.00590625 * s1_t01 * s0_t169)));
+        let s1_t66 = dy1
+            * (s0_t000 * s0_t041 * s0_t175 + 0.00031260739116964324 * s0_t040 * s1_t57)
+            + s1_t65;
+        let s1_t67 = dy1
+            * (s0_t000 * s0_t047 * s0_t178 + 0.004354059275497024 * s0_t046 * s1_t57)
+            + s1_t65;
+        let s1_t68 = ((s0_t020 * s0_t128 * s0_t201 + 0.0315 * s0_t000 * s0_t025)
+            + (s0_t025 * s1_t35 + (s0_t023 - 0.0315 * s0_t005 * s0_t020 * s0_t072)))
+            + (((s0_t088 + s0_t027 * s0_t202)
+                + (s1_t32 * s0_t201 - 0.063 * s0_t006 * s1_t02))
+                + ((s0_t027 * s0_t221 + s0_t027 * s0_t223)
+                    + (s0_t072 * s1_t35 - 0.01575 * s0_t000 * s0_t006 * s0_t022)));
+        let s1_t69 = ((((2.58390070810329e-9 * s0_t100 * s1_t21
+            - 1.291950354051645e-9 * s0_t100 * s1_t22)
+            + (-1.375554311151521e-8 * s0_t028 * s1_t38
+                - 1.7194428889394013e-9 * s0_t082 * s1_t23))
+            + ((s0_t018 * s1_t39 - 1.291950354051645e-9 * s1_t10 * s1_t38)
+                + (6.459751770258225e-10 * s1_t17 * s1_t46
+                    + 2.58390070810329e-9 * s1_t09 * s1_t38)))
+            + (((-2.58390070810329e-9 * s1_t13 * s1_t17
+                - 3.741481087472685e-6 * s0_t107 * s1_t19)
+                + (3.741481087472685e-6 * s0_t107 * s1_t20
+                    + 1.8707405437363424e-6 * s0_t107 * s1_t21))
+                + ((-9.353702718681712e-7 * s0_t107 * s1_t22
+                    - 9.353702718681712e-7 * s1_t12 * s1_t40)
+                    + (4.676851359340856e-7 * s1_t18 * s1_t47
+                        + 1.8707405437363424e-6 * s1_t11 * s1_t40))))
+            + ((((-1.8707405437363424e-6 * s1_t14 * s1_t18
+                - 2.6685044568884863e-6 * s0_t028 * s1_t40)
+                + (s0_t018 * s1_t41 - 3.335630571110608e-7 * s0_t084 * s1_t23))
+                + ((-8.597214444697005e-9 * s0_t086 * s1_t17
+                    - 1.667815285555304e-6 * s0_t086 * s1_t18)
+                    + ((s1_t05 * s1_t17 + s1_t06 * s1_t17)
+                        + (s1_t07 * s1_t18 + s1_t08 * s1_t18))))
+                + ((((s0_t206 * s0_t228 + s0_t203 * s0_t207)
+                    + (s0_t206 * s0_t229 + s0_t204 * s0_t207))
+                    + ((s0_t022 * s1_t39 + s0_t022 * s1_t41)
+                        + (1.375554311151521e-8 * s0_t165 * s1_t17 + s1_t38 * s1_t43)))
+                    + (((1.2895821667045509e-9 * s1_t38 * s1_t44
+                        - 8.597214444697006e-10 * s0_t128 * s1_t17)
+                        + (2.6685044568884863e-6 * s0_t165 * s1_t18 + s1_t40 * s1_t45))
+                        + ((2.501722928332956e-7 * s1_t40 * s1_t44
+                            - 1.667815285555304e-7 * s0_t128 * s1_t18)
+                            + (5.16780141620658e-9 * s0_t100 * s1_t20
+                                - 5.16780141620658e-9 * s0_t100 * s1_t19)))));
+        let s1_t70 = ((((s0_t018 * s1_t51 - 5.775343400011368e-8 * s0_t169 * s1_t50)
+            + (5.7859492346128036e-8 * s1_t10 * s1_t24
+                - 2.8929746173064018e-8 * s1_t25 * s1_t46))
+            + ((1.1571898469225607e-7 * s1_t13 * s1_t25
+                - 1.1571898469225607e-7 * s1_t09 * s1_t24)
+                + (s0_t022 * s1_t51 + s0_t074 * s1_t52)))
+            + (((s0_t128 * s1_t52 + 3.0075805076538734e-6 * s1_t12 * s1_t26)
+                + (-1.5037902538269367e-6 * s1_t27 * s1_t47
+                    - 6.015161015307747e-6 * s1_t11 * s1_t26))
+                + ((6.015161015307747e-6 * s1_t14 * s1_t27
+                    + 8.580283370665456e-6 * s0_t028 * s1_t26)
+                    + (s0_t076 * s1_t53 + s0_t165 * s1_t53))))
+            + ((((-2.681338553332955e-7 * s1_t26 * s1_t42
+                - 8.044015659998865e-7 * s1_t26 * s1_t44)
+                + (-2.681338553332955e-7 * s0_t131 * s1_t54
+                    - 8.044015659998865e-7 * s0_t169 * s1_t54))
+                + ((s0_t018 * s1_t55 + s0_t022 * s1_t55)
+                    + (s0_t074 * s1_t56 + s0_t128 * s1_t56)))
+                + (((3.8502289333409124e-7 * s0_t086 * s1_t25
+                    + 5.36267710666591e-6 * s0_t086 * s1_t27)
+                    + ((s0_t205 * s0_t228 + s0_t203 * s0_t220)
+                        + (7.700457866681824e-8 * s0_t040 * s1_t04
+                            + 1.072535421333182e-6 * s0_t046 * s1_t04)))
+                    + (((s0_t205 * s0_t229 + s0_t204 * s0_t220)
+                        + (6.160366293345459e-7 * s0_t028 * s1_t24 + s0_t076 * s1_t49))
+                        + ((s0_t165 * s1_t49 - 1.925114466670456e-8 * s1_t24 * s1_t42)
+                            + (-5.775343400011368e-8 * s1_t24 * s1_t44
+                                - 1.925114466670456e-8 * s0_t131 * s1_t50)))));
+        let s1_t71 = (s0_t031 * s0_t049 * s0_t049 * s0_t049 * s1_t36
+            + s0_t032 * s0_t049 * s0_t078 * s1_t36)
+            + (s0_t035 * s0_t053 * s0_t053 * s0_t053 * s1_t37
+                + s0_t036 * s0_t053 * s0_t080 * s1_t37);
+        let s1_t72 = dy1 * s0_t017 * s0_t256;
+        let s1_t73 = s0_t005
+            * (2.58390070810329e-9 * s0_t100 + 1.8707405437363424e-6 * s0_t107)
+            - s0_t011 * s0_t116
             + s0_t001
                 * (s0_t039 * s0_t057
                     * (s1_t05 + s1_t06
                         + s0_t004
                             * (6.459751770258225e-10 * s0_t009 * s0_t041
-                                - 8.597214444697006e-10 * s0_t073)
-                        + s0_t072
-                            * (1.375554311151521e-8 * s0_t006
-                                - 2.58390070810329e-9 * s0_t041)
+                                - 8.597214444697006e-10 * s0_t073) + s0_t072 * s0_t167
                         - 8.597214444697005e-9 * s0_t086)
                     + s0_t045 * s0_t065
                         * (s1_t07 + s1_t08
                             + s0_t004
                                 * (4.676851359340856e-7 * s0_t009 * s0_t047
-                                    - 1.667815285555304e-7 * s0_t073)
-                            + s0_t072
-                                * (2.6685044568884863e-6 * s0_t006
-                                    - 1.8707405437363424e-6 * s0_t047)
-                            - 1.667815285555304e-6 * s0_t086)
-                    + s0_t004 * s0_t009
-                        * (-1.291950354051645e-9 * s0_t099
-                            - 9.353702718681712e-7 * s0_t105)
-                    + s0_t072
-                        * (5.16780141620658e-9 * s0_t099
-                            + 3.741481087472685e-6 * s0_t105))
+                                    - 1.667815285555304e-7 * s0_t073) + s0_t072 * s0_t168
+                            - 1.667815285555304e-6 * s0_t086) + s0_t188 - s0_t183)
             + s0_t039 * s0_t057
-                * (3.4388857778788026e-9 * s0_t128
-                    + s0_t011
-                        * (2.58390070810329e-9 * s0_t041
-                            - 1.375554311151521e-8 * s0_t006)
+                * (3.4388857778788026e-9 * s0_t092
                     + s0_t005
-                        * (1.2895821667045509e-9 * s1_t30
-                            - 1.291950354051645e-9 * s0_t041) + s1_t42)
+                        * (1.2895821667045509e-9 * s1_t32
+                            - 1.291950354051645e-9 * s0_t041) - s0_t011 * s0_t167
+                    + s1_t43)
             + s0_t045 * s0_t065
-                * (6.671261142221216e-7 * s0_t128
-                    + s0_t011
-                        * (1.8707405437363424e-6 * s0_t047
-                            - 2.6685044568884863e-6 * s0_t006)
+                * (6.671261142221216e-7 * s0_t092
                     + s0_t005
-                        * (2.501722928332956e-7 * s1_t30
-                            - 9.353702718681712e-7 * s0_t047) + s1_t44);
-        let s1_t58 = (s0_t011 * s0_t114
-            + s0_t001 * s0_t072 * (s0_t170 - 1.3534112284442431e-5 * s0_t067))
+                        * (2.501722928332956e-7 * s1_t32
+                            - 9.353702718681712e-7 * s0_t047) - s0_t011 * s0_t168
+                    + s1_t45);
+        let s1_t74 = (s0_t001 * s0_t072 * s0_t117 - s0_t011 * s0_t117)
             + (s0_t006
                 * (s0_t005 * s0_t127
                     + s0_t004
-                        * (s0_t020 * s0_t169
-                            + s0_t000
-                                * (s0_t009
+                        * (s0_t000
+                            * (s0_t001 * s0_t192
+                                - s0_t009
                                     * (6.509192888939406e-8 * s0_t059
-                                        + 3.383528071110608e-6 * s0_t067) + s0_t001 * s0_t169)
-                            + s0_t001 * s0_t009 * s0_t114)
-                    + s0_t074 * (s0_t000 * s0_t001 * s0_t168 + s0_t020 * s0_t168))
-                + s0_t005
-                    * (s0_t020 * s0_t171
-                        + s0_t000 * (s0_t011 * s0_t127 + s0_t001 * s0_t171)
-                        + s0_t001 * s0_t011
-                            * (s0_t170 - 1.3534112284442433e-5 * s0_t067)));
-        let s1_t59 = s0_t040
-            * (dx1 * dy2 * s1_t28
-                + dx2
-                    * (dy1
-                        * (0.001250429564678573 * s0_t005
-                            - 0.002500859129357146 * s0_t011) + s0_t019 * s0_t183))
-            + s0_t274;
-        let s1_t60 = s0_t046
+                                        + 3.383528071110608e-6 * s0_t067))
+                            - s0_t001 * s0_t009 * s0_t117 + s0_t020 * s0_t192)
+                    + s0_t074 * (s0_t000 * s0_t001 * s0_t191 + s0_t020 * s0_t191))
+                - s0_t005
+                    * (s0_t020 * s0_t164
+                        + s0_t000 * (s0_t001 * s0_t164 - s0_t011 * s0_t127)
+                        - s0_t001 * s0_t011
+                            * (s0_t101 + 1.3534112284442433e-5 * s0_t067)));
+        let s1_t75 = s0_t040
             * (dx1 * dy2 * s1_t29
                 + dx2
                     * (dy1
+                        * (0.001250429564678573 * s0_t005
+                            - 0.002500859129357146 * s0_t011) - s0_t019 * s0_t176))
+            + s0_t253;
+        let s1_t76 = s0_t046
+            * (dx1 * dy2 * s1_t31
+                + dx2
+                    * (dy1
                         * (0.017416237101988096 * s0_t005
-                            - 0.03483247420397619 * s0_t011) + s0_t019 * s0_t186))
-            + s0_t274;
-        let s1_t61 = ((s0_t172 * s0_t227 + 0.063 * dx1 * s0_t028)
-            + (0.039375 * s0_t086 * s0_t089
-                + (s0_t135 * s0_t137 - 0.01575 * dx1 * s0_t018)))
-            + (((0.007875 * s1_t04 + s0_t135 * s0_t147)
-                + (s0_t137 * s0_t176 + s0_t147 * s0_t176))
-                + ((s0_t022 * s0_t215 + s0_t074 * s0_t226)
-                    + (s0_t131 * s0_t226 + s0_t076 * s0_t227)));
-        let s1_t62 = (0.00591709623134524 * dx1 * s1_t10
-            - 0.00295854811567262 * s0_t089 * s1_t45)
-            + (s1_t61
-                + (0.01183419246269048 * s0_t089 * s1_t13
-                    - 0.01183419246269048 * dx1 * s1_t09));
-        let s1_t63 = s1_t62 - 0.00031260739116964324 * s1_t24 * s1_t47;
-        let s1_t64 = (0.022082903768654762 * dx1 * s1_t12
-            - 0.011041451884327381 * s0_t089 * s1_t46)
-            + (s1_t61
-                + (0.044165807537309525 * s0_t089 * s1_t14
-                    - 0.044165807537309525 * dx1 * s1_t11));
-        let s1_t65 = s1_t64 - 0.004354059275497024 * s1_t26 * s1_t47;
-        let s1_t66 = -0.00196875 * s0_t206 - 0.00590625 * s0_t222;
-        let s1_t67 = ((0.0039375 * s0_t139 - 0.063 * s0_t144)
-            + (0.0315 * s0_t140 - 0.063 * s0_t146))
-            + ((-0.00590625 * s0_t201 - 0.00196875 * s0_t221)
-                + ((0.0039375 * s0_t138 - 0.01575 * s0_t132) + s1_t66));
-        let s1_t68 = s0_t041
-            * (dy1 * (0.02366838492538096 * s0_t011 - 0.01183419246269048 * s0_t005)
-                + s0_t019 * s0_t181)
-            + dy2 * s0_t040 * (s0_t118 + 0.00031260739116964324 * s1_t02) + s1_t67;
-        let s1_t69 = dx2 * s0_t040 * (s0_t116 - 0.00031260739116964324 * s1_t02)
-            + s1_t62;
-        let s1_t70 = s0_t047
-            * (dy1 * (0.08833161507461905 * s0_t011 - 0.044165807537309525 * s0_t005)
-                + s0_t019 * s0_t184)
-            + dy2 * s0_t046 * (s0_t124 + 0.004354059275497024 * s1_t02) + s1_t67;
-        let s1_t71 = dx2 * s0_t046 * (s0_t122 - 0.004354059275497024 * s1_t02) + s1_t64;
-        let s1_t72 = ((0.126 * dy1 * s0_t028 + s0_t076 * s1_t33)
-            + (s0_t172 * s1_t33 + s1_t66))
-            + (((0.01575 * s0_t140 - 0.0315 * dy1 * s0_t018)
-                + (s0_t074 * s1_t31 - 0.04725 * s0_t132))
-                + ((s0_t131 * s1_t31 + 0.04725 * s0_t019 * s0_t086)
-                    + (-0.00196875 * s1_t01 * s0_t134 - 0.00590625 * s1_t01 * s0_t175)));
-        let s1_t73 = dy1
-            * (s0_t000 * s0_t041 * s0_t181 + 0.00031260739116964324 * s0_t040 * s1_t56)
-            + s1_t72;
-        let s1_t74 = dy1
-            * (s0_t000 * s0_t047 * s0_t184 + 0.004354059275497024 * s0_t046 * s1_t56)
-            + s1_t72;
-        let s1_t75 = ((s0_t020 * s0_t131 * s0_t202 + 0.0315 * s0_t000 * s0_t025)
-            + (s0_t025 * s1_t34 + (s0_t023 - 0.0315 * s0_t005 * s0_t020 * s0_t072)))
-            + (((s0_t088 + s0_t027 * s0_t203)
-                + (s1_t30 * s0_t202 - 0.063 * s0_t006 * s1_t02))
-                + ((s0_t027 * s0_t223 + s0_t027 * s0_t225)
-                    + (s0_t072 * s1_t34 - 0.01575 * s0_t000 * s0_t006 * s0_t022)));
-        let s1_t76 = s0_t040 * (dy1 * dy2 * s0_t000 * s0_t183 + dx1 * dx2 * s1_t28)
-            + s1_t75;
-        let s1_t77 = s0_t046 * (dy1 * dy2 * s0_t000 * s0_t186 + dx1 * dx2 * s1_t29)
-            + s1_t75;
-        let s1_t78 = ((((2.58390070810329e-9 * s0_t099 * s1_t21
-            - 1.291950354051645e-9 * s0_t099 * s1_t22)
-            + (-1.375554311151521e-8 * s0_t028 * s1_t37
-                - 1.7194428889394013e-9 * s0_t082 * s1_t23))
-            + ((s0_t018 * s1_t38 - 1.291950354051645e-9 * s1_t10 * s1_t37)
-                + (6.459751770258225e-10 * s1_t17 * s1_t45
-                    + 2.58390070810329e-9 * s1_t09 * s1_t37)))
-            + (((-2.58390070810329e-9 * s1_t13 * s1_t17
-                - 3.741481087472685e-6 * s0_t105 * s1_t19)
-                + (3.741481087472685e-6 * s0_t105 * s1_t20
-                    + 1.8707405437363424e-6 * s0_t105 * s1_t21))
-                + ((-9.353702718681712e-7 * s0_t105 * s1_t22
-                    - 9.353702718681712e-7 * s1_t12 * s1_t39)
-                    + (4.676851359340856e-7 * s1_t18 * s1_t46
-                        + 1.8707405437363424e-6 * s1_t11 * s1_t39))))
-            + ((((-1.8707405437363424e-6 * s1_t14 * s1_t18
-                - 2.6685044568884863e-6 * s0_t028 * s1_t39)
-                + (s0_t018 * s1_t40 - 3.335630571110608e-7 * s0_t084 * s1_t23))
-                + ((-8.597214444697005e-9 * s0_t086 * s1_t17
-                    - 1.667815285555304e-6 * s0_t086 * s1_t18)
-                    + ((s1_t05 * s1_t17 + s1_t06 * s1_t17)
-                        + (s1_t07 * s1_t18 + s1_t08 * s1_t18))))
-                + ((((s0_t207 * s0_t230 + s0_t204 * s0_t208)
-                    + (s0_t207 * s0_t231 + s0_t205 * s0_t208))
-                    + ((s0_t022 * s1_t38 + s0_t022 * s1_t40)
-                        + (1.375554311151521e-8 * s0_t172 * s1_t17 + s1_t37 * s1_t42)))
-                    + (((1.2895821667045509e-9 * s1_t37 * s1_t43
-                        - 8.597214444697006e-10 * s0_t131 * s1_t17)
-                        + (2.6685044568884863e-6 * s0_t172 * s1_t18 + s1_t39 * s1_t44))
-                        + ((2.501722928332956e-7 * s1_t39 * s1_t43
-                            - 1.667815285555304e-7 * s0_t131 * s1_t18)
-                            + (5.16780141620658e-9 * s0_t099 * s1_t20
-                                - 5.16780141620658e-9 * s0_t099 * s1_t19)))));
-        let s1_t79 = ((((s0_t018 * s1_t50 - 5.775343400011368e-8 * s0_t175 * s1_t49)
-            + (5.7859492346128036e-8 * s1_t10 * s1_t24
-                - 2.8929746173064018e-8 * s1_t25 * s1_t45))
-            + ((1.1571898469225607e-7 * s1_t13 * s1_t25
-                - 1.1571898469225607e-7 * s1_t09 * s1_t24)
-                + (s0_t022 * s1_t50 + s0_t074 * s1_t51)))
-            + (((s0_t131 * s1_t51 + 3.0075805076538734e-6 * s1_t12 * s1_t26)
-                + (-1.5037902538269367e-6 * s1_t27 * s1_t46
-                    - 6.015161015307747e-6 * s1_t11 * s1_t26))
-                + ((6.015161015307747e-6 * s1_t14 * s1_t27
-                    + 8.580283370665456e-6 * s0_t028 * s1_t26)
-                    + (s0_t076 * s1_t52 + s0_t172 * s1_t52))))
-            + ((((-2.681338553332955e-7 * s1_t26 * s1_t41
-                - 8.044015659998865e-7 * s1_t26 * s1_t43)
-                + (-2.681338553332955e-7 * s0_t134 * s1_t53
-                    - 8.044015659998865e-7 * s0_t175 * s1_t53))
-                + ((s0_t018 * s1_t54 + s0_t022 * s1_t54)
-                    + (s0_t074 * s1_t55 + s0_t131 * s1_t55)))
-                + (((3.8502289333409124e-7 * s0_t086 * s1_t25
-                    + 5.36267710666591e-6 * s0_t086 * s1_t27)
-                    + ((s0_t206 * s0_t230 + s0_t204 * s0_t222)
-                        + (7.700457866681824e-8 * s0_t040 * s1_t04
-                            + 1.072535421333182e-6 * s0_t046 * s1_t04)))
-                    + (((s0_t206 * s0_t231 + s0_t205 * s0_t222)
-                        + (6.160366293345459e-7 * s0_t028 * s1_t24 + s0_t076 * s1_t48))
-                        + ((s0_t172 * s1_t48 - 1.925114466670456e-8 * s1_t24 * s1_t41)
-                            + (-5.775343400011368e-8 * s1_t24 * s1_t43
-                                - 1.925114466670456e-8 * s0_t134 * s1_t49)))));
-        let s1_t80 = (s0_t031 * s0_t049 * s0_t049 * s0_t049 * s1_t35
-            + s0_t032 * s0_t049 * s0_t078 * s1_t35)
-            + (s0_t035 * s0_t053 * s0_t053 * s0_t053 * s1_t36
-                + s0_t036 * s0_t053 * s0_t080 * s1_t36);
-        let dd1_0_0 = dy1
-            * (s0_t209 + s0_t021 * s0_t187
-                + s0_t000
-                    * (1.1018485024220284e-10 * s0_t093 + 4.146696651087257e-6 * s0_t095
-                        + s0_t238))
+                            - 0.03483247420397619 * s0_t011) - s0_t019 * s0_t179))
+            + s0_t253;
+        let s1_t77 = dy2 * s1_t28
+            - s0_t041
+                * (dy1 * (0.01183419246269048 * s0_t005 - 0.02366838492538096 * s0_t011)
+                    - s0_t019 * s0_t175) + s1_t64;
+        let s1_t78 = s1_t59 - dx2 * s1_t28;
+        let s1_t79 = dy2 * s1_t30
+            - s0_t047
+                * (dy1 * (0.044165807537309525 * s0_t005 - 0.08833161507461905 * s0_t011)
+                    - s0_t019 * s0_t178) + s1_t64;
+        let s1_t80 = s1_t61 - dx2 * s1_t30;
+        let s1_t81 = s1_t68
+            + s0_t040 * (dx1 * dx2 * s1_t29 - dy1 * dy2 * s0_t000 * s0_t176);
+        let s1_t82 = s1_t68
+            + s0_t046 * (dx1 * dx2 * s1_t31 - dy1 * dy2 * s0_t000 * s0_t179);
+        let dd1_0_0 = s1_t71
+            + dy1
+                * (s0_t208
+                    + s0_t000
+                        * (1.1018485024220284e-10 * s0_t094
+                            + 4.146696651087257e-6 * s0_t096 + s0_t230)
+                    - s0_t021 * s0_t195)
             + 0.015640000000000005
-                * (s0_t250 * s1_t59 + s0_t256 * s1_t60 + s0_t248 * s1_t68
-                    + s0_t242 * s1_t69 + s0_t255 * s1_t70 + s0_t245 * s1_t71) + s1_t80;
+                * (s0_t265 * s1_t75 + s0_t269 * s1_t76 + s0_t264 * s1_t77
+                    + s0_t233 * s1_t78 + s0_t268 * s1_t79 + s0_t236 * s1_t80);
         let dd1_0_1 = s0_t017
-            * (2.2036970048440567e-11 * s0_t093 + 8.293393302174516e-7 * s0_t095)
-            + s0_t148 * s0_t228 + s0_t177 * s0_t228 + s0_t149 * s0_t229
-            + s0_t178 * s0_t229
+            * (2.2036970048440567e-11 * s0_t032 * s0_t049 * s0_t049
+                + 8.293393302174516e-7 * s0_t036 * s0_t053 * s0_t053) + s0_t145 * s0_t226
+            + s0_t171 * s0_t226 + s0_t146 * s0_t227 + s0_t172 * s0_t227
             + dx1
                 * (7.895336819102762e-9 * s0_t052 + 2.13331971631809e-5 * s0_t056
-                    + s0_t209 + s0_t020 * s0_t187
+                    + s0_t208
                     + s0_t001
-                        * (1.322218202906434e-10 * s0_t093
-                            + 4.9760359813047085e-6 * s0_t095 + s0_t238))
+                        * (1.322218202906434e-10 * s0_t094
+                            + 4.9760359813047085e-6 * s0_t096 + s0_t230)
+                    - s0_t020 * s0_t195)
             + 0.007820000000000002
-                * (s0_t254 * s1_t59 + s0_t258 * s1_t60 + s0_t243 * s1_t68
-                    + s0_t248 * s1_t63 + s0_t252 * s1_t69 + s0_t242 * s1_t73
-                    + s0_t246 * s1_t70 + s0_t255 * s1_t65 + s0_t257 * s1_t71
-                    + s0_t245 * s1_t74 + s0_t250 * s1_t76 + s0_t256 * s1_t77);
-        let dd1_0_2 = s0_t013
-            * (dy1 * (s0_t005 * s0_t167 + s0_t011 * s0_t196)
-                + dy2
-                    * (s0_t005
-                        * (-1.3651061734007387e-10 * s0_t103
-                            - 3.688516375308083e-7 * s0_t108) + s0_t001 * s0_t190)
-                + s0_t019 * s0_t189) + dx2 * (s1_t32 + dx1 * s0_t233)
+                * (s0_t233 * s1_t66 + s0_t236 * s1_t67 + s0_t267 * s1_t75
+                    + s0_t271 * s1_t76 + s0_t234 * s1_t77 + s1_t60 * s0_t264
+                    + s0_t266 * s1_t78 + s0_t237 * s1_t79 + s1_t62 * s0_t268
+                    + s0_t270 * s1_t80 + s0_t265 * s1_t81 + s0_t269 * s1_t82);
+        let dd1_0_2 = s1_t69
+            - s0_t013
+                * (dy1
+                    * (s0_t005 * s0_t116
+                        - s0_t011
+                            * (1.033560283241316e-8 * s0_t100
+                                + 7.48296217494537e-6 * s0_t107))
+                    - dy2
+                        * (s0_t001 * s0_t184
+                            - s0_t005
+                                * (1.3651061734007387e-10 * s0_t105
+                                    + 3.688516375308083e-7 * s0_t110)) - s0_t019 * s0_t196)
+            + dx2 * (dx1 * s0_t258 - s1_t72)
             + 0.007820000000000002
-                * ((s0_t058 + s0_t013 * s0_t083) * s1_t68
-                    + (s0_t066 + s0_t013 * s0_t085) * s1_t70) + s1_t78;
+                * ((s0_t058 + s0_t013 * s0_t083) * s1_t77
+                    + (s0_t066 + s0_t013 * s0_t085) * s1_t79);
         let dd1_0_3 = dx2 * s0_t005
             * (6.113574716228981e-9 * s0_t064 + 1.1860019808393272e-6 * s0_t071)
-            + s0_t144 * s0_t154 + s0_t146 * s0_t154 + s0_t101 * s0_t132
-            + s0_t138 * s0_t155 + s0_t139 * s0_t155 + s0_t144 * s0_t157
-            + s0_t146 * s0_t157 + s0_t109 * s0_t132 + s0_t138 * s0_t158
-            + s0_t139 * s0_t158 + s0_t201 * s0_t204 + s0_t201 * s0_t205
-            + s0_t221 * s0_t230 + s0_t221 * s0_t231
-            + s0_t001 * (dx2 * s0_t174 + s0_t014 * s0_t017 * s0_t194)
-            + s0_t009 * s0_t014 * s0_t017 * s1_t03
-            + dx1 * (dy2 * s0_t233 + s0_t014 * s1_t57)
-            + dy2
-                * (s1_t32
+            + s0_t141 * s0_t151 + s0_t143 * s0_t151 + s0_t103 * s0_t129
+            + s0_t135 * s0_t152 + s0_t136 * s0_t152 + s0_t141 * s0_t154
+            + s0_t143 * s0_t154 + s0_t111 * s0_t129 + s0_t135 * s0_t155
+            + s0_t136 * s0_t155 + s0_t200 * s0_t203 + s0_t200 * s0_t204
+            + s0_t219 * s0_t228 + s0_t219 * s0_t229 + s1_t70
+            - s0_t001 * (dx2 * s0_t194 - s0_t014 * s0_t017 * s0_t187)
+            - s0_t009 * s0_t014 * s0_t017 * s1_t03
+            + dx1 * (dy2 * s0_t258 + s0_t014 * s1_t73)
+            - dy2
+                * (s1_t72
                     + dx2
                         * (dy1
-                            * (s0_t000 * s0_t009 * s0_t062
-                                * (-6.877771555757605e-9 * s0_t082
-                                    - 1.3342522284442432e-6 * s0_t084)
-                                + s0_t011
-                                    * (s0_t196 - 5.16780141620658e-9 * s0_t129
-                                        - 3.741481087472685e-6 * s0_t130) + s0_t005 * s0_t234)
-                            + s0_t019 * (s0_t004 * s0_t009 * s0_t198 + s0_t235)))
-            + s1_t79;
+                            * (s0_t011
+                                * (5.16780141620658e-9 * s0_t122
+                                    - 1.033560283241316e-8 * s0_t100
+                                    - 7.48296217494537e-6 * s0_t107
+                                    + 3.741481087472685e-6 * s0_t123)
+                                + s0_t000 * s0_t009 * s0_t062
+                                    * (6.877771555757605e-9 * s0_t082
+                                        + 1.3342522284442432e-6 * s0_t084) - s0_t005 * s0_t259)
+                            + s0_t019 * (s0_t004 * s0_t009 * s0_t197 + s0_t260)));
         let dd1_1_1 = dy1
             * (1.5790673638205524e-8 * s0_t052 + 4.26663943263618e-5 * s0_t056
-                - 5.921502614327071e-9 * s0_t094 - 1.599989787238567e-5 * s0_t096
+                - 5.921502614327071e-9 * s0_t095 - 1.599989787238567e-5 * s0_t097
                 + s0_t000
-                    * (4.4073940096881134e-11 * s0_t093
-                        + 1.6586786604349031e-6 * s0_t095)) + s1_t01 * s0_t187
+                    * (4.4073940096881134e-11 * s0_t094
+                        + 1.6586786604349031e-6 * s0_t096)) - s1_t01 * s0_t195
             + s0_t019
-                * (1.5425879033908396e-10 * s0_t093 + 5.8053753115221605e-6 * s0_t095
-                    + s0_t238) + s1_t80
+                * (1.5425879033908396e-10 * s0_t094 + 5.8053753115221605e-6 * s0_t096
+                    + s0_t230) + s1_t71
             + 0.015640000000000005
-                * (s0_t243 * s1_t63 + s0_t246 * s1_t65 + s0_t252 * s1_t73
-                    + s0_t257 * s1_t74 + s0_t254 * s1_t76 + s0_t258 * s1_t77);
-        let dd1_1_2 = dx1 * dy1 * dy2 * s0_t174
-            + s0_t013 * (s0_t017 * (s0_t009 * s1_t03 + s0_t001 * s0_t194) + dx1 * s1_t57)
-            + dx2
+                * (s0_t234 * s1_t60 + s0_t237 * s1_t62 + s1_t66 * s0_t266
+                    + s1_t67 * s0_t270 + s0_t267 * s1_t81 + s0_t271 * s1_t82);
+        let dd1_1_2 = s1_t70 - dx1 * dy1 * dy2 * s0_t194
+            + s0_t013 * (s0_t017 * (s0_t001 * s0_t187 - s0_t009 * s1_t03) + dx1 * s1_t73)
+            - dx2
                 * (dy2
-                    * (s1_t01 * s0_t194
-                        + dy1
-                            * (s0_t039 * s0_t057
+                    * (dy1
+                        * (s0_t000
+                            * (s0_t009 * (s0_t004 * s0_t197 + s0_t062 * s0_t124)
+                                + s0_t260)
+                            - s0_t039 * s0_t057
                                 * (6.877771555757605e-9 * s0_t018
                                     - 2.751108622303042e-8 * s0_t028
                                     + 1.0316657333636407e-8 * s0_t022)
-                                + s0_t045 * s0_t065
-                                    * (1.3342522284442432e-6 * s0_t018
-                                        - 5.337008913776973e-6 * s0_t028
-                                        + 2.0013783426663646e-6 * s0_t022)
-                                + s0_t000
-                                    * (s0_t009
-                                        * (s0_t062
-                                            * (-3.4388857778788026e-9 * s0_t082
-                                                - 6.671261142221216e-7 * s0_t084) + s0_t004 * s0_t198)
-                                        + s0_t235))
+                            - s0_t045 * s0_t065
+                                * (1.3342522284442432e-6 * s0_t018
+                                    - 5.337008913776973e-6 * s0_t028
+                                    + 2.0013783426663646e-6 * s0_t022)) - s1_t01 * s0_t187
                         + s0_t019
                             * (s0_t039 * s0_t057
-                                * (s0_t236 - 1.0316657333636407e-8 * s0_t086)
+                                * (1.0316657333636407e-8 * s0_t086 + s0_t261)
                                 + s0_t045 * s0_t065
-                                    * (s0_t237 - 2.0013783426663646e-6 * s0_t086))) + s1_t58)
-            + s1_t79;
-        let dd1_1_3 = dy1 * s0_t014 * (s0_t000 * s0_t189 + dx1 * dx2 * s0_t190)
-            + dy2 * s1_t58
+                                    * (2.0013783426663646e-6 * s0_t086 + s0_t262))) + s1_t74);
+        let dd1_1_3 = dy1 * s0_t014 * (dx1 * dx2 * s0_t184 + s0_t000 * s0_t196)
             + 0.007820000000000002
-                * ((s0_t058 + s0_t014 * s0_t083) * s1_t73
-                    + (s0_t066 + s0_t014 * s0_t085) * s1_t74) + s1_t78;
+                * ((s0_t058 + s0_t014 * s0_t083) * s1_t66
+                    + (s0_t066 + s0_t014 * s0_t085) * s1_t67) + s1_t69 - dy2 * s1_t74;
         // dd2_: derivatives along dx2
         let s2_t000 = dx1 * dy1;
         let s2_t001 = s0_t000 * s0_t011;
@@ -2201,687 +2149,654 @@ pub mod f64 {
         let s2_t012 = sphj2(s0_t037);
         let s2_t013 = sphj2(s0_t044);
         let s2_t014 = sphj2(s0_t043);
-        let s2_t015 = s0_t013 * s0_t082;
-        let s2_t016 = dy2 * s0_t005;
-        let s2_t017 = dy1 * s2_t016;
-        let s2_t018 = s0_t040 * s2_t006;
-        let s2_t019 = -5.460424693602955e-10 * s0_t103;
-        let s2_t020 = s0_t013 * s0_t084;
-        let s2_t021 = s0_t046 * s2_t009;
-        let s2_t022 = 5.16780141620658e-9 * s0_t099 + 3.741481087472685e-6 * s0_t105;
-        let s2_t023 = -2.58390070810329e-9 * s0_t099 - 1.8707405437363424e-6 * s0_t105;
-        let s2_t024 = dx1 * dy2;
-        let s2_t025 = -1.375554311151521e-8 * s0_t082;
-        let s2_t026 = -1.7194428889394013e-9 * s0_t082;
-        let s2_t027 = 3.4388857778788026e-9 * s0_t082;
-        let s2_t028 = -1.291950354051645e-9 * s0_t129;
-        let s2_t029 = -2.58390070810329e-9 * s0_t129;
-        let s2_t030 = -9.353702718681712e-7 * s0_t130;
-        let s2_t031 = -3.335630571110608e-7 * s0_t084;
-        let s2_t032 = 6.671261142221216e-7 * s0_t084;
-        let s2_t033 = -1.8707405437363424e-6 * s0_t130;
-        let s2_t034 = s0_t039 * s0_t057
-            * (3.4388857778788026e-9 * s0_t128 - 1.375554311151521e-8 * s0_t028)
+        let s2_t015 = dy2 * s0_t005;
+        let s2_t016 = dy1 * s2_t015;
+        let s2_t017 = s0_t040 * s2_t006;
+        let s2_t018 = -5.460424693602955e-10 * s0_t105;
+        let s2_t019 = s0_t046 * s2_t009;
+        let s2_t020 = -2.58390070810329e-9 * s0_t100 - 1.8707405437363424e-6 * s0_t107;
+        let s2_t021 = dx1 * dy2;
+        let s2_t022 = -1.7194428889394013e-9 * s0_t082;
+        let s2_t023 = 3.4388857778788026e-9 * s0_t082;
+        let s2_t024 = -2.58390070810329e-9 * s0_t122;
+        let s2_t025 = -3.335630571110608e-7 * s0_t084;
+        let s2_t026 = 6.671261142221216e-7 * s0_t084;
+        let s2_t027 = -1.8707405437363424e-6 * s0_t123;
+        let s2_t028 = s0_t039 * s0_t057
+            * (3.4388857778788026e-9 * s0_t092 - 1.375554311151521e-8 * s0_t028)
             + s0_t045 * s0_t065
-                * (6.671261142221216e-7 * s0_t128 - 2.6685044568884863e-6 * s0_t028);
-        let s2_t035 = s0_t005
-            * (s2_t023 + 1.291950354051645e-9 * s0_t129 + 9.353702718681712e-7 * s0_t130)
-            + s0_t011 * (s2_t022 + s2_t029 + s2_t033);
-        let s2_t036 = s0_t039 * s2_t011;
-        let s2_t037 = s0_t045 * s2_t013;
-        let s2_t038 = s2_t006 + s2_t036;
-        let s2_t039 = s2_t009 + s2_t037;
-        let s2_t040 = -0.0005284937189087325 * s2_t005;
-        let s2_t041 = -0.027471506281091275 * s2_t008;
-        let s2_t042 = dy2 * s0_t013;
-        let s2_t043 = s0_t005 * s2_t042;
-        let s2_t044 = s0_t059 * s0_t082;
-        let s2_t045 = s0_t040 * s2_t012;
-        let s2_t046 = -2.30784702686161e-10 * s2_t045;
-        let s2_t047 = -2.7302123468014774e-10 * s0_t103;
-        let s2_t048 = s0_t039 * s0_t039 * s0_t039 * s2_t011;
-        let s2_t049 = s0_t067 * s0_t084;
-        let s2_t050 = s0_t046 * s2_t014;
-        let s2_t051 = -2.3272329190010194e-6 * s2_t050;
-        let s2_t052 = s0_t045 * s0_t045 * s0_t045 * s2_t013;
-        let s2_t053 = s0_t039 * s0_t057 * s0_t057 * s0_t057;
-        let s2_t054 = s0_t014 * s2_t002;
-        let s2_t055 = s0_t045 * s0_t065 * s0_t065 * s0_t065;
-        let s2_t056 = -1.1627553186464807e-8 * s2_t012 - 8.418332446813542e-6 * s2_t014;
-        let s2_t057 = 5.8137765932324035e-9 * s2_t012 + 4.209166223406771e-6 * s2_t014;
-        let s2_t058 = s2_t046 + s2_t051;
-        let s2_t059 = s2_t047 - 7.377032750616167e-7 * s0_t108;
-        let s2_t060 = 1.153923513430805e-10 * s2_t045 + 1.1636164595005097e-6 * s2_t050;
-        let s2_t061 = 1.5240795697727845e-12 * s2_t048 + 5.735721048833151e-8 * s2_t052
-            + 4.572238709318353e-12 * s2_t018 + 1.7207163146499453e-7 * s2_t021;
-        let s2_t062 = 3.117250121941767e-7 * s2_t038;
-        let s2_t063 = 0.0008422808675803988 * s2_t039;
-        let s2_t064 = 1.3960483001984337e-5 * s0_t005 - 2.7920966003968674e-5 * s0_t011;
-        let s2_t065 = 2.7920966003968674e-5 * s0_t011 - 1.3960483001984337e-5 * s0_t005;
-        let s2_t066 = 0.002708261739220239 * s0_t005 - 0.005416523478440478 * s0_t011;
-        let s2_t067 = 0.005416523478440478 * s0_t011 - 0.002708261739220239 * s0_t005;
-        let s2_t068 = -2.9068882966162018e-9 * s2_t012 - 2.1045831117033854e-6 * s2_t014;
-        let s2_t069 = -3.839361112689578e-11 * s2_t006;
-        let s2_t070 = -1.0373952305553985e-7 * s2_t009;
-        let s2_t071 = 1.5357444450758312e-10 * s2_t038 + 4.149580922221594e-7 * s2_t039;
-        let s2_t072 = 1.919680556344789e-11 * s2_t038 + 5.1869761527769925e-8 * s2_t039;
-        let s2_t073 = s0_t062 * s2_t072;
-        let s2_t074 = 2.30784702686161e-10 * s2_t045;
-        let s2_t075 = -1.153923513430805e-10 * s2_t045;
-        let s2_t076 = 2.3272329190010194e-6 * s2_t050;
-        let s2_t077 = -1.1636164595005097e-6 * s2_t050;
-        let s2_t078 = s2_t011 * s0_t040 * s0_t057;
-        let s2_t079 = s2_t013 * s0_t046 * s0_t065;
-        let s2_t080 = -s2_t006 - s2_t036;
-        let s2_t081 = -s2_t009 - s2_t037;
-        let s2_t082 = 3.839361112689578e-11 * s2_t080 + 1.0373952305553985e-7 * s2_t081;
-        let s2_t083 = s0_t062
-            * (s2_t002 * s2_t072
-                + dx2
-                    * (-5.1583286668182034e-9 * s0_t082
-                        - 1.0006891713331823e-6 * s0_t084));
-        let s2_t084 = 1.3612529664046356e-13 * (-s2_t053 - s2_t078)
-            + 7.13533412409586e-8 * (-s2_t055 - s2_t079);
-        let s2_t085 = s2_t058
-            + (-1.153923513430805e-10 * s2_t044 - 1.1636164595005097e-6 * s2_t049);
-        let s2_t086 = dx2 * s0_t196 + s2_t002 * s2_t085;
-        let s2_t087 = s0_t004 * s0_t009 * s2_t082 + s0_t018 * s2_t082;
-        let s2_t088 = s0_t006 * s0_t011 * s2_t071 + s2_t087;
-        let s2_t089 = s0_t011
-            * (s0_t006 * s2_t071 + s2_t074 + s2_t076
-                + s0_t041 * 2.8848087835770124e-11 * s2_t080
-                + s0_t047 * 2.9090411487512743e-7 * s2_t081)
-            + s0_t005
-                * (s0_t041 * 1.4424043917885062e-11 * s2_t038
-                    + s0_t047 * 1.4545205743756371e-7 * s2_t039 + s2_t075 + s2_t077)
-            + s2_t087;
-        let s2_t090 = s0_t041 * s2_t006;
-        let s2_t091 = s0_t041 * s2_t036;
-        let s2_t092 = s0_t047 * s2_t009;
-        let s2_t093 = s0_t047 * s2_t037;
-        let s2_t094 = s0_t039 * s0_t057
-            * (s0_t013 * (s0_t001 * s2_t065 + 2.7920966003968674e-5)
-                + dx1 * dy1 * dx2 * dy2 * s2_t064)
-            + s0_t040 * (s0_t001 * s0_t117 - 0.001250429564678573);
-        let s2_t095 = s0_t045 * s0_t065
-            * (s0_t013 * (s0_t001 * s2_t067 + 0.005416523478440478)
-                + dx1 * dy1 * dx2 * dy2 * s2_t066)
-            + s0_t046 * (s0_t001 * s0_t123 - 0.017416237101988096);
-        let s2_t096 = s0_t039 * s0_t057
-            * (dx1 * dy1 * s0_t013 * s2_t064
-                + dx2 * dy2 * (s0_t000 * s2_t065 + 2.7920966003968674e-5))
-            + dx1 * dy1 * s0_t040 * s0_t120;
-        let s2_t097 = s0_t045 * s0_t065
-            * (dx1 * dy1 * s0_t013 * s2_t066
-                + dx2 * dy2 * (s0_t000 * s2_t067 + 0.005416523478440478))
-            + dx1 * dy1 * s0_t046 * s0_t126;
-        let s2_t098 = s0_t005 * s0_t011 * s2_t057;
-        let s2_t099 = s0_t004 * s0_t006 * s0_t009 * s2_t068 + s2_t098;
-        let s2_t100 = 6.509192888939406e-8 * s0_t059 + 3.383528071110608e-6 * s0_t067
-            + s0_t013 * s2_t068;
-        let s2_t101 = s0_t004 * s0_t006 * s2_t100;
-        let s2_t102 = s0_t013 * s2_t057 - 1.3018385777878812e-7 * s0_t059
+                * (6.671261142221216e-7 * s0_t092 - 2.6685044568884863e-6 * s0_t028);
+        let s2_t029 = s0_t039 * s2_t011;
+        let s2_t030 = s0_t045 * s2_t013;
+        let s2_t031 = s2_t006 + s2_t029;
+        let s2_t032 = s2_t009 + s2_t030;
+        let s2_t033 = -0.0005284937189087325 * s2_t005;
+        let s2_t034 = -0.027471506281091275 * s2_t008;
+        let s2_t035 = dy2 * s0_t013;
+        let s2_t036 = s0_t005 * s2_t035;
+        let s2_t037 = s0_t059 * s0_t082;
+        let s2_t038 = s0_t040 * s2_t012;
+        let s2_t039 = -2.30784702686161e-10 * s2_t038;
+        let s2_t040 = s0_t039 * s0_t039 * s0_t039 * s2_t011;
+        let s2_t041 = s0_t067 * s0_t084;
+        let s2_t042 = s0_t046 * s2_t014;
+        let s2_t043 = -2.3272329190010194e-6 * s2_t042;
+        let s2_t044 = s0_t045 * s0_t045 * s0_t045 * s2_t013;
+        let s2_t045 = s0_t039 * s0_t057 * s0_t057 * s0_t057;
+        let s2_t046 = s0_t014 * s2_t002;
+        let s2_t047 = s0_t045 * s0_t065 * s0_t065 * s0_t065;
+        let s2_t048 = 5.769617567154025e-11 * s2_t037 + 1.153923513430805e-10 * s2_t038
+            + 5.818082297502549e-7 * s2_t041 + 1.1636164595005097e-6 * s2_t042;
+        let s2_t049 = 5.8137765932324035e-9 * s2_t012 + 4.209166223406771e-6 * s2_t014;
+        let s2_t050 = s2_t039 + s2_t043;
+        let s2_t051 = 1.5240795697727845e-12 * s2_t040 + 5.735721048833151e-8 * s2_t044
+            + 4.572238709318353e-12 * s2_t017 + 1.7207163146499453e-7 * s2_t019;
+        let s2_t052 = 3.117250121941767e-7 * s2_t031;
+        let s2_t053 = 0.0008422808675803988 * s2_t032;
+        let s2_t054 = 1.3960483001984337e-5 * s0_t005 - 2.7920966003968674e-5 * s0_t011;
+        let s2_t055 = 0.002708261739220239 * s0_t005 - 0.005416523478440478 * s0_t011;
+        let s2_t056 = -3.839361112689578e-11 * s2_t006;
+        let s2_t057 = -1.0373952305553985e-7 * s2_t009;
+        let s2_t058 = 1.5357444450758312e-10 * s2_t031 + 4.149580922221594e-7 * s2_t032;
+        let s2_t059 = s0_t041 * 2.8848087835770124e-11 * s2_t031;
+        let s2_t060 = s0_t047 * 2.9090411487512743e-7 * s2_t032;
+        let s2_t061 = 1.919680556344789e-11 * s2_t031 + 5.1869761527769925e-8 * s2_t032;
+        let s2_t062 = s0_t062 * s2_t061;
+        let s2_t063 = 1.3960483001984337e-5 * s0_t082;
+        let s2_t064 = 0.002708261739220239 * s0_t084;
+        let s2_t065 = 2.30784702686161e-10 * s2_t038;
+        let s2_t066 = -1.153923513430805e-10 * s2_t038;
+        let s2_t067 = 2.3272329190010194e-6 * s2_t042;
+        let s2_t068 = -1.1636164595005097e-6 * s2_t042;
+        let s2_t069 = s2_t011 * s0_t040 * s0_t057;
+        let s2_t070 = s2_t013 * s0_t046 * s0_t065;
+        let s2_t071 = s0_t013 * s2_t063 - 0.0006252147823392865 * s0_t040;
+        let s2_t072 = s0_t013 * s2_t064 - 0.008708118550994048 * s0_t046;
+        let s2_t073 = s0_t005
+            * (s0_t041 * 1.4424043917885062e-11 * s2_t031
+                + s0_t047 * 1.4545205743756371e-7 * s2_t032 + s2_t066 + s2_t068);
+        let s2_t074 = 2.9068882966162018e-9 * s2_t012 + 2.1045831117033854e-6 * s2_t014;
+        let s2_t075 = 1.1627553186464807e-8 * s2_t012 + 8.418332446813542e-6 * s2_t014;
+        let s2_t076 = 3.839361112689578e-11 * s2_t031 + 1.0373952305553985e-7 * s2_t032;
+        let s2_t077 = 2.7302123468014774e-10 * s0_t105;
+        let s2_t078 = s2_t077 + 7.377032750616167e-7 * s0_t110;
+        let s2_t079 = s0_t062
+            * (dx2 * (5.1583286668182034e-9 * s0_t082 + 1.0006891713331823e-6 * s0_t084)
+                - s2_t002 * s2_t061);
+        let s2_t080 = 1.3612529664046356e-13 * (s2_t045 + s2_t069)
+            + 7.13533412409586e-8 * (s2_t047 + s2_t070);
+        let s2_t081 = s0_t004 * s0_t009 * s2_t076 + s0_t018 * s2_t076;
+        let s2_t082 = s2_t081 - s0_t006 * s0_t011 * s2_t058;
+        let s2_t083 = s2_t065 + s2_t067;
+        let s2_t084 = s0_t041 * s2_t006;
+        let s2_t085 = s0_t041 * s2_t029;
+        let s2_t086 = s0_t047 * s2_t009;
+        let s2_t087 = s0_t047 * s2_t030;
+        let s2_t088 = s0_t005 * s0_t011 * s2_t049;
+        let s2_t089 = s0_t013 * s2_t049 - 1.3018385777878812e-7 * s0_t059
             - 6.767056142221216e-6 * s0_t067;
-        let s2_t103 = s0_t011 * s2_t102;
-        let s2_t104 = s0_t006 * s2_t102;
-        let s2_t105 = s0_t011
-            * (2.6036771555757624e-7 * s0_t059 + 1.3534112284442431e-5 * s0_t067
-                + s0_t013 * s2_t056);
-        let s2_t106 = dx2 * s0_t005 * s2_t024;
-        let s2_t107 = dy1 * s2_t024;
-        let s2_t108 = s0_t011 * s2_t107;
-        let s2_t109 = s0_t013 * s2_t107;
-        let s2_t110 = s0_t011 * s2_t109;
-        let s2_t111 = s0_t005 * s2_t107;
-        let s2_t112 = s0_t005 * s2_t109;
-        let s2_t113 = s0_t006 * s2_t108;
-        let s2_t114 = s0_t006 * s2_t110;
-        let s2_t115 = 1.5357444450758312e-10 * s2_t114;
-        let s2_t116 = s0_t086 * s0_t019 * s2_t024;
-        let s2_t117 = s0_t013 * s2_t116;
-        let s2_t118 = 1.919680556344789e-11 * s2_t117;
-        let s2_t119 = dy2 * s0_t086;
-        let s2_t120 = s0_t024 * s2_t119;
-        let s2_t121 = s0_t086 * s2_t042;
-        let s2_t122 = 1.919680556344789e-11 * s2_t121;
-        let s2_t123 = s2_t006 * s2_t122;
-        let s2_t124 = s2_t036 * s2_t122;
-        let s2_t125 = s0_t018 * s2_t107;
-        let s2_t126 = s0_t018 * s2_t109;
-        let s2_t127 = -3.839361112689578e-11 * s2_t036;
-        let s2_t128 = 1.4424043917885062e-11 * s2_t112;
-        let s2_t129 = -2.8848087835770124e-11 * s2_t110;
-        let s2_t130 = s0_t022 * s2_t107;
-        let s2_t131 = s0_t022 * s2_t109;
-        let s2_t132 = 1.4545205743756371e-7 * s2_t112;
-        let s2_t133 = -2.9090411487512743e-7 * s2_t110;
-        let s2_t134 = 4.149580922221594e-7 * s2_t114;
-        let s2_t135 = 5.1869761527769925e-8 * s2_t117;
-        let s2_t136 = 5.1869761527769925e-8 * s2_t121;
-        let s2_t137 = s2_t009 * s2_t136;
-        let s2_t138 = s2_t037 * s2_t136;
-        let s2_t139 = -1.0373952305553985e-7 * s2_t037;
-        let s2_t140 = s0_t027 * s2_t119;
-        let s2_t141 = 2.8848087835770124e-11 * s2_t042;
-        let s2_t142 = 7.678722225379156e-11 * s2_t043;
-        let s2_t143 = 2.9090411487512743e-7 * s2_t042;
-        let s2_t144 = 2.074790461110797e-7 * s2_t043;
-        let s2_t145 = -1.3612529664046356e-13 * s2_t054;
-        let s2_t146 = -7.13533412409586e-8 * s2_t054;
-        let s2_t147 = s2_t040
+        let s2_t090 = s0_t011 * s2_t089;
+        let s2_t091 = s0_t006 * s2_t089;
+        let s2_t092 = dx2 * s0_t005 * s2_t021;
+        let s2_t093 = dy1 * s2_t021;
+        let s2_t094 = s0_t011 * s2_t093;
+        let s2_t095 = s0_t013 * s2_t093;
+        let s2_t096 = s0_t011 * s2_t095;
+        let s2_t097 = s0_t005 * s2_t093;
+        let s2_t098 = s0_t005 * s2_t095;
+        let s2_t099 = s0_t006 * s2_t094;
+        let s2_t100 = s0_t006 * s2_t096;
+        let s2_t101 = 1.5357444450758312e-10 * s2_t100;
+        let s2_t102 = s0_t086 * s0_t019 * s2_t021;
+        let s2_t103 = s0_t013 * s2_t102;
+        let s2_t104 = 1.919680556344789e-11 * s2_t103;
+        let s2_t105 = dy2 * s0_t086;
+        let s2_t106 = s0_t024 * s2_t105;
+        let s2_t107 = s0_t086 * s2_t035;
+        let s2_t108 = 1.919680556344789e-11 * s2_t107;
+        let s2_t109 = s2_t006 * s2_t108;
+        let s2_t110 = s2_t029 * s2_t108;
+        let s2_t111 = s0_t018 * s2_t093;
+        let s2_t112 = s0_t018 * s2_t095;
+        let s2_t113 = -3.839361112689578e-11 * s2_t029;
+        let s2_t114 = 1.4424043917885062e-11 * s2_t098;
+        let s2_t115 = -2.8848087835770124e-11 * s2_t096;
+        let s2_t116 = s0_t022 * s2_t093;
+        let s2_t117 = s0_t022 * s2_t095;
+        let s2_t118 = 1.4545205743756371e-7 * s2_t098;
+        let s2_t119 = -2.9090411487512743e-7 * s2_t096;
+        let s2_t120 = 4.149580922221594e-7 * s2_t100;
+        let s2_t121 = 5.1869761527769925e-8 * s2_t103;
+        let s2_t122 = 5.1869761527769925e-8 * s2_t107;
+        let s2_t123 = s2_t009 * s2_t122;
+        let s2_t124 = s2_t030 * s2_t122;
+        let s2_t125 = -1.0373952305553985e-7 * s2_t030;
+        let s2_t126 = s0_t027 * s2_t105;
+        let s2_t127 = 2.8848087835770124e-11 * s2_t035;
+        let s2_t128 = 7.678722225379156e-11 * s2_t036;
+        let s2_t129 = 2.9090411487512743e-7 * s2_t035;
+        let s2_t130 = 2.074790461110797e-7 * s2_t036;
+        let s2_t131 = -1.3612529664046356e-13 * s2_t046;
+        let s2_t132 = -7.13533412409586e-8 * s2_t046;
+        let s2_t133 = 1.0316657333636407e-8 * s0_t082 + 2.0013783426663646e-6 * s0_t084;
+        let s2_t134 = s2_t023 + 6.671261142221215e-7 * s0_t084;
+        let s2_t135 = s0_t062
+            * (s2_t022 - 3.3356305711106074e-7 * s0_t084 + s0_t014 * s2_t061);
+        let s2_t136 = (6.096318279091138e-12 * s2_t040 + 2.2942884195332604e-7 * s2_t044)
+            + (-1.9508218493091644e-10 * s0_t059 * s2_t012
+                - 7.341722942506434e-6 * s0_t067 * s2_t014);
+        let s2_t137 = 0.0005284937189087325 * s2_t003 * s2_t005
+            - 0.00026424685945436623 * s2_t004 * s2_t005;
+        let s2_t138 = s2_t137 - 1.3960483001984337e-5 * s0_t082 * s2_t092;
+        let s2_t139 = 0.027471506281091275 * s2_t003 * s2_t008
+            - 0.013735753140545637 * s2_t004 * s2_t008;
+        let s2_t140 = s2_t139 - 0.002708261739220239 * s0_t084 * s2_t092;
+        let s2_t141 = (s2_t045 * s2_t131 + s2_t069 * s2_t131)
+            + (s2_t047 * s2_t132 + s2_t070 * s2_t132);
+        let s2_t142 = (((s2_t006 * s2_t128 + s2_t029 * s2_t128)
+            + (3.741481087472685e-6 * dy2 * s0_t107 + s2_t025 * s2_t126))
+            + ((s0_t027 * s2_t123 + s0_t027 * s2_t124)
+                + (s2_t086 * s2_t129 + s2_t087 * s2_t129)))
+            + (((s2_t009 * s2_t130 + s2_t030 * s2_t130)
+                + ((s2_t035 * s2_t039 + s2_t035 * s2_t043)
+                    + (dy2 * s2_t024 + dy2 * s2_t027)))
+                + (((-6.877771555757605e-9 * s0_t082 * s2_t015
+                    - 1.3342522284442432e-6 * s0_t084 * s2_t015)
+                    + (5.16780141620658e-9 * dy2 * s0_t100 + s2_t022 * s2_t126))
+                    + ((s0_t027 * s2_t109 + s0_t027 * s2_t110)
+                        + (s2_t084 * s2_t127 + s2_t085 * s2_t127))));
+        let s2_t143 = s0_t040 * (s0_t001 * s0_t118 - 0.001250429564678573)
+            + s0_t039 * s0_t057
+                * (dx1 * dy1 * dx2 * dy2 * s2_t054
+                    - s0_t013 * (s0_t001 * s2_t054 - 2.7920966003968674e-5));
+        let s2_t144 = s0_t046 * (s0_t001 * s0_t120 - 0.017416237101988096)
+            + s0_t045 * s0_t065
+                * (dx1 * dy1 * dx2 * dy2 * s2_t055
+                    - s0_t013 * (s0_t001 * s2_t055 - 0.005416523478440478));
+        let s2_t145 = s0_t039 * s0_t057
+            * (dx1 * dy1 * s0_t013 * s2_t054
+                - dx2 * dy2 * (s0_t000 * s2_t054 - 2.7920966003968674e-5))
+            - dx1 * dy1 * s0_t040 * s0_t118;
+        let s2_t146 = s0_t045 * s0_t065
+            * (dx1 * dy1 * s0_t013 * s2_t055
+                - dx2 * dy2 * (s0_t000 * s2_t055 - 0.005416523478440478))
+            - dx1 * dy1 * s0_t046 * s0_t120;
+        let s2_t147 = s0_t013 * s2_t074 - 6.509192888939406e-8 * s0_t059
+            - 3.383528071110608e-6 * s0_t067;
+        let s2_t148 = s0_t004 * s0_t006 * s2_t147;
+        let s2_t149 = s0_t011
+            * (s0_t013 * s2_t075 - 2.6036771555757624e-7 * s0_t059
+                - 1.3534112284442431e-5 * s0_t067);
+        let s2_t150 = s2_t033
             + dx2
                 * (s0_t001 * s0_t059
                     * (0.00026424685945436623 * s0_t005
-                        - 0.0005284937189087325 * s0_t011)
-                    + 1.3960483001984337e-5 * s0_t082 * s2_t017);
-        let s2_t148 = s2_t041
+                        - 0.0005284937189087325 * s0_t011) + s2_t016 * s2_t063);
+        let s2_t151 = s2_t034
             + dx2
                 * (s0_t001 * s0_t067
                     * (0.013735753140545637 * s0_t005 - 0.027471506281091275 * s0_t011)
-                    + 0.002708261739220239 * s0_t084 * s2_t017);
-        let s2_t149 = s2_t040 + s2_t001 * s2_t040
-            + s0_t005
-                * (0.00026424685945436623 * s0_t000 * s2_t005
-                    + dx1
-                        * (1.3960483001984337e-5 * s2_t015
-                            - 0.0006252147823392865 * s0_t040));
-        let s2_t150 = s2_t041 + s2_t001 * s2_t041
-            + s0_t005
-                * (0.013735753140545637 * s0_t000 * s2_t008
-                    + dx1
-                        * (0.002708261739220239 * s2_t020
-                            - 0.008708118550994048 * s0_t046));
-        let s2_t151 = 1.0316657333636407e-8 * s0_t082 + 2.0013783426663646e-6 * s0_t084;
-        let s2_t152 = s2_t027 + 6.671261142221215e-7 * s0_t084;
-        let s2_t153 = s0_t062
-            * (s2_t026 - 3.3356305711106074e-7 * s0_t084 + s0_t014 * s2_t072);
-        let s2_t154 = 5.769617567154025e-11 * s2_t044 + 5.818082297502549e-7 * s2_t049
-            + s2_t060;
-        let s2_t155 = s0_t005
-            * (s2_t060 + s0_t041 * 1.4424043917885062e-11 * s2_t080
-                + s0_t047 * 1.4545205743756371e-7 * s2_t081)
-            + s0_t011
-                * (s2_t058 + s0_t041 * 2.8848087835770124e-11 * s2_t038
-                    + s0_t047 * 2.9090411487512743e-7 * s2_t039);
-        let s2_t156 = (6.096318279091138e-12 * s2_t048 + 2.2942884195332604e-7 * s2_t052)
-            + (-1.9508218493091644e-10 * s0_t059 * s2_t012
-                - 7.341722942506434e-6 * s0_t067 * s2_t014);
-        let s2_t157 = s0_t011 * s2_t056 + s0_t005 * s0_t006 * s2_t057;
-        let s2_t158 = 0.0005284937189087325 * s2_t003 * s2_t005
-            - 0.00026424685945436623 * s2_t004 * s2_t005;
-        let s2_t159 = s2_t158 - 1.3960483001984337e-5 * s0_t082 * s2_t106;
-        let s2_t160 = 0.027471506281091275 * s2_t003 * s2_t008
-            - 0.013735753140545637 * s2_t004 * s2_t008;
-        let s2_t161 = s2_t160 - 0.002708261739220239 * s0_t084 * s2_t106;
-        let s2_t162 = dy1 * s0_t005
-            * (0.0006252147823392865 * s0_t040 - 1.3960483001984337e-5 * s2_t015)
-            + s2_t158;
-        let s2_t163 = dy1 * s0_t005
-            * (0.008708118550994048 * s0_t046 - 0.002708261739220239 * s2_t020)
-            + s2_t160;
-        let s2_t164 = (s2_t053 * s2_t145 + s2_t078 * s2_t145)
-            + (s2_t055 * s2_t146 + s2_t079 * s2_t146);
-        let s2_t165 = (((s2_t006 * s2_t142 + s2_t036 * s2_t142)
-            + (3.741481087472685e-6 * dy2 * s0_t105 + s2_t031 * s2_t140))
-            + ((s0_t027 * s2_t137 + s0_t027 * s2_t138)
-                + (s2_t092 * s2_t143 + s2_t093 * s2_t143)))
-            + (((s2_t009 * s2_t144 + s2_t037 * s2_t144)
-                + ((s2_t042 * s2_t046 + s2_t042 * s2_t051)
-                    + (dy2 * s2_t029 + dy2 * s2_t033)))
-                + (((-6.877771555757605e-9 * s0_t082 * s2_t016
-                    - 1.3342522284442432e-6 * s0_t084 * s2_t016)
-                    + (5.16780141620658e-9 * dy2 * s0_t099 + s2_t026 * s2_t140))
-                    + ((s0_t027 * s2_t123 + s0_t027 * s2_t124)
-                        + (s2_t090 * s2_t141 + s2_t091 * s2_t141))));
-        let s2_t166 = ((((s2_t009 * s2_t134 + s2_t037 * s2_t134)
-            + (s2_t031 * s2_t116 + s2_t009 * s2_t135))
-            + ((s2_t037 * s2_t135 + s2_t031 * s2_t120)
-                + (s0_t024 * s2_t137 + s0_t024 * s2_t138)))
-            + (((s2_t032 * s2_t125 + s2_t070 * s2_t126)
-                + (s2_t126 * s2_t139 + s2_t032 * s2_t130))
-                + ((s2_t070 * s2_t131 + s2_t131 * s2_t139)
-                    + ((s2_t074 * s2_t110 - 5.16780141620658e-9 * s0_t099 * s2_t108)
-                        + (2.58390070810329e-9 * s0_t099 * s2_t111
-                            + s2_t075 * s2_t112)))))
-            + (((((s2_t025 * s2_t113 + s2_t006 * s2_t115)
-                + (s2_t036 * s2_t115 + s2_t026 * s2_t116))
-                + ((s2_t006 * s2_t118 + s2_t036 * s2_t118)
-                    + (s2_t026 * s2_t120 + s0_t024 * s2_t123)))
-                + (((s0_t024 * s2_t124 + s2_t027 * s2_t125)
-                    + (s2_t069 * s2_t126 + s2_t126 * s2_t127))
-                    + ((s2_t028 * s2_t111 + s2_t090 * s2_t128)
-                        + (s2_t091 * s2_t128
-                            + 2.58390070810329e-9 * s0_t129 * s2_t108))))
-                + ((((s2_t090 * s2_t129 + s2_t091 * s2_t129)
-                    + (s2_t027 * s2_t130 + s2_t069 * s2_t131))
-                    + ((s2_t127 * s2_t131 - 3.741481087472685e-6 * s0_t105 * s2_t108)
-                        + (s2_t076 * s2_t110
-                            + 1.8707405437363424e-6 * s0_t105 * s2_t111)))
-                    + (((s2_t077 * s2_t112 + s2_t030 * s2_t111)
-                        + (s2_t092 * s2_t132 + s2_t093 * s2_t132))
-                        + ((1.8707405437363424e-6 * s0_t130 * s2_t108
-                            + s2_t092 * s2_t133)
-                            + (s2_t093 * s2_t133
-                                - 2.6685044568884863e-6 * s0_t084 * s2_t113)))));
+                    + s2_t016 * s2_t064);
+        let s2_t152 = s2_t033 + s2_t001 * s2_t033
+            + s0_t005 * (dx1 * s2_t071 + 0.00026424685945436623 * s0_t000 * s2_t005);
+        let s2_t153 = s2_t034 + s2_t001 * s2_t034
+            + s0_t005 * (dx1 * s2_t072 + 0.013735753140545637 * s0_t000 * s2_t008);
+        let s2_t154 = s0_t004 * s0_t006 * s0_t009 * s2_t074 - s2_t088;
+        let s2_t155 = 1.291950354051645e-9 * s0_t122 + 9.353702718681712e-7 * s0_t123;
+        let s2_t156 = 1.153923513430805e-10 * s2_t037 + 1.1636164595005097e-6 * s2_t041
+            + s2_t083;
+        let s2_t157 = dx2
+            * (1.033560283241316e-8 * s0_t100 + 7.48296217494537e-6 * s0_t107)
+            - s2_t002 * s2_t156;
+        let s2_t158 = s2_t081 - s2_t073
+            - s0_t011 * (s0_t006 * s2_t058 - s2_t059 - s2_t060 + s2_t083);
+        let s2_t159 = s2_t073 - s0_t011 * (s2_t050 + s2_t059 + s2_t060);
+        let s2_t160 = s2_t137 - dy1 * s0_t005 * s2_t071;
+        let s2_t161 = s2_t139 - dy1 * s0_t005 * s2_t072;
+        let s2_t162 = s0_t011 * s2_t075 - s0_t005 * s0_t006 * s2_t049;
+        let s2_t163 = s0_t005 * (s2_t020 + s2_t155) - s0_t011 * s0_t259;
+        let s2_t164 = ((((s2_t009 * s2_t121 + s2_t030 * s2_t121)
+            + (s2_t025 * s2_t106 + s0_t024 * s2_t123))
+            + ((s0_t024 * s2_t124 + s2_t026 * s2_t111)
+                + (s2_t057 * s2_t112 + s2_t112 * s2_t125)))
+            + (((s2_t026 * s2_t116 + s2_t057 * s2_t117)
+                + (s2_t117 * s2_t125 - 1.375554311151521e-8 * s0_t082 * s2_t099))
+                + (((s2_t065 * s2_t096 - 5.16780141620658e-9 * s0_t100 * s2_t094)
+                    + (2.58390070810329e-9 * s0_t100 * s2_t097 + s2_t066 * s2_t098))
+                    + (-1.291950354051645e-9 * s0_t122 * s2_t097
+                        - 9.353702718681712e-7 * s0_t123 * s2_t097))))
+            + (((((s2_t006 * s2_t101 + s2_t029 * s2_t101)
+                + (s2_t022 * s2_t102 + s2_t006 * s2_t104))
+                + ((s2_t029 * s2_t104 + s2_t022 * s2_t106)
+                    + (s0_t024 * s2_t109 + s0_t024 * s2_t110)))
+                + (((s2_t023 * s2_t111 + s2_t056 * s2_t112)
+                    + (s2_t112 * s2_t113 + s2_t084 * s2_t114))
+                    + ((s2_t085 * s2_t114 + 2.58390070810329e-9 * s0_t122 * s2_t094)
+                        + (s2_t084 * s2_t115 + s2_t085 * s2_t115))))
+                + ((((s2_t023 * s2_t116 + s2_t056 * s2_t117)
+                    + (s2_t113 * s2_t117 - 3.741481087472685e-6 * s0_t107 * s2_t094))
+                    + ((s2_t067 * s2_t096 + 1.8707405437363424e-6 * s0_t107 * s2_t097)
+                        + (s2_t068 * s2_t098 + s2_t086 * s2_t118)))
+                    + (((s2_t087 * s2_t118 + 1.8707405437363424e-6 * s0_t123 * s2_t094)
+                        + (s2_t086 * s2_t119 + s2_t087 * s2_t119))
+                        + ((s2_t009 * s2_t120
+                            - 2.6685044568884863e-6 * s0_t084 * s2_t099)
+                            + (s2_t030 * s2_t120 + s2_t025 * s2_t102)))));
         let dd2_0_0 = 0.015640000000000005
-            * (s2_t094 * s0_t250 + s2_t095 * s0_t256 + s2_t147 * s0_t248
-                + s2_t148 * s0_t255 + s0_t242 * s2_t162 + s0_t245 * s2_t163);
+            * (s2_t143 * s0_t265 + s2_t144 * s0_t269 + s2_t150 * s0_t264
+                + s2_t151 * s0_t268 + s0_t233 * s2_t160 + s0_t236 * s2_t161);
         let dd2_0_1 = 0.007820000000000002
-            * (s2_t094 * s0_t254 + s2_t096 * s0_t250 + s2_t095 * s0_t258
-                + s2_t097 * s0_t256 + s2_t147 * s0_t243 + s2_t149 * s0_t242
-                + s2_t148 * s0_t246 + s2_t150 * s0_t245 + s0_t248 * s2_t159
-                + s0_t252 * s2_t162 + s0_t255 * s2_t161 + s0_t257 * s2_t163);
-        let dd2_0_2 = s2_t086 + dx1 * s2_t105
-            + s0_t004 * s0_t006 * s0_t009 * s0_t017 * s2_t100
+            * (s2_t143 * s0_t267 + s2_t145 * s0_t265 + s2_t144 * s0_t271
+                + s2_t146 * s0_t269 + s0_t234 * s2_t150 + s0_t233 * s2_t152
+                + s0_t237 * s2_t151 + s0_t236 * s2_t153 + s2_t138 * s0_t264
+                + s0_t266 * s2_t160 + s2_t140 * s0_t268 + s0_t270 * s2_t161);
+        let dd2_0_2 = s0_t005
+            * (dx1 * s2_t091 + s0_t011 * s0_t017 * s2_t089
+                - dy1 * dy2
+                    * (dx2 * (7.377032750616166e-7 * s0_t110 + s2_t077)
+                        - s2_t002 * s2_t051)
+                + s0_t001 * (s2_t002 * s2_t048 - dx2 * s0_t116 + dx1 * s2_t090))
+            - dx1 * s2_t149 - s0_t004 * s0_t006 * s0_t009 * s0_t017 * s2_t147
             + 0.007820000000000002
-                * ((s0_t058 + s0_t013 * s0_t083) * s2_t147
-                    + (s0_t066 + s0_t013 * s0_t085) * s2_t148
-                    + (s2_t002 * s2_t062 - 8.376289801190602e-5 * dx2 * s0_t082)
-                        * s0_t248
-                    + (s2_t002 * s2_t063 - 0.016249570435321433 * dx2 * s0_t084)
-                        * s0_t255)
-            + s0_t005
-                * (dx1 * s2_t104 + s0_t011 * s0_t017 * s2_t102
-                    + dy1 * dy2
-                        * (s2_t002 * s2_t061
-                            + dx2 * (s2_t047 - 7.377032750616166e-7 * s0_t108))
-                    + s0_t001 * (dx2 * s0_t167 + dx1 * s2_t103 + s2_t002 * s2_t154))
-            + s0_t001 * (s0_t011 * s2_t086 + dx1 * s0_t004 * s0_t006 * s0_t009 * s2_t100)
-            + s2_t166;
-        let dd2_0_3 = dy1 * s0_t005
-            * (6.113574716228981e-9 * s0_t064 + 1.1860019808393272e-6 * s0_t071
-                + s0_t013 * s2_t059)
-            + dx2
-                * (s0_t017
-                    * (dy2 * s2_t098
-                        + s0_t009 * (dy2 * s0_t004 * s0_t006 * s2_t068 + dy1 * s2_t153))
-                    + dx1
-                        * (s0_t009 * s0_t019 * s2_t153
-                            + dy2 * (s0_t001 * s2_t099 + s2_t157)
-                            + dy1
-                                * (s0_t004 * s0_t009 * s2_t152 + s0_t018 * s2_t152
-                                    + s0_t014 * s2_t089
-                                    + s0_t005 * (s2_t023 + s2_t028 + s2_t030)
-                                    + s0_t011
-                                        * (s2_t022 + 2.58390070810329e-9 * s0_t129
-                                            + 1.8707405437363424e-6 * s0_t130
-                                            + s0_t006 * (s2_t025 - 2.668504456888486e-6 * s0_t084)))))
-            + dy2
-                * (s0_t000 * s2_t034 + s0_t009 * s0_t021 * s1_t03 + s0_t001 * s2_t035
+                * ((s0_t058 + s0_t013 * s0_t083) * s2_t150
+                    + (s0_t066 + s0_t013 * s0_t085) * s2_t151
+                    + (s2_t002 * s2_t052 - 8.376289801190602e-5 * dx2 * s0_t082)
+                        * s0_t264
+                    + (s2_t002 * s2_t053 - 0.016249570435321433 * dx2 * s0_t084)
+                        * s0_t268) + s2_t157
+            - s0_t001 * (dx1 * s0_t004 * s0_t006 * s0_t009 * s2_t147 - s0_t011 * s2_t157)
+            + s2_t164;
+        let dd2_0_3 = s2_t142
+            - dy1 * s0_t005
+                * (s0_t013 * s2_t078 - 6.113574716228981e-9 * s0_t064
+                    - 1.1860019808393272e-6 * s0_t071)
+            - dx2
+                * (dx1
+                    * (dy2 * (s0_t001 * s2_t154 + s2_t162) - s0_t009 * s0_t019 * s2_t135
+                        + dy1
+                            * (s0_t011
+                                * (s2_t024 - 5.16780141620658e-9 * s0_t100
+                                    - 3.741481087472685e-6 * s0_t107 + s2_t027
+                                    + s0_t006
+                                        * (1.375554311151521e-8 * s0_t082
+                                            + 2.668504456888486e-6 * s0_t084))
+                                - s0_t004 * s0_t009 * s2_t134 - s0_t018 * s2_t134
+                                + s0_t014 * s2_t158
+                                + s0_t005
+                                    * (2.58390070810329e-9 * s0_t100
+                                        + 1.8707405437363424e-6 * s0_t107 + s2_t155)))
+                    - s0_t017
+                        * (dy2 * s2_t088
+                            + s0_t009
+                                * (dy1 * s2_t135 - dy2 * s0_t004 * s0_t006 * s2_t074)))
+            - dy2
+                * (s0_t009 * s0_t021 * s1_t03 - s0_t000 * s2_t028
                     + s0_t013
-                        * (s0_t009 * s0_t021 * s2_t073 + s0_t000 * s2_t088
-                            + s0_t001 * s2_t155)) + s2_t165;
+                        * (s0_t000 * s2_t082 - s0_t009 * s0_t021 * s2_t062
+                            + s0_t001 * s2_t159) - s0_t001 * s2_t163);
         let dd2_1_1 = 0.015640000000000005
-            * (s2_t096 * s0_t254 + s2_t097 * s0_t258 + s2_t149 * s0_t252
-                + s2_t150 * s0_t257 + s0_t243 * s2_t159 + s0_t246 * s2_t161);
-        let dd2_1_2 = s0_t019 * (s0_t005 * s2_t103 + s0_t009 * (dx1 * s2_t083 + s2_t101))
-            + s2_t165
+            * (s0_t234 * s2_t138 + s0_t237 * s2_t140 + s2_t145 * s0_t267
+                + s2_t146 * s0_t271 + s2_t152 * s0_t266 + s2_t153 * s0_t270);
+        let dd2_1_2 = s2_t142
+            - s0_t019 * (s0_t009 * (dx1 * s2_t079 + s2_t148) - s0_t005 * s2_t090)
             + dy1
-                * (s0_t005 * (s0_t000 * s2_t103 + s2_t104) + s2_t105
-                    + s0_t009 * (s0_t017 * s2_t083 + s0_t000 * s2_t101)
+                * (s0_t005 * (s0_t000 * s2_t090 + s2_t091)
+                    - s0_t009 * (s0_t017 * s2_t079 + s0_t000 * s2_t148) - s2_t149
                     + dx1
-                        * (s2_t002 * s2_t089
-                            + dx2
-                                * (s0_t004 * s0_t009 * s2_t151 + s0_t018 * s2_t151
-                                    + s0_t011
-                                        * (7.75170212430987e-9 * s0_t129
-                                            - 5.16780141620658e-9 * s0_t099
-                                            - 3.741481087472685e-6 * s0_t105
-                                            + 5.612221631209027e-6 * s0_t130
-                                            + s0_t006
-                                                * (-4.126662933454563e-8 * s0_t082
-                                                    - 8.005513370665459e-6 * s0_t084))
-                                    + s0_t005
-                                        * (2.58390070810329e-9 * s0_t099
-                                            + 1.8707405437363424e-6 * s0_t105
-                                            - 3.875851062154935e-9 * s0_t129
-                                            - 2.8061108156045135e-6 * s0_t130))))
-            + dy2
-                * (s0_t001 * s2_t034 + s0_t009 * s0_t020 * s1_t03 + s0_t000 * s2_t035
-                    + dx1 * dx2 * s0_t005 * s2_t059
+                        * (dx2
+                            * (s0_t004 * s0_t009 * s2_t133 + s0_t018 * s2_t133
+                                - s0_t011
+                                    * (5.16780141620658e-9 * s0_t100
+                                        + 3.741481087472685e-6 * s0_t107
+                                        - 7.75170212430987e-9 * s0_t122
+                                        - 5.612221631209027e-6 * s0_t123
+                                        + s0_t006
+                                            * (4.126662933454563e-8 * s0_t082
+                                                + 8.005513370665459e-6 * s0_t084))
+                                - s0_t005
+                                    * (s2_t020 + 3.875851062154935e-9 * s0_t122
+                                        + 2.8061108156045135e-6 * s0_t123)) - s2_t002 * s2_t158))
+            - dy2
+                * (s0_t009 * s0_t020 * s1_t03 - s0_t001 * s2_t028
+                    + dx1 * dx2 * s0_t005 * s2_t078
                     + s0_t013
-                        * (s0_t009 * s0_t020 * s2_t073 + s0_t001 * s2_t088
-                            + s0_t000 * s2_t155));
+                        * (s0_t001 * s2_t082 - s0_t009 * s0_t020 * s2_t062
+                            + s0_t000 * s2_t159) - s0_t000 * s2_t163);
         let dd2_1_3 = dx1 * s0_t005 * s0_t014
-            * (s0_t013 * s2_t061 - 1.3651061734007387e-10 * s0_t103
-                - 3.688516375308083e-7 * s0_t108)
+            * (s0_t013 * s2_t051 - 1.3651061734007387e-10 * s0_t105
+                - 3.688516375308083e-7 * s0_t110)
             + 0.007820000000000002
-                * ((s0_t058 + s0_t014 * s0_t083) * s2_t149
-                    + (s0_t066 + s0_t014 * s0_t085) * s2_t150
-                    + dx2 * (s0_t083 + s0_t014 * s2_t062) * s0_t252
-                    + dx2 * (s0_t085 + s0_t014 * s2_t063) * s0_t257)
-            + dx2
-                * (dy2 * (s0_t019 * s2_t099 + dy1 * (s0_t000 * s2_t099 + s2_t157))
-                    + s0_t014
-                        * (s2_t085 + s0_t000 * (s0_t005 * s2_t154 + s0_t011 * s2_t085)))
-            + s2_t166;
+                * ((s0_t058 + s0_t014 * s0_t083) * s2_t152
+                    + (s0_t066 + s0_t014 * s0_t085) * s2_t153
+                    + dx2 * (s0_t083 + s0_t014 * s2_t052) * s0_t266
+                    + dx2 * (s0_t085 + s0_t014 * s2_t053) * s0_t270)
+            - dx2
+                * (dy2 * (s0_t019 * s2_t154 + dy1 * (s0_t000 * s2_t154 + s2_t162))
+                    - s0_t014
+                        * (s2_t050 - 1.153923513430805e-10 * s2_t037
+                            - 1.1636164595005097e-6 * s2_t041
+                            + s0_t000 * (s0_t005 * s2_t048 - s0_t011 * s2_t156)))
+            + s2_t164;
         let dd2_2_2 = dx2
             * (4.368339754882365e-9 * s2_t007 + 1.1803252400985868e-5 * s2_t010
-                - 1.6381274080808864e-9 * s0_t103 - 4.4262196503697e-6 * s0_t108
+                - 1.6381274080808864e-9 * s0_t105 - 4.4262196503697e-6 * s0_t110
                 + s0_t014
-                    * (1.2192636558182276e-11 * s2_t018
-                        + 4.588576839066522e-7 * s2_t021))
-            + dx2 * dx2 * dx2 * dx2 * dx2 * s2_t084
+                    * (1.2192636558182276e-11 * s2_t017
+                        + 4.588576839066522e-7 * s2_t019))
+            - dx2 * dx2 * dx2 * dx2 * dx2 * s2_t080
             + s2_t002
-                * (4.2674227953637965e-11 * s2_t018 + 1.6060018936732825e-6 * s2_t021
-                    + s2_t156) + s2_t164;
-        let dd2_2_3 = dy2 * dy2 * dy2
-            * (6.096318279091138e-12 * s2_t018 + 2.294288419533261e-7 * s2_t021
-                + s0_t013 * s2_t084)
-            + dy2
-                * (s2_t019 + 2.1841698774411823e-9 * s2_t007
-                    - 1.4754065501232333e-6 * s0_t108 + 5.901626200492934e-6 * s2_t010
-                    + dx2 * dx2 * dx2 * dx2 * s2_t084
-                    + s0_t013
-                        * (3.657790967454682e-11 * s2_t018
-                            + 1.3765730517199565e-6 * s2_t021 + s2_t156));
-        let dd2_3_3 = s2_t164
+                * (4.2674227953637965e-11 * s2_t017 + 1.6060018936732825e-6 * s2_t019
+                    + s2_t136) + s2_t141;
+        let dd2_2_3 = dy2
+            * (s2_t018 + 2.1841698774411823e-9 * s2_t007
+                - 1.4754065501232333e-6 * s0_t110 + 5.901626200492934e-6 * s2_t010
+                + s0_t013
+                    * (3.657790967454682e-11 * s2_t017 + 1.3765730517199565e-6 * s2_t019
+                        + s2_t136) - dx2 * dx2 * dx2 * dx2 * s2_t080)
+            - dy2 * dy2 * dy2
+                * (s0_t013 * s2_t080 - 6.096318279091138e-12 * s2_t017
+                    - 2.294288419533261e-7 * s2_t019);
+        let dd2_3_3 = s2_t141
             + dx2
-                * (s2_t019 - 1.4754065501232335e-6 * s0_t108
-                    + dy2 * dy2 * dy2 * dy2 * s2_t084
+                * (s2_t018 - 1.4754065501232335e-6 * s0_t110
                     + s0_t014
-                        * (3.0481591395455685e-11 * s2_t018
-                            + 1.1471442097666302e-6 * s2_t021 + s2_t156));
+                        * (3.0481591395455685e-11 * s2_t017
+                            + 1.1471442097666302e-6 * s2_t019 + s2_t136)
+                    - dy2 * dy2 * dy2 * dy2 * s2_t080);
         // dd3_: derivatives along dy2
         let s3_t00 = dy1 * dy2;
         let s3_t01 = dy2 * dy2 * dy2;
         let s3_t02 = -0.0005284937189087325 * dy2 * s0_t059;
         let s3_t03 = -0.027471506281091275 * dy2 * s0_t067;
-        let s3_t04 = s0_t014 * s0_t082;
-        let s3_t05 = s0_t014 * s0_t084;
-        let s3_t06 = s0_t005 * s1_t00;
-        let s3_t07 = dx2 * s0_t082;
-        let s3_t08 = dx2 * s0_t014;
-        let s3_t09 = dx2 * s0_t084;
-        let s3_t10 = s0_t005 * s3_t08;
-        let s3_t11 = s0_t013 * s3_t01;
-        let s3_t12 = s0_t005 * s3_t00;
-        let s3_t13 = s0_t011 * s0_t059;
-        let s3_t14 = s0_t011 * s0_t067;
-        let s3_t15 = dy1 * s1_t00;
-        let s3_t16 = dx1 * s3_t00;
-        let s3_t17 = s0_t005 * s3_t15;
-        let s3_t18 = s0_t005 * s3_t16;
-        let s3_t19 = s0_t014 * s3_t15;
-        let s3_t20 = s0_t011 * s3_t19;
-        let s3_t21 = s0_t005 * s3_t19;
-        let s3_t22 = s1_t00 * s0_t133;
-        let s3_t23 = s0_t014 * s3_t22;
-        let s3_t24 = s0_t011 * s3_t15;
-        let s3_t25 = -3.3356305711106074e-7 * s0_t084;
-        let s3_t26 = dy2 * s0_t001;
+        let s3_t04 = s0_t005 * s1_t00;
+        let s3_t05 = dx2 * s0_t082;
+        let s3_t06 = dx2 * s0_t014;
+        let s3_t07 = dx2 * s0_t084;
+        let s3_t08 = s0_t005 * s3_t06;
+        let s3_t09 = s0_t013 * s3_t01;
+        let s3_t10 = s0_t005 * s3_t00;
+        let s3_t11 = s0_t011 * s0_t059;
+        let s3_t12 = s0_t011 * s0_t067;
+        let s3_t13 = dy1 * s1_t00;
+        let s3_t14 = dx1 * s3_t00;
+        let s3_t15 = s0_t005 * s3_t13;
+        let s3_t16 = s0_t005 * s3_t14;
+        let s3_t17 = s0_t014 * s3_t13;
+        let s3_t18 = s0_t011 * s3_t17;
+        let s3_t19 = s0_t005 * s3_t17;
+        let s3_t20 = s1_t00 * s0_t130;
+        let s3_t21 = s0_t014 * s3_t20;
+        let s3_t22 = s0_t011 * s3_t13;
+        let s3_t23 = -3.3356305711106074e-7 * s0_t084;
+        let s3_t24 = dy2 * s0_t001;
+        let s3_t25 = s0_t014 * s2_t063 - 0.0006252147823392865 * s0_t040;
+        let s3_t26 = s0_t014 * s2_t064 - 0.008708118550994048 * s0_t046;
         let s3_t27 = s0_t062
-            * (s3_t01 * s2_t072
-                + dy2
-                    * (-5.1583286668182034e-9 * s0_t082
-                        - 1.0006891713331823e-6 * s0_t084));
-        let s3_t28 = dy2 * s0_t196 + s3_t01 * s2_t085;
-        let s3_t29 = -1.7194428889394013e-9 * s0_t086 * s3_t07;
-        let s3_t30 = -3.335630571110608e-7 * s0_t086 * s3_t09;
-        let s3_t31 = dx1 * dy1 * s0_t040 * s0_t120
-            + s0_t039 * s0_t057
-                * (dx1 * dy1 * s0_t014 * s2_t064
-                    + dx2 * dy2 * (s0_t001 * s2_t065 + 2.7920966003968674e-5));
-        let s3_t32 = dx1 * dy1 * s0_t046 * s0_t126
-            + s0_t045 * s0_t065
-                * (dx1 * dy1 * s0_t014 * s2_t066
-                    + dx2 * dy2 * (s0_t001 * s2_t067 + 0.005416523478440478));
-        let s3_t33 = s0_t039 * s0_t057
-            * (dx1 * dy1 * dx2 * dy2 * s2_t064
-                + s0_t014 * (s0_t000 * s2_t065 + 2.7920966003968674e-5))
-            + s0_t040 * (s0_t000 * s0_t117 - 0.001250429564678573);
-        let s3_t34 = s0_t045 * s0_t065
-            * (dx1 * dy1 * dx2 * dy2 * s2_t066
-                + s0_t014 * (s0_t000 * s2_t067 + 0.005416523478440478))
-            + s0_t046 * (s0_t000 * s0_t123 - 0.017416237101988096);
-        let s3_t35 = 6.509192888939406e-8 * s0_t059 + 3.383528071110608e-6 * s0_t067
-            + s0_t014 * s2_t068;
-        let s3_t36 = s0_t004 * s0_t006 * s3_t35;
-        let s3_t37 = s0_t014 * s2_t057 - 1.3018385777878812e-7 * s0_t059
+            * (dy2 * (5.1583286668182034e-9 * s0_t082 + 1.0006891713331823e-6 * s0_t084)
+                - s3_t01 * s2_t061);
+        let s3_t28 = -1.7194428889394013e-9 * s0_t086 * s3_t05;
+        let s3_t29 = -3.335630571110608e-7 * s0_t086 * s3_t07;
+        let s3_t30 = s0_t014 * s2_t049 - 1.3018385777878812e-7 * s0_t059
             - 6.767056142221216e-6 * s0_t067;
-        let s3_t38 = s0_t011 * s3_t37;
-        let s3_t39 = s0_t006 * s3_t37;
-        let s3_t40 = s0_t011
-            * (2.6036771555757624e-7 * s0_t059 + 1.3534112284442431e-5 * s0_t067
-                + s0_t014 * s2_t056);
-        let s3_t41 = s0_t006 * s3_t20;
-        let s3_t42 = 1.5357444450758312e-10 * s3_t41;
-        let s3_t43 = 1.919680556344789e-11 * s3_t23;
-        let s3_t44 = s0_t086 * s3_t08;
-        let s3_t45 = 1.919680556344789e-11 * s3_t44;
-        let s3_t46 = s2_t006 * s3_t45;
-        let s3_t47 = s2_t036 * s3_t45;
-        let s3_t48 = s0_t018 * s3_t19;
-        let s3_t49 = s0_t018 * s3_t15;
-        let s3_t50 = 1.4424043917885062e-11 * s3_t21;
-        let s3_t51 = -2.8848087835770124e-11 * s3_t20;
-        let s3_t52 = s0_t022 * s3_t19;
-        let s3_t53 = s0_t022 * s3_t15;
-        let s3_t54 = 1.4545205743756371e-7 * s3_t21;
-        let s3_t55 = -2.9090411487512743e-7 * s3_t20;
-        let s3_t56 = 4.149580922221594e-7 * s3_t41;
-        let s3_t57 = 5.1869761527769925e-8 * s3_t23;
-        let s3_t58 = 5.1869761527769925e-8 * s3_t44;
-        let s3_t59 = s2_t009 * s3_t58;
-        let s3_t60 = s2_t037 * s3_t58;
-        let s3_t61 = -1.3612529664046356e-13 * s3_t11;
-        let s3_t62 = -7.13533412409586e-8 * s3_t11;
-        let s3_t63 = s0_t006 * s0_t084;
-        let s3_t64 = 2.8848087835770124e-11 * s3_t08;
-        let s3_t65 = 7.678722225379156e-11 * s3_t10;
-        let s3_t66 = 2.9090411487512743e-7 * s3_t08;
-        let s3_t67 = 2.074790461110797e-7 * s3_t10;
-        let s3_t68 = s3_t02 - 0.0005284937189087325 * s3_t13 * s3_t26
-            + s0_t005
-                * (0.00026424685945436623 * s0_t059 * s3_t26
-                    + dy1
-                        * (1.3960483001984337e-5 * s3_t04
-                            - 0.0006252147823392865 * s0_t040));
-        let s3_t69 = s3_t03 - 0.027471506281091275 * s3_t14 * s3_t26
-            + s0_t005
-                * (0.013735753140545637 * s0_t067 * s3_t26
-                    + dy1
-                        * (0.002708261739220239 * s3_t05
-                            - 0.008708118550994048 * s0_t046));
-        let s3_t70 = s3_t02
+        let s3_t31 = s0_t011 * s3_t30;
+        let s3_t32 = s0_t006 * s3_t30;
+        let s3_t33 = s0_t006 * s3_t18;
+        let s3_t34 = 1.5357444450758312e-10 * s3_t33;
+        let s3_t35 = 1.919680556344789e-11 * s3_t21;
+        let s3_t36 = s0_t086 * s3_t06;
+        let s3_t37 = 1.919680556344789e-11 * s3_t36;
+        let s3_t38 = s2_t006 * s3_t37;
+        let s3_t39 = s2_t029 * s3_t37;
+        let s3_t40 = s0_t018 * s3_t17;
+        let s3_t41 = s0_t018 * s3_t13;
+        let s3_t42 = 1.4424043917885062e-11 * s3_t19;
+        let s3_t43 = -2.8848087835770124e-11 * s3_t18;
+        let s3_t44 = s0_t022 * s3_t17;
+        let s3_t45 = s0_t022 * s3_t13;
+        let s3_t46 = 1.4545205743756371e-7 * s3_t19;
+        let s3_t47 = -2.9090411487512743e-7 * s3_t18;
+        let s3_t48 = 4.149580922221594e-7 * s3_t33;
+        let s3_t49 = 5.1869761527769925e-8 * s3_t21;
+        let s3_t50 = 5.1869761527769925e-8 * s3_t36;
+        let s3_t51 = s2_t009 * s3_t50;
+        let s3_t52 = s2_t030 * s3_t50;
+        let s3_t53 = -1.3612529664046356e-13 * s3_t09;
+        let s3_t54 = -7.13533412409586e-8 * s3_t09;
+        let s3_t55 = s0_t006 * s0_t084;
+        let s3_t56 = 2.8848087835770124e-11 * s3_t06;
+        let s3_t57 = 7.678722225379156e-11 * s3_t08;
+        let s3_t58 = 2.9090411487512743e-7 * s3_t06;
+        let s3_t59 = 2.074790461110797e-7 * s3_t08;
+        let s3_t60 = 0.0005284937189087325 * s3_t11 * s3_t14
+            - 0.00026424685945436623 * s0_t059 * s3_t16;
+        let s3_t61 = s3_t60 - 1.3960483001984337e-5 * s3_t05 * s3_t10;
+        let s3_t62 = 0.027471506281091275 * s3_t12 * s3_t14
+            - 0.013735753140545637 * s0_t067 * s3_t16;
+        let s3_t63 = s3_t62 - 0.002708261739220239 * s3_t07 * s3_t10;
+        let s3_t64 = (s0_t039 * s0_t057 * s0_t057 * s0_t057 * s3_t53
+            + s0_t040 * s0_t057 * s2_t011 * s3_t53)
+            + (s0_t045 * s0_t065 * s0_t065 * s0_t065 * s3_t54
+                + s0_t046 * s0_t065 * s2_t013 * s3_t54);
+        let s3_t65 = (((s2_t029 * s3_t57 + 3.741481087472685e-6 * dx2 * s0_t107)
+            + (s0_t027 * s3_t29 + s0_t027 * s3_t51))
+            + ((s0_t027 * s3_t52 - 1.8707405437363424e-6 * s0_t047 * s3_t07)
+                + (s2_t086 * s3_t58 + s2_t087 * s3_t58)))
+            + (((s2_t009 * s3_t59 + s2_t030 * s3_t59)
+                + ((-6.877771555757605e-9 * s0_t005 * s3_t05
+                    - 1.3342522284442432e-6 * s0_t005 * s3_t07)
+                    + (-2.30784702686161e-10 * s3_t06 * s2_t038
+                        - 2.3272329190010194e-6 * s3_t06 * s2_t042)))
+                + (((5.16780141620658e-9 * dx2 * s0_t100 + s0_t027 * s3_t28)
+                    + (s0_t027 * s3_t38 + s0_t027 * s3_t39))
+                    + ((s2_t084 * s3_t56 - 2.58390070810329e-9 * s0_t041 * s3_t05)
+                        + (s2_t085 * s3_t56 + s2_t006 * s3_t57))));
+        let s3_t66 = ((((s0_t024 * s3_t51 + s0_t024 * s3_t52)
+            + (s2_t057 * s3_t40 + s2_t125 * s3_t40))
+            + ((s2_t057 * s3_t44 + s2_t125 * s3_t44)
+                + (2.58390070810329e-9 * s0_t100 * s3_t15
+                    - 5.16780141620658e-9 * s0_t100 * s3_t22)))
+            + (((1.8707405437363424e-6 * s0_t107 * s3_t15
+                - 3.741481087472685e-6 * s0_t107 * s3_t22)
+                + (-2.6685044568884863e-6 * s3_t22 * s3_t55
+                    - 3.335630571110608e-7 * s0_t084 * s3_t20))
+                + ((s2_t026 * s3_t41 + s2_t026 * s3_t45)
+                    + ((s0_t024 * s3_t29 + 2.30784702686161e-10 * s2_t038 * s3_t18)
+                        + (s2_t006 * s3_t34
+                            - 1.153923513430805e-10 * s2_t038 * s3_t19)))))
+            + (((((s2_t029 * s3_t34 - 1.375554311151521e-8 * s0_t006 * s0_t082 * s3_t22)
+                + (s2_t006 * s3_t35 + s2_t029 * s3_t35))
+                + ((s0_t024 * s3_t38 - 1.7194428889394013e-9 * s0_t082 * s3_t20)
+                    + (s0_t024 * s3_t39 + s0_t024 * s3_t28)))
+                + (((s2_t056 * s3_t40 + s2_t113 * s3_t40)
+                    + (s2_t023 * s3_t41 + s2_t084 * s3_t42))
+                    + ((s2_t085 * s3_t42 - 1.291950354051645e-9 * s0_t122 * s3_t15)
+                        + (s2_t084 * s3_t43 + s2_t085 * s3_t43))))
+                + ((((2.58390070810329e-9 * s0_t122 * s3_t22 + s2_t056 * s3_t44)
+                    + (s2_t113 * s3_t44 + s2_t023 * s3_t45))
+                    + ((2.3272329190010194e-6 * s2_t042 * s3_t18
+                        - 1.1636164595005097e-6 * s2_t042 * s3_t19)
+                        + (s2_t086 * s3_t46 + s2_t087 * s3_t46)))
+                    + (((s2_t086 * s3_t47 - 9.353702718681712e-7 * s0_t123 * s3_t15)
+                        + (s2_t087 * s3_t47 + 1.8707405437363424e-6 * s0_t123 * s3_t22))
+                        + ((s2_t009 * s3_t48 + s2_t030 * s3_t48)
+                            + (s2_t009 * s3_t49 + s2_t030 * s3_t49)))));
+        let s3_t67 = s0_t039 * s0_t057
+            * (dx1 * dy1 * s0_t014 * s2_t054
+                - dx2 * dy2 * (s0_t001 * s2_t054 - 2.7920966003968674e-5))
+            - dx1 * dy1 * s0_t040 * s0_t118;
+        let s3_t68 = s0_t045 * s0_t065
+            * (dx1 * dy1 * s0_t014 * s2_t055
+                - dx2 * dy2 * (s0_t001 * s2_t055 - 0.005416523478440478))
+            - dx1 * dy1 * s0_t046 * s0_t120;
+        let s3_t69 = s0_t040 * (s0_t000 * s0_t118 - 0.001250429564678573)
+            + s0_t039 * s0_t057
+                * (dx1 * dy1 * dx2 * dy2 * s2_t054
+                    - s0_t014 * (s0_t000 * s2_t054 - 2.7920966003968674e-5));
+        let s3_t70 = s0_t046 * (s0_t000 * s0_t120 - 0.017416237101988096)
+            + s0_t045 * s0_t065
+                * (dx1 * dy1 * dx2 * dy2 * s2_t055
+                    - s0_t014 * (s0_t000 * s2_t055 - 0.005416523478440478));
+        let s3_t71 = s0_t014 * s2_t074 - 6.509192888939406e-8 * s0_t059
+            - 3.383528071110608e-6 * s0_t067;
+        let s3_t72 = s0_t004 * s0_t006 * s3_t71;
+        let s3_t73 = s0_t011
+            * (s0_t014 * s2_t075 - 2.6036771555757624e-7 * s0_t059
+                - 1.3534112284442431e-5 * s0_t067);
+        let s3_t74 = s3_t02 - 0.0005284937189087325 * s3_t11 * s3_t24
+            + s0_t005 * (dy1 * s3_t25 + 0.00026424685945436623 * s0_t059 * s3_t24);
+        let s3_t75 = s3_t03 - 0.027471506281091275 * s3_t12 * s3_t24
+            + s0_t005 * (dy1 * s3_t26 + 0.013735753140545637 * s0_t067 * s3_t24);
+        let s3_t76 = s3_t02
             + dy2
                 * (s0_t000 * s0_t059
                     * (0.00026424685945436623 * s0_t005
-                        - 0.0005284937189087325 * s0_t011)
-                    + 1.3960483001984337e-5 * s0_t082 * s3_t06);
-        let s3_t71 = s3_t03
+                        - 0.0005284937189087325 * s0_t011) + s3_t04 * s2_t063);
+        let s3_t77 = s3_t03
             + dy2
                 * (s0_t000 * s0_t067
                     * (0.013735753140545637 * s0_t005 - 0.027471506281091275 * s0_t011)
-                    + 0.002708261739220239 * s0_t084 * s3_t06);
-        let s3_t72 = 0.0005284937189087325 * s3_t13 * s3_t16
-            - 0.00026424685945436623 * s0_t059 * s3_t18;
-        let s3_t73 = s3_t72 - 1.3960483001984337e-5 * s3_t07 * s3_t12;
-        let s3_t74 = 0.027471506281091275 * s3_t14 * s3_t16
-            - 0.013735753140545637 * s0_t067 * s3_t18;
-        let s3_t75 = s3_t74 - 0.002708261739220239 * s3_t09 * s3_t12;
-        let s3_t76 = dx1 * s0_t005
-            * (0.0006252147823392865 * s0_t040 - 1.3960483001984337e-5 * s3_t04)
-            + s3_t72;
-        let s3_t77 = dx1 * s0_t005
-            * (0.008708118550994048 * s0_t046 - 0.002708261739220239 * s3_t05) + s3_t74;
-        let s3_t78 = (s0_t039 * s0_t057 * s0_t057 * s0_t057 * s3_t61
-            + s0_t040 * s0_t057 * s2_t011 * s3_t61)
-            + (s0_t045 * s0_t065 * s0_t065 * s0_t065 * s3_t62
-                + s0_t046 * s0_t065 * s2_t013 * s3_t62);
-        let s3_t79 = (((s2_t036 * s3_t65 + 3.741481087472685e-6 * dx2 * s0_t105)
-            + (s0_t027 * s3_t30 + s0_t027 * s3_t59))
-            + ((s0_t027 * s3_t60 - 1.8707405437363424e-6 * s0_t047 * s3_t09)
-                + (s2_t092 * s3_t66 + s2_t093 * s3_t66)))
-            + (((s2_t009 * s3_t67 + s2_t037 * s3_t67)
-                + ((-6.877771555757605e-9 * s0_t005 * s3_t07
-                    - 1.3342522284442432e-6 * s0_t005 * s3_t09)
-                    + (-2.30784702686161e-10 * s3_t08 * s2_t045
-                        - 2.3272329190010194e-6 * s3_t08 * s2_t050)))
-                + (((5.16780141620658e-9 * dx2 * s0_t099 + s0_t027 * s3_t29)
-                    + (s0_t027 * s3_t46 + s0_t027 * s3_t47))
-                    + ((s2_t090 * s3_t64 - 2.58390070810329e-9 * s0_t041 * s3_t07)
-                        + (s2_t091 * s3_t64 + s2_t006 * s3_t65))));
-        let s3_t80 = ((((s0_t024 * s3_t59 + s0_t024 * s3_t60)
-            + (s2_t070 * s3_t48 + s2_t139 * s3_t48))
-            + ((s2_t070 * s3_t52 + s2_t139 * s3_t52)
-                + (2.58390070810329e-9 * s0_t099 * s3_t17
-                    - 5.16780141620658e-9 * s0_t099 * s3_t24)))
-            + (((1.8707405437363424e-6 * s0_t105 * s3_t17
-                - 3.741481087472685e-6 * s0_t105 * s3_t24)
-                + (-2.6685044568884863e-6 * s3_t24 * s3_t63
-                    - 3.335630571110608e-7 * s0_t084 * s3_t22))
-                + ((s2_t032 * s3_t49 + s2_t032 * s3_t53)
-                    + ((s0_t024 * s3_t30 + 2.30784702686161e-10 * s2_t045 * s3_t20)
-                        + (s2_t006 * s3_t42
-                            - 1.153923513430805e-10 * s2_t045 * s3_t21)))))
-            + (((((s2_t036 * s3_t42 - 1.375554311151521e-8 * s0_t006 * s0_t082 * s3_t24)
-                + (s2_t006 * s3_t43 + s2_t036 * s3_t43))
-                + ((s0_t024 * s3_t46 - 1.7194428889394013e-9 * s0_t082 * s3_t22)
-                    + (s0_t024 * s3_t47 + s0_t024 * s3_t29)))
-                + (((s2_t069 * s3_t48 + s2_t127 * s3_t48)
-                    + (s2_t027 * s3_t49 + s2_t090 * s3_t50))
-                    + ((s2_t091 * s3_t50 - 1.291950354051645e-9 * s0_t129 * s3_t17)
-                        + (s2_t090 * s3_t51 + s2_t091 * s3_t51))))
-                + ((((2.58390070810329e-9 * s0_t129 * s3_t24 + s2_t069 * s3_t52)
-                    + (s2_t127 * s3_t52 + s2_t027 * s3_t53))
-                    + ((2.3272329190010194e-6 * s2_t050 * s3_t20
-                        - 1.1636164595005097e-6 * s2_t050 * s3_t21)
-                        + (s2_t092 * s3_t54 + s2_t093 * s3_t54)))
-                    + (((s2_t092 * s3_t55 - 9.353702718681712e-7 * s0_t130 * s3_t17)
-                        + (s2_t093 * s3_t55 + 1.8707405437363424e-6 * s0_t130 * s3_t24))
-                        + ((s2_t009 * s3_t56 + s2_t037 * s3_t56)
-                            + (s2_t009 * s3_t57 + s2_t037 * s3_t57)))));
+                    + s3_t04 * s2_t064);
+        let s3_t78 = dy2
+            * (1.033560283241316e-8 * s0_t100 + 7.48296217494537e-6 * s0_t107)
+            - s3_t01 * s2_t156;
+        let s3_t79 = s3_t60 - dx1 * s0_t005 * s3_t25;
+        let s3_t80 = s3_t62 - dx1 * s0_t005 * s3_t26;
         let dd3_0_0 = 0.015640000000000005
-            * (s3_t31 * s0_t250 + s3_t32 * s0_t256 + s3_t68 * s0_t248 + s3_t69 * s0_t255
-                + s0_t242 * s3_t73 + s0_t245 * s3_t75);
+            * (s0_t233 * s3_t61 + s0_t236 * s3_t63 + s3_t67 * s0_t265 + s3_t68 * s0_t269
+                + s3_t74 * s0_t264 + s3_t75 * s0_t268);
         let dd3_0_1 = 0.007820000000000002
-            * (s3_t31 * s0_t254 + s3_t33 * s0_t250 + s3_t32 * s0_t258 + s3_t34 * s0_t256
-                + s3_t68 * s0_t243 + s3_t70 * s0_t242 + s3_t69 * s0_t246
-                + s3_t71 * s0_t245 + s0_t248 * s3_t76 + s0_t252 * s3_t73
-                + s0_t255 * s3_t77 + s0_t257 * s3_t75);
-        let dd3_0_2 = s2_t042 * s2_t046 + s2_t042 * s2_t051
+            * (s3_t67 * s0_t267 + s3_t69 * s0_t265 + s3_t68 * s0_t271 + s3_t70 * s0_t269
+                + s0_t234 * s3_t74 + s0_t233 * s3_t76 + s0_t237 * s3_t75
+                + s0_t236 * s3_t77 + s0_t264 * s3_t79 + s3_t61 * s0_t266
+                + s0_t268 * s3_t80 + s3_t63 * s0_t270);
+        let dd3_0_2 = s2_t035 * s2_t039 + s2_t035 * s2_t043
             + dy1 * s0_t005 * s0_t013
-                * (s0_t014 * s2_t061 - 1.3651061734007387e-10 * s0_t103
-                    - 3.688516375308083e-7 * s0_t108)
-            + dy2
-                * (dx2 * (s0_t017 * s2_t099 + dx1 * (s0_t001 * s2_t099 + s2_t157))
-                    + s0_t013
-                        * (s0_t001 * (s0_t005 * s2_t154 + s0_t011 * s2_t085)
-                            - 1.153923513430805e-10 * s2_t044
-                            - 1.1636164595005097e-6 * s2_t049))
+                * (s0_t014 * s2_t051 - 1.3651061734007387e-10 * s0_t105
+                    - 3.688516375308083e-7 * s0_t110) + s3_t66
+            - dy2
+                * (dx2 * (s0_t017 * s2_t154 + dx1 * (s0_t001 * s2_t154 + s2_t162))
+                    - s0_t013
+                        * (s0_t001 * (s0_t005 * s2_t048 - s0_t011 * s2_t156)
+                            - 1.153923513430805e-10 * s2_t037
+                            - 1.1636164595005097e-6 * s2_t041))
             + 0.007820000000000002
-                * ((s0_t058 + s0_t013 * s0_t083) * s3_t68
-                    + (s0_t066 + s0_t013 * s0_t085) * s3_t69
-                    + dy2 * (s0_t083 + s0_t013 * s2_t062) * s0_t248
-                    + dy2 * (s0_t085 + s0_t013 * s2_t063) * s0_t255) + s3_t80;
-        let dd3_0_3 = 2.58390070810329e-9 * s0_t099 * s2_t111
-            - 5.16780141620658e-9 * s0_t099 * s2_t108
-            - 3.741481087472685e-6 * s0_t105 * s2_t108
-            + 1.8707405437363424e-6 * s0_t105 * s2_t111
-            + s0_t017 * (s0_t005 * s3_t38 + s0_t009 * (dy1 * s3_t27 + s3_t36))
+                * ((s0_t058 + s0_t013 * s0_t083) * s3_t74
+                    + (s0_t066 + s0_t013 * s0_t085) * s3_t75
+                    + dy2 * (s0_t083 + s0_t013 * s2_t052) * s0_t264
+                    + dy2 * (s0_t085 + s0_t013 * s2_t053) * s0_t268);
+        let dd3_0_3 = 2.58390070810329e-9 * s0_t100 * s2_t097
+            - 5.16780141620658e-9 * s0_t100 * s2_t094
+            - 3.741481087472685e-6 * s0_t107 * s2_t094
+            + 1.8707405437363424e-6 * s0_t107 * s2_t097 + s3_t65
+            - s0_t017 * (s0_t009 * (dy1 * s3_t27 + s3_t72) - s0_t005 * s3_t31)
+            - dx2
+                * (s0_t009 * s0_t021 * s1_t03 - s0_t000 * s2_t028
+                    + dy1 * dy2 * s0_t005 * s2_t078 - s0_t001 * s2_t163
+                    + s0_t014
+                        * (s0_t000 * s2_t082 - s0_t009 * s0_t021 * s2_t062
+                            + s0_t001 * s2_t159))
             + dx1
-                * (s0_t005 * (s0_t001 * s3_t38 + s3_t39) + s3_t40
-                    + s0_t009 * (s0_t019 * s3_t27 + s0_t001 * s3_t36)
+                * (s0_t005 * (s0_t001 * s3_t31 + s3_t32)
+                    - s0_t009 * (s0_t019 * s3_t27 + s0_t001 * s3_t72) - s3_t73
                     + dy1
                         * (dy2
                             * (s0_t039 * s0_t057
-                                * (s0_t011
-                                    * (7.75170212430987e-9 * s0_t041
-                                        - 4.126662933454563e-8 * s0_t006)
+                                * (1.0316657333636407e-8 * s0_t092
                                     - 3.875851062154935e-9 * s0_t005 * s0_t041
-                                    + 1.0316657333636407e-8 * s0_t128)
+                                    - s0_t011
+                                        * (4.126662933454563e-8 * s0_t006
+                                            - 7.75170212430987e-9 * s0_t041))
                                 + s0_t045 * s0_t065
-                                    * (s0_t011
-                                        * (5.612221631209027e-6 * s0_t047
-                                            - 8.005513370665459e-6 * s0_t006)
+                                    * (2.0013783426663646e-6 * s0_t092
                                         - 2.8061108156045135e-6 * s0_t005 * s0_t047
-                                        + 2.0013783426663646e-6 * s0_t128)) + s3_t01 * s2_t089))
-            + dx2
-                * (s0_t000 * s2_t034 + s0_t009 * s0_t021 * s1_t03 + s0_t001 * s2_t035
-                    + dy1 * dy2 * s0_t005 * s2_t059
-                    + s0_t014
-                        * (s0_t009 * s0_t021 * s2_t073 + s0_t000 * s2_t088
-                            + s0_t001 * s2_t155)) + s3_t79;
+                                        - s0_t011
+                                            * (8.005513370665459e-6 * s0_t006
+                                                - 5.612221631209027e-6 * s0_t047))) - s3_t01 * s2_t158));
         let dd3_1_1 = 0.015640000000000005
-            * (s3_t33 * s0_t254 + s3_t34 * s0_t258 + s3_t70 * s0_t252 + s3_t71 * s0_t257
-                + s0_t243 * s3_t76 + s0_t246 * s3_t77);
-        let dd3_1_2 = s2_t074 * s2_t110 + s2_t075 * s2_t112 + s2_t025 * s2_t113
-            + s2_t006 * s2_t115 + s2_t036 * s2_t115 + s2_t026 * s2_t116
-            + s2_t006 * s2_t118 + s2_t036 * s2_t118 + s2_t026 * s2_t120
-            + s0_t024 * s2_t123 + s0_t024 * s2_t124 + s2_t027 * s2_t125
-            + s2_t069 * s2_t126 + s2_t126 * s2_t127 + s2_t028 * s2_t111
-            + s2_t090 * s2_t128 + s2_t091 * s2_t128
-            + 2.58390070810329e-9 * s0_t129 * s2_t108 + s2_t090 * s2_t129
-            + s2_t091 * s2_t129 + s2_t027 * s2_t130 + s2_t069 * s2_t131
-            + s2_t127 * s2_t131 + s2_t076 * s2_t110 + s2_t077 * s2_t112
-            + s2_t030 * s2_t111 + s2_t092 * s2_t132 + s2_t093 * s2_t132
-            + 1.8707405437363424e-6 * s0_t130 * s2_t108 + s2_t092 * s2_t133
-            + s2_t093 * s2_t133 + s2_t009 * s2_t134 + s2_t037 * s2_t134
-            + s2_t009 * s2_t135 + s2_t037 * s2_t135 + s0_t024 * s2_t137
-            + s0_t024 * s2_t138 + s2_t070 * s2_t126 + s2_t126 * s2_t139
-            + s2_t070 * s2_t131 + s2_t131 * s2_t139 + s3_t00 * s0_t017 * s0_t086 * s3_t25
+            * (s3_t69 * s0_t267 + s3_t70 * s0_t271 + s3_t76 * s0_t266 + s3_t77 * s0_t270
+                + s0_t234 * s3_t79 + s0_t237 * s3_t80);
+        let dd3_1_2 = s2_t065 * s2_t096 + s2_t066 * s2_t098 + s2_t006 * s2_t101
+            + s2_t029 * s2_t101 + s2_t022 * s2_t102 + s2_t006 * s2_t104
+            + s2_t029 * s2_t104 + s2_t022 * s2_t106 + s0_t024 * s2_t109
+            + s0_t024 * s2_t110 + s2_t023 * s2_t111 + s2_t056 * s2_t112
+            + s2_t112 * s2_t113 + s2_t084 * s2_t114 + s2_t085 * s2_t114
+            + 2.58390070810329e-9 * s0_t122 * s2_t094 + s2_t084 * s2_t115
+            + s2_t085 * s2_t115 + s2_t023 * s2_t116 + s2_t056 * s2_t117
+            + s2_t113 * s2_t117 + s2_t067 * s2_t096 + s2_t068 * s2_t098
+            + s2_t086 * s2_t118 + s2_t087 * s2_t118
+            + 1.8707405437363424e-6 * s0_t123 * s2_t094 + s2_t086 * s2_t119
+            + s2_t087 * s2_t119 + s2_t009 * s2_t120 + s2_t030 * s2_t120
+            + s2_t009 * s2_t121 + s2_t030 * s2_t121 + s0_t024 * s2_t123
+            + s0_t024 * s2_t124 + s2_t057 * s2_t112 + s2_t112 * s2_t125
+            + s2_t057 * s2_t117 + s2_t117 * s2_t125 + s3_t00 * s0_t017 * s0_t086 * s3_t23
+            + s3_t65 - 1.375554311151521e-8 * s0_t082 * s2_t099
+            - 1.291950354051645e-9 * s0_t122 * s2_t097
+            - 9.353702718681712e-7 * s0_t123 * s2_t097
             + dx1
-                * (s0_t005
-                    * (6.113574716228981e-9 * s0_t064 + 1.1860019808393272e-6 * s0_t071
-                        + s0_t014 * s2_t059)
-                    + dy2
-                        * (s0_t133 * s3_t25
-                            + dy1
-                                * (s0_t005 * s2_t023
-                                    + s0_t045 * s0_t065 * 6.671261142221215e-7 * s0_t128
-                                    + s0_t011
-                                        * (5.16780141620658e-9 * s0_t099
-                                            + 3.741481087472685e-6 * s0_t105
-                                            - 2.668504456888486e-6 * s3_t63))))
-            + dx2
-                * (s0_t001 * s2_t034 + s0_t009 * s0_t020 * s1_t03 + s0_t000 * s2_t035
-                    + dy2 * (s0_t019 * s2_t099 + dy1 * (s0_t000 * s2_t099 + s2_t157))
+                * (dy2
+                    * (s0_t130 * s3_t23
+                        + dy1
+                            * (s0_t045 * s0_t065 * 6.671261142221215e-7 * s0_t092
+                                - s0_t005
+                                    * (2.58390070810329e-9 * s0_t100
+                                        + 1.8707405437363424e-6 * s0_t107)
+                                - s0_t011
+                                    * (2.668504456888486e-6 * s3_t55
+                                        - 5.16780141620658e-9 * s0_t100
+                                        - 3.741481087472685e-6 * s0_t107)))
+                    - s0_t005
+                        * (s0_t014 * s2_t078 - 6.113574716228981e-9 * s0_t064
+                            - 1.1860019808393272e-6 * s0_t071))
+            - dx2
+                * (s0_t009 * s0_t020 * s1_t03 - s0_t001 * s2_t028
+                    + dy2 * (s0_t019 * s2_t154 + dy1 * (s0_t000 * s2_t154 + s2_t162))
+                    - s0_t000 * s2_t163
                     + s0_t014
-                        * (s0_t009 * s0_t020 * s2_t073 + s0_t001 * s2_t088
-                            + s0_t000 * s2_t155)) + s3_t79;
-        let dd3_1_3 = s3_t28 + dy1 * s3_t40
-            + s0_t004 * s0_t006 * s0_t009 * s0_t019 * s3_t35
-            + s0_t005
-                * (dy1 * s3_t39 + s0_t011 * s0_t019 * s3_t37
-                    + dx1 * dx2
-                        * (s3_t01 * s2_t061
-                            + dy2 * (s2_t047 - 7.377032750616166e-7 * s0_t108))
-                    + s0_t000 * (dy2 * s0_t167 + dy1 * s3_t38 + s3_t01 * s2_t154))
-            + s0_t000 * (s0_t011 * s3_t28 + dy1 * s0_t004 * s0_t006 * s0_t009 * s3_t35)
+                        * (s0_t001 * s2_t082 - s0_t009 * s0_t020 * s2_t062
+                            + s0_t000 * s2_t159));
+        let dd3_1_3 = s3_t66 - dy1 * s3_t73
+            - s0_t004 * s0_t006 * s0_t009 * s0_t019 * s3_t71
+            - s0_t005
+                * (dx1 * dx2
+                    * (dy2 * (7.377032750616166e-7 * s0_t110 + s2_t077)
+                        - s3_t01 * s2_t051) - dy1 * s3_t32 - s0_t011 * s0_t019 * s3_t30
+                    - s0_t000 * (s3_t01 * s2_t048 - dy2 * s0_t116 + dy1 * s3_t31))
+            + s3_t78
+            - s0_t000 * (dy1 * s0_t004 * s0_t006 * s0_t009 * s3_t71 - s0_t011 * s3_t78)
             + 0.007820000000000002
-                * ((s0_t058 + s0_t014 * s0_t083) * s3_t70
-                    + (s0_t066 + s0_t014 * s0_t085) * s3_t71
-                    + (s3_t01 * s2_t062 - 8.376289801190602e-5 * dy2 * s0_t082) * s0_t252
-                    + (s3_t01 * s2_t063 - 0.016249570435321433 * dy2 * s0_t084)
-                        * s0_t257) + s3_t80;
-        let dd3_2_2 = dy2
-            * (s2_t019 - 1.4754065501232335e-6 * s0_t108
-                + dx2 * dx2 * dx2 * dx2 * s2_t084
-                + s0_t013
-                    * (3.0481591395455685e-11 * s2_t018 + 1.1471442097666302e-6 * s2_t021
-                        + s2_t156)) + s3_t78;
+                * ((s0_t058 + s0_t014 * s0_t083) * s3_t76
+                    + (s0_t066 + s0_t014 * s0_t085) * s3_t77
+                    + (s3_t01 * s2_t052 - 8.376289801190602e-5 * dy2 * s0_t082) * s0_t266
+                    + (s3_t01 * s2_t053 - 0.016249570435321433 * dy2 * s0_t084)
+                        * s0_t270);
+        let dd3_2_2 = s3_t64
+            + dy2
+                * (s2_t018 - 1.4754065501232335e-6 * s0_t110
+                    + s0_t013
+                        * (3.0481591395455685e-11 * s2_t017
+                            + 1.1471442097666302e-6 * s2_t019 + s2_t136)
+                    - dx2 * dx2 * dx2 * dx2 * s2_t080);
         let dd3_2_3 = s2_t002
-            * (6.096318279091138e-12 * s2_t018 + 2.294288419533261e-7 * s2_t021)
-            + s2_t053 * s2_t145 + s2_t078 * s2_t145 + s2_t055 * s2_t146
-            + s2_t079 * s2_t146
+            * (6.096318279091138e-12 * s0_t040 * s2_t006
+                + 2.294288419533261e-7 * s0_t046 * s2_t009) + s2_t045 * s2_t131
+            + s2_t069 * s2_t131 + s2_t047 * s2_t132 + s2_t070 * s2_t132
             + dx2
-                * (s2_t019 + 2.1841698774411823e-9 * s2_t007
-                    - 1.4754065501232333e-6 * s0_t108 + 5.901626200492934e-6 * s2_t010
-                    + dy2 * dy2 * dy2 * dy2 * s2_t084
+                * (s2_t018 + 2.1841698774411823e-9 * s2_t007
+                    - 1.4754065501232333e-6 * s0_t110 + 5.901626200492934e-6 * s2_t010
                     + s0_t014
-                        * (3.657790967454682e-11 * s2_t018
-                            + 1.3765730517199565e-6 * s2_t021 + s2_t156));
+                        * (3.657790967454682e-11 * s2_t017
+                            + 1.3765730517199565e-6 * s2_t019 + s2_t136)
+                    - dy2 * dy2 * dy2 * dy2 * s2_t080);
         let dd3_3_3 = dy2
             * (4.368339754882365e-9 * s2_t007 + 1.1803252400985868e-5 * s2_t010
-                - 1.6381274080808864e-9 * s0_t103 - 4.4262196503697e-6 * s0_t108
+                - 1.6381274080808864e-9 * s0_t105 - 4.4262196503697e-6 * s0_t110
                 + s0_t013
-                    * (1.2192636558182276e-11 * s2_t018
-                        + 4.588576839066522e-7 * s2_t021))
-            + dy2 * dy2 * dy2 * dy2 * dy2 * s2_t084
+                    * (1.2192636558182276e-11 * s2_t017
+                        + 4.588576839066522e-7 * s2_t019))
+            - dy2 * dy2 * dy2 * dy2 * dy2 * s2_t080
             + s3_t01
-                * (4.2674227953637965e-11 * s2_t018 + 1.6060018936732825e-6 * s2_t021
-                    + s2_t156) + s3_t78;
+                * (4.2674227953637965e-11 * s2_t017 + 1.6060018936732825e-6 * s2_t019
+                    + s2_t136) + s3_t64;
         // outputs
         let s4_t00 = dx1_d * (dd1_0_0 - dd0_0_1);
         let s4_t01 = dy1_d * (dd1_0_1 - dd0_1_1);
@@ -2949,11 +2864,11 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (4113 ops for this part; the Lagrangian terms would take 4681).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (4035 ops for this part; the Lagrangian terms would take 4555).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 4113 (1421 add, 2662 mul, 0 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 4035 (1393 add, 2612 mul, 0 div, 0 trig, 2 sqrt, 28 special).
     ///
     /// # Arguments
     ///
@@ -3055,512 +2970,494 @@ pub mod f64 {
         let s0_t089 = dx1 * s0_t001;
         let s0_t090 = s0_t010 * s0_t011;
         let s0_t091 = dy1 * s0_t000;
-        let s0_t092 = s0_t000 * s0_t022;
-        let s0_t093 = s0_t032 * s0_t049 * s0_t049;
-        let s0_t094 = s0_t049 * s0_t051;
-        let s0_t095 = s0_t036 * s0_t053 * s0_t053;
-        let s0_t096 = s0_t053 * s0_t055;
-        let s0_t097 = s0_t006 * s0_t022;
-        let s0_t098 = -0.01575 * s0_t097;
-        let s0_t099 = s0_t040 * s0_t059;
-        let s0_t100 = s0_t016 * s0_t082;
-        let s0_t101 = 3.4388857778788026e-9 * s0_t100;
-        let s0_t102 = s0_t041 * s0_t100;
-        let s0_t103 = s0_t057 * s0_t039 * s0_t039 * s0_t039;
-        let s0_t104 = -1.5400915733363648e-7 * s0_t040;
-        let s0_t105 = s0_t046 * s0_t067;
-        let s0_t106 = s0_t016 * s0_t084;
-        let s0_t107 = s0_t047 * s0_t106;
-        let s0_t108 = s0_t065 * s0_t045 * s0_t045 * s0_t045;
-        let s0_t109 = 6.671261142221216e-7 * s0_t106;
-        let s0_t110 = -2.145070842666364e-6 * s0_t046;
-        let s0_t111 = s0_t010 + s0_t027 * s0_t087;
-        let s0_t112 = s0_t042 + s0_t111;
-        let s0_t113 = s0_t048 + s0_t111;
-        let s0_t114 = 2.6036771555757624e-7 * s0_t059 + 1.3534112284442431e-5 * s0_t067;
-        let s0_t115 = s0_t041
-            * (0.01183419246269048 * s0_t011 - 0.00591709623134524 * s0_t005);
-        let s0_t116 = 0.0006252147823392865 * s0_t005;
-        let s0_t117 = s0_t116 - 0.001250429564678573 * s0_t011;
-        let s0_t118 = -0.0006252147823392865 * s0_t005;
-        let s0_t119 = 0.001250429564678573 * s0_t011;
-        let s0_t120 = s0_t118 + s0_t119;
-        let s0_t121 = s0_t047
-            * (0.044165807537309525 * s0_t011 - 0.022082903768654762 * s0_t005);
-        let s0_t122 = 0.008708118550994048 * s0_t005;
-        let s0_t123 = s0_t122 - 0.017416237101988096 * s0_t011;
-        let s0_t124 = -0.008708118550994048 * s0_t005;
-        let s0_t125 = 0.017416237101988096 * s0_t011;
-        let s0_t126 = s0_t124 + s0_t125;
-        let s0_t127 = -1.3018385777878812e-7 * s0_t059 - 6.767056142221216e-6 * s0_t067;
-        let s0_t128 = s0_t018 + s0_t022;
-        let s0_t129 = s0_t041 * s0_t082;
-        let s0_t130 = s0_t047 * s0_t084;
-        let s0_t131 = s0_t004 * s0_t073;
-        let s0_t132 = dy1 * s0_t022;
-        let s0_t133 = s0_t019 * s0_t086;
-        let s0_t134 = s0_t062 * s0_t073;
-        let s0_t135 = -0.00196875 * s0_t134;
-        let s0_t136 = s0_t086 * s0_t089;
-        let s0_t137 = s0_t001 * s0_t017;
-        let s0_t138 = s0_t074 * s0_t091;
-        let s0_t139 = s0_t091 * s0_t131;
-        let s0_t140 = s0_t086 * s0_t091;
-        let s0_t141 = 0.007875 * s0_t133;
-        let s0_t142 = s0_t000 * s0_t019;
-        let s0_t143 = s0_t006 * s0_t012;
-        let s0_t144 = s0_t076 * s0_t091;
-        let s0_t145 = s0_t072 * s0_t091;
-        let s0_t146 = s0_t006 * s0_t145;
-        let s0_t147 = dx1 * s0_t020;
-        let s0_t148 = s0_t031 * s0_t049 * s0_t049 * s0_t049;
-        let s0_t149 = s0_t035 * s0_t053 * s0_t053 * s0_t053;
-        let s0_t150 = 0.00591709623134524 * s0_t041;
-        let s0_t151 = s0_t022 * s0_t091;
-        let s0_t152 = 0.022082903768654762 * s0_t047;
-        let s0_t153 = s0_t016 * s0_t099;
-        let s0_t154 = 1.375554311151521e-8 * s0_t100;
-        let s0_t155 = -8.597214444697006e-10 * s0_t100;
-        let s0_t156 = s0_t016 * s0_t105;
-        let s0_t157 = 2.6685044568884863e-6 * s0_t106;
-        let s0_t158 = -1.667815285555304e-7 * s0_t106;
-        let s0_t159 = -6.160366293345459e-7 * s0_t040;
-        let s0_t160 = -1.925114466670456e-8 * s0_t040;
-        let s0_t161 = s0_t040 * s0_t041;
-        let s0_t162 = 3.850228933340912e-8 * s0_t040;
-        let s0_t163 = s0_t046 * s0_t047;
-        let s0_t164 = -8.580283370665456e-6 * s0_t046;
-        let s0_t165 = -2.681338553332955e-7 * s0_t046;
-        let s0_t166 = 5.36267710666591e-7 * s0_t046;
-        let s0_t167 = -5.16780141620658e-9 * s0_t099 - 3.741481087472685e-6 * s0_t105;
-        let s0_t168 = -1.6272982222348515e-8 * s0_t059 - 8.45882017777652e-7 * s0_t067;
-        let s0_t169 = s0_t073 * s0_t168;
-        let s0_t170 = -2.6036771555757624e-7 * s0_t059;
-        let s0_t171 = s0_t072
-            * (1.3018385777878812e-7 * s0_t059 + 6.767056142221216e-6 * s0_t067);
-        let s0_t172 = s0_t006 * s0_t072;
-        let s0_t173 = s0_t076 + s0_t172;
-        let s0_t174 = s0_t004 * s0_t009
-            * (-3.0567873581144906e-9 * s0_t064 - 5.930009904196636e-7 * s0_t071);
-        let s0_t175 = s0_t005 * s0_t074;
-        let s0_t176 = -0.00590625 * s0_t175;
-        let s0_t177 = s0_t078 * s0_t032 * s0_t049;
-        let s0_t178 = s0_t080 * s0_t036 * s0_t053;
-        let s0_t179 = -5.775343400011368e-8 * s0_t040;
-        let s0_t180 = -8.044015659998865e-7 * s0_t046;
-        let s0_t181 = 0.00295854811567262 * s0_t022 - 0.01183419246269048 * s0_t072;
-        let s0_t182 = s0_t000
-            * (0.00031260739116964324 * s0_t022 - 0.001250429564678573 * s0_t072);
-        let s0_t183 = 0.001250429564678573 * s0_t072 - 0.00031260739116964324 * s0_t022;
-        let s0_t184 = 0.011041451884327381 * s0_t022 - 0.044165807537309525 * s0_t072;
-        let s0_t185 = s0_t000
-            * (0.004354059275497024 * s0_t022 - 0.017416237101988096 * s0_t072);
-        let s0_t186 = 0.017416237101988096 * s0_t072 - 0.004354059275497024 * s0_t022;
-        let s0_t187 = 4.920656940090408e-13 * (-s0_t148 - s0_t177)
-            + 2.57928043090556e-7 * (-s0_t149 - s0_t178);
-        let s0_t188 = 1.291950354051645e-9 * s0_t099 + 9.353702718681712e-7 * s0_t105;
-        let s0_t189 = s0_t004 * s0_t009 * s0_t188 + s0_t072 * s0_t167;
-        let s0_t190 = s0_t004 * s0_t009
-            * (6.825530867003693e-11 * s0_t103 + 1.8442581876540416e-7 * s0_t108);
-        let s0_t191 = -s0_t074 - s0_t131;
-        let s0_t192 = s0_t074
+        let s0_t092 = s0_t018 + s0_t022;
+        let s0_t093 = s0_t000 * s0_t022;
+        let s0_t094 = s0_t032 * s0_t049 * s0_t049;
+        let s0_t095 = s0_t049 * s0_t051;
+        let s0_t096 = s0_t036 * s0_t053 * s0_t053;
+        let s0_t097 = s0_t053 * s0_t055;
+        let s0_t098 = s0_t006 * s0_t022;
+        let s0_t099 = -0.01575 * s0_t098;
+        let s0_t100 = s0_t040 * s0_t059;
+        let s0_t101 = 2.6036771555757624e-7 * s0_t059;
+        let s0_t102 = s0_t016 * s0_t082;
+        let s0_t103 = 3.4388857778788026e-9 * s0_t102;
+        let s0_t104 = s0_t041 * s0_t102;
+        let s0_t105 = s0_t057 * s0_t039 * s0_t039 * s0_t039;
+        let s0_t106 = -1.5400915733363648e-7 * s0_t040;
+        let s0_t107 = s0_t046 * s0_t067;
+        let s0_t108 = s0_t016 * s0_t084;
+        let s0_t109 = s0_t047 * s0_t108;
+        let s0_t110 = s0_t065 * s0_t045 * s0_t045 * s0_t045;
+        let s0_t111 = 6.671261142221216e-7 * s0_t108;
+        let s0_t112 = -2.145070842666364e-6 * s0_t046;
+        let s0_t113 = s0_t010 + s0_t027 * s0_t087;
+        let s0_t114 = s0_t042 + s0_t113;
+        let s0_t115 = s0_t048 + s0_t113;
+        let s0_t116 = 5.16780141620658e-9 * s0_t100 + 3.741481087472685e-6 * s0_t107;
+        let s0_t117 = s0_t101 + 1.3534112284442431e-5 * s0_t067;
+        let s0_t118 = 0.0006252147823392865 * s0_t005 - 0.001250429564678573 * s0_t011;
+        let s0_t119 = -0.0006252147823392865 * s0_t005;
+        let s0_t120 = 0.008708118550994048 * s0_t005 - 0.017416237101988096 * s0_t011;
+        let s0_t121 = -0.008708118550994048 * s0_t005;
+        let s0_t122 = s0_t041 * s0_t082;
+        let s0_t123 = s0_t047 * s0_t084;
+        let s0_t124 = 3.4388857778788026e-9 * s0_t082 + 6.671261142221216e-7 * s0_t084;
+        let s0_t125 = s0_t041
+            * (0.00591709623134524 * s0_t005 - 0.01183419246269048 * s0_t011);
+        let s0_t126 = s0_t047
+            * (0.022082903768654762 * s0_t005 - 0.044165807537309525 * s0_t011);
+        let s0_t127 = 1.3018385777878812e-7 * s0_t059 + 6.767056142221216e-6 * s0_t067;
+        let s0_t128 = s0_t004 * s0_t073;
+        let s0_t129 = dy1 * s0_t022;
+        let s0_t130 = s0_t019 * s0_t086;
+        let s0_t131 = s0_t062 * s0_t073;
+        let s0_t132 = -0.00196875 * s0_t131;
+        let s0_t133 = s0_t086 * s0_t089;
+        let s0_t134 = s0_t001 * s0_t017;
+        let s0_t135 = s0_t074 * s0_t091;
+        let s0_t136 = s0_t091 * s0_t128;
+        let s0_t137 = s0_t086 * s0_t091;
+        let s0_t138 = 0.007875 * s0_t130;
+        let s0_t139 = s0_t000 * s0_t019;
+        let s0_t140 = s0_t006 * s0_t012;
+        let s0_t141 = s0_t076 * s0_t091;
+        let s0_t142 = s0_t072 * s0_t091;
+        let s0_t143 = s0_t006 * s0_t142;
+        let s0_t144 = dx1 * s0_t020;
+        let s0_t145 = s0_t031 * s0_t049 * s0_t049 * s0_t049;
+        let s0_t146 = s0_t035 * s0_t053 * s0_t053 * s0_t053;
+        let s0_t147 = 0.00591709623134524 * s0_t041;
+        let s0_t148 = s0_t022 * s0_t091;
+        let s0_t149 = 0.022082903768654762 * s0_t047;
+        let s0_t150 = s0_t016 * s0_t100;
+        let s0_t151 = 1.375554311151521e-8 * s0_t102;
+        let s0_t152 = -8.597214444697006e-10 * s0_t102;
+        let s0_t153 = s0_t016 * s0_t107;
+        let s0_t154 = 2.6685044568884863e-6 * s0_t108;
+        let s0_t155 = -1.667815285555304e-7 * s0_t108;
+        let s0_t156 = -6.160366293345459e-7 * s0_t040;
+        let s0_t157 = -1.925114466670456e-8 * s0_t040;
+        let s0_t158 = s0_t040 * s0_t041;
+        let s0_t159 = 3.850228933340912e-8 * s0_t040;
+        let s0_t160 = s0_t046 * s0_t047;
+        let s0_t161 = -8.580283370665456e-6 * s0_t046;
+        let s0_t162 = -2.681338553332955e-7 * s0_t046;
+        let s0_t163 = 5.36267710666591e-7 * s0_t046;
+        let s0_t164 = s0_t072 * s0_t127;
+        let s0_t165 = s0_t006 * s0_t072;
+        let s0_t166 = s0_t076 + s0_t165;
+        let s0_t167 = 1.375554311151521e-8 * s0_t006 - 2.58390070810329e-9 * s0_t041;
+        let s0_t168 = 2.6685044568884863e-6 * s0_t006 - 1.8707405437363424e-6 * s0_t047;
+        let s0_t169 = s0_t005 * s0_t074;
+        let s0_t170 = -0.00590625 * s0_t169;
+        let s0_t171 = s0_t078 * s0_t032 * s0_t049;
+        let s0_t172 = s0_t080 * s0_t036 * s0_t053;
+        let s0_t173 = -5.775343400011368e-8 * s0_t040;
+        let s0_t174 = -8.044015659998865e-7 * s0_t046;
+        let s0_t175 = 0.00295854811567262 * s0_t022 - 0.01183419246269048 * s0_t072;
+        let s0_t176 = 0.00031260739116964324 * s0_t022 - 0.001250429564678573 * s0_t072;
+        let s0_t177 = 0.001250429564678573 * s0_t011 + s0_t000 * s0_t176;
+        let s0_t178 = 0.011041451884327381 * s0_t022 - 0.044165807537309525 * s0_t072;
+        let s0_t179 = 0.004354059275497024 * s0_t022 - 0.017416237101988096 * s0_t072;
+        let s0_t180 = 0.017416237101988096 * s0_t011 + s0_t000 * s0_t179;
+        let s0_t181 = s0_t040 * (s0_t119 + 0.00031260739116964324 * s0_t093);
+        let s0_t182 = s0_t046 * (s0_t121 + 0.004354059275497024 * s0_t093);
+        let s0_t183 = s0_t004 * s0_t009
+            * (1.291950354051645e-9 * s0_t100 + 9.353702718681712e-7 * s0_t107);
+        let s0_t184 = s0_t004 * s0_t009
+            * (6.825530867003693e-11 * s0_t105 + 1.8442581876540416e-7 * s0_t110);
+        let s0_t185 = s0_t074
             * (1.2895821667045509e-9 * s0_t082 + 2.501722928332956e-7 * s0_t084);
-        let s0_t193 = s0_t062 * s0_t073
+        let s0_t186 = s0_t062 * s0_t073
             * (4.298607222348503e-10 * s0_t082 + 8.33907642777652e-8 * s0_t084);
-        let s0_t194 = s0_t005 * s0_t192 + s0_t193;
-        let s0_t195 = s0_t021 * s0_t074;
-        let s0_t196 = 1.033560283241316e-8 * s0_t099 + 7.48296217494537e-6 * s0_t105;
-        let s0_t197 = s0_t135 * s0_t137 + s0_t137 * s0_t176;
-        let s0_t198 = s0_t188 - 6.459751770258225e-10 * s0_t129
-            - 4.676851359340856e-7 * s0_t130;
-        let s0_t199 = dx1 * s0_t132;
-        let s0_t200 = dx1 * s0_t012;
-        let s0_t201 = s0_t008 * s0_t195;
-        let s0_t202 = 0.0039375 * s0_t006;
-        let s0_t203 = s0_t131 * s0_t202;
-        let s0_t204 = 1.2895821667045509e-9 * s0_t100;
-        let s0_t205 = 2.501722928332956e-7 * s0_t106;
-        let s0_t206 = s0_t134 * s0_t142;
-        let s0_t207 = s0_t134 * s0_t137;
-        let s0_t208 = s0_t137 * s0_t175;
-        let s0_t209 = -1.9738342047756906e-9 * s0_t094 - 5.333299290795223e-6 * s0_t096;
-        let s0_t210 = s0_t006 * (s0_t074 * s0_t168 + s0_t004 * s0_t169)
-            + s0_t005 * s0_t171;
-        let s0_t211 = -0.01575 * s0_t001;
-        let s0_t212 = -0.0006252147823392865 * s0_t008 * s0_t061;
-        let s0_t213 = dx1 * s0_t008;
-        let s0_t214 = 0.063 * s0_t000;
-        let s0_t215 = -0.01575 * dx1;
-        let s0_t216 = 0.063 * dx1;
-        let s0_t217 = -0.008708118550994048 * s0_t008 * s0_t069;
-        let s0_t218 = 0.0039375 * s0_t017;
-        let s0_t219 = -0.063 * s0_t017;
-        let s0_t220 = s0_t021 * s0_t134;
-        let s0_t221 = dy1 * s0_t220;
-        let s0_t222 = s0_t142 * s0_t175;
-        let s0_t223 = s0_t074 * s0_t202;
-        let s0_t224 = -0.0315 * s0_t072;
-        let s0_t225 = s0_t005 * s0_t224;
-        let s0_t226 = 0.0039375 * s0_t089;
-        let s0_t227 = -0.063 * s0_t089;
-        let s0_t228 = -4.920656940090408e-13 * s0_t137;
-        let s0_t229 = -2.57928043090556e-7 * s0_t137;
-        let s0_t230 = 4.298607222348503e-10 * s0_t100;
-        let s0_t231 = 8.33907642777652e-8 * s0_t106;
-        let s0_t232 = s0_t019
-            * (s0_t000 * s0_t194
-                + s0_t009 * s0_t062
-                    * (-1.7194428889394013e-9 * s0_t082
-                        - 3.335630571110608e-7 * s0_t084))
-            + dy1
-                * (s0_t000
-                    * (s0_t039 * s0_t057
-                        * (1.375554311151521e-8 * s0_t076
-                            - 8.597214444697006e-10 * s0_t074
-                            + s0_t004
-                                * (6.459751770258225e-10 * s0_t009 * s0_t041
-                                    - 8.597214444697006e-10 * s0_t073)
-                            + s0_t072
-                                * (1.375554311151521e-8 * s0_t006
-                                    - 2.58390070810329e-9 * s0_t041)
-                            - 8.597214444697005e-9 * s0_t086)
-                        + s0_t045 * s0_t065
-                            * (2.6685044568884863e-6 * s0_t076
-                                - 1.667815285555304e-7 * s0_t074
-                                + s0_t004
-                                    * (4.676851359340856e-7 * s0_t009 * s0_t047
-                                        - 1.667815285555304e-7 * s0_t073)
-                                + s0_t072
-                                    * (2.6685044568884863e-6 * s0_t006
-                                        - 1.8707405437363424e-6 * s0_t047)
-                                - 1.667815285555304e-6 * s0_t086)
-                        + s0_t004 * s0_t009
-                            * (-1.291950354051645e-9 * s0_t099
-                                - 9.353702718681712e-7 * s0_t105)
-                        + s0_t072
-                            * (5.16780141620658e-9 * s0_t099
-                                + 3.741481087472685e-6 * s0_t105))
-                    + s0_t005
-                        * (2.58390070810329e-9 * s0_t099
-                            + 1.8707405437363424e-6 * s0_t105) + s0_t011 * s0_t167
-                    + s0_t039 * s0_t057
-                        * (3.4388857778788026e-9 * s0_t128
-                            + s0_t011
-                                * (2.58390070810329e-9 * s0_t041
-                                    - 1.375554311151521e-8 * s0_t006)
-                            + s0_t005
-                                * (1.2895821667045509e-9 * s0_t195
-                                    - 1.291950354051645e-9 * s0_t041)
-                            + 4.298607222348503e-10 * s0_t220)
-                    + s0_t045 * s0_t065
-                        * (6.671261142221216e-7 * s0_t128
-                            + s0_t011
-                                * (1.8707405437363424e-6 * s0_t047
-                                    - 2.6685044568884863e-6 * s0_t006)
-                            + s0_t005
-                                * (2.501722928332956e-7 * s0_t195
-                                    - 9.353702718681712e-7 * s0_t047)
-                            + 8.33907642777652e-8 * s0_t220));
-        let s0_t233 = s0_t019 * s0_t210
-            + dy1
-                * (s0_t059
-                    * (1.9527578666818218e-7 * s0_t097 - 2.6036771555757624e-7 * s0_t072
-                        - 1.3018385777878812e-7 * s0_t025)
-                    + s0_t067
-                        * (1.0150584213331824e-5 * s0_t097
-                            - 1.3534112284442431e-5 * s0_t072
-                            - 6.767056142221216e-6 * s0_t025));
-        let s0_t234 = s0_t167
-            + (2.58390070810329e-9 * s0_t129 + 1.8707405437363424e-6 * s0_t130);
-        let s0_t235 = s0_t072 * s0_t234;
-        let s0_t236 = 1.375554311151521e-8 * s0_t173 + 8.597214444697006e-10 * s0_t191;
-        let s0_t237 = 2.6685044568884863e-6 * s0_t173 + 1.667815285555304e-7 * s0_t191;
-        let s0_t238 = (2.2036970048440567e-11 * s0_t051 * s0_t078
+        let s0_t187 = s0_t005 * s0_t185 + s0_t186;
+        let s0_t188 = s0_t072 * s0_t116;
+        let s0_t189 = s0_t021 * s0_t074;
+        let s0_t190 = s0_t132 * s0_t134 + s0_t134 * s0_t170;
+        let s0_t191 = 1.6272982222348515e-8 * s0_t059 + 8.45882017777652e-7 * s0_t067;
+        let s0_t192 = s0_t073 * s0_t191;
+        let s0_t193 = s0_t074 + s0_t128;
+        let s0_t194 = s0_t004 * s0_t009
+            * (3.0567873581144906e-9 * s0_t064 + 5.930009904196636e-7 * s0_t071);
+        let s0_t195 = 4.920656940090408e-13 * (s0_t145 + s0_t171)
+            + 2.57928043090556e-7 * (s0_t146 + s0_t172);
+        let s0_t196 = s0_t183 - s0_t188;
+        let s0_t197 = 6.459751770258225e-10 * s0_t122 - 1.291950354051645e-9 * s0_t100
+            - 9.353702718681712e-7 * s0_t107 + 4.676851359340856e-7 * s0_t123;
+        let s0_t198 = dx1 * s0_t129;
+        let s0_t199 = dx1 * s0_t012;
+        let s0_t200 = s0_t008 * s0_t189;
+        let s0_t201 = 0.0039375 * s0_t006;
+        let s0_t202 = s0_t128 * s0_t201;
+        let s0_t203 = 1.2895821667045509e-9 * s0_t102;
+        let s0_t204 = 2.501722928332956e-7 * s0_t108;
+        let s0_t205 = s0_t131 * s0_t139;
+        let s0_t206 = s0_t131 * s0_t134;
+        let s0_t207 = s0_t134 * s0_t169;
+        let s0_t208 = -1.9738342047756906e-9 * s0_t095 - 5.333299290795223e-6 * s0_t097;
+        let s0_t209 = -0.01575 * s0_t001;
+        let s0_t210 = -0.0006252147823392865 * s0_t008 * s0_t061;
+        let s0_t211 = dx1 * s0_t008;
+        let s0_t212 = 0.063 * s0_t000;
+        let s0_t213 = -0.01575 * dx1;
+        let s0_t214 = 0.063 * dx1;
+        let s0_t215 = -0.008708118550994048 * s0_t008 * s0_t069;
+        let s0_t216 = 0.0039375 * s0_t017;
+        let s0_t217 = -0.063 * s0_t017;
+        let s0_t218 = s0_t021 * s0_t131;
+        let s0_t219 = dy1 * s0_t218;
+        let s0_t220 = s0_t139 * s0_t169;
+        let s0_t221 = s0_t074 * s0_t201;
+        let s0_t222 = -0.0315 * s0_t072;
+        let s0_t223 = s0_t005 * s0_t222;
+        let s0_t224 = 0.0039375 * s0_t089;
+        let s0_t225 = -0.063 * s0_t089;
+        let s0_t226 = -4.920656940090408e-13 * s0_t134;
+        let s0_t227 = -2.57928043090556e-7 * s0_t134;
+        let s0_t228 = 4.298607222348503e-10 * s0_t102;
+        let s0_t229 = 8.33907642777652e-8 * s0_t108;
+        let s0_t230 = (2.2036970048440567e-11 * s0_t051 * s0_t078
             - 7.051830415500981e-10 * s0_t050 * s0_t079)
             + (8.293393302174515e-7 * s0_t055 * s0_t080
                 - 2.6538858566958453e-5 * s0_t054 * s0_t081);
-        let s0_t239 = (s0_t011 * s0_t114
-            + s0_t000 * s0_t072 * (s0_t170 - 1.3534112284442431e-5 * s0_t067))
-            + (s0_t006
-                * (s0_t004
-                    * (s0_t021 * s0_t169
-                        + s0_t000 * (s0_t001 * s0_t169 + s0_t009 * s0_t114)
-                        + s0_t001 * s0_t009
-                            * (6.509192888939406e-8 * s0_t059
-                                + 3.383528071110608e-6 * s0_t067))
-                    + s0_t074 * (s0_t000 * s0_t001 * s0_t168 + s0_t021 * s0_t168)
-                    + s0_t005 * s0_t127)
-                + s0_t005
-                    * (s0_t021 * s0_t171
-                        + s0_t000
-                            * (s0_t001 * s0_t171
-                                + s0_t011 * (s0_t170 - 1.3534112284442433e-5 * s0_t067))
-                        + s0_t001 * s0_t011 * s0_t127));
-        let s0_t240 = (dx1 * s0_t141 + s0_t077 * s0_t215)
-            + ((s0_t024 * s0_t087 - 0.01575 * s0_t199) + s0_t143 * s0_t216);
-        let s0_t241 = s0_t240 + (s0_t063 * s0_t200 + s0_t150 * s0_t213);
-        let s0_t242 = 0.0006252147823392865 * s0_t008 * s0_t060 + s0_t241;
-        let s0_t243 = 0.0006252147823392865 * s0_t007 * s0_t061 + s0_t241;
-        let s0_t244 = s0_t240 + (s0_t070 * s0_t200 + s0_t152 * s0_t213);
-        let s0_t245 = 0.008708118550994048 * s0_t008 * s0_t068 + s0_t244;
-        let s0_t246 = 0.008708118550994048 * s0_t007 * s0_t069 + s0_t244;
-        let s0_t247 = (s0_t021 * s0_t087 - 0.01575 * s0_t000 * s0_t018)
-            + (s0_t028 * s0_t214 - 0.01575 * s0_t092);
-        let s0_t248 = s0_t112 + s0_t001 * s0_t115 + s0_t212 + s0_t247;
-        let s0_t249 = (s0_t017 * s0_t098 + s0_t089 * s0_t098)
+        let s0_t231 = (dx1 * s0_t138 + s0_t077 * s0_t213)
+            + ((s0_t024 * s0_t087 - 0.01575 * s0_t198) + s0_t140 * s0_t214);
+        let s0_t232 = s0_t231 + (s0_t063 * s0_t199 + s0_t147 * s0_t211);
+        let s0_t233 = 0.0006252147823392865 * s0_t008 * s0_t060 + s0_t232;
+        let s0_t234 = 0.0006252147823392865 * s0_t007 * s0_t061 + s0_t232;
+        let s0_t235 = s0_t231 + (s0_t070 * s0_t199 + s0_t149 * s0_t211);
+        let s0_t236 = 0.008708118550994048 * s0_t008 * s0_t068 + s0_t235;
+        let s0_t237 = 0.008708118550994048 * s0_t007 * s0_t069 + s0_t235;
+        let s0_t238 = (s0_t021 * s0_t087 - 0.01575 * s0_t000 * s0_t018)
+            + (s0_t028 * s0_t212 - 0.01575 * s0_t093);
+        let s0_t239 = (s0_t017 * s0_t099 + s0_t089 * s0_t099)
             + ((s0_t017 * s0_t090 + s0_t089 * s0_t090)
                 + (dx1 * s0_t023 + dx1 * s0_t088));
-        let s0_t250 = s0_t040
-            * (dx2 * (s0_t001 * s0_t117 - 0.001250429564678573)
-                + dx1 * dy1 * dy2 * s0_t120) + s0_t249;
-        let s0_t251 = (s0_t020 * s0_t087 + s0_t022 * s0_t211)
-            + (s0_t018 * s0_t211 + 0.063 * s0_t001 * s0_t028);
-        let s0_t252 = s0_t112 + s0_t000 * s0_t115
-            - 0.0006252147823392865 * s0_t007 * s0_t060 + s0_t251;
-        let s0_t253 = (0.0315 * s0_t006 * s0_t008 - 0.01575 * s0_t006 * s0_t151)
+        let s0_t240 = (s0_t020 * s0_t087 + s0_t022 * s0_t209)
+            + (s0_t018 * s0_t209 + 0.063 * s0_t001 * s0_t028);
+        let s0_t241 = (0.0315 * s0_t006 * s0_t008 - 0.01575 * s0_t006 * s0_t148)
             + ((s0_t090 * s0_t091 + s0_t019 * s0_t090)
-                + (s0_t019 * s0_t098 - 0.063 * s0_t012));
-        let s0_t254 = s0_t040
-            * (dy2 * (s0_t000 * s0_t117 - 0.001250429564678573)
-                + dx1 * dy1 * dx2 * s0_t120) + s0_t253;
-        let s0_t255 = s0_t113 + s0_t001 * s0_t121 + s0_t217 + s0_t247;
-        let s0_t256 = s0_t046
-            * (dx2 * (s0_t001 * s0_t123 - 0.017416237101988096)
-                + dx1 * dy1 * dy2 * s0_t126) + s0_t249;
-        let s0_t257 = s0_t113 + s0_t000 * s0_t121
-            - 0.008708118550994048 * s0_t007 * s0_t068 + s0_t251;
-        let s0_t258 = s0_t046
-            * (dy2 * (s0_t000 * s0_t123 - 0.017416237101988096)
-                + dx1 * dy1 * dx2 * s0_t126) + s0_t253;
-        let s0_t259 = ((-0.00196875 * s0_t221 - 0.00196875 * s0_t206)
-            + ((0.0039375 * s0_t138 - 0.01575 * s0_t132) - 0.00590625 * s0_t222))
-            + (((0.0039375 * s0_t139 - 0.01575 * s0_t077) + (s0_t141 + 0.063 * s0_t143))
-                + ((0.039375 * s0_t140 - 0.00590625 * s0_t201)
-                    + (-0.063 * s0_t144 - 0.063 * s0_t146)));
-        let s0_t260 = (s0_t008 * s0_t150 - 0.00295854811567262 * s0_t041 * s0_t151)
-            + ((s0_t012 * s0_t063 + s0_t042 * s0_t145) + s0_t259);
-        let s0_t261 = s0_t260 - 0.00031260739116964324 * s0_t060 * s0_t199;
-        let s0_t262 = (s0_t008 * s0_t152 - 0.011041451884327381 * s0_t047 * s0_t151)
-            + ((s0_t012 * s0_t070 + s0_t048 * s0_t145) + s0_t259);
-        let s0_t263 = s0_t262 - 0.004354059275497024 * s0_t068 * s0_t199;
-        let s0_t264 = ((s0_t172 * s0_t219 - 0.04725 * dx1 * s0_t022)
-            + (s0_t197 + 0.04725 * s0_t017 * s0_t086))
-            + (((s0_t075 * s0_t135 - 0.0315 * dx1 * s0_t018)
-                + (0.01575 * s0_t136 + s0_t075 * s0_t176))
-                + ((s0_t074 * s0_t218 + s0_t131 * s0_t218)
-                    + (0.126 * dx1 * s0_t028 + s0_t076 * s0_t219)));
-        let s0_t265 = dx1
-            * (s0_t001 * s0_t041 * s0_t181 + 0.00031260739116964324 * s0_t061 * s0_t132)
-            + s0_t264;
-        let s0_t266 = ((s0_t027 * s0_t225 - 0.063 * s0_t000 * s0_t097)
-            + ((s0_t023 + s0_t088) + s0_t025 * s0_t214))
-            + (((s0_t001 * s0_t098 + s0_t195 * s0_t202)
-                + (s0_t021 * s0_t203 + s0_t027 * s0_t203))
-                + ((s0_t072 * s0_t214 + s0_t027 * s0_t223)
-                    + (s0_t021 * s0_t225 + s0_t001 * s0_t090)));
-        let s0_t267 = s0_t040
-            * (dy1 * dy2 * (s0_t119 + s0_t182) + dx1 * dx2 * s0_t001 * s0_t183) + s0_t212
-            + s0_t266;
-        let s0_t268 = dx1
-            * (s0_t001 * s0_t047 * s0_t184 + 0.004354059275497024 * s0_t069 * s0_t132)
-            + s0_t264;
-        let s0_t269 = s0_t046
-            * (dy1 * dy2 * (s0_t125 + s0_t185) + dx1 * dx2 * s0_t001 * s0_t186) + s0_t217
-            + s0_t266;
-        let s0_t270 = (s0_t148 * s0_t228 + s0_t177 * s0_t228)
-            + (s0_t149 * s0_t229 + s0_t178 * s0_t229);
-        let s0_t271 = dy2 * s0_t040 * (s0_t116 - 0.00031260739116964324 * s0_t092)
-            + s0_t260;
-        let s0_t272 = ((s0_t147 * s0_t176 + s0_t022 * s0_t215)
-            + (s0_t074 * s0_t226 + s0_t131 * s0_t226))
-            + ((s0_t076 * s0_t227 + s0_t172 * s0_t227)
-                + (s0_t197 + (s0_t135 * s0_t147 + 0.0315 * s0_t136)));
-        let s0_t273 = s0_t041
-            * (dx1 * (0.02366838492538096 * s0_t011 - 0.01183419246269048 * s0_t005)
-                + s0_t017 * s0_t181)
-            + dx2 * s0_t040 * (s0_t118 + 0.00031260739116964324 * s0_t092) + s0_t272;
-        let s0_t274 = ((dy1 * s0_t072 * s0_t216 - 0.04725 * s0_t006 * s0_t199)
-            + (s0_t024 * s0_t223 + s0_t026 * s0_t223))
-            + ((s0_t008 * s0_t017 * s0_t224 + s0_t007 * s0_t019 * s0_t224)
-                + (0.0315 * s0_t011 * s0_t213
-                    + (s0_t024 * s0_t203 + s0_t026 * s0_t203)));
-        let s0_t275 = s0_t040
-            * (dy2
-                * (dx1
-                    * (0.001250429564678573 * s0_t005 - 0.002500859129357146 * s0_t011)
-                    + s0_t017 * s0_t183) + dy1 * dx2 * (s0_t120 + s0_t182)) + s0_t274;
-        let s0_t276 = dy2 * s0_t046 * (s0_t122 - 0.004354059275497024 * s0_t092)
-            + s0_t262;
-        let s0_t277 = s0_t047
-            * (dx1 * (0.08833161507461905 * s0_t011 - 0.044165807537309525 * s0_t005)
-                + s0_t017 * s0_t184)
-            + dx2 * s0_t046 * (s0_t124 + 0.004354059275497024 * s0_t092) + s0_t272;
-        let s0_t278 = s0_t046
-            * (dy2
-                * (dx1 * (0.017416237101988096 * s0_t005 - 0.03483247420397619 * s0_t011)
-                    + s0_t017 * s0_t186) + dy1 * dx2 * (s0_t126 + s0_t185)) + s0_t274;
-        let s0_t279 = ((((5.16780141620658e-9 * s0_t145 * s0_t153
-            - 5.16780141620658e-9 * s0_t012 * s0_t153)
-            + (2.58390070810329e-9 * s0_t008 * s0_t153
-                - 1.291950354051645e-9 * s0_t151 * s0_t153))
-            + ((-1.375554311151521e-8 * s0_t100 * s0_t143
-                - 1.7194428889394013e-9 * s0_t100 * s0_t133)
-                + (s0_t206 * s0_t230 + s0_t204 * s0_t222)))
-            + (((s0_t221 * s0_t230 + 2.58390070810329e-9 * s0_t012 * s0_t102)
-                + (3.741481087472685e-6 * s0_t145 * s0_t156
-                    - 3.741481087472685e-6 * s0_t012 * s0_t156))
-                + ((1.8707405437363424e-6 * s0_t008 * s0_t156
-                    - 9.353702718681712e-7 * s0_t151 * s0_t156)
-                    + (1.8707405437363424e-6 * s0_t012 * s0_t107
-                        - 2.6685044568884863e-6 * s0_t106 * s0_t143))))
-            + ((((s0_t206 * s0_t231 - 3.335630571110608e-7 * s0_t106 * s0_t133)
-                + (s0_t205 * s0_t222 + s0_t221 * s0_t231))
-                + ((-8.597214444697005e-9 * s0_t100 * s0_t140
-                    - 1.667815285555304e-6 * s0_t106 * s0_t140)
-                    + ((s0_t144 * s0_t154 + s0_t146 * s0_t154)
-                        + (s0_t077 * s0_t101 + s0_t101 * s0_t132))))
-                + ((((s0_t138 * s0_t155 + s0_t139 * s0_t155)
-                    + (s0_t144 * s0_t157 + s0_t146 * s0_t157))
-                    + ((s0_t138 * s0_t158 + s0_t139 * s0_t158)
-                        + (s0_t077 * s0_t109 + s0_t109 * s0_t132)))
-                    + (((s0_t201 * s0_t204 - 1.291950354051645e-9 * s0_t008 * s0_t102)
-                        + (6.459751770258225e-10 * s0_t102 * s0_t151
-                            - 2.58390070810329e-9 * s0_t102 * s0_t145))
-                        + ((4.676851359340856e-7 * s0_t107 * s0_t151
-                            - 9.353702718681712e-7 * s0_t008 * s0_t107)
-                            + (s0_t201 * s0_t205
-                                - 1.8707405437363424e-6 * s0_t107 * s0_t145)))));
-        let s0_t280 = ((((6.160366293345459e-7 * s0_t040 * s0_t143
-            + 7.700457866681824e-8 * s0_t040 * s0_t133)
-            + (s0_t160 * s0_t206 + s0_t179 * s0_t201))
-            + ((8.580283370665456e-6 * s0_t046 * s0_t143
-                + 1.072535421333182e-6 * s0_t046 * s0_t133)
-                + (s0_t165 * s0_t206 + s0_t180 * s0_t201)))
-            + (((3.8502289333409124e-7 * s0_t040 * s0_t140
-                + 5.36267710666591e-6 * s0_t046 * s0_t140)
-                + (s0_t179 * s0_t222 + s0_t160 * s0_t221))
-                + ((5.7859492346128036e-8 * s0_t008 * s0_t161
-                    - 2.8929746173064018e-8 * s0_t151 * s0_t161)
-                    + (1.1571898469225607e-7 * s0_t145 * s0_t161
-                        - 1.1571898469225607e-7 * s0_t012 * s0_t161))))
-            + ((((s0_t207 * s0_t230 + s0_t204 * s0_t208)
-                + (3.0075805076538734e-6 * s0_t008 * s0_t163
-                    - 1.5037902538269367e-6 * s0_t151 * s0_t163))
-                + ((6.015161015307747e-6 * s0_t145 * s0_t163
-                    - 6.015161015307747e-6 * s0_t012 * s0_t163)
-                    + (s0_t180 * s0_t222 + s0_t165 * s0_t221)))
-                + ((((s0_t144 * s0_t159 + s0_t146 * s0_t159)
-                    + (s0_t077 * s0_t104 + s0_t104 * s0_t132))
-                    + (s0_t207 * s0_t231 + s0_t205 * s0_t208))
-                    + (((s0_t077 * s0_t110 + s0_t110 * s0_t132)
-                        + (s0_t138 * s0_t166 + s0_t139 * s0_t166))
-                        + ((s0_t138 * s0_t162 + s0_t139 * s0_t162)
-                            + (s0_t144 * s0_t164 + s0_t146 * s0_t164)))));
+                + (s0_t019 * s0_t099 - 0.063 * s0_t012));
+        let s0_t242 = ((-0.00196875 * s0_t219 - 0.00196875 * s0_t205)
+            + ((0.0039375 * s0_t135 - 0.01575 * s0_t129) - 0.00590625 * s0_t220))
+            + (((0.0039375 * s0_t136 - 0.01575 * s0_t077) + (s0_t138 + 0.063 * s0_t140))
+                + ((0.039375 * s0_t137 - 0.00590625 * s0_t200)
+                    + (-0.063 * s0_t141 - 0.063 * s0_t143)));
+        let s0_t243 = (s0_t008 * s0_t147 - 0.00295854811567262 * s0_t041 * s0_t148)
+            + ((s0_t012 * s0_t063 + s0_t042 * s0_t142) + s0_t242);
+        let s0_t244 = s0_t243 - 0.00031260739116964324 * s0_t060 * s0_t198;
+        let s0_t245 = (s0_t008 * s0_t149 - 0.011041451884327381 * s0_t047 * s0_t148)
+            + ((s0_t012 * s0_t070 + s0_t048 * s0_t142) + s0_t242);
+        let s0_t246 = s0_t245 - 0.004354059275497024 * s0_t068 * s0_t198;
+        let s0_t247 = ((s0_t165 * s0_t217 - 0.04725 * dx1 * s0_t022)
+            + (s0_t190 + 0.04725 * s0_t017 * s0_t086))
+            + (((s0_t075 * s0_t132 - 0.0315 * dx1 * s0_t018)
+                + (0.01575 * s0_t133 + s0_t075 * s0_t170))
+                + ((s0_t074 * s0_t216 + s0_t128 * s0_t216)
+                    + (0.126 * dx1 * s0_t028 + s0_t076 * s0_t217)));
+        let s0_t248 = dx1
+            * (s0_t001 * s0_t041 * s0_t175 + 0.00031260739116964324 * s0_t061 * s0_t129)
+            + s0_t247;
+        let s0_t249 = ((s0_t027 * s0_t223 - 0.063 * s0_t000 * s0_t098)
+            + ((s0_t023 + s0_t088) + s0_t025 * s0_t212))
+            + (((s0_t001 * s0_t099 + s0_t189 * s0_t201)
+                + (s0_t021 * s0_t202 + s0_t027 * s0_t202))
+                + ((s0_t072 * s0_t212 + s0_t027 * s0_t221)
+                    + (s0_t021 * s0_t223 + s0_t001 * s0_t090)));
+        let s0_t250 = dx1
+            * (s0_t001 * s0_t047 * s0_t178 + 0.004354059275497024 * s0_t069 * s0_t129)
+            + s0_t247;
+        let s0_t251 = (s0_t145 * s0_t226 + s0_t171 * s0_t226)
+            + (s0_t146 * s0_t227 + s0_t172 * s0_t227);
+        let s0_t252 = ((s0_t144 * s0_t170 + s0_t022 * s0_t213)
+            + (s0_t074 * s0_t224 + s0_t128 * s0_t224))
+            + ((s0_t076 * s0_t225 + s0_t165 * s0_t225)
+                + (s0_t190 + (s0_t132 * s0_t144 + 0.0315 * s0_t133)));
+        let s0_t253 = ((dy1 * s0_t072 * s0_t214 - 0.04725 * s0_t006 * s0_t198)
+            + (s0_t024 * s0_t221 + s0_t026 * s0_t221))
+            + ((s0_t008 * s0_t017 * s0_t222 + s0_t007 * s0_t019 * s0_t222)
+                + (0.0315 * s0_t011 * s0_t211
+                    + (s0_t024 * s0_t202 + s0_t026 * s0_t202)));
+        let s0_t254 = ((((5.16780141620658e-9 * s0_t142 * s0_t150
+            - 5.16780141620658e-9 * s0_t012 * s0_t150)
+            + (2.58390070810329e-9 * s0_t008 * s0_t150
+                - 1.291950354051645e-9 * s0_t148 * s0_t150))
+            + ((-1.375554311151521e-8 * s0_t102 * s0_t140
+                - 1.7194428889394013e-9 * s0_t102 * s0_t130)
+                + (s0_t205 * s0_t228 + s0_t203 * s0_t220)))
+            + (((s0_t219 * s0_t228 + 2.58390070810329e-9 * s0_t012 * s0_t104)
+                + (3.741481087472685e-6 * s0_t142 * s0_t153
+                    - 3.741481087472685e-6 * s0_t012 * s0_t153))
+                + ((1.8707405437363424e-6 * s0_t008 * s0_t153
+                    - 9.353702718681712e-7 * s0_t148 * s0_t153)
+                    + (1.8707405437363424e-6 * s0_t012 * s0_t109
+                        - 2.6685044568884863e-6 * s0_t108 * s0_t140))))
+            + ((((s0_t205 * s0_t229 - 3.335630571110608e-7 * s0_t108 * s0_t130)
+                + (s0_t204 * s0_t220 + s0_t219 * s0_t229))
+                + ((-8.597214444697005e-9 * s0_t102 * s0_t137
+                    - 1.667815285555304e-6 * s0_t108 * s0_t137)
+                    + ((s0_t141 * s0_t151 + s0_t143 * s0_t151)
+                        + (s0_t077 * s0_t103 + s0_t103 * s0_t129))))
+                + ((((s0_t135 * s0_t152 + s0_t136 * s0_t152)
+                    + (s0_t141 * s0_t154 + s0_t143 * s0_t154))
+                    + ((s0_t135 * s0_t155 + s0_t136 * s0_t155)
+                        + (s0_t077 * s0_t111 + s0_t111 * s0_t129)))
+                    + (((s0_t200 * s0_t203 - 1.291950354051645e-9 * s0_t008 * s0_t104)
+                        + (6.459751770258225e-10 * s0_t104 * s0_t148
+                            - 2.58390070810329e-9 * s0_t104 * s0_t142))
+                        + ((4.676851359340856e-7 * s0_t109 * s0_t148
+                            - 9.353702718681712e-7 * s0_t008 * s0_t109)
+                            + (s0_t200 * s0_t204
+                                - 1.8707405437363424e-6 * s0_t109 * s0_t142)))));
+        let s0_t255 = ((((6.160366293345459e-7 * s0_t040 * s0_t140
+            + 7.700457866681824e-8 * s0_t040 * s0_t130)
+            + (s0_t157 * s0_t205 + s0_t173 * s0_t200))
+            + ((8.580283370665456e-6 * s0_t046 * s0_t140
+                + 1.072535421333182e-6 * s0_t046 * s0_t130)
+                + (s0_t162 * s0_t205 + s0_t174 * s0_t200)))
+            + (((3.8502289333409124e-7 * s0_t040 * s0_t137
+                + 5.36267710666591e-6 * s0_t046 * s0_t137)
+                + (s0_t173 * s0_t220 + s0_t157 * s0_t219))
+                + ((5.7859492346128036e-8 * s0_t008 * s0_t158
+                    - 2.8929746173064018e-8 * s0_t148 * s0_t158)
+                    + (1.1571898469225607e-7 * s0_t142 * s0_t158
+                        - 1.1571898469225607e-7 * s0_t012 * s0_t158))))
+            + ((((s0_t206 * s0_t228 + s0_t203 * s0_t207)
+                + (3.0075805076538734e-6 * s0_t008 * s0_t160
+                    - 1.5037902538269367e-6 * s0_t148 * s0_t160))
+                + ((6.015161015307747e-6 * s0_t142 * s0_t160
+                    - 6.015161015307747e-6 * s0_t012 * s0_t160)
+                    + (s0_t174 * s0_t220 + s0_t162 * s0_t219)))
+                + ((((s0_t141 * s0_t156 + s0_t143 * s0_t156)
+                    + (s0_t077 * s0_t106 + s0_t106 * s0_t129))
+                    + (s0_t206 * s0_t229 + s0_t204 * s0_t207))
+                    + (((s0_t077 * s0_t112 + s0_t112 * s0_t129)
+                        + (s0_t135 * s0_t163 + s0_t136 * s0_t163))
+                        + ((s0_t135 * s0_t159 + s0_t136 * s0_t159)
+                            + (s0_t141 * s0_t161 + s0_t143 * s0_t161)))));
+        let s0_t256 = s0_t006 * (s0_t074 * s0_t191 + s0_t004 * s0_t192)
+            - s0_t005 * s0_t164;
+        let s0_t257 = s0_t019
+            * (s0_t000 * s0_t187
+                - s0_t009 * s0_t062
+                    * (1.7194428889394013e-9 * s0_t082 + 3.335630571110608e-7 * s0_t084))
+            + dy1
+                * (s0_t005
+                    * (2.58390070810329e-9 * s0_t100 + 1.8707405437363424e-6 * s0_t107)
+                    - s0_t011 * s0_t116
+                    + s0_t000
+                        * (s0_t039 * s0_t057
+                            * (1.375554311151521e-8 * s0_t076
+                                - 8.597214444697006e-10 * s0_t074
+                                + s0_t004
+                                    * (6.459751770258225e-10 * s0_t009 * s0_t041
+                                        - 8.597214444697006e-10 * s0_t073) + s0_t072 * s0_t167
+                                - 8.597214444697005e-9 * s0_t086)
+                            + s0_t045 * s0_t065
+                                * (2.6685044568884863e-6 * s0_t076
+                                    - 1.667815285555304e-7 * s0_t074
+                                    + s0_t004
+                                        * (4.676851359340856e-7 * s0_t009 * s0_t047
+                                            - 1.667815285555304e-7 * s0_t073) + s0_t072 * s0_t168
+                                    - 1.667815285555304e-6 * s0_t086) + s0_t188 - s0_t183)
+                    + s0_t039 * s0_t057
+                        * (3.4388857778788026e-9 * s0_t092
+                            + s0_t005
+                                * (1.2895821667045509e-9 * s0_t189
+                                    - 1.291950354051645e-9 * s0_t041) - s0_t011 * s0_t167
+                            + 4.298607222348503e-10 * s0_t218)
+                    + s0_t045 * s0_t065
+                        * (6.671261142221216e-7 * s0_t092
+                            + s0_t005
+                                * (2.501722928332956e-7 * s0_t189
+                                    - 9.353702718681712e-7 * s0_t047) - s0_t011 * s0_t168
+                            + 8.33907642777652e-8 * s0_t218));
+        let s0_t258 = dy1
+            * (s0_t059
+                * (1.9527578666818218e-7 * s0_t098 - 2.6036771555757624e-7 * s0_t072
+                    - 1.3018385777878812e-7 * s0_t025)
+                + s0_t067
+                    * (1.0150584213331824e-5 * s0_t098 - 1.3534112284442431e-5 * s0_t072
+                        - 6.767056142221216e-6 * s0_t025)) - s0_t019 * s0_t256;
+        let s0_t259 = (2.58390070810329e-9 * s0_t122 - 5.16780141620658e-9 * s0_t100)
+            + (1.8707405437363424e-6 * s0_t123 - 3.741481087472685e-6 * s0_t107);
+        let s0_t260 = -s0_t072 * s0_t259;
+        let s0_t261 = 8.597214444697006e-10 * s0_t193 - 1.375554311151521e-8 * s0_t166;
+        let s0_t262 = 1.667815285555304e-7 * s0_t193 - 2.6685044568884863e-6 * s0_t166;
+        let s0_t263 = (s0_t000 * s0_t072 * s0_t117
+            + s0_t006
+                * (s0_t004
+                    * (s0_t000 * (s0_t001 * s0_t192 - s0_t009 * s0_t117)
+                        - s0_t001 * s0_t009
+                            * (6.509192888939406e-8 * s0_t059
+                                + 3.383528071110608e-6 * s0_t067) + s0_t021 * s0_t192)
+                    + s0_t074 * (s0_t000 * s0_t001 * s0_t191 + s0_t021 * s0_t191)
+                    + s0_t005 * s0_t127))
+            + (-s0_t005
+                * (s0_t021 * s0_t164
+                    + s0_t000
+                        * (s0_t001 * s0_t164
+                            - s0_t011 * (s0_t101 + 1.3534112284442433e-5 * s0_t067))
+                    - s0_t001 * s0_t011 * s0_t127) - s0_t011 * s0_t117);
+        let s0_t264 = s0_t114 - s0_t001 * s0_t125 + s0_t210 + s0_t238;
+        let s0_t265 = s0_t239
+            - s0_t040
+                * (dx1 * dy1 * dy2 * s0_t118
+                    - dx2 * (s0_t001 * s0_t118 - 0.001250429564678573));
+        let s0_t266 = s0_t114 - s0_t000 * s0_t125
+            - 0.0006252147823392865 * s0_t007 * s0_t060 + s0_t240;
+        let s0_t267 = s0_t241
+            - s0_t040
+                * (dx1 * dy1 * dx2 * s0_t118
+                    - dy2 * (s0_t000 * s0_t118 - 0.001250429564678573));
+        let s0_t268 = s0_t115 - s0_t001 * s0_t126 + s0_t215 + s0_t238;
+        let s0_t269 = s0_t239
+            - s0_t046
+                * (dx1 * dy1 * dy2 * s0_t120
+                    - dx2 * (s0_t001 * s0_t120 - 0.017416237101988096));
+        let s0_t270 = s0_t115 - s0_t000 * s0_t126
+            - 0.008708118550994048 * s0_t007 * s0_t068 + s0_t240;
+        let s0_t271 = s0_t241
+            - s0_t046
+                * (dx1 * dy1 * dx2 * s0_t120
+                    - dy2 * (s0_t000 * s0_t120 - 0.017416237101988096));
+        let s0_t272 = s0_t210
+            - s0_t040 * (dx1 * dx2 * s0_t001 * s0_t176 - dy1 * dy2 * s0_t177) + s0_t249;
+        let s0_t273 = s0_t215
+            - s0_t046 * (dx1 * dx2 * s0_t001 * s0_t179 - dy1 * dy2 * s0_t180) + s0_t249;
+        let s0_t274 = s0_t243 - dy2 * s0_t181;
+        let s0_t275 = dx2 * s0_t181
+            - s0_t041
+                * (dx1 * (0.01183419246269048 * s0_t005 - 0.02366838492538096 * s0_t011)
+                    - s0_t017 * s0_t175) + s0_t252;
+        let s0_t276 = s0_t253
+            + s0_t040
+                * (dy2
+                    * (dx1
+                        * (0.001250429564678573 * s0_t005
+                            - 0.002500859129357146 * s0_t011) - s0_t017 * s0_t176)
+                    + dy1 * dx2 * (s0_t119 + s0_t177));
+        let s0_t277 = s0_t245 - dy2 * s0_t182;
+        let s0_t278 = dx2 * s0_t182
+            - s0_t047
+                * (dx1 * (0.044165807537309525 * s0_t005 - 0.08833161507461905 * s0_t011)
+                    - s0_t017 * s0_t178) + s0_t252;
+        let s0_t279 = s0_t253
+            + s0_t046
+                * (dy2
+                    * (dx1
+                        * (0.017416237101988096 * s0_t005
+                            - 0.03483247420397619 * s0_t011) - s0_t017 * s0_t179)
+                    + dy1 * dx2 * (s0_t121 + s0_t180));
         let dd0_0_0 = dx1
             * (1.5790673638205524e-8 * s0_t052 + 4.26663943263618e-5 * s0_t056
-                - 5.921502614327071e-9 * s0_t094 - 1.599989787238567e-5 * s0_t096
+                - 5.921502614327071e-9 * s0_t095 - 1.599989787238567e-5 * s0_t097
                 + s0_t001
-                    * (4.4073940096881134e-11 * s0_t093
-                        + 1.6586786604349031e-6 * s0_t095)) + s0_t075 * s0_t187
+                    * (4.4073940096881134e-11 * s0_t094
+                        + 1.6586786604349031e-6 * s0_t096)) - s0_t075 * s0_t195
             + s0_t017
-                * (1.5425879033908396e-10 * s0_t093 + 5.8053753115221605e-6 * s0_t095
-                    + s0_t238)
+                * (1.5425879033908396e-10 * s0_t094 + 5.8053753115221605e-6 * s0_t096
+                    + s0_t230) + s0_t251
             + 0.015640000000000005
-                * (s0_t242 * s0_t261 + s0_t245 * s0_t263 + s0_t248 * s0_t265
-                    + s0_t250 * s0_t267 + s0_t255 * s0_t268 + s0_t256 * s0_t269)
-            + s0_t270;
-        let dd0_0_1 = s0_t019
-            * (2.2036970048440567e-11 * s0_t093 + 8.293393302174516e-7 * s0_t095
-                + s0_t000 * s0_t187)
-            + 0.007820000000000002
-                * (s0_t243 * s0_t265 + s0_t248 * s0_t271 + s0_t252 * s0_t261
-                    + s0_t242 * s0_t273 + s0_t254 * s0_t267 + s0_t250 * s0_t275
-                    + s0_t246 * s0_t268 + s0_t255 * s0_t276 + s0_t257 * s0_t263
-                    + s0_t245 * s0_t277 + s0_t258 * s0_t269 + s0_t256 * s0_t278)
+                * (s0_t233 * s0_t244 + s0_t236 * s0_t246 + s0_t248 * s0_t264
+                    + s0_t265 * s0_t272 + s0_t250 * s0_t268 + s0_t269 * s0_t273);
+        let dd0_0_1 = 0.007820000000000002
+            * (s0_t234 * s0_t248 + s0_t237 * s0_t250 + s0_t264 * s0_t274
+                + s0_t244 * s0_t266 + s0_t233 * s0_t275 + s0_t267 * s0_t272
+                + s0_t265 * s0_t276 + s0_t268 * s0_t277 + s0_t246 * s0_t270
+                + s0_t236 * s0_t278 + s0_t271 * s0_t273 + s0_t269 * s0_t279)
+            - s0_t019
+                * (s0_t000 * s0_t195 - 2.2036970048440567e-11 * s0_t094
+                    - 8.293393302174516e-7 * s0_t096)
             + dy1
                 * (7.895336819102762e-9 * s0_t052 + 2.13331971631809e-5 * s0_t056
-                    + s0_t209 + s0_t021 * s0_t187
+                    + s0_t208
                     + s0_t000
-                        * (1.322218202906434e-10 * s0_t093
-                            + 4.9760359813047085e-6 * s0_t095 + s0_t238));
-        let dd0_0_2 = dx1 * s0_t013 * (s0_t001 * s0_t189 + dy1 * dy2 * s0_t190)
-            + dx2 * s0_t239
+                        * (1.322218202906434e-10 * s0_t094
+                            + 4.9760359813047085e-6 * s0_t096 + s0_t230)
+                    - s0_t021 * s0_t195);
+        let dd0_0_2 = dx1 * s0_t013 * (dy1 * dy2 * s0_t184 + s0_t001 * s0_t196)
             + 0.007820000000000002
-                * ((s0_t058 + s0_t013 * s0_t083) * s0_t265
-                    + (s0_t066 + s0_t013 * s0_t085) * s0_t268) + s0_t279;
-        let dd0_0_3 = dx1 * dy1 * dx2 * s0_t174 + s0_t014 * s0_t232
-            + dy2
+                * ((s0_t058 + s0_t013 * s0_t083) * s0_t248
+                    + (s0_t066 + s0_t013 * s0_t085) * s0_t250) + s0_t254 - dx2 * s0_t263;
+        let dd0_0_3 = s0_t255 - dx1 * dy1 * dx2 * s0_t194 + s0_t014 * s0_t257
+            - dy2
                 * (dx2
-                    * (s0_t075 * s0_t194
-                        + dx1
-                            * (s0_t039 * s0_t057
+                    * (dx1
+                        * (s0_t001
+                            * (s0_t009 * (s0_t004 * s0_t197 + s0_t062 * s0_t124)
+                                + s0_t260)
+                            - s0_t039 * s0_t057
                                 * (6.877771555757605e-9 * s0_t018
                                     - 2.751108622303042e-8 * s0_t028
                                     + 1.0316657333636407e-8 * s0_t022)
-                                + s0_t045 * s0_t065
-                                    * (1.3342522284442432e-6 * s0_t018
-                                        - 5.337008913776973e-6 * s0_t028
-                                        + 2.0013783426663646e-6 * s0_t022)
-                                + s0_t001
-                                    * (s0_t009
-                                        * (s0_t062
-                                            * (-3.4388857778788026e-9 * s0_t082
-                                                - 6.671261142221216e-7 * s0_t084) + s0_t004 * s0_t198)
-                                        + s0_t235))
+                            - s0_t045 * s0_t065
+                                * (1.3342522284442432e-6 * s0_t018
+                                    - 5.337008913776973e-6 * s0_t028
+                                    + 2.0013783426663646e-6 * s0_t022)) - s0_t075 * s0_t187
                         + s0_t017
                             * (s0_t039 * s0_t057
-                                * (s0_t236 - 1.0316657333636407e-8 * s0_t086)
+                                * (1.0316657333636407e-8 * s0_t086 + s0_t261)
                                 + s0_t045 * s0_t065
-                                    * (s0_t237 - 2.0013783426663646e-6 * s0_t086))) + s0_t239)
-            + s0_t280;
-        let dd0_1_1 = s0_t270
+                                    * (2.0013783426663646e-6 * s0_t086 + s0_t262))) + s0_t263);
+        let dd0_1_1 = s0_t251
             + 0.015640000000000005
-                * (s0_t243 * s0_t271 + s0_t252 * s0_t273 + s0_t254 * s0_t275
-                    + s0_t246 * s0_t276 + s0_t257 * s0_t277 + s0_t258 * s0_t278)
+                * (s0_t234 * s0_t274 + s0_t266 * s0_t275 + s0_t267 * s0_t276
+                    + s0_t237 * s0_t277 + s0_t270 * s0_t278 + s0_t271 * s0_t279)
             + dx1
-                * (s0_t209 + s0_t020 * s0_t187
+                * (s0_t208
                     + s0_t001
-                        * (1.1018485024220284e-10 * s0_t093
-                            + 4.146696651087257e-6 * s0_t095 + s0_t238));
-        let dd0_1_2 = dy2
-            * (s0_t005
-                * (6.113574716228981e-9 * s0_t064 + 1.1860019808393272e-6 * s0_t071)
-                + s0_t000 * s0_t174) + s0_t013 * s0_t232 + s0_t280
+                        * (1.1018485024220284e-10 * s0_t094
+                            + 4.146696651087257e-6 * s0_t096 + s0_t230)
+                    - s0_t020 * s0_t195);
+        let dd0_1_2 = s0_t255
+            - dy2
+                * (s0_t000 * s0_t194
+                    - s0_t005
+                        * (6.113574716228981e-9 * s0_t064
+                            + 1.1860019808393272e-6 * s0_t071)) + s0_t013 * s0_t257
             + dx2
                 * (dx1
-                    * (s0_t233
-                        + dy2
-                            * (s0_t004 * s0_t009
-                                * (3.4388857778788026e-9 * s0_t082
-                                    + 6.671261142221216e-7 * s0_t084)
-                                + s0_t011
-                                    * (s0_t196 - 5.16780141620658e-9 * s0_t129
-                                        - 3.741481087472685e-6 * s0_t130) + s0_t020 * s0_t193
+                    * (s0_t258
+                        - dy2
+                            * (s0_t011
+                                * (5.16780141620658e-9 * s0_t122
+                                    - 1.033560283241316e-8 * s0_t100
+                                    - 7.48296217494537e-6 * s0_t107
+                                    + 3.741481087472685e-6 * s0_t123)
+                                - s0_t004 * s0_t009 * s0_t124 - s0_t020 * s0_t186
                                 + s0_t001
                                     * (s0_t039 * s0_t057
-                                        * (s0_t236 - 6.877771555757605e-9 * s0_t086)
+                                        * (6.877771555757605e-9 * s0_t086 + s0_t261)
                                         + s0_t045 * s0_t065
-                                            * (s0_t237 - 1.3342522284442432e-6 * s0_t086))
-                                + s0_t005 * (s0_t020 * s0_t192 + s0_t234)))
-                    + s0_t017
-                        * (dy1 * s0_t210
-                            + dy2 * (s0_t004 * s0_t009 * s0_t198 + s0_t235)));
-        let dd0_1_3 = s0_t014
-            * (dx1 * (s0_t005 * s0_t167 + s0_t011 * s0_t196)
-                + dx2
-                    * (s0_t005
-                        * (-1.3651061734007387e-10 * s0_t103
-                            - 3.688516375308083e-7 * s0_t108) + s0_t000 * s0_t190)
-                + s0_t017 * s0_t189) + dy2 * (dy1 * s0_t017 * s0_t210 + dx1 * s0_t233)
+                                            * (1.3342522284442432e-6 * s0_t086 + s0_t262))
+                                - s0_t005 * (s0_t020 * s0_t185 + s0_t259)))
+                    - s0_t017
+                        * (dy1 * s0_t256
+                            + dy2 * (s0_t004 * s0_t009 * s0_t197 + s0_t260)));
+        let dd0_1_3 = s0_t254
+            - s0_t014
+                * (dx1
+                    * (s0_t005 * s0_t116
+                        - s0_t011
+                            * (1.033560283241316e-8 * s0_t100
+                                + 7.48296217494537e-6 * s0_t107))
+                    - dx2
+                        * (s0_t000 * s0_t184
+                            - s0_t005
+                                * (1.3651061734007387e-10 * s0_t105
+                                    + 3.688516375308083e-7 * s0_t110)) - s0_t017 * s0_t196)
+            + dy2 * (dx1 * s0_t258 - dy1 * s0_t017 * s0_t256)
             + 0.007820000000000002
-                * ((s0_t058 + s0_t014 * s0_t083) * s0_t273
-                    + (s0_t066 + s0_t014 * s0_t085) * s0_t277) + s0_t279;
+                * ((s0_t058 + s0_t014 * s0_t083) * s0_t275
+                    + (s0_t066 + s0_t014 * s0_t085) * s0_t278);
         // dd1_: derivatives along dy1
         let s1_t00 = dx1 * dx2;
         let s1_t01 = dy1 * dy1 * dy1 * dy1 * dy1;
         let s1_t02 = s0_t001 * s0_t022;
         let s1_t03 = s0_t062
-            * (-1.7194428889394013e-9 * s0_t082 - 3.335630571110608e-7 * s0_t084);
+            * (1.7194428889394013e-9 * s0_t082 + 3.335630571110608e-7 * s0_t084);
         let s1_t04 = s0_t017 * s0_t086;
         let s1_t05 = 1.375554311151521e-8 * s0_t076;
         let s1_t06 = -8.597214444697006e-10 * s0_t074;
@@ -3585,334 +3482,318 @@ pub mod f64 {
         let s1_t25 = s0_t040 * s0_t089;
         let s1_t26 = dx1 * s0_t046;
         let s1_t27 = s0_t046 * s0_t089;
-        let s1_t28 = s0_t118 + s0_t119
-            + s0_t001
-                * (0.00031260739116964324 * s0_t022 - 0.001250429564678573 * s0_t072);
-        let s1_t29 = s0_t124 + s0_t125
-            + s0_t001
-                * (0.004354059275497024 * s0_t022 - 0.017416237101988096 * s0_t072);
-        let s1_t30 = s0_t020 * s0_t074;
-        let s1_t31 = 0.0039375 * s0_t019;
-        let s1_t32 = dy1 * s0_t017 * s0_t210;
-        let s1_t33 = -0.063 * s0_t019;
-        let s1_t34 = 0.063 * s0_t001;
-        let s1_t35 = -4.920656940090408e-13 * s0_t142;
-        let s1_t36 = -2.57928043090556e-7 * s0_t142;
-        let s1_t37 = s0_t082 * s1_t15;
-        let s1_t38 = 3.4388857778788026e-9 * s1_t37;
-        let s1_t39 = s0_t084 * s1_t15;
-        let s1_t40 = 6.671261142221216e-7 * s1_t39;
-        let s1_t41 = s0_t020 * s0_t134;
-        let s1_t42 = 4.298607222348503e-10 * s1_t41;
-        let s1_t43 = s0_t020 * s0_t175;
-        let s1_t44 = 8.33907642777652e-8 * s1_t41;
-        let s1_t45 = s0_t022 * s0_t041;
-        let s1_t46 = s0_t022 * s0_t047;
-        let s1_t47 = dy2 * s0_t132;
-        let s1_t48 = -6.160366293345459e-7 * s1_t25;
-        let s1_t49 = s0_t040 * s0_t137;
-        let s1_t50 = -1.5400915733363648e-7 * s1_t24;
-        let s1_t51 = 3.850228933340912e-8 * s1_t25;
-        let s1_t52 = -8.580283370665456e-6 * s1_t27;
-        let s1_t53 = s0_t046 * s0_t137;
-        let s1_t54 = -2.145070842666364e-6 * s1_t26;
-        let s1_t55 = 5.36267710666591e-7 * s1_t27;
-        let s1_t56 = s1_t00 * s0_t022;
-        let s1_t57 = s0_t005
-            * (2.58390070810329e-9 * s0_t099 + 1.8707405437363424e-6 * s0_t105)
-            + s0_t011 * s0_t167
+        let s1_t28 = s0_t040 * (s0_t119 + 0.00031260739116964324 * s1_t02);
+        let s1_t29 = s0_t119 + 0.001250429564678573 * s0_t011 + s0_t001 * s0_t176;
+        let s1_t30 = s0_t046 * (s0_t121 + 0.004354059275497024 * s1_t02);
+        let s1_t31 = s0_t121 + 0.017416237101988096 * s0_t011 + s0_t001 * s0_t179;
+        let s1_t32 = s0_t020 * s0_t074;
+        let s1_t33 = 0.0039375 * s0_t019;
+        let s1_t34 = -0.063 * s0_t019;
+        let s1_t35 = 0.063 * s0_t001;
+        let s1_t36 = -4.920656940090408e-13 * s0_t139;
+        let s1_t37 = -2.57928043090556e-7 * s0_t139;
+        let s1_t38 = s0_t082 * s1_t15;
+        let s1_t39 = 3.4388857778788026e-9 * s1_t38;
+        let s1_t40 = s0_t084 * s1_t15;
+        let s1_t41 = 6.671261142221216e-7 * s1_t40;
+        let s1_t42 = s0_t020 * s0_t131;
+        let s1_t43 = 4.298607222348503e-10 * s1_t42;
+        let s1_t44 = s0_t020 * s0_t169;
+        let s1_t45 = 8.33907642777652e-8 * s1_t42;
+        let s1_t46 = s0_t022 * s0_t041;
+        let s1_t47 = s0_t022 * s0_t047;
+        let s1_t48 = dy2 * s0_t129;
+        let s1_t49 = -6.160366293345459e-7 * s1_t25;
+        let s1_t50 = s0_t040 * s0_t134;
+        let s1_t51 = -1.5400915733363648e-7 * s1_t24;
+        let s1_t52 = 3.850228933340912e-8 * s1_t25;
+        let s1_t53 = -8.580283370665456e-6 * s1_t27;
+        let s1_t54 = s0_t046 * s0_t134;
+        let s1_t55 = -2.145070842666364e-6 * s1_t26;
+        let s1_t56 = 5.36267710666591e-7 * s1_t27;
+        let s1_t57 = s1_t00 * s0_t022;
+        let s1_t58 = ((s0_t165 * s0_t225 + 0.063 * dx1 * s0_t028)
+            + (0.039375 * s0_t086 * s0_t089
+                + (s0_t132 * s0_t134 - 0.01575 * dx1 * s0_t018)))
+            + (((0.007875 * s1_t04 + s0_t132 * s0_t144)
+                + (s0_t134 * s0_t170 + s0_t144 * s0_t170))
+                + ((s0_t022 * s0_t213 + s0_t074 * s0_t224)
+                    + (s0_t128 * s0_t224 + s0_t076 * s0_t225)));
+        let s1_t59 = (0.00591709623134524 * dx1 * s1_t10
+            - 0.00295854811567262 * s0_t089 * s1_t46)
+            + (s1_t58
+                + (0.01183419246269048 * s0_t089 * s1_t13
+                    - 0.01183419246269048 * dx1 * s1_t09));
+        let s1_t60 = s1_t59 - 0.00031260739116964324 * s1_t24 * s1_t48;
+        let s1_t61 = (0.022082903768654762 * dx1 * s1_t12
+            - 0.011041451884327381 * s0_t089 * s1_t47)
+            + (s1_t58
+                + (0.044165807537309525 * s0_t089 * s1_t14
+                    - 0.044165807537309525 * dx1 * s1_t11));
+        let s1_t62 = s1_t61 - 0.004354059275497024 * s1_t26 * s1_t48;
+        let s1_t63 = -0.00196875 * s0_t205 - 0.00590625 * s0_t220;
+        let s1_t64 = ((0.0039375 * s0_t136 - 0.063 * s0_t141)
+            + (0.0315 * s0_t137 - 0.063 * s0_t143))
+            + ((-0.00590625 * s0_t200 - 0.00196875 * s0_t219)
+                + ((0.0039375 * s0_t135 - 0.01575 * s0_t129) + s1_t63));
+        let s1_t65 = ((0.126 * dy1 * s0_t028 + s0_t076 * s1_t34)
+            + (s0_t165 * s1_t34 + s1_t63))
+            + (((0.01575 * s0_t137 - 0.0315 * dy1 * s0_t018)
+                + (s0_t074 * s1_t33 - 0.04725 * s0_t129))
+                + ((s0_t128 * s1_t33 + 0.04725 * s0_t019 * s0_t086)
+                    + (-0.00196875 * s1_t01 * s0_t131 - 0.00590625 * s1_t01 * s0_t169)));
+        let s1_t66 = dy1
+            * (s0_t000 * s0_t041 * s0_t175 + 0.00031260739116964324 * s0_t040 * s1_t57)
+            + s1_t65;
+        let s1_t67 = dy1
+            * (s0_t000 * s0_t047 * s0_t178 + 0.004354059275497024 * s0_t046 * s1_t57)
+            + s1_t65;
+        let s1_t68 = ((s0_t020 * s0_t128 * s0_t201 + 0.0315 * s0_t000 * s0_t025)
+            + (s0_t025 * s1_t35 + (s0_t023 - 0.0315 * s0_t005 * s0_t020 * s0_t072)))
+            + (((s0_t088 + s0_t027 * s0_t202)
+                + (s1_t32 * s0_t201 - 0.063 * s0_t006 * s1_t02))
+                + ((s0_t027 * s0_t221 + s0_t027 * s0_t223)
+                    + (s0_t072 * s1_t35 - 0.01575 * s0_t000 * s0_t006 * s0_t022)));
+        let s1_t69 = ((((2.58390070810329e-9 * s0_t100 * s1_t21
+            - 1.291950354051645e-9 * s0_t100 * s1_t22)
+            + (-1.375554311151521e-8 * s0_t028 * s1_t38
+                - 1.7194428889394013e-9 * s0_t082 * s1_t23))
+            + ((s0_t018 * s1_t39 - 1.291950354051645e-9 * s1_t10 * s1_t38)
+                + (6.459751770258225e-10 * s1_t17 * s1_t46
+                    + 2.58390070810329e-9 * s1_t09 * s1_t38)))
+            + (((-2.58390070810329e-9 * s1_t13 * s1_t17
+                - 3.741481087472685e-6 * s0_t107 * s1_t19)
+                + (3.741481087472685e-6 * s0_t107 * s1_t20
+                    + 1.8707405437363424e-6 * s0_t107 * s1_t21))
+                + ((-9.353702718681712e-7 * s0_t107 * s1_t22
+                    - 9.353702718681712e-7 * s1_t12 * s1_t40)
+                    + (4.676851359340856e-7 * s1_t18 * s1_t47
+                        + 1.8707405437363424e-6 * s1_t11 * s1_t40))))
+            + ((((-1.8707405437363424e-6 * s1_t14 * s1_t18
+                - 2.6685044568884863e-6 * s0_t028 * s1_t40)
+                + (s0_t018 * s1_t41 - 3.335630571110608e-7 * s0_t084 * s1_t23))
+                + ((-8.597214444697005e-9 * s0_t086 * s1_t17
+                    - 1.667815285555304e-6 * s0_t086 * s1_t18)
+                    + ((s1_t05 * s1_t17 + s1_t06 * s1_t17)
+                        + (s1_t07 * s1_t18 + s1_t08 * s1_t18))))
+                + ((((s0_t206 * s0_t228 + s0_t203 * s0_t207)
+                    + (s0_t206 * s0_t229 + s0_t204 * s0_t207))
+                    + ((s0_t022 * s1_t39 + s0_t022 * s1_t41)
+                        + (1.375554311151521e-8 * s0_t165 * s1_t17 + s1_t38 * s1_t43)))
+                    + (((1.2895821667045509e-9 * s1_t38 * s1_t44
+                        - 8.597214444697006e-10 * s0_t128 * s1_t17)
+                        + (2.6685044568884863e-6 * s0_t165 * s1_t18 + s1_t40 * s1_t45))
+                        + ((2.501722928332956e-7 * s1_t40 * s1_t44
+                            - 1.667815285555304e-7 * s0_t128 * s1_t18)
+                            + (5.16780141620658e-9 * s0_t100 * s1_t20
+                                - 5.16780141620658e-9 * s0_t100 * s1_t19)))));
+        let s1_t70 = ((((s0_t018 * s1_t51 - 5.775343400011368e-8 * s0_t169 * s1_t50)
+            + (5.7859492346128036e-8 * s1_t10 * s1_t24
+                - 2.8929746173064018e-8 * s1_t25 * s1_t46))
+            + ((1.1571898469225607e-7 * s1_t13 * s1_t25
+                - 1.1571898469225607e-7 * s1_t09 * s1_t24)
+                + (s0_t022 * s1_t51 + s0_t074 * s1_t52)))
+            + (((s0_t128 * s1_t52 + 3.0075805076538734e-6 * s1_t12 * s1_t26)
+                + (-1.5037902538269367e-6 * s1_t27 * s1_t47
+                    - 6.015161015307747e-6 * s1_t11 * s1_t26))
+                + ((6.015161015307747e-6 * s1_t14 * s1_t27
+                    + 8.580283370665456e-6 * s0_t028 * s1_t26)
+                    + (s0_t076 * s1_t53 + s0_t165 * s1_t53))))
+            + ((((-2.681338553332955e-7 * s1_t26 * s1_t42
+                - 8.044015659998865e-7 * s1_t26 * s1_t44)
+                + (-2.681338553332955e-7 * s0_t131 * s1_t54
+                    - 8.044015659998865e-7 * s0_t169 * s1_t54))
+                + ((s0_t018 * s1_t55 + s0_t022 * s1_t55)
+                    + (s0_t074 * s1_t56 + s0_t128 * s1_t56)))
+                + (((3.8502289333409124e-7 * s0_t086 * s1_t25
+                    + 5.36267710666591e-6 * s0_t086 * s1_t27)
+                    + ((s0_t205 * s0_t228 + s0_t203 * s0_t220)
+                        + (7.700457866681824e-8 * s0_t040 * s1_t04
+                            + 1.072535421333182e-6 * s0_t046 * s1_t04)))
+                    + (((s0_t205 * s0_t229 + s0_t204 * s0_t220)
+                        + (6.160366293345459e-7 * s0_t028 * s1_t24 + s0_t076 * s1_t49))
+                        + ((s0_t165 * s1_t49 - 1.925114466670456e-8 * s1_t24 * s1_t42)
+                            + (-5.775343400011368e-8 * s1_t24 * s1_t44
+                                - 1.925114466670456e-8 * s0_t131 * s1_t50)))));
+        let s1_t71 = (s0_t031 * s0_t049 * s0_t049 * s0_t049 * s1_t36
+            + s0_t032 * s0_t049 * s0_t078 * s1_t36)
+            + (s0_t035 * s0_t053 * s0_t053 * s0_t053 * s1_t37
+                + s0_t036 * s0_t053 * s0_t080 * s1_t37);
+        let s1_t72 = dy1 * s0_t017 * s0_t256;
+        let s1_t73 = s0_t005
+            * (2.58390070810329e-9 * s0_t100 + 1.8707405437363424e-6 * s0_t107)
+            - s0_t011 * s0_t116
             + s0_t001
                 * (s0_t039 * s0_t057
                     * (s1_t05 + s1_t06
                         + s0_t004
                             * (6.459751770258225e-10 * s0_t009 * s0_t041
-                                - 8.597214444697006e-10 * s0_t073)
-                        + s0_t072
-                            * (1.375554311151521e-8 * s0_t006
-                                - 2.58390070810329e-9 * s0_t041)
+                                - 8.597214444697006e-10 * s0_t073) + s0_t072 * s0_t167
                         - 8.597214444697005e-9 * s0_t086)
                     + s0_t045 * s0_t065
                         * (s1_t07 + s1_t08
                             + s0_t004
                                 * (4.676851359340856e-7 * s0_t009 * s0_t047
-                                    - 1.667815285555304e-7 * s0_t073)
-                            + s0_t072
-                                * (2.6685044568884863e-6 * s0_t006
-                                    - 1.8707405437363424e-6 * s0_t047)
-                            - 1.667815285555304e-6 * s0_t086)
-                    + s0_t004 * s0_t009
-                        * (-1.291950354051645e-9 * s0_t099
-                            - 9.353702718681712e-7 * s0_t105)
-                    + s0_t072
-                        * (5.16780141620658e-9 * s0_t099
-                            + 3.741481087472685e-6 * s0_t105))
+                                    - 1.667815285555304e-7 * s0_t073) + s0_t072 * s0_t168
+                            - 1.667815285555304e-6 * s0_t086) + s0_t188 - s0_t183)
             + s0_t039 * s0_t057
-                * (3.4388857778788026e-9 * s0_t128
-                    + s0_t011
-                        * (2.58390070810329e-9 * s0_t041
-                            - 1.375554311151521e-8 * s0_t006)
+                * (3.4388857778788026e-9 * s0_t092
                     + s0_t005
-                        * (1.2895821667045509e-9 * s1_t30
-                            - 1.291950354051645e-9 * s0_t041) + s1_t42)
+                        * (1.2895821667045509e-9 * s1_t32
+                            - 1.291950354051645e-9 * s0_t041) - s0_t011 * s0_t167
+                    + s1_t43)
             + s0_t045 * s0_t065
-                * (6.671261142221216e-7 * s0_t128
-                    + s0_t011
-                        * (1.8707405437363424e-6 * s0_t047
-                            - 2.6685044568884863e-6 * s0_t006)
+                * (6.671261142221216e-7 * s0_t092
                     + s0_t005
-                        * (2.501722928332956e-7 * s1_t30
-                            - 9.353702718681712e-7 * s0_t047) + s1_t44);
-        let s1_t58 = (s0_t011 * s0_t114
-            + s0_t001 * s0_t072 * (s0_t170 - 1.3534112284442431e-5 * s0_t067))
+                        * (2.501722928332956e-7 * s1_t32
+                            - 9.353702718681712e-7 * s0_t047) - s0_t011 * s0_t168
+                    + s1_t45);
+        let s1_t74 = (s0_t001 * s0_t072 * s0_t117 - s0_t011 * s0_t117)
             + (s0_t006
                 * (s0_t005 * s0_t127
                     + s0_t004
-                        * (s0_t020 * s0_t169
-                            + s0_t000
-                                * (s0_t009
+                        * (s0_t000
+                            * (s0_t001 * s0_t192
+                                - s0_t009
                                     * (6.509192888939406e-8 * s0_t059
-                                        + 3.383528071110608e-6 * s0_t067) + s0_t001 * s0_t169)
-                            + s0_t001 * s0_t009 * s0_t114)
-                    + s0_t074 * (s0_t000 * s0_t001 * s0_t168 + s0_t020 * s0_t168))
-                + s0_t005
-                    * (s0_t020 * s0_t171
-                        + s0_t000 * (s0_t011 * s0_t127 + s0_t001 * s0_t171)
-                        + s0_t001 * s0_t011
-                            * (s0_t170 - 1.3534112284442433e-5 * s0_t067)));
-        let s1_t59 = s0_t040
-            * (dx1 * dy2 * s1_t28
-                + dx2
-                    * (dy1
-                        * (0.001250429564678573 * s0_t005
-                            - 0.002500859129357146 * s0_t011) + s0_t019 * s0_t183))
-            + s0_t274;
-        let s1_t60 = s0_t046
+                                        + 3.383528071110608e-6 * s0_t067))
+                            - s0_t001 * s0_t009 * s0_t117 + s0_t020 * s0_t192)
+                    + s0_t074 * (s0_t000 * s0_t001 * s0_t191 + s0_t020 * s0_t191))
+                - s0_t005
+                    * (s0_t020 * s0_t164
+                        + s0_t000 * (s0_t001 * s0_t164 - s0_t011 * s0_t127)
+                        - s0_t001 * s0_t011
+                            * (s0_t101 + 1.3534112284442433e-5 * s0_t067)));
+        let s1_t75 = s0_t040
             * (dx1 * dy2 * s1_t29
                 + dx2
                     * (dy1
+                        * (0.001250429564678573 * s0_t005
+                            - 0.002500859129357146 * s0_t011) - s0_t019 * s0_t176))
+            + s0_t253;
+        let s1_t76 = s0_t046
+            * (dx1 * dy2 * s1_t31
+                + dx2
+                    * (dy1
                         * (0.017416237101988096 * s0_t005
-                            - 0.03483247420397619 * s0_t011) + s0_t019 * s0_t186))
-            + s0_t274;
-        let s1_t61 = ((s0_t172 * s0_t227 + 0.063 * dx1 * s0_t028)
-            + (0.039375 * s0_t086 * s0_t089
-                + (s0_t135 * s0_t137 - 0.01575 * dx1 * s0_t018)))
-            + (((0.007875 * s1_t04 + s0_t135 * s0_t147)
-                + (s0_t137 * s0_t176 + s0_t147 * s0_t176))
-                + ((s0_t022 * s0_t215 + s0_t074 * s0_t226)
-                    + (s0_t131 * s0_t226 + s0_t076 * s0_t227)));
-        let s1_t62 = (0.00591709623134524 * dx1 * s1_t10
-            - 0.00295854811567262 * s0_t089 * s1_t45)
-            + (s1_t61
-                + (0.01183419246269048 * s0_t089 * s1_t13
-                    - 0.01183419246269048 * dx1 * s1_t09));
-        let s1_t63 = s1_t62 - 0.00031260739116964324 * s1_t24 * s1_t47;
-        let s1_t64 = (0.022082903768654762 * dx1 * s1_t12
-            - 0.011041451884327381 * s0_t089 * s1_t46)
-            + (s1_t61
-                + (0.044165807537309525 * s0_t089 * s1_t14
-                    - 0.044165807537309525 * dx1 * s1_t11));
-        let s1_t65 = s1_t64 - 0.004354059275497024 * s1_t26 * s1_t47;
-        let s1_t66 = -0.00196875 * s0_t206 - 0.00590625 * s0_t222;
-        let s1_t67 = ((0.0039375 * s0_t139 - 0.063 * s0_t144)
-            + (0.0315 * s0_t140 - 0.063 * s0_t146))
-            + ((-0.00590625 * s0_t201 - 0.00196875 * s0_t221)
-                + ((0.0039375 * s0_t138 - 0.01575 * s0_t132) + s1_t66));
-        let s1_t68 = s0_t041
-            * (dy1 * (0.02366838492538096 * s0_t011 - 0.01183419246269048 * s0_t005)
-                + s0_t019 * s0_t181)
-            + dy2 * s0_t040 * (s0_t118 + 0.00031260739116964324 * s1_t02) + s1_t67;
-        let s1_t69 = dx2 * s0_t040 * (s0_t116 - 0.00031260739116964324 * s1_t02)
-            + s1_t62;
-        let s1_t70 = s0_t047
-            * (dy1 * (0.08833161507461905 * s0_t011 - 0.044165807537309525 * s0_t005)
-                + s0_t019 * s0_t184)
-            + dy2 * s0_t046 * (s0_t124 + 0.004354059275497024 * s1_t02) + s1_t67;
-        let s1_t71 = dx2 * s0_t046 * (s0_t122 - 0.004354059275497024 * s1_t02) + s1_t64;
-        let s1_t72 = ((0.126 * dy1 * s0_t028 + s0_t076 * s1_t33)
-            + (s0_t172 * s1_t33 + s1_t66))
-            + (((0.01575 * s0_t140 - 0.0315 * dy1 * s0_t018)
-                + (s0_t074 * s1_t31 - 0.04725 * s0_t132))
-                + ((s0_t131 * s1_t31 + 0.04725 * s0_t019 * s0_t086)
-                    + (-0.00196875 * s1_t01 * s0_t134 - 0.00590625 * s1_t01 * s0_t175)));
-        let s1_t73 = dy1
-            * (s0_t000 * s0_t041 * s0_t181 + 0.00031260739116964324 * s0_t040 * s1_t56)
-            + s1_t72;
-        let s1_t74 = dy1
-            * (s0_t000 * s0_t047 * s0_t184 + 0.004354059275497024 * s0_t046 * s1_t56)
-            + s1_t72;
-        let s1_t75 = ((s0_t020 * s0_t131 * s0_t202 + 0.0315 * s0_t000 * s0_t025)
-            + (s0_t025 * s1_t34 + (s0_t023 - 0.0315 * s0_t005 * s0_t020 * s0_t072)))
-            + (((s0_t088 + s0_t027 * s0_t203)
-                + (s1_t30 * s0_t202 - 0.063 * s0_t006 * s1_t02))
-                + ((s0_t027 * s0_t223 + s0_t027 * s0_t225)
-                    + (s0_t072 * s1_t34 - 0.01575 * s0_t000 * s0_t006 * s0_t022)));
-        let s1_t76 = s0_t040 * (dy1 * dy2 * s0_t000 * s0_t183 + dx1 * dx2 * s1_t28)
-            + s1_t75;
-        let s1_t77 = s0_t046 * (dy1 * dy2 * s0_t000 * s0_t186 + dx1 * dx2 * s1_t29)
-            + s1_t75;
-        let s1_t78 = ((((2.58390070810329e-9 * s0_t099 * s1_t21
-            - 1.291950354051645e-9 * s0_t099 * s1_t22)
-            + (-1.375554311151521e-8 * s0_t028 * s1_t37
-                - 1.7194428889394013e-9 * s0_t082 * s1_t23))
-            + ((s0_t018 * s1_t38 - 1.291950354051645e-9 * s1_t10 * s1_t37)
-                + (6.459751770258225e-10 * s1_t17 * s1_t45
-                    + 2.58390070810329e-9 * s1_t09 * s1_t37)))
-            + (((-2.58390070810329e-9 * s1_t13 * s1_t17
-                - 3.741481087472685e-6 * s0_t105 * s1_t19)
-                + (3.741481087472685e-6 * s0_t105 * s1_t20
-                    + 1.8707405437363424e-6 * s0_t105 * s1_t21))
-                + ((-9.353702718681712e-7 * s0_t105 * s1_t22
-                    - 9.353702718681712e-7 * s1_t12 * s1_t39)
-                    + (4.676851359340856e-7 * s1_t18 * s1_t46
-                        + 1.8707405437363424e-6 * s1_t11 * s1_t39))))
-            + ((((-1.8707405437363424e-6 * s1_t14 * s1_t18
-                - 2.6685044568884863e-6 * s0_t028 * s1_t39)
-                + (s0_t018 * s1_t40 - 3.335630571110608e-7 * s0_t084 * s1_t23))
-                + ((-8.597214444697005e-9 * s0_t086 * s1_t17
-                    - 1.667815285555304e-6 * s0_t086 * s1_t18)
-                    + ((s1_t05 * s1_t17 + s1_t06 * s1_t17)
-                        + (s1_t07 * s1_t18 + s1_t08 * s1_t18))))
-                + ((((s0_t207 * s0_t230 + s0_t204 * s0_t208)
-                    + (s0_t207 * s0_t231 + s0_t205 * s0_t208))
-                    + ((s0_t022 * s1_t38 + s0_t022 * s1_t40)
-                        + (1.375554311151521e-8 * s0_t172 * s1_t17 + s1_t37 * s1_t42)))
-                    + (((1.2895821667045509e-9 * s1_t37 * s1_t43
-                        - 8.597214444697006e-10 * s0_t131 * s1_t17)
-                        + (2.6685044568884863e-6 * s0_t172 * s1_t18 + s1_t39 * s1_t44))
-                        + ((2.501722928332956e-7 * s1_t39 * s1_t43
-                            - 1.667815285555304e-7 * s0_t131 * s1_t18)
-                            + (5.16780141620658e-9 * s0_t099 * s1_t20
-                                - 5.16780141620658e-9 * s0_t099 * s1_t19)))));
-        let s1_t79 = ((((s0_t018 * s1_t50 - 5.775343400011368e-8 * s0_t175 * s1_t49)
-            + (5.7859492346128036e-8 * s1_t10 * s1_t24
-                - 2.8929746173064018e-8 * s1_t25 * s1_t45))
-            + ((1.1571898469225607e-7 * s1_t13 * s1_t25
-                - 1.1571898469225607e-7 * s1_t09 * s1_t24)
-                + (s0_t022 * s1_t50 + s0_t074 * s1_t51)))
-            + (((s0_t131 * s1_t51 + 3.0075805076538734e-6 * s1_t12 * s1_t26)
-                + (-1.5037902538269367e-6 * s1_t27 * s1_t46
-                    - 6.015161015307747e-6 * s1_t11 * s1_t26))
-                + ((6.015161015307747e-6 * s1_t14 * s1_t27
-                    + 8.580283370665456e-6 * s0_t028 * s1_t26)
-                    + (s0_t076 * s1_t52 + s0_t172 * s1_t52))))
-            + ((((-2.681338553332955e-7 * s1_t26 * s1_t41
-                - 8.044015659998865e-7 * s1_t26 * s1_t43)
-                + (-2.681338553332955e-7 * s0_t134 * s1_t53
-                    - 8.044015659998865e-7 * s0_t175 * s1_t53))
-                + ((s0_t018 * s1_t54 + s0_t022 * s1_t54)
-                    + (s0_t074 * s1_t55 + s0_t131 * s1_t55)))
-                + (((3.8502289333409124e-7 * s0_t086 * s1_t25
-                    + 5.36267710666591e-6 * s0_t086 * s1_t27)
-                    + ((s0_t206 * s0_t230 + s0_t204 * s0_t222)
-                        + (7.700457866681824e-8 * s0_t040 * s1_t04
-                            + 1.072535421333182e-6 * s0_t046 * s1_t04)))
-                    + (((s0_t206 * s0_t231 + s0_t205 * s0_t222)
-                        + (6.160366293345459e-7 * s0_t028 * s1_t24 + s0_t076 * s1_t48))
-                        + ((s0_t172 * s1_t48 - 1.925114466670456e-8 * s1_t24 * s1_t41)
-                            + (-5.775343400011368e-8 * s1_t24 * s1_t43
-                                - 1.925114466670456e-8 * s0_t134 * s1_t49)))));
-        let s1_t80 = (s0_t031 * s0_t049 * s0_t049 * s0_t049 * s1_t35
-            + s0_t032 * s0_t049 * s0_t078 * s1_t35)
-            + (s0_t035 * s0_t053 * s0_t053 * s0_t053 * s1_t36
-                + s0_t036 * s0_t053 * s0_t080 * s1_t36);
-        let dd1_0_0 = dy1
-            * (s0_t209 + s0_t021 * s0_t187
-                + s0_t000
-                    * (1.1018485024220284e-10 * s0_t093 + 4.146696651087257e-6 * s0_t095
-                        + s0_t238))
+                            - 0.03483247420397619 * s0_t011) - s0_t019 * s0_t179))
+            + s0_t253;
+        let s1_t77 = dy2 * s1_t28
+            - s0_t041
+                * (dy1 * (0.01183419246269048 * s0_t005 - 0.02366838492538096 * s0_t011)
+                    - s0_t019 * s0_t175) + s1_t64;
+        let s1_t78 = s1_t59 - dx2 * s1_t28;
+        let s1_t79 = dy2 * s1_t30
+            - s0_t047
+                * (dy1 * (0.044165807537309525 * s0_t005 - 0.08833161507461905 * s0_t011)
+                    - s0_t019 * s0_t178) + s1_t64;
+        let s1_t80 = s1_t61 - dx2 * s1_t30;
+        let s1_t81 = s1_t68
+            + s0_t040 * (dx1 * dx2 * s1_t29 - dy1 * dy2 * s0_t000 * s0_t176);
+        let s1_t82 = s1_t68
+            + s0_t046 * (dx1 * dx2 * s1_t31 - dy1 * dy2 * s0_t000 * s0_t179);
+        let dd1_0_0 = s1_t71
+            + dy1
+                * (s0_t208
+                    + s0_t000
+                        * (1.1018485024220284e-10 * s0_t094
+                            + 4.146696651087257e-6 * s0_t096 + s0_t230)
+                    - s0_t021 * s0_t195)
             + 0.015640000000000005
-                * (s0_t250 * s1_t59 + s0_t256 * s1_t60 + s0_t248 * s1_t68
-                    + s0_t242 * s1_t69 + s0_t255 * s1_t70 + s0_t245 * s1_t71) + s1_t80;
+                * (s0_t265 * s1_t75 + s0_t269 * s1_t76 + s0_t264 * s1_t77
+                    + s0_t233 * s1_t78 + s0_t268 * s1_t79 + s0_t236 * s1_t80);
         let dd1_0_1 = s0_t017
-            * (2.2036970048440567e-11 * s0_t093 + 8.293393302174516e-7 * s0_t095)
-            + s0_t148 * s0_t228 + s0_t177 * s0_t228 + s0_t149 * s0_t229
-            + s0_t178 * s0_t229
+            * (2.2036970048440567e-11 * s0_t032 * s0_t049 * s0_t049
+                + 8.293393302174516e-7 * s0_t036 * s0_t053 * s0_t053) + s0_t145 * s0_t226
+            + s0_t171 * s0_t226 + s0_t146 * s0_t227 + s0_t172 * s0_t227
             + dx1
                 * (7.895336819102762e-9 * s0_t052 + 2.13331971631809e-5 * s0_t056
-                    + s0_t209 + s0_t020 * s0_t187
+                    + s0_t208
                     + s0_t001
-                        * (1.322218202906434e-10 * s0_t093
-                            + 4.9760359813047085e-6 * s0_t095 + s0_t238))
+                        * (1.322218202906434e-10 * s0_t094
+                            + 4.9760359813047085e-6 * s0_t096 + s0_t230)
+                    - s0_t020 * s0_t195)
             + 0.007820000000000002
-                * (s0_t254 * s1_t59 + s0_t258 * s1_t60 + s0_t243 * s1_t68
-                    + s0_t248 * s1_t63 + s0_t252 * s1_t69 + s0_t242 * s1_t73
-                    + s0_t246 * s1_t70 + s0_t255 * s1_t65 + s0_t257 * s1_t71
-                    + s0_t245 * s1_t74 + s0_t250 * s1_t76 + s0_t256 * s1_t77);
-        let dd1_0_2 = s0_t013
-            * (dy1 * (s0_t005 * s0_t167 + s0_t011 * s0_t196)
-                + dy2
-                    * (s0_t005
-                        * (-1.3651061734007387e-10 * s0_t103
-                            - 3.688516375308083e-7 * s0_t108) + s0_t001 * s0_t190)
-                + s0_t019 * s0_t189) + dx2 * (s1_t32 + dx1 * s0_t233)
+                * (s0_t233 * s1_t66 + s0_t236 * s1_t67 + s0_t267 * s1_t75
+                    + s0_t271 * s1_t76 + s0_t234 * s1_t77 + s1_t60 * s0_t264
+                    + s0_t266 * s1_t78 + s0_t237 * s1_t79 + s1_t62 * s0_t268
+                    + s0_t270 * s1_t80 + s0_t265 * s1_t81 + s0_t269 * s1_t82);
+        let dd1_0_2 = s1_t69
+            - s0_t013
+                * (dy1
+                    * (s0_t005 * s0_t116
+                        - s0_t011
+                            * (1.033560283241316e-8 * s0_t100
+                                + 7.48296217494537e-6 * s0_t107))
+                    - dy2
+                        * (s0_t001 * s0_t184
+                            - s0_t005
+                                * (1.3651061734007387e-10 * s0_t105
+                                    + 3.688516375308083e-7 * s0_t110)) - s0_t019 * s0_t196)
+            + dx2 * (dx1 * s0_t258 - s1_t72)
             + 0.007820000000000002
-                * ((s0_t058 + s0_t013 * s0_t083) * s1_t68
-                    + (s0_t066 + s0_t013 * s0_t085) * s1_t70) + s1_t78;
+                * ((s0_t058 + s0_t013 * s0_t083) * s1_t77
+                    + (s0_t066 + s0_t013 * s0_t085) * s1_t79);
         let dd1_0_3 = dx2 * s0_t005
             * (6.113574716228981e-9 * s0_t064 + 1.1860019808393272e-6 * s0_t071)
-            + s0_t144 * s0_t154 + s0_t146 * s0_t154 + s0_t101 * s0_t132
-            + s0_t138 * s0_t155 + s0_t139 * s0_t155 + s0_t144 * s0_t157
-            + s0_t146 * s0_t157 + s0_t109 * s0_t132 + s0_t138 * s0_t158
-            + s0_t139 * s0_t158 + s0_t201 * s0_t204 + s0_t201 * s0_t205
-            + s0_t221 * s0_t230 + s0_t221 * s0_t231
-            + s0_t001 * (dx2 * s0_t174 + s0_t014 * s0_t017 * s0_t194)
-            + s0_t009 * s0_t014 * s0_t017 * s1_t03
-            + dx1 * (dy2 * s0_t233 + s0_t014 * s1_t57)
-            + dy2
-                * (s1_t32
+            + s0_t141 * s0_t151 + s0_t143 * s0_t151 + s0_t103 * s0_t129
+            + s0_t135 * s0_t152 + s0_t136 * s0_t152 + s0_t141 * s0_t154
+            + s0_t143 * s0_t154 + s0_t111 * s0_t129 + s0_t135 * s0_t155
+            + s0_t136 * s0_t155 + s0_t200 * s0_t203 + s0_t200 * s0_t204
+            + s0_t219 * s0_t228 + s0_t219 * s0_t229 + s1_t70
+            - s0_t001 * (dx2 * s0_t194 - s0_t014 * s0_t017 * s0_t187)
+            - s0_t009 * s0_t014 * s0_t017 * s1_t03
+            + dx1 * (dy2 * s0_t258 + s0_t014 * s1_t73)
+            - dy2
+                * (s1_t72
                     + dx2
                         * (dy1
-                            * (s0_t000 * s0_t009 * s0_t062
-                                * (-6.877771555757605e-9 * s0_t082
-                                    - 1.3342522284442432e-6 * s0_t084)
-                                + s0_t011
-                                    * (s0_t196 - 5.16780141620658e-9 * s0_t129
-                                        - 3.741481087472685e-6 * s0_t130) + s0_t005 * s0_t234)
-                            + s0_t019 * (s0_t004 * s0_t009 * s0_t198 + s0_t235)))
-            + s1_t79;
+                            * (s0_t011
+                                * (5.16780141620658e-9 * s0_t122
+                                    - 1.033560283241316e-8 * s0_t100
+                                    - 7.48296217494537e-6 * s0_t107
+                                    + 3.741481087472685e-6 * s0_t123)
+                                + s0_t000 * s0_t009 * s0_t062
+                                    * (6.877771555757605e-9 * s0_t082
+                                        + 1.3342522284442432e-6 * s0_t084) - s0_t005 * s0_t259)
+                            + s0_t019 * (s0_t004 * s0_t009 * s0_t197 + s0_t260)));
         let dd1_1_1 = dy1
             * (1.5790673638205524e-8 * s0_t052 + 4.26663943263618e-5 * s0_t056
-                - 5.921502614327071e-9 * s0_t094 - 1.599989787238567e-5 * s0_t096
+                - 5.921502614327071e-9 * s0_t095 - 1.599989787238567e-5 * s0_t097
                 + s0_t000
-                    * (4.4073940096881134e-11 * s0_t093
-                        + 1.6586786604349031e-6 * s0_t095)) + s1_t01 * s0_t187
+                    * (4.4073940096881134e-11 * s0_t094
+                        + 1.6586786604349031e-6 * s0_t096)) - s1_t01 * s0_t195
             + s0_t019
-                * (1.5425879033908396e-10 * s0_t093 + 5.8053753115221605e-6 * s0_t095
-                    + s0_t238) + s1_t80
+                * (1.5425879033908396e-10 * s0_t094 + 5.8053753115221605e-6 * s0_t096
+                    + s0_t230) + s1_t71
             + 0.015640000000000005
-                * (s0_t243 * s1_t63 + s0_t246 * s1_t65 + s0_t252 * s1_t73
-                    + s0_t257 * s1_t74 + s0_t254 * s1_t76 + s0_t258 * s1_t77);
-        let dd1_1_2 = dx1 * dy1 * dy2 * s0_t174
-            + s0_t013 * (s0_t017 * (s0_t009 * s1_t03 + s0_t001 * s0_t194) + dx1 * s1_t57)
-            + dx2
+                * (s0_t234 * s1_t60 + s0_t237 * s1_t62 + s1_t66 * s0_t266
+                    + s1_t67 * s0_t270 + s0_t267 * s1_t81 + s0_t271 * s1_t82);
+        let dd1_1_2 = s1_t70 - dx1 * dy1 * dy2 * s0_t194
+            + s0_t013 * (s0_t017 * (s0_t001 * s0_t187 - s0_t009 * s1_t03) + dx1 * s1_t73)
+            - dx2
                 * (dy2
-                    * (s1_t01 * s0_t194
-                        + dy1
-                            * (s0_t039 * s0_t057
+                    * (dy1
+                        * (s0_t000
+                            * (s0_t009 * (s0_t004 * s0_t197 + s0_t062 * s0_t124)
+                                + s0_t260)
+                            - s0_t039 * s0_t057
                                 * (6.877771555757605e-9 * s0_t018
                                     - 2.751108622303042e-8 * s0_t028
                                     + 1.0316657333636407e-8 * s0_t022)
-                                + s0_t045 * s0_t065
-                                    * (1.3342522284442432e-6 * s0_t018
-                                        - 5.337008913776973e-6 * s0_t028
-                                        + 2.0013783426663646e-6 * s0_t022)
-                                + s0_t000
-                                    * (s0_t009
-                                        * (s0_t062
-                                            * (-3.4388857778788026e-9 * s0_t082
-                                                - 6.671261142221216e-7 * s0_t084) + s0_t004 * s0_t198)
-                                        + s0_t235))
+                            - s0_t045 * s0_t065
+                                * (1.3342522284442432e-6 * s0_t018
+                                    - 5.337008913776973e-6 * s0_t028
+                                    + 2.0013783426663646e-6 * s0_t022)) - s1_t01 * s0_t187
                         + s0_t019
                             * (s0_t039 * s0_t057
-                                * (s0_t236 - 1.0316657333636407e-8 * s0_t086)
+                                * (1.0316657333636407e-8 * s0_t086 + s0_t261)
                                 + s0_t045 * s0_t065
-                                    * (s0_t237 - 2.0013783426663646e-6 * s0_t086))) + s1_t58)
-            + s1_t79;
-        let dd1_1_3 = dy1 * s0_t014 * (s0_t000 * s0_t189 + dx1 * dx2 * s0_t190)
-            + dy2 * s1_t58
+                                    * (2.0013783426663646e-6 * s0_t086 + s0_t262))) + s1_t74);
+        let dd1_1_3 = dy1 * s0_t014 * (dx1 * dx2 * s0_t184 + s0_t000 * s0_t196)
             + 0.007820000000000002
-                * ((s0_t058 + s0_t014 * s0_t083) * s1_t73
-                    + (s0_t066 + s0_t014 * s0_t085) * s1_t74) + s1_t78;
+                * ((s0_t058 + s0_t014 * s0_t083) * s1_t66
+                    + (s0_t066 + s0_t014 * s0_t085) * s1_t67) + s1_t69 - dy2 * s1_t74;
         // dd2_: derivatives along dx2
         let s2_t000 = dx1 * dy1;
         let s2_t001 = s0_t000 * s0_t011;
@@ -3929,687 +3810,654 @@ pub mod f64 {
         let s2_t012 = sphj2(s0_t037);
         let s2_t013 = sphj2(s0_t044);
         let s2_t014 = sphj2(s0_t043);
-        let s2_t015 = s0_t013 * s0_t082;
-        let s2_t016 = dy2 * s0_t005;
-        let s2_t017 = dy1 * s2_t016;
-        let s2_t018 = s0_t040 * s2_t006;
-        let s2_t019 = -5.460424693602955e-10 * s0_t103;
-        let s2_t020 = s0_t013 * s0_t084;
-        let s2_t021 = s0_t046 * s2_t009;
-        let s2_t022 = 5.16780141620658e-9 * s0_t099 + 3.741481087472685e-6 * s0_t105;
-        let s2_t023 = -2.58390070810329e-9 * s0_t099 - 1.8707405437363424e-6 * s0_t105;
-        let s2_t024 = dx1 * dy2;
-        let s2_t025 = -1.375554311151521e-8 * s0_t082;
-        let s2_t026 = -1.7194428889394013e-9 * s0_t082;
-        let s2_t027 = 3.4388857778788026e-9 * s0_t082;
-        let s2_t028 = -1.291950354051645e-9 * s0_t129;
-        let s2_t029 = -2.58390070810329e-9 * s0_t129;
-        let s2_t030 = -9.353702718681712e-7 * s0_t130;
-        let s2_t031 = -3.335630571110608e-7 * s0_t084;
-        let s2_t032 = 6.671261142221216e-7 * s0_t084;
-        let s2_t033 = -1.8707405437363424e-6 * s0_t130;
-        let s2_t034 = s0_t039 * s0_t057
-            * (3.4388857778788026e-9 * s0_t128 - 1.375554311151521e-8 * s0_t028)
+        let s2_t015 = dy2 * s0_t005;
+        let s2_t016 = dy1 * s2_t015;
+        let s2_t017 = s0_t040 * s2_t006;
+        let s2_t018 = -5.460424693602955e-10 * s0_t105;
+        let s2_t019 = s0_t046 * s2_t009;
+        let s2_t020 = -2.58390070810329e-9 * s0_t100 - 1.8707405437363424e-6 * s0_t107;
+        let s2_t021 = dx1 * dy2;
+        let s2_t022 = -1.7194428889394013e-9 * s0_t082;
+        let s2_t023 = 3.4388857778788026e-9 * s0_t082;
+        let s2_t024 = -2.58390070810329e-9 * s0_t122;
+        let s2_t025 = -3.335630571110608e-7 * s0_t084;
+        let s2_t026 = 6.671261142221216e-7 * s0_t084;
+        let s2_t027 = -1.8707405437363424e-6 * s0_t123;
+        let s2_t028 = s0_t039 * s0_t057
+            * (3.4388857778788026e-9 * s0_t092 - 1.375554311151521e-8 * s0_t028)
             + s0_t045 * s0_t065
-                * (6.671261142221216e-7 * s0_t128 - 2.6685044568884863e-6 * s0_t028);
-        let s2_t035 = s0_t005
-            * (s2_t023 + 1.291950354051645e-9 * s0_t129 + 9.353702718681712e-7 * s0_t130)
-            + s0_t011 * (s2_t022 + s2_t029 + s2_t033);
-        let s2_t036 = s0_t039 * s2_t011;
-        let s2_t037 = s0_t045 * s2_t013;
-        let s2_t038 = s2_t006 + s2_t036;
-        let s2_t039 = s2_t009 + s2_t037;
-        let s2_t040 = -0.0005284937189087325 * s2_t005;
-        let s2_t041 = -0.027471506281091275 * s2_t008;
-        let s2_t042 = dy2 * s0_t013;
-        let s2_t043 = s0_t005 * s2_t042;
-        let s2_t044 = s0_t059 * s0_t082;
-        let s2_t045 = s0_t040 * s2_t012;
-        let s2_t046 = -2.30784702686161e-10 * s2_t045;
-        let s2_t047 = -2.7302123468014774e-10 * s0_t103;
-        let s2_t048 = s0_t039 * s0_t039 * s0_t039 * s2_t011;
-        let s2_t049 = s0_t067 * s0_t084;
-        let s2_t050 = s0_t046 * s2_t014;
-        let s2_t051 = -2.3272329190010194e-6 * s2_t050;
-        let s2_t052 = s0_t045 * s0_t045 * s0_t045 * s2_t013;
-        let s2_t053 = s0_t039 * s0_t057 * s0_t057 * s0_t057;
-        let s2_t054 = s0_t014 * s2_t002;
-        let s2_t055 = s0_t045 * s0_t065 * s0_t065 * s0_t065;
-        let s2_t056 = -1.1627553186464807e-8 * s2_t012 - 8.418332446813542e-6 * s2_t014;
-        let s2_t057 = 5.8137765932324035e-9 * s2_t012 + 4.209166223406771e-6 * s2_t014;
-        let s2_t058 = s2_t046 + s2_t051;
-        let s2_t059 = s2_t047 - 7.377032750616167e-7 * s0_t108;
-        let s2_t060 = 1.153923513430805e-10 * s2_t045 + 1.1636164595005097e-6 * s2_t050;
-        let s2_t061 = 1.5240795697727845e-12 * s2_t048 + 5.735721048833151e-8 * s2_t052
-            + 4.572238709318353e-12 * s2_t018 + 1.7207163146499453e-7 * s2_t021;
-        let s2_t062 = 3.117250121941767e-7 * s2_t038;
-        let s2_t063 = 0.0008422808675803988 * s2_t039;
-        let s2_t064 = 1.3960483001984337e-5 * s0_t005 - 2.7920966003968674e-5 * s0_t011;
-        let s2_t065 = 2.7920966003968674e-5 * s0_t011 - 1.3960483001984337e-5 * s0_t005;
-        let s2_t066 = 0.002708261739220239 * s0_t005 - 0.005416523478440478 * s0_t011;
-        let s2_t067 = 0.005416523478440478 * s0_t011 - 0.002708261739220239 * s0_t005;
-        let s2_t068 = -2.9068882966162018e-9 * s2_t012 - 2.1045831117033854e-6 * s2_t014;
-        let s2_t069 = -3.839361112689578e-11 * s2_t006;
-        let s2_t070 = -1.0373952305553985e-7 * s2_t009;
-        let s2_t071 = 1.5357444450758312e-10 * s2_t038 + 4.149580922221594e-7 * s2_t039;
-        let s2_t072 = 1.919680556344789e-11 * s2_t038 + 5.1869761527769925e-8 * s2_t039;
-        let s2_t073 = s0_t062 * s2_t072;
-        let s2_t074 = 2.30784702686161e-10 * s2_t045;
-        let s2_t075 = -1.153923513430805e-10 * s2_t045;
-        let s2_t076 = 2.3272329190010194e-6 * s2_t050;
-        let s2_t077 = -1.1636164595005097e-6 * s2_t050;
-        let s2_t078 = s2_t011 * s0_t040 * s0_t057;
-        let s2_t079 = s2_t013 * s0_t046 * s0_t065;
-        let s2_t080 = -s2_t006 - s2_t036;
-        let s2_t081 = -s2_t009 - s2_t037;
-        let s2_t082 = 3.839361112689578e-11 * s2_t080 + 1.0373952305553985e-7 * s2_t081;
-        let s2_t083 = s0_t062
-            * (s2_t002 * s2_t072
-                + dx2
-                    * (-5.1583286668182034e-9 * s0_t082
-                        - 1.0006891713331823e-6 * s0_t084));
-        let s2_t084 = 1.3612529664046356e-13 * (-s2_t053 - s2_t078)
-            + 7.13533412409586e-8 * (-s2_t055 - s2_t079);
-        let s2_t085 = s2_t058
-            + (-1.153923513430805e-10 * s2_t044 - 1.1636164595005097e-6 * s2_t049);
-        let s2_t086 = dx2 * s0_t196 + s2_t002 * s2_t085;
-        let s2_t087 = s0_t004 * s0_t009 * s2_t082 + s0_t018 * s2_t082;
-        let s2_t088 = s0_t006 * s0_t011 * s2_t071 + s2_t087;
-        let s2_t089 = s0_t011
-            * (s0_t006 * s2_t071 + s2_t074 + s2_t076
-                + s0_t041 * 2.8848087835770124e-11 * s2_t080
-                + s0_t047 * 2.9090411487512743e-7 * s2_t081)
-            + s0_t005
-                * (s0_t041 * 1.4424043917885062e-11 * s2_t038
-                    + s0_t047 * 1.4545205743756371e-7 * s2_t039 + s2_t075 + s2_t077)
-            + s2_t087;
-        let s2_t090 = s0_t041 * s2_t006;
-        let s2_t091 = s0_t041 * s2_t036;
-        let s2_t092 = s0_t047 * s2_t009;
-        let s2_t093 = s0_t047 * s2_t037;
-        let s2_t094 = s0_t039 * s0_t057
-            * (s0_t013 * (s0_t001 * s2_t065 + 2.7920966003968674e-5)
-                + dx1 * dy1 * dx2 * dy2 * s2_t064)
-            + s0_t040 * (s0_t001 * s0_t117 - 0.001250429564678573);
-        let s2_t095 = s0_t045 * s0_t065
-            * (s0_t013 * (s0_t001 * s2_t067 + 0.005416523478440478)
-                + dx1 * dy1 * dx2 * dy2 * s2_t066)
-            + s0_t046 * (s0_t001 * s0_t123 - 0.017416237101988096);
-        let s2_t096 = s0_t039 * s0_t057
-            * (dx1 * dy1 * s0_t013 * s2_t064
-                + dx2 * dy2 * (s0_t000 * s2_t065 + 2.7920966003968674e-5))
-            + dx1 * dy1 * s0_t040 * s0_t120;
-        let s2_t097 = s0_t045 * s0_t065
-            * (dx1 * dy1 * s0_t013 * s2_t066
-                + dx2 * dy2 * (s0_t000 * s2_t067 + 0.005416523478440478))
-            + dx1 * dy1 * s0_t046 * s0_t126;
-        let s2_t098 = s0_t005 * s0_t011 * s2_t057;
-        let s2_t099 = s0_t004 * s0_t006 * s0_t009 * s2_t068 + s2_t098;
-        let s2_t100 = 6.509192888939406e-8 * s0_t059 + 3.383528071110608e-6 * s0_t067
-            + s0_t013 * s2_t068;
-        let s2_t101 = s0_t004 * s0_t006 * s2_t100;
-        let s2_t102 = s0_t013 * s2_t057 - 1.3018385777878812e-7 * s0_t059
+                * (6.671261142221216e-7 * s0_t092 - 2.6685044568884863e-6 * s0_t028);
+        let s2_t029 = s0_t039 * s2_t011;
+        let s2_t030 = s0_t045 * s2_t013;
+        let s2_t031 = s2_t006 + s2_t029;
+        let s2_t032 = s2_t009 + s2_t030;
+        let s2_t033 = -0.0005284937189087325 * s2_t005;
+        let s2_t034 = -0.027471506281091275 * s2_t008;
+        let s2_t035 = dy2 * s0_t013;
+        let s2_t036 = s0_t005 * s2_t035;
+        let s2_t037 = s0_t059 * s0_t082;
+        let s2_t038 = s0_t040 * s2_t012;
+        let s2_t039 = -2.30784702686161e-10 * s2_t038;
+        let s2_t040 = s0_t039 * s0_t039 * s0_t039 * s2_t011;
+        let s2_t041 = s0_t067 * s0_t084;
+        let s2_t042 = s0_t046 * s2_t014;
+        let s2_t043 = -2.3272329190010194e-6 * s2_t042;
+        let s2_t044 = s0_t045 * s0_t045 * s0_t045 * s2_t013;
+        let s2_t045 = s0_t039 * s0_t057 * s0_t057 * s0_t057;
+        let s2_t046 = s0_t014 * s2_t002;
+        let s2_t047 = s0_t045 * s0_t065 * s0_t065 * s0_t065;
+        let s2_t048 = 5.769617567154025e-11 * s2_t037 + 1.153923513430805e-10 * s2_t038
+            + 5.818082297502549e-7 * s2_t041 + 1.1636164595005097e-6 * s2_t042;
+        let s2_t049 = 5.8137765932324035e-9 * s2_t012 + 4.209166223406771e-6 * s2_t014;
+        let s2_t050 = s2_t039 + s2_t043;
+        let s2_t051 = 1.5240795697727845e-12 * s2_t040 + 5.735721048833151e-8 * s2_t044
+            + 4.572238709318353e-12 * s2_t017 + 1.7207163146499453e-7 * s2_t019;
+        let s2_t052 = 3.117250121941767e-7 * s2_t031;
+        let s2_t053 = 0.0008422808675803988 * s2_t032;
+        let s2_t054 = 1.3960483001984337e-5 * s0_t005 - 2.7920966003968674e-5 * s0_t011;
+        let s2_t055 = 0.002708261739220239 * s0_t005 - 0.005416523478440478 * s0_t011;
+        let s2_t056 = -3.839361112689578e-11 * s2_t006;
+        let s2_t057 = -1.0373952305553985e-7 * s2_t009;
+        let s2_t058 = 1.5357444450758312e-10 * s2_t031 + 4.149580922221594e-7 * s2_t032;
+        let s2_t059 = s0_t041 * 2.8848087835770124e-11 * s2_t031;
+        let s2_t060 = s0_t047 * 2.9090411487512743e-7 * s2_t032;
+        let s2_t061 = 1.919680556344789e-11 * s2_t031 + 5.1869761527769925e-8 * s2_t032;
+        let s2_t062 = s0_t062 * s2_t061;
+        let s2_t063 = 1.3960483001984337e-5 * s0_t082;
+        let s2_t064 = 0.002708261739220239 * s0_t084;
+        let s2_t065 = 2.30784702686161e-10 * s2_t038;
+        let s2_t066 = -1.153923513430805e-10 * s2_t038;
+        let s2_t067 = 2.3272329190010194e-6 * s2_t042;
+        let s2_t068 = -1.1636164595005097e-6 * s2_t042;
+        let s2_t069 = s2_t011 * s0_t040 * s0_t057;
+        let s2_t070 = s2_t013 * s0_t046 * s0_t065;
+        let s2_t071 = s0_t013 * s2_t063 - 0.0006252147823392865 * s0_t040;
+        let s2_t072 = s0_t013 * s2_t064 - 0.008708118550994048 * s0_t046;
+        let s2_t073 = s0_t005
+            * (s0_t041 * 1.4424043917885062e-11 * s2_t031
+                + s0_t047 * 1.4545205743756371e-7 * s2_t032 + s2_t066 + s2_t068);
+        let s2_t074 = 2.9068882966162018e-9 * s2_t012 + 2.1045831117033854e-6 * s2_t014;
+        let s2_t075 = 1.1627553186464807e-8 * s2_t012 + 8.418332446813542e-6 * s2_t014;
+        let s2_t076 = 3.839361112689578e-11 * s2_t031 + 1.0373952305553985e-7 * s2_t032;
+        let s2_t077 = 2.7302123468014774e-10 * s0_t105;
+        let s2_t078 = s2_t077 + 7.377032750616167e-7 * s0_t110;
+        let s2_t079 = s0_t062
+            * (dx2 * (5.1583286668182034e-9 * s0_t082 + 1.0006891713331823e-6 * s0_t084)
+                - s2_t002 * s2_t061);
+        let s2_t080 = 1.3612529664046356e-13 * (s2_t045 + s2_t069)
+            + 7.13533412409586e-8 * (s2_t047 + s2_t070);
+        let s2_t081 = s0_t004 * s0_t009 * s2_t076 + s0_t018 * s2_t076;
+        let s2_t082 = s2_t081 - s0_t006 * s0_t011 * s2_t058;
+        let s2_t083 = s2_t065 + s2_t067;
+        let s2_t084 = s0_t041 * s2_t006;
+        let s2_t085 = s0_t041 * s2_t029;
+        let s2_t086 = s0_t047 * s2_t009;
+        let s2_t087 = s0_t047 * s2_t030;
+        let s2_t088 = s0_t005 * s0_t011 * s2_t049;
+        let s2_t089 = s0_t013 * s2_t049 - 1.3018385777878812e-7 * s0_t059
             - 6.767056142221216e-6 * s0_t067;
-        let s2_t103 = s0_t011 * s2_t102;
-        let s2_t104 = s0_t006 * s2_t102;
-        let s2_t105 = s0_t011
-            * (2.6036771555757624e-7 * s0_t059 + 1.3534112284442431e-5 * s0_t067
-                + s0_t013 * s2_t056);
-        let s2_t106 = dx2 * s0_t005 * s2_t024;
-        let s2_t107 = dy1 * s2_t024;
-        let s2_t108 = s0_t011 * s2_t107;
-        let s2_t109 = s0_t013 * s2_t107;
-        let s2_t110 = s0_t011 * s2_t109;
-        let s2_t111 = s0_t005 * s2_t107;
-        let s2_t112 = s0_t005 * s2_t109;
-        let s2_t113 = s0_t006 * s2_t108;
-        let s2_t114 = s0_t006 * s2_t110;
-        let s2_t115 = 1.5357444450758312e-10 * s2_t114;
-        let s2_t116 = s0_t086 * s0_t019 * s2_t024;
-        let s2_t117 = s0_t013 * s2_t116;
-        let s2_t118 = 1.919680556344789e-11 * s2_t117;
-        let s2_t119 = dy2 * s0_t086;
-        let s2_t120 = s0_t024 * s2_t119;
-        let s2_t121 = s0_t086 * s2_t042;
-        let s2_t122 = 1.919680556344789e-11 * s2_t121;
-        let s2_t123 = s2_t006 * s2_t122;
-        let s2_t124 = s2_t036 * s2_t122;
-        let s2_t125 = s0_t018 * s2_t107;
-        let s2_t126 = s0_t018 * s2_t109;
-        let s2_t127 = -3.839361112689578e-11 * s2_t036;
-        let s2_t128 = 1.4424043917885062e-11 * s2_t112;
-        let s2_t129 = -2.8848087835770124e-11 * s2_t110;
-        let s2_t130 = s0_t022 * s2_t107;
-        let s2_t131 = s0_t022 * s2_t109;
-        let s2_t132 = 1.4545205743756371e-7 * s2_t112;
-        let s2_t133 = -2.9090411487512743e-7 * s2_t110;
-        let s2_t134 = 4.149580922221594e-7 * s2_t114;
-        let s2_t135 = 5.1869761527769925e-8 * s2_t117;
-        let s2_t136 = 5.1869761527769925e-8 * s2_t121;
-        let s2_t137 = s2_t009 * s2_t136;
-        let s2_t138 = s2_t037 * s2_t136;
-        let s2_t139 = -1.0373952305553985e-7 * s2_t037;
-        let s2_t140 = s0_t027 * s2_t119;
-        let s2_t141 = 2.8848087835770124e-11 * s2_t042;
-        let s2_t142 = 7.678722225379156e-11 * s2_t043;
-        let s2_t143 = 2.9090411487512743e-7 * s2_t042;
-        let s2_t144 = 2.074790461110797e-7 * s2_t043;
-        let s2_t145 = -1.3612529664046356e-13 * s2_t054;
-        let s2_t146 = -7.13533412409586e-8 * s2_t054;
-        let s2_t147 = s2_t040
+        let s2_t090 = s0_t011 * s2_t089;
+        let s2_t091 = s0_t006 * s2_t089;
+        let s2_t092 = dx2 * s0_t005 * s2_t021;
+        let s2_t093 = dy1 * s2_t021;
+        let s2_t094 = s0_t011 * s2_t093;
+        let s2_t095 = s0_t013 * s2_t093;
+        let s2_t096 = s0_t011 * s2_t095;
+        let s2_t097 = s0_t005 * s2_t093;
+        let s2_t098 = s0_t005 * s2_t095;
+        let s2_t099 = s0_t006 * s2_t094;
+        let s2_t100 = s0_t006 * s2_t096;
+        let s2_t101 = 1.5357444450758312e-10 * s2_t100;
+        let s2_t102 = s0_t086 * s0_t019 * s2_t021;
+        let s2_t103 = s0_t013 * s2_t102;
+        let s2_t104 = 1.919680556344789e-11 * s2_t103;
+        let s2_t105 = dy2 * s0_t086;
+        let s2_t106 = s0_t024 * s2_t105;
+        let s2_t107 = s0_t086 * s2_t035;
+        let s2_t108 = 1.919680556344789e-11 * s2_t107;
+        let s2_t109 = s2_t006 * s2_t108;
+        let s2_t110 = s2_t029 * s2_t108;
+        let s2_t111 = s0_t018 * s2_t093;
+        let s2_t112 = s0_t018 * s2_t095;
+        let s2_t113 = -3.839361112689578e-11 * s2_t029;
+        let s2_t114 = 1.4424043917885062e-11 * s2_t098;
+        let s2_t115 = -2.8848087835770124e-11 * s2_t096;
+        let s2_t116 = s0_t022 * s2_t093;
+        let s2_t117 = s0_t022 * s2_t095;
+        let s2_t118 = 1.4545205743756371e-7 * s2_t098;
+        let s2_t119 = -2.9090411487512743e-7 * s2_t096;
+        let s2_t120 = 4.149580922221594e-7 * s2_t100;
+        let s2_t121 = 5.1869761527769925e-8 * s2_t103;
+        let s2_t122 = 5.1869761527769925e-8 * s2_t107;
+        let s2_t123 = s2_t009 * s2_t122;
+        let s2_t124 = s2_t030 * s2_t122;
+        let s2_t125 = -1.0373952305553985e-7 * s2_t030;
+        let s2_t126 = s0_t027 * s2_t105;
+        let s2_t127 = 2.8848087835770124e-11 * s2_t035;
+        let s2_t128 = 7.678722225379156e-11 * s2_t036;
+        let s2_t129 = 2.9090411487512743e-7 * s2_t035;
+        let s2_t130 = 2.074790461110797e-7 * s2_t036;
+        let s2_t131 = -1.3612529664046356e-13 * s2_t046;
+        let s2_t132 = -7.13533412409586e-8 * s2_t046;
+        let s2_t133 = 1.0316657333636407e-8 * s0_t082 + 2.0013783426663646e-6 * s0_t084;
+        let s2_t134 = s2_t023 + 6.671261142221215e-7 * s0_t084;
+        let s2_t135 = s0_t062
+            * (s2_t022 - 3.3356305711106074e-7 * s0_t084 + s0_t014 * s2_t061);
+        let s2_t136 = (6.096318279091138e-12 * s2_t040 + 2.2942884195332604e-7 * s2_t044)
+            + (-1.9508218493091644e-10 * s0_t059 * s2_t012
+                - 7.341722942506434e-6 * s0_t067 * s2_t014);
+        let s2_t137 = 0.0005284937189087325 * s2_t003 * s2_t005
+            - 0.00026424685945436623 * s2_t004 * s2_t005;
+        let s2_t138 = s2_t137 - 1.3960483001984337e-5 * s0_t082 * s2_t092;
+        let s2_t139 = 0.027471506281091275 * s2_t003 * s2_t008
+            - 0.013735753140545637 * s2_t004 * s2_t008;
+        let s2_t140 = s2_t139 - 0.002708261739220239 * s0_t084 * s2_t092;
+        let s2_t141 = (s2_t045 * s2_t131 + s2_t069 * s2_t131)
+            + (s2_t047 * s2_t132 + s2_t070 * s2_t132);
+        let s2_t142 = (((s2_t006 * s2_t128 + s2_t029 * s2_t128)
+            + (3.741481087472685e-6 * dy2 * s0_t107 + s2_t025 * s2_t126))
+            + ((s0_t027 * s2_t123 + s0_t027 * s2_t124)
+                + (s2_t086 * s2_t129 + s2_t087 * s2_t129)))
+            + (((s2_t009 * s2_t130 + s2_t030 * s2_t130)
+                + ((s2_t035 * s2_t039 + s2_t035 * s2_t043)
+                    + (dy2 * s2_t024 + dy2 * s2_t027)))
+                + (((-6.877771555757605e-9 * s0_t082 * s2_t015
+                    - 1.3342522284442432e-6 * s0_t084 * s2_t015)
+                    + (5.16780141620658e-9 * dy2 * s0_t100 + s2_t022 * s2_t126))
+                    + ((s0_t027 * s2_t109 + s0_t027 * s2_t110)
+                        + (s2_t084 * s2_t127 + s2_t085 * s2_t127))));
+        let s2_t143 = s0_t040 * (s0_t001 * s0_t118 - 0.001250429564678573)
+            + s0_t039 * s0_t057
+                * (dx1 * dy1 * dx2 * dy2 * s2_t054
+                    - s0_t013 * (s0_t001 * s2_t054 - 2.7920966003968674e-5));
+        let s2_t144 = s0_t046 * (s0_t001 * s0_t120 - 0.017416237101988096)
+            + s0_t045 * s0_t065
+                * (dx1 * dy1 * dx2 * dy2 * s2_t055
+                    - s0_t013 * (s0_t001 * s2_t055 - 0.005416523478440478));
+        let s2_t145 = s0_t039 * s0_t057
+            * (dx1 * dy1 * s0_t013 * s2_t054
+                - dx2 * dy2 * (s0_t000 * s2_t054 - 2.7920966003968674e-5))
+            - dx1 * dy1 * s0_t040 * s0_t118;
+        let s2_t146 = s0_t045 * s0_t065
+            * (dx1 * dy1 * s0_t013 * s2_t055
+                - dx2 * dy2 * (s0_t000 * s2_t055 - 0.005416523478440478))
+            - dx1 * dy1 * s0_t046 * s0_t120;
+        let s2_t147 = s0_t013 * s2_t074 - 6.509192888939406e-8 * s0_t059
+            - 3.383528071110608e-6 * s0_t067;
+        let s2_t148 = s0_t004 * s0_t006 * s2_t147;
+        let s2_t149 = s0_t011
+            * (s0_t013 * s2_t075 - 2.6036771555757624e-7 * s0_t059
+                - 1.3534112284442431e-5 * s0_t067);
+        let s2_t150 = s2_t033
             + dx2
                 * (s0_t001 * s0_t059
                     * (0.00026424685945436623 * s0_t005
-                        - 0.0005284937189087325 * s0_t011)
-                    + 1.3960483001984337e-5 * s0_t082 * s2_t017);
-        let s2_t148 = s2_t041
+                        - 0.0005284937189087325 * s0_t011) + s2_t016 * s2_t063);
+        let s2_t151 = s2_t034
             + dx2
                 * (s0_t001 * s0_t067
                     * (0.013735753140545637 * s0_t005 - 0.027471506281091275 * s0_t011)
-                    + 0.002708261739220239 * s0_t084 * s2_t017);
-        let s2_t149 = s2_t040 + s2_t001 * s2_t040
-            + s0_t005
-                * (0.00026424685945436623 * s0_t000 * s2_t005
-                    + dx1
-                        * (1.3960483001984337e-5 * s2_t015
-                            - 0.0006252147823392865 * s0_t040));
-        let s2_t150 = s2_t041 + s2_t001 * s2_t041
-            + s0_t005
-                * (0.013735753140545637 * s0_t000 * s2_t008
-                    + dx1
-                        * (0.002708261739220239 * s2_t020
-                            - 0.008708118550994048 * s0_t046));
-        let s2_t151 = 1.0316657333636407e-8 * s0_t082 + 2.0013783426663646e-6 * s0_t084;
-        let s2_t152 = s2_t027 + 6.671261142221215e-7 * s0_t084;
-        let s2_t153 = s0_t062
-            * (s2_t026 - 3.3356305711106074e-7 * s0_t084 + s0_t014 * s2_t072);
-        let s2_t154 = 5.769617567154025e-11 * s2_t044 + 5.818082297502549e-7 * s2_t049
-            + s2_t060;
-        let s2_t155 = s0_t005
-            * (s2_t060 + s0_t041 * 1.4424043917885062e-11 * s2_t080
-                + s0_t047 * 1.4545205743756371e-7 * s2_t081)
-            + s0_t011
-                * (s2_t058 + s0_t041 * 2.8848087835770124e-11 * s2_t038
-                    + s0_t047 * 2.9090411487512743e-7 * s2_t039);
-        let s2_t156 = (6.096318279091138e-12 * s2_t048 + 2.2942884195332604e-7 * s2_t052)
-            + (-1.9508218493091644e-10 * s0_t059 * s2_t012
-                - 7.341722942506434e-6 * s0_t067 * s2_t014);
-        let s2_t157 = s0_t011 * s2_t056 + s0_t005 * s0_t006 * s2_t057;
-        let s2_t158 = 0.0005284937189087325 * s2_t003 * s2_t005
-            - 0.00026424685945436623 * s2_t004 * s2_t005;
-        let s2_t159 = s2_t158 - 1.3960483001984337e-5 * s0_t082 * s2_t106;
-        let s2_t160 = 0.027471506281091275 * s2_t003 * s2_t008
-            - 0.013735753140545637 * s2_t004 * s2_t008;
-        let s2_t161 = s2_t160 - 0.002708261739220239 * s0_t084 * s2_t106;
-        let s2_t162 = dy1 * s0_t005
-            * (0.0006252147823392865 * s0_t040 - 1.3960483001984337e-5 * s2_t015)
-            + s2_t158;
-        let s2_t163 = dy1 * s0_t005
-            * (0.008708118550994048 * s0_t046 - 0.002708261739220239 * s2_t020)
-            + s2_t160;
-        let s2_t164 = (s2_t053 * s2_t145 + s2_t078 * s2_t145)
-            + (s2_t055 * s2_t146 + s2_t079 * s2_t146);
-        let s2_t165 = (((s2_t006 * s2_t142 + s2_t036 * s2_t142)
-            + (3.741481087472685e-6 * dy2 * s0_t105 + s2_t031 * s2_t140))
-            + ((s0_t027 * s2_t137 + s0_t027 * s2_t138)
-                + (s2_t092 * s2_t143 + s2_t093 * s2_t143)))
-            + (((s2_t009 * s2_t144 + s2_t037 * s2_t144)
-                + ((s2_t042 * s2_t046 + s2_t042 * s2_t051)
-                    + (dy2 * s2_t029 + dy2 * s2_t033)))
-                + (((-6.877771555757605e-9 * s0_t082 * s2_t016
-                    - 1.3342522284442432e-6 * s0_t084 * s2_t016)
-                    + (5.16780141620658e-9 * dy2 * s0_t099 + s2_t026 * s2_t140))
-                    + ((s0_t027 * s2_t123 + s0_t027 * s2_t124)
-                        + (s2_t090 * s2_t141 + s2_t091 * s2_t141))));
-        let s2_t166 = ((((s2_t009 * s2_t134 + s2_t037 * s2_t134)
-            + (s2_t031 * s2_t116 + s2_t009 * s2_t135))
-            + ((s2_t037 * s2_t135 + s2_t031 * s2_t120)
-                + (s0_t024 * s2_t137 + s0_t024 * s2_t138)))
-            + (((s2_t032 * s2_t125 + s2_t070 * s2_t126)
-                + (s2_t126 * s2_t139 + s2_t032 * s2_t130))
-                + ((s2_t070 * s2_t131 + s2_t131 * s2_t139)
-                    + ((s2_t074 * s2_t110 - 5.16780141620658e-9 * s0_t099 * s2_t108)
-                        + (2.58390070810329e-9 * s0_t099 * s2_t111
-                            + s2_t075 * s2_t112)))))
-            + (((((s2_t025 * s2_t113 + s2_t006 * s2_t115)
-                + (s2_t036 * s2_t115 + s2_t026 * s2_t116))
-                + ((s2_t006 * s2_t118 + s2_t036 * s2_t118)
-                    + (s2_t026 * s2_t120 + s0_t024 * s2_t123)))
-                + (((s0_t024 * s2_t124 + s2_t027 * s2_t125)
-                    + (s2_t069 * s2_t126 + s2_t126 * s2_t127))
-                    + ((s2_t028 * s2_t111 + s2_t090 * s2_t128)
-                        + (s2_t091 * s2_t128
-                            + 2.58390070810329e-9 * s0_t129 * s2_t108))))
-                + ((((s2_t090 * s2_t129 + s2_t091 * s2_t129)
-                    + (s2_t027 * s2_t130 + s2_t069 * s2_t131))
-                    + ((s2_t127 * s2_t131 - 3.741481087472685e-6 * s0_t105 * s2_t108)
-                        + (s2_t076 * s2_t110
-                            + 1.8707405437363424e-6 * s0_t105 * s2_t111)))
-                    + (((s2_t077 * s2_t112 + s2_t030 * s2_t111)
-                        + (s2_t092 * s2_t132 + s2_t093 * s2_t132))
-                        + ((1.8707405437363424e-6 * s0_t130 * s2_t108
-                            + s2_t092 * s2_t133)
-                            + (s2_t093 * s2_t133
-                                - 2.6685044568884863e-6 * s0_t084 * s2_t113)))));
+                    + s2_t016 * s2_t064);
+        let s2_t152 = s2_t033 + s2_t001 * s2_t033
+            + s0_t005 * (dx1 * s2_t071 + 0.00026424685945436623 * s0_t000 * s2_t005);
+        let s2_t153 = s2_t034 + s2_t001 * s2_t034
+            + s0_t005 * (dx1 * s2_t072 + 0.013735753140545637 * s0_t000 * s2_t008);
+        let s2_t154 = s0_t004 * s0_t006 * s0_t009 * s2_t074 - s2_t088;
+        let s2_t155 = 1.291950354051645e-9 * s0_t122 + 9.353702718681712e-7 * s0_t123;
+        let s2_t156 = 1.153923513430805e-10 * s2_t037 + 1.1636164595005097e-6 * s2_t041
+            + s2_t083;
+        let s2_t157 = dx2
+            * (1.033560283241316e-8 * s0_t100 + 7.48296217494537e-6 * s0_t107)
+            - s2_t002 * s2_t156;
+        let s2_t158 = s2_t081 - s2_t073
+            - s0_t011 * (s0_t006 * s2_t058 - s2_t059 - s2_t060 + s2_t083);
+        let s2_t159 = s2_t073 - s0_t011 * (s2_t050 + s2_t059 + s2_t060);
+        let s2_t160 = s2_t137 - dy1 * s0_t005 * s2_t071;
+        let s2_t161 = s2_t139 - dy1 * s0_t005 * s2_t072;
+        let s2_t162 = s0_t011 * s2_t075 - s0_t005 * s0_t006 * s2_t049;
+        let s2_t163 = s0_t005 * (s2_t020 + s2_t155) - s0_t011 * s0_t259;
+        let s2_t164 = ((((s2_t009 * s2_t121 + s2_t030 * s2_t121)
+            + (s2_t025 * s2_t106 + s0_t024 * s2_t123))
+            + ((s0_t024 * s2_t124 + s2_t026 * s2_t111)
+                + (s2_t057 * s2_t112 + s2_t112 * s2_t125)))
+            + (((s2_t026 * s2_t116 + s2_t057 * s2_t117)
+                + (s2_t117 * s2_t125 - 1.375554311151521e-8 * s0_t082 * s2_t099))
+                + (((s2_t065 * s2_t096 - 5.16780141620658e-9 * s0_t100 * s2_t094)
+                    + (2.58390070810329e-9 * s0_t100 * s2_t097 + s2_t066 * s2_t098))
+                    + (-1.291950354051645e-9 * s0_t122 * s2_t097
+                        - 9.353702718681712e-7 * s0_t123 * s2_t097))))
+            + (((((s2_t006 * s2_t101 + s2_t029 * s2_t101)
+                + (s2_t022 * s2_t102 + s2_t006 * s2_t104))
+                + ((s2_t029 * s2_t104 + s2_t022 * s2_t106)
+                    + (s0_t024 * s2_t109 + s0_t024 * s2_t110)))
+                + (((s2_t023 * s2_t111 + s2_t056 * s2_t112)
+                    + (s2_t112 * s2_t113 + s2_t084 * s2_t114))
+                    + ((s2_t085 * s2_t114 + 2.58390070810329e-9 * s0_t122 * s2_t094)
+                        + (s2_t084 * s2_t115 + s2_t085 * s2_t115))))
+                + ((((s2_t023 * s2_t116 + s2_t056 * s2_t117)
+                    + (s2_t113 * s2_t117 - 3.741481087472685e-6 * s0_t107 * s2_t094))
+                    + ((s2_t067 * s2_t096 + 1.8707405437363424e-6 * s0_t107 * s2_t097)
+                        + (s2_t068 * s2_t098 + s2_t086 * s2_t118)))
+                    + (((s2_t087 * s2_t118 + 1.8707405437363424e-6 * s0_t123 * s2_t094)
+                        + (s2_t086 * s2_t119 + s2_t087 * s2_t119))
+                        + ((s2_t009 * s2_t120
+                            - 2.6685044568884863e-6 * s0_t084 * s2_t099)
+                            + (s2_t030 * s2_t120 + s2_t025 * s2_t102)))));
         let dd2_0_0 = 0.015640000000000005
-            * (s2_t094 * s0_t250 + s2_t095 * s0_t256 + s2_t147 * s0_t248
-                + s2_t148 * s0_t255 + s0_t242 * s2_t162 + s0_t245 * s2_t163);
+            * (s2_t143 * s0_t265 + s2_t144 * s0_t269 + s2_t150 * s0_t264
+                + s2_t151 * s0_t268 + s0_t233 * s2_t160 + s0_t236 * s2_t161);
         let dd2_0_1 = 0.007820000000000002
-            * (s2_t094 * s0_t254 + s2_t096 * s0_t250 + s2_t095 * s0_t258
-                + s2_t097 * s0_t256 + s2_t147 * s0_t243 + s2_t149 * s0_t242
-                + s2_t148 * s0_t246 + s2_t150 * s0_t245 + s0_t248 * s2_t159
-                + s0_t252 * s2_t162 + s0_t255 * s2_t161 + s0_t257 * s2_t163);
-        let dd2_0_2 = s2_t086 + dx1 * s2_t105
-            + s0_t004 * s0_t006 * s0_t009 * s0_t017 * s2_t100
+            * (s2_t143 * s0_t267 + s2_t145 * s0_t265 + s2_t144 * s0_t271
+                + s2_t146 * s0_t269 + s0_t234 * s2_t150 + s0_t233 * s2_t152
+                + s0_t237 * s2_t151 + s0_t236 * s2_t153 + s2_t138 * s0_t264
+                + s0_t266 * s2_t160 + s2_t140 * s0_t268 + s0_t270 * s2_t161);
+        let dd2_0_2 = s0_t005
+            * (dx1 * s2_t091 + s0_t011 * s0_t017 * s2_t089
+                - dy1 * dy2
+                    * (dx2 * (7.377032750616166e-7 * s0_t110 + s2_t077)
+                        - s2_t002 * s2_t051)
+                + s0_t001 * (s2_t002 * s2_t048 - dx2 * s0_t116 + dx1 * s2_t090))
+            - dx1 * s2_t149 - s0_t004 * s0_t006 * s0_t009 * s0_t017 * s2_t147
             + 0.007820000000000002
-                * ((s0_t058 + s0_t013 * s0_t083) * s2_t147
-                    + (s0_t066 + s0_t013 * s0_t085) * s2_t148
-                    + (s2_t002 * s2_t062 - 8.376289801190602e-5 * dx2 * s0_t082)
-                        * s0_t248
-                    + (s2_t002 * s2_t063 - 0.016249570435321433 * dx2 * s0_t084)
-                        * s0_t255)
-            + s0_t005
-                * (dx1 * s2_t104 + s0_t011 * s0_t017 * s2_t102
-                    + dy1 * dy2
-                        * (s2_t002 * s2_t061
-                            + dx2 * (s2_t047 - 7.377032750616166e-7 * s0_t108))
-                    + s0_t001 * (dx2 * s0_t167 + dx1 * s2_t103 + s2_t002 * s2_t154))
-            + s0_t001 * (s0_t011 * s2_t086 + dx1 * s0_t004 * s0_t006 * s0_t009 * s2_t100)
-            + s2_t166;
-        let dd2_0_3 = dy1 * s0_t005
-            * (6.113574716228981e-9 * s0_t064 + 1.1860019808393272e-6 * s0_t071
-                + s0_t013 * s2_t059)
-            + dx2
-                * (s0_t017
-                    * (dy2 * s2_t098
-                        + s0_t009 * (dy2 * s0_t004 * s0_t006 * s2_t068 + dy1 * s2_t153))
-                    + dx1
-                        * (s0_t009 * s0_t019 * s2_t153
-                            + dy2 * (s0_t001 * s2_t099 + s2_t157)
-                            + dy1
-                                * (s0_t004 * s0_t009 * s2_t152 + s0_t018 * s2_t152
-                                    + s0_t014 * s2_t089
-                                    + s0_t005 * (s2_t023 + s2_t028 + s2_t030)
-                                    + s0_t011
-                                        * (s2_t022 + 2.58390070810329e-9 * s0_t129
-                                            + 1.8707405437363424e-6 * s0_t130
-                                            + s0_t006 * (s2_t025 - 2.668504456888486e-6 * s0_t084)))))
-            + dy2
-                * (s0_t000 * s2_t034 + s0_t009 * s0_t021 * s1_t03 + s0_t001 * s2_t035
+                * ((s0_t058 + s0_t013 * s0_t083) * s2_t150
+                    + (s0_t066 + s0_t013 * s0_t085) * s2_t151
+                    + (s2_t002 * s2_t052 - 8.376289801190602e-5 * dx2 * s0_t082)
+                        * s0_t264
+                    + (s2_t002 * s2_t053 - 0.016249570435321433 * dx2 * s0_t084)
+                        * s0_t268) + s2_t157
+            - s0_t001 * (dx1 * s0_t004 * s0_t006 * s0_t009 * s2_t147 - s0_t011 * s2_t157)
+            + s2_t164;
+        let dd2_0_3 = s2_t142
+            - dy1 * s0_t005
+                * (s0_t013 * s2_t078 - 6.113574716228981e-9 * s0_t064
+                    - 1.1860019808393272e-6 * s0_t071)
+            - dx2
+                * (dx1
+                    * (dy2 * (s0_t001 * s2_t154 + s2_t162) - s0_t009 * s0_t019 * s2_t135
+                        + dy1
+                            * (s0_t011
+                                * (s2_t024 - 5.16780141620658e-9 * s0_t100
+                                    - 3.741481087472685e-6 * s0_t107 + s2_t027
+                                    + s0_t006
+                                        * (1.375554311151521e-8 * s0_t082
+                                            + 2.668504456888486e-6 * s0_t084))
+                                - s0_t004 * s0_t009 * s2_t134 - s0_t018 * s2_t134
+                                + s0_t014 * s2_t158
+                                + s0_t005
+                                    * (2.58390070810329e-9 * s0_t100
+                                        + 1.8707405437363424e-6 * s0_t107 + s2_t155)))
+                    - s0_t017
+                        * (dy2 * s2_t088
+                            + s0_t009
+                                * (dy1 * s2_t135 - dy2 * s0_t004 * s0_t006 * s2_t074)))
+            - dy2
+                * (s0_t009 * s0_t021 * s1_t03 - s0_t000 * s2_t028
                     + s0_t013
-                        * (s0_t009 * s0_t021 * s2_t073 + s0_t000 * s2_t088
-                            + s0_t001 * s2_t155)) + s2_t165;
+                        * (s0_t000 * s2_t082 - s0_t009 * s0_t021 * s2_t062
+                            + s0_t001 * s2_t159) - s0_t001 * s2_t163);
         let dd2_1_1 = 0.015640000000000005
-            * (s2_t096 * s0_t254 + s2_t097 * s0_t258 + s2_t149 * s0_t252
-                + s2_t150 * s0_t257 + s0_t243 * s2_t159 + s0_t246 * s2_t161);
-        let dd2_1_2 = s0_t019 * (s0_t005 * s2_t103 + s0_t009 * (dx1 * s2_t083 + s2_t101))
-            + s2_t165
+            * (s0_t234 * s2_t138 + s0_t237 * s2_t140 + s2_t145 * s0_t267
+                + s2_t146 * s0_t271 + s2_t152 * s0_t266 + s2_t153 * s0_t270);
+        let dd2_1_2 = s2_t142
+            - s0_t019 * (s0_t009 * (dx1 * s2_t079 + s2_t148) - s0_t005 * s2_t090)
             + dy1
-                * (s0_t005 * (s0_t000 * s2_t103 + s2_t104) + s2_t105
-                    + s0_t009 * (s0_t017 * s2_t083 + s0_t000 * s2_t101)
+                * (s0_t005 * (s0_t000 * s2_t090 + s2_t091)
+                    - s0_t009 * (s0_t017 * s2_t079 + s0_t000 * s2_t148) - s2_t149
                     + dx1
-                        * (s2_t002 * s2_t089
-                            + dx2
-                                * (s0_t004 * s0_t009 * s2_t151 + s0_t018 * s2_t151
-                                    + s0_t011
-                                        * (7.75170212430987e-9 * s0_t129
-                                            - 5.16780141620658e-9 * s0_t099
-                                            - 3.741481087472685e-6 * s0_t105
-                                            + 5.612221631209027e-6 * s0_t130
-                                            + s0_t006
-                                                * (-4.126662933454563e-8 * s0_t082
-                                                    - 8.005513370665459e-6 * s0_t084))
-                                    + s0_t005
-                                        * (2.58390070810329e-9 * s0_t099
-                                            + 1.8707405437363424e-6 * s0_t105
-                                            - 3.875851062154935e-9 * s0_t129
-                                            - 2.8061108156045135e-6 * s0_t130))))
-            + dy2
-                * (s0_t001 * s2_t034 + s0_t009 * s0_t020 * s1_t03 + s0_t000 * s2_t035
-                    + dx1 * dx2 * s0_t005 * s2_t059
+                        * (dx2
+                            * (s0_t004 * s0_t009 * s2_t133 + s0_t018 * s2_t133
+                                - s0_t011
+                                    * (5.16780141620658e-9 * s0_t100
+                                        + 3.741481087472685e-6 * s0_t107
+                                        - 7.75170212430987e-9 * s0_t122
+                                        - 5.612221631209027e-6 * s0_t123
+                                        + s0_t006
+                                            * (4.126662933454563e-8 * s0_t082
+                                                + 8.005513370665459e-6 * s0_t084))
+                                - s0_t005
+                                    * (s2_t020 + 3.875851062154935e-9 * s0_t122
+                                        + 2.8061108156045135e-6 * s0_t123)) - s2_t002 * s2_t158))
+            - dy2
+                * (s0_t009 * s0_t020 * s1_t03 - s0_t001 * s2_t028
+                    + dx1 * dx2 * s0_t005 * s2_t078
                     + s0_t013
-                        * (s0_t009 * s0_t020 * s2_t073 + s0_t001 * s2_t088
-                            + s0_t000 * s2_t155));
+                        * (s0_t001 * s2_t082 - s0_t009 * s0_t020 * s2_t062
+                            + s0_t000 * s2_t159) - s0_t000 * s2_t163);
         let dd2_1_3 = dx1 * s0_t005 * s0_t014
-            * (s0_t013 * s2_t061 - 1.3651061734007387e-10 * s0_t103
-                - 3.688516375308083e-7 * s0_t108)
+            * (s0_t013 * s2_t051 - 1.3651061734007387e-10 * s0_t105
+                - 3.688516375308083e-7 * s0_t110)
             + 0.007820000000000002
-                * ((s0_t058 + s0_t014 * s0_t083) * s2_t149
-                    + (s0_t066 + s0_t014 * s0_t085) * s2_t150
-                    + dx2 * (s0_t083 + s0_t014 * s2_t062) * s0_t252
-                    + dx2 * (s0_t085 + s0_t014 * s2_t063) * s0_t257)
-            + dx2
-                * (dy2 * (s0_t019 * s2_t099 + dy1 * (s0_t000 * s2_t099 + s2_t157))
-                    + s0_t014
-                        * (s2_t085 + s0_t000 * (s0_t005 * s2_t154 + s0_t011 * s2_t085)))
-            + s2_t166;
+                * ((s0_t058 + s0_t014 * s0_t083) * s2_t152
+                    + (s0_t066 + s0_t014 * s0_t085) * s2_t153
+                    + dx2 * (s0_t083 + s0_t014 * s2_t052) * s0_t266
+                    + dx2 * (s0_t085 + s0_t014 * s2_t053) * s0_t270)
+            - dx2
+                * (dy2 * (s0_t019 * s2_t154 + dy1 * (s0_t000 * s2_t154 + s2_t162))
+                    - s0_t014
+                        * (s2_t050 - 1.153923513430805e-10 * s2_t037
+                            - 1.1636164595005097e-6 * s2_t041
+                            + s0_t000 * (s0_t005 * s2_t048 - s0_t011 * s2_t156)))
+            + s2_t164;
         let dd2_2_2 = dx2
             * (4.368339754882365e-9 * s2_t007 + 1.1803252400985868e-5 * s2_t010
-                - 1.6381274080808864e-9 * s0_t103 - 4.4262196503697e-6 * s0_t108
+                - 1.6381274080808864e-9 * s0_t105 - 4.4262196503697e-6 * s0_t110
                 + s0_t014
-                    * (1.2192636558182276e-11 * s2_t018
-                        + 4.588576839066522e-7 * s2_t021))
-            + dx2 * dx2 * dx2 * dx2 * dx2 * s2_t084
+                    * (1.2192636558182276e-11 * s2_t017
+                        + 4.588576839066522e-7 * s2_t019))
+            - dx2 * dx2 * dx2 * dx2 * dx2 * s2_t080
             + s2_t002
-                * (4.2674227953637965e-11 * s2_t018 + 1.6060018936732825e-6 * s2_t021
-                    + s2_t156) + s2_t164;
-        let dd2_2_3 = dy2 * dy2 * dy2
-            * (6.096318279091138e-12 * s2_t018 + 2.294288419533261e-7 * s2_t021
-                + s0_t013 * s2_t084)
-            + dy2
-                * (s2_t019 + 2.1841698774411823e-9 * s2_t007
-                    - 1.4754065501232333e-6 * s0_t108 + 5.901626200492934e-6 * s2_t010
-                    + dx2 * dx2 * dx2 * dx2 * s2_t084
-                    + s0_t013
-                        * (3.657790967454682e-11 * s2_t018
-                            + 1.3765730517199565e-6 * s2_t021 + s2_t156));
-        let dd2_3_3 = s2_t164
+                * (4.2674227953637965e-11 * s2_t017 + 1.6060018936732825e-6 * s2_t019
+                    + s2_t136) + s2_t141;
+        let dd2_2_3 = dy2
+            * (s2_t018 + 2.1841698774411823e-9 * s2_t007
+                - 1.4754065501232333e-6 * s0_t110 + 5.901626200492934e-6 * s2_t010
+                + s0_t013
+                    * (3.657790967454682e-11 * s2_t017 + 1.3765730517199565e-6 * s2_t019
+                        + s2_t136) - dx2 * dx2 * dx2 * dx2 * s2_t080)
+            - dy2 * dy2 * dy2
+                * (s0_t013 * s2_t080 - 6.096318279091138e-12 * s2_t017
+                    - 2.294288419533261e-7 * s2_t019);
+        let dd2_3_3 = s2_t141
             + dx2
-                * (s2_t019 - 1.4754065501232335e-6 * s0_t108
-                    + dy2 * dy2 * dy2 * dy2 * s2_t084
+                * (s2_t018 - 1.4754065501232335e-6 * s0_t110
                     + s0_t014
-                        * (3.0481591395455685e-11 * s2_t018
-                            + 1.1471442097666302e-6 * s2_t021 + s2_t156));
+                        * (3.0481591395455685e-11 * s2_t017
+                            + 1.1471442097666302e-6 * s2_t019 + s2_t136)
+                    - dy2 * dy2 * dy2 * dy2 * s2_t080);
         // dd3_: derivatives along dy2
         let s3_t00 = dy1 * dy2;
         let s3_t01 = dy2 * dy2 * dy2;
         let s3_t02 = -0.0005284937189087325 * dy2 * s0_t059;
         let s3_t03 = -0.027471506281091275 * dy2 * s0_t067;
-        let s3_t04 = s0_t014 * s0_t082;
-        let s3_t05 = s0_t014 * s0_t084;
-        let s3_t06 = s0_t005 * s1_t00;
-        let s3_t07 = dx2 * s0_t082;
-        let s3_t08 = dx2 * s0_t014;
-        let s3_t09 = dx2 * s0_t084;
-        let s3_t10 = s0_t005 * s3_t08;
-        let s3_t11 = s0_t013 * s3_t01;
-        let s3_t12 = s0_t005 * s3_t00;
-        let s3_t13 = s0_t011 * s0_t059;
-        let s3_t14 = s0_t011 * s0_t067;
-        let s3_t15 = dy1 * s1_t00;
-        let s3_t16 = dx1 * s3_t00;
-        let s3_t17 = s0_t005 * s3_t15;
-        let s3_t18 = s0_t005 * s3_t16;
-        let s3_t19 = s0_t014 * s3_t15;
-        let s3_t20 = s0_t011 * s3_t19;
-        let s3_t21 = s0_t005 * s3_t19;
-        let s3_t22 = s1_t00 * s0_t133;
-        let s3_t23 = s0_t014 * s3_t22;
-        let s3_t24 = s0_t011 * s3_t15;
-        let s3_t25 = -3.3356305711106074e-7 * s0_t084;
-        let s3_t26 = dy2 * s0_t001;
+        let s3_t04 = s0_t005 * s1_t00;
+        let s3_t05 = dx2 * s0_t082;
+        let s3_t06 = dx2 * s0_t014;
+        let s3_t07 = dx2 * s0_t084;
+        let s3_t08 = s0_t005 * s3_t06;
+        let s3_t09 = s0_t013 * s3_t01;
+        let s3_t10 = s0_t005 * s3_t00;
+        let s3_t11 = s0_t011 * s0_t059;
+        let s3_t12 = s0_t011 * s0_t067;
+        let s3_t13 = dy1 * s1_t00;
+        let s3_t14 = dx1 * s3_t00;
+        let s3_t15 = s0_t005 * s3_t13;
+        let s3_t16 = s0_t005 * s3_t14;
+        let s3_t17 = s0_t014 * s3_t13;
+        let s3_t18 = s0_t011 * s3_t17;
+        let s3_t19 = s0_t005 * s3_t17;
+        let s3_t20 = s1_t00 * s0_t130;
+        let s3_t21 = s0_t014 * s3_t20;
+        let s3_t22 = s0_t011 * s3_t13;
+        let s3_t23 = -3.3356305711106074e-7 * s0_t084;
+        let s3_t24 = dy2 * s0_t001;
+        let s3_t25 = s0_t014 * s2_t063 - 0.0006252147823392865 * s0_t040;
+        let s3_t26 = s0_t014 * s2_t064 - 0.008708118550994048 * s0_t046;
         let s3_t27 = s0_t062
-            * (s3_t01 * s2_t072
-                + dy2
-                    * (-5.1583286668182034e-9 * s0_t082
-                        - 1.0006891713331823e-6 * s0_t084));
-        let s3_t28 = dy2 * s0_t196 + s3_t01 * s2_t085;
-        let s3_t29 = -1.7194428889394013e-9 * s0_t086 * s3_t07;
-        let s3_t30 = -3.335630571110608e-7 * s0_t086 * s3_t09;
-        let s3_t31 = dx1 * dy1 * s0_t040 * s0_t120
-            + s0_t039 * s0_t057
-                * (dx1 * dy1 * s0_t014 * s2_t064
-                    + dx2 * dy2 * (s0_t001 * s2_t065 + 2.7920966003968674e-5));
-        let s3_t32 = dx1 * dy1 * s0_t046 * s0_t126
-            + s0_t045 * s0_t065
-                * (dx1 * dy1 * s0_t014 * s2_t066
-                    + dx2 * dy2 * (s0_t001 * s2_t067 + 0.005416523478440478));
-        let s3_t33 = s0_t039 * s0_t057
-            * (dx1 * dy1 * dx2 * dy2 * s2_t064
-                + s0_t014 * (s0_t000 * s2_t065 + 2.7920966003968674e-5))
-            + s0_t040 * (s0_t000 * s0_t117 - 0.001250429564678573);
-        let s3_t34 = s0_t045 * s0_t065
-            * (dx1 * dy1 * dx2 * dy2 * s2_t066
-                + s0_t014 * (s0_t000 * s2_t067 + 0.005416523478440478))
-            + s0_t046 * (s0_t000 * s0_t123 - 0.017416237101988096);
-        let s3_t35 = 6.509192888939406e-8 * s0_t059 + 3.383528071110608e-6 * s0_t067
-            + s0_t014 * s2_t068;
-        let s3_t36 = s0_t004 * s0_t006 * s3_t35;
-        let s3_t37 = s0_t014 * s2_t057 - 1.3018385777878812e-7 * s0_t059
+            * (dy2 * (5.1583286668182034e-9 * s0_t082 + 1.0006891713331823e-6 * s0_t084)
+                - s3_t01 * s2_t061);
+        let s3_t28 = -1.7194428889394013e-9 * s0_t086 * s3_t05;
+        let s3_t29 = -3.335630571110608e-7 * s0_t086 * s3_t07;
+        let s3_t30 = s0_t014 * s2_t049 - 1.3018385777878812e-7 * s0_t059
             - 6.767056142221216e-6 * s0_t067;
-        let s3_t38 = s0_t011 * s3_t37;
-        let s3_t39 = s0_t006 * s3_t37;
-        let s3_t40 = s0_t011
-            * (2.6036771555757624e-7 * s0_t059 + 1.3534112284442431e-5 * s0_t067
-                + s0_t014 * s2_t056);
-        let s3_t41 = s0_t006 * s3_t20;
-        let s3_t42 = 1.5357444450758312e-10 * s3_t41;
-        let s3_t43 = 1.919680556344789e-11 * s3_t23;
-        let s3_t44 = s0_t086 * s3_t08;
-        let s3_t45 = 1.919680556344789e-11 * s3_t44;
-        let s3_t46 = s2_t006 * s3_t45;
-        let s3_t47 = s2_t036 * s3_t45;
-        let s3_t48 = s0_t018 * s3_t19;
-        let s3_t49 = s0_t018 * s3_t15;
-        let s3_t50 = 1.4424043917885062e-11 * s3_t21;
-        let s3_t51 = -2.8848087835770124e-11 * s3_t20;
-        let s3_t52 = s0_t022 * s3_t19;
-        let s3_t53 = s0_t022 * s3_t15;
-        let s3_t54 = 1.4545205743756371e-7 * s3_t21;
-        let s3_t55 = -2.9090411487512743e-7 * s3_t20;
-        let s3_t56 = 4.149580922221594e-7 * s3_t41;
-        let s3_t57 = 5.1869761527769925e-8 * s3_t23;
-        let s3_t58 = 5.1869761527769925e-8 * s3_t44;
-        let s3_t59 = s2_t009 * s3_t58;
-        let s3_t60 = s2_t037 * s3_t58;
-        let s3_t61 = -1.3612529664046356e-13 * s3_t11;
-        let s3_t62 = -7.13533412409586e-8 * s3_t11;
-        let s3_t63 = s0_t006 * s0_t084;
-        let s3_t64 = 2.8848087835770124e-11 * s3_t08;
-        let s3_t65 = 7.678722225379156e-11 * s3_t10;
-        let s3_t66 = 2.9090411487512743e-7 * s3_t08;
-        let s3_t67 = 2.074790461110797e-7 * s3_t10;
-        let s3_t68 = s3_t02 - 0.0005284937189087325 * s3_t13 * s3_t26
-            + s0_t005
-                * (0.00026424685945436623 * s0_t059 * s3_t26
-                    + dy1
-                        * (1.3960483001984337e-5 * s3_t04
-                            - 0.0006252147823392865 * s0_t040));
-        let s3_t69 = s3_t03 - 0.027471506281091275 * s3_t14 * s3_t26
-            + s0_t005
-                * (0.013735753140545637 * s0_t067 * s3_t26
-                    + dy1
-                        * (0.002708261739220239 * s3_t05
-                            - 0.008708118550994048 * s0_t046));
-        let s3_t70 = s3_t02
+        let s3_t31 = s0_t011 * s3_t30;
+        let s3_t32 = s0_t006 * s3_t30;
+        let s3_t33 = s0_t006 * s3_t18;
+        let s3_t34 = 1.5357444450758312e-10 * s3_t33;
+        let s3_t35 = 1.919680556344789e-11 * s3_t21;
+        let s3_t36 = s0_t086 * s3_t06;
+        let s3_t37 = 1.919680556344789e-11 * s3_t36;
+        let s3_t38 = s2_t006 * s3_t37;
+        let s3_t39 = s2_t029 * s3_t37;
+        let s3_t40 = s0_t018 * s3_t17;
+        let s3_t41 = s0_t018 * s3_t13;
+        let s3_t42 = 1.4424043917885062e-11 * s3_t19;
+        let s3_t43 = -2.8848087835770124e-11 * s3_t18;
+        let s3_t44 = s0_t022 * s3_t17;
+        let s3_t45 = s0_t022 * s3_t13;
+        let s3_t46 = 1.4545205743756371e-7 * s3_t19;
+        let s3_t47 = -2.9090411487512743e-7 * s3_t18;
+        let s3_t48 = 4.149580922221594e-7 * s3_t33;
+        let s3_t49 = 5.1869761527769925e-8 * s3_t21;
+        let s3_t50 = 5.1869761527769925e-8 * s3_t36;
+        let s3_t51 = s2_t009 * s3_t50;
+        let s3_t52 = s2_t030 * s3_t50;
+        let s3_t53 = -1.3612529664046356e-13 * s3_t09;
+        let s3_t54 = -7.13533412409586e-8 * s3_t09;
+        let s3_t55 = s0_t006 * s0_t084;
+        let s3_t56 = 2.8848087835770124e-11 * s3_t06;
+        let s3_t57 = 7.678722225379156e-11 * s3_t08;
+        let s3_t58 = 2.9090411487512743e-7 * s3_t06;
+        let s3_t59 = 2.074790461110797e-7 * s3_t08;
+        let s3_t60 = 0.0005284937189087325 * s3_t11 * s3_t14
+            - 0.00026424685945436623 * s0_t059 * s3_t16;
+        let s3_t61 = s3_t60 - 1.3960483001984337e-5 * s3_t05 * s3_t10;
+        let s3_t62 = 0.027471506281091275 * s3_t12 * s3_t14
+            - 0.013735753140545637 * s0_t067 * s3_t16;
+        let s3_t63 = s3_t62 - 0.002708261739220239 * s3_t07 * s3_t10;
+        let s3_t64 = (s0_t039 * s0_t057 * s0_t057 * s0_t057 * s3_t53
+            + s0_t040 * s0_t057 * s2_t011 * s3_t53)
+            + (s0_t045 * s0_t065 * s0_t065 * s0_t065 * s3_t54
+                + s0_t046 * s0_t065 * s2_t013 * s3_t54);
+        let s3_t65 = (((s2_t029 * s3_t57 + 3.741481087472685e-6 * dx2 * s0_t107)
+            + (s0_t027 * s3_t29 + s0_t027 * s3_t51))
+            + ((s0_t027 * s3_t52 - 1.8707405437363424e-6 * s0_t047 * s3_t07)
+                + (s2_t086 * s3_t58 + s2_t087 * s3_t58)))
+            + (((s2_t009 * s3_t59 + s2_t030 * s3_t59)
+                + ((-6.877771555757605e-9 * s0_t005 * s3_t05
+                    - 1.3342522284442432e-6 * s0_t005 * s3_t07)
+                    + (-2.30784702686161e-10 * s3_t06 * s2_t038
+                        - 2.3272329190010194e-6 * s3_t06 * s2_t042)))
+                + (((5.16780141620658e-9 * dx2 * s0_t100 + s0_t027 * s3_t28)
+                    + (s0_t027 * s3_t38 + s0_t027 * s3_t39))
+                    + ((s2_t084 * s3_t56 - 2.58390070810329e-9 * s0_t041 * s3_t05)
+                        + (s2_t085 * s3_t56 + s2_t006 * s3_t57))));
+        let s3_t66 = ((((s0_t024 * s3_t51 + s0_t024 * s3_t52)
+            + (s2_t057 * s3_t40 + s2_t125 * s3_t40))
+            + ((s2_t057 * s3_t44 + s2_t125 * s3_t44)
+                + (2.58390070810329e-9 * s0_t100 * s3_t15
+                    - 5.16780141620658e-9 * s0_t100 * s3_t22)))
+            + (((1.8707405437363424e-6 * s0_t107 * s3_t15
+                - 3.741481087472685e-6 * s0_t107 * s3_t22)
+                + (-2.6685044568884863e-6 * s3_t22 * s3_t55
+                    - 3.335630571110608e-7 * s0_t084 * s3_t20))
+                + ((s2_t026 * s3_t41 + s2_t026 * s3_t45)
+                    + ((s0_t024 * s3_t29 + 2.30784702686161e-10 * s2_t038 * s3_t18)
+                        + (s2_t006 * s3_t34
+                            - 1.153923513430805e-10 * s2_t038 * s3_t19)))))
+            + (((((s2_t029 * s3_t34 - 1.375554311151521e-8 * s0_t006 * s0_t082 * s3_t22)
+                + (s2_t006 * s3_t35 + s2_t029 * s3_t35))
+                + ((s0_t024 * s3_t38 - 1.7194428889394013e-9 * s0_t082 * s3_t20)
+                    + (s0_t024 * s3_t39 + s0_t024 * s3_t28)))
+                + (((s2_t056 * s3_t40 + s2_t113 * s3_t40)
+                    + (s2_t023 * s3_t41 + s2_t084 * s3_t42))
+                    + ((s2_t085 * s3_t42 - 1.291950354051645e-9 * s0_t122 * s3_t15)
+                        + (s2_t084 * s3_t43 + s2_t085 * s3_t43))))
+                + ((((2.58390070810329e-9 * s0_t122 * s3_t22 + s2_t056 * s3_t44)
+                    + (s2_t113 * s3_t44 + s2_t023 * s3_t45))
+                    + ((2.3272329190010194e-6 * s2_t042 * s3_t18
+                        - 1.1636164595005097e-6 * s2_t042 * s3_t19)
+                        + (s2_t086 * s3_t46 + s2_t087 * s3_t46)))
+                    + (((s2_t086 * s3_t47 - 9.353702718681712e-7 * s0_t123 * s3_t15)
+                        + (s2_t087 * s3_t47 + 1.8707405437363424e-6 * s0_t123 * s3_t22))
+                        + ((s2_t009 * s3_t48 + s2_t030 * s3_t48)
+                            + (s2_t009 * s3_t49 + s2_t030 * s3_t49)))));
+        let s3_t67 = s0_t039 * s0_t057
+            * (dx1 * dy1 * s0_t014 * s2_t054
+                - dx2 * dy2 * (s0_t001 * s2_t054 - 2.7920966003968674e-5))
+            - dx1 * dy1 * s0_t040 * s0_t118;
+        let s3_t68 = s0_t045 * s0_t065
+            * (dx1 * dy1 * s0_t014 * s2_t055
+                - dx2 * dy2 * (s0_t001 * s2_t055 - 0.005416523478440478))
+            - dx1 * dy1 * s0_t046 * s0_t120;
+        let s3_t69 = s0_t040 * (s0_t000 * s0_t118 - 0.001250429564678573)
+            + s0_t039 * s0_t057
+                * (dx1 * dy1 * dx2 * dy2 * s2_t054
+                    - s0_t014 * (s0_t000 * s2_t054 - 2.7920966003968674e-5));
+        let s3_t70 = s0_t046 * (s0_t000 * s0_t120 - 0.017416237101988096)
+            + s0_t045 * s0_t065
+                * (dx1 * dy1 * dx2 * dy2 * s2_t055
+                    - s0_t014 * (s0_t000 * s2_t055 - 0.005416523478440478));
+        let s3_t71 = s0_t014 * s2_t074 - 6.509192888939406e-8 * s0_t059
+            - 3.383528071110608e-6 * s0_t067;
+        let s3_t72 = s0_t004 * s0_t006 * s3_t71;
+        let s3_t73 = s0_t011
+            * (s0_t014 * s2_t075 - 2.6036771555757624e-7 * s0_t059
+                - 1.3534112284442431e-5 * s0_t067);
+        let s3_t74 = s3_t02 - 0.0005284937189087325 * s3_t11 * s3_t24
+            + s0_t005 * (dy1 * s3_t25 + 0.00026424685945436623 * s0_t059 * s3_t24);
+        let s3_t75 = s3_t03 - 0.027471506281091275 * s3_t12 * s3_t24
+            + s0_t005 * (dy1 * s3_t26 + 0.013735753140545637 * s0_t067 * s3_t24);
+        let s3_t76 = s3_t02
             + dy2
                 * (s0_t000 * s0_t059
                     * (0.00026424685945436623 * s0_t005
-                        - 0.0005284937189087325 * s0_t011)
-                    + 1.3960483001984337e-5 * s0_t082 * s3_t06);
-        let s3_t71 = s3_t03
+                        - 0.0005284937189087325 * s0_t011) + s3_t04 * s2_t063);
+        let s3_t77 = s3_t03
             + dy2
                 * (s0_t000 * s0_t067
                     * (0.013735753140545637 * s0_t005 - 0.027471506281091275 * s0_t011)
-                    + 0.002708261739220239 * s0_t084 * s3_t06);
-        let s3_t72 = 0.0005284937189087325 * s3_t13 * s3_t16
-            - 0.00026424685945436623 * s0_t059 * s3_t18;
-        let s3_t73 = s3_t72 - 1.3960483001984337e-5 * s3_t07 * s3_t12;
-        let s3_t74 = 0.027471506281091275 * s3_t14 * s3_t16
-            - 0.013735753140545637 * s0_t067 * s3_t18;
-        let s3_t75 = s3_t74 - 0.002708261739220239 * s3_t09 * s3_t12;
-        let s3_t76 = dx1 * s0_t005
-            * (0.0006252147823392865 * s0_t040 - 1.3960483001984337e-5 * s3_t04)
-            + s3_t72;
-        let s3_t77 = dx1 * s0_t005
-            * (0.008708118550994048 * s0_t046 - 0.002708261739220239 * s3_t05) + s3_t74;
-        let s3_t78 = (s0_t039 * s0_t057 * s0_t057 * s0_t057 * s3_t61
-            + s0_t040 * s0_t057 * s2_t011 * s3_t61)
-            + (s0_t045 * s0_t065 * s0_t065 * s0_t065 * s3_t62
-                + s0_t046 * s0_t065 * s2_t013 * s3_t62);
-        let s3_t79 = (((s2_t036 * s3_t65 + 3.741481087472685e-6 * dx2 * s0_t105)
-            + (s0_t027 * s3_t30 + s0_t027 * s3_t59))
-            + ((s0_t027 * s3_t60 - 1.8707405437363424e-6 * s0_t047 * s3_t09)
-                + (s2_t092 * s3_t66 + s2_t093 * s3_t66)))
-            + (((s2_t009 * s3_t67 + s2_t037 * s3_t67)
-                + ((-6.877771555757605e-9 * s0_t005 * s3_t07
-                    - 1.3342522284442432e-6 * s0_t005 * s3_t09)
-                    + (-2.30784702686161e-10 * s3_t08 * s2_t045
-                        - 2.3272329190010194e-6 * s3_t08 * s2_t050)))
-                + (((5.16780141620658e-9 * dx2 * s0_t099 + s0_t027 * s3_t29)
-                    + (s0_t027 * s3_t46 + s0_t027 * s3_t47))
-                    + ((s2_t090 * s3_t64 - 2.58390070810329e-9 * s0_t041 * s3_t07)
-                        + (s2_t091 * s3_t64 + s2_t006 * s3_t65))));
-        let s3_t80 = ((((s0_t024 * s3_t59 + s0_t024 * s3_t60)
-            + (s2_t070 * s3_t48 + s2_t139 * s3_t48))
-            + ((s2_t070 * s3_t52 + s2_t139 * s3_t52)
-                + (2.58390070810329e-9 * s0_t099 * s3_t17
-                    - 5.16780141620658e-9 * s0_t099 * s3_t24)))
-            + (((1.8707405437363424e-6 * s0_t105 * s3_t17
-                - 3.741481087472685e-6 * s0_t105 * s3_t24)
-                + (-2.6685044568884863e-6 * s3_t24 * s3_t63
-                    - 3.335630571110608e-7 * s0_t084 * s3_t22))
-                + ((s2_t032 * s3_t49 + s2_t032 * s3_t53)
-                    + ((s0_t024 * s3_t30 + 2.30784702686161e-10 * s2_t045 * s3_t20)
-                        + (s2_t006 * s3_t42
-                            - 1.153923513430805e-10 * s2_t045 * s3_t21)))))
-            + (((((s2_t036 * s3_t42 - 1.375554311151521e-8 * s0_t006 * s0_t082 * s3_t24)
-                + (s2_t006 * s3_t43 + s2_t036 * s3_t43))
-                + ((s0_t024 * s3_t46 - 1.7194428889394013e-9 * s0_t082 * s3_t22)
-                    + (s0_t024 * s3_t47 + s0_t024 * s3_t29)))
-                + (((s2_t069 * s3_t48 + s2_t127 * s3_t48)
-                    + (s2_t027 * s3_t49 + s2_t090 * s3_t50))
-                    + ((s2_t091 * s3_t50 - 1.291950354051645e-9 * s0_t129 * s3_t17)
-                        + (s2_t090 * s3_t51 + s2_t091 * s3_t51))))
-                + ((((2.58390070810329e-9 * s0_t129 * s3_t24 + s2_t069 * s3_t52)
-                    + (s2_t127 * s3_t52 + s2_t027 * s3_t53))
-                    + ((2.3272329190010194e-6 * s2_t050 * s3_t20
-                        - 1.1636164595005097e-6 * s2_t050 * s3_t21)
-                        + (s2_t092 * s3_t54 + s2_t093 * s3_t54)))
-                    + (((s2_t092 * s3_t55 - 9.353702718681712e-7 * s0_t130 * s3_t17)
-                        + (s2_t093 * s3_t55 + 1.8707405437363424e-6 * s0_t130 * s3_t24))
-                        + ((s2_t009 * s3_t56 + s2_t037 * s3_t56)
-                            + (s2_t009 * s3_t57 + s2_t037 * s3_t57)))));
+                    + s3_t04 * s2_t064);
+        let s3_t78 = dy2
+            * (1.033560283241316e-8 * s0_t100 + 7.48296217494537e-6 * s0_t107)
+            - s3_t01 * s2_t156;
+        let s3_t79 = s3_t60 - dx1 * s0_t005 * s3_t25;
+        let s3_t80 = s3_t62 - dx1 * s0_t005 * s3_t26;
         let dd3_0_0 = 0.015640000000000005
-            * (s3_t31 * s0_t250 + s3_t32 * s0_t256 + s3_t68 * s0_t248 + s3_t69 * s0_t255
-                + s0_t242 * s3_t73 + s0_t245 * s3_t75);
+            * (s0_t233 * s3_t61 + s0_t236 * s3_t63 + s3_t67 * s0_t265 + s3_t68 * s0_t269
+                + s3_t74 * s0_t264 + s3_t75 * s0_t268);
         let dd3_0_1 = 0.007820000000000002
-            * (s3_t31 * s0_t254 + s3_t33 * s0_t250 + s3_t32 * s0_t258 + s3_t34 * s0_t256
-                + s3_t68 * s0_t243 + s3_t70 * s0_t242 + s3_t69 * s0_t246
-                + s3_t71 * s0_t245 + s0_t248 * s3_t76 + s0_t252 * s3_t73
-                + s0_t255 * s3_t77 + s0_t257 * s3_t75);
-        let dd3_0_2 = s2_t042 * s2_t046 + s2_t042 * s2_t051
+            * (s3_t67 * s0_t267 + s3_t69 * s0_t265 + s3_t68 * s0_t271 + s3_t70 * s0_t269
+                + s0_t234 * s3_t74 + s0_t233 * s3_t76 + s0_t237 * s3_t75
+                + s0_t236 * s3_t77 + s0_t264 * s3_t79 + s3_t61 * s0_t266
+                + s0_t268 * s3_t80 + s3_t63 * s0_t270);
+        let dd3_0_2 = s2_t035 * s2_t039 + s2_t035 * s2_t043
             + dy1 * s0_t005 * s0_t013
-                * (s0_t014 * s2_t061 - 1.3651061734007387e-10 * s0_t103
-                    - 3.688516375308083e-7 * s0_t108)
-            + dy2
-                * (dx2 * (s0_t017 * s2_t099 + dx1 * (s0_t001 * s2_t099 + s2_t157))
-                    + s0_t013
-                        * (s0_t001 * (s0_t005 * s2_t154 + s0_t011 * s2_t085)
-                            - 1.153923513430805e-10 * s2_t044
-                            - 1.1636164595005097e-6 * s2_t049))
+                * (s0_t014 * s2_t051 - 1.3651061734007387e-10 * s0_t105
+                    - 3.688516375308083e-7 * s0_t110) + s3_t66
+            - dy2
+                * (dx2 * (s0_t017 * s2_t154 + dx1 * (s0_t001 * s2_t154 + s2_t162))
+                    - s0_t013
+                        * (s0_t001 * (s0_t005 * s2_t048 - s0_t011 * s2_t156)
+                            - 1.153923513430805e-10 * s2_t037
+                            - 1.1636164595005097e-6 * s2_t041))
             + 0.007820000000000002
-                * ((s0_t058 + s0_t013 * s0_t083) * s3_t68
-                    + (s0_t066 + s0_t013 * s0_t085) * s3_t69
-                    + dy2 * (s0_t083 + s0_t013 * s2_t062) * s0_t248
-                    + dy2 * (s0_t085 + s0_t013 * s2_t063) * s0_t255) + s3_t80;
-        let dd3_0_3 = 2.58390070810329e-9 * s0_t099 * s2_t111
-            - 5.16780141620658e-9 * s0_t099 * s2_t108
-            - 3.741481087472685e-6 * s0_t105 * s2_t108
-            + 1.8707405437363424e-6 * s0_t105 * s2_t111
-            + s0_t017 * (s0_t005 * s3_t38 + s0_t009 * (dy1 * s3_t27 + s3_t36))
+                * ((s0_t058 + s0_t013 * s0_t083) * s3_t74
+                    + (s0_t066 + s0_t013 * s0_t085) * s3_t75
+                    + dy2 * (s0_t083 + s0_t013 * s2_t052) * s0_t264
+                    + dy2 * (s0_t085 + s0_t013 * s2_t053) * s0_t268);
+        let dd3_0_3 = 2.58390070810329e-9 * s0_t100 * s2_t097
+            - 5.16780141620658e-9 * s0_t100 * s2_t094
+            - 3.741481087472685e-6 * s0_t107 * s2_t094
+            + 1.8707405437363424e-6 * s0_t107 * s2_t097 + s3_t65
+            - s0_t017 * (s0_t009 * (dy1 * s3_t27 + s3_t72) - s0_t005 * s3_t31)
+            - dx2
+                * (s0_t009 * s0_t021 * s1_t03 - s0_t000 * s2_t028
+                    + dy1 * dy2 * s0_t005 * s2_t078 - s0_t001 * s2_t163
+                    + s0_t014
+                        * (s0_t000 * s2_t082 - s0_t009 * s0_t021 * s2_t062
+                            + s0_t001 * s2_t159))
             + dx1
-                * (s0_t005 * (s0_t001 * s3_t38 + s3_t39) + s3_t40
-                    + s0_t009 * (s0_t019 * s3_t27 + s0_t001 * s3_t36)
+                * (s0_t005 * (s0_t001 * s3_t31 + s3_t32)
+                    - s0_t009 * (s0_t019 * s3_t27 + s0_t001 * s3_t72) - s3_t73
                     + dy1
                         * (dy2
                             * (s0_t039 * s0_t057
-                                * (s0_t011
-                                    * (7.75170212430987e-9 * s0_t041
-                                        - 4.126662933454563e-8 * s0_t006)
+                                * (1.0316657333636407e-8 * s0_t092
                                     - 3.875851062154935e-9 * s0_t005 * s0_t041
-                                    + 1.0316657333636407e-8 * s0_t128)
+                                    - s0_t011
+                                        * (4.126662933454563e-8 * s0_t006
+                                            - 7.75170212430987e-9 * s0_t041))
                                 + s0_t045 * s0_t065
-                                    * (s0_t011
-                                        * (5.612221631209027e-6 * s0_t047
-                                            - 8.005513370665459e-6 * s0_t006)
+                                    * (2.0013783426663646e-6 * s0_t092
                                         - 2.8061108156045135e-6 * s0_t005 * s0_t047
-                                        + 2.0013783426663646e-6 * s0_t128)) + s3_t01 * s2_t089))
-            + dx2
-                * (s0_t000 * s2_t034 + s0_t009 * s0_t021 * s1_t03 + s0_t001 * s2_t035
-                    + dy1 * dy2 * s0_t005 * s2_t059
-                    + s0_t014
-                        * (s0_t009 * s0_t021 * s2_t073 + s0_t000 * s2_t088
-                            + s0_t001 * s2_t155)) + s3_t79;
+                                        - s0_t011
+                                            * (8.005513370665459e-6 * s0_t006
+                                                - 5.612221631209027e-6 * s0_t047))) - s3_t01 * s2_t158));
         let dd3_1_1 = 0.015640000000000005
-            * (s3_t33 * s0_t254 + s3_t34 * s0_t258 + s3_t70 * s0_t252 + s3_t71 * s0_t257
-                + s0_t243 * s3_t76 + s0_t246 * s3_t77);
-        let dd3_1_2 = s2_t074 * s2_t110 + s2_t075 * s2_t112 + s2_t025 * s2_t113
-            + s2_t006 * s2_t115 + s2_t036 * s2_t115 + s2_t026 * s2_t116
-            + s2_t006 * s2_t118 + s2_t036 * s2_t118 + s2_t026 * s2_t120
-            + s0_t024 * s2_t123 + s0_t024 * s2_t124 + s2_t027 * s2_t125
-            + s2_t069 * s2_t126 + s2_t126 * s2_t127 + s2_t028 * s2_t111
-            + s2_t090 * s2_t128 + s2_t091 * s2_t128
-            + 2.58390070810329e-9 * s0_t129 * s2_t108 + s2_t090 * s2_t129
-            + s2_t091 * s2_t129 + s2_t027 * s2_t130 + s2_t069 * s2_t131
-            + s2_t127 * s2_t131 + s2_t076 * s2_t110 + s2_t077 * s2_t112
-            + s2_t030 * s2_t111 + s2_t092 * s2_t132 + s2_t093 * s2_t132
-            + 1.8707405437363424e-6 * s0_t130 * s2_t108 + s2_t092 * s2_t133
-            + s2_t093 * s2_t133 + s2_t009 * s2_t134 + s2_t037 * s2_t134
-            + s2_t009 * s2_t135 + s2_t037 * s2_t135 + s0_t024 * s2_t137
-            + s0_t024 * s2_t138 + s2_t070 * s2_t126 + s2_t126 * s2_t139
-            + s2_t070 * s2_t131 + s2_t131 * s2_t139 + s3_t00 * s0_t017 * s0_t086 * s3_t25
+            * (s3_t69 * s0_t267 + s3_t70 * s0_t271 + s3_t76 * s0_t266 + s3_t77 * s0_t270
+                + s0_t234 * s3_t79 + s0_t237 * s3_t80);
+        let dd3_1_2 = s2_t065 * s2_t096 + s2_t066 * s2_t098 + s2_t006 * s2_t101
+            + s2_t029 * s2_t101 + s2_t022 * s2_t102 + s2_t006 * s2_t104
+            + s2_t029 * s2_t104 + s2_t022 * s2_t106 + s0_t024 * s2_t109
+            + s0_t024 * s2_t110 + s2_t023 * s2_t111 + s2_t056 * s2_t112
+            + s2_t112 * s2_t113 + s2_t084 * s2_t114 + s2_t085 * s2_t114
+            + 2.58390070810329e-9 * s0_t122 * s2_t094 + s2_t084 * s2_t115
+            + s2_t085 * s2_t115 + s2_t023 * s2_t116 + s2_t056 * s2_t117
+            + s2_t113 * s2_t117 + s2_t067 * s2_t096 + s2_t068 * s2_t098
+            + s2_t086 * s2_t118 + s2_t087 * s2_t118
+            + 1.8707405437363424e-6 * s0_t123 * s2_t094 + s2_t086 * s2_t119
+            + s2_t087 * s2_t119 + s2_t009 * s2_t120 + s2_t030 * s2_t120
+            + s2_t009 * s2_t121 + s2_t030 * s2_t121 + s0_t024 * s2_t123
+            + s0_t024 * s2_t124 + s2_t057 * s2_t112 + s2_t112 * s2_t125
+            + s2_t057 * s2_t117 + s2_t117 * s2_t125 + s3_t00 * s0_t017 * s0_t086 * s3_t23
+            + s3_t65 - 1.375554311151521e-8 * s0_t082 * s2_t099
+            - 1.291950354051645e-9 * s0_t122 * s2_t097
+            - 9.353702718681712e-7 * s0_t123 * s2_t097
             + dx1
-                * (s0_t005
-                    * (6.113574716228981e-9 * s0_t064 + 1.1860019808393272e-6 * s0_t071
-                        + s0_t014 * s2_t059)
-                    + dy2
-                        * (s0_t133 * s3_t25
-                            + dy1
-                                * (s0_t005 * s2_t023
-                                    + s0_t045 * s0_t065 * 6.671261142221215e-7 * s0_t128
-                                    + s0_t011
-                                        * (5.16780141620658e-9 * s0_t099
-                                            + 3.741481087472685e-6 * s0_t105
-                                            - 2.668504456888486e-6 * s3_t63))))
-            + dx2
-                * (s0_t001 * s2_t034 + s0_t009 * s0_t020 * s1_t03 + s0_t000 * s2_t035
-                    + dy2 * (s0_t019 * s2_t099 + dy1 * (s0_t000 * s2_t099 + s2_t157))
+                * (dy2
+                    * (s0_t130 * s3_t23
+                        + dy1
+                            * (s0_t045 * s0_t065 * 6.671261142221215e-7 * s0_t092
+                                - s0_t005
+                                    * (2.58390070810329e-9 * s0_t100
+                                        + 1.8707405437363424e-6 * s0_t107)
+                                - s0_t011
+                                    * (2.668504456888486e-6 * s3_t55
+                                        - 5.16780141620658e-9 * s0_t100
+                                        - 3.741481087472685e-6 * s0_t107)))
+                    - s0_t005
+                        * (s0_t014 * s2_t078 - 6.113574716228981e-9 * s0_t064
+                            - 1.1860019808393272e-6 * s0_t071))
+            - dx2
+                * (s0_t009 * s0_t020 * s1_t03 - s0_t001 * s2_t028
+                    + dy2 * (s0_t019 * s2_t154 + dy1 * (s0_t000 * s2_t154 + s2_t162))
+                    - s0_t000 * s2_t163
                     + s0_t014
-                        * (s0_t009 * s0_t020 * s2_t073 + s0_t001 * s2_t088
-                            + s0_t000 * s2_t155)) + s3_t79;
-        let dd3_1_3 = s3_t28 + dy1 * s3_t40
-            + s0_t004 * s0_t006 * s0_t009 * s0_t019 * s3_t35
-            + s0_t005
-                * (dy1 * s3_t39 + s0_t011 * s0_t019 * s3_t37
-                    + dx1 * dx2
-                        * (s3_t01 * s2_t061
-                            + dy2 * (s2_t047 - 7.377032750616166e-7 * s0_t108))
-                    + s0_t000 * (dy2 * s0_t167 + dy1 * s3_t38 + s3_t01 * s2_t154))
-            + s0_t000 * (s0_t011 * s3_t28 + dy1 * s0_t004 * s0_t006 * s0_t009 * s3_t35)
+                        * (s0_t001 * s2_t082 - s0_t009 * s0_t020 * s2_t062
+                            + s0_t000 * s2_t159));
+        let dd3_1_3 = s3_t66 - dy1 * s3_t73
+            - s0_t004 * s0_t006 * s0_t009 * s0_t019 * s3_t71
+            - s0_t005
+                * (dx1 * dx2
+                    * (dy2 * (7.377032750616166e-7 * s0_t110 + s2_t077)
+                        - s3_t01 * s2_t051) - dy1 * s3_t32 - s0_t011 * s0_t019 * s3_t30
+                    - s0_t000 * (s3_t01 * s2_t048 - dy2 * s0_t116 + dy1 * s3_t31))
+            + s3_t78
+            - s0_t000 * (dy1 * s0_t004 * s0_t006 * s0_t009 * s3_t71 - s0_t011 * s3_t78)
             + 0.007820000000000002
-                * ((s0_t058 + s0_t014 * s0_t083) * s3_t70
-                    + (s0_t066 + s0_t014 * s0_t085) * s3_t71
-                    + (s3_t01 * s2_t062 - 8.376289801190602e-5 * dy2 * s0_t082) * s0_t252
-                    + (s3_t01 * s2_t063 - 0.016249570435321433 * dy2 * s0_t084)
-                        * s0_t257) + s3_t80;
-        let dd3_2_2 = dy2
-            * (s2_t019 - 1.4754065501232335e-6 * s0_t108
-                + dx2 * dx2 * dx2 * dx2 * s2_t084
-                + s0_t013
-                    * (3.0481591395455685e-11 * s2_t018 + 1.1471442097666302e-6 * s2_t021
-                        + s2_t156)) + s3_t78;
+                * ((s0_t058 + s0_t014 * s0_t083) * s3_t76
+                    + (s0_t066 + s0_t014 * s0_t085) * s3_t77
+                    + (s3_t01 * s2_t052 - 8.376289801190602e-5 * dy2 * s0_t082) * s0_t266
+                    + (s3_t01 * s2_t053 - 0.016249570435321433 * dy2 * s0_t084)
+                        * s0_t270);
+        let dd3_2_2 = s3_t64
+            + dy2
+                * (s2_t018 - 1.4754065501232335e-6 * s0_t110
+                    + s0_t013
+                        * (3.0481591395455685e-11 * s2_t017
+                            + 1.1471442097666302e-6 * s2_t019 + s2_t136)
+                    - dx2 * dx2 * dx2 * dx2 * s2_t080);
         let dd3_2_3 = s2_t002
-            * (6.096318279091138e-12 * s2_t018 + 2.294288419533261e-7 * s2_t021)
-            + s2_t053 * s2_t145 + s2_t078 * s2_t145 + s2_t055 * s2_t146
-            + s2_t079 * s2_t146
+            * (6.096318279091138e-12 * s0_t040 * s2_t006
+                + 2.294288419533261e-7 * s0_t046 * s2_t009) + s2_t045 * s2_t131
+            + s2_t069 * s2_t131 + s2_t047 * s2_t132 + s2_t070 * s2_t132
             + dx2
-                * (s2_t019 + 2.1841698774411823e-9 * s2_t007
-                    - 1.4754065501232333e-6 * s0_t108 + 5.901626200492934e-6 * s2_t010
-                    + dy2 * dy2 * dy2 * dy2 * s2_t084
+                * (s2_t018 + 2.1841698774411823e-9 * s2_t007
+                    - 1.4754065501232333e-6 * s0_t110 + 5.901626200492934e-6 * s2_t010
                     + s0_t014
-                        * (3.657790967454682e-11 * s2_t018
-                            + 1.3765730517199565e-6 * s2_t021 + s2_t156));
+                        * (3.657790967454682e-11 * s2_t017
+                            + 1.3765730517199565e-6 * s2_t019 + s2_t136)
+                    - dy2 * dy2 * dy2 * dy2 * s2_t080);
         let dd3_3_3 = dy2
             * (4.368339754882365e-9 * s2_t007 + 1.1803252400985868e-5 * s2_t010
-                - 1.6381274080808864e-9 * s0_t103 - 4.4262196503697e-6 * s0_t108
+                - 1.6381274080808864e-9 * s0_t105 - 4.4262196503697e-6 * s0_t110
                 + s0_t013
-                    * (1.2192636558182276e-11 * s2_t018
-                        + 4.588576839066522e-7 * s2_t021))
-            + dy2 * dy2 * dy2 * dy2 * dy2 * s2_t084
+                    * (1.2192636558182276e-11 * s2_t017
+                        + 4.588576839066522e-7 * s2_t019))
+            - dy2 * dy2 * dy2 * dy2 * dy2 * s2_t080
             + s3_t01
-                * (4.2674227953637965e-11 * s2_t018 + 1.6060018936732825e-6 * s2_t021
-                    + s2_t156) + s3_t78;
+                * (4.2674227953637965e-11 * s2_t017 + 1.6060018936732825e-6 * s2_t019
+                    + s2_t136) + s3_t64;
         // outputs
         let s4_t00 = 0.5 * dd1_0_0;
         let s4_t01 = 0.5 * dd0_1_1;
@@ -4710,11 +4558,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (1010 ops for this part; the Lagrangian terms would take 4006).
+    /// Computed by symbolic recursive Newton-Euler passes (989 ops for this part; the Lagrangian terms would take 3964).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 1010 (333 add, 647 mul, 0 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 989 (322 add, 637 mul, 0 div, 0 trig, 2 sqrt, 28 special).
     ///
     /// # Arguments
     ///
@@ -4750,89 +4598,81 @@ pub mod f64 {
         let id_sec1_r22 = s0_t08 + s0_t09;
         let s1_t0 = s0_t03 * s0_t03;
         let s1_t1 = sphj1(s0_t02);
-        let s1_t2 = (s1_t1 + s0_t07) * dx1_d;
-        let s1_t3 = (0.5 * s1_t0 - s1_t1) * dy1_d;
-        let id_sec1_wx = dx1 * dy1 * s1_t2 - dy1_d + s0_t00 * s1_t3;
-        let id_sec1_wy = dx1_d + dx1 * dy1 * s1_t3 + s0_t01 * s1_t2;
-        let id_sec1_wz = 0.5 * s1_t0 * (dy1 * dx1_d - dx1 * dy1_d);
-        let s2_t00 = 0.5 * s1_t0;
-        let s2_t01 = sphj1(0.5 * s0_t02);
-        let s2_t02 = s2_t00 - s1_t1;
-        let s2_t03 = s0_t03 * s2_t01;
-        let s2_t04 = s1_t1 + s0_t07;
-        let s2_t05 = sphj2(s0_t02);
-        let s2_t06 = dx1_d * dx1_d;
-        let s2_t07 = -dy1_dd;
-        let s2_t08 = dy1_d * dy1_d;
-        let s2_t09 = dx1_d * id_sec1_wz;
-        let s2_t10 = dy1_d * id_sec1_wz;
-        let s2_t11 = 0.25 * s2_t03;
-        let s2_t12 = -0.25 * s2_t03;
-        let s2_t13 = -s2_t06;
-        let s2_t14 = s2_t08 + s2_t13;
-        let s2_t15 = s0_t03 * s2_t01 * 0.25 * (s2_t06 - s2_t08) + s2_t05 * s2_t14;
-        let s2_t16 = s2_t11 - s2_t05;
-        let s2_t17 = s2_t05 + s2_t12;
-        let s2_t18 = dx1_d * id_sec1_wy;
-        let s2_t19 = dy1_d * id_sec1_wx;
-        let s2_t20 = -id_sec1_wz;
-        let s2_t21 = s2_t02 * id_sec1_wz;
-        let id_sec1_dwx = s2_t07 + s0_t00 * s2_t02 * dy1_dd
+        let s1_t2 = 0.5 * s1_t0 - s1_t1;
+        let s1_t3 = s1_t2 * dy1_d;
+        let s1_t4 = s1_t2 * dx1_d;
+        let id_sec1_wx = s0_t00 * s1_t3 - dy1_d - dx1 * dy1 * s1_t4;
+        let id_sec1_wy = dx1_d + dx1 * dy1 * s1_t3 - s0_t01 * s1_t4;
+        let id_sec1_wz = -0.5 * s1_t0 * (dx1 * dy1_d - dy1 * dx1_d);
+        let s2_t00 = sphj1(0.5 * s0_t02);
+        let s2_t01 = sphj2(s0_t02);
+        let s2_t02 = dx1_d * dx1_d;
+        let s2_t03 = -dy1_dd;
+        let s2_t04 = dy1_d * dy1_d;
+        let s2_t05 = 0.25 * s0_t03 * s2_t00;
+        let s2_t06 = s2_t02 - s2_t04;
+        let s2_t07 = s0_t03 * s2_t00 * 0.25 * s2_t06;
+        let s2_t08 = s2_t05 - s2_t01;
+        let s2_t09 = s2_t07 - s2_t01 * s2_t06;
+        let s2_t10 = dy1_d * s2_t05;
+        let s2_t11 = dx1_d * id_sec1_wy;
+        let s2_t12 = dy1_d * id_sec1_wx;
+        let s2_t13 = dx1_dd + dy1_d * id_sec1_wz;
+        let s2_t14 = s2_t03 + dx1_d * id_sec1_wz;
+        let s2_t15 = s2_t11 + s2_t12;
+        let s2_t16 = s1_t2 * id_sec1_wz;
+        let id_sec1_dwx = s2_t03 + s0_t00 * s1_t2 * dy1_dd
             + dx1 * s0_t07 * dy1_d * id_sec1_wy
-            + dy1
-                * (s1_t1 * s2_t06 + s0_t00 * s2_t15 + 0.5 * s1_t0 * (s2_t13 + s2_t18)
-                    + dx1
-                        * (s1_t1 * (dx1_dd + s2_t10) + 0.5 * s1_t0 * (-s2_t10 - dx1_dd)))
+            - dy1
+                * (dx1 * (0.5 * s1_t0 * s2_t13 - s1_t1 * s2_t13) - s1_t1 * s2_t02
+                    - s0_t00 * s2_t09 - 0.5 * s1_t0 * (s2_t11 - s2_t02))
             + dx1_d
-                * (dy1_d * (dx1 * dx1 * dx1 * s2_t17 + dx1 * (s2_t02 + s0_t01 * s2_t16))
-                    + s2_t20 + s0_t01 * s2_t21);
-        let id_sec1_dwy = dx1_dd + s0_t01 * s2_t04 * dx1_dd
-            + dy1 * s0_t07 * dx1_d * id_sec1_wx
-            + dx1
-                * (s0_t01 * s2_t15 - s1_t1 * s2_t08 + 0.5 * s1_t0 * (s2_t08 + s2_t19)
-                    + dy1
-                        * (s1_t1 * (s2_t07 + s2_t09) + 0.5 * s1_t0 * (dy1_dd - s2_t09)))
-            + dy1_d
-                * (dx1_d * (dy1 * dy1 * dy1 * s2_t16 + dy1 * (s2_t04 + s0_t00 * s2_t17))
-                    + s2_t20 + s0_t00 * s2_t21);
-        let id_sec1_dwz = dy1_d * (id_sec1_wy + s0_t00 * s2_t04 * id_sec1_wy)
-            + dy1 * s2_t00 * dx1_dd
+                * (dy1_d * (dx1 * (s1_t2 + s0_t01 * s2_t08) - dx1 * dx1 * dx1 * s2_t08)
+                    - id_sec1_wz + s0_t01 * s2_t16);
+        let id_sec1_dwy = dx1_dd + dy1 * s0_t07 * dx1_d * id_sec1_wx
+            - dx1
+                * (s1_t1 * s2_t04 - s0_t01 * s2_t09
+                    + dy1 * (0.5 * s1_t0 * s2_t14 - s1_t1 * s2_t14)
+                    - 0.5 * s1_t0 * (s2_t04 + s2_t12)) - s0_t01 * s1_t2 * dx1_dd
+            - dy1_d
+                * (id_sec1_wz - s0_t00 * s2_t16
+                    + dx1_d
+                        * (dy1 * (s1_t2 + s0_t00 * s2_t08) - dy1 * dy1 * dy1 * s2_t08));
+        let id_sec1_dwz = dy1 * 0.5 * s1_t0 * dx1_dd
+            - dy1_d * (s0_t00 * s1_t2 * id_sec1_wy - id_sec1_wy)
             + dx1
                 * (s0_t07 * dy1_dd
-                    + dy1
-                        * (s0_t03 * s2_t01 * 0.25 * s2_t14
-                            + 0.5 * s1_t0 * (s2_t18 + s2_t19)
-                            + s1_t1 * (-s2_t19 - s2_t18)))
+                    + dy1 * (0.5 * s1_t0 * s2_t15 - s1_t1 * s2_t15 - s2_t07))
             + dx1_d
-                * (id_sec1_wx + s0_t00 * dy1_d * s2_t11
-                    + s0_t01 * (dy1_d * s2_t12 + s2_t04 * id_sec1_wx));
+                * (id_sec1_wx + s0_t00 * s2_t10
+                    - s0_t01 * (s2_t10 + s1_t2 * id_sec1_wx));
         let s3_t00 = 0.0315 * s1_t0;
         let s3_t01 = sphj2(0.5 * s0_t02);
-        let s3_t02 = s2_t01 * s2_t01;
+        let s3_t02 = s2_t00 * s2_t00;
         let s3_t03 = dx1_d * dy1_d;
         let s3_t04 = dy1 * s0_t00;
-        let s3_t05 = s0_t01 * s2_t08;
+        let s3_t05 = s0_t01 * s2_t04;
         let s3_t06 = dx1 * s3_t03;
-        let s3_t07 = s2_t13 - dx1 * dx1_dd;
-        let s3_t08 = -s2_t08 - dy1 * dy1_dd;
-        let s3_t09 = 0.0039375 * (dx1 * dx1 * dx1 * s2_t06 + dx1 * s3_t05)
+        let s3_t07 = 0.0039375 * (dx1 * dx1 * dx1 * s2_t02 + dx1 * s3_t05)
             + 0.007875 * s3_t03 * s3_t04;
-        let s3_t10 = 0.007875 * s0_t01 * s3_t06
-            + 0.0039375 * (s2_t06 * s3_t04 + dy1 * dy1 * dy1 * s2_t08);
-        let id_sec1_ux = s3_t00 * dx1_dd + s3_t02 * s3_t09
-            + s0_t03
-                * (s2_t01
-                    * (dx1 * (0.01575 * s3_t08 - 0.04725 * s2_t06)
-                        - 0.01575 * s0_t00 * dx1_dd - 0.0315 * dy1 * s3_t03)
-                    + s3_t01 * s3_t09) + 9.81;
-        let id_sec1_uy = s3_t00 * dy1_dd + s3_t02 * s3_t10
-            + s0_t03
-                * (s2_t01
-                    * (dy1 * (0.01575 * s3_t07 - 0.04725 * s2_t08)
-                        - 0.01575 * s0_t01 * dy1_dd - 0.0315 * s3_t06)
-                    + s3_t01 * s3_t10);
-        let id_sec1_uz = 0.126 * dy1 * s2_t05 * s3_t06
-            + 0.063 * (s2_t05 * (s0_t00 * s2_t06 + s3_t05) + s1_t1 * (s3_t07 + s3_t08));
+        let s3_t08 = 0.007875 * s0_t01 * s3_t06
+            + 0.0039375 * (s2_t02 * s3_t04 + dy1 * dy1 * dy1 * s2_t04);
+        let s3_t09 = s2_t02 + dx1 * dx1_dd;
+        let s3_t10 = s2_t04 + dy1 * dy1_dd;
+        let id_sec1_ux = s3_t00 * dx1_dd + s3_t02 * s3_t07
+            - s0_t03
+                * (s2_t00
+                    * (0.01575 * s0_t00 * dx1_dd
+                        + dx1 * (0.04725 * s2_t02 + 0.01575 * s3_t10)
+                        + 0.0315 * dy1 * s3_t03) - s3_t01 * s3_t07) + 9.81;
+        let id_sec1_uy = s3_t00 * dy1_dd + s3_t02 * s3_t08
+            - s0_t03
+                * (s2_t00
+                    * (0.01575 * s0_t01 * dy1_dd
+                        + dy1 * (0.04725 * s2_t04 + 0.01575 * s3_t09) + 0.0315 * s3_t06)
+                    - s3_t01 * s3_t08);
+        let id_sec1_uz = 0.126 * dy1 * s2_t01 * s3_t06
+            - 0.063 * (s1_t1 * (s3_t09 + s3_t10) - s2_t01 * (s0_t00 * s2_t02 + s3_t05));
         let id_sec1_ax = id_sec1_r00 * id_sec1_ux + id_sec1_r10 * id_sec1_uy
             + id_sec1_r20 * id_sec1_uz;
         let id_sec1_ay = id_sec1_r01 * id_sec1_ux + id_sec1_r11 * id_sec1_uy
@@ -4849,30 +4689,30 @@ pub mod f64 {
         let s5_t07 = sphj2(s5_t01);
         let s5_t08 = sphj2(s5_t00);
         let s5_t09 = dy1 * s3_t03;
-        let s5_t10 = 3.5069063871844854e-7 * (dx1 * dx1 * dx1 * s2_t06 + dx1 * s3_t05)
+        let s5_t10 = 3.5069063871844854e-7 * (dx1 * dx1 * dx1 * s2_t02 + dx1 * s3_t05)
             + 7.013812774368971e-7 * s0_t00 * s5_t09;
-        let s5_t11 = 3.5069063871844854e-7 * (s2_t06 * s3_t04 + dy1 * dy1 * dy1 * s2_t08)
+        let s5_t11 = 3.5069063871844854e-7 * (s2_t02 * s3_t04 + dy1 * dy1 * dy1 * s2_t04)
             + 7.013812774368971e-7 * s0_t01 * s3_t06;
         let id_base_m1_ux = s5_t04 * dx1_dd + s5_t06 * s5_t10
-            + s5_t02
+            - s5_t02
                 * (s5_t03
-                    * (dx1
-                        * (3.1411086754464745e-5 * s3_t08
-                            - 9.423326026339424e-5 * s2_t06)
-                        - 3.1411086754464745e-5 * s0_t00 * dx1_dd
-                        - 6.282217350892949e-5 * s5_t09) + s5_t07 * s5_t10) + 9.81;
+                    * (3.1411086754464745e-5 * s0_t00 * dx1_dd
+                        + dx1
+                            * (9.423326026339424e-5 * s2_t02
+                                + 3.1411086754464745e-5 * s3_t10)
+                        + 6.282217350892949e-5 * s5_t09) - s5_t07 * s5_t10) + 9.81;
         let id_base_m1_uy = s5_t04 * dy1_dd + s5_t06 * s5_t11
-            + s5_t02
+            - s5_t02
                 * (s5_t03
-                    * (dy1
-                        * (3.1411086754464745e-5 * s3_t07
-                            - 9.423326026339424e-5 * s2_t08)
-                        - 3.1411086754464745e-5 * s0_t01 * dy1_dd
-                        - 6.282217350892949e-5 * s3_t06) + s5_t07 * s5_t11);
+                    * (3.1411086754464745e-5 * s0_t01 * dy1_dd
+                        + dy1
+                            * (9.423326026339424e-5 * s2_t04
+                                + 3.1411086754464745e-5 * s3_t09)
+                        + 6.282217350892949e-5 * s3_t06) - s5_t07 * s5_t11);
         let id_base_m1_uz = s5_t08
-            * (2.6551774722471675e-5 * (s0_t00 * s2_t06 + s3_t05)
+            * (2.6551774722471675e-5 * (s0_t00 * s2_t02 + s3_t05)
                 + 5.310354944494335e-5 * dy1 * s3_t06)
-            + s5_t05 * 0.0005945554337723238 * (s3_t07 + s3_t08);
+            - s5_t05 * 0.0005945554337723238 * (s3_t09 + s3_t10);
         let s6_t00 = 0.7886751345948129 * s0_t02;
         let s6_t01 = 0.39433756729740643 * s0_t02;
         let s6_t02 = sphj0(s6_t01);
@@ -4882,28 +4722,30 @@ pub mod f64 {
         let s6_t06 = s6_t03 * s6_t03;
         let s6_t07 = sphj2(s6_t01);
         let s6_t08 = sphj2(s6_t00);
-        let s6_t09 = 0.0009475659760279481 * (dx1 * dx1 * dx1 * s2_t06 + dx1 * s3_t05)
+        let s6_t09 = 0.0009475659760279481 * (dx1 * dx1 * dx1 * s2_t02 + dx1 * s3_t05)
             + 0.0018951319520558961 * s0_t00 * s5_t09;
-        let s6_t10 = 0.0009475659760279481 * (s2_t06 * s3_t04 + dy1 * dy1 * dy1 * s2_t08)
+        let s6_t10 = 0.0009475659760279481 * (s2_t02 * s3_t04 + dy1 * dy1 * dy1 * s2_t04)
             + 0.0018951319520558961 * s0_t01 * s3_t06;
         let id_base_m2_ux = s6_t04 * dx1_dd + s6_t06 * s6_t09
-            + s6_t02
+            - s6_t02
                 * (s6_t03
-                    * (dx1
-                        * (0.006093588913245534 * s3_t08 - 0.018280766739736602 * s2_t06)
-                        - 0.006093588913245534 * s0_t00 * dx1_dd
-                        - 0.012187177826491069 * s5_t09) + s6_t07 * s6_t09) + 9.81;
+                    * (0.006093588913245534 * s0_t00 * dx1_dd
+                        + dx1
+                            * (0.018280766739736602 * s2_t02
+                                + 0.006093588913245534 * s3_t10)
+                        + 0.012187177826491069 * s5_t09) - s6_t07 * s6_t09) + 9.81;
         let id_base_m2_uy = s6_t04 * dy1_dd + s6_t06 * s6_t10
-            + s6_t02
+            - s6_t02
                 * (s6_t03
-                    * (dy1
-                        * (0.006093588913245534 * s3_t07 - 0.018280766739736602 * s2_t08)
-                        - 0.006093588913245534 * s0_t01 * dy1_dd
-                        - 0.012187177826491069 * s3_t06) + s6_t07 * s6_t10);
+                    * (0.006093588913245534 * s0_t01 * dy1_dd
+                        + dy1
+                            * (0.018280766739736602 * s2_t04
+                                + 0.006093588913245534 * s3_t09)
+                        + 0.012187177826491069 * s3_t06) - s6_t07 * s6_t10);
         let id_base_m2_uz = s6_t08
-            * (0.01922344822527753 * (s0_t00 * s2_t06 + s3_t05)
+            * (0.01922344822527753 * (s0_t00 * s2_t02 + s3_t05)
                 + 0.03844689645055506 * dy1 * s3_t06)
-            + s6_t05 * 0.030905444566227677 * (s3_t07 + s3_t08);
+            - s6_t05 * 0.030905444566227677 * (s3_t09 + s3_t10);
         let s7_t00 = dx2 * dx2;
         let s7_t01 = dy2 * dy2;
         let s7_t02 = libm::sqrt(s7_t00 + s7_t01);
@@ -4918,74 +4760,80 @@ pub mod f64 {
         let s7_t11 = sphj2(s7_t04);
         let s7_t12 = sphj2(s7_t03);
         let s7_t13 = dx2_d * dx2_d;
-        let s7_t14 = dy2_d * dy2_d;
-        let s7_t15 = s7_t05 * s7_t08;
-        let s7_t16 = 2.3601577531085946e-5 * s7_t12;
-        let s7_t17 = dy2 * dy2_d;
-        let s7_t18 = dx2 * dx2_d;
-        let s7_t19 = id_sec1_wx * id_sec1_wy;
-        let s7_t20 = id_sec1_wx * id_sec1_wz;
-        let s7_t21 = id_sec1_wy * id_sec1_wz;
-        let s7_t22 = -2.7920966003968674e-5 * dy2_dd;
-        let s7_t23 = -id_sec1_wy * id_sec1_wy;
-        let s7_t24 = -id_sec1_wz * id_sec1_wz;
-        let s7_t25 = -2.7920966003968674e-5 * dx2_dd;
-        let s7_t26 = -id_sec1_wx * id_sec1_wx;
+        let s7_t14 = dx2_d * dy2_d;
+        let s7_t15 = dy2_d * dy2_d;
+        let s7_t16 = id_sec1_wy * id_sec1_wy;
+        let s7_t17 = id_sec1_wz * id_sec1_wz;
+        let s7_t18 = id_sec1_wx * id_sec1_wx;
+        let s7_t19 = 5.584193200793735e-5 * s7_t05 * s7_t08;
+        let s7_t20 = dy2 * s7_t00;
+        let s7_t21 = dx2 * s7_t01;
+        let s7_t22 = id_sec1_wx * id_sec1_wy;
+        let s7_t23 = id_sec1_wx * id_sec1_wz;
+        let s7_t24 = id_sec1_wy * id_sec1_wz;
+        let s7_t25 = 0.001056987437817465 * (dy2 * dy2_d + dx2 * dx2_d);
+        let s7_t26 = dy2_d * id_sec1_wx;
         let s7_t27 = dx2_d * id_sec1_wz;
-        let s7_t28 = 3.117250121941767e-7
-            * (dx2 * dx2 * dx2 * s7_t13 + dx2 * s7_t01 * s7_t14)
-            + 6.234500243883534e-7 * s7_t00 * dx2_d * s7_t17;
-        let s7_t29 = -5.584193200793735e-5 * dy2_d;
-        let s7_t30 = 3.117250121941767e-7
-            * (dy2 * dy2 * dy2 * s7_t14 + dy2 * s7_t00 * s7_t13)
-            + 6.234500243883534e-7 * s7_t01 * dy2_d * s7_t18;
-        let s7_t31 = dx2_d * id_sec1_wy;
+        let s7_t28 = dx2_d * id_sec1_wy;
+        let s7_t29 = 6.234500243883534e-7 * s7_t14;
+        let s7_t30 = s7_t20 * s7_t29
+            + 3.117250121941767e-7 * (dx2 * dx2 * dx2 * s7_t13 + s7_t15 * s7_t21);
+        let s7_t31 = s7_t21 * s7_t29
+            + 3.117250121941767e-7 * (dy2 * dy2 * dy2 * s7_t15 + s7_t13 * s7_t20);
+        let s7_t32 = dy2_d * id_sec1_wz;
         let id_sec1_m1_ux = id_sec1_ax
-            + s7_t06
-                * (0.001250429564678573
-                    * (dx2_dd + dx2 * (s7_t23 + s7_t24) + dy2 * (s7_t19 - id_sec1_dwz))
-                    - 0.002500859129357146 * dy2_d * id_sec1_wz)
-            + 0.01183419246269048 * s7_t07 * (id_sec1_dwy + s7_t20)
+            + 0.01183419246269048 * s7_t07 * (id_sec1_dwy + s7_t23)
+            - s7_t09 * id_sec1_wy * s7_t25 + s7_t10 * s7_t30
             + s7_t05
-                * (s7_t08
-                    * (dy2_d * 5.584193200793735e-5 * (s7_t01 * id_sec1_wz - dy2 * dx2_d)
-                        + s7_t00 * s7_t25
-                        + dx2
-                            * (dy2 * (s7_t22 + 5.584193200793735e-5 * s7_t27)
+                * (s7_t11 * s7_t30
+                    + s7_t08
+                        * (dx2
+                            * (dy2
+                                * (5.584193200793735e-5 * s7_t27
+                                    - 2.7920966003968674e-5 * dy2_dd)
                                 - 8.376289801190602e-5 * s7_t13
-                                - 2.7920966003968674e-5 * s7_t14)) + s7_t11 * s7_t28)
-            + s7_t10 * s7_t28
-            + s7_t09 * id_sec1_wy * 0.001056987437817465 * (-s7_t18 - s7_t17);
-        let id_sec1_m1_uy = id_sec1_ay
-            + 0.01183419246269048 * s7_t07 * (s7_t21 - id_sec1_dwx)
-            + s7_t09 * id_sec1_wx * 0.001056987437817465 * (s7_t17 + s7_t18)
-            + s7_t05
-                * (s7_t08
-                    * (dx2_d * 5.584193200793735e-5
-                        * (-dx2 * dy2_d - s7_t00 * id_sec1_wz) + s7_t01 * s7_t22
-                        + dy2
-                            * (dx2 * (s7_t25 + id_sec1_wz * s7_t29)
-                                - 2.7920966003968674e-5 * s7_t13
-                                - 8.376289801190602e-5 * s7_t14)) + s7_t11 * s7_t30)
-            + s7_t06
+                                - 2.7920966003968674e-5 * s7_t15)
+                            - 2.7920966003968674e-5 * s7_t00 * dx2_dd
+                            - dy2_d * 5.584193200793735e-5
+                                * (dy2 * dx2_d - s7_t01 * id_sec1_wz)))
+            - s7_t06
                 * (0.001250429564678573
-                    * (dy2_dd + dx2 * (id_sec1_dwz + s7_t19) + dy2 * (s7_t24 + s7_t26))
-                    + 0.002500859129357146 * s7_t27) + s7_t10 * s7_t30;
-        let id_sec1_m1_uz = id_sec1_az
-            + dx2
-                * (dy2
-                    * (4.720315506217189e-5 * dx2_d * dy2_d * s7_t12
-                        + s7_t05 * s7_t08 * 5.584193200793735e-5
-                            * (dy2_d * id_sec1_wy - dx2_d * id_sec1_wx))
-                    - 0.0005284937189087325 * s7_t09 * dx2_dd
-                    + s7_t06 * 0.001250429564678573 * (s7_t20 - id_sec1_dwy))
-            + s7_t09 * 0.0005284937189087325 * (-s7_t13 - s7_t14 - dy2 * dy2_dd)
-            + 0.01183419246269048 * s7_t07 * (s7_t23 + s7_t26)
+                    * (dx2 * (s7_t16 + s7_t17) - dx2_dd - dy2 * (s7_t22 - id_sec1_dwz))
+                    + 0.002500859129357146 * s7_t32);
+        let id_sec1_m1_uy = id_sec1_ay
+            + 0.01183419246269048 * s7_t07 * (s7_t24 - id_sec1_dwx)
+            + s7_t09 * id_sec1_wx * s7_t25 + s7_t10 * s7_t31
+            - s7_t05
+                * (s7_t08
+                    * (2.7920966003968674e-5 * s7_t01 * dy2_dd
+                        + dx2_d * 5.584193200793735e-5
+                            * (dx2 * dy2_d + s7_t00 * id_sec1_wz)
+                        + dy2
+                            * (2.7920966003968674e-5 * s7_t13
+                                + 8.376289801190602e-5 * s7_t15
+                                + dx2
+                                    * (2.7920966003968674e-5 * dx2_dd
+                                        + 5.584193200793735e-5 * s7_t32))) - s7_t11 * s7_t31)
             + s7_t06
-                * (dy2 * 0.001250429564678573 * (id_sec1_dwx + s7_t21)
-                    + 0.002500859129357146 * (dy2_d * id_sec1_wx - s7_t31))
-            + s7_t00 * (s7_t13 * s7_t16 + 5.584193200793735e-5 * s7_t15 * s7_t31)
-            + s7_t01 * (s7_t14 * s7_t16 + id_sec1_wx * s7_t15 * s7_t29);
+                * (0.002500859129357146 * s7_t27
+                    + 0.001250429564678573
+                        * (dy2_dd + dx2 * (id_sec1_dwz + s7_t22)
+                            - dy2 * (s7_t17 + s7_t18)));
+        let id_sec1_m1_uz = id_sec1_az
+            - s7_t09 * 0.0005284937189087325 * (s7_t13 + s7_t15 + dy2 * dy2_dd)
+            - 0.01183419246269048 * s7_t07 * (s7_t16 + s7_t18)
+            + s7_t00 * (2.3601577531085946e-5 * s7_t12 * s7_t13 + s7_t19 * s7_t28)
+            - dx2
+                * (0.0005284937189087325 * s7_t09 * dx2_dd
+                    - s7_t06 * 0.001250429564678573 * (s7_t23 - id_sec1_dwy)
+                    + dy2
+                        * (s7_t05 * s7_t08 * 5.584193200793735e-5
+                            * (dx2_d * id_sec1_wx - dy2_d * id_sec1_wy)
+                            - 4.720315506217189e-5 * s7_t12 * s7_t14))
+            + s7_t06
+                * (dy2 * 0.001250429564678573 * (id_sec1_dwx + s7_t24)
+                    - 0.002500859129357146 * (s7_t28 - s7_t26))
+            - s7_t01 * (s7_t19 * s7_t26 - 2.3601577531085946e-5 * s7_t12 * s7_t15);
         let s8_t00 = 0.788675134594813 * s7_t02;
         let s8_t01 = 0.3943375672974065 * s7_t02;
         let s8_t02 = sphj0(s8_t01);
@@ -4996,66 +4844,67 @@ pub mod f64 {
         let s8_t07 = s8_t05 * s8_t05;
         let s8_t08 = sphj2(s8_t01);
         let s8_t09 = sphj2(s8_t00);
-        let s8_t10 = dx2_d * dy2_d;
-        let s8_t11 = s8_t02 * s8_t05;
-        let s8_t12 = 0.01708750953358003 * s8_t09;
-        let s8_t13 = dy2 * s7_t00;
-        let s8_t14 = dx2 * s7_t01;
-        let s8_t15 = -0.005416523478440478 * dy2_dd;
-        let s8_t16 = -0.005416523478440478 * dx2_dd;
-        let s8_t17 = 0.0016845617351607977 * s8_t10;
-        let s8_t18 = s8_t13 * s8_t17
-            + 0.0008422808675803988 * (dx2 * dx2 * dx2 * s7_t13 + s7_t14 * s8_t14);
-        let s8_t19 = -0.010833046956880955 * dy2_d;
-        let s8_t20 = s8_t14 * s8_t17
-            + 0.0008422808675803988 * (dy2 * dy2 * dy2 * s7_t14 + s7_t13 * s8_t13);
+        let s8_t10 = 0.010833046956880955 * s8_t02 * s8_t05;
+        let s8_t11 = 0.05494301256218255 * (dy2 * dy2_d + dx2 * dx2_d);
+        let s8_t12 = 0.0016845617351607977 * s7_t14;
+        let s8_t13 = 0.0008422808675803988 * (dx2 * dx2 * dx2 * s7_t13 + s7_t15 * s7_t21)
+            + dy2 * s7_t00 * s8_t12;
+        let s8_t14 = 0.0008422808675803988 * (dy2 * dy2 * dy2 * s7_t15 + s7_t13 * s7_t20)
+            + dx2 * s7_t01 * s8_t12;
         let id_sec1_m2_ux = id_sec1_ax
-            + s8_t03
+            + 0.044165807537309525 * s8_t04 * (id_sec1_dwy + s7_t23)
+            - s8_t06 * id_sec1_wy * s8_t11
+            - s8_t03
                 * (0.017416237101988096
-                    * (dx2_dd + dx2 * (s7_t23 + s7_t24) + dy2 * (s7_t19 - id_sec1_dwz))
-                    - 0.03483247420397619 * dy2_d * id_sec1_wz)
-            + 0.044165807537309525 * s8_t04 * (id_sec1_dwy + s7_t20)
-            + s8_t06 * id_sec1_wy * 0.05494301256218255 * (-s7_t18 - s7_t17)
+                    * (dx2 * (s7_t16 + s7_t17) - dx2_dd - dy2 * (s7_t22 - id_sec1_dwz))
+                    + 0.03483247420397619 * s7_t32) + s8_t07 * s8_t13
             + s8_t02
                 * (s8_t05
-                    * (dy2_d * 0.010833046956880955 * (s7_t01 * id_sec1_wz - dy2 * dx2_d)
-                        + s7_t00 * s8_t16
-                        + dx2
-                            * (dy2 * (s8_t15 + 0.010833046956880955 * s7_t27)
-                                - 0.016249570435321433 * s7_t13
-                                - 0.005416523478440478 * s7_t14)) + s8_t08 * s8_t18)
-            + s8_t07 * s8_t18;
+                    * (dx2
+                        * (dy2
+                            * (0.010833046956880955 * s7_t27
+                                - 0.005416523478440478 * dy2_dd)
+                            - 0.016249570435321433 * s7_t13
+                            - 0.005416523478440478 * s7_t15)
+                        - 0.005416523478440478 * s7_t00 * dx2_dd
+                        - dy2_d * 0.010833046956880955
+                            * (dy2 * dx2_d - s7_t01 * id_sec1_wz)) + s8_t08 * s8_t13);
         let id_sec1_m2_uy = id_sec1_ay
-            + 0.044165807537309525 * s8_t04 * (s7_t21 - id_sec1_dwx)
-            + s8_t06 * id_sec1_wx * 0.05494301256218255 * (s7_t17 + s7_t18)
-            + s8_t02
+            + 0.044165807537309525 * s8_t04 * (s7_t24 - id_sec1_dwx)
+            + s8_t06 * id_sec1_wx * s8_t11
+            + s8_t03
+                * (0.03483247420397619 * s7_t27
+                    + 0.017416237101988096
+                        * (dy2_dd + dx2 * (id_sec1_dwz + s7_t22)
+                            - dy2 * (s7_t17 + s7_t18))) + s8_t07 * s8_t14
+            - s8_t02
                 * (s8_t05
-                    * (dx2_d * 0.010833046956880955
-                        * (-dx2 * dy2_d - s7_t00 * id_sec1_wz) + s7_t01 * s8_t15
+                    * (0.005416523478440478 * s7_t01 * dy2_dd
+                        + dx2_d * 0.010833046956880955
+                            * (dx2 * dy2_d + s7_t00 * id_sec1_wz)
                         + dy2
-                            * (dx2 * (s8_t16 + id_sec1_wz * s8_t19)
-                                - 0.005416523478440478 * s7_t13
-                                - 0.016249570435321433 * s7_t14)) + s8_t08 * s8_t20)
-            + s8_t03
-                * (0.017416237101988096
-                    * (dy2_dd + dx2 * (id_sec1_dwz + s7_t19) + dy2 * (s7_t24 + s7_t26))
-                    + 0.03483247420397619 * s7_t27) + s8_t07 * s8_t20;
+                            * (0.005416523478440478 * s7_t13
+                                + 0.016249570435321433 * s7_t15
+                                + dx2
+                                    * (0.005416523478440478 * dx2_dd
+                                        + 0.010833046956880955 * s7_t32))) - s8_t08 * s8_t14);
         let id_sec1_m2_uz = id_sec1_az
-            + s8_t06 * 0.027471506281091275 * (-s7_t13 - s7_t14 - dy2 * dy2_dd)
-            + 0.044165807537309525 * s8_t04 * (s7_t23 + s7_t26)
+            - s8_t06 * 0.027471506281091275 * (s7_t13 + s7_t15 + dy2 * dy2_dd)
+            - 0.044165807537309525 * s8_t04 * (s7_t16 + s7_t18)
             + s8_t03
-                * (dy2 * 0.017416237101988096 * (id_sec1_dwx + s7_t21)
-                    + 0.03483247420397619 * (dy2_d * id_sec1_wx - s7_t31))
-            + dx2
-                * (s8_t03 * 0.017416237101988096 * (s7_t20 - id_sec1_dwy)
-                    - 0.027471506281091275 * s8_t06 * dx2_dd
+                * (dy2 * 0.017416237101988096 * (id_sec1_dwx + s7_t24)
+                    - 0.03483247420397619 * (s7_t28 - s7_t26))
+            + s7_t00
+                * (0.01708750953358003 * s8_t09 * s7_t13 + dx2_d * id_sec1_wy * s8_t10)
+            - dx2
+                * (0.027471506281091275 * s8_t06 * dx2_dd
+                    - s8_t03 * 0.017416237101988096 * (s7_t23 - id_sec1_dwy)
                     + dy2
                         * (s8_t02 * s8_t05 * 0.010833046956880955
-                            * (dy2_d * id_sec1_wy - dx2_d * id_sec1_wx)
-                            + 0.03417501906716006 * s8_t09 * s8_t10))
-            + s7_t00
-                * (s7_t13 * s8_t12 + 0.010833046956880955 * dx2_d * id_sec1_wy * s8_t11)
-            + s7_t01 * (s7_t14 * s8_t12 + id_sec1_wx * s8_t11 * s8_t19);
+                            * (dx2_d * id_sec1_wx - dy2_d * id_sec1_wy)
+                            - 0.03417501906716006 * s8_t09 * s7_t14))
+            - s7_t01
+                * (dy2_d * id_sec1_wx * s8_t10 - 0.01708750953358003 * s8_t09 * s7_t15);
         let id_sec1_m2_fbx = 0.007820000000000002 * id_sec1_m2_ux;
         let id_sec1_m2_fby = 0.007820000000000002 * id_sec1_m2_uy;
         let id_sec1_m2_fbz = 0.007820000000000002 * id_sec1_m2_uz;
@@ -5070,89 +4919,84 @@ pub mod f64 {
         let id_base_m1_fbz = 0.022335000000000004 * id_base_m1_uz;
         let s13_t0 = 0.001250429564678573 * s7_t06;
         let s13_t1 = 0.017416237101988096 * s8_t03;
-        let s13_t2 = -0.017416237101988096 * s8_t03;
-        let s13_t3 = -0.001250429564678573 * s7_t06;
+        let s13_t2 = s13_t1 * id_sec1_m2_fbz + s13_t0 * id_sec1_m1_fbz;
         let id_sec1_fx = id_sec1_m2_fbx + id_sec1_m1_fbx;
         let id_sec1_fy = id_sec1_m2_fby + id_sec1_m1_fby;
         let id_sec1_fz = id_sec1_m2_fbz + id_sec1_m1_fbz;
-        let id_sec1_nx = dy2 * (s13_t1 * id_sec1_m2_fbz + s13_t0 * id_sec1_m1_fbz)
-            - 0.044165807537309525 * s8_t04 * id_sec1_m2_fby
+        let id_sec1_nx = dy2 * s13_t2 - 0.044165807537309525 * s8_t04 * id_sec1_m2_fby
             - 0.01183419246269048 * s7_t07 * id_sec1_m1_fby;
         let id_sec1_ny = 0.044165807537309525 * s8_t04 * id_sec1_m2_fbx
-            + 0.01183419246269048 * s7_t07 * id_sec1_m1_fbx
-            + dx2 * (id_sec1_m2_fbz * s13_t2 + id_sec1_m1_fbz * s13_t3);
+            + 0.01183419246269048 * s7_t07 * id_sec1_m1_fbx - dx2 * s13_t2;
         let id_sec1_nz = dx2 * (s13_t1 * id_sec1_m2_fby + s13_t0 * id_sec1_m1_fby)
-            + dy2 * (id_sec1_m2_fbx * s13_t2 + id_sec1_m1_fbx * s13_t3);
+            - dy2 * (s13_t1 * id_sec1_m2_fbx + s13_t0 * id_sec1_m1_fbx);
         // outputs
-        let s14_t00 = dx1 * dx1 * dx1;
-        let s14_t01 = s0_t03 * s0_t03 * s0_t03 * s0_t03;
-        let s14_t02 = dy1 * dy1 * dy1;
-        let s14_t03 = -3.1411086754464745e-5 * s5_t02 * s5_t03;
-        let s14_t04 = -0.006093588913245534 * s6_t02 * s6_t03;
-        let s14_t05 = -2.7920966003968674e-5 * s7_t15;
-        let s14_t06 = -0.005416523478440478 * s8_t11;
-        let s14_t07 = 0.063 * s0_t04 * s1_t1;
-        let s14_t08 = s14_t07 + 0.01575 * (-s0_t03 * s2_t01 - s14_t01);
-        let s14_t09 = -0.01575 * s0_t03;
-        let s14_t10 = 0.007875 * s0_t03 * s0_t03 * s0_t03;
-        let s14_t11 = s0_t04 * s14_t09;
-        let s14_t12 = s0_t04 * s3_t00 - 0.063 * s1_t1;
-        let s14_t13 = s14_t07 - 0.01575 * s14_t01;
-        let s14_t14 = s3_t00 * s1_t1 + s2_t01 * s14_t11;
-        let s14_t15 = s0_t01 * id_sec1_ny;
-        let s14_t16 = s1_t1 * id_sec1_fz;
-        let s14_t17 = s0_t00 * id_sec1_nx;
-        let s14_t18 = id_base_m2_fbx * s14_t04 + id_base_m1_fbx * s14_t03;
-        let s14_t19 = id_base_m2_fby * s14_t04 + id_base_m1_fby * s14_t03;
-        let s14_t20 = id_sec1_m2_fbx * s14_t06 + id_sec1_m1_fbx * s14_t05;
-        let s14_t21 = id_sec1_m2_fby * s14_t06 + id_sec1_m1_fby * s14_t05;
-        let s14_t22 = id_sec1_fy * s14_t10;
-        let s14_t23 = id_sec1_fx * s14_t10;
-        let s14_t24 = id_sec1_fz * s14_t11;
-        let s14_t25 = (1.2831733142857142
+        let s14_t00 = -0.0315 * s1_t0;
+        let s14_t01 = dx1 * dx1 * dx1;
+        let s14_t02 = s0_t03 * s0_t03 * s0_t03 * s0_t03;
+        let s14_t03 = dy1 * dy1 * dy1;
+        let s14_t04 = -3.1411086754464745e-5 * s5_t02 * s5_t03;
+        let s14_t05 = -0.006093588913245534 * s6_t02 * s6_t03;
+        let s14_t06 = -0.01575 * s0_t03;
+        let s14_t07 = 0.007875 * s0_t03 * s0_t03 * s0_t03;
+        let s14_t08 = 0.063 * s1_t1;
+        let s14_t09 = s0_t04 * s14_t08;
+        let s14_t10 = s0_t03 * s0_t04;
+        let s14_t11 = s14_t09 - 0.01575 * (s14_t02 + s0_t03 * s2_t00);
+        let s14_t12 = 0.005416523478440478 * s8_t02 * s8_t05;
+        let s14_t13 = 2.7920966003968674e-5 * s7_t05 * s7_t08;
+        let s14_t14 = s14_t09 - 0.01575 * s14_t02;
+        let s14_t15 = 0.01575 * s2_t00 * s14_t10 + s1_t1 * s14_t00;
+        let s14_t16 = s14_t08 + s0_t04 * s14_t00;
+        let s14_t17 = s0_t01 * id_sec1_ny;
+        let s14_t18 = s1_t1 * id_sec1_fz;
+        let s14_t19 = s0_t00 * id_sec1_nx;
+        let s14_t20 = id_base_m2_fbx * s14_t05 + id_base_m1_fbx * s14_t04;
+        let s14_t21 = id_base_m2_fby * s14_t05 + id_base_m1_fby * s14_t04;
+        let s14_t22 = id_sec1_fy * s14_t07;
+        let s14_t23 = id_sec1_fx * s14_t07;
+        let s14_t24 = (1.2831733142857142
             - 0.030905444566227677 * s6_t05 * id_base_m2_fbz)
             - 0.0005945554337723238 * s5_t05 * id_base_m1_fbz;
-        let s14_t26 = (0.3088634142857143
-            - 0.027471506281091275 * s8_t06 * id_sec1_m2_fbz)
-            - 0.0005284937189087325 * s7_t09 * id_sec1_m1_fbz;
+        let s14_t25 = -0.01575 * id_sec1_fz * s14_t10;
+        let s14_t26 = id_sec1_m2_fby * s14_t12 + id_sec1_m1_fby * s14_t13;
+        let s14_t27 = id_sec1_m2_fbx * s14_t12 + id_sec1_m1_fbx * s14_t13;
+        let s14_t28 = 0.0005284937189087325 * s7_t09 * id_sec1_m1_fbz
+            + (0.027471506281091275 * s8_t06 * id_sec1_m2_fbz - 0.3088634142857143);
         [
             id_sec1_ny + 0.001 * dx1_d + s6_t04 * id_base_m2_fbx
-                + s5_t04 * id_base_m1_fbx + s1_t1 * s14_t15
+                + s5_t04 * id_base_m1_fbx + s1_t1 * s14_t17
                 + s1_t0
-                    * (0.5 * (dy1 * id_sec1_nz - s14_t15)
-                        + 0.0315 * (id_sec1_fx + s14_t00 * s14_t16))
-                + s2_t01
+                    * (0.5 * (dy1 * id_sec1_nz - s14_t17)
+                        + 0.0315 * (id_sec1_fx + s14_t01 * s14_t18))
+                + s2_t00
                     * (dx1 * dx1 * dx1 * dx1 * s14_t23
-                        + s14_t00 * (dy1 * s14_t22 + s14_t24))
-                + dx1
-                    * (s2_t01 * s14_t02 * s14_t22
-                        + dy1 * (s14_t19 + id_sec1_fy * s14_t08 + s2_t04 * id_sec1_nx)
-                        + id_sec1_fz * (s14_t12 + s0_t01 * s14_t14) + s14_t25)
+                        + s14_t01 * (dy1 * s14_t22 + s14_t25))
                 + s0_t00
-                    * (s14_t18
-                        + id_sec1_fx
-                            * (s2_t01 * (s14_t09 + s0_t01 * s14_t10) + s14_t13)),
+                    * (s14_t20
+                        + id_sec1_fx * (s2_t00 * (s14_t06 + s0_t01 * s14_t07) + s14_t14))
+                + dx1
+                    * (s2_t00 * s14_t03 * s14_t22 + s14_t24
+                        + dy1 * (s14_t21 - s1_t2 * id_sec1_nx + id_sec1_fy * s14_t11)
+                        - id_sec1_fz * (s0_t01 * s14_t15 + s14_t16)),
             0.001 * dy1_d - id_sec1_nx + s6_t04 * id_base_m2_fby
-                + s5_t04 * id_base_m1_fby - s1_t1 * s14_t17
-                + s1_t0
-                    * (0.5 * (s14_t17 - dx1 * id_sec1_nz)
-                        + 0.0315 * (id_sec1_fy + s14_t02 * s14_t16))
-                + s2_t01
+                + s5_t04 * id_base_m1_fby - s1_t1 * s14_t19
+                + s2_t00
                     * (dy1 * dy1 * dy1 * dy1 * s14_t22
-                        + s14_t02 * (s14_t24 + dx1 * s14_t23))
-                + dy1
-                    * (s2_t01 * s14_t00 * s14_t23 + s14_t25
-                        + dx1 * (s14_t18 + id_sec1_fx * s14_t08 + s2_t02 * id_sec1_ny)
-                        + id_sec1_fz * (s14_t12 + s0_t00 * s14_t14))
+                        + s14_t03 * (dx1 * s14_t23 + s14_t25))
+                - s1_t0
+                    * (0.5 * (dx1 * id_sec1_nz - s14_t19)
+                        - 0.0315 * (id_sec1_fy + s14_t03 * s14_t18))
                 + s0_t01
-                    * (s14_t19
-                        + id_sec1_fy
-                            * (s2_t01 * (s14_t09 + s0_t00 * s14_t10) + s14_t13)),
-            0.017416237101988096 * s8_t03 * id_sec1_m2_fbx
-                + 0.001250429564678573 * s7_t06 * id_sec1_m1_fbx + 0.001 * dx2_d
-                + s7_t00 * s14_t20 + dx2 * (dy2 * s14_t21 + s14_t26),
+                    * (s14_t21
+                        + id_sec1_fy * (s2_t00 * (s14_t06 + s0_t00 * s14_t07) + s14_t14))
+                + dy1
+                    * (s2_t00 * s14_t01 * s14_t23 + s14_t24
+                        + dx1 * (s14_t20 + s1_t2 * id_sec1_ny + id_sec1_fx * s14_t11)
+                        - id_sec1_fz * (s0_t00 * s14_t15 + s14_t16)),
+            0.001 * dx2_d + s13_t1 * id_sec1_m2_fbx + s13_t0 * id_sec1_m1_fbx
+                - s7_t00 * s14_t27 - dx2 * (dy2 * s14_t26 + s14_t28),
             0.001 * dy2_d + s13_t1 * id_sec1_m2_fby + s13_t0 * id_sec1_m1_fby
-                + s7_t01 * s14_t21 + dy2 * (dx2 * s14_t20 + s14_t26),
+                - s7_t01 * s14_t26 - dy2 * (dx2 * s14_t27 + s14_t28),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -5161,11 +5005,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (913 ops for this part; the Lagrangian terms would take 3670). `D` is computed from the Lagrangian terms (684 ops for this part; symbolic recursive Newton-Euler passes would take 733).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (912 ops for this part; the Lagrangian terms would take 3627). `D` is computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 733).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 1626 (561 add, 1031 mul, 4 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 1617 (527 add, 1056 mul, 4 div, 0 trig, 2 sqrt, 28 special).
     ///
     /// # Arguments
     ///
@@ -5199,77 +5043,73 @@ pub mod f64 {
         let bi_sec1_r20 = -s0_t05;
         let bi_sec1_r21 = -s0_t06;
         let bi_sec1_r22 = s0_t08 + s0_t09;
-        let s1_t0 = 0.5 * s0_t03 * s0_t03;
+        let s1_t0 = s0_t03 * s0_t03;
         let s1_t1 = sphj1(s0_t02);
-        let s1_t2 = dx1 * dy1;
-        let s1_t3 = s1_t1 * s1_t2;
-        let bi_sec1_wx = (s1_t2 * s0_t07 + s1_t3) * dx1_d - dy1_d
-            + (s1_t0 - s1_t1) * s0_t00 * dy1_d;
-        let bi_sec1_wy = dx1_d + (s1_t0 * s1_t2 - s1_t3) * dy1_d
-            + (s1_t1 + s0_t07) * s0_t01 * dx1_d;
-        let bi_sec1_wz = dx1 * s0_t07 * dy1_d + dy1 * s1_t0 * dx1_d;
-        let s2_t00 = sphj1(0.5 * s0_t02);
-        let s2_t01 = dx1 * s1_t1;
-        let s2_t02 = s0_t01 * s1_t1;
-        let s2_t03 = dy1 * s1_t1;
-        let s2_t04 = s0_t00 * s1_t1;
-        let s2_t05 = s0_t03 * s2_t00;
-        let s2_t06 = dy1 * s0_t07;
-        let s2_t07 = dx1 * s1_t0;
-        let s2_t08 = s1_t2 * s0_t07 + s1_t3;
-        let s2_t09 = sphj2(s0_t02);
-        let s2_t10 = dx1_d * dx1_d;
-        let s2_t11 = dy1_d * dy1_d;
-        let s2_t12 = dx1_d * dy1_d;
-        let s2_t13 = dx1_d * bi_sec1_wz;
-        let s2_t14 = dy1_d * bi_sec1_wz;
-        let s2_t15 = dx1_d * bi_sec1_wx;
-        let s2_t16 = dy1_d * bi_sec1_wy;
-        let s2_t17 = dx1 * s0_t01;
-        let s2_t18 = dy1 * s0_t00;
-        let s2_t19 = 0.25 * s2_t05;
-        let s2_t20 = s2_t12 * s2_t19;
-        let s2_t21 = s2_t09 * s2_t12;
-        let s2_t22 = -0.25 * s2_t05;
-        let s2_t23 = s2_t12 * s2_t22;
-        let s2_t24 = s2_t10 * s2_t19 + s2_t09 * s2_t11 + s2_t11 * s2_t22
-            - s2_t09 * s2_t10;
-        let s2_t25 = s2_t21 + s2_t23;
-        let s2_t26 = s2_t20 - s2_t21;
-        let s2_t27 = s0_t07 * s2_t16;
-        let s2_t28 = dx1_d * bi_sec1_wy;
-        let s2_t29 = dy1_d * bi_sec1_wx;
-        let bi_sec1_dwx = s2_t18 * s2_t24 + dx1 * dx1 * dx1 * s2_t25
-            + s2_t10 * (s2_t03 + s2_t06) + s2_t12 * (s2_t07 - s2_t01) + s2_t17 * s2_t26
-            + dx1 * s2_t27 - s2_t02 * s2_t13 - s2_t13
-            + s1_t0 * (dy1 * s2_t28 + s0_t01 * s2_t13) + s2_t08 * s2_t14;
-        let bi_sec1_dwy = s2_t03 * s2_t12 - s2_t01 * s2_t11 + s2_t17 * s2_t24
-            + dy1 * dy1 * dy1 * s2_t26 + s2_t18 * s2_t25 - s2_t14
-            + s2_t06 * (s2_t12 + s2_t15) + s2_t07 * (s2_t11 + s2_t29) + s2_t08 * s2_t13
-            + (s0_t00 * s1_t0 - s2_t04) * s2_t14;
-        let bi_sec1_dwz = s2_t15 + s2_t16 + s1_t2 * (s2_t10 * s2_t22 + s2_t11 * s2_t19)
-            + s2_t02 * s2_t15 + s2_t04 * s2_t16 + s0_t00 * (s2_t20 + s2_t27)
-            + s0_t01 * (s2_t23 + s0_t07 * s2_t15) + s1_t3 * (-s2_t29 - s2_t28)
-            + s1_t0 * s1_t2 * (s2_t28 + s2_t29);
+        let s1_t2 = 0.5 * s1_t0 - s1_t1;
+        let s1_t3 = s1_t2 * dy1_d;
+        let s1_t4 = s1_t2 * dx1_d;
+        let bi_sec1_wx = s0_t00 * s1_t3 - dy1_d - dx1 * dy1 * s1_t4;
+        let bi_sec1_wy = dx1_d + dx1 * dy1 * s1_t3 - s0_t01 * s1_t4;
+        let bi_sec1_wz = -0.5 * s1_t0 * (dx1 * dy1_d - dy1 * dx1_d);
+        let s2_t00 = 0.5 * s1_t0;
+        let s2_t01 = sphj1(0.5 * s0_t02);
+        let s2_t02 = sphj2(s0_t02);
+        let s2_t03 = dx1_d * dx1_d;
+        let s2_t04 = dy1_d * dy1_d;
+        let s2_t05 = 0.25 * s0_t03 * s2_t01;
+        let s2_t06 = s2_t03 - s2_t04;
+        let s2_t07 = s0_t03 * s2_t01 * 0.25 * s2_t06;
+        let s2_t08 = s2_t05 - s2_t02;
+        let s2_t09 = s2_t07 - s2_t02 * s2_t06;
+        let s2_t10 = dy1_d * s2_t05;
+        let s2_t11 = -bi_sec1_wz;
+        let s2_t12 = s1_t2 * bi_sec1_wz;
+        let s2_t13 = s1_t2 * bi_sec1_wy;
+        let s2_t14 = s1_t2 * bi_sec1_wx;
+        let bi_sec1_dwx = dx1 * s0_t07 * dy1_d * bi_sec1_wy
+            - dy1 * (s1_t2 * s2_t03 - s0_t00 * s2_t09 + dx1 * dy1_d * s2_t12)
+            + dx1_d
+                * (dy1_d * (dx1 * (s1_t2 + s0_t01 * s2_t08) - dx1 * dx1 * dx1 * s2_t08)
+                    + s2_t11 + s0_t01 * s2_t12 + dy1 * s2_t00 * bi_sec1_wy);
+        let bi_sec1_dwy = dy1 * s0_t07 * dx1_d * bi_sec1_wx
+            - dx1 * (dy1 * dx1_d * s2_t12 - s0_t01 * s2_t09 - s1_t2 * s2_t04)
+            + dy1_d
+                * (s2_t11
+                    - dx1_d
+                        * (dy1 * (s1_t2 + s0_t00 * s2_t08) - dy1 * dy1 * dy1 * s2_t08)
+                    + s0_t00 * s2_t12 + dx1 * s2_t00 * bi_sec1_wx);
+        let bi_sec1_dwz = dy1_d * (bi_sec1_wy + dx1 * dy1 * s2_t14 - s0_t00 * s2_t13)
+            - dx1 * dy1 * s2_t07
+            + dx1_d
+                * (bi_sec1_wx + s0_t00 * s2_t10 + dx1 * dy1 * s2_t13
+                    - s0_t01 * (s2_t10 + s2_t14));
         let s3_t00 = sphj2(0.5 * s0_t02);
-        let s3_t01 = s2_t00 * s2_t00;
-        let s3_t02 = 0.0039375 * s3_t01;
-        let s3_t03 = s0_t03 * s3_t00;
-        let s3_t04 = 0.0039375 * s3_t03;
-        let s3_t05 = dx1 * s2_t05;
-        let s3_t06 = dy1 * s2_t05;
-        let s3_t07 = -0.0315 * s2_t12;
-        let s3_t08 = 0.007875 * s2_t12;
-        let s3_t09 = s3_t01 * s3_t08 + s3_t03 * s3_t08;
-        let s3_t10 = dx1 * dx1 * dx1 * s2_t10 + s2_t11 * s2_t17;
-        let s3_t11 = s2_t10 * s2_t18 + dy1 * dy1 * dy1 * s2_t11;
-        let bi_sec1_ux = s3_t06 * s3_t07 + s2_t18 * s3_t09 + s3_t02 * s3_t10
-            + s3_t04 * s3_t10 + s3_t05 * (-0.04725 * s2_t10 - 0.01575 * s2_t11) + 9.81;
-        let bi_sec1_uy = s3_t05 * s3_t07 + s2_t17 * s3_t09 + s3_t02 * s3_t11
-            + s3_t04 * s3_t11 + s3_t06 * (-0.01575 * s2_t10 - 0.04725 * s2_t11);
-        let bi_sec1_uz = 0.126 * dx1 * dy1 * s2_t09 * s2_t12
-            + -0.063 * s1_t1 * (s2_t10 + s2_t11)
-            + 0.063 * s2_t09 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
+        let s3_t01 = s2_t01 * s2_t01;
+        let s3_t02 = dx1_d * dy1_d;
+        let s3_t03 = dx1 * dx1 * dx1 * s2_t03;
+        let s3_t04 = dy1 * dy1 * dy1 * s2_t04;
+        let s3_t05 = s0_t00 * s2_t03;
+        let s3_t06 = s0_t01 * s2_t04;
+        let s3_t07 = -0.0315 * s2_t01;
+        let s3_t08 = dx1 * s3_t02;
+        let s3_t09 = 0.0039375 * s3_t00;
+        let s3_t10 = 0.007875 * s0_t00;
+        let s3_t11 = 0.007875 * s0_t01;
+        let bi_sec1_ux = s3_t01
+            * (dy1 * s3_t02 * s3_t10 + 0.0039375 * (s3_t03 + dx1 * s3_t06))
+            + s0_t03
+                * (s3_t03 * s3_t09 + dy1 * dx1_d * dy1_d * (s3_t07 + s3_t00 * s3_t10)
+                    + dx1
+                        * (s3_t06 * s3_t09
+                            - s2_t01 * (0.04725 * s2_t03 + 0.01575 * s2_t04))) + 9.81;
+        let bi_sec1_uy = s3_t01 * (s3_t08 * s3_t11 + 0.0039375 * (s3_t04 + dy1 * s3_t05))
+            + s0_t03
+                * (s3_t04 * s3_t09 + dx1 * dx1_d * dy1_d * (s3_t07 + s3_t00 * s3_t11)
+                    + dy1
+                        * (s3_t05 * s3_t09
+                            - s2_t01 * (0.01575 * s2_t03 + 0.04725 * s2_t04)));
+        let bi_sec1_uz = 0.126 * dy1 * s2_t02 * s3_t08
+            + 0.063 * (s2_t02 * (s3_t05 + s3_t06) - s1_t1 * (s2_t03 + s2_t04));
         let bi_sec1_ax = bi_sec1_r00 * bi_sec1_ux + bi_sec1_r10 * bi_sec1_uy
             + bi_sec1_r20 * bi_sec1_uz;
         let bi_sec1_ay = bi_sec1_r01 * bi_sec1_ux + bi_sec1_r11 * bi_sec1_uy
@@ -5284,24 +5124,36 @@ pub mod f64 {
         let s5_t05 = s5_t03 * s5_t03;
         let s5_t06 = sphj2(s5_t01);
         let s5_t07 = sphj2(s5_t00);
-        let s5_t08 = s5_t02 * s5_t03;
-        let s5_t09 = s5_t02 * s5_t06;
-        let s5_t10 = dx1 * s5_t08;
-        let s5_t11 = dy1 * s5_t08;
-        let s5_t12 = -6.282217350892949e-5 * s2_t12;
-        let s5_t13 = 7.013812774368971e-7 * s2_t12;
-        let s5_t14 = s5_t05 * s5_t13 + s5_t09 * s5_t13;
-        let s5_t15 = 3.5069063871844854e-7 * s5_t05 + 3.5069063871844854e-7 * s5_t09;
-        let bi_base_m1_ux = s5_t11 * s5_t12 + s2_t18 * s5_t14
-            + dx1 * dx1 * dx1 * s2_t10 * s5_t15 + s2_t11 * s2_t17 * s5_t15
-            + s5_t10 * (-9.423326026339424e-5 * s2_t10 - 3.1411086754464745e-5 * s2_t11)
-            + 9.81;
-        let bi_base_m1_uy = s5_t10 * s5_t12 + s2_t17 * s5_t14 + s2_t10 * s2_t18 * s5_t15
-            + dy1 * dy1 * dy1 * s2_t11 * s5_t15
-            + s5_t11 * (-3.1411086754464745e-5 * s2_t10 - 9.423326026339424e-5 * s2_t11);
-        let bi_base_m1_uz = 5.310354944494335e-5 * dx1 * dy1 * s5_t07 * s2_t12
-            + -0.0005945554337723238 * s5_t04 * (s2_t10 + s2_t11)
-            + 2.6551774722471675e-5 * s5_t07 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
+        let s5_t08 = -6.282217350892949e-5 * s5_t03;
+        let s5_t09 = 3.5069063871844854e-7 * s5_t06;
+        let s5_t10 = s2_t03 * s5_t09;
+        let s5_t11 = s2_t04 * s5_t09;
+        let s5_t12 = 7.013812774368971e-7 * s0_t00;
+        let s5_t13 = 7.013812774368971e-7 * s0_t01;
+        let bi_base_m1_ux = s5_t05
+            * (3.5069063871844854e-7 * (s3_t03 + dx1 * s3_t06) + dy1 * s3_t02 * s5_t12)
+            + s5_t02
+                * (dx1 * dx1 * dx1 * s5_t10
+                    + dy1 * dx1_d * dy1_d * (s5_t08 + s5_t06 * s5_t12)
+                    + dx1
+                        * (s0_t01 * s5_t11
+                            - s5_t03
+                                * (9.423326026339424e-5 * s2_t03
+                                    + 3.1411086754464745e-5 * s2_t04))) + 9.81;
+        let bi_base_m1_uy = s5_t05
+            * (3.5069063871844854e-7 * (s3_t04 + dy1 * s3_t05) + s3_t08 * s5_t13)
+            + s5_t02
+                * (dy1 * dy1 * dy1 * s5_t11
+                    + dx1 * dx1_d * dy1_d * (s5_t08 + s5_t06 * s5_t13)
+                    + dy1
+                        * (s0_t00 * s5_t10
+                            - s5_t03
+                                * (3.1411086754464745e-5 * s2_t03
+                                    + 9.423326026339424e-5 * s2_t04)));
+        let bi_base_m1_uz = s5_t07
+            * (2.6551774722471675e-5 * (s3_t05 + s3_t06)
+                + 5.310354944494335e-5 * dy1 * s3_t08)
+            - s5_t04 * 0.0005945554337723238 * (s2_t03 + s2_t04);
         let s6_t00 = 0.7886751345948129 * s0_t02;
         let s6_t01 = 0.39433756729740643 * s0_t02;
         let s6_t02 = sphj0(s6_t01);
@@ -5310,24 +5162,36 @@ pub mod f64 {
         let s6_t05 = s6_t03 * s6_t03;
         let s6_t06 = sphj2(s6_t01);
         let s6_t07 = sphj2(s6_t00);
-        let s6_t08 = s6_t02 * s6_t03;
-        let s6_t09 = s6_t02 * s6_t06;
-        let s6_t10 = dx1 * s6_t08;
-        let s6_t11 = dy1 * s6_t08;
-        let s6_t12 = -0.012187177826491069 * s2_t12;
-        let s6_t13 = 0.0018951319520558961 * s2_t12;
-        let s6_t14 = s6_t05 * s6_t13 + s6_t09 * s6_t13;
-        let s6_t15 = 0.0009475659760279481 * s6_t05 + 0.0009475659760279481 * s6_t09;
-        let bi_base_m2_ux = s6_t11 * s6_t12 + s2_t18 * s6_t14
-            + dx1 * dx1 * dx1 * s2_t10 * s6_t15 + s2_t11 * s2_t17 * s6_t15
-            + s6_t10 * (-0.018280766739736602 * s2_t10 - 0.006093588913245534 * s2_t11)
-            + 9.81;
-        let bi_base_m2_uy = s6_t10 * s6_t12 + s2_t17 * s6_t14 + s2_t10 * s2_t18 * s6_t15
-            + dy1 * dy1 * dy1 * s2_t11 * s6_t15
-            + s6_t11 * (-0.006093588913245534 * s2_t10 - 0.018280766739736602 * s2_t11);
-        let bi_base_m2_uz = 0.03844689645055506 * dx1 * dy1 * s6_t07 * s2_t12
-            + -0.030905444566227677 * s6_t04 * (s2_t10 + s2_t11)
-            + 0.01922344822527753 * s6_t07 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
+        let s6_t08 = -0.012187177826491069 * s6_t03;
+        let s6_t09 = 0.0009475659760279481 * s6_t06;
+        let s6_t10 = s2_t03 * s6_t09;
+        let s6_t11 = s2_t04 * s6_t09;
+        let s6_t12 = 0.0018951319520558961 * s0_t00;
+        let s6_t13 = 0.0018951319520558961 * s0_t01;
+        let bi_base_m2_ux = s6_t05
+            * (0.0009475659760279481 * (s3_t03 + dx1 * s3_t06) + dy1 * s3_t02 * s6_t12)
+            + s6_t02
+                * (dx1 * dx1 * dx1 * s6_t10
+                    + dy1 * dx1_d * dy1_d * (s6_t08 + s6_t06 * s6_t12)
+                    + dx1
+                        * (s0_t01 * s6_t11
+                            - s6_t03
+                                * (0.018280766739736602 * s2_t03
+                                    + 0.006093588913245534 * s2_t04))) + 9.81;
+        let bi_base_m2_uy = s6_t05
+            * (0.0009475659760279481 * (s3_t04 + dy1 * s3_t05) + s3_t08 * s6_t13)
+            + s6_t02
+                * (dy1 * dy1 * dy1 * s6_t11
+                    + dx1 * dx1_d * dy1_d * (s6_t08 + s6_t06 * s6_t13)
+                    + dy1
+                        * (s0_t00 * s6_t10
+                            - s6_t03
+                                * (0.006093588913245534 * s2_t03
+                                    + 0.018280766739736602 * s2_t04)));
+        let bi_base_m2_uz = s6_t07
+            * (0.01922344822527753 * (s3_t05 + s3_t06)
+                + 0.03844689645055506 * dy1 * s3_t08)
+            - s6_t04 * 0.030905444566227677 * (s2_t03 + s2_t04);
         let s7_t00 = dx2 * dx2;
         let s7_t01 = dy2 * dy2;
         let s7_t02 = libm::sqrt(s7_t00 + s7_t01);
@@ -5339,67 +5203,78 @@ pub mod f64 {
         let s7_t08 = 0.01183419246269048 * s7_t07;
         let s7_t09 = sphj1(s7_t04);
         let s7_t10 = sphj1(s7_t03);
-        let s7_t11 = dx2 * s7_t06;
-        let s7_t12 = dy2 * s7_t06;
-        let s7_t13 = -0.01183419246269048 * s7_t07;
-        let s7_t14 = s7_t09 * s7_t09;
-        let s7_t15 = sphj2(s7_t04);
-        let s7_t16 = sphj2(s7_t03);
-        let s7_t17 = s7_t06 * dx2_d;
-        let s7_t18 = dx2_d * dx2_d;
-        let s7_t19 = s7_t06 * dy2_d;
-        let s7_t20 = dy2_d * dy2_d;
-        let s7_t21 = bi_sec1_wy * bi_sec1_wy;
-        let s7_t22 = bi_sec1_wz * bi_sec1_wz;
-        let s7_t23 = bi_sec1_wx * bi_sec1_wx;
-        let s7_t24 = s7_t05 * s7_t09;
-        let s7_t25 = -2.7920966003968674e-5 * s7_t24;
-        let s7_t26 = 3.117250121941767e-7 * s7_t14;
-        let s7_t27 = s7_t05 * s7_t15;
-        let s7_t28 = 3.117250121941767e-7 * s7_t27;
-        let s7_t29 = -8.376289801190602e-5 * s7_t24;
-        let s7_t30 = dy2 * s7_t18;
-        let s7_t31 = dy2 * dy2_d;
-        let s7_t32 = -5.584193200793735e-5 * s7_t24;
-        let s7_t33 = s7_t00 * dx2_d;
-        let s7_t34 = dx2 * dx2_d;
-        let s7_t35 = s7_t01 * dy2_d;
-        let s7_t36 = dx2 * s7_t20;
-        let s7_t37 = -0.001250429564678573 * s7_t12;
-        let s7_t38 = -0.001250429564678573 * s7_t11;
-        let s7_t39 = 5.584193200793735e-5 * s7_t24;
-        let s7_t40 = dx2 * dx2 * dx2 * s7_t18 + s7_t01 * s7_t36;
-        let s7_t41 = 6.234500243883534e-7 * s7_t14 + 6.234500243883534e-7 * s7_t27;
-        let s7_t42 = s7_t35 + dy2 * s7_t34;
-        let s7_t43 = s7_t00 * s7_t30 + dy2 * dy2 * dy2 * s7_t20;
-        let s7_t44 = s7_t33 + dx2 * s7_t31;
-        let s7_t45 = 0.001250429564678573 * bi_sec1_wx;
-        let s7_t46 = bi_sec1_wy * s7_t45;
-        let s7_t47 = bi_sec1_wy * bi_sec1_wz;
-        let s7_t48 = bi_sec1_wy * -0.001056987437817465 * s7_t10;
-        let s7_t49 = bi_sec1_wx * 0.001056987437817465 * s7_t10;
-        let bi_sec1_m1_ux = bi_sec1_ax + dx2 * s7_t18 * s7_t29 + s7_t25 * s7_t36
-            + s7_t26 * s7_t40 + s7_t28 * s7_t40 + s7_t31 * s7_t33 * s7_t41
-            + bi_sec1_dwz * s7_t37 + s7_t12 * s7_t46 + s7_t34 * s7_t48
-            - 0.002500859129357146 * s7_t19 * bi_sec1_wz
-            + s7_t08 * (bi_sec1_dwy + bi_sec1_wx * bi_sec1_wz)
-            + s7_t31 * (dx2_d * s7_t32 + s7_t48) + s7_t38 * (s7_t21 + s7_t22)
-            + s7_t42 * bi_sec1_wz * s7_t39;
-        let bi_sec1_m1_uy = bi_sec1_ay + s7_t25 * s7_t30 + dy2 * s7_t20 * s7_t29
-            + s7_t26 * s7_t43 + s7_t28 * s7_t43 + s7_t34 * s7_t35 * s7_t41
-            + s7_t13 * bi_sec1_dwx + s7_t08 * s7_t47
-            + 0.002500859129357146 * s7_t17 * bi_sec1_wz + s7_t31 * s7_t49
-            + s7_t11 * (s7_t46 + 0.001250429564678573 * bi_sec1_dwz)
-            + s7_t34 * (dy2_d * s7_t32 + s7_t49) + s7_t37 * (s7_t22 + s7_t23)
-            + s7_t44 * bi_sec1_wz * s7_t32;
-        let bi_sec1_m1_uz = bi_sec1_az + 4.720315506217189e-5 * s7_t16 * s7_t31 * s7_t34
-            + -0.0005284937189087325 * s7_t10 * (s7_t18 + s7_t20)
-            + 2.3601577531085946e-5 * s7_t16 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
-            + bi_sec1_dwy * s7_t38 + s7_t11 * bi_sec1_wz * s7_t45
-            + s7_t13 * (s7_t21 + s7_t23)
-            + 0.002500859129357146 * (s7_t19 * bi_sec1_wx - s7_t17 * bi_sec1_wy)
-            + 0.001250429564678573 * s7_t12 * (bi_sec1_dwx + s7_t47)
-            + s7_t42 * bi_sec1_wx * s7_t32 + s7_t44 * bi_sec1_wy * s7_t39;
+        let s7_t11 = -0.01183419246269048 * s7_t07;
+        let s7_t12 = s7_t09 * s7_t09;
+        let s7_t13 = sphj2(s7_t04);
+        let s7_t14 = sphj2(s7_t03);
+        let s7_t15 = dx2_d * dx2_d;
+        let s7_t16 = dy2_d * dy2_d;
+        let s7_t17 = bi_sec1_wy * bi_sec1_wy;
+        let s7_t18 = bi_sec1_wz * bi_sec1_wz;
+        let s7_t19 = bi_sec1_wx * bi_sec1_wx;
+        let s7_t20 = s7_t05 * s7_t09;
+        let s7_t21 = -5.584193200793735e-5 * s7_t20;
+        let s7_t22 = -0.001056987437817465 * s7_t10;
+        let s7_t23 = 5.584193200793735e-5 * s7_t20;
+        let s7_t24 = s7_t00 * s7_t15;
+        let s7_t25 = s7_t01 * s7_t16;
+        let s7_t26 = s7_t12 + s7_t05 * s7_t13;
+        let s7_t27 = 6.234500243883534e-7 * s7_t26;
+        let s7_t28 = -0.002500859129357146 * s7_t06;
+        let s7_t29 = dy2 * dx2_d;
+        let s7_t30 = dx2 * dy2_d;
+        let s7_t31 = 3.117250121941767e-7 * s7_t25;
+        let s7_t32 = -3.117250121941767e-7 * s7_t24;
+        let s7_t33 = bi_sec1_wx * bi_sec1_wy;
+        let s7_t34 = dy2_d * bi_sec1_wx;
+        let s7_t35 = dx2_d * bi_sec1_wy;
+        let s7_t36 = 5.584193200793735e-5 * bi_sec1_wz;
+        let bi_sec1_m1_ux = bi_sec1_ax
+            + dx2 * dx2 * dx2 * 3.117250121941767e-7 * s7_t15 * s7_t26
+            + s7_t08 * bi_sec1_dwy
+            + dy2
+                * (s7_t06 * 0.001250429564678573 * (s7_t33 - bi_sec1_dwz)
+                    + dy2_d * (dx2_d * (s7_t21 + s7_t00 * s7_t27) + bi_sec1_wy * s7_t22))
+            + bi_sec1_wz * (dy2_d * (s7_t28 + s7_t01 * s7_t23) + s7_t08 * bi_sec1_wx)
+            + dx2
+                * (s7_t12 * s7_t31 + s7_t22 * s7_t35
+                    - s7_t06 * 0.001250429564678573 * (s7_t17 + s7_t18)
+                    + s7_t05
+                        * (s7_t13 * s7_t31
+                            + s7_t09
+                                * (s7_t29 * s7_t36 - 8.376289801190602e-5 * s7_t15
+                                    - 2.7920966003968674e-5 * s7_t16)));
+        let bi_sec1_m1_uy = bi_sec1_ay
+            + dy2 * dy2 * dy2 * 3.117250121941767e-7 * s7_t16 * s7_t26
+            + s7_t11 * bi_sec1_dwx
+            + dx2
+                * (s7_t06 * 0.001250429564678573 * (bi_sec1_dwz + s7_t33)
+                    + dx2_d
+                        * (dy2_d * (s7_t21 + s7_t01 * s7_t27)
+                            + 0.001056987437817465 * s7_t10 * bi_sec1_wx))
+            - dy2
+                * (s7_t12 * s7_t32 + s7_t06 * 0.001250429564678573 * (s7_t18 + s7_t19)
+                    + s7_t22 * s7_t34
+                    + s7_t05
+                        * (s7_t13 * s7_t32
+                            + s7_t09
+                                * (2.7920966003968674e-5 * s7_t15
+                                    + 8.376289801190602e-5 * s7_t16 + s7_t30 * s7_t36)))
+            - bi_sec1_wz * (dx2_d * (s7_t28 + s7_t00 * s7_t23) + s7_t11 * bi_sec1_wy);
+        let bi_sec1_m1_uz = bi_sec1_az
+            + s7_t14
+                * (2.3601577531085946e-5 * (s7_t24 + s7_t25)
+                    + 4.720315506217189e-5 * s7_t29 * s7_t30)
+            - s7_t10 * 0.0005284937189087325 * (s7_t15 + s7_t16)
+            - 0.01183419246269048 * s7_t07 * (s7_t17 + s7_t19)
+            + s7_t06
+                * (0.001250429564678573
+                    * (dx2 * (bi_sec1_wx * bi_sec1_wz - bi_sec1_dwy)
+                        + dy2 * (bi_sec1_dwx + bi_sec1_wy * bi_sec1_wz))
+                    - 0.002500859129357146 * (s7_t35 - s7_t34))
+            - s7_t05 * s7_t09 * 5.584193200793735e-5
+                * (dx2 * dy2 * (dx2_d * bi_sec1_wx - dy2_d * bi_sec1_wy)
+                    + s7_t01 * s7_t34 - s7_t00 * s7_t35);
         let s8_t00 = 0.788675134594813 * s7_t02;
         let s8_t01 = 0.3943375672974065 * s7_t02;
         let s8_t02 = sphj0(s8_t01);
@@ -5408,50 +5283,67 @@ pub mod f64 {
         let s8_t05 = 0.044165807537309525 * s8_t04;
         let s8_t06 = sphj1(s8_t01);
         let s8_t07 = sphj1(s8_t00);
-        let s8_t08 = dx2 * s8_t03;
-        let s8_t09 = dy2 * s8_t03;
-        let s8_t10 = -0.044165807537309525 * s8_t04;
-        let s8_t11 = s8_t06 * s8_t06;
-        let s8_t12 = sphj2(s8_t01);
-        let s8_t13 = sphj2(s8_t00);
-        let s8_t14 = s8_t03 * dx2_d;
-        let s8_t15 = s8_t03 * dy2_d;
-        let s8_t16 = s8_t02 * s8_t06;
-        let s8_t17 = -0.005416523478440478 * s8_t16;
-        let s8_t18 = s8_t02 * s8_t12;
-        let s8_t19 = -0.016249570435321433 * s8_t16;
-        let s8_t20 = -0.010833046956880955 * s8_t16;
-        let s8_t21 = -0.017416237101988096 * s8_t09;
-        let s8_t22 = -0.017416237101988096 * s8_t08;
-        let s8_t23 = 0.010833046956880955 * s8_t16;
-        let s8_t24 = 0.0008422808675803988 * s8_t11 + 0.0008422808675803988 * s8_t18;
-        let s8_t25 = 0.0016845617351607977 * s8_t11 + 0.0016845617351607977 * s8_t18;
-        let s8_t26 = 0.017416237101988096 * bi_sec1_wx;
-        let s8_t27 = bi_sec1_wy * s8_t26;
-        let s8_t28 = bi_sec1_wy * -0.05494301256218255 * s8_t07;
-        let s8_t29 = bi_sec1_wx * 0.05494301256218255 * s8_t07;
-        let bi_sec1_m2_ux = bi_sec1_ax + dx2 * s7_t18 * s8_t19 + s8_t17 * s7_t36
-            + dx2 * dx2 * dx2 * s7_t18 * s8_t24 + s7_t31 * s7_t33 * s8_t25
-            + s7_t01 * s7_t36 * s8_t24 + bi_sec1_dwz * s8_t21 + s8_t09 * s8_t27
-            + s7_t34 * s8_t28 - 0.03483247420397619 * s8_t15 * bi_sec1_wz
-            + s8_t05 * (bi_sec1_dwy + bi_sec1_wx * bi_sec1_wz)
-            + s7_t31 * (dx2_d * s8_t20 + s8_t28) + s8_t22 * (s7_t21 + s7_t22)
-            + s7_t42 * bi_sec1_wz * s8_t23;
-        let bi_sec1_m2_uy = bi_sec1_ay + s8_t17 * s7_t30 + dy2 * s7_t20 * s8_t19
-            + s7_t00 * s7_t30 * s8_t24 + s7_t34 * s7_t35 * s8_t25
-            + dy2 * dy2 * dy2 * s7_t20 * s8_t24 + s8_t10 * bi_sec1_dwx + s8_t05 * s7_t47
-            + 0.03483247420397619 * s8_t14 * bi_sec1_wz + s7_t31 * s8_t29
-            + s8_t08 * (s8_t27 + 0.017416237101988096 * bi_sec1_dwz)
-            + s7_t34 * (dy2_d * s8_t20 + s8_t29) + s8_t21 * (s7_t22 + s7_t23)
-            + s7_t44 * bi_sec1_wz * s8_t20;
-        let bi_sec1_m2_uz = bi_sec1_az + 0.03417501906716006 * s8_t13 * s7_t31 * s7_t34
-            + -0.027471506281091275 * s8_t07 * (s7_t18 + s7_t20)
-            + 0.01708750953358003 * s8_t13 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
-            + bi_sec1_dwy * s8_t22 + s8_t08 * bi_sec1_wz * s8_t26
-            + s8_t10 * (s7_t21 + s7_t23)
-            + 0.03483247420397619 * (s8_t15 * bi_sec1_wx - s8_t14 * bi_sec1_wy)
-            + 0.017416237101988096 * s8_t09 * (bi_sec1_dwx + s7_t47)
-            + s7_t42 * bi_sec1_wx * s8_t20 + s7_t44 * bi_sec1_wy * s8_t23;
+        let s8_t08 = -0.044165807537309525 * s8_t04;
+        let s8_t09 = s8_t06 * s8_t06;
+        let s8_t10 = sphj2(s8_t01);
+        let s8_t11 = sphj2(s8_t00);
+        let s8_t12 = s8_t02 * s8_t06;
+        let s8_t13 = -0.010833046956880955 * s8_t12;
+        let s8_t14 = -0.05494301256218255 * s8_t07;
+        let s8_t15 = 0.010833046956880955 * s8_t12;
+        let s8_t16 = s8_t09 + s8_t02 * s8_t10;
+        let s8_t17 = 0.0016845617351607977 * s8_t16;
+        let s8_t18 = -0.03483247420397619 * s8_t03;
+        let s8_t19 = s7_t16 * 0.0008422808675803988 * s7_t01;
+        let s8_t20 = -0.0008422808675803988 * s7_t24;
+        let s8_t21 = bi_sec1_wy * s8_t14;
+        let s8_t22 = 0.010833046956880955 * bi_sec1_wz;
+        let bi_sec1_m2_ux = bi_sec1_ax
+            + dx2 * dx2 * dx2 * 0.0008422808675803988 * s7_t15 * s8_t16
+            + s8_t05 * bi_sec1_dwy
+            + dy2
+                * (s8_t03 * 0.017416237101988096 * (s7_t33 - bi_sec1_dwz)
+                    + dy2_d * (dx2_d * (s8_t13 + s7_t00 * s8_t17) + s8_t21))
+            + bi_sec1_wz * (dy2_d * (s8_t18 + s7_t01 * s8_t15) + s8_t05 * bi_sec1_wx)
+            + dx2
+                * (s8_t09 * s8_t19 + dx2_d * s8_t21
+                    - s8_t03 * 0.017416237101988096 * (s7_t17 + s7_t18)
+                    + s8_t02
+                        * (s8_t10 * s8_t19
+                            + s8_t06
+                                * (s7_t29 * s8_t22 - 0.016249570435321433 * s7_t15
+                                    - 0.005416523478440478 * s7_t16)));
+        let bi_sec1_m2_uy = bi_sec1_ay
+            + dy2 * dy2 * dy2 * 0.0008422808675803988 * s7_t16 * s8_t16
+            + s8_t08 * bi_sec1_dwx
+            + dx2
+                * (s8_t03 * 0.017416237101988096 * (bi_sec1_dwz + s7_t33)
+                    + dx2_d
+                        * (dy2_d * (s8_t13 + s7_t01 * s8_t17)
+                            + 0.05494301256218255 * s8_t07 * bi_sec1_wx))
+            - dy2
+                * (s8_t09 * s8_t20 + s8_t03 * 0.017416237101988096 * (s7_t18 + s7_t19)
+                    + dy2_d * bi_sec1_wx * s8_t14
+                    + s8_t02
+                        * (s8_t10 * s8_t20
+                            + s8_t06
+                                * (0.005416523478440478 * s7_t15
+                                    + 0.016249570435321433 * s7_t16 + s7_t30 * s8_t22)))
+            - bi_sec1_wz * (dx2_d * (s8_t18 + s7_t00 * s8_t15) + s8_t08 * bi_sec1_wy);
+        let bi_sec1_m2_uz = bi_sec1_az
+            + s8_t11
+                * (0.01708750953358003 * (s7_t24 + s7_t25)
+                    + 0.03417501906716006 * s7_t29 * s7_t30)
+            - s8_t07 * 0.027471506281091275 * (s7_t15 + s7_t16)
+            - 0.044165807537309525 * s8_t04 * (s7_t17 + s7_t19)
+            + s8_t03
+                * (0.017416237101988096
+                    * (dx2 * (bi_sec1_wx * bi_sec1_wz - bi_sec1_dwy)
+                        + dy2 * (bi_sec1_dwx + bi_sec1_wy * bi_sec1_wz))
+                    - 0.03483247420397619 * (s7_t35 - s7_t34))
+            - s8_t02 * s8_t06 * 0.010833046956880955
+                * (dx2 * dy2 * (dx2_d * bi_sec1_wx - dy2_d * bi_sec1_wy)
+                    + s7_t01 * s7_t34 - s7_t00 * s7_t35);
         let bi_sec1_m2_fbx = 0.007820000000000002 * bi_sec1_m2_ux;
         let bi_sec1_m2_fby = 0.007820000000000002 * bi_sec1_m2_uy;
         let bi_sec1_m2_fbz = 0.007820000000000002 * bi_sec1_m2_uz;
@@ -5464,322 +5356,330 @@ pub mod f64 {
         let bi_base_m1_fbx = 0.022335000000000004 * bi_base_m1_ux;
         let bi_base_m1_fby = 0.022335000000000004 * bi_base_m1_uy;
         let bi_base_m1_fbz = 0.022335000000000004 * bi_base_m1_uz;
+        let s13_t0 = 0.001250429564678573 * s7_t06;
+        let s13_t1 = 0.017416237101988096 * s8_t03;
+        let s13_t2 = s13_t1 * bi_sec1_m2_fbz + s13_t0 * bi_sec1_m1_fbz;
         let bi_sec1_fx = bi_sec1_m2_fbx + bi_sec1_m1_fbx;
         let bi_sec1_fy = bi_sec1_m2_fby + bi_sec1_m1_fby;
         let bi_sec1_fz = bi_sec1_m2_fbz + bi_sec1_m1_fbz;
-        let bi_sec1_nx = 0.017416237101988096 * s8_t09 * bi_sec1_m2_fbz
-            - 0.044165807537309525 * s8_t04 * bi_sec1_m2_fby
-            - 0.01183419246269048 * s7_t07 * bi_sec1_m1_fby
-            + 0.001250429564678573 * s7_t12 * bi_sec1_m1_fbz;
+        let bi_sec1_nx = dy2 * s13_t2 - 0.044165807537309525 * s8_t04 * bi_sec1_m2_fby
+            - 0.01183419246269048 * s7_t07 * bi_sec1_m1_fby;
         let bi_sec1_ny = 0.044165807537309525 * s8_t04 * bi_sec1_m2_fbx
-            + 0.01183419246269048 * s7_t07 * bi_sec1_m1_fbx
-            - 0.017416237101988096 * s8_t08 * bi_sec1_m2_fbz
-            - 0.001250429564678573 * s7_t11 * bi_sec1_m1_fbz;
-        let bi_sec1_nz = 0.001250429564678573
-            * (s7_t11 * bi_sec1_m1_fby - s7_t12 * bi_sec1_m1_fbx)
-            + 0.017416237101988096 * (s8_t08 * bi_sec1_m2_fby - s8_t09 * bi_sec1_m2_fbx);
+            + 0.01183419246269048 * s7_t07 * bi_sec1_m1_fbx - dx2 * s13_t2;
+        let bi_sec1_nz = dx2 * (s13_t1 * bi_sec1_m2_fby + s13_t0 * bi_sec1_m1_fby)
+            - dy2 * (s13_t1 * bi_sec1_m2_fbx + s13_t0 * bi_sec1_m1_fbx);
         // D and tau - C qd - G - F for the solve
-        let s14_t000 = s0_t03 * s0_t03;
-        let s14_t001 = s0_t00 * s14_t000;
-        let s14_t002 = s0_t01 * s14_t000;
-        let s14_t003 = 0.0315 * s14_t000;
-        let s14_t004 = dx2 * dy2;
-        let s14_t005 = dx1 * dx1 * dx1;
-        let s14_t006 = s0_t03 * s0_t03 * s0_t03 * s0_t03;
-        let s14_t007 = dy1 * dy1 * dy1;
-        let s14_t008 = dy1 * dy1 * dy1 * dy1;
-        let s14_t009 = dx1 * dx1 * dx1 * dx1;
-        let s14_t010 = s14_t000 * s1_t2;
-        let s14_t011 = dy1 * s14_t005;
-        let s14_t012 = dx1 * s14_t007;
-        let s14_t013 = s0_t00 * s0_t01;
-        let s14_t014 = s5_t02 * s5_t02;
-        let s14_t015 = s6_t02 * s6_t02;
-        let s14_t016 = 0.001250429564678573 * s7_t06;
-        let s14_t017 = s0_t00 * s14_t006;
-        let s14_t018 = s0_t01 * s14_t006;
-        let s14_t019 = s7_t05 * s7_t05 * s7_t05 * s7_t05;
-        let s14_t020 = 0.017416237101988096 * s8_t03;
-        let s14_t021 = s8_t02 * s8_t02 * s8_t02 * s8_t02;
-        let s14_t022 = s2_t00 * s0_t03 * s0_t03 * s0_t03;
-        let s14_t023 = -0.017416237101988096 * s8_t03;
-        let s14_t024 = -0.001250429564678573 * s7_t06;
-        let s14_t025 = s1_t1 * s14_t005;
-        let s14_t026 = s0_t00 * s2_t05;
-        let s14_t027 = s1_t2 * s2_t05;
-        let s14_t028 = s0_t01 * s2_t05;
-        let s14_t029 = s7_t00 * s7_t24;
-        let s14_t030 = s7_t01 * s7_t24;
-        let s14_t031 = -0.00591709623134524 * s7_t07;
-        let s14_t032 = dy2 * s14_t000;
-        let s14_t033 = dy1 * s14_t032;
-        let s14_t034 = -0.0006252147823392865 * s7_t06;
-        let s14_t035 = dx2 * s14_t000;
-        let s14_t036 = dy1 * s14_t035;
-        let s14_t037 = 0.0006252147823392865 * s7_t06;
-        let s14_t038 = s1_t3 * s7_t07;
-        let s14_t039 = s14_t010 * s7_t07;
-        let s14_t040 = s1_t2 * s14_t032;
-        let s14_t041 = dy2 * s1_t3;
-        let s14_t042 = s0_t01 * s14_t035;
-        let s14_t043 = s0_t04 * s2_t04;
-        let s14_t044 = s1_t2 * s14_t006;
-        let s14_t045 = s0_t04 * s1_t3;
-        let s14_t046 = s0_t04 * s2_t05;
-        let s14_t047 = -0.01575 * s14_t046;
-        let s14_t048 = dx1 * s14_t032;
-        let s14_t049 = dx1 * s14_t035;
-        let s14_t050 = s0_t00 * s14_t032;
-        let s14_t051 = dx2 * s1_t3;
-        let s14_t052 = s1_t2 * s14_t035;
-        let s14_t053 = s0_t04 * s2_t02;
-        let s14_t054 = s1_t1 * s14_t007;
-        let s14_t055 = -1.3018385777878812e-7 * s7_t10;
-        let s14_t056 = dx2 * s14_t046;
-        let s14_t057 = 6.509192888939406e-8 * s7_t10;
-        let s14_t058 = s0_t04 * s14_t055;
-        let s14_t059 = s7_t06 * s7_t10;
-        let s14_t060 = 5.16780141620658e-9 * s14_t059;
-        let s14_t061 = s14_t059 * -5.16780141620658e-9 * s1_t3;
-        let s14_t062 = s14_t004 * s7_t24;
-        let s14_t063 = -1.375554311151521e-8 * s14_t062;
-        let s14_t064 = 3.4388857778788026e-9 * s14_t062;
-        let s14_t065 = s7_t07 * s14_t062;
-        let s14_t066 = s7_t09 * s7_t05 * s7_t05 * s7_t05;
-        let s14_t067 = dy2 * s14_t046;
-        let s14_t068 = s14_t004 * s14_t060;
-        let s14_t069 = s14_t012 * s14_t022;
-        let s14_t070 = s14_t011 * s14_t022;
-        let s14_t071 = -1.5400915733363648e-7 * s7_t06;
-        let s14_t072 = -2.58390070810329e-9 * s14_t065;
-        let s14_t073 = 6.096318279091138e-12 * s7_t06 * s7_t14;
-        let s14_t074 = s7_t00 * s8_t16;
-        let s14_t075 = s7_t01 * s8_t16;
-        let s14_t076 = -0.022082903768654762 * s8_t04;
-        let s14_t077 = -0.008708118550994048 * s8_t03;
-        let s14_t078 = 0.008708118550994048 * s8_t03;
-        let s14_t079 = s1_t3 * s8_t04;
-        let s14_t080 = s14_t010 * s8_t04;
-        let s14_t081 = s8_t03 * s8_t07;
-        let s14_t082 = 3.741481087472685e-6 * s14_t081;
-        let s14_t083 = s14_t081 * -3.741481087472685e-6 * s1_t3;
-        let s14_t084 = -6.767056142221216e-6 * s8_t07;
-        let s14_t085 = 3.383528071110608e-6 * s8_t07;
-        let s14_t086 = s0_t04 * s14_t084;
-        let s14_t087 = s14_t004 * s8_t16;
-        let s14_t088 = s8_t04 * s14_t087;
-        let s14_t089 = s8_t06 * s8_t02 * s8_t02 * s8_t02;
-        let s14_t090 = -2.6685044568884863e-6 * s14_t087;
-        let s14_t091 = 6.671261142221216e-7 * s14_t087;
-        let s14_t092 = s14_t004 * s14_t082;
-        let s14_t093 = -1.8707405437363424e-6 * s14_t088;
-        let s14_t094 = 2.294288419533261e-7 * s8_t03 * s8_t11;
-        let s14_t095 = 2.1841698774411823e-9 * s7_t10 * s7_t10
-            - 5.460424693602955e-10 * s14_t066 - 1.4754065501232333e-6 * s14_t089
-            + 5.901626200492934e-6 * s8_t07 * s8_t07;
-        let s14_t096 = dy2 * dx2 * dx2 * dx2 + dx2 * dy2 * dy2 * dy2;
-        let s14_t097 = dx2 + dx2 * s2_t02;
-        let s14_t098 = dy2 + dy2 * s2_t04;
-        let s14_t099 = 2.2036970048440567e-11 * s14_t014 * s5_t05
-            + 8.293393302174516e-7 * s14_t015 * s6_t05;
-        let s14_t100 = (4.419869722764113e-8 * s5_t02 * s5_t02 * s5_t02 * s5_t02
+        let s14_t000 = 0.0315 * s1_t0;
+        let s14_t001 = dx1 * dy1;
+        let s14_t002 = dx2 * dy2;
+        let s14_t003 = dx1 * dx2;
+        let s14_t004 = dy1 * dy2;
+        let s14_t005 = -0.0315 * s1_t0;
+        let s14_t006 = dx1 * dx1 * dx1;
+        let s14_t007 = s0_t03 * s0_t03 * s0_t03 * s0_t03;
+        let s14_t008 = dy1 * dy1 * dy1;
+        let s14_t009 = dy1 * dy1 * dy1 * dy1;
+        let s14_t010 = dx1 * dx1 * dx1 * dx1;
+        let s14_t011 = s0_t03 * s2_t01;
+        let s14_t012 = -0.01575 * s14_t011;
+        let s14_t013 = -0.063 * s1_t1;
+        let s14_t014 = s1_t1 * s14_t001;
+        let s14_t015 = dy1 * s14_t006;
+        let s14_t016 = dx1 * s14_t008;
+        let s14_t017 = s0_t00 * s0_t01;
+        let s14_t018 = s0_t04 * s1_t1;
+        let s14_t019 = s7_t00 * s7_t01;
+        let s14_t020 = s5_t02 * s5_t02;
+        let s14_t021 = s6_t02 * s6_t02;
+        let s14_t022 = s0_t03 * s0_t03 * s0_t03;
+        let s14_t023 = s7_t05 * s7_t05 * s7_t05 * s7_t05;
+        let s14_t024 = s8_t02 * s8_t02 * s8_t02 * s8_t02;
+        let s14_t025 = -3.1411086754464745e-5 * s5_t02 * s5_t03;
+        let s14_t026 = -0.006093588913245534 * s6_t02 * s6_t03;
+        let s14_t027 = -2.7920966003968674e-5 * s7_t20;
+        let s14_t028 = -0.005416523478440478 * s8_t12;
+        let s14_t029 = -0.01575 * s14_t007;
+        let s14_t030 = s2_t01 * s14_t022;
+        let s14_t031 = 0.007875 * s14_t030;
+        let s14_t032 = s0_t04 * s14_t000;
+        let s14_t033 = s0_t04 * s14_t012;
+        let s14_t034 = dx1 * s0_t01;
+        let s14_t035 = s14_t000 * s1_t1;
+        let s14_t036 = dy1 * s0_t00;
+        let s14_t037 = -0.01575 * s0_t03;
+        let s14_t038 = -0.017416237101988096 * s8_t03;
+        let s14_t039 = -0.001250429564678573 * s7_t06;
+        let s14_t040 = 0.007875 * s14_t022;
+        let s14_t041 = s14_t007 + s14_t011;
+        let s14_t042 = 0.005416523478440478 * s8_t12;
+        let s14_t043 = 2.7920966003968674e-5 * s7_t20;
+        let s14_t044 = 2.2036970048440567e-11 * s14_t020 * s5_t05;
+        let s14_t045 = 8.293393302174516e-7 * s14_t021 * s6_t05;
+        let s14_t046 = s14_t014 * s7_t07;
+        let s14_t047 = s7_t06 * s7_t10;
+        let s14_t048 = 5.16780141620658e-9 * s14_t047;
+        let s14_t049 = 2.58390070810329e-9 * s14_t047;
+        let s14_t050 = s7_t09 * s7_t05 * s7_t05 * s7_t05;
+        let s14_t051 = 7.700457866681824e-8 * s7_t06;
+        let s14_t052 = s14_t016 * s14_t030;
+        let s14_t053 = s14_t015 * s14_t030;
+        let s14_t054 = 6.096318279091138e-12 * s7_t06 * s7_t12;
+        let s14_t055 = s14_t014 * s8_t04;
+        let s14_t056 = s8_t03 * s8_t07;
+        let s14_t057 = 3.741481087472685e-6 * s14_t056;
+        let s14_t058 = 1.8707405437363424e-6 * s14_t056;
+        let s14_t059 = s8_t06 * s8_t02 * s8_t02 * s8_t02;
+        let s14_t060 = 1.072535421333182e-6 * s8_t03;
+        let s14_t061 = 2.294288419533261e-7 * s8_t03 * s8_t09;
+        let s14_t062 = s14_t000 + s14_t017 * s14_t031;
+        let s14_t063 = s7_t08 + s14_t062;
+        let s14_t064 = s8_t05 + s14_t062;
+        let s14_t065 = (4.419869722764113e-8 * s5_t02 * s5_t02 * s5_t02 * s5_t02
             + 8.574319427772357e-6 * s6_t02 * s6_t02 * s6_t02 * s6_t02)
-            + s14_t013 * s14_t099;
-        let s14_t101 = 7.895336819102762e-9 * s5_t04 * s5_t04
-            - 1.9738342047756906e-9 * s5_t03 * s5_t02 * s5_t02 * s5_t02
-            - 5.333299290795223e-6 * s6_t03 * s6_t02 * s6_t02 * s6_t02
-            + 2.13331971631809e-5 * s6_t04 * s6_t04;
-        let s14_t102 = s14_t027 + s14_t044;
-        let s14_t103 = s2_t02 * s14_t055 + s14_t058 + s2_t02 * s14_t084 + s14_t086;
-        let s14_t104 = s14_t060 + s14_t082;
-        let s14_t105 = s14_t056 * s14_t057 + s14_t056 * s14_t085;
-        let s14_t106 = s14_t035 * s14_t055 + s14_t035 * s14_t084;
-        let s14_t107 = -2.58390070810329e-9 * s14_t059
-            - 1.8707405437363424e-6 * s14_t081;
-        let s14_t108 = 2.6036771555757624e-7 * s7_t10 + 1.3534112284442431e-5 * s8_t07;
-        let s14_t109 = -1.3651061734007387e-10 * s14_t066
-            - 3.688516375308083e-7 * s14_t089;
-        let s14_t110 = s14_t069 + s14_t070;
-        let s14_t111 = s14_t068 + s14_t072 + s14_t092 + s14_t093;
-        let s14_t112 = 1.291950354051645e-9 * s14_t065 + 9.353702718681712e-7 * s14_t088;
-        let s14_t113 = s14_t057 * s14_t067 + s14_t067 * s14_t085;
-        let s14_t114 = s14_t064 + s14_t091;
-        let s14_t115 = s14_t032 * s14_t055 + s14_t032 * s14_t084;
-        let s14_t116 = 6.113574716228981e-9 * s14_t019
-            + 1.1860019808393272e-6 * s14_t021;
-        let s14_t117 = s14_t063 + s14_t090;
-        let s14_t118 = s14_t058 + s2_t04 * s14_t055 + s14_t086 + s2_t04 * s14_t084;
-        let s14_t119 = s14_t073 + s14_t094;
-        let s14_t120 = (1.2227149432457962e-8 * s14_t019
-            + 2.3720039616786544e-6 * s14_t021) + s7_t00 * s7_t01 * s14_t119;
-        let s14_t121 = s14_t009 * s14_t022;
-        let s14_t122 = s14_t013 * s14_t022;
-        let s14_t123 = s14_t008 * s14_t022;
-        let s14_t124 = s14_t003 + 0.007875 * s14_t122;
-        let s14_t125 = s7_t08 + s14_t124;
-        let s14_t126 = s8_t05 + s14_t124;
-        let s14_t127 = (0.063 * s14_t043 + 0.007875 * s14_t121)
-            + 0.01575 * (-s14_t026 - s14_t017);
-        let s14_t128 = (0.063 * s14_t053 + 0.007875 * s14_t123)
-            + 0.01575 * (-s14_t028 - s14_t018);
-        let s14_t129 = -1.7194428889394013e-9 * s14_t062
-            - 3.335630571110608e-7 * s14_t087;
-        let s14_t130 = (0.063 * s14_t045 + 0.007875 * s14_t070)
-            + (0.01575 * (-s14_t027 - s14_t044) + 0.007875 * s14_t069);
-        let s14_t131 = (0.00591709623134524 * s14_t039 - 0.01183419246269048 * s14_t038)
-            + s14_t130;
-        let s14_t132 = (0.022082903768654762 * s14_t080
-            - 0.044165807537309525 * s14_t079) + s14_t130;
-        let s14_t133 = dx1 * s2_t02;
-        let s14_t134 = dy1 * s2_t04;
-        let s14_t135 = s14_t059 * 2.58390070810329e-9 * s14_t010;
-        let s14_t136 = s14_t081 * 1.8707405437363424e-6 * s14_t010;
-        let s14_t137 = -0.0315 * s14_t000;
-        let s14_t138 = bi_sec1_fz * s14_t137;
-        let s14_t139 = s14_t046 * 0.01575 * bi_sec1_fz;
-        let s14_t140 = 0.063 * bi_sec1_fz;
-        let s14_t141 = -0.063 * bi_sec1_fy;
-        let s14_t142 = -0.007875 * bi_sec1_fy;
-        let s14_t143 = 0.01575 * bi_sec1_fy;
-        let s14_t144 = -0.063 * bi_sec1_fx;
-        let s14_t145 = -0.007875 * bi_sec1_fx;
-        let s14_t146 = 0.01575 * bi_sec1_fx;
-        let s14_t147 = s14_t000 * bi_sec1_nz;
-        let s14_t148 = 3.1411086754464745e-5 * s5_t08;
-        let s14_t149 = -0.0014067332602633945 * s14_t014;
-        let s14_t150 = 0.006093588913245534 * s6_t08;
-        let s14_t151 = -0.019593266739736603 * s14_t015;
-        let s14_t152 = 2.7920966003968674e-5 * bi_sec1_m1_fby;
-        let s14_t153 = 2.7920966003968674e-5 * bi_sec1_m1_fbx;
-        let s14_t154 = 0.005416523478440478 * bi_sec1_m2_fby;
-        let s14_t155 = 0.005416523478440478 * bi_sec1_m2_fbx;
-        let s14_t156 = 0.0005945554337723238 * s5_t04 * bi_base_m1_fbz
-            + 0.030905444566227677 * s6_t04 * bi_base_m2_fbz - 1.2831733142857142;
-        let s14_t157 = bi_base_m1_fbx * s14_t148 + bi_base_m2_fbx * s14_t150;
-        let s14_t158 = bi_base_m1_fby * s14_t148 + bi_base_m2_fby * s14_t150;
-        let s14_t159 = bi_sec1_m1_fbz * 0.0005284937189087325 * s7_t10
-            + bi_sec1_m2_fbz * 0.027471506281091275 * s8_t07 - 0.3088634142857143;
-        let s14_t160 = s14_t002 * s14_t031 + s2_t02 * s7_t08 + s14_t033 * s14_t034
-            + s14_t125 + s14_t127;
-        let s14_t161 = s14_t036 * s14_t037 + s14_t131;
-        let s14_t162 = ((s14_t005 * s14_t047 - 0.063 * s2_t01)
-            + (s2_t17 * s14_t047 + s14_t003 * s14_t025))
-            + s14_t003 * (s0_t05 + s14_t133);
-        let s14_t163 = s14_t034 * s14_t040 + s14_t016 * s14_t041 + s14_t037 * s14_t042
-            + s14_t024 * s14_t097 + s14_t162;
-        let s14_t164 = s14_t037 * s14_t048 + s14_t131;
-        let s14_t165 = s14_t034 * s14_t049 + s2_t04 * s7_t08 + s14_t001 * s14_t031
-            + s14_t125 + s14_t128;
-        let s14_t166 = ((s2_t18 * s14_t047 - 0.063 * s2_t03)
-            + (s14_t007 * s14_t047 + s14_t003 * s14_t054))
-            + s14_t003 * (s0_t06 + s14_t134);
-        let s14_t167 = s14_t037 * s14_t050 + s14_t016 * s14_t051 + s14_t034 * s14_t052
-            + s14_t024 * s14_t098 + s14_t166;
-        let s14_t168 = 0.007820000000000002 * s14_t160;
-        let s14_t169 = 0.007820000000000002 * s14_t165;
-        let s14_t170 = s14_t002 * s14_t076 + s2_t02 * s8_t05 + s14_t033 * s14_t077
-            + s14_t126 + s14_t127;
-        let s14_t171 = s14_t036 * s14_t078 + s14_t132;
-        let s14_t172 = s14_t040 * s14_t077 + s14_t020 * s14_t041 + s14_t042 * s14_t078
-            + s14_t023 * s14_t097 + s14_t162;
-        let s14_t173 = s14_t048 * s14_t078 + s14_t132;
-        let s14_t174 = s14_t049 * s14_t077 + s2_t04 * s8_t05 + s14_t001 * s14_t076
-            + s14_t126 + s14_t128;
-        let s14_t175 = s14_t050 * s14_t078 + s14_t020 * s14_t051 + s14_t052 * s14_t077
-            + s14_t023 * s14_t098 + s14_t166;
-        let s14_t176 = 0.007820000000000002 * s14_t170;
-        let s14_t177 = 0.007820000000000002 * s14_t174;
-        let s14_t178 = (((2.58390070810329e-9 * s1_t3 * s14_t065 + s14_t027 * s14_t064)
-            + (s14_t004 * s14_t083 - 9.353702718681712e-7 * s14_t010 * s14_t088))
-            + ((1.8707405437363424e-6 * s1_t3 * s14_t088 + s14_t045 * s14_t090)
-                + s14_t091 * s14_t102))
-            + (s14_t110 * s14_t129
-                + (((s14_t004 * s14_t061 + s14_t045 * s14_t063)
-                    + (s14_t044 * s14_t064 - 1.291950354051645e-9 * s14_t010 * s14_t065))
-                    + s14_t004 * (s14_t135 + s14_t136)));
-        let s14_t179 = ((1.072535421333182e-6 * s8_t03 * s14_t110
-            + s8_t03
-                * (8.580283370665456e-6 * s14_t045 - 6.015161015307747e-6 * s14_t079))
-            + ((s14_t093 - 1.3342522284442432e-6 * s14_t000 * s14_t087)
-                + -2.145070842666364e-6 * s8_t03 * s14_t102))
-            + ((((s14_t044 * s14_t071 + 5.7859492346128036e-8 * s7_t06 * s14_t039)
-                + (s14_t027 * s14_t071 - 1.1571898469225607e-7 * s7_t06 * s14_t038))
-                + ((s14_t072 - 6.877771555757605e-9 * s14_t000 * s14_t062)
-                    + (s14_t092 + 3.0075805076538734e-6 * s8_t03 * s14_t080)))
-                + (((s14_t068 + 6.160366293345459e-7 * s7_t06 * s14_t045)
-                    + 7.700457866681824e-8 * s7_t06 * s14_t110) + s14_t122 * s14_t129));
-        let s14_t180 = 3.4388857778788026e-9 * s14_t044 - 1.375554311151521e-8 * s14_t045
-            - 1.291950354051645e-9 * s14_t039 + 2.58390070810329e-9 * s14_t038
-            + 3.4388857778788026e-9 * s14_t027 - 1.7194428889394013e-9 * s14_t069
-            - 1.7194428889394013e-9 * s14_t070;
-        let s14_t181 = 1.8707405437363424e-6 * s14_t079 - 9.353702718681712e-7 * s14_t080
-            - 2.6685044568884863e-6 * s14_t045 + 6.671261142221216e-7 * s14_t044
-            + 6.671261142221216e-7 * s14_t027 - 3.335630571110608e-7 * s14_t069
-            - 3.335630571110608e-7 * s14_t070;
-        let s14_t182 = s14_t061 + s14_t083 + s14_t135 + s14_t136;
-        let d0_0 = s14_t100 + s0_t00 * s14_t101 + s14_t009 * s14_t099
+            + (s14_t017 * s14_t044 + s14_t017 * s14_t045);
+        let s14_t066 = (1.2227149432457962e-8 * s14_t023
+            + 2.3720039616786544e-6 * s14_t024)
+            + (s14_t019 * s14_t054 + s14_t019 * s14_t061);
+        let s14_t067 = s14_t044 + s14_t045;
+        let s14_t068 = s14_t048 + s14_t057;
+        let s14_t069 = s14_t054 + s14_t061;
+        let s14_t070 = 0.0006252147823392865 * s1_t0 - 0.001250429564678573 * s1_t1;
+        let s14_t071 = 0.008708118550994048 * s1_t0 - 0.017416237101988096 * s1_t1;
+        let s14_t072 = s1_t0
+            * (6.113574716228981e-9 * s14_t023 + 1.1860019808393272e-6 * s14_t024);
+        let s14_t073 = s1_t0 * s7_t06;
+        let s14_t074 = -0.0006252147823392865 * s14_t073;
+        let s14_t075 = dy1 * dx2;
+        let s14_t076 = 0.0006252147823392865 * s14_t073;
+        let s14_t077 = 0.063 * s14_t018;
+        let s14_t078 = dx1 * dy2;
+        let s14_t079 = s14_t001 * s14_t002;
+        let s14_t080 = s1_t1 * s14_t079;
+        let s14_t081 = -5.16780141620658e-9 * s14_t047;
+        let s14_t082 = s1_t0 * s14_t079;
+        let s14_t083 = s14_t002 * s14_t030;
+        let s14_t084 = s14_t083 * -1.7194428889394013e-9 * s7_t20;
+        let s14_t085 = 3.4388857778788026e-9 * s7_t20;
+        let s14_t086 = s14_t007 * s14_t079;
+        let s14_t087 = s7_t07 * s7_t20;
+        let s14_t088 = 2.58390070810329e-9 * s14_t087;
+        let s14_t089 = s14_t011 * s14_t079;
+        let s14_t090 = s14_t001 * s7_t06;
+        let s14_t091 = -1.5400915733363648e-7 * s14_t090;
+        let s14_t092 = -2.58390070810329e-9 * s14_t087;
+        let s14_t093 = s1_t0 * s14_t002;
+        let s14_t094 = s1_t0 * s8_t03;
+        let s14_t095 = -0.008708118550994048 * s14_t094;
+        let s14_t096 = 0.008708118550994048 * s14_t094;
+        let s14_t097 = -3.741481087472685e-6 * s14_t056;
+        let s14_t098 = s8_t04 * s8_t12;
+        let s14_t099 = 1.8707405437363424e-6 * s14_t098;
+        let s14_t100 = s14_t083 * -3.335630571110608e-7 * s8_t12;
+        let s14_t101 = 6.671261142221216e-7 * s8_t12;
+        let s14_t102 = s14_t001 * s8_t03;
+        let s14_t103 = -2.145070842666364e-6 * s14_t102;
+        let s14_t104 = -1.8707405437363424e-6 * s14_t098;
+        let s14_t105 = s1_t0
+            * (1.291950354051645e-9 * s14_t087 - 2.58390070810329e-9 * s14_t047
+                - 1.8707405437363424e-6 * s14_t056 + 9.353702718681712e-7 * s14_t098);
+        let s14_t106 = -1.375554311151521e-8 * s14_t018;
+        let s14_t107 = -2.6685044568884863e-6 * s14_t018;
+        let s14_t108 = s7_t05 * s7_t09 * (3.4388857778788026e-9 * s14_t041 + s14_t106)
+            + s8_t02 * s8_t06 * (6.671261142221216e-7 * s14_t041 + s14_t107);
+        let s14_t109 = s14_t085 + s14_t101;
+        let s14_t110 = (s14_t015 * s14_t031 + s14_t016 * s14_t031)
+            + (s14_t001 * s14_t077 + (s14_t001 * s14_t012 + s14_t001 * s14_t029));
+        let s14_t111 = (s0_t00 * s14_t012 + s0_t00 * s14_t029)
+            + (s14_t010 * s14_t031 + s0_t00 * s14_t077);
+        let s14_t112 = (s14_t006 * s14_t035 + s14_t034 * s14_t035)
+            + ((dx1 * s14_t013 + dx1 * s14_t032)
+                + (s14_t006 * s14_t033 + s14_t033 * s14_t034));
+        let s14_t113 = (s0_t01 * s14_t012 + s0_t01 * s14_t029)
+            + (s14_t009 * s14_t031 + s0_t01 * s14_t077);
+        let s14_t114 = (s14_t035 * s14_t036 + s14_t008 * s14_t035)
+            + ((dy1 * s14_t013 + s14_t033 * s14_t036)
+                + (dy1 * s14_t032 + s14_t008 * s14_t033));
+        let s14_t115 = 0.00591709623134524 * s1_t0;
+        let s14_t116 = s7_t07 * (s14_t115 - 0.01183419246269048 * s1_t1);
+        let s14_t117 = 0.022082903768654762 * s1_t0;
+        let s14_t118 = s8_t04 * (s14_t117 - 0.044165807537309525 * s1_t1);
+        let s14_t119 = 1.9738342047756906e-9 * s5_t03 * s5_t02 * s5_t02 * s5_t02
+            - 7.895336819102762e-9 * s5_t04 * s5_t04
+            + 5.333299290795223e-6 * s6_t03 * s6_t02 * s6_t02 * s6_t02
+            - 2.13331971631809e-5 * s6_t04 * s6_t04;
+        let s14_t120 = 1.3018385777878812e-7 * s7_t10 + 6.767056142221216e-6 * s8_t07;
+        let s14_t121 = s0_t03 * s0_t04 * s2_t01
+            * (6.509192888939406e-8 * s7_t10 + 3.383528071110608e-6 * s8_t07)
+            - s1_t0 * s1_t1 * s14_t120;
+        let s14_t122 = s14_t001 * s7_t07;
+        let s14_t123 = s14_t001 * s8_t04;
+        let s14_t124 = s1_t0 * (s14_t049 + s14_t058) - s1_t1 * s14_t068;
+        let s14_t125 = s1_t0
+            * (1.3651061734007387e-10 * s14_t050 + 3.688516375308083e-7 * s14_t059);
+        let s14_t126 = s14_t022
+            * (1.7194428889394013e-9 * s7_t20 + 3.335630571110608e-7 * s8_t12);
+        let s14_t127 = s14_t006 * s14_t126;
+        let s14_t128 = s14_t008 * s14_t126;
+        let s14_t129 = 5.460424693602955e-10 * s14_t050
+            - 2.1841698774411823e-9 * s7_t10 * s7_t10
+            - 5.901626200492934e-6 * s8_t07 * s8_t07 + 1.4754065501232333e-6 * s14_t059;
+        let s14_t130 = s1_t1
+            * (2.6036771555757624e-7 * s7_t10 + 1.3534112284442431e-5 * s8_t07)
+            - s1_t0 * s0_t04 * s14_t120;
+        let s14_t131 = s14_t006 * s14_t121 + dx1 * (s0_t01 * s14_t121 + s14_t130);
+        let s14_t132 = s14_t008 * s14_t121 + dy1 * (s0_t00 * s14_t121 + s14_t130);
+        let s14_t133 = s14_t110 + (s14_t115 * s14_t122 - 0.01183419246269048 * s14_t046);
+        let s14_t134 = s14_t075 * s14_t076 + s14_t133;
+        let s14_t135 = s14_t076 * s14_t078 + s14_t133;
+        let s14_t136 = s14_t110
+            + (s14_t117 * s14_t123 - 0.044165807537309525 * s14_t055);
+        let s14_t137 = s14_t075 * s14_t096 + s14_t136;
+        let s14_t138 = s14_t078 * s14_t096 + s14_t136;
+        let s14_t139 = s14_t063 + s14_t004 * s14_t074 + s14_t111 - s0_t01 * s14_t116;
+        let s14_t140 = s14_t112
+            - s7_t06
+                * (dx1 * dy1 * dy2 * s14_t070
+                    - dx2 * (s0_t01 * s14_t070 - 0.001250429564678573));
+        let s14_t141 = s14_t063 + s14_t003 * s14_t074 + s14_t113 - s0_t00 * s14_t116;
+        let s14_t142 = s14_t114
+            - s7_t06
+                * (dx1 * dy1 * dx2 * s14_t070
+                    - dy2 * (s0_t00 * s14_t070 - 0.001250429564678573));
+        let s14_t143 = s14_t064 + s14_t004 * s14_t095 + s14_t111 - s0_t01 * s14_t118;
+        let s14_t144 = s14_t112
+            - s8_t03
+                * (dx1 * dy1 * dy2 * s14_t071
+                    - dx2 * (s0_t01 * s14_t071 - 0.017416237101988096));
+        let s14_t145 = s14_t064 + s14_t003 * s14_t095 + s14_t113 - s0_t00 * s14_t118;
+        let s14_t146 = s14_t114
+            - s8_t03
+                * (dx1 * dy1 * dx2 * s14_t071
+                    - dy2 * (s0_t00 * s14_t071 - 0.017416237101988096));
+        let s14_t147 = s14_t081 + s14_t097;
+        let s14_t148 = (((s14_t085 * s14_t089 + s14_t080 * s14_t097)
+            + (s14_t085 * s14_t086 + s14_t080 * s14_t088))
+            + ((s14_t016 * s14_t100 + s14_t015 * s14_t100)
+                + (s14_t058 * s14_t082 + s14_t080 * s14_t099)))
+            + (((s14_t086 * s14_t101 + s14_t089 * s14_t101)
+                + (s7_t20 * s14_t079 * s14_t106
+                    - 1.291950354051645e-9 * s14_t082 * s14_t087))
+                + ((s8_t12 * s14_t079 * s14_t107
+                    - 9.353702718681712e-7 * s14_t082 * s14_t098)
+                    + ((s14_t080 * s14_t081 + s14_t049 * s14_t082)
+                        + (s14_t016 * s14_t084 + s14_t015 * s14_t084))));
+        let s14_t149 = s14_t105 - s1_t1 * (s14_t088 + s14_t099 + s14_t147);
+        let s14_t150 = s0_t03 * s2_t01 * s14_t109 + s14_t007 * s14_t109 - s14_t105
+            - s1_t1
+                * (s14_t068 + s14_t092 + s14_t104
+                    + s0_t04
+                        * (1.375554311151521e-8 * s7_t20
+                            + 2.6685044568884863e-6 * s8_t12));
+        let s14_t151 = (((8.580283370665456e-6 * s14_t018 * s14_t102
+            + s14_t007 * s14_t103)
+            + (s14_t002 * s14_t092 - 6.877771555757605e-9 * s7_t20 * s14_t093))
+            + ((s14_t011 * s14_t103 + s14_t017 * s14_t100)
+                + (s14_t002 * s14_t104 - 1.3342522284442432e-6 * s8_t12 * s14_t093)))
+            + ((((s14_t002 * s14_t048 + s14_t051 * s14_t052)
+                + (s14_t051 * s14_t053 - 1.1571898469225607e-7 * s7_t06 * s14_t046))
+                + (5.7859492346128036e-8 * s14_t073 * s14_t122
+                    + 3.0075805076538734e-6 * s14_t094 * s14_t123))
+                + (((s14_t002 * s14_t057 - 6.015161015307747e-6 * s8_t03 * s14_t055)
+                    + (s14_t052 * s14_t060 + s14_t053 * s14_t060))
+                    + ((6.160366293345459e-7 * s14_t018 * s14_t090 + s14_t007 * s14_t091)
+                        + (s14_t011 * s14_t091 + s14_t017 * s14_t084))));
+        let s14_t152 = 0.063 * s1_t1 + s0_t04 * s14_t005;
+        let s14_t153 = s0_t01 * bi_sec1_ny;
+        let s14_t154 = s1_t1 * bi_sec1_fz;
+        let s14_t155 = s0_t00 * bi_sec1_nx;
+        let s14_t156 = bi_base_m2_fbx * s14_t026 + bi_base_m1_fbx * s14_t025;
+        let s14_t157 = bi_base_m2_fby * s14_t026 + bi_base_m1_fby * s14_t025;
+        let s14_t158 = bi_sec1_fy * s14_t040;
+        let s14_t159 = bi_sec1_fx * s14_t040;
+        let s14_t160 = (1.2831733142857142
+            - 0.030905444566227677 * s6_t04 * bi_base_m2_fbz)
+            - 0.0005945554337723238 * s5_t04 * bi_base_m1_fbz;
+        let s14_t161 = bi_sec1_m2_fby * s14_t042 + bi_sec1_m1_fby * s14_t043;
+        let s14_t162 = bi_sec1_m2_fbx * s14_t042 + bi_sec1_m1_fbx * s14_t043;
+        let s14_t163 = 0.0005284937189087325 * s7_t10 * bi_sec1_m1_fbz
+            + (0.027471506281091275 * s8_t07 * bi_sec1_m2_fbz - 0.3088634142857143);
+        let s14_t164 = -0.0014067332602633945 * s14_t020;
+        let s14_t165 = -0.019593266739736603 * s14_t021;
+        let s14_t166 = s1_t1 * s14_t005 + 0.01575 * s0_t04 * s14_t011;
+        let s14_t167 = s14_t077 - 0.01575 * s14_t041;
+        let s14_t168 = s0_t04 * bi_sec1_fz * s14_t037;
+        let s14_t169 = s14_t029 + s14_t077;
+        let d0_0 = s14_t065 + s14_t010 * s14_t067 - s0_t00 * s14_t119
             + 0.007820000000000002
-                * (s14_t160 * s14_t160 + s14_t161 * s14_t161 + s14_t163 * s14_t163
-                    + s14_t170 * s14_t170 + s14_t171 * s14_t171 + s14_t172 * s14_t172);
-        let d0_1 = s1_t2 * s14_t101 + s14_t011 * s14_t099 + s14_t012 * s14_t099
-            + s14_t164 * s14_t168 + s14_t161 * s14_t169 + s14_t173 * s14_t176
-            + s14_t171 * s14_t177
-            + 0.007820000000000002 * (s14_t163 * s14_t167 + s14_t172 * s14_t175);
-        let d0_2 = s14_t049 * s14_t103 + s7_t00 * s14_t104 + s14_t005 * s14_t105
-            + s2_t17 * s14_t105 + s14_t025 * s14_t106 + s14_t002 * s7_t00 * s14_t107
-            + s2_t02 * s7_t00 * s14_t104 + dx2 * s2_t01 * s14_t108
-            + s7_t00 * s14_t033 * s14_t109
-            + (s14_t016 - 2.7920966003968674e-5 * s14_t029) * s14_t168
-            + (s14_t020 - 0.005416523478440478 * s14_t074) * s14_t176 + s14_t178;
-        let d0_3 = s2_t02 * s14_t111 + s14_t048 * s14_t103 + s14_t002 * s14_t112
-            + s14_t005 * s14_t113 + s14_t017 * s14_t114 + s2_t17 * s14_t113
-            + s14_t025 * s14_t115 + s14_t026 * s14_t114 + s14_t036 * s14_t116
-            + s14_t043 * s14_t117 + s14_t002 * s14_t004 * s14_t107
-            + dy2 * s2_t01 * s14_t108 + s14_t121 * s14_t129 + s14_t179
-            + s14_t030 * s14_t180 + s14_t075 * s14_t181 + s7_t01 * s14_t182;
-        let d1_1 = s14_t100 + s0_t01 * s14_t101 + s14_t008 * s14_t099
+                * (s14_t134 * s14_t134 + s14_t137 * s14_t137 + s14_t139 * s14_t139
+                    + s14_t140 * s14_t140 + s14_t143 * s14_t143 + s14_t144 * s14_t144);
+        let d0_1 = dy1 * s14_t006 * s14_t067
+            - dx1 * (dy1 * s14_t119 - s14_t008 * s14_t067)
             + 0.007820000000000002
-                * (s14_t164 * s14_t164 + s14_t165 * s14_t165 + s14_t167 * s14_t167
-                    + s14_t173 * s14_t173 + s14_t174 * s14_t174 + s14_t175 * s14_t175);
-        let d1_2 = s2_t04 * s14_t111 + s14_t036 * s14_t118 + s14_t001 * s14_t112
-            + s14_t007 * s14_t105 + s14_t018 * s14_t114 + s2_t18 * s14_t105
-            + s14_t028 * s14_t114 + s14_t048 * s14_t116 + s14_t053 * s14_t117
-            + s14_t054 * s14_t106 + s14_t001 * s14_t004 * s14_t107
-            + dx2 * s2_t03 * s14_t108 + s14_t123 * s14_t129 + s14_t179
-            + s14_t029 * s14_t180 + s14_t074 * s14_t181 + s7_t00 * s14_t182;
-        let d1_3 = s14_t033 * s14_t118 + s7_t01 * s14_t104 + s14_t007 * s14_t113
-            + s2_t18 * s14_t113 + s14_t054 * s14_t115 + s2_t04 * s7_t01 * s14_t104
-            + s14_t001 * s7_t01 * s14_t107 + dy2 * s2_t03 * s14_t108
-            + s7_t01 * s14_t049 * s14_t109
-            + (s14_t016 - 2.7920966003968674e-5 * s14_t030) * s14_t169 + s14_t178
-            + (s14_t020 - 0.005416523478440478 * s14_t075) * s14_t177;
-        let d2_2 = s14_t120 + s7_t00 * s14_t095 + dx2 * dx2 * dx2 * dx2 * s14_t119;
-        let d2_3 = s14_t004 * s14_t095 + s14_t073 * s14_t096 + s14_t094 * s14_t096;
-        let d3_3 = s14_t120 + s7_t01 * s14_t095 + dy2 * dy2 * dy2 * dy2 * s14_t119;
-        let b0 = dx1_tau - 0.001 * dx1_d - bi_sec1_ny + s2_t01 * s14_t140
-            + s14_t045 * s14_t141 + s14_t043 * s14_t144 + bi_sec1_fx * s14_t137
-            - s2_t02 * bi_sec1_ny - s1_t3 * bi_sec1_nx + bi_base_m1_fbx * s14_t149
-            + bi_base_m2_fbx * s14_t151 + dx1 * s14_t156
-            + 0.5 * (s14_t002 * bi_sec1_ny - dy1 * s14_t147 + s14_t010 * bi_sec1_nx)
-            + s14_t138 * (s0_t05 + s14_t025 + s14_t133) + s0_t00 * s14_t157
-            + s1_t2 * s14_t158 + (s14_t005 + s2_t17) * s14_t139 + s14_t110 * s14_t142
-            + s14_t102 * s14_t143 + s14_t145 * (s14_t121 + s14_t122)
-            + s14_t146 * (s14_t017 + s14_t026);
-        let b1 = bi_sec1_nx + dy1_tau - 0.001 * dy1_d + s2_t04 * bi_sec1_nx
-            + s1_t3 * bi_sec1_ny + s2_t03 * s14_t140 + s14_t053 * s14_t141
-            + bi_sec1_fy * s14_t137 + s14_t045 * s14_t144 + bi_base_m1_fby * s14_t149
-            + bi_base_m2_fby * s14_t151 + dy1 * s14_t156
-            + 0.5 * (dx1 * s14_t147 - s14_t010 * bi_sec1_ny - s14_t001 * bi_sec1_nx)
-            + s14_t138 * (s0_t06 + s14_t054 + s14_t134) + s0_t01 * s14_t158
-            + s1_t2 * s14_t157 + (s14_t007 + s2_t18) * s14_t139
-            + s14_t142 * (s14_t122 + s14_t123) + s14_t143 * (s14_t018 + s14_t028)
-            + s14_t110 * s14_t145 + s14_t102 * s14_t146;
-        let b2 = bi_sec1_m2_fbx * s14_t023 + bi_sec1_m1_fbx * s14_t024 + dx2_tau
-            - 0.001 * dx2_d + s14_t062 * s14_t152 + s14_t029 * s14_t153
-            + s14_t087 * s14_t154 + s14_t074 * s14_t155 + dx2 * s14_t159;
-        let b3 = dy2_tau - 0.001 * dy2_d + s14_t030 * s14_t152
-            + bi_sec1_m1_fby * s14_t024 + s14_t062 * s14_t153 + s14_t075 * s14_t154
-            + bi_sec1_m2_fby * s14_t023 + s14_t087 * s14_t155 + dy2 * s14_t159;
+                * (s14_t135 * s14_t139 + s14_t134 * s14_t141 + s14_t140 * s14_t142
+                    + s14_t138 * s14_t143 + s14_t137 * s14_t145 + s14_t144 * s14_t146);
+        let d0_2 = dx2 * s14_t131
+            - s7_t00 * (s0_t01 * s14_t124 + dy1 * dy2 * s14_t125 + s14_t147)
+            + 0.007820000000000002
+                * ((s13_t0 + s7_t00 * s14_t027) * s14_t139
+                    + (s13_t1 + s7_t00 * s14_t028) * s14_t143) + s14_t148;
+        let d0_3 = dy2
+            * (s14_t131
+                + dx2
+                    * (s0_t00 * s14_t108 - s2_t01 * s14_t010 * s14_t126
+                        + s0_t01 * s14_t149)) - dx1 * s2_t01 * s7_t01 * s14_t128
+            + dy1 * (dx2 * s14_t072 + s7_t01 * (dx1 * s14_t150 - s2_t01 * s14_t127))
+            + s14_t151;
+        let d1_1 = s14_t065 + s14_t009 * s14_t067 - s0_t01 * s14_t119
+            + 0.007820000000000002
+                * (s14_t135 * s14_t135 + s14_t138 * s14_t138 + s14_t141 * s14_t141
+                    + s14_t142 * s14_t142 + s14_t145 * s14_t145 + s14_t146 * s14_t146);
+        let d1_2 = s14_t151 - dy1 * s2_t01 * s7_t00 * s14_t127
+            + dx2
+                * (s14_t132
+                    + dy2
+                        * (s0_t01 * s14_t108 - s2_t01 * s14_t009 * s14_t126
+                            + s0_t00 * s14_t149))
+            + dx1 * (dy2 * s14_t072 + s7_t00 * (dy1 * s14_t150 - s2_t01 * s14_t128));
+        let d1_3 = dy2 * s14_t132 + s14_t148
+            - s7_t01 * (s0_t00 * s14_t124 + dx1 * dx2 * s14_t125 + s14_t147)
+            + 0.007820000000000002
+                * ((s13_t0 + s7_t01 * s14_t027) * s14_t141
+                    + (s13_t1 + s7_t01 * s14_t028) * s14_t145);
+        let d2_2 = s14_t066 + dx2 * dx2 * dx2 * dx2 * s14_t069 - s7_t00 * s14_t129;
+        let d2_3 = dy2 * dx2 * dx2 * dx2 * s14_t069
+            - dx2 * (dy2 * s14_t129 - dy2 * dy2 * dy2 * s14_t069);
+        let d3_3 = s14_t066 + dy2 * dy2 * dy2 * dy2 * s14_t069 - s7_t01 * s14_t129;
+        let b0 = dx1_tau - 0.001 * dx1_d - bi_sec1_ny + bi_base_m1_fbx * s14_t164
+            + bi_base_m2_fbx * s14_t165 - s1_t1 * s14_t153
+            - s1_t0
+                * (0.5 * (dy1 * bi_sec1_nz - s14_t153)
+                    + 0.0315 * (bi_sec1_fx + s14_t006 * s14_t154))
+            - s2_t01 * (s14_t010 * s14_t159 + s14_t006 * (dy1 * s14_t158 + s14_t168))
+            - dx1
+                * (s14_t160 + s14_t008 * bi_sec1_fy * s14_t031
+                    + dy1 * (s14_t157 - s1_t2 * bi_sec1_nx + bi_sec1_fy * s14_t167)
+                    - bi_sec1_fz * (s14_t152 + s0_t01 * s14_t166))
+            - s0_t00
+                * (s14_t156
+                    + bi_sec1_fx * (s2_t01 * (s14_t037 + s0_t01 * s14_t040) + s14_t169));
+        let b1 = bi_sec1_nx + dy1_tau - 0.001 * dy1_d + bi_base_m1_fby * s14_t164
+            + bi_base_m2_fby * s14_t165 + s1_t1 * s14_t155
+            + s1_t0
+                * (0.5 * (dx1 * bi_sec1_nz - s14_t155)
+                    - 0.0315 * (bi_sec1_fy + s14_t008 * s14_t154))
+            - s2_t01 * (s14_t009 * s14_t158 + s14_t008 * (dx1 * s14_t159 + s14_t168))
+            - dy1
+                * (s14_t160 + s14_t006 * bi_sec1_fx * s14_t031
+                    + dx1 * (s14_t156 + s1_t2 * bi_sec1_ny + bi_sec1_fx * s14_t167)
+                    - bi_sec1_fz * (s14_t152 + s0_t00 * s14_t166))
+            - s0_t01
+                * (s14_t157
+                    + bi_sec1_fy * (s2_t01 * (s14_t037 + s0_t00 * s14_t040) + s14_t169));
+        let b2 = bi_sec1_m2_fbx * s14_t038 + bi_sec1_m1_fbx * s14_t039 + dx2_tau
+            - 0.001 * dx2_d + s7_t00 * s14_t162 + dx2 * (dy2 * s14_t161 + s14_t163);
+        let b3 = dy2_tau - 0.001 * dy2_d + bi_sec1_m1_fby * s14_t039
+            + bi_sec1_m2_fby * s14_t038 + s7_t01 * s14_t161
+            + dy2 * (dx2 * s14_t162 + s14_t163);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -5814,7 +5714,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (455 ops for this part; `1/2 qd^T D qd` would take 711).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (455 ops for this part; `1/2 qd^T D qd` would take 702).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
@@ -6231,11 +6131,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (454 ops for this part; the expanded products would take 554).
+    /// Computed by link-by-link products of the frame transforms (376 ops for this part; the expanded products would take 509).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 454 (155 add, 289 mul, 0 div, 0 trig, 2 sqrt, 8 special).
+    /// Operation count after CSE: 376 (137 add, 229 mul, 0 div, 0 trig, 2 sqrt, 8 special).
     ///
     /// # Arguments
     ///
@@ -6272,163 +6172,146 @@ pub mod f32 {
         let fk_sec1_pz = 0.063 * s0_t05;
         let s1_t00 = dx2 * dx2;
         let s1_t01 = dy2 * dy2;
-        let s1_t02 = libm::sqrtf(s1_t00 + s1_t01);
-        let s1_t03 = sphj0(0.5 * s1_t02);
-        let s1_t04 = s1_t03 * s1_t03;
-        let s1_t05 = sphj0(s1_t02);
-        let s1_t06 = 0.056 * s1_t05;
-        let s1_t07 = -0.5 * s1_t04;
-        let s1_t08 = s1_t00 * s1_t07;
-        let s1_t09 = s1_t01 * s1_t07;
-        let s1_t10 = -s1_t05 * fk_sec1_r02;
-        let s1_t11 = -s1_t01 - s1_t00;
-        let s1_t12 = dx2 * fk_sec1_r00 + dy2 * fk_sec1_r01;
-        let s1_t13 = -s1_t05 * fk_sec1_r12;
-        let s1_t14 = dx2 * fk_sec1_r10 + dy2 * fk_sec1_r11;
-        let s1_t15 = -s1_t05 * fk_sec1_r22;
-        let s1_t16 = dx2 * fk_sec1_r20 + dy2 * fk_sec1_r21;
-        let s1_t17 = dy2 * s1_t07;
-        let s1_t18 = dx2 * s1_t07;
-        let fk_sec2_r00 = fk_sec1_r00 + fk_sec1_r00 * s1_t08
-            + dx2 * (s1_t10 + fk_sec1_r01 * s1_t17);
-        let fk_sec2_r01 = fk_sec1_r01 + fk_sec1_r01 * s1_t09
-            + dy2 * (s1_t10 + fk_sec1_r00 * s1_t18);
-        let fk_sec2_r02 = fk_sec1_r02 + 0.5 * s1_t04 * fk_sec1_r02 * s1_t11
-            + s1_t05 * s1_t12;
-        let fk_sec2_r10 = fk_sec1_r10 + fk_sec1_r10 * s1_t08
-            + dx2 * (s1_t13 + fk_sec1_r11 * s1_t17);
-        let fk_sec2_r11 = fk_sec1_r11 + fk_sec1_r11 * s1_t09
-            + dy2 * (s1_t13 + fk_sec1_r10 * s1_t18);
-        let fk_sec2_r12 = fk_sec1_r12 + 0.5 * s1_t04 * fk_sec1_r12 * s1_t11
-            + s1_t05 * s1_t14;
-        let fk_sec2_r20 = fk_sec1_r20 + fk_sec1_r20 * s1_t08
-            + dx2 * (s1_t15 + fk_sec1_r21 * s1_t17);
-        let fk_sec2_r21 = fk_sec1_r21 + fk_sec1_r21 * s1_t09
-            + dy2 * (s1_t15 + fk_sec1_r20 * s1_t18);
-        let fk_sec2_r22 = fk_sec1_r22 + 0.5 * s1_t04 * fk_sec1_r22 * s1_t11
-            + s1_t05 * s1_t16;
-        let fk_sec2_px = fk_sec1_px + s1_t06 * fk_sec1_r02 + s1_t04 * 0.028 * s1_t12;
-        let fk_sec2_py = fk_sec1_py + s1_t06 * fk_sec1_r12 + s1_t04 * 0.028 * s1_t14;
-        let fk_sec2_pz = fk_sec1_pz + s1_t06 * fk_sec1_r22 + s1_t04 * 0.028 * s1_t16;
+        let s1_t02 = s1_t00 + s1_t01;
+        let s1_t03 = libm::sqrtf(s1_t02);
+        let s1_t04 = sphj0(0.5 * s1_t03);
+        let s1_t05 = s1_t04 * s1_t04;
+        let s1_t06 = 0.5 * s1_t05;
+        let s1_t07 = sphj0(s1_t03);
+        let s1_t08 = 0.056 * s1_t07;
+        let s1_t09 = s1_t07 * fk_sec1_r02;
+        let s1_t10 = s1_t07 * fk_sec1_r12;
+        let s1_t11 = s1_t07 * fk_sec1_r22;
+        let s1_t12 = -0.5 * s1_t05;
+        let s1_t13 = s1_t00 * s1_t12;
+        let s1_t14 = s1_t01 * s1_t12;
+        let s1_t15 = dx2 * fk_sec1_r00 + dy2 * fk_sec1_r01;
+        let s1_t16 = dx2 * fk_sec1_r10 + dy2 * fk_sec1_r11;
+        let s1_t17 = dx2 * fk_sec1_r20 + dy2 * fk_sec1_r21;
+        let s1_t18 = dy2 * s1_t06;
+        let s1_t19 = dx2 * s1_t06;
+        let fk_sec2_r00 = fk_sec1_r00 + fk_sec1_r00 * s1_t13
+            - dx2 * (s1_t09 + fk_sec1_r01 * s1_t18);
+        let fk_sec2_r01 = fk_sec1_r01 + fk_sec1_r01 * s1_t14
+            - dy2 * (s1_t09 + fk_sec1_r00 * s1_t19);
+        let fk_sec2_r02 = fk_sec1_r02 + s1_t07 * s1_t15
+            - 0.5 * s1_t05 * s1_t02 * fk_sec1_r02;
+        let fk_sec2_r10 = fk_sec1_r10 + fk_sec1_r10 * s1_t13
+            - dx2 * (s1_t10 + fk_sec1_r11 * s1_t18);
+        let fk_sec2_r11 = fk_sec1_r11 + fk_sec1_r11 * s1_t14
+            - dy2 * (s1_t10 + fk_sec1_r10 * s1_t19);
+        let fk_sec2_r12 = fk_sec1_r12 + s1_t07 * s1_t16
+            - 0.5 * s1_t05 * s1_t02 * fk_sec1_r12;
+        let fk_sec2_r20 = fk_sec1_r20 + fk_sec1_r20 * s1_t13
+            - dx2 * (s1_t11 + fk_sec1_r21 * s1_t18);
+        let fk_sec2_r21 = fk_sec1_r21 + fk_sec1_r21 * s1_t14
+            - dy2 * (s1_t11 + fk_sec1_r20 * s1_t19);
+        let fk_sec2_r22 = fk_sec1_r22 + s1_t07 * s1_t17
+            - 0.5 * s1_t05 * s1_t02 * fk_sec1_r22;
+        let fk_sec2_px = fk_sec1_px + s1_t08 * fk_sec1_r02 + s1_t05 * 0.028 * s1_t15;
+        let fk_sec2_py = fk_sec1_py + s1_t08 * fk_sec1_r12 + s1_t05 * 0.028 * s1_t16;
+        let fk_sec2_pz = fk_sec1_pz + s1_t08 * fk_sec1_r22 + s1_t05 * 0.028 * s1_t17;
         // outputs
-        let s2_t00 = 0.5 * s0_t04;
-        let s2_t01 = sphj1(0.5 * s0_t02);
-        let s2_t02 = sphj1(s0_t02);
-        let s2_t03 = s2_t00 - s2_t02;
-        let s2_t04 = 0.5 * s1_t04;
-        let s2_t05 = sphj1(s1_t02);
-        let s2_t06 = s2_t04 - s2_t05;
-        let s2_t07 = sphj1(0.5 * s1_t02);
-        let s2_t08 = 0.028 * s1_t04;
-        let s2_t09 = fk_sec2_px - fk_sec1_px;
-        let s2_t10 = fk_sec2_py - fk_sec1_py;
-        let s2_t11 = fk_sec2_pz - fk_sec1_pz;
-        let s2_t12 = -0.01575 * s0_t03 * s2_t01;
-        let s2_t13 = -0.063 * s2_t02;
-        let s2_t14 = s2_t07 * -0.014 * s1_t03;
-        let s2_t15 = -0.056 * s2_t05;
-        let s2_t16 = s2_t08 + s1_t00 * s2_t14;
-        let s2_t17 = s2_t08 + s1_t01 * s2_t14;
-        let s2_t18 = s2_t02 + s0_t09;
-        let s2_t19 = fk_sec1_pz - fk_sec2_pz;
-        let s2_t20 = fk_sec1_r10 * s2_t19 + fk_sec1_r20 * s2_t10;
-        let s2_t21 = fk_sec1_py - fk_sec2_py;
-        let s2_t22 = fk_sec1_r10 * s2_t11 + fk_sec1_r20 * s2_t21;
-        let s2_t23 = fk_sec1_r11 * s2_t19 + fk_sec1_r21 * s2_t10;
-        let s2_t24 = fk_sec1_r11 * s2_t11 + fk_sec1_r21 * s2_t21;
-        let s2_t25 = fk_sec1_px - fk_sec2_px;
-        let s2_t26 = fk_sec1_r00 * s2_t11 + fk_sec1_r20 * s2_t25;
-        let s2_t27 = fk_sec1_r00 * s2_t19 + fk_sec1_r20 * s2_t09;
-        let s2_t28 = fk_sec1_r01 * s2_t11 + fk_sec1_r21 * s2_t25;
-        let s2_t29 = fk_sec1_r01 * s2_t19 + fk_sec1_r21 * s2_t09;
-        let s2_t30 = fk_sec1_r00 * s2_t21 + fk_sec1_r10 * s2_t09;
-        let s2_t31 = fk_sec1_r00 * s2_t10 + fk_sec1_r10 * s2_t25;
-        let s2_t32 = fk_sec1_r01 * s2_t21 + fk_sec1_r11 * s2_t09;
-        let s2_t33 = fk_sec1_r01 * s2_t10 + fk_sec1_r11 * s2_t25;
-        let s2_t34 = s2_t05 + s1_t07;
-        let s2_t35 = dx1 * dy1 * s2_t12;
-        let s2_t36 = dy2 * s2_t14;
-        let s2_t37 = fk_sec1_r02 * s2_t15;
-        let s2_t38 = fk_sec1_r12 * s2_t15;
-        let s2_t39 = fk_sec1_r22 * s2_t15;
-        let s2_t40 = dx2 * s2_t14;
+        let s2_t00 = sphj1(0.5 * s0_t02);
+        let s2_t01 = sphj1(s0_t02);
+        let s2_t02 = 0.5 * s0_t04 - s2_t01;
+        let s2_t03 = sphj1(s1_t03);
+        let s2_t04 = s1_t06 - s2_t03;
+        let s2_t05 = sphj1(0.5 * s1_t03);
+        let s2_t06 = -0.028 * s1_t05;
+        let s2_t07 = -0.01575 * s0_t03 * s2_t00;
+        let s2_t08 = -0.063 * s2_t01;
+        let s2_t09 = fk_sec1_pz - fk_sec2_pz;
+        let s2_t10 = fk_sec1_py - fk_sec2_py;
+        let s2_t11 = fk_sec1_r11 * s2_t09;
+        let s2_t12 = fk_sec1_r21 * s2_t10;
+        let s2_t13 = fk_sec1_px - fk_sec2_px;
+        let s2_t14 = fk_sec1_r20 * s2_t13;
+        let s2_t15 = fk_sec1_r00 * s2_t09;
+        let s2_t16 = fk_sec1_r01 * s2_t10;
+        let s2_t17 = fk_sec1_r11 * s2_t13;
+        let s2_t18 = s2_t02 * fk_sec1_r01;
+        let s2_t19 = s2_t02 * fk_sec1_r00;
+        let s2_t20 = s2_t02 * fk_sec1_r11;
+        let s2_t21 = s2_t02 * fk_sec1_r10;
+        let s2_t22 = s2_t02 * fk_sec1_r21;
+        let s2_t23 = s2_t02 * fk_sec1_r20;
+        let s2_t24 = s2_t04 * fk_sec2_r01;
+        let s2_t25 = s2_t04 * fk_sec2_r00;
+        let s2_t26 = s2_t04 * fk_sec2_r11;
+        let s2_t27 = s2_t04 * fk_sec2_r10;
+        let s2_t28 = s2_t04 * fk_sec2_r21;
+        let s2_t29 = s2_t04 * fk_sec2_r20;
+        let s2_t30 = dx1 * dy1 * s2_t07;
+        let s2_t31 = fk_sec1_r02 * s0_t09;
+        let s2_t32 = fk_sec1_r12 * s0_t09;
+        let s2_t33 = fk_sec1_r22 * s0_t09;
+        let s2_t34 = fk_sec2_r02 * s1_t12;
+        let s2_t35 = fk_sec2_r12 * s1_t12;
+        let s2_t36 = fk_sec2_r22 * s1_t12;
+        let s2_t37 = fk_sec1_r10 * s2_t09 - fk_sec1_r20 * s2_t10;
+        let s2_t38 = 0.5 * s0_t04 * s2_t37 - s2_t01 * s2_t37;
+        let s2_t39 = -0.5 * s0_t04 * (fk_sec1_r12 * s2_t09 - fk_sec1_r22 * s2_t10);
+        let s2_t40 = -0.5 * s0_t04 * (fk_sec1_r02 * s2_t09 - fk_sec1_r22 * s2_t13);
+        let s2_t41 = fk_sec1_r01 * s2_t09 - fk_sec1_r21 * s2_t13;
+        let s2_t42 = 0.5 * s0_t04 * s2_t41 - s2_t01 * s2_t41;
+        let s2_t43 = fk_sec1_r00 * s2_t10 - fk_sec1_r10 * s2_t13;
+        let s2_t44 = 0.5 * s0_t04 * s2_t43 - s2_t01 * s2_t43;
+        let s2_t45 = -0.5 * s0_t04 * (fk_sec1_r02 * s2_t10 - fk_sec1_r12 * s2_t13);
+        let s2_t46 = s2_t11 - s2_t12;
+        let s2_t47 = 0.5 * s0_t04 * s2_t46 - s2_t01 * s2_t46;
+        let s2_t48 = s2_t15 - s2_t14;
+        let s2_t49 = 0.5 * s0_t04 * s2_t48 - s2_t01 * s2_t48;
+        let s2_t50 = s2_t16 - s2_t17;
+        let s2_t51 = 0.5 * s0_t04 * s2_t50 - s2_t01 * s2_t50;
+        let s2_t52 = 0.014 * s1_t04 * s2_t05;
+        let s2_t53 = dy2 * s2_t52;
+        let s2_t54 = 0.056 * s2_t03;
+        let s2_t55 = fk_sec1_r02 * s2_t54;
+        let s2_t56 = s2_t06 + s1_t00 * s2_t52;
+        let s2_t57 = fk_sec1_r12 * s2_t54;
+        let s2_t58 = fk_sec1_r22 * s2_t54;
+        let s2_t59 = dx2 * s2_t52;
+        let s2_t60 = s2_t06 + s1_t01 * s2_t52;
         [
             [
-                s0_t08 + s0_t00 * s2_t12
-                    + dy1
-                        * (dx1 * (0.5 * s0_t04 * s2_t20 + s2_t02 * s2_t22)
-                            + 0.5 * s0_t04
-                                * (fk_sec1_r12 * s2_t11 + fk_sec1_r22 * s2_t21)) + s2_t24
-                    + s0_t01 * (0.5 * s0_t04 * s2_t23 + s2_t02 * s2_t24),
-                s2_t20
-                    + dx1
-                        * (dy1 * (0.5 * s0_t04 * s2_t24 + s2_t02 * s2_t23)
-                            + 0.5 * s0_t04
-                                * (fk_sec1_r12 * s2_t19 + fk_sec1_r22 * s2_t10))
-                    + s0_t00 * (0.5 * s0_t04 * s2_t22 + s2_t02 * s2_t20) + s2_t35,
-                fk_sec1_r00 * s2_t16 + dx2 * (fk_sec1_r01 * s2_t36 + s2_t37),
-                fk_sec1_r01 * s2_t17 + dy2 * (s2_t37 + fk_sec1_r00 * s2_t40),
+                s0_t08 + s0_t00 * s2_t07 + s2_t12 + dy1 * (dx1 * s2_t38 + s2_t39)
+                    + s0_t01 * s2_t47 - s2_t11,
+                s2_t30 + s2_t37 - s0_t00 * s2_t38 - dx1 * (s2_t39 + dy1 * s2_t47),
+                -dx2 * (fk_sec1_r01 * s2_t53 + s2_t55) - fk_sec1_r00 * s2_t56,
+                -dy2 * (s2_t55 + fk_sec1_r00 * s2_t59) - fk_sec1_r01 * s2_t60,
             ],
             [
-                dy1
-                    * (dx1 * (0.5 * s0_t04 * s2_t26 + s2_t02 * s2_t27)
-                        + 0.5 * s0_t04 * (fk_sec1_r02 * s2_t19 + fk_sec1_r22 * s2_t09))
-                    + s2_t29 + s0_t01 * (0.5 * s0_t04 * s2_t28 + s2_t02 * s2_t29)
-                    + s2_t35,
-                s0_t08 + s0_t01 * s2_t12 + s2_t26
-                    + dx1
-                        * (dy1 * (0.5 * s0_t04 * s2_t29 + s2_t02 * s2_t28)
-                            + 0.5 * s0_t04
-                                * (fk_sec1_r02 * s2_t11 + fk_sec1_r22 * s2_t25))
-                    + s0_t00 * (0.5 * s0_t04 * s2_t27 + s2_t02 * s2_t26),
-                fk_sec1_r10 * s2_t16 + dx2 * (fk_sec1_r11 * s2_t36 + s2_t38),
-                fk_sec1_r11 * s2_t17 + dy2 * (s2_t38 + fk_sec1_r10 * s2_t40),
+                s2_t30 + s2_t41 - s0_t01 * s2_t42 - dy1 * (s2_t40 + dx1 * s2_t49),
+                s0_t08 + s0_t01 * s2_t07 + s2_t14 + dx1 * (s2_t40 + dy1 * s2_t42)
+                    + s0_t00 * s2_t49 - s2_t15,
+                -dx2 * (fk_sec1_r11 * s2_t53 + s2_t57) - fk_sec1_r10 * s2_t56,
+                -dy2 * (s2_t57 + fk_sec1_r10 * s2_t59) - fk_sec1_r11 * s2_t60,
             ],
             [
-                dx1 * s2_t13
-                    + dy1
-                        * (dx1 * (0.5 * s0_t04 * s2_t30 + s2_t02 * s2_t31)
-                            + 0.5 * s0_t04
-                                * (fk_sec1_r02 * s2_t10 + fk_sec1_r12 * s2_t25)) + s2_t33
-                    + s0_t01 * (0.5 * s0_t04 * s2_t32 + s2_t02 * s2_t33),
-                dy1 * s2_t13 + s2_t30
-                    + dx1
-                        * (dy1 * (0.5 * s0_t04 * s2_t33 + s2_t02 * s2_t32)
-                            + 0.5 * s0_t04
-                                * (fk_sec1_r02 * s2_t21 + fk_sec1_r12 * s2_t09))
-                    + s0_t00 * (0.5 * s0_t04 * s2_t31 + s2_t02 * s2_t30),
-                fk_sec1_r20 * s2_t16 + dx2 * (fk_sec1_r21 * s2_t36 + s2_t39),
-                fk_sec1_r21 * s2_t17 + dy2 * (s2_t39 + fk_sec1_r20 * s2_t40),
+                dx1 * s2_t08 + s2_t17 + dy1 * (dx1 * s2_t44 + s2_t45) + s0_t01 * s2_t51
+                    - s2_t16,
+                dy1 * s2_t08 + s2_t43 - s0_t00 * s2_t44 - dx1 * (s2_t45 + dy1 * s2_t51),
+                -dx2 * (fk_sec1_r21 * s2_t53 + s2_t58) - fk_sec1_r20 * s2_t56,
+                -dy2 * (s2_t58 + fk_sec1_r20 * s2_t59) - fk_sec1_r21 * s2_t60,
             ],
             [
-                fk_sec1_r01 + s0_t01 * fk_sec1_r01 * s2_t18
-                    + dy1 * (dx1 * fk_sec1_r00 * s2_t18 + s2_t00 * fk_sec1_r02),
-                s0_t00 * s2_t03 * fk_sec1_r00 - fk_sec1_r00
-                    + dx1 * (dy1 * s2_t03 * fk_sec1_r01 + fk_sec1_r02 * s0_t09),
-                fk_sec2_r01 + s1_t01 * fk_sec2_r01 * s2_t34
-                    + dy2 * (dx2 * fk_sec2_r00 * s2_t34 + s2_t04 * fk_sec2_r02),
-                s1_t00 * s2_t06 * fk_sec2_r00 - fk_sec2_r00
-                    + dx2 * (dy2 * s2_t06 * fk_sec2_r01 + fk_sec2_r02 * s1_t07),
+                fk_sec1_r01 - s0_t01 * s2_t18 - dy1 * (s2_t31 + dx1 * s2_t19),
+                s0_t00 * s2_t19 - fk_sec1_r00 + dx1 * (dy1 * s2_t18 + s2_t31),
+                fk_sec2_r01 - s1_t01 * s2_t24 - dy2 * (s2_t34 + dx2 * s2_t25),
+                s1_t00 * s2_t25 - fk_sec2_r00 + dx2 * (dy2 * s2_t24 + s2_t34),
             ],
             [
-                fk_sec1_r11 + s0_t01 * fk_sec1_r11 * s2_t18
-                    + dy1 * (dx1 * fk_sec1_r10 * s2_t18 + s2_t00 * fk_sec1_r12),
-                s0_t00 * s2_t03 * fk_sec1_r10 - fk_sec1_r10
-                    + dx1 * (dy1 * s2_t03 * fk_sec1_r11 + fk_sec1_r12 * s0_t09),
-                fk_sec2_r11 + s1_t01 * fk_sec2_r11 * s2_t34
-                    + dy2 * (dx2 * fk_sec2_r10 * s2_t34 + s2_t04 * fk_sec2_r12),
-                s1_t00 * s2_t06 * fk_sec2_r10 - fk_sec2_r10
-                    + dx2 * (dy2 * s2_t06 * fk_sec2_r11 + fk_sec2_r12 * s1_t07),
+                fk_sec1_r11 - s0_t01 * s2_t20 - dy1 * (s2_t32 + dx1 * s2_t21),
+                s0_t00 * s2_t21 - fk_sec1_r10 + dx1 * (dy1 * s2_t20 + s2_t32),
+                fk_sec2_r11 - s1_t01 * s2_t26 - dy2 * (s2_t35 + dx2 * s2_t27),
+                s1_t00 * s2_t27 - fk_sec2_r10 + dx2 * (dy2 * s2_t26 + s2_t35),
             ],
             [
-                fk_sec1_r21 + s0_t01 * fk_sec1_r21 * s2_t18
-                    + dy1 * (dx1 * fk_sec1_r20 * s2_t18 + s2_t00 * fk_sec1_r22),
-                s0_t00 * s2_t03 * fk_sec1_r20 - fk_sec1_r20
-                    + dx1 * (dy1 * s2_t03 * fk_sec1_r21 + fk_sec1_r22 * s0_t09),
-                fk_sec2_r21 + s1_t01 * fk_sec2_r21 * s2_t34
-                    + dy2 * (dx2 * fk_sec2_r20 * s2_t34 + s2_t04 * fk_sec2_r22),
-                s1_t00 * s2_t06 * fk_sec2_r20 - fk_sec2_r20
-                    + dx2 * (dy2 * s2_t06 * fk_sec2_r21 + fk_sec2_r22 * s1_t07),
+                fk_sec1_r21 - s0_t01 * s2_t22 - dy1 * (s2_t33 + dx1 * s2_t23),
+                s0_t00 * s2_t23 - fk_sec1_r20 + dx1 * (dy1 * s2_t22 + s2_t33),
+                fk_sec2_r21 - s1_t01 * s2_t28 - dy2 * (s2_t36 + dx2 * s2_t29),
+                s1_t00 * s2_t29 - fk_sec2_r20 + dx2 * (dy2 * s2_t28 + s2_t36),
             ],
         ]
     }
@@ -6539,11 +6422,11 @@ pub mod f32 {
     ///
     /// Returns `D` (4 x 4); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed from the Lagrangian terms (684 ops for this part; symbolic recursive Newton-Euler passes would take 733).
+    /// Computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 733).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 684 (213 add, 451 mul, 0 div, 0 trig, 2 sqrt, 18 special).
+    /// Operation count after CSE: 675 (209 add, 446 mul, 0 div, 0 trig, 2 sqrt, 18 special).
     ///
     /// # Arguments
     ///
@@ -6579,239 +6462,238 @@ pub mod f32 {
         let t023 = -0.01575 * t022;
         let t024 = -0.063 * t009;
         let t025 = t009 * t010;
-        let t026 = t005 * t010;
-        let t027 = dy1 * t017;
-        let t028 = dx1 * t019;
-        let t029 = t000 * t001;
-        let t030 = t006 * t009;
-        let t031 = t011 * t012;
-        let t032 = 0.105662435 * t002;
-        let t033 = sphj0(t032);
-        let t034 = 0.39433756 * t002;
-        let t035 = sphj0(t034);
-        let t036 = 0.21132487 * t013;
-        let t037 = 0.105662435 * t013;
-        let t038 = sphj0(t037);
-        let t039 = t038 * t038;
-        let t040 = sphj0(t036);
-        let t041 = 0.7886751 * t013;
-        let t042 = 0.39433756 * t013;
-        let t043 = sphj0(t042);
-        let t044 = t043 * t043;
-        let t045 = sphj0(t041);
-        let t046 = sphj1(t032);
-        let t047 = sphj1(0.21132487 * t002);
-        let t048 = sphj1(t034);
-        let t049 = sphj1(0.7886751 * t002);
-        let t050 = sphj1(t037);
-        let t051 = 0.0012504295 * t039;
-        let t052 = sphj1(t036);
-        let t053 = t004 * t004 * t004;
-        let t054 = t038 * t038 * t038 * t038;
-        let t055 = sphj1(t042);
-        let t056 = 0.017416237 * t044;
-        let t057 = sphj1(t041);
-        let t058 = t043 * t043 * t043 * t043;
-        let t059 = t038 * t050;
-        let t060 = -2.7920965e-5 * t059;
-        let t061 = t043 * t055;
-        let t062 = -0.0054165237 * t061;
-        let t063 = -0.01575 * t018;
-        let t064 = t007 * t053;
-        let t065 = 0.007875 * t064;
-        let t066 = t006 * t008;
-        let t067 = t006 * t023;
-        let t068 = dx1 * t001;
-        let t069 = t008 * t009;
-        let t070 = dy1 * t000;
-        let t071 = 2.203697e-11 * t033 * t033 * t046 * t046;
-        let t072 = 8.2933934e-7 * t035 * t035 * t048 * t048;
-        let t073 = t025 * t040;
-        let t074 = t039 * t052;
+        let t026 = dy1 * t017;
+        let t027 = dx1 * t019;
+        let t028 = t000 * t001;
+        let t029 = t006 * t009;
+        let t030 = t011 * t012;
+        let t031 = 0.105662435 * t002;
+        let t032 = sphj0(t031);
+        let t033 = 0.39433756 * t002;
+        let t034 = sphj0(t033);
+        let t035 = 0.21132487 * t013;
+        let t036 = 0.105662435 * t013;
+        let t037 = sphj0(t036);
+        let t038 = t037 * t037;
+        let t039 = sphj0(t035);
+        let t040 = 0.7886751 * t013;
+        let t041 = 0.39433756 * t013;
+        let t042 = sphj0(t041);
+        let t043 = t042 * t042;
+        let t044 = sphj0(t040);
+        let t045 = sphj1(t031);
+        let t046 = sphj1(0.21132487 * t002);
+        let t047 = sphj1(t033);
+        let t048 = sphj1(0.7886751 * t002);
+        let t049 = sphj1(t036);
+        let t050 = 0.0012504295 * t038;
+        let t051 = sphj1(t035);
+        let t052 = t004 * t004 * t004;
+        let t053 = t037 * t037 * t037 * t037;
+        let t054 = sphj1(t041);
+        let t055 = 0.017416237 * t043;
+        let t056 = sphj1(t040);
+        let t057 = t042 * t042 * t042 * t042;
+        let t058 = t037 * t049;
+        let t059 = -2.7920965e-5 * t058;
+        let t060 = t042 * t054;
+        let t061 = -0.0054165237 * t060;
+        let t062 = -0.01575 * t018;
+        let t063 = t007 * t052;
+        let t064 = 0.007875 * t063;
+        let t065 = t006 * t008;
+        let t066 = t006 * t023;
+        let t067 = dx1 * t001;
+        let t068 = t008 * t009;
+        let t069 = dy1 * t000;
+        let t070 = t018 + t022;
+        let t071 = 2.203697e-11 * t032 * t032 * t045 * t045;
+        let t072 = 8.2933934e-7 * t034 * t034 * t047 * t047;
+        let t073 = t025 * t039;
+        let t074 = t038 * t051;
         let t075 = 5.1678013e-9 * t074;
         let t076 = 2.5839006e-9 * t074;
-        let t077 = t050 * t038 * t038 * t038;
-        let t078 = 7.700458e-8 * t039;
-        let t079 = t028 * t064;
-        let t080 = t027 * t064;
-        let t081 = 6.0963183e-12 * t039 * t050 * t050;
-        let t082 = t025 * t045;
-        let t083 = t044 * t057;
+        let t077 = t049 * t037 * t037 * t037;
+        let t078 = 7.700458e-8 * t038;
+        let t079 = t027 * t063;
+        let t080 = t026 * t063;
+        let t081 = 6.0963183e-12 * t038 * t049 * t049;
+        let t082 = t025 * t044;
+        let t083 = t043 * t056;
         let t084 = 3.7414811e-6 * t083;
         let t085 = 1.8707406e-6 * t083;
-        let t086 = t055 * t043 * t043 * t043;
-        let t087 = 1.0725354e-6 * t044;
-        let t088 = 2.2942884e-7 * t044 * t055 * t055;
-        let t089 = t008 + t029 * t065;
-        let t090 = 0.011834192 * t040 + t089;
-        let t091 = 0.04416581 * t045 + t089;
-        let t092 = (4.4198696e-8 * t033 * t033 * t033 * t033
-            + 8.5743195e-6 * t035 * t035 * t035 * t035) + (t029 * t071 + t029 * t072);
-        let t093 = (1.2227149e-8 * t054 + 2.372004e-6 * t058)
-            + (t031 * t081 + t031 * t088);
-        let t094 = 2.18417e-9 * t052 * t052 - 5.460425e-10 * t077 - 1.4754065e-6 * t086
-            + 5.901626e-6 * t057 * t057;
-        let t095 = t071 + t072;
-        let t096 = t075 + t084;
-        let t097 = -2.5839006e-9 * t074 - 1.8707406e-6 * t083;
-        let t098 = t081 + t088;
-        let t099 = t040 * (0.011834192 * t009 - 0.005917096 * t005);
-        let t100 = 0.0006252148 * t005 - 0.0012504295 * t009;
-        let t101 = 0.0012504295 * t009 - 0.0006252148 * t005;
-        let t102 = t045 * (0.04416581 * t009 - 0.022082904 * t005);
-        let t103 = 0.008708118 * t005 - 0.017416237 * t009;
-        let t104 = 0.017416237 * t009 - 0.008708118 * t005;
-        let t105 = 7.895337e-9 * t047 * t047 + 2.1333197e-5 * t049 * t049
-            - 1.9738342e-9 * t046 * t033 * t033 * t033
-            - 5.333299e-6 * t048 * t035 * t035 * t035;
-        let t106 = -1.3018386e-7 * t052 - 6.767056e-6 * t057;
-        let t107 = t004 * t006 * t007 * (6.509193e-8 * t052 + 3.383528e-6 * t057)
-            + t005 * t009 * t106;
-        let t108 = t018 + t022;
-        let t109 = t005 * (6.1135745e-9 * t054 + 1.186002e-6 * t058);
-        let t110 = t005 * t039;
-        let t111 = -0.0006252148 * t110;
-        let t112 = dy1 * dx2;
-        let t113 = 0.0006252148 * t110;
-        let t114 = 0.063 * t030;
-        let t115 = dx1 * dy2;
-        let t116 = t010 * t014;
-        let t117 = t009 * t116;
-        let t118 = -5.1678013e-9 * t074;
-        let t119 = t005 * t116;
-        let t120 = -1.3755543e-8 * t059;
-        let t121 = t030 * t116;
-        let t122 = t014 * t064;
-        let t123 = -1.7194429e-9 * t059;
-        let t124 = t122 * t123;
-        let t125 = 3.4388858e-9 * t059;
-        let t126 = t018 * t116;
-        let t127 = t040 * t059;
-        let t128 = -1.2919503e-9 * t127;
-        let t129 = 2.5839006e-9 * t127;
-        let t130 = t022 * t116;
-        let t131 = t010 * t039;
-        let t132 = -1.5400916e-7 * t131;
-        let t133 = -2.5839006e-9 * t127;
-        let t134 = t005 * t014;
-        let t135 = t005 * t044;
-        let t136 = -0.008708118 * t135;
-        let t137 = 0.008708118 * t135;
-        let t138 = -3.7414811e-6 * t083;
-        let t139 = t045 * t061;
-        let t140 = -9.353703e-7 * t139;
-        let t141 = 1.8707406e-6 * t139;
-        let t142 = -2.6685045e-6 * t061;
-        let t143 = -3.3356307e-7 * t061;
-        let t144 = t122 * t143;
-        let t145 = 6.6712613e-7 * t061;
-        let t146 = t010 * t044;
-        let t147 = -2.1450708e-6 * t146;
-        let t148 = -1.8707406e-6 * t139;
-        let t149 = t005 * t097 + t009 * t096;
-        let t150 = t005 * (-1.3651062e-10 * t077 - 3.6885163e-7 * t086);
-        let t151 = t038 * t050 * (3.4388858e-9 * t108 - 1.3755543e-8 * t030)
-            + t043 * t055 * (6.6712613e-7 * t108 - 2.6685045e-6 * t030);
-        let t152 = t053 * (t123 + t143);
-        let t153 = t125 + t145;
-        let t154 = t009 * (t118 + t129 + t138 + t141 + t006 * (t120 + t142))
-            + t005 * (t076 + t085 + t128 + t140) + t004 * t007 * t153 + t018 * t153;
-        let t155 = t017 * t152;
-        let t156 = t019 * t152;
-        let t157 = dx2 * (dy2 * t094 + dy2 * dy2 * dy2 * t098)
-            + dy2 * dx2 * dx2 * dx2 * t098;
-        let t158 = t005 * t006 * t106
-            + t009 * (2.6036773e-7 * t052 + 1.3534112e-5 * t057);
-        let t159 = t017 * t107 + dx1 * (t001 * t107 + t158);
-        let t160 = t019 * t107 + dy1 * (t000 * t107 + t158);
-        let t161 = (t027 * t065 + t028 * t065)
-            + (t010 * t114 + (t010 * t023 + t010 * t063));
-        let t162 = t161 + (0.005917096 * t026 * t040 - 0.011834192 * t073);
-        let t163 = t112 * t113 + t162;
-        let t164 = t113 * t115 + t162;
-        let t165 = t161 + (0.022082904 * t026 * t045 - 0.04416581 * t082);
-        let t166 = t112 * t137 + t165;
-        let t167 = t115 * t137 + t165;
-        let t168 = (t000 * t023 + t000 * t063) + (t021 * t065 + t000 * t114);
-        let t169 = t090 + t001 * t099 + t016 * t111 + t168;
-        let t170 = (t017 * t069 + t068 * t069)
-            + ((dx1 * t024 + dx1 * t066) + (t017 * t067 + t067 * t068));
-        let t171 = t039 * (dx2 * (t001 * t100 - 0.0012504295) + dx1 * dy1 * dy2 * t101)
-            + t170;
-        let t172 = (t001 * t023 + t001 * t063) + (t020 * t065 + t001 * t114);
-        let t173 = t090 + t000 * t099 + t015 * t111 + t172;
-        let t174 = (t069 * t070 + t019 * t069)
-            + ((dy1 * t024 + t067 * t070) + (dy1 * t066 + t019 * t067));
-        let t175 = t039 * (dy2 * (t000 * t100 - 0.0012504295) + dx1 * dy1 * dx2 * t101)
-            + t174;
-        let t176 = t091 + t001 * t102 + t016 * t136 + t168;
-        let t177 = t044 * (dx2 * (t001 * t103 - 0.017416237) + dx1 * dy1 * dy2 * t104)
-            + t170;
-        let t178 = t091 + t000 * t102 + t015 * t136 + t172;
-        let t179 = t044 * (dy2 * (t000 * t103 - 0.017416237) + dx1 * dy1 * dx2 * t104)
-            + t174;
-        let t180 = dx1 * (dy1 * t105 + t019 * t095) + dy1 * t017 * t095
+        let t086 = t054 * t042 * t042 * t042;
+        let t087 = 1.0725354e-6 * t043;
+        let t088 = 2.2942884e-7 * t043 * t054 * t054;
+        let t089 = t008 + t028 * t064;
+        let t090 = 0.011834192 * t039 + t089;
+        let t091 = 0.04416581 * t044 + t089;
+        let t092 = (4.4198696e-8 * t032 * t032 * t032 * t032
+            + 8.5743195e-6 * t034 * t034 * t034 * t034) + (t028 * t071 + t028 * t072);
+        let t093 = (1.2227149e-8 * t053 + 2.372004e-6 * t057)
+            + (t030 * t081 + t030 * t088);
+        let t094 = t071 + t072;
+        let t095 = t075 + t084;
+        let t096 = t081 + t088;
+        let t097 = 0.0006252148 * t005 - 0.0012504295 * t009;
+        let t098 = 0.008708118 * t005 - 0.017416237 * t009;
+        let t099 = t005 * (6.1135745e-9 * t053 + 1.186002e-6 * t057);
+        let t100 = t005 * t038;
+        let t101 = -0.0006252148 * t100;
+        let t102 = dy1 * dx2;
+        let t103 = 0.0006252148 * t100;
+        let t104 = 0.063 * t029;
+        let t105 = dx1 * dy2;
+        let t106 = t010 * t014;
+        let t107 = t009 * t106;
+        let t108 = -5.1678013e-9 * t074;
+        let t109 = t005 * t106;
+        let t110 = t014 * t063;
+        let t111 = t110 * -1.7194429e-9 * t058;
+        let t112 = 3.4388858e-9 * t058;
+        let t113 = t018 * t106;
+        let t114 = t039 * t058;
+        let t115 = 2.5839006e-9 * t114;
+        let t116 = t022 * t106;
+        let t117 = t010 * t038;
+        let t118 = -1.5400916e-7 * t117;
+        let t119 = -2.5839006e-9 * t114;
+        let t120 = t005 * t014;
+        let t121 = t005 * t043;
+        let t122 = -0.008708118 * t121;
+        let t123 = 0.008708118 * t121;
+        let t124 = -3.7414811e-6 * t083;
+        let t125 = t044 * t060;
+        let t126 = 1.8707406e-6 * t125;
+        let t127 = t110 * -3.3356307e-7 * t060;
+        let t128 = 6.6712613e-7 * t060;
+        let t129 = t010 * t043;
+        let t130 = -2.1450708e-6 * t129;
+        let t131 = -1.8707406e-6 * t125;
+        let t132 = t005
+            * (1.2919503e-9 * t114 - 2.5839006e-9 * t074 - 1.8707406e-6 * t083
+                + 9.353703e-7 * t125);
+        let t133 = -1.3755543e-8 * t029;
+        let t134 = -2.6685045e-6 * t029;
+        let t135 = t037 * t049 * (3.4388858e-9 * t070 + t133)
+            + t042 * t054 * (6.6712613e-7 * t070 + t134);
+        let t136 = t112 + t128;
+        let t137 = (t026 * t064 + t027 * t064)
+            + (t010 * t104 + (t010 * t023 + t010 * t062));
+        let t138 = (t000 * t023 + t000 * t062) + (t021 * t064 + t000 * t104);
+        let t139 = (t017 * t068 + t067 * t068)
+            + ((dx1 * t024 + dx1 * t065) + (t017 * t066 + t066 * t067));
+        let t140 = (t001 * t023 + t001 * t062) + (t020 * t064 + t001 * t104);
+        let t141 = (t068 * t069 + t019 * t068)
+            + ((dy1 * t024 + t066 * t069) + (dy1 * t065 + t019 * t066));
+        let t142 = 0.005917096 * t005;
+        let t143 = t039 * (t142 - 0.011834192 * t009);
+        let t144 = 0.022082904 * t005;
+        let t145 = t044 * (t144 - 0.04416581 * t009);
+        let t146 = 1.9738342e-9 * t045 * t032 * t032 * t032 - 7.895337e-9 * t046 * t046
+            + 5.333299e-6 * t047 * t034 * t034 * t034 - 2.1333197e-5 * t048 * t048;
+        let t147 = 1.3018386e-7 * t051 + 6.767056e-6 * t056;
+        let t148 = t004 * t006 * t007 * (6.509193e-8 * t051 + 3.383528e-6 * t056)
+            - t005 * t009 * t147;
+        let t149 = t010 * t039;
+        let t150 = t010 * t044;
+        let t151 = t005 * (t076 + t085) - t009 * t095;
+        let t152 = t005 * (1.3651062e-10 * t077 + 3.6885163e-7 * t086);
+        let t153 = t052 * (1.7194429e-9 * t058 + 3.3356307e-7 * t060);
+        let t154 = t017 * t153;
+        let t155 = t019 * t153;
+        let t156 = 5.460425e-10 * t077 - 2.18417e-9 * t051 * t051
+            - 5.901626e-6 * t056 * t056 + 1.4754065e-6 * t086;
+        let t157 = dy2 * dx2 * dx2 * dx2 * t096
+            - dx2 * (dy2 * t156 - dy2 * dy2 * dy2 * t096);
+        let t158 = t009 * (2.6036773e-7 * t051 + 1.3534112e-5 * t056)
+            - t005 * t006 * t147;
+        let t159 = t017 * t148 + dx1 * (t001 * t148 + t158);
+        let t160 = t019 * t148 + dy1 * (t000 * t148 + t158);
+        let t161 = t137 + (t142 * t149 - 0.011834192 * t073);
+        let t162 = t102 * t103 + t161;
+        let t163 = t103 * t105 + t161;
+        let t164 = t137 + (t144 * t150 - 0.04416581 * t082);
+        let t165 = t102 * t123 + t164;
+        let t166 = t105 * t123 + t164;
+        let t167 = t090 + t016 * t101 + t138 - t001 * t143;
+        let t168 = t139
+            - t038 * (dx1 * dy1 * dy2 * t097 - dx2 * (t001 * t097 - 0.0012504295));
+        let t169 = t090 + t015 * t101 + t140 - t000 * t143;
+        let t170 = t141
+            - t038 * (dx1 * dy1 * dx2 * t097 - dy2 * (t000 * t097 - 0.0012504295));
+        let t171 = t091 + t016 * t122 + t138 - t001 * t145;
+        let t172 = t139
+            - t043 * (dx1 * dy1 * dy2 * t098 - dx2 * (t001 * t098 - 0.017416237));
+        let t173 = t091 + t015 * t122 + t140 - t000 * t145;
+        let t174 = t141
+            - t043 * (dx1 * dy1 * dx2 * t098 - dy2 * (t000 * t098 - 0.017416237));
+        let t175 = dy1 * t017 * t094 - dx1 * (dy1 * t146 - t019 * t094)
             + 0.00782
-                * (t164 * t169 + t163 * t173 + t171 * t175 + t167 * t176 + t166 * t178
-                    + t177 * t179);
-        let t181 = (((t027 * t124 + t125 * t126) + (t119 * t128 + t117 * t129))
-            + ((t125 * t130 + t117 * t138) + (t085 * t119 + t119 * t140)))
-            + (((t117 * t141 + t121 * t142) + (t028 * t144 + t027 * t144))
-                + ((t126 * t145 + t130 * t145)
-                    + ((t117 * t118 + t076 * t119) + (t120 * t121 + t028 * t124))));
-        let t182 = dx2 * t159 + t011 * (t096 + t001 * t149 + dy1 * dy2 * t150)
-            + 0.00782 * ((t051 + t011 * t060) * t169 + (t056 + t011 * t062) * t176)
-            + t181;
-        let t183 = t005 * (t097 + 1.2919503e-9 * t127 + 9.353703e-7 * t139)
-            + t009 * (t096 + t133 + t148);
-        let t184 = (((t029 * t124 + t014 * t133)
-            + (3.0075805e-6 * t010 * t045 * t135 - 6.8777717e-9 * t059 * t134))
-            + ((8.580283e-6 * t030 * t146 + t018 * t147) + (t022 * t147 + t029 * t144)))
-            + (((t014 * t148 - 1.3342523e-6 * t061 * t134)
-                + ((t014 * t075 + t078 * t079)
-                    + (t078 * t080 - 1.1571898e-7 * t039 * t073)))
-                + (((t014 * t084 - 6.015161e-6 * t044 * t082)
+                * (t163 * t167 + t162 * t169 + t168 * t170 + t166 * t171 + t165 * t173
+                    + t172 * t174);
+        let t176 = t108 + t124;
+        let t177 = (((t112 * t116 + t107 * t124) + (t112 * t113 + t107 * t115))
+            + ((t027 * t127 + t026 * t127) + (t085 * t109 + t107 * t126)))
+            + (((t113 * t128 + t116 * t128)
+                + (t058 * t106 * t133 - 1.2919503e-9 * t109 * t114))
+                + ((t060 * t106 * t134 - 9.353703e-7 * t109 * t125)
+                    + ((t107 * t108 + t076 * t109) + (t027 * t111 + t026 * t111))));
+        let t178 = dx2 * t159 - t011 * (t001 * t151 + dy1 * dy2 * t152 + t176)
+            + 0.00782 * ((t050 + t011 * t059) * t167 + (t055 + t011 * t061) * t171)
+            + t177;
+        let t179 = t132 - t009 * (t115 + t126 + t176);
+        let t180 = t004 * t007 * t136 + t018 * t136 - t132
+            - t009
+                * (t095 + t119 + t131
+                    + t006 * (1.3755543e-8 * t058 + 2.6685045e-6 * t060));
+        let t181 = (((8.580283e-6 * t029 * t129 + t018 * t130)
+            + (t014 * t119 - 6.8777717e-9 * t058 * t120))
+            + ((t022 * t130 + t028 * t127) + (t014 * t131 - 1.3342523e-6 * t060 * t120)))
+            + ((((t014 * t075 + t078 * t079)
+                + (t078 * t080 - 1.1571898e-7 * t038 * t073))
+                + (5.785949e-8 * t100 * t149 + 3.0075805e-6 * t121 * t150))
+                + (((t014 * t084 - 6.015161e-6 * t043 * t082)
                     + (t079 * t087 + t080 * t087))
-                    + ((6.1603663e-7 * t030 * t131 + t018 * t132)
-                        + (5.785949e-8 * t010 * t040 * t110 + t022 * t132))));
-        let t185 = dy1 * (dx2 * t109 + t012 * (dx1 * t154 + t007 * t155))
-            + dx1 * t007 * t012 * t156
-            + dy2 * (t159 + dx2 * (t000 * t151 + t007 * t021 * t152 + t001 * t183))
-            + t184;
-        let t186 = dx1 * (dy2 * t109 + t011 * (dy1 * t154 + t007 * t156))
-            + dy1 * t007 * t011 * t155 + t184
-            + dx2 * (t160 + dy2 * (t001 * t151 + t007 * t020 * t152 + t000 * t183));
-        let t187 = dy2 * t160 + t181 + t012 * (t096 + t000 * t149 + dx1 * dx2 * t150)
-            + 0.00782 * ((t051 + t012 * t060) * t173 + (t056 + t012 * t062) * t178);
+                    + ((6.1603663e-7 * t029 * t117 + t018 * t118)
+                        + (t022 * t118 + t028 * t111))));
+        let t182 = dy2 * (t159 + dx2 * (t000 * t135 - t007 * t021 * t153 + t001 * t179))
+            - dx1 * t007 * t012 * t155
+            + dy1 * (dx2 * t099 + t012 * (dx1 * t180 - t007 * t154)) + t181;
+        let t183 = t181 - dy1 * t007 * t011 * t154
+            + dx2 * (t160 + dy2 * (t001 * t135 - t007 * t020 * t153 + t000 * t179))
+            + dx1 * (dy2 * t099 + t011 * (dy1 * t180 - t007 * t155));
+        let t184 = dy2 * t160 + t177 - t012 * (t000 * t151 + dx1 * dx2 * t152 + t176)
+            + 0.00782 * ((t050 + t012 * t059) * t169 + (t055 + t012 * t061) * t173);
         // outputs
         [
             [
-                t092 + t021 * t095 + t000 * t105
+                t092 + t021 * t094 - t000 * t146
                     + 0.00782
-                        * (t163 * t163 + t166 * t166 + t169 * t169 + t171 * t171
-                            + t176 * t176 + t177 * t177),
-                t180,
+                        * (t162 * t162 + t165 * t165 + t167 * t167 + t168 * t168
+                            + t171 * t171 + t172 * t172),
+                t175,
+                t178,
                 t182,
-                t185,
             ],
             [
-                t180,
-                t092 + t020 * t095 + t001 * t105
+                t175,
+                t092 + t020 * t094 - t001 * t146
                     + 0.00782
-                        * (t164 * t164 + t167 * t167 + t173 * t173 + t175 * t175
-                            + t178 * t178 + t179 * t179),
-                t186,
-                t187,
+                        * (t163 * t163 + t166 * t166 + t169 * t169 + t170 * t170
+                            + t173 * t173 + t174 * t174),
+                t183,
+                t184,
             ],
-            [t182, t186, t093 + t011 * t094 + dx2 * dx2 * dx2 * dx2 * t098, t157],
-            [t185, t187, t157, t093 + t012 * t094 + dy2 * dy2 * dy2 * dy2 * t098],
+            [t178, t183, t093 + dx2 * dx2 * dx2 * dx2 * t096 - t011 * t156, t157],
+            [t182, t184, t157, t093 + dy2 * dy2 * dy2 * dy2 * t096 - t012 * t156],
         ]
     }
     /// Gravity vector `G(q) = dV/dq`.
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 264).
+    /// Computed from the Lagrangian terms (148 ops for this part; symbolic recursive Newton-Euler passes would take 258).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
@@ -6890,11 +6772,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (908 ops for this part; the Lagrangian terms would take 3559).
+    /// Computed by symbolic recursive Newton-Euler passes (907 ops for this part; the Lagrangian terms would take 3512).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 908 (288 add, 590 mul, 0 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 907 (287 add, 590 mul, 0 div, 0 trig, 2 sqrt, 28 special).
     ///
     /// # Arguments
     ///
@@ -6966,18 +6848,19 @@ pub mod f32 {
             - s2_t09 * s2_t10;
         let s2_t28 = s2_t21 + s2_t23;
         let s2_t29 = s2_t20 - s2_t21;
+        let s2_t30 = s2_t25 + s2_t26;
         let cq_sec1_dwx = dx1 * s2_t24 - s2_t02 * s2_t13 - s2_t13 + s2_t18 * s2_t27
             + s1_t0 * (dy1 * s2_t25 + s0_t01 * s2_t13) + dx1 * dx1 * dx1 * s2_t28
-            + s2_t10 * (s2_t03 + s2_t06) + s2_t12 * (s2_t07 - s2_t01) + s2_t08 * s2_t14
-            + s2_t17 * s2_t29;
+            + s2_t10 * (s2_t03 + s2_t06) + s2_t08 * s2_t14 + s2_t17 * s2_t29
+            - s2_t12 * (s2_t01 - s2_t07);
         let cq_sec1_dwy = s2_t03 * s2_t12 - s2_t01 * s2_t11 - s2_t14 + s2_t17 * s2_t27
             + dy1 * dy1 * dy1 * s2_t29 + s2_t06 * (s2_t12 + s2_t15)
             + s2_t07 * (s2_t11 + s2_t26) + s2_t08 * s2_t13
             + (s0_t00 * s1_t0 - s2_t04) * s2_t14 + s2_t18 * s2_t28;
         let cq_sec1_dwz = s2_t15 + s2_t16 + s2_t02 * s2_t15 + s2_t04 * s2_t16
             + s0_t00 * (s2_t20 + s2_t24) + s0_t01 * (s2_t23 + s0_t07 * s2_t15)
-            + s1_t2 * (s2_t10 * s2_t22 + s2_t11 * s2_t19) + s1_t3 * (-s2_t26 - s2_t25)
-            + s1_t0 * s1_t2 * (s2_t25 + s2_t26);
+            + s1_t2 * (s2_t10 * s2_t22 + s2_t11 * s2_t19) + s1_t0 * s1_t2 * s2_t30
+            - s1_t3 * s2_t30;
         let s3_t00 = sphj2(0.5 * s0_t02);
         let s3_t01 = s2_t00 * s2_t00;
         let s3_t02 = 0.0039375 * s3_t01;
@@ -6991,9 +6874,9 @@ pub mod f32 {
         let s3_t10 = dx1 * dx1 * dx1 * s2_t10 + s2_t11 * s2_t17;
         let s3_t11 = s2_t10 * s2_t18 + dy1 * dy1 * dy1 * s2_t11;
         let cq_sec1_ux = s3_t06 * s3_t07 + s2_t18 * s3_t09 + s3_t02 * s3_t10
-            + s3_t04 * s3_t10 + s3_t05 * (-0.04725 * s2_t10 - 0.01575 * s2_t11);
+            + s3_t04 * s3_t10 - s3_t05 * (0.04725 * s2_t10 + 0.01575 * s2_t11);
         let cq_sec1_uy = s3_t05 * s3_t07 + s2_t17 * s3_t09 + s3_t02 * s3_t11
-            + s3_t04 * s3_t11 + s3_t06 * (-0.01575 * s2_t10 - 0.04725 * s2_t11);
+            + s3_t04 * s3_t11 - s3_t06 * (0.01575 * s2_t10 + 0.04725 * s2_t11);
         let cq_sec1_uz = 0.126 * dx1 * dy1 * s2_t09 * s2_t12
             + -0.063 * s1_t1 * (s2_t10 + s2_t11)
             + 0.063 * s2_t09 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
@@ -7021,10 +6904,10 @@ pub mod f32 {
         let s5_t15 = 3.5069064e-7 * s5_t05 + 3.5069064e-7 * s5_t09;
         let cq_base_m1_ux = s5_t11 * s5_t12 + s2_t18 * s5_t14
             + dx1 * dx1 * dx1 * s2_t10 * s5_t15 + s2_t11 * s2_t17 * s5_t15
-            + s5_t10 * (-9.423326e-5 * s2_t10 - 3.1411088e-5 * s2_t11);
+            - s5_t10 * (9.423326e-5 * s2_t10 + 3.1411088e-5 * s2_t11);
         let cq_base_m1_uy = s5_t10 * s5_t12 + s2_t17 * s5_t14 + s2_t10 * s2_t18 * s5_t15
             + dy1 * dy1 * dy1 * s2_t11 * s5_t15
-            + s5_t11 * (-3.1411088e-5 * s2_t10 - 9.423326e-5 * s2_t11);
+            - s5_t11 * (3.1411088e-5 * s2_t10 + 9.423326e-5 * s2_t11);
         let cq_base_m1_uz = 5.310355e-5 * dx1 * dy1 * s5_t07 * s2_t12
             + -0.00059455546 * s5_t04 * (s2_t10 + s2_t11)
             + 2.6551776e-5 * s5_t07 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
@@ -7046,10 +6929,10 @@ pub mod f32 {
         let s6_t15 = 0.000947566 * s6_t05 + 0.000947566 * s6_t09;
         let cq_base_m2_ux = s6_t11 * s6_t12 + s2_t18 * s6_t14
             + dx1 * dx1 * dx1 * s2_t10 * s6_t15 + s2_t11 * s2_t17 * s6_t15
-            + s6_t10 * (-0.018280767 * s2_t10 - 0.006093589 * s2_t11);
+            - s6_t10 * (0.018280767 * s2_t10 + 0.006093589 * s2_t11);
         let cq_base_m2_uy = s6_t10 * s6_t12 + s2_t17 * s6_t14 + s2_t10 * s2_t18 * s6_t15
             + dy1 * dy1 * dy1 * s2_t11 * s6_t15
-            + s6_t11 * (-0.006093589 * s2_t10 - 0.018280767 * s2_t11);
+            - s6_t11 * (0.006093589 * s2_t10 + 0.018280767 * s2_t11);
         let cq_base_m2_uz = 0.038446896 * dx1 * dy1 * s6_t07 * s2_t12
             + -0.030905444 * s6_t04 * (s2_t10 + s2_t11)
             + 0.019223448 * s6_t07 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
@@ -7119,10 +7002,10 @@ pub mod f32 {
         let cq_sec1_m1_uz = cq_sec1_az + 4.7203153e-5 * s7_t16 * s7_t31 * s7_t34
             + cq_sec1_dwy * s7_t38 + s7_t11 * cq_sec1_wz * s7_t39
             + s7_t13 * (s7_t21 + s7_t23) + -0.0005284937 * s7_t10 * (s7_t18 + s7_t20)
-            + 0.002500859 * (s7_t19 * cq_sec1_wx - s7_t17 * cq_sec1_wy)
             + 2.3601577e-5 * s7_t16 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
             + 0.0012504295 * s7_t12 * (cq_sec1_dwx + s7_t41)
-            + cq_sec1_wx * s7_t32 * s7_t47 + cq_sec1_wy * s7_t43 * s7_t49;
+            + cq_sec1_wx * s7_t32 * s7_t47 + cq_sec1_wy * s7_t43 * s7_t49
+            - 0.002500859 * (s7_t17 * cq_sec1_wy - s7_t19 * cq_sec1_wx);
         let s8_t00 = 0.7886751 * s7_t02;
         let s8_t01 = 0.39433756 * s7_t02;
         let s8_t02 = sphj0(s8_t01);
@@ -7169,10 +7052,10 @@ pub mod f32 {
         let cq_sec1_m2_uz = cq_sec1_az + 0.03417502 * s8_t13 * s7_t31 * s7_t34
             + cq_sec1_dwy * s8_t22 + s8_t08 * cq_sec1_wz * s8_t23
             + s8_t10 * (s7_t21 + s7_t23) + -0.027471507 * s8_t07 * (s7_t18 + s7_t20)
-            + 0.034832474 * (s8_t15 * cq_sec1_wx - s8_t14 * cq_sec1_wy)
             + 0.01708751 * s8_t13 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
             + 0.017416237 * s8_t09 * (cq_sec1_dwx + s7_t41)
-            + cq_sec1_wx * s8_t20 * s7_t47 + cq_sec1_wy * s8_t26 * s7_t49;
+            + cq_sec1_wx * s8_t20 * s7_t47 + cq_sec1_wy * s8_t26 * s7_t49
+            - 0.034832474 * (s8_t14 * cq_sec1_wy - s8_t15 * cq_sec1_wx);
         let cq_sec1_m2_fbx = 0.00782 * cq_sec1_m2_ux;
         let cq_sec1_m2_fby = 0.00782 * cq_sec1_m2_uy;
         let cq_sec1_m2_fbz = 0.00782 * cq_sec1_m2_uz;
@@ -7261,11 +7144,11 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (4199 ops for this part; the Lagrangian terms would take 4757).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (4121 ops for this part; the Lagrangian terms would take 4631).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 4199 (1475 add, 2694 mul, 0 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 4121 (1447 add, 2644 mul, 0 div, 0 trig, 2 sqrt, 28 special).
     ///
     /// # Arguments
     ///
@@ -7369,446 +7252,443 @@ pub mod f32 {
         let s0_t089 = dx1 * s0_t001;
         let s0_t090 = s0_t010 * s0_t011;
         let s0_t091 = dy1 * s0_t000;
-        let s0_t092 = s0_t000 * s0_t022;
-        let s0_t093 = s0_t032 * s0_t049 * s0_t049;
-        let s0_t094 = s0_t049 * s0_t051;
-        let s0_t095 = s0_t036 * s0_t053 * s0_t053;
-        let s0_t096 = s0_t053 * s0_t055;
-        let s0_t097 = s0_t006 * s0_t022;
-        let s0_t098 = -0.01575 * s0_t097;
-        let s0_t099 = s0_t040 * s0_t059;
-        let s0_t100 = s0_t016 * s0_t082;
-        let s0_t101 = 3.4388858e-9 * s0_t100;
-        let s0_t102 = s0_t041 * s0_t100;
-        let s0_t103 = s0_t057 * s0_t039 * s0_t039 * s0_t039;
-        let s0_t104 = -1.5400916e-7 * s0_t040;
-        let s0_t105 = s0_t046 * s0_t067;
-        let s0_t106 = s0_t016 * s0_t084;
-        let s0_t107 = s0_t047 * s0_t106;
-        let s0_t108 = s0_t065 * s0_t045 * s0_t045 * s0_t045;
-        let s0_t109 = 6.6712613e-7 * s0_t106;
-        let s0_t110 = -2.1450708e-6 * s0_t046;
-        let s0_t111 = s0_t010 + s0_t027 * s0_t087;
-        let s0_t112 = s0_t042 + s0_t111;
-        let s0_t113 = s0_t048 + s0_t111;
-        let s0_t114 = 2.6036773e-7 * s0_t059 + 1.3534112e-5 * s0_t067;
-        let s0_t115 = s0_t041 * (0.011834192 * s0_t011 - 0.005917096 * s0_t005);
-        let s0_t116 = 0.0006252148 * s0_t005;
-        let s0_t117 = s0_t116 - 0.0012504295 * s0_t011;
-        let s0_t118 = -0.0006252148 * s0_t005;
-        let s0_t119 = 0.0012504295 * s0_t011;
-        let s0_t120 = s0_t118 + s0_t119;
-        let s0_t121 = s0_t047 * (0.04416581 * s0_t011 - 0.022082904 * s0_t005);
-        let s0_t122 = 0.008708118 * s0_t005;
-        let s0_t123 = s0_t122 - 0.017416237 * s0_t011;
-        let s0_t124 = -0.008708118 * s0_t005;
-        let s0_t125 = 0.017416237 * s0_t011;
-        let s0_t126 = s0_t124 + s0_t125;
-        let s0_t127 = -1.3018386e-7 * s0_t059 - 6.767056e-6 * s0_t067;
-        let s0_t128 = s0_t018 + s0_t022;
-        let s0_t129 = s0_t041 * s0_t082;
-        let s0_t130 = s0_t047 * s0_t084;
-        let s0_t131 = s0_t004 * s0_t073;
-        let s0_t132 = dy1 * s0_t022;
-        let s0_t133 = s0_t019 * s0_t086;
-        let s0_t134 = s0_t062 * s0_t073;
-        let s0_t135 = -0.00196875 * s0_t134;
-        let s0_t136 = s0_t086 * s0_t089;
-        let s0_t137 = s0_t001 * s0_t017;
-        let s0_t138 = s0_t074 * s0_t091;
-        let s0_t139 = s0_t091 * s0_t131;
-        let s0_t140 = s0_t086 * s0_t091;
-        let s0_t141 = 0.007875 * s0_t133;
-        let s0_t142 = s0_t000 * s0_t019;
-        let s0_t143 = s0_t006 * s0_t012;
-        let s0_t144 = s0_t076 * s0_t091;
-        let s0_t145 = s0_t072 * s0_t091;
-        let s0_t146 = s0_t006 * s0_t145;
-        let s0_t147 = dx1 * s0_t020;
-        let s0_t148 = s0_t031 * s0_t049 * s0_t049 * s0_t049;
-        let s0_t149 = s0_t035 * s0_t053 * s0_t053 * s0_t053;
-        let s0_t150 = 0.005917096 * s0_t041;
-        let s0_t151 = s0_t022 * s0_t091;
-        let s0_t152 = 0.022082904 * s0_t047;
-        let s0_t153 = s0_t016 * s0_t099;
-        let s0_t154 = 1.3755543e-8 * s0_t100;
-        let s0_t155 = -8.5972146e-10 * s0_t100;
-        let s0_t156 = s0_t016 * s0_t105;
-        let s0_t157 = 2.6685045e-6 * s0_t106;
-        let s0_t158 = -1.6678153e-7 * s0_t106;
-        let s0_t159 = -6.1603663e-7 * s0_t040;
-        let s0_t160 = -1.9251145e-8 * s0_t040;
-        let s0_t161 = s0_t040 * s0_t041;
-        let s0_t162 = 3.850229e-8 * s0_t040;
-        let s0_t163 = s0_t046 * s0_t047;
-        let s0_t164 = -8.580283e-6 * s0_t046;
-        let s0_t165 = -2.6813385e-7 * s0_t046;
-        let s0_t166 = 5.362677e-7 * s0_t046;
-        let s0_t167 = -5.1678013e-9 * s0_t099 - 3.7414811e-6 * s0_t105;
-        let s0_t168 = -1.6272983e-8 * s0_t059 - 8.45882e-7 * s0_t067;
-        let s0_t169 = s0_t073 * s0_t168;
-        let s0_t170 = -2.6036773e-7 * s0_t059;
-        let s0_t171 = s0_t072 * (1.3018386e-7 * s0_t059 + 6.767056e-6 * s0_t067);
-        let s0_t172 = s0_t006 * s0_t072;
-        let s0_t173 = s0_t076 + s0_t172;
-        let s0_t174 = s0_t004 * s0_t009
-            * (-3.0567873e-9 * s0_t064 - 5.93001e-7 * s0_t071);
-        let s0_t175 = s0_t005 * s0_t074;
-        let s0_t176 = -0.00590625 * s0_t175;
-        let s0_t177 = s0_t078 * s0_t032 * s0_t049;
-        let s0_t178 = s0_t080 * s0_t036 * s0_t053;
-        let s0_t179 = -5.7753432e-8 * s0_t040;
-        let s0_t180 = -8.0440157e-7 * s0_t046;
-        let s0_t181 = 0.002958548 * s0_t022 - 0.011834192 * s0_t072;
-        let s0_t182 = s0_t000 * (0.0003126074 * s0_t022 - 0.0012504295 * s0_t072);
-        let s0_t183 = 0.0012504295 * s0_t072 - 0.0003126074 * s0_t022;
-        let s0_t184 = 0.011041452 * s0_t022 - 0.04416581 * s0_t072;
-        let s0_t185 = s0_t000 * (0.004354059 * s0_t022 - 0.017416237 * s0_t072);
-        let s0_t186 = 0.017416237 * s0_t072 - 0.004354059 * s0_t022;
-        let s0_t187 = 4.920657e-13 * (-s0_t148 - s0_t177)
-            + 2.5792804e-7 * (-s0_t149 - s0_t178);
-        let s0_t188 = 1.2919503e-9 * s0_t099 + 9.353703e-7 * s0_t105;
-        let s0_t189 = s0_t004 * s0_t009 * s0_t188 + s0_t072 * s0_t167;
-        let s0_t190 = s0_t004 * s0_t009
-            * (6.825531e-11 * s0_t103 + 1.8442582e-7 * s0_t108);
-        let s0_t191 = -s0_t074 - s0_t131;
-        let s0_t192 = s0_t074 * (1.2895822e-9 * s0_t082 + 2.501723e-7 * s0_t084);
-        let s0_t193 = s0_t062 * s0_t073
+        let s0_t092 = s0_t018 + s0_t022;
+        let s0_t093 = s0_t000 * s0_t022;
+        let s0_t094 = s0_t032 * s0_t049 * s0_t049;
+        let s0_t095 = s0_t049 * s0_t051;
+        let s0_t096 = s0_t036 * s0_t053 * s0_t053;
+        let s0_t097 = s0_t053 * s0_t055;
+        let s0_t098 = s0_t006 * s0_t022;
+        let s0_t099 = -0.01575 * s0_t098;
+        let s0_t100 = s0_t040 * s0_t059;
+        let s0_t101 = 2.6036773e-7 * s0_t059;
+        let s0_t102 = s0_t016 * s0_t082;
+        let s0_t103 = 3.4388858e-9 * s0_t102;
+        let s0_t104 = s0_t041 * s0_t102;
+        let s0_t105 = s0_t057 * s0_t039 * s0_t039 * s0_t039;
+        let s0_t106 = -1.5400916e-7 * s0_t040;
+        let s0_t107 = s0_t046 * s0_t067;
+        let s0_t108 = s0_t016 * s0_t084;
+        let s0_t109 = s0_t047 * s0_t108;
+        let s0_t110 = s0_t065 * s0_t045 * s0_t045 * s0_t045;
+        let s0_t111 = 6.6712613e-7 * s0_t108;
+        let s0_t112 = -2.1450708e-6 * s0_t046;
+        let s0_t113 = s0_t010 + s0_t027 * s0_t087;
+        let s0_t114 = s0_t042 + s0_t113;
+        let s0_t115 = s0_t048 + s0_t113;
+        let s0_t116 = 5.1678013e-9 * s0_t100 + 3.7414811e-6 * s0_t107;
+        let s0_t117 = s0_t101 + 1.3534112e-5 * s0_t067;
+        let s0_t118 = 0.0006252148 * s0_t005 - 0.0012504295 * s0_t011;
+        let s0_t119 = -0.0006252148 * s0_t005;
+        let s0_t120 = 0.008708118 * s0_t005 - 0.017416237 * s0_t011;
+        let s0_t121 = -0.008708118 * s0_t005;
+        let s0_t122 = s0_t041 * s0_t082;
+        let s0_t123 = s0_t047 * s0_t084;
+        let s0_t124 = 3.4388858e-9 * s0_t082 + 6.6712613e-7 * s0_t084;
+        let s0_t125 = s0_t041 * (0.005917096 * s0_t005 - 0.011834192 * s0_t011);
+        let s0_t126 = s0_t047 * (0.022082904 * s0_t005 - 0.04416581 * s0_t011);
+        let s0_t127 = 1.3018386e-7 * s0_t059 + 6.767056e-6 * s0_t067;
+        let s0_t128 = s0_t004 * s0_t073;
+        let s0_t129 = dy1 * s0_t022;
+        let s0_t130 = s0_t019 * s0_t086;
+        let s0_t131 = s0_t062 * s0_t073;
+        let s0_t132 = -0.00196875 * s0_t131;
+        let s0_t133 = s0_t086 * s0_t089;
+        let s0_t134 = s0_t001 * s0_t017;
+        let s0_t135 = s0_t074 * s0_t091;
+        let s0_t136 = s0_t091 * s0_t128;
+        let s0_t137 = s0_t086 * s0_t091;
+        let s0_t138 = 0.007875 * s0_t130;
+        let s0_t139 = s0_t000 * s0_t019;
+        let s0_t140 = s0_t006 * s0_t012;
+        let s0_t141 = s0_t076 * s0_t091;
+        let s0_t142 = s0_t072 * s0_t091;
+        let s0_t143 = s0_t006 * s0_t142;
+        let s0_t144 = dx1 * s0_t020;
+        let s0_t145 = s0_t031 * s0_t049 * s0_t049 * s0_t049;
+        let s0_t146 = s0_t035 * s0_t053 * s0_t053 * s0_t053;
+        let s0_t147 = 0.005917096 * s0_t041;
+        let s0_t148 = s0_t022 * s0_t091;
+        let s0_t149 = 0.022082904 * s0_t047;
+        let s0_t150 = s0_t016 * s0_t100;
+        let s0_t151 = 1.3755543e-8 * s0_t102;
+        let s0_t152 = -8.5972146e-10 * s0_t102;
+        let s0_t153 = s0_t016 * s0_t107;
+        let s0_t154 = 2.6685045e-6 * s0_t108;
+        let s0_t155 = -1.6678153e-7 * s0_t108;
+        let s0_t156 = -6.1603663e-7 * s0_t040;
+        let s0_t157 = -1.9251145e-8 * s0_t040;
+        let s0_t158 = s0_t040 * s0_t041;
+        let s0_t159 = 3.850229e-8 * s0_t040;
+        let s0_t160 = s0_t046 * s0_t047;
+        let s0_t161 = -8.580283e-6 * s0_t046;
+        let s0_t162 = -2.6813385e-7 * s0_t046;
+        let s0_t163 = 5.362677e-7 * s0_t046;
+        let s0_t164 = s0_t072 * s0_t127;
+        let s0_t165 = s0_t006 * s0_t072;
+        let s0_t166 = s0_t076 + s0_t165;
+        let s0_t167 = 1.3755543e-8 * s0_t006 - 2.5839006e-9 * s0_t041;
+        let s0_t168 = 2.6685045e-6 * s0_t006 - 1.8707406e-6 * s0_t047;
+        let s0_t169 = s0_t005 * s0_t074;
+        let s0_t170 = -0.00590625 * s0_t169;
+        let s0_t171 = s0_t078 * s0_t032 * s0_t049;
+        let s0_t172 = s0_t080 * s0_t036 * s0_t053;
+        let s0_t173 = -5.7753432e-8 * s0_t040;
+        let s0_t174 = -8.0440157e-7 * s0_t046;
+        let s0_t175 = 0.002958548 * s0_t022 - 0.011834192 * s0_t072;
+        let s0_t176 = 0.0003126074 * s0_t022 - 0.0012504295 * s0_t072;
+        let s0_t177 = 0.0012504295 * s0_t011 + s0_t000 * s0_t176;
+        let s0_t178 = 0.011041452 * s0_t022 - 0.04416581 * s0_t072;
+        let s0_t179 = 0.004354059 * s0_t022 - 0.017416237 * s0_t072;
+        let s0_t180 = 0.017416237 * s0_t011 + s0_t000 * s0_t179;
+        let s0_t181 = s0_t040 * (s0_t119 + 0.0003126074 * s0_t093);
+        let s0_t182 = s0_t046 * (s0_t121 + 0.004354059 * s0_t093);
+        let s0_t183 = s0_t004 * s0_t009
+            * (1.2919503e-9 * s0_t100 + 9.353703e-7 * s0_t107);
+        let s0_t184 = s0_t004 * s0_t009
+            * (6.825531e-11 * s0_t105 + 1.8442582e-7 * s0_t110);
+        let s0_t185 = s0_t074 * (1.2895822e-9 * s0_t082 + 2.501723e-7 * s0_t084);
+        let s0_t186 = s0_t062 * s0_t073
             * (4.2986073e-10 * s0_t082 + 8.3390766e-8 * s0_t084);
-        let s0_t194 = s0_t005 * s0_t192 + s0_t193;
-        let s0_t195 = s0_t021 * s0_t074;
-        let s0_t196 = 1.0335603e-8 * s0_t099 + 7.4829622e-6 * s0_t105;
-        let s0_t197 = s0_t135 * s0_t137 + s0_t137 * s0_t176;
-        let s0_t198 = s0_t188 - 6.4597516e-10 * s0_t129 - 4.6768514e-7 * s0_t130;
-        let s0_t199 = dx1 * s0_t132;
-        let s0_t200 = dx1 * s0_t012;
-        let s0_t201 = s0_t008 * s0_t195;
-        let s0_t202 = 0.0039375 * s0_t006;
-        let s0_t203 = s0_t131 * s0_t202;
-        let s0_t204 = 1.2895822e-9 * s0_t100;
-        let s0_t205 = 2.501723e-7 * s0_t106;
-        let s0_t206 = s0_t134 * s0_t142;
-        let s0_t207 = s0_t134 * s0_t137;
-        let s0_t208 = s0_t137 * s0_t175;
-        let s0_t209 = -1.9738342e-9 * s0_t094 - 5.333299e-6 * s0_t096;
-        let s0_t210 = s0_t006 * (s0_t074 * s0_t168 + s0_t004 * s0_t169)
-            + s0_t005 * s0_t171;
-        let s0_t211 = -0.01575 * s0_t001;
-        let s0_t212 = -0.0006252148 * s0_t008 * s0_t061;
-        let s0_t213 = dx1 * s0_t008;
-        let s0_t214 = 0.063 * s0_t000;
-        let s0_t215 = -0.01575 * dx1;
-        let s0_t216 = 0.063 * dx1;
-        let s0_t217 = -0.008708118 * s0_t008 * s0_t069;
-        let s0_t218 = 0.0039375 * s0_t017;
-        let s0_t219 = -0.063 * s0_t017;
-        let s0_t220 = s0_t021 * s0_t134;
-        let s0_t221 = dy1 * s0_t220;
-        let s0_t222 = s0_t142 * s0_t175;
-        let s0_t223 = s0_t074 * s0_t202;
-        let s0_t224 = -0.0315 * s0_t072;
-        let s0_t225 = s0_t005 * s0_t224;
-        let s0_t226 = 0.0039375 * s0_t089;
-        let s0_t227 = -0.063 * s0_t089;
-        let s0_t228 = -4.920657e-13 * s0_t137;
-        let s0_t229 = -2.5792804e-7 * s0_t137;
-        let s0_t230 = 4.2986073e-10 * s0_t100;
-        let s0_t231 = 8.3390766e-8 * s0_t106;
-        let s0_t232 = s0_t019
-            * (s0_t000 * s0_t194
-                + s0_t009 * s0_t062 * (-1.7194429e-9 * s0_t082 - 3.3356307e-7 * s0_t084))
-            + dy1
-                * (s0_t000
-                    * (s0_t039 * s0_t057
-                        * (1.3755543e-8 * s0_t076 - 8.5972146e-10 * s0_t074
-                            + s0_t004
-                                * (6.4597516e-10 * s0_t009 * s0_t041
-                                    - 8.5972146e-10 * s0_t073)
-                            + s0_t072 * (1.3755543e-8 * s0_t006 - 2.5839006e-9 * s0_t041)
-                            - 8.5972145e-9 * s0_t086)
-                        + s0_t045 * s0_t065
-                            * (2.6685045e-6 * s0_t076 - 1.6678153e-7 * s0_t074
-                                + s0_t004
-                                    * (4.6768514e-7 * s0_t009 * s0_t047
-                                        - 1.6678153e-7 * s0_t073)
-                                + s0_t072
-                                    * (2.6685045e-6 * s0_t006 - 1.8707406e-6 * s0_t047)
-                                - 1.6678152e-6 * s0_t086)
-                        + s0_t004 * s0_t009
-                            * (-1.2919503e-9 * s0_t099 - 9.353703e-7 * s0_t105)
-                        + s0_t072 * (5.1678013e-9 * s0_t099 + 3.7414811e-6 * s0_t105))
-                    + s0_t005 * (2.5839006e-9 * s0_t099 + 1.8707406e-6 * s0_t105)
-                    + s0_t011 * s0_t167
-                    + s0_t039 * s0_t057
-                        * (3.4388858e-9 * s0_t128
-                            + s0_t011 * (2.5839006e-9 * s0_t041 - 1.3755543e-8 * s0_t006)
-                            + s0_t005 * (1.2895822e-9 * s0_t195 - 1.2919503e-9 * s0_t041)
-                            + 4.2986073e-10 * s0_t220)
-                    + s0_t045 * s0_t065
-                        * (6.6712613e-7 * s0_t128
-                            + s0_t011 * (1.8707406e-6 * s0_t047 - 2.6685045e-6 * s0_t006)
-                            + s0_t005 * (2.501723e-7 * s0_t195 - 9.353703e-7 * s0_t047)
-                            + 8.3390766e-8 * s0_t220));
-        let s0_t233 = s0_t019 * s0_t210
-            + dy1
-                * (s0_t059
-                    * (1.9527579e-7 * s0_t097 - 2.6036773e-7 * s0_t072
-                        - 1.3018386e-7 * s0_t025)
-                    + s0_t067
-                        * (1.0150584e-5 * s0_t097 - 1.3534112e-5 * s0_t072
-                            - 6.767056e-6 * s0_t025));
-        let s0_t234 = s0_t167 + (2.5839006e-9 * s0_t129 + 1.8707406e-6 * s0_t130);
-        let s0_t235 = s0_t072 * s0_t234;
-        let s0_t236 = 1.3755543e-8 * s0_t173 + 8.5972146e-10 * s0_t191;
-        let s0_t237 = 2.6685045e-6 * s0_t173 + 1.6678153e-7 * s0_t191;
-        let s0_t238 = (2.203697e-11 * s0_t051 * s0_t078
+        let s0_t187 = s0_t005 * s0_t185 + s0_t186;
+        let s0_t188 = s0_t072 * s0_t116;
+        let s0_t189 = s0_t021 * s0_t074;
+        let s0_t190 = s0_t132 * s0_t134 + s0_t134 * s0_t170;
+        let s0_t191 = 1.6272983e-8 * s0_t059 + 8.45882e-7 * s0_t067;
+        let s0_t192 = s0_t073 * s0_t191;
+        let s0_t193 = s0_t074 + s0_t128;
+        let s0_t194 = s0_t004 * s0_t009
+            * (3.0567873e-9 * s0_t064 + 5.93001e-7 * s0_t071);
+        let s0_t195 = 4.920657e-13 * (s0_t145 + s0_t171)
+            + 2.5792804e-7 * (s0_t146 + s0_t172);
+        let s0_t196 = s0_t183 - s0_t188;
+        let s0_t197 = 6.4597516e-10 * s0_t122 - 1.2919503e-9 * s0_t100
+            - 9.353703e-7 * s0_t107 + 4.6768514e-7 * s0_t123;
+        let s0_t198 = dx1 * s0_t129;
+        let s0_t199 = dx1 * s0_t012;
+        let s0_t200 = s0_t008 * s0_t189;
+        let s0_t201 = 0.0039375 * s0_t006;
+        let s0_t202 = s0_t128 * s0_t201;
+        let s0_t203 = 1.2895822e-9 * s0_t102;
+        let s0_t204 = 2.501723e-7 * s0_t108;
+        let s0_t205 = s0_t131 * s0_t139;
+        let s0_t206 = s0_t131 * s0_t134;
+        let s0_t207 = s0_t134 * s0_t169;
+        let s0_t208 = -1.9738342e-9 * s0_t095 - 5.333299e-6 * s0_t097;
+        let s0_t209 = -0.01575 * s0_t001;
+        let s0_t210 = -0.0006252148 * s0_t008 * s0_t061;
+        let s0_t211 = dx1 * s0_t008;
+        let s0_t212 = 0.063 * s0_t000;
+        let s0_t213 = -0.01575 * dx1;
+        let s0_t214 = 0.063 * dx1;
+        let s0_t215 = -0.008708118 * s0_t008 * s0_t069;
+        let s0_t216 = 0.0039375 * s0_t017;
+        let s0_t217 = -0.063 * s0_t017;
+        let s0_t218 = s0_t021 * s0_t131;
+        let s0_t219 = dy1 * s0_t218;
+        let s0_t220 = s0_t139 * s0_t169;
+        let s0_t221 = s0_t074 * s0_t201;
+        let s0_t222 = -0.0315 * s0_t072;
+        let s0_t223 = s0_t005 * s0_t222;
+        let s0_t224 = 0.0039375 * s0_t089;
+        let s0_t225 = -0.063 * s0_t089;
+        let s0_t226 = -4.920657e-13 * s0_t134;
+        let s0_t227 = -2.5792804e-7 * s0_t134;
+        let s0_t228 = 4.2986073e-10 * s0_t102;
+        let s0_t229 = 8.3390766e-8 * s0_t108;
+        let s0_t230 = (2.203697e-11 * s0_t051 * s0_t078
             - 7.05183e-10 * s0_t050 * s0_t079)
             + (8.2933934e-7 * s0_t055 * s0_t080 - 2.6538859e-5 * s0_t054 * s0_t081);
-        let s0_t239 = (s0_t011 * s0_t114
-            + s0_t000 * s0_t072 * (s0_t170 - 1.3534112e-5 * s0_t067))
-            + (s0_t006
-                * (s0_t004
-                    * (s0_t021 * s0_t169
-                        + s0_t000 * (s0_t001 * s0_t169 + s0_t009 * s0_t114)
-                        + s0_t001 * s0_t009
-                            * (6.509193e-8 * s0_t059 + 3.383528e-6 * s0_t067))
-                    + s0_t074 * (s0_t000 * s0_t001 * s0_t168 + s0_t021 * s0_t168)
-                    + s0_t005 * s0_t127)
-                + s0_t005
-                    * (s0_t021 * s0_t171
-                        + s0_t000
-                            * (s0_t001 * s0_t171
-                                + s0_t011 * (s0_t170 - 1.3534112e-5 * s0_t067))
-                        + s0_t001 * s0_t011 * s0_t127));
-        let s0_t240 = (dx1 * s0_t141 + s0_t077 * s0_t215)
-            + ((s0_t024 * s0_t087 - 0.01575 * s0_t199) + s0_t143 * s0_t216);
-        let s0_t241 = s0_t240 + (s0_t063 * s0_t200 + s0_t150 * s0_t213);
-        let s0_t242 = 0.0006252148 * s0_t008 * s0_t060 + s0_t241;
-        let s0_t243 = 0.0006252148 * s0_t007 * s0_t061 + s0_t241;
-        let s0_t244 = s0_t240 + (s0_t070 * s0_t200 + s0_t152 * s0_t213);
-        let s0_t245 = 0.008708118 * s0_t008 * s0_t068 + s0_t244;
-        let s0_t246 = 0.008708118 * s0_t007 * s0_t069 + s0_t244;
-        let s0_t247 = (s0_t021 * s0_t087 - 0.01575 * s0_t000 * s0_t018)
-            + (s0_t028 * s0_t214 - 0.01575 * s0_t092);
-        let s0_t248 = s0_t112 + s0_t001 * s0_t115 + s0_t212 + s0_t247;
-        let s0_t249 = (s0_t017 * s0_t098 + s0_t089 * s0_t098)
+        let s0_t231 = (dx1 * s0_t138 + s0_t077 * s0_t213)
+            + ((s0_t024 * s0_t087 - 0.01575 * s0_t198) + s0_t140 * s0_t214);
+        let s0_t232 = s0_t231 + (s0_t063 * s0_t199 + s0_t147 * s0_t211);
+        let s0_t233 = 0.0006252148 * s0_t008 * s0_t060 + s0_t232;
+        let s0_t234 = 0.0006252148 * s0_t007 * s0_t061 + s0_t232;
+        let s0_t235 = s0_t231 + (s0_t070 * s0_t199 + s0_t149 * s0_t211);
+        let s0_t236 = 0.008708118 * s0_t008 * s0_t068 + s0_t235;
+        let s0_t237 = 0.008708118 * s0_t007 * s0_t069 + s0_t235;
+        let s0_t238 = (s0_t021 * s0_t087 - 0.01575 * s0_t000 * s0_t018)
+            + (s0_t028 * s0_t212 - 0.01575 * s0_t093);
+        let s0_t239 = (s0_t017 * s0_t099 + s0_t089 * s0_t099)
             + ((s0_t017 * s0_t090 + s0_t089 * s0_t090)
                 + (dx1 * s0_t023 + dx1 * s0_t088));
-        let s0_t250 = s0_t040
-            * (dx2 * (s0_t001 * s0_t117 - 0.0012504295) + dx1 * dy1 * dy2 * s0_t120)
-            + s0_t249;
-        let s0_t251 = (s0_t020 * s0_t087 + s0_t022 * s0_t211)
-            + (s0_t018 * s0_t211 + 0.063 * s0_t001 * s0_t028);
-        let s0_t252 = s0_t112 + s0_t000 * s0_t115 - 0.0006252148 * s0_t007 * s0_t060
-            + s0_t251;
-        let s0_t253 = (0.0315 * s0_t006 * s0_t008 - 0.01575 * s0_t006 * s0_t151)
+        let s0_t240 = (s0_t020 * s0_t087 + s0_t022 * s0_t209)
+            + (s0_t018 * s0_t209 + 0.063 * s0_t001 * s0_t028);
+        let s0_t241 = (0.0315 * s0_t006 * s0_t008 - 0.01575 * s0_t006 * s0_t148)
             + ((s0_t090 * s0_t091 + s0_t019 * s0_t090)
-                + (s0_t019 * s0_t098 - 0.063 * s0_t012));
-        let s0_t254 = s0_t040
-            * (dy2 * (s0_t000 * s0_t117 - 0.0012504295) + dx1 * dy1 * dx2 * s0_t120)
-            + s0_t253;
-        let s0_t255 = s0_t113 + s0_t001 * s0_t121 + s0_t217 + s0_t247;
-        let s0_t256 = s0_t046
-            * (dx2 * (s0_t001 * s0_t123 - 0.017416237) + dx1 * dy1 * dy2 * s0_t126)
-            + s0_t249;
-        let s0_t257 = s0_t113 + s0_t000 * s0_t121 - 0.008708118 * s0_t007 * s0_t068
-            + s0_t251;
-        let s0_t258 = s0_t046
-            * (dy2 * (s0_t000 * s0_t123 - 0.017416237) + dx1 * dy1 * dx2 * s0_t126)
-            + s0_t253;
-        let s0_t259 = ((-0.00196875 * s0_t221 - 0.00196875 * s0_t206)
-            + ((0.0039375 * s0_t138 - 0.01575 * s0_t132) - 0.00590625 * s0_t222))
-            + (((0.0039375 * s0_t139 - 0.01575 * s0_t077) + (s0_t141 + 0.063 * s0_t143))
-                + ((0.039375 * s0_t140 - 0.00590625 * s0_t201)
-                    + (-0.063 * s0_t144 - 0.063 * s0_t146)));
-        let s0_t260 = (s0_t008 * s0_t150 - 0.002958548 * s0_t041 * s0_t151)
-            + ((s0_t012 * s0_t063 + s0_t042 * s0_t145) + s0_t259);
-        let s0_t261 = s0_t260 - 0.0003126074 * s0_t060 * s0_t199;
-        let s0_t262 = (s0_t008 * s0_t152 - 0.011041452 * s0_t047 * s0_t151)
-            + ((s0_t012 * s0_t070 + s0_t048 * s0_t145) + s0_t259);
-        let s0_t263 = s0_t262 - 0.004354059 * s0_t068 * s0_t199;
-        let s0_t264 = ((s0_t172 * s0_t219 - 0.04725 * dx1 * s0_t022)
-            + (s0_t197 + 0.04725 * s0_t017 * s0_t086))
-            + (((s0_t075 * s0_t135 - 0.0315 * dx1 * s0_t018)
-                + (0.01575 * s0_t136 + s0_t075 * s0_t176))
-                + ((s0_t074 * s0_t218 + s0_t131 * s0_t218)
-                    + (0.126 * dx1 * s0_t028 + s0_t076 * s0_t219)));
-        let s0_t265 = dx1
-            * (s0_t001 * s0_t041 * s0_t181 + 0.0003126074 * s0_t061 * s0_t132) + s0_t264;
-        let s0_t266 = ((s0_t027 * s0_t225 - 0.063 * s0_t000 * s0_t097)
-            + ((s0_t023 + s0_t088) + s0_t025 * s0_t214))
-            + (((s0_t001 * s0_t098 + s0_t195 * s0_t202)
-                + (s0_t021 * s0_t203 + s0_t027 * s0_t203))
-                + ((s0_t072 * s0_t214 + s0_t027 * s0_t223)
-                    + (s0_t021 * s0_t225 + s0_t001 * s0_t090)));
-        let s0_t267 = s0_t040
-            * (dy1 * dy2 * (s0_t119 + s0_t182) + dx1 * dx2 * s0_t001 * s0_t183) + s0_t212
-            + s0_t266;
-        let s0_t268 = dx1
-            * (s0_t001 * s0_t047 * s0_t184 + 0.004354059 * s0_t069 * s0_t132) + s0_t264;
-        let s0_t269 = s0_t046
-            * (dy1 * dy2 * (s0_t125 + s0_t185) + dx1 * dx2 * s0_t001 * s0_t186) + s0_t217
-            + s0_t266;
-        let s0_t270 = (s0_t148 * s0_t228 + s0_t177 * s0_t228)
-            + (s0_t149 * s0_t229 + s0_t178 * s0_t229);
-        let s0_t271 = dy2 * s0_t040 * (s0_t116 - 0.0003126074 * s0_t092) + s0_t260;
-        let s0_t272 = ((s0_t147 * s0_t176 + s0_t022 * s0_t215)
-            + (s0_t074 * s0_t226 + s0_t131 * s0_t226))
-            + ((s0_t076 * s0_t227 + s0_t172 * s0_t227)
-                + (s0_t197 + (s0_t135 * s0_t147 + 0.0315 * s0_t136)));
-        let s0_t273 = s0_t041
-            * (dx1 * (0.023668384 * s0_t011 - 0.011834192 * s0_t005) + s0_t017 * s0_t181)
-            + dx2 * s0_t040 * (s0_t118 + 0.0003126074 * s0_t092) + s0_t272;
-        let s0_t274 = ((dy1 * s0_t072 * s0_t216 - 0.04725 * s0_t006 * s0_t199)
-            + (s0_t024 * s0_t223 + s0_t026 * s0_t223))
-            + ((s0_t008 * s0_t017 * s0_t224 + s0_t007 * s0_t019 * s0_t224)
-                + (0.0315 * s0_t011 * s0_t213
-                    + (s0_t024 * s0_t203 + s0_t026 * s0_t203)));
-        let s0_t275 = s0_t040
-            * (dy2
-                * (dx1 * (0.0012504295 * s0_t005 - 0.002500859 * s0_t011)
-                    + s0_t017 * s0_t183) + dy1 * dx2 * (s0_t120 + s0_t182)) + s0_t274;
-        let s0_t276 = dy2 * s0_t046 * (s0_t122 - 0.004354059 * s0_t092) + s0_t262;
-        let s0_t277 = s0_t047
-            * (dx1 * (0.08833162 * s0_t011 - 0.04416581 * s0_t005) + s0_t017 * s0_t184)
-            + dx2 * s0_t046 * (s0_t124 + 0.004354059 * s0_t092) + s0_t272;
-        let s0_t278 = s0_t046
-            * (dy2
-                * (dx1 * (0.017416237 * s0_t005 - 0.034832474 * s0_t011)
-                    + s0_t017 * s0_t186) + dy1 * dx2 * (s0_t126 + s0_t185)) + s0_t274;
-        let s0_t279 = ((((5.1678013e-9 * s0_t145 * s0_t153
-            - 5.1678013e-9 * s0_t012 * s0_t153)
-            + (2.5839006e-9 * s0_t008 * s0_t153 - 1.2919503e-9 * s0_t151 * s0_t153))
-            + ((-1.3755543e-8 * s0_t100 * s0_t143 - 1.7194429e-9 * s0_t100 * s0_t133)
-                + (s0_t206 * s0_t230 + s0_t204 * s0_t222)))
-            + (((s0_t221 * s0_t230 + 2.5839006e-9 * s0_t012 * s0_t102)
-                + (3.7414811e-6 * s0_t145 * s0_t156 - 3.7414811e-6 * s0_t012 * s0_t156))
-                + ((1.8707406e-6 * s0_t008 * s0_t156 - 9.353703e-7 * s0_t151 * s0_t156)
-                    + (1.8707406e-6 * s0_t012 * s0_t107
-                        - 2.6685045e-6 * s0_t106 * s0_t143))))
-            + ((((s0_t206 * s0_t231 - 3.3356307e-7 * s0_t106 * s0_t133)
-                + (s0_t205 * s0_t222 + s0_t221 * s0_t231))
-                + ((-8.5972145e-9 * s0_t100 * s0_t140 - 1.6678152e-6 * s0_t106 * s0_t140)
-                    + ((s0_t144 * s0_t154 + s0_t146 * s0_t154)
-                        + (s0_t077 * s0_t101 + s0_t101 * s0_t132))))
-                + ((((s0_t138 * s0_t155 + s0_t139 * s0_t155)
-                    + (s0_t144 * s0_t157 + s0_t146 * s0_t157))
-                    + ((s0_t138 * s0_t158 + s0_t139 * s0_t158)
-                        + (s0_t077 * s0_t109 + s0_t109 * s0_t132)))
-                    + (((s0_t201 * s0_t204 - 1.2919503e-9 * s0_t008 * s0_t102)
-                        + (6.4597516e-10 * s0_t102 * s0_t151
-                            - 2.5839006e-9 * s0_t102 * s0_t145))
-                        + ((4.6768514e-7 * s0_t107 * s0_t151
-                            - 9.353703e-7 * s0_t008 * s0_t107)
-                            + (s0_t201 * s0_t205 - 1.8707406e-6 * s0_t107 * s0_t145)))));
-        let s0_t280 = ((((6.1603663e-7 * s0_t040 * s0_t143
-            + 7.700458e-8 * s0_t040 * s0_t133) + (s0_t160 * s0_t206 + s0_t179 * s0_t201))
-            + ((8.580283e-6 * s0_t046 * s0_t143 + 1.0725354e-6 * s0_t046 * s0_t133)
-                + (s0_t165 * s0_t206 + s0_t180 * s0_t201)))
-            + (((3.850229e-7 * s0_t040 * s0_t140 + 5.3626773e-6 * s0_t046 * s0_t140)
-                + (s0_t179 * s0_t222 + s0_t160 * s0_t221))
-                + ((5.785949e-8 * s0_t008 * s0_t161 - 2.8929746e-8 * s0_t151 * s0_t161)
-                    + (1.1571898e-7 * s0_t145 * s0_t161
-                        - 1.1571898e-7 * s0_t012 * s0_t161))))
-            + ((((s0_t207 * s0_t230 + s0_t204 * s0_t208)
-                + (3.0075805e-6 * s0_t008 * s0_t163 - 1.5037903e-6 * s0_t151 * s0_t163))
-                + ((6.015161e-6 * s0_t145 * s0_t163 - 6.015161e-6 * s0_t012 * s0_t163)
-                    + (s0_t180 * s0_t222 + s0_t165 * s0_t221)))
-                + ((((s0_t144 * s0_t159 + s0_t146 * s0_t159)
-                    + (s0_t077 * s0_t104 + s0_t104 * s0_t132))
-                    + (s0_t207 * s0_t231 + s0_t205 * s0_t208))
-                    + (((s0_t077 * s0_t110 + s0_t110 * s0_t132)
-                        + (s0_t138 * s0_t166 + s0_t139 * s0_t166))
-                        + ((s0_t138 * s0_t162 + s0_t139 * s0_t162)
-                            + (s0_t144 * s0_t164 + s0_t146 * s0_t164)))));
-        let dd0_0_0 = dx1
-            * (1.5790674e-8 * s0_t052 + 4.2666394e-5 * s0_t056 - 5.9215024e-9 * s0_t094
-                - 1.5999898e-5 * s0_t096
-                + s0_t001 * (4.407394e-11 * s0_t093 + 1.6586787e-6 * s0_t095))
-            + s0_t075 * s0_t187
-            + s0_t017 * (1.5425879e-10 * s0_t093 + 5.805375e-6 * s0_t095 + s0_t238)
-            + 0.01564
-                * (s0_t242 * s0_t261 + s0_t245 * s0_t263 + s0_t248 * s0_t265
-                    + s0_t250 * s0_t267 + s0_t255 * s0_t268 + s0_t256 * s0_t269)
-            + s0_t270;
-        let dd0_0_1 = s0_t019
-            * (2.203697e-11 * s0_t093 + 8.2933934e-7 * s0_t095 + s0_t000 * s0_t187)
-            + 0.00782
-                * (s0_t243 * s0_t265 + s0_t248 * s0_t271 + s0_t252 * s0_t261
-                    + s0_t242 * s0_t273 + s0_t254 * s0_t267 + s0_t250 * s0_t275
-                    + s0_t246 * s0_t268 + s0_t255 * s0_t276 + s0_t257 * s0_t263
-                    + s0_t245 * s0_t277 + s0_t258 * s0_t269 + s0_t256 * s0_t278)
+                + (s0_t019 * s0_t099 - 0.063 * s0_t012));
+        let s0_t242 = ((-0.00196875 * s0_t219 - 0.00196875 * s0_t205)
+            + ((0.0039375 * s0_t135 - 0.01575 * s0_t129) - 0.00590625 * s0_t220))
+            + (((0.0039375 * s0_t136 - 0.01575 * s0_t077) + (s0_t138 + 0.063 * s0_t140))
+                + ((0.039375 * s0_t137 - 0.00590625 * s0_t200)
+                    + (-0.063 * s0_t141 - 0.063 * s0_t143)));
+        let s0_t243 = (s0_t008 * s0_t147 - 0.002958548 * s0_t041 * s0_t148)
+            + ((s0_t012 * s0_t063 + s0_t042 * s0_t142) + s0_t242);
+        let s0_t244 = s0_t243 - 0.0003126074 * s0_t060 * s0_t198;
+        let s0_t245 = (s0_t008 * s0_t149 - 0.011041452 * s0_t047 * s0_t148)
+            + ((s0_t012 * s0_t070 + s0_t048 * s0_t142) + s0_t242);
+        let s0_t246 = s0_t245 - 0.004354059 * s0_t068 * s0_t198;
+        let s0_t247 = ((s0_t165 * s0_t217 - 0.04725 * dx1 * s0_t022)
+            + (s0_t190 + 0.04725 * s0_t017 * s0_t086))
+            + (((s0_t075 * s0_t132 - 0.0315 * dx1 * s0_t018)
+                + (0.01575 * s0_t133 + s0_t075 * s0_t170))
+                + ((s0_t074 * s0_t216 + s0_t128 * s0_t216)
+                    + (0.126 * dx1 * s0_t028 + s0_t076 * s0_t217)));
+        let s0_t248 = dx1
+            * (s0_t001 * s0_t041 * s0_t175 + 0.0003126074 * s0_t061 * s0_t129) + s0_t247;
+        let s0_t249 = ((s0_t027 * s0_t223 - 0.063 * s0_t000 * s0_t098)
+            + ((s0_t023 + s0_t088) + s0_t025 * s0_t212))
+            + (((s0_t001 * s0_t099 + s0_t189 * s0_t201)
+                + (s0_t021 * s0_t202 + s0_t027 * s0_t202))
+                + ((s0_t072 * s0_t212 + s0_t027 * s0_t221)
+                    + (s0_t021 * s0_t223 + s0_t001 * s0_t090)));
+        let s0_t250 = dx1
+            * (s0_t001 * s0_t047 * s0_t178 + 0.004354059 * s0_t069 * s0_t129) + s0_t247;
+        let s0_t251 = (s0_t145 * s0_t226 + s0_t171 * s0_t226)
+            + (s0_t146 * s0_t227 + s0_t172 * s0_t227);
+        let s0_t252 = ((s0_t144 * s0_t170 + s0_t022 * s0_t213)
+            + (s0_t074 * s0_t224 + s0_t128 * s0_t224))
+            + ((s0_t076 * s0_t225 + s0_t165 * s0_t225)
+                + (s0_t190 + (s0_t132 * s0_t144 + 0.0315 * s0_t133)));
+        let s0_t253 = ((dy1 * s0_t072 * s0_t214 - 0.04725 * s0_t006 * s0_t198)
+            + (s0_t024 * s0_t221 + s0_t026 * s0_t221))
+            + ((s0_t008 * s0_t017 * s0_t222 + s0_t007 * s0_t019 * s0_t222)
+                + (0.0315 * s0_t011 * s0_t211
+                    + (s0_t024 * s0_t202 + s0_t026 * s0_t202)));
+        let s0_t254 = ((((5.1678013e-9 * s0_t142 * s0_t150
+            - 5.1678013e-9 * s0_t012 * s0_t150)
+            + (2.5839006e-9 * s0_t008 * s0_t150 - 1.2919503e-9 * s0_t148 * s0_t150))
+            + ((-1.3755543e-8 * s0_t102 * s0_t140 - 1.7194429e-9 * s0_t102 * s0_t130)
+                + (s0_t205 * s0_t228 + s0_t203 * s0_t220)))
+            + (((s0_t219 * s0_t228 + 2.5839006e-9 * s0_t012 * s0_t104)
+                + (3.7414811e-6 * s0_t142 * s0_t153 - 3.7414811e-6 * s0_t012 * s0_t153))
+                + ((1.8707406e-6 * s0_t008 * s0_t153 - 9.353703e-7 * s0_t148 * s0_t153)
+                    + (1.8707406e-6 * s0_t012 * s0_t109
+                        - 2.6685045e-6 * s0_t108 * s0_t140))))
+            + ((((s0_t205 * s0_t229 - 3.3356307e-7 * s0_t108 * s0_t130)
+                + (s0_t204 * s0_t220 + s0_t219 * s0_t229))
+                + ((-8.5972145e-9 * s0_t102 * s0_t137 - 1.6678152e-6 * s0_t108 * s0_t137)
+                    + ((s0_t141 * s0_t151 + s0_t143 * s0_t151)
+                        + (s0_t077 * s0_t103 + s0_t103 * s0_t129))))
+                + ((((s0_t135 * s0_t152 + s0_t136 * s0_t152)
+                    + (s0_t141 * s0_t154 + s0_t143 * s0_t154))
+                    + ((s0_t135 * s0_t155 + s0_t136 * s0_t155)
+                        + (s0_t077 * s0_t111 + s0_t111 * s0_t129)))
+                    + (((s0_t200 * s0_t203 - 1.2919503e-9 * s0_t008 * s0_t104)
+                        + (6.4597516e-10 * s0_t104 * s0_t148
+                            - 2.5839006e-9 * s0_t104 * s0_t142))
+                        + ((4.6768514e-7 * s0_t109 * s0_t148
+                            - 9.353703e-7 * s0_t008 * s0_t109)
+                            + (s0_t200 * s0_t204 - 1.8707406e-6 * s0_t109 * s0_t142)))));
+        let s0_t255 = ((((6.1603663e-7 * s0_t040 * s0_t140
+            + 7.700458e-8 * s0_t040 * s0_t130) + (s0_t157 * s0_t205 + s0_t173 * s0_t200))
+            + ((8.580283e-6 * s0_t046 * s0_t140 + 1.0725354e-6 * s0_t046 * s0_t130)
+                + (s0_t162 * s0_t205 + s0_t174 * s0_t200)))
+            + (((3.850229e-7 * s0_t040 * s0_t137 + 5.3626773e-6 * s0_t046 * s0_t137)
+                + (s0_t173 * s0_t220 + s0_t157 * s0_t219))
+                + ((5.785949e-8 * s0_t008 * s0_t158 - 2.8929746e-8 * s0_t148 * s0_t158)
+                    + (1.1571898e-7 * s0_t142 * s0_t158
+                        - 1.1571898e-7 * s0_t012 * s0_t158))))
+            + ((((s0_t206 * s0_t228 + s0_t203 * s0_t207)
+                + (3.0075805e-6 * s0_t008 * s0_t160 - 1.5037903e-6 * s0_t148 * s0_t160))
+                + ((6.015161e-6 * s0_t142 * s0_t160 - 6.015161e-6 * s0_t012 * s0_t160)
+                    + (s0_t174 * s0_t220 + s0_t162 * s0_t219)))
+                + ((((s0_t141 * s0_t156 + s0_t143 * s0_t156)
+                    + (s0_t077 * s0_t106 + s0_t106 * s0_t129))
+                    + (s0_t206 * s0_t229 + s0_t204 * s0_t207))
+                    + (((s0_t077 * s0_t112 + s0_t112 * s0_t129)
+                        + (s0_t135 * s0_t163 + s0_t136 * s0_t163))
+                        + ((s0_t135 * s0_t159 + s0_t136 * s0_t159)
+                            + (s0_t141 * s0_t161 + s0_t143 * s0_t161)))));
+        let s0_t256 = s0_t006 * (s0_t074 * s0_t191 + s0_t004 * s0_t192)
+            - s0_t005 * s0_t164;
+        let s0_t257 = s0_t019
+            * (s0_t000 * s0_t187
+                - s0_t009 * s0_t062 * (1.7194429e-9 * s0_t082 + 3.3356307e-7 * s0_t084))
             + dy1
-                * (7.895337e-9 * s0_t052 + 2.1333197e-5 * s0_t056 + s0_t209
-                    + s0_t021 * s0_t187
+                * (s0_t005 * (2.5839006e-9 * s0_t100 + 1.8707406e-6 * s0_t107)
+                    - s0_t011 * s0_t116
                     + s0_t000
-                        * (1.3222182e-10 * s0_t093 + 4.976036e-6 * s0_t095 + s0_t238));
-        let dd0_0_2 = dx1 * s0_t013 * (s0_t001 * s0_t189 + dy1 * dy2 * s0_t190)
-            + dx2 * s0_t239
+                        * (s0_t039 * s0_t057
+                            * (1.3755543e-8 * s0_t076 - 8.5972146e-10 * s0_t074
+                                + s0_t004
+                                    * (6.4597516e-10 * s0_t009 * s0_t041
+                                        - 8.5972146e-10 * s0_t073) + s0_t072 * s0_t167
+                                - 8.5972145e-9 * s0_t086)
+                            + s0_t045 * s0_t065
+                                * (2.6685045e-6 * s0_t076 - 1.6678153e-7 * s0_t074
+                                    + s0_t004
+                                        * (4.6768514e-7 * s0_t009 * s0_t047
+                                            - 1.6678153e-7 * s0_t073) + s0_t072 * s0_t168
+                                    - 1.6678152e-6 * s0_t086) + s0_t188 - s0_t183)
+                    + s0_t039 * s0_t057
+                        * (3.4388858e-9 * s0_t092
+                            + s0_t005 * (1.2895822e-9 * s0_t189 - 1.2919503e-9 * s0_t041)
+                            - s0_t011 * s0_t167 + 4.2986073e-10 * s0_t218)
+                    + s0_t045 * s0_t065
+                        * (6.6712613e-7 * s0_t092
+                            + s0_t005 * (2.501723e-7 * s0_t189 - 9.353703e-7 * s0_t047)
+                            - s0_t011 * s0_t168 + 8.3390766e-8 * s0_t218));
+        let s0_t258 = dy1
+            * (s0_t059
+                * (1.9527579e-7 * s0_t098 - 2.6036773e-7 * s0_t072
+                    - 1.3018386e-7 * s0_t025)
+                + s0_t067
+                    * (1.0150584e-5 * s0_t098 - 1.3534112e-5 * s0_t072
+                        - 6.767056e-6 * s0_t025)) - s0_t019 * s0_t256;
+        let s0_t259 = (2.5839006e-9 * s0_t122 - 5.1678013e-9 * s0_t100)
+            + (1.8707406e-6 * s0_t123 - 3.7414811e-6 * s0_t107);
+        let s0_t260 = -s0_t072 * s0_t259;
+        let s0_t261 = 8.5972146e-10 * s0_t193 - 1.3755543e-8 * s0_t166;
+        let s0_t262 = 1.6678153e-7 * s0_t193 - 2.6685045e-6 * s0_t166;
+        let s0_t263 = (s0_t000 * s0_t072 * s0_t117
+            + s0_t006
+                * (s0_t004
+                    * (s0_t000 * (s0_t001 * s0_t192 - s0_t009 * s0_t117)
+                        - s0_t001 * s0_t009
+                            * (6.509193e-8 * s0_t059 + 3.383528e-6 * s0_t067)
+                        + s0_t021 * s0_t192)
+                    + s0_t074 * (s0_t000 * s0_t001 * s0_t191 + s0_t021 * s0_t191)
+                    + s0_t005 * s0_t127))
+            + (-s0_t005
+                * (s0_t021 * s0_t164
+                    + s0_t000
+                        * (s0_t001 * s0_t164
+                            - s0_t011 * (s0_t101 + 1.3534112e-5 * s0_t067))
+                    - s0_t001 * s0_t011 * s0_t127) - s0_t011 * s0_t117);
+        let s0_t264 = s0_t114 - s0_t001 * s0_t125 + s0_t210 + s0_t238;
+        let s0_t265 = s0_t239
+            - s0_t040
+                * (dx1 * dy1 * dy2 * s0_t118 - dx2 * (s0_t001 * s0_t118 - 0.0012504295));
+        let s0_t266 = s0_t114 - s0_t000 * s0_t125 - 0.0006252148 * s0_t007 * s0_t060
+            + s0_t240;
+        let s0_t267 = s0_t241
+            - s0_t040
+                * (dx1 * dy1 * dx2 * s0_t118 - dy2 * (s0_t000 * s0_t118 - 0.0012504295));
+        let s0_t268 = s0_t115 - s0_t001 * s0_t126 + s0_t215 + s0_t238;
+        let s0_t269 = s0_t239
+            - s0_t046
+                * (dx1 * dy1 * dy2 * s0_t120 - dx2 * (s0_t001 * s0_t120 - 0.017416237));
+        let s0_t270 = s0_t115 - s0_t000 * s0_t126 - 0.008708118 * s0_t007 * s0_t068
+            + s0_t240;
+        let s0_t271 = s0_t241
+            - s0_t046
+                * (dx1 * dy1 * dx2 * s0_t120 - dy2 * (s0_t000 * s0_t120 - 0.017416237));
+        let s0_t272 = s0_t210
+            - s0_t040 * (dx1 * dx2 * s0_t001 * s0_t176 - dy1 * dy2 * s0_t177) + s0_t249;
+        let s0_t273 = s0_t215
+            - s0_t046 * (dx1 * dx2 * s0_t001 * s0_t179 - dy1 * dy2 * s0_t180) + s0_t249;
+        let s0_t274 = s0_t243 - dy2 * s0_t181;
+        let s0_t275 = dx2 * s0_t181
+            - s0_t041
+                * (dx1 * (0.011834192 * s0_t005 - 0.023668384 * s0_t011)
+                    - s0_t017 * s0_t175) + s0_t252;
+        let s0_t276 = s0_t253
+            + s0_t040
+                * (dy2
+                    * (dx1 * (0.0012504295 * s0_t005 - 0.002500859 * s0_t011)
+                        - s0_t017 * s0_t176) + dy1 * dx2 * (s0_t119 + s0_t177));
+        let s0_t277 = s0_t245 - dy2 * s0_t182;
+        let s0_t278 = dx2 * s0_t182
+            - s0_t047
+                * (dx1 * (0.04416581 * s0_t005 - 0.08833162 * s0_t011)
+                    - s0_t017 * s0_t178) + s0_t252;
+        let s0_t279 = s0_t253
+            + s0_t046
+                * (dy2
+                    * (dx1 * (0.017416237 * s0_t005 - 0.034832474 * s0_t011)
+                        - s0_t017 * s0_t179) + dy1 * dx2 * (s0_t121 + s0_t180));
+        let dd0_0_0 = dx1
+            * (1.5790674e-8 * s0_t052 + 4.2666394e-5 * s0_t056 - 5.9215024e-9 * s0_t095
+                - 1.5999898e-5 * s0_t097
+                + s0_t001 * (4.407394e-11 * s0_t094 + 1.6586787e-6 * s0_t096))
+            - s0_t075 * s0_t195
+            + s0_t017 * (1.5425879e-10 * s0_t094 + 5.805375e-6 * s0_t096 + s0_t230)
+            + s0_t251
+            + 0.01564
+                * (s0_t233 * s0_t244 + s0_t236 * s0_t246 + s0_t248 * s0_t264
+                    + s0_t265 * s0_t272 + s0_t250 * s0_t268 + s0_t269 * s0_t273);
+        let dd0_0_1 = 0.00782
+            * (s0_t234 * s0_t248 + s0_t237 * s0_t250 + s0_t264 * s0_t274
+                + s0_t244 * s0_t266 + s0_t233 * s0_t275 + s0_t267 * s0_t272
+                + s0_t265 * s0_t276 + s0_t268 * s0_t277 + s0_t246 * s0_t270
+                + s0_t236 * s0_t278 + s0_t271 * s0_t273 + s0_t269 * s0_t279)
+            - s0_t019
+                * (s0_t000 * s0_t195 - 2.203697e-11 * s0_t094 - 8.2933934e-7 * s0_t096)
+            + dy1
+                * (7.895337e-9 * s0_t052 + 2.1333197e-5 * s0_t056 + s0_t208
+                    + s0_t000
+                        * (1.3222182e-10 * s0_t094 + 4.976036e-6 * s0_t096 + s0_t230)
+                    - s0_t021 * s0_t195);
+        let dd0_0_2 = dx1 * s0_t013 * (dy1 * dy2 * s0_t184 + s0_t001 * s0_t196)
             + 0.00782
-                * ((s0_t058 + s0_t013 * s0_t083) * s0_t265
-                    + (s0_t066 + s0_t013 * s0_t085) * s0_t268) + s0_t279;
-        let dd0_0_3 = dx1 * dy1 * dx2 * s0_t174 + s0_t014 * s0_t232
-            + dy2
+                * ((s0_t058 + s0_t013 * s0_t083) * s0_t248
+                    + (s0_t066 + s0_t013 * s0_t085) * s0_t250) + s0_t254 - dx2 * s0_t263;
+        let dd0_0_3 = s0_t255 - dx1 * dy1 * dx2 * s0_t194 + s0_t014 * s0_t257
+            - dy2
                 * (dx2
-                    * (s0_t075 * s0_t194
-                        + dx1
-                            * (s0_t039 * s0_t057
+                    * (dx1
+                        * (s0_t001
+                            * (s0_t009 * (s0_t004 * s0_t197 + s0_t062 * s0_t124)
+                                + s0_t260)
+                            - s0_t039 * s0_t057
                                 * (6.8777717e-9 * s0_t018 - 2.7511087e-8 * s0_t028
                                     + 1.0316658e-8 * s0_t022)
-                                + s0_t045 * s0_t065
-                                    * (1.3342523e-6 * s0_t018 - 5.337009e-6 * s0_t028
-                                        + 2.0013783e-6 * s0_t022)
-                                + s0_t001
-                                    * (s0_t009
-                                        * (s0_t062
-                                            * (-3.4388858e-9 * s0_t082 - 6.6712613e-7 * s0_t084)
-                                            + s0_t004 * s0_t198) + s0_t235))
+                            - s0_t045 * s0_t065
+                                * (1.3342523e-6 * s0_t018 - 5.337009e-6 * s0_t028
+                                    + 2.0013783e-6 * s0_t022)) - s0_t075 * s0_t187
                         + s0_t017
-                            * (s0_t039 * s0_t057 * (s0_t236 - 1.0316658e-8 * s0_t086)
-                                + s0_t045 * s0_t065 * (s0_t237 - 2.0013783e-6 * s0_t086)))
-                    + s0_t239) + s0_t280;
-        let dd0_1_1 = s0_t270
+                            * (s0_t039 * s0_t057 * (1.0316658e-8 * s0_t086 + s0_t261)
+                                + s0_t045 * s0_t065 * (2.0013783e-6 * s0_t086 + s0_t262)))
+                    + s0_t263);
+        let dd0_1_1 = s0_t251
             + 0.01564
-                * (s0_t243 * s0_t271 + s0_t252 * s0_t273 + s0_t254 * s0_t275
-                    + s0_t246 * s0_t276 + s0_t257 * s0_t277 + s0_t258 * s0_t278)
+                * (s0_t234 * s0_t274 + s0_t266 * s0_t275 + s0_t267 * s0_t276
+                    + s0_t237 * s0_t277 + s0_t270 * s0_t278 + s0_t271 * s0_t279)
             + dx1
-                * (s0_t209 + s0_t020 * s0_t187
+                * (s0_t208
                     + s0_t001
-                        * (1.1018485e-10 * s0_t093 + 4.1466965e-6 * s0_t095 + s0_t238));
-        let dd0_1_2 = dy2
-            * (s0_t005 * (6.1135745e-9 * s0_t064 + 1.186002e-6 * s0_t071)
-                + s0_t000 * s0_t174) + s0_t013 * s0_t232 + s0_t280
+                        * (1.1018485e-10 * s0_t094 + 4.1466965e-6 * s0_t096 + s0_t230)
+                    - s0_t020 * s0_t195);
+        let dd0_1_2 = s0_t255
+            - dy2
+                * (s0_t000 * s0_t194
+                    - s0_t005 * (6.1135745e-9 * s0_t064 + 1.186002e-6 * s0_t071))
+            + s0_t013 * s0_t257
             + dx2
                 * (dx1
-                    * (s0_t233
-                        + dy2
-                            * (s0_t004 * s0_t009
-                                * (3.4388858e-9 * s0_t082 + 6.6712613e-7 * s0_t084)
-                                + s0_t011
-                                    * (s0_t196 - 5.1678013e-9 * s0_t129
-                                        - 3.7414811e-6 * s0_t130) + s0_t020 * s0_t193
+                    * (s0_t258
+                        - dy2
+                            * (s0_t011
+                                * (5.1678013e-9 * s0_t122 - 1.0335603e-8 * s0_t100
+                                    - 7.4829622e-6 * s0_t107 + 3.7414811e-6 * s0_t123)
+                                - s0_t004 * s0_t009 * s0_t124 - s0_t020 * s0_t186
                                 + s0_t001
-                                    * (s0_t039 * s0_t057 * (s0_t236 - 6.8777717e-9 * s0_t086)
-                                        + s0_t045 * s0_t065 * (s0_t237 - 1.3342523e-6 * s0_t086))
-                                + s0_t005 * (s0_t020 * s0_t192 + s0_t234)))
-                    + s0_t017
-                        * (dy1 * s0_t210
-                            + dy2 * (s0_t004 * s0_t009 * s0_t198 + s0_t235)));
-        let dd0_1_3 = s0_t014
-            * (dx1 * (s0_t005 * s0_t167 + s0_t011 * s0_t196)
-                + dx2
-                    * (s0_t005 * (-1.3651062e-10 * s0_t103 - 3.6885163e-7 * s0_t108)
-                        + s0_t000 * s0_t190) + s0_t017 * s0_t189)
-            + dy2 * (dy1 * s0_t017 * s0_t210 + dx1 * s0_t233)
+                                    * (s0_t039 * s0_t057 * (6.8777717e-9 * s0_t086 + s0_t261)
+                                        + s0_t045 * s0_t065 * (1.3342523e-6 * s0_t086 + s0_t262))
+                                - s0_t005 * (s0_t020 * s0_t185 + s0_t259)))
+                    - s0_t017
+                        * (dy1 * s0_t256
+                            + dy2 * (s0_t004 * s0_t009 * s0_t197 + s0_t260)));
+        let dd0_1_3 = s0_t254
+            - s0_t014
+                * (dx1
+                    * (s0_t005 * s0_t116
+                        - s0_t011 * (1.0335603e-8 * s0_t100 + 7.4829622e-6 * s0_t107))
+                    - dx2
+                        * (s0_t000 * s0_t184
+                            - s0_t005
+                                * (1.3651062e-10 * s0_t105 + 3.6885163e-7 * s0_t110))
+                    - s0_t017 * s0_t196)
+            + dy2 * (dx1 * s0_t258 - dy1 * s0_t017 * s0_t256)
             + 0.00782
-                * ((s0_t058 + s0_t014 * s0_t083) * s0_t273
-                    + (s0_t066 + s0_t014 * s0_t085) * s0_t277) + s0_t279;
+                * ((s0_t058 + s0_t014 * s0_t083) * s0_t275
+                    + (s0_t066 + s0_t014 * s0_t085) * s0_t278);
         // dd1_: derivatives along dy1
         let s1_t00 = dx1 * dx2;
         let s1_t01 = dy1 * dy1 * dy1 * dy1 * dy1;
         let s1_t02 = s0_t001 * s0_t022;
-        let s1_t03 = s0_t062 * (-1.7194429e-9 * s0_t082 - 3.3356307e-7 * s0_t084);
+        let s1_t03 = s0_t062 * (1.7194429e-9 * s0_t082 + 3.3356307e-7 * s0_t084);
         let s1_t04 = s0_t017 * s0_t086;
         let s1_t05 = 1.3755543e-8 * s0_t076;
         let s1_t06 = -8.5972146e-10 * s0_t074;
@@ -7833,271 +7713,270 @@ pub mod f32 {
         let s1_t25 = s0_t040 * s0_t089;
         let s1_t26 = dx1 * s0_t046;
         let s1_t27 = s0_t046 * s0_t089;
-        let s1_t28 = s0_t118 + s0_t119
-            + s0_t001 * (0.0003126074 * s0_t022 - 0.0012504295 * s0_t072);
-        let s1_t29 = s0_t124 + s0_t125
-            + s0_t001 * (0.004354059 * s0_t022 - 0.017416237 * s0_t072);
-        let s1_t30 = s0_t020 * s0_t074;
-        let s1_t31 = 0.0039375 * s0_t019;
-        let s1_t32 = dy1 * s0_t017 * s0_t210;
-        let s1_t33 = -0.063 * s0_t019;
-        let s1_t34 = 0.063 * s0_t001;
-        let s1_t35 = -4.920657e-13 * s0_t142;
-        let s1_t36 = -2.5792804e-7 * s0_t142;
-        let s1_t37 = s0_t082 * s1_t15;
-        let s1_t38 = 3.4388858e-9 * s1_t37;
-        let s1_t39 = s0_t084 * s1_t15;
-        let s1_t40 = 6.6712613e-7 * s1_t39;
-        let s1_t41 = s0_t020 * s0_t134;
-        let s1_t42 = 4.2986073e-10 * s1_t41;
-        let s1_t43 = s0_t020 * s0_t175;
-        let s1_t44 = 8.3390766e-8 * s1_t41;
-        let s1_t45 = s0_t022 * s0_t041;
-        let s1_t46 = s0_t022 * s0_t047;
-        let s1_t47 = dy2 * s0_t132;
-        let s1_t48 = -6.1603663e-7 * s1_t25;
-        let s1_t49 = s0_t040 * s0_t137;
-        let s1_t50 = -1.5400916e-7 * s1_t24;
-        let s1_t51 = 3.850229e-8 * s1_t25;
-        let s1_t52 = -8.580283e-6 * s1_t27;
-        let s1_t53 = s0_t046 * s0_t137;
-        let s1_t54 = -2.1450708e-6 * s1_t26;
-        let s1_t55 = 5.362677e-7 * s1_t27;
-        let s1_t56 = s1_t00 * s0_t022;
-        let s1_t57 = s0_t005 * (2.5839006e-9 * s0_t099 + 1.8707406e-6 * s0_t105)
-            + s0_t011 * s0_t167
+        let s1_t28 = s0_t040 * (s0_t119 + 0.0003126074 * s1_t02);
+        let s1_t29 = s0_t119 + 0.0012504295 * s0_t011 + s0_t001 * s0_t176;
+        let s1_t30 = s0_t046 * (s0_t121 + 0.004354059 * s1_t02);
+        let s1_t31 = s0_t121 + 0.017416237 * s0_t011 + s0_t001 * s0_t179;
+        let s1_t32 = s0_t020 * s0_t074;
+        let s1_t33 = 0.0039375 * s0_t019;
+        let s1_t34 = -0.063 * s0_t019;
+        let s1_t35 = 0.063 * s0_t001;
+        let s1_t36 = -4.920657e-13 * s0_t139;
+        let s1_t37 = -2.5792804e-7 * s0_t139;
+        let s1_t38 = s0_t082 * s1_t15;
+        let s1_t39 = 3.4388858e-9 * s1_t38;
+        let s1_t40 = s0_t084 * s1_t15;
+        let s1_t41 = 6.6712613e-7 * s1_t40;
+        let s1_t42 = s0_t020 * s0_t131;
+        let s1_t43 = 4.2986073e-10 * s1_t42;
+        let s1_t44 = s0_t020 * s0_t169;
+        let s1_t45 = 8.3390766e-8 * s1_t42;
+        let s1_t46 = s0_t022 * s0_t041;
+        let s1_t47 = s0_t022 * s0_t047;
+        let s1_t48 = dy2 * s0_t129;
+        let s1_t49 = -6.1603663e-7 * s1_t25;
+        let s1_t50 = s0_t040 * s0_t134;
+        let s1_t51 = -1.5400916e-7 * s1_t24;
+        let s1_t52 = 3.850229e-8 * s1_t25;
+        let s1_t53 = -8.580283e-6 * s1_t27;
+        let s1_t54 = s0_t046 * s0_t134;
+        let s1_t55 = -2.1450708e-6 * s1_t26;
+        let s1_t56 = 5.362677e-7 * s1_t27;
+        let s1_t57 = s1_t00 * s0_t022;
+        let s1_t58 = ((s0_t165 * s0_t225 + 0.063 * dx1 * s0_t028)
+            + (0.039375 * s0_t086 * s0_t089
+                + (s0_t132 * s0_t134 - 0.01575 * dx1 * s0_t018)))
+            + (((0.007875 * s1_t04 + s0_t132 * s0_t144)
+                + (s0_t134 * s0_t170 + s0_t144 * s0_t170))
+                + ((s0_t022 * s0_t213 + s0_t074 * s0_t224)
+                    + (s0_t128 * s0_t224 + s0_t076 * s0_t225)));
+        let s1_t59 = (0.005917096 * dx1 * s1_t10 - 0.002958548 * s0_t089 * s1_t46)
+            + (s1_t58 + (0.011834192 * s0_t089 * s1_t13 - 0.011834192 * dx1 * s1_t09));
+        let s1_t60 = s1_t59 - 0.0003126074 * s1_t24 * s1_t48;
+        let s1_t61 = (0.022082904 * dx1 * s1_t12 - 0.011041452 * s0_t089 * s1_t47)
+            + (s1_t58 + (0.04416581 * s0_t089 * s1_t14 - 0.04416581 * dx1 * s1_t11));
+        let s1_t62 = s1_t61 - 0.004354059 * s1_t26 * s1_t48;
+        let s1_t63 = -0.00196875 * s0_t205 - 0.00590625 * s0_t220;
+        let s1_t64 = ((0.0039375 * s0_t136 - 0.063 * s0_t141)
+            + (0.0315 * s0_t137 - 0.063 * s0_t143))
+            + ((-0.00590625 * s0_t200 - 0.00196875 * s0_t219)
+                + ((0.0039375 * s0_t135 - 0.01575 * s0_t129) + s1_t63));
+        let s1_t65 = ((0.126 * dy1 * s0_t028 + s0_t076 * s1_t34)
+            + (s0_t165 * s1_t34 + s1_t63))
+            + (((0.01575 * s0_t137 - 0.0315 * dy1 * s0_t018)
+                + (s0_t074 * s1_t33 - 0.04725 * s0_t129))
+                + ((s0_t128 * s1_t33 + 0.04725 * s0_t019 * s0_t086)
+                    + (-0.00196875 * s1_t01 * s0_t131 - 0.00590625 * s1_t01 * s0_t169)));
+        let s1_t66 = dy1
+            * (s0_t000 * s0_t041 * s0_t175 + 0.0003126074 * s0_t040 * s1_t57) + s1_t65;
+        let s1_t67 = dy1 * (s0_t000 * s0_t047 * s0_t178 + 0.004354059 * s0_t046 * s1_t57)
+            + s1_t65;
+        let s1_t68 = ((s0_t020 * s0_t128 * s0_t201 + 0.0315 * s0_t000 * s0_t025)
+            + (s0_t025 * s1_t35 + (s0_t023 - 0.0315 * s0_t005 * s0_t020 * s0_t072)))
+            + (((s0_t088 + s0_t027 * s0_t202)
+                + (s1_t32 * s0_t201 - 0.063 * s0_t006 * s1_t02))
+                + ((s0_t027 * s0_t221 + s0_t027 * s0_t223)
+                    + (s0_t072 * s1_t35 - 0.01575 * s0_t000 * s0_t006 * s0_t022)));
+        let s1_t69 = ((((2.5839006e-9 * s0_t100 * s1_t21
+            - 1.2919503e-9 * s0_t100 * s1_t22)
+            + (-1.3755543e-8 * s0_t028 * s1_t38 - 1.7194429e-9 * s0_t082 * s1_t23))
+            + ((s0_t018 * s1_t39 - 1.2919503e-9 * s1_t10 * s1_t38)
+                + (6.4597516e-10 * s1_t17 * s1_t46 + 2.5839006e-9 * s1_t09 * s1_t38)))
+            + (((-2.5839006e-9 * s1_t13 * s1_t17 - 3.7414811e-6 * s0_t107 * s1_t19)
+                + (3.7414811e-6 * s0_t107 * s1_t20 + 1.8707406e-6 * s0_t107 * s1_t21))
+                + ((-9.353703e-7 * s0_t107 * s1_t22 - 9.353703e-7 * s1_t12 * s1_t40)
+                    + (4.6768514e-7 * s1_t18 * s1_t47
+                        + 1.8707406e-6 * s1_t11 * s1_t40))))
+            + ((((-1.8707406e-6 * s1_t14 * s1_t18 - 2.6685045e-6 * s0_t028 * s1_t40)
+                + (s0_t018 * s1_t41 - 3.3356307e-7 * s0_t084 * s1_t23))
+                + ((-8.5972145e-9 * s0_t086 * s1_t17 - 1.6678152e-6 * s0_t086 * s1_t18)
+                    + ((s1_t05 * s1_t17 + s1_t06 * s1_t17)
+                        + (s1_t07 * s1_t18 + s1_t08 * s1_t18))))
+                + ((((s0_t206 * s0_t228 + s0_t203 * s0_t207)
+                    + (s0_t206 * s0_t229 + s0_t204 * s0_t207))
+                    + ((s0_t022 * s1_t39 + s0_t022 * s1_t41)
+                        + (1.3755543e-8 * s0_t165 * s1_t17 + s1_t38 * s1_t43)))
+                    + (((1.2895822e-9 * s1_t38 * s1_t44
+                        - 8.5972146e-10 * s0_t128 * s1_t17)
+                        + (2.6685045e-6 * s0_t165 * s1_t18 + s1_t40 * s1_t45))
+                        + ((2.501723e-7 * s1_t40 * s1_t44
+                            - 1.6678153e-7 * s0_t128 * s1_t18)
+                            + (5.1678013e-9 * s0_t100 * s1_t20
+                                - 5.1678013e-9 * s0_t100 * s1_t19)))));
+        let s1_t70 = ((((s0_t018 * s1_t51 - 5.7753432e-8 * s0_t169 * s1_t50)
+            + (5.785949e-8 * s1_t10 * s1_t24 - 2.8929746e-8 * s1_t25 * s1_t46))
+            + ((1.1571898e-7 * s1_t13 * s1_t25 - 1.1571898e-7 * s1_t09 * s1_t24)
+                + (s0_t022 * s1_t51 + s0_t074 * s1_t52)))
+            + (((s0_t128 * s1_t52 + 3.0075805e-6 * s1_t12 * s1_t26)
+                + (-1.5037903e-6 * s1_t27 * s1_t47 - 6.015161e-6 * s1_t11 * s1_t26))
+                + ((6.015161e-6 * s1_t14 * s1_t27 + 8.580283e-6 * s0_t028 * s1_t26)
+                    + (s0_t076 * s1_t53 + s0_t165 * s1_t53))))
+            + ((((-2.6813385e-7 * s1_t26 * s1_t42 - 8.0440157e-7 * s1_t26 * s1_t44)
+                + (-2.6813385e-7 * s0_t131 * s1_t54 - 8.0440157e-7 * s0_t169 * s1_t54))
+                + ((s0_t018 * s1_t55 + s0_t022 * s1_t55)
+                    + (s0_t074 * s1_t56 + s0_t128 * s1_t56)))
+                + (((3.850229e-7 * s0_t086 * s1_t25 + 5.3626773e-6 * s0_t086 * s1_t27)
+                    + ((s0_t205 * s0_t228 + s0_t203 * s0_t220)
+                        + (7.700458e-8 * s0_t040 * s1_t04
+                            + 1.0725354e-6 * s0_t046 * s1_t04)))
+                    + (((s0_t205 * s0_t229 + s0_t204 * s0_t220)
+                        + (6.1603663e-7 * s0_t028 * s1_t24 + s0_t076 * s1_t49))
+                        + ((s0_t165 * s1_t49 - 1.9251145e-8 * s1_t24 * s1_t42)
+                            + (-5.7753432e-8 * s1_t24 * s1_t44
+                                - 1.9251145e-8 * s0_t131 * s1_t50)))));
+        let s1_t71 = (s0_t031 * s0_t049 * s0_t049 * s0_t049 * s1_t36
+            + s0_t032 * s0_t049 * s0_t078 * s1_t36)
+            + (s0_t035 * s0_t053 * s0_t053 * s0_t053 * s1_t37
+                + s0_t036 * s0_t053 * s0_t080 * s1_t37);
+        let s1_t72 = dy1 * s0_t017 * s0_t256;
+        let s1_t73 = s0_t005 * (2.5839006e-9 * s0_t100 + 1.8707406e-6 * s0_t107)
+            - s0_t011 * s0_t116
             + s0_t001
                 * (s0_t039 * s0_t057
                     * (s1_t05 + s1_t06
                         + s0_t004
                             * (6.4597516e-10 * s0_t009 * s0_t041
-                                - 8.5972146e-10 * s0_t073)
-                        + s0_t072 * (1.3755543e-8 * s0_t006 - 2.5839006e-9 * s0_t041)
+                                - 8.5972146e-10 * s0_t073) + s0_t072 * s0_t167
                         - 8.5972145e-9 * s0_t086)
                     + s0_t045 * s0_t065
                         * (s1_t07 + s1_t08
                             + s0_t004
                                 * (4.6768514e-7 * s0_t009 * s0_t047
-                                    - 1.6678153e-7 * s0_t073)
-                            + s0_t072 * (2.6685045e-6 * s0_t006 - 1.8707406e-6 * s0_t047)
-                            - 1.6678152e-6 * s0_t086)
-                    + s0_t004 * s0_t009
-                        * (-1.2919503e-9 * s0_t099 - 9.353703e-7 * s0_t105)
-                    + s0_t072 * (5.1678013e-9 * s0_t099 + 3.7414811e-6 * s0_t105))
+                                    - 1.6678153e-7 * s0_t073) + s0_t072 * s0_t168
+                            - 1.6678152e-6 * s0_t086) + s0_t188 - s0_t183)
             + s0_t039 * s0_t057
-                * (3.4388858e-9 * s0_t128
-                    + s0_t011 * (2.5839006e-9 * s0_t041 - 1.3755543e-8 * s0_t006)
-                    + s0_t005 * (1.2895822e-9 * s1_t30 - 1.2919503e-9 * s0_t041)
-                    + s1_t42)
+                * (3.4388858e-9 * s0_t092
+                    + s0_t005 * (1.2895822e-9 * s1_t32 - 1.2919503e-9 * s0_t041)
+                    - s0_t011 * s0_t167 + s1_t43)
             + s0_t045 * s0_t065
-                * (6.6712613e-7 * s0_t128
-                    + s0_t011 * (1.8707406e-6 * s0_t047 - 2.6685045e-6 * s0_t006)
-                    + s0_t005 * (2.501723e-7 * s1_t30 - 9.353703e-7 * s0_t047) + s1_t44);
-        let s1_t58 = (s0_t011 * s0_t114
-            + s0_t001 * s0_t072 * (s0_t170 - 1.3534112e-5 * s0_t067))
+                * (6.6712613e-7 * s0_t092
+                    + s0_t005 * (2.501723e-7 * s1_t32 - 9.353703e-7 * s0_t047)
+                    - s0_t011 * s0_t168 + s1_t45);
+        let s1_t74 = (s0_t001 * s0_t072 * s0_t117 - s0_t011 * s0_t117)
             + (s0_t006
                 * (s0_t005 * s0_t127
                     + s0_t004
-                        * (s0_t020 * s0_t169
-                            + s0_t000
-                                * (s0_t009 * (6.509193e-8 * s0_t059 + 3.383528e-6 * s0_t067)
-                                    + s0_t001 * s0_t169) + s0_t001 * s0_t009 * s0_t114)
-                    + s0_t074 * (s0_t000 * s0_t001 * s0_t168 + s0_t020 * s0_t168))
-                + s0_t005
-                    * (s0_t020 * s0_t171
-                        + s0_t000 * (s0_t011 * s0_t127 + s0_t001 * s0_t171)
-                        + s0_t001 * s0_t011 * (s0_t170 - 1.3534112e-5 * s0_t067)));
-        let s1_t59 = s0_t040
-            * (dx1 * dy2 * s1_t28
-                + dx2
-                    * (dy1 * (0.0012504295 * s0_t005 - 0.002500859 * s0_t011)
-                        + s0_t019 * s0_t183)) + s0_t274;
-        let s1_t60 = s0_t046
+                        * (s0_t000
+                            * (s0_t001 * s0_t192
+                                - s0_t009 * (6.509193e-8 * s0_t059 + 3.383528e-6 * s0_t067))
+                            - s0_t001 * s0_t009 * s0_t117 + s0_t020 * s0_t192)
+                    + s0_t074 * (s0_t000 * s0_t001 * s0_t191 + s0_t020 * s0_t191))
+                - s0_t005
+                    * (s0_t020 * s0_t164
+                        + s0_t000 * (s0_t001 * s0_t164 - s0_t011 * s0_t127)
+                        - s0_t001 * s0_t011 * (s0_t101 + 1.3534112e-5 * s0_t067)));
+        let s1_t75 = s0_t040
             * (dx1 * dy2 * s1_t29
                 + dx2
+                    * (dy1 * (0.0012504295 * s0_t005 - 0.002500859 * s0_t011)
+                        - s0_t019 * s0_t176)) + s0_t253;
+        let s1_t76 = s0_t046
+            * (dx1 * dy2 * s1_t31
+                + dx2
                     * (dy1 * (0.017416237 * s0_t005 - 0.034832474 * s0_t011)
-                        + s0_t019 * s0_t186)) + s0_t274;
-        let s1_t61 = ((s0_t172 * s0_t227 + 0.063 * dx1 * s0_t028)
-            + (0.039375 * s0_t086 * s0_t089
-                + (s0_t135 * s0_t137 - 0.01575 * dx1 * s0_t018)))
-            + (((0.007875 * s1_t04 + s0_t135 * s0_t147)
-                + (s0_t137 * s0_t176 + s0_t147 * s0_t176))
-                + ((s0_t022 * s0_t215 + s0_t074 * s0_t226)
-                    + (s0_t131 * s0_t226 + s0_t076 * s0_t227)));
-        let s1_t62 = (0.005917096 * dx1 * s1_t10 - 0.002958548 * s0_t089 * s1_t45)
-            + (s1_t61 + (0.011834192 * s0_t089 * s1_t13 - 0.011834192 * dx1 * s1_t09));
-        let s1_t63 = s1_t62 - 0.0003126074 * s1_t24 * s1_t47;
-        let s1_t64 = (0.022082904 * dx1 * s1_t12 - 0.011041452 * s0_t089 * s1_t46)
-            + (s1_t61 + (0.04416581 * s0_t089 * s1_t14 - 0.04416581 * dx1 * s1_t11));
-        let s1_t65 = s1_t64 - 0.004354059 * s1_t26 * s1_t47;
-        let s1_t66 = -0.00196875 * s0_t206 - 0.00590625 * s0_t222;
-        let s1_t67 = ((0.0039375 * s0_t139 - 0.063 * s0_t144)
-            + (0.0315 * s0_t140 - 0.063 * s0_t146))
-            + ((-0.00590625 * s0_t201 - 0.00196875 * s0_t221)
-                + ((0.0039375 * s0_t138 - 0.01575 * s0_t132) + s1_t66));
-        let s1_t68 = s0_t041
-            * (dy1 * (0.023668384 * s0_t011 - 0.011834192 * s0_t005) + s0_t019 * s0_t181)
-            + dy2 * s0_t040 * (s0_t118 + 0.0003126074 * s1_t02) + s1_t67;
-        let s1_t69 = dx2 * s0_t040 * (s0_t116 - 0.0003126074 * s1_t02) + s1_t62;
-        let s1_t70 = s0_t047
-            * (dy1 * (0.08833162 * s0_t011 - 0.04416581 * s0_t005) + s0_t019 * s0_t184)
-            + dy2 * s0_t046 * (s0_t124 + 0.004354059 * s1_t02) + s1_t67;
-        let s1_t71 = dx2 * s0_t046 * (s0_t122 - 0.004354059 * s1_t02) + s1_t64;
-        let s1_t72 = ((0.126 * dy1 * s0_t028 + s0_t076 * s1_t33)
-            + (s0_t172 * s1_t33 + s1_t66))
-            + (((0.01575 * s0_t140 - 0.0315 * dy1 * s0_t018)
-                + (s0_t074 * s1_t31 - 0.04725 * s0_t132))
-                + ((s0_t131 * s1_t31 + 0.04725 * s0_t019 * s0_t086)
-                    + (-0.00196875 * s1_t01 * s0_t134 - 0.00590625 * s1_t01 * s0_t175)));
-        let s1_t73 = dy1
-            * (s0_t000 * s0_t041 * s0_t181 + 0.0003126074 * s0_t040 * s1_t56) + s1_t72;
-        let s1_t74 = dy1 * (s0_t000 * s0_t047 * s0_t184 + 0.004354059 * s0_t046 * s1_t56)
-            + s1_t72;
-        let s1_t75 = ((s0_t020 * s0_t131 * s0_t202 + 0.0315 * s0_t000 * s0_t025)
-            + (s0_t025 * s1_t34 + (s0_t023 - 0.0315 * s0_t005 * s0_t020 * s0_t072)))
-            + (((s0_t088 + s0_t027 * s0_t203)
-                + (s1_t30 * s0_t202 - 0.063 * s0_t006 * s1_t02))
-                + ((s0_t027 * s0_t223 + s0_t027 * s0_t225)
-                    + (s0_t072 * s1_t34 - 0.01575 * s0_t000 * s0_t006 * s0_t022)));
-        let s1_t76 = s0_t040 * (dy1 * dy2 * s0_t000 * s0_t183 + dx1 * dx2 * s1_t28)
-            + s1_t75;
-        let s1_t77 = s0_t046 * (dy1 * dy2 * s0_t000 * s0_t186 + dx1 * dx2 * s1_t29)
-            + s1_t75;
-        let s1_t78 = ((((2.5839006e-9 * s0_t099 * s1_t21
-            - 1.2919503e-9 * s0_t099 * s1_t22)
-            + (-1.3755543e-8 * s0_t028 * s1_t37 - 1.7194429e-9 * s0_t082 * s1_t23))
-            + ((s0_t018 * s1_t38 - 1.2919503e-9 * s1_t10 * s1_t37)
-                + (6.4597516e-10 * s1_t17 * s1_t45 + 2.5839006e-9 * s1_t09 * s1_t37)))
-            + (((-2.5839006e-9 * s1_t13 * s1_t17 - 3.7414811e-6 * s0_t105 * s1_t19)
-                + (3.7414811e-6 * s0_t105 * s1_t20 + 1.8707406e-6 * s0_t105 * s1_t21))
-                + ((-9.353703e-7 * s0_t105 * s1_t22 - 9.353703e-7 * s1_t12 * s1_t39)
-                    + (4.6768514e-7 * s1_t18 * s1_t46
-                        + 1.8707406e-6 * s1_t11 * s1_t39))))
-            + ((((-1.8707406e-6 * s1_t14 * s1_t18 - 2.6685045e-6 * s0_t028 * s1_t39)
-                + (s0_t018 * s1_t40 - 3.3356307e-7 * s0_t084 * s1_t23))
-                + ((-8.5972145e-9 * s0_t086 * s1_t17 - 1.6678152e-6 * s0_t086 * s1_t18)
-                    + ((s1_t05 * s1_t17 + s1_t06 * s1_t17)
-                        + (s1_t07 * s1_t18 + s1_t08 * s1_t18))))
-                + ((((s0_t207 * s0_t230 + s0_t204 * s0_t208)
-                    + (s0_t207 * s0_t231 + s0_t205 * s0_t208))
-                    + ((s0_t022 * s1_t38 + s0_t022 * s1_t40)
-                        + (1.3755543e-8 * s0_t172 * s1_t17 + s1_t37 * s1_t42)))
-                    + (((1.2895822e-9 * s1_t37 * s1_t43
-                        - 8.5972146e-10 * s0_t131 * s1_t17)
-                        + (2.6685045e-6 * s0_t172 * s1_t18 + s1_t39 * s1_t44))
-                        + ((2.501723e-7 * s1_t39 * s1_t43
-                            - 1.6678153e-7 * s0_t131 * s1_t18)
-                            + (5.1678013e-9 * s0_t099 * s1_t20
-                                - 5.1678013e-9 * s0_t099 * s1_t19)))));
-        let s1_t79 = ((((s0_t018 * s1_t50 - 5.7753432e-8 * s0_t175 * s1_t49)
-            + (5.785949e-8 * s1_t10 * s1_t24 - 2.8929746e-8 * s1_t25 * s1_t45))
-            + ((1.1571898e-7 * s1_t13 * s1_t25 - 1.1571898e-7 * s1_t09 * s1_t24)
-                + (s0_t022 * s1_t50 + s0_t074 * s1_t51)))
-            + (((s0_t131 * s1_t51 + 3.0075805e-6 * s1_t12 * s1_t26)
-                + (-1.5037903e-6 * s1_t27 * s1_t46 - 6.015161e-6 * s1_t11 * s1_t26))
-                + ((6.015161e-6 * s1_t14 * s1_t27 + 8.580283e-6 * s0_t028 * s1_t26)
-                    + (s0_t076 * s1_t52 + s0_t172 * s1_t52))))
-            + ((((-2.6813385e-7 * s1_t26 * s1_t41 - 8.0440157e-7 * s1_t26 * s1_t43)
-                + (-2.6813385e-7 * s0_t134 * s1_t53 - 8.0440157e-7 * s0_t175 * s1_t53))
-                + ((s0_t018 * s1_t54 + s0_t022 * s1_t54)
-                    + (s0_t074 * s1_t55 + s0_t131 * s1_t55)))
-                + (((3.850229e-7 * s0_t086 * s1_t25 + 5.3626773e-6 * s0_t086 * s1_t27)
-                    + ((s0_t206 * s0_t230 + s0_t204 * s0_t222)
-                        + (7.700458e-8 * s0_t040 * s1_t04
-                            + 1.0725354e-6 * s0_t046 * s1_t04)))
-                    + (((s0_t206 * s0_t231 + s0_t205 * s0_t222)
-                        + (6.1603663e-7 * s0_t028 * s1_t24 + s0_t076 * s1_t48))
-                        + ((s0_t172 * s1_t48 - 1.9251145e-8 * s1_t24 * s1_t41)
-                            + (-5.7753432e-8 * s1_t24 * s1_t43
-                                - 1.9251145e-8 * s0_t134 * s1_t49)))));
-        let s1_t80 = (s0_t031 * s0_t049 * s0_t049 * s0_t049 * s1_t35
-            + s0_t032 * s0_t049 * s0_t078 * s1_t35)
-            + (s0_t035 * s0_t053 * s0_t053 * s0_t053 * s1_t36
-                + s0_t036 * s0_t053 * s0_t080 * s1_t36);
-        let dd1_0_0 = dy1
-            * (s0_t209 + s0_t021 * s0_t187
-                + s0_t000 * (1.1018485e-10 * s0_t093 + 4.1466965e-6 * s0_t095 + s0_t238))
+                        - s0_t019 * s0_t179)) + s0_t253;
+        let s1_t77 = dy2 * s1_t28
+            - s0_t041
+                * (dy1 * (0.011834192 * s0_t005 - 0.023668384 * s0_t011)
+                    - s0_t019 * s0_t175) + s1_t64;
+        let s1_t78 = s1_t59 - dx2 * s1_t28;
+        let s1_t79 = dy2 * s1_t30
+            - s0_t047
+                * (dy1 * (0.04416581 * s0_t005 - 0.08833162 * s0_t011)
+                    - s0_t019 * s0_t178) + s1_t64;
+        let s1_t80 = s1_t61 - dx2 * s1_t30;
+        let s1_t81 = s1_t68
+            + s0_t040 * (dx1 * dx2 * s1_t29 - dy1 * dy2 * s0_t000 * s0_t176);
+        let s1_t82 = s1_t68
+            + s0_t046 * (dx1 * dx2 * s1_t31 - dy1 * dy2 * s0_t000 * s0_t179);
+        let dd1_0_0 = s1_t71
+            + dy1
+                * (s0_t208
+                    + s0_t000
+                        * (1.1018485e-10 * s0_t094 + 4.1466965e-6 * s0_t096 + s0_t230)
+                    - s0_t021 * s0_t195)
             + 0.01564
-                * (s0_t250 * s1_t59 + s0_t256 * s1_t60 + s0_t248 * s1_t68
-                    + s0_t242 * s1_t69 + s0_t255 * s1_t70 + s0_t245 * s1_t71) + s1_t80;
-        let dd1_0_1 = s0_t017 * (2.203697e-11 * s0_t093 + 8.2933934e-7 * s0_t095)
-            + s0_t148 * s0_t228 + s0_t177 * s0_t228 + s0_t149 * s0_t229
-            + s0_t178 * s0_t229
+                * (s0_t265 * s1_t75 + s0_t269 * s1_t76 + s0_t264 * s1_t77
+                    + s0_t233 * s1_t78 + s0_t268 * s1_t79 + s0_t236 * s1_t80);
+        let dd1_0_1 = s0_t017
+            * (2.203697e-11 * s0_t032 * s0_t049 * s0_t049
+                + 8.2933934e-7 * s0_t036 * s0_t053 * s0_t053) + s0_t145 * s0_t226
+            + s0_t171 * s0_t226 + s0_t146 * s0_t227 + s0_t172 * s0_t227
             + dx1
-                * (7.895337e-9 * s0_t052 + 2.1333197e-5 * s0_t056 + s0_t209
-                    + s0_t020 * s0_t187
+                * (7.895337e-9 * s0_t052 + 2.1333197e-5 * s0_t056 + s0_t208
                     + s0_t001
-                        * (1.3222182e-10 * s0_t093 + 4.976036e-6 * s0_t095 + s0_t238))
+                        * (1.3222182e-10 * s0_t094 + 4.976036e-6 * s0_t096 + s0_t230)
+                    - s0_t020 * s0_t195)
             + 0.00782
-                * (s0_t254 * s1_t59 + s0_t258 * s1_t60 + s0_t243 * s1_t68
-                    + s0_t248 * s1_t63 + s0_t252 * s1_t69 + s0_t242 * s1_t73
-                    + s0_t246 * s1_t70 + s0_t255 * s1_t65 + s0_t257 * s1_t71
-                    + s0_t245 * s1_t74 + s0_t250 * s1_t76 + s0_t256 * s1_t77);
-        let dd1_0_2 = s0_t013
-            * (dy1 * (s0_t005 * s0_t167 + s0_t011 * s0_t196)
-                + dy2
-                    * (s0_t005 * (-1.3651062e-10 * s0_t103 - 3.6885163e-7 * s0_t108)
-                        + s0_t001 * s0_t190) + s0_t019 * s0_t189)
-            + dx2 * (s1_t32 + dx1 * s0_t233)
+                * (s0_t233 * s1_t66 + s0_t236 * s1_t67 + s0_t267 * s1_t75
+                    + s0_t271 * s1_t76 + s0_t234 * s1_t77 + s1_t60 * s0_t264
+                    + s0_t266 * s1_t78 + s0_t237 * s1_t79 + s1_t62 * s0_t268
+                    + s0_t270 * s1_t80 + s0_t265 * s1_t81 + s0_t269 * s1_t82);
+        let dd1_0_2 = s1_t69
+            - s0_t013
+                * (dy1
+                    * (s0_t005 * s0_t116
+                        - s0_t011 * (1.0335603e-8 * s0_t100 + 7.4829622e-6 * s0_t107))
+                    - dy2
+                        * (s0_t001 * s0_t184
+                            - s0_t005
+                                * (1.3651062e-10 * s0_t105 + 3.6885163e-7 * s0_t110))
+                    - s0_t019 * s0_t196) + dx2 * (dx1 * s0_t258 - s1_t72)
             + 0.00782
-                * ((s0_t058 + s0_t013 * s0_t083) * s1_t68
-                    + (s0_t066 + s0_t013 * s0_t085) * s1_t70) + s1_t78;
+                * ((s0_t058 + s0_t013 * s0_t083) * s1_t77
+                    + (s0_t066 + s0_t013 * s0_t085) * s1_t79);
         let dd1_0_3 = dx2 * s0_t005 * (6.1135745e-9 * s0_t064 + 1.186002e-6 * s0_t071)
-            + s0_t144 * s0_t154 + s0_t146 * s0_t154 + s0_t101 * s0_t132
-            + s0_t138 * s0_t155 + s0_t139 * s0_t155 + s0_t144 * s0_t157
-            + s0_t146 * s0_t157 + s0_t109 * s0_t132 + s0_t138 * s0_t158
-            + s0_t139 * s0_t158 + s0_t201 * s0_t204 + s0_t201 * s0_t205
-            + s0_t221 * s0_t230 + s0_t221 * s0_t231
-            + s0_t001 * (dx2 * s0_t174 + s0_t014 * s0_t017 * s0_t194)
-            + s0_t009 * s0_t014 * s0_t017 * s1_t03
-            + dx1 * (dy2 * s0_t233 + s0_t014 * s1_t57)
-            + dy2
-                * (s1_t32
+            + s0_t141 * s0_t151 + s0_t143 * s0_t151 + s0_t103 * s0_t129
+            + s0_t135 * s0_t152 + s0_t136 * s0_t152 + s0_t141 * s0_t154
+            + s0_t143 * s0_t154 + s0_t111 * s0_t129 + s0_t135 * s0_t155
+            + s0_t136 * s0_t155 + s0_t200 * s0_t203 + s0_t200 * s0_t204
+            + s0_t219 * s0_t228 + s0_t219 * s0_t229 + s1_t70
+            - s0_t001 * (dx2 * s0_t194 - s0_t014 * s0_t017 * s0_t187)
+            - s0_t009 * s0_t014 * s0_t017 * s1_t03
+            + dx1 * (dy2 * s0_t258 + s0_t014 * s1_t73)
+            - dy2
+                * (s1_t72
                     + dx2
                         * (dy1
-                            * (s0_t000 * s0_t009 * s0_t062
-                                * (-6.8777717e-9 * s0_t082 - 1.3342523e-6 * s0_t084)
-                                + s0_t011
-                                    * (s0_t196 - 5.1678013e-9 * s0_t129
-                                        - 3.7414811e-6 * s0_t130) + s0_t005 * s0_t234)
-                            + s0_t019 * (s0_t004 * s0_t009 * s0_t198 + s0_t235)))
-            + s1_t79;
+                            * (s0_t011
+                                * (5.1678013e-9 * s0_t122 - 1.0335603e-8 * s0_t100
+                                    - 7.4829622e-6 * s0_t107 + 3.7414811e-6 * s0_t123)
+                                + s0_t000 * s0_t009 * s0_t062
+                                    * (6.8777717e-9 * s0_t082 + 1.3342523e-6 * s0_t084)
+                                - s0_t005 * s0_t259)
+                            + s0_t019 * (s0_t004 * s0_t009 * s0_t197 + s0_t260)));
         let dd1_1_1 = dy1
-            * (1.5790674e-8 * s0_t052 + 4.2666394e-5 * s0_t056 - 5.9215024e-9 * s0_t094
-                - 1.5999898e-5 * s0_t096
-                + s0_t000 * (4.407394e-11 * s0_t093 + 1.6586787e-6 * s0_t095))
-            + s1_t01 * s0_t187
-            + s0_t019 * (1.5425879e-10 * s0_t093 + 5.805375e-6 * s0_t095 + s0_t238)
-            + s1_t80
+            * (1.5790674e-8 * s0_t052 + 4.2666394e-5 * s0_t056 - 5.9215024e-9 * s0_t095
+                - 1.5999898e-5 * s0_t097
+                + s0_t000 * (4.407394e-11 * s0_t094 + 1.6586787e-6 * s0_t096))
+            - s1_t01 * s0_t195
+            + s0_t019 * (1.5425879e-10 * s0_t094 + 5.805375e-6 * s0_t096 + s0_t230)
+            + s1_t71
             + 0.01564
-                * (s0_t243 * s1_t63 + s0_t246 * s1_t65 + s0_t252 * s1_t73
-                    + s0_t257 * s1_t74 + s0_t254 * s1_t76 + s0_t258 * s1_t77);
-        let dd1_1_2 = dx1 * dy1 * dy2 * s0_t174
-            + s0_t013 * (s0_t017 * (s0_t009 * s1_t03 + s0_t001 * s0_t194) + dx1 * s1_t57)
-            + dx2
+                * (s0_t234 * s1_t60 + s0_t237 * s1_t62 + s1_t66 * s0_t266
+                    + s1_t67 * s0_t270 + s0_t267 * s1_t81 + s0_t271 * s1_t82);
+        let dd1_1_2 = s1_t70 - dx1 * dy1 * dy2 * s0_t194
+            + s0_t013 * (s0_t017 * (s0_t001 * s0_t187 - s0_t009 * s1_t03) + dx1 * s1_t73)
+            - dx2
                 * (dy2
-                    * (s1_t01 * s0_t194
-                        + dy1
-                            * (s0_t039 * s0_t057
+                    * (dy1
+                        * (s0_t000
+                            * (s0_t009 * (s0_t004 * s0_t197 + s0_t062 * s0_t124)
+                                + s0_t260)
+                            - s0_t039 * s0_t057
                                 * (6.8777717e-9 * s0_t018 - 2.7511087e-8 * s0_t028
                                     + 1.0316658e-8 * s0_t022)
-                                + s0_t045 * s0_t065
-                                    * (1.3342523e-6 * s0_t018 - 5.337009e-6 * s0_t028
-                                        + 2.0013783e-6 * s0_t022)
-                                + s0_t000
-                                    * (s0_t009
-                                        * (s0_t062
-                                            * (-3.4388858e-9 * s0_t082 - 6.6712613e-7 * s0_t084)
-                                            + s0_t004 * s0_t198) + s0_t235))
+                            - s0_t045 * s0_t065
+                                * (1.3342523e-6 * s0_t018 - 5.337009e-6 * s0_t028
+                                    + 2.0013783e-6 * s0_t022)) - s1_t01 * s0_t187
                         + s0_t019
-                            * (s0_t039 * s0_t057 * (s0_t236 - 1.0316658e-8 * s0_t086)
-                                + s0_t045 * s0_t065 * (s0_t237 - 2.0013783e-6 * s0_t086)))
-                    + s1_t58) + s1_t79;
-        let dd1_1_3 = dy1 * s0_t014 * (s0_t000 * s0_t189 + dx1 * dx2 * s0_t190)
-            + dy2 * s1_t58
+                            * (s0_t039 * s0_t057 * (1.0316658e-8 * s0_t086 + s0_t261)
+                                + s0_t045 * s0_t065 * (2.0013783e-6 * s0_t086 + s0_t262)))
+                    + s1_t74);
+        let dd1_1_3 = dy1 * s0_t014 * (dx1 * dx2 * s0_t184 + s0_t000 * s0_t196)
             + 0.00782
-                * ((s0_t058 + s0_t014 * s0_t083) * s1_t73
-                    + (s0_t066 + s0_t014 * s0_t085) * s1_t74) + s1_t78;
+                * ((s0_t058 + s0_t014 * s0_t083) * s1_t66
+                    + (s0_t066 + s0_t014 * s0_t085) * s1_t67) + s1_t69 - dy2 * s1_t74;
         // dd2_: derivatives along dx2
         let s2_t000 = dx1 * dy1;
         let s2_t001 = s0_t000 * s0_t011;
@@ -8114,601 +7993,595 @@ pub mod f32 {
         let s2_t012 = sphj2(s0_t037);
         let s2_t013 = sphj2(s0_t044);
         let s2_t014 = sphj2(s0_t043);
-        let s2_t015 = s0_t013 * s0_t082;
-        let s2_t016 = dy2 * s0_t005;
-        let s2_t017 = dy1 * s2_t016;
-        let s2_t018 = s0_t040 * s2_t006;
-        let s2_t019 = -5.460425e-10 * s0_t103;
-        let s2_t020 = s0_t013 * s0_t084;
-        let s2_t021 = s0_t046 * s2_t009;
-        let s2_t022 = 5.1678013e-9 * s0_t099 + 3.7414811e-6 * s0_t105;
-        let s2_t023 = -2.5839006e-9 * s0_t099 - 1.8707406e-6 * s0_t105;
-        let s2_t024 = dx1 * dy2;
-        let s2_t025 = -1.3755543e-8 * s0_t082;
-        let s2_t026 = -1.7194429e-9 * s0_t082;
-        let s2_t027 = 3.4388858e-9 * s0_t082;
-        let s2_t028 = -1.2919503e-9 * s0_t129;
-        let s2_t029 = -2.5839006e-9 * s0_t129;
-        let s2_t030 = -9.353703e-7 * s0_t130;
-        let s2_t031 = -3.3356307e-7 * s0_t084;
-        let s2_t032 = 6.6712613e-7 * s0_t084;
-        let s2_t033 = -1.8707406e-6 * s0_t130;
-        let s2_t034 = s0_t039 * s0_t057
-            * (3.4388858e-9 * s0_t128 - 1.3755543e-8 * s0_t028)
-            + s0_t045 * s0_t065 * (6.6712613e-7 * s0_t128 - 2.6685045e-6 * s0_t028);
-        let s2_t035 = s0_t005
-            * (s2_t023 + 1.2919503e-9 * s0_t129 + 9.353703e-7 * s0_t130)
-            + s0_t011 * (s2_t022 + s2_t029 + s2_t033);
-        let s2_t036 = s0_t039 * s2_t011;
-        let s2_t037 = s0_t045 * s2_t013;
-        let s2_t038 = s2_t006 + s2_t036;
-        let s2_t039 = s2_t009 + s2_t037;
-        let s2_t040 = -0.0005284937 * s2_t005;
-        let s2_t041 = -0.027471507 * s2_t008;
-        let s2_t042 = dy2 * s0_t013;
-        let s2_t043 = s0_t005 * s2_t042;
-        let s2_t044 = s0_t059 * s0_t082;
-        let s2_t045 = s0_t040 * s2_t012;
-        let s2_t046 = -2.307847e-10 * s2_t045;
-        let s2_t047 = -2.7302124e-10 * s0_t103;
-        let s2_t048 = s0_t039 * s0_t039 * s0_t039 * s2_t011;
-        let s2_t049 = s0_t067 * s0_t084;
-        let s2_t050 = s0_t046 * s2_t014;
-        let s2_t051 = -2.327233e-6 * s2_t050;
-        let s2_t052 = s0_t045 * s0_t045 * s0_t045 * s2_t013;
-        let s2_t053 = s0_t039 * s0_t057 * s0_t057 * s0_t057;
-        let s2_t054 = s0_t014 * s2_t002;
-        let s2_t055 = s0_t045 * s0_t065 * s0_t065 * s0_t065;
-        let s2_t056 = -1.1627553e-8 * s2_t012 - 8.418332e-6 * s2_t014;
-        let s2_t057 = 5.8137766e-9 * s2_t012 + 4.209166e-6 * s2_t014;
-        let s2_t058 = s2_t046 + s2_t051;
-        let s2_t059 = s2_t047 - 7.3770326e-7 * s0_t108;
-        let s2_t060 = 1.1539235e-10 * s2_t045 + 1.1636165e-6 * s2_t050;
-        let s2_t061 = 1.5240796e-12 * s2_t048 + 5.735721e-8 * s2_t052
-            + 4.572239e-12 * s2_t018 + 1.7207164e-7 * s2_t021;
-        let s2_t062 = 3.1172502e-7 * s2_t038;
-        let s2_t063 = 0.00084228086 * s2_t039;
-        let s2_t064 = 1.3960483e-5 * s0_t005 - 2.7920965e-5 * s0_t011;
-        let s2_t065 = 2.7920965e-5 * s0_t011 - 1.3960483e-5 * s0_t005;
-        let s2_t066 = 0.0027082618 * s0_t005 - 0.0054165237 * s0_t011;
-        let s2_t067 = 0.0054165237 * s0_t011 - 0.0027082618 * s0_t005;
-        let s2_t068 = -2.9068883e-9 * s2_t012 - 2.104583e-6 * s2_t014;
-        let s2_t069 = -3.839361e-11 * s2_t006;
-        let s2_t070 = -1.03739524e-7 * s2_t009;
-        let s2_t071 = 1.5357444e-10 * s2_t038 + 4.149581e-7 * s2_t039;
-        let s2_t072 = 1.9196806e-11 * s2_t038 + 5.1869762e-8 * s2_t039;
-        let s2_t073 = s0_t062 * s2_t072;
-        let s2_t074 = 2.307847e-10 * s2_t045;
-        let s2_t075 = -1.1539235e-10 * s2_t045;
-        let s2_t076 = 2.327233e-6 * s2_t050;
-        let s2_t077 = -1.1636165e-6 * s2_t050;
-        let s2_t078 = s2_t011 * s0_t040 * s0_t057;
-        let s2_t079 = s2_t013 * s0_t046 * s0_t065;
-        let s2_t080 = -s2_t006 - s2_t036;
-        let s2_t081 = -s2_t009 - s2_t037;
-        let s2_t082 = 3.839361e-11 * s2_t080 + 1.03739524e-7 * s2_t081;
-        let s2_t083 = s0_t062
-            * (s2_t002 * s2_t072
-                + dx2 * (-5.158329e-9 * s0_t082 - 1.0006892e-6 * s0_t084));
-        let s2_t084 = 1.361253e-13 * (-s2_t053 - s2_t078)
-            + 7.135334e-8 * (-s2_t055 - s2_t079);
-        let s2_t085 = s2_t058 + (-1.1539235e-10 * s2_t044 - 1.1636165e-6 * s2_t049);
-        let s2_t086 = dx2 * s0_t196 + s2_t002 * s2_t085;
-        let s2_t087 = s0_t004 * s0_t009 * s2_t082 + s0_t018 * s2_t082;
-        let s2_t088 = s0_t006 * s0_t011 * s2_t071 + s2_t087;
-        let s2_t089 = s0_t011
-            * (s0_t006 * s2_t071 + s2_t074 + s2_t076 + s0_t041 * 2.8848087e-11 * s2_t080
-                + s0_t047 * 2.9090413e-7 * s2_t081)
-            + s0_t005
-                * (s0_t041 * 1.44240436e-11 * s2_t038 + s0_t047 * 1.4545206e-7 * s2_t039
-                    + s2_t075 + s2_t077) + s2_t087;
-        let s2_t090 = s0_t041 * s2_t006;
-        let s2_t091 = s0_t041 * s2_t036;
-        let s2_t092 = s0_t047 * s2_t009;
-        let s2_t093 = s0_t047 * s2_t037;
-        let s2_t094 = s0_t039 * s0_t057
-            * (s0_t013 * (s0_t001 * s2_t065 + 2.7920965e-5)
-                + dx1 * dy1 * dx2 * dy2 * s2_t064)
-            + s0_t040 * (s0_t001 * s0_t117 - 0.0012504295);
-        let s2_t095 = s0_t045 * s0_t065
-            * (s0_t013 * (s0_t001 * s2_t067 + 0.0054165237)
-                + dx1 * dy1 * dx2 * dy2 * s2_t066)
-            + s0_t046 * (s0_t001 * s0_t123 - 0.017416237);
-        let s2_t096 = s0_t039 * s0_t057
-            * (dx1 * dy1 * s0_t013 * s2_t064
-                + dx2 * dy2 * (s0_t000 * s2_t065 + 2.7920965e-5))
-            + dx1 * dy1 * s0_t040 * s0_t120;
-        let s2_t097 = s0_t045 * s0_t065
-            * (dx1 * dy1 * s0_t013 * s2_t066
-                + dx2 * dy2 * (s0_t000 * s2_t067 + 0.0054165237))
-            + dx1 * dy1 * s0_t046 * s0_t126;
-        let s2_t098 = s0_t005 * s0_t011 * s2_t057;
-        let s2_t099 = s0_t004 * s0_t006 * s0_t009 * s2_t068 + s2_t098;
-        let s2_t100 = 6.509193e-8 * s0_t059 + 3.383528e-6 * s0_t067 + s0_t013 * s2_t068;
-        let s2_t101 = s0_t004 * s0_t006 * s2_t100;
-        let s2_t102 = s0_t013 * s2_t057 - 1.3018386e-7 * s0_t059 - 6.767056e-6 * s0_t067;
-        let s2_t103 = s0_t011 * s2_t102;
-        let s2_t104 = s0_t006 * s2_t102;
-        let s2_t105 = s0_t011
-            * (2.6036773e-7 * s0_t059 + 1.3534112e-5 * s0_t067 + s0_t013 * s2_t056);
-        let s2_t106 = dx2 * s0_t005 * s2_t024;
-        let s2_t107 = dy1 * s2_t024;
-        let s2_t108 = s0_t011 * s2_t107;
-        let s2_t109 = s0_t013 * s2_t107;
-        let s2_t110 = s0_t011 * s2_t109;
-        let s2_t111 = s0_t005 * s2_t107;
-        let s2_t112 = s0_t005 * s2_t109;
-        let s2_t113 = s0_t006 * s2_t108;
-        let s2_t114 = s0_t006 * s2_t110;
-        let s2_t115 = 1.5357444e-10 * s2_t114;
-        let s2_t116 = s0_t086 * s0_t019 * s2_t024;
-        let s2_t117 = s0_t013 * s2_t116;
-        let s2_t118 = 1.9196806e-11 * s2_t117;
-        let s2_t119 = dy2 * s0_t086;
-        let s2_t120 = s0_t024 * s2_t119;
-        let s2_t121 = s0_t086 * s2_t042;
-        let s2_t122 = 1.9196806e-11 * s2_t121;
-        let s2_t123 = s2_t006 * s2_t122;
-        let s2_t124 = s2_t036 * s2_t122;
-        let s2_t125 = s0_t018 * s2_t107;
-        let s2_t126 = s0_t018 * s2_t109;
-        let s2_t127 = -3.839361e-11 * s2_t036;
-        let s2_t128 = 1.44240436e-11 * s2_t112;
-        let s2_t129 = -2.8848087e-11 * s2_t110;
-        let s2_t130 = s0_t022 * s2_t107;
-        let s2_t131 = s0_t022 * s2_t109;
-        let s2_t132 = 1.4545206e-7 * s2_t112;
-        let s2_t133 = -2.9090413e-7 * s2_t110;
-        let s2_t134 = 4.149581e-7 * s2_t114;
-        let s2_t135 = 5.1869762e-8 * s2_t117;
-        let s2_t136 = 5.1869762e-8 * s2_t121;
-        let s2_t137 = s2_t009 * s2_t136;
-        let s2_t138 = s2_t037 * s2_t136;
-        let s2_t139 = -1.03739524e-7 * s2_t037;
-        let s2_t140 = s0_t027 * s2_t119;
-        let s2_t141 = 2.8848087e-11 * s2_t042;
-        let s2_t142 = 7.678722e-11 * s2_t043;
-        let s2_t143 = 2.9090413e-7 * s2_t042;
-        let s2_t144 = 2.0747905e-7 * s2_t043;
-        let s2_t145 = -1.361253e-13 * s2_t054;
-        let s2_t146 = -7.135334e-8 * s2_t054;
-        let s2_t147 = s2_t040
+        let s2_t015 = dy2 * s0_t005;
+        let s2_t016 = dy1 * s2_t015;
+        let s2_t017 = s0_t040 * s2_t006;
+        let s2_t018 = -5.460425e-10 * s0_t105;
+        let s2_t019 = s0_t046 * s2_t009;
+        let s2_t020 = -2.5839006e-9 * s0_t100 - 1.8707406e-6 * s0_t107;
+        let s2_t021 = dx1 * dy2;
+        let s2_t022 = -1.7194429e-9 * s0_t082;
+        let s2_t023 = 3.4388858e-9 * s0_t082;
+        let s2_t024 = -2.5839006e-9 * s0_t122;
+        let s2_t025 = -3.3356307e-7 * s0_t084;
+        let s2_t026 = 6.6712613e-7 * s0_t084;
+        let s2_t027 = -1.8707406e-6 * s0_t123;
+        let s2_t028 = s0_t039 * s0_t057
+            * (3.4388858e-9 * s0_t092 - 1.3755543e-8 * s0_t028)
+            + s0_t045 * s0_t065 * (6.6712613e-7 * s0_t092 - 2.6685045e-6 * s0_t028);
+        let s2_t029 = s0_t039 * s2_t011;
+        let s2_t030 = s0_t045 * s2_t013;
+        let s2_t031 = s2_t006 + s2_t029;
+        let s2_t032 = s2_t009 + s2_t030;
+        let s2_t033 = -0.0005284937 * s2_t005;
+        let s2_t034 = -0.027471507 * s2_t008;
+        let s2_t035 = dy2 * s0_t013;
+        let s2_t036 = s0_t005 * s2_t035;
+        let s2_t037 = s0_t059 * s0_t082;
+        let s2_t038 = s0_t040 * s2_t012;
+        let s2_t039 = -2.307847e-10 * s2_t038;
+        let s2_t040 = s0_t039 * s0_t039 * s0_t039 * s2_t011;
+        let s2_t041 = s0_t067 * s0_t084;
+        let s2_t042 = s0_t046 * s2_t014;
+        let s2_t043 = -2.327233e-6 * s2_t042;
+        let s2_t044 = s0_t045 * s0_t045 * s0_t045 * s2_t013;
+        let s2_t045 = s0_t039 * s0_t057 * s0_t057 * s0_t057;
+        let s2_t046 = s0_t014 * s2_t002;
+        let s2_t047 = s0_t045 * s0_t065 * s0_t065 * s0_t065;
+        let s2_t048 = 5.7696174e-11 * s2_t037 + 1.1539235e-10 * s2_t038
+            + 5.8180825e-7 * s2_t041 + 1.1636165e-6 * s2_t042;
+        let s2_t049 = 5.8137766e-9 * s2_t012 + 4.209166e-6 * s2_t014;
+        let s2_t050 = s2_t039 + s2_t043;
+        let s2_t051 = 1.5240796e-12 * s2_t040 + 5.735721e-8 * s2_t044
+            + 4.572239e-12 * s2_t017 + 1.7207164e-7 * s2_t019;
+        let s2_t052 = 3.1172502e-7 * s2_t031;
+        let s2_t053 = 0.00084228086 * s2_t032;
+        let s2_t054 = 1.3960483e-5 * s0_t005 - 2.7920965e-5 * s0_t011;
+        let s2_t055 = 0.0027082618 * s0_t005 - 0.0054165237 * s0_t011;
+        let s2_t056 = -3.839361e-11 * s2_t006;
+        let s2_t057 = -1.03739524e-7 * s2_t009;
+        let s2_t058 = 1.5357444e-10 * s2_t031 + 4.149581e-7 * s2_t032;
+        let s2_t059 = s0_t041 * 2.8848087e-11 * s2_t031;
+        let s2_t060 = s0_t047 * 2.9090413e-7 * s2_t032;
+        let s2_t061 = 1.9196806e-11 * s2_t031 + 5.1869762e-8 * s2_t032;
+        let s2_t062 = s0_t062 * s2_t061;
+        let s2_t063 = 1.3960483e-5 * s0_t082;
+        let s2_t064 = 0.0027082618 * s0_t084;
+        let s2_t065 = 2.307847e-10 * s2_t038;
+        let s2_t066 = -1.1539235e-10 * s2_t038;
+        let s2_t067 = 2.327233e-6 * s2_t042;
+        let s2_t068 = -1.1636165e-6 * s2_t042;
+        let s2_t069 = s2_t011 * s0_t040 * s0_t057;
+        let s2_t070 = s2_t013 * s0_t046 * s0_t065;
+        let s2_t071 = s0_t013 * s2_t063 - 0.0006252148 * s0_t040;
+        let s2_t072 = s0_t013 * s2_t064 - 0.008708118 * s0_t046;
+        let s2_t073 = s0_t005
+            * (s0_t041 * 1.44240436e-11 * s2_t031 + s0_t047 * 1.4545206e-7 * s2_t032
+                + s2_t066 + s2_t068);
+        let s2_t074 = 2.9068883e-9 * s2_t012 + 2.104583e-6 * s2_t014;
+        let s2_t075 = 1.1627553e-8 * s2_t012 + 8.418332e-6 * s2_t014;
+        let s2_t076 = 3.839361e-11 * s2_t031 + 1.03739524e-7 * s2_t032;
+        let s2_t077 = 2.7302124e-10 * s0_t105;
+        let s2_t078 = s2_t077 + 7.3770326e-7 * s0_t110;
+        let s2_t079 = s0_t062
+            * (dx2 * (5.158329e-9 * s0_t082 + 1.0006892e-6 * s0_t084)
+                - s2_t002 * s2_t061);
+        let s2_t080 = 1.361253e-13 * (s2_t045 + s2_t069)
+            + 7.135334e-8 * (s2_t047 + s2_t070);
+        let s2_t081 = s0_t004 * s0_t009 * s2_t076 + s0_t018 * s2_t076;
+        let s2_t082 = s2_t081 - s0_t006 * s0_t011 * s2_t058;
+        let s2_t083 = s2_t065 + s2_t067;
+        let s2_t084 = s0_t041 * s2_t006;
+        let s2_t085 = s0_t041 * s2_t029;
+        let s2_t086 = s0_t047 * s2_t009;
+        let s2_t087 = s0_t047 * s2_t030;
+        let s2_t088 = s0_t005 * s0_t011 * s2_t049;
+        let s2_t089 = s0_t013 * s2_t049 - 1.3018386e-7 * s0_t059 - 6.767056e-6 * s0_t067;
+        let s2_t090 = s0_t011 * s2_t089;
+        let s2_t091 = s0_t006 * s2_t089;
+        let s2_t092 = dx2 * s0_t005 * s2_t021;
+        let s2_t093 = dy1 * s2_t021;
+        let s2_t094 = s0_t011 * s2_t093;
+        let s2_t095 = s0_t013 * s2_t093;
+        let s2_t096 = s0_t011 * s2_t095;
+        let s2_t097 = s0_t005 * s2_t093;
+        let s2_t098 = s0_t005 * s2_t095;
+        let s2_t099 = s0_t006 * s2_t094;
+        let s2_t100 = s0_t006 * s2_t096;
+        let s2_t101 = 1.5357444e-10 * s2_t100;
+        let s2_t102 = s0_t086 * s0_t019 * s2_t021;
+        let s2_t103 = s0_t013 * s2_t102;
+        let s2_t104 = 1.9196806e-11 * s2_t103;
+        let s2_t105 = dy2 * s0_t086;
+        let s2_t106 = s0_t024 * s2_t105;
+        let s2_t107 = s0_t086 * s2_t035;
+        let s2_t108 = 1.9196806e-11 * s2_t107;
+        let s2_t109 = s2_t006 * s2_t108;
+        let s2_t110 = s2_t029 * s2_t108;
+        let s2_t111 = s0_t018 * s2_t093;
+        let s2_t112 = s0_t018 * s2_t095;
+        let s2_t113 = -3.839361e-11 * s2_t029;
+        let s2_t114 = 1.44240436e-11 * s2_t098;
+        let s2_t115 = -2.8848087e-11 * s2_t096;
+        let s2_t116 = s0_t022 * s2_t093;
+        let s2_t117 = s0_t022 * s2_t095;
+        let s2_t118 = 1.4545206e-7 * s2_t098;
+        let s2_t119 = -2.9090413e-7 * s2_t096;
+        let s2_t120 = 4.149581e-7 * s2_t100;
+        let s2_t121 = 5.1869762e-8 * s2_t103;
+        let s2_t122 = 5.1869762e-8 * s2_t107;
+        let s2_t123 = s2_t009 * s2_t122;
+        let s2_t124 = s2_t030 * s2_t122;
+        let s2_t125 = -1.03739524e-7 * s2_t030;
+        let s2_t126 = s0_t027 * s2_t105;
+        let s2_t127 = 2.8848087e-11 * s2_t035;
+        let s2_t128 = 7.678722e-11 * s2_t036;
+        let s2_t129 = 2.9090413e-7 * s2_t035;
+        let s2_t130 = 2.0747905e-7 * s2_t036;
+        let s2_t131 = -1.361253e-13 * s2_t046;
+        let s2_t132 = -7.135334e-8 * s2_t046;
+        let s2_t133 = 1.0316658e-8 * s0_t082 + 2.0013783e-6 * s0_t084;
+        let s2_t134 = s2_t023 + 6.6712613e-7 * s0_t084;
+        let s2_t135 = s0_t062 * (s2_t022 - 3.3356307e-7 * s0_t084 + s0_t014 * s2_t061);
+        let s2_t136 = (6.0963183e-12 * s2_t040 + 2.2942884e-7 * s2_t044)
+            + (-1.9508219e-10 * s0_t059 * s2_t012 - 7.3417227e-6 * s0_t067 * s2_t014);
+        let s2_t137 = 0.0005284937 * s2_t003 * s2_t005
+            - 0.00026424686 * s2_t004 * s2_t005;
+        let s2_t138 = s2_t137 - 1.3960483e-5 * s0_t082 * s2_t092;
+        let s2_t139 = 0.027471507 * s2_t003 * s2_t008 - 0.0137357535 * s2_t004 * s2_t008;
+        let s2_t140 = s2_t139 - 0.0027082618 * s0_t084 * s2_t092;
+        let s2_t141 = (s2_t045 * s2_t131 + s2_t069 * s2_t131)
+            + (s2_t047 * s2_t132 + s2_t070 * s2_t132);
+        let s2_t142 = (((s2_t006 * s2_t128 + s2_t029 * s2_t128)
+            + (3.7414811e-6 * dy2 * s0_t107 + s2_t025 * s2_t126))
+            + ((s0_t027 * s2_t123 + s0_t027 * s2_t124)
+                + (s2_t086 * s2_t129 + s2_t087 * s2_t129)))
+            + (((s2_t009 * s2_t130 + s2_t030 * s2_t130)
+                + ((s2_t035 * s2_t039 + s2_t035 * s2_t043)
+                    + (dy2 * s2_t024 + dy2 * s2_t027)))
+                + (((-6.8777717e-9 * s0_t082 * s2_t015
+                    - 1.3342523e-6 * s0_t084 * s2_t015)
+                    + (5.1678013e-9 * dy2 * s0_t100 + s2_t022 * s2_t126))
+                    + ((s0_t027 * s2_t109 + s0_t027 * s2_t110)
+                        + (s2_t084 * s2_t127 + s2_t085 * s2_t127))));
+        let s2_t143 = s0_t040 * (s0_t001 * s0_t118 - 0.0012504295)
+            + s0_t039 * s0_t057
+                * (dx1 * dy1 * dx2 * dy2 * s2_t054
+                    - s0_t013 * (s0_t001 * s2_t054 - 2.7920965e-5));
+        let s2_t144 = s0_t046 * (s0_t001 * s0_t120 - 0.017416237)
+            + s0_t045 * s0_t065
+                * (dx1 * dy1 * dx2 * dy2 * s2_t055
+                    - s0_t013 * (s0_t001 * s2_t055 - 0.0054165237));
+        let s2_t145 = s0_t039 * s0_t057
+            * (dx1 * dy1 * s0_t013 * s2_t054
+                - dx2 * dy2 * (s0_t000 * s2_t054 - 2.7920965e-5))
+            - dx1 * dy1 * s0_t040 * s0_t118;
+        let s2_t146 = s0_t045 * s0_t065
+            * (dx1 * dy1 * s0_t013 * s2_t055
+                - dx2 * dy2 * (s0_t000 * s2_t055 - 0.0054165237))
+            - dx1 * dy1 * s0_t046 * s0_t120;
+        let s2_t147 = s0_t013 * s2_t074 - 6.509193e-8 * s0_t059 - 3.383528e-6 * s0_t067;
+        let s2_t148 = s0_t004 * s0_t006 * s2_t147;
+        let s2_t149 = s0_t011
+            * (s0_t013 * s2_t075 - 2.6036773e-7 * s0_t059 - 1.3534112e-5 * s0_t067);
+        let s2_t150 = s2_t033
             + dx2
                 * (s0_t001 * s0_t059 * (0.00026424686 * s0_t005 - 0.0005284937 * s0_t011)
-                    + 1.3960483e-5 * s0_t082 * s2_t017);
-        let s2_t148 = s2_t041
+                    + s2_t016 * s2_t063);
+        let s2_t151 = s2_t034
             + dx2
                 * (s0_t001 * s0_t067 * (0.0137357535 * s0_t005 - 0.027471507 * s0_t011)
-                    + 0.0027082618 * s0_t084 * s2_t017);
-        let s2_t149 = s2_t040 + s2_t001 * s2_t040
-            + s0_t005
-                * (0.00026424686 * s0_t000 * s2_t005
-                    + dx1 * (1.3960483e-5 * s2_t015 - 0.0006252148 * s0_t040));
-        let s2_t150 = s2_t041 + s2_t001 * s2_t041
-            + s0_t005
-                * (0.0137357535 * s0_t000 * s2_t008
-                    + dx1 * (0.0027082618 * s2_t020 - 0.008708118 * s0_t046));
-        let s2_t151 = 1.0316658e-8 * s0_t082 + 2.0013783e-6 * s0_t084;
-        let s2_t152 = s2_t027 + 6.6712613e-7 * s0_t084;
-        let s2_t153 = s0_t062 * (s2_t026 - 3.3356307e-7 * s0_t084 + s0_t014 * s2_t072);
-        let s2_t154 = 5.7696174e-11 * s2_t044 + 5.8180825e-7 * s2_t049 + s2_t060;
-        let s2_t155 = s0_t005
-            * (s2_t060 + s0_t041 * 1.44240436e-11 * s2_t080
-                + s0_t047 * 1.4545206e-7 * s2_t081)
-            + s0_t011
-                * (s2_t058 + s0_t041 * 2.8848087e-11 * s2_t038
-                    + s0_t047 * 2.9090413e-7 * s2_t039);
-        let s2_t156 = (6.0963183e-12 * s2_t048 + 2.2942884e-7 * s2_t052)
-            + (-1.9508219e-10 * s0_t059 * s2_t012 - 7.3417227e-6 * s0_t067 * s2_t014);
-        let s2_t157 = s0_t011 * s2_t056 + s0_t005 * s0_t006 * s2_t057;
-        let s2_t158 = 0.0005284937 * s2_t003 * s2_t005
-            - 0.00026424686 * s2_t004 * s2_t005;
-        let s2_t159 = s2_t158 - 1.3960483e-5 * s0_t082 * s2_t106;
-        let s2_t160 = 0.027471507 * s2_t003 * s2_t008 - 0.0137357535 * s2_t004 * s2_t008;
-        let s2_t161 = s2_t160 - 0.0027082618 * s0_t084 * s2_t106;
-        let s2_t162 = dy1 * s0_t005 * (0.0006252148 * s0_t040 - 1.3960483e-5 * s2_t015)
-            + s2_t158;
-        let s2_t163 = dy1 * s0_t005 * (0.008708118 * s0_t046 - 0.0027082618 * s2_t020)
-            + s2_t160;
-        let s2_t164 = (s2_t053 * s2_t145 + s2_t078 * s2_t145)
-            + (s2_t055 * s2_t146 + s2_t079 * s2_t146);
-        let s2_t165 = (((s2_t006 * s2_t142 + s2_t036 * s2_t142)
-            + (3.7414811e-6 * dy2 * s0_t105 + s2_t031 * s2_t140))
-            + ((s0_t027 * s2_t137 + s0_t027 * s2_t138)
-                + (s2_t092 * s2_t143 + s2_t093 * s2_t143)))
-            + (((s2_t009 * s2_t144 + s2_t037 * s2_t144)
-                + ((s2_t042 * s2_t046 + s2_t042 * s2_t051)
-                    + (dy2 * s2_t029 + dy2 * s2_t033)))
-                + (((-6.8777717e-9 * s0_t082 * s2_t016
-                    - 1.3342523e-6 * s0_t084 * s2_t016)
-                    + (5.1678013e-9 * dy2 * s0_t099 + s2_t026 * s2_t140))
-                    + ((s0_t027 * s2_t123 + s0_t027 * s2_t124)
-                        + (s2_t090 * s2_t141 + s2_t091 * s2_t141))));
-        let s2_t166 = ((((s2_t009 * s2_t134 + s2_t037 * s2_t134)
-            + (s2_t031 * s2_t116 + s2_t009 * s2_t135))
-            + ((s2_t037 * s2_t135 + s2_t031 * s2_t120)
-                + (s0_t024 * s2_t137 + s0_t024 * s2_t138)))
-            + (((s2_t032 * s2_t125 + s2_t070 * s2_t126)
-                + (s2_t126 * s2_t139 + s2_t032 * s2_t130))
-                + ((s2_t070 * s2_t131 + s2_t131 * s2_t139)
-                    + ((s2_t074 * s2_t110 - 5.1678013e-9 * s0_t099 * s2_t108)
-                        + (2.5839006e-9 * s0_t099 * s2_t111 + s2_t075 * s2_t112)))))
-            + (((((s2_t025 * s2_t113 + s2_t006 * s2_t115)
-                + (s2_t036 * s2_t115 + s2_t026 * s2_t116))
-                + ((s2_t006 * s2_t118 + s2_t036 * s2_t118)
-                    + (s2_t026 * s2_t120 + s0_t024 * s2_t123)))
-                + (((s0_t024 * s2_t124 + s2_t027 * s2_t125)
-                    + (s2_t069 * s2_t126 + s2_t126 * s2_t127))
-                    + ((s2_t028 * s2_t111 + s2_t090 * s2_t128)
-                        + (s2_t091 * s2_t128 + 2.5839006e-9 * s0_t129 * s2_t108))))
-                + ((((s2_t090 * s2_t129 + s2_t091 * s2_t129)
-                    + (s2_t027 * s2_t130 + s2_t069 * s2_t131))
-                    + ((s2_t127 * s2_t131 - 3.7414811e-6 * s0_t105 * s2_t108)
-                        + (s2_t076 * s2_t110 + 1.8707406e-6 * s0_t105 * s2_t111)))
-                    + (((s2_t077 * s2_t112 + s2_t030 * s2_t111)
-                        + (s2_t092 * s2_t132 + s2_t093 * s2_t132))
-                        + ((1.8707406e-6 * s0_t130 * s2_t108 + s2_t092 * s2_t133)
-                            + (s2_t093 * s2_t133 - 2.6685045e-6 * s0_t084 * s2_t113)))));
+                    + s2_t016 * s2_t064);
+        let s2_t152 = s2_t033 + s2_t001 * s2_t033
+            + s0_t005 * (dx1 * s2_t071 + 0.00026424686 * s0_t000 * s2_t005);
+        let s2_t153 = s2_t034 + s2_t001 * s2_t034
+            + s0_t005 * (dx1 * s2_t072 + 0.0137357535 * s0_t000 * s2_t008);
+        let s2_t154 = s0_t004 * s0_t006 * s0_t009 * s2_t074 - s2_t088;
+        let s2_t155 = 1.2919503e-9 * s0_t122 + 9.353703e-7 * s0_t123;
+        let s2_t156 = 1.1539235e-10 * s2_t037 + 1.1636165e-6 * s2_t041 + s2_t083;
+        let s2_t157 = dx2 * (1.0335603e-8 * s0_t100 + 7.4829622e-6 * s0_t107)
+            - s2_t002 * s2_t156;
+        let s2_t158 = s2_t081 - s2_t073
+            - s0_t011 * (s0_t006 * s2_t058 - s2_t059 - s2_t060 + s2_t083);
+        let s2_t159 = s2_t073 - s0_t011 * (s2_t050 + s2_t059 + s2_t060);
+        let s2_t160 = s2_t137 - dy1 * s0_t005 * s2_t071;
+        let s2_t161 = s2_t139 - dy1 * s0_t005 * s2_t072;
+        let s2_t162 = s0_t011 * s2_t075 - s0_t005 * s0_t006 * s2_t049;
+        let s2_t163 = s0_t005 * (s2_t020 + s2_t155) - s0_t011 * s0_t259;
+        let s2_t164 = ((((s2_t009 * s2_t121 + s2_t030 * s2_t121)
+            + (s2_t025 * s2_t106 + s0_t024 * s2_t123))
+            + ((s0_t024 * s2_t124 + s2_t026 * s2_t111)
+                + (s2_t057 * s2_t112 + s2_t112 * s2_t125)))
+            + (((s2_t026 * s2_t116 + s2_t057 * s2_t117)
+                + (s2_t117 * s2_t125 - 1.3755543e-8 * s0_t082 * s2_t099))
+                + (((s2_t065 * s2_t096 - 5.1678013e-9 * s0_t100 * s2_t094)
+                    + (2.5839006e-9 * s0_t100 * s2_t097 + s2_t066 * s2_t098))
+                    + (-1.2919503e-9 * s0_t122 * s2_t097
+                        - 9.353703e-7 * s0_t123 * s2_t097))))
+            + (((((s2_t006 * s2_t101 + s2_t029 * s2_t101)
+                + (s2_t022 * s2_t102 + s2_t006 * s2_t104))
+                + ((s2_t029 * s2_t104 + s2_t022 * s2_t106)
+                    + (s0_t024 * s2_t109 + s0_t024 * s2_t110)))
+                + (((s2_t023 * s2_t111 + s2_t056 * s2_t112)
+                    + (s2_t112 * s2_t113 + s2_t084 * s2_t114))
+                    + ((s2_t085 * s2_t114 + 2.5839006e-9 * s0_t122 * s2_t094)
+                        + (s2_t084 * s2_t115 + s2_t085 * s2_t115))))
+                + ((((s2_t023 * s2_t116 + s2_t056 * s2_t117)
+                    + (s2_t113 * s2_t117 - 3.7414811e-6 * s0_t107 * s2_t094))
+                    + ((s2_t067 * s2_t096 + 1.8707406e-6 * s0_t107 * s2_t097)
+                        + (s2_t068 * s2_t098 + s2_t086 * s2_t118)))
+                    + (((s2_t087 * s2_t118 + 1.8707406e-6 * s0_t123 * s2_t094)
+                        + (s2_t086 * s2_t119 + s2_t087 * s2_t119))
+                        + ((s2_t009 * s2_t120 - 2.6685045e-6 * s0_t084 * s2_t099)
+                            + (s2_t030 * s2_t120 + s2_t025 * s2_t102)))));
         let dd2_0_0 = 0.01564
-            * (s2_t094 * s0_t250 + s2_t095 * s0_t256 + s2_t147 * s0_t248
-                + s2_t148 * s0_t255 + s0_t242 * s2_t162 + s0_t245 * s2_t163);
+            * (s2_t143 * s0_t265 + s2_t144 * s0_t269 + s2_t150 * s0_t264
+                + s2_t151 * s0_t268 + s0_t233 * s2_t160 + s0_t236 * s2_t161);
         let dd2_0_1 = 0.00782
-            * (s2_t094 * s0_t254 + s2_t096 * s0_t250 + s2_t095 * s0_t258
-                + s2_t097 * s0_t256 + s2_t147 * s0_t243 + s2_t149 * s0_t242
-                + s2_t148 * s0_t246 + s2_t150 * s0_t245 + s0_t248 * s2_t159
-                + s0_t252 * s2_t162 + s0_t255 * s2_t161 + s0_t257 * s2_t163);
-        let dd2_0_2 = s2_t086 + dx1 * s2_t105
-            + s0_t004 * s0_t006 * s0_t009 * s0_t017 * s2_t100
+            * (s2_t143 * s0_t267 + s2_t145 * s0_t265 + s2_t144 * s0_t271
+                + s2_t146 * s0_t269 + s0_t234 * s2_t150 + s0_t233 * s2_t152
+                + s0_t237 * s2_t151 + s0_t236 * s2_t153 + s2_t138 * s0_t264
+                + s0_t266 * s2_t160 + s2_t140 * s0_t268 + s0_t270 * s2_t161);
+        let dd2_0_2 = s0_t005
+            * (dx1 * s2_t091 + s0_t011 * s0_t017 * s2_t089
+                - dy1 * dy2
+                    * (dx2 * (7.3770326e-7 * s0_t110 + s2_t077) - s2_t002 * s2_t051)
+                + s0_t001 * (s2_t002 * s2_t048 - dx2 * s0_t116 + dx1 * s2_t090))
+            - dx1 * s2_t149 - s0_t004 * s0_t006 * s0_t009 * s0_t017 * s2_t147
             + 0.00782
-                * ((s0_t058 + s0_t013 * s0_t083) * s2_t147
-                    + (s0_t066 + s0_t013 * s0_t085) * s2_t148
-                    + (s2_t002 * s2_t062 - 8.37629e-5 * dx2 * s0_t082) * s0_t248
-                    + (s2_t002 * s2_t063 - 0.016249571 * dx2 * s0_t084) * s0_t255)
-            + s0_t005
-                * (dx1 * s2_t104 + s0_t011 * s0_t017 * s2_t102
-                    + dy1 * dy2
-                        * (s2_t002 * s2_t061 + dx2 * (s2_t047 - 7.3770326e-7 * s0_t108))
-                    + s0_t001 * (dx2 * s0_t167 + dx1 * s2_t103 + s2_t002 * s2_t154))
-            + s0_t001 * (s0_t011 * s2_t086 + dx1 * s0_t004 * s0_t006 * s0_t009 * s2_t100)
-            + s2_t166;
-        let dd2_0_3 = dy1 * s0_t005
-            * (6.1135745e-9 * s0_t064 + 1.186002e-6 * s0_t071 + s0_t013 * s2_t059)
-            + dx2
-                * (s0_t017
-                    * (dy2 * s2_t098
-                        + s0_t009 * (dy2 * s0_t004 * s0_t006 * s2_t068 + dy1 * s2_t153))
-                    + dx1
-                        * (s0_t009 * s0_t019 * s2_t153
-                            + dy2 * (s0_t001 * s2_t099 + s2_t157)
-                            + dy1
-                                * (s0_t004 * s0_t009 * s2_t152 + s0_t018 * s2_t152
-                                    + s0_t014 * s2_t089
-                                    + s0_t005 * (s2_t023 + s2_t028 + s2_t030)
-                                    + s0_t011
-                                        * (s2_t022 + 2.5839006e-9 * s0_t129 + 1.8707406e-6 * s0_t130
-                                            + s0_t006 * (s2_t025 - 2.6685045e-6 * s0_t084)))))
-            + dy2
-                * (s0_t000 * s2_t034 + s0_t009 * s0_t021 * s1_t03 + s0_t001 * s2_t035
-                    + s0_t013
-                        * (s0_t009 * s0_t021 * s2_t073 + s0_t000 * s2_t088
-                            + s0_t001 * s2_t155)) + s2_t165;
-        let dd2_1_1 = 0.01564
-            * (s2_t096 * s0_t254 + s2_t097 * s0_t258 + s2_t149 * s0_t252
-                + s2_t150 * s0_t257 + s0_t243 * s2_t159 + s0_t246 * s2_t161);
-        let dd2_1_2 = s0_t019 * (s0_t005 * s2_t103 + s0_t009 * (dx1 * s2_t083 + s2_t101))
-            + s2_t165
-            + dy1
-                * (s0_t005 * (s0_t000 * s2_t103 + s2_t104) + s2_t105
-                    + s0_t009 * (s0_t017 * s2_t083 + s0_t000 * s2_t101)
-                    + dx1
-                        * (s2_t002 * s2_t089
-                            + dx2
-                                * (s0_t004 * s0_t009 * s2_t151 + s0_t018 * s2_t151
-                                    + s0_t011
-                                        * (7.751702e-9 * s0_t129 - 5.1678013e-9 * s0_t099
-                                            - 3.7414811e-6 * s0_t105 + 5.6122217e-6 * s0_t130
-                                            + s0_t006
-                                                * (-4.126663e-8 * s0_t082 - 8.005513e-6 * s0_t084))
-                                    + s0_t005
-                                        * (2.5839006e-9 * s0_t099 + 1.8707406e-6 * s0_t105
-                                            - 3.875851e-9 * s0_t129 - 2.8061108e-6 * s0_t130))))
-            + dy2
-                * (s0_t001 * s2_t034 + s0_t009 * s0_t020 * s1_t03 + s0_t000 * s2_t035
-                    + dx1 * dx2 * s0_t005 * s2_t059
-                    + s0_t013
-                        * (s0_t009 * s0_t020 * s2_t073 + s0_t001 * s2_t088
-                            + s0_t000 * s2_t155));
-        let dd2_1_3 = dx1 * s0_t005 * s0_t014
-            * (s0_t013 * s2_t061 - 1.3651062e-10 * s0_t103 - 3.6885163e-7 * s0_t108)
-            + 0.00782
-                * ((s0_t058 + s0_t014 * s0_t083) * s2_t149
-                    + (s0_t066 + s0_t014 * s0_t085) * s2_t150
-                    + dx2 * (s0_t083 + s0_t014 * s2_t062) * s0_t252
-                    + dx2 * (s0_t085 + s0_t014 * s2_t063) * s0_t257)
-            + dx2
-                * (dy2 * (s0_t019 * s2_t099 + dy1 * (s0_t000 * s2_t099 + s2_t157))
-                    + s0_t014
-                        * (s2_t085 + s0_t000 * (s0_t005 * s2_t154 + s0_t011 * s2_t085)))
-            + s2_t166;
-        let dd2_2_2 = dx2
-            * (4.36834e-9 * s2_t007 + 1.1803252e-5 * s2_t010 - 1.6381274e-9 * s0_t103
-                - 4.4262197e-6 * s0_t108
-                + s0_t014 * (1.2192637e-11 * s2_t018 + 4.5885767e-7 * s2_t021))
-            + dx2 * dx2 * dx2 * dx2 * dx2 * s2_t084
-            + s2_t002 * (4.267423e-11 * s2_t018 + 1.6060019e-6 * s2_t021 + s2_t156)
+                * ((s0_t058 + s0_t013 * s0_t083) * s2_t150
+                    + (s0_t066 + s0_t013 * s0_t085) * s2_t151
+                    + (s2_t002 * s2_t052 - 8.37629e-5 * dx2 * s0_t082) * s0_t264
+                    + (s2_t002 * s2_t053 - 0.016249571 * dx2 * s0_t084) * s0_t268)
+            + s2_t157
+            - s0_t001 * (dx1 * s0_t004 * s0_t006 * s0_t009 * s2_t147 - s0_t011 * s2_t157)
             + s2_t164;
-        let dd2_2_3 = dy2 * dy2 * dy2
-            * (6.0963183e-12 * s2_t018 + 2.2942884e-7 * s2_t021 + s0_t013 * s2_t084)
-            + dy2
-                * (s2_t019 + 2.18417e-9 * s2_t007 - 1.4754065e-6 * s0_t108
-                    + 5.901626e-6 * s2_t010 + dx2 * dx2 * dx2 * dx2 * s2_t084
+        let dd2_0_3 = s2_t142
+            - dy1 * s0_t005
+                * (s0_t013 * s2_t078 - 6.1135745e-9 * s0_t064 - 1.186002e-6 * s0_t071)
+            - dx2
+                * (dx1
+                    * (dy2 * (s0_t001 * s2_t154 + s2_t162) - s0_t009 * s0_t019 * s2_t135
+                        + dy1
+                            * (s0_t011
+                                * (s2_t024 - 5.1678013e-9 * s0_t100 - 3.7414811e-6 * s0_t107
+                                    + s2_t027
+                                    + s0_t006
+                                        * (1.3755543e-8 * s0_t082 + 2.6685045e-6 * s0_t084))
+                                - s0_t004 * s0_t009 * s2_t134 - s0_t018 * s2_t134
+                                + s0_t014 * s2_t158
+                                + s0_t005
+                                    * (2.5839006e-9 * s0_t100 + 1.8707406e-6 * s0_t107
+                                        + s2_t155)))
+                    - s0_t017
+                        * (dy2 * s2_t088
+                            + s0_t009
+                                * (dy1 * s2_t135 - dy2 * s0_t004 * s0_t006 * s2_t074)))
+            - dy2
+                * (s0_t009 * s0_t021 * s1_t03 - s0_t000 * s2_t028
                     + s0_t013
-                        * (3.657791e-11 * s2_t018 + 1.3765731e-6 * s2_t021 + s2_t156));
-        let dd2_3_3 = s2_t164
+                        * (s0_t000 * s2_t082 - s0_t009 * s0_t021 * s2_t062
+                            + s0_t001 * s2_t159) - s0_t001 * s2_t163);
+        let dd2_1_1 = 0.01564
+            * (s0_t234 * s2_t138 + s0_t237 * s2_t140 + s2_t145 * s0_t267
+                + s2_t146 * s0_t271 + s2_t152 * s0_t266 + s2_t153 * s0_t270);
+        let dd2_1_2 = s2_t142
+            - s0_t019 * (s0_t009 * (dx1 * s2_t079 + s2_t148) - s0_t005 * s2_t090)
+            + dy1
+                * (s0_t005 * (s0_t000 * s2_t090 + s2_t091)
+                    - s0_t009 * (s0_t017 * s2_t079 + s0_t000 * s2_t148) - s2_t149
+                    + dx1
+                        * (dx2
+                            * (s0_t004 * s0_t009 * s2_t133 + s0_t018 * s2_t133
+                                - s0_t011
+                                    * (5.1678013e-9 * s0_t100 + 3.7414811e-6 * s0_t107
+                                        - 7.751702e-9 * s0_t122 - 5.6122217e-6 * s0_t123
+                                        + s0_t006 * (4.126663e-8 * s0_t082 + 8.005513e-6 * s0_t084))
+                                - s0_t005
+                                    * (s2_t020 + 3.875851e-9 * s0_t122
+                                        + 2.8061108e-6 * s0_t123)) - s2_t002 * s2_t158))
+            - dy2
+                * (s0_t009 * s0_t020 * s1_t03 - s0_t001 * s2_t028
+                    + dx1 * dx2 * s0_t005 * s2_t078
+                    + s0_t013
+                        * (s0_t001 * s2_t082 - s0_t009 * s0_t020 * s2_t062
+                            + s0_t000 * s2_t159) - s0_t000 * s2_t163);
+        let dd2_1_3 = dx1 * s0_t005 * s0_t014
+            * (s0_t013 * s2_t051 - 1.3651062e-10 * s0_t105 - 3.6885163e-7 * s0_t110)
+            + 0.00782
+                * ((s0_t058 + s0_t014 * s0_t083) * s2_t152
+                    + (s0_t066 + s0_t014 * s0_t085) * s2_t153
+                    + dx2 * (s0_t083 + s0_t014 * s2_t052) * s0_t266
+                    + dx2 * (s0_t085 + s0_t014 * s2_t053) * s0_t270)
+            - dx2
+                * (dy2 * (s0_t019 * s2_t154 + dy1 * (s0_t000 * s2_t154 + s2_t162))
+                    - s0_t014
+                        * (s2_t050 - 1.1539235e-10 * s2_t037 - 1.1636165e-6 * s2_t041
+                            + s0_t000 * (s0_t005 * s2_t048 - s0_t011 * s2_t156)))
+            + s2_t164;
+        let dd2_2_2 = dx2
+            * (4.36834e-9 * s2_t007 + 1.1803252e-5 * s2_t010 - 1.6381274e-9 * s0_t105
+                - 4.4262197e-6 * s0_t110
+                + s0_t014 * (1.2192637e-11 * s2_t017 + 4.5885767e-7 * s2_t019))
+            - dx2 * dx2 * dx2 * dx2 * dx2 * s2_t080
+            + s2_t002 * (4.267423e-11 * s2_t017 + 1.6060019e-6 * s2_t019 + s2_t136)
+            + s2_t141;
+        let dd2_2_3 = dy2
+            * (s2_t018 + 2.18417e-9 * s2_t007 - 1.4754065e-6 * s0_t110
+                + 5.901626e-6 * s2_t010
+                + s0_t013 * (3.657791e-11 * s2_t017 + 1.3765731e-6 * s2_t019 + s2_t136)
+                - dx2 * dx2 * dx2 * dx2 * s2_t080)
+            - dy2 * dy2 * dy2
+                * (s0_t013 * s2_t080 - 6.0963183e-12 * s2_t017 - 2.2942884e-7 * s2_t019);
+        let dd2_3_3 = s2_t141
             + dx2
-                * (s2_t019 - 1.4754065e-6 * s0_t108 + dy2 * dy2 * dy2 * dy2 * s2_t084
+                * (s2_t018 - 1.4754065e-6 * s0_t110
                     + s0_t014
-                        * (3.0481593e-11 * s2_t018 + 1.1471442e-6 * s2_t021 + s2_t156));
+                        * (3.0481593e-11 * s2_t017 + 1.1471442e-6 * s2_t019 + s2_t136)
+                    - dy2 * dy2 * dy2 * dy2 * s2_t080);
         // dd3_: derivatives along dy2
         let s3_t00 = dy1 * dy2;
         let s3_t01 = dy2 * dy2 * dy2;
         let s3_t02 = -0.0005284937 * dy2 * s0_t059;
         let s3_t03 = -0.027471507 * dy2 * s0_t067;
-        let s3_t04 = s0_t014 * s0_t082;
-        let s3_t05 = s0_t014 * s0_t084;
-        let s3_t06 = s0_t005 * s1_t00;
-        let s3_t07 = dx2 * s0_t082;
-        let s3_t08 = dx2 * s0_t014;
-        let s3_t09 = dx2 * s0_t084;
-        let s3_t10 = s0_t005 * s3_t08;
-        let s3_t11 = s0_t013 * s3_t01;
-        let s3_t12 = s0_t005 * s3_t00;
-        let s3_t13 = s0_t011 * s0_t059;
-        let s3_t14 = s0_t011 * s0_t067;
-        let s3_t15 = dy1 * s1_t00;
-        let s3_t16 = dx1 * s3_t00;
-        let s3_t17 = s0_t005 * s3_t15;
-        let s3_t18 = s0_t005 * s3_t16;
-        let s3_t19 = s0_t014 * s3_t15;
-        let s3_t20 = s0_t011 * s3_t19;
-        let s3_t21 = s0_t005 * s3_t19;
-        let s3_t22 = s1_t00 * s0_t133;
-        let s3_t23 = s0_t014 * s3_t22;
-        let s3_t24 = s0_t011 * s3_t15;
-        let s3_t25 = -3.3356307e-7 * s0_t084;
-        let s3_t26 = dy2 * s0_t001;
+        let s3_t04 = s0_t005 * s1_t00;
+        let s3_t05 = dx2 * s0_t082;
+        let s3_t06 = dx2 * s0_t014;
+        let s3_t07 = dx2 * s0_t084;
+        let s3_t08 = s0_t005 * s3_t06;
+        let s3_t09 = s0_t013 * s3_t01;
+        let s3_t10 = s0_t005 * s3_t00;
+        let s3_t11 = s0_t011 * s0_t059;
+        let s3_t12 = s0_t011 * s0_t067;
+        let s3_t13 = dy1 * s1_t00;
+        let s3_t14 = dx1 * s3_t00;
+        let s3_t15 = s0_t005 * s3_t13;
+        let s3_t16 = s0_t005 * s3_t14;
+        let s3_t17 = s0_t014 * s3_t13;
+        let s3_t18 = s0_t011 * s3_t17;
+        let s3_t19 = s0_t005 * s3_t17;
+        let s3_t20 = s1_t00 * s0_t130;
+        let s3_t21 = s0_t014 * s3_t20;
+        let s3_t22 = s0_t011 * s3_t13;
+        let s3_t23 = -3.3356307e-7 * s0_t084;
+        let s3_t24 = dy2 * s0_t001;
+        let s3_t25 = s0_t014 * s2_t063 - 0.0006252148 * s0_t040;
+        let s3_t26 = s0_t014 * s2_t064 - 0.008708118 * s0_t046;
         let s3_t27 = s0_t062
-            * (s3_t01 * s2_t072
-                + dy2 * (-5.158329e-9 * s0_t082 - 1.0006892e-6 * s0_t084));
-        let s3_t28 = dy2 * s0_t196 + s3_t01 * s2_t085;
-        let s3_t29 = -1.7194429e-9 * s0_t086 * s3_t07;
-        let s3_t30 = -3.3356307e-7 * s0_t086 * s3_t09;
-        let s3_t31 = dx1 * dy1 * s0_t040 * s0_t120
+            * (dy2 * (5.158329e-9 * s0_t082 + 1.0006892e-6 * s0_t084)
+                - s3_t01 * s2_t061);
+        let s3_t28 = -1.7194429e-9 * s0_t086 * s3_t05;
+        let s3_t29 = -3.3356307e-7 * s0_t086 * s3_t07;
+        let s3_t30 = s0_t014 * s2_t049 - 1.3018386e-7 * s0_t059 - 6.767056e-6 * s0_t067;
+        let s3_t31 = s0_t011 * s3_t30;
+        let s3_t32 = s0_t006 * s3_t30;
+        let s3_t33 = s0_t006 * s3_t18;
+        let s3_t34 = 1.5357444e-10 * s3_t33;
+        let s3_t35 = 1.9196806e-11 * s3_t21;
+        let s3_t36 = s0_t086 * s3_t06;
+        let s3_t37 = 1.9196806e-11 * s3_t36;
+        let s3_t38 = s2_t006 * s3_t37;
+        let s3_t39 = s2_t029 * s3_t37;
+        let s3_t40 = s0_t018 * s3_t17;
+        let s3_t41 = s0_t018 * s3_t13;
+        let s3_t42 = 1.44240436e-11 * s3_t19;
+        let s3_t43 = -2.8848087e-11 * s3_t18;
+        let s3_t44 = s0_t022 * s3_t17;
+        let s3_t45 = s0_t022 * s3_t13;
+        let s3_t46 = 1.4545206e-7 * s3_t19;
+        let s3_t47 = -2.9090413e-7 * s3_t18;
+        let s3_t48 = 4.149581e-7 * s3_t33;
+        let s3_t49 = 5.1869762e-8 * s3_t21;
+        let s3_t50 = 5.1869762e-8 * s3_t36;
+        let s3_t51 = s2_t009 * s3_t50;
+        let s3_t52 = s2_t030 * s3_t50;
+        let s3_t53 = -1.361253e-13 * s3_t09;
+        let s3_t54 = -7.135334e-8 * s3_t09;
+        let s3_t55 = s0_t006 * s0_t084;
+        let s3_t56 = 2.8848087e-11 * s3_t06;
+        let s3_t57 = 7.678722e-11 * s3_t08;
+        let s3_t58 = 2.9090413e-7 * s3_t06;
+        let s3_t59 = 2.0747905e-7 * s3_t08;
+        let s3_t60 = 0.0005284937 * s3_t11 * s3_t14 - 0.00026424686 * s0_t059 * s3_t16;
+        let s3_t61 = s3_t60 - 1.3960483e-5 * s3_t05 * s3_t10;
+        let s3_t62 = 0.027471507 * s3_t12 * s3_t14 - 0.0137357535 * s0_t067 * s3_t16;
+        let s3_t63 = s3_t62 - 0.0027082618 * s3_t07 * s3_t10;
+        let s3_t64 = (s0_t039 * s0_t057 * s0_t057 * s0_t057 * s3_t53
+            + s0_t040 * s0_t057 * s2_t011 * s3_t53)
+            + (s0_t045 * s0_t065 * s0_t065 * s0_t065 * s3_t54
+                + s0_t046 * s0_t065 * s2_t013 * s3_t54);
+        let s3_t65 = (((s2_t029 * s3_t57 + 3.7414811e-6 * dx2 * s0_t107)
+            + (s0_t027 * s3_t29 + s0_t027 * s3_t51))
+            + ((s0_t027 * s3_t52 - 1.8707406e-6 * s0_t047 * s3_t07)
+                + (s2_t086 * s3_t58 + s2_t087 * s3_t58)))
+            + (((s2_t009 * s3_t59 + s2_t030 * s3_t59)
+                + ((-6.8777717e-9 * s0_t005 * s3_t05 - 1.3342523e-6 * s0_t005 * s3_t07)
+                    + (-2.307847e-10 * s3_t06 * s2_t038
+                        - 2.327233e-6 * s3_t06 * s2_t042)))
+                + (((5.1678013e-9 * dx2 * s0_t100 + s0_t027 * s3_t28)
+                    + (s0_t027 * s3_t38 + s0_t027 * s3_t39))
+                    + ((s2_t084 * s3_t56 - 2.5839006e-9 * s0_t041 * s3_t05)
+                        + (s2_t085 * s3_t56 + s2_t006 * s3_t57))));
+        let s3_t66 = ((((s0_t024 * s3_t51 + s0_t024 * s3_t52)
+            + (s2_t057 * s3_t40 + s2_t125 * s3_t40))
+            + ((s2_t057 * s3_t44 + s2_t125 * s3_t44)
+                + (2.5839006e-9 * s0_t100 * s3_t15 - 5.1678013e-9 * s0_t100 * s3_t22)))
+            + (((1.8707406e-6 * s0_t107 * s3_t15 - 3.7414811e-6 * s0_t107 * s3_t22)
+                + (-2.6685045e-6 * s3_t22 * s3_t55 - 3.3356307e-7 * s0_t084 * s3_t20))
+                + ((s2_t026 * s3_t41 + s2_t026 * s3_t45)
+                    + ((s0_t024 * s3_t29 + 2.307847e-10 * s2_t038 * s3_t18)
+                        + (s2_t006 * s3_t34 - 1.1539235e-10 * s2_t038 * s3_t19)))))
+            + (((((s2_t029 * s3_t34 - 1.3755543e-8 * s0_t006 * s0_t082 * s3_t22)
+                + (s2_t006 * s3_t35 + s2_t029 * s3_t35))
+                + ((s0_t024 * s3_t38 - 1.7194429e-9 * s0_t082 * s3_t20)
+                    + (s0_t024 * s3_t39 + s0_t024 * s3_t28)))
+                + (((s2_t056 * s3_t40 + s2_t113 * s3_t40)
+                    + (s2_t023 * s3_t41 + s2_t084 * s3_t42))
+                    + ((s2_t085 * s3_t42 - 1.2919503e-9 * s0_t122 * s3_t15)
+                        + (s2_t084 * s3_t43 + s2_t085 * s3_t43))))
+                + ((((2.5839006e-9 * s0_t122 * s3_t22 + s2_t056 * s3_t44)
+                    + (s2_t113 * s3_t44 + s2_t023 * s3_t45))
+                    + ((2.327233e-6 * s2_t042 * s3_t18 - 1.1636165e-6 * s2_t042 * s3_t19)
+                        + (s2_t086 * s3_t46 + s2_t087 * s3_t46)))
+                    + (((s2_t086 * s3_t47 - 9.353703e-7 * s0_t123 * s3_t15)
+                        + (s2_t087 * s3_t47 + 1.8707406e-6 * s0_t123 * s3_t22))
+                        + ((s2_t009 * s3_t48 + s2_t030 * s3_t48)
+                            + (s2_t009 * s3_t49 + s2_t030 * s3_t49)))));
+        let s3_t67 = s0_t039 * s0_t057
+            * (dx1 * dy1 * s0_t014 * s2_t054
+                - dx2 * dy2 * (s0_t001 * s2_t054 - 2.7920965e-5))
+            - dx1 * dy1 * s0_t040 * s0_t118;
+        let s3_t68 = s0_t045 * s0_t065
+            * (dx1 * dy1 * s0_t014 * s2_t055
+                - dx2 * dy2 * (s0_t001 * s2_t055 - 0.0054165237))
+            - dx1 * dy1 * s0_t046 * s0_t120;
+        let s3_t69 = s0_t040 * (s0_t000 * s0_t118 - 0.0012504295)
             + s0_t039 * s0_t057
-                * (dx1 * dy1 * s0_t014 * s2_t064
-                    + dx2 * dy2 * (s0_t001 * s2_t065 + 2.7920965e-5));
-        let s3_t32 = dx1 * dy1 * s0_t046 * s0_t126
+                * (dx1 * dy1 * dx2 * dy2 * s2_t054
+                    - s0_t014 * (s0_t000 * s2_t054 - 2.7920965e-5));
+        let s3_t70 = s0_t046 * (s0_t000 * s0_t120 - 0.017416237)
             + s0_t045 * s0_t065
-                * (dx1 * dy1 * s0_t014 * s2_t066
-                    + dx2 * dy2 * (s0_t001 * s2_t067 + 0.0054165237));
-        let s3_t33 = s0_t039 * s0_t057
-            * (dx1 * dy1 * dx2 * dy2 * s2_t064
-                + s0_t014 * (s0_t000 * s2_t065 + 2.7920965e-5))
-            + s0_t040 * (s0_t000 * s0_t117 - 0.0012504295);
-        let s3_t34 = s0_t045 * s0_t065
-            * (dx1 * dy1 * dx2 * dy2 * s2_t066
-                + s0_t014 * (s0_t000 * s2_t067 + 0.0054165237))
-            + s0_t046 * (s0_t000 * s0_t123 - 0.017416237);
-        let s3_t35 = 6.509193e-8 * s0_t059 + 3.383528e-6 * s0_t067 + s0_t014 * s2_t068;
-        let s3_t36 = s0_t004 * s0_t006 * s3_t35;
-        let s3_t37 = s0_t014 * s2_t057 - 1.3018386e-7 * s0_t059 - 6.767056e-6 * s0_t067;
-        let s3_t38 = s0_t011 * s3_t37;
-        let s3_t39 = s0_t006 * s3_t37;
-        let s3_t40 = s0_t011
-            * (2.6036773e-7 * s0_t059 + 1.3534112e-5 * s0_t067 + s0_t014 * s2_t056);
-        let s3_t41 = s0_t006 * s3_t20;
-        let s3_t42 = 1.5357444e-10 * s3_t41;
-        let s3_t43 = 1.9196806e-11 * s3_t23;
-        let s3_t44 = s0_t086 * s3_t08;
-        let s3_t45 = 1.9196806e-11 * s3_t44;
-        let s3_t46 = s2_t006 * s3_t45;
-        let s3_t47 = s2_t036 * s3_t45;
-        let s3_t48 = s0_t018 * s3_t19;
-        let s3_t49 = s0_t018 * s3_t15;
-        let s3_t50 = 1.44240436e-11 * s3_t21;
-        let s3_t51 = -2.8848087e-11 * s3_t20;
-        let s3_t52 = s0_t022 * s3_t19;
-        let s3_t53 = s0_t022 * s3_t15;
-        let s3_t54 = 1.4545206e-7 * s3_t21;
-        let s3_t55 = -2.9090413e-7 * s3_t20;
-        let s3_t56 = 4.149581e-7 * s3_t41;
-        let s3_t57 = 5.1869762e-8 * s3_t23;
-        let s3_t58 = 5.1869762e-8 * s3_t44;
-        let s3_t59 = s2_t009 * s3_t58;
-        let s3_t60 = s2_t037 * s3_t58;
-        let s3_t61 = -1.361253e-13 * s3_t11;
-        let s3_t62 = -7.135334e-8 * s3_t11;
-        let s3_t63 = s0_t006 * s0_t084;
-        let s3_t64 = 2.8848087e-11 * s3_t08;
-        let s3_t65 = 7.678722e-11 * s3_t10;
-        let s3_t66 = 2.9090413e-7 * s3_t08;
-        let s3_t67 = 2.0747905e-7 * s3_t10;
-        let s3_t68 = s3_t02 - 0.0005284937 * s3_t13 * s3_t26
-            + s0_t005
-                * (0.00026424686 * s0_t059 * s3_t26
-                    + dy1 * (1.3960483e-5 * s3_t04 - 0.0006252148 * s0_t040));
-        let s3_t69 = s3_t03 - 0.027471507 * s3_t14 * s3_t26
-            + s0_t005
-                * (0.0137357535 * s0_t067 * s3_t26
-                    + dy1 * (0.0027082618 * s3_t05 - 0.008708118 * s0_t046));
-        let s3_t70 = s3_t02
+                * (dx1 * dy1 * dx2 * dy2 * s2_t055
+                    - s0_t014 * (s0_t000 * s2_t055 - 0.0054165237));
+        let s3_t71 = s0_t014 * s2_t074 - 6.509193e-8 * s0_t059 - 3.383528e-6 * s0_t067;
+        let s3_t72 = s0_t004 * s0_t006 * s3_t71;
+        let s3_t73 = s0_t011
+            * (s0_t014 * s2_t075 - 2.6036773e-7 * s0_t059 - 1.3534112e-5 * s0_t067);
+        let s3_t74 = s3_t02 - 0.0005284937 * s3_t11 * s3_t24
+            + s0_t005 * (dy1 * s3_t25 + 0.00026424686 * s0_t059 * s3_t24);
+        let s3_t75 = s3_t03 - 0.027471507 * s3_t12 * s3_t24
+            + s0_t005 * (dy1 * s3_t26 + 0.0137357535 * s0_t067 * s3_t24);
+        let s3_t76 = s3_t02
             + dy2
                 * (s0_t000 * s0_t059 * (0.00026424686 * s0_t005 - 0.0005284937 * s0_t011)
-                    + 1.3960483e-5 * s0_t082 * s3_t06);
-        let s3_t71 = s3_t03
+                    + s3_t04 * s2_t063);
+        let s3_t77 = s3_t03
             + dy2
                 * (s0_t000 * s0_t067 * (0.0137357535 * s0_t005 - 0.027471507 * s0_t011)
-                    + 0.0027082618 * s0_t084 * s3_t06);
-        let s3_t72 = 0.0005284937 * s3_t13 * s3_t16 - 0.00026424686 * s0_t059 * s3_t18;
-        let s3_t73 = s3_t72 - 1.3960483e-5 * s3_t07 * s3_t12;
-        let s3_t74 = 0.027471507 * s3_t14 * s3_t16 - 0.0137357535 * s0_t067 * s3_t18;
-        let s3_t75 = s3_t74 - 0.0027082618 * s3_t09 * s3_t12;
-        let s3_t76 = dx1 * s0_t005 * (0.0006252148 * s0_t040 - 1.3960483e-5 * s3_t04)
-            + s3_t72;
-        let s3_t77 = dx1 * s0_t005 * (0.008708118 * s0_t046 - 0.0027082618 * s3_t05)
-            + s3_t74;
-        let s3_t78 = (s0_t039 * s0_t057 * s0_t057 * s0_t057 * s3_t61
-            + s0_t040 * s0_t057 * s2_t011 * s3_t61)
-            + (s0_t045 * s0_t065 * s0_t065 * s0_t065 * s3_t62
-                + s0_t046 * s0_t065 * s2_t013 * s3_t62);
-        let s3_t79 = (((s2_t036 * s3_t65 + 3.7414811e-6 * dx2 * s0_t105)
-            + (s0_t027 * s3_t30 + s0_t027 * s3_t59))
-            + ((s0_t027 * s3_t60 - 1.8707406e-6 * s0_t047 * s3_t09)
-                + (s2_t092 * s3_t66 + s2_t093 * s3_t66)))
-            + (((s2_t009 * s3_t67 + s2_t037 * s3_t67)
-                + ((-6.8777717e-9 * s0_t005 * s3_t07 - 1.3342523e-6 * s0_t005 * s3_t09)
-                    + (-2.307847e-10 * s3_t08 * s2_t045
-                        - 2.327233e-6 * s3_t08 * s2_t050)))
-                + (((5.1678013e-9 * dx2 * s0_t099 + s0_t027 * s3_t29)
-                    + (s0_t027 * s3_t46 + s0_t027 * s3_t47))
-                    + ((s2_t090 * s3_t64 - 2.5839006e-9 * s0_t041 * s3_t07)
-                        + (s2_t091 * s3_t64 + s2_t006 * s3_t65))));
-        let s3_t80 = ((((s0_t024 * s3_t59 + s0_t024 * s3_t60)
-            + (s2_t070 * s3_t48 + s2_t139 * s3_t48))
-            + ((s2_t070 * s3_t52 + s2_t139 * s3_t52)
-                + (2.5839006e-9 * s0_t099 * s3_t17 - 5.1678013e-9 * s0_t099 * s3_t24)))
-            + (((1.8707406e-6 * s0_t105 * s3_t17 - 3.7414811e-6 * s0_t105 * s3_t24)
-                + (-2.6685045e-6 * s3_t24 * s3_t63 - 3.3356307e-7 * s0_t084 * s3_t22))
-                + ((s2_t032 * s3_t49 + s2_t032 * s3_t53)
-                    + ((s0_t024 * s3_t30 + 2.307847e-10 * s2_t045 * s3_t20)
-                        + (s2_t006 * s3_t42 - 1.1539235e-10 * s2_t045 * s3_t21)))))
-            + (((((s2_t036 * s3_t42 - 1.3755543e-8 * s0_t006 * s0_t082 * s3_t24)
-                + (s2_t006 * s3_t43 + s2_t036 * s3_t43))
-                + ((s0_t024 * s3_t46 - 1.7194429e-9 * s0_t082 * s3_t22)
-                    + (s0_t024 * s3_t47 + s0_t024 * s3_t29)))
-                + (((s2_t069 * s3_t48 + s2_t127 * s3_t48)
-                    + (s2_t027 * s3_t49 + s2_t090 * s3_t50))
-                    + ((s2_t091 * s3_t50 - 1.2919503e-9 * s0_t129 * s3_t17)
-                        + (s2_t090 * s3_t51 + s2_t091 * s3_t51))))
-                + ((((2.5839006e-9 * s0_t129 * s3_t24 + s2_t069 * s3_t52)
-                    + (s2_t127 * s3_t52 + s2_t027 * s3_t53))
-                    + ((2.327233e-6 * s2_t050 * s3_t20 - 1.1636165e-6 * s2_t050 * s3_t21)
-                        + (s2_t092 * s3_t54 + s2_t093 * s3_t54)))
-                    + (((s2_t092 * s3_t55 - 9.353703e-7 * s0_t130 * s3_t17)
-                        + (s2_t093 * s3_t55 + 1.8707406e-6 * s0_t130 * s3_t24))
-                        + ((s2_t009 * s3_t56 + s2_t037 * s3_t56)
-                            + (s2_t009 * s3_t57 + s2_t037 * s3_t57)))));
+                    + s3_t04 * s2_t064);
+        let s3_t78 = dy2 * (1.0335603e-8 * s0_t100 + 7.4829622e-6 * s0_t107)
+            - s3_t01 * s2_t156;
+        let s3_t79 = s3_t60 - dx1 * s0_t005 * s3_t25;
+        let s3_t80 = s3_t62 - dx1 * s0_t005 * s3_t26;
         let dd3_0_0 = 0.01564
-            * (s3_t31 * s0_t250 + s3_t32 * s0_t256 + s3_t68 * s0_t248 + s3_t69 * s0_t255
-                + s0_t242 * s3_t73 + s0_t245 * s3_t75);
+            * (s0_t233 * s3_t61 + s0_t236 * s3_t63 + s3_t67 * s0_t265 + s3_t68 * s0_t269
+                + s3_t74 * s0_t264 + s3_t75 * s0_t268);
         let dd3_0_1 = 0.00782
-            * (s3_t31 * s0_t254 + s3_t33 * s0_t250 + s3_t32 * s0_t258 + s3_t34 * s0_t256
-                + s3_t68 * s0_t243 + s3_t70 * s0_t242 + s3_t69 * s0_t246
-                + s3_t71 * s0_t245 + s0_t248 * s3_t76 + s0_t252 * s3_t73
-                + s0_t255 * s3_t77 + s0_t257 * s3_t75);
-        let dd3_0_2 = s2_t042 * s2_t046 + s2_t042 * s2_t051
+            * (s3_t67 * s0_t267 + s3_t69 * s0_t265 + s3_t68 * s0_t271 + s3_t70 * s0_t269
+                + s0_t234 * s3_t74 + s0_t233 * s3_t76 + s0_t237 * s3_t75
+                + s0_t236 * s3_t77 + s0_t264 * s3_t79 + s3_t61 * s0_t266
+                + s0_t268 * s3_t80 + s3_t63 * s0_t270);
+        let dd3_0_2 = s2_t035 * s2_t039 + s2_t035 * s2_t043
             + dy1 * s0_t005 * s0_t013
-                * (s0_t014 * s2_t061 - 1.3651062e-10 * s0_t103 - 3.6885163e-7 * s0_t108)
-            + dy2
-                * (dx2 * (s0_t017 * s2_t099 + dx1 * (s0_t001 * s2_t099 + s2_t157))
-                    + s0_t013
-                        * (s0_t001 * (s0_t005 * s2_t154 + s0_t011 * s2_t085)
-                            - 1.1539235e-10 * s2_t044 - 1.1636165e-6 * s2_t049))
+                * (s0_t014 * s2_t051 - 1.3651062e-10 * s0_t105 - 3.6885163e-7 * s0_t110)
+            + s3_t66
+            - dy2
+                * (dx2 * (s0_t017 * s2_t154 + dx1 * (s0_t001 * s2_t154 + s2_t162))
+                    - s0_t013
+                        * (s0_t001 * (s0_t005 * s2_t048 - s0_t011 * s2_t156)
+                            - 1.1539235e-10 * s2_t037 - 1.1636165e-6 * s2_t041))
             + 0.00782
-                * ((s0_t058 + s0_t013 * s0_t083) * s3_t68
-                    + (s0_t066 + s0_t013 * s0_t085) * s3_t69
-                    + dy2 * (s0_t083 + s0_t013 * s2_t062) * s0_t248
-                    + dy2 * (s0_t085 + s0_t013 * s2_t063) * s0_t255) + s3_t80;
-        let dd3_0_3 = 2.5839006e-9 * s0_t099 * s2_t111 - 5.1678013e-9 * s0_t099 * s2_t108
-            - 3.7414811e-6 * s0_t105 * s2_t108 + 1.8707406e-6 * s0_t105 * s2_t111
-            + s0_t017 * (s0_t005 * s3_t38 + s0_t009 * (dy1 * s3_t27 + s3_t36))
+                * ((s0_t058 + s0_t013 * s0_t083) * s3_t74
+                    + (s0_t066 + s0_t013 * s0_t085) * s3_t75
+                    + dy2 * (s0_t083 + s0_t013 * s2_t052) * s0_t264
+                    + dy2 * (s0_t085 + s0_t013 * s2_t053) * s0_t268);
+        let dd3_0_3 = 2.5839006e-9 * s0_t100 * s2_t097 - 5.1678013e-9 * s0_t100 * s2_t094
+            - 3.7414811e-6 * s0_t107 * s2_t094 + 1.8707406e-6 * s0_t107 * s2_t097
+            + s3_t65 - s0_t017 * (s0_t009 * (dy1 * s3_t27 + s3_t72) - s0_t005 * s3_t31)
+            - dx2
+                * (s0_t009 * s0_t021 * s1_t03 - s0_t000 * s2_t028
+                    + dy1 * dy2 * s0_t005 * s2_t078 - s0_t001 * s2_t163
+                    + s0_t014
+                        * (s0_t000 * s2_t082 - s0_t009 * s0_t021 * s2_t062
+                            + s0_t001 * s2_t159))
             + dx1
-                * (s0_t005 * (s0_t001 * s3_t38 + s3_t39) + s3_t40
-                    + s0_t009 * (s0_t019 * s3_t27 + s0_t001 * s3_t36)
+                * (s0_t005 * (s0_t001 * s3_t31 + s3_t32)
+                    - s0_t009 * (s0_t019 * s3_t27 + s0_t001 * s3_t72) - s3_t73
                     + dy1
                         * (dy2
                             * (s0_t039 * s0_t057
-                                * (s0_t011 * (7.751702e-9 * s0_t041 - 4.126663e-8 * s0_t006)
-                                    - 3.875851e-9 * s0_t005 * s0_t041 + 1.0316658e-8 * s0_t128)
+                                * (1.0316658e-8 * s0_t092 - 3.875851e-9 * s0_t005 * s0_t041
+                                    - s0_t011 * (4.126663e-8 * s0_t006 - 7.751702e-9 * s0_t041))
                                 + s0_t045 * s0_t065
-                                    * (s0_t011
-                                        * (5.6122217e-6 * s0_t047 - 8.005513e-6 * s0_t006)
-                                        - 2.8061108e-6 * s0_t005 * s0_t047
-                                        + 2.0013783e-6 * s0_t128)) + s3_t01 * s2_t089))
-            + dx2
-                * (s0_t000 * s2_t034 + s0_t009 * s0_t021 * s1_t03 + s0_t001 * s2_t035
-                    + dy1 * dy2 * s0_t005 * s2_t059
-                    + s0_t014
-                        * (s0_t009 * s0_t021 * s2_t073 + s0_t000 * s2_t088
-                            + s0_t001 * s2_t155)) + s3_t79;
+                                    * (2.0013783e-6 * s0_t092 - 2.8061108e-6 * s0_t005 * s0_t047
+                                        - s0_t011
+                                            * (8.005513e-6 * s0_t006 - 5.6122217e-6 * s0_t047)))
+                            - s3_t01 * s2_t158));
         let dd3_1_1 = 0.01564
-            * (s3_t33 * s0_t254 + s3_t34 * s0_t258 + s3_t70 * s0_t252 + s3_t71 * s0_t257
-                + s0_t243 * s3_t76 + s0_t246 * s3_t77);
-        let dd3_1_2 = s2_t074 * s2_t110 + s2_t075 * s2_t112 + s2_t025 * s2_t113
-            + s2_t006 * s2_t115 + s2_t036 * s2_t115 + s2_t026 * s2_t116
-            + s2_t006 * s2_t118 + s2_t036 * s2_t118 + s2_t026 * s2_t120
-            + s0_t024 * s2_t123 + s0_t024 * s2_t124 + s2_t027 * s2_t125
-            + s2_t069 * s2_t126 + s2_t126 * s2_t127 + s2_t028 * s2_t111
-            + s2_t090 * s2_t128 + s2_t091 * s2_t128 + 2.5839006e-9 * s0_t129 * s2_t108
-            + s2_t090 * s2_t129 + s2_t091 * s2_t129 + s2_t027 * s2_t130
-            + s2_t069 * s2_t131 + s2_t127 * s2_t131 + s2_t076 * s2_t110
-            + s2_t077 * s2_t112 + s2_t030 * s2_t111 + s2_t092 * s2_t132
-            + s2_t093 * s2_t132 + 1.8707406e-6 * s0_t130 * s2_t108 + s2_t092 * s2_t133
-            + s2_t093 * s2_t133 + s2_t009 * s2_t134 + s2_t037 * s2_t134
-            + s2_t009 * s2_t135 + s2_t037 * s2_t135 + s0_t024 * s2_t137
-            + s0_t024 * s2_t138 + s2_t070 * s2_t126 + s2_t126 * s2_t139
-            + s2_t070 * s2_t131 + s2_t131 * s2_t139 + s3_t00 * s0_t017 * s0_t086 * s3_t25
+            * (s3_t69 * s0_t267 + s3_t70 * s0_t271 + s3_t76 * s0_t266 + s3_t77 * s0_t270
+                + s0_t234 * s3_t79 + s0_t237 * s3_t80);
+        let dd3_1_2 = s2_t065 * s2_t096 + s2_t066 * s2_t098 + s2_t006 * s2_t101
+            + s2_t029 * s2_t101 + s2_t022 * s2_t102 + s2_t006 * s2_t104
+            + s2_t029 * s2_t104 + s2_t022 * s2_t106 + s0_t024 * s2_t109
+            + s0_t024 * s2_t110 + s2_t023 * s2_t111 + s2_t056 * s2_t112
+            + s2_t112 * s2_t113 + s2_t084 * s2_t114 + s2_t085 * s2_t114
+            + 2.5839006e-9 * s0_t122 * s2_t094 + s2_t084 * s2_t115 + s2_t085 * s2_t115
+            + s2_t023 * s2_t116 + s2_t056 * s2_t117 + s2_t113 * s2_t117
+            + s2_t067 * s2_t096 + s2_t068 * s2_t098 + s2_t086 * s2_t118
+            + s2_t087 * s2_t118 + 1.8707406e-6 * s0_t123 * s2_t094 + s2_t086 * s2_t119
+            + s2_t087 * s2_t119 + s2_t009 * s2_t120 + s2_t030 * s2_t120
+            + s2_t009 * s2_t121 + s2_t030 * s2_t121 + s0_t024 * s2_t123
+            + s0_t024 * s2_t124 + s2_t057 * s2_t112 + s2_t112 * s2_t125
+            + s2_t057 * s2_t117 + s2_t117 * s2_t125 + s3_t00 * s0_t017 * s0_t086 * s3_t23
+            + s3_t65 - 1.3755543e-8 * s0_t082 * s2_t099
+            - 1.2919503e-9 * s0_t122 * s2_t097 - 9.353703e-7 * s0_t123 * s2_t097
             + dx1
-                * (s0_t005
-                    * (6.1135745e-9 * s0_t064 + 1.186002e-6 * s0_t071
-                        + s0_t014 * s2_t059)
-                    + dy2
-                        * (s0_t133 * s3_t25
-                            + dy1
-                                * (s0_t005 * s2_t023
-                                    + s0_t045 * s0_t065 * 6.6712613e-7 * s0_t128
-                                    + s0_t011
-                                        * (5.1678013e-9 * s0_t099 + 3.7414811e-6 * s0_t105
-                                            - 2.6685045e-6 * s3_t63))))
-            + dx2
-                * (s0_t001 * s2_t034 + s0_t009 * s0_t020 * s1_t03 + s0_t000 * s2_t035
-                    + dy2 * (s0_t019 * s2_t099 + dy1 * (s0_t000 * s2_t099 + s2_t157))
+                * (dy2
+                    * (s0_t130 * s3_t23
+                        + dy1
+                            * (s0_t045 * s0_t065 * 6.6712613e-7 * s0_t092
+                                - s0_t005
+                                    * (2.5839006e-9 * s0_t100 + 1.8707406e-6 * s0_t107)
+                                - s0_t011
+                                    * (2.6685045e-6 * s3_t55 - 5.1678013e-9 * s0_t100
+                                        - 3.7414811e-6 * s0_t107)))
+                    - s0_t005
+                        * (s0_t014 * s2_t078 - 6.1135745e-9 * s0_t064
+                            - 1.186002e-6 * s0_t071))
+            - dx2
+                * (s0_t009 * s0_t020 * s1_t03 - s0_t001 * s2_t028
+                    + dy2 * (s0_t019 * s2_t154 + dy1 * (s0_t000 * s2_t154 + s2_t162))
+                    - s0_t000 * s2_t163
                     + s0_t014
-                        * (s0_t009 * s0_t020 * s2_t073 + s0_t001 * s2_t088
-                            + s0_t000 * s2_t155)) + s3_t79;
-        let dd3_1_3 = s3_t28 + dy1 * s3_t40
-            + s0_t004 * s0_t006 * s0_t009 * s0_t019 * s3_t35
-            + s0_t005
-                * (dy1 * s3_t39 + s0_t011 * s0_t019 * s3_t37
-                    + dx1 * dx2
-                        * (s3_t01 * s2_t061 + dy2 * (s2_t047 - 7.3770326e-7 * s0_t108))
-                    + s0_t000 * (dy2 * s0_t167 + dy1 * s3_t38 + s3_t01 * s2_t154))
-            + s0_t000 * (s0_t011 * s3_t28 + dy1 * s0_t004 * s0_t006 * s0_t009 * s3_t35)
+                        * (s0_t001 * s2_t082 - s0_t009 * s0_t020 * s2_t062
+                            + s0_t000 * s2_t159));
+        let dd3_1_3 = s3_t66 - dy1 * s3_t73
+            - s0_t004 * s0_t006 * s0_t009 * s0_t019 * s3_t71
+            - s0_t005
+                * (dx1 * dx2
+                    * (dy2 * (7.3770326e-7 * s0_t110 + s2_t077) - s3_t01 * s2_t051)
+                    - dy1 * s3_t32 - s0_t011 * s0_t019 * s3_t30
+                    - s0_t000 * (s3_t01 * s2_t048 - dy2 * s0_t116 + dy1 * s3_t31))
+            + s3_t78
+            - s0_t000 * (dy1 * s0_t004 * s0_t006 * s0_t009 * s3_t71 - s0_t011 * s3_t78)
             + 0.00782
-                * ((s0_t058 + s0_t014 * s0_t083) * s3_t70
-                    + (s0_t066 + s0_t014 * s0_t085) * s3_t71
-                    + (s3_t01 * s2_t062 - 8.37629e-5 * dy2 * s0_t082) * s0_t252
-                    + (s3_t01 * s2_t063 - 0.016249571 * dy2 * s0_t084) * s0_t257)
-            + s3_t80;
-        let dd3_2_2 = dy2
-            * (s2_t019 - 1.4754065e-6 * s0_t108 + dx2 * dx2 * dx2 * dx2 * s2_t084
-                + s0_t013 * (3.0481593e-11 * s2_t018 + 1.1471442e-6 * s2_t021 + s2_t156))
-            + s3_t78;
-        let dd3_2_3 = s2_t002 * (6.0963183e-12 * s2_t018 + 2.2942884e-7 * s2_t021)
-            + s2_t053 * s2_t145 + s2_t078 * s2_t145 + s2_t055 * s2_t146
-            + s2_t079 * s2_t146
+                * ((s0_t058 + s0_t014 * s0_t083) * s3_t76
+                    + (s0_t066 + s0_t014 * s0_t085) * s3_t77
+                    + (s3_t01 * s2_t052 - 8.37629e-5 * dy2 * s0_t082) * s0_t266
+                    + (s3_t01 * s2_t053 - 0.016249571 * dy2 * s0_t084) * s0_t270);
+        let dd3_2_2 = s3_t64
+            + dy2
+                * (s2_t018 - 1.4754065e-6 * s0_t110
+                    + s0_t013
+                        * (3.0481593e-11 * s2_t017 + 1.1471442e-6 * s2_t019 + s2_t136)
+                    - dx2 * dx2 * dx2 * dx2 * s2_t080);
+        let dd3_2_3 = s2_t002
+            * (6.0963183e-12 * s0_t040 * s2_t006 + 2.2942884e-7 * s0_t046 * s2_t009)
+            + s2_t045 * s2_t131 + s2_t069 * s2_t131 + s2_t047 * s2_t132
+            + s2_t070 * s2_t132
             + dx2
-                * (s2_t019 + 2.18417e-9 * s2_t007 - 1.4754065e-6 * s0_t108
-                    + 5.901626e-6 * s2_t010 + dy2 * dy2 * dy2 * dy2 * s2_t084
+                * (s2_t018 + 2.18417e-9 * s2_t007 - 1.4754065e-6 * s0_t110
+                    + 5.901626e-6 * s2_t010
                     + s0_t014
-                        * (3.657791e-11 * s2_t018 + 1.3765731e-6 * s2_t021 + s2_t156));
+                        * (3.657791e-11 * s2_t017 + 1.3765731e-6 * s2_t019 + s2_t136)
+                    - dy2 * dy2 * dy2 * dy2 * s2_t080);
         let dd3_3_3 = dy2
-            * (4.36834e-9 * s2_t007 + 1.1803252e-5 * s2_t010 - 1.6381274e-9 * s0_t103
-                - 4.4262197e-6 * s0_t108
-                + s0_t013 * (1.2192637e-11 * s2_t018 + 4.5885767e-7 * s2_t021))
-            + dy2 * dy2 * dy2 * dy2 * dy2 * s2_t084
-            + s3_t01 * (4.267423e-11 * s2_t018 + 1.6060019e-6 * s2_t021 + s2_t156)
-            + s3_t78;
+            * (4.36834e-9 * s2_t007 + 1.1803252e-5 * s2_t010 - 1.6381274e-9 * s0_t105
+                - 4.4262197e-6 * s0_t110
+                + s0_t013 * (1.2192637e-11 * s2_t017 + 4.5885767e-7 * s2_t019))
+            - dy2 * dy2 * dy2 * dy2 * dy2 * s2_t080
+            + s3_t01 * (4.267423e-11 * s2_t017 + 1.6060019e-6 * s2_t019 + s2_t136)
+            + s3_t64;
         // outputs
         let s4_t00 = dx1_d * (dd1_0_0 - dd0_0_1);
         let s4_t01 = dy1_d * (dd1_0_1 - dd0_1_1);
@@ -8776,11 +8649,11 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (4113 ops for this part; the Lagrangian terms would take 4681).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (4035 ops for this part; the Lagrangian terms would take 4555).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 4113 (1421 add, 2662 mul, 0 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 4035 (1393 add, 2612 mul, 0 div, 0 trig, 2 sqrt, 28 special).
     ///
     /// # Arguments
     ///
@@ -8882,446 +8755,443 @@ pub mod f32 {
         let s0_t089 = dx1 * s0_t001;
         let s0_t090 = s0_t010 * s0_t011;
         let s0_t091 = dy1 * s0_t000;
-        let s0_t092 = s0_t000 * s0_t022;
-        let s0_t093 = s0_t032 * s0_t049 * s0_t049;
-        let s0_t094 = s0_t049 * s0_t051;
-        let s0_t095 = s0_t036 * s0_t053 * s0_t053;
-        let s0_t096 = s0_t053 * s0_t055;
-        let s0_t097 = s0_t006 * s0_t022;
-        let s0_t098 = -0.01575 * s0_t097;
-        let s0_t099 = s0_t040 * s0_t059;
-        let s0_t100 = s0_t016 * s0_t082;
-        let s0_t101 = 3.4388858e-9 * s0_t100;
-        let s0_t102 = s0_t041 * s0_t100;
-        let s0_t103 = s0_t057 * s0_t039 * s0_t039 * s0_t039;
-        let s0_t104 = -1.5400916e-7 * s0_t040;
-        let s0_t105 = s0_t046 * s0_t067;
-        let s0_t106 = s0_t016 * s0_t084;
-        let s0_t107 = s0_t047 * s0_t106;
-        let s0_t108 = s0_t065 * s0_t045 * s0_t045 * s0_t045;
-        let s0_t109 = 6.6712613e-7 * s0_t106;
-        let s0_t110 = -2.1450708e-6 * s0_t046;
-        let s0_t111 = s0_t010 + s0_t027 * s0_t087;
-        let s0_t112 = s0_t042 + s0_t111;
-        let s0_t113 = s0_t048 + s0_t111;
-        let s0_t114 = 2.6036773e-7 * s0_t059 + 1.3534112e-5 * s0_t067;
-        let s0_t115 = s0_t041 * (0.011834192 * s0_t011 - 0.005917096 * s0_t005);
-        let s0_t116 = 0.0006252148 * s0_t005;
-        let s0_t117 = s0_t116 - 0.0012504295 * s0_t011;
-        let s0_t118 = -0.0006252148 * s0_t005;
-        let s0_t119 = 0.0012504295 * s0_t011;
-        let s0_t120 = s0_t118 + s0_t119;
-        let s0_t121 = s0_t047 * (0.04416581 * s0_t011 - 0.022082904 * s0_t005);
-        let s0_t122 = 0.008708118 * s0_t005;
-        let s0_t123 = s0_t122 - 0.017416237 * s0_t011;
-        let s0_t124 = -0.008708118 * s0_t005;
-        let s0_t125 = 0.017416237 * s0_t011;
-        let s0_t126 = s0_t124 + s0_t125;
-        let s0_t127 = -1.3018386e-7 * s0_t059 - 6.767056e-6 * s0_t067;
-        let s0_t128 = s0_t018 + s0_t022;
-        let s0_t129 = s0_t041 * s0_t082;
-        let s0_t130 = s0_t047 * s0_t084;
-        let s0_t131 = s0_t004 * s0_t073;
-        let s0_t132 = dy1 * s0_t022;
-        let s0_t133 = s0_t019 * s0_t086;
-        let s0_t134 = s0_t062 * s0_t073;
-        let s0_t135 = -0.00196875 * s0_t134;
-        let s0_t136 = s0_t086 * s0_t089;
-        let s0_t137 = s0_t001 * s0_t017;
-        let s0_t138 = s0_t074 * s0_t091;
-        let s0_t139 = s0_t091 * s0_t131;
-        let s0_t140 = s0_t086 * s0_t091;
-        let s0_t141 = 0.007875 * s0_t133;
-        let s0_t142 = s0_t000 * s0_t019;
-        let s0_t143 = s0_t006 * s0_t012;
-        let s0_t144 = s0_t076 * s0_t091;
-        let s0_t145 = s0_t072 * s0_t091;
-        let s0_t146 = s0_t006 * s0_t145;
-        let s0_t147 = dx1 * s0_t020;
-        let s0_t148 = s0_t031 * s0_t049 * s0_t049 * s0_t049;
-        let s0_t149 = s0_t035 * s0_t053 * s0_t053 * s0_t053;
-        let s0_t150 = 0.005917096 * s0_t041;
-        let s0_t151 = s0_t022 * s0_t091;
-        let s0_t152 = 0.022082904 * s0_t047;
-        let s0_t153 = s0_t016 * s0_t099;
-        let s0_t154 = 1.3755543e-8 * s0_t100;
-        let s0_t155 = -8.5972146e-10 * s0_t100;
-        let s0_t156 = s0_t016 * s0_t105;
-        let s0_t157 = 2.6685045e-6 * s0_t106;
-        let s0_t158 = -1.6678153e-7 * s0_t106;
-        let s0_t159 = -6.1603663e-7 * s0_t040;
-        let s0_t160 = -1.9251145e-8 * s0_t040;
-        let s0_t161 = s0_t040 * s0_t041;
-        let s0_t162 = 3.850229e-8 * s0_t040;
-        let s0_t163 = s0_t046 * s0_t047;
-        let s0_t164 = -8.580283e-6 * s0_t046;
-        let s0_t165 = -2.6813385e-7 * s0_t046;
-        let s0_t166 = 5.362677e-7 * s0_t046;
-        let s0_t167 = -5.1678013e-9 * s0_t099 - 3.7414811e-6 * s0_t105;
-        let s0_t168 = -1.6272983e-8 * s0_t059 - 8.45882e-7 * s0_t067;
-        let s0_t169 = s0_t073 * s0_t168;
-        let s0_t170 = -2.6036773e-7 * s0_t059;
-        let s0_t171 = s0_t072 * (1.3018386e-7 * s0_t059 + 6.767056e-6 * s0_t067);
-        let s0_t172 = s0_t006 * s0_t072;
-        let s0_t173 = s0_t076 + s0_t172;
-        let s0_t174 = s0_t004 * s0_t009
-            * (-3.0567873e-9 * s0_t064 - 5.93001e-7 * s0_t071);
-        let s0_t175 = s0_t005 * s0_t074;
-        let s0_t176 = -0.00590625 * s0_t175;
-        let s0_t177 = s0_t078 * s0_t032 * s0_t049;
-        let s0_t178 = s0_t080 * s0_t036 * s0_t053;
-        let s0_t179 = -5.7753432e-8 * s0_t040;
-        let s0_t180 = -8.0440157e-7 * s0_t046;
-        let s0_t181 = 0.002958548 * s0_t022 - 0.011834192 * s0_t072;
-        let s0_t182 = s0_t000 * (0.0003126074 * s0_t022 - 0.0012504295 * s0_t072);
-        let s0_t183 = 0.0012504295 * s0_t072 - 0.0003126074 * s0_t022;
-        let s0_t184 = 0.011041452 * s0_t022 - 0.04416581 * s0_t072;
-        let s0_t185 = s0_t000 * (0.004354059 * s0_t022 - 0.017416237 * s0_t072);
-        let s0_t186 = 0.017416237 * s0_t072 - 0.004354059 * s0_t022;
-        let s0_t187 = 4.920657e-13 * (-s0_t148 - s0_t177)
-            + 2.5792804e-7 * (-s0_t149 - s0_t178);
-        let s0_t188 = 1.2919503e-9 * s0_t099 + 9.353703e-7 * s0_t105;
-        let s0_t189 = s0_t004 * s0_t009 * s0_t188 + s0_t072 * s0_t167;
-        let s0_t190 = s0_t004 * s0_t009
-            * (6.825531e-11 * s0_t103 + 1.8442582e-7 * s0_t108);
-        let s0_t191 = -s0_t074 - s0_t131;
-        let s0_t192 = s0_t074 * (1.2895822e-9 * s0_t082 + 2.501723e-7 * s0_t084);
-        let s0_t193 = s0_t062 * s0_t073
+        let s0_t092 = s0_t018 + s0_t022;
+        let s0_t093 = s0_t000 * s0_t022;
+        let s0_t094 = s0_t032 * s0_t049 * s0_t049;
+        let s0_t095 = s0_t049 * s0_t051;
+        let s0_t096 = s0_t036 * s0_t053 * s0_t053;
+        let s0_t097 = s0_t053 * s0_t055;
+        let s0_t098 = s0_t006 * s0_t022;
+        let s0_t099 = -0.01575 * s0_t098;
+        let s0_t100 = s0_t040 * s0_t059;
+        let s0_t101 = 2.6036773e-7 * s0_t059;
+        let s0_t102 = s0_t016 * s0_t082;
+        let s0_t103 = 3.4388858e-9 * s0_t102;
+        let s0_t104 = s0_t041 * s0_t102;
+        let s0_t105 = s0_t057 * s0_t039 * s0_t039 * s0_t039;
+        let s0_t106 = -1.5400916e-7 * s0_t040;
+        let s0_t107 = s0_t046 * s0_t067;
+        let s0_t108 = s0_t016 * s0_t084;
+        let s0_t109 = s0_t047 * s0_t108;
+        let s0_t110 = s0_t065 * s0_t045 * s0_t045 * s0_t045;
+        let s0_t111 = 6.6712613e-7 * s0_t108;
+        let s0_t112 = -2.1450708e-6 * s0_t046;
+        let s0_t113 = s0_t010 + s0_t027 * s0_t087;
+        let s0_t114 = s0_t042 + s0_t113;
+        let s0_t115 = s0_t048 + s0_t113;
+        let s0_t116 = 5.1678013e-9 * s0_t100 + 3.7414811e-6 * s0_t107;
+        let s0_t117 = s0_t101 + 1.3534112e-5 * s0_t067;
+        let s0_t118 = 0.0006252148 * s0_t005 - 0.0012504295 * s0_t011;
+        let s0_t119 = -0.0006252148 * s0_t005;
+        let s0_t120 = 0.008708118 * s0_t005 - 0.017416237 * s0_t011;
+        let s0_t121 = -0.008708118 * s0_t005;
+        let s0_t122 = s0_t041 * s0_t082;
+        let s0_t123 = s0_t047 * s0_t084;
+        let s0_t124 = 3.4388858e-9 * s0_t082 + 6.6712613e-7 * s0_t084;
+        let s0_t125 = s0_t041 * (0.005917096 * s0_t005 - 0.011834192 * s0_t011);
+        let s0_t126 = s0_t047 * (0.022082904 * s0_t005 - 0.04416581 * s0_t011);
+        let s0_t127 = 1.3018386e-7 * s0_t059 + 6.767056e-6 * s0_t067;
+        let s0_t128 = s0_t004 * s0_t073;
+        let s0_t129 = dy1 * s0_t022;
+        let s0_t130 = s0_t019 * s0_t086;
+        let s0_t131 = s0_t062 * s0_t073;
+        let s0_t132 = -0.00196875 * s0_t131;
+        let s0_t133 = s0_t086 * s0_t089;
+        let s0_t134 = s0_t001 * s0_t017;
+        let s0_t135 = s0_t074 * s0_t091;
+        let s0_t136 = s0_t091 * s0_t128;
+        let s0_t137 = s0_t086 * s0_t091;
+        let s0_t138 = 0.007875 * s0_t130;
+        let s0_t139 = s0_t000 * s0_t019;
+        let s0_t140 = s0_t006 * s0_t012;
+        let s0_t141 = s0_t076 * s0_t091;
+        let s0_t142 = s0_t072 * s0_t091;
+        let s0_t143 = s0_t006 * s0_t142;
+        let s0_t144 = dx1 * s0_t020;
+        let s0_t145 = s0_t031 * s0_t049 * s0_t049 * s0_t049;
+        let s0_t146 = s0_t035 * s0_t053 * s0_t053 * s0_t053;
+        let s0_t147 = 0.005917096 * s0_t041;
+        let s0_t148 = s0_t022 * s0_t091;
+        let s0_t149 = 0.022082904 * s0_t047;
+        let s0_t150 = s0_t016 * s0_t100;
+        let s0_t151 = 1.3755543e-8 * s0_t102;
+        let s0_t152 = -8.5972146e-10 * s0_t102;
+        let s0_t153 = s0_t016 * s0_t107;
+        let s0_t154 = 2.6685045e-6 * s0_t108;
+        let s0_t155 = -1.6678153e-7 * s0_t108;
+        let s0_t156 = -6.1603663e-7 * s0_t040;
+        let s0_t157 = -1.9251145e-8 * s0_t040;
+        let s0_t158 = s0_t040 * s0_t041;
+        let s0_t159 = 3.850229e-8 * s0_t040;
+        let s0_t160 = s0_t046 * s0_t047;
+        let s0_t161 = -8.580283e-6 * s0_t046;
+        let s0_t162 = -2.6813385e-7 * s0_t046;
+        let s0_t163 = 5.362677e-7 * s0_t046;
+        let s0_t164 = s0_t072 * s0_t127;
+        let s0_t165 = s0_t006 * s0_t072;
+        let s0_t166 = s0_t076 + s0_t165;
+        let s0_t167 = 1.3755543e-8 * s0_t006 - 2.5839006e-9 * s0_t041;
+        let s0_t168 = 2.6685045e-6 * s0_t006 - 1.8707406e-6 * s0_t047;
+        let s0_t169 = s0_t005 * s0_t074;
+        let s0_t170 = -0.00590625 * s0_t169;
+        let s0_t171 = s0_t078 * s0_t032 * s0_t049;
+        let s0_t172 = s0_t080 * s0_t036 * s0_t053;
+        let s0_t173 = -5.7753432e-8 * s0_t040;
+        let s0_t174 = -8.0440157e-7 * s0_t046;
+        let s0_t175 = 0.002958548 * s0_t022 - 0.011834192 * s0_t072;
+        let s0_t176 = 0.0003126074 * s0_t022 - 0.0012504295 * s0_t072;
+        let s0_t177 = 0.0012504295 * s0_t011 + s0_t000 * s0_t176;
+        let s0_t178 = 0.011041452 * s0_t022 - 0.04416581 * s0_t072;
+        let s0_t179 = 0.004354059 * s0_t022 - 0.017416237 * s0_t072;
+        let s0_t180 = 0.017416237 * s0_t011 + s0_t000 * s0_t179;
+        let s0_t181 = s0_t040 * (s0_t119 + 0.0003126074 * s0_t093);
+        let s0_t182 = s0_t046 * (s0_t121 + 0.004354059 * s0_t093);
+        let s0_t183 = s0_t004 * s0_t009
+            * (1.2919503e-9 * s0_t100 + 9.353703e-7 * s0_t107);
+        let s0_t184 = s0_t004 * s0_t009
+            * (6.825531e-11 * s0_t105 + 1.8442582e-7 * s0_t110);
+        let s0_t185 = s0_t074 * (1.2895822e-9 * s0_t082 + 2.501723e-7 * s0_t084);
+        let s0_t186 = s0_t062 * s0_t073
             * (4.2986073e-10 * s0_t082 + 8.3390766e-8 * s0_t084);
-        let s0_t194 = s0_t005 * s0_t192 + s0_t193;
-        let s0_t195 = s0_t021 * s0_t074;
-        let s0_t196 = 1.0335603e-8 * s0_t099 + 7.4829622e-6 * s0_t105;
-        let s0_t197 = s0_t135 * s0_t137 + s0_t137 * s0_t176;
-        let s0_t198 = s0_t188 - 6.4597516e-10 * s0_t129 - 4.6768514e-7 * s0_t130;
-        let s0_t199 = dx1 * s0_t132;
-        let s0_t200 = dx1 * s0_t012;
-        let s0_t201 = s0_t008 * s0_t195;
-        let s0_t202 = 0.0039375 * s0_t006;
-        let s0_t203 = s0_t131 * s0_t202;
-        let s0_t204 = 1.2895822e-9 * s0_t100;
-        let s0_t205 = 2.501723e-7 * s0_t106;
-        let s0_t206 = s0_t134 * s0_t142;
-        let s0_t207 = s0_t134 * s0_t137;
-        let s0_t208 = s0_t137 * s0_t175;
-        let s0_t209 = -1.9738342e-9 * s0_t094 - 5.333299e-6 * s0_t096;
-        let s0_t210 = s0_t006 * (s0_t074 * s0_t168 + s0_t004 * s0_t169)
-            + s0_t005 * s0_t171;
-        let s0_t211 = -0.01575 * s0_t001;
-        let s0_t212 = -0.0006252148 * s0_t008 * s0_t061;
-        let s0_t213 = dx1 * s0_t008;
-        let s0_t214 = 0.063 * s0_t000;
-        let s0_t215 = -0.01575 * dx1;
-        let s0_t216 = 0.063 * dx1;
-        let s0_t217 = -0.008708118 * s0_t008 * s0_t069;
-        let s0_t218 = 0.0039375 * s0_t017;
-        let s0_t219 = -0.063 * s0_t017;
-        let s0_t220 = s0_t021 * s0_t134;
-        let s0_t221 = dy1 * s0_t220;
-        let s0_t222 = s0_t142 * s0_t175;
-        let s0_t223 = s0_t074 * s0_t202;
-        let s0_t224 = -0.0315 * s0_t072;
-        let s0_t225 = s0_t005 * s0_t224;
-        let s0_t226 = 0.0039375 * s0_t089;
-        let s0_t227 = -0.063 * s0_t089;
-        let s0_t228 = -4.920657e-13 * s0_t137;
-        let s0_t229 = -2.5792804e-7 * s0_t137;
-        let s0_t230 = 4.2986073e-10 * s0_t100;
-        let s0_t231 = 8.3390766e-8 * s0_t106;
-        let s0_t232 = s0_t019
-            * (s0_t000 * s0_t194
-                + s0_t009 * s0_t062 * (-1.7194429e-9 * s0_t082 - 3.3356307e-7 * s0_t084))
-            + dy1
-                * (s0_t000
-                    * (s0_t039 * s0_t057
-                        * (1.3755543e-8 * s0_t076 - 8.5972146e-10 * s0_t074
-                            + s0_t004
-                                * (6.4597516e-10 * s0_t009 * s0_t041
-                                    - 8.5972146e-10 * s0_t073)
-                            + s0_t072 * (1.3755543e-8 * s0_t006 - 2.5839006e-9 * s0_t041)
-                            - 8.5972145e-9 * s0_t086)
-                        + s0_t045 * s0_t065
-                            * (2.6685045e-6 * s0_t076 - 1.6678153e-7 * s0_t074
-                                + s0_t004
-                                    * (4.6768514e-7 * s0_t009 * s0_t047
-                                        - 1.6678153e-7 * s0_t073)
-                                + s0_t072
-                                    * (2.6685045e-6 * s0_t006 - 1.8707406e-6 * s0_t047)
-                                - 1.6678152e-6 * s0_t086)
-                        + s0_t004 * s0_t009
-                            * (-1.2919503e-9 * s0_t099 - 9.353703e-7 * s0_t105)
-                        + s0_t072 * (5.1678013e-9 * s0_t099 + 3.7414811e-6 * s0_t105))
-                    + s0_t005 * (2.5839006e-9 * s0_t099 + 1.8707406e-6 * s0_t105)
-                    + s0_t011 * s0_t167
-                    + s0_t039 * s0_t057
-                        * (3.4388858e-9 * s0_t128
-                            + s0_t011 * (2.5839006e-9 * s0_t041 - 1.3755543e-8 * s0_t006)
-                            + s0_t005 * (1.2895822e-9 * s0_t195 - 1.2919503e-9 * s0_t041)
-                            + 4.2986073e-10 * s0_t220)
-                    + s0_t045 * s0_t065
-                        * (6.6712613e-7 * s0_t128
-                            + s0_t011 * (1.8707406e-6 * s0_t047 - 2.6685045e-6 * s0_t006)
-                            + s0_t005 * (2.501723e-7 * s0_t195 - 9.353703e-7 * s0_t047)
-                            + 8.3390766e-8 * s0_t220));
-        let s0_t233 = s0_t019 * s0_t210
-            + dy1
-                * (s0_t059
-                    * (1.9527579e-7 * s0_t097 - 2.6036773e-7 * s0_t072
-                        - 1.3018386e-7 * s0_t025)
-                    + s0_t067
-                        * (1.0150584e-5 * s0_t097 - 1.3534112e-5 * s0_t072
-                            - 6.767056e-6 * s0_t025));
-        let s0_t234 = s0_t167 + (2.5839006e-9 * s0_t129 + 1.8707406e-6 * s0_t130);
-        let s0_t235 = s0_t072 * s0_t234;
-        let s0_t236 = 1.3755543e-8 * s0_t173 + 8.5972146e-10 * s0_t191;
-        let s0_t237 = 2.6685045e-6 * s0_t173 + 1.6678153e-7 * s0_t191;
-        let s0_t238 = (2.203697e-11 * s0_t051 * s0_t078
+        let s0_t187 = s0_t005 * s0_t185 + s0_t186;
+        let s0_t188 = s0_t072 * s0_t116;
+        let s0_t189 = s0_t021 * s0_t074;
+        let s0_t190 = s0_t132 * s0_t134 + s0_t134 * s0_t170;
+        let s0_t191 = 1.6272983e-8 * s0_t059 + 8.45882e-7 * s0_t067;
+        let s0_t192 = s0_t073 * s0_t191;
+        let s0_t193 = s0_t074 + s0_t128;
+        let s0_t194 = s0_t004 * s0_t009
+            * (3.0567873e-9 * s0_t064 + 5.93001e-7 * s0_t071);
+        let s0_t195 = 4.920657e-13 * (s0_t145 + s0_t171)
+            + 2.5792804e-7 * (s0_t146 + s0_t172);
+        let s0_t196 = s0_t183 - s0_t188;
+        let s0_t197 = 6.4597516e-10 * s0_t122 - 1.2919503e-9 * s0_t100
+            - 9.353703e-7 * s0_t107 + 4.6768514e-7 * s0_t123;
+        let s0_t198 = dx1 * s0_t129;
+        let s0_t199 = dx1 * s0_t012;
+        let s0_t200 = s0_t008 * s0_t189;
+        let s0_t201 = 0.0039375 * s0_t006;
+        let s0_t202 = s0_t128 * s0_t201;
+        let s0_t203 = 1.2895822e-9 * s0_t102;
+        let s0_t204 = 2.501723e-7 * s0_t108;
+        let s0_t205 = s0_t131 * s0_t139;
+        let s0_t206 = s0_t131 * s0_t134;
+        let s0_t207 = s0_t134 * s0_t169;
+        let s0_t208 = -1.9738342e-9 * s0_t095 - 5.333299e-6 * s0_t097;
+        let s0_t209 = -0.01575 * s0_t001;
+        let s0_t210 = -0.0006252148 * s0_t008 * s0_t061;
+        let s0_t211 = dx1 * s0_t008;
+        let s0_t212 = 0.063 * s0_t000;
+        let s0_t213 = -0.01575 * dx1;
+        let s0_t214 = 0.063 * dx1;
+        let s0_t215 = -0.008708118 * s0_t008 * s0_t069;
+        let s0_t216 = 0.0039375 * s0_t017;
+        let s0_t217 = -0.063 * s0_t017;
+        let s0_t218 = s0_t021 * s0_t131;
+        let s0_t219 = dy1 * s0_t218;
+        let s0_t220 = s0_t139 * s0_t169;
+        let s0_t221 = s0_t074 * s0_t201;
+        let s0_t222 = -0.0315 * s0_t072;
+        let s0_t223 = s0_t005 * s0_t222;
+        let s0_t224 = 0.0039375 * s0_t089;
+        let s0_t225 = -0.063 * s0_t089;
+        let s0_t226 = -4.920657e-13 * s0_t134;
+        let s0_t227 = -2.5792804e-7 * s0_t134;
+        let s0_t228 = 4.2986073e-10 * s0_t102;
+        let s0_t229 = 8.3390766e-8 * s0_t108;
+        let s0_t230 = (2.203697e-11 * s0_t051 * s0_t078
             - 7.05183e-10 * s0_t050 * s0_t079)
             + (8.2933934e-7 * s0_t055 * s0_t080 - 2.6538859e-5 * s0_t054 * s0_t081);
-        let s0_t239 = (s0_t011 * s0_t114
-            + s0_t000 * s0_t072 * (s0_t170 - 1.3534112e-5 * s0_t067))
-            + (s0_t006
-                * (s0_t004
-                    * (s0_t021 * s0_t169
-                        + s0_t000 * (s0_t001 * s0_t169 + s0_t009 * s0_t114)
-                        + s0_t001 * s0_t009
-                            * (6.509193e-8 * s0_t059 + 3.383528e-6 * s0_t067))
-                    + s0_t074 * (s0_t000 * s0_t001 * s0_t168 + s0_t021 * s0_t168)
-                    + s0_t005 * s0_t127)
-                + s0_t005
-                    * (s0_t021 * s0_t171
-                        + s0_t000
-                            * (s0_t001 * s0_t171
-                                + s0_t011 * (s0_t170 - 1.3534112e-5 * s0_t067))
-                        + s0_t001 * s0_t011 * s0_t127));
-        let s0_t240 = (dx1 * s0_t141 + s0_t077 * s0_t215)
-            + ((s0_t024 * s0_t087 - 0.01575 * s0_t199) + s0_t143 * s0_t216);
-        let s0_t241 = s0_t240 + (s0_t063 * s0_t200 + s0_t150 * s0_t213);
-        let s0_t242 = 0.0006252148 * s0_t008 * s0_t060 + s0_t241;
-        let s0_t243 = 0.0006252148 * s0_t007 * s0_t061 + s0_t241;
-        let s0_t244 = s0_t240 + (s0_t070 * s0_t200 + s0_t152 * s0_t213);
-        let s0_t245 = 0.008708118 * s0_t008 * s0_t068 + s0_t244;
-        let s0_t246 = 0.008708118 * s0_t007 * s0_t069 + s0_t244;
-        let s0_t247 = (s0_t021 * s0_t087 - 0.01575 * s0_t000 * s0_t018)
-            + (s0_t028 * s0_t214 - 0.01575 * s0_t092);
-        let s0_t248 = s0_t112 + s0_t001 * s0_t115 + s0_t212 + s0_t247;
-        let s0_t249 = (s0_t017 * s0_t098 + s0_t089 * s0_t098)
+        let s0_t231 = (dx1 * s0_t138 + s0_t077 * s0_t213)
+            + ((s0_t024 * s0_t087 - 0.01575 * s0_t198) + s0_t140 * s0_t214);
+        let s0_t232 = s0_t231 + (s0_t063 * s0_t199 + s0_t147 * s0_t211);
+        let s0_t233 = 0.0006252148 * s0_t008 * s0_t060 + s0_t232;
+        let s0_t234 = 0.0006252148 * s0_t007 * s0_t061 + s0_t232;
+        let s0_t235 = s0_t231 + (s0_t070 * s0_t199 + s0_t149 * s0_t211);
+        let s0_t236 = 0.008708118 * s0_t008 * s0_t068 + s0_t235;
+        let s0_t237 = 0.008708118 * s0_t007 * s0_t069 + s0_t235;
+        let s0_t238 = (s0_t021 * s0_t087 - 0.01575 * s0_t000 * s0_t018)
+            + (s0_t028 * s0_t212 - 0.01575 * s0_t093);
+        let s0_t239 = (s0_t017 * s0_t099 + s0_t089 * s0_t099)
             + ((s0_t017 * s0_t090 + s0_t089 * s0_t090)
                 + (dx1 * s0_t023 + dx1 * s0_t088));
-        let s0_t250 = s0_t040
-            * (dx2 * (s0_t001 * s0_t117 - 0.0012504295) + dx1 * dy1 * dy2 * s0_t120)
-            + s0_t249;
-        let s0_t251 = (s0_t020 * s0_t087 + s0_t022 * s0_t211)
-            + (s0_t018 * s0_t211 + 0.063 * s0_t001 * s0_t028);
-        let s0_t252 = s0_t112 + s0_t000 * s0_t115 - 0.0006252148 * s0_t007 * s0_t060
-            + s0_t251;
-        let s0_t253 = (0.0315 * s0_t006 * s0_t008 - 0.01575 * s0_t006 * s0_t151)
+        let s0_t240 = (s0_t020 * s0_t087 + s0_t022 * s0_t209)
+            + (s0_t018 * s0_t209 + 0.063 * s0_t001 * s0_t028);
+        let s0_t241 = (0.0315 * s0_t006 * s0_t008 - 0.01575 * s0_t006 * s0_t148)
             + ((s0_t090 * s0_t091 + s0_t019 * s0_t090)
-                + (s0_t019 * s0_t098 - 0.063 * s0_t012));
-        let s0_t254 = s0_t040
-            * (dy2 * (s0_t000 * s0_t117 - 0.0012504295) + dx1 * dy1 * dx2 * s0_t120)
-            + s0_t253;
-        let s0_t255 = s0_t113 + s0_t001 * s0_t121 + s0_t217 + s0_t247;
-        let s0_t256 = s0_t046
-            * (dx2 * (s0_t001 * s0_t123 - 0.017416237) + dx1 * dy1 * dy2 * s0_t126)
-            + s0_t249;
-        let s0_t257 = s0_t113 + s0_t000 * s0_t121 - 0.008708118 * s0_t007 * s0_t068
-            + s0_t251;
-        let s0_t258 = s0_t046
-            * (dy2 * (s0_t000 * s0_t123 - 0.017416237) + dx1 * dy1 * dx2 * s0_t126)
-            + s0_t253;
-        let s0_t259 = ((-0.00196875 * s0_t221 - 0.00196875 * s0_t206)
-            + ((0.0039375 * s0_t138 - 0.01575 * s0_t132) - 0.00590625 * s0_t222))
-            + (((0.0039375 * s0_t139 - 0.01575 * s0_t077) + (s0_t141 + 0.063 * s0_t143))
-                + ((0.039375 * s0_t140 - 0.00590625 * s0_t201)
-                    + (-0.063 * s0_t144 - 0.063 * s0_t146)));
-        let s0_t260 = (s0_t008 * s0_t150 - 0.002958548 * s0_t041 * s0_t151)
-            + ((s0_t012 * s0_t063 + s0_t042 * s0_t145) + s0_t259);
-        let s0_t261 = s0_t260 - 0.0003126074 * s0_t060 * s0_t199;
-        let s0_t262 = (s0_t008 * s0_t152 - 0.011041452 * s0_t047 * s0_t151)
-            + ((s0_t012 * s0_t070 + s0_t048 * s0_t145) + s0_t259);
-        let s0_t263 = s0_t262 - 0.004354059 * s0_t068 * s0_t199;
-        let s0_t264 = ((s0_t172 * s0_t219 - 0.04725 * dx1 * s0_t022)
-            + (s0_t197 + 0.04725 * s0_t017 * s0_t086))
-            + (((s0_t075 * s0_t135 - 0.0315 * dx1 * s0_t018)
-                + (0.01575 * s0_t136 + s0_t075 * s0_t176))
-                + ((s0_t074 * s0_t218 + s0_t131 * s0_t218)
-                    + (0.126 * dx1 * s0_t028 + s0_t076 * s0_t219)));
-        let s0_t265 = dx1
-            * (s0_t001 * s0_t041 * s0_t181 + 0.0003126074 * s0_t061 * s0_t132) + s0_t264;
-        let s0_t266 = ((s0_t027 * s0_t225 - 0.063 * s0_t000 * s0_t097)
-            + ((s0_t023 + s0_t088) + s0_t025 * s0_t214))
-            + (((s0_t001 * s0_t098 + s0_t195 * s0_t202)
-                + (s0_t021 * s0_t203 + s0_t027 * s0_t203))
-                + ((s0_t072 * s0_t214 + s0_t027 * s0_t223)
-                    + (s0_t021 * s0_t225 + s0_t001 * s0_t090)));
-        let s0_t267 = s0_t040
-            * (dy1 * dy2 * (s0_t119 + s0_t182) + dx1 * dx2 * s0_t001 * s0_t183) + s0_t212
-            + s0_t266;
-        let s0_t268 = dx1
-            * (s0_t001 * s0_t047 * s0_t184 + 0.004354059 * s0_t069 * s0_t132) + s0_t264;
-        let s0_t269 = s0_t046
-            * (dy1 * dy2 * (s0_t125 + s0_t185) + dx1 * dx2 * s0_t001 * s0_t186) + s0_t217
-            + s0_t266;
-        let s0_t270 = (s0_t148 * s0_t228 + s0_t177 * s0_t228)
-            + (s0_t149 * s0_t229 + s0_t178 * s0_t229);
-        let s0_t271 = dy2 * s0_t040 * (s0_t116 - 0.0003126074 * s0_t092) + s0_t260;
-        let s0_t272 = ((s0_t147 * s0_t176 + s0_t022 * s0_t215)
-            + (s0_t074 * s0_t226 + s0_t131 * s0_t226))
-            + ((s0_t076 * s0_t227 + s0_t172 * s0_t227)
-                + (s0_t197 + (s0_t135 * s0_t147 + 0.0315 * s0_t136)));
-        let s0_t273 = s0_t041
-            * (dx1 * (0.023668384 * s0_t011 - 0.011834192 * s0_t005) + s0_t017 * s0_t181)
-            + dx2 * s0_t040 * (s0_t118 + 0.0003126074 * s0_t092) + s0_t272;
-        let s0_t274 = ((dy1 * s0_t072 * s0_t216 - 0.04725 * s0_t006 * s0_t199)
-            + (s0_t024 * s0_t223 + s0_t026 * s0_t223))
-            + ((s0_t008 * s0_t017 * s0_t224 + s0_t007 * s0_t019 * s0_t224)
-                + (0.0315 * s0_t011 * s0_t213
-                    + (s0_t024 * s0_t203 + s0_t026 * s0_t203)));
-        let s0_t275 = s0_t040
-            * (dy2
-                * (dx1 * (0.0012504295 * s0_t005 - 0.002500859 * s0_t011)
-                    + s0_t017 * s0_t183) + dy1 * dx2 * (s0_t120 + s0_t182)) + s0_t274;
-        let s0_t276 = dy2 * s0_t046 * (s0_t122 - 0.004354059 * s0_t092) + s0_t262;
-        let s0_t277 = s0_t047
-            * (dx1 * (0.08833162 * s0_t011 - 0.04416581 * s0_t005) + s0_t017 * s0_t184)
-            + dx2 * s0_t046 * (s0_t124 + 0.004354059 * s0_t092) + s0_t272;
-        let s0_t278 = s0_t046
-            * (dy2
-                * (dx1 * (0.017416237 * s0_t005 - 0.034832474 * s0_t011)
-                    + s0_t017 * s0_t186) + dy1 * dx2 * (s0_t126 + s0_t185)) + s0_t274;
-        let s0_t279 = ((((5.1678013e-9 * s0_t145 * s0_t153
-            - 5.1678013e-9 * s0_t012 * s0_t153)
-            + (2.5839006e-9 * s0_t008 * s0_t153 - 1.2919503e-9 * s0_t151 * s0_t153))
-            + ((-1.3755543e-8 * s0_t100 * s0_t143 - 1.7194429e-9 * s0_t100 * s0_t133)
-                + (s0_t206 * s0_t230 + s0_t204 * s0_t222)))
-            + (((s0_t221 * s0_t230 + 2.5839006e-9 * s0_t012 * s0_t102)
-                + (3.7414811e-6 * s0_t145 * s0_t156 - 3.7414811e-6 * s0_t012 * s0_t156))
-                + ((1.8707406e-6 * s0_t008 * s0_t156 - 9.353703e-7 * s0_t151 * s0_t156)
-                    + (1.8707406e-6 * s0_t012 * s0_t107
-                        - 2.6685045e-6 * s0_t106 * s0_t143))))
-            + ((((s0_t206 * s0_t231 - 3.3356307e-7 * s0_t106 * s0_t133)
-                + (s0_t205 * s0_t222 + s0_t221 * s0_t231))
-                + ((-8.5972145e-9 * s0_t100 * s0_t140 - 1.6678152e-6 * s0_t106 * s0_t140)
-                    + ((s0_t144 * s0_t154 + s0_t146 * s0_t154)
-                        + (s0_t077 * s0_t101 + s0_t101 * s0_t132))))
-                + ((((s0_t138 * s0_t155 + s0_t139 * s0_t155)
-                    + (s0_t144 * s0_t157 + s0_t146 * s0_t157))
-                    + ((s0_t138 * s0_t158 + s0_t139 * s0_t158)
-                        + (s0_t077 * s0_t109 + s0_t109 * s0_t132)))
-                    + (((s0_t201 * s0_t204 - 1.2919503e-9 * s0_t008 * s0_t102)
-                        + (6.4597516e-10 * s0_t102 * s0_t151
-                            - 2.5839006e-9 * s0_t102 * s0_t145))
-                        + ((4.6768514e-7 * s0_t107 * s0_t151
-                            - 9.353703e-7 * s0_t008 * s0_t107)
-                            + (s0_t201 * s0_t205 - 1.8707406e-6 * s0_t107 * s0_t145)))));
-        let s0_t280 = ((((6.1603663e-7 * s0_t040 * s0_t143
-            + 7.700458e-8 * s0_t040 * s0_t133) + (s0_t160 * s0_t206 + s0_t179 * s0_t201))
-            + ((8.580283e-6 * s0_t046 * s0_t143 + 1.0725354e-6 * s0_t046 * s0_t133)
-                + (s0_t165 * s0_t206 + s0_t180 * s0_t201)))
-            + (((3.850229e-7 * s0_t040 * s0_t140 + 5.3626773e-6 * s0_t046 * s0_t140)
-                + (s0_t179 * s0_t222 + s0_t160 * s0_t221))
-                + ((5.785949e-8 * s0_t008 * s0_t161 - 2.8929746e-8 * s0_t151 * s0_t161)
-                    + (1.1571898e-7 * s0_t145 * s0_t161
-                        - 1.1571898e-7 * s0_t012 * s0_t161))))
-            + ((((s0_t207 * s0_t230 + s0_t204 * s0_t208)
-                + (3.0075805e-6 * s0_t008 * s0_t163 - 1.5037903e-6 * s0_t151 * s0_t163))
-                + ((6.015161e-6 * s0_t145 * s0_t163 - 6.015161e-6 * s0_t012 * s0_t163)
-                    + (s0_t180 * s0_t222 + s0_t165 * s0_t221)))
-                + ((((s0_t144 * s0_t159 + s0_t146 * s0_t159)
-                    + (s0_t077 * s0_t104 + s0_t104 * s0_t132))
-                    + (s0_t207 * s0_t231 + s0_t205 * s0_t208))
-                    + (((s0_t077 * s0_t110 + s0_t110 * s0_t132)
-                        + (s0_t138 * s0_t166 + s0_t139 * s0_t166))
-                        + ((s0_t138 * s0_t162 + s0_t139 * s0_t162)
-                            + (s0_t144 * s0_t164 + s0_t146 * s0_t164)))));
-        let dd0_0_0 = dx1
-            * (1.5790674e-8 * s0_t052 + 4.2666394e-5 * s0_t056 - 5.9215024e-9 * s0_t094
-                - 1.5999898e-5 * s0_t096
-                + s0_t001 * (4.407394e-11 * s0_t093 + 1.6586787e-6 * s0_t095))
-            + s0_t075 * s0_t187
-            + s0_t017 * (1.5425879e-10 * s0_t093 + 5.805375e-6 * s0_t095 + s0_t238)
-            + 0.01564
-                * (s0_t242 * s0_t261 + s0_t245 * s0_t263 + s0_t248 * s0_t265
-                    + s0_t250 * s0_t267 + s0_t255 * s0_t268 + s0_t256 * s0_t269)
-            + s0_t270;
-        let dd0_0_1 = s0_t019
-            * (2.203697e-11 * s0_t093 + 8.2933934e-7 * s0_t095 + s0_t000 * s0_t187)
-            + 0.00782
-                * (s0_t243 * s0_t265 + s0_t248 * s0_t271 + s0_t252 * s0_t261
-                    + s0_t242 * s0_t273 + s0_t254 * s0_t267 + s0_t250 * s0_t275
-                    + s0_t246 * s0_t268 + s0_t255 * s0_t276 + s0_t257 * s0_t263
-                    + s0_t245 * s0_t277 + s0_t258 * s0_t269 + s0_t256 * s0_t278)
+                + (s0_t019 * s0_t099 - 0.063 * s0_t012));
+        let s0_t242 = ((-0.00196875 * s0_t219 - 0.00196875 * s0_t205)
+            + ((0.0039375 * s0_t135 - 0.01575 * s0_t129) - 0.00590625 * s0_t220))
+            + (((0.0039375 * s0_t136 - 0.01575 * s0_t077) + (s0_t138 + 0.063 * s0_t140))
+                + ((0.039375 * s0_t137 - 0.00590625 * s0_t200)
+                    + (-0.063 * s0_t141 - 0.063 * s0_t143)));
+        let s0_t243 = (s0_t008 * s0_t147 - 0.002958548 * s0_t041 * s0_t148)
+            + ((s0_t012 * s0_t063 + s0_t042 * s0_t142) + s0_t242);
+        let s0_t244 = s0_t243 - 0.0003126074 * s0_t060 * s0_t198;
+        let s0_t245 = (s0_t008 * s0_t149 - 0.011041452 * s0_t047 * s0_t148)
+            + ((s0_t012 * s0_t070 + s0_t048 * s0_t142) + s0_t242);
+        let s0_t246 = s0_t245 - 0.004354059 * s0_t068 * s0_t198;
+        let s0_t247 = ((s0_t165 * s0_t217 - 0.04725 * dx1 * s0_t022)
+            + (s0_t190 + 0.04725 * s0_t017 * s0_t086))
+            + (((s0_t075 * s0_t132 - 0.0315 * dx1 * s0_t018)
+                + (0.01575 * s0_t133 + s0_t075 * s0_t170))
+                + ((s0_t074 * s0_t216 + s0_t128 * s0_t216)
+                    + (0.126 * dx1 * s0_t028 + s0_t076 * s0_t217)));
+        let s0_t248 = dx1
+            * (s0_t001 * s0_t041 * s0_t175 + 0.0003126074 * s0_t061 * s0_t129) + s0_t247;
+        let s0_t249 = ((s0_t027 * s0_t223 - 0.063 * s0_t000 * s0_t098)
+            + ((s0_t023 + s0_t088) + s0_t025 * s0_t212))
+            + (((s0_t001 * s0_t099 + s0_t189 * s0_t201)
+                + (s0_t021 * s0_t202 + s0_t027 * s0_t202))
+                + ((s0_t072 * s0_t212 + s0_t027 * s0_t221)
+                    + (s0_t021 * s0_t223 + s0_t001 * s0_t090)));
+        let s0_t250 = dx1
+            * (s0_t001 * s0_t047 * s0_t178 + 0.004354059 * s0_t069 * s0_t129) + s0_t247;
+        let s0_t251 = (s0_t145 * s0_t226 + s0_t171 * s0_t226)
+            + (s0_t146 * s0_t227 + s0_t172 * s0_t227);
+        let s0_t252 = ((s0_t144 * s0_t170 + s0_t022 * s0_t213)
+            + (s0_t074 * s0_t224 + s0_t128 * s0_t224))
+            + ((s0_t076 * s0_t225 + s0_t165 * s0_t225)
+                + (s0_t190 + (s0_t132 * s0_t144 + 0.0315 * s0_t133)));
+        let s0_t253 = ((dy1 * s0_t072 * s0_t214 - 0.04725 * s0_t006 * s0_t198)
+            + (s0_t024 * s0_t221 + s0_t026 * s0_t221))
+            + ((s0_t008 * s0_t017 * s0_t222 + s0_t007 * s0_t019 * s0_t222)
+                + (0.0315 * s0_t011 * s0_t211
+                    + (s0_t024 * s0_t202 + s0_t026 * s0_t202)));
+        let s0_t254 = ((((5.1678013e-9 * s0_t142 * s0_t150
+            - 5.1678013e-9 * s0_t012 * s0_t150)
+            + (2.5839006e-9 * s0_t008 * s0_t150 - 1.2919503e-9 * s0_t148 * s0_t150))
+            + ((-1.3755543e-8 * s0_t102 * s0_t140 - 1.7194429e-9 * s0_t102 * s0_t130)
+                + (s0_t205 * s0_t228 + s0_t203 * s0_t220)))
+            + (((s0_t219 * s0_t228 + 2.5839006e-9 * s0_t012 * s0_t104)
+                + (3.7414811e-6 * s0_t142 * s0_t153 - 3.7414811e-6 * s0_t012 * s0_t153))
+                + ((1.8707406e-6 * s0_t008 * s0_t153 - 9.353703e-7 * s0_t148 * s0_t153)
+                    + (1.8707406e-6 * s0_t012 * s0_t109
+                        - 2.6685045e-6 * s0_t108 * s0_t140))))
+            + ((((s0_t205 * s0_t229 - 3.3356307e-7 * s0_t108 * s0_t130)
+                + (s0_t204 * s0_t220 + s0_t219 * s0_t229))
+                + ((-8.5972145e-9 * s0_t102 * s0_t137 - 1.6678152e-6 * s0_t108 * s0_t137)
+                    + ((s0_t141 * s0_t151 + s0_t143 * s0_t151)
+                        + (s0_t077 * s0_t103 + s0_t103 * s0_t129))))
+                + ((((s0_t135 * s0_t152 + s0_t136 * s0_t152)
+                    + (s0_t141 * s0_t154 + s0_t143 * s0_t154))
+                    + ((s0_t135 * s0_t155 + s0_t136 * s0_t155)
+                        + (s0_t077 * s0_t111 + s0_t111 * s0_t129)))
+                    + (((s0_t200 * s0_t203 - 1.2919503e-9 * s0_t008 * s0_t104)
+                        + (6.4597516e-10 * s0_t104 * s0_t148
+                            - 2.5839006e-9 * s0_t104 * s0_t142))
+                        + ((4.6768514e-7 * s0_t109 * s0_t148
+                            - 9.353703e-7 * s0_t008 * s0_t109)
+                            + (s0_t200 * s0_t204 - 1.8707406e-6 * s0_t109 * s0_t142)))));
+        let s0_t255 = ((((6.1603663e-7 * s0_t040 * s0_t140
+            + 7.700458e-8 * s0_t040 * s0_t130) + (s0_t157 * s0_t205 + s0_t173 * s0_t200))
+            + ((8.580283e-6 * s0_t046 * s0_t140 + 1.0725354e-6 * s0_t046 * s0_t130)
+                + (s0_t162 * s0_t205 + s0_t174 * s0_t200)))
+            + (((3.850229e-7 * s0_t040 * s0_t137 + 5.3626773e-6 * s0_t046 * s0_t137)
+                + (s0_t173 * s0_t220 + s0_t157 * s0_t219))
+                + ((5.785949e-8 * s0_t008 * s0_t158 - 2.8929746e-8 * s0_t148 * s0_t158)
+                    + (1.1571898e-7 * s0_t142 * s0_t158
+                        - 1.1571898e-7 * s0_t012 * s0_t158))))
+            + ((((s0_t206 * s0_t228 + s0_t203 * s0_t207)
+                + (3.0075805e-6 * s0_t008 * s0_t160 - 1.5037903e-6 * s0_t148 * s0_t160))
+                + ((6.015161e-6 * s0_t142 * s0_t160 - 6.015161e-6 * s0_t012 * s0_t160)
+                    + (s0_t174 * s0_t220 + s0_t162 * s0_t219)))
+                + ((((s0_t141 * s0_t156 + s0_t143 * s0_t156)
+                    + (s0_t077 * s0_t106 + s0_t106 * s0_t129))
+                    + (s0_t206 * s0_t229 + s0_t204 * s0_t207))
+                    + (((s0_t077 * s0_t112 + s0_t112 * s0_t129)
+                        + (s0_t135 * s0_t163 + s0_t136 * s0_t163))
+                        + ((s0_t135 * s0_t159 + s0_t136 * s0_t159)
+                            + (s0_t141 * s0_t161 + s0_t143 * s0_t161)))));
+        let s0_t256 = s0_t006 * (s0_t074 * s0_t191 + s0_t004 * s0_t192)
+            - s0_t005 * s0_t164;
+        let s0_t257 = s0_t019
+            * (s0_t000 * s0_t187
+                - s0_t009 * s0_t062 * (1.7194429e-9 * s0_t082 + 3.3356307e-7 * s0_t084))
             + dy1
-                * (7.895337e-9 * s0_t052 + 2.1333197e-5 * s0_t056 + s0_t209
-                    + s0_t021 * s0_t187
+                * (s0_t005 * (2.5839006e-9 * s0_t100 + 1.8707406e-6 * s0_t107)
+                    - s0_t011 * s0_t116
                     + s0_t000
-                        * (1.3222182e-10 * s0_t093 + 4.976036e-6 * s0_t095 + s0_t238));
-        let dd0_0_2 = dx1 * s0_t013 * (s0_t001 * s0_t189 + dy1 * dy2 * s0_t190)
-            + dx2 * s0_t239
+                        * (s0_t039 * s0_t057
+                            * (1.3755543e-8 * s0_t076 - 8.5972146e-10 * s0_t074
+                                + s0_t004
+                                    * (6.4597516e-10 * s0_t009 * s0_t041
+                                        - 8.5972146e-10 * s0_t073) + s0_t072 * s0_t167
+                                - 8.5972145e-9 * s0_t086)
+                            + s0_t045 * s0_t065
+                                * (2.6685045e-6 * s0_t076 - 1.6678153e-7 * s0_t074
+                                    + s0_t004
+                                        * (4.6768514e-7 * s0_t009 * s0_t047
+                                            - 1.6678153e-7 * s0_t073) + s0_t072 * s0_t168
+                                    - 1.6678152e-6 * s0_t086) + s0_t188 - s0_t183)
+                    + s0_t039 * s0_t057
+                        * (3.4388858e-9 * s0_t092
+                            + s0_t005 * (1.2895822e-9 * s0_t189 - 1.2919503e-9 * s0_t041)
+                            - s0_t011 * s0_t167 + 4.2986073e-10 * s0_t218)
+                    + s0_t045 * s0_t065
+                        * (6.6712613e-7 * s0_t092
+                            + s0_t005 * (2.501723e-7 * s0_t189 - 9.353703e-7 * s0_t047)
+                            - s0_t011 * s0_t168 + 8.3390766e-8 * s0_t218));
+        let s0_t258 = dy1
+            * (s0_t059
+                * (1.9527579e-7 * s0_t098 - 2.6036773e-7 * s0_t072
+                    - 1.3018386e-7 * s0_t025)
+                + s0_t067
+                    * (1.0150584e-5 * s0_t098 - 1.3534112e-5 * s0_t072
+                        - 6.767056e-6 * s0_t025)) - s0_t019 * s0_t256;
+        let s0_t259 = (2.5839006e-9 * s0_t122 - 5.1678013e-9 * s0_t100)
+            + (1.8707406e-6 * s0_t123 - 3.7414811e-6 * s0_t107);
+        let s0_t260 = -s0_t072 * s0_t259;
+        let s0_t261 = 8.5972146e-10 * s0_t193 - 1.3755543e-8 * s0_t166;
+        let s0_t262 = 1.6678153e-7 * s0_t193 - 2.6685045e-6 * s0_t166;
+        let s0_t263 = (s0_t000 * s0_t072 * s0_t117
+            + s0_t006
+                * (s0_t004
+                    * (s0_t000 * (s0_t001 * s0_t192 - s0_t009 * s0_t117)
+                        - s0_t001 * s0_t009
+                            * (6.509193e-8 * s0_t059 + 3.383528e-6 * s0_t067)
+                        + s0_t021 * s0_t192)
+                    + s0_t074 * (s0_t000 * s0_t001 * s0_t191 + s0_t021 * s0_t191)
+                    + s0_t005 * s0_t127))
+            + (-s0_t005
+                * (s0_t021 * s0_t164
+                    + s0_t000
+                        * (s0_t001 * s0_t164
+                            - s0_t011 * (s0_t101 + 1.3534112e-5 * s0_t067))
+                    - s0_t001 * s0_t011 * s0_t127) - s0_t011 * s0_t117);
+        let s0_t264 = s0_t114 - s0_t001 * s0_t125 + s0_t210 + s0_t238;
+        let s0_t265 = s0_t239
+            - s0_t040
+                * (dx1 * dy1 * dy2 * s0_t118 - dx2 * (s0_t001 * s0_t118 - 0.0012504295));
+        let s0_t266 = s0_t114 - s0_t000 * s0_t125 - 0.0006252148 * s0_t007 * s0_t060
+            + s0_t240;
+        let s0_t267 = s0_t241
+            - s0_t040
+                * (dx1 * dy1 * dx2 * s0_t118 - dy2 * (s0_t000 * s0_t118 - 0.0012504295));
+        let s0_t268 = s0_t115 - s0_t001 * s0_t126 + s0_t215 + s0_t238;
+        let s0_t269 = s0_t239
+            - s0_t046
+                * (dx1 * dy1 * dy2 * s0_t120 - dx2 * (s0_t001 * s0_t120 - 0.017416237));
+        let s0_t270 = s0_t115 - s0_t000 * s0_t126 - 0.008708118 * s0_t007 * s0_t068
+            + s0_t240;
+        let s0_t271 = s0_t241
+            - s0_t046
+                * (dx1 * dy1 * dx2 * s0_t120 - dy2 * (s0_t000 * s0_t120 - 0.017416237));
+        let s0_t272 = s0_t210
+            - s0_t040 * (dx1 * dx2 * s0_t001 * s0_t176 - dy1 * dy2 * s0_t177) + s0_t249;
+        let s0_t273 = s0_t215
+            - s0_t046 * (dx1 * dx2 * s0_t001 * s0_t179 - dy1 * dy2 * s0_t180) + s0_t249;
+        let s0_t274 = s0_t243 - dy2 * s0_t181;
+        let s0_t275 = dx2 * s0_t181
+            - s0_t041
+                * (dx1 * (0.011834192 * s0_t005 - 0.023668384 * s0_t011)
+                    - s0_t017 * s0_t175) + s0_t252;
+        let s0_t276 = s0_t253
+            + s0_t040
+                * (dy2
+                    * (dx1 * (0.0012504295 * s0_t005 - 0.002500859 * s0_t011)
+                        - s0_t017 * s0_t176) + dy1 * dx2 * (s0_t119 + s0_t177));
+        let s0_t277 = s0_t245 - dy2 * s0_t182;
+        let s0_t278 = dx2 * s0_t182
+            - s0_t047
+                * (dx1 * (0.04416581 * s0_t005 - 0.08833162 * s0_t011)
+                    - s0_t017 * s0_t178) + s0_t252;
+        let s0_t279 = s0_t253
+            + s0_t046
+                * (dy2
+                    * (dx1 * (0.017416237 * s0_t005 - 0.034832474 * s0_t011)
+                        - s0_t017 * s0_t179) + dy1 * dx2 * (s0_t121 + s0_t180));
+        let dd0_0_0 = dx1
+            * (1.5790674e-8 * s0_t052 + 4.2666394e-5 * s0_t056 - 5.9215024e-9 * s0_t095
+                - 1.5999898e-5 * s0_t097
+                + s0_t001 * (4.407394e-11 * s0_t094 + 1.6586787e-6 * s0_t096))
+            - s0_t075 * s0_t195
+            + s0_t017 * (1.5425879e-10 * s0_t094 + 5.805375e-6 * s0_t096 + s0_t230)
+            + s0_t251
+            + 0.01564
+                * (s0_t233 * s0_t244 + s0_t236 * s0_t246 + s0_t248 * s0_t264
+                    + s0_t265 * s0_t272 + s0_t250 * s0_t268 + s0_t269 * s0_t273);
+        let dd0_0_1 = 0.00782
+            * (s0_t234 * s0_t248 + s0_t237 * s0_t250 + s0_t264 * s0_t274
+                + s0_t244 * s0_t266 + s0_t233 * s0_t275 + s0_t267 * s0_t272
+                + s0_t265 * s0_t276 + s0_t268 * s0_t277 + s0_t246 * s0_t270
+                + s0_t236 * s0_t278 + s0_t271 * s0_t273 + s0_t269 * s0_t279)
+            - s0_t019
+                * (s0_t000 * s0_t195 - 2.203697e-11 * s0_t094 - 8.2933934e-7 * s0_t096)
+            + dy1
+                * (7.895337e-9 * s0_t052 + 2.1333197e-5 * s0_t056 + s0_t208
+                    + s0_t000
+                        * (1.3222182e-10 * s0_t094 + 4.976036e-6 * s0_t096 + s0_t230)
+                    - s0_t021 * s0_t195);
+        let dd0_0_2 = dx1 * s0_t013 * (dy1 * dy2 * s0_t184 + s0_t001 * s0_t196)
             + 0.00782
-                * ((s0_t058 + s0_t013 * s0_t083) * s0_t265
-                    + (s0_t066 + s0_t013 * s0_t085) * s0_t268) + s0_t279;
-        let dd0_0_3 = dx1 * dy1 * dx2 * s0_t174 + s0_t014 * s0_t232
-            + dy2
+                * ((s0_t058 + s0_t013 * s0_t083) * s0_t248
+                    + (s0_t066 + s0_t013 * s0_t085) * s0_t250) + s0_t254 - dx2 * s0_t263;
+        let dd0_0_3 = s0_t255 - dx1 * dy1 * dx2 * s0_t194 + s0_t014 * s0_t257
+            - dy2
                 * (dx2
-                    * (s0_t075 * s0_t194
-                        + dx1
-                            * (s0_t039 * s0_t057
+                    * (dx1
+                        * (s0_t001
+                            * (s0_t009 * (s0_t004 * s0_t197 + s0_t062 * s0_t124)
+                                + s0_t260)
+                            - s0_t039 * s0_t057
                                 * (6.8777717e-9 * s0_t018 - 2.7511087e-8 * s0_t028
                                     + 1.0316658e-8 * s0_t022)
-                                + s0_t045 * s0_t065
-                                    * (1.3342523e-6 * s0_t018 - 5.337009e-6 * s0_t028
-                                        + 2.0013783e-6 * s0_t022)
-                                + s0_t001
-                                    * (s0_t009
-                                        * (s0_t062
-                                            * (-3.4388858e-9 * s0_t082 - 6.6712613e-7 * s0_t084)
-                                            + s0_t004 * s0_t198) + s0_t235))
+                            - s0_t045 * s0_t065
+                                * (1.3342523e-6 * s0_t018 - 5.337009e-6 * s0_t028
+                                    + 2.0013783e-6 * s0_t022)) - s0_t075 * s0_t187
                         + s0_t017
-                            * (s0_t039 * s0_t057 * (s0_t236 - 1.0316658e-8 * s0_t086)
-                                + s0_t045 * s0_t065 * (s0_t237 - 2.0013783e-6 * s0_t086)))
-                    + s0_t239) + s0_t280;
-        let dd0_1_1 = s0_t270
+                            * (s0_t039 * s0_t057 * (1.0316658e-8 * s0_t086 + s0_t261)
+                                + s0_t045 * s0_t065 * (2.0013783e-6 * s0_t086 + s0_t262)))
+                    + s0_t263);
+        let dd0_1_1 = s0_t251
             + 0.01564
-                * (s0_t243 * s0_t271 + s0_t252 * s0_t273 + s0_t254 * s0_t275
-                    + s0_t246 * s0_t276 + s0_t257 * s0_t277 + s0_t258 * s0_t278)
+                * (s0_t234 * s0_t274 + s0_t266 * s0_t275 + s0_t267 * s0_t276
+                    + s0_t237 * s0_t277 + s0_t270 * s0_t278 + s0_t271 * s0_t279)
             + dx1
-                * (s0_t209 + s0_t020 * s0_t187
+                * (s0_t208
                     + s0_t001
-                        * (1.1018485e-10 * s0_t093 + 4.1466965e-6 * s0_t095 + s0_t238));
-        let dd0_1_2 = dy2
-            * (s0_t005 * (6.1135745e-9 * s0_t064 + 1.186002e-6 * s0_t071)
-                + s0_t000 * s0_t174) + s0_t013 * s0_t232 + s0_t280
+                        * (1.1018485e-10 * s0_t094 + 4.1466965e-6 * s0_t096 + s0_t230)
+                    - s0_t020 * s0_t195);
+        let dd0_1_2 = s0_t255
+            - dy2
+                * (s0_t000 * s0_t194
+                    - s0_t005 * (6.1135745e-9 * s0_t064 + 1.186002e-6 * s0_t071))
+            + s0_t013 * s0_t257
             + dx2
                 * (dx1
-                    * (s0_t233
-                        + dy2
-                            * (s0_t004 * s0_t009
-                                * (3.4388858e-9 * s0_t082 + 6.6712613e-7 * s0_t084)
-                                + s0_t011
-                                    * (s0_t196 - 5.1678013e-9 * s0_t129
-                                        - 3.7414811e-6 * s0_t130) + s0_t020 * s0_t193
+                    * (s0_t258
+                        - dy2
+                            * (s0_t011
+                                * (5.1678013e-9 * s0_t122 - 1.0335603e-8 * s0_t100
+                                    - 7.4829622e-6 * s0_t107 + 3.7414811e-6 * s0_t123)
+                                - s0_t004 * s0_t009 * s0_t124 - s0_t020 * s0_t186
                                 + s0_t001
-                                    * (s0_t039 * s0_t057 * (s0_t236 - 6.8777717e-9 * s0_t086)
-                                        + s0_t045 * s0_t065 * (s0_t237 - 1.3342523e-6 * s0_t086))
-                                + s0_t005 * (s0_t020 * s0_t192 + s0_t234)))
-                    + s0_t017
-                        * (dy1 * s0_t210
-                            + dy2 * (s0_t004 * s0_t009 * s0_t198 + s0_t235)));
-        let dd0_1_3 = s0_t014
-            * (dx1 * (s0_t005 * s0_t167 + s0_t011 * s0_t196)
-                + dx2
-                    * (s0_t005 * (-1.3651062e-10 * s0_t103 - 3.6885163e-7 * s0_t108)
-                        + s0_t000 * s0_t190) + s0_t017 * s0_t189)
-            + dy2 * (dy1 * s0_t017 * s0_t210 + dx1 * s0_t233)
+                                    * (s0_t039 * s0_t057 * (6.8777717e-9 * s0_t086 + s0_t261)
+                                        + s0_t045 * s0_t065 * (1.3342523e-6 * s0_t086 + s0_t262))
+                                - s0_t005 * (s0_t020 * s0_t185 + s0_t259)))
+                    - s0_t017
+                        * (dy1 * s0_t256
+                            + dy2 * (s0_t004 * s0_t009 * s0_t197 + s0_t260)));
+        let dd0_1_3 = s0_t254
+            - s0_t014
+                * (dx1
+                    * (s0_t005 * s0_t116
+                        - s0_t011 * (1.0335603e-8 * s0_t100 + 7.4829622e-6 * s0_t107))
+                    - dx2
+                        * (s0_t000 * s0_t184
+                            - s0_t005
+                                * (1.3651062e-10 * s0_t105 + 3.6885163e-7 * s0_t110))
+                    - s0_t017 * s0_t196)
+            + dy2 * (dx1 * s0_t258 - dy1 * s0_t017 * s0_t256)
             + 0.00782
-                * ((s0_t058 + s0_t014 * s0_t083) * s0_t273
-                    + (s0_t066 + s0_t014 * s0_t085) * s0_t277) + s0_t279;
+                * ((s0_t058 + s0_t014 * s0_t083) * s0_t275
+                    + (s0_t066 + s0_t014 * s0_t085) * s0_t278);
         // dd1_: derivatives along dy1
         let s1_t00 = dx1 * dx2;
         let s1_t01 = dy1 * dy1 * dy1 * dy1 * dy1;
         let s1_t02 = s0_t001 * s0_t022;
-        let s1_t03 = s0_t062 * (-1.7194429e-9 * s0_t082 - 3.3356307e-7 * s0_t084);
+        let s1_t03 = s0_t062 * (1.7194429e-9 * s0_t082 + 3.3356307e-7 * s0_t084);
         let s1_t04 = s0_t017 * s0_t086;
         let s1_t05 = 1.3755543e-8 * s0_t076;
         let s1_t06 = -8.5972146e-10 * s0_t074;
@@ -9346,271 +9216,270 @@ pub mod f32 {
         let s1_t25 = s0_t040 * s0_t089;
         let s1_t26 = dx1 * s0_t046;
         let s1_t27 = s0_t046 * s0_t089;
-        let s1_t28 = s0_t118 + s0_t119
-            + s0_t001 * (0.0003126074 * s0_t022 - 0.0012504295 * s0_t072);
-        let s1_t29 = s0_t124 + s0_t125
-            + s0_t001 * (0.004354059 * s0_t022 - 0.017416237 * s0_t072);
-        let s1_t30 = s0_t020 * s0_t074;
-        let s1_t31 = 0.0039375 * s0_t019;
-        let s1_t32 = dy1 * s0_t017 * s0_t210;
-        let s1_t33 = -0.063 * s0_t019;
-        let s1_t34 = 0.063 * s0_t001;
-        let s1_t35 = -4.920657e-13 * s0_t142;
-        let s1_t36 = -2.5792804e-7 * s0_t142;
-        let s1_t37 = s0_t082 * s1_t15;
-        let s1_t38 = 3.4388858e-9 * s1_t37;
-        let s1_t39 = s0_t084 * s1_t15;
-        let s1_t40 = 6.6712613e-7 * s1_t39;
-        let s1_t41 = s0_t020 * s0_t134;
-        let s1_t42 = 4.2986073e-10 * s1_t41;
-        let s1_t43 = s0_t020 * s0_t175;
-        let s1_t44 = 8.3390766e-8 * s1_t41;
-        let s1_t45 = s0_t022 * s0_t041;
-        let s1_t46 = s0_t022 * s0_t047;
-        let s1_t47 = dy2 * s0_t132;
-        let s1_t48 = -6.1603663e-7 * s1_t25;
-        let s1_t49 = s0_t040 * s0_t137;
-        let s1_t50 = -1.5400916e-7 * s1_t24;
-        let s1_t51 = 3.850229e-8 * s1_t25;
-        let s1_t52 = -8.580283e-6 * s1_t27;
-        let s1_t53 = s0_t046 * s0_t137;
-        let s1_t54 = -2.1450708e-6 * s1_t26;
-        let s1_t55 = 5.362677e-7 * s1_t27;
-        let s1_t56 = s1_t00 * s0_t022;
-        let s1_t57 = s0_t005 * (2.5839006e-9 * s0_t099 + 1.8707406e-6 * s0_t105)
-            + s0_t011 * s0_t167
+        let s1_t28 = s0_t040 * (s0_t119 + 0.0003126074 * s1_t02);
+        let s1_t29 = s0_t119 + 0.0012504295 * s0_t011 + s0_t001 * s0_t176;
+        let s1_t30 = s0_t046 * (s0_t121 + 0.004354059 * s1_t02);
+        let s1_t31 = s0_t121 + 0.017416237 * s0_t011 + s0_t001 * s0_t179;
+        let s1_t32 = s0_t020 * s0_t074;
+        let s1_t33 = 0.0039375 * s0_t019;
+        let s1_t34 = -0.063 * s0_t019;
+        let s1_t35 = 0.063 * s0_t001;
+        let s1_t36 = -4.920657e-13 * s0_t139;
+        let s1_t37 = -2.5792804e-7 * s0_t139;
+        let s1_t38 = s0_t082 * s1_t15;
+        let s1_t39 = 3.4388858e-9 * s1_t38;
+        let s1_t40 = s0_t084 * s1_t15;
+        let s1_t41 = 6.6712613e-7 * s1_t40;
+        let s1_t42 = s0_t020 * s0_t131;
+        let s1_t43 = 4.2986073e-10 * s1_t42;
+        let s1_t44 = s0_t020 * s0_t169;
+        let s1_t45 = 8.3390766e-8 * s1_t42;
+        let s1_t46 = s0_t022 * s0_t041;
+        let s1_t47 = s0_t022 * s0_t047;
+        let s1_t48 = dy2 * s0_t129;
+        let s1_t49 = -6.1603663e-7 * s1_t25;
+        let s1_t50 = s0_t040 * s0_t134;
+        let s1_t51 = -1.5400916e-7 * s1_t24;
+        let s1_t52 = 3.850229e-8 * s1_t25;
+        let s1_t53 = -8.580283e-6 * s1_t27;
+        let s1_t54 = s0_t046 * s0_t134;
+        let s1_t55 = -2.1450708e-6 * s1_t26;
+        let s1_t56 = 5.362677e-7 * s1_t27;
+        let s1_t57 = s1_t00 * s0_t022;
+        let s1_t58 = ((s0_t165 * s0_t225 + 0.063 * dx1 * s0_t028)
+            + (0.039375 * s0_t086 * s0_t089
+                + (s0_t132 * s0_t134 - 0.01575 * dx1 * s0_t018)))
+            + (((0.007875 * s1_t04 + s0_t132 * s0_t144)
+                + (s0_t134 * s0_t170 + s0_t144 * s0_t170))
+                + ((s0_t022 * s0_t213 + s0_t074 * s0_t224)
+                    + (s0_t128 * s0_t224 + s0_t076 * s0_t225)));
+        let s1_t59 = (0.005917096 * dx1 * s1_t10 - 0.002958548 * s0_t089 * s1_t46)
+            + (s1_t58 + (0.011834192 * s0_t089 * s1_t13 - 0.011834192 * dx1 * s1_t09));
+        let s1_t60 = s1_t59 - 0.0003126074 * s1_t24 * s1_t48;
+        let s1_t61 = (0.022082904 * dx1 * s1_t12 - 0.011041452 * s0_t089 * s1_t47)
+            + (s1_t58 + (0.04416581 * s0_t089 * s1_t14 - 0.04416581 * dx1 * s1_t11));
+        let s1_t62 = s1_t61 - 0.004354059 * s1_t26 * s1_t48;
+        let s1_t63 = -0.00196875 * s0_t205 - 0.00590625 * s0_t220;
+        let s1_t64 = ((0.0039375 * s0_t136 - 0.063 * s0_t141)
+            + (0.0315 * s0_t137 - 0.063 * s0_t143))
+            + ((-0.00590625 * s0_t200 - 0.00196875 * s0_t219)
+                + ((0.0039375 * s0_t135 - 0.01575 * s0_t129) + s1_t63));
+        let s1_t65 = ((0.126 * dy1 * s0_t028 + s0_t076 * s1_t34)
+            + (s0_t165 * s1_t34 + s1_t63))
+            + (((0.01575 * s0_t137 - 0.0315 * dy1 * s0_t018)
+                + (s0_t074 * s1_t33 - 0.04725 * s0_t129))
+                + ((s0_t128 * s1_t33 + 0.04725 * s0_t019 * s0_t086)
+                    + (-0.00196875 * s1_t01 * s0_t131 - 0.00590625 * s1_t01 * s0_t169)));
+        let s1_t66 = dy1
+            * (s0_t000 * s0_t041 * s0_t175 + 0.0003126074 * s0_t040 * s1_t57) + s1_t65;
+        let s1_t67 = dy1 * (s0_t000 * s0_t047 * s0_t178 + 0.004354059 * s0_t046 * s1_t57)
+            + s1_t65;
+        let s1_t68 = ((s0_t020 * s0_t128 * s0_t201 + 0.0315 * s0_t000 * s0_t025)
+            + (s0_t025 * s1_t35 + (s0_t023 - 0.0315 * s0_t005 * s0_t020 * s0_t072)))
+            + (((s0_t088 + s0_t027 * s0_t202)
+                + (s1_t32 * s0_t201 - 0.063 * s0_t006 * s1_t02))
+                + ((s0_t027 * s0_t221 + s0_t027 * s0_t223)
+                    + (s0_t072 * s1_t35 - 0.01575 * s0_t000 * s0_t006 * s0_t022)));
+        let s1_t69 = ((((2.5839006e-9 * s0_t100 * s1_t21
+            - 1.2919503e-9 * s0_t100 * s1_t22)
+            + (-1.3755543e-8 * s0_t028 * s1_t38 - 1.7194429e-9 * s0_t082 * s1_t23))
+            + ((s0_t018 * s1_t39 - 1.2919503e-9 * s1_t10 * s1_t38)
+                + (6.4597516e-10 * s1_t17 * s1_t46 + 2.5839006e-9 * s1_t09 * s1_t38)))
+            + (((-2.5839006e-9 * s1_t13 * s1_t17 - 3.7414811e-6 * s0_t107 * s1_t19)
+                + (3.7414811e-6 * s0_t107 * s1_t20 + 1.8707406e-6 * s0_t107 * s1_t21))
+                + ((-9.353703e-7 * s0_t107 * s1_t22 - 9.353703e-7 * s1_t12 * s1_t40)
+                    + (4.6768514e-7 * s1_t18 * s1_t47
+                        + 1.8707406e-6 * s1_t11 * s1_t40))))
+            + ((((-1.8707406e-6 * s1_t14 * s1_t18 - 2.6685045e-6 * s0_t028 * s1_t40)
+                + (s0_t018 * s1_t41 - 3.3356307e-7 * s0_t084 * s1_t23))
+                + ((-8.5972145e-9 * s0_t086 * s1_t17 - 1.6678152e-6 * s0_t086 * s1_t18)
+                    + ((s1_t05 * s1_t17 + s1_t06 * s1_t17)
+                        + (s1_t07 * s1_t18 + s1_t08 * s1_t18))))
+                + ((((s0_t206 * s0_t228 + s0_t203 * s0_t207)
+                    + (s0_t206 * s0_t229 + s0_t204 * s0_t207))
+                    + ((s0_t022 * s1_t39 + s0_t022 * s1_t41)
+                        + (1.3755543e-8 * s0_t165 * s1_t17 + s1_t38 * s1_t43)))
+                    + (((1.2895822e-9 * s1_t38 * s1_t44
+                        - 8.5972146e-10 * s0_t128 * s1_t17)
+                        + (2.6685045e-6 * s0_t165 * s1_t18 + s1_t40 * s1_t45))
+                        + ((2.501723e-7 * s1_t40 * s1_t44
+                            - 1.6678153e-7 * s0_t128 * s1_t18)
+                            + (5.1678013e-9 * s0_t100 * s1_t20
+                                - 5.1678013e-9 * s0_t100 * s1_t19)))));
+        let s1_t70 = ((((s0_t018 * s1_t51 - 5.7753432e-8 * s0_t169 * s1_t50)
+            + (5.785949e-8 * s1_t10 * s1_t24 - 2.8929746e-8 * s1_t25 * s1_t46))
+            + ((1.1571898e-7 * s1_t13 * s1_t25 - 1.1571898e-7 * s1_t09 * s1_t24)
+                + (s0_t022 * s1_t51 + s0_t074 * s1_t52)))
+            + (((s0_t128 * s1_t52 + 3.0075805e-6 * s1_t12 * s1_t26)
+                + (-1.5037903e-6 * s1_t27 * s1_t47 - 6.015161e-6 * s1_t11 * s1_t26))
+                + ((6.015161e-6 * s1_t14 * s1_t27 + 8.580283e-6 * s0_t028 * s1_t26)
+                    + (s0_t076 * s1_t53 + s0_t165 * s1_t53))))
+            + ((((-2.6813385e-7 * s1_t26 * s1_t42 - 8.0440157e-7 * s1_t26 * s1_t44)
+                + (-2.6813385e-7 * s0_t131 * s1_t54 - 8.0440157e-7 * s0_t169 * s1_t54))
+                + ((s0_t018 * s1_t55 + s0_t022 * s1_t55)
+                    + (s0_t074 * s1_t56 + s0_t128 * s1_t56)))
+                + (((3.850229e-7 * s0_t086 * s1_t25 + 5.3626773e-6 * s0_t086 * s1_t27)
+                    + ((s0_t205 * s0_t228 + s0_t203 * s0_t220)
+                        + (7.700458e-8 * s0_t040 * s1_t04
+                            + 1.0725354e-6 * s0_t046 * s1_t04)))
+                    + (((s0_t205 * s0_t229 + s0_t204 * s0_t220)
+                        + (6.1603663e-7 * s0_t028 * s1_t24 + s0_t076 * s1_t49))
+                        + ((s0_t165 * s1_t49 - 1.9251145e-8 * s1_t24 * s1_t42)
+                            + (-5.7753432e-8 * s1_t24 * s1_t44
+                                - 1.9251145e-8 * s0_t131 * s1_t50)))));
+        let s1_t71 = (s0_t031 * s0_t049 * s0_t049 * s0_t049 * s1_t36
+            + s0_t032 * s0_t049 * s0_t078 * s1_t36)
+            + (s0_t035 * s0_t053 * s0_t053 * s0_t053 * s1_t37
+                + s0_t036 * s0_t053 * s0_t080 * s1_t37);
+        let s1_t72 = dy1 * s0_t017 * s0_t256;
+        let s1_t73 = s0_t005 * (2.5839006e-9 * s0_t100 + 1.8707406e-6 * s0_t107)
+            - s0_t011 * s0_t116
             + s0_t001
                 * (s0_t039 * s0_t057
                     * (s1_t05 + s1_t06
                         + s0_t004
                             * (6.4597516e-10 * s0_t009 * s0_t041
-                                - 8.5972146e-10 * s0_t073)
-                        + s0_t072 * (1.3755543e-8 * s0_t006 - 2.5839006e-9 * s0_t041)
+                                - 8.5972146e-10 * s0_t073) + s0_t072 * s0_t167
                         - 8.5972145e-9 * s0_t086)
                     + s0_t045 * s0_t065
                         * (s1_t07 + s1_t08
                             + s0_t004
                                 * (4.6768514e-7 * s0_t009 * s0_t047
-                                    - 1.6678153e-7 * s0_t073)
-                            + s0_t072 * (2.6685045e-6 * s0_t006 - 1.8707406e-6 * s0_t047)
-                            - 1.6678152e-6 * s0_t086)
-                    + s0_t004 * s0_t009
-                        * (-1.2919503e-9 * s0_t099 - 9.353703e-7 * s0_t105)
-                    + s0_t072 * (5.1678013e-9 * s0_t099 + 3.7414811e-6 * s0_t105))
+                                    - 1.6678153e-7 * s0_t073) + s0_t072 * s0_t168
+                            - 1.6678152e-6 * s0_t086) + s0_t188 - s0_t183)
             + s0_t039 * s0_t057
-                * (3.4388858e-9 * s0_t128
-                    + s0_t011 * (2.5839006e-9 * s0_t041 - 1.3755543e-8 * s0_t006)
-                    + s0_t005 * (1.2895822e-9 * s1_t30 - 1.2919503e-9 * s0_t041)
-                    + s1_t42)
+                * (3.4388858e-9 * s0_t092
+                    + s0_t005 * (1.2895822e-9 * s1_t32 - 1.2919503e-9 * s0_t041)
+                    - s0_t011 * s0_t167 + s1_t43)
             + s0_t045 * s0_t065
-                * (6.6712613e-7 * s0_t128
-                    + s0_t011 * (1.8707406e-6 * s0_t047 - 2.6685045e-6 * s0_t006)
-                    + s0_t005 * (2.501723e-7 * s1_t30 - 9.353703e-7 * s0_t047) + s1_t44);
-        let s1_t58 = (s0_t011 * s0_t114
-            + s0_t001 * s0_t072 * (s0_t170 - 1.3534112e-5 * s0_t067))
+                * (6.6712613e-7 * s0_t092
+                    + s0_t005 * (2.501723e-7 * s1_t32 - 9.353703e-7 * s0_t047)
+                    - s0_t011 * s0_t168 + s1_t45);
+        let s1_t74 = (s0_t001 * s0_t072 * s0_t117 - s0_t011 * s0_t117)
             + (s0_t006
                 * (s0_t005 * s0_t127
                     + s0_t004
-                        * (s0_t020 * s0_t169
-                            + s0_t000
-                                * (s0_t009 * (6.509193e-8 * s0_t059 + 3.383528e-6 * s0_t067)
-                                    + s0_t001 * s0_t169) + s0_t001 * s0_t009 * s0_t114)
-                    + s0_t074 * (s0_t000 * s0_t001 * s0_t168 + s0_t020 * s0_t168))
-                + s0_t005
-                    * (s0_t020 * s0_t171
-                        + s0_t000 * (s0_t011 * s0_t127 + s0_t001 * s0_t171)
-                        + s0_t001 * s0_t011 * (s0_t170 - 1.3534112e-5 * s0_t067)));
-        let s1_t59 = s0_t040
-            * (dx1 * dy2 * s1_t28
-                + dx2
-                    * (dy1 * (0.0012504295 * s0_t005 - 0.002500859 * s0_t011)
-                        + s0_t019 * s0_t183)) + s0_t274;
-        let s1_t60 = s0_t046
+                        * (s0_t000
+                            * (s0_t001 * s0_t192
+                                - s0_t009 * (6.509193e-8 * s0_t059 + 3.383528e-6 * s0_t067))
+                            - s0_t001 * s0_t009 * s0_t117 + s0_t020 * s0_t192)
+                    + s0_t074 * (s0_t000 * s0_t001 * s0_t191 + s0_t020 * s0_t191))
+                - s0_t005
+                    * (s0_t020 * s0_t164
+                        + s0_t000 * (s0_t001 * s0_t164 - s0_t011 * s0_t127)
+                        - s0_t001 * s0_t011 * (s0_t101 + 1.3534112e-5 * s0_t067)));
+        let s1_t75 = s0_t040
             * (dx1 * dy2 * s1_t29
                 + dx2
+                    * (dy1 * (0.0012504295 * s0_t005 - 0.002500859 * s0_t011)
+                        - s0_t019 * s0_t176)) + s0_t253;
+        let s1_t76 = s0_t046
+            * (dx1 * dy2 * s1_t31
+                + dx2
                     * (dy1 * (0.017416237 * s0_t005 - 0.034832474 * s0_t011)
-                        + s0_t019 * s0_t186)) + s0_t274;
-        let s1_t61 = ((s0_t172 * s0_t227 + 0.063 * dx1 * s0_t028)
-            + (0.039375 * s0_t086 * s0_t089
-                + (s0_t135 * s0_t137 - 0.01575 * dx1 * s0_t018)))
-            + (((0.007875 * s1_t04 + s0_t135 * s0_t147)
-                + (s0_t137 * s0_t176 + s0_t147 * s0_t176))
-                + ((s0_t022 * s0_t215 + s0_t074 * s0_t226)
-                    + (s0_t131 * s0_t226 + s0_t076 * s0_t227)));
-        let s1_t62 = (0.005917096 * dx1 * s1_t10 - 0.002958548 * s0_t089 * s1_t45)
-            + (s1_t61 + (0.011834192 * s0_t089 * s1_t13 - 0.011834192 * dx1 * s1_t09));
-        let s1_t63 = s1_t62 - 0.0003126074 * s1_t24 * s1_t47;
-        let s1_t64 = (0.022082904 * dx1 * s1_t12 - 0.011041452 * s0_t089 * s1_t46)
-            + (s1_t61 + (0.04416581 * s0_t089 * s1_t14 - 0.04416581 * dx1 * s1_t11));
-        let s1_t65 = s1_t64 - 0.004354059 * s1_t26 * s1_t47;
-        let s1_t66 = -0.00196875 * s0_t206 - 0.00590625 * s0_t222;
-        let s1_t67 = ((0.0039375 * s0_t139 - 0.063 * s0_t144)
-            + (0.0315 * s0_t140 - 0.063 * s0_t146))
-            + ((-0.00590625 * s0_t201 - 0.00196875 * s0_t221)
-                + ((0.0039375 * s0_t138 - 0.01575 * s0_t132) + s1_t66));
-        let s1_t68 = s0_t041
-            * (dy1 * (0.023668384 * s0_t011 - 0.011834192 * s0_t005) + s0_t019 * s0_t181)
-            + dy2 * s0_t040 * (s0_t118 + 0.0003126074 * s1_t02) + s1_t67;
-        let s1_t69 = dx2 * s0_t040 * (s0_t116 - 0.0003126074 * s1_t02) + s1_t62;
-        let s1_t70 = s0_t047
-            * (dy1 * (0.08833162 * s0_t011 - 0.04416581 * s0_t005) + s0_t019 * s0_t184)
-            + dy2 * s0_t046 * (s0_t124 + 0.004354059 * s1_t02) + s1_t67;
-        let s1_t71 = dx2 * s0_t046 * (s0_t122 - 0.004354059 * s1_t02) + s1_t64;
-        let s1_t72 = ((0.126 * dy1 * s0_t028 + s0_t076 * s1_t33)
-            + (s0_t172 * s1_t33 + s1_t66))
-            + (((0.01575 * s0_t140 - 0.0315 * dy1 * s0_t018)
-                + (s0_t074 * s1_t31 - 0.04725 * s0_t132))
-                + ((s0_t131 * s1_t31 + 0.04725 * s0_t019 * s0_t086)
-                    + (-0.00196875 * s1_t01 * s0_t134 - 0.00590625 * s1_t01 * s0_t175)));
-        let s1_t73 = dy1
-            * (s0_t000 * s0_t041 * s0_t181 + 0.0003126074 * s0_t040 * s1_t56) + s1_t72;
-        let s1_t74 = dy1 * (s0_t000 * s0_t047 * s0_t184 + 0.004354059 * s0_t046 * s1_t56)
-            + s1_t72;
-        let s1_t75 = ((s0_t020 * s0_t131 * s0_t202 + 0.0315 * s0_t000 * s0_t025)
-            + (s0_t025 * s1_t34 + (s0_t023 - 0.0315 * s0_t005 * s0_t020 * s0_t072)))
-            + (((s0_t088 + s0_t027 * s0_t203)
-                + (s1_t30 * s0_t202 - 0.063 * s0_t006 * s1_t02))
-                + ((s0_t027 * s0_t223 + s0_t027 * s0_t225)
-                    + (s0_t072 * s1_t34 - 0.01575 * s0_t000 * s0_t006 * s0_t022)));
-        let s1_t76 = s0_t040 * (dy1 * dy2 * s0_t000 * s0_t183 + dx1 * dx2 * s1_t28)
-            + s1_t75;
-        let s1_t77 = s0_t046 * (dy1 * dy2 * s0_t000 * s0_t186 + dx1 * dx2 * s1_t29)
-            + s1_t75;
-        let s1_t78 = ((((2.5839006e-9 * s0_t099 * s1_t21
-            - 1.2919503e-9 * s0_t099 * s1_t22)
-            + (-1.3755543e-8 * s0_t028 * s1_t37 - 1.7194429e-9 * s0_t082 * s1_t23))
-            + ((s0_t018 * s1_t38 - 1.2919503e-9 * s1_t10 * s1_t37)
-                + (6.4597516e-10 * s1_t17 * s1_t45 + 2.5839006e-9 * s1_t09 * s1_t37)))
-            + (((-2.5839006e-9 * s1_t13 * s1_t17 - 3.7414811e-6 * s0_t105 * s1_t19)
-                + (3.7414811e-6 * s0_t105 * s1_t20 + 1.8707406e-6 * s0_t105 * s1_t21))
-                + ((-9.353703e-7 * s0_t105 * s1_t22 - 9.353703e-7 * s1_t12 * s1_t39)
-                    + (4.6768514e-7 * s1_t18 * s1_t46
-                        + 1.8707406e-6 * s1_t11 * s1_t39))))
-            + ((((-1.8707406e-6 * s1_t14 * s1_t18 - 2.6685045e-6 * s0_t028 * s1_t39)
-                + (s0_t018 * s1_t40 - 3.3356307e-7 * s0_t084 * s1_t23))
-                + ((-8.5972145e-9 * s0_t086 * s1_t17 - 1.6678152e-6 * s0_t086 * s1_t18)
-                    + ((s1_t05 * s1_t17 + s1_t06 * s1_t17)
-                        + (s1_t07 * s1_t18 + s1_t08 * s1_t18))))
-                + ((((s0_t207 * s0_t230 + s0_t204 * s0_t208)
-                    + (s0_t207 * s0_t231 + s0_t205 * s0_t208))
-                    + ((s0_t022 * s1_t38 + s0_t022 * s1_t40)
-                        + (1.3755543e-8 * s0_t172 * s1_t17 + s1_t37 * s1_t42)))
-                    + (((1.2895822e-9 * s1_t37 * s1_t43
-                        - 8.5972146e-10 * s0_t131 * s1_t17)
-                        + (2.6685045e-6 * s0_t172 * s1_t18 + s1_t39 * s1_t44))
-                        + ((2.501723e-7 * s1_t39 * s1_t43
-                            - 1.6678153e-7 * s0_t131 * s1_t18)
-                            + (5.1678013e-9 * s0_t099 * s1_t20
-                                - 5.1678013e-9 * s0_t099 * s1_t19)))));
-        let s1_t79 = ((((s0_t018 * s1_t50 - 5.7753432e-8 * s0_t175 * s1_t49)
-            + (5.785949e-8 * s1_t10 * s1_t24 - 2.8929746e-8 * s1_t25 * s1_t45))
-            + ((1.1571898e-7 * s1_t13 * s1_t25 - 1.1571898e-7 * s1_t09 * s1_t24)
-                + (s0_t022 * s1_t50 + s0_t074 * s1_t51)))
-            + (((s0_t131 * s1_t51 + 3.0075805e-6 * s1_t12 * s1_t26)
-                + (-1.5037903e-6 * s1_t27 * s1_t46 - 6.015161e-6 * s1_t11 * s1_t26))
-                + ((6.015161e-6 * s1_t14 * s1_t27 + 8.580283e-6 * s0_t028 * s1_t26)
-                    + (s0_t076 * s1_t52 + s0_t172 * s1_t52))))
-            + ((((-2.6813385e-7 * s1_t26 * s1_t41 - 8.0440157e-7 * s1_t26 * s1_t43)
-                + (-2.6813385e-7 * s0_t134 * s1_t53 - 8.0440157e-7 * s0_t175 * s1_t53))
-                + ((s0_t018 * s1_t54 + s0_t022 * s1_t54)
-                    + (s0_t074 * s1_t55 + s0_t131 * s1_t55)))
-                + (((3.850229e-7 * s0_t086 * s1_t25 + 5.3626773e-6 * s0_t086 * s1_t27)
-                    + ((s0_t206 * s0_t230 + s0_t204 * s0_t222)
-                        + (7.700458e-8 * s0_t040 * s1_t04
-                            + 1.0725354e-6 * s0_t046 * s1_t04)))
-                    + (((s0_t206 * s0_t231 + s0_t205 * s0_t222)
-                        + (6.1603663e-7 * s0_t028 * s1_t24 + s0_t076 * s1_t48))
-                        + ((s0_t172 * s1_t48 - 1.9251145e-8 * s1_t24 * s1_t41)
-                            + (-5.7753432e-8 * s1_t24 * s1_t43
-                                - 1.9251145e-8 * s0_t134 * s1_t49)))));
-        let s1_t80 = (s0_t031 * s0_t049 * s0_t049 * s0_t049 * s1_t35
-            + s0_t032 * s0_t049 * s0_t078 * s1_t35)
-            + (s0_t035 * s0_t053 * s0_t053 * s0_t053 * s1_t36
-                + s0_t036 * s0_t053 * s0_t080 * s1_t36);
-        let dd1_0_0 = dy1
-            * (s0_t209 + s0_t021 * s0_t187
-                + s0_t000 * (1.1018485e-10 * s0_t093 + 4.1466965e-6 * s0_t095 + s0_t238))
+                        - s0_t019 * s0_t179)) + s0_t253;
+        let s1_t77 = dy2 * s1_t28
+            - s0_t041
+                * (dy1 * (0.011834192 * s0_t005 - 0.023668384 * s0_t011)
+                    - s0_t019 * s0_t175) + s1_t64;
+        let s1_t78 = s1_t59 - dx2 * s1_t28;
+        let s1_t79 = dy2 * s1_t30
+            - s0_t047
+                * (dy1 * (0.04416581 * s0_t005 - 0.08833162 * s0_t011)
+                    - s0_t019 * s0_t178) + s1_t64;
+        let s1_t80 = s1_t61 - dx2 * s1_t30;
+        let s1_t81 = s1_t68
+            + s0_t040 * (dx1 * dx2 * s1_t29 - dy1 * dy2 * s0_t000 * s0_t176);
+        let s1_t82 = s1_t68
+            + s0_t046 * (dx1 * dx2 * s1_t31 - dy1 * dy2 * s0_t000 * s0_t179);
+        let dd1_0_0 = s1_t71
+            + dy1
+                * (s0_t208
+                    + s0_t000
+                        * (1.1018485e-10 * s0_t094 + 4.1466965e-6 * s0_t096 + s0_t230)
+                    - s0_t021 * s0_t195)
             + 0.01564
-                * (s0_t250 * s1_t59 + s0_t256 * s1_t60 + s0_t248 * s1_t68
-                    + s0_t242 * s1_t69 + s0_t255 * s1_t70 + s0_t245 * s1_t71) + s1_t80;
-        let dd1_0_1 = s0_t017 * (2.203697e-11 * s0_t093 + 8.2933934e-7 * s0_t095)
-            + s0_t148 * s0_t228 + s0_t177 * s0_t228 + s0_t149 * s0_t229
-            + s0_t178 * s0_t229
+                * (s0_t265 * s1_t75 + s0_t269 * s1_t76 + s0_t264 * s1_t77
+                    + s0_t233 * s1_t78 + s0_t268 * s1_t79 + s0_t236 * s1_t80);
+        let dd1_0_1 = s0_t017
+            * (2.203697e-11 * s0_t032 * s0_t049 * s0_t049
+                + 8.2933934e-7 * s0_t036 * s0_t053 * s0_t053) + s0_t145 * s0_t226
+            + s0_t171 * s0_t226 + s0_t146 * s0_t227 + s0_t172 * s0_t227
             + dx1
-                * (7.895337e-9 * s0_t052 + 2.1333197e-5 * s0_t056 + s0_t209
-                    + s0_t020 * s0_t187
+                * (7.895337e-9 * s0_t052 + 2.1333197e-5 * s0_t056 + s0_t208
                     + s0_t001
-                        * (1.3222182e-10 * s0_t093 + 4.976036e-6 * s0_t095 + s0_t238))
+                        * (1.3222182e-10 * s0_t094 + 4.976036e-6 * s0_t096 + s0_t230)
+                    - s0_t020 * s0_t195)
             + 0.00782
-                * (s0_t254 * s1_t59 + s0_t258 * s1_t60 + s0_t243 * s1_t68
-                    + s0_t248 * s1_t63 + s0_t252 * s1_t69 + s0_t242 * s1_t73
-                    + s0_t246 * s1_t70 + s0_t255 * s1_t65 + s0_t257 * s1_t71
-                    + s0_t245 * s1_t74 + s0_t250 * s1_t76 + s0_t256 * s1_t77);
-        let dd1_0_2 = s0_t013
-            * (dy1 * (s0_t005 * s0_t167 + s0_t011 * s0_t196)
-                + dy2
-                    * (s0_t005 * (-1.3651062e-10 * s0_t103 - 3.6885163e-7 * s0_t108)
-                        + s0_t001 * s0_t190) + s0_t019 * s0_t189)
-            + dx2 * (s1_t32 + dx1 * s0_t233)
+                * (s0_t233 * s1_t66 + s0_t236 * s1_t67 + s0_t267 * s1_t75
+                    + s0_t271 * s1_t76 + s0_t234 * s1_t77 + s1_t60 * s0_t264
+                    + s0_t266 * s1_t78 + s0_t237 * s1_t79 + s1_t62 * s0_t268
+                    + s0_t270 * s1_t80 + s0_t265 * s1_t81 + s0_t269 * s1_t82);
+        let dd1_0_2 = s1_t69
+            - s0_t013
+                * (dy1
+                    * (s0_t005 * s0_t116
+                        - s0_t011 * (1.0335603e-8 * s0_t100 + 7.4829622e-6 * s0_t107))
+                    - dy2
+                        * (s0_t001 * s0_t184
+                            - s0_t005
+                                * (1.3651062e-10 * s0_t105 + 3.6885163e-7 * s0_t110))
+                    - s0_t019 * s0_t196) + dx2 * (dx1 * s0_t258 - s1_t72)
             + 0.00782
-                * ((s0_t058 + s0_t013 * s0_t083) * s1_t68
-                    + (s0_t066 + s0_t013 * s0_t085) * s1_t70) + s1_t78;
+                * ((s0_t058 + s0_t013 * s0_t083) * s1_t77
+                    + (s0_t066 + s0_t013 * s0_t085) * s1_t79);
         let dd1_0_3 = dx2 * s0_t005 * (6.1135745e-9 * s0_t064 + 1.186002e-6 * s0_t071)
-            + s0_t144 * s0_t154 + s0_t146 * s0_t154 + s0_t101 * s0_t132
-            + s0_t138 * s0_t155 + s0_t139 * s0_t155 + s0_t144 * s0_t157
-            + s0_t146 * s0_t157 + s0_t109 * s0_t132 + s0_t138 * s0_t158
-            + s0_t139 * s0_t158 + s0_t201 * s0_t204 + s0_t201 * s0_t205
-            + s0_t221 * s0_t230 + s0_t221 * s0_t231
-            + s0_t001 * (dx2 * s0_t174 + s0_t014 * s0_t017 * s0_t194)
-            + s0_t009 * s0_t014 * s0_t017 * s1_t03
-            + dx1 * (dy2 * s0_t233 + s0_t014 * s1_t57)
-            + dy2
-                * (s1_t32
+            + s0_t141 * s0_t151 + s0_t143 * s0_t151 + s0_t103 * s0_t129
+            + s0_t135 * s0_t152 + s0_t136 * s0_t152 + s0_t141 * s0_t154
+            + s0_t143 * s0_t154 + s0_t111 * s0_t129 + s0_t135 * s0_t155
+            + s0_t136 * s0_t155 + s0_t200 * s0_t203 + s0_t200 * s0_t204
+            + s0_t219 * s0_t228 + s0_t219 * s0_t229 + s1_t70
+            - s0_t001 * (dx2 * s0_t194 - s0_t014 * s0_t017 * s0_t187)
+            - s0_t009 * s0_t014 * s0_t017 * s1_t03
+            + dx1 * (dy2 * s0_t258 + s0_t014 * s1_t73)
+            - dy2
+                * (s1_t72
                     + dx2
                         * (dy1
-                            * (s0_t000 * s0_t009 * s0_t062
-                                * (-6.8777717e-9 * s0_t082 - 1.3342523e-6 * s0_t084)
-                                + s0_t011
-                                    * (s0_t196 - 5.1678013e-9 * s0_t129
-                                        - 3.7414811e-6 * s0_t130) + s0_t005 * s0_t234)
-                            + s0_t019 * (s0_t004 * s0_t009 * s0_t198 + s0_t235)))
-            + s1_t79;
+                            * (s0_t011
+                                * (5.1678013e-9 * s0_t122 - 1.0335603e-8 * s0_t100
+                                    - 7.4829622e-6 * s0_t107 + 3.7414811e-6 * s0_t123)
+                                + s0_t000 * s0_t009 * s0_t062
+                                    * (6.8777717e-9 * s0_t082 + 1.3342523e-6 * s0_t084)
+                                - s0_t005 * s0_t259)
+                            + s0_t019 * (s0_t004 * s0_t009 * s0_t197 + s0_t260)));
         let dd1_1_1 = dy1
-            * (1.5790674e-8 * s0_t052 + 4.2666394e-5 * s0_t056 - 5.9215024e-9 * s0_t094
-                - 1.5999898e-5 * s0_t096
-                + s0_t000 * (4.407394e-11 * s0_t093 + 1.6586787e-6 * s0_t095))
-            + s1_t01 * s0_t187
-            + s0_t019 * (1.5425879e-10 * s0_t093 + 5.805375e-6 * s0_t095 + s0_t238)
-            + s1_t80
+            * (1.5790674e-8 * s0_t052 + 4.2666394e-5 * s0_t056 - 5.9215024e-9 * s0_t095
+                - 1.5999898e-5 * s0_t097
+                + s0_t000 * (4.407394e-11 * s0_t094 + 1.6586787e-6 * s0_t096))
+            - s1_t01 * s0_t195
+            + s0_t019 * (1.5425879e-10 * s0_t094 + 5.805375e-6 * s0_t096 + s0_t230)
+            + s1_t71
             + 0.01564
-                * (s0_t243 * s1_t63 + s0_t246 * s1_t65 + s0_t252 * s1_t73
-                    + s0_t257 * s1_t74 + s0_t254 * s1_t76 + s0_t258 * s1_t77);
-        let dd1_1_2 = dx1 * dy1 * dy2 * s0_t174
-            + s0_t013 * (s0_t017 * (s0_t009 * s1_t03 + s0_t001 * s0_t194) + dx1 * s1_t57)
-            + dx2
+                * (s0_t234 * s1_t60 + s0_t237 * s1_t62 + s1_t66 * s0_t266
+                    + s1_t67 * s0_t270 + s0_t267 * s1_t81 + s0_t271 * s1_t82);
+        let dd1_1_2 = s1_t70 - dx1 * dy1 * dy2 * s0_t194
+            + s0_t013 * (s0_t017 * (s0_t001 * s0_t187 - s0_t009 * s1_t03) + dx1 * s1_t73)
+            - dx2
                 * (dy2
-                    * (s1_t01 * s0_t194
-                        + dy1
-                            * (s0_t039 * s0_t057
+                    * (dy1
+                        * (s0_t000
+                            * (s0_t009 * (s0_t004 * s0_t197 + s0_t062 * s0_t124)
+                                + s0_t260)
+                            - s0_t039 * s0_t057
                                 * (6.8777717e-9 * s0_t018 - 2.7511087e-8 * s0_t028
                                     + 1.0316658e-8 * s0_t022)
-                                + s0_t045 * s0_t065
-                                    * (1.3342523e-6 * s0_t018 - 5.337009e-6 * s0_t028
-                                        + 2.0013783e-6 * s0_t022)
-                                + s0_t000
-                                    * (s0_t009
-                                        * (s0_t062
-                                            * (-3.4388858e-9 * s0_t082 - 6.6712613e-7 * s0_t084)
-                                            + s0_t004 * s0_t198) + s0_t235))
+                            - s0_t045 * s0_t065
+                                * (1.3342523e-6 * s0_t018 - 5.337009e-6 * s0_t028
+                                    + 2.0013783e-6 * s0_t022)) - s1_t01 * s0_t187
                         + s0_t019
-                            * (s0_t039 * s0_t057 * (s0_t236 - 1.0316658e-8 * s0_t086)
-                                + s0_t045 * s0_t065 * (s0_t237 - 2.0013783e-6 * s0_t086)))
-                    + s1_t58) + s1_t79;
-        let dd1_1_3 = dy1 * s0_t014 * (s0_t000 * s0_t189 + dx1 * dx2 * s0_t190)
-            + dy2 * s1_t58
+                            * (s0_t039 * s0_t057 * (1.0316658e-8 * s0_t086 + s0_t261)
+                                + s0_t045 * s0_t065 * (2.0013783e-6 * s0_t086 + s0_t262)))
+                    + s1_t74);
+        let dd1_1_3 = dy1 * s0_t014 * (dx1 * dx2 * s0_t184 + s0_t000 * s0_t196)
             + 0.00782
-                * ((s0_t058 + s0_t014 * s0_t083) * s1_t73
-                    + (s0_t066 + s0_t014 * s0_t085) * s1_t74) + s1_t78;
+                * ((s0_t058 + s0_t014 * s0_t083) * s1_t66
+                    + (s0_t066 + s0_t014 * s0_t085) * s1_t67) + s1_t69 - dy2 * s1_t74;
         // dd2_: derivatives along dx2
         let s2_t000 = dx1 * dy1;
         let s2_t001 = s0_t000 * s0_t011;
@@ -9627,601 +9496,595 @@ pub mod f32 {
         let s2_t012 = sphj2(s0_t037);
         let s2_t013 = sphj2(s0_t044);
         let s2_t014 = sphj2(s0_t043);
-        let s2_t015 = s0_t013 * s0_t082;
-        let s2_t016 = dy2 * s0_t005;
-        let s2_t017 = dy1 * s2_t016;
-        let s2_t018 = s0_t040 * s2_t006;
-        let s2_t019 = -5.460425e-10 * s0_t103;
-        let s2_t020 = s0_t013 * s0_t084;
-        let s2_t021 = s0_t046 * s2_t009;
-        let s2_t022 = 5.1678013e-9 * s0_t099 + 3.7414811e-6 * s0_t105;
-        let s2_t023 = -2.5839006e-9 * s0_t099 - 1.8707406e-6 * s0_t105;
-        let s2_t024 = dx1 * dy2;
-        let s2_t025 = -1.3755543e-8 * s0_t082;
-        let s2_t026 = -1.7194429e-9 * s0_t082;
-        let s2_t027 = 3.4388858e-9 * s0_t082;
-        let s2_t028 = -1.2919503e-9 * s0_t129;
-        let s2_t029 = -2.5839006e-9 * s0_t129;
-        let s2_t030 = -9.353703e-7 * s0_t130;
-        let s2_t031 = -3.3356307e-7 * s0_t084;
-        let s2_t032 = 6.6712613e-7 * s0_t084;
-        let s2_t033 = -1.8707406e-6 * s0_t130;
-        let s2_t034 = s0_t039 * s0_t057
-            * (3.4388858e-9 * s0_t128 - 1.3755543e-8 * s0_t028)
-            + s0_t045 * s0_t065 * (6.6712613e-7 * s0_t128 - 2.6685045e-6 * s0_t028);
-        let s2_t035 = s0_t005
-            * (s2_t023 + 1.2919503e-9 * s0_t129 + 9.353703e-7 * s0_t130)
-            + s0_t011 * (s2_t022 + s2_t029 + s2_t033);
-        let s2_t036 = s0_t039 * s2_t011;
-        let s2_t037 = s0_t045 * s2_t013;
-        let s2_t038 = s2_t006 + s2_t036;
-        let s2_t039 = s2_t009 + s2_t037;
-        let s2_t040 = -0.0005284937 * s2_t005;
-        let s2_t041 = -0.027471507 * s2_t008;
-        let s2_t042 = dy2 * s0_t013;
-        let s2_t043 = s0_t005 * s2_t042;
-        let s2_t044 = s0_t059 * s0_t082;
-        let s2_t045 = s0_t040 * s2_t012;
-        let s2_t046 = -2.307847e-10 * s2_t045;
-        let s2_t047 = -2.7302124e-10 * s0_t103;
-        let s2_t048 = s0_t039 * s0_t039 * s0_t039 * s2_t011;
-        let s2_t049 = s0_t067 * s0_t084;
-        let s2_t050 = s0_t046 * s2_t014;
-        let s2_t051 = -2.327233e-6 * s2_t050;
-        let s2_t052 = s0_t045 * s0_t045 * s0_t045 * s2_t013;
-        let s2_t053 = s0_t039 * s0_t057 * s0_t057 * s0_t057;
-        let s2_t054 = s0_t014 * s2_t002;
-        let s2_t055 = s0_t045 * s0_t065 * s0_t065 * s0_t065;
-        let s2_t056 = -1.1627553e-8 * s2_t012 - 8.418332e-6 * s2_t014;
-        let s2_t057 = 5.8137766e-9 * s2_t012 + 4.209166e-6 * s2_t014;
-        let s2_t058 = s2_t046 + s2_t051;
-        let s2_t059 = s2_t047 - 7.3770326e-7 * s0_t108;
-        let s2_t060 = 1.1539235e-10 * s2_t045 + 1.1636165e-6 * s2_t050;
-        let s2_t061 = 1.5240796e-12 * s2_t048 + 5.735721e-8 * s2_t052
-            + 4.572239e-12 * s2_t018 + 1.7207164e-7 * s2_t021;
-        let s2_t062 = 3.1172502e-7 * s2_t038;
-        let s2_t063 = 0.00084228086 * s2_t039;
-        let s2_t064 = 1.3960483e-5 * s0_t005 - 2.7920965e-5 * s0_t011;
-        let s2_t065 = 2.7920965e-5 * s0_t011 - 1.3960483e-5 * s0_t005;
-        let s2_t066 = 0.0027082618 * s0_t005 - 0.0054165237 * s0_t011;
-        let s2_t067 = 0.0054165237 * s0_t011 - 0.0027082618 * s0_t005;
-        let s2_t068 = -2.9068883e-9 * s2_t012 - 2.104583e-6 * s2_t014;
-        let s2_t069 = -3.839361e-11 * s2_t006;
-        let s2_t070 = -1.03739524e-7 * s2_t009;
-        let s2_t071 = 1.5357444e-10 * s2_t038 + 4.149581e-7 * s2_t039;
-        let s2_t072 = 1.9196806e-11 * s2_t038 + 5.1869762e-8 * s2_t039;
-        let s2_t073 = s0_t062 * s2_t072;
-        let s2_t074 = 2.307847e-10 * s2_t045;
-        let s2_t075 = -1.1539235e-10 * s2_t045;
-        let s2_t076 = 2.327233e-6 * s2_t050;
-        let s2_t077 = -1.1636165e-6 * s2_t050;
-        let s2_t078 = s2_t011 * s0_t040 * s0_t057;
-        let s2_t079 = s2_t013 * s0_t046 * s0_t065;
-        let s2_t080 = -s2_t006 - s2_t036;
-        let s2_t081 = -s2_t009 - s2_t037;
-        let s2_t082 = 3.839361e-11 * s2_t080 + 1.03739524e-7 * s2_t081;
-        let s2_t083 = s0_t062
-            * (s2_t002 * s2_t072
-                + dx2 * (-5.158329e-9 * s0_t082 - 1.0006892e-6 * s0_t084));
-        let s2_t084 = 1.361253e-13 * (-s2_t053 - s2_t078)
-            + 7.135334e-8 * (-s2_t055 - s2_t079);
-        let s2_t085 = s2_t058 + (-1.1539235e-10 * s2_t044 - 1.1636165e-6 * s2_t049);
-        let s2_t086 = dx2 * s0_t196 + s2_t002 * s2_t085;
-        let s2_t087 = s0_t004 * s0_t009 * s2_t082 + s0_t018 * s2_t082;
-        let s2_t088 = s0_t006 * s0_t011 * s2_t071 + s2_t087;
-        let s2_t089 = s0_t011
-            * (s0_t006 * s2_t071 + s2_t074 + s2_t076 + s0_t041 * 2.8848087e-11 * s2_t080
-                + s0_t047 * 2.9090413e-7 * s2_t081)
-            + s0_t005
-                * (s0_t041 * 1.44240436e-11 * s2_t038 + s0_t047 * 1.4545206e-7 * s2_t039
-                    + s2_t075 + s2_t077) + s2_t087;
-        let s2_t090 = s0_t041 * s2_t006;
-        let s2_t091 = s0_t041 * s2_t036;
-        let s2_t092 = s0_t047 * s2_t009;
-        let s2_t093 = s0_t047 * s2_t037;
-        let s2_t094 = s0_t039 * s0_t057
-            * (s0_t013 * (s0_t001 * s2_t065 + 2.7920965e-5)
-                + dx1 * dy1 * dx2 * dy2 * s2_t064)
-            + s0_t040 * (s0_t001 * s0_t117 - 0.0012504295);
-        let s2_t095 = s0_t045 * s0_t065
-            * (s0_t013 * (s0_t001 * s2_t067 + 0.0054165237)
-                + dx1 * dy1 * dx2 * dy2 * s2_t066)
-            + s0_t046 * (s0_t001 * s0_t123 - 0.017416237);
-        let s2_t096 = s0_t039 * s0_t057
-            * (dx1 * dy1 * s0_t013 * s2_t064
-                + dx2 * dy2 * (s0_t000 * s2_t065 + 2.7920965e-5))
-            + dx1 * dy1 * s0_t040 * s0_t120;
-        let s2_t097 = s0_t045 * s0_t065
-            * (dx1 * dy1 * s0_t013 * s2_t066
-                + dx2 * dy2 * (s0_t000 * s2_t067 + 0.0054165237))
-            + dx1 * dy1 * s0_t046 * s0_t126;
-        let s2_t098 = s0_t005 * s0_t011 * s2_t057;
-        let s2_t099 = s0_t004 * s0_t006 * s0_t009 * s2_t068 + s2_t098;
-        let s2_t100 = 6.509193e-8 * s0_t059 + 3.383528e-6 * s0_t067 + s0_t013 * s2_t068;
-        let s2_t101 = s0_t004 * s0_t006 * s2_t100;
-        let s2_t102 = s0_t013 * s2_t057 - 1.3018386e-7 * s0_t059 - 6.767056e-6 * s0_t067;
-        let s2_t103 = s0_t011 * s2_t102;
-        let s2_t104 = s0_t006 * s2_t102;
-        let s2_t105 = s0_t011
-            * (2.6036773e-7 * s0_t059 + 1.3534112e-5 * s0_t067 + s0_t013 * s2_t056);
-        let s2_t106 = dx2 * s0_t005 * s2_t024;
-        let s2_t107 = dy1 * s2_t024;
-        let s2_t108 = s0_t011 * s2_t107;
-        let s2_t109 = s0_t013 * s2_t107;
-        let s2_t110 = s0_t011 * s2_t109;
-        let s2_t111 = s0_t005 * s2_t107;
-        let s2_t112 = s0_t005 * s2_t109;
-        let s2_t113 = s0_t006 * s2_t108;
-        let s2_t114 = s0_t006 * s2_t110;
-        let s2_t115 = 1.5357444e-10 * s2_t114;
-        let s2_t116 = s0_t086 * s0_t019 * s2_t024;
-        let s2_t117 = s0_t013 * s2_t116;
-        let s2_t118 = 1.9196806e-11 * s2_t117;
-        let s2_t119 = dy2 * s0_t086;
-        let s2_t120 = s0_t024 * s2_t119;
-        let s2_t121 = s0_t086 * s2_t042;
-        let s2_t122 = 1.9196806e-11 * s2_t121;
-        let s2_t123 = s2_t006 * s2_t122;
-        let s2_t124 = s2_t036 * s2_t122;
-        let s2_t125 = s0_t018 * s2_t107;
-        let s2_t126 = s0_t018 * s2_t109;
-        let s2_t127 = -3.839361e-11 * s2_t036;
-        let s2_t128 = 1.44240436e-11 * s2_t112;
-        let s2_t129 = -2.8848087e-11 * s2_t110;
-        let s2_t130 = s0_t022 * s2_t107;
-        let s2_t131 = s0_t022 * s2_t109;
-        let s2_t132 = 1.4545206e-7 * s2_t112;
-        let s2_t133 = -2.9090413e-7 * s2_t110;
-        let s2_t134 = 4.149581e-7 * s2_t114;
-        let s2_t135 = 5.1869762e-8 * s2_t117;
-        let s2_t136 = 5.1869762e-8 * s2_t121;
-        let s2_t137 = s2_t009 * s2_t136;
-        let s2_t138 = s2_t037 * s2_t136;
-        let s2_t139 = -1.03739524e-7 * s2_t037;
-        let s2_t140 = s0_t027 * s2_t119;
-        let s2_t141 = 2.8848087e-11 * s2_t042;
-        let s2_t142 = 7.678722e-11 * s2_t043;
-        let s2_t143 = 2.9090413e-7 * s2_t042;
-        let s2_t144 = 2.0747905e-7 * s2_t043;
-        let s2_t145 = -1.361253e-13 * s2_t054;
-        let s2_t146 = -7.135334e-8 * s2_t054;
-        let s2_t147 = s2_t040
+        let s2_t015 = dy2 * s0_t005;
+        let s2_t016 = dy1 * s2_t015;
+        let s2_t017 = s0_t040 * s2_t006;
+        let s2_t018 = -5.460425e-10 * s0_t105;
+        let s2_t019 = s0_t046 * s2_t009;
+        let s2_t020 = -2.5839006e-9 * s0_t100 - 1.8707406e-6 * s0_t107;
+        let s2_t021 = dx1 * dy2;
+        let s2_t022 = -1.7194429e-9 * s0_t082;
+        let s2_t023 = 3.4388858e-9 * s0_t082;
+        let s2_t024 = -2.5839006e-9 * s0_t122;
+        let s2_t025 = -3.3356307e-7 * s0_t084;
+        let s2_t026 = 6.6712613e-7 * s0_t084;
+        let s2_t027 = -1.8707406e-6 * s0_t123;
+        let s2_t028 = s0_t039 * s0_t057
+            * (3.4388858e-9 * s0_t092 - 1.3755543e-8 * s0_t028)
+            + s0_t045 * s0_t065 * (6.6712613e-7 * s0_t092 - 2.6685045e-6 * s0_t028);
+        let s2_t029 = s0_t039 * s2_t011;
+        let s2_t030 = s0_t045 * s2_t013;
+        let s2_t031 = s2_t006 + s2_t029;
+        let s2_t032 = s2_t009 + s2_t030;
+        let s2_t033 = -0.0005284937 * s2_t005;
+        let s2_t034 = -0.027471507 * s2_t008;
+        let s2_t035 = dy2 * s0_t013;
+        let s2_t036 = s0_t005 * s2_t035;
+        let s2_t037 = s0_t059 * s0_t082;
+        let s2_t038 = s0_t040 * s2_t012;
+        let s2_t039 = -2.307847e-10 * s2_t038;
+        let s2_t040 = s0_t039 * s0_t039 * s0_t039 * s2_t011;
+        let s2_t041 = s0_t067 * s0_t084;
+        let s2_t042 = s0_t046 * s2_t014;
+        let s2_t043 = -2.327233e-6 * s2_t042;
+        let s2_t044 = s0_t045 * s0_t045 * s0_t045 * s2_t013;
+        let s2_t045 = s0_t039 * s0_t057 * s0_t057 * s0_t057;
+        let s2_t046 = s0_t014 * s2_t002;
+        let s2_t047 = s0_t045 * s0_t065 * s0_t065 * s0_t065;
+        let s2_t048 = 5.7696174e-11 * s2_t037 + 1.1539235e-10 * s2_t038
+            + 5.8180825e-7 * s2_t041 + 1.1636165e-6 * s2_t042;
+        let s2_t049 = 5.8137766e-9 * s2_t012 + 4.209166e-6 * s2_t014;
+        let s2_t050 = s2_t039 + s2_t043;
+        let s2_t051 = 1.5240796e-12 * s2_t040 + 5.735721e-8 * s2_t044
+            + 4.572239e-12 * s2_t017 + 1.7207164e-7 * s2_t019;
+        let s2_t052 = 3.1172502e-7 * s2_t031;
+        let s2_t053 = 0.00084228086 * s2_t032;
+        let s2_t054 = 1.3960483e-5 * s0_t005 - 2.7920965e-5 * s0_t011;
+        let s2_t055 = 0.0027082618 * s0_t005 - 0.0054165237 * s0_t011;
+        let s2_t056 = -3.839361e-11 * s2_t006;
+        let s2_t057 = -1.03739524e-7 * s2_t009;
+        let s2_t058 = 1.5357444e-10 * s2_t031 + 4.149581e-7 * s2_t032;
+        let s2_t059 = s0_t041 * 2.8848087e-11 * s2_t031;
+        let s2_t060 = s0_t047 * 2.9090413e-7 * s2_t032;
+        let s2_t061 = 1.9196806e-11 * s2_t031 + 5.1869762e-8 * s2_t032;
+        let s2_t062 = s0_t062 * s2_t061;
+        let s2_t063 = 1.3960483e-5 * s0_t082;
+        let s2_t064 = 0.0027082618 * s0_t084;
+        let s2_t065 = 2.307847e-10 * s2_t038;
+        let s2_t066 = -1.1539235e-10 * s2_t038;
+        let s2_t067 = 2.327233e-6 * s2_t042;
+        let s2_t068 = -1.1636165e-6 * s2_t042;
+        let s2_t069 = s2_t011 * s0_t040 * s0_t057;
+        let s2_t070 = s2_t013 * s0_t046 * s0_t065;
+        let s2_t071 = s0_t013 * s2_t063 - 0.0006252148 * s0_t040;
+        let s2_t072 = s0_t013 * s2_t064 - 0.008708118 * s0_t046;
+        let s2_t073 = s0_t005
+            * (s0_t041 * 1.44240436e-11 * s2_t031 + s0_t047 * 1.4545206e-7 * s2_t032
+                + s2_t066 + s2_t068);
+        let s2_t074 = 2.9068883e-9 * s2_t012 + 2.104583e-6 * s2_t014;
+        let s2_t075 = 1.1627553e-8 * s2_t012 + 8.418332e-6 * s2_t014;
+        let s2_t076 = 3.839361e-11 * s2_t031 + 1.03739524e-7 * s2_t032;
+        let s2_t077 = 2.7302124e-10 * s0_t105;
+        let s2_t078 = s2_t077 + 7.3770326e-7 * s0_t110;
+        let s2_t079 = s0_t062
+            * (dx2 * (5.158329e-9 * s0_t082 + 1.0006892e-6 * s0_t084)
+                - s2_t002 * s2_t061);
+        let s2_t080 = 1.361253e-13 * (s2_t045 + s2_t069)
+            + 7.135334e-8 * (s2_t047 + s2_t070);
+        let s2_t081 = s0_t004 * s0_t009 * s2_t076 + s0_t018 * s2_t076;
+        let s2_t082 = s2_t081 - s0_t006 * s0_t011 * s2_t058;
+        let s2_t083 = s2_t065 + s2_t067;
+        let s2_t084 = s0_t041 * s2_t006;
+        let s2_t085 = s0_t041 * s2_t029;
+        let s2_t086 = s0_t047 * s2_t009;
+        let s2_t087 = s0_t047 * s2_t030;
+        let s2_t088 = s0_t005 * s0_t011 * s2_t049;
+        let s2_t089 = s0_t013 * s2_t049 - 1.3018386e-7 * s0_t059 - 6.767056e-6 * s0_t067;
+        let s2_t090 = s0_t011 * s2_t089;
+        let s2_t091 = s0_t006 * s2_t089;
+        let s2_t092 = dx2 * s0_t005 * s2_t021;
+        let s2_t093 = dy1 * s2_t021;
+        let s2_t094 = s0_t011 * s2_t093;
+        let s2_t095 = s0_t013 * s2_t093;
+        let s2_t096 = s0_t011 * s2_t095;
+        let s2_t097 = s0_t005 * s2_t093;
+        let s2_t098 = s0_t005 * s2_t095;
+        let s2_t099 = s0_t006 * s2_t094;
+        let s2_t100 = s0_t006 * s2_t096;
+        let s2_t101 = 1.5357444e-10 * s2_t100;
+        let s2_t102 = s0_t086 * s0_t019 * s2_t021;
+        let s2_t103 = s0_t013 * s2_t102;
+        let s2_t104 = 1.9196806e-11 * s2_t103;
+        let s2_t105 = dy2 * s0_t086;
+        let s2_t106 = s0_t024 * s2_t105;
+        let s2_t107 = s0_t086 * s2_t035;
+        let s2_t108 = 1.9196806e-11 * s2_t107;
+        let s2_t109 = s2_t006 * s2_t108;
+        let s2_t110 = s2_t029 * s2_t108;
+        let s2_t111 = s0_t018 * s2_t093;
+        let s2_t112 = s0_t018 * s2_t095;
+        let s2_t113 = -3.839361e-11 * s2_t029;
+        let s2_t114 = 1.44240436e-11 * s2_t098;
+        let s2_t115 = -2.8848087e-11 * s2_t096;
+        let s2_t116 = s0_t022 * s2_t093;
+        let s2_t117 = s0_t022 * s2_t095;
+        let s2_t118 = 1.4545206e-7 * s2_t098;
+        let s2_t119 = -2.9090413e-7 * s2_t096;
+        let s2_t120 = 4.149581e-7 * s2_t100;
+        let s2_t121 = 5.1869762e-8 * s2_t103;
+        let s2_t122 = 5.1869762e-8 * s2_t107;
+        let s2_t123 = s2_t009 * s2_t122;
+        let s2_t124 = s2_t030 * s2_t122;
+        let s2_t125 = -1.03739524e-7 * s2_t030;
+        let s2_t126 = s0_t027 * s2_t105;
+        let s2_t127 = 2.8848087e-11 * s2_t035;
+        let s2_t128 = 7.678722e-11 * s2_t036;
+        let s2_t129 = 2.9090413e-7 * s2_t035;
+        let s2_t130 = 2.0747905e-7 * s2_t036;
+        let s2_t131 = -1.361253e-13 * s2_t046;
+        let s2_t132 = -7.135334e-8 * s2_t046;
+        let s2_t133 = 1.0316658e-8 * s0_t082 + 2.0013783e-6 * s0_t084;
+        let s2_t134 = s2_t023 + 6.6712613e-7 * s0_t084;
+        let s2_t135 = s0_t062 * (s2_t022 - 3.3356307e-7 * s0_t084 + s0_t014 * s2_t061);
+        let s2_t136 = (6.0963183e-12 * s2_t040 + 2.2942884e-7 * s2_t044)
+            + (-1.9508219e-10 * s0_t059 * s2_t012 - 7.3417227e-6 * s0_t067 * s2_t014);
+        let s2_t137 = 0.0005284937 * s2_t003 * s2_t005
+            - 0.00026424686 * s2_t004 * s2_t005;
+        let s2_t138 = s2_t137 - 1.3960483e-5 * s0_t082 * s2_t092;
+        let s2_t139 = 0.027471507 * s2_t003 * s2_t008 - 0.0137357535 * s2_t004 * s2_t008;
+        let s2_t140 = s2_t139 - 0.0027082618 * s0_t084 * s2_t092;
+        let s2_t141 = (s2_t045 * s2_t131 + s2_t069 * s2_t131)
+            + (s2_t047 * s2_t132 + s2_t070 * s2_t132);
+        let s2_t142 = (((s2_t006 * s2_t128 + s2_t029 * s2_t128)
+            + (3.7414811e-6 * dy2 * s0_t107 + s2_t025 * s2_t126))
+            + ((s0_t027 * s2_t123 + s0_t027 * s2_t124)
+                + (s2_t086 * s2_t129 + s2_t087 * s2_t129)))
+            + (((s2_t009 * s2_t130 + s2_t030 * s2_t130)
+                + ((s2_t035 * s2_t039 + s2_t035 * s2_t043)
+                    + (dy2 * s2_t024 + dy2 * s2_t027)))
+                + (((-6.8777717e-9 * s0_t082 * s2_t015
+                    - 1.3342523e-6 * s0_t084 * s2_t015)
+                    + (5.1678013e-9 * dy2 * s0_t100 + s2_t022 * s2_t126))
+                    + ((s0_t027 * s2_t109 + s0_t027 * s2_t110)
+                        + (s2_t084 * s2_t127 + s2_t085 * s2_t127))));
+        let s2_t143 = s0_t040 * (s0_t001 * s0_t118 - 0.0012504295)
+            + s0_t039 * s0_t057
+                * (dx1 * dy1 * dx2 * dy2 * s2_t054
+                    - s0_t013 * (s0_t001 * s2_t054 - 2.7920965e-5));
+        let s2_t144 = s0_t046 * (s0_t001 * s0_t120 - 0.017416237)
+            + s0_t045 * s0_t065
+                * (dx1 * dy1 * dx2 * dy2 * s2_t055
+                    - s0_t013 * (s0_t001 * s2_t055 - 0.0054165237));
+        let s2_t145 = s0_t039 * s0_t057
+            * (dx1 * dy1 * s0_t013 * s2_t054
+                - dx2 * dy2 * (s0_t000 * s2_t054 - 2.7920965e-5))
+            - dx1 * dy1 * s0_t040 * s0_t118;
+        let s2_t146 = s0_t045 * s0_t065
+            * (dx1 * dy1 * s0_t013 * s2_t055
+                - dx2 * dy2 * (s0_t000 * s2_t055 - 0.0054165237))
+            - dx1 * dy1 * s0_t046 * s0_t120;
+        let s2_t147 = s0_t013 * s2_t074 - 6.509193e-8 * s0_t059 - 3.383528e-6 * s0_t067;
+        let s2_t148 = s0_t004 * s0_t006 * s2_t147;
+        let s2_t149 = s0_t011
+            * (s0_t013 * s2_t075 - 2.6036773e-7 * s0_t059 - 1.3534112e-5 * s0_t067);
+        let s2_t150 = s2_t033
             + dx2
                 * (s0_t001 * s0_t059 * (0.00026424686 * s0_t005 - 0.0005284937 * s0_t011)
-                    + 1.3960483e-5 * s0_t082 * s2_t017);
-        let s2_t148 = s2_t041
+                    + s2_t016 * s2_t063);
+        let s2_t151 = s2_t034
             + dx2
                 * (s0_t001 * s0_t067 * (0.0137357535 * s0_t005 - 0.027471507 * s0_t011)
-                    + 0.0027082618 * s0_t084 * s2_t017);
-        let s2_t149 = s2_t040 + s2_t001 * s2_t040
-            + s0_t005
-                * (0.00026424686 * s0_t000 * s2_t005
-                    + dx1 * (1.3960483e-5 * s2_t015 - 0.0006252148 * s0_t040));
-        let s2_t150 = s2_t041 + s2_t001 * s2_t041
-            + s0_t005
-                * (0.0137357535 * s0_t000 * s2_t008
-                    + dx1 * (0.0027082618 * s2_t020 - 0.008708118 * s0_t046));
-        let s2_t151 = 1.0316658e-8 * s0_t082 + 2.0013783e-6 * s0_t084;
-        let s2_t152 = s2_t027 + 6.6712613e-7 * s0_t084;
-        let s2_t153 = s0_t062 * (s2_t026 - 3.3356307e-7 * s0_t084 + s0_t014 * s2_t072);
-        let s2_t154 = 5.7696174e-11 * s2_t044 + 5.8180825e-7 * s2_t049 + s2_t060;
-        let s2_t155 = s0_t005
-            * (s2_t060 + s0_t041 * 1.44240436e-11 * s2_t080
-                + s0_t047 * 1.4545206e-7 * s2_t081)
-            + s0_t011
-                * (s2_t058 + s0_t041 * 2.8848087e-11 * s2_t038
-                    + s0_t047 * 2.9090413e-7 * s2_t039);
-        let s2_t156 = (6.0963183e-12 * s2_t048 + 2.2942884e-7 * s2_t052)
-            + (-1.9508219e-10 * s0_t059 * s2_t012 - 7.3417227e-6 * s0_t067 * s2_t014);
-        let s2_t157 = s0_t011 * s2_t056 + s0_t005 * s0_t006 * s2_t057;
-        let s2_t158 = 0.0005284937 * s2_t003 * s2_t005
-            - 0.00026424686 * s2_t004 * s2_t005;
-        let s2_t159 = s2_t158 - 1.3960483e-5 * s0_t082 * s2_t106;
-        let s2_t160 = 0.027471507 * s2_t003 * s2_t008 - 0.0137357535 * s2_t004 * s2_t008;
-        let s2_t161 = s2_t160 - 0.0027082618 * s0_t084 * s2_t106;
-        let s2_t162 = dy1 * s0_t005 * (0.0006252148 * s0_t040 - 1.3960483e-5 * s2_t015)
-            + s2_t158;
-        let s2_t163 = dy1 * s0_t005 * (0.008708118 * s0_t046 - 0.0027082618 * s2_t020)
-            + s2_t160;
-        let s2_t164 = (s2_t053 * s2_t145 + s2_t078 * s2_t145)
-            + (s2_t055 * s2_t146 + s2_t079 * s2_t146);
-        let s2_t165 = (((s2_t006 * s2_t142 + s2_t036 * s2_t142)
-            + (3.7414811e-6 * dy2 * s0_t105 + s2_t031 * s2_t140))
-            + ((s0_t027 * s2_t137 + s0_t027 * s2_t138)
-                + (s2_t092 * s2_t143 + s2_t093 * s2_t143)))
-            + (((s2_t009 * s2_t144 + s2_t037 * s2_t144)
-                + ((s2_t042 * s2_t046 + s2_t042 * s2_t051)
-                    + (dy2 * s2_t029 + dy2 * s2_t033)))
-                + (((-6.8777717e-9 * s0_t082 * s2_t016
-                    - 1.3342523e-6 * s0_t084 * s2_t016)
-                    + (5.1678013e-9 * dy2 * s0_t099 + s2_t026 * s2_t140))
-                    + ((s0_t027 * s2_t123 + s0_t027 * s2_t124)
-                        + (s2_t090 * s2_t141 + s2_t091 * s2_t141))));
-        let s2_t166 = ((((s2_t009 * s2_t134 + s2_t037 * s2_t134)
-            + (s2_t031 * s2_t116 + s2_t009 * s2_t135))
-            + ((s2_t037 * s2_t135 + s2_t031 * s2_t120)
-                + (s0_t024 * s2_t137 + s0_t024 * s2_t138)))
-            + (((s2_t032 * s2_t125 + s2_t070 * s2_t126)
-                + (s2_t126 * s2_t139 + s2_t032 * s2_t130))
-                + ((s2_t070 * s2_t131 + s2_t131 * s2_t139)
-                    + ((s2_t074 * s2_t110 - 5.1678013e-9 * s0_t099 * s2_t108)
-                        + (2.5839006e-9 * s0_t099 * s2_t111 + s2_t075 * s2_t112)))))
-            + (((((s2_t025 * s2_t113 + s2_t006 * s2_t115)
-                + (s2_t036 * s2_t115 + s2_t026 * s2_t116))
-                + ((s2_t006 * s2_t118 + s2_t036 * s2_t118)
-                    + (s2_t026 * s2_t120 + s0_t024 * s2_t123)))
-                + (((s0_t024 * s2_t124 + s2_t027 * s2_t125)
-                    + (s2_t069 * s2_t126 + s2_t126 * s2_t127))
-                    + ((s2_t028 * s2_t111 + s2_t090 * s2_t128)
-                        + (s2_t091 * s2_t128 + 2.5839006e-9 * s0_t129 * s2_t108))))
-                + ((((s2_t090 * s2_t129 + s2_t091 * s2_t129)
-                    + (s2_t027 * s2_t130 + s2_t069 * s2_t131))
-                    + ((s2_t127 * s2_t131 - 3.7414811e-6 * s0_t105 * s2_t108)
-                        + (s2_t076 * s2_t110 + 1.8707406e-6 * s0_t105 * s2_t111)))
-                    + (((s2_t077 * s2_t112 + s2_t030 * s2_t111)
-                        + (s2_t092 * s2_t132 + s2_t093 * s2_t132))
-                        + ((1.8707406e-6 * s0_t130 * s2_t108 + s2_t092 * s2_t133)
-                            + (s2_t093 * s2_t133 - 2.6685045e-6 * s0_t084 * s2_t113)))));
+                    + s2_t016 * s2_t064);
+        let s2_t152 = s2_t033 + s2_t001 * s2_t033
+            + s0_t005 * (dx1 * s2_t071 + 0.00026424686 * s0_t000 * s2_t005);
+        let s2_t153 = s2_t034 + s2_t001 * s2_t034
+            + s0_t005 * (dx1 * s2_t072 + 0.0137357535 * s0_t000 * s2_t008);
+        let s2_t154 = s0_t004 * s0_t006 * s0_t009 * s2_t074 - s2_t088;
+        let s2_t155 = 1.2919503e-9 * s0_t122 + 9.353703e-7 * s0_t123;
+        let s2_t156 = 1.1539235e-10 * s2_t037 + 1.1636165e-6 * s2_t041 + s2_t083;
+        let s2_t157 = dx2 * (1.0335603e-8 * s0_t100 + 7.4829622e-6 * s0_t107)
+            - s2_t002 * s2_t156;
+        let s2_t158 = s2_t081 - s2_t073
+            - s0_t011 * (s0_t006 * s2_t058 - s2_t059 - s2_t060 + s2_t083);
+        let s2_t159 = s2_t073 - s0_t011 * (s2_t050 + s2_t059 + s2_t060);
+        let s2_t160 = s2_t137 - dy1 * s0_t005 * s2_t071;
+        let s2_t161 = s2_t139 - dy1 * s0_t005 * s2_t072;
+        let s2_t162 = s0_t011 * s2_t075 - s0_t005 * s0_t006 * s2_t049;
+        let s2_t163 = s0_t005 * (s2_t020 + s2_t155) - s0_t011 * s0_t259;
+        let s2_t164 = ((((s2_t009 * s2_t121 + s2_t030 * s2_t121)
+            + (s2_t025 * s2_t106 + s0_t024 * s2_t123))
+            + ((s0_t024 * s2_t124 + s2_t026 * s2_t111)
+                + (s2_t057 * s2_t112 + s2_t112 * s2_t125)))
+            + (((s2_t026 * s2_t116 + s2_t057 * s2_t117)
+                + (s2_t117 * s2_t125 - 1.3755543e-8 * s0_t082 * s2_t099))
+                + (((s2_t065 * s2_t096 - 5.1678013e-9 * s0_t100 * s2_t094)
+                    + (2.5839006e-9 * s0_t100 * s2_t097 + s2_t066 * s2_t098))
+                    + (-1.2919503e-9 * s0_t122 * s2_t097
+                        - 9.353703e-7 * s0_t123 * s2_t097))))
+            + (((((s2_t006 * s2_t101 + s2_t029 * s2_t101)
+                + (s2_t022 * s2_t102 + s2_t006 * s2_t104))
+                + ((s2_t029 * s2_t104 + s2_t022 * s2_t106)
+                    + (s0_t024 * s2_t109 + s0_t024 * s2_t110)))
+                + (((s2_t023 * s2_t111 + s2_t056 * s2_t112)
+                    + (s2_t112 * s2_t113 + s2_t084 * s2_t114))
+                    + ((s2_t085 * s2_t114 + 2.5839006e-9 * s0_t122 * s2_t094)
+                        + (s2_t084 * s2_t115 + s2_t085 * s2_t115))))
+                + ((((s2_t023 * s2_t116 + s2_t056 * s2_t117)
+                    + (s2_t113 * s2_t117 - 3.7414811e-6 * s0_t107 * s2_t094))
+                    + ((s2_t067 * s2_t096 + 1.8707406e-6 * s0_t107 * s2_t097)
+                        + (s2_t068 * s2_t098 + s2_t086 * s2_t118)))
+                    + (((s2_t087 * s2_t118 + 1.8707406e-6 * s0_t123 * s2_t094)
+                        + (s2_t086 * s2_t119 + s2_t087 * s2_t119))
+                        + ((s2_t009 * s2_t120 - 2.6685045e-6 * s0_t084 * s2_t099)
+                            + (s2_t030 * s2_t120 + s2_t025 * s2_t102)))));
         let dd2_0_0 = 0.01564
-            * (s2_t094 * s0_t250 + s2_t095 * s0_t256 + s2_t147 * s0_t248
-                + s2_t148 * s0_t255 + s0_t242 * s2_t162 + s0_t245 * s2_t163);
+            * (s2_t143 * s0_t265 + s2_t144 * s0_t269 + s2_t150 * s0_t264
+                + s2_t151 * s0_t268 + s0_t233 * s2_t160 + s0_t236 * s2_t161);
         let dd2_0_1 = 0.00782
-            * (s2_t094 * s0_t254 + s2_t096 * s0_t250 + s2_t095 * s0_t258
-                + s2_t097 * s0_t256 + s2_t147 * s0_t243 + s2_t149 * s0_t242
-                + s2_t148 * s0_t246 + s2_t150 * s0_t245 + s0_t248 * s2_t159
-                + s0_t252 * s2_t162 + s0_t255 * s2_t161 + s0_t257 * s2_t163);
-        let dd2_0_2 = s2_t086 + dx1 * s2_t105
-            + s0_t004 * s0_t006 * s0_t009 * s0_t017 * s2_t100
+            * (s2_t143 * s0_t267 + s2_t145 * s0_t265 + s2_t144 * s0_t271
+                + s2_t146 * s0_t269 + s0_t234 * s2_t150 + s0_t233 * s2_t152
+                + s0_t237 * s2_t151 + s0_t236 * s2_t153 + s2_t138 * s0_t264
+                + s0_t266 * s2_t160 + s2_t140 * s0_t268 + s0_t270 * s2_t161);
+        let dd2_0_2 = s0_t005
+            * (dx1 * s2_t091 + s0_t011 * s0_t017 * s2_t089
+                - dy1 * dy2
+                    * (dx2 * (7.3770326e-7 * s0_t110 + s2_t077) - s2_t002 * s2_t051)
+                + s0_t001 * (s2_t002 * s2_t048 - dx2 * s0_t116 + dx1 * s2_t090))
+            - dx1 * s2_t149 - s0_t004 * s0_t006 * s0_t009 * s0_t017 * s2_t147
             + 0.00782
-                * ((s0_t058 + s0_t013 * s0_t083) * s2_t147
-                    + (s0_t066 + s0_t013 * s0_t085) * s2_t148
-                    + (s2_t002 * s2_t062 - 8.37629e-5 * dx2 * s0_t082) * s0_t248
-                    + (s2_t002 * s2_t063 - 0.016249571 * dx2 * s0_t084) * s0_t255)
-            + s0_t005
-                * (dx1 * s2_t104 + s0_t011 * s0_t017 * s2_t102
-                    + dy1 * dy2
-                        * (s2_t002 * s2_t061 + dx2 * (s2_t047 - 7.3770326e-7 * s0_t108))
-                    + s0_t001 * (dx2 * s0_t167 + dx1 * s2_t103 + s2_t002 * s2_t154))
-            + s0_t001 * (s0_t011 * s2_t086 + dx1 * s0_t004 * s0_t006 * s0_t009 * s2_t100)
-            + s2_t166;
-        let dd2_0_3 = dy1 * s0_t005
-            * (6.1135745e-9 * s0_t064 + 1.186002e-6 * s0_t071 + s0_t013 * s2_t059)
-            + dx2
-                * (s0_t017
-                    * (dy2 * s2_t098
-                        + s0_t009 * (dy2 * s0_t004 * s0_t006 * s2_t068 + dy1 * s2_t153))
-                    + dx1
-                        * (s0_t009 * s0_t019 * s2_t153
-                            + dy2 * (s0_t001 * s2_t099 + s2_t157)
-                            + dy1
-                                * (s0_t004 * s0_t009 * s2_t152 + s0_t018 * s2_t152
-                                    + s0_t014 * s2_t089
-                                    + s0_t005 * (s2_t023 + s2_t028 + s2_t030)
-                                    + s0_t011
-                                        * (s2_t022 + 2.5839006e-9 * s0_t129 + 1.8707406e-6 * s0_t130
-                                            + s0_t006 * (s2_t025 - 2.6685045e-6 * s0_t084)))))
-            + dy2
-                * (s0_t000 * s2_t034 + s0_t009 * s0_t021 * s1_t03 + s0_t001 * s2_t035
-                    + s0_t013
-                        * (s0_t009 * s0_t021 * s2_t073 + s0_t000 * s2_t088
-                            + s0_t001 * s2_t155)) + s2_t165;
-        let dd2_1_1 = 0.01564
-            * (s2_t096 * s0_t254 + s2_t097 * s0_t258 + s2_t149 * s0_t252
-                + s2_t150 * s0_t257 + s0_t243 * s2_t159 + s0_t246 * s2_t161);
-        let dd2_1_2 = s0_t019 * (s0_t005 * s2_t103 + s0_t009 * (dx1 * s2_t083 + s2_t101))
-            + s2_t165
-            + dy1
-                * (s0_t005 * (s0_t000 * s2_t103 + s2_t104) + s2_t105
-                    + s0_t009 * (s0_t017 * s2_t083 + s0_t000 * s2_t101)
-                    + dx1
-                        * (s2_t002 * s2_t089
-                            + dx2
-                                * (s0_t004 * s0_t009 * s2_t151 + s0_t018 * s2_t151
-                                    + s0_t011
-                                        * (7.751702e-9 * s0_t129 - 5.1678013e-9 * s0_t099
-                                            - 3.7414811e-6 * s0_t105 + 5.6122217e-6 * s0_t130
-                                            + s0_t006
-                                                * (-4.126663e-8 * s0_t082 - 8.005513e-6 * s0_t084))
-                                    + s0_t005
-                                        * (2.5839006e-9 * s0_t099 + 1.8707406e-6 * s0_t105
-                                            - 3.875851e-9 * s0_t129 - 2.8061108e-6 * s0_t130))))
-            + dy2
-                * (s0_t001 * s2_t034 + s0_t009 * s0_t020 * s1_t03 + s0_t000 * s2_t035
-                    + dx1 * dx2 * s0_t005 * s2_t059
-                    + s0_t013
-                        * (s0_t009 * s0_t020 * s2_t073 + s0_t001 * s2_t088
-                            + s0_t000 * s2_t155));
-        let dd2_1_3 = dx1 * s0_t005 * s0_t014
-            * (s0_t013 * s2_t061 - 1.3651062e-10 * s0_t103 - 3.6885163e-7 * s0_t108)
-            + 0.00782
-                * ((s0_t058 + s0_t014 * s0_t083) * s2_t149
-                    + (s0_t066 + s0_t014 * s0_t085) * s2_t150
-                    + dx2 * (s0_t083 + s0_t014 * s2_t062) * s0_t252
-                    + dx2 * (s0_t085 + s0_t014 * s2_t063) * s0_t257)
-            + dx2
-                * (dy2 * (s0_t019 * s2_t099 + dy1 * (s0_t000 * s2_t099 + s2_t157))
-                    + s0_t014
-                        * (s2_t085 + s0_t000 * (s0_t005 * s2_t154 + s0_t011 * s2_t085)))
-            + s2_t166;
-        let dd2_2_2 = dx2
-            * (4.36834e-9 * s2_t007 + 1.1803252e-5 * s2_t010 - 1.6381274e-9 * s0_t103
-                - 4.4262197e-6 * s0_t108
-                + s0_t014 * (1.2192637e-11 * s2_t018 + 4.5885767e-7 * s2_t021))
-            + dx2 * dx2 * dx2 * dx2 * dx2 * s2_t084
-            + s2_t002 * (4.267423e-11 * s2_t018 + 1.6060019e-6 * s2_t021 + s2_t156)
+                * ((s0_t058 + s0_t013 * s0_t083) * s2_t150
+                    + (s0_t066 + s0_t013 * s0_t085) * s2_t151
+                    + (s2_t002 * s2_t052 - 8.37629e-5 * dx2 * s0_t082) * s0_t264
+                    + (s2_t002 * s2_t053 - 0.016249571 * dx2 * s0_t084) * s0_t268)
+            + s2_t157
+            - s0_t001 * (dx1 * s0_t004 * s0_t006 * s0_t009 * s2_t147 - s0_t011 * s2_t157)
             + s2_t164;
-        let dd2_2_3 = dy2 * dy2 * dy2
-            * (6.0963183e-12 * s2_t018 + 2.2942884e-7 * s2_t021 + s0_t013 * s2_t084)
-            + dy2
-                * (s2_t019 + 2.18417e-9 * s2_t007 - 1.4754065e-6 * s0_t108
-                    + 5.901626e-6 * s2_t010 + dx2 * dx2 * dx2 * dx2 * s2_t084
+        let dd2_0_3 = s2_t142
+            - dy1 * s0_t005
+                * (s0_t013 * s2_t078 - 6.1135745e-9 * s0_t064 - 1.186002e-6 * s0_t071)
+            - dx2
+                * (dx1
+                    * (dy2 * (s0_t001 * s2_t154 + s2_t162) - s0_t009 * s0_t019 * s2_t135
+                        + dy1
+                            * (s0_t011
+                                * (s2_t024 - 5.1678013e-9 * s0_t100 - 3.7414811e-6 * s0_t107
+                                    + s2_t027
+                                    + s0_t006
+                                        * (1.3755543e-8 * s0_t082 + 2.6685045e-6 * s0_t084))
+                                - s0_t004 * s0_t009 * s2_t134 - s0_t018 * s2_t134
+                                + s0_t014 * s2_t158
+                                + s0_t005
+                                    * (2.5839006e-9 * s0_t100 + 1.8707406e-6 * s0_t107
+                                        + s2_t155)))
+                    - s0_t017
+                        * (dy2 * s2_t088
+                            + s0_t009
+                                * (dy1 * s2_t135 - dy2 * s0_t004 * s0_t006 * s2_t074)))
+            - dy2
+                * (s0_t009 * s0_t021 * s1_t03 - s0_t000 * s2_t028
                     + s0_t013
-                        * (3.657791e-11 * s2_t018 + 1.3765731e-6 * s2_t021 + s2_t156));
-        let dd2_3_3 = s2_t164
+                        * (s0_t000 * s2_t082 - s0_t009 * s0_t021 * s2_t062
+                            + s0_t001 * s2_t159) - s0_t001 * s2_t163);
+        let dd2_1_1 = 0.01564
+            * (s0_t234 * s2_t138 + s0_t237 * s2_t140 + s2_t145 * s0_t267
+                + s2_t146 * s0_t271 + s2_t152 * s0_t266 + s2_t153 * s0_t270);
+        let dd2_1_2 = s2_t142
+            - s0_t019 * (s0_t009 * (dx1 * s2_t079 + s2_t148) - s0_t005 * s2_t090)
+            + dy1
+                * (s0_t005 * (s0_t000 * s2_t090 + s2_t091)
+                    - s0_t009 * (s0_t017 * s2_t079 + s0_t000 * s2_t148) - s2_t149
+                    + dx1
+                        * (dx2
+                            * (s0_t004 * s0_t009 * s2_t133 + s0_t018 * s2_t133
+                                - s0_t011
+                                    * (5.1678013e-9 * s0_t100 + 3.7414811e-6 * s0_t107
+                                        - 7.751702e-9 * s0_t122 - 5.6122217e-6 * s0_t123
+                                        + s0_t006 * (4.126663e-8 * s0_t082 + 8.005513e-6 * s0_t084))
+                                - s0_t005
+                                    * (s2_t020 + 3.875851e-9 * s0_t122
+                                        + 2.8061108e-6 * s0_t123)) - s2_t002 * s2_t158))
+            - dy2
+                * (s0_t009 * s0_t020 * s1_t03 - s0_t001 * s2_t028
+                    + dx1 * dx2 * s0_t005 * s2_t078
+                    + s0_t013
+                        * (s0_t001 * s2_t082 - s0_t009 * s0_t020 * s2_t062
+                            + s0_t000 * s2_t159) - s0_t000 * s2_t163);
+        let dd2_1_3 = dx1 * s0_t005 * s0_t014
+            * (s0_t013 * s2_t051 - 1.3651062e-10 * s0_t105 - 3.6885163e-7 * s0_t110)
+            + 0.00782
+                * ((s0_t058 + s0_t014 * s0_t083) * s2_t152
+                    + (s0_t066 + s0_t014 * s0_t085) * s2_t153
+                    + dx2 * (s0_t083 + s0_t014 * s2_t052) * s0_t266
+                    + dx2 * (s0_t085 + s0_t014 * s2_t053) * s0_t270)
+            - dx2
+                * (dy2 * (s0_t019 * s2_t154 + dy1 * (s0_t000 * s2_t154 + s2_t162))
+                    - s0_t014
+                        * (s2_t050 - 1.1539235e-10 * s2_t037 - 1.1636165e-6 * s2_t041
+                            + s0_t000 * (s0_t005 * s2_t048 - s0_t011 * s2_t156)))
+            + s2_t164;
+        let dd2_2_2 = dx2
+            * (4.36834e-9 * s2_t007 + 1.1803252e-5 * s2_t010 - 1.6381274e-9 * s0_t105
+                - 4.4262197e-6 * s0_t110
+                + s0_t014 * (1.2192637e-11 * s2_t017 + 4.5885767e-7 * s2_t019))
+            - dx2 * dx2 * dx2 * dx2 * dx2 * s2_t080
+            + s2_t002 * (4.267423e-11 * s2_t017 + 1.6060019e-6 * s2_t019 + s2_t136)
+            + s2_t141;
+        let dd2_2_3 = dy2
+            * (s2_t018 + 2.18417e-9 * s2_t007 - 1.4754065e-6 * s0_t110
+                + 5.901626e-6 * s2_t010
+                + s0_t013 * (3.657791e-11 * s2_t017 + 1.3765731e-6 * s2_t019 + s2_t136)
+                - dx2 * dx2 * dx2 * dx2 * s2_t080)
+            - dy2 * dy2 * dy2
+                * (s0_t013 * s2_t080 - 6.0963183e-12 * s2_t017 - 2.2942884e-7 * s2_t019);
+        let dd2_3_3 = s2_t141
             + dx2
-                * (s2_t019 - 1.4754065e-6 * s0_t108 + dy2 * dy2 * dy2 * dy2 * s2_t084
+                * (s2_t018 - 1.4754065e-6 * s0_t110
                     + s0_t014
-                        * (3.0481593e-11 * s2_t018 + 1.1471442e-6 * s2_t021 + s2_t156));
+                        * (3.0481593e-11 * s2_t017 + 1.1471442e-6 * s2_t019 + s2_t136)
+                    - dy2 * dy2 * dy2 * dy2 * s2_t080);
         // dd3_: derivatives along dy2
         let s3_t00 = dy1 * dy2;
         let s3_t01 = dy2 * dy2 * dy2;
         let s3_t02 = -0.0005284937 * dy2 * s0_t059;
         let s3_t03 = -0.027471507 * dy2 * s0_t067;
-        let s3_t04 = s0_t014 * s0_t082;
-        let s3_t05 = s0_t014 * s0_t084;
-        let s3_t06 = s0_t005 * s1_t00;
-        let s3_t07 = dx2 * s0_t082;
-        let s3_t08 = dx2 * s0_t014;
-        let s3_t09 = dx2 * s0_t084;
-        let s3_t10 = s0_t005 * s3_t08;
-        let s3_t11 = s0_t013 * s3_t01;
-        let s3_t12 = s0_t005 * s3_t00;
-        let s3_t13 = s0_t011 * s0_t059;
-        let s3_t14 = s0_t011 * s0_t067;
-        let s3_t15 = dy1 * s1_t00;
-        let s3_t16 = dx1 * s3_t00;
-        let s3_t17 = s0_t005 * s3_t15;
-        let s3_t18 = s0_t005 * s3_t16;
-        let s3_t19 = s0_t014 * s3_t15;
-        let s3_t20 = s0_t011 * s3_t19;
-        let s3_t21 = s0_t005 * s3_t19;
-        let s3_t22 = s1_t00 * s0_t133;
-        let s3_t23 = s0_t014 * s3_t22;
-        let s3_t24 = s0_t011 * s3_t15;
-        let s3_t25 = -3.3356307e-7 * s0_t084;
-        let s3_t26 = dy2 * s0_t001;
+        let s3_t04 = s0_t005 * s1_t00;
+        let s3_t05 = dx2 * s0_t082;
+        let s3_t06 = dx2 * s0_t014;
+        let s3_t07 = dx2 * s0_t084;
+        let s3_t08 = s0_t005 * s3_t06;
+        let s3_t09 = s0_t013 * s3_t01;
+        let s3_t10 = s0_t005 * s3_t00;
+        let s3_t11 = s0_t011 * s0_t059;
+        let s3_t12 = s0_t011 * s0_t067;
+        let s3_t13 = dy1 * s1_t00;
+        let s3_t14 = dx1 * s3_t00;
+        let s3_t15 = s0_t005 * s3_t13;
+        let s3_t16 = s0_t005 * s3_t14;
+        let s3_t17 = s0_t014 * s3_t13;
+        let s3_t18 = s0_t011 * s3_t17;
+        let s3_t19 = s0_t005 * s3_t17;
+        let s3_t20 = s1_t00 * s0_t130;
+        let s3_t21 = s0_t014 * s3_t20;
+        let s3_t22 = s0_t011 * s3_t13;
+        let s3_t23 = -3.3356307e-7 * s0_t084;
+        let s3_t24 = dy2 * s0_t001;
+        let s3_t25 = s0_t014 * s2_t063 - 0.0006252148 * s0_t040;
+        let s3_t26 = s0_t014 * s2_t064 - 0.008708118 * s0_t046;
         let s3_t27 = s0_t062
-            * (s3_t01 * s2_t072
-                + dy2 * (-5.158329e-9 * s0_t082 - 1.0006892e-6 * s0_t084));
-        let s3_t28 = dy2 * s0_t196 + s3_t01 * s2_t085;
-        let s3_t29 = -1.7194429e-9 * s0_t086 * s3_t07;
-        let s3_t30 = -3.3356307e-7 * s0_t086 * s3_t09;
-        let s3_t31 = dx1 * dy1 * s0_t040 * s0_t120
+            * (dy2 * (5.158329e-9 * s0_t082 + 1.0006892e-6 * s0_t084)
+                - s3_t01 * s2_t061);
+        let s3_t28 = -1.7194429e-9 * s0_t086 * s3_t05;
+        let s3_t29 = -3.3356307e-7 * s0_t086 * s3_t07;
+        let s3_t30 = s0_t014 * s2_t049 - 1.3018386e-7 * s0_t059 - 6.767056e-6 * s0_t067;
+        let s3_t31 = s0_t011 * s3_t30;
+        let s3_t32 = s0_t006 * s3_t30;
+        let s3_t33 = s0_t006 * s3_t18;
+        let s3_t34 = 1.5357444e-10 * s3_t33;
+        let s3_t35 = 1.9196806e-11 * s3_t21;
+        let s3_t36 = s0_t086 * s3_t06;
+        let s3_t37 = 1.9196806e-11 * s3_t36;
+        let s3_t38 = s2_t006 * s3_t37;
+        let s3_t39 = s2_t029 * s3_t37;
+        let s3_t40 = s0_t018 * s3_t17;
+        let s3_t41 = s0_t018 * s3_t13;
+        let s3_t42 = 1.44240436e-11 * s3_t19;
+        let s3_t43 = -2.8848087e-11 * s3_t18;
+        let s3_t44 = s0_t022 * s3_t17;
+        let s3_t45 = s0_t022 * s3_t13;
+        let s3_t46 = 1.4545206e-7 * s3_t19;
+        let s3_t47 = -2.9090413e-7 * s3_t18;
+        let s3_t48 = 4.149581e-7 * s3_t33;
+        let s3_t49 = 5.1869762e-8 * s3_t21;
+        let s3_t50 = 5.1869762e-8 * s3_t36;
+        let s3_t51 = s2_t009 * s3_t50;
+        let s3_t52 = s2_t030 * s3_t50;
+        let s3_t53 = -1.361253e-13 * s3_t09;
+        let s3_t54 = -7.135334e-8 * s3_t09;
+        let s3_t55 = s0_t006 * s0_t084;
+        let s3_t56 = 2.8848087e-11 * s3_t06;
+        let s3_t57 = 7.678722e-11 * s3_t08;
+        let s3_t58 = 2.9090413e-7 * s3_t06;
+        let s3_t59 = 2.0747905e-7 * s3_t08;
+        let s3_t60 = 0.0005284937 * s3_t11 * s3_t14 - 0.00026424686 * s0_t059 * s3_t16;
+        let s3_t61 = s3_t60 - 1.3960483e-5 * s3_t05 * s3_t10;
+        let s3_t62 = 0.027471507 * s3_t12 * s3_t14 - 0.0137357535 * s0_t067 * s3_t16;
+        let s3_t63 = s3_t62 - 0.0027082618 * s3_t07 * s3_t10;
+        let s3_t64 = (s0_t039 * s0_t057 * s0_t057 * s0_t057 * s3_t53
+            + s0_t040 * s0_t057 * s2_t011 * s3_t53)
+            + (s0_t045 * s0_t065 * s0_t065 * s0_t065 * s3_t54
+                + s0_t046 * s0_t065 * s2_t013 * s3_t54);
+        let s3_t65 = (((s2_t029 * s3_t57 + 3.7414811e-6 * dx2 * s0_t107)
+            + (s0_t027 * s3_t29 + s0_t027 * s3_t51))
+            + ((s0_t027 * s3_t52 - 1.8707406e-6 * s0_t047 * s3_t07)
+                + (s2_t086 * s3_t58 + s2_t087 * s3_t58)))
+            + (((s2_t009 * s3_t59 + s2_t030 * s3_t59)
+                + ((-6.8777717e-9 * s0_t005 * s3_t05 - 1.3342523e-6 * s0_t005 * s3_t07)
+                    + (-2.307847e-10 * s3_t06 * s2_t038
+                        - 2.327233e-6 * s3_t06 * s2_t042)))
+                + (((5.1678013e-9 * dx2 * s0_t100 + s0_t027 * s3_t28)
+                    + (s0_t027 * s3_t38 + s0_t027 * s3_t39))
+                    + ((s2_t084 * s3_t56 - 2.5839006e-9 * s0_t041 * s3_t05)
+                        + (s2_t085 * s3_t56 + s2_t006 * s3_t57))));
+        let s3_t66 = ((((s0_t024 * s3_t51 + s0_t024 * s3_t52)
+            + (s2_t057 * s3_t40 + s2_t125 * s3_t40))
+            + ((s2_t057 * s3_t44 + s2_t125 * s3_t44)
+                + (2.5839006e-9 * s0_t100 * s3_t15 - 5.1678013e-9 * s0_t100 * s3_t22)))
+            + (((1.8707406e-6 * s0_t107 * s3_t15 - 3.7414811e-6 * s0_t107 * s3_t22)
+                + (-2.6685045e-6 * s3_t22 * s3_t55 - 3.3356307e-7 * s0_t084 * s3_t20))
+                + ((s2_t026 * s3_t41 + s2_t026 * s3_t45)
+                    + ((s0_t024 * s3_t29 + 2.307847e-10 * s2_t038 * s3_t18)
+                        + (s2_t006 * s3_t34 - 1.1539235e-10 * s2_t038 * s3_t19)))))
+            + (((((s2_t029 * s3_t34 - 1.3755543e-8 * s0_t006 * s0_t082 * s3_t22)
+                + (s2_t006 * s3_t35 + s2_t029 * s3_t35))
+                + ((s0_t024 * s3_t38 - 1.7194429e-9 * s0_t082 * s3_t20)
+                    + (s0_t024 * s3_t39 + s0_t024 * s3_t28)))
+                + (((s2_t056 * s3_t40 + s2_t113 * s3_t40)
+                    + (s2_t023 * s3_t41 + s2_t084 * s3_t42))
+                    + ((s2_t085 * s3_t42 - 1.2919503e-9 * s0_t122 * s3_t15)
+                        + (s2_t084 * s3_t43 + s2_t085 * s3_t43))))
+                + ((((2.5839006e-9 * s0_t122 * s3_t22 + s2_t056 * s3_t44)
+                    + (s2_t113 * s3_t44 + s2_t023 * s3_t45))
+                    + ((2.327233e-6 * s2_t042 * s3_t18 - 1.1636165e-6 * s2_t042 * s3_t19)
+                        + (s2_t086 * s3_t46 + s2_t087 * s3_t46)))
+                    + (((s2_t086 * s3_t47 - 9.353703e-7 * s0_t123 * s3_t15)
+                        + (s2_t087 * s3_t47 + 1.8707406e-6 * s0_t123 * s3_t22))
+                        + ((s2_t009 * s3_t48 + s2_t030 * s3_t48)
+                            + (s2_t009 * s3_t49 + s2_t030 * s3_t49)))));
+        let s3_t67 = s0_t039 * s0_t057
+            * (dx1 * dy1 * s0_t014 * s2_t054
+                - dx2 * dy2 * (s0_t001 * s2_t054 - 2.7920965e-5))
+            - dx1 * dy1 * s0_t040 * s0_t118;
+        let s3_t68 = s0_t045 * s0_t065
+            * (dx1 * dy1 * s0_t014 * s2_t055
+                - dx2 * dy2 * (s0_t001 * s2_t055 - 0.0054165237))
+            - dx1 * dy1 * s0_t046 * s0_t120;
+        let s3_t69 = s0_t040 * (s0_t000 * s0_t118 - 0.0012504295)
             + s0_t039 * s0_t057
-                * (dx1 * dy1 * s0_t014 * s2_t064
-                    + dx2 * dy2 * (s0_t001 * s2_t065 + 2.7920965e-5));
-        let s3_t32 = dx1 * dy1 * s0_t046 * s0_t126
+                * (dx1 * dy1 * dx2 * dy2 * s2_t054
+                    - s0_t014 * (s0_t000 * s2_t054 - 2.7920965e-5));
+        let s3_t70 = s0_t046 * (s0_t000 * s0_t120 - 0.017416237)
             + s0_t045 * s0_t065
-                * (dx1 * dy1 * s0_t014 * s2_t066
-                    + dx2 * dy2 * (s0_t001 * s2_t067 + 0.0054165237));
-        let s3_t33 = s0_t039 * s0_t057
-            * (dx1 * dy1 * dx2 * dy2 * s2_t064
-                + s0_t014 * (s0_t000 * s2_t065 + 2.7920965e-5))
-            + s0_t040 * (s0_t000 * s0_t117 - 0.0012504295);
-        let s3_t34 = s0_t045 * s0_t065
-            * (dx1 * dy1 * dx2 * dy2 * s2_t066
-                + s0_t014 * (s0_t000 * s2_t067 + 0.0054165237))
-            + s0_t046 * (s0_t000 * s0_t123 - 0.017416237);
-        let s3_t35 = 6.509193e-8 * s0_t059 + 3.383528e-6 * s0_t067 + s0_t014 * s2_t068;
-        let s3_t36 = s0_t004 * s0_t006 * s3_t35;
-        let s3_t37 = s0_t014 * s2_t057 - 1.3018386e-7 * s0_t059 - 6.767056e-6 * s0_t067;
-        let s3_t38 = s0_t011 * s3_t37;
-        let s3_t39 = s0_t006 * s3_t37;
-        let s3_t40 = s0_t011
-            * (2.6036773e-7 * s0_t059 + 1.3534112e-5 * s0_t067 + s0_t014 * s2_t056);
-        let s3_t41 = s0_t006 * s3_t20;
-        let s3_t42 = 1.5357444e-10 * s3_t41;
-        let s3_t43 = 1.9196806e-11 * s3_t23;
-        let s3_t44 = s0_t086 * s3_t08;
-        let s3_t45 = 1.9196806e-11 * s3_t44;
-        let s3_t46 = s2_t006 * s3_t45;
-        let s3_t47 = s2_t036 * s3_t45;
-        let s3_t48 = s0_t018 * s3_t19;
-        let s3_t49 = s0_t018 * s3_t15;
-        let s3_t50 = 1.44240436e-11 * s3_t21;
-        let s3_t51 = -2.8848087e-11 * s3_t20;
-        let s3_t52 = s0_t022 * s3_t19;
-        let s3_t53 = s0_t022 * s3_t15;
-        let s3_t54 = 1.4545206e-7 * s3_t21;
-        let s3_t55 = -2.9090413e-7 * s3_t20;
-        let s3_t56 = 4.149581e-7 * s3_t41;
-        let s3_t57 = 5.1869762e-8 * s3_t23;
-        let s3_t58 = 5.1869762e-8 * s3_t44;
-        let s3_t59 = s2_t009 * s3_t58;
-        let s3_t60 = s2_t037 * s3_t58;
-        let s3_t61 = -1.361253e-13 * s3_t11;
-        let s3_t62 = -7.135334e-8 * s3_t11;
-        let s3_t63 = s0_t006 * s0_t084;
-        let s3_t64 = 2.8848087e-11 * s3_t08;
-        let s3_t65 = 7.678722e-11 * s3_t10;
-        let s3_t66 = 2.9090413e-7 * s3_t08;
-        let s3_t67 = 2.0747905e-7 * s3_t10;
-        let s3_t68 = s3_t02 - 0.0005284937 * s3_t13 * s3_t26
-            + s0_t005
-                * (0.00026424686 * s0_t059 * s3_t26
-                    + dy1 * (1.3960483e-5 * s3_t04 - 0.0006252148 * s0_t040));
-        let s3_t69 = s3_t03 - 0.027471507 * s3_t14 * s3_t26
-            + s0_t005
-                * (0.0137357535 * s0_t067 * s3_t26
-                    + dy1 * (0.0027082618 * s3_t05 - 0.008708118 * s0_t046));
-        let s3_t70 = s3_t02
+                * (dx1 * dy1 * dx2 * dy2 * s2_t055
+                    - s0_t014 * (s0_t000 * s2_t055 - 0.0054165237));
+        let s3_t71 = s0_t014 * s2_t074 - 6.509193e-8 * s0_t059 - 3.383528e-6 * s0_t067;
+        let s3_t72 = s0_t004 * s0_t006 * s3_t71;
+        let s3_t73 = s0_t011
+            * (s0_t014 * s2_t075 - 2.6036773e-7 * s0_t059 - 1.3534112e-5 * s0_t067);
+        let s3_t74 = s3_t02 - 0.0005284937 * s3_t11 * s3_t24
+            + s0_t005 * (dy1 * s3_t25 + 0.00026424686 * s0_t059 * s3_t24);
+        let s3_t75 = s3_t03 - 0.027471507 * s3_t12 * s3_t24
+            + s0_t005 * (dy1 * s3_t26 + 0.0137357535 * s0_t067 * s3_t24);
+        let s3_t76 = s3_t02
             + dy2
                 * (s0_t000 * s0_t059 * (0.00026424686 * s0_t005 - 0.0005284937 * s0_t011)
-                    + 1.3960483e-5 * s0_t082 * s3_t06);
-        let s3_t71 = s3_t03
+                    + s3_t04 * s2_t063);
+        let s3_t77 = s3_t03
             + dy2
                 * (s0_t000 * s0_t067 * (0.0137357535 * s0_t005 - 0.027471507 * s0_t011)
-                    + 0.0027082618 * s0_t084 * s3_t06);
-        let s3_t72 = 0.0005284937 * s3_t13 * s3_t16 - 0.00026424686 * s0_t059 * s3_t18;
-        let s3_t73 = s3_t72 - 1.3960483e-5 * s3_t07 * s3_t12;
-        let s3_t74 = 0.027471507 * s3_t14 * s3_t16 - 0.0137357535 * s0_t067 * s3_t18;
-        let s3_t75 = s3_t74 - 0.0027082618 * s3_t09 * s3_t12;
-        let s3_t76 = dx1 * s0_t005 * (0.0006252148 * s0_t040 - 1.3960483e-5 * s3_t04)
-            + s3_t72;
-        let s3_t77 = dx1 * s0_t005 * (0.008708118 * s0_t046 - 0.0027082618 * s3_t05)
-            + s3_t74;
-        let s3_t78 = (s0_t039 * s0_t057 * s0_t057 * s0_t057 * s3_t61
-            + s0_t040 * s0_t057 * s2_t011 * s3_t61)
-            + (s0_t045 * s0_t065 * s0_t065 * s0_t065 * s3_t62
-                + s0_t046 * s0_t065 * s2_t013 * s3_t62);
-        let s3_t79 = (((s2_t036 * s3_t65 + 3.7414811e-6 * dx2 * s0_t105)
-            + (s0_t027 * s3_t30 + s0_t027 * s3_t59))
-            + ((s0_t027 * s3_t60 - 1.8707406e-6 * s0_t047 * s3_t09)
-                + (s2_t092 * s3_t66 + s2_t093 * s3_t66)))
-            + (((s2_t009 * s3_t67 + s2_t037 * s3_t67)
-                + ((-6.8777717e-9 * s0_t005 * s3_t07 - 1.3342523e-6 * s0_t005 * s3_t09)
-                    + (-2.307847e-10 * s3_t08 * s2_t045
-                        - 2.327233e-6 * s3_t08 * s2_t050)))
-                + (((5.1678013e-9 * dx2 * s0_t099 + s0_t027 * s3_t29)
-                    + (s0_t027 * s3_t46 + s0_t027 * s3_t47))
-                    + ((s2_t090 * s3_t64 - 2.5839006e-9 * s0_t041 * s3_t07)
-                        + (s2_t091 * s3_t64 + s2_t006 * s3_t65))));
-        let s3_t80 = ((((s0_t024 * s3_t59 + s0_t024 * s3_t60)
-            + (s2_t070 * s3_t48 + s2_t139 * s3_t48))
-            + ((s2_t070 * s3_t52 + s2_t139 * s3_t52)
-                + (2.5839006e-9 * s0_t099 * s3_t17 - 5.1678013e-9 * s0_t099 * s3_t24)))
-            + (((1.8707406e-6 * s0_t105 * s3_t17 - 3.7414811e-6 * s0_t105 * s3_t24)
-                + (-2.6685045e-6 * s3_t24 * s3_t63 - 3.3356307e-7 * s0_t084 * s3_t22))
-                + ((s2_t032 * s3_t49 + s2_t032 * s3_t53)
-                    + ((s0_t024 * s3_t30 + 2.307847e-10 * s2_t045 * s3_t20)
-                        + (s2_t006 * s3_t42 - 1.1539235e-10 * s2_t045 * s3_t21)))))
-            + (((((s2_t036 * s3_t42 - 1.3755543e-8 * s0_t006 * s0_t082 * s3_t24)
-                + (s2_t006 * s3_t43 + s2_t036 * s3_t43))
-                + ((s0_t024 * s3_t46 - 1.7194429e-9 * s0_t082 * s3_t22)
-                    + (s0_t024 * s3_t47 + s0_t024 * s3_t29)))
-                + (((s2_t069 * s3_t48 + s2_t127 * s3_t48)
-                    + (s2_t027 * s3_t49 + s2_t090 * s3_t50))
-                    + ((s2_t091 * s3_t50 - 1.2919503e-9 * s0_t129 * s3_t17)
-                        + (s2_t090 * s3_t51 + s2_t091 * s3_t51))))
-                + ((((2.5839006e-9 * s0_t129 * s3_t24 + s2_t069 * s3_t52)
-                    + (s2_t127 * s3_t52 + s2_t027 * s3_t53))
-                    + ((2.327233e-6 * s2_t050 * s3_t20 - 1.1636165e-6 * s2_t050 * s3_t21)
-                        + (s2_t092 * s3_t54 + s2_t093 * s3_t54)))
-                    + (((s2_t092 * s3_t55 - 9.353703e-7 * s0_t130 * s3_t17)
-                        + (s2_t093 * s3_t55 + 1.8707406e-6 * s0_t130 * s3_t24))
-                        + ((s2_t009 * s3_t56 + s2_t037 * s3_t56)
-                            + (s2_t009 * s3_t57 + s2_t037 * s3_t57)))));
+                    + s3_t04 * s2_t064);
+        let s3_t78 = dy2 * (1.0335603e-8 * s0_t100 + 7.4829622e-6 * s0_t107)
+            - s3_t01 * s2_t156;
+        let s3_t79 = s3_t60 - dx1 * s0_t005 * s3_t25;
+        let s3_t80 = s3_t62 - dx1 * s0_t005 * s3_t26;
         let dd3_0_0 = 0.01564
-            * (s3_t31 * s0_t250 + s3_t32 * s0_t256 + s3_t68 * s0_t248 + s3_t69 * s0_t255
-                + s0_t242 * s3_t73 + s0_t245 * s3_t75);
+            * (s0_t233 * s3_t61 + s0_t236 * s3_t63 + s3_t67 * s0_t265 + s3_t68 * s0_t269
+                + s3_t74 * s0_t264 + s3_t75 * s0_t268);
         let dd3_0_1 = 0.00782
-            * (s3_t31 * s0_t254 + s3_t33 * s0_t250 + s3_t32 * s0_t258 + s3_t34 * s0_t256
-                + s3_t68 * s0_t243 + s3_t70 * s0_t242 + s3_t69 * s0_t246
-                + s3_t71 * s0_t245 + s0_t248 * s3_t76 + s0_t252 * s3_t73
-                + s0_t255 * s3_t77 + s0_t257 * s3_t75);
-        let dd3_0_2 = s2_t042 * s2_t046 + s2_t042 * s2_t051
+            * (s3_t67 * s0_t267 + s3_t69 * s0_t265 + s3_t68 * s0_t271 + s3_t70 * s0_t269
+                + s0_t234 * s3_t74 + s0_t233 * s3_t76 + s0_t237 * s3_t75
+                + s0_t236 * s3_t77 + s0_t264 * s3_t79 + s3_t61 * s0_t266
+                + s0_t268 * s3_t80 + s3_t63 * s0_t270);
+        let dd3_0_2 = s2_t035 * s2_t039 + s2_t035 * s2_t043
             + dy1 * s0_t005 * s0_t013
-                * (s0_t014 * s2_t061 - 1.3651062e-10 * s0_t103 - 3.6885163e-7 * s0_t108)
-            + dy2
-                * (dx2 * (s0_t017 * s2_t099 + dx1 * (s0_t001 * s2_t099 + s2_t157))
-                    + s0_t013
-                        * (s0_t001 * (s0_t005 * s2_t154 + s0_t011 * s2_t085)
-                            - 1.1539235e-10 * s2_t044 - 1.1636165e-6 * s2_t049))
+                * (s0_t014 * s2_t051 - 1.3651062e-10 * s0_t105 - 3.6885163e-7 * s0_t110)
+            + s3_t66
+            - dy2
+                * (dx2 * (s0_t017 * s2_t154 + dx1 * (s0_t001 * s2_t154 + s2_t162))
+                    - s0_t013
+                        * (s0_t001 * (s0_t005 * s2_t048 - s0_t011 * s2_t156)
+                            - 1.1539235e-10 * s2_t037 - 1.1636165e-6 * s2_t041))
             + 0.00782
-                * ((s0_t058 + s0_t013 * s0_t083) * s3_t68
-                    + (s0_t066 + s0_t013 * s0_t085) * s3_t69
-                    + dy2 * (s0_t083 + s0_t013 * s2_t062) * s0_t248
-                    + dy2 * (s0_t085 + s0_t013 * s2_t063) * s0_t255) + s3_t80;
-        let dd3_0_3 = 2.5839006e-9 * s0_t099 * s2_t111 - 5.1678013e-9 * s0_t099 * s2_t108
-            - 3.7414811e-6 * s0_t105 * s2_t108 + 1.8707406e-6 * s0_t105 * s2_t111
-            + s0_t017 * (s0_t005 * s3_t38 + s0_t009 * (dy1 * s3_t27 + s3_t36))
+                * ((s0_t058 + s0_t013 * s0_t083) * s3_t74
+                    + (s0_t066 + s0_t013 * s0_t085) * s3_t75
+                    + dy2 * (s0_t083 + s0_t013 * s2_t052) * s0_t264
+                    + dy2 * (s0_t085 + s0_t013 * s2_t053) * s0_t268);
+        let dd3_0_3 = 2.5839006e-9 * s0_t100 * s2_t097 - 5.1678013e-9 * s0_t100 * s2_t094
+            - 3.7414811e-6 * s0_t107 * s2_t094 + 1.8707406e-6 * s0_t107 * s2_t097
+            + s3_t65 - s0_t017 * (s0_t009 * (dy1 * s3_t27 + s3_t72) - s0_t005 * s3_t31)
+            - dx2
+                * (s0_t009 * s0_t021 * s1_t03 - s0_t000 * s2_t028
+                    + dy1 * dy2 * s0_t005 * s2_t078 - s0_t001 * s2_t163
+                    + s0_t014
+                        * (s0_t000 * s2_t082 - s0_t009 * s0_t021 * s2_t062
+                            + s0_t001 * s2_t159))
             + dx1
-                * (s0_t005 * (s0_t001 * s3_t38 + s3_t39) + s3_t40
-                    + s0_t009 * (s0_t019 * s3_t27 + s0_t001 * s3_t36)
+                * (s0_t005 * (s0_t001 * s3_t31 + s3_t32)
+                    - s0_t009 * (s0_t019 * s3_t27 + s0_t001 * s3_t72) - s3_t73
                     + dy1
                         * (dy2
                             * (s0_t039 * s0_t057
-                                * (s0_t011 * (7.751702e-9 * s0_t041 - 4.126663e-8 * s0_t006)
-                                    - 3.875851e-9 * s0_t005 * s0_t041 + 1.0316658e-8 * s0_t128)
+                                * (1.0316658e-8 * s0_t092 - 3.875851e-9 * s0_t005 * s0_t041
+                                    - s0_t011 * (4.126663e-8 * s0_t006 - 7.751702e-9 * s0_t041))
                                 + s0_t045 * s0_t065
-                                    * (s0_t011
-                                        * (5.6122217e-6 * s0_t047 - 8.005513e-6 * s0_t006)
-                                        - 2.8061108e-6 * s0_t005 * s0_t047
-                                        + 2.0013783e-6 * s0_t128)) + s3_t01 * s2_t089))
-            + dx2
-                * (s0_t000 * s2_t034 + s0_t009 * s0_t021 * s1_t03 + s0_t001 * s2_t035
-                    + dy1 * dy2 * s0_t005 * s2_t059
-                    + s0_t014
-                        * (s0_t009 * s0_t021 * s2_t073 + s0_t000 * s2_t088
-                            + s0_t001 * s2_t155)) + s3_t79;
+                                    * (2.0013783e-6 * s0_t092 - 2.8061108e-6 * s0_t005 * s0_t047
+                                        - s0_t011
+                                            * (8.005513e-6 * s0_t006 - 5.6122217e-6 * s0_t047)))
+                            - s3_t01 * s2_t158));
         let dd3_1_1 = 0.01564
-            * (s3_t33 * s0_t254 + s3_t34 * s0_t258 + s3_t70 * s0_t252 + s3_t71 * s0_t257
-                + s0_t243 * s3_t76 + s0_t246 * s3_t77);
-        let dd3_1_2 = s2_t074 * s2_t110 + s2_t075 * s2_t112 + s2_t025 * s2_t113
-            + s2_t006 * s2_t115 + s2_t036 * s2_t115 + s2_t026 * s2_t116
-            + s2_t006 * s2_t118 + s2_t036 * s2_t118 + s2_t026 * s2_t120
-            + s0_t024 * s2_t123 + s0_t024 * s2_t124 + s2_t027 * s2_t125
-            + s2_t069 * s2_t126 + s2_t126 * s2_t127 + s2_t028 * s2_t111
-            + s2_t090 * s2_t128 + s2_t091 * s2_t128 + 2.5839006e-9 * s0_t129 * s2_t108
-            + s2_t090 * s2_t129 + s2_t091 * s2_t129 + s2_t027 * s2_t130
-            + s2_t069 * s2_t131 + s2_t127 * s2_t131 + s2_t076 * s2_t110
-            + s2_t077 * s2_t112 + s2_t030 * s2_t111 + s2_t092 * s2_t132
-            + s2_t093 * s2_t132 + 1.8707406e-6 * s0_t130 * s2_t108 + s2_t092 * s2_t133
-            + s2_t093 * s2_t133 + s2_t009 * s2_t134 + s2_t037 * s2_t134
-            + s2_t009 * s2_t135 + s2_t037 * s2_t135 + s0_t024 * s2_t137
-            + s0_t024 * s2_t138 + s2_t070 * s2_t126 + s2_t126 * s2_t139
-            + s2_t070 * s2_t131 + s2_t131 * s2_t139 + s3_t00 * s0_t017 * s0_t086 * s3_t25
+            * (s3_t69 * s0_t267 + s3_t70 * s0_t271 + s3_t76 * s0_t266 + s3_t77 * s0_t270
+                + s0_t234 * s3_t79 + s0_t237 * s3_t80);
+        let dd3_1_2 = s2_t065 * s2_t096 + s2_t066 * s2_t098 + s2_t006 * s2_t101
+            + s2_t029 * s2_t101 + s2_t022 * s2_t102 + s2_t006 * s2_t104
+            + s2_t029 * s2_t104 + s2_t022 * s2_t106 + s0_t024 * s2_t109
+            + s0_t024 * s2_t110 + s2_t023 * s2_t111 + s2_t056 * s2_t112
+            + s2_t112 * s2_t113 + s2_t084 * s2_t114 + s2_t085 * s2_t114
+            + 2.5839006e-9 * s0_t122 * s2_t094 + s2_t084 * s2_t115 + s2_t085 * s2_t115
+            + s2_t023 * s2_t116 + s2_t056 * s2_t117 + s2_t113 * s2_t117
+            + s2_t067 * s2_t096 + s2_t068 * s2_t098 + s2_t086 * s2_t118
+            + s2_t087 * s2_t118 + 1.8707406e-6 * s0_t123 * s2_t094 + s2_t086 * s2_t119
+            + s2_t087 * s2_t119 + s2_t009 * s2_t120 + s2_t030 * s2_t120
+            + s2_t009 * s2_t121 + s2_t030 * s2_t121 + s0_t024 * s2_t123
+            + s0_t024 * s2_t124 + s2_t057 * s2_t112 + s2_t112 * s2_t125
+            + s2_t057 * s2_t117 + s2_t117 * s2_t125 + s3_t00 * s0_t017 * s0_t086 * s3_t23
+            + s3_t65 - 1.3755543e-8 * s0_t082 * s2_t099
+            - 1.2919503e-9 * s0_t122 * s2_t097 - 9.353703e-7 * s0_t123 * s2_t097
             + dx1
-                * (s0_t005
-                    * (6.1135745e-9 * s0_t064 + 1.186002e-6 * s0_t071
-                        + s0_t014 * s2_t059)
-                    + dy2
-                        * (s0_t133 * s3_t25
-                            + dy1
-                                * (s0_t005 * s2_t023
-                                    + s0_t045 * s0_t065 * 6.6712613e-7 * s0_t128
-                                    + s0_t011
-                                        * (5.1678013e-9 * s0_t099 + 3.7414811e-6 * s0_t105
-                                            - 2.6685045e-6 * s3_t63))))
-            + dx2
-                * (s0_t001 * s2_t034 + s0_t009 * s0_t020 * s1_t03 + s0_t000 * s2_t035
-                    + dy2 * (s0_t019 * s2_t099 + dy1 * (s0_t000 * s2_t099 + s2_t157))
+                * (dy2
+                    * (s0_t130 * s3_t23
+                        + dy1
+                            * (s0_t045 * s0_t065 * 6.6712613e-7 * s0_t092
+                                - s0_t005
+                                    * (2.5839006e-9 * s0_t100 + 1.8707406e-6 * s0_t107)
+                                - s0_t011
+                                    * (2.6685045e-6 * s3_t55 - 5.1678013e-9 * s0_t100
+                                        - 3.7414811e-6 * s0_t107)))
+                    - s0_t005
+                        * (s0_t014 * s2_t078 - 6.1135745e-9 * s0_t064
+                            - 1.186002e-6 * s0_t071))
+            - dx2
+                * (s0_t009 * s0_t020 * s1_t03 - s0_t001 * s2_t028
+                    + dy2 * (s0_t019 * s2_t154 + dy1 * (s0_t000 * s2_t154 + s2_t162))
+                    - s0_t000 * s2_t163
                     + s0_t014
-                        * (s0_t009 * s0_t020 * s2_t073 + s0_t001 * s2_t088
-                            + s0_t000 * s2_t155)) + s3_t79;
-        let dd3_1_3 = s3_t28 + dy1 * s3_t40
-            + s0_t004 * s0_t006 * s0_t009 * s0_t019 * s3_t35
-            + s0_t005
-                * (dy1 * s3_t39 + s0_t011 * s0_t019 * s3_t37
-                    + dx1 * dx2
-                        * (s3_t01 * s2_t061 + dy2 * (s2_t047 - 7.3770326e-7 * s0_t108))
-                    + s0_t000 * (dy2 * s0_t167 + dy1 * s3_t38 + s3_t01 * s2_t154))
-            + s0_t000 * (s0_t011 * s3_t28 + dy1 * s0_t004 * s0_t006 * s0_t009 * s3_t35)
+                        * (s0_t001 * s2_t082 - s0_t009 * s0_t020 * s2_t062
+                            + s0_t000 * s2_t159));
+        let dd3_1_3 = s3_t66 - dy1 * s3_t73
+            - s0_t004 * s0_t006 * s0_t009 * s0_t019 * s3_t71
+            - s0_t005
+                * (dx1 * dx2
+                    * (dy2 * (7.3770326e-7 * s0_t110 + s2_t077) - s3_t01 * s2_t051)
+                    - dy1 * s3_t32 - s0_t011 * s0_t019 * s3_t30
+                    - s0_t000 * (s3_t01 * s2_t048 - dy2 * s0_t116 + dy1 * s3_t31))
+            + s3_t78
+            - s0_t000 * (dy1 * s0_t004 * s0_t006 * s0_t009 * s3_t71 - s0_t011 * s3_t78)
             + 0.00782
-                * ((s0_t058 + s0_t014 * s0_t083) * s3_t70
-                    + (s0_t066 + s0_t014 * s0_t085) * s3_t71
-                    + (s3_t01 * s2_t062 - 8.37629e-5 * dy2 * s0_t082) * s0_t252
-                    + (s3_t01 * s2_t063 - 0.016249571 * dy2 * s0_t084) * s0_t257)
-            + s3_t80;
-        let dd3_2_2 = dy2
-            * (s2_t019 - 1.4754065e-6 * s0_t108 + dx2 * dx2 * dx2 * dx2 * s2_t084
-                + s0_t013 * (3.0481593e-11 * s2_t018 + 1.1471442e-6 * s2_t021 + s2_t156))
-            + s3_t78;
-        let dd3_2_3 = s2_t002 * (6.0963183e-12 * s2_t018 + 2.2942884e-7 * s2_t021)
-            + s2_t053 * s2_t145 + s2_t078 * s2_t145 + s2_t055 * s2_t146
-            + s2_t079 * s2_t146
+                * ((s0_t058 + s0_t014 * s0_t083) * s3_t76
+                    + (s0_t066 + s0_t014 * s0_t085) * s3_t77
+                    + (s3_t01 * s2_t052 - 8.37629e-5 * dy2 * s0_t082) * s0_t266
+                    + (s3_t01 * s2_t053 - 0.016249571 * dy2 * s0_t084) * s0_t270);
+        let dd3_2_2 = s3_t64
+            + dy2
+                * (s2_t018 - 1.4754065e-6 * s0_t110
+                    + s0_t013
+                        * (3.0481593e-11 * s2_t017 + 1.1471442e-6 * s2_t019 + s2_t136)
+                    - dx2 * dx2 * dx2 * dx2 * s2_t080);
+        let dd3_2_3 = s2_t002
+            * (6.0963183e-12 * s0_t040 * s2_t006 + 2.2942884e-7 * s0_t046 * s2_t009)
+            + s2_t045 * s2_t131 + s2_t069 * s2_t131 + s2_t047 * s2_t132
+            + s2_t070 * s2_t132
             + dx2
-                * (s2_t019 + 2.18417e-9 * s2_t007 - 1.4754065e-6 * s0_t108
-                    + 5.901626e-6 * s2_t010 + dy2 * dy2 * dy2 * dy2 * s2_t084
+                * (s2_t018 + 2.18417e-9 * s2_t007 - 1.4754065e-6 * s0_t110
+                    + 5.901626e-6 * s2_t010
                     + s0_t014
-                        * (3.657791e-11 * s2_t018 + 1.3765731e-6 * s2_t021 + s2_t156));
+                        * (3.657791e-11 * s2_t017 + 1.3765731e-6 * s2_t019 + s2_t136)
+                    - dy2 * dy2 * dy2 * dy2 * s2_t080);
         let dd3_3_3 = dy2
-            * (4.36834e-9 * s2_t007 + 1.1803252e-5 * s2_t010 - 1.6381274e-9 * s0_t103
-                - 4.4262197e-6 * s0_t108
-                + s0_t013 * (1.2192637e-11 * s2_t018 + 4.5885767e-7 * s2_t021))
-            + dy2 * dy2 * dy2 * dy2 * dy2 * s2_t084
-            + s3_t01 * (4.267423e-11 * s2_t018 + 1.6060019e-6 * s2_t021 + s2_t156)
-            + s3_t78;
+            * (4.36834e-9 * s2_t007 + 1.1803252e-5 * s2_t010 - 1.6381274e-9 * s0_t105
+                - 4.4262197e-6 * s0_t110
+                + s0_t013 * (1.2192637e-11 * s2_t017 + 4.5885767e-7 * s2_t019))
+            - dy2 * dy2 * dy2 * dy2 * dy2 * s2_t080
+            + s3_t01 * (4.267423e-11 * s2_t017 + 1.6060019e-6 * s2_t019 + s2_t136)
+            + s3_t64;
         // outputs
         let s4_t00 = 0.5 * dd1_0_0;
         let s4_t01 = 0.5 * dd0_1_1;
@@ -10322,11 +10185,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (1010 ops for this part; the Lagrangian terms would take 4006).
+    /// Computed by symbolic recursive Newton-Euler passes (989 ops for this part; the Lagrangian terms would take 3964).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 1010 (333 add, 647 mul, 0 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 989 (322 add, 637 mul, 0 div, 0 trig, 2 sqrt, 28 special).
     ///
     /// # Arguments
     ///
@@ -10362,89 +10225,81 @@ pub mod f32 {
         let id_sec1_r22 = s0_t08 + s0_t09;
         let s1_t0 = s0_t03 * s0_t03;
         let s1_t1 = sphj1(s0_t02);
-        let s1_t2 = (s1_t1 + s0_t07) * dx1_d;
-        let s1_t3 = (0.5 * s1_t0 - s1_t1) * dy1_d;
-        let id_sec1_wx = dx1 * dy1 * s1_t2 - dy1_d + s0_t00 * s1_t3;
-        let id_sec1_wy = dx1_d + dx1 * dy1 * s1_t3 + s0_t01 * s1_t2;
-        let id_sec1_wz = 0.5 * s1_t0 * (dy1 * dx1_d - dx1 * dy1_d);
-        let s2_t00 = 0.5 * s1_t0;
-        let s2_t01 = sphj1(0.5 * s0_t02);
-        let s2_t02 = s2_t00 - s1_t1;
-        let s2_t03 = s0_t03 * s2_t01;
-        let s2_t04 = s1_t1 + s0_t07;
-        let s2_t05 = sphj2(s0_t02);
-        let s2_t06 = dx1_d * dx1_d;
-        let s2_t07 = -dy1_dd;
-        let s2_t08 = dy1_d * dy1_d;
-        let s2_t09 = dx1_d * id_sec1_wz;
-        let s2_t10 = dy1_d * id_sec1_wz;
-        let s2_t11 = 0.25 * s2_t03;
-        let s2_t12 = -0.25 * s2_t03;
-        let s2_t13 = -s2_t06;
-        let s2_t14 = s2_t08 + s2_t13;
-        let s2_t15 = s0_t03 * s2_t01 * 0.25 * (s2_t06 - s2_t08) + s2_t05 * s2_t14;
-        let s2_t16 = s2_t11 - s2_t05;
-        let s2_t17 = s2_t05 + s2_t12;
-        let s2_t18 = dx1_d * id_sec1_wy;
-        let s2_t19 = dy1_d * id_sec1_wx;
-        let s2_t20 = -id_sec1_wz;
-        let s2_t21 = s2_t02 * id_sec1_wz;
-        let id_sec1_dwx = s2_t07 + s0_t00 * s2_t02 * dy1_dd
+        let s1_t2 = 0.5 * s1_t0 - s1_t1;
+        let s1_t3 = s1_t2 * dy1_d;
+        let s1_t4 = s1_t2 * dx1_d;
+        let id_sec1_wx = s0_t00 * s1_t3 - dy1_d - dx1 * dy1 * s1_t4;
+        let id_sec1_wy = dx1_d + dx1 * dy1 * s1_t3 - s0_t01 * s1_t4;
+        let id_sec1_wz = -0.5 * s1_t0 * (dx1 * dy1_d - dy1 * dx1_d);
+        let s2_t00 = sphj1(0.5 * s0_t02);
+        let s2_t01 = sphj2(s0_t02);
+        let s2_t02 = dx1_d * dx1_d;
+        let s2_t03 = -dy1_dd;
+        let s2_t04 = dy1_d * dy1_d;
+        let s2_t05 = 0.25 * s0_t03 * s2_t00;
+        let s2_t06 = s2_t02 - s2_t04;
+        let s2_t07 = s0_t03 * s2_t00 * 0.25 * s2_t06;
+        let s2_t08 = s2_t05 - s2_t01;
+        let s2_t09 = s2_t07 - s2_t01 * s2_t06;
+        let s2_t10 = dy1_d * s2_t05;
+        let s2_t11 = dx1_d * id_sec1_wy;
+        let s2_t12 = dy1_d * id_sec1_wx;
+        let s2_t13 = dx1_dd + dy1_d * id_sec1_wz;
+        let s2_t14 = s2_t03 + dx1_d * id_sec1_wz;
+        let s2_t15 = s2_t11 + s2_t12;
+        let s2_t16 = s1_t2 * id_sec1_wz;
+        let id_sec1_dwx = s2_t03 + s0_t00 * s1_t2 * dy1_dd
             + dx1 * s0_t07 * dy1_d * id_sec1_wy
-            + dy1
-                * (s1_t1 * s2_t06 + s0_t00 * s2_t15 + 0.5 * s1_t0 * (s2_t13 + s2_t18)
-                    + dx1
-                        * (s1_t1 * (dx1_dd + s2_t10) + 0.5 * s1_t0 * (-s2_t10 - dx1_dd)))
+            - dy1
+                * (dx1 * (0.5 * s1_t0 * s2_t13 - s1_t1 * s2_t13) - s1_t1 * s2_t02
+                    - s0_t00 * s2_t09 - 0.5 * s1_t0 * (s2_t11 - s2_t02))
             + dx1_d
-                * (dy1_d * (dx1 * dx1 * dx1 * s2_t17 + dx1 * (s2_t02 + s0_t01 * s2_t16))
-                    + s2_t20 + s0_t01 * s2_t21);
-        let id_sec1_dwy = dx1_dd + s0_t01 * s2_t04 * dx1_dd
-            + dy1 * s0_t07 * dx1_d * id_sec1_wx
-            + dx1
-                * (s0_t01 * s2_t15 - s1_t1 * s2_t08 + 0.5 * s1_t0 * (s2_t08 + s2_t19)
-                    + dy1
-                        * (s1_t1 * (s2_t07 + s2_t09) + 0.5 * s1_t0 * (dy1_dd - s2_t09)))
-            + dy1_d
-                * (dx1_d * (dy1 * dy1 * dy1 * s2_t16 + dy1 * (s2_t04 + s0_t00 * s2_t17))
-                    + s2_t20 + s0_t00 * s2_t21);
-        let id_sec1_dwz = dy1_d * (id_sec1_wy + s0_t00 * s2_t04 * id_sec1_wy)
-            + dy1 * s2_t00 * dx1_dd
+                * (dy1_d * (dx1 * (s1_t2 + s0_t01 * s2_t08) - dx1 * dx1 * dx1 * s2_t08)
+                    - id_sec1_wz + s0_t01 * s2_t16);
+        let id_sec1_dwy = dx1_dd + dy1 * s0_t07 * dx1_d * id_sec1_wx
+            - dx1
+                * (s1_t1 * s2_t04 - s0_t01 * s2_t09
+                    + dy1 * (0.5 * s1_t0 * s2_t14 - s1_t1 * s2_t14)
+                    - 0.5 * s1_t0 * (s2_t04 + s2_t12)) - s0_t01 * s1_t2 * dx1_dd
+            - dy1_d
+                * (id_sec1_wz - s0_t00 * s2_t16
+                    + dx1_d
+                        * (dy1 * (s1_t2 + s0_t00 * s2_t08) - dy1 * dy1 * dy1 * s2_t08));
+        let id_sec1_dwz = dy1 * 0.5 * s1_t0 * dx1_dd
+            - dy1_d * (s0_t00 * s1_t2 * id_sec1_wy - id_sec1_wy)
             + dx1
                 * (s0_t07 * dy1_dd
-                    + dy1
-                        * (s0_t03 * s2_t01 * 0.25 * s2_t14
-                            + 0.5 * s1_t0 * (s2_t18 + s2_t19)
-                            + s1_t1 * (-s2_t19 - s2_t18)))
+                    + dy1 * (0.5 * s1_t0 * s2_t15 - s1_t1 * s2_t15 - s2_t07))
             + dx1_d
-                * (id_sec1_wx + s0_t00 * dy1_d * s2_t11
-                    + s0_t01 * (dy1_d * s2_t12 + s2_t04 * id_sec1_wx));
+                * (id_sec1_wx + s0_t00 * s2_t10
+                    - s0_t01 * (s2_t10 + s1_t2 * id_sec1_wx));
         let s3_t00 = 0.0315 * s1_t0;
         let s3_t01 = sphj2(0.5 * s0_t02);
-        let s3_t02 = s2_t01 * s2_t01;
+        let s3_t02 = s2_t00 * s2_t00;
         let s3_t03 = dx1_d * dy1_d;
         let s3_t04 = dy1 * s0_t00;
-        let s3_t05 = s0_t01 * s2_t08;
+        let s3_t05 = s0_t01 * s2_t04;
         let s3_t06 = dx1 * s3_t03;
-        let s3_t07 = s2_t13 - dx1 * dx1_dd;
-        let s3_t08 = -s2_t08 - dy1 * dy1_dd;
-        let s3_t09 = 0.0039375 * (dx1 * dx1 * dx1 * s2_t06 + dx1 * s3_t05)
+        let s3_t07 = 0.0039375 * (dx1 * dx1 * dx1 * s2_t02 + dx1 * s3_t05)
             + 0.007875 * s3_t03 * s3_t04;
-        let s3_t10 = 0.007875 * s0_t01 * s3_t06
-            + 0.0039375 * (s2_t06 * s3_t04 + dy1 * dy1 * dy1 * s2_t08);
-        let id_sec1_ux = s3_t00 * dx1_dd + s3_t02 * s3_t09
-            + s0_t03
-                * (s2_t01
-                    * (dx1 * (0.01575 * s3_t08 - 0.04725 * s2_t06)
-                        - 0.01575 * s0_t00 * dx1_dd - 0.0315 * dy1 * s3_t03)
-                    + s3_t01 * s3_t09) + 9.81;
-        let id_sec1_uy = s3_t00 * dy1_dd + s3_t02 * s3_t10
-            + s0_t03
-                * (s2_t01
-                    * (dy1 * (0.01575 * s3_t07 - 0.04725 * s2_t08)
-                        - 0.01575 * s0_t01 * dy1_dd - 0.0315 * s3_t06)
-                    + s3_t01 * s3_t10);
-        let id_sec1_uz = 0.126 * dy1 * s2_t05 * s3_t06
-            + 0.063 * (s2_t05 * (s0_t00 * s2_t06 + s3_t05) + s1_t1 * (s3_t07 + s3_t08));
+        let s3_t08 = 0.007875 * s0_t01 * s3_t06
+            + 0.0039375 * (s2_t02 * s3_t04 + dy1 * dy1 * dy1 * s2_t04);
+        let s3_t09 = s2_t02 + dx1 * dx1_dd;
+        let s3_t10 = s2_t04 + dy1 * dy1_dd;
+        let id_sec1_ux = s3_t00 * dx1_dd + s3_t02 * s3_t07
+            - s0_t03
+                * (s2_t00
+                    * (0.01575 * s0_t00 * dx1_dd
+                        + dx1 * (0.04725 * s2_t02 + 0.01575 * s3_t10)
+                        + 0.0315 * dy1 * s3_t03) - s3_t01 * s3_t07) + 9.81;
+        let id_sec1_uy = s3_t00 * dy1_dd + s3_t02 * s3_t08
+            - s0_t03
+                * (s2_t00
+                    * (0.01575 * s0_t01 * dy1_dd
+                        + dy1 * (0.04725 * s2_t04 + 0.01575 * s3_t09) + 0.0315 * s3_t06)
+                    - s3_t01 * s3_t08);
+        let id_sec1_uz = 0.126 * dy1 * s2_t01 * s3_t06
+            - 0.063 * (s1_t1 * (s3_t09 + s3_t10) - s2_t01 * (s0_t00 * s2_t02 + s3_t05));
         let id_sec1_ax = id_sec1_r00 * id_sec1_ux + id_sec1_r10 * id_sec1_uy
             + id_sec1_r20 * id_sec1_uz;
         let id_sec1_ay = id_sec1_r01 * id_sec1_ux + id_sec1_r11 * id_sec1_uy
@@ -10461,25 +10316,25 @@ pub mod f32 {
         let s5_t07 = sphj2(s5_t01);
         let s5_t08 = sphj2(s5_t00);
         let s5_t09 = dy1 * s3_t03;
-        let s5_t10 = 3.5069064e-7 * (dx1 * dx1 * dx1 * s2_t06 + dx1 * s3_t05)
+        let s5_t10 = 3.5069064e-7 * (dx1 * dx1 * dx1 * s2_t02 + dx1 * s3_t05)
             + 7.013813e-7 * s0_t00 * s5_t09;
-        let s5_t11 = 3.5069064e-7 * (s2_t06 * s3_t04 + dy1 * dy1 * dy1 * s2_t08)
+        let s5_t11 = 3.5069064e-7 * (s2_t02 * s3_t04 + dy1 * dy1 * dy1 * s2_t04)
             + 7.013813e-7 * s0_t01 * s3_t06;
         let id_base_m1_ux = s5_t04 * dx1_dd + s5_t06 * s5_t10
-            + s5_t02
+            - s5_t02
                 * (s5_t03
-                    * (dx1 * (3.1411088e-5 * s3_t08 - 9.423326e-5 * s2_t06)
-                        - 3.1411088e-5 * s0_t00 * dx1_dd - 6.2822175e-5 * s5_t09)
-                    + s5_t07 * s5_t10) + 9.81;
+                    * (3.1411088e-5 * s0_t00 * dx1_dd
+                        + dx1 * (9.423326e-5 * s2_t02 + 3.1411088e-5 * s3_t10)
+                        + 6.2822175e-5 * s5_t09) - s5_t07 * s5_t10) + 9.81;
         let id_base_m1_uy = s5_t04 * dy1_dd + s5_t06 * s5_t11
-            + s5_t02
+            - s5_t02
                 * (s5_t03
-                    * (dy1 * (3.1411088e-5 * s3_t07 - 9.423326e-5 * s2_t08)
-                        - 3.1411088e-5 * s0_t01 * dy1_dd - 6.2822175e-5 * s3_t06)
-                    + s5_t07 * s5_t11);
+                    * (3.1411088e-5 * s0_t01 * dy1_dd
+                        + dy1 * (9.423326e-5 * s2_t04 + 3.1411088e-5 * s3_t09)
+                        + 6.2822175e-5 * s3_t06) - s5_t07 * s5_t11);
         let id_base_m1_uz = s5_t08
-            * (2.6551776e-5 * (s0_t00 * s2_t06 + s3_t05) + 5.310355e-5 * dy1 * s3_t06)
-            + s5_t05 * 0.00059455546 * (s3_t07 + s3_t08);
+            * (2.6551776e-5 * (s0_t00 * s2_t02 + s3_t05) + 5.310355e-5 * dy1 * s3_t06)
+            - s5_t05 * 0.00059455546 * (s3_t09 + s3_t10);
         let s6_t00 = 0.7886751 * s0_t02;
         let s6_t01 = 0.39433756 * s0_t02;
         let s6_t02 = sphj0(s6_t01);
@@ -10489,25 +10344,25 @@ pub mod f32 {
         let s6_t06 = s6_t03 * s6_t03;
         let s6_t07 = sphj2(s6_t01);
         let s6_t08 = sphj2(s6_t00);
-        let s6_t09 = 0.000947566 * (dx1 * dx1 * dx1 * s2_t06 + dx1 * s3_t05)
+        let s6_t09 = 0.000947566 * (dx1 * dx1 * dx1 * s2_t02 + dx1 * s3_t05)
             + 0.001895132 * s0_t00 * s5_t09;
-        let s6_t10 = 0.000947566 * (s2_t06 * s3_t04 + dy1 * dy1 * dy1 * s2_t08)
+        let s6_t10 = 0.000947566 * (s2_t02 * s3_t04 + dy1 * dy1 * dy1 * s2_t04)
             + 0.001895132 * s0_t01 * s3_t06;
         let id_base_m2_ux = s6_t04 * dx1_dd + s6_t06 * s6_t09
-            + s6_t02
+            - s6_t02
                 * (s6_t03
-                    * (dx1 * (0.006093589 * s3_t08 - 0.018280767 * s2_t06)
-                        - 0.006093589 * s0_t00 * dx1_dd - 0.012187178 * s5_t09)
-                    + s6_t07 * s6_t09) + 9.81;
+                    * (0.006093589 * s0_t00 * dx1_dd
+                        + dx1 * (0.018280767 * s2_t02 + 0.006093589 * s3_t10)
+                        + 0.012187178 * s5_t09) - s6_t07 * s6_t09) + 9.81;
         let id_base_m2_uy = s6_t04 * dy1_dd + s6_t06 * s6_t10
-            + s6_t02
+            - s6_t02
                 * (s6_t03
-                    * (dy1 * (0.006093589 * s3_t07 - 0.018280767 * s2_t08)
-                        - 0.006093589 * s0_t01 * dy1_dd - 0.012187178 * s3_t06)
-                    + s6_t07 * s6_t10);
+                    * (0.006093589 * s0_t01 * dy1_dd
+                        + dy1 * (0.018280767 * s2_t04 + 0.006093589 * s3_t09)
+                        + 0.012187178 * s3_t06) - s6_t07 * s6_t10);
         let id_base_m2_uz = s6_t08
-            * (0.019223448 * (s0_t00 * s2_t06 + s3_t05) + 0.038446896 * dy1 * s3_t06)
-            + s6_t05 * 0.030905444 * (s3_t07 + s3_t08);
+            * (0.019223448 * (s0_t00 * s2_t02 + s3_t05) + 0.038446896 * dy1 * s3_t06)
+            - s6_t05 * 0.030905444 * (s3_t09 + s3_t10);
         let s7_t00 = dx2 * dx2;
         let s7_t01 = dy2 * dy2;
         let s7_t02 = libm::sqrtf(s7_t00 + s7_t01);
@@ -10522,70 +10377,71 @@ pub mod f32 {
         let s7_t11 = sphj2(s7_t04);
         let s7_t12 = sphj2(s7_t03);
         let s7_t13 = dx2_d * dx2_d;
-        let s7_t14 = dy2_d * dy2_d;
-        let s7_t15 = s7_t05 * s7_t08;
-        let s7_t16 = 2.3601577e-5 * s7_t12;
-        let s7_t17 = dy2 * dy2_d;
-        let s7_t18 = dx2 * dx2_d;
-        let s7_t19 = id_sec1_wx * id_sec1_wy;
-        let s7_t20 = id_sec1_wx * id_sec1_wz;
-        let s7_t21 = id_sec1_wy * id_sec1_wz;
-        let s7_t22 = -2.7920965e-5 * dy2_dd;
-        let s7_t23 = -id_sec1_wy * id_sec1_wy;
-        let s7_t24 = -id_sec1_wz * id_sec1_wz;
-        let s7_t25 = -2.7920965e-5 * dx2_dd;
-        let s7_t26 = -id_sec1_wx * id_sec1_wx;
+        let s7_t14 = dx2_d * dy2_d;
+        let s7_t15 = dy2_d * dy2_d;
+        let s7_t16 = id_sec1_wy * id_sec1_wy;
+        let s7_t17 = id_sec1_wz * id_sec1_wz;
+        let s7_t18 = id_sec1_wx * id_sec1_wx;
+        let s7_t19 = 5.584193e-5 * s7_t05 * s7_t08;
+        let s7_t20 = dy2 * s7_t00;
+        let s7_t21 = dx2 * s7_t01;
+        let s7_t22 = id_sec1_wx * id_sec1_wy;
+        let s7_t23 = id_sec1_wx * id_sec1_wz;
+        let s7_t24 = id_sec1_wy * id_sec1_wz;
+        let s7_t25 = 0.0010569874 * (dy2 * dy2_d + dx2 * dx2_d);
+        let s7_t26 = dy2_d * id_sec1_wx;
         let s7_t27 = dx2_d * id_sec1_wz;
-        let s7_t28 = 3.1172502e-7 * (dx2 * dx2 * dx2 * s7_t13 + dx2 * s7_t01 * s7_t14)
-            + 6.2345003e-7 * s7_t00 * dx2_d * s7_t17;
-        let s7_t29 = -5.584193e-5 * dy2_d;
-        let s7_t30 = 3.1172502e-7 * (dy2 * dy2 * dy2 * s7_t14 + dy2 * s7_t00 * s7_t13)
-            + 6.2345003e-7 * s7_t01 * dy2_d * s7_t18;
-        let s7_t31 = dx2_d * id_sec1_wy;
-        let id_sec1_m1_ux = id_sec1_ax
-            + s7_t06
+        let s7_t28 = dx2_d * id_sec1_wy;
+        let s7_t29 = 6.2345003e-7 * s7_t14;
+        let s7_t30 = s7_t20 * s7_t29
+            + 3.1172502e-7 * (dx2 * dx2 * dx2 * s7_t13 + s7_t15 * s7_t21);
+        let s7_t31 = s7_t21 * s7_t29
+            + 3.1172502e-7 * (dy2 * dy2 * dy2 * s7_t15 + s7_t13 * s7_t20);
+        let s7_t32 = dy2_d * id_sec1_wz;
+        let id_sec1_m1_ux = id_sec1_ax + 0.011834192 * s7_t07 * (id_sec1_dwy + s7_t23)
+            - s7_t09 * id_sec1_wy * s7_t25 + s7_t10 * s7_t30
+            + s7_t05
+                * (s7_t11 * s7_t30
+                    + s7_t08
+                        * (dx2
+                            * (dy2 * (5.584193e-5 * s7_t27 - 2.7920965e-5 * dy2_dd)
+                                - 8.37629e-5 * s7_t13 - 2.7920965e-5 * s7_t15)
+                            - 2.7920965e-5 * s7_t00 * dx2_dd
+                            - dy2_d * 5.584193e-5 * (dy2 * dx2_d - s7_t01 * id_sec1_wz)))
+            - s7_t06
                 * (0.0012504295
-                    * (dx2_dd + dx2 * (s7_t23 + s7_t24) + dy2 * (s7_t19 - id_sec1_dwz))
-                    - 0.002500859 * dy2_d * id_sec1_wz)
-            + 0.011834192 * s7_t07 * (id_sec1_dwy + s7_t20)
-            + s7_t05
+                    * (dx2 * (s7_t16 + s7_t17) - dx2_dd - dy2 * (s7_t22 - id_sec1_dwz))
+                    + 0.002500859 * s7_t32);
+        let id_sec1_m1_uy = id_sec1_ay + 0.011834192 * s7_t07 * (s7_t24 - id_sec1_dwx)
+            + s7_t09 * id_sec1_wx * s7_t25 + s7_t10 * s7_t31
+            - s7_t05
                 * (s7_t08
-                    * (dy2_d * 5.584193e-5 * (s7_t01 * id_sec1_wz - dy2 * dx2_d)
-                        + s7_t00 * s7_t25
-                        + dx2
-                            * (dy2 * (s7_t22 + 5.584193e-5 * s7_t27)
-                                - 8.37629e-5 * s7_t13 - 2.7920965e-5 * s7_t14))
-                    + s7_t11 * s7_t28) + s7_t10 * s7_t28
-            + s7_t09 * id_sec1_wy * 0.0010569874 * (-s7_t18 - s7_t17);
-        let id_sec1_m1_uy = id_sec1_ay + 0.011834192 * s7_t07 * (s7_t21 - id_sec1_dwx)
-            + s7_t09 * id_sec1_wx * 0.0010569874 * (s7_t17 + s7_t18)
-            + s7_t05
-                * (s7_t08
-                    * (dx2_d * 5.584193e-5 * (-dx2 * dy2_d - s7_t00 * id_sec1_wz)
-                        + s7_t01 * s7_t22
+                    * (2.7920965e-5 * s7_t01 * dy2_dd
+                        + dx2_d * 5.584193e-5 * (dx2 * dy2_d + s7_t00 * id_sec1_wz)
                         + dy2
-                            * (dx2 * (s7_t25 + id_sec1_wz * s7_t29)
-                                - 2.7920965e-5 * s7_t13 - 8.37629e-5 * s7_t14))
-                    + s7_t11 * s7_t30)
+                            * (2.7920965e-5 * s7_t13 + 8.37629e-5 * s7_t15
+                                + dx2 * (2.7920965e-5 * dx2_dd + 5.584193e-5 * s7_t32)))
+                    - s7_t11 * s7_t31)
             + s7_t06
-                * (0.0012504295
-                    * (dy2_dd + dx2 * (id_sec1_dwz + s7_t19) + dy2 * (s7_t24 + s7_t26))
-                    + 0.002500859 * s7_t27) + s7_t10 * s7_t30;
+                * (0.002500859 * s7_t27
+                    + 0.0012504295
+                        * (dy2_dd + dx2 * (id_sec1_dwz + s7_t22)
+                            - dy2 * (s7_t17 + s7_t18)));
         let id_sec1_m1_uz = id_sec1_az
-            + dx2
-                * (dy2
-                    * (4.7203153e-5 * dx2_d * dy2_d * s7_t12
-                        + s7_t05 * s7_t08 * 5.584193e-5
-                            * (dy2_d * id_sec1_wy - dx2_d * id_sec1_wx))
-                    - 0.0005284937 * s7_t09 * dx2_dd
-                    + s7_t06 * 0.0012504295 * (s7_t20 - id_sec1_dwy))
-            + s7_t09 * 0.0005284937 * (-s7_t13 - s7_t14 - dy2 * dy2_dd)
-            + 0.011834192 * s7_t07 * (s7_t23 + s7_t26)
+            - s7_t09 * 0.0005284937 * (s7_t13 + s7_t15 + dy2 * dy2_dd)
+            - 0.011834192 * s7_t07 * (s7_t16 + s7_t18)
+            + s7_t00 * (2.3601577e-5 * s7_t12 * s7_t13 + s7_t19 * s7_t28)
+            - dx2
+                * (0.0005284937 * s7_t09 * dx2_dd
+                    - s7_t06 * 0.0012504295 * (s7_t23 - id_sec1_dwy)
+                    + dy2
+                        * (s7_t05 * s7_t08 * 5.584193e-5
+                            * (dx2_d * id_sec1_wx - dy2_d * id_sec1_wy)
+                            - 4.7203153e-5 * s7_t12 * s7_t14))
             + s7_t06
-                * (dy2 * 0.0012504295 * (id_sec1_dwx + s7_t21)
-                    + 0.002500859 * (dy2_d * id_sec1_wx - s7_t31))
-            + s7_t00 * (s7_t13 * s7_t16 + 5.584193e-5 * s7_t15 * s7_t31)
-            + s7_t01 * (s7_t14 * s7_t16 + id_sec1_wx * s7_t15 * s7_t29);
+                * (dy2 * 0.0012504295 * (id_sec1_dwx + s7_t24)
+                    - 0.002500859 * (s7_t28 - s7_t26))
+            - s7_t01 * (s7_t19 * s7_t26 - 2.3601577e-5 * s7_t12 * s7_t15);
         let s8_t00 = 0.7886751 * s7_t02;
         let s8_t01 = 0.39433756 * s7_t02;
         let s8_t02 = sphj0(s8_t01);
@@ -10596,63 +10452,57 @@ pub mod f32 {
         let s8_t07 = s8_t05 * s8_t05;
         let s8_t08 = sphj2(s8_t01);
         let s8_t09 = sphj2(s8_t00);
-        let s8_t10 = dx2_d * dy2_d;
-        let s8_t11 = s8_t02 * s8_t05;
-        let s8_t12 = 0.01708751 * s8_t09;
-        let s8_t13 = dy2 * s7_t00;
-        let s8_t14 = dx2 * s7_t01;
-        let s8_t15 = -0.0054165237 * dy2_dd;
-        let s8_t16 = -0.0054165237 * dx2_dd;
-        let s8_t17 = 0.0016845617 * s8_t10;
-        let s8_t18 = s8_t13 * s8_t17
-            + 0.00084228086 * (dx2 * dx2 * dx2 * s7_t13 + s7_t14 * s8_t14);
-        let s8_t19 = -0.010833047 * dy2_d;
-        let s8_t20 = s8_t14 * s8_t17
-            + 0.00084228086 * (dy2 * dy2 * dy2 * s7_t14 + s7_t13 * s8_t13);
-        let id_sec1_m2_ux = id_sec1_ax
-            + s8_t03
+        let s8_t10 = 0.010833047 * s8_t02 * s8_t05;
+        let s8_t11 = 0.054943014 * (dy2 * dy2_d + dx2 * dx2_d);
+        let s8_t12 = 0.0016845617 * s7_t14;
+        let s8_t13 = 0.00084228086 * (dx2 * dx2 * dx2 * s7_t13 + s7_t15 * s7_t21)
+            + dy2 * s7_t00 * s8_t12;
+        let s8_t14 = 0.00084228086 * (dy2 * dy2 * dy2 * s7_t15 + s7_t13 * s7_t20)
+            + dx2 * s7_t01 * s8_t12;
+        let id_sec1_m2_ux = id_sec1_ax + 0.04416581 * s8_t04 * (id_sec1_dwy + s7_t23)
+            - s8_t06 * id_sec1_wy * s8_t11
+            - s8_t03
                 * (0.017416237
-                    * (dx2_dd + dx2 * (s7_t23 + s7_t24) + dy2 * (s7_t19 - id_sec1_dwz))
-                    - 0.034832474 * dy2_d * id_sec1_wz)
-            + 0.04416581 * s8_t04 * (id_sec1_dwy + s7_t20)
-            + s8_t06 * id_sec1_wy * 0.054943014 * (-s7_t18 - s7_t17)
+                    * (dx2 * (s7_t16 + s7_t17) - dx2_dd - dy2 * (s7_t22 - id_sec1_dwz))
+                    + 0.034832474 * s7_t32) + s8_t07 * s8_t13
             + s8_t02
                 * (s8_t05
-                    * (dy2_d * 0.010833047 * (s7_t01 * id_sec1_wz - dy2 * dx2_d)
-                        + s7_t00 * s8_t16
-                        + dx2
-                            * (dy2 * (s8_t15 + 0.010833047 * s7_t27)
-                                - 0.016249571 * s7_t13 - 0.0054165237 * s7_t14))
-                    + s8_t08 * s8_t18) + s8_t07 * s8_t18;
-        let id_sec1_m2_uy = id_sec1_ay + 0.04416581 * s8_t04 * (s7_t21 - id_sec1_dwx)
-            + s8_t06 * id_sec1_wx * 0.054943014 * (s7_t17 + s7_t18)
-            + s8_t02
+                    * (dx2
+                        * (dy2 * (0.010833047 * s7_t27 - 0.0054165237 * dy2_dd)
+                            - 0.016249571 * s7_t13 - 0.0054165237 * s7_t15)
+                        - 0.0054165237 * s7_t00 * dx2_dd
+                        - dy2_d * 0.010833047 * (dy2 * dx2_d - s7_t01 * id_sec1_wz))
+                    + s8_t08 * s8_t13);
+        let id_sec1_m2_uy = id_sec1_ay + 0.04416581 * s8_t04 * (s7_t24 - id_sec1_dwx)
+            + s8_t06 * id_sec1_wx * s8_t11
+            + s8_t03
+                * (0.034832474 * s7_t27
+                    + 0.017416237
+                        * (dy2_dd + dx2 * (id_sec1_dwz + s7_t22)
+                            - dy2 * (s7_t17 + s7_t18))) + s8_t07 * s8_t14
+            - s8_t02
                 * (s8_t05
-                    * (dx2_d * 0.010833047 * (-dx2 * dy2_d - s7_t00 * id_sec1_wz)
-                        + s7_t01 * s8_t15
+                    * (0.0054165237 * s7_t01 * dy2_dd
+                        + dx2_d * 0.010833047 * (dx2 * dy2_d + s7_t00 * id_sec1_wz)
                         + dy2
-                            * (dx2 * (s8_t16 + id_sec1_wz * s8_t19)
-                                - 0.0054165237 * s7_t13 - 0.016249571 * s7_t14))
-                    + s8_t08 * s8_t20)
-            + s8_t03
-                * (0.017416237
-                    * (dy2_dd + dx2 * (id_sec1_dwz + s7_t19) + dy2 * (s7_t24 + s7_t26))
-                    + 0.034832474 * s7_t27) + s8_t07 * s8_t20;
+                            * (0.0054165237 * s7_t13 + 0.016249571 * s7_t15
+                                + dx2 * (0.0054165237 * dx2_dd + 0.010833047 * s7_t32)))
+                    - s8_t08 * s8_t14);
         let id_sec1_m2_uz = id_sec1_az
-            + s8_t06 * 0.027471507 * (-s7_t13 - s7_t14 - dy2 * dy2_dd)
-            + 0.04416581 * s8_t04 * (s7_t23 + s7_t26)
+            - s8_t06 * 0.027471507 * (s7_t13 + s7_t15 + dy2 * dy2_dd)
+            - 0.04416581 * s8_t04 * (s7_t16 + s7_t18)
             + s8_t03
-                * (dy2 * 0.017416237 * (id_sec1_dwx + s7_t21)
-                    + 0.034832474 * (dy2_d * id_sec1_wx - s7_t31))
-            + dx2
-                * (s8_t03 * 0.017416237 * (s7_t20 - id_sec1_dwy)
-                    - 0.027471507 * s8_t06 * dx2_dd
+                * (dy2 * 0.017416237 * (id_sec1_dwx + s7_t24)
+                    - 0.034832474 * (s7_t28 - s7_t26))
+            + s7_t00 * (0.01708751 * s8_t09 * s7_t13 + dx2_d * id_sec1_wy * s8_t10)
+            - dx2
+                * (0.027471507 * s8_t06 * dx2_dd
+                    - s8_t03 * 0.017416237 * (s7_t23 - id_sec1_dwy)
                     + dy2
                         * (s8_t02 * s8_t05 * 0.010833047
-                            * (dy2_d * id_sec1_wy - dx2_d * id_sec1_wx)
-                            + 0.03417502 * s8_t09 * s8_t10))
-            + s7_t00 * (s7_t13 * s8_t12 + 0.010833047 * dx2_d * id_sec1_wy * s8_t11)
-            + s7_t01 * (s7_t14 * s8_t12 + id_sec1_wx * s8_t11 * s8_t19);
+                            * (dx2_d * id_sec1_wx - dy2_d * id_sec1_wy)
+                            - 0.03417502 * s8_t09 * s7_t14))
+            - s7_t01 * (dy2_d * id_sec1_wx * s8_t10 - 0.01708751 * s8_t09 * s7_t15);
         let id_sec1_m2_fbx = 0.00782 * id_sec1_m2_ux;
         let id_sec1_m2_fby = 0.00782 * id_sec1_m2_uy;
         let id_sec1_m2_fbz = 0.00782 * id_sec1_m2_uz;
@@ -10667,87 +10517,83 @@ pub mod f32 {
         let id_base_m1_fbz = 0.022335 * id_base_m1_uz;
         let s13_t0 = 0.0012504295 * s7_t06;
         let s13_t1 = 0.017416237 * s8_t03;
-        let s13_t2 = -0.017416237 * s8_t03;
-        let s13_t3 = -0.0012504295 * s7_t06;
+        let s13_t2 = s13_t1 * id_sec1_m2_fbz + s13_t0 * id_sec1_m1_fbz;
         let id_sec1_fx = id_sec1_m2_fbx + id_sec1_m1_fbx;
         let id_sec1_fy = id_sec1_m2_fby + id_sec1_m1_fby;
         let id_sec1_fz = id_sec1_m2_fbz + id_sec1_m1_fbz;
-        let id_sec1_nx = dy2 * (s13_t1 * id_sec1_m2_fbz + s13_t0 * id_sec1_m1_fbz)
-            - 0.04416581 * s8_t04 * id_sec1_m2_fby
+        let id_sec1_nx = dy2 * s13_t2 - 0.04416581 * s8_t04 * id_sec1_m2_fby
             - 0.011834192 * s7_t07 * id_sec1_m1_fby;
         let id_sec1_ny = 0.04416581 * s8_t04 * id_sec1_m2_fbx
-            + 0.011834192 * s7_t07 * id_sec1_m1_fbx
-            + dx2 * (id_sec1_m2_fbz * s13_t2 + id_sec1_m1_fbz * s13_t3);
+            + 0.011834192 * s7_t07 * id_sec1_m1_fbx - dx2 * s13_t2;
         let id_sec1_nz = dx2 * (s13_t1 * id_sec1_m2_fby + s13_t0 * id_sec1_m1_fby)
-            + dy2 * (id_sec1_m2_fbx * s13_t2 + id_sec1_m1_fbx * s13_t3);
+            - dy2 * (s13_t1 * id_sec1_m2_fbx + s13_t0 * id_sec1_m1_fbx);
         // outputs
-        let s14_t00 = dx1 * dx1 * dx1;
-        let s14_t01 = s0_t03 * s0_t03 * s0_t03 * s0_t03;
-        let s14_t02 = dy1 * dy1 * dy1;
-        let s14_t03 = -3.1411088e-5 * s5_t02 * s5_t03;
-        let s14_t04 = -0.006093589 * s6_t02 * s6_t03;
-        let s14_t05 = -2.7920965e-5 * s7_t15;
-        let s14_t06 = -0.0054165237 * s8_t11;
-        let s14_t07 = 0.063 * s0_t04 * s1_t1;
-        let s14_t08 = s14_t07 + 0.01575 * (-s0_t03 * s2_t01 - s14_t01);
-        let s14_t09 = -0.01575 * s0_t03;
-        let s14_t10 = 0.007875 * s0_t03 * s0_t03 * s0_t03;
-        let s14_t11 = s0_t04 * s14_t09;
-        let s14_t12 = s0_t04 * s3_t00 - 0.063 * s1_t1;
-        let s14_t13 = s14_t07 - 0.01575 * s14_t01;
-        let s14_t14 = s3_t00 * s1_t1 + s2_t01 * s14_t11;
-        let s14_t15 = s0_t01 * id_sec1_ny;
-        let s14_t16 = s1_t1 * id_sec1_fz;
-        let s14_t17 = s0_t00 * id_sec1_nx;
-        let s14_t18 = id_base_m2_fbx * s14_t04 + id_base_m1_fbx * s14_t03;
-        let s14_t19 = id_base_m2_fby * s14_t04 + id_base_m1_fby * s14_t03;
-        let s14_t20 = id_sec1_m2_fbx * s14_t06 + id_sec1_m1_fbx * s14_t05;
-        let s14_t21 = id_sec1_m2_fby * s14_t06 + id_sec1_m1_fby * s14_t05;
-        let s14_t22 = id_sec1_fy * s14_t10;
-        let s14_t23 = id_sec1_fx * s14_t10;
-        let s14_t24 = id_sec1_fz * s14_t11;
-        let s14_t25 = (1.2831733 - 0.030905444 * s6_t05 * id_base_m2_fbz)
+        let s14_t00 = -0.0315 * s1_t0;
+        let s14_t01 = dx1 * dx1 * dx1;
+        let s14_t02 = s0_t03 * s0_t03 * s0_t03 * s0_t03;
+        let s14_t03 = dy1 * dy1 * dy1;
+        let s14_t04 = -3.1411088e-5 * s5_t02 * s5_t03;
+        let s14_t05 = -0.006093589 * s6_t02 * s6_t03;
+        let s14_t06 = -0.01575 * s0_t03;
+        let s14_t07 = 0.007875 * s0_t03 * s0_t03 * s0_t03;
+        let s14_t08 = 0.063 * s1_t1;
+        let s14_t09 = s0_t04 * s14_t08;
+        let s14_t10 = s0_t03 * s0_t04;
+        let s14_t11 = s14_t09 - 0.01575 * (s14_t02 + s0_t03 * s2_t00);
+        let s14_t12 = 0.0054165237 * s8_t02 * s8_t05;
+        let s14_t13 = 2.7920965e-5 * s7_t05 * s7_t08;
+        let s14_t14 = s14_t09 - 0.01575 * s14_t02;
+        let s14_t15 = 0.01575 * s2_t00 * s14_t10 + s1_t1 * s14_t00;
+        let s14_t16 = s14_t08 + s0_t04 * s14_t00;
+        let s14_t17 = s0_t01 * id_sec1_ny;
+        let s14_t18 = s1_t1 * id_sec1_fz;
+        let s14_t19 = s0_t00 * id_sec1_nx;
+        let s14_t20 = id_base_m2_fbx * s14_t05 + id_base_m1_fbx * s14_t04;
+        let s14_t21 = id_base_m2_fby * s14_t05 + id_base_m1_fby * s14_t04;
+        let s14_t22 = id_sec1_fy * s14_t07;
+        let s14_t23 = id_sec1_fx * s14_t07;
+        let s14_t24 = (1.2831733 - 0.030905444 * s6_t05 * id_base_m2_fbz)
             - 0.00059455546 * s5_t05 * id_base_m1_fbz;
-        let s14_t26 = (0.3088634 - 0.027471507 * s8_t06 * id_sec1_m2_fbz)
-            - 0.0005284937 * s7_t09 * id_sec1_m1_fbz;
+        let s14_t25 = -0.01575 * id_sec1_fz * s14_t10;
+        let s14_t26 = id_sec1_m2_fby * s14_t12 + id_sec1_m1_fby * s14_t13;
+        let s14_t27 = id_sec1_m2_fbx * s14_t12 + id_sec1_m1_fbx * s14_t13;
+        let s14_t28 = 0.0005284937 * s7_t09 * id_sec1_m1_fbz
+            + (0.027471507 * s8_t06 * id_sec1_m2_fbz - 0.3088634);
         [
             id_sec1_ny + 0.001 * dx1_d + s6_t04 * id_base_m2_fbx
-                + s5_t04 * id_base_m1_fbx + s1_t1 * s14_t15
+                + s5_t04 * id_base_m1_fbx + s1_t1 * s14_t17
                 + s1_t0
-                    * (0.5 * (dy1 * id_sec1_nz - s14_t15)
-                        + 0.0315 * (id_sec1_fx + s14_t00 * s14_t16))
-                + s2_t01
+                    * (0.5 * (dy1 * id_sec1_nz - s14_t17)
+                        + 0.0315 * (id_sec1_fx + s14_t01 * s14_t18))
+                + s2_t00
                     * (dx1 * dx1 * dx1 * dx1 * s14_t23
-                        + s14_t00 * (dy1 * s14_t22 + s14_t24))
-                + dx1
-                    * (s2_t01 * s14_t02 * s14_t22
-                        + dy1 * (s14_t19 + id_sec1_fy * s14_t08 + s2_t04 * id_sec1_nx)
-                        + id_sec1_fz * (s14_t12 + s0_t01 * s14_t14) + s14_t25)
+                        + s14_t01 * (dy1 * s14_t22 + s14_t25))
                 + s0_t00
-                    * (s14_t18
-                        + id_sec1_fx
-                            * (s2_t01 * (s14_t09 + s0_t01 * s14_t10) + s14_t13)),
+                    * (s14_t20
+                        + id_sec1_fx * (s2_t00 * (s14_t06 + s0_t01 * s14_t07) + s14_t14))
+                + dx1
+                    * (s2_t00 * s14_t03 * s14_t22 + s14_t24
+                        + dy1 * (s14_t21 - s1_t2 * id_sec1_nx + id_sec1_fy * s14_t11)
+                        - id_sec1_fz * (s0_t01 * s14_t15 + s14_t16)),
             0.001 * dy1_d - id_sec1_nx + s6_t04 * id_base_m2_fby
-                + s5_t04 * id_base_m1_fby - s1_t1 * s14_t17
-                + s1_t0
-                    * (0.5 * (s14_t17 - dx1 * id_sec1_nz)
-                        + 0.0315 * (id_sec1_fy + s14_t02 * s14_t16))
-                + s2_t01
+                + s5_t04 * id_base_m1_fby - s1_t1 * s14_t19
+                + s2_t00
                     * (dy1 * dy1 * dy1 * dy1 * s14_t22
-                        + s14_t02 * (s14_t24 + dx1 * s14_t23))
-                + dy1
-                    * (s2_t01 * s14_t00 * s14_t23 + s14_t25
-                        + dx1 * (s14_t18 + id_sec1_fx * s14_t08 + s2_t02 * id_sec1_ny)
-                        + id_sec1_fz * (s14_t12 + s0_t00 * s14_t14))
+                        + s14_t03 * (dx1 * s14_t23 + s14_t25))
+                - s1_t0
+                    * (0.5 * (dx1 * id_sec1_nz - s14_t19)
+                        - 0.0315 * (id_sec1_fy + s14_t03 * s14_t18))
                 + s0_t01
-                    * (s14_t19
-                        + id_sec1_fy
-                            * (s2_t01 * (s14_t09 + s0_t00 * s14_t10) + s14_t13)),
-            0.017416237 * s8_t03 * id_sec1_m2_fbx
-                + 0.0012504295 * s7_t06 * id_sec1_m1_fbx + 0.001 * dx2_d
-                + s7_t00 * s14_t20 + dx2 * (dy2 * s14_t21 + s14_t26),
+                    * (s14_t21
+                        + id_sec1_fy * (s2_t00 * (s14_t06 + s0_t00 * s14_t07) + s14_t14))
+                + dy1
+                    * (s2_t00 * s14_t01 * s14_t23 + s14_t24
+                        + dx1 * (s14_t20 + s1_t2 * id_sec1_ny + id_sec1_fx * s14_t11)
+                        - id_sec1_fz * (s0_t00 * s14_t15 + s14_t16)),
+            0.001 * dx2_d + s13_t1 * id_sec1_m2_fbx + s13_t0 * id_sec1_m1_fbx
+                - s7_t00 * s14_t27 - dx2 * (dy2 * s14_t26 + s14_t28),
             0.001 * dy2_d + s13_t1 * id_sec1_m2_fby + s13_t0 * id_sec1_m1_fby
-                + s7_t01 * s14_t21 + dy2 * (dx2 * s14_t20 + s14_t26),
+                - s7_t01 * s14_t26 - dy2 * (dx2 * s14_t27 + s14_t28),
         ]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
@@ -10756,11 +10602,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (913 ops for this part; the Lagrangian terms would take 3670). `D` is computed from the Lagrangian terms (684 ops for this part; symbolic recursive Newton-Euler passes would take 733).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (912 ops for this part; the Lagrangian terms would take 3627). `D` is computed from the Lagrangian terms (675 ops for this part; symbolic recursive Newton-Euler passes would take 733).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///
-    /// Operation count after CSE: 1626 (561 add, 1031 mul, 4 div, 0 trig, 2 sqrt, 28 special).
+    /// Operation count after CSE: 1617 (527 add, 1056 mul, 4 div, 0 trig, 2 sqrt, 28 special).
     ///
     /// # Arguments
     ///
@@ -10794,77 +10640,73 @@ pub mod f32 {
         let bi_sec1_r20 = -s0_t05;
         let bi_sec1_r21 = -s0_t06;
         let bi_sec1_r22 = s0_t08 + s0_t09;
-        let s1_t0 = 0.5 * s0_t03 * s0_t03;
+        let s1_t0 = s0_t03 * s0_t03;
         let s1_t1 = sphj1(s0_t02);
-        let s1_t2 = dx1 * dy1;
-        let s1_t3 = s1_t1 * s1_t2;
-        let bi_sec1_wx = (s1_t2 * s0_t07 + s1_t3) * dx1_d - dy1_d
-            + (s1_t0 - s1_t1) * s0_t00 * dy1_d;
-        let bi_sec1_wy = dx1_d + (s1_t0 * s1_t2 - s1_t3) * dy1_d
-            + (s1_t1 + s0_t07) * s0_t01 * dx1_d;
-        let bi_sec1_wz = dx1 * s0_t07 * dy1_d + dy1 * s1_t0 * dx1_d;
-        let s2_t00 = sphj1(0.5 * s0_t02);
-        let s2_t01 = dx1 * s1_t1;
-        let s2_t02 = s0_t01 * s1_t1;
-        let s2_t03 = dy1 * s1_t1;
-        let s2_t04 = s0_t00 * s1_t1;
-        let s2_t05 = s0_t03 * s2_t00;
-        let s2_t06 = dy1 * s0_t07;
-        let s2_t07 = dx1 * s1_t0;
-        let s2_t08 = s1_t2 * s0_t07 + s1_t3;
-        let s2_t09 = sphj2(s0_t02);
-        let s2_t10 = dx1_d * dx1_d;
-        let s2_t11 = dy1_d * dy1_d;
-        let s2_t12 = dx1_d * dy1_d;
-        let s2_t13 = dx1_d * bi_sec1_wz;
-        let s2_t14 = dy1_d * bi_sec1_wz;
-        let s2_t15 = dx1_d * bi_sec1_wx;
-        let s2_t16 = dy1_d * bi_sec1_wy;
-        let s2_t17 = dx1 * s0_t01;
-        let s2_t18 = dy1 * s0_t00;
-        let s2_t19 = 0.25 * s2_t05;
-        let s2_t20 = s2_t12 * s2_t19;
-        let s2_t21 = s2_t09 * s2_t12;
-        let s2_t22 = -0.25 * s2_t05;
-        let s2_t23 = s2_t12 * s2_t22;
-        let s2_t24 = s2_t10 * s2_t19 + s2_t09 * s2_t11 + s2_t11 * s2_t22
-            - s2_t09 * s2_t10;
-        let s2_t25 = s2_t21 + s2_t23;
-        let s2_t26 = s2_t20 - s2_t21;
-        let s2_t27 = s0_t07 * s2_t16;
-        let s2_t28 = dx1_d * bi_sec1_wy;
-        let s2_t29 = dy1_d * bi_sec1_wx;
-        let bi_sec1_dwx = s2_t18 * s2_t24 + dx1 * dx1 * dx1 * s2_t25
-            + s2_t10 * (s2_t03 + s2_t06) + s2_t12 * (s2_t07 - s2_t01) + s2_t17 * s2_t26
-            + dx1 * s2_t27 - s2_t02 * s2_t13 - s2_t13
-            + s1_t0 * (dy1 * s2_t28 + s0_t01 * s2_t13) + s2_t08 * s2_t14;
-        let bi_sec1_dwy = s2_t03 * s2_t12 - s2_t01 * s2_t11 + s2_t17 * s2_t24
-            + dy1 * dy1 * dy1 * s2_t26 + s2_t18 * s2_t25 - s2_t14
-            + s2_t06 * (s2_t12 + s2_t15) + s2_t07 * (s2_t11 + s2_t29) + s2_t08 * s2_t13
-            + (s0_t00 * s1_t0 - s2_t04) * s2_t14;
-        let bi_sec1_dwz = s2_t15 + s2_t16 + s1_t2 * (s2_t10 * s2_t22 + s2_t11 * s2_t19)
-            + s2_t02 * s2_t15 + s2_t04 * s2_t16 + s0_t00 * (s2_t20 + s2_t27)
-            + s0_t01 * (s2_t23 + s0_t07 * s2_t15) + s1_t3 * (-s2_t29 - s2_t28)
-            + s1_t0 * s1_t2 * (s2_t28 + s2_t29);
+        let s1_t2 = 0.5 * s1_t0 - s1_t1;
+        let s1_t3 = s1_t2 * dy1_d;
+        let s1_t4 = s1_t2 * dx1_d;
+        let bi_sec1_wx = s0_t00 * s1_t3 - dy1_d - dx1 * dy1 * s1_t4;
+        let bi_sec1_wy = dx1_d + dx1 * dy1 * s1_t3 - s0_t01 * s1_t4;
+        let bi_sec1_wz = -0.5 * s1_t0 * (dx1 * dy1_d - dy1 * dx1_d);
+        let s2_t00 = 0.5 * s1_t0;
+        let s2_t01 = sphj1(0.5 * s0_t02);
+        let s2_t02 = sphj2(s0_t02);
+        let s2_t03 = dx1_d * dx1_d;
+        let s2_t04 = dy1_d * dy1_d;
+        let s2_t05 = 0.25 * s0_t03 * s2_t01;
+        let s2_t06 = s2_t03 - s2_t04;
+        let s2_t07 = s0_t03 * s2_t01 * 0.25 * s2_t06;
+        let s2_t08 = s2_t05 - s2_t02;
+        let s2_t09 = s2_t07 - s2_t02 * s2_t06;
+        let s2_t10 = dy1_d * s2_t05;
+        let s2_t11 = -bi_sec1_wz;
+        let s2_t12 = s1_t2 * bi_sec1_wz;
+        let s2_t13 = s1_t2 * bi_sec1_wy;
+        let s2_t14 = s1_t2 * bi_sec1_wx;
+        let bi_sec1_dwx = dx1 * s0_t07 * dy1_d * bi_sec1_wy
+            - dy1 * (s1_t2 * s2_t03 - s0_t00 * s2_t09 + dx1 * dy1_d * s2_t12)
+            + dx1_d
+                * (dy1_d * (dx1 * (s1_t2 + s0_t01 * s2_t08) - dx1 * dx1 * dx1 * s2_t08)
+                    + s2_t11 + s0_t01 * s2_t12 + dy1 * s2_t00 * bi_sec1_wy);
+        let bi_sec1_dwy = dy1 * s0_t07 * dx1_d * bi_sec1_wx
+            - dx1 * (dy1 * dx1_d * s2_t12 - s0_t01 * s2_t09 - s1_t2 * s2_t04)
+            + dy1_d
+                * (s2_t11
+                    - dx1_d
+                        * (dy1 * (s1_t2 + s0_t00 * s2_t08) - dy1 * dy1 * dy1 * s2_t08)
+                    + s0_t00 * s2_t12 + dx1 * s2_t00 * bi_sec1_wx);
+        let bi_sec1_dwz = dy1_d * (bi_sec1_wy + dx1 * dy1 * s2_t14 - s0_t00 * s2_t13)
+            - dx1 * dy1 * s2_t07
+            + dx1_d
+                * (bi_sec1_wx + s0_t00 * s2_t10 + dx1 * dy1 * s2_t13
+                    - s0_t01 * (s2_t10 + s2_t14));
         let s3_t00 = sphj2(0.5 * s0_t02);
-        let s3_t01 = s2_t00 * s2_t00;
-        let s3_t02 = 0.0039375 * s3_t01;
-        let s3_t03 = s0_t03 * s3_t00;
-        let s3_t04 = 0.0039375 * s3_t03;
-        let s3_t05 = dx1 * s2_t05;
-        let s3_t06 = dy1 * s2_t05;
-        let s3_t07 = -0.0315 * s2_t12;
-        let s3_t08 = 0.007875 * s2_t12;
-        let s3_t09 = s3_t01 * s3_t08 + s3_t03 * s3_t08;
-        let s3_t10 = dx1 * dx1 * dx1 * s2_t10 + s2_t11 * s2_t17;
-        let s3_t11 = s2_t10 * s2_t18 + dy1 * dy1 * dy1 * s2_t11;
-        let bi_sec1_ux = s3_t06 * s3_t07 + s2_t18 * s3_t09 + s3_t02 * s3_t10
-            + s3_t04 * s3_t10 + s3_t05 * (-0.04725 * s2_t10 - 0.01575 * s2_t11) + 9.81;
-        let bi_sec1_uy = s3_t05 * s3_t07 + s2_t17 * s3_t09 + s3_t02 * s3_t11
-            + s3_t04 * s3_t11 + s3_t06 * (-0.01575 * s2_t10 - 0.04725 * s2_t11);
-        let bi_sec1_uz = 0.126 * dx1 * dy1 * s2_t09 * s2_t12
-            + -0.063 * s1_t1 * (s2_t10 + s2_t11)
-            + 0.063 * s2_t09 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
+        let s3_t01 = s2_t01 * s2_t01;
+        let s3_t02 = dx1_d * dy1_d;
+        let s3_t03 = dx1 * dx1 * dx1 * s2_t03;
+        let s3_t04 = dy1 * dy1 * dy1 * s2_t04;
+        let s3_t05 = s0_t00 * s2_t03;
+        let s3_t06 = s0_t01 * s2_t04;
+        let s3_t07 = -0.0315 * s2_t01;
+        let s3_t08 = dx1 * s3_t02;
+        let s3_t09 = 0.0039375 * s3_t00;
+        let s3_t10 = 0.007875 * s0_t00;
+        let s3_t11 = 0.007875 * s0_t01;
+        let bi_sec1_ux = s3_t01
+            * (dy1 * s3_t02 * s3_t10 + 0.0039375 * (s3_t03 + dx1 * s3_t06))
+            + s0_t03
+                * (s3_t03 * s3_t09 + dy1 * dx1_d * dy1_d * (s3_t07 + s3_t00 * s3_t10)
+                    + dx1
+                        * (s3_t06 * s3_t09
+                            - s2_t01 * (0.04725 * s2_t03 + 0.01575 * s2_t04))) + 9.81;
+        let bi_sec1_uy = s3_t01 * (s3_t08 * s3_t11 + 0.0039375 * (s3_t04 + dy1 * s3_t05))
+            + s0_t03
+                * (s3_t04 * s3_t09 + dx1 * dx1_d * dy1_d * (s3_t07 + s3_t00 * s3_t11)
+                    + dy1
+                        * (s3_t05 * s3_t09
+                            - s2_t01 * (0.01575 * s2_t03 + 0.04725 * s2_t04)));
+        let bi_sec1_uz = 0.126 * dy1 * s2_t02 * s3_t08
+            + 0.063 * (s2_t02 * (s3_t05 + s3_t06) - s1_t1 * (s2_t03 + s2_t04));
         let bi_sec1_ax = bi_sec1_r00 * bi_sec1_ux + bi_sec1_r10 * bi_sec1_uy
             + bi_sec1_r20 * bi_sec1_uz;
         let bi_sec1_ay = bi_sec1_r01 * bi_sec1_ux + bi_sec1_r11 * bi_sec1_uy
@@ -10879,23 +10721,32 @@ pub mod f32 {
         let s5_t05 = s5_t03 * s5_t03;
         let s5_t06 = sphj2(s5_t01);
         let s5_t07 = sphj2(s5_t00);
-        let s5_t08 = s5_t02 * s5_t03;
-        let s5_t09 = s5_t02 * s5_t06;
-        let s5_t10 = dx1 * s5_t08;
-        let s5_t11 = dy1 * s5_t08;
-        let s5_t12 = -6.2822175e-5 * s2_t12;
-        let s5_t13 = 7.013813e-7 * s2_t12;
-        let s5_t14 = s5_t05 * s5_t13 + s5_t09 * s5_t13;
-        let s5_t15 = 3.5069064e-7 * s5_t05 + 3.5069064e-7 * s5_t09;
-        let bi_base_m1_ux = s5_t11 * s5_t12 + s2_t18 * s5_t14
-            + dx1 * dx1 * dx1 * s2_t10 * s5_t15 + s2_t11 * s2_t17 * s5_t15
-            + s5_t10 * (-9.423326e-5 * s2_t10 - 3.1411088e-5 * s2_t11) + 9.81;
-        let bi_base_m1_uy = s5_t10 * s5_t12 + s2_t17 * s5_t14 + s2_t10 * s2_t18 * s5_t15
-            + dy1 * dy1 * dy1 * s2_t11 * s5_t15
-            + s5_t11 * (-3.1411088e-5 * s2_t10 - 9.423326e-5 * s2_t11);
-        let bi_base_m1_uz = 5.310355e-5 * dx1 * dy1 * s5_t07 * s2_t12
-            + -0.00059455546 * s5_t04 * (s2_t10 + s2_t11)
-            + 2.6551776e-5 * s5_t07 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
+        let s5_t08 = -6.2822175e-5 * s5_t03;
+        let s5_t09 = 3.5069064e-7 * s5_t06;
+        let s5_t10 = s2_t03 * s5_t09;
+        let s5_t11 = s2_t04 * s5_t09;
+        let s5_t12 = 7.013813e-7 * s0_t00;
+        let s5_t13 = 7.013813e-7 * s0_t01;
+        let bi_base_m1_ux = s5_t05
+            * (3.5069064e-7 * (s3_t03 + dx1 * s3_t06) + dy1 * s3_t02 * s5_t12)
+            + s5_t02
+                * (dx1 * dx1 * dx1 * s5_t10
+                    + dy1 * dx1_d * dy1_d * (s5_t08 + s5_t06 * s5_t12)
+                    + dx1
+                        * (s0_t01 * s5_t11
+                            - s5_t03 * (9.423326e-5 * s2_t03 + 3.1411088e-5 * s2_t04)))
+            + 9.81;
+        let bi_base_m1_uy = s5_t05
+            * (3.5069064e-7 * (s3_t04 + dy1 * s3_t05) + s3_t08 * s5_t13)
+            + s5_t02
+                * (dy1 * dy1 * dy1 * s5_t11
+                    + dx1 * dx1_d * dy1_d * (s5_t08 + s5_t06 * s5_t13)
+                    + dy1
+                        * (s0_t00 * s5_t10
+                            - s5_t03 * (3.1411088e-5 * s2_t03 + 9.423326e-5 * s2_t04)));
+        let bi_base_m1_uz = s5_t07
+            * (2.6551776e-5 * (s3_t05 + s3_t06) + 5.310355e-5 * dy1 * s3_t08)
+            - s5_t04 * 0.00059455546 * (s2_t03 + s2_t04);
         let s6_t00 = 0.7886751 * s0_t02;
         let s6_t01 = 0.39433756 * s0_t02;
         let s6_t02 = sphj0(s6_t01);
@@ -10904,23 +10755,32 @@ pub mod f32 {
         let s6_t05 = s6_t03 * s6_t03;
         let s6_t06 = sphj2(s6_t01);
         let s6_t07 = sphj2(s6_t00);
-        let s6_t08 = s6_t02 * s6_t03;
-        let s6_t09 = s6_t02 * s6_t06;
-        let s6_t10 = dx1 * s6_t08;
-        let s6_t11 = dy1 * s6_t08;
-        let s6_t12 = -0.012187178 * s2_t12;
-        let s6_t13 = 0.001895132 * s2_t12;
-        let s6_t14 = s6_t05 * s6_t13 + s6_t09 * s6_t13;
-        let s6_t15 = 0.000947566 * s6_t05 + 0.000947566 * s6_t09;
-        let bi_base_m2_ux = s6_t11 * s6_t12 + s2_t18 * s6_t14
-            + dx1 * dx1 * dx1 * s2_t10 * s6_t15 + s2_t11 * s2_t17 * s6_t15
-            + s6_t10 * (-0.018280767 * s2_t10 - 0.006093589 * s2_t11) + 9.81;
-        let bi_base_m2_uy = s6_t10 * s6_t12 + s2_t17 * s6_t14 + s2_t10 * s2_t18 * s6_t15
-            + dy1 * dy1 * dy1 * s2_t11 * s6_t15
-            + s6_t11 * (-0.006093589 * s2_t10 - 0.018280767 * s2_t11);
-        let bi_base_m2_uz = 0.038446896 * dx1 * dy1 * s6_t07 * s2_t12
-            + -0.030905444 * s6_t04 * (s2_t10 + s2_t11)
-            + 0.019223448 * s6_t07 * (s0_t00 * s2_t10 + s0_t01 * s2_t11);
+        let s6_t08 = -0.012187178 * s6_t03;
+        let s6_t09 = 0.000947566 * s6_t06;
+        let s6_t10 = s2_t03 * s6_t09;
+        let s6_t11 = s2_t04 * s6_t09;
+        let s6_t12 = 0.001895132 * s0_t00;
+        let s6_t13 = 0.001895132 * s0_t01;
+        let bi_base_m2_ux = s6_t05
+            * (0.000947566 * (s3_t03 + dx1 * s3_t06) + dy1 * s3_t02 * s6_t12)
+            + s6_t02
+                * (dx1 * dx1 * dx1 * s6_t10
+                    + dy1 * dx1_d * dy1_d * (s6_t08 + s6_t06 * s6_t12)
+                    + dx1
+                        * (s0_t01 * s6_t11
+                            - s6_t03 * (0.018280767 * s2_t03 + 0.006093589 * s2_t04)))
+            + 9.81;
+        let bi_base_m2_uy = s6_t05
+            * (0.000947566 * (s3_t04 + dy1 * s3_t05) + s3_t08 * s6_t13)
+            + s6_t02
+                * (dy1 * dy1 * dy1 * s6_t11
+                    + dx1 * dx1_d * dy1_d * (s6_t08 + s6_t06 * s6_t13)
+                    + dy1
+                        * (s0_t00 * s6_t10
+                            - s6_t03 * (0.006093589 * s2_t03 + 0.018280767 * s2_t04)));
+        let bi_base_m2_uz = s6_t07
+            * (0.019223448 * (s3_t05 + s3_t06) + 0.038446896 * dy1 * s3_t08)
+            - s6_t04 * 0.030905444 * (s2_t03 + s2_t04);
         let s7_t00 = dx2 * dx2;
         let s7_t01 = dy2 * dy2;
         let s7_t02 = libm::sqrtf(s7_t00 + s7_t01);
@@ -10932,66 +10792,75 @@ pub mod f32 {
         let s7_t08 = 0.011834192 * s7_t07;
         let s7_t09 = sphj1(s7_t04);
         let s7_t10 = sphj1(s7_t03);
-        let s7_t11 = dx2 * s7_t06;
-        let s7_t12 = dy2 * s7_t06;
-        let s7_t13 = -0.011834192 * s7_t07;
-        let s7_t14 = s7_t09 * s7_t09;
-        let s7_t15 = sphj2(s7_t04);
-        let s7_t16 = sphj2(s7_t03);
-        let s7_t17 = s7_t06 * dx2_d;
-        let s7_t18 = dx2_d * dx2_d;
-        let s7_t19 = s7_t06 * dy2_d;
-        let s7_t20 = dy2_d * dy2_d;
-        let s7_t21 = bi_sec1_wy * bi_sec1_wy;
-        let s7_t22 = bi_sec1_wz * bi_sec1_wz;
-        let s7_t23 = bi_sec1_wx * bi_sec1_wx;
-        let s7_t24 = s7_t05 * s7_t09;
-        let s7_t25 = -2.7920965e-5 * s7_t24;
-        let s7_t26 = 3.1172502e-7 * s7_t14;
-        let s7_t27 = s7_t05 * s7_t15;
-        let s7_t28 = 3.1172502e-7 * s7_t27;
-        let s7_t29 = -8.37629e-5 * s7_t24;
-        let s7_t30 = dy2 * s7_t18;
-        let s7_t31 = dy2 * dy2_d;
-        let s7_t32 = -5.584193e-5 * s7_t24;
-        let s7_t33 = s7_t00 * dx2_d;
-        let s7_t34 = dx2 * dx2_d;
-        let s7_t35 = s7_t01 * dy2_d;
-        let s7_t36 = dx2 * s7_t20;
-        let s7_t37 = -0.0012504295 * s7_t12;
-        let s7_t38 = -0.0012504295 * s7_t11;
-        let s7_t39 = 5.584193e-5 * s7_t24;
-        let s7_t40 = dx2 * dx2 * dx2 * s7_t18 + s7_t01 * s7_t36;
-        let s7_t41 = 6.2345003e-7 * s7_t14 + 6.2345003e-7 * s7_t27;
-        let s7_t42 = s7_t35 + dy2 * s7_t34;
-        let s7_t43 = s7_t00 * s7_t30 + dy2 * dy2 * dy2 * s7_t20;
-        let s7_t44 = s7_t33 + dx2 * s7_t31;
-        let s7_t45 = 0.0012504295 * bi_sec1_wx;
-        let s7_t46 = bi_sec1_wy * s7_t45;
-        let s7_t47 = bi_sec1_wy * bi_sec1_wz;
-        let s7_t48 = bi_sec1_wy * -0.0010569874 * s7_t10;
-        let s7_t49 = bi_sec1_wx * 0.0010569874 * s7_t10;
-        let bi_sec1_m1_ux = bi_sec1_ax + dx2 * s7_t18 * s7_t29 + s7_t25 * s7_t36
-            + s7_t26 * s7_t40 + s7_t28 * s7_t40 + s7_t31 * s7_t33 * s7_t41
-            + bi_sec1_dwz * s7_t37 + s7_t12 * s7_t46 + s7_t34 * s7_t48
-            - 0.002500859 * s7_t19 * bi_sec1_wz
-            + s7_t08 * (bi_sec1_dwy + bi_sec1_wx * bi_sec1_wz)
-            + s7_t31 * (dx2_d * s7_t32 + s7_t48) + s7_t38 * (s7_t21 + s7_t22)
-            + s7_t42 * bi_sec1_wz * s7_t39;
-        let bi_sec1_m1_uy = bi_sec1_ay + s7_t25 * s7_t30 + dy2 * s7_t20 * s7_t29
-            + s7_t26 * s7_t43 + s7_t28 * s7_t43 + s7_t34 * s7_t35 * s7_t41
-            + s7_t13 * bi_sec1_dwx + s7_t08 * s7_t47 + 0.002500859 * s7_t17 * bi_sec1_wz
-            + s7_t31 * s7_t49 + s7_t11 * (s7_t46 + 0.0012504295 * bi_sec1_dwz)
-            + s7_t34 * (dy2_d * s7_t32 + s7_t49) + s7_t37 * (s7_t22 + s7_t23)
-            + s7_t44 * bi_sec1_wz * s7_t32;
-        let bi_sec1_m1_uz = bi_sec1_az + 4.7203153e-5 * s7_t16 * s7_t31 * s7_t34
-            + -0.0005284937 * s7_t10 * (s7_t18 + s7_t20)
-            + 2.3601577e-5 * s7_t16 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
-            + bi_sec1_dwy * s7_t38 + s7_t11 * bi_sec1_wz * s7_t45
-            + s7_t13 * (s7_t21 + s7_t23)
-            + 0.002500859 * (s7_t19 * bi_sec1_wx - s7_t17 * bi_sec1_wy)
-            + 0.0012504295 * s7_t12 * (bi_sec1_dwx + s7_t47)
-            + s7_t42 * bi_sec1_wx * s7_t32 + s7_t44 * bi_sec1_wy * s7_t39;
+        let s7_t11 = -0.011834192 * s7_t07;
+        let s7_t12 = s7_t09 * s7_t09;
+        let s7_t13 = sphj2(s7_t04);
+        let s7_t14 = sphj2(s7_t03);
+        let s7_t15 = dx2_d * dx2_d;
+        let s7_t16 = dy2_d * dy2_d;
+        let s7_t17 = bi_sec1_wy * bi_sec1_wy;
+        let s7_t18 = bi_sec1_wz * bi_sec1_wz;
+        let s7_t19 = bi_sec1_wx * bi_sec1_wx;
+        let s7_t20 = s7_t05 * s7_t09;
+        let s7_t21 = -5.584193e-5 * s7_t20;
+        let s7_t22 = -0.0010569874 * s7_t10;
+        let s7_t23 = 5.584193e-5 * s7_t20;
+        let s7_t24 = s7_t00 * s7_t15;
+        let s7_t25 = s7_t01 * s7_t16;
+        let s7_t26 = s7_t12 + s7_t05 * s7_t13;
+        let s7_t27 = 6.2345003e-7 * s7_t26;
+        let s7_t28 = -0.002500859 * s7_t06;
+        let s7_t29 = dy2 * dx2_d;
+        let s7_t30 = dx2 * dy2_d;
+        let s7_t31 = 3.1172502e-7 * s7_t25;
+        let s7_t32 = -3.1172502e-7 * s7_t24;
+        let s7_t33 = bi_sec1_wx * bi_sec1_wy;
+        let s7_t34 = dy2_d * bi_sec1_wx;
+        let s7_t35 = dx2_d * bi_sec1_wy;
+        let s7_t36 = 5.584193e-5 * bi_sec1_wz;
+        let bi_sec1_m1_ux = bi_sec1_ax + dx2 * dx2 * dx2 * 3.1172502e-7 * s7_t15 * s7_t26
+            + s7_t08 * bi_sec1_dwy
+            + dy2
+                * (s7_t06 * 0.0012504295 * (s7_t33 - bi_sec1_dwz)
+                    + dy2_d * (dx2_d * (s7_t21 + s7_t00 * s7_t27) + bi_sec1_wy * s7_t22))
+            + bi_sec1_wz * (dy2_d * (s7_t28 + s7_t01 * s7_t23) + s7_t08 * bi_sec1_wx)
+            + dx2
+                * (s7_t12 * s7_t31 + s7_t22 * s7_t35
+                    - s7_t06 * 0.0012504295 * (s7_t17 + s7_t18)
+                    + s7_t05
+                        * (s7_t13 * s7_t31
+                            + s7_t09
+                                * (s7_t29 * s7_t36 - 8.37629e-5 * s7_t15
+                                    - 2.7920965e-5 * s7_t16)));
+        let bi_sec1_m1_uy = bi_sec1_ay + dy2 * dy2 * dy2 * 3.1172502e-7 * s7_t16 * s7_t26
+            + s7_t11 * bi_sec1_dwx
+            + dx2
+                * (s7_t06 * 0.0012504295 * (bi_sec1_dwz + s7_t33)
+                    + dx2_d
+                        * (dy2_d * (s7_t21 + s7_t01 * s7_t27)
+                            + 0.0010569874 * s7_t10 * bi_sec1_wx))
+            - dy2
+                * (s7_t12 * s7_t32 + s7_t06 * 0.0012504295 * (s7_t18 + s7_t19)
+                    + s7_t22 * s7_t34
+                    + s7_t05
+                        * (s7_t13 * s7_t32
+                            + s7_t09
+                                * (2.7920965e-5 * s7_t15 + 8.37629e-5 * s7_t16
+                                    + s7_t30 * s7_t36)))
+            - bi_sec1_wz * (dx2_d * (s7_t28 + s7_t00 * s7_t23) + s7_t11 * bi_sec1_wy);
+        let bi_sec1_m1_uz = bi_sec1_az
+            + s7_t14
+                * (2.3601577e-5 * (s7_t24 + s7_t25) + 4.7203153e-5 * s7_t29 * s7_t30)
+            - s7_t10 * 0.0005284937 * (s7_t15 + s7_t16)
+            - 0.011834192 * s7_t07 * (s7_t17 + s7_t19)
+            + s7_t06
+                * (0.0012504295
+                    * (dx2 * (bi_sec1_wx * bi_sec1_wz - bi_sec1_dwy)
+                        + dy2 * (bi_sec1_dwx + bi_sec1_wy * bi_sec1_wz))
+                    - 0.002500859 * (s7_t35 - s7_t34))
+            - s7_t05 * s7_t09 * 5.584193e-5
+                * (dx2 * dy2 * (dx2_d * bi_sec1_wx - dy2_d * bi_sec1_wy)
+                    + s7_t01 * s7_t34 - s7_t00 * s7_t35);
         let s8_t00 = 0.7886751 * s7_t02;
         let s8_t01 = 0.39433756 * s7_t02;
         let s8_t02 = sphj0(s8_t01);
@@ -11000,50 +10869,63 @@ pub mod f32 {
         let s8_t05 = 0.04416581 * s8_t04;
         let s8_t06 = sphj1(s8_t01);
         let s8_t07 = sphj1(s8_t00);
-        let s8_t08 = dx2 * s8_t03;
-        let s8_t09 = dy2 * s8_t03;
-        let s8_t10 = -0.04416581 * s8_t04;
-        let s8_t11 = s8_t06 * s8_t06;
-        let s8_t12 = sphj2(s8_t01);
-        let s8_t13 = sphj2(s8_t00);
-        let s8_t14 = s8_t03 * dx2_d;
-        let s8_t15 = s8_t03 * dy2_d;
-        let s8_t16 = s8_t02 * s8_t06;
-        let s8_t17 = -0.0054165237 * s8_t16;
-        let s8_t18 = s8_t02 * s8_t12;
-        let s8_t19 = -0.016249571 * s8_t16;
-        let s8_t20 = -0.010833047 * s8_t16;
-        let s8_t21 = -0.017416237 * s8_t09;
-        let s8_t22 = -0.017416237 * s8_t08;
-        let s8_t23 = 0.010833047 * s8_t16;
-        let s8_t24 = 0.00084228086 * s8_t11 + 0.00084228086 * s8_t18;
-        let s8_t25 = 0.0016845617 * s8_t11 + 0.0016845617 * s8_t18;
-        let s8_t26 = 0.017416237 * bi_sec1_wx;
-        let s8_t27 = bi_sec1_wy * s8_t26;
-        let s8_t28 = bi_sec1_wy * -0.054943014 * s8_t07;
-        let s8_t29 = bi_sec1_wx * 0.054943014 * s8_t07;
-        let bi_sec1_m2_ux = bi_sec1_ax + dx2 * s7_t18 * s8_t19 + s8_t17 * s7_t36
-            + dx2 * dx2 * dx2 * s7_t18 * s8_t24 + s7_t31 * s7_t33 * s8_t25
-            + s7_t01 * s7_t36 * s8_t24 + bi_sec1_dwz * s8_t21 + s8_t09 * s8_t27
-            + s7_t34 * s8_t28 - 0.034832474 * s8_t15 * bi_sec1_wz
-            + s8_t05 * (bi_sec1_dwy + bi_sec1_wx * bi_sec1_wz)
-            + s7_t31 * (dx2_d * s8_t20 + s8_t28) + s8_t22 * (s7_t21 + s7_t22)
-            + s7_t42 * bi_sec1_wz * s8_t23;
-        let bi_sec1_m2_uy = bi_sec1_ay + s8_t17 * s7_t30 + dy2 * s7_t20 * s8_t19
-            + s7_t00 * s7_t30 * s8_t24 + s7_t34 * s7_t35 * s8_t25
-            + dy2 * dy2 * dy2 * s7_t20 * s8_t24 + s8_t10 * bi_sec1_dwx + s8_t05 * s7_t47
-            + 0.034832474 * s8_t14 * bi_sec1_wz + s7_t31 * s8_t29
-            + s8_t08 * (s8_t27 + 0.017416237 * bi_sec1_dwz)
-            + s7_t34 * (dy2_d * s8_t20 + s8_t29) + s8_t21 * (s7_t22 + s7_t23)
-            + s7_t44 * bi_sec1_wz * s8_t20;
-        let bi_sec1_m2_uz = bi_sec1_az + 0.03417502 * s8_t13 * s7_t31 * s7_t34
-            + -0.027471507 * s8_t07 * (s7_t18 + s7_t20)
-            + 0.01708751 * s8_t13 * (s7_t00 * s7_t18 + s7_t01 * s7_t20)
-            + bi_sec1_dwy * s8_t22 + s8_t08 * bi_sec1_wz * s8_t26
-            + s8_t10 * (s7_t21 + s7_t23)
-            + 0.034832474 * (s8_t15 * bi_sec1_wx - s8_t14 * bi_sec1_wy)
-            + 0.017416237 * s8_t09 * (bi_sec1_dwx + s7_t47)
-            + s7_t42 * bi_sec1_wx * s8_t20 + s7_t44 * bi_sec1_wy * s8_t23;
+        let s8_t08 = -0.04416581 * s8_t04;
+        let s8_t09 = s8_t06 * s8_t06;
+        let s8_t10 = sphj2(s8_t01);
+        let s8_t11 = sphj2(s8_t00);
+        let s8_t12 = s8_t02 * s8_t06;
+        let s8_t13 = -0.010833047 * s8_t12;
+        let s8_t14 = -0.054943014 * s8_t07;
+        let s8_t15 = 0.010833047 * s8_t12;
+        let s8_t16 = s8_t09 + s8_t02 * s8_t10;
+        let s8_t17 = 0.0016845617 * s8_t16;
+        let s8_t18 = -0.034832474 * s8_t03;
+        let s8_t19 = s7_t16 * 0.00084228086 * s7_t01;
+        let s8_t20 = -0.00084228086 * s7_t24;
+        let s8_t21 = bi_sec1_wy * s8_t14;
+        let s8_t22 = 0.010833047 * bi_sec1_wz;
+        let bi_sec1_m2_ux = bi_sec1_ax
+            + dx2 * dx2 * dx2 * 0.00084228086 * s7_t15 * s8_t16 + s8_t05 * bi_sec1_dwy
+            + dy2
+                * (s8_t03 * 0.017416237 * (s7_t33 - bi_sec1_dwz)
+                    + dy2_d * (dx2_d * (s8_t13 + s7_t00 * s8_t17) + s8_t21))
+            + bi_sec1_wz * (dy2_d * (s8_t18 + s7_t01 * s8_t15) + s8_t05 * bi_sec1_wx)
+            + dx2
+                * (s8_t09 * s8_t19 + dx2_d * s8_t21
+                    - s8_t03 * 0.017416237 * (s7_t17 + s7_t18)
+                    + s8_t02
+                        * (s8_t10 * s8_t19
+                            + s8_t06
+                                * (s7_t29 * s8_t22 - 0.016249571 * s7_t15
+                                    - 0.0054165237 * s7_t16)));
+        let bi_sec1_m2_uy = bi_sec1_ay
+            + dy2 * dy2 * dy2 * 0.00084228086 * s7_t16 * s8_t16 + s8_t08 * bi_sec1_dwx
+            + dx2
+                * (s8_t03 * 0.017416237 * (bi_sec1_dwz + s7_t33)
+                    + dx2_d
+                        * (dy2_d * (s8_t13 + s7_t01 * s8_t17)
+                            + 0.054943014 * s8_t07 * bi_sec1_wx))
+            - dy2
+                * (s8_t09 * s8_t20 + s8_t03 * 0.017416237 * (s7_t18 + s7_t19)
+                    + dy2_d * bi_sec1_wx * s8_t14
+                    + s8_t02
+                        * (s8_t10 * s8_t20
+                            + s8_t06
+                                * (0.0054165237 * s7_t15 + 0.016249571 * s7_t16
+                                    + s7_t30 * s8_t22)))
+            - bi_sec1_wz * (dx2_d * (s8_t18 + s7_t00 * s8_t15) + s8_t08 * bi_sec1_wy);
+        let bi_sec1_m2_uz = bi_sec1_az
+            + s8_t11 * (0.01708751 * (s7_t24 + s7_t25) + 0.03417502 * s7_t29 * s7_t30)
+            - s8_t07 * 0.027471507 * (s7_t15 + s7_t16)
+            - 0.04416581 * s8_t04 * (s7_t17 + s7_t19)
+            + s8_t03
+                * (0.017416237
+                    * (dx2 * (bi_sec1_wx * bi_sec1_wz - bi_sec1_dwy)
+                        + dy2 * (bi_sec1_dwx + bi_sec1_wy * bi_sec1_wz))
+                    - 0.034832474 * (s7_t35 - s7_t34))
+            - s8_t02 * s8_t06 * 0.010833047
+                * (dx2 * dy2 * (dx2_d * bi_sec1_wx - dy2_d * bi_sec1_wy)
+                    + s7_t01 * s7_t34 - s7_t00 * s7_t35);
         let bi_sec1_m2_fbx = 0.00782 * bi_sec1_m2_ux;
         let bi_sec1_m2_fby = 0.00782 * bi_sec1_m2_uy;
         let bi_sec1_m2_fbz = 0.00782 * bi_sec1_m2_uz;
@@ -11056,311 +10938,314 @@ pub mod f32 {
         let bi_base_m1_fbx = 0.022335 * bi_base_m1_ux;
         let bi_base_m1_fby = 0.022335 * bi_base_m1_uy;
         let bi_base_m1_fbz = 0.022335 * bi_base_m1_uz;
+        let s13_t0 = 0.0012504295 * s7_t06;
+        let s13_t1 = 0.017416237 * s8_t03;
+        let s13_t2 = s13_t1 * bi_sec1_m2_fbz + s13_t0 * bi_sec1_m1_fbz;
         let bi_sec1_fx = bi_sec1_m2_fbx + bi_sec1_m1_fbx;
         let bi_sec1_fy = bi_sec1_m2_fby + bi_sec1_m1_fby;
         let bi_sec1_fz = bi_sec1_m2_fbz + bi_sec1_m1_fbz;
-        let bi_sec1_nx = 0.017416237 * s8_t09 * bi_sec1_m2_fbz
-            - 0.04416581 * s8_t04 * bi_sec1_m2_fby
-            - 0.011834192 * s7_t07 * bi_sec1_m1_fby
-            + 0.0012504295 * s7_t12 * bi_sec1_m1_fbz;
+        let bi_sec1_nx = dy2 * s13_t2 - 0.04416581 * s8_t04 * bi_sec1_m2_fby
+            - 0.011834192 * s7_t07 * bi_sec1_m1_fby;
         let bi_sec1_ny = 0.04416581 * s8_t04 * bi_sec1_m2_fbx
-            + 0.011834192 * s7_t07 * bi_sec1_m1_fbx
-            - 0.017416237 * s8_t08 * bi_sec1_m2_fbz
-            - 0.0012504295 * s7_t11 * bi_sec1_m1_fbz;
-        let bi_sec1_nz = 0.0012504295
-            * (s7_t11 * bi_sec1_m1_fby - s7_t12 * bi_sec1_m1_fbx)
-            + 0.017416237 * (s8_t08 * bi_sec1_m2_fby - s8_t09 * bi_sec1_m2_fbx);
+            + 0.011834192 * s7_t07 * bi_sec1_m1_fbx - dx2 * s13_t2;
+        let bi_sec1_nz = dx2 * (s13_t1 * bi_sec1_m2_fby + s13_t0 * bi_sec1_m1_fby)
+            - dy2 * (s13_t1 * bi_sec1_m2_fbx + s13_t0 * bi_sec1_m1_fbx);
         // D and tau - C qd - G - F for the solve
-        let s14_t000 = s0_t03 * s0_t03;
-        let s14_t001 = s0_t00 * s14_t000;
-        let s14_t002 = s0_t01 * s14_t000;
-        let s14_t003 = 0.0315 * s14_t000;
-        let s14_t004 = dx2 * dy2;
-        let s14_t005 = dx1 * dx1 * dx1;
-        let s14_t006 = s0_t03 * s0_t03 * s0_t03 * s0_t03;
-        let s14_t007 = dy1 * dy1 * dy1;
-        let s14_t008 = dy1 * dy1 * dy1 * dy1;
-        let s14_t009 = dx1 * dx1 * dx1 * dx1;
-        let s14_t010 = s14_t000 * s1_t2;
-        let s14_t011 = dy1 * s14_t005;
-        let s14_t012 = dx1 * s14_t007;
-        let s14_t013 = s0_t00 * s0_t01;
-        let s14_t014 = s5_t02 * s5_t02;
-        let s14_t015 = s6_t02 * s6_t02;
-        let s14_t016 = 0.0012504295 * s7_t06;
-        let s14_t017 = s0_t00 * s14_t006;
-        let s14_t018 = s0_t01 * s14_t006;
-        let s14_t019 = s7_t05 * s7_t05 * s7_t05 * s7_t05;
-        let s14_t020 = 0.017416237 * s8_t03;
-        let s14_t021 = s8_t02 * s8_t02 * s8_t02 * s8_t02;
-        let s14_t022 = s2_t00 * s0_t03 * s0_t03 * s0_t03;
-        let s14_t023 = -0.017416237 * s8_t03;
-        let s14_t024 = -0.0012504295 * s7_t06;
-        let s14_t025 = s1_t1 * s14_t005;
-        let s14_t026 = s0_t00 * s2_t05;
-        let s14_t027 = s1_t2 * s2_t05;
-        let s14_t028 = s0_t01 * s2_t05;
-        let s14_t029 = s7_t00 * s7_t24;
-        let s14_t030 = s7_t01 * s7_t24;
-        let s14_t031 = -0.005917096 * s7_t07;
-        let s14_t032 = dy2 * s14_t000;
-        let s14_t033 = dy1 * s14_t032;
-        let s14_t034 = -0.0006252148 * s7_t06;
-        let s14_t035 = dx2 * s14_t000;
-        let s14_t036 = dy1 * s14_t035;
-        let s14_t037 = 0.0006252148 * s7_t06;
-        let s14_t038 = s1_t3 * s7_t07;
-        let s14_t039 = s14_t010 * s7_t07;
-        let s14_t040 = s1_t2 * s14_t032;
-        let s14_t041 = dy2 * s1_t3;
-        let s14_t042 = s0_t01 * s14_t035;
-        let s14_t043 = s0_t04 * s2_t04;
-        let s14_t044 = s1_t2 * s14_t006;
-        let s14_t045 = s0_t04 * s1_t3;
-        let s14_t046 = s0_t04 * s2_t05;
-        let s14_t047 = -0.01575 * s14_t046;
-        let s14_t048 = dx1 * s14_t032;
-        let s14_t049 = dx1 * s14_t035;
-        let s14_t050 = s0_t00 * s14_t032;
-        let s14_t051 = dx2 * s1_t3;
-        let s14_t052 = s1_t2 * s14_t035;
-        let s14_t053 = s0_t04 * s2_t02;
-        let s14_t054 = s1_t1 * s14_t007;
-        let s14_t055 = -1.3018386e-7 * s7_t10;
-        let s14_t056 = dx2 * s14_t046;
-        let s14_t057 = 6.509193e-8 * s7_t10;
-        let s14_t058 = s0_t04 * s14_t055;
-        let s14_t059 = s7_t06 * s7_t10;
-        let s14_t060 = 5.1678013e-9 * s14_t059;
-        let s14_t061 = s14_t059 * -5.1678013e-9 * s1_t3;
-        let s14_t062 = s14_t004 * s7_t24;
-        let s14_t063 = -1.3755543e-8 * s14_t062;
-        let s14_t064 = 3.4388858e-9 * s14_t062;
-        let s14_t065 = s7_t07 * s14_t062;
-        let s14_t066 = s7_t09 * s7_t05 * s7_t05 * s7_t05;
-        let s14_t067 = dy2 * s14_t046;
-        let s14_t068 = s14_t004 * s14_t060;
-        let s14_t069 = s14_t012 * s14_t022;
-        let s14_t070 = s14_t011 * s14_t022;
-        let s14_t071 = -1.5400916e-7 * s7_t06;
-        let s14_t072 = -2.5839006e-9 * s14_t065;
-        let s14_t073 = 6.0963183e-12 * s7_t06 * s7_t14;
-        let s14_t074 = s7_t00 * s8_t16;
-        let s14_t075 = s7_t01 * s8_t16;
-        let s14_t076 = -0.022082904 * s8_t04;
-        let s14_t077 = -0.008708118 * s8_t03;
-        let s14_t078 = 0.008708118 * s8_t03;
-        let s14_t079 = s1_t3 * s8_t04;
-        let s14_t080 = s14_t010 * s8_t04;
-        let s14_t081 = s8_t03 * s8_t07;
-        let s14_t082 = 3.7414811e-6 * s14_t081;
-        let s14_t083 = s14_t081 * -3.7414811e-6 * s1_t3;
-        let s14_t084 = -6.767056e-6 * s8_t07;
-        let s14_t085 = 3.383528e-6 * s8_t07;
-        let s14_t086 = s0_t04 * s14_t084;
-        let s14_t087 = s14_t004 * s8_t16;
-        let s14_t088 = s8_t04 * s14_t087;
-        let s14_t089 = s8_t06 * s8_t02 * s8_t02 * s8_t02;
-        let s14_t090 = -2.6685045e-6 * s14_t087;
-        let s14_t091 = 6.6712613e-7 * s14_t087;
-        let s14_t092 = s14_t004 * s14_t082;
-        let s14_t093 = -1.8707406e-6 * s14_t088;
-        let s14_t094 = 2.2942884e-7 * s8_t03 * s8_t11;
-        let s14_t095 = 2.18417e-9 * s7_t10 * s7_t10 - 5.460425e-10 * s14_t066
-            - 1.4754065e-6 * s14_t089 + 5.901626e-6 * s8_t07 * s8_t07;
-        let s14_t096 = dy2 * dx2 * dx2 * dx2 + dx2 * dy2 * dy2 * dy2;
-        let s14_t097 = dx2 + dx2 * s2_t02;
-        let s14_t098 = dy2 + dy2 * s2_t04;
-        let s14_t099 = 2.203697e-11 * s14_t014 * s5_t05
-            + 8.2933934e-7 * s14_t015 * s6_t05;
-        let s14_t100 = (4.4198696e-8 * s5_t02 * s5_t02 * s5_t02 * s5_t02
-            + 8.5743195e-6 * s6_t02 * s6_t02 * s6_t02 * s6_t02) + s14_t013 * s14_t099;
-        let s14_t101 = 7.895337e-9 * s5_t04 * s5_t04
-            - 1.9738342e-9 * s5_t03 * s5_t02 * s5_t02 * s5_t02
-            - 5.333299e-6 * s6_t03 * s6_t02 * s6_t02 * s6_t02
-            + 2.1333197e-5 * s6_t04 * s6_t04;
-        let s14_t102 = s14_t027 + s14_t044;
-        let s14_t103 = s2_t02 * s14_t055 + s14_t058 + s2_t02 * s14_t084 + s14_t086;
-        let s14_t104 = s14_t060 + s14_t082;
-        let s14_t105 = s14_t056 * s14_t057 + s14_t056 * s14_t085;
-        let s14_t106 = s14_t035 * s14_t055 + s14_t035 * s14_t084;
-        let s14_t107 = -2.5839006e-9 * s14_t059 - 1.8707406e-6 * s14_t081;
-        let s14_t108 = 2.6036773e-7 * s7_t10 + 1.3534112e-5 * s8_t07;
-        let s14_t109 = -1.3651062e-10 * s14_t066 - 3.6885163e-7 * s14_t089;
-        let s14_t110 = s14_t069 + s14_t070;
-        let s14_t111 = s14_t068 + s14_t072 + s14_t092 + s14_t093;
-        let s14_t112 = 1.2919503e-9 * s14_t065 + 9.353703e-7 * s14_t088;
-        let s14_t113 = s14_t057 * s14_t067 + s14_t067 * s14_t085;
-        let s14_t114 = s14_t064 + s14_t091;
-        let s14_t115 = s14_t032 * s14_t055 + s14_t032 * s14_t084;
-        let s14_t116 = 6.1135745e-9 * s14_t019 + 1.186002e-6 * s14_t021;
-        let s14_t117 = s14_t063 + s14_t090;
-        let s14_t118 = s14_t058 + s2_t04 * s14_t055 + s14_t086 + s2_t04 * s14_t084;
-        let s14_t119 = s14_t073 + s14_t094;
-        let s14_t120 = (1.2227149e-8 * s14_t019 + 2.372004e-6 * s14_t021)
-            + s7_t00 * s7_t01 * s14_t119;
-        let s14_t121 = s14_t009 * s14_t022;
-        let s14_t122 = s14_t013 * s14_t022;
-        let s14_t123 = s14_t008 * s14_t022;
-        let s14_t124 = s14_t003 + 0.007875 * s14_t122;
-        let s14_t125 = s7_t08 + s14_t124;
-        let s14_t126 = s8_t05 + s14_t124;
-        let s14_t127 = (0.063 * s14_t043 + 0.007875 * s14_t121)
-            + 0.01575 * (-s14_t026 - s14_t017);
-        let s14_t128 = (0.063 * s14_t053 + 0.007875 * s14_t123)
-            + 0.01575 * (-s14_t028 - s14_t018);
-        let s14_t129 = -1.7194429e-9 * s14_t062 - 3.3356307e-7 * s14_t087;
-        let s14_t130 = (0.063 * s14_t045 + 0.007875 * s14_t070)
-            + (0.01575 * (-s14_t027 - s14_t044) + 0.007875 * s14_t069);
-        let s14_t131 = (0.005917096 * s14_t039 - 0.011834192 * s14_t038) + s14_t130;
-        let s14_t132 = (0.022082904 * s14_t080 - 0.04416581 * s14_t079) + s14_t130;
-        let s14_t133 = dx1 * s2_t02;
-        let s14_t134 = dy1 * s2_t04;
-        let s14_t135 = s14_t059 * 2.5839006e-9 * s14_t010;
-        let s14_t136 = s14_t081 * 1.8707406e-6 * s14_t010;
-        let s14_t137 = -0.0315 * s14_t000;
-        let s14_t138 = bi_sec1_fz * s14_t137;
-        let s14_t139 = s14_t046 * 0.01575 * bi_sec1_fz;
-        let s14_t140 = 0.063 * bi_sec1_fz;
-        let s14_t141 = -0.063 * bi_sec1_fy;
-        let s14_t142 = -0.007875 * bi_sec1_fy;
-        let s14_t143 = 0.01575 * bi_sec1_fy;
-        let s14_t144 = -0.063 * bi_sec1_fx;
-        let s14_t145 = -0.007875 * bi_sec1_fx;
-        let s14_t146 = 0.01575 * bi_sec1_fx;
-        let s14_t147 = s14_t000 * bi_sec1_nz;
-        let s14_t148 = 3.1411088e-5 * s5_t08;
-        let s14_t149 = -0.0014067333 * s14_t014;
-        let s14_t150 = 0.006093589 * s6_t08;
-        let s14_t151 = -0.019593267 * s14_t015;
-        let s14_t152 = 2.7920965e-5 * bi_sec1_m1_fby;
-        let s14_t153 = 2.7920965e-5 * bi_sec1_m1_fbx;
-        let s14_t154 = 0.0054165237 * bi_sec1_m2_fby;
-        let s14_t155 = 0.0054165237 * bi_sec1_m2_fbx;
-        let s14_t156 = 0.00059455546 * s5_t04 * bi_base_m1_fbz
-            + 0.030905444 * s6_t04 * bi_base_m2_fbz - 1.2831733;
-        let s14_t157 = bi_base_m1_fbx * s14_t148 + bi_base_m2_fbx * s14_t150;
-        let s14_t158 = bi_base_m1_fby * s14_t148 + bi_base_m2_fby * s14_t150;
-        let s14_t159 = bi_sec1_m1_fbz * 0.0005284937 * s7_t10
-            + bi_sec1_m2_fbz * 0.027471507 * s8_t07 - 0.3088634;
-        let s14_t160 = s14_t002 * s14_t031 + s2_t02 * s7_t08 + s14_t033 * s14_t034
-            + s14_t125 + s14_t127;
-        let s14_t161 = s14_t036 * s14_t037 + s14_t131;
-        let s14_t162 = ((s14_t005 * s14_t047 - 0.063 * s2_t01)
-            + (s2_t17 * s14_t047 + s14_t003 * s14_t025))
-            + s14_t003 * (s0_t05 + s14_t133);
-        let s14_t163 = s14_t034 * s14_t040 + s14_t016 * s14_t041 + s14_t037 * s14_t042
-            + s14_t024 * s14_t097 + s14_t162;
-        let s14_t164 = s14_t037 * s14_t048 + s14_t131;
-        let s14_t165 = s14_t034 * s14_t049 + s2_t04 * s7_t08 + s14_t001 * s14_t031
-            + s14_t125 + s14_t128;
-        let s14_t166 = ((s2_t18 * s14_t047 - 0.063 * s2_t03)
-            + (s14_t007 * s14_t047 + s14_t003 * s14_t054))
-            + s14_t003 * (s0_t06 + s14_t134);
-        let s14_t167 = s14_t037 * s14_t050 + s14_t016 * s14_t051 + s14_t034 * s14_t052
-            + s14_t024 * s14_t098 + s14_t166;
-        let s14_t168 = 0.00782 * s14_t160;
-        let s14_t169 = 0.00782 * s14_t165;
-        let s14_t170 = s14_t002 * s14_t076 + s2_t02 * s8_t05 + s14_t033 * s14_t077
-            + s14_t126 + s14_t127;
-        let s14_t171 = s14_t036 * s14_t078 + s14_t132;
-        let s14_t172 = s14_t040 * s14_t077 + s14_t020 * s14_t041 + s14_t042 * s14_t078
-            + s14_t023 * s14_t097 + s14_t162;
-        let s14_t173 = s14_t048 * s14_t078 + s14_t132;
-        let s14_t174 = s14_t049 * s14_t077 + s2_t04 * s8_t05 + s14_t001 * s14_t076
-            + s14_t126 + s14_t128;
-        let s14_t175 = s14_t050 * s14_t078 + s14_t020 * s14_t051 + s14_t052 * s14_t077
-            + s14_t023 * s14_t098 + s14_t166;
-        let s14_t176 = 0.00782 * s14_t170;
-        let s14_t177 = 0.00782 * s14_t174;
-        let s14_t178 = (((2.5839006e-9 * s1_t3 * s14_t065 + s14_t027 * s14_t064)
-            + (s14_t004 * s14_t083 - 9.353703e-7 * s14_t010 * s14_t088))
-            + ((1.8707406e-6 * s1_t3 * s14_t088 + s14_t045 * s14_t090)
-                + s14_t091 * s14_t102))
-            + (s14_t110 * s14_t129
-                + (((s14_t004 * s14_t061 + s14_t045 * s14_t063)
-                    + (s14_t044 * s14_t064 - 1.2919503e-9 * s14_t010 * s14_t065))
-                    + s14_t004 * (s14_t135 + s14_t136)));
-        let s14_t179 = ((1.0725354e-6 * s8_t03 * s14_t110
-            + s8_t03 * (8.580283e-6 * s14_t045 - 6.015161e-6 * s14_t079))
-            + ((s14_t093 - 1.3342523e-6 * s14_t000 * s14_t087)
-                + -2.1450708e-6 * s8_t03 * s14_t102))
-            + ((((s14_t044 * s14_t071 + 5.785949e-8 * s7_t06 * s14_t039)
-                + (s14_t027 * s14_t071 - 1.1571898e-7 * s7_t06 * s14_t038))
-                + ((s14_t072 - 6.8777717e-9 * s14_t000 * s14_t062)
-                    + (s14_t092 + 3.0075805e-6 * s8_t03 * s14_t080)))
-                + (((s14_t068 + 6.1603663e-7 * s7_t06 * s14_t045)
-                    + 7.700458e-8 * s7_t06 * s14_t110) + s14_t122 * s14_t129));
-        let s14_t180 = 3.4388858e-9 * s14_t044 - 1.3755543e-8 * s14_t045
-            - 1.2919503e-9 * s14_t039 + 2.5839006e-9 * s14_t038 + 3.4388858e-9 * s14_t027
-            - 1.7194429e-9 * s14_t069 - 1.7194429e-9 * s14_t070;
-        let s14_t181 = 1.8707406e-6 * s14_t079 - 9.353703e-7 * s14_t080
-            - 2.6685045e-6 * s14_t045 + 6.6712613e-7 * s14_t044 + 6.6712613e-7 * s14_t027
-            - 3.3356307e-7 * s14_t069 - 3.3356307e-7 * s14_t070;
-        let s14_t182 = s14_t061 + s14_t083 + s14_t135 + s14_t136;
-        let d0_0 = s14_t100 + s0_t00 * s14_t101 + s14_t009 * s14_t099
+        let s14_t000 = 0.0315 * s1_t0;
+        let s14_t001 = dx1 * dy1;
+        let s14_t002 = dx2 * dy2;
+        let s14_t003 = dx1 * dx2;
+        let s14_t004 = dy1 * dy2;
+        let s14_t005 = -0.0315 * s1_t0;
+        let s14_t006 = dx1 * dx1 * dx1;
+        let s14_t007 = s0_t03 * s0_t03 * s0_t03 * s0_t03;
+        let s14_t008 = dy1 * dy1 * dy1;
+        let s14_t009 = dy1 * dy1 * dy1 * dy1;
+        let s14_t010 = dx1 * dx1 * dx1 * dx1;
+        let s14_t011 = s0_t03 * s2_t01;
+        let s14_t012 = -0.01575 * s14_t011;
+        let s14_t013 = -0.063 * s1_t1;
+        let s14_t014 = s1_t1 * s14_t001;
+        let s14_t015 = dy1 * s14_t006;
+        let s14_t016 = dx1 * s14_t008;
+        let s14_t017 = s0_t00 * s0_t01;
+        let s14_t018 = s0_t04 * s1_t1;
+        let s14_t019 = s7_t00 * s7_t01;
+        let s14_t020 = s5_t02 * s5_t02;
+        let s14_t021 = s6_t02 * s6_t02;
+        let s14_t022 = s0_t03 * s0_t03 * s0_t03;
+        let s14_t023 = s7_t05 * s7_t05 * s7_t05 * s7_t05;
+        let s14_t024 = s8_t02 * s8_t02 * s8_t02 * s8_t02;
+        let s14_t025 = -3.1411088e-5 * s5_t02 * s5_t03;
+        let s14_t026 = -0.006093589 * s6_t02 * s6_t03;
+        let s14_t027 = -2.7920965e-5 * s7_t20;
+        let s14_t028 = -0.0054165237 * s8_t12;
+        let s14_t029 = -0.01575 * s14_t007;
+        let s14_t030 = s2_t01 * s14_t022;
+        let s14_t031 = 0.007875 * s14_t030;
+        let s14_t032 = s0_t04 * s14_t000;
+        let s14_t033 = s0_t04 * s14_t012;
+        let s14_t034 = dx1 * s0_t01;
+        let s14_t035 = s14_t000 * s1_t1;
+        let s14_t036 = dy1 * s0_t00;
+        let s14_t037 = -0.01575 * s0_t03;
+        let s14_t038 = -0.017416237 * s8_t03;
+        let s14_t039 = -0.0012504295 * s7_t06;
+        let s14_t040 = 0.007875 * s14_t022;
+        let s14_t041 = s14_t007 + s14_t011;
+        let s14_t042 = 0.0054165237 * s8_t12;
+        let s14_t043 = 2.7920965e-5 * s7_t20;
+        let s14_t044 = 2.203697e-11 * s14_t020 * s5_t05;
+        let s14_t045 = 8.2933934e-7 * s14_t021 * s6_t05;
+        let s14_t046 = s14_t014 * s7_t07;
+        let s14_t047 = s7_t06 * s7_t10;
+        let s14_t048 = 5.1678013e-9 * s14_t047;
+        let s14_t049 = 2.5839006e-9 * s14_t047;
+        let s14_t050 = s7_t09 * s7_t05 * s7_t05 * s7_t05;
+        let s14_t051 = 7.700458e-8 * s7_t06;
+        let s14_t052 = s14_t016 * s14_t030;
+        let s14_t053 = s14_t015 * s14_t030;
+        let s14_t054 = 6.0963183e-12 * s7_t06 * s7_t12;
+        let s14_t055 = s14_t014 * s8_t04;
+        let s14_t056 = s8_t03 * s8_t07;
+        let s14_t057 = 3.7414811e-6 * s14_t056;
+        let s14_t058 = 1.8707406e-6 * s14_t056;
+        let s14_t059 = s8_t06 * s8_t02 * s8_t02 * s8_t02;
+        let s14_t060 = 1.0725354e-6 * s8_t03;
+        let s14_t061 = 2.2942884e-7 * s8_t03 * s8_t09;
+        let s14_t062 = s14_t000 + s14_t017 * s14_t031;
+        let s14_t063 = s7_t08 + s14_t062;
+        let s14_t064 = s8_t05 + s14_t062;
+        let s14_t065 = (4.4198696e-8 * s5_t02 * s5_t02 * s5_t02 * s5_t02
+            + 8.5743195e-6 * s6_t02 * s6_t02 * s6_t02 * s6_t02)
+            + (s14_t017 * s14_t044 + s14_t017 * s14_t045);
+        let s14_t066 = (1.2227149e-8 * s14_t023 + 2.372004e-6 * s14_t024)
+            + (s14_t019 * s14_t054 + s14_t019 * s14_t061);
+        let s14_t067 = s14_t044 + s14_t045;
+        let s14_t068 = s14_t048 + s14_t057;
+        let s14_t069 = s14_t054 + s14_t061;
+        let s14_t070 = 0.0006252148 * s1_t0 - 0.0012504295 * s1_t1;
+        let s14_t071 = 0.008708118 * s1_t0 - 0.017416237 * s1_t1;
+        let s14_t072 = s1_t0 * (6.1135745e-9 * s14_t023 + 1.186002e-6 * s14_t024);
+        let s14_t073 = s1_t0 * s7_t06;
+        let s14_t074 = -0.0006252148 * s14_t073;
+        let s14_t075 = dy1 * dx2;
+        let s14_t076 = 0.0006252148 * s14_t073;
+        let s14_t077 = 0.063 * s14_t018;
+        let s14_t078 = dx1 * dy2;
+        let s14_t079 = s14_t001 * s14_t002;
+        let s14_t080 = s1_t1 * s14_t079;
+        let s14_t081 = -5.1678013e-9 * s14_t047;
+        let s14_t082 = s1_t0 * s14_t079;
+        let s14_t083 = s14_t002 * s14_t030;
+        let s14_t084 = s14_t083 * -1.7194429e-9 * s7_t20;
+        let s14_t085 = 3.4388858e-9 * s7_t20;
+        let s14_t086 = s14_t007 * s14_t079;
+        let s14_t087 = s7_t07 * s7_t20;
+        let s14_t088 = 2.5839006e-9 * s14_t087;
+        let s14_t089 = s14_t011 * s14_t079;
+        let s14_t090 = s14_t001 * s7_t06;
+        let s14_t091 = -1.5400916e-7 * s14_t090;
+        let s14_t092 = -2.5839006e-9 * s14_t087;
+        let s14_t093 = s1_t0 * s14_t002;
+        let s14_t094 = s1_t0 * s8_t03;
+        let s14_t095 = -0.008708118 * s14_t094;
+        let s14_t096 = 0.008708118 * s14_t094;
+        let s14_t097 = -3.7414811e-6 * s14_t056;
+        let s14_t098 = s8_t04 * s8_t12;
+        let s14_t099 = 1.8707406e-6 * s14_t098;
+        let s14_t100 = s14_t083 * -3.3356307e-7 * s8_t12;
+        let s14_t101 = 6.6712613e-7 * s8_t12;
+        let s14_t102 = s14_t001 * s8_t03;
+        let s14_t103 = -2.1450708e-6 * s14_t102;
+        let s14_t104 = -1.8707406e-6 * s14_t098;
+        let s14_t105 = s1_t0
+            * (1.2919503e-9 * s14_t087 - 2.5839006e-9 * s14_t047
+                - 1.8707406e-6 * s14_t056 + 9.353703e-7 * s14_t098);
+        let s14_t106 = -1.3755543e-8 * s14_t018;
+        let s14_t107 = -2.6685045e-6 * s14_t018;
+        let s14_t108 = s7_t05 * s7_t09 * (3.4388858e-9 * s14_t041 + s14_t106)
+            + s8_t02 * s8_t06 * (6.6712613e-7 * s14_t041 + s14_t107);
+        let s14_t109 = s14_t085 + s14_t101;
+        let s14_t110 = (s14_t015 * s14_t031 + s14_t016 * s14_t031)
+            + (s14_t001 * s14_t077 + (s14_t001 * s14_t012 + s14_t001 * s14_t029));
+        let s14_t111 = (s0_t00 * s14_t012 + s0_t00 * s14_t029)
+            + (s14_t010 * s14_t031 + s0_t00 * s14_t077);
+        let s14_t112 = (s14_t006 * s14_t035 + s14_t034 * s14_t035)
+            + ((dx1 * s14_t013 + dx1 * s14_t032)
+                + (s14_t006 * s14_t033 + s14_t033 * s14_t034));
+        let s14_t113 = (s0_t01 * s14_t012 + s0_t01 * s14_t029)
+            + (s14_t009 * s14_t031 + s0_t01 * s14_t077);
+        let s14_t114 = (s14_t035 * s14_t036 + s14_t008 * s14_t035)
+            + ((dy1 * s14_t013 + s14_t033 * s14_t036)
+                + (dy1 * s14_t032 + s14_t008 * s14_t033));
+        let s14_t115 = 0.005917096 * s1_t0;
+        let s14_t116 = s7_t07 * (s14_t115 - 0.011834192 * s1_t1);
+        let s14_t117 = 0.022082904 * s1_t0;
+        let s14_t118 = s8_t04 * (s14_t117 - 0.04416581 * s1_t1);
+        let s14_t119 = 1.9738342e-9 * s5_t03 * s5_t02 * s5_t02 * s5_t02
+            - 7.895337e-9 * s5_t04 * s5_t04
+            + 5.333299e-6 * s6_t03 * s6_t02 * s6_t02 * s6_t02
+            - 2.1333197e-5 * s6_t04 * s6_t04;
+        let s14_t120 = 1.3018386e-7 * s7_t10 + 6.767056e-6 * s8_t07;
+        let s14_t121 = s0_t03 * s0_t04 * s2_t01
+            * (6.509193e-8 * s7_t10 + 3.383528e-6 * s8_t07) - s1_t0 * s1_t1 * s14_t120;
+        let s14_t122 = s14_t001 * s7_t07;
+        let s14_t123 = s14_t001 * s8_t04;
+        let s14_t124 = s1_t0 * (s14_t049 + s14_t058) - s1_t1 * s14_t068;
+        let s14_t125 = s1_t0 * (1.3651062e-10 * s14_t050 + 3.6885163e-7 * s14_t059);
+        let s14_t126 = s14_t022 * (1.7194429e-9 * s7_t20 + 3.3356307e-7 * s8_t12);
+        let s14_t127 = s14_t006 * s14_t126;
+        let s14_t128 = s14_t008 * s14_t126;
+        let s14_t129 = 5.460425e-10 * s14_t050 - 2.18417e-9 * s7_t10 * s7_t10
+            - 5.901626e-6 * s8_t07 * s8_t07 + 1.4754065e-6 * s14_t059;
+        let s14_t130 = s1_t1 * (2.6036773e-7 * s7_t10 + 1.3534112e-5 * s8_t07)
+            - s1_t0 * s0_t04 * s14_t120;
+        let s14_t131 = s14_t006 * s14_t121 + dx1 * (s0_t01 * s14_t121 + s14_t130);
+        let s14_t132 = s14_t008 * s14_t121 + dy1 * (s0_t00 * s14_t121 + s14_t130);
+        let s14_t133 = s14_t110 + (s14_t115 * s14_t122 - 0.011834192 * s14_t046);
+        let s14_t134 = s14_t075 * s14_t076 + s14_t133;
+        let s14_t135 = s14_t076 * s14_t078 + s14_t133;
+        let s14_t136 = s14_t110 + (s14_t117 * s14_t123 - 0.04416581 * s14_t055);
+        let s14_t137 = s14_t075 * s14_t096 + s14_t136;
+        let s14_t138 = s14_t078 * s14_t096 + s14_t136;
+        let s14_t139 = s14_t063 + s14_t004 * s14_t074 + s14_t111 - s0_t01 * s14_t116;
+        let s14_t140 = s14_t112
+            - s7_t06
+                * (dx1 * dy1 * dy2 * s14_t070
+                    - dx2 * (s0_t01 * s14_t070 - 0.0012504295));
+        let s14_t141 = s14_t063 + s14_t003 * s14_t074 + s14_t113 - s0_t00 * s14_t116;
+        let s14_t142 = s14_t114
+            - s7_t06
+                * (dx1 * dy1 * dx2 * s14_t070
+                    - dy2 * (s0_t00 * s14_t070 - 0.0012504295));
+        let s14_t143 = s14_t064 + s14_t004 * s14_t095 + s14_t111 - s0_t01 * s14_t118;
+        let s14_t144 = s14_t112
+            - s8_t03
+                * (dx1 * dy1 * dy2 * s14_t071 - dx2 * (s0_t01 * s14_t071 - 0.017416237));
+        let s14_t145 = s14_t064 + s14_t003 * s14_t095 + s14_t113 - s0_t00 * s14_t118;
+        let s14_t146 = s14_t114
+            - s8_t03
+                * (dx1 * dy1 * dx2 * s14_t071 - dy2 * (s0_t00 * s14_t071 - 0.017416237));
+        let s14_t147 = s14_t081 + s14_t097;
+        let s14_t148 = (((s14_t085 * s14_t089 + s14_t080 * s14_t097)
+            + (s14_t085 * s14_t086 + s14_t080 * s14_t088))
+            + ((s14_t016 * s14_t100 + s14_t015 * s14_t100)
+                + (s14_t058 * s14_t082 + s14_t080 * s14_t099)))
+            + (((s14_t086 * s14_t101 + s14_t089 * s14_t101)
+                + (s7_t20 * s14_t079 * s14_t106 - 1.2919503e-9 * s14_t082 * s14_t087))
+                + ((s8_t12 * s14_t079 * s14_t107 - 9.353703e-7 * s14_t082 * s14_t098)
+                    + ((s14_t080 * s14_t081 + s14_t049 * s14_t082)
+                        + (s14_t016 * s14_t084 + s14_t015 * s14_t084))));
+        let s14_t149 = s14_t105 - s1_t1 * (s14_t088 + s14_t099 + s14_t147);
+        let s14_t150 = s0_t03 * s2_t01 * s14_t109 + s14_t007 * s14_t109 - s14_t105
+            - s1_t1
+                * (s14_t068 + s14_t092 + s14_t104
+                    + s0_t04 * (1.3755543e-8 * s7_t20 + 2.6685045e-6 * s8_t12));
+        let s14_t151 = (((8.580283e-6 * s14_t018 * s14_t102 + s14_t007 * s14_t103)
+            + (s14_t002 * s14_t092 - 6.8777717e-9 * s7_t20 * s14_t093))
+            + ((s14_t011 * s14_t103 + s14_t017 * s14_t100)
+                + (s14_t002 * s14_t104 - 1.3342523e-6 * s8_t12 * s14_t093)))
+            + ((((s14_t002 * s14_t048 + s14_t051 * s14_t052)
+                + (s14_t051 * s14_t053 - 1.1571898e-7 * s7_t06 * s14_t046))
+                + (5.785949e-8 * s14_t073 * s14_t122
+                    + 3.0075805e-6 * s14_t094 * s14_t123))
+                + (((s14_t002 * s14_t057 - 6.015161e-6 * s8_t03 * s14_t055)
+                    + (s14_t052 * s14_t060 + s14_t053 * s14_t060))
+                    + ((6.1603663e-7 * s14_t018 * s14_t090 + s14_t007 * s14_t091)
+                        + (s14_t011 * s14_t091 + s14_t017 * s14_t084))));
+        let s14_t152 = 0.063 * s1_t1 + s0_t04 * s14_t005;
+        let s14_t153 = s0_t01 * bi_sec1_ny;
+        let s14_t154 = s1_t1 * bi_sec1_fz;
+        let s14_t155 = s0_t00 * bi_sec1_nx;
+        let s14_t156 = bi_base_m2_fbx * s14_t026 + bi_base_m1_fbx * s14_t025;
+        let s14_t157 = bi_base_m2_fby * s14_t026 + bi_base_m1_fby * s14_t025;
+        let s14_t158 = bi_sec1_fy * s14_t040;
+        let s14_t159 = bi_sec1_fx * s14_t040;
+        let s14_t160 = (1.2831733 - 0.030905444 * s6_t04 * bi_base_m2_fbz)
+            - 0.00059455546 * s5_t04 * bi_base_m1_fbz;
+        let s14_t161 = bi_sec1_m2_fby * s14_t042 + bi_sec1_m1_fby * s14_t043;
+        let s14_t162 = bi_sec1_m2_fbx * s14_t042 + bi_sec1_m1_fbx * s14_t043;
+        let s14_t163 = 0.0005284937 * s7_t10 * bi_sec1_m1_fbz
+            + (0.027471507 * s8_t07 * bi_sec1_m2_fbz - 0.3088634);
+        let s14_t164 = -0.0014067333 * s14_t020;
+        let s14_t165 = -0.019593267 * s14_t021;
+        let s14_t166 = s1_t1 * s14_t005 + 0.01575 * s0_t04 * s14_t011;
+        let s14_t167 = s14_t077 - 0.01575 * s14_t041;
+        let s14_t168 = s0_t04 * bi_sec1_fz * s14_t037;
+        let s14_t169 = s14_t029 + s14_t077;
+        let d0_0 = s14_t065 + s14_t010 * s14_t067 - s0_t00 * s14_t119
             + 0.00782
-                * (s14_t160 * s14_t160 + s14_t161 * s14_t161 + s14_t163 * s14_t163
-                    + s14_t170 * s14_t170 + s14_t171 * s14_t171 + s14_t172 * s14_t172);
-        let d0_1 = s1_t2 * s14_t101 + s14_t011 * s14_t099 + s14_t012 * s14_t099
-            + s14_t164 * s14_t168 + s14_t161 * s14_t169 + s14_t173 * s14_t176
-            + s14_t171 * s14_t177
-            + 0.00782 * (s14_t163 * s14_t167 + s14_t172 * s14_t175);
-        let d0_2 = s14_t049 * s14_t103 + s7_t00 * s14_t104 + s14_t005 * s14_t105
-            + s2_t17 * s14_t105 + s14_t025 * s14_t106 + s14_t002 * s7_t00 * s14_t107
-            + s2_t02 * s7_t00 * s14_t104 + dx2 * s2_t01 * s14_t108
-            + s7_t00 * s14_t033 * s14_t109
-            + (s14_t016 - 2.7920965e-5 * s14_t029) * s14_t168
-            + (s14_t020 - 0.0054165237 * s14_t074) * s14_t176 + s14_t178;
-        let d0_3 = s2_t02 * s14_t111 + s14_t048 * s14_t103 + s14_t002 * s14_t112
-            + s14_t005 * s14_t113 + s14_t017 * s14_t114 + s2_t17 * s14_t113
-            + s14_t025 * s14_t115 + s14_t026 * s14_t114 + s14_t036 * s14_t116
-            + s14_t043 * s14_t117 + s14_t002 * s14_t004 * s14_t107
-            + dy2 * s2_t01 * s14_t108 + s14_t121 * s14_t129 + s14_t179
-            + s14_t030 * s14_t180 + s14_t075 * s14_t181 + s7_t01 * s14_t182;
-        let d1_1 = s14_t100 + s0_t01 * s14_t101 + s14_t008 * s14_t099
+                * (s14_t134 * s14_t134 + s14_t137 * s14_t137 + s14_t139 * s14_t139
+                    + s14_t140 * s14_t140 + s14_t143 * s14_t143 + s14_t144 * s14_t144);
+        let d0_1 = dy1 * s14_t006 * s14_t067
+            - dx1 * (dy1 * s14_t119 - s14_t008 * s14_t067)
             + 0.00782
-                * (s14_t164 * s14_t164 + s14_t165 * s14_t165 + s14_t167 * s14_t167
-                    + s14_t173 * s14_t173 + s14_t174 * s14_t174 + s14_t175 * s14_t175);
-        let d1_2 = s2_t04 * s14_t111 + s14_t036 * s14_t118 + s14_t001 * s14_t112
-            + s14_t007 * s14_t105 + s14_t018 * s14_t114 + s2_t18 * s14_t105
-            + s14_t028 * s14_t114 + s14_t048 * s14_t116 + s14_t053 * s14_t117
-            + s14_t054 * s14_t106 + s14_t001 * s14_t004 * s14_t107
-            + dx2 * s2_t03 * s14_t108 + s14_t123 * s14_t129 + s14_t179
-            + s14_t029 * s14_t180 + s14_t074 * s14_t181 + s7_t00 * s14_t182;
-        let d1_3 = s14_t033 * s14_t118 + s7_t01 * s14_t104 + s14_t007 * s14_t113
-            + s2_t18 * s14_t113 + s14_t054 * s14_t115 + s2_t04 * s7_t01 * s14_t104
-            + s14_t001 * s7_t01 * s14_t107 + dy2 * s2_t03 * s14_t108
-            + s7_t01 * s14_t049 * s14_t109
-            + (s14_t016 - 2.7920965e-5 * s14_t030) * s14_t169 + s14_t178
-            + (s14_t020 - 0.0054165237 * s14_t075) * s14_t177;
-        let d2_2 = s14_t120 + s7_t00 * s14_t095 + dx2 * dx2 * dx2 * dx2 * s14_t119;
-        let d2_3 = s14_t004 * s14_t095 + s14_t073 * s14_t096 + s14_t094 * s14_t096;
-        let d3_3 = s14_t120 + s7_t01 * s14_t095 + dy2 * dy2 * dy2 * dy2 * s14_t119;
-        let b0 = dx1_tau - 0.001 * dx1_d - bi_sec1_ny + s2_t01 * s14_t140
-            + s14_t045 * s14_t141 + s14_t043 * s14_t144 + bi_sec1_fx * s14_t137
-            - s2_t02 * bi_sec1_ny - s1_t3 * bi_sec1_nx + bi_base_m1_fbx * s14_t149
-            + bi_base_m2_fbx * s14_t151 + dx1 * s14_t156
-            + 0.5 * (s14_t002 * bi_sec1_ny - dy1 * s14_t147 + s14_t010 * bi_sec1_nx)
-            + s14_t138 * (s0_t05 + s14_t025 + s14_t133) + s0_t00 * s14_t157
-            + s1_t2 * s14_t158 + (s14_t005 + s2_t17) * s14_t139 + s14_t110 * s14_t142
-            + s14_t102 * s14_t143 + s14_t145 * (s14_t121 + s14_t122)
-            + s14_t146 * (s14_t017 + s14_t026);
-        let b1 = bi_sec1_nx + dy1_tau - 0.001 * dy1_d + s2_t04 * bi_sec1_nx
-            + s1_t3 * bi_sec1_ny + s2_t03 * s14_t140 + s14_t053 * s14_t141
-            + bi_sec1_fy * s14_t137 + s14_t045 * s14_t144 + bi_base_m1_fby * s14_t149
-            + bi_base_m2_fby * s14_t151 + dy1 * s14_t156
-            + 0.5 * (dx1 * s14_t147 - s14_t010 * bi_sec1_ny - s14_t001 * bi_sec1_nx)
-            + s14_t138 * (s0_t06 + s14_t054 + s14_t134) + s0_t01 * s14_t158
-            + s1_t2 * s14_t157 + (s14_t007 + s2_t18) * s14_t139
-            + s14_t142 * (s14_t122 + s14_t123) + s14_t143 * (s14_t018 + s14_t028)
-            + s14_t110 * s14_t145 + s14_t102 * s14_t146;
-        let b2 = bi_sec1_m2_fbx * s14_t023 + bi_sec1_m1_fbx * s14_t024 + dx2_tau
-            - 0.001 * dx2_d + s14_t062 * s14_t152 + s14_t029 * s14_t153
-            + s14_t087 * s14_t154 + s14_t074 * s14_t155 + dx2 * s14_t159;
-        let b3 = dy2_tau - 0.001 * dy2_d + s14_t030 * s14_t152
-            + bi_sec1_m1_fby * s14_t024 + s14_t062 * s14_t153 + s14_t075 * s14_t154
-            + bi_sec1_m2_fby * s14_t023 + s14_t087 * s14_t155 + dy2 * s14_t159;
+                * (s14_t135 * s14_t139 + s14_t134 * s14_t141 + s14_t140 * s14_t142
+                    + s14_t138 * s14_t143 + s14_t137 * s14_t145 + s14_t144 * s14_t146);
+        let d0_2 = dx2 * s14_t131
+            - s7_t00 * (s0_t01 * s14_t124 + dy1 * dy2 * s14_t125 + s14_t147)
+            + 0.00782
+                * ((s13_t0 + s7_t00 * s14_t027) * s14_t139
+                    + (s13_t1 + s7_t00 * s14_t028) * s14_t143) + s14_t148;
+        let d0_3 = dy2
+            * (s14_t131
+                + dx2
+                    * (s0_t00 * s14_t108 - s2_t01 * s14_t010 * s14_t126
+                        + s0_t01 * s14_t149)) - dx1 * s2_t01 * s7_t01 * s14_t128
+            + dy1 * (dx2 * s14_t072 + s7_t01 * (dx1 * s14_t150 - s2_t01 * s14_t127))
+            + s14_t151;
+        let d1_1 = s14_t065 + s14_t009 * s14_t067 - s0_t01 * s14_t119
+            + 0.00782
+                * (s14_t135 * s14_t135 + s14_t138 * s14_t138 + s14_t141 * s14_t141
+                    + s14_t142 * s14_t142 + s14_t145 * s14_t145 + s14_t146 * s14_t146);
+        let d1_2 = s14_t151 - dy1 * s2_t01 * s7_t00 * s14_t127
+            + dx2
+                * (s14_t132
+                    + dy2
+                        * (s0_t01 * s14_t108 - s2_t01 * s14_t009 * s14_t126
+                            + s0_t00 * s14_t149))
+            + dx1 * (dy2 * s14_t072 + s7_t00 * (dy1 * s14_t150 - s2_t01 * s14_t128));
+        let d1_3 = dy2 * s14_t132 + s14_t148
+            - s7_t01 * (s0_t00 * s14_t124 + dx1 * dx2 * s14_t125 + s14_t147)
+            + 0.00782
+                * ((s13_t0 + s7_t01 * s14_t027) * s14_t141
+                    + (s13_t1 + s7_t01 * s14_t028) * s14_t145);
+        let d2_2 = s14_t066 + dx2 * dx2 * dx2 * dx2 * s14_t069 - s7_t00 * s14_t129;
+        let d2_3 = dy2 * dx2 * dx2 * dx2 * s14_t069
+            - dx2 * (dy2 * s14_t129 - dy2 * dy2 * dy2 * s14_t069);
+        let d3_3 = s14_t066 + dy2 * dy2 * dy2 * dy2 * s14_t069 - s7_t01 * s14_t129;
+        let b0 = dx1_tau - 0.001 * dx1_d - bi_sec1_ny + bi_base_m1_fbx * s14_t164
+            + bi_base_m2_fbx * s14_t165 - s1_t1 * s14_t153
+            - s1_t0
+                * (0.5 * (dy1 * bi_sec1_nz - s14_t153)
+                    + 0.0315 * (bi_sec1_fx + s14_t006 * s14_t154))
+            - s2_t01 * (s14_t010 * s14_t159 + s14_t006 * (dy1 * s14_t158 + s14_t168))
+            - dx1
+                * (s14_t160 + s14_t008 * bi_sec1_fy * s14_t031
+                    + dy1 * (s14_t157 - s1_t2 * bi_sec1_nx + bi_sec1_fy * s14_t167)
+                    - bi_sec1_fz * (s14_t152 + s0_t01 * s14_t166))
+            - s0_t00
+                * (s14_t156
+                    + bi_sec1_fx * (s2_t01 * (s14_t037 + s0_t01 * s14_t040) + s14_t169));
+        let b1 = bi_sec1_nx + dy1_tau - 0.001 * dy1_d + bi_base_m1_fby * s14_t164
+            + bi_base_m2_fby * s14_t165 + s1_t1 * s14_t155
+            + s1_t0
+                * (0.5 * (dx1 * bi_sec1_nz - s14_t155)
+                    - 0.0315 * (bi_sec1_fy + s14_t008 * s14_t154))
+            - s2_t01 * (s14_t009 * s14_t158 + s14_t008 * (dx1 * s14_t159 + s14_t168))
+            - dy1
+                * (s14_t160 + s14_t006 * bi_sec1_fx * s14_t031
+                    + dx1 * (s14_t156 + s1_t2 * bi_sec1_ny + bi_sec1_fx * s14_t167)
+                    - bi_sec1_fz * (s14_t152 + s0_t00 * s14_t166))
+            - s0_t01
+                * (s14_t157
+                    + bi_sec1_fy * (s2_t01 * (s14_t037 + s0_t00 * s14_t040) + s14_t169));
+        let b2 = bi_sec1_m2_fbx * s14_t038 + bi_sec1_m1_fbx * s14_t039 + dx2_tau
+            - 0.001 * dx2_d + s7_t00 * s14_t162 + dx2 * (dy2 * s14_t161 + s14_t163);
+        let b3 = dy2_tau - 0.001 * dy2_d + bi_sec1_m1_fby * s14_t039
+            + bi_sec1_m2_fby * s14_t038 + s7_t01 * s14_t161
+            + dy2 * (dx2 * s14_t162 + s14_t163);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -11395,7 +11280,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (455 ops for this part; `1/2 qd^T D qd` would take 711).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (455 ops for this part; `1/2 qd^T D qd` would take 702).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `dx1` (dx1, SI), `dy1` (dy1, SI), `dx2` (dx2, SI), `dy2` (dy2, SI).
     ///

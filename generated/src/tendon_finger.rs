@@ -65,11 +65,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (52 ops for this part; the expanded products would take 53).
+    /// Computed from the expanded products (44 ops for this part; link-by-link products of the frame transforms would take 52).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 52 (16 add, 32 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 44 (12 add, 28 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -78,46 +78,29 @@ pub mod f64 {
     pub fn fk_middle(q: &[f64; 3]) -> [[f64; 4]; 4] {
         // inputs
         let [th1, th2, _] = *q;
-        // fk_: frame poses, link by link
-        let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let fk_proximal_rolling_r21 = s0_t2;
-        let fk_proximal_rolling_r22 = s0_t1;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
-        let fk_proximal_r12 = s0_t1 * fk_proximal_rolling_r12
-            - s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r21 = s0_t1 * fk_proximal_rolling_r21
-            + s0_t2 * fk_proximal_rolling_r22;
-        let fk_proximal_r22 = s0_t1 * fk_proximal_rolling_r22
-            - s0_t2 * fk_proximal_rolling_r21;
-        let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
-        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r22;
-        let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
-        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r22;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_middle_rolling_r11 = s3_t1 * fk_proximal_r11 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r21 = s3_t1 * fk_proximal_r21 + s3_t2 * fk_proximal_r22;
-        let fk_middle_rolling_r22 = s3_t1 * fk_proximal_r22 - s3_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
-            + s3_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
-            - s3_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s3_t1 * fk_middle_rolling_r21
-            + s3_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s3_t1 * fk_middle_rolling_r22
-            - s3_t2 * fk_middle_rolling_r21;
-        let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
-        let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
+        // intermediates
+        let t00 = 0.5 * th1;
+        let (t02, t01) = libm::sincos(t00);
+        let t03 = t01 * t01;
+        let t04 = t02 * t02;
+        let t05 = t03 - t04;
+        let t06 = 0.5 * th2;
+        let (t08, t07) = libm::sincos(t06);
+        let t09 = t07 * t07 - t08 * t08;
+        let t10 = 0.012 * t07 + 0.025;
+        let t11 = t01 * t02 * t09 + t07 * t05 * t08;
+        let t12 = t02 * t08;
+        let t13 = t03 * t09 - 4.0 * t01 * t07 * t12 - t04 * t09;
         // outputs
         [
             [1.0, 0.0, 0.0, 0.0],
-            [0.0, fk_middle_r11, fk_middle_r12, fk_middle_py],
-            [0.0, fk_middle_r21, fk_middle_r22, fk_middle_pz],
+            [
+                0.0,
+                t13,
+                -2.0 * t11,
+                -t08 * 0.012 * t05 - t02 * (t01 * (0.024 * t07 + 0.05) + 0.018),
+            ],
+            [0.0, 2.0 * t11, t13, t03 * t10 - t04 * t10 - t01 * (0.024 * t12 - 0.018)],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -125,7 +108,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (87 ops for this part; the expanded products would take 129).
+    /// Computed by link-by-link products of the frame transforms (87 ops for this part; the expanded products would take 104).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -203,7 +186,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (91 ops for this part; the expanded products would take 160).
+    /// Computed by link-by-link products of the frame transforms (91 ops for this part; the expanded products would take 125).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -283,7 +266,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 216).
+    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 211).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -370,7 +353,7 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 216).
+    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 211).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -1092,11 +1075,11 @@ pub mod f64 {
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 409).
+    /// Computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 386).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 188 (76 add, 106 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 185 (73 add, 106 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1139,7 +1122,7 @@ pub mod f64 {
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            + 0.018 * (s6_t2 * cr_proximal_0_fz - s6_t1 * cr_proximal_0_fy);
+            - 0.018 * (s6_t1 * cr_proximal_0_fy - s6_t2 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
@@ -1150,16 +1133,15 @@ pub mod f64 {
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s6_t2 * cr_middle_rolling_0_proximal_end_fz
-                    - s6_t1 * cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s6_t1 * cr_middle_rolling_0_proximal_end_fy
+                    - s6_t2 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s15_t0 = s3_t1 * cr_middle_0_fy;
-        let s15_t1 = s3_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx + 0.012 * (s15_t1 - s15_t0);
-        let cr_middle_0_middle_rolling_fy = s15_t0 - s15_t1;
+        let s15_t0 = s3_t1 * cr_middle_0_fy - s3_t2 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s15_t0;
+        let cr_middle_0_middle_rolling_fy = s15_t0;
         let cr_middle_0_middle_rolling_fz = s3_t2 * cr_middle_0_fy
             + s3_t1 * cr_middle_0_fz;
         let cr_middle_0_proximal_end_fy = s3_t1 * cr_middle_0_middle_rolling_fy
@@ -1169,9 +1151,9 @@ pub mod f64 {
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
-            + 0.018
-                * (s6_t2 * cr_middle_0_proximal_end_fz
-                    - s6_t1 * cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s6_t1 * cr_middle_0_proximal_end_fy
+                    - s6_t2 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
@@ -1181,11 +1163,11 @@ pub mod f64 {
             + s0_t1 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s22_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fy;
-        let s22_t1 = s3_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s22_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fy
+            - s3_t2 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
-            + 0.012 * (s22_t1 - s22_t0);
-        let cr_distal_rolling_0_middle_rolling_fy = s22_t0 - s22_t1;
+            - 0.012 * s22_t0;
+        let cr_distal_rolling_0_middle_rolling_fy = s22_t0;
         let cr_distal_rolling_0_middle_rolling_fz = s3_t2
             * cr_distal_rolling_0_middle_end_fy
             + s3_t1 * cr_distal_rolling_0_middle_end_fz;
@@ -1198,9 +1180,9 @@ pub mod f64 {
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s6_t2 * cr_distal_rolling_0_proximal_end_fz
-                    - s6_t1 * cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s6_t1 * cr_distal_rolling_0_proximal_end_fy
+                    - s6_t2 * cr_distal_rolling_0_proximal_end_fz);
         let cr_distal_0_distal_rolling_nx = 2.79e-7 * s0_t1 + 3.84333335e-7;
         let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
         let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
@@ -1210,11 +1192,10 @@ pub mod f64 {
             + s0_t1 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s29_t0 = s3_t1 * cr_distal_0_middle_end_fy;
-        let s29_t1 = s3_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx
-            + 0.012 * (s29_t1 - s29_t0);
-        let cr_distal_0_middle_rolling_fy = s29_t0 - s29_t1;
+        let s29_t0 = s3_t1 * cr_distal_0_middle_end_fy
+            - s3_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s29_t0;
+        let cr_distal_0_middle_rolling_fy = s29_t0;
         let cr_distal_0_middle_rolling_fz = s3_t2 * cr_distal_0_middle_end_fy
             + s3_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_proximal_end_fy = s3_t1 * cr_distal_0_middle_rolling_fy
@@ -1224,9 +1205,9 @@ pub mod f64 {
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
-            + 0.018
-                * (s6_t2 * cr_distal_0_proximal_end_fz
-                    - s6_t1 * cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s6_t1 * cr_distal_0_proximal_end_fy
+                    - s6_t2 * cr_distal_0_proximal_end_fz);
         // outputs
         let s33_t0 = 0.5
             * (cr_middle_rolling_0_proximal_nx + cr_middle_rolling_0_proximal_rolling_nx
@@ -1334,7 +1315,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1253).
+    /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1192).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -1419,11 +1400,11 @@ pub mod f64 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (553 ops for this part; the Lagrangian terms would take 1323).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (550 ops for this part; the Lagrangian terms would take 1243).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 553 (207 add, 340 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 550 (204 add, 340 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1538,10 +1519,10 @@ pub mod f64 {
         let dd1_cr_middle_rolling_hy = s28_t0 * cr_middle_end_hy
             - 0.5 * s3_t1 * cr_middle_hz;
         let dd1_cr_middle_rolling_hz = 0.5 * s28_t1 + s28_t0 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = 0.012 * (s28_t1 - s3_t2 * cr_middle_hz);
+        let dd1_cr_middle_rolling_ixx = -0.012 * (s3_t2 * cr_middle_hz - s28_t1);
         let dd1_cr_proximal_end_hy = s28_t0 * cr_middle_rolling_hy
             - s3_t2 * dd1_cr_middle_rolling_hz
-            + s3_t1 * (dd1_cr_middle_rolling_hy - 0.5 * cr_middle_rolling_hz);
+            - s3_t1 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
         let dd1_cr_proximal_end_hz = s3_t2 * dd1_cr_middle_rolling_hy
             + s28_t0 * cr_middle_rolling_hz
             + s3_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
@@ -1555,22 +1536,22 @@ pub mod f64 {
         let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
         let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            + 0.018 * (s20_t2 * dd1_cr_proximal_0_fz - s20_t1 * dd1_cr_proximal_0_fy);
+            - 0.018 * (s20_t1 * dd1_cr_proximal_0_fy - s20_t2 * dd1_cr_proximal_0_fz);
         let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
         let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
         let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
         let dd1_cr_middle_rolling_0_proximal_end_fy = s28_t0 * cr_middle_rolling_0_fy
             - s3_t2 * dd1_cr_middle_rolling_0_fz
-            + s3_t1 * (dd1_cr_middle_rolling_0_fy - 0.5 * cr_middle_rolling_0_fz);
+            - s3_t1 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd1_cr_middle_rolling_0_fy
             + s28_t0 * cr_middle_rolling_0_fz
             + s3_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
             - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
         let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz);
         let s39_t0 = s3_t1 * cr_middle_0_fz;
         let dd1_cr_middle_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_middle_0_fy + s39_t0);
@@ -1579,9 +1560,9 @@ pub mod f64 {
             + s28_t0 * cr_middle_0_fz;
         let dd1_cr_middle_0_proximal_end_fy = s28_t0 * cr_middle_0_middle_rolling_fy
             - s3_t2 * dd1_cr_middle_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_middle_0_middle_rolling_fy
-                    - 0.5 * cr_middle_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_middle_0_middle_rolling_fz
+                    - dd1_cr_middle_0_middle_rolling_fy);
         let dd1_cr_middle_0_proximal_end_fz = s3_t2 * dd1_cr_middle_0_middle_rolling_fy
             + s28_t0 * cr_middle_0_middle_rolling_fz
             + s3_t1
@@ -1590,9 +1571,9 @@ pub mod f64 {
         let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
             - 0.025 * dd1_cr_middle_0_proximal_end_fy;
         let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_middle_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_middle_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_middle_0_proximal_end_fz);
         let s43_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fz;
         let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_distal_rolling_0_middle_end_fy + s43_t0);
@@ -1604,9 +1585,9 @@ pub mod f64 {
         let dd1_cr_distal_rolling_0_proximal_end_fy = s28_t0
             * cr_distal_rolling_0_middle_rolling_fy
             - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_rolling_0_middle_rolling_fy
-                    - 0.5 * cr_distal_rolling_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_distal_rolling_0_middle_rolling_fz
+                    - dd1_cr_distal_rolling_0_middle_rolling_fy);
         let dd1_cr_distal_rolling_0_proximal_end_fz = s3_t2
             * dd1_cr_distal_rolling_0_middle_rolling_fy
             + s28_t0 * cr_distal_rolling_0_middle_rolling_fz
@@ -1616,9 +1597,9 @@ pub mod f64 {
         let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
         let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz);
         let s47_t0 = s3_t1 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_distal_0_middle_end_fy + s47_t0);
@@ -1628,9 +1609,9 @@ pub mod f64 {
             + s28_t0 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_proximal_end_fy = s28_t0 * cr_distal_0_middle_rolling_fy
             - s3_t2 * dd1_cr_distal_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_0_middle_rolling_fy
-                    - 0.5 * cr_distal_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_distal_0_middle_rolling_fz
+                    - dd1_cr_distal_0_middle_rolling_fy);
         let dd1_cr_distal_0_proximal_end_fz = s3_t2 * dd1_cr_distal_0_middle_rolling_fy
             + s28_t0 * cr_distal_0_middle_rolling_fz
             + s3_t1
@@ -1639,9 +1620,9 @@ pub mod f64 {
         let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_0_proximal_end_fy;
         let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_distal_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_distal_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_distal_0_proximal_end_fz);
         let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
         let dd1_0_1 = 0.5
@@ -1664,7 +1645,7 @@ pub mod f64 {
         let s53_t0 = -0.5 * s0_t2;
         let dd2_cr_middle_end_hy = s53_t0 * cr_distal_rolling_hy
             - s0_t2 * dd2_cr_distal_rolling_hz
-            + s0_t1 * (dd2_cr_distal_rolling_hy - 0.5 * cr_distal_rolling_hz);
+            - s0_t1 * (0.5 * cr_distal_rolling_hz - dd2_cr_distal_rolling_hy);
         let dd2_cr_middle_end_hz = s0_t2 * dd2_cr_distal_rolling_hy
             + s53_t0 * cr_distal_rolling_hz
             + s0_t1 * (0.5 * cr_distal_rolling_hy + dd2_cr_distal_rolling_hz);
@@ -1688,7 +1669,7 @@ pub mod f64 {
         let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
         let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            + 0.018 * (s20_t2 * dd2_cr_proximal_0_fz - s20_t1 * dd2_cr_proximal_0_fy);
+            - 0.018 * (s20_t1 * dd2_cr_proximal_0_fy - s20_t2 * dd2_cr_proximal_0_fz);
         let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
         let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
         let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
@@ -1699,17 +1680,15 @@ pub mod f64 {
         let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
             - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
         let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz);
         let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
         let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
-        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy;
-        let s67_t1 = s3_t2 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx
-            + 0.012 * (s67_t1 - s67_t0);
-        let dd2_cr_middle_0_middle_rolling_fy = s67_t0 - s67_t1;
+        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy - s3_t2 * dd2_cr_middle_0_fz;
+        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx - 0.012 * s67_t0;
+        let dd2_cr_middle_0_middle_rolling_fy = s67_t0;
         let dd2_cr_middle_0_middle_rolling_fz = s3_t2 * dd2_cr_middle_0_fy
             + s3_t1 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_proximal_end_fy = s3_t1 * dd2_cr_middle_0_middle_rolling_fy
@@ -1719,25 +1698,25 @@ pub mod f64 {
         let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
             - 0.025 * dd2_cr_middle_0_proximal_end_fy;
         let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_middle_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_middle_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_middle_0_proximal_end_fz);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
         let dd2_cr_distal_rolling_0_fy = -0.5 * dd2_cr_distal_rolling_hz;
         let dd2_cr_distal_rolling_0_fz = 0.5 * dd2_cr_distal_rolling_hy;
         let dd2_cr_distal_rolling_0_middle_end_fy = s53_t0 * cr_distal_rolling_0_fy
             - s0_t2 * dd2_cr_distal_rolling_0_fz
-            + s0_t1 * (dd2_cr_distal_rolling_0_fy - 0.5 * cr_distal_rolling_0_fz);
+            - s0_t1 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
             + s53_t0 * cr_distal_rolling_0_fz
             + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
             - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t1 = s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy
+            - s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
         let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
-            + 0.012 * (s74_t1 - s74_t0);
-        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0 - s74_t1;
+            - 0.012 * s74_t0;
+        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0;
         let dd2_cr_distal_rolling_0_middle_rolling_fz = s3_t2
             * dd2_cr_distal_rolling_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
@@ -1750,17 +1729,17 @@ pub mod f64 {
         let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
         let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz);
         let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
         let dd2_cr_distal_0_middle_end_fy = s53_t0 * cr_distal_0_distal_rolling_fy
             - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
-            + s0_t1
-                * (dd2_cr_distal_0_distal_rolling_fy
-                    - 0.5 * cr_distal_0_distal_rolling_fz);
+            - s0_t1
+                * (0.5 * cr_distal_0_distal_rolling_fz
+                    - dd2_cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
             + s53_t0 * cr_distal_0_distal_rolling_fz
             + s0_t1
@@ -1768,11 +1747,11 @@ pub mod f64 {
                     + 0.5 * cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
             - 0.0145 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t1 = s3_t2 * dd2_cr_distal_0_middle_end_fz;
+        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy
+            - s3_t2 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
-            + 0.012 * (s81_t1 - s81_t0);
-        let dd2_cr_distal_0_middle_rolling_fy = s81_t0 - s81_t1;
+            - 0.012 * s81_t0;
+        let dd2_cr_distal_0_middle_rolling_fy = s81_t0;
         let dd2_cr_distal_0_middle_rolling_fz = s3_t2 * dd2_cr_distal_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_proximal_end_fy = s3_t1 * dd2_cr_distal_0_middle_rolling_fy
@@ -1782,9 +1761,9 @@ pub mod f64 {
         let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_0_proximal_end_fy;
         let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_distal_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_distal_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_distal_0_proximal_end_fz);
         let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
         let dd2_0_1 = 0.5
@@ -1836,11 +1815,11 @@ pub mod f64 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (519 ops for this part; the Lagrangian terms would take 1423).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (516 ops for this part; the Lagrangian terms would take 1282).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 519 (189 add, 324 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 516 (186 add, 324 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1953,10 +1932,10 @@ pub mod f64 {
         let dd1_cr_middle_rolling_hy = s28_t0 * cr_middle_end_hy
             - 0.5 * s3_t1 * cr_middle_hz;
         let dd1_cr_middle_rolling_hz = 0.5 * s28_t1 + s28_t0 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = 0.012 * (s28_t1 - s3_t2 * cr_middle_hz);
+        let dd1_cr_middle_rolling_ixx = -0.012 * (s3_t2 * cr_middle_hz - s28_t1);
         let dd1_cr_proximal_end_hy = s28_t0 * cr_middle_rolling_hy
             - s3_t2 * dd1_cr_middle_rolling_hz
-            + s3_t1 * (dd1_cr_middle_rolling_hy - 0.5 * cr_middle_rolling_hz);
+            - s3_t1 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
         let dd1_cr_proximal_end_hz = s3_t2 * dd1_cr_middle_rolling_hy
             + s28_t0 * cr_middle_rolling_hz
             + s3_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
@@ -1970,22 +1949,22 @@ pub mod f64 {
         let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
         let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            + 0.018 * (s20_t2 * dd1_cr_proximal_0_fz - s20_t1 * dd1_cr_proximal_0_fy);
+            - 0.018 * (s20_t1 * dd1_cr_proximal_0_fy - s20_t2 * dd1_cr_proximal_0_fz);
         let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
         let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
         let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
         let dd1_cr_middle_rolling_0_proximal_end_fy = s28_t0 * cr_middle_rolling_0_fy
             - s3_t2 * dd1_cr_middle_rolling_0_fz
-            + s3_t1 * (dd1_cr_middle_rolling_0_fy - 0.5 * cr_middle_rolling_0_fz);
+            - s3_t1 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd1_cr_middle_rolling_0_fy
             + s28_t0 * cr_middle_rolling_0_fz
             + s3_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
             - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
         let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz);
         let s39_t0 = s3_t1 * cr_middle_0_fz;
         let dd1_cr_middle_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_middle_0_fy + s39_t0);
@@ -1994,9 +1973,9 @@ pub mod f64 {
             + s28_t0 * cr_middle_0_fz;
         let dd1_cr_middle_0_proximal_end_fy = s28_t0 * cr_middle_0_middle_rolling_fy
             - s3_t2 * dd1_cr_middle_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_middle_0_middle_rolling_fy
-                    - 0.5 * cr_middle_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_middle_0_middle_rolling_fz
+                    - dd1_cr_middle_0_middle_rolling_fy);
         let dd1_cr_middle_0_proximal_end_fz = s3_t2 * dd1_cr_middle_0_middle_rolling_fy
             + s28_t0 * cr_middle_0_middle_rolling_fz
             + s3_t1
@@ -2005,9 +1984,9 @@ pub mod f64 {
         let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
             - 0.025 * dd1_cr_middle_0_proximal_end_fy;
         let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_middle_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_middle_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_middle_0_proximal_end_fz);
         let s43_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fz;
         let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_distal_rolling_0_middle_end_fy + s43_t0);
@@ -2019,9 +1998,9 @@ pub mod f64 {
         let dd1_cr_distal_rolling_0_proximal_end_fy = s28_t0
             * cr_distal_rolling_0_middle_rolling_fy
             - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_rolling_0_middle_rolling_fy
-                    - 0.5 * cr_distal_rolling_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_distal_rolling_0_middle_rolling_fz
+                    - dd1_cr_distal_rolling_0_middle_rolling_fy);
         let dd1_cr_distal_rolling_0_proximal_end_fz = s3_t2
             * dd1_cr_distal_rolling_0_middle_rolling_fy
             + s28_t0 * cr_distal_rolling_0_middle_rolling_fz
@@ -2031,9 +2010,9 @@ pub mod f64 {
         let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
         let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz);
         let s47_t0 = s3_t1 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_distal_0_middle_end_fy + s47_t0);
@@ -2043,9 +2022,9 @@ pub mod f64 {
             + s28_t0 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_proximal_end_fy = s28_t0 * cr_distal_0_middle_rolling_fy
             - s3_t2 * dd1_cr_distal_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_0_middle_rolling_fy
-                    - 0.5 * cr_distal_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_distal_0_middle_rolling_fz
+                    - dd1_cr_distal_0_middle_rolling_fy);
         let dd1_cr_distal_0_proximal_end_fz = s3_t2 * dd1_cr_distal_0_middle_rolling_fy
             + s28_t0 * cr_distal_0_middle_rolling_fz
             + s3_t1
@@ -2054,9 +2033,9 @@ pub mod f64 {
         let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_0_proximal_end_fy;
         let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_distal_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_distal_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_distal_0_proximal_end_fz);
         let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
         let dd1_0_1 = 0.5
@@ -2079,7 +2058,7 @@ pub mod f64 {
         let s53_t0 = -0.5 * s0_t2;
         let dd2_cr_middle_end_hy = s53_t0 * cr_distal_rolling_hy
             - s0_t2 * dd2_cr_distal_rolling_hz
-            + s0_t1 * (dd2_cr_distal_rolling_hy - 0.5 * cr_distal_rolling_hz);
+            - s0_t1 * (0.5 * cr_distal_rolling_hz - dd2_cr_distal_rolling_hy);
         let dd2_cr_middle_end_hz = s0_t2 * dd2_cr_distal_rolling_hy
             + s53_t0 * cr_distal_rolling_hz
             + s0_t1 * (0.5 * cr_distal_rolling_hy + dd2_cr_distal_rolling_hz);
@@ -2103,7 +2082,7 @@ pub mod f64 {
         let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
         let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            + 0.018 * (s20_t2 * dd2_cr_proximal_0_fz - s20_t1 * dd2_cr_proximal_0_fy);
+            - 0.018 * (s20_t1 * dd2_cr_proximal_0_fy - s20_t2 * dd2_cr_proximal_0_fz);
         let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
         let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
         let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
@@ -2114,17 +2093,15 @@ pub mod f64 {
         let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
             - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
         let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz);
         let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
         let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
-        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy;
-        let s67_t1 = s3_t2 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx
-            + 0.012 * (s67_t1 - s67_t0);
-        let dd2_cr_middle_0_middle_rolling_fy = s67_t0 - s67_t1;
+        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy - s3_t2 * dd2_cr_middle_0_fz;
+        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx - 0.012 * s67_t0;
+        let dd2_cr_middle_0_middle_rolling_fy = s67_t0;
         let dd2_cr_middle_0_middle_rolling_fz = s3_t2 * dd2_cr_middle_0_fy
             + s3_t1 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_proximal_end_fy = s3_t1 * dd2_cr_middle_0_middle_rolling_fy
@@ -2134,25 +2111,25 @@ pub mod f64 {
         let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
             - 0.025 * dd2_cr_middle_0_proximal_end_fy;
         let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_middle_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_middle_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_middle_0_proximal_end_fz);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
         let dd2_cr_distal_rolling_0_fy = -0.5 * dd2_cr_distal_rolling_hz;
         let dd2_cr_distal_rolling_0_fz = 0.5 * dd2_cr_distal_rolling_hy;
         let dd2_cr_distal_rolling_0_middle_end_fy = s53_t0 * cr_distal_rolling_0_fy
             - s0_t2 * dd2_cr_distal_rolling_0_fz
-            + s0_t1 * (dd2_cr_distal_rolling_0_fy - 0.5 * cr_distal_rolling_0_fz);
+            - s0_t1 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
             + s53_t0 * cr_distal_rolling_0_fz
             + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
             - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t1 = s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy
+            - s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
         let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
-            + 0.012 * (s74_t1 - s74_t0);
-        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0 - s74_t1;
+            - 0.012 * s74_t0;
+        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0;
         let dd2_cr_distal_rolling_0_middle_rolling_fz = s3_t2
             * dd2_cr_distal_rolling_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
@@ -2165,17 +2142,17 @@ pub mod f64 {
         let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
         let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz);
         let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
         let dd2_cr_distal_0_middle_end_fy = s53_t0 * cr_distal_0_distal_rolling_fy
             - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
-            + s0_t1
-                * (dd2_cr_distal_0_distal_rolling_fy
-                    - 0.5 * cr_distal_0_distal_rolling_fz);
+            - s0_t1
+                * (0.5 * cr_distal_0_distal_rolling_fz
+                    - dd2_cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
             + s53_t0 * cr_distal_0_distal_rolling_fz
             + s0_t1
@@ -2183,11 +2160,11 @@ pub mod f64 {
                     + 0.5 * cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
             - 0.0145 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t1 = s3_t2 * dd2_cr_distal_0_middle_end_fz;
+        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy
+            - s3_t2 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
-            + 0.012 * (s81_t1 - s81_t0);
-        let dd2_cr_distal_0_middle_rolling_fy = s81_t0 - s81_t1;
+            - 0.012 * s81_t0;
+        let dd2_cr_distal_0_middle_rolling_fy = s81_t0;
         let dd2_cr_distal_0_middle_rolling_fz = s3_t2 * dd2_cr_distal_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_proximal_end_fy = s3_t1 * dd2_cr_distal_0_middle_rolling_fy
@@ -2197,9 +2174,9 @@ pub mod f64 {
         let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_0_proximal_end_fy;
         let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_distal_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_distal_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_distal_0_proximal_end_fz);
         let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
         let dd2_0_1 = 0.5
@@ -2255,7 +2232,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1451).
+    /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1383).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -2360,11 +2337,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1364). `D` is computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 409).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1301). `D` is computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 386).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 349 (135 add, 205 mul, 3 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 346 (132 add, 205 mul, 3 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2467,7 +2444,7 @@ pub mod f64 {
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            + 0.018 * (s1_t2 * cr_proximal_0_fz - s1_t1 * cr_proximal_0_fy);
+            - 0.018 * (s1_t1 * cr_proximal_0_fy - s1_t2 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
@@ -2478,16 +2455,15 @@ pub mod f64 {
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s1_t2 * cr_middle_rolling_0_proximal_end_fz
-                    - s1_t1 * cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s1_t1 * cr_middle_rolling_0_proximal_end_fy
+                    - s1_t2 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s46_t0 = s7_t1 * cr_middle_0_fy;
-        let s46_t1 = s7_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx + 0.012 * (s46_t1 - s46_t0);
-        let cr_middle_0_middle_rolling_fy = s46_t0 - s46_t1;
+        let s46_t0 = s7_t1 * cr_middle_0_fy - s7_t2 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s46_t0;
+        let cr_middle_0_middle_rolling_fy = s46_t0;
         let cr_middle_0_middle_rolling_fz = s7_t2 * cr_middle_0_fy
             + s7_t1 * cr_middle_0_fz;
         let cr_middle_0_proximal_end_fy = s7_t1 * cr_middle_0_middle_rolling_fy
@@ -2497,9 +2473,9 @@ pub mod f64 {
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
-            + 0.018
-                * (s1_t2 * cr_middle_0_proximal_end_fz
-                    - s1_t1 * cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s1_t1 * cr_middle_0_proximal_end_fy
+                    - s1_t2 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
@@ -2509,11 +2485,11 @@ pub mod f64 {
             + s13_t1 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s53_t0 = s7_t1 * cr_distal_rolling_0_middle_end_fy;
-        let s53_t1 = s7_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s53_t0 = s7_t1 * cr_distal_rolling_0_middle_end_fy
+            - s7_t2 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
-            + 0.012 * (s53_t1 - s53_t0);
-        let cr_distal_rolling_0_middle_rolling_fy = s53_t0 - s53_t1;
+            - 0.012 * s53_t0;
+        let cr_distal_rolling_0_middle_rolling_fy = s53_t0;
         let cr_distal_rolling_0_middle_rolling_fz = s7_t2
             * cr_distal_rolling_0_middle_end_fy
             + s7_t1 * cr_distal_rolling_0_middle_end_fz;
@@ -2526,9 +2502,9 @@ pub mod f64 {
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s1_t2 * cr_distal_rolling_0_proximal_end_fz
-                    - s1_t1 * cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s1_t1 * cr_distal_rolling_0_proximal_end_fy
+                    - s1_t2 * cr_distal_rolling_0_proximal_end_fz);
         let cr_distal_0_distal_rolling_nx = 2.79e-7 * s13_t1 + 3.84333335e-7;
         let cr_distal_0_distal_rolling_fy = -3.1e-5 * s13_t1;
         let cr_distal_0_distal_rolling_fz = -3.1e-5 * s13_t2;
@@ -2538,11 +2514,10 @@ pub mod f64 {
             + s13_t1 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s60_t0 = s7_t1 * cr_distal_0_middle_end_fy;
-        let s60_t1 = s7_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx
-            + 0.012 * (s60_t1 - s60_t0);
-        let cr_distal_0_middle_rolling_fy = s60_t0 - s60_t1;
+        let s60_t0 = s7_t1 * cr_distal_0_middle_end_fy
+            - s7_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s60_t0;
+        let cr_distal_0_middle_rolling_fy = s60_t0;
         let cr_distal_0_middle_rolling_fz = s7_t2 * cr_distal_0_middle_end_fy
             + s7_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_proximal_end_fy = s7_t1 * cr_distal_0_middle_rolling_fy
@@ -2552,9 +2527,9 @@ pub mod f64 {
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
-            + 0.018
-                * (s1_t2 * cr_distal_0_proximal_end_fz
-                    - s1_t1 * cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s1_t1 * cr_distal_0_proximal_end_fy
+                    - s1_t2 * cr_distal_0_proximal_end_fz);
         // D and tau - C qd - G - F for the solve
         let d0_0 = cr_proximal_0_proximal_rolling_nx
             + 0.5 * (cr_proximal_rolling_0_nx + cr_proximal_0_nx);
@@ -2571,9 +2546,9 @@ pub mod f64 {
                 + cr_distal_0_middle_nx + cr_distal_0_middle_rolling_nx);
         let d2_2 = 0.5 * cr_distal_rolling_0_nx + cr_distal_0_distal_rolling_nx
             + 1.921666675e-7;
-        let b0 = th1_tau + 0.5 * (-bi_proximal_rolling_nx - bi_proximal_nx);
-        let b1 = th2_tau + 0.5 * (-bi_middle_rolling_nx - bi_middle_nx);
-        let b2 = th3_tau + 0.5 * (-bi_distal_rolling_nx - bi_distal_nx);
+        let b0 = th1_tau - 0.5 * (bi_proximal_nx + bi_proximal_rolling_nx);
+        let b1 = th2_tau - 0.5 * (bi_middle_nx + bi_middle_rolling_nx);
+        let b2 = th3_tau - 0.5 * (bi_distal_nx + bi_distal_rolling_nx);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -2594,7 +2569,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 426).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 403).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -2672,11 +2647,11 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed by world poses bound link by link (56 ops for this part; expanded world positions would take 63).
+    /// Computed from expanded world positions (53 ops for this part; world poses bound link by link would take 56).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 56 (18 add, 32 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 53 (17 add, 30 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2685,38 +2660,28 @@ pub mod f64 {
     pub fn potential_energy(q: &[f64; 3]) -> f64 {
         // inputs
         let [th1, th2, th3] = *q;
-        // fk_: frame poses, link by link
-        let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
-        let fk_proximal_r12 = s0_t1 * fk_proximal_rolling_r12
-            - s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
-        let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_middle_rolling_r11 = s3_t1 * fk_proximal_r11 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t2 * fk_proximal_r11;
-        let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
-            + s3_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
-            - s3_t2 * fk_middle_rolling_r11;
-        let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
-        let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
-        let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = libm::sincos(s6_t0);
-        let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
-        let fk_distal_r12 = s6_t1 * fk_distal_rolling_r12
-            - s6_t2 * fk_distal_rolling_r11;
-        let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
+        // intermediates
+        let t00 = 0.5 * th1;
+        let (t02, t01) = libm::sincos(t00);
+        let t03 = t01 * t01;
+        let t04 = t02 * t02;
+        let t05 = 0.5 * th2;
+        let (t07, t06) = libm::sincos(t05);
+        let t08 = t06 * t06;
+        let t09 = t07 * t07;
+        let t10 = 0.5 * th3;
+        let (t12, t11) = libm::sincos(t10);
+        let t13 = 0.00141264 * t11 + 0.00121644 * (t11 * t11 - t12 * t12) + 0.00398286;
+        let t14 = 0.00121644 * t11 + 0.00070632;
+        let t15 = t08 * t14 - t09 * t14;
         // outputs
-        0.0024525 * fk_proximal_r12 + 0.1962 * fk_proximal_py
-            + 0.00085347 * fk_middle_r12 + 0.11772 * fk_middle_py
-            + 0.00060822 * fk_distal_r12 + 0.07848 * fk_distal_py
+        t02
+            * (t01
+                * (t09 * t13
+                    + t06 * (t07 * t12 * (0.00486576 * t11 + 0.00282528) - 0.0047088)
+                    - t08 * t13 - 0.014715) - 0.0070632)
+            - t07 * (0.0023544 * (t03 - t04) + t06 * (t03 * t13 - t04 * t13))
+            - t12 * (t03 * t15 - t04 * t15)
     }
 }
 /// `tendon_finger` kernels of `tendon_finger` in `f32`.
@@ -2761,11 +2726,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (52 ops for this part; the expanded products would take 53).
+    /// Computed from the expanded products (44 ops for this part; link-by-link products of the frame transforms would take 52).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 52 (16 add, 32 mul, 0 div, 4 trig, 0 sqrt).
+    /// Operation count after CSE: 44 (12 add, 28 mul, 0 div, 4 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2774,46 +2739,29 @@ pub mod f32 {
     pub fn fk_middle(q: &[f32; 3]) -> [[f32; 4]; 4] {
         // inputs
         let [th1, th2, _] = *q;
-        // fk_: frame poses, link by link
-        let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let fk_proximal_rolling_r21 = s0_t2;
-        let fk_proximal_rolling_r22 = s0_t1;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
-        let fk_proximal_r12 = s0_t1 * fk_proximal_rolling_r12
-            - s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r21 = s0_t1 * fk_proximal_rolling_r21
-            + s0_t2 * fk_proximal_rolling_r22;
-        let fk_proximal_r22 = s0_t1 * fk_proximal_rolling_r22
-            - s0_t2 * fk_proximal_rolling_r21;
-        let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
-        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r22;
-        let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
-        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r22;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
-        let fk_middle_rolling_r11 = s3_t1 * fk_proximal_r11 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r21 = s3_t1 * fk_proximal_r21 + s3_t2 * fk_proximal_r22;
-        let fk_middle_rolling_r22 = s3_t1 * fk_proximal_r22 - s3_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
-            + s3_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
-            - s3_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s3_t1 * fk_middle_rolling_r21
-            + s3_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s3_t1 * fk_middle_rolling_r22
-            - s3_t2 * fk_middle_rolling_r21;
-        let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
-        let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
+        // intermediates
+        let t00 = 0.5 * th1;
+        let (t02, t01) = libm::sincosf(t00);
+        let t03 = t01 * t01;
+        let t04 = t02 * t02;
+        let t05 = t03 - t04;
+        let t06 = 0.5 * th2;
+        let (t08, t07) = libm::sincosf(t06);
+        let t09 = t07 * t07 - t08 * t08;
+        let t10 = 0.012 * t07 + 0.025;
+        let t11 = t01 * t02 * t09 + t07 * t05 * t08;
+        let t12 = t02 * t08;
+        let t13 = t03 * t09 - 4.0 * t01 * t07 * t12 - t04 * t09;
         // outputs
         [
             [1.0, 0.0, 0.0, 0.0],
-            [0.0, fk_middle_r11, fk_middle_r12, fk_middle_py],
-            [0.0, fk_middle_r21, fk_middle_r22, fk_middle_pz],
+            [
+                0.0,
+                t13,
+                -2.0 * t11,
+                -t08 * 0.012 * t05 - t02 * (t01 * (0.024 * t07 + 0.05) + 0.018),
+            ],
+            [0.0, 2.0 * t11, t13, t03 * t10 - t04 * t10 - t01 * (0.024 * t12 - 0.018)],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -2821,7 +2769,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (87 ops for this part; the expanded products would take 129).
+    /// Computed by link-by-link products of the frame transforms (87 ops for this part; the expanded products would take 104).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -2899,7 +2847,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (91 ops for this part; the expanded products would take 160).
+    /// Computed by link-by-link products of the frame transforms (91 ops for this part; the expanded products would take 125).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -2979,7 +2927,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 216).
+    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 211).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -3066,7 +3014,7 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 216).
+    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 211).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -3784,11 +3732,11 @@ pub mod f32 {
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 409).
+    /// Computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 386).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 188 (76 add, 106 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 185 (73 add, 106 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3831,7 +3779,7 @@ pub mod f32 {
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            + 0.018 * (s6_t2 * cr_proximal_0_fz - s6_t1 * cr_proximal_0_fy);
+            - 0.018 * (s6_t1 * cr_proximal_0_fy - s6_t2 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
@@ -3842,16 +3790,15 @@ pub mod f32 {
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s6_t2 * cr_middle_rolling_0_proximal_end_fz
-                    - s6_t1 * cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s6_t1 * cr_middle_rolling_0_proximal_end_fy
+                    - s6_t2 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s15_t0 = s3_t1 * cr_middle_0_fy;
-        let s15_t1 = s3_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx + 0.012 * (s15_t1 - s15_t0);
-        let cr_middle_0_middle_rolling_fy = s15_t0 - s15_t1;
+        let s15_t0 = s3_t1 * cr_middle_0_fy - s3_t2 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s15_t0;
+        let cr_middle_0_middle_rolling_fy = s15_t0;
         let cr_middle_0_middle_rolling_fz = s3_t2 * cr_middle_0_fy
             + s3_t1 * cr_middle_0_fz;
         let cr_middle_0_proximal_end_fy = s3_t1 * cr_middle_0_middle_rolling_fy
@@ -3861,9 +3808,9 @@ pub mod f32 {
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
-            + 0.018
-                * (s6_t2 * cr_middle_0_proximal_end_fz
-                    - s6_t1 * cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s6_t1 * cr_middle_0_proximal_end_fy
+                    - s6_t2 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
@@ -3873,11 +3820,11 @@ pub mod f32 {
             + s0_t1 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s22_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fy;
-        let s22_t1 = s3_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s22_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fy
+            - s3_t2 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
-            + 0.012 * (s22_t1 - s22_t0);
-        let cr_distal_rolling_0_middle_rolling_fy = s22_t0 - s22_t1;
+            - 0.012 * s22_t0;
+        let cr_distal_rolling_0_middle_rolling_fy = s22_t0;
         let cr_distal_rolling_0_middle_rolling_fz = s3_t2
             * cr_distal_rolling_0_middle_end_fy
             + s3_t1 * cr_distal_rolling_0_middle_end_fz;
@@ -3890,9 +3837,9 @@ pub mod f32 {
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s6_t2 * cr_distal_rolling_0_proximal_end_fz
-                    - s6_t1 * cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s6_t1 * cr_distal_rolling_0_proximal_end_fy
+                    - s6_t2 * cr_distal_rolling_0_proximal_end_fz);
         let cr_distal_0_distal_rolling_nx = 2.79e-7 * s0_t1 + 3.8433333e-7;
         let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
         let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
@@ -3902,11 +3849,10 @@ pub mod f32 {
             + s0_t1 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s29_t0 = s3_t1 * cr_distal_0_middle_end_fy;
-        let s29_t1 = s3_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx
-            + 0.012 * (s29_t1 - s29_t0);
-        let cr_distal_0_middle_rolling_fy = s29_t0 - s29_t1;
+        let s29_t0 = s3_t1 * cr_distal_0_middle_end_fy
+            - s3_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s29_t0;
+        let cr_distal_0_middle_rolling_fy = s29_t0;
         let cr_distal_0_middle_rolling_fz = s3_t2 * cr_distal_0_middle_end_fy
             + s3_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_proximal_end_fy = s3_t1 * cr_distal_0_middle_rolling_fy
@@ -3916,9 +3862,9 @@ pub mod f32 {
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
-            + 0.018
-                * (s6_t2 * cr_distal_0_proximal_end_fz
-                    - s6_t1 * cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s6_t1 * cr_distal_0_proximal_end_fy
+                    - s6_t2 * cr_distal_0_proximal_end_fz);
         // outputs
         let s33_t0 = 0.5
             * (cr_middle_rolling_0_proximal_nx + cr_middle_rolling_0_proximal_rolling_nx
@@ -4026,7 +3972,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1253).
+    /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1192).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -4111,11 +4057,11 @@ pub mod f32 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (553 ops for this part; the Lagrangian terms would take 1323).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (550 ops for this part; the Lagrangian terms would take 1243).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 553 (207 add, 340 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 550 (204 add, 340 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4230,10 +4176,10 @@ pub mod f32 {
         let dd1_cr_middle_rolling_hy = s28_t0 * cr_middle_end_hy
             - 0.5 * s3_t1 * cr_middle_hz;
         let dd1_cr_middle_rolling_hz = 0.5 * s28_t1 + s28_t0 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = 0.012 * (s28_t1 - s3_t2 * cr_middle_hz);
+        let dd1_cr_middle_rolling_ixx = -0.012 * (s3_t2 * cr_middle_hz - s28_t1);
         let dd1_cr_proximal_end_hy = s28_t0 * cr_middle_rolling_hy
             - s3_t2 * dd1_cr_middle_rolling_hz
-            + s3_t1 * (dd1_cr_middle_rolling_hy - 0.5 * cr_middle_rolling_hz);
+            - s3_t1 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
         let dd1_cr_proximal_end_hz = s3_t2 * dd1_cr_middle_rolling_hy
             + s28_t0 * cr_middle_rolling_hz
             + s3_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
@@ -4247,22 +4193,22 @@ pub mod f32 {
         let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
         let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            + 0.018 * (s20_t2 * dd1_cr_proximal_0_fz - s20_t1 * dd1_cr_proximal_0_fy);
+            - 0.018 * (s20_t1 * dd1_cr_proximal_0_fy - s20_t2 * dd1_cr_proximal_0_fz);
         let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
         let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
         let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
         let dd1_cr_middle_rolling_0_proximal_end_fy = s28_t0 * cr_middle_rolling_0_fy
             - s3_t2 * dd1_cr_middle_rolling_0_fz
-            + s3_t1 * (dd1_cr_middle_rolling_0_fy - 0.5 * cr_middle_rolling_0_fz);
+            - s3_t1 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd1_cr_middle_rolling_0_fy
             + s28_t0 * cr_middle_rolling_0_fz
             + s3_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
             - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
         let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz);
         let s39_t0 = s3_t1 * cr_middle_0_fz;
         let dd1_cr_middle_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_middle_0_fy + s39_t0);
@@ -4271,9 +4217,9 @@ pub mod f32 {
             + s28_t0 * cr_middle_0_fz;
         let dd1_cr_middle_0_proximal_end_fy = s28_t0 * cr_middle_0_middle_rolling_fy
             - s3_t2 * dd1_cr_middle_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_middle_0_middle_rolling_fy
-                    - 0.5 * cr_middle_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_middle_0_middle_rolling_fz
+                    - dd1_cr_middle_0_middle_rolling_fy);
         let dd1_cr_middle_0_proximal_end_fz = s3_t2 * dd1_cr_middle_0_middle_rolling_fy
             + s28_t0 * cr_middle_0_middle_rolling_fz
             + s3_t1
@@ -4282,9 +4228,9 @@ pub mod f32 {
         let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
             - 0.025 * dd1_cr_middle_0_proximal_end_fy;
         let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_middle_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_middle_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_middle_0_proximal_end_fz);
         let s43_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fz;
         let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_distal_rolling_0_middle_end_fy + s43_t0);
@@ -4296,9 +4242,9 @@ pub mod f32 {
         let dd1_cr_distal_rolling_0_proximal_end_fy = s28_t0
             * cr_distal_rolling_0_middle_rolling_fy
             - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_rolling_0_middle_rolling_fy
-                    - 0.5 * cr_distal_rolling_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_distal_rolling_0_middle_rolling_fz
+                    - dd1_cr_distal_rolling_0_middle_rolling_fy);
         let dd1_cr_distal_rolling_0_proximal_end_fz = s3_t2
             * dd1_cr_distal_rolling_0_middle_rolling_fy
             + s28_t0 * cr_distal_rolling_0_middle_rolling_fz
@@ -4308,9 +4254,9 @@ pub mod f32 {
         let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
         let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz);
         let s47_t0 = s3_t1 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_distal_0_middle_end_fy + s47_t0);
@@ -4320,9 +4266,9 @@ pub mod f32 {
             + s28_t0 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_proximal_end_fy = s28_t0 * cr_distal_0_middle_rolling_fy
             - s3_t2 * dd1_cr_distal_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_0_middle_rolling_fy
-                    - 0.5 * cr_distal_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_distal_0_middle_rolling_fz
+                    - dd1_cr_distal_0_middle_rolling_fy);
         let dd1_cr_distal_0_proximal_end_fz = s3_t2 * dd1_cr_distal_0_middle_rolling_fy
             + s28_t0 * cr_distal_0_middle_rolling_fz
             + s3_t1
@@ -4331,9 +4277,9 @@ pub mod f32 {
         let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_0_proximal_end_fy;
         let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_distal_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_distal_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_distal_0_proximal_end_fz);
         let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
         let dd1_0_1 = 0.5
@@ -4356,7 +4302,7 @@ pub mod f32 {
         let s53_t0 = -0.5 * s0_t2;
         let dd2_cr_middle_end_hy = s53_t0 * cr_distal_rolling_hy
             - s0_t2 * dd2_cr_distal_rolling_hz
-            + s0_t1 * (dd2_cr_distal_rolling_hy - 0.5 * cr_distal_rolling_hz);
+            - s0_t1 * (0.5 * cr_distal_rolling_hz - dd2_cr_distal_rolling_hy);
         let dd2_cr_middle_end_hz = s0_t2 * dd2_cr_distal_rolling_hy
             + s53_t0 * cr_distal_rolling_hz
             + s0_t1 * (0.5 * cr_distal_rolling_hy + dd2_cr_distal_rolling_hz);
@@ -4380,7 +4326,7 @@ pub mod f32 {
         let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
         let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            + 0.018 * (s20_t2 * dd2_cr_proximal_0_fz - s20_t1 * dd2_cr_proximal_0_fy);
+            - 0.018 * (s20_t1 * dd2_cr_proximal_0_fy - s20_t2 * dd2_cr_proximal_0_fz);
         let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
         let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
         let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
@@ -4391,17 +4337,15 @@ pub mod f32 {
         let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
             - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
         let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz);
         let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
         let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
-        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy;
-        let s67_t1 = s3_t2 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx
-            + 0.012 * (s67_t1 - s67_t0);
-        let dd2_cr_middle_0_middle_rolling_fy = s67_t0 - s67_t1;
+        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy - s3_t2 * dd2_cr_middle_0_fz;
+        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx - 0.012 * s67_t0;
+        let dd2_cr_middle_0_middle_rolling_fy = s67_t0;
         let dd2_cr_middle_0_middle_rolling_fz = s3_t2 * dd2_cr_middle_0_fy
             + s3_t1 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_proximal_end_fy = s3_t1 * dd2_cr_middle_0_middle_rolling_fy
@@ -4411,25 +4355,25 @@ pub mod f32 {
         let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
             - 0.025 * dd2_cr_middle_0_proximal_end_fy;
         let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_middle_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_middle_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_middle_0_proximal_end_fz);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
         let dd2_cr_distal_rolling_0_fy = -0.5 * dd2_cr_distal_rolling_hz;
         let dd2_cr_distal_rolling_0_fz = 0.5 * dd2_cr_distal_rolling_hy;
         let dd2_cr_distal_rolling_0_middle_end_fy = s53_t0 * cr_distal_rolling_0_fy
             - s0_t2 * dd2_cr_distal_rolling_0_fz
-            + s0_t1 * (dd2_cr_distal_rolling_0_fy - 0.5 * cr_distal_rolling_0_fz);
+            - s0_t1 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
             + s53_t0 * cr_distal_rolling_0_fz
             + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
             - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t1 = s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy
+            - s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
         let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
-            + 0.012 * (s74_t1 - s74_t0);
-        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0 - s74_t1;
+            - 0.012 * s74_t0;
+        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0;
         let dd2_cr_distal_rolling_0_middle_rolling_fz = s3_t2
             * dd2_cr_distal_rolling_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
@@ -4442,17 +4386,17 @@ pub mod f32 {
         let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
         let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz);
         let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
         let dd2_cr_distal_0_middle_end_fy = s53_t0 * cr_distal_0_distal_rolling_fy
             - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
-            + s0_t1
-                * (dd2_cr_distal_0_distal_rolling_fy
-                    - 0.5 * cr_distal_0_distal_rolling_fz);
+            - s0_t1
+                * (0.5 * cr_distal_0_distal_rolling_fz
+                    - dd2_cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
             + s53_t0 * cr_distal_0_distal_rolling_fz
             + s0_t1
@@ -4460,11 +4404,11 @@ pub mod f32 {
                     + 0.5 * cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
             - 0.0145 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t1 = s3_t2 * dd2_cr_distal_0_middle_end_fz;
+        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy
+            - s3_t2 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
-            + 0.012 * (s81_t1 - s81_t0);
-        let dd2_cr_distal_0_middle_rolling_fy = s81_t0 - s81_t1;
+            - 0.012 * s81_t0;
+        let dd2_cr_distal_0_middle_rolling_fy = s81_t0;
         let dd2_cr_distal_0_middle_rolling_fz = s3_t2 * dd2_cr_distal_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_proximal_end_fy = s3_t1 * dd2_cr_distal_0_middle_rolling_fy
@@ -4474,9 +4418,9 @@ pub mod f32 {
         let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_0_proximal_end_fy;
         let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_distal_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_distal_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_distal_0_proximal_end_fz);
         let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
         let dd2_0_1 = 0.5
@@ -4528,11 +4472,11 @@ pub mod f32 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (519 ops for this part; the Lagrangian terms would take 1423).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (516 ops for this part; the Lagrangian terms would take 1282).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 519 (189 add, 324 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 516 (186 add, 324 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4645,10 +4589,10 @@ pub mod f32 {
         let dd1_cr_middle_rolling_hy = s28_t0 * cr_middle_end_hy
             - 0.5 * s3_t1 * cr_middle_hz;
         let dd1_cr_middle_rolling_hz = 0.5 * s28_t1 + s28_t0 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = 0.012 * (s28_t1 - s3_t2 * cr_middle_hz);
+        let dd1_cr_middle_rolling_ixx = -0.012 * (s3_t2 * cr_middle_hz - s28_t1);
         let dd1_cr_proximal_end_hy = s28_t0 * cr_middle_rolling_hy
             - s3_t2 * dd1_cr_middle_rolling_hz
-            + s3_t1 * (dd1_cr_middle_rolling_hy - 0.5 * cr_middle_rolling_hz);
+            - s3_t1 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
         let dd1_cr_proximal_end_hz = s3_t2 * dd1_cr_middle_rolling_hy
             + s28_t0 * cr_middle_rolling_hz
             + s3_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
@@ -4662,22 +4606,22 @@ pub mod f32 {
         let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
         let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            + 0.018 * (s20_t2 * dd1_cr_proximal_0_fz - s20_t1 * dd1_cr_proximal_0_fy);
+            - 0.018 * (s20_t1 * dd1_cr_proximal_0_fy - s20_t2 * dd1_cr_proximal_0_fz);
         let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
         let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
         let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
         let dd1_cr_middle_rolling_0_proximal_end_fy = s28_t0 * cr_middle_rolling_0_fy
             - s3_t2 * dd1_cr_middle_rolling_0_fz
-            + s3_t1 * (dd1_cr_middle_rolling_0_fy - 0.5 * cr_middle_rolling_0_fz);
+            - s3_t1 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd1_cr_middle_rolling_0_fy
             + s28_t0 * cr_middle_rolling_0_fz
             + s3_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
             - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
         let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz);
         let s39_t0 = s3_t1 * cr_middle_0_fz;
         let dd1_cr_middle_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_middle_0_fy + s39_t0);
@@ -4686,9 +4630,9 @@ pub mod f32 {
             + s28_t0 * cr_middle_0_fz;
         let dd1_cr_middle_0_proximal_end_fy = s28_t0 * cr_middle_0_middle_rolling_fy
             - s3_t2 * dd1_cr_middle_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_middle_0_middle_rolling_fy
-                    - 0.5 * cr_middle_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_middle_0_middle_rolling_fz
+                    - dd1_cr_middle_0_middle_rolling_fy);
         let dd1_cr_middle_0_proximal_end_fz = s3_t2 * dd1_cr_middle_0_middle_rolling_fy
             + s28_t0 * cr_middle_0_middle_rolling_fz
             + s3_t1
@@ -4697,9 +4641,9 @@ pub mod f32 {
         let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
             - 0.025 * dd1_cr_middle_0_proximal_end_fy;
         let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_middle_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_middle_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_middle_0_proximal_end_fz);
         let s43_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fz;
         let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_distal_rolling_0_middle_end_fy + s43_t0);
@@ -4711,9 +4655,9 @@ pub mod f32 {
         let dd1_cr_distal_rolling_0_proximal_end_fy = s28_t0
             * cr_distal_rolling_0_middle_rolling_fy
             - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_rolling_0_middle_rolling_fy
-                    - 0.5 * cr_distal_rolling_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_distal_rolling_0_middle_rolling_fz
+                    - dd1_cr_distal_rolling_0_middle_rolling_fy);
         let dd1_cr_distal_rolling_0_proximal_end_fz = s3_t2
             * dd1_cr_distal_rolling_0_middle_rolling_fy
             + s28_t0 * cr_distal_rolling_0_middle_rolling_fz
@@ -4723,9 +4667,9 @@ pub mod f32 {
         let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
         let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz);
         let s47_t0 = s3_t1 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_distal_0_middle_end_fy + s47_t0);
@@ -4735,9 +4679,9 @@ pub mod f32 {
             + s28_t0 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_proximal_end_fy = s28_t0 * cr_distal_0_middle_rolling_fy
             - s3_t2 * dd1_cr_distal_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_0_middle_rolling_fy
-                    - 0.5 * cr_distal_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_distal_0_middle_rolling_fz
+                    - dd1_cr_distal_0_middle_rolling_fy);
         let dd1_cr_distal_0_proximal_end_fz = s3_t2 * dd1_cr_distal_0_middle_rolling_fy
             + s28_t0 * cr_distal_0_middle_rolling_fz
             + s3_t1
@@ -4746,9 +4690,9 @@ pub mod f32 {
         let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_0_proximal_end_fy;
         let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_distal_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_distal_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_distal_0_proximal_end_fz);
         let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
         let dd1_0_1 = 0.5
@@ -4771,7 +4715,7 @@ pub mod f32 {
         let s53_t0 = -0.5 * s0_t2;
         let dd2_cr_middle_end_hy = s53_t0 * cr_distal_rolling_hy
             - s0_t2 * dd2_cr_distal_rolling_hz
-            + s0_t1 * (dd2_cr_distal_rolling_hy - 0.5 * cr_distal_rolling_hz);
+            - s0_t1 * (0.5 * cr_distal_rolling_hz - dd2_cr_distal_rolling_hy);
         let dd2_cr_middle_end_hz = s0_t2 * dd2_cr_distal_rolling_hy
             + s53_t0 * cr_distal_rolling_hz
             + s0_t1 * (0.5 * cr_distal_rolling_hy + dd2_cr_distal_rolling_hz);
@@ -4795,7 +4739,7 @@ pub mod f32 {
         let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
         let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            + 0.018 * (s20_t2 * dd2_cr_proximal_0_fz - s20_t1 * dd2_cr_proximal_0_fy);
+            - 0.018 * (s20_t1 * dd2_cr_proximal_0_fy - s20_t2 * dd2_cr_proximal_0_fz);
         let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
         let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
         let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
@@ -4806,17 +4750,15 @@ pub mod f32 {
         let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
             - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
         let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz);
         let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
         let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
-        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy;
-        let s67_t1 = s3_t2 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx
-            + 0.012 * (s67_t1 - s67_t0);
-        let dd2_cr_middle_0_middle_rolling_fy = s67_t0 - s67_t1;
+        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy - s3_t2 * dd2_cr_middle_0_fz;
+        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx - 0.012 * s67_t0;
+        let dd2_cr_middle_0_middle_rolling_fy = s67_t0;
         let dd2_cr_middle_0_middle_rolling_fz = s3_t2 * dd2_cr_middle_0_fy
             + s3_t1 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_proximal_end_fy = s3_t1 * dd2_cr_middle_0_middle_rolling_fy
@@ -4826,25 +4768,25 @@ pub mod f32 {
         let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
             - 0.025 * dd2_cr_middle_0_proximal_end_fy;
         let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_middle_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_middle_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_middle_0_proximal_end_fz);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
         let dd2_cr_distal_rolling_0_fy = -0.5 * dd2_cr_distal_rolling_hz;
         let dd2_cr_distal_rolling_0_fz = 0.5 * dd2_cr_distal_rolling_hy;
         let dd2_cr_distal_rolling_0_middle_end_fy = s53_t0 * cr_distal_rolling_0_fy
             - s0_t2 * dd2_cr_distal_rolling_0_fz
-            + s0_t1 * (dd2_cr_distal_rolling_0_fy - 0.5 * cr_distal_rolling_0_fz);
+            - s0_t1 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
             + s53_t0 * cr_distal_rolling_0_fz
             + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
             - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t1 = s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy
+            - s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
         let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
-            + 0.012 * (s74_t1 - s74_t0);
-        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0 - s74_t1;
+            - 0.012 * s74_t0;
+        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0;
         let dd2_cr_distal_rolling_0_middle_rolling_fz = s3_t2
             * dd2_cr_distal_rolling_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
@@ -4857,17 +4799,17 @@ pub mod f32 {
         let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
         let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz);
         let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
         let dd2_cr_distal_0_middle_end_fy = s53_t0 * cr_distal_0_distal_rolling_fy
             - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
-            + s0_t1
-                * (dd2_cr_distal_0_distal_rolling_fy
-                    - 0.5 * cr_distal_0_distal_rolling_fz);
+            - s0_t1
+                * (0.5 * cr_distal_0_distal_rolling_fz
+                    - dd2_cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
             + s53_t0 * cr_distal_0_distal_rolling_fz
             + s0_t1
@@ -4875,11 +4817,11 @@ pub mod f32 {
                     + 0.5 * cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
             - 0.0145 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t1 = s3_t2 * dd2_cr_distal_0_middle_end_fz;
+        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy
+            - s3_t2 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
-            + 0.012 * (s81_t1 - s81_t0);
-        let dd2_cr_distal_0_middle_rolling_fy = s81_t0 - s81_t1;
+            - 0.012 * s81_t0;
+        let dd2_cr_distal_0_middle_rolling_fy = s81_t0;
         let dd2_cr_distal_0_middle_rolling_fz = s3_t2 * dd2_cr_distal_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_proximal_end_fy = s3_t1 * dd2_cr_distal_0_middle_rolling_fy
@@ -4889,9 +4831,9 @@ pub mod f32 {
         let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_0_proximal_end_fy;
         let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_distal_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_distal_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_distal_0_proximal_end_fz);
         let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
         let dd2_0_1 = 0.5
@@ -4947,7 +4889,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1451).
+    /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1383).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -5052,11 +4994,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1364). `D` is computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 409).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1301). `D` is computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 386).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 349 (135 add, 205 mul, 3 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 346 (132 add, 205 mul, 3 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -5159,7 +5101,7 @@ pub mod f32 {
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            + 0.018 * (s1_t2 * cr_proximal_0_fz - s1_t1 * cr_proximal_0_fy);
+            - 0.018 * (s1_t1 * cr_proximal_0_fy - s1_t2 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
@@ -5170,16 +5112,15 @@ pub mod f32 {
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s1_t2 * cr_middle_rolling_0_proximal_end_fz
-                    - s1_t1 * cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s1_t1 * cr_middle_rolling_0_proximal_end_fy
+                    - s1_t2 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s46_t0 = s7_t1 * cr_middle_0_fy;
-        let s46_t1 = s7_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx + 0.012 * (s46_t1 - s46_t0);
-        let cr_middle_0_middle_rolling_fy = s46_t0 - s46_t1;
+        let s46_t0 = s7_t1 * cr_middle_0_fy - s7_t2 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s46_t0;
+        let cr_middle_0_middle_rolling_fy = s46_t0;
         let cr_middle_0_middle_rolling_fz = s7_t2 * cr_middle_0_fy
             + s7_t1 * cr_middle_0_fz;
         let cr_middle_0_proximal_end_fy = s7_t1 * cr_middle_0_middle_rolling_fy
@@ -5189,9 +5130,9 @@ pub mod f32 {
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
-            + 0.018
-                * (s1_t2 * cr_middle_0_proximal_end_fz
-                    - s1_t1 * cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s1_t1 * cr_middle_0_proximal_end_fy
+                    - s1_t2 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
@@ -5201,11 +5142,11 @@ pub mod f32 {
             + s13_t1 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s53_t0 = s7_t1 * cr_distal_rolling_0_middle_end_fy;
-        let s53_t1 = s7_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s53_t0 = s7_t1 * cr_distal_rolling_0_middle_end_fy
+            - s7_t2 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
-            + 0.012 * (s53_t1 - s53_t0);
-        let cr_distal_rolling_0_middle_rolling_fy = s53_t0 - s53_t1;
+            - 0.012 * s53_t0;
+        let cr_distal_rolling_0_middle_rolling_fy = s53_t0;
         let cr_distal_rolling_0_middle_rolling_fz = s7_t2
             * cr_distal_rolling_0_middle_end_fy
             + s7_t1 * cr_distal_rolling_0_middle_end_fz;
@@ -5218,9 +5159,9 @@ pub mod f32 {
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s1_t2 * cr_distal_rolling_0_proximal_end_fz
-                    - s1_t1 * cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s1_t1 * cr_distal_rolling_0_proximal_end_fy
+                    - s1_t2 * cr_distal_rolling_0_proximal_end_fz);
         let cr_distal_0_distal_rolling_nx = 2.79e-7 * s13_t1 + 3.8433333e-7;
         let cr_distal_0_distal_rolling_fy = -3.1e-5 * s13_t1;
         let cr_distal_0_distal_rolling_fz = -3.1e-5 * s13_t2;
@@ -5230,11 +5171,10 @@ pub mod f32 {
             + s13_t1 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s60_t0 = s7_t1 * cr_distal_0_middle_end_fy;
-        let s60_t1 = s7_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx
-            + 0.012 * (s60_t1 - s60_t0);
-        let cr_distal_0_middle_rolling_fy = s60_t0 - s60_t1;
+        let s60_t0 = s7_t1 * cr_distal_0_middle_end_fy
+            - s7_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s60_t0;
+        let cr_distal_0_middle_rolling_fy = s60_t0;
         let cr_distal_0_middle_rolling_fz = s7_t2 * cr_distal_0_middle_end_fy
             + s7_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_proximal_end_fy = s7_t1 * cr_distal_0_middle_rolling_fy
@@ -5244,9 +5184,9 @@ pub mod f32 {
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
-            + 0.018
-                * (s1_t2 * cr_distal_0_proximal_end_fz
-                    - s1_t1 * cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s1_t1 * cr_distal_0_proximal_end_fy
+                    - s1_t2 * cr_distal_0_proximal_end_fz);
         // D and tau - C qd - G - F for the solve
         let d0_0 = cr_proximal_0_proximal_rolling_nx
             + 0.5 * (cr_proximal_rolling_0_nx + cr_proximal_0_nx);
@@ -5263,9 +5203,9 @@ pub mod f32 {
                 + cr_distal_0_middle_nx + cr_distal_0_middle_rolling_nx);
         let d2_2 = 0.5 * cr_distal_rolling_0_nx + cr_distal_0_distal_rolling_nx
             + 1.9216667e-7;
-        let b0 = th1_tau + 0.5 * (-bi_proximal_rolling_nx - bi_proximal_nx);
-        let b1 = th2_tau + 0.5 * (-bi_middle_rolling_nx - bi_middle_nx);
-        let b2 = th3_tau + 0.5 * (-bi_distal_rolling_nx - bi_distal_nx);
+        let b0 = th1_tau - 0.5 * (bi_proximal_nx + bi_proximal_rolling_nx);
+        let b1 = th2_tau - 0.5 * (bi_middle_nx + bi_middle_rolling_nx);
+        let b2 = th3_tau - 0.5 * (bi_distal_nx + bi_distal_rolling_nx);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -5286,7 +5226,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 426).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 403).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -5364,11 +5304,11 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed by world poses bound link by link (56 ops for this part; expanded world positions would take 63).
+    /// Computed from expanded world positions (53 ops for this part; world poses bound link by link would take 56).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 56 (18 add, 32 mul, 0 div, 6 trig, 0 sqrt).
+    /// Operation count after CSE: 53 (17 add, 30 mul, 0 div, 6 trig, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -5377,37 +5317,27 @@ pub mod f32 {
     pub fn potential_energy(q: &[f32; 3]) -> f32 {
         // inputs
         let [th1, th2, th3] = *q;
-        // fk_: frame poses, link by link
-        let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
-        let fk_proximal_r12 = s0_t1 * fk_proximal_rolling_r12
-            - s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
-        let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
-        let fk_middle_rolling_r11 = s3_t1 * fk_proximal_r11 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t2 * fk_proximal_r11;
-        let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
-            + s3_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
-            - s3_t2 * fk_middle_rolling_r11;
-        let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
-        let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
-        let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = libm::sincosf(s6_t0);
-        let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
-        let fk_distal_r12 = s6_t1 * fk_distal_rolling_r12
-            - s6_t2 * fk_distal_rolling_r11;
-        let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
+        // intermediates
+        let t00 = 0.5 * th1;
+        let (t02, t01) = libm::sincosf(t00);
+        let t03 = t01 * t01;
+        let t04 = t02 * t02;
+        let t05 = 0.5 * th2;
+        let (t07, t06) = libm::sincosf(t05);
+        let t08 = t06 * t06;
+        let t09 = t07 * t07;
+        let t10 = 0.5 * th3;
+        let (t12, t11) = libm::sincosf(t10);
+        let t13 = 0.00141264 * t11 + 0.00121644 * (t11 * t11 - t12 * t12) + 0.00398286;
+        let t14 = 0.00121644 * t11 + 0.00070632;
+        let t15 = t08 * t14 - t09 * t14;
         // outputs
-        0.0024525 * fk_proximal_r12 + 0.1962 * fk_proximal_py
-            + 0.00085347 * fk_middle_r12 + 0.11772 * fk_middle_py
-            + 0.00060822 * fk_distal_r12 + 0.07848 * fk_distal_py
+        t02
+            * (t01
+                * (t09 * t13
+                    + t06 * (t07 * t12 * (0.00486576 * t11 + 0.00282528) - 0.0047088)
+                    - t08 * t13 - 0.014715) - 0.0070632)
+            - t07 * (0.0023544 * (t03 - t04) + t06 * (t03 * t13 - t04 * t13))
+            - t12 * (t03 * t15 - t04 * t15)
     }
 }

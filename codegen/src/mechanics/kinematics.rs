@@ -35,6 +35,12 @@ pub(crate) struct Kinematics {
     pub parent: Vec<Option<usize>>,
     /// Motions introduced by each frame's own transform.
     pub motions: Vec<Vec<Motion>>,
+    /// Each local pose as the product of the elementary screw motions it
+    /// was built from, `local = P_0 P_1 ...` (a DH row: `(Rz(theta), d z)
+    /// (Rx(alpha), a x)` standard, `(Rx(alpha), a x) (Rz(theta), d z)`
+    /// modified); empty for other transforms. A vector is rotated by the
+    /// factors one after the other at 4 multiplications and 2 additions each.
+    pub factors: Vec<Vec<Pose>>,
 }
 
 fn rotation(cx: &mut Ctx, low: &Lowering, rot: &Rotation) -> Mat3 {
@@ -105,6 +111,7 @@ impl Kinematics {
             world: Vec::with_capacity(nf),
             parent: model.frames.iter().map(|f| f.parent.map(|p| p.0)).collect(),
             motions: Vec::with_capacity(nf),
+            factors: Vec::with_capacity(nf),
         };
         let qs: Vec<Id> = low.q.iter().map(|&s| cx.sym_expr(s)).collect();
         for (fi, frame) in model.frames.iter().enumerate() {
@@ -113,6 +120,7 @@ impl Kinematics {
                 None => Pose::identity(cx),
             };
             let mut motions = Vec::new();
+            let mut factors = Vec::new();
             let local = match &frame.transform {
                 Transform::Dh {
                     convention,
@@ -138,6 +146,7 @@ impl Kinematics {
                             let post = Pose { r: rx, p: [a, z, z] };
                             let local = pre.compose(cx, &post);
                             let rw = parent_world.compose(cx, &pre);
+                            factors = vec![pre, post];
                             (local, rw, post)
                         }
                         DhConvention::Modified => {
@@ -145,6 +154,7 @@ impl Kinematics {
                             let second = Pose { r: rz, p: [z, z, d] };
                             let local = first.compose(cx, &second);
                             let rw = parent_world.compose(cx, &local);
+                            factors = vec![first, second];
                             (local, rw, Pose::identity(cx))
                         }
                     };
@@ -242,6 +252,7 @@ impl Kinematics {
             kin.local.push(local);
             kin.world.push(world);
             kin.motions.push(motions);
+            kin.factors.push(factors);
         }
         kin
     }

@@ -15,6 +15,8 @@
 //! | [`lagrange`] | the Lagrangian terms: `D`, `V`, `G`, Christoffel symbols, `C` forms, `T` |
 //! | [`tree`] | the tree the dynamics passes run over, joint motion columns, spatial vectors |
 //! | [`rnea`] | symbolic recursive Newton-Euler passes (3-vector form) |
+//! | [`factored`] | rotations applied as products of elementary rotations |
+//! | [`grouping`] | inertial parameters grouped into the parents for those passes (Khalil-Kleinfinger) |
 //! | [`regressor`] | identification: `tau = Y pi`, base parameters by column-pivoted QR |
 //! | [`energy_regressor`] | identification from energy: `T + V = Y_e pi` |
 //! | [`crba`] | the symbolic composite-rigid-body algorithm |
@@ -36,6 +38,8 @@ pub(crate) mod dls;
 pub(crate) mod dynamics;
 pub(crate) mod energies;
 pub(crate) mod energy_regressor;
+pub(crate) mod factored;
+pub(crate) mod grouping;
 pub(crate) mod kinematics;
 pub(crate) mod lagrange;
 pub(crate) mod ldlt;

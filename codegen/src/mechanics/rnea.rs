@@ -32,6 +32,33 @@
 //! - backward: `f_p += R f`, `n_p += R n + r x R f`, and
 //!   `tau_k += S_k . (n, f)`.
 //!
+//! Each pass is built in several equal forms and the one with the fewest
+//! operations after CSE is kept (the choice is per pass, by count):
+//!
+//! - rotations as one bound 3x3 matrix, or factor by factor: a DH row's
+//!   `R = Rz(theta) Rx(alpha)` (standard) or `Rx(alpha) Rz(theta)`
+//!   (modified) applied as two elementary rotations with the intermediate
+//!   vector bound, 4 multiplications and 2 additions each, the constant
+//!   `cos(alpha)`, `sin(alpha)` folded (Khalil and Dombre, *Modeling,
+//!   Identification and Control of Robots*, 2002, sec. 9.5.3; Featherstone,
+//!   *Rigid Body Dynamics Algorithms*, 2008, sec. 4.4: the cost of a
+//!   coordinate transform drops when it is a product of axis rotations).
+//!   With a constant first factor the offset is then taken in the frame
+//!   between the factors, where the modified-DH `r = (a, 0, d)` has one
+//!   zero: `a_i = F_1^T (F_0^T a_p + dw' x r' + w' x (w' x r'))` and
+//!   `n_p += F_0 (F_1 n + r' x F_1 f)` with `w' = F_0^T w_p` (already
+//!   bound on the way to `w_i`);
+//! - `I w` bound or Euler's collected form (below);
+//! - the bodies as given, or with their inertial parameters grouped into
+//!   the parents ([`super::grouping`], Khalil and Kleinfinger 1987): the
+//!   same torques from fewer nonzero masses, first moments and inertias;
+//! - the tree as given, or ([`Tree::in_joint_frames`]) with each
+//!   standard-DH body in its joint's frame, so that the recursion runs on
+//!   the modified-DH frames of the same chain (Craig, *Introduction to
+//!   Robotics*, 1986; the frames Khalil's customised Newton-Euler model
+//!   uses), where the joint turns about the frame's `z` through its origin
+//!   and grouping applies.
+//!
 //! Gravity enters as the base acceleration `a_0 = -g`. Couplings are in
 //! the motions already (a coupled joint's column is scaled by its rate), so
 //! the result is `E^T tau` in the independent coordinates. Rotor inertia and
@@ -39,20 +66,12 @@
 //! their frame (soft segments' lumped masses) ride on virtual frames; see
 //! [`Tree`].
 
+use super::factored::{all_constant, bind3, rotate, rotate_parts, rotate_t, rotate_t_parts, split_offset};
 use super::linalg::{self, Mat3, Pose, Vec3};
 use super::lower::Lowering;
 use super::tree::{columns, Binder, Column, Tree};
 use crate::kernel::Staged;
 use crate::sym::{Ctx, Id};
-
-/// Binds a 3-vector as `<frame>_<what>{x,y,z}`.
-fn bind3(bx: &mut Binder, cx: &mut Ctx, frame: &str, what: &str, v: &Vec3) -> Vec3 {
-    let mut out = *v;
-    for (i, axis) in ["x", "y", "z"].iter().enumerate() {
-        out[i] = bx.bind(cx, &format!("{frame}_{what}{axis}"), v[i]);
-    }
-    out
-}
 
 /// `dw x r + w x (w x r)`: the acceleration of a point at `r`, fixed in a
 /// body turning with `w`, `dw`, relative to the body's origin.
@@ -64,15 +83,6 @@ fn point_acc(cx: &mut Ctx, w: &Vec3, dw: &Vec3, r: &Vec3) -> Vec3 {
     let wr = linalg::cross(cx, w, r);
     let c = linalg::cross(cx, w, &wr);
     linalg::add3(cx, &t, &c)
-}
-
-fn all_constant(cx: &mut Ctx, low: &Lowering, v: &Vec3) -> bool {
-    low.q.iter().all(|&s| {
-        v.iter().all(|&x| {
-            let d = cx.diff(x, s);
-            cx.is_zero(d)
-        })
-    })
 }
 
 /// The rigid-body part of the joint forces, `D qdd + C qd (+ G)`, for
@@ -88,7 +98,42 @@ pub(crate) fn inverse_dynamics(
     with_gravity: bool,
     prefix: &str,
 ) -> Staged {
-    cheaper_pass(cx, low, tree, None, qd, qdd, with_gravity, prefix)
+    let forms = every_form(cx, low, tree, qd, qdd, with_gravity, prefix);
+    cheapest(cx, forms)
+}
+
+fn cheapest(cx: &Ctx, forms: Vec<Staged>) -> Staged {
+    let mut best: Option<(u64, Staged)> = None;
+    for st in forms {
+        let ops = st.op_count(cx).total();
+        if best.as_ref().is_none_or(|(b, _)| ops < *b) {
+            best = Some((ops, st));
+        }
+    }
+    best.expect("at least one form").1
+}
+
+/// Every form of the pass [`inverse_dynamics`] chooses from: on the tree
+/// as given and in the joints' frames, with the bodies as given and
+/// grouped, each in the forms of [`forms_of_pass`].
+pub(super) fn every_form(
+    cx: &mut Ctx,
+    low: &Lowering,
+    tree: &Tree,
+    qd: &[Id],
+    qdd: &[Id],
+    with_gravity: bool,
+    prefix: &str,
+) -> Vec<Staged> {
+    let reframed = tree.in_joint_frames(cx, low);
+    let mut out = Vec::new();
+    for t in std::iter::once(tree).chain(reframed.as_ref()) {
+        let grouped = super::grouping::grouped(cx, low, t);
+        for bodies in std::iter::once(None).chain(grouped.as_deref().map(Some)) {
+            out.extend(forms_of_pass(cx, low, t, bodies, qd, qdd, with_gravity, prefix));
+        }
+    }
+    out
 }
 
 /// A body's inertial parameters in the form `tau` is linear in: mass `m`,
@@ -135,13 +180,44 @@ fn cheaper_pass(
     with_gravity: bool,
     prefix: &str,
 ) -> Staged {
-    let bound = pass(cx, low, tree, origin, qd, qdd, with_gravity, prefix, true);
-    let euler = pass(cx, low, tree, origin, qd, qdd, with_gravity, prefix, false);
-    if euler.op_count(cx).total() < bound.op_count(cx).total() {
-        euler
-    } else {
-        bound
+    let forms = forms_of_pass(cx, low, tree, origin, qd, qdd, with_gravity, prefix);
+    cheapest(cx, forms)
+}
+
+/// The pass with `I w` bound or not, and with the rotations factored or
+/// not (when some local rotation has factors).
+#[allow(clippy::too_many_arguments)]
+fn forms_of_pass(
+    cx: &mut Ctx,
+    low: &Lowering,
+    tree: &Tree,
+    origin: Option<&[Option<OriginInertia>]>,
+    qd: &[Id],
+    qdd: &[Id],
+    with_gravity: bool,
+    prefix: &str,
+) -> Vec<Staged> {
+    let mut out = Vec::new();
+    for factor in [false, true] {
+        if factor && tree.factors.iter().all(|f| f.len() < 2) {
+            continue;
+        }
+        for bind_iw in [true, false] {
+            let form = Form { bind_iw, factor };
+            out.push(pass(cx, low, tree, origin, qd, qdd, with_gravity, prefix, form));
+        }
     }
+    out
+}
+
+/// Which of the equivalent forms a pass is built in.
+#[derive(Clone, Copy)]
+struct Form {
+    /// `I w` bound (else Euler's collected quadratic form).
+    bind_iw: bool,
+    /// Rotations applied factor by factor (elementary rotations, each
+    /// intermediate bound) instead of as one bound 3x3 matrix.
+    factor: bool,
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -154,8 +230,16 @@ fn pass(
     qdd: &[Id],
     with_gravity: bool,
     prefix: &str,
-    bind_iw: bool,
+    form: Form,
 ) -> Staged {
+    let bind_iw = form.bind_iw;
+    let factors = |f: usize| -> Vec<Mat3> {
+        if form.factor {
+            tree.factors[f].iter().map(|p| p.r).collect()
+        } else {
+            Vec::new()
+        }
+    };
     let has_body = |f: usize| match origin {
         Some(b) => b[f].is_some(),
         None => tree.body[f].is_some(),
@@ -198,6 +282,8 @@ fn pass(
     let mut locals: Vec<Pose> = tree.local.clone();
     // `p* = R^T r` of the frames whose origin is fixed to their own body
     let mut fixed_in_child: Vec<Option<Vec3>> = vec![None; nf];
+    // `F_0^T r` of the frames whose offset is formed between the factors
+    let mut splits: Vec<Option<Vec3>> = vec![None; nf];
     let mut w = vec![z3; nf];
     let mut dw = vec![z3; nf];
     let mut acc = vec![z3; nf];
@@ -210,7 +296,12 @@ fn pass(
             None => (z3, z3, base_acc),
         };
         let x0 = &tree.local[f];
-        let rot = bx.bind_rotation(cx, &names[f], &x0.r);
+        let fac = factors(f);
+        let rot = if fac.len() < 2 {
+            bx.bind_rotation(cx, &names[f], &x0.r)
+        } else {
+            x0.r
+        };
         bx.close_stage();
         locals[f] = Pose { r: rot, p: x0.p };
         let x = &locals[f];
@@ -224,27 +315,45 @@ fn pass(
             let t = linalg::scale3(cx, qd[col.coord], &col.sdot.ang);
             dwj = linalg::add3(cx, &dwj, &t);
         }
-        let wpi = linalg::mat_t_vec(cx, &x.r, &wp);
+        let split = if form.factor {
+            split_offset(cx, low, &tree.factors[f], &x.p)
+        } else {
+            None
+        };
+        splits[f] = split;
+        let wparts = rotate_t_parts(&mut bx, cx, &names[f], "wr", &x.r, &fac, &wp);
+        let wpi = *wparts.last().expect("result");
         let wi = linalg::add3(cx, &wpi, &wj);
         let wi = bind3(&mut bx, cx, &names[f], "w", &wi);
         bx.close_stage();
-        let dwpi = linalg::mat_t_vec(cx, &x.r, &dwp);
+        let dwparts = rotate_t_parts(&mut bx, cx, &names[f], "dwr", &x.r, &fac, &dwp);
+        let dwpi = *dwparts.last().expect("result");
         let wxj = linalg::cross(cx, &wi, &wj);
         let dwi = linalg::add3(cx, &dwpi, &dwj);
         let dwi = linalg::add3(cx, &dwi, &wxj);
         let dwi = bind3(&mut bx, cx, &names[f], "dw", &dwi);
         bx.close_stage();
-        let ai = if all_constant(cx, low, &x.p) {
+        let ai = if let Some(r1) = split {
+            // in the frame between the factors: `F_1^T (F_0^T a_p + dw' x r1 + w' x (w' x r1))`
+            let ap1 = linalg::mat_t_vec(cx, &fac[0], &ap);
+            let ap1 = bind3(&mut bx, cx, &names[f], "ar1", &ap1);
+            bx.close_stage();
+            let pa = point_acc(cx, &wparts[1], &dwparts[1], &r1);
+            let a = linalg::add3(cx, &ap1, &pa);
+            let a = bind3(&mut bx, cx, &names[f], "u", &a);
+            bx.close_stage();
+            linalg::mat_t_vec(cx, &fac[1], &a)
+        } else if all_constant(cx, low, &x.p) {
             let pa = point_acc(cx, &wp, &dwp, &x.p);
             let a = linalg::add3(cx, &ap, &pa);
             let a = bind3(&mut bx, cx, &names[f], "u", &a);
             bx.close_stage();
-            linalg::mat_t_vec(cx, &x.r, &a)
+            rotate_t(&mut bx, cx, &names[f], "ur", &x.r, &fac, &a)
         } else {
             let pstar = linalg::mat_t_vec(cx, &x.r, &x.p);
             if all_constant(cx, low, &pstar) {
                 fixed_in_child[f] = Some(pstar);
-                let api = linalg::mat_t_vec(cx, &x.r, &ap);
+                let api = rotate_t(&mut bx, cx, &names[f], "ar", &x.r, &fac, &ap);
                 let pa = point_acc(cx, &wi, &dwi, &pstar);
                 linalg::add3(cx, &api, &pa)
             } else {
@@ -278,7 +387,7 @@ fn pass(
                 let a = linalg::add3(cx, &a, &ddr);
                 let a = bind3(&mut bx, cx, &names[f], "u", &a);
                 bx.close_stage();
-                linalg::mat_t_vec(cx, &x.r, &a)
+                rotate_t(&mut bx, cx, &names[f], "ur", &x.r, &fac, &a)
             }
         };
         let ai = bind3(&mut bx, cx, &names[f], "a", &ai);
@@ -346,7 +455,9 @@ fn pass(
         }
         if let Some(p) = tree.parent[f] {
             let x = &locals[f];
-            let rf = linalg::mat_vec(cx, &x.r, &ff);
+            let fac = factors(f);
+            let fparts = rotate_parts(&mut bx, cx, &names[f], "fr", &x.r, &fac, &ff);
+            let rf = *fparts.last().expect("result");
             let rf = bind3(&mut bx, cx, &names[f], "rf", &rf);
             bx.close_stage();
             let up = match &fixed_in_child[f] {
@@ -358,10 +469,20 @@ fn pass(
                     let m = linalg::add3(cx, &nn, &pf);
                     let m = bind3(&mut bx, cx, &names[f], "m", &m);
                     bx.close_stage();
-                    linalg::mat_vec(cx, &x.r, &m)
+                    rotate(&mut bx, cx, &names[f], "mr", &x.r, &fac, &m)
+                }
+                None if splits[f].is_some() => {
+                    // `F_0 (F_1 n + r1 x F_1 f)`
+                    let r1 = splits[f].expect("split");
+                    let n1 = linalg::mat_vec(cx, &fac[1], &nn);
+                    let pf = linalg::cross(cx, &r1, &fparts[1]);
+                    let m = linalg::add3(cx, &n1, &pf);
+                    let m = bind3(&mut bx, cx, &names[f], "m", &m);
+                    bx.close_stage();
+                    linalg::mat_vec(cx, &fac[0], &m)
                 }
                 None => {
-                    let rn = linalg::mat_vec(cx, &x.r, &nn);
+                    let rn = rotate(&mut bx, cx, &names[f], "nr", &x.r, &fac, &nn);
                     let prf = linalg::cross(cx, &x.p, &rf);
                     linalg::add3(cx, &rn, &prf)
                 }

@@ -131,3 +131,67 @@ fn newton_euler_equals_lagrange_on_every_model_with_mass() {
     }
     assert!(compared >= 9, "only {compared} models compared");
 }
+
+/// Every equal form the Newton-Euler pass is built in (rotations factored
+/// or not, `I w` bound or not, bodies grouped into their parents or not,
+/// standard-DH bodies in their joints' frames or not) gives the same joint
+/// forces as the form chosen, which the test above checks against the
+/// Lagrangian terms; on every model with mass, at random states.
+#[test]
+fn every_newton_euler_form_gives_the_same_forces() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");
+    let mut files: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+        .collect();
+    files.sort();
+    let mut compared = 0;
+    for file in files {
+        let model = model_dsl::load_file(&file).unwrap_or_else(|e| panic!("{e}"));
+        let mut cx = Ctx::new();
+        let low = Lowering::new(&mut cx, &model);
+        let kin = Kinematics::derive(&mut cx, &low);
+        let extra = super::soft_dynamics::extra_dynamics(&mut cx, &low, &kin);
+        if !model.frames.iter().any(|f| f.inertia.is_some()) && extra.bodies.is_empty() {
+            continue;
+        }
+        let tree = super::tree::Tree::new(&mut cx, &low, &kin, &extra);
+        let qd: Vec<Id> = low.qd.iter().map(|&s| cx.sym_expr(s)).collect();
+        let qdd: Vec<Id> = low.qdd.iter().map(|&s| cx.sym_expr(s)).collect();
+        let forms = super::rnea::every_form(&mut cx, &low, &tree, &qd, &qdd, true, "t_");
+        let kernels: Vec<Kernel> = forms.iter().map(|f| staged(&f.stages, &f.values)).collect();
+        let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+        for _ in 0..20 {
+            let mut vals: Vec<(SymId, f64)> = Vec::new();
+            for &s in &low.q {
+                vals.push((s, rng.range(-3.0, 3.0)));
+            }
+            for &s in low.qd.iter().chain(&low.qdd) {
+                vals.push((s, rng.range(-2.0, 2.0)));
+            }
+            for (p, s) in model.params.iter().zip(&low.param_syms) {
+                if let Some(s) = s {
+                    vals.push((*s, p.value));
+                }
+            }
+            let env = |s: SymId| vals.iter().find(|v| v.0 == s).map(|v| v.1).unwrap_or(f64::NAN);
+            let first = kernels[0].eval(&cx, &env);
+            let scale = first.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+            for (k, kern) in kernels.iter().enumerate().skip(1) {
+                let x = kern.eval(&cx, &env);
+                for i in 0..x.len() {
+                    assert!(
+                        (x[i] - first[i]).abs() <= 1e-10 * scale,
+                        "{}: form {k} tau[{i}] {} vs {}",
+                        model.name,
+                        x[i],
+                        first[i]
+                    );
+                }
+            }
+        }
+        compared += 1;
+    }
+    assert!(compared >= 9, "only {compared} models compared");
+}

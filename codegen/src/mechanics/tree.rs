@@ -141,6 +141,9 @@ pub(crate) struct Tree {
     pub motions: Vec<Vec<Motion>>,
     pub names: Vec<String>,
     pub body: Vec<Option<Body>>,
+    /// The elementary factors of each local rotation (see
+    /// [`Kinematics::factors`]; empty for virtual frames).
+    pub factors: Vec<Vec<Pose>>,
 }
 
 impl Tree {
@@ -151,6 +154,7 @@ impl Tree {
             parent: kin.parent.clone(),
             motions: kin.motions.clone(),
             names: low.frame_names(),
+            factors: kin.factors.clone(),
             body: model
                 .frames
                 .iter()
@@ -210,6 +214,7 @@ impl Tree {
             t.local.push(local);
             t.parent.push(b.frame);
             t.motions.push(motions);
+            t.factors.push(Vec::new());
             t.body.push(Some(Body {
                 mass: b.mass,
                 com: [cx.zero(); 3],
@@ -221,6 +226,98 @@ impl Tree {
 
     pub(super) fn len(&self) -> usize {
         self.local.len()
+    }
+
+    /// The same tree with every standard-DH body expressed in its joint's
+    /// reference frame (the parent after `Rz(theta) Tz(d)`, whose `z` is
+    /// the joint axis) instead of the DH frame `Rx(alpha) Tx(a)` further:
+    /// the modified-DH frames of the same chain (Craig 1986; Khalil and
+    /// Kleinfinger 1986). The joint's motion is then about the frame's own
+    /// `z` at its origin, the local poses are `(Rx(alpha_p), a_p x)
+    /// (Rz(theta), d z)` with constant offsets, and the bodies move by the
+    /// constant transform. `None` when no frame changes or the tree has
+    /// virtual frames.
+    pub(super) fn in_joint_frames(&self, cx: &mut Ctx, low: &Lowering) -> Option<Tree> {
+        if self.factors.len() != self.len() || self.len() != low.model.frames.len() {
+            return None;
+        }
+        let nf = self.len();
+        let constant = |cx: &mut Ctx, p: &Pose| {
+            let xs: Vec<Id> = p.r.iter().flatten().chain(p.p.iter()).copied().collect();
+            low.q.iter().all(|&s| {
+                xs.iter().all(|&x| {
+                    let d = cx.diff(x, s);
+                    cx.is_zero(d)
+                })
+            })
+        };
+        // `T_f`: the DH frame seen from the reference frame, where it moves
+        let shift: Vec<Option<Pose>> = (0..nf)
+            .map(|f| {
+                let fac = &self.factors[f];
+                let mo = &self.motions[f];
+                let standard = fac.len() == 2
+                    && !mo.is_empty()
+                    && mo.iter().all(|m| m.ref_to_frame == fac[1])
+                    && constant(cx, &fac[1]);
+                standard.then(|| fac[1])
+            })
+            .collect();
+        if shift.iter().all(Option::is_none) || self.body.len() != nf {
+            return None;
+        }
+        let mut t = Tree {
+            local: self.local.clone(),
+            parent: self.parent.clone(),
+            motions: self.motions.clone(),
+            names: self.names.clone(),
+            body: self.body.clone(),
+            factors: self.factors.clone(),
+        };
+        for f in 0..nf {
+            let before = self.parent[f].and_then(|p| shift[p]);
+            // a motion given in the parent's coordinates would need them rotated too
+            let ident = Pose::identity(cx);
+            if before.is_some() && shift[f].is_none() && self.motions[f].iter().any(|m| m.ref_to_frame != ident) {
+                return None;
+            }
+            // `local' = T_p local T_f^-1`: `T_f^-1` takes off the second factor
+            let mut fac: Vec<Pose> = match shift[f] {
+                Some(_) => vec![self.factors[f][0]],
+                None => self.factors[f].clone(),
+            };
+            let core = match shift[f] {
+                Some(_) => self.factors[f][0],
+                None => self.local[f],
+            };
+            t.local[f] = match before {
+                Some(tp) => {
+                    if !fac.is_empty() {
+                        fac.insert(0, tp);
+                    }
+                    tp.compose(cx, &core)
+                }
+                None => core,
+            };
+            t.factors[f] = if fac.len() >= 2 { fac } else { Vec::new() };
+            if let Some(tf) = shift[f] {
+                let ident = Pose::identity(cx);
+                for m in &mut t.motions[f] {
+                    m.ref_to_frame = ident;
+                }
+                if let Some(b) = &self.body[f] {
+                    let com = tf.point(cx, &b.com);
+                    let ri = linalg::mat_mul(cx, &tf.r, &b.inertia);
+                    let rt = linalg::transpose(&tf.r);
+                    t.body[f] = Some(Body {
+                        mass: b.mass,
+                        com,
+                        inertia: linalg::mat_mul(cx, &ri, &rt),
+                    });
+                }
+            }
+        }
+        Some(t)
     }
 }
 

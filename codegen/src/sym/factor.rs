@@ -11,6 +11,11 @@
 //! TCAD 25(10), 2006). Numeric coefficients count as factors by magnitude:
 //! `0.5 x - 0.5 y -> 0.5 (x - y)`.
 //!
+//! Optionally (`one_sign`; [`super::pairs`] counts both) an inner sum gets
+//! one sign: `-s1 x - s1 y -> -(s1 (x + y))`, so that it is the node `x +
+//! y` another sum formed (`c1 x + c1 y -> c1 (x + y)`) and is computed once
+//! (in a rotation `Rz(q) M`, the rows `c M_0 - s M_1` and `s M_0 + c M_1`).
+//!
 //! Like [`super::pairs`], the factored nodes are built as given, for
 //! straight-line programs only.
 
@@ -46,7 +51,12 @@ fn split(ctx: &mut Ctx, t: Id) -> Option<(bool, Vec<Id>)> {
 impl Ctx {
     /// One program's sums with their common factors taken out; `known` are
     /// the nodes earlier programs computed (left as they are).
-    pub(super) fn factor_in_program(&mut self, exprs: &[Id], known: &HashSet<Id>) -> (Vec<Id>, FastMap<Id, Id>) {
+    pub(super) fn factor_in_program(
+        &mut self,
+        exprs: &[Id],
+        known: &HashSet<Id>,
+        one_sign: bool,
+    ) -> (Vec<Id>, FastMap<Id, Id>) {
         let order = walk(self, exprs, &|id| known.contains(&id));
         let mut uses: FastMap<Id, u32> = FastMap::default();
         for &id in &order {
@@ -58,7 +68,7 @@ impl Ctx {
         let mut map: FastMap<Id, Id> = FastMap::default();
         for &id in &order {
             let new = match self.node(id).clone() {
-                Node::Add(ch) => self.factored_sum(&ch, &uses, known, &map),
+                Node::Add(ch) => self.factored_sum(&ch, &uses, known, &map, one_sign),
                 _ => self.remapped(id, &map),
             };
             if new != id {
@@ -77,6 +87,7 @@ impl Ctx {
         uses: &FastMap<Id, u32>,
         known: &HashSet<Id>,
         map: &FastMap<Id, Id>,
+        one_sign: bool,
     ) -> Id {
         let m = |c: Id| map.get(&c).copied().unwrap_or(c);
         let mut kept: Vec<Id> = Vec::new();
@@ -89,13 +100,13 @@ impl Ctx {
                 None => kept.push(m(t)),
             }
         }
-        self.factor_terms(open, kept)
+        self.factor_terms(open, kept, one_sign)
     }
 
     /// `kept` plus the `open` terms (sign, factors, the term), with the
     /// factors the open terms share taken out, the most shared first, and
     /// the inner sums factored in turn (Horner's scheme, greedily).
-    fn factor_terms(&mut self, mut open: Vec<(bool, Vec<Id>, Id)>, mut kept: Vec<Id>) -> Id {
+    fn factor_terms(&mut self, mut open: Vec<(bool, Vec<Id>, Id)>, mut kept: Vec<Id>, one_sign: bool) -> Id {
         loop {
             // the factor shared by the most open terms (ties: smallest Id)
             let mut count: FastMap<Id, usize> = FastMap::default();
@@ -110,8 +121,25 @@ impl Ctx {
                 .filter(|f| count[f] >= 2)
                 .max_by_key(|&f| (count[&f], std::cmp::Reverse(f)));
             let Some(f) = best else { break };
-            let (with, without): (Vec<_>, Vec<_>) = open.into_iter().partition(|(_, fs, _)| fs.contains(&f));
+            let (mut with, without): (Vec<_>, Vec<_>) = open.into_iter().partition(|(_, fs, _)| fs.contains(&f));
             open = without;
+            // with `one_sign`, one sign for `f (x + y)` and `f (-x - y)`: the
+            // term with the least remaining factors is positive inside, so
+            // that a sum and its negation are one node (computed once)
+            let lead = with
+                .iter()
+                .map(|(neg, fs, _)| {
+                    let mut rest: Vec<Id> = fs.iter().copied().filter(|&x| x != f).collect();
+                    rest.sort_unstable();
+                    (rest, *neg)
+                })
+                .min();
+            let flip = one_sign && lead.is_some_and(|(_, neg)| neg);
+            if flip {
+                for e in &mut with {
+                    e.0 = !e.0;
+                }
+            }
             let mut inner_open = Vec::new();
             let mut inner_kept = Vec::new();
             for (neg, fs, _) in with {
@@ -135,8 +163,17 @@ impl Ctx {
                     inner_kept.push(t);
                 }
             }
-            let s = self.factor_terms(inner_open, inner_kept);
-            kept.push(self.grouped(false, vec![f, s]));
+            let s = self.factor_terms(inner_open, inner_kept, one_sign);
+            let outer = match (flip, self.as_num(f)) {
+                (false, _) => f,
+                (true, Some(c)) => self.num(c.neg()),
+                (true, None) => {
+                    let m1 = self.int(-1);
+                    kept.push(self.grouped(false, vec![m1, f, s]));
+                    continue;
+                }
+            };
+            kept.push(self.grouped(false, vec![outer, s]));
         }
         kept.extend(open.into_iter().map(|(_, _, t)| t));
         self.grouped(true, kept)

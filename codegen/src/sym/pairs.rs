@@ -325,7 +325,7 @@ impl Ctx {
             let (gc, map) = match pass {
                 Pass::Products => self.share_in_program(&ga, &known, false),
                 Pass::Sums => self.share_in_program(&ga, &known, true),
-                Pass::Factors => self.factor_in_program(&ga, &known),
+                Pass::Factors(one_sign) => self.factor_in_program(&ga, &known, one_sign),
             };
             for &id in &order {
                 let a = memo[&id];
@@ -370,14 +370,18 @@ impl Ctx {
         // pairs alone; pairs, then common factors; common factors, then pairs
         let products = self.share_pass(groups, Pass::Products);
         let pairs = self.share_pass(&products, Pass::Sums);
-        let then_factors = self.share_pass(&pairs, Pass::Factors);
-        let factors = self.share_pass(groups, Pass::Factors);
-        let f_products = self.share_pass(&factors, Pass::Products);
-        let factors_then = self.share_pass(&f_products, Pass::Sums);
-        consider(self, pairs);
-        consider(self, then_factors);
-        consider(self, factors);
-        consider(self, factors_then);
+        consider(self, pairs.clone());
+        // common factors with the inner sums as they come, or with one sign
+        // for a sum and its negation (see [`super::factor`])
+        for one_sign in [false, true] {
+            let then_factors = self.share_pass(&pairs, Pass::Factors(one_sign));
+            let factors = self.share_pass(groups, Pass::Factors(one_sign));
+            let f_products = self.share_pass(&factors, Pass::Products);
+            let factors_then = self.share_pass(&f_products, Pass::Sums);
+            consider(self, then_factors);
+            consider(self, factors);
+            consider(self, factors_then);
+        }
         best.1
     }
 }
@@ -387,7 +391,8 @@ impl Ctx {
 enum Pass {
     Products,
     Sums,
-    Factors,
+    /// with one sign for a sum and its negation, or not
+    Factors(bool),
 }
 
 /// Operations of successive programs after CSE.
