@@ -3,7 +3,7 @@
 //! `Rz(theta) Rx(alpha)` or `Rx(alpha) Rz(theta)`) turns a 3-vector with
 //! 4 multiplications and 2 additions per factor, the intermediate bound,
 //! instead of one 3x3 product with bound entries (Khalil and Dombre,
-//! *Modeling, Identification and Control of Robots*, 2002, sec. 9.5.3).
+//! *Modeling, Identification and Control of Robots*, 2002, ch. 9).
 //! Also the frame between the factors in which a constant offset is
 //! sparsest. Used by [`super::rnea`].
 

@@ -5,8 +5,8 @@
 //! (Khalil and Kleinfinger, "Minimum operations and minimum parameters of
 //! the dynamic models of tree structure robots", IEEE J. Robotics and
 //! Automation 3(6), 1987; Khalil and Dombre, *Modeling, Identification and
-//! Control of Robots*, 2002, sec. 9.5 and 12.5: the customised
-//! Newton-Euler model on the base inertial parameters).
+//! Control of Robots*, 2002, ch. 9: the base inertial parameters and the
+//! customised Newton-Euler model on them).
 //!
 //! For a body `j` on a revolute joint, write its parameters about a point
 //! of the joint axis, in a frame whose `z` is the axis (the joint's

@@ -40,9 +40,10 @@
 //!   (modified) applied as two elementary rotations with the intermediate
 //!   vector bound, 4 multiplications and 2 additions each, the constant
 //!   `cos(alpha)`, `sin(alpha)` folded (Khalil and Dombre, *Modeling,
-//!   Identification and Control of Robots*, 2002, sec. 9.5.3; Featherstone,
-//!   *Rigid Body Dynamics Algorithms*, 2008, sec. 4.4: the cost of a
-//!   coordinate transform drops when it is a product of axis rotations).
+//!   Identification and Control of Robots*, 2002, ch. 9, the customised
+//!   Newton-Euler model; Featherstone, *Rigid Body Dynamics Algorithms*,
+//!   2008, on the cost of coordinate transforms that are products of axis
+//!   rotations).
 //!   With a constant first factor the offset is then taken in the frame
 //!   between the factors, where the modified-DH `r = (a, 0, d)` has one
 //!   zero: `a_i = F_1^T (F_0^T a_p + dw' x r' + w' x (w' x r'))` and
