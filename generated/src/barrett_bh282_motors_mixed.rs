@@ -11,7 +11,6 @@
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
 /// - `s<k>_t<j>`: common subexpressions of stage `k` of a staged kernel: it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
-/// - `dd<i>_<x>`: derivative of intermediate `<x>` along `q[i]` (forward mode); `dd<i>_<k>_<j>` is `dD[k][j] / dq[i]`.
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
 /// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
 #[allow(
@@ -54,11 +53,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (42 ops for this part; link-by-link products of the frame transforms would take 59).
+    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 59).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 42 (14 add, 22 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -77,19 +76,10 @@ pub mod f64 {
         let t07 = t01 + 0.0026666666666666666 * m1
             + 0.29144444444444445 * core::f64::consts::PI;
         let (t09, t08) = libm::sincos(t07);
+        let t10 = 0.07 * t05 + 0.05 * t08 - 0.0095 * t09 + 0.05;
         [
-            [
-                t02 * t08,
-                t03,
-                -t02 * t09,
-                t02 * (0.07 * t05 + 0.05 * t08 - 0.0095 * t09 + 0.05),
-            ],
-            [
-                -t03 * t08,
-                t02,
-                t03 * t09,
-                t03 * (0.0095 * t09 - 0.07 * t05 - 0.05 * t08 - 0.05) - 0.025,
-            ],
+            [t02 * t08, t03, -t02 * t09, t02 * t10],
+            [-t03 * t08, t02, t03 * t09, -t03 * t10 - 0.025],
             [t09, 0.0, t08, 0.07 * t06 + 0.05 * t09 + 0.0095 * t08],
             [0.0, 0.0, 0.0, 1.0],
         ]
@@ -165,11 +155,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (62 ops for this part; link-by-link products of the frame transforms would take 91).
+    /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 62 (21 add, 35 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -177,45 +167,37 @@ pub mod f64 {
     /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
     #[inline]
     pub fn jacobian_f1_tip(q: &[f64; 4], p: &Params) -> [[f64; 4]; 6] {
+        // inputs
         let [m1, _, _, m4] = *q;
         let j11_break = p.j11_break;
         let e1 = p.e1;
+        // intermediates
         let t00 = 0.008 * m4;
-        let t01 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break;
-        let (t03, t02) = libm::sincos(t00);
-        let t04 = t01 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t06, t05) = libm::sincos(t04);
-        let t07 = t01 + 0.0026666666666666666 * m1
-            + 0.29144444444444445 * core::f64::consts::PI;
-        let (t09, t08) = libm::sincos(t07);
-        let t10 = -0.008 * e1 - 0.0026666666666666666;
-        let t11 = 7.6e-5 * t09 - 0.00056 * t05 - 0.0004 * t08 - 0.0004;
+        let (t02, t01) = libm::sincos(t00);
+        let t03 = 0.008 * e1;
+        let t04 = t03 + 0.0026666666666666666;
+        let t05 = (1.0 - e1) * j11_break + m1 * t03;
+        let t06 = 0.013666666666666667 * core::f64::consts::PI + t05;
+        let (t08, t07) = libm::sincos(t06);
+        let t09 = 0.0026666666666666666 * m1
+            + 0.29144444444444445 * core::f64::consts::PI + t05;
+        let (t11, t10) = libm::sincos(t09);
+        let t12 = 2.5333333333333334e-5 * t10 + 0.00013333333333333334 * t11
+            + e1 * (7.6e-5 * t10 + 0.0004 * t11 + 0.00056 * t08);
+        let t13 = (0.00056 * t07 + 0.0004 * t10) - 7.6e-5 * t11;
+        let t14 = t13 + 0.0004;
+        // outputs
         [
+            [-t01 * t12, 0.0, 0.0, -t02 * t14],
+            [t02 * t12, 0.0, 0.0, -t01 * t14],
             [
-                t02
-                    * (e1 * (-0.00056 * t06 - 0.0004 * t09 - 7.6e-5 * t08)
-                        - 0.00013333333333333334 * t09 - 2.5333333333333334e-5 * t08),
-                0.0,
-                0.0,
-                t03 * t11,
-            ],
-            [
-                t03
-                    * (2.5333333333333334e-5 * t08 + 0.00013333333333333334 * t09
-                        + e1 * (7.6e-5 * t08 + 0.0004 * t09 + 0.00056 * t06)),
-                0.0,
-                0.0,
-                t02 * t11,
-            ],
-            [
-                0.00013333333333333334 * t08 - 2.5333333333333334e-5 * t09
-                    + e1 * (0.00056 * t05 + 0.0004 * t08 - 7.6e-5 * t09),
+                0.00013333333333333334 * t10 - 2.5333333333333334e-5 * t11 + e1 * t13,
                 0.0,
                 0.0,
                 0.0,
             ],
-            [t03 * t10, 0.0, 0.0, 0.0],
-            [t02 * t10, 0.0, 0.0, 0.0],
+            [-t02 * t04, 0.0, 0.0, 0.0],
+            [-t01 * t04, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, -0.008],
         ]
     }
@@ -223,11 +205,11 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 91).
+    /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -243,32 +225,29 @@ pub mod f64 {
         let t00 = 0.008 * m4;
         let (t02, t01) = libm::sincos(t00);
         let t03 = 0.008 * e2;
-        let t04 = (1.0 - e2) * j21_break + m2 * t03;
-        let t05 = 0.013666666666666667 * core::f64::consts::PI + t04;
-        let (t07, t06) = libm::sincos(t05);
-        let t08 = 0.0026666666666666666 * m2
-            + 0.29144444444444445 * core::f64::consts::PI + t04;
-        let (t10, t09) = libm::sincos(t08);
-        let t11 = (0.00056 * t06 + 0.0004 * t09) - 7.6e-5 * t10;
-        let t12 = e2 * (-0.00056 * t07 - 0.0004 * t10 - 7.6e-5 * t09)
-            - 0.00013333333333333334 * t10 - 2.5333333333333334e-5 * t09;
+        let t04 = t03 + 0.0026666666666666666;
+        let t05 = (1.0 - e2) * j21_break + m2 * t03;
+        let t06 = 0.013666666666666667 * core::f64::consts::PI + t05;
+        let (t08, t07) = libm::sincos(t06);
+        let t09 = 0.0026666666666666666 * m2
+            + 0.29144444444444445 * core::f64::consts::PI + t05;
+        let (t11, t10) = libm::sincos(t09);
+        let t12 = (0.00056 * t07 + 0.0004 * t10) - 7.6e-5 * t11;
+        let t13 = t12 + 0.0004;
+        let t14 = 0.00013333333333333334 * t11 + 2.5333333333333334e-5 * t10
+            + e2 * (0.00056 * t08 + 0.0004 * t11 + 7.6e-5 * t10);
         // outputs
         [
+            [0.0, -t01 * t14, 0.0, -t02 * t13],
+            [0.0, -t02 * t14, 0.0, t01 * t13],
             [
                 0.0,
-                t01 * t12,
-                0.0,
-                t02 * (7.6e-5 * t10 - 0.0004 * t09 - 0.00056 * t06 - 0.0004),
-            ],
-            [0.0, t02 * t12, 0.0, t01 * (t11 + 0.0004)],
-            [
-                0.0,
-                0.00013333333333333334 * t09 - 2.5333333333333334e-5 * t10 + e2 * t11,
+                0.00013333333333333334 * t10 - 2.5333333333333334e-5 * t11 + e2 * t12,
                 0.0,
                 0.0,
             ],
-            [0.0, t02 * (t03 + 0.0026666666666666666), 0.0, 0.0],
-            [0.0, t01 * (-0.008 * e2 - 0.0026666666666666666), 0.0, 0.0],
+            [0.0, t02 * t04, 0.0, 0.0],
+            [0.0, -t01 * t04, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.008],
         ]
     }
@@ -401,7 +380,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (53 ops for this part; symbolic recursive Newton-Euler passes would take 111).
+    /// Computed from the Lagrangian terms (53 ops for this part; symbolic recursive Newton-Euler passes would take 78).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -427,20 +406,20 @@ pub mod f64 {
         let t02 = 0.29144444444444445 * core::f64::consts::PI;
         let t03 = 0.008 * e2;
         let t04 = 0.008 * e3;
-        let t05 = (1.0 - e2) * j21_break + m2 * t03;
+        let t05 = (1.0 - e1) * j11_break + m1 * t01;
         let t06 = libm::cos(t00 + t05);
-        let t07 = libm::cos(0.0026666666666666666 * m2 + t02 + t05);
-        let t08 = (1.0 - e3) * j31_break + m3 * t04;
+        let t07 = libm::cos(0.0026666666666666666 * m1 + t02 + t05);
+        let t08 = (1.0 - e2) * j21_break + m2 * t03;
         let t09 = libm::cos(t00 + t08);
-        let t10 = libm::cos(0.0026666666666666666 * m3 + t02 + t08);
-        let t11 = (1.0 - e1) * j11_break + m1 * t01;
+        let t10 = libm::cos(0.0026666666666666666 * m2 + t02 + t08);
+        let t11 = (1.0 - e3) * j31_break + m3 * t04;
         let t12 = libm::cos(t00 + t11);
-        let t13 = libm::cos(0.0026666666666666666 * m1 + t02 + t11);
+        let t13 = libm::cos(0.0026666666666666666 * m3 + t02 + t11);
         // outputs
         [
-            0.00838755 * (t01 + 0.0026666666666666666) * t13 + 0.00034719552 * e1 * t12,
-            0.00838755 * (t03 + 0.0026666666666666666) * t07 + 0.00034719552 * e2 * t06,
-            0.00838755 * (t04 + 0.0026666666666666666) * t10 + 0.00034719552 * e3 * t09,
+            0.00838755 * (t01 + 0.0026666666666666666) * t07 + 0.00034719552 * e1 * t06,
+            0.00838755 * (t03 + 0.0026666666666666666) * t10 + 0.00034719552 * e2 * t09,
+            0.00838755 * (t04 + 0.0026666666666666666) * t13 + 0.00034719552 * e3 * t12,
             0.0,
         ]
     }
@@ -448,7 +427,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (102 ops for this part; symbolic recursive Newton-Euler passes would take 298).
+    /// Computed from the Lagrangian terms (102 ops for this part; symbolic recursive Newton-Euler passes would take 259).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -479,27 +458,27 @@ pub mod f64 {
         let t07 = 0.0026666666666666666 * m2 + t02;
         let (t09, t08) = libm::sincos(t07);
         let t10 = libm::sin(0.0026666666666666666 * m3 + t02);
-        let t11 = (1.0 - e2) * j21_break + t00 + m2 * t06;
+        let t11 = (1.0 - e1) * j11_break + t00 + m1 * t01;
         let (t13, t12) = libm::sincos(t11);
-        let t14 = (1.0 - e1) * j11_break + t00 + m1 * t01;
-        let (t17, t15) = libm::sincos(t14);
-        let t16 = m4_d * m4_d;
-        let t18 = t04 * t15 - t05 * t17;
-        let t19 = t08 * t12 - t09 * t13;
-        let t20 = e1 * t17 * (-2.6662915072e-10 * t15 - 6.12864e-11 * t18 - 2.265088e-10)
-            + (t01 + 0.0026666666666666666) * (t04 * t17 + t05 * t15)
-                * (-7.6608e-9 * t15 - 3.50208e-9 * t18 - 5.472e-9);
-        let t21 = e2 * t13 * (-2.6662915072e-10 * t12 - 6.12864e-11 * t19 - 2.265088e-10)
-            + (t06 + 0.0026666666666666666) * (t08 * t13 + t09 * t12)
-                * (-7.6608e-9 * t12 - 3.50208e-9 * t19 - 5.472e-9);
+        let t14 = (1.0 - e2) * j21_break + t00 + m2 * t06;
+        let (t16, t15) = libm::sincos(t14);
+        let t17 = m4_d * m4_d;
+        let t18 = t04 * t12 - t05 * t13;
+        let t19 = t08 * t15 - t09 * t16;
+        let t20 = e1 * t13 * (-2.6662915072e-10 * t12 - 6.12864e-11 * t18 - 2.265088e-10)
+            + (t01 + 0.0026666666666666666) * (t04 * t13 + t05 * t12)
+                * (-7.6608e-9 * t12 - 3.50208e-9 * t18 - 5.472e-9);
+        let t21 = e2 * t16 * (-2.6662915072e-10 * t15 - 6.12864e-11 * t19 - 2.265088e-10)
+            + (t06 + 0.0026666666666666666) * (t08 * t16 + t09 * t15)
+                * (-7.6608e-9 * t15 - 3.50208e-9 * t19 - 5.472e-9);
         // outputs
         [
             0.5
                 * (m1_d * m1_d * t05 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1)
-                    - t16 * t20),
+                    - t17 * t20),
             0.5
                 * (m2_d * m2_d * t09 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2)
-                    - t16 * t21),
+                    - t17 * t21),
             0.5 * m3_d * m3_d * t10 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3),
             m4_d * (m1_d * t20 + m2_d * t21),
         ]
@@ -508,11 +487,11 @@ pub mod f64 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (103 ops for this part; the Lagrangian terms would take 126).
+    /// Computed from the Lagrangian terms (102 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 103).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 103 (29 add, 65 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 102 (31 add, 62 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -529,51 +508,57 @@ pub mod f64 {
         let e1 = p.e1;
         let e2 = p.e2;
         let e3 = p.e3;
-        // dd0_: derivatives along m1
-        let s0_t0 = 0.008 * e1;
-        let s0_t1 = 0.0026666666666666666 * m1
-            + 0.2777777777777778 * core::f64::consts::PI;
-        let (s0_t3, s0_t2) = libm::sincos(s0_t1);
-        let s0_t4 = (1.0 - e1) * j11_break + 0.013666666666666667 * core::f64::consts::PI
-            + m1 * s0_t0;
-        let (s0_t6, s0_t5) = libm::sincos(s0_t4);
-        let s0_t7 = s0_t2 * s0_t5 - s0_t3 * s0_t6;
-        let dd0_0_0 = s0_t3 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1);
-        let dd0_3_3 = e1 * s0_t6
-            * (-2.6662915072e-10 * s0_t5 - 6.12864e-11 * s0_t7 - 2.265088e-10)
-            + (s0_t0 + 0.0026666666666666666) * (s0_t2 * s0_t6 + s0_t3 * s0_t5)
-                * (-7.6608e-9 * s0_t5 - 3.50208e-9 * s0_t7 - 5.472e-9);
-        // dd1_: derivatives along m2
-        let s1_t0 = 0.008 * e2;
-        let s1_t1 = 0.0026666666666666666 * m2
-            + 0.2777777777777778 * core::f64::consts::PI;
-        let (s1_t3, s1_t2) = libm::sincos(s1_t1);
-        let s1_t4 = (1.0 - e2) * j21_break + 0.013666666666666667 * core::f64::consts::PI
-            + m2 * s1_t0;
-        let (s1_t6, s1_t5) = libm::sincos(s1_t4);
-        let s1_t7 = s1_t2 * s1_t5 - s1_t3 * s1_t6;
-        let dd1_1_1 = s1_t3 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2);
-        let dd1_3_3 = e2 * s1_t6
-            * (-2.6662915072e-10 * s1_t5 - 6.12864e-11 * s1_t7 - 2.265088e-10)
-            + (s1_t0 + 0.0026666666666666666) * (s1_t2 * s1_t6 + s1_t3 * s1_t5)
-                * (-7.6608e-9 * s1_t5 - 3.50208e-9 * s1_t7 - 5.472e-9);
-        // dd2_: derivatives along m3
-        let s2_t0 = libm::sin(
-            0.0026666666666666666 * m3 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let dd2_2_2 = s2_t0 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3);
+        // intermediates
+        let t00 = 0.013666666666666667 * core::f64::consts::PI;
+        let t01 = 0.008 * e1;
+        let t02 = 0.2777777777777778 * core::f64::consts::PI;
+        let t03 = 0.0026666666666666666 * m1 + t02;
+        let (t05, t04) = libm::sincos(t03);
+        let t06 = 0.008 * e2;
+        let t07 = 0.0026666666666666666 * m2 + t02;
+        let (t09, t08) = libm::sincos(t07);
+        let t10 = libm::sin(0.0026666666666666666 * m3 + t02);
+        let t11 = (1.0 - e1) * j11_break + t00 + m1 * t01;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = (1.0 - e2) * j21_break + t00 + m2 * t06;
+        let (t16, t15) = libm::sincos(t14);
+        let t17 = t04 * t12 - t05 * t13;
+        let t18 = t08 * t15 - t09 * t16;
+        let t19 = -0.5 * m4_d;
+        let t20 = 0.5 * m4_d;
+        let t21 = e1 * t13 * (2.6662915072e-10 * t12 + 6.12864e-11 * t17 + 2.265088e-10);
+        let t22 = (t01 + 0.0026666666666666666) * (t04 * t13 + t05 * t12)
+            * (7.6608e-9 * t12 + 3.50208e-9 * t17 + 5.472e-9);
+        let t23 = t21 + t22;
+        let t24 = e2 * t16 * (2.6662915072e-10 * t15 + 6.12864e-11 * t18 + 2.265088e-10);
+        let t25 = (t06 + 0.0026666666666666666) * (t08 * t16 + t09 * t15)
+            * (7.6608e-9 * t15 + 3.50208e-9 * t18 + 5.472e-9);
+        let t26 = t24 + t25;
         // outputs
-        let s3_t0 = -0.5 * m4_d;
-        let s3_t1 = 0.5 * m4_d;
         [
-            [0.5 * m1_d * dd0_0_0, 0.0, 0.0, dd0_3_3 * s3_t0],
-            [0.0, 0.5 * m2_d * dd1_1_1, 0.0, dd1_3_3 * s3_t0],
-            [0.0, 0.0, 0.5 * m3_d * dd2_2_2, 0.0],
             [
-                dd0_3_3 * s3_t1,
-                dd1_3_3 * s3_t1,
+                0.5 * m1_d * -t05 * (6.8096e-12 * e1 + 2.04288e-11 * e1 * e1),
                 0.0,
-                0.5 * (m1_d * dd0_3_3 + m2_d * dd1_3_3),
+                0.0,
+                t20 * t23,
+            ],
+            [
+                0.0,
+                0.5 * m2_d * -t09 * (6.8096e-12 * e2 + 2.04288e-11 * e2 * e2),
+                0.0,
+                t20 * t26,
+            ],
+            [
+                0.0,
+                0.0,
+                0.5 * m3_d * -t10 * (6.8096e-12 * e3 + 2.04288e-11 * e3 * e3),
+                0.0,
+            ],
+            [
+                t19 * t23,
+                t19 * t26,
+                0.0,
+                0.5 * (m1_d * (-t21 - t22) + m2_d * (-t24 - t25)),
             ],
         ]
     }
@@ -581,11 +566,11 @@ pub mod f64 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (94 ops for this part; the Lagrangian terms would take 117).
+    /// Computed from the Lagrangian terms (93 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 94).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 94 (28 add, 57 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 93 (30 add, 54 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -600,45 +585,34 @@ pub mod f64 {
         let e1 = p.e1;
         let e2 = p.e2;
         let e3 = p.e3;
-        // dd0_: derivatives along m1
-        let s0_t0 = 0.008 * e1;
-        let s0_t1 = 0.0026666666666666666 * m1
-            + 0.2777777777777778 * core::f64::consts::PI;
-        let (s0_t3, s0_t2) = libm::sincos(s0_t1);
-        let s0_t4 = (1.0 - e1) * j11_break + 0.013666666666666667 * core::f64::consts::PI
-            + m1 * s0_t0;
-        let (s0_t6, s0_t5) = libm::sincos(s0_t4);
-        let s0_t7 = s0_t2 * s0_t5 - s0_t3 * s0_t6;
-        let dd0_0_0 = s0_t3 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1);
-        let dd0_3_3 = e1 * s0_t6
-            * (-2.6662915072e-10 * s0_t5 - 6.12864e-11 * s0_t7 - 2.265088e-10)
-            + (s0_t0 + 0.0026666666666666666) * (s0_t2 * s0_t6 + s0_t3 * s0_t5)
-                * (-7.6608e-9 * s0_t5 - 3.50208e-9 * s0_t7 - 5.472e-9);
-        // dd1_: derivatives along m2
-        let s1_t0 = 0.008 * e2;
-        let s1_t1 = 0.0026666666666666666 * m2
-            + 0.2777777777777778 * core::f64::consts::PI;
-        let (s1_t3, s1_t2) = libm::sincos(s1_t1);
-        let s1_t4 = (1.0 - e2) * j21_break + 0.013666666666666667 * core::f64::consts::PI
-            + m2 * s1_t0;
-        let (s1_t6, s1_t5) = libm::sincos(s1_t4);
-        let s1_t7 = s1_t2 * s1_t5 - s1_t3 * s1_t6;
-        let dd1_1_1 = s1_t3 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2);
-        let dd1_3_3 = e2 * s1_t6
-            * (-2.6662915072e-10 * s1_t5 - 6.12864e-11 * s1_t7 - 2.265088e-10)
-            + (s1_t0 + 0.0026666666666666666) * (s1_t2 * s1_t6 + s1_t3 * s1_t5)
-                * (-7.6608e-9 * s1_t5 - 3.50208e-9 * s1_t7 - 5.472e-9);
-        // dd2_: derivatives along m3
-        let s2_t0 = libm::sin(
-            0.0026666666666666666 * m3 + 0.2777777777777778 * core::f64::consts::PI,
-        );
-        let dd2_2_2 = s2_t0 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3);
+        // intermediates
+        let t00 = 0.013666666666666667 * core::f64::consts::PI;
+        let t01 = 0.008 * e1;
+        let t02 = 0.2777777777777778 * core::f64::consts::PI;
+        let t03 = 0.0026666666666666666 * m1 + t02;
+        let (t05, t04) = libm::sincos(t03);
+        let t06 = 0.008 * e2;
+        let t07 = 0.0026666666666666666 * m2 + t02;
+        let (t09, t08) = libm::sincos(t07);
+        let t10 = libm::sin(0.0026666666666666666 * m3 + t02);
+        let t11 = (1.0 - e1) * j11_break + t00 + m1 * t01;
+        let (t13, t12) = libm::sincos(t11);
+        let t14 = (1.0 - e2) * j21_break + t00 + m2 * t06;
+        let (t16, t15) = libm::sincos(t14);
+        let t17 = t04 * t12 - t05 * t13;
+        let t18 = t08 * t15 - t09 * t16;
+        let t19 = e1 * t13 * (2.6662915072e-10 * t12 + 6.12864e-11 * t17 + 2.265088e-10);
+        let t20 = (t01 + 0.0026666666666666666) * (t04 * t13 + t05 * t12)
+            * (7.6608e-9 * t12 + 3.50208e-9 * t17 + 5.472e-9);
+        let t21 = e2 * t16 * (2.6662915072e-10 * t15 + 6.12864e-11 * t18 + 2.265088e-10);
+        let t22 = (t06 + 0.0026666666666666666) * (t08 * t16 + t09 * t15)
+            * (7.6608e-9 * t15 + 3.50208e-9 * t18 + 5.472e-9);
+        let t23 = 0.5 * (-t19 - t20);
+        let t24 = 0.5 * (-t21 - t22);
         // outputs
-        let s3_t0 = 0.5 * dd0_3_3;
-        let s3_t1 = 0.5 * dd1_3_3;
         [
             [
-                0.5 * dd0_0_0,
+                0.5 * -t05 * (6.8096e-12 * e1 + 2.04288e-11 * e1 * e1),
                 0.0,
                 0.0,
                 0.0,
@@ -653,7 +627,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s3_t0,
+                t23,
             ],
             [
                 0.0,
@@ -661,7 +635,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                0.5 * dd1_1_1,
+                0.5 * -t09 * (6.8096e-12 * e2 + 2.04288e-11 * e2 * e2),
                 0.0,
                 0.0,
                 0.0,
@@ -671,7 +645,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s3_t1,
+                t24,
             ],
             [
                 0.0,
@@ -684,7 +658,7 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                0.5 * dd2_2_2,
+                0.5 * -t10 * (6.8096e-12 * e3 + 2.04288e-11 * e3 * e3),
                 0.0,
                 0.0,
                 0.0,
@@ -695,17 +669,17 @@ pub mod f64 {
                 0.0,
                 0.0,
                 0.0,
-                s3_t0,
+                t23,
                 0.0,
                 0.0,
                 0.0,
-                s3_t1,
+                t24,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                -0.5 * dd0_3_3,
-                -0.5 * dd1_3_3,
+                0.5 * (t19 + t20),
+                0.5 * (t21 + t22),
                 0.0,
                 0.0,
             ],
@@ -715,7 +689,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (203 ops for this part; symbolic recursive Newton-Euler passes would take 403).
+    /// Computed from the Lagrangian terms (203 ops for this part; symbolic recursive Newton-Euler passes would take 353).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -757,58 +731,58 @@ pub mod f64 {
         let t11 = 0.0026666666666666666 * m3 + t02;
         let (t13, t12) = libm::sincos(t11);
         let t14 = t01 + 0.0026666666666666666;
-        let t15 = t06 + 0.0026666666666666666;
-        let t16 = (1.0 - e2) * j21_break + t00 + m2 * t06;
-        let (t18, t17) = libm::sincos(t16);
-        let t19 = (1.0 - e3) * j31_break + t00 + m3 * t10;
+        let t15 = (1.0 - e1) * j11_break + t00 + m1 * t01;
+        let (t17, t16) = libm::sincos(t15);
+        let t18 = t06 + 0.0026666666666666666;
+        let t19 = (1.0 - e2) * j21_break + t00 + m2 * t06;
         let (t21, t20) = libm::sincos(t19);
-        let t22 = e1 * e1;
-        let t23 = e2 * e2;
-        let t24 = e3 * e3;
-        let t25 = (1.0 - e1) * j11_break + t00 + m1 * t01;
-        let (t28, t26) = libm::sincos(t25);
-        let t27 = m4_d * m4_d;
-        let t29 = t04 * t28 + t05 * t26;
-        let t30 = t04 * t26 - t05 * t28;
-        let t31 = t08 * t18 + t09 * t17;
-        let t32 = t08 * t17 - t09 * t18;
-        let t33 = e1 * t28 * (-2.6662915072e-10 * t26 - 6.12864e-11 * t30 - 2.265088e-10)
-            + t14 * t29 * (-7.6608e-9 * t26 - 3.50208e-9 * t30 - 5.472e-9);
-        let t34 = e2 * t18 * (-2.6662915072e-10 * t17 - 6.12864e-11 * t32 - 2.265088e-10)
-            + t15 * t31 * (-7.6608e-9 * t17 - 3.50208e-9 * t32 - 5.472e-9);
+        let t22 = (1.0 - e3) * j31_break + t00 + m3 * t10;
+        let (t24, t23) = libm::sincos(t22);
+        let t25 = e1 * e1;
+        let t26 = e2 * e2;
+        let t27 = e3 * e3;
+        let t28 = m4_d * m4_d;
+        let t29 = t04 * t17 + t05 * t16;
+        let t30 = t04 * t16 - t05 * t17;
+        let t31 = t08 * t21 + t09 * t20;
+        let t32 = t08 * t20 - t09 * t21;
+        let t33 = e1 * t17 * (-2.6662915072e-10 * t16 - 6.12864e-11 * t30 - 2.265088e-10)
+            + t14 * t29 * (-7.6608e-9 * t16 - 3.50208e-9 * t30 - 5.472e-9);
+        let t34 = e2 * t21 * (-2.6662915072e-10 * t20 - 6.12864e-11 * t32 - 2.265088e-10)
+            + t18 * t31 * (-7.6608e-9 * t20 - 3.50208e-9 * t32 - 5.472e-9);
         // outputs
         [
-            0.00034719552 * e1 * t26
+            0.00034719552 * e1 * t16
                 + 0.5
-                    * (m1_d * m1_d * t05 * (-6.8096e-12 * e1 - 2.04288e-11 * t22)
-                        - t27 * t33) + 1e-5 * m1_d + 0.00838755 * t14 * t30
+                    * (m1_d * m1_d * t05 * (-6.8096e-12 * e1 - 2.04288e-11 * t25)
+                        - t28 * t33) + 1e-5 * m1_d + 0.00838755 * t14 * t30
                 + m1_dd
                     * (e1 * (2.5536e-9 * t04 + 1.26464e-9)
-                        + t22 * (7.6608e-9 * t04 + 1.88087488e-8)
+                        + t25 * (7.6608e-9 * t04 + 1.88087488e-8)
                         + 2.0002107733333332e-6),
-            0.00034719552 * e2 * t17
+            0.00034719552 * e2 * t20
                 + 0.5
-                    * (m2_d * m2_d * t09 * (-6.8096e-12 * e2 - 2.04288e-11 * t23)
-                        - t27 * t34) + 1e-5 * m2_d + 0.00838755 * t15 * t32
+                    * (m2_d * m2_d * t09 * (-6.8096e-12 * e2 - 2.04288e-11 * t26)
+                        - t28 * t34) + 1e-5 * m2_d + 0.00838755 * t18 * t32
                 + m2_dd
                     * (e2 * (2.5536e-9 * t08 + 1.26464e-9)
-                        + t23 * (7.6608e-9 * t08 + 1.88087488e-8)
+                        + t26 * (7.6608e-9 * t08 + 1.88087488e-8)
                         + 2.0002107733333332e-6),
-            0.00034719552 * e3 * t20
-                + 0.5 * m3_d * m3_d * t13 * (-6.8096e-12 * e3 - 2.04288e-11 * t24)
+            0.00034719552 * e3 * t23
+                + 0.5 * m3_d * m3_d * t13 * (-6.8096e-12 * e3 - 2.04288e-11 * t27)
                 + 1e-5 * m3_d
-                + 0.00838755 * (t10 + 0.0026666666666666666) * (t12 * t20 - t13 * t21)
+                + 0.00838755 * (t10 + 0.0026666666666666666) * (t12 * t23 - t13 * t24)
                 + m3_dd
                     * (e3 * (2.5536e-9 * t12 + 1.26464e-9)
-                        + t24 * (7.6608e-9 * t12 + 1.88087488e-8)
+                        + t27 * (7.6608e-9 * t12 + 1.88087488e-8)
                         + 2.0002107733333332e-6),
             m4_dd
-                * (t17 * (7.6608e-9 * t32 + 2.83136e-8)
-                    + 2.4746688e-10 * (t28 * t28 + t18 * t18) + 5.472e-9 * (t30 + t32)
+                * (t16 * (7.6608e-9 * t30 + 2.83136e-8)
+                    + t20 * (7.6608e-9 * t32 + 2.83136e-8)
+                    + 2.4746688e-10 * (t17 * t17 + t21 * t21) + 5.472e-9 * (t30 + t32)
                     + 1.4592e-10 * (t29 * t29 + t31 * t31)
-                    + 1.69117888e-8 * (t26 * t26 + t17 * t17)
-                    + 1.89696e-9 * (t30 * t30 + t32 * t32)
-                    + t26 * (7.6608e-9 * t30 + 2.83136e-8) + 2.0475306624e-6)
+                    + 1.69117888e-8 * (t16 * t16 + t20 * t20)
+                    + 1.89696e-9 * (t30 * t30 + t32 * t32) + 2.0475306624e-6)
                 + m4_d * ((m1_d * t33 + m2_d * t34) + 1e-5),
         ]
     }
@@ -818,7 +792,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 325). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 284). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -860,60 +834,60 @@ pub mod f64 {
         let s0_t11 = 0.0026666666666666666 * m3 + s0_t02;
         let (s0_t13, s0_t12) = libm::sincos(s0_t11);
         let s0_t14 = s0_t01 + 0.0026666666666666666;
-        let s0_t15 = s0_t06 + 0.0026666666666666666;
-        let s0_t16 = (1.0 - e2) * j21_break + s0_t00 + m2 * s0_t06;
-        let (s0_t18, s0_t17) = libm::sincos(s0_t16);
-        let s0_t19 = (1.0 - e3) * j31_break + s0_t00 + m3 * s0_t10;
+        let s0_t15 = (1.0 - e1) * j11_break + s0_t00 + m1 * s0_t01;
+        let (s0_t17, s0_t16) = libm::sincos(s0_t15);
+        let s0_t18 = s0_t06 + 0.0026666666666666666;
+        let s0_t19 = (1.0 - e2) * j21_break + s0_t00 + m2 * s0_t06;
         let (s0_t21, s0_t20) = libm::sincos(s0_t19);
-        let s0_t22 = e1 * e1;
-        let s0_t23 = e2 * e2;
-        let s0_t24 = e3 * e3;
-        let s0_t25 = (1.0 - e1) * j11_break + s0_t00 + m1 * s0_t01;
-        let (s0_t28, s0_t26) = libm::sincos(s0_t25);
-        let s0_t27 = m4_d * m4_d;
-        let s0_t29 = s0_t04 * s0_t28 + s0_t05 * s0_t26;
-        let s0_t30 = s0_t04 * s0_t26 - s0_t05 * s0_t28;
-        let s0_t31 = s0_t08 * s0_t18 + s0_t09 * s0_t17;
-        let s0_t32 = s0_t08 * s0_t17 - s0_t09 * s0_t18;
-        let s0_t33 = e1 * s0_t28
-            * (-2.6662915072e-10 * s0_t26 - 6.12864e-11 * s0_t30 - 2.265088e-10)
-            + s0_t14 * s0_t29 * (-7.6608e-9 * s0_t26 - 3.50208e-9 * s0_t30 - 5.472e-9);
-        let s0_t34 = e2 * s0_t18
-            * (-2.6662915072e-10 * s0_t17 - 6.12864e-11 * s0_t32 - 2.265088e-10)
-            + s0_t15 * s0_t31 * (-7.6608e-9 * s0_t17 - 3.50208e-9 * s0_t32 - 5.472e-9);
+        let s0_t22 = (1.0 - e3) * j31_break + s0_t00 + m3 * s0_t10;
+        let (s0_t24, s0_t23) = libm::sincos(s0_t22);
+        let s0_t25 = e1 * e1;
+        let s0_t26 = e2 * e2;
+        let s0_t27 = e3 * e3;
+        let s0_t28 = m4_d * m4_d;
+        let s0_t29 = s0_t04 * s0_t17 + s0_t05 * s0_t16;
+        let s0_t30 = s0_t04 * s0_t16 - s0_t05 * s0_t17;
+        let s0_t31 = s0_t08 * s0_t21 + s0_t09 * s0_t20;
+        let s0_t32 = s0_t08 * s0_t20 - s0_t09 * s0_t21;
+        let s0_t33 = e1 * s0_t17
+            * (-2.6662915072e-10 * s0_t16 - 6.12864e-11 * s0_t30 - 2.265088e-10)
+            + s0_t14 * s0_t29 * (-7.6608e-9 * s0_t16 - 3.50208e-9 * s0_t30 - 5.472e-9);
+        let s0_t34 = e2 * s0_t21
+            * (-2.6662915072e-10 * s0_t20 - 6.12864e-11 * s0_t32 - 2.265088e-10)
+            + s0_t18 * s0_t31 * (-7.6608e-9 * s0_t20 - 3.50208e-9 * s0_t32 - 5.472e-9);
         let d0_0 = e1 * (2.5536e-9 * s0_t04 + 1.26464e-9)
-            + s0_t22 * (7.6608e-9 * s0_t04 + 1.88087488e-8) + 2.0002107733333332e-6;
+            + s0_t25 * (7.6608e-9 * s0_t04 + 1.88087488e-8) + 2.0002107733333332e-6;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
         let d1_1 = e2 * (2.5536e-9 * s0_t08 + 1.26464e-9)
-            + s0_t23 * (7.6608e-9 * s0_t08 + 1.88087488e-8) + 2.0002107733333332e-6;
+            + s0_t26 * (7.6608e-9 * s0_t08 + 1.88087488e-8) + 2.0002107733333332e-6;
         let d1_2 = 0.0;
         let d1_3 = 0.0;
         let d2_2 = e3 * (2.5536e-9 * s0_t12 + 1.26464e-9)
-            + s0_t24 * (7.6608e-9 * s0_t12 + 1.88087488e-8) + 2.0002107733333332e-6;
+            + s0_t27 * (7.6608e-9 * s0_t12 + 1.88087488e-8) + 2.0002107733333332e-6;
         let d2_3 = 0.0;
-        let d3_3 = s0_t17 * (7.6608e-9 * s0_t32 + 2.83136e-8)
-            + 2.4746688e-10 * (s0_t28 * s0_t28 + s0_t18 * s0_t18)
+        let d3_3 = s0_t16 * (7.6608e-9 * s0_t30 + 2.83136e-8)
+            + s0_t20 * (7.6608e-9 * s0_t32 + 2.83136e-8)
+            + 2.4746688e-10 * (s0_t17 * s0_t17 + s0_t21 * s0_t21)
             + 5.472e-9 * (s0_t30 + s0_t32)
             + 1.4592e-10 * (s0_t29 * s0_t29 + s0_t31 * s0_t31)
-            + 1.69117888e-8 * (s0_t26 * s0_t26 + s0_t17 * s0_t17)
-            + 1.89696e-9 * (s0_t30 * s0_t30 + s0_t32 * s0_t32)
-            + s0_t26 * (7.6608e-9 * s0_t30 + 2.83136e-8) + 2.0475306624e-6;
-        let b0 = m1_tau - 1e-5 * m1_d - 0.00034719552 * e1 * s0_t26
+            + 1.69117888e-8 * (s0_t16 * s0_t16 + s0_t20 * s0_t20)
+            + 1.89696e-9 * (s0_t30 * s0_t30 + s0_t32 * s0_t32) + 2.0475306624e-6;
+        let b0 = m1_tau - 1e-5 * m1_d - 0.00034719552 * e1 * s0_t16
             - 0.00838755 * s0_t14 * s0_t30
             + 0.5
-                * (s0_t27 * s0_t33
-                    - m1_d * m1_d * s0_t05 * (-6.8096e-12 * e1 - 2.04288e-11 * s0_t22));
-        let b1 = m2_tau - 1e-5 * m2_d - 0.00034719552 * e2 * s0_t17
-            - 0.00838755 * s0_t15 * s0_t32
+                * (s0_t28 * s0_t33
+                    - m1_d * m1_d * s0_t05 * (-6.8096e-12 * e1 - 2.04288e-11 * s0_t25));
+        let b1 = m2_tau - 1e-5 * m2_d - 0.00034719552 * e2 * s0_t20
+            - 0.00838755 * s0_t18 * s0_t32
             + 0.5
-                * (s0_t27 * s0_t34
-                    - m2_d * m2_d * s0_t09 * (-6.8096e-12 * e2 - 2.04288e-11 * s0_t23));
-        let b2 = m3_tau - 1e-5 * m3_d - 0.00034719552 * e3 * s0_t20
+                * (s0_t28 * s0_t34
+                    - m2_d * m2_d * s0_t09 * (-6.8096e-12 * e2 - 2.04288e-11 * s0_t26));
+        let b2 = m3_tau - 1e-5 * m3_d - 0.00034719552 * e3 * s0_t23
             - 0.00838755 * (s0_t10 + 0.0026666666666666666)
-                * (s0_t12 * s0_t20 - s0_t13 * s0_t21)
-            - 0.5 * m3_d * m3_d * s0_t13 * (-6.8096e-12 * e3 - 2.04288e-11 * s0_t24);
+                * (s0_t12 * s0_t23 - s0_t13 * s0_t24)
+            - 0.5 * m3_d * m3_d * s0_t13 * (-6.8096e-12 * e3 - 2.04288e-11 * s0_t27);
         let b3 = m4_tau + m4_d * (-(m1_d * s0_t33 + m2_d * s0_t34) - 1e-5);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -949,7 +923,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (111 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 227).
+    /// Computed from `1/2 qd^T D qd` (111 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 177).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1086,11 +1060,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed from the expanded products (42 ops for this part; link-by-link products of the frame transforms would take 59).
+    /// Computed from the expanded products (36 ops for this part; link-by-link products of the frame transforms would take 59).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 42 (14 add, 22 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 2 negations.
+    /// Operation count after CSE: 36 (11 add, 19 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
     ///
     /// # Arguments
     ///
@@ -1108,19 +1082,10 @@ pub mod f32 {
         let (t06, t05) = libm::sincosf(t04);
         let t07 = t01 + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
         let (t09, t08) = libm::sincosf(t07);
+        let t10 = 0.07 * t05 + 0.05 * t08 - 0.0095 * t09 + 0.05;
         [
-            [
-                t02 * t08,
-                t03,
-                -t02 * t09,
-                t02 * (0.07 * t05 + 0.05 * t08 - 0.0095 * t09 + 0.05),
-            ],
-            [
-                -t03 * t08,
-                t02,
-                t03 * t09,
-                t03 * (0.0095 * t09 - 0.07 * t05 - 0.05 * t08 - 0.05) - 0.025,
-            ],
+            [t02 * t08, t03, -t02 * t09, t02 * t10],
+            [-t03 * t08, t02, t03 * t09, -t03 * t10 - 0.025],
             [t09, 0.0, t08, 0.07 * t06 + 0.05 * t09 + 0.0095 * t08],
             [0.0, 0.0, 0.0, 1.0],
         ]
@@ -1194,11 +1159,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (62 ops for this part; link-by-link products of the frame transforms would take 91).
+    /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 62 (21 add, 35 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -1206,44 +1171,31 @@ pub mod f32 {
     /// * `p: &Params`: runtime parameters (SI units; `Params::default()` holds the model file's values)
     #[inline]
     pub fn jacobian_f1_tip(q: &[f32; 4], p: &Params) -> [[f32; 4]; 6] {
+        // inputs
         let [m1, _, _, m4] = *q;
         let j11_break = p.j11_break;
         let e1 = p.e1;
+        // intermediates
         let t00 = 0.008 * m4;
-        let t01 = 0.008 * m1 * e1 + (1.0 - e1) * j11_break;
-        let (t03, t02) = libm::sincosf(t00);
-        let t04 = t01 + 0.013666667 * core::f32::consts::PI;
-        let (t06, t05) = libm::sincosf(t04);
-        let t07 = t01 + 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI;
-        let (t09, t08) = libm::sincosf(t07);
-        let t10 = -0.008 * e1 - 0.0026666666;
-        let t11 = 7.6e-5 * t09 - 0.00056 * t05 - 0.0004 * t08 - 0.0004;
+        let (t02, t01) = libm::sincosf(t00);
+        let t03 = 0.008 * e1;
+        let t04 = t03 + 0.0026666666;
+        let t05 = (1.0 - e1) * j11_break + m1 * t03;
+        let t06 = 0.013666667 * core::f32::consts::PI + t05;
+        let (t08, t07) = libm::sincosf(t06);
+        let t09 = 0.0026666666 * m1 + 0.29144445 * core::f32::consts::PI + t05;
+        let (t11, t10) = libm::sincosf(t09);
+        let t12 = 2.5333333e-5 * t10 + 0.00013333333 * t11
+            + e1 * (7.6e-5 * t10 + 0.0004 * t11 + 0.00056 * t08);
+        let t13 = (0.00056 * t07 + 0.0004 * t10) - 7.6e-5 * t11;
+        let t14 = t13 + 0.0004;
+        // outputs
         [
-            [
-                t02
-                    * (e1 * (-0.00056 * t06 - 0.0004 * t09 - 7.6e-5 * t08)
-                        - 0.00013333333 * t09 - 2.5333333e-5 * t08),
-                0.0,
-                0.0,
-                t03 * t11,
-            ],
-            [
-                t03
-                    * (2.5333333e-5 * t08 + 0.00013333333 * t09
-                        + e1 * (7.6e-5 * t08 + 0.0004 * t09 + 0.00056 * t06)),
-                0.0,
-                0.0,
-                t02 * t11,
-            ],
-            [
-                0.00013333333 * t08 - 2.5333333e-5 * t09
-                    + e1 * (0.00056 * t05 + 0.0004 * t08 - 7.6e-5 * t09),
-                0.0,
-                0.0,
-                0.0,
-            ],
-            [t03 * t10, 0.0, 0.0, 0.0],
-            [t02 * t10, 0.0, 0.0, 0.0],
+            [-t01 * t12, 0.0, 0.0, -t02 * t14],
+            [t02 * t12, 0.0, 0.0, -t01 * t14],
+            [0.00013333333 * t10 - 2.5333333e-5 * t11 + e1 * t13, 0.0, 0.0, 0.0],
+            [-t02 * t04, 0.0, 0.0, 0.0],
+            [-t01 * t04, 0.0, 0.0, 0.0],
             [0.0, 0.0, 0.0, -0.008],
         ]
     }
@@ -1251,11 +1203,11 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 4, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed from the expanded products (54 ops for this part; link-by-link products of the frame transforms would take 91).
+    /// Computed from the expanded products (46 ops for this part; link-by-link products of the frame transforms would take 86).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 54 (19 add, 29 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 46 (15 add, 25 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 4 negations.
     ///
     /// # Arguments
     ///
@@ -1271,26 +1223,23 @@ pub mod f32 {
         let t00 = 0.008 * m4;
         let (t02, t01) = libm::sincosf(t00);
         let t03 = 0.008 * e2;
-        let t04 = (1.0 - e2) * j21_break + m2 * t03;
-        let t05 = 0.013666667 * core::f32::consts::PI + t04;
-        let (t07, t06) = libm::sincosf(t05);
-        let t08 = 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI + t04;
-        let (t10, t09) = libm::sincosf(t08);
-        let t11 = (0.00056 * t06 + 0.0004 * t09) - 7.6e-5 * t10;
-        let t12 = e2 * (-0.00056 * t07 - 0.0004 * t10 - 7.6e-5 * t09)
-            - 0.00013333333 * t10 - 2.5333333e-5 * t09;
+        let t04 = t03 + 0.0026666666;
+        let t05 = (1.0 - e2) * j21_break + m2 * t03;
+        let t06 = 0.013666667 * core::f32::consts::PI + t05;
+        let (t08, t07) = libm::sincosf(t06);
+        let t09 = 0.0026666666 * m2 + 0.29144445 * core::f32::consts::PI + t05;
+        let (t11, t10) = libm::sincosf(t09);
+        let t12 = (0.00056 * t07 + 0.0004 * t10) - 7.6e-5 * t11;
+        let t13 = t12 + 0.0004;
+        let t14 = 0.00013333333 * t11 + 2.5333333e-5 * t10
+            + e2 * (0.00056 * t08 + 0.0004 * t11 + 7.6e-5 * t10);
         // outputs
         [
-            [
-                0.0,
-                t01 * t12,
-                0.0,
-                t02 * (7.6e-5 * t10 - 0.0004 * t09 - 0.00056 * t06 - 0.0004),
-            ],
-            [0.0, t02 * t12, 0.0, t01 * (t11 + 0.0004)],
-            [0.0, 0.00013333333 * t09 - 2.5333333e-5 * t10 + e2 * t11, 0.0, 0.0],
-            [0.0, t02 * (t03 + 0.0026666666), 0.0, 0.0],
-            [0.0, t01 * (-0.008 * e2 - 0.0026666666), 0.0, 0.0],
+            [0.0, -t01 * t14, 0.0, -t02 * t13],
+            [0.0, -t02 * t14, 0.0, t01 * t13],
+            [0.0, 0.00013333333 * t10 - 2.5333333e-5 * t11 + e2 * t12, 0.0, 0.0],
+            [0.0, t02 * t04, 0.0, 0.0],
+            [0.0, -t01 * t04, 0.0, 0.0],
             [0.0, 0.0, 0.0, 0.008],
         ]
     }
@@ -1419,7 +1368,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (53 ops for this part; symbolic recursive Newton-Euler passes would take 111).
+    /// Computed from the Lagrangian terms (53 ops for this part; symbolic recursive Newton-Euler passes would take 78).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1445,20 +1394,20 @@ pub mod f32 {
         let t02 = 0.29144445 * core::f32::consts::PI;
         let t03 = 0.008 * e2;
         let t04 = 0.008 * e3;
-        let t05 = (1.0 - e2) * j21_break + m2 * t03;
+        let t05 = (1.0 - e1) * j11_break + m1 * t01;
         let t06 = libm::cosf(t00 + t05);
-        let t07 = libm::cosf(0.0026666666 * m2 + t02 + t05);
-        let t08 = (1.0 - e3) * j31_break + m3 * t04;
+        let t07 = libm::cosf(0.0026666666 * m1 + t02 + t05);
+        let t08 = (1.0 - e2) * j21_break + m2 * t03;
         let t09 = libm::cosf(t00 + t08);
-        let t10 = libm::cosf(0.0026666666 * m3 + t02 + t08);
-        let t11 = (1.0 - e1) * j11_break + m1 * t01;
+        let t10 = libm::cosf(0.0026666666 * m2 + t02 + t08);
+        let t11 = (1.0 - e3) * j31_break + m3 * t04;
         let t12 = libm::cosf(t00 + t11);
-        let t13 = libm::cosf(0.0026666666 * m1 + t02 + t11);
+        let t13 = libm::cosf(0.0026666666 * m3 + t02 + t11);
         // outputs
         [
-            0.00838755 * (t01 + 0.0026666666) * t13 + 0.0003471955 * e1 * t12,
-            0.00838755 * (t03 + 0.0026666666) * t07 + 0.0003471955 * e2 * t06,
-            0.00838755 * (t04 + 0.0026666666) * t10 + 0.0003471955 * e3 * t09,
+            0.00838755 * (t01 + 0.0026666666) * t07 + 0.0003471955 * e1 * t06,
+            0.00838755 * (t03 + 0.0026666666) * t10 + 0.0003471955 * e2 * t09,
+            0.00838755 * (t04 + 0.0026666666) * t13 + 0.0003471955 * e3 * t12,
             0.0,
         ]
     }
@@ -1466,7 +1415,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (102 ops for this part; symbolic recursive Newton-Euler passes would take 298).
+    /// Computed from the Lagrangian terms (102 ops for this part; symbolic recursive Newton-Euler passes would take 259).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1497,27 +1446,27 @@ pub mod f32 {
         let t07 = 0.0026666666 * m2 + t02;
         let (t09, t08) = libm::sincosf(t07);
         let t10 = libm::sinf(0.0026666666 * m3 + t02);
-        let t11 = (1.0 - e2) * j21_break + t00 + m2 * t06;
+        let t11 = (1.0 - e1) * j11_break + t00 + m1 * t01;
         let (t13, t12) = libm::sincosf(t11);
-        let t14 = (1.0 - e1) * j11_break + t00 + m1 * t01;
-        let (t17, t15) = libm::sincosf(t14);
-        let t16 = m4_d * m4_d;
-        let t18 = t04 * t15 - t05 * t17;
-        let t19 = t08 * t12 - t09 * t13;
-        let t20 = e1 * t17 * (-2.6662916e-10 * t15 - 6.12864e-11 * t18 - 2.265088e-10)
-            + (t01 + 0.0026666666) * (t04 * t17 + t05 * t15)
-                * (-7.6608e-9 * t15 - 3.50208e-9 * t18 - 5.472e-9);
-        let t21 = e2 * t13 * (-2.6662916e-10 * t12 - 6.12864e-11 * t19 - 2.265088e-10)
-            + (t06 + 0.0026666666) * (t08 * t13 + t09 * t12)
-                * (-7.6608e-9 * t12 - 3.50208e-9 * t19 - 5.472e-9);
+        let t14 = (1.0 - e2) * j21_break + t00 + m2 * t06;
+        let (t16, t15) = libm::sincosf(t14);
+        let t17 = m4_d * m4_d;
+        let t18 = t04 * t12 - t05 * t13;
+        let t19 = t08 * t15 - t09 * t16;
+        let t20 = e1 * t13 * (-2.6662916e-10 * t12 - 6.12864e-11 * t18 - 2.265088e-10)
+            + (t01 + 0.0026666666) * (t04 * t13 + t05 * t12)
+                * (-7.6608e-9 * t12 - 3.50208e-9 * t18 - 5.472e-9);
+        let t21 = e2 * t16 * (-2.6662916e-10 * t15 - 6.12864e-11 * t19 - 2.265088e-10)
+            + (t06 + 0.0026666666) * (t08 * t16 + t09 * t15)
+                * (-7.6608e-9 * t15 - 3.50208e-9 * t19 - 5.472e-9);
         // outputs
         [
             0.5
                 * (m1_d * m1_d * t05 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1)
-                    - t16 * t20),
+                    - t17 * t20),
             0.5
                 * (m2_d * m2_d * t09 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2)
-                    - t16 * t21),
+                    - t17 * t21),
             0.5 * m3_d * m3_d * t10 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3),
             m4_d * (m1_d * t20 + m2_d * t21),
         ]
@@ -1526,11 +1475,11 @@ pub mod f32 {
     ///
     /// Returns `C` (4 x 4), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (103 ops for this part; the Lagrangian terms would take 126).
+    /// Computed from the Lagrangian terms (102 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 103).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 103 (29 add, 65 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 102 (31 add, 62 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -1547,47 +1496,57 @@ pub mod f32 {
         let e1 = p.e1;
         let e2 = p.e2;
         let e3 = p.e3;
-        // dd0_: derivatives along m1
-        let s0_t0 = 0.008 * e1;
-        let s0_t1 = 0.0026666666 * m1 + 0.2777778 * core::f32::consts::PI;
-        let (s0_t3, s0_t2) = libm::sincosf(s0_t1);
-        let s0_t4 = (1.0 - e1) * j11_break + 0.013666667 * core::f32::consts::PI
-            + m1 * s0_t0;
-        let (s0_t6, s0_t5) = libm::sincosf(s0_t4);
-        let s0_t7 = s0_t2 * s0_t5 - s0_t3 * s0_t6;
-        let dd0_0_0 = s0_t3 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1);
-        let dd0_3_3 = e1 * s0_t6
-            * (-2.6662916e-10 * s0_t5 - 6.12864e-11 * s0_t7 - 2.265088e-10)
-            + (s0_t0 + 0.0026666666) * (s0_t2 * s0_t6 + s0_t3 * s0_t5)
-                * (-7.6608e-9 * s0_t5 - 3.50208e-9 * s0_t7 - 5.472e-9);
-        // dd1_: derivatives along m2
-        let s1_t0 = 0.008 * e2;
-        let s1_t1 = 0.0026666666 * m2 + 0.2777778 * core::f32::consts::PI;
-        let (s1_t3, s1_t2) = libm::sincosf(s1_t1);
-        let s1_t4 = (1.0 - e2) * j21_break + 0.013666667 * core::f32::consts::PI
-            + m2 * s1_t0;
-        let (s1_t6, s1_t5) = libm::sincosf(s1_t4);
-        let s1_t7 = s1_t2 * s1_t5 - s1_t3 * s1_t6;
-        let dd1_1_1 = s1_t3 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2);
-        let dd1_3_3 = e2 * s1_t6
-            * (-2.6662916e-10 * s1_t5 - 6.12864e-11 * s1_t7 - 2.265088e-10)
-            + (s1_t0 + 0.0026666666) * (s1_t2 * s1_t6 + s1_t3 * s1_t5)
-                * (-7.6608e-9 * s1_t5 - 3.50208e-9 * s1_t7 - 5.472e-9);
-        // dd2_: derivatives along m3
-        let s2_t0 = libm::sinf(0.0026666666 * m3 + 0.2777778 * core::f32::consts::PI);
-        let dd2_2_2 = s2_t0 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3);
+        // intermediates
+        let t00 = 0.013666667 * core::f32::consts::PI;
+        let t01 = 0.008 * e1;
+        let t02 = 0.2777778 * core::f32::consts::PI;
+        let t03 = 0.0026666666 * m1 + t02;
+        let (t05, t04) = libm::sincosf(t03);
+        let t06 = 0.008 * e2;
+        let t07 = 0.0026666666 * m2 + t02;
+        let (t09, t08) = libm::sincosf(t07);
+        let t10 = libm::sinf(0.0026666666 * m3 + t02);
+        let t11 = (1.0 - e1) * j11_break + t00 + m1 * t01;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = (1.0 - e2) * j21_break + t00 + m2 * t06;
+        let (t16, t15) = libm::sincosf(t14);
+        let t17 = t04 * t12 - t05 * t13;
+        let t18 = t08 * t15 - t09 * t16;
+        let t19 = -0.5 * m4_d;
+        let t20 = 0.5 * m4_d;
+        let t21 = e1 * t13 * (2.6662916e-10 * t12 + 6.12864e-11 * t17 + 2.265088e-10);
+        let t22 = (t01 + 0.0026666666) * (t04 * t13 + t05 * t12)
+            * (7.6608e-9 * t12 + 3.50208e-9 * t17 + 5.472e-9);
+        let t23 = t21 + t22;
+        let t24 = e2 * t16 * (2.6662916e-10 * t15 + 6.12864e-11 * t18 + 2.265088e-10);
+        let t25 = (t06 + 0.0026666666) * (t08 * t16 + t09 * t15)
+            * (7.6608e-9 * t15 + 3.50208e-9 * t18 + 5.472e-9);
+        let t26 = t24 + t25;
         // outputs
-        let s3_t0 = -0.5 * m4_d;
-        let s3_t1 = 0.5 * m4_d;
         [
-            [0.5 * m1_d * dd0_0_0, 0.0, 0.0, dd0_3_3 * s3_t0],
-            [0.0, 0.5 * m2_d * dd1_1_1, 0.0, dd1_3_3 * s3_t0],
-            [0.0, 0.0, 0.5 * m3_d * dd2_2_2, 0.0],
             [
-                dd0_3_3 * s3_t1,
-                dd1_3_3 * s3_t1,
+                0.5 * m1_d * -t05 * (6.8096e-12 * e1 + 2.04288e-11 * e1 * e1),
                 0.0,
-                0.5 * (m1_d * dd0_3_3 + m2_d * dd1_3_3),
+                0.0,
+                t20 * t23,
+            ],
+            [
+                0.0,
+                0.5 * m2_d * -t09 * (6.8096e-12 * e2 + 2.04288e-11 * e2 * e2),
+                0.0,
+                t20 * t26,
+            ],
+            [
+                0.0,
+                0.0,
+                0.5 * m3_d * -t10 * (6.8096e-12 * e3 + 2.04288e-11 * e3 * e3),
+                0.0,
+            ],
+            [
+                t19 * t23,
+                t19 * t26,
+                0.0,
+                0.5 * (m1_d * (-t21 - t22) + m2_d * (-t24 - t25)),
             ],
         ]
     }
@@ -1595,11 +1554,11 @@ pub mod f32 {
     ///
     /// Returns `c` (4 x 16) with `c[i][j * 4 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (94 ops for this part; the Lagrangian terms would take 117).
+    /// Computed from the Lagrangian terms (93 ops for this part; forward-mode tangents of the staged mass matrix (and momentum) would take 94).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
-    /// Operation count after CSE: 94 (28 add, 57 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 93 (30 add, 54 mul, 0 div, 9 trig in 5 `libm` calls, 0 sqrt), and 5 negations.
     ///
     /// # Arguments
     ///
@@ -1614,41 +1573,34 @@ pub mod f32 {
         let e1 = p.e1;
         let e2 = p.e2;
         let e3 = p.e3;
-        // dd0_: derivatives along m1
-        let s0_t0 = 0.008 * e1;
-        let s0_t1 = 0.0026666666 * m1 + 0.2777778 * core::f32::consts::PI;
-        let (s0_t3, s0_t2) = libm::sincosf(s0_t1);
-        let s0_t4 = (1.0 - e1) * j11_break + 0.013666667 * core::f32::consts::PI
-            + m1 * s0_t0;
-        let (s0_t6, s0_t5) = libm::sincosf(s0_t4);
-        let s0_t7 = s0_t2 * s0_t5 - s0_t3 * s0_t6;
-        let dd0_0_0 = s0_t3 * (-6.8096e-12 * e1 - 2.04288e-11 * e1 * e1);
-        let dd0_3_3 = e1 * s0_t6
-            * (-2.6662916e-10 * s0_t5 - 6.12864e-11 * s0_t7 - 2.265088e-10)
-            + (s0_t0 + 0.0026666666) * (s0_t2 * s0_t6 + s0_t3 * s0_t5)
-                * (-7.6608e-9 * s0_t5 - 3.50208e-9 * s0_t7 - 5.472e-9);
-        // dd1_: derivatives along m2
-        let s1_t0 = 0.008 * e2;
-        let s1_t1 = 0.0026666666 * m2 + 0.2777778 * core::f32::consts::PI;
-        let (s1_t3, s1_t2) = libm::sincosf(s1_t1);
-        let s1_t4 = (1.0 - e2) * j21_break + 0.013666667 * core::f32::consts::PI
-            + m2 * s1_t0;
-        let (s1_t6, s1_t5) = libm::sincosf(s1_t4);
-        let s1_t7 = s1_t2 * s1_t5 - s1_t3 * s1_t6;
-        let dd1_1_1 = s1_t3 * (-6.8096e-12 * e2 - 2.04288e-11 * e2 * e2);
-        let dd1_3_3 = e2 * s1_t6
-            * (-2.6662916e-10 * s1_t5 - 6.12864e-11 * s1_t7 - 2.265088e-10)
-            + (s1_t0 + 0.0026666666) * (s1_t2 * s1_t6 + s1_t3 * s1_t5)
-                * (-7.6608e-9 * s1_t5 - 3.50208e-9 * s1_t7 - 5.472e-9);
-        // dd2_: derivatives along m3
-        let s2_t0 = libm::sinf(0.0026666666 * m3 + 0.2777778 * core::f32::consts::PI);
-        let dd2_2_2 = s2_t0 * (-6.8096e-12 * e3 - 2.04288e-11 * e3 * e3);
+        // intermediates
+        let t00 = 0.013666667 * core::f32::consts::PI;
+        let t01 = 0.008 * e1;
+        let t02 = 0.2777778 * core::f32::consts::PI;
+        let t03 = 0.0026666666 * m1 + t02;
+        let (t05, t04) = libm::sincosf(t03);
+        let t06 = 0.008 * e2;
+        let t07 = 0.0026666666 * m2 + t02;
+        let (t09, t08) = libm::sincosf(t07);
+        let t10 = libm::sinf(0.0026666666 * m3 + t02);
+        let t11 = (1.0 - e1) * j11_break + t00 + m1 * t01;
+        let (t13, t12) = libm::sincosf(t11);
+        let t14 = (1.0 - e2) * j21_break + t00 + m2 * t06;
+        let (t16, t15) = libm::sincosf(t14);
+        let t17 = t04 * t12 - t05 * t13;
+        let t18 = t08 * t15 - t09 * t16;
+        let t19 = e1 * t13 * (2.6662916e-10 * t12 + 6.12864e-11 * t17 + 2.265088e-10);
+        let t20 = (t01 + 0.0026666666) * (t04 * t13 + t05 * t12)
+            * (7.6608e-9 * t12 + 3.50208e-9 * t17 + 5.472e-9);
+        let t21 = e2 * t16 * (2.6662916e-10 * t15 + 6.12864e-11 * t18 + 2.265088e-10);
+        let t22 = (t06 + 0.0026666666) * (t08 * t16 + t09 * t15)
+            * (7.6608e-9 * t15 + 3.50208e-9 * t18 + 5.472e-9);
+        let t23 = 0.5 * (-t19 - t20);
+        let t24 = 0.5 * (-t21 - t22);
         // outputs
-        let s3_t0 = 0.5 * dd0_3_3;
-        let s3_t1 = 0.5 * dd1_3_3;
         [
             [
-                0.5 * dd0_0_0,
+                0.5 * -t05 * (6.8096e-12 * e1 + 2.04288e-11 * e1 * e1),
                 0.0,
                 0.0,
                 0.0,
@@ -1663,7 +1615,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s3_t0,
+                t23,
             ],
             [
                 0.0,
@@ -1671,7 +1623,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                0.5 * dd1_1_1,
+                0.5 * -t09 * (6.8096e-12 * e2 + 2.04288e-11 * e2 * e2),
                 0.0,
                 0.0,
                 0.0,
@@ -1681,7 +1633,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s3_t1,
+                t24,
             ],
             [
                 0.0,
@@ -1694,7 +1646,7 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                0.5 * dd2_2_2,
+                0.5 * -t10 * (6.8096e-12 * e3 + 2.04288e-11 * e3 * e3),
                 0.0,
                 0.0,
                 0.0,
@@ -1705,17 +1657,17 @@ pub mod f32 {
                 0.0,
                 0.0,
                 0.0,
-                s3_t0,
+                t23,
                 0.0,
                 0.0,
                 0.0,
-                s3_t1,
+                t24,
                 0.0,
                 0.0,
                 0.0,
                 0.0,
-                -0.5 * dd0_3_3,
-                -0.5 * dd1_3_3,
+                0.5 * (t19 + t20),
+                0.5 * (t21 + t22),
                 0.0,
                 0.0,
             ],
@@ -1725,7 +1677,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (203 ops for this part; symbolic recursive Newton-Euler passes would take 403).
+    /// Computed from the Lagrangian terms (203 ops for this part; symbolic recursive Newton-Euler passes would take 353).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1767,55 +1719,55 @@ pub mod f32 {
         let t11 = 0.0026666666 * m3 + t02;
         let (t13, t12) = libm::sincosf(t11);
         let t14 = t01 + 0.0026666666;
-        let t15 = t06 + 0.0026666666;
-        let t16 = (1.0 - e2) * j21_break + t00 + m2 * t06;
-        let (t18, t17) = libm::sincosf(t16);
-        let t19 = (1.0 - e3) * j31_break + t00 + m3 * t10;
+        let t15 = (1.0 - e1) * j11_break + t00 + m1 * t01;
+        let (t17, t16) = libm::sincosf(t15);
+        let t18 = t06 + 0.0026666666;
+        let t19 = (1.0 - e2) * j21_break + t00 + m2 * t06;
         let (t21, t20) = libm::sincosf(t19);
-        let t22 = e1 * e1;
-        let t23 = e2 * e2;
-        let t24 = e3 * e3;
-        let t25 = (1.0 - e1) * j11_break + t00 + m1 * t01;
-        let (t28, t26) = libm::sincosf(t25);
-        let t27 = m4_d * m4_d;
-        let t29 = t04 * t28 + t05 * t26;
-        let t30 = t04 * t26 - t05 * t28;
-        let t31 = t08 * t18 + t09 * t17;
-        let t32 = t08 * t17 - t09 * t18;
-        let t33 = e1 * t28 * (-2.6662916e-10 * t26 - 6.12864e-11 * t30 - 2.265088e-10)
-            + t14 * t29 * (-7.6608e-9 * t26 - 3.50208e-9 * t30 - 5.472e-9);
-        let t34 = e2 * t18 * (-2.6662916e-10 * t17 - 6.12864e-11 * t32 - 2.265088e-10)
-            + t15 * t31 * (-7.6608e-9 * t17 - 3.50208e-9 * t32 - 5.472e-9);
+        let t22 = (1.0 - e3) * j31_break + t00 + m3 * t10;
+        let (t24, t23) = libm::sincosf(t22);
+        let t25 = e1 * e1;
+        let t26 = e2 * e2;
+        let t27 = e3 * e3;
+        let t28 = m4_d * m4_d;
+        let t29 = t04 * t17 + t05 * t16;
+        let t30 = t04 * t16 - t05 * t17;
+        let t31 = t08 * t21 + t09 * t20;
+        let t32 = t08 * t20 - t09 * t21;
+        let t33 = e1 * t17 * (-2.6662916e-10 * t16 - 6.12864e-11 * t30 - 2.265088e-10)
+            + t14 * t29 * (-7.6608e-9 * t16 - 3.50208e-9 * t30 - 5.472e-9);
+        let t34 = e2 * t21 * (-2.6662916e-10 * t20 - 6.12864e-11 * t32 - 2.265088e-10)
+            + t18 * t31 * (-7.6608e-9 * t20 - 3.50208e-9 * t32 - 5.472e-9);
         // outputs
         [
-            0.0003471955 * e1 * t26
+            0.0003471955 * e1 * t16
                 + 0.5
-                    * (m1_d * m1_d * t05 * (-6.8096e-12 * e1 - 2.04288e-11 * t22)
-                        - t27 * t33) + 1e-5 * m1_d + 0.00838755 * t14 * t30
+                    * (m1_d * m1_d * t05 * (-6.8096e-12 * e1 - 2.04288e-11 * t25)
+                        - t28 * t33) + 1e-5 * m1_d + 0.00838755 * t14 * t30
                 + m1_dd
                     * (e1 * (2.5536e-9 * t04 + 1.26464e-9)
-                        + t22 * (7.6608e-9 * t04 + 1.8808748e-8) + 2.0002108e-6),
-            0.0003471955 * e2 * t17
+                        + t25 * (7.6608e-9 * t04 + 1.8808748e-8) + 2.0002108e-6),
+            0.0003471955 * e2 * t20
                 + 0.5
-                    * (m2_d * m2_d * t09 * (-6.8096e-12 * e2 - 2.04288e-11 * t23)
-                        - t27 * t34) + 1e-5 * m2_d + 0.00838755 * t15 * t32
+                    * (m2_d * m2_d * t09 * (-6.8096e-12 * e2 - 2.04288e-11 * t26)
+                        - t28 * t34) + 1e-5 * m2_d + 0.00838755 * t18 * t32
                 + m2_dd
                     * (e2 * (2.5536e-9 * t08 + 1.26464e-9)
-                        + t23 * (7.6608e-9 * t08 + 1.8808748e-8) + 2.0002108e-6),
-            0.0003471955 * e3 * t20
-                + 0.5 * m3_d * m3_d * t13 * (-6.8096e-12 * e3 - 2.04288e-11 * t24)
+                        + t26 * (7.6608e-9 * t08 + 1.8808748e-8) + 2.0002108e-6),
+            0.0003471955 * e3 * t23
+                + 0.5 * m3_d * m3_d * t13 * (-6.8096e-12 * e3 - 2.04288e-11 * t27)
                 + 1e-5 * m3_d
-                + 0.00838755 * (t10 + 0.0026666666) * (t12 * t20 - t13 * t21)
+                + 0.00838755 * (t10 + 0.0026666666) * (t12 * t23 - t13 * t24)
                 + m3_dd
                     * (e3 * (2.5536e-9 * t12 + 1.26464e-9)
-                        + t24 * (7.6608e-9 * t12 + 1.8808748e-8) + 2.0002108e-6),
+                        + t27 * (7.6608e-9 * t12 + 1.8808748e-8) + 2.0002108e-6),
             m4_dd
-                * (t17 * (7.6608e-9 * t32 + 2.83136e-8)
-                    + 2.4746688e-10 * (t28 * t28 + t18 * t18) + 5.472e-9 * (t30 + t32)
+                * (t16 * (7.6608e-9 * t30 + 2.83136e-8)
+                    + t20 * (7.6608e-9 * t32 + 2.83136e-8)
+                    + 2.4746688e-10 * (t17 * t17 + t21 * t21) + 5.472e-9 * (t30 + t32)
                     + 1.4592e-10 * (t29 * t29 + t31 * t31)
-                    + 1.691179e-8 * (t26 * t26 + t17 * t17)
-                    + 1.89696e-9 * (t30 * t30 + t32 * t32)
-                    + t26 * (7.6608e-9 * t30 + 2.83136e-8) + 2.0475306e-6)
+                    + 1.691179e-8 * (t16 * t16 + t20 * t20)
+                    + 1.89696e-9 * (t30 * t30 + t32 * t32) + 2.0475306e-6)
                 + m4_d * ((m1_d * t33 + m2_d * t34) + 1e-5),
         ]
     }
@@ -1825,7 +1777,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 325). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (133 ops for this part; symbolic recursive Newton-Euler passes would take 284). `D` is computed from the Lagrangian terms (99 ops for this part; the symbolic composite-rigid-body algorithm would take 134).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///
@@ -1867,59 +1819,59 @@ pub mod f32 {
         let s0_t11 = 0.0026666666 * m3 + s0_t02;
         let (s0_t13, s0_t12) = libm::sincosf(s0_t11);
         let s0_t14 = s0_t01 + 0.0026666666;
-        let s0_t15 = s0_t06 + 0.0026666666;
-        let s0_t16 = (1.0 - e2) * j21_break + s0_t00 + m2 * s0_t06;
-        let (s0_t18, s0_t17) = libm::sincosf(s0_t16);
-        let s0_t19 = (1.0 - e3) * j31_break + s0_t00 + m3 * s0_t10;
+        let s0_t15 = (1.0 - e1) * j11_break + s0_t00 + m1 * s0_t01;
+        let (s0_t17, s0_t16) = libm::sincosf(s0_t15);
+        let s0_t18 = s0_t06 + 0.0026666666;
+        let s0_t19 = (1.0 - e2) * j21_break + s0_t00 + m2 * s0_t06;
         let (s0_t21, s0_t20) = libm::sincosf(s0_t19);
-        let s0_t22 = e1 * e1;
-        let s0_t23 = e2 * e2;
-        let s0_t24 = e3 * e3;
-        let s0_t25 = (1.0 - e1) * j11_break + s0_t00 + m1 * s0_t01;
-        let (s0_t28, s0_t26) = libm::sincosf(s0_t25);
-        let s0_t27 = m4_d * m4_d;
-        let s0_t29 = s0_t04 * s0_t28 + s0_t05 * s0_t26;
-        let s0_t30 = s0_t04 * s0_t26 - s0_t05 * s0_t28;
-        let s0_t31 = s0_t08 * s0_t18 + s0_t09 * s0_t17;
-        let s0_t32 = s0_t08 * s0_t17 - s0_t09 * s0_t18;
-        let s0_t33 = e1 * s0_t28
-            * (-2.6662916e-10 * s0_t26 - 6.12864e-11 * s0_t30 - 2.265088e-10)
-            + s0_t14 * s0_t29 * (-7.6608e-9 * s0_t26 - 3.50208e-9 * s0_t30 - 5.472e-9);
-        let s0_t34 = e2 * s0_t18
-            * (-2.6662916e-10 * s0_t17 - 6.12864e-11 * s0_t32 - 2.265088e-10)
-            + s0_t15 * s0_t31 * (-7.6608e-9 * s0_t17 - 3.50208e-9 * s0_t32 - 5.472e-9);
+        let s0_t22 = (1.0 - e3) * j31_break + s0_t00 + m3 * s0_t10;
+        let (s0_t24, s0_t23) = libm::sincosf(s0_t22);
+        let s0_t25 = e1 * e1;
+        let s0_t26 = e2 * e2;
+        let s0_t27 = e3 * e3;
+        let s0_t28 = m4_d * m4_d;
+        let s0_t29 = s0_t04 * s0_t17 + s0_t05 * s0_t16;
+        let s0_t30 = s0_t04 * s0_t16 - s0_t05 * s0_t17;
+        let s0_t31 = s0_t08 * s0_t21 + s0_t09 * s0_t20;
+        let s0_t32 = s0_t08 * s0_t20 - s0_t09 * s0_t21;
+        let s0_t33 = e1 * s0_t17
+            * (-2.6662916e-10 * s0_t16 - 6.12864e-11 * s0_t30 - 2.265088e-10)
+            + s0_t14 * s0_t29 * (-7.6608e-9 * s0_t16 - 3.50208e-9 * s0_t30 - 5.472e-9);
+        let s0_t34 = e2 * s0_t21
+            * (-2.6662916e-10 * s0_t20 - 6.12864e-11 * s0_t32 - 2.265088e-10)
+            + s0_t18 * s0_t31 * (-7.6608e-9 * s0_t20 - 3.50208e-9 * s0_t32 - 5.472e-9);
         let d0_0 = e1 * (2.5536e-9 * s0_t04 + 1.26464e-9)
-            + s0_t22 * (7.6608e-9 * s0_t04 + 1.8808748e-8) + 2.0002108e-6;
+            + s0_t25 * (7.6608e-9 * s0_t04 + 1.8808748e-8) + 2.0002108e-6;
         let d0_1 = 0.0;
         let d0_2 = 0.0;
         let d0_3 = 0.0;
         let d1_1 = e2 * (2.5536e-9 * s0_t08 + 1.26464e-9)
-            + s0_t23 * (7.6608e-9 * s0_t08 + 1.8808748e-8) + 2.0002108e-6;
+            + s0_t26 * (7.6608e-9 * s0_t08 + 1.8808748e-8) + 2.0002108e-6;
         let d1_2 = 0.0;
         let d1_3 = 0.0;
         let d2_2 = e3 * (2.5536e-9 * s0_t12 + 1.26464e-9)
-            + s0_t24 * (7.6608e-9 * s0_t12 + 1.8808748e-8) + 2.0002108e-6;
+            + s0_t27 * (7.6608e-9 * s0_t12 + 1.8808748e-8) + 2.0002108e-6;
         let d2_3 = 0.0;
-        let d3_3 = s0_t17 * (7.6608e-9 * s0_t32 + 2.83136e-8)
-            + 2.4746688e-10 * (s0_t28 * s0_t28 + s0_t18 * s0_t18)
+        let d3_3 = s0_t16 * (7.6608e-9 * s0_t30 + 2.83136e-8)
+            + s0_t20 * (7.6608e-9 * s0_t32 + 2.83136e-8)
+            + 2.4746688e-10 * (s0_t17 * s0_t17 + s0_t21 * s0_t21)
             + 5.472e-9 * (s0_t30 + s0_t32)
             + 1.4592e-10 * (s0_t29 * s0_t29 + s0_t31 * s0_t31)
-            + 1.691179e-8 * (s0_t26 * s0_t26 + s0_t17 * s0_t17)
-            + 1.89696e-9 * (s0_t30 * s0_t30 + s0_t32 * s0_t32)
-            + s0_t26 * (7.6608e-9 * s0_t30 + 2.83136e-8) + 2.0475306e-6;
-        let b0 = m1_tau - 1e-5 * m1_d - 0.0003471955 * e1 * s0_t26
+            + 1.691179e-8 * (s0_t16 * s0_t16 + s0_t20 * s0_t20)
+            + 1.89696e-9 * (s0_t30 * s0_t30 + s0_t32 * s0_t32) + 2.0475306e-6;
+        let b0 = m1_tau - 1e-5 * m1_d - 0.0003471955 * e1 * s0_t16
             - 0.00838755 * s0_t14 * s0_t30
             + 0.5
-                * (s0_t27 * s0_t33
-                    - m1_d * m1_d * s0_t05 * (-6.8096e-12 * e1 - 2.04288e-11 * s0_t22));
-        let b1 = m2_tau - 1e-5 * m2_d - 0.0003471955 * e2 * s0_t17
-            - 0.00838755 * s0_t15 * s0_t32
+                * (s0_t28 * s0_t33
+                    - m1_d * m1_d * s0_t05 * (-6.8096e-12 * e1 - 2.04288e-11 * s0_t25));
+        let b1 = m2_tau - 1e-5 * m2_d - 0.0003471955 * e2 * s0_t20
+            - 0.00838755 * s0_t18 * s0_t32
             + 0.5
-                * (s0_t27 * s0_t34
-                    - m2_d * m2_d * s0_t09 * (-6.8096e-12 * e2 - 2.04288e-11 * s0_t23));
-        let b2 = m3_tau - 1e-5 * m3_d - 0.0003471955 * e3 * s0_t20
-            - 0.00838755 * (s0_t10 + 0.0026666666) * (s0_t12 * s0_t20 - s0_t13 * s0_t21)
-            - 0.5 * m3_d * m3_d * s0_t13 * (-6.8096e-12 * e3 - 2.04288e-11 * s0_t24);
+                * (s0_t28 * s0_t34
+                    - m2_d * m2_d * s0_t09 * (-6.8096e-12 * e2 - 2.04288e-11 * s0_t26));
+        let b2 = m3_tau - 1e-5 * m3_d - 0.0003471955 * e3 * s0_t23
+            - 0.00838755 * (s0_t10 + 0.0026666666) * (s0_t12 * s0_t23 - s0_t13 * s0_t24)
+            - 0.5 * m3_d * m3_d * s0_t13 * (-6.8096e-12 * e3 - 2.04288e-11 * s0_t27);
         let b3 = m4_tau + m4_d * (-(m1_d * s0_t33 + m2_d * s0_t34) - 1e-5);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -1955,7 +1907,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (111 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 227).
+    /// Computed from `1/2 qd^T D qd` (111 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 177).
     ///
     /// `q`: Generalized coordinates (n = 4), in order: `m1` (m1, rad), `m2` (m2, rad), `m3` (m3, rad), `m4` (m4, rad).
     ///

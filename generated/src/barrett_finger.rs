@@ -11,6 +11,8 @@
 /// - `t<k>`: common subexpressions (CSE temporaries), in evaluation order.
 /// - `s<k>_t<j>`: common subexpressions of stage `k` of a staged kernel: it computes its named intermediates stage by stage, each from the inputs and earlier stages, and the outputs last.
 /// - `<q>_d`, `<q>_dd`, `<q>_tau`: the entries of `qd`, `qdd`, `tau` for coordinate `<q>`.
+/// - Newton-Euler intermediates are per frame, in the frame's coordinates: `<frame>_r<i><j>` entries of its rotation from its parent, `<frame>_w<x|y|z>` its angular velocity, `_dw*` its angular acceleration, `_u*` the acceleration of its origin in the parent's axes and `_a*` the same in its own (gravity enters as an acceleration of the base in passes with `G`), `_fb*` and `_iw*` its body's inertial force and `I w`, `_f*` and `_n*` the force and the moment (about the origin) its parent exerts on it through its joint, `_rf*` that force in the parent's axes and `_m*` the moment plus `p* x f`.
+/// - `id_`: Newton-Euler pass for `D qdd + C qd + G`.
 /// - `d<i>_<j>`, `b<i>`: the entries of `D` (upper triangle) and of `tau - C qd - G - F(qd)`, the system the `LDL^T` solve works on.
 /// - `ldl_`: the `LDL^T` solve: `ldl_d<j>` the pivots and `ldl_r<j>` their reciprocals, `ldl_l<i>_<j>` the entries of the unit lower triangle `L`, `ldl_y<i>` the solution of `L y = b` and `ldl_x<i>` of `L^T x = diag(ldl_r) y` (`x = qdd`); kernels that solve for several right-hand sides name them `ldl_y<tag><i>`, `ldl_x<tag><i>` with the tag `q<k>_` or `v<k>_` (column `k` of `-d tau / dq` or `-d tau / dqd`) or `e<k>_` (column `k` of the identity).
 /// - `fd_qdd<i>`: the forward dynamics' `qdd`, at which `d tau / d(q, qd)` is taken.
@@ -104,7 +106,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 27).
+    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -125,7 +127,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 20).
+    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 13).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -192,11 +194,11 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (37 ops for this part; symbolic recursive Newton-Euler passes would take 45).
+    /// Computed by symbolic recursive Newton-Euler passes (35 ops for this part; the Lagrangian terms would take 37).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 37 (13 add, 20 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 35 (12 add, 19 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -205,21 +207,30 @@ pub mod f64 {
     /// * `qdd: &[f64; 2]`: joint accelerations (rad/s^2)
     #[inline]
     pub fn inverse_dynamics(q: &[f64; 2], qd: &[f64; 2], qdd: &[f64; 2]) -> [f64; 2] {
+        // inputs
         let [j31, j32] = *q;
         let [j31_d, j32_d] = *qd;
         let [j31_dd, j32_dd] = *qdd;
-        let t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
-        let (t2, t1) = libm::sincos(t0);
-        let t3 = j32 + 0.2777777777777778 * core::f64::consts::PI;
-        let (t5, t4) = libm::sincos(t3);
-        let t6 = 5.985e-5 * t4 + 2.964e-5;
-        let t7 = 0.00838755 * (t1 * t4 - t2 * t5);
-        [
-            0.04339944 * t1
-                + t5 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d)
-                + (0.0001197 * t4 + 0.0002938867) * j31_dd + t6 * j32_dd + t7,
-            5.985e-5 * t5 * j31_d * j31_d + t6 * j31_dd + 2.964e-5 * j32_dd + t7,
-        ]
+        // id_: Newton-Euler pass, D qdd + C qd + G
+        let s0_t0 = j31 + 0.013666666666666667 * core::f64::consts::PI;
+        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
+        let id_f3_link2_ax = 9.81 * s0_t2;
+        let id_f3_link2_ay = 9.81 * s0_t1;
+        let id_f3_link3_wz = j31_d + j32_d;
+        let id_f3_link3_dwz = j31_dd + j32_dd;
+        let id_f3_link3_ux = id_f3_link2_ax - 0.07 * j31_d * j31_d;
+        let id_f3_link3_uy = id_f3_link2_ay + 0.07 * j31_dd;
+        let s4_t0 = j32 + 0.2777777777777778 * core::f64::consts::PI;
+        let (s4_t2, s4_t1) = libm::sincos(s4_t0);
+        let id_f3_link3_ay = s4_t1 * id_f3_link3_uy - s4_t2 * id_f3_link3_ux;
+        let id_f3_link3_fx = -0.000855 * id_f3_link3_wz * id_f3_link3_wz;
+        let id_f3_link3_fy = 0.000855 * id_f3_link3_dwz;
+        let id_f3_link3_nz = 2.964e-5 * id_f3_link3_dwz + 0.000855 * id_f3_link3_ay;
+        let id_f3_link3_rfy = s4_t2 * id_f3_link3_fx + s4_t1 * id_f3_link3_fy;
+        let id_f3_link2_nz = id_f3_link3_nz + 0.07 * id_f3_link3_rfy
+            + 0.0002642467 * j31_dd + 0.004424 * id_f3_link2_ay;
+        // outputs
+        [id_f3_link2_nz, id_f3_link3_nz]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
@@ -227,7 +238,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 34). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -254,7 +265,7 @@ pub mod f64 {
         let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
         let d1_1 = 2.964e-5;
         let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
-            + s0_t5 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
+            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
         let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -270,7 +281,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (16 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 29).
+    /// Computed from `1/2 qd^T D qd` (16 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 19).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -312,7 +323,7 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 65).
+    /// Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 37).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -353,7 +364,7 @@ pub mod f64 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 21).
+    /// Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 14).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -380,7 +391,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 34). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 65).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 37).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -411,7 +422,7 @@ pub mod f64 {
         let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
         let d1_1 = 2.964e-5;
         let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
-            + s0_t5 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
+            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
         let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -431,7 +442,7 @@ pub mod f64 {
             - ldl_l1_0 * ldl_yq0_0;
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
         let ldl_yq1_0 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
-            + s0_t4 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d)
+            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d)
             + s0_t5 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
         let ldl_yq1_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
             - ldl_l1_0 * ldl_yq1_0
@@ -454,7 +465,7 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 34). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 21).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 14).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -595,7 +606,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 27).
+    /// Computed from the Lagrangian terms (10 ops for this part; symbolic recursive Newton-Euler passes would take 16).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -616,7 +627,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 20).
+    /// Computed from the Lagrangian terms (12 ops for this part; symbolic recursive Newton-Euler passes would take 13).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -683,11 +694,11 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed from the Lagrangian terms (37 ops for this part; symbolic recursive Newton-Euler passes would take 45).
+    /// Computed by symbolic recursive Newton-Euler passes (35 ops for this part; the Lagrangian terms would take 37).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
-    /// Operation count after CSE: 37 (13 add, 20 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 35 (12 add, 19 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -696,21 +707,30 @@ pub mod f32 {
     /// * `qdd: &[f32; 2]`: joint accelerations (rad/s^2)
     #[inline]
     pub fn inverse_dynamics(q: &[f32; 2], qd: &[f32; 2], qdd: &[f32; 2]) -> [f32; 2] {
+        // inputs
         let [j31, j32] = *q;
         let [j31_d, j32_d] = *qd;
         let [j31_dd, j32_dd] = *qdd;
-        let t0 = j31 + 0.013666667 * core::f32::consts::PI;
-        let (t2, t1) = libm::sincosf(t0);
-        let t3 = j32 + 0.2777778 * core::f32::consts::PI;
-        let (t5, t4) = libm::sincosf(t3);
-        let t6 = 5.985e-5 * t4 + 2.964e-5;
-        let t7 = 0.00838755 * (t1 * t4 - t2 * t5);
-        [
-            0.04339944 * t1
-                + t5 * (-0.0001197 * j31_d * j32_d - 5.985e-5 * j32_d * j32_d)
-                + (0.0001197 * t4 + 0.0002938867) * j31_dd + t6 * j32_dd + t7,
-            5.985e-5 * t5 * j31_d * j31_d + t6 * j31_dd + 2.964e-5 * j32_dd + t7,
-        ]
+        // id_: Newton-Euler pass, D qdd + C qd + G
+        let s0_t0 = j31 + 0.013666667 * core::f32::consts::PI;
+        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
+        let id_f3_link2_ax = 9.81 * s0_t2;
+        let id_f3_link2_ay = 9.81 * s0_t1;
+        let id_f3_link3_wz = j31_d + j32_d;
+        let id_f3_link3_dwz = j31_dd + j32_dd;
+        let id_f3_link3_ux = id_f3_link2_ax - 0.07 * j31_d * j31_d;
+        let id_f3_link3_uy = id_f3_link2_ay + 0.07 * j31_dd;
+        let s4_t0 = j32 + 0.2777778 * core::f32::consts::PI;
+        let (s4_t2, s4_t1) = libm::sincosf(s4_t0);
+        let id_f3_link3_ay = s4_t1 * id_f3_link3_uy - s4_t2 * id_f3_link3_ux;
+        let id_f3_link3_fx = -0.000855 * id_f3_link3_wz * id_f3_link3_wz;
+        let id_f3_link3_fy = 0.000855 * id_f3_link3_dwz;
+        let id_f3_link3_nz = 2.964e-5 * id_f3_link3_dwz + 0.000855 * id_f3_link3_ay;
+        let id_f3_link3_rfy = s4_t2 * id_f3_link3_fx + s4_t1 * id_f3_link3_fy;
+        let id_f3_link2_nz = id_f3_link3_nz + 0.07 * id_f3_link3_rfy
+            + 0.0002642467 * j31_dd + 0.004424 * id_f3_link2_ay;
+        // outputs
+        [id_f3_link2_nz, id_f3_link3_nz]
     }
     /// Forward dynamics `qdd = D^-1 (tau - C qd - G - F(qd))` (friction `F = viscous qd + coulomb sign(qd)`) by an unrolled LDL^T solve.
     ///
@@ -718,7 +738,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 34). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -745,7 +765,7 @@ pub mod f32 {
         let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
         let d1_1 = 2.964e-5;
         let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
-            + s0_t5 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
+            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
         let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -761,7 +781,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed from `1/2 qd^T D qd` (16 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 29).
+    /// Computed from `1/2 qd^T D qd` (16 ops for this part; a Newton-Euler momentum pass, `1/2 qd . p` would take 19).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -803,7 +823,7 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 65).
+    /// Computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 37).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -844,7 +864,7 @@ pub mod f32 {
     ///
     /// Units: N m (or N) per unit of the coordinate or rate. Coulomb friction `coulomb sign(qd)` contributes nothing (its derivative is zero away from `qd = 0`, where it is not differentiable).
     ///
-    /// Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 21).
+    /// Computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 14).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -871,7 +891,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 34). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 65).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dq` is computed from the derivatives of the Lagrangian terms (32 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 37).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -902,7 +922,7 @@ pub mod f32 {
         let d0_1 = 5.985e-5 * s0_t4 + 2.964e-5;
         let d1_1 = 2.964e-5;
         let b0 = j31_tau - 0.04339944 * s0_t1 + s0_t6
-            + s0_t5 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d);
+            + s0_t5 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d);
         let b1 = j32_tau - 5.985e-5 * s0_t5 * j31_d * j31_d + s0_t6;
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
@@ -922,7 +942,7 @@ pub mod f32 {
             - ldl_l1_0 * ldl_yq0_0;
         let ldl_xq0_1 = ldl_r1 * ldl_yq0_1;
         let ldl_yq1_0 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
-            + s0_t4 * (5.985e-5 * j32_d * j32_d + 0.0001197 * j31_d * j32_d)
+            + s0_t4 * (0.0001197 * j31_d * j32_d + 5.985e-5 * j32_d * j32_d)
             + s0_t5 * (5.985e-5 * ldl_x1 + 0.0001197 * fd_qdd0);
         let ldl_yq1_1 = 0.00838755 * (s0_t1 * s0_t5 + s0_t2 * s0_t4)
             - ldl_l1_0 * ldl_yq1_0
@@ -945,7 +965,7 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite, as `forward_dynamics` is (not finite where a pivot is zero; no panic).
     ///
-    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 34). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 21).
+    /// The bias `C qd + G` is computed from the Lagrangian terms (25 ops for this part; symbolic recursive Newton-Euler passes would take 25). `D` is computed from the Lagrangian terms (7 ops for this part; the symbolic composite-rigid-body algorithm would take 7). `d tau / dqd` is computed from the derivatives of the Lagrangian terms (9 ops for this part; forward-mode tangents of the staged Newton-Euler pass would take 14).
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `j31` (J31, rad), `j32` (J32, rad).
     ///

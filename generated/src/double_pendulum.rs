@@ -71,7 +71,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 13 (4 add, 8 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 12 (4 add, 7 mul, 0 div, 1 trig, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -82,11 +82,9 @@ pub mod f64 {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
         let t0 = libm::sin(th1 - th2);
-        let t1 = th1_d * t0;
-        let t2 = -0.14 * t1;
-        let t3 = 0.14 * th2_d;
-        let t4 = t2 + t0 * t3;
-        [th2_d * t4 + t1 * t3, th1_d * t4 + th2_d * t2]
+        let t1 = 0.14 * t0;
+        let t2 = -0.14 * t0 * (th1_d - th2_d);
+        [th2_d * (t2 + th1_d * t1), -th1_d * (th2_d * t1 - t2)]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
     ///
@@ -298,7 +296,7 @@ pub mod f64 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 42 (14 add, 24 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 40 (13 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -318,24 +316,25 @@ pub mod f64 {
         // intermediates
         let (s_th1, c_th1) = libm::sincos(th1);
         let (s_th2, c_th2) = libm::sincos(th2);
-        let t0 = c_th2 * s_th1 - c_th1 * s_th2;
-        let t1 = c_th1 * c_th2 + s_th1 * s_th2;
-        let t2 = -0.14 * t0;
-        let t3 = 0.14 * t0;
-        let t4 = 0.14 * (th2_d - th1_d) * t1;
-        let t5 = 0.14 * t1 * (th1_d - th2_d);
-        let t6 = t1 * th1_d * th2_d;
-        let t7 = 0.14 * t6;
-        let t8 = -0.14 * t6;
+        let t00 = c_th2 * s_th1 - c_th1 * s_th2;
+        let t01 = c_th1 * c_th2 + s_th1 * s_th2;
+        let t02 = 0.14 * t00;
+        let t03 = -0.14 * t00;
+        let t04 = (th1_d - th2_d) * t01;
+        let t05 = 0.14 * t04;
+        let t06 = t01 * th1_d * th2_d;
+        let t07 = 0.14 * t06;
+        let t08 = -0.14 * t06;
+        let t09 = -0.14 * t04;
         // outputs
         [
             [
-                8.3385 * c_th1 + th2_dd * t2 + th2_d * t4 + t7,
-                th2_dd * t3 + th2_d * t5 + t8,
+                8.3385 * c_th1 + th2_dd * t03 + t07 + th2_d * t09,
+                th2_dd * t02 + th2_d * t05 + t08,
             ],
             [
-                th1_dd * t2 + th1_d * t4 + t8,
-                2.7468 * c_th2 + th1_dd * t3 + th1_d * t5 + t7,
+                th1_dd * t03 + t08 + th1_d * t09,
+                2.7468 * c_th2 + th1_dd * t02 + th1_d * t05 + t07,
             ],
         ]
     }
@@ -405,9 +404,9 @@ pub mod f64 {
         let s6_t1 = th2_d * s6_t0;
         let s6_t2 = -0.14 * th1_d;
         let ldl_y0 = th1_tau - 8.3385 * s_th1 + s6_t1 * s6_t2
-            - th2_d * (s6_t0 * s6_t2 + 0.14 * s6_t1);
+            - th2_d * (0.14 * s6_t1 + s6_t0 * s6_t2);
         let ldl_y1 = th2_tau - 2.7468 * s_th2 - ldl_l1_0 * ldl_y0
-            + th1_d * (0.14 * th2_d * s6_t0 - (s6_t0 * s6_t2 + 0.14 * s6_t1));
+            + th1_d * (0.14 * th2_d * s6_t0 - (0.14 * s6_t1 + s6_t0 * s6_t2));
         let ldl_x1 = ldl_r1 * ldl_y1;
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1;
@@ -602,7 +601,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 13 (4 add, 8 mul, 0 div, 1 trig, 0 sqrt).
+    /// Operation count after CSE: 12 (4 add, 7 mul, 0 div, 1 trig, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -613,11 +612,9 @@ pub mod f32 {
         let [th1, th2] = *q;
         let [th1_d, th2_d] = *qd;
         let t0 = libm::sinf(th1 - th2);
-        let t1 = th1_d * t0;
-        let t2 = -0.14 * t1;
-        let t3 = 0.14 * th2_d;
-        let t4 = t2 + t0 * t3;
-        [th2_d * t4 + t1 * t3, th1_d * t4 + th2_d * t2]
+        let t1 = 0.14 * t0;
+        let t2 = -0.14 * t0 * (th1_d - th2_d);
+        [th2_d * (t2 + th1_d * t1), -th1_d * (th2_d * t1 - t2)]
     }
     /// Coriolis matrix `C(q, qd)` from the Christoffel symbols of `M` (`Mdot - 2C` is skew-symmetric).
     ///
@@ -829,7 +826,7 @@ pub mod f32 {
     ///
     /// `q`: Generalized coordinates (n = 2), in order: `th1` (th1, rad), `th2` (th2, rad).
     ///
-    /// Operation count after CSE: 42 (14 add, 24 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 40 (13 add, 23 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -849,24 +846,25 @@ pub mod f32 {
         // intermediates
         let (s_th1, c_th1) = libm::sincosf(th1);
         let (s_th2, c_th2) = libm::sincosf(th2);
-        let t0 = c_th2 * s_th1 - c_th1 * s_th2;
-        let t1 = c_th1 * c_th2 + s_th1 * s_th2;
-        let t2 = -0.14 * t0;
-        let t3 = 0.14 * t0;
-        let t4 = 0.14 * (th2_d - th1_d) * t1;
-        let t5 = 0.14 * t1 * (th1_d - th2_d);
-        let t6 = t1 * th1_d * th2_d;
-        let t7 = 0.14 * t6;
-        let t8 = -0.14 * t6;
+        let t00 = c_th2 * s_th1 - c_th1 * s_th2;
+        let t01 = c_th1 * c_th2 + s_th1 * s_th2;
+        let t02 = 0.14 * t00;
+        let t03 = -0.14 * t00;
+        let t04 = (th1_d - th2_d) * t01;
+        let t05 = 0.14 * t04;
+        let t06 = t01 * th1_d * th2_d;
+        let t07 = 0.14 * t06;
+        let t08 = -0.14 * t06;
+        let t09 = -0.14 * t04;
         // outputs
         [
             [
-                8.3385 * c_th1 + th2_dd * t2 + th2_d * t4 + t7,
-                th2_dd * t3 + th2_d * t5 + t8,
+                8.3385 * c_th1 + th2_dd * t03 + t07 + th2_d * t09,
+                th2_dd * t02 + th2_d * t05 + t08,
             ],
             [
-                th1_dd * t2 + th1_d * t4 + t8,
-                2.7468 * c_th2 + th1_dd * t3 + th1_d * t5 + t7,
+                th1_dd * t03 + t08 + th1_d * t09,
+                2.7468 * c_th2 + th1_dd * t02 + th1_d * t05 + t07,
             ],
         ]
     }
@@ -936,9 +934,9 @@ pub mod f32 {
         let s6_t1 = th2_d * s6_t0;
         let s6_t2 = -0.14 * th1_d;
         let ldl_y0 = th1_tau - 8.3385 * s_th1 + s6_t1 * s6_t2
-            - th2_d * (s6_t0 * s6_t2 + 0.14 * s6_t1);
+            - th2_d * (0.14 * s6_t1 + s6_t0 * s6_t2);
         let ldl_y1 = th2_tau - 2.7468 * s_th2 - ldl_l1_0 * ldl_y0
-            + th1_d * (0.14 * th2_d * s6_t0 - (s6_t0 * s6_t2 + 0.14 * s6_t1));
+            + th1_d * (0.14 * th2_d * s6_t0 - (0.14 * s6_t1 + s6_t0 * s6_t2));
         let ldl_x1 = ldl_r1 * ldl_y1;
         // fd_qdd: forward dynamics qdd
         let fd_qdd0 = ldl_r0 * ldl_y0 - ldl_l1_0 * ldl_x1;

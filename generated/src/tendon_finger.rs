@@ -65,11 +65,11 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (52 ops for this part; the expanded products would take 53).
+    /// Computed from the expanded products (44 ops for this part; link-by-link products of the frame transforms would take 52).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 52 (16 add, 32 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 44 (12 add, 28 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -78,46 +78,29 @@ pub mod f64 {
     pub fn fk_middle(q: &[f64; 3]) -> [[f64; 4]; 4] {
         // inputs
         let [th1, th2, _] = *q;
-        // fk_: frame poses, link by link
-        let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let fk_proximal_rolling_r21 = s0_t2;
-        let fk_proximal_rolling_r22 = s0_t1;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
-        let fk_proximal_r12 = s0_t1 * fk_proximal_rolling_r12
-            - s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r21 = s0_t1 * fk_proximal_rolling_r21
-            + s0_t2 * fk_proximal_rolling_r22;
-        let fk_proximal_r22 = s0_t1 * fk_proximal_rolling_r22
-            - s0_t2 * fk_proximal_rolling_r21;
-        let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
-        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r22;
-        let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
-        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r22;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_middle_rolling_r11 = s3_t1 * fk_proximal_r11 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r21 = s3_t1 * fk_proximal_r21 + s3_t2 * fk_proximal_r22;
-        let fk_middle_rolling_r22 = s3_t1 * fk_proximal_r22 - s3_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
-            + s3_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
-            - s3_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s3_t1 * fk_middle_rolling_r21
-            + s3_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s3_t1 * fk_middle_rolling_r22
-            - s3_t2 * fk_middle_rolling_r21;
-        let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
-        let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
+        // intermediates
+        let t00 = 0.5 * th1;
+        let (t02, t01) = libm::sincos(t00);
+        let t03 = t01 * t01;
+        let t04 = t02 * t02;
+        let t05 = t03 - t04;
+        let t06 = 0.5 * th2;
+        let (t08, t07) = libm::sincos(t06);
+        let t09 = t07 * t07 - t08 * t08;
+        let t10 = 0.012 * t07 + 0.025;
+        let t11 = t01 * t02 * t09 + t07 * t05 * t08;
+        let t12 = t02 * t08;
+        let t13 = t03 * t09 - 4.0 * t01 * t07 * t12 - t04 * t09;
         // outputs
         [
             [1.0, 0.0, 0.0, 0.0],
-            [0.0, fk_middle_r11, fk_middle_r12, fk_middle_py],
-            [0.0, fk_middle_r21, fk_middle_r22, fk_middle_pz],
+            [
+                0.0,
+                t13,
+                -2.0 * t11,
+                -t08 * 0.012 * t05 - t02 * (t01 * (0.024 * t07 + 0.05) + 0.018),
+            ],
+            [0.0, 2.0 * t11, t13, t03 * t10 - t04 * t10 - t01 * (0.024 * t12 - 0.018)],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -125,7 +108,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (87 ops for this part; the expanded products would take 129).
+    /// Computed by link-by-link products of the frame transforms (87 ops for this part; the expanded products would take 104).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -203,7 +186,7 @@ pub mod f64 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (91 ops for this part; the expanded products would take 160).
+    /// Computed by link-by-link products of the frame transforms (91 ops for this part; the expanded products would take 125).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -283,7 +266,7 @@ pub mod f64 {
     ///
     /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 216).
+    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 211).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -370,7 +353,7 @@ pub mod f64 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 216).
+    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 211).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -1072,11 +1055,11 @@ pub mod f64 {
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 420).
+    /// Computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 188 (76 add, 106 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 185 (73 add, 106 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1119,7 +1102,7 @@ pub mod f64 {
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            + 0.018 * (s6_t2 * cr_proximal_0_fz - s6_t1 * cr_proximal_0_fy);
+            - 0.018 * (s6_t1 * cr_proximal_0_fy - s6_t2 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
@@ -1130,16 +1113,15 @@ pub mod f64 {
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s6_t2 * cr_middle_rolling_0_proximal_end_fz
-                    - s6_t1 * cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s6_t1 * cr_middle_rolling_0_proximal_end_fy
+                    - s6_t2 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s15_t0 = s3_t1 * cr_middle_0_fy;
-        let s15_t1 = s3_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx + 0.012 * (s15_t1 - s15_t0);
-        let cr_middle_0_middle_rolling_fy = s15_t0 - s15_t1;
+        let s15_t0 = s3_t1 * cr_middle_0_fy - s3_t2 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s15_t0;
+        let cr_middle_0_middle_rolling_fy = s15_t0;
         let cr_middle_0_middle_rolling_fz = s3_t2 * cr_middle_0_fy
             + s3_t1 * cr_middle_0_fz;
         let cr_middle_0_proximal_end_fy = s3_t1 * cr_middle_0_middle_rolling_fy
@@ -1149,9 +1131,9 @@ pub mod f64 {
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
-            + 0.018
-                * (s6_t2 * cr_middle_0_proximal_end_fz
-                    - s6_t1 * cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s6_t1 * cr_middle_0_proximal_end_fy
+                    - s6_t2 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
@@ -1161,11 +1143,11 @@ pub mod f64 {
             + s0_t1 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s22_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fy;
-        let s22_t1 = s3_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s22_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fy
+            - s3_t2 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
-            + 0.012 * (s22_t1 - s22_t0);
-        let cr_distal_rolling_0_middle_rolling_fy = s22_t0 - s22_t1;
+            - 0.012 * s22_t0;
+        let cr_distal_rolling_0_middle_rolling_fy = s22_t0;
         let cr_distal_rolling_0_middle_rolling_fz = s3_t2
             * cr_distal_rolling_0_middle_end_fy
             + s3_t1 * cr_distal_rolling_0_middle_end_fz;
@@ -1178,9 +1160,9 @@ pub mod f64 {
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s6_t2 * cr_distal_rolling_0_proximal_end_fz
-                    - s6_t1 * cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s6_t1 * cr_distal_rolling_0_proximal_end_fy
+                    - s6_t2 * cr_distal_rolling_0_proximal_end_fz);
         let cr_distal_0_distal_rolling_nx = 2.79e-7 * s0_t1 + 3.84333335e-7;
         let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
         let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
@@ -1190,11 +1172,10 @@ pub mod f64 {
             + s0_t1 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s29_t0 = s3_t1 * cr_distal_0_middle_end_fy;
-        let s29_t1 = s3_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx
-            + 0.012 * (s29_t1 - s29_t0);
-        let cr_distal_0_middle_rolling_fy = s29_t0 - s29_t1;
+        let s29_t0 = s3_t1 * cr_distal_0_middle_end_fy
+            - s3_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s29_t0;
+        let cr_distal_0_middle_rolling_fy = s29_t0;
         let cr_distal_0_middle_rolling_fz = s3_t2 * cr_distal_0_middle_end_fy
             + s3_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_proximal_end_fy = s3_t1 * cr_distal_0_middle_rolling_fy
@@ -1204,9 +1185,9 @@ pub mod f64 {
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
-            + 0.018
-                * (s6_t2 * cr_distal_0_proximal_end_fz
-                    - s6_t1 * cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s6_t1 * cr_distal_0_proximal_end_fy
+                    - s6_t2 * cr_distal_0_proximal_end_fz);
         // outputs
         let s33_t0 = 0.5
             * (cr_middle_rolling_0_proximal_nx + cr_middle_rolling_0_proximal_rolling_nx
@@ -1314,7 +1295,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1261).
+    /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1199).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -1399,11 +1380,11 @@ pub mod f64 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (553 ops for this part; the Lagrangian terms would take 1331).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (550 ops for this part; the Lagrangian terms would take 1250).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 553 (207 add, 340 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 550 (204 add, 340 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1518,10 +1499,10 @@ pub mod f64 {
         let dd1_cr_middle_rolling_hy = s28_t0 * cr_middle_end_hy
             - 0.5 * s3_t1 * cr_middle_hz;
         let dd1_cr_middle_rolling_hz = 0.5 * s28_t1 + s28_t0 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = 0.012 * (s28_t1 - s3_t2 * cr_middle_hz);
+        let dd1_cr_middle_rolling_ixx = -0.012 * (s3_t2 * cr_middle_hz - s28_t1);
         let dd1_cr_proximal_end_hy = s28_t0 * cr_middle_rolling_hy
             - s3_t2 * dd1_cr_middle_rolling_hz
-            + s3_t1 * (dd1_cr_middle_rolling_hy - 0.5 * cr_middle_rolling_hz);
+            - s3_t1 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
         let dd1_cr_proximal_end_hz = s3_t2 * dd1_cr_middle_rolling_hy
             + s28_t0 * cr_middle_rolling_hz
             + s3_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
@@ -1535,22 +1516,22 @@ pub mod f64 {
         let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
         let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            + 0.018 * (s20_t2 * dd1_cr_proximal_0_fz - s20_t1 * dd1_cr_proximal_0_fy);
+            - 0.018 * (s20_t1 * dd1_cr_proximal_0_fy - s20_t2 * dd1_cr_proximal_0_fz);
         let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
         let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
         let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
         let dd1_cr_middle_rolling_0_proximal_end_fy = s28_t0 * cr_middle_rolling_0_fy
             - s3_t2 * dd1_cr_middle_rolling_0_fz
-            + s3_t1 * (dd1_cr_middle_rolling_0_fy - 0.5 * cr_middle_rolling_0_fz);
+            - s3_t1 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd1_cr_middle_rolling_0_fy
             + s28_t0 * cr_middle_rolling_0_fz
             + s3_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
             - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
         let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz);
         let s39_t0 = s3_t1 * cr_middle_0_fz;
         let dd1_cr_middle_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_middle_0_fy + s39_t0);
@@ -1559,9 +1540,9 @@ pub mod f64 {
             + s28_t0 * cr_middle_0_fz;
         let dd1_cr_middle_0_proximal_end_fy = s28_t0 * cr_middle_0_middle_rolling_fy
             - s3_t2 * dd1_cr_middle_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_middle_0_middle_rolling_fy
-                    - 0.5 * cr_middle_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_middle_0_middle_rolling_fz
+                    - dd1_cr_middle_0_middle_rolling_fy);
         let dd1_cr_middle_0_proximal_end_fz = s3_t2 * dd1_cr_middle_0_middle_rolling_fy
             + s28_t0 * cr_middle_0_middle_rolling_fz
             + s3_t1
@@ -1570,9 +1551,9 @@ pub mod f64 {
         let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
             - 0.025 * dd1_cr_middle_0_proximal_end_fy;
         let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_middle_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_middle_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_middle_0_proximal_end_fz);
         let s43_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fz;
         let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_distal_rolling_0_middle_end_fy + s43_t0);
@@ -1584,9 +1565,9 @@ pub mod f64 {
         let dd1_cr_distal_rolling_0_proximal_end_fy = s28_t0
             * cr_distal_rolling_0_middle_rolling_fy
             - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_rolling_0_middle_rolling_fy
-                    - 0.5 * cr_distal_rolling_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_distal_rolling_0_middle_rolling_fz
+                    - dd1_cr_distal_rolling_0_middle_rolling_fy);
         let dd1_cr_distal_rolling_0_proximal_end_fz = s3_t2
             * dd1_cr_distal_rolling_0_middle_rolling_fy
             + s28_t0 * cr_distal_rolling_0_middle_rolling_fz
@@ -1596,9 +1577,9 @@ pub mod f64 {
         let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
         let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz);
         let s47_t0 = s3_t1 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_distal_0_middle_end_fy + s47_t0);
@@ -1608,9 +1589,9 @@ pub mod f64 {
             + s28_t0 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_proximal_end_fy = s28_t0 * cr_distal_0_middle_rolling_fy
             - s3_t2 * dd1_cr_distal_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_0_middle_rolling_fy
-                    - 0.5 * cr_distal_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_distal_0_middle_rolling_fz
+                    - dd1_cr_distal_0_middle_rolling_fy);
         let dd1_cr_distal_0_proximal_end_fz = s3_t2 * dd1_cr_distal_0_middle_rolling_fy
             + s28_t0 * cr_distal_0_middle_rolling_fz
             + s3_t1
@@ -1619,9 +1600,9 @@ pub mod f64 {
         let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_0_proximal_end_fy;
         let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_distal_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_distal_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_distal_0_proximal_end_fz);
         let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
         let dd1_0_1 = 0.5
@@ -1644,7 +1625,7 @@ pub mod f64 {
         let s53_t0 = -0.5 * s0_t2;
         let dd2_cr_middle_end_hy = s53_t0 * cr_distal_rolling_hy
             - s0_t2 * dd2_cr_distal_rolling_hz
-            + s0_t1 * (dd2_cr_distal_rolling_hy - 0.5 * cr_distal_rolling_hz);
+            - s0_t1 * (0.5 * cr_distal_rolling_hz - dd2_cr_distal_rolling_hy);
         let dd2_cr_middle_end_hz = s0_t2 * dd2_cr_distal_rolling_hy
             + s53_t0 * cr_distal_rolling_hz
             + s0_t1 * (0.5 * cr_distal_rolling_hy + dd2_cr_distal_rolling_hz);
@@ -1668,7 +1649,7 @@ pub mod f64 {
         let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
         let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            + 0.018 * (s20_t2 * dd2_cr_proximal_0_fz - s20_t1 * dd2_cr_proximal_0_fy);
+            - 0.018 * (s20_t1 * dd2_cr_proximal_0_fy - s20_t2 * dd2_cr_proximal_0_fz);
         let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
         let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
         let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
@@ -1679,17 +1660,15 @@ pub mod f64 {
         let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
             - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
         let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz);
         let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
         let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
-        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy;
-        let s67_t1 = s3_t2 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx
-            + 0.012 * (s67_t1 - s67_t0);
-        let dd2_cr_middle_0_middle_rolling_fy = s67_t0 - s67_t1;
+        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy - s3_t2 * dd2_cr_middle_0_fz;
+        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx - 0.012 * s67_t0;
+        let dd2_cr_middle_0_middle_rolling_fy = s67_t0;
         let dd2_cr_middle_0_middle_rolling_fz = s3_t2 * dd2_cr_middle_0_fy
             + s3_t1 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_proximal_end_fy = s3_t1 * dd2_cr_middle_0_middle_rolling_fy
@@ -1699,25 +1678,25 @@ pub mod f64 {
         let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
             - 0.025 * dd2_cr_middle_0_proximal_end_fy;
         let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_middle_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_middle_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_middle_0_proximal_end_fz);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
         let dd2_cr_distal_rolling_0_fy = -0.5 * dd2_cr_distal_rolling_hz;
         let dd2_cr_distal_rolling_0_fz = 0.5 * dd2_cr_distal_rolling_hy;
         let dd2_cr_distal_rolling_0_middle_end_fy = s53_t0 * cr_distal_rolling_0_fy
             - s0_t2 * dd2_cr_distal_rolling_0_fz
-            + s0_t1 * (dd2_cr_distal_rolling_0_fy - 0.5 * cr_distal_rolling_0_fz);
+            - s0_t1 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
             + s53_t0 * cr_distal_rolling_0_fz
             + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
             - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t1 = s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy
+            - s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
         let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
-            + 0.012 * (s74_t1 - s74_t0);
-        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0 - s74_t1;
+            - 0.012 * s74_t0;
+        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0;
         let dd2_cr_distal_rolling_0_middle_rolling_fz = s3_t2
             * dd2_cr_distal_rolling_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
@@ -1730,17 +1709,17 @@ pub mod f64 {
         let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
         let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz);
         let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
         let dd2_cr_distal_0_middle_end_fy = s53_t0 * cr_distal_0_distal_rolling_fy
             - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
-            + s0_t1
-                * (dd2_cr_distal_0_distal_rolling_fy
-                    - 0.5 * cr_distal_0_distal_rolling_fz);
+            - s0_t1
+                * (0.5 * cr_distal_0_distal_rolling_fz
+                    - dd2_cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
             + s53_t0 * cr_distal_0_distal_rolling_fz
             + s0_t1
@@ -1748,11 +1727,11 @@ pub mod f64 {
                     + 0.5 * cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
             - 0.0145 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t1 = s3_t2 * dd2_cr_distal_0_middle_end_fz;
+        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy
+            - s3_t2 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
-            + 0.012 * (s81_t1 - s81_t0);
-        let dd2_cr_distal_0_middle_rolling_fy = s81_t0 - s81_t1;
+            - 0.012 * s81_t0;
+        let dd2_cr_distal_0_middle_rolling_fy = s81_t0;
         let dd2_cr_distal_0_middle_rolling_fz = s3_t2 * dd2_cr_distal_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_proximal_end_fy = s3_t1 * dd2_cr_distal_0_middle_rolling_fy
@@ -1762,9 +1741,9 @@ pub mod f64 {
         let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_0_proximal_end_fy;
         let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_distal_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_distal_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_distal_0_proximal_end_fz);
         let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
         let dd2_0_1 = 0.5
@@ -1816,11 +1795,11 @@ pub mod f64 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (519 ops for this part; the Lagrangian terms would take 1438).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (516 ops for this part; the Lagrangian terms would take 1293).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 519 (189 add, 324 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 516 (186 add, 324 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -1933,10 +1912,10 @@ pub mod f64 {
         let dd1_cr_middle_rolling_hy = s28_t0 * cr_middle_end_hy
             - 0.5 * s3_t1 * cr_middle_hz;
         let dd1_cr_middle_rolling_hz = 0.5 * s28_t1 + s28_t0 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = 0.012 * (s28_t1 - s3_t2 * cr_middle_hz);
+        let dd1_cr_middle_rolling_ixx = -0.012 * (s3_t2 * cr_middle_hz - s28_t1);
         let dd1_cr_proximal_end_hy = s28_t0 * cr_middle_rolling_hy
             - s3_t2 * dd1_cr_middle_rolling_hz
-            + s3_t1 * (dd1_cr_middle_rolling_hy - 0.5 * cr_middle_rolling_hz);
+            - s3_t1 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
         let dd1_cr_proximal_end_hz = s3_t2 * dd1_cr_middle_rolling_hy
             + s28_t0 * cr_middle_rolling_hz
             + s3_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
@@ -1950,22 +1929,22 @@ pub mod f64 {
         let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
         let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            + 0.018 * (s20_t2 * dd1_cr_proximal_0_fz - s20_t1 * dd1_cr_proximal_0_fy);
+            - 0.018 * (s20_t1 * dd1_cr_proximal_0_fy - s20_t2 * dd1_cr_proximal_0_fz);
         let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
         let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
         let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
         let dd1_cr_middle_rolling_0_proximal_end_fy = s28_t0 * cr_middle_rolling_0_fy
             - s3_t2 * dd1_cr_middle_rolling_0_fz
-            + s3_t1 * (dd1_cr_middle_rolling_0_fy - 0.5 * cr_middle_rolling_0_fz);
+            - s3_t1 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd1_cr_middle_rolling_0_fy
             + s28_t0 * cr_middle_rolling_0_fz
             + s3_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
             - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
         let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz);
         let s39_t0 = s3_t1 * cr_middle_0_fz;
         let dd1_cr_middle_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_middle_0_fy + s39_t0);
@@ -1974,9 +1953,9 @@ pub mod f64 {
             + s28_t0 * cr_middle_0_fz;
         let dd1_cr_middle_0_proximal_end_fy = s28_t0 * cr_middle_0_middle_rolling_fy
             - s3_t2 * dd1_cr_middle_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_middle_0_middle_rolling_fy
-                    - 0.5 * cr_middle_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_middle_0_middle_rolling_fz
+                    - dd1_cr_middle_0_middle_rolling_fy);
         let dd1_cr_middle_0_proximal_end_fz = s3_t2 * dd1_cr_middle_0_middle_rolling_fy
             + s28_t0 * cr_middle_0_middle_rolling_fz
             + s3_t1
@@ -1985,9 +1964,9 @@ pub mod f64 {
         let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
             - 0.025 * dd1_cr_middle_0_proximal_end_fy;
         let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_middle_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_middle_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_middle_0_proximal_end_fz);
         let s43_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fz;
         let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_distal_rolling_0_middle_end_fy + s43_t0);
@@ -1999,9 +1978,9 @@ pub mod f64 {
         let dd1_cr_distal_rolling_0_proximal_end_fy = s28_t0
             * cr_distal_rolling_0_middle_rolling_fy
             - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_rolling_0_middle_rolling_fy
-                    - 0.5 * cr_distal_rolling_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_distal_rolling_0_middle_rolling_fz
+                    - dd1_cr_distal_rolling_0_middle_rolling_fy);
         let dd1_cr_distal_rolling_0_proximal_end_fz = s3_t2
             * dd1_cr_distal_rolling_0_middle_rolling_fy
             + s28_t0 * cr_distal_rolling_0_middle_rolling_fz
@@ -2011,9 +1990,9 @@ pub mod f64 {
         let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
         let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz);
         let s47_t0 = s3_t1 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_distal_0_middle_end_fy + s47_t0);
@@ -2023,9 +2002,9 @@ pub mod f64 {
             + s28_t0 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_proximal_end_fy = s28_t0 * cr_distal_0_middle_rolling_fy
             - s3_t2 * dd1_cr_distal_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_0_middle_rolling_fy
-                    - 0.5 * cr_distal_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_distal_0_middle_rolling_fz
+                    - dd1_cr_distal_0_middle_rolling_fy);
         let dd1_cr_distal_0_proximal_end_fz = s3_t2 * dd1_cr_distal_0_middle_rolling_fy
             + s28_t0 * cr_distal_0_middle_rolling_fz
             + s3_t1
@@ -2034,9 +2013,9 @@ pub mod f64 {
         let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_0_proximal_end_fy;
         let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_distal_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_distal_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_distal_0_proximal_end_fz);
         let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
         let dd1_0_1 = 0.5
@@ -2059,7 +2038,7 @@ pub mod f64 {
         let s53_t0 = -0.5 * s0_t2;
         let dd2_cr_middle_end_hy = s53_t0 * cr_distal_rolling_hy
             - s0_t2 * dd2_cr_distal_rolling_hz
-            + s0_t1 * (dd2_cr_distal_rolling_hy - 0.5 * cr_distal_rolling_hz);
+            - s0_t1 * (0.5 * cr_distal_rolling_hz - dd2_cr_distal_rolling_hy);
         let dd2_cr_middle_end_hz = s0_t2 * dd2_cr_distal_rolling_hy
             + s53_t0 * cr_distal_rolling_hz
             + s0_t1 * (0.5 * cr_distal_rolling_hy + dd2_cr_distal_rolling_hz);
@@ -2083,7 +2062,7 @@ pub mod f64 {
         let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
         let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            + 0.018 * (s20_t2 * dd2_cr_proximal_0_fz - s20_t1 * dd2_cr_proximal_0_fy);
+            - 0.018 * (s20_t1 * dd2_cr_proximal_0_fy - s20_t2 * dd2_cr_proximal_0_fz);
         let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
         let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
         let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
@@ -2094,17 +2073,15 @@ pub mod f64 {
         let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
             - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
         let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz);
         let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
         let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
-        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy;
-        let s67_t1 = s3_t2 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx
-            + 0.012 * (s67_t1 - s67_t0);
-        let dd2_cr_middle_0_middle_rolling_fy = s67_t0 - s67_t1;
+        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy - s3_t2 * dd2_cr_middle_0_fz;
+        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx - 0.012 * s67_t0;
+        let dd2_cr_middle_0_middle_rolling_fy = s67_t0;
         let dd2_cr_middle_0_middle_rolling_fz = s3_t2 * dd2_cr_middle_0_fy
             + s3_t1 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_proximal_end_fy = s3_t1 * dd2_cr_middle_0_middle_rolling_fy
@@ -2114,25 +2091,25 @@ pub mod f64 {
         let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
             - 0.025 * dd2_cr_middle_0_proximal_end_fy;
         let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_middle_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_middle_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_middle_0_proximal_end_fz);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
         let dd2_cr_distal_rolling_0_fy = -0.5 * dd2_cr_distal_rolling_hz;
         let dd2_cr_distal_rolling_0_fz = 0.5 * dd2_cr_distal_rolling_hy;
         let dd2_cr_distal_rolling_0_middle_end_fy = s53_t0 * cr_distal_rolling_0_fy
             - s0_t2 * dd2_cr_distal_rolling_0_fz
-            + s0_t1 * (dd2_cr_distal_rolling_0_fy - 0.5 * cr_distal_rolling_0_fz);
+            - s0_t1 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
             + s53_t0 * cr_distal_rolling_0_fz
             + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
             - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t1 = s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy
+            - s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
         let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
-            + 0.012 * (s74_t1 - s74_t0);
-        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0 - s74_t1;
+            - 0.012 * s74_t0;
+        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0;
         let dd2_cr_distal_rolling_0_middle_rolling_fz = s3_t2
             * dd2_cr_distal_rolling_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
@@ -2145,17 +2122,17 @@ pub mod f64 {
         let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
         let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz);
         let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
         let dd2_cr_distal_0_middle_end_fy = s53_t0 * cr_distal_0_distal_rolling_fy
             - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
-            + s0_t1
-                * (dd2_cr_distal_0_distal_rolling_fy
-                    - 0.5 * cr_distal_0_distal_rolling_fz);
+            - s0_t1
+                * (0.5 * cr_distal_0_distal_rolling_fz
+                    - dd2_cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
             + s53_t0 * cr_distal_0_distal_rolling_fz
             + s0_t1
@@ -2163,11 +2140,11 @@ pub mod f64 {
                     + 0.5 * cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
             - 0.0145 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t1 = s3_t2 * dd2_cr_distal_0_middle_end_fz;
+        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy
+            - s3_t2 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
-            + 0.012 * (s81_t1 - s81_t0);
-        let dd2_cr_distal_0_middle_rolling_fy = s81_t0 - s81_t1;
+            - 0.012 * s81_t0;
+        let dd2_cr_distal_0_middle_rolling_fy = s81_t0;
         let dd2_cr_distal_0_middle_rolling_fz = s3_t2 * dd2_cr_distal_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_proximal_end_fy = s3_t1 * dd2_cr_distal_0_middle_rolling_fy
@@ -2177,9 +2154,9 @@ pub mod f64 {
         let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_0_proximal_end_fy;
         let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_distal_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_distal_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_distal_0_proximal_end_fz);
         let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
         let dd2_0_1 = 0.5
@@ -2235,7 +2212,7 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1458).
+    /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1389).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -2340,11 +2317,11 @@ pub mod f64 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1373). `D` is computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 420).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1307). `D` is computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 349 (135 add, 205 mul, 3 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 346 (132 add, 205 mul, 3 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2447,7 +2424,7 @@ pub mod f64 {
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            + 0.018 * (s1_t2 * cr_proximal_0_fz - s1_t1 * cr_proximal_0_fy);
+            - 0.018 * (s1_t1 * cr_proximal_0_fy - s1_t2 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
@@ -2458,16 +2435,15 @@ pub mod f64 {
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s1_t2 * cr_middle_rolling_0_proximal_end_fz
-                    - s1_t1 * cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s1_t1 * cr_middle_rolling_0_proximal_end_fy
+                    - s1_t2 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s46_t0 = s7_t1 * cr_middle_0_fy;
-        let s46_t1 = s7_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx + 0.012 * (s46_t1 - s46_t0);
-        let cr_middle_0_middle_rolling_fy = s46_t0 - s46_t1;
+        let s46_t0 = s7_t1 * cr_middle_0_fy - s7_t2 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s46_t0;
+        let cr_middle_0_middle_rolling_fy = s46_t0;
         let cr_middle_0_middle_rolling_fz = s7_t2 * cr_middle_0_fy
             + s7_t1 * cr_middle_0_fz;
         let cr_middle_0_proximal_end_fy = s7_t1 * cr_middle_0_middle_rolling_fy
@@ -2477,9 +2453,9 @@ pub mod f64 {
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
-            + 0.018
-                * (s1_t2 * cr_middle_0_proximal_end_fz
-                    - s1_t1 * cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s1_t1 * cr_middle_0_proximal_end_fy
+                    - s1_t2 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
@@ -2489,11 +2465,11 @@ pub mod f64 {
             + s13_t1 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s53_t0 = s7_t1 * cr_distal_rolling_0_middle_end_fy;
-        let s53_t1 = s7_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s53_t0 = s7_t1 * cr_distal_rolling_0_middle_end_fy
+            - s7_t2 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
-            + 0.012 * (s53_t1 - s53_t0);
-        let cr_distal_rolling_0_middle_rolling_fy = s53_t0 - s53_t1;
+            - 0.012 * s53_t0;
+        let cr_distal_rolling_0_middle_rolling_fy = s53_t0;
         let cr_distal_rolling_0_middle_rolling_fz = s7_t2
             * cr_distal_rolling_0_middle_end_fy
             + s7_t1 * cr_distal_rolling_0_middle_end_fz;
@@ -2506,9 +2482,9 @@ pub mod f64 {
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s1_t2 * cr_distal_rolling_0_proximal_end_fz
-                    - s1_t1 * cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s1_t1 * cr_distal_rolling_0_proximal_end_fy
+                    - s1_t2 * cr_distal_rolling_0_proximal_end_fz);
         let cr_distal_0_distal_rolling_nx = 2.79e-7 * s13_t1 + 3.84333335e-7;
         let cr_distal_0_distal_rolling_fy = -3.1e-5 * s13_t1;
         let cr_distal_0_distal_rolling_fz = -3.1e-5 * s13_t2;
@@ -2518,11 +2494,10 @@ pub mod f64 {
             + s13_t1 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s60_t0 = s7_t1 * cr_distal_0_middle_end_fy;
-        let s60_t1 = s7_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx
-            + 0.012 * (s60_t1 - s60_t0);
-        let cr_distal_0_middle_rolling_fy = s60_t0 - s60_t1;
+        let s60_t0 = s7_t1 * cr_distal_0_middle_end_fy
+            - s7_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s60_t0;
+        let cr_distal_0_middle_rolling_fy = s60_t0;
         let cr_distal_0_middle_rolling_fz = s7_t2 * cr_distal_0_middle_end_fy
             + s7_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_proximal_end_fy = s7_t1 * cr_distal_0_middle_rolling_fy
@@ -2532,9 +2507,9 @@ pub mod f64 {
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
-            + 0.018
-                * (s1_t2 * cr_distal_0_proximal_end_fz
-                    - s1_t1 * cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s1_t1 * cr_distal_0_proximal_end_fy
+                    - s1_t2 * cr_distal_0_proximal_end_fz);
         // D and tau - C qd - G - F for the solve
         let d0_0 = cr_proximal_0_proximal_rolling_nx
             + 0.5 * (cr_proximal_rolling_0_nx + cr_proximal_0_nx);
@@ -2551,9 +2526,9 @@ pub mod f64 {
                 + cr_distal_0_middle_nx + cr_distal_0_middle_rolling_nx);
         let d2_2 = 0.5 * cr_distal_rolling_0_nx + cr_distal_0_distal_rolling_nx
             + 1.921666675e-7;
-        let b0 = th1_tau + 0.5 * (-bi_proximal_rolling_nx - bi_proximal_nx);
-        let b1 = th2_tau + 0.5 * (-bi_middle_rolling_nx - bi_middle_nx);
-        let b2 = th3_tau + 0.5 * (-bi_distal_rolling_nx - bi_distal_nx);
+        let b0 = th1_tau - 0.5 * (bi_proximal_nx + bi_proximal_rolling_nx);
+        let b1 = th2_tau - 0.5 * (bi_middle_nx + bi_middle_rolling_nx);
+        let b2 = th3_tau - 0.5 * (bi_distal_nx + bi_distal_rolling_nx);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -2574,7 +2549,7 @@ pub mod f64 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 437).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 414).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -2652,11 +2627,11 @@ pub mod f64 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed by world poses bound link by link (56 ops for this part; expanded world positions would take 63).
+    /// Computed from expanded world positions (53 ops for this part; world poses bound link by link would take 56).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 56 (18 add, 32 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 53 (17 add, 30 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -2665,38 +2640,28 @@ pub mod f64 {
     pub fn potential_energy(q: &[f64; 3]) -> f64 {
         // inputs
         let [th1, th2, th3] = *q;
-        // fk_: frame poses, link by link
-        let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincos(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
-        let fk_proximal_r12 = s0_t1 * fk_proximal_rolling_r12
-            - s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
-        let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincos(s3_t0);
-        let fk_middle_rolling_r11 = s3_t1 * fk_proximal_r11 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t2 * fk_proximal_r11;
-        let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
-            + s3_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
-            - s3_t2 * fk_middle_rolling_r11;
-        let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
-        let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
-        let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = libm::sincos(s6_t0);
-        let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
-        let fk_distal_r12 = s6_t1 * fk_distal_rolling_r12
-            - s6_t2 * fk_distal_rolling_r11;
-        let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
+        // intermediates
+        let t00 = 0.5 * th1;
+        let (t02, t01) = libm::sincos(t00);
+        let t03 = t01 * t01;
+        let t04 = t02 * t02;
+        let t05 = 0.5 * th2;
+        let (t07, t06) = libm::sincos(t05);
+        let t08 = t06 * t06;
+        let t09 = t07 * t07;
+        let t10 = 0.5 * th3;
+        let (t12, t11) = libm::sincos(t10);
+        let t13 = 0.00141264 * t11 + 0.00121644 * (t11 * t11 - t12 * t12) + 0.00398286;
+        let t14 = 0.00121644 * t11 + 0.00070632;
+        let t15 = t08 * t14 - t09 * t14;
         // outputs
-        0.0024525 * fk_proximal_r12 + 0.1962 * fk_proximal_py
-            + 0.00085347 * fk_middle_r12 + 0.11772 * fk_middle_py
-            + 0.00060822 * fk_distal_r12 + 0.07848 * fk_distal_py
+        t02
+            * (t01
+                * (t09 * t13
+                    + t06 * (t07 * t12 * (0.00486576 * t11 + 0.00282528) - 0.0047088)
+                    - t08 * t13 - 0.014715) - 0.0070632)
+            - t07 * (0.0023544 * (t03 - t04) + t06 * (t03 * t13 - t04 * t13))
+            - t12 * (t03 * t15 - t04 * t15)
     }
 }
 /// `tendon_finger` kernels of `tendon_finger` in `f32`.
@@ -2741,11 +2706,11 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (52 ops for this part; the expanded products would take 53).
+    /// Computed from the expanded products (44 ops for this part; link-by-link products of the frame transforms would take 52).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 52 (16 add, 32 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 44 (12 add, 28 mul, 0 div, 4 trig in 2 `libm` calls, 0 sqrt), and 1 negation.
     ///
     /// # Arguments
     ///
@@ -2754,46 +2719,29 @@ pub mod f32 {
     pub fn fk_middle(q: &[f32; 3]) -> [[f32; 4]; 4] {
         // inputs
         let [th1, th2, _] = *q;
-        // fk_: frame poses, link by link
-        let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let fk_proximal_rolling_r21 = s0_t2;
-        let fk_proximal_rolling_r22 = s0_t1;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
-        let fk_proximal_r12 = s0_t1 * fk_proximal_rolling_r12
-            - s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_r21 = s0_t1 * fk_proximal_rolling_r21
-            + s0_t2 * fk_proximal_rolling_r22;
-        let fk_proximal_r22 = s0_t1 * fk_proximal_rolling_r22
-            - s0_t2 * fk_proximal_rolling_r21;
-        let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
-        let fk_proximal_pz = 0.018 * fk_proximal_rolling_r22;
-        let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
-        let fk_proximal_end_pz = fk_proximal_pz + 0.025 * fk_proximal_r22;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
-        let fk_middle_rolling_r11 = s3_t1 * fk_proximal_r11 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t2 * fk_proximal_r11;
-        let fk_middle_rolling_r21 = s3_t1 * fk_proximal_r21 + s3_t2 * fk_proximal_r22;
-        let fk_middle_rolling_r22 = s3_t1 * fk_proximal_r22 - s3_t2 * fk_proximal_r21;
-        let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
-            + s3_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
-            - s3_t2 * fk_middle_rolling_r11;
-        let fk_middle_r21 = s3_t1 * fk_middle_rolling_r21
-            + s3_t2 * fk_middle_rolling_r22;
-        let fk_middle_r22 = s3_t1 * fk_middle_rolling_r22
-            - s3_t2 * fk_middle_rolling_r21;
-        let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
-        let fk_middle_pz = fk_proximal_end_pz + 0.012 * fk_middle_rolling_r22;
+        // intermediates
+        let t00 = 0.5 * th1;
+        let (t02, t01) = libm::sincosf(t00);
+        let t03 = t01 * t01;
+        let t04 = t02 * t02;
+        let t05 = t03 - t04;
+        let t06 = 0.5 * th2;
+        let (t08, t07) = libm::sincosf(t06);
+        let t09 = t07 * t07 - t08 * t08;
+        let t10 = 0.012 * t07 + 0.025;
+        let t11 = t01 * t02 * t09 + t07 * t05 * t08;
+        let t12 = t02 * t08;
+        let t13 = t03 * t09 - 4.0 * t01 * t07 * t12 - t04 * t09;
         // outputs
         [
             [1.0, 0.0, 0.0, 0.0],
-            [0.0, fk_middle_r11, fk_middle_r12, fk_middle_py],
-            [0.0, fk_middle_r21, fk_middle_r22, fk_middle_pz],
+            [
+                0.0,
+                t13,
+                -2.0 * t11,
+                -t08 * 0.012 * t05 - t02 * (t01 * (0.024 * t07 + 0.05) + 0.018),
+            ],
+            [0.0, 2.0 * t11, t13, t03 * t10 - t04 * t10 - t01 * (0.024 * t12 - 0.018)],
             [0.0, 0.0, 0.0, 1.0],
         ]
     }
@@ -2801,7 +2749,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (87 ops for this part; the expanded products would take 129).
+    /// Computed by link-by-link products of the frame transforms (87 ops for this part; the expanded products would take 104).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -2879,7 +2827,7 @@ pub mod f32 {
     ///
     /// Returns the 4x4 homogeneous transform `T` (row-major, `T[row][col]`): rotation in `T[0..3][0..3]`, position (m) in `T[0..3][3]`, last row `[0, 0, 0, 1]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (91 ops for this part; the expanded products would take 160).
+    /// Computed by link-by-link products of the frame transforms (91 ops for this part; the expanded products would take 125).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -2959,7 +2907,7 @@ pub mod f32 {
     ///
     /// Returns `J` (6 x 3, row-major): rows 0..3 map joint rates to the linear velocity of the frame origin (m/s), rows 3..6 to the angular velocity of the frame (rad/s), both in base-frame coordinates; column `k` belongs to `q[k]`.
     ///
-    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 216).
+    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 211).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -3046,7 +2994,7 @@ pub mod f32 {
     ///
     /// `wrench` = `[fx, fy, fz, mx, my, mz]`: force (N) at the frame origin and moment (N m), both in base-frame coordinates. Returns `tau` (N m for revolute, N for prismatic coordinates).
     ///
-    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 216).
+    /// Computed by link-by-link products of the frame transforms (101 ops for this part; the expanded products would take 211).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -3744,11 +3692,11 @@ pub mod f32 {
     ///
     /// Returns `D` (3 x 3); each entry of the upper triangle is computed once and mirrored. Units kg m^2 / kg m / kg. `D` is positive semi-definite everywhere and singular where some coordinate moves no mass: a coordinate with no body beyond it, a soft segment's bending-plane angle at zero curvature (`kappa_phi_l`), concentric tubes whose motion moves nothing.
     ///
-    /// Computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 420).
+    /// Computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 188 (76 add, 106 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 185 (73 add, 106 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -3791,7 +3739,7 @@ pub mod f32 {
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            + 0.018 * (s6_t2 * cr_proximal_0_fz - s6_t1 * cr_proximal_0_fy);
+            - 0.018 * (s6_t1 * cr_proximal_0_fy - s6_t2 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
@@ -3802,16 +3750,15 @@ pub mod f32 {
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s6_t2 * cr_middle_rolling_0_proximal_end_fz
-                    - s6_t1 * cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s6_t1 * cr_middle_rolling_0_proximal_end_fy
+                    - s6_t2 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s15_t0 = s3_t1 * cr_middle_0_fy;
-        let s15_t1 = s3_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx + 0.012 * (s15_t1 - s15_t0);
-        let cr_middle_0_middle_rolling_fy = s15_t0 - s15_t1;
+        let s15_t0 = s3_t1 * cr_middle_0_fy - s3_t2 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s15_t0;
+        let cr_middle_0_middle_rolling_fy = s15_t0;
         let cr_middle_0_middle_rolling_fz = s3_t2 * cr_middle_0_fy
             + s3_t1 * cr_middle_0_fz;
         let cr_middle_0_proximal_end_fy = s3_t1 * cr_middle_0_middle_rolling_fy
@@ -3821,9 +3768,9 @@ pub mod f32 {
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
-            + 0.018
-                * (s6_t2 * cr_middle_0_proximal_end_fz
-                    - s6_t1 * cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s6_t1 * cr_middle_0_proximal_end_fy
+                    - s6_t2 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
@@ -3833,11 +3780,11 @@ pub mod f32 {
             + s0_t1 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s22_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fy;
-        let s22_t1 = s3_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s22_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fy
+            - s3_t2 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
-            + 0.012 * (s22_t1 - s22_t0);
-        let cr_distal_rolling_0_middle_rolling_fy = s22_t0 - s22_t1;
+            - 0.012 * s22_t0;
+        let cr_distal_rolling_0_middle_rolling_fy = s22_t0;
         let cr_distal_rolling_0_middle_rolling_fz = s3_t2
             * cr_distal_rolling_0_middle_end_fy
             + s3_t1 * cr_distal_rolling_0_middle_end_fz;
@@ -3850,9 +3797,9 @@ pub mod f32 {
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s6_t2 * cr_distal_rolling_0_proximal_end_fz
-                    - s6_t1 * cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s6_t1 * cr_distal_rolling_0_proximal_end_fy
+                    - s6_t2 * cr_distal_rolling_0_proximal_end_fz);
         let cr_distal_0_distal_rolling_nx = 2.79e-7 * s0_t1 + 3.8433333e-7;
         let cr_distal_0_distal_rolling_fy = -3.1e-5 * s0_t1;
         let cr_distal_0_distal_rolling_fz = -3.1e-5 * s0_t2;
@@ -3862,11 +3809,10 @@ pub mod f32 {
             + s0_t1 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s29_t0 = s3_t1 * cr_distal_0_middle_end_fy;
-        let s29_t1 = s3_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx
-            + 0.012 * (s29_t1 - s29_t0);
-        let cr_distal_0_middle_rolling_fy = s29_t0 - s29_t1;
+        let s29_t0 = s3_t1 * cr_distal_0_middle_end_fy
+            - s3_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s29_t0;
+        let cr_distal_0_middle_rolling_fy = s29_t0;
         let cr_distal_0_middle_rolling_fz = s3_t2 * cr_distal_0_middle_end_fy
             + s3_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_proximal_end_fy = s3_t1 * cr_distal_0_middle_rolling_fy
@@ -3876,9 +3822,9 @@ pub mod f32 {
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
-            + 0.018
-                * (s6_t2 * cr_distal_0_proximal_end_fz
-                    - s6_t1 * cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s6_t1 * cr_distal_0_proximal_end_fy
+                    - s6_t2 * cr_distal_0_proximal_end_fz);
         // outputs
         let s33_t0 = 0.5
             * (cr_middle_rolling_0_proximal_nx + cr_middle_rolling_0_proximal_rolling_nx
@@ -3986,7 +3932,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1261).
+    /// Computed by symbolic recursive Newton-Euler passes (127 ops for this part; the Lagrangian terms would take 1199).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -4071,11 +4017,11 @@ pub mod f32 {
     ///
     /// Returns `C` (3 x 3), `C[k][j] = sum_i c_ijk qd_i`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (553 ops for this part; the Lagrangian terms would take 1331).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (550 ops for this part; the Lagrangian terms would take 1250).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 553 (207 add, 340 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 550 (204 add, 340 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4190,10 +4136,10 @@ pub mod f32 {
         let dd1_cr_middle_rolling_hy = s28_t0 * cr_middle_end_hy
             - 0.5 * s3_t1 * cr_middle_hz;
         let dd1_cr_middle_rolling_hz = 0.5 * s28_t1 + s28_t0 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = 0.012 * (s28_t1 - s3_t2 * cr_middle_hz);
+        let dd1_cr_middle_rolling_ixx = -0.012 * (s3_t2 * cr_middle_hz - s28_t1);
         let dd1_cr_proximal_end_hy = s28_t0 * cr_middle_rolling_hy
             - s3_t2 * dd1_cr_middle_rolling_hz
-            + s3_t1 * (dd1_cr_middle_rolling_hy - 0.5 * cr_middle_rolling_hz);
+            - s3_t1 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
         let dd1_cr_proximal_end_hz = s3_t2 * dd1_cr_middle_rolling_hy
             + s28_t0 * cr_middle_rolling_hz
             + s3_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
@@ -4207,22 +4153,22 @@ pub mod f32 {
         let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
         let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            + 0.018 * (s20_t2 * dd1_cr_proximal_0_fz - s20_t1 * dd1_cr_proximal_0_fy);
+            - 0.018 * (s20_t1 * dd1_cr_proximal_0_fy - s20_t2 * dd1_cr_proximal_0_fz);
         let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
         let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
         let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
         let dd1_cr_middle_rolling_0_proximal_end_fy = s28_t0 * cr_middle_rolling_0_fy
             - s3_t2 * dd1_cr_middle_rolling_0_fz
-            + s3_t1 * (dd1_cr_middle_rolling_0_fy - 0.5 * cr_middle_rolling_0_fz);
+            - s3_t1 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd1_cr_middle_rolling_0_fy
             + s28_t0 * cr_middle_rolling_0_fz
             + s3_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
             - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
         let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz);
         let s39_t0 = s3_t1 * cr_middle_0_fz;
         let dd1_cr_middle_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_middle_0_fy + s39_t0);
@@ -4231,9 +4177,9 @@ pub mod f32 {
             + s28_t0 * cr_middle_0_fz;
         let dd1_cr_middle_0_proximal_end_fy = s28_t0 * cr_middle_0_middle_rolling_fy
             - s3_t2 * dd1_cr_middle_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_middle_0_middle_rolling_fy
-                    - 0.5 * cr_middle_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_middle_0_middle_rolling_fz
+                    - dd1_cr_middle_0_middle_rolling_fy);
         let dd1_cr_middle_0_proximal_end_fz = s3_t2 * dd1_cr_middle_0_middle_rolling_fy
             + s28_t0 * cr_middle_0_middle_rolling_fz
             + s3_t1
@@ -4242,9 +4188,9 @@ pub mod f32 {
         let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
             - 0.025 * dd1_cr_middle_0_proximal_end_fy;
         let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_middle_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_middle_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_middle_0_proximal_end_fz);
         let s43_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fz;
         let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_distal_rolling_0_middle_end_fy + s43_t0);
@@ -4256,9 +4202,9 @@ pub mod f32 {
         let dd1_cr_distal_rolling_0_proximal_end_fy = s28_t0
             * cr_distal_rolling_0_middle_rolling_fy
             - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_rolling_0_middle_rolling_fy
-                    - 0.5 * cr_distal_rolling_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_distal_rolling_0_middle_rolling_fz
+                    - dd1_cr_distal_rolling_0_middle_rolling_fy);
         let dd1_cr_distal_rolling_0_proximal_end_fz = s3_t2
             * dd1_cr_distal_rolling_0_middle_rolling_fy
             + s28_t0 * cr_distal_rolling_0_middle_rolling_fz
@@ -4268,9 +4214,9 @@ pub mod f32 {
         let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
         let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz);
         let s47_t0 = s3_t1 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_distal_0_middle_end_fy + s47_t0);
@@ -4280,9 +4226,9 @@ pub mod f32 {
             + s28_t0 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_proximal_end_fy = s28_t0 * cr_distal_0_middle_rolling_fy
             - s3_t2 * dd1_cr_distal_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_0_middle_rolling_fy
-                    - 0.5 * cr_distal_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_distal_0_middle_rolling_fz
+                    - dd1_cr_distal_0_middle_rolling_fy);
         let dd1_cr_distal_0_proximal_end_fz = s3_t2 * dd1_cr_distal_0_middle_rolling_fy
             + s28_t0 * cr_distal_0_middle_rolling_fz
             + s3_t1
@@ -4291,9 +4237,9 @@ pub mod f32 {
         let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_0_proximal_end_fy;
         let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_distal_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_distal_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_distal_0_proximal_end_fz);
         let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
         let dd1_0_1 = 0.5
@@ -4316,7 +4262,7 @@ pub mod f32 {
         let s53_t0 = -0.5 * s0_t2;
         let dd2_cr_middle_end_hy = s53_t0 * cr_distal_rolling_hy
             - s0_t2 * dd2_cr_distal_rolling_hz
-            + s0_t1 * (dd2_cr_distal_rolling_hy - 0.5 * cr_distal_rolling_hz);
+            - s0_t1 * (0.5 * cr_distal_rolling_hz - dd2_cr_distal_rolling_hy);
         let dd2_cr_middle_end_hz = s0_t2 * dd2_cr_distal_rolling_hy
             + s53_t0 * cr_distal_rolling_hz
             + s0_t1 * (0.5 * cr_distal_rolling_hy + dd2_cr_distal_rolling_hz);
@@ -4340,7 +4286,7 @@ pub mod f32 {
         let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
         let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            + 0.018 * (s20_t2 * dd2_cr_proximal_0_fz - s20_t1 * dd2_cr_proximal_0_fy);
+            - 0.018 * (s20_t1 * dd2_cr_proximal_0_fy - s20_t2 * dd2_cr_proximal_0_fz);
         let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
         let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
         let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
@@ -4351,17 +4297,15 @@ pub mod f32 {
         let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
             - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
         let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz);
         let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
         let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
-        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy;
-        let s67_t1 = s3_t2 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx
-            + 0.012 * (s67_t1 - s67_t0);
-        let dd2_cr_middle_0_middle_rolling_fy = s67_t0 - s67_t1;
+        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy - s3_t2 * dd2_cr_middle_0_fz;
+        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx - 0.012 * s67_t0;
+        let dd2_cr_middle_0_middle_rolling_fy = s67_t0;
         let dd2_cr_middle_0_middle_rolling_fz = s3_t2 * dd2_cr_middle_0_fy
             + s3_t1 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_proximal_end_fy = s3_t1 * dd2_cr_middle_0_middle_rolling_fy
@@ -4371,25 +4315,25 @@ pub mod f32 {
         let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
             - 0.025 * dd2_cr_middle_0_proximal_end_fy;
         let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_middle_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_middle_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_middle_0_proximal_end_fz);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
         let dd2_cr_distal_rolling_0_fy = -0.5 * dd2_cr_distal_rolling_hz;
         let dd2_cr_distal_rolling_0_fz = 0.5 * dd2_cr_distal_rolling_hy;
         let dd2_cr_distal_rolling_0_middle_end_fy = s53_t0 * cr_distal_rolling_0_fy
             - s0_t2 * dd2_cr_distal_rolling_0_fz
-            + s0_t1 * (dd2_cr_distal_rolling_0_fy - 0.5 * cr_distal_rolling_0_fz);
+            - s0_t1 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
             + s53_t0 * cr_distal_rolling_0_fz
             + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
             - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t1 = s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy
+            - s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
         let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
-            + 0.012 * (s74_t1 - s74_t0);
-        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0 - s74_t1;
+            - 0.012 * s74_t0;
+        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0;
         let dd2_cr_distal_rolling_0_middle_rolling_fz = s3_t2
             * dd2_cr_distal_rolling_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
@@ -4402,17 +4346,17 @@ pub mod f32 {
         let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
         let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz);
         let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
         let dd2_cr_distal_0_middle_end_fy = s53_t0 * cr_distal_0_distal_rolling_fy
             - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
-            + s0_t1
-                * (dd2_cr_distal_0_distal_rolling_fy
-                    - 0.5 * cr_distal_0_distal_rolling_fz);
+            - s0_t1
+                * (0.5 * cr_distal_0_distal_rolling_fz
+                    - dd2_cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
             + s53_t0 * cr_distal_0_distal_rolling_fz
             + s0_t1
@@ -4420,11 +4364,11 @@ pub mod f32 {
                     + 0.5 * cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
             - 0.0145 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t1 = s3_t2 * dd2_cr_distal_0_middle_end_fz;
+        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy
+            - s3_t2 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
-            + 0.012 * (s81_t1 - s81_t0);
-        let dd2_cr_distal_0_middle_rolling_fy = s81_t0 - s81_t1;
+            - 0.012 * s81_t0;
+        let dd2_cr_distal_0_middle_rolling_fy = s81_t0;
         let dd2_cr_distal_0_middle_rolling_fz = s3_t2 * dd2_cr_distal_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_proximal_end_fy = s3_t1 * dd2_cr_distal_0_middle_rolling_fy
@@ -4434,9 +4378,9 @@ pub mod f32 {
         let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_0_proximal_end_fy;
         let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_distal_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_distal_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_distal_0_proximal_end_fz);
         let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
         let dd2_0_1 = 0.5
@@ -4488,11 +4432,11 @@ pub mod f32 {
     ///
     /// Returns `c` (3 x 9) with `c[i][j * 3 + k] = c_ijk`.
     ///
-    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (519 ops for this part; the Lagrangian terms would take 1438).
+    /// Computed by forward-mode tangents of the staged mass matrix (and momentum) (516 ops for this part; the Lagrangian terms would take 1293).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 519 (189 add, 324 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
+    /// Operation count after CSE: 516 (186 add, 324 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -4605,10 +4549,10 @@ pub mod f32 {
         let dd1_cr_middle_rolling_hy = s28_t0 * cr_middle_end_hy
             - 0.5 * s3_t1 * cr_middle_hz;
         let dd1_cr_middle_rolling_hz = 0.5 * s28_t1 + s28_t0 * cr_middle_hz;
-        let dd1_cr_middle_rolling_ixx = 0.012 * (s28_t1 - s3_t2 * cr_middle_hz);
+        let dd1_cr_middle_rolling_ixx = -0.012 * (s3_t2 * cr_middle_hz - s28_t1);
         let dd1_cr_proximal_end_hy = s28_t0 * cr_middle_rolling_hy
             - s3_t2 * dd1_cr_middle_rolling_hz
-            + s3_t1 * (dd1_cr_middle_rolling_hy - 0.5 * cr_middle_rolling_hz);
+            - s3_t1 * (0.5 * cr_middle_rolling_hz - dd1_cr_middle_rolling_hy);
         let dd1_cr_proximal_end_hz = s3_t2 * dd1_cr_middle_rolling_hy
             + s28_t0 * cr_middle_rolling_hz
             + s3_t1 * (0.5 * cr_middle_rolling_hy + dd1_cr_middle_rolling_hz);
@@ -4622,22 +4566,22 @@ pub mod f32 {
         let dd1_cr_proximal_0_fy = -0.5 * dd1_cr_proximal_end_hz;
         let dd1_cr_proximal_0_fz = 0.5 * dd1_cr_proximal_end_hy;
         let dd1_cr_proximal_0_proximal_rolling_nx = dd1_cr_proximal_0_nx
-            + 0.018 * (s20_t2 * dd1_cr_proximal_0_fz - s20_t1 * dd1_cr_proximal_0_fy);
+            - 0.018 * (s20_t1 * dd1_cr_proximal_0_fy - s20_t2 * dd1_cr_proximal_0_fz);
         let dd1_cr_middle_rolling_0_nx = 0.5 * dd1_cr_middle_rolling_ixx;
         let dd1_cr_middle_rolling_0_fy = -0.5 * dd1_cr_middle_rolling_hz;
         let dd1_cr_middle_rolling_0_fz = 0.5 * dd1_cr_middle_rolling_hy;
         let dd1_cr_middle_rolling_0_proximal_end_fy = s28_t0 * cr_middle_rolling_0_fy
             - s3_t2 * dd1_cr_middle_rolling_0_fz
-            + s3_t1 * (dd1_cr_middle_rolling_0_fy - 0.5 * cr_middle_rolling_0_fz);
+            - s3_t1 * (0.5 * cr_middle_rolling_0_fz - dd1_cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_end_fz = s3_t2 * dd1_cr_middle_rolling_0_fy
             + s28_t0 * cr_middle_rolling_0_fz
             + s3_t1 * (dd1_cr_middle_rolling_0_fz + 0.5 * cr_middle_rolling_0_fy);
         let dd1_cr_middle_rolling_0_proximal_nx = dd1_cr_middle_rolling_0_nx
             - 0.025 * dd1_cr_middle_rolling_0_proximal_end_fy;
         let dd1_cr_middle_rolling_0_proximal_rolling_nx = dd1_cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_middle_rolling_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_middle_rolling_0_proximal_end_fz);
         let s39_t0 = s3_t1 * cr_middle_0_fz;
         let dd1_cr_middle_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_middle_0_fy + s39_t0);
@@ -4646,9 +4590,9 @@ pub mod f32 {
             + s28_t0 * cr_middle_0_fz;
         let dd1_cr_middle_0_proximal_end_fy = s28_t0 * cr_middle_0_middle_rolling_fy
             - s3_t2 * dd1_cr_middle_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_middle_0_middle_rolling_fy
-                    - 0.5 * cr_middle_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_middle_0_middle_rolling_fz
+                    - dd1_cr_middle_0_middle_rolling_fy);
         let dd1_cr_middle_0_proximal_end_fz = s3_t2 * dd1_cr_middle_0_middle_rolling_fy
             + s28_t0 * cr_middle_0_middle_rolling_fz
             + s3_t1
@@ -4657,9 +4601,9 @@ pub mod f32 {
         let dd1_cr_middle_0_proximal_nx = dd1_cr_middle_0_middle_rolling_nx
             - 0.025 * dd1_cr_middle_0_proximal_end_fy;
         let dd1_cr_middle_0_proximal_rolling_nx = dd1_cr_middle_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_middle_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_middle_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_middle_0_proximal_end_fz);
         let s43_t0 = s3_t1 * cr_distal_rolling_0_middle_end_fz;
         let dd1_cr_distal_rolling_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_distal_rolling_0_middle_end_fy + s43_t0);
@@ -4671,9 +4615,9 @@ pub mod f32 {
         let dd1_cr_distal_rolling_0_proximal_end_fy = s28_t0
             * cr_distal_rolling_0_middle_rolling_fy
             - s3_t2 * dd1_cr_distal_rolling_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_rolling_0_middle_rolling_fy
-                    - 0.5 * cr_distal_rolling_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_distal_rolling_0_middle_rolling_fz
+                    - dd1_cr_distal_rolling_0_middle_rolling_fy);
         let dd1_cr_distal_rolling_0_proximal_end_fz = s3_t2
             * dd1_cr_distal_rolling_0_middle_rolling_fy
             + s28_t0 * cr_distal_rolling_0_middle_rolling_fz
@@ -4683,9 +4627,9 @@ pub mod f32 {
         let dd1_cr_distal_rolling_0_proximal_nx = dd1_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_rolling_0_proximal_end_fy;
         let dd1_cr_distal_rolling_0_proximal_rolling_nx = dd1_cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_distal_rolling_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_distal_rolling_0_proximal_end_fz);
         let s47_t0 = s3_t1 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_middle_rolling_nx = 0.006
             * (s3_t2 * cr_distal_0_middle_end_fy + s47_t0);
@@ -4695,9 +4639,9 @@ pub mod f32 {
             + s28_t0 * cr_distal_0_middle_end_fz;
         let dd1_cr_distal_0_proximal_end_fy = s28_t0 * cr_distal_0_middle_rolling_fy
             - s3_t2 * dd1_cr_distal_0_middle_rolling_fz
-            + s3_t1
-                * (dd1_cr_distal_0_middle_rolling_fy
-                    - 0.5 * cr_distal_0_middle_rolling_fz);
+            - s3_t1
+                * (0.5 * cr_distal_0_middle_rolling_fz
+                    - dd1_cr_distal_0_middle_rolling_fy);
         let dd1_cr_distal_0_proximal_end_fz = s3_t2 * dd1_cr_distal_0_middle_rolling_fy
             + s28_t0 * cr_distal_0_middle_rolling_fz
             + s3_t1
@@ -4706,9 +4650,9 @@ pub mod f32 {
         let dd1_cr_distal_0_proximal_nx = dd1_cr_distal_0_middle_rolling_nx
             - 0.025 * dd1_cr_distal_0_proximal_end_fy;
         let dd1_cr_distal_0_proximal_rolling_nx = dd1_cr_distal_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd1_cr_distal_0_proximal_end_fz
-                    - s20_t1 * dd1_cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd1_cr_distal_0_proximal_end_fy
+                    - s20_t2 * dd1_cr_distal_0_proximal_end_fz);
         let dd1_0_0 = dd1_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd1_cr_proximal_rolling_0_nx + dd1_cr_proximal_0_nx);
         let dd1_0_1 = 0.5
@@ -4731,7 +4675,7 @@ pub mod f32 {
         let s53_t0 = -0.5 * s0_t2;
         let dd2_cr_middle_end_hy = s53_t0 * cr_distal_rolling_hy
             - s0_t2 * dd2_cr_distal_rolling_hz
-            + s0_t1 * (dd2_cr_distal_rolling_hy - 0.5 * cr_distal_rolling_hz);
+            - s0_t1 * (0.5 * cr_distal_rolling_hz - dd2_cr_distal_rolling_hy);
         let dd2_cr_middle_end_hz = s0_t2 * dd2_cr_distal_rolling_hy
             + s53_t0 * cr_distal_rolling_hz
             + s0_t1 * (0.5 * cr_distal_rolling_hy + dd2_cr_distal_rolling_hz);
@@ -4755,7 +4699,7 @@ pub mod f32 {
         let dd2_cr_proximal_0_fy = -0.5 * dd2_cr_proximal_end_hz;
         let dd2_cr_proximal_0_fz = 0.5 * dd2_cr_proximal_end_hy;
         let dd2_cr_proximal_0_proximal_rolling_nx = dd2_cr_proximal_0_nx
-            + 0.018 * (s20_t2 * dd2_cr_proximal_0_fz - s20_t1 * dd2_cr_proximal_0_fy);
+            - 0.018 * (s20_t1 * dd2_cr_proximal_0_fy - s20_t2 * dd2_cr_proximal_0_fz);
         let dd2_cr_middle_rolling_0_nx = 0.5 * dd2_cr_middle_rolling_ixx;
         let dd2_cr_middle_rolling_0_fy = -0.5 * dd2_cr_middle_rolling_hz;
         let dd2_cr_middle_rolling_0_fz = 0.5 * dd2_cr_middle_rolling_hy;
@@ -4766,17 +4710,15 @@ pub mod f32 {
         let dd2_cr_middle_rolling_0_proximal_nx = dd2_cr_middle_rolling_0_nx
             - 0.025 * dd2_cr_middle_rolling_0_proximal_end_fy;
         let dd2_cr_middle_rolling_0_proximal_rolling_nx = dd2_cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_middle_rolling_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_middle_rolling_0_proximal_end_fz);
         let dd2_cr_middle_0_nx = 0.5 * dd2_cr_middle_ixx;
         let dd2_cr_middle_0_fy = -0.5 * dd2_cr_middle_end_hz;
         let dd2_cr_middle_0_fz = 0.5 * dd2_cr_middle_end_hy;
-        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy;
-        let s67_t1 = s3_t2 * dd2_cr_middle_0_fz;
-        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx
-            + 0.012 * (s67_t1 - s67_t0);
-        let dd2_cr_middle_0_middle_rolling_fy = s67_t0 - s67_t1;
+        let s67_t0 = s3_t1 * dd2_cr_middle_0_fy - s3_t2 * dd2_cr_middle_0_fz;
+        let dd2_cr_middle_0_middle_rolling_nx = dd2_cr_middle_0_nx - 0.012 * s67_t0;
+        let dd2_cr_middle_0_middle_rolling_fy = s67_t0;
         let dd2_cr_middle_0_middle_rolling_fz = s3_t2 * dd2_cr_middle_0_fy
             + s3_t1 * dd2_cr_middle_0_fz;
         let dd2_cr_middle_0_proximal_end_fy = s3_t1 * dd2_cr_middle_0_middle_rolling_fy
@@ -4786,25 +4728,25 @@ pub mod f32 {
         let dd2_cr_middle_0_proximal_nx = dd2_cr_middle_0_middle_rolling_nx
             - 0.025 * dd2_cr_middle_0_proximal_end_fy;
         let dd2_cr_middle_0_proximal_rolling_nx = dd2_cr_middle_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_middle_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_middle_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_middle_0_proximal_end_fz);
         let dd2_cr_distal_rolling_0_nx = 0.5 * dd2_cr_distal_rolling_ixx;
         let dd2_cr_distal_rolling_0_fy = -0.5 * dd2_cr_distal_rolling_hz;
         let dd2_cr_distal_rolling_0_fz = 0.5 * dd2_cr_distal_rolling_hy;
         let dd2_cr_distal_rolling_0_middle_end_fy = s53_t0 * cr_distal_rolling_0_fy
             - s0_t2 * dd2_cr_distal_rolling_0_fz
-            + s0_t1 * (dd2_cr_distal_rolling_0_fy - 0.5 * cr_distal_rolling_0_fz);
+            - s0_t1 * (0.5 * cr_distal_rolling_0_fz - dd2_cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_end_fz = s0_t2 * dd2_cr_distal_rolling_0_fy
             + s53_t0 * cr_distal_rolling_0_fz
             + s0_t1 * (dd2_cr_distal_rolling_0_fz + 0.5 * cr_distal_rolling_0_fy);
         let dd2_cr_distal_rolling_0_middle_nx = dd2_cr_distal_rolling_0_nx
             - 0.0145 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy;
-        let s74_t1 = s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
+        let s74_t0 = s3_t1 * dd2_cr_distal_rolling_0_middle_end_fy
+            - s3_t2 * dd2_cr_distal_rolling_0_middle_end_fz;
         let dd2_cr_distal_rolling_0_middle_rolling_nx = dd2_cr_distal_rolling_0_middle_nx
-            + 0.012 * (s74_t1 - s74_t0);
-        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0 - s74_t1;
+            - 0.012 * s74_t0;
+        let dd2_cr_distal_rolling_0_middle_rolling_fy = s74_t0;
         let dd2_cr_distal_rolling_0_middle_rolling_fz = s3_t2
             * dd2_cr_distal_rolling_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_rolling_0_middle_end_fz;
@@ -4817,17 +4759,17 @@ pub mod f32 {
         let dd2_cr_distal_rolling_0_proximal_nx = dd2_cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_rolling_0_proximal_end_fy;
         let dd2_cr_distal_rolling_0_proximal_rolling_nx = dd2_cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_distal_rolling_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_distal_rolling_0_proximal_end_fz);
         let dd2_cr_distal_0_distal_rolling_nx = -1.395e-7 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fy = 1.55e-5 * s0_t2;
         let dd2_cr_distal_0_distal_rolling_fz = -1.55e-5 * s0_t1;
         let dd2_cr_distal_0_middle_end_fy = s53_t0 * cr_distal_0_distal_rolling_fy
             - s0_t2 * dd2_cr_distal_0_distal_rolling_fz
-            + s0_t1
-                * (dd2_cr_distal_0_distal_rolling_fy
-                    - 0.5 * cr_distal_0_distal_rolling_fz);
+            - s0_t1
+                * (0.5 * cr_distal_0_distal_rolling_fz
+                    - dd2_cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_end_fz = s0_t2 * dd2_cr_distal_0_distal_rolling_fy
             + s53_t0 * cr_distal_0_distal_rolling_fz
             + s0_t1
@@ -4835,11 +4777,11 @@ pub mod f32 {
                     + 0.5 * cr_distal_0_distal_rolling_fy);
         let dd2_cr_distal_0_middle_nx = dd2_cr_distal_0_distal_rolling_nx
             - 0.0145 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy;
-        let s81_t1 = s3_t2 * dd2_cr_distal_0_middle_end_fz;
+        let s81_t0 = s3_t1 * dd2_cr_distal_0_middle_end_fy
+            - s3_t2 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_middle_rolling_nx = dd2_cr_distal_0_middle_nx
-            + 0.012 * (s81_t1 - s81_t0);
-        let dd2_cr_distal_0_middle_rolling_fy = s81_t0 - s81_t1;
+            - 0.012 * s81_t0;
+        let dd2_cr_distal_0_middle_rolling_fy = s81_t0;
         let dd2_cr_distal_0_middle_rolling_fz = s3_t2 * dd2_cr_distal_0_middle_end_fy
             + s3_t1 * dd2_cr_distal_0_middle_end_fz;
         let dd2_cr_distal_0_proximal_end_fy = s3_t1 * dd2_cr_distal_0_middle_rolling_fy
@@ -4849,9 +4791,9 @@ pub mod f32 {
         let dd2_cr_distal_0_proximal_nx = dd2_cr_distal_0_middle_rolling_nx
             - 0.025 * dd2_cr_distal_0_proximal_end_fy;
         let dd2_cr_distal_0_proximal_rolling_nx = dd2_cr_distal_0_proximal_nx
-            + 0.018
-                * (s20_t2 * dd2_cr_distal_0_proximal_end_fz
-                    - s20_t1 * dd2_cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s20_t1 * dd2_cr_distal_0_proximal_end_fy
+                    - s20_t2 * dd2_cr_distal_0_proximal_end_fz);
         let dd2_0_0 = dd2_cr_proximal_0_proximal_rolling_nx
             + 0.5 * (dd2_cr_proximal_rolling_0_nx + dd2_cr_proximal_0_nx);
         let dd2_0_1 = 0.5
@@ -4907,7 +4849,7 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1458).
+    /// Computed by symbolic recursive Newton-Euler passes (167 ops for this part; the Lagrangian terms would take 1389).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -5012,11 +4954,11 @@ pub mod f32 {
     ///
     /// Defined where `D(q)` is positive definite (see `mass_matrix`); where it is singular a pivot of the factorisation is zero and the result is not finite (no panic: IEEE infinities and NaN propagate). Near such configurations the result is as ill-conditioned as `D` is.
     ///
-    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1373). `D` is computed by the symbolic composite-rigid-body algorithm (188 ops for this part; the Lagrangian terms would take 420).
+    /// The bias `C qd + G` is computed by symbolic recursive Newton-Euler passes (134 ops for this part; the Lagrangian terms would take 1307). `D` is computed by the symbolic composite-rigid-body algorithm (185 ops for this part; the Lagrangian terms would take 397).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 349 (135 add, 205 mul, 3 div, 6 trig in 3 `libm` calls, 0 sqrt), and 3 negations.
+    /// Operation count after CSE: 346 (132 add, 205 mul, 3 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -5119,7 +5061,7 @@ pub mod f32 {
         let cr_proximal_0_fy = -0.5 * cr_proximal_hz;
         let cr_proximal_0_fz = 0.5 * cr_proximal_end_hy;
         let cr_proximal_0_proximal_rolling_nx = cr_proximal_0_nx
-            + 0.018 * (s1_t2 * cr_proximal_0_fz - s1_t1 * cr_proximal_0_fy);
+            - 0.018 * (s1_t1 * cr_proximal_0_fy - s1_t2 * cr_proximal_0_fz);
         let cr_middle_rolling_0_nx = 0.5 * cr_middle_rolling_ixx;
         let cr_middle_rolling_0_fy = -0.5 * cr_middle_rolling_hz;
         let cr_middle_rolling_0_fz = 0.5 * cr_middle_rolling_hy;
@@ -5130,16 +5072,15 @@ pub mod f32 {
         let cr_middle_rolling_0_proximal_nx = cr_middle_rolling_0_nx
             - 0.025 * cr_middle_rolling_0_proximal_end_fy;
         let cr_middle_rolling_0_proximal_rolling_nx = cr_middle_rolling_0_proximal_nx
-            + 0.018
-                * (s1_t2 * cr_middle_rolling_0_proximal_end_fz
-                    - s1_t1 * cr_middle_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s1_t1 * cr_middle_rolling_0_proximal_end_fy
+                    - s1_t2 * cr_middle_rolling_0_proximal_end_fz);
         let cr_middle_0_nx = 0.5 * cr_middle_ixx;
         let cr_middle_0_fy = -0.5 * cr_middle_hz;
         let cr_middle_0_fz = 0.5 * cr_middle_end_hy;
-        let s46_t0 = s7_t1 * cr_middle_0_fy;
-        let s46_t1 = s7_t2 * cr_middle_0_fz;
-        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx + 0.012 * (s46_t1 - s46_t0);
-        let cr_middle_0_middle_rolling_fy = s46_t0 - s46_t1;
+        let s46_t0 = s7_t1 * cr_middle_0_fy - s7_t2 * cr_middle_0_fz;
+        let cr_middle_0_middle_rolling_nx = cr_middle_0_nx - 0.012 * s46_t0;
+        let cr_middle_0_middle_rolling_fy = s46_t0;
         let cr_middle_0_middle_rolling_fz = s7_t2 * cr_middle_0_fy
             + s7_t1 * cr_middle_0_fz;
         let cr_middle_0_proximal_end_fy = s7_t1 * cr_middle_0_middle_rolling_fy
@@ -5149,9 +5090,9 @@ pub mod f32 {
         let cr_middle_0_proximal_nx = cr_middle_0_middle_rolling_nx
             - 0.025 * cr_middle_0_proximal_end_fy;
         let cr_middle_0_proximal_rolling_nx = cr_middle_0_proximal_nx
-            + 0.018
-                * (s1_t2 * cr_middle_0_proximal_end_fz
-                    - s1_t1 * cr_middle_0_proximal_end_fy);
+            - 0.018
+                * (s1_t1 * cr_middle_0_proximal_end_fy
+                    - s1_t2 * cr_middle_0_proximal_end_fz);
         let cr_distal_rolling_0_nx = 0.5 * cr_distal_rolling_ixx;
         let cr_distal_rolling_0_fy = -0.5 * cr_distal_rolling_hz;
         let cr_distal_rolling_0_fz = 0.5 * cr_distal_rolling_hy;
@@ -5161,11 +5102,11 @@ pub mod f32 {
             + s13_t1 * cr_distal_rolling_0_fz;
         let cr_distal_rolling_0_middle_nx = cr_distal_rolling_0_nx
             - 0.0145 * cr_distal_rolling_0_middle_end_fy;
-        let s53_t0 = s7_t1 * cr_distal_rolling_0_middle_end_fy;
-        let s53_t1 = s7_t2 * cr_distal_rolling_0_middle_end_fz;
+        let s53_t0 = s7_t1 * cr_distal_rolling_0_middle_end_fy
+            - s7_t2 * cr_distal_rolling_0_middle_end_fz;
         let cr_distal_rolling_0_middle_rolling_nx = cr_distal_rolling_0_middle_nx
-            + 0.012 * (s53_t1 - s53_t0);
-        let cr_distal_rolling_0_middle_rolling_fy = s53_t0 - s53_t1;
+            - 0.012 * s53_t0;
+        let cr_distal_rolling_0_middle_rolling_fy = s53_t0;
         let cr_distal_rolling_0_middle_rolling_fz = s7_t2
             * cr_distal_rolling_0_middle_end_fy
             + s7_t1 * cr_distal_rolling_0_middle_end_fz;
@@ -5178,9 +5119,9 @@ pub mod f32 {
         let cr_distal_rolling_0_proximal_nx = cr_distal_rolling_0_middle_rolling_nx
             - 0.025 * cr_distal_rolling_0_proximal_end_fy;
         let cr_distal_rolling_0_proximal_rolling_nx = cr_distal_rolling_0_proximal_nx
-            + 0.018
-                * (s1_t2 * cr_distal_rolling_0_proximal_end_fz
-                    - s1_t1 * cr_distal_rolling_0_proximal_end_fy);
+            - 0.018
+                * (s1_t1 * cr_distal_rolling_0_proximal_end_fy
+                    - s1_t2 * cr_distal_rolling_0_proximal_end_fz);
         let cr_distal_0_distal_rolling_nx = 2.79e-7 * s13_t1 + 3.8433333e-7;
         let cr_distal_0_distal_rolling_fy = -3.1e-5 * s13_t1;
         let cr_distal_0_distal_rolling_fz = -3.1e-5 * s13_t2;
@@ -5190,11 +5131,10 @@ pub mod f32 {
             + s13_t1 * cr_distal_0_distal_rolling_fz;
         let cr_distal_0_middle_nx = cr_distal_0_distal_rolling_nx
             - 0.0145 * cr_distal_0_middle_end_fy;
-        let s60_t0 = s7_t1 * cr_distal_0_middle_end_fy;
-        let s60_t1 = s7_t2 * cr_distal_0_middle_end_fz;
-        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx
-            + 0.012 * (s60_t1 - s60_t0);
-        let cr_distal_0_middle_rolling_fy = s60_t0 - s60_t1;
+        let s60_t0 = s7_t1 * cr_distal_0_middle_end_fy
+            - s7_t2 * cr_distal_0_middle_end_fz;
+        let cr_distal_0_middle_rolling_nx = cr_distal_0_middle_nx - 0.012 * s60_t0;
+        let cr_distal_0_middle_rolling_fy = s60_t0;
         let cr_distal_0_middle_rolling_fz = s7_t2 * cr_distal_0_middle_end_fy
             + s7_t1 * cr_distal_0_middle_end_fz;
         let cr_distal_0_proximal_end_fy = s7_t1 * cr_distal_0_middle_rolling_fy
@@ -5204,9 +5144,9 @@ pub mod f32 {
         let cr_distal_0_proximal_nx = cr_distal_0_middle_rolling_nx
             - 0.025 * cr_distal_0_proximal_end_fy;
         let cr_distal_0_proximal_rolling_nx = cr_distal_0_proximal_nx
-            + 0.018
-                * (s1_t2 * cr_distal_0_proximal_end_fz
-                    - s1_t1 * cr_distal_0_proximal_end_fy);
+            - 0.018
+                * (s1_t1 * cr_distal_0_proximal_end_fy
+                    - s1_t2 * cr_distal_0_proximal_end_fz);
         // D and tau - C qd - G - F for the solve
         let d0_0 = cr_proximal_0_proximal_rolling_nx
             + 0.5 * (cr_proximal_rolling_0_nx + cr_proximal_0_nx);
@@ -5223,9 +5163,9 @@ pub mod f32 {
                 + cr_distal_0_middle_nx + cr_distal_0_middle_rolling_nx);
         let d2_2 = 0.5 * cr_distal_rolling_0_nx + cr_distal_0_distal_rolling_nx
             + 1.9216667e-7;
-        let b0 = th1_tau + 0.5 * (-bi_proximal_rolling_nx - bi_proximal_nx);
-        let b1 = th2_tau + 0.5 * (-bi_middle_rolling_nx - bi_middle_nx);
-        let b2 = th3_tau + 0.5 * (-bi_distal_rolling_nx - bi_distal_nx);
+        let b0 = th1_tau - 0.5 * (bi_proximal_nx + bi_proximal_rolling_nx);
+        let b1 = th2_tau - 0.5 * (bi_middle_nx + bi_middle_rolling_nx);
+        let b2 = th3_tau - 0.5 * (bi_distal_nx + bi_distal_rolling_nx);
         // ldl_: LDL^T factorisation and solve
         let ldl_d0 = d0_0;
         let ldl_r0 = 1.0 / ldl_d0;
@@ -5246,7 +5186,7 @@ pub mod f32 {
     }
     /// Kinetic energy `T = 1/2 qd^T D(q) qd` (J).
     ///
-    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 437).
+    /// Computed by a Newton-Euler momentum pass, `1/2 qd . p` (131 ops for this part; `1/2 qd^T D qd` would take 414).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
@@ -5324,11 +5264,11 @@ pub mod f32 {
     }
     /// Potential energy `V = -sum m g . p_c` (J), plus elastic energy of soft segments.
     ///
-    /// Computed by world poses bound link by link (56 ops for this part; expanded world positions would take 63).
+    /// Computed from expanded world positions (53 ops for this part; world poses bound link by link would take 56).
     ///
     /// `q`: Generalized coordinates (n = 3), in order: `th1` (th1, rad), `th2` (th2, rad), `th3` (th3, rad).
     ///
-    /// Operation count after CSE: 56 (18 add, 32 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt), and 1 negation.
+    /// Operation count after CSE: 53 (17 add, 30 mul, 0 div, 6 trig in 3 `libm` calls, 0 sqrt).
     ///
     /// # Arguments
     ///
@@ -5337,37 +5277,27 @@ pub mod f32 {
     pub fn potential_energy(q: &[f32; 3]) -> f32 {
         // inputs
         let [th1, th2, th3] = *q;
-        // fk_: frame poses, link by link
-        let s0_t0 = 0.5 * th1;
-        let (s0_t2, s0_t1) = libm::sincosf(s0_t0);
-        let fk_proximal_rolling_r11 = s0_t1;
-        let fk_proximal_rolling_r12 = -s0_t2;
-        let fk_proximal_r11 = s0_t1 * fk_proximal_rolling_r11
-            + s0_t2 * fk_proximal_rolling_r12;
-        let fk_proximal_r12 = s0_t1 * fk_proximal_rolling_r12
-            - s0_t2 * fk_proximal_rolling_r11;
-        let fk_proximal_py = 0.018 * fk_proximal_rolling_r12;
-        let fk_proximal_end_py = fk_proximal_py + 0.025 * fk_proximal_r12;
-        let s3_t0 = 0.5 * th2;
-        let (s3_t2, s3_t1) = libm::sincosf(s3_t0);
-        let fk_middle_rolling_r11 = s3_t1 * fk_proximal_r11 + s3_t2 * fk_proximal_r12;
-        let fk_middle_rolling_r12 = s3_t1 * fk_proximal_r12 - s3_t2 * fk_proximal_r11;
-        let fk_middle_r11 = s3_t1 * fk_middle_rolling_r11
-            + s3_t2 * fk_middle_rolling_r12;
-        let fk_middle_r12 = s3_t1 * fk_middle_rolling_r12
-            - s3_t2 * fk_middle_rolling_r11;
-        let fk_middle_py = fk_proximal_end_py + 0.012 * fk_middle_rolling_r12;
-        let fk_middle_end_py = fk_middle_py + 0.0145 * fk_middle_r12;
-        let s6_t0 = 0.5 * th3;
-        let (s6_t2, s6_t1) = libm::sincosf(s6_t0);
-        let fk_distal_rolling_r11 = s6_t1 * fk_middle_r11 + s6_t2 * fk_middle_r12;
-        let fk_distal_rolling_r12 = s6_t1 * fk_middle_r12 - s6_t2 * fk_middle_r11;
-        let fk_distal_r12 = s6_t1 * fk_distal_rolling_r12
-            - s6_t2 * fk_distal_rolling_r11;
-        let fk_distal_py = fk_middle_end_py + 0.009 * fk_distal_rolling_r12;
+        // intermediates
+        let t00 = 0.5 * th1;
+        let (t02, t01) = libm::sincosf(t00);
+        let t03 = t01 * t01;
+        let t04 = t02 * t02;
+        let t05 = 0.5 * th2;
+        let (t07, t06) = libm::sincosf(t05);
+        let t08 = t06 * t06;
+        let t09 = t07 * t07;
+        let t10 = 0.5 * th3;
+        let (t12, t11) = libm::sincosf(t10);
+        let t13 = 0.00141264 * t11 + 0.00121644 * (t11 * t11 - t12 * t12) + 0.00398286;
+        let t14 = 0.00121644 * t11 + 0.00070632;
+        let t15 = t08 * t14 - t09 * t14;
         // outputs
-        0.0024525 * fk_proximal_r12 + 0.1962 * fk_proximal_py
-            + 0.00085347 * fk_middle_r12 + 0.11772 * fk_middle_py
-            + 0.00060822 * fk_distal_r12 + 0.07848 * fk_distal_py
+        t02
+            * (t01
+                * (t09 * t13
+                    + t06 * (t07 * t12 * (0.00486576 * t11 + 0.00282528) - 0.0047088)
+                    - t08 * t13 - 0.014715) - 0.0070632)
+            - t07 * (0.0023544 * (t03 - t04) + t06 * (t03 * t13 - t04 * t13))
+            - t12 * (t03 * t15 - t04 * t15)
     }
 }
