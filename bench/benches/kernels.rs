@@ -107,6 +107,20 @@ macro_rules! rigid {
                         |i| g::gravity(&x.q[i]),
                         |i| num.gravity(&x.q[i]),
                     );
+                    // the three above from one body, against the three
+                    // baseline calls
+                    pair(
+                        c,
+                        &name("mass_coriolis_gravity"),
+                        |i| g::mass_coriolis_gravity(&x.q[i], &x.qd[i]),
+                        |i| {
+                            (
+                                num.mass_matrix(&x.q[i]),
+                                num.coriolis_vector(&x.q[i], &x.qd[i]),
+                                num.gravity(&x.q[i]),
+                            )
+                        },
+                    );
                     pair(
                         c,
                         &name("inverse_dynamics"),
@@ -190,7 +204,7 @@ fn soft_arm(c: &mut Criterion) {
 }
 
 fn config() -> Criterion {
-    // short runs: 28 groups x 2 functions; medians are what the report uses
+    // short runs: 52 groups x 2 functions; medians are what the report uses
     Criterion::default()
         .warm_up_time(Duration::from_millis(300))
         .measurement_time(Duration::from_millis(1200))

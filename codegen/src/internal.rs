@@ -8,6 +8,6 @@ pub use crate::emit::{listing, rust};
 pub use crate::files::*;
 pub use crate::generate::*;
 pub use crate::kernel::choice::{Form, Report};
-pub use crate::kernel::{Arg, Kernel, Shape, Stage};
+pub use crate::kernel::{values, Arg, Kernel, Part, Shape, Stage};
 pub use crate::mechanics::limits::LimitHit;
 pub use model_dsl::names::ident;

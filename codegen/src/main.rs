@@ -568,31 +568,14 @@ fn main() -> ExitCode {
             }
             let look = |s: codegen::sym::SymId| env.iter().find(|e| e.0 == s).map(|e| e.1).unwrap_or(f64::NAN);
             let vals = k.eval(&d.cx, &look);
-            use codegen::internal::Shape;
-            let value = match k.shape {
-                Shape::Scalar => serde_json::json!(vals[0]),
-                Shape::Vector(_) => serde_json::json!(vals),
-                Shape::Matrix(_, c) => serde_json::json!(vals.chunks(c.max(1)).collect::<Vec<_>>()),
-            };
+            let value = generate::values::json(&k.shape, &k.label, &vals);
             if json {
                 println!(
                     "{}",
                     serde_json::json!({ "model": m.name, "output": k.name, "value": value })
                 );
             } else {
-                match k.shape {
-                    Shape::Matrix(_, c) => {
-                        for row in vals.chunks(c.max(1)) {
-                            let r: Vec<String> = row.iter().map(|v| format!("{v:>22.15e}")).collect();
-                            println!("{}", r.join(" "));
-                        }
-                    }
-                    _ => {
-                        for v in &vals {
-                            println!("{v:.15e}");
-                        }
-                    }
-                }
+                print!("{}", generate::values::text(&k.shape, &k.label, &vals));
             }
             ExitCode::SUCCESS
         }

@@ -548,6 +548,9 @@ pub struct Outputs {
     /// `base_regressor(q, qd, qdd)`, `base_parameters(pi)`,
     /// `energy_regressor(q, qd)` and `energy_base_regressor(q, qd)`.
     pub regressor: bool,
+    /// `mass_coriolis_gravity(q, qd)`: `(D, C qd, G)` from one body that
+    /// shares their trigonometry, link poses and passes.
+    pub mass_coriolis_gravity: bool,
 }
 
 impl Outputs {
@@ -565,5 +568,6 @@ impl Outputs {
             || self.mass_matrix_inverse
             || self.mass_matrix_derivative
             || self.regressor
+            || self.mass_coriolis_gravity
     }
 }

@@ -19,13 +19,15 @@ pub(crate) const DYNAMICS: &[&str] = &[
 
 /// Outputs asked for by name in `dynamics`, not part of `"all"`: the
 /// derivatives (each about `n` times the size of the kernel it
-/// differentiates) and the identification regressor.
+/// differentiates), the identification regressor, and the combined
+/// `M`, `C qd`, `G` kernel (which repeats three kernels of `"all"`).
 pub(crate) const DERIVATIVES: &[&str] = &[
     "inverse_dynamics_derivatives",
     "forward_dynamics_derivatives",
     "mass_matrix_inverse",
     "mass_matrix_derivative",
     "regressor",
+    "mass_coriolis_gravity",
 ];
 
 fn known(name: &str) -> bool {
@@ -182,7 +184,7 @@ pub(crate) fn lower(
                             .at(it.span(), "not a dynamics output")
                             .help_opt(did_you_mean(name, all_names()))
                             .note(format!(
-                                "dynamics outputs: {}; derivatives (by name, not in \"all\"): {}",
+                                "dynamics outputs: {}; by name only, not in \"all\": {}",
                                 DYNAMICS.join(", "),
                                 DERIVATIVES.join(", ")
                             )),
@@ -205,6 +207,7 @@ pub(crate) fn lower(
             "mass_matrix_inverse" => o.mass_matrix_inverse = true,
             "mass_matrix_derivative" => o.mass_matrix_derivative = true,
             "regressor" => o.regressor = true,
+            "mass_coriolis_gravity" => o.mass_coriolis_gravity = true,
             _ => o.energy = true,
         }
     }

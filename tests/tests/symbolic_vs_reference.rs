@@ -86,7 +86,7 @@ fn row_major(m: &DMatrix<f64>) -> Vec<f64> {
 
 /// The kinds of output the comparison knows, by kernel name (`fk_<frame>`,
 /// ..., `mass_matrix`, ...). A kernel of any other name fails the test.
-const KINDS: [&str; 12] = [
+const KINDS: [&str; 13] = [
     "fk_",
     "jacobian_",
     "static_force_",
@@ -99,6 +99,7 @@ const KINDS: [&str; 12] = [
     "forward_dynamics",
     "kinetic_energy",
     "potential_energy",
+    "mass_coriolis_gravity",
 ];
 
 fn kind_of(name: &str) -> Option<&'static str> {
@@ -294,6 +295,13 @@ fn every_output_matches_the_independent_reference() {
                     "potential_energy" => {
                         let want = tests::potential_energy(&m, &q).unwrap();
                         assert_all_close(&what, &got, &[want], 1e-10, 1.0);
+                    }
+                    "mass_coriolis_gravity" => {
+                        // (D, C qd, G) one after the other, each as its own kernel above
+                        let mut want = row_major(&tests::crba(&m, &q, Drive::Included).unwrap());
+                        want.extend(tests::coriolis_vector(&m, &q, &qd).unwrap().iter());
+                        want.extend(tests::gravity(&m, &q).unwrap().iter());
+                        assert_all_close(&what, &got, &want, 1e-10, 1.0);
                     }
                     _ => unreachable!("{kind} is in KINDS but not compared"),
                 }

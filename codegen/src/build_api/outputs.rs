@@ -28,6 +28,8 @@ pub enum Dynamics {
     /// `regressor(q, qd, qdd)`, `standard_parameters()`, `base_regressor(q, qd, qdd)`, `base_parameters(pi)`,
     /// `energy_regressor(q, qd)`, `energy_base_regressor(q, qd)`.
     Regressor,
+    /// `mass_coriolis_gravity(q, qd)`: `(D, C qd, G)` from one shared body.
+    MassCoriolisGravity,
 }
 
 impl Dynamics {

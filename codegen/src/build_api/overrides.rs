@@ -105,6 +105,7 @@ pub(super) fn apply(cfg: &Config, model: &mut Model, path: &Path) -> Result<Vec<
                 Dynamics::MassMatrixInverse => outputs.mass_matrix_inverse = true,
                 Dynamics::MassMatrixDerivative => outputs.mass_matrix_derivative = true,
                 Dynamics::Regressor => outputs.regressor = true,
+                Dynamics::MassCoriolisGravity => outputs.mass_coriolis_gravity = true,
             }
         }
         if !o.value.dynamics.is_empty() && !has_mass(model) {

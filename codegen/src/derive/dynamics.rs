@@ -1,10 +1,13 @@
 //! DynamicsTerms kernels: `mass_matrix`, `gravity`, `coriolis_vector`,
 //! `coriolis_matrix`, `christoffel`, `inverse_dynamics`,
 //! `forward_dynamics`, `kinetic_energy` and `potential_energy`, each in the
-//! form [`DynamicsTerms`] chose, with its docs.
+//! form [`DynamicsTerms`] chose, with its docs; and
+//! `mass_coriolis_gravity`, the first three from one body
+//! ([`Staged::merged`]).
 
 use super::ArgSet;
-use crate::kernel::{Arg, Kernel, Shape, Staged};
+use crate::kernel::choice::Report;
+use crate::kernel::{Arg, Kernel, Part, Shape, Staged};
 use crate::mechanics::dynamics::DynamicsTerms;
 use crate::mechanics::kinematics::Kinematics;
 use crate::mechanics::limits::{Budget, LimitHit};
@@ -230,6 +233,81 @@ pub(crate) fn kernels(
         });
         budget.check(cx, "potential_energy")?;
     }
+    if o.mass_coriolis_gravity {
+        progress("mass_coriolis_gravity");
+        out.push(mass_coriolis_gravity(cx, low, &dy, set, &units));
+        budget.check(cx, "mass_coriolis_gravity")?;
+    }
     super::derivatives::kernels(cx, low, &dy, set, budget, progress, out)?;
     super::identification::kernels(cx, low, kin, &extra, &dy, set, budget, progress, out)
+}
+
+/// The tuple shape `(D, C qd, G)` of `n` coordinates, `D` labelled `d`.
+pub(super) fn mcg_shape(n: usize, d: &str) -> Shape {
+    let part = |label: &str, shape| Part {
+        label: label.into(),
+        shape,
+    };
+    Shape::Tuple(vec![
+        part(d, Shape::Matrix(n, n)),
+        part("Cqd", Shape::Vector(n)),
+        part("G", Shape::Vector(n)),
+    ])
+}
+
+/// The summary of `mass_coriolis_gravity`, the mass matrix called `d`.
+pub(super) fn mcg_summary(d: &str) -> String {
+    format!("Mass matrix `{d}(q)`, Coriolis and centrifugal forces `C(q, qd) qd` and gravity `G(q)` together, for loops that need all three: one body computes what they share once.")
+}
+
+/// The paragraph naming the parts of `mass_coriolis_gravity`.
+pub(super) fn mcg_parts_doc(n: usize, m: &str, mass: &str, force: &str) -> String {
+    format!(
+        "Returns the tuple `({m}, cqd, g)`: `{m}` ({n} x {n}, row-major, symmetric; {mass}), `cqd = C(q, qd) qd` ({n}; {force}) and `g = G(q)` ({n}; {force}), equal to what `mass_matrix`, `coriolis_vector` and `gravity` return."
+    )
+}
+
+/// `(D, C qd, G)` in one kernel: the forms chosen for `mass_matrix`,
+/// `coriolis_vector` and `gravity`, merged so that what their passes
+/// share is computed once.
+fn mass_coriolis_gravity(cx: &mut Ctx, low: &Lowering, dy: &DynamicsTerms, set: &ArgSet, units: &str) -> Kernel {
+    let n = dy.n;
+    let chosen = [
+        (dy.mass_matrix_chosen(cx), "`D` is computed"),
+        (dy.coriolis_vector(cx, low), "`C qd` is computed"),
+        (dy.gravity_chosen(cx), "`G` is computed"),
+    ];
+    let reports: Vec<Report> = chosen.iter().map(|(c, part)| c.report(part)).collect();
+    let parts: Vec<Staged> = chosen.into_iter().map(|(c, _)| c.value).collect();
+    let Staged { stages, values } = Staged::merged(cx, &parts);
+    let separate: Vec<usize> = reports.iter().map(|r| r.used.ops.unwrap_or(0)).collect();
+    let together = Staged {
+        stages: stages.clone(),
+        values: values.clone(),
+    }
+    .shared_op_count(cx);
+    let how: Vec<String> = reports.iter().map(|r| r.to_string()).collect();
+    Kernel {
+        name: "mass_coriolis_gravity".into(),
+        summary: mcg_summary("D"),
+        doc: vec![
+            mcg_parts_doc(n, "d", "kg m^2, kg m or kg", "N m or N"),
+            units.to_string(),
+            how.join(" "),
+            format!(
+                "Together {together} ops after CSE; the separate `mass_matrix`, `coriolis_vector` and `gravity` take {} + {} + {} = {}.",
+                separate[0],
+                separate[1],
+                separate[2],
+                separate.iter().sum::<usize>()
+            ),
+            set.q_doc(),
+        ],
+        args: set.with_params(vec![set.q.clone(), set.qd.clone()]),
+        shape: mcg_shape(n, "D"),
+        label: "DCqdG".into(),
+        stages,
+        exprs: values,
+        forms: reports,
+    }
 }

@@ -2,7 +2,7 @@
 //! `kinetic`): the dynamics kernels of the rigid models — `mass_matrix`,
 //! `gravity`, `coriolis_vector`, `coriolis_matrix`, `christoffel`,
 //! `inverse_dynamics`, `forward_dynamics`, `kinetic_energy`,
-//! `potential_energy` — from `M = d^2T/dqd^2`, `V`, `R` and `B(q)`
+//! `potential_energy`, `mass_coriolis_gravity` — from `M = d^2T/dqd^2`, `V`, `R` and `B(q)`
 //! ([`EnergyTerms`]), plus `input_map` (with inputs),
 //! `dissipation_function` (with `energy` and a dissipation) and
 //! `euler_lagrange_residual` (with `inverse_dynamics`).
@@ -314,6 +314,26 @@ pub(crate) fn kernels(
             );
         }
         budget.check(cx, "energy")?;
+    }
+    if o.mass_coriolis_gravity {
+        progress("mass_coriolis_gravity");
+        let mut exprs: Vec<Id> = lg.full_d().iter().flatten().copied().collect();
+        exprs.extend(lg.coriolis_vector(cx, low));
+        exprs.extend(lg.gravity.iter().copied());
+        k.push(
+            "mass_coriolis_gravity",
+            super::dynamics::mcg_summary("M"),
+            vec![
+                super::dynamics::mcg_parts_doc(n, "m", "SI units", "generalized forces"),
+                units.clone(),
+            ],
+            vec![set.q.clone(), set.qd.clone()],
+            super::dynamics::mcg_shape(n, "M"),
+            "MCqdG",
+            Vec::new(),
+            exprs,
+        );
+        budget.check(cx, "mass_coriolis_gravity")?;
     }
     let tau = inverse_dynamics(cx, low, &et);
     let force = Force {

@@ -10,11 +10,19 @@ use crate::sym::{Ctx, Id, Node, Program, SymId};
 use std::collections::HashMap;
 use std::fmt::Write;
 
-fn index_label(label: &str, shape: Shape, i: usize) -> String {
+/// The name of output `i` of a kernel of shape `shape` labelled `label`
+/// (a tuple's entries are named by their part's label).
+fn index_label(label: &str, shape: &Shape, i: usize) -> String {
     match shape {
         Shape::Scalar => label.to_string(),
         Shape::Vector(_) => format!("{label}[{i}]"),
         Shape::Matrix(_, c) => format!("{label}[{}][{}]", i / c, i % c),
+        Shape::Tuple(_) => shape
+            .parts(label)
+            .into_iter()
+            .find(|p| p.2.contains(&i))
+            .map(|(l, s, r)| index_label(l, s, i - r.start))
+            .unwrap_or_default(),
     }
 }
 
@@ -84,7 +92,7 @@ pub fn kernel(cx: &Ctx, k: &Kernel) -> String {
     temps(&mut s, cx, prog, &local[l.stages.len()], &mut names, &renamed);
     let name = |id| names.get(&id).cloned().or_else(|| sym_name(cx, &renamed, id));
     for (i, &o) in prog.outputs.iter().enumerate() {
-        let label = clean_line(&index_label(&k.label, k.shape, i));
+        let label = clean_line(&index_label(&k.label, &k.shape, i));
         let _ = writeln!(s, "{label} = {}", cx.infix_with(o, &name));
     }
     s

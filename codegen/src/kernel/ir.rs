@@ -27,7 +27,7 @@ pub enum Arg {
 }
 
 /// The output shape.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Shape {
     /// One value.
     Scalar,
@@ -35,21 +35,54 @@ pub enum Shape {
     Vector(usize),
     /// rows x cols, row-major `[[T; cols]; rows]`.
     Matrix(usize, usize),
+    /// A tuple of named parts (each a scalar, vector or matrix), returned
+    /// as `(part0, part1, ...)`; the kernel's expressions are the parts'
+    /// row-major values one after the other.
+    Tuple(Vec<Part>),
+}
+
+/// One part of a [`Shape::Tuple`].
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Part {
+    /// Its name in the equation listing (`D`, `Cqd`, ...).
+    pub label: String,
+    /// Its shape (not a tuple).
+    pub shape: Shape,
 }
 
 impl Shape {
     /// Number of values.
-    pub fn len(self) -> usize {
+    pub fn len(&self) -> usize {
         match self {
             Shape::Scalar => 1,
-            Shape::Vector(n) => n,
+            Shape::Vector(n) => *n,
             Shape::Matrix(r, c) => r * c,
+            Shape::Tuple(parts) => parts.iter().map(|p| p.shape.len()).sum(),
         }
     }
 
     /// Whether it holds no value.
-    pub fn is_empty(self) -> bool {
+    pub fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+
+    /// The parts and the range of the kernel's values each holds: a tuple's
+    /// parts, else the shape itself labelled `label`.
+    pub fn parts<'a>(&'a self, label: &'a str) -> Vec<(&'a str, &'a Shape, std::ops::Range<usize>)> {
+        let whole = [(label, self)];
+        let parts: Vec<(&str, &Shape)> = match self {
+            Shape::Tuple(parts) => parts.iter().map(|p| (p.label.as_str(), &p.shape)).collect(),
+            _ => whole.to_vec(),
+        };
+        let mut at = 0;
+        parts
+            .into_iter()
+            .map(|(l, s)| {
+                let r = at..at + s.len();
+                at = r.end;
+                (l, s, r)
+            })
+            .collect()
     }
 }
 

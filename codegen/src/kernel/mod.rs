@@ -5,11 +5,12 @@
 //!
 //! | module | job |
 //! |---|---|
-//! | [`ir`] | the kernel IR: [`Kernel`], [`Arg`], [`Shape`], [`Stage`], and its lowering to straight-line programs |
-//! | [`staged`] | staged values ([`Staged`]), named bindings, forward-mode tangents through bound intermediates |
+//! | [`ir`] | the kernel IR: [`Kernel`], [`Arg`], [`Shape`] (and a tuple's [`Part`]s), [`Stage`], and its lowering to straight-line programs |
+//! | [`staged`] | staged values ([`Staged`]), named bindings, forward-mode tangents through bound intermediates, merging several staged values into one body |
 //! | [`choice`] | the choice between two equal formulations by operation count, with a structured [`Report`] |
 //! | [`names`] | the names of emitted temporaries, chosen so they never shadow a symbol |
 //! | [`validate`] | the checks a kernel passes before any emitter sees it |
+//! | [`values`] | a kernel's numeric values laid out by its shape (JSON, text), for `modelc eval` |
 //!
 //! May depend on: `sym`. Mechanics builds [`Staged`] values and
 //! [`Choice`]s; `derive` assembles validated [`Kernel`]s; emitters read them.
@@ -19,8 +20,9 @@ pub(crate) mod ir;
 pub(crate) mod names;
 pub(crate) mod staged;
 pub(crate) mod validate;
+pub mod values;
 
 pub(crate) use choice::Choice;
 pub(crate) use ir::Lowered;
-pub use ir::{Arg, Kernel, Shape, Stage};
+pub use ir::{Arg, Kernel, Part, Shape, Stage};
 pub(crate) use staged::{bind_named, jvp, Staged};

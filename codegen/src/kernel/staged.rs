@@ -43,6 +43,53 @@ impl Staged {
         }
     }
 
+    /// Several staged values computed by one body: the parts' stages one
+    /// after the other and their values concatenated, with every
+    /// intermediate a later part binds to a value an earlier binding
+    /// already holds replaced by that binding (global value numbering over
+    /// the bindings: the link rotations and poses that separate passes
+    /// bind under their own names are computed once, and so is everything
+    /// built only from them). An intermediate bound again to a different
+    /// value gets a new name.
+    pub(crate) fn merged(cx: &mut Ctx, parts: &[Staged]) -> Staged {
+        let mut held: HashMap<Id, Id> = HashMap::new(); // value -> the symbol holding it
+        let mut bound: std::collections::HashSet<SymId> = std::collections::HashSet::new();
+        let mut stages = Vec::new();
+        let mut values = Vec::new();
+        for (p, part) in parts.iter().enumerate() {
+            // per part: its own renamings, and a memo that never saw them change
+            let mut map: HashMap<SymId, Id> = HashMap::new();
+            let mut memo: HashMap<Id, Id> = HashMap::new();
+            for st in &part.stages {
+                let mut bindings = Vec::new();
+                for &(s, e) in &st.bindings {
+                    let e = cx.subst_many(&[e], &map, &mut memo)[0];
+                    if matches!(cx.node(e), Node::Num(_) | Node::Sym(_)) {
+                        map.insert(s, e);
+                    } else if let Some(&h) = held.get(&e) {
+                        map.insert(s, h);
+                    } else {
+                        let s = if bound.insert(s) {
+                            s
+                        } else {
+                            let fresh = cx.internal_symbol(&format!("{}_{p}", cx.sym_name(s)));
+                            map.insert(s, cx.sym_expr(fresh));
+                            bound.insert(fresh);
+                            fresh
+                        };
+                        held.insert(e, cx.sym_expr(s));
+                        bindings.push((s, e));
+                    }
+                }
+                if !bindings.is_empty() {
+                    stages.push(Stage { bindings });
+                }
+            }
+            values.extend(cx.subst_many(&part.values, &map, &mut memo));
+        }
+        Staged { stages, values }
+    }
+
     /// Operations after CSE, all stages included (bindings nothing uses are
     /// not counted: they are not emitted).
     pub(crate) fn op_count(&self, cx: &Ctx) -> OpCount {
@@ -109,4 +156,56 @@ pub(crate) fn jvp(cx: &mut Ctx, base: &Staged, seeds: &[(SymId, Id)], prefix: &s
     }
     let values = base.values.iter().map(|&e| derive(cx, &tangent, e)).collect();
     Staged { stages, values }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two passes binding `sin(x) cos(y)` under their own names, and one
+    /// name bound to two different values: the merged body binds the
+    /// shared value once, renames the clash, and computes the same values.
+    #[test]
+    fn merged_binds_a_shared_value_once_and_renames_a_clash() {
+        let mut cx = Ctx::new();
+        let (x, y) = (cx.symbol("x"), cx.symbol("y"));
+        let (xe, ye) = (cx.sym_expr(x), cx.sym_expr(y));
+        let (s, c) = (cx.sin(xe), cx.cos(ye));
+        let sc = cx.mul(s, c);
+        let part = |cx: &mut Ctx, shared: &str, other: Id| {
+            let mut b = Vec::new();
+            let r = bind_named(cx, &mut b, shared, sc);
+            let t = bind_named(cx, &mut b, "t", other);
+            let v = cx.add(r, t);
+            Staged {
+                stages: vec![Stage { bindings: b }],
+                values: vec![v],
+            }
+        };
+        let (xy, x2) = (cx.add(xe, ye), cx.mul(xe, xe));
+        let parts = [part(&mut cx, "a_r", xy), part(&mut cx, "b_r", x2)];
+        let m = Staged::merged(&mut cx, &parts);
+        let bound: Vec<SymId> = m.stages.iter().flat_map(|s| s.bindings.iter().map(|b| b.0)).collect();
+        assert_eq!(bound.len(), 3, "a_r, t and the renamed second t");
+        let unique: std::collections::HashSet<SymId> = bound.iter().copied().collect();
+        assert_eq!(unique.len(), 3);
+        let env = |s: SymId| if s == x { 0.3 } else { -1.1 };
+        let eval = |cx: &Ctx, st: &Staged| {
+            crate::kernel::Kernel {
+                name: "k".into(),
+                summary: String::new(),
+                doc: vec![],
+                args: vec![],
+                shape: super::super::Shape::Vector(st.values.len()),
+                label: "k".into(),
+                stages: st.stages.clone(),
+                exprs: st.values.clone(),
+                forms: vec![],
+            }
+            .eval(cx, &env)
+        };
+        let want: Vec<f64> = parts.iter().flat_map(|p| eval(&cx, p)).collect();
+        assert_eq!(eval(&cx, &m), want);
+        assert!(m.op_count(&cx).total() < parts[0].op_count(&cx).total() + parts[1].op_count(&cx).total());
+    }
 }

@@ -1,6 +1,7 @@
 //! Validation of kernels before emission: every name in generated code
 //! stands for one thing, and every symbol a kernel reads is an argument or
-//! computed before it is read.
+//! computed before it is read, and the outputs fill the kernel's shape
+//! (a tuple's parts are scalars, vectors or matrices).
 //!
 //! Symbols are interned by name, so a joint called `b0` would *be* the
 //! bias entry that the forward dynamics binds under that name; both would
@@ -8,7 +9,7 @@
 //! may repeat or be bound by a stage. (Temporaries never clash: their base
 //! name avoids the kernel's symbols, see [`super::names::temp_base`].)
 
-use super::ir::{Arg, Kernel};
+use super::ir::{Arg, Kernel, Shape};
 use crate::sym::{Ctx, Id, SymId};
 use std::collections::{BTreeMap, BTreeSet};
 
@@ -91,6 +92,11 @@ pub(crate) fn validate(cx: &Ctx, kernels: &[Kernel], owners: &Owners) -> Result<
                 k.exprs.len(),
                 k.shape.len()
             )));
+        }
+        if let Shape::Tuple(parts) = &k.shape {
+            if parts.iter().any(|p| matches!(p.shape, Shape::Tuple(_))) {
+                return Err(Invalid::Internal(format!("`{}` has a tuple inside its tuple", k.name)));
+            }
         }
     }
     Ok(())

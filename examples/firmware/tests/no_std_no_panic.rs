@@ -134,9 +134,10 @@ struct KernelFn {
 }
 
 fn kind(name: &str) -> String {
-    const LONG: [&str; 8] = [
+    const LONG: [&str; 9] = [
         "static_force",
         "mass_matrix",
+        "mass_coriolis_gravity",
         "coriolis_vector",
         "coriolis_matrix",
         "inverse_dynamics",

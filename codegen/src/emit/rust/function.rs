@@ -1,7 +1,8 @@
 //! One kernel to one function for one float type: the inputs destructured
 //! from fixed-size arrays (no indexing), one `let` per CSE temporary
 //! (`sin`/`cos` pairs from one `libm::sincos`), the stages' bindings in
-//! order, the outputs returned as an array literal; section comments in
+//! order, the outputs returned as an array literal (a tuple of them for a
+//! kernel of several parts); section comments in
 //! long bodies, and docs with an `# Arguments` list.
 
 use super::expr::ExprEmitter;
@@ -191,18 +192,7 @@ pub fn function(cx: &Ctx, k: &Kernel, float: Precision, docs: &Docs) -> Result<T
         .iter()
         .map(|&o| unparen(em.emit(o, false).0))
         .collect();
-    let (ret_ty, ret) = match k.shape {
-        Shape::Scalar => (quote!(#ty), outs[0].clone()),
-        Shape::Vector(n) => {
-            let n = Literal::usize_unsuffixed(n);
-            (quote!([#ty; #n]), quote!([#(#outs),*]))
-        }
-        Shape::Matrix(r, c) => {
-            let rows: Vec<TokenStream> = outs.chunks(c.max(1)).map(|row| quote!([#(#row),*])).collect();
-            let (r, c) = (Literal::usize_unsuffixed(r), Literal::usize_unsuffixed(c));
-            (quote!([[#ty; #c]; #r]), quote!([#(#rows),*]))
-        }
-    };
+    let (ret_ty, ret) = returned(&ty, &k.shape, &outs);
     if let Some(value) = bad.get() {
         return Err(EmitError {
             what: format!("kernel `{}`", k.name),
@@ -237,6 +227,31 @@ pub fn function(cx: &Ctx, k: &Kernel, float: Precision, docs: &Docs) -> Result<T
             #ret
         }
     })
+}
+
+/// The return type and value of a function of shape `shape` whose output
+/// expressions are `outs` (row-major; a tuple's parts one after the other).
+fn returned(ty: &TokenStream, shape: &Shape, outs: &[TokenStream]) -> (TokenStream, TokenStream) {
+    match shape {
+        Shape::Scalar => (quote!(#ty), outs[0].clone()),
+        Shape::Vector(n) => {
+            let n = Literal::usize_unsuffixed(*n);
+            (quote!([#ty; #n]), quote!([#(#outs),*]))
+        }
+        Shape::Matrix(r, c) => {
+            let rows: Vec<TokenStream> = outs.chunks((*c).max(1)).map(|row| quote!([#(#row),*])).collect();
+            let (r, c) = (Literal::usize_unsuffixed(*r), Literal::usize_unsuffixed(*c));
+            (quote!([[#ty; #c]; #r]), quote!([#(#rows),*]))
+        }
+        Shape::Tuple(_) => {
+            let (tys, vals): (Vec<TokenStream>, Vec<TokenStream>) = shape
+                .parts("")
+                .into_iter()
+                .map(|(_, s, r)| returned(ty, s, &outs[r]))
+                .unzip();
+            (quote!((#(#tys),*)), quote!((#(#vals),*)))
+        }
+    }
 }
 
 #[allow(clippy::too_many_arguments)]
