@@ -1367,9 +1367,9 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// `D` is computed from the Lagrangian terms (66 ops for this part; the symbolic composite-rigid-body algorithm would take 96). `C qd` is computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 253). `G` is computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 81).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (66 ops for this part; the symbolic composite-rigid-body algorithm would take 96). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 253). On its own (`gravity`), `G` is computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 81).
     ///
-    /// Together 161 ops after CSE; the separate `mass_matrix`, `coriolis_vector` and `gravity` take 66 + 101 + 26 = 193.
+    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 66 + 101 + 26 = 193 ops.
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///
@@ -5175,9 +5175,9 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// `D` is computed from the Lagrangian terms (66 ops for this part; the symbolic composite-rigid-body algorithm would take 96). `C qd` is computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 253). `G` is computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 81).
+    /// On its own (`mass_matrix`), `D` is computed from the Lagrangian terms (66 ops for this part; the symbolic composite-rigid-body algorithm would take 96). On its own (`coriolis_vector`), `C qd` is computed from the Lagrangian terms (101 ops for this part; symbolic recursive Newton-Euler passes would take 253). On its own (`gravity`), `G` is computed from the Lagrangian terms (26 ops for this part; symbolic recursive Newton-Euler passes would take 81).
     ///
-    /// Together 161 ops after CSE; the separate `mass_matrix`, `coriolis_vector` and `gravity` take 66 + 101 + 26 = 193.
+    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 66 + 101 + 26 = 193 ops.
     ///
     /// `q`: Generalized coordinates (n = 7), in order: `j41` (J41, rad), `j11` (J11, rad), `j12` (J12, rad), `j21` (J21, rad), `j22` (J22, rad), `j31` (J31, rad), `j32` (J32, rad).
     ///

@@ -2786,9 +2786,9 @@ pub mod f64 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 391). `C qd` is computed by symbolic recursive Newton-Euler passes (417 ops for this part; the Lagrangian terms would take 1315). `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 138).
+    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 391). On its own (`coriolis_vector`), `C qd` is computed by symbolic recursive Newton-Euler passes (417 ops for this part; the Lagrangian terms would take 1315). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 138).
     ///
-    /// Together 699 ops after CSE; the separate `mass_matrix`, `coriolis_vector` and `gravity` take 268 + 417 + 29 = 714.
+    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 268 + 417 + 29 = 714 ops.
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///
@@ -12625,9 +12625,9 @@ pub mod f32 {
     ///
     /// Torques/forces in N m (revolute) or N (prismatic); velocities in rad/s or m/s.
     ///
-    /// `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 391). `C qd` is computed by symbolic recursive Newton-Euler passes (417 ops for this part; the Lagrangian terms would take 1315). `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 138).
+    /// On its own (`mass_matrix`), `D` is computed by the symbolic composite-rigid-body algorithm (268 ops for this part; the Lagrangian terms would take 391). On its own (`coriolis_vector`), `C qd` is computed by symbolic recursive Newton-Euler passes (417 ops for this part; the Lagrangian terms would take 1315). On its own (`gravity`), `G` is computed from the Lagrangian terms (29 ops for this part; symbolic recursive Newton-Euler passes would take 138).
     ///
-    /// Together 699 ops after CSE; the separate `mass_matrix`, `coriolis_vector` and `gravity` take 268 + 417 + 29 = 714.
+    /// Here the three share one body, whose intermediates common to them are computed once; the separate kernels take 268 + 417 + 29 = 714 ops.
     ///
     /// `q`: Generalized coordinates (n = 6), in order: `q1` (q1, rad), `q2` (q2, rad), `q3` (q3, rad), `q4` (q4, rad), `q5` (q5, rad), `q6` (q6, rad).
     ///

@@ -273,19 +273,17 @@ pub(super) fn mcg_parts_doc(n: usize, m: &str, mass: &str, force: &str) -> Strin
 fn mass_coriolis_gravity(cx: &mut Ctx, low: &Lowering, dy: &DynamicsTerms, set: &ArgSet, units: &str) -> Kernel {
     let n = dy.n;
     let chosen = [
-        (dy.mass_matrix_chosen(cx), "`D` is computed"),
-        (dy.coriolis_vector(cx, low), "`C qd` is computed"),
-        (dy.gravity_chosen(cx), "`G` is computed"),
+        (dy.mass_matrix_chosen(cx), "On its own (`mass_matrix`), `D` is computed"),
+        (
+            dy.coriolis_vector(cx, low),
+            "On its own (`coriolis_vector`), `C qd` is computed",
+        ),
+        (dy.gravity_chosen(cx), "On its own (`gravity`), `G` is computed"),
     ];
     let reports: Vec<Report> = chosen.iter().map(|(c, part)| c.report(part)).collect();
     let parts: Vec<Staged> = chosen.into_iter().map(|(c, _)| c.value).collect();
     let Staged { stages, values } = Staged::merged(cx, &parts);
     let separate: Vec<usize> = reports.iter().map(|r| r.used.ops.unwrap_or(0)).collect();
-    let together = Staged {
-        stages: stages.clone(),
-        values: values.clone(),
-    }
-    .shared_op_count(cx);
     let how: Vec<String> = reports.iter().map(|r| r.to_string()).collect();
     Kernel {
         name: "mass_coriolis_gravity".into(),
@@ -295,7 +293,7 @@ fn mass_coriolis_gravity(cx: &mut Ctx, low: &Lowering, dy: &DynamicsTerms, set: 
             units.to_string(),
             how.join(" "),
             format!(
-                "Together {together} ops after CSE; the separate `mass_matrix`, `coriolis_vector` and `gravity` take {} + {} + {} = {}.",
+                "Here the three share one body, whose intermediates common to them are computed once; the separate kernels take {} + {} + {} = {} ops.",
                 separate[0],
                 separate[1],
                 separate[2],
