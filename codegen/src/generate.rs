@@ -193,33 +193,7 @@ fn params_struct(d: &Derived, float: Precision) -> Result<proc_macro2::TokenStre
 fn op_doc(k: &Kernel, d: &Derived) -> rust::Docs {
     use model_dsl::JointKind as Kind;
     let c = k.op_count(&d.cx);
-    let special = if c.special > 0 {
-        format!(", {} special", c.special)
-    } else {
-        String::new()
-    };
-    // a sin/cos pair of one argument is one `sincos` call
-    let calls = if c.sincos > 0 {
-        let n = c.calls();
-        format!(" in {n} `libm` call{}", if n == 1 { "" } else { "s" })
-    } else {
-        String::new()
-    };
-    // beside the count, as CasADi's generated C counts them
-    let neg = match c.neg {
-        0 => String::new(),
-        1 => ", and 1 negation".to_string(),
-        n => format!(", and {n} negations"),
-    };
-    let extra = vec![format!(
-        "Operation count after CSE: {} ({} add, {} mul, {} div, {} trig{calls}, {} sqrt{special}){neg}.",
-        c.total(),
-        c.add,
-        c.mul,
-        c.div,
-        c.trig,
-        c.sqrt
-    )];
+    let extra = vec![format!("Operation count after CSE: {}.", c.sentence())];
     // units of the coordinates, by kind, for q and its derivatives and forces
     let model = d.low.model;
     let mut kinds: Vec<Kind> = Vec::new();

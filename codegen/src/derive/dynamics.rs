@@ -283,7 +283,10 @@ fn mass_coriolis_gravity(cx: &mut Ctx, low: &Lowering, dy: &DynamicsTerms, set: 
     let reports: Vec<Report> = chosen.iter().map(|(c, part)| c.report(part)).collect();
     let parts: Vec<Staged> = chosen.into_iter().map(|(c, _)| c.value).collect();
     let Staged { stages, values } = Staged::merged(cx, &parts);
-    let separate: Vec<usize> = reports.iter().map(|r| r.used.ops.map_or(0, |c| c.total() as usize)).collect();
+    let separate: Vec<usize> = reports
+        .iter()
+        .map(|r| r.used.ops.map_or(0, |c| c.total() as usize))
+        .collect();
     let how: Vec<String> = reports.iter().map(|r| r.to_string()).collect();
     Kernel {
         name: "mass_coriolis_gravity".into(),

@@ -136,6 +136,37 @@ impl OpCount {
         self.add + self.mul + self.div + self.trig + self.sqrt + self.special
     }
 
+    /// The count as kernel docs give it, e.g. "80 (23 add, 45 mul, 0 div,
+    /// 12 trig in 6 libm calls, 0 sqrt), and 3 negations" (a sin/cos pair
+    /// of one argument is one `sincos` call; negations beside the total,
+    /// as CasADi's generated C counts them).
+    pub fn sentence(&self) -> String {
+        let special = if self.special > 0 {
+            format!(", {} special", self.special)
+        } else {
+            String::new()
+        };
+        let plural = |n: u64| if n == 1 { "" } else { "s" };
+        let calls = if self.sincos > 0 {
+            format!(" in {} `libm` call{}", self.calls(), plural(self.calls()))
+        } else {
+            String::new()
+        };
+        let neg = match self.neg {
+            0 => String::new(),
+            n => format!(", and {n} negation{}", plural(n)),
+        };
+        format!(
+            "{} ({} add, {} mul, {} div, {} trig{calls}, {} sqrt{special}){neg}",
+            self.total(),
+            self.add,
+            self.mul,
+            self.div,
+            self.trig,
+            self.sqrt
+        )
+    }
+
     /// Calls into `libm` for trigonometric functions: one per `sin`,
     /// `cos` or `atan2`, one per `sin`/`cos` pair of one argument.
     pub fn calls(&self) -> u64 {
