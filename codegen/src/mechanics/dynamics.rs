@@ -181,7 +181,7 @@ impl DynamicsTerms {
             budget.check(cx, "the mass matrix by Newton-Euler columns")?;
             let crba = super::crba::crba(cx, low, &tree, &rotor);
             budget.check(cx, "the mass matrix by the composite-rigid-body algorithm")?;
-            let d_crba = crba.op_count(cx).total() < cols.op_count(cx).total();
+            let d_crba = crba.op_count(cx).cost() < cols.op_count(cx).cost();
             let d_staged = if d_crba { crba } else { cols };
             RneaTerms {
                 tau: with_elastic(cx, tau),
@@ -314,7 +314,7 @@ impl DynamicsTerms {
     /// Differentiating `D` symbolically is skipped when its expressions are
     /// large (more than [`SYMBOLIC_D_LIMIT`] DAG nodes), where it only swells.
     pub(crate) fn coriolis_matrix(&self, cx: &mut Ctx, low: &Lowering) -> Choice {
-        let count = |cx: &Ctx, s: &Staged| s.op_count(cx).total();
+        let count = |cx: &Ctx, s: &Staged| s.op_count(cx).cost();
         // the two staged forms: tangents of D and p, or the split over bound dD/dq
         let t = self.coriolis_matrix_tangent(cx, low);
         let s = self.coriolis_matrix_staged_split(cx, low);

@@ -33,7 +33,6 @@ pub(super) fn all_constant(cx: &mut Ctx, low: &Lowering, v: &Vec3) -> bool {
 /// `R^T v`, or with `factors` (`R = F_0 F_1 ...`) `... F_1^T (F_0^T v)`
 /// with each intermediate bound as `<frame>_<what><k>{x,y,z}`: the list
 /// `v, F_0^T v, ...`, the result last (not bound).
-#[allow(clippy::too_many_arguments)]
 pub(super) fn rotate_t_parts(
     bx: &mut Binder,
     cx: &mut Ctx,
@@ -43,21 +42,7 @@ pub(super) fn rotate_t_parts(
     factors: &[Mat3],
     v: &Vec3,
 ) -> Vec<Vec3> {
-    if factors.len() < 2 {
-        return vec![*v, linalg::mat_t_vec(cx, r, v)];
-    }
-    let mut parts = vec![*v];
-    let mut cur = *v;
-    for (k, fk) in factors.iter().enumerate() {
-        if k > 0 {
-            cur = bind3(bx, cx, frame, &format!("{what}{k}"), &cur);
-            bx.close_stage();
-            parts.push(cur);
-        }
-        cur = linalg::mat_t_vec(cx, fk, &cur);
-    }
-    parts.push(cur);
-    parts
+    apply_parts(bx, cx, (frame, what), r, factors, v, true)
 }
 
 pub(super) fn rotate_t(
@@ -69,9 +54,7 @@ pub(super) fn rotate_t(
     factors: &[Mat3],
     v: &Vec3,
 ) -> Vec3 {
-    *rotate_t_parts(bx, cx, frame, what, r, factors, v)
-        .last()
-        .expect("result")
+    last(apply_parts(bx, cx, (frame, what), r, factors, v, true))
 }
 
 /// `R v`, or with `factors` `F_0 (F_1 (... v))`: the list `v, F_last v,
@@ -85,21 +68,7 @@ pub(super) fn rotate_parts(
     factors: &[Mat3],
     v: &Vec3,
 ) -> Vec<Vec3> {
-    if factors.len() < 2 {
-        return vec![*v, linalg::mat_vec(cx, r, v)];
-    }
-    let mut parts = vec![*v];
-    let mut cur = *v;
-    for (k, fk) in factors.iter().rev().enumerate() {
-        if k > 0 {
-            cur = bind3(bx, cx, frame, &format!("{what}{k}"), &cur);
-            bx.close_stage();
-            parts.push(cur);
-        }
-        cur = linalg::mat_vec(cx, fk, &cur);
-    }
-    parts.push(cur);
-    parts
+    apply_parts(bx, cx, (frame, what), r, factors, v, false)
 }
 
 pub(super) fn rotate(
@@ -111,7 +80,51 @@ pub(super) fn rotate(
     factors: &[Mat3],
     v: &Vec3,
 ) -> Vec3 {
-    *rotate_parts(bx, cx, frame, what, r, factors, v).last().expect("result")
+    last(apply_parts(bx, cx, (frame, what), r, factors, v, false))
+}
+
+fn last(parts: Vec<Vec3>) -> Vec3 {
+    *parts.last().expect("at least the result")
+}
+
+/// `R^T v` factor by factor from the first (`transpose`), or `R v` from
+/// the last factor, the intermediates bound (see [`rotate_t_parts`]).
+fn apply_parts(
+    bx: &mut Binder,
+    cx: &mut Ctx,
+    (frame, what): (&str, &str),
+    r: &Mat3,
+    factors: &[Mat3],
+    v: &Vec3,
+    transpose: bool,
+) -> Vec<Vec3> {
+    let turn = |cx: &mut Ctx, m: &Mat3, x: &Vec3| {
+        if transpose {
+            linalg::mat_t_vec(cx, m, x)
+        } else {
+            linalg::mat_vec(cx, m, x)
+        }
+    };
+    if factors.len() < 2 {
+        return vec![*v, turn(cx, r, v)];
+    }
+    let order: Vec<&Mat3> = if transpose {
+        factors.iter().collect()
+    } else {
+        factors.iter().rev().collect()
+    };
+    let mut parts = vec![*v];
+    let mut cur = *v;
+    for (k, fk) in order.into_iter().enumerate() {
+        if k > 0 {
+            cur = bind3(bx, cx, frame, &format!("{what}{k}"), &cur);
+            bx.close_stage();
+            parts.push(cur);
+        }
+        cur = turn(cx, fk, &cur);
+    }
+    parts.push(cur);
+    parts
 }
 
 fn nonzeros(cx: &Ctx, v: &Vec3) -> usize {

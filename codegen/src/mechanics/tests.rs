@@ -43,8 +43,8 @@ fn staged(stages: &[Stage], exprs: &[Id]) -> Kernel {
     }
 }
 
-#[test]
-fn newton_euler_equals_lagrange_on_every_model_with_mass() {
+/// The shipped model files, sorted.
+fn model_files() -> Vec<std::path::PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");
     let mut files: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
@@ -52,6 +52,12 @@ fn newton_euler_equals_lagrange_on_every_model_with_mass() {
         .filter(|p| p.extension().is_some_and(|e| e == "toml"))
         .collect();
     files.sort();
+    files
+}
+
+#[test]
+fn newton_euler_equals_lagrange_on_every_model_with_mass() {
+    let files = model_files();
     let mut compared = 0;
     for file in files {
         let model = model_dsl::load_file(&file).unwrap_or_else(|e| panic!("{e}"));
@@ -139,13 +145,7 @@ fn newton_euler_equals_lagrange_on_every_model_with_mass() {
 /// Lagrangian terms; on every model with mass, at random states.
 #[test]
 fn every_newton_euler_form_gives_the_same_forces() {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../models");
-    let mut files: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|e| e == "toml"))
-        .collect();
-    files.sort();
+    let files = model_files();
     let mut compared = 0;
     for file in files {
         let model = model_dsl::load_file(&file).unwrap_or_else(|e| panic!("{e}"));

@@ -120,6 +120,17 @@ impl Ctx {
         self.product(&[c, a])
     }
 
+    /// The numeric coefficient of a term: its leading number for a
+    /// product, itself for a number, 1 otherwise (what a printer's sign and
+    /// magnitude of the term come from).
+    pub fn coefficient(&self, t: Id) -> Num {
+        match self.node(t) {
+            Node::Mul(ch) => self.as_num(ch[0]).unwrap_or(Num::ONE),
+            Node::Num(n) => *n,
+            _ => Num::ONE,
+        }
+    }
+
     /// Split a term into its numeric coefficient and the rest (`None` for a pure number).
     pub(super) fn split_coef(&mut self, t: Id) -> (Num, Option<Id>) {
         match self.node(t) {

@@ -116,18 +116,9 @@ impl std::fmt::Display for OpCount {
     }
 }
 
-/// The numeric coefficient of a term (1 for a term without one).
-fn coefficient(ctx: &Ctx, t: Id) -> super::num::Num {
-    match ctx.node(t) {
-        Node::Mul(ch) => ctx.as_num(ch[0]).unwrap_or(super::num::Num::ONE),
-        Node::Num(n) => *n,
-        _ => super::num::Num::ONE,
-    }
-}
-
 /// Whether `t` is a product with coefficient exactly -1, printed `-a * b`.
 fn unit_negative(ctx: &Ctx, t: Id) -> bool {
-    matches!(ctx.node(t), Node::Mul(_)) && coefficient(ctx, t).is_minus_one()
+    matches!(ctx.node(t), Node::Mul(_)) && ctx.coefficient(t).is_minus_one()
 }
 
 impl OpCount {
@@ -248,7 +239,7 @@ impl OpCount {
             // a sum starts with a positive term where it has one (`b - a`);
             // with none, its first term's sign is a negation unless the
             // term's coefficient is a literal other than -1
-            let negative = |t: Id| !is_leaf(t) && coefficient(ctx, t).is_negative();
+            let negative = |t: Id| !is_leaf(t) && ctx.coefficient(t).is_negative();
             let first = terms.iter().copied().find(|&t| ctx.as_num(t).is_none());
             if terms.iter().all(|&t| negative(t)) && first.is_some_and(|t| !is_leaf(t) && unit_negative(ctx, t)) {
                 c.neg += 1;

@@ -16,7 +16,8 @@
 //! of a sum), not through the simplifying constructors, which would
 //! flatten them again: the result is for straight-line programs only
 //! (counting, evaluation, emission), never for further derivation. The
-//! rewrite is kept only when it lowers the operation count after CSE.
+//! rewrite is kept only when it lowers the weighted cost after CSE
+//! ([`OpCount::cost`]).
 
 use super::arena::{Ctx, Id, Node};
 use super::count::OpCount;
@@ -345,8 +346,8 @@ impl Ctx {
     /// that several products or sums share computed once (see the module
     /// docs) and the common factors of a sum's terms taken out
     /// ([`super::factor`]); of these rewrites, in either order, the one
-    /// with the fewest operations after CSE, or `groups` itself when none
-    /// lowers the count.
+    /// with the lowest weighted cost after CSE ([`OpCount::cost`]), or
+    /// `groups` itself when none lowers it.
     pub fn share_pairs(&mut self, groups: &[Vec<Id>]) -> Vec<Vec<Id>> {
         // the same programs are counted for a formulation choice and then
         // emitted (and some are chosen for several kernels)
@@ -359,10 +360,10 @@ impl Ctx {
     }
 
     fn share_pairs_uncached(&mut self, groups: &[Vec<Id>]) -> Vec<Vec<Id>> {
-        let before = programs_count(self, groups).total();
+        let before = programs_count(self, groups).cost();
         let mut best = (before, groups.to_vec());
         let mut consider = |cx: &Ctx, g: Vec<Vec<Id>>| {
-            let c = programs_count(cx, &g).total();
+            let c = programs_count(cx, &g).cost();
             if c < best.0 {
                 best = (c, g);
             }

@@ -161,19 +161,11 @@ impl ExprEmitter<'_> {
         out
     }
 
-    fn coef(&self, id: Id) -> Num {
-        match self.cx.node(id) {
-            Node::Mul(ch) => self.cx.as_num(ch[0]).unwrap_or(Num::ONE),
-            Node::Num(n) => *n,
-            _ => Num::ONE,
-        }
-    }
-
     fn term_negative(&self, t: Id) -> bool {
         if self.names.contains_key(&t) {
             return false;
         }
-        self.coef(t).is_negative()
+        self.cx.coefficient(t).is_negative()
     }
 
     /// A term of a sum without its sign.
